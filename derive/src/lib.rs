@@ -1,0 +1,1 @@
+//! denavit-derive: the `#[robot]` proc macros (to come with the code generation issue).

@@ -1,0 +1,24 @@
+//! The exact symbolic engine: hash-consed expressions over exact rationals, canonical
+//! constructors, derivatives, substitution, f64 evaluation, the polynomial normal form with
+//! sin² + cos² = 1, and the text and LaTeX printers and the text parser.
+//!
+//! No module here knows about robots.
+
+mod build;
+mod diff;
+mod eval;
+mod node;
+mod parse;
+mod poly;
+mod print;
+mod rational;
+mod subs;
+
+pub use diff::{diff, Derivative};
+pub use eval::{free_symbols, Evaluator, Unbound};
+pub use node::{Expr, Func, Node, Symbol};
+pub use parse::{parse, ParseError};
+pub use poly::{equivalent, normal_form, Normalizer, Poly};
+pub use print::{latex_symbol, to_latex, to_text, LatexNames};
+pub use rational::Rational;
+pub use subs::{subs, Substitution};

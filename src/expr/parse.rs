@@ -1,0 +1,288 @@
+//! The parser for the text grammar of DESIGN.md: `+ - * / ^` (and `**`), parentheses, numbers
+//! (integers, decimals, `p/q`), symbols, `sin cos tan sqrt atan atan2 sign` and `pi`.
+//!
+//! `-x^2` is `-(x^2)` and `^` groups to the right, as in SymPy. Exponents must be numbers.
+
+use super::node::{Expr, Func};
+use super::rational::Rational;
+
+/// A parse error: the byte offset in the input and what went wrong there.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message} at column {}", .offset + 1)]
+pub struct ParseError {
+    pub offset: usize,
+    pub message: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Tok {
+    Num(Rational),
+    Ident(String),
+    Op(char),
+    Pow,
+    End,
+}
+
+struct Lexer<'a> {
+    src: &'a str,
+    toks: Vec<(Tok, usize)>,
+}
+
+impl<'a> Lexer<'a> {
+    fn run(src: &'a str) -> Result<Vec<(Tok, usize)>, ParseError> {
+        let mut lx = Lexer { src, toks: Vec::new() };
+        let b = src.as_bytes();
+        let mut i = 0;
+        while i < b.len() {
+            let c = b[i] as char;
+            if c.is_ascii_whitespace() {
+                i += 1;
+            } else if c.is_ascii_digit() || (c == '.' && b.get(i + 1).is_some_and(|d| d.is_ascii_digit())) {
+                let start = i;
+                while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+                    i += 1;
+                }
+                if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+                    let mut j = i + 1;
+                    if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+                        j += 1;
+                    }
+                    if j < b.len() && b[j].is_ascii_digit() {
+                        i = j;
+                        while i < b.len() && b[i].is_ascii_digit() {
+                            i += 1;
+                        }
+                    }
+                }
+                let text = &lx.src[start..i];
+                let r = Rational::parse_decimal(text)
+                    .ok_or_else(|| ParseError { offset: start, message: format!("malformed number `{text}`") })?;
+                lx.toks.push((Tok::Num(r), start));
+            } else if c.is_ascii_alphabetic() || c == '_' {
+                let start = i;
+                while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+                    i += 1;
+                }
+                lx.toks.push((Tok::Ident(lx.src[start..i].to_string()), start));
+            } else if c == '*' && b.get(i + 1) == Some(&b'*') {
+                lx.toks.push((Tok::Pow, i));
+                i += 2;
+            } else if c == '^' {
+                lx.toks.push((Tok::Pow, i));
+                i += 1;
+            } else if "+-*/(),".contains(c) {
+                lx.toks.push((Tok::Op(c), i));
+                i += 1;
+            } else {
+                let ch = src[i..].chars().next().unwrap_or(c);
+                return Err(ParseError { offset: i, message: format!("unexpected character `{ch}`") });
+            }
+        }
+        lx.toks.push((Tok::End, src.len()));
+        Ok(lx.toks)
+    }
+}
+
+struct Parser {
+    toks: Vec<(Tok, usize)>,
+    pos: usize,
+}
+
+/// Parses an expression of the text grammar.
+pub fn parse(src: &str) -> Result<Expr, ParseError> {
+    let toks = Lexer::run(src)?;
+    let mut p = Parser { toks, pos: 0 };
+    if p.peek() == &Tok::End {
+        return Err(ParseError { offset: 0, message: "empty expression".into() });
+    }
+    let e = p.expr()?;
+    match p.peek() {
+        Tok::End => Ok(e),
+        _ => Err(p.error("unexpected token")),
+    }
+}
+
+impl Parser {
+    fn peek(&self) -> &Tok {
+        &self.toks[self.pos].0
+    }
+    fn offset(&self) -> usize {
+        self.toks[self.pos].1
+    }
+    fn bump(&mut self) -> Tok {
+        let t = self.toks[self.pos].0.clone();
+        if self.pos + 1 < self.toks.len() {
+            self.pos += 1;
+        }
+        t
+    }
+    fn error(&self, what: &str) -> ParseError {
+        let found = match self.peek() {
+            Tok::End => "end of input".to_string(),
+            Tok::Num(r) => format!("`{r}`"),
+            Tok::Ident(s) => format!("`{s}`"),
+            Tok::Op(c) => format!("`{c}`"),
+            Tok::Pow => "`^`".to_string(),
+        };
+        ParseError { offset: self.offset(), message: format!("{what}: found {found}") }
+    }
+    fn expect(&mut self, c: char) -> Result<(), ParseError> {
+        if self.peek() == &Tok::Op(c) {
+            self.bump();
+            Ok(())
+        } else {
+            Err(self.error(&format!("expected `{c}`")))
+        }
+    }
+
+    fn expr(&mut self) -> Result<Expr, ParseError> {
+        let mut acc = self.term()?;
+        loop {
+            match self.peek() {
+                Tok::Op('+') => {
+                    self.bump();
+                    acc = acc + self.term()?;
+                }
+                Tok::Op('-') => {
+                    self.bump();
+                    acc = acc - self.term()?;
+                }
+                _ => return Ok(acc),
+            }
+        }
+    }
+
+    fn term(&mut self) -> Result<Expr, ParseError> {
+        let mut acc = self.unary()?;
+        loop {
+            match self.peek() {
+                Tok::Op('*') => {
+                    self.bump();
+                    acc = acc * self.unary()?;
+                }
+                Tok::Op('/') => {
+                    self.bump();
+                    let at = self.offset();
+                    let d = self.unary()?;
+                    if d.is_zero() {
+                        return Err(ParseError { offset: at, message: "division by zero".into() });
+                    }
+                    acc = acc / d;
+                }
+                _ => return Ok(acc),
+            }
+        }
+    }
+
+    fn unary(&mut self) -> Result<Expr, ParseError> {
+        match self.peek() {
+            Tok::Op('-') => {
+                self.bump();
+                Ok(-self.unary()?)
+            }
+            Tok::Op('+') => {
+                self.bump();
+                self.unary()
+            }
+            _ => self.power(),
+        }
+    }
+
+    fn power(&mut self) -> Result<Expr, ParseError> {
+        let base = self.atom()?;
+        if self.peek() != &Tok::Pow {
+            return Ok(base);
+        }
+        self.bump();
+        let at = self.offset();
+        let exp = self.unary()?;
+        match exp.as_num() {
+            Some(r) => {
+                if base.is_zero() && r.is_negative() {
+                    return Err(ParseError { offset: at, message: "division by zero".into() });
+                }
+                Ok(base.pow(r))
+            }
+            None => Err(ParseError { offset: at, message: "an exponent must be a number".into() }),
+        }
+    }
+
+    fn atom(&mut self) -> Result<Expr, ParseError> {
+        let at = self.offset();
+        match self.bump() {
+            Tok::Num(r) => Ok(Expr::num(r)),
+            Tok::Op('(') => {
+                let e = self.expr()?;
+                self.expect(')')?;
+                Ok(e)
+            }
+            Tok::Ident(name) => {
+                if self.peek() != &Tok::Op('(') {
+                    return Ok(if name == "pi" { Expr::pi() } else { Expr::sym(&name) });
+                }
+                self.bump();
+                let mut args = vec![self.expr()?];
+                while self.peek() == &Tok::Op(',') {
+                    self.bump();
+                    args.push(self.expr()?);
+                }
+                self.expect(')')?;
+                if name == "sqrt" {
+                    return match args.len() {
+                        1 => Ok(args[0].sqrt()),
+                        n => Err(ParseError { offset: at, message: format!("sqrt takes 1 argument, got {n}") }),
+                    };
+                }
+                let f = Func::from_name(&name)
+                    .ok_or_else(|| ParseError { offset: at, message: format!("unknown function `{name}`") })?;
+                if args.len() != f.arity() {
+                    return Err(ParseError {
+                        offset: at,
+                        message: format!("{name} takes {} argument(s), got {}", f.arity(), args.len()),
+                    });
+                }
+                Ok(Expr::apply(f, &args))
+            }
+            _ => {
+                self.pos -= 1;
+                Err(self.error("expected a number, a symbol or `(`"))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trips_printed_text() {
+        for s in ["l2*m2*cos(theta2)", "I2 + l2^2*m2", "-g*l2*m2*sin(theta2)", "x/(2*y)", "atan2(y, x)", "sqrt(x)"] {
+            assert_eq!(parse(s).unwrap().to_string(), s);
+        }
+    }
+
+    #[test]
+    fn precedence_matches_sympy() {
+        let x = Expr::sym("x");
+        assert_eq!(parse("-x^2").unwrap(), -(x.powi(2)));
+        assert_eq!(parse("2^3^2").unwrap(), Expr::int(512));
+        assert_eq!(parse("x**2").unwrap(), x.powi(2));
+        assert_eq!(parse("1/2*x").unwrap(), x.scale(&Rational::new(1, 2)));
+        assert_eq!(parse("sin(pi/2)").unwrap(), Expr::one());
+        assert_eq!(parse("0.25").unwrap(), Expr::num(Rational::new(1, 4)));
+    }
+
+    #[test]
+    fn errors_say_where() {
+        let e = parse("l2 + * 3").unwrap_err();
+        assert_eq!(e.offset, 5);
+        assert!(e.message.contains("expected a number"), "{e}");
+        assert_eq!(parse("foo(1)").unwrap_err().message, "unknown function `foo`");
+        assert_eq!(parse("(x").unwrap_err().offset, 2);
+        assert_eq!(parse("x^y").unwrap_err().message, "an exponent must be a number");
+        assert_eq!(parse("x $").unwrap_err().offset, 2);
+        assert_eq!(parse("").unwrap_err().message, "empty expression");
+        assert_eq!(parse("1/0").unwrap_err().message, "division by zero");
+    }
+}
