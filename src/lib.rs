@@ -1,6 +1,9 @@
 //! denavit: exact symbolic kinematics and dynamics of robot arms from Denavit–Hartenberg tables.
 //!
 //! Data flows one way: a robot file → [`model`] → derivations ([`kinematics`], [`dynamics`]) →
-//! expressions ([`expr`]) → printers ([`output`]).
+//! expressions ([`expr`]) → printers.
 
 pub mod expr;
+pub mod model;
+pub mod scalar;
+pub mod spatial;

@@ -1,0 +1,120 @@
+//! The robot: a chain of joints, each a fixed transform, a motion about or along its z axis, and
+//! a second fixed transform to the link frame, with the link's inertial data, friction and rotor.
+//!
+//! DH and modified DH tables build this chain (`dh.rs`); the TOML file reader is `file.rs`. The
+//! derivations see only the chain, so a URDF reader can be added without touching them.
+
+mod dh;
+mod error;
+mod file;
+
+pub use dh::{Convention, DhRow};
+pub use error::ModelError;
+pub use file::{load_file, parse_robot};
+
+use crate::expr::{Expr, Symbol};
+use crate::spatial::{Transform, M3, V3};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointType {
+    Revolute,
+    Prismatic,
+}
+
+/// Link inertial data in the link frame: mass, centre of mass, inertia about the centre of mass.
+#[derive(Clone, Debug)]
+pub struct Inertial {
+    pub mass: Expr,
+    pub com: V3<Expr>,
+    pub inertia: M3<Expr>,
+}
+
+/// Coulomb friction: Fc·sgn(q̇), or Fc+ while q̇ > 0 and Fc- while q̇ < 0.
+#[derive(Clone, Debug)]
+pub enum Coulomb {
+    Symmetric(Expr),
+    Asymmetric { positive: Expr, negative: Expr },
+}
+
+/// Joint-side friction: τ += Fv·q̇ + Coulomb.
+#[derive(Clone, Debug)]
+pub struct Friction {
+    pub viscous: Expr,
+    pub coulomb: Coulomb,
+}
+
+/// A rotor: adds gear²·inertia to b_ii (gyroscopic terms neglected).
+#[derive(Clone, Debug)]
+pub struct Rotor {
+    pub inertia: Expr,
+    pub gear: Expr,
+}
+
+#[derive(Clone, Debug)]
+pub struct Joint {
+    pub kind: JointType,
+    /// Parent link frame → joint frame; the joint moves about or along the joint frame's z axis.
+    pub before: Transform<Expr>,
+    /// Joint frame after the motion → link frame, in which `link` is given.
+    pub after: Transform<Expr>,
+    pub link: Inertial,
+    pub friction: Option<Friction>,
+    pub rotor: Option<Rotor>,
+    /// The joint variable q_i and its derivatives (named `name`, `name_d`, `name_dd` or q_i, qd_i, qdd_i).
+    pub q: Symbol,
+    pub qd: Symbol,
+    pub qdd: Symbol,
+}
+
+#[derive(Clone, Debug)]
+pub struct Robot {
+    pub name: String,
+    /// The gravity acceleration vector g₀ in the base frame.
+    pub gravity: V3<Expr>,
+    pub joints: Vec<Joint>,
+    /// The table the chain was built from, kept for printing.
+    pub convention: Convention,
+}
+
+impl Robot {
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+    pub fn q(&self) -> Vec<Symbol> {
+        self.joints.iter().map(|j| j.q).collect()
+    }
+    pub fn qd(&self) -> Vec<Symbol> {
+        self.joints.iter().map(|j| j.qd).collect()
+    }
+    pub fn qdd(&self) -> Vec<Symbol> {
+        self.joints.iter().map(|j| j.qdd).collect()
+    }
+    /// Every expression of the model's constants (not the joint variables).
+    pub fn constants(&self) -> Vec<Expr> {
+        let mut out: Vec<Expr> = self.gravity.to_vec();
+        for j in &self.joints {
+            out.extend(inertial_exprs(&j.link));
+            out.extend(j.friction.iter().flat_map(friction_exprs));
+            out.extend(j.rotor.iter().flat_map(|r| [r.inertia, r.gear]));
+            for t in [&j.before, &j.after] {
+                out.extend(t.rot.iter().flatten().copied());
+                out.extend(t.pos.iter().copied());
+            }
+        }
+        out
+    }
+}
+
+pub(crate) fn inertial_exprs(l: &Inertial) -> Vec<Expr> {
+    let mut v = vec![l.mass];
+    v.extend(l.com);
+    v.extend(l.inertia.iter().flatten().copied());
+    v
+}
+
+pub(crate) fn friction_exprs(f: &Friction) -> Vec<Expr> {
+    match &f.coulomb {
+        Coulomb::Symmetric(c) => vec![f.viscous, *c],
+        Coulomb::Asymmetric { positive, negative } => vec![f.viscous, *positive, *negative],
+    }
+}
