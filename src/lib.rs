@@ -3,7 +3,10 @@
 //! Data flows one way: a robot file → [`model`] → derivations ([`kinematics`], [`dynamics`]) →
 //! expressions ([`expr`]) → printers.
 
+pub mod chain;
+pub mod dynamics;
 pub mod expr;
+pub mod kinematics;
 pub mod model;
 pub mod scalar;
 pub mod spatial;

@@ -15,6 +15,10 @@ pub trait Scalar: Clone + Debug + Add<Output = Self> + Sub<Output = Self> + Mul<
     /// sign(x): -1, 0 or 1.
     fn sign(&self) -> Self;
     fn is_exact_zero(&self) -> bool;
+    /// Σ items (the symbolic instance builds one flat sum instead of a chain of additions).
+    fn sum(items: Vec<Self>) -> Self {
+        items.into_iter().reduce(|a, b| a + b).unwrap_or_else(Self::zero)
+    }
 }
 
 impl Scalar for Expr {
@@ -38,6 +42,9 @@ impl Scalar for Expr {
     }
     fn is_exact_zero(&self) -> bool {
         self.is_zero()
+    }
+    fn sum(items: Vec<Self>) -> Self {
+        Expr::add_all(items)
     }
 }
 

@@ -19,18 +19,9 @@ pub fn identity3<S: Scalar>() -> M3<S> {
 
 /// Σ aᵢ·bᵢ, skipping exact zeros.
 pub fn dot_terms<S: Scalar>(pairs: impl IntoIterator<Item = (S, S)>) -> S {
-    let mut acc: Option<S> = None;
-    for (a, b) in pairs {
-        if a.is_exact_zero() || b.is_exact_zero() {
-            continue;
-        }
-        let p = a * b;
-        acc = Some(match acc {
-            Some(x) => x + p,
-            None => p,
-        });
-    }
-    acc.unwrap_or_else(S::zero)
+    let terms: Vec<S> =
+        pairs.into_iter().filter(|(a, b)| !a.is_exact_zero() && !b.is_exact_zero()).map(|(a, b)| a * b).collect();
+    S::sum(terms)
 }
 
 pub fn dot<S: Scalar>(a: &V3<S>, b: &V3<S>) -> S {

@@ -1,0 +1,93 @@
+//! The robot instantiated in a scalar: every constant of the model as an [`Expr`] (symbolic) or
+//! an `f64` (numeric), with friction and rotors reduced to the coefficients the algorithms use.
+
+use crate::expr::{Evaluator, Expr, Rational, Symbol, Unbound};
+use crate::model::{Coulomb, JointType, Robot};
+use crate::scalar::Scalar;
+use crate::spatial::{Transform, M3, V3};
+
+#[derive(Clone, Debug)]
+pub struct ChainJoint<S> {
+    pub kind: JointType,
+    pub before: Transform<S>,
+    pub after: Transform<S>,
+    pub mass: S,
+    pub com: V3<S>,
+    /// About the centre of mass, link-frame axes.
+    pub inertia: M3<S>,
+    /// Friction τ_f = fv·q̇ + fc_odd·sgn(q̇) + fc_even·sgn(q̇)²: an asymmetric Coulomb pair
+    /// (Fc+, Fc-) has fc_odd = (Fc+ − Fc-)/2 and fc_even = (Fc+ + Fc-)/2, so τ_f = 0 at rest.
+    pub fv: S,
+    pub fc_odd: S,
+    pub fc_even: S,
+    /// Reflected rotor inertia gear²·I_m, added to b_ii.
+    pub rotor: S,
+}
+
+#[derive(Clone, Debug)]
+pub struct Chain<S> {
+    pub gravity: V3<S>,
+    pub joints: Vec<ChainJoint<S>>,
+}
+
+/// Expressions of the friction and rotor coefficients, in the order of `ChainJoint`.
+fn drive_exprs(j: &crate::model::Joint) -> [Expr; 4] {
+    let half = Rational::new(1, 2);
+    let (fv, odd, even) = match &j.friction {
+        None => (Expr::zero(), Expr::zero(), Expr::zero()),
+        Some(f) => match &f.coulomb {
+            Coulomb::Symmetric(c) => (f.viscous, *c, Expr::zero()),
+            Coulomb::Asymmetric { positive, negative } => {
+                (f.viscous, (*positive - *negative).scale(&half), (*positive + *negative).scale(&half))
+            }
+        },
+    };
+    let rotor = j.rotor.as_ref().map_or(Expr::zero(), |r| r.gear.powi(2) * r.inertia);
+    [fv, odd, even, rotor]
+}
+
+impl Robot {
+    /// The chain with each constant mapped through `f`.
+    pub fn chain_with<S: Scalar, E>(&self, mut f: impl FnMut(Expr) -> Result<S, E>) -> Result<Chain<S>, E> {
+        let map3 = |v: &V3<Expr>, f: &mut dyn FnMut(Expr) -> Result<S, E>| -> Result<V3<S>, E> {
+            Ok([f(v[0])?, f(v[1])?, f(v[2])?])
+        };
+        let gravity = map3(&self.gravity, &mut f)?;
+        let mut joints = Vec::with_capacity(self.joints.len());
+        for j in &self.joints {
+            let mut tr = |t: &Transform<Expr>| -> Result<Transform<S>, E> {
+                Ok(Transform {
+                    rot: [map3(&t.rot[0], &mut f)?, map3(&t.rot[1], &mut f)?, map3(&t.rot[2], &mut f)?],
+                    pos: map3(&t.pos, &mut f)?,
+                })
+            };
+            let (before, after) = (tr(&j.before)?, tr(&j.after)?);
+            let [fv, fc_odd, fc_even, rotor] = drive_exprs(j);
+            let l = &j.link;
+            joints.push(ChainJoint {
+                kind: j.kind,
+                before,
+                after,
+                mass: f(l.mass)?,
+                com: map3(&l.com, &mut f)?,
+                inertia: [map3(&l.inertia[0], &mut f)?, map3(&l.inertia[1], &mut f)?, map3(&l.inertia[2], &mut f)?],
+                fv: f(fv)?,
+                fc_odd: f(fc_odd)?,
+                fc_even: f(fc_even)?,
+                rotor: f(rotor)?,
+            });
+        }
+        Ok(Chain { gravity, joints })
+    }
+
+    /// The symbolic chain.
+    pub fn chain(&self) -> Chain<Expr> {
+        self.chain_with(Ok::<Expr, std::convert::Infallible>).unwrap_or_else(|e| match e {})
+    }
+
+    /// The numeric chain under values for the file's symbols.
+    pub fn chain_f64(&self, values: &[(Symbol, f64)]) -> Result<Chain<f64>, Unbound> {
+        let mut ev = Evaluator::new(values.iter().copied());
+        self.chain_with(|e| ev.eval(e))
+    }
+}

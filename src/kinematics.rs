@@ -1,0 +1,88 @@
+//! Forward kinematics, centre-of-mass positions and Jacobians, generic over the scalar.
+//!
+//! Siciliano et al., Robotics (2009), §3.1: the geometric Jacobian of a point p on link i has
+//! columns j ≤ i equal to [z_{j} × (p − o_{j}); z_{j}] for a revolute joint and [z_{j}; 0] for a
+//! prismatic one, where z_j and o_j are joint j's axis and origin in the base frame.
+
+use crate::chain::Chain;
+use crate::model::JointType;
+use crate::scalar::Scalar;
+use crate::spatial::{cross, sub3, zero3, Transform, V3};
+
+/// The joint motion: rotation about or translation along z by q.
+pub fn joint_motion<S: Scalar>(kind: JointType, q: &S) -> Transform<S> {
+    match kind {
+        JointType::Revolute => Transform::rot_z(q.cos(), q.sin()),
+        JointType::Prismatic => Transform::trans(S::zero(), S::zero(), q.clone()),
+    }
+}
+
+/// The kinematic state of every joint and link in the base frame.
+#[derive(Clone, Debug)]
+pub struct Frames<S> {
+    /// base_from_joint_frame for joint i (before its motion): its z column is the axis z_i.
+    pub joint: Vec<Transform<S>>,
+    /// base_from_link for link i.
+    pub link: Vec<Transform<S>>,
+}
+
+pub fn forward_kinematics<S: Scalar>(chain: &Chain<S>, q: &[S]) -> Frames<S> {
+    let mut t = Transform::identity();
+    let (mut joint, mut link) = (Vec::new(), Vec::new());
+    for (j, qi) in chain.joints.iter().zip(q) {
+        let jf = t.then(&j.before);
+        t = jf.then(&joint_motion(j.kind, qi)).then(&j.after);
+        joint.push(jf);
+        link.push(t.clone());
+    }
+    Frames { joint, link }
+}
+
+impl<S: Scalar> Frames<S> {
+    pub fn axis(&self, j: usize) -> V3<S> {
+        let r = &self.joint[j].rot;
+        [r[0][2].clone(), r[1][2].clone(), r[2][2].clone()]
+    }
+    pub fn end_effector(&self) -> &Transform<S> {
+        self.link.last().expect("a robot has at least one joint")
+    }
+}
+
+/// Centre of mass of each link in the base frame.
+pub fn com_positions<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<V3<S>> {
+    chain.joints.iter().zip(&frames.link).map(|(j, t)| t.apply(&j.com)).collect()
+}
+
+/// The geometric Jacobian (J_P, J_O) of point p carried by link `link`: n columns of 3-vectors.
+pub fn point_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>, link: usize, p: &V3<S>) -> (Vec<V3<S>>, Vec<V3<S>>) {
+    let n = chain.joints.len();
+    let (mut jp, mut jo) = (vec![zero3(); n], vec![zero3(); n]);
+    for j in 0..=link {
+        let z = frames.axis(j);
+        match chain.joints[j].kind {
+            JointType::Revolute => {
+                jp[j] = cross(&z, &sub3(p, &frames.joint[j].pos));
+                jo[j] = z;
+            }
+            JointType::Prismatic => jp[j] = z,
+        }
+    }
+    (jp, jo)
+}
+
+/// J_P^(l_i) and J_O^(l_i) for every link's centre of mass, the seed's link Jacobians.
+pub fn link_jacobians<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<(Vec<V3<S>>, Vec<V3<S>>)> {
+    let coms = com_positions(chain, frames);
+    coms.iter().enumerate().map(|(i, p)| point_jacobian(chain, frames, i, p)).collect()
+}
+
+/// The end-effector geometric Jacobian in the base frame, rows [linear; angular] (6 × n).
+pub fn end_effector_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<[S; 6]> {
+    let n = chain.joints.len();
+    let p = frames.end_effector().pos.clone();
+    let (jp, jo) = point_jacobian(chain, frames, n - 1, &p);
+    jp.into_iter()
+        .zip(jo)
+        .map(|(a, b)| [a[0].clone(), a[1].clone(), a[2].clone(), b[0].clone(), b[1].clone(), b[2].clone()])
+        .collect()
+}
