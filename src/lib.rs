@@ -4,9 +4,11 @@
 //! expressions ([`expr`]) → printers.
 
 pub mod chain;
+pub mod cli;
 pub mod dynamics;
 pub mod expr;
 pub mod kinematics;
 pub mod model;
+pub mod output;
 pub mod scalar;
 pub mod spatial;

@@ -1,1 +1,5 @@
-fn main() {}
+//! The `denavit` command-line program.
+
+fn main() -> std::process::ExitCode {
+    denavit::cli::main()
+}

@@ -6,7 +6,7 @@
 pub mod lagrange;
 pub mod newton_euler;
 
-use crate::expr::{Expr, Normalizer};
+use crate::expr::{Evaluator, Expr, Normalizer, Symbol, Unbound};
 use crate::kinematics::forward_kinematics;
 use crate::model::Robot;
 pub use newton_euler::{inverse_dynamics, mass_matrix_rnea, Terms};
@@ -112,4 +112,37 @@ impl Dynamics {
             options: self.options,
         }
     }
+}
+
+/// The model evaluated at one state: B, C, g and τ as numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumericModel {
+    pub mass_matrix: Vec<Vec<f64>>,
+    pub coriolis_matrix: Vec<Vec<f64>>,
+    pub gravity: Vec<f64>,
+    pub tau: Vec<f64>,
+}
+
+impl Dynamics {
+    /// Evaluates every entry; `values` must give the joint variables and the file's symbols.
+    pub fn eval(&self, values: &[(Symbol, f64)]) -> Result<NumericModel, Unbound> {
+        let mut ev = Evaluator::new(values.iter().copied());
+        let mat = |m: &Vec<Vec<Expr>>, ev: &mut Evaluator| -> Result<Vec<Vec<f64>>, Unbound> {
+            m.iter().map(|r| r.iter().map(|e| ev.eval(*e)).collect()).collect()
+        };
+        let mass_matrix = mat(&self.mass_matrix, &mut ev)?;
+        let coriolis_matrix = mat(&self.coriolis_matrix, &mut ev)?;
+        let gravity = self.gravity.iter().map(|e| ev.eval(*e)).collect::<Result<_, _>>()?;
+        let tau = self.tau.iter().map(|e| ev.eval(*e)).collect::<Result<_, _>>()?;
+        Ok(NumericModel { mass_matrix, coriolis_matrix, gravity, tau })
+    }
+}
+
+/// Values for the joint variables of `robot` at (q, q̇, q̈).
+pub fn state_values(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<(Symbol, f64)> {
+    let mut v = Vec::with_capacity(3 * q.len());
+    for (syms, vals) in [(robot.q(), q), (robot.qd(), qd), (robot.qdd(), qdd)] {
+        v.extend(syms.into_iter().zip(vals.iter().copied()));
+    }
+    v
 }

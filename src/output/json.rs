@@ -1,0 +1,53 @@
+//! JSON output with DESIGN.md's keys: `dof`, `B`, `C`, `g`, `tau` (row-major nested arrays), as
+//! expression strings (`derive`) or numbers (`eval`).
+
+use super::Quantity;
+use crate::dynamics::{Dynamics, NumericModel};
+use crate::expr::to_text;
+use serde_json::{json, Map, Value};
+
+fn matrix<T>(m: &[Vec<T>], f: impl Fn(&T) -> Value) -> Value {
+    Value::Array(m.iter().map(|r| Value::Array(r.iter().map(&f).collect())).collect())
+}
+
+fn vector<T>(v: &[T], f: impl Fn(&T) -> Value) -> Value {
+    Value::Array(v.iter().map(f).collect())
+}
+
+/// Each entry as an expression string in the text grammar.
+pub fn json_symbolic(d: &Dynamics, only: &[Quantity]) -> String {
+    let s = |e: &crate::expr::Expr| Value::String(to_text(*e));
+    let mut obj = Map::new();
+    obj.insert("dof".into(), json!(d.dof));
+    for q in only {
+        let v = match q {
+            Quantity::B => matrix(&d.mass_matrix, s),
+            Quantity::C => matrix(&d.coriolis_matrix, s),
+            Quantity::G => vector(&d.gravity, s),
+            Quantity::Tau => vector(&d.tau, s),
+        };
+        obj.insert(q.key().into(), v);
+    }
+    serde_json::to_string_pretty(&Value::Object(obj)).expect("a JSON value always serialises")
+}
+
+/// One JSON object with numbers; a non-finite value is an error naming its key.
+pub fn json_numeric(n: &NumericModel) -> Result<String, String> {
+    let num = |x: &f64| json!(x);
+    let all = n.mass_matrix.iter().flatten().map(|x| ("B", x))
+        .chain(n.coriolis_matrix.iter().flatten().map(|x| ("C", x)))
+        .chain(n.gravity.iter().map(|x| ("g", x)))
+        .chain(n.tau.iter().map(|x| ("tau", x)));
+    for (k, x) in all {
+        if !x.is_finite() {
+            return Err(format!("`{k}` has a non-finite value ({x}): check the values given with --set"));
+        }
+    }
+    let mut obj = Map::new();
+    obj.insert("dof".into(), json!(n.tau.len()));
+    obj.insert("B".into(), matrix(&n.mass_matrix, num));
+    obj.insert("C".into(), matrix(&n.coriolis_matrix, num));
+    obj.insert("g".into(), vector(&n.gravity, num));
+    obj.insert("tau".into(), vector(&n.tau, num));
+    Ok(serde_json::to_string(&Value::Object(obj)).expect("finite numbers always serialise"))
+}

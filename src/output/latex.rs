@@ -1,0 +1,72 @@
+//! The LaTeX report in the seed's notation: b_{ij}, c_{ij}, g_i, and the model equations with
+//! c_2, s_2, \dot{d}_1, \ddot{\vartheta}_2.
+
+use super::{equation, join_signed, product_text, Quantity};
+use crate::dynamics::Dynamics;
+use crate::expr::{latex_symbol, to_latex, Expr, LatexNames};
+use crate::model::Robot;
+use std::fmt::Write;
+
+fn block(out: &mut String, title: &str, rows: &[(String, String)]) {
+    let _ = writeln!(out, "% {title}");
+    let _ = writeln!(out, "\\begin{{aligned}}");
+    for (k, (lhs, rhs)) in rows.iter().enumerate() {
+        let end = if k + 1 < rows.len() { " \\\\" } else { "" };
+        let _ = writeln!(out, "{lhs} &= {rhs}{end}");
+    }
+    let _ = writeln!(out, "\\end{{aligned}}");
+}
+
+pub fn latex(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
+    let n = d.dof;
+    let mut names = LatexNames::default();
+    for (i, s) in robot.q().into_iter().enumerate() {
+        names.joints.insert(s, i + 1);
+    }
+    let tex = |e: Expr| to_latex(e, &names);
+    let mut out = String::new();
+    let _ = writeln!(out, "% {}: {n} joints", robot.name);
+    for q in only {
+        match q {
+            Quantity::B => {
+                let rows: Vec<_> = (0..n)
+                    .flat_map(|i| (i..n).map(move |j| (i, j)))
+                    .map(|(i, j)| (format!("b_{{{}{}}}", i + 1, j + 1), tex(d.mass_matrix[i][j])))
+                    .collect();
+                block(&mut out, "inertia matrix B(q), symmetric", &rows);
+            }
+            Quantity::C if !d.options.coriolis => {
+                let _ = writeln!(out, "% Coriolis and centrifugal terms neglected");
+            }
+            Quantity::C => {
+                let rows: Vec<_> = (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| (format!("c_{{{}{}}}", i + 1, j + 1), tex(d.coriolis_matrix[i][j])))
+                    .collect();
+                block(&mut out, "Coriolis and centrifugal matrix C(q, qd)", &rows);
+            }
+            Quantity::G => {
+                let rows: Vec<_> = (0..n).map(|i| (format!("g_{{{}}}", i + 1), tex(d.gravity[i]))).collect();
+                block(&mut out, "gravity torques g(q)", &rows);
+            }
+            Quantity::Tau => {
+                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+                let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
+                let rows: Vec<_> = (0..n)
+                    .map(|i| {
+                        let eq = equation(d, i, &qd, &qdd);
+                        let mut pieces: Vec<String> = eq
+                            .products
+                            .iter()
+                            .map(|(c, v)| product_text(*c, *v, tex, ("\\left(", "\\right)"), " "))
+                            .collect();
+                        pieces.extend(eq.rest.iter().map(|e| tex(*e)));
+                        (join_signed(&pieces), latex_symbol(&format!("tau{}", i + 1)))
+                    })
+                    .collect();
+                block(&mut out, "model equations", &rows);
+            }
+        }
+    }
+    out
+}

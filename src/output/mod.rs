@@ -1,0 +1,110 @@
+//! Printing a derived model: plain text, LaTeX in the seed's notation, and JSON (DESIGN.md keys).
+//!
+//! Every printer takes the model already in normal form and a selection of quantities, and
+//! returns the whole text, so that nothing is printed when a later step fails.
+
+mod json;
+mod latex;
+mod text;
+
+pub use json::{json_numeric, json_symbolic};
+pub use latex::latex;
+pub use text::text;
+
+use crate::dynamics::Dynamics;
+use crate::expr::Expr;
+
+/// A quantity that `--only` can select.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Quantity {
+    B,
+    C,
+    G,
+    Tau,
+}
+
+impl Quantity {
+    pub const ALL: [Quantity; 4] = [Quantity::B, Quantity::C, Quantity::G, Quantity::Tau];
+
+    pub fn parse(s: &str) -> Result<Quantity, String> {
+        match s.trim() {
+            "B" => Ok(Quantity::B),
+            "C" => Ok(Quantity::C),
+            "g" => Ok(Quantity::G),
+            "tau" => Ok(Quantity::Tau),
+            "Y" | "Pi" => Err(format!("`{s}` (the regressor and base parameters) is not available yet")),
+            other => Err(format!("unknown quantity `{other}`: expected B, C, g or tau")),
+        }
+    }
+
+    /// The JSON key.
+    pub fn key(self) -> &'static str {
+        match self {
+            Quantity::B => "B",
+            Quantity::C => "C",
+            Quantity::G => "g",
+            Quantity::Tau => "tau",
+        }
+    }
+}
+
+/// One model equation Σ b_ij q̈_j + Σ c_ij q̇_j + g_i + friction_i as a list of (coefficient,
+/// variable) pairs and the remaining terms, for printers that group by accelerations like the seed.
+pub(crate) struct Equation {
+    pub products: Vec<(Expr, Expr)>,
+    pub rest: Vec<Expr>,
+}
+
+pub(crate) fn equation(d: &Dynamics, i: usize, qd: &[Expr], qdd: &[Expr]) -> Equation {
+    let mut products = Vec::new();
+    for j in 0..d.dof {
+        if !d.mass_matrix[i][j].is_zero() {
+            products.push((d.mass_matrix[i][j], qdd[j]));
+        }
+    }
+    for j in 0..d.dof {
+        if !d.coriolis_matrix[i][j].is_zero() {
+            products.push((d.coriolis_matrix[i][j], qd[j]));
+        }
+    }
+    let rest = [d.gravity[i], d.friction[i]].into_iter().filter(|e| !e.is_zero()).collect();
+    Equation { products, rest }
+}
+
+/// Joins signed pieces as `a + b - c`.
+pub(crate) fn join_signed(pieces: &[String]) -> String {
+    let mut out = String::new();
+    for (k, p) in pieces.iter().enumerate() {
+        match (k, p.strip_prefix('-')) {
+            (0, _) => out.push_str(p),
+            (_, Some(rest)) => {
+                out.push_str(" - ");
+                out.push_str(rest);
+            }
+            (_, None) => {
+                out.push_str(" + ");
+                out.push_str(p);
+            }
+        }
+    }
+    if out.is_empty() {
+        out.push('0');
+    }
+    out
+}
+
+/// `coefficient·variable` as the seed writes it: the coefficient first, in parentheses when it
+/// is a sum; `wrap` parenthesises and `join` puts the product sign between the two.
+pub(crate) fn product_text(c: Expr, v: Expr, print: impl Fn(Expr) -> String, wrap: (&str, &str), join: &str) -> String {
+    let var = print(v);
+    if c.is_one() {
+        return var;
+    }
+    if c.as_num().is_some_and(|r| r == crate::expr::Rational::MINUS_ONE) {
+        return format!("-{var}");
+    }
+    if matches!(&*c.node(), crate::expr::Node::Add(..)) {
+        return format!("{}{}{}{join}{var}", wrap.0, print(c), wrap.1);
+    }
+    format!("{}{join}{var}", print(c))
+}

@@ -1,0 +1,70 @@
+//! The plain text report: entries in the text grammar, then the model equations grouped by
+//! accelerations as the seed writes them.
+
+use super::{equation, join_signed, product_text, Quantity};
+use crate::dynamics::Dynamics;
+use crate::expr::{to_text, Expr};
+use crate::model::{Convention, Robot};
+use std::fmt::Write;
+
+pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
+    let mut out = String::new();
+    let n = d.dof;
+    let names: Vec<String> = robot.q().iter().map(|s| s.name().to_string()).collect();
+    let conv = match robot.convention {
+        Convention::Dh => "standard DH",
+        Convention::Mdh => "modified DH",
+    };
+    let _ = writeln!(out, "robot {} ({n} joints, {conv}), q = [{}]", robot.name, names.join(", "));
+    for q in only {
+        out.push('\n');
+        match q {
+            Quantity::B => {
+                let _ = writeln!(out, "B(q), symmetric:");
+                for i in 0..n {
+                    for j in i..n {
+                        let _ = writeln!(out, "  b{}{} = {}", i + 1, j + 1, to_text(d.mass_matrix[i][j]));
+                    }
+                }
+            }
+            Quantity::C => {
+                if !d.options.coriolis {
+                    let _ = writeln!(out, "C(q, qd): neglected (--no-coriolis)");
+                    continue;
+                }
+                let _ = writeln!(out, "C(q, qd):");
+                for i in 0..n {
+                    for j in 0..n {
+                        let _ = writeln!(out, "  c{}{} = {}", i + 1, j + 1, to_text(d.coriolis_matrix[i][j]));
+                    }
+                }
+            }
+            Quantity::G => {
+                let _ = writeln!(out, "g(q):");
+                for i in 0..n {
+                    let _ = writeln!(out, "  g{} = {}", i + 1, to_text(d.gravity[i]));
+                }
+            }
+            Quantity::Tau => {
+                let _ = writeln!(out, "tau:");
+                for i in 0..n {
+                    let _ = writeln!(out, "  tau{} = {}", i + 1, to_text(d.tau[i]));
+                }
+                let _ = writeln!(out, "\nmodel equations:");
+                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+                let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
+                for i in 0..n {
+                    let eq = equation(d, i, &qd, &qdd);
+                    let mut pieces: Vec<String> = eq
+                        .products
+                        .iter()
+                        .map(|(c, v)| product_text(*c, *v, to_text, ("(", ")"), "*"))
+                        .collect();
+                    pieces.extend(eq.rest.iter().map(|e| to_text(*e)));
+                    let _ = writeln!(out, "  {} = tau{}", join_signed(&pieces), i + 1);
+                }
+            }
+        }
+    }
+    out
+}
