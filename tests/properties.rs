@@ -1,0 +1,109 @@
+//! Properties of the derived model on random robots (revolute and prismatic joints, DH and MDH,
+//! offsets, friction, rotors, symbolic lengths): B symmetric positive definite, Ḃ − 2C
+//! skew-symmetric, C(q, 0) = 0, Newton–Euler equal to Lagrange (numerically and exactly).
+
+mod support;
+
+use denavit::dynamics::lagrange::mass_matrix_derivative;
+use denavit::dynamics::{inverse_dynamics, mass_matrix_rnea, state_values, Dynamics, Options, Terms};
+use denavit::expr::{Evaluator, Expr, Normalizer, Symbol};
+use proptest::prelude::*;
+use support::{flat, random_robot, random_state, rel_err};
+
+fn symbol_values() -> Vec<(Symbol, f64)> {
+    vec![(Symbol::new("L"), 0.37), (Symbol::new("M"), 1.7)]
+}
+
+fn cholesky_ok(m: &[Vec<f64>]) -> bool {
+    let n = m.len();
+    let mut l = vec![vec![0.0; n]; n];
+    for i in 0..n {
+        for j in 0..=i {
+            let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
+            if i == j {
+                let d = m[i][i] - s;
+                if d <= 1e-12 {
+                    return false;
+                }
+                l[i][i] = d.sqrt();
+            } else {
+                l[i][j] = (m[i][j] - s) / l[j][j];
+            }
+        }
+    }
+    true
+}
+
+fn eval_matrix(m: &[Vec<Expr>], ev: &mut Evaluator) -> Vec<Vec<f64>> {
+    m.iter().map(|r| r.iter().map(|e| ev.eval(*e).expect("bound")).collect()).collect()
+}
+
+fn check_numeric(seed: u64, symbolic: bool) {
+    let robot = random_robot(seed, 4, symbolic);
+    let n = robot.dof();
+    let d = Dynamics::derive(&robot, Options::default());
+    let (q, qd, qdd) = random_state(seed, n);
+    let mut values = symbol_values();
+    values.extend(state_values(&robot, &q, &qd, &qdd));
+    let m = d.eval(&values).expect("bound");
+    // B symmetric positive definite.
+    for i in 0..n {
+        for j in 0..n {
+            assert_eq!(m.mass_matrix[i][j], m.mass_matrix[j][i]);
+        }
+    }
+    assert!(cholesky_ok(&m.mass_matrix), "B not positive definite: {:?}", m.mass_matrix);
+    // Ḃ − 2C skew-symmetric.
+    let bdot = mass_matrix_derivative(&d.mass_matrix, &robot.q(), &robot.qd());
+    let mut ev = Evaluator::new(values.clone());
+    let bd = eval_matrix(&bdot, &mut ev);
+    let scale = flat(&bd).iter().chain(flat(&m.coriolis_matrix).iter()).fold(1.0f64, |a, x| a.max(x.abs()));
+    for i in 0..n {
+        for j in 0..n {
+            let s = bd[i][j] - 2.0 * m.coriolis_matrix[i][j] + bd[j][i] - 2.0 * m.coriolis_matrix[j][i];
+            assert!(s.abs() < 1e-10 * scale, "Bdot - 2C not skew at ({i},{j}): {s}");
+        }
+    }
+    // C(q, 0) = 0.
+    let mut at_rest = symbol_values();
+    at_rest.extend(state_values(&robot, &q, &vec![0.0; n], &qdd));
+    let c0 = eval_matrix(&d.coriolis_matrix, &mut Evaluator::new(at_rest));
+    assert!(flat(&c0).iter().all(|x| *x == 0.0), "C(q, 0) = {c0:?}");
+    // Newton–Euler (numeric instance) = Lagrange (symbolic, evaluated), drives included.
+    let chain = robot.chain_f64(&symbol_values()).expect("bound");
+    let ne = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
+    assert!(rel_err(&ne, &m.tau, 1.0) < 1e-10, "tau: NE {ne:?} vs Lagrange {:?}", m.tau);
+    let b = mass_matrix_rnea(&chain, &q);
+    assert!(rel_err(&flat(&b), &flat(&m.mass_matrix), 1.0) < 1e-10, "B: NE vs Lagrange");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn numeric_robots(seed in any::<u64>()) {
+        check_numeric(seed, false);
+    }
+
+    #[test]
+    fn robots_with_symbolic_lengths(seed in any::<u64>()) {
+        check_numeric(seed, true);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// The symbolic Newton–Euler τ and the Lagrange τ have the same normal form.
+    #[test]
+    fn newton_euler_equals_lagrange_exactly(seed in any::<u64>(), symbolic in any::<bool>(), coriolis in any::<bool>()) {
+        let robot = random_robot(seed, 3, symbolic);
+        let options = Options { coriolis };
+        let d = Dynamics::derive(&robot, options);
+        let ne = Dynamics::tau_newton_euler(&robot, options);
+        let mut nf = Normalizer::new();
+        for i in 0..robot.dof() {
+            prop_assert!(nf.poly(d.tau[i] - ne[i]).is_zero(), "joint {}: {}", i, nf.normalize(d.tau[i] - ne[i]));
+        }
+    }
+}
