@@ -83,6 +83,9 @@ impl<'a> Lexer<'a> {
     }
 }
 
+/// Larger exponents are refused: expanding them would take unbounded time and memory.
+const MAX_EXPONENT: i64 = 1024;
+
 struct Parser {
     toks: Vec<(Tok, usize)>,
     pos: usize,
@@ -197,6 +200,9 @@ impl Parser {
         let at = self.offset();
         let exp = self.unary()?;
         match exp.as_num() {
+            Some(r) if r.abs() > Rational::int(MAX_EXPONENT) => {
+                Err(ParseError { offset: at, message: format!("exponent too large (at most {MAX_EXPONENT})") })
+            }
             Some(r) => {
                 if base.is_zero() && r.is_negative() {
                     return Err(ParseError { offset: at, message: "division by zero".into() });
@@ -284,5 +290,6 @@ mod tests {
         assert_eq!(parse("x $").unwrap_err().offset, 2);
         assert_eq!(parse("").unwrap_err().message, "empty expression");
         assert_eq!(parse("1/0").unwrap_err().message, "division by zero");
+        assert_eq!(parse("2^99999999").unwrap_err().message, "exponent too large (at most 1024)");
     }
 }

@@ -1,11 +1,39 @@
-//! Reading the robot TOML file of DESIGN.md (placeholder until implemented).
+//! Reading the robot TOML file of DESIGN.md ("Robot description file"): the known keys, their
+//! types and defaults, the checks on the values, and errors that name the file, line, column and
+//! key. The first error found is returned; nothing is built from a file with an error.
+//!
+//! A value is a TOML integer, a float (read from its source text, so it is the exact decimal the
+//! user wrote) or a string in the expression grammar of `crate::expr::parse`.
 
-use super::{ModelError, Robot};
+use super::{Convention, Coulomb, DhRow, Friction, Inertial, JointType, ModelError, Robot, Rotor};
+use crate::expr::{free_symbols, parse, Evaluator, Expr, Rational};
+use crate::spatial::{M3, V3};
+use std::ops::Range;
 use std::path::Path;
+use toml_edit::{ImDocument, Item, TableLike, Value};
+
+/// The keys of the file's top level.
+const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "joint"];
+/// The keys of a `[[joint]]` table.
+const JOINT_KEYS: &[&str] =
+    &["type", "name", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "friction", "rotor"];
+/// The keys of an inertia table, in the order xx, yy, zz, xy, yz, xz.
+const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "xz"];
+const FRICTION_KEYS: &[&str] = &["viscous", "coulomb"];
+const ROTOR_KEYS: &[&str] = &["inertia", "gear"];
+/// Relative tolerance of the inertia checks, times the largest entry.
+const TOLERANCE: f64 = 1e-12;
+/// Names of the expression grammar that cannot name a joint.
+const RESERVED_NAMES: &[&str] = &["pi", "sin", "cos", "tan", "sqrt", "atan", "atan2", "sign"];
 
 /// Parses a robot description; `file` names it in error messages.
-pub fn parse_robot(_source: &str, file: &str) -> Result<Robot, ModelError> {
-    Err(ModelError { file: file.to_string(), line: 0, column: 0, key: String::new(), message: "not implemented".into() })
+pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
+    let doc = ImDocument::parse(source).map_err(|e| {
+        let message = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
+        let at = e.span().map_or(0, |s| s.start);
+        error_at(source, file, at, "", format!("not a valid TOML file: {message}"))
+    })?;
+    Reader { source, file, written: Vec::new() }.robot(doc.as_table())
 }
 
 /// Reads and parses a robot file.
@@ -19,4 +47,576 @@ pub fn load_file(path: &Path) -> Result<Robot, ModelError> {
         message: format!("cannot read the file: {e}"),
     })?;
     parse_robot(&source, &name)
+}
+
+/// An expression as written in the file, kept for the joint-variable check.
+struct Written {
+    expr: Expr,
+    span: Range<usize>,
+    key: String,
+}
+
+/// One joint's variables and where its name was written (or its header, for an unnamed joint).
+struct JointVars {
+    names: [String; 3],
+    at: usize,
+    key: String,
+}
+
+/// A table of the file, with its key path and where it is written.
+#[derive(Clone, Copy)]
+struct Table<'t> {
+    table: &'t dyn TableLike,
+    path: &'t str,
+    at: usize,
+}
+
+/// A key's value, with its key path and where it is written (the value, else the key, else the
+/// table holding it).
+struct Field<'t> {
+    item: &'t Item,
+    path: String,
+    at: usize,
+}
+
+impl<'t> Table<'t> {
+    fn path(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    fn get(&self, key: &str) -> Option<Field<'t>> {
+        let (k, item) = self.table.get_key_value(key)?;
+        let at = start(item.span(), start(k.span(), self.at));
+        Some(Field { item, path: self.path(key), at })
+    }
+
+    fn key_at(&self, key: &str) -> usize {
+        start(self.table.get_key_value(key).and_then(|(k, _)| k.span()), self.at)
+    }
+}
+
+/// The key paths and source offsets of an inertia's xx, yy, zz, xy, yz, xz entries.
+type Entries = [(String, usize); 6];
+
+type Result<T, E = ModelError> = std::result::Result<T, E>;
+
+struct Reader<'a> {
+    source: &'a str,
+    file: &'a str,
+    written: Vec<Written>,
+}
+
+impl Reader<'_> {
+    fn error(&self, at: usize, key: &str, message: impl Into<String>) -> ModelError {
+        error_at(self.source, self.file, at, key, message.into())
+    }
+
+    fn robot(&mut self, top: &dyn TableLike) -> Result<Robot> {
+        let top = Table { table: top, path: "", at: 0 };
+        self.check_keys(top, TOP_KEYS)?;
+        let name_field = self.required(top, "name")?;
+        let name = self.string(&name_field)?;
+        if name.trim().is_empty() {
+            return Err(self.error(name_field.at, "name", "the robot name must not be empty"));
+        }
+        let convention = match top.get("convention") {
+            None => Convention::Dh,
+            Some(f) => match self.string(&f)? {
+                "dh" => Convention::Dh,
+                "mdh" => Convention::Mdh,
+                other => {
+                    let msg = format!("unknown convention `{other}`; expected `dh` or `mdh`");
+                    return Err(self.error(f.at, &f.path, msg));
+                }
+            },
+        };
+        let gravity = self.vec3(&self.required(top, "gravity")?)?;
+        let tables = self.joint_tables(&self.required(top, "joint")?)?;
+        let mut rows = Vec::with_capacity(tables.len());
+        let mut vars = Vec::with_capacity(tables.len());
+        for (i, (table, header)) in tables.into_iter().enumerate() {
+            let path = format!("joint[{}]", i + 1);
+            let (row, v) = self.joint(i + 1, Table { table, path: &path, at: header })?;
+            rows.push(row);
+            vars.push(v);
+        }
+        self.check_joint_variables(&vars)?;
+        Ok(Robot::from_dh(name, convention, gravity, rows))
+    }
+
+    /// The `[[joint]]` tables (or an inline array of tables) with the offset of each one's header.
+    fn joint_tables<'t>(&self, f: &Field<'t>) -> Result<Vec<(&'t dyn TableLike, usize)>> {
+        let tables: Vec<(&dyn TableLike, usize)> = match f.item {
+            Item::ArrayOfTables(aot) => aot.iter().map(|t| (t as &dyn TableLike, start(t.span(), f.at))).collect(),
+            Item::Value(Value::Array(array)) => {
+                let mut out = Vec::new();
+                for (i, v) in array.iter().enumerate() {
+                    let Value::InlineTable(t) = v else {
+                        let msg = format!("wrong type: expected a table, found {}", value_type(v));
+                        return Err(self.error(start(v.span(), f.at), &format!("joint[{}]", i + 1), msg));
+                    };
+                    out.push((t as &dyn TableLike, start(t.span(), f.at)));
+                }
+                out
+            }
+            _ => return Err(self.wrong_type(f, "an array of tables `[[joint]]`")),
+        };
+        if tables.is_empty() {
+            return Err(self.error(f.at, &f.path, "the robot needs at least one joint"));
+        }
+        Ok(tables)
+    }
+
+    fn joint(&mut self, index: usize, t: Table<'_>) -> Result<(DhRow, JointVars)> {
+        self.check_keys(t, JOINT_KEYS)?;
+        let kind_field = self.required(t, "type")?;
+        let kind = match self.string(&kind_field)? {
+            "revolute" => JointType::Revolute,
+            "prismatic" => JointType::Prismatic,
+            other => {
+                let msg = format!("unknown joint type `{other}`; expected `revolute` or `prismatic`");
+                return Err(self.error(kind_field.at, &kind_field.path, msg));
+            }
+        };
+        let (variable, kind_name) = match kind {
+            JointType::Revolute => ("theta", "revolute"),
+            JointType::Prismatic => ("d", "prismatic"),
+        };
+        if t.table.contains_key(variable) {
+            let msg = format!("`{variable}` is the joint variable of a {kind_name} joint; use `offset`");
+            return Err(self.error(t.key_at(variable), &t.path(variable), msg));
+        }
+        let name_field = t.get("name");
+        let name = match &name_field {
+            None => None,
+            Some(f) => {
+                let name = self.string(f)?;
+                self.check_joint_name(name, f)?;
+                Some(name.to_string())
+            }
+        };
+        let theta = self.optional_expr(t, "theta", Expr::zero())?;
+        let d = self.optional_expr(t, "d", Expr::zero())?;
+        let a = self.optional_expr(t, "a", Expr::zero())?;
+        let alpha = self.optional_expr(t, "alpha", Expr::zero())?;
+        let offset = self.optional_expr(t, "offset", Expr::zero())?;
+        let mass_field = self.required(t, "mass")?;
+        let mass = self.expr(&mass_field)?;
+        if numeric(mass).is_some_and(|m| m < 0.0) {
+            return Err(self.error(mass_field.at, &mass_field.path, "negative mass"));
+        }
+        let com = t.get("com").map(|f| self.vec3(&f)).transpose()?.unwrap_or([Expr::zero(); 3]);
+        let inertia = t.get("inertia").map(|f| self.inertia(&f)).transpose()?.unwrap_or([[Expr::zero(); 3]; 3]);
+        let friction = t.get("friction").map(|f| self.friction(&f)).transpose()?;
+        let rotor = t.get("rotor").map(|f| self.rotor(&f)).transpose()?;
+        let vars = match (&name, name_field) {
+            (Some(n), Some(f)) => {
+                JointVars { names: [n.clone(), format!("{n}_d"), format!("{n}_dd")], at: f.at, key: f.path }
+            }
+            _ => JointVars {
+                names: [format!("q{index}"), format!("qd{index}"), format!("qdd{index}")],
+                at: t.at,
+                key: t.path.to_string(),
+            },
+        };
+        let link = Inertial { mass, com, inertia };
+        Ok((DhRow { kind, name, theta, d, a, alpha, offset, link, friction, rotor }, vars))
+    }
+
+    fn check_joint_name(&self, name: &str, f: &Field<'_>) -> Result<()> {
+        let mut chars = name.chars();
+        let identifier = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !identifier {
+            let msg = format!(
+                "joint name `{name}` is not an identifier (letters, digits and `_`, not starting with a digit)"
+            );
+            return Err(self.error(f.at, &f.path, msg));
+        }
+        if RESERVED_NAMES.contains(&name) {
+            return Err(self.error(f.at, &f.path, format!("`{name}` is a reserved name and cannot name a joint")));
+        }
+        Ok(())
+    }
+
+    /// The joint variables are distinct and no constant of the file uses one of them.
+    fn check_joint_variables(&self, vars: &[JointVars]) -> Result<()> {
+        let n = vars.len();
+        let mut forbidden: Vec<String> =
+            (1..=n).flat_map(|i| [format!("q{i}"), format!("qd{i}"), format!("qdd{i}")]).collect();
+        for (i, v) in vars.iter().enumerate() {
+            for name in &v.names {
+                if let Some(j) = vars[..i].iter().position(|w| w.names.contains(name)) {
+                    let msg = format!("joint variable `{name}` is already used by joint[{}]", j + 1);
+                    return Err(self.error(v.at, &v.key, msg));
+                }
+            }
+            forbidden.extend(v.names.iter().cloned());
+        }
+        for w in &self.written {
+            let used = free_symbols([w.expr]).into_iter().find(|s| forbidden.iter().any(|f| **f == *s.name()));
+            if let Some(s) = used {
+                let name = s.name();
+                let msg = format!("`{name}` is a joint variable and cannot appear in the robot's constants");
+                return Err(self.error(self.symbol_offset(&w.span, &name), &w.key, msg));
+            }
+        }
+        Ok(())
+    }
+
+    /// Where the identifier `name` is written inside the value at `span` (else the value's start).
+    fn symbol_offset(&self, span: &Range<usize>, name: &str) -> usize {
+        let raw = self.source.get(span.clone()).unwrap_or("");
+        let is_ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+        let bytes = raw.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            if !is_ident(bytes[i]) {
+                i += 1;
+                continue;
+            }
+            let begin = i;
+            while i < bytes.len() && is_ident(bytes[i]) {
+                i += 1;
+            }
+            if &raw[begin..i] == name {
+                return span.start + begin;
+            }
+        }
+        span.start
+    }
+
+    /// Every key of the table is one of `known`.
+    fn check_keys(&self, t: Table<'_>, known: &[&str]) -> Result<()> {
+        for (key, _) in t.table.iter() {
+            if known.contains(&key) {
+                continue;
+            }
+            let mut msg = format!("unknown key `{key}`");
+            if let Some(s) = suggestion(key, known) {
+                msg.push_str(&format!(", did you mean `{s}`?"));
+            }
+            return Err(self.error(t.key_at(key), &t.path(key), msg));
+        }
+        Ok(())
+    }
+
+    /// A key that must be present; when it is not, the error points at the table holding it.
+    fn required<'t>(&self, t: Table<'t>, key: &str) -> Result<Field<'t>> {
+        t.get(key).ok_or_else(|| self.error(t.at, &t.path(key), format!("missing required key `{key}`")))
+    }
+
+    fn wrong_type(&self, f: &Field<'_>, expected: &str) -> ModelError {
+        self.error(f.at, &f.path, format!("wrong type: expected {expected}, found {}", item_type(f.item)))
+    }
+
+    fn string<'t>(&self, f: &Field<'t>) -> Result<&'t str> {
+        match f.item {
+            Item::Value(Value::String(s)) => Ok(s.value()),
+            _ => Err(self.wrong_type(f, "a string")),
+        }
+    }
+
+    fn table<'t>(&self, f: &'t Field<'t>) -> Result<Table<'t>> {
+        let table = f.item.as_table_like().ok_or_else(|| self.wrong_type(f, "a table"))?;
+        Ok(Table { table, path: &f.path, at: f.at })
+    }
+
+    /// A number or an expression string.
+    fn expr(&mut self, f: &Field<'_>) -> Result<Expr> {
+        match f.item {
+            Item::Value(v) => self.value_expr(v, &f.path, f.at),
+            _ => Err(self.wrong_type(f, "a number or an expression string")),
+        }
+    }
+
+    fn optional_expr(&mut self, t: Table<'_>, key: &str, default: Expr) -> Result<Expr> {
+        t.get(key).map(|f| self.expr(&f)).transpose().map(|e| e.unwrap_or(default))
+    }
+
+    /// A value (an array element or a key's value) that is a number or an expression string.
+    fn value_expr(&mut self, v: &Value, path: &str, fallback: usize) -> Result<Expr> {
+        let span = v.span().unwrap_or(fallback..fallback);
+        match v {
+            Value::Integer(i) => Ok(Expr::int(*i.value())),
+            Value::Float(f) => {
+                let raw = self.source.get(span.clone()).unwrap_or("");
+                match float_rational(raw, *f.value()) {
+                    Some(r) => Ok(Expr::num(r)),
+                    None => Err(self.error(span.start, path, format!("`{}` is not a finite number", raw.trim()))),
+                }
+            }
+            Value::String(s) => {
+                let text = s.value();
+                let expr = parse(text).map_err(|e| {
+                    let at = self.string_char_offset(&span, text, e.offset);
+                    self.error(at, path, format!("the expression `{text}` does not parse: {}", e.message))
+                })?;
+                self.written.push(Written { expr, span, key: path.to_string() });
+                Ok(expr)
+            }
+            other => {
+                let msg = format!("wrong type: expected a number or an expression string, found {}", value_type(other));
+                Err(self.error(span.start, path, msg))
+            }
+        }
+    }
+
+    /// The source offset of byte `offset` of a string's value, when the string is written without
+    /// escapes; else the string's start.
+    fn string_char_offset(&self, span: &Range<usize>, text: &str, offset: usize) -> usize {
+        let raw = self.source.get(span.clone()).unwrap_or("");
+        let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") { 3 } else { 1 };
+        match raw.get(quote..raw.len().saturating_sub(quote)) {
+            Some(inner) if inner == text && offset <= text.len() => span.start + quote + offset,
+            _ => span.start,
+        }
+    }
+
+    /// An array of exactly `n` values; `what` says what was expected.
+    fn array<'t>(&self, f: &Field<'t>, n: usize, what: &str) -> Result<Vec<&'t Value>> {
+        let Item::Value(Value::Array(array)) = f.item else {
+            return Err(self.wrong_type(f, what));
+        };
+        if array.len() != n {
+            let plural = if array.len() == 1 { "" } else { "s" };
+            return Err(self.error(f.at, &f.path, format!("expected {what}, found {} value{plural}", array.len())));
+        }
+        Ok(array.iter().collect())
+    }
+
+    /// Three values; the elements' key paths are `path[1]`, `path[2]`, `path[3]`.
+    fn vec3(&mut self, f: &Field<'_>) -> Result<V3<Expr>> {
+        let values = self.array(f, 3, "an array of 3 values")?;
+        let mut out = [Expr::zero(); 3];
+        for (i, v) in values.into_iter().enumerate() {
+            out[i] = self.value_expr(v, &format!("{}[{}]", f.path, i + 1), f.at)?;
+        }
+        Ok(out)
+    }
+
+    /// A table `{ xx = …, … }` (missing entries are 0) or a symmetric 3×3 array of arrays.
+    fn inertia(&mut self, f: &Field<'_>) -> Result<M3<Expr>> {
+        let (m, entries) = match f.item {
+            Item::Value(Value::Array(_)) => self.inertia_matrix(f)?,
+            _ => {
+                let t = self.table(f)?;
+                self.check_keys(t, &INERTIA_KEYS)?;
+                let mut e = [Expr::zero(); 6];
+                for (slot, key) in e.iter_mut().zip(INERTIA_KEYS) {
+                    *slot = self.optional_expr(t, key, Expr::zero())?;
+                }
+                let [xx, yy, zz, xy, yz, xz] = e;
+                let entries = INERTIA_KEYS.map(|k| (t.path(k), t.get(k).map_or(t.at, |f| f.at)));
+                ([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], entries)
+            }
+        };
+        self.check_inertia(&m, &entries, f)?;
+        Ok(m)
+    }
+
+    /// A 3×3 array of arrays, which must be symmetric, with its entries' key paths and offsets.
+    fn inertia_matrix(&mut self, f: &Field<'_>) -> Result<(M3<Expr>, Entries)> {
+        let rows = self.array(f, 3, "a table or a 3x3 array of arrays")?;
+        let mut m = [[Expr::zero(); 3]; 3];
+        let mut offsets = [[f.at; 3]; 3];
+        let entry_path = |i: usize, j: usize| format!("{}[{}][{}]", f.path, i + 1, j + 1);
+        for (i, row) in rows.into_iter().enumerate() {
+            let row_path = format!("{}[{}]", f.path, i + 1);
+            let row_at = start(row.span(), f.at);
+            let Value::Array(entries) = row else {
+                let msg = format!("wrong type: expected a row of 3 values, found {}", value_type(row));
+                return Err(self.error(row_at, &row_path, msg));
+            };
+            if entries.len() != 3 {
+                let msg = format!("inertia must be a 3x3 array: row {} has {} values", i + 1, entries.len());
+                return Err(self.error(row_at, &row_path, msg));
+            }
+            for (j, v) in entries.iter().enumerate() {
+                m[i][j] = self.value_expr(v, &entry_path(i, j), row_at)?;
+                offsets[i][j] = start(v.span(), row_at);
+            }
+        }
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            if m[i][j] != m[j][i] {
+                let (r, c) = (i + 1, j + 1);
+                let msg = format!("inertia is not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}", m[i][j], m[j][i]);
+                return Err(self.error(offsets[j][i], &entry_path(j, i), msg));
+            }
+        }
+        let entry = |i: usize, j: usize| (entry_path(i, j), offsets[i][j]);
+        Ok((m, [entry(0, 0), entry(1, 1), entry(2, 2), entry(0, 1), entry(1, 2), entry(0, 2)]))
+    }
+
+    /// When every entry is a number: a non-negative diagonal and a positive semidefinite matrix.
+    fn check_inertia(&self, m: &M3<Expr>, entries: &Entries, f: &Field<'_>) -> Result<()> {
+        let mut v = [[0.0; 3]; 3];
+        for (i, row) in m.iter().enumerate() {
+            for (j, e) in row.iter().enumerate() {
+                match numeric(*e) {
+                    Some(x) => v[i][j] = x,
+                    None => return Ok(()),
+                }
+            }
+        }
+        let largest = v.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
+        for (k, (path, at)) in entries.iter().take(3).enumerate() {
+            if v[k][k] < -TOLERANCE * largest {
+                return Err(self.error(*at, path, format!("negative inertia: {} = {}", INERTIA_KEYS[k], m[k][k])));
+            }
+        }
+        if !positive_semidefinite(&v, largest) {
+            return Err(self.error(f.at, &f.path, "inertia is not positive semidefinite"));
+        }
+        Ok(())
+    }
+
+    fn friction(&mut self, f: &Field<'_>) -> Result<Friction> {
+        let t = self.table(f)?;
+        self.check_keys(t, FRICTION_KEYS)?;
+        let viscous = self.optional_expr(t, "viscous", Expr::zero())?;
+        let coulomb = match t.get("coulomb") {
+            None => Coulomb::Symmetric(Expr::zero()),
+            Some(c) if matches!(c.item, Item::Value(Value::Array(_))) => {
+                let pair = self.array(&c, 2, "a value or a pair [Fc+, Fc-]")?;
+                let positive = self.value_expr(pair[0], &format!("{}[1]", c.path), c.at)?;
+                let negative = self.value_expr(pair[1], &format!("{}[2]", c.path), c.at)?;
+                Coulomb::Asymmetric { positive, negative }
+            }
+            Some(c) => Coulomb::Symmetric(self.expr(&c)?),
+        };
+        Ok(Friction { viscous, coulomb })
+    }
+
+    fn rotor(&mut self, f: &Field<'_>) -> Result<Rotor> {
+        let t = self.table(f)?;
+        self.check_keys(t, ROTOR_KEYS)?;
+        let inertia_field = self.required(t, "inertia")?;
+        let inertia = self.expr(&inertia_field)?;
+        if numeric(inertia).is_some_and(|x| x < 0.0) {
+            return Err(self.error(inertia_field.at, &inertia_field.path, "negative rotor inertia"));
+        }
+        let gear = self.optional_expr(t, "gear", Expr::one())?;
+        Ok(Rotor { inertia, gear })
+    }
+}
+
+/// A float's exact value: the decimal written in the source when it can be read, else the shortest
+/// decimal that round-trips to the parsed value. `None` for inf and nan.
+fn float_rational(raw: &str, value: f64) -> Option<Rational> {
+    if !value.is_finite() {
+        return None;
+    }
+    let text: String = raw.trim().chars().filter(|&c| c != '_').collect();
+    // A huge written exponent would make a huge integer; such a float is read by its value.
+    let exponent_ok = match text.find(['e', 'E']) {
+        Some(i) => text[i + 1..].parse::<i32>().is_ok_and(|e| e.abs() <= 400),
+        None => true,
+    };
+    let written = if exponent_ok && text.len() <= 400 { Rational::parse_decimal(&text) } else { None };
+    written.or_else(|| Rational::from_f64_decimal(value))
+}
+
+/// The f64 value of an expression without symbols.
+fn numeric(e: Expr) -> Option<f64> {
+    Evaluator::new([]).eval(e).ok().filter(|x| x.is_finite())
+}
+
+/// All principal minors of the symmetric matrix are ≥ 0, up to `TOLERANCE` relative to `largest`
+/// (its largest entry in magnitude), scaled to each minor's degree.
+fn positive_semidefinite(m: &[[f64; 3]; 3], largest: f64) -> bool {
+    let tol = |degree: i32| -TOLERANCE * largest.powi(degree);
+    let minor2 = |i: usize, j: usize| m[i][i] * m[j][j] - m[i][j] * m[j][i];
+    let det = m[0][0] * minor2(1, 2) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    (0..3).all(|i| m[i][i] >= tol(1))
+        && [(0, 1), (0, 2), (1, 2)].iter().all(|&(i, j)| minor2(i, j) >= tol(2))
+        && det >= tol(3)
+}
+
+/// The closest known key within edit distance 2 (and at most half the known key's length).
+fn suggestion<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
+    known
+        .iter()
+        .map(|k| (edit_distance(key, k), *k))
+        .filter(|&(d, k)| d <= 2 && d <= (k.chars().count() / 2).max(1))
+        // On a tie, a transposition (same letters) is the likeliest typo.
+        .min_by_key(|&(d, k)| (d, !same_letters(key, k)))
+        .map(|(_, k)| k)
+}
+
+fn same_letters(a: &str, b: &str) -> bool {
+    let sorted = |s: &str| {
+        let mut c: Vec<char> = s.chars().collect();
+        c.sort_unstable();
+        c
+    };
+    sorted(a) == sorted(b)
+}
+
+/// Optimal string alignment distance: insertions, deletions, substitutions and transpositions.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+fn start(span: Option<Range<usize>>, fallback: usize) -> usize {
+    span.map_or(fallback, |s| s.start)
+}
+
+fn item_type(item: &Item) -> &'static str {
+    match item {
+        Item::None => "nothing",
+        Item::Value(v) => value_type(v),
+        Item::Table(_) => "table",
+        Item::ArrayOfTables(_) => "array of tables",
+    }
+}
+
+fn value_type(v: &Value) -> &'static str {
+    match v {
+        Value::String(_) => "string",
+        Value::Integer(_) => "integer",
+        Value::Float(_) => "float",
+        Value::Boolean(_) => "boolean",
+        Value::Datetime(_) => "datetime",
+        Value::Array(_) => "array",
+        Value::InlineTable(_) => "table",
+    }
+}
+
+/// A `ModelError` at byte `offset` of `source`, with a 1-based line and column (in characters).
+fn error_at(source: &str, file: &str, offset: usize, key: &str, message: String) -> ModelError {
+    let (line, column) = line_column(source, offset);
+    ModelError { file: file.to_string(), line, column, key: key.to_string(), message }
+}
+
+fn line_column(source: &str, offset: usize) -> (usize, usize) {
+    let bytes = &source.as_bytes()[..offset.min(source.len())];
+    let line_start = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let line = 1 + bytes.iter().filter(|&&b| b == b'\n').count();
+    // Count characters, not bytes: skip UTF-8 continuation bytes.
+    let column = 1 + bytes[line_start..].iter().filter(|&&b| b & 0xC0 != 0x80).count();
+    (line, column)
 }
