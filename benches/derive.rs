@@ -17,15 +17,23 @@ pub fn symbolic_inertia(robot: &Robot) -> Robot {
         j.link = Inertial {
             mass: s("m"),
             com: [s("cx"), s("cy"), s("cz")],
-            inertia: [[s("Ixx"), s("Ixy"), s("Ixz")], [s("Ixy"), s("Iyy"), s("Iyz")], [s("Ixz"), s("Iyz"), s("Izz")]],
+            inertia: [
+                [s("Ixx"), s("Ixy"), s("Ixz")],
+                [s("Ixy"), s("Iyy"), s("Iyz")],
+                [s("Ixz"), s("Iyz"), s("Izz")],
+            ],
         };
     }
     r
 }
 
 fn load(name: &str) -> Robot {
-    load_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(format!("{name}.toml")))
-        .expect("bundled example")
+    load_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(format!("{name}.toml")),
+    )
+    .expect("bundled example")
 }
 
 /// Times `iters` runs of `f`, each in a new thread with a fresh arena.
@@ -55,7 +63,11 @@ fn bench(c: &mut Criterion) {
                 b.iter_custom(|iters| {
                     fresh(iters, || {
                         let robot = load(name);
-                        let robot = if symbolic { symbolic_inertia(&robot) } else { robot };
+                        let robot = if symbolic {
+                            symbolic_inertia(&robot)
+                        } else {
+                            robot
+                        };
                         std::hint::black_box(Dynamics::derive(&robot, Options::default()));
                     })
                 })
@@ -64,8 +76,15 @@ fn bench(c: &mut Criterion) {
                 b.iter_custom(|iters| {
                     fresh(iters, || {
                         let robot = load(name);
-                        let robot = if symbolic { symbolic_inertia(&robot) } else { robot };
-                        std::hint::black_box(Dynamics::tau_newton_euler(&robot, Options::default()));
+                        let robot = if symbolic {
+                            symbolic_inertia(&robot)
+                        } else {
+                            robot
+                        };
+                        std::hint::black_box(Dynamics::tau_newton_euler(
+                            &robot,
+                            Options::default(),
+                        ));
                     })
                 })
             });

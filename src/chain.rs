@@ -37,18 +37,26 @@ fn drive_exprs(j: &crate::model::Joint) -> [Expr; 4] {
         None => (Expr::zero(), Expr::zero(), Expr::zero()),
         Some(f) => match &f.coulomb {
             Coulomb::Symmetric(c) => (f.viscous, *c, Expr::zero()),
-            Coulomb::Asymmetric { positive, negative } => {
-                (f.viscous, (*positive - *negative).scale(&half), (*positive + *negative).scale(&half))
-            }
+            Coulomb::Asymmetric { positive, negative } => (
+                f.viscous,
+                (*positive - *negative).scale(&half),
+                (*positive + *negative).scale(&half),
+            ),
         },
     };
-    let rotor = j.rotor.as_ref().map_or(Expr::zero(), |r| r.gear.powi(2) * r.inertia);
+    let rotor = j
+        .rotor
+        .as_ref()
+        .map_or(Expr::zero(), |r| r.gear.powi(2) * r.inertia);
     [fv, odd, even, rotor]
 }
 
 impl Robot {
     /// The chain with each constant mapped through `f`.
-    pub fn chain_with<S: Scalar, E>(&self, mut f: impl FnMut(Expr) -> Result<S, E>) -> Result<Chain<S>, E> {
+    pub fn chain_with<S: Scalar, E>(
+        &self,
+        mut f: impl FnMut(Expr) -> Result<S, E>,
+    ) -> Result<Chain<S>, E> {
         let map3 = |v: &V3<Expr>, f: &mut dyn FnMut(Expr) -> Result<S, E>| -> Result<V3<S>, E> {
             Ok([f(v[0])?, f(v[1])?, f(v[2])?])
         };
@@ -57,7 +65,11 @@ impl Robot {
         for j in &self.joints {
             let mut tr = |t: &Transform<Expr>| -> Result<Transform<S>, E> {
                 Ok(Transform {
-                    rot: [map3(&t.rot[0], &mut f)?, map3(&t.rot[1], &mut f)?, map3(&t.rot[2], &mut f)?],
+                    rot: [
+                        map3(&t.rot[0], &mut f)?,
+                        map3(&t.rot[1], &mut f)?,
+                        map3(&t.rot[2], &mut f)?,
+                    ],
                     pos: map3(&t.pos, &mut f)?,
                 })
             };
@@ -70,7 +82,11 @@ impl Robot {
                 after,
                 mass: f(l.mass)?,
                 com: map3(&l.com, &mut f)?,
-                inertia: [map3(&l.inertia[0], &mut f)?, map3(&l.inertia[1], &mut f)?, map3(&l.inertia[2], &mut f)?],
+                inertia: [
+                    map3(&l.inertia[0], &mut f)?,
+                    map3(&l.inertia[1], &mut f)?,
+                    map3(&l.inertia[2], &mut f)?,
+                ],
                 fv: f(fv)?,
                 fc_odd: f(fc_odd)?,
                 fc_even: f(fc_even)?,
@@ -82,7 +98,8 @@ impl Robot {
 
     /// The symbolic chain.
     pub fn chain(&self) -> Chain<Expr> {
-        self.chain_with(Ok::<Expr, std::convert::Infallible>).unwrap_or_else(|e| match e {})
+        self.chain_with(Ok::<Expr, std::convert::Infallible>)
+            .unwrap_or_else(|e| match e {})
     }
 
     /// The numeric chain under values for the file's symbols.

@@ -50,11 +50,24 @@ impl<S: Scalar> Frames<S> {
 
 /// Centre of mass of each link in the base frame.
 pub fn com_positions<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<V3<S>> {
-    chain.joints.iter().zip(&frames.link).map(|(j, t)| t.apply(&j.com)).collect()
+    chain
+        .joints
+        .iter()
+        .zip(&frames.link)
+        .map(|(j, t)| t.apply(&j.com))
+        .collect()
 }
 
+/// Jacobian columns: one 3-vector per joint.
+pub type Columns<S> = Vec<V3<S>>;
+
 /// The geometric Jacobian (J_P, J_O) of point p carried by link `link`: n columns of 3-vectors.
-pub fn point_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>, link: usize, p: &V3<S>) -> (Vec<V3<S>>, Vec<V3<S>>) {
+pub fn point_jacobian<S: Scalar>(
+    chain: &Chain<S>,
+    frames: &Frames<S>,
+    link: usize,
+    p: &V3<S>,
+) -> (Columns<S>, Columns<S>) {
     let n = chain.joints.len();
     let (mut jp, mut jo) = (vec![zero3(); n], vec![zero3(); n]);
     for j in 0..=link {
@@ -71,9 +84,15 @@ pub fn point_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>, link: usi
 }
 
 /// J_P^(l_i) and J_O^(l_i) for every link's centre of mass, the seed's link Jacobians.
-pub fn link_jacobians<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<(Vec<V3<S>>, Vec<V3<S>>)> {
+pub fn link_jacobians<S: Scalar>(
+    chain: &Chain<S>,
+    frames: &Frames<S>,
+) -> Vec<(Columns<S>, Columns<S>)> {
     let coms = com_positions(chain, frames);
-    coms.iter().enumerate().map(|(i, p)| point_jacobian(chain, frames, i, p)).collect()
+    coms.iter()
+        .enumerate()
+        .map(|(i, p)| point_jacobian(chain, frames, i, p))
+        .collect()
 }
 
 /// The end-effector geometric Jacobian in the base frame, rows [linear; angular] (6 × n).
@@ -83,6 +102,15 @@ pub fn end_effector_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) ->
     let (jp, jo) = point_jacobian(chain, frames, n - 1, &p);
     jp.into_iter()
         .zip(jo)
-        .map(|(a, b)| [a[0].clone(), a[1].clone(), a[2].clone(), b[0].clone(), b[1].clone(), b[2].clone()])
+        .map(|(a, b)| {
+            [
+                a[0].clone(),
+                a[1].clone(),
+                a[2].clone(),
+                b[0].clone(),
+                b[1].clone(),
+                b[2].clone(),
+            ]
+        })
         .collect()
 }

@@ -6,7 +6,9 @@ use crate::expr::Expr;
 use std::fmt::Debug;
 use std::ops::{Add, Mul, Neg, Sub};
 
-pub trait Scalar: Clone + Debug + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self> {
+pub trait Scalar:
+    Clone + Debug + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
     fn zero() -> Self;
     fn one() -> Self;
     fn from_i64(n: i64) -> Self;
@@ -17,7 +19,10 @@ pub trait Scalar: Clone + Debug + Add<Output = Self> + Sub<Output = Self> + Mul<
     fn is_exact_zero(&self) -> bool;
     /// Σ items (the symbolic instance builds one flat sum instead of a chain of additions).
     fn sum(items: Vec<Self>) -> Self {
-        items.into_iter().reduce(|a, b| a + b).unwrap_or_else(Self::zero)
+        items
+            .into_iter()
+            .reduce(|a, b| a + b)
+            .unwrap_or_else(Self::zero)
     }
 }
 

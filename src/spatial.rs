@@ -14,13 +14,20 @@ pub fn zero3<S: Scalar>() -> V3<S> {
 
 pub fn identity3<S: Scalar>() -> M3<S> {
     let (o, z) = (S::one(), S::zero());
-    [[o.clone(), z.clone(), z.clone()], [z.clone(), o.clone(), z.clone()], [z.clone(), z, o]]
+    [
+        [o.clone(), z.clone(), z.clone()],
+        [z.clone(), o.clone(), z.clone()],
+        [z.clone(), z, o],
+    ]
 }
 
 /// Σ aᵢ·bᵢ, skipping exact zeros.
 pub fn dot_terms<S: Scalar>(pairs: impl IntoIterator<Item = (S, S)>) -> S {
-    let terms: Vec<S> =
-        pairs.into_iter().filter(|(a, b)| !a.is_exact_zero() && !b.is_exact_zero()).map(|(a, b)| a * b).collect();
+    let terms: Vec<S> = pairs
+        .into_iter()
+        .filter(|(a, b)| !a.is_exact_zero() && !b.is_exact_zero())
+        .map(|(a, b)| a * b)
+        .collect();
     S::sum(terms)
 }
 
@@ -29,11 +36,19 @@ pub fn dot<S: Scalar>(a: &V3<S>, b: &V3<S>) -> S {
 }
 
 pub fn add3<S: Scalar>(a: &V3<S>, b: &V3<S>) -> V3<S> {
-    [a[0].clone() + b[0].clone(), a[1].clone() + b[1].clone(), a[2].clone() + b[2].clone()]
+    [
+        a[0].clone() + b[0].clone(),
+        a[1].clone() + b[1].clone(),
+        a[2].clone() + b[2].clone(),
+    ]
 }
 
 pub fn sub3<S: Scalar>(a: &V3<S>, b: &V3<S>) -> V3<S> {
-    [a[0].clone() - b[0].clone(), a[1].clone() - b[1].clone(), a[2].clone() - b[2].clone()]
+    [
+        a[0].clone() - b[0].clone(),
+        a[1].clone() - b[1].clone(),
+        a[2].clone() - b[2].clone(),
+    ]
 }
 
 pub fn scale3<S: Scalar>(k: &S, a: &V3<S>) -> V3<S> {
@@ -69,12 +84,20 @@ pub fn mat_t_vec<S: Scalar>(m: &M3<S>, v: &V3<S>) -> V3<S> {
 
 pub fn mat_mul<S: Scalar>(a: &M3<S>, b: &M3<S>) -> M3<S> {
     let e = |i: usize, j: usize| dot_terms((0..3).map(|k| (a[i][k].clone(), b[k][j].clone())));
-    [[e(0, 0), e(0, 1), e(0, 2)], [e(1, 0), e(1, 1), e(1, 2)], [e(2, 0), e(2, 1), e(2, 2)]]
+    [
+        [e(0, 0), e(0, 1), e(0, 2)],
+        [e(1, 0), e(1, 1), e(1, 2)],
+        [e(2, 0), e(2, 1), e(2, 2)],
+    ]
 }
 
 pub fn transpose<S: Scalar>(m: &M3<S>) -> M3<S> {
     let e = |i: usize, j: usize| m[j][i].clone();
-    [[e(0, 0), e(0, 1), e(0, 2)], [e(1, 0), e(1, 1), e(1, 2)], [e(2, 0), e(2, 1), e(2, 2)]]
+    [
+        [e(0, 0), e(0, 1), e(0, 2)],
+        [e(1, 0), e(1, 1), e(1, 2)],
+        [e(2, 0), e(2, 1), e(2, 2)],
+    ]
 }
 
 /// A rigid transform a_from_b: p_a = rot·p_b + pos.
@@ -86,22 +109,45 @@ pub struct Transform<S> {
 
 impl<S: Scalar> Transform<S> {
     pub fn identity() -> Self {
-        Transform { rot: identity3(), pos: zero3() }
+        Transform {
+            rot: identity3(),
+            pos: zero3(),
+        }
     }
     pub fn rot_x(c: S, s: S) -> Self {
         let (o, z) = (S::one(), S::zero());
-        Transform { rot: [[o, z.clone(), z.clone()], [z.clone(), c.clone(), -s.clone()], [z, s, c]], pos: zero3() }
+        Transform {
+            rot: [
+                [o, z.clone(), z.clone()],
+                [z.clone(), c.clone(), -s.clone()],
+                [z, s, c],
+            ],
+            pos: zero3(),
+        }
     }
     pub fn rot_z(c: S, s: S) -> Self {
         let (o, z) = (S::one(), S::zero());
-        Transform { rot: [[c.clone(), -s.clone(), z.clone()], [s, c, z.clone()], [z.clone(), z, o]], pos: zero3() }
+        Transform {
+            rot: [
+                [c.clone(), -s.clone(), z.clone()],
+                [s, c, z.clone()],
+                [z.clone(), z, o],
+            ],
+            pos: zero3(),
+        }
     }
     pub fn trans(x: S, y: S, z: S) -> Self {
-        Transform { rot: identity3(), pos: [x, y, z] }
+        Transform {
+            rot: identity3(),
+            pos: [x, y, z],
+        }
     }
     /// self · other.
     pub fn then(&self, other: &Transform<S>) -> Transform<S> {
-        Transform { rot: mat_mul(&self.rot, &other.rot), pos: add3(&mat_vec(&self.rot, &other.pos), &self.pos) }
+        Transform {
+            rot: mat_mul(&self.rot, &other.rot),
+            pos: add3(&mat_vec(&self.rot, &other.pos), &self.pos),
+        }
     }
     pub fn apply(&self, p: &V3<S>) -> V3<S> {
         add3(&mat_vec(&self.rot, p), &self.pos)

@@ -7,15 +7,29 @@ use std::process::Command;
 use support::{rel_err, root};
 
 fn denavit(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_denavit")).args(args).current_dir(root()).output().expect("runs");
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    let out = Command::new(env!("CARGO_BIN_EXE_denavit"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
 fn derive_prints_the_seeds_model() {
     let (ok, out, err) = denavit(&["derive", "examples/pr_arm.toml"]);
     assert!(ok, "{err}");
-    for line in ["b11 = m1 + m2", "b12 = l2*m2*cos(theta2)", "b22 = I2 + l2^2*m2", "g2 = -g*l2*m2*sin(theta2)", "c12 = -l2*m2*theta2_d*sin(theta2)"] {
+    for line in [
+        "b11 = m1 + m2",
+        "b12 = l2*m2*cos(theta2)",
+        "b22 = I2 + l2^2*m2",
+        "g2 = -g*l2*m2*sin(theta2)",
+        "c12 = -l2*m2*theta2_d*sin(theta2)",
+    ] {
         assert!(out.contains(line), "missing `{line}` in\n{out}");
     }
 }
@@ -36,14 +50,27 @@ fn derive_json_has_the_contract_keys_and_parseable_entries() {
         let s = t.as_str().expect("string");
         assert_eq!(denavit::expr::parse(s).expect("parses").to_string(), s);
     }
-    let (_, only, _) = denavit(&["derive", "examples/pr_arm.toml", "--format", "json", "--only", "g"]);
+    let (_, only, _) = denavit(&[
+        "derive",
+        "examples/pr_arm.toml",
+        "--format",
+        "json",
+        "--only",
+        "g",
+    ]);
     let v: Value = serde_json::from_str(&only).expect("JSON");
     assert!(v.get("B").is_none() && v.get("g").is_some());
 }
 
 #[test]
 fn derive_latex_uses_the_seeds_notation() {
-    let (ok, out, _) = denavit(&["derive", "examples/pr_arm.toml", "--format", "latex", "--no-coriolis"]);
+    let (ok, out, _) = denavit(&[
+        "derive",
+        "examples/pr_arm.toml",
+        "--format",
+        "latex",
+        "--no-coriolis",
+    ]);
     assert!(ok);
     assert!(out.contains("b_{12} &= l_{2} m_{2} c_{2}"), "{out}");
     assert!(out.contains("\\left(m_{1} + m_{2}\\right) \\ddot{d}_{1} + l_{2} m_{2} c_{2} \\ddot{\\vartheta}_{2} &= \\tau_{1}"), "{out}");
@@ -54,13 +81,41 @@ fn eval_agrees_with_the_reference_on_the_puma() {
     let text = std::fs::read_to_string(root().join("tests/data/rtb_puma560.json")).expect("data");
     let data: Value = serde_json::from_str(&text).expect("JSON");
     let s = &data["samples_rigid"][3];
-    let join = |k: &str| s[k].as_array().expect("vec").iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let join = |k: &str| {
+        s[k].as_array()
+            .expect("vec")
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
     let (q, qd, qdd) = (join("q"), join("qd"), join("qdd"));
-    let (ok, out, err) = denavit(&["eval", "examples/puma560.toml", "--q", &q, "--qd", &qd, "--qdd", &qdd]);
+    let (ok, out, err) = denavit(&[
+        "eval",
+        "examples/puma560.toml",
+        "--q",
+        &q,
+        "--qd",
+        &qd,
+        "--qdd",
+        &qdd,
+    ]);
     assert!(ok, "{err}");
     let v: Value = serde_json::from_str(&out).expect("JSON");
-    let nums = |x: &Value| x.as_array().expect("vec").iter().map(|y| y.as_f64().expect("number")).collect::<Vec<f64>>();
-    let flat = |x: &Value| x.as_array().expect("rows").iter().flat_map(nums).collect::<Vec<f64>>();
+    let nums = |x: &Value| {
+        x.as_array()
+            .expect("vec")
+            .iter()
+            .map(|y| y.as_f64().expect("number"))
+            .collect::<Vec<f64>>()
+    };
+    let flat = |x: &Value| {
+        x.as_array()
+            .expect("rows")
+            .iter()
+            .flat_map(nums)
+            .collect::<Vec<f64>>()
+    };
     assert!(rel_err(&nums(&v["tau"]), &nums(&s["tau"]), 1e-3) < 1e-10);
     assert!(rel_err(&nums(&v["g"]), &nums(&s["g"]), 1e-3) < 1e-10);
     assert!(rel_err(&flat(&v["B"]), &flat(&s["M"]), 1e-3) < 1e-10);
@@ -69,21 +124,66 @@ fn eval_agrees_with_the_reference_on_the_puma() {
 
 #[test]
 fn eval_with_symbols_needs_their_values() {
-    let (ok, out, err) = denavit(&["eval", "examples/pr_arm.toml", "--q", "0.1,-0.2", "--set", "g=9.81"]);
+    let (ok, out, err) = denavit(&[
+        "eval",
+        "examples/pr_arm.toml",
+        "--q",
+        "0.1,-0.2",
+        "--set",
+        "g=9.81",
+    ]);
     assert!(!ok);
     assert!(out.is_empty());
-    assert!(err.contains("symbols without a value: I2, a1, l2, m1, m2"), "{err}");
-    let (ok, _, err) = denavit(&["eval", "examples/pr_arm.toml", "--q", "0.1", "--set", "g=9.81"]);
-    assert!(!ok && err.contains("--q has 1 values but the robot has 2 joints"), "{err}");
-    let (ok, _, err) = denavit(&["eval", "examples/pr_arm.toml", "--q", "0,0", "--set", "gg=1"]);
-    assert!(!ok && err.contains("`gg`: not a symbol of the robot"), "{err}");
-    let args = ["eval", "examples/pr_arm.toml", "--q", "0.1,-pi/4", "--qd", "0.5,-1", "--qdd", "1,2"];
-    let sets = ["--set", "g=9.81", "--set", "m1=1", "--set", "m2=2", "--set", "l2=0.5", "--set", "I2=0.1", "--set", "a1=0.3"];
+    assert!(
+        err.contains("symbols without a value: I2, a1, l2, m1, m2"),
+        "{err}"
+    );
+    let (ok, _, err) = denavit(&[
+        "eval",
+        "examples/pr_arm.toml",
+        "--q",
+        "0.1",
+        "--set",
+        "g=9.81",
+    ]);
+    assert!(
+        !ok && err.contains("--q has 1 values but the robot has 2 joints"),
+        "{err}"
+    );
+    let (ok, _, err) = denavit(&[
+        "eval",
+        "examples/pr_arm.toml",
+        "--q",
+        "0,0",
+        "--set",
+        "gg=1",
+    ]);
+    assert!(
+        !ok && err.contains("`gg`: not a symbol of the robot"),
+        "{err}"
+    );
+    let args = [
+        "eval",
+        "examples/pr_arm.toml",
+        "--q",
+        "0.1,-pi/4",
+        "--qd",
+        "0.5,-1",
+        "--qdd",
+        "1,2",
+    ];
+    let sets = [
+        "--set", "g=9.81", "--set", "m1=1", "--set", "m2=2", "--set", "l2=0.5", "--set", "I2=0.1",
+        "--set", "a1=0.3",
+    ];
     let (ok, out, err) = denavit(&[&args[..], &sets[..]].concat());
     assert!(ok, "{err}");
     let v: Value = serde_json::from_str(&out).expect("JSON");
     // τ2 = m2 l2 c2 d̈1 + (m2 l2² + I2) θ̈2 − m2 g l2 s2 by hand, with θ2 = −π/4.
-    let (c, s) = ((-std::f64::consts::FRAC_PI_4).cos(), (-std::f64::consts::FRAC_PI_4).sin());
+    let (c, s) = (
+        (-std::f64::consts::FRAC_PI_4).cos(),
+        (-std::f64::consts::FRAC_PI_4).sin(),
+    );
     let tau2 = 2.0 * 0.5 * c * 1.0 + (2.0 * 0.25 + 0.1) * 2.0 - 2.0 * 9.81 * 0.5 * s;
     assert!((v["tau"][1].as_f64().expect("number") - tau2).abs() < 1e-12);
 }
@@ -98,8 +198,14 @@ fn a_bad_file_is_reported_with_its_location_and_nothing_on_stdout() {
     let (ok, out, err) = denavit(&["derive", path.to_str().expect("utf-8 path")]);
     assert!(!ok);
     assert!(out.is_empty());
-    assert!(err.contains("bad.toml:6:1: `joint[1].alpah`: unknown key `alpah`, did you mean `alpha`?"), "{err}");
+    assert!(
+        err.contains("bad.toml:6:1: `joint[1].alpah`: unknown key `alpah`, did you mean `alpha`?"),
+        "{err}"
+    );
     let (ok, _, err) = denavit(&["derive", "no/such/file.toml"]);
-    assert!(!ok && err.contains("no/such/file.toml: cannot read the file"), "{err}");
+    assert!(
+        !ok && err.contains("no/such/file.toml: cannot read the file"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

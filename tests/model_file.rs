@@ -5,7 +5,10 @@ use denavit::expr::{Expr, Rational};
 use denavit::model::{parse_robot, Convention, Coulomb, JointType, ModelError, Robot};
 
 const PR_ARM: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/pr_arm.toml"));
-const PUMA560: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/puma560.toml"));
+const PUMA560: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/examples/puma560.toml"
+));
 const PANDA: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/panda.toml"));
 
 /// A one-joint robot with `joint` as the joint table's body.
@@ -26,10 +29,15 @@ fn parse_err(source: &str) -> ModelError {
 
 /// The 1-based line and column of the first occurrence of `needle` in `source`.
 fn position_of(source: &str, needle: &str) -> (usize, usize) {
-    let offset = source.find(needle).unwrap_or_else(|| panic!("`{needle}` not in the source"));
+    let offset = source
+        .find(needle)
+        .unwrap_or_else(|| panic!("`{needle}` not in the source"));
     let before = &source[..offset];
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    (before.matches('\n').count() + 1, before[line_start..].chars().count() + 1)
+    (
+        before.matches('\n').count() + 1,
+        before[line_start..].chars().count() + 1,
+    )
 }
 
 /// The error is at the first occurrence of `needle`, with this key and message.
@@ -52,23 +60,45 @@ fn parses_pr_arm() {
     assert_eq!(robot.dof(), 2);
     assert_eq!(robot.joints[0].kind, JointType::Prismatic);
     assert_eq!(robot.joints[1].kind, JointType::Revolute);
-    let names: Vec<String> =
-        robot.q().iter().chain(&robot.qd()).chain(&robot.qdd()).map(|s| s.name().to_string()).collect();
-    assert_eq!(names, ["d1", "theta2", "d1_d", "theta2_d", "d1_dd", "theta2_dd"]);
+    let names: Vec<String> = robot
+        .q()
+        .iter()
+        .chain(&robot.qd())
+        .chain(&robot.qdd())
+        .map(|s| s.name().to_string())
+        .collect();
+    assert_eq!(
+        names,
+        ["d1", "theta2", "d1_d", "theta2_d", "d1_dd", "theta2_dd"]
+    );
     assert_eq!(robot.gravity.map(|g| g.to_string()), ["-g", "0", "0"]);
     let link2 = &robot.joints[1].link;
     assert_eq!(link2.mass.to_string(), "m2");
     assert_eq!(link2.com.map(|c| c.to_string()), ["l2", "0", "0"]);
     assert_eq!(link2.inertia[2][2].to_string(), "I2");
-    assert!(link2.inertia.iter().flatten().filter(|e| !e.is_zero()).count() == 1);
+    assert!(
+        link2
+            .inertia
+            .iter()
+            .flatten()
+            .filter(|e| !e.is_zero())
+            .count()
+            == 1
+    );
     assert!(robot.joints[0].link.inertia[2][2].is_zero());
-    assert!(robot.joints.iter().all(|j| j.friction.is_none() && j.rotor.is_none()));
+    assert!(robot
+        .joints
+        .iter()
+        .all(|j| j.friction.is_none() && j.rotor.is_none()));
 }
 
 #[test]
 fn parses_puma560_with_exact_decimals() {
     let robot = parse_ok(PUMA560);
-    assert_eq!((robot.name.as_str(), robot.dof(), robot.convention), ("puma560", 6, Convention::Dh));
+    assert_eq!(
+        (robot.name.as_str(), robot.dof(), robot.convention),
+        ("puma560", 6, Convention::Dh)
+    );
     assert_eq!(robot.q()[1].name().to_string(), "q2");
     assert_eq!(robot.qd()[1].name().to_string(), "qd2");
     assert_eq!(robot.gravity[2], num(-981, 100));
@@ -84,10 +114,23 @@ fn parses_puma560_with_exact_decimals() {
 #[test]
 fn parses_panda_modified_dh() {
     let robot = parse_ok(PANDA);
-    assert_eq!((robot.name.as_str(), robot.dof(), robot.convention), ("panda", 7, Convention::Mdh));
+    assert_eq!(
+        (robot.name.as_str(), robot.dof(), robot.convention),
+        ("panda", 7, Convention::Mdh)
+    );
     let i = &robot.joints[0].link.inertia;
-    assert_eq!((i[0][1], i[1][0]), (num(-139, 1_000_000), num(-139, 1_000_000)));
-    assert_eq!((i[1][2], i[2][1], i[0][2]), (num(19169, 1_000_000), num(19169, 1_000_000), num(6772, 1_000_000)));
+    assert_eq!(
+        (i[0][1], i[1][0]),
+        (num(-139, 1_000_000), num(-139, 1_000_000))
+    );
+    assert_eq!(
+        (i[1][2], i[2][1], i[0][2]),
+        (
+            num(19169, 1_000_000),
+            num(19169, 1_000_000),
+            num(6772, 1_000_000)
+        )
+    );
 }
 
 #[test]
@@ -99,23 +142,34 @@ fn reads_friction_rotor_and_alternative_forms() {
     ));
     let joint = &robot.joints[0];
     assert_eq!(joint.link.inertia[0][0].to_string(), "Ixx");
-    assert_eq!((joint.link.inertia[1][2], joint.link.inertia[2][1]), (num(1, 2), num(1, 2)));
+    assert_eq!(
+        (joint.link.inertia[1][2], joint.link.inertia[2][1]),
+        (num(1, 2), num(1, 2))
+    );
     let friction = joint.friction.as_ref().unwrap();
     assert_eq!(friction.viscous.to_string(), "Fv");
     match &friction.coulomb {
         Coulomb::Asymmetric { positive, negative } => {
-            assert_eq!((positive.to_string(), negative.to_string()), ("Fcp".into(), "Fcn".into()));
+            assert_eq!(
+                (positive.to_string(), negative.to_string()),
+                ("Fcp".into(), "Fcn".into())
+            );
         }
         Coulomb::Symmetric(c) => panic!("expected a pair, found {c}"),
     }
     let rotor = joint.rotor.as_ref().unwrap();
-    assert_eq!((rotor.inertia.to_string(), rotor.gear), ("Jm".into(), num(313, 5)));
+    assert_eq!(
+        (rotor.inertia.to_string(), rotor.gear),
+        ("Jm".into(), num(313, 5))
+    );
 
     let robot = parse_ok(&one_joint(
         "type = \"prismatic\"\nmass = 1\nfriction = { coulomb = 0.25 }\nrotor = { inertia = 2 }\n",
     ));
     let joint = &robot.joints[0];
-    assert!(matches!(joint.friction.as_ref().unwrap().coulomb, Coulomb::Symmetric(c) if c == num(1, 4)));
+    assert!(
+        matches!(joint.friction.as_ref().unwrap().coulomb, Coulomb::Symmetric(c) if c == num(1, 4))
+    );
     assert!(joint.friction.as_ref().unwrap().viscous.is_zero());
     assert!(joint.rotor.as_ref().unwrap().gear.is_one());
 }
@@ -123,11 +177,26 @@ fn reads_friction_rotor_and_alternative_forms() {
 #[test]
 fn unknown_key_suggests_the_closest_known_key() {
     let src = one_joint("type = \"revolute\"\nalpah = \"pi/2\"\nmass = 1\n");
-    assert_error(&src, "alpah", "joint[1].alpah", "unknown key `alpah`, did you mean `alpha`?");
+    assert_error(
+        &src,
+        "alpah",
+        "joint[1].alpah",
+        "unknown key `alpah`, did you mean `alpha`?",
+    );
     let src = PR_ARM.replace("gravity", "gravty");
-    assert_error(&src, "gravty", "gravty", "unknown key `gravty`, did you mean `gravity`?");
+    assert_error(
+        &src,
+        "gravty",
+        "gravty",
+        "unknown key `gravty`, did you mean `gravity`?",
+    );
     let src = one_joint("type = \"revolute\"\nmass = 1\ninertia = { xx = 1, zy = 0 }\n");
-    assert_error(&src, "zy", "joint[1].inertia.zy", "unknown key `zy`, did you mean `yz`?");
+    assert_error(
+        &src,
+        "zy",
+        "joint[1].inertia.zy",
+        "unknown key `zy`, did you mean `yz`?",
+    );
     let src = one_joint("type = \"revolute\"\nmass = 1\ncolour = \"red\"\n");
     assert_error(&src, "colour", "joint[1].colour", "unknown key `colour`");
 }
@@ -135,13 +204,36 @@ fn unknown_key_suggests_the_closest_known_key() {
 #[test]
 fn wrong_type_names_what_was_found() {
     let src = one_joint("type = \"revolute\"\nmass = true\n");
-    assert_error(&src, "true", "joint[1].mass", "wrong type: expected a number or an expression string, found boolean");
-    let src = PR_ARM.replace("gravity = [\"-g\", 0, 0]", "gravity = [\"-g\", 0, 1979-05-27]");
-    assert_error(&src, "1979", "gravity[3]", "wrong type: expected a number or an expression string, found datetime");
+    assert_error(
+        &src,
+        "true",
+        "joint[1].mass",
+        "wrong type: expected a number or an expression string, found boolean",
+    );
+    let src = PR_ARM.replace(
+        "gravity = [\"-g\", 0, 0]",
+        "gravity = [\"-g\", 0, 1979-05-27]",
+    );
+    assert_error(
+        &src,
+        "1979",
+        "gravity[3]",
+        "wrong type: expected a number or an expression string, found datetime",
+    );
     let src = PR_ARM.replace("gravity = [\"-g\", 0, 0]", "gravity = [\"-g\", 0]");
-    assert_error(&src, "[\"-g\"", "gravity", "expected an array of 3 values, found 2 values");
+    assert_error(
+        &src,
+        "[\"-g\"",
+        "gravity",
+        "expected an array of 3 values, found 2 values",
+    );
     let src = one_joint("type = 1\nmass = 1\n");
-    assert_error(&src, "1\n", "joint[1].type", "wrong type: expected a string, found integer");
+    assert_error(
+        &src,
+        "1\n",
+        "joint[1].type",
+        "wrong type: expected a string, found integer",
+    );
     let src = one_joint("type = \"revolving\"\nmass = 1\n");
     assert_error(
         &src,
@@ -154,43 +246,98 @@ fn wrong_type_names_what_was_found() {
 #[test]
 fn missing_required_keys() {
     let src = one_joint("type = \"revolute\"\na = 1\n");
-    assert_error(&src, "[[joint]]", "joint[1].mass", "missing required key `mass`");
+    assert_error(
+        &src,
+        "[[joint]]",
+        "joint[1].mass",
+        "missing required key `mass`",
+    );
     let src = format!("{PR_ARM}\n[[joint]]\nmass = 1\n");
     let e = parse_err(&src);
-    assert_eq!((e.key.as_str(), e.message.as_str()), ("joint[3].type", "missing required key `type`"));
-    assert_eq!((e.line, e.column), (src[..src.rfind("[[joint]]").unwrap()].matches('\n').count() + 1, 1));
+    assert_eq!(
+        (e.key.as_str(), e.message.as_str()),
+        ("joint[3].type", "missing required key `type`")
+    );
+    assert_eq!(
+        (e.line, e.column),
+        (
+            src[..src.rfind("[[joint]]").unwrap()].matches('\n').count() + 1,
+            1
+        )
+    );
     let src = PR_ARM.replace("name = \"pr_arm\"\n", "");
     let e = parse_err(&src);
-    assert_eq!((e.line, e.column, e.key.as_str(), e.message.as_str()), (1, 1, "name", "missing required key `name`"));
+    assert_eq!(
+        (e.line, e.column, e.key.as_str(), e.message.as_str()),
+        (1, 1, "name", "missing required key `name`")
+    );
     let e = parse_err("name = \"r\"\ngravity = [0, 0, 0]\n");
-    assert_eq!((e.line, e.column, e.key.as_str(), e.message.as_str()), (1, 1, "joint", "missing required key `joint`"));
+    assert_eq!(
+        (e.line, e.column, e.key.as_str(), e.message.as_str()),
+        (1, 1, "joint", "missing required key `joint`")
+    );
 }
 
 #[test]
 fn expression_that_does_not_parse_points_at_the_character() {
     let src = PR_ARM.replace("alpha = \"pi/2\"", "alpha = \"pi/ $2\"");
-    assert_error(&src, "$", "joint[1].alpha", "the expression `pi/ $2` does not parse: unexpected character `$`");
+    assert_error(
+        &src,
+        "$",
+        "joint[1].alpha",
+        "the expression `pi/ $2` does not parse: unexpected character `$`",
+    );
     let src = PR_ARM.replace("com = [\"l2\", 0, 0]", "com = [\"l2 +\", 0, 0]");
-    let message = "the expression `l2 +` does not parse: expected a number, a symbol or `(`: found `+`";
+    let message =
+        "the expression `l2 +` does not parse: expected a number, a symbol or `(`: found `+`";
     assert_error(&src, "+\"", "joint[2].com[1]", message);
 }
 
 #[test]
 fn inertia_array_must_be_square_and_symmetric() {
-    let src = one_joint("type = \"revolute\"\nmass = 1\ninertia = [[1, 0, 0], [0, 1], [0, 0, 1]]\n");
-    assert_error(&src, "[0, 1]", "joint[1].inertia[2]", "inertia must be a 3x3 array: row 2 has 2 values");
+    let src =
+        one_joint("type = \"revolute\"\nmass = 1\ninertia = [[1, 0, 0], [0, 1], [0, 0, 1]]\n");
+    assert_error(
+        &src,
+        "[0, 1]",
+        "joint[1].inertia[2]",
+        "inertia must be a 3x3 array: row 2 has 2 values",
+    );
     let src = one_joint("type = \"revolute\"\nmass = 1\ninertia = [[1, 0, 0], [0, 1, 0]]\n");
-    assert_error(&src, "[[1", "joint[1].inertia", "expected a table or a 3x3 array of arrays, found 2 values");
-    let src = one_joint("type = \"revolute\"\nmass = 1\ninertia = [[1, 0, 0], [0, 1, 0], [\"c\", 0, 1]]\n");
-    assert_error(&src, "\"c\"", "joint[1].inertia[3][1]", "inertia is not symmetric: [1][3] = 0 but [3][1] = c");
+    assert_error(
+        &src,
+        "[[1",
+        "joint[1].inertia",
+        "expected a table or a 3x3 array of arrays, found 2 values",
+    );
+    let src = one_joint(
+        "type = \"revolute\"\nmass = 1\ninertia = [[1, 0, 0], [0, 1, 0], [\"c\", 0, 1]]\n",
+    );
+    assert_error(
+        &src,
+        "\"c\"",
+        "joint[1].inertia[3][1]",
+        "inertia is not symmetric: [1][3] = 0 but [3][1] = c",
+    );
 }
 
 #[test]
 fn negative_inertia_or_mass_is_not_physical() {
     let src = one_joint("type = \"revolute\"\nmass = 1\ninertia = { xx = -1, yy = 1, zz = 1 }\n");
-    assert_error(&src, "-1", "joint[1].inertia.xx", "negative inertia: xx = -1");
-    let src = one_joint("type = \"revolute\"\nmass = 1\ninertia = { xx = 1, yy = 1, zz = 1, xy = 2 }\n");
-    assert_error(&src, "{ xx", "joint[1].inertia", "inertia is not positive semidefinite");
+    assert_error(
+        &src,
+        "-1",
+        "joint[1].inertia.xx",
+        "negative inertia: xx = -1",
+    );
+    let src =
+        one_joint("type = \"revolute\"\nmass = 1\ninertia = { xx = 1, yy = 1, zz = 1, xy = 2 }\n");
+    assert_error(
+        &src,
+        "{ xx",
+        "joint[1].inertia",
+        "inertia is not positive semidefinite",
+    );
     let src = one_joint("type = \"revolute\"\nmass = -2.5\n");
     assert_error(&src, "-2.5", "joint[1].mass", "negative mass");
     let src = one_joint("type = \"revolute\"\nmass = \"-m\"\ninertia = { xx = \"-I\" }\n");
@@ -202,7 +349,10 @@ fn not_toml_at_all() {
     let e = parse_err("name = \"r\"\nthis is not toml\n");
     assert_eq!((e.line, e.column, e.key.as_str()), (2, 6, ""), "{e}");
     assert!(e.message.starts_with("not a valid TOML file: "), "{e}");
-    assert!(!e.message.contains('\n') && !e.message.ends_with('.'), "{e}");
+    assert!(
+        !e.message.contains('\n') && !e.message.ends_with('.'),
+        "{e}"
+    );
     let e = parse_err("[[joint]\n");
     assert_eq!(e.line, 1, "{e}");
     assert!(e.message.starts_with("not a valid TOML file: "), "{e}");
@@ -211,7 +361,12 @@ fn not_toml_at_all() {
 #[test]
 fn joint_variable_used_as_a_constant() {
     let src = one_joint("type = \"revolute\"\na = \"2*q1\"\nmass = 1\n");
-    assert_error(&src, "q1", "joint[1].a", "`q1` is a joint variable and cannot appear in the robot's constants");
+    assert_error(
+        &src,
+        "q1",
+        "joint[1].a",
+        "`q1` is a joint variable and cannot appear in the robot's constants",
+    );
     let src = PR_ARM.replace("com = [\"l2\", 0, 0]", "com = [\"l2*theta2_d\", 0, 0]");
     assert_error(
         &src,
@@ -220,35 +375,72 @@ fn joint_variable_used_as_a_constant() {
         "`theta2_d` is a joint variable and cannot appear in the robot's constants",
     );
     let src = PR_ARM.replace("name = \"theta2\"", "name = \"d1\"");
-    assert_error(&src, "\"d1\"\nd = 0", "joint[2].name", "joint variable `d1` is already used by joint[1]");
+    assert_error(
+        &src,
+        "\"d1\"\nd = 0",
+        "joint[2].name",
+        "joint variable `d1` is already used by joint[1]",
+    );
     let src = PR_ARM.replace("name = \"theta2\"", "name = \"2theta\"");
     let e = parse_err(&src);
     assert_eq!(e.key, "joint[2].name");
-    assert!(e.message.starts_with("joint name `2theta` is not an identifier"), "{e}");
+    assert!(
+        e.message
+            .starts_with("joint name `2theta` is not an identifier"),
+        "{e}"
+    );
 }
 
 #[test]
 fn joint_variable_given_as_a_dh_parameter() {
     let src = one_joint("type = \"revolute\"\ntheta = \"pi/2\"\nmass = 1\n");
-    assert_error(&src, "theta", "joint[1].theta", "`theta` is the joint variable of a revolute joint; use `offset`");
+    assert_error(
+        &src,
+        "theta",
+        "joint[1].theta",
+        "`theta` is the joint variable of a revolute joint; use `offset`",
+    );
     let src = one_joint("type = \"prismatic\"\nd = 0.1\nmass = 1\n");
-    assert_error(&src, "d = ", "joint[1].d", "`d` is the joint variable of a prismatic joint; use `offset`");
+    assert_error(
+        &src,
+        "d = ",
+        "joint[1].d",
+        "`d` is the joint variable of a prismatic joint; use `offset`",
+    );
 }
 
 #[test]
 fn garbage_never_panics() {
     let mut inputs: Vec<String> = Vec::new();
     for source in [PR_ARM, PUMA560] {
-        let cuts = (0..source.len()).step_by(7).filter(|&i| source.is_char_boundary(i));
+        let cuts = (0..source.len())
+            .step_by(7)
+            .filter(|&i| source.is_char_boundary(i));
         inputs.extend(cuts.map(|i| source[..i].to_string()));
-        for (i, junk) in
-            ["\"", "[", "]", "=", "\n", "é", "{", "#", "'''", "1e999", "q1", "-", "[[joint]]\n"].iter().enumerate()
+        for (i, junk) in [
+            "\"",
+            "[",
+            "]",
+            "=",
+            "\n",
+            "é",
+            "{",
+            "#",
+            "'''",
+            "1e999",
+            "q1",
+            "-",
+            "[[joint]]\n",
+        ]
+        .iter()
+        .enumerate()
         {
             let at = (i * 37 + 11) % source.len();
             inputs.push(format!("{}{junk}{}", &source[..at], &source[at..]));
         }
-        let deletions =
-            (0..source.len()).step_by(11).filter(|&i| source.is_char_boundary(i) && source.is_char_boundary(i + 1));
+        let deletions = (0..source.len())
+            .step_by(11)
+            .filter(|&i| source.is_char_boundary(i) && source.is_char_boundary(i + 1));
         inputs.extend(deletions.map(|i| format!("{}{}", &source[..i], &source[i + 1..])));
         inputs.push(source.replace('0', "x"));
         inputs.push(source.replace('"', ""));
@@ -257,7 +449,18 @@ fn garbage_never_panics() {
         inputs.push(source.replace(" = ", " = [").replace('\n', "]\n"));
         inputs.push(source.lines().rev().collect::<Vec<_>>().join("\n"));
     }
-    inputs.extend(["", "\u{feff}", "=", "joint = 1", "joint = []", "joint = [1]", "name = 1e999"].map(String::from));
+    inputs.extend(
+        [
+            "",
+            "\u{feff}",
+            "=",
+            "joint = 1",
+            "joint = []",
+            "joint = [1]",
+            "name = 1e999",
+        ]
+        .map(String::from),
+    );
     for input in &inputs {
         if let Err(e) = parse_robot(input, "g.toml") {
             assert!(e.line >= 1 && e.column >= 1, "{e}");

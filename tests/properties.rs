@@ -1,11 +1,14 @@
 //! Properties of the derived model on random robots (revolute and prismatic joints, DH and MDH,
 //! offsets, friction, rotors, symbolic lengths): B symmetric positive definite, Ḃ − 2C
 //! skew-symmetric, C(q, 0) = 0, Newton–Euler equal to Lagrange (numerically and exactly).
+#![allow(clippy::needless_range_loop)]
 
 mod support;
 
 use denavit::dynamics::lagrange::mass_matrix_derivative;
-use denavit::dynamics::{inverse_dynamics, mass_matrix_rnea, state_values, Dynamics, Options, Terms};
+use denavit::dynamics::{
+    inverse_dynamics, mass_matrix_rnea, state_values, Dynamics, Options, Terms,
+};
 use denavit::expr::{Evaluator, Expr, Normalizer, Symbol};
 use proptest::prelude::*;
 use support::{flat, random_robot, random_state, rel_err};
@@ -35,7 +38,9 @@ fn cholesky_ok(m: &[Vec<f64>]) -> bool {
 }
 
 fn eval_matrix(m: &[Vec<Expr>], ev: &mut Evaluator) -> Vec<Vec<f64>> {
-    m.iter().map(|r| r.iter().map(|e| ev.eval(*e).expect("bound")).collect()).collect()
+    m.iter()
+        .map(|r| r.iter().map(|e| ev.eval(*e).expect("bound")).collect())
+        .collect()
 }
 
 fn check_numeric(seed: u64, symbolic: bool) {
@@ -52,16 +57,27 @@ fn check_numeric(seed: u64, symbolic: bool) {
             assert_eq!(m.mass_matrix[i][j], m.mass_matrix[j][i]);
         }
     }
-    assert!(cholesky_ok(&m.mass_matrix), "B not positive definite: {:?}", m.mass_matrix);
+    assert!(
+        cholesky_ok(&m.mass_matrix),
+        "B not positive definite: {:?}",
+        m.mass_matrix
+    );
     // Ḃ − 2C skew-symmetric.
     let bdot = mass_matrix_derivative(&d.mass_matrix, &robot.q(), &robot.qd());
     let mut ev = Evaluator::new(values.clone());
     let bd = eval_matrix(&bdot, &mut ev);
-    let scale = flat(&bd).iter().chain(flat(&m.coriolis_matrix).iter()).fold(1.0f64, |a, x| a.max(x.abs()));
+    let scale = flat(&bd)
+        .iter()
+        .chain(flat(&m.coriolis_matrix).iter())
+        .fold(1.0f64, |a, x| a.max(x.abs()));
     for i in 0..n {
         for j in 0..n {
-            let s = bd[i][j] - 2.0 * m.coriolis_matrix[i][j] + bd[j][i] - 2.0 * m.coriolis_matrix[j][i];
-            assert!(s.abs() < 1e-10 * scale, "Bdot - 2C not skew at ({i},{j}): {s}");
+            let s =
+                bd[i][j] - 2.0 * m.coriolis_matrix[i][j] + bd[j][i] - 2.0 * m.coriolis_matrix[j][i];
+            assert!(
+                s.abs() < 1e-10 * scale,
+                "Bdot - 2C not skew at ({i},{j}): {s}"
+            );
         }
     }
     // C(q, 0) = 0.
@@ -72,9 +88,16 @@ fn check_numeric(seed: u64, symbolic: bool) {
     // Newton–Euler (numeric instance) = Lagrange (symbolic, evaluated), drives included.
     let chain = robot.chain_f64(&symbol_values()).expect("bound");
     let ne = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
-    assert!(rel_err(&ne, &m.tau, 1.0) < 1e-10, "tau: NE {ne:?} vs Lagrange {:?}", m.tau);
+    assert!(
+        rel_err(&ne, &m.tau, 1.0) < 1e-10,
+        "tau: NE {ne:?} vs Lagrange {:?}",
+        m.tau
+    );
     let b = mass_matrix_rnea(&chain, &q);
-    assert!(rel_err(&flat(&b), &flat(&m.mass_matrix), 1.0) < 1e-10, "B: NE vs Lagrange");
+    assert!(
+        rel_err(&flat(&b), &flat(&m.mass_matrix), 1.0) < 1e-10,
+        "B: NE vs Lagrange"
+    );
 }
 
 proptest! {
@@ -104,6 +127,26 @@ proptest! {
         let mut nf = Normalizer::new();
         for i in 0..robot.dof() {
             prop_assert!(nf.poly(d.tau[i] - ne[i]).is_zero(), "joint {}: {}", i, nf.normalize(d.tau[i] - ne[i]));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// The fast normal form (C and τ built from B's polynomials) equals the expansion of the DAG.
+    #[test]
+    fn normal_form_from_polynomials_equals_expansion(seed in any::<u64>(), symbolic in any::<bool>()) {
+        let robot = random_robot(seed, 3, symbolic);
+        let d = Dynamics::derive(&robot, Options::default());
+        let fast = d.normal_form(&robot);
+        let mut nf = Normalizer::new();
+        for i in 0..robot.dof() {
+            prop_assert_eq!(nf.normalize(d.tau[i]), fast.tau[i]);
+            for j in 0..robot.dof() {
+                prop_assert_eq!(nf.normalize(d.coriolis_matrix[i][j]), fast.coriolis_matrix[i][j]);
+                prop_assert_eq!(nf.normalize(d.mass_matrix[i][j]), fast.mass_matrix[i][j]);
+            }
         }
     }
 }

@@ -9,7 +9,11 @@ use denavit::output::{latex, text, Quantity};
 use support::{e, example, snapshot_settings};
 
 fn assert_equiv(got: denavit::expr::Expr, want: &str) {
-    assert!(equivalent(got, e(want)), "got {}, want {want}", normal_form(got));
+    assert!(
+        equivalent(got, e(want)),
+        "got {}, want {want}",
+        normal_form(got)
+    );
 }
 
 #[test]
@@ -22,7 +26,10 @@ fn inertia_matrix_is_the_seeds() {
     assert_equiv(d.mass_matrix[1][1], "m2*l2^2 + I2");
     // The printed normal form is the seed's, term for term.
     assert_eq!(normal_form(d.mass_matrix[1][1]).to_string(), "I2 + l2^2*m2");
-    assert_eq!(normal_form(d.mass_matrix[0][1]).to_string(), "l2*m2*cos(theta2)");
+    assert_eq!(
+        normal_form(d.mass_matrix[0][1]).to_string(),
+        "l2*m2*cos(theta2)"
+    );
 }
 
 #[test]
@@ -48,9 +55,15 @@ fn model_equations_of_exercise_1_2() {
     let (_, robot) = example("pr_arm");
     let d = Dynamics::derive(&robot, Options { coriolis: false });
     assert_equiv(d.tau[0], "(m1 + m2)*d1_dd + m2*l2*cos(theta2)*theta2_dd");
-    assert_equiv(d.tau[1], "m2*l2*cos(theta2)*d1_dd + (m2*l2^2 + I2)*theta2_dd - m2*g*l2*sin(theta2)");
+    assert_equiv(
+        d.tau[1],
+        "m2*l2*cos(theta2)*d1_dd + (m2*l2^2 + I2)*theta2_dd - m2*g*l2*sin(theta2)",
+    );
     let full = Dynamics::derive(&robot, Options::default());
-    assert_equiv(full.tau[0], "(m1 + m2)*d1_dd + m2*l2*cos(theta2)*theta2_dd - m2*l2*sin(theta2)*theta2_d^2");
+    assert_equiv(
+        full.tau[0],
+        "(m1 + m2)*d1_dd + m2*l2*cos(theta2)*theta2_dd - m2*l2*sin(theta2)*theta2_d^2",
+    );
 }
 
 #[test]
@@ -59,8 +72,11 @@ fn newton_euler_equals_lagrange_exactly() {
     for coriolis in [true, false] {
         let d = Dynamics::derive(&robot, Options { coriolis });
         let ne = Dynamics::tau_newton_euler(&robot, Options { coriolis });
-        for i in 0..2 {
-            assert!(equivalent(d.tau[i], ne[i]), "joint {i}, coriolis {coriolis}");
+        for (i, (lagrange, newton_euler)) in d.tau.iter().zip(&ne).enumerate() {
+            assert!(
+                equivalent(*lagrange, *newton_euler),
+                "joint {i}, coriolis {coriolis}"
+            );
         }
     }
 }
@@ -68,12 +84,18 @@ fn newton_euler_equals_lagrange_exactly() {
 #[test]
 fn snapshots_text_and_latex() {
     let (src, robot) = example("pr_arm");
-    let full = Dynamics::derive(&robot, Options::default()).normal_form();
-    let rigid = Dynamics::derive(&robot, Options { coriolis: false }).normal_form();
+    let full = Dynamics::derive(&robot, Options::default()).normal_form(&robot);
+    let rigid = Dynamics::derive(&robot, Options { coriolis: false }).normal_form(&robot);
     snapshot_settings("seed", &src).bind(|| {
         insta::assert_snapshot!("pr_arm__text", text(&robot, &full, &Quantity::ALL));
         insta::assert_snapshot!("pr_arm__latex", latex(&robot, &full, &Quantity::ALL));
-        insta::assert_snapshot!("pr_arm__no_coriolis_text", text(&robot, &rigid, &Quantity::ALL));
-        insta::assert_snapshot!("pr_arm__no_coriolis_latex", latex(&robot, &rigid, &Quantity::ALL));
+        insta::assert_snapshot!(
+            "pr_arm__no_coriolis_text",
+            text(&robot, &rigid, &Quantity::ALL)
+        );
+        insta::assert_snapshot!(
+            "pr_arm__no_coriolis_latex",
+            latex(&robot, &rigid, &Quantity::ALL)
+        );
     });
 }

@@ -10,7 +10,10 @@ pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
     match only {
         None => Ok(Quantity::ALL.to_vec()),
         Some(list) => {
-            let mut qs = list.iter().map(|s| Quantity::parse(s)).collect::<Result<Vec<_>, _>>()?;
+            let mut qs = list
+                .iter()
+                .map(|s| Quantity::parse(s))
+                .collect::<Result<Vec<_>, _>>()?;
             qs.sort();
             qs.dedup();
             Ok(qs)
@@ -18,11 +21,23 @@ pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
     }
 }
 
-pub fn run(path: &Path, format: Format, only: Option<&[String]>, no_coriolis: bool, p: Parameters) -> Result<String, String> {
+pub fn run(
+    path: &Path,
+    format: Format,
+    only: Option<&[String]>,
+    no_coriolis: bool,
+    p: Parameters,
+) -> Result<String, String> {
     check_parameters(p)?;
     let only = selection(only)?;
     let robot = load_file(path).map_err(|e| e.to_string())?;
-    let d = Dynamics::derive(&robot, Options { coriolis: !no_coriolis }).normal_form();
+    let d = Dynamics::derive(
+        &robot,
+        Options {
+            coriolis: !no_coriolis,
+        },
+    )
+    .normal_form(&robot);
     Ok(match format {
         Format::Text => text(&robot, &d, &only),
         Format::Latex => latex(&robot, &d, &only),

@@ -7,7 +7,11 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "denavit", version, about = "Exact symbolic robot dynamics from Denavit-Hartenberg tables")]
+#[command(
+    name = "denavit",
+    version,
+    about = "Exact symbolic robot dynamics from Denavit-Hartenberg tables"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -70,19 +74,39 @@ pub enum Command {
 /// Runs the program; returns the text for stdout or an error message.
 pub fn run(cli: Cli) -> Result<String, String> {
     match cli.command {
-        Command::Derive { robot, format, only, no_coriolis, parameters } => {
-            derive::run(&robot, format, only.as_deref(), no_coriolis, parameters)
-        }
-        Command::Eval { robot, q, qd, qdd, set, no_coriolis, parameters } => {
-            eval::run(&robot, &q, qd.as_deref(), qdd.as_deref(), &set, no_coriolis, parameters)
-        }
+        Command::Derive {
+            robot,
+            format,
+            only,
+            no_coriolis,
+            parameters,
+        } => derive::run(&robot, format, only.as_deref(), no_coriolis, parameters),
+        Command::Eval {
+            robot,
+            q,
+            qd,
+            qdd,
+            set,
+            no_coriolis,
+            parameters,
+        } => eval::run(
+            &robot,
+            &q,
+            qd.as_deref(),
+            qdd.as_deref(),
+            &set,
+            no_coriolis,
+            parameters,
+        ),
     }
 }
 
 fn check_parameters(p: Parameters) -> Result<(), String> {
     match p {
         Parameters::File => Ok(()),
-        Parameters::Standard => Err("--parameters standard comes with the regressor and is not available yet".into()),
+        Parameters::Standard => {
+            Err("--parameters standard comes with the regressor and is not available yet".into())
+        }
     }
 }
 
@@ -93,7 +117,11 @@ pub fn main() -> std::process::ExitCode {
         Ok(out) => {
             use std::io::Write;
             let mut stdout = std::io::stdout().lock();
-            if stdout.write_all(out.as_bytes()).and_then(|_| stdout.flush()).is_err() {
+            if stdout
+                .write_all(out.as_bytes())
+                .and_then(|_| stdout.flush())
+                .is_err()
+            {
                 return std::process::ExitCode::from(1);
             }
             std::process::ExitCode::SUCCESS

@@ -69,7 +69,9 @@ pub fn coriolis_matrix(b: &[Vec<Expr>], q: &[Symbol], qd: &[Symbol]) -> Vec<Vec<
         .iter()
         .map(|qk| {
             let mut dk = Derivative::new(*qk);
-            b.iter().map(|row| row.iter().map(|e| dk.of(*e)).collect()).collect()
+            b.iter()
+                .map(|row| row.iter().map(|e| dk.of(*e)).collect())
+                .collect()
         })
         .collect();
     let half = Rational::new(1, 2);
@@ -100,7 +102,14 @@ pub fn mass_matrix_derivative(b: &[Vec<Expr>], q: &[Symbol], qd: &[Symbol]) -> V
     b.iter()
         .map(|row| {
             row.iter()
-                .map(|e| Expr::add_all(ders.iter_mut().zip(qd).map(|(d, v)| d.of(*e) * Expr::symbol(*v)).collect::<Vec<_>>()))
+                .map(|e| {
+                    Expr::add_all(
+                        ders.iter_mut()
+                            .zip(qd)
+                            .map(|(d, v)| d.of(*e) * Expr::symbol(*v))
+                            .collect::<Vec<_>>(),
+                    )
+                })
                 .collect()
         })
         .collect()

@@ -6,10 +6,11 @@
 pub mod lagrange;
 pub mod newton_euler;
 
-use crate::expr::{Evaluator, Expr, Normalizer, Symbol, Unbound};
+use crate::expr::{Evaluator, Expr, Normalizer, Poly, Rational, Symbol, Unbound};
 use crate::kinematics::forward_kinematics;
 use crate::model::Robot;
 pub use newton_euler::{inverse_dynamics, mass_matrix_rnea, Terms};
+use std::rc::Rc;
 
 /// What to derive.
 #[derive(Clone, Copy, Debug)]
@@ -72,15 +73,29 @@ impl Dynamics {
                 Expr::add_all(t)
             })
             .collect();
-        Dynamics { dof: n, mass_matrix: b, coriolis_matrix: c, gravity: g, friction, tau, options }
+        Dynamics {
+            dof: n,
+            mass_matrix: b,
+            coriolis_matrix: c,
+            gravity: g,
+            friction,
+            tau,
+            options,
+        }
     }
 
     /// τ by the recursive Newton–Euler algorithm on the symbolic chain.
     pub fn tau_newton_euler(robot: &Robot, options: Options) -> Vec<Expr> {
         let chain = robot.chain();
-        let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+        let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {
+            v.into_iter().map(Expr::symbol).collect()
+        };
         let (q, qdd) = (sym(robot.q()), sym(robot.qdd()));
-        let qd = if options.coriolis { sym(robot.qd()) } else { vec![Expr::zero(); robot.dof()] };
+        let qd = if options.coriolis {
+            sym(robot.qd())
+        } else {
+            vec![Expr::zero(); robot.dof()]
+        };
         let mut tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
         if !options.coriolis {
             // Friction depends on q̇ even when the Coriolis terms are dropped.
@@ -94,21 +109,79 @@ impl Dynamics {
     }
 
     /// Every entry expanded into the polynomial normal form (sin² + cos² = 1 applied).
-    pub fn normal_form(&self) -> Dynamics {
+    ///
+    /// B and g are expanded; C and τ are then built from B's normal form (Christoffel symbols
+    /// by differentiating the polynomials), which avoids expanding the products twice.
+    pub fn normal_form(&self, robot: &Robot) -> Dynamics {
+        let n = self.dof;
         let mut nf = Normalizer::new();
-        let mut mat = |m: &Vec<Vec<Expr>>| -> Vec<Vec<Expr>> {
-            m.iter().map(|r| r.iter().map(|e| nf.normalize(*e)).collect()).collect()
+        let b: Vec<Vec<Rc<Poly>>> = self
+            .mass_matrix
+            .iter()
+            .map(|r| r.iter().map(|e| nf.poly(*e)).collect())
+            .collect();
+        let g: Vec<Rc<Poly>> = self.gravity.iter().map(|e| nf.poly(*e)).collect();
+        let friction: Vec<Rc<Poly>> = self.friction.iter().map(|e| nf.poly(*e)).collect();
+        let var = |s: Symbol, nf: &mut Normalizer| nf.poly(Expr::symbol(s));
+        let qd: Vec<Rc<Poly>> = robot.qd().into_iter().map(|s| var(s, &mut nf)).collect();
+        let qdd: Vec<Rc<Poly>> = robot.qdd().into_iter().map(|s| var(s, &mut nf)).collect();
+        let c: Vec<Vec<Poly>> = if self.options.coriolis {
+            // d[k][i][j] = ∂b_ij/∂q_k, symmetric in i, j.
+            let d: Vec<Vec<Vec<Poly>>> = robot
+                .q()
+                .into_iter()
+                .map(|qk| {
+                    (0..n)
+                        .map(|i| {
+                            (0..n)
+                                .map(|j| nf.diff(&b[i.min(j)][i.max(j)], qk))
+                                .collect()
+                        })
+                        .collect()
+                })
+                .collect();
+            let half = Rational::new(1, 2);
+            (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| {
+                            let mut acc = Poly::zero();
+                            for k in 0..n {
+                                let gamma = d[k][i][j].add(&d[j][i][k]).sub(&d[i][j][k]);
+                                acc = acc.add(&gamma.mul(&qd[k]).scale(&half));
+                            }
+                            acc
+                        })
+                        .collect()
+                })
+                .collect()
+        } else {
+            vec![vec![Poly::zero(); n]; n]
         };
-        let b = mat(&self.mass_matrix);
-        let c = mat(&self.coriolis_matrix);
-        let mut vecn = |v: &Vec<Expr>| -> Vec<Expr> { v.iter().map(|e| nf.normalize(*e)).collect() };
+        let tau: Vec<Expr> = (0..n)
+            .map(|i| {
+                let mut acc = g[i].add(&friction[i]);
+                for j in 0..n {
+                    acc = acc.add(&b[i][j].mul(&qdd[j])).add(&c[i][j].mul(&qd[j]));
+                }
+                acc.to_expr()
+            })
+            .collect();
+        let exprs = |m: &[Vec<Poly>]| -> Vec<Vec<Expr>> {
+            m.iter()
+                .map(|r| r.iter().map(Poly::to_expr).collect())
+                .collect()
+        };
         Dynamics {
-            dof: self.dof,
-            mass_matrix: b,
-            coriolis_matrix: c,
-            gravity: vecn(&self.gravity),
-            friction: vecn(&self.friction),
-            tau: vecn(&self.tau),
+            dof: n,
+            mass_matrix: b
+                .iter()
+                .map(|r| r.iter().map(|p| p.to_expr()).collect())
+                .collect(),
+            coriolis_matrix: exprs(&c),
+            gravity: g.iter().map(|p| p.to_expr()).collect(),
+            friction: friction.iter().map(|p| p.to_expr()).collect(),
+            tau,
             options: self.options,
         }
     }
@@ -128,13 +201,28 @@ impl Dynamics {
     pub fn eval(&self, values: &[(Symbol, f64)]) -> Result<NumericModel, Unbound> {
         let mut ev = Evaluator::new(values.iter().copied());
         let mat = |m: &Vec<Vec<Expr>>, ev: &mut Evaluator| -> Result<Vec<Vec<f64>>, Unbound> {
-            m.iter().map(|r| r.iter().map(|e| ev.eval(*e)).collect()).collect()
+            m.iter()
+                .map(|r| r.iter().map(|e| ev.eval(*e)).collect())
+                .collect()
         };
         let mass_matrix = mat(&self.mass_matrix, &mut ev)?;
         let coriolis_matrix = mat(&self.coriolis_matrix, &mut ev)?;
-        let gravity = self.gravity.iter().map(|e| ev.eval(*e)).collect::<Result<_, _>>()?;
-        let tau = self.tau.iter().map(|e| ev.eval(*e)).collect::<Result<_, _>>()?;
-        Ok(NumericModel { mass_matrix, coriolis_matrix, gravity, tau })
+        let gravity = self
+            .gravity
+            .iter()
+            .map(|e| ev.eval(*e))
+            .collect::<Result<_, _>>()?;
+        let tau = self
+            .tau
+            .iter()
+            .map(|e| ev.eval(*e))
+            .collect::<Result<_, _>>()?;
+        Ok(NumericModel {
+            mass_matrix,
+            coriolis_matrix,
+            gravity,
+            tau,
+        })
     }
 }
 

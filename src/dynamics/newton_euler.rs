@@ -23,8 +23,14 @@ pub struct Terms {
 }
 
 impl Terms {
-    pub const ALL: Terms = Terms { gravity: true, drives: true };
-    pub const RIGID: Terms = Terms { gravity: true, drives: false };
+    pub const ALL: Terms = Terms {
+        gravity: true,
+        drives: true,
+    };
+    pub const RIGID: Terms = Terms {
+        gravity: true,
+        drives: false,
+    };
 }
 
 #[derive(Clone)]
@@ -42,17 +48,35 @@ fn ez<S: Scalar>(k: &S) -> V3<S> {
 fn through_fixed<S: Scalar>(t: &Transform<S>, m: &Motion<S>) -> Motion<S> {
     let p = &t.pos;
     let a = add3(&add3(&m.a, &cross(&m.dw, p)), &cross(&m.w, &cross(&m.w, p)));
-    Motion { w: mat_t_vec(&t.rot, &m.w), dw: mat_t_vec(&t.rot, &m.dw), a: mat_t_vec(&t.rot, &a) }
+    Motion {
+        w: mat_t_vec(&t.rot, &m.w),
+        dw: mat_t_vec(&t.rot, &m.dw),
+        a: mat_t_vec(&t.rot, &a),
+    }
 }
 
 /// Through the joint motion at the frame origin.
-fn through_joint<S: Scalar>(kind: JointType, motion: &Transform<S>, m: &Motion<S>, q: &S, qd: &S, qdd: &S) -> Motion<S> {
+fn through_joint<S: Scalar>(
+    kind: JointType,
+    motion: &Transform<S>,
+    m: &Motion<S>,
+    q: &S,
+    qd: &S,
+    qdd: &S,
+) -> Motion<S> {
     match kind {
         JointType::Revolute => {
             let w0 = mat_t_vec(&motion.rot, &m.w);
             let w = add3(&w0, &ez(qd));
-            let dw = add3(&add3(&mat_t_vec(&motion.rot, &m.dw), &ez(qdd)), &cross(&w0, &ez(qd)));
-            Motion { w, dw, a: mat_t_vec(&motion.rot, &m.a) }
+            let dw = add3(
+                &add3(&mat_t_vec(&motion.rot, &m.dw), &ez(qdd)),
+                &cross(&w0, &ez(qd)),
+            );
+            Motion {
+                w,
+                dw,
+                a: mat_t_vec(&motion.rot, &m.a),
+            }
         }
         JointType::Prismatic => {
             let d = ez(q);
@@ -66,7 +90,11 @@ fn through_joint<S: Scalar>(kind: JointType, motion: &Transform<S>, m: &Motion<S
             .into_iter()
             .reduce(|x, y| add3(&x, &y))
             .expect("five terms");
-            Motion { w: m.w.clone(), dw: m.dw.clone(), a }
+            Motion {
+                w: m.w.clone(),
+                dw: m.dw.clone(),
+                a,
+            }
         }
     }
 }
@@ -79,12 +107,22 @@ fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>) -> (V3<S>,
 }
 
 /// τ = B(q)q̈ + C(q,q̇)q̇ + g(q) (+ friction and rotor terms when `terms.drives`).
-pub fn inverse_dynamics<S: Scalar>(chain: &Chain<S>, q: &[S], qd: &[S], qdd: &[S], terms: Terms) -> Vec<S> {
+pub fn inverse_dynamics<S: Scalar>(
+    chain: &Chain<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    terms: Terms,
+) -> Vec<S> {
     let n = chain.joints.len();
     let mut m = Motion {
         w: zero3(),
         dw: zero3(),
-        a: if terms.gravity { chain.gravity.clone().map(|g| -g) } else { zero3() },
+        a: if terms.gravity {
+            chain.gravity.clone().map(|g| -g)
+        } else {
+            zero3()
+        },
     };
     let mut motions = Vec::with_capacity(n);
     let mut wrench = Vec::with_capacity(n);
@@ -96,7 +134,10 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain<S>, q: &[S], qd: &[S], qdd: &[S
         let c = &j.com;
         let ac = add3(&add3(&m.a, &cross(&m.dw, c)), &cross(&m.w, &cross(&m.w, c)));
         let f = scale3(&j.mass, &ac);
-        let nc = add3(&mat_vec(&j.inertia, &m.dw), &cross(&m.w, &mat_vec(&j.inertia, &m.w)));
+        let nc = add3(
+            &mat_vec(&j.inertia, &m.dw),
+            &cross(&m.w, &mat_vec(&j.inertia, &m.w)),
+        );
         wrench.push((f.clone(), add3(&nc, &cross(c, &f))));
         motions.push(mj);
     }
@@ -139,8 +180,19 @@ pub fn mass_matrix_rnea<S: Scalar>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
         .map(|j| {
             let mut e = zero.clone();
             e[j] = S::one();
-            inverse_dynamics(chain, q, &zero, &e, Terms { gravity: false, drives: true })
+            inverse_dynamics(
+                chain,
+                q,
+                &zero,
+                &e,
+                Terms {
+                    gravity: false,
+                    drives: true,
+                },
+            )
         })
         .collect();
-    (0..n).map(|i| (0..n).map(|j| cols[j][i].clone()).collect()).collect()
+    (0..n)
+        .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
+        .collect()
 }

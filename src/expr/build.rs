@@ -172,7 +172,12 @@ impl Expr {
     }
 }
 
-fn push_term(e: Expr, scale: &Rational, constant: &mut Rational, terms: &mut Vec<(Expr, Rational)>) {
+fn push_term(
+    e: Expr,
+    scale: &Rational,
+    constant: &mut Rational,
+    terms: &mut Vec<(Expr, Rational)>,
+) {
     match &*e.node() {
         Node::Num(r) => *constant = constant.add(&scale.mul(r)),
         Node::Add(c, ts) => {
@@ -181,7 +186,9 @@ fn push_term(e: Expr, scale: &Rational, constant: &mut Rational, terms: &mut Vec
                 terms.push((*t, scale.mul(k)));
             }
         }
-        Node::Mul(c, fs) if !c.is_one() => terms.push((mul_canonical(Rational::ONE, fs.to_vec()), scale.mul(c))),
+        Node::Mul(c, fs) if !c.is_one() => {
+            terms.push((mul_canonical(Rational::ONE, fs.to_vec()), scale.mul(c)))
+        }
         _ => terms.push((e, scale.clone())),
     }
 }
@@ -295,11 +302,19 @@ fn split_pi(x: Expr) -> (Expr, Rational) {
         return (Expr::zero(), Rational::ONE);
     }
     match &*x.node() {
-        Node::Mul(c, fs) if fs.len() == 1 && fs[0].0 == pi && fs[0].1.is_one() => (Expr::zero(), c.clone()),
+        Node::Mul(c, fs) if fs.len() == 1 && fs[0].0 == pi && fs[0].1.is_one() => {
+            (Expr::zero(), c.clone())
+        }
         Node::Add(c, ts) => match ts.iter().find(|(t, _)| *t == pi) {
             Some((_, k)) => {
-                let rest = ts.iter().filter(|(t, _)| *t != pi).map(|(t, k)| (*t, k.clone()));
-                (Expr::linear(rest.chain([(Expr::num(c.clone()), Rational::ONE)])), k.clone())
+                let rest = ts
+                    .iter()
+                    .filter(|(t, _)| *t != pi)
+                    .map(|(t, k)| (*t, k.clone()));
+                (
+                    Expr::linear(rest.chain([(Expr::num(c.clone()), Rational::ONE)])),
+                    k.clone(),
+                )
             }
             None => (x, Rational::ZERO),
         },
@@ -313,7 +328,11 @@ fn trig(f: Func, x: Expr) -> Expr {
     let two_k = k.mul(&Rational::int(2));
     let m = two_k.floor();
     let frac = k.sub(&m.mul(&Rational::new(1, 2)));
-    let rest = if frac.is_zero() { rest } else { rest + Expr::pi().scale(&frac) };
+    let rest = if frac.is_zero() {
+        rest
+    } else {
+        rest + Expr::pi().scale(&frac)
+    };
     let quarter = m.as_i64().map(|q| q.rem_euclid(4)).unwrap_or(0);
     // sin(y + qπ/2) and cos(y + qπ/2) as ±sin(y) or ±cos(y).
     let (g, negate) = match (f, quarter) {
@@ -371,6 +390,8 @@ impl ops::Mul for Expr {
 }
 impl ops::Div for Expr {
     type Output = Expr;
+    // Division is multiplication by the inverse in the canonical form.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn div(self, o: Expr) -> Expr {
         self * o.recip()
     }
@@ -418,7 +439,10 @@ mod tests {
         assert_eq!(x + x, Expr::int(2) * x);
         assert_eq!((x + y) - y, x);
         assert_eq!(x - x, Expr::zero());
-        assert_eq!((x + Expr::int(1)) + (y + Expr::int(2)), Expr::add_all([y, x, Expr::int(3)]));
+        assert_eq!(
+            (x + Expr::int(1)) + (y + Expr::int(2)),
+            Expr::add_all([y, x, Expr::int(3)])
+        );
     }
 
     #[test]
@@ -427,7 +451,10 @@ mod tests {
         assert_eq!(x * y, y * x);
         assert_eq!(x * x, x.powi(2));
         assert_eq!(x * x.recip(), Expr::one());
-        assert_eq!((Expr::int(2) * x) * (Expr::int(3) * y), Expr::int(6) * (x * y));
+        assert_eq!(
+            (Expr::int(2) * x) * (Expr::int(3) * y),
+            Expr::int(6) * (x * y)
+        );
         assert_eq!(Expr::int(2).sqrt() * Expr::int(2).sqrt(), Expr::int(2));
         assert_eq!((x * y).powi(2), x.powi(2) * y.powi(2));
     }

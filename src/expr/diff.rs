@@ -12,7 +12,10 @@ pub struct Derivative {
 
 impl Derivative {
     pub fn new(var: Symbol) -> Self {
-        Derivative { var, memo: FxHashMap::default() }
+        Derivative {
+            var,
+            memo: FxHashMap::default(),
+        }
     }
 
     pub fn of(&mut self, e: Expr) -> Expr {
@@ -22,7 +25,11 @@ impl Derivative {
         let d = match &*e.node() {
             Node::Num(_) => Expr::zero(),
             Node::Sym(s) => Expr::int(i64::from(*s == self.var)),
-            Node::Add(_, ts) => Expr::linear(ts.iter().map(|(t, k)| (self.of(*t), k.clone())).collect::<Vec<_>>()),
+            Node::Add(_, ts) => Expr::linear(
+                ts.iter()
+                    .map(|(t, k)| (self.of(*t), k.clone()))
+                    .collect::<Vec<_>>(),
+            ),
             Node::Mul(_, fs) => {
                 // d(c·Π bᵢ^kᵢ) = Σ kᵢ · e · bᵢ⁻¹ · dbᵢ; the canonical Mul folds bᵢ^(kᵢ-1).
                 let mut parts = Vec::new();
@@ -76,7 +83,10 @@ mod tests {
     #[test]
     fn rules() {
         assert_eq!(d("x^3 + 2*x*y", "x"), "3*x^2 + 2*y");
-        assert_eq!(d("sin(x)*cos(x)", "x"), parse("cos(x)^2 - sin(x)^2").unwrap().to_string());
+        assert_eq!(
+            d("sin(x)*cos(x)", "x"),
+            parse("cos(x)^2 - sin(x)^2").unwrap().to_string()
+        );
         assert_eq!(d("sqrt(x)", "x"), "1/(2*sqrt(x))");
         assert_eq!(d("atan(x)", "x"), "1/(x^2 + 1)");
         assert_eq!(d("sign(x)", "x"), "0");

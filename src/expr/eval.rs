@@ -18,7 +18,10 @@ impl Evaluator {
     pub fn new(values: impl IntoIterator<Item = (Symbol, f64)>) -> Self {
         let mut values: FxHashMap<Symbol, f64> = values.into_iter().collect();
         values.insert(Symbol::new("pi"), std::f64::consts::PI);
-        Evaluator { values, memo: FxHashMap::default() }
+        Evaluator {
+            values,
+            memo: FxHashMap::default(),
+        }
     }
 
     pub fn eval(&mut self, e: Expr) -> Result<f64, Unbound> {
@@ -27,7 +30,10 @@ impl Evaluator {
         }
         let v = match &*e.node() {
             Node::Num(r) => r.to_f64(),
-            Node::Sym(s) => *self.values.get(s).ok_or_else(|| Unbound(s.name().to_string()))?,
+            Node::Sym(s) => *self
+                .values
+                .get(s)
+                .ok_or_else(|| Unbound(s.name().to_string()))?,
             Node::Add(c, ts) => {
                 let mut acc = c.to_f64();
                 for (t, k) in ts.iter() {
@@ -40,7 +46,9 @@ impl Evaluator {
                 for (b, k) in fs.iter() {
                     let x = self.eval(*b)?;
                     acc *= match k.as_i64() {
-                        Some(n) if (i32::MIN as i64..=i32::MAX as i64).contains(&n) => x.powi(n as i32),
+                        Some(n) if (i32::MIN as i64..=i32::MAX as i64).contains(&n) => {
+                            x.powi(n as i32)
+                        }
                         _ => x.powf(k.to_f64()),
                     };
                 }
@@ -109,7 +117,10 @@ mod tests {
         assert!((ev.eval(e).unwrap() - want).abs() < 1e-12);
         let mut ev = Evaluator::new([]);
         assert_eq!(ev.eval(e).unwrap_err(), Unbound("x".into()));
-        let names: Vec<_> = free_symbols([e]).iter().map(|s| s.name().to_string()).collect();
+        let names: Vec<_> = free_symbols([e])
+            .iter()
+            .map(|s| s.name().to_string())
+            .collect();
         assert_eq!(names, ["x", "y"]);
     }
 }

@@ -30,14 +30,19 @@ struct Lexer<'a> {
 
 impl<'a> Lexer<'a> {
     fn run(src: &'a str) -> Result<Vec<(Tok, usize)>, ParseError> {
-        let mut lx = Lexer { src, toks: Vec::new() };
+        let mut lx = Lexer {
+            src,
+            toks: Vec::new(),
+        };
         let b = src.as_bytes();
         let mut i = 0;
         while i < b.len() {
             let c = b[i] as char;
             if c.is_ascii_whitespace() {
                 i += 1;
-            } else if c.is_ascii_digit() || (c == '.' && b.get(i + 1).is_some_and(|d| d.is_ascii_digit())) {
+            } else if c.is_ascii_digit()
+                || (c == '.' && b.get(i + 1).is_some_and(|d| d.is_ascii_digit()))
+            {
                 let start = i;
                 while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
                     i += 1;
@@ -55,15 +60,18 @@ impl<'a> Lexer<'a> {
                     }
                 }
                 let text = &lx.src[start..i];
-                let r = Rational::parse_decimal(text)
-                    .ok_or_else(|| ParseError { offset: start, message: format!("malformed number `{text}`") })?;
+                let r = Rational::parse_decimal(text).ok_or_else(|| ParseError {
+                    offset: start,
+                    message: format!("malformed number `{text}`"),
+                })?;
                 lx.toks.push((Tok::Num(r), start));
             } else if c.is_ascii_alphabetic() || c == '_' {
                 let start = i;
                 while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
                     i += 1;
                 }
-                lx.toks.push((Tok::Ident(lx.src[start..i].to_string()), start));
+                lx.toks
+                    .push((Tok::Ident(lx.src[start..i].to_string()), start));
             } else if c == '*' && b.get(i + 1) == Some(&b'*') {
                 lx.toks.push((Tok::Pow, i));
                 i += 2;
@@ -75,7 +83,10 @@ impl<'a> Lexer<'a> {
                 i += 1;
             } else {
                 let ch = src[i..].chars().next().unwrap_or(c);
-                return Err(ParseError { offset: i, message: format!("unexpected character `{ch}`") });
+                return Err(ParseError {
+                    offset: i,
+                    message: format!("unexpected character `{ch}`"),
+                });
             }
         }
         lx.toks.push((Tok::End, src.len()));
@@ -96,7 +107,10 @@ pub fn parse(src: &str) -> Result<Expr, ParseError> {
     let toks = Lexer::run(src)?;
     let mut p = Parser { toks, pos: 0 };
     if p.peek() == &Tok::End {
-        return Err(ParseError { offset: 0, message: "empty expression".into() });
+        return Err(ParseError {
+            offset: 0,
+            message: "empty expression".into(),
+        });
     }
     let e = p.expr()?;
     match p.peek() {
@@ -127,7 +141,10 @@ impl Parser {
             Tok::Op(c) => format!("`{c}`"),
             Tok::Pow => "`^`".to_string(),
         };
-        ParseError { offset: self.offset(), message: format!("{what}: found {found}") }
+        ParseError {
+            offset: self.offset(),
+            message: format!("{what}: found {found}"),
+        }
     }
     fn expect(&mut self, c: char) -> Result<(), ParseError> {
         if self.peek() == &Tok::Op(c) {
@@ -144,11 +161,11 @@ impl Parser {
             match self.peek() {
                 Tok::Op('+') => {
                     self.bump();
-                    acc = acc + self.term()?;
+                    acc += self.term()?;
                 }
                 Tok::Op('-') => {
                     self.bump();
-                    acc = acc - self.term()?;
+                    acc -= self.term()?;
                 }
                 _ => return Ok(acc),
             }
@@ -161,14 +178,17 @@ impl Parser {
             match self.peek() {
                 Tok::Op('*') => {
                     self.bump();
-                    acc = acc * self.unary()?;
+                    acc *= self.unary()?;
                 }
                 Tok::Op('/') => {
                     self.bump();
                     let at = self.offset();
                     let d = self.unary()?;
                     if d.is_zero() {
-                        return Err(ParseError { offset: at, message: "division by zero".into() });
+                        return Err(ParseError {
+                            offset: at,
+                            message: "division by zero".into(),
+                        });
                     }
                     acc = acc / d;
                 }
@@ -200,16 +220,23 @@ impl Parser {
         let at = self.offset();
         let exp = self.unary()?;
         match exp.as_num() {
-            Some(r) if r.abs() > Rational::int(MAX_EXPONENT) => {
-                Err(ParseError { offset: at, message: format!("exponent too large (at most {MAX_EXPONENT})") })
-            }
+            Some(r) if r.abs() > Rational::int(MAX_EXPONENT) => Err(ParseError {
+                offset: at,
+                message: format!("exponent too large (at most {MAX_EXPONENT})"),
+            }),
             Some(r) => {
                 if base.is_zero() && r.is_negative() {
-                    return Err(ParseError { offset: at, message: "division by zero".into() });
+                    return Err(ParseError {
+                        offset: at,
+                        message: "division by zero".into(),
+                    });
                 }
                 Ok(base.pow(r))
             }
-            None => Err(ParseError { offset: at, message: "an exponent must be a number".into() }),
+            None => Err(ParseError {
+                offset: at,
+                message: "an exponent must be a number".into(),
+            }),
         }
     }
 
@@ -224,7 +251,11 @@ impl Parser {
             }
             Tok::Ident(name) => {
                 if self.peek() != &Tok::Op('(') {
-                    return Ok(if name == "pi" { Expr::pi() } else { Expr::sym(&name) });
+                    return Ok(if name == "pi" {
+                        Expr::pi()
+                    } else {
+                        Expr::sym(&name)
+                    });
                 }
                 self.bump();
                 let mut args = vec![self.expr()?];
@@ -236,15 +267,24 @@ impl Parser {
                 if name == "sqrt" {
                     return match args.len() {
                         1 => Ok(args[0].sqrt()),
-                        n => Err(ParseError { offset: at, message: format!("sqrt takes 1 argument, got {n}") }),
+                        n => Err(ParseError {
+                            offset: at,
+                            message: format!("sqrt takes 1 argument, got {n}"),
+                        }),
                     };
                 }
-                let f = Func::from_name(&name)
-                    .ok_or_else(|| ParseError { offset: at, message: format!("unknown function `{name}`") })?;
+                let f = Func::from_name(&name).ok_or_else(|| ParseError {
+                    offset: at,
+                    message: format!("unknown function `{name}`"),
+                })?;
                 if args.len() != f.arity() {
                     return Err(ParseError {
                         offset: at,
-                        message: format!("{name} takes {} argument(s), got {}", f.arity(), args.len()),
+                        message: format!(
+                            "{name} takes {} argument(s), got {}",
+                            f.arity(),
+                            args.len()
+                        ),
                     });
                 }
                 Ok(Expr::apply(f, &args))
@@ -263,7 +303,14 @@ mod tests {
 
     #[test]
     fn round_trips_printed_text() {
-        for s in ["l2*m2*cos(theta2)", "I2 + l2^2*m2", "-g*l2*m2*sin(theta2)", "x/(2*y)", "atan2(y, x)", "sqrt(x)"] {
+        for s in [
+            "l2*m2*cos(theta2)",
+            "I2 + l2^2*m2",
+            "-g*l2*m2*sin(theta2)",
+            "x/(2*y)",
+            "atan2(y, x)",
+            "sqrt(x)",
+        ] {
             assert_eq!(parse(s).unwrap().to_string(), s);
         }
     }
@@ -284,12 +331,21 @@ mod tests {
         let e = parse("l2 + * 3").unwrap_err();
         assert_eq!(e.offset, 5);
         assert!(e.message.contains("expected a number"), "{e}");
-        assert_eq!(parse("foo(1)").unwrap_err().message, "unknown function `foo`");
+        assert_eq!(
+            parse("foo(1)").unwrap_err().message,
+            "unknown function `foo`"
+        );
         assert_eq!(parse("(x").unwrap_err().offset, 2);
-        assert_eq!(parse("x^y").unwrap_err().message, "an exponent must be a number");
+        assert_eq!(
+            parse("x^y").unwrap_err().message,
+            "an exponent must be a number"
+        );
         assert_eq!(parse("x $").unwrap_err().offset, 2);
         assert_eq!(parse("").unwrap_err().message, "empty expression");
         assert_eq!(parse("1/0").unwrap_err().message, "division by zero");
-        assert_eq!(parse("2^99999999").unwrap_err().message, "exponent too large (at most 1024)");
+        assert_eq!(
+            parse("2^99999999").unwrap_err().message,
+            "exponent too large (at most 1024)"
+        );
     }
 }

@@ -6,25 +6,28 @@
 //! sin² + cos² − 1, so two equal trigonometric polynomials have the same normal form: equality
 //! is exact and decidable. Atoms are numbered per thread; the printers never use those numbers.
 
-use super::node::{intern, Expr, Func, Node};
+use super::node::{intern, Expr, Func, Node, Symbol};
 use super::rational::Rational;
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::rc::Rc;
 
+/// A variable: an index into the atom table; sines carry `SIN`, and the cosine of the same
+/// argument is the next index, so the rewriting rule needs no table look-up.
 type Var = u32;
+const SIN: Var = 1 << 31;
 
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Kind {
-    Plain,
-    Sin(Var),
-    Cos,
+fn is_sin(v: Var) -> bool {
+    v & SIN != 0
+}
+
+fn cos_of(v: Var) -> Var {
+    (v & !SIN) + 1
 }
 
 #[derive(Default)]
 struct Atoms {
     exprs: Vec<Expr>,
-    kinds: Vec<Kind>,
     index: FxHashMap<Expr, Var>,
 }
 
@@ -40,7 +43,6 @@ fn plain_var(e: Expr) -> Var {
         }
         let v = a.exprs.len() as Var;
         a.exprs.push(e);
-        a.kinds.push(Kind::Plain);
         a.index.insert(e, v);
         v
     })
@@ -55,10 +57,9 @@ fn trig_vars(u: Expr) -> (Var, Var) {
         if let (Some(&vs), Some(&vc)) = (a.index.get(&s), a.index.get(&c)) {
             return (vs, vc);
         }
-        let vs = a.exprs.len() as Var;
-        let vc = vs + 1;
+        let base = a.exprs.len() as Var;
+        let (vs, vc) = (base | SIN, base + 1);
         a.exprs.extend([s, c]);
-        a.kinds.extend([Kind::Sin(vc), Kind::Cos]);
         a.index.insert(s, vs);
         a.index.insert(c, vc);
         (vs, vc)
@@ -66,11 +67,7 @@ fn trig_vars(u: Expr) -> (Var, Var) {
 }
 
 fn var_expr(v: Var) -> Expr {
-    ATOMS.with(|a| a.borrow().exprs[v as usize])
-}
-
-fn kind(v: Var) -> Kind {
-    ATOMS.with(|a| a.borrow().kinds[v as usize])
+    ATOMS.with(|a| a.borrow().exprs[(v & !SIN) as usize])
 }
 
 /// A monomial: (variable, exponent) pairs sorted by variable, exponents non-zero.
@@ -109,10 +106,15 @@ impl Mono {
         Mono(out.into_boxed_slice())
     }
     fn needs_reduction(&self) -> bool {
-        self.0.iter().any(|&(v, e)| e >= 2 && matches!(kind(v), Kind::Sin(_)))
+        self.0.iter().any(|&(v, e)| e >= 2 && is_sin(v))
     }
     fn to_expr(&self) -> Expr {
-        Expr::mul_all(self.0.iter().map(|&(v, e)| var_expr(v).powi(e as i64)).collect::<Vec<_>>())
+        Expr::mul_all(
+            self.0
+                .iter()
+                .map(|&(v, e)| var_expr(v).powi(e as i64))
+                .collect::<Vec<_>>(),
+        )
     }
 }
 
@@ -130,11 +132,15 @@ impl Poly {
         if r.is_zero() {
             Poly::zero()
         } else {
-            Poly { terms: vec![(Mono::one(), r)] }
+            Poly {
+                terms: vec![(Mono::one(), r)],
+            }
         }
     }
     fn var(v: Var) -> Poly {
-        Poly { terms: vec![(Mono::var(v, 1), Rational::ONE)] }
+        Poly {
+            terms: vec![(Mono::var(v, 1), Rational::ONE)],
+        }
     }
     pub fn is_zero(&self) -> bool {
         self.terms.is_empty()
@@ -204,12 +210,34 @@ impl Poly {
         if k.is_zero() {
             return Poly::zero();
         }
-        Poly { terms: self.terms.iter().map(|(m, c)| (m.clone(), c.mul(k))).collect() }
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, c)| (m.clone(), c.mul(k)))
+                .collect(),
+        }
     }
 
     pub fn mul(&self, o: &Poly) -> Poly {
         if self.is_zero() || o.is_zero() {
             return Poly::zero();
+        }
+        if let [(m, c)] = o.terms.as_slice() {
+            if m.0.is_empty() {
+                return self.scale(c);
+            }
+            if self.terms.len() > 1 && !m.0.iter().any(|&(v, _)| is_sin(v)) {
+                // A monomial free of sines needs no rewriting and maps distinct terms to
+                // distinct terms: only the order has to be restored.
+                let mut terms: Vec<_> = self
+                    .terms
+                    .iter()
+                    .map(|(a, x)| (a.mul(m), x.mul(c)))
+                    .collect();
+                terms.sort_by(|a, b| a.0.cmp(&b.0));
+                return Poly { terms };
+            }
         }
         let mut acc: FxHashMap<Mono, Rational> = FxHashMap::default();
         acc.reserve(self.terms.len() * o.terms.len());
@@ -247,7 +275,12 @@ impl Poly {
 
     /// The polynomial as a canonical expression (a sum of products of atoms).
     pub fn to_expr(&self) -> Expr {
-        Expr::linear(self.terms.iter().map(|(m, c)| (m.to_expr(), c.clone())).collect::<Vec<_>>())
+        Expr::linear(
+            self.terms
+                .iter()
+                .map(|(m, c)| (m.to_expr(), c.clone()))
+                .collect::<Vec<_>>(),
+        )
     }
 
     /// The terms as (monomial expression, coefficient) pairs.
@@ -269,14 +302,19 @@ fn accumulate(acc: &mut FxHashMap<Mono, Rational>, m: Mono, c: Rational) {
 fn reduce(m: &Mono) -> Vec<(Mono, Rational)> {
     let mut result = vec![(Mono::one(), Rational::ONE)];
     for &(v, e) in m.0.iter() {
-        let factor: Vec<(Mono, Rational)> = match kind(v) {
-            Kind::Sin(c) if e >= 2 => {
+        let factor: Vec<(Mono, Rational)> = match is_sin(v) {
+            true if e >= 2 => {
+                let c = cos_of(v);
                 let (half, odd) = (e / 2, e % 2);
                 // (1 - c²)^half = Σ_k binom(half, k) (-1)^k c^(2k)
                 let mut terms = Vec::new();
                 let mut binom = Rational::ONE;
                 for k in 0..=half {
-                    let sign = if k % 2 == 0 { binom.clone() } else { binom.neg() };
+                    let sign = if k % 2 == 0 {
+                        binom.clone()
+                    } else {
+                        binom.neg()
+                    };
                     let mut pairs = Vec::new();
                     if odd == 1 {
                         pairs.push((v, 1));
@@ -307,6 +345,8 @@ fn reduce(m: &Mono) -> Vec<(Mono, Rational)> {
 #[derive(Default)]
 pub struct Normalizer {
     memo: FxHashMap<Expr, Rc<Poly>>,
+    /// ∂(atom)/∂x in normal form.
+    atom_derivatives: FxHashMap<(Var, Symbol), Rc<Poly>>,
 }
 
 impl Normalizer {
@@ -328,17 +368,67 @@ impl Normalizer {
         self.poly(e).to_expr()
     }
 
+    /// ∂p/∂x computed on the normal form itself: linear in the number of terms, with no
+    /// re-expansion of the products that built p.
+    pub fn diff(&mut self, p: &Poly, x: Symbol) -> Poly {
+        let mut acc: FxHashMap<Mono, Rational> = FxHashMap::default();
+        for (m, c) in &p.terms {
+            for (k, &(v, e)) in m.0.iter().enumerate() {
+                let dv = self.atom_derivative(v, x);
+                if dv.is_zero() {
+                    continue;
+                }
+                let mut rest: Vec<(Var, i32)> = m.0.to_vec();
+                if e == 1 {
+                    rest.remove(k);
+                } else {
+                    rest[k].1 -= 1;
+                }
+                let rest = Mono(rest.into_boxed_slice());
+                let coef = c.mul(&Rational::int(e as i64));
+                for (dm, dc) in &dv.terms {
+                    let prod = rest.mul(dm);
+                    let cc = coef.mul(dc);
+                    if prod.needs_reduction() {
+                        for (rm, rc) in reduce(&prod) {
+                            accumulate(&mut acc, rm, rc.mul(&cc));
+                        }
+                    } else {
+                        accumulate(&mut acc, prod, cc);
+                    }
+                }
+            }
+        }
+        Poly::from_map(acc)
+    }
+
+    fn atom_derivative(&mut self, v: Var, x: Symbol) -> Rc<Poly> {
+        if let Some(p) = self.atom_derivatives.get(&(v, x)) {
+            return p.clone();
+        }
+        let d = super::diff::diff(var_expr(v), x);
+        let p = self.poly(d);
+        self.atom_derivatives.insert((v, x), p.clone());
+        p
+    }
+
     fn compute(&mut self, e: Expr) -> Poly {
         match &*e.node() {
             Node::Num(r) => Poly::constant(r.clone()),
             Node::Sym(_) => Poly::var(plain_var(e)),
             Node::Add(c, ts) => {
-                let mut acc = Poly::constant(c.clone());
+                // One accumulator for the whole sum: merging term by term would be quadratic.
+                let mut acc: FxHashMap<Mono, Rational> = FxHashMap::default();
+                if !c.is_zero() {
+                    acc.insert(Mono::one(), c.clone());
+                }
                 for (t, k) in ts.iter() {
                     let p = self.poly(*t);
-                    acc = acc.linear(&Rational::ONE, &p, k);
+                    for (m, x) in &p.terms {
+                        accumulate(&mut acc, m.clone(), x.mul(k));
+                    }
                 }
-                acc
+                Poly::from_map(acc)
             }
             Node::Mul(c, fs) => {
                 let mut acc = Poly::constant(c.clone());
@@ -362,9 +452,16 @@ impl Normalizer {
                     let mono = Mono(m.0.iter().map(|&(v, e)| (v, e * n as i32)).collect());
                     let coef = c.powi(n).unwrap_or(Rational::ONE);
                     if mono.needs_reduction() {
-                        Poly::from_map(reduce(&mono).into_iter().map(|(m, r)| (m, r.mul(&coef))).collect())
+                        Poly::from_map(
+                            reduce(&mono)
+                                .into_iter()
+                                .map(|(m, r)| (m, r.mul(&coef)))
+                                .collect(),
+                        )
                     } else {
-                        Poly { terms: vec![(mono, coef)] }
+                        Poly {
+                            terms: vec![(mono, coef)],
+                        }
                     }
                 }
                 _ => Poly::var(plain_var(base.to_expr().pow(k.clone()))),
@@ -403,7 +500,10 @@ fn pair_of(u: Expr) -> (Poly, Poly) {
 
 /// (sin, cos) of a polynomial argument; sums and integer multiples are expanded.
 fn trig_of(arg: &Poly) -> (Poly, Poly) {
-    let linear = arg.terms.iter().all(|(m, _)| m.0.is_empty() || (m.0.len() == 1 && m.0[0].1 == 1));
+    let linear = arg
+        .terms
+        .iter()
+        .all(|(m, _)| m.0.is_empty() || (m.0.len() == 1 && m.0[0].1 == 1));
     if !linear {
         let u = arg.to_expr();
         return if u.looks_negative() {
@@ -501,14 +601,48 @@ mod tests {
 
     #[test]
     fn pythagoras_and_expansion() {
-        assert_eq!(nf("m2*(l2^2*sin(q)^2 + l2^2*cos(q)^2) + I2"), "I2 + l2^2*m2");
+        assert_eq!(
+            nf("m2*(l2^2*sin(q)^2 + l2^2*cos(q)^2) + I2"),
+            "I2 + l2^2*m2"
+        );
         assert_eq!(nf("(x + y)^2 - x^2 - y^2"), "2*x*y");
         assert_eq!(nf("sin(q)^4 + 2*sin(q)^2*cos(q)^2 + cos(q)^4"), "1");
-        assert!(equivalent(parse("sin(2*q)").unwrap(), parse("2*sin(q)*cos(q)").unwrap()));
-        assert!(equivalent(parse("cos(a + b)").unwrap(), parse("cos(a)*cos(b) - sin(a)*sin(b)").unwrap()));
-        assert!(equivalent(parse("sin(q + pi/2)").unwrap(), parse("cos(q)").unwrap()));
-        assert!(equivalent(parse("sin(q - pi)").unwrap(), parse("-sin(q)").unwrap()));
-        assert!(!equivalent(parse("sin(q)^2").unwrap(), parse("cos(q)^2").unwrap()));
+        assert!(equivalent(
+            parse("sin(2*q)").unwrap(),
+            parse("2*sin(q)*cos(q)").unwrap()
+        ));
+        assert!(equivalent(
+            parse("cos(a + b)").unwrap(),
+            parse("cos(a)*cos(b) - sin(a)*sin(b)").unwrap()
+        ));
+        assert!(equivalent(
+            parse("sin(q + pi/2)").unwrap(),
+            parse("cos(q)").unwrap()
+        ));
+        assert!(equivalent(
+            parse("sin(q - pi)").unwrap(),
+            parse("-sin(q)").unwrap()
+        ));
+        assert!(!equivalent(
+            parse("sin(q)^2").unwrap(),
+            parse("cos(q)^2").unwrap()
+        ));
+    }
+
+    #[test]
+    fn derivative_of_the_normal_form() {
+        for (src, x) in [
+            ("sin(q)^3*cos(q)*a + q^2*sin(2*q)", "q"),
+            ("x^2*y + sqrt(x)*cos(x*y)", "x"),
+            ("1/(x*y) + x", "x"),
+        ] {
+            let e = parse(src).unwrap();
+            let mut n = Normalizer::new();
+            let p = n.poly(e);
+            let via_poly = n.diff(&p, Symbol::new(x));
+            let via_expr = n.poly(crate::expr::diff(e, Symbol::new(x)));
+            assert_eq!(via_poly, *via_expr, "{src}");
+        }
     }
 
     #[test]

@@ -62,7 +62,10 @@ fn number(r: &Rational, style: Style) -> (String, u8) {
     match (style, r.as_small()) {
         (Style::Latex(_), Some((n, d))) if d != 1 => {
             let sign = if n < 0 { "-" } else { "" };
-            (format!("{sign}\\frac{{{}}}{{{d}}}", n.abs()), if n < 0 { ADD } else { ATOM })
+            (
+                format!("{sign}\\frac{{{}}}{{{d}}}", n.abs()),
+                if n < 0 { ADD } else { ATOM },
+            )
         }
         _ => {
             let s = r.to_string();
@@ -196,7 +199,11 @@ fn product(c: &Rational, fs: &[(Expr, Rational)], style: Style) -> (bool, String
     bottom.extend(den.into_iter().map(|(_, s)| s));
     let top_s = top.join(sep);
     let single = top.len() == 1 && bottom.is_empty() && fs.len() == 1 && c.abs().is_one();
-    let prec = if single { POW.max(printed_prec(fs)) } else { MUL };
+    let prec = if single {
+        POW.max(printed_prec(fs))
+    } else {
+        MUL
+    };
     if bottom.is_empty() {
         return (c.is_negative(), top_s, prec);
     }
@@ -257,8 +264,9 @@ fn symbol(s: Symbol, style: Style) -> String {
 }
 
 const GREEK: [&str; 24] = [
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu",
-    "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega", "varphi",
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
+    "omega", "varphi",
 ];
 
 /// LaTeX for a symbol name: `theta2_dd` → `\ddot{\vartheta}_{2}`, `qd1` → `\dot{q}_{1}`, `m2` → `m_{2}`.
@@ -277,7 +285,10 @@ pub fn latex_symbol(name: &str) -> String {
     let (base, sub) = match stem.split_once('_') {
         Some((b, s)) => (b.to_string(), s.to_string()),
         None => {
-            let letters: String = stem.chars().take_while(|c| c.is_ascii_alphabetic()).collect();
+            let letters: String = stem
+                .chars()
+                .take_while(|c| c.is_ascii_alphabetic())
+                .collect();
             let rest = &stem[letters.len()..];
             if GREEK.contains(&letters.as_str()) || letters.len() <= 1 {
                 (letters, rest.to_string())
@@ -316,10 +327,19 @@ mod tests {
         let (l2, m2, t) = (Expr::sym("l2"), Expr::sym("m2"), Expr::sym("theta2"));
         assert_eq!(to_text(m2 * t.cos() * l2), "l2*m2*cos(theta2)");
         assert_eq!(to_text(Expr::sym("I2") + l2.powi(2) * m2), "I2 + l2^2*m2");
-        assert_eq!(to_text(-(Expr::sym("g") * l2 * m2 * t.sin())), "-g*l2*m2*sin(theta2)");
-        assert_eq!(to_text(Expr::sym("x") / (Expr::int(2) * Expr::sym("y"))), "x/(2*y)");
+        assert_eq!(
+            to_text(-(Expr::sym("g") * l2 * m2 * t.sin())),
+            "-g*l2*m2*sin(theta2)"
+        );
+        assert_eq!(
+            to_text(Expr::sym("x") / (Expr::int(2) * Expr::sym("y"))),
+            "x/(2*y)"
+        );
         assert_eq!(to_text(Expr::sym("x") - Expr::int(3)), "x - 3");
-        assert_eq!(to_text((Expr::sym("x") + Expr::sym("y")).powi(2)), "(x + y)^2");
+        assert_eq!(
+            to_text((Expr::sym("x") + Expr::sym("y")).powi(2)),
+            "(x + y)^2"
+        );
         assert_eq!(to_text(Expr::sym("x").powi(-1)), "1/x");
         assert_eq!(to_text(Expr::sym("x").sqrt()), "sqrt(x)");
     }
@@ -336,6 +356,9 @@ mod tests {
         names.joints.insert(t, 2);
         let e = Expr::sym("m2") * Expr::sym("l2") * Expr::symbol(t).cos();
         assert_eq!(to_latex(e, &names), "l_{2} m_{2} c_{2}");
-        assert_eq!(to_latex(Expr::sym("x") / Expr::int(2), &names), "\\frac{x}{2}");
+        assert_eq!(
+            to_latex(Expr::sym("x") / Expr::int(2), &names),
+            "\\frac{x}{2}"
+        );
     }
 }

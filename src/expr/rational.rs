@@ -54,7 +54,11 @@ impl Rational {
 
     fn from_big(n: BigInt, d: BigInt) -> Self {
         let g = n.gcd(&d);
-        let (mut n, mut d) = if g.is_one() || g.is_zero() { (n, d) } else { (n / &g, d / &g) };
+        let (mut n, mut d) = if g.is_one() || g.is_zero() {
+            (n, d)
+        } else {
+            (n / &g, d / &g)
+        };
         if d.is_negative() {
             n = -n;
             d = -d;
@@ -90,7 +94,11 @@ impl Rational {
         if int_part.is_empty() && frac_part.is_empty() {
             return None;
         }
-        if !int_part.bytes().chain(frac_part.bytes()).all(|b| b.is_ascii_digit()) {
+        if !int_part
+            .bytes()
+            .chain(frac_part.bytes())
+            .all(|b| b.is_ascii_digit())
+        {
             return None;
         }
         let digits = format!("{int_part}{frac_part}");
@@ -338,14 +346,20 @@ mod tests {
         let back = sq.div(&big).unwrap();
         assert_eq!(back, big);
         assert!(matches!(back, Rational::Small(..)));
-        assert_eq!(Rational::int(i64::MIN).neg().sub(&Rational::ONE), Rational::int(i64::MAX));
+        assert_eq!(
+            Rational::int(i64::MIN).neg().sub(&Rational::ONE),
+            Rational::int(i64::MAX)
+        );
     }
 
     #[test]
     fn decimals_are_exact() {
         assert_eq!(Rational::parse_decimal("0.25"), Some(Rational::new(1, 4)));
         assert_eq!(Rational::parse_decimal("-1.5e2"), Some(Rational::int(-150)));
-        assert_eq!(Rational::from_f64_decimal(0.4318), Some(Rational::new(4318, 10000)));
+        assert_eq!(
+            Rational::from_f64_decimal(0.4318),
+            Some(Rational::new(4318, 10000))
+        );
         assert_eq!(Rational::parse_decimal("1.2.3"), None);
         assert_eq!(Rational::new(4318, 10000).to_string(), "0.4318");
         assert_eq!(Rational::new(-1, 3).to_string(), "-1/3");

@@ -11,7 +11,10 @@ pub struct Substitution {
 
 impl Substitution {
     pub fn new(map: FxHashMap<Symbol, Expr>) -> Self {
-        Substitution { map, memo: FxHashMap::default() }
+        Substitution {
+            map,
+            memo: FxHashMap::default(),
+        }
     }
 
     pub fn apply(&mut self, e: Expr) -> Expr {
@@ -22,11 +25,21 @@ impl Substitution {
             Node::Num(_) => e,
             Node::Sym(s) => self.map.get(s).copied().unwrap_or(e),
             Node::Add(c, ts) => {
-                let terms: Vec<_> = ts.iter().map(|(t, k)| (self.apply(*t), k.clone())).collect();
-                Expr::linear(terms.into_iter().chain([(Expr::num(c.clone()), crate::expr::Rational::ONE)]))
+                let terms: Vec<_> = ts
+                    .iter()
+                    .map(|(t, k)| (self.apply(*t), k.clone()))
+                    .collect();
+                Expr::linear(
+                    terms
+                        .into_iter()
+                        .chain([(Expr::num(c.clone()), crate::expr::Rational::ONE)]),
+                )
             }
             Node::Mul(c, fs) => {
-                let factors: Vec<_> = fs.iter().map(|(b, k)| self.apply(*b).pow(k.clone())).collect();
+                let factors: Vec<_> = fs
+                    .iter()
+                    .map(|(b, k)| self.apply(*b).pow(k.clone()))
+                    .collect();
                 Expr::mul_all(factors).scale(c)
             }
             Node::Fun(f, args) => {
@@ -54,7 +67,10 @@ mod tests {
         let e = parse("a*sin(q) + cos(q)^2").unwrap();
         let r = subs(e, &[(Symbol::new("q"), parse("pi/2").unwrap())]);
         assert_eq!(r.to_string(), "a");
-        let r = subs(parse("x*y").unwrap(), &[(Symbol::new("x"), parse("y + 1").unwrap())]);
+        let r = subs(
+            parse("x*y").unwrap(),
+            &[(Symbol::new("x"), parse("y + 1").unwrap())],
+        );
         assert_eq!(r.to_string(), "y*(y + 1)");
     }
 }

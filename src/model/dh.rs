@@ -49,7 +49,12 @@ fn trans_x(a: Expr) -> Transform<Expr> {
 
 impl Robot {
     /// Builds the chain from a DH table.
-    pub fn from_dh(name: &str, convention: Convention, gravity: V3<Expr>, rows: Vec<DhRow>) -> Robot {
+    pub fn from_dh(
+        name: &str,
+        convention: Convention,
+        gravity: V3<Expr>,
+        rows: Vec<DhRow>,
+    ) -> Robot {
         let joints = rows
             .into_iter()
             .enumerate()
@@ -78,7 +83,11 @@ impl Robot {
                 };
                 let (q, qd, qdd) = match &row.name {
                     Some(n) => (n.clone(), format!("{n}_d"), format!("{n}_dd")),
-                    None => (format!("q{}", i + 1), format!("qd{}", i + 1), format!("qdd{}", i + 1)),
+                    None => (
+                        format!("q{}", i + 1),
+                        format!("qd{}", i + 1),
+                        format!("qdd{}", i + 1),
+                    ),
                 };
                 Joint {
                     kind: row.kind,
@@ -93,6 +102,11 @@ impl Robot {
                 }
             })
             .collect();
-        Robot { name: name.to_string(), gravity, joints, convention }
+        Robot {
+            name: name.to_string(),
+            gravity,
+            joints,
+            convention,
+        }
     }
 }

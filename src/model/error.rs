@@ -17,8 +17,16 @@ impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match (self.line, self.key.is_empty()) {
             (0, _) => write!(f, "{}: {}", self.file, self.message),
-            (_, true) => write!(f, "{}:{}:{}: {}", self.file, self.line, self.column, self.message),
-            (_, false) => write!(f, "{}:{}:{}: `{}`: {}", self.file, self.line, self.column, self.key, self.message),
+            (_, true) => write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file, self.line, self.column, self.message
+            ),
+            (_, false) => write!(
+                f,
+                "{}:{}:{}: `{}`: {}",
+                self.file, self.line, self.column, self.key, self.message
+            ),
         }
     }
 }

@@ -15,8 +15,10 @@ use toml_edit::{ImDocument, Item, TableLike, Value};
 /// The keys of the file's top level.
 const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "joint"];
 /// The keys of a `[[joint]]` table.
-const JOINT_KEYS: &[&str] =
-    &["type", "name", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "friction", "rotor"];
+const JOINT_KEYS: &[&str] = &[
+    "type", "name", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "friction",
+    "rotor",
+];
 /// The keys of an inertia table, in the order xx, yy, zz, xy, yz, xz.
 const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "xz"];
 const FRICTION_KEYS: &[&str] = &["viscous", "coulomb"];
@@ -29,11 +31,28 @@ const RESERVED_NAMES: &[&str] = &["pi", "sin", "cos", "tan", "sqrt", "atan", "at
 /// Parses a robot description; `file` names it in error messages.
 pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
     let doc = ImDocument::parse(source).map_err(|e| {
-        let message = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
+        let message = e
+            .message()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join("; ");
         let at = e.span().map_or(0, |s| s.start);
-        error_at(source, file, at, "", format!("not a valid TOML file: {message}"))
+        error_at(
+            source,
+            file,
+            at,
+            "",
+            format!("not a valid TOML file: {message}"),
+        )
     })?;
-    Reader { source, file, written: Vec::new() }.robot(doc.as_table())
+    Reader {
+        source,
+        file,
+        written: Vec::new(),
+    }
+    .robot(doc.as_table())
 }
 
 /// Reads and parses a robot file.
@@ -91,11 +110,18 @@ impl<'t> Table<'t> {
     fn get(&self, key: &str) -> Option<Field<'t>> {
         let (k, item) = self.table.get_key_value(key)?;
         let at = start(item.span(), start(k.span(), self.at));
-        Some(Field { item, path: self.path(key), at })
+        Some(Field {
+            item,
+            path: self.path(key),
+            at,
+        })
     }
 
     fn key_at(&self, key: &str) -> usize {
-        start(self.table.get_key_value(key).and_then(|(k, _)| k.span()), self.at)
+        start(
+            self.table.get_key_value(key).and_then(|(k, _)| k.span()),
+            self.at,
+        )
     }
 }
 
@@ -116,7 +142,11 @@ impl Reader<'_> {
     }
 
     fn robot(&mut self, top: &dyn TableLike) -> Result<Robot> {
-        let top = Table { table: top, path: "", at: 0 };
+        let top = Table {
+            table: top,
+            path: "",
+            at: 0,
+        };
         self.check_keys(top, TOP_KEYS)?;
         let name_field = self.required(top, "name")?;
         let name = self.string(&name_field)?;
@@ -140,7 +170,14 @@ impl Reader<'_> {
         let mut vars = Vec::with_capacity(tables.len());
         for (i, (table, header)) in tables.into_iter().enumerate() {
             let path = format!("joint[{}]", i + 1);
-            let (row, v) = self.joint(i + 1, Table { table, path: &path, at: header })?;
+            let (row, v) = self.joint(
+                i + 1,
+                Table {
+                    table,
+                    path: &path,
+                    at: header,
+                },
+            )?;
             rows.push(row);
             vars.push(v);
         }
@@ -151,13 +188,20 @@ impl Reader<'_> {
     /// The `[[joint]]` tables (or an inline array of tables) with the offset of each one's header.
     fn joint_tables<'t>(&self, f: &Field<'t>) -> Result<Vec<(&'t dyn TableLike, usize)>> {
         let tables: Vec<(&dyn TableLike, usize)> = match f.item {
-            Item::ArrayOfTables(aot) => aot.iter().map(|t| (t as &dyn TableLike, start(t.span(), f.at))).collect(),
+            Item::ArrayOfTables(aot) => aot
+                .iter()
+                .map(|t| (t as &dyn TableLike, start(t.span(), f.at)))
+                .collect(),
             Item::Value(Value::Array(array)) => {
                 let mut out = Vec::new();
                 for (i, v) in array.iter().enumerate() {
                     let Value::InlineTable(t) = v else {
                         let msg = format!("wrong type: expected a table, found {}", value_type(v));
-                        return Err(self.error(start(v.span(), f.at), &format!("joint[{}]", i + 1), msg));
+                        return Err(self.error(
+                            start(v.span(), f.at),
+                            &format!("joint[{}]", i + 1),
+                            msg,
+                        ));
                     };
                     out.push((t as &dyn TableLike, start(t.span(), f.at)));
                 }
@@ -178,7 +222,8 @@ impl Reader<'_> {
             "revolute" => JointType::Revolute,
             "prismatic" => JointType::Prismatic,
             other => {
-                let msg = format!("unknown joint type `{other}`; expected `revolute` or `prismatic`");
+                let msg =
+                    format!("unknown joint type `{other}`; expected `revolute` or `prismatic`");
                 return Err(self.error(kind_field.at, &kind_field.path, msg));
             }
         };
@@ -187,7 +232,8 @@ impl Reader<'_> {
             JointType::Prismatic => ("d", "prismatic"),
         };
         if t.table.contains_key(variable) {
-            let msg = format!("`{variable}` is the joint variable of a {kind_name} joint; use `offset`");
+            let msg =
+                format!("`{variable}` is the joint variable of a {kind_name} joint; use `offset`");
             return Err(self.error(t.key_at(variable), &t.path(variable), msg));
         }
         let name_field = t.get("name");
@@ -209,27 +255,57 @@ impl Reader<'_> {
         if numeric(mass).is_some_and(|m| m < 0.0) {
             return Err(self.error(mass_field.at, &mass_field.path, "negative mass"));
         }
-        let com = t.get("com").map(|f| self.vec3(&f)).transpose()?.unwrap_or([Expr::zero(); 3]);
-        let inertia = t.get("inertia").map(|f| self.inertia(&f)).transpose()?.unwrap_or([[Expr::zero(); 3]; 3]);
+        let com = t
+            .get("com")
+            .map(|f| self.vec3(&f))
+            .transpose()?
+            .unwrap_or([Expr::zero(); 3]);
+        let inertia = t
+            .get("inertia")
+            .map(|f| self.inertia(&f))
+            .transpose()?
+            .unwrap_or([[Expr::zero(); 3]; 3]);
         let friction = t.get("friction").map(|f| self.friction(&f)).transpose()?;
         let rotor = t.get("rotor").map(|f| self.rotor(&f)).transpose()?;
         let vars = match (&name, name_field) {
-            (Some(n), Some(f)) => {
-                JointVars { names: [n.clone(), format!("{n}_d"), format!("{n}_dd")], at: f.at, key: f.path }
-            }
+            (Some(n), Some(f)) => JointVars {
+                names: [n.clone(), format!("{n}_d"), format!("{n}_dd")],
+                at: f.at,
+                key: f.path,
+            },
             _ => JointVars {
-                names: [format!("q{index}"), format!("qd{index}"), format!("qdd{index}")],
+                names: [
+                    format!("q{index}"),
+                    format!("qd{index}"),
+                    format!("qdd{index}"),
+                ],
                 at: t.at,
                 key: t.path.to_string(),
             },
         };
         let link = Inertial { mass, com, inertia };
-        Ok((DhRow { kind, name, theta, d, a, alpha, offset, link, friction, rotor }, vars))
+        Ok((
+            DhRow {
+                kind,
+                name,
+                theta,
+                d,
+                a,
+                alpha,
+                offset,
+                link,
+                friction,
+                rotor,
+            },
+            vars,
+        ))
     }
 
     fn check_joint_name(&self, name: &str, f: &Field<'_>) -> Result<()> {
         let mut chars = name.chars();
-        let identifier = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        let identifier = chars
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
             && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !identifier {
             let msg = format!(
@@ -238,7 +314,11 @@ impl Reader<'_> {
             return Err(self.error(f.at, &f.path, msg));
         }
         if RESERVED_NAMES.contains(&name) {
-            return Err(self.error(f.at, &f.path, format!("`{name}` is a reserved name and cannot name a joint")));
+            return Err(self.error(
+                f.at,
+                &f.path,
+                format!("`{name}` is a reserved name and cannot name a joint"),
+            ));
         }
         Ok(())
     }
@@ -246,22 +326,30 @@ impl Reader<'_> {
     /// The joint variables are distinct and no constant of the file uses one of them.
     fn check_joint_variables(&self, vars: &[JointVars]) -> Result<()> {
         let n = vars.len();
-        let mut forbidden: Vec<String> =
-            (1..=n).flat_map(|i| [format!("q{i}"), format!("qd{i}"), format!("qdd{i}")]).collect();
+        let mut forbidden: Vec<String> = (1..=n)
+            .flat_map(|i| [format!("q{i}"), format!("qd{i}"), format!("qdd{i}")])
+            .collect();
         for (i, v) in vars.iter().enumerate() {
             for name in &v.names {
                 if let Some(j) = vars[..i].iter().position(|w| w.names.contains(name)) {
-                    let msg = format!("joint variable `{name}` is already used by joint[{}]", j + 1);
+                    let msg = format!(
+                        "joint variable `{name}` is already used by joint[{}]",
+                        j + 1
+                    );
                     return Err(self.error(v.at, &v.key, msg));
                 }
             }
             forbidden.extend(v.names.iter().cloned());
         }
         for w in &self.written {
-            let used = free_symbols([w.expr]).into_iter().find(|s| forbidden.iter().any(|f| **f == *s.name()));
+            let used = free_symbols([w.expr])
+                .into_iter()
+                .find(|s| forbidden.iter().any(|f| **f == *s.name()));
             if let Some(s) = used {
                 let name = s.name();
-                let msg = format!("`{name}` is a joint variable and cannot appear in the robot's constants");
+                let msg = format!(
+                    "`{name}` is a joint variable and cannot appear in the robot's constants"
+                );
                 return Err(self.error(self.symbol_offset(&w.span, &name), &w.key, msg));
             }
         }
@@ -307,11 +395,19 @@ impl Reader<'_> {
 
     /// A key that must be present; when it is not, the error points at the table holding it.
     fn required<'t>(&self, t: Table<'t>, key: &str) -> Result<Field<'t>> {
-        t.get(key).ok_or_else(|| self.error(t.at, &t.path(key), format!("missing required key `{key}`")))
+        t.get(key)
+            .ok_or_else(|| self.error(t.at, &t.path(key), format!("missing required key `{key}`")))
     }
 
     fn wrong_type(&self, f: &Field<'_>, expected: &str) -> ModelError {
-        self.error(f.at, &f.path, format!("wrong type: expected {expected}, found {}", item_type(f.item)))
+        self.error(
+            f.at,
+            &f.path,
+            format!(
+                "wrong type: expected {expected}, found {}",
+                item_type(f.item)
+            ),
+        )
     }
 
     fn string<'t>(&self, f: &Field<'t>) -> Result<&'t str> {
@@ -322,8 +418,15 @@ impl Reader<'_> {
     }
 
     fn table<'t>(&self, f: &'t Field<'t>) -> Result<Table<'t>> {
-        let table = f.item.as_table_like().ok_or_else(|| self.wrong_type(f, "a table"))?;
-        Ok(Table { table, path: &f.path, at: f.at })
+        let table = f
+            .item
+            .as_table_like()
+            .ok_or_else(|| self.wrong_type(f, "a table"))?;
+        Ok(Table {
+            table,
+            path: &f.path,
+            at: f.at,
+        })
     }
 
     /// A number or an expression string.
@@ -335,7 +438,10 @@ impl Reader<'_> {
     }
 
     fn optional_expr(&mut self, t: Table<'_>, key: &str, default: Expr) -> Result<Expr> {
-        t.get(key).map(|f| self.expr(&f)).transpose().map(|e| e.unwrap_or(default))
+        t.get(key)
+            .map(|f| self.expr(&f))
+            .transpose()
+            .map(|e| e.unwrap_or(default))
     }
 
     /// A value (an array element or a key's value) that is a number or an expression string.
@@ -347,20 +453,35 @@ impl Reader<'_> {
                 let raw = self.source.get(span.clone()).unwrap_or("");
                 match float_rational(raw, *f.value()) {
                     Some(r) => Ok(Expr::num(r)),
-                    None => Err(self.error(span.start, path, format!("`{}` is not a finite number", raw.trim()))),
+                    None => Err(self.error(
+                        span.start,
+                        path,
+                        format!("`{}` is not a finite number", raw.trim()),
+                    )),
                 }
             }
             Value::String(s) => {
                 let text = s.value();
                 let expr = parse(text).map_err(|e| {
                     let at = self.string_char_offset(&span, text, e.offset);
-                    self.error(at, path, format!("the expression `{text}` does not parse: {}", e.message))
+                    self.error(
+                        at,
+                        path,
+                        format!("the expression `{text}` does not parse: {}", e.message),
+                    )
                 })?;
-                self.written.push(Written { expr, span, key: path.to_string() });
+                self.written.push(Written {
+                    expr,
+                    span,
+                    key: path.to_string(),
+                });
                 Ok(expr)
             }
             other => {
-                let msg = format!("wrong type: expected a number or an expression string, found {}", value_type(other));
+                let msg = format!(
+                    "wrong type: expected a number or an expression string, found {}",
+                    value_type(other)
+                );
                 Err(self.error(span.start, path, msg))
             }
         }
@@ -370,7 +491,11 @@ impl Reader<'_> {
     /// escapes; else the string's start.
     fn string_char_offset(&self, span: &Range<usize>, text: &str, offset: usize) -> usize {
         let raw = self.source.get(span.clone()).unwrap_or("");
-        let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") { 3 } else { 1 };
+        let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
+            3
+        } else {
+            1
+        };
         match raw.get(quote..raw.len().saturating_sub(quote)) {
             Some(inner) if inner == text && offset <= text.len() => span.start + quote + offset,
             _ => span.start,
@@ -384,7 +509,11 @@ impl Reader<'_> {
         };
         if array.len() != n {
             let plural = if array.len() == 1 { "" } else { "s" };
-            return Err(self.error(f.at, &f.path, format!("expected {what}, found {} value{plural}", array.len())));
+            return Err(self.error(
+                f.at,
+                &f.path,
+                format!("expected {what}, found {} value{plural}", array.len()),
+            ));
         }
         Ok(array.iter().collect())
     }
@@ -429,11 +558,18 @@ impl Reader<'_> {
             let row_path = format!("{}[{}]", f.path, i + 1);
             let row_at = start(row.span(), f.at);
             let Value::Array(entries) = row else {
-                let msg = format!("wrong type: expected a row of 3 values, found {}", value_type(row));
+                let msg = format!(
+                    "wrong type: expected a row of 3 values, found {}",
+                    value_type(row)
+                );
                 return Err(self.error(row_at, &row_path, msg));
             };
             if entries.len() != 3 {
-                let msg = format!("inertia must be a 3x3 array: row {} has {} values", i + 1, entries.len());
+                let msg = format!(
+                    "inertia must be a 3x3 array: row {} has {} values",
+                    i + 1,
+                    entries.len()
+                );
                 return Err(self.error(row_at, &row_path, msg));
             }
             for (j, v) in entries.iter().enumerate() {
@@ -444,12 +580,25 @@ impl Reader<'_> {
         for (i, j) in [(0, 1), (0, 2), (1, 2)] {
             if m[i][j] != m[j][i] {
                 let (r, c) = (i + 1, j + 1);
-                let msg = format!("inertia is not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}", m[i][j], m[j][i]);
+                let msg = format!(
+                    "inertia is not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}",
+                    m[i][j], m[j][i]
+                );
                 return Err(self.error(offsets[j][i], &entry_path(j, i), msg));
             }
         }
         let entry = |i: usize, j: usize| (entry_path(i, j), offsets[i][j]);
-        Ok((m, [entry(0, 0), entry(1, 1), entry(2, 2), entry(0, 1), entry(1, 2), entry(0, 2)]))
+        Ok((
+            m,
+            [
+                entry(0, 0),
+                entry(1, 1),
+                entry(2, 2),
+                entry(0, 1),
+                entry(1, 2),
+                entry(0, 2),
+            ],
+        ))
     }
 
     /// When every entry is a number: a non-negative diagonal and a positive semidefinite matrix.
@@ -466,7 +615,11 @@ impl Reader<'_> {
         let largest = v.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
         for (k, (path, at)) in entries.iter().take(3).enumerate() {
             if v[k][k] < -TOLERANCE * largest {
-                return Err(self.error(*at, path, format!("negative inertia: {} = {}", INERTIA_KEYS[k], m[k][k])));
+                return Err(self.error(
+                    *at,
+                    path,
+                    format!("negative inertia: {} = {}", INERTIA_KEYS[k], m[k][k]),
+                ));
             }
         }
         if !positive_semidefinite(&v, largest) {
@@ -498,7 +651,11 @@ impl Reader<'_> {
         let inertia_field = self.required(t, "inertia")?;
         let inertia = self.expr(&inertia_field)?;
         if numeric(inertia).is_some_and(|x| x < 0.0) {
-            return Err(self.error(inertia_field.at, &inertia_field.path, "negative rotor inertia"));
+            return Err(self.error(
+                inertia_field.at,
+                &inertia_field.path,
+                "negative rotor inertia",
+            ));
         }
         let gear = self.optional_expr(t, "gear", Expr::one())?;
         Ok(Rotor { inertia, gear })
@@ -517,7 +674,11 @@ fn float_rational(raw: &str, value: f64) -> Option<Rational> {
         Some(i) => text[i + 1..].parse::<i32>().is_ok_and(|e| e.abs() <= 400),
         None => true,
     };
-    let written = if exponent_ok && text.len() <= 400 { Rational::parse_decimal(&text) } else { None };
+    let written = if exponent_ok && text.len() <= 400 {
+        Rational::parse_decimal(&text)
+    } else {
+        None
+    };
     written.or_else(|| Rational::from_f64_decimal(value))
 }
 
@@ -534,7 +695,9 @@ fn positive_semidefinite(m: &[[f64; 3]; 3], largest: f64) -> bool {
     let det = m[0][0] * minor2(1, 2) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
         + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
     (0..3).all(|i| m[i][i] >= tol(1))
-        && [(0, 1), (0, 2), (1, 2)].iter().all(|&(i, j)| minor2(i, j) >= tol(2))
+        && [(0, 1), (0, 2), (1, 2)]
+            .iter()
+            .all(|&(i, j)| minor2(i, j) >= tol(2))
         && det >= tol(3)
 }
 
@@ -571,7 +734,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
     for i in 1..=a.len() {
         for j in 1..=b.len() {
             let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            let mut best = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
                 best = best.min(d[i - 2][j - 2] + 1);
             }
@@ -609,7 +774,13 @@ fn value_type(v: &Value) -> &'static str {
 /// A `ModelError` at byte `offset` of `source`, with a 1-based line and column (in characters).
 fn error_at(source: &str, file: &str, offset: usize, key: &str, message: String) -> ModelError {
     let (line, column) = line_column(source, offset);
-    ModelError { file: file.to_string(), line, column, key: key.to_string(), message }
+    ModelError {
+        file: file.to_string(),
+        line,
+        column,
+        key: key.to_string(),
+        message,
+    }
 }
 
 fn line_column(source: &str, offset: usize) -> (usize, usize) {
@@ -617,6 +788,9 @@ fn line_column(source: &str, offset: usize) -> (usize, usize) {
     let line_start = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let line = 1 + bytes.iter().filter(|&&b| b == b'\n').count();
     // Count characters, not bytes: skip UTF-8 continuation bytes.
-    let column = 1 + bytes[line_start..].iter().filter(|&&b| b & 0xC0 != 0x80).count();
+    let column = 1 + bytes[line_start..]
+        .iter()
+        .filter(|&&b| b & 0xC0 != 0x80)
+        .count();
     (line, column)
 }

@@ -7,7 +7,11 @@ use crate::expr::to_text;
 use serde_json::{json, Map, Value};
 
 fn matrix<T>(m: &[Vec<T>], f: impl Fn(&T) -> Value) -> Value {
-    Value::Array(m.iter().map(|r| Value::Array(r.iter().map(&f).collect())).collect())
+    Value::Array(
+        m.iter()
+            .map(|r| Value::Array(r.iter().map(&f).collect()))
+            .collect(),
+    )
 }
 
 fn vector<T>(v: &[T], f: impl Fn(&T) -> Value) -> Value {
@@ -34,13 +38,19 @@ pub fn json_symbolic(d: &Dynamics, only: &[Quantity]) -> String {
 /// One JSON object with numbers; a non-finite value is an error naming its key.
 pub fn json_numeric(n: &NumericModel) -> Result<String, String> {
     let num = |x: &f64| json!(x);
-    let all = n.mass_matrix.iter().flatten().map(|x| ("B", x))
+    let all = n
+        .mass_matrix
+        .iter()
+        .flatten()
+        .map(|x| ("B", x))
         .chain(n.coriolis_matrix.iter().flatten().map(|x| ("C", x)))
         .chain(n.gravity.iter().map(|x| ("g", x)))
         .chain(n.tau.iter().map(|x| ("tau", x)));
     for (k, x) in all {
         if !x.is_finite() {
-            return Err(format!("`{k}` has a non-finite value ({x}): check the values given with --set"));
+            return Err(format!(
+                "`{k}` has a non-finite value ({x}): check the values given with --set"
+            ));
         }
     }
     let mut obj = Map::new();

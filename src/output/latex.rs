@@ -31,7 +31,12 @@ pub fn latex(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
             Quantity::B => {
                 let rows: Vec<_> = (0..n)
                     .flat_map(|i| (i..n).map(move |j| (i, j)))
-                    .map(|(i, j)| (format!("b_{{{}{}}}", i + 1, j + 1), tex(d.mass_matrix[i][j])))
+                    .map(|(i, j)| {
+                        (
+                            format!("b_{{{}{}}}", i + 1, j + 1),
+                            tex(d.mass_matrix[i][j]),
+                        )
+                    })
                     .collect();
                 block(&mut out, "inertia matrix B(q), symmetric", &rows);
             }
@@ -41,16 +46,25 @@ pub fn latex(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
             Quantity::C => {
                 let rows: Vec<_> = (0..n)
                     .flat_map(|i| (0..n).map(move |j| (i, j)))
-                    .map(|(i, j)| (format!("c_{{{}{}}}", i + 1, j + 1), tex(d.coriolis_matrix[i][j])))
+                    .map(|(i, j)| {
+                        (
+                            format!("c_{{{}{}}}", i + 1, j + 1),
+                            tex(d.coriolis_matrix[i][j]),
+                        )
+                    })
                     .collect();
                 block(&mut out, "Coriolis and centrifugal matrix C(q, qd)", &rows);
             }
             Quantity::G => {
-                let rows: Vec<_> = (0..n).map(|i| (format!("g_{{{}}}", i + 1), tex(d.gravity[i]))).collect();
+                let rows: Vec<_> = (0..n)
+                    .map(|i| (format!("g_{{{}}}", i + 1), tex(d.gravity[i])))
+                    .collect();
                 block(&mut out, "gravity torques g(q)", &rows);
             }
             Quantity::Tau => {
-                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {
+                    v.into_iter().map(Expr::symbol).collect()
+                };
                 let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
                 let rows: Vec<_> = (0..n)
                     .map(|i| {

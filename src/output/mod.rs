@@ -32,8 +32,12 @@ impl Quantity {
             "C" => Ok(Quantity::C),
             "g" => Ok(Quantity::G),
             "tau" => Ok(Quantity::Tau),
-            "Y" | "Pi" => Err(format!("`{s}` (the regressor and base parameters) is not available yet")),
-            other => Err(format!("unknown quantity `{other}`: expected B, C, g or tau")),
+            "Y" | "Pi" => Err(format!(
+                "`{s}` (the regressor and base parameters) is not available yet"
+            )),
+            other => Err(format!(
+                "unknown quantity `{other}`: expected B, C, g or tau"
+            )),
         }
     }
 
@@ -56,18 +60,16 @@ pub(crate) struct Equation {
 }
 
 pub(crate) fn equation(d: &Dynamics, i: usize, qd: &[Expr], qdd: &[Expr]) -> Equation {
-    let mut products = Vec::new();
-    for j in 0..d.dof {
-        if !d.mass_matrix[i][j].is_zero() {
-            products.push((d.mass_matrix[i][j], qdd[j]));
-        }
-    }
-    for j in 0..d.dof {
-        if !d.coriolis_matrix[i][j].is_zero() {
-            products.push((d.coriolis_matrix[i][j], qd[j]));
-        }
-    }
-    let rest = [d.gravity[i], d.friction[i]].into_iter().filter(|e| !e.is_zero()).collect();
+    let inertial = d.mass_matrix[i].iter().copied().zip(qdd.iter().copied());
+    let coriolis = d.coriolis_matrix[i].iter().copied().zip(qd.iter().copied());
+    let products = inertial
+        .chain(coriolis)
+        .filter(|(c, _)| !c.is_zero())
+        .collect();
+    let rest = [d.gravity[i], d.friction[i]]
+        .into_iter()
+        .filter(|e| !e.is_zero())
+        .collect();
     Equation { products, rest }
 }
 
@@ -95,12 +97,20 @@ pub(crate) fn join_signed(pieces: &[String]) -> String {
 
 /// `coefficient·variable` as the seed writes it: the coefficient first, in parentheses when it
 /// is a sum; `wrap` parenthesises and `join` puts the product sign between the two.
-pub(crate) fn product_text(c: Expr, v: Expr, print: impl Fn(Expr) -> String, wrap: (&str, &str), join: &str) -> String {
+pub(crate) fn product_text(
+    c: Expr,
+    v: Expr,
+    print: impl Fn(Expr) -> String,
+    wrap: (&str, &str),
+    join: &str,
+) -> String {
     let var = print(v);
     if c.is_one() {
         return var;
     }
-    if c.as_num().is_some_and(|r| r == crate::expr::Rational::MINUS_ONE) {
+    if c.as_num()
+        .is_some_and(|r| r == crate::expr::Rational::MINUS_ONE)
+    {
         return format!("-{var}");
     }
     if matches!(&*c.node(), crate::expr::Node::Add(..)) {

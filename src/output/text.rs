@@ -15,7 +15,12 @@ pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
         Convention::Dh => "standard DH",
         Convention::Mdh => "modified DH",
     };
-    let _ = writeln!(out, "robot {} ({n} joints, {conv}), q = [{}]", robot.name, names.join(", "));
+    let _ = writeln!(
+        out,
+        "robot {} ({n} joints, {conv}), q = [{}]",
+        robot.name,
+        names.join(", ")
+    );
     for q in only {
         out.push('\n');
         match q {
@@ -23,7 +28,13 @@ pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
                 let _ = writeln!(out, "B(q), symmetric:");
                 for i in 0..n {
                     for j in i..n {
-                        let _ = writeln!(out, "  b{}{} = {}", i + 1, j + 1, to_text(d.mass_matrix[i][j]));
+                        let _ = writeln!(
+                            out,
+                            "  b{}{} = {}",
+                            i + 1,
+                            j + 1,
+                            to_text(d.mass_matrix[i][j])
+                        );
                     }
                 }
             }
@@ -35,7 +46,13 @@ pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
                 let _ = writeln!(out, "C(q, qd):");
                 for i in 0..n {
                     for j in 0..n {
-                        let _ = writeln!(out, "  c{}{} = {}", i + 1, j + 1, to_text(d.coriolis_matrix[i][j]));
+                        let _ = writeln!(
+                            out,
+                            "  c{}{} = {}",
+                            i + 1,
+                            j + 1,
+                            to_text(d.coriolis_matrix[i][j])
+                        );
                     }
                 }
             }
@@ -51,7 +68,9 @@ pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
                     let _ = writeln!(out, "  tau{} = {}", i + 1, to_text(d.tau[i]));
                 }
                 let _ = writeln!(out, "\nmodel equations:");
-                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {
+                    v.into_iter().map(Expr::symbol).collect()
+                };
                 let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
                 for i in 0..n {
                     let eq = equation(d, i, &qd, &qdd);

@@ -3,7 +3,9 @@
 #![allow(dead_code)]
 
 use denavit::expr::{parse, Expr, Rational};
-use denavit::model::{parse_robot, Convention, Coulomb, DhRow, Friction, Inertial, JointType, Robot, Rotor};
+use denavit::model::{
+    parse_robot, Convention, Coulomb, DhRow, Friction, Inertial, JointType, Robot, Rotor,
+};
 use std::path::PathBuf;
 
 pub fn root() -> PathBuf {
@@ -40,7 +42,11 @@ pub fn e(s: &str) -> Expr {
 /// ‖a − b‖∞ / max(‖b‖∞, floor).
 pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), b.len());
-    let diff = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let diff = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
     let scale = b.iter().map(|y| y.abs()).fold(floor, f64::max);
     diff / scale
 }
@@ -54,7 +60,10 @@ pub struct Lcg(pub u64);
 
 impl Lcg {
     pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         self.0 >> 11
     }
     /// A rational in [lo, hi] with denominator 1000.
@@ -62,8 +71,8 @@ impl Lcg {
         let x = lo + (hi - lo) * (self.next() % 1001) as f64 / 1000.0;
         Expr::num(Rational::new((x * 1000.0).round() as i64, 1000))
     }
-    pub fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
-        &xs[(self.next() % xs.len() as u64) as usize]
+    pub fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
+        xs[(self.next() % xs.len() as u64) as usize]
     }
     pub fn chance(&mut self, percent: u64) -> bool {
         self.next() % 100 < percent
@@ -72,14 +81,27 @@ impl Lcg {
 
 /// A random physical inertia tensor: R diag(a, b, c) Rᵀ with the triangle inequality.
 fn inertia(g: &mut Lcg) -> [[Expr; 3]; 3] {
-    let (a, b) = (0.05 + (g.next() % 100) as f64 / 400.0, 0.05 + (g.next() % 100) as f64 / 400.0);
-    let c = (a - b).abs() + 0.01 + (g.next() % 100) as f64 / 1000.0 * (a + b - (a - b).abs() - 0.01).max(0.0);
+    let (a, b) = (
+        0.05 + (g.next() % 100) as f64 / 400.0,
+        0.05 + (g.next() % 100) as f64 / 400.0,
+    );
+    let c = (a - b).abs()
+        + 0.01
+        + (g.next() % 100) as f64 / 1000.0 * (a + b - (a - b).abs() - 0.01).max(0.0);
     let th = (g.next() % 628) as f64 / 100.0;
     let (s, co) = th.sin_cos();
     // rotation about z then the diagonal; entries rounded to exact rationals keep it PSD enough
-    let m = [[a * co * co + b * s * s, (a - b) * s * co, 0.0], [(a - b) * s * co, a * s * s + b * co * co, 0.0], [0.0, 0.0, c]];
+    let m = [
+        [a * co * co + b * s * s, (a - b) * s * co, 0.0],
+        [(a - b) * s * co, a * s * s + b * co * co, 0.0],
+        [0.0, 0.0, c],
+    ];
     let r = |x: f64| Expr::num(Rational::new((x * 1e6).round() as i64, 1_000_000));
-    [[r(m[0][0]), r(m[0][1]), r(m[0][2])], [r(m[1][0]), r(m[1][1]), r(m[1][2])], [r(m[2][0]), r(m[2][1]), r(m[2][2])]]
+    [
+        [r(m[0][0]), r(m[0][1]), r(m[0][2])],
+        [r(m[1][0]), r(m[1][1]), r(m[1][2])],
+        [r(m[2][0]), r(m[2][1]), r(m[2][2])],
+    ]
 }
 
 /// A random chain of 1..=max joints: revolute and prismatic, DH or MDH, offsets, angles at
@@ -88,43 +110,83 @@ fn inertia(g: &mut Lcg) -> [[Expr; 3]; 3] {
 pub fn random_robot(seed: u64, max: usize, symbolic: bool) -> Robot {
     let mut g = Lcg(seed.wrapping_mul(2654435761).wrapping_add(7));
     let n = 1 + (g.next() % max as u64) as usize;
-    let convention = if g.chance(50) { Convention::Dh } else { Convention::Mdh };
+    let convention = if g.chance(50) {
+        Convention::Dh
+    } else {
+        Convention::Mdh
+    };
     let angles = ["0", "pi/2", "-pi/2", "pi", "0.3", "-1.1"];
     let rows = (0..n)
         .map(|i| {
-            let kind = if g.chance(70) { JointType::Revolute } else { JointType::Prismatic };
-            let len = |g: &mut Lcg| if symbolic && g.chance(30) { e("L") } else { g.rat(-0.5, 0.5) };
-            let mass = if symbolic && i == n - 1 { e("M") } else { g.rat(0.5, 3.0) };
+            let kind = if g.chance(70) {
+                JointType::Revolute
+            } else {
+                JointType::Prismatic
+            };
+            let len = |g: &mut Lcg| {
+                if symbolic && g.chance(30) {
+                    e("L")
+                } else {
+                    g.rat(-0.5, 0.5)
+                }
+            };
+            let mass = if symbolic && i == n - 1 {
+                e("M")
+            } else {
+                g.rat(0.5, 3.0)
+            };
             let friction = g.chance(30).then(|| Friction {
                 viscous: g.rat(0.0, 0.5),
                 coulomb: if g.chance(50) {
                     Coulomb::Symmetric(g.rat(0.0, 0.3))
                 } else {
-                    Coulomb::Asymmetric { positive: g.rat(0.0, 0.3), negative: g.rat(-0.3, 0.0) }
+                    Coulomb::Asymmetric {
+                        positive: g.rat(0.0, 0.3),
+                        negative: g.rat(-0.3, 0.0),
+                    }
                 },
             });
-            let rotor = g.chance(30).then(|| Rotor { inertia: g.rat(0.0, 0.01), gear: g.rat(-50.0, 50.0) });
+            let rotor = g.chance(30).then(|| Rotor {
+                inertia: g.rat(0.0, 0.01),
+                gear: g.rat(-50.0, 50.0),
+            });
             DhRow {
                 kind,
                 name: None,
-                theta: e(*g.pick(&angles[..])),
+                theta: e(g.pick(&angles)),
                 d: len(&mut g),
                 a: len(&mut g),
-                alpha: e(*g.pick(&angles[..])),
-                offset: if g.chance(30) { e(*g.pick(&angles[..])) } else { Expr::zero() },
-                link: Inertial { mass, com: [g.rat(-0.3, 0.3), g.rat(-0.3, 0.3), g.rat(-0.3, 0.3)], inertia: inertia(&mut g) },
+                alpha: e(g.pick(&angles)),
+                offset: if g.chance(30) {
+                    e(g.pick(&angles))
+                } else {
+                    Expr::zero()
+                },
+                link: Inertial {
+                    mass,
+                    com: [g.rat(-0.3, 0.3), g.rat(-0.3, 0.3), g.rat(-0.3, 0.3)],
+                    inertia: inertia(&mut g),
+                },
                 friction,
                 rotor,
             }
         })
         .collect();
-    let gravity = [g.rat(-1.0, 1.0), g.rat(-1.0, 1.0), Expr::num(Rational::new(-981, 100))];
+    let gravity = [
+        g.rat(-1.0, 1.0),
+        g.rat(-1.0, 1.0),
+        Expr::num(Rational::new(-981, 100)),
+    ];
     Robot::from_dh("random", convention, gravity, rows)
 }
 
 /// Random joint state from the same generator.
 pub fn random_state(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut g = Lcg(seed ^ 0x9E3779B97F4A7C15);
-    let mut v = |lo: f64, hi: f64| (0..n).map(|_| lo + (hi - lo) * (g.next() % 100_000) as f64 / 100_000.0).collect::<Vec<_>>();
+    let mut v = |lo: f64, hi: f64| {
+        (0..n)
+            .map(|_| lo + (hi - lo) * (g.next() % 100_000) as f64 / 100_000.0)
+            .collect::<Vec<_>>()
+    };
     (v(-3.1, 3.1), v(-2.0, 2.0), v(-2.0, 2.0))
 }
