@@ -150,3 +150,49 @@ proptest! {
         }
     }
 }
+
+/// The end-effector Jacobian against central differences of the forward kinematics.
+fn check_jacobian(seed: u64) {
+    use denavit::kinematics::{end_effector_jacobian, forward_kinematics};
+    let robot = random_robot(seed, 5, true);
+    let chain = robot.chain_f64(&symbol_values()).expect("bound");
+    let n = robot.dof();
+    let (q, _, _) = random_state(seed, n);
+    let frames = forward_kinematics(&chain, &q);
+    let jac = end_effector_jacobian(&chain, &frames);
+    let h = 1e-6;
+    for j in 0..n {
+        let (mut qp, mut qm) = (q.clone(), q.clone());
+        qp[j] += h;
+        qm[j] -= h;
+        let (tp, tm) = (
+            forward_kinematics(&chain, &qp),
+            forward_kinematics(&chain, &qm),
+        );
+        let (tp, tm) = (tp.end_effector(), tm.end_effector());
+        for k in 0..3 {
+            let dp = (tp.pos[k] - tm.pos[k]) / (2.0 * h);
+            assert!((dp - jac[j][k]).abs() < 1e-6, "linear row {k}, joint {j}");
+        }
+        // ω× = Ṙ Rᵀ: the angular column from the rotation's derivative.
+        let r = &frames.end_effector().rot;
+        let dr = |a: usize, b: usize| (tp.rot[a][b] - tm.rot[a][b]) / (2.0 * h);
+        let w = |a: usize, b: usize| (0..3).map(|k| dr(a, k) * r[b][k]).sum::<f64>();
+        let omega = [w(2, 1), w(0, 2), w(1, 0)];
+        for k in 0..3 {
+            assert!(
+                (omega[k] - jac[j][3 + k]).abs() < 1e-6,
+                "angular row {k}, joint {j}"
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn end_effector_jacobian_matches_finite_differences(seed in any::<u64>()) {
+        check_jacobian(seed);
+    }
+}

@@ -99,3 +99,36 @@ fn snapshots_text_and_latex() {
         );
     });
 }
+
+#[test]
+fn link_jacobians_are_the_seeds() {
+    use denavit::kinematics::{com_positions, forward_kinematics, link_jacobians};
+    let (_, robot) = example("pr_arm");
+    let chain = robot.chain();
+    let q: Vec<_> = robot
+        .q()
+        .into_iter()
+        .map(denavit::expr::Expr::symbol)
+        .collect();
+    let frames = forward_kinematics(&chain, &q);
+    let jac = link_jacobians(&chain, &frames);
+    let col = |v: &[denavit::expr::Expr; 3], want: [&str; 3]| {
+        for k in 0..3 {
+            assert_equiv(v[k], want[k]);
+        }
+    };
+    // Link 1: J_P = [z0 0], J_O = 0.
+    col(&jac[0].0[0], ["0", "0", "1"]);
+    col(&jac[0].0[1], ["0", "0", "0"]);
+    col(&jac[0].1[0], ["0", "0", "0"]);
+    // Link 2: J_P = [z0, z1 × (p_l2 − p1)], J_O = [0, z1].
+    col(&jac[1].0[0], ["0", "0", "1"]);
+    col(&jac[1].0[1], ["-l2*sin(theta2)", "0", "l2*cos(theta2)"]);
+    col(&jac[1].1[0], ["0", "0", "0"]);
+    col(&jac[1].1[1], ["0", "-1", "0"]);
+    // The auxiliary vectors p_l2, p_1 and z_1.
+    let p = com_positions(&chain, &frames);
+    col(&p[1], ["a1 + l2*cos(theta2)", "0", "d1 + l2*sin(theta2)"]);
+    col(&frames.joint[1].pos, ["a1", "0", "d1"]);
+    col(&frames.axis(1), ["0", "-1", "0"]);
+}
