@@ -4,7 +4,7 @@
 use crate::expr::{Evaluator, Expr, Rational, Symbol, Unbound};
 use crate::model::{Coulomb, JointType, Robot};
 use crate::scalar::Scalar;
-use crate::spatial::{Transform, M3, V3};
+use crate::spatial::{dot, mul, scale3, zero3, Transform, M3, V3};
 
 #[derive(Clone, Debug)]
 pub struct ChainJoint<S> {
@@ -22,6 +22,58 @@ pub struct ChainJoint<S> {
     pub fc_even: S,
     /// Reflected rotor inertia gear²·I_m, added to b_ii.
     pub rotor: S,
+}
+
+/// The ten standard inertial parameters of a link, about the link frame's origin.
+#[derive(Clone, Debug)]
+pub struct LinkInertia<S> {
+    pub mass: S,
+    /// m·c, the first moment of mass.
+    pub first_moment: V3<S>,
+    /// I_O = I_C + m(|c|²·1 − c cᵀ).
+    pub inertia: M3<S>,
+}
+
+impl<S: Scalar> LinkInertia<S> {
+    pub fn zero() -> Self {
+        LinkInertia { mass: S::zero(), first_moment: zero3(), inertia: [zero3(), zero3(), zero3()] }
+    }
+}
+
+/// The drive terms of a joint: friction and reflected rotor inertia.
+#[derive(Clone, Debug)]
+pub struct Drive<S> {
+    pub fv: S,
+    pub fc_odd: S,
+    pub fc_even: S,
+    pub rotor: S,
+}
+
+impl<S: Scalar> Drive<S> {
+    pub fn zero() -> Self {
+        Drive { fv: S::zero(), fc_odd: S::zero(), fc_even: S::zero(), rotor: S::zero() }
+    }
+}
+
+impl<S: Scalar> ChainJoint<S> {
+    /// The link's standard parameters from its mass, centre of mass and inertia about the centre.
+    pub fn link_inertia(&self) -> LinkInertia<S> {
+        let (m, c) = (&self.mass, &self.com);
+        let first_moment = scale3(m, c);
+        let c2 = dot(c, c);
+        let inertia = [0, 1, 2].map(|i| {
+            [0, 1, 2].map(|j| {
+                let mut shift = mul(&c[i], &c[j]);
+                shift = if i == j { c2.clone() - shift } else { -shift };
+                self.inertia[i][j].clone() + mul(m, &shift)
+            })
+        });
+        LinkInertia { mass: m.clone(), first_moment, inertia }
+    }
+
+    pub fn drive(&self) -> Drive<S> {
+        Drive { fv: self.fv.clone(), fc_odd: self.fc_odd.clone(), fc_even: self.fc_even.clone(), rotor: self.rotor.clone() }
+    }
 }
 
 #[derive(Clone, Debug)]

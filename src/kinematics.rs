@@ -6,13 +6,13 @@
 
 use crate::chain::Chain;
 use crate::model::JointType;
-use crate::scalar::Scalar;
+use crate::scalar::{Scalar, Trig};
 use crate::spatial::{cross, sub3, zero3, Transform, V3};
 
-/// The joint motion: rotation about or translation along z by q.
-pub fn joint_motion<S: Scalar>(kind: JointType, q: &S) -> Transform<S> {
+/// The joint motion: rotation about z by q (given as (cos q, sin q)) or translation along z by q.
+pub fn joint_motion<S: Scalar>(kind: JointType, q: &S, trig: &(S, S)) -> Transform<S> {
     match kind {
-        JointType::Revolute => Transform::rot_z(q.cos(), q.sin()),
+        JointType::Revolute => Transform::rot_z(trig.0.clone(), trig.1.clone()),
         JointType::Prismatic => Transform::trans(S::zero(), S::zero(), q.clone()),
     }
 }
@@ -26,12 +26,17 @@ pub struct Frames<S> {
     pub link: Vec<Transform<S>>,
 }
 
-pub fn forward_kinematics<S: Scalar>(chain: &Chain<S>, q: &[S]) -> Frames<S> {
+pub fn forward_kinematics<S: Trig>(chain: &Chain<S>, q: &[S]) -> Frames<S> {
+    forward_kinematics_with(chain, q, &S::cos_sin(q))
+}
+
+/// Forward kinematics with (cos q_i, sin q_i) given.
+pub fn forward_kinematics_with<S: Scalar>(chain: &Chain<S>, q: &[S], trig: &[(S, S)]) -> Frames<S> {
     let mut t = Transform::identity();
     let (mut joint, mut link) = (Vec::new(), Vec::new());
-    for (j, qi) in chain.joints.iter().zip(q) {
+    for ((j, qi), cs) in chain.joints.iter().zip(q).zip(trig) {
         let jf = t.then(&j.before);
-        t = jf.then(&joint_motion(j.kind, qi)).then(&j.after);
+        t = jf.then(&joint_motion(j.kind, qi, cs)).then(&j.after);
         joint.push(jf);
         link.push(t.clone());
     }

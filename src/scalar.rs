@@ -1,8 +1,8 @@
-//! The scalar the algorithms are generic over: the symbolic [`Expr`] or `f64`.
+//! The scalar the algorithms are generic over: the symbolic [`Expr`], `f64`, or exact [`Rational`].
 //!
 //! One algorithm, two instances: the f64 one is an independent numeric oracle for the symbolic one.
 
-use crate::expr::Expr;
+use crate::expr::{Expr, Rational};
 use std::fmt::Debug;
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -12,8 +12,6 @@ pub trait Scalar:
     fn zero() -> Self;
     fn one() -> Self;
     fn from_i64(n: i64) -> Self;
-    fn sin(&self) -> Self;
-    fn cos(&self) -> Self;
     /// sign(x): -1, 0 or 1.
     fn sign(&self) -> Self;
     fn is_exact_zero(&self) -> bool;
@@ -26,6 +24,53 @@ pub trait Scalar:
     }
 }
 
+/// Scalars with sine and cosine (the symbolic and the floating-point ones; exact rationals have
+/// none, so the algorithms also take precomputed (cos, sin) pairs).
+pub trait Trig: Scalar {
+    fn sin(&self) -> Self;
+    fn cos(&self) -> Self;
+    /// (cos q, sin q) for each joint value.
+    fn cos_sin(q: &[Self]) -> Vec<(Self, Self)> {
+        q.iter().map(|x| (x.cos(), x.sin())).collect()
+    }
+}
+
+impl Trig for Expr {
+    fn sin(&self) -> Self {
+        Expr::sin(*self)
+    }
+    fn cos(&self) -> Self {
+        Expr::cos(*self)
+    }
+}
+
+impl Trig for f64 {
+    fn sin(&self) -> Self {
+        f64::sin(*self)
+    }
+    fn cos(&self) -> Self {
+        f64::cos(*self)
+    }
+}
+
+impl Scalar for Rational {
+    fn zero() -> Self {
+        Rational::ZERO
+    }
+    fn one() -> Self {
+        Rational::ONE
+    }
+    fn from_i64(n: i64) -> Self {
+        Rational::int(n)
+    }
+    fn sign(&self) -> Self {
+        Rational::int(if self.is_zero() { 0 } else if self.is_negative() { -1 } else { 1 })
+    }
+    fn is_exact_zero(&self) -> bool {
+        self.is_zero()
+    }
+}
+
 impl Scalar for Expr {
     fn zero() -> Self {
         Expr::zero()
@@ -35,12 +80,6 @@ impl Scalar for Expr {
     }
     fn from_i64(n: i64) -> Self {
         Expr::int(n)
-    }
-    fn sin(&self) -> Self {
-        Expr::sin(*self)
-    }
-    fn cos(&self) -> Self {
-        Expr::cos(*self)
     }
     fn sign(&self) -> Self {
         Expr::sign(*self)
@@ -62,12 +101,6 @@ impl Scalar for f64 {
     }
     fn from_i64(n: i64) -> Self {
         n as f64
-    }
-    fn sin(&self) -> Self {
-        f64::sin(*self)
-    }
-    fn cos(&self) -> Self {
-        f64::cos(*self)
     }
     fn sign(&self) -> Self {
         if *self > 0.0 {

@@ -3,15 +3,16 @@
 //!
 //! forward, base to tip: angular velocity ω, angular acceleration ω̇ and origin acceleration a of
 //! each frame, starting from a₀ = −g₀ so gravity enters as a base acceleration;
-//! per link: F = m·a_C, N = I_C·ω̇ + ω × (I_C·ω);
+//! per link, with the standard parameters about the link origin (m, h = m·c, I_O):
+//! F = m·a + ω̇ × h + ω × (ω × h), N_O = I_O·ω̇ + ω × (I_O·ω) + h × a — linear in (m, h, I_O);
 //! backward, tip to base: force f and moment n at each frame origin; τ_i is the joint-axis
 //! component of n (revolute) or of f (prismatic). Each joint is three stages: the fixed transform
 //! before it, the motion about/along z, the fixed transform after it.
 
-use crate::chain::Chain;
+use crate::chain::{Chain, Drive, LinkInertia};
 use crate::kinematics::joint_motion;
 use crate::model::JointType;
-use crate::scalar::Scalar;
+use crate::scalar::{Scalar, Trig};
 use crate::spatial::{add3, cross, mat_t_vec, mat_vec, scale3, zero3, Transform, V3};
 
 /// Which terms of the model to include.
@@ -23,21 +24,24 @@ pub struct Terms {
 }
 
 impl Terms {
-    pub const ALL: Terms = Terms {
-        gravity: true,
-        drives: true,
-    };
-    pub const RIGID: Terms = Terms {
-        gravity: true,
-        drives: false,
-    };
+    pub const ALL: Terms = Terms { gravity: true, drives: true };
+    pub const RIGID: Terms = Terms { gravity: true, drives: false };
 }
 
-#[derive(Clone)]
-struct Motion<S> {
-    w: V3<S>,
-    dw: V3<S>,
-    a: V3<S>,
+/// The motion of a link frame: ω, ω̇ and the acceleration a of its origin, in its own axes.
+#[derive(Clone, Debug)]
+pub struct Motion<S> {
+    pub w: V3<S>,
+    pub dw: V3<S>,
+    pub a: V3<S>,
+}
+
+/// The joint state: q, (cos q, sin q), q̇, q̈.
+pub struct State<'a, S> {
+    pub q: &'a [S],
+    pub trig: &'a [(S, S)],
+    pub qd: &'a [S],
+    pub qdd: &'a [S],
 }
 
 fn ez<S: Scalar>(k: &S) -> V3<S> {
@@ -48,35 +52,17 @@ fn ez<S: Scalar>(k: &S) -> V3<S> {
 fn through_fixed<S: Scalar>(t: &Transform<S>, m: &Motion<S>) -> Motion<S> {
     let p = &t.pos;
     let a = add3(&add3(&m.a, &cross(&m.dw, p)), &cross(&m.w, &cross(&m.w, p)));
-    Motion {
-        w: mat_t_vec(&t.rot, &m.w),
-        dw: mat_t_vec(&t.rot, &m.dw),
-        a: mat_t_vec(&t.rot, &a),
-    }
+    Motion { w: mat_t_vec(&t.rot, &m.w), dw: mat_t_vec(&t.rot, &m.dw), a: mat_t_vec(&t.rot, &a) }
 }
 
 /// Through the joint motion at the frame origin.
-fn through_joint<S: Scalar>(
-    kind: JointType,
-    motion: &Transform<S>,
-    m: &Motion<S>,
-    q: &S,
-    qd: &S,
-    qdd: &S,
-) -> Motion<S> {
+fn through_joint<S: Scalar>(kind: JointType, motion: &Transform<S>, m: &Motion<S>, q: &S, qd: &S, qdd: &S) -> Motion<S> {
     match kind {
         JointType::Revolute => {
             let w0 = mat_t_vec(&motion.rot, &m.w);
             let w = add3(&w0, &ez(qd));
-            let dw = add3(
-                &add3(&mat_t_vec(&motion.rot, &m.dw), &ez(qdd)),
-                &cross(&w0, &ez(qd)),
-            );
-            Motion {
-                w,
-                dw,
-                a: mat_t_vec(&motion.rot, &m.a),
-            }
+            let dw = add3(&add3(&mat_t_vec(&motion.rot, &m.dw), &ez(qdd)), &cross(&w0, &ez(qd)));
+            Motion { w, dw, a: mat_t_vec(&motion.rot, &m.a) }
         }
         JointType::Prismatic => {
             let d = ez(q);
@@ -90,11 +76,7 @@ fn through_joint<S: Scalar>(
             .into_iter()
             .reduce(|x, y| add3(&x, &y))
             .expect("five terms");
-            Motion {
-                w: m.w.clone(),
-                dw: m.dw.clone(),
-                a,
-            }
+            Motion { w: m.w.clone(), dw: m.dw.clone(), a }
         }
     }
 }
@@ -106,93 +88,91 @@ fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>) -> (V3<S>,
     (fp, np)
 }
 
-/// τ = B(q)q̈ + C(q,q̇)q̇ + g(q) (+ friction and rotor terms when `terms.drives`).
-pub fn inverse_dynamics<S: Scalar>(
-    chain: &Chain<S>,
-    q: &[S],
-    qd: &[S],
-    qdd: &[S],
-    terms: Terms,
-) -> Vec<S> {
-    let n = chain.joints.len();
-    let mut m = Motion {
-        w: zero3(),
-        dw: zero3(),
-        a: if terms.gravity {
-            chain.gravity.clone().map(|g| -g)
-        } else {
-            zero3()
-        },
-    };
-    let mut motions = Vec::with_capacity(n);
-    let mut wrench = Vec::with_capacity(n);
+/// The forward pass: each link frame's motion.
+pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<Motion<S>> {
+    let mut m = Motion { w: zero3(), dw: zero3(), a: if gravity { chain.gravity.clone().map(|g| -g) } else { zero3() } };
+    let mut out = Vec::with_capacity(chain.joints.len());
     for (i, j) in chain.joints.iter().enumerate() {
-        let mj = joint_motion(j.kind, &q[i]);
+        let mj = joint_motion(j.kind, &x.q[i], &x.trig[i]);
         m = through_fixed(&j.before, &m);
-        m = through_joint(j.kind, &mj, &m, &q[i], &qd[i], &qdd[i]);
+        m = through_joint(j.kind, &mj, &m, &x.q[i], &x.qd[i], &x.qdd[i]);
         m = through_fixed(&j.after, &m);
-        let c = &j.com;
-        let ac = add3(&add3(&m.a, &cross(&m.dw, c)), &cross(&m.w, &cross(&m.w, c)));
-        let f = scale3(&j.mass, &ac);
-        let nc = add3(
-            &mat_vec(&j.inertia, &m.dw),
-            &cross(&m.w, &mat_vec(&j.inertia, &m.w)),
-        );
-        wrench.push((f.clone(), add3(&nc, &cross(c, &f))));
-        motions.push(mj);
+        out.push(m.clone());
     }
+    out
+}
+
+/// The inertial wrench (F, N_O) of a link, at its origin and in its axes.
+pub fn link_wrench<S: Scalar>(p: &LinkInertia<S>, m: &Motion<S>) -> (V3<S>, V3<S>) {
+    let h = &p.first_moment;
+    let f = add3(&add3(&scale3(&p.mass, &m.a), &cross(&m.dw, h)), &cross(&m.w, &cross(&m.w, h)));
+    let n = add3(&add3(&mat_vec(&p.inertia, &m.dw), &cross(&m.w, &mat_vec(&p.inertia, &m.w))), &cross(h, &m.a));
+    (f, n)
+}
+
+/// Carries a wrench at link i's origin back through joint i: returns τ_i's rigid part and the
+/// wrench at the parent link's origin.
+pub fn through_joint_back<S: Scalar>(chain: &Chain<S>, i: usize, x: &State<S>, f: &V3<S>, n: &V3<S>) -> (S, V3<S>, V3<S>) {
+    let j = &chain.joints[i];
+    let (f1, n1) = force_to_parent(&j.after, f, n);
+    let tau = match j.kind {
+        JointType::Revolute => n1[2].clone(),
+        JointType::Prismatic => f1[2].clone(),
+    };
+    let (f0, n0) = force_to_parent(&joint_motion(j.kind, &x.q[i], &x.trig[i]), &f1, &n1);
+    let (fp, np) = force_to_parent(&j.before, &f0, &n0);
+    (tau, fp, np)
+}
+
+/// The drive torque of joint i: I_a·q̈ + F_v·q̇ + F_c,odd·sgn(q̇) + F_c,even·sgn(q̇)².
+pub fn drive_torque<S: Scalar>(d: &Drive<S>, qd: &S, qdd: &S) -> Vec<S> {
+    let s = qd.sign();
+    let terms = vec![d.rotor.clone() * qdd.clone(), d.fv.clone() * qd.clone(), d.fc_odd.clone() * s.clone(), d.fc_even.clone() * s.clone() * s];
+    terms.into_iter().filter(|t| !t.is_exact_zero()).collect()
+}
+
+/// τ with the given link parameters and drives.
+pub fn rnea<S: Scalar>(chain: &Chain<S>, links: &[LinkInertia<S>], drives: &[Drive<S>], x: &State<S>, terms: Terms) -> Vec<S> {
+    let n = chain.joints.len();
+    let motions = forward(chain, x, terms.gravity);
     let mut tau = vec![S::zero(); n];
-    let mut child: Option<(V3<S>, V3<S>)> = None;
+    let mut carried: Option<(V3<S>, V3<S>)> = None;
     for i in (0..n).rev() {
-        let j = &chain.joints[i];
-        let (mut f, mut nm) = wrench[i].clone();
-        if let Some((fc, ncm)) = child.take() {
+        let (mut f, mut nm) = link_wrench(&links[i], &motions[i]);
+        if let Some((fc, nc)) = carried.take() {
             f = add3(&f, &fc);
-            nm = add3(&nm, &ncm);
+            nm = add3(&nm, &nc);
         }
-        let (f1, n1) = force_to_parent(&j.after, &f, &nm);
-        tau[i] = match j.kind {
-            JointType::Revolute => n1[2].clone(),
-            JointType::Prismatic => f1[2].clone(),
-        };
-        let (f0, n0) = force_to_parent(&motions[i], &f1, &n1);
-        child = Some(force_to_parent(&j.before, &f0, &n0));
+        let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
+        tau[i] = t;
+        carried = Some((fp, np));
         if terms.drives {
-            let s = qd[i].sign();
-            let extra = vec![
-                tau[i].clone(),
-                j.rotor.clone() * qdd[i].clone(),
-                j.fv.clone() * qd[i].clone(),
-                j.fc_odd.clone() * s.clone(),
-                j.fc_even.clone() * s.clone() * s,
-            ];
-            tau[i] = S::sum(extra.into_iter().filter(|x| !x.is_exact_zero()).collect());
+            let mut all = vec![tau[i].clone()];
+            all.extend(drive_torque(&drives[i], &x.qd[i], &x.qdd[i]));
+            tau[i] = S::sum(all);
         }
     }
     tau
 }
 
+/// τ = B(q)q̈ + C(q,q̇)q̇ + g(q) (+ friction and rotor terms when `terms.drives`).
+pub fn inverse_dynamics<S: Trig>(chain: &Chain<S>, q: &[S], qd: &[S], qdd: &[S], terms: Terms) -> Vec<S> {
+    let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
+    let trig = S::cos_sin(q);
+    rnea(chain, &links, &drives, &State { q, trig: &trig, qd, qdd }, terms)
+}
+
 /// B(q) column by column: B e_j = τ(q, 0, e_j) without gravity (rotor inertia included).
-pub fn mass_matrix_rnea<S: Scalar>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
+pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
     let n = q.len();
     let zero = vec![S::zero(); n];
     let cols: Vec<Vec<S>> = (0..n)
         .map(|j| {
             let mut e = zero.clone();
             e[j] = S::one();
-            inverse_dynamics(
-                chain,
-                q,
-                &zero,
-                &e,
-                Terms {
-                    gravity: false,
-                    drives: true,
-                },
-            )
+            inverse_dynamics(chain, q, &zero, &e, Terms { gravity: false, drives: true })
         })
         .collect();
-    (0..n)
-        .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
-        .collect()
+    (0..n).map(|i| (0..n).map(|j| cols[j][i].clone()).collect()).collect()
 }

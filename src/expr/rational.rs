@@ -375,3 +375,28 @@ mod tests {
         assert_eq!(Rational::new(2, 3).powi(-2), Some(Rational::new(9, 4)));
     }
 }
+
+impl std::ops::Add for Rational {
+    type Output = Rational;
+    fn add(self, o: Rational) -> Rational {
+        Rational::add(&self, &o)
+    }
+}
+impl std::ops::Sub for Rational {
+    type Output = Rational;
+    fn sub(self, o: Rational) -> Rational {
+        Rational::sub(&self, &o)
+    }
+}
+impl std::ops::Mul for Rational {
+    type Output = Rational;
+    fn mul(self, o: Rational) -> Rational {
+        Rational::mul(&self, &o)
+    }
+}
+impl std::ops::Neg for Rational {
+    type Output = Rational;
+    fn neg(self) -> Rational {
+        Rational::neg(&self)
+    }
+}
