@@ -5,6 +5,7 @@
 
 pub mod chain;
 pub mod cli;
+pub mod dependencies;
 pub mod dynamics;
 pub mod expr;
 pub mod kinematics;
