@@ -1,14 +1,17 @@
 //! Exact linear dependencies among the columns of a matrix whose entries are polynomials in some
 //! constants κ (symbols, and sin/cos of constant angles).
 //!
-//! The matrix is sampled exactly at random rational points (angles at rational points of the unit
-//! circle) and row-reduced over ℚ: the pivot columns are a basis, and the reduced form gives each
-//! other column as a combination of them. When κ is not empty the combination coefficients λ are
-//! polynomials in κ: they are found at enough points and interpolated (total degree 1, 2, 4, 6),
-//! then checked at further points. A relation found this way holds at every point sampled; with
-//! random points, a false one would need the points to hit a polynomial's roots.
+//! The matrix is sampled at random points modulo a 62-bit prime (angles at points of the unit
+//! circle, so sin² + cos² = 1 holds) and row-reduced: the pivot columns are a basis, and the
+//! reduced form gives each other column as a combination of them. When κ is not empty the
+//! coefficients λ are rational functions of κ: they are found at enough points and interpolated (total
+//! degree 0 to 6) as ratios N/D of polynomials. Residues from several primes are combined (Chinese remaindering) and turned
+//! back into rationals; the result is accepted once one more prime leaves it unchanged. A false
+//! relation would need every random point to be a root of some non-zero polynomial.
 
-use crate::expr::{circle_point, ExactPoint, Expr, Rational, Symbol};
+use crate::expr::{Expr, Rational, Symbol};
+use crate::modular::{crt, primes, reconstruct, with_prime, Fp, ModPoint};
+use rustc_hash::FxHashMap;
 
 /// The constants the entries may depend on.
 #[derive(Clone, Debug, Default)]
@@ -16,6 +19,12 @@ pub struct Constants {
     pub symbols: Vec<Symbol>,
     /// Constant angles whose sin and cos appear.
     pub angles: Vec<Expr>,
+}
+
+impl Constants {
+    pub fn is_empty(&self) -> bool {
+        self.symbols.is_empty() && self.angles.is_empty()
+    }
 }
 
 /// Pivot columns, and every other column as a combination of them.
@@ -26,7 +35,7 @@ pub struct Dependencies {
     pub relations: Vec<(usize, Vec<(usize, Expr)>)>,
 }
 
-/// A small deterministic generator of random rationals.
+/// A small deterministic generator of values modulo the thread's prime.
 pub struct Rng(u64);
 
 impl Rng {
@@ -39,43 +48,44 @@ impl Rng {
         self.0 ^= self.0 << 17;
         self.0
     }
-    /// ±n/d with 1 ≤ n ≤ 19, 1 ≤ d ≤ 11.
-    pub fn rational(&mut self) -> Rational {
-        let n = 1 + (self.next() % 19) as i64;
-        let d = 1 + (self.next() % 11) as i64;
-        Rational::new(if self.next() % 2 == 0 { n } else { -n }, d)
+    pub fn value(&mut self) -> Fp {
+        Fp::new(self.next())
     }
-    /// (cos, sin) at a random rational point of the unit circle.
-    pub fn angle(&mut self) -> (Rational, Rational) {
-        circle_point(&self.rational())
+    /// (cos, sin) = ((1 − t²)/(1 + t²), 2t/(1 + t²)) at a random t.
+    pub fn angle(&mut self) -> (Fp, Fp) {
+        loop {
+            let t = self.value();
+            let one = Fp(1);
+            if let Some(inv) = (one + t * t).inv() {
+                return ((one - t * t) * inv, (t + t) * inv);
+            }
+        }
     }
 }
 
 /// Row-reduces in place; returns the pivot columns.
-pub fn rref(m: &mut [Vec<Rational>], ncols: usize) -> Vec<usize> {
+pub fn rref(m: &mut [Vec<Fp>], ncols: usize) -> Vec<usize> {
     let mut pivots = Vec::new();
     let mut r = 0;
     for col in 0..ncols {
         if r == m.len() {
             break;
         }
-        let Some(p) = (r..m.len()).find(|&i| !m[i][col].is_zero()) else { continue };
+        let Some(p) = (r..m.len()).find(|&i| m[i][col].0 != 0) else { continue };
         m.swap(r, p);
-        let inv = m[r][col].recip().expect("non-zero pivot");
+        let inv = m[r][col].inv().expect("non-zero pivot");
         for x in m[r].iter_mut() {
-            if !x.is_zero() {
-                *x = x.mul(&inv);
-            }
+            *x = *x * inv;
         }
         let pivot_row = m[r].clone();
         for (i, row) in m.iter_mut().enumerate() {
-            if i == r || row[col].is_zero() {
+            if i == r || row[col].0 == 0 {
                 continue;
             }
-            let f = row[col].clone();
+            let f = row[col];
             for (x, p) in row.iter_mut().zip(&pivot_row) {
-                if !p.is_zero() {
-                    *x = x.sub(&f.mul(p));
+                if p.0 != 0 {
+                    *x = *x - f * *p;
                 }
             }
         }
@@ -85,10 +95,10 @@ pub fn rref(m: &mut [Vec<Rational>], ncols: usize) -> Vec<usize> {
     pivots
 }
 
-fn constants_point(c: &Constants, rng: &mut Rng) -> ExactPoint {
-    let mut p = ExactPoint::default();
+fn constants_point(c: &Constants, rng: &mut Rng) -> ModPoint {
+    let mut p = ModPoint::default();
     for s in &c.symbols {
-        p.symbols.insert(*s, rng.rational());
+        p.symbols.insert(*s, rng.value());
     }
     for a in &c.angles {
         p.trig.insert(*a, rng.angle());
@@ -96,12 +106,10 @@ fn constants_point(c: &Constants, rng: &mut Rng) -> ExactPoint {
     p
 }
 
-/// λ at one point: pivots and the relation coefficients, from the reduced matrix.
-fn reduce_at(m: Vec<Vec<Rational>>, ncols: usize) -> (Vec<usize>, Vec<Vec<Rational>>) {
-    let mut m = m;
+/// Pivots and coef[d][k], the coefficient of pivot k in column d, from the reduced matrix.
+fn reduce_at(mut m: Vec<Vec<Fp>>, ncols: usize) -> (Vec<usize>, Vec<Vec<Fp>>) {
     let pivots = rref(&mut m, ncols);
-    // coef[d][k] = λ of pivot k for column d
-    let coef = (0..ncols).map(|d| (0..pivots.len()).map(|k| m[k][d].clone()).collect()).collect();
+    let coef = (0..ncols).map(|d| (0..pivots.len()).map(|k| m[k][d]).collect()).collect();
     (pivots, coef)
 }
 
@@ -114,9 +122,8 @@ fn monomials(c: &Constants, degree: u32) -> Vec<Vec<u32>> {
         let is_sin = v >= c.symbols.len() && (v - c.symbols.len()) % 2 == 1;
         let mut next = Vec::new();
         for m in &out {
-            let used: u32 = m.iter().sum();
-            let top = if is_sin { 1 } else { degree - used };
-            for e in 0..=top.min(degree - used) {
+            let left = degree - m.iter().sum::<u32>();
+            for e in 0..=(if is_sin { left.min(1) } else { left }) {
                 let mut m2 = m.clone();
                 m2.push(e);
                 next.push(m2);
@@ -127,16 +134,15 @@ fn monomials(c: &Constants, degree: u32) -> Vec<Vec<u32>> {
     out
 }
 
-fn monomial_value(m: &[u32], c: &Constants, p: &ExactPoint) -> Rational {
-    let mut acc = Rational::ONE;
+fn monomial_value(m: &[u32], c: &Constants, p: &ModPoint) -> Fp {
+    let mut acc = Fp(1);
     for (i, s) in c.symbols.iter().enumerate() {
-        acc = acc.mul(&p.symbols[s].powi(m[i] as i64).expect("positive power"));
+        acc = acc * p.symbols[s].pow(m[i] as u64);
     }
     for (k, a) in c.angles.iter().enumerate() {
-        let (cos, sin) = &p.trig[a];
+        let (cos, sin) = p.trig[a];
         let base = c.symbols.len() + 2 * k;
-        acc = acc.mul(&cos.powi(m[base] as i64).expect("positive power"));
-        acc = acc.mul(&sin.powi(m[base + 1] as i64).expect("positive power"));
+        acc = acc * cos.pow(m[base] as u64) * sin.pow(m[base + 1] as u64);
     }
     acc
 }
@@ -151,96 +157,178 @@ fn monomial_expr(m: &[u32], c: &Constants) -> Expr {
     Expr::mul_all(f)
 }
 
-/// Finds the dependencies among `ncols` columns; `sample(point)` gives the matrix (rows of
-/// `ncols` rationals) with the constants at `point`.
+/// The largest total degree tried for the numerator and the denominator of a coefficient.
+const MAX_DEGREE: u32 = 6;
+
+/// What one prime gives: the pivots and, for each non-zero coefficient λ_dk (dependent column d,
+/// pivot k), the degree bound and the residues of [D's coefficients, N's coefficients] over the
+/// monomials of that degree, with λ = N/D and D's first non-zero coefficient 1.
+struct Residues {
+    pivots: Vec<usize>,
+    values: FxHashMap<(usize, usize), (u32, Vec<Fp>)>,
+}
+
+/// The fraction N/D of degree ≤ `monos` through the points (κ_m, λ_m), if the kernel of
+/// D(κ_m)·λ_m − N(κ_m) = 0 is not trivial.
+fn fraction(monos: &[Vec<u32>], constants: &Constants, points: &[ModPoint], lambda: &[Fp]) -> Option<Vec<Fp>> {
+    let w = monos.len();
+    let mut sys: Vec<Vec<Fp>> = points
+        .iter()
+        .zip(lambda)
+        .map(|(p, l)| {
+            let mu: Vec<Fp> = monos.iter().map(|m| monomial_value(m, constants, p)).collect();
+            mu.iter().map(|x| *x * *l).chain(mu.iter().map(|x| -*x)).collect()
+        })
+        .collect();
+    let piv = rref(&mut sys, 2 * w);
+    let free = (0..2 * w).find(|c| !piv.contains(c))?;
+    let mut x = vec![Fp(0); 2 * w];
+    x[free] = Fp(1);
+    for (r, &c) in piv.iter().enumerate() {
+        x[c] = -sys[r][free];
+    }
+    let lead = x[..w].iter().find(|v| v.0 != 0)?.inv()?;
+    Some(x.into_iter().map(|v| v * lead).collect())
+}
+
+/// One prime's run.
+fn run_prime(
+    ncols: usize,
+    constants: &Constants,
+    rng: &mut Rng,
+    sample: &mut impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
+) -> Result<Option<Residues>, String> {
+    let first = constants_point(constants, rng);
+    let (pivots, coef) = reduce_at(sample(&first, rng)?, ncols);
+    let pairs: Vec<(usize, usize)> =
+        (0..ncols).filter(|d| !pivots.contains(d)).flat_map(|d| (0..pivots.len()).map(move |k| (d, k))).collect();
+    if constants.is_empty() {
+        let values = pairs.iter().filter(|&&(d, k)| coef[d][k].0 != 0).map(|&(d, k)| ((d, k), (0, vec![Fp(1), coef[d][k]]))).collect();
+        return Ok(Some(Residues { pivots, values }));
+    }
+    let (mut points, mut coefs) = (vec![first], vec![coef]);
+    let mut values = FxHashMap::default();
+    let mut open: Vec<(usize, usize)> = Vec::new();
+    for deg in 0..=MAX_DEGREE {
+        let monos = monomials(constants, deg);
+        let needed = 2 * monos.len() + 2;
+        if needed > 800 {
+            break;
+        }
+        let mut tries = 0;
+        while points.len() < needed {
+            tries += 1;
+            if tries > 4 * needed {
+                return Ok(None); // too many special points: an unlucky prime
+            }
+            let p = constants_point(constants, rng);
+            let (pv, cv) = reduce_at(sample(&p, rng)?, ncols);
+            if pv == pivots {
+                points.push(p);
+                coefs.push(cv);
+            }
+        }
+        if deg == 0 {
+            open = pairs.iter().copied().filter(|&(d, k)| coefs.iter().any(|cv| cv[d][k].0 != 0)).collect();
+        }
+        open.retain(|&(d, k)| {
+            let lambda: Vec<Fp> = coefs[..needed].iter().map(|cv| cv[d][k]).collect();
+            match fraction(&monos, constants, &points[..needed], &lambda) {
+                Some(x) => {
+                    values.insert((d, k), (deg, x));
+                    false
+                }
+                None => true,
+            }
+        });
+        if open.is_empty() {
+            return Ok(Some(Residues { pivots, values }));
+        }
+    }
+    Err(format!("could not find the grouping relations as ratios of polynomials of degree at most {MAX_DEGREE} in the constants"))
+}
+
+/// Finds the dependencies among `ncols` columns; `sample(point, rng)` gives the matrix (rows of
+/// `ncols` residues) with the constants at `point`, sampling whatever else it needs from `rng`.
 pub fn find_dependencies(
     ncols: usize,
     constants: &Constants,
     seed: u64,
-    mut sample: impl FnMut(&ExactPoint) -> Result<Vec<Vec<Rational>>, String>,
+    mut sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
 ) -> Result<Dependencies, String> {
-    let mut rng = Rng::new(seed);
-    let first = constants_point(constants, &mut rng);
-    let (pivots, coef) = reduce_at(sample(&first)?, ncols);
-    let dependent: Vec<usize> = (0..ncols).filter(|d| !pivots.contains(d)).collect();
-    if constants.symbols.is_empty() && constants.angles.is_empty() {
-        let relations = dependent
-            .iter()
-            .map(|&d| {
-                let terms =
-                    pivots.iter().enumerate().filter(|(k, _)| !coef[d][*k].is_zero()).map(|(k, &b)| (b, Expr::num(coef[d][k].clone())));
-                (d, terms.collect())
-            })
-            .collect();
-        return Ok(Dependencies { pivots, relations });
-    }
-    // Interpolate λ_db(κ): values at points, then solve for the monomial coefficients.
-    let mut points = vec![first];
-    let mut values = vec![coef];
-    for degree in [1u32, 2, 4, 6] {
-        let monos = monomials(constants, degree);
-        let needed = monos.len() + 3;
-        if needed > 400 {
-            break;
-        }
-        while points.len() < needed {
-            let p = constants_point(constants, &mut rng);
-            let (pv, cv) = reduce_at(sample(&p)?, ncols);
-            if pv != pivots {
-                continue; // a special point: skip it
+    let mut runs: Vec<(u64, Residues)> = Vec::new();
+    let mut previous: Option<FxHashMap<(usize, usize), Vec<Rational>>> = None;
+    for (i, p) in primes(24).into_iter().enumerate() {
+        let mut rng = Rng::new(seed.wrapping_add((i as u64).wrapping_mul(0x9E3779B97F4A7C15)));
+        let Some(run) = with_prime(p, || run_prime(ncols, constants, &mut rng, &mut sample))? else { continue };
+        if let Some((_, first)) = runs.first() {
+            let same_shape = first.pivots == run.pivots
+                && first.values.len() == run.values.len()
+                && first.values.iter().all(|(k, (deg, _))| run.values.get(k).is_some_and(|(d2, _)| d2 == deg));
+            if !same_shape {
+                continue; // an unlucky prime
             }
-            points.push(p);
-            values.push(cv);
         }
-        let rhs: Vec<(usize, usize)> = dependent.iter().flat_map(|&d| (0..pivots.len()).map(move |k| (d, k))).collect();
-        let mut sys: Vec<Vec<Rational>> = points
-            .iter()
-            .zip(&values)
-            .map(|(p, v)| {
-                let mut row: Vec<Rational> = monos.iter().map(|m| monomial_value(m, constants, p)).collect();
-                row.extend(rhs.iter().map(|&(d, k)| v[d][k].clone()));
-                row
-            })
-            .collect();
-        let piv = rref(&mut sys, monos.len() + rhs.len());
-        if piv.iter().any(|&c| c >= monos.len()) {
-            continue; // inconsistent: the degree is too low
+        runs.push((p, run));
+        let moduli: Vec<u64> = runs.iter().map(|(p, _)| *p).collect();
+        let rebuild = |key: &(usize, usize), len: usize| -> Option<Vec<Rational>> {
+            (0..len)
+                .map(|m| {
+                    let residues: Vec<u64> = runs.iter().map(|(_, r)| r.values[key].1[m].0).collect();
+                    let (x, modulus) = crt(&residues, &moduli);
+                    reconstruct(&x, &modulus)
+                })
+                .collect()
+        };
+        let now: Option<FxHashMap<(usize, usize), Vec<Rational>>> =
+            runs[0].1.values.iter().map(|(key, (_, v))| rebuild(key, v.len()).map(|r| (*key, r))).collect();
+        let Some(now) = now else { continue };
+        if previous.as_ref() != Some(&now) {
+            previous = Some(now);
+            continue;
         }
+        let first = &runs[0].1;
         let mut relations = Vec::new();
-        for &d in &dependent {
+        for d in (0..ncols).filter(|d| !first.pivots.contains(d)) {
             let mut terms = Vec::new();
-            for (k, &b) in pivots.iter().enumerate() {
-                let col = monos.len() + rhs.iter().position(|&x| x == (d, k)).expect("listed");
-                let lambda = Expr::linear(piv.iter().enumerate().map(|(r, &mc)| (monomial_expr(&monos[mc], constants), sys[r][col].clone())).collect::<Vec<_>>());
+            for (k, &b) in first.pivots.iter().enumerate() {
+                let Some((deg, _)) = first.values.get(&(d, k)) else { continue };
+                let monos = monomials(constants, *deg);
+                let c = &now[&(d, k)];
+                let poly = |part: &[Rational]| -> Expr {
+                    Expr::linear(monos.iter().zip(part).map(|(m, c)| (monomial_expr(m, constants), c.clone())).collect::<Vec<_>>())
+                };
+                let (den, num) = (poly(&c[..monos.len()]), poly(&c[monos.len()..]));
+                let lambda = if den.is_one() { num } else { num / den };
                 if !lambda.is_zero() {
                     terms.push((b, lambda));
                 }
             }
             relations.push((d, terms));
         }
-        return Ok(Dependencies { pivots, relations });
+        return Ok(Dependencies { pivots: first.pivots.clone(), relations });
     }
-    Err("could not find the grouping relations as polynomials of degree at most 6 in the constants".into())
+    Err("the grouping coefficients did not settle over 24 primes".into())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::{parse, ExactEvaluator};
+    use crate::expr::parse;
+    use crate::modular::ModEvaluator;
 
     /// Columns [x, a·x, (a² + 1)·x + y, y·cos(b)] over rows sampled at random x, y.
     #[test]
     fn finds_polynomial_relations() {
         let cols = ["x", "a*x", "(a^2 + 1)*x + y", "y*cos(b)"].map(|s| parse(s).unwrap());
         let constants = Constants { symbols: vec![Symbol::new("a")], angles: vec![Expr::sym("b")] };
-        let mut rng = Rng::new(1);
-        let deps = find_dependencies(4, &constants, 7, |p| {
+        let deps = find_dependencies(4, &constants, 7, |p, rng| {
             let mut rows = Vec::new();
             for _ in 0..6 {
                 let mut p = p.clone();
-                p.symbols.insert(Symbol::new("x"), rng.rational());
-                p.symbols.insert(Symbol::new("y"), rng.rational());
-                let mut ev = ExactEvaluator::new(&p);
+                p.symbols.insert(Symbol::new("x"), rng.value());
+                p.symbols.insert(Symbol::new("y"), rng.value());
+                let mut ev = ModEvaluator::new(&p);
                 rows.push(cols.iter().map(|c| ev.eval(*c).unwrap()).collect());
             }
             Ok(rows)
@@ -253,5 +341,25 @@ mod tests {
             .map(|(d, t)| format!("{d}: {}", t.iter().map(|(b, l)| format!("{b}*({l})")).collect::<Vec<_>>().join(" + ")))
             .collect();
         assert_eq!(text, ["1: 0*(a)", "3: 0*(-a^2*cos(b) - cos(b)) + 2*(cos(b))"]);
+    }
+
+    #[test]
+    fn rational_relations_without_constants() {
+        let cols = ["x", "3/7*x", "y", "x - 0.4318*y"].map(|s| parse(s).unwrap());
+        let deps = find_dependencies(4, &Constants::default(), 3, |p, rng| {
+            let mut rows = Vec::new();
+            for _ in 0..5 {
+                let mut p = p.clone();
+                p.symbols.insert(Symbol::new("x"), rng.value());
+                p.symbols.insert(Symbol::new("y"), rng.value());
+                let mut ev = ModEvaluator::new(&p);
+                rows.push(cols.iter().map(|c| ev.eval(*c).unwrap()).collect());
+            }
+            Ok(rows)
+        })
+        .unwrap();
+        assert_eq!(deps.pivots, vec![0, 2]);
+        assert_eq!(deps.relations[0].1[0].1.to_string(), "3/7");
+        assert_eq!(deps.relations[1].1[1].1.to_string(), "-0.4318");
     }
 }

@@ -10,6 +10,7 @@ pub mod dynamics;
 pub mod expr;
 pub mod kinematics;
 pub mod model;
+pub mod modular;
 pub mod output;
 pub mod scalar;
 pub mod spatial;

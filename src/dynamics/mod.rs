@@ -3,8 +3,10 @@
 //! `lagrange.rs` gives B, C and g by the seed's Jacobian method; `newton_euler.rs` gives τ by the
 //! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle.
 
+pub mod base;
 pub mod lagrange;
 pub mod newton_euler;
+pub mod regressor;
 
 use crate::expr::{Evaluator, Expr, Normalizer, Poly, Rational, Symbol, Unbound};
 use crate::kinematics::forward_kinematics;

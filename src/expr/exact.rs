@@ -87,7 +87,8 @@ impl<'a> ExactEvaluator<'a> {
     }
 }
 
-/// The atoms an exact point must give values to: plain symbols (not `pi`), and the arguments of
+/// The atoms an exact point must give values to: plain symbols (`pi` too, as a constant like any
+/// other: it is transcendental, so a random value is a generic one), and the arguments of
 /// sin and cos. Both sorted by printed name, for determinism.
 pub fn exact_atoms(exprs: impl IntoIterator<Item = Expr>) -> (Vec<Symbol>, Vec<Expr>) {
     let mut seen = rustc_hash::FxHashSet::default();
@@ -99,11 +100,7 @@ pub fn exact_atoms(exprs: impl IntoIterator<Item = Expr>) -> (Vec<Symbol>, Vec<E
         }
         match &*e.node() {
             Node::Num(_) => {}
-            Node::Sym(s) => {
-                if &*s.name() != "pi" {
-                    syms.push(*s);
-                }
-            }
+            Node::Sym(s) => syms.push(*s),
             Node::Add(_, ts) | Node::Mul(_, ts) => stack.extend(ts.iter().map(|(t, _)| *t)),
             Node::Fun(Func::Sin | Func::Cos, args) => {
                 if !trig.contains(&args[0]) {

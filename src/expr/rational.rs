@@ -69,6 +69,16 @@ impl Rational {
         }
     }
 
+    /// Numerator and denominator as big integers.
+    pub fn big_parts(&self) -> (BigInt, BigInt) {
+        self.parts()
+    }
+
+    /// n/d from big integers (d ≠ 0).
+    pub fn from_big_parts(n: BigInt, d: BigInt) -> Self {
+        Rational::from_big(n, d)
+    }
+
     fn parts(&self) -> (BigInt, BigInt) {
         match self {
             Rational::Small(n, d) => (BigInt::from(*n), BigInt::from(*d)),

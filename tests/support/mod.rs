@@ -108,6 +108,11 @@ fn inertia(g: &mut Lcg) -> [[Expr; 3]; 3] {
 /// multiples of π/2 and elsewhere, optional friction and rotors; `symbolic` puts a symbolic length
 /// `L` and mass `M` in.
 pub fn random_robot(seed: u64, max: usize, symbolic: bool) -> Robot {
+    random_robot_with(seed, max, symbolic, true)
+}
+
+/// As `random_robot`; without `generic_angles` every angle is a multiple of π/2.
+pub fn random_robot_with(seed: u64, max: usize, symbolic: bool, generic_angles: bool) -> Robot {
     let mut g = Lcg(seed.wrapping_mul(2654435761).wrapping_add(7));
     let n = 1 + (g.next() % max as u64) as usize;
     let convention = if g.chance(50) {
@@ -115,7 +120,7 @@ pub fn random_robot(seed: u64, max: usize, symbolic: bool) -> Robot {
     } else {
         Convention::Mdh
     };
-    let angles = ["0", "pi/2", "-pi/2", "pi", "0.3", "-1.1"];
+    let angles: &[&str] = if generic_angles { &["0", "pi/2", "-pi/2", "pi", "0.3", "-1.1"] } else { &["0", "pi/2", "-pi/2", "pi"] };
     let rows = (0..n)
         .map(|i| {
             let kind = if g.chance(70) {
@@ -153,12 +158,12 @@ pub fn random_robot(seed: u64, max: usize, symbolic: bool) -> Robot {
             DhRow {
                 kind,
                 name: None,
-                theta: e(g.pick(&angles)),
+                theta: e(g.pick(angles)),
                 d: len(&mut g),
                 a: len(&mut g),
-                alpha: e(g.pick(&angles)),
+                alpha: e(g.pick(angles)),
                 offset: if g.chance(30) {
-                    e(g.pick(&angles))
+                    e(g.pick(angles))
                 } else {
                     Expr::zero()
                 },

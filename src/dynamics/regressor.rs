@@ -1,0 +1,187 @@
+//! The standard parameterisation: ten inertial parameters per link about the link frame's origin
+//! in Pinocchio's order (m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz), plus Fv and Fc where a
+//! joint has friction (Fo, the Coulomb offset (Fc+ + Fc-)/2, where it is asymmetric) and Ia
+//! (gear²·rotor inertia) where it has a rotor; and the regressor Y_std with τ = Y_std·φ.
+//!
+//! Y_std is computed by Newton–Euler: the forward pass once, then, for each parameter, the wrench
+//! it causes on its link alone (the link wrench is linear in m, h, I_O) carried back to the base.
+
+use super::newton_euler::{forward, link_wrench, through_joint_back, State};
+use crate::chain::{Chain, ChainJoint, LinkInertia};
+use crate::expr::Symbol;
+use crate::model::{Coulomb, Robot};
+use crate::scalar::Scalar;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Kind {
+    M,
+    MX,
+    MY,
+    MZ,
+    XX,
+    XY,
+    YY,
+    XZ,
+    YZ,
+    ZZ,
+    Fv,
+    Fc,
+    Fo,
+    Ia,
+}
+
+/// Pinocchio's order of the inertial parameters.
+pub const INERTIAL: [Kind; 10] = [Kind::M, Kind::MX, Kind::MY, Kind::MZ, Kind::XX, Kind::XY, Kind::YY, Kind::XZ, Kind::YZ, Kind::ZZ];
+
+/// One standard parameter of one joint's link or drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Param {
+    /// 0-based joint index.
+    pub joint: usize,
+    pub kind: Kind,
+}
+
+impl Param {
+    pub fn name(&self) -> String {
+        let prefix = match self.kind {
+            Kind::M => "m",
+            Kind::MX => "mx",
+            Kind::MY => "my",
+            Kind::MZ => "mz",
+            Kind::XX => "Ixx",
+            Kind::XY => "Ixy",
+            Kind::YY => "Iyy",
+            Kind::XZ => "Ixz",
+            Kind::YZ => "Iyz",
+            Kind::ZZ => "Izz",
+            Kind::Fv => "Fv",
+            Kind::Fc => "Fc",
+            Kind::Fo => "Fo",
+            Kind::Ia => "Ia",
+        };
+        format!("{prefix}{}", self.joint + 1)
+    }
+
+    pub fn symbol(&self) -> Symbol {
+        Symbol::new(&self.name())
+    }
+
+    /// The order in which base parameters are chosen: within a link, the parameters that
+    /// Khalil's rules regroup (YY, MZ, M of a revolute joint) come last, so that they are the ones
+    /// expressed through the others; a rotor's Ia comes after the link's ZZ.
+    pub fn elimination_rank(&self) -> (usize, u8) {
+        let k = match self.kind {
+            Kind::XX => 0,
+            Kind::XY => 1,
+            Kind::XZ => 2,
+            Kind::YZ => 3,
+            Kind::ZZ => 4,
+            Kind::MX => 5,
+            Kind::MY => 6,
+            Kind::YY => 7,
+            Kind::MZ => 8,
+            Kind::M => 9,
+            Kind::Ia => 10,
+            Kind::Fv => 11,
+            Kind::Fc => 12,
+            Kind::Fo => 13,
+        };
+        (self.joint, k)
+    }
+
+    /// The parameter's value from a joint's data.
+    pub fn value<S: Scalar>(&self, j: &ChainJoint<S>) -> S {
+        let l = j.link_inertia();
+        match self.kind {
+            Kind::M => l.mass,
+            Kind::MX => l.first_moment[0].clone(),
+            Kind::MY => l.first_moment[1].clone(),
+            Kind::MZ => l.first_moment[2].clone(),
+            Kind::XX => l.inertia[0][0].clone(),
+            Kind::XY => l.inertia[0][1].clone(),
+            Kind::YY => l.inertia[1][1].clone(),
+            Kind::XZ => l.inertia[0][2].clone(),
+            Kind::YZ => l.inertia[1][2].clone(),
+            Kind::ZZ => l.inertia[2][2].clone(),
+            Kind::Fv => j.fv.clone(),
+            Kind::Fc => j.fc_odd.clone(),
+            Kind::Fo => j.fc_even.clone(),
+            Kind::Ia => j.rotor.clone(),
+        }
+    }
+
+    /// The link parameters with this one set to 1 and the others to 0.
+    fn unit<S: Scalar>(&self) -> LinkInertia<S> {
+        let mut l = LinkInertia::zero();
+        let (i, j) = match self.kind {
+            Kind::M => {
+                l.mass = S::one();
+                return l;
+            }
+            Kind::MX | Kind::MY | Kind::MZ => {
+                l.first_moment[self.kind as usize - Kind::MX as usize] = S::one();
+                return l;
+            }
+            Kind::XX => (0, 0),
+            Kind::XY => (0, 1),
+            Kind::YY => (1, 1),
+            Kind::XZ => (0, 2),
+            Kind::YZ => (1, 2),
+            _ => (2, 2),
+        };
+        l.inertia[i][j] = S::one();
+        l.inertia[j][i] = S::one();
+        l
+    }
+}
+
+/// The standard parameters of a robot, joint by joint, in Pinocchio's order then the drives.
+pub fn standard_parameters(robot: &Robot) -> Vec<Param> {
+    let mut out = Vec::new();
+    for (i, j) in robot.joints.iter().enumerate() {
+        out.extend(INERTIAL.iter().map(|&kind| Param { joint: i, kind }));
+        if let Some(f) = &j.friction {
+            out.push(Param { joint: i, kind: Kind::Fv });
+            out.push(Param { joint: i, kind: Kind::Fc });
+            if matches!(f.coulomb, Coulomb::Asymmetric { .. }) {
+                out.push(Param { joint: i, kind: Kind::Fo });
+            }
+        }
+        if j.rotor.is_some() {
+            out.push(Param { joint: i, kind: Kind::Ia });
+        }
+    }
+    out
+}
+
+/// Y_std (n × params.len()) at a state. Without `coriolis` the velocity terms of the rigid body
+/// are dropped (friction keeps q̇).
+pub fn standard_regressor<S: Scalar>(chain: &Chain<S>, params: &[Param], x: &State<S>, coriolis: bool) -> Vec<Vec<S>> {
+    let n = chain.joints.len();
+    let still = vec![S::zero(); n];
+    let motion_state = State { q: x.q, trig: x.trig, qd: if coriolis { x.qd } else { &still }, qdd: x.qdd };
+    let motions = forward(chain, &motion_state, true);
+    let mut y = vec![vec![S::zero(); params.len()]; n];
+    for (col, p) in params.iter().enumerate() {
+        let j = p.joint;
+        let (qd, qdd) = (&x.qd[j], &x.qdd[j]);
+        let drive = match p.kind {
+            Kind::Ia => Some(qdd.clone()),
+            Kind::Fv => Some(qd.clone()),
+            Kind::Fc => Some(qd.sign()),
+            Kind::Fo => Some(qd.sign() * qd.sign()),
+            _ => None,
+        };
+        if let Some(v) = drive {
+            y[j][col] = v;
+            continue;
+        }
+        let (mut f, mut m) = link_wrench(&p.unit(), &motions[j]);
+        for i in (0..=j).rev() {
+            let (t, fp, np) = through_joint_back(chain, i, x, &f, &m);
+            y[i][col] = t;
+            (f, m) = (fp, np);
+        }
+    }
+    y
+}
