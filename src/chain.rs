@@ -36,7 +36,11 @@ pub struct LinkInertia<S> {
 
 impl<S: Scalar> LinkInertia<S> {
     pub fn zero() -> Self {
-        LinkInertia { mass: S::zero(), first_moment: zero3(), inertia: [zero3(), zero3(), zero3()] }
+        LinkInertia {
+            mass: S::zero(),
+            first_moment: zero3(),
+            inertia: [zero3(), zero3(), zero3()],
+        }
     }
 }
 
@@ -51,7 +55,12 @@ pub struct Drive<S> {
 
 impl<S: Scalar> Drive<S> {
     pub fn zero() -> Self {
-        Drive { fv: S::zero(), fc_odd: S::zero(), fc_even: S::zero(), rotor: S::zero() }
+        Drive {
+            fv: S::zero(),
+            fc_odd: S::zero(),
+            fc_even: S::zero(),
+            rotor: S::zero(),
+        }
     }
 }
 
@@ -68,11 +77,20 @@ impl<S: Scalar> ChainJoint<S> {
                 self.inertia[i][j].clone() + mul(m, &shift)
             })
         });
-        LinkInertia { mass: m.clone(), first_moment, inertia }
+        LinkInertia {
+            mass: m.clone(),
+            first_moment,
+            inertia,
+        }
     }
 
     pub fn drive(&self) -> Drive<S> {
-        Drive { fv: self.fv.clone(), fc_odd: self.fc_odd.clone(), fc_even: self.fc_even.clone(), rotor: self.rotor.clone() }
+        Drive {
+            fv: self.fv.clone(),
+            fc_odd: self.fc_odd.clone(),
+            fc_even: self.fc_even.clone(),
+            rotor: self.rotor.clone(),
+        }
     }
 }
 

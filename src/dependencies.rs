@@ -71,7 +71,9 @@ pub fn rref(m: &mut [Vec<Fp>], ncols: usize) -> Vec<usize> {
         if r == m.len() {
             break;
         }
-        let Some(p) = (r..m.len()).find(|&i| m[i][col].0 != 0) else { continue };
+        let Some(p) = (r..m.len()).find(|&i| m[i][col].0 != 0) else {
+            continue;
+        };
         m.swap(r, p);
         let inv = m[r][col].inv().expect("non-zero pivot");
         for x in m[r].iter_mut() {
@@ -109,7 +111,9 @@ fn constants_point(c: &Constants, rng: &mut Rng) -> ModPoint {
 /// Pivots and coef[d][k], the coefficient of pivot k in column d, from the reduced matrix.
 fn reduce_at(mut m: Vec<Vec<Fp>>, ncols: usize) -> (Vec<usize>, Vec<Vec<Fp>>) {
     let pivots = rref(&mut m, ncols);
-    let coef = (0..ncols).map(|d| (0..pivots.len()).map(|k| m[k][d]).collect()).collect();
+    let coef = (0..ncols)
+        .map(|d| (0..pivots.len()).map(|k| m[k][d]).collect())
+        .collect();
     (pivots, coef)
 }
 
@@ -148,7 +152,12 @@ fn monomial_value(m: &[u32], c: &Constants, p: &ModPoint) -> Fp {
 }
 
 fn monomial_expr(m: &[u32], c: &Constants) -> Expr {
-    let mut f: Vec<Expr> = c.symbols.iter().enumerate().map(|(i, s)| Expr::symbol(*s).powi(m[i] as i64)).collect();
+    let mut f: Vec<Expr> = c
+        .symbols
+        .iter()
+        .enumerate()
+        .map(|(i, s)| Expr::symbol(*s).powi(m[i] as i64))
+        .collect();
     for (k, a) in c.angles.iter().enumerate() {
         let base = c.symbols.len() + 2 * k;
         f.push(a.cos().powi(m[base] as i64));
@@ -170,14 +179,25 @@ struct Residues {
 
 /// The fraction N/D of degree ≤ `monos` through the points (κ_m, λ_m), if the kernel of
 /// D(κ_m)·λ_m − N(κ_m) = 0 is not trivial.
-fn fraction(monos: &[Vec<u32>], constants: &Constants, points: &[ModPoint], lambda: &[Fp]) -> Option<Vec<Fp>> {
+fn fraction(
+    monos: &[Vec<u32>],
+    constants: &Constants,
+    points: &[ModPoint],
+    lambda: &[Fp],
+) -> Option<Vec<Fp>> {
     let w = monos.len();
     let mut sys: Vec<Vec<Fp>> = points
         .iter()
         .zip(lambda)
         .map(|(p, l)| {
-            let mu: Vec<Fp> = monos.iter().map(|m| monomial_value(m, constants, p)).collect();
-            mu.iter().map(|x| *x * *l).chain(mu.iter().map(|x| -*x)).collect()
+            let mu: Vec<Fp> = monos
+                .iter()
+                .map(|m| monomial_value(m, constants, p))
+                .collect();
+            mu.iter()
+                .map(|x| *x * *l)
+                .chain(mu.iter().map(|x| -*x))
+                .collect()
         })
         .collect();
     let piv = rref(&mut sys, 2 * w);
@@ -200,10 +220,16 @@ fn run_prime(
 ) -> Result<Option<Residues>, String> {
     let first = constants_point(constants, rng);
     let (pivots, coef) = reduce_at(sample(&first, rng)?, ncols);
-    let pairs: Vec<(usize, usize)> =
-        (0..ncols).filter(|d| !pivots.contains(d)).flat_map(|d| (0..pivots.len()).map(move |k| (d, k))).collect();
+    let pairs: Vec<(usize, usize)> = (0..ncols)
+        .filter(|d| !pivots.contains(d))
+        .flat_map(|d| (0..pivots.len()).map(move |k| (d, k)))
+        .collect();
     if constants.is_empty() {
-        let values = pairs.iter().filter(|&&(d, k)| coef[d][k].0 != 0).map(|&(d, k)| ((d, k), (0, vec![Fp(1), coef[d][k]]))).collect();
+        let values = pairs
+            .iter()
+            .filter(|&&(d, k)| coef[d][k].0 != 0)
+            .map(|&(d, k)| ((d, k), (0, vec![Fp(1), coef[d][k]])))
+            .collect();
         return Ok(Some(Residues { pivots, values }));
     }
     let (mut points, mut coefs) = (vec![first], vec![coef]);
@@ -229,7 +255,11 @@ fn run_prime(
             }
         }
         if deg == 0 {
-            open = pairs.iter().copied().filter(|&(d, k)| coefs.iter().any(|cv| cv[d][k].0 != 0)).collect();
+            open = pairs
+                .iter()
+                .copied()
+                .filter(|&(d, k)| coefs.iter().any(|cv| cv[d][k].0 != 0))
+                .collect();
         }
         open.retain(|&(d, k)| {
             let lambda: Vec<Fp> = coefs[..needed].iter().map(|cv| cv[d][k]).collect();
@@ -260,11 +290,17 @@ pub fn find_dependencies(
     let mut previous: Option<FxHashMap<(usize, usize), Vec<Rational>>> = None;
     for (i, p) in primes(24).into_iter().enumerate() {
         let mut rng = Rng::new(seed.wrapping_add((i as u64).wrapping_mul(0x9E3779B97F4A7C15)));
-        let Some(run) = with_prime(p, || run_prime(ncols, constants, &mut rng, &mut sample))? else { continue };
+        let Some(run) = with_prime(p, || run_prime(ncols, constants, &mut rng, &mut sample))?
+        else {
+            continue;
+        };
         if let Some((_, first)) = runs.first() {
             let same_shape = first.pivots == run.pivots
                 && first.values.len() == run.values.len()
-                && first.values.iter().all(|(k, (deg, _))| run.values.get(k).is_some_and(|(d2, _)| d2 == deg));
+                && first
+                    .values
+                    .iter()
+                    .all(|(k, (deg, _))| run.values.get(k).is_some_and(|(d2, _)| d2 == deg));
             if !same_shape {
                 continue; // an unlucky prime
             }
@@ -274,14 +310,19 @@ pub fn find_dependencies(
         let rebuild = |key: &(usize, usize), len: usize| -> Option<Vec<Rational>> {
             (0..len)
                 .map(|m| {
-                    let residues: Vec<u64> = runs.iter().map(|(_, r)| r.values[key].1[m].0).collect();
+                    let residues: Vec<u64> =
+                        runs.iter().map(|(_, r)| r.values[key].1[m].0).collect();
                     let (x, modulus) = crt(&residues, &moduli);
                     reconstruct(&x, &modulus)
                 })
                 .collect()
         };
-        let now: Option<FxHashMap<(usize, usize), Vec<Rational>>> =
-            runs[0].1.values.iter().map(|(key, (_, v))| rebuild(key, v.len()).map(|r| (*key, r))).collect();
+        let now: Option<FxHashMap<(usize, usize), Vec<Rational>>> = runs[0]
+            .1
+            .values
+            .iter()
+            .map(|(key, (_, v))| rebuild(key, v.len()).map(|r| (*key, r)))
+            .collect();
         let Some(now) = now else { continue };
         if previous.as_ref() != Some(&now) {
             previous = Some(now);
@@ -292,11 +333,19 @@ pub fn find_dependencies(
         for d in (0..ncols).filter(|d| !first.pivots.contains(d)) {
             let mut terms = Vec::new();
             for (k, &b) in first.pivots.iter().enumerate() {
-                let Some((deg, _)) = first.values.get(&(d, k)) else { continue };
+                let Some((deg, _)) = first.values.get(&(d, k)) else {
+                    continue;
+                };
                 let monos = monomials(constants, *deg);
                 let c = &now[&(d, k)];
                 let poly = |part: &[Rational]| -> Expr {
-                    Expr::linear(monos.iter().zip(part).map(|(m, c)| (monomial_expr(m, constants), c.clone())).collect::<Vec<_>>())
+                    Expr::linear(
+                        monos
+                            .iter()
+                            .zip(part)
+                            .map(|(m, c)| (monomial_expr(m, constants), c.clone()))
+                            .collect::<Vec<_>>(),
+                    )
                 };
                 let (den, num) = (poly(&c[..monos.len()]), poly(&c[monos.len()..]));
                 let lambda = if den.is_one() { num } else { num / den };
@@ -306,7 +355,10 @@ pub fn find_dependencies(
             }
             relations.push((d, terms));
         }
-        return Ok(Dependencies { pivots: first.pivots.clone(), relations });
+        return Ok(Dependencies {
+            pivots: first.pivots.clone(),
+            relations,
+        });
     }
     Err("the grouping coefficients did not settle over 24 primes".into())
 }
@@ -321,7 +373,10 @@ mod tests {
     #[test]
     fn finds_polynomial_relations() {
         let cols = ["x", "a*x", "(a^2 + 1)*x + y", "y*cos(b)"].map(|s| parse(s).unwrap());
-        let constants = Constants { symbols: vec![Symbol::new("a")], angles: vec![Expr::sym("b")] };
+        let constants = Constants {
+            symbols: vec![Symbol::new("a")],
+            angles: vec![Expr::sym("b")],
+        };
         let deps = find_dependencies(4, &constants, 7, |p, rng| {
             let mut rows = Vec::new();
             for _ in 0..6 {
@@ -338,9 +393,20 @@ mod tests {
         let text: Vec<String> = deps
             .relations
             .iter()
-            .map(|(d, t)| format!("{d}: {}", t.iter().map(|(b, l)| format!("{b}*({l})")).collect::<Vec<_>>().join(" + ")))
+            .map(|(d, t)| {
+                format!(
+                    "{d}: {}",
+                    t.iter()
+                        .map(|(b, l)| format!("{b}*({l})"))
+                        .collect::<Vec<_>>()
+                        .join(" + ")
+                )
+            })
             .collect();
-        assert_eq!(text, ["1: 0*(a)", "3: 0*(-a^2*cos(b) - cos(b)) + 2*(cos(b))"]);
+        assert_eq!(
+            text,
+            ["1: 0*(a)", "3: 0*(-a^2*cos(b) - cos(b)) + 2*(cos(b))"]
+        );
     }
 
     #[test]

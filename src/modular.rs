@@ -81,7 +81,11 @@ impl Sub for Fp {
     type Output = Fp;
     fn sub(self, o: Fp) -> Fp {
         let p = prime();
-        Fp(if self.0 >= o.0 { self.0 - o.0 } else { p - (o.0 - self.0) })
+        Fp(if self.0 >= o.0 {
+            self.0 - o.0
+        } else {
+            p - (o.0 - self.0)
+        })
     }
 }
 impl Mul for Fp {
@@ -137,17 +141,26 @@ pub struct ModEvaluator<'a> {
 
 impl<'a> ModEvaluator<'a> {
     pub fn new(point: &'a ModPoint) -> Self {
-        ModEvaluator { point, memo: FxHashMap::default() }
+        ModEvaluator {
+            point,
+            memo: FxHashMap::default(),
+        }
     }
 
     pub fn eval(&mut self, e: Expr) -> Result<Fp, String> {
         if let Some(v) = self.memo.get(&e) {
             return Ok(*v);
         }
-        let num = |r: &Rational| Fp::from_rational(r).ok_or_else(|| "the prime divides a denominator".to_string());
+        let num = |r: &Rational| {
+            Fp::from_rational(r).ok_or_else(|| "the prime divides a denominator".to_string())
+        };
         let v = match &*e.node() {
             Node::Num(r) => num(r)?,
-            Node::Sym(s) => *self.point.symbols.get(s).ok_or_else(|| format!("symbol `{}` has no value", s.name()))?,
+            Node::Sym(s) => *self
+                .point
+                .symbols
+                .get(s)
+                .ok_or_else(|| format!("symbol `{}` has no value", s.name()))?,
             Node::Add(c, ts) => {
                 let mut acc = num(c)?;
                 for (t, k) in ts.iter() {
@@ -158,15 +171,25 @@ impl<'a> ModEvaluator<'a> {
             Node::Mul(c, fs) => {
                 let mut acc = num(c)?;
                 for (b, k) in fs.iter() {
-                    let n = k.as_i64().ok_or_else(|| format!("`{e}` has no exact value"))?;
+                    let n = k
+                        .as_i64()
+                        .ok_or_else(|| format!("`{e}` has no exact value"))?;
                     let x = self.eval(*b)?;
-                    let x = if n < 0 { x.inv().ok_or("division by zero")? } else { x };
+                    let x = if n < 0 {
+                        x.inv().ok_or("division by zero")?
+                    } else {
+                        x
+                    };
                     acc = acc * x.pow(n.unsigned_abs());
                 }
                 acc
             }
             Node::Fun(f @ (Func::Sin | Func::Cos), args) => {
-                let (c, s) = self.point.trig.get(&args[0]).ok_or_else(|| format!("`{e}` has no exact value"))?;
+                let (c, s) = self
+                    .point
+                    .trig
+                    .get(&args[0])
+                    .ok_or_else(|| format!("`{e}` has no exact value"))?;
                 if *f == Func::Sin {
                     *s
                 } else {
@@ -266,7 +289,11 @@ pub fn reconstruct(x: &BigInt, m: &BigInt) -> Option<Rational> {
     if t1.is_zero() || t1.abs() > bound {
         return None;
     }
-    let (n, d) = if t1.is_negative() { (-r1, -t1) } else { (r1, t1) };
+    let (n, d) = if t1.is_negative() {
+        (-r1, -t1)
+    } else {
+        (r1, t1)
+    };
     Some(Rational::from_big_parts(n, d))
 }
 
@@ -279,7 +306,10 @@ mod tests {
         let ps = primes(3);
         assert!(ps.iter().all(|&p| is_prime(p) && p < 1 << 62));
         let r = Rational::mul(&Rational::new(-4318, 10000), &Rational::new(7, 3));
-        let residues: Vec<u64> = ps.iter().map(|&p| with_prime(p, || Fp::from_rational(&r).unwrap().0)).collect();
+        let residues: Vec<u64> = ps
+            .iter()
+            .map(|&p| with_prime(p, || Fp::from_rational(&r).unwrap().0))
+            .collect();
         let (x, m) = crt(&residues, &ps);
         assert_eq!(reconstruct(&x, &m), Some(r));
         with_prime(ps[0], || {

@@ -64,7 +64,13 @@ impl Scalar for Rational {
         Rational::int(n)
     }
     fn sign(&self) -> Self {
-        Rational::int(if self.is_zero() { 0 } else if self.is_negative() { -1 } else { 1 })
+        Rational::int(if self.is_zero() {
+            0
+        } else if self.is_negative() {
+            -1
+        } else {
+            1
+        })
     }
     fn is_exact_zero(&self) -> bool {
         self.is_zero()

@@ -209,3 +209,71 @@ fn a_bad_file_is_reported_with_its_location_and_nothing_on_stdout() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn derive_and_eval_give_the_regressor_and_base_parameters() {
+    let (ok, out, err) = denavit(&[
+        "derive",
+        "examples/pr_arm.toml",
+        "--format",
+        "json",
+        "--no-coriolis",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(
+        v["Pi"],
+        serde_json::json!(["m1 + m2", "I2 + l2^2*m2", "l2*m2"])
+    );
+    assert_eq!(v["Y"][1][2], "d1_dd*cos(theta2) - g*sin(theta2)");
+    assert_eq!(v["Pi_names"].as_array().map(Vec::len), Some(3));
+    // eval on the Puma: Y·Π = τ with Π from the file's numbers, 36 base parameters.
+    let (ok, out, err) = denavit(&[
+        "eval",
+        "examples/puma560.toml",
+        "--q",
+        "0.1,0.2,0.3,0.4,0.5,0.6",
+        "--qd",
+        "1,-1,0.5,0.2,0,2",
+        "--qdd",
+        "0.3,0.2,0.1,-1,1,0",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let pi: Vec<f64> = v["Pi"]
+        .as_array()
+        .expect("Pi")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    assert_eq!(pi.len(), 36);
+    for i in 0..6 {
+        let row = v["Y"][i].as_array().expect("row");
+        let yp: f64 = row
+            .iter()
+            .zip(&pi)
+            .map(|(y, p)| y.as_f64().expect("number") * p)
+            .sum();
+        let tau = v["tau"][i].as_f64().expect("number");
+        assert!(
+            (yp - tau).abs() < 1e-9 * tau.abs().max(1.0),
+            "joint {i}: {yp} vs {tau}"
+        );
+    }
+    let (ok, out, _) = denavit(&[
+        "derive",
+        "examples/pr_arm.toml",
+        "--format",
+        "json",
+        "--only",
+        "Y",
+        "--parameters",
+        "standard",
+    ]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(
+        v["Pi_names"],
+        serde_json::json!(["m1R", "Izz2", "mx2", "my2"])
+    );
+}

@@ -87,15 +87,21 @@ fn snapshots_text_and_latex() {
     let full = Dynamics::derive(&robot, Options::default()).normal_form(&robot);
     let rigid = Dynamics::derive(&robot, Options { coriolis: false }).normal_form(&robot);
     snapshot_settings("seed", &src).bind(|| {
-        insta::assert_snapshot!("pr_arm__text", text(&robot, &full, &Quantity::ALL));
-        insta::assert_snapshot!("pr_arm__latex", latex(&robot, &full, &Quantity::ALL));
+        insta::assert_snapshot!(
+            "pr_arm__text",
+            text(&robot, &full, None, &Quantity::ALL[..4])
+        );
+        insta::assert_snapshot!(
+            "pr_arm__latex",
+            latex(&robot, &full, None, &Quantity::ALL[..4])
+        );
         insta::assert_snapshot!(
             "pr_arm__no_coriolis_text",
-            text(&robot, &rigid, &Quantity::ALL)
+            text(&robot, &rigid, None, &Quantity::ALL[..4])
         );
         insta::assert_snapshot!(
             "pr_arm__no_coriolis_latex",
-            latex(&robot, &rigid, &Quantity::ALL)
+            latex(&robot, &rigid, None, &Quantity::ALL[..4])
         );
     });
 }

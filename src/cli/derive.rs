@@ -1,6 +1,8 @@
 //! `denavit derive`: the symbolic model in text, LaTeX or JSON.
 
-use super::{check_parameters, Format, Parameters};
+use super::{parameterisation, Format, Parameters};
+use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::regressor::with_standard_parameters;
 use crate::dynamics::{Dynamics, Options};
 use crate::model::load_file;
 use crate::output::{json_symbolic, latex, text, Quantity};
@@ -28,19 +30,33 @@ pub fn run(
     no_coriolis: bool,
     p: Parameters,
 ) -> Result<String, String> {
-    check_parameters(p)?;
     let only = selection(only)?;
-    let robot = load_file(path).map_err(|e| e.to_string())?;
-    let d = Dynamics::derive(
-        &robot,
-        Options {
-            coriolis: !no_coriolis,
-        },
-    )
-    .normal_form(&robot);
+    let file_robot = load_file(path).map_err(|e| e.to_string())?;
+    let options = Options {
+        coriolis: !no_coriolis,
+    };
+    let parameters = parameterisation(p);
+    let linear = if only.contains(&Quantity::Y) {
+        Some(LinearModel::derive(&file_robot, options, parameters)?.normal_form())
+    } else {
+        None
+    };
+    // B, C, g and τ in the same parameters as Π.
+    let standard = linear
+        .as_ref()
+        .map_or(parameters == Parameterisation::Standard, |m| {
+            m.parameterisation == Parameterisation::Standard
+        });
+    let robot = if standard && parameters == Parameterisation::Standard {
+        with_standard_parameters(&file_robot)
+    } else {
+        file_robot
+    };
+    let d = Dynamics::derive(&robot, options).normal_form(&robot);
+    let linear = linear.as_ref();
     Ok(match format {
-        Format::Text => text(&robot, &d, &only),
-        Format::Latex => latex(&robot, &d, &only),
-        Format::Json => json_symbolic(&d, &only) + "\n",
+        Format::Text => text(&robot, &d, linear, &only),
+        Format::Latex => latex(&robot, &d, linear, &only),
+        Format::Json => json_symbolic(&d, linear, &only) + "\n",
     })
 }

@@ -1,10 +1,11 @@
 //! `denavit eval`: the model at one state (q, q̇, q̈) as numbers, in one JSON object.
 
-use super::{check_parameters, Parameters};
+use super::{parameterisation, Parameters};
+use crate::dynamics::base::LinearModel;
 use crate::dynamics::{state_values, Dynamics, Options};
 use crate::expr::{free_symbols, parse, Evaluator, Symbol};
 use crate::model::load_file;
-use crate::output::json_numeric;
+use crate::output::{json_numeric, NumericLinear};
 use std::path::Path;
 
 /// Parses `0.1,-0.2,pi/2` into n numbers.
@@ -43,7 +44,6 @@ pub fn run(
     no_coriolis: bool,
     p: Parameters,
 ) -> Result<String, String> {
-    check_parameters(p)?;
     let robot = load_file(path).map_err(|e| e.to_string())?;
     let n = robot.dof();
     let (q, qd, qdd) = (
@@ -85,12 +85,33 @@ pub fn run(
         ));
     }
     values.extend(state_values(&robot, &q, &qd, &qdd));
-    let d = Dynamics::derive(
-        &robot,
-        Options {
-            coriolis: !no_coriolis,
-        },
-    );
+    let options = Options {
+        coriolis: !no_coriolis,
+    };
+    let d = Dynamics::derive(&robot, options);
     let m = d.eval(&values).map_err(|u| u.to_string())?;
-    json_numeric(&m).map(|s| s + "\n")
+    let linear = LinearModel::derive(&robot, options, parameterisation(p))?;
+    let mut ev = Evaluator::new(values.iter().copied());
+    let regressor = linear
+        .regressor
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|e| ev.eval(*e))
+                .collect::<Result<Vec<f64>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|u| u.to_string())?;
+    let parameters = linear
+        .parameter_values(&values)
+        .map_err(|u| u.to_string())?;
+    json_numeric(
+        &m,
+        &NumericLinear {
+            regressor,
+            parameters,
+            names: linear.names.clone(),
+        },
+    )
+    .map(|s| s + "\n")
 }

@@ -28,19 +28,20 @@ pub enum Format {
 pub enum Parameters {
     /// The file's own symbols are the dynamic parameters.
     File,
-    /// Ten standard inertial parameters per link (with the regressor issue).
+    /// Ten standard inertial parameters per link, plus Fv, Fc (Fo) and Ia where the file has
+    /// friction and rotors.
     Standard,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Derive B(q), C(q, qd), g(q) and tau symbolically and print them.
+    /// Derive B(q), C(q, qd), g(q), tau and tau = Y*Pi symbolically and print them.
     Derive {
         /// The robot description (TOML).
         robot: PathBuf,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
-        /// Comma-separated quantities: B, C, g, tau.
+        /// Comma-separated quantities: B, C, g, tau, Y (Y brings Pi and Pi_names).
         #[arg(long, value_delimiter = ',')]
         only: Option<Vec<String>>,
         /// Drop the Coriolis and centrifugal terms.
@@ -101,12 +102,10 @@ pub fn run(cli: Cli) -> Result<String, String> {
     }
 }
 
-fn check_parameters(p: Parameters) -> Result<(), String> {
+fn parameterisation(p: Parameters) -> crate::dynamics::base::Parameterisation {
     match p {
-        Parameters::File => Ok(()),
-        Parameters::Standard => {
-            Err("--parameters standard comes with the regressor and is not available yet".into())
-        }
+        Parameters::File => crate::dynamics::base::Parameterisation::File,
+        Parameters::Standard => crate::dynamics::base::Parameterisation::Standard,
     }
 }
 

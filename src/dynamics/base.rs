@@ -14,8 +14,8 @@ use super::regressor::{standard_parameters, standard_regressor, Param};
 use super::Options;
 use crate::dependencies::{find_dependencies, Constants, Rng};
 use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
-use crate::modular::{Fp, ModEvaluator, ModPoint};
 use crate::model::{friction_exprs, inertial_exprs, Robot};
+use crate::modular::{Fp, ModEvaluator, ModPoint};
 use crate::scalar::Trig;
 use rustc_hash::FxHashMap;
 
@@ -63,7 +63,10 @@ pub fn dynamic_symbols(robot: &Robot) -> Vec<Symbol> {
         exprs.extend(j.friction.iter().flat_map(friction_exprs));
         exprs.extend(j.rotor.iter().flat_map(|r| [r.inertia, r.gear]));
     }
-    free_symbols(exprs).into_iter().filter(|s| !kin.contains(s)).collect()
+    free_symbols(exprs)
+        .into_iter()
+        .filter(|s| !kin.contains(s))
+        .collect()
 }
 
 fn constants_of(exprs: impl IntoIterator<Item = Expr>) -> Constants {
@@ -84,17 +87,29 @@ fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
 }
 
 /// Y_std sampled at random states modulo the thread's prime, with the constants at `point`.
-fn sample_standard(robot: &Robot, params: &[Param], options: Options, point: &ModPoint, rng: &mut Rng) -> Result<Vec<Vec<Fp>>, String> {
+fn sample_standard(
+    robot: &Robot,
+    params: &[Param],
+    options: Options,
+    point: &ModPoint,
+    rng: &mut Rng,
+) -> Result<Vec<Vec<Fp>>, String> {
     let mut ev = ModEvaluator::new(point);
     let mut geometry = robot.clone();
     for j in &mut geometry.joints {
         // Only the geometry is needed: the regressor uses unit parameters.
         let z = Expr::zero();
-        j.link = crate::model::Inertial { mass: z, com: [z, z, z], inertia: [[z, z, z], [z, z, z], [z, z, z]] };
+        j.link = crate::model::Inertial {
+            mass: z,
+            com: [z, z, z],
+            inertia: [[z, z, z], [z, z, z], [z, z, z]],
+        };
         j.friction = None;
         j.rotor = None;
     }
-    let chain = geometry.chain_with(|e| ev.eval(e)).map_err(|e| format!("cannot sample the regressor exactly: {e}"))?;
+    let chain = geometry
+        .chain_with(|e| ev.eval(e))
+        .map_err(|e| format!("cannot sample the regressor exactly: {e}"))?;
     let n = robot.dof();
     let states = (params.len() + 4).div_ceil(n) + 2;
     let mut rows = Vec::with_capacity(states * n);
@@ -108,30 +123,58 @@ fn sample_standard(robot: &Robot, params: &[Param], options: Options, point: &Mo
                 *v = Fp(0);
             }
         }
-        let x = State { q: &q, trig: &trig, qd: &qd, qdd: &qdd };
+        let x = State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &qdd,
+        };
         rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
     }
     Ok(rows)
 }
 
 impl LinearModel {
-    pub fn derive(robot: &Robot, options: Options, parameterisation: Parameterisation) -> Result<LinearModel, String> {
+    pub fn derive(
+        robot: &Robot,
+        options: Options,
+        parameterisation: Parameterisation,
+    ) -> Result<LinearModel, String> {
         let n = robot.dof();
         let chain = robot.chain();
         let mut params = standard_parameters(robot);
         params.sort_by_key(|p| p.elimination_rank());
-        let standard: Vec<(Param, Expr)> = params.iter().map(|p| (*p, p.value(&chain.joints[p.joint]))).collect();
+        let standard: Vec<(Param, Expr)> = params
+            .iter()
+            .map(|p| (*p, p.value(&chain.joints[p.joint])))
+            .collect();
 
         // The symbolic regressor of the standard parameters.
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
         let trig = Expr::cos_sin(&q);
-        let y_std = standard_regressor(&chain, &params, &State { q: &q, trig: &trig, qd: &qd, qdd: &qdd }, options.coriolis);
+        let y_std = standard_regressor(
+            &chain,
+            &params,
+            &State {
+                q: &q,
+                trig: &trig,
+                qd: &qd,
+                qdd: &qdd,
+            },
+            options.coriolis,
+        );
 
         // 1. Base columns of Y_std and the grouping of the standard parameters.
         let kinematic = constants_of(geometry_exprs(robot));
-        let deps = find_dependencies(params.len(), &kinematic, 1, |p, rng| sample_standard(robot, &params, options, p, rng))?;
-        let mut pi: Vec<Vec<(Expr, Expr)>> = deps.pivots.iter().map(|&b| vec![(Expr::one(), Expr::symbol(params[b].symbol()))]).collect();
+        let deps = find_dependencies(params.len(), &kinematic, 1, |p, rng| {
+            sample_standard(robot, &params, options, p, rng)
+        })?;
+        let mut pi: Vec<Vec<(Expr, Expr)>> = deps
+            .pivots
+            .iter()
+            .map(|&b| vec![(Expr::one(), Expr::symbol(params[b].symbol()))])
+            .collect();
         for (d, terms) in &deps.relations {
             for (b, lambda) in terms {
                 let k = deps.pivots.iter().position(|x| x == b).expect("a pivot");
@@ -142,10 +185,19 @@ impl LinearModel {
             .pivots
             .iter()
             .zip(&pi)
-            .map(|(&b, terms)| if terms.len() > 1 { format!("{}R", params[b].name()) } else { params[b].name() })
+            .map(|(&b, terms)| {
+                if terms.len() > 1 {
+                    format!("{}R", params[b].name())
+                } else {
+                    params[b].name()
+                }
+            })
             .collect();
         let column = |b: usize| -> Vec<Expr> { (0..n).map(|i| y_std[i][b]).collect() };
-        let pi_std: Vec<Expr> = pi.iter().map(|t| Expr::add_all(t.iter().map(|(l, p)| *l * *p).collect::<Vec<_>>())).collect();
+        let pi_std: Vec<Expr> = pi
+            .iter()
+            .map(|t| Expr::add_all(t.iter().map(|(l, p)| *l * *p).collect::<Vec<_>>()))
+            .collect();
         let base_columns: Vec<Vec<Expr>> = deps.pivots.iter().map(|&b| column(b)).collect();
 
         let dynamic = dynamic_symbols(robot);
@@ -162,27 +214,46 @@ impl LinearModel {
         // 2. In the file's symbols: Π_b = Σ_μ M_bμ·μ over monomials μ of the dynamic parameters.
         //    With M's reduced row form R (pivot monomials p_k), Π'_k = Σ_μ R_kμ·μ and
         //    Y'_k = Σ_b M_b,p_k·Y_b, so that Y_B·Π = Y'·Π' and Y' stays polynomial.
-        let values: FxHashMap<Symbol, Expr> = standard.iter().map(|(p, v)| (p.symbol(), *v)).collect();
+        let values: FxHashMap<Symbol, Expr> =
+            standard.iter().map(|(p, v)| (p.symbol(), *v)).collect();
         let mut subst = Substitution::new(values);
         let mut nf = Normalizer::new();
         let is_dynamic = |e: Expr| e.as_symbol().is_some_and(|s| dynamic.contains(&s));
-        let grouped: Vec<Vec<(Expr, Expr)>> = pi_std.iter().map(|e| nf.poly(subst.apply(*e)).group_by(is_dynamic)).collect();
+        let grouped: Vec<Vec<(Expr, Expr)>> = pi_std
+            .iter()
+            .map(|e| nf.poly(subst.apply(*e)).group_by(is_dynamic))
+            .collect();
         // In the order of the base parameters they first appear in, so that Π' follows the links.
         let mut monomials: Vec<Expr> = grouped.iter().flatten().map(|(m, _)| *m).collect();
         let first_use = |m: Expr| grouped.iter().position(|g| g.iter().any(|(k, _)| *k == m));
         monomials.sort_by_key(|m| (first_use(*m), free_symbols([*m]).len(), m.to_string()));
         monomials.dedup();
-        let entry = |b: usize, m: Expr| grouped[b].iter().find(|(k, _)| *k == m).map_or(Expr::zero(), |(_, c)| *c);
-        let matrix: Vec<Vec<Expr>> = (0..pi_std.len()).map(|b| monomials.iter().map(|m| entry(b, *m)).collect()).collect();
+        let entry = |b: usize, m: Expr| {
+            grouped[b]
+                .iter()
+                .find(|(k, _)| *k == m)
+                .map_or(Expr::zero(), |(_, c)| *c)
+        };
+        let matrix: Vec<Vec<Expr>> = (0..pi_std.len())
+            .map(|b| monomials.iter().map(|m| entry(b, *m)).collect())
+            .collect();
         let constants = constants_of(matrix.iter().flatten().copied());
         let reduced = find_dependencies(monomials.len(), &constants, 2, |p, _| {
             let mut ev = ModEvaluator::new(p);
             matrix
                 .iter()
-                .map(|row| row.iter().map(|e| ev.eval(*e).map_err(|e| format!("cannot group the parameters exactly: {e}"))).collect())
+                .map(|row| {
+                    row.iter()
+                        .map(|e| {
+                            ev.eval(*e)
+                                .map_err(|e| format!("cannot group the parameters exactly: {e}"))
+                        })
+                        .collect()
+                })
                 .collect()
         })?;
-        let mut parameters: Vec<Vec<Expr>> = reduced.pivots.iter().map(|&p| vec![monomials[p]]).collect();
+        let mut parameters: Vec<Vec<Expr>> =
+            reduced.pivots.iter().map(|&p| vec![monomials[p]]).collect();
         for (d, terms) in &reduced.relations {
             for (p, lambda) in terms {
                 let k = reduced.pivots.iter().position(|x| x == p).expect("a pivot");
@@ -192,12 +263,26 @@ impl LinearModel {
         let columns: Vec<Vec<Expr>> = reduced
             .pivots
             .iter()
-            .map(|&p| (0..n).map(|i| Expr::add_all((0..pi_std.len()).map(|b| matrix[b][p] * base_columns[b][i]).collect::<Vec<_>>())).collect())
+            .map(|&p| {
+                (0..n)
+                    .map(|i| {
+                        Expr::add_all(
+                            (0..pi_std.len())
+                                .map(|b| matrix[b][p] * base_columns[b][i])
+                                .collect::<Vec<_>>(),
+                        )
+                    })
+                    .collect()
+            })
             .collect();
         Ok(LinearModel {
             regressor: transpose(&columns, n),
             parameters: parameters.into_iter().map(Expr::add_all).collect(),
-            names: reduced.pivots.iter().map(|&p| monomials[p].to_string()).collect(),
+            names: reduced
+                .pivots
+                .iter()
+                .map(|&p| monomials[p].to_string())
+                .collect(),
             parameterisation: Parameterisation::File,
             standard,
         })
@@ -207,7 +292,11 @@ impl LinearModel {
     pub fn normal_form(&self) -> LinearModel {
         let mut nf = Normalizer::new();
         LinearModel {
-            regressor: self.regressor.iter().map(|r| r.iter().map(|e| nf.normalize(*e)).collect()).collect(),
+            regressor: self
+                .regressor
+                .iter()
+                .map(|r| r.iter().map(|e| nf.normalize(*e)).collect())
+                .collect(),
             parameters: self.parameters.iter().map(|e| nf.normalize(*e)).collect(),
             ..self.clone()
         }
@@ -215,7 +304,10 @@ impl LinearModel {
 
     /// Values of the symbols Π is written in, from the file's numbers (standard parameters) and
     /// from `values` (the file's symbols).
-    pub fn parameter_values(&self, values: &[(Symbol, f64)]) -> Result<Vec<f64>, crate::expr::Unbound> {
+    pub fn parameter_values(
+        &self,
+        values: &[(Symbol, f64)],
+    ) -> Result<Vec<f64>, crate::expr::Unbound> {
         let mut ev = crate::expr::Evaluator::new(values.iter().copied());
         let mut all: Vec<(Symbol, f64)> = values.to_vec();
         if self.parameterisation == Parameterisation::Standard {
@@ -229,5 +321,7 @@ impl LinearModel {
 }
 
 fn transpose(columns: &[Vec<Expr>], n: usize) -> Vec<Vec<Expr>> {
-    (0..n).map(|i| columns.iter().map(|c| c[i]).collect()).collect()
+    (0..n)
+        .map(|i| columns.iter().map(|c| c[i]).collect())
+        .collect()
 }

@@ -24,8 +24,14 @@ pub struct Terms {
 }
 
 impl Terms {
-    pub const ALL: Terms = Terms { gravity: true, drives: true };
-    pub const RIGID: Terms = Terms { gravity: true, drives: false };
+    pub const ALL: Terms = Terms {
+        gravity: true,
+        drives: true,
+    };
+    pub const RIGID: Terms = Terms {
+        gravity: true,
+        drives: false,
+    };
 }
 
 /// The motion of a link frame: ω, ω̇ and the acceleration a of its origin, in its own axes.
@@ -52,17 +58,35 @@ fn ez<S: Scalar>(k: &S) -> V3<S> {
 fn through_fixed<S: Scalar>(t: &Transform<S>, m: &Motion<S>) -> Motion<S> {
     let p = &t.pos;
     let a = add3(&add3(&m.a, &cross(&m.dw, p)), &cross(&m.w, &cross(&m.w, p)));
-    Motion { w: mat_t_vec(&t.rot, &m.w), dw: mat_t_vec(&t.rot, &m.dw), a: mat_t_vec(&t.rot, &a) }
+    Motion {
+        w: mat_t_vec(&t.rot, &m.w),
+        dw: mat_t_vec(&t.rot, &m.dw),
+        a: mat_t_vec(&t.rot, &a),
+    }
 }
 
 /// Through the joint motion at the frame origin.
-fn through_joint<S: Scalar>(kind: JointType, motion: &Transform<S>, m: &Motion<S>, q: &S, qd: &S, qdd: &S) -> Motion<S> {
+fn through_joint<S: Scalar>(
+    kind: JointType,
+    motion: &Transform<S>,
+    m: &Motion<S>,
+    q: &S,
+    qd: &S,
+    qdd: &S,
+) -> Motion<S> {
     match kind {
         JointType::Revolute => {
             let w0 = mat_t_vec(&motion.rot, &m.w);
             let w = add3(&w0, &ez(qd));
-            let dw = add3(&add3(&mat_t_vec(&motion.rot, &m.dw), &ez(qdd)), &cross(&w0, &ez(qd)));
-            Motion { w, dw, a: mat_t_vec(&motion.rot, &m.a) }
+            let dw = add3(
+                &add3(&mat_t_vec(&motion.rot, &m.dw), &ez(qdd)),
+                &cross(&w0, &ez(qd)),
+            );
+            Motion {
+                w,
+                dw,
+                a: mat_t_vec(&motion.rot, &m.a),
+            }
         }
         JointType::Prismatic => {
             let d = ez(q);
@@ -76,7 +100,11 @@ fn through_joint<S: Scalar>(kind: JointType, motion: &Transform<S>, m: &Motion<S
             .into_iter()
             .reduce(|x, y| add3(&x, &y))
             .expect("five terms");
-            Motion { w: m.w.clone(), dw: m.dw.clone(), a }
+            Motion {
+                w: m.w.clone(),
+                dw: m.dw.clone(),
+                a,
+            }
         }
     }
 }
@@ -90,7 +118,15 @@ fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>) -> (V3<S>,
 
 /// The forward pass: each link frame's motion.
 pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<Motion<S>> {
-    let mut m = Motion { w: zero3(), dw: zero3(), a: if gravity { chain.gravity.clone().map(|g| -g) } else { zero3() } };
+    let mut m = Motion {
+        w: zero3(),
+        dw: zero3(),
+        a: if gravity {
+            chain.gravity.clone().map(|g| -g)
+        } else {
+            zero3()
+        },
+    };
     let mut out = Vec::with_capacity(chain.joints.len());
     for (i, j) in chain.joints.iter().enumerate() {
         let mj = joint_motion(j.kind, &x.q[i], &x.trig[i]);
@@ -105,14 +141,29 @@ pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<
 /// The inertial wrench (F, N_O) of a link, at its origin and in its axes.
 pub fn link_wrench<S: Scalar>(p: &LinkInertia<S>, m: &Motion<S>) -> (V3<S>, V3<S>) {
     let h = &p.first_moment;
-    let f = add3(&add3(&scale3(&p.mass, &m.a), &cross(&m.dw, h)), &cross(&m.w, &cross(&m.w, h)));
-    let n = add3(&add3(&mat_vec(&p.inertia, &m.dw), &cross(&m.w, &mat_vec(&p.inertia, &m.w))), &cross(h, &m.a));
+    let f = add3(
+        &add3(&scale3(&p.mass, &m.a), &cross(&m.dw, h)),
+        &cross(&m.w, &cross(&m.w, h)),
+    );
+    let n = add3(
+        &add3(
+            &mat_vec(&p.inertia, &m.dw),
+            &cross(&m.w, &mat_vec(&p.inertia, &m.w)),
+        ),
+        &cross(h, &m.a),
+    );
     (f, n)
 }
 
 /// Carries a wrench at link i's origin back through joint i: returns τ_i's rigid part and the
 /// wrench at the parent link's origin.
-pub fn through_joint_back<S: Scalar>(chain: &Chain<S>, i: usize, x: &State<S>, f: &V3<S>, n: &V3<S>) -> (S, V3<S>, V3<S>) {
+pub fn through_joint_back<S: Scalar>(
+    chain: &Chain<S>,
+    i: usize,
+    x: &State<S>,
+    f: &V3<S>,
+    n: &V3<S>,
+) -> (S, V3<S>, V3<S>) {
     let j = &chain.joints[i];
     let (f1, n1) = force_to_parent(&j.after, f, n);
     let tau = match j.kind {
@@ -127,12 +178,23 @@ pub fn through_joint_back<S: Scalar>(chain: &Chain<S>, i: usize, x: &State<S>, f
 /// The drive torque of joint i: I_a·q̈ + F_v·q̇ + F_c,odd·sgn(q̇) + F_c,even·sgn(q̇)².
 pub fn drive_torque<S: Scalar>(d: &Drive<S>, qd: &S, qdd: &S) -> Vec<S> {
     let s = qd.sign();
-    let terms = vec![d.rotor.clone() * qdd.clone(), d.fv.clone() * qd.clone(), d.fc_odd.clone() * s.clone(), d.fc_even.clone() * s.clone() * s];
+    let terms = vec![
+        d.rotor.clone() * qdd.clone(),
+        d.fv.clone() * qd.clone(),
+        d.fc_odd.clone() * s.clone(),
+        d.fc_even.clone() * s.clone() * s,
+    ];
     terms.into_iter().filter(|t| !t.is_exact_zero()).collect()
 }
 
 /// τ with the given link parameters and drives.
-pub fn rnea<S: Scalar>(chain: &Chain<S>, links: &[LinkInertia<S>], drives: &[Drive<S>], x: &State<S>, terms: Terms) -> Vec<S> {
+pub fn rnea<S: Scalar>(
+    chain: &Chain<S>,
+    links: &[LinkInertia<S>],
+    drives: &[Drive<S>],
+    x: &State<S>,
+    terms: Terms,
+) -> Vec<S> {
     let n = chain.joints.len();
     let motions = forward(chain, x, terms.gravity);
     let mut tau = vec![S::zero(); n];
@@ -156,11 +218,28 @@ pub fn rnea<S: Scalar>(chain: &Chain<S>, links: &[LinkInertia<S>], drives: &[Dri
 }
 
 /// τ = B(q)q̈ + C(q,q̇)q̇ + g(q) (+ friction and rotor terms when `terms.drives`).
-pub fn inverse_dynamics<S: Trig>(chain: &Chain<S>, q: &[S], qd: &[S], qdd: &[S], terms: Terms) -> Vec<S> {
+pub fn inverse_dynamics<S: Trig>(
+    chain: &Chain<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    terms: Terms,
+) -> Vec<S> {
     let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
     let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
     let trig = S::cos_sin(q);
-    rnea(chain, &links, &drives, &State { q, trig: &trig, qd, qdd }, terms)
+    rnea(
+        chain,
+        &links,
+        &drives,
+        &State {
+            q,
+            trig: &trig,
+            qd,
+            qdd,
+        },
+        terms,
+    )
 }
 
 /// B(q) column by column: B e_j = τ(q, 0, e_j) without gravity (rotor inertia included).
@@ -171,8 +250,19 @@ pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
         .map(|j| {
             let mut e = zero.clone();
             e[j] = S::one();
-            inverse_dynamics(chain, q, &zero, &e, Terms { gravity: false, drives: true })
+            inverse_dynamics(
+                chain,
+                q,
+                &zero,
+                &e,
+                Terms {
+                    gravity: false,
+                    drives: true,
+                },
+            )
         })
         .collect();
-    (0..n).map(|i| (0..n).map(|j| cols[j][i].clone()).collect()).collect()
+    (0..n)
+        .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
+        .collect()
 }

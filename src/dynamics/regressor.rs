@@ -31,7 +31,18 @@ pub enum Kind {
 }
 
 /// Pinocchio's order of the inertial parameters.
-pub const INERTIAL: [Kind; 10] = [Kind::M, Kind::MX, Kind::MY, Kind::MZ, Kind::XX, Kind::XY, Kind::YY, Kind::XZ, Kind::YZ, Kind::ZZ];
+pub const INERTIAL: [Kind; 10] = [
+    Kind::M,
+    Kind::MX,
+    Kind::MY,
+    Kind::MZ,
+    Kind::XX,
+    Kind::XY,
+    Kind::YY,
+    Kind::XZ,
+    Kind::YZ,
+    Kind::ZZ,
+];
 
 /// One standard parameter of one joint's link or drive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -141,14 +152,26 @@ pub fn standard_parameters(robot: &Robot) -> Vec<Param> {
     for (i, j) in robot.joints.iter().enumerate() {
         out.extend(INERTIAL.iter().map(|&kind| Param { joint: i, kind }));
         if let Some(f) = &j.friction {
-            out.push(Param { joint: i, kind: Kind::Fv });
-            out.push(Param { joint: i, kind: Kind::Fc });
+            out.push(Param {
+                joint: i,
+                kind: Kind::Fv,
+            });
+            out.push(Param {
+                joint: i,
+                kind: Kind::Fc,
+            });
             if matches!(f.coulomb, Coulomb::Asymmetric { .. }) {
-                out.push(Param { joint: i, kind: Kind::Fo });
+                out.push(Param {
+                    joint: i,
+                    kind: Kind::Fo,
+                });
             }
         }
         if j.rotor.is_some() {
-            out.push(Param { joint: i, kind: Kind::Ia });
+            out.push(Param {
+                joint: i,
+                kind: Kind::Ia,
+            });
         }
     }
     out
@@ -156,10 +179,20 @@ pub fn standard_parameters(robot: &Robot) -> Vec<Param> {
 
 /// Y_std (n × params.len()) at a state. Without `coriolis` the velocity terms of the rigid body
 /// are dropped (friction keeps q̇).
-pub fn standard_regressor<S: Scalar>(chain: &Chain<S>, params: &[Param], x: &State<S>, coriolis: bool) -> Vec<Vec<S>> {
+pub fn standard_regressor<S: Scalar>(
+    chain: &Chain<S>,
+    params: &[Param],
+    x: &State<S>,
+    coriolis: bool,
+) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let still = vec![S::zero(); n];
-    let motion_state = State { q: x.q, trig: x.trig, qd: if coriolis { x.qd } else { &still }, qdd: x.qdd };
+    let motion_state = State {
+        q: x.q,
+        trig: x.trig,
+        qd: if coriolis { x.qd } else { &still },
+        qdd: x.qdd,
+    };
     let motions = forward(chain, &motion_state, true);
     let mut y = vec![vec![S::zero(); params.len()]; n];
     for (col, p) in params.iter().enumerate() {
@@ -184,4 +217,59 @@ pub fn standard_regressor<S: Scalar>(chain: &Chain<S>, params: &[Param], x: &Sta
         }
     }
     y
+}
+
+/// The robot with its inertial data, friction and rotors written in the standard parameters:
+/// mass m, centre of mass h/m, inertia about the centre I_O − (|h|²·1 − h hᵀ)/m. The divisions by m
+/// cancel in the normal form, where the model is linear in the standard parameters.
+pub fn with_standard_parameters(robot: &Robot) -> Robot {
+    use crate::expr::Expr;
+    use crate::model::{Friction, Inertial, Rotor};
+    let mut out = robot.clone();
+    for (i, j) in out.joints.iter_mut().enumerate() {
+        let p = |kind: Kind| Expr::symbol(Param { joint: i, kind }.symbol());
+        let m = p(Kind::M);
+        let h = [p(Kind::MX), p(Kind::MY), p(Kind::MZ)];
+        let io = [
+            [p(Kind::XX), p(Kind::XY), p(Kind::XZ)],
+            [p(Kind::XY), p(Kind::YY), p(Kind::YZ)],
+            [p(Kind::XZ), p(Kind::YZ), p(Kind::ZZ)],
+        ];
+        let h2 = Expr::add_all(h.iter().map(|x| x.powi(2)).collect::<Vec<_>>());
+        let inertia = [0, 1, 2].map(|a| {
+            [0, 1, 2].map(|b| {
+                let shift = if a == b {
+                    h2 - h[a] * h[b]
+                } else {
+                    -(h[a] * h[b])
+                };
+                io[a][b] - shift / m
+            })
+        });
+        j.link = Inertial {
+            mass: m,
+            com: h.map(|x| x / m),
+            inertia,
+        };
+        if let Some(f) = &j.friction {
+            let coulomb = match f.coulomb {
+                Coulomb::Symmetric(_) => Coulomb::Symmetric(p(Kind::Fc)),
+                Coulomb::Asymmetric { .. } => Coulomb::Asymmetric {
+                    positive: p(Kind::Fc) + p(Kind::Fo),
+                    negative: p(Kind::Fo) - p(Kind::Fc),
+                },
+            };
+            j.friction = Some(Friction {
+                viscous: p(Kind::Fv),
+                coulomb,
+            });
+        }
+        if j.rotor.is_some() {
+            j.rotor = Some(Rotor {
+                inertia: p(Kind::Ia),
+                gear: Expr::one(),
+            });
+        }
+    }
+    out
 }

@@ -42,7 +42,10 @@ pub struct ExactEvaluator<'a> {
 
 impl<'a> ExactEvaluator<'a> {
     pub fn new(point: &'a ExactPoint) -> Self {
-        ExactEvaluator { point, memo: FxHashMap::default() }
+        ExactEvaluator {
+            point,
+            memo: FxHashMap::default(),
+        }
     }
 
     pub fn eval(&mut self, e: Expr) -> Result<Rational, NotExact> {
@@ -51,7 +54,12 @@ impl<'a> ExactEvaluator<'a> {
         }
         let v = match &*e.node() {
             Node::Num(r) => r.clone(),
-            Node::Sym(s) => self.point.symbols.get(s).cloned().ok_or_else(|| NotExact::Symbol(s.name().to_string()))?,
+            Node::Sym(s) => self
+                .point
+                .symbols
+                .get(s)
+                .cloned()
+                .ok_or_else(|| NotExact::Symbol(s.name().to_string()))?,
             Node::Add(c, ts) => {
                 let mut acc = c.clone();
                 for (t, k) in ts.iter() {
@@ -69,7 +77,11 @@ impl<'a> ExactEvaluator<'a> {
                 acc
             }
             Node::Fun(f @ (Func::Sin | Func::Cos), args) => {
-                let (c, s) = self.point.trig.get(&args[0]).ok_or_else(|| NotExact::Atom(e.to_string()))?;
+                let (c, s) = self
+                    .point
+                    .trig
+                    .get(&args[0])
+                    .ok_or_else(|| NotExact::Atom(e.to_string()))?;
                 if *f == Func::Sin {
                     s.clone()
                 } else {
@@ -78,7 +90,13 @@ impl<'a> ExactEvaluator<'a> {
             }
             Node::Fun(Func::Sign, args) => {
                 let x = self.eval(args[0])?;
-                Rational::int(if x.is_zero() { 0 } else if x.is_negative() { -1 } else { 1 })
+                Rational::int(if x.is_zero() {
+                    0
+                } else if x.is_negative() {
+                    -1
+                } else {
+                    1
+                })
             }
             Node::Fun(..) => return Err(NotExact::Atom(e.to_string())),
         };
@@ -124,15 +142,30 @@ mod tests {
     #[test]
     fn pythagoras_holds_exactly() {
         let mut p = ExactPoint::default();
-        p.trig.insert(Expr::sym("q"), circle_point(&Rational::new(2, 7)));
+        p.trig
+            .insert(Expr::sym("q"), circle_point(&Rational::new(2, 7)));
         p.symbols.insert(Symbol::new("a"), Rational::new(3, 5));
         let mut ev = ExactEvaluator::new(&p);
-        assert_eq!(ev.eval(parse("sin(q)^2 + cos(q)^2").unwrap()), Ok(Rational::ONE));
+        assert_eq!(
+            ev.eval(parse("sin(q)^2 + cos(q)^2").unwrap()),
+            Ok(Rational::ONE)
+        );
         assert_eq!(ev.eval(parse("a^2/a").unwrap()), Ok(Rational::new(3, 5)));
         assert!(ev.eval(parse("sqrt(a)").unwrap()).is_err());
-        assert_eq!(ev.eval(parse("b").unwrap()), Err(NotExact::Symbol("b".into())));
+        assert_eq!(
+            ev.eval(parse("b").unwrap()),
+            Err(NotExact::Symbol("b".into()))
+        );
         let (syms, trig) = exact_atoms([parse("a*cos(q) + sin(alpha)*b").unwrap()]);
-        assert_eq!(syms.iter().map(|s| s.name().to_string()).collect::<Vec<_>>(), ["a", "b"]);
-        assert_eq!(trig.iter().map(|e| e.to_string()).collect::<Vec<_>>(), ["alpha", "q"]);
+        assert_eq!(
+            syms.iter()
+                .map(|s| s.name().to_string())
+                .collect::<Vec<_>>(),
+            ["a", "b"]
+        );
+        assert_eq!(
+            trig.iter().map(|e| e.to_string()).collect::<Vec<_>>(),
+            ["alpha", "q"]
+        );
     }
 }

@@ -288,12 +288,21 @@ impl Poly {
     pub fn group_by(&self, key: impl Fn(Expr) -> bool) -> Vec<(Expr, Expr)> {
         let mut groups: FxHashMap<Mono, Vec<(Mono, Rational)>> = FxHashMap::default();
         for (m, c) in &self.terms {
-            let (k, rest): (Vec<(Var, i32)>, Vec<(Var, i32)>) = m.0.iter().partition(|(v, _)| key(var_expr(*v)));
-            groups.entry(Mono(k.into_boxed_slice())).or_default().push((Mono(rest.into_boxed_slice()), c.clone()));
+            let (k, rest): (Vec<(Var, i32)>, Vec<(Var, i32)>) =
+                m.0.iter().partition(|(v, _)| key(var_expr(*v)));
+            groups
+                .entry(Mono(k.into_boxed_slice()))
+                .or_default()
+                .push((Mono(rest.into_boxed_slice()), c.clone()));
         }
         let mut out: Vec<(Expr, Expr)> = groups
             .into_iter()
-            .map(|(k, terms)| (k.to_expr(), Poly::from_map(terms.into_iter().collect()).to_expr()))
+            .map(|(k, terms)| {
+                (
+                    k.to_expr(),
+                    Poly::from_map(terms.into_iter().collect()).to_expr(),
+                )
+            })
             .collect();
         out.sort_by_key(|(k, _)| k.to_string());
         out

@@ -1,7 +1,9 @@
-//! JSON output with DESIGN.md's keys: `dof`, `B`, `C`, `g`, `tau` (row-major nested arrays), as
+//! JSON output with DESIGN.md's keys: `dof`, `B`, `C`, `g`, `tau`, `Y`, `Pi`, `Pi_names` (row-major
+//! nested arrays), as
 //! expression strings (`derive`) or numbers (`eval`).
 
 use super::Quantity;
+use crate::dynamics::base::LinearModel;
 use crate::dynamics::{Dynamics, NumericModel};
 use crate::expr::to_text;
 use serde_json::{json, Map, Value};
@@ -19,7 +21,7 @@ fn vector<T>(v: &[T], f: impl Fn(&T) -> Value) -> Value {
 }
 
 /// Each entry as an expression string in the text grammar.
-pub fn json_symbolic(d: &Dynamics, only: &[Quantity]) -> String {
+pub fn json_symbolic(d: &Dynamics, linear: Option<&LinearModel>, only: &[Quantity]) -> String {
     let s = |e: &crate::expr::Expr| Value::String(to_text(*e));
     let mut obj = Map::new();
     obj.insert("dof".into(), json!(d.dof));
@@ -29,14 +31,31 @@ pub fn json_symbolic(d: &Dynamics, only: &[Quantity]) -> String {
             Quantity::C => matrix(&d.coriolis_matrix, s),
             Quantity::G => vector(&d.gravity, s),
             Quantity::Tau => vector(&d.tau, s),
+            Quantity::Y => {
+                let Some(m) = linear else { continue };
+                obj.insert("Y".into(), matrix(&m.regressor, s));
+                obj.insert("Pi".into(), vector(&m.parameters, s));
+                obj.insert(
+                    "Pi_names".into(),
+                    vector(&m.names, |n| Value::String(n.clone())),
+                );
+                continue;
+            }
         };
         obj.insert(q.key().into(), v);
     }
     serde_json::to_string_pretty(&Value::Object(obj)).expect("a JSON value always serialises")
 }
 
+/// The regressor and base parameters at one state.
+pub struct NumericLinear {
+    pub regressor: Vec<Vec<f64>>,
+    pub parameters: Vec<f64>,
+    pub names: Vec<String>,
+}
+
 /// One JSON object with numbers; a non-finite value is an error naming its key.
-pub fn json_numeric(n: &NumericModel) -> Result<String, String> {
+pub fn json_numeric(n: &NumericModel, linear: &NumericLinear) -> Result<String, String> {
     let num = |x: &f64| json!(x);
     let all = n
         .mass_matrix
@@ -45,7 +64,9 @@ pub fn json_numeric(n: &NumericModel) -> Result<String, String> {
         .map(|x| ("B", x))
         .chain(n.coriolis_matrix.iter().flatten().map(|x| ("C", x)))
         .chain(n.gravity.iter().map(|x| ("g", x)))
-        .chain(n.tau.iter().map(|x| ("tau", x)));
+        .chain(n.tau.iter().map(|x| ("tau", x)))
+        .chain(linear.regressor.iter().flatten().map(|x| ("Y", x)))
+        .chain(linear.parameters.iter().map(|x| ("Pi", x)));
     for (k, x) in all {
         if !x.is_finite() {
             return Err(format!(
@@ -59,5 +80,11 @@ pub fn json_numeric(n: &NumericModel) -> Result<String, String> {
     obj.insert("C".into(), matrix(&n.coriolis_matrix, num));
     obj.insert("g".into(), vector(&n.gravity, num));
     obj.insert("tau".into(), vector(&n.tau, num));
+    obj.insert("Y".into(), matrix(&linear.regressor, num));
+    obj.insert("Pi".into(), vector(&linear.parameters, num));
+    obj.insert(
+        "Pi_names".into(),
+        vector(&linear.names, |s| Value::String(s.clone())),
+    );
     Ok(serde_json::to_string(&Value::Object(obj)).expect("finite numbers always serialise"))
 }

@@ -2,6 +2,7 @@
 //! c_2, s_2, \dot{d}_1, \ddot{\vartheta}_2.
 
 use super::{equation, join_signed, product_text, Quantity};
+use crate::dynamics::base::LinearModel;
 use crate::dynamics::Dynamics;
 use crate::expr::{latex_symbol, to_latex, Expr, LatexNames};
 use crate::model::Robot;
@@ -17,7 +18,12 @@ fn block(out: &mut String, title: &str, rows: &[(String, String)]) {
     let _ = writeln!(out, "\\end{{aligned}}");
 }
 
-pub fn latex(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
+pub fn latex(
+    robot: &Robot,
+    d: &Dynamics,
+    linear: Option<&LinearModel>,
+    only: &[Quantity],
+) -> String {
     let n = d.dof;
     let mut names = LatexNames::default();
     for (i, s) in robot.q().into_iter().enumerate() {
@@ -60,6 +66,24 @@ pub fn latex(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
                     .map(|i| (format!("g_{{{}}}", i + 1), tex(d.gravity[i])))
                     .collect();
                 block(&mut out, "gravity torques g(q)", &rows);
+            }
+            Quantity::Y => {
+                let Some(m) = linear else { continue };
+                let p = m.parameters.len();
+                let rows: Vec<_> = (0..n)
+                    .flat_map(|i| (0..p).map(move |k| (i, k)))
+                    .map(|(i, k)| (format!("y_{{{},{}}}", i + 1, k + 1), tex(m.regressor[i][k])))
+                    .collect();
+                block(&mut out, "regressor Y(q, qd, qdd), tau = Y Pi", &rows);
+                let rows: Vec<_> = (0..p)
+                    .map(|k| (format!("\\Pi_{{{}}}", k + 1), tex(m.parameters[k])))
+                    .collect();
+                let names: Vec<&str> = m.names.iter().map(String::as_str).collect();
+                block(
+                    &mut out,
+                    &format!("base parameters ({})", names.join(", ")),
+                    &rows,
+                );
             }
             Quantity::Tau => {
                 let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {

@@ -7,7 +7,7 @@ mod json;
 mod latex;
 mod text;
 
-pub use json::{json_numeric, json_symbolic};
+pub use json::{json_numeric, json_symbolic, NumericLinear};
 pub use latex::latex;
 pub use text::text;
 
@@ -21,10 +21,18 @@ pub enum Quantity {
     C,
     G,
     Tau,
+    /// The regressor Y with the base parameters Π and their names.
+    Y,
 }
 
 impl Quantity {
-    pub const ALL: [Quantity; 4] = [Quantity::B, Quantity::C, Quantity::G, Quantity::Tau];
+    pub const ALL: [Quantity; 5] = [
+        Quantity::B,
+        Quantity::C,
+        Quantity::G,
+        Quantity::Tau,
+        Quantity::Y,
+    ];
 
     pub fn parse(s: &str) -> Result<Quantity, String> {
         match s.trim() {
@@ -32,11 +40,9 @@ impl Quantity {
             "C" => Ok(Quantity::C),
             "g" => Ok(Quantity::G),
             "tau" => Ok(Quantity::Tau),
-            "Y" | "Pi" => Err(format!(
-                "`{s}` (the regressor and base parameters) is not available yet"
-            )),
+            "Y" | "Pi" => Ok(Quantity::Y),
             other => Err(format!(
-                "unknown quantity `{other}`: expected B, C, g or tau"
+                "unknown quantity `{other}`: expected B, C, g, tau or Y"
             )),
         }
     }
@@ -48,6 +54,7 @@ impl Quantity {
             Quantity::C => "C",
             Quantity::G => "g",
             Quantity::Tau => "tau",
+            Quantity::Y => "Y",
         }
     }
 }

@@ -2,12 +2,18 @@
 //! accelerations as the seed writes them.
 
 use super::{equation, join_signed, product_text, Quantity};
+use crate::dynamics::base::LinearModel;
 use crate::dynamics::Dynamics;
 use crate::expr::{to_text, Expr};
 use crate::model::{Convention, Robot};
 use std::fmt::Write;
 
-pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
+pub fn text(
+    robot: &Robot,
+    d: &Dynamics,
+    linear: Option<&LinearModel>,
+    only: &[Quantity],
+) -> String {
     let mut out = String::new();
     let n = d.dof;
     let names: Vec<String> = robot.q().iter().map(|s| s.name().to_string()).collect();
@@ -60,6 +66,32 @@ pub fn text(robot: &Robot, d: &Dynamics, only: &[Quantity]) -> String {
                 let _ = writeln!(out, "g(q):");
                 for i in 0..n {
                     let _ = writeln!(out, "  g{} = {}", i + 1, to_text(d.gravity[i]));
+                }
+            }
+            Quantity::Y => {
+                let Some(m) = linear else { continue };
+                let p = m.parameters.len();
+                let _ = writeln!(out, "Y(q, qd, qdd), {n} x {p}, with tau = Y*Pi:");
+                for i in 0..n {
+                    for k in 0..p {
+                        let _ = writeln!(
+                            out,
+                            "  y{}_{} = {}",
+                            i + 1,
+                            k + 1,
+                            to_text(m.regressor[i][k])
+                        );
+                    }
+                }
+                let _ = writeln!(out, "\nPi, {p} base parameters:");
+                for k in 0..p {
+                    let _ = writeln!(
+                        out,
+                        "  Pi{} = {}    ({})",
+                        k + 1,
+                        to_text(m.parameters[k]),
+                        m.names[k]
+                    );
                 }
             }
             Quantity::Tau => {

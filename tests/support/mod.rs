@@ -120,7 +120,11 @@ pub fn random_robot_with(seed: u64, max: usize, symbolic: bool, generic_angles: 
     } else {
         Convention::Mdh
     };
-    let angles: &[&str] = if generic_angles { &["0", "pi/2", "-pi/2", "pi", "0.3", "-1.1"] } else { &["0", "pi/2", "-pi/2", "pi"] };
+    let angles: &[&str] = if generic_angles {
+        &["0", "pi/2", "-pi/2", "pi", "0.3", "-1.1"]
+    } else {
+        &["0", "pi/2", "-pi/2", "pi"]
+    };
     let rows = (0..n)
         .map(|i| {
             let kind = if g.chance(70) {
