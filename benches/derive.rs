@@ -4,8 +4,9 @@
 //! cargo bench --bench derive
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use denavit::dynamics::base::{LinearModel, Parameterisation};
 use denavit::dynamics::{Dynamics, Options};
-use denavit::expr::{Expr, Normalizer};
+use denavit::expr::Expr;
 use denavit::model::{load_file, Inertial, Robot};
 use std::time::{Duration, Instant};
 
@@ -28,12 +29,14 @@ pub fn symbolic_inertia(robot: &Robot) -> Robot {
 }
 
 fn load(name: &str) -> Robot {
-    load_file(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("examples")
-            .join(format!("{name}.toml")),
-    )
-    .expect("bundled example")
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let example = root.join("examples").join(format!("{name}.toml"));
+    let path = if example.exists() {
+        example
+    } else {
+        root.join("tests/data").join(format!("{name}.toml"))
+    };
+    load_file(&path).expect("bundled robot")
 }
 
 /// Times `iters` runs of `f`, each in a new thread with a fresh arena.
@@ -94,15 +97,29 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("normal_form");
     g.sample_size(10);
     for name in ["puma560", "panda"] {
-        g.bench_function(format!("{name}/symbolic/B_g"), |b| {
+        g.bench_function(format!("{name}/symbolic/B_C_g_tau"), |b| {
             b.iter_custom(|iters| {
                 fresh(iters, || {
                     let robot = symbolic_inertia(&load(name));
                     let d = Dynamics::derive(&robot, Options::default());
-                    let mut nf = Normalizer::new();
-                    for e in d.mass_matrix.iter().flatten().chain(&d.gravity) {
-                        std::hint::black_box(nf.poly(*e));
-                    }
+                    std::hint::black_box(d.normal_form(&robot));
+                })
+            })
+        });
+    }
+    g.finish();
+    // The whole derivation of the identification model: B, C, g, τ, the regressor and the base
+    // parameters, with every inertial parameter symbolic.
+    let mut g = c.benchmark_group("identification");
+    g.sample_size(20);
+    for name in ["puma560", "panda", "lwr7", "rx90"] {
+        g.bench_function(format!("{name}/symbolic/B_C_g_tau_Y_Pi"), |b| {
+            b.iter_custom(|iters| {
+                fresh(iters, || {
+                    let robot = symbolic_inertia(&load(name));
+                    std::hint::black_box(Dynamics::derive(&robot, Options::default()));
+                    let m = LinearModel::derive(&robot, Options::default(), Parameterisation::File);
+                    std::hint::black_box(m.expect("derives"));
                 })
             })
         });

@@ -42,14 +42,14 @@ impl Rng {
     pub fn new(seed: u64) -> Self {
         Rng(seed ^ 0x2545F4914F6CDD1D)
     }
-    pub fn next(&mut self) -> u64 {
+    pub fn next_u64(&mut self) -> u64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;
         self.0
     }
     pub fn value(&mut self) -> Fp {
-        Fp::new(self.next())
+        Fp::new(self.next_u64())
     }
     /// (cos, sin) = ((1 − t²)/(1 + t²), 2t/(1 + t²)) at a random t.
     pub fn angle(&mut self) -> (Fp, Fp) {

@@ -119,7 +119,7 @@ fn sample_standard(
         let (q, mut qd, qdd) = (draw(), draw(), draw());
         // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
         for v in qd.iter_mut() {
-            if rng.next() % 4 == 0 {
+            if rng.next_u64().is_multiple_of(4) {
                 *v = Fp(0);
             }
         }

@@ -288,8 +288,7 @@ impl Poly {
     pub fn group_by(&self, key: impl Fn(Expr) -> bool) -> Vec<(Expr, Expr)> {
         let mut groups: FxHashMap<Mono, Vec<(Mono, Rational)>> = FxHashMap::default();
         for (m, c) in &self.terms {
-            let (k, rest): (Vec<(Var, i32)>, Vec<(Var, i32)>) =
-                m.0.iter().partition(|(v, _)| key(var_expr(*v)));
+            let (k, rest): (Vec<_>, Vec<_>) = m.0.iter().partition(|(v, _)| key(var_expr(*v)));
             groups
                 .entry(Mono(k.into_boxed_slice()))
                 .or_default()

@@ -334,6 +334,31 @@ impl fmt::Debug for Rational {
     }
 }
 
+impl std::ops::Add for Rational {
+    type Output = Rational;
+    fn add(self, o: Rational) -> Rational {
+        Rational::add(&self, &o)
+    }
+}
+impl std::ops::Sub for Rational {
+    type Output = Rational;
+    fn sub(self, o: Rational) -> Rational {
+        Rational::sub(&self, &o)
+    }
+}
+impl std::ops::Mul for Rational {
+    type Output = Rational;
+    fn mul(self, o: Rational) -> Rational {
+        Rational::mul(&self, &o)
+    }
+}
+impl std::ops::Neg for Rational {
+    type Output = Rational;
+    fn neg(self) -> Rational {
+        Rational::neg(&self)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -383,30 +408,5 @@ mod tests {
         assert_eq!(Rational::new(7, 2).floor(), Rational::int(3));
         assert!(Rational::new(1, 3) < Rational::new(1, 2));
         assert_eq!(Rational::new(2, 3).powi(-2), Some(Rational::new(9, 4)));
-    }
-}
-
-impl std::ops::Add for Rational {
-    type Output = Rational;
-    fn add(self, o: Rational) -> Rational {
-        Rational::add(&self, &o)
-    }
-}
-impl std::ops::Sub for Rational {
-    type Output = Rational;
-    fn sub(self, o: Rational) -> Rational {
-        Rational::sub(&self, &o)
-    }
-}
-impl std::ops::Mul for Rational {
-    type Output = Rational;
-    fn mul(self, o: Rational) -> Rational {
-        Rational::mul(&self, &o)
-    }
-}
-impl std::ops::Neg for Rational {
-    type Output = Rational;
-    fn neg(self) -> Rational {
-        Rational::neg(&self)
     }
 }
