@@ -8,6 +8,7 @@ pub mod cli;
 pub mod dependencies;
 pub mod dynamics;
 pub mod expr;
+pub mod generate;
 pub mod kinematics;
 pub mod model;
 pub mod modular;

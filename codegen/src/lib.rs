@@ -1,1 +1,16 @@
-//! denavit-codegen: derived expressions to Rust code (to come with the code generation issue).
+//! denavit-codegen: expression DAGs → Rust functions over nalgebra's static types.
+//!
+//! The input is a small IR (`ir.rs`): nodes whose children come first, so one forward pass emits
+//! them; equal subexpressions are one node (the caller hash-conses them). `lower.rs` turns the
+//! nodes a function needs into `let` statements (sine and cosine of one angle through one
+//! `sin_cos`), `emit.rs` builds the struct, the impl and the file (`syn::File` → `prettyplease`),
+//! and `write.rs` writes a file only when it changed, atomically.
+
+mod emit;
+mod ir;
+mod lower;
+mod write;
+
+pub use emit::{generate_file, generate_tokens, Function, Input, Output, RobotCode, Stats};
+pub use ir::{Graph, NodeId, Op, Power};
+pub use write::{write_if_changed, WriteOutcome};

@@ -2,6 +2,7 @@
 
 mod derive;
 mod eval;
+mod generate;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -47,6 +48,18 @@ pub enum Command {
         /// Drop the Coriolis and centrifugal terms.
         #[arg(long)]
         no_coriolis: bool,
+        /// Print the operation counts of each generated function instead of the model.
+        #[arg(long)]
+        stats: bool,
+        #[arg(long, value_enum, default_value = "file")]
+        parameters: Parameters,
+    },
+    /// Generate Rust code (nalgebra only) for the model: written only when it changed, atomically.
+    Generate {
+        robot: PathBuf,
+        /// The file to write.
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
         #[arg(long, value_enum, default_value = "file")]
         parameters: Parameters,
     },
@@ -81,7 +94,19 @@ pub fn run(cli: Cli) -> Result<String, String> {
             only,
             no_coriolis,
             parameters,
-        } => derive::run(&robot, format, only.as_deref(), no_coriolis, parameters),
+            stats,
+        } => {
+            if stats {
+                generate::stats(&robot, parameters)
+            } else {
+                derive::run(&robot, format, only.as_deref(), no_coriolis, parameters)
+            }
+        }
+        Command::Generate {
+            robot,
+            output,
+            parameters,
+        } => generate::run(&robot, &output, parameters),
         Command::Eval {
             robot,
             q,

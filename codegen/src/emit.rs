@@ -1,0 +1,258 @@
+//! The generated file: a parameter struct and an inherent impl of allocation-free functions over
+//! nalgebra's static types, each with its equation and operation count in its rustdoc.
+
+use crate::ir::{Graph, NodeId};
+use crate::lower::lower;
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+
+/// Where an input value comes from.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Input {
+    Q(usize),
+    Qd(usize),
+    Qdd(usize),
+    /// A parameter field of the struct.
+    Field(String),
+    Pi,
+}
+
+/// Operation counts of a generated function.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Multiplications and divisions.
+    pub mul: usize,
+    /// Additions and subtractions.
+    pub add: usize,
+    /// sin_cos, tan, atan, atan2, sqrt and powf calls.
+    pub trig: usize,
+}
+
+/// What a function returns.
+#[derive(Clone, Debug)]
+pub enum Output {
+    /// An `SVector<f64, n>`.
+    Vector(Vec<NodeId>),
+    /// An `SMatrix<f64, rows, cols>`, row-major; with `symmetric`, only the upper triangle is
+    /// computed and mirrored.
+    Matrix {
+        rows: usize,
+        cols: usize,
+        entries: Vec<NodeId>,
+        symmetric: bool,
+    },
+}
+
+/// One generated function computed from the graph.
+#[derive(Clone, Debug)]
+pub struct Function {
+    pub name: String,
+    pub doc: String,
+    /// Which of q, qd, qdd it takes.
+    pub args: Vec<&'static str>,
+    pub output: Output,
+    /// A helper of another function, not part of the API.
+    pub private: bool,
+}
+
+/// Everything the file holds.
+#[derive(Clone, Debug)]
+pub struct RobotCode {
+    pub struct_name: String,
+    pub doc: String,
+    /// Parameter fields, sorted by name.
+    pub fields: Vec<String>,
+    pub dof: usize,
+    pub graph: Graph,
+    pub functions: Vec<Function>,
+    /// Operation counts, filled by `generate_tokens`.
+    pub stats: Vec<(String, Stats)>,
+}
+
+fn lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+fn vector_type(n: usize) -> TokenStream {
+    let n = lit(n);
+    quote!(::nalgebra::SVector<f64, #n>)
+}
+
+fn matrix_type(r: usize, c: usize) -> TokenStream {
+    let (r, c) = (lit(r), lit(c));
+    quote!(::nalgebra::SMatrix<f64, #r, #c>)
+}
+
+fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream, Stats) {
+    let n = code.dof;
+    let nodes: Vec<NodeId> = match &f.output {
+        Output::Vector(v) => v.clone(),
+        Output::Matrix {
+            rows,
+            cols,
+            entries,
+            symmetric,
+        } => (0..*rows)
+            .flat_map(|i| (0..*cols).map(move |j| (i, j)))
+            .filter(|(i, j)| !symmetric || j >= i)
+            .map(|(i, j)| entries[i * cols + j])
+            .collect(),
+    };
+    let low = lower(&code.graph, &nodes, prefix);
+    let stmts = &low.stmts;
+    let (ret, build) = match &f.output {
+        Output::Vector(v) => {
+            let vals = v.iter().map(|id| &low.values[id]);
+            let ty = vector_type(v.len());
+            (ty.clone(), quote!(<#ty>::from([#(#vals),*])))
+        }
+        Output::Matrix {
+            rows,
+            cols,
+            entries,
+            symmetric,
+        } => {
+            let mut sets = Vec::new();
+            for i in 0..*rows {
+                for j in 0..*cols {
+                    if *symmetric && j < i {
+                        continue;
+                    }
+                    let v = &low.values[&entries[i * cols + j]];
+                    if v.to_string() == "0.0" {
+                        continue;
+                    }
+                    let (a, b) = (lit(i), lit(j));
+                    sets.push(quote!(m[(#a, #b)] = #v;));
+                    if *symmetric && j > i {
+                        sets.push(quote!(m[(#b, #a)] = m[(#a, #b)];));
+                    }
+                }
+            }
+            let ty = matrix_type(*rows, *cols);
+            (
+                ty.clone(),
+                quote!({ let mut m = <#ty>::zeros(); #(#sets)* m }),
+            )
+        }
+    };
+    let args = f.args.iter().map(|a| {
+        let id = Ident::new(a, Span::call_site());
+        let ty = vector_type(n);
+        quote!(#id: &#ty)
+    });
+    let name = format_ident!("{}", f.name);
+    let s = low.stats;
+    let doc = format!(
+        "{}\n\nOperations: {} multiplications, {} additions, {} trigonometric calls.",
+        f.doc, s.mul, s.add, s.trig
+    );
+    let docs = doc.lines().map(|l| format!(" {l}"));
+    let unused = if f.args.is_empty() {
+        quote!()
+    } else {
+        quote!(#[allow(unused_variables)])
+    };
+    let vis = if f.private { quote!() } else { quote!(pub) };
+    (
+        quote! {
+            #(#[doc = #docs])*
+            #unused
+            #vis fn #name(&self, #(#args),*) -> #ret {
+                #(#stmts)*
+                #build
+            }
+        },
+        s,
+    )
+}
+
+/// The struct and impl as tokens (what the proc macro emits), and the operation counts.
+pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
+    let name = format_ident!("{}", code.struct_name);
+    let n = code.dof;
+    let fields: Vec<Ident> = code.fields.iter().map(|f| format_ident!("{}", f)).collect();
+    let struct_doc = code
+        .doc
+        .lines()
+        .map(|l| format!(" {l}"))
+        .collect::<Vec<_>>();
+    let def = if fields.is_empty() {
+        quote!(#(#[doc = #struct_doc])* #[derive(Clone, Copy, Debug, Default, PartialEq)] pub struct #name;)
+    } else {
+        quote!(#(#[doc = #struct_doc])* #[derive(Clone, Copy, Debug, Default, PartialEq)] #[allow(non_snake_case)] pub struct #name { #(pub #fields: f64),* })
+    };
+    let mut fns = Vec::new();
+    code.stats.clear();
+    for (k, f) in code.functions.iter().enumerate() {
+        let (t, s) = function_tokens(code, f, &format!("v{k}_"));
+        code.stats.push((f.name.clone(), s));
+        fns.push(t);
+    }
+    let v = vector_type(n);
+    let nl = lit(n);
+    let dnames: Vec<Ident> = (0..n)
+        .map(|k| format_ident!("mass_matrix_dq{}", k))
+        .collect();
+    quote! {
+        #def
+
+        #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
+        impl #name {
+            /// The number of joints.
+            pub const DOF: usize = #nl;
+
+            #(#fns)*
+
+            /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
+            /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k, with ∂B/∂q_k generated.
+            pub fn coriolis_matrix(&self, q: &#v, qd: &#v) -> ::nalgebra::SMatrix<f64, #nl, #nl> {
+                let d = [#(self.#dnames(q)),*];
+                let mut c = <::nalgebra::SMatrix<f64, #nl, #nl>>::zeros();
+                for i in 0..#nl {
+                    for j in 0..#nl {
+                        let mut s = 0.0;
+                        for k in 0..#nl {
+                            s += (d[k][(i, j)] + d[j][(i, k)] - d[i][(j, k)]) * qd[k];
+                        }
+                        c[(i, j)] = 0.5 * s;
+                    }
+                }
+                c
+            }
+
+            /// The PD control law with gravity compensation (the seed's Exercise 1.4):
+            /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
+            pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
+                kp.component_mul(&(q_des - q)) - kd.component_mul(qd) + self.gravity(q)
+            }
+
+            /// Computed torque (inverse dynamics control): τ = B(q)v + C(q, q̇)q̇ + g(q) (+ friction)
+            /// with v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q).
+            #[allow(clippy::too_many_arguments)]
+            pub fn computed_torque(&self, q: &#v, qd: &#v, q_des: &#v, qd_des: &#v, qdd_des: &#v, kp: &#v, kd: &#v) -> #v {
+                let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
+                self.inverse_dynamics(q, qd, &v)
+            }
+        }
+    }
+}
+
+/// The whole file: `// @generated` header, then the prettyplease-formatted tokens.
+pub fn generate_file(code: &mut RobotCode, header: &str) -> Result<String, String> {
+    let tokens = generate_tokens(code);
+    let file: syn::File = syn::parse2(tokens.clone()).map_err(|e| {
+        let text = tokens.to_string();
+        format!(
+            "generated code does not parse: {e} in: {}",
+            &text[..text.len().min(4000)]
+        )
+    })?;
+    let mut out = String::from("// @generated by denavit: do not edit by hand.\n");
+    for l in header.lines() {
+        out.push_str(&format!("// {l}\n"));
+    }
+    out.push('\n');
+    out.push_str(&prettyplease::unparse(&file));
+    Ok(out)
+}

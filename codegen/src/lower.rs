@@ -1,0 +1,277 @@
+//! Lowering: the nodes a function needs, in order, as `let` statements; sine and cosine of one
+//! argument come from one `sin_cos`; constants and inputs are inlined.
+
+use crate::emit::{Input, Stats};
+use crate::ir::{Graph, NodeId, Op, Power};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+
+/// The longest sum emitted as one expression.
+const CHUNK: usize = 24;
+
+pub(crate) struct Lowered {
+    pub stmts: Vec<TokenStream>,
+    /// The value of each requested output node.
+    pub values: HashMap<NodeId, TokenStream>,
+    pub stats: Stats,
+}
+
+fn literal(x: f64) -> TokenStream {
+    let lit = Literal::f64_unsuffixed(x.abs());
+    if x < 0.0 {
+        quote!((-#lit))
+    } else {
+        quote!(#lit)
+    }
+}
+
+pub(crate) fn input_tokens(i: &Input) -> TokenStream {
+    match i {
+        Input::Q(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!(q[#k])
+        }
+        Input::Qd(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!(qd[#k])
+        }
+        Input::Qdd(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!(qdd[#k])
+        }
+        Input::Field(name) => {
+            let f = format_ident!("{}", name);
+            quote!(self.#f)
+        }
+        Input::Pi => quote!(::core::f64::consts::PI),
+    }
+}
+
+/// The nodes reachable from `outputs`.
+fn needed(graph: &Graph, outputs: &[NodeId]) -> Vec<bool> {
+    let mut need = vec![false; graph.nodes.len()];
+    let mut stack: Vec<NodeId> = outputs.to_vec();
+    while let Some(i) = stack.pop() {
+        if need[i] {
+            continue;
+        }
+        need[i] = true;
+        match &graph.nodes[i] {
+            Op::Const(_) | Op::Input(_) => {}
+            Op::Add(_, ts) => stack.extend(ts.iter().map(|(t, _)| *t)),
+            Op::Mul(_, fs) => stack.extend(fs.iter().map(|(f, _)| *f)),
+            Op::Sin(a) | Op::Cos(a) | Op::Tan(a) | Op::Atan(a) | Op::Sign(a) => stack.push(*a),
+            Op::Atan2(y, x) => stack.extend([*y, *x]),
+        }
+    }
+    need
+}
+
+pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered {
+    let need = needed(graph, outputs);
+    // Sine and cosine nodes of the same argument.
+    let mut trig: HashMap<NodeId, (Option<NodeId>, Option<NodeId>)> = HashMap::new();
+    for (i, op) in graph.nodes.iter().enumerate() {
+        match op {
+            Op::Sin(a) if need[i] => trig.entry(*a).or_default().0 = Some(i),
+            Op::Cos(a) if need[i] => trig.entry(*a).or_default().1 = Some(i),
+            _ => {}
+        }
+    }
+    let mut tok: Vec<Option<TokenStream>> = vec![None; graph.nodes.len()];
+    let mut stmts = Vec::new();
+    let mut stats = Stats::default();
+    let cf = quote!(<f64 as ::nalgebra::ComplexField>);
+    for (i, op) in graph.nodes.iter().enumerate() {
+        if !need[i] || tok[i].is_some() {
+            continue;
+        }
+        let get = |tok: &Vec<Option<TokenStream>>, j: NodeId| {
+            tok[j].clone().expect("children come first")
+        };
+        let name = format_ident!("{}{}", prefix, i);
+        let value = match op {
+            Op::Const(x) => {
+                tok[i] = Some(literal(*x));
+                continue;
+            }
+            Op::Input(inp) => {
+                tok[i] = Some(input_tokens(inp));
+                continue;
+            }
+            Op::Sin(a) | Op::Cos(a) => {
+                let (s, c) = trig[a];
+                let arg = get(&tok, *a);
+                let (sn, cn) = (
+                    format_ident!("{}s{}", prefix, a),
+                    format_ident!("{}c{}", prefix, a),
+                );
+                stmts.push(quote!(let (#sn, #cn) = #cf::sin_cos(#arg);));
+                stats.trig += 1;
+                if let Some(s) = s {
+                    tok[s] = Some(quote!(#sn));
+                }
+                if let Some(c) = c {
+                    tok[c] = Some(quote!(#cn));
+                }
+                continue;
+            }
+            Op::Tan(a) => {
+                stats.trig += 1;
+                let a = get(&tok, *a);
+                quote!(#cf::tan(#a))
+            }
+            Op::Atan(a) => {
+                stats.trig += 1;
+                let a = get(&tok, *a);
+                quote!(#cf::atan(#a))
+            }
+            Op::Atan2(y, x) => {
+                stats.trig += 1;
+                let (y, x) = (get(&tok, *y), get(&tok, *x));
+                quote!(<f64 as ::nalgebra::RealField>::atan2(#y, #x))
+            }
+            Op::Sign(a) => {
+                let a = get(&tok, *a);
+                quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 })
+            }
+            Op::Add(c, terms) if terms.len() > CHUNK => {
+                // Long sums in chunks: a flat chain of thousands of `+` overflows rustc's stack.
+                let mut parts = Vec::new();
+                for (k, chunk) in terms.chunks(CHUNK).enumerate() {
+                    let part = format_ident!("{}{}_{}", prefix, i, k);
+                    let body = sum(0.0, chunk, &tok, &mut stats);
+                    stmts.push(quote!(let #part = #body;));
+                    parts.push(quote!(#part));
+                }
+                stats.add += parts.len() - 1;
+                let tail = if *c != 0.0 {
+                    stats.add += 1;
+                    literal(*c)
+                } else {
+                    quote!(0.0)
+                };
+                quote!(#(#parts)+* + #tail)
+            }
+            Op::Add(c, terms) => sum(*c, terms, &tok, &mut stats),
+            Op::Mul(c, factors) => product(*c, factors, &tok, &mut stats, &cf),
+        };
+        stmts.push(quote!(let #name = #value;));
+        tok[i] = Some(quote!(#name));
+    }
+    let values = outputs
+        .iter()
+        .map(|&o| (o, tok[o].clone().expect("lowered")))
+        .collect();
+    Lowered {
+        stmts,
+        values,
+        stats,
+    }
+}
+
+fn sum(
+    c: f64,
+    terms: &[(NodeId, f64)],
+    tok: &[Option<TokenStream>],
+    stats: &mut Stats,
+) -> TokenStream {
+    let mut out = TokenStream::new();
+    let mut first = true;
+    for (t, k) in terms {
+        let v = tok[*t].clone().expect("children come first");
+        let mag = k.abs();
+        let body = if mag == 1.0 {
+            v
+        } else {
+            stats.mul += 1;
+            let l = Literal::f64_unsuffixed(mag);
+            quote!(#l * #v)
+        };
+        match (first, *k < 0.0) {
+            (true, false) => out.extend(body),
+            (true, true) => out.extend(quote!(-#body)),
+            (false, false) => {
+                stats.add += 1;
+                out.extend(quote!(+ #body))
+            }
+            (false, true) => {
+                stats.add += 1;
+                out.extend(quote!(- #body))
+            }
+        }
+        first = false;
+    }
+    if c != 0.0 {
+        stats.add += 1;
+        let l = Literal::f64_unsuffixed(c.abs());
+        if c < 0.0 {
+            out.extend(quote!(- #l));
+        } else {
+            out.extend(quote!(+ #l));
+        }
+    }
+    out
+}
+
+/// a * b * c
+fn join_product(items: &[TokenStream]) -> TokenStream {
+    let mut out = TokenStream::new();
+    for (k, t) in items.iter().enumerate() {
+        if k > 0 {
+            out.extend(quote!(*));
+        }
+        out.extend(t.clone());
+    }
+    out
+}
+
+fn product(
+    c: f64,
+    factors: &[(NodeId, Power)],
+    tok: &[Option<TokenStream>],
+    stats: &mut Stats,
+    cf: &TokenStream,
+) -> TokenStream {
+    let mut num: Vec<TokenStream> = Vec::new();
+    let mut den: Vec<TokenStream> = Vec::new();
+    for (f, p) in factors {
+        let v = tok[*f].clone().expect("children come first");
+        match p {
+            Power::Int(n) => {
+                let target = if *n > 0 { &mut num } else { &mut den };
+                for _ in 0..n.unsigned_abs() {
+                    target.push(v.clone());
+                }
+            }
+            Power::Sqrt => {
+                stats.trig += 1;
+                num.push(quote!(#cf::sqrt(#v)));
+            }
+            Power::Real(e) => {
+                stats.trig += 1;
+                let l = literal(*e);
+                num.push(quote!(#cf::powf(#v, #l)));
+            }
+        }
+    }
+    let mag = c.abs();
+    if mag != 1.0 || num.is_empty() {
+        let l = Literal::f64_unsuffixed(mag);
+        num.insert(0, quote!(#l));
+    }
+    stats.mul += num.len().saturating_sub(1) + den.len();
+    let top = join_product(&num);
+    let body = if den.is_empty() {
+        top
+    } else {
+        let d = join_product(&den);
+        quote!(#top / (#d))
+    };
+    if c < 0.0 {
+        quote!(-(#body))
+    } else {
+        body
+    }
+}

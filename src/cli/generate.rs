@@ -1,0 +1,49 @@
+//! `denavit generate`: the model as a Rust source file; and `derive --stats`, its operation counts.
+
+use super::{parameterisation, Parameters};
+use crate::generate::{generate_source, struct_name};
+use crate::model::load_file;
+use denavit_codegen::{write_if_changed, WriteOutcome};
+use std::fmt::Write;
+use std::path::Path;
+
+fn source(
+    path: &Path,
+    p: Parameters,
+) -> Result<(String, Vec<(String, denavit_codegen::Stats)>), String> {
+    let robot = load_file(path).map_err(|e| e.to_string())?;
+    let file = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let header = format!("From {file}; regenerate with `denavit generate {file} -o FILE.rs`.");
+    generate_source(
+        &robot,
+        &struct_name(&robot.name),
+        parameterisation(p),
+        &header,
+    )
+}
+
+pub fn run(path: &Path, output: &Path, p: Parameters) -> Result<String, String> {
+    let (text, _) = source(path, p)?;
+    match write_if_changed(output, &text)
+        .map_err(|e| format!("{}: cannot write: {e}", output.display()))?
+    {
+        WriteOutcome::Written => Ok(format!(
+            "wrote {} ({} lines)\n",
+            output.display(),
+            text.lines().count()
+        )),
+        WriteOutcome::Unchanged => Ok(format!("{} is up to date\n", output.display())),
+    }
+}
+
+pub fn stats(path: &Path, p: Parameters) -> Result<String, String> {
+    let (_, stats) = source(path, p)?;
+    let mut out = String::from("function             mul      add     trig\n");
+    for (name, s) in stats {
+        let _ = writeln!(out, "{name:<18} {:>7} {:>8} {:>8}", s.mul, s.add, s.trig);
+    }
+    Ok(out)
+}

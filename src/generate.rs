@@ -1,0 +1,283 @@
+//! The robot's model as generated Rust code: which expressions each generated function computes
+//! (the Lagrange B and C, Newton–Euler τ and g, the base regressor, Π, the pose and the Jacobian),
+//! turned into denavit-codegen's graph.
+
+use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
+use crate::expr::{free_symbols, Expr, Func, Node, Rational, Substitution, Symbol};
+use crate::kinematics::{end_effector_jacobian, forward_kinematics};
+use crate::model::Robot;
+use denavit_codegen::{
+    generate_file, generate_tokens, Function, Graph, Input, NodeId, Op, Output, Power, RobotCode,
+    Stats,
+};
+use rustc_hash::FxHashMap;
+
+/// `pr_arm` → `PrArm`.
+pub fn struct_name(robot_name: &str) -> String {
+    let mut out = String::new();
+    for part in robot_name
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|p| !p.is_empty())
+    {
+        let mut cs = part.chars();
+        if let Some(c) = cs.next() {
+            out.extend(c.to_uppercase());
+            out.push_str(cs.as_str());
+        }
+    }
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert_str(0, "Robot");
+    }
+    out
+}
+
+/// Expressions → graph nodes, shared through the hash-consed DAG.
+struct Builder {
+    graph: Graph,
+    memo: FxHashMap<Expr, NodeId>,
+    inputs: FxHashMap<Symbol, Input>,
+}
+
+impl Builder {
+    fn node(&mut self, e: Expr) -> NodeId {
+        if let Some(&id) = self.memo.get(&e) {
+            return id;
+        }
+        let f = |r: &Rational| r.to_f64();
+        let op = match &*e.node() {
+            Node::Num(r) => Op::Const(f(r)),
+            Node::Sym(s) => Op::Input(
+                self.inputs
+                    .get(s)
+                    .cloned()
+                    .unwrap_or_else(|| Input::Field(s.name().to_string())),
+            ),
+            Node::Add(c, ts) => Op::Add(
+                f(c),
+                ts.iter().map(|(t, k)| (self.node(*t), f(k))).collect(),
+            ),
+            Node::Mul(c, fs) => Op::Mul(
+                f(c),
+                fs.iter()
+                    .map(|(b, k)| {
+                        let p = match k.as_i64() {
+                            Some(n) => Power::Int(n as i32),
+                            None if *k == Rational::new(1, 2) => Power::Sqrt,
+                            None => Power::Real(k.to_f64()),
+                        };
+                        (self.node(*b), p)
+                    })
+                    .collect(),
+            ),
+            Node::Fun(func, args) => {
+                let a: Vec<NodeId> = args.iter().map(|x| self.node(*x)).collect();
+                match func {
+                    Func::Sin => Op::Sin(a[0]),
+                    Func::Cos => Op::Cos(a[0]),
+                    Func::Tan => Op::Tan(a[0]),
+                    Func::Atan => Op::Atan(a[0]),
+                    Func::Atan2 => Op::Atan2(a[0], a[1]),
+                    Func::Sign => Op::Sign(a[0]),
+                }
+            }
+        };
+        let id = self.graph.push(op);
+        self.memo.insert(e, id);
+        id
+    }
+}
+
+/// The robot's generated code, before formatting.
+pub fn robot_code(
+    robot: &Robot,
+    name: &str,
+    parameterisation: Parameterisation,
+) -> Result<RobotCode, String> {
+    let n = robot.dof();
+    let options = Options::default();
+    let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let q = sym(robot.q());
+    let lagrange = Dynamics::derive(robot, Options { coriolis: false });
+    let derivatives: Vec<Vec<Vec<Expr>>> = robot
+        .q()
+        .into_iter()
+        .map(|qk| {
+            let mut d = crate::expr::Derivative::new(qk);
+            lagrange
+                .mass_matrix
+                .iter()
+                .map(|r| r.iter().map(|e| d.of(*e)).collect())
+                .collect()
+        })
+        .collect();
+    let chain = robot.chain();
+    let zero = vec![Expr::zero(); n];
+    let gravity = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
+    let tau = Dynamics::tau_newton_euler(robot, options);
+    let linear = LinearModel::derive(robot, options, parameterisation)?;
+    let mut back = Substitution::new(
+        linear
+            .standard
+            .iter()
+            .map(|(p, v)| (p.symbol(), *v))
+            .collect(),
+    );
+    let pi: Vec<Expr> = linear.parameters.iter().map(|e| back.apply(*e)).collect();
+    let frames = forward_kinematics(&chain, &q);
+    let ee = frames.end_effector();
+    let mut pose: Vec<Expr> = Vec::with_capacity(16);
+    for i in 0..3 {
+        pose.extend(ee.rot[i].iter().copied());
+        pose.push(ee.pos[i]);
+    }
+    pose.extend([Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
+    let jac = end_effector_jacobian(&chain, &frames);
+    let jacobian: Vec<Expr> = (0..6)
+        .flat_map(|r| jac.iter().map(move |col| col[r]))
+        .collect();
+
+    let mut inputs = FxHashMap::default();
+    for (i, j) in robot.joints.iter().enumerate() {
+        inputs.insert(j.q, Input::Q(i));
+        inputs.insert(j.qd, Input::Qd(i));
+        inputs.insert(j.qdd, Input::Qdd(i));
+    }
+    inputs.insert(Symbol::new("pi"), Input::Pi);
+    let all: Vec<Expr> = lagrange
+        .mass_matrix
+        .iter()
+        .chain(derivatives.iter().flatten())
+        .flatten()
+        .chain(&gravity)
+        .chain(&tau)
+        .chain(linear.regressor.iter().flatten())
+        .chain(&pi)
+        .chain(&pose)
+        .chain(&jacobian)
+        .copied()
+        .collect();
+    let fields: Vec<String> = free_symbols(all)
+        .into_iter()
+        .filter(|s| !inputs.contains_key(s))
+        .map(|s| s.name().to_string())
+        .collect();
+    let mut b = Builder {
+        graph: Graph::default(),
+        memo: FxHashMap::default(),
+        inputs,
+    };
+    let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
+    let flat = |m: &[Vec<Expr>]| -> Vec<Expr> { m.iter().flatten().copied().collect() };
+    let p = pi.len();
+    // ∂B/∂q_k, one helper each: C is assembled from them at run time (n³ multiply-adds), which
+    // keeps every generated function small enough for rustc.
+    let mut functions: Vec<Function> = derivatives
+        .iter()
+        .enumerate()
+        .map(|(k, dk)| Function {
+            name: format!("mass_matrix_dq{k}"),
+            doc: format!(
+                "∂B/∂q_{}, the derivative of the inertia matrix in joint {}.",
+                k + 1,
+                k + 1
+            ),
+            args: vec!["q"],
+            output: Output::Matrix {
+                rows: n,
+                cols: n,
+                entries: ids(&flat(dk)),
+                symmetric: true,
+            },
+            private: true,
+        })
+        .collect();
+    functions.extend(vec![
+        Function {
+            name: "mass_matrix".into(),
+            doc: format!("The inertia matrix B(q), {n} × {n}, symmetric (Lagrange, Jacobian method):\nB(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i), plus gear²·I_m on b_ii."),
+            args: vec!["q"],
+            output: Output::Matrix { rows: n, cols: n, entries: ids(&flat(&lagrange.mass_matrix)), symmetric: true },
+            private: false,
+        },
+        Function {
+            name: "gravity".into(),
+            doc: "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).".into(),
+            args: vec!["q"],
+            output: Output::Vector(ids(&gravity)),
+            private: false,
+        },
+        Function {
+            name: "inverse_dynamics".into(),
+            doc: "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).".into(),
+            args: vec!["q", "qd", "qdd"],
+            output: Output::Vector(ids(&tau)),
+            private: false,
+        },
+        Function {
+            name: "regressor".into(),
+            doc: format!("The regressor Y(q, q̇, q̈), {n} × {p}, with τ = Y·Π for the base parameters Π\n({}).", linear.names.join(", ")),
+            args: vec!["q", "qd", "qdd"],
+            output: Output::Matrix { rows: n, cols: p, entries: ids(&flat(&linear.regressor)), symmetric: false },
+            private: false,
+        },
+        Function {
+            name: "base_parameters".into(),
+            doc: format!("The {p} base parameters Π, so that regressor(q, q̇, q̈)·Π = inverse_dynamics(q, q̇, q̈)."),
+            args: vec![],
+            output: Output::Vector(ids(&pi)),
+            private: false,
+        },
+        Function {
+            name: "end_effector_pose".into(),
+            doc: "The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).".into(),
+            args: vec!["q"],
+            output: Output::Matrix { rows: 4, cols: 4, entries: ids(&pose), symmetric: false },
+            private: false,
+        },
+        Function {
+            name: "jacobian".into(),
+            doc: format!("The end-effector geometric Jacobian in the base frame, 6 × {n}, rows [linear; angular]."),
+            args: vec!["q"],
+            output: Output::Matrix { rows: 6, cols: n, entries: ids(&jacobian), symmetric: false },
+            private: false,
+        },
+    ]);
+    for f in functions.iter_mut() {
+        f.private = f.name.starts_with("mass_matrix_dq");
+    }
+    Ok(RobotCode {
+        struct_name: name.to_string(),
+        doc: format!(
+            "The `{}` robot ({n} joints): model generated by denavit.",
+            robot.name
+        ),
+        fields,
+        dof: n,
+        graph: b.graph,
+        functions,
+        stats: Vec::new(),
+    })
+}
+
+/// The generated file's text and each function's operation counts.
+pub fn generate_source(
+    robot: &Robot,
+    name: &str,
+    parameterisation: Parameterisation,
+    header: &str,
+) -> Result<(String, Vec<(String, Stats)>), String> {
+    let mut code = robot_code(robot, name, parameterisation)?;
+    let text = generate_file(&mut code, header)?;
+    Ok((text, code.stats))
+}
+
+/// The struct and impl as tokens, as the proc macro emits them.
+pub fn generate_robot_tokens(
+    robot: &Robot,
+    name: &str,
+    parameterisation: Parameterisation,
+) -> Result<proc_macro2::TokenStream, String> {
+    let mut code = robot_code(robot, name, parameterisation)?;
+    Ok(generate_tokens(&mut code))
+}

@@ -1,0 +1,246 @@
+//! The generated code (tests/generated/, checked in, reviewed like a snapshot) compiled and
+//! compared with the engine: B, C, g, τ, Y·Π = τ, pd_gravity, computed_torque, the pose and the
+//! Jacobian, to 1e-12; and a golden check that regenerating gives the same bytes.
+#![allow(clippy::needless_range_loop)]
+
+mod support;
+
+mod pr_arm {
+    include!("generated/pr_arm.rs");
+}
+mod puma560 {
+    include!("generated/puma560.rs");
+}
+mod panda {
+    include!("generated/panda.rs");
+}
+
+use denavit::chain::Chain;
+use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
+use denavit::expr::Symbol;
+use denavit::kinematics::{end_effector_jacobian, forward_kinematics};
+use denavit::model::Robot;
+use nalgebra::{SMatrix, SVector};
+use support::{example, random_state, rel_err, root};
+
+const TOL: f64 = 1e-12;
+
+/// The generated functions of one robot, behind one interface for the checks.
+trait Generated<const N: usize> {
+    fn b(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    fn c(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    fn g(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
+    fn tau(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
+    fn y_pi(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
+    fn pd(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdes: &SVector<f64, N>,
+        kp: &SVector<f64, N>,
+        kd: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
+    fn ct(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, v: &SVector<f64, N>)
+        -> SVector<f64, N>;
+    fn pose(&self, q: &SVector<f64, N>) -> SMatrix<f64, 4, 4>;
+    fn jac(&self, q: &SVector<f64, N>) -> SMatrix<f64, 6, N>;
+}
+
+macro_rules! generated {
+    ($t:ty, $n:literal) => {
+        impl Generated<$n> for $t {
+            fn b(&self, q: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
+                self.mass_matrix(q)
+            }
+            fn c(&self, q: &SVector<f64, $n>, qd: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
+                self.coriolis_matrix(q, qd)
+            }
+            fn g(&self, q: &SVector<f64, $n>) -> SVector<f64, $n> {
+                self.gravity(q)
+            }
+            fn tau(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                qdd: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                self.inverse_dynamics(q, qd, qdd)
+            }
+            fn y_pi(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                qdd: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                self.regressor(q, qd, qdd) * self.base_parameters()
+            }
+            fn pd(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                qdes: &SVector<f64, $n>,
+                kp: &SVector<f64, $n>,
+                kd: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                self.pd_gravity(q, qd, qdes, kp, kd)
+            }
+            fn ct(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                v: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                // Zero gains and desired state equal to the actual one: τ = inverse_dynamics(q, q̇, v).
+                let z = SVector::<f64, $n>::zeros();
+                self.computed_torque(q, qd, q, qd, v, &z, &z)
+            }
+            fn pose(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 4, 4> {
+                self.end_effector_pose(q)
+            }
+            fn jac(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 6, $n> {
+                self.jacobian(q)
+            }
+        }
+    };
+}
+generated!(pr_arm::PrArm, 2);
+generated!(puma560::Puma560, 6);
+generated!(panda::Panda, 7);
+
+fn close(a: &[f64], b: &[f64], what: &str) {
+    let e = rel_err(a, b, 1.0);
+    assert!(e < TOL, "{what}: relative error {e:e}\n{a:?}\n{b:?}");
+}
+
+fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Generated<N>) {
+    let d = Dynamics::derive(robot, Options::default());
+    let chain: Chain<f64> = robot.chain_f64(values).expect("bound");
+    for s in 0..8u64 {
+        let (q, qd, qdd) = random_state(s + 100, N);
+        let (qv, qdv, qddv) = (
+            SVector::<f64, N>::from_column_slice(&q),
+            SVector::<f64, N>::from_column_slice(&qd),
+            SVector::<f64, N>::from_column_slice(&qdd),
+        );
+        let mut vals = values.to_vec();
+        vals.extend(state_values(robot, &q, &qd, &qdd));
+        let m = d.eval(&vals).expect("bound");
+        let flat = |x: &[Vec<f64>]| x.iter().flatten().copied().collect::<Vec<f64>>();
+        let rows = |x: &dyn Fn(usize, usize) -> f64, r: usize, c: usize| {
+            (0..r)
+                .flat_map(|i| (0..c).map(move |j| (i, j)))
+                .map(|(i, j)| x(i, j))
+                .collect::<Vec<f64>>()
+        };
+        let b = code.b(&qv);
+        close(&rows(&|i, j| b[(i, j)], N, N), &flat(&m.mass_matrix), "B");
+        let c = code.c(&qv, &qdv);
+        close(
+            &rows(&|i, j| c[(i, j)], N, N),
+            &flat(&m.coriolis_matrix),
+            "C",
+        );
+        close(code.g(&qv).as_slice(), &m.gravity, "g");
+        let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
+        close(code.tau(&qv, &qdv, &qddv).as_slice(), &tau, "tau");
+        close(code.y_pi(&qv, &qdv, &qddv).as_slice(), &tau, "Y Pi");
+        close(
+            code.ct(&qv, &qdv, &qddv).as_slice(),
+            &tau,
+            "computed_torque",
+        );
+        let kp = SVector::<f64, N>::from_fn(|i, _| 10.0 + i as f64);
+        let kd = SVector::<f64, N>::from_fn(|i, _| 2.0 + i as f64);
+        let qdes = qv.map(|x| x + 0.1);
+        let want: Vec<f64> = (0..N)
+            .map(|i| kp[i] * 0.1 - kd[i] * qd[i] + m.gravity[i])
+            .collect();
+        close(
+            code.pd(&qv, &qdv, &qdes, &kp, &kd).as_slice(),
+            &want,
+            "pd_gravity",
+        );
+        let frames = forward_kinematics(&chain, &q);
+        let ee = frames.end_effector();
+        let pose = code.pose(&qv);
+        let mut want = Vec::new();
+        for i in 0..3 {
+            want.extend(ee.rot[i].iter().copied());
+            want.push(ee.pos[i]);
+        }
+        want.extend([0.0, 0.0, 0.0, 1.0]);
+        close(&rows(&|i, j| pose[(i, j)], 4, 4), &want, "pose");
+        let jac = end_effector_jacobian(&chain, &frames);
+        let j = code.jac(&qv);
+        close(
+            &rows(&|r, c| j[(r, c)], 6, N),
+            &rows(&|r, c| jac[c][r], 6, N),
+            "jacobian",
+        );
+    }
+}
+
+#[test]
+fn pr_arm_matches_the_engine() {
+    let robot = example("pr_arm").1;
+    let code = pr_arm::PrArm {
+        I2: 0.1,
+        a1: 0.3,
+        g: 9.81,
+        l2: 0.5,
+        m1: 1.5,
+        m2: 2.0,
+    };
+    let values: Vec<(Symbol, f64)> = [
+        ("I2", 0.1),
+        ("a1", 0.3),
+        ("g", 9.81),
+        ("l2", 0.5),
+        ("m1", 1.5),
+        ("m2", 2.0),
+    ]
+    .iter()
+    .map(|(n, v)| (Symbol::new(n), *v))
+    .collect();
+    check(&robot, &values, &code);
+}
+
+#[test]
+fn puma560_matches_the_engine() {
+    check(&example("puma560").1, &[], &puma560::Puma560);
+}
+
+#[test]
+fn panda_matches_the_engine() {
+    check(&example("panda").1, &[], &panda::Panda);
+}
+
+/// Regenerating gives the checked-in bytes (prost's bootstrap test).
+#[test]
+fn generated_files_are_up_to_date() {
+    for name in ["pr_arm", "puma560", "panda"] {
+        let robot = example(name).1;
+        let header =
+            format!("From {name}.toml; regenerate with `denavit generate {name}.toml -o FILE.rs`.");
+        let (text, _) = denavit::generate::generate_source(
+            &robot,
+            &denavit::generate::struct_name(&robot.name),
+            denavit::dynamics::base::Parameterisation::File,
+            &header,
+        )
+        .expect("generates");
+        let path = root().join("tests/generated").join(format!("{name}.rs"));
+        let old = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(old == text, "tests/generated/{name}.rs is out of date: run `cargo run -- generate examples/{name}.toml -o tests/generated/{name}.rs` and review the diff");
+    }
+}
