@@ -127,5 +127,27 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// What the proc macro does at compile time for a robot file: parse, derive, generate tokens.
+fn codegen(c: &mut Criterion) {
+    let mut g = c.benchmark_group("codegen");
+    g.sample_size(10);
+    for name in ["puma560", "panda"] {
+        g.bench_function(format!("{name}/macro_expansion"), |b| {
+            b.iter_custom(|iters| {
+                fresh(iters, || {
+                    let robot = load(name);
+                    let t = denavit::generate::generate_robot_tokens(
+                        &robot,
+                        "Robot",
+                        Parameterisation::File,
+                    );
+                    std::hint::black_box(t.expect("generates"));
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, codegen);
 criterion_main!(benches);

@@ -3,10 +3,12 @@
 //! turned into denavit-codegen's graph.
 
 use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::newton_euler::{mass_matrix_crba, State};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Func, Node, Rational, Substitution, Symbol};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
 use crate::model::Robot;
+use crate::scalar::Trig;
 use denavit_codegen::{
     generate_file, generate_tokens, Function, Graph, Input, NodeId, Op, Output, Power, RobotCode,
     Stats,
@@ -98,20 +100,30 @@ pub fn robot_code(
     let options = Options::default();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let q = sym(robot.q());
-    let lagrange = Dynamics::derive(robot, Options { coriolis: false });
+    let chain = robot.chain();
+    // B by the composite rigid body algorithm: far fewer operations than the Jacobian form.
+    let trig = Expr::cos_sin(&q);
+    let still = vec![Expr::zero(); n];
+    let mass_matrix = mass_matrix_crba(
+        &chain,
+        &State {
+            q: &q,
+            trig: &trig,
+            qd: &still,
+            qdd: &still,
+        },
+    );
     let derivatives: Vec<Vec<Vec<Expr>>> = robot
         .q()
         .into_iter()
         .map(|qk| {
             let mut d = crate::expr::Derivative::new(qk);
-            lagrange
-                .mass_matrix
+            mass_matrix
                 .iter()
                 .map(|r| r.iter().map(|e| d.of(*e)).collect())
                 .collect()
         })
         .collect();
-    let chain = robot.chain();
     let zero = vec![Expr::zero(); n];
     let gravity = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
     let tau = Dynamics::tau_newton_euler(robot, options);
@@ -144,8 +156,7 @@ pub fn robot_code(
         inputs.insert(j.qdd, Input::Qdd(i));
     }
     inputs.insert(Symbol::new("pi"), Input::Pi);
-    let all: Vec<Expr> = lagrange
-        .mass_matrix
+    let all: Vec<Expr> = mass_matrix
         .iter()
         .chain(derivatives.iter().flatten())
         .flatten()
@@ -195,9 +206,9 @@ pub fn robot_code(
     functions.extend(vec![
         Function {
             name: "mass_matrix".into(),
-            doc: format!("The inertia matrix B(q), {n} × {n}, symmetric (Lagrange, Jacobian method):\nB(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i), plus gear²·I_m on b_ii."),
+            doc: format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6)."),
             args: vec!["q"],
-            output: Output::Matrix { rows: n, cols: n, entries: ids(&flat(&lagrange.mass_matrix)), symmetric: true },
+            output: Output::Matrix { rows: n, cols: n, entries: ids(&flat(&mass_matrix)), symmetric: true },
             private: false,
         },
         Function {

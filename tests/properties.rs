@@ -196,3 +196,27 @@ proptest! {
         check_jacobian(seed);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// The composite rigid body algorithm gives the Lagrange B exactly.
+    #[test]
+    fn crba_equals_lagrange_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        use denavit::dynamics::newton_euler::{mass_matrix_crba, State};
+        use denavit::scalar::Trig;
+        let robot = random_robot(seed, 3, symbolic);
+        let d = Dynamics::derive(&robot, Options::default());
+        let chain = robot.chain();
+        let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+        let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
+        let trig = Expr::cos_sin(&q);
+        let b = mass_matrix_crba(&chain, &State { q: &q, trig: &trig, qd: &qd, qdd: &qdd });
+        let mut nf = Normalizer::new();
+        for i in 0..robot.dof() {
+            for j in 0..robot.dof() {
+                prop_assert!(nf.poly(b[i][j] - d.mass_matrix[i][j]).is_zero(), "b{}{}", i, j);
+            }
+        }
+    }
+}

@@ -58,17 +58,18 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
             }
             "parameters" => {
                 let v: LitStr = meta.value()?.parse()?;
-                args.parameters =
-                    match v.value().as_str() {
-                        "file" => Parameterisation::File,
-                        "standard" => Parameterisation::Standard,
-                        other => return Err(syn::Error::new(
+                args.parameters = match v.value().as_str() {
+                    "file" => Parameterisation::File,
+                    "standard" => Parameterisation::Standard,
+                    other => {
+                        return Err(syn::Error::new(
                             v.span(),
                             format!(
                                 "unknown parameterisation `{other}`: expected `file` or `standard`"
                             ),
-                        )),
-                    };
+                        ))
+                    }
+                };
                 Ok(())
             }
             _ => Err(meta.error(format!(

@@ -266,3 +266,100 @@ pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
         .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
         .collect()
 }
+
+/// A rigid body's inertia (m, h, I_O) moved from a child frame to its parent frame:
+/// h' = m·p + R·h, I' = R·I·Rᵀ − [p]×[R·h]× − [R·h]×[p]× − m·[p]×[p]×.
+fn inertia_to_parent<S: Scalar>(t: &Transform<S>, l: &LinkInertia<S>) -> LinkInertia<S> {
+    use crate::spatial::{dot, mat_mul, mul, transpose};
+    let (p, m) = (&t.pos, &l.mass);
+    let rh = mat_vec(&t.rot, &l.first_moment);
+    let first_moment = add3(&scale3(m, p), &rh);
+    let rot = mat_mul(&mat_mul(&t.rot, &l.inertia), &transpose(&t.rot));
+    // −[a]×[b]× = (a·b)·1 − b aᵀ
+    let neg_cross2 = |a: &V3<S>, b: &V3<S>, i: usize, j: usize| -> S {
+        let d = if i == j { dot(a, b) } else { S::zero() };
+        d - mul(&b[i], &a[j])
+    };
+    let inertia = [0, 1, 2].map(|i| {
+        [0, 1, 2].map(|j| {
+            S::sum(
+                [
+                    rot[i][j].clone(),
+                    neg_cross2(p, &rh, i, j),
+                    neg_cross2(&rh, p, i, j),
+                    mul(m, &neg_cross2(p, p, i, j)),
+                ]
+                .into_iter()
+                .filter(|x| !x.is_exact_zero())
+                .collect(),
+            )
+        })
+    });
+    LinkInertia {
+        mass: m.clone(),
+        first_moment,
+        inertia,
+    }
+}
+
+fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> LinkInertia<S> {
+    LinkInertia {
+        mass: a.mass.clone() + b.mass.clone(),
+        first_moment: add3(&a.first_moment, &b.first_moment),
+        inertia: [0, 1, 2]
+            .map(|i| [0, 1, 2].map(|j| a.inertia[i][j].clone() + b.inertia[i][j].clone())),
+    }
+}
+
+/// B(q) by the composite rigid body algorithm (Featherstone, ch. 6): the composite inertia of
+/// each subtree, moved to the link frame; the wrench it needs for a unit acceleration of joint j,
+/// carried back to the base, gives column j (rotor inertia on the diagonal).
+pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+    let n = chain.joints.len();
+    let mut composite: Vec<LinkInertia<S>> =
+        chain.joints.iter().map(|j| j.link_inertia()).collect();
+    for j in (1..n).rev() {
+        let jj = &chain.joints[j];
+        let parent_from_link = jj
+            .before
+            .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
+            .then(&jj.after);
+        let moved = inertia_to_parent(&parent_from_link, &composite[j]);
+        composite[j - 1] = add_inertia(&composite[j - 1], &moved);
+    }
+    let mut b = vec![vec![S::zero(); n]; n];
+    for j in 0..n {
+        let jj = &chain.joints[j];
+        // The joint's unit motion at the link origin, in link axes: the axis a = afterᵀ·e_z through
+        // the joint frame's origin o = −afterᵀ·after.pos.
+        let rt = crate::spatial::transpose(&jj.after.rot);
+        let a = [rt[0][2].clone(), rt[1][2].clone(), rt[2][2].clone()];
+        let (w, v) = match jj.kind {
+            JointType::Revolute => {
+                let o = mat_vec(&rt, &jj.after.pos).map(|c| -c);
+                let v = cross(&o, &a);
+                (a, v)
+            }
+            JointType::Prismatic => (zero3(), a),
+        };
+        let c = &composite[j];
+        let f = add3(&scale3(&c.mass, &v), &cross(&w, &c.first_moment));
+        let nm = add3(&mat_vec(&c.inertia, &w), &cross(&c.first_moment, &v));
+        let (mut f, mut nm) = (f, nm);
+        for i in (0..=j).rev() {
+            let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
+            b[i][j] = t;
+            (f, nm) = (fp, np);
+        }
+        b[j][j] = S::sum(
+            [b[j][j].clone(), jj.rotor.clone()]
+                .into_iter()
+                .filter(|s| !s.is_exact_zero())
+                .collect(),
+        );
+        for i in 0..j {
+            b[j][i] = b[i][j].clone();
+        }
+    }
+    b
+}

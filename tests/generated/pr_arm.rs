@@ -46,29 +46,26 @@ impl PrArm {
             m
         }
     }
-    /// The inertia matrix B(q), 2 × 2, symmetric (Lagrange, Jacobian method):
-    /// B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i), plus gear²·I_m on b_ii.
+    /// The inertia matrix B(q), 2 × 2, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
+    /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
-    /// Operations: 9 multiplications, 3 additions, 1 trigonometric calls.
+    /// Operations: 4 multiplications, 2 additions, 1 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
         let v2_7 = self.m2 + self.m1;
+        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
         let v2_9 = self.m2 * v2_c3 * self.l2;
-        let v2_10 = v2_c3 * v2_c3 * self.l2 * self.l2;
-        let v2_11 = self.l2 * self.l2 * v2_s3 * v2_s3;
-        let v2_12 = v2_10 + v2_11;
-        let v2_13 = self.m2 * v2_12;
-        let v2_15 = v2_13 + self.I2;
+        let v2_10 = self.m2 * self.l2 * self.l2;
+        let v2_12 = v2_10 + self.I2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             m[(0, 0)] = v2_7;
             m[(0, 1)] = v2_9;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v2_15;
+            m[(1, 1)] = v2_12;
             m
         }
     }
@@ -82,8 +79,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s3, v3_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v3_17 = -(self.m2 * self.g * self.l2 * v3_s3);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v3_17])
+        let v3_14 = -(self.m2 * self.g * self.l2 * v3_s3);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v3_14])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -97,28 +94,28 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v4_s3, v4_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v4_19 = self.m2 * qdd[1] * self.l2;
-        let v4_20 = self.g * v4_s3;
-        let v4_22 = qdd[0] * v4_c3;
-        let v4_23 = -v4_20 + v4_22;
-        let v4_24 = self.m2 * v4_23;
-        let v4_25 = v4_19 + v4_24;
-        let v4_26 = v4_25 * v4_c3;
-        let v4_27 = self.m1 * qdd[0];
-        let v4_29 = self.m2 * qd[1] * qd[1] * self.l2;
-        let v4_30 = qdd[0] * v4_s3;
-        let v4_31 = self.g * v4_c3;
-        let v4_32 = v4_30 + v4_31;
-        let v4_33 = self.m2 * v4_32;
-        let v4_34 = -v4_29 + v4_33;
-        let v4_35 = v4_34 * v4_s3;
-        let v4_36 = v4_26 + v4_27 + v4_35;
-        let v4_37 = self.m2 * v4_23 * self.l2;
-        let v4_38 = self.m2 * self.l2 * self.l2;
-        let v4_39 = v4_38 + self.I2;
-        let v4_40 = v4_39 * qdd[1];
-        let v4_41 = v4_37 + v4_40;
-        <::nalgebra::SVector<f64, 2>>::from([v4_36, v4_41])
+        let v4_10 = self.m2 * self.l2 * self.l2;
+        let v4_12 = v4_10 + self.I2;
+        let v4_16 = self.m2 * qdd[1] * self.l2;
+        let v4_17 = self.g * v4_s3;
+        let v4_19 = qdd[0] * v4_c3;
+        let v4_20 = -v4_17 + v4_19;
+        let v4_21 = self.m2 * v4_20;
+        let v4_22 = v4_16 + v4_21;
+        let v4_23 = v4_22 * v4_c3;
+        let v4_24 = self.m1 * qdd[0];
+        let v4_26 = self.m2 * qd[1] * qd[1] * self.l2;
+        let v4_27 = qdd[0] * v4_s3;
+        let v4_28 = self.g * v4_c3;
+        let v4_29 = v4_27 + v4_28;
+        let v4_30 = self.m2 * v4_29;
+        let v4_31 = -v4_26 + v4_30;
+        let v4_32 = v4_31 * v4_s3;
+        let v4_33 = v4_23 + v4_24 + v4_32;
+        let v4_34 = self.m2 * v4_20 * self.l2;
+        let v4_35 = v4_12 * qdd[1];
+        let v4_36 = v4_34 + v4_35;
+        <::nalgebra::SVector<f64, 2>>::from([v4_33, v4_36])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -132,18 +129,18 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v5_s3, v5_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v5_20 = self.g * v5_s3;
-        let v5_22 = qdd[0] * v5_c3;
-        let v5_23 = -v5_20 + v5_22;
-        let v5_42 = v5_c3 * qdd[1];
-        let v5_43 = qd[1] * qd[1] * v5_s3;
-        let v5_44 = v5_42 - v5_43;
+        let v5_17 = self.g * v5_s3;
+        let v5_19 = qdd[0] * v5_c3;
+        let v5_20 = -v5_17 + v5_19;
+        let v5_37 = v5_c3 * qdd[1];
+        let v5_38 = qd[1] * qd[1] * v5_s3;
+        let v5_39 = v5_37 - v5_38;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v5_44;
+            m[(0, 2)] = v5_39;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v5_23;
+            m[(1, 2)] = v5_20;
             m
         }
     }
@@ -152,10 +149,10 @@ impl PrArm {
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v6_7 = self.m2 + self.m1;
-        let v6_38 = self.m2 * self.l2 * self.l2;
-        let v6_39 = v6_38 + self.I2;
-        let v6_45 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v6_7, v6_39, v6_45])
+        let v6_10 = self.m2 * self.l2 * self.l2;
+        let v6_12 = v6_10 + self.I2;
+        let v6_40 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v6_7, v6_12, v6_40])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -166,11 +163,11 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v7_s3, v7_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v7_46 = -(v7_s3);
+        let v7_41 = -(v7_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
             m[(0, 0)] = v7_c3;
-            m[(0, 1)] = v7_46;
+            m[(0, 1)] = v7_41;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
             m[(2, 0)] = v7_s3;

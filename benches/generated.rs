@@ -1,0 +1,86 @@
+//! ns per call of the generated functions (tests/generated/, as `denavit generate` writes them)
+//! for the Puma 560 and the Panda, 64 inputs cycled, results kept with `black_box`.
+//!
+//! cargo bench --bench generated
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::SVector;
+use std::hint::black_box;
+
+#[allow(dead_code)]
+mod puma560 {
+    include!("../tests/generated/puma560.rs");
+}
+#[allow(dead_code)]
+mod panda {
+    include!("../tests/generated/panda.rs");
+}
+
+fn inputs<const N: usize>() -> Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)> {
+    let mut x = 0x2545F4914F6CDD1Du64;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x % 20_000) as f64 / 10_000.0 - 1.0
+    };
+    (0..64)
+        .map(|_| {
+            let q = SVector::<f64, N>::from_fn(|_, _| 3.0 * next());
+            let qd = SVector::<f64, N>::from_fn(|_, _| 2.0 * next());
+            let qdd = SVector::<f64, N>::from_fn(|_, _| 2.0 * next());
+            (q, qd, qdd)
+        })
+        .collect()
+}
+
+macro_rules! bench_robot {
+    ($c:expr, $name:literal, $robot:expr, $n:literal) => {{
+        let r = $robot;
+        let xs = inputs::<$n>();
+        let mut g = $c.benchmark_group($name);
+        let mut i = 0usize;
+        g.bench_function("inverse_dynamics", |b| {
+            b.iter(|| {
+                let (q, qd, qdd) = &xs[i % 64];
+                i += 1;
+                black_box(r.inverse_dynamics(black_box(q), black_box(qd), black_box(qdd)))
+            })
+        });
+        g.bench_function("mass_matrix", |b| {
+            b.iter(|| {
+                i += 1;
+                black_box(r.mass_matrix(black_box(&xs[i % 64].0)))
+            })
+        });
+        g.bench_function("gravity", |b| {
+            b.iter(|| {
+                i += 1;
+                black_box(r.gravity(black_box(&xs[i % 64].0)))
+            })
+        });
+        g.bench_function("coriolis_matrix_times_qd", |b| {
+            b.iter(|| {
+                let (q, qd, _) = &xs[i % 64];
+                i += 1;
+                black_box(r.coriolis_matrix(black_box(q), black_box(qd)) * qd)
+            })
+        });
+        g.bench_function("regressor", |b| {
+            b.iter(|| {
+                let (q, qd, qdd) = &xs[i % 64];
+                i += 1;
+                black_box(r.regressor(black_box(q), black_box(qd), black_box(qdd)))
+            })
+        });
+        g.finish();
+    }};
+}
+
+fn bench(c: &mut Criterion) {
+    bench_robot!(c, "generated/puma560", puma560::Puma560, 6);
+    bench_robot!(c, "generated/panda", panda::Panda, 7);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
