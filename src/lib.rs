@@ -3,6 +3,7 @@
 //! Data flows one way: a robot file → [`model`] → derivations ([`kinematics`], [`dynamics`]) →
 //! expressions ([`expr`]) → printers.
 
+pub mod build;
 pub mod chain;
 pub mod cli;
 pub mod dependencies;

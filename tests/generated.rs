@@ -244,3 +244,52 @@ fn generated_files_are_up_to_date() {
         assert!(old == text, "tests/generated/{name}.rs is out of date: run `cargo run -- generate examples/{name}.toml -o tests/generated/{name}.rs` and review the diff");
     }
 }
+
+/// The build-script API writes the same code as `denavit generate`, and only when it changed.
+#[test]
+fn build_script_api_writes_once() {
+    let dir = std::env::temp_dir().join(format!("denavit-build-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("pr_arm.rs");
+    let file = root().join("examples/pr_arm.toml");
+    let path = denavit::build::Robot::new(&file)
+        .out(&out)
+        .compile()
+        .expect("compiles");
+    let text = std::fs::read_to_string(&path).expect("written");
+    let robot = example("pr_arm").1;
+    let header = format!("From {}.", file.display());
+    let (want, _) = denavit::generate::generate_source(
+        &robot,
+        "PrArm",
+        denavit::dynamics::base::Parameterisation::File,
+        &header,
+    )
+    .expect("generates");
+    assert_eq!(text, want);
+    let before = std::fs::metadata(&out)
+        .and_then(|m| m.modified())
+        .expect("mtime");
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    denavit::build::Robot::new(&file)
+        .out(&out)
+        .compile()
+        .expect("compiles");
+    assert_eq!(
+        std::fs::metadata(&out)
+            .and_then(|m| m.modified())
+            .expect("mtime"),
+        before,
+        "an unchanged file is not rewritten"
+    );
+    assert!(denavit::build::Robot::new(root().join("no/such.toml"))
+        .out(&out)
+        .compile()
+        .is_err());
+    assert_eq!(
+        std::fs::read_to_string(&out).expect("still there"),
+        want,
+        "a failed run leaves the old file whole"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
