@@ -8,7 +8,8 @@ use denavit::model::parse_robot;
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
-use syn::{ItemStruct, LitStr};
+use syn::punctuated::Punctuated;
+use syn::{Expr, ExprLit, ItemStruct, Lit, LitStr, Meta, Token};
 
 /// The keys `#[robot(...)]` takes.
 const KEYS: &[&str] = &["file", "parameters"];
@@ -40,46 +41,74 @@ fn distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
+/// Reads `key = "value", ...`; every bad key or value is reported, not only the first.
 fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
     let mut args = Args {
         file: None,
         parameters: Parameterisation::File,
     };
-    let parser = syn::meta::parser(|meta| {
+    let metas =
+        match syn::parse::Parser::parse2(Punctuated::<Meta, Token![,]>::parse_terminated, attr) {
+            Ok(m) => m,
+            Err(e) => {
+                errors.push(e);
+                return args;
+            }
+        };
+    let mut seen: Vec<String> = Vec::new();
+    for meta in metas {
         let key = meta
-            .path
+            .path()
             .get_ident()
             .map(|i| i.to_string())
             .unwrap_or_default();
-        match key.as_str() {
-            "file" => {
-                args.file = Some(meta.value()?.parse()?);
-                Ok(())
-            }
-            "parameters" => {
-                let v: LitStr = meta.value()?.parse()?;
-                args.parameters = match v.value().as_str() {
-                    "file" => Parameterisation::File,
-                    "standard" => Parameterisation::Standard,
-                    other => {
-                        return Err(syn::Error::new(
-                            v.span(),
-                            format!(
-                                "unknown parameterisation `{other}`: expected `file` or `standard`"
-                            ),
-                        ))
-                    }
-                };
-                Ok(())
-            }
-            _ => Err(meta.error(format!(
-                "unknown key `{key}` in #[robot(...)]{}",
-                suggestion(&key)
-            ))),
+        if !KEYS.contains(&key.as_str()) {
+            errors.push(syn::Error::new_spanned(
+                meta.path(),
+                format!("unknown key `{key}` in #[robot(...)]{}", suggestion(&key)),
+            ));
+            continue;
         }
-    });
-    if let Err(e) = syn::parse::Parser::parse2(parser, attr) {
-        errors.push(e);
+        if seen.contains(&key) {
+            errors.push(syn::Error::new_spanned(
+                meta.path(),
+                format!("`{key}` is given twice in #[robot(...)]"),
+            ));
+            continue;
+        }
+        seen.push(key.clone());
+        let value = match &meta {
+            Meta::NameValue(nv) => match &nv.value {
+                Expr::Lit(ExprLit {
+                    lit: Lit::Str(s), ..
+                }) => s.clone(),
+                other => {
+                    errors.push(syn::Error::new_spanned(
+                        other,
+                        format!("`{key}` takes a string: `{key} = \"...\"`"),
+                    ));
+                    continue;
+                }
+            },
+            _ => {
+                errors.push(syn::Error::new_spanned(
+                    &meta,
+                    format!("`{key}` takes a value: `{key} = \"...\"`"),
+                ));
+                continue;
+            }
+        };
+        match key.as_str() {
+            "file" => args.file = Some(value),
+            _ => match value.value().as_str() {
+                "file" => args.parameters = Parameterisation::File,
+                "standard" => args.parameters = Parameterisation::Standard,
+                other => errors.push(syn::Error::new(
+                    value.span(),
+                    format!("unknown parameterisation `{other}`: expected `file` or `standard`"),
+                )),
+            },
+        }
     }
     args
 }
@@ -88,7 +117,7 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
     let Some(file) = &args.file else {
         return Err(syn::Error::new(
             Span::call_site(),
-            "missing `file = \"...\"` in #[robot(...)]",
+            "missing `file = \"...\"` in #[robot(...)]: the robot file, relative to the crate's manifest directory",
         ));
     };
     if !matches!(item.fields, syn::Fields::Unit) {
@@ -102,7 +131,7 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
         .unwrap_or_default();
     let path = dir.join(file.value());
     let source = std::fs::read_to_string(&path).map_err(|e| {
-        syn::Error::new(file.span(), format!("cannot read {}: {e}", path.display()))
+        syn::Error::new(file.span(), format!("cannot read `{}`: {e}", file.value()))
     })?;
     let robot = parse_robot(&source, &file.value())
         .map_err(|e| syn::Error::new(file.span(), e.to_string()))?;

@@ -1,0 +1,4 @@
+#[denavit_derive::robot(file)]
+pub struct PrArm;
+
+fn main() {}

@@ -1,0 +1,4 @@
+#[denavit_derive::robot()]
+pub struct PrArm;
+
+fn main() {}

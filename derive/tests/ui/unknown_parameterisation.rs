@@ -1,0 +1,4 @@
+#[denavit_derive::robot(file = "../examples/pr_arm.toml", parameters = "minimal")]
+pub struct PrArm;
+
+fn main() {}
