@@ -1,14 +1,8 @@
 //! The build-script API: generate a robot's code into `OUT_DIR` (or any path) from `build.rs`,
 //! written only when it changed.
 //!
-//! ```no_run
-//! // build.rs
-//! fn main() {
-//!     denavit::build::Robot::new("robots/pr_arm.toml").compile().unwrap();
-//! }
-//! // src/lib.rs
-//! // include!(concat!(env!("OUT_DIR"), "/pr_arm.rs"));
-//! ```
+//! In `build.rs`: `denavit::build::Robot::new("robots/pr_arm.toml").compile()?;`, then in the
+//! crate: `include!(concat!(env!("OUT_DIR"), "/pr_arm.rs"));`.
 
 use crate::dynamics::base::Parameterisation;
 use crate::generate::{generate_source, struct_name};

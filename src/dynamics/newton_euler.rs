@@ -357,8 +357,9 @@ pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>
                 .filter(|s| !s.is_exact_zero())
                 .collect(),
         );
-        for i in 0..j {
-            b[j][i] = b[i][j].clone();
+        let column: Vec<S> = b.iter().take(j).map(|row| row[j].clone()).collect();
+        for (i, v) in column.into_iter().enumerate() {
+            b[j][i] = v;
         }
     }
     b
