@@ -293,3 +293,36 @@ fn build_script_api_writes_once() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Reviewed snapshots: the seed's arm's generated code, and the operation counts of the Puma 560's
+/// and the Panda's generated functions.
+#[test]
+fn generated_code_snapshots() {
+    use denavit::dynamics::base::Parameterisation;
+    for name in ["pr_arm", "puma560", "panda"] {
+        let (src, robot) = example(name);
+        let (text, stats) = denavit::generate::generate_source(
+            &robot,
+            &denavit::generate::struct_name(&robot.name),
+            Parameterisation::File,
+            &format!("From {name}.toml."),
+        )
+        .expect("generates");
+        let counts: String = stats
+            .iter()
+            .map(|(f, s)| {
+                format!(
+                    "{f:<18} {:>6} mul {:>6} add {:>3} trig\n",
+                    s.mul, s.add, s.trig
+                )
+            })
+            .collect();
+        let settings = support::snapshot_settings("codegen", &src);
+        settings.bind(|| {
+            insta::assert_snapshot!(format!("{name}__operation_counts"), counts);
+            if name == "pr_arm" {
+                insta::assert_snapshot!("pr_arm__generated_code", text);
+            }
+        });
+    }
+}

@@ -199,6 +199,34 @@ mod tests {
         assert!(macro_out[file_out.len()..].contains("include_bytes"));
     }
 
+    /// The expansion for the seed's arm, formatted, as a reviewed snapshot.
+    #[test]
+    fn expansion_snapshot() {
+        let out = robot(
+            quote!(file = "../examples/pr_arm.toml"),
+            quote!(
+                pub struct PrArm;
+            ),
+        );
+        let file: syn::File = syn::parse2(out).expect("the expansion parses");
+        let text = prettyplease::unparse(&file);
+        // The include_bytes! path is absolute; keep the snapshot free of this machine's folders.
+        let text = text
+            .lines()
+            .filter(|l| !l.contains("include_bytes!"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let mut settings = insta::Settings::clone_current();
+        settings.set_snapshot_path(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../snapshots/macro"),
+        );
+        settings.set_prepend_module_to_snapshot(false);
+        settings.set_description(
+            "#[denavit_derive::robot(file = \"../examples/pr_arm.toml\")] pub struct PrArm;",
+        );
+        settings.bind(|| insta::assert_snapshot!("pr_arm__macro_expansion", text));
+    }
+
     #[test]
     fn errors_point_at_the_users_tokens() {
         assert!(expand(quote!(fil = "x.toml"))
