@@ -202,6 +202,19 @@ pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
             /// The number of joints.
             pub const DOF: usize = #nl;
 
+            /// a·b + c, fused where the target has FMA.
+            #[inline(always)]
+            fn fma(a: f64, b: f64, c: f64) -> f64 {
+                #[cfg(target_feature = "fma")]
+                {
+                    <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c)
+                }
+                #[cfg(not(target_feature = "fma"))]
+                {
+                    a * b + c
+                }
+            }
+
             #(#fns)*
 
             /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:

@@ -171,48 +171,49 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     }
 }
 
-fn sum(
-    c: f64,
-    terms: &[(NodeId, f64)],
-    tok: &[Option<TokenStream>],
-    stats: &mut Stats,
-) -> TokenStream {
-    let mut out = TokenStream::new();
-    let mut first = true;
-    for (t, k) in terms {
-        let v = tok[*t].clone().expect("children come first");
-        let mag = k.abs();
-        let body = if mag == 1.0 {
-            v
-        } else {
-            stats.mul += 1;
-            let l = Literal::f64_unsuffixed(mag);
-            quote!(#l * #v)
-        };
-        match (first, *k < 0.0) {
-            (true, false) => out.extend(body),
-            (true, true) => out.extend(quote!(-#body)),
-            (false, false) => {
+/// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::fma(k, t, acc)`, which is
+/// one fused multiply-add where the target has FMA (rustc does not contract `a * b + c` itself).
+fn sum(c: f64, terms: &[(NodeId, f64)], tok: &[Option<TokenStream>], stats: &mut Stats) -> TokenStream {
+    let (plain, scaled): (Vec<&(NodeId, f64)>, Vec<&(NodeId, f64)>) = terms.iter().partition(|(_, k)| k.abs() == 1.0);
+    let mut acc: Option<TokenStream> = None;
+    for &(t, k) in plain {
+        let v = tok[t].clone().expect("children come first");
+        acc = Some(match (acc, k < 0.0) {
+            (None, false) => v,
+            (None, true) => quote!(-#v),
+            (Some(a), false) => {
                 stats.add += 1;
-                out.extend(quote!(+ #body))
+                quote!(#a + #v)
             }
-            (false, true) => {
+            (Some(a), true) => {
                 stats.add += 1;
-                out.extend(quote!(- #body))
+                quote!(#a - #v)
             }
-        }
-        first = false;
+        });
     }
     if c != 0.0 {
-        stats.add += 1;
-        let l = Literal::f64_unsuffixed(c.abs());
-        if c < 0.0 {
-            out.extend(quote!(- #l));
-        } else {
-            out.extend(quote!(+ #l));
-        }
+        let l = literal(c);
+        acc = Some(match acc {
+            None => l,
+            Some(a) => {
+                stats.add += 1;
+                quote!(#a + #l)
+            }
+        });
     }
-    out
+    for &(t, k) in scaled {
+        let v = tok[t].clone().expect("children come first");
+        let l = literal(k);
+        stats.mul += 1;
+        acc = Some(match acc {
+            None => quote!(#l * #v),
+            Some(a) => {
+                stats.add += 1;
+                quote!(Self::fma(#l, #v, #a))
+            }
+        });
+    }
+    acc.unwrap_or_else(|| quote!(0.0))
 }
 
 /// a * b * c

@@ -16,6 +16,13 @@ pub struct PrArm {
 impl PrArm {
     /// The number of joints.
     pub const DOF: usize = 2;
+    /// a·b + c, fused where the target has FMA.
+    #[inline(always)]
+    fn fma(a: f64, b: f64, c: f64) -> f64 {
+        #[cfg(target_feature = "fma")]
+        { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
+        #[cfg(not(target_feature = "fma"))] { a * b + c }
+    }
     /// ∂B/∂q_1, the derivative of the inertia matrix in joint 1.
     ///
     /// Operations: 0 multiplications, 0 additions, 0 trigonometric calls.
