@@ -1,8 +1,9 @@
-//! The scalar the algorithms are generic over: the symbolic [`Expr`], `f64`, or exact [`Rational`].
+//! The scalar the algorithms are generic over: the symbolic [`Expr`], `f64`, or residues modulo a
+//! prime (`crate::modular::Fp`).
 //!
 //! One algorithm, two instances: the f64 one is an independent numeric oracle for the symbolic one.
 
-use crate::expr::{Expr, Rational};
+use crate::expr::Expr;
 use std::fmt::Debug;
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -24,8 +25,8 @@ pub trait Scalar:
     }
 }
 
-/// Scalars with sine and cosine (the symbolic and the floating-point ones; exact rationals have
-/// none, so the algorithms also take precomputed (cos, sin) pairs).
+/// Scalars with sine and cosine (the symbolic and the floating-point ones; residues have none, so
+/// the algorithms also take precomputed (cos, sin) pairs).
 pub trait Trig: Scalar {
     fn sin(&self) -> Self;
     fn cos(&self) -> Self;
@@ -50,30 +51,6 @@ impl Trig for f64 {
     }
     fn cos(&self) -> Self {
         f64::cos(*self)
-    }
-}
-
-impl Scalar for Rational {
-    fn zero() -> Self {
-        Rational::ZERO
-    }
-    fn one() -> Self {
-        Rational::ONE
-    }
-    fn from_i64(n: i64) -> Self {
-        Rational::int(n)
-    }
-    fn sign(&self) -> Self {
-        Rational::int(if self.is_zero() {
-            0
-        } else if self.is_negative() {
-            -1
-        } else {
-            1
-        })
-    }
-    fn is_exact_zero(&self) -> bool {
-        self.is_zero()
     }
 }
 

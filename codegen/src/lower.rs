@@ -173,10 +173,16 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
 
 /// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::fma(k, t, acc)`, which is
 /// one fused multiply-add where the target has FMA (rustc does not contract `a * b + c` itself).
-fn sum(c: f64, terms: &[(NodeId, f64)], tok: &[Option<TokenStream>], stats: &mut Stats) -> TokenStream {
-    let (plain, scaled): (Vec<&(NodeId, f64)>, Vec<&(NodeId, f64)>) = terms.iter().partition(|(_, k)| k.abs() == 1.0);
+fn sum(
+    c: f64,
+    terms: &[(NodeId, f64)],
+    tok: &[Option<TokenStream>],
+    stats: &mut Stats,
+) -> TokenStream {
+    let (plain, scaled): (Vec<(NodeId, f64)>, Vec<_>) =
+        terms.iter().copied().partition(|(_, k)| k.abs() == 1.0);
     let mut acc: Option<TokenStream> = None;
-    for &(t, k) in plain {
+    for (t, k) in plain {
         let v = tok[t].clone().expect("children come first");
         acc = Some(match (acc, k < 0.0) {
             (None, false) => v,
@@ -201,7 +207,7 @@ fn sum(c: f64, terms: &[(NodeId, f64)], tok: &[Option<TokenStream>], stats: &mut
             }
         });
     }
-    for &(t, k) in scaled {
+    for (t, k) in scaled {
         let v = tok[t].clone().expect("children come first");
         let l = literal(k);
         stats.mul += 1;

@@ -17,7 +17,7 @@ mod subs;
 
 pub use diff::{diff, Derivative};
 pub use eval::{free_symbols, Evaluator, Unbound};
-pub use exact::{circle_point, exact_atoms, ExactEvaluator, ExactPoint, NotExact};
+pub use exact::exact_atoms;
 pub use node::{Expr, Func, Node, Symbol};
 pub use parse::{parse, ParseError};
 pub use poly::{equivalent, normal_form, Normalizer, Poly};
