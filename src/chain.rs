@@ -54,6 +54,17 @@ pub struct Drive<S> {
 }
 
 impl<S: Scalar> Drive<S> {
+    /// The friction torque F_v·q̇ + F_c,odd·sgn(q̇) + F_c,even·sgn(q̇)² (exact zeros left out).
+    pub fn friction(&self, qd: &S) -> S {
+        let s = qd.sign();
+        let terms = [
+            self.fv.clone() * qd.clone(),
+            self.fc_odd.clone() * s.clone(),
+            self.fc_even.clone() * s.clone() * s,
+        ];
+        S::sum(terms.into_iter().filter(|t| !t.is_exact_zero()).collect())
+    }
+
     pub fn zero() -> Self {
         Drive {
             fv: S::zero(),

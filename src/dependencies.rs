@@ -369,6 +369,19 @@ mod tests {
     use crate::expr::parse;
     use crate::modular::ModEvaluator;
 
+    /// `rows` rows of the columns at random x and y, with the constants at `p`.
+    fn sample(cols: &[Expr], p: &ModPoint, rng: &mut Rng, rows: usize) -> Vec<Vec<Fp>> {
+        (0..rows)
+            .map(|_| {
+                let mut p = p.clone();
+                p.symbols.insert(Symbol::new("x"), rng.value());
+                p.symbols.insert(Symbol::new("y"), rng.value());
+                let mut ev = ModEvaluator::new(&p);
+                cols.iter().map(|c| ev.eval(*c).unwrap()).collect()
+            })
+            .collect()
+    }
+
     /// Columns [x, a·x, (a² + 1)·x + y, y·cos(b)] over rows sampled at random x, y.
     #[test]
     fn finds_polynomial_relations() {
@@ -377,18 +390,8 @@ mod tests {
             symbols: vec![Symbol::new("a")],
             angles: vec![Expr::sym("b")],
         };
-        let deps = find_dependencies(4, &constants, 7, |p, rng| {
-            let mut rows = Vec::new();
-            for _ in 0..6 {
-                let mut p = p.clone();
-                p.symbols.insert(Symbol::new("x"), rng.value());
-                p.symbols.insert(Symbol::new("y"), rng.value());
-                let mut ev = ModEvaluator::new(&p);
-                rows.push(cols.iter().map(|c| ev.eval(*c).unwrap()).collect());
-            }
-            Ok(rows)
-        })
-        .unwrap();
+        let deps =
+            find_dependencies(4, &constants, 7, |p, rng| Ok(sample(&cols, p, rng, 6))).unwrap();
         assert_eq!(deps.pivots, vec![0, 2]);
         let text: Vec<String> = deps
             .relations
@@ -413,15 +416,7 @@ mod tests {
     fn rational_relations_without_constants() {
         let cols = ["x", "3/7*x", "y", "x - 0.4318*y"].map(|s| parse(s).unwrap());
         let deps = find_dependencies(4, &Constants::default(), 3, |p, rng| {
-            let mut rows = Vec::new();
-            for _ in 0..5 {
-                let mut p = p.clone();
-                p.symbols.insert(Symbol::new("x"), rng.value());
-                p.symbols.insert(Symbol::new("y"), rng.value());
-                let mut ev = ModEvaluator::new(&p);
-                rows.push(cols.iter().map(|c| ev.eval(*c).unwrap()).collect());
-            }
-            Ok(rows)
+            Ok(sample(&cols, p, rng, 5))
         })
         .unwrap();
         assert_eq!(deps.pivots, vec![0, 2]);

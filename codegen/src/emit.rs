@@ -1,7 +1,7 @@
 //! The generated file: a parameter struct and an inherent impl of allocation-free functions over
 //! nalgebra's static types, each with its equation and operation count in its rustdoc.
 
-use crate::ir::{Graph, NodeId};
+use crate::ir::{Graph, NodeId, Op};
 use crate::lower::lower;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -118,10 +118,11 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
                     if *symmetric && j < i {
                         continue;
                     }
-                    let v = &low.values[&entries[i * cols + j]];
-                    if v.to_string() == "0.0" {
-                        continue;
+                    let id = entries[i * cols + j];
+                    if code.graph.nodes[id] == Op::Const(0.0) {
+                        continue; // the matrix starts at zero
                     }
+                    let v = &low.values[&id];
                     let (a, b) = (lit(i), lit(j));
                     sets.push(quote!(m[(#a, #b)] = #v;));
                     if *symmetric && j > i {

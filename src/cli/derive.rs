@@ -42,12 +42,7 @@ pub fn run(
         None
     };
     // B, C, g and τ in the same parameters as Π.
-    let standard = linear
-        .as_ref()
-        .map_or(parameters == Parameterisation::Standard, |m| {
-            m.parameterisation == Parameterisation::Standard
-        });
-    let robot = if standard && parameters == Parameterisation::Standard {
+    let robot = if parameters == Parameterisation::Standard {
         with_standard_parameters(&file_robot)
     } else {
         file_robot

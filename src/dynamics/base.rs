@@ -86,19 +86,12 @@ fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
     v
 }
 
-/// Y_std sampled at random states modulo the thread's prime, with the constants at `point`.
-fn sample_standard(
-    robot: &Robot,
-    params: &[Param],
-    options: Options,
-    point: &ModPoint,
-    rng: &mut Rng,
-) -> Result<Vec<Vec<Fp>>, String> {
-    let mut ev = ModEvaluator::new(point);
+/// The robot with its inertial data, friction and rotors removed: the regressor uses unit
+/// parameters, so sampling needs only the geometry.
+fn geometry_of(robot: &Robot) -> Robot {
     let mut geometry = robot.clone();
+    let z = Expr::zero();
     for j in &mut geometry.joints {
-        // Only the geometry is needed: the regressor uses unit parameters.
-        let z = Expr::zero();
         j.link = crate::model::Inertial {
             mass: z,
             com: [z, z, z],
@@ -107,10 +100,22 @@ fn sample_standard(
         j.friction = None;
         j.rotor = None;
     }
+    geometry
+}
+
+/// Y_std sampled at random states modulo the thread's prime, with the constants at `point`.
+fn sample_standard(
+    geometry: &Robot,
+    params: &[Param],
+    options: Options,
+    point: &ModPoint,
+    rng: &mut Rng,
+) -> Result<Vec<Vec<Fp>>, String> {
+    let mut ev = ModEvaluator::new(point);
     let chain = geometry
         .chain_with(|e| ev.eval(e))
         .map_err(|e| format!("cannot sample the regressor exactly: {e}"))?;
-    let n = robot.dof();
+    let n = geometry.dof();
     let states = (params.len() + 4).div_ceil(n) + 2;
     let mut rows = Vec::with_capacity(states * n);
     for _ in 0..states {
@@ -167,8 +172,9 @@ impl LinearModel {
 
         // 1. Base columns of Y_std and the grouping of the standard parameters.
         let kinematic = constants_of(geometry_exprs(robot));
+        let geometry = geometry_of(robot);
         let deps = find_dependencies(params.len(), &kinematic, 1, |p, rng| {
-            sample_standard(robot, &params, options, p, rng)
+            sample_standard(&geometry, &params, options, p, rng)
         })?;
         let mut pi: Vec<Vec<(Expr, Expr)>> = deps
             .pivots

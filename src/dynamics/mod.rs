@@ -61,10 +61,7 @@ impl Dynamics {
             .joints
             .iter()
             .zip(&qd)
-            .map(|(j, v)| {
-                let s = v.sign();
-                Expr::add_all([j.fv * *v, j.fc_odd * s, j.fc_even * s * s])
-            })
+            .map(|(j, v)| j.drive().friction(v))
             .collect();
         let tau = (0..n)
             .map(|i| {
@@ -103,8 +100,7 @@ impl Dynamics {
             // Friction depends on q̇ even when the Coriolis terms are dropped.
             let qd = sym(robot.qd());
             for (i, j) in chain.joints.iter().enumerate() {
-                let s = qd[i].sign();
-                tau[i] = Expr::add_all([tau[i], j.fv * qd[i], j.fc_odd * s, j.fc_even * s * s]);
+                tau[i] += j.drive().friction(&qd[i]);
             }
         }
         tau

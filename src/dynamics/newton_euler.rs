@@ -177,13 +177,7 @@ pub fn through_joint_back<S: Scalar>(
 
 /// The drive torque of joint i: I_a·q̈ + F_v·q̇ + F_c,odd·sgn(q̇) + F_c,even·sgn(q̇)².
 pub fn drive_torque<S: Scalar>(d: &Drive<S>, qd: &S, qdd: &S) -> Vec<S> {
-    let s = qd.sign();
-    let terms = vec![
-        d.rotor.clone() * qdd.clone(),
-        d.fv.clone() * qd.clone(),
-        d.fc_odd.clone() * s.clone(),
-        d.fc_even.clone() * s.clone() * s,
-    ];
+    let terms = [d.rotor.clone() * qdd.clone(), d.friction(qd)];
     terms.into_iter().filter(|t| !t.is_exact_zero()).collect()
 }
 

@@ -8,6 +8,15 @@ use crate::expr::{to_text, Expr};
 use crate::model::{Convention, Robot};
 use std::fmt::Write;
 
+/// `  name = entry` for each entry (the upper triangle only with `upper`), 1-based indices.
+fn entries(out: &mut String, m: &[Vec<Expr>], upper: bool, name: impl Fn(usize, usize) -> String) {
+    for (i, row) in m.iter().enumerate() {
+        for (j, e) in row.iter().enumerate().skip(if upper { i } else { 0 }) {
+            let _ = writeln!(out, "  {} = {}", name(i + 1, j + 1), to_text(*e));
+        }
+    }
+}
+
 pub fn text(
     robot: &Robot,
     d: &Dynamics,
@@ -32,17 +41,7 @@ pub fn text(
         match q {
             Quantity::B => {
                 let _ = writeln!(out, "B(q), symmetric:");
-                for i in 0..n {
-                    for j in i..n {
-                        let _ = writeln!(
-                            out,
-                            "  b{}{} = {}",
-                            i + 1,
-                            j + 1,
-                            to_text(d.mass_matrix[i][j])
-                        );
-                    }
-                }
+                entries(&mut out, &d.mass_matrix, true, |i, j| format!("b{i}{j}"));
             }
             Quantity::C => {
                 if !d.options.coriolis {
@@ -50,17 +49,9 @@ pub fn text(
                     continue;
                 }
                 let _ = writeln!(out, "C(q, qd):");
-                for i in 0..n {
-                    for j in 0..n {
-                        let _ = writeln!(
-                            out,
-                            "  c{}{} = {}",
-                            i + 1,
-                            j + 1,
-                            to_text(d.coriolis_matrix[i][j])
-                        );
-                    }
-                }
+                entries(&mut out, &d.coriolis_matrix, false, |i, j| {
+                    format!("c{i}{j}")
+                });
             }
             Quantity::G => {
                 let _ = writeln!(out, "g(q):");
@@ -72,17 +63,7 @@ pub fn text(
                 let Some(m) = linear else { continue };
                 let p = m.parameters.len();
                 let _ = writeln!(out, "Y(q, qd, qdd), {n} x {p}, with tau = Y*Pi:");
-                for i in 0..n {
-                    for k in 0..p {
-                        let _ = writeln!(
-                            out,
-                            "  y{}_{} = {}",
-                            i + 1,
-                            k + 1,
-                            to_text(m.regressor[i][k])
-                        );
-                    }
-                }
+                entries(&mut out, &m.regressor, false, |i, k| format!("y{i}_{k}"));
                 let _ = writeln!(out, "\nPi, {p} base parameters:");
                 for k in 0..p {
                     let _ = writeln!(
