@@ -11,6 +11,7 @@ pub mod dynamics;
 pub mod expr;
 pub mod generate;
 pub mod kinematics;
+pub mod linalg;
 pub mod mobile;
 pub mod model;
 pub mod modular;

@@ -1,3 +1,8 @@
-//! Wheeled robots (the seed's Exercises 3 and 4). So far: the wheel–ground force models.
+//! Wheeled robots (the seed's Exercises 3 and 4): Pfaffian constraints and their accessibility
+//! analysis, the built-in wheel, unicycle, bicycle and car models and the constraint file, and the
+//! wheel–ground force models.
 
+pub mod constraints;
+pub mod file;
+pub mod models;
 pub mod tire;

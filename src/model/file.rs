@@ -664,7 +664,7 @@ impl Reader<'_> {
 
 /// A float's exact value: the decimal written in the source when it can be read, else the shortest
 /// decimal that round-trips to the parsed value. `None` for inf and nan.
-fn float_rational(raw: &str, value: f64) -> Option<Rational> {
+pub(crate) fn float_rational(raw: &str, value: f64) -> Option<Rational> {
     if !value.is_finite() {
         return None;
     }
@@ -702,7 +702,7 @@ fn positive_semidefinite(m: &[[f64; 3]; 3], largest: f64) -> bool {
 }
 
 /// The closest known key within edit distance 2 (and at most half the known key's length).
-fn suggestion<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
+pub(crate) fn suggestion<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
     known
         .iter()
         .map(|k| (edit_distance(key, k), *k))
@@ -772,7 +772,13 @@ fn value_type(v: &Value) -> &'static str {
 }
 
 /// A `ModelError` at byte `offset` of `source`, with a 1-based line and column (in characters).
-fn error_at(source: &str, file: &str, offset: usize, key: &str, message: String) -> ModelError {
+pub(crate) fn error_at(
+    source: &str,
+    file: &str,
+    offset: usize,
+    key: &str,
+    message: String,
+) -> ModelError {
     let (line, column) = line_column(source, offset);
     ModelError {
         file: file.to_string(),

@@ -6,7 +6,7 @@
 
 mod dh;
 mod error;
-mod file;
+pub(crate) mod file;
 
 pub use dh::{Convention, DhRow};
 pub use error::ModelError;

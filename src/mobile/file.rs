@@ -1,0 +1,203 @@
+//! Reading a Pfaffian constraint file:
+//!
+//! ```toml
+//! name = "rolling_wheel"            # optional
+//! coordinates = ["x", "y", "theta"]
+//! inputs = ["v", "omega"]           # optional: names of u in q̇ = G(q)·u
+//! [[constraint]]
+//! row = ["sin(theta)", "-cos(theta)", 0]
+//! ```
+//!
+//! Errors name the file, line, column and key, like the robot file's.
+
+use super::constraints::Pfaffian;
+use crate::expr::{parse, Expr, Symbol};
+use crate::model::file::{error_at, float_rational, suggestion};
+use crate::model::ModelError;
+use toml_edit::{ImDocument, Item, TableLike, Value};
+
+const TOP_KEYS: &[&str] = &["name", "coordinates", "inputs", "constraint"];
+const CONSTRAINT_KEYS: &[&str] = &["row", "name"];
+
+struct Reader<'a> {
+    source: &'a str,
+    file: &'a str,
+}
+
+type Result<T> = std::result::Result<T, ModelError>;
+
+impl Reader<'_> {
+    fn error(&self, at: usize, key: &str, message: impl Into<String>) -> ModelError {
+        error_at(self.source, self.file, at, key, message.into())
+    }
+
+    fn check_keys(&self, t: &dyn TableLike, known: &[&str], path: &str) -> Result<()> {
+        for (k, item) in t.iter() {
+            if !known.contains(&k) {
+                let at = t
+                    .key(k)
+                    .and_then(|key| key.span())
+                    .or_else(|| item.span())
+                    .map_or(0, |s| s.start);
+                let hint = suggestion(k, known).map_or(String::new(), |s| format!(", did you mean `{s}`?"));
+                let full = if path.is_empty() { k.to_string() } else { format!("{path}.{k}") };
+                return Err(self.error(at, &full, format!("unknown key `{k}`{hint}")));
+            }
+        }
+        Ok(())
+    }
+
+    fn strings(&self, item: &Item, key: &str) -> Result<Vec<(String, usize)>> {
+        let at = item.span().map_or(0, |s| s.start);
+        let Some(array) = item.as_array() else {
+            return Err(self.error(at, key, "wrong type: expected an array of strings"));
+        };
+        array
+            .iter()
+            .map(|v| match v {
+                Value::String(s) => Ok((s.value().clone(), v.span().map_or(at, |s| s.start))),
+                _ => Err(self.error(
+                    v.span().map_or(at, |s| s.start),
+                    key,
+                    "wrong type: expected a string",
+                )),
+            })
+            .collect()
+    }
+
+    fn value(&self, v: &Value, key: &str, fallback: usize) -> Result<Expr> {
+        let span = v.span().unwrap_or(fallback..fallback);
+        match v {
+            Value::Integer(i) => Ok(Expr::int(*i.value())),
+            Value::Float(f) => float_rational(self.source.get(span.clone()).unwrap_or(""), *f.value())
+                .map(Expr::num)
+                .ok_or_else(|| self.error(span.start, key, "not a finite number")),
+            Value::String(s) => parse(s.value()).map_err(|e| {
+                self.error(
+                    span.start,
+                    key,
+                    format!("the expression `{}` does not parse: {}", s.value(), e.message),
+                )
+            }),
+            _ => Err(self.error(
+                span.start,
+                key,
+                "wrong type: expected a number or an expression string",
+            )),
+        }
+    }
+
+    fn system(&self, top: &dyn TableLike) -> Result<Pfaffian> {
+        self.check_keys(top, TOP_KEYS, "")?;
+        let name = match top.get("name") {
+            Some(item) => item
+                .as_str()
+                .ok_or_else(|| self.error(item.span().map_or(0, |s| s.start), "name", "wrong type: expected a string"))?
+                .to_string(),
+            None => "constraints".to_string(),
+        };
+        let Some(coords) = top.get("coordinates") else {
+            return Err(self.error(0, "coordinates", "missing `coordinates = [\"x\", ...]`: the generalized coordinates"));
+        };
+        let mut coordinates = Vec::new();
+        for (c, at) in self.strings(coords, "coordinates")? {
+            let ok = parse(&c).ok().and_then(|e| e.as_symbol()).is_some_and(|s| *s.name() == *c);
+            if !ok {
+                return Err(self.error(at, "coordinates", format!("`{c}` is not a symbol name")));
+            }
+            let s = Symbol::new(&c);
+            if coordinates.contains(&s) {
+                return Err(self.error(at, "coordinates", format!("`{c}` is given twice")));
+            }
+            coordinates.push(s);
+        }
+        if coordinates.is_empty() {
+            return Err(self.error(coords.span().map_or(0, |s| s.start), "coordinates", "no coordinates"));
+        }
+        let inputs = match top.get("inputs") {
+            Some(item) => self.strings(item, "inputs")?.into_iter().map(|(s, _)| s).collect(),
+            None => Vec::new(),
+        };
+        let Some(constraints) = top.get("constraint") else {
+            return Err(self.error(0, "constraint", "no `[[constraint]]` table: give each row as `row = [...]`"));
+        };
+        let tables: Vec<&dyn TableLike> = match constraints {
+            Item::ArrayOfTables(a) => a.iter().map(|t| t as &dyn TableLike).collect(),
+            other => {
+                return Err(self.error(
+                    other.span().map_or(0, |s| s.start),
+                    "constraint",
+                    "wrong type: expected `[[constraint]]` tables",
+                ))
+            }
+        };
+        let mut rows = Vec::new();
+        for (i, t) in tables.into_iter().enumerate() {
+            let path = format!("constraint[{}]", i + 1);
+            self.check_keys(t, CONSTRAINT_KEYS, &path)?;
+            let key = format!("{path}.row");
+            let Some(item) = t.get("row") else {
+                let at = t.iter().next().and_then(|(_, it)| it.span()).map_or(0, |s| s.start);
+                return Err(self.error(at, &path, "missing `row = [...]`"));
+            };
+            let at = item.span().map_or(0, |s| s.start);
+            let Some(array) = item.as_array() else {
+                return Err(self.error(at, &key, "wrong type: expected an array"));
+            };
+            if array.len() != coordinates.len() {
+                return Err(self.error(
+                    at,
+                    &key,
+                    format!("{} entries for {} coordinates", array.len(), coordinates.len()),
+                ));
+            }
+            let row = array.iter().map(|v| self.value(v, &key, at)).collect::<Result<Vec<_>>>()?;
+            rows.push(row);
+        }
+        Ok(Pfaffian { name, coordinates, rows, inputs })
+    }
+}
+
+/// Parses a constraint file; `file` names it in error messages.
+pub fn parse_constraints(source: &str, file: &str) -> Result<Pfaffian> {
+    let doc = ImDocument::parse(source).map_err(|e| {
+        let at = e.span().map_or(0, |s| s.start);
+        let message = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
+        error_at(source, file, at, "", format!("not a valid TOML file: {message}"))
+    })?;
+    Reader { source, file }.system(doc.as_table())
+}
+
+/// Reads and parses a constraint file.
+pub fn load_constraints(path: &std::path::Path) -> Result<Pfaffian> {
+    let name = path.display().to_string();
+    let source = std::fs::read_to_string(path).map_err(|e| ModelError {
+        file: name.clone(),
+        line: 0,
+        column: 0,
+        key: String::new(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse_constraints(&source, &name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_line_and_key() {
+        let bad = "coordinates = [\"x\", \"y\"]\n[[constraint]]\nrow = [\"sin(\", 1]\n";
+        let e = parse_constraints(bad, "w.toml").unwrap_err().to_string();
+        assert!(e.starts_with("w.toml:3:8: `constraint[1].row`: the expression"), "{e}");
+        let bad = "coordinates = [\"x\", \"y\"]\n[[constraint]]\nrwo = [1, 2]\n";
+        let e = parse_constraints(bad, "w.toml").unwrap_err().to_string();
+        assert!(e.contains("unknown key `rwo`, did you mean `row`?"), "{e}");
+        let bad = "coordinates = [\"x\", \"y\"]\n[[constraint]]\nrow = [1]\n";
+        let e = parse_constraints(bad, "w.toml").unwrap_err().to_string();
+        assert!(e.contains("1 entries for 2 coordinates"), "{e}");
+        let ok = "coordinates = [\"x\", \"y\", \"theta\"]\n[[constraint]]\nrow = [\"sin(theta)\", \"-cos(theta)\", 0]\n";
+        let s = parse_constraints(ok, "w.toml").unwrap();
+        assert_eq!(s.rows[0][1].to_string(), "-cos(theta)");
+    }
+}
