@@ -122,6 +122,10 @@ impl Expr {
         if self.is_zero() {
             return Expr::zero();
         }
+        // tan(atan(z)) = z for every real z.
+        if let Node::Fun(Func::Atan, args) = &*self.node() {
+            return args[0];
+        }
         odd(Func::Tan, self)
     }
     pub fn atan(self) -> Expr {

@@ -39,8 +39,13 @@ impl Reader<'_> {
                     .and_then(|key| key.span())
                     .or_else(|| item.span())
                     .map_or(0, |s| s.start);
-                let hint = suggestion(k, known).map_or(String::new(), |s| format!(", did you mean `{s}`?"));
-                let full = if path.is_empty() { k.to_string() } else { format!("{path}.{k}") };
+                let hint = suggestion(k, known)
+                    .map_or(String::new(), |s| format!(", did you mean `{s}`?"));
+                let full = if path.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{path}.{k}")
+                };
                 return Err(self.error(at, &full, format!("unknown key `{k}`{hint}")));
             }
         }
@@ -69,14 +74,20 @@ impl Reader<'_> {
         let span = v.span().unwrap_or(fallback..fallback);
         match v {
             Value::Integer(i) => Ok(Expr::int(*i.value())),
-            Value::Float(f) => float_rational(self.source.get(span.clone()).unwrap_or(""), *f.value())
-                .map(Expr::num)
-                .ok_or_else(|| self.error(span.start, key, "not a finite number")),
+            Value::Float(f) => {
+                float_rational(self.source.get(span.clone()).unwrap_or(""), *f.value())
+                    .map(Expr::num)
+                    .ok_or_else(|| self.error(span.start, key, "not a finite number"))
+            }
             Value::String(s) => parse(s.value()).map_err(|e| {
                 self.error(
                     span.start,
                     key,
-                    format!("the expression `{}` does not parse: {}", s.value(), e.message),
+                    format!(
+                        "the expression `{}` does not parse: {}",
+                        s.value(),
+                        e.message
+                    ),
                 )
             }),
             _ => Err(self.error(
@@ -92,16 +103,29 @@ impl Reader<'_> {
         let name = match top.get("name") {
             Some(item) => item
                 .as_str()
-                .ok_or_else(|| self.error(item.span().map_or(0, |s| s.start), "name", "wrong type: expected a string"))?
+                .ok_or_else(|| {
+                    self.error(
+                        item.span().map_or(0, |s| s.start),
+                        "name",
+                        "wrong type: expected a string",
+                    )
+                })?
                 .to_string(),
             None => "constraints".to_string(),
         };
         let Some(coords) = top.get("coordinates") else {
-            return Err(self.error(0, "coordinates", "missing `coordinates = [\"x\", ...]`: the generalized coordinates"));
+            return Err(self.error(
+                0,
+                "coordinates",
+                "missing `coordinates = [\"x\", ...]`: the generalized coordinates",
+            ));
         };
         let mut coordinates = Vec::new();
         for (c, at) in self.strings(coords, "coordinates")? {
-            let ok = parse(&c).ok().and_then(|e| e.as_symbol()).is_some_and(|s| *s.name() == *c);
+            let ok = parse(&c)
+                .ok()
+                .and_then(|e| e.as_symbol())
+                .is_some_and(|s| *s.name() == *c);
             if !ok {
                 return Err(self.error(at, "coordinates", format!("`{c}` is not a symbol name")));
             }
@@ -112,14 +136,26 @@ impl Reader<'_> {
             coordinates.push(s);
         }
         if coordinates.is_empty() {
-            return Err(self.error(coords.span().map_or(0, |s| s.start), "coordinates", "no coordinates"));
+            return Err(self.error(
+                coords.span().map_or(0, |s| s.start),
+                "coordinates",
+                "no coordinates",
+            ));
         }
         let inputs = match top.get("inputs") {
-            Some(item) => self.strings(item, "inputs")?.into_iter().map(|(s, _)| s).collect(),
+            Some(item) => self
+                .strings(item, "inputs")?
+                .into_iter()
+                .map(|(s, _)| s)
+                .collect(),
             None => Vec::new(),
         };
         let Some(constraints) = top.get("constraint") else {
-            return Err(self.error(0, "constraint", "no `[[constraint]]` table: give each row as `row = [...]`"));
+            return Err(self.error(
+                0,
+                "constraint",
+                "no `[[constraint]]` table: give each row as `row = [...]`",
+            ));
         };
         let tables: Vec<&dyn TableLike> = match constraints {
             Item::ArrayOfTables(a) => a.iter().map(|t| t as &dyn TableLike).collect(),
@@ -137,7 +173,11 @@ impl Reader<'_> {
             self.check_keys(t, CONSTRAINT_KEYS, &path)?;
             let key = format!("{path}.row");
             let Some(item) = t.get("row") else {
-                let at = t.iter().next().and_then(|(_, it)| it.span()).map_or(0, |s| s.start);
+                let at = t
+                    .iter()
+                    .next()
+                    .and_then(|(_, it)| it.span())
+                    .map_or(0, |s| s.start);
                 return Err(self.error(at, &path, "missing `row = [...]`"));
             };
             let at = item.span().map_or(0, |s| s.start);
@@ -148,13 +188,25 @@ impl Reader<'_> {
                 return Err(self.error(
                     at,
                     &key,
-                    format!("{} entries for {} coordinates", array.len(), coordinates.len()),
+                    format!(
+                        "{} entries for {} coordinates",
+                        array.len(),
+                        coordinates.len()
+                    ),
                 ));
             }
-            let row = array.iter().map(|v| self.value(v, &key, at)).collect::<Result<Vec<_>>>()?;
+            let row = array
+                .iter()
+                .map(|v| self.value(v, &key, at))
+                .collect::<Result<Vec<_>>>()?;
             rows.push(row);
         }
-        Ok(Pfaffian { name, coordinates, rows, inputs })
+        Ok(Pfaffian {
+            name,
+            coordinates,
+            rows,
+            inputs,
+        })
     }
 }
 
@@ -162,8 +214,20 @@ impl Reader<'_> {
 pub fn parse_constraints(source: &str, file: &str) -> Result<Pfaffian> {
     let doc = ImDocument::parse(source).map_err(|e| {
         let at = e.span().map_or(0, |s| s.start);
-        let message = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
-        error_at(source, file, at, "", format!("not a valid TOML file: {message}"))
+        let message = e
+            .message()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join("; ");
+        error_at(
+            source,
+            file,
+            at,
+            "",
+            format!("not a valid TOML file: {message}"),
+        )
     })?;
     Reader { source, file }.system(doc.as_table())
 }
@@ -189,7 +253,10 @@ mod tests {
     fn errors_name_the_line_and_key() {
         let bad = "coordinates = [\"x\", \"y\"]\n[[constraint]]\nrow = [\"sin(\", 1]\n";
         let e = parse_constraints(bad, "w.toml").unwrap_err().to_string();
-        assert!(e.starts_with("w.toml:3:8: `constraint[1].row`: the expression"), "{e}");
+        assert!(
+            e.starts_with("w.toml:3:8: `constraint[1].row`: the expression"),
+            "{e}"
+        );
         let bad = "coordinates = [\"x\", \"y\"]\n[[constraint]]\nrwo = [1, 2]\n";
         let e = parse_constraints(bad, "w.toml").unwrap_err().to_string();
         assert!(e.contains("unknown key `rwo`, did you mean `row`?"), "{e}");

@@ -4,5 +4,7 @@
 
 pub mod constraints;
 pub mod file;
+pub mod flat;
+pub mod linearize;
 pub mod models;
 pub mod tire;

@@ -25,8 +25,18 @@ fn system(name: &str, coords: &[&str], rows: &[&[&str]], inputs: &[&str]) -> Pfa
 pub fn model(name: &str) -> Result<Pfaffian, String> {
     let rolling = ["sin(theta)", "-cos(theta)", "0"];
     match name {
-        "wheel" => Ok(system("wheel", &["x", "y", "theta"], &[&rolling], &["v", "omega"])),
-        "unicycle" => Ok(system("unicycle", &["x", "y", "theta"], &[&rolling], &["v", "omega"])),
+        "wheel" => Ok(system(
+            "wheel",
+            &["x", "y", "theta"],
+            &[&rolling],
+            &["v", "omega"],
+        )),
+        "unicycle" => Ok(system(
+            "unicycle",
+            &["x", "y", "theta"],
+            &[&rolling],
+            &["v", "omega"],
+        )),
         "bicycle" | "car" => Ok(system(
             name,
             &["x", "y", "theta", "phi"],
@@ -59,6 +69,8 @@ mod tests {
             assert_eq!(a.accessibility_rank, m.coordinates.len(), "{name}");
             assert_eq!(a.kinematic_model.len(), m.coordinates.len() - m.rows.len());
         }
-        assert!(model("tricycle").unwrap_err().contains("expected one of wheel"));
+        assert!(model("tricycle")
+            .unwrap_err()
+            .contains("expected one of wheel"));
     }
 }
