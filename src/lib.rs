@@ -9,6 +9,7 @@ pub mod cli;
 pub mod dependencies;
 pub mod dynamics;
 pub mod expr;
+pub mod force;
 pub mod generate;
 pub mod kinematics;
 pub mod linalg;
