@@ -35,14 +35,23 @@ pub fn struct_name(robot_name: &str) -> String {
 }
 
 /// Expressions → graph nodes, shared through the hash-consed DAG.
-struct Builder {
-    graph: Graph,
+pub(crate) struct Builder {
+    pub(crate) graph: Graph,
     memo: FxHashMap<Expr, NodeId>,
     inputs: FxHashMap<Symbol, Input>,
 }
 
 impl Builder {
-    fn node(&mut self, e: Expr) -> NodeId {
+    /// A builder whose symbols map to `inputs` (any other symbol becomes a struct field).
+    pub(crate) fn new(inputs: FxHashMap<Symbol, Input>) -> Builder {
+        Builder {
+            graph: Graph::default(),
+            memo: FxHashMap::default(),
+            inputs,
+        }
+    }
+
+    pub(crate) fn node(&mut self, e: Expr) -> NodeId {
         if let Some(&id) = self.memo.get(&e) {
             return id;
         }

@@ -125,10 +125,11 @@ fn float_rank(entries: &[Expr], rows: usize, cols: usize, seed: u64) -> Option<u
             continue;
         }
         m.swap(rank, p);
-        for i in rank + 1..rows {
-            let f = m[i][c] / m[rank][c];
-            for k in c..cols {
-                m[i][k] -= f * m[rank][k];
+        let pivot = m[rank].clone();
+        for row in m.iter_mut().skip(rank + 1) {
+            let f = row[c] / pivot[c];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                *x -= f * p;
             }
         }
         rank += 1;

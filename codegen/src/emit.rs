@@ -14,6 +14,8 @@ pub enum Input {
     Qdd(usize),
     /// A parameter field of the struct.
     Field(String),
+    /// An `f64` argument of the function (plain functions only).
+    Arg(String),
     Pi,
 }
 
@@ -254,7 +256,11 @@ pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
 
 /// The whole file: `// @generated` header, then the prettyplease-formatted tokens.
 pub fn generate_file(code: &mut RobotCode, header: &str) -> Result<String, String> {
-    let tokens = generate_tokens(code);
+    format_file(generate_tokens(code), header)
+}
+
+/// Tokens → a formatted file with the `// @generated` header.
+pub(crate) fn format_file(tokens: TokenStream, header: &str) -> Result<String, String> {
     let file: syn::File = syn::parse2(tokens.clone()).map_err(|e| {
         let text = tokens.to_string();
         format!(

@@ -9,8 +9,10 @@
 mod emit;
 mod ir;
 mod lower;
+mod plain;
 mod write;
 
 pub use emit::{generate_file, generate_tokens, Function, Input, Output, RobotCode, Stats};
 pub use ir::{Graph, NodeId, Op, Power};
+pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
 pub use write::{write_if_changed, WriteOutcome};

@@ -44,6 +44,10 @@ pub(crate) fn input_tokens(i: &Input) -> TokenStream {
             let f = format_ident!("{}", name);
             quote!(self.#f)
         }
+        Input::Arg(name) => {
+            let a = format_ident!("{}", name);
+            quote!(#a)
+        }
         Input::Pi => quote!(::core::f64::consts::PI),
     }
 }

@@ -2,7 +2,9 @@
 
 mod derive;
 mod eval;
+mod force;
 mod generate;
+mod mobile;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -83,6 +85,12 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "file")]
         parameters: Parameters,
     },
+    /// Interaction control: contact-task constraints and force controller design.
+    #[command(subcommand)]
+    Force(force::ForceCommand),
+    /// Wheeled robots: constraints and nonholonomy, flat trajectories, linearising laws.
+    #[command(subcommand)]
+    Mobile(mobile::MobileCommand),
 }
 
 /// Runs the program; returns the text for stdout or an error message.
@@ -124,6 +132,8 @@ pub fn run(cli: Cli) -> Result<String, String> {
             no_coriolis,
             parameters,
         ),
+        Command::Force(cmd) => force::run(cmd),
+        Command::Mobile(cmd) => mobile::run(cmd),
     }
 }
 

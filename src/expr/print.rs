@@ -290,7 +290,7 @@ pub fn latex_symbol(name: &str) -> String {
                 .take_while(|c| c.is_ascii_alphabetic())
                 .collect();
             let rest = &stem[letters.len()..];
-            if GREEK.contains(&letters.as_str()) || letters.len() <= 1 {
+            if GREEK.contains(&letters.as_str()) || letters == "eps" || letters.len() <= 1 {
                 (letters, rest.to_string())
             } else {
                 (letters[..1].to_string(), stem[1..].to_string())
@@ -299,6 +299,7 @@ pub fn latex_symbol(name: &str) -> String {
     };
     let base = match base.as_str() {
         "theta" => "\\vartheta".to_string(),
+        "eps" => "\\varepsilon".to_string(),
         b if GREEK.contains(&b) => format!("\\{b}"),
         b => b.to_string(),
     };

@@ -50,7 +50,11 @@ impl fmt::Display for Task {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Task::Surface { normal, .. } => {
-                write!(f, "rigid frictionless surface, normal along {}", normal.name())
+                write!(
+                    f,
+                    "rigid frictionless surface, normal along {}",
+                    normal.name()
+                )
             }
             Task::Peg { axis } => write!(f, "frictionless peg in a hole along {}", axis.name()),
             Task::Crank { axis, radial } => write!(
@@ -206,7 +210,13 @@ pub fn constraints(task: Task) -> Result<Constraints, String> {
     }
     // List velocity constraints before force constraints, as the textbook does.
     for list in [&mut out.natural, &mut out.artificial] {
-        list.sort_by_key(|c| (c.quantity.force, c.quantity.angular, c.quantity.axis.index()));
+        list.sort_by_key(|c| {
+            (
+                c.quantity.force,
+                c.quantity.angular,
+                c.quantity.axis.index(),
+            )
+        });
     }
     Ok(out)
 }
@@ -240,7 +250,14 @@ mod tests {
         let p = constraints(Task::Peg { axis: Axis::Z }).unwrap();
         assert_eq!(
             texts(&p.natural),
-            ["pdot_x = 0", "pdot_y = 0", "omega_x = 0", "omega_y = 0", "f_z = 0", "mu_z = 0"]
+            [
+                "pdot_x = 0",
+                "pdot_y = 0",
+                "omega_x = 0",
+                "omega_y = 0",
+                "f_z = 0",
+                "mu_z = 0"
+            ]
         );
         let c = constraints(Task::Crank {
             axis: Axis::Z,
@@ -249,7 +266,14 @@ mod tests {
         .unwrap();
         assert_eq!(
             texts(&c.natural),
-            ["pdot_x = 0", "pdot_z = 0", "omega_x = 0", "omega_y = 0", "f_y = 0", "mu_z = 0"]
+            [
+                "pdot_x = 0",
+                "pdot_z = 0",
+                "omega_x = 0",
+                "omega_y = 0",
+                "f_y = 0",
+                "mu_z = 0"
+            ]
         );
         assert_eq!(c.s_force, [1, 0, 1, 1, 1, 0]);
         // Every direction is controlled exactly once.

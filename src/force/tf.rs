@@ -34,7 +34,7 @@ impl SPoly {
         let mut c = vec![Expr::zero(); self.0.len() + o.0.len() - 1];
         for (i, a) in self.0.iter().enumerate() {
             for (j, b) in o.0.iter().enumerate() {
-                c[i + j] = c[i + j] + *a * *b;
+                c[i + j] += *a * *b;
             }
         }
         SPoly::new(c)

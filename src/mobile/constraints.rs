@@ -99,11 +99,13 @@ pub fn analyse(system: &Pfaffian) -> Analysis {
     let mut brackets = Vec::new();
     // The filtration Δ_{k+1} = Δ_k + [Δ_1, Δ_k]: at most n − m levels can add a direction.
     let mut last: Vec<Field> = kinematic_model.clone();
+    let mut first_level = true;
     while rank < n && !last.is_empty() {
         let mut added = Vec::new();
-        for f in &kinematic_model {
-            for h in &last {
-                if f.name == h.name || rank == n {
+        for (i, f) in kinematic_model.iter().enumerate() {
+            for (j, h) in last.iter().enumerate() {
+                // [g_j, g_i] = −[g_i, g_j]: at the first level, each pair once.
+                if (first_level && j <= i) || rank == n {
                     continue;
                 }
                 let vector = lie_bracket(&mut norm, q, &f.vector, &h.vector);
@@ -126,6 +128,7 @@ pub fn analyse(system: &Pfaffian) -> Analysis {
             }
         }
         last = added;
+        first_level = false;
     }
     let holonomic = rank == n - a.len();
     let integrals = if holonomic {

@@ -224,7 +224,7 @@ impl FlatPlan {
     /// t and t_f (that of the initial speed when the final one is zero).
     pub fn direction_at(&self, t: f64) -> f64 {
         let stops = self.singularities();
-        let flips = |n: usize| if n % 2 == 0 { 1.0 } else { -1.0 };
+        let flips = |n: usize| if n.is_multiple_of(2) { 1.0 } else { -1.0 };
         if self.qf[3] != 0.0 {
             let n = stops.iter().filter(|&&s| s > t && s < self.tf).count();
             self.qf[3].signum() * flips(n)

@@ -5,6 +5,7 @@
 pub mod constraints;
 pub mod file;
 pub mod flat;
+pub mod flat_code;
 pub mod linearize;
 pub mod models;
 pub mod tire;

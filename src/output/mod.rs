@@ -3,8 +3,10 @@
 //! Every printer takes the model already in normal form and a selection of quantities, and
 //! returns the whole text, so that nothing is printed when a later step fails.
 
+pub mod force;
 mod json;
 mod latex;
+pub mod mobile;
 mod text;
 
 pub use json::{json_numeric, json_symbolic, NumericLinear};
