@@ -105,22 +105,13 @@ fn linearising_laws_have_the_seeds_keys() {
     assert!(denavit::expr::equivalent(phi.tan(), want));
 }
 
-/// ẋ = v cos θ, ẏ = v sin θ, θ̇ = v tan φ / ℓ from the recovered inputs, by RK4.
-fn integrate(plan: &FlatPlan, steps: usize) -> [f64; 3] {
-    let h = plan.tf / steps as f64;
-    let f = |t: f64, s: [f64; 3]| {
-        let u = plan.sample(t);
-        [
-            u.v * s[2].cos(),
-            u.v * s[2].sin(),
-            u.v * u.input.tan() / plan.l,
-        ]
-    };
-    let mut s = [plan.qi[0], plan.qi[1], plan.qi[2]];
+/// RK4 on s' = f(t, s) from 0 to t_f.
+fn rk4(f: impl Fn(f64, [f64; 3]) -> [f64; 3], mut s: [f64; 3], tf: f64, steps: usize) -> [f64; 3] {
+    let h = tf / steps as f64;
+    let add =
+        |a: [f64; 3], b: [f64; 3], c: f64| [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2]];
     for k in 0..steps {
         let t = k as f64 * h;
-        let add =
-            |a: [f64; 3], b: [f64; 3], c: f64| [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2]];
         let k1 = f(t, s);
         let k2 = f(t + h / 2.0, add(s, k1, h / 2.0));
         let k3 = f(t + h / 2.0, add(s, k2, h / 2.0));
@@ -130,6 +121,19 @@ fn integrate(plan: &FlatPlan, steps: usize) -> [f64; 3] {
         }
     }
     s
+}
+
+/// ẋ = v cos θ, ẏ = v sin θ, θ̇ = v tan φ / ℓ from the recovered inputs.
+fn integrate(plan: &FlatPlan, steps: usize) -> [f64; 3] {
+    let f = |t: f64, s: [f64; 3]| {
+        let u = plan.sample(t);
+        [
+            u.v * s[2].cos(),
+            u.v * s[2].sin(),
+            u.v * u.input.tan() / plan.l,
+        ]
+    };
+    rk4(f, [plan.qi[0], plan.qi[1], plan.qi[2]], plan.tf, steps)
 }
 
 #[test]
@@ -331,5 +335,129 @@ fn snapshots_of_exercises_3_and_4() {
             snapshot_settings("seed", &format!("denavit {}", a.join(" ")))
                 .bind(|| insta::assert_snapshot!(format!("exercise34_{name}_{format}"), out));
         }
+    }
+}
+
+fn system(
+    coords: &[&str],
+    rows: &[Vec<denavit::expr::Expr>],
+) -> denavit::mobile::constraints::Pfaffian {
+    denavit::mobile::constraints::Pfaffian {
+        name: "test".into(),
+        coordinates: coords
+            .iter()
+            .map(|c| denavit::expr::Symbol::new(c))
+            .collect(),
+        rows: rows.to_vec(),
+        inputs: Vec::new(),
+    }
+}
+
+fn gradient(h: &str, coords: &[&str], factor: &str) -> Vec<denavit::expr::Expr> {
+    let (h, mu) = (support::e(h), support::e(factor));
+    coords
+        .iter()
+        .map(|c| mu * denavit::expr::diff(h, denavit::expr::Symbol::new(c)))
+        .collect()
+}
+
+/// Constraints made as μ(q)·∇h(q) are holonomic whatever μ; with μ = 1 the integral is found and
+/// its gradient is the row.
+#[test]
+fn gradients_are_holonomic_and_integrate() {
+    let q = ["x", "y", "theta"];
+    for h in [
+        "x*y + sin(theta)",
+        "x^2 - cos(theta)*y",
+        "x*cos(theta) + y^3",
+        "x + 2*y - 3*theta",
+    ] {
+        for mu in ["1", "2 + x^2", "cos(theta) + 3"] {
+            let row = gradient(h, &q, mu);
+            let a = denavit::mobile::constraints::analyse(&system(&q, &[row.clone()]));
+            assert!(a.holonomic, "{h} times {mu}");
+            assert_eq!(a.accessibility_rank, 2, "{h} times {mu}");
+            if mu == "1" {
+                let found = a
+                    .integrals
+                    .first()
+                    .unwrap_or_else(|| panic!("no integral for {h}"));
+                for (c, r) in q.iter().zip(&row) {
+                    let d = denavit::expr::diff(found.function, denavit::expr::Symbol::new(c));
+                    assert!(
+                        denavit::expr::equivalent(d * found.factor.recip(), *r)
+                            || denavit::expr::equivalent(d, *r * found.factor),
+                        "{h}"
+                    );
+                }
+            }
+        }
+    }
+    // Two holonomic constraints on four coordinates.
+    let q = ["a", "b", "c", "d"];
+    let rows = [
+        gradient("a*b - c", &q, "1"),
+        gradient("sin(a) + d*b", &q, "1 + c^2"),
+    ];
+    let an = denavit::mobile::constraints::analyse(&system(&q, &rows));
+    assert!(an.holonomic);
+    assert_eq!(an.accessibility_rank, 2);
+}
+
+#[test]
+fn partial_and_higher_order_nonholonomy() {
+    // The wheel plus a coordinate held fixed: rank 3 of 4, one constraint integrates.
+    let e = support::e;
+    let q = ["x", "y", "theta", "z"];
+    let rows = vec![
+        vec![e("sin(theta)"), e("-cos(theta)"), e("0"), e("0")],
+        vec![e("0"), e("0"), e("0"), e("1")],
+    ];
+    let a = denavit::mobile::constraints::analyse(&system(&q, &rows));
+    assert!(!a.holonomic);
+    assert_eq!(a.accessibility_rank, 3);
+    let text = denavit::output::mobile::constraints_text(&a);
+    assert!(
+        text.contains("partially nonholonomic: rank 3 of 4"),
+        "{text}"
+    );
+    // The chained form x3' = x2 x1', x4' = x3 x1' needs brackets of depth 3.
+    let q = ["x1", "x2", "x3", "x4"];
+    let rows = vec![
+        vec![e("x2"), e("0"), e("-1"), e("0")],
+        vec![e("x3"), e("0"), e("0"), e("-1")],
+    ];
+    let a = denavit::mobile::constraints::analyse(&system(&q, &rows));
+    assert!(!a.holonomic);
+    assert_eq!(a.accessibility_rank, 4);
+    let deepest = a
+        .brackets
+        .iter()
+        .filter(|b| b.1)
+        .map(|b| b.0.name.matches('[').count())
+        .max();
+    assert_eq!(deepest, Some(2));
+    // A redundant row is reported and ignored.
+    let rows = vec![
+        vec![e("sin(theta)"), e("-cos(theta)"), e("0")],
+        vec![e("2*sin(theta)"), e("-2*cos(theta)"), e("0")],
+    ];
+    let a = denavit::mobile::constraints::analyse(&system(&["x", "y", "theta"], &rows));
+    assert_eq!(a.independent, vec![0]);
+    assert_eq!(a.accessibility_rank, 3);
+}
+
+/// The unicycle's plan: ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω integrated from the recovered inputs.
+#[test]
+fn the_unicycle_lands_on_q_f() {
+    let (qi, qf, tf) = ([0.5, 0.5, -0.4, 0.7], [3.0, -2.0, 1.0, 1.5], 3.0);
+    let plan = FlatPlan::new("unicycle", qi, qf, tf, 1.0).unwrap();
+    let f = |t: f64, s: [f64; 3]| {
+        let u = plan.sample(t);
+        [u.v * s[2].cos(), u.v * s[2].sin(), u.input]
+    };
+    let s = rk4(f, [qi[0], qi[1], qi[2]], tf, 4000);
+    for i in 0..3 {
+        assert!((s[i] - qf[i]).abs() < 1e-7, "{s:?} vs {qf:?}");
     }
 }
