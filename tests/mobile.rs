@@ -374,7 +374,7 @@ fn gradients_are_holonomic_and_integrate() {
     ] {
         for mu in ["1", "2 + x^2", "cos(theta) + 3"] {
             let row = gradient(h, &q, mu);
-            let a = denavit::mobile::constraints::analyse(&system(&q, &[row.clone()]));
+            let a = denavit::mobile::constraints::analyse(&system(&q, std::slice::from_ref(&row)));
             assert!(a.holonomic, "{h} times {mu}");
             assert_eq!(a.accessibility_rank, 2, "{h} times {mu}");
             if mu == "1" {

@@ -382,11 +382,9 @@ pub fn flat_json(p: &FlatPlan) -> String {
 pub fn flat_csv(p: &FlatPlan, samples: &[Sample]) -> String {
     let mut out = format!("t,x,y,theta,v,{}\n", p.model.input);
     for s in samples {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{}",
-            s.t, s.x, s.y, s.theta, s.v, s.input
-        );
+        // + 0.0 prints −0 as 0.
+        let row = [s.t, s.x, s.y, s.theta, s.v, s.input].map(|v| (v + 0.0).to_string());
+        let _ = writeln!(out, "{}", row.join(","));
     }
     out
 }
