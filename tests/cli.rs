@@ -3,21 +3,7 @@
 mod support;
 
 use serde_json::Value;
-use std::process::Command;
-use support::{rel_err, root};
-
-fn denavit(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_denavit"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+use support::{denavit, rel_err, root};
 
 #[test]
 fn derive_prints_the_seeds_model() {

@@ -3,30 +3,7 @@
 
 mod support;
 
-use serde_json::Value;
-use std::process::Command;
-use support::{root, snapshot_settings};
-
-fn denavit(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_denavit"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn json(args: &[&str]) -> Value {
-    let mut a = args.to_vec();
-    a.extend(["--format", "json"]);
-    let (ok, out, err) = denavit(&a);
-    assert!(ok, "{err}");
-    serde_json::from_str(&out).expect("one JSON object")
-}
+use support::{denavit, json, snapshot_settings};
 
 #[test]
 fn the_seeds_surface_task() {

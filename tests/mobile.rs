@@ -5,34 +5,11 @@
 mod support;
 
 use denavit::mobile::flat::FlatPlan;
-use serde_json::Value;
-use std::process::Command;
-use support::{root, snapshot_settings};
+use support::{denavit, json, root, snapshot_settings};
 
 #[allow(dead_code, clippy::all)]
 mod plan {
     include!("generated/bicycle_flat_plan.rs");
-}
-
-fn denavit(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_denavit"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn json(args: &[&str]) -> Value {
-    let mut a = args.to_vec();
-    a.extend(["--format", "json"]);
-    let (ok, out, err) = denavit(&a);
-    assert!(ok, "{err}");
-    serde_json::from_str(&out).expect("one JSON object")
 }
 
 #[test]

@@ -12,7 +12,7 @@
 
 use super::constraints::Pfaffian;
 use crate::expr::{parse, Expr, Symbol};
-use crate::model::file::{error_at, float_rational, suggestion};
+use crate::model::file::{error_at, float_rational, read_source, suggestion};
 use crate::model::ModelError;
 use toml_edit::{ImDocument, Item, TableLike, Value};
 
@@ -234,14 +234,7 @@ pub fn parse_constraints(source: &str, file: &str) -> Result<Pfaffian> {
 
 /// Reads and parses a constraint file.
 pub fn load_constraints(path: &std::path::Path) -> Result<Pfaffian> {
-    let name = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|e| ModelError {
-        file: name.clone(),
-        line: 0,
-        column: 0,
-        key: String::new(),
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let (source, name) = read_source(path)?;
     parse_constraints(&source, &name)
 }
 

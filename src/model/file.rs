@@ -57,15 +57,23 @@ pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
 
 /// Reads and parses a robot file.
 pub fn load_file(path: &Path) -> Result<Robot, ModelError> {
-    let name = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|e| ModelError {
-        file: name.clone(),
-        line: 0,
-        column: 0,
-        key: String::new(),
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let (source, name) = read_source(path)?;
     parse_robot(&source, &name)
+}
+
+/// A file's text and its name for messages; an error that names it when it cannot be read.
+pub(crate) fn read_source(path: &Path) -> Result<(String, String), ModelError> {
+    let name = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(source) => Ok((source, name)),
+        Err(e) => Err(ModelError {
+            file: name,
+            line: 0,
+            column: 0,
+            key: String::new(),
+            message: format!("cannot read the file: {e}"),
+        }),
+    }
 }
 
 /// An expression as written in the file, kept for the joint-variable check.

@@ -12,6 +12,29 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// Runs the `denavit` program from the project's root: (success, stdout, stderr).
+pub fn denavit(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_denavit"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// Runs `denavit ARGS --format json`, which must succeed with one JSON object.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.extend(["--format", "json"]);
+    let (ok, out, err) = denavit(&a);
+    assert!(ok, "{err}");
+    serde_json::from_str(&out).expect("one JSON object")
+}
+
 pub fn example(name: &str) -> (String, Robot) {
     let path = root().join("examples").join(format!("{name}.toml"));
     let src = std::fs::read_to_string(&path).expect("bundled example");
