@@ -15,6 +15,9 @@ impl SPoly {
         while c.len() > 1 && c.last().is_some_and(|e| e.is_zero()) {
             c.pop();
         }
+        if c.is_empty() {
+            c.push(Expr::zero());
+        }
         SPoly(c)
     }
     /// The polynomial s.

@@ -242,6 +242,35 @@ pub fn load_constraints(path: &std::path::Path) -> Result<Pfaffian> {
 mod tests {
     use super::*;
 
+    /// Cut, spliced and odd files give a result or an error, never a panic; and so does the
+    /// analysis of whatever parses.
+    #[test]
+    fn garbage_never_panics() {
+        let source = "name = \"w\"\ncoordinates = [\"x\", \"y\", \"theta\"]\ninputs = [\"v\", \"omega\"]\n[[constraint]]\nrow = [\"sin(theta)\", \"-cos(theta)\", 0]\n";
+        let mut inputs: Vec<String> = (0..source.len()).map(|i| source[..i].to_string()).collect();
+        for (i, junk) in ["\"", "[", "]", "=", "\n", "é", "{", "1e999", "-", "[[constraint]]\n"]
+            .iter()
+            .enumerate()
+        {
+            let at = (i * 13 + 5) % source.len();
+            inputs.push(format!("{}{junk}{}", &source[..at], &source[at..]));
+        }
+        for row in [
+            "[\"tan(theta)\", \"1/x\", \"sqrt(y)\"]",
+            "[\"atan2(y, x)\", \"sign(theta)\", \"x^-3\"]",
+            "[0, 0, 0]",
+            "[\"x\", \"x\", \"x\"]",
+        ] {
+            inputs.push(source.replace("[\"sin(theta)\", \"-cos(theta)\", 0]", row));
+        }
+        for text in &inputs {
+            if let Ok(system) = parse_constraints(text, "g.toml") {
+                let a = crate::mobile::constraints::analyse(&system);
+                assert!(a.accessibility_rank <= system.coordinates.len());
+            }
+        }
+    }
+
     #[test]
     fn errors_name_the_line_and_key() {
         let bad = "coordinates = [\"x\", \"y\"]\n[[constraint]]\nrow = [\"sin(\", 1]\n";
