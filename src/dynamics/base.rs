@@ -40,6 +40,10 @@ pub struct LinearModel {
     pub parameterisation: Parameterisation,
     /// The standard parameters, with their values from the file (for `eval`).
     pub standard: Vec<(Param, Expr)>,
+    /// The standard parameters of the base columns of Y_std, each as the combination Σ_k c_k·Π_k
+    /// of base parameters (by index) whose regressor it carries: Newton–Euler run with these
+    /// values (and 0 for every other standard parameter) gives τ = Y·Π (`customised.rs`).
+    pub base_columns: Vec<(Param, Vec<(usize, Expr)>)>,
 }
 
 /// Symbols of the DH table and gravity: the kinematic constants.
@@ -214,6 +218,12 @@ impl LinearModel {
                 names,
                 parameterisation: Parameterisation::Standard,
                 standard,
+                base_columns: deps
+                    .pivots
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &b)| (params[b], vec![(k, Expr::one())]))
+                    .collect(),
             });
         }
 
@@ -291,6 +301,22 @@ impl LinearModel {
                 .collect(),
             parameterisation: Parameterisation::File,
             standard,
+            // Y'_k = Σ_b M_b,p_k·Y_b: the base column b carries Σ_k M_b,p_k·Π'_k.
+            base_columns: deps
+                .pivots
+                .iter()
+                .enumerate()
+                .map(|(b, &col)| {
+                    let terms = reduced
+                        .pivots
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &p)| !matrix[b][p].is_zero())
+                        .map(|(k, &p)| (k, matrix[b][p]))
+                        .collect();
+                    (params[col], terms)
+                })
+                .collect(),
         })
     }
 

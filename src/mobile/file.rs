@@ -248,9 +248,20 @@ mod tests {
     fn garbage_never_panics() {
         let source = "name = \"w\"\ncoordinates = [\"x\", \"y\", \"theta\"]\ninputs = [\"v\", \"omega\"]\n[[constraint]]\nrow = [\"sin(theta)\", \"-cos(theta)\", 0]\n";
         let mut inputs: Vec<String> = (0..source.len()).map(|i| source[..i].to_string()).collect();
-        for (i, junk) in ["\"", "[", "]", "=", "\n", "é", "{", "1e999", "-", "[[constraint]]\n"]
-            .iter()
-            .enumerate()
+        for (i, junk) in [
+            "\"",
+            "[",
+            "]",
+            "=",
+            "\n",
+            "é",
+            "{",
+            "1e999",
+            "-",
+            "[[constraint]]\n",
+        ]
+        .iter()
+        .enumerate()
         {
             let at = (i * 13 + 5) % source.len();
             inputs.push(format!("{}{junk}{}", &source[..at], &source[at..]));

@@ -1,0 +1,128 @@
+//! The customised Newton–Euler algorithm on base parameters (Khalil and Kleinfinger): the
+//! recursive algorithm run with each link's standard parameters replaced by the base parameters
+//! they carry, and zero for every regrouped one. Every product with an eliminated parameter then
+//! vanishes on the expression graph, so τ = Y·Π costs fewer operations than Newton–Euler on the
+//! full inertial data. This is the τ to use with identified base parameters.
+
+use super::base::LinearModel;
+use super::newton_euler::{rnea, State, Terms};
+use super::regressor::Kind;
+use super::Options;
+use crate::chain::{Drive, LinkInertia};
+use crate::expr::Expr;
+use crate::model::Robot;
+use crate::scalar::Trig;
+
+/// τ as a function of the base parameters `pi` (one expression each, in Π's order).
+pub fn tau_from_base_parameters(
+    robot: &Robot,
+    linear: &LinearModel,
+    pi: &[Expr],
+    options: Options,
+) -> Vec<Expr> {
+    let n = robot.dof();
+    let chain = robot.chain();
+    let mut links: Vec<LinkInertia<Expr>> = (0..n).map(|_| LinkInertia::zero()).collect();
+    let mut drives: Vec<Drive<Expr>> = (0..n).map(|_| Drive::zero()).collect();
+    for (param, terms) in &linear.base_columns {
+        let v = Expr::add_all(terms.iter().map(|(k, c)| *c * pi[*k]).collect::<Vec<_>>());
+        let (l, d) = (&mut links[param.joint], &mut drives[param.joint]);
+        let mut inertia = |i: usize, j: usize| {
+            l.inertia[i][j] = v;
+            l.inertia[j][i] = v;
+        };
+        match param.kind {
+            Kind::M => l.mass = v,
+            Kind::MX => l.first_moment[0] = v,
+            Kind::MY => l.first_moment[1] = v,
+            Kind::MZ => l.first_moment[2] = v,
+            Kind::XX => inertia(0, 0),
+            Kind::XY => inertia(0, 1),
+            Kind::YY => inertia(1, 1),
+            Kind::XZ => inertia(0, 2),
+            Kind::YZ => inertia(1, 2),
+            Kind::ZZ => inertia(2, 2),
+            Kind::Fv => d.fv = v,
+            Kind::Fc => d.fc_odd = v,
+            Kind::Fo => d.fc_even = v,
+            Kind::Ia => d.rotor = v,
+        }
+    }
+    let sym =
+        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd_all, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
+    let qd = if options.coriolis {
+        qd_all.clone()
+    } else {
+        vec![Expr::zero(); n]
+    };
+    let trig = Expr::cos_sin(&q);
+    let state = State {
+        q: &q,
+        trig: &trig,
+        qd: &qd,
+        qdd: &qdd,
+    };
+    let mut tau = rnea(&chain, &links, &drives, &state, Terms::ALL);
+    if !options.coriolis {
+        // Friction depends on q̇ even when the Coriolis terms are dropped.
+        for i in 0..n {
+            tau[i] += drives[i].friction(&qd_all[i]);
+        }
+    }
+    tau
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::base::Parameterisation;
+    use crate::dynamics::Dynamics;
+    use crate::expr::{parse, Normalizer};
+    use crate::model::parse_robot;
+
+    /// Exactly Y·Π, in both parameterisations, with and without the Coriolis terms.
+    #[test]
+    fn equals_the_regressor_times_the_base_parameters() {
+        let src = "name = \"rpr\"\nconvention = \"dh\"\ngravity = [0, 0, \"-g\"]\n\
+            [[joint]]\ntype = \"revolute\"\nd = \"d1\"\nalpha = \"pi/2\"\nmass = \"m1\"\ncom = [0, \"c1\", 0]\ninertia = { xx = \"Ix1\", yy = \"Iy1\", zz = \"Iz1\" }\nfriction = { viscous = \"fv1\", coulomb = \"fc1\" }\n\
+            [[joint]]\ntype = \"prismatic\"\ntheta = \"pi/2\"\nalpha = \"-pi/2\"\nmass = \"m2\"\ncom = [0, 0, \"c2\"]\ninertia = { xx = \"Ix2\", zz = \"Iz2\" }\nrotor = { inertia = \"Jm2\", gear = 3 }\n\
+            [[joint]]\ntype = \"revolute\"\na = \"a3\"\nmass = \"m3\"\ncom = [\"c3\", 0, 0]\ninertia = { xx = \"Ix3\", yy = \"Iy3\", zz = \"Iz3\", xy = \"Ixy3\" }\n";
+        let robot = parse_robot(src, "rpr.toml").unwrap();
+        for parameterisation in [Parameterisation::File, Parameterisation::Standard] {
+            for coriolis in [true, false] {
+                let options = Options {
+                    coriolis,
+                    ..Options::default()
+                };
+                let lm = LinearModel::derive(&robot, options, parameterisation).unwrap();
+                let pi: Vec<Expr> = (0..lm.parameters.len())
+                    .map(|k| parse(&format!("P{k}")).unwrap())
+                    .collect();
+                let tau = tau_from_base_parameters(&robot, &lm, &pi, options);
+                let mut nf = Normalizer::new();
+                for (i, t) in tau.iter().enumerate() {
+                    let y_pi = Expr::add_all(
+                        lm.regressor[i]
+                            .iter()
+                            .zip(&pi)
+                            .map(|(y, p)| *y * *p)
+                            .collect::<Vec<_>>(),
+                    );
+                    assert!(
+                        nf.poly(*t - y_pi).is_zero(),
+                        "{parameterisation:?} {coriolis} τ{i}"
+                    );
+                }
+                // And with Π's own values it is the model's τ.
+                let tau = tau_from_base_parameters(&robot, &lm, &lm.parameters, options);
+                let want = Dynamics::tau_newton_euler(&robot, options);
+                if parameterisation == Parameterisation::File {
+                    for (a, b) in tau.iter().zip(&want) {
+                        assert!(nf.poly(*a - *b).is_zero());
+                    }
+                }
+            }
+        }
+    }
+}
