@@ -91,10 +91,7 @@ mod tests {
         let robot = parse_robot(src, "rpr.toml").unwrap();
         for parameterisation in [Parameterisation::File, Parameterisation::Standard] {
             for coriolis in [true, false] {
-                let options = Options {
-                    coriolis,
-                    ..Options::default()
-                };
+                let options = Options { coriolis };
                 let lm = LinearModel::derive(&robot, options, parameterisation).unwrap();
                 let pi: Vec<Expr> = (0..lm.parameters.len())
                     .map(|k| parse(&format!("P{k}")).unwrap())
