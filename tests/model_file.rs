@@ -469,3 +469,24 @@ fn garbage_never_panics() {
         }
     }
 }
+
+/// Every joint table and top-level key is checked: one run reports all their errors, in order.
+#[test]
+fn all_errors_are_reported() {
+    let source = "name = \"r\"\nconvention = \"khalil\"\ngravity = [0, 0, \"-g\"]\n\n\
+        [[joint]]\ntype = \"revolute\"\nalpah = 0\nmass = 1\n\n\
+        [[joint]]\ntype = \"revolute\"\nmass = 1\n\n\
+        [[joint]]\ntype = \"sliding\"\nmass = 1\n";
+    let e = parse_err(source);
+    let all: Vec<(String, String)> = std::iter::once(&e)
+        .chain(&e.also)
+        .map(|e| (e.key.clone(), e.message.clone()))
+        .collect();
+    assert_eq!(all.len(), 3, "{e}");
+    assert_eq!(all[0].0, "convention");
+    assert_eq!(all[1].1, "unknown key `alpah`, did you mean `alpha`?");
+    assert_eq!(all[2].0, "joint[3].type");
+    assert_eq!(e.also[1].line, position_of(source, "\"sliding\"").0);
+    // Printed one per line.
+    assert_eq!(e.to_string().lines().count(), 3);
+}

@@ -1,6 +1,7 @@
 //! Reading the robot TOML file of DESIGN.md ("Robot description file"): the known keys, their
 //! types and defaults, the checks on the values, and errors that name the file, line, column and
-//! key. The first error found is returned; nothing is built from a file with an error.
+//! key. Every joint table and top-level key is checked and all their errors are returned (the
+//! first error of each table); nothing is built from a file with an error.
 //!
 //! A value is a TOML integer, a float (read from its source text, so it is the exact decimal the
 //! user wrote) or a string in the expression grammar of `crate::expr::parse`.
@@ -72,6 +73,7 @@ pub(crate) fn read_source(path: &Path) -> Result<(String, String), ModelError> {
             column: 0,
             key: String::new(),
             message: format!("cannot read the file: {e}"),
+            also: Vec::new(),
         }),
     }
 }
@@ -155,42 +157,83 @@ impl Reader<'_> {
             path: "",
             at: 0,
         };
-        self.check_keys(top, TOP_KEYS)?;
-        let name_field = self.required(top, "name")?;
-        let name = self.string(&name_field)?;
-        if name.trim().is_empty() {
-            return Err(self.error(name_field.at, "name", "the robot name must not be empty"));
-        }
-        let convention = match top.get("convention") {
-            None => Convention::Dh,
-            Some(f) => match self.string(&f)? {
-                "dh" => Convention::Dh,
-                "mdh" => Convention::Mdh,
-                other => {
-                    let msg = format!("unknown convention `{other}`; expected `dh` or `mdh`");
-                    return Err(self.error(f.at, &f.path, msg));
-                }
-            },
+        // Every top-level key and every joint table is checked, and all their errors reported.
+        let mut errors = Vec::new();
+        let mut keep = |r: Result<()>| {
+            if let Err(e) = r {
+                errors.push(e);
+            }
         };
-        let gravity = self.vec3(&self.required(top, "gravity")?)?;
-        let tables = self.joint_tables(&self.required(top, "joint")?)?;
-        let mut rows = Vec::with_capacity(tables.len());
-        let mut vars = Vec::with_capacity(tables.len());
-        for (i, (table, header)) in tables.into_iter().enumerate() {
+        keep(self.check_keys(top, TOP_KEYS));
+        let name = self.name(top);
+        let convention = self.convention(top);
+        let gravity = self.required(top, "gravity").and_then(|f| self.vec3(&f));
+        let tables = self
+            .required(top, "joint")
+            .and_then(|f| self.joint_tables(&f));
+        let mut rows = Vec::new();
+        let mut vars = Vec::new();
+        for (i, (table, header)) in tables.clone().unwrap_or_default().into_iter().enumerate() {
             let path = format!("joint[{}]", i + 1);
-            let (row, v) = self.joint(
+            let joint = self.joint(
                 i + 1,
                 Table {
                     table,
                     path: &path,
                     at: header,
                 },
-            )?;
-            rows.push(row);
-            vars.push(v);
+            );
+            match joint {
+                Ok((row, v)) => {
+                    rows.push(row);
+                    vars.push(v);
+                }
+                Err(e) => errors.push(e),
+            }
         }
-        self.check_joint_variables(&vars)?;
-        Ok(Robot::from_dh(name, convention, gravity, rows))
+        match (name, convention, gravity, tables) {
+            (Ok(name), Ok(convention), Ok(gravity), Ok(_)) if errors.is_empty() => {
+                self.check_joint_variables(&vars)?;
+                Ok(Robot::from_dh(&name, convention, gravity, rows))
+            }
+            (name, convention, gravity, tables) => {
+                errors.extend(name.err());
+                errors.extend(convention.err());
+                errors.extend(gravity.err());
+                errors.extend(tables.err());
+                // A misspelt key already says what is missing.
+                let suggested: Vec<String> = errors
+                    .iter()
+                    .filter_map(|e| e.message.split("did you mean `").nth(1))
+                    .map(|k| format!("missing required key `{}", k.trim_end_matches('?')))
+                    .collect();
+                errors.retain(|e| !suggested.contains(&e.message));
+                Err(ModelError::combine(errors).expect("at least one error"))
+            }
+        }
+    }
+
+    fn name(&self, top: Table<'_>) -> Result<String> {
+        let name_field = self.required(top, "name")?;
+        let name = self.string(&name_field)?;
+        if name.trim().is_empty() {
+            return Err(self.error(name_field.at, "name", "the robot name must not be empty"));
+        }
+        Ok(name.to_string())
+    }
+
+    fn convention(&self, top: Table<'_>) -> Result<Convention> {
+        match top.get("convention") {
+            None => Ok(Convention::Dh),
+            Some(f) => match self.string(&f)? {
+                "dh" => Ok(Convention::Dh),
+                "mdh" => Ok(Convention::Mdh),
+                other => {
+                    let msg = format!("unknown convention `{other}`; expected `dh` or `mdh`");
+                    Err(self.error(f.at, &f.path, msg))
+                }
+            },
+        }
     }
 
     /// The `[[joint]]` tables (or an inline array of tables) with the offset of each one's header.
@@ -794,6 +837,7 @@ pub(crate) fn error_at(
         column,
         key: key.to_string(),
         message,
+        also: Vec::new(),
     }
 }
 
