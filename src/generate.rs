@@ -10,8 +10,8 @@ use crate::kinematics::{end_effector_jacobian, forward_kinematics};
 use crate::model::Robot;
 use crate::scalar::Trig;
 use denavit_codegen::{
-    generate_file, generate_tokens, Function, Graph, Input, NodeId, Op, Output, Power, RobotCode,
-    Stats,
+    generate_file, generate_tokens, impl_tokens, Function, Graph, Input, NodeId, Op, Output, Power,
+    RobotCode, Stats,
 };
 use rustc_hash::FxHashMap;
 
@@ -291,4 +291,15 @@ pub fn generate_robot_tokens(
 ) -> Result<proc_macro2::TokenStream, String> {
     let mut code = robot_code(robot, name, parameterisation)?;
     Ok(generate_tokens(&mut code))
+}
+
+/// The impl alone, for a struct the user wrote, with the fields it reads (the model's free
+/// symbols, sorted by name): the proc macro's inline form.
+pub fn generate_impl_tokens(
+    robot: &Robot,
+    name: &str,
+    parameterisation: Parameterisation,
+) -> Result<(proc_macro2::TokenStream, Vec<String>), String> {
+    let mut code = robot_code(robot, name, parameterisation)?;
+    Ok((impl_tokens(&mut code), code.fields.clone()))
 }

@@ -170,19 +170,35 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
 
 /// The struct and impl as tokens (what the proc macro emits), and the operation counts.
 pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
+    let def = struct_tokens(code);
+    let imp = impl_tokens(code);
+    quote! {
+        #def
+
+        #imp
+    }
+}
+
+/// The struct alone: its doc, derives and one `pub f64` field per symbol, sorted by name.
+pub fn struct_tokens(code: &RobotCode) -> TokenStream {
     let name = format_ident!("{}", code.struct_name);
-    let n = code.dof;
     let fields: Vec<Ident> = code.fields.iter().map(|f| format_ident!("{}", f)).collect();
     let struct_doc = code
         .doc
         .lines()
         .map(|l| format!(" {l}"))
         .collect::<Vec<_>>();
-    let def = if fields.is_empty() {
+    if fields.is_empty() {
         quote!(#(#[doc = #struct_doc])* #[derive(Clone, Copy, Debug, Default, PartialEq)] pub struct #name;)
     } else {
         quote!(#(#[doc = #struct_doc])* #[derive(Clone, Copy, Debug, Default, PartialEq)] #[allow(non_snake_case)] pub struct #name { #(pub #fields: f64),* })
-    };
+    }
+}
+
+/// The impl alone (it reads the fields as `self.name`); fills `code.stats`.
+pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
+    let name = format_ident!("{}", code.struct_name);
+    let n = code.dof;
     let mut fns = Vec::new();
     code.stats.clear();
     for (k, f) in code.functions.iter().enumerate() {
@@ -196,8 +212,6 @@ pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
         .map(|k| format_ident!("mass_matrix_dq{}", k))
         .collect();
     quote! {
-        #def
-
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
         impl #name {
             /// The number of joints.

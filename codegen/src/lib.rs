@@ -11,6 +11,9 @@ mod ir;
 mod lower;
 mod write;
 
-pub use emit::{generate_file, generate_tokens, Function, Input, Output, RobotCode, Stats};
+pub use emit::{
+    generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input, Output, RobotCode,
+    Stats,
+};
 pub use ir::{Graph, NodeId, Op, Power};
 pub use write::{write_if_changed, WriteOutcome};

@@ -26,7 +26,7 @@ const ROTOR_KEYS: &[&str] = &["inertia", "gear"];
 /// Relative tolerance of the inertia checks, times the largest entry.
 const TOLERANCE: f64 = 1e-12;
 /// Names of the expression grammar that cannot name a joint.
-const RESERVED_NAMES: &[&str] = &["pi", "sin", "cos", "tan", "sqrt", "atan", "atan2", "sign"];
+pub const RESERVED_NAMES: &[&str] = &["pi", "sin", "cos", "tan", "sqrt", "atan", "atan2", "sign"];
 
 /// Parses a robot description; `file` names it in error messages.
 pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
@@ -664,7 +664,7 @@ impl Reader<'_> {
 
 /// A float's exact value: the decimal written in the source when it can be read, else the shortest
 /// decimal that round-trips to the parsed value. `None` for inf and nan.
-fn float_rational(raw: &str, value: f64) -> Option<Rational> {
+pub fn float_rational(raw: &str, value: f64) -> Option<Rational> {
     if !value.is_finite() {
         return None;
     }

@@ -10,7 +10,7 @@ mod file;
 
 pub use dh::{Convention, DhRow};
 pub use error::ModelError;
-pub use file::{load_file, parse_robot};
+pub use file::{float_rational, load_file, parse_robot, RESERVED_NAMES};
 
 use crate::expr::{Expr, Symbol};
 use crate::spatial::{Transform, M3, V3};
