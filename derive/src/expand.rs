@@ -1,44 +1,34 @@
-//! The expansion of `#[robot(...)]`: the attribute's keys, the file, and the generated code; on
-//! error, the compile errors at the user's tokens plus the struct itself, so that the rest of the
-//! user's code does not fail in a cascade.
+//! The expansion of `#[robot(...)]`: the attribute's keys, the choice between the file form and
+//! the inline form (`inline.rs`), and the generated code; on error, the compile errors at the
+//! user's tokens plus the struct itself (and, for the inline form, a stand-in impl), so that the
+//! rest of the user's code does not fail in a cascade.
 
+use crate::inline;
+use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
 use denavit::generate::generate_robot_tokens;
-use denavit::model::parse_robot;
+use denavit::model::{parse_robot, Convention};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
 use syn::punctuated::Punctuated;
 use syn::{Expr, ExprLit, ItemStruct, Lit, LitStr, Meta, Token};
 
-/// The keys `#[robot(...)]` takes.
-const KEYS: &[&str] = &["file", "parameters"];
+/// The keys `#[robot(...)]` takes: `file` for the file form, `convention` and `gravity` for the
+/// inline form, `parameters` for both.
+const KEYS: &[&str] = &["file", "parameters", "convention", "gravity"];
 
 struct Args {
     file: Option<LitStr>,
     parameters: Parameterisation,
+    convention: Convention,
+    /// The inline form's keys as written, for the error when they come with `file`.
+    inline_keys: Vec<syn::Path>,
+    gravity: Option<Expr>,
 }
 
 fn suggestion(key: &str) -> String {
-    let close = KEYS.iter().find(|k| distance(k, key) <= 2);
-    close.map_or(String::new(), |k| format!(", did you mean `{k}`?"))
-}
-
-fn distance(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for i in 1..=a.len() {
-        let mut prev = row[0];
-        row[0] = i;
-        for j in 1..=b.len() {
-            let cur = row[j];
-            row[j] = (row[j] + 1)
-                .min(row[j - 1] + 1)
-                .min(prev + usize::from(a[i - 1] != b[j - 1]));
-            prev = cur;
-        }
-    }
-    row[b.len()]
+    did_you_mean(key, KEYS.iter().copied())
 }
 
 /// Reads `key = "value", ...`; every bad key or value is reported, not only the first.
@@ -46,6 +36,9 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
     let mut args = Args {
         file: None,
         parameters: Parameterisation::File,
+        convention: Convention::Dh,
+        inline_keys: Vec::new(),
+        gravity: None,
     };
     let metas =
         match syn::parse::Parser::parse2(Punctuated::<Meta, Token![,]>::parse_terminated, attr) {
@@ -77,6 +70,19 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
             continue;
         }
         seen.push(key.clone());
+        if key == "gravity" || key == "convention" {
+            args.inline_keys.push(meta.path().clone());
+        }
+        if key == "gravity" {
+            match &meta {
+                Meta::NameValue(nv) => args.gravity = Some(nv.value.clone()),
+                _ => errors.push(syn::Error::new_spanned(
+                    &meta,
+                    "`gravity` takes a value: `gravity = [gx, gy, gz]`",
+                )),
+            }
+            continue;
+        }
         let value = match &meta {
             Meta::NameValue(nv) => match &nv.value {
                 Expr::Lit(ExprLit {
@@ -100,6 +106,14 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
         };
         match key.as_str() {
             "file" => args.file = Some(value),
+            "convention" => match value.value().as_str() {
+                "dh" => args.convention = Convention::Dh,
+                "mdh" => args.convention = Convention::Mdh,
+                other => errors.push(syn::Error::new(
+                    value.span(),
+                    format!("unknown convention `{other}`: expected `dh` (standard Denavit–Hartenberg) or `mdh` (modified){}", did_you_mean(other, ["dh", "mdh"])),
+                )),
+            },
             _ => match value.value().as_str() {
                 "file" => args.parameters = Parameterisation::File,
                 "standard" => args.parameters = Parameterisation::Standard,
@@ -117,7 +131,7 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
     let Some(file) = &args.file else {
         return Err(syn::Error::new(
             Span::call_site(),
-            "missing `file = \"...\"` in #[robot(...)]: the robot file, relative to the crate's manifest directory",
+            "missing `file = \"...\"` in #[robot(...)]: the robot file, relative to the crate's manifest directory (or describe the robot inline with `gravity = [...]` and #[joint(...)] attributes)",
         ));
     };
     if !matches!(item.fields, syn::Fields::Unit) {
@@ -147,8 +161,8 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
 
 pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
-    let args = parse_args(attr, &mut errors);
-    let item: ItemStruct = match syn::parse2(item.clone()) {
+    let args = parse_args(attr.clone(), &mut errors);
+    let mut item: ItemStruct = match syn::parse2(item.clone()) {
         Ok(s) => s,
         Err(e) => {
             let err = syn::Error::new(
@@ -159,6 +173,44 @@ pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
             return quote!(#err #item);
         }
     };
+    // The #[joint] attributes are ours: the struct is emitted without them, also on error.
+    let (joints, others): (Vec<_>, Vec<_>) = std::mem::take(&mut item.attrs)
+        .into_iter()
+        .partition(inline::is_joint);
+    item.attrs = others;
+    let inline_form = args.file.is_none() && (!joints.is_empty() || !args.inline_keys.is_empty());
+    if inline_form {
+        let inline_args = inline::RobotArgs {
+            tokens: &attr,
+            convention: args.convention,
+            gravity: args.gravity.as_ref(),
+            parameters: args.parameters,
+        };
+        let (code, checks) = inline::expand(&inline_args, &item, &joints, &mut errors);
+        if let (Some(code), true) = (code, errors.is_empty()) {
+            return quote!(#item #code #checks);
+        }
+        let errs = errors.iter().map(syn::Error::to_compile_error);
+        let stub = inline::stub(&item, joints.len());
+        return quote!(#(#errs)* #item #stub #checks);
+    }
+    if args.file.is_some() {
+        for path in &args.inline_keys {
+            let key = path.get_ident().map(|i| i.to_string()).unwrap_or_default();
+            errors.push(syn::Error::new_spanned(
+                path,
+                format!(
+                    "`{key}` is for the inline form: with `file = \"...\"` the robot file gives it"
+                ),
+            ));
+        }
+        for j in &joints {
+            errors.push(syn::Error::new_spanned(
+                j,
+                "#[joint(...)] is for the inline form: the robot comes from `file = \"...\"` or from #[joint] attributes, not both",
+            ));
+        }
+    }
     if errors.is_empty() {
         match generate(&args, &item) {
             Ok(code) => return code,
@@ -225,6 +277,101 @@ mod tests {
             "#[denavit_derive::robot(file = \"../examples/pr_arm.toml\")] pub struct PrArm;",
         );
         settings.bind(|| insta::assert_snapshot!("pr_arm__macro_expansion", text));
+    }
+
+    /// The impl blocks of an expansion, as token text.
+    fn impls(out: TokenStream) -> Vec<String> {
+        let file: syn::File = syn::parse2(out).expect("the expansion parses");
+        file.items
+            .iter()
+            .filter_map(|i| match i {
+                syn::Item::Impl(imp) => Some(quote!(#imp).to_string()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn inline_pr_arm() -> TokenStream {
+        robot(
+            quote!(convention = "dh", gravity = [-g, 0.0, 0.0]),
+            quote!(
+                #[joint(prismatic, name = "d1", theta = 0.0, a = a1, alpha = FRAC_PI_2, mass = m1)]
+                #[joint(revolute, name = "theta2", d = 0.0, a = 0.0, alpha = 0.0, mass = m2, com = [l2, 0.0, 0.0], inertia(zz = I2))]
+                /// The seed's arm, written inline.
+                #[derive(Clone, Debug)]
+                pub struct PrArm {
+                    pub m1: f64,
+                    pub m2: f64,
+                    pub a1: f64,
+                    pub l2: f64,
+                    pub I2: f64,
+                    pub g: f64,
+                }
+            ),
+        )
+    }
+
+    /// The inline form of the seed's arm gives the same impl as its robot file, and keeps the
+    /// user's struct as written (minus the #[joint] attributes).
+    #[test]
+    fn inline_form_parity_with_the_file_form() {
+        let inline = inline_pr_arm();
+        let text = inline.to_string();
+        assert!(!text.contains("compile_error"), "{text}");
+        let file = robot(
+            quote!(file = "../examples/pr_arm.toml"),
+            quote!(
+                pub struct PrArm;
+            ),
+        );
+        let (a, b) = (impls(inline.clone()), impls(file));
+        assert_eq!(a.len(), 1);
+        assert_eq!(a, b, "the inline form's impl differs from the file form's");
+        let parsed: syn::File = syn::parse2(inline).expect("parses");
+        let syn::Item::Struct(s) = &parsed.items[0] else {
+            panic!("the struct comes first")
+        };
+        assert!(s.attrs.iter().all(|a| !a.path().is_ident("joint")));
+        assert!(s.attrs.iter().any(|a| a.path().is_ident("doc")));
+        let order: Vec<String> = s
+            .fields
+            .iter()
+            .map(|f| f.ident.as_ref().unwrap().to_string())
+            .collect();
+        assert_eq!(order, ["m1", "m2", "a1", "l2", "I2", "g"]);
+    }
+
+    /// Several mistakes: each is its own error, and the struct plus a stand-in impl remain.
+    #[test]
+    fn inline_errors_are_collected() {
+        let out = robot(
+            quote!(gravity = [0.0, 0.0, -g]),
+            quote!(
+                #[joint(revolute, alfa = 1.0, mass = m)]
+                #[joint(rotary, mass = x)]
+                #[joint(prismatic, mass = m, com = [1.0, 2.0])]
+                pub struct Arm {
+                    pub g: f64,
+                    pub m: f64,
+                    pub unused: f64,
+                    pub n: i32,
+                }
+            ),
+        )
+        .to_string();
+        for expected in [
+            "unknown key `alfa` in #[joint(...)], did you mean `alpha`?",
+            "unknown joint type `rotary`: expected `revolute` or `prismatic`, or did you mean the key `rotor`?",
+            "unknown symbol `x`",
+            "found 2 values",
+            "field `unused` is not used by the robot",
+            "field `n` is `i32`",
+        ] {
+            assert!(out.contains(expected), "no `{expected}` in {out}");
+        }
+        assert!(out.contains("pub struct Arm"));
+        assert!(out.contains("pub const DOF : usize = 3"));
+        assert!(!out.contains("# [joint"));
     }
 
     #[test]

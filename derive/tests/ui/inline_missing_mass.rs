@@ -1,0 +1,11 @@
+// Every link has a mass (write `mass = 0.0` for a massless one).
+#[denavit_derive::robot(gravity = [0.0, -g, 0.0])]
+#[joint(revolute, a = l1, mass = m1)]
+#[joint(revolute, a = l1)]
+pub struct Arm {
+    pub g: f64,
+    pub l1: f64,
+    pub m1: f64,
+}
+
+fn main() {}

@@ -1,0 +1,10 @@
+// A value written as in the robot file, in quotes: the inline form takes Rust expressions.
+#[denavit_derive::robot(gravity = [0.0, -g, 0.0])]
+#[joint(revolute, a = "l1", mass = m1)]
+pub struct Arm {
+    pub g: f64,
+    pub l1: f64,
+    pub m1: f64,
+}
+
+fn main() {}

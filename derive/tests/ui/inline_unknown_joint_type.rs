@@ -1,0 +1,10 @@
+// A misspelt joint type.
+#[denavit_derive::robot(gravity = [0.0, -g, 0.0])]
+#[joint(revolut, a = l1, mass = m1)]
+pub struct Arm {
+    pub g: f64,
+    pub l1: f64,
+    pub m1: f64,
+}
+
+fn main() {}
