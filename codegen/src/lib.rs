@@ -12,7 +12,10 @@ mod lower;
 mod plain;
 mod write;
 
-pub use emit::{generate_file, generate_tokens, Function, Input, Output, RobotCode, Stats};
+pub use emit::{
+    generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input, Output, RobotCode,
+    Stats,
+};
 pub use ir::{Graph, NodeId, Op, Power};
 pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
 pub use write::{write_if_changed, WriteOutcome};
