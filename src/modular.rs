@@ -124,6 +124,15 @@ impl Scalar for Fp {
     fn is_exact_zero(&self) -> bool {
         self.0 == 0
     }
+    fn half(&self) -> Self {
+        // p is odd: (x + p)/2 when x is odd.
+        let p = prime();
+        Fp(if self.0 % 2 == 0 {
+            self.0 / 2
+        } else {
+            (self.0 / 2) + (p / 2) + 1
+        })
+    }
 }
 
 /// Values modulo p for an evaluation: symbols, and (cos, sin) for each sin/cos argument.

@@ -16,6 +16,8 @@ pub trait Scalar:
     /// sign(x): -1, 0 or 1.
     fn sign(&self) -> Self;
     fn is_exact_zero(&self) -> bool;
+    /// self / 2 (exact in every instance).
+    fn half(&self) -> Self;
     /// Σ items (the symbolic instance builds one flat sum instead of a chain of additions).
     fn sum(items: Vec<Self>) -> Self {
         items
@@ -70,6 +72,9 @@ impl Scalar for Expr {
     fn is_exact_zero(&self) -> bool {
         self.is_zero()
     }
+    fn half(&self) -> Self {
+        self.scale(&crate::expr::Rational::new(1, 2))
+    }
     fn sum(items: Vec<Self>) -> Self {
         Expr::add_all(items)
     }
@@ -96,5 +101,8 @@ impl Scalar for f64 {
     }
     fn is_exact_zero(&self) -> bool {
         *self == 0.0
+    }
+    fn half(&self) -> Self {
+        0.5 * self
     }
 }

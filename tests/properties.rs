@@ -220,3 +220,114 @@ proptest! {
         }
     }
 }
+
+/// The recursive Coriolis matrix (numeric instance) against the Lagrange C of the Christoffel
+/// symbols (symbolic, evaluated), on random robots with prismatic joints, rotors and friction.
+fn check_recursive_coriolis(seed: u64, symbolic: bool) {
+    use denavit::dynamics::coriolis::coriolis_matrix;
+    use denavit::dynamics::newton_euler::State;
+    let robot = random_robot(seed, 5, symbolic);
+    let n = robot.dof();
+    let d = Dynamics::derive(&robot, Options::default());
+    let (q, qd, qdd) = random_state(seed, n);
+    let mut values = symbol_values();
+    values.extend(state_values(&robot, &q, &qd, &qdd));
+    let m = d.eval(&values).expect("bound");
+    let chain = robot.chain_f64(&symbol_values()).expect("bound");
+    let trig: Vec<(f64, f64)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let zero = vec![0.0; n];
+    let c = coriolis_matrix(
+        &chain,
+        &State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &zero,
+        },
+    );
+    let e = rel_err(&flat(&c), &flat(&m.coriolis_matrix), 1.0);
+    assert!(
+        e < 1e-10,
+        "C: recursive {c:?} vs Christoffel {:?}",
+        m.coriolis_matrix
+    );
+    // C q̇ = Newton–Euler(q, q̇, 0) − g(q), without the drives.
+    let cqd: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| c[i][j] * qd[j]).sum())
+        .collect();
+    let ne = inverse_dynamics(&chain, &q, &qd, &zero, Terms::RIGID);
+    let g = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
+    let want: Vec<f64> = ne.iter().zip(&g).map(|(a, b)| a - b).collect();
+    assert!(
+        rel_err(&cqd, &want, 1.0) < 1e-10,
+        "C qd {cqd:?} vs NE {want:?}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn recursive_coriolis_equals_christoffel(seed in any::<u64>(), symbolic in any::<bool>()) {
+        check_recursive_coriolis(seed, symbolic);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// The recursive Coriolis matrix on the symbolic chain has the same normal form as the Lagrange C.
+    #[test]
+    fn recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        use denavit::dynamics::coriolis::coriolis_matrix;
+        use denavit::dynamics::newton_euler::State;
+        let robot = random_robot(seed, 3, symbolic);
+        let n = robot.dof();
+        let d = Dynamics::derive(&robot, Options::default());
+        let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+        let (q, qd) = (sym(robot.q()), sym(robot.qd()));
+        let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+        let zero = vec![Expr::zero(); n];
+        let c = coriolis_matrix(&robot.chain(), &State { q: &q, trig: &trig, qd: &qd, qdd: &zero });
+        let mut nf = Normalizer::new();
+        for i in 0..n {
+            for j in 0..n {
+                let diff = c[i][j] - d.coriolis_matrix[i][j];
+                prop_assert!(nf.poly(diff).is_zero(), "c_{}{}: {}", i, j, nf.normalize(diff));
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// The generated code's C (½(Ḃ + P − Pᵀ) from ∂B/∂q_k of the composite rigid body B) has the
+    /// same normal form as the Lagrange C.
+    #[test]
+    fn coriolis_from_crba_derivatives_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        use denavit::dynamics::lagrange::coriolis_from_derivatives;
+        use denavit::dynamics::newton_euler::{mass_matrix_crba, State};
+        let robot = random_robot(seed, 3, symbolic);
+        let n = robot.dof();
+        let d = Dynamics::derive(&robot, Options::default());
+        let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+        let (q, qd) = (sym(robot.q()), sym(robot.qd()));
+        let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+        let zero = vec![Expr::zero(); n];
+        let b = mass_matrix_crba(&robot.chain(), &State { q: &q, trig: &trig, qd: &zero, qdd: &zero });
+        let dk: Vec<Vec<Vec<Expr>>> = robot
+            .q()
+            .into_iter()
+            .map(|s| b.iter().map(|r| r.iter().map(|e| denavit::expr::diff(*e, s)).collect()).collect())
+            .collect();
+        let c = coriolis_from_derivatives(&dk, &qd);
+        let mut nf = Normalizer::new();
+        for i in 0..n {
+            for j in 0..n {
+                let diff = c[i][j] - d.coriolis_matrix[i][j];
+                prop_assert!(nf.poly(diff).is_zero(), "c_{}{}: {}", i, j, nf.normalize(diff));
+            }
+        }
+    }
+}

@@ -96,6 +96,38 @@ pub fn coriolis_matrix(b: &[Vec<Expr>], q: &[Symbol], qd: &[Symbol]) -> Vec<Vec<
         .collect()
 }
 
+/// The same C as [`coriolis_matrix`], with q̇ folded in before the Christoffel sums so the n³
+/// products are shared: C = ½(Ḃ + P − Pᵀ) with Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k and
+/// P_ij = Σ_k ∂b_ik/∂q_j q̇_k = ∂(B q̇)_i/∂q_j. `d[k]` is ∂B/∂q_k.
+pub fn coriolis_from_derivatives(d: &[Vec<Vec<Expr>>], qd: &[Expr]) -> Vec<Vec<Expr>> {
+    let n = qd.len();
+    let dot = |f: &dyn Fn(usize) -> Expr| Expr::add_all((0..n).map(|k| f(k) * qd[k]));
+    let mut bdot = vec![vec![Expr::zero(); n]; n];
+    for i in 0..n {
+        for j in i..n {
+            bdot[i][j] = dot(&|k| d[k][i][j]);
+            bdot[j][i] = bdot[i][j];
+        }
+    }
+    let p: Vec<Vec<Expr>> = (0..n)
+        .map(|i| (0..n).map(|j| dot(&|k| d[j][i][k])).collect())
+        .collect();
+    let half = Rational::new(1, 2);
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    Expr::linear([
+                        (bdot[i][j], half.clone()),
+                        (p[i][j], half.clone()),
+                        (p[j][i], half.neg()),
+                    ])
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// Ḃ(q, q̇) = Σ_k ∂B/∂q_k q̇_k, for the skew-symmetry check of Ḃ − 2C.
 pub fn mass_matrix_derivative(b: &[Vec<Expr>], q: &[Symbol], qd: &[Symbol]) -> Vec<Vec<Expr>> {
     let mut ders: Vec<Derivative> = q.iter().map(|s| Derivative::new(*s)).collect();

@@ -4,6 +4,7 @@
 //! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle.
 
 pub mod base;
+pub mod coriolis;
 pub mod lagrange;
 pub mod newton_euler;
 pub mod regressor;

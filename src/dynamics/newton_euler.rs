@@ -110,7 +110,7 @@ fn through_joint<S: Scalar>(
 }
 
 /// (f, n) at the child frame origin, expressed in the parent frame at its origin.
-fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>) -> (V3<S>, V3<S>) {
+pub(crate) fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>) -> (V3<S>, V3<S>) {
     let fp = mat_vec(&t.rot, f);
     let np = add3(&mat_vec(&t.rot, n), &cross(&t.pos, &fp));
     (fp, np)
@@ -263,7 +263,7 @@ pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
 
 /// A rigid body's inertia (m, h, I_O) moved from a child frame to its parent frame:
 /// h' = m·p + R·h, I' = R·I·Rᵀ − [p]×[R·h]× − [R·h]×[p]× − m·[p]×[p]×.
-fn inertia_to_parent<S: Scalar>(t: &Transform<S>, l: &LinkInertia<S>) -> LinkInertia<S> {
+pub(crate) fn inertia_to_parent<S: Scalar>(t: &Transform<S>, l: &LinkInertia<S>) -> LinkInertia<S> {
     use crate::spatial::{dot, mat_mul, mul, transpose};
     let (p, m) = (&t.pos, &l.mass);
     let rh = mat_vec(&t.rot, &l.first_moment);
@@ -296,7 +296,7 @@ fn inertia_to_parent<S: Scalar>(t: &Transform<S>, l: &LinkInertia<S>) -> LinkIne
     }
 }
 
-fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> LinkInertia<S> {
+pub(crate) fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> LinkInertia<S> {
     LinkInertia {
         mass: a.mass.clone() + b.mass.clone(),
         first_moment: add3(&a.first_moment, &b.first_moment),
