@@ -125,6 +125,10 @@ pub fn robot_code(
         })
         .collect();
     let zero = vec![Expr::zero(); n];
+    let qd = sym(robot.qd());
+    // C from ∂B/∂q_k with q̇ folded in, in one function (one sin_cos per joint, shared products).
+    // The recursive algorithm of `dynamics::coriolis` gives the same C with more operations here.
+    let coriolis = crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd);
     let gravity = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
     let tau = Dynamics::tau_newton_euler(robot, options);
     let linear = LinearModel::derive(robot, options, parameterisation)?;
@@ -158,7 +162,7 @@ pub fn robot_code(
     inputs.insert(Symbol::new("pi"), Input::Pi);
     let all: Vec<Expr> = mass_matrix
         .iter()
-        .chain(derivatives.iter().flatten())
+        .chain(&coriolis)
         .flatten()
         .chain(&gravity)
         .chain(&tau)
@@ -181,29 +185,14 @@ pub fn robot_code(
     let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let flat = |m: &[Vec<Expr>]| -> Vec<Expr> { m.iter().flatten().copied().collect() };
     let p = pi.len();
-    // ∂B/∂q_k, one helper each: C is assembled from them at run time (n³ multiply-adds), which
-    // keeps every generated function small enough for rustc.
-    let mut functions: Vec<Function> = derivatives
-        .iter()
-        .enumerate()
-        .map(|(k, dk)| Function {
-            name: format!("mass_matrix_dq{k}"),
-            doc: format!(
-                "∂B/∂q_{}, the derivative of the inertia matrix in joint {}.",
-                k + 1,
-                k + 1
-            ),
-            args: vec!["q"],
-            output: Output::Matrix {
-                rows: n,
-                cols: n,
-                entries: ids(&flat(dk)),
-                symmetric: true,
-            },
-            private: true,
-        })
-        .collect();
-    functions.extend(vec![
+    let coriolis_function = Function {
+        name: "coriolis_matrix".into(),
+        doc: "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).".into(),
+        args: vec!["q", "qd"],
+        output: Output::Matrix { rows: n, cols: n, entries: ids(&flat(&coriolis)), symmetric: false },
+        private: false,
+    };
+    let functions = vec![
         Function {
             name: "mass_matrix".into(),
             doc: format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6)."),
@@ -253,10 +242,8 @@ pub fn robot_code(
             output: Output::Matrix { rows: 6, cols: n, entries: ids(&jacobian), symmetric: false },
             private: false,
         },
-    ]);
-    for f in functions.iter_mut() {
-        f.private = f.name.starts_with("mass_matrix_dq");
-    }
+        coriolis_function,
+    ];
     Ok(RobotCode {
         struct_name: name.to_string(),
         doc: format!(

@@ -127,7 +127,7 @@ impl Scalar for Fp {
     fn half(&self) -> Self {
         // p is odd: (x + p)/2 when x is odd.
         let p = prime();
-        Fp(if self.0 % 2 == 0 {
+        Fp(if self.0.is_multiple_of(2) {
             self.0 / 2
         } else {
             (self.0 / 2) + (p / 2) + 1

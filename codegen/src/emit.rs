@@ -192,9 +192,6 @@ pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
     }
     let v = vector_type(n);
     let nl = lit(n);
-    let dnames: Vec<Ident> = (0..n)
-        .map(|k| format_ident!("mass_matrix_dq{}", k))
-        .collect();
     quote! {
         #def
 
@@ -217,23 +214,6 @@ pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
             }
 
             #(#fns)*
-
-            /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
-            /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k, with ∂B/∂q_k generated.
-            pub fn coriolis_matrix(&self, q: &#v, qd: &#v) -> ::nalgebra::SMatrix<f64, #nl, #nl> {
-                let d = [#(self.#dnames(q)),*];
-                let mut c = <::nalgebra::SMatrix<f64, #nl, #nl>>::zeros();
-                for i in 0..#nl {
-                    for j in 0..#nl {
-                        let mut s = 0.0;
-                        for k in 0..#nl {
-                            s += (d[k][(i, j)] + d[j][(i, k)] - d[i][(j, k)]) * qd[k];
-                        }
-                        c[(i, j)] = 0.5 * s;
-                    }
-                }
-                c
-            }
 
             /// The PD control law with gravity compensation (the seed's Exercise 1.4):
             /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.

@@ -23,36 +23,6 @@ impl PrArm {
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
     }
-    /// ∂B/∂q_1, the derivative of the inertia matrix in joint 1.
-    ///
-    /// Operations: 0 multiplications, 0 additions, 0 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq0(
-        &self,
-        q: &::nalgebra::SVector<f64, 2>,
-    ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m
-        }
-    }
-    /// ∂B/∂q_2, the derivative of the inertia matrix in joint 2.
-    ///
-    /// Operations: 2 multiplications, 0 additions, 1 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq1(
-        &self,
-        q: &::nalgebra::SVector<f64, 2>,
-    ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v1_s3, v1_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v1_5 = -(self.m2 * self.l2 * v1_s3);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 1)] = v1_5;
-            m[(1, 0)] = m[(0, 1)];
-            m
-        }
-    }
     /// The inertia matrix B(q), 2 × 2, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
@@ -62,17 +32,17 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let v2_7 = self.m2 + self.m1;
-        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v2_9 = self.m2 * v2_c3 * self.l2;
-        let v2_10 = self.m2 * self.l2 * self.l2;
-        let v2_12 = v2_10 + self.I2;
+        let v0_8 = self.m2 + self.m1;
+        let (v0_s4, v0_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v0_10 = self.m2 * v0_c4 * self.l2;
+        let v0_11 = self.m2 * self.l2 * self.l2;
+        let v0_13 = v0_11 + self.I2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v2_7;
-            m[(0, 1)] = v2_9;
+            m[(0, 0)] = v0_8;
+            m[(0, 1)] = v0_10;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v2_12;
+            m[(1, 1)] = v0_13;
             m
         }
     }
@@ -85,9 +55,9 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v3_s3, v3_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v3_14 = -(self.m2 * self.g * self.l2 * v3_s3);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v3_14])
+        let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v1_15 = -(self.m2 * self.g * self.l2 * v1_s4);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_15])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -100,29 +70,29 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v4_s3, v4_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v4_10 = self.m2 * self.l2 * self.l2;
-        let v4_12 = v4_10 + self.I2;
-        let v4_16 = self.m2 * qdd[1] * self.l2;
-        let v4_17 = self.g * v4_s3;
-        let v4_19 = qdd[0] * v4_c3;
-        let v4_20 = -v4_17 + v4_19;
-        let v4_21 = self.m2 * v4_20;
-        let v4_22 = v4_16 + v4_21;
-        let v4_23 = v4_22 * v4_c3;
-        let v4_24 = self.m1 * qdd[0];
-        let v4_26 = self.m2 * qd[1] * qd[1] * self.l2;
-        let v4_27 = qdd[0] * v4_s3;
-        let v4_28 = self.g * v4_c3;
-        let v4_29 = v4_27 + v4_28;
-        let v4_30 = self.m2 * v4_29;
-        let v4_31 = -v4_26 + v4_30;
-        let v4_32 = v4_31 * v4_s3;
-        let v4_33 = v4_23 + v4_24 + v4_32;
-        let v4_34 = self.m2 * v4_20 * self.l2;
-        let v4_35 = v4_12 * qdd[1];
-        let v4_36 = v4_34 + v4_35;
-        <::nalgebra::SVector<f64, 2>>::from([v4_33, v4_36])
+        let (v2_s4, v2_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v2_11 = self.m2 * self.l2 * self.l2;
+        let v2_13 = v2_11 + self.I2;
+        let v2_17 = self.m2 * qdd[1] * self.l2;
+        let v2_18 = self.g * v2_s4;
+        let v2_20 = qdd[0] * v2_c4;
+        let v2_21 = -v2_18 + v2_20;
+        let v2_22 = self.m2 * v2_21;
+        let v2_23 = v2_17 + v2_22;
+        let v2_24 = v2_23 * v2_c4;
+        let v2_25 = self.m1 * qdd[0];
+        let v2_26 = self.m2 * qd[1] * qd[1] * self.l2;
+        let v2_27 = qdd[0] * v2_s4;
+        let v2_28 = self.g * v2_c4;
+        let v2_29 = v2_27 + v2_28;
+        let v2_30 = self.m2 * v2_29;
+        let v2_31 = -v2_26 + v2_30;
+        let v2_32 = v2_31 * v2_s4;
+        let v2_33 = v2_24 + v2_25 + v2_32;
+        let v2_34 = self.m2 * v2_21 * self.l2;
+        let v2_35 = v2_13 * qdd[1];
+        let v2_36 = v2_34 + v2_35;
+        <::nalgebra::SVector<f64, 2>>::from([v2_33, v2_36])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -135,19 +105,19 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v5_s3, v5_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v5_17 = self.g * v5_s3;
-        let v5_19 = qdd[0] * v5_c3;
-        let v5_20 = -v5_17 + v5_19;
-        let v5_37 = v5_c3 * qdd[1];
-        let v5_38 = qd[1] * qd[1] * v5_s3;
-        let v5_39 = v5_37 - v5_38;
+        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v3_18 = self.g * v3_s4;
+        let v3_20 = qdd[0] * v3_c4;
+        let v3_21 = -v3_18 + v3_20;
+        let v3_37 = v3_c4 * qdd[1];
+        let v3_38 = qd[1] * qd[1] * v3_s4;
+        let v3_39 = v3_37 - v3_38;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v5_39;
+            m[(0, 2)] = v3_39;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v5_20;
+            m[(1, 2)] = v3_21;
             m
         }
     }
@@ -155,11 +125,11 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v6_7 = self.m2 + self.m1;
-        let v6_10 = self.m2 * self.l2 * self.l2;
-        let v6_12 = v6_10 + self.I2;
-        let v6_40 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v6_7, v6_12, v6_40])
+        let v4_8 = self.m2 + self.m1;
+        let v4_11 = self.m2 * self.l2 * self.l2;
+        let v4_13 = v4_11 + self.I2;
+        let v4_40 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v4_8, v4_13, v4_40])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -169,16 +139,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v7_s3, v7_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v7_41 = -(v7_s3);
+        let (v5_s4, v5_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v5_41 = -(v5_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v7_c3;
-            m[(0, 1)] = v7_41;
+            m[(0, 0)] = v5_c4;
+            m[(0, 1)] = v5_41;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v7_s3;
-            m[(2, 1)] = v7_c3;
+            m[(2, 0)] = v5_s4;
+            m[(2, 1)] = v5_c4;
             m[(2, 3)] = q[0];
             m[(3, 3)] = 1.0;
             m
@@ -200,24 +170,22 @@ impl PrArm {
         }
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
-    /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k, with ∂B/∂q_k generated.
+    /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
+    ///
+    /// Operations: 3 multiplications, 0 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let d = [self.mass_matrix_dq0(q), self.mass_matrix_dq1(q)];
-        let mut c = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-        for i in 0..2 {
-            for j in 0..2 {
-                let mut s = 0.0;
-                for k in 0..2 {
-                    s += (d[k][(i, j)] + d[j][(i, k)] - d[i][(j, k)]) * qd[k];
-                }
-                c[(i, j)] = 0.5 * s;
-            }
+        let (v7_s4, v7_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v7_6 = -(self.m2 * qd[1] * self.l2 * v7_s4);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            m[(0, 1)] = v7_6;
+            m
         }
-        c
     }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.

@@ -15,1049 +15,6 @@ impl Puma560 {
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
     }
-    /// ∂B/∂q_1, the derivative of the inertia matrix in joint 1.
-    ///
-    /// Operations: 0 multiplications, 0 additions, 0 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq0(
-        &self,
-        q: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m
-        }
-    }
-    /// ∂B/∂q_2, the derivative of the inertia matrix in joint 2.
-    ///
-    /// Operations: 167 multiplications, 110 additions, 5 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq1(
-        &self,
-        q: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v1_s1, v1_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v1_s3, v1_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v1_s6, v1_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v1_s8, v1_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let v1_10 = v1_s6 * v1_c8;
-        let v1_11 = Self::fma((-0.00288), v1_10, (-0.09744));
-        let v1_12 = v1_s3 * v1_11;
-        let v1_14 = Self::fma(0.00288, v1_c6, 0.89133);
-        let v1_15 = v1_14 * v1_c3;
-        let v1_16 = v1_12 + v1_15;
-        let v1_17 = v1_c3 * v1_16;
-        let v1_18 = v1_c6 * v1_s6;
-        let (v1_s19, v1_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v1_21 = v1_c19 * v1_c19;
-        let v1_23 = v1_s19 * v1_s19;
-        let v1_24 = Self::fma(0.00024216, v1_23, Self::fma(0.00024216, v1_21, 0.0003));
-        let v1_25 = v1_24 * v1_c6 * v1_s6;
-        let v1_26 = Self::fma((-0.00034), v1_18, v1_25);
-        let v1_27 = v1_26 * v1_c8;
-        let v1_28 = Self::fma(0.001243584, v1_10, v1_27 + 0.0068208);
-        let v1_29 = v1_28 * v1_s3;
-        let v1_30 = v1_c6 * v1_c6;
-        let v1_31 = v1_24 * v1_s6 * v1_s6;
-        let v1_32 = Self::fma(0.00034, v1_30, v1_31 + 0.01673232);
-        let v1_33 = v1_32 * v1_c3;
-        let v1_34 = v1_29 + v1_33;
-        let v1_35 = v1_34 * v1_s3;
-        let v1_36 = Self::fma(0.00288, v1_c6, 0.01558);
-        let v1_37 = v1_s6 * v1_s6;
-        let v1_38 = v1_24 * v1_c6 * v1_c6;
-        let v1_39 = Self::fma(0.00034, v1_37, v1_38 + 0.00209602);
-        let v1_40 = v1_39 * v1_c8 * v1_c8;
-        let v1_41 = Self::fma(
-            0.00024216,
-            v1_23,
-            Self::fma(0.00024216, v1_21, 0.00249602),
-        );
-        let v1_43 = v1_41 * v1_s8 * v1_s8;
-        let v1_44 = Self::fma(0.8636, v1_36, v1_40 + v1_43 + 0.323538338);
-        let v1_45 = v1_44 * v1_s3;
-        let v1_46 = v1_28 * v1_c3;
-        let v1_47 = v1_45 + v1_46;
-        let v1_48 = v1_47 * v1_c3;
-        let v1_49 = v1_14 * v1_s3;
-        let v1_50 = v1_11 * v1_c3;
-        let v1_51 = -v1_49 + v1_50;
-        let v1_52 = v1_s3 * v1_51;
-        let v1_53 = v1_s3 * v1_c3;
-        let v1_54 = Self::fma(
-            (-0.0024931445),
-            v1_53,
-            Self::fma(
-                (-0.0203),
-                v1_52,
-                Self::fma((-0.0203), v1_17, -v1_35 + v1_48 + 0.03798072),
-            ),
-        );
-        let v1_55 = v1_c1 * v1_54;
-        let v1_56 = v1_s3 * v1_s3;
-        let v1_57 = Self::fma(0.00041209, v1_56, 0.0225150025);
-        let v1_58 = v1_32 * v1_s3;
-        let v1_59 = -v1_58 + v1_46;
-        let v1_60 = v1_59 * v1_s3;
-        let v1_61 = v1_s3 * v1_16;
-        let v1_62 = v1_s6 * v1_s8;
-        let v1_63 = Self::fma((-0.00288), v1_62, (-0.06768));
-        let v1_64 = v1_44 * v1_c3;
-        let v1_65 = v1_64 - v1_29;
-        let v1_66 = v1_65 * v1_c3;
-        let v1_67 = Self::fma(
-            (-0.3001),
-            v1_63,
-            Self::fma(0.0406, v1_61, Self::fma(6.05, v1_57, -v1_60 + v1_66 + 1.03118515)),
-        );
-        let v1_69 = v1_67 * v1_s1;
-        let v1_70 = v1_55 + v1_69;
-        let v1_71 = v1_c1 * v1_70;
-        let v1_72 = v1_c1 * v1_s1;
-        let v1_73 = v1_c3 * v1_c3;
-        let v1_74 = Self::fma(0.00041209, v1_73, 0.0225150025);
-        let v1_75 = v1_47 * v1_s3;
-        let v1_76 = v1_34 * v1_c3;
-        let v1_77 = v1_51 * v1_c3;
-        let v1_78 = Self::fma(
-            0.0406,
-            v1_77,
-            Self::fma(
-                6.05,
-                v1_74,
-                Self::fma((-0.3001), v1_63, v1_75 + v1_76 + 3.727456406),
-            ),
-        );
-        let v1_79 = v1_c1 * v1_78;
-        let v1_80 = v1_65 * v1_s3;
-        let v1_81 = v1_59 * v1_c3;
-        let v1_82 = Self::fma(
-            (-0.0024931445),
-            v1_53,
-            Self::fma(
-                (-0.0203),
-                v1_52,
-                Self::fma((-0.0203), v1_17, v1_80 + v1_81 + 0.03798072),
-            ),
-        );
-        let v1_83 = v1_s1 * v1_82;
-        let v1_84 = v1_79 + v1_83;
-        let v1_85 = v1_84 * v1_s1;
-        let v1_86 = v1_c1 * v1_82;
-        let v1_87 = v1_s1 * v1_78;
-        let v1_88 = v1_86 - v1_87;
-        let v1_89 = v1_c1 * v1_88;
-        let v1_90 = v1_c1 * v1_67;
-        let v1_91 = v1_54 * v1_s1;
-        let v1_92 = v1_90 - v1_91;
-        let v1_93 = v1_92 * v1_s1;
-        let v1_94 = Self::fma(0.122815, v1_c3, -v1_49 + v1_50 + (-6.33012));
-        let v1_95 = v1_s1 * v1_94;
-        let v1_96 = Self::fma(0.122815, v1_s3, v1_12 + v1_15 + 0.1044);
-        let v1_97 = v1_96 * v1_c1;
-        let v1_98 = -v1_95 - v1_97;
-        let v1_99 = v1_98 * v1_c1;
-        let v1_100 = v1_c1 * v1_94;
-        let v1_101 = v1_96 * v1_s1;
-        let v1_102 = v1_100 - v1_101;
-        let v1_103 = v1_102 * v1_s1;
-        let v1_104 = Self::fma(
-            (-0.8636),
-            v1_103,
-            Self::fma(
-                0.8636,
-                v1_99,
-                Self::fma((-8.744563156), v1_72, v1_71 - v1_85 + v1_89 + v1_93),
-            ),
-        );
-        let v1_105 = v1_c8 * v1_41 * v1_s8;
-        let v1_106 = v1_39 * v1_c8 * v1_s8;
-        let v1_107 = -v1_105 + v1_106 + (-0.001373904);
-        let v1_108 = v1_107 * v1_s3;
-        let v1_109 = v1_26 * v1_s8;
-        let v1_110 = Self::fma(0.001243584, v1_62, v1_109 + 0.0047376);
-        let v1_111 = v1_110 * v1_c3;
-        let v1_112 = v1_108 + v1_111;
-        let v1_113 = v1_63 * v1_s3;
-        let v1_114 = Self::fma(
-            (-0.15005),
-            v1_16,
-            Self::fma(
-                0.0203,
-                v1_113,
-                Self::fma((-0.01842839075), v1_s3, -v1_112 + (-0.023751)),
-            ),
-        );
-        let v1_115 = v1_s1 * v1_114;
-        let v1_116 = v1_63 * v1_c3;
-        let v1_117 = -v1_63 + 4.8663025;
-        let v1_118 = v1_110 * v1_s3;
-        let v1_119 = v1_107 * v1_c3;
-        let v1_120 = -v1_118 + v1_119;
-        let v1_121 = Self::fma(
-            (-0.01842839075),
-            v1_c3,
-            Self::fma(
-                (-0.4318),
-                v1_117,
-                Self::fma(
-                    (-0.15005),
-                    v1_51,
-                    Self::fma(0.0203, v1_116, -v1_120 + 1.4401023),
-                ),
-            ),
-        );
-        let v1_122 = v1_c1 * v1_121;
-        let v1_123 = -v1_115 + v1_122;
-        let v1_124 = Self::fma((-0.15005), v1_14, -v1_110);
-        let v1_125 = v1_124 * v1_c3;
-        let v1_126 = Self::fma((-0.00288), v1_10, 0.025375);
-        let v1_127 = Self::fma(0.0203, v1_63, Self::fma((-0.15005), v1_126, -v1_107));
-        let v1_128 = v1_127 * v1_s3;
-        let v1_129 = v1_125 + v1_128;
-        let v1_130 = v1_129 * v1_s1;
-        let v1_131 = v1_124 * v1_s3;
-        let v1_132 = v1_127 * v1_c3;
-        let v1_133 = -v1_131 + v1_132;
-        let v1_134 = v1_133 * v1_c1;
-        let v1_135 = -v1_130 + v1_134;
-        let v1_136 = Self::fma(0.001243584, v1_s6, Self::fma((-0.00034), v1_18, v1_25));
-        let v1_137 = v1_c8 * v1_s3 * v1_136;
-        let v1_138 = Self::fma(
-            (-0.000058464),
-            v1_10,
-            Self::fma(0.000432144, v1_62, Self::fma(0.00034, v1_30, v1_31 + 0.0013)),
-        );
-        let v1_139 = v1_138 * v1_c3;
-        let v1_140 = Self::fma((-0.001243584), v1_10, v1_137 + v1_139);
-        let v1_141 = v1_140 * v1_s1;
-        let v1_142 = v1_c8 * v1_136 * v1_c3;
-        let v1_143 = v1_138 * v1_s3;
-        let v1_144 = v1_142 - v1_143;
-        let v1_145 = v1_144 * v1_c1;
-        let v1_146 = -v1_141 + v1_145;
-        let v1_147 = v1_c6 * v1_s8;
-        let v1_148 = v1_c6 * v1_c8;
-        let v1_149 = Self::fma((-0.000432144), v1_148, (-0.000058464) * v1_147);
-        let v1_150 = v1_149 * v1_c3;
-        let v1_151 = Self::fma(0.00024216, v1_23, Self::fma(0.00024216, v1_21, 0.0004));
-        let v1_152 = Self::fma((-0.001243584), v1_c6, -v1_151);
-        let v1_153 = v1_152 * v1_s8;
-        let v1_154 = Self::fma(0.000432144, v1_s6, -v1_153);
-        let v1_155 = v1_154 * v1_s3;
-        let v1_156 = Self::fma((-0.001243584), v1_147, v1_150 + v1_155);
-        let v1_157 = v1_156 * v1_s1;
-        let v1_158 = v1_149 * v1_s3;
-        let v1_159 = v1_154 * v1_c3;
-        let v1_160 = -v1_158 + v1_159;
-        let v1_161 = v1_160 * v1_c1;
-        let v1_162 = -v1_157 + v1_161;
-        let v1_163 = v1_s6 * v1_c8 * v1_c3;
-        let v1_164 = v1_c6 * v1_s3;
-        let v1_165 = Self::fma((-0.00004), v1_164, (-0.00004) * v1_163);
-        let v1_166 = v1_165 * v1_c1;
-        let v1_167 = v1_c6 * v1_c3;
-        let v1_168 = v1_s6 * v1_c8 * v1_s3;
-        let v1_169 = Self::fma((-0.00004), v1_168, 0.00004 * v1_167);
-        let v1_170 = v1_169 * v1_s1;
-        let v1_171 = v1_166 - v1_170;
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v1_104;
-            m[(0, 1)] = v1_123;
-            m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v1_135;
-            m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v1_146;
-            m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v1_162;
-            m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v1_171;
-            m[(5, 0)] = m[(0, 5)];
-            m
-        }
-    }
-    /// ∂B/∂q_3, the derivative of the inertia matrix in joint 3.
-    ///
-    /// Operations: 178 multiplications, 112 additions, 5 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq2(
-        &self,
-        q: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v2_s1, v2_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v2_s6, v2_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v2_s8, v2_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let v2_10 = v2_s6 * v2_c8;
-        let v2_11 = Self::fma((-0.00288), v2_10, (-0.09744));
-        let v2_12 = v2_s3 * v2_11;
-        let v2_14 = Self::fma(0.00288, v2_c6, 0.89133);
-        let v2_15 = v2_14 * v2_c3;
-        let v2_16 = v2_12 + v2_15;
-        let v2_17 = v2_c3 * v2_16;
-        let v2_18 = v2_c6 * v2_s6;
-        let (v2_s19, v2_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v2_21 = v2_c19 * v2_c19;
-        let v2_23 = v2_s19 * v2_s19;
-        let v2_24 = Self::fma(0.00024216, v2_23, Self::fma(0.00024216, v2_21, 0.0003));
-        let v2_25 = v2_24 * v2_c6 * v2_s6;
-        let v2_26 = Self::fma((-0.00034), v2_18, v2_25);
-        let v2_27 = v2_26 * v2_c8;
-        let v2_28 = Self::fma(0.001243584, v2_10, v2_27 + 0.0068208);
-        let v2_29 = v2_28 * v2_s3;
-        let v2_30 = v2_c6 * v2_c6;
-        let v2_31 = v2_24 * v2_s6 * v2_s6;
-        let v2_32 = Self::fma(0.00034, v2_30, v2_31 + 0.01673232);
-        let v2_33 = v2_32 * v2_c3;
-        let v2_34 = v2_29 + v2_33;
-        let v2_35 = v2_34 * v2_s3;
-        let v2_36 = Self::fma(0.00288, v2_c6, 0.01558);
-        let v2_37 = v2_s6 * v2_s6;
-        let v2_38 = v2_24 * v2_c6 * v2_c6;
-        let v2_39 = Self::fma(0.00034, v2_37, v2_38 + 0.00209602);
-        let v2_40 = v2_39 * v2_c8 * v2_c8;
-        let v2_41 = Self::fma(
-            0.00024216,
-            v2_23,
-            Self::fma(0.00024216, v2_21, 0.00249602),
-        );
-        let v2_43 = v2_41 * v2_s8 * v2_s8;
-        let v2_44 = Self::fma(0.8636, v2_36, v2_40 + v2_43 + 0.323538338);
-        let v2_45 = v2_44 * v2_s3;
-        let v2_46 = v2_28 * v2_c3;
-        let v2_47 = v2_45 + v2_46;
-        let v2_48 = v2_47 * v2_c3;
-        let v2_49 = v2_14 * v2_s3;
-        let v2_50 = v2_11 * v2_c3;
-        let v2_51 = -v2_49 + v2_50;
-        let v2_52 = v2_s3 * v2_51;
-        let v2_53 = v2_s3 * v2_c3;
-        let v2_56 = v2_s3 * v2_s3;
-        let v2_58 = v2_32 * v2_s3;
-        let v2_59 = -v2_58 + v2_46;
-        let v2_60 = v2_59 * v2_s3;
-        let v2_61 = v2_s3 * v2_16;
-        let v2_62 = v2_s6 * v2_s8;
-        let v2_63 = Self::fma((-0.00288), v2_62, (-0.06768));
-        let v2_64 = v2_44 * v2_c3;
-        let v2_65 = v2_64 - v2_29;
-        let v2_66 = v2_65 * v2_c3;
-        let v2_73 = v2_c3 * v2_c3;
-        let v2_75 = v2_47 * v2_s3;
-        let v2_76 = v2_34 * v2_c3;
-        let v2_77 = v2_51 * v2_c3;
-        let v2_80 = v2_65 * v2_s3;
-        let v2_81 = v2_59 * v2_c3;
-        let v2_105 = v2_c8 * v2_41 * v2_s8;
-        let v2_106 = v2_39 * v2_c8 * v2_s8;
-        let v2_107 = -v2_105 + v2_106 + (-0.001373904);
-        let v2_108 = v2_107 * v2_s3;
-        let v2_109 = v2_26 * v2_s8;
-        let v2_110 = Self::fma(0.001243584, v2_62, v2_109 + 0.0047376);
-        let v2_111 = v2_110 * v2_c3;
-        let v2_113 = v2_63 * v2_s3;
-        let v2_116 = v2_63 * v2_c3;
-        let v2_118 = v2_110 * v2_s3;
-        let v2_119 = v2_107 * v2_c3;
-        let v2_124 = Self::fma((-0.15005), v2_14, -v2_110);
-        let v2_125 = v2_124 * v2_c3;
-        let v2_126 = Self::fma((-0.00288), v2_10, 0.025375);
-        let v2_127 = Self::fma(0.0203, v2_63, Self::fma((-0.15005), v2_126, -v2_107));
-        let v2_128 = v2_127 * v2_s3;
-        let v2_131 = v2_124 * v2_s3;
-        let v2_132 = v2_127 * v2_c3;
-        let v2_133 = -v2_131 + v2_132;
-        let v2_134 = v2_133 * v2_c1;
-        let v2_136 = Self::fma(0.001243584, v2_s6, Self::fma((-0.00034), v2_18, v2_25));
-        let v2_137 = v2_c8 * v2_s3 * v2_136;
-        let v2_138 = Self::fma(
-            (-0.000058464),
-            v2_10,
-            Self::fma(0.000432144, v2_62, Self::fma(0.00034, v2_30, v2_31 + 0.0013)),
-        );
-        let v2_139 = v2_138 * v2_c3;
-        let v2_142 = v2_c8 * v2_136 * v2_c3;
-        let v2_143 = v2_138 * v2_s3;
-        let v2_144 = v2_142 - v2_143;
-        let v2_145 = v2_144 * v2_c1;
-        let v2_147 = v2_c6 * v2_s8;
-        let v2_148 = v2_c6 * v2_c8;
-        let v2_149 = Self::fma((-0.000432144), v2_148, (-0.000058464) * v2_147);
-        let v2_150 = v2_149 * v2_c3;
-        let v2_151 = Self::fma(0.00024216, v2_23, Self::fma(0.00024216, v2_21, 0.0004));
-        let v2_152 = Self::fma((-0.001243584), v2_c6, -v2_151);
-        let v2_153 = v2_152 * v2_s8;
-        let v2_154 = Self::fma(0.000432144, v2_s6, -v2_153);
-        let v2_155 = v2_154 * v2_s3;
-        let v2_158 = v2_149 * v2_s3;
-        let v2_159 = v2_154 * v2_c3;
-        let v2_160 = -v2_158 + v2_159;
-        let v2_161 = v2_160 * v2_c1;
-        let v2_163 = v2_s6 * v2_c8 * v2_c3;
-        let v2_164 = v2_c6 * v2_s3;
-        let v2_165 = Self::fma((-0.00004), v2_164, (-0.00004) * v2_163);
-        let v2_166 = v2_165 * v2_c1;
-        let v2_167 = v2_c6 * v2_c3;
-        let v2_168 = v2_s6 * v2_c8 * v2_s3;
-        let v2_172 = -v2_45 - v2_46;
-        let v2_173 = v2_172 * v2_c3;
-        let v2_174 = -v2_29 - v2_33;
-        let v2_175 = v2_s3 * v2_174;
-        let v2_176 = Self::fma(
-            0.004986289,
-            v2_53,
-            Self::fma(
-                0.0406,
-                v2_52,
-                Self::fma(0.0406, v2_17, v2_173 - v2_80 - v2_175 - v2_81),
-            ),
-        );
-        let v2_177 = v2_s1 * v2_176;
-        let v2_178 = -v2_12 - v2_15;
-        let v2_179 = v2_178 * v2_s3;
-        let v2_180 = Self::fma(
-            (-0.0406),
-            v2_77,
-            Self::fma(
-                (-0.0203),
-                v2_179,
-                Self::fma(
-                    0.0024931445,
-                    v2_56,
-                    Self::fma(
-                        0.0203,
-                        v2_61,
-                        Self::fma((-0.0024931445), v2_73, -v2_60 - v2_75 - v2_76 + v2_66),
-                    ),
-                ),
-            ),
-        );
-        let v2_181 = v2_180 * v2_c1;
-        let v2_182 = v2_177 + v2_181;
-        let v2_183 = v2_182 * v2_s1;
-        let v2_184 = Self::fma(0.122815, v2_c3, -v2_49 + v2_50);
-        let v2_185 = v2_184 * v2_s1;
-        let v2_186 = Self::fma((-0.122815), v2_s3, -v2_12 - v2_15);
-        let v2_187 = v2_c1 * v2_186;
-        let v2_188 = -v2_185 + v2_187;
-        let v2_189 = v2_c1 * v2_188;
-        let v2_190 = v2_178 * v2_c3;
-        let v2_191 = Self::fma(
-            (-0.004986289),
-            v2_53,
-            Self::fma(
-                (-0.0406),
-                v2_52,
-                Self::fma(0.0406, v2_190, -v2_35 + v2_80 + v2_48 + v2_81),
-            ),
-        );
-        let v2_192 = v2_c1 * v2_191;
-        let v2_193 = v2_c3 * v2_174;
-        let v2_194 = v2_172 * v2_s3;
-        let v2_195 = Self::fma(
-            (-0.0406),
-            v2_77,
-            Self::fma(
-                (-0.0203),
-                v2_179,
-                Self::fma(
-                    0.0024931445,
-                    v2_56,
-                    Self::fma(
-                        0.0203,
-                        v2_61,
-                        Self::fma(
-                            (-0.0024931445),
-                            v2_73,
-                            -v2_60 + v2_193 + v2_194 + v2_66,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_196 = v2_s1 * v2_195;
-        let v2_197 = v2_192 + v2_196;
-        let v2_198 = v2_c1 * v2_197;
-        let v2_199 = Self::fma(0.8636, v2_189, v2_183 + v2_198);
-        let v2_200 = Self::fma(
-            (-0.01842839075),
-            v2_c3,
-            Self::fma(
-                0.0203,
-                v2_116,
-                Self::fma((-0.15005), v2_50, Self::fma(0.15005, v2_49, v2_118 - v2_119)),
-            ),
-        );
-        let v2_201 = v2_200 * v2_c1;
-        let v2_202 = Self::fma(
-            (-0.0203),
-            v2_113,
-            Self::fma(
-                0.15005,
-                v2_15,
-                Self::fma(
-                    0.01842839075,
-                    v2_s3,
-                    Self::fma(0.15005, v2_12, v2_108 + v2_111),
-                ),
-            ),
-        );
-        let v2_203 = v2_202 * v2_s1;
-        let v2_204 = v2_201 + v2_203;
-        let v2_205 = -v2_125 - v2_128;
-        let v2_206 = v2_205 * v2_s1;
-        let v2_207 = v2_206 + v2_134;
-        let v2_208 = -v2_137 - v2_139;
-        let v2_209 = v2_s1 * v2_208;
-        let v2_210 = v2_209 + v2_145;
-        let v2_211 = -v2_150 - v2_155;
-        let v2_212 = v2_211 * v2_s1;
-        let v2_213 = v2_212 + v2_161;
-        let v2_214 = Self::fma(0.00004, v2_168, (-0.00004) * v2_167);
-        let v2_215 = v2_s1 * v2_214;
-        let v2_216 = v2_166 + v2_215;
-        let v2_217 = Self::fma(
-            (-0.8636),
-            v2_15,
-            Self::fma(
-                (-0.106063034),
-                v2_s3,
-                Self::fma((-0.8636), v2_12, Self::fma(0.0406, v2_190, 0.0406 * v2_17)),
-            ),
-        );
-        let v2_218 = v2_126 * v2_s3;
-        let v2_219 = Self::fma((-0.4318), v2_15, (-0.4318) * v2_218);
-        let v2_220 = 0.001243584 * v2_s6 * v2_c3 * v2_s8;
-        let v2_221 = v2_s6 * v2_s3;
-        let v2_222 = v2_c6 * v2_c8 * v2_c3;
-        let v2_223 = Self::fma((-0.001243584), v2_222, 0.001243584 * v2_221);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v2_199;
-            m[(0, 1)] = v2_204;
-            m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v2_207;
-            m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v2_210;
-            m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v2_213;
-            m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v2_216;
-            m[(5, 0)] = m[(0, 5)];
-            m[(1, 1)] = v2_217;
-            m[(1, 2)] = v2_219;
-            m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v2_220;
-            m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v2_223;
-            m[(4, 1)] = m[(1, 4)];
-            m
-        }
-    }
-    /// ∂B/∂q_4, the derivative of the inertia matrix in joint 4.
-    ///
-    /// Operations: 165 multiplications, 74 additions, 5 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq3(
-        &self,
-        q: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v3_s1, v3_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v3_s3, v3_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v3_s6, v3_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v3_s8, v3_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let v3_10 = v3_s6 * v3_c8;
-        let v3_18 = v3_c6 * v3_s6;
-        let (v3_s19, v3_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v3_21 = v3_c19 * v3_c19;
-        let v3_23 = v3_s19 * v3_s19;
-        let v3_24 = Self::fma(0.00024216, v3_23, Self::fma(0.00024216, v3_21, 0.0003));
-        let v3_25 = v3_24 * v3_c6 * v3_s6;
-        let v3_26 = Self::fma((-0.00034), v3_18, v3_25);
-        let v3_27 = v3_26 * v3_c8;
-        let v3_37 = v3_s6 * v3_s6;
-        let v3_38 = v3_24 * v3_c6 * v3_c6;
-        let v3_39 = Self::fma(0.00034, v3_37, v3_38 + 0.00209602);
-        let v3_40 = v3_39 * v3_c8 * v3_c8;
-        let v3_41 = Self::fma(
-            0.00024216,
-            v3_23,
-            Self::fma(0.00024216, v3_21, 0.00249602),
-        );
-        let v3_43 = v3_41 * v3_s8 * v3_s8;
-        let v3_62 = v3_s6 * v3_s8;
-        let v3_105 = v3_c8 * v3_41 * v3_s8;
-        let v3_106 = v3_39 * v3_c8 * v3_s8;
-        let v3_109 = v3_26 * v3_s8;
-        let v3_136 = Self::fma(0.001243584, v3_s6, Self::fma((-0.00034), v3_18, v3_25));
-        let v3_147 = v3_c6 * v3_s8;
-        let v3_148 = v3_c6 * v3_c8;
-        let v3_151 = Self::fma(0.00024216, v3_23, Self::fma(0.00024216, v3_21, 0.0004));
-        let v3_152 = Self::fma((-0.001243584), v3_c6, -v3_151);
-        let v3_153 = v3_152 * v3_s8;
-        let v3_163 = v3_s6 * v3_c8 * v3_c3;
-        let v3_168 = v3_s6 * v3_c8 * v3_s3;
-        let v3_224 = v3_c1 * v3_s6 * v3_c3 * v3_s8;
-        let v3_225 = v3_s6 * v3_s1 * v3_s3 * v3_s8;
-        let v3_226 = Self::fma((-0.00288), v3_225, 0.00288 * v3_224);
-        let v3_227 = v3_226 * v3_c1;
-        let v3_228 = Self::fma((-2.0), v3_106, 2.0 * v3_105);
-        let v3_229 = v3_228 * v3_c3;
-        let v3_230 = Self::fma((-0.001243584), v3_62, -v3_109);
-        let v3_231 = v3_230 * v3_s3;
-        let v3_232 = v3_229 - v3_231;
-        let v3_233 = v3_232 * v3_s3;
-        let v3_234 = v3_s6 * v3_s3 * v3_c3 * v3_s8;
-        let v3_235 = v3_230 * v3_c3 * v3_c3;
-        let v3_236 = Self::fma((-0.000116928), v3_234, v3_233 + v3_235);
-        let v3_237 = v3_236 * v3_s1;
-        let v3_238 = v3_s6 * v3_c3 * v3_c3 * v3_s8;
-        let v3_239 = v3_230 * v3_c3;
-        let v3_240 = v3_228 * v3_s3;
-        let v3_241 = v3_239 + v3_240;
-        let v3_242 = v3_241 * v3_s3;
-        let v3_243 = v3_230 * v3_s3 * v3_c3;
-        let v3_244 = Self::fma(
-            0.000864288,
-            v3_10,
-            Self::fma(0.000116928, v3_238, v3_242 + v3_243),
-        );
-        let v3_245 = v3_244 * v3_c1;
-        let v3_246 = v3_237 + v3_245;
-        let v3_247 = v3_246 * v3_c1;
-        let v3_248 = v3_230 * v3_s3 * v3_s3;
-        let v3_249 = v3_241 * v3_c3;
-        let v3_250 = Self::fma((-0.000116928), v3_234, -v3_248 + v3_249);
-        let v3_251 = v3_250 * v3_c1;
-        let v3_252 = v3_s6 * v3_s3 * v3_s3 * v3_s8;
-        let v3_253 = v3_232 * v3_c3;
-        let v3_254 = Self::fma(
-            0.000864288,
-            v3_10,
-            Self::fma(0.000116928, v3_252, -v3_243 + v3_253),
-        );
-        let v3_255 = v3_254 * v3_s1;
-        let v3_256 = v3_251 + v3_255;
-        let v3_257 = v3_s1 * v3_256;
-        let v3_258 = Self::fma(0.8636, v3_227, v3_247 + v3_257);
-        let v3_259 = v3_s6 * v3_s3 * v3_s8;
-        let v3_260 = v3_c8 * v3_c8 * v3_41;
-        let v3_261 = v3_39 * v3_s8 * v3_s8;
-        let v3_262 = v3_40 - v3_260 + v3_43 - v3_261;
-        let v3_263 = v3_262 * v3_s3;
-        let v3_264 = Self::fma(0.001243584, v3_10, v3_27);
-        let v3_265 = v3_264 * v3_c3;
-        let v3_266 = Self::fma(
-            (-0.000432144),
-            v3_259,
-            Self::fma((-0.000058464), v3_168, -v3_263 - v3_265),
-        );
-        let v3_267 = v3_266 * v3_c1;
-        let v3_268 = v3_s6 * v3_c3 * v3_s8;
-        let v3_269 = v3_264 * v3_s3;
-        let v3_270 = v3_262 * v3_c3;
-        let v3_271 = Self::fma(
-            (-0.001243584),
-            v3_10,
-            Self::fma(
-                (-0.000432144),
-                v3_268,
-                Self::fma((-0.000058464), v3_163, v3_269 - v3_270),
-            ),
-        );
-        let v3_272 = v3_271 * v3_s1;
-        let v3_273 = v3_267 + v3_272;
-        let v3_274 = Self::fma((-0.001243584), v3_10, -v3_27);
-        let v3_275 = v3_s3 * v3_274;
-        let v3_276 = Self::fma(
-            (-0.000058464),
-            v3_10,
-            Self::fma((-0.000432144), v3_62, -v3_40 + v3_260 - v3_43 + v3_261),
-        );
-        let v3_277 = v3_276 * v3_c3;
-        let v3_278 = -v3_275 + v3_277;
-        let v3_279 = v3_s1 * v3_278;
-        let v3_280 = v3_276 * v3_s3;
-        let v3_281 = v3_274 * v3_c3;
-        let v3_282 = v3_280 + v3_281;
-        let v3_283 = v3_c1 * v3_282;
-        let v3_284 = v3_279 + v3_283;
-        let v3_285 = v3_s3 * v3_136 * v3_s8;
-        let v3_286 = Self::fma(0.000432144, v3_10, 0.000058464 * v3_62);
-        let v3_287 = v3_286 * v3_c3;
-        let v3_288 = Self::fma(0.001243584, v3_62, -v3_285 + v3_287);
-        let v3_289 = v3_c1 * v3_288;
-        let v3_290 = v3_286 * v3_s3;
-        let v3_291 = v3_136 * v3_c3 * v3_s8;
-        let v3_292 = -v3_290 - v3_291;
-        let v3_293 = v3_292 * v3_s1;
-        let v3_294 = v3_289 + v3_293;
-        let v3_295 = Self::fma((-0.000058464), v3_148, 0.000432144 * v3_147);
-        let v3_296 = v3_295 * v3_s3;
-        let v3_297 = v3_152 * v3_c8 * v3_c3;
-        let v3_298 = -v3_296 - v3_297;
-        let v3_299 = v3_298 * v3_s1;
-        let v3_300 = v3_152 * v3_c8 * v3_s3;
-        let v3_301 = v3_295 * v3_c3;
-        let v3_302 = Self::fma((-0.001243584), v3_148, -v3_300 + v3_301);
-        let v3_303 = v3_302 * v3_c1;
-        let v3_304 = v3_299 + v3_303;
-        let v3_305 = v3_c1 * v3_s6 * v3_s3 * v3_s8;
-        let v3_306 = v3_s6 * v3_s1 * v3_c3 * v3_s8;
-        let v3_307 = Self::fma(0.00004, v3_306, 0.00004 * v3_305);
-        let v3_308 = Self::fma(
-            2.0,
-            v3_106,
-            Self::fma(
-                (-2.0),
-                v3_105,
-                Self::fma(
-                    0.000116928,
-                    v3_252,
-                    Self::fma(0.000116928, v3_238, 0.002487168 * v3_268),
-                ),
-            ),
-        );
-        let v3_309 = Self::fma(
-            2.0,
-            v3_106,
-            Self::fma(
-                0.000116928,
-                v3_62,
-                Self::fma((-2.0), v3_105, 0.001243584 * v3_268),
-            ),
-        );
-        let v3_310 = v3_c8 * v3_136;
-        let v3_311 = Self::fma(0.001243584, v3_168, -v3_310);
-        let v3_312 = v3_c6 * v3_s3 * v3_s8;
-        let v3_313 = Self::fma(0.001243584, v3_312, v3_153);
-        let v3_314 = 0.00004 * v3_s6 * v3_c8;
-        let v3_315 = Self::fma(
-            2.0,
-            v3_106,
-            Self::fma(0.000116928, v3_62, (-2.0) * v3_105),
-        );
-        let v3_316 = -(v3_c8 * v3_136);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v3_258;
-            m[(0, 1)] = v3_273;
-            m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v3_284;
-            m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v3_294;
-            m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v3_304;
-            m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v3_307;
-            m[(5, 0)] = m[(0, 5)];
-            m[(1, 1)] = v3_308;
-            m[(1, 2)] = v3_309;
-            m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v3_311;
-            m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v3_313;
-            m[(4, 1)] = m[(1, 4)];
-            m[(1, 5)] = v3_314;
-            m[(5, 1)] = m[(1, 5)];
-            m[(2, 2)] = v3_315;
-            m[(2, 3)] = v3_316;
-            m[(3, 2)] = m[(2, 3)];
-            m[(2, 4)] = v3_153;
-            m[(4, 2)] = m[(2, 4)];
-            m[(2, 5)] = v3_314;
-            m[(5, 2)] = m[(2, 5)];
-            m
-        }
-    }
-    /// ∂B/∂q_5, the derivative of the inertia matrix in joint 5.
-    ///
-    /// Operations: 170 multiplications, 86 additions, 5 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq4(
-        &self,
-        q: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v4_s1, v4_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v4_s3, v4_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v4_s6, v4_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v4_s8, v4_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let v4_10 = v4_s6 * v4_c8;
-        let v4_18 = v4_c6 * v4_s6;
-        let (v4_s19, v4_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v4_21 = v4_c19 * v4_c19;
-        let v4_23 = v4_s19 * v4_s19;
-        let v4_24 = Self::fma(0.00024216, v4_23, Self::fma(0.00024216, v4_21, 0.0003));
-        let v4_25 = v4_24 * v4_c6 * v4_s6;
-        let v4_30 = v4_c6 * v4_c6;
-        let v4_31 = v4_24 * v4_s6 * v4_s6;
-        let v4_37 = v4_s6 * v4_s6;
-        let v4_38 = v4_24 * v4_c6 * v4_c6;
-        let v4_62 = v4_s6 * v4_s8;
-        let v4_147 = v4_c6 * v4_s8;
-        let v4_148 = v4_c6 * v4_c8;
-        let v4_167 = v4_c6 * v4_c3;
-        let v4_168 = v4_s6 * v4_c8 * v4_s3;
-        let v4_221 = v4_s6 * v4_s3;
-        let v4_222 = v4_c6 * v4_c8 * v4_c3;
-        let v4_286 = Self::fma(0.000432144, v4_10, 0.000058464 * v4_62);
-        let v4_287 = v4_286 * v4_c3;
-        let v4_290 = v4_286 * v4_s3;
-        let v4_312 = v4_c6 * v4_s3 * v4_s8;
-        let v4_317 = v4_c6 * v4_c8 * v4_s3;
-        let v4_318 = v4_s6 * v4_c3;
-        let v4_319 = Self::fma((-0.00288), v4_318, (-0.00288) * v4_317);
-        let v4_320 = v4_319 * v4_s1;
-        let v4_321 = Self::fma((-0.00288), v4_222, 0.00288 * v4_221);
-        let v4_322 = v4_c1 * v4_321;
-        let v4_323 = -v4_320 + v4_322;
-        let v4_324 = v4_323 * v4_c1;
-        let v4_325 = v4_321 * v4_c3;
-        let v4_326 = Self::fma(2.0, v4_25, (-0.00068) * v4_18);
-        let v4_327 = v4_326 * v4_c3;
-        let v4_328 = Self::fma(
-            (-0.00034),
-            v4_30,
-            Self::fma(0.00034, v4_37, -v4_31 + v4_38),
-        );
-        let v4_329 = v4_c8 * v4_328;
-        let v4_330 = Self::fma(0.001243584, v4_148, v4_329);
-        let v4_331 = v4_330 * v4_s3;
-        let v4_332 = v4_327 + v4_331;
-        let v4_333 = v4_332 * v4_c3;
-        let v4_334 = v4_330 * v4_c3;
-        let v4_335 = Self::fma((-2.0), v4_25, 0.00068 * v4_18);
-        let v4_336 = v4_335 * v4_c8 * v4_c8;
-        let v4_337 = Self::fma((-0.002487168), v4_s6, v4_336);
-        let v4_338 = v4_337 * v4_s3;
-        let v4_339 = v4_334 + v4_338;
-        let v4_340 = v4_339 * v4_s3;
-        let v4_341 = Self::fma(
-            0.000864288,
-            v4_147,
-            Self::fma(0.0406, v4_325, v4_333 + v4_340),
-        );
-        let v4_342 = v4_c1 * v4_341;
-        let v4_343 = v4_337 * v4_c3;
-        let v4_344 = v4_343 - v4_331;
-        let v4_345 = v4_344 * v4_s3;
-        let v4_346 = v4_s3 * v4_321;
-        let v4_347 = v4_319 * v4_c3;
-        let v4_348 = v4_326 * v4_s3;
-        let v4_349 = -v4_348 + v4_334;
-        let v4_350 = v4_349 * v4_c3;
-        let v4_351 = Self::fma(
-            (-0.0203),
-            v4_347,
-            Self::fma((-0.0203), v4_346, v4_345 + v4_350),
-        );
-        let v4_352 = v4_s1 * v4_351;
-        let v4_353 = v4_342 + v4_352;
-        let v4_354 = v4_353 * v4_c1;
-        let v4_355 = v4_349 * v4_s3;
-        let v4_356 = v4_319 * v4_s3;
-        let v4_357 = v4_344 * v4_c3;
-        let v4_358 = Self::fma(
-            0.000864288,
-            v4_147,
-            Self::fma(0.0406, v4_356, -v4_355 + v4_357),
-        );
-        let v4_359 = v4_358 * v4_s1;
-        let v4_360 = v4_339 * v4_c3;
-        let v4_361 = v4_332 * v4_s3;
-        let v4_362 = Self::fma(
-            (-0.0203),
-            v4_347,
-            Self::fma((-0.0203), v4_346, v4_360 - v4_361),
-        );
-        let v4_363 = v4_c1 * v4_362;
-        let v4_364 = v4_359 + v4_363;
-        let v4_365 = v4_364 * v4_s1;
-        let v4_366 = Self::fma(0.8636, v4_324, v4_354 + v4_365);
-        let v4_367 = v4_c6 * v4_c3 * v4_s8;
-        let v4_368 = v4_328 * v4_s8;
-        let v4_369 = Self::fma(0.001243584, v4_147, v4_368);
-        let v4_370 = v4_369 * v4_s3;
-        let v4_371 = v4_335 * v4_c8 * v4_c3 * v4_s8;
-        let v4_372 = Self::fma(
-            0.000432144,
-            v4_222,
-            Self::fma(
-                (-0.000432144),
-                v4_221,
-                Self::fma(
-                    (-0.001243584),
-                    v4_147,
-                    Self::fma((-0.000058464), v4_367, v4_370 - v4_371),
-                ),
-            ),
-        );
-        let v4_373 = v4_372 * v4_s1;
-        let v4_374 = v4_369 * v4_c3;
-        let v4_375 = v4_335 * v4_c8 * v4_s3 * v4_s8;
-        let v4_376 = Self::fma(
-            (-0.000058464),
-            v4_312,
-            Self::fma(
-                0.000432144,
-                v4_318,
-                Self::fma(0.000432144, v4_317, -v4_374 - v4_375),
-            ),
-        );
-        let v4_377 = v4_c1 * v4_376;
-        let v4_378 = v4_373 + v4_377;
-        let v4_379 = Self::fma(
-            0.000432144,
-            v4_s6,
-            Self::fma((-0.001243584), v4_147, -v4_368),
-        );
-        let v4_380 = v4_s3 * v4_379;
-        let v4_381 = v4_335 * v4_c8 * v4_s8;
-        let v4_382 = Self::fma(
-            0.000432144,
-            v4_148,
-            Self::fma((-0.000058464), v4_147, -v4_381),
-        );
-        let v4_383 = v4_382 * v4_c3;
-        let v4_384 = -v4_380 + v4_383;
-        let v4_385 = v4_384 * v4_s1;
-        let v4_386 = v4_c3 * v4_379;
-        let v4_387 = v4_382 * v4_s3;
-        let v4_388 = v4_386 + v4_387;
-        let v4_389 = v4_388 * v4_c1;
-        let v4_390 = v4_385 + v4_389;
-        let v4_391 = Self::fma(
-            0.001243584,
-            v4_c6,
-            Self::fma((-0.00034), v4_30, Self::fma(0.00034, v4_37, -v4_31 + v4_38)),
-        );
-        let v4_392 = v4_391 * v4_c8 * v4_s3;
-        let v4_393 = Self::fma(
-            2.0,
-            v4_25,
-            Self::fma(
-                (-0.000058464),
-                v4_148,
-                Self::fma((-0.00068), v4_18, 0.000432144 * v4_147),
-            ),
-        );
-        let v4_394 = v4_393 * v4_c3;
-        let v4_395 = Self::fma((-0.001243584), v4_148, v4_392 + v4_394);
-        let v4_396 = v4_395 * v4_c1;
-        let v4_397 = v4_391 * v4_c8 * v4_c3;
-        let v4_398 = v4_393 * v4_s3;
-        let v4_399 = v4_397 - v4_398;
-        let v4_400 = v4_399 * v4_s1;
-        let v4_401 = v4_396 + v4_400;
-        let v4_402 = Self::fma((-0.001243584), v4_62, 0.000432144 * v4_c6);
-        let v4_403 = v4_402 * v4_s3;
-        let v4_404 = Self::fma(0.001243584, v4_62, v4_403 + v4_287);
-        let v4_405 = v4_c1 * v4_404;
-        let v4_406 = v4_402 * v4_c3;
-        let v4_407 = -v4_290 + v4_406;
-        let v4_408 = v4_407 * v4_s1;
-        let v4_409 = v4_405 + v4_408;
-        let v4_410 = Self::fma((-0.00004), v4_318, (-0.00004) * v4_317);
-        let v4_411 = v4_410 * v4_c1;
-        let v4_412 = Self::fma((-0.00004), v4_222, 0.00004 * v4_221);
-        let v4_413 = v4_s1 * v4_412;
-        let v4_414 = v4_411 + v4_413;
-        let v4_415 = v4_335 * v4_s8 * v4_s8;
-        let v4_416 = Self::fma(
-            (-0.002487168),
-            v4_222,
-            Self::fma(
-                0.002487168,
-                v4_221,
-                Self::fma(
-                    (-0.002487168),
-                    v4_s6,
-                    Self::fma(0.0406, v4_356, Self::fma(0.0406, v4_325, v4_415)),
-                ),
-            ),
-        );
-        let v4_417 = Self::fma(
-            (-0.001243584),
-            v4_222,
-            Self::fma(
-                0.001243584,
-                v4_221,
-                Self::fma(
-                    (-0.000116928),
-                    v4_148,
-                    Self::fma((-0.002487168), v4_s6, v4_415),
-                ),
-            ),
-        );
-        let v4_418 = v4_391 * v4_s8;
-        let v4_419 = Self::fma(0.001243584, v4_312, -v4_418);
-        let v4_420 = Self::fma(
-            (-0.001243584),
-            v4_10,
-            Self::fma(
-                0.001243584,
-                v4_168,
-                Self::fma((-0.000058464), v4_c6, (-0.001243584) * v4_167),
-            ),
-        );
-        let v4_421 = 0.00004 * v4_c6 * v4_s8;
-        let v4_422 = Self::fma(
-            (-0.000116928),
-            v4_148,
-            Self::fma((-0.002487168), v4_s6, v4_415),
-        );
-        let v4_423 = -(v4_391 * v4_s8);
-        let v4_424 = Self::fma((-0.001243584), v4_10, (-0.000058464) * v4_c6);
-        let v4_425 = -(0.00004 * v4_s6);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v4_366;
-            m[(0, 1)] = v4_378;
-            m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v4_390;
-            m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v4_401;
-            m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v4_409;
-            m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v4_414;
-            m[(5, 0)] = m[(0, 5)];
-            m[(1, 1)] = v4_416;
-            m[(1, 2)] = v4_417;
-            m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v4_419;
-            m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v4_420;
-            m[(4, 1)] = m[(1, 4)];
-            m[(1, 5)] = v4_421;
-            m[(5, 1)] = m[(1, 5)];
-            m[(2, 2)] = v4_422;
-            m[(2, 3)] = v4_423;
-            m[(3, 2)] = m[(2, 3)];
-            m[(2, 4)] = v4_424;
-            m[(4, 2)] = m[(2, 4)];
-            m[(2, 5)] = v4_421;
-            m[(5, 2)] = m[(2, 5)];
-            m[(3, 3)] = v4_326;
-            m[(3, 5)] = v4_425;
-            m[(5, 3)] = m[(3, 5)];
-            m
-        }
-    }
-    /// ∂B/∂q_6, the derivative of the inertia matrix in joint 6.
-    ///
-    /// Operations: 0 multiplications, 0 additions, 0 trigonometric calls.
-    #[allow(unused_variables)]
-    fn mass_matrix_dq5(
-        &self,
-        q: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m
-        }
-    }
     /// The inertia matrix B(q), 6 × 6, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
@@ -1067,296 +24,296 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v6_s1, v6_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v6_s3, v6_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v6_s6, v6_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v6_s8, v6_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let v6_10 = v6_s6 * v6_c8;
-        let v6_11 = Self::fma((-0.00288), v6_10, (-0.09744));
-        let v6_12 = v6_s3 * v6_11;
-        let v6_14 = Self::fma(0.00288, v6_c6, 0.89133);
-        let v6_15 = v6_14 * v6_c3;
-        let v6_16 = v6_12 + v6_15;
-        let v6_17 = v6_c3 * v6_16;
-        let v6_18 = v6_c6 * v6_s6;
-        let (v6_s19, v6_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v6_21 = v6_c19 * v6_c19;
-        let v6_23 = v6_s19 * v6_s19;
-        let v6_24 = Self::fma(0.00024216, v6_23, Self::fma(0.00024216, v6_21, 0.0003));
-        let v6_25 = v6_24 * v6_c6 * v6_s6;
-        let v6_26 = Self::fma((-0.00034), v6_18, v6_25);
-        let v6_27 = v6_26 * v6_c8;
-        let v6_28 = Self::fma(0.001243584, v6_10, v6_27 + 0.0068208);
-        let v6_29 = v6_28 * v6_s3;
-        let v6_30 = v6_c6 * v6_c6;
-        let v6_31 = v6_24 * v6_s6 * v6_s6;
-        let v6_32 = Self::fma(0.00034, v6_30, v6_31 + 0.01673232);
-        let v6_33 = v6_32 * v6_c3;
-        let v6_34 = v6_29 + v6_33;
-        let v6_35 = v6_34 * v6_s3;
-        let v6_36 = Self::fma(0.00288, v6_c6, 0.01558);
-        let v6_37 = v6_s6 * v6_s6;
-        let v6_38 = v6_24 * v6_c6 * v6_c6;
-        let v6_39 = Self::fma(0.00034, v6_37, v6_38 + 0.00209602);
-        let v6_40 = v6_39 * v6_c8 * v6_c8;
-        let v6_41 = Self::fma(
+        let (v0_s0, v0_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v0_s2, v0_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v0_s4, v0_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let v0_6 = v0_c0 * v0_c2 * v0_s4;
+        let v0_9 = v0_s0 * v0_c4;
+        let v0_10 = Self::fma((-0.00288), v0_9, (-0.00288) * v0_6);
+        let (v0_s11, v0_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v0_22 = v0_c0 * v0_s0;
+        let (v0_s23, v0_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v0_25 = v0_c23 * v0_c23;
+        let v0_27 = v0_s23 * v0_s23;
+        let v0_28 = Self::fma(0.00024216, v0_27, Self::fma(0.00024216, v0_25, 0.0003));
+        let v0_29 = v0_28 * v0_c0 * v0_s0;
+        let v0_32 = v0_c0 * v0_c2;
+        let v0_33 = v0_s0 * v0_s0;
+        let v0_34 = v0_c0 * v0_c0;
+        let v0_35 = v0_28 * v0_s0 * v0_s0;
+        let v0_36 = v0_28 * v0_c0 * v0_c0;
+        let v0_51 = v0_c0 * v0_s2;
+        let v0_80 = v0_s0 * v0_c2;
+        let v0_81 = Self::fma((-0.00288), v0_80, (-0.09744));
+        let v0_82 = v0_s4 * v0_81;
+        let v0_83 = Self::fma(0.00288, v0_c0, 0.89133);
+        let v0_84 = v0_83 * v0_c4;
+        let v0_85 = v0_82 + v0_84;
+        let v0_86 = v0_c4 * v0_85;
+        let v0_87 = Self::fma(0.00288, v0_c0, 0.01558);
+        let v0_88 = Self::fma(0.00034, v0_33, v0_36 + 0.00209602);
+        let v0_89 = v0_88 * v0_c2 * v0_c2;
+        let v0_90 = Self::fma(
             0.00024216,
-            v6_23,
-            Self::fma(0.00024216, v6_21, 0.00249602),
+            v0_27,
+            Self::fma(0.00024216, v0_25, 0.00249602),
         );
-        let v6_43 = v6_41 * v6_s8 * v6_s8;
-        let v6_44 = Self::fma(0.8636, v6_36, v6_40 + v6_43 + 0.323538338);
-        let v6_45 = v6_44 * v6_s3;
-        let v6_46 = v6_28 * v6_c3;
-        let v6_47 = v6_45 + v6_46;
-        let v6_48 = v6_47 * v6_c3;
-        let v6_49 = v6_14 * v6_s3;
-        let v6_50 = v6_11 * v6_c3;
-        let v6_51 = -v6_49 + v6_50;
-        let v6_52 = v6_s3 * v6_51;
-        let v6_53 = v6_s3 * v6_c3;
-        let v6_54 = Self::fma(
+        let v0_91 = v0_90 * v0_s2 * v0_s2;
+        let v0_92 = Self::fma(0.8636, v0_87, v0_89 + v0_91 + 0.323538338);
+        let v0_93 = v0_92 * v0_s4;
+        let v0_94 = Self::fma((-0.00034), v0_22, v0_29);
+        let v0_95 = v0_94 * v0_c2;
+        let v0_96 = Self::fma(0.001243584, v0_80, v0_95 + 0.0068208);
+        let v0_97 = v0_96 * v0_c4;
+        let v0_100 = v0_92 * v0_c4;
+        let v0_101 = v0_96 * v0_s4;
+        let v0_102 = v0_100 - v0_101;
+        let v0_103 = v0_102 * v0_s4;
+        let v0_104 = v0_83 * v0_s4;
+        let v0_105 = v0_81 * v0_c4;
+        let v0_106 = -v0_104 + v0_105;
+        let v0_107 = v0_s4 * v0_106;
+        let v0_108 = Self::fma(0.00034, v0_34, v0_35 + 0.01673232);
+        let v0_109 = v0_108 * v0_c4;
+        let v0_112 = v0_s4 * v0_c4;
+        let v0_113 = v0_108 * v0_s4;
+        let v0_114 = -v0_113 + v0_97;
+        let v0_115 = v0_114 * v0_c4;
+        let v0_118 = v0_c4 * v0_c4;
+        let v0_119 = v0_114 * v0_s4;
+        let v0_120 = v0_s4 * v0_85;
+        let v0_121 = v0_s4 * v0_s4;
+        let v0_122 = v0_93 + v0_97;
+        let v0_123 = v0_122 * v0_s4;
+        let v0_124 = v0_101 + v0_109;
+        let v0_125 = v0_124 * v0_c4;
+        let v0_128 = v0_102 * v0_c4;
+        let v0_129 = v0_106 * v0_c4;
+        let v0_140 = v0_124 * v0_s4;
+        let v0_141 = v0_122 * v0_c4;
+        let v0_154 = Self::fma(
             (-0.0024931445),
-            v6_53,
+            v0_112,
             Self::fma(
                 (-0.0203),
-                v6_52,
-                Self::fma((-0.0203), v6_17, -v6_35 + v6_48 + 0.03798072),
+                v0_107,
+                Self::fma((-0.0203), v0_86, -v0_140 + v0_141 + 0.03798072),
             ),
         );
-        let v6_55 = v6_c1 * v6_54;
-        let v6_56 = v6_s3 * v6_s3;
-        let v6_57 = Self::fma(0.00041209, v6_56, 0.0225150025);
-        let v6_58 = v6_32 * v6_s3;
-        let v6_59 = -v6_58 + v6_46;
-        let v6_60 = v6_59 * v6_s3;
-        let v6_61 = v6_s3 * v6_16;
-        let v6_62 = v6_s6 * v6_s8;
-        let v6_63 = Self::fma((-0.00288), v6_62, (-0.06768));
-        let v6_64 = v6_44 * v6_c3;
-        let v6_65 = v6_64 - v6_29;
-        let v6_66 = v6_65 * v6_c3;
-        let v6_67 = Self::fma(
+        let v0_155 = v0_c11 * v0_154;
+        let v0_156 = Self::fma(0.00041209, v0_121, 0.0225150025);
+        let v0_157 = v0_s0 * v0_s2;
+        let v0_158 = Self::fma((-0.00288), v0_157, (-0.06768));
+        let v0_159 = Self::fma(
             (-0.3001),
-            v6_63,
-            Self::fma(0.0406, v6_61, Self::fma(6.05, v6_57, -v6_60 + v6_66 + 1.03118515)),
+            v0_158,
+            Self::fma(
+                0.0406,
+                v0_120,
+                Self::fma(6.05, v0_156, -v0_119 + v0_128 + 1.03118515),
+            ),
         );
-        let v6_69 = v6_67 * v6_s1;
-        let v6_70 = v6_55 + v6_69;
-        let v6_73 = v6_c3 * v6_c3;
-        let v6_74 = Self::fma(0.00041209, v6_73, 0.0225150025);
-        let v6_75 = v6_47 * v6_s3;
-        let v6_76 = v6_34 * v6_c3;
-        let v6_77 = v6_51 * v6_c3;
-        let v6_78 = Self::fma(
+        let v0_160 = v0_159 * v0_s11;
+        let v0_161 = v0_155 + v0_160;
+        let v0_164 = Self::fma(0.00041209, v0_118, 0.0225150025);
+        let v0_165 = Self::fma(
             0.0406,
-            v6_77,
+            v0_129,
             Self::fma(
                 6.05,
-                v6_74,
-                Self::fma((-0.3001), v6_63, v6_75 + v6_76 + 3.727456406),
+                v0_164,
+                Self::fma((-0.3001), v0_158, v0_123 + v0_125 + 3.727456406),
             ),
         );
-        let v6_79 = v6_c1 * v6_78;
-        let v6_80 = v6_65 * v6_s3;
-        let v6_81 = v6_59 * v6_c3;
-        let v6_82 = Self::fma(
+        let v0_166 = v0_c11 * v0_165;
+        let v0_167 = Self::fma(
             (-0.0024931445),
-            v6_53,
+            v0_112,
             Self::fma(
                 (-0.0203),
-                v6_52,
-                Self::fma((-0.0203), v6_17, v6_80 + v6_81 + 0.03798072),
+                v0_107,
+                Self::fma((-0.0203), v0_86, v0_103 + v0_115 + 0.03798072),
             ),
         );
-        let v6_83 = v6_s1 * v6_82;
-        let v6_84 = v6_79 + v6_83;
-        let v6_94 = Self::fma(0.122815, v6_c3, -v6_49 + v6_50 + (-6.33012));
-        let v6_96 = Self::fma(0.122815, v6_s3, v6_12 + v6_15 + 0.1044);
-        let v6_100 = v6_c1 * v6_94;
-        let v6_101 = v6_96 * v6_s1;
-        let v6_102 = v6_100 - v6_101;
-        let v6_105 = v6_c8 * v6_41 * v6_s8;
-        let v6_106 = v6_39 * v6_c8 * v6_s8;
-        let v6_107 = -v6_105 + v6_106 + (-0.001373904);
-        let v6_108 = v6_107 * v6_s3;
-        let v6_109 = v6_26 * v6_s8;
-        let v6_110 = Self::fma(0.001243584, v6_62, v6_109 + 0.0047376);
-        let v6_111 = v6_110 * v6_c3;
-        let v6_112 = v6_108 + v6_111;
-        let v6_113 = v6_63 * v6_s3;
-        let v6_114 = Self::fma(
+        let v0_168 = v0_s11 * v0_167;
+        let v0_169 = v0_166 + v0_168;
+        let v0_179 = Self::fma(0.122815, v0_c4, -v0_104 + v0_105 + (-6.33012));
+        let v0_181 = Self::fma(0.122815, v0_s4, v0_82 + v0_84 + 0.1044);
+        let v0_185 = v0_c11 * v0_179;
+        let v0_186 = v0_181 * v0_s11;
+        let v0_187 = v0_185 - v0_186;
+        let v0_196 = v0_c2 * v0_90 * v0_s2;
+        let v0_197 = v0_88 * v0_c2 * v0_s2;
+        let v0_200 = v0_94 * v0_s2;
+        let v0_234 = v0_s0 * v0_c2 * v0_c4;
+        let v0_235 = v0_c0 * v0_s4;
+        let v0_236 = Self::fma((-0.00004), v0_235, (-0.00004) * v0_234);
+        let v0_238 = v0_c0 * v0_c4;
+        let v0_239 = v0_s0 * v0_c2 * v0_s4;
+        let v0_240 = Self::fma((-0.00004), v0_239, 0.00004 * v0_238);
+        let v0_258 = Self::fma((-0.000432144), v0_32, (-0.000058464) * v0_51);
+        let v0_259 = v0_258 * v0_c4;
+        let v0_260 = Self::fma(0.00024216, v0_27, Self::fma(0.00024216, v0_25, 0.0004));
+        let v0_261 = Self::fma((-0.001243584), v0_c0, -v0_260);
+        let v0_262 = v0_261 * v0_s2;
+        let v0_263 = Self::fma(0.000432144, v0_s0, -v0_262);
+        let v0_264 = v0_263 * v0_s4;
+        let v0_265 = Self::fma((-0.001243584), v0_51, v0_259 + v0_264);
+        let v0_267 = v0_258 * v0_s4;
+        let v0_268 = v0_263 * v0_c4;
+        let v0_269 = -v0_267 + v0_268;
+        let v0_275 = v0_s0 * v0_s4 * v0_s2;
+        let v0_276 = v0_c2 * v0_c2 * v0_90;
+        let v0_277 = v0_88 * v0_s2 * v0_s2;
+        let v0_291 = -v0_196 + v0_197 + (-0.001373904);
+        let v0_292 = v0_291 * v0_s4;
+        let v0_293 = Self::fma(0.001243584, v0_157, v0_200 + 0.0047376);
+        let v0_294 = v0_293 * v0_c4;
+        let v0_295 = v0_292 + v0_294;
+        let v0_296 = v0_158 * v0_s4;
+        let v0_297 = Self::fma(
             (-0.15005),
-            v6_16,
+            v0_85,
             Self::fma(
                 0.0203,
-                v6_113,
-                Self::fma((-0.01842839075), v6_s3, -v6_112 + (-0.023751)),
+                v0_296,
+                Self::fma((-0.01842839075), v0_s4, -v0_295 + (-0.023751)),
             ),
         );
-        let v6_116 = v6_63 * v6_c3;
-        let v6_117 = -v6_63 + 4.8663025;
-        let v6_118 = v6_110 * v6_s3;
-        let v6_119 = v6_107 * v6_c3;
-        let v6_120 = -v6_118 + v6_119;
-        let v6_121 = Self::fma(
+        let v0_299 = v0_158 * v0_c4;
+        let v0_300 = -v0_158 + 4.8663025;
+        let v0_301 = v0_293 * v0_s4;
+        let v0_302 = v0_291 * v0_c4;
+        let v0_303 = -v0_301 + v0_302;
+        let v0_304 = Self::fma(
             (-0.01842839075),
-            v6_c3,
+            v0_c4,
             Self::fma(
                 (-0.4318),
-                v6_117,
+                v0_300,
                 Self::fma(
                     (-0.15005),
-                    v6_51,
-                    Self::fma(0.0203, v6_116, -v6_120 + 1.4401023),
+                    v0_106,
+                    Self::fma(0.0203, v0_299, -v0_303 + 1.4401023),
                 ),
             ),
         );
-        let v6_124 = Self::fma((-0.15005), v6_14, -v6_110);
-        let v6_125 = v6_124 * v6_c3;
-        let v6_126 = Self::fma((-0.00288), v6_10, 0.025375);
-        let v6_127 = Self::fma(0.0203, v6_63, Self::fma((-0.15005), v6_126, -v6_107));
-        let v6_128 = v6_127 * v6_s3;
-        let v6_129 = v6_125 + v6_128;
-        let v6_131 = v6_124 * v6_s3;
-        let v6_132 = v6_127 * v6_c3;
-        let v6_133 = -v6_131 + v6_132;
-        let v6_136 = Self::fma(0.001243584, v6_s6, Self::fma((-0.00034), v6_18, v6_25));
-        let v6_137 = v6_c8 * v6_s3 * v6_136;
-        let v6_138 = Self::fma(
+        let v0_308 = Self::fma(0.001243584, v0_s0, Self::fma((-0.00034), v0_22, v0_29));
+        let v0_309 = v0_c2 * v0_s4 * v0_308;
+        let v0_310 = Self::fma(
             (-0.000058464),
-            v6_10,
-            Self::fma(0.000432144, v6_62, Self::fma(0.00034, v6_30, v6_31 + 0.0013)),
+            v0_80,
+            Self::fma(0.000432144, v0_157, Self::fma(0.00034, v0_34, v0_35 + 0.0013)),
         );
-        let v6_139 = v6_138 * v6_c3;
-        let v6_140 = Self::fma((-0.001243584), v6_10, v6_137 + v6_139);
-        let v6_142 = v6_c8 * v6_136 * v6_c3;
-        let v6_143 = v6_138 * v6_s3;
-        let v6_144 = v6_142 - v6_143;
-        let v6_147 = v6_c6 * v6_s8;
-        let v6_148 = v6_c6 * v6_c8;
-        let v6_149 = Self::fma((-0.000432144), v6_148, (-0.000058464) * v6_147);
-        let v6_150 = v6_149 * v6_c3;
-        let v6_151 = Self::fma(0.00024216, v6_23, Self::fma(0.00024216, v6_21, 0.0004));
-        let v6_152 = Self::fma((-0.001243584), v6_c6, -v6_151);
-        let v6_153 = v6_152 * v6_s8;
-        let v6_154 = Self::fma(0.000432144, v6_s6, -v6_153);
-        let v6_155 = v6_154 * v6_s3;
-        let v6_156 = Self::fma((-0.001243584), v6_147, v6_150 + v6_155);
-        let v6_158 = v6_149 * v6_s3;
-        let v6_159 = v6_154 * v6_c3;
-        let v6_160 = -v6_158 + v6_159;
-        let v6_163 = v6_s6 * v6_c8 * v6_c3;
-        let v6_164 = v6_c6 * v6_s3;
-        let v6_165 = Self::fma((-0.00004), v6_164, (-0.00004) * v6_163);
-        let v6_167 = v6_c6 * v6_c3;
-        let v6_168 = v6_s6 * v6_c8 * v6_s3;
-        let v6_169 = Self::fma((-0.00004), v6_168, 0.00004 * v6_167);
-        let v6_259 = v6_s6 * v6_s3 * v6_s8;
-        let v6_260 = v6_c8 * v6_c8 * v6_41;
-        let v6_261 = v6_39 * v6_s8 * v6_s8;
-        let v6_317 = v6_c6 * v6_c8 * v6_s3;
-        let v6_318 = v6_s6 * v6_c3;
-        let v6_319 = Self::fma((-0.00288), v6_318, (-0.00288) * v6_317);
-        let v6_426 = v6_s1 * v6_70;
-        let v6_427 = v6_102 * v6_c1;
-        let v6_428 = v6_84 * v6_c1;
-        let v6_429 = v6_c1 * v6_c1;
-        let v6_430 = Self::fma(
+        let v0_311 = v0_310 * v0_c4;
+        let v0_312 = Self::fma((-0.001243584), v0_80, v0_309 + v0_311);
+        let v0_314 = v0_c2 * v0_308 * v0_c4;
+        let v0_315 = v0_310 * v0_s4;
+        let v0_316 = v0_314 - v0_315;
+        let v0_326 = Self::fma((-0.15005), v0_83, -v0_293);
+        let v0_327 = v0_326 * v0_c4;
+        let v0_328 = Self::fma((-0.00288), v0_80, 0.025375);
+        let v0_329 = Self::fma(0.0203, v0_158, Self::fma((-0.15005), v0_328, -v0_291));
+        let v0_330 = v0_329 * v0_s4;
+        let v0_331 = v0_327 + v0_330;
+        let v0_333 = v0_326 * v0_s4;
+        let v0_334 = v0_329 * v0_c4;
+        let v0_335 = -v0_333 + v0_334;
+        let v0_570 = v0_s11 * v0_161;
+        let v0_571 = v0_187 * v0_c11;
+        let v0_572 = v0_169 * v0_c11;
+        let v0_573 = v0_c11 * v0_c11;
+        let v0_574 = Self::fma(
             4.372281578,
-            v6_429,
-            Self::fma(0.8636, v6_427, v6_426 + v6_428 + 0.35),
+            v0_573,
+            Self::fma(0.8636, v0_571, v0_570 + v0_572 + 0.35),
         );
-        let v6_431 = v6_c1 * v6_114;
-        let v6_432 = v6_s1 * v6_121;
-        let v6_433 = v6_431 + v6_432;
-        let v6_434 = v6_129 * v6_c1;
-        let v6_435 = v6_133 * v6_s1;
-        let v6_436 = v6_434 + v6_435;
-        let v6_437 = v6_144 * v6_s1;
-        let v6_438 = v6_c1 * v6_140;
-        let v6_439 = v6_437 + v6_438;
-        let v6_440 = v6_156 * v6_c1;
-        let v6_441 = v6_160 * v6_s1;
-        let v6_442 = v6_440 + v6_441;
-        let v6_443 = v6_165 * v6_s1;
-        let v6_444 = v6_c1 * v6_169;
-        let v6_445 = v6_443 + v6_444;
-        let v6_446 = Self::fma(0.122815, v6_c3, -v6_49 + v6_50 + 3.79559);
-        let v6_447 = Self::fma(0.00041209, v6_56, 0.00041209 * v6_73);
-        let v6_448 = Self::fma(
+        let v0_575 = v0_c11 * v0_297;
+        let v0_576 = v0_s11 * v0_304;
+        let v0_577 = v0_575 + v0_576;
+        let v0_578 = v0_331 * v0_c11;
+        let v0_579 = v0_335 * v0_s11;
+        let v0_580 = v0_578 + v0_579;
+        let v0_581 = v0_316 * v0_s11;
+        let v0_582 = v0_c11 * v0_312;
+        let v0_583 = v0_581 + v0_582;
+        let v0_584 = v0_265 * v0_c11;
+        let v0_585 = v0_269 * v0_s11;
+        let v0_586 = v0_584 + v0_585;
+        let v0_587 = v0_236 * v0_s11;
+        let v0_588 = v0_c11 * v0_240;
+        let v0_589 = v0_587 + v0_588;
+        let v0_590 = Self::fma(0.122815, v0_c4, -v0_104 + v0_105 + 3.79559);
+        let v0_591 = Self::fma(0.00041209, v0_121, 0.00041209 * v0_118);
+        let v0_592 = Self::fma(
             0.0406,
-            v6_77,
+            v0_129,
             Self::fma(
                 0.4318,
-                v6_94,
+                v0_179,
                 Self::fma(
                     6.05,
-                    v6_447,
+                    v0_591,
                     Self::fma(
                         0.8636,
-                        v6_36,
+                        v0_87,
                         Self::fma(
                             0.4318,
-                            v6_446,
-                            Self::fma(0.0406, v6_61, v6_260 + v6_261 + 3.187086138),
+                            v0_590,
+                            Self::fma(0.0406, v0_120, v0_276 + v0_277 + 3.187086138),
                         ),
                     ),
                 ),
             ),
         );
-        let v6_449 = Self::fma(0.8636, v6_36, v6_260 + v6_261 + 0.344562082);
-        let v6_450 = Self::fma((-0.0203), v6_11, -v6_449);
-        let v6_451 = v6_126 * v6_c3;
-        let v6_452 = -v6_49 + v6_451;
-        let v6_453 = Self::fma(0.4318, v6_452, Self::fma(0.0203, v6_126, -v6_450));
-        let v6_454 = v6_136 * v6_s8;
-        let v6_455 = Self::fma(0.001243584, v6_259, -v6_454);
-        let v6_456 = v6_152 * v6_c8;
-        let v6_457 = Self::fma(
-            0.4318,
-            v6_319,
-            Self::fma((-0.000058464), v6_s6, -v6_456),
-        );
-        let v6_458 = 0.00004 * v6_s6 * v6_s8;
-        let v6_459 = Self::fma(0.0203, v6_126, -v6_450);
-        let v6_460 = -(v6_136 * v6_s8);
-        let v6_461 = Self::fma((-0.000058464), v6_s6, -v6_456);
-        let v6_462 = Self::fma(0.00034, v6_30, v6_31 + 0.0013);
-        let v6_463 = 0.00004 * v6_c6;
+        let v0_593 = Self::fma(0.8636, v0_87, v0_276 + v0_277 + 0.344562082);
+        let v0_594 = Self::fma((-0.0203), v0_81, -v0_593);
+        let v0_595 = v0_328 * v0_c4;
+        let v0_596 = -v0_104 + v0_595;
+        let v0_597 = Self::fma(0.4318, v0_596, Self::fma(0.0203, v0_328, -v0_594));
+        let v0_598 = v0_308 * v0_s2;
+        let v0_599 = Self::fma(0.001243584, v0_275, -v0_598);
+        let v0_600 = v0_261 * v0_c2;
+        let v0_601 = Self::fma(0.4318, v0_10, Self::fma((-0.000058464), v0_s0, -v0_600));
+        let v0_602 = 0.00004 * v0_s0 * v0_s2;
+        let v0_603 = Self::fma(0.0203, v0_328, -v0_594);
+        let v0_604 = -(v0_308 * v0_s2);
+        let v0_605 = Self::fma((-0.000058464), v0_s0, -v0_600);
+        let v0_606 = Self::fma(0.00034, v0_34, v0_35 + 0.0013);
+        let v0_607 = 0.00004 * v0_c0;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v6_430;
-            m[(0, 1)] = v6_433;
+            m[(0, 0)] = v0_574;
+            m[(0, 1)] = v0_577;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v6_436;
+            m[(0, 2)] = v0_580;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v6_439;
+            m[(0, 3)] = v0_583;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v6_442;
+            m[(0, 4)] = v0_586;
             m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v6_445;
+            m[(0, 5)] = v0_589;
             m[(5, 0)] = m[(0, 5)];
-            m[(1, 1)] = v6_448;
-            m[(1, 2)] = v6_453;
+            m[(1, 1)] = v0_592;
+            m[(1, 2)] = v0_597;
             m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v6_455;
+            m[(1, 3)] = v0_599;
             m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v6_457;
+            m[(1, 4)] = v0_601;
             m[(4, 1)] = m[(1, 4)];
-            m[(1, 5)] = v6_458;
+            m[(1, 5)] = v0_602;
             m[(5, 1)] = m[(1, 5)];
-            m[(2, 2)] = v6_459;
-            m[(2, 3)] = v6_460;
+            m[(2, 2)] = v0_603;
+            m[(2, 3)] = v0_604;
             m[(3, 2)] = m[(2, 3)];
-            m[(2, 4)] = v6_461;
+            m[(2, 4)] = v0_605;
             m[(4, 2)] = m[(2, 4)];
-            m[(2, 5)] = v6_458;
+            m[(2, 5)] = v0_602;
             m[(5, 2)] = m[(2, 5)];
-            m[(3, 3)] = v6_462;
-            m[(3, 5)] = v6_463;
+            m[(3, 3)] = v0_606;
+            m[(3, 5)] = v0_607;
             m[(5, 3)] = m[(3, 5)];
-            m[(4, 4)] = v6_151;
+            m[(4, 4)] = v0_260;
             m[(5, 5)] = 0.00004;
             m
         }
@@ -1370,107 +327,107 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v7_s1, v7_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v7_s3, v7_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v7_s6, v7_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v7_s8, v7_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v7_s19, v7_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v7_465 = v7_s1 * v7_c3;
-        let v7_466 = v7_c1 * v7_s3;
-        let v7_467 = Self::fma(9.81, v7_466, 9.81 * v7_465);
-        let v7_468 = v7_467 * v7_s8;
-        let v7_469 = v7_c6 * v7_467 * v7_c8;
-        let v7_470 = v7_c1 * v7_c3;
-        let v7_471 = v7_s1 * v7_s3;
-        let v7_472 = Self::fma((-9.81), v7_471, 9.81 * v7_470);
-        let v7_473 = v7_472 * v7_s6;
-        let v7_474 = v7_469 + v7_473;
-        let v7_475 = v7_474 * v7_s19;
-        let v7_476 = v7_c19 * v7_467 * v7_s8;
-        let v7_477 = -v7_475 - v7_476;
-        let v7_478 = v7_c19 * v7_477;
-        let v7_479 = v7_c19 * v7_474;
-        let v7_480 = v7_467 * v7_s8 * v7_s19;
-        let v7_481 = v7_479 - v7_480;
-        let v7_482 = v7_481 * v7_s19;
-        let v7_483 = Self::fma(0.09, v7_482, Self::fma(0.09, v7_478, (-0.34) * v7_468));
-        let v7_484 = Self::fma(0.82, v7_468, -v7_483);
-        let v7_485 = v7_c8 * v7_484;
-        let v7_486 = v7_472 * v7_c6;
-        let v7_487 = v7_467 * v7_s6 * v7_c8;
-        let v7_488 = v7_486 - v7_487;
-        let v7_489 = v7_488 * v7_s6;
-        let v7_490 = v7_467 * v7_c8;
-        let v7_491 = v7_477 * v7_s19;
-        let v7_492 = v7_c19 * v7_481;
-        let v7_493 = Self::fma(0.34, v7_474, Self::fma(0.09, v7_492, (-0.09) * v7_491));
-        let v7_494 = v7_c6 * v7_493;
-        let v7_495 = Self::fma(0.82, v7_490, Self::fma((-0.43), v7_489, v7_494));
-        let v7_496 = v7_495 * v7_s8;
-        let v7_497 = -v7_485 + v7_496;
-        let v7_498 = v7_484 * v7_s8;
-        let v7_499 = v7_c8 * v7_495;
-        let v7_500 = Self::fma(4.8, v7_467, v7_498 + v7_499);
-        let v7_501 = Self::fma((-0.00288), v7_482, (-0.00288) * v7_478);
-        let v7_502 = v7_s6 * v7_501;
-        let v7_503 = Self::fma(
+        let (v1_s0, v1_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v1_s2, v1_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v1_s11, v1_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v1_s23, v1_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v1_609 = v1_s11 * v1_c4;
+        let v1_610 = v1_c11 * v1_s4;
+        let v1_611 = Self::fma(9.81, v1_610, 9.81 * v1_609);
+        let v1_612 = v1_611 * v1_s2;
+        let v1_613 = v1_c0 * v1_611 * v1_c2;
+        let v1_614 = v1_c11 * v1_c4;
+        let v1_615 = v1_s11 * v1_s4;
+        let v1_616 = Self::fma((-9.81), v1_615, 9.81 * v1_614);
+        let v1_617 = v1_616 * v1_s0;
+        let v1_618 = v1_613 + v1_617;
+        let v1_619 = v1_618 * v1_s23;
+        let v1_620 = v1_c23 * v1_611 * v1_s2;
+        let v1_621 = -v1_619 - v1_620;
+        let v1_622 = v1_c23 * v1_621;
+        let v1_623 = v1_c23 * v1_618;
+        let v1_624 = v1_611 * v1_s2 * v1_s23;
+        let v1_625 = v1_623 - v1_624;
+        let v1_626 = v1_625 * v1_s23;
+        let v1_627 = Self::fma(0.09, v1_626, Self::fma(0.09, v1_622, (-0.34) * v1_612));
+        let v1_628 = Self::fma(0.82, v1_612, -v1_627);
+        let v1_629 = v1_c2 * v1_628;
+        let v1_630 = v1_616 * v1_c0;
+        let v1_631 = v1_611 * v1_s0 * v1_c2;
+        let v1_632 = v1_630 - v1_631;
+        let v1_633 = v1_632 * v1_s0;
+        let v1_634 = v1_611 * v1_c2;
+        let v1_635 = v1_621 * v1_s23;
+        let v1_636 = v1_c23 * v1_625;
+        let v1_637 = Self::fma(0.34, v1_618, Self::fma(0.09, v1_636, (-0.09) * v1_635));
+        let v1_638 = v1_c0 * v1_637;
+        let v1_639 = Self::fma(0.82, v1_634, Self::fma((-0.43), v1_633, v1_638));
+        let v1_640 = v1_639 * v1_s2;
+        let v1_641 = -v1_629 + v1_640;
+        let v1_642 = v1_628 * v1_s2;
+        let v1_643 = v1_c2 * v1_639;
+        let v1_644 = Self::fma(4.8, v1_611, v1_642 + v1_643);
+        let v1_645 = Self::fma((-0.00288), v1_626, (-0.00288) * v1_622);
+        let v1_646 = v1_s0 * v1_645;
+        let v1_647 = Self::fma(
             0.15005,
-            v7_500,
-            Self::fma(0.0203, v7_497, Self::fma(0.06768, v7_467, v7_502)),
+            v1_644,
+            Self::fma(0.0203, v1_641, Self::fma(0.06768, v1_611, v1_646)),
         );
-        let v7_504 = v7_s3 * v7_503;
-        let v7_505 = Self::fma(0.00288, v7_492, (-0.00288) * v7_491);
-        let v7_506 = Self::fma((-0.01558), v7_490, -v7_505);
-        let v7_507 = Self::fma(0.4318, v7_495, -v7_506);
-        let v7_508 = v7_507 * v7_s8;
-        let v7_509 = v7_c6 * v7_501;
-        let v7_510 = Self::fma(0.4318, v7_484, Self::fma(0.01558, v7_468, v7_509));
-        let v7_511 = v7_510 * v7_c8;
-        let v7_512 = v7_s6 * v7_493;
-        let v7_513 = v7_488 * v7_c6;
-        let v7_514 = Self::fma(0.43, v7_513, Self::fma(5.62, v7_472, v7_512));
-        let v7_515 = Self::fma(
+        let v1_648 = v1_s4 * v1_647;
+        let v1_649 = Self::fma(0.00288, v1_636, (-0.00288) * v1_635);
+        let v1_650 = Self::fma((-0.01558), v1_634, -v1_649);
+        let v1_651 = Self::fma(0.4318, v1_639, -v1_650);
+        let v1_652 = v1_651 * v1_s2;
+        let v1_653 = v1_c0 * v1_645;
+        let v1_654 = Self::fma(0.4318, v1_628, Self::fma(0.01558, v1_612, v1_653));
+        let v1_655 = v1_654 * v1_c2;
+        let v1_656 = v1_s0 * v1_637;
+        let v1_657 = v1_632 * v1_c0;
+        let v1_658 = Self::fma(0.43, v1_657, Self::fma(5.62, v1_616, v1_656));
+        let v1_659 = Self::fma(
             (-0.15005),
-            v7_514,
-            Self::fma((-0.06768), v7_472, -v7_508 + v7_511),
+            v1_658,
+            Self::fma((-0.06768), v1_616, -v1_652 + v1_655),
         );
-        let v7_516 = v7_515 * v7_c3;
-        let v7_517 = Self::fma((-38.832885), v7_c1, -v7_504 + v7_516);
-        let v7_518 = v7_517 * v7_s1;
-        let v7_519 = v7_s3 * v7_515;
-        let v7_520 = v7_c3 * v7_503;
-        let v7_521 = Self::fma(
+        let v1_660 = v1_659 * v1_c4;
+        let v1_661 = Self::fma((-38.832885), v1_c11, -v1_648 + v1_660);
+        let v1_662 = v1_661 * v1_s11;
+        let v1_663 = v1_s4 * v1_659;
+        let v1_664 = v1_c4 * v1_647;
+        let v1_665 = Self::fma(
             38.832885,
-            v7_s1,
-            Self::fma(0.4318, v7_497, v7_519 + v7_520),
+            v1_s11,
+            Self::fma(0.4318, v1_641, v1_663 + v1_664),
         );
-        let v7_522 = v7_c1 * v7_521;
-        let v7_523 = v7_518 + v7_522;
-        let v7_524 = v7_514 * v7_c3;
-        let v7_525 = v7_s3 * v7_500;
-        let v7_526 = Self::fma(170.694, v7_c1, v7_524 + v7_525);
-        let v7_527 = v7_c8 * v7_507;
-        let v7_528 = v7_510 * v7_s8;
-        let v7_529 = Self::fma(
+        let v1_666 = v1_c11 * v1_665;
+        let v1_667 = v1_662 + v1_666;
+        let v1_668 = v1_658 * v1_c4;
+        let v1_669 = v1_s4 * v1_644;
+        let v1_670 = Self::fma(170.694, v1_c11, v1_668 + v1_669);
+        let v1_671 = v1_c2 * v1_651;
+        let v1_672 = v1_654 * v1_s2;
+        let v1_673 = Self::fma(
             0.336,
-            v7_467,
-            Self::fma(0.09744, v7_472, v7_527 + v7_528),
+            v1_611,
+            Self::fma(0.09744, v1_616, v1_671 + v1_672),
         );
-        let v7_530 = Self::fma(
+        let v1_674 = Self::fma(
             0.0203,
-            v7_514,
+            v1_658,
             Self::fma(
                 (-1.024164),
-                v7_s1,
-                Self::fma((-62.0984772), v7_c1, Self::fma(0.4318, v7_526, -v7_529)),
+                v1_s11,
+                Self::fma((-62.0984772), v1_c11, Self::fma(0.4318, v1_670, -v1_673)),
             ),
         );
-        let v7_531 = Self::fma(0.0203, v7_514, -v7_529);
-        let v7_532 = -(v7_505);
+        let v1_675 = Self::fma(0.0203, v1_658, -v1_673);
+        let v1_676 = -(v1_649);
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v7_523, v7_530, v7_531, v7_502, v7_532, 0.0])
+        >>::from([v1_667, v1_674, v1_675, v1_646, v1_676, 0.0])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -1483,396 +440,396 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v8_s1, v8_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v8_s3, v8_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v8_s6, v8_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v8_s8, v8_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v8_s19, v8_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v8_537 = v8_s1 * qd[0] * qd[1];
-        let v8_538 = v8_c1 * qdd[0];
-        let v8_539 = -v8_537 + v8_538;
-        let v8_540 = v8_c1 * v8_s1 * qd[0] * qd[0];
-        let v8_541 = Self::fma(0.4318, v8_540, Self::fma(9.81, v8_c1, 0.4318 * qdd[1]));
-        let v8_542 = Self::fma(0.4318, v8_537, (-0.4318) * v8_539);
-        let v8_544 = qd[2] + qd[1];
-        let v8_545 = v8_c1 * v8_s3 * qd[0];
-        let v8_546 = v8_s1 * qd[0] * v8_c3;
-        let v8_547 = v8_545 + v8_546;
-        let v8_548 = v8_s1 * v8_s3 * qd[0];
-        let v8_549 = v8_c1 * qd[0] * v8_c3;
-        let v8_550 = -v8_548 + v8_549;
-        let v8_551 = Self::fma(
+        let (v2_s0, v2_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v2_s2, v2_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v2_s4, v2_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v2_s11, v2_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v2_s23, v2_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v2_679 = v2_s11 * qd[0] * qd[1];
+        let v2_680 = v2_c11 * qdd[0];
+        let v2_681 = -v2_679 + v2_680;
+        let v2_682 = v2_c11 * v2_s11 * qd[0] * qd[0];
+        let v2_683 = Self::fma(0.4318, v2_682, Self::fma(9.81, v2_c11, 0.4318 * qdd[1]));
+        let v2_684 = Self::fma(0.4318, v2_679, (-0.4318) * v2_681);
+        let v2_685 = qd[2] + qd[1];
+        let v2_686 = v2_c11 * v2_s4 * qd[0];
+        let v2_687 = v2_s11 * qd[0] * v2_c4;
+        let v2_688 = v2_686 + v2_687;
+        let v2_689 = v2_s11 * v2_s4 * qd[0];
+        let v2_690 = v2_c11 * qd[0] * v2_c4;
+        let v2_691 = -v2_689 + v2_690;
+        let v2_692 = Self::fma(
             0.01543232,
-            v8_550,
-            Self::fma(0.0068208, v8_547, (-0.0047376) * v8_544),
+            v2_691,
+            Self::fma(0.0068208, v2_688, (-0.0047376) * v2_685),
         );
-        let v8_552 = v8_544 * v8_551;
-        let v8_554 = qd[3] - v8_548 + v8_549;
-        let v8_555 = v8_s6 * v8_554;
-        let v8_556 = v8_547 * v8_c8;
-        let v8_557 = v8_544 * v8_s8;
-        let v8_558 = v8_556 - v8_557;
-        let v8_559 = v8_c6 * v8_558;
-        let v8_560 = v8_555 + v8_559;
-        let v8_561 = v8_560 * v8_s19;
-        let v8_562 = v8_544 * v8_c8;
-        let v8_563 = v8_547 * v8_s8;
-        let v8_564 = -v8_562 - v8_563;
-        let v8_566 = -v8_564 + qd[4];
-        let v8_567 = v8_c19 * v8_566;
-        let v8_568 = -v8_561 - v8_567;
-        let v8_570 = v8_c6 * v8_554;
-        let v8_571 = v8_558 * v8_s6;
-        let v8_572 = qd[5] + v8_570 - v8_571;
-        let v8_573 = v8_568 * v8_572;
-        let v8_574 = v8_570 - v8_571;
-        let v8_575 = v8_574 * qd[4];
-        let v8_576 = v8_547 * qd[2];
-        let v8_577 = v8_539 * v8_c3;
-        let v8_578 = v8_c1 * qd[0] * qd[1];
-        let v8_579 = qdd[0] * v8_s1;
-        let v8_580 = v8_578 + v8_579;
-        let v8_581 = v8_580 * v8_s3;
-        let v8_583 = -v8_576 + v8_577 - v8_581 + qdd[3];
-        let v8_584 = v8_s6 * v8_583;
-        let v8_586 = qdd[1] + qdd[2];
-        let v8_587 = v8_586 * v8_s8;
-        let v8_588 = v8_564 * qd[3];
-        let v8_589 = v8_580 * v8_c3;
-        let v8_590 = v8_539 * v8_s3;
-        let v8_591 = qd[2] * v8_550;
-        let v8_592 = v8_589 + v8_590 + v8_591;
-        let v8_593 = v8_592 * v8_c8;
-        let v8_594 = -v8_587 + v8_588 + v8_593;
-        let v8_595 = v8_c6 * v8_594;
-        let v8_596 = v8_575 + v8_584 + v8_595;
-        let v8_597 = v8_c19 * v8_596;
-        let v8_598 = qd[5] * v8_568;
-        let v8_599 = v8_592 * v8_s8;
-        let v8_600 = v8_586 * v8_c8;
-        let v8_601 = qd[3] * v8_558;
-        let v8_602 = -v8_599 - v8_600 - v8_601;
-        let v8_604 = -v8_602 + qdd[4];
-        let v8_605 = v8_604 * v8_s19;
-        let v8_606 = v8_597 + v8_598 - v8_605;
-        let v8_607 = v8_558 * v8_558;
-        let v8_608 = v8_541 * v8_c3;
-        let v8_609 = v8_c1 * v8_c1 * qd[0] * qd[0];
-        let v8_610 = qd[1] * qd[1];
-        let v8_611 = Self::fma(
+        let v2_693 = v2_685 * v2_692;
+        let v2_694 = qd[3] - v2_689 + v2_690;
+        let v2_695 = v2_s0 * v2_694;
+        let v2_696 = v2_688 * v2_c2;
+        let v2_697 = v2_685 * v2_s2;
+        let v2_698 = v2_696 - v2_697;
+        let v2_699 = v2_c0 * v2_698;
+        let v2_700 = v2_695 + v2_699;
+        let v2_701 = v2_700 * v2_s23;
+        let v2_702 = v2_685 * v2_c2;
+        let v2_703 = v2_688 * v2_s2;
+        let v2_704 = -v2_702 - v2_703;
+        let v2_705 = -v2_704 + qd[4];
+        let v2_706 = v2_c23 * v2_705;
+        let v2_707 = -v2_701 - v2_706;
+        let v2_708 = v2_c0 * v2_694;
+        let v2_709 = v2_698 * v2_s0;
+        let v2_710 = qd[5] + v2_708 - v2_709;
+        let v2_711 = v2_707 * v2_710;
+        let v2_712 = v2_708 - v2_709;
+        let v2_713 = v2_712 * qd[4];
+        let v2_714 = v2_688 * qd[2];
+        let v2_715 = v2_681 * v2_c4;
+        let v2_716 = v2_c11 * qd[0] * qd[1];
+        let v2_717 = qdd[0] * v2_s11;
+        let v2_718 = v2_716 + v2_717;
+        let v2_719 = v2_718 * v2_s4;
+        let v2_721 = -v2_714 + v2_715 - v2_719 + qdd[3];
+        let v2_722 = v2_s0 * v2_721;
+        let v2_724 = qdd[1] + qdd[2];
+        let v2_725 = v2_724 * v2_s2;
+        let v2_726 = v2_704 * qd[3];
+        let v2_727 = v2_718 * v2_c4;
+        let v2_728 = v2_681 * v2_s4;
+        let v2_729 = qd[2] * v2_691;
+        let v2_730 = v2_727 + v2_728 + v2_729;
+        let v2_731 = v2_730 * v2_c2;
+        let v2_732 = -v2_725 + v2_726 + v2_731;
+        let v2_733 = v2_c0 * v2_732;
+        let v2_734 = v2_713 + v2_722 + v2_733;
+        let v2_735 = v2_c23 * v2_734;
+        let v2_736 = qd[5] * v2_707;
+        let v2_737 = v2_730 * v2_s2;
+        let v2_738 = v2_724 * v2_c2;
+        let v2_739 = qd[3] * v2_698;
+        let v2_740 = -v2_737 - v2_738 - v2_739;
+        let v2_742 = -v2_740 + qdd[4];
+        let v2_743 = v2_742 * v2_s23;
+        let v2_744 = v2_735 + v2_736 - v2_743;
+        let v2_745 = v2_698 * v2_698;
+        let v2_746 = v2_683 * v2_c4;
+        let v2_747 = v2_c11 * v2_c11 * qd[0] * qd[0];
+        let v2_748 = qd[1] * qd[1];
+        let v2_749 = Self::fma(
             9.81,
-            v8_s1,
-            Self::fma((-0.4318), v8_610, (-0.4318) * v8_609),
+            v2_s11,
+            Self::fma((-0.4318), v2_748, (-0.4318) * v2_747),
         );
-        let v8_612 = v8_611 * v8_s3;
-        let v8_613 = v8_544 * v8_550;
-        let v8_614 = v8_564 * v8_564;
-        let v8_615 = v8_547 * v8_550;
-        let v8_616 = Self::fma(
+        let v2_750 = v2_749 * v2_s4;
+        let v2_751 = v2_685 * v2_691;
+        let v2_752 = v2_704 * v2_704;
+        let v2_753 = v2_688 * v2_691;
+        let v2_754 = Self::fma(
             0.0203,
-            v8_615,
+            v2_753,
             Self::fma(
                 (-0.15005),
-                v8_592,
+                v2_730,
                 Self::fma(
                     (-0.4318),
-                    v8_614,
+                    v2_752,
                     Self::fma(
                         0.15005,
-                        v8_613,
+                        v2_751,
                         Self::fma(
                             0.0203,
-                            v8_586,
-                            Self::fma((-0.4318), v8_607, v8_608 - v8_612),
+                            v2_724,
+                            Self::fma((-0.4318), v2_745, v2_746 - v2_750),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_617 = v8_s6 * v8_616;
-        let v8_618 = v8_558 * v8_554;
-        let v8_619 = v8_541 * v8_s3;
-        let v8_620 = v8_550 * v8_550;
-        let v8_621 = Self::fma((-0.15005), v8_547, 0.0203 * v8_544);
-        let v8_622 = v8_544 * v8_621;
-        let v8_623 = -v8_576 + v8_577 - v8_581;
-        let v8_624 = v8_611 * v8_c3;
-        let v8_625 = Self::fma(
+        let v2_755 = v2_s0 * v2_754;
+        let v2_756 = v2_698 * v2_694;
+        let v2_757 = v2_683 * v2_s4;
+        let v2_758 = v2_691 * v2_691;
+        let v2_759 = Self::fma((-0.15005), v2_688, 0.0203 * v2_685);
+        let v2_760 = v2_685 * v2_759;
+        let v2_761 = -v2_714 + v2_715 - v2_719;
+        let v2_762 = v2_749 * v2_c4;
+        let v2_763 = Self::fma(
             0.15005,
-            v8_623,
-            Self::fma((-0.0203), v8_620, v8_619 - v8_622 + v8_624),
+            v2_761,
+            Self::fma((-0.0203), v2_758, v2_757 - v2_760 + v2_762),
         );
-        let v8_626 = v8_625 * v8_c8;
-        let v8_627 = v8_547 * v8_621;
-        let v8_628 = Self::fma(
+        let v2_764 = v2_763 * v2_c2;
+        let v2_765 = v2_688 * v2_759;
+        let v2_766 = Self::fma(
             (-0.0203),
-            v8_623,
+            v2_761,
             Self::fma(
                 0.4318,
-                v8_537,
-                Self::fma((-0.15005), v8_620, Self::fma((-0.4318), v8_539, v8_627)),
+                v2_679,
+                Self::fma((-0.15005), v2_758, Self::fma((-0.4318), v2_681, v2_765)),
             ),
         );
-        let v8_629 = v8_628 * v8_s8;
-        let v8_630 = Self::fma(
+        let v2_767 = v2_766 * v2_s2;
+        let v2_768 = Self::fma(
             0.4318,
-            v8_602,
-            Self::fma(0.4318, v8_618, v8_626 - v8_629),
+            v2_740,
+            Self::fma(0.4318, v2_756, v2_764 - v2_767),
         );
-        let v8_631 = v8_630 * v8_c6;
-        let v8_632 = v8_617 + v8_631;
-        let v8_633 = v8_632 * v8_s19;
-        let v8_634 = v8_625 * v8_s8;
-        let v8_635 = v8_c8 * v8_628;
-        let v8_636 = v8_564 * v8_554;
-        let v8_637 = Self::fma(
+        let v2_769 = v2_768 * v2_c0;
+        let v2_770 = v2_755 + v2_769;
+        let v2_771 = v2_770 * v2_s23;
+        let v2_772 = v2_763 * v2_s2;
+        let v2_773 = v2_c2 * v2_766;
+        let v2_774 = v2_704 * v2_694;
+        let v2_775 = Self::fma(
             0.4318,
-            v8_636,
-            Self::fma((-0.4318), v8_594, -v8_634 - v8_635),
+            v2_774,
+            Self::fma((-0.4318), v2_732, -v2_772 - v2_773),
         );
-        let v8_638 = v8_c19 * v8_637;
-        let v8_639 = -v8_633 + v8_638;
-        let v8_640 = Self::fma(
+        let v2_776 = v2_c23 * v2_775;
+        let v2_777 = -v2_771 + v2_776;
+        let v2_778 = Self::fma(
             0.09,
-            v8_639,
-            Self::fma((-0.00288), v8_606, 0.00288 * v8_573),
+            v2_777,
+            Self::fma((-0.00288), v2_744, 0.00288 * v2_711),
         );
-        let v8_641 = v8_c19 * v8_640;
-        let v8_642 = v8_c19 * v8_560;
-        let v8_643 = v8_566 * v8_s19;
-        let v8_644 = v8_642 - v8_643;
-        let v8_645 = qd[5] * v8_644;
-        let v8_646 = v8_c19 * v8_604;
-        let v8_647 = v8_596 * v8_s19;
-        let v8_648 = -v8_645 - v8_646 - v8_647;
-        let v8_649 = v8_637 * v8_s19;
-        let v8_650 = v8_c19 * v8_632;
-        let v8_651 = v8_649 + v8_650;
-        let v8_652 = v8_572 * v8_644;
-        let v8_653 = Self::fma(
+        let v2_779 = v2_c23 * v2_778;
+        let v2_780 = v2_c23 * v2_700;
+        let v2_781 = v2_705 * v2_s23;
+        let v2_782 = v2_780 - v2_781;
+        let v2_783 = qd[5] * v2_782;
+        let v2_784 = v2_c23 * v2_742;
+        let v2_785 = v2_734 * v2_s23;
+        let v2_786 = -v2_783 - v2_784 - v2_785;
+        let v2_787 = v2_775 * v2_s23;
+        let v2_788 = v2_c23 * v2_770;
+        let v2_789 = v2_787 + v2_788;
+        let v2_790 = v2_710 * v2_782;
+        let v2_791 = Self::fma(
             0.00288,
-            v8_652,
-            Self::fma(0.09, v8_651, 0.00288 * v8_648),
+            v2_790,
+            Self::fma(0.09, v2_789, 0.00288 * v2_786),
         );
-        let v8_654 = v8_653 * v8_s19;
-        let v8_655 = Self::fma(0.34, v8_637, v8_641 + v8_654);
-        let v8_656 = Self::fma(
+        let v2_792 = v2_791 * v2_s23;
+        let v2_793 = Self::fma(0.34, v2_775, v2_779 + v2_792);
+        let v2_794 = Self::fma(
             (-0.01558),
-            v8_636,
-            Self::fma((-0.82), v8_637, Self::fma(0.01558, v8_594, -v8_655)),
+            v2_774,
+            Self::fma((-0.82), v2_775, Self::fma(0.01558, v2_732, -v2_793)),
         );
-        let v8_657 = Self::fma(
+        let v2_795 = Self::fma(
             (-0.00288),
-            v8_639,
-            Self::fma(0.00024216, v8_606, (-0.00020216) * v8_573),
+            v2_777,
+            Self::fma(0.00024216, v2_744, (-0.00020216) * v2_711),
         );
-        let v8_658 = v8_c19 * v8_657;
-        let v8_659 = Self::fma(
+        let v2_796 = v2_c23 * v2_795;
+        let v2_797 = Self::fma(
             0.00020216,
-            v8_652,
-            Self::fma(0.00288, v8_651, 0.00024216 * v8_648),
+            v2_790,
+            Self::fma(0.00288, v2_789, 0.00024216 * v2_786),
         );
-        let v8_660 = v8_659 * v8_s19;
-        let v8_661 = v8_574 * v8_566;
-        let v8_662 = Self::fma(
+        let v2_798 = v2_797 * v2_s23;
+        let v2_799 = v2_712 * v2_705;
+        let v2_800 = Self::fma(
             0.0001,
-            v8_661,
-            Self::fma(0.0003, v8_596, v8_658 - v8_660),
+            v2_799,
+            Self::fma(0.0003, v2_734, v2_796 - v2_798),
         );
-        let v8_663 = v8_662 * v8_c6;
-        let v8_664 = v8_560 * qd[4];
-        let v8_665 = v8_c6 * v8_583;
-        let v8_666 = v8_594 * v8_s6;
-        let v8_667 = -v8_664 + v8_665 - v8_666;
-        let v8_669 = qdd[5] - v8_664 + v8_665 - v8_666;
-        let v8_670 = v8_566 * v8_560;
-        let v8_671 = Self::fma(
+        let v2_801 = v2_800 * v2_c0;
+        let v2_802 = v2_700 * qd[4];
+        let v2_803 = v2_c0 * v2_721;
+        let v2_804 = v2_732 * v2_s0;
+        let v2_805 = -v2_802 + v2_803 - v2_804;
+        let v2_807 = qdd[5] - v2_802 + v2_803 - v2_804;
+        let v2_808 = v2_705 * v2_700;
+        let v2_809 = Self::fma(
             (-0.0001),
-            v8_670,
-            Self::fma(0.00004, v8_669, 0.0003 * v8_667),
+            v2_808,
+            Self::fma(0.00004, v2_807, 0.0003 * v2_805),
         );
-        let v8_672 = v8_671 * v8_s6;
-        let v8_673 = Self::fma(
+        let v2_810 = v2_809 * v2_s0;
+        let v2_811 = Self::fma(
             (-0.00079602),
-            v8_636,
+            v2_774,
             Self::fma(
                 (-0.01558),
-                v8_637,
-                Self::fma(0.00209602, v8_594, Self::fma(0.4318, v8_656, v8_663 - v8_672)),
+                v2_775,
+                Self::fma(0.00209602, v2_732, Self::fma(0.4318, v2_794, v2_801 - v2_810)),
             ),
         );
-        let v8_674 = v8_673 * v8_c8;
-        let v8_675 = Self::fma((-0.09744), v8_550, (-0.336) * v8_547);
-        let v8_676 = v8_547 * v8_675;
-        let v8_677 = Self::fma(0.06768, v8_550, (-0.336) * v8_544);
-        let v8_678 = v8_544 * v8_677;
-        let v8_679 = v8_640 * v8_s19;
-        let v8_680 = v8_c19 * v8_653;
-        let v8_681 = Self::fma(0.34, v8_632, -v8_679 + v8_680);
-        let v8_682 = v8_681 * v8_s6;
-        let v8_683 = Self::fma(
+        let v2_812 = v2_811 * v2_c2;
+        let v2_813 = Self::fma((-0.09744), v2_691, (-0.336) * v2_688);
+        let v2_814 = v2_688 * v2_813;
+        let v2_815 = Self::fma(0.06768, v2_691, (-0.336) * v2_685);
+        let v2_816 = v2_685 * v2_815;
+        let v2_817 = v2_778 * v2_s23;
+        let v2_818 = v2_c23 * v2_791;
+        let v2_819 = Self::fma(0.34, v2_770, -v2_817 + v2_818);
+        let v2_820 = v2_819 * v2_s0;
+        let v2_821 = Self::fma(
             0.0203,
-            v8_615,
+            v2_753,
             Self::fma(
                 (-0.15005),
-                v8_592,
-                Self::fma(0.15005, v8_613, Self::fma(0.0203, v8_586, v8_608 - v8_612)),
+                v2_730,
+                Self::fma(0.15005, v2_751, Self::fma(0.0203, v2_724, v2_746 - v2_750)),
             ),
         );
-        let v8_684 = v8_568 * v8_568;
-        let v8_685 = v8_630 * v8_s6;
-        let v8_686 = v8_c6 * v8_616;
-        let v8_687 = -v8_685 + v8_686;
-        let v8_688 = v8_644 * v8_644;
-        let v8_689 = Self::fma(
+        let v2_822 = v2_707 * v2_707;
+        let v2_823 = v2_768 * v2_s0;
+        let v2_824 = v2_c0 * v2_754;
+        let v2_825 = -v2_823 + v2_824;
+        let v2_826 = v2_782 * v2_782;
+        let v2_827 = Self::fma(
             (-0.00288),
-            v8_688,
-            Self::fma(0.43, v8_687, (-0.00288) * v8_684),
+            v2_826,
+            Self::fma(0.43, v2_825, (-0.00288) * v2_822),
         );
-        let v8_690 = v8_c6 * v8_689;
-        let v8_691 = Self::fma(
+        let v2_828 = v2_c0 * v2_827;
+        let v2_829 = Self::fma(
             0.82,
-            v8_616,
+            v2_754,
             Self::fma(
                 4.8,
-                v8_683,
+                v2_821,
                 Self::fma(
                     (-0.06768),
-                    v8_592,
+                    v2_730,
                     Self::fma(
                         (-0.01558),
-                        v8_614,
+                        v2_752,
                         Self::fma(
                             (-0.09744),
-                            v8_586,
+                            v2_724,
                             Self::fma(
                                 (-0.01558),
-                                v8_607,
-                                v8_676 + v8_678 + v8_682 + v8_690,
+                                v2_745,
+                                v2_814 + v2_816 + v2_820 + v2_828,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_692 = Self::fma(
+        let v2_830 = Self::fma(
             0.0047376,
-            v8_550,
-            Self::fma((-0.001373904), v8_547, (-0.111498032) * v8_544),
+            v2_691,
+            Self::fma((-0.001373904), v2_688, (-0.111498032) * v2_685),
         );
-        let v8_693 = v8_692 * v8_550;
-        let v8_694 = v8_s6 * v8_689;
-        let v8_695 = v8_681 * v8_c6;
-        let v8_696 = Self::fma(
+        let v2_831 = v2_830 * v2_691;
+        let v2_832 = v2_s0 * v2_827;
+        let v2_833 = v2_819 * v2_c0;
+        let v2_834 = Self::fma(
             0.01558,
-            v8_602,
-            Self::fma(0.82, v8_630, Self::fma(0.01558, v8_618, -v8_694 + v8_695)),
+            v2_740,
+            Self::fma(0.82, v2_768, Self::fma(0.01558, v2_756, -v2_832 + v2_833)),
         );
-        let v8_697 = v8_c19 * v8_659;
-        let v8_698 = v8_657 * v8_s19;
-        let v8_699 = Self::fma((-0.0004), v8_604, v8_697 + v8_698);
-        let v8_700 = Self::fma(
+        let v2_835 = v2_c23 * v2_797;
+        let v2_836 = v2_795 * v2_s23;
+        let v2_837 = Self::fma((-0.0004), v2_742, v2_835 + v2_836);
+        let v2_838 = Self::fma(
             (-0.00209602),
-            v8_602,
-            Self::fma((-0.01558), v8_630, Self::fma((-0.00079602), v8_618, -v8_699)),
+            v2_740,
+            Self::fma((-0.01558), v2_768, Self::fma((-0.00079602), v2_756, -v2_837)),
         );
-        let v8_701 = Self::fma(0.4318, v8_696, -v8_700);
-        let v8_702 = v8_701 * v8_s8;
-        let v8_703 = Self::fma(
+        let v2_839 = Self::fma(0.4318, v2_834, -v2_838);
+        let v2_840 = v2_839 * v2_s2;
+        let v2_841 = Self::fma(
             (-0.06768),
-            v8_683,
+            v2_821,
             Self::fma(
                 0.336,
-                v8_628,
+                v2_766,
                 Self::fma(
                     0.090474288,
-                    v8_592,
+                    v2_730,
                     Self::fma(
                         0.001373904,
-                        v8_586,
+                        v2_724,
                         Self::fma(
                             0.0068208,
-                            v8_623,
+                            v2_761,
                             Self::fma(
                                 (-0.15005),
-                                v8_691,
-                                -v8_552 + v8_674 - v8_693 - v8_702,
+                                v2_829,
+                                -v2_693 + v2_812 - v2_831 - v2_840,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_704 = v8_703 * v8_c3;
-        let v8_705 = v8_c1 * qd[0];
-        let v8_706 = v8_s1 * qd[0];
-        let v8_707 = Self::fma(
+        let v2_842 = v2_841 * v2_c4;
+        let v2_843 = v2_c11 * qd[0];
+        let v2_844 = v2_s11 * qd[0];
+        let v2_845 = Self::fma(
             (-0.023751),
             qd[1],
-            Self::fma(0.03798072, v8_706, 3.727456406 * v8_705),
+            Self::fma(0.03798072, v2_844, 3.727456406 * v2_843),
         );
-        let v8_708 = v8_707 * qd[1];
-        let v8_709 = v8_547 * v8_692;
-        let v8_710 = v8_671 * v8_c6;
-        let v8_711 = v8_662 * v8_s6;
-        let v8_712 = v8_656 * v8_c8;
-        let v8_713 = v8_550 * v8_677;
-        let v8_714 = Self::fma((-0.06768), v8_547, (-0.09744) * v8_544);
-        let v8_715 = v8_547 * v8_714;
-        let v8_716 = v8_696 * v8_s8;
-        let v8_717 = Self::fma(
+        let v2_846 = v2_845 * qd[1];
+        let v2_847 = v2_688 * v2_830;
+        let v2_848 = v2_809 * v2_c0;
+        let v2_849 = v2_800 * v2_s0;
+        let v2_850 = v2_794 * v2_c2;
+        let v2_851 = v2_691 * v2_815;
+        let v2_852 = Self::fma((-0.06768), v2_688, (-0.09744) * v2_685);
+        let v2_853 = v2_688 * v2_852;
+        let v2_854 = v2_834 * v2_s2;
+        let v2_855 = Self::fma(
             (-4.8),
-            v8_628,
+            v2_766,
             Self::fma(
                 (-0.336),
-                v8_592,
-                Self::fma((-0.09744), v8_623, -v8_712 + v8_713 - v8_715 + v8_716),
+                v2_730,
+                Self::fma((-0.09744), v2_761, -v2_850 + v2_851 - v2_853 + v2_854),
             ),
         );
-        let v8_718 = Self::fma(
+        let v2_856 = Self::fma(
             0.0068208,
-            v8_550,
-            Self::fma(0.090474288, v8_547, 0.001373904 * v8_544),
+            v2_691,
+            Self::fma(0.090474288, v2_688, 0.001373904 * v2_685),
         );
-        let v8_719 = v8_544 * v8_718;
-        let v8_720 = v8_696 * v8_c8;
-        let v8_721 = v8_675 * v8_550;
-        let v8_722 = v8_544 * v8_714;
-        let v8_723 = v8_656 * v8_s8;
-        let v8_724 = Self::fma(
+        let v2_857 = v2_685 * v2_856;
+        let v2_858 = v2_834 * v2_c2;
+        let v2_859 = v2_813 * v2_691;
+        let v2_860 = v2_685 * v2_852;
+        let v2_861 = v2_794 * v2_s2;
+        let v2_862 = Self::fma(
             (-0.336),
-            v8_586,
+            v2_724,
             Self::fma(
                 0.06768,
-                v8_623,
-                Self::fma(4.8, v8_625, v8_720 - v8_721 - v8_722 + v8_723),
+                v2_761,
+                Self::fma(4.8, v2_763, v2_858 - v2_859 - v2_860 + v2_861),
             ),
         );
-        let v8_725 = Self::fma(
+        let v2_863 = Self::fma(
             0.15005,
-            v8_724,
+            v2_862,
             Self::fma(
                 0.0013,
-                v8_583,
+                v2_721,
                 Self::fma(
                     0.09744,
-                    v8_628,
+                    v2_766,
                     Self::fma(
                         0.0068208,
-                        v8_592,
+                        v2_730,
                         Self::fma(
                             0.0203,
-                            v8_717,
+                            v2_855,
                             Self::fma(
                                 (-0.0047376),
-                                v8_586,
+                                v2_724,
                                 Self::fma(
                                     0.01543232,
-                                    v8_623,
+                                    v2_761,
                                     Self::fma(
                                         0.06768,
-                                        v8_625,
-                                        v8_709 + v8_710 + v8_711 + v8_719,
+                                        v2_763,
+                                        v2_847 + v2_848 + v2_849 + v2_857,
                                     ),
                                 ),
                             ),
@@ -1881,150 +838,150 @@ impl Puma560 {
                 ),
             ),
         );
-        let v8_726 = v8_725 * v8_s3;
-        let v8_727 = Self::fma(
+        let v2_864 = v2_863 * v2_s4;
+        let v2_865 = Self::fma(
             2.842524056,
             qd[1],
-            Self::fma(1.4401023, v8_706, (-0.023751) * v8_705),
+            Self::fma(1.4401023, v2_844, (-0.023751) * v2_843),
         );
-        let v8_728 = v8_c1 * v8_727 * qd[0];
-        let v8_729 = Self::fma(
+        let v2_866 = v2_c11 * v2_865 * qd[0];
+        let v2_867 = Self::fma(
             1.03118515,
-            v8_580,
+            v2_718,
             Self::fma(
                 0.1044,
-                v8_542,
+                v2_684,
                 Self::fma(
                     (-3.9585),
-                    v8_541,
+                    v2_683,
                     Self::fma(
                         0.03798072,
-                        v8_539,
-                        Self::fma(1.4401023, qdd[1], v8_704 - v8_708 - v8_726 + v8_728),
+                        v2_681,
+                        Self::fma(1.4401023, qdd[1], v2_842 - v2_846 - v2_864 + v2_866),
                     ),
                 ),
             ),
         );
-        let v8_730 = v8_729 * v8_s1;
-        let v8_731 = v8_727 * v8_s1 * qd[0];
-        let v8_732 = Self::fma((-0.1044), qd[1], 3.9585 * v8_705);
-        let v8_733 = v8_c1 * v8_732 * qd[0];
-        let v8_734 = Self::fma((-6.33012), qd[1], (-3.9585) * v8_706);
-        let v8_735 = v8_734 * v8_s1 * qd[0];
-        let v8_736 = Self::fma(
+        let v2_868 = v2_867 * v2_s11;
+        let v2_869 = v2_865 * v2_s11 * qd[0];
+        let v2_870 = Self::fma((-0.1044), qd[1], 3.9585 * v2_843);
+        let v2_871 = v2_c11 * v2_870 * qd[0];
+        let v2_872 = Self::fma((-6.33012), qd[1], (-3.9585) * v2_844);
+        let v2_873 = v2_872 * v2_s11 * qd[0];
+        let v2_874 = Self::fma(
             0.1044,
-            v8_580,
+            v2_718,
             Self::fma(
                 17.4,
-                v8_542,
-                Self::fma(6.33012, v8_539, -v8_733 - v8_717 + v8_735),
+                v2_684,
+                Self::fma(6.33012, v2_681, -v2_871 - v2_855 + v2_873),
             ),
         );
-        let v8_737 = v8_703 * v8_s3;
-        let v8_738 = Self::fma(
+        let v2_875 = v2_841 * v2_s4;
+        let v2_876 = Self::fma(
             1.4401023,
             qd[1],
-            Self::fma(1.03118515, v8_706, 0.03798072 * v8_705),
+            Self::fma(1.03118515, v2_844, 0.03798072 * v2_843),
         );
-        let v8_739 = v8_738 * qd[1];
-        let v8_740 = v8_725 * v8_c3;
-        let v8_741 = Self::fma(
+        let v2_877 = v2_876 * qd[1];
+        let v2_878 = v2_863 * v2_c4;
+        let v2_879 = Self::fma(
             0.03798072,
-            v8_580,
+            v2_718,
             Self::fma(
                 6.33012,
-                v8_542,
+                v2_684,
                 Self::fma(
                     (-0.4318),
-                    v8_736,
+                    v2_874,
                     Self::fma(
                         3.9585,
-                        v8_611,
+                        v2_749,
                         Self::fma(
                             3.727456406,
-                            v8_539,
+                            v2_681,
                             Self::fma(
                                 (-0.023751),
                                 qdd[1],
-                                -v8_731 + v8_737 + v8_739 + v8_740,
+                                -v2_869 + v2_875 + v2_877 + v2_878,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_742 = v8_c1 * v8_741;
-        let v8_743 = Self::fma(0.35, qdd[0], v8_730 + v8_742);
-        let v8_744 = v8_732 * qd[1];
-        let v8_745 = v8_691 * v8_c3;
-        let v8_746 = v8_s3 * v8_724;
-        let v8_747 = Self::fma(0.1044, v8_706, 6.33012 * v8_705);
-        let v8_748 = v8_747 * v8_s1 * qd[0];
-        let v8_749 = Self::fma(
+        let v2_880 = v2_c11 * v2_879;
+        let v2_881 = Self::fma(0.35, qdd[0], v2_868 + v2_880);
+        let v2_882 = v2_870 * qd[1];
+        let v2_883 = v2_829 * v2_c4;
+        let v2_884 = v2_s4 * v2_862;
+        let v2_885 = Self::fma(0.1044, v2_844, 6.33012 * v2_843);
+        let v2_886 = v2_885 * v2_s11 * qd[0];
+        let v2_887 = Self::fma(
             (-3.9585),
-            v8_580,
+            v2_718,
             Self::fma(
                 17.4,
-                v8_541,
-                Self::fma((-6.33012), qdd[1], v8_744 + v8_745 + v8_746 - v8_748),
+                v2_683,
+                Self::fma((-6.33012), qdd[1], v2_882 + v2_883 + v2_884 - v2_886),
             ),
         );
-        let v8_750 = v8_738 * v8_c1 * qd[0];
-        let v8_751 = v8_673 * v8_s8;
-        let v8_752 = v8_718 * v8_550;
-        let v8_753 = v8_547 * v8_551;
-        let v8_754 = v8_701 * v8_c8;
-        let v8_755 = Self::fma(
+        let v2_888 = v2_876 * v2_c11 * qd[0];
+        let v2_889 = v2_811 * v2_s2;
+        let v2_890 = v2_856 * v2_691;
+        let v2_891 = v2_688 * v2_692;
+        let v2_892 = v2_839 * v2_c2;
+        let v2_893 = Self::fma(
             0.09744,
-            v8_683,
+            v2_821,
             Self::fma(
                 (-0.001373904),
-                v8_592,
+                v2_730,
                 Self::fma(
                     (-0.111498032),
-                    v8_586,
+                    v2_724,
                     Self::fma(
                         0.0047376,
-                        v8_623,
-                        Self::fma(0.336, v8_625, v8_751 + v8_752 - v8_753 + v8_754),
+                        v2_761,
+                        Self::fma(0.336, v2_763, v2_889 + v2_890 - v2_891 + v2_892),
                     ),
                 ),
             ),
         );
-        let v8_756 = v8_707 * v8_s1 * qd[0];
-        let v8_757 = Self::fma(
+        let v2_894 = v2_845 * v2_s11 * qd[0];
+        let v2_895 = Self::fma(
             1.4401023,
-            v8_580,
+            v2_718,
             Self::fma(
                 0.0203,
-                v8_691,
+                v2_829,
                 Self::fma(
                     (-6.33012),
-                    v8_541,
+                    v2_683,
                     Self::fma(
                         (-0.1044),
-                        v8_611,
+                        v2_749,
                         Self::fma(
                             0.4318,
-                            v8_749,
+                            v2_887,
                             Self::fma(
                                 (-0.023751),
-                                v8_539,
-                                Self::fma(2.842524056, qdd[1], -v8_750 - v8_755 + v8_756),
+                                v2_681,
+                                Self::fma(2.842524056, qdd[1], -v2_888 - v2_893 + v2_894),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_758 = Self::fma(0.0203, v8_691, -v8_755);
-        let v8_759 = Self::fma(0.0013, v8_583, v8_710 + v8_711);
-        let v8_760 = -(v8_699);
-        let v8_761 = 0.00004 * v8_669;
+        let v2_896 = Self::fma(0.0203, v2_829, -v2_893);
+        let v2_897 = Self::fma(0.0013, v2_721, v2_848 + v2_849);
+        let v2_898 = -(v2_837);
+        let v2_899 = 0.00004 * v2_807;
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v8_743, v8_757, v8_758, v8_759, v8_760, v8_761])
+        >>::from([v2_881, v2_895, v2_896, v2_897, v2_898, v2_899])
     }
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Iyy1R, Ixx2R, Ixy2, Ixz2R, Iyz2, Izz2R, mx2R, my2, Ixx3R, Ixy3R, Ixz3, Iyz3, mx3R, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, Izz6, mx6, my6).
@@ -2037,1155 +994,1163 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v9_s1, v9_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v9_s3, v9_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v9_s6, v9_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v9_s8, v9_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v9_s19, v9_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v9_537 = v9_s1 * qd[0] * qd[1];
-        let v9_538 = v9_c1 * qdd[0];
-        let v9_539 = -v9_537 + v9_538;
-        let v9_540 = v9_c1 * v9_s1 * qd[0] * qd[0];
-        let v9_541 = Self::fma(0.4318, v9_540, Self::fma(9.81, v9_c1, 0.4318 * qdd[1]));
-        let v9_542 = Self::fma(0.4318, v9_537, (-0.4318) * v9_539);
-        let v9_544 = qd[2] + qd[1];
-        let v9_545 = v9_c1 * v9_s3 * qd[0];
-        let v9_546 = v9_s1 * qd[0] * v9_c3;
-        let v9_547 = v9_545 + v9_546;
-        let v9_548 = v9_s1 * v9_s3 * qd[0];
-        let v9_549 = v9_c1 * qd[0] * v9_c3;
-        let v9_550 = -v9_548 + v9_549;
-        let v9_554 = qd[3] - v9_548 + v9_549;
-        let v9_555 = v9_s6 * v9_554;
-        let v9_556 = v9_547 * v9_c8;
-        let v9_557 = v9_544 * v9_s8;
-        let v9_558 = v9_556 - v9_557;
-        let v9_559 = v9_c6 * v9_558;
-        let v9_560 = v9_555 + v9_559;
-        let v9_561 = v9_560 * v9_s19;
-        let v9_562 = v9_544 * v9_c8;
-        let v9_563 = v9_547 * v9_s8;
-        let v9_564 = -v9_562 - v9_563;
-        let v9_566 = -v9_564 + qd[4];
-        let v9_567 = v9_c19 * v9_566;
-        let v9_568 = -v9_561 - v9_567;
-        let v9_570 = v9_c6 * v9_554;
-        let v9_571 = v9_558 * v9_s6;
-        let v9_572 = qd[5] + v9_570 - v9_571;
-        let v9_573 = v9_568 * v9_572;
-        let v9_574 = v9_570 - v9_571;
-        let v9_575 = v9_574 * qd[4];
-        let v9_576 = v9_547 * qd[2];
-        let v9_577 = v9_539 * v9_c3;
-        let v9_578 = v9_c1 * qd[0] * qd[1];
-        let v9_579 = qdd[0] * v9_s1;
-        let v9_580 = v9_578 + v9_579;
-        let v9_581 = v9_580 * v9_s3;
-        let v9_583 = -v9_576 + v9_577 - v9_581 + qdd[3];
-        let v9_584 = v9_s6 * v9_583;
-        let v9_586 = qdd[1] + qdd[2];
-        let v9_587 = v9_586 * v9_s8;
-        let v9_588 = v9_564 * qd[3];
-        let v9_589 = v9_580 * v9_c3;
-        let v9_590 = v9_539 * v9_s3;
-        let v9_591 = qd[2] * v9_550;
-        let v9_592 = v9_589 + v9_590 + v9_591;
-        let v9_593 = v9_592 * v9_c8;
-        let v9_594 = -v9_587 + v9_588 + v9_593;
-        let v9_595 = v9_c6 * v9_594;
-        let v9_596 = v9_575 + v9_584 + v9_595;
-        let v9_597 = v9_c19 * v9_596;
-        let v9_598 = qd[5] * v9_568;
-        let v9_599 = v9_592 * v9_s8;
-        let v9_600 = v9_586 * v9_c8;
-        let v9_601 = qd[3] * v9_558;
-        let v9_602 = -v9_599 - v9_600 - v9_601;
-        let v9_604 = -v9_602 + qdd[4];
-        let v9_605 = v9_604 * v9_s19;
-        let v9_606 = v9_597 + v9_598 - v9_605;
-        let v9_607 = v9_558 * v9_558;
-        let v9_608 = v9_541 * v9_c3;
-        let v9_609 = v9_c1 * v9_c1 * qd[0] * qd[0];
-        let v9_610 = qd[1] * qd[1];
-        let v9_611 = Self::fma(
+        let (v3_s0, v3_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v3_s2, v3_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v3_s11, v3_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v3_s23, v3_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v3_679 = v3_s11 * qd[0] * qd[1];
+        let v3_680 = v3_c11 * qdd[0];
+        let v3_681 = -v3_679 + v3_680;
+        let v3_682 = v3_c11 * v3_s11 * qd[0] * qd[0];
+        let v3_683 = Self::fma(0.4318, v3_682, Self::fma(9.81, v3_c11, 0.4318 * qdd[1]));
+        let v3_684 = Self::fma(0.4318, v3_679, (-0.4318) * v3_681);
+        let v3_685 = qd[2] + qd[1];
+        let v3_686 = v3_c11 * v3_s4 * qd[0];
+        let v3_687 = v3_s11 * qd[0] * v3_c4;
+        let v3_688 = v3_686 + v3_687;
+        let v3_689 = v3_s11 * v3_s4 * qd[0];
+        let v3_690 = v3_c11 * qd[0] * v3_c4;
+        let v3_691 = -v3_689 + v3_690;
+        let v3_694 = qd[3] - v3_689 + v3_690;
+        let v3_695 = v3_s0 * v3_694;
+        let v3_696 = v3_688 * v3_c2;
+        let v3_697 = v3_685 * v3_s2;
+        let v3_698 = v3_696 - v3_697;
+        let v3_699 = v3_c0 * v3_698;
+        let v3_700 = v3_695 + v3_699;
+        let v3_701 = v3_700 * v3_s23;
+        let v3_702 = v3_685 * v3_c2;
+        let v3_703 = v3_688 * v3_s2;
+        let v3_704 = -v3_702 - v3_703;
+        let v3_705 = -v3_704 + qd[4];
+        let v3_706 = v3_c23 * v3_705;
+        let v3_707 = -v3_701 - v3_706;
+        let v3_708 = v3_c0 * v3_694;
+        let v3_709 = v3_698 * v3_s0;
+        let v3_710 = qd[5] + v3_708 - v3_709;
+        let v3_711 = v3_707 * v3_710;
+        let v3_712 = v3_708 - v3_709;
+        let v3_713 = v3_712 * qd[4];
+        let v3_714 = v3_688 * qd[2];
+        let v3_715 = v3_681 * v3_c4;
+        let v3_716 = v3_c11 * qd[0] * qd[1];
+        let v3_717 = qdd[0] * v3_s11;
+        let v3_718 = v3_716 + v3_717;
+        let v3_719 = v3_718 * v3_s4;
+        let v3_721 = -v3_714 + v3_715 - v3_719 + qdd[3];
+        let v3_722 = v3_s0 * v3_721;
+        let v3_724 = qdd[1] + qdd[2];
+        let v3_725 = v3_724 * v3_s2;
+        let v3_726 = v3_704 * qd[3];
+        let v3_727 = v3_718 * v3_c4;
+        let v3_728 = v3_681 * v3_s4;
+        let v3_729 = qd[2] * v3_691;
+        let v3_730 = v3_727 + v3_728 + v3_729;
+        let v3_731 = v3_730 * v3_c2;
+        let v3_732 = -v3_725 + v3_726 + v3_731;
+        let v3_733 = v3_c0 * v3_732;
+        let v3_734 = v3_713 + v3_722 + v3_733;
+        let v3_735 = v3_c23 * v3_734;
+        let v3_736 = qd[5] * v3_707;
+        let v3_737 = v3_730 * v3_s2;
+        let v3_738 = v3_724 * v3_c2;
+        let v3_739 = qd[3] * v3_698;
+        let v3_740 = -v3_737 - v3_738 - v3_739;
+        let v3_742 = -v3_740 + qdd[4];
+        let v3_743 = v3_742 * v3_s23;
+        let v3_744 = v3_735 + v3_736 - v3_743;
+        let v3_745 = v3_698 * v3_698;
+        let v3_746 = v3_683 * v3_c4;
+        let v3_747 = v3_c11 * v3_c11 * qd[0] * qd[0];
+        let v3_748 = qd[1] * qd[1];
+        let v3_749 = Self::fma(
             9.81,
-            v9_s1,
-            Self::fma((-0.4318), v9_610, (-0.4318) * v9_609),
+            v3_s11,
+            Self::fma((-0.4318), v3_748, (-0.4318) * v3_747),
         );
-        let v9_612 = v9_611 * v9_s3;
-        let v9_613 = v9_544 * v9_550;
-        let v9_614 = v9_564 * v9_564;
-        let v9_615 = v9_547 * v9_550;
-        let v9_616 = Self::fma(
+        let v3_750 = v3_749 * v3_s4;
+        let v3_751 = v3_685 * v3_691;
+        let v3_752 = v3_704 * v3_704;
+        let v3_753 = v3_688 * v3_691;
+        let v3_754 = Self::fma(
             0.0203,
-            v9_615,
+            v3_753,
             Self::fma(
                 (-0.15005),
-                v9_592,
+                v3_730,
                 Self::fma(
                     (-0.4318),
-                    v9_614,
+                    v3_752,
                     Self::fma(
                         0.15005,
-                        v9_613,
+                        v3_751,
                         Self::fma(
                             0.0203,
-                            v9_586,
-                            Self::fma((-0.4318), v9_607, v9_608 - v9_612),
+                            v3_724,
+                            Self::fma((-0.4318), v3_745, v3_746 - v3_750),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_617 = v9_s6 * v9_616;
-        let v9_618 = v9_558 * v9_554;
-        let v9_619 = v9_541 * v9_s3;
-        let v9_620 = v9_550 * v9_550;
-        let v9_621 = Self::fma((-0.15005), v9_547, 0.0203 * v9_544);
-        let v9_622 = v9_544 * v9_621;
-        let v9_623 = -v9_576 + v9_577 - v9_581;
-        let v9_624 = v9_611 * v9_c3;
-        let v9_625 = Self::fma(
+        let v3_755 = v3_s0 * v3_754;
+        let v3_756 = v3_698 * v3_694;
+        let v3_757 = v3_683 * v3_s4;
+        let v3_758 = v3_691 * v3_691;
+        let v3_759 = Self::fma((-0.15005), v3_688, 0.0203 * v3_685);
+        let v3_760 = v3_685 * v3_759;
+        let v3_761 = -v3_714 + v3_715 - v3_719;
+        let v3_762 = v3_749 * v3_c4;
+        let v3_763 = Self::fma(
             0.15005,
-            v9_623,
-            Self::fma((-0.0203), v9_620, v9_619 - v9_622 + v9_624),
+            v3_761,
+            Self::fma((-0.0203), v3_758, v3_757 - v3_760 + v3_762),
         );
-        let v9_626 = v9_625 * v9_c8;
-        let v9_627 = v9_547 * v9_621;
-        let v9_628 = Self::fma(
+        let v3_764 = v3_763 * v3_c2;
+        let v3_765 = v3_688 * v3_759;
+        let v3_766 = Self::fma(
             (-0.0203),
-            v9_623,
+            v3_761,
             Self::fma(
                 0.4318,
-                v9_537,
-                Self::fma((-0.15005), v9_620, Self::fma((-0.4318), v9_539, v9_627)),
+                v3_679,
+                Self::fma((-0.15005), v3_758, Self::fma((-0.4318), v3_681, v3_765)),
             ),
         );
-        let v9_629 = v9_628 * v9_s8;
-        let v9_630 = Self::fma(
+        let v3_767 = v3_766 * v3_s2;
+        let v3_768 = Self::fma(
             0.4318,
-            v9_602,
-            Self::fma(0.4318, v9_618, v9_626 - v9_629),
+            v3_740,
+            Self::fma(0.4318, v3_756, v3_764 - v3_767),
         );
-        let v9_631 = v9_630 * v9_c6;
-        let v9_632 = v9_617 + v9_631;
-        let v9_633 = v9_632 * v9_s19;
-        let v9_634 = v9_625 * v9_s8;
-        let v9_635 = v9_c8 * v9_628;
-        let v9_636 = v9_564 * v9_554;
-        let v9_637 = Self::fma(
+        let v3_769 = v3_768 * v3_c0;
+        let v3_770 = v3_755 + v3_769;
+        let v3_771 = v3_770 * v3_s23;
+        let v3_772 = v3_763 * v3_s2;
+        let v3_773 = v3_c2 * v3_766;
+        let v3_774 = v3_704 * v3_694;
+        let v3_775 = Self::fma(
             0.4318,
-            v9_636,
-            Self::fma((-0.4318), v9_594, -v9_634 - v9_635),
+            v3_774,
+            Self::fma((-0.4318), v3_732, -v3_772 - v3_773),
         );
-        let v9_638 = v9_c19 * v9_637;
-        let v9_639 = -v9_633 + v9_638;
-        let v9_642 = v9_c19 * v9_560;
-        let v9_643 = v9_566 * v9_s19;
-        let v9_644 = v9_642 - v9_643;
-        let v9_645 = qd[5] * v9_644;
-        let v9_646 = v9_c19 * v9_604;
-        let v9_647 = v9_596 * v9_s19;
-        let v9_649 = v9_637 * v9_s19;
-        let v9_650 = v9_c19 * v9_632;
-        let v9_652 = v9_572 * v9_644;
-        let v9_661 = v9_574 * v9_566;
-        let v9_664 = v9_560 * qd[4];
-        let v9_665 = v9_c6 * v9_583;
-        let v9_666 = v9_594 * v9_s6;
-        let v9_669 = qdd[5] - v9_664 + v9_665 - v9_666;
-        let v9_670 = v9_566 * v9_560;
-        let v9_684 = v9_568 * v9_568;
-        let v9_685 = v9_630 * v9_s6;
-        let v9_686 = v9_c6 * v9_616;
-        let v9_687 = -v9_685 + v9_686;
-        let v9_688 = v9_644 * v9_644;
-        let v9_762 = v9_580 * v9_s1;
-        let v9_763 = v9_c1 * v9_s1 * qd[0] * qd[1];
-        let v9_764 = v9_762 + v9_763;
-        let v9_765 = Self::fma((-2.0), v9_537, v9_538);
-        let v9_766 = v9_765 * v9_s1;
-        let v9_767 = Self::fma(2.0, v9_578, v9_579);
-        let v9_768 = v9_c1 * v9_767;
-        let v9_769 = v9_766 + v9_768;
-        let v9_770 = qdd[1] + v9_540;
-        let v9_771 = v9_770 * v9_s1;
-        let v9_772 = v9_s1 * v9_s1 * qd[0] * qd[0];
-        let v9_773 = -v9_772 + v9_610;
-        let v9_774 = v9_773 * v9_c1;
-        let v9_775 = v9_771 + v9_774;
-        let v9_776 = qdd[1] - v9_540;
-        let v9_777 = v9_776 * v9_c1;
-        let v9_778 = v9_609 - v9_610;
-        let v9_779 = v9_778 * v9_s1;
-        let v9_780 = v9_777 + v9_779;
-        let v9_781 = Self::fma(2.0, v9_537, -v9_538);
-        let v9_782 = Self::fma(
+        let v3_776 = v3_c23 * v3_775;
+        let v3_777 = -v3_771 + v3_776;
+        let v3_780 = v3_c23 * v3_700;
+        let v3_781 = v3_705 * v3_s23;
+        let v3_782 = v3_780 - v3_781;
+        let v3_783 = qd[5] * v3_782;
+        let v3_784 = v3_c23 * v3_742;
+        let v3_785 = v3_734 * v3_s23;
+        let v3_787 = v3_775 * v3_s23;
+        let v3_788 = v3_c23 * v3_770;
+        let v3_790 = v3_710 * v3_782;
+        let v3_799 = v3_712 * v3_705;
+        let v3_802 = v3_700 * qd[4];
+        let v3_803 = v3_c0 * v3_721;
+        let v3_804 = v3_732 * v3_s0;
+        let v3_807 = qdd[5] - v3_802 + v3_803 - v3_804;
+        let v3_808 = v3_705 * v3_700;
+        let v3_822 = v3_707 * v3_707;
+        let v3_823 = v3_768 * v3_s0;
+        let v3_824 = v3_c0 * v3_754;
+        let v3_825 = -v3_823 + v3_824;
+        let v3_826 = v3_782 * v3_782;
+        let v3_900 = v3_718 * v3_s11;
+        let v3_901 = v3_c11 * v3_s11 * qd[0] * qd[1];
+        let v3_902 = v3_900 + v3_901;
+        let v3_903 = Self::fma((-2.0), v3_679, v3_680);
+        let v3_904 = v3_903 * v3_s11;
+        let v3_905 = Self::fma(2.0, v3_716, v3_717);
+        let v3_906 = v3_c11 * v3_905;
+        let v3_907 = v3_904 + v3_906;
+        let v3_908 = qdd[1] + v3_682;
+        let v3_909 = v3_908 * v3_s11;
+        let v3_910 = v3_s11 * v3_s11 * qd[0] * qd[0];
+        let v3_911 = -v3_910 + v3_748;
+        let v3_912 = v3_911 * v3_c11;
+        let v3_913 = v3_909 + v3_912;
+        let v3_914 = qdd[1] - v3_682;
+        let v3_915 = v3_914 * v3_c11;
+        let v3_916 = v3_747 - v3_748;
+        let v3_917 = v3_916 * v3_s11;
+        let v3_918 = v3_915 + v3_917;
+        let v3_919 = Self::fma(2.0, v3_679, -v3_680);
+        let v3_920 = Self::fma(
             (-0.4318),
-            v9_781,
-            Self::fma((-0.4318), v9_537, 0.4318 * v9_539),
+            v3_919,
+            Self::fma((-0.4318), v3_679, 0.4318 * v3_681),
         );
-        let v9_783 = v9_c1 * v9_782;
-        let v9_784 = v9_542 * v9_s1;
-        let v9_785 = Self::fma((-0.4318), v9_768, v9_784);
-        let v9_786 = v9_544 * v9_547 * v9_c3;
-        let v9_787 = v9_592 * v9_s3;
-        let v9_788 = v9_786 + v9_787;
-        let v9_789 = v9_c1 * v9_788;
-        let v9_790 = v9_592 * v9_c3;
-        let v9_791 = v9_544 * v9_547 * v9_s3;
-        let v9_792 = v9_790 - v9_791;
-        let v9_793 = v9_s1 * v9_792;
-        let v9_794 = v9_789 + v9_793;
-        let v9_795 = -v9_586 - v9_615;
-        let v9_796 = v9_795 * v9_c3;
-        let v9_797 = v9_544 * v9_544;
-        let v9_798 = v9_547 * v9_547;
-        let v9_799 = -v9_797 + v9_798;
-        let v9_800 = v9_799 * v9_s3;
-        let v9_801 = v9_796 - v9_800;
-        let v9_802 = v9_801 * v9_s1;
-        let v9_803 = v9_795 * v9_s3;
-        let v9_804 = v9_799 * v9_c3;
-        let v9_805 = v9_803 + v9_804;
-        let v9_806 = v9_805 * v9_c1;
-        let v9_807 = v9_802 + v9_806;
-        let v9_808 = v9_589 + v9_590 + v9_591 + v9_613;
-        let v9_809 = v9_808 * v9_c3;
-        let v9_810 = v9_544 * v9_547;
-        let v9_811 = -v9_576 + v9_577 - v9_810 - v9_581;
-        let v9_812 = v9_811 * v9_s3;
-        let v9_813 = v9_809 + v9_812;
-        let v9_814 = v9_813 * v9_c1;
-        let v9_815 = v9_811 * v9_c3;
-        let v9_816 = v9_808 * v9_s3;
-        let v9_817 = v9_815 - v9_816;
-        let v9_818 = v9_s1 * v9_817;
-        let v9_819 = v9_814 + v9_818;
-        let v9_820 = -v9_586 + v9_615;
-        let v9_821 = v9_820 * v9_s3;
-        let v9_822 = -v9_620 + v9_797;
-        let v9_823 = v9_822 * v9_c3;
-        let v9_824 = -v9_821 + v9_823;
-        let v9_825 = v9_s1 * v9_824;
-        let v9_826 = v9_822 * v9_s3;
-        let v9_827 = v9_820 * v9_c3;
-        let v9_828 = v9_826 + v9_827;
-        let v9_829 = v9_828 * v9_c1;
-        let v9_830 = v9_825 + v9_829;
-        let v9_831 = qdd[1] + qdd[2] + v9_615;
-        let v9_832 = v9_s3 * v9_831;
-        let v9_833 = -v9_620 - v9_797;
-        let v9_834 = Self::fma(0.15005, v9_833, Self::fma(0.0203, v9_811, -v9_628));
-        let v9_835 = v9_834 * v9_c3;
-        let v9_836 = Self::fma((-0.15005), v9_832, Self::fma(0.4318, v9_811, v9_835));
-        let v9_837 = v9_836 * v9_c1;
-        let v9_838 = v9_831 * v9_c3;
-        let v9_839 = v9_834 * v9_s3;
-        let v9_840 = Self::fma((-0.15005), v9_838, -v9_839);
-        let v9_841 = v9_840 * v9_s1;
-        let v9_842 = v9_837 + v9_841;
-        let v9_843 = v9_544 * v9_550 * v9_c3;
-        let v9_844 = v9_791 + v9_843;
-        let v9_845 = v9_844 * v9_s1;
-        let v9_846 = v9_544 * v9_550 * v9_s3;
-        let v9_847 = -v9_786 + v9_846;
-        let v9_848 = v9_c1 * v9_847;
-        let v9_849 = v9_845 + v9_848;
-        let v9_850 = -v9_589 - v9_590 - v9_591 - v9_613;
-        let v9_851 = -v9_545 - v9_546;
-        let v9_852 = v9_851 * v9_550;
-        let v9_853 = -v9_852 - v9_586;
-        let v9_854 = Self::fma(0.0203, v9_850, 0.15005 * v9_853);
-        let v9_855 = v9_c3 * v9_854;
-        let v9_856 = v9_547 * v9_851;
-        let v9_857 = -v9_797 + v9_856;
-        let v9_858 = Self::fma(
+        let v3_921 = v3_c11 * v3_920;
+        let v3_922 = v3_684 * v3_s11;
+        let v3_923 = Self::fma((-0.4318), v3_906, v3_922);
+        let v3_924 = v3_685 * v3_688 * v3_c4;
+        let v3_925 = v3_730 * v3_s4;
+        let v3_926 = v3_924 + v3_925;
+        let v3_927 = v3_c11 * v3_926;
+        let v3_928 = v3_730 * v3_c4;
+        let v3_929 = v3_685 * v3_688 * v3_s4;
+        let v3_930 = v3_928 - v3_929;
+        let v3_931 = v3_s11 * v3_930;
+        let v3_932 = v3_927 + v3_931;
+        let v3_933 = -v3_724 - v3_753;
+        let v3_934 = v3_933 * v3_c4;
+        let v3_935 = v3_685 * v3_685;
+        let v3_936 = v3_688 * v3_688;
+        let v3_937 = -v3_935 + v3_936;
+        let v3_938 = v3_937 * v3_s4;
+        let v3_939 = v3_934 - v3_938;
+        let v3_940 = v3_939 * v3_s11;
+        let v3_941 = v3_933 * v3_s4;
+        let v3_942 = v3_937 * v3_c4;
+        let v3_943 = v3_941 + v3_942;
+        let v3_944 = v3_943 * v3_c11;
+        let v3_945 = v3_940 + v3_944;
+        let v3_946 = v3_727 + v3_728 + v3_729 + v3_751;
+        let v3_947 = v3_946 * v3_c4;
+        let v3_948 = v3_685 * v3_688;
+        let v3_949 = -v3_714 + v3_715 - v3_948 - v3_719;
+        let v3_950 = v3_949 * v3_s4;
+        let v3_951 = v3_947 + v3_950;
+        let v3_952 = v3_951 * v3_c11;
+        let v3_953 = v3_949 * v3_c4;
+        let v3_954 = v3_946 * v3_s4;
+        let v3_955 = v3_953 - v3_954;
+        let v3_956 = v3_s11 * v3_955;
+        let v3_957 = v3_952 + v3_956;
+        let v3_958 = -v3_724 + v3_753;
+        let v3_959 = v3_958 * v3_s4;
+        let v3_960 = -v3_758 + v3_935;
+        let v3_961 = v3_960 * v3_c4;
+        let v3_962 = -v3_959 + v3_961;
+        let v3_963 = v3_s11 * v3_962;
+        let v3_964 = v3_960 * v3_s4;
+        let v3_965 = v3_958 * v3_c4;
+        let v3_966 = v3_964 + v3_965;
+        let v3_967 = v3_966 * v3_c11;
+        let v3_968 = v3_963 + v3_967;
+        let v3_969 = qdd[1] + qdd[2] + v3_753;
+        let v3_970 = v3_s4 * v3_969;
+        let v3_971 = -v3_758 - v3_935;
+        let v3_972 = Self::fma(0.15005, v3_971, Self::fma(0.0203, v3_949, -v3_766));
+        let v3_973 = v3_972 * v3_c4;
+        let v3_974 = Self::fma((-0.15005), v3_970, Self::fma(0.4318, v3_949, v3_973));
+        let v3_975 = v3_974 * v3_c11;
+        let v3_976 = v3_969 * v3_c4;
+        let v3_977 = v3_972 * v3_s4;
+        let v3_978 = Self::fma((-0.15005), v3_976, -v3_977);
+        let v3_979 = v3_978 * v3_s11;
+        let v3_980 = v3_975 + v3_979;
+        let v3_981 = v3_685 * v3_691 * v3_c4;
+        let v3_982 = v3_929 + v3_981;
+        let v3_983 = v3_982 * v3_s11;
+        let v3_984 = v3_685 * v3_691 * v3_s4;
+        let v3_985 = -v3_924 + v3_984;
+        let v3_986 = v3_c11 * v3_985;
+        let v3_987 = v3_983 + v3_986;
+        let v3_988 = -v3_727 - v3_728 - v3_729 - v3_751;
+        let v3_989 = -v3_686 - v3_687;
+        let v3_990 = v3_989 * v3_691;
+        let v3_991 = -v3_990 - v3_724;
+        let v3_992 = Self::fma(0.0203, v3_988, 0.15005 * v3_991);
+        let v3_993 = v3_c4 * v3_992;
+        let v3_994 = v3_688 * v3_989;
+        let v3_995 = -v3_935 + v3_994;
+        let v3_996 = Self::fma(
             (-0.15005),
-            v9_857,
+            v3_995,
             Self::fma(
                 (-0.0203),
-                v9_623,
+                v3_761,
                 Self::fma(
                     0.4318,
-                    v9_537,
-                    Self::fma((-0.15005), v9_620, Self::fma((-0.4318), v9_539, v9_627)),
+                    v3_679,
+                    Self::fma((-0.15005), v3_758, Self::fma((-0.4318), v3_681, v3_765)),
                 ),
             ),
         );
-        let v9_859 = v9_858 * v9_s3;
-        let v9_860 = Self::fma(0.4318, v9_850, v9_855 + v9_859);
-        let v9_861 = v9_c1 * v9_860;
-        let v9_862 = v9_858 * v9_c3;
-        let v9_863 = v9_s3 * v9_854;
-        let v9_864 = v9_862 - v9_863;
-        let v9_865 = v9_864 * v9_s1;
-        let v9_866 = v9_861 + v9_865;
-        let v9_867 = v9_594 * v9_c8;
-        let v9_868 = v9_558 * v9_554 * v9_s8;
-        let v9_869 = v9_867 - v9_868;
-        let v9_870 = v9_869 * v9_s3;
-        let v9_871 = v9_564 * v9_558 * v9_c3;
-        let v9_872 = v9_870 - v9_871;
-        let v9_873 = v9_c1 * v9_872;
-        let v9_874 = v9_869 * v9_c3;
-        let v9_875 = v9_564 * v9_558 * v9_s3;
-        let v9_876 = v9_874 + v9_875;
-        let v9_877 = v9_876 * v9_s1;
-        let v9_878 = v9_873 + v9_877;
-        let v9_879 = -v9_587 + v9_588 + v9_593 - v9_636;
-        let v9_880 = v9_879 * v9_s3;
-        let v9_881 = v9_554 * v9_554;
-        let v9_882 = v9_607 - v9_881;
-        let v9_883 = v9_882 * v9_s8;
-        let v9_884 = v9_564 * v9_558;
-        let v9_885 = v9_884 - v9_576 + v9_577 - v9_581 + qdd[3];
-        let v9_886 = v9_885 * v9_c8;
-        let v9_887 = v9_883 + v9_886;
-        let v9_888 = v9_887 * v9_c3;
-        let v9_889 = -v9_880 + v9_888;
-        let v9_890 = v9_889 * v9_s1;
-        let v9_891 = v9_879 * v9_c3;
-        let v9_892 = v9_887 * v9_s3;
-        let v9_893 = v9_891 + v9_892;
-        let v9_894 = v9_c1 * v9_893;
-        let v9_895 = v9_890 + v9_894;
-        let v9_896 = -v9_587 + v9_588 + v9_593 + v9_636;
-        let v9_897 = v9_896 * v9_s8;
-        let v9_898 = v9_618 - v9_602;
-        let v9_899 = v9_898 * v9_c8;
-        let v9_900 = v9_897 + v9_899;
-        let v9_901 = v9_900 * v9_s3;
-        let v9_902 = -v9_607 + v9_614;
-        let v9_903 = v9_902 * v9_c3;
-        let v9_904 = v9_901 + v9_903;
-        let v9_905 = v9_904 * v9_c1;
-        let v9_906 = v9_902 * v9_s3;
-        let v9_907 = v9_900 * v9_c3;
-        let v9_908 = -v9_906 + v9_907;
-        let v9_909 = v9_s1 * v9_908;
-        let v9_910 = v9_905 + v9_909;
-        let v9_911 = -v9_884 - v9_576 + v9_577 - v9_581 + qdd[3];
-        let v9_912 = v9_911 * v9_s8;
-        let v9_913 = v9_881 - v9_614;
-        let v9_914 = v9_c8 * v9_913;
-        let v9_915 = v9_912 + v9_914;
-        let v9_916 = v9_915 * v9_s3;
-        let v9_917 = -v9_618 - v9_602;
-        let v9_918 = v9_c3 * v9_917;
-        let v9_919 = v9_916 + v9_918;
-        let v9_920 = v9_919 * v9_c1;
-        let v9_921 = v9_s3 * v9_917;
-        let v9_922 = v9_915 * v9_c3;
-        let v9_923 = -v9_921 + v9_922;
-        let v9_924 = v9_923 * v9_s1;
-        let v9_925 = v9_920 + v9_924;
-        let v9_926 = -qd[3] + v9_548 - v9_549;
-        let v9_927 = v9_926 * v9_554;
-        let v9_928 = v9_927 - v9_614;
-        let v9_929 = v9_928 * v9_c8;
-        let v9_930 = -v9_884 + v9_576 - v9_577 + v9_581 - qdd[3];
-        let v9_931 = v9_930 * v9_s8;
-        let v9_932 = v9_929 + v9_931;
-        let v9_933 = v9_930 * v9_c8;
-        let v9_934 = v9_928 * v9_s8;
-        let v9_935 = -v9_933 + v9_934;
-        let v9_936 = Self::fma(
+        let v3_997 = v3_996 * v3_s4;
+        let v3_998 = Self::fma(0.4318, v3_988, v3_993 + v3_997);
+        let v3_999 = v3_c11 * v3_998;
+        let v3_1000 = v3_996 * v3_c4;
+        let v3_1001 = v3_s4 * v3_992;
+        let v3_1002 = v3_1000 - v3_1001;
+        let v3_1003 = v3_1002 * v3_s11;
+        let v3_1004 = v3_999 + v3_1003;
+        let v3_1005 = v3_732 * v3_c2;
+        let v3_1006 = v3_698 * v3_694 * v3_s2;
+        let v3_1007 = v3_1005 - v3_1006;
+        let v3_1008 = v3_1007 * v3_s4;
+        let v3_1009 = v3_704 * v3_698 * v3_c4;
+        let v3_1010 = v3_1008 - v3_1009;
+        let v3_1011 = v3_c11 * v3_1010;
+        let v3_1012 = v3_1007 * v3_c4;
+        let v3_1013 = v3_704 * v3_698 * v3_s4;
+        let v3_1014 = v3_1012 + v3_1013;
+        let v3_1015 = v3_1014 * v3_s11;
+        let v3_1016 = v3_1011 + v3_1015;
+        let v3_1017 = -v3_725 + v3_726 + v3_731 - v3_774;
+        let v3_1018 = v3_1017 * v3_s4;
+        let v3_1019 = v3_694 * v3_694;
+        let v3_1020 = v3_745 - v3_1019;
+        let v3_1021 = v3_1020 * v3_s2;
+        let v3_1022 = v3_704 * v3_698;
+        let v3_1023 = v3_1022 - v3_714 + v3_715 - v3_719 + qdd[3];
+        let v3_1024 = v3_1023 * v3_c2;
+        let v3_1025 = v3_1021 + v3_1024;
+        let v3_1026 = v3_1025 * v3_c4;
+        let v3_1027 = -v3_1018 + v3_1026;
+        let v3_1028 = v3_1027 * v3_s11;
+        let v3_1029 = v3_1017 * v3_c4;
+        let v3_1030 = v3_1025 * v3_s4;
+        let v3_1031 = v3_1029 + v3_1030;
+        let v3_1032 = v3_c11 * v3_1031;
+        let v3_1033 = v3_1028 + v3_1032;
+        let v3_1034 = -v3_725 + v3_726 + v3_731 + v3_774;
+        let v3_1035 = v3_1034 * v3_s2;
+        let v3_1036 = v3_756 - v3_740;
+        let v3_1037 = v3_1036 * v3_c2;
+        let v3_1038 = v3_1035 + v3_1037;
+        let v3_1039 = v3_1038 * v3_s4;
+        let v3_1040 = -v3_745 + v3_752;
+        let v3_1041 = v3_1040 * v3_c4;
+        let v3_1042 = v3_1039 + v3_1041;
+        let v3_1043 = v3_1042 * v3_c11;
+        let v3_1044 = v3_1040 * v3_s4;
+        let v3_1045 = v3_1038 * v3_c4;
+        let v3_1046 = -v3_1044 + v3_1045;
+        let v3_1047 = v3_s11 * v3_1046;
+        let v3_1048 = v3_1043 + v3_1047;
+        let v3_1049 = -v3_1022 - v3_714 + v3_715 - v3_719 + qdd[3];
+        let v3_1050 = v3_1049 * v3_s2;
+        let v3_1051 = v3_1019 - v3_752;
+        let v3_1052 = v3_c2 * v3_1051;
+        let v3_1053 = v3_1050 + v3_1052;
+        let v3_1054 = v3_1053 * v3_s4;
+        let v3_1055 = -v3_756 - v3_740;
+        let v3_1056 = v3_c4 * v3_1055;
+        let v3_1057 = v3_1054 + v3_1056;
+        let v3_1058 = v3_1057 * v3_c11;
+        let v3_1059 = v3_s4 * v3_1055;
+        let v3_1060 = v3_1053 * v3_c4;
+        let v3_1061 = -v3_1059 + v3_1060;
+        let v3_1062 = v3_1061 * v3_s11;
+        let v3_1063 = v3_1058 + v3_1062;
+        let v3_1064 = -qd[3] + v3_689 - v3_690;
+        let v3_1065 = v3_1064 * v3_694;
+        let v3_1066 = v3_1065 - v3_752;
+        let v3_1067 = v3_1066 * v3_c2;
+        let v3_1068 = -v3_1022 + v3_714 - v3_715 + v3_719 - qdd[3];
+        let v3_1069 = v3_1068 * v3_s2;
+        let v3_1070 = v3_1067 + v3_1069;
+        let v3_1071 = v3_1068 * v3_c2;
+        let v3_1072 = v3_1066 * v3_s2;
+        let v3_1073 = -v3_1071 + v3_1072;
+        let v3_1074 = Self::fma(
             0.4318,
-            v9_636,
+            v3_774,
             Self::fma(
                 (-0.4318),
-                v9_594,
-                Self::fma(0.0203, v9_935, Self::fma(0.15005, v9_932, -v9_634 - v9_635)),
+                v3_732,
+                Self::fma(0.0203, v3_1073, Self::fma(0.15005, v3_1070, -v3_772 - v3_773)),
             ),
         );
-        let v9_937 = v9_936 * v9_s3;
-        let v9_938 = Self::fma(0.4318, v9_928, -v9_616);
-        let v9_939 = v9_938 * v9_s8;
-        let v9_940 = v9_558 * v9_926;
-        let v9_941 = -v9_602 - v9_940;
-        let v9_942 = Self::fma(0.4318, v9_933, Self::fma((-0.15005), v9_941, -v9_939));
-        let v9_943 = v9_942 * v9_c3;
-        let v9_944 = -v9_937 + v9_943;
-        let v9_945 = v9_944 * v9_s1;
-        let v9_946 = v9_942 * v9_s3;
-        let v9_947 = v9_936 * v9_c3;
-        let v9_948 = Self::fma(0.4318, v9_935, v9_946 + v9_947);
-        let v9_949 = v9_948 * v9_c1;
-        let v9_950 = v9_945 + v9_949;
-        let v9_951 = v9_564 * v9_c8 * v9_554;
-        let v9_952 = v9_951 + v9_868;
-        let v9_953 = v9_952 * v9_s3;
-        let v9_954 = v9_583 * v9_c3;
-        let v9_955 = v9_953 + v9_954;
-        let v9_956 = v9_955 * v9_c1;
-        let v9_957 = v9_952 * v9_c3;
-        let v9_958 = v9_s3 * v9_583;
-        let v9_959 = v9_957 - v9_958;
-        let v9_960 = v9_s1 * v9_959;
-        let v9_961 = v9_956 + v9_960;
-        let v9_962 = -v9_556 + v9_557;
-        let v9_963 = v9_564 * v9_962;
-        let v9_964 = -v9_576 + v9_577 + v9_963 - v9_581 + qdd[3];
-        let v9_965 = v9_964 * v9_s8;
-        let v9_966 = v9_558 * v9_962;
-        let v9_967 = v9_966 - v9_881;
-        let v9_968 = Self::fma(
+        let v3_1075 = v3_1074 * v3_s4;
+        let v3_1076 = Self::fma(0.4318, v3_1066, -v3_754);
+        let v3_1077 = v3_1076 * v3_s2;
+        let v3_1078 = v3_698 * v3_1064;
+        let v3_1079 = -v3_740 - v3_1078;
+        let v3_1080 = Self::fma(
             0.4318,
-            v9_967,
+            v3_1071,
+            Self::fma((-0.15005), v3_1079, -v3_1077),
+        );
+        let v3_1081 = v3_1080 * v3_c4;
+        let v3_1082 = -v3_1075 + v3_1081;
+        let v3_1083 = v3_1082 * v3_s11;
+        let v3_1084 = v3_1080 * v3_s4;
+        let v3_1085 = v3_1074 * v3_c4;
+        let v3_1086 = Self::fma(0.4318, v3_1073, v3_1084 + v3_1085);
+        let v3_1087 = v3_1086 * v3_c11;
+        let v3_1088 = v3_1083 + v3_1087;
+        let v3_1089 = v3_704 * v3_c2 * v3_694;
+        let v3_1090 = v3_1089 + v3_1006;
+        let v3_1091 = v3_1090 * v3_s4;
+        let v3_1092 = v3_721 * v3_c4;
+        let v3_1093 = v3_1091 + v3_1092;
+        let v3_1094 = v3_1093 * v3_c11;
+        let v3_1095 = v3_1090 * v3_c4;
+        let v3_1096 = v3_s4 * v3_721;
+        let v3_1097 = v3_1095 - v3_1096;
+        let v3_1098 = v3_s11 * v3_1097;
+        let v3_1099 = v3_1094 + v3_1098;
+        let v3_1100 = -v3_696 + v3_697;
+        let v3_1101 = v3_704 * v3_1100;
+        let v3_1102 = -v3_714 + v3_715 + v3_1101 - v3_719 + qdd[3];
+        let v3_1103 = v3_1102 * v3_s2;
+        let v3_1104 = v3_698 * v3_1100;
+        let v3_1105 = v3_1104 - v3_1019;
+        let v3_1106 = Self::fma(
+            0.4318,
+            v3_1105,
             Self::fma(
                 (-0.0203),
-                v9_615,
+                v3_753,
                 Self::fma(
                     0.15005,
-                    v9_592,
+                    v3_730,
                     Self::fma(
                         0.4318,
-                        v9_614,
+                        v3_752,
                         Self::fma(
                             (-0.15005),
-                            v9_613,
+                            v3_751,
                             Self::fma(
                                 (-0.0203),
-                                v9_586,
-                                Self::fma(0.4318, v9_607, -v9_608 + v9_612),
+                                v3_724,
+                                Self::fma(0.4318, v3_745, -v3_746 + v3_750),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_969 = v9_968 * v9_c8;
-        let v9_970 = v9_587 - v9_588 - v9_593 - v9_636;
-        let v9_971 = Self::fma((-0.15005), v9_970, Self::fma((-0.4318), v9_965, v9_969));
-        let v9_972 = v9_971 * v9_c3;
-        let v9_973 = v9_c8 * v9_967;
-        let v9_974 = v9_965 - v9_973;
-        let v9_975 = v9_964 * v9_c8;
-        let v9_976 = v9_967 * v9_s8;
-        let v9_977 = v9_975 + v9_976;
-        let v9_978 = Self::fma(
+        let v3_1107 = v3_1106 * v3_c2;
+        let v3_1108 = v3_725 - v3_726 - v3_731 - v3_774;
+        let v3_1109 = Self::fma(
+            (-0.15005),
+            v3_1108,
+            Self::fma((-0.4318), v3_1103, v3_1107),
+        );
+        let v3_1110 = v3_1109 * v3_c4;
+        let v3_1111 = v3_c2 * v3_1105;
+        let v3_1112 = v3_1103 - v3_1111;
+        let v3_1113 = v3_1102 * v3_c2;
+        let v3_1114 = v3_1105 * v3_s2;
+        let v3_1115 = v3_1113 + v3_1114;
+        let v3_1116 = Self::fma(
             0.15005,
-            v9_977,
+            v3_1115,
             Self::fma(
                 0.0203,
-                v9_974,
-                Self::fma(0.4318, v9_602, Self::fma(0.4318, v9_618, v9_626 - v9_629)),
+                v3_1112,
+                Self::fma(0.4318, v3_740, Self::fma(0.4318, v3_756, v3_764 - v3_767)),
             ),
         );
-        let v9_979 = v9_978 * v9_s3;
-        let v9_980 = v9_972 - v9_979;
-        let v9_981 = v9_980 * v9_s1;
-        let v9_982 = v9_971 * v9_s3;
-        let v9_983 = v9_978 * v9_c3;
-        let v9_984 = Self::fma(0.4318, v9_974, v9_982 + v9_983);
-        let v9_985 = v9_c1 * v9_984;
-        let v9_986 = v9_981 + v9_985;
-        let v9_987 = v9_c6 * v9_566 * v9_560;
-        let v9_988 = v9_596 * v9_s6;
-        let v9_989 = v9_987 + v9_988;
-        let v9_990 = v9_989 * v9_s3;
-        let v9_991 = v9_574 * v9_560 * v9_s8;
-        let v9_992 = v9_s6 * v9_566 * v9_560;
-        let v9_993 = v9_596 * v9_c6;
-        let v9_994 = -v9_992 + v9_993;
-        let v9_995 = v9_994 * v9_c8;
-        let v9_996 = -v9_991 + v9_995;
-        let v9_997 = v9_c3 * v9_996;
-        let v9_998 = -v9_990 + v9_997;
-        let v9_999 = v9_998 * v9_s1;
-        let v9_1000 = v9_989 * v9_c3;
-        let v9_1001 = v9_s3 * v9_996;
-        let v9_1002 = v9_1000 + v9_1001;
-        let v9_1003 = v9_c1 * v9_1002;
-        let v9_1004 = v9_999 + v9_1003;
-        let v9_1005 = v9_575 + v9_584 + v9_595 - v9_661;
-        let v9_1006 = v9_1005 * v9_s8;
-        let v9_1007 = v9_566 * v9_566;
-        let v9_1008 = v9_560 * v9_560;
-        let v9_1009 = -v9_1007 + v9_1008;
-        let v9_1010 = v9_1009 * v9_s6;
-        let v9_1011 = v9_574 * v9_560;
-        let v9_1012 = -v9_1011 - v9_604;
-        let v9_1013 = v9_c6 * v9_1012;
-        let v9_1014 = -v9_1010 + v9_1013;
-        let v9_1015 = v9_1014 * v9_c8;
-        let v9_1016 = -v9_1006 + v9_1015;
-        let v9_1017 = v9_s3 * v9_1016;
-        let v9_1018 = v9_1009 * v9_c6;
-        let v9_1019 = v9_s6 * v9_1012;
-        let v9_1020 = v9_1018 + v9_1019;
-        let v9_1021 = v9_1020 * v9_c3;
-        let v9_1022 = v9_1017 + v9_1021;
-        let v9_1023 = v9_1022 * v9_c1;
-        let v9_1024 = v9_1020 * v9_s3;
-        let v9_1025 = v9_c3 * v9_1016;
-        let v9_1026 = -v9_1024 + v9_1025;
-        let v9_1027 = v9_1026 * v9_s1;
-        let v9_1028 = v9_1023 + v9_1027;
-        let v9_1029 = v9_575 + v9_584 + v9_595 + v9_661;
-        let v9_1030 = v9_c6 * v9_1029;
-        let v9_1031 = -v9_670 - v9_664 + v9_665 - v9_666;
-        let v9_1032 = v9_s6 * v9_1031;
-        let v9_1033 = v9_1030 + v9_1032;
-        let v9_1034 = v9_1033 * v9_c3;
-        let v9_1035 = v9_574 * v9_574;
-        let v9_1036 = -v9_1008 + v9_1035;
-        let v9_1037 = v9_1036 * v9_s8;
-        let v9_1038 = v9_1029 * v9_s6;
-        let v9_1039 = v9_c6 * v9_1031;
-        let v9_1040 = -v9_1038 + v9_1039;
-        let v9_1041 = v9_1040 * v9_c8;
-        let v9_1042 = -v9_1037 + v9_1041;
-        let v9_1043 = v9_1042 * v9_s3;
-        let v9_1044 = v9_1034 + v9_1043;
-        let v9_1045 = v9_c1 * v9_1044;
-        let v9_1046 = v9_1033 * v9_s3;
-        let v9_1047 = v9_1042 * v9_c3;
-        let v9_1048 = -v9_1046 + v9_1047;
-        let v9_1049 = v9_1048 * v9_s1;
-        let v9_1050 = v9_1045 + v9_1049;
-        let v9_1051 = v9_670 - v9_664 + v9_665 - v9_666;
-        let v9_1052 = v9_1051 * v9_s8;
-        let v9_1053 = v9_1011 - v9_604;
-        let v9_1054 = v9_1053 * v9_s6;
-        let v9_1055 = v9_1007 - v9_1035;
-        let v9_1056 = v9_c6 * v9_1055;
-        let v9_1057 = -v9_1054 + v9_1056;
-        let v9_1058 = v9_1057 * v9_c8;
-        let v9_1059 = -v9_1052 + v9_1058;
-        let v9_1060 = v9_1059 * v9_c3;
-        let v9_1061 = v9_1055 * v9_s6;
-        let v9_1062 = v9_c6 * v9_1053;
-        let v9_1063 = v9_1061 + v9_1062;
-        let v9_1064 = v9_1063 * v9_s3;
-        let v9_1065 = v9_1060 - v9_1064;
-        let v9_1066 = v9_1065 * v9_s1;
-        let v9_1067 = v9_1063 * v9_c3;
-        let v9_1068 = v9_1059 * v9_s3;
-        let v9_1069 = v9_1067 + v9_1068;
-        let v9_1070 = v9_c1 * v9_1069;
-        let v9_1071 = v9_1066 + v9_1070;
-        let v9_1072 = v9_c8 * v9_1031;
-        let v9_1073 = -v9_602 + v9_1011 + qdd[4];
-        let v9_1074 = v9_s6 * v9_1073;
-        let v9_1075 = -v9_1007 - v9_1035;
-        let v9_1076 = v9_c6 * v9_1075;
-        let v9_1077 = -v9_1074 + v9_1076;
-        let v9_1078 = v9_1077 * v9_s8;
-        let v9_1079 = v9_1072 + v9_1078;
-        let v9_1080 = v9_c6 * v9_637;
-        let v9_1081 = v9_s8 * v9_1031;
-        let v9_1082 = v9_1077 * v9_c8;
-        let v9_1083 = -v9_1081 + v9_1082;
-        let v9_1084 = Self::fma(0.15005, v9_1083, Self::fma(0.0203, v9_1079, v9_1080));
-        let v9_1085 = v9_1084 * v9_s3;
-        let v9_1086 = v9_s6 * v9_637;
-        let v9_1087 = Self::fma((-0.4318), v9_1031, -v9_1086);
-        let v9_1088 = v9_1087 * v9_c8;
-        let v9_1089 = v9_c6 * v9_1073;
-        let v9_1090 = v9_1075 * v9_s6;
-        let v9_1091 = v9_1089 + v9_1090;
-        let v9_1092 = Self::fma(0.4318, v9_1077, v9_685 - v9_686);
-        let v9_1093 = v9_1092 * v9_s8;
-        let v9_1094 = Self::fma((-0.15005), v9_1091, v9_1088 - v9_1093);
-        let v9_1095 = v9_1094 * v9_c3;
-        let v9_1096 = -v9_1085 + v9_1095;
-        let v9_1097 = v9_s1 * v9_1096;
-        let v9_1098 = v9_1084 * v9_c3;
-        let v9_1099 = v9_s3 * v9_1094;
-        let v9_1100 = Self::fma(0.4318, v9_1079, v9_1098 + v9_1099);
-        let v9_1101 = v9_c1 * v9_1100;
-        let v9_1102 = v9_1097 + v9_1101;
-        let v9_1103 = v9_604 * v9_s8;
-        let v9_1104 = v9_c6 * v9_574 * v9_566;
-        let v9_1105 = v9_1104 + v9_992;
-        let v9_1106 = v9_1105 * v9_c8;
-        let v9_1107 = v9_1103 + v9_1106;
-        let v9_1108 = v9_1107 * v9_s3;
-        let v9_1109 = v9_574 * v9_s6 * v9_566;
-        let v9_1110 = -v9_987 + v9_1109;
-        let v9_1111 = v9_1110 * v9_c3;
-        let v9_1112 = v9_1108 + v9_1111;
-        let v9_1113 = v9_1112 * v9_c1;
-        let v9_1114 = v9_1110 * v9_s3;
-        let v9_1115 = v9_1107 * v9_c3;
-        let v9_1116 = -v9_1114 + v9_1115;
-        let v9_1117 = v9_1116 * v9_s1;
-        let v9_1118 = v9_1113 + v9_1117;
-        let v9_1119 = Self::fma(
+        let v3_1117 = v3_1116 * v3_s4;
+        let v3_1118 = v3_1110 - v3_1117;
+        let v3_1119 = v3_1118 * v3_s11;
+        let v3_1120 = v3_1109 * v3_s4;
+        let v3_1121 = v3_1116 * v3_c4;
+        let v3_1122 = Self::fma(0.4318, v3_1112, v3_1120 + v3_1121);
+        let v3_1123 = v3_c11 * v3_1122;
+        let v3_1124 = v3_1119 + v3_1123;
+        let v3_1125 = v3_c0 * v3_705 * v3_700;
+        let v3_1126 = v3_734 * v3_s0;
+        let v3_1127 = v3_1125 + v3_1126;
+        let v3_1128 = v3_1127 * v3_s4;
+        let v3_1129 = v3_712 * v3_700 * v3_s2;
+        let v3_1130 = v3_s0 * v3_705 * v3_700;
+        let v3_1131 = v3_734 * v3_c0;
+        let v3_1132 = -v3_1130 + v3_1131;
+        let v3_1133 = v3_1132 * v3_c2;
+        let v3_1134 = -v3_1129 + v3_1133;
+        let v3_1135 = v3_c4 * v3_1134;
+        let v3_1136 = -v3_1128 + v3_1135;
+        let v3_1137 = v3_1136 * v3_s11;
+        let v3_1138 = v3_1127 * v3_c4;
+        let v3_1139 = v3_s4 * v3_1134;
+        let v3_1140 = v3_1138 + v3_1139;
+        let v3_1141 = v3_c11 * v3_1140;
+        let v3_1142 = v3_1137 + v3_1141;
+        let v3_1143 = v3_713 + v3_722 + v3_733 - v3_799;
+        let v3_1144 = v3_1143 * v3_s2;
+        let v3_1145 = v3_705 * v3_705;
+        let v3_1146 = v3_700 * v3_700;
+        let v3_1147 = -v3_1145 + v3_1146;
+        let v3_1148 = v3_1147 * v3_s0;
+        let v3_1149 = v3_712 * v3_700;
+        let v3_1150 = -v3_1149 - v3_742;
+        let v3_1151 = v3_c0 * v3_1150;
+        let v3_1152 = -v3_1148 + v3_1151;
+        let v3_1153 = v3_1152 * v3_c2;
+        let v3_1154 = -v3_1144 + v3_1153;
+        let v3_1155 = v3_s4 * v3_1154;
+        let v3_1156 = v3_1147 * v3_c0;
+        let v3_1157 = v3_s0 * v3_1150;
+        let v3_1158 = v3_1156 + v3_1157;
+        let v3_1159 = v3_1158 * v3_c4;
+        let v3_1160 = v3_1155 + v3_1159;
+        let v3_1161 = v3_1160 * v3_c11;
+        let v3_1162 = v3_1158 * v3_s4;
+        let v3_1163 = v3_c4 * v3_1154;
+        let v3_1164 = -v3_1162 + v3_1163;
+        let v3_1165 = v3_1164 * v3_s11;
+        let v3_1166 = v3_1161 + v3_1165;
+        let v3_1167 = v3_713 + v3_722 + v3_733 + v3_799;
+        let v3_1168 = v3_c0 * v3_1167;
+        let v3_1169 = -v3_808 - v3_802 + v3_803 - v3_804;
+        let v3_1170 = v3_s0 * v3_1169;
+        let v3_1171 = v3_1168 + v3_1170;
+        let v3_1172 = v3_1171 * v3_c4;
+        let v3_1173 = v3_712 * v3_712;
+        let v3_1174 = -v3_1146 + v3_1173;
+        let v3_1175 = v3_1174 * v3_s2;
+        let v3_1176 = v3_1167 * v3_s0;
+        let v3_1177 = v3_c0 * v3_1169;
+        let v3_1178 = -v3_1176 + v3_1177;
+        let v3_1179 = v3_1178 * v3_c2;
+        let v3_1180 = -v3_1175 + v3_1179;
+        let v3_1181 = v3_1180 * v3_s4;
+        let v3_1182 = v3_1172 + v3_1181;
+        let v3_1183 = v3_c11 * v3_1182;
+        let v3_1184 = v3_1171 * v3_s4;
+        let v3_1185 = v3_1180 * v3_c4;
+        let v3_1186 = -v3_1184 + v3_1185;
+        let v3_1187 = v3_1186 * v3_s11;
+        let v3_1188 = v3_1183 + v3_1187;
+        let v3_1189 = v3_808 - v3_802 + v3_803 - v3_804;
+        let v3_1190 = v3_1189 * v3_s2;
+        let v3_1191 = v3_1149 - v3_742;
+        let v3_1192 = v3_1191 * v3_s0;
+        let v3_1193 = v3_1145 - v3_1173;
+        let v3_1194 = v3_c0 * v3_1193;
+        let v3_1195 = -v3_1192 + v3_1194;
+        let v3_1196 = v3_1195 * v3_c2;
+        let v3_1197 = -v3_1190 + v3_1196;
+        let v3_1198 = v3_1197 * v3_c4;
+        let v3_1199 = v3_1193 * v3_s0;
+        let v3_1200 = v3_c0 * v3_1191;
+        let v3_1201 = v3_1199 + v3_1200;
+        let v3_1202 = v3_1201 * v3_s4;
+        let v3_1203 = v3_1198 - v3_1202;
+        let v3_1204 = v3_1203 * v3_s11;
+        let v3_1205 = v3_1201 * v3_c4;
+        let v3_1206 = v3_1197 * v3_s4;
+        let v3_1207 = v3_1205 + v3_1206;
+        let v3_1208 = v3_c11 * v3_1207;
+        let v3_1209 = v3_1204 + v3_1208;
+        let v3_1210 = v3_c2 * v3_1169;
+        let v3_1211 = -v3_740 + v3_1149 + qdd[4];
+        let v3_1212 = v3_s0 * v3_1211;
+        let v3_1213 = -v3_1145 - v3_1173;
+        let v3_1214 = v3_c0 * v3_1213;
+        let v3_1215 = -v3_1212 + v3_1214;
+        let v3_1216 = v3_1215 * v3_s2;
+        let v3_1217 = v3_1210 + v3_1216;
+        let v3_1218 = v3_c0 * v3_775;
+        let v3_1219 = v3_s2 * v3_1169;
+        let v3_1220 = v3_1215 * v3_c2;
+        let v3_1221 = -v3_1219 + v3_1220;
+        let v3_1222 = Self::fma(0.15005, v3_1221, Self::fma(0.0203, v3_1217, v3_1218));
+        let v3_1223 = v3_1222 * v3_s4;
+        let v3_1224 = v3_s0 * v3_775;
+        let v3_1225 = Self::fma((-0.4318), v3_1169, -v3_1224);
+        let v3_1226 = v3_1225 * v3_c2;
+        let v3_1227 = v3_c0 * v3_1211;
+        let v3_1228 = v3_1213 * v3_s0;
+        let v3_1229 = v3_1227 + v3_1228;
+        let v3_1230 = Self::fma(0.4318, v3_1215, v3_823 - v3_824);
+        let v3_1231 = v3_1230 * v3_s2;
+        let v3_1232 = Self::fma((-0.15005), v3_1229, v3_1226 - v3_1231);
+        let v3_1233 = v3_1232 * v3_c4;
+        let v3_1234 = -v3_1223 + v3_1233;
+        let v3_1235 = v3_s11 * v3_1234;
+        let v3_1236 = v3_1222 * v3_c4;
+        let v3_1237 = v3_s4 * v3_1232;
+        let v3_1238 = Self::fma(0.4318, v3_1217, v3_1236 + v3_1237);
+        let v3_1239 = v3_c11 * v3_1238;
+        let v3_1240 = v3_1235 + v3_1239;
+        let v3_1241 = v3_742 * v3_s2;
+        let v3_1242 = v3_c0 * v3_712 * v3_705;
+        let v3_1243 = v3_1242 + v3_1130;
+        let v3_1244 = v3_1243 * v3_c2;
+        let v3_1245 = v3_1241 + v3_1244;
+        let v3_1246 = v3_1245 * v3_s4;
+        let v3_1247 = v3_712 * v3_s0 * v3_705;
+        let v3_1248 = -v3_1125 + v3_1247;
+        let v3_1249 = v3_1248 * v3_c4;
+        let v3_1250 = v3_1246 + v3_1249;
+        let v3_1251 = v3_1250 * v3_c11;
+        let v3_1252 = v3_1248 * v3_s4;
+        let v3_1253 = v3_1245 * v3_c4;
+        let v3_1254 = -v3_1252 + v3_1253;
+        let v3_1255 = v3_1254 * v3_s11;
+        let v3_1256 = v3_1251 + v3_1255;
+        let v3_1257 = Self::fma(
             (-0.4318),
-            v9_636,
-            Self::fma(0.4318, v9_594, v9_634 + v9_635),
+            v3_774,
+            Self::fma(0.4318, v3_732, v3_772 + v3_773),
         );
-        let v9_1120 = v9_s6 * v9_1119;
-        let v9_1121 = -v9_555 - v9_559;
-        let v9_1122 = v9_1121 * v9_560;
-        let v9_1123 = -v9_1007 + v9_1122;
-        let v9_1124 = v9_1123 * v9_s6;
-        let v9_1125 = v9_1121 * v9_574;
-        let v9_1126 = -v9_604 - v9_1125;
-        let v9_1127 = v9_c6 * v9_1126;
-        let v9_1128 = -v9_1124 + v9_1127;
-        let v9_1129 = v9_1128 * v9_c8;
-        let v9_1130 = -v9_575 - v9_584 - v9_595 - v9_661;
-        let v9_1131 = v9_1130 * v9_s8;
-        let v9_1132 = v9_1129 - v9_1131;
-        let v9_1133 = v9_1128 * v9_s8;
-        let v9_1134 = v9_c8 * v9_1130;
-        let v9_1135 = v9_1133 + v9_1134;
-        let v9_1136 = Self::fma(0.0203, v9_1135, Self::fma(0.15005, v9_1132, v9_1120));
-        let v9_1137 = v9_1136 * v9_c3;
-        let v9_1138 = v9_s6 * v9_1126;
-        let v9_1139 = v9_c6 * v9_1123;
-        let v9_1140 = v9_1138 + v9_1139;
-        let v9_1141 = Self::fma(0.4318, v9_1128, v9_617 + v9_631);
-        let v9_1142 = v9_1141 * v9_s8;
-        let v9_1143 = v9_c6 * v9_1119;
-        let v9_1144 = Self::fma((-0.4318), v9_1130, v9_1143);
-        let v9_1145 = v9_1144 * v9_c8;
-        let v9_1146 = Self::fma((-0.15005), v9_1140, -v9_1142 + v9_1145);
-        let v9_1147 = v9_1146 * v9_s3;
-        let v9_1148 = Self::fma(0.4318, v9_1135, v9_1137 + v9_1147);
-        let v9_1149 = v9_1148 * v9_c1;
-        let v9_1150 = v9_1136 * v9_s3;
-        let v9_1151 = v9_1146 * v9_c3;
-        let v9_1152 = -v9_1150 + v9_1151;
-        let v9_1153 = v9_1152 * v9_s1;
-        let v9_1154 = v9_1149 + v9_1153;
-        let v9_1155 = v9_c19 * v9_606;
-        let v9_1156 = v9_572 * v9_s19 * v9_644;
-        let v9_1157 = v9_1155 - v9_1156;
-        let v9_1158 = v9_s6 * v9_1157;
-        let v9_1159 = v9_568 * v9_c6 * v9_644;
-        let v9_1160 = v9_1158 - v9_1159;
-        let v9_1161 = v9_1160 * v9_s3;
-        let v9_1162 = v9_c6 * v9_1157;
-        let v9_1163 = v9_568 * v9_s6 * v9_644;
-        let v9_1164 = v9_1162 + v9_1163;
-        let v9_1165 = v9_c8 * v9_1164;
-        let v9_1166 = v9_c19 * v9_572 * v9_644;
-        let v9_1167 = v9_606 * v9_s19;
-        let v9_1168 = v9_1166 + v9_1167;
-        let v9_1169 = v9_1168 * v9_s8;
-        let v9_1170 = v9_1165 - v9_1169;
-        let v9_1171 = v9_1170 * v9_c3;
-        let v9_1172 = -v9_1161 + v9_1171;
-        let v9_1173 = v9_1172 * v9_s1;
-        let v9_1174 = v9_1170 * v9_s3;
-        let v9_1175 = v9_1160 * v9_c3;
-        let v9_1176 = v9_1174 + v9_1175;
-        let v9_1177 = v9_c1 * v9_1176;
-        let v9_1178 = v9_1173 + v9_1177;
-        let v9_1179 = -v9_684 + v9_688;
-        let v9_1180 = v9_c6 * v9_1179;
-        let v9_1181 = -v9_645 - v9_652 - v9_646 - v9_647;
-        let v9_1182 = v9_c19 * v9_1181;
-        let v9_1183 = v9_573 + v9_597 + v9_598 - v9_605;
-        let v9_1184 = v9_1183 * v9_s19;
-        let v9_1185 = v9_1182 - v9_1184;
-        let v9_1186 = v9_1185 * v9_s6;
-        let v9_1187 = v9_1180 + v9_1186;
-        let v9_1188 = v9_1187 * v9_s3;
-        let v9_1189 = v9_c19 * v9_1183;
-        let v9_1190 = v9_s19 * v9_1181;
-        let v9_1191 = v9_1189 + v9_1190;
-        let v9_1192 = v9_1191 * v9_s8;
-        let v9_1193 = v9_c6 * v9_1185;
-        let v9_1194 = v9_s6 * v9_1179;
-        let v9_1195 = v9_1193 - v9_1194;
-        let v9_1196 = v9_1195 * v9_c8;
-        let v9_1197 = -v9_1192 + v9_1196;
-        let v9_1198 = v9_1197 * v9_c3;
-        let v9_1199 = -v9_1188 + v9_1198;
-        let v9_1200 = v9_1199 * v9_s1;
-        let v9_1201 = v9_1197 * v9_s3;
-        let v9_1202 = v9_1187 * v9_c3;
-        let v9_1203 = v9_1201 + v9_1202;
-        let v9_1204 = v9_1203 * v9_c1;
-        let v9_1205 = v9_1200 + v9_1204;
-        let v9_1206 = -v9_573 + v9_597 + v9_598 - v9_605;
-        let v9_1207 = v9_1206 * v9_c6;
-        let v9_1208 = v9_572 * v9_572;
-        let v9_1209 = -v9_688 + v9_1208;
-        let v9_1210 = v9_1209 * v9_s19;
-        let v9_1211 = v9_568 * v9_644;
-        let v9_1212 = qdd[5] - v9_664 + v9_665 + v9_1211 - v9_666;
-        let v9_1213 = v9_c19 * v9_1212;
-        let v9_1214 = -v9_1210 + v9_1213;
-        let v9_1215 = v9_1214 * v9_s6;
-        let v9_1216 = v9_1207 + v9_1215;
-        let v9_1217 = v9_1216 * v9_s3;
-        let v9_1218 = v9_1212 * v9_s19;
-        let v9_1219 = v9_c19 * v9_1209;
-        let v9_1220 = v9_1218 + v9_1219;
-        let v9_1221 = v9_1220 * v9_s8;
-        let v9_1222 = v9_1206 * v9_s6;
-        let v9_1223 = v9_1214 * v9_c6;
-        let v9_1224 = -v9_1222 + v9_1223;
-        let v9_1225 = v9_1224 * v9_c8;
-        let v9_1226 = -v9_1221 + v9_1225;
-        let v9_1227 = v9_1226 * v9_c3;
-        let v9_1228 = -v9_1217 + v9_1227;
-        let v9_1229 = v9_1228 * v9_s1;
-        let v9_1230 = v9_1226 * v9_s3;
-        let v9_1231 = v9_1216 * v9_c3;
-        let v9_1232 = v9_1230 + v9_1231;
-        let v9_1233 = v9_c1 * v9_1232;
-        let v9_1234 = v9_1229 + v9_1233;
-        let v9_1235 = -v9_645 + v9_652 - v9_646 - v9_647;
-        let v9_1236 = v9_1235 * v9_s6;
-        let v9_1237 = qdd[5] - v9_664 + v9_665 - v9_1211 - v9_666;
-        let v9_1238 = v9_1237 * v9_s19;
-        let v9_1239 = v9_684 - v9_1208;
-        let v9_1240 = v9_c19 * v9_1239;
-        let v9_1241 = -v9_1238 + v9_1240;
-        let v9_1242 = v9_1241 * v9_c6;
-        let v9_1243 = -v9_1236 + v9_1242;
-        let v9_1244 = v9_c8 * v9_1243;
-        let v9_1245 = v9_c19 * v9_1237;
-        let v9_1246 = v9_s19 * v9_1239;
-        let v9_1247 = v9_1245 + v9_1246;
-        let v9_1248 = v9_1247 * v9_s8;
-        let v9_1249 = v9_1244 - v9_1248;
-        let v9_1250 = v9_1249 * v9_c3;
-        let v9_1251 = v9_c6 * v9_1235;
-        let v9_1252 = v9_1241 * v9_s6;
-        let v9_1253 = v9_1251 + v9_1252;
-        let v9_1254 = v9_1253 * v9_s3;
-        let v9_1255 = v9_1250 - v9_1254;
-        let v9_1256 = v9_1255 * v9_s1;
-        let v9_1257 = v9_1249 * v9_s3;
-        let v9_1258 = v9_1253 * v9_c3;
-        let v9_1259 = v9_1257 + v9_1258;
-        let v9_1260 = v9_1259 * v9_c1;
-        let v9_1261 = v9_1256 + v9_1260;
-        let v9_1262 = v9_568 * v9_572 * v9_s19;
-        let v9_1263 = -v9_1166 + v9_1262;
-        let v9_1264 = v9_1263 * v9_s8;
-        let v9_1265 = v9_c19 * v9_568 * v9_572;
-        let v9_1266 = v9_1265 + v9_1156;
-        let v9_1267 = v9_c6 * v9_1266;
-        let v9_1268 = v9_669 * v9_s6;
-        let v9_1269 = v9_1267 - v9_1268;
-        let v9_1270 = v9_c8 * v9_1269;
-        let v9_1271 = -v9_1264 + v9_1270;
-        let v9_1272 = v9_1271 * v9_c3;
-        let v9_1273 = v9_1266 * v9_s6;
-        let v9_1274 = v9_669 * v9_c6;
-        let v9_1275 = v9_1273 + v9_1274;
-        let v9_1276 = v9_1275 * v9_s3;
-        let v9_1277 = v9_1272 - v9_1276;
-        let v9_1278 = v9_1277 * v9_s1;
-        let v9_1279 = v9_1271 * v9_s3;
-        let v9_1280 = v9_1275 * v9_c3;
-        let v9_1281 = v9_1279 + v9_1280;
-        let v9_1282 = v9_1281 * v9_c1;
-        let v9_1283 = v9_1278 + v9_1282;
-        let v9_1284 = v9_645 + v9_652 + v9_646 + v9_647;
-        let v9_1285 = v9_s6 * v9_1284;
-        let v9_1286 = v9_561 + v9_567;
-        let v9_1287 = v9_568 * v9_1286;
-        let v9_1288 = -v9_1208 + v9_1287;
-        let v9_1289 = v9_1288 * v9_c19;
-        let v9_1290 = v9_1286 * v9_644;
-        let v9_1291 = qdd[5] - v9_1290 - v9_664 + v9_665 - v9_666;
-        let v9_1292 = v9_1291 * v9_s19;
-        let v9_1293 = v9_1289 - v9_1292;
-        let v9_1294 = v9_c6 * v9_1293;
-        let v9_1295 = -v9_1285 + v9_1294;
-        let v9_1296 = v9_1295 * v9_s8;
-        let v9_1297 = v9_1288 * v9_s19;
-        let v9_1298 = v9_1291 * v9_c19;
-        let v9_1299 = v9_1297 + v9_1298;
-        let v9_1300 = v9_c8 * v9_1299;
-        let v9_1301 = v9_1296 + v9_1300;
-        let v9_1302 = v9_c6 * v9_1284;
-        let v9_1303 = v9_s6 * v9_1293;
-        let v9_1304 = v9_1302 + v9_1303;
-        let v9_1305 = v9_s6 * v9_639;
-        let v9_1306 = v9_685 - v9_686;
-        let v9_1307 = v9_c6 * v9_1306 * v9_s19;
-        let v9_1308 = Self::fma((-0.4318), v9_1299, -v9_1305 - v9_1307);
-        let v9_1309 = v9_1308 * v9_c8;
-        let v9_1310 = v9_c19 * v9_1306;
-        let v9_1311 = Self::fma(0.4318, v9_1295, v9_1310);
-        let v9_1312 = v9_1311 * v9_s8;
-        let v9_1313 = Self::fma((-0.15005), v9_1304, v9_1309 - v9_1312);
-        let v9_1314 = v9_1313 * v9_s3;
-        let v9_1315 = v9_s6 * v9_1306 * v9_s19;
-        let v9_1316 = v9_1295 * v9_c8;
-        let v9_1317 = v9_s8 * v9_1299;
-        let v9_1318 = v9_1316 - v9_1317;
-        let v9_1319 = v9_c6 * v9_639;
-        let v9_1320 = Self::fma(
+        let v3_1258 = v3_s0 * v3_1257;
+        let v3_1259 = -v3_695 - v3_699;
+        let v3_1260 = v3_1259 * v3_700;
+        let v3_1261 = -v3_1145 + v3_1260;
+        let v3_1262 = v3_1261 * v3_s0;
+        let v3_1263 = v3_1259 * v3_712;
+        let v3_1264 = -v3_742 - v3_1263;
+        let v3_1265 = v3_c0 * v3_1264;
+        let v3_1266 = -v3_1262 + v3_1265;
+        let v3_1267 = v3_1266 * v3_c2;
+        let v3_1268 = -v3_713 - v3_722 - v3_733 - v3_799;
+        let v3_1269 = v3_1268 * v3_s2;
+        let v3_1270 = v3_1267 - v3_1269;
+        let v3_1271 = v3_1266 * v3_s2;
+        let v3_1272 = v3_c2 * v3_1268;
+        let v3_1273 = v3_1271 + v3_1272;
+        let v3_1274 = Self::fma(0.0203, v3_1273, Self::fma(0.15005, v3_1270, v3_1258));
+        let v3_1275 = v3_1274 * v3_c4;
+        let v3_1276 = v3_s0 * v3_1264;
+        let v3_1277 = v3_c0 * v3_1261;
+        let v3_1278 = v3_1276 + v3_1277;
+        let v3_1279 = Self::fma(0.4318, v3_1266, v3_755 + v3_769);
+        let v3_1280 = v3_1279 * v3_s2;
+        let v3_1281 = v3_c0 * v3_1257;
+        let v3_1282 = Self::fma((-0.4318), v3_1268, v3_1281);
+        let v3_1283 = v3_1282 * v3_c2;
+        let v3_1284 = Self::fma((-0.15005), v3_1278, -v3_1280 + v3_1283);
+        let v3_1285 = v3_1284 * v3_s4;
+        let v3_1286 = Self::fma(0.4318, v3_1273, v3_1275 + v3_1285);
+        let v3_1287 = v3_1286 * v3_c11;
+        let v3_1288 = v3_1274 * v3_s4;
+        let v3_1289 = v3_1284 * v3_c4;
+        let v3_1290 = -v3_1288 + v3_1289;
+        let v3_1291 = v3_1290 * v3_s11;
+        let v3_1292 = v3_1287 + v3_1291;
+        let v3_1293 = v3_c23 * v3_744;
+        let v3_1294 = v3_710 * v3_s23 * v3_782;
+        let v3_1295 = v3_1293 - v3_1294;
+        let v3_1296 = v3_s0 * v3_1295;
+        let v3_1297 = v3_707 * v3_c0 * v3_782;
+        let v3_1298 = v3_1296 - v3_1297;
+        let v3_1299 = v3_1298 * v3_s4;
+        let v3_1300 = v3_c0 * v3_1295;
+        let v3_1301 = v3_707 * v3_s0 * v3_782;
+        let v3_1302 = v3_1300 + v3_1301;
+        let v3_1303 = v3_c2 * v3_1302;
+        let v3_1304 = v3_c23 * v3_710 * v3_782;
+        let v3_1305 = v3_744 * v3_s23;
+        let v3_1306 = v3_1304 + v3_1305;
+        let v3_1307 = v3_1306 * v3_s2;
+        let v3_1308 = v3_1303 - v3_1307;
+        let v3_1309 = v3_1308 * v3_c4;
+        let v3_1310 = -v3_1299 + v3_1309;
+        let v3_1311 = v3_1310 * v3_s11;
+        let v3_1312 = v3_1308 * v3_s4;
+        let v3_1313 = v3_1298 * v3_c4;
+        let v3_1314 = v3_1312 + v3_1313;
+        let v3_1315 = v3_c11 * v3_1314;
+        let v3_1316 = v3_1311 + v3_1315;
+        let v3_1317 = -v3_822 + v3_826;
+        let v3_1318 = v3_c0 * v3_1317;
+        let v3_1319 = -v3_783 - v3_790 - v3_784 - v3_785;
+        let v3_1320 = v3_c23 * v3_1319;
+        let v3_1321 = v3_711 + v3_735 + v3_736 - v3_743;
+        let v3_1322 = v3_1321 * v3_s23;
+        let v3_1323 = v3_1320 - v3_1322;
+        let v3_1324 = v3_1323 * v3_s0;
+        let v3_1325 = v3_1318 + v3_1324;
+        let v3_1326 = v3_1325 * v3_s4;
+        let v3_1327 = v3_c23 * v3_1321;
+        let v3_1328 = v3_s23 * v3_1319;
+        let v3_1329 = v3_1327 + v3_1328;
+        let v3_1330 = v3_1329 * v3_s2;
+        let v3_1331 = v3_c0 * v3_1323;
+        let v3_1332 = v3_s0 * v3_1317;
+        let v3_1333 = v3_1331 - v3_1332;
+        let v3_1334 = v3_1333 * v3_c2;
+        let v3_1335 = -v3_1330 + v3_1334;
+        let v3_1336 = v3_1335 * v3_c4;
+        let v3_1337 = -v3_1326 + v3_1336;
+        let v3_1338 = v3_1337 * v3_s11;
+        let v3_1339 = v3_1335 * v3_s4;
+        let v3_1340 = v3_1325 * v3_c4;
+        let v3_1341 = v3_1339 + v3_1340;
+        let v3_1342 = v3_1341 * v3_c11;
+        let v3_1343 = v3_1338 + v3_1342;
+        let v3_1344 = -v3_711 + v3_735 + v3_736 - v3_743;
+        let v3_1345 = v3_1344 * v3_c0;
+        let v3_1346 = v3_710 * v3_710;
+        let v3_1347 = -v3_826 + v3_1346;
+        let v3_1348 = v3_1347 * v3_s23;
+        let v3_1349 = v3_707 * v3_782;
+        let v3_1350 = qdd[5] - v3_802 + v3_803 + v3_1349 - v3_804;
+        let v3_1351 = v3_c23 * v3_1350;
+        let v3_1352 = -v3_1348 + v3_1351;
+        let v3_1353 = v3_1352 * v3_s0;
+        let v3_1354 = v3_1345 + v3_1353;
+        let v3_1355 = v3_1354 * v3_s4;
+        let v3_1356 = v3_1350 * v3_s23;
+        let v3_1357 = v3_c23 * v3_1347;
+        let v3_1358 = v3_1356 + v3_1357;
+        let v3_1359 = v3_1358 * v3_s2;
+        let v3_1360 = v3_1344 * v3_s0;
+        let v3_1361 = v3_1352 * v3_c0;
+        let v3_1362 = -v3_1360 + v3_1361;
+        let v3_1363 = v3_1362 * v3_c2;
+        let v3_1364 = -v3_1359 + v3_1363;
+        let v3_1365 = v3_1364 * v3_c4;
+        let v3_1366 = -v3_1355 + v3_1365;
+        let v3_1367 = v3_1366 * v3_s11;
+        let v3_1368 = v3_1364 * v3_s4;
+        let v3_1369 = v3_1354 * v3_c4;
+        let v3_1370 = v3_1368 + v3_1369;
+        let v3_1371 = v3_c11 * v3_1370;
+        let v3_1372 = v3_1367 + v3_1371;
+        let v3_1373 = -v3_783 + v3_790 - v3_784 - v3_785;
+        let v3_1374 = v3_1373 * v3_s0;
+        let v3_1375 = qdd[5] - v3_802 + v3_803 - v3_1349 - v3_804;
+        let v3_1376 = v3_1375 * v3_s23;
+        let v3_1377 = v3_822 - v3_1346;
+        let v3_1378 = v3_c23 * v3_1377;
+        let v3_1379 = -v3_1376 + v3_1378;
+        let v3_1380 = v3_1379 * v3_c0;
+        let v3_1381 = -v3_1374 + v3_1380;
+        let v3_1382 = v3_c2 * v3_1381;
+        let v3_1383 = v3_c23 * v3_1375;
+        let v3_1384 = v3_s23 * v3_1377;
+        let v3_1385 = v3_1383 + v3_1384;
+        let v3_1386 = v3_1385 * v3_s2;
+        let v3_1387 = v3_1382 - v3_1386;
+        let v3_1388 = v3_1387 * v3_c4;
+        let v3_1389 = v3_c0 * v3_1373;
+        let v3_1390 = v3_1379 * v3_s0;
+        let v3_1391 = v3_1389 + v3_1390;
+        let v3_1392 = v3_1391 * v3_s4;
+        let v3_1393 = v3_1388 - v3_1392;
+        let v3_1394 = v3_1393 * v3_s11;
+        let v3_1395 = v3_1387 * v3_s4;
+        let v3_1396 = v3_1391 * v3_c4;
+        let v3_1397 = v3_1395 + v3_1396;
+        let v3_1398 = v3_1397 * v3_c11;
+        let v3_1399 = v3_1394 + v3_1398;
+        let v3_1400 = v3_707 * v3_710 * v3_s23;
+        let v3_1401 = -v3_1304 + v3_1400;
+        let v3_1402 = v3_1401 * v3_s2;
+        let v3_1403 = v3_c23 * v3_707 * v3_710;
+        let v3_1404 = v3_1403 + v3_1294;
+        let v3_1405 = v3_c0 * v3_1404;
+        let v3_1406 = v3_807 * v3_s0;
+        let v3_1407 = v3_1405 - v3_1406;
+        let v3_1408 = v3_c2 * v3_1407;
+        let v3_1409 = -v3_1402 + v3_1408;
+        let v3_1410 = v3_1409 * v3_c4;
+        let v3_1411 = v3_1404 * v3_s0;
+        let v3_1412 = v3_807 * v3_c0;
+        let v3_1413 = v3_1411 + v3_1412;
+        let v3_1414 = v3_1413 * v3_s4;
+        let v3_1415 = v3_1410 - v3_1414;
+        let v3_1416 = v3_1415 * v3_s11;
+        let v3_1417 = v3_1409 * v3_s4;
+        let v3_1418 = v3_1413 * v3_c4;
+        let v3_1419 = v3_1417 + v3_1418;
+        let v3_1420 = v3_1419 * v3_c11;
+        let v3_1421 = v3_1416 + v3_1420;
+        let v3_1422 = v3_783 + v3_790 + v3_784 + v3_785;
+        let v3_1423 = v3_s0 * v3_1422;
+        let v3_1424 = v3_701 + v3_706;
+        let v3_1425 = v3_707 * v3_1424;
+        let v3_1426 = -v3_1346 + v3_1425;
+        let v3_1427 = v3_1426 * v3_c23;
+        let v3_1428 = v3_1424 * v3_782;
+        let v3_1429 = qdd[5] - v3_1428 - v3_802 + v3_803 - v3_804;
+        let v3_1430 = v3_1429 * v3_s23;
+        let v3_1431 = v3_1427 - v3_1430;
+        let v3_1432 = v3_c0 * v3_1431;
+        let v3_1433 = -v3_1423 + v3_1432;
+        let v3_1434 = v3_1433 * v3_s2;
+        let v3_1435 = v3_1426 * v3_s23;
+        let v3_1436 = v3_1429 * v3_c23;
+        let v3_1437 = v3_1435 + v3_1436;
+        let v3_1438 = v3_c2 * v3_1437;
+        let v3_1439 = v3_1434 + v3_1438;
+        let v3_1440 = v3_c0 * v3_1422;
+        let v3_1441 = v3_s0 * v3_1431;
+        let v3_1442 = v3_1440 + v3_1441;
+        let v3_1443 = v3_s0 * v3_777;
+        let v3_1444 = v3_823 - v3_824;
+        let v3_1445 = v3_c0 * v3_1444 * v3_s23;
+        let v3_1446 = Self::fma((-0.4318), v3_1437, -v3_1443 - v3_1445);
+        let v3_1447 = v3_1446 * v3_c2;
+        let v3_1448 = v3_c23 * v3_1444;
+        let v3_1449 = Self::fma(0.4318, v3_1433, v3_1448);
+        let v3_1450 = v3_1449 * v3_s2;
+        let v3_1451 = Self::fma((-0.15005), v3_1442, v3_1447 - v3_1450);
+        let v3_1452 = v3_1451 * v3_s4;
+        let v3_1453 = v3_s0 * v3_1444 * v3_s23;
+        let v3_1454 = v3_1433 * v3_c2;
+        let v3_1455 = v3_s2 * v3_1437;
+        let v3_1456 = v3_1454 - v3_1455;
+        let v3_1457 = v3_c0 * v3_777;
+        let v3_1458 = Self::fma(
             0.0203,
-            v9_1301,
-            Self::fma(0.15005, v9_1318, -v9_1315 + v9_1319),
+            v3_1439,
+            Self::fma(0.15005, v3_1456, -v3_1453 + v3_1457),
         );
-        let v9_1321 = v9_1320 * v9_c3;
-        let v9_1322 = Self::fma(0.4318, v9_1301, v9_1314 + v9_1321);
-        let v9_1323 = v9_1322 * v9_c1;
-        let v9_1324 = v9_1320 * v9_s3;
-        let v9_1325 = v9_1313 * v9_c3;
-        let v9_1326 = -v9_1324 + v9_1325;
-        let v9_1327 = v9_1326 * v9_s1;
-        let v9_1328 = v9_1323 + v9_1327;
-        let v9_1329 = -v9_649 - v9_650;
-        let v9_1330 = v9_s6 * v9_1329;
-        let v9_1331 = -qdd[5] + v9_664 - v9_665 + v9_1211 + v9_666;
-        let v9_1332 = v9_1331 * v9_s19;
-        let v9_1333 = -qd[5] - v9_570 + v9_571;
-        let v9_1334 = v9_572 * v9_1333;
-        let v9_1335 = -v9_688 + v9_1334;
-        let v9_1336 = v9_1335 * v9_c19;
-        let v9_1337 = v9_1332 + v9_1336;
-        let v9_1338 = v9_c19 * v9_c6 * v9_687;
-        let v9_1339 = Self::fma((-0.4318), v9_1337, -v9_1330 + v9_1338);
-        let v9_1340 = v9_1339 * v9_c8;
-        let v9_1341 = v9_c19 * v9_1331;
-        let v9_1342 = v9_1335 * v9_s19;
-        let v9_1343 = v9_1341 - v9_1342;
-        let v9_1344 = v9_s6 * v9_1343;
-        let v9_1345 = v9_568 * v9_1333;
-        let v9_1346 = v9_597 + v9_598 - v9_1345 - v9_605;
-        let v9_1347 = v9_c6 * v9_1346;
-        let v9_1348 = v9_1344 + v9_1347;
-        let v9_1349 = v9_c6 * v9_1343;
-        let v9_1350 = v9_s6 * v9_1346;
-        let v9_1351 = v9_1349 - v9_1350;
-        let v9_1352 = v9_687 * v9_s19;
-        let v9_1353 = Self::fma(0.4318, v9_1351, v9_1352);
-        let v9_1354 = v9_1353 * v9_s8;
-        let v9_1355 = Self::fma((-0.15005), v9_1348, v9_1340 - v9_1354);
-        let v9_1356 = v9_1355 * v9_c3;
-        let v9_1357 = v9_c6 * v9_1329;
-        let v9_1358 = v9_1351 * v9_c8;
-        let v9_1359 = v9_1337 * v9_s8;
-        let v9_1360 = v9_1358 - v9_1359;
-        let v9_1361 = v9_1337 * v9_c8;
-        let v9_1362 = v9_1351 * v9_s8;
-        let v9_1363 = v9_1361 + v9_1362;
-        let v9_1364 = v9_c19 * v9_687 * v9_s6;
-        let v9_1365 = Self::fma(
+        let v3_1459 = v3_1458 * v3_c4;
+        let v3_1460 = Self::fma(0.4318, v3_1439, v3_1452 + v3_1459);
+        let v3_1461 = v3_1460 * v3_c11;
+        let v3_1462 = v3_1458 * v3_s4;
+        let v3_1463 = v3_1451 * v3_c4;
+        let v3_1464 = -v3_1462 + v3_1463;
+        let v3_1465 = v3_1464 * v3_s11;
+        let v3_1466 = v3_1461 + v3_1465;
+        let v3_1467 = -v3_787 - v3_788;
+        let v3_1468 = v3_s0 * v3_1467;
+        let v3_1469 = -qdd[5] + v3_802 - v3_803 + v3_1349 + v3_804;
+        let v3_1470 = v3_1469 * v3_s23;
+        let v3_1471 = -qd[5] - v3_708 + v3_709;
+        let v3_1472 = v3_710 * v3_1471;
+        let v3_1473 = -v3_826 + v3_1472;
+        let v3_1474 = v3_1473 * v3_c23;
+        let v3_1475 = v3_1470 + v3_1474;
+        let v3_1476 = v3_c23 * v3_c0 * v3_825;
+        let v3_1477 = Self::fma((-0.4318), v3_1475, -v3_1468 + v3_1476);
+        let v3_1478 = v3_1477 * v3_c2;
+        let v3_1479 = v3_c23 * v3_1469;
+        let v3_1480 = v3_1473 * v3_s23;
+        let v3_1481 = v3_1479 - v3_1480;
+        let v3_1482 = v3_s0 * v3_1481;
+        let v3_1483 = v3_707 * v3_1471;
+        let v3_1484 = v3_735 + v3_736 - v3_1483 - v3_743;
+        let v3_1485 = v3_c0 * v3_1484;
+        let v3_1486 = v3_1482 + v3_1485;
+        let v3_1487 = v3_c0 * v3_1481;
+        let v3_1488 = v3_s0 * v3_1484;
+        let v3_1489 = v3_1487 - v3_1488;
+        let v3_1490 = v3_825 * v3_s23;
+        let v3_1491 = Self::fma(0.4318, v3_1489, v3_1490);
+        let v3_1492 = v3_1491 * v3_s2;
+        let v3_1493 = Self::fma((-0.15005), v3_1486, v3_1478 - v3_1492);
+        let v3_1494 = v3_1493 * v3_c4;
+        let v3_1495 = v3_c0 * v3_1467;
+        let v3_1496 = v3_1489 * v3_c2;
+        let v3_1497 = v3_1475 * v3_s2;
+        let v3_1498 = v3_1496 - v3_1497;
+        let v3_1499 = v3_1475 * v3_c2;
+        let v3_1500 = v3_1489 * v3_s2;
+        let v3_1501 = v3_1499 + v3_1500;
+        let v3_1502 = v3_c23 * v3_825 * v3_s0;
+        let v3_1503 = Self::fma(
             0.0203,
-            v9_1363,
-            Self::fma(0.15005, v9_1360, v9_1357 + v9_1364),
+            v3_1501,
+            Self::fma(0.15005, v3_1498, v3_1495 + v3_1502),
         );
-        let v9_1366 = v9_1365 * v9_s3;
-        let v9_1367 = v9_1356 - v9_1366;
-        let v9_1368 = v9_s1 * v9_1367;
-        let v9_1369 = v9_1365 * v9_c3;
-        let v9_1370 = v9_1355 * v9_s3;
-        let v9_1371 = Self::fma(0.4318, v9_1363, v9_1369 + v9_1370);
-        let v9_1372 = v9_c1 * v9_1371;
-        let v9_1373 = v9_1368 + v9_1372;
-        let v9_1374 = -(v9_c1 * v9_s1 * qd[0] * qd[0]);
-        let v9_1375 = v9_772 - v9_609;
-        let v9_1376 = Self::fma(
+        let v3_1504 = v3_1503 * v3_s4;
+        let v3_1505 = v3_1494 - v3_1504;
+        let v3_1506 = v3_s11 * v3_1505;
+        let v3_1507 = v3_1503 * v3_c4;
+        let v3_1508 = v3_1493 * v3_s4;
+        let v3_1509 = Self::fma(0.4318, v3_1501, v3_1507 + v3_1508);
+        let v3_1510 = v3_c11 * v3_1509;
+        let v3_1511 = v3_1506 + v3_1510;
+        let v3_1512 = -(v3_c11 * v3_s11 * qd[0] * qd[0]);
+        let v3_1513 = v3_910 - v3_747;
+        let v3_1514 = Self::fma(
             0.4318,
-            v9_540,
-            Self::fma(0.4318, v9_770, Self::fma(9.81, v9_c1, 0.4318 * qdd[1])),
+            v3_682,
+            Self::fma(0.4318, v3_908, Self::fma(9.81, v3_c11, 0.4318 * qdd[1])),
         );
-        let v9_1377 = -v9_772 - v9_610;
-        let v9_1378 = Self::fma(
+        let v3_1515 = -v3_910 - v3_748;
+        let v3_1516 = Self::fma(
             (-9.81),
-            v9_s1,
-            Self::fma(0.4318, v9_1377, Self::fma(0.4318, v9_610, 0.4318 * v9_609)),
+            v3_s11,
+            Self::fma(0.4318, v3_1515, Self::fma(0.4318, v3_748, 0.4318 * v3_747)),
         );
-        let v9_1379 = -(v9_547 * v9_550);
-        let v9_1380 = v9_589 + v9_590 + v9_591 - v9_613;
-        let v9_1381 = -(v9_1380);
-        let v9_1382 = v9_620 - v9_798;
-        let v9_1383 = -(v9_1382);
-        let v9_1384 = -v9_576 + v9_577 + v9_810 - v9_581;
-        let v9_1385 = -(v9_1384);
-        let v9_1386 = v9_833 * v9_s3;
-        let v9_1387 = v9_838 + v9_1386;
-        let v9_1388 = Self::fma(
+        let v3_1517 = -(v3_688 * v3_691);
+        let v3_1518 = v3_727 + v3_728 + v3_729 - v3_751;
+        let v3_1519 = -(v3_1518);
+        let v3_1520 = v3_758 - v3_936;
+        let v3_1521 = -(v3_1520);
+        let v3_1522 = -v3_714 + v3_715 + v3_948 - v3_719;
+        let v3_1523 = -(v3_1522);
+        let v3_1524 = v3_971 * v3_s4;
+        let v3_1525 = v3_976 + v3_1524;
+        let v3_1526 = Self::fma(
             (-0.0203),
-            v9_615,
+            v3_753,
             Self::fma(
                 0.15005,
-                v9_592,
+                v3_730,
                 Self::fma(
                     (-0.15005),
-                    v9_613,
-                    Self::fma((-0.0203), v9_586, -v9_608 + v9_612),
+                    v3_751,
+                    Self::fma((-0.0203), v3_724, -v3_746 + v3_750),
                 ),
             ),
         );
-        let v9_1389 = Self::fma(0.0203, v9_831, Self::fma(0.4318, v9_1387, -v9_1388));
-        let v9_1390 = v9_853 * v9_s3;
-        let v9_1391 = v9_857 * v9_c3;
-        let v9_1392 = v9_1390 + v9_1391;
-        let v9_1393 = Self::fma(0.0203, v9_857, Self::fma(0.4318, v9_1392, -v9_625));
-        let v9_1394 = v9_594 * v9_s8;
-        let v9_1395 = v9_558 * v9_c8 * v9_554;
-        let v9_1396 = v9_1394 + v9_1395;
-        let v9_1397 = -(v9_1396);
-        let v9_1398 = v9_882 * v9_c8;
-        let v9_1399 = v9_885 * v9_s8;
-        let v9_1400 = -v9_1398 + v9_1399;
-        let v9_1401 = -(v9_1400);
-        let v9_1402 = v9_896 * v9_c8;
-        let v9_1403 = v9_898 * v9_s8;
-        let v9_1404 = -v9_1402 + v9_1403;
-        let v9_1405 = -(v9_1404);
-        let v9_1406 = v9_911 * v9_c8;
-        let v9_1407 = v9_913 * v9_s8;
-        let v9_1408 = -v9_1406 + v9_1407;
-        let v9_1409 = -(v9_1408);
-        let v9_1410 = v9_938 * v9_c8;
-        let v9_1411 = Self::fma(0.4318, v9_931, v9_1410);
-        let v9_1412 = v9_932 * v9_s3;
-        let v9_1413 = v9_941 * v9_c3;
-        let v9_1414 = v9_1412 + v9_1413;
-        let v9_1415 = Self::fma(0.4318, v9_1414, Self::fma(0.0203, v9_941, -v9_1411));
-        let v9_1416 = v9_564 * v9_554 * v9_s8;
-        let v9_1417 = v9_1416 - v9_1395;
-        let v9_1418 = -(v9_1417);
-        let v9_1419 = v9_c3 * v9_970;
-        let v9_1420 = v9_s3 * v9_977;
-        let v9_1421 = v9_1419 + v9_1420;
-        let v9_1422 = v9_968 * v9_s8;
-        let v9_1423 = Self::fma(0.4318, v9_975, v9_1422);
-        let v9_1424 = Self::fma(0.0203, v9_970, Self::fma(0.4318, v9_1421, -v9_1423));
-        let v9_1425 = v9_994 * v9_s8;
-        let v9_1426 = v9_574 * v9_c8 * v9_560;
-        let v9_1427 = v9_1425 + v9_1426;
-        let v9_1428 = -(v9_1427);
-        let v9_1429 = v9_1005 * v9_c8;
-        let v9_1430 = v9_1014 * v9_s8;
-        let v9_1431 = v9_1429 + v9_1430;
-        let v9_1432 = -(v9_1431);
-        let v9_1433 = v9_c8 * v9_1036;
-        let v9_1434 = v9_1040 * v9_s8;
-        let v9_1435 = v9_1433 + v9_1434;
-        let v9_1436 = -(v9_1435);
-        let v9_1437 = v9_1057 * v9_s8;
-        let v9_1438 = v9_c8 * v9_1051;
-        let v9_1439 = v9_1437 + v9_1438;
-        let v9_1440 = -(v9_1439);
-        let v9_1441 = v9_1091 * v9_c3;
-        let v9_1442 = v9_1083 * v9_s3;
-        let v9_1443 = v9_1441 + v9_1442;
-        let v9_1444 = v9_1087 * v9_s8;
-        let v9_1445 = v9_1092 * v9_c8;
-        let v9_1446 = v9_1444 + v9_1445;
-        let v9_1447 = Self::fma(0.0203, v9_1091, Self::fma(0.4318, v9_1443, -v9_1446));
-        let v9_1448 = v9_1105 * v9_s8;
-        let v9_1449 = v9_c8 * v9_604;
-        let v9_1450 = v9_1448 - v9_1449;
-        let v9_1451 = -(v9_1450);
-        let v9_1452 = v9_1141 * v9_c8;
-        let v9_1453 = v9_1144 * v9_s8;
-        let v9_1454 = v9_1452 + v9_1453;
-        let v9_1455 = v9_1132 * v9_s3;
-        let v9_1456 = v9_1140 * v9_c3;
-        let v9_1457 = v9_1455 + v9_1456;
-        let v9_1458 = Self::fma(0.4318, v9_1457, Self::fma(0.0203, v9_1140, -v9_1454));
-        let v9_1459 = v9_s8 * v9_1164;
-        let v9_1460 = v9_1168 * v9_c8;
-        let v9_1461 = v9_1459 + v9_1460;
-        let v9_1462 = -(v9_1461);
-        let v9_1463 = v9_1195 * v9_s8;
-        let v9_1464 = v9_1191 * v9_c8;
-        let v9_1465 = v9_1463 + v9_1464;
-        let v9_1466 = -(v9_1465);
-        let v9_1467 = v9_1220 * v9_c8;
-        let v9_1468 = v9_1224 * v9_s8;
-        let v9_1469 = v9_1467 + v9_1468;
-        let v9_1470 = -(v9_1469);
-        let v9_1471 = v9_1243 * v9_s8;
-        let v9_1472 = v9_1247 * v9_c8;
-        let v9_1473 = v9_1471 + v9_1472;
-        let v9_1474 = -(v9_1473);
-        let v9_1475 = v9_1263 * v9_c8;
-        let v9_1476 = v9_1269 * v9_s8;
-        let v9_1477 = v9_1475 + v9_1476;
-        let v9_1478 = -(v9_1477);
-        let v9_1479 = v9_c8 * v9_1311;
-        let v9_1480 = v9_1308 * v9_s8;
-        let v9_1481 = v9_1479 + v9_1480;
-        let v9_1482 = v9_1318 * v9_s3;
-        let v9_1483 = v9_1304 * v9_c3;
-        let v9_1484 = v9_1482 + v9_1483;
-        let v9_1485 = Self::fma(0.4318, v9_1484, Self::fma(0.0203, v9_1304, -v9_1481));
-        let v9_1486 = v9_1339 * v9_s8;
-        let v9_1487 = v9_1353 * v9_c8;
-        let v9_1488 = v9_1486 + v9_1487;
-        let v9_1489 = v9_1360 * v9_s3;
-        let v9_1490 = v9_1348 * v9_c3;
-        let v9_1491 = v9_1489 + v9_1490;
-        let v9_1492 = Self::fma(0.0203, v9_1348, Self::fma(0.4318, v9_1491, -v9_1488));
-        let v9_1493 = Self::fma(0.0203, v9_831, -v9_1388);
-        let v9_1494 = Self::fma(0.0203, v9_857, -v9_625);
-        let v9_1495 = Self::fma(0.0203, v9_941, -v9_1411);
-        let v9_1496 = Self::fma(0.0203, v9_970, -v9_1423);
-        let v9_1497 = Self::fma(0.0203, v9_1091, -v9_1446);
-        let v9_1498 = Self::fma(0.0203, v9_1140, -v9_1454);
-        let v9_1499 = Self::fma(0.0203, v9_1304, -v9_1481);
-        let v9_1500 = Self::fma(0.0203, v9_1348, -v9_1488);
-        let v9_1501 = -(v9_564 * v9_558);
-        let v9_1502 = -v9_1315 + v9_1319;
-        let v9_1503 = v9_1357 + v9_1364;
-        let v9_1504 = -(v9_574 * v9_560);
-        let v9_1505 = -(v9_1005);
-        let v9_1506 = -(v9_1036);
-        let v9_1507 = -(v9_1051);
-        let v9_1508 = -(v9_1306);
-        let v9_1509 = -(v9_632);
-        let v9_1510 = -(v9_1168);
-        let v9_1511 = -(v9_1191);
-        let v9_1512 = -(v9_1220);
-        let v9_1513 = -(v9_1247);
-        let v9_1514 = -(v9_1263);
-        let v9_1515 = -(v9_c19 * v9_1306);
-        let v9_1516 = -(v9_687 * v9_s19);
-        let v9_1517 = -(v9_568 * v9_644);
+        let v3_1527 = Self::fma(0.0203, v3_969, Self::fma(0.4318, v3_1525, -v3_1526));
+        let v3_1528 = v3_991 * v3_s4;
+        let v3_1529 = v3_995 * v3_c4;
+        let v3_1530 = v3_1528 + v3_1529;
+        let v3_1531 = Self::fma(0.0203, v3_995, Self::fma(0.4318, v3_1530, -v3_763));
+        let v3_1532 = v3_732 * v3_s2;
+        let v3_1533 = v3_698 * v3_c2 * v3_694;
+        let v3_1534 = v3_1532 + v3_1533;
+        let v3_1535 = -(v3_1534);
+        let v3_1536 = v3_1020 * v3_c2;
+        let v3_1537 = v3_1023 * v3_s2;
+        let v3_1538 = -v3_1536 + v3_1537;
+        let v3_1539 = -(v3_1538);
+        let v3_1540 = v3_1034 * v3_c2;
+        let v3_1541 = v3_1036 * v3_s2;
+        let v3_1542 = -v3_1540 + v3_1541;
+        let v3_1543 = -(v3_1542);
+        let v3_1544 = v3_1049 * v3_c2;
+        let v3_1545 = v3_1051 * v3_s2;
+        let v3_1546 = -v3_1544 + v3_1545;
+        let v3_1547 = -(v3_1546);
+        let v3_1548 = v3_1076 * v3_c2;
+        let v3_1549 = Self::fma(0.4318, v3_1069, v3_1548);
+        let v3_1550 = v3_1070 * v3_s4;
+        let v3_1551 = v3_1079 * v3_c4;
+        let v3_1552 = v3_1550 + v3_1551;
+        let v3_1553 = Self::fma(0.4318, v3_1552, Self::fma(0.0203, v3_1079, -v3_1549));
+        let v3_1554 = v3_704 * v3_694 * v3_s2;
+        let v3_1555 = v3_1554 - v3_1533;
+        let v3_1556 = -(v3_1555);
+        let v3_1557 = v3_c4 * v3_1108;
+        let v3_1558 = v3_s4 * v3_1115;
+        let v3_1559 = v3_1557 + v3_1558;
+        let v3_1560 = v3_1106 * v3_s2;
+        let v3_1561 = Self::fma(0.4318, v3_1113, v3_1560);
+        let v3_1562 = Self::fma(0.0203, v3_1108, Self::fma(0.4318, v3_1559, -v3_1561));
+        let v3_1563 = v3_1132 * v3_s2;
+        let v3_1564 = v3_712 * v3_c2 * v3_700;
+        let v3_1565 = v3_1563 + v3_1564;
+        let v3_1566 = -(v3_1565);
+        let v3_1567 = v3_1143 * v3_c2;
+        let v3_1568 = v3_1152 * v3_s2;
+        let v3_1569 = v3_1567 + v3_1568;
+        let v3_1570 = -(v3_1569);
+        let v3_1571 = v3_c2 * v3_1174;
+        let v3_1572 = v3_1178 * v3_s2;
+        let v3_1573 = v3_1571 + v3_1572;
+        let v3_1574 = -(v3_1573);
+        let v3_1575 = v3_1195 * v3_s2;
+        let v3_1576 = v3_c2 * v3_1189;
+        let v3_1577 = v3_1575 + v3_1576;
+        let v3_1578 = -(v3_1577);
+        let v3_1579 = v3_1229 * v3_c4;
+        let v3_1580 = v3_1221 * v3_s4;
+        let v3_1581 = v3_1579 + v3_1580;
+        let v3_1582 = v3_1225 * v3_s2;
+        let v3_1583 = v3_1230 * v3_c2;
+        let v3_1584 = v3_1582 + v3_1583;
+        let v3_1585 = Self::fma(0.0203, v3_1229, Self::fma(0.4318, v3_1581, -v3_1584));
+        let v3_1586 = v3_1243 * v3_s2;
+        let v3_1587 = v3_c2 * v3_742;
+        let v3_1588 = v3_1586 - v3_1587;
+        let v3_1589 = -(v3_1588);
+        let v3_1590 = v3_1279 * v3_c2;
+        let v3_1591 = v3_1282 * v3_s2;
+        let v3_1592 = v3_1590 + v3_1591;
+        let v3_1593 = v3_1270 * v3_s4;
+        let v3_1594 = v3_1278 * v3_c4;
+        let v3_1595 = v3_1593 + v3_1594;
+        let v3_1596 = Self::fma(0.4318, v3_1595, Self::fma(0.0203, v3_1278, -v3_1592));
+        let v3_1597 = v3_s2 * v3_1302;
+        let v3_1598 = v3_1306 * v3_c2;
+        let v3_1599 = v3_1597 + v3_1598;
+        let v3_1600 = -(v3_1599);
+        let v3_1601 = v3_1333 * v3_s2;
+        let v3_1602 = v3_1329 * v3_c2;
+        let v3_1603 = v3_1601 + v3_1602;
+        let v3_1604 = -(v3_1603);
+        let v3_1605 = v3_1358 * v3_c2;
+        let v3_1606 = v3_1362 * v3_s2;
+        let v3_1607 = v3_1605 + v3_1606;
+        let v3_1608 = -(v3_1607);
+        let v3_1609 = v3_1381 * v3_s2;
+        let v3_1610 = v3_1385 * v3_c2;
+        let v3_1611 = v3_1609 + v3_1610;
+        let v3_1612 = -(v3_1611);
+        let v3_1613 = v3_1401 * v3_c2;
+        let v3_1614 = v3_1407 * v3_s2;
+        let v3_1615 = v3_1613 + v3_1614;
+        let v3_1616 = -(v3_1615);
+        let v3_1617 = v3_c2 * v3_1449;
+        let v3_1618 = v3_1446 * v3_s2;
+        let v3_1619 = v3_1617 + v3_1618;
+        let v3_1620 = v3_1456 * v3_s4;
+        let v3_1621 = v3_1442 * v3_c4;
+        let v3_1622 = v3_1620 + v3_1621;
+        let v3_1623 = Self::fma(0.4318, v3_1622, Self::fma(0.0203, v3_1442, -v3_1619));
+        let v3_1624 = v3_1477 * v3_s2;
+        let v3_1625 = v3_1491 * v3_c2;
+        let v3_1626 = v3_1624 + v3_1625;
+        let v3_1627 = v3_1498 * v3_s4;
+        let v3_1628 = v3_1486 * v3_c4;
+        let v3_1629 = v3_1627 + v3_1628;
+        let v3_1630 = Self::fma(0.0203, v3_1486, Self::fma(0.4318, v3_1629, -v3_1626));
+        let v3_1631 = Self::fma(0.0203, v3_969, -v3_1526);
+        let v3_1632 = Self::fma(0.0203, v3_995, -v3_763);
+        let v3_1633 = Self::fma(0.0203, v3_1079, -v3_1549);
+        let v3_1634 = Self::fma(0.0203, v3_1108, -v3_1561);
+        let v3_1635 = Self::fma(0.0203, v3_1229, -v3_1584);
+        let v3_1636 = Self::fma(0.0203, v3_1278, -v3_1592);
+        let v3_1637 = Self::fma(0.0203, v3_1442, -v3_1619);
+        let v3_1638 = Self::fma(0.0203, v3_1486, -v3_1626);
+        let v3_1639 = -(v3_704 * v3_698);
+        let v3_1640 = -v3_1453 + v3_1457;
+        let v3_1641 = v3_1495 + v3_1502;
+        let v3_1642 = -(v3_712 * v3_700);
+        let v3_1643 = -(v3_1143);
+        let v3_1644 = -(v3_1174);
+        let v3_1645 = -(v3_1189);
+        let v3_1646 = -(v3_1444);
+        let v3_1647 = -(v3_770);
+        let v3_1648 = -(v3_1306);
+        let v3_1649 = -(v3_1329);
+        let v3_1650 = -(v3_1358);
+        let v3_1651 = -(v3_1385);
+        let v3_1652 = -(v3_1401);
+        let v3_1653 = -(v3_c23 * v3_1444);
+        let v3_1654 = -(v3_825 * v3_s23);
+        let v3_1655 = -(v3_707 * v3_782);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 1)] = v9_764;
-            m[(0, 2)] = v9_769;
-            m[(0, 3)] = v9_775;
-            m[(0, 4)] = v9_780;
-            m[(0, 6)] = v9_783;
-            m[(0, 7)] = v9_785;
-            m[(0, 8)] = v9_794;
-            m[(0, 9)] = v9_807;
-            m[(0, 10)] = v9_819;
-            m[(0, 11)] = v9_830;
-            m[(0, 12)] = v9_842;
-            m[(0, 13)] = v9_849;
-            m[(0, 14)] = v9_866;
-            m[(0, 15)] = v9_878;
-            m[(0, 16)] = v9_895;
-            m[(0, 17)] = v9_910;
-            m[(0, 18)] = v9_925;
-            m[(0, 19)] = v9_950;
-            m[(0, 20)] = v9_961;
-            m[(0, 21)] = v9_986;
-            m[(0, 22)] = v9_1004;
-            m[(0, 23)] = v9_1028;
-            m[(0, 24)] = v9_1050;
-            m[(0, 25)] = v9_1071;
-            m[(0, 26)] = v9_1102;
-            m[(0, 27)] = v9_1118;
-            m[(0, 28)] = v9_1154;
-            m[(0, 29)] = v9_1178;
-            m[(0, 30)] = v9_1205;
-            m[(0, 31)] = v9_1234;
-            m[(0, 32)] = v9_1261;
-            m[(0, 33)] = v9_1283;
-            m[(0, 34)] = v9_1328;
-            m[(0, 35)] = v9_1373;
-            m[(1, 1)] = v9_1374;
-            m[(1, 2)] = v9_1375;
-            m[(1, 3)] = v9_579;
-            m[(1, 4)] = v9_538;
+            m[(0, 1)] = v3_902;
+            m[(0, 2)] = v3_907;
+            m[(0, 3)] = v3_913;
+            m[(0, 4)] = v3_918;
+            m[(0, 6)] = v3_921;
+            m[(0, 7)] = v3_923;
+            m[(0, 8)] = v3_932;
+            m[(0, 9)] = v3_945;
+            m[(0, 10)] = v3_957;
+            m[(0, 11)] = v3_968;
+            m[(0, 12)] = v3_980;
+            m[(0, 13)] = v3_987;
+            m[(0, 14)] = v3_1004;
+            m[(0, 15)] = v3_1016;
+            m[(0, 16)] = v3_1033;
+            m[(0, 17)] = v3_1048;
+            m[(0, 18)] = v3_1063;
+            m[(0, 19)] = v3_1088;
+            m[(0, 20)] = v3_1099;
+            m[(0, 21)] = v3_1124;
+            m[(0, 22)] = v3_1142;
+            m[(0, 23)] = v3_1166;
+            m[(0, 24)] = v3_1188;
+            m[(0, 25)] = v3_1209;
+            m[(0, 26)] = v3_1240;
+            m[(0, 27)] = v3_1256;
+            m[(0, 28)] = v3_1292;
+            m[(0, 29)] = v3_1316;
+            m[(0, 30)] = v3_1343;
+            m[(0, 31)] = v3_1372;
+            m[(0, 32)] = v3_1399;
+            m[(0, 33)] = v3_1421;
+            m[(0, 34)] = v3_1466;
+            m[(0, 35)] = v3_1511;
+            m[(1, 1)] = v3_1512;
+            m[(1, 2)] = v3_1513;
+            m[(1, 3)] = v3_717;
+            m[(1, 4)] = v3_680;
             m[(1, 5)] = qdd[1];
-            m[(1, 6)] = v9_1376;
-            m[(1, 7)] = v9_1378;
-            m[(1, 8)] = v9_1379;
-            m[(1, 9)] = v9_1381;
-            m[(1, 10)] = v9_1383;
-            m[(1, 11)] = v9_1385;
-            m[(1, 12)] = v9_1389;
-            m[(1, 13)] = v9_586;
-            m[(1, 14)] = v9_1393;
-            m[(1, 15)] = v9_1397;
-            m[(1, 16)] = v9_1401;
-            m[(1, 17)] = v9_1405;
-            m[(1, 18)] = v9_1409;
-            m[(1, 19)] = v9_1415;
-            m[(1, 20)] = v9_1418;
-            m[(1, 21)] = v9_1424;
-            m[(1, 22)] = v9_1428;
-            m[(1, 23)] = v9_1432;
-            m[(1, 24)] = v9_1436;
-            m[(1, 25)] = v9_1440;
-            m[(1, 26)] = v9_1447;
-            m[(1, 27)] = v9_1451;
-            m[(1, 28)] = v9_1458;
-            m[(1, 29)] = v9_1462;
-            m[(1, 30)] = v9_1466;
-            m[(1, 31)] = v9_1470;
-            m[(1, 32)] = v9_1474;
-            m[(1, 33)] = v9_1478;
-            m[(1, 34)] = v9_1485;
-            m[(1, 35)] = v9_1492;
-            m[(2, 8)] = v9_1379;
-            m[(2, 9)] = v9_1381;
-            m[(2, 10)] = v9_1383;
-            m[(2, 11)] = v9_1385;
-            m[(2, 12)] = v9_1493;
-            m[(2, 13)] = v9_586;
-            m[(2, 14)] = v9_1494;
-            m[(2, 15)] = v9_1397;
-            m[(2, 16)] = v9_1401;
-            m[(2, 17)] = v9_1405;
-            m[(2, 18)] = v9_1409;
-            m[(2, 19)] = v9_1495;
-            m[(2, 20)] = v9_1418;
-            m[(2, 21)] = v9_1496;
-            m[(2, 22)] = v9_1428;
-            m[(2, 23)] = v9_1432;
-            m[(2, 24)] = v9_1436;
-            m[(2, 25)] = v9_1440;
-            m[(2, 26)] = v9_1497;
-            m[(2, 27)] = v9_1451;
-            m[(2, 28)] = v9_1498;
-            m[(2, 29)] = v9_1462;
-            m[(2, 30)] = v9_1466;
-            m[(2, 31)] = v9_1470;
-            m[(2, 32)] = v9_1474;
-            m[(2, 33)] = v9_1478;
-            m[(2, 34)] = v9_1499;
-            m[(2, 35)] = v9_1500;
-            m[(3, 15)] = v9_1501;
-            m[(3, 16)] = v9_879;
-            m[(3, 17)] = v9_902;
-            m[(3, 18)] = v9_917;
-            m[(3, 19)] = v9_637;
-            m[(3, 20)] = v9_583;
-            m[(3, 21)] = v9_630;
-            m[(3, 22)] = v9_989;
-            m[(3, 23)] = v9_1020;
-            m[(3, 24)] = v9_1033;
-            m[(3, 25)] = v9_1063;
-            m[(3, 26)] = v9_1080;
-            m[(3, 27)] = v9_1110;
-            m[(3, 28)] = v9_1120;
-            m[(3, 29)] = v9_1160;
-            m[(3, 30)] = v9_1187;
-            m[(3, 31)] = v9_1216;
-            m[(3, 32)] = v9_1253;
-            m[(3, 33)] = v9_1275;
-            m[(3, 34)] = v9_1502;
-            m[(3, 35)] = v9_1503;
-            m[(4, 22)] = v9_1504;
-            m[(4, 23)] = v9_1505;
-            m[(4, 24)] = v9_1506;
-            m[(4, 25)] = v9_1507;
-            m[(4, 26)] = v9_1508;
-            m[(4, 27)] = v9_604;
-            m[(4, 28)] = v9_1509;
-            m[(4, 29)] = v9_1510;
-            m[(4, 30)] = v9_1511;
-            m[(4, 31)] = v9_1512;
-            m[(4, 32)] = v9_1513;
-            m[(4, 33)] = v9_1514;
-            m[(4, 34)] = v9_1515;
-            m[(4, 35)] = v9_1516;
-            m[(5, 29)] = v9_1517;
-            m[(5, 30)] = v9_1179;
-            m[(5, 31)] = v9_1206;
-            m[(5, 32)] = v9_1235;
-            m[(5, 33)] = v9_669;
-            m[(5, 34)] = v9_639;
-            m[(5, 35)] = v9_1329;
+            m[(1, 6)] = v3_1514;
+            m[(1, 7)] = v3_1516;
+            m[(1, 8)] = v3_1517;
+            m[(1, 9)] = v3_1519;
+            m[(1, 10)] = v3_1521;
+            m[(1, 11)] = v3_1523;
+            m[(1, 12)] = v3_1527;
+            m[(1, 13)] = v3_724;
+            m[(1, 14)] = v3_1531;
+            m[(1, 15)] = v3_1535;
+            m[(1, 16)] = v3_1539;
+            m[(1, 17)] = v3_1543;
+            m[(1, 18)] = v3_1547;
+            m[(1, 19)] = v3_1553;
+            m[(1, 20)] = v3_1556;
+            m[(1, 21)] = v3_1562;
+            m[(1, 22)] = v3_1566;
+            m[(1, 23)] = v3_1570;
+            m[(1, 24)] = v3_1574;
+            m[(1, 25)] = v3_1578;
+            m[(1, 26)] = v3_1585;
+            m[(1, 27)] = v3_1589;
+            m[(1, 28)] = v3_1596;
+            m[(1, 29)] = v3_1600;
+            m[(1, 30)] = v3_1604;
+            m[(1, 31)] = v3_1608;
+            m[(1, 32)] = v3_1612;
+            m[(1, 33)] = v3_1616;
+            m[(1, 34)] = v3_1623;
+            m[(1, 35)] = v3_1630;
+            m[(2, 8)] = v3_1517;
+            m[(2, 9)] = v3_1519;
+            m[(2, 10)] = v3_1521;
+            m[(2, 11)] = v3_1523;
+            m[(2, 12)] = v3_1631;
+            m[(2, 13)] = v3_724;
+            m[(2, 14)] = v3_1632;
+            m[(2, 15)] = v3_1535;
+            m[(2, 16)] = v3_1539;
+            m[(2, 17)] = v3_1543;
+            m[(2, 18)] = v3_1547;
+            m[(2, 19)] = v3_1633;
+            m[(2, 20)] = v3_1556;
+            m[(2, 21)] = v3_1634;
+            m[(2, 22)] = v3_1566;
+            m[(2, 23)] = v3_1570;
+            m[(2, 24)] = v3_1574;
+            m[(2, 25)] = v3_1578;
+            m[(2, 26)] = v3_1635;
+            m[(2, 27)] = v3_1589;
+            m[(2, 28)] = v3_1636;
+            m[(2, 29)] = v3_1600;
+            m[(2, 30)] = v3_1604;
+            m[(2, 31)] = v3_1608;
+            m[(2, 32)] = v3_1612;
+            m[(2, 33)] = v3_1616;
+            m[(2, 34)] = v3_1637;
+            m[(2, 35)] = v3_1638;
+            m[(3, 15)] = v3_1639;
+            m[(3, 16)] = v3_1017;
+            m[(3, 17)] = v3_1040;
+            m[(3, 18)] = v3_1055;
+            m[(3, 19)] = v3_775;
+            m[(3, 20)] = v3_721;
+            m[(3, 21)] = v3_768;
+            m[(3, 22)] = v3_1127;
+            m[(3, 23)] = v3_1158;
+            m[(3, 24)] = v3_1171;
+            m[(3, 25)] = v3_1201;
+            m[(3, 26)] = v3_1218;
+            m[(3, 27)] = v3_1248;
+            m[(3, 28)] = v3_1258;
+            m[(3, 29)] = v3_1298;
+            m[(3, 30)] = v3_1325;
+            m[(3, 31)] = v3_1354;
+            m[(3, 32)] = v3_1391;
+            m[(3, 33)] = v3_1413;
+            m[(3, 34)] = v3_1640;
+            m[(3, 35)] = v3_1641;
+            m[(4, 22)] = v3_1642;
+            m[(4, 23)] = v3_1643;
+            m[(4, 24)] = v3_1644;
+            m[(4, 25)] = v3_1645;
+            m[(4, 26)] = v3_1646;
+            m[(4, 27)] = v3_742;
+            m[(4, 28)] = v3_1647;
+            m[(4, 29)] = v3_1648;
+            m[(4, 30)] = v3_1649;
+            m[(4, 31)] = v3_1650;
+            m[(4, 32)] = v3_1651;
+            m[(4, 33)] = v3_1652;
+            m[(4, 34)] = v3_1653;
+            m[(4, 35)] = v3_1654;
+            m[(5, 29)] = v3_1655;
+            m[(5, 30)] = v3_1317;
+            m[(5, 31)] = v3_1344;
+            m[(5, 32)] = v3_1373;
+            m[(5, 33)] = v3_807;
+            m[(5, 34)] = v3_777;
+            m[(5, 35)] = v3_1467;
             m
         }
     }
@@ -3243,113 +2208,109 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v11_s1, v11_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v11_s3, v11_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v11_s6, v11_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v11_s8, v11_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v11_s19, v11_c19) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v11_465 = v11_s1 * v11_c3;
-        let v11_466 = v11_c1 * v11_s3;
-        let v11_470 = v11_c1 * v11_c3;
-        let v11_471 = v11_s1 * v11_s3;
-        let (v11_s1537, v11_c1537) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
-        let v11_1539 = v11_c1537 * v11_s1 * v11_c3;
-        let v11_1540 = v11_c1537 * v11_c1 * v11_s3;
-        let v11_1541 = -v11_1539 - v11_1540;
-        let v11_1542 = v11_1541 * v11_s6;
-        let v11_1544 = v11_s1537 * v11_s8;
-        let v11_1545 = v11_c1537 * v11_s1 * v11_s3;
-        let v11_1546 = v11_c1537 * v11_c1 * v11_c3;
-        let v11_1547 = -v11_1545 + v11_1546;
-        let v11_1548 = v11_1547 * v11_c8;
-        let v11_1549 = -v11_1544 + v11_1548;
-        let v11_1550 = v11_c6 * v11_1549;
-        let v11_1551 = v11_1542 + v11_1550;
-        let v11_1552 = v11_c19 * v11_1551;
-        let v11_1553 = v11_s1537 * v11_c8;
-        let v11_1554 = v11_1547 * v11_s8;
-        let v11_1555 = -v11_1553 - v11_1554;
-        let v11_1556 = v11_1555 * v11_s19;
-        let v11_1557 = v11_1552 + v11_1556;
-        let v11_1558 = v11_1551 * v11_s19;
-        let v11_1559 = v11_c19 * v11_1555;
-        let v11_1560 = -v11_1558 + v11_1559;
-        let v11_1561 = v11_s6 * v11_1549;
-        let v11_1562 = v11_1541 * v11_c6;
-        let v11_1563 = -v11_1561 + v11_1562;
-        let v11_1564 = v11_c1537 * v11_c1;
-        let v11_1565 = Self::fma(
+        let (v5_s0, v5_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v5_s2, v5_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v5_s4, v5_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v5_s11, v5_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v5_s23, v5_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v5_609 = v5_s11 * v5_c4;
+        let v5_610 = v5_c11 * v5_s4;
+        let v5_614 = v5_c11 * v5_c4;
+        let v5_615 = v5_s11 * v5_s4;
+        let (v5_s1675, v5_c1675) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
+        let v5_1677 = v5_c1675 * v5_s11 * v5_c4;
+        let v5_1678 = v5_c1675 * v5_c11 * v5_s4;
+        let v5_1679 = -v5_1677 - v5_1678;
+        let v5_1680 = v5_1679 * v5_s0;
+        let v5_1682 = v5_s1675 * v5_s2;
+        let v5_1683 = v5_c1675 * v5_s11 * v5_s4;
+        let v5_1684 = v5_c1675 * v5_c11 * v5_c4;
+        let v5_1685 = -v5_1683 + v5_1684;
+        let v5_1686 = v5_1685 * v5_c2;
+        let v5_1687 = -v5_1682 + v5_1686;
+        let v5_1688 = v5_c0 * v5_1687;
+        let v5_1689 = v5_1680 + v5_1688;
+        let v5_1690 = v5_c23 * v5_1689;
+        let v5_1691 = v5_s1675 * v5_c2;
+        let v5_1692 = v5_1685 * v5_s2;
+        let v5_1693 = -v5_1691 - v5_1692;
+        let v5_1694 = v5_1693 * v5_s23;
+        let v5_1695 = v5_1690 + v5_1694;
+        let v5_1696 = v5_1689 * v5_s23;
+        let v5_1697 = v5_c23 * v5_1693;
+        let v5_1698 = -v5_1696 + v5_1697;
+        let v5_1699 = v5_s0 * v5_1687;
+        let v5_1700 = v5_1679 * v5_c0;
+        let v5_1701 = -v5_1699 + v5_1700;
+        let v5_1702 = v5_c1675 * v5_c11;
+        let v5_1703 = Self::fma(
             0.15005,
-            v11_s1537,
-            Self::fma(0.0203, v11_1547, Self::fma(0.4318, v11_1564, 0.4318 * v11_1541)),
+            v5_s1675,
+            Self::fma(0.0203, v5_1685, Self::fma(0.4318, v5_1702, 0.4318 * v5_1679)),
         );
-        let v11_1566 = v11_c1 * v11_s1537 * v11_c3;
-        let v11_1567 = v11_s1537 * v11_s1 * v11_s3;
-        let v11_1568 = v11_1566 - v11_1567;
-        let v11_1569 = v11_1568 * v11_s8;
-        let v11_1570 = v11_c1537 * v11_c8;
-        let v11_1571 = -v11_1569 + v11_1570;
-        let v11_1572 = v11_1571 * v11_s19;
-        let v11_1573 = v11_s1537 * v11_s1 * v11_c3;
-        let v11_1574 = v11_c1 * v11_s1537 * v11_s3;
-        let v11_1575 = -v11_1573 - v11_1574;
-        let v11_1576 = v11_1575 * v11_s6;
-        let v11_1577 = v11_c8 * v11_1568;
-        let v11_1578 = v11_c1537 * v11_s8;
-        let v11_1579 = v11_1577 + v11_1578;
-        let v11_1580 = v11_c6 * v11_1579;
-        let v11_1581 = v11_1576 + v11_1580;
-        let v11_1582 = v11_c19 * v11_1581;
-        let v11_1583 = v11_1572 + v11_1582;
-        let v11_1584 = v11_1581 * v11_s19;
-        let v11_1585 = v11_c19 * v11_1571;
-        let v11_1586 = -v11_1584 + v11_1585;
-        let v11_1587 = v11_c6 * v11_1575;
-        let v11_1588 = v11_s6 * v11_1579;
-        let v11_1589 = v11_1587 - v11_1588;
-        let v11_1590 = v11_c1 * v11_s1537;
-        let v11_1591 = Self::fma(
+        let v5_1704 = v5_c11 * v5_s1675 * v5_c4;
+        let v5_1705 = v5_s1675 * v5_s11 * v5_s4;
+        let v5_1706 = v5_1704 - v5_1705;
+        let v5_1707 = v5_1706 * v5_s2;
+        let v5_1708 = v5_c1675 * v5_c2;
+        let v5_1709 = -v5_1707 + v5_1708;
+        let v5_1710 = v5_1709 * v5_s23;
+        let v5_1711 = v5_s1675 * v5_s11 * v5_c4;
+        let v5_1712 = v5_c11 * v5_s1675 * v5_s4;
+        let v5_1713 = -v5_1711 - v5_1712;
+        let v5_1714 = v5_1713 * v5_s0;
+        let v5_1715 = v5_c2 * v5_1706;
+        let v5_1716 = v5_c1675 * v5_s2;
+        let v5_1717 = v5_1715 + v5_1716;
+        let v5_1718 = v5_c0 * v5_1717;
+        let v5_1719 = v5_1714 + v5_1718;
+        let v5_1720 = v5_c23 * v5_1719;
+        let v5_1721 = v5_1710 + v5_1720;
+        let v5_1722 = v5_1719 * v5_s23;
+        let v5_1723 = v5_c23 * v5_1709;
+        let v5_1724 = -v5_1722 + v5_1723;
+        let v5_1725 = v5_c0 * v5_1713;
+        let v5_1726 = v5_s0 * v5_1717;
+        let v5_1727 = v5_1725 - v5_1726;
+        let v5_1728 = v5_c11 * v5_s1675;
+        let v5_1729 = Self::fma(
             0.4318,
-            v11_1590,
-            Self::fma(
-                0.0203,
-                v11_1568,
-                Self::fma(0.4318, v11_1575, (-0.15005) * v11_c1537),
-            ),
+            v5_1728,
+            Self::fma(0.0203, v5_1706, Self::fma(0.4318, v5_1713, (-0.15005) * v5_c1675)),
         );
-        let v11_1592 = v11_470 - v11_471;
-        let v11_1593 = v11_s6 * v11_1592;
-        let v11_1594 = v11_465 + v11_466;
-        let v11_1595 = v11_1594 * v11_c6 * v11_c8;
-        let v11_1596 = v11_1593 + v11_1595;
-        let v11_1597 = v11_c19 * v11_1596;
-        let v11_1598 = v11_1594 * v11_s8 * v11_s19;
-        let v11_1599 = v11_1597 - v11_1598;
-        let v11_1600 = v11_1596 * v11_s19;
-        let v11_1601 = v11_1594 * v11_c19 * v11_s8;
-        let v11_1602 = -v11_1600 - v11_1601;
-        let v11_1603 = v11_1594 * v11_s6 * v11_c8;
-        let v11_1604 = v11_c6 * v11_1592;
-        let v11_1605 = -v11_1603 + v11_1604;
-        let v11_1606 = Self::fma(
+        let v5_1730 = v5_614 - v5_615;
+        let v5_1731 = v5_s0 * v5_1730;
+        let v5_1732 = v5_609 + v5_610;
+        let v5_1733 = v5_1732 * v5_c0 * v5_c2;
+        let v5_1734 = v5_1731 + v5_1733;
+        let v5_1735 = v5_c23 * v5_1734;
+        let v5_1736 = v5_1732 * v5_s2 * v5_s23;
+        let v5_1737 = v5_1735 - v5_1736;
+        let v5_1738 = v5_1734 * v5_s23;
+        let v5_1739 = v5_1732 * v5_c23 * v5_s2;
+        let v5_1740 = -v5_1738 - v5_1739;
+        let v5_1741 = v5_1732 * v5_s0 * v5_c2;
+        let v5_1742 = v5_c0 * v5_1730;
+        let v5_1743 = -v5_1741 + v5_1742;
+        let v5_1744 = Self::fma(
             0.4318,
-            v11_s1,
-            Self::fma(0.4318, v11_1592, Self::fma(0.0203, v11_1594, 0.6718299999999999)),
+            v5_s11,
+            Self::fma(0.4318, v5_1730, Self::fma(0.0203, v5_1732, 0.6718299999999999)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v11_1557;
-            m[(0, 1)] = v11_1560;
-            m[(0, 2)] = v11_1563;
-            m[(0, 3)] = v11_1565;
-            m[(1, 0)] = v11_1583;
-            m[(1, 1)] = v11_1586;
-            m[(1, 2)] = v11_1589;
-            m[(1, 3)] = v11_1591;
-            m[(2, 0)] = v11_1599;
-            m[(2, 1)] = v11_1602;
-            m[(2, 2)] = v11_1605;
-            m[(2, 3)] = v11_1606;
+            m[(0, 0)] = v5_1695;
+            m[(0, 1)] = v5_1698;
+            m[(0, 2)] = v5_1701;
+            m[(0, 3)] = v5_1703;
+            m[(1, 0)] = v5_1721;
+            m[(1, 1)] = v5_1724;
+            m[(1, 2)] = v5_1727;
+            m[(1, 3)] = v5_1729;
+            m[(2, 0)] = v5_1737;
+            m[(2, 1)] = v5_1740;
+            m[(2, 2)] = v5_1743;
+            m[(2, 3)] = v5_1744;
             m[(3, 3)] = 1.0;
             m
         }
@@ -3362,158 +2323,1537 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v12_s1, v12_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v12_s3, v12_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v12_s6, v12_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v12_s8, v12_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let v12_465 = v12_s1 * v12_c3;
-        let v12_466 = v12_c1 * v12_s3;
-        let v12_470 = v12_c1 * v12_c3;
-        let v12_471 = v12_s1 * v12_s3;
-        let (v12_s1537, v12_c1537) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
-        let v12_1539 = v12_c1537 * v12_s1 * v12_c3;
-        let v12_1540 = v12_c1537 * v12_c1 * v12_s3;
-        let v12_1541 = -v12_1539 - v12_1540;
-        let v12_1544 = v12_s1537 * v12_s8;
-        let v12_1545 = v12_c1537 * v12_s1 * v12_s3;
-        let v12_1546 = v12_c1537 * v12_c1 * v12_c3;
-        let v12_1547 = -v12_1545 + v12_1546;
-        let v12_1548 = v12_1547 * v12_c8;
-        let v12_1549 = -v12_1544 + v12_1548;
-        let v12_1553 = v12_s1537 * v12_c8;
-        let v12_1554 = v12_1547 * v12_s8;
-        let v12_1555 = -v12_1553 - v12_1554;
-        let v12_1561 = v12_s6 * v12_1549;
-        let v12_1562 = v12_1541 * v12_c6;
-        let v12_1563 = -v12_1561 + v12_1562;
-        let v12_1564 = v12_c1537 * v12_c1;
-        let v12_1565 = Self::fma(
+        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v6_s2, v6_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v6_s4, v6_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v6_s11, v6_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v6_609 = v6_s11 * v6_c4;
+        let v6_610 = v6_c11 * v6_s4;
+        let v6_614 = v6_c11 * v6_c4;
+        let v6_615 = v6_s11 * v6_s4;
+        let (v6_s1675, v6_c1675) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
+        let v6_1677 = v6_c1675 * v6_s11 * v6_c4;
+        let v6_1678 = v6_c1675 * v6_c11 * v6_s4;
+        let v6_1679 = -v6_1677 - v6_1678;
+        let v6_1682 = v6_s1675 * v6_s2;
+        let v6_1683 = v6_c1675 * v6_s11 * v6_s4;
+        let v6_1684 = v6_c1675 * v6_c11 * v6_c4;
+        let v6_1685 = -v6_1683 + v6_1684;
+        let v6_1686 = v6_1685 * v6_c2;
+        let v6_1687 = -v6_1682 + v6_1686;
+        let v6_1691 = v6_s1675 * v6_c2;
+        let v6_1692 = v6_1685 * v6_s2;
+        let v6_1693 = -v6_1691 - v6_1692;
+        let v6_1699 = v6_s0 * v6_1687;
+        let v6_1700 = v6_1679 * v6_c0;
+        let v6_1701 = -v6_1699 + v6_1700;
+        let v6_1702 = v6_c1675 * v6_c11;
+        let v6_1703 = Self::fma(
             0.15005,
-            v12_s1537,
-            Self::fma(0.0203, v12_1547, Self::fma(0.4318, v12_1564, 0.4318 * v12_1541)),
+            v6_s1675,
+            Self::fma(0.0203, v6_1685, Self::fma(0.4318, v6_1702, 0.4318 * v6_1679)),
         );
-        let v12_1566 = v12_c1 * v12_s1537 * v12_c3;
-        let v12_1567 = v12_s1537 * v12_s1 * v12_s3;
-        let v12_1568 = v12_1566 - v12_1567;
-        let v12_1569 = v12_1568 * v12_s8;
-        let v12_1570 = v12_c1537 * v12_c8;
-        let v12_1571 = -v12_1569 + v12_1570;
-        let v12_1573 = v12_s1537 * v12_s1 * v12_c3;
-        let v12_1574 = v12_c1 * v12_s1537 * v12_s3;
-        let v12_1575 = -v12_1573 - v12_1574;
-        let v12_1577 = v12_c8 * v12_1568;
-        let v12_1578 = v12_c1537 * v12_s8;
-        let v12_1579 = v12_1577 + v12_1578;
-        let v12_1587 = v12_c6 * v12_1575;
-        let v12_1588 = v12_s6 * v12_1579;
-        let v12_1589 = v12_1587 - v12_1588;
-        let v12_1590 = v12_c1 * v12_s1537;
-        let v12_1591 = Self::fma(
+        let v6_1704 = v6_c11 * v6_s1675 * v6_c4;
+        let v6_1705 = v6_s1675 * v6_s11 * v6_s4;
+        let v6_1706 = v6_1704 - v6_1705;
+        let v6_1707 = v6_1706 * v6_s2;
+        let v6_1708 = v6_c1675 * v6_c2;
+        let v6_1709 = -v6_1707 + v6_1708;
+        let v6_1711 = v6_s1675 * v6_s11 * v6_c4;
+        let v6_1712 = v6_c11 * v6_s1675 * v6_s4;
+        let v6_1713 = -v6_1711 - v6_1712;
+        let v6_1715 = v6_c2 * v6_1706;
+        let v6_1716 = v6_c1675 * v6_s2;
+        let v6_1717 = v6_1715 + v6_1716;
+        let v6_1725 = v6_c0 * v6_1713;
+        let v6_1726 = v6_s0 * v6_1717;
+        let v6_1727 = v6_1725 - v6_1726;
+        let v6_1728 = v6_c11 * v6_s1675;
+        let v6_1729 = Self::fma(
             0.4318,
-            v12_1590,
-            Self::fma(
-                0.0203,
-                v12_1568,
-                Self::fma(0.4318, v12_1575, (-0.15005) * v12_c1537),
-            ),
+            v6_1728,
+            Self::fma(0.0203, v6_1706, Self::fma(0.4318, v6_1713, (-0.15005) * v6_c1675)),
         );
-        let v12_1592 = v12_470 - v12_471;
-        let v12_1594 = v12_465 + v12_466;
-        let v12_1603 = v12_1594 * v12_s6 * v12_c8;
-        let v12_1604 = v12_c6 * v12_1592;
-        let v12_1605 = -v12_1603 + v12_1604;
-        let v12_1608 = Self::fma(
+        let v6_1730 = v6_614 - v6_615;
+        let v6_1732 = v6_609 + v6_610;
+        let v6_1741 = v6_1732 * v6_s0 * v6_c2;
+        let v6_1742 = v6_c0 * v6_1730;
+        let v6_1743 = -v6_1741 + v6_1742;
+        let v6_1746 = Self::fma(
             (-0.4318),
-            v12_1590,
+            v6_1728,
             Self::fma(
                 (-0.0203),
-                v12_1568,
-                Self::fma((-0.4318), v12_1575, 0.15005 * v12_c1537),
+                v6_1706,
+                Self::fma((-0.4318), v6_1713, 0.15005 * v6_c1675),
             ),
         );
-        let v12_1609 = Self::fma(
+        let v6_1747 = Self::fma(
             0.4318,
-            v12_s1,
-            Self::fma(0.4318, v12_1592, 0.0203 * v12_1594),
+            v6_s11,
+            Self::fma(0.4318, v6_1730, 0.0203 * v6_1732),
         );
-        let v12_1610 = -(v12_1609 * v12_c1537);
-        let v12_1611 = Self::fma(0.4318, v12_1592, 0.0203 * v12_1594);
-        let v12_1612 = -(v12_c1537 * v12_1611);
-        let v12_1613 = -(v12_1609 * v12_s1537);
-        let v12_1614 = -(v12_s1537 * v12_1611);
-        let v12_1615 = v12_1565 * v12_c1537;
-        let v12_1616 = v12_s1537 * v12_1591;
-        let v12_1617 = v12_1615 + v12_1616;
-        let v12_1618 = Self::fma(
+        let v6_1748 = -(v6_1747 * v6_c1675);
+        let v6_1749 = Self::fma(0.4318, v6_1730, 0.0203 * v6_1732);
+        let v6_1750 = -(v6_c1675 * v6_1749);
+        let v6_1751 = -(v6_1747 * v6_s1675);
+        let v6_1752 = -(v6_s1675 * v6_1749);
+        let v6_1753 = v6_1703 * v6_c1675;
+        let v6_1754 = v6_s1675 * v6_1729;
+        let v6_1755 = v6_1753 + v6_1754;
+        let v6_1756 = Self::fma(
             0.15005,
-            v12_s1537,
-            Self::fma(0.0203, v12_1547, 0.4318 * v12_1541),
+            v6_s1675,
+            Self::fma(0.0203, v6_1685, 0.4318 * v6_1679),
         );
-        let v12_1619 = v12_c1537 * v12_1618;
-        let v12_1620 = Self::fma(
+        let v6_1757 = v6_c1675 * v6_1756;
+        let v6_1758 = Self::fma(
             0.0203,
-            v12_1568,
-            Self::fma(0.4318, v12_1575, (-0.15005) * v12_c1537),
+            v6_1706,
+            Self::fma(0.4318, v6_1713, (-0.15005) * v6_c1675),
         );
-        let v12_1621 = v12_1620 * v12_s1537;
-        let v12_1622 = v12_1619 + v12_1621;
-        let v12_1623 = -(v12_1555);
-        let v12_1624 = -(v12_c1537);
-        let v12_1625 = -(v12_1571);
-        let v12_1626 = v12_1594 * v12_s8;
+        let v6_1759 = v6_1758 * v6_s1675;
+        let v6_1760 = v6_1757 + v6_1759;
+        let v6_1761 = -(v6_1693);
+        let v6_1762 = -(v6_c1675);
+        let v6_1763 = -(v6_1709);
+        let v6_1764 = v6_1732 * v6_s2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v12_1608;
-            m[(0, 1)] = v12_1610;
-            m[(0, 2)] = v12_1612;
-            m[(1, 0)] = v12_1565;
-            m[(1, 1)] = v12_1613;
-            m[(1, 2)] = v12_1614;
-            m[(2, 1)] = v12_1617;
-            m[(2, 2)] = v12_1622;
-            m[(3, 1)] = v12_s1537;
-            m[(3, 2)] = v12_s1537;
-            m[(3, 3)] = v12_1541;
-            m[(3, 4)] = v12_1623;
-            m[(3, 5)] = v12_1563;
-            m[(4, 1)] = v12_1624;
-            m[(4, 2)] = v12_1624;
-            m[(4, 3)] = v12_1575;
-            m[(4, 4)] = v12_1625;
-            m[(4, 5)] = v12_1589;
+            m[(0, 0)] = v6_1746;
+            m[(0, 1)] = v6_1748;
+            m[(0, 2)] = v6_1750;
+            m[(1, 0)] = v6_1703;
+            m[(1, 1)] = v6_1751;
+            m[(1, 2)] = v6_1752;
+            m[(2, 1)] = v6_1755;
+            m[(2, 2)] = v6_1760;
+            m[(3, 1)] = v6_s1675;
+            m[(3, 2)] = v6_s1675;
+            m[(3, 3)] = v6_1679;
+            m[(3, 4)] = v6_1761;
+            m[(3, 5)] = v6_1701;
+            m[(4, 1)] = v6_1762;
+            m[(4, 2)] = v6_1762;
+            m[(4, 3)] = v6_1713;
+            m[(4, 4)] = v6_1763;
+            m[(4, 5)] = v6_1727;
             m[(5, 0)] = 1.0;
-            m[(5, 3)] = v12_1592;
-            m[(5, 4)] = v12_1626;
-            m[(5, 5)] = v12_1605;
+            m[(5, 3)] = v6_1730;
+            m[(5, 4)] = v6_1764;
+            m[(5, 5)] = v6_1743;
             m
         }
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
-    /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k, with ∂B/∂q_k generated.
+    /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
+    ///
+    /// Operations: 824 multiplications, 496 additions, 5 trigonometric calls.
+    #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let d = [
-            self.mass_matrix_dq0(q),
-            self.mass_matrix_dq1(q),
-            self.mass_matrix_dq2(q),
-            self.mass_matrix_dq3(q),
-            self.mass_matrix_dq4(q),
-            self.mass_matrix_dq5(q),
-        ];
-        let mut c = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-        for i in 0..6 {
-            for j in 0..6 {
-                let mut s = 0.0;
-                for k in 0..6 {
-                    s += (d[k][(i, j)] + d[j][(i, k)] - d[i][(j, k)]) * qd[k];
-                }
-                c[(i, j)] = 0.5 * s;
-            }
+        let (v7_s0, v7_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v7_s2, v7_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v7_s4, v7_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let v7_6 = v7_c0 * v7_c2 * v7_s4;
+        let v7_9 = v7_s0 * v7_c4;
+        let v7_10 = Self::fma((-0.00288), v7_9, (-0.00288) * v7_6);
+        let (v7_s11, v7_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v7_13 = v7_10 * v7_s11;
+        let v7_15 = v7_s0 * v7_s4;
+        let v7_16 = v7_c0 * v7_c2 * v7_c4;
+        let v7_17 = Self::fma((-0.00288), v7_16, 0.00288 * v7_15);
+        let v7_18 = v7_c11 * v7_17;
+        let v7_19 = -v7_13 + v7_18;
+        let v7_20 = v7_19 * v7_c11;
+        let v7_21 = v7_17 * v7_c4;
+        let v7_22 = v7_c0 * v7_s0;
+        let (v7_s23, v7_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v7_25 = v7_c23 * v7_c23;
+        let v7_27 = v7_s23 * v7_s23;
+        let v7_28 = Self::fma(0.00024216, v7_27, Self::fma(0.00024216, v7_25, 0.0003));
+        let v7_29 = v7_28 * v7_c0 * v7_s0;
+        let v7_30 = Self::fma(2.0, v7_29, (-0.00068) * v7_22);
+        let v7_31 = v7_30 * v7_c4;
+        let v7_32 = v7_c0 * v7_c2;
+        let v7_33 = v7_s0 * v7_s0;
+        let v7_34 = v7_c0 * v7_c0;
+        let v7_35 = v7_28 * v7_s0 * v7_s0;
+        let v7_36 = v7_28 * v7_c0 * v7_c0;
+        let v7_37 = Self::fma(
+            (-0.00034),
+            v7_34,
+            Self::fma(0.00034, v7_33, -v7_35 + v7_36),
+        );
+        let v7_38 = v7_c2 * v7_37;
+        let v7_39 = Self::fma(0.001243584, v7_32, v7_38);
+        let v7_40 = v7_39 * v7_s4;
+        let v7_41 = v7_31 + v7_40;
+        let v7_42 = v7_41 * v7_c4;
+        let v7_43 = v7_39 * v7_c4;
+        let v7_44 = Self::fma((-2.0), v7_29, 0.00068 * v7_22);
+        let v7_45 = v7_44 * v7_c2 * v7_c2;
+        let v7_46 = Self::fma((-0.002487168), v7_s0, v7_45);
+        let v7_47 = v7_46 * v7_s4;
+        let v7_48 = v7_43 + v7_47;
+        let v7_49 = v7_48 * v7_s4;
+        let v7_51 = v7_c0 * v7_s2;
+        let v7_52 = Self::fma(
+            0.000864288,
+            v7_51,
+            Self::fma(0.0406, v7_21, v7_42 + v7_49),
+        );
+        let v7_53 = v7_c11 * v7_52;
+        let v7_54 = v7_46 * v7_c4;
+        let v7_55 = v7_54 - v7_40;
+        let v7_56 = v7_55 * v7_s4;
+        let v7_57 = v7_s4 * v7_17;
+        let v7_58 = v7_10 * v7_c4;
+        let v7_59 = v7_30 * v7_s4;
+        let v7_60 = -v7_59 + v7_43;
+        let v7_61 = v7_60 * v7_c4;
+        let v7_62 = Self::fma(
+            (-0.0203),
+            v7_58,
+            Self::fma((-0.0203), v7_57, v7_56 + v7_61),
+        );
+        let v7_63 = v7_s11 * v7_62;
+        let v7_64 = v7_53 + v7_63;
+        let v7_65 = v7_64 * v7_c11;
+        let v7_66 = v7_60 * v7_s4;
+        let v7_67 = v7_10 * v7_s4;
+        let v7_68 = v7_55 * v7_c4;
+        let v7_69 = Self::fma(
+            0.000864288,
+            v7_51,
+            Self::fma(0.0406, v7_67, -v7_66 + v7_68),
+        );
+        let v7_70 = v7_69 * v7_s11;
+        let v7_71 = v7_48 * v7_c4;
+        let v7_72 = v7_41 * v7_s4;
+        let v7_73 = Self::fma(
+            (-0.0203),
+            v7_58,
+            Self::fma((-0.0203), v7_57, v7_71 - v7_72),
+        );
+        let v7_74 = v7_c11 * v7_73;
+        let v7_75 = v7_70 + v7_74;
+        let v7_76 = v7_75 * v7_s11;
+        let v7_77 = Self::fma(0.8636, v7_20, v7_65 + v7_76);
+        let v7_79 = v7_77 * qd[4];
+        let v7_80 = v7_s0 * v7_c2;
+        let v7_81 = Self::fma((-0.00288), v7_80, (-0.09744));
+        let v7_82 = v7_s4 * v7_81;
+        let v7_83 = Self::fma(0.00288, v7_c0, 0.89133);
+        let v7_84 = v7_83 * v7_c4;
+        let v7_85 = v7_82 + v7_84;
+        let v7_86 = v7_c4 * v7_85;
+        let v7_87 = Self::fma(0.00288, v7_c0, 0.01558);
+        let v7_88 = Self::fma(0.00034, v7_33, v7_36 + 0.00209602);
+        let v7_89 = v7_88 * v7_c2 * v7_c2;
+        let v7_90 = Self::fma(
+            0.00024216,
+            v7_27,
+            Self::fma(0.00024216, v7_25, 0.00249602),
+        );
+        let v7_91 = v7_90 * v7_s2 * v7_s2;
+        let v7_92 = Self::fma(0.8636, v7_87, v7_89 + v7_91 + 0.323538338);
+        let v7_93 = v7_92 * v7_s4;
+        let v7_94 = Self::fma((-0.00034), v7_22, v7_29);
+        let v7_95 = v7_94 * v7_c2;
+        let v7_96 = Self::fma(0.001243584, v7_80, v7_95 + 0.0068208);
+        let v7_97 = v7_96 * v7_c4;
+        let v7_98 = -v7_93 - v7_97;
+        let v7_99 = v7_98 * v7_c4;
+        let v7_100 = v7_92 * v7_c4;
+        let v7_101 = v7_96 * v7_s4;
+        let v7_102 = v7_100 - v7_101;
+        let v7_103 = v7_102 * v7_s4;
+        let v7_104 = v7_83 * v7_s4;
+        let v7_105 = v7_81 * v7_c4;
+        let v7_106 = -v7_104 + v7_105;
+        let v7_107 = v7_s4 * v7_106;
+        let v7_108 = Self::fma(0.00034, v7_34, v7_35 + 0.01673232);
+        let v7_109 = v7_108 * v7_c4;
+        let v7_110 = -v7_101 - v7_109;
+        let v7_111 = v7_s4 * v7_110;
+        let v7_112 = v7_s4 * v7_c4;
+        let v7_113 = v7_108 * v7_s4;
+        let v7_114 = -v7_113 + v7_97;
+        let v7_115 = v7_114 * v7_c4;
+        let v7_116 = Self::fma(
+            0.004986289,
+            v7_112,
+            Self::fma(
+                0.0406,
+                v7_107,
+                Self::fma(0.0406, v7_86, v7_99 - v7_103 - v7_111 - v7_115),
+            ),
+        );
+        let v7_117 = v7_s11 * v7_116;
+        let v7_118 = v7_c4 * v7_c4;
+        let v7_119 = v7_114 * v7_s4;
+        let v7_120 = v7_s4 * v7_85;
+        let v7_121 = v7_s4 * v7_s4;
+        let v7_122 = v7_93 + v7_97;
+        let v7_123 = v7_122 * v7_s4;
+        let v7_124 = v7_101 + v7_109;
+        let v7_125 = v7_124 * v7_c4;
+        let v7_126 = -v7_82 - v7_84;
+        let v7_127 = v7_126 * v7_s4;
+        let v7_128 = v7_102 * v7_c4;
+        let v7_129 = v7_106 * v7_c4;
+        let v7_130 = Self::fma(
+            (-0.0406),
+            v7_129,
+            Self::fma(
+                (-0.0203),
+                v7_127,
+                Self::fma(
+                    0.0024931445,
+                    v7_121,
+                    Self::fma(
+                        0.0203,
+                        v7_120,
+                        Self::fma(
+                            (-0.0024931445),
+                            v7_118,
+                            -v7_119 - v7_123 - v7_125 + v7_128,
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_131 = v7_130 * v7_c11;
+        let v7_132 = v7_117 + v7_131;
+        let v7_133 = v7_132 * v7_s11;
+        let v7_134 = Self::fma(0.122815, v7_c4, -v7_104 + v7_105);
+        let v7_135 = v7_134 * v7_s11;
+        let v7_136 = Self::fma((-0.122815), v7_s4, -v7_82 - v7_84);
+        let v7_137 = v7_c11 * v7_136;
+        let v7_138 = -v7_135 + v7_137;
+        let v7_139 = v7_c11 * v7_138;
+        let v7_140 = v7_124 * v7_s4;
+        let v7_141 = v7_122 * v7_c4;
+        let v7_142 = v7_126 * v7_c4;
+        let v7_143 = Self::fma(
+            (-0.004986289),
+            v7_112,
+            Self::fma(
+                (-0.0406),
+                v7_107,
+                Self::fma(0.0406, v7_142, -v7_140 + v7_103 + v7_141 + v7_115),
+            ),
+        );
+        let v7_144 = v7_c11 * v7_143;
+        let v7_145 = v7_c4 * v7_110;
+        let v7_146 = v7_98 * v7_s4;
+        let v7_147 = Self::fma(
+            (-0.0406),
+            v7_129,
+            Self::fma(
+                (-0.0203),
+                v7_127,
+                Self::fma(
+                    0.0024931445,
+                    v7_121,
+                    Self::fma(
+                        0.0203,
+                        v7_120,
+                        Self::fma(
+                            (-0.0024931445),
+                            v7_118,
+                            -v7_119 + v7_145 + v7_146 + v7_128,
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_148 = v7_s11 * v7_147;
+        let v7_149 = v7_144 + v7_148;
+        let v7_150 = v7_c11 * v7_149;
+        let v7_151 = Self::fma(0.8636, v7_139, v7_133 + v7_150);
+        let v7_153 = v7_151 * qd[2];
+        let v7_154 = Self::fma(
+            (-0.0024931445),
+            v7_112,
+            Self::fma(
+                (-0.0203),
+                v7_107,
+                Self::fma((-0.0203), v7_86, -v7_140 + v7_141 + 0.03798072),
+            ),
+        );
+        let v7_155 = v7_c11 * v7_154;
+        let v7_156 = Self::fma(0.00041209, v7_121, 0.0225150025);
+        let v7_157 = v7_s0 * v7_s2;
+        let v7_158 = Self::fma((-0.00288), v7_157, (-0.06768));
+        let v7_159 = Self::fma(
+            (-0.3001),
+            v7_158,
+            Self::fma(
+                0.0406,
+                v7_120,
+                Self::fma(6.05, v7_156, -v7_119 + v7_128 + 1.03118515),
+            ),
+        );
+        let v7_160 = v7_159 * v7_s11;
+        let v7_161 = v7_155 + v7_160;
+        let v7_162 = v7_c11 * v7_161;
+        let v7_163 = v7_c11 * v7_s11;
+        let v7_164 = Self::fma(0.00041209, v7_118, 0.0225150025);
+        let v7_165 = Self::fma(
+            0.0406,
+            v7_129,
+            Self::fma(
+                6.05,
+                v7_164,
+                Self::fma((-0.3001), v7_158, v7_123 + v7_125 + 3.727456406),
+            ),
+        );
+        let v7_166 = v7_c11 * v7_165;
+        let v7_167 = Self::fma(
+            (-0.0024931445),
+            v7_112,
+            Self::fma(
+                (-0.0203),
+                v7_107,
+                Self::fma((-0.0203), v7_86, v7_103 + v7_115 + 0.03798072),
+            ),
+        );
+        let v7_168 = v7_s11 * v7_167;
+        let v7_169 = v7_166 + v7_168;
+        let v7_170 = v7_169 * v7_s11;
+        let v7_171 = v7_c11 * v7_167;
+        let v7_172 = v7_s11 * v7_165;
+        let v7_173 = v7_171 - v7_172;
+        let v7_174 = v7_c11 * v7_173;
+        let v7_175 = v7_c11 * v7_159;
+        let v7_176 = v7_154 * v7_s11;
+        let v7_177 = v7_175 - v7_176;
+        let v7_178 = v7_177 * v7_s11;
+        let v7_179 = Self::fma(0.122815, v7_c4, -v7_104 + v7_105 + (-6.33012));
+        let v7_180 = v7_s11 * v7_179;
+        let v7_181 = Self::fma(0.122815, v7_s4, v7_82 + v7_84 + 0.1044);
+        let v7_182 = v7_181 * v7_c11;
+        let v7_183 = -v7_180 - v7_182;
+        let v7_184 = v7_183 * v7_c11;
+        let v7_185 = v7_c11 * v7_179;
+        let v7_186 = v7_181 * v7_s11;
+        let v7_187 = v7_185 - v7_186;
+        let v7_188 = v7_187 * v7_s11;
+        let v7_189 = Self::fma(
+            (-0.8636),
+            v7_188,
+            Self::fma(
+                0.8636,
+                v7_184,
+                Self::fma((-8.744563156), v7_163, v7_162 - v7_170 + v7_174 + v7_178),
+            ),
+        );
+        let v7_191 = v7_189 * qd[1];
+        let v7_192 = v7_c11 * v7_s0 * v7_c4 * v7_s2;
+        let v7_193 = v7_s0 * v7_s11 * v7_s4 * v7_s2;
+        let v7_194 = Self::fma((-0.00288), v7_193, 0.00288 * v7_192);
+        let v7_195 = v7_194 * v7_c11;
+        let v7_196 = v7_c2 * v7_90 * v7_s2;
+        let v7_197 = v7_88 * v7_c2 * v7_s2;
+        let v7_198 = Self::fma((-2.0), v7_197, 2.0 * v7_196);
+        let v7_199 = v7_198 * v7_c4;
+        let v7_200 = v7_94 * v7_s2;
+        let v7_201 = Self::fma((-0.001243584), v7_157, -v7_200);
+        let v7_202 = v7_201 * v7_s4;
+        let v7_203 = v7_199 - v7_202;
+        let v7_204 = v7_203 * v7_s4;
+        let v7_205 = v7_s0 * v7_s4 * v7_c4 * v7_s2;
+        let v7_206 = v7_201 * v7_c4 * v7_c4;
+        let v7_207 = Self::fma((-0.000116928), v7_205, v7_204 + v7_206);
+        let v7_208 = v7_207 * v7_s11;
+        let v7_209 = v7_s0 * v7_c4 * v7_c4 * v7_s2;
+        let v7_210 = v7_201 * v7_c4;
+        let v7_211 = v7_198 * v7_s4;
+        let v7_212 = v7_210 + v7_211;
+        let v7_213 = v7_212 * v7_s4;
+        let v7_214 = v7_201 * v7_s4 * v7_c4;
+        let v7_215 = Self::fma(
+            0.000864288,
+            v7_80,
+            Self::fma(0.000116928, v7_209, v7_213 + v7_214),
+        );
+        let v7_216 = v7_215 * v7_c11;
+        let v7_217 = v7_208 + v7_216;
+        let v7_218 = v7_217 * v7_c11;
+        let v7_219 = v7_201 * v7_s4 * v7_s4;
+        let v7_220 = v7_212 * v7_c4;
+        let v7_221 = Self::fma((-0.000116928), v7_205, -v7_219 + v7_220);
+        let v7_222 = v7_221 * v7_c11;
+        let v7_223 = v7_s0 * v7_s4 * v7_s4 * v7_s2;
+        let v7_224 = v7_203 * v7_c4;
+        let v7_225 = Self::fma(
+            0.000864288,
+            v7_80,
+            Self::fma(0.000116928, v7_223, -v7_214 + v7_224),
+        );
+        let v7_226 = v7_225 * v7_s11;
+        let v7_227 = v7_222 + v7_226;
+        let v7_228 = v7_s11 * v7_227;
+        let v7_229 = Self::fma(0.8636, v7_195, v7_218 + v7_228);
+        let v7_231 = v7_229 * qd[3];
+        let v7_232 = Self::fma(
+            0.5,
+            v7_231,
+            Self::fma(0.5, v7_191, Self::fma(0.5, v7_153, 0.5 * v7_79)),
+        );
+        let v7_234 = v7_s0 * v7_c2 * v7_c4;
+        let v7_235 = v7_c0 * v7_s4;
+        let v7_236 = Self::fma((-0.00004), v7_235, (-0.00004) * v7_234);
+        let v7_237 = v7_236 * v7_c11;
+        let v7_238 = v7_c0 * v7_c4;
+        let v7_239 = v7_s0 * v7_c2 * v7_s4;
+        let v7_240 = Self::fma((-0.00004), v7_239, 0.00004 * v7_238);
+        let v7_241 = v7_240 * v7_s11;
+        let v7_242 = v7_237 - v7_241;
+        let v7_243 = qd[5] * v7_242;
+        let v7_244 = v7_c0 * v7_c4 * v7_s2;
+        let v7_245 = v7_37 * v7_s2;
+        let v7_246 = Self::fma(0.001243584, v7_51, v7_245);
+        let v7_247 = v7_246 * v7_s4;
+        let v7_248 = v7_44 * v7_c2 * v7_c4 * v7_s2;
+        let v7_249 = Self::fma(
+            0.000432144,
+            v7_16,
+            Self::fma(
+                (-0.000432144),
+                v7_15,
+                Self::fma(
+                    (-0.001243584),
+                    v7_51,
+                    Self::fma((-0.000058464), v7_244, v7_247 - v7_248),
+                ),
+            ),
+        );
+        let v7_250 = v7_249 * v7_s11;
+        let v7_251 = v7_246 * v7_c4;
+        let v7_252 = v7_44 * v7_c2 * v7_s4 * v7_s2;
+        let v7_253 = v7_c0 * v7_s4 * v7_s2;
+        let v7_254 = Self::fma(
+            (-0.000058464),
+            v7_253,
+            Self::fma(0.000432144, v7_9, Self::fma(0.000432144, v7_6, -v7_251 - v7_252)),
+        );
+        let v7_255 = v7_c11 * v7_254;
+        let v7_256 = v7_250 + v7_255;
+        let v7_257 = v7_256 * qd[4];
+        let v7_258 = Self::fma((-0.000432144), v7_32, (-0.000058464) * v7_51);
+        let v7_259 = v7_258 * v7_c4;
+        let v7_260 = Self::fma(0.00024216, v7_27, Self::fma(0.00024216, v7_25, 0.0004));
+        let v7_261 = Self::fma((-0.001243584), v7_c0, -v7_260);
+        let v7_262 = v7_261 * v7_s2;
+        let v7_263 = Self::fma(0.000432144, v7_s0, -v7_262);
+        let v7_264 = v7_263 * v7_s4;
+        let v7_265 = Self::fma((-0.001243584), v7_51, v7_259 + v7_264);
+        let v7_266 = v7_265 * v7_s11;
+        let v7_267 = v7_258 * v7_s4;
+        let v7_268 = v7_263 * v7_c4;
+        let v7_269 = -v7_267 + v7_268;
+        let v7_270 = v7_269 * v7_c11;
+        let v7_271 = -v7_266 + v7_270;
+        let v7_272 = v7_271 * qd[4];
+        let v7_274 = v7_189 * qd[0];
+        let v7_275 = v7_s0 * v7_s4 * v7_s2;
+        let v7_276 = v7_c2 * v7_c2 * v7_90;
+        let v7_277 = v7_88 * v7_s2 * v7_s2;
+        let v7_278 = v7_89 - v7_276 + v7_91 - v7_277;
+        let v7_279 = v7_278 * v7_s4;
+        let v7_280 = Self::fma(0.001243584, v7_80, v7_95);
+        let v7_281 = v7_280 * v7_c4;
+        let v7_282 = Self::fma(
+            (-0.000432144),
+            v7_275,
+            Self::fma((-0.000058464), v7_239, -v7_279 - v7_281),
+        );
+        let v7_283 = v7_282 * v7_c11;
+        let v7_284 = v7_s0 * v7_c4 * v7_s2;
+        let v7_285 = v7_280 * v7_s4;
+        let v7_286 = v7_278 * v7_c4;
+        let v7_287 = Self::fma(
+            (-0.001243584),
+            v7_80,
+            Self::fma(
+                (-0.000432144),
+                v7_284,
+                Self::fma((-0.000058464), v7_234, v7_285 - v7_286),
+            ),
+        );
+        let v7_288 = v7_287 * v7_s11;
+        let v7_289 = v7_283 + v7_288;
+        let v7_290 = v7_289 * qd[3];
+        let v7_291 = -v7_196 + v7_197 + (-0.001373904);
+        let v7_292 = v7_291 * v7_s4;
+        let v7_293 = Self::fma(0.001243584, v7_157, v7_200 + 0.0047376);
+        let v7_294 = v7_293 * v7_c4;
+        let v7_295 = v7_292 + v7_294;
+        let v7_296 = v7_158 * v7_s4;
+        let v7_297 = Self::fma(
+            (-0.15005),
+            v7_85,
+            Self::fma(
+                0.0203,
+                v7_296,
+                Self::fma((-0.01842839075), v7_s4, -v7_295 + (-0.023751)),
+            ),
+        );
+        let v7_298 = v7_s11 * v7_297;
+        let v7_299 = v7_158 * v7_c4;
+        let v7_300 = -v7_158 + 4.8663025;
+        let v7_301 = v7_293 * v7_s4;
+        let v7_302 = v7_291 * v7_c4;
+        let v7_303 = -v7_301 + v7_302;
+        let v7_304 = Self::fma(
+            (-0.01842839075),
+            v7_c4,
+            Self::fma(
+                (-0.4318),
+                v7_300,
+                Self::fma(
+                    (-0.15005),
+                    v7_106,
+                    Self::fma(0.0203, v7_299, -v7_303 + 1.4401023),
+                ),
+            ),
+        );
+        let v7_305 = v7_c11 * v7_304;
+        let v7_306 = -v7_298 + v7_305;
+        let v7_307 = v7_306 * qd[1];
+        let v7_308 = Self::fma(0.001243584, v7_s0, Self::fma((-0.00034), v7_22, v7_29));
+        let v7_309 = v7_c2 * v7_s4 * v7_308;
+        let v7_310 = Self::fma(
+            (-0.000058464),
+            v7_80,
+            Self::fma(0.000432144, v7_157, Self::fma(0.00034, v7_34, v7_35 + 0.0013)),
+        );
+        let v7_311 = v7_310 * v7_c4;
+        let v7_312 = Self::fma((-0.001243584), v7_80, v7_309 + v7_311);
+        let v7_313 = v7_312 * v7_s11;
+        let v7_314 = v7_c2 * v7_308 * v7_c4;
+        let v7_315 = v7_310 * v7_s4;
+        let v7_316 = v7_314 - v7_315;
+        let v7_317 = v7_316 * v7_c11;
+        let v7_318 = -v7_313 + v7_317;
+        let v7_319 = v7_318 * qd[3];
+        let v7_320 = Self::fma(
+            (-0.01842839075),
+            v7_c4,
+            Self::fma(
+                0.0203,
+                v7_299,
+                Self::fma(
+                    (-0.15005),
+                    v7_105,
+                    Self::fma(0.15005, v7_104, v7_301 - v7_302),
+                ),
+            ),
+        );
+        let v7_321 = v7_320 * v7_c11;
+        let v7_322 = Self::fma(
+            (-0.0203),
+            v7_296,
+            Self::fma(
+                0.15005,
+                v7_84,
+                Self::fma(
+                    0.01842839075,
+                    v7_s4,
+                    Self::fma(0.15005, v7_82, v7_292 + v7_294),
+                ),
+            ),
+        );
+        let v7_323 = v7_322 * v7_s11;
+        let v7_324 = v7_321 + v7_323;
+        let v7_325 = v7_324 * qd[2];
+        let v7_326 = Self::fma((-0.15005), v7_83, -v7_293);
+        let v7_327 = v7_326 * v7_c4;
+        let v7_328 = Self::fma((-0.00288), v7_80, 0.025375);
+        let v7_329 = Self::fma(0.0203, v7_158, Self::fma((-0.15005), v7_328, -v7_291));
+        let v7_330 = v7_329 * v7_s4;
+        let v7_331 = v7_327 + v7_330;
+        let v7_332 = v7_331 * v7_s11;
+        let v7_333 = v7_326 * v7_s4;
+        let v7_334 = v7_329 * v7_c4;
+        let v7_335 = -v7_333 + v7_334;
+        let v7_336 = v7_335 * v7_c11;
+        let v7_337 = -v7_332 + v7_336;
+        let v7_338 = qd[2] * v7_337;
+        let v7_339 = Self::fma(
+            0.5,
+            v7_338,
+            Self::fma(
+                0.5,
+                v7_325,
+                Self::fma(
+                    0.5,
+                    v7_319,
+                    Self::fma(
+                        0.5,
+                        v7_290,
+                        Self::fma(
+                            0.5,
+                            v7_274,
+                            Self::fma(
+                                0.5,
+                                v7_272,
+                                Self::fma(0.5, v7_257, Self::fma(0.5, v7_243, v7_307)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_340 = Self::fma((-0.001243584), v7_80, -v7_95);
+        let v7_341 = v7_s4 * v7_340;
+        let v7_342 = Self::fma(
+            (-0.000058464),
+            v7_80,
+            Self::fma((-0.000432144), v7_157, -v7_89 + v7_276 - v7_91 + v7_277),
+        );
+        let v7_343 = v7_342 * v7_c4;
+        let v7_344 = -v7_341 + v7_343;
+        let v7_345 = v7_s11 * v7_344;
+        let v7_346 = v7_342 * v7_s4;
+        let v7_347 = v7_340 * v7_c4;
+        let v7_348 = v7_346 + v7_347;
+        let v7_349 = v7_c11 * v7_348;
+        let v7_350 = v7_345 + v7_349;
+        let v7_351 = qd[3] * v7_350;
+        let v7_352 = -v7_327 - v7_330;
+        let v7_353 = v7_352 * v7_s11;
+        let v7_354 = v7_353 + v7_336;
+        let v7_355 = v7_354 * qd[2];
+        let v7_356 = Self::fma(0.00004, v7_239, (-0.00004) * v7_238);
+        let v7_357 = v7_s11 * v7_356;
+        let v7_358 = v7_237 + v7_357;
+        let v7_359 = qd[5] * v7_358;
+        let v7_360 = v7_337 * qd[1];
+        let v7_361 = -v7_259 - v7_264;
+        let v7_362 = v7_361 * v7_s11;
+        let v7_363 = v7_362 + v7_270;
+        let v7_364 = v7_363 * qd[4];
+        let v7_365 = v7_324 * qd[1];
+        let v7_366 = Self::fma(
+            0.000432144,
+            v7_s0,
+            Self::fma((-0.001243584), v7_51, -v7_245),
+        );
+        let v7_367 = v7_s4 * v7_366;
+        let v7_368 = v7_44 * v7_c2 * v7_s2;
+        let v7_369 = Self::fma(
+            0.000432144,
+            v7_32,
+            Self::fma((-0.000058464), v7_51, -v7_368),
+        );
+        let v7_370 = v7_369 * v7_c4;
+        let v7_371 = -v7_367 + v7_370;
+        let v7_372 = v7_371 * v7_s11;
+        let v7_373 = v7_c4 * v7_366;
+        let v7_374 = v7_369 * v7_s4;
+        let v7_375 = v7_373 + v7_374;
+        let v7_376 = v7_375 * v7_c11;
+        let v7_377 = v7_372 + v7_376;
+        let v7_378 = v7_377 * qd[4];
+        let v7_379 = v7_151 * qd[0];
+        let v7_380 = -v7_309 - v7_311;
+        let v7_381 = v7_s11 * v7_380;
+        let v7_382 = v7_381 + v7_317;
+        let v7_383 = qd[3] * v7_382;
+        let v7_384 = Self::fma(
+            0.5,
+            v7_383,
+            Self::fma(
+                0.5,
+                v7_379,
+                Self::fma(
+                    0.5,
+                    v7_378,
+                    Self::fma(
+                        0.5,
+                        v7_365,
+                        Self::fma(
+                            0.5,
+                            v7_364,
+                            Self::fma(
+                                0.5,
+                                v7_360,
+                                Self::fma(0.5, v7_359, Self::fma(0.5, v7_351, v7_355)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_385 = Self::fma(
+            0.001243584,
+            v7_c0,
+            Self::fma((-0.00034), v7_34, Self::fma(0.00034, v7_33, -v7_35 + v7_36)),
+        );
+        let v7_386 = v7_385 * v7_c2 * v7_s4;
+        let v7_387 = Self::fma(
+            2.0,
+            v7_29,
+            Self::fma(
+                (-0.000058464),
+                v7_32,
+                Self::fma((-0.00068), v7_22, 0.000432144 * v7_51),
+            ),
+        );
+        let v7_388 = v7_387 * v7_c4;
+        let v7_389 = Self::fma((-0.001243584), v7_32, v7_386 + v7_388);
+        let v7_390 = v7_389 * v7_c11;
+        let v7_391 = v7_385 * v7_c2 * v7_c4;
+        let v7_392 = v7_387 * v7_s4;
+        let v7_393 = v7_391 - v7_392;
+        let v7_394 = v7_393 * v7_s11;
+        let v7_395 = v7_390 + v7_394;
+        let v7_396 = qd[4] * v7_395;
+        let v7_397 = v7_350 * qd[2];
+        let v7_398 = v7_s4 * v7_308 * v7_s2;
+        let v7_399 = Self::fma(0.000432144, v7_80, 0.000058464 * v7_157);
+        let v7_400 = v7_399 * v7_c4;
+        let v7_401 = Self::fma(0.001243584, v7_157, -v7_398 + v7_400);
+        let v7_402 = v7_c11 * v7_401;
+        let v7_403 = v7_399 * v7_s4;
+        let v7_404 = v7_308 * v7_c4 * v7_s2;
+        let v7_405 = -v7_403 - v7_404;
+        let v7_406 = v7_405 * v7_s11;
+        let v7_407 = v7_402 + v7_406;
+        let v7_408 = qd[3] * v7_407;
+        let v7_409 = v7_318 * qd[1];
+        let v7_410 = v7_c11 * v7_s0 * v7_s4 * v7_s2;
+        let v7_411 = v7_s0 * v7_s11 * v7_c4 * v7_s2;
+        let v7_412 = Self::fma(0.00004, v7_411, 0.00004 * v7_410);
+        let v7_413 = qd[5] * v7_412;
+        let v7_414 = v7_289 * qd[1];
+        let v7_415 = Self::fma((-0.000058464), v7_32, 0.000432144 * v7_51);
+        let v7_416 = v7_415 * v7_s4;
+        let v7_417 = v7_261 * v7_c2 * v7_c4;
+        let v7_418 = -v7_416 - v7_417;
+        let v7_419 = v7_418 * v7_s11;
+        let v7_420 = v7_261 * v7_c2 * v7_s4;
+        let v7_421 = v7_415 * v7_c4;
+        let v7_422 = Self::fma((-0.001243584), v7_32, -v7_420 + v7_421);
+        let v7_423 = v7_422 * v7_c11;
+        let v7_424 = v7_419 + v7_423;
+        let v7_425 = v7_424 * qd[4];
+        let v7_426 = v7_382 * qd[2];
+        let v7_427 = v7_229 * qd[0];
+        let v7_428 = Self::fma(
+            0.5,
+            v7_427,
+            Self::fma(
+                0.5,
+                v7_426,
+                Self::fma(
+                    0.5,
+                    v7_425,
+                    Self::fma(
+                        0.5,
+                        v7_414,
+                        Self::fma(
+                            0.5,
+                            v7_413,
+                            Self::fma(
+                                0.5,
+                                v7_409,
+                                Self::fma(0.5, v7_397, Self::fma(0.5, v7_396, v7_408)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_429 = Self::fma((-0.001243584), v7_157, 0.000432144 * v7_c0);
+        let v7_430 = v7_429 * v7_s4;
+        let v7_431 = Self::fma(0.001243584, v7_157, v7_430 + v7_400);
+        let v7_432 = v7_c11 * v7_431;
+        let v7_433 = v7_429 * v7_c4;
+        let v7_434 = -v7_403 + v7_433;
+        let v7_435 = v7_434 * v7_s11;
+        let v7_436 = v7_432 + v7_435;
+        let v7_437 = qd[4] * v7_436;
+        let v7_438 = v7_271 * qd[1];
+        let v7_439 = v7_256 * qd[1];
+        let v7_440 = Self::fma((-0.00004), v7_9, (-0.00004) * v7_6);
+        let v7_441 = v7_440 * v7_c11;
+        let v7_442 = Self::fma((-0.00004), v7_16, 0.00004 * v7_15);
+        let v7_443 = v7_s11 * v7_442;
+        let v7_444 = v7_441 + v7_443;
+        let v7_445 = v7_444 * qd[5];
+        let v7_446 = v7_377 * qd[2];
+        let v7_447 = qd[3] * v7_424;
+        let v7_448 = v7_363 * qd[2];
+        let v7_449 = qd[3] * v7_395;
+        let v7_450 = v7_77 * qd[0];
+        let v7_451 = Self::fma(
+            0.5,
+            v7_450,
+            Self::fma(
+                0.5,
+                v7_449,
+                Self::fma(
+                    0.5,
+                    v7_448,
+                    Self::fma(
+                        0.5,
+                        v7_447,
+                        Self::fma(
+                            0.5,
+                            v7_446,
+                            Self::fma(
+                                0.5,
+                                v7_445,
+                                Self::fma(0.5, v7_439, Self::fma(0.5, v7_438, v7_437)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_452 = qd[2] * v7_358;
+        let v7_453 = v7_444 * qd[4];
+        let v7_454 = v7_242 * qd[1];
+        let v7_455 = qd[3] * v7_412;
+        let v7_456 = Self::fma(
+            0.5,
+            v7_455,
+            Self::fma(0.5, v7_454, Self::fma(0.5, v7_453, 0.5 * v7_452)),
+        );
+        let v7_457 = Self::fma(
+            (-0.5),
+            v7_338,
+            Self::fma(
+                0.5,
+                v7_325,
+                Self::fma(
+                    (-0.5),
+                    v7_319,
+                    Self::fma(
+                        0.5,
+                        v7_290,
+                        Self::fma(
+                            (-0.5),
+                            v7_274,
+                            Self::fma(
+                                (-0.5),
+                                v7_272,
+                                Self::fma(0.5, v7_257, (-0.5) * v7_243),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_458 = Self::fma(
+            (-0.8636),
+            v7_84,
+            Self::fma(
+                (-0.106063034),
+                v7_s4,
+                Self::fma((-0.8636), v7_82, Self::fma(0.0406, v7_142, 0.0406 * v7_86)),
+            ),
+        );
+        let v7_459 = qd[2] * v7_458;
+        let v7_460 = Self::fma(
+            2.0,
+            v7_197,
+            Self::fma(
+                (-2.0),
+                v7_196,
+                Self::fma(
+                    0.000116928,
+                    v7_223,
+                    Self::fma(0.000116928, v7_209, 0.002487168 * v7_284),
+                ),
+            ),
+        );
+        let v7_461 = qd[3] * v7_460;
+        let v7_462 = v7_44 * v7_s2 * v7_s2;
+        let v7_463 = Self::fma(
+            (-0.002487168),
+            v7_16,
+            Self::fma(
+                0.002487168,
+                v7_15,
+                Self::fma(
+                    (-0.002487168),
+                    v7_s0,
+                    Self::fma(0.0406, v7_67, Self::fma(0.0406, v7_21, v7_462)),
+                ),
+            ),
+        );
+        let v7_464 = v7_463 * qd[4];
+        let v7_465 = Self::fma(0.5, v7_464, Self::fma(0.5, v7_461, 0.5 * v7_459));
+        let v7_466 = Self::fma(
+            2.0,
+            v7_197,
+            Self::fma(
+                0.000116928,
+                v7_157,
+                Self::fma((-2.0), v7_196, 0.001243584 * v7_284),
+            ),
+        );
+        let v7_467 = v7_466 * qd[3];
+        let v7_468 = Self::fma((-0.001243584), v7_16, 0.001243584 * v7_15);
+        let v7_469 = v7_468 * qd[4];
+        let v7_470 = Self::fma(
+            (-0.001243584),
+            v7_16,
+            Self::fma(
+                0.001243584,
+                v7_15,
+                Self::fma(
+                    (-0.000116928),
+                    v7_32,
+                    Self::fma((-0.002487168), v7_s0, v7_462),
+                ),
+            ),
+        );
+        let v7_471 = v7_470 * qd[4];
+        let v7_472 = v7_328 * v7_s4;
+        let v7_473 = Self::fma((-0.4318), v7_84, (-0.4318) * v7_472);
+        let v7_474 = v7_473 * qd[2];
+        let v7_475 = v7_458 * qd[1];
+        let v7_476 = qd[3] * v7_s0 * v7_c4 * v7_s2;
+        let v7_477 = v7_324 * qd[0];
+        let v7_478 = qd[0] * v7_337;
+        let v7_479 = Self::fma(
+            (-0.5),
+            v7_478,
+            Self::fma(
+                0.5,
+                v7_477,
+                Self::fma(
+                    0.000621792,
+                    v7_476,
+                    Self::fma(
+                        0.5,
+                        v7_475,
+                        Self::fma(
+                            0.5,
+                            v7_471,
+                            Self::fma(0.5, v7_469, Self::fma(0.5, v7_467, v7_474)),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_480 = v7_460 * qd[1];
+        let v7_481 = v7_289 * qd[0];
+        let v7_482 = v7_c2 * v7_308;
+        let v7_483 = Self::fma(0.001243584, v7_239, -v7_482);
+        let v7_484 = qd[3] * v7_483;
+        let v7_485 = v7_318 * qd[0];
+        let v7_486 = v7_466 * qd[2];
+        let v7_487 = qd[5] * v7_s0 * v7_c2;
+        let v7_488 = Self::fma(0.001243584, v7_253, v7_262);
+        let v7_489 = v7_488 * qd[4];
+        let v7_490 = v7_s0 * qd[2] * v7_c4 * v7_s2;
+        let v7_491 = v7_385 * v7_s2;
+        let v7_492 = Self::fma(0.001243584, v7_253, -v7_491);
+        let v7_493 = v7_492 * qd[4];
+        let v7_494 = Self::fma(
+            0.5,
+            v7_493,
+            Self::fma(
+                0.000621792,
+                v7_490,
+                Self::fma(
+                    0.5,
+                    v7_489,
+                    Self::fma(
+                        0.00002,
+                        v7_487,
+                        Self::fma(
+                            0.5,
+                            v7_486,
+                            Self::fma(
+                                (-0.5),
+                                v7_485,
+                                Self::fma(0.5, v7_481, Self::fma(0.5, v7_480, v7_484)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_495 = Self::fma(
+            (-0.001243584),
+            v7_80,
+            Self::fma(
+                0.001243584,
+                v7_239,
+                Self::fma((-0.000058464), v7_c0, (-0.001243584) * v7_238),
+            ),
+        );
+        let v7_496 = v7_495 * qd[4];
+        let v7_497 = qd[0] * v7_256;
+        let v7_498 = v7_468 * qd[2];
+        let v7_499 = v7_271 * qd[0];
+        let v7_500 = qd[3] * v7_488;
+        let v7_501 = v7_470 * qd[2];
+        let v7_502 = v7_492 * qd[3];
+        let v7_503 = qd[5] * v7_c0 * v7_s2;
+        let v7_504 = v7_463 * qd[1];
+        let v7_505 = Self::fma(
+            0.5,
+            v7_504,
+            Self::fma(
+                0.00002,
+                v7_503,
+                Self::fma(
+                    0.5,
+                    v7_502,
+                    Self::fma(
+                        0.5,
+                        v7_501,
+                        Self::fma(
+                            0.5,
+                            v7_500,
+                            Self::fma(
+                                (-0.5),
+                                v7_499,
+                                Self::fma(0.5, v7_498, Self::fma(0.5, v7_497, v7_496)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_506 = v7_c0 * qd[4] * v7_s2;
+        let v7_507 = v7_242 * qd[0];
+        let v7_508 = qd[3] * v7_s0 * v7_c2;
+        let v7_509 = Self::fma(
+            0.00002,
+            v7_508,
+            Self::fma((-0.5), v7_507, 0.00002 * v7_506),
+        );
+        let v7_510 = Self::fma(
+            (-0.5),
+            v7_383,
+            Self::fma(
+                (-0.5),
+                v7_379,
+                Self::fma(
+                    0.5,
+                    v7_378,
+                    Self::fma(
+                        (-0.5),
+                        v7_365,
+                        Self::fma(
+                            (-0.5),
+                            v7_364,
+                            Self::fma(
+                                0.5,
+                                v7_360,
+                                Self::fma((-0.5), v7_359, 0.5 * v7_351),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_511 = Self::fma(
+            0.5,
+            v7_478,
+            Self::fma(
+                (-0.5),
+                v7_477,
+                Self::fma(
+                    (-0.000621792),
+                    v7_476,
+                    Self::fma(
+                        (-0.5),
+                        v7_475,
+                        Self::fma(0.5, v7_471, Self::fma((-0.5), v7_469, 0.5 * v7_467)),
+                    ),
+                ),
+            ),
+        );
+        let v7_512 = Self::fma(
+            2.0,
+            v7_197,
+            Self::fma(0.000116928, v7_157, (-2.0) * v7_196),
+        );
+        let v7_513 = qd[3] * v7_512;
+        let v7_514 = Self::fma(
+            (-0.000116928),
+            v7_32,
+            Self::fma((-0.002487168), v7_s0, v7_462),
+        );
+        let v7_515 = v7_514 * qd[4];
+        let v7_516 = Self::fma(0.5, v7_515, 0.5 * v7_513);
+        let v7_517 = v7_512 * qd[2];
+        let v7_518 = v7_385 * qd[4] * v7_s2;
+        let v7_519 = qd[3] * v7_c2 * v7_308;
+        let v7_520 = v7_350 * qd[0];
+        let v7_521 = v7_466 * qd[1];
+        let v7_522 = v7_s0 * v7_c4 * v7_s2 * qd[1];
+        let v7_523 = v7_261 * qd[4] * v7_s2;
+        let v7_524 = v7_382 * qd[0];
+        let v7_525 = Self::fma(
+            (-0.5),
+            v7_524,
+            Self::fma(
+                0.5,
+                v7_523,
+                Self::fma(
+                    (-0.000621792),
+                    v7_522,
+                    Self::fma(
+                        0.5,
+                        v7_521,
+                        Self::fma(
+                            0.00002,
+                            v7_487,
+                            Self::fma(
+                                0.5,
+                                v7_520,
+                                Self::fma((-0.5), v7_518, Self::fma(0.5, v7_517, -v7_519)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_526 = qd[3] * v7_261 * v7_s2;
+        let v7_527 = Self::fma((-0.001243584), v7_80, (-0.000058464) * v7_c0);
+        let v7_528 = v7_527 * qd[4];
+        let v7_529 = v7_363 * qd[0];
+        let v7_530 = v7_377 * qd[0];
+        let v7_531 = v7_468 * qd[1];
+        let v7_532 = qd[3] * v7_385 * v7_s2;
+        let v7_533 = v7_470 * qd[1];
+        let v7_534 = qd[2] * v7_514;
+        let v7_535 = Self::fma(
+            0.00002,
+            v7_503,
+            Self::fma(
+                0.5,
+                v7_534,
+                Self::fma(
+                    0.5,
+                    v7_533,
+                    Self::fma(
+                        (-0.5),
+                        v7_532,
+                        Self::fma(
+                            (-0.5),
+                            v7_531,
+                            Self::fma(
+                                0.5,
+                                v7_530,
+                                Self::fma((-0.5), v7_529, Self::fma(0.5, v7_526, v7_528)),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_536 = qd[0] * v7_358;
+        let v7_537 = Self::fma(
+            0.00002,
+            v7_508,
+            Self::fma((-0.5), v7_536, 0.00002 * v7_506),
+        );
+        let v7_538 = Self::fma(
+            (-0.5),
+            v7_427,
+            Self::fma(
+                0.5,
+                v7_426,
+                Self::fma(
+                    (-0.5),
+                    v7_425,
+                    Self::fma(
+                        (-0.5),
+                        v7_414,
+                        Self::fma(
+                            (-0.5),
+                            v7_413,
+                            Self::fma(
+                                0.5,
+                                v7_409,
+                                Self::fma((-0.5), v7_397, 0.5 * v7_396),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_539 = Self::fma(
+            0.5,
+            v7_493,
+            Self::fma(
+                0.000621792,
+                v7_490,
+                Self::fma(
+                    (-0.5),
+                    v7_489,
+                    Self::fma(
+                        (-0.00002),
+                        v7_487,
+                        Self::fma(
+                            (-0.5),
+                            v7_486,
+                            Self::fma(
+                                0.5,
+                                v7_485,
+                                Self::fma((-0.5), v7_481, (-0.5) * v7_480),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_540 = Self::fma(
+            0.5,
+            v7_524,
+            Self::fma(
+                (-0.5),
+                v7_523,
+                Self::fma(
+                    0.000621792,
+                    v7_522,
+                    Self::fma(
+                        (-0.5),
+                        v7_521,
+                        Self::fma(
+                            (-0.00002),
+                            v7_487,
+                            Self::fma(
+                                (-0.5),
+                                v7_520,
+                                Self::fma((-0.5), v7_518, (-0.5) * v7_517),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_541 = 0.5 * v7_30 * qd[4];
+        let v7_542 = v7_424 * qd[0];
+        let v7_543 = v7_492 * qd[1];
+        let v7_544 = v7_385 * qd[2] * v7_s2;
+        let v7_545 = v7_488 * qd[1];
+        let v7_546 = v7_261 * qd[2] * v7_s2;
+        let v7_547 = qd[0] * v7_395;
+        let v7_548 = qd[5] * v7_s0;
+        let v7_549 = qd[3] * v7_30;
+        let v7_550 = Self::fma(
+            0.5,
+            v7_549,
+            Self::fma(
+                (-0.00002),
+                v7_548,
+                Self::fma(
+                    0.5,
+                    v7_547,
+                    Self::fma(
+                        (-0.5),
+                        v7_546,
+                        Self::fma(
+                            (-0.5),
+                            v7_545,
+                            Self::fma(
+                                (-0.5),
+                                v7_544,
+                                Self::fma(0.5, v7_543, (-0.5) * v7_542),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_551 = v7_s0 * qd[4];
+        let v7_552 = v7_s0 * qd[2] * v7_c2;
+        let v7_553 = v7_s0 * v7_c2 * qd[1];
+        let v7_554 = qd[0] * v7_412;
+        let v7_555 = Self::fma(
+            (-0.5),
+            v7_554,
+            Self::fma(
+                (-0.00002),
+                v7_553,
+                Self::fma((-0.00002), v7_552, (-0.00002) * v7_551),
+            ),
+        );
+        let v7_556 = Self::fma(
+            (-0.5),
+            v7_450,
+            Self::fma(
+                (-0.5),
+                v7_449,
+                Self::fma(
+                    0.5,
+                    v7_448,
+                    Self::fma(
+                        0.5,
+                        v7_447,
+                        Self::fma(
+                            (-0.5),
+                            v7_446,
+                            Self::fma(
+                                (-0.5),
+                                v7_445,
+                                Self::fma((-0.5), v7_439, 0.5 * v7_438),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_557 = Self::fma(
+            (-0.5),
+            v7_504,
+            Self::fma(
+                (-0.00002),
+                v7_503,
+                Self::fma(
+                    (-0.5),
+                    v7_502,
+                    Self::fma(
+                        (-0.5),
+                        v7_501,
+                        Self::fma(
+                            0.5,
+                            v7_500,
+                            Self::fma(
+                                0.5,
+                                v7_499,
+                                Self::fma(0.5, v7_498, (-0.5) * v7_497),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_558 = Self::fma(
+            (-0.00002),
+            v7_503,
+            Self::fma(
+                (-0.5),
+                v7_534,
+                Self::fma(
+                    (-0.5),
+                    v7_533,
+                    Self::fma(
+                        0.5,
+                        v7_532,
+                        Self::fma(
+                            0.5,
+                            v7_531,
+                            Self::fma(
+                                (-0.5),
+                                v7_530,
+                                Self::fma(0.5, v7_529, 0.5 * v7_526),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_559 = Self::fma(
+            (-0.5),
+            v7_549,
+            Self::fma(
+                0.00002,
+                v7_548,
+                Self::fma(
+                    (-0.5),
+                    v7_547,
+                    Self::fma(
+                        0.5,
+                        v7_546,
+                        Self::fma(
+                            0.5,
+                            v7_545,
+                            Self::fma(
+                                0.5,
+                                v7_544,
+                                Self::fma((-0.5), v7_543, 0.5 * v7_542),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v7_561 = qd[3] * v7_s0;
+        let v7_562 = v7_444 * qd[0];
+        let v7_563 = v7_c0 * qd[2] * v7_s2;
+        let v7_564 = v7_c0 * v7_s2 * qd[1];
+        let v7_565 = Self::fma(
+            (-0.00002),
+            v7_564,
+            Self::fma((-0.00002), v7_563, Self::fma((-0.5), v7_562, 0.00002 * v7_561)),
+        );
+        let v7_566 = Self::fma(
+            0.00002,
+            v7_508,
+            Self::fma(0.5, v7_507, 0.00002 * v7_506),
+        );
+        let v7_567 = Self::fma(
+            0.00002,
+            v7_508,
+            Self::fma(0.5, v7_536, 0.00002 * v7_506),
+        );
+        let v7_568 = Self::fma(
+            0.5,
+            v7_554,
+            Self::fma(0.00002, v7_553, Self::fma(0.00002, v7_552, (-0.00002) * v7_551)),
+        );
+        let v7_569 = Self::fma(
+            0.00002,
+            v7_564,
+            Self::fma(0.00002, v7_563, Self::fma(0.5, v7_562, (-0.00002) * v7_561)),
+        );
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
+            m[(0, 0)] = v7_232;
+            m[(0, 1)] = v7_339;
+            m[(0, 2)] = v7_384;
+            m[(0, 3)] = v7_428;
+            m[(0, 4)] = v7_451;
+            m[(0, 5)] = v7_456;
+            m[(1, 0)] = v7_457;
+            m[(1, 1)] = v7_465;
+            m[(1, 2)] = v7_479;
+            m[(1, 3)] = v7_494;
+            m[(1, 4)] = v7_505;
+            m[(1, 5)] = v7_509;
+            m[(2, 0)] = v7_510;
+            m[(2, 1)] = v7_511;
+            m[(2, 2)] = v7_516;
+            m[(2, 3)] = v7_525;
+            m[(2, 4)] = v7_535;
+            m[(2, 5)] = v7_537;
+            m[(3, 0)] = v7_538;
+            m[(3, 1)] = v7_539;
+            m[(3, 2)] = v7_540;
+            m[(3, 3)] = v7_541;
+            m[(3, 4)] = v7_550;
+            m[(3, 5)] = v7_555;
+            m[(4, 0)] = v7_556;
+            m[(4, 1)] = v7_557;
+            m[(4, 2)] = v7_558;
+            m[(4, 3)] = v7_559;
+            m[(4, 5)] = v7_565;
+            m[(5, 0)] = v7_456;
+            m[(5, 1)] = v7_566;
+            m[(5, 2)] = v7_567;
+            m[(5, 3)] = v7_568;
+            m[(5, 4)] = v7_569;
+            m
         }
-        c
     }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
