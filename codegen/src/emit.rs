@@ -16,6 +16,8 @@ pub enum Input {
     Field(String),
     /// An `f64` argument of the function (plain functions only).
     Arg(String),
+    /// Entry k of the base-parameter argument `pi`.
+    BaseParameter(usize),
     Pi,
 }
 
@@ -65,6 +67,8 @@ pub struct RobotCode {
     /// Parameter fields, sorted by name.
     pub fields: Vec<String>,
     pub dof: usize,
+    /// The number of base parameters (the length of a `pi` argument).
+    pub base_parameters: usize,
     pub graph: Graph,
     pub functions: Vec<Function>,
     /// Operation counts, filled by `generate_tokens`.
@@ -141,7 +145,7 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     };
     let args = f.args.iter().map(|a| {
         let id = Ident::new(a, Span::call_site());
-        let ty = vector_type(n);
+        let ty = vector_type(if *a == "pi" { code.base_parameters } else { n });
         quote!(#id: &#ty)
     });
     let name = format_ident!("{}", f.name);

@@ -48,6 +48,10 @@ pub(crate) fn input_tokens(i: &Input) -> TokenStream {
             let a = format_ident!("{}", name);
             quote!(#a)
         }
+        Input::BaseParameter(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!(pi[#k])
+        }
         Input::Pi => quote!(::core::f64::consts::PI),
     }
 }
