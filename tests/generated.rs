@@ -42,6 +42,12 @@ trait Generated<const N: usize> {
         qd: &SVector<f64, N>,
         qdd: &SVector<f64, N>,
     ) -> SVector<f64, N>;
+    fn tau_base(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
     fn pd(
         &self,
         q: &SVector<f64, N>,
@@ -83,6 +89,14 @@ macro_rules! generated {
                 qdd: &SVector<f64, $n>,
             ) -> SVector<f64, $n> {
                 self.regressor(q, qd, qdd) * self.base_parameters()
+            }
+            fn tau_base(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                qdd: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                self.inverse_dynamics_base(&self.base_parameters(), q, qd, qdd)
             }
             fn pd(
                 &self,
@@ -154,6 +168,11 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
         close(code.tau(&qv, &qdv, &qddv).as_slice(), &tau, "tau");
         close(code.y_pi(&qv, &qdv, &qddv).as_slice(), &tau, "Y Pi");
+        close(
+            code.tau_base(&qv, &qdv, &qddv).as_slice(),
+            &tau,
+            "tau from the base parameters",
+        );
         close(
             code.ct(&qv, &qdv, &qddv).as_slice(),
             &tau,
@@ -312,7 +331,7 @@ fn generated_code_snapshots() {
             .iter()
             .map(|(f, s)| {
                 format!(
-                    "{f:<18} {:>6} mul {:>6} add {:>3} trig\n",
+                    "{f:<21} {:>6} mul {:>6} add {:>3} trig\n",
                     s.mul, s.add, s.trig
                 )
             })

@@ -94,6 +94,32 @@ impl PrArm {
         let v2_36 = v2_34 + v2_35;
         <::nalgebra::SVector<f64, 2>>::from([v2_33, v2_36])
     }
+    /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
+    /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
+    /// parameter carries its base parameters and the regrouped ones are zero.
+    ///
+    /// Operations: 10 multiplications, 4 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn inverse_dynamics_base(
+        &self,
+        pi: &::nalgebra::SVector<f64, 3>,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        qdd: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 2> {
+        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v3_18 = self.g * v3_s4;
+        let v3_20 = qdd[0] * v3_c4;
+        let v3_21 = -v3_18 + v3_20;
+        let v3_38 = pi[2] * v3_c4 * qdd[1];
+        let v3_39 = qd[1] * qd[1] * pi[2] * v3_s4;
+        let v3_41 = pi[0] * qdd[0];
+        let v3_42 = v3_38 - v3_39 + v3_41;
+        let v3_44 = pi[1] * qdd[1];
+        let v3_45 = pi[2] * v3_21;
+        let v3_46 = v3_44 + v3_45;
+        <::nalgebra::SVector<f64, 2>>::from([v3_42, v3_46])
+    }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
     ///
@@ -105,19 +131,19 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v3_18 = self.g * v3_s4;
-        let v3_20 = qdd[0] * v3_c4;
-        let v3_21 = -v3_18 + v3_20;
-        let v3_37 = v3_c4 * qdd[1];
-        let v3_38 = qd[1] * qd[1] * v3_s4;
-        let v3_39 = v3_37 - v3_38;
+        let (v4_s4, v4_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v4_18 = self.g * v4_s4;
+        let v4_20 = qdd[0] * v4_c4;
+        let v4_21 = -v4_18 + v4_20;
+        let v4_47 = v4_c4 * qdd[1];
+        let v4_48 = qd[1] * qd[1] * v4_s4;
+        let v4_49 = v4_47 - v4_48;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v3_39;
+            m[(0, 2)] = v4_49;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v3_21;
+            m[(1, 2)] = v4_21;
             m
         }
     }
@@ -125,11 +151,11 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v4_8 = self.m2 + self.m1;
-        let v4_11 = self.m2 * self.l2 * self.l2;
-        let v4_13 = v4_11 + self.I2;
-        let v4_40 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v4_8, v4_13, v4_40])
+        let v5_8 = self.m2 + self.m1;
+        let v5_11 = self.m2 * self.l2 * self.l2;
+        let v5_13 = v5_11 + self.I2;
+        let v5_50 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_8, v5_13, v5_50])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -139,16 +165,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v5_s4, v5_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v5_41 = -(v5_s4);
+        let (v6_s4, v6_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v6_51 = -(v6_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v5_c4;
-            m[(0, 1)] = v5_41;
+            m[(0, 0)] = v6_c4;
+            m[(0, 1)] = v6_51;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v5_s4;
-            m[(2, 1)] = v5_c4;
+            m[(2, 0)] = v6_s4;
+            m[(2, 1)] = v6_c4;
             m[(2, 3)] = q[0];
             m[(3, 3)] = 1.0;
             m
@@ -179,11 +205,11 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v7_s4, v7_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v7_6 = -(self.m2 * qd[1] * self.l2 * v7_s4);
+        let (v8_s4, v8_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v8_6 = -(self.m2 * qd[1] * self.l2 * v8_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 1)] = v7_6;
+            m[(0, 1)] = v8_6;
             m
         }
     }
