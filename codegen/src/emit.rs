@@ -2,7 +2,7 @@
 //! nalgebra's static types, each with its equation and operation count in its rustdoc.
 
 use crate::ir::{Graph, NodeId, Op};
-use crate::lower::lower;
+use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -104,7 +104,7 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
             .map(|(i, j)| entries[i * cols + j])
             .collect(),
     };
-    let low = lower(&code.graph, &nodes, prefix);
+    let low = lower_shared(&code.graph, &nodes, prefix);
     let stmts = &low.stmts;
     let (ret, build) = match &f.output {
         Output::Vector(v) => {

@@ -10,6 +10,7 @@ mod emit;
 mod ir;
 mod lower;
 mod plain;
+mod share;
 mod write;
 
 pub use emit::{

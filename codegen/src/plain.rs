@@ -4,7 +4,7 @@
 
 use crate::emit::{format_file, Input};
 use crate::ir::{Graph, NodeId};
-use crate::lower::lower;
+use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -39,7 +39,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
     let struct_doc = docs(&code.doc);
     let mut fns = Vec::new();
     for (k, f) in code.functions.iter().enumerate() {
-        let low = lower(&code.graph, &f.outputs, &format!("v{k}_"));
+        let low = lower_shared(&code.graph, &f.outputs, &format!("v{k}_"));
         let stmts = &low.stmts;
         let vals = f.outputs.iter().map(|id| &low.values[id]);
         let n = Literal::usize_unsuffixed(f.outputs.len());

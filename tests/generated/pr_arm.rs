@@ -32,17 +32,17 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let v0_8 = self.m2 + self.m1;
-        let (v0_s4, v0_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v0_10 = self.m2 * v0_c4 * self.l2;
-        let v0_11 = self.m2 * self.l2 * self.l2;
-        let v0_13 = v0_11 + self.I2;
+        let v0_2 = self.m2 + self.m1;
+        let (v0_s3, v0_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v0_6 = self.m2 * v0_c3 * self.l2;
+        let v0_7 = self.m2 * self.l2 * self.l2;
+        let v0_9 = v0_7 + self.I2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_8;
-            m[(0, 1)] = v0_10;
+            m[(0, 0)] = v0_2;
+            m[(0, 1)] = v0_6;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v0_13;
+            m[(1, 1)] = v0_9;
             m
         }
     }
@@ -56,13 +56,13 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v1_15 = -(self.m2 * self.g * self.l2 * v1_s4);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_15])
+        let v1_6 = -(self.m2 * self.g * self.l2 * v1_s4);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_6])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
     ///
-    /// Operations: 19 multiplications, 8 additions, 1 trigonometric calls.
+    /// Operations: 17 multiplications, 8 additions, 1 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -70,29 +70,30 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v2_s4, v2_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v2_11 = self.m2 * self.l2 * self.l2;
-        let v2_13 = v2_11 + self.I2;
-        let v2_17 = self.m2 * qdd[1] * self.l2;
-        let v2_18 = self.g * v2_s4;
-        let v2_20 = qdd[0] * v2_c4;
-        let v2_21 = -v2_18 + v2_20;
-        let v2_22 = self.m2 * v2_21;
-        let v2_23 = v2_17 + v2_22;
-        let v2_24 = v2_23 * v2_c4;
-        let v2_25 = self.m1 * qdd[0];
-        let v2_26 = self.m2 * qd[1] * qd[1] * self.l2;
-        let v2_27 = qdd[0] * v2_s4;
-        let v2_28 = self.g * v2_c4;
-        let v2_29 = v2_27 + v2_28;
-        let v2_30 = self.m2 * v2_29;
-        let v2_31 = -v2_26 + v2_30;
-        let v2_32 = v2_31 * v2_s4;
-        let v2_33 = v2_24 + v2_25 + v2_32;
-        let v2_34 = self.m2 * v2_21 * self.l2;
-        let v2_35 = v2_13 * qdd[1];
-        let v2_36 = v2_34 + v2_35;
-        <::nalgebra::SVector<f64, 2>>::from([v2_33, v2_36])
+        let v2_3 = self.m2 * self.l2;
+        let v2_4 = qdd[1] * v2_3;
+        let (v2_s6, v2_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v2_8 = self.g * v2_s6;
+        let v2_11 = qdd[0] * v2_c6;
+        let v2_12 = -v2_8 + v2_11;
+        let v2_13 = self.m2 * v2_12;
+        let v2_14 = v2_4 + v2_13;
+        let v2_15 = v2_14 * v2_c6;
+        let v2_17 = self.m1 * qdd[0];
+        let v2_19 = qd[1] * qd[1] * v2_3;
+        let v2_20 = qdd[0] * v2_s6;
+        let v2_21 = self.g * v2_c6;
+        let v2_22 = v2_20 + v2_21;
+        let v2_23 = self.m2 * v2_22;
+        let v2_24 = -v2_19 + v2_23;
+        let v2_25 = v2_24 * v2_s6;
+        let v2_26 = v2_15 + v2_17 + v2_25;
+        let v2_27 = v2_12 * v2_3;
+        let v2_28 = self.m2 * self.l2 * self.l2;
+        let v2_30 = v2_28 + self.I2;
+        let v2_31 = v2_30 * qdd[1];
+        let v2_32 = v2_27 + v2_31;
+        <::nalgebra::SVector<f64, 2>>::from([v2_26, v2_32])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -107,18 +108,18 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v3_18 = self.g * v3_s4;
-        let v3_20 = qdd[0] * v3_c4;
-        let v3_21 = -v3_18 + v3_20;
-        let v3_38 = pi[2] * v3_c4 * qdd[1];
-        let v3_39 = qd[1] * qd[1] * pi[2] * v3_s4;
-        let v3_41 = pi[0] * qdd[0];
-        let v3_42 = v3_38 - v3_39 + v3_41;
-        let v3_44 = pi[1] * qdd[1];
-        let v3_45 = pi[2] * v3_21;
-        let v3_46 = v3_44 + v3_45;
-        <::nalgebra::SVector<f64, 2>>::from([v3_42, v3_46])
+        let (v3_s1, v3_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v3_4 = pi[2] * v3_c1 * qdd[1];
+        let v3_7 = qd[1] * qd[1] * pi[2] * v3_s1;
+        let v3_10 = pi[0] * qdd[0];
+        let v3_11 = v3_4 - v3_7 + v3_10;
+        let v3_13 = pi[1] * qdd[1];
+        let v3_15 = self.g * v3_s1;
+        let v3_16 = qdd[0] * v3_c1;
+        let v3_17 = -v3_15 + v3_16;
+        let v3_18 = pi[2] * v3_17;
+        let v3_19 = v3_13 + v3_18;
+        <::nalgebra::SVector<f64, 2>>::from([v3_11, v3_19])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -131,19 +132,19 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v4_s4, v4_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v4_18 = self.g * v4_s4;
-        let v4_20 = qdd[0] * v4_c4;
-        let v4_21 = -v4_18 + v4_20;
-        let v4_47 = v4_c4 * qdd[1];
-        let v4_48 = qd[1] * qd[1] * v4_s4;
-        let v4_49 = v4_47 - v4_48;
+        let (v4_s2, v4_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v4_5 = v4_c2 * qdd[1];
+        let v4_8 = qd[1] * qd[1] * v4_s2;
+        let v4_9 = v4_5 - v4_8;
+        let v4_11 = self.g * v4_s2;
+        let v4_12 = qdd[0] * v4_c2;
+        let v4_13 = -v4_11 + v4_12;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_49;
+            m[(0, 2)] = v4_9;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_21;
+            m[(1, 2)] = v4_13;
             m
         }
     }
@@ -151,11 +152,11 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_8 = self.m2 + self.m1;
-        let v5_11 = self.m2 * self.l2 * self.l2;
-        let v5_13 = v5_11 + self.I2;
-        let v5_50 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_8, v5_13, v5_50])
+        let v5_2 = self.m2 + self.m1;
+        let v5_4 = self.m2 * self.l2 * self.l2;
+        let v5_6 = v5_4 + self.I2;
+        let v5_7 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_6, v5_7])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -165,16 +166,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s4, v6_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v6_51 = -(v6_s4);
+        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v6_3 = -(v6_s0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v6_c4;
-            m[(0, 1)] = v6_51;
+            m[(0, 0)] = v6_c0;
+            m[(0, 1)] = v6_3;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v6_s4;
-            m[(2, 1)] = v6_c4;
+            m[(2, 0)] = v6_s0;
+            m[(2, 1)] = v6_c0;
             m[(2, 3)] = q[0];
             m[(3, 3)] = 1.0;
             m

@@ -18,302 +18,302 @@ impl Puma560 {
     /// The inertia matrix B(q), 6 × 6, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
-    /// Operations: 194 multiplications, 132 additions, 5 trigonometric calls.
+    /// Operations: 180 multiplications, 125 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v0_s0, v0_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v0_s2, v0_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v0_s4, v0_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let v0_6 = v0_c0 * v0_c2 * v0_s4;
-        let v0_9 = v0_s0 * v0_c4;
-        let v0_10 = Self::fma((-0.00288), v0_9, (-0.00288) * v0_6);
-        let (v0_s11, v0_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v0_22 = v0_c0 * v0_s0;
-        let (v0_s23, v0_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v0_25 = v0_c23 * v0_c23;
-        let v0_27 = v0_s23 * v0_s23;
-        let v0_28 = Self::fma(0.00024216, v0_27, Self::fma(0.00024216, v0_25, 0.0003));
-        let v0_29 = v0_28 * v0_c0 * v0_s0;
-        let v0_32 = v0_c0 * v0_c2;
-        let v0_33 = v0_s0 * v0_s0;
-        let v0_34 = v0_c0 * v0_c0;
-        let v0_35 = v0_28 * v0_s0 * v0_s0;
-        let v0_36 = v0_28 * v0_c0 * v0_c0;
-        let v0_51 = v0_c0 * v0_s2;
-        let v0_80 = v0_s0 * v0_c2;
-        let v0_81 = Self::fma((-0.00288), v0_80, (-0.09744));
-        let v0_82 = v0_s4 * v0_81;
-        let v0_83 = Self::fma(0.00288, v0_c0, 0.89133);
-        let v0_84 = v0_83 * v0_c4;
-        let v0_85 = v0_82 + v0_84;
-        let v0_86 = v0_c4 * v0_85;
-        let v0_87 = Self::fma(0.00288, v0_c0, 0.01558);
-        let v0_88 = Self::fma(0.00034, v0_33, v0_36 + 0.00209602);
-        let v0_89 = v0_88 * v0_c2 * v0_c2;
-        let v0_90 = Self::fma(
-            0.00024216,
-            v0_27,
-            Self::fma(0.00024216, v0_25, 0.00249602),
+        let (v0_s0, v0_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v0_s3, v0_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v0_6 = v0_c3 * v0_s3;
+        let v0_7 = v0_6;
+        let (v0_s8, v0_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v0_10 = v0_c8 * v0_c8;
+        let v0_12 = v0_s8 * v0_s8;
+        let v0_13 = v0_10 + v0_12;
+        let v0_14 = Self::fma(0.00024216, v0_13, 0.0003);
+        let v0_15 = v0_14 * v0_6;
+        let v0_16 = Self::fma((-0.00034), v0_7, v0_15);
+        let (v0_s17, v0_c17) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v0_19 = v0_16 * v0_c17;
+        let v0_20 = v0_c17 * v0_s3;
+        let v0_21 = v0_20;
+        let v0_22 = Self::fma(0.001243584, v0_21, v0_19 + 0.0068208);
+        let (v0_s23, v0_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let v0_25 = v0_22 * v0_s23;
+        let v0_26 = v0_c3 * v0_c3;
+        let v0_27 = v0_14 * v0_s3 * v0_s3;
+        let v0_28 = Self::fma(0.00034, v0_26, v0_27 + 0.01673232);
+        let v0_30 = v0_28 * v0_c23;
+        let v0_31 = v0_25 + v0_30;
+        let v0_32 = v0_31 * v0_s23;
+        let v0_33 = Self::fma(0.00288, v0_c3, 0.01558);
+        let v0_34 = v0_s3 * v0_s3;
+        let v0_35 = v0_14 * v0_c3 * v0_c3;
+        let v0_36 = Self::fma(0.00034, v0_34, v0_35 + 0.00209602);
+        let v0_37 = v0_36 * v0_c17 * v0_c17;
+        let v0_38 = Self::fma(0.00024216, v0_13, 0.00249602);
+        let v0_40 = v0_38 * v0_s17 * v0_s17;
+        let v0_41 = Self::fma(0.8636, v0_33, v0_37 + v0_40 + 0.323538338);
+        let v0_42 = v0_41 * v0_s23;
+        let v0_43 = v0_22 * v0_c23;
+        let v0_44 = v0_42 + v0_43;
+        let v0_45 = v0_44 * v0_c23;
+        let v0_46 = v0_s23 * v0_c23;
+        let v0_47 = Self::fma((-0.00288), v0_21, (-0.09744));
+        let v0_48 = v0_s23 * v0_47;
+        let v0_49 = Self::fma(0.00288, v0_c3, 0.89133);
+        let v0_50 = v0_49 * v0_c23;
+        let v0_51 = v0_48 + v0_50;
+        let v0_52 = v0_51;
+        let v0_53 = v0_c23 * v0_52;
+        let v0_54 = v0_49 * v0_s23;
+        let v0_55 = v0_47 * v0_c23;
+        let v0_56 = v0_54 - v0_55;
+        let v0_57 = -v0_56;
+        let v0_58 = v0_s23 * v0_57;
+        let v0_59 = v0_53 + v0_58;
+        let v0_60 = Self::fma(
+            (-0.0203),
+            v0_59,
+            Self::fma((-0.0024931445), v0_46, -v0_32 + v0_45 + 0.03798072),
         );
-        let v0_91 = v0_90 * v0_s2 * v0_s2;
-        let v0_92 = Self::fma(0.8636, v0_87, v0_89 + v0_91 + 0.323538338);
-        let v0_93 = v0_92 * v0_s4;
-        let v0_94 = Self::fma((-0.00034), v0_22, v0_29);
-        let v0_95 = v0_94 * v0_c2;
-        let v0_96 = Self::fma(0.001243584, v0_80, v0_95 + 0.0068208);
-        let v0_97 = v0_96 * v0_c4;
-        let v0_100 = v0_92 * v0_c4;
-        let v0_101 = v0_96 * v0_s4;
-        let v0_102 = v0_100 - v0_101;
-        let v0_103 = v0_102 * v0_s4;
-        let v0_104 = v0_83 * v0_s4;
-        let v0_105 = v0_81 * v0_c4;
-        let v0_106 = -v0_104 + v0_105;
-        let v0_107 = v0_s4 * v0_106;
-        let v0_108 = Self::fma(0.00034, v0_34, v0_35 + 0.01673232);
-        let v0_109 = v0_108 * v0_c4;
-        let v0_112 = v0_s4 * v0_c4;
-        let v0_113 = v0_108 * v0_s4;
-        let v0_114 = -v0_113 + v0_97;
-        let v0_115 = v0_114 * v0_c4;
-        let v0_118 = v0_c4 * v0_c4;
-        let v0_119 = v0_114 * v0_s4;
-        let v0_120 = v0_s4 * v0_85;
-        let v0_121 = v0_s4 * v0_s4;
-        let v0_122 = v0_93 + v0_97;
-        let v0_123 = v0_122 * v0_s4;
-        let v0_124 = v0_101 + v0_109;
-        let v0_125 = v0_124 * v0_c4;
-        let v0_128 = v0_102 * v0_c4;
-        let v0_129 = v0_106 * v0_c4;
-        let v0_140 = v0_124 * v0_s4;
-        let v0_141 = v0_122 * v0_c4;
-        let v0_154 = Self::fma(
-            (-0.0024931445),
-            v0_112,
-            Self::fma(
-                (-0.0203),
-                v0_107,
-                Self::fma((-0.0203), v0_86, -v0_140 + v0_141 + 0.03798072),
-            ),
-        );
-        let v0_155 = v0_c11 * v0_154;
-        let v0_156 = Self::fma(0.00041209, v0_121, 0.0225150025);
-        let v0_157 = v0_s0 * v0_s2;
-        let v0_158 = Self::fma((-0.00288), v0_157, (-0.06768));
-        let v0_159 = Self::fma(
+        let v0_61 = v0_c0 * v0_60;
+        let v0_62 = v0_s23 * v0_s23;
+        let v0_63 = Self::fma(0.00041209, v0_62, 0.0225150025);
+        let v0_64 = v0_28 * v0_s23;
+        let v0_65 = -v0_64 + v0_43;
+        let v0_66 = v0_65 * v0_s23;
+        let v0_67 = v0_s23 * v0_52;
+        let v0_68 = v0_s3 * v0_s17;
+        let v0_69 = v0_68;
+        let v0_70 = Self::fma((-0.00288), v0_69, (-0.06768));
+        let v0_71 = v0_41 * v0_c23;
+        let v0_72 = v0_71 - v0_25;
+        let v0_73 = v0_72 * v0_c23;
+        let v0_74 = Self::fma(
             (-0.3001),
-            v0_158,
-            Self::fma(
-                0.0406,
-                v0_120,
-                Self::fma(6.05, v0_156, -v0_119 + v0_128 + 1.03118515),
-            ),
+            v0_70,
+            Self::fma(0.0406, v0_67, Self::fma(6.05, v0_63, -v0_66 + v0_73 + 1.03118515)),
         );
-        let v0_160 = v0_159 * v0_s11;
-        let v0_161 = v0_155 + v0_160;
-        let v0_164 = Self::fma(0.00041209, v0_118, 0.0225150025);
-        let v0_165 = Self::fma(
+        let v0_75 = v0_74 * v0_s0;
+        let v0_76 = v0_61 + v0_75;
+        let v0_77 = v0_s0 * v0_76;
+        let v0_78 = Self::fma(0.122815, v0_c23, -v0_56 + (-6.33012));
+        let v0_79 = v0_c0 * v0_78;
+        let v0_80 = Self::fma(0.122815, v0_s23, v0_51 + 0.1044);
+        let v0_81 = v0_80 * v0_s0;
+        let v0_82 = v0_79 - v0_81;
+        let v0_83 = v0_82 * v0_c0;
+        let v0_84 = v0_c23 * v0_c23;
+        let v0_85 = Self::fma(0.00041209, v0_84, 0.0225150025);
+        let v0_86 = v0_44 * v0_s23;
+        let v0_87 = v0_31 * v0_c23;
+        let v0_88 = v0_57 * v0_c23;
+        let v0_89 = Self::fma(
             0.0406,
-            v0_129,
+            v0_88,
             Self::fma(
                 6.05,
-                v0_164,
-                Self::fma((-0.3001), v0_158, v0_123 + v0_125 + 3.727456406),
+                v0_85,
+                Self::fma((-0.3001), v0_70, v0_86 + v0_87 + 3.727456406),
             ),
         );
-        let v0_166 = v0_c11 * v0_165;
-        let v0_167 = Self::fma(
-            (-0.0024931445),
-            v0_112,
-            Self::fma(
-                (-0.0203),
-                v0_107,
-                Self::fma((-0.0203), v0_86, v0_103 + v0_115 + 0.03798072),
-            ),
+        let v0_90 = v0_c0 * v0_89;
+        let v0_91 = v0_72 * v0_s23;
+        let v0_92 = v0_65 * v0_c23;
+        let v0_93 = Self::fma(
+            (-0.0203),
+            v0_59,
+            Self::fma((-0.0024931445), v0_46, v0_91 + v0_92 + 0.03798072),
         );
-        let v0_168 = v0_s11 * v0_167;
-        let v0_169 = v0_166 + v0_168;
-        let v0_179 = Self::fma(0.122815, v0_c4, -v0_104 + v0_105 + (-6.33012));
-        let v0_181 = Self::fma(0.122815, v0_s4, v0_82 + v0_84 + 0.1044);
-        let v0_185 = v0_c11 * v0_179;
-        let v0_186 = v0_181 * v0_s11;
-        let v0_187 = v0_185 - v0_186;
-        let v0_196 = v0_c2 * v0_90 * v0_s2;
-        let v0_197 = v0_88 * v0_c2 * v0_s2;
-        let v0_200 = v0_94 * v0_s2;
-        let v0_234 = v0_s0 * v0_c2 * v0_c4;
-        let v0_235 = v0_c0 * v0_s4;
-        let v0_236 = Self::fma((-0.00004), v0_235, (-0.00004) * v0_234);
-        let v0_238 = v0_c0 * v0_c4;
-        let v0_239 = v0_s0 * v0_c2 * v0_s4;
-        let v0_240 = Self::fma((-0.00004), v0_239, 0.00004 * v0_238);
-        let v0_258 = Self::fma((-0.000432144), v0_32, (-0.000058464) * v0_51);
-        let v0_259 = v0_258 * v0_c4;
-        let v0_260 = Self::fma(0.00024216, v0_27, Self::fma(0.00024216, v0_25, 0.0004));
-        let v0_261 = Self::fma((-0.001243584), v0_c0, -v0_260);
-        let v0_262 = v0_261 * v0_s2;
-        let v0_263 = Self::fma(0.000432144, v0_s0, -v0_262);
-        let v0_264 = v0_263 * v0_s4;
-        let v0_265 = Self::fma((-0.001243584), v0_51, v0_259 + v0_264);
-        let v0_267 = v0_258 * v0_s4;
-        let v0_268 = v0_263 * v0_c4;
-        let v0_269 = -v0_267 + v0_268;
-        let v0_275 = v0_s0 * v0_s4 * v0_s2;
-        let v0_276 = v0_c2 * v0_c2 * v0_90;
-        let v0_277 = v0_88 * v0_s2 * v0_s2;
-        let v0_291 = -v0_196 + v0_197 + (-0.001373904);
-        let v0_292 = v0_291 * v0_s4;
-        let v0_293 = Self::fma(0.001243584, v0_157, v0_200 + 0.0047376);
-        let v0_294 = v0_293 * v0_c4;
-        let v0_295 = v0_292 + v0_294;
-        let v0_296 = v0_158 * v0_s4;
-        let v0_297 = Self::fma(
+        let v0_94 = v0_s0 * v0_93;
+        let v0_95 = v0_90 + v0_94;
+        let v0_96 = v0_95 * v0_c0;
+        let v0_97 = v0_c0 * v0_c0;
+        let v0_98 = Self::fma(
+            4.372281578,
+            v0_97,
+            Self::fma(0.8636, v0_83, v0_77 + v0_96 + 0.35),
+        );
+        let v0_99 = v0_c17 * v0_s17;
+        let v0_100 = v0_38 * v0_99;
+        let v0_101 = v0_36 * v0_99;
+        let v0_102 = -v0_100 + v0_101 + (-0.001373904);
+        let v0_103 = v0_102 * v0_s23;
+        let v0_104 = v0_16 * v0_s17;
+        let v0_105 = Self::fma(0.001243584, v0_69, v0_104 + 0.0047376);
+        let v0_106 = v0_105 * v0_c23;
+        let v0_107 = v0_103 + v0_106;
+        let v0_108 = v0_70 * v0_s23;
+        let v0_109 = Self::fma(
             (-0.15005),
-            v0_85,
+            v0_52,
             Self::fma(
                 0.0203,
-                v0_296,
-                Self::fma((-0.01842839075), v0_s4, -v0_295 + (-0.023751)),
+                v0_108,
+                Self::fma((-0.01842839075), v0_s23, -v0_107 + (-0.023751)),
             ),
         );
-        let v0_299 = v0_158 * v0_c4;
-        let v0_300 = -v0_158 + 4.8663025;
-        let v0_301 = v0_293 * v0_s4;
-        let v0_302 = v0_291 * v0_c4;
-        let v0_303 = -v0_301 + v0_302;
-        let v0_304 = Self::fma(
+        let v0_110 = v0_c0 * v0_109;
+        let v0_111 = v0_70 * v0_c23;
+        let v0_112 = -v0_70 + 4.8663025;
+        let v0_113 = v0_105 * v0_s23;
+        let v0_114 = v0_102 * v0_c23;
+        let v0_115 = -v0_113 + v0_114;
+        let v0_116 = Self::fma(
             (-0.01842839075),
-            v0_c4,
+            v0_c23,
             Self::fma(
                 (-0.4318),
-                v0_300,
+                v0_112,
                 Self::fma(
                     (-0.15005),
-                    v0_106,
-                    Self::fma(0.0203, v0_299, -v0_303 + 1.4401023),
+                    v0_57,
+                    Self::fma(0.0203, v0_111, -v0_115 + 1.4401023),
                 ),
             ),
         );
-        let v0_308 = Self::fma(0.001243584, v0_s0, Self::fma((-0.00034), v0_22, v0_29));
-        let v0_309 = v0_c2 * v0_s4 * v0_308;
-        let v0_310 = Self::fma(
+        let v0_117 = v0_s0 * v0_116;
+        let v0_118 = v0_110 + v0_117;
+        let v0_119 = Self::fma((-0.15005), v0_49, -v0_105);
+        let v0_120 = v0_119 * v0_c23;
+        let v0_121 = Self::fma((-0.00288), v0_21, 0.025375);
+        let v0_122 = Self::fma(0.0203, v0_70, Self::fma((-0.15005), v0_121, -v0_102));
+        let v0_123 = v0_122 * v0_s23;
+        let v0_124 = v0_120 + v0_123;
+        let v0_125 = v0_124 * v0_c0;
+        let v0_126 = v0_119 * v0_s23;
+        let v0_127 = v0_122 * v0_c23;
+        let v0_128 = -v0_126 + v0_127;
+        let v0_129 = v0_128 * v0_s0;
+        let v0_130 = v0_125 + v0_129;
+        let v0_131 = Self::fma(0.001243584, v0_s3, Self::fma((-0.00034), v0_7, v0_15));
+        let v0_132 = v0_c17 * v0_131;
+        let v0_133 = v0_c23 * v0_132;
+        let v0_134 = Self::fma(
             (-0.000058464),
-            v0_80,
-            Self::fma(0.000432144, v0_157, Self::fma(0.00034, v0_34, v0_35 + 0.0013)),
+            v0_21,
+            Self::fma(0.000432144, v0_69, Self::fma(0.00034, v0_26, v0_27 + 0.0013)),
         );
-        let v0_311 = v0_310 * v0_c4;
-        let v0_312 = Self::fma((-0.001243584), v0_80, v0_309 + v0_311);
-        let v0_314 = v0_c2 * v0_308 * v0_c4;
-        let v0_315 = v0_310 * v0_s4;
-        let v0_316 = v0_314 - v0_315;
-        let v0_326 = Self::fma((-0.15005), v0_83, -v0_293);
-        let v0_327 = v0_326 * v0_c4;
-        let v0_328 = Self::fma((-0.00288), v0_80, 0.025375);
-        let v0_329 = Self::fma(0.0203, v0_158, Self::fma((-0.15005), v0_328, -v0_291));
-        let v0_330 = v0_329 * v0_s4;
-        let v0_331 = v0_327 + v0_330;
-        let v0_333 = v0_326 * v0_s4;
-        let v0_334 = v0_329 * v0_c4;
-        let v0_335 = -v0_333 + v0_334;
-        let v0_570 = v0_s11 * v0_161;
-        let v0_571 = v0_187 * v0_c11;
-        let v0_572 = v0_169 * v0_c11;
-        let v0_573 = v0_c11 * v0_c11;
-        let v0_574 = Self::fma(
-            4.372281578,
-            v0_573,
-            Self::fma(0.8636, v0_571, v0_570 + v0_572 + 0.35),
-        );
-        let v0_575 = v0_c11 * v0_297;
-        let v0_576 = v0_s11 * v0_304;
-        let v0_577 = v0_575 + v0_576;
-        let v0_578 = v0_331 * v0_c11;
-        let v0_579 = v0_335 * v0_s11;
-        let v0_580 = v0_578 + v0_579;
-        let v0_581 = v0_316 * v0_s11;
-        let v0_582 = v0_c11 * v0_312;
-        let v0_583 = v0_581 + v0_582;
-        let v0_584 = v0_265 * v0_c11;
-        let v0_585 = v0_269 * v0_s11;
-        let v0_586 = v0_584 + v0_585;
-        let v0_587 = v0_236 * v0_s11;
-        let v0_588 = v0_c11 * v0_240;
-        let v0_589 = v0_587 + v0_588;
-        let v0_590 = Self::fma(0.122815, v0_c4, -v0_104 + v0_105 + 3.79559);
-        let v0_591 = Self::fma(0.00041209, v0_121, 0.00041209 * v0_118);
-        let v0_592 = Self::fma(
+        let v0_135 = v0_134 * v0_s23;
+        let v0_136 = v0_133 - v0_135;
+        let v0_137 = v0_136 * v0_s0;
+        let v0_138 = v0_s23 * v0_132;
+        let v0_139 = v0_134 * v0_c23;
+        let v0_140 = Self::fma((-0.001243584), v0_21, v0_138 + v0_139);
+        let v0_141 = v0_c0 * v0_140;
+        let v0_142 = v0_137 + v0_141;
+        let v0_143 = v0_c3 * v0_s17;
+        let v0_144 = v0_c3 * v0_c17;
+        let v0_145 = Self::fma((-0.000432144), v0_144, (-0.000058464) * v0_143);
+        let v0_146 = v0_145 * v0_c23;
+        let v0_147 = Self::fma(0.00024216, v0_13, 0.0004);
+        let v0_148 = Self::fma((-0.001243584), v0_c3, -v0_147);
+        let v0_149 = v0_148 * v0_s17;
+        let v0_150 = Self::fma(0.000432144, v0_s3, -v0_149);
+        let v0_151 = v0_150 * v0_s23;
+        let v0_152 = Self::fma((-0.001243584), v0_143, v0_146 + v0_151);
+        let v0_153 = v0_152 * v0_c0;
+        let v0_154 = v0_145 * v0_s23;
+        let v0_155 = v0_150 * v0_c23;
+        let v0_156 = -v0_154 + v0_155;
+        let v0_157 = v0_156 * v0_s0;
+        let v0_158 = v0_153 + v0_157;
+        let v0_159 = v0_c23 * v0_20;
+        let v0_160 = v0_c3 * v0_s23;
+        let v0_161 = v0_160;
+        let v0_162 = Self::fma((-0.00004), v0_161, (-0.00004) * v0_159);
+        let v0_163 = v0_162 * v0_s0;
+        let v0_164 = v0_c3 * v0_c23;
+        let v0_165 = v0_s23 * v0_20;
+        let v0_166 = Self::fma((-0.00004), v0_165, 0.00004 * v0_164);
+        let v0_167 = v0_c0 * v0_166;
+        let v0_168 = v0_163 + v0_167;
+        let v0_169 = Self::fma(0.122815, v0_c23, -v0_56 + 3.79559);
+        let v0_170 = Self::fma(0.00041209, v0_62, 0.00041209 * v0_84);
+        let v0_171 = v0_c17 * v0_c17 * v0_38;
+        let v0_172 = v0_36 * v0_s17 * v0_s17;
+        let v0_173 = v0_171 + v0_172;
+        let v0_174 = Self::fma(
             0.0406,
-            v0_129,
+            v0_88,
             Self::fma(
                 0.4318,
-                v0_179,
+                v0_78,
                 Self::fma(
                     6.05,
-                    v0_591,
+                    v0_170,
                     Self::fma(
                         0.8636,
-                        v0_87,
+                        v0_33,
                         Self::fma(
                             0.4318,
-                            v0_590,
-                            Self::fma(0.0406, v0_120, v0_276 + v0_277 + 3.187086138),
+                            v0_169,
+                            Self::fma(0.0406, v0_67, v0_173 + 3.187086138),
                         ),
                     ),
                 ),
             ),
         );
-        let v0_593 = Self::fma(0.8636, v0_87, v0_276 + v0_277 + 0.344562082);
-        let v0_594 = Self::fma((-0.0203), v0_81, -v0_593);
-        let v0_595 = v0_328 * v0_c4;
-        let v0_596 = -v0_104 + v0_595;
-        let v0_597 = Self::fma(0.4318, v0_596, Self::fma(0.0203, v0_328, -v0_594));
-        let v0_598 = v0_308 * v0_s2;
-        let v0_599 = Self::fma(0.001243584, v0_275, -v0_598);
-        let v0_600 = v0_261 * v0_c2;
-        let v0_601 = Self::fma(0.4318, v0_10, Self::fma((-0.000058464), v0_s0, -v0_600));
-        let v0_602 = 0.00004 * v0_s0 * v0_s2;
-        let v0_603 = Self::fma(0.0203, v0_328, -v0_594);
-        let v0_604 = -(v0_308 * v0_s2);
-        let v0_605 = Self::fma((-0.000058464), v0_s0, -v0_600);
-        let v0_606 = Self::fma(0.00034, v0_34, v0_35 + 0.0013);
-        let v0_607 = 0.00004 * v0_c0;
+        let v0_175 = Self::fma(0.8636, v0_33, v0_173 + 0.344562082);
+        let v0_176 = Self::fma((-0.0203), v0_47, -v0_175);
+        let v0_177 = v0_121 * v0_c23;
+        let v0_178 = -v0_54 + v0_177;
+        let v0_179 = Self::fma(0.4318, v0_178, Self::fma(0.0203, v0_121, -v0_176));
+        let v0_180 = v0_s23 * v0_68;
+        let v0_181 = v0_s17 * v0_131;
+        let v0_182 = v0_181;
+        let v0_183 = Self::fma(0.001243584, v0_180, -v0_182);
+        let v0_184 = v0_148 * v0_c17;
+        let v0_185 = v0_c17 * v0_160;
+        let v0_186 = v0_s3 * v0_c23;
+        let v0_187 = Self::fma((-0.00288), v0_186, (-0.00288) * v0_185);
+        let v0_188 = Self::fma(
+            0.4318,
+            v0_187,
+            Self::fma((-0.000058464), v0_s3, -v0_184),
+        );
+        let v0_189 = 0.00004 * v0_68;
+        let v0_190 = Self::fma(0.0203, v0_121, -v0_176);
+        let v0_191 = -(v0_181);
+        let v0_192 = Self::fma((-0.000058464), v0_s3, -v0_184);
+        let v0_193 = Self::fma(0.00034, v0_26, v0_27 + 0.0013);
+        let v0_195 = 0.00004 * v0_c3;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v0_574;
-            m[(0, 1)] = v0_577;
+            m[(0, 0)] = v0_98;
+            m[(0, 1)] = v0_118;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_580;
+            m[(0, 2)] = v0_130;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_583;
+            m[(0, 3)] = v0_142;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_586;
+            m[(0, 4)] = v0_158;
             m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v0_589;
+            m[(0, 5)] = v0_168;
             m[(5, 0)] = m[(0, 5)];
-            m[(1, 1)] = v0_592;
-            m[(1, 2)] = v0_597;
+            m[(1, 1)] = v0_174;
+            m[(1, 2)] = v0_179;
             m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v0_599;
+            m[(1, 3)] = v0_183;
             m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v0_601;
+            m[(1, 4)] = v0_188;
             m[(4, 1)] = m[(1, 4)];
-            m[(1, 5)] = v0_602;
+            m[(1, 5)] = v0_189;
             m[(5, 1)] = m[(1, 5)];
-            m[(2, 2)] = v0_603;
-            m[(2, 3)] = v0_604;
+            m[(2, 2)] = v0_190;
+            m[(2, 3)] = v0_191;
             m[(3, 2)] = m[(2, 3)];
-            m[(2, 4)] = v0_605;
+            m[(2, 4)] = v0_192;
             m[(4, 2)] = m[(2, 4)];
-            m[(2, 5)] = v0_602;
+            m[(2, 5)] = v0_189;
             m[(5, 2)] = m[(2, 5)];
-            m[(3, 3)] = v0_606;
-            m[(3, 5)] = v0_607;
+            m[(3, 3)] = v0_193;
+            m[(3, 5)] = v0_195;
             m[(5, 3)] = m[(3, 5)];
-            m[(4, 4)] = v0_260;
+            m[(4, 4)] = v0_147;
             m[(5, 5)] = 0.00004;
             m
         }
@@ -321,118 +321,111 @@ impl Puma560 {
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).
     ///
-    /// Operations: 84 multiplications, 46 additions, 5 trigonometric calls.
+    /// Operations: 76 multiplications, 44 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v1_s0, v1_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v1_s2, v1_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v1_s11, v1_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v1_s23, v1_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v1_609 = v1_s11 * v1_c4;
-        let v1_610 = v1_c11 * v1_s4;
-        let v1_611 = Self::fma(9.81, v1_610, 9.81 * v1_609);
-        let v1_612 = v1_611 * v1_s2;
-        let v1_613 = v1_c0 * v1_611 * v1_c2;
-        let v1_614 = v1_c11 * v1_c4;
-        let v1_615 = v1_s11 * v1_s4;
-        let v1_616 = Self::fma((-9.81), v1_615, 9.81 * v1_614);
-        let v1_617 = v1_616 * v1_s0;
-        let v1_618 = v1_613 + v1_617;
-        let v1_619 = v1_618 * v1_s23;
-        let v1_620 = v1_c23 * v1_611 * v1_s2;
-        let v1_621 = -v1_619 - v1_620;
-        let v1_622 = v1_c23 * v1_621;
-        let v1_623 = v1_c23 * v1_618;
-        let v1_624 = v1_611 * v1_s2 * v1_s23;
-        let v1_625 = v1_623 - v1_624;
-        let v1_626 = v1_625 * v1_s23;
-        let v1_627 = Self::fma(0.09, v1_626, Self::fma(0.09, v1_622, (-0.34) * v1_612));
-        let v1_628 = Self::fma(0.82, v1_612, -v1_627);
-        let v1_629 = v1_c2 * v1_628;
-        let v1_630 = v1_616 * v1_c0;
-        let v1_631 = v1_611 * v1_s0 * v1_c2;
-        let v1_632 = v1_630 - v1_631;
-        let v1_633 = v1_632 * v1_s0;
-        let v1_634 = v1_611 * v1_c2;
-        let v1_635 = v1_621 * v1_s23;
-        let v1_636 = v1_c23 * v1_625;
-        let v1_637 = Self::fma(0.34, v1_618, Self::fma(0.09, v1_636, (-0.09) * v1_635));
-        let v1_638 = v1_c0 * v1_637;
-        let v1_639 = Self::fma(0.82, v1_634, Self::fma((-0.43), v1_633, v1_638));
-        let v1_640 = v1_639 * v1_s2;
-        let v1_641 = -v1_629 + v1_640;
-        let v1_642 = v1_628 * v1_s2;
-        let v1_643 = v1_c2 * v1_639;
-        let v1_644 = Self::fma(4.8, v1_611, v1_642 + v1_643);
-        let v1_645 = Self::fma((-0.00288), v1_626, (-0.00288) * v1_622);
-        let v1_646 = v1_s0 * v1_645;
-        let v1_647 = Self::fma(
+        let (v1_s0, v1_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v1_s2, v1_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let v1_6 = v1_s0 * v1_c2;
+        let v1_7 = v1_c0 * v1_s2;
+        let v1_8 = Self::fma(9.81, v1_7, 9.81 * v1_6);
+        let (v1_s9, v1_c9) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v1_12 = v1_s9 * v1_8;
+        let v1_13 = v1_12;
+        let (v1_s14, v1_c14) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v1_s16, v1_c16) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v1_18 = v1_c9 * v1_8;
+        let v1_19 = v1_c16 * v1_18;
+        let v1_20 = v1_c0 * v1_c2;
+        let v1_21 = v1_s0 * v1_s2;
+        let v1_22 = Self::fma((-9.81), v1_21, 9.81 * v1_20);
+        let v1_24 = v1_22 * v1_s16;
+        let v1_25 = v1_19 + v1_24;
+        let v1_27 = v1_25 * v1_s14;
+        let v1_28 = v1_c14 * v1_12;
+        let v1_29 = -v1_27 - v1_28;
+        let v1_30 = v1_c14 * v1_29;
+        let v1_31 = v1_c14 * v1_25;
+        let v1_32 = v1_s14 * v1_12;
+        let v1_33 = v1_31 - v1_32;
+        let v1_34 = v1_33 * v1_s14;
+        let v1_35 = v1_30 + v1_34;
+        let v1_36 = Self::fma(0.09, v1_35, (-0.34) * v1_13);
+        let v1_37 = Self::fma(0.82, v1_13, -v1_36);
+        let v1_38 = v1_c9 * v1_37;
+        let v1_39 = v1_22 * v1_c16;
+        let v1_40 = v1_s16 * v1_18;
+        let v1_41 = v1_39 - v1_40;
+        let v1_42 = v1_41 * v1_s16;
+        let v1_43 = v1_18;
+        let v1_44 = v1_29 * v1_s14;
+        let v1_45 = v1_c14 * v1_33;
+        let v1_46 = v1_44 - v1_45;
+        let v1_47 = Self::fma((-0.09), v1_46, 0.34 * v1_25);
+        let v1_48 = v1_c16 * v1_47;
+        let v1_49 = Self::fma(0.82, v1_43, Self::fma((-0.43), v1_42, v1_48));
+        let v1_50 = v1_49 * v1_s9;
+        let v1_51 = -v1_38 + v1_50;
+        let v1_52 = v1_37 * v1_s9;
+        let v1_53 = v1_c9 * v1_49;
+        let v1_54 = Self::fma(4.8, v1_8, v1_52 + v1_53);
+        let v1_55 = (-0.00288) * v1_35;
+        let v1_56 = v1_s16 * v1_55;
+        let v1_57 = Self::fma(
             0.15005,
-            v1_644,
-            Self::fma(0.0203, v1_641, Self::fma(0.06768, v1_611, v1_646)),
+            v1_54,
+            Self::fma(0.0203, v1_51, Self::fma(0.06768, v1_8, v1_56)),
         );
-        let v1_648 = v1_s4 * v1_647;
-        let v1_649 = Self::fma(0.00288, v1_636, (-0.00288) * v1_635);
-        let v1_650 = Self::fma((-0.01558), v1_634, -v1_649);
-        let v1_651 = Self::fma(0.4318, v1_639, -v1_650);
-        let v1_652 = v1_651 * v1_s2;
-        let v1_653 = v1_c0 * v1_645;
-        let v1_654 = Self::fma(0.4318, v1_628, Self::fma(0.01558, v1_612, v1_653));
-        let v1_655 = v1_654 * v1_c2;
-        let v1_656 = v1_s0 * v1_637;
-        let v1_657 = v1_632 * v1_c0;
-        let v1_658 = Self::fma(0.43, v1_657, Self::fma(5.62, v1_616, v1_656));
-        let v1_659 = Self::fma(
+        let v1_58 = v1_s2 * v1_57;
+        let v1_59 = (-0.00288) * v1_46;
+        let v1_60 = Self::fma((-0.01558), v1_43, -v1_59);
+        let v1_61 = Self::fma(0.4318, v1_49, -v1_60);
+        let v1_62 = v1_61 * v1_s9;
+        let v1_63 = v1_c16 * v1_55;
+        let v1_64 = Self::fma(0.4318, v1_37, Self::fma(0.01558, v1_13, v1_63));
+        let v1_65 = v1_64 * v1_c9;
+        let v1_66 = v1_s16 * v1_47;
+        let v1_67 = v1_41 * v1_c16;
+        let v1_68 = Self::fma(0.43, v1_67, Self::fma(5.62, v1_22, v1_66));
+        let v1_69 = Self::fma(
             (-0.15005),
-            v1_658,
-            Self::fma((-0.06768), v1_616, -v1_652 + v1_655),
+            v1_68,
+            Self::fma((-0.06768), v1_22, -v1_62 + v1_65),
         );
-        let v1_660 = v1_659 * v1_c4;
-        let v1_661 = Self::fma((-38.832885), v1_c11, -v1_648 + v1_660);
-        let v1_662 = v1_661 * v1_s11;
-        let v1_663 = v1_s4 * v1_659;
-        let v1_664 = v1_c4 * v1_647;
-        let v1_665 = Self::fma(
-            38.832885,
-            v1_s11,
-            Self::fma(0.4318, v1_641, v1_663 + v1_664),
-        );
-        let v1_666 = v1_c11 * v1_665;
-        let v1_667 = v1_662 + v1_666;
-        let v1_668 = v1_658 * v1_c4;
-        let v1_669 = v1_s4 * v1_644;
-        let v1_670 = Self::fma(170.694, v1_c11, v1_668 + v1_669);
-        let v1_671 = v1_c2 * v1_651;
-        let v1_672 = v1_654 * v1_s2;
-        let v1_673 = Self::fma(
-            0.336,
-            v1_611,
-            Self::fma(0.09744, v1_616, v1_671 + v1_672),
-        );
-        let v1_674 = Self::fma(
+        let v1_70 = v1_69 * v1_c2;
+        let v1_71 = Self::fma((-38.832885), v1_c0, -v1_58 + v1_70);
+        let v1_72 = v1_71 * v1_s0;
+        let v1_73 = v1_s2 * v1_69;
+        let v1_74 = v1_c2 * v1_57;
+        let v1_75 = Self::fma(38.832885, v1_s0, Self::fma(0.4318, v1_51, v1_73 + v1_74));
+        let v1_76 = v1_c0 * v1_75;
+        let v1_77 = v1_72 + v1_76;
+        let v1_78 = v1_68 * v1_c2;
+        let v1_79 = v1_s2 * v1_54;
+        let v1_80 = Self::fma(170.694, v1_c0, v1_78 + v1_79);
+        let v1_81 = v1_c9 * v1_61;
+        let v1_82 = v1_64 * v1_s9;
+        let v1_83 = Self::fma(0.336, v1_8, Self::fma(0.09744, v1_22, v1_81 + v1_82));
+        let v1_84 = Self::fma(
             0.0203,
-            v1_658,
+            v1_68,
             Self::fma(
                 (-1.024164),
-                v1_s11,
-                Self::fma((-62.0984772), v1_c11, Self::fma(0.4318, v1_670, -v1_673)),
+                v1_s0,
+                Self::fma((-62.0984772), v1_c0, Self::fma(0.4318, v1_80, -v1_83)),
             ),
         );
-        let v1_675 = Self::fma(0.0203, v1_658, -v1_673);
-        let v1_676 = -(v1_649);
-        <::nalgebra::SVector<
-            f64,
-            6,
-        >>::from([v1_667, v1_674, v1_675, v1_646, v1_676, 0.0])
+        let v1_85 = Self::fma(0.0203, v1_68, -v1_83);
+        let v1_86 = -(v1_59);
+        <::nalgebra::SVector<f64, 6>>::from([v1_77, v1_84, v1_85, v1_56, v1_86, 0.0])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
     ///
-    /// Operations: 307 multiplications, 222 additions, 5 trigonometric calls.
+    /// Operations: 282 multiplications, 208 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -440,397 +433,361 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v2_s0, v2_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v2_s2, v2_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v2_s4, v2_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v2_s11, v2_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v2_s23, v2_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v2_679 = v2_s11 * qd[0] * qd[1];
-        let v2_680 = v2_c11 * qdd[0];
-        let v2_681 = -v2_679 + v2_680;
-        let v2_682 = v2_c11 * v2_s11 * qd[0] * qd[0];
-        let v2_683 = Self::fma(0.4318, v2_682, Self::fma(9.81, v2_c11, 0.4318 * qdd[1]));
-        let v2_684 = Self::fma(0.4318, v2_679, (-0.4318) * v2_681);
-        let v2_685 = qd[2] + qd[1];
-        let v2_686 = v2_c11 * v2_s4 * qd[0];
-        let v2_687 = v2_s11 * qd[0] * v2_c4;
-        let v2_688 = v2_686 + v2_687;
-        let v2_689 = v2_s11 * v2_s4 * qd[0];
-        let v2_690 = v2_c11 * qd[0] * v2_c4;
-        let v2_691 = -v2_689 + v2_690;
-        let v2_692 = Self::fma(
+        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v2_6 = v2_s3 * qd[0];
+        let v2_7 = qd[1] * v2_6;
+        let v2_9 = v2_c3 * qdd[0];
+        let v2_10 = -v2_7 + v2_9;
+        let v2_11 = v2_c3 * v2_s3 * qd[0] * qd[0];
+        let v2_12 = Self::fma(0.4318, v2_11, Self::fma(9.81, v2_c3, 0.4318 * qdd[1]));
+        let v2_13 = v2_7 - v2_10;
+        let v2_14 = 0.4318 * v2_13;
+        let v2_16 = qd[2] + qd[1];
+        let (v2_s17, v2_c17) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let v2_19 = v2_c3 * qd[0];
+        let v2_20 = v2_s17 * v2_19;
+        let v2_22 = v2_c17 * v2_6;
+        let v2_23 = v2_20 + v2_22;
+        let v2_24 = v2_s17 * v2_6;
+        let v2_25 = v2_c17 * v2_19;
+        let v2_26 = v2_24 - v2_25;
+        let v2_27 = -v2_26;
+        let v2_28 = Self::fma(
             0.01543232,
-            v2_691,
-            Self::fma(0.0068208, v2_688, (-0.0047376) * v2_685),
+            v2_27,
+            Self::fma(0.0068208, v2_23, (-0.0047376) * v2_16),
         );
-        let v2_693 = v2_685 * v2_692;
-        let v2_694 = qd[3] - v2_689 + v2_690;
-        let v2_695 = v2_s0 * v2_694;
-        let v2_696 = v2_688 * v2_c2;
-        let v2_697 = v2_685 * v2_s2;
-        let v2_698 = v2_696 - v2_697;
-        let v2_699 = v2_c0 * v2_698;
-        let v2_700 = v2_695 + v2_699;
-        let v2_701 = v2_700 * v2_s23;
-        let v2_702 = v2_685 * v2_c2;
-        let v2_703 = v2_688 * v2_s2;
-        let v2_704 = -v2_702 - v2_703;
-        let v2_705 = -v2_704 + qd[4];
-        let v2_706 = v2_c23 * v2_705;
-        let v2_707 = -v2_701 - v2_706;
-        let v2_708 = v2_c0 * v2_694;
-        let v2_709 = v2_698 * v2_s0;
-        let v2_710 = qd[5] + v2_708 - v2_709;
-        let v2_711 = v2_707 * v2_710;
-        let v2_712 = v2_708 - v2_709;
-        let v2_713 = v2_712 * qd[4];
-        let v2_714 = v2_688 * qd[2];
-        let v2_715 = v2_681 * v2_c4;
-        let v2_716 = v2_c11 * qd[0] * qd[1];
-        let v2_717 = qdd[0] * v2_s11;
-        let v2_718 = v2_716 + v2_717;
-        let v2_719 = v2_718 * v2_s4;
-        let v2_721 = -v2_714 + v2_715 - v2_719 + qdd[3];
-        let v2_722 = v2_s0 * v2_721;
-        let v2_724 = qdd[1] + qdd[2];
-        let v2_725 = v2_724 * v2_s2;
-        let v2_726 = v2_704 * qd[3];
-        let v2_727 = v2_718 * v2_c4;
-        let v2_728 = v2_681 * v2_s4;
-        let v2_729 = qd[2] * v2_691;
-        let v2_730 = v2_727 + v2_728 + v2_729;
-        let v2_731 = v2_730 * v2_c2;
-        let v2_732 = -v2_725 + v2_726 + v2_731;
-        let v2_733 = v2_c0 * v2_732;
-        let v2_734 = v2_713 + v2_722 + v2_733;
-        let v2_735 = v2_c23 * v2_734;
-        let v2_736 = qd[5] * v2_707;
-        let v2_737 = v2_730 * v2_s2;
-        let v2_738 = v2_724 * v2_c2;
-        let v2_739 = qd[3] * v2_698;
-        let v2_740 = -v2_737 - v2_738 - v2_739;
-        let v2_742 = -v2_740 + qdd[4];
-        let v2_743 = v2_742 * v2_s23;
-        let v2_744 = v2_735 + v2_736 - v2_743;
-        let v2_745 = v2_698 * v2_698;
-        let v2_746 = v2_683 * v2_c4;
-        let v2_747 = v2_c11 * v2_c11 * qd[0] * qd[0];
-        let v2_748 = qd[1] * qd[1];
-        let v2_749 = Self::fma(
+        let v2_29 = v2_16 * v2_28;
+        let (v2_s30, v2_c30) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v2_s32, v2_c32) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v2_35 = qd[3] - v2_26;
+        let v2_36 = v2_s32 * v2_35;
+        let (v2_s38, v2_c38) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v2_40 = v2_23 * v2_c38;
+        let v2_42 = v2_16 * v2_s38;
+        let v2_43 = v2_40 - v2_42;
+        let v2_44 = v2_c32 * v2_43;
+        let v2_45 = v2_36 + v2_44;
+        let v2_47 = v2_45 * v2_s30;
+        let v2_48 = v2_16 * v2_c38;
+        let v2_49 = v2_23 * v2_s38;
+        let v2_50 = -v2_48 - v2_49;
+        let v2_52 = -v2_50 + qd[4];
+        let v2_53 = v2_c30 * v2_52;
+        let v2_54 = -v2_47 - v2_53;
+        let v2_56 = v2_c32 * v2_35;
+        let v2_57 = v2_43 * v2_s32;
+        let v2_58 = v2_56 - v2_57;
+        let v2_59 = qd[5] + v2_58;
+        let v2_60 = v2_54 * v2_59;
+        let v2_61 = v2_58;
+        let v2_62 = v2_61 * qd[4];
+        let v2_64 = v2_23 * qd[2];
+        let v2_65 = v2_10 * v2_c17;
+        let v2_66 = qd[1] * v2_19;
+        let v2_67 = qdd[0] * v2_s3;
+        let v2_68 = v2_66 + v2_67;
+        let v2_69 = v2_68 * v2_s17;
+        let v2_70 = v2_65 - v2_69;
+        let v2_71 = v2_64 - v2_70;
+        let v2_72 = qdd[3] - v2_71;
+        let v2_73 = v2_s32 * v2_72;
+        let v2_75 = qdd[1] + qdd[2];
+        let v2_76 = v2_75 * v2_s38;
+        let v2_77 = v2_50 * qd[3];
+        let v2_78 = v2_68 * v2_c17;
+        let v2_79 = v2_10 * v2_s17;
+        let v2_80 = qd[2] * v2_27;
+        let v2_81 = v2_78 + v2_79 + v2_80;
+        let v2_82 = v2_81 * v2_c38;
+        let v2_83 = -v2_76 + v2_77 + v2_82;
+        let v2_84 = v2_c32 * v2_83;
+        let v2_85 = v2_62 + v2_73 + v2_84;
+        let v2_86 = v2_c30 * v2_85;
+        let v2_87 = qd[5] * v2_54;
+        let v2_88 = v2_81 * v2_s38;
+        let v2_89 = v2_75 * v2_c38;
+        let v2_90 = qd[3] * v2_43;
+        let v2_91 = -v2_88 - v2_89 - v2_90;
+        let v2_93 = -v2_91 + qdd[4];
+        let v2_94 = v2_93 * v2_s30;
+        let v2_95 = v2_86 + v2_87 - v2_94;
+        let v2_96 = v2_12 * v2_c17;
+        let v2_97 = v2_c3 * v2_c3 * qd[0] * qd[0];
+        let v2_98 = qd[1] * qd[1];
+        let v2_99 = Self::fma(
             9.81,
-            v2_s11,
-            Self::fma((-0.4318), v2_748, (-0.4318) * v2_747),
+            v2_s3,
+            Self::fma((-0.4318), v2_98, (-0.4318) * v2_97),
         );
-        let v2_750 = v2_749 * v2_s4;
-        let v2_751 = v2_685 * v2_691;
-        let v2_752 = v2_704 * v2_704;
-        let v2_753 = v2_688 * v2_691;
-        let v2_754 = Self::fma(
+        let v2_100 = v2_99 * v2_s17;
+        let v2_101 = v2_96 - v2_100;
+        let v2_102 = v2_43 * v2_43;
+        let v2_103 = v2_50 * v2_50;
+        let v2_104 = v2_102 + v2_103;
+        let v2_105 = v2_16 * v2_27;
+        let v2_106 = v2_81 - v2_105;
+        let v2_107 = v2_23 * v2_27;
+        let v2_108 = v2_75 + v2_107;
+        let v2_109 = Self::fma(
             0.0203,
-            v2_753,
-            Self::fma(
-                (-0.15005),
-                v2_730,
-                Self::fma(
-                    (-0.4318),
-                    v2_752,
-                    Self::fma(
-                        0.15005,
-                        v2_751,
-                        Self::fma(
-                            0.0203,
-                            v2_724,
-                            Self::fma((-0.4318), v2_745, v2_746 - v2_750),
-                        ),
-                    ),
-                ),
-            ),
+            v2_108,
+            Self::fma((-0.15005), v2_106, Self::fma((-0.4318), v2_104, v2_101)),
         );
-        let v2_755 = v2_s0 * v2_754;
-        let v2_756 = v2_698 * v2_694;
-        let v2_757 = v2_683 * v2_s4;
-        let v2_758 = v2_691 * v2_691;
-        let v2_759 = Self::fma((-0.15005), v2_688, 0.0203 * v2_685);
-        let v2_760 = v2_685 * v2_759;
-        let v2_761 = -v2_714 + v2_715 - v2_719;
-        let v2_762 = v2_749 * v2_c4;
-        let v2_763 = Self::fma(
+        let v2_110 = v2_s32 * v2_109;
+        let v2_111 = v2_12 * v2_s17;
+        let v2_112 = v2_27 * v2_27;
+        let v2_113 = Self::fma((-0.15005), v2_23, 0.0203 * v2_16);
+        let v2_114 = v2_16 * v2_113;
+        let v2_115 = -v2_71;
+        let v2_116 = v2_99 * v2_c17;
+        let v2_117 = Self::fma(
             0.15005,
-            v2_761,
-            Self::fma((-0.0203), v2_758, v2_757 - v2_760 + v2_762),
+            v2_115,
+            Self::fma((-0.0203), v2_112, v2_111 - v2_114 + v2_116),
         );
-        let v2_764 = v2_763 * v2_c2;
-        let v2_765 = v2_688 * v2_759;
-        let v2_766 = Self::fma(
-            (-0.0203),
-            v2_761,
-            Self::fma(
-                0.4318,
-                v2_679,
-                Self::fma((-0.15005), v2_758, Self::fma((-0.4318), v2_681, v2_765)),
-            ),
-        );
-        let v2_767 = v2_766 * v2_s2;
-        let v2_768 = Self::fma(
+        let v2_118 = v2_117 * v2_c38;
+        let v2_119 = v2_23 * v2_113;
+        let v2_120 = Self::fma(
             0.4318,
-            v2_740,
-            Self::fma(0.4318, v2_756, v2_764 - v2_767),
+            v2_13,
+            Self::fma((-0.0203), v2_115, Self::fma((-0.15005), v2_112, v2_119)),
         );
-        let v2_769 = v2_768 * v2_c0;
-        let v2_770 = v2_755 + v2_769;
-        let v2_771 = v2_770 * v2_s23;
-        let v2_772 = v2_763 * v2_s2;
-        let v2_773 = v2_c2 * v2_766;
-        let v2_774 = v2_704 * v2_694;
-        let v2_775 = Self::fma(
-            0.4318,
-            v2_774,
-            Self::fma((-0.4318), v2_732, -v2_772 - v2_773),
-        );
-        let v2_776 = v2_c23 * v2_775;
-        let v2_777 = -v2_771 + v2_776;
-        let v2_778 = Self::fma(
+        let v2_121 = v2_120 * v2_s38;
+        let v2_122 = v2_43 * v2_35;
+        let v2_123 = v2_91 + v2_122;
+        let v2_124 = Self::fma(0.4318, v2_123, v2_118 - v2_121);
+        let v2_125 = v2_124 * v2_c32;
+        let v2_126 = v2_110 + v2_125;
+        let v2_127 = v2_126 * v2_s30;
+        let v2_128 = v2_117 * v2_s38;
+        let v2_129 = v2_c38 * v2_120;
+        let v2_130 = v2_50 * v2_35;
+        let v2_131 = v2_83 - v2_130;
+        let v2_132 = Self::fma((-0.4318), v2_131, -v2_128 - v2_129);
+        let v2_133 = v2_c30 * v2_132;
+        let v2_134 = -v2_127 + v2_133;
+        let v2_135 = Self::fma(
             0.09,
-            v2_777,
-            Self::fma((-0.00288), v2_744, 0.00288 * v2_711),
+            v2_134,
+            Self::fma((-0.00288), v2_95, 0.00288 * v2_60),
         );
-        let v2_779 = v2_c23 * v2_778;
-        let v2_780 = v2_c23 * v2_700;
-        let v2_781 = v2_705 * v2_s23;
-        let v2_782 = v2_780 - v2_781;
-        let v2_783 = qd[5] * v2_782;
-        let v2_784 = v2_c23 * v2_742;
-        let v2_785 = v2_734 * v2_s23;
-        let v2_786 = -v2_783 - v2_784 - v2_785;
-        let v2_787 = v2_775 * v2_s23;
-        let v2_788 = v2_c23 * v2_770;
-        let v2_789 = v2_787 + v2_788;
-        let v2_790 = v2_710 * v2_782;
-        let v2_791 = Self::fma(
+        let v2_136 = v2_c30 * v2_135;
+        let v2_137 = v2_c30 * v2_45;
+        let v2_138 = v2_52 * v2_s30;
+        let v2_139 = v2_137 - v2_138;
+        let v2_140 = qd[5] * v2_139;
+        let v2_141 = v2_c30 * v2_93;
+        let v2_142 = v2_85 * v2_s30;
+        let v2_143 = -v2_140 - v2_141 - v2_142;
+        let v2_144 = v2_132 * v2_s30;
+        let v2_145 = v2_c30 * v2_126;
+        let v2_146 = v2_144 + v2_145;
+        let v2_147 = v2_59 * v2_139;
+        let v2_148 = Self::fma(
             0.00288,
-            v2_790,
-            Self::fma(0.09, v2_789, 0.00288 * v2_786),
+            v2_147,
+            Self::fma(0.09, v2_146, 0.00288 * v2_143),
         );
-        let v2_792 = v2_791 * v2_s23;
-        let v2_793 = Self::fma(0.34, v2_775, v2_779 + v2_792);
-        let v2_794 = Self::fma(
-            (-0.01558),
-            v2_774,
-            Self::fma((-0.82), v2_775, Self::fma(0.01558, v2_732, -v2_793)),
-        );
-        let v2_795 = Self::fma(
+        let v2_149 = v2_148 * v2_s30;
+        let v2_150 = Self::fma(0.34, v2_132, v2_136 + v2_149);
+        let v2_151 = Self::fma(0.01558, v2_131, Self::fma((-0.82), v2_132, -v2_150));
+        let v2_152 = Self::fma(
             (-0.00288),
-            v2_777,
-            Self::fma(0.00024216, v2_744, (-0.00020216) * v2_711),
+            v2_134,
+            Self::fma(0.00024216, v2_95, (-0.00020216) * v2_60),
         );
-        let v2_796 = v2_c23 * v2_795;
-        let v2_797 = Self::fma(
+        let v2_153 = v2_c30 * v2_152;
+        let v2_154 = Self::fma(
             0.00020216,
-            v2_790,
-            Self::fma(0.00288, v2_789, 0.00024216 * v2_786),
+            v2_147,
+            Self::fma(0.00288, v2_146, 0.00024216 * v2_143),
         );
-        let v2_798 = v2_797 * v2_s23;
-        let v2_799 = v2_712 * v2_705;
-        let v2_800 = Self::fma(
+        let v2_155 = v2_154 * v2_s30;
+        let v2_156 = v2_61 * v2_52;
+        let v2_157 = Self::fma(
             0.0001,
-            v2_799,
-            Self::fma(0.0003, v2_734, v2_796 - v2_798),
+            v2_156,
+            Self::fma(0.0003, v2_85, v2_153 - v2_155),
         );
-        let v2_801 = v2_800 * v2_c0;
-        let v2_802 = v2_700 * qd[4];
-        let v2_803 = v2_c0 * v2_721;
-        let v2_804 = v2_732 * v2_s0;
-        let v2_805 = -v2_802 + v2_803 - v2_804;
-        let v2_807 = qdd[5] - v2_802 + v2_803 - v2_804;
-        let v2_808 = v2_705 * v2_700;
-        let v2_809 = Self::fma(
+        let v2_158 = v2_157 * v2_c32;
+        let v2_159 = v2_45 * qd[4];
+        let v2_160 = v2_c32 * v2_72;
+        let v2_161 = v2_83 * v2_s32;
+        let v2_162 = v2_160 - v2_161;
+        let v2_163 = v2_159 - v2_162;
+        let v2_164 = -v2_163;
+        let v2_166 = qdd[5] - v2_163;
+        let v2_167 = v2_52 * v2_45;
+        let v2_168 = Self::fma(
             (-0.0001),
-            v2_808,
-            Self::fma(0.00004, v2_807, 0.0003 * v2_805),
+            v2_167,
+            Self::fma(0.00004, v2_166, 0.0003 * v2_164),
         );
-        let v2_810 = v2_809 * v2_s0;
-        let v2_811 = Self::fma(
+        let v2_169 = v2_168 * v2_s32;
+        let v2_170 = Self::fma(
             (-0.00079602),
-            v2_774,
+            v2_130,
             Self::fma(
                 (-0.01558),
-                v2_775,
-                Self::fma(0.00209602, v2_732, Self::fma(0.4318, v2_794, v2_801 - v2_810)),
+                v2_132,
+                Self::fma(0.00209602, v2_83, Self::fma(0.4318, v2_151, v2_158 - v2_169)),
             ),
         );
-        let v2_812 = v2_811 * v2_c2;
-        let v2_813 = Self::fma((-0.09744), v2_691, (-0.336) * v2_688);
-        let v2_814 = v2_688 * v2_813;
-        let v2_815 = Self::fma(0.06768, v2_691, (-0.336) * v2_685);
-        let v2_816 = v2_685 * v2_815;
-        let v2_817 = v2_778 * v2_s23;
-        let v2_818 = v2_c23 * v2_791;
-        let v2_819 = Self::fma(0.34, v2_770, -v2_817 + v2_818);
-        let v2_820 = v2_819 * v2_s0;
-        let v2_821 = Self::fma(
-            0.0203,
-            v2_753,
-            Self::fma(
-                (-0.15005),
-                v2_730,
-                Self::fma(0.15005, v2_751, Self::fma(0.0203, v2_724, v2_746 - v2_750)),
-            ),
-        );
-        let v2_822 = v2_707 * v2_707;
-        let v2_823 = v2_768 * v2_s0;
-        let v2_824 = v2_c0 * v2_754;
-        let v2_825 = -v2_823 + v2_824;
-        let v2_826 = v2_782 * v2_782;
-        let v2_827 = Self::fma(
+        let v2_171 = v2_170 * v2_c38;
+        let v2_172 = Self::fma((-0.09744), v2_27, (-0.336) * v2_23);
+        let v2_173 = v2_23 * v2_172;
+        let v2_174 = Self::fma(0.06768, v2_27, (-0.336) * v2_16);
+        let v2_175 = v2_16 * v2_174;
+        let v2_176 = v2_135 * v2_s30;
+        let v2_177 = v2_c30 * v2_148;
+        let v2_178 = Self::fma(0.34, v2_126, -v2_176 + v2_177);
+        let v2_179 = v2_178 * v2_s32;
+        let v2_180 = Self::fma(0.0203, v2_108, Self::fma((-0.15005), v2_106, v2_101));
+        let v2_181 = v2_54 * v2_54;
+        let v2_182 = v2_124 * v2_s32;
+        let v2_183 = v2_c32 * v2_109;
+        let v2_184 = -v2_182 + v2_183;
+        let v2_185 = v2_139 * v2_139;
+        let v2_186 = Self::fma(
             (-0.00288),
-            v2_826,
-            Self::fma(0.43, v2_825, (-0.00288) * v2_822),
+            v2_185,
+            Self::fma(0.43, v2_184, (-0.00288) * v2_181),
         );
-        let v2_828 = v2_c0 * v2_827;
-        let v2_829 = Self::fma(
-            0.82,
-            v2_754,
+        let v2_187 = v2_c32 * v2_186;
+        let v2_188 = Self::fma(
+            (-0.01558),
+            v2_104,
             Self::fma(
-                4.8,
-                v2_821,
+                0.82,
+                v2_109,
                 Self::fma(
-                    (-0.06768),
-                    v2_730,
+                    4.8,
+                    v2_180,
                     Self::fma(
-                        (-0.01558),
-                        v2_752,
-                        Self::fma(
-                            (-0.09744),
-                            v2_724,
-                            Self::fma(
-                                (-0.01558),
-                                v2_745,
-                                v2_814 + v2_816 + v2_820 + v2_828,
-                            ),
-                        ),
+                        (-0.06768),
+                        v2_81,
+                        Self::fma((-0.09744), v2_75, v2_173 + v2_175 + v2_179 + v2_187),
                     ),
                 ),
             ),
         );
-        let v2_830 = Self::fma(
+        let v2_189 = Self::fma(
             0.0047376,
-            v2_691,
-            Self::fma((-0.001373904), v2_688, (-0.111498032) * v2_685),
+            v2_27,
+            Self::fma((-0.001373904), v2_23, (-0.111498032) * v2_16),
         );
-        let v2_831 = v2_830 * v2_691;
-        let v2_832 = v2_s0 * v2_827;
-        let v2_833 = v2_819 * v2_c0;
-        let v2_834 = Self::fma(
+        let v2_190 = v2_189 * v2_27;
+        let v2_191 = v2_s32 * v2_186;
+        let v2_192 = v2_178 * v2_c32;
+        let v2_193 = Self::fma(
             0.01558,
-            v2_740,
-            Self::fma(0.82, v2_768, Self::fma(0.01558, v2_756, -v2_832 + v2_833)),
+            v2_123,
+            Self::fma(0.82, v2_124, -v2_191 + v2_192),
         );
-        let v2_835 = v2_c23 * v2_797;
-        let v2_836 = v2_795 * v2_s23;
-        let v2_837 = Self::fma((-0.0004), v2_742, v2_835 + v2_836);
-        let v2_838 = Self::fma(
+        let v2_194 = v2_c30 * v2_154;
+        let v2_195 = v2_152 * v2_s30;
+        let v2_196 = Self::fma((-0.0004), v2_93, v2_194 + v2_195);
+        let v2_197 = Self::fma(
             (-0.00209602),
-            v2_740,
-            Self::fma((-0.01558), v2_768, Self::fma((-0.00079602), v2_756, -v2_837)),
+            v2_91,
+            Self::fma((-0.01558), v2_124, Self::fma((-0.00079602), v2_122, -v2_196)),
         );
-        let v2_839 = Self::fma(0.4318, v2_834, -v2_838);
-        let v2_840 = v2_839 * v2_s2;
-        let v2_841 = Self::fma(
+        let v2_198 = Self::fma(0.4318, v2_193, -v2_197);
+        let v2_199 = v2_198 * v2_s38;
+        let v2_200 = Self::fma(
             (-0.06768),
-            v2_821,
+            v2_180,
             Self::fma(
                 0.336,
-                v2_766,
+                v2_120,
                 Self::fma(
                     0.090474288,
-                    v2_730,
+                    v2_81,
                     Self::fma(
                         0.001373904,
-                        v2_724,
+                        v2_75,
                         Self::fma(
                             0.0068208,
-                            v2_761,
+                            v2_115,
                             Self::fma(
                                 (-0.15005),
-                                v2_829,
-                                -v2_693 + v2_812 - v2_831 - v2_840,
+                                v2_188,
+                                -v2_29 + v2_171 - v2_190 - v2_199,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_842 = v2_841 * v2_c4;
-        let v2_843 = v2_c11 * qd[0];
-        let v2_844 = v2_s11 * qd[0];
-        let v2_845 = Self::fma(
+        let v2_201 = v2_200 * v2_c17;
+        let v2_202 = v2_19;
+        let v2_203 = v2_6;
+        let v2_204 = Self::fma(
             (-0.023751),
             qd[1],
-            Self::fma(0.03798072, v2_844, 3.727456406 * v2_843),
+            Self::fma(0.03798072, v2_203, 3.727456406 * v2_202),
         );
-        let v2_846 = v2_845 * qd[1];
-        let v2_847 = v2_688 * v2_830;
-        let v2_848 = v2_809 * v2_c0;
-        let v2_849 = v2_800 * v2_s0;
-        let v2_850 = v2_794 * v2_c2;
-        let v2_851 = v2_691 * v2_815;
-        let v2_852 = Self::fma((-0.06768), v2_688, (-0.09744) * v2_685);
-        let v2_853 = v2_688 * v2_852;
-        let v2_854 = v2_834 * v2_s2;
-        let v2_855 = Self::fma(
+        let v2_205 = v2_204 * qd[1];
+        let v2_206 = v2_23 * v2_189;
+        let v2_207 = v2_151 * v2_c38;
+        let v2_208 = v2_27 * v2_174;
+        let v2_209 = Self::fma((-0.06768), v2_23, (-0.09744) * v2_16);
+        let v2_210 = v2_23 * v2_209;
+        let v2_211 = v2_193 * v2_s38;
+        let v2_212 = Self::fma(
             (-4.8),
-            v2_766,
+            v2_120,
             Self::fma(
                 (-0.336),
-                v2_730,
-                Self::fma((-0.09744), v2_761, -v2_850 + v2_851 - v2_853 + v2_854),
+                v2_81,
+                Self::fma((-0.09744), v2_115, -v2_207 + v2_208 - v2_210 + v2_211),
             ),
         );
-        let v2_856 = Self::fma(
+        let v2_213 = Self::fma(
             0.0068208,
-            v2_691,
-            Self::fma(0.090474288, v2_688, 0.001373904 * v2_685),
+            v2_27,
+            Self::fma(0.090474288, v2_23, 0.001373904 * v2_16),
         );
-        let v2_857 = v2_685 * v2_856;
-        let v2_858 = v2_834 * v2_c2;
-        let v2_859 = v2_813 * v2_691;
-        let v2_860 = v2_685 * v2_852;
-        let v2_861 = v2_794 * v2_s2;
-        let v2_862 = Self::fma(
+        let v2_214 = v2_16 * v2_213;
+        let v2_215 = v2_193 * v2_c38;
+        let v2_216 = v2_172 * v2_27;
+        let v2_217 = v2_16 * v2_209;
+        let v2_218 = v2_151 * v2_s38;
+        let v2_219 = Self::fma(
             (-0.336),
-            v2_724,
+            v2_75,
             Self::fma(
                 0.06768,
-                v2_761,
-                Self::fma(4.8, v2_763, v2_858 - v2_859 - v2_860 + v2_861),
+                v2_115,
+                Self::fma(4.8, v2_117, v2_215 - v2_216 - v2_217 + v2_218),
             ),
         );
-        let v2_863 = Self::fma(
+        let v2_220 = v2_168 * v2_c32;
+        let v2_221 = v2_157 * v2_s32;
+        let v2_222 = v2_220 + v2_221;
+        let v2_223 = Self::fma(
             0.15005,
-            v2_862,
+            v2_219,
             Self::fma(
                 0.0013,
-                v2_721,
+                v2_72,
                 Self::fma(
                     0.09744,
-                    v2_766,
+                    v2_120,
                     Self::fma(
                         0.0068208,
-                        v2_730,
+                        v2_81,
                         Self::fma(
                             0.0203,
-                            v2_855,
+                            v2_212,
                             Self::fma(
                                 (-0.0047376),
-                                v2_724,
+                                v2_75,
                                 Self::fma(
                                     0.01543232,
-                                    v2_761,
-                                    Self::fma(
-                                        0.06768,
-                                        v2_763,
-                                        v2_847 + v2_848 + v2_849 + v2_857,
-                                    ),
+                                    v2_115,
+                                    Self::fma(0.06768, v2_117, v2_206 + v2_214 + v2_222),
                                 ),
                             ),
                         ),
@@ -838,156 +795,152 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_864 = v2_863 * v2_s4;
-        let v2_865 = Self::fma(
+        let v2_224 = v2_223 * v2_s17;
+        let v2_225 = Self::fma(
             2.842524056,
             qd[1],
-            Self::fma(1.4401023, v2_844, (-0.023751) * v2_843),
+            Self::fma(1.4401023, v2_203, (-0.023751) * v2_202),
         );
-        let v2_866 = v2_c11 * v2_865 * qd[0];
-        let v2_867 = Self::fma(
+        let v2_226 = v2_225 * v2_19;
+        let v2_227 = Self::fma(
             1.03118515,
-            v2_718,
+            v2_68,
             Self::fma(
                 0.1044,
-                v2_684,
+                v2_14,
                 Self::fma(
                     (-3.9585),
-                    v2_683,
+                    v2_12,
                     Self::fma(
                         0.03798072,
-                        v2_681,
-                        Self::fma(1.4401023, qdd[1], v2_842 - v2_846 - v2_864 + v2_866),
+                        v2_10,
+                        Self::fma(1.4401023, qdd[1], v2_201 - v2_205 - v2_224 + v2_226),
                     ),
                 ),
             ),
         );
-        let v2_868 = v2_867 * v2_s11;
-        let v2_869 = v2_865 * v2_s11 * qd[0];
-        let v2_870 = Self::fma((-0.1044), qd[1], 3.9585 * v2_843);
-        let v2_871 = v2_c11 * v2_870 * qd[0];
-        let v2_872 = Self::fma((-6.33012), qd[1], (-3.9585) * v2_844);
-        let v2_873 = v2_872 * v2_s11 * qd[0];
-        let v2_874 = Self::fma(
+        let v2_228 = v2_227 * v2_s3;
+        let v2_229 = v2_225 * v2_6;
+        let v2_230 = Self::fma((-0.1044), qd[1], 3.9585 * v2_202);
+        let v2_231 = v2_230 * v2_19;
+        let v2_232 = Self::fma((-6.33012), qd[1], (-3.9585) * v2_203);
+        let v2_233 = v2_232 * v2_6;
+        let v2_234 = Self::fma(
             0.1044,
-            v2_718,
-            Self::fma(
-                17.4,
-                v2_684,
-                Self::fma(6.33012, v2_681, -v2_871 - v2_855 + v2_873),
-            ),
+            v2_68,
+            Self::fma(17.4, v2_14, Self::fma(6.33012, v2_10, -v2_231 - v2_212 + v2_233)),
         );
-        let v2_875 = v2_841 * v2_s4;
-        let v2_876 = Self::fma(
+        let v2_235 = v2_200 * v2_s17;
+        let v2_236 = Self::fma(
             1.4401023,
             qd[1],
-            Self::fma(1.03118515, v2_844, 0.03798072 * v2_843),
+            Self::fma(1.03118515, v2_203, 0.03798072 * v2_202),
         );
-        let v2_877 = v2_876 * qd[1];
-        let v2_878 = v2_863 * v2_c4;
-        let v2_879 = Self::fma(
+        let v2_237 = v2_236 * qd[1];
+        let v2_238 = v2_223 * v2_c17;
+        let v2_239 = Self::fma(
             0.03798072,
-            v2_718,
+            v2_68,
             Self::fma(
                 6.33012,
-                v2_684,
+                v2_14,
                 Self::fma(
                     (-0.4318),
-                    v2_874,
+                    v2_234,
                     Self::fma(
                         3.9585,
-                        v2_749,
+                        v2_99,
                         Self::fma(
                             3.727456406,
-                            v2_681,
+                            v2_10,
                             Self::fma(
                                 (-0.023751),
                                 qdd[1],
-                                -v2_869 + v2_875 + v2_877 + v2_878,
+                                -v2_229 + v2_235 + v2_237 + v2_238,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_880 = v2_c11 * v2_879;
-        let v2_881 = Self::fma(0.35, qdd[0], v2_868 + v2_880);
-        let v2_882 = v2_870 * qd[1];
-        let v2_883 = v2_829 * v2_c4;
-        let v2_884 = v2_s4 * v2_862;
-        let v2_885 = Self::fma(0.1044, v2_844, 6.33012 * v2_843);
-        let v2_886 = v2_885 * v2_s11 * qd[0];
-        let v2_887 = Self::fma(
+        let v2_240 = v2_c3 * v2_239;
+        let v2_241 = Self::fma(0.35, qdd[0], v2_228 + v2_240);
+        let v2_242 = v2_230 * qd[1];
+        let v2_243 = v2_188 * v2_c17;
+        let v2_244 = v2_s17 * v2_219;
+        let v2_245 = Self::fma(0.1044, v2_203, 6.33012 * v2_202);
+        let v2_246 = v2_245 * v2_6;
+        let v2_247 = Self::fma(
             (-3.9585),
-            v2_718,
+            v2_68,
             Self::fma(
                 17.4,
-                v2_683,
-                Self::fma((-6.33012), qdd[1], v2_882 + v2_883 + v2_884 - v2_886),
+                v2_12,
+                Self::fma((-6.33012), qdd[1], v2_242 + v2_243 + v2_244 - v2_246),
             ),
         );
-        let v2_888 = v2_876 * v2_c11 * qd[0];
-        let v2_889 = v2_811 * v2_s2;
-        let v2_890 = v2_856 * v2_691;
-        let v2_891 = v2_688 * v2_692;
-        let v2_892 = v2_839 * v2_c2;
-        let v2_893 = Self::fma(
+        let v2_248 = v2_236 * v2_19;
+        let v2_249 = v2_170 * v2_s38;
+        let v2_250 = v2_213 * v2_27;
+        let v2_251 = v2_23 * v2_28;
+        let v2_252 = v2_198 * v2_c38;
+        let v2_253 = Self::fma(
             0.09744,
-            v2_821,
+            v2_180,
             Self::fma(
                 (-0.001373904),
-                v2_730,
+                v2_81,
                 Self::fma(
                     (-0.111498032),
-                    v2_724,
+                    v2_75,
                     Self::fma(
                         0.0047376,
-                        v2_761,
-                        Self::fma(0.336, v2_763, v2_889 + v2_890 - v2_891 + v2_892),
+                        v2_115,
+                        Self::fma(0.336, v2_117, v2_249 + v2_250 - v2_251 + v2_252),
                     ),
                 ),
             ),
         );
-        let v2_894 = v2_845 * v2_s11 * qd[0];
-        let v2_895 = Self::fma(
+        let v2_254 = v2_204 * v2_6;
+        let v2_255 = Self::fma(
             1.4401023,
-            v2_718,
+            v2_68,
             Self::fma(
                 0.0203,
-                v2_829,
+                v2_188,
                 Self::fma(
                     (-6.33012),
-                    v2_683,
+                    v2_12,
                     Self::fma(
                         (-0.1044),
-                        v2_749,
+                        v2_99,
                         Self::fma(
                             0.4318,
-                            v2_887,
+                            v2_247,
                             Self::fma(
                                 (-0.023751),
-                                v2_681,
-                                Self::fma(2.842524056, qdd[1], -v2_888 - v2_893 + v2_894),
+                                v2_10,
+                                Self::fma(2.842524056, qdd[1], -v2_248 - v2_253 + v2_254),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_896 = Self::fma(0.0203, v2_829, -v2_893);
-        let v2_897 = Self::fma(0.0013, v2_721, v2_848 + v2_849);
-        let v2_898 = -(v2_837);
-        let v2_899 = 0.00004 * v2_807;
+        let v2_256 = Self::fma(0.0203, v2_188, -v2_253);
+        let v2_257 = Self::fma(0.0013, v2_72, v2_222);
+        let v2_258 = -(v2_196);
+        let v2_259 = 0.00004 * v2_166;
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v2_881, v2_895, v2_896, v2_897, v2_898, v2_899])
+        >>::from([v2_241, v2_255, v2_256, v2_257, v2_258, v2_259])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 36 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 374 multiplications, 277 additions, 5 trigonometric calls.
+    /// Operations: 345 multiplications, 253 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -996,494 +949,495 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v3_s0, v3_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v3_s2, v3_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v3_2 = pi[0] * qdd[0];
         let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v3_s11, v3_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v3_s23, v3_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v3_679 = v3_s11 * qd[0] * qd[1];
-        let v3_680 = v3_c11 * qdd[0];
-        let v3_681 = -v3_679 + v3_680;
-        let v3_682 = v3_c11 * v3_s11 * qd[0] * qd[0];
-        let v3_683 = Self::fma(0.4318, v3_682, Self::fma(9.81, v3_c11, 0.4318 * qdd[1]));
-        let v3_684 = Self::fma(0.4318, v3_679, (-0.4318) * v3_681);
-        let v3_685 = qd[2] + qd[1];
-        let v3_686 = v3_c11 * v3_s4 * qd[0];
-        let v3_687 = v3_s11 * qd[0] * v3_c4;
-        let v3_688 = v3_686 + v3_687;
-        let v3_689 = v3_s11 * v3_s4 * qd[0];
-        let v3_690 = v3_c11 * qd[0] * v3_c4;
-        let v3_691 = -v3_689 + v3_690;
-        let v3_694 = qd[3] - v3_689 + v3_690;
-        let v3_695 = v3_s0 * v3_694;
-        let v3_696 = v3_688 * v3_c2;
-        let v3_697 = v3_685 * v3_s2;
-        let v3_698 = v3_696 - v3_697;
-        let v3_699 = v3_c0 * v3_698;
-        let v3_700 = v3_695 + v3_699;
-        let v3_701 = v3_700 * v3_s23;
-        let v3_702 = v3_685 * v3_c2;
-        let v3_703 = v3_688 * v3_s2;
-        let v3_704 = -v3_702 - v3_703;
-        let v3_705 = -v3_704 + qd[4];
-        let v3_706 = v3_c23 * v3_705;
-        let v3_707 = -v3_701 - v3_706;
-        let v3_708 = v3_c0 * v3_694;
-        let v3_709 = v3_698 * v3_s0;
-        let v3_710 = qd[5] + v3_708 - v3_709;
-        let v3_712 = v3_708 - v3_709;
-        let v3_713 = v3_712 * qd[4];
-        let v3_714 = v3_688 * qd[2];
-        let v3_715 = v3_681 * v3_c4;
-        let v3_716 = v3_c11 * qd[0] * qd[1];
-        let v3_717 = qdd[0] * v3_s11;
-        let v3_718 = v3_716 + v3_717;
-        let v3_719 = v3_718 * v3_s4;
-        let v3_721 = -v3_714 + v3_715 - v3_719 + qdd[3];
-        let v3_722 = v3_s0 * v3_721;
-        let v3_724 = qdd[1] + qdd[2];
-        let v3_725 = v3_724 * v3_s2;
-        let v3_726 = v3_704 * qd[3];
-        let v3_727 = v3_718 * v3_c4;
-        let v3_728 = v3_681 * v3_s4;
-        let v3_729 = qd[2] * v3_691;
-        let v3_730 = v3_727 + v3_728 + v3_729;
-        let v3_731 = v3_730 * v3_c2;
-        let v3_732 = -v3_725 + v3_726 + v3_731;
-        let v3_733 = v3_c0 * v3_732;
-        let v3_734 = v3_713 + v3_722 + v3_733;
-        let v3_735 = v3_c23 * v3_734;
-        let v3_736 = qd[5] * v3_707;
-        let v3_737 = v3_730 * v3_s2;
-        let v3_738 = v3_724 * v3_c2;
-        let v3_739 = qd[3] * v3_698;
-        let v3_740 = -v3_737 - v3_738 - v3_739;
-        let v3_742 = -v3_740 + qdd[4];
-        let v3_743 = v3_742 * v3_s23;
-        let v3_744 = v3_735 + v3_736 - v3_743;
-        let v3_745 = v3_698 * v3_698;
-        let v3_746 = v3_683 * v3_c4;
-        let v3_747 = v3_c11 * v3_c11 * qd[0] * qd[0];
-        let v3_748 = qd[1] * qd[1];
-        let v3_749 = Self::fma(
+        let (v3_s6, v3_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v3_9 = v3_s6 * qd[0];
+        let v3_10 = v3_s4 * v3_9;
+        let v3_13 = v3_c6 * qd[0];
+        let v3_14 = v3_c4 * v3_13;
+        let v3_15 = v3_10 - v3_14;
+        let v3_16 = -v3_15;
+        let v3_17 = pi[12] * v3_16;
+        let v3_18 = v3_s4 * v3_13;
+        let v3_19 = v3_c4 * v3_9;
+        let v3_20 = v3_18 + v3_19;
+        let v3_22 = v3_20 * pi[14];
+        let v3_23 = v3_17 - v3_22;
+        let v3_24 = v3_23 * v3_16;
+        let v3_27 = qd[2] + qd[1];
+        let v3_28 = v3_27 * v3_27 * pi[12];
+        let v3_31 = qdd[1] + qdd[2];
+        let v3_32 = pi[14] * v3_31;
+        let (v3_s33, v3_c33) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v3_36 = qd[3] - v3_15;
+        let v3_37 = v3_c33 * v3_36;
+        let (v3_s38, v3_c38) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v3_40 = v3_20 * v3_c38;
+        let v3_42 = v3_27 * v3_s38;
+        let v3_43 = v3_40 - v3_42;
+        let v3_45 = v3_43 * v3_s33;
+        let v3_46 = v3_37 - v3_45;
+        let v3_47 = v3_46;
+        let v3_49 = v3_s33 * v3_36;
+        let v3_50 = v3_c33 * v3_43;
+        let v3_51 = v3_49 + v3_50;
+        let v3_52 = pi[28] * v3_51;
+        let v3_54 = v3_47 * pi[26];
+        let v3_55 = -v3_52 + v3_54;
+        let v3_56 = v3_47 * v3_55;
+        let v3_59 = v3_51 * qd[4];
+        let v3_61 = v3_20 * qd[2];
+        let v3_62 = qd[1] * v3_9;
+        let v3_63 = v3_62;
+        let v3_64 = v3_c6 * qdd[0];
+        let v3_65 = -v3_63 + v3_64;
+        let v3_66 = v3_65 * v3_c4;
+        let v3_67 = qd[1] * v3_13;
+        let v3_68 = v3_67;
+        let v3_69 = qdd[0] * v3_s6;
+        let v3_70 = v3_68 + v3_69;
+        let v3_71 = v3_70 * v3_s4;
+        let v3_72 = v3_66 - v3_71;
+        let v3_73 = v3_61 - v3_72;
+        let v3_74 = qdd[3] - v3_73;
+        let v3_75 = v3_c33 * v3_74;
+        let v3_76 = v3_31 * v3_s38;
+        let v3_77 = v3_27 * v3_c38;
+        let v3_78 = v3_20 * v3_s38;
+        let v3_79 = -v3_77 - v3_78;
+        let v3_80 = v3_79 * qd[3];
+        let v3_81 = v3_70 * v3_c4;
+        let v3_82 = v3_65 * v3_s4;
+        let v3_83 = qd[2] * v3_16;
+        let v3_84 = v3_81 + v3_82 + v3_83;
+        let v3_85 = v3_84 * v3_c38;
+        let v3_86 = -v3_76 + v3_80 + v3_85;
+        let v3_87 = v3_86 * v3_s33;
+        let v3_88 = v3_75 - v3_87;
+        let v3_89 = v3_59 - v3_88;
+        let v3_90 = qdd[5] - v3_89;
+        let v3_92 = v3_90 * pi[34];
+        let v3_95 = qd[5] + v3_46;
+        let v3_96 = pi[35] * v3_95 * v3_95;
+        let (v3_s97, v3_c97) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v3_99 = v3_51 * v3_s97;
+        let v3_101 = -v3_79 + qd[4];
+        let v3_102 = v3_c97 * v3_101;
+        let v3_103 = -v3_99 - v3_102;
+        let v3_104 = pi[34] * v3_103;
+        let v3_105 = v3_c97 * v3_51;
+        let v3_106 = v3_101 * v3_s97;
+        let v3_107 = v3_105 - v3_106;
+        let v3_108 = pi[35] * v3_107;
+        let v3_109 = -v3_104 + v3_108;
+        let v3_110 = v3_109 * v3_107;
+        let v3_111 = v3_92 - v3_96 - v3_110;
+        let v3_112 = v3_111 * v3_s97;
+        let v3_113 = v3_90 * pi[35];
+        let v3_114 = pi[34] * v3_95 * v3_95;
+        let v3_115 = v3_103 * v3_109;
+        let v3_116 = -v3_113 - v3_114 + v3_115;
+        let v3_117 = v3_c97 * v3_116;
+        let v3_118 = v3_101 * v3_101 * pi[26];
+        let v3_119 = v3_84 * v3_s38;
+        let v3_120 = v3_31 * v3_c38;
+        let v3_121 = qd[3] * v3_43;
+        let v3_122 = -v3_119 - v3_120 - v3_121;
+        let v3_124 = -v3_122 + qdd[4];
+        let v3_125 = v3_124 * pi[28];
+        let v3_126 = -v3_56 - v3_112 + v3_117 - v3_118 - v3_125;
+        let v3_127 = v3_c33 * v3_126;
+        let v3_129 = pi[21] * v3_74;
+        let v3_131 = v3_79 * pi[19];
+        let v3_132 = v3_43 * pi[21];
+        let v3_133 = -v3_131 - v3_132;
+        let v3_134 = v3_79 * v3_133;
+        let v3_135 = pi[19] * v3_36 * v3_36;
+        let v3_136 = pi[34] * v3_95 * v3_107;
+        let v3_137 = qd[5] * v3_107;
+        let v3_138 = v3_c97 * v3_124;
+        let v3_139 = v3_47 * qd[4];
+        let v3_140 = v3_s33 * v3_74;
+        let v3_141 = v3_c33 * v3_86;
+        let v3_142 = v3_139 + v3_140 + v3_141;
+        let v3_143 = v3_142 * v3_s97;
+        let v3_144 = -v3_137 - v3_138 - v3_143;
+        let v3_145 = pi[34] * v3_144;
+        let v3_146 = v3_55 * v3_51;
+        let v3_147 = v3_103 * pi[35] * v3_95;
+        let v3_148 = v3_101 * v3_101 * pi[28];
+        let v3_149 = v3_124 * pi[26];
+        let v3_150 = v3_c97 * v3_142;
+        let v3_151 = qd[5] * v3_103;
+        let v3_152 = v3_124 * v3_s97;
+        let v3_153 = v3_150 + v3_151 - v3_152;
+        let v3_154 = pi[35] * v3_153;
+        let v3_155 = v3_136 - v3_145 + v3_146 + v3_147 - v3_148 + v3_149 + v3_154;
+        let v3_156 = v3_s33 * v3_155;
+        let v3_157 = v3_127 + v3_129 + v3_134 - v3_135 - v3_156;
+        let v3_158 = v3_157 * v3_c38;
+        let v3_159 = pi[19] * v3_74;
+        let v3_160 = v3_43 * v3_133;
+        let v3_161 = v3_c97 * v3_111;
+        let v3_162 = v3_47 * v3_101 * pi[28];
+        let v3_163 = -v3_89;
+        let v3_164 = v3_163 * pi[26];
+        let v3_165 = v3_s97 * v3_116;
+        let v3_166 = v3_142 * pi[28];
+        let v3_167 = v3_101 * v3_51 * pi[26];
+        let v3_168 = v3_161 - v3_162 + v3_164 + v3_165 - v3_166 - v3_167;
+        let v3_169 = pi[21] * v3_36 * v3_36;
+        let v3_170 = -v3_159 + v3_160 - v3_168 - v3_169;
+        let v3_171 = v3_170 * v3_s38;
+        let v3_172 = -v3_24 - v3_28 - v3_32 + v3_158 + v3_171;
+        let v3_174 = v3_84 * pi[10];
+        let v3_176 = v3_20 * pi[9];
+        let v3_178 = v3_27 * pi[13];
+        let v3_180 = pi[11] * v3_16;
+        let v3_181 = v3_176 - v3_178 + v3_180;
+        let v3_182 = v3_20 * v3_181;
+        let v3_183 = v3_27 * pi[9];
+        let v3_184 = v3_16 * pi[10];
+        let v3_186 = v3_20 * pi[8];
+        let v3_187 = -v3_183 + v3_184 + v3_186;
+        let v3_188 = v3_27 * v3_187;
+        let v3_189 = v3_157 * v3_s38;
+        let v3_190 = pi[14] * v3_84;
+        let v3_191 = v3_27 * v3_16;
+        let v3_192 = pi[14] * v3_191;
+        let v3_193 = v3_170 * v3_c38;
+        let v3_194 = v3_27 * v3_20 * pi[12];
+        let v3_195 = -v3_73;
+        let v3_196 = v3_195 * pi[12];
+        let v3_197 = v3_189 - v3_190 - v3_192 - v3_193 - v3_194 + v3_196;
+        let v3_198 = v3_16 * v3_16;
+        let v3_199 = Self::fma((-0.15005), v3_20, 0.0203 * v3_27);
+        let v3_200 = v3_20 * v3_199;
+        let v3_201 = v3_63 - v3_65;
+        let v3_202 = Self::fma(
+            0.4318,
+            v3_201,
+            Self::fma((-0.0203), v3_195, Self::fma((-0.15005), v3_198, v3_200)),
+        );
+        let v3_203 = pi[12] * v3_202;
+        let v3_204 = pi[11] * v3_31;
+        let v3_205 = v3_36 * v3_43;
+        let v3_206 = v3_205;
+        let v3_207 = v3_c6 * v3_s6 * qd[0] * qd[0];
+        let v3_208 = Self::fma(0.4318, v3_207, Self::fma(9.81, v3_c6, 0.4318 * qdd[1]));
+        let v3_209 = v3_208 * v3_s4;
+        let v3_210 = v3_27 * v3_199;
+        let v3_211 = v3_c6 * v3_c6 * qd[0] * qd[0];
+        let v3_212 = qd[1] * qd[1];
+        let v3_213 = Self::fma(
             9.81,
-            v3_s11,
-            Self::fma((-0.4318), v3_748, (-0.4318) * v3_747),
+            v3_s6,
+            Self::fma((-0.4318), v3_212, (-0.4318) * v3_211),
         );
-        let v3_750 = v3_749 * v3_s4;
-        let v3_751 = v3_685 * v3_691;
-        let v3_752 = v3_704 * v3_704;
-        let v3_753 = v3_688 * v3_691;
-        let v3_754 = Self::fma(
-            0.0203,
-            v3_753,
-            Self::fma(
-                (-0.15005),
-                v3_730,
-                Self::fma(
-                    (-0.4318),
-                    v3_752,
-                    Self::fma(
-                        0.15005,
-                        v3_751,
-                        Self::fma(
-                            0.0203,
-                            v3_724,
-                            Self::fma((-0.4318), v3_745, v3_746 - v3_750),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v3_755 = v3_s0 * v3_754;
-        let v3_756 = v3_698 * v3_694;
-        let v3_757 = v3_683 * v3_s4;
-        let v3_758 = v3_691 * v3_691;
-        let v3_759 = Self::fma((-0.15005), v3_688, 0.0203 * v3_685);
-        let v3_760 = v3_685 * v3_759;
-        let v3_761 = -v3_714 + v3_715 - v3_719;
-        let v3_762 = v3_749 * v3_c4;
-        let v3_763 = Self::fma(
+        let v3_214 = v3_213 * v3_c4;
+        let v3_215 = Self::fma(
             0.15005,
-            v3_761,
-            Self::fma((-0.0203), v3_758, v3_757 - v3_760 + v3_762),
+            v3_195,
+            Self::fma((-0.0203), v3_198, v3_209 - v3_210 + v3_214),
         );
-        let v3_764 = v3_763 * v3_c2;
-        let v3_765 = v3_688 * v3_759;
-        let v3_766 = Self::fma(
-            (-0.0203),
-            v3_761,
-            Self::fma(
-                0.4318,
-                v3_679,
-                Self::fma((-0.15005), v3_758, Self::fma((-0.4318), v3_681, v3_765)),
-            ),
-        );
-        let v3_767 = v3_766 * v3_s2;
-        let v3_768 = Self::fma(
+        let v3_216 = v3_215 * v3_c38;
+        let v3_217 = v3_202 * v3_s38;
+        let v3_218 = Self::fma(
             0.4318,
-            v3_740,
-            Self::fma(0.4318, v3_756, v3_764 - v3_767),
+            v3_122,
+            Self::fma(0.4318, v3_206, v3_216 - v3_217),
         );
-        let v3_769 = v3_768 * v3_c0;
-        let v3_770 = v3_755 + v3_769;
-        let v3_771 = v3_770 * v3_s23;
-        let v3_772 = v3_763 * v3_s2;
-        let v3_773 = v3_c2 * v3_766;
-        let v3_774 = v3_704 * v3_694;
-        let v3_775 = Self::fma(
-            0.4318,
-            v3_774,
-            Self::fma((-0.4318), v3_732, -v3_772 - v3_773),
-        );
-        let v3_776 = v3_c23 * v3_775;
-        let v3_777 = -v3_771 + v3_776;
-        let v3_780 = v3_c23 * v3_700;
-        let v3_781 = v3_705 * v3_s23;
-        let v3_782 = v3_780 - v3_781;
-        let v3_783 = qd[5] * v3_782;
-        let v3_784 = v3_c23 * v3_742;
-        let v3_785 = v3_734 * v3_s23;
-        let v3_786 = -v3_783 - v3_784 - v3_785;
-        let v3_787 = v3_775 * v3_s23;
-        let v3_788 = v3_c23 * v3_770;
-        let v3_789 = v3_787 + v3_788;
-        let v3_802 = v3_700 * qd[4];
-        let v3_803 = v3_c0 * v3_721;
-        let v3_804 = v3_732 * v3_s0;
-        let v3_805 = -v3_802 + v3_803 - v3_804;
-        let v3_807 = qdd[5] - v3_802 + v3_803 - v3_804;
-        let v3_821 = Self::fma(
+        let v3_219 = v3_218 * pi[21];
+        let v3_221 = pi[16] * v3_36;
+        let v3_223 = v3_43 * pi[15];
+        let v3_225 = v3_79 * pi[17];
+        let v3_226 = v3_221 + v3_223 - v3_225;
+        let v3_227 = v3_79 * v3_226;
+        let v3_229 = v3_122 * pi[18];
+        let v3_231 = v3_142 * pi[22];
+        let v3_233 = pi[31] * v3_95;
+        let v3_235 = v3_103 * pi[30];
+        let v3_237 = pi[29] * v3_107;
+        let v3_238 = v3_233 + v3_235 + v3_237;
+        let v3_239 = v3_238 * v3_95;
+        let v3_240 = v3_218 * v3_s33;
+        let v3_241 = v3_43 * v3_43;
+        let v3_242 = v3_79 * v3_79;
+        let v3_243 = v3_208 * v3_c4;
+        let v3_244 = v3_213 * v3_s4;
+        let v3_245 = v3_243 - v3_244;
+        let v3_246 = v3_191;
+        let v3_247 = v3_84 - v3_246;
+        let v3_248 = v3_20 * v3_16;
+        let v3_249 = v3_31 + v3_248;
+        let v3_250 = Self::fma(
             0.0203,
-            v3_753,
+            v3_249,
             Self::fma(
                 (-0.15005),
-                v3_730,
-                Self::fma(0.15005, v3_751, Self::fma(0.0203, v3_724, v3_746 - v3_750)),
+                v3_247,
+                Self::fma((-0.4318), v3_242, Self::fma((-0.4318), v3_241, v3_245)),
             ),
         );
-        let v3_823 = v3_768 * v3_s0;
-        let v3_824 = v3_c0 * v3_754;
-        let v3_825 = -v3_823 + v3_824;
-        let v3_901 = pi[0] * qdd[0];
-        let v3_903 = pi[12] * v3_691;
-        let v3_905 = v3_688 * pi[14];
-        let v3_906 = v3_903 - v3_905;
-        let v3_907 = v3_906 * v3_691;
-        let v3_908 = v3_685 * v3_685 * pi[12];
-        let v3_909 = pi[14] * v3_724;
-        let v3_911 = pi[28] * v3_700;
-        let v3_913 = v3_712 * pi[26];
-        let v3_914 = -v3_911 + v3_913;
-        let v3_915 = v3_712 * v3_914;
-        let v3_917 = v3_807 * pi[34];
-        let v3_919 = pi[35] * v3_710 * v3_710;
-        let v3_920 = pi[34] * v3_707;
-        let v3_921 = pi[35] * v3_782;
-        let v3_922 = -v3_920 + v3_921;
-        let v3_923 = v3_922 * v3_782;
-        let v3_924 = v3_917 - v3_919 - v3_923;
-        let v3_925 = v3_924 * v3_s23;
-        let v3_926 = v3_807 * pi[35];
-        let v3_927 = pi[34] * v3_710 * v3_710;
-        let v3_928 = v3_707 * v3_922;
-        let v3_929 = -v3_926 - v3_927 + v3_928;
-        let v3_930 = v3_c23 * v3_929;
-        let v3_931 = v3_705 * v3_705 * pi[26];
-        let v3_932 = v3_742 * pi[28];
-        let v3_933 = -v3_915 - v3_925 + v3_930 - v3_931 - v3_932;
-        let v3_934 = v3_c0 * v3_933;
-        let v3_936 = pi[21] * v3_721;
-        let v3_938 = v3_704 * pi[19];
-        let v3_939 = v3_698 * pi[21];
-        let v3_940 = -v3_938 - v3_939;
-        let v3_941 = v3_704 * v3_940;
-        let v3_942 = pi[19] * v3_694 * v3_694;
-        let v3_943 = pi[34] * v3_710 * v3_782;
-        let v3_944 = pi[34] * v3_786;
-        let v3_945 = v3_914 * v3_700;
-        let v3_946 = v3_707 * pi[35] * v3_710;
-        let v3_947 = v3_705 * v3_705 * pi[28];
-        let v3_948 = v3_742 * pi[26];
-        let v3_949 = pi[35] * v3_744;
-        let v3_950 = v3_943 - v3_944 + v3_945 + v3_946 - v3_947 + v3_948 + v3_949;
-        let v3_951 = v3_s0 * v3_950;
-        let v3_952 = v3_934 + v3_936 + v3_941 - v3_942 - v3_951;
-        let v3_953 = v3_952 * v3_c2;
-        let v3_954 = pi[19] * v3_721;
-        let v3_955 = v3_698 * v3_940;
-        let v3_956 = v3_c23 * v3_924;
-        let v3_957 = v3_712 * v3_705 * pi[28];
-        let v3_958 = v3_805 * pi[26];
-        let v3_959 = v3_s23 * v3_929;
-        let v3_960 = v3_734 * pi[28];
-        let v3_961 = v3_705 * v3_700 * pi[26];
-        let v3_962 = v3_956 - v3_957 + v3_958 + v3_959 - v3_960 - v3_961;
-        let v3_963 = pi[21] * v3_694 * v3_694;
-        let v3_964 = -v3_954 + v3_955 - v3_962 - v3_963;
-        let v3_965 = v3_964 * v3_s2;
-        let v3_966 = -v3_907 - v3_908 - v3_909 + v3_953 + v3_965;
-        let v3_968 = v3_730 * pi[10];
-        let v3_969 = v3_768 * pi[21];
-        let v3_971 = pi[16] * v3_694;
-        let v3_973 = v3_698 * pi[15];
-        let v3_975 = v3_704 * pi[17];
-        let v3_976 = v3_971 + v3_973 - v3_975;
-        let v3_977 = v3_704 * v3_976;
-        let v3_979 = v3_740 * pi[18];
-        let v3_981 = v3_734 * pi[22];
-        let v3_983 = pi[31] * v3_710;
-        let v3_985 = v3_707 * pi[30];
-        let v3_987 = pi[29] * v3_782;
-        let v3_988 = v3_983 + v3_985 + v3_987;
-        let v3_989 = v3_988 * v3_710;
-        let v3_990 = pi[34] * v3_825;
-        let v3_992 = v3_807 * pi[32];
-        let v3_994 = pi[33] * v3_710;
-        let v3_995 = pi[31] * v3_782;
-        let v3_996 = pi[32] * v3_707;
-        let v3_997 = v3_994 + v3_995 + v3_996;
-        let v3_998 = v3_997 * v3_782;
-        let v3_999 = pi[30] * v3_744;
-        let v3_1000 = v3_989 - v3_990 + v3_992 - v3_998 + v3_999;
-        let v3_1001 = v3_1000 * v3_s23;
-        let v3_1002 = v3_775 * pi[28];
-        let v3_1004 = pi[24] * v3_700;
-        let v3_1006 = v3_705 * pi[25];
-        let v3_1007 = v3_1004 - v3_1006;
-        let v3_1008 = v3_1007 * v3_705;
-        let v3_1010 = pi[23] * v3_700;
-        let v3_1012 = v3_705 * pi[27];
-        let v3_1013 = v3_712 * pi[25];
-        let v3_1014 = v3_1010 - v3_1012 + v3_1013;
-        let v3_1015 = v3_712 * v3_1014;
-        let v3_1016 = v3_805 * pi[24];
-        let v3_1017 = pi[23] * v3_742;
-        let v3_1018 = pi[35] * v3_825;
-        let v3_1019 = v3_807 * pi[31];
-        let v3_1020 = v3_707 * v3_997;
-        let v3_1021 = pi[30] * v3_782;
-        let v3_1022 = pi[32] * v3_710;
-        let v3_1023 = v3_1021 + v3_1022;
-        let v3_1024 = v3_710 * v3_1023;
-        let v3_1025 = v3_744 * pi[29];
-        let v3_1026 = v3_786 * pi[30];
-        let v3_1027 = v3_1018 + v3_1019 + v3_1020 - v3_1024 + v3_1025 + v3_1026;
-        let v3_1028 = v3_c23 * v3_1027;
-        let v3_1029 = v3_981 - v3_1001 - v3_1002 - v3_1008 - v3_1015 + v3_1016 - v3_1017
-            + v3_1028;
-        let v3_1030 = v3_s0 * v3_1029;
-        let v3_1031 = pi[34] * v3_777;
-        let v3_1032 = pi[31] * v3_744;
-        let v3_1033 = v3_789 * pi[35];
-        let v3_1034 = pi[24] * v3_734;
-        let v3_1035 = v3_988 * v3_707;
-        let v3_1036 = v3_700 * v3_1014;
-        let v3_1037 = v3_775 * pi[26];
-        let v3_1038 = v3_742 * pi[25];
-        let v3_1039 = v3_807 * pi[33];
-        let v3_1040 = v3_1023 * v3_782;
-        let v3_1041 = pi[32] * v3_786;
-        let v3_1042 = pi[22] * v3_700;
-        let v3_1043 = pi[23] * v3_705;
-        let v3_1044 = pi[24] * v3_712;
-        let v3_1045 = v3_1042 - v3_1043 + v3_1044;
-        let v3_1046 = v3_1045 * v3_705;
-        let v3_1047 = v3_1031 + v3_1032 - v3_1033 + v3_1034 - v3_1035 + v3_1036 + v3_1037
-            - v3_1038 + v3_1039 + v3_1040 + v3_1041 + v3_1046;
-        let v3_1048 = v3_c0 * v3_1047;
-        let v3_1050 = v3_688 * pi[9];
-        let v3_1052 = v3_685 * pi[13];
-        let v3_1054 = pi[11] * v3_691;
-        let v3_1055 = v3_1050 - v3_1052 + v3_1054;
-        let v3_1056 = v3_688 * v3_1055;
-        let v3_1057 = v3_685 * pi[9];
-        let v3_1058 = v3_691 * pi[10];
-        let v3_1060 = v3_688 * pi[8];
-        let v3_1061 = -v3_1057 + v3_1058 + v3_1060;
-        let v3_1062 = v3_685 * v3_1061;
-        let v3_1063 = v3_775 * pi[19];
-        let v3_1064 = v3_952 * v3_s2;
-        let v3_1065 = pi[14] * v3_730;
-        let v3_1066 = v3_685 * pi[14] * v3_691;
-        let v3_1067 = v3_964 * v3_c2;
-        let v3_1068 = v3_685 * v3_688 * pi[12];
-        let v3_1069 = v3_761 * pi[12];
-        let v3_1070 = v3_1064 - v3_1065 - v3_1066 - v3_1067 - v3_1068 + v3_1069;
-        let v3_1072 = pi[20] * v3_721;
-        let v3_1073 = pi[12] * v3_766;
-        let v3_1074 = pi[16] * v3_732;
-        let v3_1075 = pi[17] * v3_698;
-        let v3_1076 = pi[18] * v3_694;
-        let v3_1077 = v3_1075 + v3_1076;
-        let v3_1078 = v3_698 * v3_1077;
-        let v3_1079 = pi[11] * v3_724;
-        let v3_1080 = Self::fma(
+        let v3_251 = v3_c33 * v3_250;
+        let v3_252 = -v3_240 + v3_251;
+        let v3_253 = pi[34] * v3_252;
+        let v3_255 = v3_90 * pi[32];
+        let v3_257 = pi[33] * v3_95;
+        let v3_258 = pi[31] * v3_107;
+        let v3_259 = pi[32] * v3_103;
+        let v3_260 = v3_257 + v3_258 + v3_259;
+        let v3_261 = v3_260 * v3_107;
+        let v3_262 = pi[30] * v3_153;
+        let v3_263 = v3_239 - v3_253 + v3_255 - v3_261 + v3_262;
+        let v3_264 = v3_263 * v3_s97;
+        let v3_265 = v3_215 * v3_s38;
+        let v3_266 = v3_c38 * v3_202;
+        let v3_267 = v3_36 * v3_79;
+        let v3_268 = v3_267;
+        let v3_269 = Self::fma(
+            0.4318,
+            v3_268,
+            Self::fma((-0.4318), v3_86, -v3_265 - v3_266),
+        );
+        let v3_270 = v3_269 * pi[28];
+        let v3_272 = pi[24] * v3_51;
+        let v3_274 = v3_101 * pi[25];
+        let v3_275 = v3_272 - v3_274;
+        let v3_276 = v3_275 * v3_101;
+        let v3_278 = pi[23] * v3_51;
+        let v3_280 = v3_101 * pi[27];
+        let v3_281 = v3_47 * pi[25];
+        let v3_282 = v3_278 - v3_280 + v3_281;
+        let v3_283 = v3_47 * v3_282;
+        let v3_284 = v3_163 * pi[24];
+        let v3_285 = pi[23] * v3_124;
+        let v3_286 = pi[35] * v3_252;
+        let v3_287 = v3_90 * pi[31];
+        let v3_288 = v3_103 * v3_260;
+        let v3_289 = pi[30] * v3_107;
+        let v3_290 = pi[32] * v3_95;
+        let v3_291 = v3_289 + v3_290;
+        let v3_292 = v3_95 * v3_291;
+        let v3_293 = v3_153 * pi[29];
+        let v3_294 = v3_144 * pi[30];
+        let v3_295 = v3_286 + v3_287 + v3_288 - v3_292 + v3_293 + v3_294;
+        let v3_296 = v3_c97 * v3_295;
+        let v3_297 = v3_231 - v3_264 - v3_270 - v3_276 - v3_283 + v3_284 - v3_285
+            + v3_296;
+        let v3_298 = v3_s33 * v3_297;
+        let v3_299 = pi[24] * v3_142;
+        let v3_300 = v3_51 * v3_282;
+        let v3_301 = v3_269 * pi[26];
+        let v3_302 = v3_124 * pi[25];
+        let v3_303 = pi[22] * v3_51;
+        let v3_304 = pi[23] * v3_101;
+        let v3_305 = pi[24] * v3_47;
+        let v3_306 = v3_303 - v3_304 + v3_305;
+        let v3_307 = v3_306 * v3_101;
+        let v3_308 = v3_s33 * v3_250;
+        let v3_309 = v3_218 * v3_c33;
+        let v3_310 = v3_308 + v3_309;
+        let v3_311 = v3_310 * v3_s97;
+        let v3_312 = v3_c97 * v3_269;
+        let v3_313 = -v3_311 + v3_312;
+        let v3_314 = pi[34] * v3_313;
+        let v3_315 = pi[31] * v3_153;
+        let v3_316 = v3_269 * v3_s97;
+        let v3_317 = v3_c97 * v3_310;
+        let v3_318 = v3_316 + v3_317;
+        let v3_319 = v3_318 * pi[35];
+        let v3_320 = v3_238 * v3_103;
+        let v3_321 = v3_90 * pi[33];
+        let v3_322 = v3_291 * v3_107;
+        let v3_323 = pi[32] * v3_144;
+        let v3_324 = v3_322 + v3_323;
+        let v3_325 = v3_321 + v3_324;
+        let v3_326 = v3_320 - v3_325;
+        let v3_327 = v3_319 + v3_326;
+        let v3_328 = v3_315 - v3_327;
+        let v3_329 = v3_314 + v3_328;
+        let v3_330 = v3_299 + v3_300 + v3_301 - v3_302 + v3_307 + v3_329;
+        let v3_331 = v3_c33 * v3_330;
+        let v3_332 = v3_269 * pi[19];
+        let v3_334 = pi[20] * v3_74;
+        let v3_335 = pi[16] * v3_86;
+        let v3_336 = pi[17] * v3_43;
+        let v3_337 = pi[18] * v3_36;
+        let v3_338 = v3_336 + v3_337;
+        let v3_339 = v3_43 * v3_338;
+        let v3_340 = v3_335 - v3_339;
+        let v3_341 = v3_334 + v3_340;
+        let v3_342 = v3_332 + v3_341;
+        let v3_343 = v3_331 + v3_342;
+        let v3_344 = v3_298 + v3_343;
+        let v3_345 = v3_229 - v3_344;
+        let v3_346 = v3_227 + v3_345;
+        let v3_347 = v3_219 - v3_346;
+        let v3_348 = Self::fma(
             0.0203,
-            v3_1070,
+            v3_197,
             Self::fma(
                 0.15005,
-                v3_966,
-                v3_968 + v3_969 - v3_977 - v3_979 + v3_1030 + v3_1048 + v3_1056 + v3_1062
-                    + v3_1063 + v3_1072 - v3_1073 + v3_1074 - v3_1078 - v3_1079,
+                v3_172,
+                v3_174 + v3_182 + v3_188 - v3_203 - v3_204 + v3_347,
             ),
         );
-        let v3_1081 = v3_1080 * v3_c4;
-        let v3_1082 = v3_740 * pi[17];
-        let v3_1083 = pi[20] * v3_694;
-        let v3_1084 = pi[16] * v3_698;
-        let v3_1085 = v3_704 * pi[18];
-        let v3_1086 = v3_1083 + v3_1084 - v3_1085;
-        let v3_1087 = v3_704 * v3_1086;
-        let v3_1088 = pi[21] * v3_754;
-        let v3_1089 = pi[16] * v3_721;
-        let v3_1090 = v3_694 * v3_1077;
-        let v3_1091 = v3_732 * pi[15];
-        let v3_1092 = v3_c0 * v3_1029;
-        let v3_1093 = v3_s0 * v3_1047;
-        let v3_1094 = Self::fma(
+        let v3_349 = v3_348 * v3_c4;
+        let v3_350 = v3_122 * pi[17];
+        let v3_351 = pi[20] * v3_36;
+        let v3_352 = pi[16] * v3_43;
+        let v3_353 = v3_79 * pi[18];
+        let v3_354 = v3_351 + v3_352 - v3_353;
+        let v3_355 = v3_79 * v3_354;
+        let v3_356 = pi[21] * v3_250;
+        let v3_357 = pi[16] * v3_74;
+        let v3_358 = v3_36 * v3_338;
+        let v3_359 = v3_86 * pi[15];
+        let v3_360 = v3_c33 * v3_297;
+        let v3_361 = v3_s33 * v3_330;
+        let v3_362 = Self::fma(
             0.4318,
-            v3_964,
-            -v3_1082 + v3_1087 - v3_1088 + v3_1089 + v3_1090 + v3_1091 + v3_1092
-                - v3_1093,
+            v3_170,
+            -v3_350 + v3_355 - v3_356 + v3_357 + v3_358 + v3_359 + v3_360 - v3_361,
         );
-        let v3_1095 = v3_1094 * v3_c2;
-        let v3_1096 = v3_730 * pi[8];
-        let v3_1097 = pi[14] * v3_766;
-        let v3_1098 = v3_761 * pi[10];
-        let v3_1099 = v3_724 * pi[9];
-        let v3_1100 = v3_685 * pi[11];
-        let v3_1101 = v3_688 * pi[10];
-        let v3_1102 = -v3_1100 + v3_1101;
-        let v3_1103 = v3_685 * v3_1102;
-        let v3_1104 = v3_712 * v3_1045;
-        let v3_1105 = v3_805 * pi[25];
-        let v3_1106 = v3_1007 * v3_700;
-        let v3_1107 = v3_770 * pi[28];
-        let v3_1108 = v3_742 * pi[27];
-        let v3_1109 = v3_1027 * v3_s23;
-        let v3_1110 = v3_c23 * v3_1000;
-        let v3_1111 = pi[23] * v3_734;
-        let v3_1112 = v3_825 * pi[26];
-        let v3_1113 = v3_1104 + v3_1105 - v3_1106 + v3_1107 - v3_1108 + v3_1109 + v3_1110
-            + v3_1111 - v3_1112;
-        let v3_1114 = v3_698 * v3_1086;
-        let v3_1115 = pi[17] * v3_732;
-        let v3_1116 = pi[19] * v3_754;
-        let v3_1117 = pi[18] * v3_721;
-        let v3_1118 = v3_976 * v3_694;
-        let v3_1119 = -v3_1113 + v3_1114 + v3_1115 + v3_1116 + v3_1117 - v3_1118;
-        let v3_1120 = Self::fma(0.4318, v3_952, -v3_1119);
-        let v3_1121 = v3_1120 * v3_s2;
-        let v3_1122 = v3_691 * v3_1055;
-        let v3_1123 = v3_740 * pi[19];
-        let v3_1124 = v3_s0 * v3_933;
-        let v3_1125 = v3_704 * pi[21] * v3_694;
-        let v3_1126 = v3_c0 * v3_950;
-        let v3_1127 = pi[21] * v3_732;
-        let v3_1128 = pi[12] * v3_724;
-        let v3_1129 = v3_698 * pi[19] * v3_694;
-        let v3_1130 = v3_685 * v3_685 * pi[14];
-        let v3_1131 = v3_688 * v3_906;
-        let v3_1132 = -v3_1123 + v3_1124 - v3_1125 + v3_1126 - v3_1127 + v3_1128
-            + v3_1129 - v3_1130 + v3_1131;
-        let v3_1133 = Self::fma(
+        let v3_363 = v3_362 * v3_c38;
+        let v3_364 = v3_84 * pi[8];
+        let v3_365 = pi[14] * v3_202;
+        let v3_366 = v3_195 * pi[10];
+        let v3_367 = v3_31 * pi[9];
+        let v3_368 = v3_27 * pi[11];
+        let v3_369 = v3_20 * pi[10];
+        let v3_370 = -v3_368 + v3_369;
+        let v3_371 = v3_27 * v3_370;
+        let v3_372 = v3_47 * v3_306;
+        let v3_373 = v3_163 * pi[25];
+        let v3_374 = v3_275 * v3_51;
+        let v3_375 = v3_310 * pi[28];
+        let v3_376 = v3_124 * pi[27];
+        let v3_377 = v3_295 * v3_s97;
+        let v3_378 = v3_c97 * v3_263;
+        let v3_379 = pi[23] * v3_142;
+        let v3_380 = v3_252 * pi[26];
+        let v3_381 = v3_372 + v3_373 - v3_374 + v3_375 - v3_376 + v3_377 + v3_378
+            + v3_379 - v3_380;
+        let v3_382 = v3_43 * v3_354;
+        let v3_383 = pi[17] * v3_86;
+        let v3_384 = pi[19] * v3_250;
+        let v3_385 = pi[18] * v3_74;
+        let v3_386 = v3_226 * v3_36;
+        let v3_387 = -v3_381 + v3_382 + v3_383 + v3_384 + v3_385 - v3_386;
+        let v3_388 = Self::fma(0.4318, v3_157, -v3_387);
+        let v3_389 = v3_388 * v3_s38;
+        let v3_390 = v3_16 * v3_181;
+        let v3_391 = v3_122 * pi[19];
+        let v3_392 = v3_s33 * v3_126;
+        let v3_393 = pi[21] * v3_267;
+        let v3_394 = v3_c33 * v3_155;
+        let v3_395 = pi[21] * v3_86;
+        let v3_396 = pi[12] * v3_31;
+        let v3_397 = pi[19] * v3_205;
+        let v3_398 = v3_27 * v3_27 * pi[14];
+        let v3_399 = v3_20 * v3_23;
+        let v3_400 = -v3_391 + v3_392 - v3_393 + v3_394 - v3_395 + v3_396 + v3_397
+            - v3_398 + v3_399;
+        let v3_401 = Self::fma(
             (-0.15005),
-            v3_1132,
-            v3_1095 + v3_1096 + v3_1097 + v3_1098 - v3_1099 - v3_1103 - v3_1121 - v3_1122,
+            v3_400,
+            v3_363 + v3_364 + v3_365 + v3_366 - v3_367 - v3_371 - v3_389 - v3_390,
         );
-        let v3_1134 = v3_1133 * v3_s4;
-        let v3_1136 = qdd[1] * pi[4];
-        let v3_1138 = pi[2] * v3_c11 * qd[0];
-        let v3_1140 = pi[1] * v3_s11 * qd[0];
-        let v3_1142 = pi[3] * qd[1];
-        let v3_1143 = v3_1138 + v3_1140 + v3_1142;
-        let v3_1144 = v3_1143 * qd[1];
-        let v3_1146 = v3_681 * pi[6];
-        let v3_1147 = pi[6] * v3_s11 * qd[0] * qd[1];
-        let v3_1149 = v3_c11 * qd[0] * pi[7] * qd[1];
-        let v3_1150 = v3_718 * pi[7];
-        let v3_1151 = -v3_1146 + v3_1147 + v3_1149 - v3_1070 + v3_1150;
-        let v3_1152 = pi[2] * v3_718;
-        let v3_1153 = v3_684 * pi[6];
-        let v3_1154 = v3_c11 * qd[0] * pi[4];
-        let v3_1155 = pi[3] * v3_s11 * qd[0];
-        let v3_1157 = pi[5] * qd[1];
-        let v3_1158 = v3_1154 + v3_1155 + v3_1157;
-        let v3_1159 = v3_1158 * v3_s11 * qd[0];
-        let v3_1160 = Self::fma(
+        let v3_402 = v3_401 * v3_s4;
+        let v3_404 = qdd[1] * pi[4];
+        let v3_406 = pi[2] * v3_13;
+        let v3_408 = pi[1] * v3_9;
+        let v3_410 = pi[3] * qd[1];
+        let v3_411 = v3_406 + v3_408 + v3_410;
+        let v3_412 = v3_411 * qd[1];
+        let v3_414 = v3_65 * pi[6];
+        let v3_415 = pi[6] * v3_62;
+        let v3_417 = pi[7] * v3_67;
+        let v3_418 = v3_70 * pi[7];
+        let v3_419 = -v3_414 + v3_415 + v3_417 - v3_197 + v3_418;
+        let v3_420 = pi[2] * v3_70;
+        let v3_421 = 0.4318 * v3_201;
+        let v3_422 = v3_421 * pi[6];
+        let v3_423 = pi[4] * v3_13;
+        let v3_424 = pi[3] * v3_9;
+        let v3_426 = pi[5] * qd[1];
+        let v3_427 = v3_423 + v3_424 + v3_426;
+        let v3_428 = v3_427 * v3_9;
+        let v3_429 = Self::fma(
             (-0.4318),
-            v3_1151,
-            v3_1081 + v3_1134 + v3_1136 + v3_1144 + v3_1152 - v3_1153 - v3_1159,
+            v3_419,
+            v3_349 + v3_402 + v3_404 + v3_412 + v3_420 - v3_422 - v3_428,
         );
-        let v3_1161 = v3_1160 * v3_c11;
-        let v3_1162 = v3_1080 * v3_s4;
-        let v3_1163 = v3_1133 * v3_c4;
-        let v3_1164 = pi[4] * qd[1];
-        let v3_1165 = pi[2] * v3_s11 * qd[0];
-        let v3_1166 = v3_1164 + v3_1165;
-        let v3_1167 = v3_1166 * qd[1];
-        let v3_1168 = v3_1158 * v3_c11 * qd[0];
-        let v3_1169 = qdd[1] * pi[3];
-        let v3_1170 = v3_681 * pi[2];
-        let v3_1171 = v3_684 * pi[7];
-        let v3_1172 = v3_718 * pi[1];
-        let v3_1173 = -v3_1162 + v3_1163 - v3_1167 + v3_1168 + v3_1169 + v3_1170
-            + v3_1171 + v3_1172;
-        let v3_1174 = v3_s11 * v3_1173;
-        let v3_1175 = v3_901 + v3_1161 + v3_1174;
-        let v3_1176 = v3_683 * pi[6];
-        let v3_1177 = pi[3] * v3_718;
-        let v3_1178 = v3_1143 * v3_c11 * qd[0];
-        let v3_1179 = qdd[1] * pi[5];
-        let v3_1180 = v3_749 * pi[7];
-        let v3_1181 = v3_730 * pi[9];
-        let v3_1182 = v3_1094 * v3_s2;
-        let v3_1183 = v3_1061 * v3_691;
-        let v3_1184 = v3_761 * pi[11];
-        let v3_1185 = pi[13] * v3_724;
-        let v3_1186 = pi[12] * v3_821;
-        let v3_1187 = v3_688 * v3_1102;
-        let v3_1188 = v3_763 * pi[14];
-        let v3_1189 = v3_1120 * v3_c2;
-        let v3_1190 = v3_1181 + v3_1182 + v3_1183 + v3_1184 - v3_1185 - v3_1186 - v3_1187
-            + v3_1188 + v3_1189;
-        let v3_1191 = v3_681 * pi[4];
-        let v3_1192 = v3_1166 * v3_s11 * qd[0];
-        let v3_1193 = v3_1132 * v3_c4;
-        let v3_1194 = pi[7] * qd[1] * qd[1];
-        let v3_1195 = v3_966 * v3_s4;
-        let v3_1196 = qdd[1] * pi[6];
-        let v3_1197 = v3_c11 * pi[6] * qd[0];
-        let v3_1198 = v3_s11 * qd[0] * pi[7];
-        let v3_1199 = -v3_1197 + v3_1198;
-        let v3_1200 = v3_1199 * v3_s11 * qd[0];
-        let v3_1201 = v3_1193 - v3_1194 + v3_1195 + v3_1196 - v3_1200;
-        let v3_1202 = Self::fma(
+        let v3_430 = v3_429 * v3_c6;
+        let v3_431 = v3_348 * v3_s4;
+        let v3_432 = v3_401 * v3_c4;
+        let v3_433 = pi[4] * qd[1];
+        let v3_434 = pi[2] * v3_9;
+        let v3_435 = v3_433 + v3_434;
+        let v3_436 = v3_435 * qd[1];
+        let v3_437 = v3_427 * v3_13;
+        let v3_438 = qdd[1] * pi[3];
+        let v3_439 = v3_65 * pi[2];
+        let v3_440 = v3_421 * pi[7];
+        let v3_441 = v3_70 * pi[1];
+        let v3_442 = -v3_431 + v3_432 - v3_436 + v3_437 + v3_438 + v3_439 + v3_440
+            + v3_441;
+        let v3_443 = v3_s6 * v3_442;
+        let v3_444 = v3_2 + v3_430 + v3_443;
+        let v3_445 = v3_208 * pi[6];
+        let v3_446 = pi[3] * v3_70;
+        let v3_447 = v3_411 * v3_13;
+        let v3_448 = qdd[1] * pi[5];
+        let v3_449 = v3_213 * pi[7];
+        let v3_450 = v3_84 * pi[9];
+        let v3_451 = v3_362 * v3_s38;
+        let v3_452 = v3_187 * v3_16;
+        let v3_453 = v3_195 * pi[11];
+        let v3_454 = pi[13] * v3_31;
+        let v3_455 = Self::fma(0.0203, v3_249, Self::fma((-0.15005), v3_247, v3_245));
+        let v3_456 = pi[12] * v3_455;
+        let v3_457 = v3_20 * v3_370;
+        let v3_458 = v3_215 * pi[14];
+        let v3_459 = v3_388 * v3_c38;
+        let v3_460 = v3_450 + v3_451 + v3_452 + v3_453 - v3_454 - v3_456 - v3_457
+            + v3_458 + v3_459;
+        let v3_461 = v3_65 * pi[4];
+        let v3_462 = v3_435 * v3_9;
+        let v3_463 = v3_400 * v3_c4;
+        let v3_464 = pi[7] * qd[1] * qd[1];
+        let v3_465 = v3_172 * v3_s4;
+        let v3_466 = qdd[1] * pi[6];
+        let v3_467 = pi[6] * v3_13;
+        let v3_468 = pi[7] * v3_9;
+        let v3_469 = -v3_467 + v3_468;
+        let v3_470 = v3_469 * v3_9;
+        let v3_471 = v3_463 - v3_464 + v3_465 + v3_466 - v3_470;
+        let v3_472 = Self::fma(
             0.4318,
-            v3_1201,
+            v3_471,
             Self::fma(
                 0.0203,
-                v3_1132,
-                v3_1176 + v3_1177 - v3_1178 + v3_1179 - v3_1180 - v3_1190 + v3_1191
-                    + v3_1192,
+                v3_400,
+                v3_445 + v3_446 - v3_447 + v3_448 - v3_449 - v3_460 + v3_461 + v3_462,
             ),
         );
-        let v3_1203 = Self::fma(0.0203, v3_1132, -v3_1190);
-        let v3_1204 = v3_969 - v3_977 - v3_979 + v3_1030 + v3_1048 + v3_1063 + v3_1072
-            + v3_1074 - v3_1078;
-        let v3_1205 = -(v3_1113);
-        let v3_1206 = v3_1031 + v3_1032 - v3_1033 - v3_1035 + v3_1039 + v3_1040
-            + v3_1041;
+        let v3_473 = Self::fma(0.0203, v3_400, -v3_460);
+        let v3_474 = v3_347;
+        let v3_475 = -(v3_381);
+        let v3_476 = v3_329;
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v3_1175, v3_1202, v3_1203, v3_1204, v3_1205, v3_1206])
+        >>::from([v3_444, v3_472, v3_473, v3_474, v3_475, v3_476])
     }
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Iyy1R, Ixx2R, Ixy2, Ixz2R, Iyz2, Izz2R, mx2R, my2, Ixx3R, Ixy3R, Ixz3, Iyz3, mx3R, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, Izz6, mx6, my6).
     ///
-    /// Operations: 670 multiplications, 505 additions, 5 trigonometric calls.
+    /// Operations: 610 multiplications, 399 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1491,1167 +1445,1131 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v4_s0, v4_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v4_s2, v4_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v4_s4, v4_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v4_s11, v4_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v4_s23, v4_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v4_679 = v4_s11 * qd[0] * qd[1];
-        let v4_680 = v4_c11 * qdd[0];
-        let v4_681 = -v4_679 + v4_680;
-        let v4_682 = v4_c11 * v4_s11 * qd[0] * qd[0];
-        let v4_683 = Self::fma(0.4318, v4_682, Self::fma(9.81, v4_c11, 0.4318 * qdd[1]));
-        let v4_684 = Self::fma(0.4318, v4_679, (-0.4318) * v4_681);
-        let v4_685 = qd[2] + qd[1];
-        let v4_686 = v4_c11 * v4_s4 * qd[0];
-        let v4_687 = v4_s11 * qd[0] * v4_c4;
-        let v4_688 = v4_686 + v4_687;
-        let v4_689 = v4_s11 * v4_s4 * qd[0];
-        let v4_690 = v4_c11 * qd[0] * v4_c4;
-        let v4_691 = -v4_689 + v4_690;
-        let v4_694 = qd[3] - v4_689 + v4_690;
-        let v4_695 = v4_s0 * v4_694;
-        let v4_696 = v4_688 * v4_c2;
-        let v4_697 = v4_685 * v4_s2;
-        let v4_698 = v4_696 - v4_697;
-        let v4_699 = v4_c0 * v4_698;
-        let v4_700 = v4_695 + v4_699;
-        let v4_701 = v4_700 * v4_s23;
-        let v4_702 = v4_685 * v4_c2;
-        let v4_703 = v4_688 * v4_s2;
-        let v4_704 = -v4_702 - v4_703;
-        let v4_705 = -v4_704 + qd[4];
-        let v4_706 = v4_c23 * v4_705;
-        let v4_707 = -v4_701 - v4_706;
-        let v4_708 = v4_c0 * v4_694;
-        let v4_709 = v4_698 * v4_s0;
-        let v4_710 = qd[5] + v4_708 - v4_709;
-        let v4_711 = v4_707 * v4_710;
-        let v4_712 = v4_708 - v4_709;
-        let v4_713 = v4_712 * qd[4];
-        let v4_714 = v4_688 * qd[2];
-        let v4_715 = v4_681 * v4_c4;
-        let v4_716 = v4_c11 * qd[0] * qd[1];
-        let v4_717 = qdd[0] * v4_s11;
-        let v4_718 = v4_716 + v4_717;
-        let v4_719 = v4_718 * v4_s4;
-        let v4_721 = -v4_714 + v4_715 - v4_719 + qdd[3];
-        let v4_722 = v4_s0 * v4_721;
-        let v4_724 = qdd[1] + qdd[2];
-        let v4_725 = v4_724 * v4_s2;
-        let v4_726 = v4_704 * qd[3];
-        let v4_727 = v4_718 * v4_c4;
-        let v4_728 = v4_681 * v4_s4;
-        let v4_729 = qd[2] * v4_691;
-        let v4_730 = v4_727 + v4_728 + v4_729;
-        let v4_731 = v4_730 * v4_c2;
-        let v4_732 = -v4_725 + v4_726 + v4_731;
-        let v4_733 = v4_c0 * v4_732;
-        let v4_734 = v4_713 + v4_722 + v4_733;
-        let v4_735 = v4_c23 * v4_734;
-        let v4_736 = qd[5] * v4_707;
-        let v4_737 = v4_730 * v4_s2;
-        let v4_738 = v4_724 * v4_c2;
-        let v4_739 = qd[3] * v4_698;
-        let v4_740 = -v4_737 - v4_738 - v4_739;
-        let v4_742 = -v4_740 + qdd[4];
-        let v4_743 = v4_742 * v4_s23;
-        let v4_744 = v4_735 + v4_736 - v4_743;
-        let v4_745 = v4_698 * v4_698;
-        let v4_746 = v4_683 * v4_c4;
-        let v4_747 = v4_c11 * v4_c11 * qd[0] * qd[0];
-        let v4_748 = qd[1] * qd[1];
-        let v4_749 = Self::fma(
-            9.81,
-            v4_s11,
-            Self::fma((-0.4318), v4_748, (-0.4318) * v4_747),
+        let (v4_s2, v4_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v4_5 = v4_c2 * qd[0];
+        let v4_6 = qd[1] * v4_5;
+        let v4_7 = v4_6;
+        let v4_9 = qdd[0] * v4_s2;
+        let v4_10 = v4_7 + v4_9;
+        let v4_11 = v4_10 * v4_s2;
+        let v4_12 = v4_s2 * v4_6;
+        let v4_13 = v4_11 + v4_12;
+        let v4_14 = v4_s2 * qd[0];
+        let v4_15 = qd[1] * v4_14;
+        let v4_16 = v4_c2 * qdd[0];
+        let v4_17 = Self::fma((-2.0), v4_15, v4_16);
+        let v4_18 = v4_17 * v4_s2;
+        let v4_19 = Self::fma(2.0, v4_7, v4_9);
+        let v4_20 = v4_c2 * v4_19;
+        let v4_21 = v4_18 + v4_20;
+        let v4_23 = v4_c2 * qd[0] * qd[0];
+        let v4_24 = v4_s2 * v4_23;
+        let v4_25 = v4_24;
+        let v4_26 = qdd[1] + v4_25;
+        let v4_27 = v4_26;
+        let v4_28 = v4_27 * v4_s2;
+        let v4_29 = v4_s2 * v4_s2 * qd[0] * qd[0];
+        let v4_30 = qd[1] * qd[1];
+        let v4_31 = -v4_29 + v4_30;
+        let v4_32 = v4_31 * v4_c2;
+        let v4_33 = v4_28 + v4_32;
+        let v4_34 = qdd[1] - v4_25;
+        let v4_35 = v4_34 * v4_c2;
+        let v4_36 = v4_c2 * v4_c2 * qd[0] * qd[0];
+        let v4_37 = v4_36 - v4_30;
+        let v4_38 = v4_37 * v4_s2;
+        let v4_39 = v4_35 + v4_38;
+        let v4_41 = Self::fma(2.0, v4_15, -v4_16);
+        let v4_42 = -v4_15 + v4_16;
+        let v4_43 = v4_15 - v4_42;
+        let v4_44 = Self::fma((-0.4318), v4_43, (-0.4318) * v4_41);
+        let v4_45 = v4_c2 * v4_44;
+        let v4_46 = 0.4318 * v4_43;
+        let v4_47 = v4_46 * v4_s2;
+        let v4_48 = Self::fma((-0.4318), v4_20, v4_47);
+        let (v4_s49, v4_c49) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let v4_52 = qd[2] + qd[1];
+        let v4_54 = v4_s49 * v4_5;
+        let v4_55 = v4_c49 * v4_14;
+        let v4_56 = v4_54 + v4_55;
+        let v4_57 = v4_56;
+        let v4_58 = v4_52 * v4_57;
+        let v4_59 = v4_c49 * v4_58;
+        let v4_60 = v4_10 * v4_c49;
+        let v4_61 = v4_42 * v4_s49;
+        let v4_62 = v4_s49 * v4_14;
+        let v4_63 = v4_c49 * v4_5;
+        let v4_64 = v4_62 - v4_63;
+        let v4_65 = -v4_64;
+        let v4_66 = qd[2] * v4_65;
+        let v4_67 = v4_61 + v4_66;
+        let v4_68 = v4_60 + v4_67;
+        let v4_69 = v4_68;
+        let v4_70 = v4_69 * v4_s49;
+        let v4_71 = v4_59 + v4_70;
+        let v4_72 = v4_c2 * v4_71;
+        let v4_73 = v4_69 * v4_c49;
+        let v4_74 = v4_s49 * v4_58;
+        let v4_75 = v4_73 - v4_74;
+        let v4_76 = v4_s2 * v4_75;
+        let v4_77 = v4_72 + v4_76;
+        let v4_79 = qdd[1] + qdd[2];
+        let v4_80 = v4_79;
+        let v4_81 = v4_57 * v4_65;
+        let v4_82 = v4_81;
+        let v4_83 = v4_80 + v4_82;
+        let v4_84 = -v4_83;
+        let v4_85 = v4_84 * v4_c49;
+        let v4_86 = v4_52 * v4_52;
+        let v4_87 = v4_57 * v4_57;
+        let v4_88 = -v4_86 + v4_87;
+        let v4_89 = v4_88 * v4_s49;
+        let v4_90 = v4_85 - v4_89;
+        let v4_91 = v4_90 * v4_s2;
+        let v4_92 = v4_84 * v4_s49;
+        let v4_93 = v4_88 * v4_c49;
+        let v4_94 = v4_92 + v4_93;
+        let v4_95 = v4_94 * v4_c2;
+        let v4_96 = v4_91 + v4_95;
+        let v4_97 = v4_52 * v4_65;
+        let v4_98 = v4_97;
+        let v4_99 = v4_98 + v4_68;
+        let v4_100 = v4_99;
+        let v4_101 = v4_100 * v4_c49;
+        let v4_102 = v4_58;
+        let v4_103 = v4_57 * qd[2];
+        let v4_104 = v4_42 * v4_c49;
+        let v4_105 = v4_10 * v4_s49;
+        let v4_106 = v4_104 - v4_105;
+        let v4_107 = v4_103 - v4_106;
+        let v4_108 = -v4_102 - v4_107;
+        let v4_109 = v4_108 * v4_s49;
+        let v4_110 = v4_101 + v4_109;
+        let v4_111 = v4_110 * v4_c2;
+        let v4_112 = v4_108 * v4_c49;
+        let v4_113 = v4_100 * v4_s49;
+        let v4_114 = v4_112 - v4_113;
+        let v4_115 = v4_s2 * v4_114;
+        let v4_116 = v4_111 + v4_115;
+        let v4_117 = -v4_80 + v4_82;
+        let v4_118 = v4_117 * v4_s49;
+        let v4_119 = v4_65 * v4_65;
+        let v4_120 = -v4_119 + v4_86;
+        let v4_121 = v4_120 * v4_c49;
+        let v4_122 = -v4_118 + v4_121;
+        let v4_123 = v4_s2 * v4_122;
+        let v4_124 = v4_120 * v4_s49;
+        let v4_125 = v4_117 * v4_c49;
+        let v4_126 = v4_124 + v4_125;
+        let v4_127 = v4_126 * v4_c2;
+        let v4_128 = v4_123 + v4_127;
+        let v4_129 = v4_82 + v4_79;
+        let v4_130 = v4_s49 * v4_129;
+        let v4_131 = -v4_119 - v4_86;
+        let v4_132 = -v4_107;
+        let v4_133 = Self::fma((-0.15005), v4_57, 0.0203 * v4_52);
+        let v4_134 = v4_57 * v4_133;
+        let v4_135 = Self::fma(
+            0.4318,
+            v4_43,
+            Self::fma((-0.0203), v4_132, Self::fma((-0.15005), v4_119, v4_134)),
         );
-        let v4_750 = v4_749 * v4_s4;
-        let v4_751 = v4_685 * v4_691;
-        let v4_752 = v4_704 * v4_704;
-        let v4_753 = v4_688 * v4_691;
-        let v4_754 = Self::fma(
-            0.0203,
-            v4_753,
+        let v4_136 = Self::fma(0.15005, v4_131, Self::fma(0.0203, v4_108, -v4_135));
+        let v4_137 = v4_136 * v4_c49;
+        let v4_138 = Self::fma((-0.15005), v4_130, Self::fma(0.4318, v4_108, v4_137));
+        let v4_139 = v4_138 * v4_c2;
+        let v4_140 = v4_129 * v4_c49;
+        let v4_141 = v4_136 * v4_s49;
+        let v4_142 = Self::fma((-0.15005), v4_140, -v4_141);
+        let v4_143 = v4_142 * v4_s2;
+        let v4_144 = v4_139 + v4_143;
+        let v4_145 = v4_c49 * v4_97;
+        let v4_146 = v4_74 + v4_145;
+        let v4_147 = v4_146 * v4_s2;
+        let v4_148 = v4_s49 * v4_97;
+        let v4_149 = -v4_59 + v4_148;
+        let v4_150 = v4_c2 * v4_149;
+        let v4_151 = v4_147 + v4_150;
+        let v4_152 = -v4_99;
+        let v4_153 = -v4_56;
+        let v4_154 = v4_153 * v4_65;
+        let v4_155 = -v4_154 - v4_80;
+        let v4_156 = Self::fma(0.0203, v4_152, 0.15005 * v4_155);
+        let v4_157 = v4_c49 * v4_156;
+        let v4_158 = v4_57 * v4_153;
+        let v4_159 = -v4_86 + v4_158;
+        let v4_160 = Self::fma(
+            0.4318,
+            v4_43,
             Self::fma(
                 (-0.15005),
-                v4_730,
-                Self::fma(
-                    (-0.4318),
-                    v4_752,
-                    Self::fma(
-                        0.15005,
-                        v4_751,
-                        Self::fma(
-                            0.0203,
-                            v4_724,
-                            Self::fma((-0.4318), v4_745, v4_746 - v4_750),
-                        ),
-                    ),
-                ),
+                v4_159,
+                Self::fma((-0.0203), v4_132, Self::fma((-0.15005), v4_119, v4_134)),
             ),
         );
-        let v4_755 = v4_s0 * v4_754;
-        let v4_756 = v4_698 * v4_694;
-        let v4_757 = v4_683 * v4_s4;
-        let v4_758 = v4_691 * v4_691;
-        let v4_759 = Self::fma((-0.15005), v4_688, 0.0203 * v4_685);
-        let v4_760 = v4_685 * v4_759;
-        let v4_761 = -v4_714 + v4_715 - v4_719;
-        let v4_762 = v4_749 * v4_c4;
-        let v4_763 = Self::fma(
+        let v4_161 = v4_160 * v4_s49;
+        let v4_162 = Self::fma(0.4318, v4_152, v4_157 + v4_161);
+        let v4_163 = v4_c2 * v4_162;
+        let v4_164 = v4_160 * v4_c49;
+        let v4_165 = v4_s49 * v4_156;
+        let v4_166 = v4_164 - v4_165;
+        let v4_167 = v4_166 * v4_s2;
+        let v4_168 = v4_163 + v4_167;
+        let (v4_s169, v4_c169) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v4_171 = v4_80 * v4_s169;
+        let v4_173 = v4_52 * v4_c169;
+        let v4_174 = v4_57 * v4_s169;
+        let v4_175 = -v4_173 - v4_174;
+        let v4_177 = v4_175 * qd[3];
+        let v4_178 = v4_69 * v4_c169;
+        let v4_179 = v4_177 + v4_178;
+        let v4_180 = v4_171 - v4_179;
+        let v4_181 = -v4_180;
+        let v4_182 = v4_181 * v4_c169;
+        let v4_183 = qd[3] - v4_64;
+        let v4_184 = v4_183;
+        let v4_185 = v4_57 * v4_c169;
+        let v4_186 = v4_52 * v4_s169;
+        let v4_187 = v4_185 - v4_186;
+        let v4_188 = v4_187;
+        let v4_189 = v4_184 * v4_188;
+        let v4_190 = v4_s169 * v4_189;
+        let v4_191 = v4_182 - v4_190;
+        let v4_192 = v4_191 * v4_s49;
+        let v4_193 = v4_188 * v4_175;
+        let v4_194 = v4_c49 * v4_193;
+        let v4_195 = v4_192 - v4_194;
+        let v4_196 = v4_c2 * v4_195;
+        let v4_197 = v4_191 * v4_c49;
+        let v4_198 = v4_s49 * v4_193;
+        let v4_199 = v4_197 + v4_198;
+        let v4_200 = v4_199 * v4_s2;
+        let v4_201 = v4_196 + v4_200;
+        let v4_202 = v4_184 * v4_175;
+        let v4_203 = v4_202;
+        let v4_204 = -v4_203 - v4_180;
+        let v4_205 = v4_204 * v4_s49;
+        let v4_206 = v4_188 * v4_188;
+        let v4_207 = v4_184 * v4_184;
+        let v4_208 = v4_206 - v4_207;
+        let v4_209 = v4_208 * v4_s169;
+        let v4_210 = v4_193;
+        let v4_212 = qdd[3] - v4_107;
+        let v4_213 = v4_210 + v4_212;
+        let v4_214 = v4_213;
+        let v4_215 = v4_214 * v4_c169;
+        let v4_216 = v4_209 + v4_215;
+        let v4_217 = v4_216 * v4_c49;
+        let v4_218 = -v4_205 + v4_217;
+        let v4_219 = v4_218 * v4_s2;
+        let v4_220 = v4_204 * v4_c49;
+        let v4_221 = v4_216 * v4_s49;
+        let v4_222 = v4_220 + v4_221;
+        let v4_223 = v4_c2 * v4_222;
+        let v4_224 = v4_219 + v4_223;
+        let v4_225 = v4_203 - v4_180;
+        let v4_226 = v4_225;
+        let v4_227 = v4_226 * v4_s169;
+        let v4_228 = v4_189;
+        let v4_229 = v4_69 * v4_s169;
+        let v4_230 = v4_80 * v4_c169;
+        let v4_231 = qd[3] * v4_188;
+        let v4_232 = -v4_229 - v4_230 - v4_231;
+        let v4_233 = v4_228 - v4_232;
+        let v4_234 = v4_233 * v4_c169;
+        let v4_235 = v4_227 + v4_234;
+        let v4_236 = v4_235 * v4_s49;
+        let v4_237 = v4_175 * v4_175;
+        let v4_238 = -v4_206 + v4_237;
+        let v4_239 = v4_238 * v4_c49;
+        let v4_240 = v4_236 + v4_239;
+        let v4_241 = v4_240 * v4_c2;
+        let v4_242 = v4_238 * v4_s49;
+        let v4_243 = v4_235 * v4_c49;
+        let v4_244 = -v4_242 + v4_243;
+        let v4_245 = v4_s2 * v4_244;
+        let v4_246 = v4_241 + v4_245;
+        let v4_247 = -v4_210 + v4_212;
+        let v4_248 = v4_247 * v4_s169;
+        let v4_249 = v4_207 - v4_237;
+        let v4_250 = v4_c169 * v4_249;
+        let v4_251 = v4_248 + v4_250;
+        let v4_252 = v4_251 * v4_s49;
+        let v4_253 = v4_232 + v4_228;
+        let v4_254 = -v4_253;
+        let v4_255 = v4_c49 * v4_254;
+        let v4_256 = v4_252 + v4_255;
+        let v4_257 = v4_256 * v4_c2;
+        let v4_258 = v4_s49 * v4_254;
+        let v4_259 = v4_251 * v4_c49;
+        let v4_260 = -v4_258 + v4_259;
+        let v4_261 = v4_260 * v4_s2;
+        let v4_262 = v4_257 + v4_261;
+        let v4_263 = -v4_183;
+        let v4_264 = v4_263 * v4_184;
+        let v4_265 = v4_264 - v4_237;
+        let v4_266 = v4_265 * v4_c169;
+        let v4_267 = -v4_213;
+        let v4_268 = v4_267 * v4_s169;
+        let v4_269 = v4_266 + v4_268;
+        let v4_270 = v4_267 * v4_c169;
+        let v4_271 = v4_265 * v4_s169;
+        let v4_272 = -v4_270 + v4_271;
+        let v4_273 = Self::fma(0.4318, v4_26, 9.81 * v4_c2);
+        let v4_274 = v4_273 * v4_s49;
+        let v4_275 = v4_52 * v4_133;
+        let v4_276 = v4_36 + v4_30;
+        let v4_277 = Self::fma((-0.4318), v4_276, 9.81 * v4_s2);
+        let v4_278 = v4_277 * v4_c49;
+        let v4_279 = Self::fma(
             0.15005,
-            v4_761,
-            Self::fma((-0.0203), v4_758, v4_757 - v4_760 + v4_762),
+            v4_132,
+            Self::fma((-0.0203), v4_119, v4_274 - v4_275 + v4_278),
         );
-        let v4_764 = v4_763 * v4_c2;
-        let v4_765 = v4_688 * v4_759;
-        let v4_766 = Self::fma(
-            (-0.0203),
-            v4_761,
-            Self::fma(
-                0.4318,
-                v4_679,
-                Self::fma((-0.15005), v4_758, Self::fma((-0.4318), v4_681, v4_765)),
-            ),
-        );
-        let v4_767 = v4_766 * v4_s2;
-        let v4_768 = Self::fma(
-            0.4318,
-            v4_740,
-            Self::fma(0.4318, v4_756, v4_764 - v4_767),
-        );
-        let v4_769 = v4_768 * v4_c0;
-        let v4_770 = v4_755 + v4_769;
-        let v4_771 = v4_770 * v4_s23;
-        let v4_772 = v4_763 * v4_s2;
-        let v4_773 = v4_c2 * v4_766;
-        let v4_774 = v4_704 * v4_694;
-        let v4_775 = Self::fma(
-            0.4318,
-            v4_774,
-            Self::fma((-0.4318), v4_732, -v4_772 - v4_773),
-        );
-        let v4_776 = v4_c23 * v4_775;
-        let v4_777 = -v4_771 + v4_776;
-        let v4_780 = v4_c23 * v4_700;
-        let v4_781 = v4_705 * v4_s23;
-        let v4_782 = v4_780 - v4_781;
-        let v4_783 = qd[5] * v4_782;
-        let v4_784 = v4_c23 * v4_742;
-        let v4_785 = v4_734 * v4_s23;
-        let v4_787 = v4_775 * v4_s23;
-        let v4_788 = v4_c23 * v4_770;
-        let v4_790 = v4_710 * v4_782;
-        let v4_799 = v4_712 * v4_705;
-        let v4_802 = v4_700 * qd[4];
-        let v4_803 = v4_c0 * v4_721;
-        let v4_804 = v4_732 * v4_s0;
-        let v4_807 = qdd[5] - v4_802 + v4_803 - v4_804;
-        let v4_808 = v4_705 * v4_700;
-        let v4_822 = v4_707 * v4_707;
-        let v4_823 = v4_768 * v4_s0;
-        let v4_824 = v4_c0 * v4_754;
-        let v4_825 = -v4_823 + v4_824;
-        let v4_826 = v4_782 * v4_782;
-        let v4_1207 = v4_718 * v4_s11;
-        let v4_1208 = v4_c11 * v4_s11 * qd[0] * qd[1];
-        let v4_1209 = v4_1207 + v4_1208;
-        let v4_1210 = Self::fma((-2.0), v4_679, v4_680);
-        let v4_1211 = v4_1210 * v4_s11;
-        let v4_1212 = Self::fma(2.0, v4_716, v4_717);
-        let v4_1213 = v4_c11 * v4_1212;
-        let v4_1214 = v4_1211 + v4_1213;
-        let v4_1215 = qdd[1] + v4_682;
-        let v4_1216 = v4_1215 * v4_s11;
-        let v4_1217 = v4_s11 * v4_s11 * qd[0] * qd[0];
-        let v4_1218 = -v4_1217 + v4_748;
-        let v4_1219 = v4_1218 * v4_c11;
-        let v4_1220 = v4_1216 + v4_1219;
-        let v4_1221 = qdd[1] - v4_682;
-        let v4_1222 = v4_1221 * v4_c11;
-        let v4_1223 = v4_747 - v4_748;
-        let v4_1224 = v4_1223 * v4_s11;
-        let v4_1225 = v4_1222 + v4_1224;
-        let v4_1226 = Self::fma(2.0, v4_679, -v4_680);
-        let v4_1227 = Self::fma(
+        let v4_280 = v4_279 * v4_s169;
+        let v4_281 = v4_c169 * v4_135;
+        let v4_282 = v4_280 + v4_281;
+        let v4_283 = v4_181 - v4_203;
+        let v4_284 = Self::fma(
             (-0.4318),
-            v4_1226,
-            Self::fma((-0.4318), v4_679, 0.4318 * v4_681),
+            v4_283,
+            Self::fma(0.0203, v4_272, Self::fma(0.15005, v4_269, -v4_282)),
         );
-        let v4_1228 = v4_c11 * v4_1227;
-        let v4_1229 = v4_684 * v4_s11;
-        let v4_1230 = Self::fma((-0.4318), v4_1213, v4_1229);
-        let v4_1231 = v4_685 * v4_688 * v4_c4;
-        let v4_1232 = v4_730 * v4_s4;
-        let v4_1233 = v4_1231 + v4_1232;
-        let v4_1234 = v4_c11 * v4_1233;
-        let v4_1235 = v4_730 * v4_c4;
-        let v4_1236 = v4_685 * v4_688 * v4_s4;
-        let v4_1237 = v4_1235 - v4_1236;
-        let v4_1238 = v4_s11 * v4_1237;
-        let v4_1239 = v4_1234 + v4_1238;
-        let v4_1240 = -v4_724 - v4_753;
-        let v4_1241 = v4_1240 * v4_c4;
-        let v4_1242 = v4_685 * v4_685;
-        let v4_1243 = v4_688 * v4_688;
-        let v4_1244 = -v4_1242 + v4_1243;
-        let v4_1245 = v4_1244 * v4_s4;
-        let v4_1246 = v4_1241 - v4_1245;
-        let v4_1247 = v4_1246 * v4_s11;
-        let v4_1248 = v4_1240 * v4_s4;
-        let v4_1249 = v4_1244 * v4_c4;
-        let v4_1250 = v4_1248 + v4_1249;
-        let v4_1251 = v4_1250 * v4_c11;
-        let v4_1252 = v4_1247 + v4_1251;
-        let v4_1253 = v4_727 + v4_728 + v4_729 + v4_751;
-        let v4_1254 = v4_1253 * v4_c4;
-        let v4_1255 = v4_685 * v4_688;
-        let v4_1256 = -v4_714 + v4_715 - v4_1255 - v4_719;
-        let v4_1257 = v4_1256 * v4_s4;
-        let v4_1258 = v4_1254 + v4_1257;
-        let v4_1259 = v4_1258 * v4_c11;
-        let v4_1260 = v4_1256 * v4_c4;
-        let v4_1261 = v4_1253 * v4_s4;
-        let v4_1262 = v4_1260 - v4_1261;
-        let v4_1263 = v4_s11 * v4_1262;
-        let v4_1264 = v4_1259 + v4_1263;
-        let v4_1265 = -v4_724 + v4_753;
-        let v4_1266 = v4_1265 * v4_s4;
-        let v4_1267 = -v4_758 + v4_1242;
-        let v4_1268 = v4_1267 * v4_c4;
-        let v4_1269 = -v4_1266 + v4_1268;
-        let v4_1270 = v4_s11 * v4_1269;
-        let v4_1271 = v4_1267 * v4_s4;
-        let v4_1272 = v4_1265 * v4_c4;
-        let v4_1273 = v4_1271 + v4_1272;
-        let v4_1274 = v4_1273 * v4_c11;
-        let v4_1275 = v4_1270 + v4_1274;
-        let v4_1276 = qdd[1] + qdd[2] + v4_753;
-        let v4_1277 = v4_s4 * v4_1276;
-        let v4_1278 = -v4_758 - v4_1242;
-        let v4_1279 = Self::fma(0.15005, v4_1278, Self::fma(0.0203, v4_1256, -v4_766));
-        let v4_1280 = v4_1279 * v4_c4;
-        let v4_1281 = Self::fma(
-            (-0.15005),
-            v4_1277,
-            Self::fma(0.4318, v4_1256, v4_1280),
-        );
-        let v4_1282 = v4_1281 * v4_c11;
-        let v4_1283 = v4_1276 * v4_c4;
-        let v4_1284 = v4_1279 * v4_s4;
-        let v4_1285 = Self::fma((-0.15005), v4_1283, -v4_1284);
-        let v4_1286 = v4_1285 * v4_s11;
-        let v4_1287 = v4_1282 + v4_1286;
-        let v4_1288 = v4_685 * v4_691 * v4_c4;
-        let v4_1289 = v4_1236 + v4_1288;
-        let v4_1290 = v4_1289 * v4_s11;
-        let v4_1291 = v4_685 * v4_691 * v4_s4;
-        let v4_1292 = -v4_1231 + v4_1291;
-        let v4_1293 = v4_c11 * v4_1292;
-        let v4_1294 = v4_1290 + v4_1293;
-        let v4_1295 = -v4_727 - v4_728 - v4_729 - v4_751;
-        let v4_1296 = -v4_686 - v4_687;
-        let v4_1297 = v4_1296 * v4_691;
-        let v4_1298 = -v4_1297 - v4_724;
-        let v4_1299 = Self::fma(0.0203, v4_1295, 0.15005 * v4_1298);
-        let v4_1300 = v4_c4 * v4_1299;
-        let v4_1301 = v4_688 * v4_1296;
-        let v4_1302 = -v4_1242 + v4_1301;
-        let v4_1303 = Self::fma(
-            (-0.15005),
-            v4_1302,
-            Self::fma(
-                (-0.0203),
-                v4_761,
-                Self::fma(
-                    0.4318,
-                    v4_679,
-                    Self::fma((-0.15005), v4_758, Self::fma((-0.4318), v4_681, v4_765)),
-                ),
-            ),
-        );
-        let v4_1304 = v4_1303 * v4_s4;
-        let v4_1305 = Self::fma(0.4318, v4_1295, v4_1300 + v4_1304);
-        let v4_1306 = v4_c11 * v4_1305;
-        let v4_1307 = v4_1303 * v4_c4;
-        let v4_1308 = v4_s4 * v4_1299;
-        let v4_1309 = v4_1307 - v4_1308;
-        let v4_1310 = v4_1309 * v4_s11;
-        let v4_1311 = v4_1306 + v4_1310;
-        let v4_1312 = v4_732 * v4_c2;
-        let v4_1313 = v4_698 * v4_694 * v4_s2;
-        let v4_1314 = v4_1312 - v4_1313;
-        let v4_1315 = v4_1314 * v4_s4;
-        let v4_1316 = v4_704 * v4_698 * v4_c4;
-        let v4_1317 = v4_1315 - v4_1316;
-        let v4_1318 = v4_c11 * v4_1317;
-        let v4_1319 = v4_1314 * v4_c4;
-        let v4_1320 = v4_704 * v4_698 * v4_s4;
-        let v4_1321 = v4_1319 + v4_1320;
-        let v4_1322 = v4_1321 * v4_s11;
-        let v4_1323 = v4_1318 + v4_1322;
-        let v4_1324 = -v4_725 + v4_726 + v4_731 - v4_774;
-        let v4_1325 = v4_1324 * v4_s4;
-        let v4_1326 = v4_694 * v4_694;
-        let v4_1327 = v4_745 - v4_1326;
-        let v4_1328 = v4_1327 * v4_s2;
-        let v4_1329 = v4_704 * v4_698;
-        let v4_1330 = v4_1329 - v4_714 + v4_715 - v4_719 + qdd[3];
-        let v4_1331 = v4_1330 * v4_c2;
-        let v4_1332 = v4_1328 + v4_1331;
-        let v4_1333 = v4_1332 * v4_c4;
-        let v4_1334 = -v4_1325 + v4_1333;
-        let v4_1335 = v4_1334 * v4_s11;
-        let v4_1336 = v4_1324 * v4_c4;
-        let v4_1337 = v4_1332 * v4_s4;
-        let v4_1338 = v4_1336 + v4_1337;
-        let v4_1339 = v4_c11 * v4_1338;
-        let v4_1340 = v4_1335 + v4_1339;
-        let v4_1341 = -v4_725 + v4_726 + v4_731 + v4_774;
-        let v4_1342 = v4_1341 * v4_s2;
-        let v4_1343 = v4_756 - v4_740;
-        let v4_1344 = v4_1343 * v4_c2;
-        let v4_1345 = v4_1342 + v4_1344;
-        let v4_1346 = v4_1345 * v4_s4;
-        let v4_1347 = -v4_745 + v4_752;
-        let v4_1348 = v4_1347 * v4_c4;
-        let v4_1349 = v4_1346 + v4_1348;
-        let v4_1350 = v4_1349 * v4_c11;
-        let v4_1351 = v4_1347 * v4_s4;
-        let v4_1352 = v4_1345 * v4_c4;
-        let v4_1353 = -v4_1351 + v4_1352;
-        let v4_1354 = v4_s11 * v4_1353;
-        let v4_1355 = v4_1350 + v4_1354;
-        let v4_1356 = -v4_1329 - v4_714 + v4_715 - v4_719 + qdd[3];
-        let v4_1357 = v4_1356 * v4_s2;
-        let v4_1358 = v4_1326 - v4_752;
-        let v4_1359 = v4_c2 * v4_1358;
-        let v4_1360 = v4_1357 + v4_1359;
-        let v4_1361 = v4_1360 * v4_s4;
-        let v4_1362 = -v4_756 - v4_740;
-        let v4_1363 = v4_c4 * v4_1362;
-        let v4_1364 = v4_1361 + v4_1363;
-        let v4_1365 = v4_1364 * v4_c11;
-        let v4_1366 = v4_s4 * v4_1362;
-        let v4_1367 = v4_1360 * v4_c4;
-        let v4_1368 = -v4_1366 + v4_1367;
-        let v4_1369 = v4_1368 * v4_s11;
-        let v4_1370 = v4_1365 + v4_1369;
-        let v4_1371 = -qd[3] + v4_689 - v4_690;
-        let v4_1372 = v4_1371 * v4_694;
-        let v4_1373 = v4_1372 - v4_752;
-        let v4_1374 = v4_1373 * v4_c2;
-        let v4_1375 = -v4_1329 + v4_714 - v4_715 + v4_719 - qdd[3];
-        let v4_1376 = v4_1375 * v4_s2;
-        let v4_1377 = v4_1374 + v4_1376;
-        let v4_1378 = v4_1375 * v4_c2;
-        let v4_1379 = v4_1373 * v4_s2;
-        let v4_1380 = -v4_1378 + v4_1379;
-        let v4_1381 = Self::fma(
-            0.4318,
-            v4_774,
-            Self::fma(
-                (-0.4318),
-                v4_732,
-                Self::fma(0.0203, v4_1380, Self::fma(0.15005, v4_1377, -v4_772 - v4_773)),
-            ),
-        );
-        let v4_1382 = v4_1381 * v4_s4;
-        let v4_1383 = Self::fma(0.4318, v4_1373, -v4_754);
-        let v4_1384 = v4_1383 * v4_s2;
-        let v4_1385 = v4_698 * v4_1371;
-        let v4_1386 = -v4_740 - v4_1385;
-        let v4_1387 = Self::fma(
-            0.4318,
-            v4_1378,
-            Self::fma((-0.15005), v4_1386, -v4_1384),
-        );
-        let v4_1388 = v4_1387 * v4_c4;
-        let v4_1389 = -v4_1382 + v4_1388;
-        let v4_1390 = v4_1389 * v4_s11;
-        let v4_1391 = v4_1387 * v4_s4;
-        let v4_1392 = v4_1381 * v4_c4;
-        let v4_1393 = Self::fma(0.4318, v4_1380, v4_1391 + v4_1392);
-        let v4_1394 = v4_1393 * v4_c11;
-        let v4_1395 = v4_1390 + v4_1394;
-        let v4_1396 = v4_704 * v4_c2 * v4_694;
-        let v4_1397 = v4_1396 + v4_1313;
-        let v4_1398 = v4_1397 * v4_s4;
-        let v4_1399 = v4_721 * v4_c4;
-        let v4_1400 = v4_1398 + v4_1399;
-        let v4_1401 = v4_1400 * v4_c11;
-        let v4_1402 = v4_1397 * v4_c4;
-        let v4_1403 = v4_s4 * v4_721;
-        let v4_1404 = v4_1402 - v4_1403;
-        let v4_1405 = v4_s11 * v4_1404;
-        let v4_1406 = v4_1401 + v4_1405;
-        let v4_1407 = -v4_696 + v4_697;
-        let v4_1408 = v4_704 * v4_1407;
-        let v4_1409 = -v4_714 + v4_715 + v4_1408 - v4_719 + qdd[3];
-        let v4_1410 = v4_1409 * v4_s2;
-        let v4_1411 = v4_698 * v4_1407;
-        let v4_1412 = v4_1411 - v4_1326;
-        let v4_1413 = Self::fma(
-            0.4318,
-            v4_1412,
-            Self::fma(
-                (-0.0203),
-                v4_753,
-                Self::fma(
-                    0.15005,
-                    v4_730,
-                    Self::fma(
-                        0.4318,
-                        v4_752,
-                        Self::fma(
-                            (-0.15005),
-                            v4_751,
-                            Self::fma(
-                                (-0.0203),
-                                v4_724,
-                                Self::fma(0.4318, v4_745, -v4_746 + v4_750),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v4_1414 = v4_1413 * v4_c2;
-        let v4_1415 = v4_725 - v4_726 - v4_731 - v4_774;
-        let v4_1416 = Self::fma(
-            (-0.15005),
-            v4_1415,
-            Self::fma((-0.4318), v4_1410, v4_1414),
-        );
-        let v4_1417 = v4_1416 * v4_c4;
-        let v4_1418 = v4_c2 * v4_1412;
-        let v4_1419 = v4_1410 - v4_1418;
-        let v4_1420 = v4_1409 * v4_c2;
-        let v4_1421 = v4_1412 * v4_s2;
-        let v4_1422 = v4_1420 + v4_1421;
-        let v4_1423 = Self::fma(
-            0.15005,
-            v4_1422,
-            Self::fma(
-                0.0203,
-                v4_1419,
-                Self::fma(0.4318, v4_740, Self::fma(0.4318, v4_756, v4_764 - v4_767)),
-            ),
-        );
-        let v4_1424 = v4_1423 * v4_s4;
-        let v4_1425 = v4_1417 - v4_1424;
-        let v4_1426 = v4_1425 * v4_s11;
-        let v4_1427 = v4_1416 * v4_s4;
-        let v4_1428 = v4_1423 * v4_c4;
-        let v4_1429 = Self::fma(0.4318, v4_1419, v4_1427 + v4_1428);
-        let v4_1430 = v4_c11 * v4_1429;
-        let v4_1431 = v4_1426 + v4_1430;
-        let v4_1432 = v4_c0 * v4_705 * v4_700;
-        let v4_1433 = v4_734 * v4_s0;
-        let v4_1434 = v4_1432 + v4_1433;
-        let v4_1435 = v4_1434 * v4_s4;
-        let v4_1436 = v4_712 * v4_700 * v4_s2;
-        let v4_1437 = v4_s0 * v4_705 * v4_700;
-        let v4_1438 = v4_734 * v4_c0;
-        let v4_1439 = -v4_1437 + v4_1438;
-        let v4_1440 = v4_1439 * v4_c2;
-        let v4_1441 = -v4_1436 + v4_1440;
-        let v4_1442 = v4_c4 * v4_1441;
-        let v4_1443 = -v4_1435 + v4_1442;
-        let v4_1444 = v4_1443 * v4_s11;
-        let v4_1445 = v4_1434 * v4_c4;
-        let v4_1446 = v4_s4 * v4_1441;
-        let v4_1447 = v4_1445 + v4_1446;
-        let v4_1448 = v4_c11 * v4_1447;
-        let v4_1449 = v4_1444 + v4_1448;
-        let v4_1450 = v4_713 + v4_722 + v4_733 - v4_799;
-        let v4_1451 = v4_1450 * v4_s2;
-        let v4_1452 = v4_705 * v4_705;
-        let v4_1453 = v4_700 * v4_700;
-        let v4_1454 = -v4_1452 + v4_1453;
-        let v4_1455 = v4_1454 * v4_s0;
-        let v4_1456 = v4_712 * v4_700;
-        let v4_1457 = -v4_1456 - v4_742;
-        let v4_1458 = v4_c0 * v4_1457;
-        let v4_1459 = -v4_1455 + v4_1458;
-        let v4_1460 = v4_1459 * v4_c2;
-        let v4_1461 = -v4_1451 + v4_1460;
-        let v4_1462 = v4_s4 * v4_1461;
-        let v4_1463 = v4_1454 * v4_c0;
-        let v4_1464 = v4_s0 * v4_1457;
-        let v4_1465 = v4_1463 + v4_1464;
-        let v4_1466 = v4_1465 * v4_c4;
-        let v4_1467 = v4_1462 + v4_1466;
-        let v4_1468 = v4_1467 * v4_c11;
-        let v4_1469 = v4_1465 * v4_s4;
-        let v4_1470 = v4_c4 * v4_1461;
-        let v4_1471 = -v4_1469 + v4_1470;
-        let v4_1472 = v4_1471 * v4_s11;
-        let v4_1473 = v4_1468 + v4_1472;
-        let v4_1474 = v4_713 + v4_722 + v4_733 + v4_799;
-        let v4_1475 = v4_c0 * v4_1474;
-        let v4_1476 = -v4_808 - v4_802 + v4_803 - v4_804;
-        let v4_1477 = v4_s0 * v4_1476;
-        let v4_1478 = v4_1475 + v4_1477;
-        let v4_1479 = v4_1478 * v4_c4;
-        let v4_1480 = v4_712 * v4_712;
-        let v4_1481 = -v4_1453 + v4_1480;
-        let v4_1482 = v4_1481 * v4_s2;
-        let v4_1483 = v4_1474 * v4_s0;
-        let v4_1484 = v4_c0 * v4_1476;
-        let v4_1485 = -v4_1483 + v4_1484;
-        let v4_1486 = v4_1485 * v4_c2;
-        let v4_1487 = -v4_1482 + v4_1486;
-        let v4_1488 = v4_1487 * v4_s4;
-        let v4_1489 = v4_1479 + v4_1488;
-        let v4_1490 = v4_c11 * v4_1489;
-        let v4_1491 = v4_1478 * v4_s4;
-        let v4_1492 = v4_1487 * v4_c4;
-        let v4_1493 = -v4_1491 + v4_1492;
-        let v4_1494 = v4_1493 * v4_s11;
-        let v4_1495 = v4_1490 + v4_1494;
-        let v4_1496 = v4_808 - v4_802 + v4_803 - v4_804;
-        let v4_1497 = v4_1496 * v4_s2;
-        let v4_1498 = v4_1456 - v4_742;
-        let v4_1499 = v4_1498 * v4_s0;
-        let v4_1500 = v4_1452 - v4_1480;
-        let v4_1501 = v4_c0 * v4_1500;
-        let v4_1502 = -v4_1499 + v4_1501;
-        let v4_1503 = v4_1502 * v4_c2;
-        let v4_1504 = -v4_1497 + v4_1503;
-        let v4_1505 = v4_1504 * v4_c4;
-        let v4_1506 = v4_1500 * v4_s0;
-        let v4_1507 = v4_c0 * v4_1498;
-        let v4_1508 = v4_1506 + v4_1507;
-        let v4_1509 = v4_1508 * v4_s4;
-        let v4_1510 = v4_1505 - v4_1509;
-        let v4_1511 = v4_1510 * v4_s11;
-        let v4_1512 = v4_1508 * v4_c4;
-        let v4_1513 = v4_1504 * v4_s4;
-        let v4_1514 = v4_1512 + v4_1513;
-        let v4_1515 = v4_c11 * v4_1514;
-        let v4_1516 = v4_1511 + v4_1515;
-        let v4_1517 = v4_c2 * v4_1476;
-        let v4_1518 = -v4_740 + v4_1456 + qdd[4];
-        let v4_1519 = v4_s0 * v4_1518;
-        let v4_1520 = -v4_1452 - v4_1480;
-        let v4_1521 = v4_c0 * v4_1520;
-        let v4_1522 = -v4_1519 + v4_1521;
-        let v4_1523 = v4_1522 * v4_s2;
-        let v4_1524 = v4_1517 + v4_1523;
-        let v4_1525 = v4_c0 * v4_775;
-        let v4_1526 = v4_s2 * v4_1476;
-        let v4_1527 = v4_1522 * v4_c2;
-        let v4_1528 = -v4_1526 + v4_1527;
-        let v4_1529 = Self::fma(0.15005, v4_1528, Self::fma(0.0203, v4_1524, v4_1525));
-        let v4_1530 = v4_1529 * v4_s4;
-        let v4_1531 = v4_s0 * v4_775;
-        let v4_1532 = Self::fma((-0.4318), v4_1476, -v4_1531);
-        let v4_1533 = v4_1532 * v4_c2;
-        let v4_1534 = v4_c0 * v4_1518;
-        let v4_1535 = v4_1520 * v4_s0;
-        let v4_1536 = v4_1534 + v4_1535;
-        let v4_1537 = Self::fma(0.4318, v4_1522, v4_823 - v4_824);
-        let v4_1538 = v4_1537 * v4_s2;
-        let v4_1539 = Self::fma((-0.15005), v4_1536, v4_1533 - v4_1538);
-        let v4_1540 = v4_1539 * v4_c4;
-        let v4_1541 = -v4_1530 + v4_1540;
-        let v4_1542 = v4_s11 * v4_1541;
-        let v4_1543 = v4_1529 * v4_c4;
-        let v4_1544 = v4_s4 * v4_1539;
-        let v4_1545 = Self::fma(0.4318, v4_1524, v4_1543 + v4_1544);
-        let v4_1546 = v4_c11 * v4_1545;
-        let v4_1547 = v4_1542 + v4_1546;
-        let v4_1548 = v4_742 * v4_s2;
-        let v4_1549 = v4_c0 * v4_712 * v4_705;
-        let v4_1550 = v4_1549 + v4_1437;
-        let v4_1551 = v4_1550 * v4_c2;
-        let v4_1552 = v4_1548 + v4_1551;
-        let v4_1553 = v4_1552 * v4_s4;
-        let v4_1554 = v4_712 * v4_s0 * v4_705;
-        let v4_1555 = -v4_1432 + v4_1554;
-        let v4_1556 = v4_1555 * v4_c4;
-        let v4_1557 = v4_1553 + v4_1556;
-        let v4_1558 = v4_1557 * v4_c11;
-        let v4_1559 = v4_1555 * v4_s4;
-        let v4_1560 = v4_1552 * v4_c4;
-        let v4_1561 = -v4_1559 + v4_1560;
-        let v4_1562 = v4_1561 * v4_s11;
-        let v4_1563 = v4_1558 + v4_1562;
-        let v4_1564 = Self::fma(
+        let v4_285 = v4_284 * v4_s49;
+        let v4_286 = v4_273 * v4_c49;
+        let v4_287 = v4_277 * v4_s49;
+        let v4_288 = v4_286 - v4_287;
+        let v4_289 = v4_69 - v4_98;
+        let v4_290 = v4_206 + v4_237;
+        let v4_291 = Self::fma(
             (-0.4318),
-            v4_774,
-            Self::fma(0.4318, v4_732, v4_772 + v4_773),
+            v4_290,
+            Self::fma((-0.15005), v4_289, Self::fma(0.0203, v4_83, v4_288)),
         );
-        let v4_1565 = v4_s0 * v4_1564;
-        let v4_1566 = -v4_695 - v4_699;
-        let v4_1567 = v4_1566 * v4_700;
-        let v4_1568 = -v4_1452 + v4_1567;
-        let v4_1569 = v4_1568 * v4_s0;
-        let v4_1570 = v4_1566 * v4_712;
-        let v4_1571 = -v4_742 - v4_1570;
-        let v4_1572 = v4_c0 * v4_1571;
-        let v4_1573 = -v4_1569 + v4_1572;
-        let v4_1574 = v4_1573 * v4_c2;
-        let v4_1575 = -v4_713 - v4_722 - v4_733 - v4_799;
-        let v4_1576 = v4_1575 * v4_s2;
-        let v4_1577 = v4_1574 - v4_1576;
-        let v4_1578 = v4_1573 * v4_s2;
-        let v4_1579 = v4_c2 * v4_1575;
-        let v4_1580 = v4_1578 + v4_1579;
-        let v4_1581 = Self::fma(0.0203, v4_1580, Self::fma(0.15005, v4_1577, v4_1565));
-        let v4_1582 = v4_1581 * v4_c4;
-        let v4_1583 = v4_s0 * v4_1571;
-        let v4_1584 = v4_c0 * v4_1568;
-        let v4_1585 = v4_1583 + v4_1584;
-        let v4_1586 = Self::fma(0.4318, v4_1573, v4_755 + v4_769);
-        let v4_1587 = v4_1586 * v4_s2;
-        let v4_1588 = v4_c0 * v4_1564;
-        let v4_1589 = Self::fma((-0.4318), v4_1575, v4_1588);
-        let v4_1590 = v4_1589 * v4_c2;
-        let v4_1591 = Self::fma((-0.15005), v4_1585, -v4_1587 + v4_1590);
-        let v4_1592 = v4_1591 * v4_s4;
-        let v4_1593 = Self::fma(0.4318, v4_1580, v4_1582 + v4_1592);
-        let v4_1594 = v4_1593 * v4_c11;
-        let v4_1595 = v4_1581 * v4_s4;
-        let v4_1596 = v4_1591 * v4_c4;
-        let v4_1597 = -v4_1595 + v4_1596;
-        let v4_1598 = v4_1597 * v4_s11;
-        let v4_1599 = v4_1594 + v4_1598;
-        let v4_1600 = v4_c23 * v4_744;
-        let v4_1601 = v4_710 * v4_s23 * v4_782;
-        let v4_1602 = v4_1600 - v4_1601;
-        let v4_1603 = v4_s0 * v4_1602;
-        let v4_1604 = v4_707 * v4_c0 * v4_782;
-        let v4_1605 = v4_1603 - v4_1604;
-        let v4_1606 = v4_1605 * v4_s4;
-        let v4_1607 = v4_c0 * v4_1602;
-        let v4_1608 = v4_707 * v4_s0 * v4_782;
-        let v4_1609 = v4_1607 + v4_1608;
-        let v4_1610 = v4_c2 * v4_1609;
-        let v4_1611 = v4_c23 * v4_710 * v4_782;
-        let v4_1612 = v4_744 * v4_s23;
-        let v4_1613 = v4_1611 + v4_1612;
-        let v4_1614 = v4_1613 * v4_s2;
-        let v4_1615 = v4_1610 - v4_1614;
-        let v4_1616 = v4_1615 * v4_c4;
-        let v4_1617 = -v4_1606 + v4_1616;
-        let v4_1618 = v4_1617 * v4_s11;
-        let v4_1619 = v4_1615 * v4_s4;
-        let v4_1620 = v4_1605 * v4_c4;
-        let v4_1621 = v4_1619 + v4_1620;
-        let v4_1622 = v4_c11 * v4_1621;
-        let v4_1623 = v4_1618 + v4_1622;
-        let v4_1624 = -v4_822 + v4_826;
-        let v4_1625 = v4_c0 * v4_1624;
-        let v4_1626 = -v4_783 - v4_790 - v4_784 - v4_785;
-        let v4_1627 = v4_c23 * v4_1626;
-        let v4_1628 = v4_711 + v4_735 + v4_736 - v4_743;
-        let v4_1629 = v4_1628 * v4_s23;
-        let v4_1630 = v4_1627 - v4_1629;
-        let v4_1631 = v4_1630 * v4_s0;
-        let v4_1632 = v4_1625 + v4_1631;
-        let v4_1633 = v4_1632 * v4_s4;
-        let v4_1634 = v4_c23 * v4_1628;
-        let v4_1635 = v4_s23 * v4_1626;
-        let v4_1636 = v4_1634 + v4_1635;
-        let v4_1637 = v4_1636 * v4_s2;
-        let v4_1638 = v4_c0 * v4_1630;
-        let v4_1639 = v4_s0 * v4_1624;
-        let v4_1640 = v4_1638 - v4_1639;
-        let v4_1641 = v4_1640 * v4_c2;
-        let v4_1642 = -v4_1637 + v4_1641;
-        let v4_1643 = v4_1642 * v4_c4;
-        let v4_1644 = -v4_1633 + v4_1643;
-        let v4_1645 = v4_1644 * v4_s11;
-        let v4_1646 = v4_1642 * v4_s4;
-        let v4_1647 = v4_1632 * v4_c4;
-        let v4_1648 = v4_1646 + v4_1647;
-        let v4_1649 = v4_1648 * v4_c11;
-        let v4_1650 = v4_1645 + v4_1649;
-        let v4_1651 = -v4_711 + v4_735 + v4_736 - v4_743;
-        let v4_1652 = v4_1651 * v4_c0;
-        let v4_1653 = v4_710 * v4_710;
-        let v4_1654 = -v4_826 + v4_1653;
-        let v4_1655 = v4_1654 * v4_s23;
-        let v4_1656 = v4_707 * v4_782;
-        let v4_1657 = qdd[5] - v4_802 + v4_803 + v4_1656 - v4_804;
-        let v4_1658 = v4_c23 * v4_1657;
-        let v4_1659 = -v4_1655 + v4_1658;
-        let v4_1660 = v4_1659 * v4_s0;
-        let v4_1661 = v4_1652 + v4_1660;
-        let v4_1662 = v4_1661 * v4_s4;
-        let v4_1663 = v4_1657 * v4_s23;
-        let v4_1664 = v4_c23 * v4_1654;
-        let v4_1665 = v4_1663 + v4_1664;
-        let v4_1666 = v4_1665 * v4_s2;
-        let v4_1667 = v4_1651 * v4_s0;
-        let v4_1668 = v4_1659 * v4_c0;
-        let v4_1669 = -v4_1667 + v4_1668;
-        let v4_1670 = v4_1669 * v4_c2;
-        let v4_1671 = -v4_1666 + v4_1670;
-        let v4_1672 = v4_1671 * v4_c4;
-        let v4_1673 = -v4_1662 + v4_1672;
-        let v4_1674 = v4_1673 * v4_s11;
-        let v4_1675 = v4_1671 * v4_s4;
-        let v4_1676 = v4_1661 * v4_c4;
-        let v4_1677 = v4_1675 + v4_1676;
-        let v4_1678 = v4_c11 * v4_1677;
-        let v4_1679 = v4_1674 + v4_1678;
-        let v4_1680 = -v4_783 + v4_790 - v4_784 - v4_785;
-        let v4_1681 = v4_1680 * v4_s0;
-        let v4_1682 = qdd[5] - v4_802 + v4_803 - v4_1656 - v4_804;
-        let v4_1683 = v4_1682 * v4_s23;
-        let v4_1684 = v4_822 - v4_1653;
-        let v4_1685 = v4_c23 * v4_1684;
-        let v4_1686 = -v4_1683 + v4_1685;
-        let v4_1687 = v4_1686 * v4_c0;
-        let v4_1688 = -v4_1681 + v4_1687;
-        let v4_1689 = v4_c2 * v4_1688;
-        let v4_1690 = v4_c23 * v4_1682;
-        let v4_1691 = v4_s23 * v4_1684;
-        let v4_1692 = v4_1690 + v4_1691;
-        let v4_1693 = v4_1692 * v4_s2;
-        let v4_1694 = v4_1689 - v4_1693;
-        let v4_1695 = v4_1694 * v4_c4;
-        let v4_1696 = v4_c0 * v4_1680;
-        let v4_1697 = v4_1686 * v4_s0;
-        let v4_1698 = v4_1696 + v4_1697;
-        let v4_1699 = v4_1698 * v4_s4;
-        let v4_1700 = v4_1695 - v4_1699;
-        let v4_1701 = v4_1700 * v4_s11;
-        let v4_1702 = v4_1694 * v4_s4;
-        let v4_1703 = v4_1698 * v4_c4;
-        let v4_1704 = v4_1702 + v4_1703;
-        let v4_1705 = v4_1704 * v4_c11;
-        let v4_1706 = v4_1701 + v4_1705;
-        let v4_1707 = v4_707 * v4_710 * v4_s23;
-        let v4_1708 = -v4_1611 + v4_1707;
-        let v4_1709 = v4_1708 * v4_s2;
-        let v4_1710 = v4_c23 * v4_707 * v4_710;
-        let v4_1711 = v4_1710 + v4_1601;
-        let v4_1712 = v4_c0 * v4_1711;
-        let v4_1713 = v4_807 * v4_s0;
-        let v4_1714 = v4_1712 - v4_1713;
-        let v4_1715 = v4_c2 * v4_1714;
-        let v4_1716 = -v4_1709 + v4_1715;
-        let v4_1717 = v4_1716 * v4_c4;
-        let v4_1718 = v4_1711 * v4_s0;
-        let v4_1719 = v4_807 * v4_c0;
-        let v4_1720 = v4_1718 + v4_1719;
-        let v4_1721 = v4_1720 * v4_s4;
-        let v4_1722 = v4_1717 - v4_1721;
-        let v4_1723 = v4_1722 * v4_s11;
-        let v4_1724 = v4_1716 * v4_s4;
-        let v4_1725 = v4_1720 * v4_c4;
-        let v4_1726 = v4_1724 + v4_1725;
-        let v4_1727 = v4_1726 * v4_c11;
-        let v4_1728 = v4_1723 + v4_1727;
-        let v4_1729 = v4_783 + v4_790 + v4_784 + v4_785;
-        let v4_1730 = v4_s0 * v4_1729;
-        let v4_1731 = v4_701 + v4_706;
-        let v4_1732 = v4_707 * v4_1731;
-        let v4_1733 = -v4_1653 + v4_1732;
-        let v4_1734 = v4_1733 * v4_c23;
-        let v4_1735 = v4_1731 * v4_782;
-        let v4_1736 = qdd[5] - v4_1735 - v4_802 + v4_803 - v4_804;
-        let v4_1737 = v4_1736 * v4_s23;
-        let v4_1738 = v4_1734 - v4_1737;
-        let v4_1739 = v4_c0 * v4_1738;
-        let v4_1740 = -v4_1730 + v4_1739;
-        let v4_1741 = v4_1740 * v4_s2;
-        let v4_1742 = v4_1733 * v4_s23;
-        let v4_1743 = v4_1736 * v4_c23;
-        let v4_1744 = v4_1742 + v4_1743;
-        let v4_1745 = v4_c2 * v4_1744;
-        let v4_1746 = v4_1741 + v4_1745;
-        let v4_1747 = v4_c0 * v4_1729;
-        let v4_1748 = v4_s0 * v4_1738;
-        let v4_1749 = v4_1747 + v4_1748;
-        let v4_1750 = v4_s0 * v4_777;
-        let v4_1751 = v4_823 - v4_824;
-        let v4_1752 = v4_c0 * v4_1751 * v4_s23;
-        let v4_1753 = Self::fma((-0.4318), v4_1744, -v4_1750 - v4_1752);
-        let v4_1754 = v4_1753 * v4_c2;
-        let v4_1755 = v4_c23 * v4_1751;
-        let v4_1756 = Self::fma(0.4318, v4_1740, v4_1755);
-        let v4_1757 = v4_1756 * v4_s2;
-        let v4_1758 = Self::fma((-0.15005), v4_1749, v4_1754 - v4_1757);
-        let v4_1759 = v4_1758 * v4_s4;
-        let v4_1760 = v4_s0 * v4_1751 * v4_s23;
-        let v4_1761 = v4_1740 * v4_c2;
-        let v4_1762 = v4_s2 * v4_1744;
-        let v4_1763 = v4_1761 - v4_1762;
-        let v4_1764 = v4_c0 * v4_777;
-        let v4_1765 = Self::fma(
-            0.0203,
-            v4_1746,
-            Self::fma(0.15005, v4_1763, -v4_1760 + v4_1764),
-        );
-        let v4_1766 = v4_1765 * v4_c4;
-        let v4_1767 = Self::fma(0.4318, v4_1746, v4_1759 + v4_1766);
-        let v4_1768 = v4_1767 * v4_c11;
-        let v4_1769 = v4_1765 * v4_s4;
-        let v4_1770 = v4_1758 * v4_c4;
-        let v4_1771 = -v4_1769 + v4_1770;
-        let v4_1772 = v4_1771 * v4_s11;
-        let v4_1773 = v4_1768 + v4_1772;
-        let v4_1774 = -v4_787 - v4_788;
-        let v4_1775 = v4_s0 * v4_1774;
-        let v4_1776 = -qdd[5] + v4_802 - v4_803 + v4_1656 + v4_804;
-        let v4_1777 = v4_1776 * v4_s23;
-        let v4_1778 = -qd[5] - v4_708 + v4_709;
-        let v4_1779 = v4_710 * v4_1778;
-        let v4_1780 = -v4_826 + v4_1779;
-        let v4_1781 = v4_1780 * v4_c23;
-        let v4_1782 = v4_1777 + v4_1781;
-        let v4_1783 = v4_c23 * v4_c0 * v4_825;
-        let v4_1784 = Self::fma((-0.4318), v4_1782, -v4_1775 + v4_1783);
-        let v4_1785 = v4_1784 * v4_c2;
-        let v4_1786 = v4_c23 * v4_1776;
-        let v4_1787 = v4_1780 * v4_s23;
-        let v4_1788 = v4_1786 - v4_1787;
-        let v4_1789 = v4_s0 * v4_1788;
-        let v4_1790 = v4_707 * v4_1778;
-        let v4_1791 = v4_735 + v4_736 - v4_1790 - v4_743;
-        let v4_1792 = v4_c0 * v4_1791;
-        let v4_1793 = v4_1789 + v4_1792;
-        let v4_1794 = v4_c0 * v4_1788;
-        let v4_1795 = v4_s0 * v4_1791;
-        let v4_1796 = v4_1794 - v4_1795;
-        let v4_1797 = v4_825 * v4_s23;
-        let v4_1798 = Self::fma(0.4318, v4_1796, v4_1797);
-        let v4_1799 = v4_1798 * v4_s2;
-        let v4_1800 = Self::fma((-0.15005), v4_1793, v4_1785 - v4_1799);
-        let v4_1801 = v4_1800 * v4_c4;
-        let v4_1802 = v4_c0 * v4_1774;
-        let v4_1803 = v4_1796 * v4_c2;
-        let v4_1804 = v4_1782 * v4_s2;
-        let v4_1805 = v4_1803 - v4_1804;
-        let v4_1806 = v4_1782 * v4_c2;
-        let v4_1807 = v4_1796 * v4_s2;
-        let v4_1808 = v4_1806 + v4_1807;
-        let v4_1809 = v4_c23 * v4_825 * v4_s0;
-        let v4_1810 = Self::fma(
-            0.0203,
-            v4_1808,
-            Self::fma(0.15005, v4_1805, v4_1802 + v4_1809),
-        );
-        let v4_1811 = v4_1810 * v4_s4;
-        let v4_1812 = v4_1801 - v4_1811;
-        let v4_1813 = v4_s11 * v4_1812;
-        let v4_1814 = v4_1810 * v4_c4;
-        let v4_1815 = v4_1800 * v4_s4;
-        let v4_1816 = Self::fma(0.4318, v4_1808, v4_1814 + v4_1815);
-        let v4_1817 = v4_c11 * v4_1816;
-        let v4_1818 = v4_1813 + v4_1817;
-        let v4_1819 = -(v4_c11 * v4_s11 * qd[0] * qd[0]);
-        let v4_1820 = v4_1217 - v4_747;
-        let v4_1821 = Self::fma(
+        let v4_292 = Self::fma(0.4318, v4_265, -v4_291);
+        let v4_293 = v4_292 * v4_s169;
+        let v4_294 = v4_188 * v4_263;
+        let v4_295 = -v4_232 - v4_294;
+        let v4_296 = Self::fma(0.4318, v4_270, Self::fma((-0.15005), v4_295, -v4_293));
+        let v4_297 = v4_296 * v4_c49;
+        let v4_298 = -v4_285 + v4_297;
+        let v4_299 = v4_298 * v4_s2;
+        let v4_300 = v4_296 * v4_s49;
+        let v4_301 = v4_284 * v4_c49;
+        let v4_302 = Self::fma(0.4318, v4_272, v4_300 + v4_301);
+        let v4_303 = v4_302 * v4_c2;
+        let v4_304 = v4_299 + v4_303;
+        let v4_305 = v4_c169 * v4_202;
+        let v4_306 = v4_305 + v4_190;
+        let v4_307 = v4_306 * v4_s49;
+        let v4_308 = v4_212;
+        let v4_309 = v4_308 * v4_c49;
+        let v4_310 = v4_307 + v4_309;
+        let v4_311 = v4_310 * v4_c2;
+        let v4_312 = v4_306 * v4_c49;
+        let v4_313 = v4_s49 * v4_308;
+        let v4_314 = v4_312 - v4_313;
+        let v4_315 = v4_s2 * v4_314;
+        let v4_316 = v4_311 + v4_315;
+        let v4_317 = -v4_187;
+        let v4_318 = v4_175 * v4_317;
+        let v4_319 = v4_318 + v4_212;
+        let v4_320 = v4_319 * v4_s169;
+        let v4_321 = v4_188 * v4_317;
+        let v4_322 = v4_321 - v4_207;
+        let v4_323 = Self::fma(
             0.4318,
-            v4_682,
-            Self::fma(0.4318, v4_1215, Self::fma(9.81, v4_c11, 0.4318 * qdd[1])),
-        );
-        let v4_1822 = -v4_1217 - v4_748;
-        let v4_1823 = Self::fma(
-            (-9.81),
-            v4_s11,
-            Self::fma(0.4318, v4_1822, Self::fma(0.4318, v4_748, 0.4318 * v4_747)),
-        );
-        let v4_1824 = -(v4_688 * v4_691);
-        let v4_1825 = v4_727 + v4_728 + v4_729 - v4_751;
-        let v4_1826 = -(v4_1825);
-        let v4_1827 = v4_758 - v4_1243;
-        let v4_1828 = -(v4_1827);
-        let v4_1829 = -v4_714 + v4_715 + v4_1255 - v4_719;
-        let v4_1830 = -(v4_1829);
-        let v4_1831 = v4_1278 * v4_s4;
-        let v4_1832 = v4_1283 + v4_1831;
-        let v4_1833 = Self::fma(
-            (-0.0203),
-            v4_753,
+            v4_290,
             Self::fma(
                 0.15005,
-                v4_730,
-                Self::fma(
-                    (-0.15005),
-                    v4_751,
-                    Self::fma((-0.0203), v4_724, -v4_746 + v4_750),
-                ),
+                v4_289,
+                Self::fma((-0.0203), v4_83, Self::fma(0.4318, v4_322, -v4_288)),
             ),
         );
-        let v4_1834 = Self::fma(0.0203, v4_1276, Self::fma(0.4318, v4_1832, -v4_1833));
-        let v4_1835 = v4_1298 * v4_s4;
-        let v4_1836 = v4_1302 * v4_c4;
-        let v4_1837 = v4_1835 + v4_1836;
-        let v4_1838 = Self::fma(0.0203, v4_1302, Self::fma(0.4318, v4_1837, -v4_763));
-        let v4_1839 = v4_732 * v4_s2;
-        let v4_1840 = v4_698 * v4_c2 * v4_694;
-        let v4_1841 = v4_1839 + v4_1840;
-        let v4_1842 = -(v4_1841);
-        let v4_1843 = v4_1327 * v4_c2;
-        let v4_1844 = v4_1330 * v4_s2;
-        let v4_1845 = -v4_1843 + v4_1844;
-        let v4_1846 = -(v4_1845);
-        let v4_1847 = v4_1341 * v4_c2;
-        let v4_1848 = v4_1343 * v4_s2;
-        let v4_1849 = -v4_1847 + v4_1848;
-        let v4_1850 = -(v4_1849);
-        let v4_1851 = v4_1356 * v4_c2;
-        let v4_1852 = v4_1358 * v4_s2;
-        let v4_1853 = -v4_1851 + v4_1852;
-        let v4_1854 = -(v4_1853);
-        let v4_1855 = v4_1383 * v4_c2;
-        let v4_1856 = Self::fma(0.4318, v4_1376, v4_1855);
-        let v4_1857 = v4_1377 * v4_s4;
-        let v4_1858 = v4_1386 * v4_c4;
-        let v4_1859 = v4_1857 + v4_1858;
-        let v4_1860 = Self::fma(0.4318, v4_1859, Self::fma(0.0203, v4_1386, -v4_1856));
-        let v4_1861 = v4_704 * v4_694 * v4_s2;
-        let v4_1862 = v4_1861 - v4_1840;
-        let v4_1863 = -(v4_1862);
-        let v4_1864 = v4_c4 * v4_1415;
-        let v4_1865 = v4_s4 * v4_1422;
-        let v4_1866 = v4_1864 + v4_1865;
-        let v4_1867 = v4_1413 * v4_s2;
-        let v4_1868 = Self::fma(0.4318, v4_1420, v4_1867);
-        let v4_1869 = Self::fma(0.0203, v4_1415, Self::fma(0.4318, v4_1866, -v4_1868));
-        let v4_1870 = v4_1439 * v4_s2;
-        let v4_1871 = v4_712 * v4_c2 * v4_700;
-        let v4_1872 = v4_1870 + v4_1871;
-        let v4_1873 = -(v4_1872);
-        let v4_1874 = v4_1450 * v4_c2;
-        let v4_1875 = v4_1459 * v4_s2;
-        let v4_1876 = v4_1874 + v4_1875;
-        let v4_1877 = -(v4_1876);
-        let v4_1878 = v4_c2 * v4_1481;
-        let v4_1879 = v4_1485 * v4_s2;
-        let v4_1880 = v4_1878 + v4_1879;
-        let v4_1881 = -(v4_1880);
-        let v4_1882 = v4_1502 * v4_s2;
-        let v4_1883 = v4_c2 * v4_1496;
-        let v4_1884 = v4_1882 + v4_1883;
-        let v4_1885 = -(v4_1884);
-        let v4_1886 = v4_1536 * v4_c4;
-        let v4_1887 = v4_1528 * v4_s4;
-        let v4_1888 = v4_1886 + v4_1887;
-        let v4_1889 = v4_1532 * v4_s2;
-        let v4_1890 = v4_1537 * v4_c2;
-        let v4_1891 = v4_1889 + v4_1890;
-        let v4_1892 = Self::fma(0.0203, v4_1536, Self::fma(0.4318, v4_1888, -v4_1891));
-        let v4_1893 = v4_1550 * v4_s2;
-        let v4_1894 = v4_c2 * v4_742;
-        let v4_1895 = v4_1893 - v4_1894;
-        let v4_1896 = -(v4_1895);
-        let v4_1897 = v4_1586 * v4_c2;
-        let v4_1898 = v4_1589 * v4_s2;
-        let v4_1899 = v4_1897 + v4_1898;
-        let v4_1900 = v4_1577 * v4_s4;
-        let v4_1901 = v4_1585 * v4_c4;
-        let v4_1902 = v4_1900 + v4_1901;
-        let v4_1903 = Self::fma(0.4318, v4_1902, Self::fma(0.0203, v4_1585, -v4_1899));
-        let v4_1904 = v4_s2 * v4_1609;
-        let v4_1905 = v4_1613 * v4_c2;
-        let v4_1906 = v4_1904 + v4_1905;
-        let v4_1907 = -(v4_1906);
-        let v4_1908 = v4_1640 * v4_s2;
-        let v4_1909 = v4_1636 * v4_c2;
-        let v4_1910 = v4_1908 + v4_1909;
-        let v4_1911 = -(v4_1910);
-        let v4_1912 = v4_1665 * v4_c2;
-        let v4_1913 = v4_1669 * v4_s2;
-        let v4_1914 = v4_1912 + v4_1913;
-        let v4_1915 = -(v4_1914);
-        let v4_1916 = v4_1688 * v4_s2;
-        let v4_1917 = v4_1692 * v4_c2;
-        let v4_1918 = v4_1916 + v4_1917;
-        let v4_1919 = -(v4_1918);
-        let v4_1920 = v4_1708 * v4_c2;
-        let v4_1921 = v4_1714 * v4_s2;
-        let v4_1922 = v4_1920 + v4_1921;
-        let v4_1923 = -(v4_1922);
-        let v4_1924 = v4_c2 * v4_1756;
-        let v4_1925 = v4_1753 * v4_s2;
-        let v4_1926 = v4_1924 + v4_1925;
-        let v4_1927 = v4_1763 * v4_s4;
-        let v4_1928 = v4_1749 * v4_c4;
-        let v4_1929 = v4_1927 + v4_1928;
-        let v4_1930 = Self::fma(0.4318, v4_1929, Self::fma(0.0203, v4_1749, -v4_1926));
-        let v4_1931 = v4_1784 * v4_s2;
-        let v4_1932 = v4_1798 * v4_c2;
-        let v4_1933 = v4_1931 + v4_1932;
-        let v4_1934 = v4_1805 * v4_s4;
-        let v4_1935 = v4_1793 * v4_c4;
-        let v4_1936 = v4_1934 + v4_1935;
-        let v4_1937 = Self::fma(0.0203, v4_1793, Self::fma(0.4318, v4_1936, -v4_1933));
-        let v4_1938 = Self::fma(0.0203, v4_1276, -v4_1833);
-        let v4_1939 = Self::fma(0.0203, v4_1302, -v4_763);
-        let v4_1940 = Self::fma(0.0203, v4_1386, -v4_1856);
-        let v4_1941 = Self::fma(0.0203, v4_1415, -v4_1868);
-        let v4_1942 = Self::fma(0.0203, v4_1536, -v4_1891);
-        let v4_1943 = Self::fma(0.0203, v4_1585, -v4_1899);
-        let v4_1944 = Self::fma(0.0203, v4_1749, -v4_1926);
-        let v4_1945 = Self::fma(0.0203, v4_1793, -v4_1933);
-        let v4_1946 = -(v4_704 * v4_698);
-        let v4_1947 = -v4_1760 + v4_1764;
-        let v4_1948 = v4_1802 + v4_1809;
-        let v4_1949 = -(v4_712 * v4_700);
-        let v4_1950 = -(v4_1450);
-        let v4_1951 = -(v4_1481);
-        let v4_1952 = -(v4_1496);
-        let v4_1953 = -(v4_1751);
-        let v4_1954 = -(v4_770);
-        let v4_1955 = -(v4_1613);
-        let v4_1956 = -(v4_1636);
-        let v4_1957 = -(v4_1665);
-        let v4_1958 = -(v4_1692);
-        let v4_1959 = -(v4_1708);
-        let v4_1960 = -(v4_c23 * v4_1751);
-        let v4_1961 = -(v4_825 * v4_s23);
-        let v4_1962 = -(v4_707 * v4_782);
+        let v4_324 = v4_323 * v4_c169;
+        let v4_325 = -v4_225;
+        let v4_326 = Self::fma((-0.15005), v4_325, Self::fma((-0.4318), v4_320, v4_324));
+        let v4_327 = v4_326 * v4_c49;
+        let v4_328 = v4_c169 * v4_322;
+        let v4_329 = v4_320 - v4_328;
+        let v4_330 = v4_319 * v4_c169;
+        let v4_331 = v4_322 * v4_s169;
+        let v4_332 = v4_330 + v4_331;
+        let v4_333 = v4_279 * v4_c169;
+        let v4_334 = v4_135 * v4_s169;
+        let v4_335 = v4_333 - v4_334;
+        let v4_336 = Self::fma(
+            0.4318,
+            v4_253,
+            Self::fma(0.15005, v4_332, Self::fma(0.0203, v4_329, v4_335)),
+        );
+        let v4_337 = v4_336 * v4_s49;
+        let v4_338 = v4_327 - v4_337;
+        let v4_339 = v4_338 * v4_s2;
+        let v4_340 = v4_326 * v4_s49;
+        let v4_341 = v4_336 * v4_c49;
+        let v4_342 = Self::fma(0.4318, v4_329, v4_340 + v4_341);
+        let v4_343 = v4_c2 * v4_342;
+        let v4_344 = v4_339 + v4_343;
+        let (v4_s345, v4_c345) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v4_348 = v4_s345 * v4_184;
+        let v4_349 = v4_c345 * v4_188;
+        let v4_350 = v4_348 + v4_349;
+        let v4_351 = v4_350;
+        let v4_353 = -v4_175 + qd[4];
+        let v4_354 = v4_351 * v4_353;
+        let v4_355 = v4_c345 * v4_354;
+        let v4_356 = v4_c345 * v4_184;
+        let v4_357 = v4_188 * v4_s345;
+        let v4_358 = v4_356 - v4_357;
+        let v4_359 = v4_358;
+        let v4_360 = v4_359 * qd[4];
+        let v4_361 = v4_s345 * v4_308;
+        let v4_362 = v4_c345 * v4_181;
+        let v4_363 = v4_361 + v4_362;
+        let v4_364 = v4_360 + v4_363;
+        let v4_365 = v4_364;
+        let v4_366 = v4_365 * v4_s345;
+        let v4_367 = v4_355 + v4_366;
+        let v4_368 = v4_367 * v4_s49;
+        let v4_369 = v4_351 * v4_359;
+        let v4_370 = v4_s169 * v4_369;
+        let v4_371 = v4_s345 * v4_354;
+        let v4_372 = v4_365 * v4_c345;
+        let v4_373 = -v4_371 + v4_372;
+        let v4_374 = v4_373 * v4_c169;
+        let v4_375 = -v4_370 + v4_374;
+        let v4_376 = v4_c49 * v4_375;
+        let v4_377 = -v4_368 + v4_376;
+        let v4_378 = v4_377 * v4_s2;
+        let v4_379 = v4_367 * v4_c49;
+        let v4_380 = v4_s49 * v4_375;
+        let v4_381 = v4_379 + v4_380;
+        let v4_382 = v4_c2 * v4_381;
+        let v4_383 = v4_378 + v4_382;
+        let v4_384 = v4_353 * v4_359;
+        let v4_385 = v4_384;
+        let v4_386 = -v4_385 + v4_364;
+        let v4_387 = v4_386 * v4_s169;
+        let v4_388 = v4_353 * v4_353;
+        let v4_389 = v4_351 * v4_351;
+        let v4_390 = -v4_388 + v4_389;
+        let v4_391 = v4_390 * v4_s345;
+        let v4_392 = v4_369;
+        let v4_394 = v4_232 - qdd[4];
+        let v4_395 = -v4_394;
+        let v4_396 = -v4_392 - v4_395;
+        let v4_397 = v4_c345 * v4_396;
+        let v4_398 = -v4_391 + v4_397;
+        let v4_399 = v4_398 * v4_c169;
+        let v4_400 = -v4_387 + v4_399;
+        let v4_401 = v4_s49 * v4_400;
+        let v4_402 = v4_390 * v4_c345;
+        let v4_403 = v4_s345 * v4_396;
+        let v4_404 = v4_402 + v4_403;
+        let v4_405 = v4_404 * v4_c49;
+        let v4_406 = v4_401 + v4_405;
+        let v4_407 = v4_406 * v4_c2;
+        let v4_408 = v4_404 * v4_s49;
+        let v4_409 = v4_c49 * v4_400;
+        let v4_410 = -v4_408 + v4_409;
+        let v4_411 = v4_410 * v4_s2;
+        let v4_412 = v4_407 + v4_411;
+        let v4_413 = v4_385 + v4_364;
+        let v4_414 = v4_413;
+        let v4_415 = v4_c345 * v4_414;
+        let v4_416 = v4_354;
+        let v4_417 = v4_351 * qd[4];
+        let v4_418 = v4_c345 * v4_308;
+        let v4_419 = v4_181 * v4_s345;
+        let v4_420 = v4_418 - v4_419;
+        let v4_421 = v4_417 - v4_420;
+        let v4_422 = -v4_416 - v4_421;
+        let v4_423 = v4_s345 * v4_422;
+        let v4_424 = v4_415 + v4_423;
+        let v4_425 = v4_424 * v4_c49;
+        let v4_426 = v4_359 * v4_359;
+        let v4_427 = -v4_389 + v4_426;
+        let v4_428 = v4_427 * v4_s169;
+        let v4_429 = v4_414 * v4_s345;
+        let v4_430 = v4_c345 * v4_422;
+        let v4_431 = -v4_429 + v4_430;
+        let v4_432 = v4_431 * v4_c169;
+        let v4_433 = -v4_428 + v4_432;
+        let v4_434 = v4_433 * v4_s49;
+        let v4_435 = v4_425 + v4_434;
+        let v4_436 = v4_c2 * v4_435;
+        let v4_437 = v4_424 * v4_s49;
+        let v4_438 = v4_433 * v4_c49;
+        let v4_439 = -v4_437 + v4_438;
+        let v4_440 = v4_439 * v4_s2;
+        let v4_441 = v4_436 + v4_440;
+        let v4_442 = v4_416 - v4_421;
+        let v4_443 = v4_442 * v4_s169;
+        let v4_444 = v4_392 - v4_395;
+        let v4_445 = v4_444 * v4_s345;
+        let v4_446 = v4_388 - v4_426;
+        let v4_447 = v4_c345 * v4_446;
+        let v4_448 = -v4_445 + v4_447;
+        let v4_449 = v4_448 * v4_c169;
+        let v4_450 = -v4_443 + v4_449;
+        let v4_451 = v4_450 * v4_c49;
+        let v4_452 = v4_446 * v4_s345;
+        let v4_453 = v4_c345 * v4_444;
+        let v4_454 = v4_452 + v4_453;
+        let v4_455 = v4_454 * v4_s49;
+        let v4_456 = v4_451 - v4_455;
+        let v4_457 = v4_456 * v4_s2;
+        let v4_458 = v4_454 * v4_c49;
+        let v4_459 = v4_450 * v4_s49;
+        let v4_460 = v4_458 + v4_459;
+        let v4_461 = v4_c2 * v4_460;
+        let v4_462 = v4_457 + v4_461;
+        let v4_463 = v4_c169 * v4_422;
+        let v4_464 = v4_392 - v4_394;
+        let v4_465 = v4_s345 * v4_464;
+        let v4_466 = -v4_388 - v4_426;
+        let v4_467 = v4_c345 * v4_466;
+        let v4_468 = -v4_465 + v4_467;
+        let v4_469 = v4_468 * v4_s169;
+        let v4_470 = v4_463 + v4_469;
+        let v4_471 = Self::fma((-0.4318), v4_283, -v4_282);
+        let v4_472 = v4_c345 * v4_471;
+        let v4_473 = v4_s169 * v4_422;
+        let v4_474 = v4_468 * v4_c169;
+        let v4_475 = -v4_473 + v4_474;
+        let v4_476 = Self::fma(0.15005, v4_475, Self::fma(0.0203, v4_470, v4_472));
+        let v4_477 = v4_476 * v4_s49;
+        let v4_478 = v4_s345 * v4_471;
+        let v4_479 = Self::fma((-0.4318), v4_422, -v4_478);
+        let v4_480 = v4_479 * v4_c169;
+        let v4_481 = v4_c345 * v4_464;
+        let v4_482 = v4_466 * v4_s345;
+        let v4_483 = v4_481 + v4_482;
+        let v4_484 = Self::fma(0.4318, v4_253, v4_335);
+        let v4_485 = v4_484 * v4_s345;
+        let v4_486 = v4_c345 * v4_291;
+        let v4_487 = v4_485 - v4_486;
+        let v4_488 = Self::fma(0.4318, v4_468, v4_487);
+        let v4_489 = v4_488 * v4_s169;
+        let v4_490 = Self::fma((-0.15005), v4_483, v4_480 - v4_489);
+        let v4_491 = v4_490 * v4_c49;
+        let v4_492 = -v4_477 + v4_491;
+        let v4_493 = v4_s2 * v4_492;
+        let v4_494 = v4_476 * v4_c49;
+        let v4_495 = v4_s49 * v4_490;
+        let v4_496 = Self::fma(0.4318, v4_470, v4_494 + v4_495);
+        let v4_497 = v4_c2 * v4_496;
+        let v4_498 = v4_493 + v4_497;
+        let v4_499 = v4_395 * v4_s169;
+        let v4_500 = v4_c345 * v4_384;
+        let v4_501 = v4_500 + v4_371;
+        let v4_502 = v4_501 * v4_c169;
+        let v4_503 = v4_499 + v4_502;
+        let v4_504 = v4_503 * v4_s49;
+        let v4_505 = v4_s345 * v4_384;
+        let v4_506 = -v4_355 + v4_505;
+        let v4_507 = v4_506 * v4_c49;
+        let v4_508 = v4_504 + v4_507;
+        let v4_509 = v4_508 * v4_c2;
+        let v4_510 = v4_506 * v4_s49;
+        let v4_511 = v4_503 * v4_c49;
+        let v4_512 = -v4_510 + v4_511;
+        let v4_513 = v4_512 * v4_s2;
+        let v4_514 = v4_509 + v4_513;
+        let v4_515 = Self::fma(0.4318, v4_283, v4_282);
+        let v4_516 = v4_s345 * v4_515;
+        let v4_517 = -v4_350;
+        let v4_518 = v4_517 * v4_351;
+        let v4_519 = -v4_388 + v4_518;
+        let v4_520 = v4_519 * v4_s345;
+        let v4_521 = v4_517 * v4_359;
+        let v4_522 = -v4_395 - v4_521;
+        let v4_523 = v4_c345 * v4_522;
+        let v4_524 = -v4_520 + v4_523;
+        let v4_525 = v4_524 * v4_c169;
+        let v4_526 = -v4_413;
+        let v4_527 = v4_526 * v4_s169;
+        let v4_528 = v4_525 - v4_527;
+        let v4_529 = v4_524 * v4_s169;
+        let v4_530 = v4_c169 * v4_526;
+        let v4_531 = v4_529 + v4_530;
+        let v4_532 = Self::fma(0.0203, v4_531, Self::fma(0.15005, v4_528, v4_516));
+        let v4_533 = v4_532 * v4_c49;
+        let v4_534 = v4_s345 * v4_522;
+        let v4_535 = v4_c345 * v4_519;
+        let v4_536 = v4_534 + v4_535;
+        let v4_537 = v4_s345 * v4_291;
+        let v4_538 = v4_484 * v4_c345;
+        let v4_539 = v4_537 + v4_538;
+        let v4_540 = Self::fma(0.4318, v4_524, v4_539);
+        let v4_541 = v4_540 * v4_s169;
+        let v4_542 = v4_c345 * v4_515;
+        let v4_543 = Self::fma((-0.4318), v4_526, v4_542);
+        let v4_544 = v4_543 * v4_c169;
+        let v4_545 = Self::fma((-0.15005), v4_536, -v4_541 + v4_544);
+        let v4_546 = v4_545 * v4_s49;
+        let v4_547 = Self::fma(0.4318, v4_531, v4_533 + v4_546);
+        let v4_548 = v4_547 * v4_c2;
+        let v4_549 = v4_532 * v4_s49;
+        let v4_550 = v4_545 * v4_c49;
+        let v4_551 = -v4_549 + v4_550;
+        let v4_552 = v4_551 * v4_s2;
+        let v4_553 = v4_548 + v4_552;
+        let (v4_s554, v4_c554) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v4_556 = v4_c554 * v4_365;
+        let v4_559 = v4_351 * v4_s554;
+        let v4_560 = v4_c554 * v4_353;
+        let v4_561 = v4_559 + v4_560;
+        let v4_562 = -v4_561;
+        let v4_563 = qd[5] * v4_562;
+        let v4_564 = v4_395 * v4_s554;
+        let v4_565 = v4_563 - v4_564;
+        let v4_566 = v4_556 + v4_565;
+        let v4_567 = v4_566;
+        let v4_568 = v4_c554 * v4_567;
+        let v4_569 = qd[5] + v4_358;
+        let v4_570 = v4_569;
+        let v4_571 = v4_c554 * v4_351;
+        let v4_572 = v4_353 * v4_s554;
+        let v4_573 = v4_571 - v4_572;
+        let v4_574 = v4_570 * v4_573;
+        let v4_575 = v4_s554 * v4_574;
+        let v4_576 = v4_568 - v4_575;
+        let v4_577 = v4_s345 * v4_576;
+        let v4_578 = v4_562 * v4_573;
+        let v4_579 = v4_c345 * v4_578;
+        let v4_580 = v4_577 - v4_579;
+        let v4_581 = v4_580 * v4_s49;
+        let v4_582 = v4_c345 * v4_576;
+        let v4_583 = v4_s345 * v4_578;
+        let v4_584 = v4_582 + v4_583;
+        let v4_585 = v4_c169 * v4_584;
+        let v4_586 = v4_c554 * v4_574;
+        let v4_587 = v4_567 * v4_s554;
+        let v4_588 = v4_586 + v4_587;
+        let v4_589 = v4_588 * v4_s169;
+        let v4_590 = v4_585 - v4_589;
+        let v4_591 = v4_590 * v4_c49;
+        let v4_592 = -v4_581 + v4_591;
+        let v4_593 = v4_592 * v4_s2;
+        let v4_594 = v4_590 * v4_s49;
+        let v4_595 = v4_580 * v4_c49;
+        let v4_596 = v4_594 + v4_595;
+        let v4_597 = v4_c2 * v4_596;
+        let v4_598 = v4_593 + v4_597;
+        let v4_599 = v4_562 * v4_562;
+        let v4_600 = v4_573 * v4_573;
+        let v4_601 = -v4_599 + v4_600;
+        let v4_602 = v4_c345 * v4_601;
+        let v4_603 = v4_574;
+        let v4_604 = qd[5] * v4_573;
+        let v4_605 = v4_c554 * v4_395;
+        let v4_606 = v4_365 * v4_s554;
+        let v4_607 = v4_605 + v4_606;
+        let v4_608 = v4_604 + v4_607;
+        let v4_609 = v4_603 + v4_608;
+        let v4_610 = -v4_609;
+        let v4_611 = v4_c554 * v4_610;
+        let v4_612 = v4_562 * v4_570;
+        let v4_613 = v4_612;
+        let v4_614 = v4_613 + v4_566;
+        let v4_615 = v4_614 * v4_s554;
+        let v4_616 = v4_611 - v4_615;
+        let v4_617 = v4_616 * v4_s345;
+        let v4_618 = v4_602 + v4_617;
+        let v4_619 = v4_618 * v4_s49;
+        let v4_620 = v4_c554 * v4_614;
+        let v4_621 = v4_s554 * v4_610;
+        let v4_622 = v4_620 + v4_621;
+        let v4_623 = v4_622 * v4_s169;
+        let v4_624 = v4_c345 * v4_616;
+        let v4_625 = v4_s345 * v4_601;
+        let v4_626 = v4_624 - v4_625;
+        let v4_627 = v4_626 * v4_c169;
+        let v4_628 = -v4_623 + v4_627;
+        let v4_629 = v4_628 * v4_c49;
+        let v4_630 = -v4_619 + v4_629;
+        let v4_631 = v4_630 * v4_s2;
+        let v4_632 = v4_628 * v4_s49;
+        let v4_633 = v4_618 * v4_c49;
+        let v4_634 = v4_632 + v4_633;
+        let v4_635 = v4_634 * v4_c2;
+        let v4_636 = v4_631 + v4_635;
+        let v4_637 = -v4_613 + v4_566;
+        let v4_638 = v4_637 * v4_c345;
+        let v4_639 = v4_570 * v4_570;
+        let v4_640 = -v4_600 + v4_639;
+        let v4_641 = v4_640 * v4_s554;
+        let v4_642 = v4_578;
+        let v4_644 = qdd[5] - v4_421;
+        let v4_645 = v4_642 + v4_644;
+        let v4_646 = v4_c554 * v4_645;
+        let v4_647 = -v4_641 + v4_646;
+        let v4_648 = v4_647 * v4_s345;
+        let v4_649 = v4_638 + v4_648;
+        let v4_650 = v4_649 * v4_s49;
+        let v4_651 = v4_645 * v4_s554;
+        let v4_652 = v4_c554 * v4_640;
+        let v4_653 = v4_651 + v4_652;
+        let v4_654 = v4_653 * v4_s169;
+        let v4_655 = v4_637 * v4_s345;
+        let v4_656 = v4_647 * v4_c345;
+        let v4_657 = -v4_655 + v4_656;
+        let v4_658 = v4_657 * v4_c169;
+        let v4_659 = -v4_654 + v4_658;
+        let v4_660 = v4_659 * v4_c49;
+        let v4_661 = -v4_650 + v4_660;
+        let v4_662 = v4_661 * v4_s2;
+        let v4_663 = v4_659 * v4_s49;
+        let v4_664 = v4_649 * v4_c49;
+        let v4_665 = v4_663 + v4_664;
+        let v4_666 = v4_c2 * v4_665;
+        let v4_667 = v4_662 + v4_666;
+        let v4_668 = v4_603 - v4_608;
+        let v4_669 = v4_668 * v4_s345;
+        let v4_670 = v4_642 - v4_644;
+        let v4_671 = -v4_670;
+        let v4_672 = v4_671 * v4_s554;
+        let v4_673 = v4_599 - v4_639;
+        let v4_674 = v4_c554 * v4_673;
+        let v4_675 = -v4_672 + v4_674;
+        let v4_676 = v4_675 * v4_c345;
+        let v4_677 = -v4_669 + v4_676;
+        let v4_678 = v4_c169 * v4_677;
+        let v4_679 = v4_c554 * v4_671;
+        let v4_680 = v4_s554 * v4_673;
+        let v4_681 = v4_679 + v4_680;
+        let v4_682 = v4_681 * v4_s169;
+        let v4_683 = v4_678 - v4_682;
+        let v4_684 = v4_683 * v4_c49;
+        let v4_685 = v4_c345 * v4_668;
+        let v4_686 = v4_675 * v4_s345;
+        let v4_687 = v4_685 + v4_686;
+        let v4_688 = v4_687 * v4_s49;
+        let v4_689 = v4_684 - v4_688;
+        let v4_690 = v4_689 * v4_s2;
+        let v4_691 = v4_683 * v4_s49;
+        let v4_692 = v4_687 * v4_c49;
+        let v4_693 = v4_691 + v4_692;
+        let v4_694 = v4_693 * v4_c2;
+        let v4_695 = v4_690 + v4_694;
+        let v4_696 = v4_s554 * v4_612;
+        let v4_697 = -v4_586 + v4_696;
+        let v4_698 = v4_697 * v4_s169;
+        let v4_699 = v4_c554 * v4_612;
+        let v4_700 = v4_699 + v4_575;
+        let v4_701 = v4_c345 * v4_700;
+        let v4_702 = v4_644;
+        let v4_703 = v4_702 * v4_s345;
+        let v4_704 = v4_701 - v4_703;
+        let v4_705 = v4_c169 * v4_704;
+        let v4_706 = -v4_698 + v4_705;
+        let v4_707 = v4_706 * v4_c49;
+        let v4_708 = v4_700 * v4_s345;
+        let v4_709 = v4_702 * v4_c345;
+        let v4_710 = v4_708 + v4_709;
+        let v4_711 = v4_710 * v4_s49;
+        let v4_712 = v4_707 - v4_711;
+        let v4_713 = v4_712 * v4_s2;
+        let v4_714 = v4_706 * v4_s49;
+        let v4_715 = v4_710 * v4_c49;
+        let v4_716 = v4_714 + v4_715;
+        let v4_717 = v4_716 * v4_c2;
+        let v4_718 = v4_713 + v4_717;
+        let v4_719 = v4_609;
+        let v4_720 = v4_s345 * v4_719;
+        let v4_721 = v4_561;
+        let v4_722 = v4_562 * v4_721;
+        let v4_723 = -v4_639 + v4_722;
+        let v4_724 = v4_723 * v4_c554;
+        let v4_725 = v4_721 * v4_573;
+        let v4_726 = -v4_725 + v4_644;
+        let v4_727 = v4_726 * v4_s554;
+        let v4_728 = v4_724 - v4_727;
+        let v4_729 = v4_c345 * v4_728;
+        let v4_730 = -v4_720 + v4_729;
+        let v4_731 = v4_730 * v4_s169;
+        let v4_732 = v4_723 * v4_s554;
+        let v4_733 = v4_726 * v4_c554;
+        let v4_734 = v4_732 + v4_733;
+        let v4_735 = v4_c169 * v4_734;
+        let v4_736 = v4_731 + v4_735;
+        let v4_737 = v4_c345 * v4_719;
+        let v4_738 = v4_s345 * v4_728;
+        let v4_739 = v4_737 + v4_738;
+        let v4_740 = v4_539;
+        let v4_741 = v4_740 * v4_s554;
+        let v4_742 = v4_c554 * v4_471;
+        let v4_743 = -v4_741 + v4_742;
+        let v4_744 = v4_s345 * v4_743;
+        let v4_745 = v4_487;
+        let v4_746 = v4_s554 * v4_745;
+        let v4_747 = v4_c345 * v4_746;
+        let v4_748 = Self::fma((-0.4318), v4_734, -v4_744 - v4_747);
+        let v4_749 = v4_748 * v4_c169;
+        let v4_750 = v4_c554 * v4_745;
+        let v4_751 = v4_750;
+        let v4_752 = Self::fma(0.4318, v4_730, v4_751);
+        let v4_753 = v4_752 * v4_s169;
+        let v4_754 = Self::fma((-0.15005), v4_739, v4_749 - v4_753);
+        let v4_755 = v4_754 * v4_s49;
+        let v4_756 = v4_730 * v4_c169;
+        let v4_757 = v4_s169 * v4_734;
+        let v4_758 = v4_756 - v4_757;
+        let v4_759 = v4_s345 * v4_746;
+        let v4_760 = v4_c345 * v4_743;
+        let v4_761 = v4_759 - v4_760;
+        let v4_762 = Self::fma(0.0203, v4_736, Self::fma(0.15005, v4_758, -v4_761));
+        let v4_763 = v4_762 * v4_c49;
+        let v4_764 = Self::fma(0.4318, v4_736, v4_755 + v4_763);
+        let v4_765 = v4_764 * v4_c2;
+        let v4_766 = v4_762 * v4_s49;
+        let v4_767 = v4_754 * v4_c49;
+        let v4_768 = -v4_766 + v4_767;
+        let v4_769 = v4_768 * v4_s2;
+        let v4_770 = v4_765 + v4_769;
+        let v4_771 = v4_471 * v4_s554;
+        let v4_772 = v4_c554 * v4_740;
+        let v4_773 = -v4_771 - v4_772;
+        let v4_774 = v4_s345 * v4_773;
+        let v4_775 = v4_670;
+        let v4_776 = v4_775 * v4_s554;
+        let v4_777 = -v4_569;
+        let v4_778 = v4_570 * v4_777;
+        let v4_779 = -v4_600 + v4_778;
+        let v4_780 = v4_779 * v4_c554;
+        let v4_781 = v4_776 + v4_780;
+        let v4_782 = -v4_487;
+        let v4_783 = v4_c554 * v4_782;
+        let v4_784 = v4_c345 * v4_783;
+        let v4_785 = Self::fma((-0.4318), v4_781, -v4_774 + v4_784);
+        let v4_786 = v4_785 * v4_c169;
+        let v4_787 = v4_c554 * v4_775;
+        let v4_788 = v4_779 * v4_s554;
+        let v4_789 = v4_787 - v4_788;
+        let v4_790 = v4_s345 * v4_789;
+        let v4_791 = v4_562 * v4_777;
+        let v4_792 = -v4_791 + v4_566;
+        let v4_793 = v4_c345 * v4_792;
+        let v4_794 = v4_790 + v4_793;
+        let v4_795 = v4_c345 * v4_789;
+        let v4_796 = v4_s345 * v4_792;
+        let v4_797 = v4_795 - v4_796;
+        let v4_798 = v4_s554 * v4_782;
+        let v4_799 = v4_798;
+        let v4_800 = Self::fma(0.4318, v4_797, v4_799);
+        let v4_801 = v4_800 * v4_s169;
+        let v4_802 = Self::fma((-0.15005), v4_794, v4_786 - v4_801);
+        let v4_803 = v4_802 * v4_c49;
+        let v4_804 = v4_797 * v4_c169;
+        let v4_805 = v4_781 * v4_s169;
+        let v4_806 = v4_804 - v4_805;
+        let v4_807 = v4_781 * v4_c169;
+        let v4_808 = v4_797 * v4_s169;
+        let v4_809 = v4_807 + v4_808;
+        let v4_810 = v4_c345 * v4_773;
+        let v4_811 = v4_s345 * v4_783;
+        let v4_812 = v4_810 + v4_811;
+        let v4_813 = Self::fma(0.0203, v4_809, Self::fma(0.15005, v4_806, v4_812));
+        let v4_814 = v4_813 * v4_s49;
+        let v4_815 = v4_803 - v4_814;
+        let v4_816 = v4_s2 * v4_815;
+        let v4_817 = v4_813 * v4_c49;
+        let v4_818 = v4_802 * v4_s49;
+        let v4_819 = Self::fma(0.4318, v4_809, v4_817 + v4_818);
+        let v4_820 = v4_c2 * v4_819;
+        let v4_821 = v4_816 + v4_820;
+        let v4_822 = -(v4_24);
+        let v4_823 = v4_29 - v4_36;
+        let v4_824 = Self::fma(0.4318, v4_26, Self::fma(0.4318, v4_27, 9.81 * v4_c2));
+        let v4_825 = -v4_29 - v4_30;
+        let v4_826 = Self::fma(
+            0.4318,
+            v4_276,
+            Self::fma((-9.81), v4_s2, 0.4318 * v4_825),
+        );
+        let v4_827 = -(v4_81);
+        let v4_828 = -v4_98 + v4_68;
+        let v4_829 = -(v4_828);
+        let v4_830 = v4_119 - v4_87;
+        let v4_831 = -(v4_830);
+        let v4_832 = v4_102 - v4_107;
+        let v4_833 = -(v4_832);
+        let v4_834 = v4_131 * v4_s49;
+        let v4_835 = v4_140 + v4_834;
+        let v4_836 = Self::fma(0.15005, v4_289, Self::fma((-0.0203), v4_83, -v4_288));
+        let v4_837 = Self::fma(0.0203, v4_129, Self::fma(0.4318, v4_835, -v4_836));
+        let v4_838 = v4_155 * v4_s49;
+        let v4_839 = v4_159 * v4_c49;
+        let v4_840 = v4_838 + v4_839;
+        let v4_841 = Self::fma(0.0203, v4_159, Self::fma(0.4318, v4_840, -v4_279));
+        let v4_842 = v4_181 * v4_s169;
+        let v4_843 = v4_c169 * v4_189;
+        let v4_844 = v4_842 + v4_843;
+        let v4_845 = -(v4_844);
+        let v4_846 = v4_208 * v4_c169;
+        let v4_847 = v4_214 * v4_s169;
+        let v4_848 = -v4_846 + v4_847;
+        let v4_849 = -(v4_848);
+        let v4_850 = v4_226 * v4_c169;
+        let v4_851 = v4_233 * v4_s169;
+        let v4_852 = -v4_850 + v4_851;
+        let v4_853 = -(v4_852);
+        let v4_854 = v4_247 * v4_c169;
+        let v4_855 = v4_249 * v4_s169;
+        let v4_856 = -v4_854 + v4_855;
+        let v4_857 = -(v4_856);
+        let v4_858 = v4_292 * v4_c169;
+        let v4_859 = Self::fma(0.4318, v4_268, v4_858);
+        let v4_860 = v4_269 * v4_s49;
+        let v4_861 = v4_295 * v4_c49;
+        let v4_862 = v4_860 + v4_861;
+        let v4_863 = Self::fma(0.4318, v4_862, Self::fma(0.0203, v4_295, -v4_859));
+        let v4_864 = v4_s169 * v4_202;
+        let v4_865 = v4_864 - v4_843;
+        let v4_866 = -(v4_865);
+        let v4_867 = v4_c49 * v4_325;
+        let v4_868 = v4_s49 * v4_332;
+        let v4_869 = v4_867 + v4_868;
+        let v4_870 = v4_323 * v4_s169;
+        let v4_871 = Self::fma(0.4318, v4_330, v4_870);
+        let v4_872 = Self::fma(0.0203, v4_325, Self::fma(0.4318, v4_869, -v4_871));
+        let v4_873 = v4_373 * v4_s169;
+        let v4_874 = v4_c169 * v4_369;
+        let v4_875 = v4_873 + v4_874;
+        let v4_876 = -(v4_875);
+        let v4_877 = v4_386 * v4_c169;
+        let v4_878 = v4_398 * v4_s169;
+        let v4_879 = v4_877 + v4_878;
+        let v4_880 = -(v4_879);
+        let v4_881 = v4_c169 * v4_427;
+        let v4_882 = v4_431 * v4_s169;
+        let v4_883 = v4_881 + v4_882;
+        let v4_884 = -(v4_883);
+        let v4_885 = v4_448 * v4_s169;
+        let v4_886 = v4_c169 * v4_442;
+        let v4_887 = v4_885 + v4_886;
+        let v4_888 = -(v4_887);
+        let v4_889 = v4_483 * v4_c49;
+        let v4_890 = v4_475 * v4_s49;
+        let v4_891 = v4_889 + v4_890;
+        let v4_892 = v4_479 * v4_s169;
+        let v4_893 = v4_488 * v4_c169;
+        let v4_894 = v4_892 + v4_893;
+        let v4_895 = Self::fma(0.0203, v4_483, Self::fma(0.4318, v4_891, -v4_894));
+        let v4_896 = v4_501 * v4_s169;
+        let v4_897 = v4_c169 * v4_395;
+        let v4_898 = v4_896 - v4_897;
+        let v4_899 = -(v4_898);
+        let v4_900 = v4_540 * v4_c169;
+        let v4_901 = v4_543 * v4_s169;
+        let v4_902 = v4_900 + v4_901;
+        let v4_903 = v4_528 * v4_s49;
+        let v4_904 = v4_536 * v4_c49;
+        let v4_905 = v4_903 + v4_904;
+        let v4_906 = Self::fma(0.4318, v4_905, Self::fma(0.0203, v4_536, -v4_902));
+        let v4_907 = v4_s169 * v4_584;
+        let v4_908 = v4_588 * v4_c169;
+        let v4_909 = v4_907 + v4_908;
+        let v4_910 = -(v4_909);
+        let v4_911 = v4_626 * v4_s169;
+        let v4_912 = v4_622 * v4_c169;
+        let v4_913 = v4_911 + v4_912;
+        let v4_914 = -(v4_913);
+        let v4_915 = v4_653 * v4_c169;
+        let v4_916 = v4_657 * v4_s169;
+        let v4_917 = v4_915 + v4_916;
+        let v4_918 = -(v4_917);
+        let v4_919 = v4_677 * v4_s169;
+        let v4_920 = v4_681 * v4_c169;
+        let v4_921 = v4_919 + v4_920;
+        let v4_922 = -(v4_921);
+        let v4_923 = v4_697 * v4_c169;
+        let v4_924 = v4_704 * v4_s169;
+        let v4_925 = v4_923 + v4_924;
+        let v4_926 = -(v4_925);
+        let v4_927 = v4_c169 * v4_752;
+        let v4_928 = v4_748 * v4_s169;
+        let v4_929 = v4_927 + v4_928;
+        let v4_930 = v4_758 * v4_s49;
+        let v4_931 = v4_739 * v4_c49;
+        let v4_932 = v4_930 + v4_931;
+        let v4_933 = Self::fma(0.4318, v4_932, Self::fma(0.0203, v4_739, -v4_929));
+        let v4_934 = v4_785 * v4_s169;
+        let v4_935 = v4_800 * v4_c169;
+        let v4_936 = v4_934 + v4_935;
+        let v4_937 = v4_806 * v4_s49;
+        let v4_938 = v4_794 * v4_c49;
+        let v4_939 = v4_937 + v4_938;
+        let v4_940 = Self::fma(0.0203, v4_794, Self::fma(0.4318, v4_939, -v4_936));
+        let v4_941 = Self::fma(0.0203, v4_129, -v4_836);
+        let v4_942 = Self::fma(0.0203, v4_159, -v4_279);
+        let v4_943 = Self::fma(0.0203, v4_295, -v4_859);
+        let v4_944 = Self::fma(0.0203, v4_325, -v4_871);
+        let v4_945 = Self::fma(0.0203, v4_483, -v4_894);
+        let v4_946 = Self::fma(0.0203, v4_536, -v4_902);
+        let v4_947 = Self::fma(0.0203, v4_739, -v4_929);
+        let v4_948 = Self::fma(0.0203, v4_794, -v4_936);
+        let v4_949 = -(v4_193);
+        let v4_950 = -v4_761;
+        let v4_951 = v4_812;
+        let v4_952 = -(v4_369);
+        let v4_953 = -(v4_386);
+        let v4_954 = -(v4_427);
+        let v4_955 = -(v4_442);
+        let v4_956 = -(v4_745);
+        let v4_957 = -(v4_740);
+        let v4_958 = -(v4_588);
+        let v4_959 = -(v4_622);
+        let v4_960 = -(v4_653);
+        let v4_961 = -(v4_681);
+        let v4_962 = -(v4_697);
+        let v4_963 = -(v4_750);
+        let v4_964 = -(v4_798);
+        let v4_965 = -(v4_578);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 1)] = v4_1209;
-            m[(0, 2)] = v4_1214;
-            m[(0, 3)] = v4_1220;
-            m[(0, 4)] = v4_1225;
-            m[(0, 6)] = v4_1228;
-            m[(0, 7)] = v4_1230;
-            m[(0, 8)] = v4_1239;
-            m[(0, 9)] = v4_1252;
-            m[(0, 10)] = v4_1264;
-            m[(0, 11)] = v4_1275;
-            m[(0, 12)] = v4_1287;
-            m[(0, 13)] = v4_1294;
-            m[(0, 14)] = v4_1311;
-            m[(0, 15)] = v4_1323;
-            m[(0, 16)] = v4_1340;
-            m[(0, 17)] = v4_1355;
-            m[(0, 18)] = v4_1370;
-            m[(0, 19)] = v4_1395;
-            m[(0, 20)] = v4_1406;
-            m[(0, 21)] = v4_1431;
-            m[(0, 22)] = v4_1449;
-            m[(0, 23)] = v4_1473;
-            m[(0, 24)] = v4_1495;
-            m[(0, 25)] = v4_1516;
-            m[(0, 26)] = v4_1547;
-            m[(0, 27)] = v4_1563;
-            m[(0, 28)] = v4_1599;
-            m[(0, 29)] = v4_1623;
-            m[(0, 30)] = v4_1650;
-            m[(0, 31)] = v4_1679;
-            m[(0, 32)] = v4_1706;
-            m[(0, 33)] = v4_1728;
-            m[(0, 34)] = v4_1773;
-            m[(0, 35)] = v4_1818;
-            m[(1, 1)] = v4_1819;
-            m[(1, 2)] = v4_1820;
-            m[(1, 3)] = v4_717;
-            m[(1, 4)] = v4_680;
+            m[(0, 1)] = v4_13;
+            m[(0, 2)] = v4_21;
+            m[(0, 3)] = v4_33;
+            m[(0, 4)] = v4_39;
+            m[(0, 6)] = v4_45;
+            m[(0, 7)] = v4_48;
+            m[(0, 8)] = v4_77;
+            m[(0, 9)] = v4_96;
+            m[(0, 10)] = v4_116;
+            m[(0, 11)] = v4_128;
+            m[(0, 12)] = v4_144;
+            m[(0, 13)] = v4_151;
+            m[(0, 14)] = v4_168;
+            m[(0, 15)] = v4_201;
+            m[(0, 16)] = v4_224;
+            m[(0, 17)] = v4_246;
+            m[(0, 18)] = v4_262;
+            m[(0, 19)] = v4_304;
+            m[(0, 20)] = v4_316;
+            m[(0, 21)] = v4_344;
+            m[(0, 22)] = v4_383;
+            m[(0, 23)] = v4_412;
+            m[(0, 24)] = v4_441;
+            m[(0, 25)] = v4_462;
+            m[(0, 26)] = v4_498;
+            m[(0, 27)] = v4_514;
+            m[(0, 28)] = v4_553;
+            m[(0, 29)] = v4_598;
+            m[(0, 30)] = v4_636;
+            m[(0, 31)] = v4_667;
+            m[(0, 32)] = v4_695;
+            m[(0, 33)] = v4_718;
+            m[(0, 34)] = v4_770;
+            m[(0, 35)] = v4_821;
+            m[(1, 1)] = v4_822;
+            m[(1, 2)] = v4_823;
+            m[(1, 3)] = v4_9;
+            m[(1, 4)] = v4_16;
             m[(1, 5)] = qdd[1];
-            m[(1, 6)] = v4_1821;
-            m[(1, 7)] = v4_1823;
-            m[(1, 8)] = v4_1824;
-            m[(1, 9)] = v4_1826;
-            m[(1, 10)] = v4_1828;
-            m[(1, 11)] = v4_1830;
-            m[(1, 12)] = v4_1834;
-            m[(1, 13)] = v4_724;
-            m[(1, 14)] = v4_1838;
-            m[(1, 15)] = v4_1842;
-            m[(1, 16)] = v4_1846;
-            m[(1, 17)] = v4_1850;
-            m[(1, 18)] = v4_1854;
-            m[(1, 19)] = v4_1860;
-            m[(1, 20)] = v4_1863;
-            m[(1, 21)] = v4_1869;
-            m[(1, 22)] = v4_1873;
-            m[(1, 23)] = v4_1877;
-            m[(1, 24)] = v4_1881;
-            m[(1, 25)] = v4_1885;
-            m[(1, 26)] = v4_1892;
-            m[(1, 27)] = v4_1896;
-            m[(1, 28)] = v4_1903;
-            m[(1, 29)] = v4_1907;
-            m[(1, 30)] = v4_1911;
-            m[(1, 31)] = v4_1915;
-            m[(1, 32)] = v4_1919;
-            m[(1, 33)] = v4_1923;
-            m[(1, 34)] = v4_1930;
-            m[(1, 35)] = v4_1937;
-            m[(2, 8)] = v4_1824;
-            m[(2, 9)] = v4_1826;
-            m[(2, 10)] = v4_1828;
-            m[(2, 11)] = v4_1830;
-            m[(2, 12)] = v4_1938;
-            m[(2, 13)] = v4_724;
-            m[(2, 14)] = v4_1939;
-            m[(2, 15)] = v4_1842;
-            m[(2, 16)] = v4_1846;
-            m[(2, 17)] = v4_1850;
-            m[(2, 18)] = v4_1854;
-            m[(2, 19)] = v4_1940;
-            m[(2, 20)] = v4_1863;
-            m[(2, 21)] = v4_1941;
-            m[(2, 22)] = v4_1873;
-            m[(2, 23)] = v4_1877;
-            m[(2, 24)] = v4_1881;
-            m[(2, 25)] = v4_1885;
-            m[(2, 26)] = v4_1942;
-            m[(2, 27)] = v4_1896;
-            m[(2, 28)] = v4_1943;
-            m[(2, 29)] = v4_1907;
-            m[(2, 30)] = v4_1911;
-            m[(2, 31)] = v4_1915;
-            m[(2, 32)] = v4_1919;
-            m[(2, 33)] = v4_1923;
-            m[(2, 34)] = v4_1944;
-            m[(2, 35)] = v4_1945;
-            m[(3, 15)] = v4_1946;
-            m[(3, 16)] = v4_1324;
-            m[(3, 17)] = v4_1347;
-            m[(3, 18)] = v4_1362;
-            m[(3, 19)] = v4_775;
-            m[(3, 20)] = v4_721;
-            m[(3, 21)] = v4_768;
-            m[(3, 22)] = v4_1434;
-            m[(3, 23)] = v4_1465;
-            m[(3, 24)] = v4_1478;
-            m[(3, 25)] = v4_1508;
-            m[(3, 26)] = v4_1525;
-            m[(3, 27)] = v4_1555;
-            m[(3, 28)] = v4_1565;
-            m[(3, 29)] = v4_1605;
-            m[(3, 30)] = v4_1632;
-            m[(3, 31)] = v4_1661;
-            m[(3, 32)] = v4_1698;
-            m[(3, 33)] = v4_1720;
-            m[(3, 34)] = v4_1947;
-            m[(3, 35)] = v4_1948;
-            m[(4, 22)] = v4_1949;
-            m[(4, 23)] = v4_1950;
-            m[(4, 24)] = v4_1951;
-            m[(4, 25)] = v4_1952;
-            m[(4, 26)] = v4_1953;
-            m[(4, 27)] = v4_742;
-            m[(4, 28)] = v4_1954;
-            m[(4, 29)] = v4_1955;
-            m[(4, 30)] = v4_1956;
-            m[(4, 31)] = v4_1957;
-            m[(4, 32)] = v4_1958;
-            m[(4, 33)] = v4_1959;
-            m[(4, 34)] = v4_1960;
-            m[(4, 35)] = v4_1961;
-            m[(5, 29)] = v4_1962;
-            m[(5, 30)] = v4_1624;
-            m[(5, 31)] = v4_1651;
-            m[(5, 32)] = v4_1680;
-            m[(5, 33)] = v4_807;
-            m[(5, 34)] = v4_777;
-            m[(5, 35)] = v4_1774;
+            m[(1, 6)] = v4_824;
+            m[(1, 7)] = v4_826;
+            m[(1, 8)] = v4_827;
+            m[(1, 9)] = v4_829;
+            m[(1, 10)] = v4_831;
+            m[(1, 11)] = v4_833;
+            m[(1, 12)] = v4_837;
+            m[(1, 13)] = v4_80;
+            m[(1, 14)] = v4_841;
+            m[(1, 15)] = v4_845;
+            m[(1, 16)] = v4_849;
+            m[(1, 17)] = v4_853;
+            m[(1, 18)] = v4_857;
+            m[(1, 19)] = v4_863;
+            m[(1, 20)] = v4_866;
+            m[(1, 21)] = v4_872;
+            m[(1, 22)] = v4_876;
+            m[(1, 23)] = v4_880;
+            m[(1, 24)] = v4_884;
+            m[(1, 25)] = v4_888;
+            m[(1, 26)] = v4_895;
+            m[(1, 27)] = v4_899;
+            m[(1, 28)] = v4_906;
+            m[(1, 29)] = v4_910;
+            m[(1, 30)] = v4_914;
+            m[(1, 31)] = v4_918;
+            m[(1, 32)] = v4_922;
+            m[(1, 33)] = v4_926;
+            m[(1, 34)] = v4_933;
+            m[(1, 35)] = v4_940;
+            m[(2, 8)] = v4_827;
+            m[(2, 9)] = v4_829;
+            m[(2, 10)] = v4_831;
+            m[(2, 11)] = v4_833;
+            m[(2, 12)] = v4_941;
+            m[(2, 13)] = v4_80;
+            m[(2, 14)] = v4_942;
+            m[(2, 15)] = v4_845;
+            m[(2, 16)] = v4_849;
+            m[(2, 17)] = v4_853;
+            m[(2, 18)] = v4_857;
+            m[(2, 19)] = v4_943;
+            m[(2, 20)] = v4_866;
+            m[(2, 21)] = v4_944;
+            m[(2, 22)] = v4_876;
+            m[(2, 23)] = v4_880;
+            m[(2, 24)] = v4_884;
+            m[(2, 25)] = v4_888;
+            m[(2, 26)] = v4_945;
+            m[(2, 27)] = v4_899;
+            m[(2, 28)] = v4_946;
+            m[(2, 29)] = v4_910;
+            m[(2, 30)] = v4_914;
+            m[(2, 31)] = v4_918;
+            m[(2, 32)] = v4_922;
+            m[(2, 33)] = v4_926;
+            m[(2, 34)] = v4_947;
+            m[(2, 35)] = v4_948;
+            m[(3, 15)] = v4_949;
+            m[(3, 16)] = v4_204;
+            m[(3, 17)] = v4_238;
+            m[(3, 18)] = v4_254;
+            m[(3, 19)] = v4_471;
+            m[(3, 20)] = v4_308;
+            m[(3, 21)] = v4_484;
+            m[(3, 22)] = v4_367;
+            m[(3, 23)] = v4_404;
+            m[(3, 24)] = v4_424;
+            m[(3, 25)] = v4_454;
+            m[(3, 26)] = v4_472;
+            m[(3, 27)] = v4_506;
+            m[(3, 28)] = v4_516;
+            m[(3, 29)] = v4_580;
+            m[(3, 30)] = v4_618;
+            m[(3, 31)] = v4_649;
+            m[(3, 32)] = v4_687;
+            m[(3, 33)] = v4_710;
+            m[(3, 34)] = v4_950;
+            m[(3, 35)] = v4_951;
+            m[(4, 22)] = v4_952;
+            m[(4, 23)] = v4_953;
+            m[(4, 24)] = v4_954;
+            m[(4, 25)] = v4_955;
+            m[(4, 26)] = v4_956;
+            m[(4, 27)] = v4_395;
+            m[(4, 28)] = v4_957;
+            m[(4, 29)] = v4_958;
+            m[(4, 30)] = v4_959;
+            m[(4, 31)] = v4_960;
+            m[(4, 32)] = v4_961;
+            m[(4, 33)] = v4_962;
+            m[(4, 34)] = v4_963;
+            m[(4, 35)] = v4_964;
+            m[(5, 29)] = v4_965;
+            m[(5, 30)] = v4_601;
+            m[(5, 31)] = v4_637;
+            m[(5, 32)] = v4_668;
+            m[(5, 33)] = v4_702;
+            m[(5, 34)] = v4_743;
+            m[(5, 35)] = v4_773;
             m
         }
     }
@@ -2703,253 +2621,252 @@ impl Puma560 {
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
-    /// Operations: 69 multiplications, 31 additions, 6 trigonometric calls.
+    /// Operations: 59 multiplications, 31 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn end_effector_pose(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v6_s2, v6_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v6_s2, v6_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
         let (v6_s4, v6_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v6_s11, v6_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v6_s23, v6_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v6_609 = v6_s11 * v6_c4;
-        let v6_610 = v6_c11 * v6_s4;
-        let v6_614 = v6_c11 * v6_c4;
-        let v6_615 = v6_s11 * v6_s4;
-        let (v6_s1982, v6_c1982) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
-        let v6_1984 = v6_c1982 * v6_s11 * v6_c4;
-        let v6_1985 = v6_c1982 * v6_c11 * v6_s4;
-        let v6_1986 = -v6_1984 - v6_1985;
-        let v6_1987 = v6_1986 * v6_s0;
-        let v6_1989 = v6_s1982 * v6_s2;
-        let v6_1990 = v6_c1982 * v6_s11 * v6_s4;
-        let v6_1991 = v6_c1982 * v6_c11 * v6_c4;
-        let v6_1992 = -v6_1990 + v6_1991;
-        let v6_1993 = v6_1992 * v6_c2;
-        let v6_1994 = -v6_1989 + v6_1993;
-        let v6_1995 = v6_c0 * v6_1994;
-        let v6_1996 = v6_1987 + v6_1995;
-        let v6_1997 = v6_c23 * v6_1996;
-        let v6_1998 = v6_s1982 * v6_c2;
-        let v6_1999 = v6_1992 * v6_s2;
-        let v6_2000 = -v6_1998 - v6_1999;
-        let v6_2001 = v6_2000 * v6_s23;
-        let v6_2002 = v6_1997 + v6_2001;
-        let v6_2003 = v6_1996 * v6_s23;
-        let v6_2004 = v6_c23 * v6_2000;
-        let v6_2005 = -v6_2003 + v6_2004;
-        let v6_2006 = v6_s0 * v6_1994;
-        let v6_2007 = v6_1986 * v6_c0;
-        let v6_2008 = -v6_2006 + v6_2007;
-        let v6_2009 = v6_c1982 * v6_c11;
-        let v6_2010 = Self::fma(
+        let (v6_s6, v6_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v6_8 = v6_c4 * v6_s6;
+        let v6_9 = v6_c2 * v6_8;
+        let v6_12 = v6_c6 * v6_c2;
+        let v6_13 = v6_s4 * v6_12;
+        let v6_14 = -v6_9 - v6_13;
+        let (v6_s15, v6_c15) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v6_17 = v6_14 * v6_s15;
+        let (v6_s20, v6_c20) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v6_22 = v6_s2 * v6_s20;
+        let v6_23 = v6_s4 * v6_s6;
+        let v6_24 = v6_c2 * v6_23;
+        let v6_25 = v6_c4 * v6_12;
+        let v6_26 = -v6_24 + v6_25;
+        let v6_28 = v6_26 * v6_c20;
+        let v6_29 = -v6_22 + v6_28;
+        let v6_30 = v6_c15 * v6_29;
+        let v6_31 = v6_17 + v6_30;
+        let v6_32 = v6_c0 * v6_31;
+        let v6_33 = v6_s2 * v6_c20;
+        let v6_34 = v6_26 * v6_s20;
+        let v6_35 = -v6_33 - v6_34;
+        let v6_37 = v6_35 * v6_s0;
+        let v6_38 = v6_32 + v6_37;
+        let v6_39 = v6_31 * v6_s0;
+        let v6_40 = v6_c0 * v6_35;
+        let v6_41 = -v6_39 + v6_40;
+        let v6_42 = v6_s15 * v6_29;
+        let v6_43 = v6_14 * v6_c15;
+        let v6_44 = -v6_42 + v6_43;
+        let v6_45 = v6_12;
+        let v6_46 = Self::fma(
             0.15005,
-            v6_s1982,
-            Self::fma(0.0203, v6_1992, Self::fma(0.4318, v6_2009, 0.4318 * v6_1986)),
+            v6_s2,
+            Self::fma(0.0203, v6_26, Self::fma(0.4318, v6_45, 0.4318 * v6_14)),
         );
-        let v6_2011 = v6_c11 * v6_s1982 * v6_c4;
-        let v6_2012 = v6_s1982 * v6_s11 * v6_s4;
-        let v6_2013 = v6_2011 - v6_2012;
-        let v6_2014 = v6_2013 * v6_s2;
-        let v6_2015 = v6_c1982 * v6_c2;
-        let v6_2016 = -v6_2014 + v6_2015;
-        let v6_2017 = v6_2016 * v6_s23;
-        let v6_2018 = v6_s1982 * v6_s11 * v6_c4;
-        let v6_2019 = v6_c11 * v6_s1982 * v6_s4;
-        let v6_2020 = -v6_2018 - v6_2019;
-        let v6_2021 = v6_2020 * v6_s0;
-        let v6_2022 = v6_c2 * v6_2013;
-        let v6_2023 = v6_c1982 * v6_s2;
-        let v6_2024 = v6_2022 + v6_2023;
-        let v6_2025 = v6_c0 * v6_2024;
-        let v6_2026 = v6_2021 + v6_2025;
-        let v6_2027 = v6_c23 * v6_2026;
-        let v6_2028 = v6_2017 + v6_2027;
-        let v6_2029 = v6_2026 * v6_s23;
-        let v6_2030 = v6_c23 * v6_2016;
-        let v6_2031 = -v6_2029 + v6_2030;
-        let v6_2032 = v6_c0 * v6_2020;
-        let v6_2033 = v6_s0 * v6_2024;
-        let v6_2034 = v6_2032 - v6_2033;
-        let v6_2035 = v6_c11 * v6_s1982;
-        let v6_2036 = Self::fma(
+        let v6_47 = v6_c6 * v6_s2;
+        let v6_48 = v6_c4 * v6_47;
+        let v6_49 = v6_s2 * v6_23;
+        let v6_50 = v6_48 - v6_49;
+        let v6_51 = v6_50 * v6_s20;
+        let v6_52 = v6_c2 * v6_c20;
+        let v6_53 = -v6_51 + v6_52;
+        let v6_54 = v6_53 * v6_s0;
+        let v6_55 = v6_s2 * v6_8;
+        let v6_56 = v6_s4 * v6_47;
+        let v6_57 = -v6_55 - v6_56;
+        let v6_58 = v6_57 * v6_s15;
+        let v6_59 = v6_c20 * v6_50;
+        let v6_60 = v6_c2 * v6_s20;
+        let v6_61 = v6_59 + v6_60;
+        let v6_62 = v6_c15 * v6_61;
+        let v6_63 = v6_58 + v6_62;
+        let v6_64 = v6_c0 * v6_63;
+        let v6_65 = v6_54 + v6_64;
+        let v6_66 = v6_63 * v6_s0;
+        let v6_67 = v6_c0 * v6_53;
+        let v6_68 = -v6_66 + v6_67;
+        let v6_69 = v6_c15 * v6_57;
+        let v6_70 = v6_s15 * v6_61;
+        let v6_71 = v6_69 - v6_70;
+        let v6_72 = v6_47;
+        let v6_73 = Self::fma(
             0.4318,
-            v6_2035,
-            Self::fma(0.0203, v6_2013, Self::fma(0.4318, v6_2020, (-0.15005) * v6_c1982)),
+            v6_72,
+            Self::fma(0.0203, v6_50, Self::fma(0.4318, v6_57, (-0.15005) * v6_c2)),
         );
-        let v6_2037 = v6_614 - v6_615;
-        let v6_2038 = v6_s0 * v6_2037;
-        let v6_2039 = v6_609 + v6_610;
-        let v6_2040 = v6_2039 * v6_c0 * v6_c2;
-        let v6_2041 = v6_2038 + v6_2040;
-        let v6_2042 = v6_c23 * v6_2041;
-        let v6_2043 = v6_2039 * v6_s2 * v6_s23;
-        let v6_2044 = v6_2042 - v6_2043;
-        let v6_2045 = v6_2041 * v6_s23;
-        let v6_2046 = v6_2039 * v6_c23 * v6_s2;
-        let v6_2047 = -v6_2045 - v6_2046;
-        let v6_2048 = v6_2039 * v6_s0 * v6_c2;
-        let v6_2049 = v6_c0 * v6_2037;
-        let v6_2050 = -v6_2048 + v6_2049;
-        let v6_2051 = Self::fma(
+        let v6_74 = v6_c6 * v6_c4;
+        let v6_75 = v6_23;
+        let v6_76 = v6_74 - v6_75;
+        let v6_77 = v6_s15 * v6_76;
+        let v6_78 = v6_8;
+        let v6_79 = v6_c6 * v6_s4;
+        let v6_80 = v6_78 + v6_79;
+        let v6_81 = v6_c20 * v6_80;
+        let v6_82 = v6_c15 * v6_81;
+        let v6_83 = v6_77 + v6_82;
+        let v6_84 = v6_c0 * v6_83;
+        let v6_85 = v6_s20 * v6_80;
+        let v6_86 = v6_s0 * v6_85;
+        let v6_87 = v6_84 - v6_86;
+        let v6_88 = v6_83 * v6_s0;
+        let v6_89 = v6_c0 * v6_85;
+        let v6_90 = -v6_88 - v6_89;
+        let v6_91 = v6_s15 * v6_81;
+        let v6_92 = v6_c15 * v6_76;
+        let v6_93 = -v6_91 + v6_92;
+        let v6_94 = Self::fma(
             0.4318,
-            v6_s11,
-            Self::fma(0.4318, v6_2037, Self::fma(0.0203, v6_2039, 0.6718299999999999)),
+            v6_s6,
+            Self::fma(0.4318, v6_76, Self::fma(0.0203, v6_80, 0.6718299999999999)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v6_2002;
-            m[(0, 1)] = v6_2005;
-            m[(0, 2)] = v6_2008;
-            m[(0, 3)] = v6_2010;
-            m[(1, 0)] = v6_2028;
-            m[(1, 1)] = v6_2031;
-            m[(1, 2)] = v6_2034;
-            m[(1, 3)] = v6_2036;
-            m[(2, 0)] = v6_2044;
-            m[(2, 1)] = v6_2047;
-            m[(2, 2)] = v6_2050;
-            m[(2, 3)] = v6_2051;
+            m[(0, 0)] = v6_38;
+            m[(0, 1)] = v6_41;
+            m[(0, 2)] = v6_44;
+            m[(0, 3)] = v6_46;
+            m[(1, 0)] = v6_65;
+            m[(1, 1)] = v6_68;
+            m[(1, 2)] = v6_71;
+            m[(1, 3)] = v6_73;
+            m[(2, 0)] = v6_87;
+            m[(2, 1)] = v6_90;
+            m[(2, 2)] = v6_93;
+            m[(2, 3)] = v6_94;
             m[(3, 3)] = 1.0;
             m
         }
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 6, rows [linear; angular].
     ///
-    /// Operations: 69 multiplications, 31 additions, 5 trigonometric calls.
+    /// Operations: 59 multiplications, 30 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v7_s0, v7_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v7_s2, v7_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v7_s4, v7_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v7_s11, v7_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v7_609 = v7_s11 * v7_c4;
-        let v7_610 = v7_c11 * v7_s4;
-        let v7_614 = v7_c11 * v7_c4;
-        let v7_615 = v7_s11 * v7_s4;
-        let (v7_s1982, v7_c1982) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
-        let v7_1984 = v7_c1982 * v7_s11 * v7_c4;
-        let v7_1985 = v7_c1982 * v7_c11 * v7_s4;
-        let v7_1986 = -v7_1984 - v7_1985;
-        let v7_1989 = v7_s1982 * v7_s2;
-        let v7_1990 = v7_c1982 * v7_s11 * v7_s4;
-        let v7_1991 = v7_c1982 * v7_c11 * v7_c4;
-        let v7_1992 = -v7_1990 + v7_1991;
-        let v7_1993 = v7_1992 * v7_c2;
-        let v7_1994 = -v7_1989 + v7_1993;
-        let v7_1998 = v7_s1982 * v7_c2;
-        let v7_1999 = v7_1992 * v7_s2;
-        let v7_2000 = -v7_1998 - v7_1999;
-        let v7_2006 = v7_s0 * v7_1994;
-        let v7_2007 = v7_1986 * v7_c0;
-        let v7_2008 = -v7_2006 + v7_2007;
-        let v7_2009 = v7_c1982 * v7_c11;
-        let v7_2010 = Self::fma(
-            0.15005,
-            v7_s1982,
-            Self::fma(0.0203, v7_1992, Self::fma(0.4318, v7_2009, 0.4318 * v7_1986)),
-        );
-        let v7_2011 = v7_c11 * v7_s1982 * v7_c4;
-        let v7_2012 = v7_s1982 * v7_s11 * v7_s4;
-        let v7_2013 = v7_2011 - v7_2012;
-        let v7_2014 = v7_2013 * v7_s2;
-        let v7_2015 = v7_c1982 * v7_c2;
-        let v7_2016 = -v7_2014 + v7_2015;
-        let v7_2018 = v7_s1982 * v7_s11 * v7_c4;
-        let v7_2019 = v7_c11 * v7_s1982 * v7_s4;
-        let v7_2020 = -v7_2018 - v7_2019;
-        let v7_2022 = v7_c2 * v7_2013;
-        let v7_2023 = v7_c1982 * v7_s2;
-        let v7_2024 = v7_2022 + v7_2023;
-        let v7_2032 = v7_c0 * v7_2020;
-        let v7_2033 = v7_s0 * v7_2024;
-        let v7_2034 = v7_2032 - v7_2033;
-        let v7_2035 = v7_c11 * v7_s1982;
-        let v7_2036 = Self::fma(
-            0.4318,
-            v7_2035,
-            Self::fma(0.0203, v7_2013, Self::fma(0.4318, v7_2020, (-0.15005) * v7_c1982)),
-        );
-        let v7_2037 = v7_614 - v7_615;
-        let v7_2039 = v7_609 + v7_610;
-        let v7_2048 = v7_2039 * v7_s0 * v7_c2;
-        let v7_2049 = v7_c0 * v7_2037;
-        let v7_2050 = -v7_2048 + v7_2049;
-        let v7_2053 = Self::fma(
+        let (v7_s0, v7_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
+        let (v7_s2, v7_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v7_s4, v7_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v7_7 = v7_c4 * v7_s0;
+        let v7_8 = v7_c2 * v7_7;
+        let v7_11 = v7_s2 * v7_s4;
+        let v7_12 = v7_s0 * v7_11;
+        let v7_13 = v7_8 - v7_12;
+        let v7_14 = v7_c2 * v7_s4;
+        let v7_15 = v7_s0 * v7_14;
+        let v7_16 = v7_s2 * v7_7;
+        let v7_17 = -v7_15 - v7_16;
+        let v7_18 = v7_7;
+        let v7_19 = v7_17 + v7_18;
+        let v7_20 = Self::fma(
             (-0.4318),
-            v7_2035,
-            Self::fma(
-                (-0.0203),
-                v7_2013,
-                Self::fma((-0.4318), v7_2020, 0.15005 * v7_c1982),
-            ),
+            v7_19,
+            Self::fma((-0.0203), v7_13, 0.15005 * v7_c0),
         );
-        let v7_2054 = Self::fma(
-            0.4318,
-            v7_s11,
-            Self::fma(0.4318, v7_2037, 0.0203 * v7_2039),
-        );
-        let v7_2055 = -(v7_2054 * v7_c1982);
-        let v7_2056 = Self::fma(0.4318, v7_2037, 0.0203 * v7_2039);
-        let v7_2057 = -(v7_c1982 * v7_2056);
-        let v7_2058 = -(v7_2054 * v7_s1982);
-        let v7_2059 = -(v7_s1982 * v7_2056);
-        let v7_2060 = v7_2010 * v7_c1982;
-        let v7_2061 = v7_s1982 * v7_2036;
-        let v7_2062 = v7_2060 + v7_2061;
-        let v7_2063 = Self::fma(
+        let v7_21 = v7_14;
+        let v7_22 = v7_c4 * v7_s2;
+        let v7_23 = v7_21 + v7_22;
+        let v7_24 = v7_c4 * v7_c2;
+        let v7_25 = v7_11;
+        let v7_26 = v7_24 - v7_25;
+        let v7_27 = Self::fma(0.4318, v7_s4, Self::fma(0.4318, v7_26, 0.0203 * v7_23));
+        let v7_28 = -(v7_27 * v7_c0);
+        let v7_29 = Self::fma(0.4318, v7_26, 0.0203 * v7_23);
+        let v7_30 = -(v7_c0 * v7_29);
+        let v7_32 = v7_c0 * v7_14;
+        let v7_33 = v7_c4 * v7_c0;
+        let v7_34 = v7_s2 * v7_33;
+        let v7_35 = -v7_32 - v7_34;
+        let v7_36 = v7_33;
+        let v7_37 = v7_c0 * v7_11;
+        let v7_38 = v7_c2 * v7_33;
+        let v7_39 = -v7_37 + v7_38;
+        let v7_40 = Self::fma(
             0.15005,
-            v7_s1982,
-            Self::fma(0.0203, v7_1992, 0.4318 * v7_1986),
+            v7_s0,
+            Self::fma(0.0203, v7_39, Self::fma(0.4318, v7_36, 0.4318 * v7_35)),
         );
-        let v7_2064 = v7_c1982 * v7_2063;
-        let v7_2065 = Self::fma(
+        let v7_41 = -(v7_27 * v7_s0);
+        let v7_42 = -(v7_s0 * v7_29);
+        let v7_43 = v7_40 * v7_c0;
+        let v7_44 = Self::fma(
+            0.4318,
+            v7_19,
+            Self::fma(0.0203, v7_13, (-0.15005) * v7_c0),
+        );
+        let v7_45 = v7_s0 * v7_44;
+        let v7_46 = v7_43 + v7_45;
+        let v7_47 = Self::fma(0.15005, v7_s0, Self::fma(0.0203, v7_39, 0.4318 * v7_35));
+        let v7_48 = v7_c0 * v7_47;
+        let v7_49 = Self::fma(
             0.0203,
-            v7_2013,
-            Self::fma(0.4318, v7_2020, (-0.15005) * v7_c1982),
+            v7_13,
+            Self::fma(0.4318, v7_17, (-0.15005) * v7_c0),
         );
-        let v7_2066 = v7_2065 * v7_s1982;
-        let v7_2067 = v7_2064 + v7_2066;
-        let v7_2068 = -(v7_2000);
-        let v7_2069 = -(v7_c1982);
-        let v7_2070 = -(v7_2016);
-        let v7_2071 = v7_2039 * v7_s2;
+        let v7_50 = v7_49 * v7_s0;
+        let v7_51 = v7_48 + v7_50;
+        let (v7_s52, v7_c52) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let v7_54 = v7_s0 * v7_c52;
+        let v7_56 = v7_39 * v7_s52;
+        let v7_57 = -v7_54 - v7_56;
+        let v7_58 = -(v7_57);
+        let (v7_s59, v7_c59) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let v7_61 = v7_s0 * v7_s52;
+        let v7_62 = v7_39 * v7_c52;
+        let v7_63 = -v7_61 + v7_62;
+        let v7_64 = v7_s59 * v7_63;
+        let v7_66 = v7_35 * v7_c59;
+        let v7_67 = -v7_64 + v7_66;
+        let v7_68 = -(v7_c0);
+        let v7_69 = v7_13 * v7_s52;
+        let v7_70 = v7_c0 * v7_c52;
+        let v7_71 = -v7_69 + v7_70;
+        let v7_72 = -(v7_71);
+        let v7_73 = v7_c59 * v7_17;
+        let v7_74 = v7_c52 * v7_13;
+        let v7_75 = v7_c0 * v7_s52;
+        let v7_76 = v7_74 + v7_75;
+        let v7_77 = v7_s59 * v7_76;
+        let v7_78 = v7_73 - v7_77;
+        let v7_80 = v7_23 * v7_s52;
+        let v7_81 = v7_23 * v7_s59 * v7_c52;
+        let v7_82 = v7_c59 * v7_26;
+        let v7_83 = -v7_81 + v7_82;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v7_2053;
-            m[(0, 1)] = v7_2055;
-            m[(0, 2)] = v7_2057;
-            m[(1, 0)] = v7_2010;
-            m[(1, 1)] = v7_2058;
-            m[(1, 2)] = v7_2059;
-            m[(2, 1)] = v7_2062;
-            m[(2, 2)] = v7_2067;
-            m[(3, 1)] = v7_s1982;
-            m[(3, 2)] = v7_s1982;
-            m[(3, 3)] = v7_1986;
-            m[(3, 4)] = v7_2068;
-            m[(3, 5)] = v7_2008;
-            m[(4, 1)] = v7_2069;
-            m[(4, 2)] = v7_2069;
-            m[(4, 3)] = v7_2020;
-            m[(4, 4)] = v7_2070;
-            m[(4, 5)] = v7_2034;
+            m[(0, 0)] = v7_20;
+            m[(0, 1)] = v7_28;
+            m[(0, 2)] = v7_30;
+            m[(1, 0)] = v7_40;
+            m[(1, 1)] = v7_41;
+            m[(1, 2)] = v7_42;
+            m[(2, 1)] = v7_46;
+            m[(2, 2)] = v7_51;
+            m[(3, 1)] = v7_s0;
+            m[(3, 2)] = v7_s0;
+            m[(3, 3)] = v7_35;
+            m[(3, 4)] = v7_58;
+            m[(3, 5)] = v7_67;
+            m[(4, 1)] = v7_68;
+            m[(4, 2)] = v7_68;
+            m[(4, 3)] = v7_17;
+            m[(4, 4)] = v7_72;
+            m[(4, 5)] = v7_78;
             m[(5, 0)] = 1.0;
-            m[(5, 3)] = v7_2037;
-            m[(5, 4)] = v7_2071;
-            m[(5, 5)] = v7_2050;
+            m[(5, 3)] = v7_26;
+            m[(5, 4)] = v7_80;
+            m[(5, 5)] = v7_83;
             m
         }
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 824 multiplications, 496 additions, 5 trigonometric calls.
+    /// Operations: 623 multiplications, 391 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -2959,1400 +2876,926 @@ impl Puma560 {
         let (v8_s0, v8_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
         let (v8_s2, v8_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
         let (v8_s4, v8_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let v8_6 = v8_c0 * v8_c2 * v8_s4;
-        let v8_9 = v8_s0 * v8_c4;
-        let v8_10 = Self::fma((-0.00288), v8_9, (-0.00288) * v8_6);
-        let (v8_s11, v8_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v8_13 = v8_10 * v8_s11;
-        let v8_15 = v8_s0 * v8_s4;
-        let v8_16 = v8_c0 * v8_c2 * v8_c4;
-        let v8_17 = Self::fma((-0.00288), v8_16, 0.00288 * v8_15);
-        let v8_18 = v8_c11 * v8_17;
-        let v8_19 = -v8_13 + v8_18;
-        let v8_20 = v8_19 * v8_c11;
-        let v8_21 = v8_17 * v8_c4;
-        let v8_22 = v8_c0 * v8_s0;
-        let (v8_s23, v8_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let v8_25 = v8_c23 * v8_c23;
-        let v8_27 = v8_s23 * v8_s23;
-        let v8_28 = Self::fma(0.00024216, v8_27, Self::fma(0.00024216, v8_25, 0.0003));
-        let v8_29 = v8_28 * v8_c0 * v8_s0;
-        let v8_30 = Self::fma(2.0, v8_29, (-0.00068) * v8_22);
-        let v8_31 = v8_30 * v8_c4;
-        let v8_32 = v8_c0 * v8_c2;
-        let v8_33 = v8_s0 * v8_s0;
-        let v8_34 = v8_c0 * v8_c0;
-        let v8_35 = v8_28 * v8_s0 * v8_s0;
-        let v8_36 = v8_28 * v8_c0 * v8_c0;
-        let v8_37 = Self::fma(
-            (-0.00034),
-            v8_34,
-            Self::fma(0.00034, v8_33, -v8_35 + v8_36),
-        );
-        let v8_38 = v8_c2 * v8_37;
-        let v8_39 = Self::fma(0.001243584, v8_32, v8_38);
-        let v8_40 = v8_39 * v8_s4;
-        let v8_41 = v8_31 + v8_40;
-        let v8_42 = v8_41 * v8_c4;
-        let v8_43 = v8_39 * v8_c4;
-        let v8_44 = Self::fma((-2.0), v8_29, 0.00068 * v8_22);
-        let v8_45 = v8_44 * v8_c2 * v8_c2;
-        let v8_46 = Self::fma((-0.002487168), v8_s0, v8_45);
-        let v8_47 = v8_46 * v8_s4;
-        let v8_48 = v8_43 + v8_47;
-        let v8_49 = v8_48 * v8_s4;
-        let v8_51 = v8_c0 * v8_s2;
-        let v8_52 = Self::fma(
+        let v8_6 = v8_c2 * v8_s4;
+        let v8_7 = v8_c0 * v8_6;
+        let v8_10 = v8_s0 * v8_c4;
+        let v8_11 = v8_7 + v8_10;
+        let v8_12 = (-0.00288) * v8_11;
+        let (v8_s13, v8_c13) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v8_15 = v8_12 * v8_s13;
+        let v8_17 = v8_s0 * v8_s4;
+        let v8_18 = v8_c2 * v8_c4;
+        let v8_19 = v8_c0 * v8_18;
+        let v8_20 = v8_17 - v8_19;
+        let v8_21 = 0.00288 * v8_20;
+        let v8_22 = v8_c13 * v8_21;
+        let v8_23 = -v8_15 + v8_22;
+        let v8_24 = v8_23 * v8_c13;
+        let v8_25 = v8_21 * v8_c4;
+        let v8_26 = v8_c0 * v8_s0;
+        let v8_27 = v8_26;
+        let (v8_s28, v8_c28) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let v8_30 = v8_c28 * v8_c28;
+        let v8_32 = v8_s28 * v8_s28;
+        let v8_33 = v8_30 + v8_32;
+        let v8_34 = Self::fma(0.00024216, v8_33, 0.0003);
+        let v8_35 = v8_34 * v8_26;
+        let v8_36 = Self::fma(2.0, v8_35, (-0.00068) * v8_27);
+        let v8_37 = v8_36 * v8_c4;
+        let v8_38 = v8_c0 * v8_c2;
+        let v8_39 = v8_34 * v8_s0 * v8_s0;
+        let v8_40 = v8_34 * v8_c0 * v8_c0;
+        let v8_41 = v8_39 - v8_40;
+        let v8_42 = v8_s0 * v8_s0;
+        let v8_43 = v8_c0 * v8_c0;
+        let v8_44 = v8_42 - v8_43;
+        let v8_45 = Self::fma(0.00034, v8_44, -v8_41);
+        let v8_46 = v8_c2 * v8_45;
+        let v8_47 = Self::fma(0.001243584, v8_38, v8_46);
+        let v8_48 = v8_47 * v8_s4;
+        let v8_49 = v8_37 + v8_48;
+        let v8_50 = v8_49 * v8_c4;
+        let v8_51 = v8_47 * v8_c4;
+        let v8_52 = Self::fma((-2.0), v8_35, 0.00068 * v8_27);
+        let v8_53 = v8_52 * v8_c2 * v8_c2;
+        let v8_54 = Self::fma((-0.002487168), v8_s0, v8_53);
+        let v8_55 = v8_54 * v8_s4;
+        let v8_56 = v8_51 + v8_55;
+        let v8_57 = v8_56 * v8_s4;
+        let v8_59 = v8_c0 * v8_s2;
+        let v8_60 = v8_59;
+        let v8_61 = Self::fma(
             0.000864288,
-            v8_51,
-            Self::fma(0.0406, v8_21, v8_42 + v8_49),
+            v8_60,
+            Self::fma(0.0406, v8_25, v8_50 + v8_57),
         );
-        let v8_53 = v8_c11 * v8_52;
-        let v8_54 = v8_46 * v8_c4;
-        let v8_55 = v8_54 - v8_40;
-        let v8_56 = v8_55 * v8_s4;
-        let v8_57 = v8_s4 * v8_17;
-        let v8_58 = v8_10 * v8_c4;
-        let v8_59 = v8_30 * v8_s4;
-        let v8_60 = -v8_59 + v8_43;
-        let v8_61 = v8_60 * v8_c4;
-        let v8_62 = Self::fma(
-            (-0.0203),
-            v8_58,
-            Self::fma((-0.0203), v8_57, v8_56 + v8_61),
-        );
-        let v8_63 = v8_s11 * v8_62;
-        let v8_64 = v8_53 + v8_63;
-        let v8_65 = v8_64 * v8_c11;
-        let v8_66 = v8_60 * v8_s4;
-        let v8_67 = v8_10 * v8_s4;
-        let v8_68 = v8_55 * v8_c4;
-        let v8_69 = Self::fma(
+        let v8_62 = v8_c13 * v8_61;
+        let v8_63 = v8_54 * v8_c4;
+        let v8_64 = v8_63 - v8_48;
+        let v8_65 = v8_64 * v8_s4;
+        let v8_66 = v8_36 * v8_s4;
+        let v8_67 = -v8_66 + v8_51;
+        let v8_68 = v8_67 * v8_c4;
+        let v8_69 = v8_s4 * v8_21;
+        let v8_70 = v8_12 * v8_c4;
+        let v8_71 = v8_69 + v8_70;
+        let v8_72 = Self::fma((-0.0203), v8_71, v8_65 + v8_68);
+        let v8_73 = v8_s13 * v8_72;
+        let v8_74 = v8_62 + v8_73;
+        let v8_75 = v8_74 * v8_c13;
+        let v8_76 = v8_67 * v8_s4;
+        let v8_77 = v8_12 * v8_s4;
+        let v8_78 = v8_64 * v8_c4;
+        let v8_79 = Self::fma(
             0.000864288,
-            v8_51,
-            Self::fma(0.0406, v8_67, -v8_66 + v8_68),
+            v8_60,
+            Self::fma(0.0406, v8_77, -v8_76 + v8_78),
         );
-        let v8_70 = v8_69 * v8_s11;
-        let v8_71 = v8_48 * v8_c4;
-        let v8_72 = v8_41 * v8_s4;
-        let v8_73 = Self::fma(
-            (-0.0203),
-            v8_58,
-            Self::fma((-0.0203), v8_57, v8_71 - v8_72),
-        );
-        let v8_74 = v8_c11 * v8_73;
-        let v8_75 = v8_70 + v8_74;
-        let v8_76 = v8_75 * v8_s11;
-        let v8_77 = Self::fma(0.8636, v8_20, v8_65 + v8_76);
-        let v8_79 = v8_77 * qd[4];
-        let v8_80 = v8_s0 * v8_c2;
-        let v8_81 = Self::fma((-0.00288), v8_80, (-0.09744));
-        let v8_82 = v8_s4 * v8_81;
-        let v8_83 = Self::fma(0.00288, v8_c0, 0.89133);
-        let v8_84 = v8_83 * v8_c4;
-        let v8_85 = v8_82 + v8_84;
-        let v8_86 = v8_c4 * v8_85;
-        let v8_87 = Self::fma(0.00288, v8_c0, 0.01558);
-        let v8_88 = Self::fma(0.00034, v8_33, v8_36 + 0.00209602);
-        let v8_89 = v8_88 * v8_c2 * v8_c2;
-        let v8_90 = Self::fma(
-            0.00024216,
-            v8_27,
-            Self::fma(0.00024216, v8_25, 0.00249602),
-        );
-        let v8_91 = v8_90 * v8_s2 * v8_s2;
-        let v8_92 = Self::fma(0.8636, v8_87, v8_89 + v8_91 + 0.323538338);
-        let v8_93 = v8_92 * v8_s4;
-        let v8_94 = Self::fma((-0.00034), v8_22, v8_29);
-        let v8_95 = v8_94 * v8_c2;
-        let v8_96 = Self::fma(0.001243584, v8_80, v8_95 + 0.0068208);
-        let v8_97 = v8_96 * v8_c4;
-        let v8_98 = -v8_93 - v8_97;
-        let v8_99 = v8_98 * v8_c4;
-        let v8_100 = v8_92 * v8_c4;
-        let v8_101 = v8_96 * v8_s4;
-        let v8_102 = v8_100 - v8_101;
-        let v8_103 = v8_102 * v8_s4;
-        let v8_104 = v8_83 * v8_s4;
-        let v8_105 = v8_81 * v8_c4;
-        let v8_106 = -v8_104 + v8_105;
-        let v8_107 = v8_s4 * v8_106;
-        let v8_108 = Self::fma(0.00034, v8_34, v8_35 + 0.01673232);
+        let v8_80 = v8_79 * v8_s13;
+        let v8_81 = v8_56 * v8_c4;
+        let v8_82 = v8_49 * v8_s4;
+        let v8_83 = Self::fma((-0.0203), v8_71, v8_81 - v8_82);
+        let v8_84 = v8_c13 * v8_83;
+        let v8_85 = v8_80 + v8_84;
+        let v8_86 = v8_85 * v8_s13;
+        let v8_87 = Self::fma(0.8636, v8_24, v8_75 + v8_86);
+        let v8_89 = v8_87 * qd[4];
+        let v8_90 = Self::fma(0.00288, v8_c0, 0.01558);
+        let v8_91 = Self::fma(0.00034, v8_42, v8_40 + 0.00209602);
+        let v8_92 = v8_91 * v8_c2 * v8_c2;
+        let v8_93 = Self::fma(0.00024216, v8_33, 0.00249602);
+        let v8_94 = v8_93 * v8_s2 * v8_s2;
+        let v8_95 = v8_92 + v8_94;
+        let v8_96 = Self::fma(0.8636, v8_90, v8_95 + 0.323538338);
+        let v8_97 = v8_96 * v8_s4;
+        let v8_98 = Self::fma((-0.00034), v8_27, v8_35);
+        let v8_99 = v8_98 * v8_c2;
+        let v8_100 = v8_c2 * v8_s0;
+        let v8_101 = v8_100;
+        let v8_102 = Self::fma(0.001243584, v8_101, v8_99 + 0.0068208);
+        let v8_103 = v8_102 * v8_c4;
+        let v8_104 = v8_97 + v8_103;
+        let v8_105 = -v8_104;
+        let v8_106 = v8_105 * v8_c4;
+        let v8_107 = v8_102 * v8_s4;
+        let v8_108 = Self::fma(0.00034, v8_43, v8_39 + 0.01673232);
         let v8_109 = v8_108 * v8_c4;
-        let v8_110 = -v8_101 - v8_109;
-        let v8_111 = v8_s4 * v8_110;
-        let v8_112 = v8_s4 * v8_c4;
-        let v8_113 = v8_108 * v8_s4;
-        let v8_114 = -v8_113 + v8_97;
-        let v8_115 = v8_114 * v8_c4;
-        let v8_116 = Self::fma(
-            0.004986289,
-            v8_112,
-            Self::fma(
-                0.0406,
-                v8_107,
-                Self::fma(0.0406, v8_86, v8_99 - v8_103 - v8_111 - v8_115),
-            ),
-        );
-        let v8_117 = v8_s11 * v8_116;
-        let v8_118 = v8_c4 * v8_c4;
-        let v8_119 = v8_114 * v8_s4;
-        let v8_120 = v8_s4 * v8_85;
-        let v8_121 = v8_s4 * v8_s4;
-        let v8_122 = v8_93 + v8_97;
-        let v8_123 = v8_122 * v8_s4;
-        let v8_124 = v8_101 + v8_109;
-        let v8_125 = v8_124 * v8_c4;
-        let v8_126 = -v8_82 - v8_84;
-        let v8_127 = v8_126 * v8_s4;
-        let v8_128 = v8_102 * v8_c4;
-        let v8_129 = v8_106 * v8_c4;
-        let v8_130 = Self::fma(
-            (-0.0406),
-            v8_129,
-            Self::fma(
-                (-0.0203),
-                v8_127,
-                Self::fma(
-                    0.0024931445,
-                    v8_121,
-                    Self::fma(
-                        0.0203,
-                        v8_120,
-                        Self::fma(
-                            (-0.0024931445),
-                            v8_118,
-                            -v8_119 - v8_123 - v8_125 + v8_128,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_131 = v8_130 * v8_c11;
-        let v8_132 = v8_117 + v8_131;
-        let v8_133 = v8_132 * v8_s11;
-        let v8_134 = Self::fma(0.122815, v8_c4, -v8_104 + v8_105);
-        let v8_135 = v8_134 * v8_s11;
-        let v8_136 = Self::fma((-0.122815), v8_s4, -v8_82 - v8_84);
-        let v8_137 = v8_c11 * v8_136;
-        let v8_138 = -v8_135 + v8_137;
-        let v8_139 = v8_c11 * v8_138;
-        let v8_140 = v8_124 * v8_s4;
-        let v8_141 = v8_122 * v8_c4;
-        let v8_142 = v8_126 * v8_c4;
-        let v8_143 = Self::fma(
-            (-0.004986289),
-            v8_112,
-            Self::fma(
-                (-0.0406),
-                v8_107,
-                Self::fma(0.0406, v8_142, -v8_140 + v8_103 + v8_141 + v8_115),
-            ),
-        );
-        let v8_144 = v8_c11 * v8_143;
-        let v8_145 = v8_c4 * v8_110;
-        let v8_146 = v8_98 * v8_s4;
-        let v8_147 = Self::fma(
-            (-0.0406),
-            v8_129,
-            Self::fma(
-                (-0.0203),
-                v8_127,
-                Self::fma(
-                    0.0024931445,
-                    v8_121,
-                    Self::fma(
-                        0.0203,
-                        v8_120,
-                        Self::fma(
-                            (-0.0024931445),
-                            v8_118,
-                            -v8_119 + v8_145 + v8_146 + v8_128,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_148 = v8_s11 * v8_147;
-        let v8_149 = v8_144 + v8_148;
-        let v8_150 = v8_c11 * v8_149;
-        let v8_151 = Self::fma(0.8636, v8_139, v8_133 + v8_150);
-        let v8_153 = v8_151 * qd[2];
-        let v8_154 = Self::fma(
-            (-0.0024931445),
-            v8_112,
-            Self::fma(
-                (-0.0203),
-                v8_107,
-                Self::fma((-0.0203), v8_86, -v8_140 + v8_141 + 0.03798072),
-            ),
-        );
-        let v8_155 = v8_c11 * v8_154;
-        let v8_156 = Self::fma(0.00041209, v8_121, 0.0225150025);
-        let v8_157 = v8_s0 * v8_s2;
-        let v8_158 = Self::fma((-0.00288), v8_157, (-0.06768));
-        let v8_159 = Self::fma(
-            (-0.3001),
-            v8_158,
-            Self::fma(
-                0.0406,
-                v8_120,
-                Self::fma(6.05, v8_156, -v8_119 + v8_128 + 1.03118515),
-            ),
-        );
-        let v8_160 = v8_159 * v8_s11;
-        let v8_161 = v8_155 + v8_160;
-        let v8_162 = v8_c11 * v8_161;
-        let v8_163 = v8_c11 * v8_s11;
-        let v8_164 = Self::fma(0.00041209, v8_118, 0.0225150025);
-        let v8_165 = Self::fma(
+        let v8_110 = v8_107 + v8_109;
+        let v8_111 = -v8_110;
+        let v8_112 = v8_s4 * v8_111;
+        let v8_113 = v8_s4 * v8_c4;
+        let v8_114 = v8_96 * v8_c4;
+        let v8_115 = v8_114 - v8_107;
+        let v8_116 = v8_115 * v8_s4;
+        let v8_117 = v8_108 * v8_s4;
+        let v8_118 = -v8_117 + v8_103;
+        let v8_119 = v8_118 * v8_c4;
+        let v8_120 = v8_116 + v8_119;
+        let v8_121 = Self::fma((-0.00288), v8_101, (-0.09744));
+        let v8_122 = v8_s4 * v8_121;
+        let v8_123 = Self::fma(0.00288, v8_c0, 0.89133);
+        let v8_124 = v8_123 * v8_c4;
+        let v8_125 = v8_122 + v8_124;
+        let v8_126 = v8_125;
+        let v8_127 = v8_c4 * v8_126;
+        let v8_128 = v8_123 * v8_s4;
+        let v8_129 = v8_121 * v8_c4;
+        let v8_130 = v8_128 - v8_129;
+        let v8_131 = -v8_130;
+        let v8_132 = v8_s4 * v8_131;
+        let v8_133 = v8_127 + v8_132;
+        let v8_134 = Self::fma(
             0.0406,
-            v8_129,
-            Self::fma(
-                6.05,
-                v8_164,
-                Self::fma((-0.3001), v8_158, v8_123 + v8_125 + 3.727456406),
-            ),
+            v8_133,
+            Self::fma(0.004986289, v8_113, v8_106 - v8_112 - v8_120),
         );
-        let v8_166 = v8_c11 * v8_165;
-        let v8_167 = Self::fma(
+        let v8_135 = v8_s13 * v8_134;
+        let v8_136 = v8_131 * v8_c4;
+        let v8_137 = v8_118 * v8_s4;
+        let v8_138 = v8_115 * v8_c4;
+        let v8_139 = v8_137 - v8_138;
+        let v8_140 = v8_104;
+        let v8_141 = v8_140 * v8_s4;
+        let v8_142 = v8_110;
+        let v8_143 = v8_142 * v8_c4;
+        let v8_144 = v8_141 + v8_143;
+        let v8_145 = v8_s4 * v8_126;
+        let v8_146 = -v8_125;
+        let v8_147 = v8_146 * v8_s4;
+        let v8_148 = v8_145 - v8_147;
+        let v8_149 = v8_c4 * v8_c4;
+        let v8_150 = v8_s4 * v8_s4;
+        let v8_151 = v8_149 - v8_150;
+        let v8_152 = Self::fma(
             (-0.0024931445),
-            v8_112,
-            Self::fma(
-                (-0.0203),
-                v8_107,
-                Self::fma((-0.0203), v8_86, v8_103 + v8_115 + 0.03798072),
-            ),
+            v8_151,
+            Self::fma(0.0203, v8_148, Self::fma((-0.0406), v8_136, -v8_139 - v8_144)),
         );
-        let v8_168 = v8_s11 * v8_167;
-        let v8_169 = v8_166 + v8_168;
-        let v8_170 = v8_169 * v8_s11;
-        let v8_171 = v8_c11 * v8_167;
-        let v8_172 = v8_s11 * v8_165;
-        let v8_173 = v8_171 - v8_172;
-        let v8_174 = v8_c11 * v8_173;
-        let v8_175 = v8_c11 * v8_159;
-        let v8_176 = v8_154 * v8_s11;
-        let v8_177 = v8_175 - v8_176;
-        let v8_178 = v8_177 * v8_s11;
-        let v8_179 = Self::fma(0.122815, v8_c4, -v8_104 + v8_105 + (-6.33012));
-        let v8_180 = v8_s11 * v8_179;
-        let v8_181 = Self::fma(0.122815, v8_s4, v8_82 + v8_84 + 0.1044);
-        let v8_182 = v8_181 * v8_c11;
-        let v8_183 = -v8_180 - v8_182;
-        let v8_184 = v8_183 * v8_c11;
-        let v8_185 = v8_c11 * v8_179;
-        let v8_186 = v8_181 * v8_s11;
-        let v8_187 = v8_185 - v8_186;
-        let v8_188 = v8_187 * v8_s11;
-        let v8_189 = Self::fma(
-            (-0.8636),
-            v8_188,
-            Self::fma(
-                0.8636,
-                v8_184,
-                Self::fma((-8.744563156), v8_163, v8_162 - v8_170 + v8_174 + v8_178),
-            ),
+        let v8_153 = v8_152 * v8_c13;
+        let v8_154 = v8_135 + v8_153;
+        let v8_155 = v8_154 * v8_s13;
+        let v8_156 = Self::fma(0.122815, v8_c4, -v8_130);
+        let v8_157 = v8_156 * v8_s13;
+        let v8_158 = Self::fma((-0.122815), v8_s4, -v8_125);
+        let v8_159 = v8_c13 * v8_158;
+        let v8_160 = -v8_157 + v8_159;
+        let v8_161 = v8_c13 * v8_160;
+        let v8_162 = v8_146 * v8_c4;
+        let v8_163 = v8_142 * v8_s4;
+        let v8_164 = v8_140 * v8_c4;
+        let v8_165 = v8_163 - v8_164;
+        let v8_166 = Self::fma(
+            (-0.004986289),
+            v8_113,
+            Self::fma((-0.0406), v8_132, Self::fma(0.0406, v8_162, v8_120 - v8_165)),
         );
-        let v8_191 = v8_189 * qd[1];
-        let v8_192 = v8_c11 * v8_s0 * v8_c4 * v8_s2;
-        let v8_193 = v8_s0 * v8_s11 * v8_s4 * v8_s2;
-        let v8_194 = Self::fma((-0.00288), v8_193, 0.00288 * v8_192);
-        let v8_195 = v8_194 * v8_c11;
-        let v8_196 = v8_c2 * v8_90 * v8_s2;
-        let v8_197 = v8_88 * v8_c2 * v8_s2;
-        let v8_198 = Self::fma((-2.0), v8_197, 2.0 * v8_196);
-        let v8_199 = v8_198 * v8_c4;
-        let v8_200 = v8_94 * v8_s2;
-        let v8_201 = Self::fma((-0.001243584), v8_157, -v8_200);
-        let v8_202 = v8_201 * v8_s4;
-        let v8_203 = v8_199 - v8_202;
-        let v8_204 = v8_203 * v8_s4;
-        let v8_205 = v8_s0 * v8_s4 * v8_c4 * v8_s2;
-        let v8_206 = v8_201 * v8_c4 * v8_c4;
-        let v8_207 = Self::fma((-0.000116928), v8_205, v8_204 + v8_206);
-        let v8_208 = v8_207 * v8_s11;
-        let v8_209 = v8_s0 * v8_c4 * v8_c4 * v8_s2;
-        let v8_210 = v8_201 * v8_c4;
-        let v8_211 = v8_198 * v8_s4;
-        let v8_212 = v8_210 + v8_211;
-        let v8_213 = v8_212 * v8_s4;
-        let v8_214 = v8_201 * v8_s4 * v8_c4;
-        let v8_215 = Self::fma(
-            0.000864288,
-            v8_80,
-            Self::fma(0.000116928, v8_209, v8_213 + v8_214),
-        );
-        let v8_216 = v8_215 * v8_c11;
-        let v8_217 = v8_208 + v8_216;
-        let v8_218 = v8_217 * v8_c11;
-        let v8_219 = v8_201 * v8_s4 * v8_s4;
-        let v8_220 = v8_212 * v8_c4;
-        let v8_221 = Self::fma((-0.000116928), v8_205, -v8_219 + v8_220);
-        let v8_222 = v8_221 * v8_c11;
-        let v8_223 = v8_s0 * v8_s4 * v8_s4 * v8_s2;
-        let v8_224 = v8_203 * v8_c4;
-        let v8_225 = Self::fma(
-            0.000864288,
-            v8_80,
-            Self::fma(0.000116928, v8_223, -v8_214 + v8_224),
-        );
-        let v8_226 = v8_225 * v8_s11;
-        let v8_227 = v8_222 + v8_226;
-        let v8_228 = v8_s11 * v8_227;
-        let v8_229 = Self::fma(0.8636, v8_195, v8_218 + v8_228);
-        let v8_231 = v8_229 * qd[3];
-        let v8_232 = Self::fma(
-            0.5,
-            v8_231,
-            Self::fma(0.5, v8_191, Self::fma(0.5, v8_153, 0.5 * v8_79)),
-        );
-        let v8_234 = v8_s0 * v8_c2 * v8_c4;
-        let v8_235 = v8_c0 * v8_s4;
-        let v8_236 = Self::fma((-0.00004), v8_235, (-0.00004) * v8_234);
-        let v8_237 = v8_236 * v8_c11;
-        let v8_238 = v8_c0 * v8_c4;
-        let v8_239 = v8_s0 * v8_c2 * v8_s4;
-        let v8_240 = Self::fma((-0.00004), v8_239, 0.00004 * v8_238);
-        let v8_241 = v8_240 * v8_s11;
-        let v8_242 = v8_237 - v8_241;
-        let v8_243 = qd[5] * v8_242;
-        let v8_244 = v8_c0 * v8_c4 * v8_s2;
-        let v8_245 = v8_37 * v8_s2;
-        let v8_246 = Self::fma(0.001243584, v8_51, v8_245);
-        let v8_247 = v8_246 * v8_s4;
-        let v8_248 = v8_44 * v8_c2 * v8_c4 * v8_s2;
-        let v8_249 = Self::fma(
-            0.000432144,
-            v8_16,
-            Self::fma(
-                (-0.000432144),
-                v8_15,
-                Self::fma(
-                    (-0.001243584),
-                    v8_51,
-                    Self::fma((-0.000058464), v8_244, v8_247 - v8_248),
-                ),
-            ),
-        );
-        let v8_250 = v8_249 * v8_s11;
-        let v8_251 = v8_246 * v8_c4;
-        let v8_252 = v8_44 * v8_c2 * v8_s4 * v8_s2;
-        let v8_253 = v8_c0 * v8_s4 * v8_s2;
-        let v8_254 = Self::fma(
-            (-0.000058464),
-            v8_253,
-            Self::fma(0.000432144, v8_9, Self::fma(0.000432144, v8_6, -v8_251 - v8_252)),
-        );
-        let v8_255 = v8_c11 * v8_254;
-        let v8_256 = v8_250 + v8_255;
-        let v8_257 = v8_256 * qd[4];
-        let v8_258 = Self::fma((-0.000432144), v8_32, (-0.000058464) * v8_51);
-        let v8_259 = v8_258 * v8_c4;
-        let v8_260 = Self::fma(0.00024216, v8_27, Self::fma(0.00024216, v8_25, 0.0004));
-        let v8_261 = Self::fma((-0.001243584), v8_c0, -v8_260);
-        let v8_262 = v8_261 * v8_s2;
-        let v8_263 = Self::fma(0.000432144, v8_s0, -v8_262);
-        let v8_264 = v8_263 * v8_s4;
-        let v8_265 = Self::fma((-0.001243584), v8_51, v8_259 + v8_264);
-        let v8_266 = v8_265 * v8_s11;
-        let v8_267 = v8_258 * v8_s4;
-        let v8_268 = v8_263 * v8_c4;
-        let v8_269 = -v8_267 + v8_268;
-        let v8_270 = v8_269 * v8_c11;
-        let v8_271 = -v8_266 + v8_270;
-        let v8_272 = v8_271 * qd[4];
-        let v8_274 = v8_189 * qd[0];
-        let v8_275 = v8_s0 * v8_s4 * v8_s2;
-        let v8_276 = v8_c2 * v8_c2 * v8_90;
-        let v8_277 = v8_88 * v8_s2 * v8_s2;
-        let v8_278 = v8_89 - v8_276 + v8_91 - v8_277;
-        let v8_279 = v8_278 * v8_s4;
-        let v8_280 = Self::fma(0.001243584, v8_80, v8_95);
-        let v8_281 = v8_280 * v8_c4;
-        let v8_282 = Self::fma(
-            (-0.000432144),
-            v8_275,
-            Self::fma((-0.000058464), v8_239, -v8_279 - v8_281),
-        );
-        let v8_283 = v8_282 * v8_c11;
-        let v8_284 = v8_s0 * v8_c4 * v8_s2;
-        let v8_285 = v8_280 * v8_s4;
-        let v8_286 = v8_278 * v8_c4;
-        let v8_287 = Self::fma(
-            (-0.001243584),
-            v8_80,
-            Self::fma(
-                (-0.000432144),
-                v8_284,
-                Self::fma((-0.000058464), v8_234, v8_285 - v8_286),
-            ),
-        );
-        let v8_288 = v8_287 * v8_s11;
-        let v8_289 = v8_283 + v8_288;
-        let v8_290 = v8_289 * qd[3];
-        let v8_291 = -v8_196 + v8_197 + (-0.001373904);
-        let v8_292 = v8_291 * v8_s4;
-        let v8_293 = Self::fma(0.001243584, v8_157, v8_200 + 0.0047376);
-        let v8_294 = v8_293 * v8_c4;
-        let v8_295 = v8_292 + v8_294;
-        let v8_296 = v8_158 * v8_s4;
-        let v8_297 = Self::fma(
-            (-0.15005),
-            v8_85,
+        let v8_167 = v8_c13 * v8_166;
+        let v8_168 = v8_c4 * v8_111;
+        let v8_169 = v8_105 * v8_s4;
+        let v8_170 = Self::fma(
+            (-0.0024931445),
+            v8_151,
             Self::fma(
                 0.0203,
-                v8_296,
-                Self::fma((-0.01842839075), v8_s4, -v8_295 + (-0.023751)),
+                v8_148,
+                Self::fma((-0.0406), v8_136, v8_168 + v8_169 - v8_139),
             ),
         );
-        let v8_298 = v8_s11 * v8_297;
-        let v8_299 = v8_158 * v8_c4;
-        let v8_300 = -v8_158 + 4.8663025;
-        let v8_301 = v8_293 * v8_s4;
-        let v8_302 = v8_291 * v8_c4;
-        let v8_303 = -v8_301 + v8_302;
-        let v8_304 = Self::fma(
+        let v8_171 = v8_s13 * v8_170;
+        let v8_172 = v8_167 + v8_171;
+        let v8_173 = v8_c13 * v8_172;
+        let v8_174 = Self::fma(0.8636, v8_161, v8_155 + v8_173);
+        let v8_176 = v8_174 * qd[2];
+        let v8_177 = Self::fma(
+            (-0.0203),
+            v8_133,
+            Self::fma((-0.0024931445), v8_113, -v8_165 + 0.03798072),
+        );
+        let v8_178 = v8_c13 * v8_177;
+        let v8_179 = Self::fma(0.00041209, v8_150, 0.0225150025);
+        let v8_180 = v8_s0 * v8_s2;
+        let v8_181 = v8_180;
+        let v8_182 = Self::fma((-0.00288), v8_181, (-0.06768));
+        let v8_183 = Self::fma(
+            (-0.3001),
+            v8_182,
+            Self::fma(0.0406, v8_145, Self::fma(6.05, v8_179, -v8_139 + 1.03118515)),
+        );
+        let v8_184 = v8_183 * v8_s13;
+        let v8_185 = v8_178 + v8_184;
+        let v8_186 = v8_c13 * v8_185;
+        let v8_187 = v8_c13 * v8_s13;
+        let v8_188 = Self::fma(0.00041209, v8_149, 0.0225150025);
+        let v8_189 = Self::fma(
+            0.0406,
+            v8_136,
+            Self::fma(6.05, v8_188, Self::fma((-0.3001), v8_182, v8_144 + 3.727456406)),
+        );
+        let v8_190 = v8_c13 * v8_189;
+        let v8_191 = Self::fma(
+            (-0.0203),
+            v8_133,
+            Self::fma((-0.0024931445), v8_113, v8_120 + 0.03798072),
+        );
+        let v8_192 = v8_s13 * v8_191;
+        let v8_193 = v8_190 + v8_192;
+        let v8_194 = v8_193 * v8_s13;
+        let v8_195 = v8_c13 * v8_191;
+        let v8_196 = v8_s13 * v8_189;
+        let v8_197 = v8_195 - v8_196;
+        let v8_198 = v8_c13 * v8_197;
+        let v8_199 = v8_c13 * v8_183;
+        let v8_200 = v8_177 * v8_s13;
+        let v8_201 = v8_199 - v8_200;
+        let v8_202 = v8_201 * v8_s13;
+        let v8_203 = Self::fma(0.122815, v8_c4, -v8_130 + (-6.33012));
+        let v8_204 = v8_s13 * v8_203;
+        let v8_205 = Self::fma(0.122815, v8_s4, v8_125 + 0.1044);
+        let v8_206 = v8_205 * v8_c13;
+        let v8_207 = -v8_204 - v8_206;
+        let v8_208 = v8_207 * v8_c13;
+        let v8_209 = v8_c13 * v8_203;
+        let v8_210 = v8_205 * v8_s13;
+        let v8_211 = v8_209 - v8_210;
+        let v8_212 = v8_211 * v8_s13;
+        let v8_213 = Self::fma(
+            (-0.8636),
+            v8_212,
+            Self::fma(
+                0.8636,
+                v8_208,
+                Self::fma((-8.744563156), v8_187, v8_186 - v8_194 + v8_198 + v8_202),
+            ),
+        );
+        let v8_215 = v8_213 * qd[1];
+        let v8_216 = v8_c4 * v8_180;
+        let v8_217 = v8_c13 * v8_216;
+        let v8_218 = v8_s4 * v8_180;
+        let v8_219 = v8_s13 * v8_218;
+        let v8_220 = Self::fma((-0.00288), v8_219, 0.00288 * v8_217);
+        let v8_221 = v8_220 * v8_c13;
+        let v8_222 = v8_c2 * v8_s2;
+        let v8_223 = v8_93 * v8_222;
+        let v8_224 = v8_91 * v8_222;
+        let v8_225 = v8_223 - v8_224;
+        let v8_226 = 2.0 * v8_225;
+        let v8_227 = v8_226 * v8_c4;
+        let v8_228 = v8_98 * v8_s2;
+        let v8_229 = Self::fma((-0.001243584), v8_181, -v8_228);
+        let v8_230 = v8_229 * v8_s4;
+        let v8_231 = v8_227 - v8_230;
+        let v8_232 = v8_231 * v8_s4;
+        let v8_233 = v8_s4 * v8_216;
+        let v8_234 = v8_229 * v8_c4 * v8_c4;
+        let v8_235 = Self::fma((-0.000116928), v8_233, v8_232 + v8_234);
+        let v8_236 = v8_235 * v8_s13;
+        let v8_237 = v8_c4 * v8_c4 * v8_180;
+        let v8_238 = v8_c4 * v8_229;
+        let v8_239 = v8_238;
+        let v8_240 = v8_226 * v8_s4;
+        let v8_241 = v8_239 + v8_240;
+        let v8_242 = v8_241 * v8_s4;
+        let v8_243 = v8_s4 * v8_238;
+        let v8_244 = Self::fma(
+            0.000864288,
+            v8_101,
+            Self::fma(0.000116928, v8_237, v8_242 + v8_243),
+        );
+        let v8_245 = v8_244 * v8_c13;
+        let v8_246 = v8_236 + v8_245;
+        let v8_247 = v8_246 * v8_c13;
+        let v8_248 = v8_229 * v8_s4 * v8_s4;
+        let v8_249 = v8_241 * v8_c4;
+        let v8_250 = Self::fma((-0.000116928), v8_233, -v8_248 + v8_249);
+        let v8_251 = v8_250 * v8_c13;
+        let v8_252 = v8_s4 * v8_s4 * v8_180;
+        let v8_253 = v8_231 * v8_c4;
+        let v8_254 = Self::fma(
+            0.000864288,
+            v8_101,
+            Self::fma(0.000116928, v8_252, -v8_243 + v8_253),
+        );
+        let v8_255 = v8_254 * v8_s13;
+        let v8_256 = v8_251 + v8_255;
+        let v8_257 = v8_s13 * v8_256;
+        let v8_258 = Self::fma(0.8636, v8_221, v8_247 + v8_257);
+        let v8_260 = v8_258 * qd[3];
+        let v8_261 = Self::fma(
+            0.5,
+            v8_260,
+            Self::fma(0.5, v8_215, Self::fma(0.5, v8_176, 0.5 * v8_89)),
+        );
+        let v8_262 = -v8_225 + (-0.001373904);
+        let v8_263 = v8_262 * v8_s4;
+        let v8_264 = Self::fma(0.001243584, v8_181, v8_228 + 0.0047376);
+        let v8_265 = v8_264 * v8_c4;
+        let v8_266 = v8_263 + v8_265;
+        let v8_267 = v8_266;
+        let v8_268 = v8_182 * v8_s4;
+        let v8_269 = Self::fma(
+            (-0.15005),
+            v8_126,
+            Self::fma(
+                0.0203,
+                v8_268,
+                Self::fma((-0.01842839075), v8_s4, -v8_267 + (-0.023751)),
+            ),
+        );
+        let v8_270 = v8_s13 * v8_269;
+        let v8_271 = v8_182 * v8_c4;
+        let v8_272 = -v8_182 + 4.8663025;
+        let v8_273 = v8_264 * v8_s4;
+        let v8_274 = v8_262 * v8_c4;
+        let v8_275 = v8_273 - v8_274;
+        let v8_276 = -v8_275;
+        let v8_277 = Self::fma(
             (-0.01842839075),
             v8_c4,
             Self::fma(
                 (-0.4318),
-                v8_300,
+                v8_272,
                 Self::fma(
                     (-0.15005),
-                    v8_106,
-                    Self::fma(0.0203, v8_299, -v8_303 + 1.4401023),
+                    v8_131,
+                    Self::fma(0.0203, v8_271, -v8_276 + 1.4401023),
                 ),
             ),
         );
-        let v8_305 = v8_c11 * v8_304;
-        let v8_306 = -v8_298 + v8_305;
-        let v8_307 = v8_306 * qd[1];
-        let v8_308 = Self::fma(0.001243584, v8_s0, Self::fma((-0.00034), v8_22, v8_29));
-        let v8_309 = v8_c2 * v8_s4 * v8_308;
-        let v8_310 = Self::fma(
+        let v8_278 = v8_c13 * v8_277;
+        let v8_279 = -v8_270 + v8_278;
+        let v8_280 = v8_279 * qd[1];
+        let v8_281 = v8_c4 * v8_59;
+        let v8_282 = v8_45 * v8_s2;
+        let v8_283 = Self::fma(0.001243584, v8_60, v8_282);
+        let v8_284 = v8_283 * v8_s4;
+        let v8_285 = v8_52 * v8_222;
+        let v8_286 = v8_c4 * v8_285;
+        let v8_287 = Self::fma(
+            (-0.000432144),
+            v8_20,
+            Self::fma(
+                (-0.001243584),
+                v8_60,
+                Self::fma((-0.000058464), v8_281, v8_284 - v8_286),
+            ),
+        );
+        let v8_288 = v8_287 * v8_s13;
+        let v8_289 = v8_283 * v8_c4;
+        let v8_290 = v8_s4 * v8_285;
+        let v8_291 = v8_s4 * v8_59;
+        let v8_292 = Self::fma(
+            0.000432144,
+            v8_11,
+            Self::fma((-0.000058464), v8_291, -v8_289 - v8_290),
+        );
+        let v8_293 = v8_c13 * v8_292;
+        let v8_294 = v8_288 + v8_293;
+        let v8_295 = v8_294 * qd[4];
+        let v8_296 = v8_s4 * v8_100;
+        let v8_297 = v8_218;
+        let v8_298 = v8_c2 * v8_c2 * v8_93;
+        let v8_299 = v8_91 * v8_s2 * v8_s2;
+        let v8_300 = v8_299 - v8_95;
+        let v8_301 = v8_298 + v8_300;
+        let v8_302 = -v8_301;
+        let v8_303 = v8_302 * v8_s4;
+        let v8_304 = Self::fma(0.001243584, v8_101, v8_99);
+        let v8_305 = v8_304 * v8_c4;
+        let v8_306 = Self::fma(
+            (-0.000432144),
+            v8_297,
+            Self::fma((-0.000058464), v8_296, -v8_303 - v8_305),
+        );
+        let v8_307 = v8_306 * v8_c13;
+        let v8_308 = v8_c4 * v8_100;
+        let v8_309 = v8_216;
+        let v8_310 = v8_304 * v8_s4;
+        let v8_311 = v8_302 * v8_c4;
+        let v8_312 = Self::fma(
+            (-0.001243584),
+            v8_101,
+            Self::fma(
+                (-0.000432144),
+                v8_309,
+                Self::fma((-0.000058464), v8_308, v8_310 - v8_311),
+            ),
+        );
+        let v8_313 = v8_312 * v8_s13;
+        let v8_314 = v8_307 + v8_313;
+        let v8_315 = v8_314 * qd[3];
+        let v8_316 = Self::fma(
+            0.15005,
+            v8_130,
+            Self::fma((-0.01842839075), v8_c4, Self::fma(0.0203, v8_271, v8_275)),
+        );
+        let v8_317 = v8_316 * v8_c13;
+        let v8_318 = Self::fma(
+            0.15005,
+            v8_125,
+            Self::fma((-0.0203), v8_268, Self::fma(0.01842839075, v8_s4, v8_266)),
+        );
+        let v8_319 = v8_318 * v8_s13;
+        let v8_320 = v8_317 + v8_319;
+        let v8_321 = v8_320 * qd[2];
+        let v8_322 = v8_315 + v8_321;
+        let v8_323 = v8_295 + v8_322;
+        let v8_325 = v8_c0 * v8_s4;
+        let v8_326 = Self::fma((-0.00004), v8_325, (-0.00004) * v8_308);
+        let v8_327 = v8_326 * v8_c13;
+        let v8_328 = v8_c0 * v8_c4;
+        let v8_329 = v8_328 - v8_296;
+        let v8_330 = 0.00004 * v8_329;
+        let v8_331 = v8_330 * v8_s13;
+        let v8_332 = v8_327 - v8_331;
+        let v8_333 = qd[5] * v8_332;
+        let v8_334 = Self::fma((-0.000432144), v8_38, (-0.000058464) * v8_60);
+        let v8_335 = v8_334 * v8_c4;
+        let v8_336 = Self::fma(0.00024216, v8_33, 0.0004);
+        let v8_337 = Self::fma((-0.001243584), v8_c0, -v8_336);
+        let v8_338 = v8_s2 * v8_337;
+        let v8_339 = v8_338;
+        let v8_340 = Self::fma(0.000432144, v8_s0, -v8_339);
+        let v8_341 = v8_340 * v8_s4;
+        let v8_342 = v8_335 + v8_341;
+        let v8_343 = Self::fma((-0.001243584), v8_60, v8_342);
+        let v8_344 = v8_343 * v8_s13;
+        let v8_345 = v8_334 * v8_s4;
+        let v8_346 = v8_340 * v8_c4;
+        let v8_347 = -v8_345 + v8_346;
+        let v8_348 = v8_347 * v8_c13;
+        let v8_349 = -v8_344 + v8_348;
+        let v8_350 = v8_349 * qd[4];
+        let v8_352 = v8_213 * qd[0];
+        let v8_353 = Self::fma(0.001243584, v8_s0, Self::fma((-0.00034), v8_27, v8_35));
+        let v8_354 = v8_c2 * v8_353;
+        let v8_355 = v8_s4 * v8_354;
+        let v8_356 = Self::fma(
             (-0.000058464),
-            v8_80,
-            Self::fma(0.000432144, v8_157, Self::fma(0.00034, v8_34, v8_35 + 0.0013)),
+            v8_101,
+            Self::fma(0.000432144, v8_181, Self::fma(0.00034, v8_43, v8_39 + 0.0013)),
         );
-        let v8_311 = v8_310 * v8_c4;
-        let v8_312 = Self::fma((-0.001243584), v8_80, v8_309 + v8_311);
-        let v8_313 = v8_312 * v8_s11;
-        let v8_314 = v8_c2 * v8_308 * v8_c4;
-        let v8_315 = v8_310 * v8_s4;
-        let v8_316 = v8_314 - v8_315;
-        let v8_317 = v8_316 * v8_c11;
-        let v8_318 = -v8_313 + v8_317;
-        let v8_319 = v8_318 * qd[3];
-        let v8_320 = Self::fma(
-            (-0.01842839075),
-            v8_c4,
-            Self::fma(
-                0.0203,
-                v8_299,
-                Self::fma(
-                    (-0.15005),
-                    v8_105,
-                    Self::fma(0.15005, v8_104, v8_301 - v8_302),
-                ),
-            ),
-        );
-        let v8_321 = v8_320 * v8_c11;
-        let v8_322 = Self::fma(
-            (-0.0203),
-            v8_296,
-            Self::fma(
-                0.15005,
-                v8_84,
-                Self::fma(
-                    0.01842839075,
-                    v8_s4,
-                    Self::fma(0.15005, v8_82, v8_292 + v8_294),
-                ),
-            ),
-        );
-        let v8_323 = v8_322 * v8_s11;
-        let v8_324 = v8_321 + v8_323;
-        let v8_325 = v8_324 * qd[2];
-        let v8_326 = Self::fma((-0.15005), v8_83, -v8_293);
-        let v8_327 = v8_326 * v8_c4;
-        let v8_328 = Self::fma((-0.00288), v8_80, 0.025375);
-        let v8_329 = Self::fma(0.0203, v8_158, Self::fma((-0.15005), v8_328, -v8_291));
-        let v8_330 = v8_329 * v8_s4;
-        let v8_331 = v8_327 + v8_330;
-        let v8_332 = v8_331 * v8_s11;
-        let v8_333 = v8_326 * v8_s4;
-        let v8_334 = v8_329 * v8_c4;
-        let v8_335 = -v8_333 + v8_334;
-        let v8_336 = v8_335 * v8_c11;
-        let v8_337 = -v8_332 + v8_336;
-        let v8_338 = qd[2] * v8_337;
-        let v8_339 = Self::fma(
-            0.5,
-            v8_338,
-            Self::fma(
-                0.5,
-                v8_325,
-                Self::fma(
-                    0.5,
-                    v8_319,
-                    Self::fma(
-                        0.5,
-                        v8_290,
-                        Self::fma(
-                            0.5,
-                            v8_274,
-                            Self::fma(
-                                0.5,
-                                v8_272,
-                                Self::fma(0.5, v8_257, Self::fma(0.5, v8_243, v8_307)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_340 = Self::fma((-0.001243584), v8_80, -v8_95);
-        let v8_341 = v8_s4 * v8_340;
-        let v8_342 = Self::fma(
+        let v8_357 = v8_356 * v8_c4;
+        let v8_358 = v8_355 + v8_357;
+        let v8_359 = Self::fma((-0.001243584), v8_101, v8_358);
+        let v8_360 = v8_359 * v8_s13;
+        let v8_361 = v8_c4 * v8_354;
+        let v8_362 = v8_356 * v8_s4;
+        let v8_363 = v8_361 - v8_362;
+        let v8_364 = v8_363 * v8_c13;
+        let v8_365 = -v8_360 + v8_364;
+        let v8_366 = v8_365 * qd[3];
+        let v8_367 = Self::fma((-0.15005), v8_123, -v8_264);
+        let v8_368 = v8_367 * v8_c4;
+        let v8_369 = Self::fma((-0.00288), v8_101, 0.025375);
+        let v8_370 = Self::fma(0.0203, v8_182, Self::fma((-0.15005), v8_369, -v8_262));
+        let v8_371 = v8_370 * v8_s4;
+        let v8_372 = v8_368 + v8_371;
+        let v8_373 = v8_372;
+        let v8_374 = v8_373 * v8_s13;
+        let v8_375 = v8_367 * v8_s4;
+        let v8_376 = v8_370 * v8_c4;
+        let v8_377 = -v8_375 + v8_376;
+        let v8_378 = v8_377 * v8_c13;
+        let v8_379 = -v8_374 + v8_378;
+        let v8_380 = qd[2] * v8_379;
+        let v8_381 = v8_366 + v8_380;
+        let v8_382 = v8_352 + v8_381;
+        let v8_383 = v8_350 + v8_382;
+        let v8_384 = v8_333 + v8_383;
+        let v8_385 = Self::fma(0.5, v8_384, Self::fma(0.5, v8_323, v8_280));
+        let v8_386 = -v8_372;
+        let v8_387 = v8_386 * v8_s13;
+        let v8_388 = v8_387 + v8_378;
+        let v8_389 = v8_388 * qd[2];
+        let v8_390 = (-0.00004) * v8_329;
+        let v8_391 = v8_s13 * v8_390;
+        let v8_392 = v8_327 + v8_391;
+        let v8_393 = qd[5] * v8_392;
+        let v8_394 = -v8_342;
+        let v8_395 = v8_394 * v8_s13;
+        let v8_396 = v8_395 + v8_348;
+        let v8_397 = v8_396 * qd[4];
+        let v8_398 = v8_320 * qd[1];
+        let v8_399 = v8_174 * qd[0];
+        let v8_400 = -v8_358;
+        let v8_401 = v8_s13 * v8_400;
+        let v8_402 = v8_401 + v8_364;
+        let v8_403 = qd[3] * v8_402;
+        let v8_404 = v8_399 + v8_403;
+        let v8_405 = v8_398 + v8_404;
+        let v8_406 = v8_397 + v8_405;
+        let v8_407 = v8_393 + v8_406;
+        let v8_408 = Self::fma((-0.001243584), v8_101, -v8_99);
+        let v8_409 = v8_s4 * v8_408;
+        let v8_410 = Self::fma(
             (-0.000058464),
-            v8_80,
-            Self::fma((-0.000432144), v8_157, -v8_89 + v8_276 - v8_91 + v8_277),
+            v8_101,
+            Self::fma((-0.000432144), v8_181, v8_301),
         );
-        let v8_343 = v8_342 * v8_c4;
-        let v8_344 = -v8_341 + v8_343;
-        let v8_345 = v8_s11 * v8_344;
-        let v8_346 = v8_342 * v8_s4;
-        let v8_347 = v8_340 * v8_c4;
-        let v8_348 = v8_346 + v8_347;
-        let v8_349 = v8_c11 * v8_348;
-        let v8_350 = v8_345 + v8_349;
-        let v8_351 = qd[3] * v8_350;
-        let v8_352 = -v8_327 - v8_330;
-        let v8_353 = v8_352 * v8_s11;
-        let v8_354 = v8_353 + v8_336;
-        let v8_355 = v8_354 * qd[2];
-        let v8_356 = Self::fma(0.00004, v8_239, (-0.00004) * v8_238);
-        let v8_357 = v8_s11 * v8_356;
-        let v8_358 = v8_237 + v8_357;
-        let v8_359 = qd[5] * v8_358;
-        let v8_360 = v8_337 * qd[1];
-        let v8_361 = -v8_259 - v8_264;
-        let v8_362 = v8_361 * v8_s11;
-        let v8_363 = v8_362 + v8_270;
-        let v8_364 = v8_363 * qd[4];
-        let v8_365 = v8_324 * qd[1];
-        let v8_366 = Self::fma(
+        let v8_411 = v8_410 * v8_c4;
+        let v8_412 = -v8_409 + v8_411;
+        let v8_413 = v8_s13 * v8_412;
+        let v8_414 = v8_410 * v8_s4;
+        let v8_415 = v8_408 * v8_c4;
+        let v8_416 = v8_414 + v8_415;
+        let v8_417 = v8_c13 * v8_416;
+        let v8_418 = v8_413 + v8_417;
+        let v8_419 = qd[3] * v8_418;
+        let v8_420 = v8_379 * qd[1];
+        let v8_421 = Self::fma(
             0.000432144,
             v8_s0,
-            Self::fma((-0.001243584), v8_51, -v8_245),
+            Self::fma((-0.001243584), v8_60, -v8_282),
         );
-        let v8_367 = v8_s4 * v8_366;
-        let v8_368 = v8_44 * v8_c2 * v8_s2;
-        let v8_369 = Self::fma(
+        let v8_422 = v8_s4 * v8_421;
+        let v8_423 = v8_285;
+        let v8_424 = Self::fma(
             0.000432144,
-            v8_32,
-            Self::fma((-0.000058464), v8_51, -v8_368),
+            v8_38,
+            Self::fma((-0.000058464), v8_60, -v8_423),
         );
-        let v8_370 = v8_369 * v8_c4;
-        let v8_371 = -v8_367 + v8_370;
-        let v8_372 = v8_371 * v8_s11;
-        let v8_373 = v8_c4 * v8_366;
-        let v8_374 = v8_369 * v8_s4;
-        let v8_375 = v8_373 + v8_374;
-        let v8_376 = v8_375 * v8_c11;
-        let v8_377 = v8_372 + v8_376;
-        let v8_378 = v8_377 * qd[4];
-        let v8_379 = v8_151 * qd[0];
-        let v8_380 = -v8_309 - v8_311;
-        let v8_381 = v8_s11 * v8_380;
-        let v8_382 = v8_381 + v8_317;
-        let v8_383 = qd[3] * v8_382;
-        let v8_384 = Self::fma(
-            0.5,
-            v8_383,
-            Self::fma(
-                0.5,
-                v8_379,
-                Self::fma(
-                    0.5,
-                    v8_378,
-                    Self::fma(
-                        0.5,
-                        v8_365,
-                        Self::fma(
-                            0.5,
-                            v8_364,
-                            Self::fma(
-                                0.5,
-                                v8_360,
-                                Self::fma(0.5, v8_359, Self::fma(0.5, v8_351, v8_355)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_385 = Self::fma(
-            0.001243584,
-            v8_c0,
-            Self::fma((-0.00034), v8_34, Self::fma(0.00034, v8_33, -v8_35 + v8_36)),
-        );
-        let v8_386 = v8_385 * v8_c2 * v8_s4;
-        let v8_387 = Self::fma(
+        let v8_425 = v8_424 * v8_c4;
+        let v8_426 = -v8_422 + v8_425;
+        let v8_427 = v8_426 * v8_s13;
+        let v8_428 = v8_c4 * v8_421;
+        let v8_429 = v8_424 * v8_s4;
+        let v8_430 = v8_428 + v8_429;
+        let v8_431 = v8_430 * v8_c13;
+        let v8_432 = v8_427 + v8_431;
+        let v8_433 = v8_432 * qd[4];
+        let v8_434 = v8_420 + v8_433;
+        let v8_435 = v8_419 + v8_434;
+        let v8_436 = Self::fma(0.5, v8_435, Self::fma(0.5, v8_407, v8_389));
+        let v8_437 = v8_s2 * v8_353;
+        let v8_438 = v8_s4 * v8_437;
+        let v8_439 = Self::fma(0.000432144, v8_101, 0.000058464 * v8_181);
+        let v8_440 = v8_439 * v8_c4;
+        let v8_441 = Self::fma(0.001243584, v8_181, -v8_438 + v8_440);
+        let v8_442 = v8_c13 * v8_441;
+        let v8_443 = v8_439 * v8_s4;
+        let v8_444 = v8_c4 * v8_437;
+        let v8_445 = -v8_443 - v8_444;
+        let v8_446 = v8_445 * v8_s13;
+        let v8_447 = v8_442 + v8_446;
+        let v8_448 = qd[3] * v8_447;
+        let v8_449 = v8_418 * qd[2];
+        let v8_450 = v8_c13 * v8_218;
+        let v8_451 = v8_s13 * v8_216;
+        let v8_452 = Self::fma(0.00004, v8_451, 0.00004 * v8_450);
+        let v8_453 = qd[5] * v8_452;
+        let v8_454 = v8_314 * qd[1];
+        let v8_455 = Self::fma((-0.000058464), v8_38, 0.000432144 * v8_60);
+        let v8_456 = v8_455 * v8_s4;
+        let v8_457 = v8_337 * v8_18;
+        let v8_458 = -v8_456 - v8_457;
+        let v8_459 = v8_458 * v8_s13;
+        let v8_460 = v8_337 * v8_6;
+        let v8_461 = v8_455 * v8_c4;
+        let v8_462 = Self::fma((-0.001243584), v8_38, -v8_460 + v8_461);
+        let v8_463 = v8_462 * v8_c13;
+        let v8_464 = v8_459 + v8_463;
+        let v8_465 = v8_464 * qd[4];
+        let v8_466 = v8_258 * qd[0];
+        let v8_467 = v8_465 + v8_466;
+        let v8_468 = v8_454 + v8_467;
+        let v8_469 = v8_453 + v8_468;
+        let v8_470 = v8_449 + v8_469;
+        let v8_471 = Self::fma(0.00034, v8_44, Self::fma(0.001243584, v8_c0, -v8_41));
+        let v8_472 = v8_471 * v8_6;
+        let v8_473 = Self::fma(
             2.0,
-            v8_29,
+            v8_35,
             Self::fma(
                 (-0.000058464),
-                v8_32,
-                Self::fma((-0.00068), v8_22, 0.000432144 * v8_51),
+                v8_38,
+                Self::fma((-0.00068), v8_27, 0.000432144 * v8_60),
             ),
         );
-        let v8_388 = v8_387 * v8_c4;
-        let v8_389 = Self::fma((-0.001243584), v8_32, v8_386 + v8_388);
-        let v8_390 = v8_389 * v8_c11;
-        let v8_391 = v8_385 * v8_c2 * v8_c4;
-        let v8_392 = v8_387 * v8_s4;
-        let v8_393 = v8_391 - v8_392;
-        let v8_394 = v8_393 * v8_s11;
-        let v8_395 = v8_390 + v8_394;
-        let v8_396 = qd[4] * v8_395;
-        let v8_397 = v8_350 * qd[2];
-        let v8_398 = v8_s4 * v8_308 * v8_s2;
-        let v8_399 = Self::fma(0.000432144, v8_80, 0.000058464 * v8_157);
-        let v8_400 = v8_399 * v8_c4;
-        let v8_401 = Self::fma(0.001243584, v8_157, -v8_398 + v8_400);
-        let v8_402 = v8_c11 * v8_401;
-        let v8_403 = v8_399 * v8_s4;
-        let v8_404 = v8_308 * v8_c4 * v8_s2;
-        let v8_405 = -v8_403 - v8_404;
-        let v8_406 = v8_405 * v8_s11;
-        let v8_407 = v8_402 + v8_406;
-        let v8_408 = qd[3] * v8_407;
-        let v8_409 = v8_318 * qd[1];
-        let v8_410 = v8_c11 * v8_s0 * v8_s4 * v8_s2;
-        let v8_411 = v8_s0 * v8_s11 * v8_c4 * v8_s2;
-        let v8_412 = Self::fma(0.00004, v8_411, 0.00004 * v8_410);
-        let v8_413 = qd[5] * v8_412;
-        let v8_414 = v8_289 * qd[1];
-        let v8_415 = Self::fma((-0.000058464), v8_32, 0.000432144 * v8_51);
-        let v8_416 = v8_415 * v8_s4;
-        let v8_417 = v8_261 * v8_c2 * v8_c4;
-        let v8_418 = -v8_416 - v8_417;
-        let v8_419 = v8_418 * v8_s11;
-        let v8_420 = v8_261 * v8_c2 * v8_s4;
-        let v8_421 = v8_415 * v8_c4;
-        let v8_422 = Self::fma((-0.001243584), v8_32, -v8_420 + v8_421);
-        let v8_423 = v8_422 * v8_c11;
-        let v8_424 = v8_419 + v8_423;
-        let v8_425 = v8_424 * qd[4];
-        let v8_426 = v8_382 * qd[2];
-        let v8_427 = v8_229 * qd[0];
-        let v8_428 = Self::fma(
+        let v8_474 = v8_473 * v8_c4;
+        let v8_475 = Self::fma((-0.001243584), v8_38, v8_472 + v8_474);
+        let v8_476 = v8_475 * v8_c13;
+        let v8_477 = v8_471 * v8_18;
+        let v8_478 = v8_473 * v8_s4;
+        let v8_479 = v8_477 - v8_478;
+        let v8_480 = v8_479 * v8_s13;
+        let v8_481 = v8_476 + v8_480;
+        let v8_482 = qd[4] * v8_481;
+        let v8_483 = v8_365 * qd[1];
+        let v8_484 = v8_402 * qd[2];
+        let v8_485 = v8_483 + v8_484;
+        let v8_486 = v8_482 + v8_485;
+        let v8_487 = Self::fma(0.5, v8_486, Self::fma(0.5, v8_470, v8_448));
+        let v8_488 = Self::fma((-0.001243584), v8_181, 0.000432144 * v8_c0);
+        let v8_489 = v8_488 * v8_s4;
+        let v8_490 = Self::fma(0.001243584, v8_181, v8_489 + v8_440);
+        let v8_491 = v8_c13 * v8_490;
+        let v8_492 = v8_488 * v8_c4;
+        let v8_493 = -v8_443 + v8_492;
+        let v8_494 = v8_493 * v8_s13;
+        let v8_495 = v8_491 + v8_494;
+        let v8_496 = qd[4] * v8_495;
+        let v8_497 = v8_294 * qd[1];
+        let v8_498 = (-0.00004) * v8_11;
+        let v8_499 = v8_498 * v8_c13;
+        let v8_500 = 0.00004 * v8_20;
+        let v8_501 = v8_s13 * v8_500;
+        let v8_502 = v8_499 + v8_501;
+        let v8_503 = v8_502 * qd[5];
+        let v8_504 = v8_432 * qd[2];
+        let v8_505 = qd[3] * v8_481;
+        let v8_506 = v8_87 * qd[0];
+        let v8_507 = v8_505 + v8_506;
+        let v8_508 = v8_504 + v8_507;
+        let v8_509 = v8_503 + v8_508;
+        let v8_510 = v8_497 + v8_509;
+        let v8_511 = v8_349 * qd[1];
+        let v8_512 = qd[3] * v8_464;
+        let v8_513 = v8_396 * qd[2];
+        let v8_514 = v8_512 + v8_513;
+        let v8_515 = v8_511 + v8_514;
+        let v8_516 = Self::fma(0.5, v8_515, Self::fma(0.5, v8_510, v8_496));
+        let v8_517 = qd[2] * v8_392;
+        let v8_518 = v8_502 * qd[4];
+        let v8_519 = v8_332 * qd[1];
+        let v8_520 = qd[3] * v8_452;
+        let v8_521 = Self::fma(
             0.5,
-            v8_427,
-            Self::fma(
-                0.5,
-                v8_426,
-                Self::fma(
-                    0.5,
-                    v8_425,
-                    Self::fma(
-                        0.5,
-                        v8_414,
-                        Self::fma(
-                            0.5,
-                            v8_413,
-                            Self::fma(
-                                0.5,
-                                v8_409,
-                                Self::fma(0.5, v8_397, Self::fma(0.5, v8_396, v8_408)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v8_520,
+            Self::fma(0.5, v8_519, Self::fma(0.5, v8_518, 0.5 * v8_517)),
         );
-        let v8_429 = Self::fma((-0.001243584), v8_157, 0.000432144 * v8_c0);
-        let v8_430 = v8_429 * v8_s4;
-        let v8_431 = Self::fma(0.001243584, v8_157, v8_430 + v8_400);
-        let v8_432 = v8_c11 * v8_431;
-        let v8_433 = v8_429 * v8_c4;
-        let v8_434 = -v8_403 + v8_433;
-        let v8_435 = v8_434 * v8_s11;
-        let v8_436 = v8_432 + v8_435;
-        let v8_437 = qd[4] * v8_436;
-        let v8_438 = v8_271 * qd[1];
-        let v8_439 = v8_256 * qd[1];
-        let v8_440 = Self::fma((-0.00004), v8_9, (-0.00004) * v8_6);
-        let v8_441 = v8_440 * v8_c11;
-        let v8_442 = Self::fma((-0.00004), v8_16, 0.00004 * v8_15);
-        let v8_443 = v8_s11 * v8_442;
-        let v8_444 = v8_441 + v8_443;
-        let v8_445 = v8_444 * qd[5];
-        let v8_446 = v8_377 * qd[2];
-        let v8_447 = qd[3] * v8_424;
-        let v8_448 = v8_363 * qd[2];
-        let v8_449 = qd[3] * v8_395;
-        let v8_450 = v8_77 * qd[0];
-        let v8_451 = Self::fma(
-            0.5,
-            v8_450,
-            Self::fma(
-                0.5,
-                v8_449,
-                Self::fma(
-                    0.5,
-                    v8_448,
-                    Self::fma(
-                        0.5,
-                        v8_447,
-                        Self::fma(
-                            0.5,
-                            v8_446,
-                            Self::fma(
-                                0.5,
-                                v8_445,
-                                Self::fma(0.5, v8_439, Self::fma(0.5, v8_438, v8_437)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_452 = qd[2] * v8_358;
-        let v8_453 = v8_444 * qd[4];
-        let v8_454 = v8_242 * qd[1];
-        let v8_455 = qd[3] * v8_412;
-        let v8_456 = Self::fma(
-            0.5,
-            v8_455,
-            Self::fma(0.5, v8_454, Self::fma(0.5, v8_453, 0.5 * v8_452)),
-        );
-        let v8_457 = Self::fma(
-            (-0.5),
-            v8_338,
-            Self::fma(
-                0.5,
-                v8_325,
-                Self::fma(
-                    (-0.5),
-                    v8_319,
-                    Self::fma(
-                        0.5,
-                        v8_290,
-                        Self::fma(
-                            (-0.5),
-                            v8_274,
-                            Self::fma(
-                                (-0.5),
-                                v8_272,
-                                Self::fma(0.5, v8_257, (-0.5) * v8_243),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_458 = Self::fma(
+        let v8_522 = Self::fma((-0.5), v8_384, 0.5 * v8_323);
+        let v8_523 = Self::fma(
             (-0.8636),
-            v8_84,
-            Self::fma(
-                (-0.106063034),
-                v8_s4,
-                Self::fma((-0.8636), v8_82, Self::fma(0.0406, v8_142, 0.0406 * v8_86)),
-            ),
+            v8_125,
+            Self::fma((-0.106063034), v8_s4, Self::fma(0.0406, v8_162, 0.0406 * v8_127)),
         );
-        let v8_459 = qd[2] * v8_458;
-        let v8_460 = Self::fma(
-            2.0,
-            v8_197,
-            Self::fma(
-                (-2.0),
-                v8_196,
-                Self::fma(
-                    0.000116928,
-                    v8_223,
-                    Self::fma(0.000116928, v8_209, 0.002487168 * v8_284),
-                ),
-            ),
-        );
-        let v8_461 = qd[3] * v8_460;
-        let v8_462 = v8_44 * v8_s2 * v8_s2;
-        let v8_463 = Self::fma(
-            (-0.002487168),
-            v8_16,
-            Self::fma(
-                0.002487168,
-                v8_15,
-                Self::fma(
-                    (-0.002487168),
-                    v8_s0,
-                    Self::fma(0.0406, v8_67, Self::fma(0.0406, v8_21, v8_462)),
-                ),
-            ),
-        );
-        let v8_464 = v8_463 * qd[4];
-        let v8_465 = Self::fma(0.5, v8_464, Self::fma(0.5, v8_461, 0.5 * v8_459));
-        let v8_466 = Self::fma(
-            2.0,
-            v8_197,
+        let v8_524 = qd[2] * v8_523;
+        let v8_525 = Self::fma(
+            (-2.0),
+            v8_225,
             Self::fma(
                 0.000116928,
-                v8_157,
-                Self::fma((-2.0), v8_196, 0.001243584 * v8_284),
+                v8_252,
+                Self::fma(0.000116928, v8_237, 0.002487168 * v8_309),
             ),
         );
-        let v8_467 = v8_466 * qd[3];
-        let v8_468 = Self::fma((-0.001243584), v8_16, 0.001243584 * v8_15);
-        let v8_469 = v8_468 * qd[4];
-        let v8_470 = Self::fma(
-            (-0.001243584),
-            v8_16,
+        let v8_526 = qd[3] * v8_525;
+        let v8_527 = v8_52 * v8_s2 * v8_s2;
+        let v8_528 = Self::fma(
+            0.002487168,
+            v8_20,
             Self::fma(
-                0.001243584,
-                v8_15,
-                Self::fma(
-                    (-0.000116928),
-                    v8_32,
-                    Self::fma((-0.002487168), v8_s0, v8_462),
-                ),
+                (-0.002487168),
+                v8_s0,
+                Self::fma(0.0406, v8_77, Self::fma(0.0406, v8_25, v8_527)),
             ),
         );
-        let v8_471 = v8_470 * qd[4];
-        let v8_472 = v8_328 * v8_s4;
-        let v8_473 = Self::fma((-0.4318), v8_84, (-0.4318) * v8_472);
-        let v8_474 = v8_473 * qd[2];
-        let v8_475 = v8_458 * qd[1];
-        let v8_476 = qd[3] * v8_s0 * v8_c4 * v8_s2;
-        let v8_477 = v8_324 * qd[0];
-        let v8_478 = qd[0] * v8_337;
-        let v8_479 = Self::fma(
-            (-0.5),
-            v8_478,
-            Self::fma(
-                0.5,
-                v8_477,
-                Self::fma(
-                    0.000621792,
-                    v8_476,
-                    Self::fma(
-                        0.5,
-                        v8_475,
-                        Self::fma(
-                            0.5,
-                            v8_471,
-                            Self::fma(0.5, v8_469, Self::fma(0.5, v8_467, v8_474)),
-                        ),
-                    ),
-                ),
-            ),
+        let v8_529 = v8_528 * qd[4];
+        let v8_530 = Self::fma(0.5, v8_529, Self::fma(0.5, v8_526, 0.5 * v8_524));
+        let v8_531 = v8_369 * v8_s4;
+        let v8_532 = Self::fma((-0.4318), v8_124, (-0.4318) * v8_531);
+        let v8_533 = v8_532 * qd[2];
+        let v8_534 = qd[3] * v8_216;
+        let v8_535 = 0.001243584 * v8_20;
+        let v8_536 = v8_535 * qd[4];
+        let v8_537 = v8_523 * qd[1];
+        let v8_538 = v8_320 * qd[0];
+        let v8_539 = qd[0] * v8_379;
+        let v8_540 = v8_538 - v8_539;
+        let v8_541 = v8_537 + v8_540;
+        let v8_542 = v8_536 + v8_541;
+        let v8_543 = Self::fma(
+            (-2.0),
+            v8_225,
+            Self::fma(0.000116928, v8_181, 0.001243584 * v8_309),
         );
-        let v8_480 = v8_460 * qd[1];
-        let v8_481 = v8_289 * qd[0];
-        let v8_482 = v8_c2 * v8_308;
-        let v8_483 = Self::fma(0.001243584, v8_239, -v8_482);
-        let v8_484 = qd[3] * v8_483;
-        let v8_485 = v8_318 * qd[0];
-        let v8_486 = v8_466 * qd[2];
-        let v8_487 = qd[5] * v8_s0 * v8_c2;
-        let v8_488 = Self::fma(0.001243584, v8_253, v8_262);
-        let v8_489 = v8_488 * qd[4];
-        let v8_490 = v8_s0 * qd[2] * v8_c4 * v8_s2;
-        let v8_491 = v8_385 * v8_s2;
-        let v8_492 = Self::fma(0.001243584, v8_253, -v8_491);
-        let v8_493 = v8_492 * qd[4];
-        let v8_494 = Self::fma(
+        let v8_544 = v8_543 * qd[3];
+        let v8_545 = Self::fma(
+            0.001243584,
+            v8_20,
+            Self::fma((-0.000116928), v8_38, Self::fma((-0.002487168), v8_s0, v8_527)),
+        );
+        let v8_546 = v8_545 * qd[4];
+        let v8_547 = v8_544 + v8_546;
+        let v8_548 = Self::fma(
             0.5,
-            v8_493,
-            Self::fma(
-                0.000621792,
-                v8_490,
-                Self::fma(
-                    0.5,
-                    v8_489,
-                    Self::fma(
-                        0.00002,
-                        v8_487,
-                        Self::fma(
-                            0.5,
-                            v8_486,
-                            Self::fma(
-                                (-0.5),
-                                v8_485,
-                                Self::fma(0.5, v8_481, Self::fma(0.5, v8_480, v8_484)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v8_547,
+            Self::fma(0.5, v8_542, Self::fma(0.000621792, v8_534, v8_533)),
         );
-        let v8_495 = Self::fma(
-            (-0.001243584),
-            v8_80,
-            Self::fma(
-                0.001243584,
-                v8_239,
-                Self::fma((-0.000058464), v8_c0, (-0.001243584) * v8_238),
-            ),
-        );
-        let v8_496 = v8_495 * qd[4];
-        let v8_497 = qd[0] * v8_256;
-        let v8_498 = v8_468 * qd[2];
-        let v8_499 = v8_271 * qd[0];
-        let v8_500 = qd[3] * v8_488;
-        let v8_501 = v8_470 * qd[2];
-        let v8_502 = v8_492 * qd[3];
-        let v8_503 = qd[5] * v8_c0 * v8_s2;
-        let v8_504 = v8_463 * qd[1];
-        let v8_505 = Self::fma(
-            0.5,
-            v8_504,
-            Self::fma(
-                0.00002,
-                v8_503,
-                Self::fma(
-                    0.5,
-                    v8_502,
-                    Self::fma(
-                        0.5,
-                        v8_501,
-                        Self::fma(
-                            0.5,
-                            v8_500,
-                            Self::fma(
-                                (-0.5),
-                                v8_499,
-                                Self::fma(0.5, v8_498, Self::fma(0.5, v8_497, v8_496)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_506 = v8_c0 * qd[4] * v8_s2;
-        let v8_507 = v8_242 * qd[0];
-        let v8_508 = qd[3] * v8_s0 * v8_c2;
-        let v8_509 = Self::fma(
-            0.00002,
-            v8_508,
-            Self::fma((-0.5), v8_507, 0.00002 * v8_506),
-        );
-        let v8_510 = Self::fma(
-            (-0.5),
-            v8_383,
-            Self::fma(
-                (-0.5),
-                v8_379,
-                Self::fma(
-                    0.5,
-                    v8_378,
-                    Self::fma(
-                        (-0.5),
-                        v8_365,
-                        Self::fma(
-                            (-0.5),
-                            v8_364,
-                            Self::fma(
-                                0.5,
-                                v8_360,
-                                Self::fma((-0.5), v8_359, 0.5 * v8_351),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_511 = Self::fma(
-            0.5,
-            v8_478,
-            Self::fma(
-                (-0.5),
-                v8_477,
-                Self::fma(
-                    (-0.000621792),
-                    v8_476,
-                    Self::fma(
-                        (-0.5),
-                        v8_475,
-                        Self::fma(0.5, v8_471, Self::fma((-0.5), v8_469, 0.5 * v8_467)),
-                    ),
-                ),
-            ),
-        );
-        let v8_512 = Self::fma(
-            2.0,
-            v8_197,
-            Self::fma(0.000116928, v8_157, (-2.0) * v8_196),
-        );
-        let v8_513 = qd[3] * v8_512;
-        let v8_514 = Self::fma(
-            (-0.000116928),
-            v8_32,
-            Self::fma((-0.002487168), v8_s0, v8_462),
-        );
-        let v8_515 = v8_514 * qd[4];
-        let v8_516 = Self::fma(0.5, v8_515, 0.5 * v8_513);
-        let v8_517 = v8_512 * qd[2];
-        let v8_518 = v8_385 * qd[4] * v8_s2;
-        let v8_519 = qd[3] * v8_c2 * v8_308;
-        let v8_520 = v8_350 * qd[0];
-        let v8_521 = v8_466 * qd[1];
-        let v8_522 = v8_s0 * v8_c4 * v8_s2 * qd[1];
-        let v8_523 = v8_261 * qd[4] * v8_s2;
-        let v8_524 = v8_382 * qd[0];
-        let v8_525 = Self::fma(
-            (-0.5),
-            v8_524,
-            Self::fma(
-                0.5,
-                v8_523,
-                Self::fma(
-                    (-0.000621792),
-                    v8_522,
-                    Self::fma(
-                        0.5,
-                        v8_521,
-                        Self::fma(
-                            0.00002,
-                            v8_487,
-                            Self::fma(
-                                0.5,
-                                v8_520,
-                                Self::fma((-0.5), v8_518, Self::fma(0.5, v8_517, -v8_519)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_526 = qd[3] * v8_261 * v8_s2;
-        let v8_527 = Self::fma((-0.001243584), v8_80, (-0.000058464) * v8_c0);
-        let v8_528 = v8_527 * qd[4];
-        let v8_529 = v8_363 * qd[0];
-        let v8_530 = v8_377 * qd[0];
-        let v8_531 = v8_468 * qd[1];
-        let v8_532 = qd[3] * v8_385 * v8_s2;
-        let v8_533 = v8_470 * qd[1];
-        let v8_534 = qd[2] * v8_514;
-        let v8_535 = Self::fma(
-            0.00002,
-            v8_503,
-            Self::fma(
-                0.5,
-                v8_534,
-                Self::fma(
-                    0.5,
-                    v8_533,
-                    Self::fma(
-                        (-0.5),
-                        v8_532,
-                        Self::fma(
-                            (-0.5),
-                            v8_531,
-                            Self::fma(
-                                0.5,
-                                v8_530,
-                                Self::fma((-0.5), v8_529, Self::fma(0.5, v8_526, v8_528)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_536 = qd[0] * v8_358;
-        let v8_537 = Self::fma(
-            0.00002,
-            v8_508,
-            Self::fma((-0.5), v8_536, 0.00002 * v8_506),
-        );
-        let v8_538 = Self::fma(
-            (-0.5),
-            v8_427,
-            Self::fma(
-                0.5,
-                v8_426,
-                Self::fma(
-                    (-0.5),
-                    v8_425,
-                    Self::fma(
-                        (-0.5),
-                        v8_414,
-                        Self::fma(
-                            (-0.5),
-                            v8_413,
-                            Self::fma(
-                                0.5,
-                                v8_409,
-                                Self::fma((-0.5), v8_397, 0.5 * v8_396),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_539 = Self::fma(
-            0.5,
-            v8_493,
-            Self::fma(
-                0.000621792,
-                v8_490,
-                Self::fma(
-                    (-0.5),
-                    v8_489,
-                    Self::fma(
-                        (-0.00002),
-                        v8_487,
-                        Self::fma(
-                            (-0.5),
-                            v8_486,
-                            Self::fma(
-                                0.5,
-                                v8_485,
-                                Self::fma((-0.5), v8_481, (-0.5) * v8_480),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_540 = Self::fma(
-            0.5,
-            v8_524,
-            Self::fma(
-                (-0.5),
-                v8_523,
-                Self::fma(
-                    0.000621792,
-                    v8_522,
-                    Self::fma(
-                        (-0.5),
-                        v8_521,
-                        Self::fma(
-                            (-0.00002),
-                            v8_487,
-                            Self::fma(
-                                (-0.5),
-                                v8_520,
-                                Self::fma((-0.5), v8_518, (-0.5) * v8_517),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_541 = 0.5 * v8_30 * qd[4];
-        let v8_542 = v8_424 * qd[0];
-        let v8_543 = v8_492 * qd[1];
-        let v8_544 = v8_385 * qd[2] * v8_s2;
-        let v8_545 = v8_488 * qd[1];
-        let v8_546 = v8_261 * qd[2] * v8_s2;
-        let v8_547 = qd[0] * v8_395;
-        let v8_548 = qd[5] * v8_s0;
-        let v8_549 = qd[3] * v8_30;
-        let v8_550 = Self::fma(
-            0.5,
-            v8_549,
-            Self::fma(
-                (-0.00002),
-                v8_548,
-                Self::fma(
-                    0.5,
-                    v8_547,
-                    Self::fma(
-                        (-0.5),
-                        v8_546,
-                        Self::fma(
-                            (-0.5),
-                            v8_545,
-                            Self::fma(
-                                (-0.5),
-                                v8_544,
-                                Self::fma(0.5, v8_543, (-0.5) * v8_542),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_551 = v8_s0 * qd[4];
-        let v8_552 = v8_s0 * qd[2] * v8_c2;
-        let v8_553 = v8_s0 * v8_c2 * qd[1];
-        let v8_554 = qd[0] * v8_412;
-        let v8_555 = Self::fma(
-            (-0.5),
-            v8_554,
-            Self::fma(
-                (-0.00002),
-                v8_553,
-                Self::fma((-0.00002), v8_552, (-0.00002) * v8_551),
-            ),
-        );
-        let v8_556 = Self::fma(
-            (-0.5),
-            v8_450,
-            Self::fma(
-                (-0.5),
-                v8_449,
-                Self::fma(
-                    0.5,
-                    v8_448,
-                    Self::fma(
-                        0.5,
-                        v8_447,
-                        Self::fma(
-                            (-0.5),
-                            v8_446,
-                            Self::fma(
-                                (-0.5),
-                                v8_445,
-                                Self::fma((-0.5), v8_439, 0.5 * v8_438),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_557 = Self::fma(
-            (-0.5),
-            v8_504,
-            Self::fma(
-                (-0.00002),
-                v8_503,
-                Self::fma(
-                    (-0.5),
-                    v8_502,
-                    Self::fma(
-                        (-0.5),
-                        v8_501,
-                        Self::fma(
-                            0.5,
-                            v8_500,
-                            Self::fma(
-                                0.5,
-                                v8_499,
-                                Self::fma(0.5, v8_498, (-0.5) * v8_497),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_558 = Self::fma(
-            (-0.00002),
-            v8_503,
-            Self::fma(
-                (-0.5),
-                v8_534,
-                Self::fma(
-                    (-0.5),
-                    v8_533,
-                    Self::fma(
-                        0.5,
-                        v8_532,
-                        Self::fma(
-                            0.5,
-                            v8_531,
-                            Self::fma(
-                                (-0.5),
-                                v8_530,
-                                Self::fma(0.5, v8_529, 0.5 * v8_526),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_559 = Self::fma(
-            (-0.5),
-            v8_549,
-            Self::fma(
-                0.00002,
-                v8_548,
-                Self::fma(
-                    (-0.5),
-                    v8_547,
-                    Self::fma(
-                        0.5,
-                        v8_546,
-                        Self::fma(
-                            0.5,
-                            v8_545,
-                            Self::fma(
-                                0.5,
-                                v8_544,
-                                Self::fma((-0.5), v8_543, 0.5 * v8_542),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_561 = qd[3] * v8_s0;
-        let v8_562 = v8_444 * qd[0];
-        let v8_563 = v8_c0 * qd[2] * v8_s2;
-        let v8_564 = v8_c0 * v8_s2 * qd[1];
-        let v8_565 = Self::fma(
-            (-0.00002),
-            v8_564,
-            Self::fma((-0.00002), v8_563, Self::fma((-0.5), v8_562, 0.00002 * v8_561)),
-        );
-        let v8_566 = Self::fma(
-            0.00002,
-            v8_508,
-            Self::fma(0.5, v8_507, 0.00002 * v8_506),
-        );
-        let v8_567 = Self::fma(
-            0.00002,
-            v8_508,
-            Self::fma(0.5, v8_536, 0.00002 * v8_506),
-        );
+        let v8_549 = v8_354;
+        let v8_550 = Self::fma(0.001243584, v8_296, -v8_549);
+        let v8_551 = qd[3] * v8_550;
+        let v8_552 = qd[5] * v8_100;
+        let v8_553 = qd[2] * v8_216;
+        let v8_554 = v8_s2 * v8_471;
+        let v8_555 = v8_554;
+        let v8_556 = Self::fma(0.001243584, v8_291, -v8_555);
+        let v8_557 = v8_556 * qd[4];
+        let v8_558 = v8_525 * qd[1];
+        let v8_559 = v8_314 * qd[0];
+        let v8_560 = v8_365 * qd[0];
+        let v8_561 = v8_543 * qd[2];
+        let v8_562 = Self::fma(0.001243584, v8_291, v8_339);
+        let v8_563 = v8_562 * qd[4];
+        let v8_564 = v8_561 + v8_563;
+        let v8_565 = v8_560 - v8_564;
+        let v8_566 = v8_559 - v8_565;
+        let v8_567 = v8_558 + v8_566;
         let v8_568 = Self::fma(
             0.5,
-            v8_554,
-            Self::fma(0.00002, v8_553, Self::fma(0.00002, v8_552, (-0.00002) * v8_551)),
+            v8_567,
+            Self::fma(
+                0.5,
+                v8_557,
+                Self::fma(0.000621792, v8_553, Self::fma(0.00002, v8_552, v8_551)),
+            ),
         );
         let v8_569 = Self::fma(
-            0.00002,
-            v8_564,
-            Self::fma(0.00002, v8_563, Self::fma(0.5, v8_562, (-0.00002) * v8_561)),
+            (-0.001243584),
+            v8_329,
+            Self::fma((-0.001243584), v8_101, (-0.000058464) * v8_c0),
         );
+        let v8_570 = v8_569 * qd[4];
+        let v8_571 = qd[5] * v8_59;
+        let v8_572 = v8_535 * qd[2];
+        let v8_573 = qd[3] * v8_562;
+        let v8_574 = v8_572 + v8_573;
+        let v8_575 = qd[0] * v8_294;
+        let v8_576 = v8_349 * qd[0];
+        let v8_577 = v8_545 * qd[2];
+        let v8_578 = v8_556 * qd[3];
+        let v8_579 = v8_528 * qd[1];
+        let v8_580 = v8_578 + v8_579;
+        let v8_581 = v8_577 + v8_580;
+        let v8_582 = v8_576 - v8_581;
+        let v8_583 = v8_575 - v8_582;
+        let v8_584 = Self::fma(
+            0.5,
+            v8_583,
+            Self::fma(0.5, v8_574, Self::fma(0.00002, v8_571, v8_570)),
+        );
+        let v8_585 = v8_332 * qd[0];
+        let v8_586 = qd[4] * v8_59;
+        let v8_587 = qd[3] * v8_100;
+        let v8_588 = v8_586 + v8_587;
+        let v8_589 = Self::fma(0.00002, v8_588, (-0.5) * v8_585);
+        let v8_590 = Self::fma(0.5, v8_435, (-0.5) * v8_407);
+        let v8_591 = Self::fma(
+            0.5,
+            v8_547,
+            Self::fma((-0.5), v8_542, (-0.000621792) * v8_534),
+        );
+        let v8_592 = Self::fma((-2.0), v8_225, 0.000116928 * v8_181);
+        let v8_593 = qd[3] * v8_592;
+        let v8_594 = Self::fma(
+            (-0.000116928),
+            v8_38,
+            Self::fma((-0.002487168), v8_s0, v8_527),
+        );
+        let v8_595 = v8_594 * qd[4];
+        let v8_596 = Self::fma(0.5, v8_595, 0.5 * v8_593);
+        let v8_597 = qd[4] * v8_554;
+        let v8_598 = qd[3] * v8_354;
+        let v8_599 = qd[1] * v8_216;
+        let v8_600 = v8_592 * qd[2];
+        let v8_601 = v8_418 * qd[0];
+        let v8_602 = v8_543 * qd[1];
+        let v8_603 = qd[4] * v8_338;
+        let v8_604 = v8_402 * qd[0];
+        let v8_605 = v8_603 - v8_604;
+        let v8_606 = v8_602 + v8_605;
+        let v8_607 = v8_601 + v8_606;
+        let v8_608 = v8_600 + v8_607;
+        let v8_609 = Self::fma(
+            0.5,
+            v8_608,
+            Self::fma(
+                (-0.000621792),
+                v8_599,
+                Self::fma(0.00002, v8_552, Self::fma((-0.5), v8_597, -v8_598)),
+            ),
+        );
+        let v8_610 = qd[3] * v8_338;
+        let v8_611 = Self::fma((-0.001243584), v8_101, (-0.000058464) * v8_c0);
+        let v8_612 = v8_611 * qd[4];
+        let v8_613 = v8_396 * qd[0];
+        let v8_614 = v8_432 * qd[0];
+        let v8_615 = v8_535 * qd[1];
+        let v8_616 = qd[3] * v8_554;
+        let v8_617 = v8_545 * qd[1];
+        let v8_618 = qd[2] * v8_594;
+        let v8_619 = v8_617 + v8_618;
+        let v8_620 = v8_616 - v8_619;
+        let v8_621 = v8_615 + v8_620;
+        let v8_622 = v8_614 - v8_621;
+        let v8_623 = v8_613 - v8_622;
+        let v8_624 = Self::fma(
+            (-0.5),
+            v8_623,
+            Self::fma(0.00002, v8_571, Self::fma(0.5, v8_610, v8_612)),
+        );
+        let v8_625 = qd[0] * v8_392;
+        let v8_626 = Self::fma(0.00002, v8_588, (-0.5) * v8_625);
+        let v8_627 = Self::fma(0.5, v8_486, (-0.5) * v8_470);
+        let v8_628 = Self::fma(
+            (-0.5),
+            v8_567,
+            Self::fma(0.5, v8_557, Self::fma(0.000621792, v8_553, (-0.00002) * v8_552)),
+        );
+        let v8_629 = Self::fma(
+            (-0.5),
+            v8_608,
+            Self::fma(
+                0.000621792,
+                v8_599,
+                Self::fma((-0.00002), v8_552, (-0.5) * v8_597),
+            ),
+        );
+        let v8_630 = 0.5 * v8_36 * qd[4];
+        let v8_631 = qd[5] * v8_s0;
+        let v8_632 = v8_464 * qd[0];
+        let v8_633 = v8_556 * qd[1];
+        let v8_634 = qd[2] * v8_554;
+        let v8_635 = v8_562 * qd[1];
+        let v8_636 = qd[2] * v8_338;
+        let v8_637 = qd[0] * v8_481;
+        let v8_638 = qd[3] * v8_36;
+        let v8_639 = v8_637 + v8_638;
+        let v8_640 = v8_636 - v8_639;
+        let v8_641 = v8_635 + v8_640;
+        let v8_642 = v8_634 + v8_641;
+        let v8_643 = v8_633 - v8_642;
+        let v8_644 = v8_632 - v8_643;
+        let v8_645 = Self::fma((-0.5), v8_644, (-0.00002) * v8_631);
+        let v8_646 = v8_s0 * qd[4];
+        let v8_647 = qd[0] * v8_452;
+        let v8_648 = qd[2] * v8_100;
+        let v8_649 = qd[1] * v8_100;
+        let v8_650 = v8_648 + v8_649;
+        let v8_651 = Self::fma(
+            (-0.00002),
+            v8_650,
+            Self::fma((-0.5), v8_647, (-0.00002) * v8_646),
+        );
+        let v8_652 = Self::fma(0.5, v8_515, (-0.5) * v8_510);
+        let v8_653 = Self::fma(
+            (-0.5),
+            v8_583,
+            Self::fma(0.5, v8_574, (-0.00002) * v8_571),
+        );
+        let v8_654 = Self::fma(0.5, v8_623, Self::fma((-0.00002), v8_571, 0.5 * v8_610));
+        let v8_655 = Self::fma(0.5, v8_644, 0.00002 * v8_631);
+        let v8_657 = v8_502 * qd[0];
+        let v8_658 = qd[3] * v8_s0;
+        let v8_659 = qd[2] * v8_59;
+        let v8_660 = qd[1] * v8_59;
+        let v8_661 = v8_659 + v8_660;
+        let v8_662 = v8_658 - v8_661;
+        let v8_663 = Self::fma(0.00002, v8_662, (-0.5) * v8_657);
+        let v8_664 = Self::fma(0.00002, v8_588, 0.5 * v8_585);
+        let v8_665 = Self::fma(0.00002, v8_588, 0.5 * v8_625);
+        let v8_666 = Self::fma(
+            0.00002,
+            v8_650,
+            Self::fma(0.5, v8_647, (-0.00002) * v8_646),
+        );
+        let v8_667 = Self::fma((-0.00002), v8_662, 0.5 * v8_657);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v8_232;
-            m[(0, 1)] = v8_339;
-            m[(0, 2)] = v8_384;
-            m[(0, 3)] = v8_428;
-            m[(0, 4)] = v8_451;
-            m[(0, 5)] = v8_456;
-            m[(1, 0)] = v8_457;
-            m[(1, 1)] = v8_465;
-            m[(1, 2)] = v8_479;
-            m[(1, 3)] = v8_494;
-            m[(1, 4)] = v8_505;
-            m[(1, 5)] = v8_509;
-            m[(2, 0)] = v8_510;
-            m[(2, 1)] = v8_511;
-            m[(2, 2)] = v8_516;
-            m[(2, 3)] = v8_525;
-            m[(2, 4)] = v8_535;
-            m[(2, 5)] = v8_537;
-            m[(3, 0)] = v8_538;
-            m[(3, 1)] = v8_539;
-            m[(3, 2)] = v8_540;
-            m[(3, 3)] = v8_541;
-            m[(3, 4)] = v8_550;
-            m[(3, 5)] = v8_555;
-            m[(4, 0)] = v8_556;
-            m[(4, 1)] = v8_557;
-            m[(4, 2)] = v8_558;
-            m[(4, 3)] = v8_559;
-            m[(4, 5)] = v8_565;
-            m[(5, 0)] = v8_456;
-            m[(5, 1)] = v8_566;
-            m[(5, 2)] = v8_567;
-            m[(5, 3)] = v8_568;
-            m[(5, 4)] = v8_569;
+            m[(0, 0)] = v8_261;
+            m[(0, 1)] = v8_385;
+            m[(0, 2)] = v8_436;
+            m[(0, 3)] = v8_487;
+            m[(0, 4)] = v8_516;
+            m[(0, 5)] = v8_521;
+            m[(1, 0)] = v8_522;
+            m[(1, 1)] = v8_530;
+            m[(1, 2)] = v8_548;
+            m[(1, 3)] = v8_568;
+            m[(1, 4)] = v8_584;
+            m[(1, 5)] = v8_589;
+            m[(2, 0)] = v8_590;
+            m[(2, 1)] = v8_591;
+            m[(2, 2)] = v8_596;
+            m[(2, 3)] = v8_609;
+            m[(2, 4)] = v8_624;
+            m[(2, 5)] = v8_626;
+            m[(3, 0)] = v8_627;
+            m[(3, 1)] = v8_628;
+            m[(3, 2)] = v8_629;
+            m[(3, 3)] = v8_630;
+            m[(3, 4)] = v8_645;
+            m[(3, 5)] = v8_651;
+            m[(4, 0)] = v8_652;
+            m[(4, 1)] = v8_653;
+            m[(4, 2)] = v8_654;
+            m[(4, 3)] = v8_655;
+            m[(4, 5)] = v8_663;
+            m[(5, 0)] = v8_521;
+            m[(5, 1)] = v8_664;
+            m[(5, 2)] = v8_665;
+            m[(5, 3)] = v8_666;
+            m[(5, 4)] = v8_667;
             m
         }
     }

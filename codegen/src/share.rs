@@ -1,0 +1,313 @@
+//! Sharing partial sums and partial products before lowering. The engine's canonical sums and
+//! products are flat (a + b + c, a·b·c), so a sub-sum or sub-product used by several nodes is
+//! computed again in each. A greedy pass in the manner of Paar's algorithm takes the pair of terms
+//! (or of factors) that occurs in the most nodes, makes it a node of its own, and repeats while a
+//! pair occurs at least twice. Each round saves one operation per further use.
+//!
+//! Terms pair when their coefficients are equal or opposite (the pair is then a ± b, scaled by the
+//! first coefficient), so no coefficient is rounded; factors pair with their exponents.
+
+use crate::ir::{Graph, NodeId, Op, Power};
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+/// Sums or products longer than this are left as they are (their pairs are too many to count).
+const LONGEST: usize = 48;
+
+/// A pair of children with their relation: for sums, whether the second coefficient is the
+/// negated first; for products, the two (positive integer) exponents.
+type Key = (NodeId, NodeId, i32, i32);
+
+fn add_pairs(terms: &[(NodeId, f64)]) -> Vec<Key> {
+    let mut out = Vec::new();
+    if terms.len() > LONGEST {
+        return out;
+    }
+    for (x, &(a, ka)) in terms.iter().enumerate() {
+        for &(b, kb) in &terms[x + 1..] {
+            if kb == ka || kb == -ka {
+                let (lo, hi, flip) = if a < b {
+                    (a, b, kb != ka)
+                } else {
+                    (b, a, kb != ka)
+                };
+                out.push((lo, hi, i32::from(flip), 0));
+            }
+        }
+    }
+    out
+}
+
+fn mul_pairs(factors: &[(NodeId, Power)]) -> Vec<Key> {
+    let mut out = Vec::new();
+    if factors.len() > LONGEST {
+        return out;
+    }
+    let int = |p: &Power| match p {
+        Power::Int(n) if *n > 0 => Some(*n),
+        _ => None,
+    };
+    for (x, (a, pa)) in factors.iter().enumerate() {
+        let Some(pa) = int(pa) else { continue };
+        for (b, pb) in &factors[x + 1..] {
+            let Some(pb) = int(pb) else { continue };
+            let (lo, hi, plo, phi) = if a < b {
+                (*a, *b, pa, pb)
+            } else {
+                (*b, *a, pb, pa)
+            };
+            out.push((lo, hi, plo, phi));
+        }
+    }
+    out
+}
+
+fn pairs(op: &Op) -> Vec<Key> {
+    match op {
+        Op::Add(_, t) => add_pairs(t),
+        Op::Mul(_, f) => mul_pairs(f),
+        _ => Vec::new(),
+    }
+}
+
+/// Rewrites node `i` to use `new` for the pair `key`, if it still holds it; true when it did.
+fn rewrite(op: &mut Op, key: Key, new: NodeId) -> bool {
+    let (a, b, x, y) = key;
+    match op {
+        Op::Add(_, terms) => {
+            let ka = terms.iter().find(|t| t.0 == a).map(|t| t.1);
+            let kb = terms.iter().find(|t| t.0 == b).map(|t| t.1);
+            let (Some(ka), Some(kb)) = (ka, kb) else {
+                return false;
+            };
+            if (x == 1) != (kb == -ka) || (kb != ka && kb != -ka) {
+                return false;
+            }
+            terms.retain(|t| t.0 != a && t.0 != b);
+            terms.push((new, ka));
+            true
+        }
+        Op::Mul(_, factors) => {
+            let has = |n: NodeId, e: i32| {
+                factors
+                    .iter()
+                    .any(|f| f.0 == n && matches!(f.1, Power::Int(k) if k == e))
+            };
+            if !has(a, x) || !has(b, y) {
+                return false;
+            }
+            factors.retain(|f| f.0 != a && f.0 != b);
+            factors.push((new, Power::Int(1)));
+            true
+        }
+        _ => false,
+    }
+}
+
+/// The graph with shared pairs, reordered children first, and the outputs' new ids.
+pub(crate) fn share_pairs(graph: &Graph, outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
+    let mut nodes = graph.nodes.clone();
+    // Only the nodes this function needs take part.
+    let mut need = vec![false; nodes.len()];
+    let mut stack: Vec<NodeId> = outputs.to_vec();
+    while let Some(i) = stack.pop() {
+        if std::mem::replace(&mut need[i], true) {
+            continue;
+        }
+        stack.extend(children(&nodes[i]));
+    }
+    // Products first: their pairs are factors, untouched by the sums' rewriting.
+    for products in [true, false] {
+        let is_kind = |op: &Op| {
+            matches!(op, Op::Mul(..)) == products && matches!(op, Op::Mul(..) | Op::Add(..))
+        };
+        let mut count: HashMap<Key, usize> = HashMap::new();
+        let mut holders: HashMap<Key, HashSet<NodeId>> = HashMap::new();
+        for (i, op) in nodes.iter().enumerate() {
+            if need[i] && is_kind(op) {
+                for k in pairs(op) {
+                    *count.entry(k).or_default() += 1;
+                    holders.entry(k).or_default().insert(i);
+                }
+            }
+        }
+        // Candidates by count, ties broken by the key, so the output is deterministic.
+        let mut queue: BTreeMap<(usize, Key), ()> = count
+            .iter()
+            .filter(|(_, c)| **c >= 2)
+            .map(|(k, c)| ((*c, *k), ()))
+            .collect();
+        while let Some(((c, key), ())) = queue.pop_last() {
+            if count.get(&key).copied() != Some(c) || c < 2 {
+                continue;
+            }
+            let (a, b, x, y) = key;
+            let new = nodes.len();
+            nodes.push(if products {
+                Op::Mul(1.0, vec![(a, Power::Int(x)), (b, Power::Int(y))])
+            } else {
+                Op::Add(0.0, vec![(a, 1.0), (b, if x == 1 { -1.0 } else { 1.0 })])
+            });
+            need.push(true);
+            let users: Vec<NodeId> = holders
+                .remove(&key)
+                .unwrap_or_default()
+                .into_iter()
+                .collect();
+            for i in users {
+                let before = pairs(&nodes[i]);
+                if !rewrite(&mut nodes[i], key, new) {
+                    continue;
+                }
+                let after = pairs(&nodes[i]);
+                for k in before {
+                    if let Some(n) = count.get_mut(&k) {
+                        queue.remove(&(*n, k));
+                        *n -= 1;
+                        if let Some(h) = holders.get_mut(&k) {
+                            h.remove(&i);
+                        }
+                        if *n >= 2 {
+                            queue.insert((*n, k), ());
+                        }
+                    }
+                }
+                for k in after {
+                    let n = count.entry(k).or_default();
+                    queue.remove(&(*n, k));
+                    *n += 1;
+                    holders.entry(k).or_default().insert(i);
+                    if *n >= 2 {
+                        queue.insert((*n, k), ());
+                    }
+                }
+            }
+            count.remove(&key);
+        }
+    }
+    reorder(&nodes, outputs)
+}
+
+fn children(op: &Op) -> Vec<NodeId> {
+    match op {
+        Op::Const(_) | Op::Input(_) => Vec::new(),
+        Op::Add(_, t) => t.iter().map(|x| x.0).collect(),
+        Op::Mul(_, f) => f.iter().map(|x| x.0).collect(),
+        Op::Sin(a) | Op::Cos(a) | Op::Tan(a) | Op::Atan(a) | Op::Sign(a) => vec![*a],
+        Op::Atan2(y, x) => vec![*y, *x],
+    }
+}
+
+/// Children before parents (depth first from the outputs), ids renumbered.
+fn reorder(nodes: &[Op], outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
+    let mut id: Vec<Option<NodeId>> = vec![None; nodes.len()];
+    let mut out = Graph::default();
+    for &o in outputs {
+        // An explicit stack: deep graphs would overflow recursion.
+        let mut stack = vec![(o, false)];
+        while let Some((i, expanded)) = stack.pop() {
+            if id[i].is_some() {
+                continue;
+            }
+            if expanded {
+                let map = |c: NodeId| id[c].expect("child placed");
+                let op = match &nodes[i] {
+                    Op::Add(c, t) => Op::Add(*c, t.iter().map(|(n, k)| (map(*n), *k)).collect()),
+                    Op::Mul(c, f) => Op::Mul(*c, f.iter().map(|(n, p)| (map(*n), *p)).collect()),
+                    Op::Sin(a) => Op::Sin(map(*a)),
+                    Op::Cos(a) => Op::Cos(map(*a)),
+                    Op::Tan(a) => Op::Tan(map(*a)),
+                    Op::Atan(a) => Op::Atan(map(*a)),
+                    Op::Sign(a) => Op::Sign(map(*a)),
+                    Op::Atan2(y, x) => Op::Atan2(map(*y), map(*x)),
+                    other => other.clone(),
+                };
+                id[i] = Some(out.push(op));
+            } else {
+                stack.push((i, true));
+                for c in children(&nodes[i]).into_iter().rev() {
+                    if id[c].is_none() {
+                        stack.push((c, false));
+                    }
+                }
+            }
+        }
+    }
+    let outs = outputs.iter().map(|o| id[*o].expect("placed")).collect();
+    (out, outs)
+}
+
+/// Lowers `outputs` after sharing pairs; the values are keyed by the original node ids.
+pub(crate) fn lower_shared(
+    graph: &Graph,
+    outputs: &[NodeId],
+    prefix: &str,
+) -> crate::lower::Lowered {
+    let (g, outs) = share_pairs(graph, outputs);
+    let mut low = crate::lower::lower(&g, &outs, prefix);
+    low.values = outputs
+        .iter()
+        .zip(&outs)
+        .map(|(o, n)| (*o, low.values[n].clone()))
+        .collect();
+    low
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emit::Input;
+
+    #[test]
+    fn a_shared_sub_sum_is_computed_once() {
+        let mut g = Graph::default();
+        let [a, b, c, d] = ["a", "b", "c", "d"].map(|n| g.push(Op::Input(Input::Field(n.into()))));
+        // a + b + c and 2a + 2b + d and a - b: the pair a + b is shared by the first two only.
+        let s1 = g.push(Op::Add(0.0, vec![(a, 1.0), (b, 1.0), (c, 1.0)]));
+        let s2 = g.push(Op::Add(0.0, vec![(a, 2.0), (b, 2.0), (d, 1.0)]));
+        let s3 = g.push(Op::Add(0.0, vec![(a, 1.0), (b, -1.0)]));
+        let p1 = g.push(Op::Mul(
+            1.0,
+            vec![(a, Power::Int(1)), (b, Power::Int(1)), (c, Power::Int(1))],
+        ));
+        let p2 = g.push(Op::Mul(
+            3.0,
+            vec![(a, Power::Int(1)), (b, Power::Int(1)), (d, Power::Int(1))],
+        ));
+        let (h, outs) = share_pairs(&g, &[s1, s2, s3, p1, p2]);
+        let sums = h
+            .nodes
+            .iter()
+            .filter(|o| matches!(o, Op::Add(_, t) if t.len() == 2))
+            .count();
+        assert_eq!(sums, 4, "{:?}", h.nodes);
+        // Values are kept: evaluate both graphs.
+        let eval = |g: &Graph, o: NodeId| -> f64 {
+            let mut v = vec![0.0; g.nodes.len()];
+            for (i, op) in g.nodes.iter().enumerate() {
+                v[i] = match op {
+                    Op::Input(Input::Field(n)) => match n.as_str() {
+                        "a" => 1.5,
+                        "b" => -0.7,
+                        "c" => 2.0,
+                        _ => 0.3,
+                    },
+                    Op::Add(c, t) => c + t.iter().map(|(n, k)| k * v[*n]).sum::<f64>(),
+                    Op::Mul(c, f) => {
+                        c * f
+                            .iter()
+                            .map(|(n, p)| match p {
+                                Power::Int(e) => v[*n].powi(*e),
+                                _ => f64::NAN,
+                            })
+                            .product::<f64>()
+                    }
+                    _ => f64::NAN,
+                };
+            }
+            v[o]
+        };
+        for (old, new) in [s1, s2, s3, p1, p2].iter().zip(&outs) {
+            assert!((eval(&g, *old) - eval(&h, *new)).abs() < 1e-12);
+        }
+    }
+}
