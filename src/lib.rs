@@ -19,3 +19,4 @@ pub mod modular;
 pub mod output;
 pub mod scalar;
 pub mod spatial;
+pub mod suggest;

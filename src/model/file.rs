@@ -752,49 +752,9 @@ fn positive_semidefinite(m: &[[f64; 3]; 3], largest: f64) -> bool {
         && det >= tol(3)
 }
 
-/// The closest known key within edit distance 2 (and at most half the known key's length).
+/// The closest known key (see `crate::suggest`).
 pub(crate) fn suggestion<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
-    known
-        .iter()
-        .map(|k| (edit_distance(key, k), *k))
-        .filter(|&(d, k)| d <= 2 && d <= (k.chars().count() / 2).max(1))
-        // On a tie, a transposition (same letters) is the likeliest typo.
-        .min_by_key(|&(d, k)| (d, !same_letters(key, k)))
-        .map(|(_, k)| k)
-}
-
-fn same_letters(a: &str, b: &str) -> bool {
-    let sorted = |s: &str| {
-        let mut c: Vec<char> = s.chars().collect();
-        c.sort_unstable();
-        c
-    };
-    sorted(a) == sorted(b)
-}
-
-/// Optimal string alignment distance: insertions, deletions, substitutions and transpositions.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = best;
-        }
-    }
-    d[a.len()][b.len()]
+    crate::suggest::closest(key, known.iter().copied(), false)
 }
 
 fn start(span: Option<Range<usize>>, fallback: usize) -> usize {
