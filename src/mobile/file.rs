@@ -12,9 +12,9 @@
 
 use super::constraints::Pfaffian;
 use crate::expr::{parse, Expr, Symbol};
-use crate::model::file::{error_at, float_rational, read_source, suggestion};
+use crate::model::file::{error_at, float_rational, parse_toml, read_source, suggestion};
 use crate::model::ModelError;
-use toml_edit::{ImDocument, Item, TableLike, Value};
+use toml_edit::{Item, TableLike, Value};
 
 const TOP_KEYS: &[&str] = &["name", "coordinates", "inputs", "constraint"];
 const CONSTRAINT_KEYS: &[&str] = &["row", "name"];
@@ -212,23 +212,7 @@ impl Reader<'_> {
 
 /// Parses a constraint file; `file` names it in error messages.
 pub fn parse_constraints(source: &str, file: &str) -> Result<Pfaffian> {
-    let doc = ImDocument::parse(source).map_err(|e| {
-        let at = e.span().map_or(0, |s| s.start);
-        let message = e
-            .message()
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty())
-            .collect::<Vec<_>>()
-            .join("; ");
-        error_at(
-            source,
-            file,
-            at,
-            "",
-            format!("not a valid TOML file: {message}"),
-        )
-    })?;
+    let doc = parse_toml(source, file)?;
     Reader { source, file }.system(doc.as_table())
 }
 

@@ -29,9 +29,12 @@ const TOLERANCE: f64 = 1e-12;
 /// Names of the expression grammar that cannot name a joint.
 pub const RESERVED_NAMES: &[&str] = &["pi", "sin", "cos", "tan", "sqrt", "atan", "atan2", "sign"];
 
-/// Parses a robot description; `file` names it in error messages.
-pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
-    let doc = ImDocument::parse(source).map_err(|e| {
+/// The TOML document, or an error at the place where it stops being TOML.
+pub(crate) fn parse_toml<'s>(
+    source: &'s str,
+    file: &str,
+) -> Result<ImDocument<&'s str>, ModelError> {
+    ImDocument::parse(source).map_err(|e| {
         let message = e
             .message()
             .lines()
@@ -47,7 +50,12 @@ pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
             "",
             format!("not a valid TOML file: {message}"),
         )
-    })?;
+    })
+}
+
+/// Parses a robot description; `file` names it in error messages.
+pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
+    let doc = parse_toml(source, file)?;
     Reader {
         source,
         file,
