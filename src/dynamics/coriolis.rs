@@ -304,3 +304,133 @@ pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>>
     }
     c
 }
+
+/// The rate of change of a body's inertia, in a joint frame, when the joint moves at q̇ (the
+/// frame's own motion about/along z): d/dε of the inertia seen through the joint motion by ε·q̇.
+fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkInertia<S> {
+    let d = |s: &S| Dual::constant(s.clone());
+    let tangent = Dual {
+        re: S::zero(),
+        du: qd.clone(),
+    };
+    let trig = (Dual::constant(S::one()), tangent.clone());
+    let t = joint_motion(kind, &tangent, &trig);
+    let yd = LinkInertia {
+        mass: d(&y.mass),
+        first_moment: y.first_moment.clone().map(|c| d(&c)),
+        inertia: y.inertia.clone().map(|r| r.map(|c| d(&c))),
+    };
+    let m = inertia_to_parent(&t, &yd);
+    LinkInertia {
+        mass: S::zero(),
+        first_moment: m.first_moment.map(|c| c.du),
+        inertia: m.inertia.map(|r| r.map(|c| c.du)),
+    }
+}
+
+/// The same C as [`coriolis_matrix`], computed in the joint frames (after each joint's motion),
+/// where every S_i is e_z: S_kᵀ w is one component, Ṡ_i = v_i × e_z is sparse, and İ^C comes from
+/// the coordinate derivative D_i of the composite inertia, D_{i−1} = X_i(D_i + q̇_i·ρ_i(I^C_i)),
+/// with ρ_i the inertia's rate under the joint's own motion (no dual transforms of whole chains).
+pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+    let n = chain.joints.len();
+    let motions: Vec<Transform<S>> = chain
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| joint_motion(j.kind, &x.q[i], &x.trig[i]))
+        .collect();
+    // fixed[i]: the parent's joint frame (after its motion) → joint i's frame before its motion.
+    let fixed: Vec<Transform<S>> = (0..n)
+        .map(|i| match i {
+            0 => chain.joints[0].before.clone(),
+            _ => chain.joints[i - 1].after.then(&chain.joints[i].before),
+        })
+        .collect();
+    let axis = |i: usize| -> Spatial<S> {
+        match chain.joints[i].kind {
+            JointType::Revolute => (ez(), zero3()),
+            JointType::Prismatic => (zero3(), ez()),
+        }
+    };
+    let along = |i: usize, w: &Spatial<S>| match chain.joints[i].kind {
+        JointType::Revolute => w.0[2].clone(),
+        JointType::Prismatic => w.1[2].clone(),
+    };
+    // A wrench from joint frame k to joint frame k − 1.
+    let to_parent = |k: usize, w: &Spatial<S>| {
+        wrench_to_parent(&fixed[k], &wrench_to_parent(&motions[k], w))
+    };
+    let inertia_up = |k: usize, l: &LinkInertia<S>| {
+        inertia_to_parent(&fixed[k], &inertia_to_parent(&motions[k], l))
+    };
+    // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
+    let hqd: Vec<S> = x.qd.iter().map(|e| e.half()).collect();
+    let mut v: Spatial<S> = (zero3(), zero3());
+    let mut vel = Vec::with_capacity(n);
+    for (i, j) in chain.joints.iter().enumerate() {
+        v = motion_to_child(&fixed[i], &v);
+        v = motion_to_child(&motions[i], &v);
+        let rate = hqd[i].clone();
+        match j.kind {
+            JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
+            JointType::Prismatic => v.1[2] = v.1[2].clone() + rate,
+        }
+        vel.push(v.clone());
+    }
+    let links: Vec<LinkInertia<S>> = chain
+        .joints
+        .iter()
+        .map(|j| inertia_to_parent(&j.after, &j.link_inertia()))
+        .collect();
+    let no_inertia = || LinkInertia {
+        mass: S::zero(),
+        first_moment: zero3(),
+        inertia: [zero3(), zero3(), zero3()],
+    };
+    let mut composite = links.clone();
+    let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| no_inertia()).collect();
+    for j in (1..n).rev() {
+        let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);
+        let dj = add_inertia(&derivative[j], &rate);
+        let moved = inertia_up(j, &composite[j]);
+        composite[j - 1] = add_inertia(&composite[j - 1], &moved);
+        let moved = inertia_up(j, &dj);
+        derivative[j - 1] = add_inertia(&derivative[j - 1], &moved);
+    }
+    let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
+    for i in (0..n).rev() {
+        let mut h = apply(&links[i], &vel[i]);
+        if i + 1 < n {
+            h = add6(&h, &to_parent(i + 1, &momentum[i + 1]));
+        }
+        momentum[i] = h;
+    }
+    let sdot: Vec<Spatial<S>> = (0..n).map(|k| motion_cross(&vel[k], &axis(k))).collect();
+    let neg = |w: &Spatial<S>| (w.0.clone().map(|e| -e), w.1.clone().map(|e| -e));
+    let mut c = vec![vec![S::zero(); n]; n];
+    for i in 0..n {
+        let s = axis(i);
+        let xi = apply(&composite[i], &s);
+        let xdot = add6(&force_cross(&vel[i], &xi), &apply(&derivative[i], &s));
+        let g = add6(&apply(&composite[i], &sdot[i]), &force_cross(&s, &momentum[i]));
+        let mut f1 = add6(&xdot, &g);
+        let mut f3 = add6(&xdot, &neg(&g));
+        let mut x2 = xi;
+        c[i][i] = along(i, &f1);
+        for k in (0..i).rev() {
+            f1 = to_parent(k + 1, &f1);
+            x2 = to_parent(k + 1, &x2);
+            f3 = to_parent(k + 1, &f3);
+            c[k][i] = along(k, &f1);
+            let two = S::from_i64(2);
+            let terms = [
+                two.clone() * dot(&sdot[k].0, &x2.0),
+                two * dot(&sdot[k].1, &x2.1),
+                along(k, &f3),
+            ];
+            c[i][k] = S::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect());
+        }
+    }
+    c
+}
