@@ -305,6 +305,37 @@ pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>>
     c
 }
 
+/// A body's inertia (m, h, I_O) through the rotation about z by (c, s), child → parent, with
+/// c² + s² = 1: with d = I_xx − I_yy, u = c²·d − 2cs·I_xy, I'_xx = I_yy + u, I'_yy = I_xx − u,
+/// I'_xy = cs·d + (2c² − 1)·I_xy (`cc` = c², `cs` = c·s and `c2` = 2c² − 1 are shared per joint).
+fn inertia_through_rot_z<S: Scalar>(
+    (c, s): &(S, S),
+    (cc, cs, c2): &(S, S, S),
+    l: &LinkInertia<S>,
+    bind: &dyn Fn(&S) -> S,
+) -> LinkInertia<S> {
+    let i = &l.inertia;
+    let h = &l.first_moment;
+    let rot = |x: &S, y: &S| (c.clone() * x.clone() - s.clone() * y.clone(), s.clone() * x.clone() + c.clone() * y.clone());
+    let d = bind(&(i[0][0].clone() - i[1][1].clone()));
+    let w = cs.clone() * i[0][1].clone();
+    let u = bind(&(cc.clone() * d.clone() - (w.clone() + w)));
+    let xy = cs.clone() * d + c2.clone() * i[0][1].clone();
+    let xx = i[1][1].clone() + u.clone();
+    let yy = i[0][0].clone() - u;
+    let (xz, yz) = rot(&i[0][2], &i[1][2]);
+    let (hx, hy) = rot(&h[0], &h[1]);
+    LinkInertia {
+        mass: l.mass.clone(),
+        first_moment: [hx, hy, h[2].clone()],
+        inertia: [
+            [xx, xy.clone(), xz.clone()],
+            [xy, yy, yz.clone()],
+            [xz, yz, i[2][2].clone()],
+        ],
+    }
+}
+
 /// The rate of change of a body's inertia, in a joint frame, when the joint moves at q̇ (the
 /// frame's own motion about/along z): d/dε of the inertia seen through the joint motion by ε·q̇.
 fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkInertia<S> {
@@ -333,6 +364,23 @@ fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkIne
 /// the coordinate derivative D_i of the composite inertia, D_{i−1} = X_i(D_i + q̇_i·ρ_i(I^C_i)),
 /// with ρ_i the inertia's rate under the joint's own motion (no dual transforms of whole chains).
 pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+    coriolis_matrix_joint_frames_with(chain, x, &|e: &S| e.clone())
+}
+
+/// [`coriolis_matrix_joint_frames`] with `bind` applied to the intermediate quantities (each
+/// carried wrench, composite inertia, velocity): the symbolic instance can name them so their sums
+/// are computed once instead of being flattened into every later sum.
+pub fn coriolis_matrix_joint_frames_with<S: Scalar>(
+    chain: &Chain<S>,
+    x: &State<S>,
+    bind: &dyn Fn(&S) -> S,
+) -> Vec<Vec<S>> {
+    let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
+    let bind_inertia = |l: LinkInertia<S>| LinkInertia {
+        mass: bind(&l.mass),
+        first_moment: l.first_moment.map(|e| bind(&e)),
+        inertia: l.inertia.map(|r| r.map(|e| bind(&e))),
+    };
     let n = chain.joints.len();
     let motions: Vec<Transform<S>> = chain
         .joints
@@ -359,23 +407,41 @@ pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -
     };
     // A wrench from joint frame k to joint frame k − 1.
     let to_parent = |k: usize, w: &Spatial<S>| {
-        wrench_to_parent(&fixed[k], &wrench_to_parent(&motions[k], w))
+        bind6(wrench_to_parent(
+            &fixed[k],
+            &bind6(wrench_to_parent(&motions[k], w)),
+        ))
     };
+    // Per revolute joint: c², cs and 2c² − 1 for the inertia's rotation.
+    let double: Vec<(S, S, S)> = x
+        .trig
+        .iter()
+        .map(|(c, s)| {
+            let cc = bind(&(c.clone() * c.clone()));
+            let two_cc = cc.clone() + cc.clone();
+            (cc, bind(&(c.clone() * s.clone())), bind(&(two_cc - S::one())))
+        })
+        .collect();
     let inertia_up = |k: usize, l: &LinkInertia<S>| {
-        inertia_to_parent(&fixed[k], &inertia_to_parent(&motions[k], l))
+        let moved = match chain.joints[k].kind {
+            JointType::Revolute => inertia_through_rot_z(&x.trig[k], &double[k], l, bind),
+            JointType::Prismatic => inertia_to_parent(&motions[k], l),
+        };
+        inertia_to_parent(&fixed[k], &bind_inertia(moved))
     };
     // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
-    let hqd: Vec<S> = x.qd.iter().map(|e| e.half()).collect();
+    let hqd: Vec<S> = x.qd.iter().map(|e| bind(&e.half())).collect();
     let mut v: Spatial<S> = (zero3(), zero3());
     let mut vel = Vec::with_capacity(n);
     for (i, j) in chain.joints.iter().enumerate() {
-        v = motion_to_child(&fixed[i], &v);
+        v = bind6(motion_to_child(&fixed[i], &v));
         v = motion_to_child(&motions[i], &v);
         let rate = hqd[i].clone();
         match j.kind {
             JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
             JointType::Prismatic => v.1[2] = v.1[2].clone() + rate,
         }
+        v = bind6(v);
         vel.push(v.clone());
     }
     let links: Vec<LinkInertia<S>> = chain
@@ -394,9 +460,9 @@ pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -
         let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);
         let dj = add_inertia(&derivative[j], &rate);
         let moved = inertia_up(j, &composite[j]);
-        composite[j - 1] = add_inertia(&composite[j - 1], &moved);
+        composite[j - 1] = bind_inertia(add_inertia(&composite[j - 1], &moved));
         let moved = inertia_up(j, &dj);
-        derivative[j - 1] = add_inertia(&derivative[j - 1], &moved);
+        derivative[j - 1] = bind_inertia(add_inertia(&derivative[j - 1], &moved));
     }
     let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
     for i in (0..n).rev() {
@@ -404,7 +470,7 @@ pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -
         if i + 1 < n {
             h = add6(&h, &to_parent(i + 1, &momentum[i + 1]));
         }
-        momentum[i] = h;
+        momentum[i] = bind6(h);
     }
     let sdot: Vec<Spatial<S>> = (0..n).map(|k| motion_cross(&vel[k], &axis(k))).collect();
     let neg = |w: &Spatial<S>| (w.0.clone().map(|e| -e), w.1.clone().map(|e| -e));
@@ -414,9 +480,10 @@ pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -
         let xi = apply(&composite[i], &s);
         let xdot = add6(&force_cross(&vel[i], &xi), &apply(&derivative[i], &s));
         let g = add6(&apply(&composite[i], &sdot[i]), &force_cross(&s, &momentum[i]));
-        let mut f1 = add6(&xdot, &g);
-        let mut f3 = add6(&xdot, &neg(&g));
-        let mut x2 = xi;
+        let (xdot, g) = (bind6(xdot), bind6(g));
+        let mut f1 = bind6(add6(&xdot, &g));
+        let mut f3 = bind6(add6(&xdot, &neg(&g)));
+        let mut x2 = bind6(xi);
         c[i][i] = along(i, &f1);
         for k in (0..i).rev() {
             f1 = to_parent(k + 1, &f1);
