@@ -232,10 +232,8 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
     );
 }
 
-type CoriolisAlgorithm = fn(
-    &denavit::chain::Chain<f64>,
-    &denavit::dynamics::newton_euler::State<f64>,
-) -> Vec<Vec<f64>>;
+type CoriolisAlgorithm =
+    fn(&denavit::chain::Chain<f64>, &denavit::dynamics::newton_euler::State<f64>) -> Vec<Vec<f64>>;
 
 fn check_coriolis_algorithm(seed: u64, symbolic: bool, coriolis_matrix: CoriolisAlgorithm) {
     use denavit::dynamics::newton_euler::State;

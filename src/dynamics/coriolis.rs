@@ -316,7 +316,12 @@ fn inertia_through_rot_z<S: Scalar>(
 ) -> LinkInertia<S> {
     let i = &l.inertia;
     let h = &l.first_moment;
-    let rot = |x: &S, y: &S| (c.clone() * x.clone() - s.clone() * y.clone(), s.clone() * x.clone() + c.clone() * y.clone());
+    let rot = |x: &S, y: &S| {
+        (
+            c.clone() * x.clone() - s.clone() * y.clone(),
+            s.clone() * x.clone() + c.clone() * y.clone(),
+        )
+    };
     let d = bind(&(i[0][0].clone() - i[1][1].clone()));
     let w = cs.clone() * i[0][1].clone();
     let u = bind(&(cc.clone() * d.clone() - (w.clone() + w)));
@@ -419,7 +424,11 @@ pub fn coriolis_matrix_joint_frames_with<S: Scalar>(
         .map(|(c, s)| {
             let cc = bind(&(c.clone() * c.clone()));
             let two_cc = cc.clone() + cc.clone();
-            (cc, bind(&(c.clone() * s.clone())), bind(&(two_cc - S::one())))
+            (
+                cc,
+                bind(&(c.clone() * s.clone())),
+                bind(&(two_cc - S::one())),
+            )
         })
         .collect();
     let inertia_up = |k: usize, l: &LinkInertia<S>| {
@@ -473,13 +482,26 @@ pub fn coriolis_matrix_joint_frames_with<S: Scalar>(
         momentum[i] = bind6(h);
     }
     let sdot: Vec<Spatial<S>> = (0..n).map(|k| motion_cross(&vel[k], &axis(k))).collect();
+    // Ṡ_k at the full q̇, for the pairing with X_i.
+    let sdot2: Vec<Spatial<S>> = sdot
+        .iter()
+        .map(|w| {
+            bind6((
+                w.0.clone().map(|e| e.clone() + e),
+                w.1.clone().map(|e| e.clone() + e),
+            ))
+        })
+        .collect();
     let neg = |w: &Spatial<S>| (w.0.clone().map(|e| -e), w.1.clone().map(|e| -e));
     let mut c = vec![vec![S::zero(); n]; n];
     for i in 0..n {
         let s = axis(i);
         let xi = apply(&composite[i], &s);
         let xdot = add6(&force_cross(&vel[i], &xi), &apply(&derivative[i], &s));
-        let g = add6(&apply(&composite[i], &sdot[i]), &force_cross(&s, &momentum[i]));
+        let g = add6(
+            &apply(&composite[i], &sdot[i]),
+            &force_cross(&s, &momentum[i]),
+        );
         let (xdot, g) = (bind6(xdot), bind6(g));
         let mut f1 = bind6(add6(&xdot, &g));
         let mut f3 = bind6(add6(&xdot, &neg(&g)));
@@ -490,10 +512,9 @@ pub fn coriolis_matrix_joint_frames_with<S: Scalar>(
             x2 = to_parent(k + 1, &x2);
             f3 = to_parent(k + 1, &f3);
             c[k][i] = along(k, &f1);
-            let two = S::from_i64(2);
             let terms = [
-                two.clone() * dot(&sdot[k].0, &x2.0),
-                two * dot(&sdot[k].1, &x2.1),
+                dot(&sdot2[k].0, &x2.0),
+                dot(&sdot2[k].1, &x2.1),
                 along(k, &f3),
             ];
             c[i][k] = S::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect());
