@@ -40,37 +40,6 @@ pub(crate) struct Builder {
     pub(crate) graph: Graph,
     memo: FxHashMap<Expr, NodeId>,
     inputs: FxHashMap<Symbol, Input>,
-    /// Named intermediate values ([`Lets`]), lowered as their definitions.
-    lets: FxHashMap<Symbol, Expr>,
-}
-
-/// Names for intermediate sums, so later sums use them as one term instead of flattening them in.
-#[derive(Default)]
-pub(crate) struct Lets {
-    defs: std::cell::RefCell<FxHashMap<Symbol, Expr>>,
-    names: std::cell::RefCell<FxHashMap<Expr, Expr>>,
-}
-
-impl Lets {
-    pub(crate) fn bind(&self, e: Expr) -> Expr {
-        let worth = match &*e.node() {
-            Node::Add(..) => true,
-            Node::Mul(c, _) => !c.is_one() && !c.neg().is_one(),
-            _ => false,
-        };
-        if !worth {
-            return e;
-        }
-        if let Some(s) = self.names.borrow().get(&e) {
-            return *s;
-        }
-        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-        let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let s = Symbol::new(&format!("let#{k}"));
-        self.defs.borrow_mut().insert(s, e);
-        self.names.borrow_mut().insert(e, Expr::symbol(s));
-        Expr::symbol(s)
-    }
 }
 
 impl Builder {
@@ -80,7 +49,6 @@ impl Builder {
             graph: Graph::default(),
             memo: FxHashMap::default(),
             inputs,
-            lets: FxHashMap::default(),
         }
     }
 
@@ -91,11 +59,6 @@ impl Builder {
         let f = |r: &Rational| r.to_f64();
         let op = match &*e.node() {
             Node::Num(r) => Op::Const(f(r)),
-            Node::Sym(s) if self.lets.contains_key(s) => {
-                let id = self.node(self.lets[s]);
-                self.memo.insert(e, id);
-                return id;
-            }
             Node::Sym(s) => Op::Input(
                 self.inputs
                     .get(s)
@@ -175,38 +138,7 @@ pub fn robot_code(
     let qd = sym(robot.qd());
     // C from ∂B/∂q_k with q̇ folded in, in one function (one sin_cos per joint, shared products).
     // The recursive algorithm of `dynamics::coriolis` gives the same C with more operations here.
-    let lets = Lets::default();
-    let coriolis = match std::env::var("DENAVIT_CORIOLIS").as_deref() {
-        Ok("joint") => crate::dynamics::coriolis::coriolis_matrix_joint_frames(
-            &chain,
-            &State {
-                q: &q,
-                trig: &trig,
-                qd: &qd,
-                qdd: &still,
-            },
-        ),
-        Ok("let") => crate::dynamics::coriolis::coriolis_matrix_joint_frames_with(
-            &chain,
-            &State {
-                q: &q,
-                trig: &trig,
-                qd: &qd,
-                qdd: &still,
-            },
-            &|e: &Expr| lets.bind(*e),
-        ),
-        Ok("link") => crate::dynamics::coriolis::coriolis_matrix(
-            &chain,
-            &State {
-                q: &q,
-                trig: &trig,
-                qd: &qd,
-                qdd: &still,
-            },
-        ),
-        _ => crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd),
-    };
+    let coriolis = crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd);
     let gravity = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
     let tau = Dynamics::tau_newton_euler(robot, options);
     let linear = LinearModel::derive(robot, options, parameterisation)?;
@@ -262,14 +194,13 @@ pub fn robot_code(
         .collect();
     let fields: Vec<String> = free_symbols(all)
         .into_iter()
-        .filter(|s| !inputs.contains_key(s) && !lets.defs.borrow().contains_key(s))
+        .filter(|s| !inputs.contains_key(s))
         .map(|s| s.name().to_string())
         .collect();
     let mut b = Builder {
         graph: Graph::default(),
         memo: FxHashMap::default(),
         inputs,
-        lets: lets.defs.into_inner(),
     };
     let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let flat = |m: &[Vec<Expr>]| -> Vec<Expr> { m.iter().flatten().copied().collect() };
