@@ -32,7 +32,7 @@ impl BicycleFlatPlan {
     /// Operations: 46 multiplications, 12 additions, 2 trigonometric calls.
     pub fn coefficients(&self) -> ::nalgebra::SVector<f64, 8> {
         let (v0_s1, v0_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(self.theta_i);
-        let v0_4 = self.v_i * v0_c1;
+        let v0_4 = v0_c1 * self.v_i;
         let v0_5 = v0_4;
         let v0_7 = self.x_i / (self.t_f * self.t_f);
         let v0_9 = self.x_f / (self.t_f * self.t_f);
@@ -40,13 +40,16 @@ impl BicycleFlatPlan {
         let v0_13 = self.v_f * v0_c11;
         let v0_14 = v0_13 / (self.t_f);
         let v0_15 = v0_4 / (self.t_f);
-        let v0_16 = Self::fma((-2.0), v0_15, Self::fma(3.0, v0_9, (-3.0) * v0_7))
-            - v0_14;
+        let v0_16 = Self::fma(
+            (-2.0),
+            v0_15,
+            Self::fma(3.0, v0_9, Self::fma((-3.0), v0_7, -v0_14)),
+        );
         let v0_17 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v0_18 = v0_13 / (self.t_f * self.t_f);
         let v0_19 = v0_4 / (self.t_f * self.t_f);
         let v0_20 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v0_21 = v0_18 + Self::fma(2.0, v0_20, (-2.0) * v0_17) + v0_19;
+        let v0_21 = Self::fma(2.0, v0_20, Self::fma((-2.0), v0_17, v0_18 + v0_19));
         let v0_24 = self.v_i * v0_s1;
         let v0_25 = v0_24;
         let v0_27 = self.v_f * v0_s11;
@@ -54,13 +57,16 @@ impl BicycleFlatPlan {
         let v0_29 = self.y_i / (self.t_f * self.t_f);
         let v0_31 = self.y_f / (self.t_f * self.t_f);
         let v0_32 = v0_24 / (self.t_f);
-        let v0_33 = Self::fma((-2.0), v0_32, Self::fma(3.0, v0_31, (-3.0) * v0_29))
-            - v0_28;
+        let v0_33 = Self::fma(
+            (-2.0),
+            v0_32,
+            Self::fma(3.0, v0_31, Self::fma((-3.0), v0_29, -v0_28)),
+        );
         let v0_34 = v0_27 / (self.t_f * self.t_f);
         let v0_35 = self.y_i / (self.t_f * self.t_f * self.t_f);
         let v0_36 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v0_37 = v0_24 / (self.t_f * self.t_f);
-        let v0_38 = v0_34 + Self::fma((-2.0), v0_36, 2.0 * v0_35) + v0_37;
+        let v0_38 = Self::fma((-2.0), v0_36, Self::fma(2.0, v0_35, v0_34 + v0_37));
         <::nalgebra::SVector<
             f64,
             8,
@@ -77,69 +83,69 @@ impl BicycleFlatPlan {
         let v1_5 = self.v_f * v1_c3;
         let v1_6 = v1_5 / (self.t_f);
         let (v1_s7, v1_c7) = <f64 as ::nalgebra::ComplexField>::sin_cos(self.theta_i);
-        let v1_10 = self.v_i * v1_c7;
+        let v1_10 = v1_c7 * self.v_i;
         let v1_11 = v1_10 / (self.t_f);
         let v1_12 = self.x_i / (self.t_f * self.t_f);
         let v1_14 = self.x_f / (self.t_f * self.t_f);
         let v1_15 = v1_12 - v1_14;
-        let v1_16 = Self::fma((-3.0), v1_15, (-2.0) * v1_11) - v1_6;
-        let v1_18 = t * t * v1_16;
+        let v1_16 = Self::fma((-3.0), v1_15, Self::fma((-2.0), v1_11, -v1_6));
+        let v1_18 = v1_16 * t * t;
         let v1_19 = t * v1_10;
         let v1_20 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v1_21 = v1_5 / (self.t_f * self.t_f);
         let v1_22 = v1_10 / (self.t_f * self.t_f);
         let v1_23 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v1_24 = v1_21 + Self::fma(2.0, v1_23, (-2.0) * v1_20) + v1_22;
-        let v1_25 = t * t * t * v1_24;
-        let v1_26 = v1_18 + self.x_i + v1_19 + v1_25;
+        let v1_24 = Self::fma(2.0, v1_23, Self::fma((-2.0), v1_20, v1_21 + v1_22));
+        let v1_25 = v1_24 * t * t * t;
+        let v1_26 = self.x_i + v1_18 + v1_19 + v1_25;
         let v1_28 = self.v_f * v1_s3;
         let v1_29 = v1_28 / (self.t_f * self.t_f);
         let v1_31 = self.y_i / (self.t_f * self.t_f * self.t_f);
         let v1_33 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v1_35 = self.v_i * v1_s7;
         let v1_36 = v1_35 / (self.t_f * self.t_f);
-        let v1_37 = v1_29 + Self::fma((-2.0), v1_33, 2.0 * v1_31) + v1_36;
-        let v1_38 = t * t * t * v1_37;
+        let v1_37 = Self::fma((-2.0), v1_33, Self::fma(2.0, v1_31, v1_29 + v1_36));
+        let v1_38 = v1_37 * t * t * t;
         let v1_39 = t * v1_35;
         let v1_40 = v1_28 / (self.t_f);
         let v1_41 = v1_35 / (self.t_f);
         let v1_42 = self.y_i / (self.t_f * self.t_f);
         let v1_43 = self.y_f / (self.t_f * self.t_f);
         let v1_44 = v1_42 - v1_43;
-        let v1_45 = Self::fma((-3.0), v1_44, (-2.0) * v1_41) - v1_40;
-        let v1_46 = t * t * v1_45;
-        let v1_47 = v1_38 + self.y_i + v1_39 + v1_46;
-        let v1_48 = t * v1_45;
-        let v1_49 = t * t * v1_37;
+        let v1_45 = Self::fma((-3.0), v1_44, Self::fma((-2.0), v1_41, -v1_40));
+        let v1_46 = v1_45 * t * t;
+        let v1_47 = v1_38 + v1_39 + self.y_i + v1_46;
+        let v1_48 = v1_45 * t;
+        let v1_49 = v1_37 * t * t;
         let v1_50 = v1_35;
-        let v1_51 = Self::fma(2.0, v1_48, Self::fma(3.0, v1_49, v1_50));
-        let v1_53 = s * v1_51;
-        let v1_54 = t * t * v1_24;
+        let v1_51 = Self::fma(3.0, v1_49, Self::fma(2.0, v1_48, v1_50));
+        let v1_53 = v1_51 * s;
+        let v1_54 = v1_24 * t * t;
         let v1_55 = v1_10;
-        let v1_56 = t * v1_16;
-        let v1_57 = Self::fma(3.0, v1_54, Self::fma(2.0, v1_56, v1_55));
-        let v1_58 = s * v1_57;
+        let v1_56 = v1_16 * t;
+        let v1_57 = Self::fma(2.0, v1_56, Self::fma(3.0, v1_54, v1_55));
+        let v1_58 = v1_57 * s;
         let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
         let v1_60 = v1_51 * v1_51;
         let v1_61 = v1_57 * v1_57;
-        let v1_62 = v1_61 + v1_60;
+        let v1_62 = v1_60 + v1_61;
         let v1_63 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_62);
-        let v1_64 = t * v1_37;
+        let v1_64 = v1_37 * t;
         let v1_65 = Self::fma(
-            6.0,
-            v1_64,
-            Self::fma((-2.0), v1_40, Self::fma((-6.0), v1_44, (-4.0) * v1_41)),
+            (-6.0),
+            v1_44,
+            Self::fma((-4.0), v1_41, Self::fma(6.0, v1_64, (-2.0) * v1_40)),
         );
-        let v1_66 = v1_65 * v1_57;
-        let v1_67 = t * v1_24;
+        let v1_66 = v1_57 * v1_65;
+        let v1_67 = v1_24 * t;
         let v1_68 = Self::fma(
-            6.0,
-            v1_67,
-            Self::fma((-2.0), v1_6, Self::fma((-6.0), v1_15, (-4.0) * v1_11)),
+            (-6.0),
+            v1_15,
+            Self::fma((-4.0), v1_11, Self::fma((-2.0), v1_6, 6.0 * v1_67)),
         );
         let v1_69 = v1_68 * v1_51;
         let v1_70 = v1_66 - v1_69;
-        let v1_72 = self.l * v1_70
+        let v1_72 = v1_70 * self.l
             * <f64 as ::nalgebra::ComplexField>::powf(v1_62, (-1.5)) / (s * s * s);
         let v1_73 = <f64 as ::nalgebra::ComplexField>::atan(v1_72);
         <::nalgebra::SVector<f64, 5>>::from([v1_26, v1_47, v1_59, v1_63, v1_73])

@@ -32,11 +32,11 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let v0_2 = self.m1 + self.m2;
+        let v0_2 = self.m2 + self.m1;
         let (v0_s3, v0_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v0_6 = self.l2 * self.m2 * v0_c3;
+        let v0_6 = self.m2 * v0_c3 * self.l2;
         let v0_7 = self.m2 * self.l2 * self.l2;
-        let v0_9 = self.I2 + v0_7;
+        let v0_9 = v0_7 + self.I2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             m[(0, 0)] = v0_2;
@@ -56,7 +56,7 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v1_6 = -(self.m2 * self.l2 * self.g * v1_s4);
+        let v1_6 = -(self.m2 * self.g * self.l2 * v1_s4);
         <::nalgebra::SVector<f64, 2>>::from([0.0, v1_6])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
@@ -70,29 +70,29 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let v2_3 = self.l2 * self.m2;
+        let v2_3 = self.m2 * self.l2;
         let v2_4 = qdd[1] * v2_3;
         let (v2_s6, v2_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
         let v2_8 = self.g * v2_s6;
         let v2_11 = qdd[0] * v2_c6;
-        let v2_12 = v2_11 - v2_8;
+        let v2_12 = -v2_8 + v2_11;
         let v2_13 = self.m2 * v2_12;
         let v2_14 = v2_4 + v2_13;
-        let v2_15 = v2_c6 * v2_14;
-        let v2_17 = qdd[0] * self.m1;
+        let v2_15 = v2_14 * v2_c6;
+        let v2_17 = self.m1 * qdd[0];
         let v2_19 = qd[1] * qd[1] * v2_3;
         let v2_20 = qdd[0] * v2_s6;
         let v2_21 = self.g * v2_c6;
-        let v2_22 = v2_21 + v2_20;
+        let v2_22 = v2_20 + v2_21;
         let v2_23 = self.m2 * v2_22;
-        let v2_24 = v2_23 - v2_19;
-        let v2_25 = v2_s6 * v2_24;
+        let v2_24 = -v2_19 + v2_23;
+        let v2_25 = v2_24 * v2_s6;
         let v2_26 = v2_15 + v2_17 + v2_25;
-        let v2_27 = v2_3 * v2_12;
+        let v2_27 = v2_12 * v2_3;
         let v2_28 = self.m2 * self.l2 * self.l2;
-        let v2_30 = self.I2 + v2_28;
-        let v2_31 = qdd[1] * v2_30;
-        let v2_32 = v2_31 + v2_27;
+        let v2_30 = v2_28 + self.I2;
+        let v2_31 = v2_30 * qdd[1];
+        let v2_32 = v2_27 + v2_31;
         <::nalgebra::SVector<f64, 2>>::from([v2_26, v2_32])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
@@ -109,14 +109,14 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s1, v3_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v3_4 = qdd[1] * pi[2] * v3_c1;
-        let v3_7 = qd[1] * pi[2] * qd[1] * v3_s1;
-        let v3_10 = qdd[0] * pi[0];
-        let v3_11 = v3_4 + v3_10 - v3_7;
-        let v3_13 = qdd[1] * pi[1];
+        let v3_4 = pi[2] * v3_c1 * qdd[1];
+        let v3_7 = qd[1] * qd[1] * pi[2] * v3_s1;
+        let v3_10 = pi[0] * qdd[0];
+        let v3_11 = v3_4 - v3_7 + v3_10;
+        let v3_13 = pi[1] * qdd[1];
         let v3_15 = self.g * v3_s1;
         let v3_16 = qdd[0] * v3_c1;
-        let v3_17 = v3_16 - v3_15;
+        let v3_17 = -v3_15 + v3_16;
         let v3_18 = pi[2] * v3_17;
         let v3_19 = v3_13 + v3_18;
         <::nalgebra::SVector<f64, 2>>::from([v3_11, v3_19])
@@ -133,12 +133,12 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s2, v4_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v4_5 = qdd[1] * v4_c2;
+        let v4_5 = v4_c2 * qdd[1];
         let v4_8 = qd[1] * qd[1] * v4_s2;
         let v4_9 = v4_5 - v4_8;
         let v4_11 = self.g * v4_s2;
         let v4_12 = qdd[0] * v4_c2;
-        let v4_13 = v4_12 - v4_11;
+        let v4_13 = -v4_11 + v4_12;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
@@ -152,10 +152,10 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_2 = self.m1 + self.m2;
+        let v5_2 = self.m2 + self.m1;
         let v5_4 = self.m2 * self.l2 * self.l2;
-        let v5_6 = self.I2 + v5_4;
-        let v5_7 = self.l2 * self.m2;
+        let v5_6 = v5_4 + self.I2;
+        let v5_7 = self.m2 * self.l2;
         <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_6, v5_7])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
@@ -207,7 +207,7 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v8_s4, v8_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v8_6 = -(self.m2 * self.l2 * qd[1] * v8_s4);
+        let v8_6 = -(self.m2 * qd[1] * self.l2 * v8_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             m[(0, 1)] = v8_6;
