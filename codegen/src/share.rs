@@ -236,20 +236,32 @@ fn reorder(nodes: &[Op], outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
     (out, outs)
 }
 
-/// Lowers `outputs` after sharing pairs; the values are keyed by the original node ids.
+/// The smallest saving, as a fraction of a function's operations, for which the shared graph
+/// is used. Sharing breaks the regular shape of the expressions that LLVM's vectoriser packs;
+/// measured on the Panda, a 2–4 % saving (its B and τ) ran 2–10 % slower, while the 25 % of C·q̇
+/// ran 13–20 % faster.
+const WORTH: f64 = 0.05;
+
+/// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the operations;
+/// the values are keyed by the original node ids.
 pub(crate) fn lower_shared(
     graph: &Graph,
     outputs: &[NodeId],
     prefix: &str,
 ) -> crate::lower::Lowered {
+    let plain = crate::lower::lower(graph, outputs, prefix);
     let (g, outs) = share_pairs(graph, outputs);
-    let mut low = crate::lower::lower(&g, &outs, prefix);
-    low.values = outputs
+    let mut shared = crate::lower::lower(&g, &outs, prefix);
+    let ops = |s: &crate::emit::Stats| (s.mul + s.add) as f64;
+    if ops(&shared.stats) > ops(&plain.stats) * (1.0 - WORTH) {
+        return plain;
+    }
+    shared.values = outputs
         .iter()
         .zip(&outs)
-        .map(|(o, n)| (*o, low.values[n].clone()))
+        .map(|(o, n)| (*o, shared.values[n].clone()))
         .collect();
-    low
+    shared
 }
 
 #[cfg(test)]

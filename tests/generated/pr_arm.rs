@@ -32,17 +32,17 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let v0_2 = self.m2 + self.m1;
-        let (v0_s3, v0_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v0_6 = self.m2 * v0_c3 * self.l2;
-        let v0_7 = self.m2 * self.l2 * self.l2;
-        let v0_9 = v0_7 + self.I2;
+        let v0_8 = self.m2 + self.m1;
+        let (v0_s4, v0_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v0_10 = self.m2 * v0_c4 * self.l2;
+        let v0_11 = self.m2 * self.l2 * self.l2;
+        let v0_13 = v0_11 + self.I2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_2;
-            m[(0, 1)] = v0_6;
+            m[(0, 0)] = v0_8;
+            m[(0, 1)] = v0_10;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v0_9;
+            m[(1, 1)] = v0_13;
             m
         }
     }
@@ -56,8 +56,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v1_6 = -(self.m2 * self.g * self.l2 * v1_s4);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_6])
+        let v1_15 = -(self.m2 * self.g * self.l2 * v1_s4);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_15])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -108,18 +108,18 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v3_s1, v3_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v3_4 = pi[2] * v3_c1 * qdd[1];
-        let v3_7 = qd[1] * qd[1] * pi[2] * v3_s1;
-        let v3_10 = pi[0] * qdd[0];
-        let v3_11 = v3_4 - v3_7 + v3_10;
-        let v3_13 = pi[1] * qdd[1];
-        let v3_15 = self.g * v3_s1;
-        let v3_16 = qdd[0] * v3_c1;
-        let v3_17 = -v3_15 + v3_16;
-        let v3_18 = pi[2] * v3_17;
-        let v3_19 = v3_13 + v3_18;
-        <::nalgebra::SVector<f64, 2>>::from([v3_11, v3_19])
+        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v3_18 = self.g * v3_s4;
+        let v3_20 = qdd[0] * v3_c4;
+        let v3_21 = -v3_18 + v3_20;
+        let v3_38 = pi[2] * v3_c4 * qdd[1];
+        let v3_39 = qd[1] * qd[1] * pi[2] * v3_s4;
+        let v3_41 = pi[0] * qdd[0];
+        let v3_42 = v3_38 - v3_39 + v3_41;
+        let v3_44 = pi[1] * qdd[1];
+        let v3_45 = pi[2] * v3_21;
+        let v3_46 = v3_44 + v3_45;
+        <::nalgebra::SVector<f64, 2>>::from([v3_42, v3_46])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -132,19 +132,19 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v4_s2, v4_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let v4_5 = v4_c2 * qdd[1];
-        let v4_8 = qd[1] * qd[1] * v4_s2;
-        let v4_9 = v4_5 - v4_8;
-        let v4_11 = self.g * v4_s2;
-        let v4_12 = qdd[0] * v4_c2;
-        let v4_13 = -v4_11 + v4_12;
+        let (v4_s4, v4_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let v4_18 = self.g * v4_s4;
+        let v4_20 = qdd[0] * v4_c4;
+        let v4_21 = -v4_18 + v4_20;
+        let v4_47 = v4_c4 * qdd[1];
+        let v4_48 = qd[1] * qd[1] * v4_s4;
+        let v4_49 = v4_47 - v4_48;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_9;
+            m[(0, 2)] = v4_49;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_13;
+            m[(1, 2)] = v4_21;
             m
         }
     }
@@ -152,11 +152,11 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_2 = self.m2 + self.m1;
-        let v5_4 = self.m2 * self.l2 * self.l2;
-        let v5_6 = v5_4 + self.I2;
-        let v5_7 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_6, v5_7])
+        let v5_8 = self.m2 + self.m1;
+        let v5_11 = self.m2 * self.l2 * self.l2;
+        let v5_13 = v5_11 + self.I2;
+        let v5_50 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_8, v5_13, v5_50])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
