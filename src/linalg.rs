@@ -140,10 +140,21 @@ fn float_rank(entries: &[Expr], rows: usize, cols: usize, seed: u64) -> Option<u
 /// The generic rank of a rows × cols matrix of expressions: the largest rank found at three
 /// random points (modulo a prime when every entry has an exact value there, else in f64).
 pub fn generic_rank(m: &Matrix) -> usize {
+    rank_of_normal(&normalized(m))
+}
+
+fn normalized(m: &Matrix) -> Matrix {
+    let mut n = Normalizer::new();
+    m.iter()
+        .map(|r| r.iter().map(|e| n.normalize(*e)).collect())
+        .collect()
+}
+
+/// `generic_rank` of a matrix already in normal form.
+fn rank_of_normal(m: &Matrix) -> usize {
     let rows = m.len();
     let cols = m.first().map_or(0, Vec::len);
-    let mut n = Normalizer::new();
-    let entries: Vec<Expr> = m.iter().flatten().map(|e| n.normalize(*e)).collect();
+    let entries: Vec<Expr> = m.iter().flatten().copied().collect();
     (1..=3u64)
         .map(|seed| {
             modular_rank(&entries, rows, cols, seed)
@@ -156,6 +167,7 @@ pub fn generic_rank(m: &Matrix) -> usize {
 
 /// The first columns (in order) that are generically independent.
 pub fn pivot_columns(m: &Matrix) -> Vec<usize> {
+    let m = &normalized(m);
     let mut chosen: Vec<usize> = Vec::new();
     let cols = m.first().map_or(0, Vec::len);
     for c in 0..cols {
@@ -165,7 +177,7 @@ pub fn pivot_columns(m: &Matrix) -> Vec<usize> {
             .iter()
             .map(|r| trial.iter().map(|&j| r[j]).collect())
             .collect();
-        if generic_rank(&sub) == trial.len() {
+        if rank_of_normal(&sub) == trial.len() {
             chosen = trial;
         }
     }

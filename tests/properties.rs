@@ -224,18 +224,7 @@ proptest! {
 /// The recursive Coriolis matrix (numeric instance) against the Lagrange C of the Christoffel
 /// symbols (symbolic, evaluated), on random robots with prismatic joints, rotors and friction.
 fn check_recursive_coriolis(seed: u64, symbolic: bool) {
-    check_coriolis_algorithm(seed, symbolic, denavit::dynamics::coriolis::coriolis_matrix);
-    check_coriolis_algorithm(
-        seed,
-        symbolic,
-        denavit::dynamics::coriolis::coriolis_matrix_joint_frames,
-    );
-}
-
-type CoriolisAlgorithm =
-    fn(&denavit::chain::Chain<f64>, &denavit::dynamics::newton_euler::State<f64>) -> Vec<Vec<f64>>;
-
-fn check_coriolis_algorithm(seed: u64, symbolic: bool, coriolis_matrix: CoriolisAlgorithm) {
+    use denavit::dynamics::coriolis::coriolis_matrix;
     use denavit::dynamics::newton_euler::State;
     let robot = random_robot(seed, 5, symbolic);
     let n = robot.dof();
@@ -290,7 +279,7 @@ proptest! {
     /// The recursive Coriolis matrix on the symbolic chain has the same normal form as the Lagrange C.
     #[test]
     fn recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::dynamics::coriolis::{coriolis_matrix, coriolis_matrix_joint_frames};
+        use denavit::dynamics::coriolis::coriolis_matrix;
         use denavit::dynamics::newton_euler::State;
         let robot = random_robot(seed, 3, symbolic);
         let n = robot.dof();
@@ -302,12 +291,11 @@ proptest! {
         let x = State { q: &q, trig: &trig, qd: &qd, qdd: &zero };
         let chain = robot.chain();
         let mut nf = Normalizer::new();
-        for c in [coriolis_matrix(&chain, &x), coriolis_matrix_joint_frames(&chain, &x)] {
-            for i in 0..n {
-                for j in 0..n {
-                    let diff = c[i][j] - d.coriolis_matrix[i][j];
-                    prop_assert!(nf.poly(diff).is_zero(), "c_{}{}: {}", i, j, nf.normalize(diff));
-                }
+        let c = coriolis_matrix(&chain, &x);
+        for i in 0..n {
+            for j in 0..n {
+                let diff = c[i][j] - d.coriolis_matrix[i][j];
+                prop_assert!(nf.poly(diff).is_zero(), "c_{}{}: {}", i, j, nf.normalize(diff));
             }
         }
     }

@@ -174,6 +174,25 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     )
 }
 
+/// `Self::fma`, which the lowered sums call: a·b + c, one fused multiply-add where the target
+/// has FMA (elsewhere `mul_add` is a slow library call).
+pub(crate) fn fma_helper() -> TokenStream {
+    quote! {
+        /// a·b + c, fused where the target has FMA.
+        #[inline(always)]
+        fn fma(a: f64, b: f64, c: f64) -> f64 {
+            #[cfg(target_feature = "fma")]
+            {
+                <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c)
+            }
+            #[cfg(not(target_feature = "fma"))]
+            {
+                a * b + c
+            }
+        }
+    }
+}
+
 /// The struct and impl as tokens (what the proc macro emits), and the operation counts.
 pub fn generate_tokens(code: &mut RobotCode) -> TokenStream {
     let def = struct_tokens(code);
@@ -214,24 +233,14 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     }
     let v = vector_type(n);
     let nl = lit(n);
+    let fma = fma_helper();
     quote! {
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
         impl #name {
             /// The number of joints.
             pub const DOF: usize = #nl;
 
-            /// a·b + c, fused where the target has FMA.
-            #[inline(always)]
-            fn fma(a: f64, b: f64, c: f64) -> f64 {
-                #[cfg(target_feature = "fma")]
-                {
-                    <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c)
-                }
-                #[cfg(not(target_feature = "fma"))]
-                {
-                    a * b + c
-                }
-            }
+            #fma
 
             #(#fns)*
 

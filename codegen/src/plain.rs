@@ -2,7 +2,7 @@
 //! parameters and functions of named `f64` arguments returning an `SVector`, lowered like the
 //! robot's functions.
 
-use crate::emit::{format_file, Input};
+use crate::emit::{fma_helper, format_file, Input};
 use crate::ir::{Graph, NodeId};
 use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -37,6 +37,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
     let name = format_ident!("{}", code.struct_name);
     let fields: Vec<Ident> = code.fields.iter().map(|f| format_ident!("{}", f)).collect();
     let struct_doc = docs(&code.doc);
+    let fma = fma_helper();
     let mut fns = Vec::new();
     for (k, f) in code.functions.iter().enumerate() {
         let low = lower_shared(&code.graph, &f.outputs, &format!("v{k}_"));
@@ -69,18 +70,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
 
         #[allow(non_snake_case, dead_code, unused_parens, clippy::all)]
         impl #name {
-            /// a·b + c, fused where the target has FMA.
-            #[inline(always)]
-            fn fma(a: f64, b: f64, c: f64) -> f64 {
-                #[cfg(target_feature = "fma")]
-                {
-                    <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c)
-                }
-                #[cfg(not(target_feature = "fma"))]
-                {
-                    a * b + c
-                }
-            }
+            #fma
 
             #(#fns)*
         }

@@ -1,7 +1,7 @@
 //! The Coriolis and centrifugal matrix C(q, q̇) of the Christoffel symbols, by a recursive
 //! O(n²) algorithm generic over the scalar (Echeandía & Wensing, "Numerical methods to compute the
 //! Coriolis matrix and Christoffel symbols for rigid-body systems", J. Comput. Nonlinear Dynam.
-//! 16(9), 2021, the algorithm behind Pinocchio's `computeCoriolisMatrix`), in link frames.
+//! 16(9), 2021, the algorithm behind Pinocchio's `computeCoriolisMatrix`), in joint frames.
 //!
 //! With S_i the joint's motion subspace, Ṡ_i = v_i × S_i, the composite inertia I_i^C of the
 //! subtree from link i, its time derivative İ_i^C and the subtree's momentum h_i = Σ_{k≥i} I_k v_k
@@ -14,8 +14,9 @@
 //! then for k ≤ i: c_ki = S_kᵀ f1_i and, for k < i, c_ik = Ṡ_kᵀ X_i + S_kᵀ f3_i, each wrench carried
 //! from link i back to link k as in the composite rigid body algorithm. This C is the one of the
 //! Christoffel symbols of B (the unique one with C(q, q̇)e_j = ½ ∂(C q̇)/∂q̇_j), so Ḃ − 2C is
-//! skew-symmetric and C q̇ is Newton–Euler's velocity term. İ^C comes from the same composite
-//! recursion run on dual numbers (value, time derivative).
+//! skew-symmetric and C q̇ is Newton–Euler's velocity term. The generated code does not use it:
+//! it has fewer operations than the generated ½(Ḃ + P − Pᵀ) but was not faster on the Puma 560
+//! (BENCHMARKS.md); it is the O(n²) numeric C of the library.
 
 use super::newton_euler::{add_inertia, force_to_parent, inertia_to_parent, State};
 use crate::chain::{Chain, LinkInertia};
@@ -155,10 +156,6 @@ fn add6<S: Scalar>(a: &Spatial<S>, b: &Spatial<S>) -> Spatial<S> {
     (add3(&a.0, &b.0), add3(&a.1, &b.1))
 }
 
-fn half6<S: Scalar>(a: &Spatial<S>) -> Spatial<S> {
-    (a.0.clone().map(|x| x.half()), a.1.clone().map(|x| x.half()))
-}
-
 fn ez<S: Scalar>() -> V3<S> {
     [S::zero(), S::zero(), S::one()]
 }
@@ -167,142 +164,6 @@ fn ez<S: Scalar>() -> V3<S> {
 fn wrench_to_parent<S: Scalar>(t: &Transform<S>, w: &Spatial<S>) -> Spatial<S> {
     let (f, n) = force_to_parent(t, &w.1, &w.0);
     (n, f)
-}
-
-/// C(q, q̇), n × n, row-major; entries c_ij with the Christoffel symbols of B (rotor inertia, on
-/// B's diagonal and constant, adds nothing).
-pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
-    let n = chain.joints.len();
-    let motions: Vec<Transform<S>> = chain
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| joint_motion(j.kind, &x.q[i], &x.trig[i]))
-        .collect();
-    // Forward: each link's velocity at its joint frame (after the joint motion) and at its origin.
-    let mut v: Spatial<S> = (zero3(), zero3());
-    let mut at_joint = Vec::with_capacity(n);
-    let mut at_link = Vec::with_capacity(n);
-    for (i, j) in chain.joints.iter().enumerate() {
-        v = motion_to_child(&j.before, &v);
-        v = motion_to_child(&motions[i], &v);
-        let rate = x.qd[i].clone();
-        match j.kind {
-            JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
-            JointType::Prismatic => v.1[2] = v.1[2].clone() + rate,
-        }
-        at_joint.push(v.clone());
-        v = motion_to_child(&j.after, &v);
-        at_link.push(v.clone());
-    }
-    // Composite inertias and their time derivatives (dual numbers: q̇ is q's derivative).
-    let dual = |s: &S| Dual::constant(s.clone());
-    let links: Vec<LinkInertia<S>> = chain.joints.iter().map(|j| j.link_inertia()).collect();
-    let mut composite: Vec<LinkInertia<Dual<S>>> = links
-        .iter()
-        .map(|l| LinkInertia {
-            mass: dual(&l.mass),
-            first_moment: l.first_moment.clone().map(|c| dual(&c)),
-            inertia: l.inertia.clone().map(|r| r.map(|c| dual(&c))),
-        })
-        .collect();
-    for j in (1..n).rev() {
-        let jj = &chain.joints[j];
-        let (c, s) = &x.trig[j];
-        let qd = &x.qd[j];
-        let q = Dual {
-            re: x.q[j].clone(),
-            du: qd.clone(),
-        };
-        let trig = (
-            Dual {
-                re: c.clone(),
-                du: -(s.clone() * qd.clone()),
-            },
-            Dual {
-                re: s.clone(),
-                du: c.clone() * qd.clone(),
-            },
-        );
-        let parent_from_link = jj
-            .before
-            .map(&mut |e| dual(e))
-            .then(&joint_motion(jj.kind, &q, &trig))
-            .then(&jj.after.map(&mut |e| dual(e)));
-        let moved = inertia_to_parent(&parent_from_link, &composite[j]);
-        composite[j - 1] = add_inertia(&composite[j - 1], &moved);
-    }
-    // The joint's wrench carried back from link i to the parent link's origin.
-    let to_parent = |i: usize, w: &Spatial<S>| {
-        let jj = &chain.joints[i];
-        wrench_to_parent(&jj.before, &wrench_to_parent(&motions[i], w))
-    };
-    // Momenta of the subtrees, at each link's origin.
-    let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
-    for i in (0..n).rev() {
-        let mut h = apply(&links[i], &at_link[i]);
-        if i + 1 < n {
-            let child = wrench_to_parent(&chain.joints[i + 1].after, &momentum[i + 1]);
-            h = add6(&h, &to_parent(i + 1, &child));
-        }
-        momentum[i] = h;
-    }
-    let axis = |i: usize| -> Spatial<S> {
-        match chain.joints[i].kind {
-            JointType::Revolute => (ez(), zero3()),
-            JointType::Prismatic => (zero3(), ez()),
-        }
-    };
-    let mut c = vec![vec![S::zero(); n]; n];
-    for i in 0..n {
-        let jj = &chain.joints[i];
-        // S_i in link i's frame: the joint frame's z axis, moved through `after` (child = link).
-        let s = motion_to_child(&jj.after, &axis(i));
-        let re = LinkInertia {
-            mass: composite[i].mass.re.clone(),
-            first_moment: composite[i].first_moment.clone().map(|d| d.re),
-            inertia: composite[i].inertia.clone().map(|r| r.map(|d| d.re)),
-        };
-        let du = LinkInertia {
-            mass: S::zero(),
-            first_moment: composite[i].first_moment.clone().map(|d| d.du),
-            inertia: composite[i].inertia.clone().map(|r| r.map(|d| d.du)),
-        };
-        let xi = apply(&re, &s);
-        let xdot = add6(&force_cross(&at_link[i], &xi), &apply(&du, &s));
-        let sdot = motion_cross(&at_link[i], &s);
-        let b = add6(&apply(&re, &sdot), &force_cross(&s, &momentum[i]));
-        let neg = |w: &Spatial<S>| (w.0.clone().map(|e| -e), w.1.clone().map(|e| -e));
-        let mut f1 = half6(&add6(&xdot, &b));
-        let mut f3 = half6(&add6(&xdot, &neg(&b)));
-        let mut x2 = xi;
-        for k in (0..=i).rev() {
-            let kk = &chain.joints[k];
-            // At joint k's frame, where S_k is e_z (angular or linear).
-            let (w1, w2, w3) = (
-                wrench_to_parent(&kk.after, &f1),
-                wrench_to_parent(&kk.after, &x2),
-                wrench_to_parent(&kk.after, &f3),
-            );
-            let along = |w: &Spatial<S>| match kk.kind {
-                JointType::Revolute => w.0[2].clone(),
-                JointType::Prismatic => w.1[2].clone(),
-            };
-            c[k][i] = along(&w1);
-            if k < i {
-                // Ṡ_k = v_k × S_k at the joint frame, paired with X_i.
-                let sdot_k = motion_cross(&at_joint[k], &axis(k));
-                let terms = [dot(&sdot_k.0, &w2.0), dot(&sdot_k.1, &w2.1), along(&w3)];
-                c[i][k] = S::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect());
-            }
-            if k > 0 {
-                f1 = to_parent(k, &w1);
-                x2 = to_parent(k, &w2);
-                f3 = to_parent(k, &w3);
-            }
-        }
-    }
-    c
 }
 
 /// A body's inertia (m, h, I_O) through the rotation about z by (c, s), child → parent, with
@@ -364,18 +225,19 @@ fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkIne
     }
 }
 
-/// The same C as [`coriolis_matrix`], computed in the joint frames (after each joint's motion),
-/// where every S_i is e_z: S_kᵀ w is one component, Ṡ_i = v_i × e_z is sparse, and İ^C comes from
+/// C(q, q̇), n × n, row-major, with the Christoffel symbols of B (rotor inertia, on B's diagonal
+/// and constant, adds nothing), computed in the joint frames (after each joint's motion), where
+/// every S_i is e_z: S_kᵀ w is one component, Ṡ_i = v_i × e_z is sparse, and İ^C comes from
 /// the coordinate derivative D_i of the composite inertia, D_{i−1} = X_i(D_i + q̇_i·ρ_i(I^C_i)),
 /// with ρ_i the inertia's rate under the joint's own motion (no dual transforms of whole chains).
-pub fn coriolis_matrix_joint_frames<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
-    coriolis_matrix_joint_frames_with(chain, x, &|e: &S| e.clone())
+pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+    coriolis_matrix_with(chain, x, &|e: &S| e.clone())
 }
 
-/// [`coriolis_matrix_joint_frames`] with `bind` applied to the intermediate quantities (each
+/// [`coriolis_matrix`] with `bind` applied to the intermediate quantities (each
 /// carried wrench, composite inertia, velocity): the symbolic instance can name them so their sums
 /// are computed once instead of being flattened into every later sum.
-pub fn coriolis_matrix_joint_frames_with<S: Scalar>(
+pub fn coriolis_matrix_with<S: Scalar>(
     chain: &Chain<S>,
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,

@@ -5,13 +5,10 @@
 //! full inertial data. This is the τ to use with identified base parameters.
 
 use super::base::LinearModel;
-use super::newton_euler::{rnea, State, Terms};
-use super::regressor::Kind;
-use super::Options;
+use super::{tau_with, Options};
 use crate::chain::{Drive, LinkInertia};
 use crate::expr::Expr;
 use crate::model::Robot;
-use crate::scalar::Trig;
 
 /// τ as a function of the base parameters `pi` (one expression each, in Π's order).
 pub fn tau_from_base_parameters(
@@ -21,56 +18,13 @@ pub fn tau_from_base_parameters(
     options: Options,
 ) -> Vec<Expr> {
     let n = robot.dof();
-    let chain = robot.chain();
     let mut links: Vec<LinkInertia<Expr>> = (0..n).map(|_| LinkInertia::zero()).collect();
     let mut drives: Vec<Drive<Expr>> = (0..n).map(|_| Drive::zero()).collect();
     for (param, terms) in &linear.base_columns {
         let v = Expr::add_all(terms.iter().map(|(k, c)| *c * pi[*k]).collect::<Vec<_>>());
-        let (l, d) = (&mut links[param.joint], &mut drives[param.joint]);
-        let mut inertia = |i: usize, j: usize| {
-            l.inertia[i][j] = v;
-            l.inertia[j][i] = v;
-        };
-        match param.kind {
-            Kind::M => l.mass = v,
-            Kind::MX => l.first_moment[0] = v,
-            Kind::MY => l.first_moment[1] = v,
-            Kind::MZ => l.first_moment[2] = v,
-            Kind::XX => inertia(0, 0),
-            Kind::XY => inertia(0, 1),
-            Kind::YY => inertia(1, 1),
-            Kind::XZ => inertia(0, 2),
-            Kind::YZ => inertia(1, 2),
-            Kind::ZZ => inertia(2, 2),
-            Kind::Fv => d.fv = v,
-            Kind::Fc => d.fc_odd = v,
-            Kind::Fo => d.fc_even = v,
-            Kind::Ia => d.rotor = v,
-        }
+        param.set_in(&mut links[param.joint], &mut drives[param.joint], v);
     }
-    let sym =
-        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
-    let (q, qd_all, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
-    let qd = if options.coriolis {
-        qd_all.clone()
-    } else {
-        vec![Expr::zero(); n]
-    };
-    let trig = Expr::cos_sin(&q);
-    let state = State {
-        q: &q,
-        trig: &trig,
-        qd: &qd,
-        qdd: &qdd,
-    };
-    let mut tau = rnea(&chain, &links, &drives, &state, Terms::ALL);
-    if !options.coriolis {
-        // Friction depends on q̇ even when the Coriolis terms are dropped.
-        for i in 0..n {
-            tau[i] += drives[i].friction(&qd_all[i]);
-        }
-    }
-    tau
+    tau_with(robot, &links, &drives, options)
 }
 
 #[cfg(test)]

@@ -88,24 +88,9 @@ impl Dynamics {
     /// τ by the recursive Newton–Euler algorithm on the symbolic chain.
     pub fn tau_newton_euler(robot: &Robot, options: Options) -> Vec<Expr> {
         let chain = robot.chain();
-        let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {
-            v.into_iter().map(Expr::symbol).collect()
-        };
-        let (q, qdd) = (sym(robot.q()), sym(robot.qdd()));
-        let qd = if options.coriolis {
-            sym(robot.qd())
-        } else {
-            vec![Expr::zero(); robot.dof()]
-        };
-        let mut tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
-        if !options.coriolis {
-            // Friction depends on q̇ even when the Coriolis terms are dropped.
-            let qd = sym(robot.qd());
-            for (i, j) in chain.joints.iter().enumerate() {
-                tau[i] += j.drive().friction(&qd[i]);
-            }
-        }
-        tau
+        let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
+        let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
+        tau_with(robot, &links, &drives, options)
     }
 
     /// Every entry expanded into the polynomial normal form (sin² + cos² = 1 applied).
@@ -185,6 +170,39 @@ impl Dynamics {
             options: self.options,
         }
     }
+}
+
+/// τ by Newton–Euler on the robot's geometry with the given link parameters and drives (the
+/// robot's own in `tau_newton_euler`, base parameters in `customised.rs`). Without the Coriolis
+/// terms the velocities are zero in the recursion, but friction still sees q̇.
+pub(crate) fn tau_with(
+    robot: &Robot,
+    links: &[crate::chain::LinkInertia<Expr>],
+    drives: &[crate::chain::Drive<Expr>],
+    options: Options,
+) -> Vec<Expr> {
+    let sym =
+        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd_all, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
+    let qd = if options.coriolis {
+        qd_all.clone()
+    } else {
+        vec![Expr::zero(); robot.dof()]
+    };
+    let trig = <Expr as crate::scalar::Trig>::cos_sin(&q);
+    let state = newton_euler::State {
+        q: &q,
+        trig: &trig,
+        qd: &qd,
+        qdd: &qdd,
+    };
+    let mut tau = newton_euler::rnea(&robot.chain(), links, drives, &state, Terms::ALL);
+    if !options.coriolis {
+        for (t, (d, v)) in tau.iter_mut().zip(drives.iter().zip(&qd_all)) {
+            *t += d.friction(v);
+        }
+    }
+    tau
 }
 
 /// The model evaluated at one state: B, C, g and τ as numbers.

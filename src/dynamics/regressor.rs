@@ -7,7 +7,7 @@
 //! it causes on its link alone (the link wrench is linear in m, h, I_O) carried back to the base.
 
 use super::newton_euler::{forward, link_wrench, through_joint_back, State};
-use crate::chain::{Chain, ChainJoint, LinkInertia};
+use crate::chain::{Chain, ChainJoint, Drive, LinkInertia};
 use crate::expr::Symbol;
 use crate::model::{Coulomb, Robot};
 use crate::scalar::Scalar;
@@ -121,27 +121,35 @@ impl Param {
         }
     }
 
+    /// Writes `v` as this parameter's value into a link's inertia or its drive (both halves of a
+    /// symmetric inertia entry).
+    pub fn set_in<S: Scalar>(&self, l: &mut LinkInertia<S>, d: &mut Drive<S>, v: S) {
+        let mut inertia = |i: usize, j: usize| {
+            l.inertia[i][j] = v.clone();
+            l.inertia[j][i] = v.clone();
+        };
+        match self.kind {
+            Kind::XX => inertia(0, 0),
+            Kind::XY => inertia(0, 1),
+            Kind::YY => inertia(1, 1),
+            Kind::XZ => inertia(0, 2),
+            Kind::YZ => inertia(1, 2),
+            Kind::ZZ => inertia(2, 2),
+            Kind::M => l.mass = v,
+            Kind::MX => l.first_moment[0] = v,
+            Kind::MY => l.first_moment[1] = v,
+            Kind::MZ => l.first_moment[2] = v,
+            Kind::Fv => d.fv = v,
+            Kind::Fc => d.fc_odd = v,
+            Kind::Fo => d.fc_even = v,
+            Kind::Ia => d.rotor = v,
+        }
+    }
+
     /// The link parameters with this one set to 1 and the others to 0.
     fn unit<S: Scalar>(&self) -> LinkInertia<S> {
         let mut l = LinkInertia::zero();
-        let (i, j) = match self.kind {
-            Kind::M => {
-                l.mass = S::one();
-                return l;
-            }
-            Kind::MX | Kind::MY | Kind::MZ => {
-                l.first_moment[self.kind as usize - Kind::MX as usize] = S::one();
-                return l;
-            }
-            Kind::XX => (0, 0),
-            Kind::XY => (0, 1),
-            Kind::YY => (1, 1),
-            Kind::XZ => (0, 2),
-            Kind::YZ => (1, 2),
-            _ => (2, 2),
-        };
-        l.inertia[i][j] = S::one();
-        l.inertia[j][i] = S::one();
+        self.set_in(&mut l, &mut Drive::zero(), S::one());
         l
     }
 }

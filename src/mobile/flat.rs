@@ -124,6 +124,8 @@ pub struct FlatPlan {
     pub l: f64,
     pub a: [f64; 4],
     pub b: [f64; 4],
+    /// The times in [0, t_f] where the plan stops (`singularities`).
+    stops: Vec<f64>,
 }
 
 impl FlatPlan {
@@ -160,6 +162,7 @@ impl FlatPlan {
             l,
             a,
             b,
+            stops: stops(&a, &b, tf),
         })
     }
 
@@ -192,38 +195,16 @@ impl FlatPlan {
         }
     }
 
-    /// Times in [0, t_f] where ẋ = ẏ = 0, so v = 0 and the recovery is singular; and a sign
-    /// change of the boundary speeds, which forces one.
+    /// Times in [0, t_f] where ẋ = ẏ = 0, so v = 0 and the recovery is singular (a sign change of
+    /// the boundary speeds forces one).
     pub fn singularities(&self) -> Vec<f64> {
-        let d = |c: &[f64; 4]| [c[1], 2.0 * c[2], 3.0 * c[3]];
-        let (dx, dy) = (d(&self.a), d(&self.b));
-        let eval = |p: &[f64; 3], t: f64| p[0] + t * (p[1] + t * p[2]);
-        let scale = dx
-            .iter()
-            .chain(&dy)
-            .fold(0.0f64, |m, v| m.max(v.abs()))
-            .max(f64::MIN_POSITIVE);
-        let tol = 1e-9 * scale * (1.0 + self.tf * self.tf);
-        let mut candidates = roots(&dx, self.tf);
-        if dx.iter().all(|c| c.abs() <= tol) {
-            candidates = roots(&dy, self.tf);
-        }
-        let mut out: Vec<f64> = candidates
-            .into_iter()
-            .filter(|&t| eval(&dx, t).abs() <= tol && eval(&dy, t).abs() <= tol)
-            .collect();
-        if dx.iter().chain(&dy).all(|c| c.abs() <= tol) {
-            out = vec![0.0];
-        }
-        out.sort_by(f64::total_cmp);
-        out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * self.tf);
-        out
+        self.stops.clone()
     }
 
     /// The direction of motion at t (±1): that of the final speed, flipped at each stop between
     /// t and t_f (that of the initial speed when the final one is zero).
     pub fn direction_at(&self, t: f64) -> f64 {
-        let stops = self.singularities();
+        let stops = &self.stops;
         let flips = |n: usize| if n.is_multiple_of(2) { 1.0 } else { -1.0 };
         if self.qf[3] != 0.0 {
             let n = stops.iter().filter(|&&s| s > t && s < self.tf).count();
@@ -243,6 +224,33 @@ impl FlatPlan {
     pub fn reverses(&self) -> bool {
         self.qi[3] * self.qf[3] < 0.0
     }
+}
+
+/// The times in [0, t_f] where ẋ = ẏ = 0 for the cubics of coefficients a and b.
+fn stops(a: &[f64; 4], b: &[f64; 4], tf: f64) -> Vec<f64> {
+    let d = |c: &[f64; 4]| [c[1], 2.0 * c[2], 3.0 * c[3]];
+    let (dx, dy) = (d(a), d(b));
+    let eval = |p: &[f64; 3], t: f64| p[0] + t * (p[1] + t * p[2]);
+    let scale = dx
+        .iter()
+        .chain(&dy)
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let tol = 1e-9 * scale * (1.0 + tf * tf);
+    let mut candidates = roots(&dx, tf);
+    if dx.iter().all(|c| c.abs() <= tol) {
+        candidates = roots(&dy, tf);
+    }
+    let mut out: Vec<f64> = candidates
+        .into_iter()
+        .filter(|&t| eval(&dx, t).abs() <= tol && eval(&dy, t).abs() <= tol)
+        .collect();
+    if dx.iter().chain(&dy).all(|c| c.abs() <= tol) {
+        out = vec![0.0];
+    }
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * tf);
+    out
 }
 
 /// Real roots in [0, t_f] of c0 + c1 t + c2 t².
