@@ -5,10 +5,11 @@
 use crate::rust_expr::Translator;
 use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
-use denavit::expr::{Evaluator, Expr};
+use denavit::expr::{constant_value, Expr};
 use denavit::generate::generate_impl_tokens;
 use denavit::model::{
-    Convention, Coulomb, DhRow, Friction, Inertial, JointType, Robot, Rotor, RESERVED_NAMES,
+    joint_variable_names, Convention, Coulomb, DhRow, Friction, Inertial, JointType, Robot, Rotor,
+    RESERVED_NAMES,
 };
 use denavit::spatial::{M3, V3};
 use proc_macro2::{Span, TokenStream};
@@ -107,7 +108,7 @@ fn expand_with(
     }
     let rows: Vec<Option<(DhRow, Option<LitStr>)>> =
         joints.iter().map(|attr| reader.joint(attr)).collect();
-    check_joint_variables(&rows, fields, reader.errors);
+    check_joint_variable_names(&rows, fields, reader.errors);
     for f in fields {
         let name = f.to_string();
         // A field suggested for an unknown name already has its error there.
@@ -221,25 +222,17 @@ fn fields(item: &ItemStruct, errors: &mut Vec<syn::Error>) -> (Vec<Ident>, Vec<I
     (out, mistyped)
 }
 
-/// The variables of each joint: `name`, `name_d`, `name_dd`, or `q{i}`, `qd{i}`, `qdd{i}`.
-fn joint_variables(i: usize, name: Option<&str>) -> [String; 3] {
-    match name {
-        Some(n) => [n.to_string(), format!("{n}_d"), format!("{n}_dd")],
-        None => [format!("q{i}"), format!("qd{i}"), format!("qdd{i}")],
-    }
-}
-
 fn is_joint_variable(name: &str, rows: &[Option<(DhRow, Option<LitStr>)>]) -> bool {
-    (1..=rows.len()).any(|i| joint_variables(i, None).iter().any(|v| v == name))
+    (1..=rows.len()).any(|i| joint_variable_names(i, None).iter().any(|v| v == name))
         || rows.iter().flatten().any(|(row, _)| {
             row.name
                 .as_deref()
-                .is_some_and(|n| joint_variables(0, Some(n)).iter().any(|v| v == name))
+                .is_some_and(|n| joint_variable_names(0, Some(n)).iter().any(|v| v == name))
         })
 }
 
 /// The joint variables are distinct, and none of them is a field (a field is a constant).
-fn check_joint_variables(
+fn check_joint_variable_names(
     rows: &[Option<(DhRow, Option<LitStr>)>],
     fields: &[Ident],
     errors: &mut Vec<syn::Error>,
@@ -247,7 +240,7 @@ fn check_joint_variables(
     let mut seen: Vec<(String, usize)> = Vec::new();
     for (i, row) in rows.iter().enumerate() {
         let Some((row, lit)) = row else { continue };
-        for v in joint_variables(i + 1, row.name.as_deref()) {
+        for v in joint_variable_names(i + 1, row.name.as_deref()) {
             if let Some((_, j)) = seen.iter().find(|(w, _)| *w == v) {
                 let span = lit.as_ref().map_or(Span::call_site(), LitStr::span);
                 errors.push(syn::Error::new(
@@ -501,7 +494,7 @@ impl Reader<'_, '_> {
         let mass = match keys.get("mass") {
             Some(m) => {
                 let mass = self.scalar("mass", m);
-                if mass.is_some_and(|x| numeric(x).is_some_and(|v| v < 0.0)) {
+                if mass.is_some_and(|x| constant_value(x).is_some_and(|v| v < 0.0)) {
                     self.error(m, "negative mass");
                 }
                 mass
@@ -623,7 +616,7 @@ impl Reader<'_, '_> {
             .map(|k| self.optional(&keys, k, Expr::zero()))
             .collect();
         for (k, v) in INERTIA_KEYS.iter().zip(&e).take(3) {
-            if v.is_some_and(|x| numeric(x).is_some_and(|x| x < 0.0)) {
+            if v.is_some_and(|x| constant_value(x).is_some_and(|x| x < 0.0)) {
                 self.error(&keys[*k], format!("negative inertia: `{k}`"));
                 return None;
             }
@@ -683,11 +676,6 @@ impl Reader<'_, '_> {
             gear: gear?,
         })
     }
-}
-
-/// The f64 value of an expression without symbols.
-fn numeric(e: Expr) -> Option<f64> {
-    Evaluator::new([]).eval(e).ok().filter(|x| x.is_finite())
 }
 
 /// The stand-in impl of a robot with errors: the generated functions' signatures, so that the

@@ -79,6 +79,11 @@ impl Evaluator {
     }
 }
 
+/// The finite value of an expression without symbols (`None` with a symbol, or for inf or NaN).
+pub fn constant_value(e: Expr) -> Option<f64> {
+    Evaluator::new([]).eval(e).ok().filter(|x| x.is_finite())
+}
+
 /// The symbols of an expression, sorted by name.
 pub fn free_symbols(exprs: impl IntoIterator<Item = Expr>) -> Vec<Symbol> {
     let mut seen = rustc_hash::FxHashSet::default();

@@ -16,7 +16,7 @@ mod rational;
 mod subs;
 
 pub use diff::{diff, Derivative};
-pub use eval::{free_symbols, Evaluator, Unbound};
+pub use eval::{constant_value, free_symbols, Evaluator, Unbound};
 pub use exact::exact_atoms;
 pub use node::{Expr, Func, Node, Symbol};
 pub use parse::{parse, ParseError};

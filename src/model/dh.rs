@@ -81,14 +81,7 @@ impl Robot {
                         (head.then(&offset), tail)
                     }
                 };
-                let (q, qd, qdd) = match &row.name {
-                    Some(n) => (n.clone(), format!("{n}_d"), format!("{n}_dd")),
-                    None => (
-                        format!("q{}", i + 1),
-                        format!("qd{}", i + 1),
-                        format!("qdd{}", i + 1),
-                    ),
-                };
+                let [q, qd, qdd] = joint_variable_names(i + 1, row.name.as_deref());
                 Joint {
                     kind: row.kind,
                     before,
@@ -108,5 +101,18 @@ impl Robot {
             joints,
             convention,
         }
+    }
+}
+
+/// The variables of joint `index` (1-based): `name`, `name_d`, `name_dd` when the joint is named,
+/// else `q{index}`, `qd{index}`, `qdd{index}`.
+pub fn joint_variable_names(index: usize, name: Option<&str>) -> [String; 3] {
+    match name {
+        Some(n) => [n.to_string(), format!("{n}_d"), format!("{n}_dd")],
+        None => [
+            format!("q{index}"),
+            format!("qd{index}"),
+            format!("qdd{index}"),
+        ],
     }
 }

@@ -6,8 +6,11 @@
 //! A value is a TOML integer, a float (read from its source text, so it is the exact decimal the
 //! user wrote) or a string in the expression grammar of `crate::expr::parse`.
 
-use super::{Convention, Coulomb, DhRow, Friction, Inertial, JointType, ModelError, Robot, Rotor};
-use crate::expr::{free_symbols, parse, Evaluator, Expr, Rational};
+use super::{
+    joint_variable_names, Convention, Coulomb, DhRow, Friction, Inertial, JointType, ModelError,
+    Robot, Rotor,
+};
+use crate::expr::{constant_value, free_symbols, parse, Expr, Rational};
 use crate::spatial::{M3, V3};
 use std::ops::Range;
 use std::path::Path;
@@ -311,7 +314,7 @@ impl Reader<'_> {
         let offset = self.optional_expr(t, "offset", Expr::zero())?;
         let mass_field = self.required(t, "mass")?;
         let mass = self.expr(&mass_field)?;
-        if numeric(mass).is_some_and(|m| m < 0.0) {
+        if constant_value(mass).is_some_and(|m| m < 0.0) {
             return Err(self.error(mass_field.at, &mass_field.path, "negative mass"));
         }
         let com = t
@@ -328,16 +331,12 @@ impl Reader<'_> {
         let rotor = t.get("rotor").map(|f| self.rotor(&f)).transpose()?;
         let vars = match (&name, name_field) {
             (Some(n), Some(f)) => JointVars {
-                names: [n.clone(), format!("{n}_d"), format!("{n}_dd")],
+                names: joint_variable_names(index, Some(n)),
                 at: f.at,
                 key: f.path,
             },
             _ => JointVars {
-                names: [
-                    format!("q{index}"),
-                    format!("qd{index}"),
-                    format!("qdd{index}"),
-                ],
+                names: joint_variable_names(index, None),
                 at: t.at,
                 key: t.path.to_string(),
             },
@@ -386,7 +385,7 @@ impl Reader<'_> {
     fn check_joint_variables(&self, vars: &[JointVars]) -> Result<()> {
         let n = vars.len();
         let mut forbidden: Vec<String> = (1..=n)
-            .flat_map(|i| [format!("q{i}"), format!("qd{i}"), format!("qdd{i}")])
+            .flat_map(|i| joint_variable_names(i, None))
             .collect();
         for (i, v) in vars.iter().enumerate() {
             for name in &v.names {
@@ -665,7 +664,7 @@ impl Reader<'_> {
         let mut v = [[0.0; 3]; 3];
         for (i, row) in m.iter().enumerate() {
             for (j, e) in row.iter().enumerate() {
-                match numeric(*e) {
+                match constant_value(*e) {
                     Some(x) => v[i][j] = x,
                     None => return Ok(()),
                 }
@@ -709,7 +708,7 @@ impl Reader<'_> {
         self.check_keys(t, ROTOR_KEYS)?;
         let inertia_field = self.required(t, "inertia")?;
         let inertia = self.expr(&inertia_field)?;
-        if numeric(inertia).is_some_and(|x| x < 0.0) {
+        if constant_value(inertia).is_some_and(|x| x < 0.0) {
             return Err(self.error(
                 inertia_field.at,
                 &inertia_field.path,
@@ -739,11 +738,6 @@ pub fn float_rational(raw: &str, value: f64) -> Option<Rational> {
         None
     };
     written.or_else(|| Rational::from_f64_decimal(value))
-}
-
-/// The f64 value of an expression without symbols.
-fn numeric(e: Expr) -> Option<f64> {
-    Evaluator::new([]).eval(e).ok().filter(|x| x.is_finite())
 }
 
 /// All principal minors of the symmetric matrix are ≥ 0, up to `TOLERANCE` relative to `largest`

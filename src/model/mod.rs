@@ -8,7 +8,7 @@ mod dh;
 mod error;
 pub(crate) mod file;
 
-pub use dh::{Convention, DhRow};
+pub use dh::{joint_variable_names, Convention, DhRow};
 pub use error::ModelError;
 pub use file::{float_rational, load_file, parse_robot, RESERVED_NAMES};
 
