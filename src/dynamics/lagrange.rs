@@ -61,9 +61,8 @@ pub fn gravity<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<S> {
         .collect()
 }
 
-/// C(q, q̇) from the Christoffel symbols of B.
+/// C(q, q̇) from the Christoffel symbols of B: c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k.
 pub fn coriolis_matrix(b: &[Vec<Expr>], q: &[Symbol], qd: &[Symbol]) -> Vec<Vec<Expr>> {
-    let n = q.len();
     // d[k][i][j] = ∂b_ij/∂q_k
     let d: Vec<Vec<Vec<Expr>>> = q
         .iter()
@@ -74,31 +73,13 @@ pub fn coriolis_matrix(b: &[Vec<Expr>], q: &[Symbol], qd: &[Symbol]) -> Vec<Vec<
                 .collect()
         })
         .collect();
-    let half = Rational::new(1, 2);
-    (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| {
-                    let terms: Vec<(Expr, Rational)> = (0..n)
-                        .flat_map(|k| {
-                            let v = Expr::symbol(qd[k]);
-                            [
-                                (d[k][i][j] * v, half.clone()),
-                                (d[j][i][k] * v, half.clone()),
-                                (d[i][j][k] * v, half.neg()),
-                            ]
-                        })
-                        .collect();
-                    Expr::linear(terms)
-                })
-                .collect()
-        })
-        .collect()
+    let qd: Vec<Expr> = qd.iter().map(|s| Expr::symbol(*s)).collect();
+    coriolis_from_derivatives(&d, &qd)
 }
 
-/// The same C as [`coriolis_matrix`], with q̇ folded in before the Christoffel sums so the n³
-/// products are shared: C = ½(Ḃ + P − Pᵀ) with Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k and
-/// P_ij = Σ_k ∂b_ik/∂q_j q̇_k = ∂(B q̇)_i/∂q_j. `d[k]` is ∂B/∂q_k.
+/// The Christoffel C with q̇ folded in before the sums, so that the n³ products are shared:
+/// C = ½(Ḃ + P − Pᵀ) with Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k and P_ij = Σ_k ∂b_ik/∂q_j q̇_k = ∂(B q̇)_i/∂q_j.
+/// `d[k]` is ∂B/∂q_k.
 pub fn coriolis_from_derivatives(d: &[Vec<Vec<Expr>>], qd: &[Expr]) -> Vec<Vec<Expr>> {
     let n = qd.len();
     let dot = |f: &dyn Fn(usize) -> Expr| Expr::add_all((0..n).map(|k| f(k) * qd[k]));
