@@ -10,6 +10,47 @@ mod pr_arm {
 }
 mod puma560 {
     include!("generated/puma560.rs");
+
+    /// The generated one-pass `sin_cos` against the library's sine and cosine: within 3·10⁻¹⁶ on
+    /// a million angles up to 10⁵ rad, on and next to multiples of π/2, and through the library
+    /// beyond (and for NaN).
+    #[test]
+    fn sin_cos_matches_the_library() {
+        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut xs: Vec<f64> = (0..1_000_000)
+            .map(|_| (2.0 * next() - 1.0) * 10f64.powf(5.0 * next()))
+            .collect();
+        for k in -2000..=2000 {
+            let x = k as f64 * core::f64::consts::FRAC_PI_2;
+            xs.extend([x, f64::from_bits(x.to_bits() + 1), x + 1e-9, x - 3e-7]);
+        }
+        xs.extend([
+            0.0,
+            -0.0,
+            99_999.9,
+            100_000.0,
+            -1.0e9,
+            1.0e300,
+            f64::MIN_POSITIVE,
+        ]);
+        let mut worst = (0.0f64, 0.0);
+        for &x in &xs {
+            let (sin, cos) = Puma560::sin_cos(x);
+            let e = (sin - x.sin()).abs().max((cos - x.cos()).abs());
+            if e > worst.0 {
+                worst = (e, x);
+            }
+        }
+        assert!(worst.0 <= 3e-16, "error {:e} at x = {}", worst.0, worst.1);
+        let (sin, cos) = Puma560::sin_cos(f64::NAN);
+        assert!(sin.is_nan() && cos.is_nan());
+    }
 }
 mod panda {
     include!("generated/panda.rs");

@@ -234,6 +234,7 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     let v = vector_type(n);
     let nl = lit(n);
     let fma = fma_helper();
+    let sin_cos = crate::trig::sin_cos_helper();
     quote! {
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
         impl #name {
@@ -241,6 +242,8 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
             pub const DOF: usize = #nl;
 
             #fma
+
+            #sin_cos
 
             #(#fns)*
 

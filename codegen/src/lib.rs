@@ -3,7 +3,7 @@
 //! The input is a small IR (`ir.rs`): nodes whose children come first, so one forward pass emits
 //! them; equal subexpressions are one node (the caller hash-conses them). `lower.rs` turns the
 //! nodes a function needs into `let` statements (sine and cosine of one angle through one
-//! `sin_cos`), `emit.rs` builds the struct, the impl and the file (`syn::File` → `prettyplease`),
+//! `sin_cos`, `trig.rs`), `emit.rs` builds the struct, the impl and the file (`syn::File` → `prettyplease`),
 //! and `write.rs` writes a file only when it changed, atomically.
 
 mod emit;
@@ -11,6 +11,7 @@ mod ir;
 mod lower;
 mod plain;
 mod share;
+mod trig;
 mod write;
 
 pub use emit::{

@@ -115,7 +115,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                     format_ident!("{}s{}", prefix, a),
                     format_ident!("{}c{}", prefix, a),
                 );
-                stmts.push(quote!(let (#sn, #cn) = #cf::sin_cos(#arg);));
+                stmts.push(quote!(let (#sn, #cn) = Self::sin_cos(#arg);));
                 stats.trig += 1;
                 if let Some(s) = s {
                     tok[s] = Some(quote!(#sn));

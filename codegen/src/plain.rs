@@ -38,6 +38,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
     let fields: Vec<Ident> = code.fields.iter().map(|f| format_ident!("{}", f)).collect();
     let struct_doc = docs(&code.doc);
     let fma = fma_helper();
+    let sin_cos = crate::trig::sin_cos_helper();
     let mut fns = Vec::new();
     for (k, f) in code.functions.iter().enumerate() {
         let low = lower_shared(&code.graph, &f.outputs, &format!("v{k}_"));
@@ -71,6 +72,8 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
         #[allow(non_snake_case, dead_code, unused_parens, clippy::all)]
         impl #name {
             #fma
+
+            #sin_cos
 
             #(#fns)*
         }

@@ -26,17 +26,58 @@ impl BicycleFlatPlan {
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
     }
+    /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
+    /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        if !(x > -100000.0 && x < 100000.0) {
+            return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
+        }
+        let round = 6755399441055744.0;
+        let t = x * 0.6366197723675814 + round;
+        let k = t.to_bits();
+        let kf = t - round;
+        let r = ((x - kf * 1.5707963267341256) - kf * 0.00000000006077100506303966)
+            - kf * 0.0000000000000000000020222662487959506;
+        let z = r * r;
+        let mut sp = (-0.0000000000000028114572543455206);
+        sp = Self::fma(sp, z, 0.0000000000007647163731819816);
+        sp = Self::fma(sp, z, (-0.00000000016059043836821613));
+        sp = Self::fma(sp, z, 0.00000002505210838544172);
+        sp = Self::fma(sp, z, (-0.0000027557319223985893));
+        sp = Self::fma(sp, z, 0.0001984126984126984);
+        sp = Self::fma(sp, z, (-0.008333333333333333));
+        sp = Self::fma(sp, z, 0.16666666666666666);
+        let mut cp = 0.00000000000004779477332387385;
+        cp = Self::fma(cp, z, (-0.000000000011470745597729725));
+        cp = Self::fma(cp, z, 0.00000000208767569878681);
+        cp = Self::fma(cp, z, (-0.0000002755731922398589));
+        cp = Self::fma(cp, z, 0.0000248015873015873);
+        cp = Self::fma(cp, z, (-0.001388888888888889));
+        cp = Self::fma(cp, z, 0.041666666666666664);
+        cp = Self::fma(cp, z, (-0.5));
+        let s = Self::fma(-(r * z), sp, r);
+        let c = Self::fma(z, cp, 1.0);
+        let odd = 0u64.wrapping_sub(k & 1);
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let sin = (sb & !odd) | (cb & odd);
+        let cos = (cb & !odd) | (sb & odd);
+        (
+            f64::from_bits(sin ^ ((k & 2) << 62)),
+            f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+        )
+    }
     /// The coefficients [a_0, a_1, a_2, a_3, b_0, b_1, b_2, b_3] in closed form
     /// (a_0 = x_i, a_1 = v_i cos θ_i, and the seed's 4×4 solve for the others).
     ///
     /// Operations: 46 multiplications, 12 additions, 2 trigonometric calls.
     pub fn coefficients(&self) -> ::nalgebra::SVector<f64, 8> {
-        let (v0_s1, v0_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(self.theta_i);
+        let (v0_s1, v0_c1) = Self::sin_cos(self.theta_i);
         let v0_4 = v0_c1 * self.v_i;
         let v0_5 = v0_4;
         let v0_7 = self.x_i / (self.t_f * self.t_f);
         let v0_9 = self.x_f / (self.t_f * self.t_f);
-        let (v0_s11, v0_c11) = <f64 as ::nalgebra::ComplexField>::sin_cos(self.theta_f);
+        let (v0_s11, v0_c11) = Self::sin_cos(self.theta_f);
         let v0_13 = self.v_f * v0_c11;
         let v0_14 = v0_13 / (self.t_f);
         let v0_15 = v0_4 / (self.t_f);
@@ -79,10 +120,10 @@ impl BicycleFlatPlan {
     ///
     /// Operations: 88 multiplications, 30 additions, 6 trigonometric calls.
     pub fn sample(&self, t: f64, s: f64) -> ::nalgebra::SVector<f64, 5> {
-        let (v1_s3, v1_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(self.theta_f);
+        let (v1_s3, v1_c3) = Self::sin_cos(self.theta_f);
         let v1_5 = self.v_f * v1_c3;
         let v1_6 = v1_5 / (self.t_f);
-        let (v1_s7, v1_c7) = <f64 as ::nalgebra::ComplexField>::sin_cos(self.theta_i);
+        let (v1_s7, v1_c7) = Self::sin_cos(self.theta_i);
         let v1_10 = v1_c7 * self.v_i;
         let v1_11 = v1_10 / (self.t_f);
         let v1_12 = self.x_i / (self.t_f * self.t_f);

@@ -15,6 +15,47 @@ impl Panda {
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
     }
+    /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
+    /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        if !(x > -100000.0 && x < 100000.0) {
+            return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
+        }
+        let round = 6755399441055744.0;
+        let t = x * 0.6366197723675814 + round;
+        let k = t.to_bits();
+        let kf = t - round;
+        let r = ((x - kf * 1.5707963267341256) - kf * 0.00000000006077100506303966)
+            - kf * 0.0000000000000000000020222662487959506;
+        let z = r * r;
+        let mut sp = (-0.0000000000000028114572543455206);
+        sp = Self::fma(sp, z, 0.0000000000007647163731819816);
+        sp = Self::fma(sp, z, (-0.00000000016059043836821613));
+        sp = Self::fma(sp, z, 0.00000002505210838544172);
+        sp = Self::fma(sp, z, (-0.0000027557319223985893));
+        sp = Self::fma(sp, z, 0.0001984126984126984);
+        sp = Self::fma(sp, z, (-0.008333333333333333));
+        sp = Self::fma(sp, z, 0.16666666666666666);
+        let mut cp = 0.00000000000004779477332387385;
+        cp = Self::fma(cp, z, (-0.000000000011470745597729725));
+        cp = Self::fma(cp, z, 0.00000000208767569878681);
+        cp = Self::fma(cp, z, (-0.0000002755731922398589));
+        cp = Self::fma(cp, z, 0.0000248015873015873);
+        cp = Self::fma(cp, z, (-0.001388888888888889));
+        cp = Self::fma(cp, z, 0.041666666666666664);
+        cp = Self::fma(cp, z, (-0.5));
+        let s = Self::fma(-(r * z), sp, r);
+        let c = Self::fma(z, cp, 1.0);
+        let odd = 0u64.wrapping_sub(k & 1);
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let sin = (sb & !odd) | (cb & odd);
+        let cos = (cb & !odd) | (sb & odd);
+        (
+            f64::from_bits(sin ^ ((k & 2) << 62)),
+            f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+        )
+    }
     /// The inertia matrix B(q), 7 × 7, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
@@ -24,9 +65,9 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v0_s1, v0_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v0_s3, v0_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v0_s5, v0_c5) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
+        let (v0_s1, v0_c1) = Self::sin_cos(q[1]);
+        let (v0_s3, v0_c3) = Self::sin_cos(q[5]);
+        let (v0_s5, v0_c5) = Self::sin_cos(q[6]);
         let v0_8 = Self::fma(
             0.003127439544,
             v0_s5,
@@ -34,14 +75,14 @@ impl Panda {
         );
         let v0_10 = v0_8 * v0_s3;
         let v0_11 = Self::fma(0.068832705569, v0_c3, -v0_10);
-        let (v0_s12, v0_c12) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v0_s14, v0_c14) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v0_s12, v0_c12) = Self::sin_cos(q[4]);
+        let (v0_s14, v0_c14) = Self::sin_cos(q[3]);
         let v0_16 = v0_11 * v0_c12 * v0_c14;
         let v0_18 = v0_c3 * v0_8;
         let v0_19 = Self::fma(0.068832705569, v0_s3, v0_18);
         let v0_20 = v0_s14 * v0_19;
         let v0_21 = v0_16 - v0_20;
-        let (v0_s22, v0_c22) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v0_s22, v0_c22) = Self::sin_cos(q[2]);
         let v0_28 = v0_11 * v0_s12;
         let v0_29 = Self::fma(0.003127439544, v0_s5, 0.007735484874 * v0_c5);
         let v0_30 = Self::fma(
@@ -565,12 +606,12 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v1_s1, v1_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v1_s3, v1_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v1_s5, v1_c5) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
-        let (v1_s12, v1_c12) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v1_s14, v1_c14) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v1_s22, v1_c22) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v1_s1, v1_c1) = Self::sin_cos(q[1]);
+        let (v1_s3, v1_c3) = Self::sin_cos(q[5]);
+        let (v1_s5, v1_c5) = Self::sin_cos(q[6]);
+        let (v1_s12, v1_c12) = Self::sin_cos(q[4]);
+        let (v1_s14, v1_c14) = Self::sin_cos(q[3]);
+        let (v1_s22, v1_c22) = Self::sin_cos(q[2]);
         let v1_1588 = v1_s12 * v1_s1 * v1_s22;
         let v1_1589 = v1_c1 * v1_s14;
         let v1_1590 = v1_s1 * v1_c14 * v1_c22;
@@ -797,12 +838,12 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v2_s1, v2_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v2_s5, v2_c5) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
-        let (v2_s12, v2_c12) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v2_s14, v2_c14) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v2_s22, v2_c22) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v2_s1, v2_c1) = Self::sin_cos(q[1]);
+        let (v2_s3, v2_c3) = Self::sin_cos(q[5]);
+        let (v2_s5, v2_c5) = Self::sin_cos(q[6]);
+        let (v2_s12, v2_c12) = Self::sin_cos(q[4]);
+        let (v2_s14, v2_c14) = Self::sin_cos(q[3]);
+        let (v2_s22, v2_c22) = Self::sin_cos(q[2]);
         let v2_1631 = v2_s1 * v2_c22;
         let v2_1658 = v2_s1 * v2_s22;
         let v2_1687 = v2_c1 * qd[0];
@@ -1859,7 +1900,7 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v3_s0, v3_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v3_s0, v3_c0) = Self::sin_cos(q[1]);
         let v3_4 = v3_c0 * qd[0];
         let v3_5 = pi[2] * v3_4;
         let v3_8 = v3_s0 * qd[0];
@@ -1876,12 +1917,12 @@ impl Panda {
         let v3_25 = v3_c0 * qdd[0];
         let v3_26 = v3_24 - v3_25;
         let v3_28 = -v3_26 + qdd[2];
-        let (v3_s29, v3_c29) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v3_s29, v3_c29) = Self::sin_cos(q[3]);
         let v3_31 = v3_28 * v3_s29;
         let v3_33 = v3_4;
         let v3_35 = v3_33 + qd[2];
         let v3_37 = v3_35 * v3_c29;
-        let (v3_s38, v3_c38) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v3_s38, v3_c38) = Self::sin_cos(q[2]);
         let v3_40 = v3_s38 * qd[1];
         let v3_42 = v3_c38 * v3_8;
         let v3_43 = v3_40 - v3_42;
@@ -1913,7 +1954,7 @@ impl Panda {
         let v3_70 = pi[20] * v3_69;
         let v3_72 = qdd[4] + v3_68;
         let v3_74 = v3_72 * pi[27];
-        let (v3_s75, v3_c75) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v3_s75, v3_c75) = Self::sin_cos(q[4]);
         let v3_77 = v3_58 * v3_s75;
         let v3_79 = v3_64 * v3_c75;
         let v3_80 = -v3_77 + v3_79;
@@ -1924,7 +1965,7 @@ impl Panda {
         let v3_86 = v3_85 * pi[27];
         let v3_87 = v3_82 - v3_86;
         let v3_88 = v3_87 * v3_80;
-        let (v3_s90, v3_c90) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v3_s90, v3_c90) = Self::sin_cos(q[5]);
         let v3_92 = v3_c90 * v3_80;
         let v3_94 = qd[4] + v3_45;
         let v3_96 = v3_94 * v3_s90;
@@ -1955,7 +1996,7 @@ impl Panda {
         let v3_124 = v3_112 * v3_s90;
         let v3_125 = v3_122 - v3_123 - v3_124;
         let v3_126 = pi[34] * v3_125;
-        let (v3_s127, v3_c127) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
+        let (v3_s127, v3_c127) = Self::sin_cos(q[6]);
         let v3_131 = -v3_125 + qdd[6];
         let v3_132 = pi[42] * v3_131;
         let v3_134 = qd[6] - v3_116;
@@ -2459,7 +2500,7 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
-        let (v4_s1, v4_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v4_s1, v4_c1) = Self::sin_cos(q[1]);
         let v4_6 = v4_c1 * qd[0];
         let v4_7 = qd[1] * v4_6;
         let v4_8 = v4_s1 * qdd[0];
@@ -2498,7 +2539,7 @@ impl Panda {
         let v4_42 = v4_41 * v4_s1;
         let v4_43 = v4_39 + v4_42;
         let v4_44 = -(v4_43);
-        let (v4_s46, v4_c46) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v4_s46, v4_c46) = Self::sin_cos(q[2]);
         let v4_48 = v4_c46 * qd[1];
         let v4_50 = v4_s46 * v4_12;
         let v4_51 = v4_48 + v4_50;
@@ -2613,7 +2654,7 @@ impl Panda {
         let v4_158 = v4_157 * v4_c1;
         let v4_159 = v4_153 - v4_158;
         let v4_160 = -(v4_159);
-        let (v4_s161, v4_c161) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v4_s161, v4_c161) = Self::sin_cos(q[3]);
         let v4_164 = qd[3] - v4_52;
         let v4_165 = v4_164;
         let v4_166 = v4_55 * v4_c161;
@@ -2788,7 +2829,7 @@ impl Panda {
         let v4_325 = v4_324 * v4_c1;
         let v4_326 = v4_323 - v4_325;
         let v4_327 = -(v4_326);
-        let (v4_s328, v4_c328) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v4_s328, v4_c328) = Self::sin_cos(q[4]);
         let v4_331 = v4_165 * v4_s328;
         let v4_332 = v4_169 * v4_c328;
         let v4_333 = -v4_331 + v4_332;
@@ -3024,7 +3065,7 @@ impl Panda {
         let v4_557 = v4_c1 * v4_556;
         let v4_558 = v4_553 - v4_557;
         let v4_559 = -(v4_558);
-        let (v4_s560, v4_c560) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v4_s560, v4_c560) = Self::sin_cos(q[5]);
         let v4_563 = v4_c560 * v4_333;
         let v4_564 = v4_336 * v4_s560;
         let v4_565 = v4_563 + v4_564;
@@ -3300,7 +3341,7 @@ impl Panda {
         let v4_837 = v4_836 * v4_s1;
         let v4_838 = -v4_813 + v4_837;
         let v4_839 = -(v4_838);
-        let (v4_s840, v4_c840) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
+        let (v4_s840, v4_c840) = Self::sin_cos(q[6]);
         let v4_842 = v4_c840 * v4_565;
         let v4_844 = v4_568 * v4_s840;
         let v4_845 = v4_842 + v4_844;
@@ -4041,17 +4082,17 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v6_s2, v6_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v6_s4, v6_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
+        let (v6_s0, v6_c0) = Self::sin_cos(q[4]);
+        let (v6_s2, v6_c2) = Self::sin_cos(q[2]);
+        let (v6_s4, v6_c4) = Self::sin_cos(q[0]);
         let v6_6 = v6_c2 * v6_s4;
         let v6_7 = v6_6;
-        let (v6_s8, v6_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v6_s8, v6_c8) = Self::sin_cos(q[1]);
         let v6_12 = v6_s2 * v6_c4;
         let v6_13 = v6_c8 * v6_12;
         let v6_14 = -v6_7 - v6_13;
         let v6_15 = v6_c0 * v6_14;
-        let (v6_s17, v6_c17) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v6_s17, v6_c17) = Self::sin_cos(q[3]);
         let v6_20 = v6_s8 * v6_c4;
         let v6_21 = v6_s17 * v6_20;
         let v6_22 = v6_s2 * v6_s4;
@@ -4063,9 +4104,9 @@ impl Panda {
         let v6_29 = v6_21 + v6_28;
         let v6_30 = v6_s0 * v6_29;
         let v6_31 = v6_15 - v6_30;
-        let (v6_s32, v6_c32) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
+        let (v6_s32, v6_c32) = Self::sin_cos(q[6]);
         let v6_34 = v6_31 * v6_s32;
-        let (v6_s35, v6_c35) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v6_s35, v6_c35) = Self::sin_cos(q[5]);
         let v6_37 = v6_14 * v6_s0;
         let v6_38 = v6_c0 * v6_29;
         let v6_39 = v6_37 + v6_38;
@@ -4215,23 +4256,23 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v7_s0, v7_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v7_s2, v7_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
+        let (v7_s0, v7_c0) = Self::sin_cos(q[1]);
+        let (v7_s2, v7_c2) = Self::sin_cos(q[0]);
         let v7_4 = v7_s0 * v7_s2;
         let v7_5 = v7_4;
-        let (v7_s7, v7_c7) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v7_s7, v7_c7) = Self::sin_cos(q[2]);
         let v7_9 = v7_c7 * v7_s2;
         let v7_10 = v7_c0 * v7_9;
         let v7_13 = v7_s7 * v7_c2;
         let v7_14 = v7_13;
         let v7_15 = v7_10 + v7_14;
-        let (v7_s16, v7_c16) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v7_s16, v7_c16) = Self::sin_cos(q[3]);
         let v7_18 = v7_15 * v7_s16;
         let v7_20 = v7_c16 * v7_4;
         let v7_21 = -v7_18 + v7_20;
-        let (v7_s22, v7_c22) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v7_s22, v7_c22) = Self::sin_cos(q[5]);
         let v7_24 = v7_c22 * v7_21;
-        let (v7_s25, v7_c25) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v7_s25, v7_c25) = Self::sin_cos(q[4]);
         let v7_27 = v7_s7 * v7_s2;
         let v7_28 = v7_c0 * v7_27;
         let v7_29 = v7_c7 * v7_c2;
@@ -4469,10 +4510,10 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v8_s1, v8_c1) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v8_s3, v8_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v8_s5, v8_c5) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v8_s7, v8_c7) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[6]);
+        let (v8_s1, v8_c1) = Self::sin_cos(q[1]);
+        let (v8_s3, v8_c3) = Self::sin_cos(q[2]);
+        let (v8_s5, v8_c5) = Self::sin_cos(q[5]);
+        let (v8_s7, v8_c7) = Self::sin_cos(q[6]);
         let v8_10 = Self::fma(
             0.003127439544,
             v8_s7,
@@ -4480,7 +4521,7 @@ impl Panda {
         );
         let v8_12 = v8_10 * v8_s5;
         let v8_13 = Self::fma(0.068832705569, v8_c5, -v8_12);
-        let (v8_s14, v8_c14) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v8_s14, v8_c14) = Self::sin_cos(q[4]);
         let v8_16 = v8_13 * v8_s14;
         let v8_17 = v8_16;
         let v8_18 = Self::fma(0.003127439544, v8_s7, 0.007735484874 * v8_c7);
@@ -4578,7 +4619,7 @@ impl Panda {
         let v8_75 = v8_74;
         let v8_76 = v8_75 * v8_c14 * v8_c14;
         let v8_77 = Self::fma((-0.0825), v8_17, -v8_66 - v8_76);
-        let (v8_s78, v8_c78) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v8_s78, v8_c78) = Self::sin_cos(q[3]);
         let v8_80 = v8_77 * v8_s78;
         let v8_81 = v8_c5 * v8_41;
         let v8_82 = v8_45 * v8_s5;

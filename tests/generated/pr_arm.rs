@@ -23,6 +23,47 @@ impl PrArm {
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
     }
+    /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
+    /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        if !(x > -100000.0 && x < 100000.0) {
+            return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
+        }
+        let round = 6755399441055744.0;
+        let t = x * 0.6366197723675814 + round;
+        let k = t.to_bits();
+        let kf = t - round;
+        let r = ((x - kf * 1.5707963267341256) - kf * 0.00000000006077100506303966)
+            - kf * 0.0000000000000000000020222662487959506;
+        let z = r * r;
+        let mut sp = (-0.0000000000000028114572543455206);
+        sp = Self::fma(sp, z, 0.0000000000007647163731819816);
+        sp = Self::fma(sp, z, (-0.00000000016059043836821613));
+        sp = Self::fma(sp, z, 0.00000002505210838544172);
+        sp = Self::fma(sp, z, (-0.0000027557319223985893));
+        sp = Self::fma(sp, z, 0.0001984126984126984);
+        sp = Self::fma(sp, z, (-0.008333333333333333));
+        sp = Self::fma(sp, z, 0.16666666666666666);
+        let mut cp = 0.00000000000004779477332387385;
+        cp = Self::fma(cp, z, (-0.000000000011470745597729725));
+        cp = Self::fma(cp, z, 0.00000000208767569878681);
+        cp = Self::fma(cp, z, (-0.0000002755731922398589));
+        cp = Self::fma(cp, z, 0.0000248015873015873);
+        cp = Self::fma(cp, z, (-0.001388888888888889));
+        cp = Self::fma(cp, z, 0.041666666666666664);
+        cp = Self::fma(cp, z, (-0.5));
+        let s = Self::fma(-(r * z), sp, r);
+        let c = Self::fma(z, cp, 1.0);
+        let odd = 0u64.wrapping_sub(k & 1);
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let sin = (sb & !odd) | (cb & odd);
+        let cos = (cb & !odd) | (sb & odd);
+        (
+            f64::from_bits(sin ^ ((k & 2) << 62)),
+            f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+        )
+    }
     /// The inertia matrix B(q), 2 × 2, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
@@ -33,7 +74,7 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let v0_8 = self.m2 + self.m1;
-        let (v0_s4, v0_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v0_s4, v0_c4) = Self::sin_cos(q[1]);
         let v0_10 = self.m2 * v0_c4 * self.l2;
         let v0_11 = self.m2 * self.l2 * self.l2;
         let v0_13 = v0_11 + self.I2;
@@ -55,7 +96,7 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v1_s4, v1_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v1_s4, v1_c4) = Self::sin_cos(q[1]);
         let v1_15 = -(self.m2 * self.g * self.l2 * v1_s4);
         <::nalgebra::SVector<f64, 2>>::from([0.0, v1_15])
     }
@@ -72,7 +113,7 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let v2_3 = self.m2 * self.l2;
         let v2_4 = qdd[1] * v2_3;
-        let (v2_s6, v2_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v2_s6, v2_c6) = Self::sin_cos(q[1]);
         let v2_8 = self.g * v2_s6;
         let v2_11 = qdd[0] * v2_c6;
         let v2_12 = -v2_8 + v2_11;
@@ -108,7 +149,7 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v3_s4, v3_c4) = Self::sin_cos(q[1]);
         let v3_18 = self.g * v3_s4;
         let v3_20 = qdd[0] * v3_c4;
         let v3_21 = -v3_18 + v3_20;
@@ -132,7 +173,7 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v4_s4, v4_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v4_s4, v4_c4) = Self::sin_cos(q[1]);
         let v4_18 = self.g * v4_s4;
         let v4_20 = qdd[0] * v4_c4;
         let v4_21 = -v4_18 + v4_20;
@@ -166,7 +207,7 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v6_s0, v6_c0) = Self::sin_cos(q[1]);
         let v6_3 = -(v6_s0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -206,7 +247,7 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v8_s4, v8_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v8_s4, v8_c4) = Self::sin_cos(q[1]);
         let v8_6 = -(self.m2 * qd[1] * self.l2 * v8_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();

@@ -15,6 +15,47 @@ impl Puma560 {
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
     }
+    /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
+    /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        if !(x > -100000.0 && x < 100000.0) {
+            return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
+        }
+        let round = 6755399441055744.0;
+        let t = x * 0.6366197723675814 + round;
+        let k = t.to_bits();
+        let kf = t - round;
+        let r = ((x - kf * 1.5707963267341256) - kf * 0.00000000006077100506303966)
+            - kf * 0.0000000000000000000020222662487959506;
+        let z = r * r;
+        let mut sp = (-0.0000000000000028114572543455206);
+        sp = Self::fma(sp, z, 0.0000000000007647163731819816);
+        sp = Self::fma(sp, z, (-0.00000000016059043836821613));
+        sp = Self::fma(sp, z, 0.00000002505210838544172);
+        sp = Self::fma(sp, z, (-0.0000027557319223985893));
+        sp = Self::fma(sp, z, 0.0001984126984126984);
+        sp = Self::fma(sp, z, (-0.008333333333333333));
+        sp = Self::fma(sp, z, 0.16666666666666666);
+        let mut cp = 0.00000000000004779477332387385;
+        cp = Self::fma(cp, z, (-0.000000000011470745597729725));
+        cp = Self::fma(cp, z, 0.00000000208767569878681);
+        cp = Self::fma(cp, z, (-0.0000002755731922398589));
+        cp = Self::fma(cp, z, 0.0000248015873015873);
+        cp = Self::fma(cp, z, (-0.001388888888888889));
+        cp = Self::fma(cp, z, 0.041666666666666664);
+        cp = Self::fma(cp, z, (-0.5));
+        let s = Self::fma(-(r * z), sp, r);
+        let c = Self::fma(z, cp, 1.0);
+        let odd = 0u64.wrapping_sub(k & 1);
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let sin = (sb & !odd) | (cb & odd);
+        let cos = (cb & !odd) | (sb & odd);
+        (
+            f64::from_bits(sin ^ ((k & 2) << 62)),
+            f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+        )
+    }
     /// The inertia matrix B(q), 6 × 6, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
@@ -24,23 +65,23 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v0_s0, v0_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v0_s3, v0_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v0_s0, v0_c0) = Self::sin_cos(q[1]);
+        let (v0_s3, v0_c3) = Self::sin_cos(q[4]);
         let v0_6 = v0_c3 * v0_s3;
         let v0_7 = v0_6;
-        let (v0_s8, v0_c8) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v0_s8, v0_c8) = Self::sin_cos(q[5]);
         let v0_10 = v0_c8 * v0_c8;
         let v0_12 = v0_s8 * v0_s8;
         let v0_13 = v0_10 + v0_12;
         let v0_14 = Self::fma(0.00024216, v0_13, 0.0003);
         let v0_15 = v0_14 * v0_6;
         let v0_16 = Self::fma((-0.00034), v0_7, v0_15);
-        let (v0_s17, v0_c17) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v0_s17, v0_c17) = Self::sin_cos(q[3]);
         let v0_19 = v0_16 * v0_c17;
         let v0_20 = v0_c17 * v0_s3;
         let v0_21 = v0_20;
         let v0_22 = Self::fma(0.001243584, v0_21, v0_19 + 0.0068208);
-        let (v0_s23, v0_c23) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v0_s23, v0_c23) = Self::sin_cos(q[2]);
         let v0_25 = v0_22 * v0_s23;
         let v0_26 = v0_c3 * v0_c3;
         let v0_27 = v0_14 * v0_s3 * v0_s3;
@@ -327,16 +368,16 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v1_s0, v1_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
-        let (v1_s2, v1_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v1_s0, v1_c0) = Self::sin_cos(q[1]);
+        let (v1_s2, v1_c2) = Self::sin_cos(q[2]);
         let v1_6 = v1_s0 * v1_c2;
         let v1_7 = v1_c0 * v1_s2;
         let v1_8 = Self::fma(9.81, v1_7, 9.81 * v1_6);
-        let (v1_s9, v1_c9) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v1_s9, v1_c9) = Self::sin_cos(q[3]);
         let v1_12 = v1_s9 * v1_8;
         let v1_13 = v1_12;
-        let (v1_s14, v1_c14) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v1_s16, v1_c16) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v1_s14, v1_c14) = Self::sin_cos(q[5]);
+        let (v1_s16, v1_c16) = Self::sin_cos(q[4]);
         let v1_18 = v1_c9 * v1_8;
         let v1_19 = v1_c16 * v1_18;
         let v1_20 = v1_c0 * v1_c2;
@@ -433,7 +474,7 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v2_s3, v2_c3) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v2_s3, v2_c3) = Self::sin_cos(q[1]);
         let v2_6 = v2_s3 * qd[0];
         let v2_7 = qd[1] * v2_6;
         let v2_9 = v2_c3 * qdd[0];
@@ -443,7 +484,7 @@ impl Puma560 {
         let v2_13 = v2_7 - v2_10;
         let v2_14 = 0.4318 * v2_13;
         let v2_16 = qd[2] + qd[1];
-        let (v2_s17, v2_c17) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v2_s17, v2_c17) = Self::sin_cos(q[2]);
         let v2_19 = v2_c3 * qd[0];
         let v2_20 = v2_s17 * v2_19;
         let v2_22 = v2_c17 * v2_6;
@@ -458,11 +499,11 @@ impl Puma560 {
             Self::fma(0.0068208, v2_23, (-0.0047376) * v2_16),
         );
         let v2_29 = v2_16 * v2_28;
-        let (v2_s30, v2_c30) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v2_s32, v2_c32) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v2_s30, v2_c30) = Self::sin_cos(q[5]);
+        let (v2_s32, v2_c32) = Self::sin_cos(q[4]);
         let v2_35 = qd[3] - v2_26;
         let v2_36 = v2_s32 * v2_35;
-        let (v2_s38, v2_c38) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v2_s38, v2_c38) = Self::sin_cos(q[3]);
         let v2_40 = v2_23 * v2_c38;
         let v2_42 = v2_16 * v2_s38;
         let v2_43 = v2_40 - v2_42;
@@ -950,8 +991,8 @@ impl Puma560 {
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
         let v3_2 = pi[0] * qdd[0];
-        let (v3_s4, v3_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v3_s6, v3_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v3_s4, v3_c4) = Self::sin_cos(q[2]);
+        let (v3_s6, v3_c6) = Self::sin_cos(q[1]);
         let v3_9 = v3_s6 * qd[0];
         let v3_10 = v3_s4 * v3_9;
         let v3_13 = v3_c6 * qd[0];
@@ -969,10 +1010,10 @@ impl Puma560 {
         let v3_28 = v3_27 * v3_27 * pi[12];
         let v3_31 = qdd[1] + qdd[2];
         let v3_32 = pi[14] * v3_31;
-        let (v3_s33, v3_c33) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v3_s33, v3_c33) = Self::sin_cos(q[4]);
         let v3_36 = qd[3] - v3_15;
         let v3_37 = v3_c33 * v3_36;
-        let (v3_s38, v3_c38) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v3_s38, v3_c38) = Self::sin_cos(q[3]);
         let v3_40 = v3_20 * v3_c38;
         let v3_42 = v3_27 * v3_s38;
         let v3_43 = v3_40 - v3_42;
@@ -1020,7 +1061,7 @@ impl Puma560 {
         let v3_92 = v3_90 * pi[34];
         let v3_95 = qd[5] + v3_46;
         let v3_96 = pi[35] * v3_95 * v3_95;
-        let (v3_s97, v3_c97) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v3_s97, v3_c97) = Self::sin_cos(q[5]);
         let v3_99 = v3_51 * v3_s97;
         let v3_101 = -v3_79 + qd[4];
         let v3_102 = v3_c97 * v3_101;
@@ -1445,7 +1486,7 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v4_s2, v4_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v4_s2, v4_c2) = Self::sin_cos(q[1]);
         let v4_5 = v4_c2 * qd[0];
         let v4_6 = qd[1] * v4_5;
         let v4_7 = v4_6;
@@ -1487,7 +1528,7 @@ impl Puma560 {
         let v4_46 = 0.4318 * v4_43;
         let v4_47 = v4_46 * v4_s2;
         let v4_48 = Self::fma((-0.4318), v4_20, v4_47);
-        let (v4_s49, v4_c49) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v4_s49, v4_c49) = Self::sin_cos(q[2]);
         let v4_52 = qd[2] + qd[1];
         let v4_54 = v4_s49 * v4_5;
         let v4_55 = v4_c49 * v4_14;
@@ -1615,7 +1656,7 @@ impl Puma560 {
         let v4_166 = v4_164 - v4_165;
         let v4_167 = v4_166 * v4_s2;
         let v4_168 = v4_163 + v4_167;
-        let (v4_s169, v4_c169) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v4_s169, v4_c169) = Self::sin_cos(q[3]);
         let v4_171 = v4_80 * v4_s169;
         let v4_173 = v4_52 * v4_c169;
         let v4_174 = v4_57 * v4_s169;
@@ -1811,7 +1852,7 @@ impl Puma560 {
         let v4_342 = Self::fma(0.4318, v4_329, v4_340 + v4_341);
         let v4_343 = v4_c2 * v4_342;
         let v4_344 = v4_339 + v4_343;
-        let (v4_s345, v4_c345) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v4_s345, v4_c345) = Self::sin_cos(q[4]);
         let v4_348 = v4_s345 * v4_184;
         let v4_349 = v4_c345 * v4_188;
         let v4_350 = v4_348 + v4_349;
@@ -2016,7 +2057,7 @@ impl Puma560 {
         let v4_551 = -v4_549 + v4_550;
         let v4_552 = v4_551 * v4_s2;
         let v4_553 = v4_548 + v4_552;
-        let (v4_s554, v4_c554) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v4_s554, v4_c554) = Self::sin_cos(q[5]);
         let v4_556 = v4_c554 * v4_365;
         let v4_559 = v4_351 * v4_s554;
         let v4_560 = v4_c554 * v4_353;
@@ -2627,18 +2668,18 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
-        let (v6_s2, v6_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
-        let (v6_s4, v6_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v6_s6, v6_c6) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v6_s0, v6_c0) = Self::sin_cos(q[5]);
+        let (v6_s2, v6_c2) = Self::sin_cos(q[0]);
+        let (v6_s4, v6_c4) = Self::sin_cos(q[2]);
+        let (v6_s6, v6_c6) = Self::sin_cos(q[1]);
         let v6_8 = v6_c4 * v6_s6;
         let v6_9 = v6_c2 * v6_8;
         let v6_12 = v6_c6 * v6_c2;
         let v6_13 = v6_s4 * v6_12;
         let v6_14 = -v6_9 - v6_13;
-        let (v6_s15, v6_c15) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v6_s15, v6_c15) = Self::sin_cos(q[4]);
         let v6_17 = v6_14 * v6_s15;
-        let (v6_s20, v6_c20) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v6_s20, v6_c20) = Self::sin_cos(q[3]);
         let v6_22 = v6_s2 * v6_s20;
         let v6_23 = v6_s4 * v6_s6;
         let v6_24 = v6_c2 * v6_23;
@@ -2748,9 +2789,9 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v7_s0, v7_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[0]);
-        let (v7_s2, v7_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
-        let (v7_s4, v7_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v7_s0, v7_c0) = Self::sin_cos(q[0]);
+        let (v7_s2, v7_c2) = Self::sin_cos(q[2]);
+        let (v7_s4, v7_c4) = Self::sin_cos(q[1]);
         let v7_7 = v7_c4 * v7_s0;
         let v7_8 = v7_c2 * v7_7;
         let v7_11 = v7_s2 * v7_s4;
@@ -2809,12 +2850,12 @@ impl Puma560 {
         );
         let v7_50 = v7_49 * v7_s0;
         let v7_51 = v7_48 + v7_50;
-        let (v7_s52, v7_c52) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
+        let (v7_s52, v7_c52) = Self::sin_cos(q[3]);
         let v7_54 = v7_s0 * v7_c52;
         let v7_56 = v7_39 * v7_s52;
         let v7_57 = -v7_54 - v7_56;
         let v7_58 = -(v7_57);
-        let (v7_s59, v7_c59) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
+        let (v7_s59, v7_c59) = Self::sin_cos(q[4]);
         let v7_61 = v7_s0 * v7_s52;
         let v7_62 = v7_39 * v7_c52;
         let v7_63 = -v7_61 + v7_62;
@@ -2873,15 +2914,15 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v8_s0, v8_c0) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[4]);
-        let (v8_s2, v8_c2) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[3]);
-        let (v8_s4, v8_c4) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[2]);
+        let (v8_s0, v8_c0) = Self::sin_cos(q[4]);
+        let (v8_s2, v8_c2) = Self::sin_cos(q[3]);
+        let (v8_s4, v8_c4) = Self::sin_cos(q[2]);
         let v8_6 = v8_c2 * v8_s4;
         let v8_7 = v8_c0 * v8_6;
         let v8_10 = v8_s0 * v8_c4;
         let v8_11 = v8_7 + v8_10;
         let v8_12 = (-0.00288) * v8_11;
-        let (v8_s13, v8_c13) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[1]);
+        let (v8_s13, v8_c13) = Self::sin_cos(q[1]);
         let v8_15 = v8_12 * v8_s13;
         let v8_17 = v8_s0 * v8_s4;
         let v8_18 = v8_c2 * v8_c4;
@@ -2894,7 +2935,7 @@ impl Puma560 {
         let v8_25 = v8_21 * v8_c4;
         let v8_26 = v8_c0 * v8_s0;
         let v8_27 = v8_26;
-        let (v8_s28, v8_c28) = <f64 as ::nalgebra::ComplexField>::sin_cos(q[5]);
+        let (v8_s28, v8_c28) = Self::sin_cos(q[5]);
         let v8_30 = v8_c28 * v8_c28;
         let v8_32 = v8_s28 * v8_s28;
         let v8_33 = v8_30 + v8_32;

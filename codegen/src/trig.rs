@@ -1,0 +1,138 @@
+//! `Self::sin_cos`, the generated code's sine and cosine of one angle in one pass: rustc's
+//! `f64::sin_cos` is two library calls (gcc merges them into one `sincos`), which cost as much as
+//! the rest of a small model. Plain arithmetic, so it also builds without `std`.
+//!
+//! x = k·π/2 + r with |r| ≤ π/4: k by rounding x·2/π (adding and subtracting 1.5·2⁵², which
+//! also leaves k's low bits in the sum's mantissa), r by Cody–Waite reduction with π/2 split
+//! into parts of at most 33, 33 and 53 bits (k·part is exact for |k| < 2²⁰); sin r and cos r by their
+//! Taylor series to r¹⁷ and r¹⁶ (what is left out is below 3·10⁻¹⁸ on |r| ≤ π/4); then the quadrant
+//! k mod 4 swaps and negates them through the bits, without branches. Beyond |x| = 10⁵ (and for
+//! NaN and infinities) it calls the library's `sin_cos`.
+
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+/// π/2 = P1 + P2 + P3 + O(10⁻³⁷): at most 33, 33 and 53 significant bits (`split_pi_over_2`).
+const PI_2_PARTS: [f64; 3] = [
+    1.5707963267341256,
+    6.077100506303966e-11,
+    2.0222662487959506e-21,
+];
+/// Beyond this |x| the reduction would lose bits: the library call takes over.
+const REDUCTION_LIMIT: f64 = 1.0e5;
+
+/// (−1)^j / (2j + first)! for j = 0..count: the Taylor coefficients from (first)! on.
+fn taylor(first: u32, count: u32) -> Vec<f64> {
+    (0..count)
+        .map(|j| {
+            let n = first + 2 * j;
+            let factorial: f64 = (1..=n).map(f64::from).product();
+            let c = 1.0 / factorial;
+            if j % 2 == 0 {
+                c
+            } else {
+                -c
+            }
+        })
+        .collect()
+}
+
+fn lit(x: f64) -> TokenStream {
+    let l = Literal::f64_unsuffixed(x.abs());
+    if x < 0.0 {
+        quote!((-#l))
+    } else {
+        quote!(#l)
+    }
+}
+
+/// `let mut name = …;` by Horner's scheme in `z` over `coefficients` (the constant term
+/// first), one `Self::fma` per statement.
+fn horner(name: &str, coefficients: &[f64]) -> TokenStream {
+    let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
+    let mut it = coefficients.iter().rev();
+    let top = lit(*it.next().expect("a coefficient"));
+    let steps = it.map(|c| {
+        let c = lit(*c);
+        quote!(#name = Self::fma(#name, z, #c);)
+    });
+    quote! {
+        let mut #name = #top;
+        #(#steps)*
+    }
+}
+
+/// The helper's tokens (an associated function of the generated impl).
+pub(crate) fn sin_cos_helper() -> TokenStream {
+    // sin r = r − r·z·(1/3! − z/5! + … − z⁷/17!), cos r = 1 + z·(−1/2! + z/4! − … + z⁷/16!).
+    let sine = horner("sp", &taylor(3, 8));
+    let cosine = horner(
+        "cp",
+        &taylor(2, 8).into_iter().map(|c| -c).collect::<Vec<_>>(),
+    );
+    let [p1, p2, p3] = PI_2_PARTS.map(lit);
+    let limit = lit(REDUCTION_LIMIT);
+    let two_over_pi = lit(core::f64::consts::FRAC_2_PI);
+    quote! {
+        /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
+        /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
+        #[inline(always)]
+        fn sin_cos(x: f64) -> (f64, f64) {
+            if !(x > -#limit && x < #limit) {
+                return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
+            }
+            let round = 6755399441055744.0;
+            let t = x * #two_over_pi + round;
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = ((x - kf * #p1) - kf * #p2) - kf * #p3;
+            let z = r * r;
+            #sine
+            #cosine
+            let s = Self::fma(-(r * z), sp, r);
+            let c = Self::fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The parts have the stated widths and add up to π/2 (to the 10⁻³⁷ that f64 can hold).
+    #[test]
+    fn split_pi_over_2() {
+        let bits = |x: f64| 53 - (x.to_bits() & ((1u64 << 52) - 1) | (1u64 << 52)).trailing_zeros();
+        assert!(bits(PI_2_PARTS[0]) <= 33);
+        assert!(bits(PI_2_PARTS[1]) <= 33);
+        assert_eq!(PI_2_PARTS[0] + PI_2_PARTS[1], core::f64::consts::FRAC_PI_2);
+        // Against π/2 as the double-double FRAC_PI_2 + 6.123233995736766e-17, with exact
+        // differences (Sterbenz): the parts miss it by less than 10⁻³⁰.
+        let hi_miss = core::f64::consts::FRAC_PI_2 - PI_2_PARTS[0];
+        let lo = 6.123233995736766e-17;
+        assert!(((PI_2_PARTS[1] - hi_miss) + PI_2_PARTS[2] - lo).abs() < 1e-30);
+    }
+
+    #[test]
+    fn taylor_coefficients_alternate_and_shrink() {
+        let c = taylor(3, 8);
+        assert_eq!(c[0], 1.0 / 6.0);
+        assert_eq!(c[1], -1.0 / 120.0);
+        assert!(c
+            .windows(2)
+            .all(|w| w[0] * w[1] < 0.0 && w[1].abs() < w[0].abs()));
+        // The first terms left out, (π/4)¹⁹/19! and (π/4)¹⁸/18!, are far below an ulp of 0.7.
+        let term = |n: i32| {
+            core::f64::consts::FRAC_PI_4.powi(n) / (1..=n as u32).map(f64::from).product::<f64>()
+        };
+        assert!(term(19) < 1e-19 && term(18) < 3e-18);
+    }
+}
