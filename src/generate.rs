@@ -9,6 +9,7 @@ use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Func, Node, Rational, Substitution, Symbol};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
 use crate::model::Robot;
+use crate::named::{self, Named};
 use crate::scalar::Trig;
 use denavit_codegen::{
     generate_file, generate_tokens, impl_tokens, Function, Graph, Input, NodeId, Op, Output, Power,
@@ -40,6 +41,8 @@ pub(crate) struct Builder {
     pub(crate) graph: Graph,
     memo: FxHashMap<Expr, NodeId>,
     inputs: FxHashMap<Symbol, Input>,
+    /// Named intermediate quantities (`crate::named`): a name stands for its definition's node.
+    lets: FxHashMap<Symbol, Expr>,
 }
 
 impl Builder {
@@ -49,6 +52,7 @@ impl Builder {
             graph: Graph::default(),
             memo: FxHashMap::default(),
             inputs,
+            lets: FxHashMap::default(),
         }
     }
 
@@ -59,6 +63,11 @@ impl Builder {
         let f = |r: &Rational| r.to_f64();
         let op = match &*e.node() {
             Node::Num(r) => Op::Const(f(r)),
+            Node::Sym(s) if self.lets.contains_key(s) => {
+                let id = self.node(self.lets[s]);
+                self.memo.insert(e, id);
+                return id;
+            }
             Node::Sym(s) => Op::Input(
                 self.inputs
                     .get(s)
@@ -108,6 +117,7 @@ pub fn robot_code(
 ) -> Result<RobotCode, String> {
     let n = robot.dof();
     let options = Options::default();
+    named::take_names();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let q = sym(robot.q());
     let chain = robot.chain();
@@ -136,11 +146,46 @@ pub fn robot_code(
         .collect();
     let zero = vec![Expr::zero(); n];
     let qd = sym(robot.qd());
-    // C from ∂B/∂q_k with q̇ folded in, in one function (one sin_cos per joint, shared products).
-    // The recursive algorithm of `dynamics::coriolis` gives the same C with more operations here.
-    let coriolis = crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd);
-    let gravity = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
-    let tau = Dynamics::tau_newton_euler(robot, options);
+    // C, g and τ two ways each; the one with fewer operations is generated (see `cheapest`).
+    // C from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm with its carried
+    // quantities named.
+    let coriolis = [
+        crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd),
+        crate::dynamics::coriolis::coriolis_matrix_with(
+            &chain,
+            &State {
+                q: &q,
+                trig: &trig,
+                qd: &qd,
+                qdd: &still,
+            },
+            &|e: &Expr| named::bind(*e),
+        ),
+    ];
+    // Newton–Euler on the expressions, and on named ones (each force and velocity sum once).
+    let named_chain = Named::chain(robot);
+    let (nq, nzero) = (Named::all(&q), Named::all(&zero));
+    let gravity = [
+        inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID),
+        Named::exprs(inverse_dynamics(
+            &named_chain,
+            &nq,
+            &nzero,
+            &nzero,
+            Terms::RIGID,
+        )),
+    ];
+    let qdd = sym(robot.qdd());
+    let tau = [
+        Dynamics::tau_newton_euler(robot, options),
+        Named::exprs(inverse_dynamics(
+            &named_chain,
+            &nq,
+            &Named::all(&qd),
+            &Named::all(&qdd),
+            Terms::ALL,
+        )),
+    ];
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let mut back = Substitution::new(
         linear
@@ -179,12 +224,14 @@ pub fn robot_code(
         })
         .collect();
     let tau_base = tau_from_base_parameters(robot, &linear, &base_symbols, options);
+    let lets = named::take_names();
     let all: Vec<Expr> = mass_matrix
         .iter()
-        .chain(&coriolis)
+        .chain(coriolis.iter().flatten())
         .flatten()
-        .chain(&gravity)
-        .chain(&tau)
+        .chain(gravity.iter().flatten())
+        .chain(tau.iter().flatten())
+        .chain(lets.values())
         .chain(&tau_base)
         .chain(linear.regressor.iter().flatten())
         .chain(&pi)
@@ -194,22 +241,36 @@ pub fn robot_code(
         .collect();
     let fields: Vec<String> = free_symbols(all)
         .into_iter()
-        .filter(|s| !inputs.contains_key(s))
+        .filter(|s| !inputs.contains_key(s) && !lets.contains_key(s))
         .map(|s| s.name().to_string())
         .collect();
     let mut b = Builder {
         graph: Graph::default(),
         memo: FxHashMap::default(),
         inputs,
+        lets,
     };
-    let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let flat = |m: &[Vec<Expr>]| -> Vec<Expr> { m.iter().flatten().copied().collect() };
+    let [c_lagrange, c_recursive] = coriolis.map(|c| flat(&c));
+    let (which, coriolis) = cheapest(&mut b, [&c_lagrange, &c_recursive]);
+    let coriolis_doc = match which {
+        0 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).",
+        _ => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames).",
+    };
+    let (_, gravity) = cheapest(&mut b, [&gravity[0], &gravity[1]]);
+    let (_, tau) = cheapest(&mut b, [&tau[0], &tau[1]]);
+    let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let p = pi.len();
     let coriolis_function = Function {
         name: "coriolis_matrix".into(),
-        doc: "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).".into(),
+        doc: coriolis_doc.into(),
         args: vec!["q", "qd"],
-        output: Output::Matrix { rows: n, cols: n, entries: ids(&flat(&coriolis)), symmetric: false },
+        output: Output::Matrix {
+            rows: n,
+            cols: n,
+            entries: coriolis,
+            symmetric: false,
+        },
         private: false,
     };
     let functions = vec![
@@ -224,14 +285,14 @@ pub fn robot_code(
             name: "gravity".into(),
             doc: "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).".into(),
             args: vec!["q"],
-            output: Output::Vector(ids(&gravity)),
+            output: Output::Vector(gravity),
             private: false,
         },
         Function {
             name: "inverse_dynamics".into(),
             doc: "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).".into(),
             args: vec!["q", "qd", "qdd"],
-            output: Output::Vector(ids(&tau)),
+            output: Output::Vector(tau),
             private: false,
         },
         Function {
@@ -284,6 +345,23 @@ pub fn robot_code(
         functions,
         stats: Vec::new(),
     })
+}
+
+/// Of candidate expressions for one output, the index and nodes of the one with the fewest
+/// operations as emitted (the first of equals): different algorithms for the same quantity win
+/// on different robots (the recursive Coriolis matrix on long arms, the closed form on short ones).
+fn cheapest(b: &mut Builder, candidates: [&[Expr]; 2]) -> (usize, Vec<NodeId>) {
+    let mut best: Option<(usize, usize, Vec<NodeId>)> = None;
+    for (k, c) in candidates.iter().enumerate() {
+        let ids: Vec<NodeId> = c.iter().map(|e| b.node(*e)).collect();
+        let s = denavit_codegen::operation_count(&b.graph, &ids);
+        let ops = s.mul + s.add;
+        if best.as_ref().is_none_or(|(o, _, _)| ops < *o) {
+            best = Some((ops, k, ids));
+        }
+    }
+    let (_, k, ids) = best.expect("candidates");
+    (k, ids)
 }
 
 /// The generated file's text and each function's operation counts.

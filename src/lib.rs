@@ -16,6 +16,7 @@ pub mod linalg;
 pub mod mobile;
 pub mod model;
 pub mod modular;
+pub mod named;
 pub mod output;
 pub mod scalar;
 pub mod spatial;

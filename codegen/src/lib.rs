@@ -20,4 +20,5 @@ pub use emit::{
 };
 pub use ir::{Graph, NodeId, Op, Power};
 pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
+pub use share::operation_count;
 pub use write::{write_if_changed, WriteOutcome};

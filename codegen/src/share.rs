@@ -264,6 +264,12 @@ pub(crate) fn lower_shared(
     shared
 }
 
+/// The operations `outputs` take as emitted (after the sharing, where it pays): for a caller
+/// that has more than one way to compute a function and generates the cheaper.
+pub fn operation_count(graph: &Graph, outputs: &[NodeId]) -> crate::emit::Stats {
+    lower_shared(graph, outputs, "v").stats
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -73,17 +73,17 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let v0_8 = self.m2 + self.m1;
         let (v0_s4, v0_c4) = Self::sin_cos(q[1]);
-        let v0_10 = self.m2 * v0_c4 * self.l2;
-        let v0_11 = self.m2 * self.l2 * self.l2;
-        let v0_13 = v0_11 + self.I2;
+        let v0_57 = self.m2 * self.l2 * self.l2;
+        let v0_59 = v0_57 + self.I2;
+        let v0_76 = self.m2 + self.m1;
+        let v0_77 = self.m2 * v0_c4 * self.l2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_8;
-            m[(0, 1)] = v0_10;
+            m[(0, 0)] = v0_76;
+            m[(0, 1)] = v0_77;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v0_13;
+            m[(1, 1)] = v0_59;
             m
         }
     }
@@ -97,8 +97,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s4, v1_c4) = Self::sin_cos(q[1]);
-        let v1_15 = -(self.m2 * self.g * self.l2 * v1_s4);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_15])
+        let v1_29 = -(self.m2 * self.g * self.l2 * v1_s4);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_29])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -150,17 +150,17 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::sin_cos(q[1]);
-        let v3_18 = self.g * v3_s4;
-        let v3_20 = qdd[0] * v3_c4;
-        let v3_21 = -v3_18 + v3_20;
-        let v3_38 = pi[2] * v3_c4 * qdd[1];
-        let v3_39 = qd[1] * qd[1] * pi[2] * v3_s4;
-        let v3_41 = pi[0] * qdd[0];
-        let v3_42 = v3_38 - v3_39 + v3_41;
-        let v3_44 = pi[1] * qdd[1];
-        let v3_45 = pi[2] * v3_21;
-        let v3_46 = v3_44 + v3_45;
-        <::nalgebra::SVector<f64, 2>>::from([v3_42, v3_46])
+        let v3_40 = self.g * v3_s4;
+        let v3_42 = qdd[0] * v3_c4;
+        let v3_43 = -v3_40 + v3_42;
+        let v3_79 = pi[2] * v3_c4 * qdd[1];
+        let v3_80 = qd[1] * qd[1] * pi[2] * v3_s4;
+        let v3_82 = pi[0] * qdd[0];
+        let v3_83 = v3_79 - v3_80 + v3_82;
+        let v3_85 = pi[1] * qdd[1];
+        let v3_86 = pi[2] * v3_43;
+        let v3_87 = v3_85 + v3_86;
+        <::nalgebra::SVector<f64, 2>>::from([v3_83, v3_87])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -174,18 +174,18 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::sin_cos(q[1]);
-        let v4_18 = self.g * v4_s4;
-        let v4_20 = qdd[0] * v4_c4;
-        let v4_21 = -v4_18 + v4_20;
-        let v4_47 = v4_c4 * qdd[1];
-        let v4_48 = qd[1] * qd[1] * v4_s4;
-        let v4_49 = v4_47 - v4_48;
+        let v4_40 = self.g * v4_s4;
+        let v4_42 = qdd[0] * v4_c4;
+        let v4_43 = -v4_40 + v4_42;
+        let v4_88 = v4_c4 * qdd[1];
+        let v4_89 = qd[1] * qd[1] * v4_s4;
+        let v4_90 = v4_88 - v4_89;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_49;
+            m[(0, 2)] = v4_90;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_21;
+            m[(1, 2)] = v4_43;
             m
         }
     }
@@ -193,11 +193,11 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_8 = self.m2 + self.m1;
-        let v5_11 = self.m2 * self.l2 * self.l2;
-        let v5_13 = v5_11 + self.I2;
-        let v5_50 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_8, v5_13, v5_50])
+        let v5_57 = self.m2 * self.l2 * self.l2;
+        let v5_59 = v5_57 + self.I2;
+        let v5_76 = self.m2 + self.m1;
+        let v5_91 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_76, v5_59, v5_91])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///

@@ -1,0 +1,164 @@
+//! Named intermediate quantities for generated code. A bound sum becomes a fresh symbol that
+//! stands for it, so that an algorithm run on the symbolic scalar keeps its own structure (each
+//! carried quantity computed once) instead of flattening it into every later sum; the code
+//! builder (`generate.rs`) turns each name back into its definition's node. [`Named`] is the
+//! scalar whose every `sum` is bound; [`bind`] is the hook for algorithms that name their own.
+
+use crate::chain::Chain;
+use crate::expr::{Expr, Node, Symbol};
+use crate::model::Robot;
+use crate::scalar::{Scalar, Trig};
+use rustc_hash::FxHashMap;
+use std::cell::RefCell;
+use std::ops::{Add, Mul, Neg, Sub};
+
+#[derive(Default)]
+struct Table {
+    names: FxHashMap<Expr, Expr>,
+    definitions: FxHashMap<Symbol, Expr>,
+}
+
+thread_local! {
+    /// The names given on this thread since the last [`take_names`].
+    static TABLE: RefCell<Table> = RefCell::new(Table::default());
+}
+
+/// `e` itself when it is a number, a symbol or a multiple of one; otherwise its name (the same
+/// name for the same expression).
+pub fn bind(e: Expr) -> Expr {
+    match &*e.node() {
+        Node::Num(_) | Node::Sym(_) => return e,
+        Node::Mul(_, fs)
+            if fs.len() == 1 && fs[0].1.is_one() && matches!(&*fs[0].0.node(), Node::Sym(_)) =>
+        {
+            return e
+        }
+        _ => {}
+    }
+    TABLE.with(|t| {
+        let mut t = t.borrow_mut();
+        if let Some(name) = t.names.get(&e) {
+            return *name;
+        }
+        let s = Symbol::new(&format!("let#{}", t.definitions.len()));
+        let name = Expr::symbol(s);
+        t.names.insert(e, name);
+        t.definitions.insert(s, e);
+        name
+    })
+}
+
+/// The names given on this thread so far, with their definitions; the table starts afresh.
+pub fn take_names() -> FxHashMap<Symbol, Expr> {
+    TABLE.with(|t| std::mem::take(&mut *t.borrow_mut()).definitions)
+}
+
+/// An expression whose sums are named (see the module's first lines).
+#[derive(Clone, Debug)]
+pub struct Named(pub Expr);
+
+impl Named {
+    pub fn all(v: &[Expr]) -> Vec<Named> {
+        v.iter().map(|e| Named(*e)).collect()
+    }
+
+    pub fn exprs(v: Vec<Named>) -> Vec<Expr> {
+        v.into_iter().map(|x| x.0).collect()
+    }
+
+    /// The robot's chain over named expressions.
+    pub fn chain(robot: &Robot) -> Chain<Named> {
+        robot
+            .chain_with(|e| Ok::<_, std::convert::Infallible>(Named(e)))
+            .unwrap_or_else(|e| match e {})
+    }
+}
+
+impl Add for Named {
+    type Output = Named;
+    fn add(self, o: Named) -> Named {
+        Named(self.0 + o.0)
+    }
+}
+
+impl Sub for Named {
+    type Output = Named;
+    fn sub(self, o: Named) -> Named {
+        Named(self.0 - o.0)
+    }
+}
+
+impl Mul for Named {
+    type Output = Named;
+    fn mul(self, o: Named) -> Named {
+        Named(self.0 * o.0)
+    }
+}
+
+impl Neg for Named {
+    type Output = Named;
+    fn neg(self) -> Named {
+        Named(-self.0)
+    }
+}
+
+impl Scalar for Named {
+    fn zero() -> Self {
+        Named(Expr::zero())
+    }
+    fn one() -> Self {
+        Named(Expr::one())
+    }
+    fn from_i64(n: i64) -> Self {
+        Named(Expr::int(n))
+    }
+    fn sign(&self) -> Self {
+        Named(Expr::sign(self.0))
+    }
+    fn is_exact_zero(&self) -> bool {
+        self.0.is_zero()
+    }
+    fn half(&self) -> Self {
+        Named(Scalar::half(&self.0))
+    }
+    fn sum(items: Vec<Self>) -> Self {
+        Named(bind(Expr::add_all(items.into_iter().map(|x| x.0))))
+    }
+}
+
+impl Trig for Named {
+    fn sin(&self) -> Self {
+        Named(Expr::sin(self.0))
+    }
+    fn cos(&self) -> Self {
+        Named(Expr::cos(self.0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bound_sum_is_one_symbol_with_its_definition() {
+        take_names();
+        let (x, y) = (
+            Expr::symbol(Symbol::new("x")),
+            Expr::symbol(Symbol::new("y")),
+        );
+        let s = Named::sum(vec![Named(x), Named(y)]);
+        let t = Named::sum(vec![Named(y), Named(x)]);
+        assert_eq!(s.0, t.0, "the same sum gets the same name");
+        assert!(matches!(&*s.0.node(), Node::Sym(_)));
+        // Atoms and multiples of a symbol stay themselves.
+        assert_eq!(bind(x), x);
+        assert_eq!(bind(x * Expr::int(3)), x * Expr::int(3));
+        let names = take_names();
+        assert_eq!(names.len(), 1);
+        let Node::Sym(name) = &*s.0.node() else {
+            unreachable!()
+        };
+        assert_eq!(names[name], x + y);
+        assert!(take_names().is_empty());
+    }
+}
