@@ -1,6 +1,6 @@
 //! The robot's model as generated Rust code: which expressions each generated function computes
-//! (the Lagrange B and C, Newton–Euler τ and g, the base regressor, Π, the pose and the Jacobian),
-//! turned into denavit-codegen's graph.
+//! (B by the composite rigid body algorithm; C, g and τ each by the cheaper of two algorithms;
+//! the base regressor, Π, the pose and the Jacobian), turned into denavit-codegen's graph.
 
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::customised::tau_from_base_parameters;

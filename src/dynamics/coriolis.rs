@@ -14,9 +14,9 @@
 //! then for k ≤ i: c_ki = S_kᵀ f1_i and, for k < i, c_ik = Ṡ_kᵀ X_i + S_kᵀ f3_i, each wrench carried
 //! from link i back to link k as in the composite rigid body algorithm. This C is the one of the
 //! Christoffel symbols of B (the unique one with C(q, q̇)e_j = ½ ∂(C q̇)/∂q̇_j), so Ḃ − 2C is
-//! skew-symmetric and C q̇ is Newton–Euler's velocity term. The generated code does not use it:
-//! it has fewer operations than the generated ½(Ḃ + P − Pᵀ) but was not faster on the Puma 560
-//! (BENCHMARKS.md); it is the O(n²) numeric C of the library.
+//! skew-symmetric and C q̇ is Newton–Euler's velocity term. It is the O(n²) numeric C of the
+//! library, and the generated code's C where it takes fewer operations than the closed form
+//! ½(Ḃ + P − Pᵀ) (`generate.rs`, with its carried quantities named: the Panda, not the Puma 560).
 
 use super::newton_euler::{add_inertia, force_to_parent, inertia_to_parent, State};
 use crate::chain::{Chain, LinkInertia};
