@@ -186,6 +186,13 @@ pub fn robot_code(
             Terms::ALL,
         )),
     ];
+    // Names used once are put back where they are used (their sums then cancel exactly).
+    let names = named::take_names();
+    let coriolis = coriolis.map(|c| flat_rows(&c));
+    let inline = |v: &[Expr]| named::inline_single_use(v, &names);
+    let coriolis = [coriolis[0].clone(), inline(&coriolis[1])];
+    let gravity = [gravity[0].clone(), inline(&gravity[1])];
+    let tau = [tau[0].clone(), inline(&tau[1])];
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let mut back = Substitution::new(
         linear
@@ -224,11 +231,11 @@ pub fn robot_code(
         })
         .collect();
     let tau_base = tau_from_base_parameters(robot, &linear, &base_symbols, options);
-    let lets = named::take_names();
+    let lets = names;
     let all: Vec<Expr> = mass_matrix
         .iter()
-        .chain(coriolis.iter().flatten())
         .flatten()
+        .chain(coriolis.iter().flatten())
         .chain(gravity.iter().flatten())
         .chain(tau.iter().flatten())
         .chain(lets.values())
@@ -250,9 +257,7 @@ pub fn robot_code(
         inputs,
         lets,
     };
-    let flat = |m: &[Vec<Expr>]| -> Vec<Expr> { m.iter().flatten().copied().collect() };
-    let [c_lagrange, c_recursive] = coriolis.map(|c| flat(&c));
-    let (which, coriolis) = cheapest(&mut b, [&c_lagrange, &c_recursive]);
+    let (which, coriolis) = cheapest(&mut b, [&coriolis[0], &coriolis[1]]);
     let coriolis_doc = match which {
         0 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).",
         _ => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames).",
@@ -278,7 +283,7 @@ pub fn robot_code(
             name: "mass_matrix".into(),
             doc: format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6)."),
             args: vec!["q"],
-            output: Output::Matrix { rows: n, cols: n, entries: ids(&flat(&mass_matrix)), symmetric: true },
+            output: Output::Matrix { rows: n, cols: n, entries: ids(&flat_rows(&mass_matrix)), symmetric: true },
             private: false,
         },
         Function {
@@ -306,7 +311,7 @@ pub fn robot_code(
             name: "regressor".into(),
             doc: format!("The regressor Y(q, q̇, q̈), {n} × {p}, with τ = Y·Π for the base parameters Π\n({}).", linear.names.join(", ")),
             args: vec!["q", "qd", "qdd"],
-            output: Output::Matrix { rows: n, cols: p, entries: ids(&flat(&linear.regressor)), symmetric: false },
+            output: Output::Matrix { rows: n, cols: p, entries: ids(&flat_rows(&linear.regressor)), symmetric: false },
             private: false,
         },
         Function {
@@ -345,6 +350,10 @@ pub fn robot_code(
         functions,
         stats: Vec::new(),
     })
+}
+
+fn flat_rows(m: &[Vec<Expr>]) -> Vec<Expr> {
+    m.iter().flatten().copied().collect()
 }
 
 /// Of candidate expressions for one output, the index and nodes of the one with the fewest

@@ -53,6 +53,48 @@ pub fn take_names() -> FxHashMap<Symbol, Expr> {
     TABLE.with(|t| std::mem::take(&mut *t.borrow_mut()).definitions)
 }
 
+/// `exprs` with each name that they (and the names they use) use only once replaced by its
+/// definition: exactly, through the canonical constructors, so terms that cancel across a name
+/// go. A name pays only where its value is used twice.
+pub fn inline_single_use(exprs: &[Expr], names: &FxHashMap<Symbol, Expr>) -> Vec<Expr> {
+    let mut uses: FxHashMap<Symbol, usize> = FxHashMap::default();
+    let mut seen = rustc_hash::FxHashSet::default();
+    // Each output, and each child of a distinct node, is one use.
+    let mut stack: Vec<Expr> = Vec::new();
+    let mut pending: Vec<Expr> = exprs.to_vec();
+    loop {
+        for e in pending.drain(..) {
+            if let Node::Sym(s) = &*e.node() {
+                if names.contains_key(s) {
+                    *uses.entry(*s).or_default() += 1;
+                }
+            }
+            stack.push(e);
+        }
+        let Some(e) = stack.pop() else { break };
+        if !seen.insert(e) {
+            continue;
+        }
+        match &*e.node() {
+            Node::Num(_) => {}
+            Node::Sym(s) => {
+                if let Some(d) = names.get(s) {
+                    stack.push(*d);
+                }
+            }
+            Node::Add(_, ts) | Node::Mul(_, ts) => pending.extend(ts.iter().map(|(t, _)| *t)),
+            Node::Fun(_, args) => pending.extend(args.iter().copied()),
+        }
+    }
+    let once: FxHashMap<Symbol, Expr> = uses
+        .into_iter()
+        .filter(|(_, n)| *n == 1)
+        .map(|(s, _)| (s, names[&s]))
+        .collect();
+    let mut sub = crate::expr::Substitution::recursive(once);
+    exprs.iter().map(|e| sub.apply(*e)).collect()
+}
+
 /// An expression whose sums are named (see the module's first lines).
 #[derive(Clone, Debug)]
 pub struct Named(pub Expr);
@@ -160,5 +202,20 @@ mod tests {
         };
         assert_eq!(names[name], x + y);
         assert!(take_names().is_empty());
+    }
+
+    #[test]
+    fn a_name_used_once_is_put_back_and_its_terms_cancel() {
+        take_names();
+        let [x, y, z] = ["x", "y", "z"].map(|n| Expr::symbol(Symbol::new(n)));
+        let once = Named::sum(vec![Named(x), Named(y)]).0;
+        let twice = Named::sum(vec![Named(x), Named(z)]).0;
+        // once − x is y after inlining; `twice` is used by two nodes and keeps its name.
+        let outputs = [once - x, twice * y, twice * z];
+        let names = take_names();
+        let out = inline_single_use(&outputs, &names);
+        assert_eq!(out[0], y);
+        assert_eq!(out[1], twice * y);
+        assert_eq!(out[2], twice * z);
     }
 }

@@ -7,6 +7,8 @@ use rustc_hash::FxHashMap;
 pub struct Substitution {
     map: FxHashMap<Symbol, Expr>,
     memo: FxHashMap<Expr, Expr>,
+    /// Whether a replacement is itself substituted (each once, through the memo).
+    recursive: bool,
 }
 
 impl Substitution {
@@ -14,6 +16,15 @@ impl Substitution {
         Substitution {
             map,
             memo: FxHashMap::default(),
+            recursive: false,
+        }
+    }
+
+    /// A substitution whose replacements may hold symbols of the map themselves (no cycles).
+    pub fn recursive(map: FxHashMap<Symbol, Expr>) -> Self {
+        Substitution {
+            recursive: true,
+            ..Substitution::new(map)
         }
     }
 
@@ -23,7 +34,11 @@ impl Substitution {
         }
         let r = match &*e.node() {
             Node::Num(_) => e,
-            Node::Sym(s) => self.map.get(s).copied().unwrap_or(e),
+            Node::Sym(s) => match self.map.get(s).copied() {
+                Some(r) if self.recursive => self.apply(r),
+                Some(r) => r,
+                None => e,
+            },
             Node::Add(c, ts) => {
                 let terms: Vec<_> = ts
                     .iter()
@@ -72,5 +87,24 @@ mod tests {
             &[(Symbol::new("x"), parse("y + 1").unwrap())],
         );
         assert_eq!(r.to_string(), "y*(y + 1)");
+    }
+
+    #[test]
+    fn a_recursive_substitution_replaces_inside_replacements() {
+        let map: FxHashMap<Symbol, Expr> = [
+            (Symbol::new("u"), parse("v + x").unwrap()),
+            (Symbol::new("v"), parse("y - x").unwrap()),
+        ]
+        .into_iter()
+        .collect();
+        let e = parse("u*u + v").unwrap();
+        assert_eq!(
+            Substitution::recursive(map.clone()).apply(e).to_string(),
+            "-x + y + y^2"
+        );
+        assert_eq!(
+            Substitution::new(map).apply(e).to_string(),
+            "(v + x)^2 - x + y"
+        );
     }
 }

@@ -74,16 +74,16 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v0_s4, v0_c4) = Self::sin_cos(q[1]);
-        let v0_57 = self.m2 * self.l2 * self.l2;
-        let v0_59 = v0_57 + self.I2;
-        let v0_76 = self.m2 + self.m1;
-        let v0_77 = self.m2 * v0_c4 * self.l2;
+        let v0_46 = self.m2 * self.l2 * self.l2;
+        let v0_48 = v0_46 + self.I2;
+        let v0_57 = self.m2 + self.m1;
+        let v0_58 = self.m2 * v0_c4 * self.l2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_76;
-            m[(0, 1)] = v0_77;
+            m[(0, 0)] = v0_57;
+            m[(0, 1)] = v0_58;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v0_59;
+            m[(1, 1)] = v0_48;
             m
         }
     }
@@ -97,8 +97,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s4, v1_c4) = Self::sin_cos(q[1]);
-        let v1_29 = -(self.m2 * self.g * self.l2 * v1_s4);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_29])
+        let v1_20 = -(self.m2 * self.g * self.l2 * v1_s4);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_20])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -150,17 +150,17 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::sin_cos(q[1]);
-        let v3_40 = self.g * v3_s4;
-        let v3_42 = qdd[0] * v3_c4;
-        let v3_43 = -v3_40 + v3_42;
-        let v3_79 = pi[2] * v3_c4 * qdd[1];
-        let v3_80 = qd[1] * qd[1] * pi[2] * v3_s4;
-        let v3_82 = pi[0] * qdd[0];
-        let v3_83 = v3_79 - v3_80 + v3_82;
-        let v3_85 = pi[1] * qdd[1];
-        let v3_86 = pi[2] * v3_43;
-        let v3_87 = v3_85 + v3_86;
-        <::nalgebra::SVector<f64, 2>>::from([v3_83, v3_87])
+        let v3_28 = self.g * v3_s4;
+        let v3_30 = qdd[0] * v3_c4;
+        let v3_31 = -v3_28 + v3_30;
+        let v3_60 = pi[2] * v3_c4 * qdd[1];
+        let v3_61 = qd[1] * qd[1] * pi[2] * v3_s4;
+        let v3_63 = pi[0] * qdd[0];
+        let v3_64 = v3_60 - v3_61 + v3_63;
+        let v3_66 = pi[1] * qdd[1];
+        let v3_67 = pi[2] * v3_31;
+        let v3_68 = v3_66 + v3_67;
+        <::nalgebra::SVector<f64, 2>>::from([v3_64, v3_68])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -174,18 +174,18 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::sin_cos(q[1]);
-        let v4_40 = self.g * v4_s4;
-        let v4_42 = qdd[0] * v4_c4;
-        let v4_43 = -v4_40 + v4_42;
-        let v4_88 = v4_c4 * qdd[1];
-        let v4_89 = qd[1] * qd[1] * v4_s4;
-        let v4_90 = v4_88 - v4_89;
+        let v4_28 = self.g * v4_s4;
+        let v4_30 = qdd[0] * v4_c4;
+        let v4_31 = -v4_28 + v4_30;
+        let v4_69 = v4_c4 * qdd[1];
+        let v4_70 = qd[1] * qd[1] * v4_s4;
+        let v4_71 = v4_69 - v4_70;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_90;
+            m[(0, 2)] = v4_71;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_43;
+            m[(1, 2)] = v4_31;
             m
         }
     }
@@ -193,11 +193,11 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_57 = self.m2 * self.l2 * self.l2;
-        let v5_59 = v5_57 + self.I2;
-        let v5_76 = self.m2 + self.m1;
-        let v5_91 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_76, v5_59, v5_91])
+        let v5_46 = self.m2 * self.l2 * self.l2;
+        let v5_48 = v5_46 + self.I2;
+        let v5_57 = self.m2 + self.m1;
+        let v5_72 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_57, v5_48, v5_72])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
