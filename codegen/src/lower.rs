@@ -76,8 +76,61 @@ fn needed(graph: &Graph, outputs: &[NodeId]) -> Vec<bool> {
     need
 }
 
+/// The products to fuse into the one sum that uses them: used once, by a sum that adds them with
+/// coefficient ±1, not an output, with positive integer exponents only and at least one
+/// multiplication. The sum then adds the
+/// product's last factor through `Self::fma(rest, last, acc)`, one instruction instead of two.
+fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
+    let n = graph.nodes.len();
+    let mut uses = vec![0usize; n];
+    let mut by_sum = vec![false; n];
+    for &o in outputs {
+        uses[o] += 2;
+    }
+    for (i, op) in graph.nodes.iter().enumerate() {
+        if !need[i] {
+            continue;
+        }
+        match op {
+            Op::Add(_, ts) => {
+                for (t, k) in ts {
+                    uses[*t] += 1;
+                    by_sum[*t] = k.abs() == 1.0;
+                }
+            }
+            Op::Mul(_, fs) => fs.iter().for_each(|(f, _)| uses[*f] += 1),
+            Op::Sin(a) | Op::Cos(a) | Op::Tan(a) | Op::Atan(a) | Op::Sign(a) => uses[*a] += 1,
+            Op::Atan2(y, x) => {
+                uses[*y] += 1;
+                uses[*x] += 1;
+            }
+            Op::Const(_) | Op::Input(_) => {}
+        }
+    }
+    (0..n)
+        .map(|i| {
+            need[i]
+                && uses[i] == 1
+                && by_sum[i]
+                && matches!(&graph.nodes[i], Op::Mul(c, fs)
+                    if fs.iter().all(|(_, p)| matches!(p, Power::Int(k) if *k > 0))
+                        // at least one multiplication: not a bare ±x
+                        && (fs.len() > 1 || c.abs() != 1.0 || matches!(fs[0].1, Power::Int(k) if k > 1)))
+        })
+        .collect()
+}
+
+/// A product kept for the sum that uses it: its constant and its factors' tokens (a factor
+/// repeated for its exponent).
+struct Product {
+    c: f64,
+    factors: Vec<TokenStream>,
+}
+
 pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered {
     let need = needed(graph, outputs);
+    let fuse = fusable(graph, outputs, &need);
+    let mut kept: HashMap<NodeId, Product> = HashMap::new();
     // Sine and cosine nodes of the same argument.
     let mut trig: HashMap<NodeId, (Option<NodeId>, Option<NodeId>)> = HashMap::new();
     for (i, op) in graph.nodes.iter().enumerate() {
@@ -149,7 +202,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                 let mut parts = Vec::new();
                 for (k, chunk) in terms.chunks(CHUNK).enumerate() {
                     let part = format_ident!("{}{}_{}", prefix, i, k);
-                    let body = sum(0.0, chunk, &tok, &mut stats);
+                    let body = sum(0.0, chunk, &tok, &kept, &mut stats);
                     stmts.push(quote!(let #part = #body;));
                     parts.push(quote!(#part));
                 }
@@ -162,7 +215,20 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                 };
                 quote!(#(#parts)+* + #tail)
             }
-            Op::Add(c, terms) => sum(*c, terms, &tok, &mut stats),
+            Op::Add(c, terms) => sum(*c, terms, &tok, &kept, &mut stats),
+            Op::Mul(c, factors) if fuse[i] => {
+                let mut fs = Vec::new();
+                for (f, p) in factors {
+                    let Power::Int(k) = p else {
+                        unreachable!("fusable")
+                    };
+                    for _ in 0..*k {
+                        fs.push(get(&tok, *f));
+                    }
+                }
+                kept.insert(i, Product { c: *c, factors: fs });
+                continue;
+            }
             Op::Mul(c, factors) => product(*c, factors, &tok, &mut stats, &cf),
         };
         stmts.push(quote!(let #name = #value;));
@@ -179,16 +245,22 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     }
 }
 
-/// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::fma(k, t, acc)`, which is
-/// one fused multiply-add where the target has FMA (rustc does not contract `a * b + c` itself).
+/// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::fma(k, t, acc)`, and the
+/// products kept for this sum through `Self::fma(rest, last, acc)`: one fused multiply-add each
+/// where the target has FMA (rustc does not contract `a * b + c` itself).
 fn sum(
     c: f64,
     terms: &[(NodeId, f64)],
     tok: &[Option<TokenStream>],
+    kept: &HashMap<NodeId, Product>,
     stats: &mut Stats,
 ) -> TokenStream {
+    let (fused, rest): (Vec<(NodeId, f64)>, Vec<_>) = terms
+        .iter()
+        .copied()
+        .partition(|(t, _)| kept.contains_key(t));
     let (plain, scaled): (Vec<(NodeId, f64)>, Vec<_>) =
-        terms.iter().copied().partition(|(_, k)| k.abs() == 1.0);
+        rest.into_iter().partition(|(_, k)| k.abs() == 1.0);
     let mut acc: Option<TokenStream> = None;
     for (t, k) in plain {
         let v = tok[t].clone().expect("children come first");
@@ -224,6 +296,28 @@ fn sum(
             Some(a) => {
                 stats.add += 1;
                 quote!(Self::fma(#l, #v, #a))
+            }
+        });
+    }
+    for (t, k) in fused {
+        let p = &kept[&t];
+        // ±c·f₁⋯f_{m−1} (k is ±1, so the sign is exact), then · f_m.
+        let c = p.c * k;
+        let (last, init) = p.factors.split_last().expect("a product has factors");
+        let mut head: Vec<TokenStream> = Vec::new();
+        if c.abs() != 1.0 || init.is_empty() {
+            let l = Literal::f64_unsuffixed(c.abs());
+            head.push(quote!(#l));
+        }
+        head.extend(init.iter().cloned());
+        stats.mul += head.len();
+        let head = join_product(&head);
+        let head = if c < 0.0 { quote!(-(#head)) } else { head };
+        acc = Some(match acc {
+            None => quote!(#head * #last),
+            Some(a) => {
+                stats.add += 1;
+                quote!(Self::fma(#head, #last, #a))
             }
         });
     }

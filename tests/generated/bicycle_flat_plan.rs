@@ -130,15 +130,16 @@ impl BicycleFlatPlan {
         let v1_14 = self.x_f / (self.t_f * self.t_f);
         let v1_15 = v1_12 - v1_14;
         let v1_16 = Self::fma((-3.0), v1_15, Self::fma((-2.0), v1_11, -v1_6));
-        let v1_18 = v1_16 * t * t;
-        let v1_19 = t * v1_10;
         let v1_20 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v1_21 = v1_5 / (self.t_f * self.t_f);
         let v1_22 = v1_10 / (self.t_f * self.t_f);
         let v1_23 = self.x_i / (self.t_f * self.t_f * self.t_f);
         let v1_24 = Self::fma(2.0, v1_23, Self::fma((-2.0), v1_20, v1_21 + v1_22));
-        let v1_25 = v1_24 * t * t * t;
-        let v1_26 = self.x_i + v1_18 + v1_19 + v1_25;
+        let v1_26 = Self::fma(
+            v1_24 * t * t,
+            t,
+            Self::fma(t, v1_10, Self::fma(v1_16 * t, t, self.x_i)),
+        );
         let v1_28 = self.v_f * v1_s3;
         let v1_29 = v1_28 / (self.t_f * self.t_f);
         let v1_31 = self.y_i / (self.t_f * self.t_f * self.t_f);
@@ -146,16 +147,17 @@ impl BicycleFlatPlan {
         let v1_35 = self.v_i * v1_s7;
         let v1_36 = v1_35 / (self.t_f * self.t_f);
         let v1_37 = Self::fma((-2.0), v1_33, Self::fma(2.0, v1_31, v1_29 + v1_36));
-        let v1_38 = v1_37 * t * t * t;
-        let v1_39 = t * v1_35;
         let v1_40 = v1_28 / (self.t_f);
         let v1_41 = v1_35 / (self.t_f);
         let v1_42 = self.y_i / (self.t_f * self.t_f);
         let v1_43 = self.y_f / (self.t_f * self.t_f);
         let v1_44 = v1_42 - v1_43;
         let v1_45 = Self::fma((-3.0), v1_44, Self::fma((-2.0), v1_41, -v1_40));
-        let v1_46 = v1_45 * t * t;
-        let v1_47 = v1_38 + v1_39 + self.y_i + v1_46;
+        let v1_47 = Self::fma(
+            v1_45 * t,
+            t,
+            Self::fma(t, v1_35, Self::fma(v1_37 * t * t, t, self.y_i)),
+        );
         let v1_48 = v1_45 * t;
         let v1_49 = v1_37 * t * t;
         let v1_50 = v1_35;
@@ -167,9 +169,7 @@ impl BicycleFlatPlan {
         let v1_57 = Self::fma(2.0, v1_56, Self::fma(3.0, v1_54, v1_55));
         let v1_58 = v1_57 * s;
         let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
-        let v1_60 = v1_51 * v1_51;
-        let v1_61 = v1_57 * v1_57;
-        let v1_62 = v1_60 + v1_61;
+        let v1_62 = Self::fma(v1_57, v1_57, v1_51 * v1_51);
         let v1_63 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_62);
         let v1_64 = v1_37 * t;
         let v1_65 = Self::fma(
@@ -177,15 +177,13 @@ impl BicycleFlatPlan {
             v1_44,
             Self::fma((-4.0), v1_41, Self::fma(6.0, v1_64, (-2.0) * v1_40)),
         );
-        let v1_66 = v1_57 * v1_65;
         let v1_67 = v1_24 * t;
         let v1_68 = Self::fma(
             (-6.0),
             v1_15,
             Self::fma((-4.0), v1_11, Self::fma((-2.0), v1_6, 6.0 * v1_67)),
         );
-        let v1_69 = v1_68 * v1_51;
-        let v1_70 = v1_66 - v1_69;
+        let v1_70 = Self::fma(-(v1_68), v1_51, v1_57 * v1_65);
         let v1_72 = v1_70 * self.l
             * <f64 as ::nalgebra::ComplexField>::powf(v1_62, (-1.5)) / (s * s * s);
         let v1_73 = <f64 as ::nalgebra::ComplexField>::atan(v1_72);

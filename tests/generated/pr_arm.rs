@@ -74,8 +74,7 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v0_s4, v0_c4) = Self::sin_cos(q[1]);
-        let v0_46 = self.m2 * self.l2 * self.l2;
-        let v0_48 = v0_46 + self.I2;
+        let v0_48 = Self::fma(self.m2 * self.l2, self.l2, self.I2);
         let v0_57 = self.m2 + self.m1;
         let v0_58 = self.m2 * v0_c4 * self.l2;
         {
@@ -112,28 +111,14 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let v2_3 = self.m2 * self.l2;
-        let v2_4 = qdd[1] * v2_3;
         let (v2_s6, v2_c6) = Self::sin_cos(q[1]);
-        let v2_8 = self.g * v2_s6;
-        let v2_11 = qdd[0] * v2_c6;
-        let v2_12 = -v2_8 + v2_11;
-        let v2_13 = self.m2 * v2_12;
-        let v2_14 = v2_4 + v2_13;
-        let v2_15 = v2_14 * v2_c6;
-        let v2_17 = self.m1 * qdd[0];
-        let v2_19 = qd[1] * qd[1] * v2_3;
-        let v2_20 = qdd[0] * v2_s6;
-        let v2_21 = self.g * v2_c6;
-        let v2_22 = v2_20 + v2_21;
-        let v2_23 = self.m2 * v2_22;
-        let v2_24 = -v2_19 + v2_23;
-        let v2_25 = v2_24 * v2_s6;
-        let v2_26 = v2_15 + v2_17 + v2_25;
-        let v2_27 = v2_12 * v2_3;
-        let v2_28 = self.m2 * self.l2 * self.l2;
-        let v2_30 = v2_28 + self.I2;
-        let v2_31 = v2_30 * qdd[1];
-        let v2_32 = v2_27 + v2_31;
+        let v2_12 = Self::fma(qdd[0], v2_c6, -(self.g) * v2_s6);
+        let v2_14 = Self::fma(self.m2, v2_12, qdd[1] * v2_3);
+        let v2_22 = Self::fma(self.g, v2_c6, qdd[0] * v2_s6);
+        let v2_24 = Self::fma(self.m2, v2_22, -(qd[1] * qd[1]) * v2_3);
+        let v2_26 = Self::fma(v2_24, v2_s6, Self::fma(self.m1, qdd[0], v2_14 * v2_c6));
+        let v2_30 = Self::fma(self.m2 * self.l2, self.l2, self.I2);
+        let v2_32 = Self::fma(v2_30, qdd[1], v2_12 * v2_3);
         <::nalgebra::SVector<f64, 2>>::from([v2_26, v2_32])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
@@ -150,16 +135,13 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::sin_cos(q[1]);
-        let v3_28 = self.g * v3_s4;
-        let v3_30 = qdd[0] * v3_c4;
-        let v3_31 = -v3_28 + v3_30;
-        let v3_60 = pi[2] * v3_c4 * qdd[1];
-        let v3_61 = qd[1] * qd[1] * pi[2] * v3_s4;
-        let v3_63 = pi[0] * qdd[0];
-        let v3_64 = v3_60 - v3_61 + v3_63;
-        let v3_66 = pi[1] * qdd[1];
-        let v3_67 = pi[2] * v3_31;
-        let v3_68 = v3_66 + v3_67;
+        let v3_31 = Self::fma(qdd[0], v3_c4, -(self.g) * v3_s4);
+        let v3_64 = Self::fma(
+            pi[0],
+            qdd[0],
+            Self::fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
+        );
+        let v3_68 = Self::fma(pi[2], v3_31, pi[1] * qdd[1]);
         <::nalgebra::SVector<f64, 2>>::from([v3_64, v3_68])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
@@ -174,12 +156,8 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::sin_cos(q[1]);
-        let v4_28 = self.g * v4_s4;
-        let v4_30 = qdd[0] * v4_c4;
-        let v4_31 = -v4_28 + v4_30;
-        let v4_69 = v4_c4 * qdd[1];
-        let v4_70 = qd[1] * qd[1] * v4_s4;
-        let v4_71 = v4_69 - v4_70;
+        let v4_31 = Self::fma(qdd[0], v4_c4, -(self.g) * v4_s4);
+        let v4_71 = Self::fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
@@ -193,8 +171,7 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_46 = self.m2 * self.l2 * self.l2;
-        let v5_48 = v5_46 + self.I2;
+        let v5_48 = Self::fma(self.m2 * self.l2, self.l2, self.I2);
         let v5_57 = self.m2 + self.m1;
         let v5_72 = self.m2 * self.l2;
         <::nalgebra::SVector<f64, 3>>::from([v5_57, v5_48, v5_72])
