@@ -4,20 +4,19 @@
 //!
 //! x = k·π/2 + r with |r| ≤ π/4: k by rounding x·2/π (adding and subtracting 1.5·2⁵², which
 //! also leaves k's low bits in the sum's mantissa), r by Cody–Waite reduction with π/2 split
-//! into parts of at most 33, 33 and 53 bits (k·part is exact for |k| < 2²⁰); sin r and cos r by their
-//! Taylor series to r¹⁷ and r¹⁶ (what is left out is below 3·10⁻¹⁸ on |r| ≤ π/4); then the quadrant
+//! into a 33-bit head (k·head is exact for |k| < 2²⁰) and the rest; sin r and cos r by their
+//! Taylor series to r¹⁷ and r¹⁶ (what is left out is below 3·10⁻¹⁸ on |r| ≤ π/4), evaluated by
+//! Estrin's scheme (a dependent chain of 3 multiply-adds instead of 7: the helper's latency, not
+//! its operations, is what the first uses of sin and cos wait for); then the quadrant
 //! k mod 4 swaps and negates them through the bits, without branches. Beyond |x| = 10⁵ (and for
 //! NaN and infinities) it calls the library's `sin_cos`.
 
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-/// π/2 = P1 + P2 + P3 + O(10⁻³⁷): at most 33, 33 and 53 significant bits (`split_pi_over_2`).
-const PI_2_PARTS: [f64; 3] = [
-    1.5707963267341256,
-    6.077100506303966e-11,
-    2.0222662487959506e-21,
-];
+/// π/2 = P1 + P2 + O(10⁻²⁶): P1 with at most 33 significant bits (k·P1 is exact for |k| < 2²⁰),
+/// P2 the rest rounded to f64 (`split_pi_over_2` checks both).
+const PI_2_PARTS: [f64; 2] = [1.5707963267341256, 6.077100506506192e-11];
 /// Beyond this |x| the reduction would lose bits: the library call takes over.
 const REDUCTION_LIMIT: f64 = 1.0e5;
 
@@ -46,31 +45,50 @@ fn lit(x: f64) -> TokenStream {
     }
 }
 
-/// `let mut name = …;` by Horner's scheme in `z` over `coefficients` (the constant term
-/// first), one `Self::fma` per statement.
-fn horner(name: &str, coefficients: &[f64]) -> TokenStream {
-    let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
-    let mut it = coefficients.iter().rev();
-    let top = lit(*it.next().expect("a coefficient"));
-    let steps = it.map(|c| {
-        let c = lit(*c);
-        quote!(#name = Self::fma(#name, z, #c);)
-    });
+/// `let name = …;` by Estrin's scheme in `z` over `coefficients` (the constant term first): pairs
+/// a + b·z, then pairs of those with z², z⁴, …, so the dependent chain is log₂ of the length
+/// instead of the length (the powers `z2`, `z4`, … are computed by the caller).
+fn estrin(name: &str, coefficients: &[f64]) -> TokenStream {
+    let id = |s: String| proc_macro2::Ident::new(&s, proc_macro2::Span::call_site());
+    let mut stmts = Vec::new();
+    let mut level: Vec<TokenStream> = coefficients.iter().map(|c| lit(*c)).collect();
+    let mut power = quote!(z);
+    let mut depth = 0;
+    while level.len() > 1 {
+        let mut next = Vec::new();
+        for (j, pair) in level.chunks(2).enumerate() {
+            match pair {
+                [a, b] => {
+                    let v = id(format!("{name}{depth}_{j}"));
+                    stmts.push(quote!(let #v = Self::fma(#b, #power, #a);));
+                    next.push(quote!(#v));
+                }
+                [a] => next.push(a.clone()),
+                _ => unreachable!("chunks of two"),
+            }
+        }
+        level = next;
+        depth += 1;
+        let p = id(format!("z{}", 1 << depth));
+        power = quote!(#p);
+    }
+    let top = &level[0];
+    let name = id(name.to_string());
     quote! {
-        let mut #name = #top;
-        #(#steps)*
+        #(#stmts)*
+        let #name = #top;
     }
 }
 
 /// The helper's tokens (an associated function of the generated impl).
 pub(crate) fn sin_cos_helper() -> TokenStream {
     // sin r = r − r·z·(1/3! − z/5! + … − z⁷/17!), cos r = 1 + z·(−1/2! + z/4! − … + z⁷/16!).
-    let sine = horner("sp", &taylor(3, 8));
-    let cosine = horner(
+    let sine = estrin("sp", &taylor(3, 8));
+    let cosine = estrin(
         "cp",
         &taylor(2, 8).into_iter().map(|c| -c).collect::<Vec<_>>(),
     );
-    let [p1, p2, p3] = PI_2_PARTS.map(lit);
+    let [p1, p2] = PI_2_PARTS.map(lit);
     let limit = lit(REDUCTION_LIMIT);
     let two_over_pi = lit(core::f64::consts::FRAC_2_PI);
     quote! {
@@ -82,11 +100,13 @@ pub(crate) fn sin_cos_helper() -> TokenStream {
                 return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
             }
             let round = 6755399441055744.0;
-            let t = x * #two_over_pi + round;
+            let t = Self::fma(x, #two_over_pi, round);
             let k = t.to_bits();
             let kf = t - round;
-            let r = ((x - kf * #p1) - kf * #p2) - kf * #p3;
+            let r = Self::fma(-kf, #p2, Self::fma(-kf, #p1, x));
             let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
             #sine
             #cosine
             let s = Self::fma(-(r * z), sp, r);
@@ -107,18 +127,16 @@ pub(crate) fn sin_cos_helper() -> TokenStream {
 mod tests {
     use super::*;
 
-    /// The parts have the stated widths and add up to π/2 (to the 10⁻³⁷ that f64 can hold).
+    /// P1's width, and P1 + P2 against π/2 as the double-double FRAC_PI_2 + 6.123233995736766e-17
+    /// (the differences are exact by Sterbenz's lemma).
     #[test]
     fn split_pi_over_2() {
         let bits = |x: f64| 53 - (x.to_bits() & ((1u64 << 52) - 1) | (1u64 << 52)).trailing_zeros();
         assert!(bits(PI_2_PARTS[0]) <= 33);
-        assert!(bits(PI_2_PARTS[1]) <= 33);
         assert_eq!(PI_2_PARTS[0] + PI_2_PARTS[1], core::f64::consts::FRAC_PI_2);
-        // Against π/2 as the double-double FRAC_PI_2 + 6.123233995736766e-17, with exact
-        // differences (Sterbenz): the parts miss it by less than 10⁻³⁰.
         let hi_miss = core::f64::consts::FRAC_PI_2 - PI_2_PARTS[0];
         let lo = 6.123233995736766e-17;
-        assert!(((PI_2_PARTS[1] - hi_miss) + PI_2_PARTS[2] - lo).abs() < 1e-30);
+        assert!(((PI_2_PARTS[1] - hi_miss) - lo).abs() < 1e-26);
     }
 
     #[test]
