@@ -516,7 +516,14 @@ impl Reader<'_, '_> {
             None => Some([Expr::zero(); 3]),
         };
         let inertia = match keys.get("inertia") {
-            Some(m) => self.inertia(m),
+            Some(m) => self.inertia(m).filter(|i| {
+                // As the file reader: numbers that no body can have are an error.
+                let psd = denavit::model::inertia_semidefinite(i) != Some(false);
+                if !psd {
+                    self.error(m, "inertia is not positive semidefinite");
+                }
+                psd
+            }),
             None => Some([[Expr::zero(); 3]; 3]),
         };
         let friction = keys.get("friction").map(|m| self.friction(m));
@@ -702,6 +709,10 @@ pub fn stub(item: &ItemStruct, dof: usize) -> TokenStream {
             pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v { #never }
             #[allow(clippy::too_many_arguments)]
             pub fn computed_torque(&self, q: &#v, qd: &#v, q_des: &#v, qd_des: &#v, qdd_des: &#v, kp: &#v, kd: &#v) -> #v { #never }
+            // The number of base parameters is not known without a model: the caller's types say it.
+            pub fn regressor<const P: usize>(&self, q: &#v, qd: &#v, qdd: &#v) -> ::nalgebra::SMatrix<f64, #n, P> { #never }
+            pub fn base_parameters<const P: usize>(&self) -> ::nalgebra::SVector<f64, P> { #never }
+            pub fn inverse_dynamics_base<const P: usize>(&self, pi: &::nalgebra::SVector<f64, P>, q: &#v, qd: &#v, qdd: &#v) -> #v { #never }
         }
     }
 }

@@ -680,7 +680,7 @@ impl Reader<'_> {
                 ));
             }
         }
-        if !positive_semidefinite(&v, largest) {
+        if inertia_semidefinite(m) == Some(false) {
             return Err(self.error(f.at, &f.path, "inertia is not positive semidefinite"));
         }
         Ok(())
@@ -738,6 +738,19 @@ pub fn float_rational(raw: &str, value: f64) -> Option<Rational> {
         None
     };
     written.or_else(|| Rational::from_f64_decimal(value))
+}
+
+/// Whether an inertia tensor whose entries are all numbers is positive semidefinite (`None` when
+/// one is symbolic): the file reader's check, also the inline macro's.
+pub fn inertia_semidefinite(m: &M3<Expr>) -> Option<bool> {
+    let mut v = [[0.0; 3]; 3];
+    for (i, row) in m.iter().enumerate() {
+        for (j, e) in row.iter().enumerate() {
+            v[i][j] = constant_value(*e)?;
+        }
+    }
+    let largest = v.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
+    Some(positive_semidefinite(&v, largest))
 }
 
 /// All principal minors of the symmetric matrix are ≥ 0, up to `TOLERANCE` relative to `largest`

@@ -10,7 +10,7 @@ pub(crate) mod file;
 
 pub use dh::{joint_variable_names, Convention, DhRow};
 pub use error::ModelError;
-pub use file::{float_rational, load_file, parse_robot, RESERVED_NAMES};
+pub use file::{float_rational, inertia_semidefinite, load_file, parse_robot, RESERVED_NAMES};
 
 use crate::expr::{Expr, Symbol};
 use crate::spatial::{Transform, M3, V3};
