@@ -231,14 +231,13 @@ pub fn robot_code(
         })
         .collect();
     let tau_base = tau_from_base_parameters(robot, &linear, &base_symbols, options);
-    let lets = names;
     let all: Vec<Expr> = mass_matrix
         .iter()
         .flatten()
         .chain(coriolis.iter().flatten())
         .chain(gravity.iter().flatten())
         .chain(tau.iter().flatten())
-        .chain(lets.values())
+        .chain(names.values())
         .chain(&tau_base)
         .chain(linear.regressor.iter().flatten())
         .chain(&pi)
@@ -248,14 +247,14 @@ pub fn robot_code(
         .collect();
     let fields: Vec<String> = free_symbols(all)
         .into_iter()
-        .filter(|s| !inputs.contains_key(s) && !lets.contains_key(s))
+        .filter(|s| !inputs.contains_key(s) && !names.contains_key(s))
         .map(|s| s.name().to_string())
         .collect();
     let mut b = Builder {
         graph: Graph::default(),
         memo: FxHashMap::default(),
         inputs,
-        lets,
+        lets: names,
     };
     let (which, coriolis) = cheapest(&mut b, [&coriolis[0], &coriolis[1]]);
     let coriolis_doc = match which {

@@ -57,33 +57,38 @@ pub fn take_names() -> FxHashMap<Symbol, Expr> {
 /// definition: exactly, through the canonical constructors, so terms that cancel across a name
 /// go. A name pays only where its value is used twice.
 pub fn inline_single_use(exprs: &[Expr], names: &FxHashMap<Symbol, Expr>) -> Vec<Expr> {
+    // Each output, and each child of a distinct node, is one use of the name it is.
     let mut uses: FxHashMap<Symbol, usize> = FxHashMap::default();
-    let mut seen = rustc_hash::FxHashSet::default();
-    // Each output, and each child of a distinct node, is one use.
-    let mut stack: Vec<Expr> = Vec::new();
-    let mut pending: Vec<Expr> = exprs.to_vec();
-    loop {
-        for e in pending.drain(..) {
-            if let Node::Sym(s) = &*e.node() {
-                if names.contains_key(s) {
-                    *uses.entry(*s).or_default() += 1;
-                }
+    let mut note = |e: &Expr| {
+        if let Node::Sym(s) = &*e.node() {
+            if names.contains_key(s) {
+                *uses.entry(*s).or_default() += 1;
             }
-            stack.push(e);
         }
-        let Some(e) = stack.pop() else { break };
+    };
+    exprs.iter().for_each(&mut note);
+    let mut seen = rustc_hash::FxHashSet::default();
+    let mut stack: Vec<Expr> = exprs.to_vec();
+    while let Some(e) = stack.pop() {
         if !seen.insert(e) {
             continue;
         }
         match &*e.node() {
             Node::Num(_) => {}
-            Node::Sym(s) => {
-                if let Some(d) = names.get(s) {
-                    stack.push(*d);
+            // A name's definition is visited, not used.
+            Node::Sym(s) => stack.extend(names.get(s).copied()),
+            Node::Add(_, ts) | Node::Mul(_, ts) => {
+                for (t, _) in ts.iter() {
+                    note(t);
+                    stack.push(*t);
                 }
             }
-            Node::Add(_, ts) | Node::Mul(_, ts) => pending.extend(ts.iter().map(|(t, _)| *t)),
-            Node::Fun(_, args) => pending.extend(args.iter().copied()),
+            Node::Fun(_, args) => {
+                for a in args.iter() {
+                    note(a);
+                    stack.push(*a);
+                }
+            }
         }
     }
     let once: FxHashMap<Symbol, Expr> = uses

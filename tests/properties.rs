@@ -273,63 +273,93 @@ proptest! {
     }
 }
 
+/// A C computed from the symbolic state `(q, trig, q̇)` has the same normal form as the Lagrange C,
+/// entry by entry, on a random 3-joint robot.
+fn check_exact_coriolis(
+    seed: u64,
+    symbolic: bool,
+    c_of: impl Fn(
+        &denavit::model::Robot,
+        &denavit::dynamics::newton_euler::State<Expr>,
+    ) -> Vec<Vec<Expr>>,
+) -> Result<(), TestCaseError> {
+    use denavit::dynamics::newton_euler::State;
+    let robot = random_robot(seed, 3, symbolic);
+    let n = robot.dof();
+    let d = Dynamics::derive(&robot, Options::default());
+    let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd) = (sym(robot.q()), sym(robot.qd()));
+    let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let zero = vec![Expr::zero(); n];
+    let c = c_of(
+        &robot,
+        &State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &zero,
+        },
+    );
+    let mut nf = Normalizer::new();
+    for i in 0..n {
+        for j in 0..n {
+            let diff = c[i][j] - d.coriolis_matrix[i][j];
+            prop_assert!(
+                nf.poly(diff).is_zero(),
+                "c_{}{}: {}",
+                i,
+                j,
+                nf.normalize(diff)
+            );
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
     /// The recursive Coriolis matrix on the symbolic chain has the same normal form as the Lagrange C.
     #[test]
     fn recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::dynamics::coriolis::coriolis_matrix;
-        use denavit::dynamics::newton_euler::State;
-        let robot = random_robot(seed, 3, symbolic);
-        let n = robot.dof();
-        let d = Dynamics::derive(&robot, Options::default());
-        let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
-        let (q, qd) = (sym(robot.q()), sym(robot.qd()));
-        let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
-        let zero = vec![Expr::zero(); n];
-        let x = State { q: &q, trig: &trig, qd: &qd, qdd: &zero };
-        let chain = robot.chain();
-        let mut nf = Normalizer::new();
-        let c = coriolis_matrix(&chain, &x);
-        for i in 0..n {
-            for j in 0..n {
-                let diff = c[i][j] - d.coriolis_matrix[i][j];
-                prop_assert!(nf.poly(diff).is_zero(), "c_{}{}: {}", i, j, nf.normalize(diff));
-            }
-        }
+        check_exact_coriolis(seed, symbolic, |robot, x| {
+            denavit::dynamics::coriolis::coriolis_matrix(&robot.chain(), x)
+        })?;
     }
-}
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+    /// The same with its carried quantities named and the names used once put back, as the
+    /// generated code has it (the remaining names replaced by their definitions to compare).
+    #[test]
+    fn named_recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        use denavit::named::{bind, inline_single_use, take_names};
+        check_exact_coriolis(seed, symbolic, |robot, x| {
+            take_names();
+            let c = denavit::dynamics::coriolis::coriolis_matrix_with(&robot.chain(), x, &|e: &Expr| bind(*e));
+            let names = take_names();
+            let flat: Vec<Expr> = c.iter().flatten().copied().collect();
+            let inlined = inline_single_use(&flat, &names);
+            let mut back = denavit::expr::Substitution::recursive(names);
+            inlined.chunks(c.len()).map(|r| r.iter().map(|e| back.apply(*e)).collect()).collect()
+        })?;
+    }
 
     /// The generated code's C (½(Ḃ + P − Pᵀ) from ∂B/∂q_k of the composite rigid body B) has the
     /// same normal form as the Lagrange C.
     #[test]
     fn coriolis_from_crba_derivatives_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
         use denavit::dynamics::lagrange::coriolis_from_derivatives;
-        use denavit::dynamics::newton_euler::{mass_matrix_crba, State};
-        let robot = random_robot(seed, 3, symbolic);
-        let n = robot.dof();
-        let d = Dynamics::derive(&robot, Options::default());
-        let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
-        let (q, qd) = (sym(robot.q()), sym(robot.qd()));
-        let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
-        let zero = vec![Expr::zero(); n];
-        let b = mass_matrix_crba(&robot.chain(), &State { q: &q, trig: &trig, qd: &zero, qdd: &zero });
-        let dk: Vec<Vec<Vec<Expr>>> = robot
-            .q()
-            .into_iter()
-            .map(|s| b.iter().map(|r| r.iter().map(|e| denavit::expr::diff(*e, s)).collect()).collect())
-            .collect();
-        let c = coriolis_from_derivatives(&dk, &qd);
-        let mut nf = Normalizer::new();
-        for i in 0..n {
-            for j in 0..n {
-                let diff = c[i][j] - d.coriolis_matrix[i][j];
-                prop_assert!(nf.poly(diff).is_zero(), "c_{}{}: {}", i, j, nf.normalize(diff));
-            }
-        }
+        use denavit::dynamics::newton_euler::mass_matrix_crba;
+        check_exact_coriolis(seed, symbolic, |robot, x| {
+            let n = robot.dof();
+            let zero = vec![Expr::zero(); n];
+            let still = denavit::dynamics::newton_euler::State { qd: &zero, qdd: &zero, ..*x };
+            let b = mass_matrix_crba(&robot.chain(), &still);
+            let dk: Vec<Vec<Vec<Expr>>> = robot
+                .q()
+                .into_iter()
+                .map(|s| b.iter().map(|r| r.iter().map(|e| denavit::expr::diff(*e, s)).collect()).collect())
+                .collect();
+            coriolis_from_derivatives(&dk, x.qd)
+        })?;
     }
 }

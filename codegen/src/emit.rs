@@ -174,9 +174,20 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     )
 }
 
+/// The private helpers every generated impl holds: `Self::fma` and `Self::sin_cos`.
+pub(crate) fn helpers() -> TokenStream {
+    let fma = fma_helper();
+    let sin_cos = crate::trig::sin_cos_helper();
+    quote! {
+        #fma
+
+        #sin_cos
+    }
+}
+
 /// `Self::fma`, which the lowered sums call: a·b + c, one fused multiply-add where the target
 /// has FMA (elsewhere `mul_add` is a slow library call).
-pub(crate) fn fma_helper() -> TokenStream {
+fn fma_helper() -> TokenStream {
     quote! {
         /// a·b + c, fused where the target has FMA.
         #[inline(always)]
@@ -233,17 +244,14 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     }
     let v = vector_type(n);
     let nl = lit(n);
-    let fma = fma_helper();
-    let sin_cos = crate::trig::sin_cos_helper();
+    let helpers = helpers();
     quote! {
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
         impl #name {
             /// The number of joints.
             pub const DOF: usize = #nl;
 
-            #fma
-
-            #sin_cos
+            #helpers
 
             #(#fns)*
 

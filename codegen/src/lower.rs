@@ -17,7 +17,7 @@ pub(crate) struct Lowered {
     pub stats: Stats,
 }
 
-fn literal(x: f64) -> TokenStream {
+pub(crate) fn literal(x: f64) -> TokenStream {
     let lit = Literal::f64_unsuffixed(x.abs());
     if x < 0.0 {
         quote!((-#lit))
@@ -78,8 +78,8 @@ fn needed(graph: &Graph, outputs: &[NodeId]) -> Vec<bool> {
 
 /// The products to fuse into the one sum that uses them: used once, by a sum that adds them with
 /// coefficient ±1, not an output, with positive integer exponents only and at least one
-/// multiplication. The sum then adds the
-/// product's last factor through `Self::fma(rest, last, acc)`, one instruction instead of two.
+/// multiplication. The sum then adds the product's last factor through
+/// `Self::fma(rest, last, acc)`, one instruction instead of two.
 fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
     let n = graph.nodes.len();
     let mut uses = vec![0usize; n];

@@ -2,7 +2,7 @@
 //! parameters and functions of named `f64` arguments returning an `SVector`, lowered like the
 //! robot's functions.
 
-use crate::emit::{fma_helper, format_file, Input};
+use crate::emit::{format_file, helpers, Input};
 use crate::ir::{Graph, NodeId};
 use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -37,8 +37,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
     let name = format_ident!("{}", code.struct_name);
     let fields: Vec<Ident> = code.fields.iter().map(|f| format_ident!("{}", f)).collect();
     let struct_doc = docs(&code.doc);
-    let fma = fma_helper();
-    let sin_cos = crate::trig::sin_cos_helper();
+    let helpers = helpers();
     let mut fns = Vec::new();
     for (k, f) in code.functions.iter().enumerate() {
         let low = lower_shared(&code.graph, &f.outputs, &format!("v{k}_"));
@@ -71,9 +70,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
 
         #[allow(non_snake_case, dead_code, unused_parens, clippy::all)]
         impl #name {
-            #fma
-
-            #sin_cos
+            #helpers
 
             #(#fns)*
         }

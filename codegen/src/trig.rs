@@ -11,7 +11,8 @@
 //! k mod 4 swaps and negates them through the bits, without branches. Beyond |x| = 10⁵ (and for
 //! NaN and infinities) it calls the library's `sin_cos`.
 
-use proc_macro2::{Literal, TokenStream};
+use crate::lower::literal as lit;
+use proc_macro2::TokenStream;
 use quote::quote;
 
 /// π/2 = P1 + P2 + O(10⁻²⁶): P1 with at most 33 significant bits (k·P1 is exact for |k| < 2²⁰),
@@ -34,15 +35,6 @@ fn taylor(first: u32, count: u32) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-fn lit(x: f64) -> TokenStream {
-    let l = Literal::f64_unsuffixed(x.abs());
-    if x < 0.0 {
-        quote!((-#l))
-    } else {
-        quote!(#l)
-    }
 }
 
 /// `let name = …;` by Estrin's scheme in `z` over `coefficients` (the constant term first): pairs

@@ -516,14 +516,14 @@ impl Reader<'_, '_> {
             None => Some([Expr::zero(); 3]),
         };
         let inertia = match keys.get("inertia") {
-            Some(m) => self.inertia(m).filter(|i| {
-                // As the file reader: numbers that no body can have are an error.
-                let psd = denavit::model::inertia_semidefinite(i) != Some(false);
-                if !psd {
+            // As the file reader: numbers that no body can have are an error.
+            Some(m) => match self.inertia(m) {
+                Some(i) if denavit::model::inertia_semidefinite(&i) == Some(false) => {
                     self.error(m, "inertia is not positive semidefinite");
+                    None
                 }
-                psd
-            }),
+                other => other,
+            },
             None => Some([[Expr::zero(); 3]; 3]),
         };
         let friction = keys.get("friction").map(|m| self.friction(m));
