@@ -251,6 +251,21 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
         "C: recursive {c:?} vs Christoffel {:?}",
         m.coriolis_matrix
     );
+    // The same pairs carried four wrenches at a time (the generated code's form).
+    let (scalar, program) = denavit::dynamics::coriolis_lanes::coriolis_lanes(
+        &chain,
+        &State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &zero,
+        },
+        &|e: &f64| *e,
+    )
+    .expect("linear transports");
+    let lanes = program.evaluate(&scalar);
+    let e = rel_err(&flat(&lanes), &flat(&c), 1.0);
+    assert!(e < 1e-12, "C: in lanes {lanes:?} vs recursive {c:?}");
     // C q̇ = Newton–Euler(q, q̇, 0) − g(q), without the drives.
     let cqd: Vec<f64> = (0..n)
         .map(|i| (0..n).map(|j| c[i][j] * qd[j]).sum())
@@ -340,6 +355,25 @@ proptest! {
             let inlined = inline_single_use(&flat, &names);
             let mut back = denavit::expr::Substitution::recursive(names);
             inlined.chunks(c.len()).map(|r| r.iter().map(|e| back.apply(*e)).collect()).collect()
+        })?;
+    }
+
+    /// The same carried four wrenches at a time in lanes (the generated code's vector form), the
+    /// program evaluated on the expressions.
+    #[test]
+    fn coriolis_in_lanes_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        use denavit::named::{bind, take_names};
+        check_exact_coriolis(seed, symbolic, |robot, x| {
+            take_names();
+            let (scalar, program) = denavit::dynamics::coriolis_lanes::coriolis_lanes(
+                &robot.chain(),
+                x,
+                &|e: &Expr| bind(*e),
+            )
+            .expect("linear transports");
+            let c = program.evaluate(&scalar);
+            let mut back = denavit::expr::Substitution::recursive(take_names());
+            c.iter().map(|r| r.iter().map(|e| back.apply(*e)).collect()).collect()
         })?;
     }
 

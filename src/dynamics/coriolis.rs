@@ -119,7 +119,7 @@ impl<S: Scalar> Scalar for Dual<S> {
 }
 
 /// A spatial motion (ω, v at the frame origin) or force (n about the origin, f).
-type Spatial<S> = (V3<S>, V3<S>);
+pub(crate) type Spatial<S> = (V3<S>, V3<S>);
 
 /// A motion through a fixed transform parent_from_child: (Rᵀω, Rᵀ(v + ω × p)).
 fn motion_to_child<S: Scalar>(t: &Transform<S>, m: &Spatial<S>) -> Spatial<S> {
@@ -242,145 +242,219 @@ pub fn coriolis_matrix_with<S: Scalar>(
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,
 ) -> Vec<Vec<S>> {
-    let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
-    let bind_inertia = |l: LinkInertia<S>| LinkInertia {
-        mass: bind(&l.mass),
-        first_moment: l.first_moment.map(|e| bind(&e)),
-        inertia: l.inertia.map(|r| r.map(|e| bind(&e))),
-    };
     let n = chain.joints.len();
-    let motions: Vec<Transform<S>> = chain
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| joint_motion(j.kind, &x.q[i], &x.trig[i]))
-        .collect();
-    // fixed[i]: the parent's joint frame (after its motion) → joint i's frame before its motion.
-    let fixed: Vec<Transform<S>> = (0..n)
-        .map(|i| match i {
-            0 => chain.joints[0].before.clone(),
-            _ => chain.joints[i - 1].after.then(&chain.joints[i].before),
-        })
-        .collect();
-    let axis = |i: usize| -> Spatial<S> {
-        match chain.joints[i].kind {
-            JointType::Revolute => (ez(), zero3()),
-            JointType::Prismatic => (zero3(), ez()),
-        }
-    };
-    let along = |i: usize, w: &Spatial<S>| match chain.joints[i].kind {
-        JointType::Revolute => w.0[2].clone(),
-        JointType::Prismatic => w.1[2].clone(),
-    };
-    // A wrench from joint frame k to joint frame k − 1.
-    let to_parent = |k: usize, w: &Spatial<S>| {
-        bind6(wrench_to_parent(
-            &fixed[k],
-            &bind6(wrench_to_parent(&motions[k], w)),
-        ))
-    };
-    // Per revolute joint: c², cs and 2c² − 1 for the inertia's rotation.
-    let double: Vec<(S, S, S)> = x
-        .trig
-        .iter()
-        .map(|(c, s)| {
-            let cc = bind(&(c.clone() * c.clone()));
-            let two_cc = cc.clone() + cc.clone();
-            (
-                cc,
-                bind(&(c.clone() * s.clone())),
-                bind(&(two_cc - S::one())),
-            )
-        })
-        .collect();
-    let inertia_up = |k: usize, l: &LinkInertia<S>| {
-        let moved = match chain.joints[k].kind {
-            JointType::Revolute => inertia_through_rot_z(&x.trig[k], &double[k], l, bind),
-            JointType::Prismatic => inertia_to_parent(&motions[k], l),
-        };
-        inertia_to_parent(&fixed[k], &bind_inertia(moved))
-    };
-    // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
-    let hqd: Vec<S> = x.qd.iter().map(|e| bind(&e.half())).collect();
-    let mut v: Spatial<S> = (zero3(), zero3());
-    let mut vel = Vec::with_capacity(n);
-    for (i, j) in chain.joints.iter().enumerate() {
-        v = bind6(motion_to_child(&fixed[i], &v));
-        v = motion_to_child(&motions[i], &v);
-        let rate = hqd[i].clone();
-        match j.kind {
-            JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
-            JointType::Prismatic => v.1[2] = v.1[2].clone() + rate,
-        }
-        v = bind6(v);
-        vel.push(v.clone());
-    }
-    let links: Vec<LinkInertia<S>> = chain
-        .joints
-        .iter()
-        .map(|j| inertia_to_parent(&j.after, &j.link_inertia()))
-        .collect();
-    let no_inertia = || LinkInertia {
-        mass: S::zero(),
-        first_moment: zero3(),
-        inertia: [zero3(), zero3(), zero3()],
-    };
-    let mut composite = links.clone();
-    let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| no_inertia()).collect();
-    for j in (1..n).rev() {
-        let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);
-        let dj = add_inertia(&derivative[j], &rate);
-        let moved = inertia_up(j, &composite[j]);
-        composite[j - 1] = bind_inertia(add_inertia(&composite[j - 1], &moved));
-        let moved = inertia_up(j, &dj);
-        derivative[j - 1] = bind_inertia(add_inertia(&derivative[j - 1], &moved));
-    }
-    let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
-    for i in (0..n).rev() {
-        let mut h = apply(&links[i], &vel[i]);
-        if i + 1 < n {
-            h = add6(&h, &to_parent(i + 1, &momentum[i + 1]));
-        }
-        momentum[i] = bind6(h);
-    }
-    let sdot: Vec<Spatial<S>> = (0..n).map(|k| motion_cross(&vel[k], &axis(k))).collect();
-    // Ṡ_k at the full q̇, for the pairing with X_i.
-    let sdot2: Vec<Spatial<S>> = sdot
-        .iter()
-        .map(|w| {
-            bind6((
-                w.0.clone().map(|e| e.clone() + e),
-                w.1.clone().map(|e| e.clone() + e),
-            ))
-        })
-        .collect();
-    let neg = |w: &Spatial<S>| (w.0.clone().map(|e| -e), w.1.clone().map(|e| -e));
+    let setup = Setup::new(chain, x, bind);
+    let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
+    let same = |e: &S| e.clone();
+    let to_parent = |k: usize, w: &Spatial<S>| setup.to_parent(k, w, &bind6, &same);
     let mut c = vec![vec![S::zero(); n]; n];
     for i in 0..n {
-        let s = axis(i);
-        let xi = apply(&composite[i], &s);
-        let xdot = add6(&force_cross(&vel[i], &xi), &apply(&derivative[i], &s));
-        let g = add6(
-            &apply(&composite[i], &sdot[i]),
-            &force_cross(&s, &momentum[i]),
-        );
-        let (xdot, g) = (bind6(xdot), bind6(g));
-        let mut f1 = bind6(add6(&xdot, &g));
-        let mut f3 = bind6(add6(&xdot, &neg(&g)));
-        let mut x2 = bind6(xi);
-        c[i][i] = along(i, &f1);
+        let [mut f1, mut f3, mut x2] = setup.wrenches[i].clone();
+        c[i][i] = setup.along(i, &f1);
         for k in (0..i).rev() {
             f1 = to_parent(k + 1, &f1);
             x2 = to_parent(k + 1, &x2);
             f3 = to_parent(k + 1, &f3);
-            c[k][i] = along(k, &f1);
-            let terms = [
-                dot(&sdot2[k].0, &x2.0),
-                dot(&sdot2[k].1, &x2.1),
-                along(k, &f3),
-            ];
-            c[i][k] = S::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect());
+            c[k][i] = setup.along(k, &f1);
+            c[i][k] = setup.crossed(k, &f3, &x2, &same);
         }
     }
     c
+}
+
+/// What the pairs (k, i) of the recursion start from: per joint i, the wrenches f1_i, f3_i and
+/// X_i in joint frame i (the O(n) part: velocities, composite inertias, their rates, momenta),
+/// Ṡ_k at the full q̇, and the transforms that carry a wrench from frame k to frame k − 1.
+pub(crate) struct Setup<S> {
+    pub(crate) kinds: Vec<JointType>,
+    pub(crate) motions: Vec<Transform<S>>,
+    pub(crate) fixed: Vec<Transform<S>>,
+    /// f1_i, f3_i, X_i.
+    pub(crate) wrenches: Vec<[Spatial<S>; 3]>,
+    pub(crate) sdot2: Vec<Spatial<S>>,
+}
+
+impl<S: Scalar> Setup<S> {
+    /// The component of a frame-k wrench along joint k's axis: S_kᵀ w.
+    pub(crate) fn along<T: Scalar>(&self, k: usize, w: &Spatial<T>) -> T {
+        match self.kinds[k] {
+            JointType::Revolute => w.0[2].clone(),
+            JointType::Prismatic => w.1[2].clone(),
+        }
+    }
+
+    /// A wrench from joint frame k to joint frame k − 1, with `bind6` after each transform.
+    pub(crate) fn to_parent<T: Scalar>(
+        &self,
+        k: usize,
+        w: &Spatial<T>,
+        bind6: &dyn Fn(Spatial<T>) -> Spatial<T>,
+        lift: &dyn Fn(&S) -> T,
+    ) -> Spatial<T> {
+        let lift_t = |t: &Transform<S>| Transform {
+            rot: t.rot.clone().map(|r| r.map(|e| lift(&e))),
+            pos: t.pos.clone().map(|e| lift(&e)),
+        };
+        let moved = bind6(wrench_to_parent(&lift_t(&self.motions[k]), w));
+        bind6(wrench_to_parent(&lift_t(&self.fixed[k]), &moved))
+    }
+
+    /// c_ik = Ṡ_kᵀ X_i + S_kᵀ f3_i, with f3_i and X_i in frame k.
+    pub(crate) fn crossed<T: Scalar>(
+        &self,
+        k: usize,
+        f3: &Spatial<T>,
+        x2: &Spatial<T>,
+        lift: &dyn Fn(&S) -> T,
+    ) -> T {
+        let terms = [self.sdot_dot(k, x2, lift), self.along(k, f3)];
+        T::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect())
+    }
+
+    /// Ṡ_kᵀ X, X in frame k.
+    pub(crate) fn sdot_dot<T: Scalar>(
+        &self,
+        k: usize,
+        x2: &Spatial<T>,
+        lift: &dyn Fn(&S) -> T,
+    ) -> T {
+        let s = &self.sdot2[k];
+        let lifted = |v: &V3<S>| v.clone().map(|e| lift(&e));
+        let terms = [dot(&lifted(&s.0), &x2.0), dot(&lifted(&s.1), &x2.1)];
+        T::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect())
+    }
+
+    pub(crate) fn new(chain: &Chain<S>, x: &State<S>, bind: &dyn Fn(&S) -> S) -> Setup<S> {
+        let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
+        let bind_inertia = |l: LinkInertia<S>| LinkInertia {
+            mass: bind(&l.mass),
+            first_moment: l.first_moment.map(|e| bind(&e)),
+            inertia: l.inertia.map(|r| r.map(|e| bind(&e))),
+        };
+        let n = chain.joints.len();
+        let motions: Vec<Transform<S>> = chain
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| joint_motion(j.kind, &x.q[i], &x.trig[i]))
+            .collect();
+        // fixed[i]: the parent's joint frame (after its motion) → joint i's frame before its motion.
+        let fixed: Vec<Transform<S>> = (0..n)
+            .map(|i| match i {
+                0 => chain.joints[0].before.clone(),
+                _ => chain.joints[i - 1].after.then(&chain.joints[i].before),
+            })
+            .collect();
+        let axis = |i: usize| -> Spatial<S> {
+            match chain.joints[i].kind {
+                JointType::Revolute => (ez(), zero3()),
+                JointType::Prismatic => (zero3(), ez()),
+            }
+        };
+        // A wrench from joint frame k to joint frame k − 1.
+        let to_parent = |k: usize, w: &Spatial<S>| {
+            bind6(wrench_to_parent(
+                &fixed[k],
+                &bind6(wrench_to_parent(&motions[k], w)),
+            ))
+        };
+        // Per revolute joint: c², cs and 2c² − 1 for the inertia's rotation.
+        let double: Vec<(S, S, S)> = x
+            .trig
+            .iter()
+            .map(|(c, s)| {
+                let cc = bind(&(c.clone() * c.clone()));
+                let two_cc = cc.clone() + cc.clone();
+                (
+                    cc,
+                    bind(&(c.clone() * s.clone())),
+                    bind(&(two_cc - S::one())),
+                )
+            })
+            .collect();
+        let inertia_up = |k: usize, l: &LinkInertia<S>| {
+            let moved = match chain.joints[k].kind {
+                JointType::Revolute => inertia_through_rot_z(&x.trig[k], &double[k], l, bind),
+                JointType::Prismatic => inertia_to_parent(&motions[k], l),
+            };
+            inertia_to_parent(&fixed[k], &bind_inertia(moved))
+        };
+        // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
+        let hqd: Vec<S> = x.qd.iter().map(|e| bind(&e.half())).collect();
+        let mut v: Spatial<S> = (zero3(), zero3());
+        let mut vel = Vec::with_capacity(n);
+        for (i, j) in chain.joints.iter().enumerate() {
+            v = bind6(motion_to_child(&fixed[i], &v));
+            v = motion_to_child(&motions[i], &v);
+            let rate = hqd[i].clone();
+            match j.kind {
+                JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
+                JointType::Prismatic => v.1[2] = v.1[2].clone() + rate,
+            }
+            v = bind6(v);
+            vel.push(v.clone());
+        }
+        let links: Vec<LinkInertia<S>> = chain
+            .joints
+            .iter()
+            .map(|j| inertia_to_parent(&j.after, &j.link_inertia()))
+            .collect();
+        let no_inertia = || LinkInertia {
+            mass: S::zero(),
+            first_moment: zero3(),
+            inertia: [zero3(), zero3(), zero3()],
+        };
+        let mut composite = links.clone();
+        let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| no_inertia()).collect();
+        for j in (1..n).rev() {
+            let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);
+            let dj = add_inertia(&derivative[j], &rate);
+            let moved = inertia_up(j, &composite[j]);
+            composite[j - 1] = bind_inertia(add_inertia(&composite[j - 1], &moved));
+            let moved = inertia_up(j, &dj);
+            derivative[j - 1] = bind_inertia(add_inertia(&derivative[j - 1], &moved));
+        }
+        let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
+        for i in (0..n).rev() {
+            let mut h = apply(&links[i], &vel[i]);
+            if i + 1 < n {
+                h = add6(&h, &to_parent(i + 1, &momentum[i + 1]));
+            }
+            momentum[i] = bind6(h);
+        }
+        let sdot: Vec<Spatial<S>> = (0..n).map(|k| motion_cross(&vel[k], &axis(k))).collect();
+        // Ṡ_k at the full q̇, for the pairing with X_i.
+        let sdot2: Vec<Spatial<S>> = sdot
+            .iter()
+            .map(|w| {
+                bind6((
+                    w.0.clone().map(|e| e.clone() + e),
+                    w.1.clone().map(|e| e.clone() + e),
+                ))
+            })
+            .collect();
+        let neg = |w: &Spatial<S>| (w.0.clone().map(|e| -e), w.1.clone().map(|e| -e));
+        let wrenches = (0..n)
+            .map(|i| {
+                let s = axis(i);
+                let xi = apply(&composite[i], &s);
+                let xdot = add6(&force_cross(&vel[i], &xi), &apply(&derivative[i], &s));
+                let g = add6(
+                    &apply(&composite[i], &sdot[i]),
+                    &force_cross(&s, &momentum[i]),
+                );
+                let (xdot, g) = (bind6(xdot), bind6(g));
+                let f1 = bind6(add6(&xdot, &g));
+                let f3 = bind6(add6(&xdot, &neg(&g)));
+                [f1, f3, bind6(xi)]
+            })
+            .collect();
+        Setup {
+            kinds: chain.joints.iter().map(|j| j.kind).collect(),
+            motions,
+            fixed,
+            wrenches,
+            sdot2,
+        }
+    }
 }

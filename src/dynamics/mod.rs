@@ -5,6 +5,7 @@
 
 pub mod base;
 pub mod coriolis;
+pub mod coriolis_lanes;
 pub mod customised;
 pub mod lagrange;
 pub mod newton_euler;
