@@ -162,6 +162,17 @@ pub fn robot_code(
             &|e: &Expr| named::bind(*e),
         ),
     ];
+    // The recursion again with its pairs carried four wrenches at a time in vector lanes.
+    let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(
+        &chain,
+        &State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &still,
+        },
+        &|e: &Expr| named::bind(*e),
+    );
     // Newton–Euler on the expressions, and on named ones (each force and velocity sum once).
     let named_chain = Named::chain(robot);
     let (nq, nzero) = (Named::all(&q), Named::all(&zero));
@@ -191,6 +202,8 @@ pub fn robot_code(
     let coriolis = coriolis.map(|c| flat_rows(&c));
     let inline = |v: &[Expr]| named::inline_single_use(v, &names);
     let coriolis = [coriolis[0].clone(), inline(&coriolis[1])];
+    let coriolis_lanes =
+        coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
     let gravity = [gravity[0].clone(), inline(&gravity[1])];
     let tau = [tau[0].clone(), inline(&tau[1])];
     let linear = LinearModel::derive(robot, options, parameterisation)?;
@@ -256,13 +269,32 @@ pub fn robot_code(
         inputs,
         lets: names,
     };
-    let (which, coriolis) = cheapest(&mut b, [&coriolis[0], &coriolis[1]]);
+    let mut candidates: Vec<Candidate> = coriolis
+        .iter()
+        .map(|c| Candidate::scalar(&mut b, c))
+        .collect();
+    if let Some(l) = &coriolis_lanes {
+        candidates.push(l.nodes(&mut b, n));
+    }
+    let (
+        which,
+        Candidate {
+            ids: coriolis,
+            lanes: coriolis_vector,
+        },
+    ) = cheapest(&b, candidates);
     let coriolis_doc = match which {
+        2 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: AVX where the target has AVX and FMA).",
         0 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).",
         _ => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames).",
     };
-    let (_, gravity) = cheapest(&mut b, [&gravity[0], &gravity[1]]);
-    let (_, tau) = cheapest(&mut b, [&tau[0], &tau[1]]);
+    let scalar_candidates = |b: &mut Builder, v: &[Vec<Expr>; 2]| -> Vec<Candidate> {
+        v.iter().map(|c| Candidate::scalar(b, c)).collect()
+    };
+    let candidates = scalar_candidates(&mut b, &gravity);
+    let (_, Candidate { ids: gravity, .. }) = cheapest(&b, candidates);
+    let candidates = scalar_candidates(&mut b, &tau);
+    let (_, Candidate { ids: tau, .. }) = cheapest(&b, candidates);
     let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let p = pi.len();
     let coriolis_function = Function {
@@ -276,6 +308,7 @@ pub fn robot_code(
             symmetric: false,
         },
         private: false,
+        lanes: coriolis_vector,
     };
     let functions = vec![
         Function {
@@ -284,6 +317,7 @@ pub fn robot_code(
             args: vec!["q"],
             output: Output::Matrix { rows: n, cols: n, entries: ids(&flat_rows(&mass_matrix)), symmetric: true },
             private: false,
+            lanes: None,
         },
         Function {
             name: "gravity".into(),
@@ -291,6 +325,7 @@ pub fn robot_code(
             args: vec!["q"],
             output: Output::Vector(gravity),
             private: false,
+            lanes: None,
         },
         Function {
             name: "inverse_dynamics".into(),
@@ -298,6 +333,7 @@ pub fn robot_code(
             args: vec!["q", "qd", "qdd"],
             output: Output::Vector(tau),
             private: false,
+            lanes: None,
         },
         Function {
             name: "inverse_dynamics_base".into(),
@@ -305,6 +341,7 @@ pub fn robot_code(
             args: vec!["pi", "q", "qd", "qdd"],
             output: Output::Vector(ids(&tau_base)),
             private: false,
+            lanes: None,
         },
         Function {
             name: "regressor".into(),
@@ -312,6 +349,7 @@ pub fn robot_code(
             args: vec!["q", "qd", "qdd"],
             output: Output::Matrix { rows: n, cols: p, entries: ids(&flat_rows(&linear.regressor)), symmetric: false },
             private: false,
+            lanes: None,
         },
         Function {
             name: "base_parameters".into(),
@@ -319,6 +357,7 @@ pub fn robot_code(
             args: vec![],
             output: Output::Vector(ids(&pi)),
             private: false,
+            lanes: None,
         },
         Function {
             name: "end_effector_pose".into(),
@@ -326,6 +365,7 @@ pub fn robot_code(
             args: vec!["q"],
             output: Output::Matrix { rows: 4, cols: 4, entries: ids(&pose), symmetric: false },
             private: false,
+            lanes: None,
         },
         Function {
             name: "jacobian".into(),
@@ -333,6 +373,7 @@ pub fn robot_code(
             args: vec!["q"],
             output: Output::Matrix { rows: 6, cols: n, entries: ids(&jacobian), symmetric: false },
             private: false,
+            lanes: None,
         },
         coriolis_function,
     ];
@@ -351,25 +392,114 @@ pub fn robot_code(
     })
 }
 
+/// C's vector form: its scalar part (row-major) and the lane program, names used once put back.
+struct LaneCandidate {
+    scalar: Vec<Expr>,
+    program: crate::dynamics::coriolis_lanes::LaneProgram<Expr>,
+}
+
+fn lane_candidate(
+    scalar: Vec<Vec<Expr>>,
+    program: crate::dynamics::coriolis_lanes::LaneProgram<Expr>,
+    inline: &dyn Fn(&[Expr]) -> Vec<Expr>,
+) -> LaneCandidate {
+    use crate::dynamics::coriolis_lanes::LaneDef;
+    // Every scalar the program reads, in one list, so that a name's uses are counted over all.
+    let mut all = flat_rows(&scalar);
+    let cells = all.len();
+    for d in &program.defs {
+        match d {
+            LaneDef::Pack(x) => all.extend(x.iter().copied()),
+            LaneDef::Lin(t) => all.extend(t.iter().map(|(_, c)| *c)),
+        }
+    }
+    let mut all = inline(&all).into_iter();
+    let scalar: Vec<Expr> = all.by_ref().take(cells).collect();
+    let mut program = program;
+    for d in program.defs.iter_mut() {
+        match d {
+            LaneDef::Pack(x) => {
+                *x = std::array::from_fn(|_| all.next().unwrap_or_else(Expr::zero));
+            }
+            LaneDef::Lin(t) => {
+                for (_, c) in t.iter_mut() {
+                    *c = all.next().unwrap_or_else(Expr::zero);
+                }
+            }
+        }
+    }
+    LaneCandidate { scalar, program }
+}
+
+impl LaneCandidate {
+    /// The scalar part's nodes and the vector code over the builder's graph.
+    fn nodes(&self, b: &mut Builder, n: usize) -> Candidate {
+        use crate::dynamics::coriolis_lanes::LaneDef;
+        use denavit_codegen::LaneOp;
+        let ids = self.scalar.iter().map(|e| b.node(*e)).collect();
+        let ops = self
+            .program
+            .defs
+            .iter()
+            .map(|d| match d {
+                LaneDef::Pack(x) => LaneOp::Pack(x.map(|e| b.node(e))),
+                LaneDef::Lin(t) => LaneOp::Lin(t.iter().map(|(v, c)| (*v, b.node(*c))).collect()),
+            })
+            .collect();
+        let entries = self
+            .program
+            .entries
+            .iter()
+            .map(|e| (e.row * n + e.col, e.terms.clone()))
+            .collect();
+        Candidate {
+            ids,
+            lanes: Some(denavit_codegen::Lanes { ops, entries }),
+        }
+    }
+}
+
 fn flat_rows(m: &[Vec<Expr>]) -> Vec<Expr> {
     m.iter().flatten().copied().collect()
 }
 
-/// Of candidate expressions for one output, the index and nodes of the one with the fewest
-/// operations as emitted (the first of equals): different algorithms for the same quantity win
-/// on different robots (the recursive Coriolis matrix on long arms, the closed form on short ones).
-fn cheapest(b: &mut Builder, candidates: [&[Expr]; 2]) -> (usize, Vec<NodeId>) {
-    let mut best: Option<(usize, usize, Vec<NodeId>)> = None;
-    for (k, c) in candidates.iter().enumerate() {
-        let ids: Vec<NodeId> = c.iter().map(|e| b.node(*e)).collect();
-        let s = denavit_codegen::operation_count(&b.graph, &ids);
-        let ops = s.mul + s.add;
-        if best.as_ref().is_none_or(|(o, _, _)| ops < *o) {
-            best = Some((ops, k, ids));
+/// One way to compute an output: its nodes, and vector code adding to them.
+struct Candidate {
+    ids: Vec<NodeId>,
+    lanes: Option<denavit_codegen::Lanes>,
+}
+
+impl Candidate {
+    fn scalar(b: &mut Builder, exprs: &[Expr]) -> Candidate {
+        Candidate {
+            ids: exprs.iter().map(|e| b.node(*e)).collect(),
+            lanes: None,
         }
     }
-    let (_, k, ids) = best.expect("candidates");
-    (k, ids)
+
+    /// Roughly its instructions as emitted (`Stats::instructions`).
+    fn cost(&self, b: &Builder) -> usize {
+        match &self.lanes {
+            None => denavit_codegen::operation_count(&b.graph, &self.ids),
+            Some(l) => denavit_codegen::operation_count_with_lanes(&b.graph, &self.ids, l),
+        }
+        .instructions()
+    }
+}
+
+/// Of candidates for one output, the index and the one with the fewest instructions as emitted
+/// (the first of equals): different algorithms for the same quantity win on different robots
+/// (the recursive Coriolis matrix on long arms, the closed form on short ones).
+fn cheapest(b: &Builder, candidates: Vec<Candidate>) -> (usize, Candidate) {
+    let mut best: Option<(usize, usize, Candidate)> = None;
+    for (k, c) in candidates.into_iter().enumerate() {
+        let cost = c.cost(b);
+        if best.as_ref().is_none_or(|(o, _, _)| cost < *o) {
+            best = Some((cost, k, c));
+        }
+    }
+    let (_, k, c) = best.expect("candidates");
+    (k, c)
 }
 
 /// The generated file's text and each function's operation counts.

@@ -371,8 +371,12 @@ fn generated_code_snapshots() {
         let counts: String = stats
             .iter()
             .map(|(f, s)| {
+                let vector = match s.vector {
+                    0 => String::new(),
+                    v => format!(" {v:>4} vector"),
+                };
                 format!(
-                    "{f:<21} {:>6} mul {:>6} add {:>3} trig\n",
+                    "{f:<21} {:>6} mul {:>6} add {:>3} trig{vector}\n",
                     s.mul, s.add, s.trig
                 )
             })

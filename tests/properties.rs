@@ -251,8 +251,9 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
         "C: recursive {c:?} vs Christoffel {:?}",
         m.coriolis_matrix
     );
-    // The same pairs carried four wrenches at a time (the generated code's form).
-    let (scalar, program) = denavit::dynamics::coriolis_lanes::coriolis_lanes(
+    // The same pairs carried four wrenches at a time (the generated code's form); two joints
+    // carry too few wrenches for a vector.
+    let lanes = denavit::dynamics::coriolis_lanes::coriolis_lanes(
         &chain,
         &State {
             q: &q,
@@ -261,11 +262,15 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
             qdd: &zero,
         },
         &|e: &f64| *e,
-    )
-    .expect("linear transports");
-    let lanes = program.evaluate(&scalar);
-    let e = rel_err(&flat(&lanes), &flat(&c), 1.0);
-    assert!(e < 1e-12, "C: in lanes {lanes:?} vs recursive {c:?}");
+    );
+    match lanes {
+        Some((scalar, program)) => {
+            let lanes = program.evaluate(&scalar);
+            let e = rel_err(&flat(&lanes), &flat(&c), 1.0);
+            assert!(e < 1e-12, "C: in lanes {lanes:?} vs recursive {c:?}");
+        }
+        None => assert!(n <= 2, "no lane program for {n} joints"),
+    }
     // C q̇ = Newton–Euler(q, q̇, 0) − g(q), without the drives.
     let cqd: Vec<f64> = (0..n)
         .map(|i| (0..n).map(|j| c[i][j] * qd[j]).sum())
@@ -365,13 +370,18 @@ proptest! {
         use denavit::named::{bind, take_names};
         check_exact_coriolis(seed, symbolic, |robot, x| {
             take_names();
-            let (scalar, program) = denavit::dynamics::coriolis_lanes::coriolis_lanes(
+            let lanes = denavit::dynamics::coriolis_lanes::coriolis_lanes(
                 &robot.chain(),
                 x,
                 &|e: &Expr| bind(*e),
-            )
-            .expect("linear transports");
-            let c = program.evaluate(&scalar);
+            );
+            let c = match lanes {
+                Some((scalar, program)) => program.evaluate(&scalar),
+                None => {
+                    assert!(robot.dof() <= 2, "no lane program for {} joints", robot.dof());
+                    denavit::dynamics::coriolis::coriolis_matrix(&robot.chain(), x)
+                }
+            };
             let mut back = denavit::expr::Substitution::recursive(take_names());
             c.iter().map(|r| r.iter().map(|e| back.apply(*e)).collect()).collect()
         })?;

@@ -2,6 +2,7 @@
 //! nalgebra's static types, each with its equation and operation count in its rustdoc.
 
 use crate::ir::{Graph, NodeId, Op};
+use crate::lanes::Lanes;
 use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -30,6 +31,20 @@ pub struct Stats {
     pub add: usize,
     /// sin_cos, tan, atan, atan2, sqrt and powf calls.
     pub trig: usize,
+    /// Additions, multiplications and multiply-adds of 4-lane vectors.
+    pub vector: usize,
+    /// Of the scalar multiplications and additions, the pairs fused into one multiply-add.
+    pub fused: usize,
+    /// Lanes packed from scalars or read back from vectors.
+    pub lane_moves: usize,
+}
+
+impl Stats {
+    /// Roughly the instructions of the arithmetic: one per fused pair, vector operation, and
+    /// lane packed or read back.
+    pub fn instructions(&self) -> usize {
+        self.mul + self.add - self.fused + self.vector + self.lane_moves
+    }
 }
 
 /// What a function returns.
@@ -57,6 +72,8 @@ pub struct Function {
     pub output: Output,
     /// A helper of another function, not part of the API.
     pub private: bool,
+    /// Vector code adding to the output's entries.
+    pub lanes: Option<Lanes>,
 }
 
 /// Everything the file holds.
@@ -104,7 +121,19 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
             .map(|(i, j)| entries[i * cols + j])
             .collect(),
     };
-    let low = lower_shared(&code.graph, &nodes, prefix);
+    let mut wanted = nodes.clone();
+    if let Some(lanes) = &f.lanes {
+        wanted.extend(lanes.scalar_inputs());
+    }
+    let mut low = lower_shared(&code.graph, &wanted, prefix);
+    let mut lane_entries = std::collections::HashMap::new();
+    if let Some(lanes) = &f.lanes {
+        let l = lanes.lower(&code.graph, &low.values, prefix);
+        low.stmts.extend(l.stmts);
+        low.stats.vector = l.ops;
+        low.stats.lane_moves = l.moves;
+        lane_entries = l.entries;
+    }
     let stmts = &low.stmts;
     let (ret, build) = match &f.output {
         Output::Vector(v) => {
@@ -125,10 +154,16 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
                         continue;
                     }
                     let id = entries[i * cols + j];
-                    if code.graph.nodes[id] == Op::Const(0.0) {
-                        continue; // the matrix starts at zero
-                    }
-                    let v = &low.values[&id];
+                    let scalar = code.graph.nodes[id] != Op::Const(0.0);
+                    let v = match (scalar, lane_entries.get(&(i * cols + j))) {
+                        (false, None) => continue, // the matrix starts at zero
+                        (true, None) => low.values[&id].clone(),
+                        (false, Some(l)) => l.clone(),
+                        (true, Some(l)) => {
+                            let s = &low.values[&id];
+                            quote!(#s + #l)
+                        }
+                    };
                     let (a, b) = (lit(i), lit(j));
                     sets.push(quote!(m[(#a, #b)] = #v;));
                     if *symmetric && j > i {
@@ -150,8 +185,12 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     });
     let name = format_ident!("{}", f.name);
     let s = low.stats;
+    let vector = match s.vector {
+        0 => String::new(),
+        v => format!(", {v} 4-lane vector operations"),
+    };
     let doc = format!(
-        "{}\n\nOperations: {} multiplications, {} additions, {} trigonometric calls.",
+        "{}\n\nOperations: {} multiplications, {} additions, {} trigonometric calls{vector}.",
         f.doc, s.mul, s.add, s.trig
     );
     let docs = doc.lines().map(|l| format!(" {l}"));
@@ -244,7 +283,10 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     }
     let v = vector_type(n);
     let nl = lit(n);
-    let helpers = helpers();
+    let mut helpers = helpers();
+    if code.functions.iter().any(|f| f.lanes.is_some()) {
+        helpers.extend(crate::lanes::helpers());
+    }
     quote! {
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
         impl #name {

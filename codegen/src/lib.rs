@@ -8,6 +8,7 @@
 
 mod emit;
 mod ir;
+mod lanes;
 mod lower;
 mod plain;
 mod share;
@@ -19,6 +20,7 @@ pub use emit::{
     Stats,
 };
 pub use ir::{Graph, NodeId, Op, Power};
+pub use lanes::{LaneOp, Lanes};
 pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
-pub use share::operation_count;
+pub use share::{operation_count, operation_count_with_lanes};
 pub use write::{write_if_changed, WriteOutcome};

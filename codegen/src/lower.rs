@@ -295,6 +295,7 @@ fn sum(
             None => quote!(#l * #v),
             Some(a) => {
                 stats.add += 1;
+                stats.fused += 1;
                 quote!(Self::fma(#l, #v, #a))
             }
         });
@@ -317,6 +318,7 @@ fn sum(
             None => quote!(#head * #last),
             Some(a) => {
                 stats.add += 1;
+                stats.fused += 1;
                 quote!(Self::fma(#head, #last, #a))
             }
         });

@@ -270,6 +270,23 @@ pub fn operation_count(graph: &Graph, outputs: &[NodeId]) -> crate::emit::Stats 
     lower_shared(graph, outputs, "v").stats
 }
 
+/// The same for outputs with vector code: the scalar part with what the vectors read, and the
+/// vector operations.
+pub fn operation_count_with_lanes(
+    graph: &Graph,
+    outputs: &[NodeId],
+    lanes: &crate::lanes::Lanes,
+) -> crate::emit::Stats {
+    let mut wanted = outputs.to_vec();
+    wanted.extend(lanes.scalar_inputs());
+    let low = lower_shared(graph, &wanted, "v");
+    let mut stats = low.stats;
+    let l = lanes.lower(graph, &low.values, "v");
+    stats.vector = l.ops;
+    stats.lane_moves = l.moves;
+    stats
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

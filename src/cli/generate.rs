@@ -41,9 +41,13 @@ pub fn run(path: &Path, output: &Path, p: Parameters) -> Result<String, String> 
 
 pub fn stats(path: &Path, p: Parameters) -> Result<String, String> {
     let (_, stats) = source(path, p)?;
-    let mut out = String::from("function                  mul      add     trig\n");
+    let mut out = String::from("function                  mul      add     trig   vector\n");
     for (name, s) in stats {
-        let _ = writeln!(out, "{name:<21} {:>7} {:>8} {:>8}", s.mul, s.add, s.trig);
+        let _ = writeln!(
+            out,
+            "{name:<21} {:>7} {:>8} {:>8} {:>8}",
+            s.mul, s.add, s.trig, s.vector
+        );
     }
     Ok(out)
 }

@@ -237,6 +237,7 @@ pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>>
 /// [`coriolis_matrix`] with `bind` applied to the intermediate quantities (each
 /// carried wrench, composite inertia, velocity): the symbolic instance can name them so their sums
 /// are computed once instead of being flattened into every later sum.
+#[allow(clippy::needless_range_loop)] // c[i][k] and c[k][i]
 pub fn coriolis_matrix_with<S: Scalar>(
     chain: &Chain<S>,
     x: &State<S>,

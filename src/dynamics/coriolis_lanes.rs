@@ -195,9 +195,10 @@ enum Carried {
     X,
 }
 
-/// C(q, q̇) as a scalar part (the diagonal and anything uniform across lanes) plus a lane
-/// program for the pairs k < i; `None` if the carried arithmetic left the linear combinations
-/// (it does not for the transforms of a chain). `bind` names the scalar intermediates, as in
+/// C(q, q̇) as a scalar part (the diagonal, the wrenches left over from full vectors, anything
+/// uniform across lanes) plus a lane program for the pairs k < i; `None` for fewer than four
+/// carried wrenches (two joints) or if the carried arithmetic left the linear combinations (it
+/// does not for the transforms of a chain). `bind` names the scalar intermediates, as in
 /// [`super::coriolis::coriolis_matrix_with`].
 pub fn coriolis_lanes<S: Scalar>(
     chain: &Chain<S>,
@@ -234,7 +235,32 @@ pub fn coriolis_lanes<S: Scalar>(
         .rev()
         .flat_map(|i| [(i, Carried::F1), (i, Carried::F3), (i, Carried::X)])
         .collect();
-    let bundles_len = items.len().div_ceil(4);
+    // Only full vectors: a lane that no entry reads may hold anything (the compiler may leave
+    // it undefined), and arithmetic on a garbage subnormal is slow. The wrenches left over (of
+    // joints 1 and 2, the shortest chains) are carried as scalars.
+    let bundles_len = items.len() / 4;
+    if bundles_len == 0 {
+        return None;
+    }
+    let bind6_scalar = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
+    let same = |e: &S| e.clone();
+    for &(i, which) in &items[4 * bundles_len..] {
+        let mut w = setup.wrenches[i][which as usize].clone();
+        for k in (1..=i).rev() {
+            w = setup.to_parent(k, &w, &bind6_scalar, &same);
+            let (row, col, value) = match which {
+                Carried::F1 => (k - 1, i, setup.along(k - 1, &w)),
+                Carried::F3 => (i, k - 1, setup.along(k - 1, &w)),
+                Carried::X => (i, k - 1, setup.sdot_dot(k - 1, &w, &same)),
+            };
+            scalar[row][col] = S::sum(
+                [scalar[row][col].clone(), value]
+                    .into_iter()
+                    .filter(|e| !e.is_exact_zero())
+                    .collect(),
+            );
+        }
+    }
     let empty = || Lane::Vector(Vec::new());
     let mut bundles: Vec<Spatial<Lane<S>>> = (0..bundles_len)
         .map(|_| ([empty(), empty(), empty()], [empty(), empty(), empty()]))
@@ -267,19 +293,22 @@ pub fn coriolis_lanes<S: Scalar>(
             }),
         }
     };
-    for k in (1..n).rev() {
-        // Joint k's wrenches join their lanes, in frame k.
-        for (b, bundle) in bundles.iter_mut().enumerate() {
+    // Bundle by bundle (each one's chain of transports is independent of the others'), from the
+    // frame of its first joint down to frame 0.
+    for (b, bundle) in bundles.iter_mut().enumerate() {
+        let first = items[4 * b].0;
+        for k in (1..=first).rev() {
+            // Joint k's wrenches join their lanes, in frame k.
             let lanes: Vec<(usize, usize)> = (0..4)
                 .filter_map(|l| match items.get(4 * b + l) {
                     Some(&(owner, which)) if owner == k => Some((l, which as usize)),
                     _ => None,
                 })
                 .collect();
-            if lanes.is_empty() {
-                continue;
-            }
             for comp in 0..6 {
+                if lanes.is_empty() {
+                    break;
+                }
                 let value = |w: &Spatial<S>| match comp {
                     0..3 => w.0[comp].clone(),
                     _ => w.1[comp - 3].clone(),
@@ -298,15 +327,14 @@ pub fn coriolis_lanes<S: Scalar>(
                 };
                 *slot = slot.clone() + joined;
             }
-        }
-        // Every wrench of a joint ≥ k goes to frame k − 1, and gives c_{k−1,i} and c_{i,k−1}.
-        let live = 3 * (n - k);
-        for b in 0..live.div_ceil(4) {
-            bundles[b] = setup.to_parent(k, &bundles[b], &bind6, &lift);
-            let along = setup.along(k - 1, &bundles[b]);
+            // The bundle's wrenches (of joints ≥ k) go to frame k − 1, and give c_{k−1,i} and
+            // c_{i,k−1}.
+            let live = 3 * (n - k);
+            *bundle = setup.to_parent(k, bundle, &bind6, &lift);
+            let along = setup.along(k - 1, bundle);
             let has_x = (0..4).any(|l| 4 * b + l < live && items[4 * b + l].1 == Carried::X);
             let sdot = if has_x {
-                setup.sdot_dot(k - 1, &bundles[b], &lift)
+                setup.sdot_dot(k - 1, bundle, &lift)
             } else {
                 Lane::Vector(Vec::new())
             };
@@ -365,8 +393,11 @@ mod tests {
                 qdd: &zero,
             };
             let want = coriolis_matrix(&chain, &state);
-            let (scalar, program) =
-                coriolis_lanes(&chain, &state, &|e: &f64| *e).expect("linear transports");
+            let Some((scalar, program)) = coriolis_lanes(&chain, &state, &|e: &f64| *e) else {
+                // Two joints carry three wrenches: no full vector.
+                assert_eq!(n, 2, "{path}: no lane program");
+                return;
+            };
             let got = program.evaluate(&scalar);
             for i in 0..n {
                 for j in 0..n {

@@ -73,6 +73,161 @@ impl Panda {
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
         )
     }
+    /// Four lanes.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
+    }
+    /// a in every lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
+    }
+    /// Lane L.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+        use ::core::arch::x86_64::*;
+        unsafe {
+            let half = if L < 2 {
+                _mm256_castpd256_pd128(a)
+            } else {
+                _mm256_extractf128_pd::<1>(a)
+            };
+            if L % 2 == 0 {
+                _mm_cvtsd_f64(half)
+            } else {
+                _mm_cvtsd_f64(_mm_unpackhi_pd(half, half))
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn ladd(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    /// a − b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lsub(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_sub_pd(a, b) }
+    }
+    /// −a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_sub_pd(
+                ::core::arch::x86_64::_mm256_setzero_pd(),
+                a,
+            )
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lmul(a: ::core::arch::x86_64::__m256d, k: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_mul_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+            )
+        }
+    }
+    /// k·a + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn lfma(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_fmadd_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+                c,
+            )
+        }
+    }
+    /// Four lanes.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+        [a, b, c, d]
+    }
+    /// a in every lane.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lsplat(a: f64) -> [f64; 4] {
+        [a; 4]
+    }
+    /// Lane L.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lane<const L: usize>(a: [f64; 4]) -> f64 {
+        a[L]
+    }
+    /// a + b, lane by lane.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    /// a − b, lane by lane.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+    /// −a, lane by lane.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lneg(a: [f64; 4]) -> [f64; 4] {
+        [-a[0], -a[1], -a[2], -a[3]]
+    }
+    /// k·a, lane by lane.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+        [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
+    }
+    /// k·a + c, lane by lane, fused where the target has FMA.
+    #[cfg(
+        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+    )]
+    #[inline(always)]
+    fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::fma(a[0], k, c[0]),
+            Self::fma(a[1], k, c[1]),
+            Self::fma(a[2], k, c[2]),
+            Self::fma(a[3], k, c[3]),
+        ]
+    }
     /// The inertia matrix B(q), 7 × 7, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
@@ -489,62 +644,62 @@ impl Panda {
         let v0_809 = Self::fma(-(v0_807), v0_s22, v0_804 * v0_c22);
         let v0_1206 = Self::fma(v0_354, v0_c22, v0_s22 * v0_352);
         let v0_1208 = Self::fma(v0_347, v0_c22, v0_343 * v0_s22);
-        let v0_3576 = Self::fma(
+        let v0_3676 = Self::fma(
             -(v0_340),
             v0_c1,
             Self::fma(-(v0_366), v0_s1, 0.009213163777211224),
         );
-        let v0_3579 = Self::fma(v0_c1, v0_784, v0_s1 * v0_786);
-        let v0_3580 = -(v0_3579);
-        let v0_3583 = Self::fma(-(v0_c1), v0_802, v0_809 * v0_s1);
-        let v0_3584 = -(v0_3583);
-        let v0_3587 = Self::fma(v0_743, v0_s1, -(v0_c1) * v0_299);
-        let v0_3588 = -(v0_3587);
-        let v0_3591 = Self::fma(-(v0_709), v0_c1, v0_705 * v0_s1);
-        let v0_3592 = -(v0_3591);
-        let v0_3595 = Self::fma(-(v0_c1), v0_766, v0_779 * v0_s1);
-        let v0_3596 = -(v0_3595);
-        let v0_3599 = Self::fma(v0_674, v0_s1, -(v0_c1) * v0_678);
-        let v0_3600 = -(v0_3599);
-        let v0_3603 = Self::fma(
+        let v0_3679 = Self::fma(v0_c1, v0_784, v0_s1 * v0_786);
+        let v0_3680 = -(v0_3679);
+        let v0_3683 = Self::fma(-(v0_c1), v0_802, v0_809 * v0_s1);
+        let v0_3684 = -(v0_3683);
+        let v0_3687 = Self::fma(v0_743, v0_s1, -(v0_c1) * v0_299);
+        let v0_3688 = -(v0_3687);
+        let v0_3691 = Self::fma(-(v0_709), v0_c1, v0_705 * v0_s1);
+        let v0_3692 = -(v0_3691);
+        let v0_3695 = Self::fma(-(v0_c1), v0_766, v0_779 * v0_s1);
+        let v0_3696 = -(v0_3695);
+        let v0_3699 = Self::fma(v0_674, v0_s1, -(v0_c1) * v0_678);
+        let v0_3700 = -(v0_3699);
+        let v0_3703 = Self::fma(
             v0_c22,
             v0_1208,
             Self::fma(v0_1206, v0_s22, Self::fma(0.632, v0_351, 1.0694831807336902)),
         );
-        let v0_3604 = Self::fma(v0_804, v0_s22, v0_807 * v0_c22);
-        let v0_3605 = Self::fma(v0_741, v0_c22, v0_342 * v0_s22);
-        let v0_3606 = Self::fma(v0_695, v0_s22, v0_703 * v0_c22);
-        let v0_3607 = Self::fma(v0_777, v0_s22, v0_773 * v0_c22);
-        let v0_3608 = Self::fma(v0_s22, v0_660, v0_c22 * v0_672);
-        let v0_3609 = v0_697 + v0_702;
-        let v0_3610 = -(v0_3609);
-        let v0_3611 = v0_82 + v0_84 + 0.010869510762828565;
-        let v0_3612 = v0_654 + v0_657;
+        let v0_3704 = Self::fma(v0_804, v0_s22, v0_807 * v0_c22);
+        let v0_3705 = Self::fma(v0_741, v0_c22, v0_342 * v0_s22);
+        let v0_3706 = Self::fma(v0_695, v0_s22, v0_703 * v0_c22);
+        let v0_3707 = Self::fma(v0_777, v0_s22, v0_773 * v0_c22);
+        let v0_3708 = Self::fma(v0_s22, v0_660, v0_c22 * v0_672);
+        let v0_3709 = v0_697 + v0_702;
+        let v0_3710 = -(v0_3709);
+        let v0_3711 = v0_82 + v0_84 + 0.010869510762828565;
+        let v0_3712 = v0_654 + v0_657;
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
-            m[(0, 0)] = v0_3576;
-            m[(0, 1)] = v0_3580;
+            m[(0, 0)] = v0_3676;
+            m[(0, 1)] = v0_3680;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_3584;
+            m[(0, 2)] = v0_3684;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_3588;
+            m[(0, 3)] = v0_3688;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_3592;
+            m[(0, 4)] = v0_3692;
             m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v0_3596;
+            m[(0, 5)] = v0_3696;
             m[(5, 0)] = m[(0, 5)];
-            m[(0, 6)] = v0_3600;
+            m[(0, 6)] = v0_3700;
             m[(6, 0)] = m[(0, 6)];
-            m[(1, 1)] = v0_3603;
-            m[(1, 2)] = v0_3604;
+            m[(1, 1)] = v0_3703;
+            m[(1, 2)] = v0_3704;
             m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v0_3605;
+            m[(1, 3)] = v0_3705;
             m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v0_3606;
+            m[(1, 4)] = v0_3706;
             m[(4, 1)] = m[(1, 4)];
-            m[(1, 5)] = v0_3607;
+            m[(1, 5)] = v0_3707;
             m[(5, 1)] = m[(1, 5)];
-            m[(1, 6)] = v0_3608;
+            m[(1, 6)] = v0_3708;
             m[(6, 1)] = m[(1, 6)];
             m[(2, 2)] = v0_802;
             m[(2, 3)] = v0_299;
@@ -556,16 +711,16 @@ impl Panda {
             m[(2, 6)] = v0_678;
             m[(6, 2)] = m[(2, 6)];
             m[(3, 3)] = v0_740;
-            m[(3, 4)] = v0_3610;
+            m[(3, 4)] = v0_3710;
             m[(4, 3)] = m[(3, 4)];
             m[(3, 5)] = v0_772;
             m[(5, 3)] = m[(3, 5)];
             m[(3, 6)] = v0_671;
             m[(6, 3)] = m[(3, 6)];
-            m[(4, 4)] = v0_3611;
+            m[(4, 4)] = v0_3711;
             m[(4, 5)] = v0_77;
             m[(5, 4)] = m[(4, 5)];
-            m[(4, 6)] = v0_3612;
+            m[(4, 6)] = v0_3712;
             m[(6, 4)] = m[(4, 6)];
             m[(5, 5)] = v0_758;
             m[(5, 6)] = v0_456;
@@ -589,164 +744,164 @@ impl Panda {
         let (v1_s12, v1_c12) = Self::sin_cos(q[4]);
         let (v1_s14, v1_c14) = Self::sin_cos(q[3]);
         let (v1_s22, v1_c22) = Self::sin_cos(q[2]);
-        let v1_2781 = -(9.81 * v1_c1);
-        let v1_2782 = -(9.81 * v1_s1);
-        let v1_2783 = v1_2782 * v1_c22;
-        let v1_2786 = Self::fma(-(v1_2781), v1_c14, -(v1_2783) * v1_s14);
-        let v1_2788 = -(v1_2782 * v1_s22);
-        let v1_2792 = Self::fma(-(v1_2781), v1_s14, v1_2783 * v1_c14);
-        let v1_2794 = Self::fma(v1_c12, v1_2792, v1_s12 * v1_2788);
-        let v1_2796 = Self::fma(v1_c3, v1_2794, v1_2786 * v1_s3);
-        let v1_2800 = Self::fma(v1_c12, v1_2788, -(v1_s12) * v1_2792);
-        let v1_2802 = Self::fma(-(v1_s5), v1_2800, v1_2796 * v1_c5);
-        let v1_2803 = v1_2802 * v1_s5;
-        let v1_2806 = Self::fma(-(v1_c5), v1_2800, -(v1_2796) * v1_s5);
-        let v1_2807 = v1_2806 * v1_c5;
-        let v1_2808 = Self::fma(0.735522, v1_2807, 0.735522 * v1_2803);
-        let v1_2809 = Self::fma((-1.666555), v1_2800, v1_2808);
-        let v1_2810 = Self::fma(1.225946, v1_2800, -v1_2809);
-        let v1_2812 = v1_2802 * v1_c5;
-        let v1_2813 = v1_2806 * v1_s5;
-        let v1_2814 = Self::fma((-0.735522), v1_2813, 0.735522 * v1_2812);
-        let v1_2815 = Self::fma(1.666555, v1_2796, v1_2814);
-        let v1_2819 = Self::fma(v1_c3, v1_2786, -(v1_s3) * v1_2794);
-        let v1_2820 = v1_2819 * v1_s3;
-        let v1_2821 = Self::fma(v1_c3, v1_2815, (-2.402077) * v1_2820);
-        let v1_2822 = Self::fma(1.225946, v1_2794, v1_2821);
-        let v1_2824 = Self::fma(v1_c12, v1_2822, -(v1_2810) * v1_s12);
-        let v1_2825 = Self::fma(3.587895, v1_2792, v1_2824);
-        let v1_2826 = v1_2825 * v1_s14;
-        let v1_2827 = v1_c14 * v1_2825;
-        let v1_2828 = Self::fma(0.003127439544, v1_2802, 0.007735484874 * v1_2806);
-        let v1_2829 = Self::fma(
+        let v1_2881 = -(9.81 * v1_c1);
+        let v1_2882 = -(9.81 * v1_s1);
+        let v1_2883 = v1_2882 * v1_c22;
+        let v1_2886 = Self::fma(-(v1_2881), v1_c14, -(v1_2883) * v1_s14);
+        let v1_2888 = -(v1_2882 * v1_s22);
+        let v1_2892 = Self::fma(-(v1_2881), v1_s14, v1_2883 * v1_c14);
+        let v1_2894 = Self::fma(v1_c12, v1_2892, v1_s12 * v1_2888);
+        let v1_2896 = Self::fma(v1_c3, v1_2894, v1_2886 * v1_s3);
+        let v1_2900 = Self::fma(v1_c12, v1_2888, -(v1_s12) * v1_2892);
+        let v1_2902 = Self::fma(-(v1_s5), v1_2900, v1_2896 * v1_c5);
+        let v1_2903 = v1_2902 * v1_s5;
+        let v1_2906 = Self::fma(-(v1_c5), v1_2900, -(v1_2896) * v1_s5);
+        let v1_2907 = v1_2906 * v1_c5;
+        let v1_2908 = Self::fma(0.735522, v1_2907, 0.735522 * v1_2903);
+        let v1_2909 = Self::fma((-1.666555), v1_2900, v1_2908);
+        let v1_2910 = Self::fma(1.225946, v1_2900, -v1_2909);
+        let v1_2912 = v1_2902 * v1_c5;
+        let v1_2913 = v1_2906 * v1_s5;
+        let v1_2914 = Self::fma((-0.735522), v1_2913, 0.735522 * v1_2912);
+        let v1_2915 = Self::fma(1.666555, v1_2896, v1_2914);
+        let v1_2919 = Self::fma(v1_c3, v1_2886, -(v1_s3) * v1_2894);
+        let v1_2920 = v1_2919 * v1_s3;
+        let v1_2921 = Self::fma(v1_c3, v1_2915, (-2.402077) * v1_2920);
+        let v1_2922 = Self::fma(1.225946, v1_2894, v1_2921);
+        let v1_2924 = Self::fma(v1_c12, v1_2922, -(v1_2910) * v1_s12);
+        let v1_2925 = Self::fma(3.587895, v1_2892, v1_2924);
+        let v1_2926 = v1_2925 * v1_s14;
+        let v1_2927 = v1_c14 * v1_2925;
+        let v1_2928 = Self::fma(0.003127439544, v1_2902, 0.007735484874 * v1_2906);
+        let v1_2929 = Self::fma(
             0.100241616695,
-            v1_2800,
-            Self::fma((-0.088), v1_2808, Self::fma((-0.017527158935), v1_2796, -v1_2828)),
+            v1_2900,
+            Self::fma((-0.088), v1_2908, Self::fma((-0.017527158935), v1_2896, -v1_2928)),
         );
-        let v1_2831 = Self::fma(0.007735484874, v1_2819, (-0.033394905366) * v1_2802);
-        let v1_2832 = Self::fma(0.078700854, v1_2802, v1_2831);
-        let v1_2834 = Self::fma(0.003127439544, v1_2819, 0.033394905366 * v1_2806);
-        let v1_2835 = Self::fma((-0.078700854), v1_2806, v1_2834);
-        let v1_2837 = Self::fma(v1_c5, v1_2835, -(v1_2832) * v1_s5);
-        let v1_2838 = Self::fma(
+        let v1_2931 = Self::fma(0.007735484874, v1_2919, (-0.033394905366) * v1_2902);
+        let v1_2932 = Self::fma(0.078700854, v1_2902, v1_2931);
+        let v1_2934 = Self::fma(0.003127439544, v1_2919, 0.033394905366 * v1_2906);
+        let v1_2935 = Self::fma((-0.078700854), v1_2906, v1_2934);
+        let v1_2937 = Self::fma(v1_c5, v1_2935, -(v1_2932) * v1_s5);
+        let v1_2938 = Self::fma(
             0.023526756935,
-            v1_2800,
-            Self::fma(0.017527158935, v1_2819, v1_2837),
+            v1_2900,
+            Self::fma(0.017527158935, v1_2919, v1_2937),
         );
-        let v1_2840 = Self::fma(v1_c3, v1_2838, -(v1_s3) * v1_2829);
-        let v1_2841 = Self::fma(
+        let v1_2940 = Self::fma(v1_c3, v1_2938, -(v1_s3) * v1_2929);
+        let v1_2941 = Self::fma(
             0.047121686402,
-            v1_2800,
-            Self::fma(0.05034347249, v1_2786, v1_2840),
+            v1_2900,
+            Self::fma(0.05034347249, v1_2886, v1_2940),
         );
-        let v1_2842 = Self::fma((-0.384), v1_2810, v1_2841);
-        let v1_2846 = Self::fma(v1_s5, v1_2835, v1_2832 * v1_c5);
-        let v1_2847 = Self::fma(
+        let v1_2942 = Self::fma((-0.384), v1_2910, v1_2941);
+        let v1_2946 = Self::fma(v1_s5, v1_2935, v1_2932 * v1_c5);
+        let v1_2947 = Self::fma(
             0.164967552695,
-            v1_2819,
-            Self::fma(0.023526756935, v1_2796, v1_2846),
+            v1_2919,
+            Self::fma(0.023526756935, v1_2896, v1_2946),
         );
-        let v1_2848 = Self::fma(
+        let v1_2948 = Self::fma(
             (-0.047121686402),
-            v1_2794,
-            Self::fma(0.014653732538, v1_2786, -v1_2847),
+            v1_2894,
+            Self::fma(0.014653732538, v1_2886, -v1_2947),
         );
-        let v1_2849 = Self::fma(0.384, v1_2822, v1_2848);
-        let v1_2851 = Self::fma(v1_2849, v1_c12, v1_s12 * v1_2842);
-        let v1_2852 = v1_c3 * v1_2819;
-        let v1_2854 = Self::fma(v1_2815, v1_s3, 2.402077 * v1_2852);
-        let v1_2855 = Self::fma(1.225946, v1_2786, v1_2854);
-        let v1_2856 = Self::fma(
+        let v1_2949 = Self::fma(0.384, v1_2922, v1_2948);
+        let v1_2951 = Self::fma(v1_2949, v1_c12, v1_s12 * v1_2942);
+        let v1_2952 = v1_c3 * v1_2919;
+        let v1_2954 = Self::fma(v1_2915, v1_s3, 2.402077 * v1_2952);
+        let v1_2955 = Self::fma(1.225946, v1_2886, v1_2954);
+        let v1_2956 = Self::fma(
             (-0.374644408005),
-            v1_2792,
-            Self::fma((-0.0825), v1_2855, Self::fma((-0.19076837715), v1_2786, -v1_2851)),
+            v1_2892,
+            Self::fma((-0.0825), v1_2955, Self::fma((-0.19076837715), v1_2886, -v1_2951)),
         );
-        let v1_2857 = Self::fma(3.587895, v1_2786, v1_2855);
-        let v1_2858 = v1_2857 * v1_s14;
-        let v1_2859 = v1_2857 * v1_c14;
-        let v1_2860 = Self::fma(
+        let v1_2957 = Self::fma(3.587895, v1_2886, v1_2955);
+        let v1_2958 = v1_2957 * v1_s14;
+        let v1_2959 = v1_2957 * v1_c14;
+        let v1_2960 = Self::fma(
             (-0.0825),
-            v1_2859,
+            v1_2959,
             Self::fma(
                 (-0.316),
-                v1_2858,
+                v1_2958,
                 Self::fma(
                     0.316,
-                    v1_2827,
+                    v1_2927,
                     Self::fma(
                         0.088844724872,
-                        v1_2781,
+                        v1_2881,
                         Self::fma(
                             (-0.0825),
-                            v1_2826,
-                            Self::fma(0.805530240792, v1_2783, -v1_2856),
+                            v1_2926,
+                            Self::fma(0.805530240792, v1_2883, -v1_2956),
                         ),
                     ),
                 ),
             ),
         );
-        let v1_2864 = Self::fma(v1_c3, v1_2829, v1_2838 * v1_s3);
-        let v1_2865 = Self::fma(
+        let v1_2964 = Self::fma(v1_c3, v1_2929, v1_2938 * v1_s3);
+        let v1_2965 = Self::fma(
             (-0.014653732538),
-            v1_2800,
-            Self::fma((-0.05034347249), v1_2794, v1_2864),
+            v1_2900,
+            Self::fma((-0.05034347249), v1_2894, v1_2964),
         );
-        let v1_2868 = Self::fma(v1_2810, v1_c12, v1_s12 * v1_2822);
-        let v1_2869 = Self::fma(
+        let v1_2968 = Self::fma(v1_2910, v1_c12, v1_s12 * v1_2922);
+        let v1_2969 = Self::fma(
             0.09850206933,
-            v1_2792,
-            Self::fma((-0.19076837715), v1_2788, Self::fma((-0.0825), v1_2868, v1_2865)),
+            v1_2892,
+            Self::fma((-0.19076837715), v1_2888, Self::fma((-0.0825), v1_2968, v1_2965)),
         );
-        let v1_2873 = Self::fma(v1_c12, v1_2842, -(v1_2849) * v1_s12);
-        let v1_2874 = Self::fma(
+        let v1_2973 = Self::fma(v1_c12, v1_2942, -(v1_2949) * v1_s12);
+        let v1_2974 = Self::fma(
             (-0.374644408005),
-            v1_2788,
-            Self::fma((-0.09850206933), v1_2786, v1_2873),
+            v1_2888,
+            Self::fma((-0.09850206933), v1_2886, v1_2973),
         );
-        let v1_2876 = Self::fma((-3.587895), v1_2788, -v1_2868);
-        let v1_2877 = Self::fma(
-            v1_2874,
+        let v1_2976 = Self::fma((-3.587895), v1_2888, -v1_2968);
+        let v1_2977 = Self::fma(
+            v1_2974,
             v1_c14,
             Self::fma(
-                -(v1_2869),
+                -(v1_2969),
                 v1_s14,
                 Self::fma(
                     0.316,
-                    v1_2876,
-                    Self::fma((-0.805530240792), v1_2788, (-0.126729164208) * v1_2781),
+                    v1_2976,
+                    Self::fma((-0.805530240792), v1_2888, (-0.126729164208) * v1_2881),
                 ),
             ),
         );
-        let v1_2879 = Self::fma(
-            v1_2877,
+        let v1_2979 = Self::fma(
+            v1_2977,
             v1_c22,
-            Self::fma(-(v1_2860), v1_s22, (-0.00226100637) * v1_2781),
+            Self::fma(-(v1_2960), v1_s22, (-0.00226100637) * v1_2881),
         );
-        let v1_2883 = Self::fma(v1_2869, v1_c14, v1_2874 * v1_s14);
-        let v1_2884 = Self::fma(
+        let v1_2983 = Self::fma(v1_2969, v1_c14, v1_2974 * v1_s14);
+        let v1_2984 = Self::fma(
             (-0.0825),
-            v1_2876,
+            v1_2976,
             Self::fma(
                 0.088844724872,
-                v1_2788,
-                Self::fma((-0.126729164208), v1_2783, v1_2883),
+                v1_2888,
+                Self::fma((-0.126729164208), v1_2883, v1_2983),
             ),
         );
-        let v1_2885 = Self::fma(0.00226100637, v1_2782, -v1_2884);
-        let v1_2887 = Self::fma(-(v1_c1), v1_2885, -(v1_2879) * v1_s1);
-        let v1_2890 = Self::fma(
-            v1_2877,
+        let v1_2985 = Self::fma(0.00226100637, v1_2882, -v1_2984);
+        let v1_2987 = Self::fma(-(v1_c1), v1_2985, -(v1_2979) * v1_s1);
+        let v1_2990 = Self::fma(
+            v1_2977,
             v1_s22,
             Self::fma(
-                v1_2860,
+                v1_2960,
                 v1_c22,
-                Self::fma(0.01857971472, v1_2782, (-0.002031994566) * v1_2781),
+                Self::fma(0.01857971472, v1_2882, (-0.002031994566) * v1_2881),
             ),
         );
         <::nalgebra::SVector<
             f64,
             7,
-        >>::from([v1_2887, v1_2890, v1_2884, v1_2856, v1_2865, v1_2847, v1_2828])
+        >>::from([v1_2987, v1_2990, v1_2984, v1_2956, v1_2965, v1_2947, v1_2928])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -765,624 +920,624 @@ impl Panda {
         let (v2_s12, v2_c12) = Self::sin_cos(q[4]);
         let (v2_s14, v2_c14) = Self::sin_cos(q[3]);
         let (v2_s22, v2_c22) = Self::sin_cos(q[2]);
-        let v2_2781 = -(9.81 * v2_c1);
-        let v2_2782 = -(9.81 * v2_s1);
-        let v2_3216 = -(v2_c1 * qd[0]);
-        let v2_3217 = qd[2] - v2_3216;
-        let v2_3218 = -(v2_s1 * qd[0]);
-        let v2_3220 = Self::fma(-(v2_3218), v2_s22, v2_c22 * qd[1]);
-        let v2_3222 = Self::fma(v2_3218, v2_c22, v2_s22 * qd[1]);
-        let v2_3223 = Self::fma(
+        let v2_2881 = -(9.81 * v2_c1);
+        let v2_2882 = -(9.81 * v2_s1);
+        let v2_3316 = -(v2_c1 * qd[0]);
+        let v2_3317 = qd[2] - v2_3316;
+        let v2_3318 = -(v2_s1 * qd[0]);
+        let v2_3320 = Self::fma(-(v2_3318), v2_s22, v2_c22 * qd[1]);
+        let v2_3322 = Self::fma(v2_3318, v2_c22, v2_s22 * qd[1]);
+        let v2_3323 = Self::fma(
             (-0.008248333140675744),
-            v2_3222,
-            Self::fma(0.052878381999606115, v2_3220, (-0.004377257121839584) * v2_3217),
+            v2_3322,
+            Self::fma(0.052878381999606115, v2_3320, (-0.004377257121839584) * v2_3317),
         );
-        let v2_3227 = Self::fma(-(qdd[0]), v2_s1, v2_3216 * qd[1]);
-        let v2_3229 = Self::fma(-(v2_3227), v2_s22, qdd[1] * v2_c22);
-        let v2_3231 = Self::fma(-(qd[2]), v2_3222, v2_3229);
-        let v2_3234 = Self::fma(v2_c14, v2_3222, v2_3217 * v2_s14);
-        let v2_3235 = qd[3] - v2_3220;
-        let v2_3236 = Self::fma((-0.19076837715), v2_3235, (-0.09850206933) * v2_3234);
-        let v2_3240 = Self::fma(v2_3217, v2_c14, -(v2_s14) * v2_3222);
-        let v2_3241 = Self::fma((-0.374644408005), v2_3235, 0.09850206933 * v2_3240);
-        let v2_3246 = Self::fma(-(v2_c1), qdd[0], -(v2_3218) * qd[1]);
-        let v2_3247 = qdd[2] - v2_3246;
-        let v2_3251 = Self::fma(v2_3227, v2_c22, qdd[1] * v2_s22);
-        let v2_3252 = Self::fma(v2_3220, qd[2], v2_3251);
-        let v2_3254 = Self::fma(v2_c14, v2_3252, v2_3247 * v2_s14);
-        let v2_3255 = Self::fma(qd[3], v2_3240, v2_3254);
-        let v2_3258 = Self::fma(-(v2_3252), v2_s14, v2_3247 * v2_c14);
-        let v2_3260 = Self::fma(-(qd[3]), v2_3234, v2_3258);
-        let v2_3261 = v2_3220 * v2_3222;
-        let v2_3262 = v2_3220 * v2_3217;
-        let v2_3263 = Self::fma(
-            -(v2_2782),
-            v2_s22,
-            Self::fma((-0.316), v2_3252, 0.316 * v2_3262),
-        );
-        let v2_3264 = Self::fma(0.0825, v2_3247, Self::fma(0.0825, v2_3261, v2_3263));
-        let v2_3265 = -(v2_3264);
-        let v2_3268 = Self::fma(v2_c12, v2_3234, -(v2_s12) * v2_3235);
-        let v2_3271 = -v2_3231 + qdd[3];
-        let v2_3273 = Self::fma(-(v2_c12), v2_3271, -(v2_s12) * v2_3255);
-        let v2_3274 = Self::fma(-(v2_3268), qd[4], v2_3273);
-        let v2_3275 = v2_3240 * v2_3240;
-        let v2_3276 = v2_3217 * v2_3222;
-        let v2_3277 = Self::fma(
-            v2_2782,
-            v2_c22,
-            Self::fma(0.316, v2_3276, 0.316 * v2_3231),
-        );
-        let v2_3278 = v2_3220 * v2_3220;
-        let v2_3279 = v2_3217 * v2_3217;
-        let v2_3280 = Self::fma(
-            (-0.0825),
-            v2_3279,
-            Self::fma((-0.0825), v2_3278, v2_3277),
-        );
-        let v2_3282 = v2_3217 * v2_3222;
-        let v2_3283 = v2_3222 * v2_3222;
-        let v2_3284 = Self::fma(
-            (-0.316),
-            v2_3283,
-            Self::fma((-0.316), v2_3278, -v2_2781),
-        );
-        let v2_3285 = Self::fma(0.0825, v2_3282, Self::fma((-0.0825), v2_3231, v2_3284));
-        let v2_3287 = Self::fma(v2_3285, v2_s14, v2_3280 * v2_c14);
-        let v2_3288 = v2_3235 * v2_3235;
-        let v2_3289 = Self::fma(0.0825, v2_3288, Self::fma(0.0825, v2_3275, v2_3287));
-        let v2_3291 = v2_3234 * v2_3235;
-        let v2_3292 = Self::fma((-0.0825), v2_3291, Self::fma(0.0825, v2_3260, v2_3265));
-        let v2_3293 = -(v2_3292);
-        let v2_3295 = Self::fma(v2_3293, v2_s12, v2_c12 * v2_3289);
-        let v2_3296 = v2_3240 + qd[4];
-        let v2_3297 = v2_3268 * v2_3296;
-        let v2_3298 = Self::fma(0.384, v2_3274, Self::fma(0.384, v2_3297, v2_3295));
-        let v2_3301 = Self::fma(-(v2_c12), v2_3235, -(v2_s12) * v2_3234);
-        let v2_3302 = -v2_3301 + qd[5];
-        let v2_3305 = Self::fma(v2_c3, v2_3296, -(v2_3268) * v2_s3);
-        let v2_3306 = Self::fma((-0.017527158935), v2_3305, 0.023526756935 * v2_3302);
-        let v2_3310 = Self::fma(v2_s3, v2_3296, v2_c3 * v2_3268);
-        let v2_3311 = Self::fma((-0.100241616695), v2_3305, (-0.023526756935) * v2_3310);
-        let v2_3317 = Self::fma(v2_c12, v2_3255, -(v2_s12) * v2_3271);
-        let v2_3318 = Self::fma(v2_3301, qd[4], v2_3317);
-        let v2_3320 = qdd[4] + v2_3260;
-        let v2_3322 = Self::fma(v2_3320, v2_s3, v2_c3 * v2_3318);
-        let v2_3323 = Self::fma(qd[5], v2_3305, v2_3322);
-        let v2_3324 = qd[6] - v2_3305;
-        let v2_3327 = Self::fma(v2_3302, v2_c5, -(v2_3310) * v2_s5);
-        let v2_3328 = Self::fma((-0.033394905366), v2_3327, 0.003127439544 * v2_3324);
-        let v2_3332 = Self::fma(v2_3302, v2_s5, v2_3310 * v2_c5);
-        let v2_3333 = v2_3332 * v2_3332;
-        let v2_3334 = v2_3327 * v2_3327;
-        let v2_3335 = -v2_3274 + qdd[5];
-        let v2_3336 = v2_3310 * v2_3305;
-        let v2_3337 = v2_3301 * v2_3301;
-        let v2_3338 = v2_3268 * v2_3268;
-        let v2_3341 = Self::fma(-(v2_3280), v2_s14, v2_3285 * v2_c14);
-        let v2_3342 = v2_3240 * v2_3234;
-        let v2_3343 = Self::fma(
-            (-0.0825),
-            v2_3271,
-            Self::fma((-0.0825), v2_3342, v2_3341),
-        );
-        let v2_3344 = Self::fma(
-            (-0.384),
-            v2_3338,
-            Self::fma((-0.384), v2_3337, v2_3343),
-        );
-        let v2_3347 = Self::fma(-(v2_3298), v2_s3, v2_c3 * v2_3344);
-        let v2_3348 = Self::fma(0.088, v2_3336, Self::fma(0.088, v2_3335, v2_3347));
-        let v2_3349 = -(v2_3348);
-        let v2_3350 = Self::fma(
-            (-0.107),
-            v2_3334,
-            Self::fma((-0.107), v2_3333, v2_3349),
-        );
-        let v2_3354 = Self::fma(v2_3323, v2_c5, v2_3335 * v2_s5);
-        let v2_3355 = Self::fma(v2_3327, qd[6], v2_3354);
-        let v2_3356 = Self::fma(0.033394905366, v2_3332, 0.007735484874 * v2_3324);
-        let v2_3361 = Self::fma(-(v2_3323), v2_s5, v2_3335 * v2_c5);
-        let v2_3362 = Self::fma(-(v2_3332), qd[6], v2_3361);
+        let v2_3327 = Self::fma(-(qdd[0]), v2_s1, v2_3316 * qd[1]);
+        let v2_3329 = Self::fma(-(v2_3327), v2_s22, qdd[1] * v2_c22);
+        let v2_3331 = Self::fma(-(qd[2]), v2_3322, v2_3329);
+        let v2_3334 = Self::fma(v2_c14, v2_3322, v2_3317 * v2_s14);
+        let v2_3335 = qd[3] - v2_3320;
+        let v2_3336 = Self::fma((-0.19076837715), v2_3335, (-0.09850206933) * v2_3334);
+        let v2_3340 = Self::fma(v2_3317, v2_c14, -(v2_s14) * v2_3322);
+        let v2_3341 = Self::fma((-0.374644408005), v2_3335, 0.09850206933 * v2_3340);
+        let v2_3346 = Self::fma(-(v2_c1), qdd[0], -(v2_3318) * qd[1]);
+        let v2_3347 = qdd[2] - v2_3346;
+        let v2_3351 = Self::fma(v2_3327, v2_c22, qdd[1] * v2_s22);
+        let v2_3352 = Self::fma(v2_3320, qd[2], v2_3351);
+        let v2_3354 = Self::fma(v2_c14, v2_3352, v2_3347 * v2_s14);
+        let v2_3355 = Self::fma(qd[3], v2_3340, v2_3354);
+        let v2_3358 = Self::fma(-(v2_3352), v2_s14, v2_3347 * v2_c14);
+        let v2_3360 = Self::fma(-(qd[3]), v2_3334, v2_3358);
+        let v2_3361 = v2_3320 * v2_3322;
+        let v2_3362 = v2_3320 * v2_3317;
         let v2_3363 = Self::fma(
-            v2_3356,
-            v2_3332,
+            -(v2_2882),
+            v2_s22,
+            Self::fma((-0.316), v2_3352, 0.316 * v2_3362),
+        );
+        let v2_3364 = Self::fma(0.0825, v2_3347, Self::fma(0.0825, v2_3361, v2_3363));
+        let v2_3365 = -(v2_3364);
+        let v2_3368 = Self::fma(v2_c12, v2_3334, -(v2_s12) * v2_3335);
+        let v2_3371 = -v2_3331 + qdd[3];
+        let v2_3373 = Self::fma(-(v2_c12), v2_3371, -(v2_s12) * v2_3355);
+        let v2_3374 = Self::fma(-(v2_3368), qd[4], v2_3373);
+        let v2_3375 = v2_3340 * v2_3340;
+        let v2_3376 = v2_3317 * v2_3322;
+        let v2_3377 = Self::fma(
+            v2_2882,
+            v2_c22,
+            Self::fma(0.316, v2_3376, 0.316 * v2_3331),
+        );
+        let v2_3378 = v2_3320 * v2_3320;
+        let v2_3379 = v2_3317 * v2_3317;
+        let v2_3380 = Self::fma(
+            (-0.0825),
+            v2_3379,
+            Self::fma((-0.0825), v2_3378, v2_3377),
+        );
+        let v2_3382 = v2_3317 * v2_3322;
+        let v2_3383 = v2_3322 * v2_3322;
+        let v2_3384 = Self::fma(
+            (-0.316),
+            v2_3383,
+            Self::fma((-0.316), v2_3378, -v2_2881),
+        );
+        let v2_3385 = Self::fma(0.0825, v2_3382, Self::fma((-0.0825), v2_3331, v2_3384));
+        let v2_3387 = Self::fma(v2_3385, v2_s14, v2_3380 * v2_c14);
+        let v2_3388 = v2_3335 * v2_3335;
+        let v2_3389 = Self::fma(0.0825, v2_3388, Self::fma(0.0825, v2_3375, v2_3387));
+        let v2_3391 = v2_3334 * v2_3335;
+        let v2_3392 = Self::fma((-0.0825), v2_3391, Self::fma(0.0825, v2_3360, v2_3365));
+        let v2_3393 = -(v2_3392);
+        let v2_3395 = Self::fma(v2_3393, v2_s12, v2_c12 * v2_3389);
+        let v2_3396 = v2_3340 + qd[4];
+        let v2_3397 = v2_3368 * v2_3396;
+        let v2_3398 = Self::fma(0.384, v2_3374, Self::fma(0.384, v2_3397, v2_3395));
+        let v2_3401 = Self::fma(-(v2_c12), v2_3335, -(v2_s12) * v2_3334);
+        let v2_3402 = -v2_3401 + qd[5];
+        let v2_3405 = Self::fma(v2_c3, v2_3396, -(v2_3368) * v2_s3);
+        let v2_3406 = Self::fma((-0.017527158935), v2_3405, 0.023526756935 * v2_3402);
+        let v2_3410 = Self::fma(v2_s3, v2_3396, v2_c3 * v2_3368);
+        let v2_3411 = Self::fma((-0.100241616695), v2_3405, (-0.023526756935) * v2_3410);
+        let v2_3417 = Self::fma(v2_c12, v2_3355, -(v2_s12) * v2_3371);
+        let v2_3418 = Self::fma(v2_3401, qd[4], v2_3417);
+        let v2_3420 = qdd[4] + v2_3360;
+        let v2_3422 = Self::fma(v2_3420, v2_s3, v2_c3 * v2_3418);
+        let v2_3423 = Self::fma(qd[5], v2_3405, v2_3422);
+        let v2_3424 = qd[6] - v2_3405;
+        let v2_3427 = Self::fma(v2_3402, v2_c5, -(v2_3410) * v2_s5);
+        let v2_3428 = Self::fma((-0.033394905366), v2_3427, 0.003127439544 * v2_3424);
+        let v2_3432 = Self::fma(v2_3402, v2_s5, v2_3410 * v2_c5);
+        let v2_3433 = v2_3432 * v2_3432;
+        let v2_3434 = v2_3427 * v2_3427;
+        let v2_3435 = -v2_3374 + qdd[5];
+        let v2_3436 = v2_3410 * v2_3405;
+        let v2_3437 = v2_3401 * v2_3401;
+        let v2_3438 = v2_3368 * v2_3368;
+        let v2_3441 = Self::fma(-(v2_3380), v2_s14, v2_3385 * v2_c14);
+        let v2_3442 = v2_3340 * v2_3334;
+        let v2_3443 = Self::fma(
+            (-0.0825),
+            v2_3371,
+            Self::fma((-0.0825), v2_3442, v2_3441),
+        );
+        let v2_3444 = Self::fma(
+            (-0.384),
+            v2_3438,
+            Self::fma((-0.384), v2_3437, v2_3443),
+        );
+        let v2_3447 = Self::fma(-(v2_3398), v2_s3, v2_c3 * v2_3444);
+        let v2_3448 = Self::fma(0.088, v2_3436, Self::fma(0.088, v2_3435, v2_3447));
+        let v2_3449 = -(v2_3448);
+        let v2_3450 = Self::fma(
+            (-0.107),
+            v2_3434,
+            Self::fma((-0.107), v2_3433, v2_3449),
+        );
+        let v2_3454 = Self::fma(v2_3423, v2_c5, v2_3435 * v2_s5);
+        let v2_3455 = Self::fma(v2_3427, qd[6], v2_3454);
+        let v2_3456 = Self::fma(0.033394905366, v2_3432, 0.007735484874 * v2_3424);
+        let v2_3461 = Self::fma(-(v2_3423), v2_s5, v2_3435 * v2_c5);
+        let v2_3462 = Self::fma(-(v2_3432), qd[6], v2_3461);
+        let v2_3463 = Self::fma(
+            v2_3456,
+            v2_3432,
             Self::fma(
-                -(v2_3328),
-                v2_3327,
+                -(v2_3428),
+                v2_3427,
                 Self::fma(
                     (-0.007735484874),
-                    v2_3362,
-                    Self::fma((-0.003127439544), v2_3355, 0.735522 * v2_3350),
+                    v2_3462,
+                    Self::fma((-0.003127439544), v2_3455, 0.735522 * v2_3450),
                 ),
             ),
         );
-        let v2_3364 = Self::fma(
-            -(v2_3311),
-            v2_3310,
+        let v2_3464 = Self::fma(
+            -(v2_3411),
+            v2_3410,
             Self::fma(
-                v2_3302,
-                v2_3306,
+                v2_3402,
+                v2_3406,
                 Self::fma(
                     1.666555,
-                    v2_3347,
+                    v2_3447,
                     Self::fma(
                         0.100241616695,
-                        v2_3335,
-                        Self::fma(0.017527158935, v2_3323, -v2_3363),
+                        v2_3435,
+                        Self::fma(0.017527158935, v2_3423, -v2_3463),
                     ),
                 ),
             ),
         );
-        let v2_3369 = Self::fma(-(v2_3318), v2_s3, v2_c3 * v2_3320);
-        let v2_3371 = Self::fma(-(qd[5]), v2_3310, v2_3369);
-        let v2_3374 = Self::fma(v2_c3, v2_3298, v2_3344 * v2_s3);
-        let v2_3375 = Self::fma(0.017527158935, v2_3310, 0.100241616695 * v2_3302);
-        let v2_3377 = v2_3324 * v2_3332;
-        let v2_3378 = v2_3305 * v2_3305;
-        let v2_3379 = v2_3302 * v2_3302;
-        let v2_3380 = Self::fma(
+        let v2_3469 = Self::fma(-(v2_3418), v2_s3, v2_c3 * v2_3420);
+        let v2_3471 = Self::fma(-(qd[5]), v2_3410, v2_3469);
+        let v2_3474 = Self::fma(v2_c3, v2_3398, v2_3444 * v2_s3);
+        let v2_3475 = Self::fma(0.017527158935, v2_3410, 0.100241616695 * v2_3402);
+        let v2_3477 = v2_3424 * v2_3432;
+        let v2_3478 = v2_3405 * v2_3405;
+        let v2_3479 = v2_3402 * v2_3402;
+        let v2_3480 = Self::fma(
             (-0.088),
-            v2_3379,
-            Self::fma((-0.088), v2_3378, v2_3374),
+            v2_3479,
+            Self::fma((-0.088), v2_3478, v2_3474),
         );
-        let v2_3382 = v2_3302 * v2_3310;
-        let v2_3383 = v2_3301 * v2_3296;
-        let v2_3386 = Self::fma(-(v2_s12), v2_3289, v2_c12 * v2_3293);
-        let v2_3387 = Self::fma(0.384, v2_3383, Self::fma((-0.384), v2_3318, v2_3386));
-        let v2_3388 = Self::fma((-0.088), v2_3371, Self::fma(0.088, v2_3382, -v2_3387));
-        let v2_3390 = Self::fma(v2_3388, v2_s5, v2_c5 * v2_3380);
-        let v2_3391 = Self::fma(0.107, v2_3362, Self::fma(0.107, v2_3377, v2_3390));
-        let v2_3392 = Self::fma((-0.003127439544), v2_3332, (-0.007735484874) * v2_3327);
-        let v2_3394 = qdd[6] - v2_3371;
-        let v2_3396 = Self::fma(
-            -(v2_3324),
-            v2_3356,
+        let v2_3482 = v2_3402 * v2_3410;
+        let v2_3483 = v2_3401 * v2_3396;
+        let v2_3486 = Self::fma(-(v2_s12), v2_3389, v2_c12 * v2_3393);
+        let v2_3487 = Self::fma(0.384, v2_3483, Self::fma((-0.384), v2_3418, v2_3486));
+        let v2_3488 = Self::fma((-0.088), v2_3471, Self::fma(0.088, v2_3482, -v2_3487));
+        let v2_3490 = Self::fma(v2_3488, v2_s5, v2_c5 * v2_3480);
+        let v2_3491 = Self::fma(0.107, v2_3462, Self::fma(0.107, v2_3477, v2_3490));
+        let v2_3492 = Self::fma((-0.003127439544), v2_3432, (-0.007735484874) * v2_3427);
+        let v2_3494 = qdd[6] - v2_3471;
+        let v2_3496 = Self::fma(
+            -(v2_3424),
+            v2_3456,
             Self::fma(
-                v2_3327,
-                v2_3392,
+                v2_3427,
+                v2_3492,
                 Self::fma(
                     (-0.033394905366),
-                    v2_3362,
-                    Self::fma(0.003127439544, v2_3394, 0.735522 * v2_3391),
+                    v2_3462,
+                    Self::fma(0.003127439544, v2_3494, 0.735522 * v2_3491),
                 ),
             ),
         );
-        let v2_3400 = v2_3324 * v2_3327;
-        let v2_3403 = Self::fma(-(v2_s5), v2_3380, v2_c5 * v2_3388);
-        let v2_3404 = Self::fma((-0.107), v2_3355, Self::fma(0.107, v2_3400, v2_3403));
-        let v2_3405 = Self::fma(
-            v2_3324,
-            v2_3328,
+        let v2_3500 = v2_3424 * v2_3427;
+        let v2_3503 = Self::fma(-(v2_s5), v2_3480, v2_c5 * v2_3488);
+        let v2_3504 = Self::fma((-0.107), v2_3455, Self::fma(0.107, v2_3500, v2_3503));
+        let v2_3505 = Self::fma(
+            v2_3424,
+            v2_3428,
             Self::fma(
-                -(v2_3332),
-                v2_3392,
+                -(v2_3432),
+                v2_3492,
                 Self::fma(
                     0.735522,
-                    v2_3404,
-                    Self::fma(0.033394905366, v2_3355, 0.007735484874 * v2_3394),
+                    v2_3504,
+                    Self::fma(0.033394905366, v2_3455, 0.007735484874 * v2_3494),
                 ),
             ),
         );
-        let v2_3407 = Self::fma(-(v2_3405), v2_s5, v2_3396 * v2_c5);
-        let v2_3408 = Self::fma(
-            -(v2_3302),
-            v2_3375,
+        let v2_3507 = Self::fma(-(v2_3505), v2_s5, v2_3496 * v2_c5);
+        let v2_3508 = Self::fma(
+            -(v2_3402),
+            v2_3475,
             Self::fma(
-                v2_3311,
-                v2_3305,
+                v2_3411,
+                v2_3405,
                 Self::fma(
                     1.666555,
-                    v2_3374,
+                    v2_3474,
                     Self::fma(
                         (-0.017527158935),
-                        v2_3371,
-                        Self::fma(0.023526756935, v2_3335, v2_3407),
+                        v2_3471,
+                        Self::fma(0.023526756935, v2_3435, v2_3507),
                     ),
                 ),
             ),
         );
-        let v2_3410 = Self::fma(v2_c3, v2_3408, -(v2_3364) * v2_s3);
-        let v2_3411 = Self::fma(0.05034347249, v2_3268, 0.014653732538 * v2_3301);
-        let v2_3413 = Self::fma((-0.014653732538), v2_3296, 0.047121686402 * v2_3268);
-        let v2_3415 = Self::fma(
-            -(v2_3413),
-            v2_3296,
+        let v2_3510 = Self::fma(v2_c3, v2_3508, -(v2_3464) * v2_s3);
+        let v2_3511 = Self::fma(0.05034347249, v2_3368, 0.014653732538 * v2_3401);
+        let v2_3513 = Self::fma((-0.014653732538), v2_3396, 0.047121686402 * v2_3368);
+        let v2_3515 = Self::fma(
+            -(v2_3513),
+            v2_3396,
             Self::fma(
-                v2_3301,
-                v2_3411,
+                v2_3401,
+                v2_3511,
                 Self::fma(
                     (-0.05034347249),
-                    v2_3320,
+                    v2_3420,
                     Self::fma(
                         1.225946,
-                        v2_3298,
-                        Self::fma((-0.047121686402), v2_3274, v2_3410),
+                        v2_3398,
+                        Self::fma((-0.047121686402), v2_3374, v2_3510),
                     ),
                 ),
             ),
         );
-        let v2_3420 = Self::fma(v2_c5, v2_3405, v2_3396 * v2_s5);
-        let v2_3422 = Self::fma(
-            -(v2_3306),
-            v2_3305,
+        let v2_3520 = Self::fma(v2_c5, v2_3505, v2_3496 * v2_s5);
+        let v2_3522 = Self::fma(
+            -(v2_3406),
+            v2_3405,
             Self::fma(
-                v2_3375,
-                v2_3310,
+                v2_3475,
+                v2_3410,
                 Self::fma(
                     (-0.100241616695),
-                    v2_3371,
+                    v2_3471,
                     Self::fma(
                         (-1.666555),
-                        v2_3387,
-                        Self::fma((-0.023526756935), v2_3323, v2_3420),
+                        v2_3487,
+                        Self::fma((-0.023526756935), v2_3423, v2_3520),
                     ),
                 ),
             ),
         );
-        let v2_3423 = Self::fma((-0.05034347249), v2_3296, (-0.047121686402) * v2_3301);
-        let v2_3426 = Self::fma(
-            -(v2_3268),
-            v2_3411,
+        let v2_3523 = Self::fma((-0.05034347249), v2_3396, (-0.047121686402) * v2_3401);
+        let v2_3526 = Self::fma(
+            -(v2_3368),
+            v2_3511,
             Self::fma(
-                v2_3423,
-                v2_3296,
+                v2_3523,
+                v2_3396,
                 Self::fma(
                     (-0.014653732538),
-                    v2_3320,
+                    v2_3420,
                     Self::fma(
                         1.225946,
-                        v2_3387,
-                        Self::fma(0.047121686402, v2_3318, -v2_3422),
+                        v2_3487,
+                        Self::fma(0.047121686402, v2_3418, -v2_3522),
                     ),
                 ),
             ),
         );
-        let v2_3428 = Self::fma(v2_c12, v2_3426, v2_s12 * v2_3415);
-        let v2_3429 = Self::fma(
-            -(v2_3241),
-            v2_3240,
+        let v2_3528 = Self::fma(v2_c12, v2_3526, v2_s12 * v2_3515);
+        let v2_3529 = Self::fma(
+            -(v2_3341),
+            v2_3340,
             Self::fma(
-                v2_3236,
-                v2_3234,
+                v2_3336,
+                v2_3334,
                 Self::fma(
                     3.587895,
-                    v2_3265,
+                    v2_3365,
                     Self::fma(
                         0.19076837715,
-                        v2_3260,
-                        Self::fma(0.374644408005, v2_3255, -v2_3428),
+                        v2_3360,
+                        Self::fma(0.374644408005, v2_3355, -v2_3528),
                     ),
                 ),
             ),
         );
-        let v2_3430 = Self::fma(
+        let v2_3530 = Self::fma(
             0.0775861490525396,
-            v2_3235,
-            Self::fma(0.0039053550262761, v2_3234, (-0.00164448757736927) * v2_3240),
+            v2_3335,
+            Self::fma(0.0039053550262761, v2_3334, (-0.00164448757736927) * v2_3340),
         );
-        let v2_3432 = Self::fma(
+        let v2_3532 = Self::fma(
             0.0039053550262761,
-            v2_3235,
-            Self::fma(0.06767727025085991, v2_3234, 0.02771584317362585 * v2_3240),
+            v2_3335,
+            Self::fma(0.06767727025085991, v2_3334, 0.02771584317362585 * v2_3340),
         );
-        let v2_3434 = Self::fma(
+        let v2_3534 = Self::fma(
             (-0.00164448757736927),
-            v2_3271,
-            Self::fma(0.03239943042445132, v2_3260, 0.02771584317362585 * v2_3255),
+            v2_3371,
+            Self::fma(0.03239943042445132, v2_3360, 0.02771584317362585 * v2_3355),
         );
-        let v2_3435 = Self::fma(
+        let v2_3535 = Self::fma(
             0.00216405205209813,
-            v2_3296,
-            Self::fma((-0.00151524447332703), v2_3268, 0.03146037232526039 * v2_3301),
+            v2_3396,
+            Self::fma((-0.00151524447332703), v2_3368, 0.03146037232526039 * v2_3401),
         );
-        let v2_3437 = Self::fma(
+        let v2_3537 = Self::fma(
             (-0.000882995137616232),
-            v2_3362,
-            Self::fma((-0.000844785780265778), v2_3355, 0.004909651967360946 * v2_3394),
+            v2_3462,
+            Self::fma((-0.000844785780265778), v2_3455, 0.004909651967360946 * v2_3494),
         );
-        let v2_3438 = Self::fma(
+        let v2_3538 = Self::fma(
             0.014045526761273587,
-            v2_3332,
+            v2_3432,
             Self::fma(
                 (-0.000395108718315752),
-                v2_3327,
-                (-0.000844785780265778) * v2_3324,
+                v2_3427,
+                (-0.000844785780265778) * v2_3424,
             ),
         );
-        let v2_3440 = Self::fma(
+        let v2_3540 = Self::fma(
             (-0.000395108718315752),
-            v2_3332,
-            Self::fma(0.011624582982752357, v2_3327, (-0.000882995137616232) * v2_3324),
+            v2_3432,
+            Self::fma(0.011624582982752357, v2_3427, (-0.000882995137616232) * v2_3424),
         );
-        let v2_3442 = Self::fma(
-            v2_3440,
-            v2_3332,
+        let v2_3542 = Self::fma(
+            v2_3540,
+            v2_3432,
             Self::fma(
-                -(v2_3438),
-                v2_3327,
+                -(v2_3538),
+                v2_3427,
                 Self::fma(
                     0.007735484874,
-                    v2_3404,
-                    Self::fma(0.003127439544, v2_3391, v2_3437),
+                    v2_3504,
+                    Self::fma(0.003127439544, v2_3491, v2_3537),
                 ),
             ),
         );
-        let v2_3443 = Self::fma(
+        let v2_3543 = Self::fma(
             0.001524110902883315,
-            v2_3305,
-            Self::fma(0.00248046035817079, v2_3310, (-0.000103758917218685) * v2_3302),
+            v2_3405,
+            Self::fma(0.00248046035817079, v2_3410, (-0.000103758917218685) * v2_3402),
         );
-        let v2_3445 = Self::fma(
+        let v2_3545 = Self::fma(
             0.000093569097314605,
-            v2_3305,
-            Self::fma((-0.000103758917218685), v2_3310, 0.01179456023023895 * v2_3302),
+            v2_3405,
+            Self::fma((-0.000103758917218685), v2_3410, 0.01179456023023895 * v2_3402),
         );
-        let v2_3447 = Self::fma(
+        let v2_3547 = Self::fma(
             0.01056776613310695,
-            v2_3371,
-            Self::fma(0.000093569097314605, v2_3335, 0.001524110902883315 * v2_3323),
+            v2_3471,
+            Self::fma(0.000093569097314605, v2_3435, 0.001524110902883315 * v2_3423),
         );
-        let v2_3448 = Self::fma(
-            -(v2_3310),
-            v2_3445,
+        let v2_3548 = Self::fma(
+            -(v2_3410),
+            v2_3545,
             Self::fma(
-                v2_3302,
-                v2_3443,
+                v2_3402,
+                v2_3543,
                 Self::fma(
                     (-0.017527158935),
-                    v2_3374,
+                    v2_3474,
                     Self::fma(
                         0.100241616695,
-                        v2_3387,
-                        Self::fma((-0.088), v2_3420, -v2_3442 + v2_3447),
+                        v2_3487,
+                        Self::fma((-0.088), v2_3520, -v2_3542 + v2_3547),
                     ),
                 ),
             ),
         );
-        let v2_3451 = Self::fma(
+        let v2_3551 = Self::fma(
             (-0.000844785780265778),
-            v2_3332,
-            Self::fma((-0.000882995137616232), v2_3327, 0.004909651967360946 * v2_3324),
+            v2_3432,
+            Self::fma((-0.000882995137616232), v2_3427, 0.004909651967360946 * v2_3424),
         );
-        let v2_3453 = Self::fma(
+        let v2_3553 = Self::fma(
             0.011624582982752357,
-            v2_3362,
+            v2_3462,
             Self::fma(
                 (-0.000395108718315752),
-                v2_3355,
-                (-0.000882995137616232) * v2_3394,
+                v2_3455,
+                (-0.000882995137616232) * v2_3494,
             ),
         );
-        let v2_3455 = Self::fma(
-            v2_3324,
-            v2_3438,
+        let v2_3555 = Self::fma(
+            v2_3424,
+            v2_3538,
             Self::fma(
-                -(v2_3332),
-                v2_3451,
+                -(v2_3432),
+                v2_3551,
                 Self::fma(
                     (-0.007735484874),
-                    v2_3350,
-                    Self::fma((-0.033394905366), v2_3391, v2_3453),
+                    v2_3450,
+                    Self::fma((-0.033394905366), v2_3491, v2_3553),
                 ),
             ),
         );
-        let v2_3456 = Self::fma(0.107, v2_3396, v2_3455);
-        let v2_3460 = Self::fma(
+        let v2_3556 = Self::fma(0.107, v2_3496, v2_3555);
+        let v2_3560 = Self::fma(
             (-0.000395108718315752),
-            v2_3362,
-            Self::fma(0.014045526761273587, v2_3355, (-0.000844785780265778) * v2_3394),
+            v2_3462,
+            Self::fma(0.014045526761273587, v2_3455, (-0.000844785780265778) * v2_3494),
         );
-        let v2_3461 = Self::fma(
-            -(v2_3324),
-            v2_3440,
+        let v2_3561 = Self::fma(
+            -(v2_3424),
+            v2_3540,
             Self::fma(
-                v2_3327,
-                v2_3451,
+                v2_3427,
+                v2_3551,
                 Self::fma(
                     0.033394905366,
-                    v2_3404,
-                    Self::fma((-0.003127439544), v2_3350, v2_3460),
+                    v2_3504,
+                    Self::fma((-0.003127439544), v2_3450, v2_3560),
                 ),
             ),
         );
-        let v2_3462 = Self::fma((-0.107), v2_3405, v2_3461);
-        let v2_3464 = Self::fma(v2_c5, v2_3462, -(v2_3456) * v2_s5);
-        let v2_3465 = Self::fma(
+        let v2_3562 = Self::fma((-0.107), v2_3505, v2_3561);
+        let v2_3564 = Self::fma(v2_c5, v2_3562, -(v2_3556) * v2_s5);
+        let v2_3565 = Self::fma(
             0.001524110902883315,
-            v2_3371,
-            Self::fma((-0.000103758917218685), v2_3335, 0.00248046035817079 * v2_3323),
+            v2_3471,
+            Self::fma((-0.000103758917218685), v2_3435, 0.00248046035817079 * v2_3423),
         );
-        let v2_3466 = Self::fma(
+        let v2_3566 = Self::fma(
             0.01056776613310695,
-            v2_3305,
-            Self::fma(0.001524110902883315, v2_3310, 0.000093569097314605 * v2_3302),
+            v2_3405,
+            Self::fma(0.001524110902883315, v2_3410, 0.000093569097314605 * v2_3402),
         );
-        let v2_3468 = Self::fma(
-            -(v2_3466),
-            v2_3302,
+        let v2_3568 = Self::fma(
+            -(v2_3566),
+            v2_3402,
             Self::fma(
-                v2_3305,
-                v2_3445,
+                v2_3405,
+                v2_3545,
                 Self::fma(
                     0.023526756935,
-                    v2_3387,
-                    Self::fma(0.017527158935, v2_3347, v2_3464 + v2_3465),
+                    v2_3487,
+                    Self::fma(0.017527158935, v2_3447, v2_3564 + v2_3565),
                 ),
             ),
         );
-        let v2_3470 = Self::fma(v2_3468, v2_s3, v2_c3 * v2_3448);
-        let v2_3471 = Self::fma(
+        let v2_3570 = Self::fma(v2_3568, v2_s3, v2_c3 * v2_3548);
+        let v2_3571 = Self::fma(
             (-0.004600245517563106),
-            v2_3296,
-            Self::fma(0.03942757095803552, v2_3268, (-0.00151524447332703) * v2_3301),
+            v2_3396,
+            Self::fma(0.03942757095803552, v2_3368, (-0.00151524447332703) * v2_3401),
         );
-        let v2_3473 = Self::fma(
+        let v2_3573 = Self::fma(
             0.010869510762828565,
-            v2_3320,
-            Self::fma((-0.004600245517563106), v2_3318, 0.00216405205209813 * v2_3274),
+            v2_3420,
+            Self::fma((-0.004600245517563106), v2_3418, 0.00216405205209813 * v2_3374),
         );
-        let v2_3474 = Self::fma(
-            -(v2_3301),
-            v2_3471,
+        let v2_3574 = Self::fma(
+            -(v2_3401),
+            v2_3571,
             Self::fma(
-                v2_3435,
-                v2_3268,
+                v2_3535,
+                v2_3368,
                 Self::fma(
                     (-0.014653732538),
-                    v2_3387,
-                    Self::fma((-0.05034347249), v2_3298, v2_3470 + v2_3473),
+                    v2_3487,
+                    Self::fma((-0.05034347249), v2_3398, v2_3570 + v2_3573),
                 ),
             ),
         );
-        let v2_3475 = Self::fma(
-            v2_3432,
-            v2_3235,
+        let v2_3575 = Self::fma(
+            v2_3532,
+            v2_3335,
             Self::fma(
-                -(v2_3430),
-                v2_3234,
+                -(v2_3530),
+                v2_3334,
                 Self::fma(
                     (-0.0825),
-                    v2_3428,
+                    v2_3528,
                     Self::fma(
                         0.19076837715,
-                        v2_3265,
-                        Self::fma(0.09850206933, v2_3287, v2_3434 + v2_3474),
+                        v2_3365,
+                        Self::fma(0.09850206933, v2_3387, v2_3534 + v2_3574),
                     ),
                 ),
             ),
         );
-        let v2_3477 = Self::fma(
+        let v2_3577 = Self::fma(
             (-0.005487648106562256),
-            v2_3222,
-            Self::fma((-0.004377257121839584), v2_3220, 0.01824920229252011 * v2_3217),
+            v2_3322,
+            Self::fma((-0.004377257121839584), v2_3320, 0.01824920229252011 * v2_3317),
         );
-        let v2_3479 = Self::fma((-0.214708623208), v2_3220, (-0.126729164208) * v2_3217);
-        let v2_3480 = v2_3217 * v2_3479;
-        let v2_3481 = Self::fma(0.126729164208, v2_3222, (-0.088844724872) * v2_3220);
-        let v2_3482 = v2_3222 * v2_3481;
-        let v2_3485 = Self::fma(-(v2_3448), v2_s3, v2_c3 * v2_3468);
-        let v2_3487 = Self::fma(
+        let v2_3579 = Self::fma((-0.214708623208), v2_3320, (-0.126729164208) * v2_3317);
+        let v2_3580 = v2_3317 * v2_3579;
+        let v2_3581 = Self::fma(0.126729164208, v2_3322, (-0.088844724872) * v2_3320);
+        let v2_3582 = v2_3322 * v2_3581;
+        let v2_3585 = Self::fma(-(v2_3548), v2_s3, v2_c3 * v2_3568);
+        let v2_3587 = Self::fma(
             (-0.004600245517563106),
-            v2_3320,
-            Self::fma(0.03942757095803552, v2_3318, (-0.00151524447332703) * v2_3274),
+            v2_3420,
+            Self::fma(0.03942757095803552, v2_3418, (-0.00151524447332703) * v2_3374),
         );
-        let v2_3488 = Self::fma(
+        let v2_3588 = Self::fma(
             0.010869510762828565,
-            v2_3296,
-            Self::fma((-0.004600245517563106), v2_3268, 0.00216405205209813 * v2_3301),
+            v2_3396,
+            Self::fma((-0.004600245517563106), v2_3368, 0.00216405205209813 * v2_3401),
         );
-        let v2_3490 = Self::fma(
-            v2_3301,
-            v2_3488,
+        let v2_3590 = Self::fma(
+            v2_3401,
+            v2_3588,
             Self::fma(
-                -(v2_3435),
-                v2_3296,
+                -(v2_3535),
+                v2_3396,
                 Self::fma(
                     0.047121686402,
-                    v2_3387,
-                    Self::fma(0.05034347249, v2_3344, v2_3485 + v2_3487),
+                    v2_3487,
+                    Self::fma(0.05034347249, v2_3444, v2_3585 + v2_3587),
                 ),
             ),
         );
-        let v2_3491 = Self::fma((-0.384), v2_3426, v2_3490);
-        let v2_3496 = Self::fma(v2_3456, v2_c5, v2_3462 * v2_s5);
-        let v2_3498 = Self::fma(
+        let v2_3591 = Self::fma((-0.384), v2_3526, v2_3590);
+        let v2_3596 = Self::fma(v2_3556, v2_c5, v2_3562 * v2_s5);
+        let v2_3598 = Self::fma(
             0.000093569097314605,
-            v2_3371,
-            Self::fma(0.01179456023023895, v2_3335, (-0.000103758917218685) * v2_3323),
+            v2_3471,
+            Self::fma(0.01179456023023895, v2_3435, (-0.000103758917218685) * v2_3423),
         );
-        let v2_3499 = Self::fma(
-            v2_3466,
-            v2_3310,
+        let v2_3599 = Self::fma(
+            v2_3566,
+            v2_3410,
             Self::fma(
-                -(v2_3305),
-                v2_3443,
+                -(v2_3405),
+                v2_3543,
                 Self::fma(
                     0.023526756935,
-                    v2_3374,
+                    v2_3474,
                     Self::fma(
                         0.100241616695,
-                        v2_3347,
-                        Self::fma((-0.088), v2_3363, v2_3496 + v2_3498),
+                        v2_3447,
+                        Self::fma((-0.088), v2_3463, v2_3596 + v2_3598),
                     ),
                 ),
             ),
         );
-        let v2_3500 = Self::fma(
+        let v2_3600 = Self::fma(
             0.00216405205209813,
-            v2_3320,
-            Self::fma((-0.00151524447332703), v2_3318, 0.03146037232526039 * v2_3274),
+            v2_3420,
+            Self::fma((-0.00151524447332703), v2_3418, 0.03146037232526039 * v2_3374),
         );
-        let v2_3503 = Self::fma(
-            -(v2_3488),
-            v2_3268,
+        let v2_3603 = Self::fma(
+            -(v2_3588),
+            v2_3368,
             Self::fma(
-                v2_3471,
-                v2_3296,
+                v2_3571,
+                v2_3396,
                 Self::fma(
                     (-0.047121686402),
-                    v2_3298,
-                    Self::fma(0.014653732538, v2_3344, -v2_3499 + v2_3500),
+                    v2_3398,
+                    Self::fma(0.014653732538, v2_3444, -v2_3599 + v2_3600),
                 ),
             ),
         );
-        let v2_3504 = Self::fma(0.384, v2_3415, v2_3503);
-        let v2_3506 = Self::fma(-(v2_s12), v2_3504, v2_3491 * v2_c12);
-        let v2_3507 = Self::fma(
+        let v2_3604 = Self::fma(0.384, v2_3515, v2_3603);
+        let v2_3606 = Self::fma(-(v2_s12), v2_3604, v2_3591 * v2_c12);
+        let v2_3607 = Self::fma(
             0.0039053550262761,
-            v2_3271,
-            Self::fma(0.02771584317362585, v2_3260, 0.06767727025085991 * v2_3255),
+            v2_3371,
+            Self::fma(0.02771584317362585, v2_3360, 0.06767727025085991 * v2_3355),
         );
-        let v2_3508 = Self::fma(
+        let v2_3608 = Self::fma(
             (-0.00164448757736927),
-            v2_3235,
-            Self::fma(0.02771584317362585, v2_3234, 0.03239943042445132 * v2_3240),
+            v2_3335,
+            Self::fma(0.02771584317362585, v2_3334, 0.03239943042445132 * v2_3340),
         );
-        let v2_3511 = Self::fma(
-            v2_3430,
-            v2_3240,
+        let v2_3611 = Self::fma(
+            v2_3530,
+            v2_3340,
             Self::fma(
-                -(v2_3508),
-                v2_3235,
+                -(v2_3608),
+                v2_3335,
                 Self::fma(
                     0.374644408005,
-                    v2_3265,
-                    Self::fma((-0.09850206933), v2_3341, v2_3506 + v2_3507),
+                    v2_3365,
+                    Self::fma((-0.09850206933), v2_3441, v2_3606 + v2_3607),
                 ),
             ),
         );
-        let v2_3513 = Self::fma(
-            v2_3511,
+        let v2_3613 = Self::fma(
+            v2_3611,
             v2_c14,
             Self::fma(
-                v2_3477,
-                v2_3220,
+                v2_3577,
+                v2_3320,
                 Self::fma(
-                    -(v2_3475),
+                    -(v2_3575),
                     v2_s14,
                     Self::fma(
-                        -(v2_3217),
-                        v2_3223,
+                        -(v2_3317),
+                        v2_3323,
                         Self::fma(
                             (-0.011352998919657168),
-                            v2_3252,
+                            v2_3352,
                             Self::fma(
                                 (-0.033562581166114255),
-                                v2_3247,
+                                v2_3347,
                                 Self::fma(
                                     0.126729164208,
-                                    v2_3284,
+                                    v2_3384,
                                     Self::fma(
                                         0.316,
-                                        v2_3482,
+                                        v2_3582,
                                         Self::fma(
                                             (-0.316),
-                                            v2_3480,
+                                            v2_3580,
                                             Self::fma(
                                                 (-0.805530240792),
-                                                v2_3263,
-                                                Self::fma(0.316, v2_3429, (-0.008248333140675744) * v2_3231),
+                                                v2_3363,
+                                                Self::fma(0.316, v2_3529, (-0.008248333140675744) * v2_3331),
                                             ),
                                         ),
                                     ),
@@ -1393,146 +1548,146 @@ impl Panda {
                 ),
             ),
         );
-        let v2_3515 = Self::fma(
+        let v2_3615 = Self::fma(
             0.0007689361029464,
             qd[1],
-            Self::fma(0.028124284712194955, v2_3216, (-0.00398335888393552) * v2_3218),
+            Self::fma(0.028124284712194955, v2_3316, (-0.00398335888393552) * v2_3318),
         );
-        let v2_3517 = Self::fma(
+        let v2_3617 = Self::fma(
             0.02653499190169021,
             qd[1],
-            Self::fma(0.0007689361029464, v2_3216, 0.01026110182100817 * v2_3218),
+            Self::fma(0.0007689361029464, v2_3316, 0.01026110182100817 * v2_3318),
         );
-        let v2_3520 = Self::fma(0.374644408005, v2_3234, 0.19076837715 * v2_3240);
-        let v2_3524 = Self::fma(-(v2_3426), v2_s12, v2_c12 * v2_3415);
-        let v2_3525 = Self::fma(
-            v2_3520,
-            v2_3240,
+        let v2_3620 = Self::fma(0.374644408005, v2_3334, 0.19076837715 * v2_3340);
+        let v2_3624 = Self::fma(-(v2_3526), v2_s12, v2_c12 * v2_3515);
+        let v2_3625 = Self::fma(
+            v2_3620,
+            v2_3340,
             Self::fma(
-                -(v2_3236),
-                v2_3235,
+                -(v2_3336),
+                v2_3335,
                 Self::fma(
                     (-0.374644408005),
-                    v2_3271,
+                    v2_3371,
                     Self::fma(
                         0.09850206933,
-                        v2_3260,
-                        Self::fma(3.587895, v2_3287, v2_3524),
+                        v2_3360,
+                        Self::fma(3.587895, v2_3387, v2_3624),
                     ),
                 ),
             ),
         );
-        let v2_3526 = v2_3525 * v2_s14;
-        let v2_3527 = Self::fma(0.214708623208, v2_3222, 0.088844724872 * v2_3217);
-        let v2_3528 = v2_3527 * v2_3217;
-        let v2_3532 = Self::fma(
+        let v2_3626 = v2_3625 * v2_s14;
+        let v2_3627 = Self::fma(0.214708623208, v2_3322, 0.088844724872 * v2_3317);
+        let v2_3628 = v2_3627 * v2_3317;
+        let v2_3632 = Self::fma(
             0.0775861490525396,
-            v2_3271,
-            Self::fma((-0.00164448757736927), v2_3260, 0.0039053550262761 * v2_3255),
+            v2_3371,
+            Self::fma((-0.00164448757736927), v2_3360, 0.0039053550262761 * v2_3355),
         );
-        let v2_3535 = Self::fma(v2_c12, v2_3504, v2_3491 * v2_s12);
-        let v2_3538 = Self::fma(v2_3408, v2_s3, v2_c3 * v2_3364);
-        let v2_3541 = Self::fma(
-            -(v2_3301),
-            v2_3423,
+        let v2_3635 = Self::fma(v2_c12, v2_3604, v2_3591 * v2_s12);
+        let v2_3638 = Self::fma(v2_3508, v2_s3, v2_c3 * v2_3464);
+        let v2_3641 = Self::fma(
+            -(v2_3401),
+            v2_3523,
             Self::fma(
-                v2_3268,
-                v2_3413,
+                v2_3368,
+                v2_3513,
                 Self::fma(
                     0.05034347249,
-                    v2_3318,
+                    v2_3418,
                     Self::fma(
                         1.225946,
-                        v2_3344,
-                        Self::fma(0.014653732538, v2_3274, v2_3538),
+                        v2_3444,
+                        Self::fma(0.014653732538, v2_3374, v2_3638),
                     ),
                 ),
             ),
         );
-        let v2_3542 = Self::fma(
-            -(v2_3432),
-            v2_3240,
+        let v2_3642 = Self::fma(
+            -(v2_3532),
+            v2_3340,
             Self::fma(
-                v2_3508,
-                v2_3234,
+                v2_3608,
+                v2_3334,
                 Self::fma(
                     (-0.374644408005),
-                    v2_3287,
+                    v2_3387,
                     Self::fma(
                         (-0.19076837715),
-                        v2_3341,
-                        Self::fma((-0.0825), v2_3541, v2_3532 - v2_3535),
+                        v2_3441,
+                        Self::fma((-0.0825), v2_3641, v2_3632 - v2_3635),
                     ),
                 ),
             ),
         );
-        let v2_3543 = v2_3525 * v2_c14;
-        let v2_3546 = Self::fma(
-            -(v2_3520),
-            v2_3234,
+        let v2_3643 = v2_3625 * v2_c14;
+        let v2_3646 = Self::fma(
+            -(v2_3620),
+            v2_3334,
             Self::fma(
-                v2_3241,
-                v2_3235,
+                v2_3341,
+                v2_3335,
                 Self::fma(
                     (-0.19076837715),
-                    v2_3271,
+                    v2_3371,
                     Self::fma(
                         (-0.09850206933),
-                        v2_3255,
-                        Self::fma(3.587895, v2_3341, v2_3541),
+                        v2_3355,
+                        Self::fma(3.587895, v2_3441, v2_3641),
                     ),
                 ),
             ),
         );
-        let v2_3547 = v2_3546 * v2_s14;
-        let v2_3548 = Self::fma(
+        let v2_3647 = v2_3646 * v2_s14;
+        let v2_3648 = Self::fma(
             0.05649492601407083,
-            v2_3222,
+            v2_3322,
             Self::fma(
                 (-0.008248333140675744),
-                v2_3220,
-                (-0.005487648106562256) * v2_3217,
+                v2_3320,
+                (-0.005487648106562256) * v2_3317,
             ),
         );
-        let v2_3550 = v2_3220 * v2_3481;
-        let v2_3551 = v2_3546 * v2_c14;
-        let v2_3552 = Self::fma(
-            v2_3217,
-            v2_3548,
+        let v2_3650 = v2_3320 * v2_3581;
+        let v2_3651 = v2_3646 * v2_c14;
+        let v2_3652 = Self::fma(
+            v2_3317,
+            v2_3648,
             Self::fma(
-                -(v2_3477),
-                v2_3222,
+                -(v2_3577),
+                v2_3322,
                 Self::fma(
                     (-0.008248333140675744),
-                    v2_3252,
+                    v2_3352,
                     Self::fma(
                         (-0.0825),
-                        v2_3551,
+                        v2_3651,
                         Self::fma(
                             (-0.044423673011567584),
-                            v2_3247,
+                            v2_3347,
                             Self::fma(
                                 0.805530240792,
-                                v2_3277,
+                                v2_3377,
                                 Self::fma(
                                     (-0.088844724872),
-                                    v2_3284,
+                                    v2_3384,
                                     Self::fma(
                                         0.316,
-                                        v2_3550,
+                                        v2_3650,
                                         Self::fma(
                                             (-0.316),
-                                            v2_3547,
+                                            v2_3647,
                                             Self::fma(
                                                 0.316,
-                                                v2_3543,
+                                                v2_3643,
                                                 Self::fma(
                                                     (-0.014969542934121888),
-                                                    v2_3231,
+                                                    v2_3331,
                                                     Self::fma(
                                                         (-0.316),
-                                                        v2_3528,
-                                                        Self::fma((-0.0825), v2_3526, -v2_3542),
+                                                        v2_3628,
+                                                        Self::fma((-0.0825), v2_3626, -v2_3642),
                                                     ),
                                                 ),
                                             ),
@@ -1545,27 +1700,27 @@ impl Panda {
                 ),
             ),
         );
-        let v2_3554 = Self::fma(
+        let v2_3654 = Self::fma(
             -(v2_s22),
-            v2_3552,
+            v2_3652,
             Self::fma(
-                v2_3517,
-                v2_3216,
+                v2_3617,
+                v2_3316,
                 Self::fma(
-                    -(v2_3515),
+                    -(v2_3615),
                     qd[1],
                     Self::fma(
-                        v2_3513,
+                        v2_3613,
                         v2_c22,
                         Self::fma(
                             0.00850351162402155,
-                            v2_3227,
+                            v2_3327,
                             Self::fma(
                                 (-0.00226100637),
-                                v2_2781,
+                                v2_2881,
                                 Self::fma(
                                     (-0.00398335888393552),
-                                    v2_3246,
+                                    v2_3346,
                                     0.01026110182100817 * qdd[1],
                                 ),
                             ),
@@ -1574,84 +1729,84 @@ impl Panda {
                 ),
             ),
         );
-        let v2_3559 = Self::fma(v2_3511, v2_s14, v2_c14 * v2_3475);
-        let v2_3560 = Self::fma(
+        let v2_3659 = Self::fma(v2_3611, v2_s14, v2_c14 * v2_3575);
+        let v2_3660 = Self::fma(
             (-0.005487648106562256),
-            v2_3252,
-            Self::fma(0.01824920229252011, v2_3247, (-0.004377257121839584) * v2_3231),
+            v2_3352,
+            Self::fma(0.01824920229252011, v2_3347, (-0.004377257121839584) * v2_3331),
         );
-        let v2_3562 = Self::fma(
-            v2_3223,
-            v2_3222,
+        let v2_3662 = Self::fma(
+            v2_3323,
+            v2_3322,
             Self::fma(
-                -(v2_3220),
-                v2_3548,
+                -(v2_3320),
+                v2_3648,
                 Self::fma(
                     (-0.126729164208),
-                    v2_3277,
+                    v2_3377,
                     Self::fma(
                         0.088844724872,
-                        v2_3263,
-                        Self::fma((-0.0825), v2_3429, v2_3559 + v2_3560),
+                        v2_3363,
+                        Self::fma((-0.0825), v2_3529, v2_3659 + v2_3660),
                     ),
                 ),
             ),
         );
-        let v2_3563 = Self::fma(
+        let v2_3663 = Self::fma(
             0.01026110182100817,
             qd[1],
-            Self::fma((-0.00398335888393552), v2_3216, 0.00850351162402155 * v2_3218),
+            Self::fma((-0.00398335888393552), v2_3316, 0.00850351162402155 * v2_3318),
         );
-        let v2_3566 = Self::fma(
-            -(v2_3517),
-            v2_3218,
+        let v2_3666 = Self::fma(
+            -(v2_3617),
+            v2_3318,
             Self::fma(
-                v2_3563,
+                v2_3663,
                 qd[1],
                 Self::fma(
                     (-0.00398335888393552),
-                    v2_3227,
+                    v2_3327,
                     Self::fma(
                         0.00226100637,
-                        v2_2782,
+                        v2_2882,
                         Self::fma(
                             0.028124284712194955,
-                            v2_3246,
-                            Self::fma(0.0007689361029464, qdd[1], -v2_3562),
+                            v2_3346,
+                            Self::fma(0.0007689361029464, qdd[1], -v2_3662),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_3568 = Self::fma(
+        let v2_3668 = Self::fma(
             -(v2_c1),
-            v2_3566,
-            Self::fma(-(v2_3554), v2_s1, 0.009213163777211224 * qdd[0]),
+            v2_3666,
+            Self::fma(-(v2_3654), v2_s1, 0.009213163777211224 * qdd[0]),
         );
-        let v2_3573 = Self::fma(
-            -(v2_3563),
-            v2_3216,
+        let v2_3673 = Self::fma(
+            -(v2_3663),
+            v2_3316,
             Self::fma(
                 v2_c22,
-                v2_3552,
+                v2_3652,
                 Self::fma(
-                    v2_3218,
-                    v2_3515,
+                    v2_3318,
+                    v2_3615,
                     Self::fma(
-                        v2_3513,
+                        v2_3613,
                         v2_s22,
                         Self::fma(
                             0.01026110182100817,
-                            v2_3227,
+                            v2_3327,
                             Self::fma(
                                 0.01857971472,
-                                v2_2782,
+                                v2_2882,
                                 Self::fma(
                                     (-0.002031994566),
-                                    v2_2781,
+                                    v2_2881,
                                     Self::fma(
                                         0.0007689361029464,
-                                        v2_3246,
+                                        v2_3346,
                                         0.02653499190169021 * qdd[1],
                                     ),
                                 ),
@@ -1664,7 +1819,7 @@ impl Panda {
         <::nalgebra::SVector<
             f64,
             7,
-        >>::from([v2_3568, v2_3573, v2_3562, v2_3542, v2_3474, v2_3499, v2_3442])
+        >>::from([v2_3668, v2_3673, v2_3662, v2_3642, v2_3574, v2_3599, v2_3542])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 43 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -3752,9 +3907,10 @@ impl Panda {
         }
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:
-    /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames).
+    /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,
+    /// the wrenches carried from joint to joint four at a time in 4-lane vectors: AVX where the target has AVX and FMA).
     ///
-    /// Operations: 1009 multiplications, 777 additions, 6 trigonometric calls.
+    /// Operations: 605 multiplications, 537 additions, 6 trigonometric calls, 205 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -3774,15 +3930,13 @@ impl Panda {
             v8_s5,
             (-0.000548359106408232) * v8_c5,
         );
-        let v8_473 = Self::fma((-0.007735484874), v8_s5, 0.003127439544 * v8_c5);
         let v8_648 = Self::fma(
             0.000548359106408232,
             v8_s5,
             (-0.001672482661783778) * v8_c5,
         );
         let v8_1548 = v8_29 + 0.164967552695;
-        let v8_1549 = v8_1548 * v8_s3;
-        let v8_1550 = Self::fma((-0.068832705569), v8_c3, v8_1549);
+        let v8_1550 = Self::fma(v8_1548, v8_s3, (-0.068832705569) * v8_c3);
         let v8_1551 = v8_1550 + 1.346039145598;
         let v8_1552 = v8_1551 + 0.374644408005;
         let v8_1553 = qd[3] * v8_1552;
@@ -3931,9 +4085,7 @@ impl Panda {
         let v8_1702 = Self::fma(v8_1667, v8_1670, (-2.0) * v8_1701);
         let v8_1703 = v8_1652 - v8_1666 - v8_1702;
         let v8_1704 = Self::fma(0.165, v8_1586, v8_1703);
-        let v8_1705 = v8_c12 * v8_1562;
-        let v8_1706 = v8_s12 * v8_1569;
-        let v8_1707 = v8_1705 + v8_1706;
+        let v8_1707 = Self::fma(v8_s12, v8_1569, v8_c12 * v8_1562);
         let v8_1708 = -v8_1707 + 0.09850206933;
         let v8_1709 = Self::fma(2.0, v8_1636, (-1.0));
         let v8_1712 = Self::fma(v8_1674, v8_1634, v8_1602 * v8_1709);
@@ -3961,9 +4113,7 @@ impl Panda {
         let v8_1748 = Self::fma((-0.5), v8_1743, v8_1747);
         let v8_1750 = Self::fma(v8_1748, v8_c14, -(v8_1741) * v8_s14);
         let v8_1751 = Self::fma((-0.0825), v8_1736, -v8_1750);
-        let v8_1752 = v8_c14 * v8_1552;
-        let v8_1753 = v8_1582 * v8_s14;
-        let v8_1754 = v8_1752 + v8_1753;
+        let v8_1754 = Self::fma(v8_1582, v8_s14, v8_c14 * v8_1552);
         let v8_1755 = v8_1665 * v8_1672;
         let v8_1756 = v8_1678 - v8_1682;
         let v8_1758 = Self::fma(v8_1756, v8_1667, (-2.0) * v8_1755);
@@ -4446,238 +4596,182 @@ impl Panda {
             Self::fma(-(v8_1821), v8_1786, -v8_2006),
         );
         let v8_2008 = v8_1998 + v8_2007;
-        let v8_2010 = Self::fma(-(v8_2008), v8_s1, -(v8_1987) * v8_c1);
-        let v8_2011 = v8_1837 * v8_1783;
-        let v8_2012 = v8_1778 * v8_1840;
-        let v8_2013 = v8_1704 + v8_2011 - v8_2012;
-        let v8_2014 = -v8_2011 + v8_2012;
-        let v8_2015 = v8_2013 + v8_2014;
-        let v8_2019 = Self::fma(
-            -(v8_1783),
-            v8_1841,
-            Self::fma(v8_1805, v8_1840, v8_1793),
-        );
-        let v8_2022 = Self::fma(
+        let v8_2013 = Self::fma(
             -(v8_1721),
             v8_1837,
             Self::fma(v8_1760, v8_1840, -v8_1962),
         );
-        let v8_2023 = v8_2019 + v8_2022;
-        let v8_2027 = Self::fma(
-            -(v8_1805),
-            v8_1837,
-            Self::fma(v8_1778, v8_1841, v8_1800),
+        let v8_2016 = Self::fma(
+            -(v8_1783),
+            v8_1841,
+            Self::fma(v8_1805, v8_1840, v8_1793),
         );
-        let v8_2030 = Self::fma(
+        let v8_2017 = v8_2013 + v8_2016;
+        let v8_2021 = Self::fma(
             -(v8_1837),
             v8_1767,
             Self::fma(v8_1721, v8_1840, v8_1982),
         );
-        let v8_2031 = v8_2027 + v8_2030;
-        let v8_2033 = Self::fma(-(v8_2031), v8_s22, v8_2023 * v8_c22);
-        let v8_2035 = Self::fma(-(v8_s1), v8_2033, v8_2015 * v8_c1);
-        let v8_2038 = Self::fma(v8_1848, v8_1552, v8_1582 * v8_1854);
+        let v8_2024 = Self::fma(
+            -(v8_1805),
+            v8_1837,
+            Self::fma(v8_1778, v8_1841, v8_1800),
+        );
+        let v8_2025 = v8_2021 + v8_2024;
+        let v8_2029 = v8_1837 * v8_1783;
+        let v8_2030 = v8_1778 * v8_1840;
+        let v8_2031 = -v8_2029 + v8_2030;
+        let v8_2032 = v8_1704 + v8_2029 - v8_2030;
+        let v8_2033 = v8_2031 + v8_2032;
+        let v8_2036 = v8_1582 * v8_1854;
+        let v8_2037 = v8_1848 * v8_1552;
         let v8_2042 = Self::fma(
-            -(v8_1665),
-            v8_1854,
-            Self::fma(v8_1848, v8_1678, Self::fma(v8_1708, v8_1869, -v8_1972)),
-        );
-        let v8_2046 = Self::fma(
-            -(v8_1872),
-            v8_1582,
-            Self::fma(-(v8_1842), v8_1718, Self::fma(v8_1848, v8_1766, v8_1747)),
-        );
-        let v8_2047 = v8_2042 + v8_2046;
-        let v8_2052 = Self::fma(
             -(v8_1854),
             v8_1682,
             Self::fma(v8_1708, v8_1845, Self::fma(v8_1665, v8_1848, v8_1977)),
         );
-        let v8_2056 = Self::fma(
+        let v8_2046 = Self::fma(
             v8_1842,
             v8_1713,
             Self::fma(-(v8_1872), v8_1552, Self::fma(-(v8_1854), v8_1766, -v8_1740)),
         );
-        let v8_2057 = v8_2052 + v8_2056;
-        let v8_2059 = Self::fma(-(v8_2057), v8_s14, v8_2047 * v8_c14);
-        let v8_2060 = Self::fma(0.632, v8_2038, v8_2059);
-        let v8_2063 = Self::fma(
-            -(v8_1708),
+        let v8_2047 = v8_2042 + v8_2046;
+        let v8_2052 = Self::fma(
+            -(v8_1665),
             v8_1854,
-            Self::fma(7.215918, v8_1845, -v8_1915),
+            Self::fma(v8_1848, v8_1678, Self::fma(v8_1708, v8_1869, -v8_1972)),
         );
-        let v8_2065 = Self::fma(-(v8_1842), v8_1582, -v8_1578);
-        let v8_2066 = v8_2063 + v8_2065;
-        let v8_2069 = Self::fma(
+        let v8_2056 = Self::fma(
+            -(v8_1872),
+            v8_1582,
+            Self::fma(-(v8_1842), v8_1718, Self::fma(v8_1848, v8_1766, v8_1747)),
+        );
+        let v8_2057 = v8_2052 + v8_2056;
+        let v8_2062 = v8_1845 * v8_1552;
+        let v8_2063 = v8_1582 * v8_1869;
+        let v8_2064 = v8_1718 * v8_1854;
+        let v8_2065 = v8_1848 * v8_1713;
+        let v8_2066 = v8_2062 + v8_1724 + v8_2063 + v8_2064 - v8_2065;
+        let v8_2067 = -v8_2062 - v8_2063 - v8_2064 + v8_2065;
+        let v8_2068 = v8_2066 + v8_2067;
+        let v8_2070 = Self::fma(
             -(v8_1708),
             v8_1848,
             Self::fma((-7.215918), v8_1869, v8_1929),
         );
-        let v8_2071 = Self::fma(-(v8_1842), v8_1552, v8_1573);
-        let v8_2072 = v8_2069 + v8_2071;
-        let v8_2074 = Self::fma(-(v8_2072), v8_s14, v8_2066 * v8_c14);
-        let v8_2075 = v8_1845 * v8_1552;
-        let v8_2076 = v8_1582 * v8_1869;
-        let v8_2077 = v8_1718 * v8_1854;
-        let v8_2078 = v8_1848 * v8_1713;
-        let v8_2079 = v8_2075 + v8_1724 + v8_2076 + v8_2077 - v8_2078;
-        let v8_2080 = -v8_2075 - v8_2076 - v8_2077 + v8_2078;
-        let v8_2081 = v8_2079 + v8_2080;
-        let v8_2084 = Self::fma(v8_2072, v8_c14, v8_2066 * v8_s14);
-        let v8_2085 = Self::fma((-0.0825), v8_2084, Self::fma(0.316, v8_2074, -v8_2081));
-        let v8_2087 = Self::fma(-(v8_s22), v8_2085, v8_2060 * v8_c22);
-        let v8_2091 = Self::fma(v8_2047, v8_s14, v8_2057 * v8_c14);
-        let v8_2092 = Self::fma((-0.165), v8_2038, v8_2091);
-        let v8_2094 = Self::fma(v8_c1, v8_2092, -(v8_s1) * v8_2087);
-        let v8_2096 = Self::fma(-(v8_1562), v8_1849, v8_1560);
-        let v8_2098 = Self::fma(
+        let v8_2072 = Self::fma(-(v8_1842), v8_1552, v8_1573);
+        let v8_2073 = v8_2070 + v8_2072;
+        let v8_2076 = Self::fma(-(v8_1842), v8_1582, -v8_1578);
+        let v8_2078 = Self::fma(
+            -(v8_1708),
+            v8_1854,
+            Self::fma(7.215918, v8_1845, -v8_1915),
+        );
+        let v8_2079 = v8_2076 + v8_2078;
+        let v8_2096 = Self::fma(
             -(v8_1551),
             v8_1861,
             Self::fma((-3.628023), v8_1885, v8_1920),
         );
+        let v8_2098 = Self::fma(-(v8_1562), v8_1849, v8_1560);
         let v8_2099 = v8_2096 + v8_2098;
-        let v8_2102 = Self::fma(
+        let v8_2102 = Self::fma(-(v8_1849), v8_1569, v8_1566);
+        let v8_2104 = Self::fma(
             -(v8_1551),
             v8_1856,
             Self::fma(3.628023, v8_1876, -v8_1926),
         );
-        let v8_2104 = Self::fma(-(v8_1849), v8_1569, v8_1566);
         let v8_2105 = v8_2102 + v8_2104;
-        let v8_2107 = Self::fma(v8_2105, v8_s12, v8_2099 * v8_c12);
-        let v8_2111 = Self::fma(
-            -(v8_1681),
-            v8_1856,
-            Self::fma(v8_1662, v8_1849, Self::fma(-(v8_1881), v8_1562, v8_1694)),
-        );
-        let v8_2115 = Self::fma(
+        let v8_2108 = v8_1656 * v8_1856;
+        let v8_2109 = v8_1861 * v8_1662;
+        let v8_2110 = v8_1562 * v8_1876;
+        let v8_2111 = v8_1885 * v8_1569;
+        let v8_2112 = -v8_2108 + v8_2109 - v8_2110 - v8_2111;
+        let v8_2113 = v8_2108 + v8_1668 - v8_2109 + v8_2110 + v8_2111;
+        let v8_2114 = v8_2112 + v8_2113;
+        let v8_2120 = Self::fma(
             v8_1551,
             v8_1876,
             Self::fma(v8_1861, v8_1602, Self::fma(-(v8_1607), v8_1856, v8_1953)),
         );
-        let v8_2116 = v8_2111 + v8_2115;
-        let v8_2121 = Self::fma(
+        let v8_2124 = Self::fma(
+            -(v8_1681),
+            v8_1856,
+            Self::fma(v8_1662, v8_1849, Self::fma(-(v8_1881), v8_1562, v8_1694)),
+        );
+        let v8_2125 = v8_2120 + v8_2124;
+        let v8_2130 = Self::fma(
             -(v8_1881),
             v8_1569,
             Self::fma(v8_1861, v8_1681, Self::fma(-(v8_1656), v8_1849, v8_1687)),
         );
-        let v8_2125 = Self::fma(
+        let v8_2134 = Self::fma(
             -(v8_1602),
             v8_1856,
             Self::fma(v8_1861, v8_1631, Self::fma(v8_1551, v8_1885, -v8_1940)),
         );
-        let v8_2126 = v8_2121 + v8_2125;
-        let v8_2128 = Self::fma(v8_c12, v8_2126, -(v8_s12) * v8_2116);
-        let v8_2130 = v8_1656 * v8_1856;
-        let v8_2131 = v8_1861 * v8_1662;
-        let v8_2132 = v8_1562 * v8_1876;
-        let v8_2133 = v8_1885 * v8_1569;
-        let v8_2134 = -v8_2130 + v8_2131 - v8_2132 - v8_2133;
-        let v8_2135 = v8_2130 + v8_1668 - v8_2131 + v8_2132 + v8_2133;
-        let v8_2136 = v8_2134 + v8_2135;
-        let v8_2137 = Self::fma((-0.0825), v8_2107, v8_2136);
-        let v8_2139 = Self::fma(v8_c14, v8_2137, v8_2128 * v8_s14);
-        let v8_2140 = Self::fma(0.0825, v8_2107, v8_2139);
-        let v8_2144 = Self::fma(v8_s12, v8_2126, v8_c12 * v8_2116);
-        let v8_2147 = Self::fma(v8_1569, v8_1856, v8_1861 * v8_1562);
-        let v8_2148 = Self::fma((-0.165), v8_2147, -v8_2144);
-        let v8_2149 = v8_2147 * v8_s14;
-        let v8_2152 = Self::fma(-(v8_2099), v8_s12, v8_2105 * v8_c12);
-        let v8_2154 = Self::fma(v8_2152, v8_c14, (-2.0) * v8_2149);
-        let v8_2155 = v8_c14 * v8_2147;
-        let v8_2157 = Self::fma(v8_2152, v8_s14, 2.0 * v8_2155);
-        let v8_2158 = Self::fma((-0.0825), v8_2157, Self::fma(0.316, v8_2154, -v8_2148));
-        let v8_2162 = Self::fma(v8_2128, v8_c14, -(v8_2137) * v8_s14);
-        let v8_2163 = Self::fma((-0.316), v8_2107, v8_2162);
-        let v8_2165 = Self::fma(v8_2163, v8_c22, -(v8_2158) * v8_s22);
-        let v8_2167 = Self::fma(-(v8_s1), v8_2165, v8_c1 * v8_2140);
-        let v8_2169 = Self::fma(v8_1866, v8_1548, (-0.068832705569) * v8_1858);
-        let v8_2173 = Self::fma(
+        let v8_2135 = v8_2130 + v8_2134;
+        let v8_2142 = v8_1861 * v8_1562;
+        let v8_2143 = v8_1569 * v8_1856;
+        let v8_2171 = Self::fma(
             v8_1561,
             v8_1907,
             Self::fma(-(v8_1620), v8_1866, Self::fma(v8_1858, v8_1627, v8_1945)),
         );
-        let v8_2176 = Self::fma(
+        let v8_2174 = Self::fma(
             -(v8_1606),
             v8_1866,
             Self::fma(v8_1862, v8_1597, Self::fma(0.068832705569, v8_1878, -v8_1616)),
         );
-        let v8_2177 = v8_2173 + v8_2176;
-        let v8_2182 = Self::fma(
+        let v8_2175 = v8_2171 + v8_2174;
+        let v8_2180 = Self::fma(
             -(v8_1548),
             v8_1878,
             Self::fma(-(v8_1862), v8_1599, Self::fma(v8_1858, v8_1606, v8_1611)),
         );
-        let v8_2186 = Self::fma(
+        let v8_2184 = Self::fma(
             v8_1561,
             v8_1888,
             Self::fma(-(v8_1627), v8_1866, Self::fma(v8_1858, v8_1623, -v8_1949)),
         );
-        let v8_2187 = v8_2182 + v8_2186;
-        let v8_2189 = Self::fma(v8_c3, v8_2187, -(v8_s3) * v8_2177);
-        let v8_2190 = Self::fma(0.768, v8_2169, v8_2189);
-        let v8_2193 = Self::fma(
+        let v8_2185 = v8_2180 + v8_2184;
+        let v8_2188 = -(v8_1862 * v8_1548);
+        let v8_2190 = Self::fma(
             -(v8_1561),
             v8_1866,
             Self::fma(2.402077, v8_1907, -v8_1911),
         );
-        let v8_2194 = -(v8_1862 * v8_1548);
-        let v8_2195 = v8_2193 + v8_2194;
-        let v8_2197 = Self::fma(0.068832705569, v8_1862, v8_1557);
-        let v8_2199 = Self::fma(
+        let v8_2191 = v8_2188 + v8_2190;
+        let v8_2193 = Self::fma(0.068832705569, v8_1862, v8_1557);
+        let v8_2195 = Self::fma(
             -(v8_1561),
             v8_1858,
             Self::fma((-2.402077), v8_1888, v8_1903),
         );
-        let v8_2200 = v8_2197 + v8_2199;
-        let v8_2202 = Self::fma(-(v8_2200), v8_s3, v8_c3 * v8_2195);
-        let v8_2203 = v8_1866 * v8_1599;
-        let v8_2204 = v8_1888 * v8_1548;
-        let v8_2205 = v8_1858 * v8_1597;
-        let v8_2206 = Self::fma(
+        let v8_2196 = v8_2193 + v8_2195;
+        let v8_2200 = v8_1866 * v8_1548;
+        let v8_2211 = v8_1866 * v8_1599;
+        let v8_2212 = v8_1888 * v8_1548;
+        let v8_2213 = v8_1858 * v8_1597;
+        let v8_2214 = Self::fma(0.068832705569, v8_1907, -v8_2211 - v8_2212 + v8_2213);
+        let v8_2215 = Self::fma(
             (-0.068832705569),
             v8_1907,
-            v8_2203 + v8_2204 + v8_1593 - v8_2205,
+            v8_2211 + v8_2212 + v8_1593 - v8_2213,
         );
-        let v8_2207 = Self::fma(0.068832705569, v8_1907, -v8_2203 - v8_2204 + v8_2205);
-        let v8_2208 = v8_2206 + v8_2207;
-        let v8_2209 = Self::fma(0.384, v8_2202, -v8_2208);
-        let v8_2211 = Self::fma(v8_c12, v8_2209, v8_2190 * v8_s12);
-        let v8_2214 = Self::fma(v8_c3, v8_2200, v8_2195 * v8_s3);
-        let v8_2215 = Self::fma((-0.0825), v8_2214, -v8_2211);
-        let v8_2217 = v8_2169 * v8_s12;
-        let v8_2218 = Self::fma(v8_2202, v8_c12, 2.0 * v8_2217);
-        let v8_2221 = Self::fma(v8_c14, v8_2214, v8_2218 * v8_s14);
-        let v8_2224 = Self::fma(-(v8_2214), v8_s14, v8_2218 * v8_c14);
-        let v8_2225 = Self::fma(0.316, v8_2224, Self::fma((-0.0825), v8_2221, -v8_2215));
-        let v8_2228 = v8_c12 * v8_2169;
-        let v8_2229 = Self::fma(v8_2202, v8_s12, (-2.0) * v8_2228);
-        let v8_2232 = Self::fma(v8_c12, v8_2190, -(v8_s12) * v8_2209);
-        let v8_2236 = Self::fma(v8_2187, v8_s3, v8_c3 * v8_2177);
-        let v8_2237 = Self::fma((-0.0825), v8_2229, v8_2236);
-        let v8_2239 = Self::fma(-(v8_2237), v8_s14, v8_c14 * v8_2232);
-        let v8_2240 = Self::fma((-0.316), v8_2229, v8_2239);
-        let v8_2242 = Self::fma(v8_c22, v8_2240, -(v8_2225) * v8_s22);
-        let v8_2246 = Self::fma(v8_2237, v8_c14, v8_s14 * v8_2232);
-        let v8_2247 = Self::fma(0.0825, v8_2229, v8_2246);
-        let v8_2249 = Self::fma(v8_c1, v8_2247, -(v8_2242) * v8_s1);
-        let v8_2250 = Self::fma((-0.003127439544), v8_1868, 0.007735484874 * v8_1896);
-        let v8_2251 = v8_2250 * v8_s3;
-        let v8_2252 = Self::fma(
+        let v8_2216 = v8_2214 + v8_2215;
+        let v8_2250 = Self::fma(
             0.735522,
             v8_1899,
             Self::fma((-0.045305948634), v8_1896, -v8_1900),
         );
-        let v8_2253 = Self::fma((-0.007735484874), v8_1891, v8_2252);
-        let v8_2255 = Self::fma(
+        let v8_2251 = Self::fma((-0.007735484874), v8_1891, v8_2250);
+        let v8_2253 = Self::fma(
             (-0.735522),
             v8_1890,
             Self::fma((-0.045305948634), v8_1868, v8_1892),
         );
-        let v8_2256 = Self::fma(0.003127439544, v8_1891, v8_2255);
-        let v8_2258 = Self::fma(-(v8_2256), v8_s5, v8_2253 * v8_c5);
-        let v8_2260 = Self::fma(v8_c3, v8_2258, 2.0 * v8_2251);
-        let v8_2264 = Self::fma(v8_2253, v8_s5, v8_2256 * v8_c5);
-        let v8_2266 = Self::fma(-(v8_2264), v8_c12, v8_s12 * v8_2260);
+        let v8_2254 = Self::fma(0.003127439544, v8_1891, v8_2253);
         let v8_2267 = Self::fma(
             0.003127439544,
             v8_1899,
@@ -4705,23 +4799,7 @@ impl Panda {
             ),
         );
         let v8_2269 = v8_2267 + v8_2268;
-        let v8_2270 = Self::fma((-0.088), v8_2264, -v8_2269);
         let v8_2272 = Self::fma(
-            0.045305948634,
-            v8_1890,
-            Self::fma(
-                0.015320008390949586,
-                v8_1868,
-                Self::fma(0.000395108718315752, v8_1896, -v8_1934),
-            ),
-        );
-        let v8_2273 = Self::fma(
-            (-0.007735484874),
-            v8_1909,
-            Self::fma(0.000548359106408232, v8_1891, 0.004909651967360946 * v8_1868),
-        );
-        let v8_2274 = v8_2272 + v8_2273;
-        let v8_2276 = Self::fma(
             0.045305948634,
             v8_1899,
             Self::fma(
@@ -4730,7 +4808,7 @@ impl Panda {
                 Self::fma((-0.012899064612428356), v8_1896, v8_1932),
             ),
         );
-        let v8_2277 = Self::fma(
+        let v8_2273 = Self::fma(
             0.003127439544,
             v8_1909,
             Self::fma(
@@ -4739,350 +4817,408 @@ impl Panda {
                 (-0.004909651967360946) * v8_1896,
             ),
         );
+        let v8_2274 = v8_2272 + v8_2273;
+        let v8_2276 = Self::fma(
+            (-0.007735484874),
+            v8_1909,
+            Self::fma(0.000548359106408232, v8_1891, 0.004909651967360946 * v8_1868),
+        );
+        let v8_2277 = Self::fma(
+            0.045305948634,
+            v8_1890,
+            Self::fma(
+                0.015320008390949586,
+                v8_1868,
+                Self::fma(0.000395108718315752, v8_1896, -v8_1934),
+            ),
+        );
         let v8_2278 = v8_2276 + v8_2277;
-        let v8_2280 = Self::fma(-(v8_2278), v8_s5, v8_c5 * v8_2274);
-        let v8_2282 = Self::fma(v8_c3, v8_2280, -(v8_2270) * v8_s3);
-        let v8_2283 = Self::fma(0.384, v8_2264, v8_2282);
-        let v8_2287 = Self::fma(v8_2278, v8_c5, v8_s5 * v8_2274);
-        let v8_2288 = Self::fma((-0.176), v8_2250, v8_2287);
-        let v8_2289 = Self::fma(0.384, v8_2260, -v8_2288);
-        let v8_2291 = Self::fma(-(v8_2289), v8_s12, v8_2283 * v8_c12);
-        let v8_2295 = Self::fma(v8_2280, v8_s3, v8_c3 * v8_2270);
-        let v8_2296 = Self::fma((-0.0825), v8_2266, v8_2295);
-        let v8_2298 = Self::fma(-(v8_2296), v8_s14, v8_c14 * v8_2291);
-        let v8_2299 = Self::fma((-0.316), v8_2266, v8_2298);
-        let v8_2302 = v8_c3 * v8_2250;
-        let v8_2303 = Self::fma(v8_2258, v8_s3, (-2.0) * v8_2302);
-        let v8_2306 = Self::fma(v8_2283, v8_s12, v8_2289 * v8_c12);
-        let v8_2307 = Self::fma((-0.0825), v8_2303, -v8_2306);
-        let v8_2310 = Self::fma(v8_c12, v8_2260, v8_2264 * v8_s12);
-        let v8_2313 = Self::fma(v8_2303, v8_c14, v8_2310 * v8_s14);
-        let v8_2316 = Self::fma(v8_c14, v8_2310, -(v8_2303) * v8_s14);
-        let v8_2317 = Self::fma(0.316, v8_2316, Self::fma((-0.0825), v8_2313, -v8_2307));
-        let v8_2319 = Self::fma(-(v8_2317), v8_s22, v8_2299 * v8_c22);
-        let v8_2323 = Self::fma(v8_2296, v8_c14, v8_2291 * v8_s14);
-        let v8_2324 = Self::fma(0.0825, v8_2266, v8_2323);
-        let v8_2326 = Self::fma(v8_c1, v8_2324, -(v8_2319) * v8_s1);
         let v8_2327 = v8_1831 - v8_1986;
         let v8_2329 = v8_1998 - v8_2007;
         let v8_2331 = Self::fma(-(v8_2329), v8_s1, -(v8_c1) * v8_2327);
         let v8_2332 = v8_1731 - v8_1722 - v8_1772;
-        let v8_2335 = Self::fma(v8_2031, v8_c22, v8_2023 * v8_s22);
-        let v8_2338 = Self::fma(v8_2060, v8_s22, v8_c22 * v8_2085);
-        let v8_2341 = Self::fma(v8_2158, v8_c22, v8_2163 * v8_s22);
-        let v8_2344 = Self::fma(v8_s22, v8_2240, v8_2225 * v8_c22);
-        let v8_2347 = Self::fma(v8_2317, v8_c22, v8_2299 * v8_s22);
-        let v8_2348 = v8_2013 - v8_2014;
-        let v8_2350 = v8_2019 - v8_2022;
-        let v8_2352 = v8_2027 - v8_2030;
-        let v8_2354 = Self::fma(-(v8_s22), v8_2352, v8_2350 * v8_c22);
-        let v8_2356 = Self::fma(-(v8_2354), v8_s1, v8_2348 * v8_c1);
-        let v8_2358 = v8_1833 * v8_1785;
-        let v8_2359 = v8_1821 * v8_1805;
-        let v8_2361 = Self::fma(
-            v8_2350,
-            v8_s22,
-            Self::fma(v8_c22, v8_2352, Self::fma(2.0, v8_2359, 2.0 * v8_2358)),
-        );
-        let v8_2362 = -v8_2042 + v8_2046;
-        let v8_2364 = -v8_2052 + v8_2056;
-        let v8_2366 = Self::fma(v8_2364, v8_c14, v8_2362 * v8_s14);
-        let v8_2370 = Self::fma(-(v8_2364), v8_s14, v8_2362 * v8_c14);
-        let v8_2372 = -v8_2063 + v8_2065;
-        let v8_2374 = -v8_2069 + v8_2071;
-        let v8_2376 = Self::fma(-(v8_2374), v8_s14, v8_2372 * v8_c14);
-        let v8_2377 = v8_2079 - v8_2080;
-        let v8_2380 = Self::fma(v8_2372, v8_s14, v8_2374 * v8_c14);
-        let v8_2381 = Self::fma((-0.0825), v8_2380, Self::fma(0.316, v8_2376, -v8_2377));
-        let v8_2383 = Self::fma(-(v8_s22), v8_2381, v8_2370 * v8_c22);
-        let v8_2385 = Self::fma(-(v8_2383), v8_s1, v8_c1 * v8_2366);
-        let v8_2387 = v8_1782 * v8_1821;
-        let v8_2389 = -v8_1752 - v8_1753;
-        let v8_2390 = Self::fma(0.316, v8_2389, Self::fma((-0.0825), v8_1764, -v8_1766));
-        let v8_2393 = Self::fma(v8_c22, v8_1720, -(v8_2390) * v8_s22);
-        let v8_2394 = v8_1833 * v8_2393;
-        let v8_2395 = Self::fma(
-            v8_s22,
-            v8_2370,
-            Self::fma(v8_2381, v8_c22, Self::fma(2.0, v8_2394, 2.0 * v8_2387)),
-        );
-        let v8_2396 = v8_1837 * v8_2390;
-        let v8_2397 = v8_1840 * v8_1720;
-        let v8_2398 = Self::fma(2.0, v8_2397, Self::fma((-2.0), v8_2396, v8_2366));
-        let v8_2399 = v8_2121 - v8_2125;
-        let v8_2401 = v8_2111 - v8_2115;
-        let v8_2403 = Self::fma(-(v8_s12), v8_2401, v8_c12 * v8_2399);
-        let v8_2405 = -v8_2102 + v8_2104;
-        let v8_2407 = v8_2096 - v8_2098;
-        let v8_2409 = Self::fma(v8_c12, v8_2407, v8_s12 * v8_2405);
-        let v8_2410 = -v8_2134 + v8_2135;
-        let v8_2411 = Self::fma((-0.0825), v8_2409, v8_2410);
-        let v8_2413 = Self::fma(v8_2411, v8_c14, v8_2403 * v8_s14);
-        let v8_2414 = Self::fma(0.0825, v8_2409, v8_2413);
-        let v8_2418 = Self::fma(v8_c12, v8_2405, -(v8_2407) * v8_s12);
-        let v8_2419 = v8_2418 * v8_c14;
-        let v8_2420 = v8_2418 * v8_s14;
-        let v8_2423 = Self::fma(v8_s12, v8_2399, v8_c12 * v8_2401);
-        let v8_2424 = Self::fma((-0.0825), v8_2420, Self::fma(0.316, v8_2419, v8_2423));
-        let v8_2428 = Self::fma(v8_c14, v8_2403, -(v8_2411) * v8_s14);
-        let v8_2429 = Self::fma((-0.316), v8_2409, v8_2428);
-        let v8_2431 = Self::fma(v8_2429, v8_c22, -(v8_2424) * v8_s22);
-        let v8_2433 = Self::fma(-(v8_2431), v8_s1, v8_2414 * v8_c1);
-        let v8_2434 = Self::fma((-0.0825), v8_1581, v8_1681);
-        let v8_2437 = Self::fma(
-            v8_1664,
-            v8_s14,
-            Self::fma(v8_2434, v8_c14, 0.0825 * v8_1581),
-        );
-        let v8_2438 = v8_1821 * v8_2437;
-        let v8_2439 = -v8_1705 - v8_1706;
-        let v8_2440 = v8_2439 * v8_c14;
-        let v8_2441 = v8_2439 * v8_s14;
-        let v8_2442 = Self::fma((-0.0825), v8_2441, Self::fma(0.316, v8_2440, v8_1717));
-        let v8_2446 = Self::fma(-(v8_2434), v8_s14, v8_1664 * v8_c14);
-        let v8_2447 = Self::fma((-0.316), v8_1581, v8_2446);
-        let v8_2449 = Self::fma(v8_2447, v8_c22, -(v8_2442) * v8_s22);
-        let v8_2450 = v8_1833 * v8_2449;
-        let v8_2453 = Self::fma(
-            v8_2429,
-            v8_s22,
-            Self::fma(v8_2424, v8_c22, Self::fma(2.0, v8_2450, 2.0 * v8_2438)),
-        );
-        let v8_2454 = v8_1837 * v8_2442;
-        let v8_2455 = v8_2447 * v8_1840;
-        let v8_2456 = Self::fma(2.0, v8_2455, Self::fma((-2.0), v8_2454, v8_2414));
-        let v8_2457 = v8_2434 * v8_1854;
-        let v8_2458 = v8_1845 * v8_2439;
-        let v8_2459 = v8_1664 * v8_1848;
-        let v8_2460 = Self::fma(
-            2.0,
-            v8_2459,
-            Self::fma(2.0, v8_2458, Self::fma((-2.0), v8_2457, -v8_2423)),
-        );
-        let v8_2461 = -v8_2193 + v8_2194;
-        let v8_2463 = v8_2197 - v8_2199;
-        let v8_2465 = Self::fma(-(v8_2463), v8_s3, v8_c3 * v8_2461);
-        let v8_2466 = v8_s12 * v8_2465;
-        let v8_2467 = -v8_2173 + v8_2176;
-        let v8_2469 = v8_2182 - v8_2186;
-        let v8_2471 = Self::fma(v8_c3, v8_2469, -(v8_2467) * v8_s3);
-        let v8_2473 = v8_2206 - v8_2207;
-        let v8_2474 = Self::fma(0.384, v8_2465, -v8_2473);
-        let v8_2476 = Self::fma(-(v8_2474), v8_s12, v8_2471 * v8_c12);
-        let v8_2480 = Self::fma(v8_c3, v8_2467, v8_2469 * v8_s3);
-        let v8_2481 = Self::fma((-0.0825), v8_2466, v8_2480);
-        let v8_2483 = Self::fma(v8_2481, v8_c14, v8_s14 * v8_2476);
-        let v8_2484 = Self::fma(0.0825, v8_2466, v8_2483);
-        let v8_2488 = Self::fma(-(v8_2481), v8_s14, v8_c14 * v8_2476);
-        let v8_2489 = Self::fma((-0.316), v8_2466, v8_2488);
-        let v8_2493 = Self::fma(v8_c3, v8_2463, v8_2461 * v8_s3);
-        let v8_2495 = v8_c12 * v8_2465;
-        let v8_2497 = Self::fma(v8_2495, v8_s14, v8_2493 * v8_c14);
-        let v8_2500 = Self::fma(v8_c12, v8_2474, v8_2471 * v8_s12);
-        let v8_2501 = Self::fma((-0.0825), v8_2493, -v8_2500);
-        let v8_2504 = Self::fma(-(v8_2493), v8_s14, v8_2495 * v8_c14);
-        let v8_2505 = Self::fma(0.316, v8_2504, Self::fma((-0.0825), v8_2497, -v8_2501));
-        let v8_2507 = Self::fma(-(v8_2505), v8_s22, v8_2489 * v8_c22);
-        let v8_2509 = Self::fma(-(v8_2507), v8_s1, v8_c1 * v8_2484);
-        let v8_2510 = Self::fma(0.068832705569, v8_c3, -v8_1549);
-        let v8_2511 = v8_c12 * v8_2510;
-        let v8_2514 = Self::fma(-(v8_1568), v8_s14, v8_2511 * v8_c14);
-        let v8_2515 = Self::fma(0.384, v8_2510, -v8_1606);
-        let v8_2518 = Self::fma(v8_1601, v8_s12, v8_2515 * v8_c12);
-        let v8_2519 = Self::fma((-0.0825), v8_1568, -v8_2518);
-        let v8_2522 = Self::fma(v8_2511, v8_s14, v8_c14 * v8_1568);
-        let v8_2523 = Self::fma((-0.0825), v8_2522, Self::fma(0.316, v8_2514, -v8_2519));
-        let v8_2527 = Self::fma(-(v8_2515), v8_s12, v8_1601 * v8_c12);
-        let v8_2529 = v8_s12 * v8_2510;
-        let v8_2530 = Self::fma((-0.0825), v8_2529, v8_1655);
-        let v8_2532 = Self::fma(-(v8_2530), v8_s14, v8_c14 * v8_2527);
-        let v8_2533 = Self::fma((-0.316), v8_2529, v8_2532);
-        let v8_2535 = Self::fma(v8_2533, v8_c22, -(v8_2523) * v8_s22);
-        let v8_2536 = v8_1833 * v8_2535;
-        let v8_2540 = Self::fma(
-            v8_2527,
-            v8_s14,
-            Self::fma(v8_2530, v8_c14, 0.0825 * v8_2529),
-        );
-        let v8_2541 = v8_1821 * v8_2540;
-        let v8_2543 = Self::fma(
-            v8_2505,
-            v8_c22,
-            Self::fma(v8_2489, v8_s22, Self::fma(2.0, v8_2541, 2.0 * v8_2536)),
-        );
-        let v8_2544 = v8_2523 * v8_1837;
-        let v8_2545 = v8_2533 * v8_1840;
-        let v8_2546 = Self::fma(2.0, v8_2545, Self::fma((-2.0), v8_2544, v8_2484));
-        let v8_2547 = v8_2530 * v8_1854;
-        let v8_2548 = v8_1869 * v8_1568;
-        let v8_2549 = v8_1848 * v8_2527;
-        let v8_2550 = v8_1845 * v8_2511;
-        let v8_2551 = Self::fma(
-            2.0,
-            v8_2550,
-            Self::fma(
-                2.0,
-                v8_2549,
-                Self::fma((-2.0), v8_2548, Self::fma((-2.0), v8_2547, v8_2501)),
-            ),
-        );
-        let v8_2552 = v8_1601 * v8_1861;
-        let v8_2553 = v8_1876 * v8_2510;
-        let v8_2554 = v8_2515 * v8_1856;
-        let v8_2555 = Self::fma(
-            (-2.0),
-            v8_2554,
-            Self::fma(2.0, v8_2553, Self::fma(2.0, v8_2552, v8_2480)),
-        );
-        let v8_2556 = Self::fma(0.003127439544, v8_1891, -v8_2255);
-        let v8_2558 = Self::fma((-0.007735484874), v8_1891, -v8_2252);
-        let v8_2560 = Self::fma(v8_2558, v8_c5, -(v8_2556) * v8_s5);
-        let v8_2561 = v8_2560 * v8_s3;
-        let v8_2563 = v8_c3 * v8_2560;
-        let v8_2567 = Self::fma(v8_c5, v8_2556, v8_2558 * v8_s5);
-        let v8_2569 = Self::fma(v8_s12, v8_2567, v8_c12 * v8_2563);
-        let v8_2571 = Self::fma(v8_2569, v8_s14, v8_2561 * v8_c14);
+        let v8_2348 = -v8_2021 + v8_2024;
+        let v8_2350 = -v8_2013 + v8_2016;
+        let v8_2354 = -v8_2031 + v8_2032;
+        let v8_2362 = v8_2066 - v8_2067;
+        let v8_2363 = -v8_2070 + v8_2072;
+        let v8_2365 = v8_2076 - v8_2078;
+        let v8_2373 = -v8_2042 + v8_2046;
+        let v8_2375 = -v8_2052 + v8_2056;
+        let v8_2399 = v8_2102 - v8_2104;
+        let v8_2401 = -v8_2096 + v8_2098;
+        let v8_2404 = -v8_2112 + v8_2113;
+        let v8_2407 = -v8_2120 + v8_2124;
+        let v8_2409 = v8_2130 - v8_2134;
+        let v8_2461 = v8_2193 - v8_2195;
+        let v8_2463 = v8_2188 - v8_2190;
+        let v8_2467 = -v8_2171 + v8_2174;
+        let v8_2469 = v8_2180 - v8_2184;
+        let v8_2478 = -v8_2214 + v8_2215;
+        let v8_2556 = Self::fma(0.003127439544, v8_1891, -v8_2253);
+        let v8_2558 = Self::fma((-0.007735484874), v8_1891, -v8_2250);
         let v8_2572 = -v8_2267 + v8_2268;
-        let v8_2573 = Self::fma((-0.088), v8_2567, -v8_2572);
-        let v8_2575 = -v8_2276 + v8_2277;
+        let v8_2575 = v8_2276 - v8_2277;
         let v8_2577 = -v8_2272 + v8_2273;
-        let v8_2579 = Self::fma(v8_c5, v8_2577, -(v8_2575) * v8_s5);
-        let v8_2581 = Self::fma(v8_c3, v8_2579, -(v8_2573) * v8_s3);
-        let v8_2582 = Self::fma(0.384, v8_2567, v8_2581);
-        let v8_2586 = Self::fma(v8_s5, v8_2577, v8_2575 * v8_c5);
-        let v8_2587 = Self::fma(0.384, v8_2563, -v8_2586);
-        let v8_2589 = Self::fma(v8_c12, v8_2587, v8_2582 * v8_s12);
-        let v8_2590 = Self::fma((-0.0825), v8_2561, -v8_2589);
-        let v8_2593 = Self::fma(-(v8_2561), v8_s14, v8_2569 * v8_c14);
-        let v8_2594 = Self::fma(0.316, v8_2593, Self::fma((-0.0825), v8_2571, -v8_2590));
-        let v8_2598 = Self::fma(-(v8_c12), v8_2567, v8_s12 * v8_2563);
-        let v8_2601 = Self::fma(v8_2579, v8_s3, v8_c3 * v8_2573);
-        let v8_2602 = Self::fma((-0.0825), v8_2598, v8_2601);
-        let v8_2606 = Self::fma(-(v8_s12), v8_2587, v8_c12 * v8_2582);
-        let v8_2608 = Self::fma(v8_2606, v8_c14, -(v8_2602) * v8_s14);
-        let v8_2609 = Self::fma((-0.316), v8_2598, v8_2608);
-        let v8_2611 = Self::fma(v8_2609, v8_c22, -(v8_s22) * v8_2594);
-        let v8_2615 = Self::fma(v8_2606, v8_s14, v8_2602 * v8_c14);
-        let v8_2616 = Self::fma(0.0825, v8_2598, v8_2615);
-        let v8_2618 = Self::fma(v8_c1, v8_2616, -(v8_s1) * v8_2611);
-        let v8_2622 = v8_c3 * v8_473;
-        let v8_2624 = Self::fma(v8_2622, v8_s12, -(v8_29) * v8_c12);
-        let v8_2626 = Self::fma((-0.088), v8_29, (-0.004909651967360946));
-        let v8_2628 = Self::fma(-(v8_2626), v8_s3, v8_c3 * v8_648);
-        let v8_2629 = Self::fma(0.384, v8_29, v8_2628);
-        let v8_2631 = Self::fma(0.384, v8_2622, -v8_456);
-        let v8_2633 = Self::fma(-(v8_2631), v8_s12, v8_c12 * v8_2629);
-        let v8_2637 = Self::fma(v8_c3, v8_2626, v8_648 * v8_s3);
-        let v8_2638 = Self::fma((-0.0825), v8_2624, v8_2637);
-        let v8_2640 = Self::fma(-(v8_2638), v8_s14, v8_c14 * v8_2633);
-        let v8_2641 = Self::fma((-0.316), v8_2624, v8_2640);
-        let v8_2645 = Self::fma(v8_29, v8_s12, v8_c12 * v8_2622);
-        let v8_2647 = v8_473 * v8_s3;
-        let v8_2649 = Self::fma(v8_2647, v8_c14, v8_2645 * v8_s14);
-        let v8_2652 = Self::fma(v8_2645, v8_c14, -(v8_2647) * v8_s14);
-        let v8_2655 = Self::fma(v8_2631, v8_c12, v8_s12 * v8_2629);
-        let v8_2656 = Self::fma((-0.0825), v8_2647, -v8_2655);
-        let v8_2657 = Self::fma(0.316, v8_2652, Self::fma((-0.0825), v8_2649, -v8_2656));
-        let v8_2659 = Self::fma(-(v8_2657), v8_s22, v8_2641 * v8_c22);
-        let v8_2660 = v8_1833 * v8_2659;
-        let v8_2663 = Self::fma(
-            v8_2638,
+        let v8_2683 = v8_1833 * v8_1829;
+        let v8_2684 = v8_1821 * v8_1992;
+        let v8_2685 = v8_2683 - v8_2684;
+        let v8_2686 = -v8_2683 + v8_2684 + v8_2332;
+        let v8_2687 = v8_2685 + v8_2686;
+        let v8_2693 = Self::fma((-0.006254879088), v8_1868, 0.015470969748 * v8_1896);
+        let v8_2694 = -(v8_s5);
+        let v8_2698 = 2.0 * v8_1858;
+        let v8_2699 = -(2.0 * v8_1866);
+        let v8_2700 = 2.0 * v8_1907;
+        let v8_2701 = 2.0 * v8_1888;
+        let v8_2702 = Self::fma(2.0, v8_2200, (-0.137665411138) * v8_1858);
+        let v8_2703 = -(v8_s3);
+        let v8_2704 = -(v8_c3);
+        let v8_2706 = 2.0 * v8_1861;
+        let v8_2707 = -(2.0 * v8_1856);
+        let v8_2708 = 2.0 * v8_1876;
+        let v8_2709 = 2.0 * v8_1885;
+        let v8_2710 = -(v8_s12);
+        let v8_2711 = -(v8_c12);
+        let v8_2713 = 2.0 * v8_1848;
+        let v8_2714 = -(2.0 * v8_1854);
+        let v8_2715 = 2.0 * v8_1845;
+        let v8_2716 = -(2.0 * v8_1869);
+        let v8_2717 = -(v8_s14);
+        let v8_2721 = 2.0 * v8_1840;
+        let v8_2722 = -(2.0 * v8_1837);
+        let v8_2723 = -(v8_s22);
+        let v8_2724 = 2.0 * v8_1833;
+        let v8_2725 = 2.0 * v8_1821;
+        let v8_2726 = -(v8_c1);
+        let v8_2730 = Self::fma(2.0, v8_2143, 2.0 * v8_2142);
+        let v8_2731 = -(v8_1562);
+        let v8_2732 = -(v8_1552);
+        let v8_2733 = Self::fma(2.0, v8_2037, 2.0 * v8_2036);
+        let v8_l0 = Self::lanes(v8_2278, v8_2575, (-0.001672482661783778), 0.0);
+        let v8_l1 = Self::lanes(v8_2274, v8_2577, (-0.000548359106408232), 0.0);
+        let v8_l2 = Self::lanes(v8_2269, v8_2572, 0.004909651967360946, 0.0);
+        let v8_l3 = Self::lanes(v8_2251, v8_2558, 0.003127439544, 0.0);
+        let v8_l4 = Self::lanes(v8_2254, v8_2556, 0.007735484874, 0.0);
+        let v8_l5 = Self::lanes(v8_2693, 0.0, 0.0, 0.0);
+        let v8_l6 = Self::lfma(v8_l1, v8_2694, Self::lmul(v8_l0, v8_c5));
+        let v8_l7 = Self::lfma(v8_l1, v8_c5, Self::lmul(v8_l0, v8_s5));
+        let v8_l8 = Self::lfma(v8_l4, v8_2694, Self::lmul(v8_l3, v8_c5));
+        let v8_l9 = Self::lfma(v8_l4, v8_c5, Self::lmul(v8_l3, v8_s5));
+        let v8_l10 = Self::lfma(v8_l9, (-0.088), Self::lneg(v8_l2));
+        let v8_l11 = Self::lfma(v8_l5, (-0.088), v8_l7);
+        let v8_l12 = Self::lfma(
+            v8_l5,
+            v8_2701,
+            Self::lfma(
+                v8_l8,
+                v8_2700,
+                Self::lfma(v8_l10, v8_2699, Self::lmul(v8_l6, v8_2698)),
+            ),
+        );
+        let v8_l13 = Self::lanes(0.0, 0.0, 0.0, v8_2185);
+        let v8_l14 = Self::lanes(0.0, 0.0, 0.0, v8_2175);
+        let v8_l15 = Self::lanes(0.0, 0.0, 0.0, v8_2216);
+        let v8_l16 = Self::lanes(0.0, 0.0, 0.0, v8_2191);
+        let v8_l17 = Self::lanes(0.0, 0.0, 0.0, v8_2196);
+        let v8_l18 = Self::lanes(0.0, 0.0, 0.0, v8_2702);
+        let v8_l19 = Self::lfma(
+            v8_l14,
+            v8_2703,
+            Self::lfma(
+                v8_l10,
+                v8_2703,
+                Self::lfma(v8_l13, v8_c3, Self::lmul(v8_l6, v8_c3)),
+            ),
+        );
+        let v8_l20 = Self::lfma(
+            v8_l14,
+            v8_c3,
+            Self::lfma(
+                v8_l10,
+                v8_c3,
+                Self::lfma(v8_l13, v8_s3, Self::lmul(v8_l6, v8_s3)),
+            ),
+        );
+        let v8_l21 = Self::ladd(v8_l11, v8_l15);
+        let v8_l22 = Self::lfma(
+            v8_l17,
+            v8_2703,
+            Self::lfma(v8_l5, v8_s3, Self::lfma(v8_l16, v8_c3, Self::lmul(v8_l8, v8_c3))),
+        );
+        let v8_l23 = Self::lfma(
+            v8_l17,
+            v8_c3,
+            Self::lfma(
+                v8_l5,
+                v8_2704,
+                Self::lfma(v8_l16, v8_s3, Self::lmul(v8_l8, v8_s3)),
+            ),
+        );
+        let v8_l24 = Self::ladd(v8_l9, v8_l18);
+        let v8_l25 = Self::lfma(v8_l24, 0.384, v8_l19);
+        let v8_l26 = Self::lfma(v8_l22, 0.384, Self::lneg(v8_l21));
+        let v8_l27 = Self::lfma(
+            v8_l24,
+            v8_2709,
+            Self::lfma(
+                v8_l22,
+                v8_2708,
+                Self::lfma(v8_l26, v8_2707, Self::lmul(v8_l25, v8_2706)),
+            ),
+        );
+        let v8_l28 = Self::lfma(v8_l26, v8_2710, Self::lmul(v8_l25, v8_c12));
+        let v8_l29 = Self::lfma(v8_l26, v8_c12, Self::lmul(v8_l25, v8_s12));
+        let v8_l30 = Self::lfma(v8_l24, v8_s12, Self::lmul(v8_l22, v8_c12));
+        let v8_l31 = Self::lfma(v8_l24, v8_2711, Self::lmul(v8_l22, v8_s12));
+        let v8_l32 = Self::lfma(v8_l31, (-0.0825), v8_l20);
+        let v8_l33 = Self::lfma(v8_l23, (-0.0825), Self::lneg(v8_l29));
+        let v8_l34 = Self::lfma(
+            v8_l23,
+            v8_2716,
+            Self::lfma(
+                v8_l30,
+                v8_2715,
+                Self::lfma(v8_l32, v8_2714, Self::lmul(v8_l28, v8_2713)),
+            ),
+        );
+        let v8_l35 = Self::lfma(v8_l32, v8_2717, Self::lmul(v8_l28, v8_c14));
+        let v8_l36 = Self::lfma(v8_l32, v8_c14, Self::lmul(v8_l28, v8_s14));
+        let v8_l37 = Self::lfma(v8_l23, v8_2717, Self::lmul(v8_l30, v8_c14));
+        let v8_l38 = Self::lfma(v8_l23, v8_c14, Self::lmul(v8_l30, v8_s14));
+        let v8_l39 = Self::lfma(v8_l31, (-0.316), v8_l35);
+        let v8_l40 = Self::lfma(
+            v8_l38,
+            (-0.0825),
+            Self::lfma(v8_l37, 0.316, Self::lneg(v8_l33)),
+        );
+        let v8_l41 = Self::lfma(v8_l31, 0.0825, v8_l36);
+        let v8_l42 = Self::lfma(v8_l40, v8_2722, Self::lmul(v8_l39, v8_2721));
+        let v8_l43 = Self::lfma(v8_l40, v8_2723, Self::lmul(v8_l39, v8_c22));
+        let v8_l44 = Self::lfma(v8_l40, v8_c22, Self::lmul(v8_l39, v8_s22));
+        let v8_l47 = Self::lfma(v8_l41, v8_2725, Self::lmul(v8_l43, v8_2724));
+        let v8_l49 = Self::lfma(v8_l41, v8_2726, Self::lmul(v8_l43, v8_s1));
+        let v8_l54 = Self::lneg(v8_l49);
+        let v8_l55 = Self::lneg(v8_l49);
+        let v8_l56 = Self::lneg(v8_l49);
+        let v8_l57 = Self::lanes(v8_2469, v8_1597, 0.0, 0.0);
+        let v8_l58 = Self::lanes(v8_2467, v8_1599, 0.0, 0.0);
+        let v8_l59 = Self::lanes(v8_2478, v8_1606, 0.0, 0.0);
+        let v8_l60 = Self::lanes(v8_2463, 0.068832705569, 0.0, 0.0);
+        let v8_l61 = Self::lanes(v8_2461, v8_1548, 0.0, 0.0);
+        let v8_l62 = Self::lfma(v8_l58, v8_2703, Self::lmul(v8_l57, v8_c3));
+        let v8_l63 = Self::lfma(v8_l58, v8_c3, Self::lmul(v8_l57, v8_s3));
+        let v8_l64 = Self::lfma(v8_l61, v8_2703, Self::lmul(v8_l60, v8_c3));
+        let v8_l65 = Self::lfma(v8_l61, v8_c3, Self::lmul(v8_l60, v8_s3));
+        let v8_l66 = Self::lfma(v8_l64, 0.384, Self::lneg(v8_l59));
+        let v8_l67 = Self::lfma(
+            v8_l64,
+            v8_2708,
+            Self::lfma(v8_l66, v8_2707, Self::lmul(v8_l62, v8_2706)),
+        );
+        let v8_l68 = Self::lanes(0.0, 0.0, v8_2135, v8_2409);
+        let v8_l69 = Self::lanes(0.0, 0.0, v8_2125, v8_2407);
+        let v8_l70 = Self::lanes(0.0, 0.0, v8_2114, v8_2404);
+        let v8_l71 = Self::lanes(0.0, 0.0, v8_2105, v8_2399);
+        let v8_l72 = Self::lanes(0.0, 0.0, v8_2099, v8_2401);
+        let v8_l73 = Self::lanes(0.0, 0.0, v8_2730, 0.0);
+        let v8_l74 = Self::lfma(
+            v8_l69,
+            v8_2710,
+            Self::lfma(
+                v8_l66,
+                v8_2710,
+                Self::lfma(v8_l68, v8_c12, Self::lmul(v8_l62, v8_c12)),
+            ),
+        );
+        let v8_l75 = Self::lfma(
+            v8_l69,
+            v8_c12,
+            Self::lfma(
+                v8_l66,
+                v8_c12,
+                Self::lfma(v8_l68, v8_s12, Self::lmul(v8_l62, v8_s12)),
+            ),
+        );
+        let v8_l76 = Self::ladd(v8_l63, v8_l70);
+        let v8_l77 = Self::lfma(
+            v8_l72,
+            v8_2710,
+            Self::lfma(v8_l71, v8_c12, Self::lmul(v8_l64, v8_c12)),
+        );
+        let v8_l78 = Self::lfma(
+            v8_l72,
+            v8_c12,
+            Self::lfma(v8_l71, v8_s12, Self::lmul(v8_l64, v8_s12)),
+        );
+        let v8_l79 = Self::ladd(v8_l65, v8_l73);
+        let v8_l80 = Self::lfma(v8_l78, (-0.0825), v8_l76);
+        let v8_l81 = Self::lfma(v8_l79, (-0.0825), Self::lneg(v8_l75));
+        let v8_l82 = Self::lfma(
+            v8_l79,
+            v8_2716,
+            Self::lfma(
+                v8_l77,
+                v8_2715,
+                Self::lfma(v8_l80, v8_2714, Self::lmul(v8_l74, v8_2713)),
+            ),
+        );
+        let v8_l83 = Self::lfma(v8_l80, v8_2717, Self::lmul(v8_l74, v8_c14));
+        let v8_l84 = Self::lfma(v8_l80, v8_c14, Self::lmul(v8_l74, v8_s14));
+        let v8_l85 = Self::lfma(v8_l79, v8_2717, Self::lmul(v8_l77, v8_c14));
+        let v8_l86 = Self::lfma(v8_l79, v8_c14, Self::lmul(v8_l77, v8_s14));
+        let v8_l87 = Self::lfma(v8_l78, (-0.316), v8_l83);
+        let v8_l88 = Self::lfma(
+            v8_l86,
+            (-0.0825),
+            Self::lfma(v8_l85, 0.316, Self::lneg(v8_l81)),
+        );
+        let v8_l89 = Self::lfma(v8_l78, 0.0825, v8_l84);
+        let v8_l90 = Self::lfma(v8_l88, v8_2722, Self::lmul(v8_l87, v8_2721));
+        let v8_l91 = Self::lfma(v8_l88, v8_2723, Self::lmul(v8_l87, v8_c22));
+        let v8_l92 = Self::lfma(v8_l88, v8_c22, Self::lmul(v8_l87, v8_s22));
+        let v8_l95 = Self::lfma(v8_l89, v8_2725, Self::lmul(v8_l91, v8_2724));
+        let v8_l97 = Self::lfma(v8_l89, v8_2726, Self::lmul(v8_l91, v8_s1));
+        let v8_l102 = Self::lneg(v8_l97);
+        let v8_l103 = Self::lneg(v8_l97);
+        let v8_l104 = Self::lneg(v8_l97);
+        let v8_l105 = Self::lanes(v8_1662, 0.0, 0.0, 0.0);
+        let v8_l106 = Self::lanes(v8_1656, 0.0, 0.0, 0.0);
+        let v8_l107 = Self::lanes(v8_1681, 0.0, 0.0, 0.0);
+        let v8_l108 = Self::lanes(v8_2731, 0.0, 0.0, 0.0);
+        let v8_l109 = Self::lanes(v8_1569, 0.0, 0.0, 0.0);
+        let v8_l110 = Self::lfma(v8_l106, v8_2710, Self::lmul(v8_l105, v8_c12));
+        let v8_l111 = Self::lfma(v8_l106, v8_c12, Self::lmul(v8_l105, v8_s12));
+        let v8_l112 = Self::lfma(v8_l109, v8_2710, Self::lmul(v8_l108, v8_c12));
+        let v8_l113 = Self::lfma(v8_l109, v8_c12, Self::lmul(v8_l108, v8_s12));
+        let v8_l114 = Self::lfma(v8_l113, (-0.0825), v8_l107);
+        let v8_l115 = Self::lfma(
+            v8_l112,
+            v8_2715,
+            Self::lfma(v8_l114, v8_2714, Self::lmul(v8_l110, v8_2713)),
+        );
+        let v8_l116 = Self::lanes(0.0, v8_2057, v8_2375, v8_1713);
+        let v8_l117 = Self::lanes(0.0, v8_2047, v8_2373, v8_1718);
+        let v8_l118 = Self::lanes(0.0, v8_2068, v8_2362, v8_1766);
+        let v8_l119 = Self::lanes(0.0, v8_2079, v8_2365, v8_2732);
+        let v8_l120 = Self::lanes(0.0, v8_2073, v8_2363, v8_1582);
+        let v8_l121 = Self::lanes(0.0, v8_2733, 0.0, 0.0);
+        let v8_l122 = Self::lfma(
+            v8_l117,
+            v8_2717,
+            Self::lfma(
+                v8_l114,
+                v8_2717,
+                Self::lfma(v8_l116, v8_c14, Self::lmul(v8_l110, v8_c14)),
+            ),
+        );
+        let v8_l123 = Self::lfma(
+            v8_l117,
             v8_c14,
-            Self::fma(v8_2633, v8_s14, 0.0825 * v8_2624),
-        );
-        let v8_2664 = v8_1821 * v8_2663;
-        let v8_2665 = Self::fma(
-            v8_c22,
-            v8_2594,
-            Self::fma(v8_2609, v8_s22, Self::fma(2.0, v8_2664, 2.0 * v8_2660)),
-        );
-        let v8_2666 = v8_2641 * v8_1840;
-        let v8_2667 = v8_2657 * v8_1837;
-        let v8_2668 = Self::fma((-2.0), v8_2667, Self::fma(2.0, v8_2666, v8_2616));
-        let v8_2669 = v8_2647 * v8_1869;
-        let v8_2670 = v8_2638 * v8_1854;
-        let v8_2671 = v8_1848 * v8_2633;
-        let v8_2672 = v8_1845 * v8_2645;
-        let v8_2673 = Self::fma(
-            2.0,
-            v8_2672,
-            Self::fma(
-                2.0,
-                v8_2671,
-                Self::fma((-2.0), v8_2670, Self::fma((-2.0), v8_2669, v8_2590)),
+            Self::lfma(
+                v8_l114,
+                v8_c14,
+                Self::lfma(v8_l116, v8_s14, Self::lmul(v8_l110, v8_s14)),
             ),
         );
-        let v8_2674 = v8_2622 * v8_1876;
-        let v8_2675 = v8_2631 * v8_1856;
-        let v8_2676 = v8_1861 * v8_2629;
-        let v8_2677 = v8_29 * v8_1885;
-        let v8_2678 = Self::fma(
-            2.0,
-            v8_2677,
-            Self::fma(
-                2.0,
-                v8_2676,
-                Self::fma((-2.0), v8_2675, Self::fma(2.0, v8_2674, v8_2601)),
+        let v8_l124 = Self::lsub(v8_l118, v8_l111);
+        let v8_l125 = Self::lfma(
+            v8_l120,
+            v8_2717,
+            Self::lfma(v8_l119, v8_c14, Self::lmul(v8_l112, v8_c14)),
+        );
+        let v8_l126 = Self::lfma(
+            v8_l120,
+            v8_c14,
+            Self::lfma(v8_l119, v8_s14, Self::lmul(v8_l112, v8_s14)),
+        );
+        let v8_l127 = Self::lsub(v8_l121, v8_l113);
+        let v8_l128 = Self::lfma(v8_l127, 0.316, v8_l122);
+        let v8_l129 = Self::lfma(
+            v8_l126,
+            (-0.0825),
+            Self::lfma(v8_l125, 0.316, Self::lneg(v8_l124)),
+        );
+        let v8_l130 = Self::lfma(v8_l127, (-0.0825), v8_l123);
+        let v8_l131 = Self::lfma(v8_l129, v8_2722, Self::lmul(v8_l128, v8_2721));
+        let v8_l132 = Self::lfma(v8_l129, v8_2722, Self::lmul(v8_l128, v8_2721));
+        let v8_l133 = Self::lfma(v8_l129, v8_2723, Self::lmul(v8_l128, v8_c22));
+        let v8_l134 = Self::lfma(v8_l129, v8_c22, Self::lmul(v8_l128, v8_s22));
+        let v8_l137 = Self::lfma(v8_l130, v8_2725, Self::lmul(v8_l133, v8_2724));
+        let v8_l138 = Self::lfma(v8_l130, v8_2725, Self::lmul(v8_l133, v8_2724));
+        let v8_l140 = Self::lfma(v8_l130, v8_2726, Self::lmul(v8_l133, v8_s1));
+        let v8_l145 = Self::lneg(v8_l140);
+        let v8_l146 = Self::lneg(v8_l140);
+        let v8_l147 = Self::lanes(v8_2017, v8_2350, v8_1778, 0.0);
+        let v8_l148 = Self::lanes(v8_2025, v8_2348, v8_1783, 0.0);
+        let v8_l149 = Self::lanes(v8_2033, v8_2354, v8_1805, 0.0);
+        let v8_l153 = Self::lfma(v8_l148, v8_2723, Self::lmul(v8_l147, v8_c22));
+        let v8_l154 = Self::lfma(v8_l148, v8_c22, Self::lmul(v8_l147, v8_s22));
+        let v8_l157 = Self::lfma(v8_l149, v8_2725, Self::lmul(v8_l153, v8_2724));
+        let v8_l158 = Self::lanes(0.0, 0.0, 0.0, v8_2008);
+        let v8_l159 = Self::lanes(0.0, 0.0, 0.0, v8_1987);
+        let v8_l165 = Self::lfma(
+            v8_l159,
+            v8_c1,
+            Self::lfma(
+                v8_l149,
+                v8_2726,
+                Self::lfma(v8_l158, v8_s1, Self::lmul(v8_l153, v8_s1)),
             ),
         );
-        let v8_2679 = v8_1866 * v8_2626;
-        let v8_2680 = v8_1907 * v8_473;
-        let v8_2681 = v8_1858 * v8_648;
-        let v8_2682 = Self::fma(
-            2.0,
-            v8_2681,
-            Self::fma(2.0, v8_2680, Self::fma((-2.0), v8_2679, v8_2586)),
-        );
+        let v8_l172 = Self::lneg(v8_l165);
+        let v8_l173 = Self::lneg(v8_l165);
+        let v8_l174 = Self::lneg(v8_l165);
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
             m[(0, 0)] = v8_1817;
-            m[(0, 1)] = v8_2010;
-            m[(0, 2)] = v8_2035;
-            m[(0, 3)] = v8_2094;
-            m[(0, 4)] = v8_2167;
-            m[(0, 5)] = v8_2249;
-            m[(0, 6)] = v8_2326;
+            m[(0, 1)] = Self::lane::<3>(v8_l174);
+            m[(0, 2)] = Self::lane::<0>(v8_l172);
+            m[(0, 3)] = Self::lane::<1>(v8_l145);
+            m[(0, 4)] = Self::lane::<2>(v8_l103);
+            m[(0, 5)] = Self::lane::<3>(v8_l56);
+            m[(0, 6)] = Self::lane::<0>(v8_l54);
             m[(1, 0)] = v8_2331;
-            m[(1, 1)] = v8_2332;
-            m[(1, 2)] = v8_2335;
-            m[(1, 3)] = v8_2338;
-            m[(1, 4)] = v8_2341;
-            m[(1, 5)] = v8_2344;
-            m[(1, 6)] = v8_2347;
-            m[(2, 0)] = v8_2356;
-            m[(2, 1)] = v8_2361;
-            m[(2, 2)] = v8_2015;
-            m[(2, 3)] = v8_2092;
-            m[(2, 4)] = v8_2140;
-            m[(2, 5)] = v8_2247;
-            m[(2, 6)] = v8_2324;
-            m[(3, 0)] = v8_2385;
-            m[(3, 1)] = v8_2395;
-            m[(3, 2)] = v8_2398;
-            m[(3, 3)] = v8_2081;
-            m[(3, 4)] = v8_2148;
-            m[(3, 5)] = v8_2215;
-            m[(3, 6)] = v8_2307;
-            m[(4, 0)] = v8_2433;
-            m[(4, 1)] = v8_2453;
-            m[(4, 2)] = v8_2456;
-            m[(4, 3)] = v8_2460;
-            m[(4, 4)] = v8_2136;
-            m[(4, 5)] = v8_2236;
-            m[(4, 6)] = v8_2295;
-            m[(5, 0)] = v8_2509;
-            m[(5, 1)] = v8_2543;
-            m[(5, 2)] = v8_2546;
-            m[(5, 3)] = v8_2551;
-            m[(5, 4)] = v8_2555;
-            m[(5, 5)] = v8_2208;
-            m[(5, 6)] = v8_2288;
-            m[(6, 0)] = v8_2618;
-            m[(6, 1)] = v8_2665;
-            m[(6, 2)] = v8_2668;
-            m[(6, 3)] = v8_2673;
-            m[(6, 4)] = v8_2678;
-            m[(6, 5)] = v8_2682;
+            m[(1, 1)] = v8_2687;
+            m[(1, 2)] = Self::lane::<0>(v8_l154);
+            m[(1, 3)] = Self::lane::<1>(v8_l134);
+            m[(1, 4)] = Self::lane::<2>(v8_l92);
+            m[(1, 5)] = Self::lane::<3>(v8_l44);
+            m[(1, 6)] = Self::lane::<0>(v8_l44);
+            m[(2, 0)] = Self::lane::<1>(v8_l173);
+            m[(2, 1)] = Self::lane::<1>(v8_l154) + Self::lane::<2>(v8_l157);
+            m[(2, 2)] = v8_2033;
+            m[(2, 3)] = Self::lane::<1>(v8_l130);
+            m[(2, 4)] = Self::lane::<2>(v8_l89);
+            m[(2, 5)] = Self::lane::<3>(v8_l41);
+            m[(2, 6)] = Self::lane::<0>(v8_l41);
+            m[(3, 0)] = Self::lane::<2>(v8_l146);
+            m[(3, 1)] = Self::lane::<2>(v8_l134) + Self::lane::<3>(v8_l138);
+            m[(3, 2)] = Self::lane::<2>(v8_l130) + Self::lane::<3>(v8_l132);
+            m[(3, 3)] = v8_2068;
+            m[(3, 4)] = Self::lane::<2>(v8_l81);
+            m[(3, 5)] = Self::lane::<3>(v8_l33);
+            m[(3, 6)] = Self::lane::<0>(v8_l33);
+            m[(4, 0)] = Self::lane::<3>(v8_l104);
+            m[(4, 1)] = Self::lane::<3>(v8_l92) + Self::lane::<0>(v8_l137);
+            m[(4, 2)] = Self::lane::<3>(v8_l89) + Self::lane::<0>(v8_l131);
+            m[(4, 3)] = Self::lane::<3>(v8_l81) + Self::lane::<0>(v8_l115);
+            m[(4, 4)] = v8_2114;
+            m[(4, 5)] = Self::lane::<3>(v8_l20);
+            m[(4, 6)] = Self::lane::<0>(v8_l20);
+            m[(5, 0)] = Self::lane::<0>(v8_l102);
+            m[(5, 1)] = Self::lane::<0>(v8_l92) + Self::lane::<1>(v8_l95);
+            m[(5, 2)] = Self::lane::<0>(v8_l89) + Self::lane::<1>(v8_l90);
+            m[(5, 3)] = Self::lane::<0>(v8_l81) + Self::lane::<1>(v8_l82);
+            m[(5, 4)] = Self::lane::<0>(v8_l63) + Self::lane::<1>(v8_l67);
+            m[(5, 5)] = v8_2216;
+            m[(5, 6)] = Self::lane::<0>(v8_l11);
+            m[(6, 0)] = Self::lane::<1>(v8_l55);
+            m[(6, 1)] = Self::lane::<1>(v8_l44) + Self::lane::<2>(v8_l47);
+            m[(6, 2)] = Self::lane::<1>(v8_l41) + Self::lane::<2>(v8_l42);
+            m[(6, 3)] = Self::lane::<1>(v8_l33) + Self::lane::<2>(v8_l34);
+            m[(6, 4)] = Self::lane::<1>(v8_l20) + Self::lane::<2>(v8_l27);
+            m[(6, 5)] = Self::lane::<1>(v8_l11) + Self::lane::<2>(v8_l12);
             m[(6, 6)] = v8_2269;
             m
         }

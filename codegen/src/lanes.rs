@@ -1,0 +1,309 @@
+//! Vector code: 4-lane values, each four scalars or a linear combination of earlier vectors with
+//! scalar coefficients, computed after a function's scalar statements; lanes of them add to
+//! output entries. The generated impl's `Self::l*` helpers do the lane arithmetic on `[f64; 4]`,
+//! written so that the compiler keeps each vector in one SIMD register.
+
+use crate::ir::{Graph, NodeId, Op};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::quote;
+use std::collections::HashMap;
+
+/// One vector.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LaneOp {
+    /// Four scalar nodes.
+    Pack([NodeId; 4]),
+    /// Σ coefficient · vector: `Some(d)` an earlier vector of the block, `None` the all-ones
+    /// vector; each coefficient a scalar node.
+    Lin(Vec<(Option<usize>, NodeId)>),
+}
+
+/// A function's vector code.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Lanes {
+    pub ops: Vec<LaneOp>,
+    /// Output entry (its index in the output's row-major entries) += Σ lane l of vector d, over (d, l).
+    pub entries: Vec<(usize, Vec<(usize, usize)>)>,
+}
+
+/// The lowered vector code.
+pub(crate) struct LoweredLanes {
+    pub stmts: Vec<TokenStream>,
+    /// What each entry adds.
+    pub entries: HashMap<usize, TokenStream>,
+    /// Vector operations (additions, multiplications and multiply-adds of 4 lanes).
+    pub ops: usize,
+    /// Lanes packed from (non-zero) scalars or read back into one: about an instruction each.
+    pub moves: usize,
+}
+
+impl Lanes {
+    /// The vectors the entries need, directly or through others.
+    fn needed(&self) -> Vec<bool> {
+        let mut need = vec![false; self.ops.len()];
+        let mut stack: Vec<usize> = self
+            .entries
+            .iter()
+            .flat_map(|(_, t)| t.iter().map(|(d, _)| *d))
+            .collect();
+        while let Some(d) = stack.pop() {
+            if std::mem::replace(&mut need[d], true) {
+                continue;
+            }
+            if let LaneOp::Lin(terms) = &self.ops[d] {
+                stack.extend(terms.iter().filter_map(|(v, _)| *v));
+            }
+        }
+        need
+    }
+
+    /// The scalar nodes the needed vectors read.
+    pub(crate) fn scalar_inputs(&self) -> Vec<NodeId> {
+        let need = self.needed();
+        let mut out = Vec::new();
+        for (op, _) in self.ops.iter().zip(&need).filter(|(_, n)| **n) {
+            match op {
+                LaneOp::Pack(x) => out.extend(x),
+                LaneOp::Lin(terms) => out.extend(terms.iter().map(|(_, c)| *c)),
+            }
+        }
+        out
+    }
+
+    /// `let` statements for the needed vectors, given the scalar nodes' values.
+    pub(crate) fn lower(
+        &self,
+        graph: &Graph,
+        values: &HashMap<NodeId, TokenStream>,
+        prefix: &str,
+    ) -> LoweredLanes {
+        let need = self.needed();
+        let name = |d: usize| Ident::new(&format!("{prefix}l{d}"), Span::call_site());
+        let unit = |c: NodeId| match graph.nodes[c] {
+            Op::Const(1.0) => Some(true),
+            Op::Const(-1.0) => Some(false),
+            _ => None,
+        };
+        let mut stmts = Vec::new();
+        let mut ops = 0;
+        let mut moves = 0;
+        for (d, op) in self.ops.iter().enumerate().filter(|(d, _)| need[*d]) {
+            let value = match op {
+                LaneOp::Pack(x) => {
+                    moves += x
+                        .iter()
+                        .filter(|id| graph.nodes[**id] != Op::Const(0.0))
+                        .count();
+                    let [a, b, c, e] = x.map(|id| &values[&id]);
+                    quote!(Self::lanes(#a, #b, #c, #e))
+                }
+                LaneOp::Lin(terms) => {
+                    // Terms with coefficient ±1 first: they start the sum without a product.
+                    let mut sorted: Vec<&(Option<usize>, NodeId)> = terms.iter().collect();
+                    sorted.sort_by_key(|(_, c)| match unit(*c) {
+                        Some(true) => 0,
+                        Some(false) => 1,
+                        None => 2,
+                    });
+                    let mut acc: Option<TokenStream> = None;
+                    for (v, c) in sorted {
+                        let (vector, coefficient) = match v {
+                            Some(v) => {
+                                let v = name(*v);
+                                (quote!(#v), unit(*c))
+                            }
+                            None => {
+                                let k = &values[c];
+                                (quote!(Self::lsplat(#k)), Some(true))
+                            }
+                        };
+                        let k = &values[c];
+                        if !matches!((&acc, coefficient), (None, Some(true))) {
+                            ops += 1;
+                        }
+                        acc = Some(match (acc, coefficient) {
+                            (None, Some(true)) => vector,
+                            (None, Some(false)) => quote!(Self::lneg(#vector)),
+                            (None, None) => quote!(Self::lmul(#vector, #k)),
+                            (Some(a), Some(true)) => quote!(Self::ladd(#a, #vector)),
+                            (Some(a), Some(false)) => quote!(Self::lsub(#a, #vector)),
+                            (Some(a), None) => quote!(Self::lfma(#vector, #k, #a)),
+                        });
+                    }
+                    acc.unwrap_or_else(|| quote!(Self::lsplat(0.0)))
+                }
+            };
+            let v = name(d);
+            stmts.push(quote!(let #v = #value;));
+        }
+        let entries = self
+            .entries
+            .iter()
+            .map(|(e, terms)| {
+                moves += terms.len();
+                let parts = terms.iter().map(|(d, l)| {
+                    let v = name(*d);
+                    let l = Literal::usize_unsuffixed(*l);
+                    quote!(Self::lane::<#l>(#v))
+                });
+                (*e, quote!(#(#parts)+*))
+            })
+            .collect();
+        LoweredLanes {
+            stmts,
+            entries,
+            ops,
+            moves,
+        }
+    }
+}
+
+/// The lane helpers, for impls whose functions have vector code. On x86-64 with AVX and FMA a
+/// vector is one `__m256d` and each helper one instruction: their `unsafe` blocks call
+/// `core::arch` intrinsics whose only requirement, the CPU features, is checked at compile time
+/// by the `cfg`. Elsewhere a vector is a `[f64; 4]`.
+pub(crate) fn helpers() -> TokenStream {
+    let simd = quote!(all(
+        target_arch = "x86_64",
+        target_feature = "avx",
+        target_feature = "fma"
+    ));
+    quote! {
+        /// Four lanes.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: the cfg guarantees the CPU features the intrinsic needs.
+            unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
+        }
+
+        /// a in every lane.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: as for `lanes`.
+            unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
+        }
+
+        /// Lane L.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+            use ::core::arch::x86_64::*;
+            // SAFETY: as for `lanes`.
+            unsafe {
+                let half = if L < 2 {
+                    _mm256_castpd256_pd128(a)
+                } else {
+                    _mm256_extractf128_pd::<1>(a)
+                };
+                if L % 2 == 0 {
+                    _mm_cvtsd_f64(half)
+                } else {
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(half, half))
+                }
+            }
+        }
+
+        /// a + b, lane by lane.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn ladd(a: ::core::arch::x86_64::__m256d, b: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: as for `lanes`.
+            unsafe { ::core::arch::x86_64::_mm256_add_pd(a, b) }
+        }
+
+        /// a − b, lane by lane.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lsub(a: ::core::arch::x86_64::__m256d, b: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: as for `lanes`.
+            unsafe { ::core::arch::x86_64::_mm256_sub_pd(a, b) }
+        }
+
+        /// −a, lane by lane.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: as for `lanes`.
+            unsafe { ::core::arch::x86_64::_mm256_sub_pd(::core::arch::x86_64::_mm256_setzero_pd(), a) }
+        }
+
+        /// k·a, lane by lane.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lmul(a: ::core::arch::x86_64::__m256d, k: f64) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: as for `lanes`.
+            unsafe { ::core::arch::x86_64::_mm256_mul_pd(a, ::core::arch::x86_64::_mm256_set1_pd(k)) }
+        }
+
+        /// k·a + c, lane by lane, fused.
+        #[cfg(#simd)]
+        #[inline(always)]
+        fn lfma(a: ::core::arch::x86_64::__m256d, k: f64, c: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+            // SAFETY: as for `lanes`.
+            unsafe { ::core::arch::x86_64::_mm256_fmadd_pd(a, ::core::arch::x86_64::_mm256_set1_pd(k), c) }
+        }
+
+        /// Four lanes.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+            [a, b, c, d]
+        }
+
+        /// a in every lane.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lsplat(a: f64) -> [f64; 4] {
+            [a; 4]
+        }
+
+        /// Lane L.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lane<const L: usize>(a: [f64; 4]) -> f64 {
+            a[L]
+        }
+
+        /// a + b, lane by lane.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+            [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+        }
+
+        /// a − b, lane by lane.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+            [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+        }
+
+        /// −a, lane by lane.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lneg(a: [f64; 4]) -> [f64; 4] {
+            [-a[0], -a[1], -a[2], -a[3]]
+        }
+
+        /// k·a, lane by lane.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+            [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
+        }
+
+        /// k·a + c, lane by lane, fused where the target has FMA.
+        #[cfg(not(#simd))]
+        #[inline(always)]
+        fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+            [
+                Self::fma(a[0], k, c[0]),
+                Self::fma(a[1], k, c[1]),
+                Self::fma(a[2], k, c[2]),
+                Self::fma(a[3], k, c[3]),
+            ]
+        }
+    }
+}
