@@ -158,144 +158,235 @@ impl Lanes {
     }
 }
 
-/// The lane helpers, for impls whose functions have vector code. On x86-64 with AVX and FMA a
-/// vector is one `__m256d` and each helper one instruction: their `unsafe` blocks call
-/// `core::arch` intrinsics whose only requirement, the CPU features, is checked at compile time
-/// by the `cfg`. Elsewhere a vector is a `[f64; 4]`.
+/// The lane helpers, for impls whose functions have vector code, in three forms chosen by the
+/// target: on x86-64 with AVX and FMA a vector is one `__m256d`, on other x86-64 (SSE2) two
+/// `__m128d`, elsewhere a `[f64; 4]`. The `unsafe` blocks call `core::arch` intrinsics whose only
+/// requirement, the CPU features, is checked at compile time by the `cfg`.
 pub(crate) fn helpers() -> TokenStream {
-    let simd = quote!(all(
+    let avx = quote!(all(
         target_arch = "x86_64",
         target_feature = "avx",
         target_feature = "fma"
     ));
+    let sse2 = quote!(all(
+        target_arch = "x86_64",
+        not(all(target_feature = "avx", target_feature = "fma"))
+    ));
+    let plain = quote!(not(target_arch = "x86_64"));
+    let v = quote!(::core::arch::x86_64::__m256d);
+    let w = quote!([::core::arch::x86_64::__m128d; 2]);
+    let x = quote!(::core::arch::x86_64);
     quote! {
         /// Four lanes.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+        fn lanes(a: f64, b: f64, c: f64, d: f64) -> #v {
             // SAFETY: the cfg guarantees the CPU features the intrinsic needs.
-            unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
+            unsafe { #x::_mm256_set_pd(d, c, b, a) }
         }
 
         /// a in every lane.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+        fn lsplat(a: f64) -> #v {
             // SAFETY: as for `lanes`.
-            unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
+            unsafe { #x::_mm256_set1_pd(a) }
         }
 
         /// Lane L.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
-            use ::core::arch::x86_64::*;
+        fn lane<const L: usize>(a: #v) -> f64 {
             // SAFETY: as for `lanes`.
             unsafe {
                 let half = if L < 2 {
-                    _mm256_castpd256_pd128(a)
+                    #x::_mm256_castpd256_pd128(a)
                 } else {
-                    _mm256_extractf128_pd::<1>(a)
+                    #x::_mm256_extractf128_pd::<1>(a)
                 };
                 if L % 2 == 0 {
-                    _mm_cvtsd_f64(half)
+                    #x::_mm_cvtsd_f64(half)
                 } else {
-                    _mm_cvtsd_f64(_mm_unpackhi_pd(half, half))
+                    #x::_mm_cvtsd_f64(#x::_mm_unpackhi_pd(half, half))
                 }
             }
         }
 
         /// a + b, lane by lane.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn ladd(a: ::core::arch::x86_64::__m256d, b: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        fn ladd(a: #v, b: #v) -> #v {
             // SAFETY: as for `lanes`.
-            unsafe { ::core::arch::x86_64::_mm256_add_pd(a, b) }
+            unsafe { #x::_mm256_add_pd(a, b) }
         }
 
         /// a − b, lane by lane.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lsub(a: ::core::arch::x86_64::__m256d, b: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        fn lsub(a: #v, b: #v) -> #v {
             // SAFETY: as for `lanes`.
-            unsafe { ::core::arch::x86_64::_mm256_sub_pd(a, b) }
+            unsafe { #x::_mm256_sub_pd(a, b) }
         }
 
         /// −a, lane by lane.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        fn lneg(a: #v) -> #v {
             // SAFETY: as for `lanes`.
-            unsafe { ::core::arch::x86_64::_mm256_sub_pd(::core::arch::x86_64::_mm256_setzero_pd(), a) }
+            unsafe { #x::_mm256_sub_pd(#x::_mm256_setzero_pd(), a) }
         }
 
         /// k·a, lane by lane.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lmul(a: ::core::arch::x86_64::__m256d, k: f64) -> ::core::arch::x86_64::__m256d {
+        fn lmul(a: #v, k: f64) -> #v {
             // SAFETY: as for `lanes`.
-            unsafe { ::core::arch::x86_64::_mm256_mul_pd(a, ::core::arch::x86_64::_mm256_set1_pd(k)) }
+            unsafe { #x::_mm256_mul_pd(a, #x::_mm256_set1_pd(k)) }
         }
 
         /// k·a + c, lane by lane, fused.
-        #[cfg(#simd)]
+        #[cfg(#avx)]
         #[inline(always)]
-        fn lfma(a: ::core::arch::x86_64::__m256d, k: f64, c: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        fn lfma(a: #v, k: f64, c: #v) -> #v {
             // SAFETY: as for `lanes`.
-            unsafe { ::core::arch::x86_64::_mm256_fmadd_pd(a, ::core::arch::x86_64::_mm256_set1_pd(k), c) }
+            unsafe { #x::_mm256_fmadd_pd(a, #x::_mm256_set1_pd(k), c) }
         }
 
         /// Four lanes.
-        #[cfg(not(#simd))]
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lanes(a: f64, b: f64, c: f64, d: f64) -> #w {
+            // SAFETY: SSE2 is part of every x86-64 target.
+            unsafe { [#x::_mm_set_pd(b, a), #x::_mm_set_pd(d, c)] }
+        }
+
+        /// a in every lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lsplat(a: f64) -> #w {
+            // SAFETY: as for `lanes`.
+            let h = unsafe { #x::_mm_set1_pd(a) };
+            [h, h]
+        }
+
+        /// Lane L.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lane<const L: usize>(a: #w) -> f64 {
+            let half = a[L / 2];
+            // SAFETY: as for `lanes`.
+            unsafe {
+                if L % 2 == 0 {
+                    #x::_mm_cvtsd_f64(half)
+                } else {
+                    #x::_mm_cvtsd_f64(#x::_mm_unpackhi_pd(half, half))
+                }
+            }
+        }
+
+        /// a + b, lane by lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn ladd(a: #w, b: #w) -> #w {
+            // SAFETY: as for `lanes`.
+            unsafe { [#x::_mm_add_pd(a[0], b[0]), #x::_mm_add_pd(a[1], b[1])] }
+        }
+
+        /// a − b, lane by lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lsub(a: #w, b: #w) -> #w {
+            // SAFETY: as for `lanes`.
+            unsafe { [#x::_mm_sub_pd(a[0], b[0]), #x::_mm_sub_pd(a[1], b[1])] }
+        }
+
+        /// −a, lane by lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lneg(a: #w) -> #w {
+            // SAFETY: as for `lanes`.
+            unsafe {
+                let z = #x::_mm_setzero_pd();
+                [#x::_mm_sub_pd(z, a[0]), #x::_mm_sub_pd(z, a[1])]
+            }
+        }
+
+        /// k·a, lane by lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lmul(a: #w, k: f64) -> #w {
+            // SAFETY: as for `lanes`.
+            unsafe {
+                let k = #x::_mm_set1_pd(k);
+                [#x::_mm_mul_pd(a[0], k), #x::_mm_mul_pd(a[1], k)]
+            }
+        }
+
+        /// k·a + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn lfma(a: #w, k: f64, c: #w) -> #w {
+            // SAFETY: as for `lanes`.
+            unsafe {
+                let k = #x::_mm_set1_pd(k);
+                [
+                    #x::_mm_add_pd(#x::_mm_mul_pd(a[0], k), c[0]),
+                    #x::_mm_add_pd(#x::_mm_mul_pd(a[1], k), c[1]),
+                ]
+            }
+        }
+
+        /// Four lanes.
+        #[cfg(#plain)]
         #[inline(always)]
         fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
             [a, b, c, d]
         }
 
         /// a in every lane.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn lsplat(a: f64) -> [f64; 4] {
             [a; 4]
         }
 
         /// Lane L.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn lane<const L: usize>(a: [f64; 4]) -> f64 {
             a[L]
         }
 
         /// a + b, lane by lane.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
             [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
         }
 
         /// a − b, lane by lane.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
             [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
         }
 
         /// −a, lane by lane.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn lneg(a: [f64; 4]) -> [f64; 4] {
             [-a[0], -a[1], -a[2], -a[3]]
         }
 
         /// k·a, lane by lane.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
             [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
         }
 
         /// k·a + c, lane by lane, fused where the target has FMA.
-        #[cfg(not(#simd))]
+        #[cfg(#plain)]
         #[inline(always)]
         fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
             [

@@ -89,17 +89,18 @@ impl Panda {
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
     fn lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
-        use ::core::arch::x86_64::*;
         unsafe {
             let half = if L < 2 {
-                _mm256_castpd256_pd128(a)
+                ::core::arch::x86_64::_mm256_castpd256_pd128(a)
             } else {
-                _mm256_extractf128_pd::<1>(a)
+                ::core::arch::x86_64::_mm256_extractf128_pd::<1>(a)
             };
             if L % 2 == 0 {
-                _mm_cvtsd_f64(half)
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
             } else {
-                _mm_cvtsd_f64(_mm_unpackhi_pd(half, half))
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
             }
         }
     }
@@ -161,64 +162,200 @@ impl Panda {
     }
     /// Four lanes.
     #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
     )]
+    #[inline(always)]
+    fn lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_set_pd(b, a),
+                ::core::arch::x86_64::_mm_set_pd(d, c),
+            ]
+        }
+    }
+    /// a in every lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        let h = unsafe { ::core::arch::x86_64::_mm_set1_pd(a) };
+        [h, h]
+    }
+    /// Lane L.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+        let half = a[L / 2];
+        unsafe {
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn ladd(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_add_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a − b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn lsub(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_sub_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// −a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn lneg(
+        a: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let z = ::core::arch::x86_64::_mm_setzero_pd();
+            [
+                ::core::arch::x86_64::_mm_sub_pd(z, a[0]),
+                ::core::arch::x86_64::_mm_sub_pd(z, a[1]),
+            ]
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn lmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+            ]
+        }
+    }
+    /// k·a + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn lfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// Four lanes.
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
         [a, b, c, d]
     }
     /// a in every lane.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lsplat(a: f64) -> [f64; 4] {
         [a; 4]
     }
     /// Lane L.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lane<const L: usize>(a: [f64; 4]) -> f64 {
         a[L]
     }
     /// a + b, lane by lane.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
     }
     /// a − b, lane by lane.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
     }
     /// −a, lane by lane.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lneg(a: [f64; 4]) -> [f64; 4] {
         [-a[0], -a[1], -a[2], -a[3]]
     }
     /// k·a, lane by lane.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
         [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
     }
     /// k·a + c, lane by lane, fused where the target has FMA.
-    #[cfg(
-        not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))
-    )]
+    #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
         [

@@ -1,5 +1,5 @@
 //! Prints the generated Panda's C(q, q̇) at 16 fixed inputs, one entry per line, to compare the
-//! vector code built with AVX and FMA against its plain fallback (see Cargo.toml).
+//! vector code built with AVX and FMA against its SSE2 form (see Cargo.toml).
 
 include!("../../generated/panda.rs");
 
@@ -14,7 +14,7 @@ fn main() {
     let vector = if cfg!(all(target_feature = "avx", target_feature = "fma")) {
         "avx+fma"
     } else {
-        "plain"
+        "sse2"
     };
     println!("# lanes: {vector}");
     for _ in 0..16 {
