@@ -55,6 +55,11 @@ mod puma560 {
 mod panda {
     include!("generated/panda.rs");
 }
+/// A test arm whose C(q, q̇) has vector code: DH, prismatic joints, offsets, a generic twist,
+/// symbolic length and mass, a rotor and friction (tests/data/mixed7.toml).
+mod mixed7 {
+    include!("generated/mixed7.rs");
+}
 
 use denavit::chain::Chain;
 use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
@@ -62,7 +67,7 @@ use denavit::expr::Symbol;
 use denavit::kinematics::{end_effector_jacobian, forward_kinematics};
 use denavit::model::Robot;
 use nalgebra::{SMatrix, SVector};
-use support::{example, random_state, rel_err, root};
+use support::{data_robot, example, random_state, rel_err, root};
 
 const TOL: f64 = 1e-12;
 
@@ -171,6 +176,7 @@ macro_rules! generated {
 generated!(pr_arm::PrArm, 2);
 generated!(puma560::Puma560, 6);
 generated!(panda::Panda, 7);
+generated!(mixed7::Mixed7, 7);
 
 fn close(a: &[f64], b: &[f64], what: &str) {
     let e = rel_err(a, b, 1.0);
@@ -285,11 +291,38 @@ fn panda_matches_the_engine() {
     check(&example("panda").1, &[], &panda::Panda);
 }
 
+#[test]
+fn mixed7_matches_the_engine() {
+    let source = include_str!("generated/mixed7.rs");
+    assert!(
+        source.contains("Self::lfma("),
+        "mixed7's C(q, q̇) is meant to exercise the vector code"
+    );
+    let code = mixed7::Mixed7 {
+        L3: 0.35,
+        M: 1.2,
+        g: 9.81,
+    };
+    let values: Vec<(Symbol, f64)> = [("L3", 0.35), ("M", 1.2), ("g", 9.81)]
+        .iter()
+        .map(|(n, v)| (Symbol::new(n), *v))
+        .collect();
+    check(&data_robot("mixed7"), &values, &code);
+}
+
 /// Regenerating gives the checked-in bytes (prost's bootstrap test).
 #[test]
 fn generated_files_are_up_to_date() {
-    for name in ["pr_arm", "puma560", "panda"] {
-        let robot = example(name).1;
+    for (dir, name) in [
+        ("examples", "pr_arm"),
+        ("examples", "puma560"),
+        ("examples", "panda"),
+        ("tests/data", "mixed7"),
+    ] {
+        let robot = match dir {
+            "examples" => example(name).1,
+            _ => data_robot(name),
+        };
         let header =
             format!("From {name}.toml; regenerate with `denavit generate {name}.toml -o FILE.rs`.");
         let (text, _) = denavit::generate::generate_source(
@@ -301,7 +334,7 @@ fn generated_files_are_up_to_date() {
         .expect("generates");
         let path = root().join("tests/generated").join(format!("{name}.rs"));
         let old = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(old == text, "tests/generated/{name}.rs is out of date: run `cargo run -- generate examples/{name}.toml -o tests/generated/{name}.rs` and review the diff");
+        assert!(old == text, "tests/generated/{name}.rs is out of date: run `cargo run -- generate {dir}/{name}.toml -o tests/generated/{name}.rs` and review the diff");
     }
 }
 
