@@ -149,30 +149,19 @@ pub fn robot_code(
     // C, g and τ two ways each; the one with fewer operations is generated (see `cheapest`).
     // C from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm with its carried
     // quantities named.
+    let moving = State {
+        q: &q,
+        trig: &trig,
+        qd: &qd,
+        qdd: &still,
+    };
+    let bind = |e: &Expr| named::bind(*e);
     let coriolis = [
         crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd),
-        crate::dynamics::coriolis::coriolis_matrix_with(
-            &chain,
-            &State {
-                q: &q,
-                trig: &trig,
-                qd: &qd,
-                qdd: &still,
-            },
-            &|e: &Expr| named::bind(*e),
-        ),
+        crate::dynamics::coriolis::coriolis_matrix_with(&chain, &moving, &bind),
     ];
     // The recursion again with its pairs carried four wrenches at a time in vector lanes.
-    let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(
-        &chain,
-        &State {
-            q: &q,
-            trig: &trig,
-            qd: &qd,
-            qdd: &still,
-        },
-        &|e: &Expr| named::bind(*e),
-    );
+    let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(&chain, &moving, &bind);
     // Newton–Euler on the expressions, and on named ones (each force and velocity sum once).
     let named_chain = Named::chain(robot);
     let (nq, nzero) = (Named::all(&q), Named::all(&zero));
