@@ -177,11 +177,11 @@ pub(crate) fn helpers() -> TokenStream {
     let w = quote!([::core::arch::x86_64::__m128d; 2]);
     let x = quote!(::core::arch::x86_64);
     quote! {
-        /// Four lanes.
+        /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
+        /// the CPU features (AVX, FMA) their intrinsics need.
         #[cfg(#avx)]
         #[inline(always)]
         fn lanes(a: f64, b: f64, c: f64, d: f64) -> #v {
-            // SAFETY: the cfg guarantees the CPU features the intrinsic needs.
             unsafe { #x::_mm256_set_pd(d, c, b, a) }
         }
 
@@ -189,7 +189,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn lsplat(a: f64) -> #v {
-            // SAFETY: as for `lanes`.
             unsafe { #x::_mm256_set1_pd(a) }
         }
 
@@ -197,7 +196,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn lane<const L: usize>(a: #v) -> f64 {
-            // SAFETY: as for `lanes`.
             unsafe {
                 let half = if L < 2 {
                     #x::_mm256_castpd256_pd128(a)
@@ -216,7 +214,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn ladd(a: #v, b: #v) -> #v {
-            // SAFETY: as for `lanes`.
             unsafe { #x::_mm256_add_pd(a, b) }
         }
 
@@ -224,7 +221,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn lsub(a: #v, b: #v) -> #v {
-            // SAFETY: as for `lanes`.
             unsafe { #x::_mm256_sub_pd(a, b) }
         }
 
@@ -232,7 +228,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn lneg(a: #v) -> #v {
-            // SAFETY: as for `lanes`.
             unsafe { #x::_mm256_sub_pd(#x::_mm256_setzero_pd(), a) }
         }
 
@@ -240,7 +235,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn lmul(a: #v, k: f64) -> #v {
-            // SAFETY: as for `lanes`.
             unsafe { #x::_mm256_mul_pd(a, #x::_mm256_set1_pd(k)) }
         }
 
@@ -248,15 +242,14 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn lfma(a: #v, k: f64, c: #v) -> #v {
-            // SAFETY: as for `lanes`.
             unsafe { #x::_mm256_fmadd_pd(a, #x::_mm256_set1_pd(k), c) }
         }
 
-        /// Four lanes.
+        /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
+        /// x86-64 target.
         #[cfg(#sse2)]
         #[inline(always)]
         fn lanes(a: f64, b: f64, c: f64, d: f64) -> #w {
-            // SAFETY: SSE2 is part of every x86-64 target.
             unsafe { [#x::_mm_set_pd(b, a), #x::_mm_set_pd(d, c)] }
         }
 
@@ -264,7 +257,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn lsplat(a: f64) -> #w {
-            // SAFETY: as for `lanes`.
             let h = unsafe { #x::_mm_set1_pd(a) };
             [h, h]
         }
@@ -274,7 +266,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[inline(always)]
         fn lane<const L: usize>(a: #w) -> f64 {
             let half = a[L / 2];
-            // SAFETY: as for `lanes`.
             unsafe {
                 if L % 2 == 0 {
                     #x::_mm_cvtsd_f64(half)
@@ -288,7 +279,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn ladd(a: #w, b: #w) -> #w {
-            // SAFETY: as for `lanes`.
             unsafe { [#x::_mm_add_pd(a[0], b[0]), #x::_mm_add_pd(a[1], b[1])] }
         }
 
@@ -296,7 +286,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn lsub(a: #w, b: #w) -> #w {
-            // SAFETY: as for `lanes`.
             unsafe { [#x::_mm_sub_pd(a[0], b[0]), #x::_mm_sub_pd(a[1], b[1])] }
         }
 
@@ -304,7 +293,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn lneg(a: #w) -> #w {
-            // SAFETY: as for `lanes`.
             unsafe {
                 let z = #x::_mm_setzero_pd();
                 [#x::_mm_sub_pd(z, a[0]), #x::_mm_sub_pd(z, a[1])]
@@ -315,7 +303,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn lmul(a: #w, k: f64) -> #w {
-            // SAFETY: as for `lanes`.
             unsafe {
                 let k = #x::_mm_set1_pd(k);
                 [#x::_mm_mul_pd(a[0], k), #x::_mm_mul_pd(a[1], k)]
@@ -326,7 +313,6 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn lfma(a: #w, k: f64, c: #w) -> #w {
-            // SAFETY: as for `lanes`.
             unsafe {
                 let k = #x::_mm_set1_pd(k);
                 [

@@ -73,7 +73,8 @@ impl Panda {
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
         )
     }
-    /// Four lanes.
+    /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
+    /// the CPU features (AVX, FMA) their intrinsics need.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
     fn lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
@@ -160,7 +161,8 @@ impl Panda {
             )
         }
     }
-    /// Four lanes.
+    /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
+    /// x86-64 target.
     #[cfg(
         all(
             target_arch = "x86_64",
