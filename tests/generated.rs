@@ -41,14 +41,14 @@ mod puma560 {
         ]);
         let mut worst = (0.0f64, 0.0);
         for &x in &xs {
-            let (sin, cos) = Puma560::sin_cos(x);
+            let (sin, cos) = Puma560::__sin_cos(x);
             let e = (sin - x.sin()).abs().max((cos - x.cos()).abs());
             if e > worst.0 {
                 worst = (e, x);
             }
         }
         assert!(worst.0 <= 3e-16, "error {:e} at x = {}", worst.0, worst.1);
-        let (sin, cos) = Puma560::sin_cos(f64::NAN);
+        let (sin, cos) = Puma560::__sin_cos(f64::NAN);
         assert!(sin.is_nan() && cos.is_nan());
     }
 }
@@ -295,7 +295,7 @@ fn panda_matches_the_engine() {
 fn mixed7_matches_the_engine() {
     let source = include_str!("generated/mixed7.rs");
     assert!(
-        source.contains("Self::lfma("),
+        source.contains("Self::__lfma("),
         "mixed7's C(q, q̇) is meant to exercise the vector code"
     );
     let code = mixed7::Mixed7 {

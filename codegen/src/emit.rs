@@ -213,7 +213,8 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     )
 }
 
-/// The private helpers every generated impl holds: `Self::fma` and `Self::sin_cos`.
+/// The private helpers every generated impl holds: `Self::__fma` and `Self::__sin_cos` (every
+/// helper's name starts with `__`, so that none clashes with a method of the user's own).
 pub(crate) fn helpers() -> TokenStream {
     let fma = fma_helper();
     let sin_cos = crate::trig::sin_cos_helper();
@@ -224,13 +225,13 @@ pub(crate) fn helpers() -> TokenStream {
     }
 }
 
-/// `Self::fma`, which the lowered sums call: a·b + c, one fused multiply-add where the target
+/// `Self::__fma`, which the lowered sums call: a·b + c, one fused multiply-add where the target
 /// has FMA (elsewhere `mul_add` is a slow library call).
 fn fma_helper() -> TokenStream {
     quote! {
         /// a·b + c, fused where the target has FMA.
         #[inline(always)]
-        fn fma(a: f64, b: f64, c: f64) -> f64 {
+        fn __fma(a: f64, b: f64, c: f64) -> f64 {
             #[cfg(target_feature = "fma")]
             {
                 <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c)

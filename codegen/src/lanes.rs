@@ -1,6 +1,6 @@
 //! Vector code: 4-lane values, each four scalars or a linear combination of earlier vectors with
 //! scalar coefficients, computed after a function's scalar statements; lanes of them add to
-//! output entries. The generated impl's `Self::l*` helpers do the lane arithmetic on `[f64; 4]`,
+//! output entries. The generated impl's `Self::__l*` helpers do the lane arithmetic on `[f64; 4]`,
 //! written so that the compiler keeps each vector in one SIMD register.
 
 use crate::ir::{Graph, NodeId, Op};
@@ -95,7 +95,7 @@ impl Lanes {
                         .filter(|id| graph.nodes[**id] != Op::Const(0.0))
                         .count();
                     let [a, b, c, e] = x.map(|id| &values[&id]);
-                    quote!(Self::lanes(#a, #b, #c, #e))
+                    quote!(Self::__lanes(#a, #b, #c, #e))
                 }
                 LaneOp::Lin(terms) => {
                     // Terms with coefficient ±1 first: they start the sum without a product.
@@ -114,7 +114,7 @@ impl Lanes {
                             }
                             None => {
                                 let k = &values[c];
-                                (quote!(Self::lsplat(#k)), Some(true))
+                                (quote!(Self::__lsplat(#k)), Some(true))
                             }
                         };
                         let k = &values[c];
@@ -123,14 +123,14 @@ impl Lanes {
                         }
                         acc = Some(match (acc, coefficient) {
                             (None, Some(true)) => vector,
-                            (None, Some(false)) => quote!(Self::lneg(#vector)),
-                            (None, None) => quote!(Self::lmul(#vector, #k)),
-                            (Some(a), Some(true)) => quote!(Self::ladd(#a, #vector)),
-                            (Some(a), Some(false)) => quote!(Self::lsub(#a, #vector)),
-                            (Some(a), None) => quote!(Self::lfma(#vector, #k, #a)),
+                            (None, Some(false)) => quote!(Self::__lneg(#vector)),
+                            (None, None) => quote!(Self::__lmul(#vector, #k)),
+                            (Some(a), Some(true)) => quote!(Self::__ladd(#a, #vector)),
+                            (Some(a), Some(false)) => quote!(Self::__lsub(#a, #vector)),
+                            (Some(a), None) => quote!(Self::__lfma(#vector, #k, #a)),
                         });
                     }
-                    acc.unwrap_or_else(|| quote!(Self::lsplat(0.0)))
+                    acc.unwrap_or_else(|| quote!(Self::__lsplat(0.0)))
                 }
             };
             let v = name(d);
@@ -144,7 +144,7 @@ impl Lanes {
                 let parts = terms.iter().map(|(d, l)| {
                     let v = name(*d);
                     let l = Literal::usize_unsuffixed(*l);
-                    quote!(Self::lane::<#l>(#v))
+                    quote!(Self::__lane::<#l>(#v))
                 });
                 (*e, quote!(#(#parts)+*))
             })
@@ -181,21 +181,21 @@ pub(crate) fn helpers() -> TokenStream {
         /// the CPU features (AVX, FMA) their intrinsics need.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lanes(a: f64, b: f64, c: f64, d: f64) -> #v {
+        fn __lanes(a: f64, b: f64, c: f64, d: f64) -> #v {
             unsafe { #x::_mm256_set_pd(d, c, b, a) }
         }
 
         /// a in every lane.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lsplat(a: f64) -> #v {
+        fn __lsplat(a: f64) -> #v {
             unsafe { #x::_mm256_set1_pd(a) }
         }
 
         /// Lane L.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lane<const L: usize>(a: #v) -> f64 {
+        fn __lane<const L: usize>(a: #v) -> f64 {
             unsafe {
                 let half = if L < 2 {
                     #x::_mm256_castpd256_pd128(a)
@@ -213,35 +213,35 @@ pub(crate) fn helpers() -> TokenStream {
         /// a + b, lane by lane.
         #[cfg(#avx)]
         #[inline(always)]
-        fn ladd(a: #v, b: #v) -> #v {
+        fn __ladd(a: #v, b: #v) -> #v {
             unsafe { #x::_mm256_add_pd(a, b) }
         }
 
         /// a − b, lane by lane.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lsub(a: #v, b: #v) -> #v {
+        fn __lsub(a: #v, b: #v) -> #v {
             unsafe { #x::_mm256_sub_pd(a, b) }
         }
 
         /// −a, lane by lane.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lneg(a: #v) -> #v {
+        fn __lneg(a: #v) -> #v {
             unsafe { #x::_mm256_sub_pd(#x::_mm256_setzero_pd(), a) }
         }
 
         /// k·a, lane by lane.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lmul(a: #v, k: f64) -> #v {
+        fn __lmul(a: #v, k: f64) -> #v {
             unsafe { #x::_mm256_mul_pd(a, #x::_mm256_set1_pd(k)) }
         }
 
         /// k·a + c, lane by lane, fused.
         #[cfg(#avx)]
         #[inline(always)]
-        fn lfma(a: #v, k: f64, c: #v) -> #v {
+        fn __lfma(a: #v, k: f64, c: #v) -> #v {
             unsafe { #x::_mm256_fmadd_pd(a, #x::_mm256_set1_pd(k), c) }
         }
 
@@ -249,14 +249,14 @@ pub(crate) fn helpers() -> TokenStream {
         /// x86-64 target.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lanes(a: f64, b: f64, c: f64, d: f64) -> #w {
+        fn __lanes(a: f64, b: f64, c: f64, d: f64) -> #w {
             unsafe { [#x::_mm_set_pd(b, a), #x::_mm_set_pd(d, c)] }
         }
 
         /// a in every lane.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lsplat(a: f64) -> #w {
+        fn __lsplat(a: f64) -> #w {
             let h = unsafe { #x::_mm_set1_pd(a) };
             [h, h]
         }
@@ -264,7 +264,7 @@ pub(crate) fn helpers() -> TokenStream {
         /// Lane L.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lane<const L: usize>(a: #w) -> f64 {
+        fn __lane<const L: usize>(a: #w) -> f64 {
             let half = a[L / 2];
             unsafe {
                 if L % 2 == 0 {
@@ -278,21 +278,21 @@ pub(crate) fn helpers() -> TokenStream {
         /// a + b, lane by lane.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn ladd(a: #w, b: #w) -> #w {
+        fn __ladd(a: #w, b: #w) -> #w {
             unsafe { [#x::_mm_add_pd(a[0], b[0]), #x::_mm_add_pd(a[1], b[1])] }
         }
 
         /// a − b, lane by lane.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lsub(a: #w, b: #w) -> #w {
+        fn __lsub(a: #w, b: #w) -> #w {
             unsafe { [#x::_mm_sub_pd(a[0], b[0]), #x::_mm_sub_pd(a[1], b[1])] }
         }
 
         /// −a, lane by lane.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lneg(a: #w) -> #w {
+        fn __lneg(a: #w) -> #w {
             unsafe {
                 let z = #x::_mm_setzero_pd();
                 [#x::_mm_sub_pd(z, a[0]), #x::_mm_sub_pd(z, a[1])]
@@ -302,7 +302,7 @@ pub(crate) fn helpers() -> TokenStream {
         /// k·a, lane by lane.
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lmul(a: #w, k: f64) -> #w {
+        fn __lmul(a: #w, k: f64) -> #w {
             unsafe {
                 let k = #x::_mm_set1_pd(k);
                 [#x::_mm_mul_pd(a[0], k), #x::_mm_mul_pd(a[1], k)]
@@ -312,7 +312,7 @@ pub(crate) fn helpers() -> TokenStream {
         /// k·a + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
         #[cfg(#sse2)]
         #[inline(always)]
-        fn lfma(a: #w, k: f64, c: #w) -> #w {
+        fn __lfma(a: #w, k: f64, c: #w) -> #w {
             unsafe {
                 let k = #x::_mm_set1_pd(k);
                 [
@@ -325,61 +325,61 @@ pub(crate) fn helpers() -> TokenStream {
         /// Four lanes.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+        fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
             [a, b, c, d]
         }
 
         /// a in every lane.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lsplat(a: f64) -> [f64; 4] {
+        fn __lsplat(a: f64) -> [f64; 4] {
             [a; 4]
         }
 
         /// Lane L.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lane<const L: usize>(a: [f64; 4]) -> f64 {
+        fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
             a[L]
         }
 
         /// a + b, lane by lane.
         #[cfg(#plain)]
         #[inline(always)]
-        fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        fn __ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
             [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
         }
 
         /// a − b, lane by lane.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        fn __lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
             [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
         }
 
         /// −a, lane by lane.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lneg(a: [f64; 4]) -> [f64; 4] {
+        fn __lneg(a: [f64; 4]) -> [f64; 4] {
             [-a[0], -a[1], -a[2], -a[3]]
         }
 
         /// k·a, lane by lane.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+        fn __lmul(a: [f64; 4], k: f64) -> [f64; 4] {
             [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
         }
 
         /// k·a + c, lane by lane, fused where the target has FMA.
         #[cfg(#plain)]
         #[inline(always)]
-        fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+        fn __lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
             [
-                Self::fma(a[0], k, c[0]),
-                Self::fma(a[1], k, c[1]),
-                Self::fma(a[2], k, c[2]),
-                Self::fma(a[3], k, c[3]),
+                Self::__fma(a[0], k, c[0]),
+                Self::__fma(a[1], k, c[1]),
+                Self::__fma(a[2], k, c[2]),
+                Self::__fma(a[3], k, c[3]),
             ]
         }
     }

@@ -79,7 +79,7 @@ fn needed(graph: &Graph, outputs: &[NodeId]) -> Vec<bool> {
 /// The products to fuse into the one sum that uses them: used once, by a sum that adds them with
 /// coefficient ±1, not an output, with positive integer exponents only and at least one
 /// multiplication. The sum then adds the product's last factor through
-/// `Self::fma(rest, last, acc)`, one instruction instead of two.
+/// `Self::__fma(rest, last, acc)`, one instruction instead of two.
 fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
     let n = graph.nodes.len();
     let mut uses = vec![0usize; n];
@@ -168,7 +168,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                     format_ident!("{}s{}", prefix, a),
                     format_ident!("{}c{}", prefix, a),
                 );
-                stmts.push(quote!(let (#sn, #cn) = Self::sin_cos(#arg);));
+                stmts.push(quote!(let (#sn, #cn) = Self::__sin_cos(#arg);));
                 stats.trig += 1;
                 if let Some(s) = s {
                     tok[s] = Some(quote!(#sn));
@@ -245,8 +245,8 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     }
 }
 
-/// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::fma(k, t, acc)`, and the
-/// products kept for this sum through `Self::fma(rest, last, acc)`: one fused multiply-add each
+/// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::__fma(k, t, acc)`, and the
+/// products kept for this sum through `Self::__fma(rest, last, acc)`: one fused multiply-add each
 /// where the target has FMA (rustc does not contract `a * b + c` itself).
 fn sum(
     c: f64,
@@ -296,7 +296,7 @@ fn sum(
             Some(a) => {
                 stats.add += 1;
                 stats.fused += 1;
-                quote!(Self::fma(#l, #v, #a))
+                quote!(Self::__fma(#l, #v, #a))
             }
         });
     }
@@ -319,7 +319,7 @@ fn sum(
             Some(a) => {
                 stats.add += 1;
                 stats.fused += 1;
-                quote!(Self::fma(#head, #last, #a))
+                quote!(Self::__fma(#head, #last, #a))
             }
         });
     }

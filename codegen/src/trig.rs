@@ -1,4 +1,4 @@
-//! `Self::sin_cos`, the generated code's sine and cosine of one angle in one pass: rustc's
+//! `Self::__sin_cos`, the generated code's sine and cosine of one angle in one pass: rustc's
 //! `f64::sin_cos` is two library calls (gcc merges them into one `sincos`), which cost as much as
 //! the rest of a small model. Plain arithmetic, so it also builds without `std`.
 //!
@@ -52,7 +52,7 @@ fn estrin(name: &str, coefficients: &[f64]) -> TokenStream {
             match pair {
                 [a, b] => {
                     let v = id(format!("{name}{depth}_{j}"));
-                    stmts.push(quote!(let #v = Self::fma(#b, #power, #a);));
+                    stmts.push(quote!(let #v = Self::__fma(#b, #power, #a);));
                     next.push(quote!(#v));
                 }
                 [a] => next.push(a.clone()),
@@ -87,22 +87,22 @@ pub(crate) fn sin_cos_helper() -> TokenStream {
         /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
         /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
         #[inline(always)]
-        fn sin_cos(x: f64) -> (f64, f64) {
+        fn __sin_cos(x: f64) -> (f64, f64) {
             if !(x > -#limit && x < #limit) {
                 return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
             }
             let round = 6755399441055744.0;
-            let t = Self::fma(x, #two_over_pi, round);
+            let t = Self::__fma(x, #two_over_pi, round);
             let k = t.to_bits();
             let kf = t - round;
-            let r = Self::fma(-kf, #p2, Self::fma(-kf, #p1, x));
+            let r = Self::__fma(-kf, #p2, Self::__fma(-kf, #p1, x));
             let z = r * r;
             let z2 = z * z;
             let z4 = z2 * z2;
             #sine
             #cosine
-            let s = Self::fma(-(r * z), sp, r);
-            let c = Self::fma(z, cp, 1.0);
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
             let odd = 0u64.wrapping_sub(k & 1);
             let (sb, cb) = (s.to_bits(), c.to_bits());
             let sin = (sb & !odd) | (cb & odd);

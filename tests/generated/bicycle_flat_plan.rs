@@ -21,7 +21,7 @@ pub struct BicycleFlatPlan {
 impl BicycleFlatPlan {
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]
-    fn fma(a: f64, b: f64, c: f64) -> f64 {
+    fn __fma(a: f64, b: f64, c: f64) -> f64 {
         #[cfg(target_feature = "fma")]
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
@@ -29,52 +29,56 @@ impl BicycleFlatPlan {
     /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
     /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
     #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
+    fn __sin_cos(x: f64) -> (f64, f64) {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
         let round = 6755399441055744.0;
-        let t = Self::fma(x, 0.6366197723675814, round);
+        let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
         let kf = t - round;
-        let r = Self::fma(
+        let r = Self::__fma(
             -kf,
             0.00000000006077100506506192,
-            Self::fma(-kf, 1.5707963267341256, x),
+            Self::__fma(-kf, 1.5707963267341256, x),
         );
         let z = r * r;
         let z2 = z * z;
         let z4 = z2 * z2;
-        let sp0_0 = Self::fma((-0.008333333333333333), z, 0.16666666666666666);
-        let sp0_1 = Self::fma((-0.0000027557319223985893), z, 0.0001984126984126984);
-        let sp0_2 = Self::fma(
+        let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+        let sp0_1 = Self::__fma((-0.0000027557319223985893), z, 0.0001984126984126984);
+        let sp0_2 = Self::__fma(
             (-0.00000000016059043836821613),
             z,
             0.00000002505210838544172,
         );
-        let sp0_3 = Self::fma(
+        let sp0_3 = Self::__fma(
             (-0.0000000000000028114572543455206),
             z,
             0.0000000000007647163731819816,
         );
-        let sp1_0 = Self::fma(sp0_1, z2, sp0_0);
-        let sp1_1 = Self::fma(sp0_3, z2, sp0_2);
-        let sp2_0 = Self::fma(sp1_1, z4, sp1_0);
+        let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+        let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+        let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
         let sp = sp2_0;
-        let cp0_0 = Self::fma(0.041666666666666664, z, (-0.5));
-        let cp0_1 = Self::fma(0.0000248015873015873, z, (-0.001388888888888889));
-        let cp0_2 = Self::fma(0.00000000208767569878681, z, (-0.0000002755731922398589));
-        let cp0_3 = Self::fma(
+        let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+        let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+        let cp0_2 = Self::__fma(
+            0.00000000208767569878681,
+            z,
+            (-0.0000002755731922398589),
+        );
+        let cp0_3 = Self::__fma(
             0.00000000000004779477332387385,
             z,
             (-0.000000000011470745597729725),
         );
-        let cp1_0 = Self::fma(cp0_1, z2, cp0_0);
-        let cp1_1 = Self::fma(cp0_3, z2, cp0_2);
-        let cp2_0 = Self::fma(cp1_1, z4, cp1_0);
+        let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+        let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+        let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
         let cp = cp2_0;
-        let s = Self::fma(-(r * z), sp, r);
-        let c = Self::fma(z, cp, 1.0);
+        let s = Self::__fma(-(r * z), sp, r);
+        let c = Self::__fma(z, cp, 1.0);
         let odd = 0u64.wrapping_sub(k & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
@@ -89,25 +93,25 @@ impl BicycleFlatPlan {
     ///
     /// Operations: 46 multiplications, 12 additions, 2 trigonometric calls.
     pub fn coefficients(&self) -> ::nalgebra::SVector<f64, 8> {
-        let (v0_s1, v0_c1) = Self::sin_cos(self.theta_i);
+        let (v0_s1, v0_c1) = Self::__sin_cos(self.theta_i);
         let v0_4 = v0_c1 * self.v_i;
         let v0_5 = v0_4;
         let v0_7 = self.x_i / (self.t_f * self.t_f);
         let v0_9 = self.x_f / (self.t_f * self.t_f);
-        let (v0_s11, v0_c11) = Self::sin_cos(self.theta_f);
+        let (v0_s11, v0_c11) = Self::__sin_cos(self.theta_f);
         let v0_13 = self.v_f * v0_c11;
         let v0_14 = v0_13 / (self.t_f);
         let v0_15 = v0_4 / (self.t_f);
-        let v0_16 = Self::fma(
+        let v0_16 = Self::__fma(
             (-2.0),
             v0_15,
-            Self::fma(3.0, v0_9, Self::fma((-3.0), v0_7, -v0_14)),
+            Self::__fma(3.0, v0_9, Self::__fma((-3.0), v0_7, -v0_14)),
         );
         let v0_17 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v0_18 = v0_13 / (self.t_f * self.t_f);
         let v0_19 = v0_4 / (self.t_f * self.t_f);
         let v0_20 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v0_21 = Self::fma(2.0, v0_20, Self::fma((-2.0), v0_17, v0_18 + v0_19));
+        let v0_21 = Self::__fma(2.0, v0_20, Self::__fma((-2.0), v0_17, v0_18 + v0_19));
         let v0_24 = self.v_i * v0_s1;
         let v0_25 = v0_24;
         let v0_27 = self.v_f * v0_s11;
@@ -115,16 +119,16 @@ impl BicycleFlatPlan {
         let v0_29 = self.y_i / (self.t_f * self.t_f);
         let v0_31 = self.y_f / (self.t_f * self.t_f);
         let v0_32 = v0_24 / (self.t_f);
-        let v0_33 = Self::fma(
+        let v0_33 = Self::__fma(
             (-2.0),
             v0_32,
-            Self::fma(3.0, v0_31, Self::fma((-3.0), v0_29, -v0_28)),
+            Self::__fma(3.0, v0_31, Self::__fma((-3.0), v0_29, -v0_28)),
         );
         let v0_34 = v0_27 / (self.t_f * self.t_f);
         let v0_35 = self.y_i / (self.t_f * self.t_f * self.t_f);
         let v0_36 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v0_37 = v0_24 / (self.t_f * self.t_f);
-        let v0_38 = Self::fma((-2.0), v0_36, Self::fma(2.0, v0_35, v0_34 + v0_37));
+        let v0_38 = Self::__fma((-2.0), v0_36, Self::__fma(2.0, v0_35, v0_34 + v0_37));
         <::nalgebra::SVector<
             f64,
             8,
@@ -137,25 +141,25 @@ impl BicycleFlatPlan {
     ///
     /// Operations: 88 multiplications, 30 additions, 6 trigonometric calls.
     pub fn sample(&self, t: f64, s: f64) -> ::nalgebra::SVector<f64, 5> {
-        let (v1_s3, v1_c3) = Self::sin_cos(self.theta_f);
+        let (v1_s3, v1_c3) = Self::__sin_cos(self.theta_f);
         let v1_5 = self.v_f * v1_c3;
         let v1_6 = v1_5 / (self.t_f);
-        let (v1_s7, v1_c7) = Self::sin_cos(self.theta_i);
+        let (v1_s7, v1_c7) = Self::__sin_cos(self.theta_i);
         let v1_10 = v1_c7 * self.v_i;
         let v1_11 = v1_10 / (self.t_f);
         let v1_12 = self.x_i / (self.t_f * self.t_f);
         let v1_14 = self.x_f / (self.t_f * self.t_f);
         let v1_15 = v1_12 - v1_14;
-        let v1_16 = Self::fma((-3.0), v1_15, Self::fma((-2.0), v1_11, -v1_6));
+        let v1_16 = Self::__fma((-3.0), v1_15, Self::__fma((-2.0), v1_11, -v1_6));
         let v1_20 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v1_21 = v1_5 / (self.t_f * self.t_f);
         let v1_22 = v1_10 / (self.t_f * self.t_f);
         let v1_23 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v1_24 = Self::fma(2.0, v1_23, Self::fma((-2.0), v1_20, v1_21 + v1_22));
-        let v1_26 = Self::fma(
+        let v1_24 = Self::__fma(2.0, v1_23, Self::__fma((-2.0), v1_20, v1_21 + v1_22));
+        let v1_26 = Self::__fma(
             v1_24 * t * t,
             t,
-            Self::fma(t, v1_10, Self::fma(v1_16 * t, t, self.x_i)),
+            Self::__fma(t, v1_10, Self::__fma(v1_16 * t, t, self.x_i)),
         );
         let v1_28 = self.v_f * v1_s3;
         let v1_29 = v1_28 / (self.t_f * self.t_f);
@@ -163,44 +167,44 @@ impl BicycleFlatPlan {
         let v1_33 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v1_35 = self.v_i * v1_s7;
         let v1_36 = v1_35 / (self.t_f * self.t_f);
-        let v1_37 = Self::fma((-2.0), v1_33, Self::fma(2.0, v1_31, v1_29 + v1_36));
+        let v1_37 = Self::__fma((-2.0), v1_33, Self::__fma(2.0, v1_31, v1_29 + v1_36));
         let v1_40 = v1_28 / (self.t_f);
         let v1_41 = v1_35 / (self.t_f);
         let v1_42 = self.y_i / (self.t_f * self.t_f);
         let v1_43 = self.y_f / (self.t_f * self.t_f);
         let v1_44 = v1_42 - v1_43;
-        let v1_45 = Self::fma((-3.0), v1_44, Self::fma((-2.0), v1_41, -v1_40));
-        let v1_47 = Self::fma(
+        let v1_45 = Self::__fma((-3.0), v1_44, Self::__fma((-2.0), v1_41, -v1_40));
+        let v1_47 = Self::__fma(
             v1_45 * t,
             t,
-            Self::fma(t, v1_35, Self::fma(v1_37 * t * t, t, self.y_i)),
+            Self::__fma(t, v1_35, Self::__fma(v1_37 * t * t, t, self.y_i)),
         );
         let v1_48 = v1_45 * t;
         let v1_49 = v1_37 * t * t;
         let v1_50 = v1_35;
-        let v1_51 = Self::fma(3.0, v1_49, Self::fma(2.0, v1_48, v1_50));
+        let v1_51 = Self::__fma(3.0, v1_49, Self::__fma(2.0, v1_48, v1_50));
         let v1_53 = v1_51 * s;
         let v1_54 = v1_24 * t * t;
         let v1_55 = v1_10;
         let v1_56 = v1_16 * t;
-        let v1_57 = Self::fma(2.0, v1_56, Self::fma(3.0, v1_54, v1_55));
+        let v1_57 = Self::__fma(2.0, v1_56, Self::__fma(3.0, v1_54, v1_55));
         let v1_58 = v1_57 * s;
         let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
-        let v1_62 = Self::fma(v1_57, v1_57, v1_51 * v1_51);
+        let v1_62 = Self::__fma(v1_57, v1_57, v1_51 * v1_51);
         let v1_63 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_62);
         let v1_64 = v1_37 * t;
-        let v1_65 = Self::fma(
+        let v1_65 = Self::__fma(
             (-6.0),
             v1_44,
-            Self::fma((-4.0), v1_41, Self::fma(6.0, v1_64, (-2.0) * v1_40)),
+            Self::__fma((-4.0), v1_41, Self::__fma(6.0, v1_64, (-2.0) * v1_40)),
         );
         let v1_67 = v1_24 * t;
-        let v1_68 = Self::fma(
+        let v1_68 = Self::__fma(
             (-6.0),
             v1_15,
-            Self::fma((-4.0), v1_11, Self::fma((-2.0), v1_6, 6.0 * v1_67)),
+            Self::__fma((-4.0), v1_11, Self::__fma((-2.0), v1_6, 6.0 * v1_67)),
         );
-        let v1_70 = Self::fma(-(v1_68), v1_51, v1_57 * v1_65);
+        let v1_70 = Self::__fma(-(v1_68), v1_51, v1_57 * v1_65);
         let v1_72 = v1_70 * self.l
             * <f64 as ::nalgebra::ComplexField>::powf(v1_62, (-1.5)) / (s * s * s);
         let v1_73 = <f64 as ::nalgebra::ComplexField>::atan(v1_72);

@@ -15,7 +15,7 @@ impl Mixed7 {
     pub const DOF: usize = 7;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]
-    fn fma(a: f64, b: f64, c: f64) -> f64 {
+    fn __fma(a: f64, b: f64, c: f64) -> f64 {
         #[cfg(target_feature = "fma")]
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
@@ -23,52 +23,56 @@ impl Mixed7 {
     /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
     /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
     #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
+    fn __sin_cos(x: f64) -> (f64, f64) {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
         let round = 6755399441055744.0;
-        let t = Self::fma(x, 0.6366197723675814, round);
+        let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
         let kf = t - round;
-        let r = Self::fma(
+        let r = Self::__fma(
             -kf,
             0.00000000006077100506506192,
-            Self::fma(-kf, 1.5707963267341256, x),
+            Self::__fma(-kf, 1.5707963267341256, x),
         );
         let z = r * r;
         let z2 = z * z;
         let z4 = z2 * z2;
-        let sp0_0 = Self::fma((-0.008333333333333333), z, 0.16666666666666666);
-        let sp0_1 = Self::fma((-0.0000027557319223985893), z, 0.0001984126984126984);
-        let sp0_2 = Self::fma(
+        let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+        let sp0_1 = Self::__fma((-0.0000027557319223985893), z, 0.0001984126984126984);
+        let sp0_2 = Self::__fma(
             (-0.00000000016059043836821613),
             z,
             0.00000002505210838544172,
         );
-        let sp0_3 = Self::fma(
+        let sp0_3 = Self::__fma(
             (-0.0000000000000028114572543455206),
             z,
             0.0000000000007647163731819816,
         );
-        let sp1_0 = Self::fma(sp0_1, z2, sp0_0);
-        let sp1_1 = Self::fma(sp0_3, z2, sp0_2);
-        let sp2_0 = Self::fma(sp1_1, z4, sp1_0);
+        let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+        let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+        let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
         let sp = sp2_0;
-        let cp0_0 = Self::fma(0.041666666666666664, z, (-0.5));
-        let cp0_1 = Self::fma(0.0000248015873015873, z, (-0.001388888888888889));
-        let cp0_2 = Self::fma(0.00000000208767569878681, z, (-0.0000002755731922398589));
-        let cp0_3 = Self::fma(
+        let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+        let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+        let cp0_2 = Self::__fma(
+            0.00000000208767569878681,
+            z,
+            (-0.0000002755731922398589),
+        );
+        let cp0_3 = Self::__fma(
             0.00000000000004779477332387385,
             z,
             (-0.000000000011470745597729725),
         );
-        let cp1_0 = Self::fma(cp0_1, z2, cp0_0);
-        let cp1_1 = Self::fma(cp0_3, z2, cp0_2);
-        let cp2_0 = Self::fma(cp1_1, z4, cp1_0);
+        let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+        let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+        let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
         let cp = cp2_0;
-        let s = Self::fma(-(r * z), sp, r);
-        let c = Self::fma(z, cp, 1.0);
+        let s = Self::__fma(-(r * z), sp, r);
+        let c = Self::__fma(z, cp, 1.0);
         let odd = 0u64.wrapping_sub(k & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
@@ -82,19 +86,19 @@ impl Mixed7 {
     /// the CPU features (AVX, FMA) their intrinsics need.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
         unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
     }
     /// a in every lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+    fn __lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
         unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
     }
     /// Lane L.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+    fn __lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
         unsafe {
             let half = if L < 2 {
                 ::core::arch::x86_64::_mm256_castpd256_pd128(a)
@@ -113,7 +117,7 @@ impl Mixed7 {
     /// a + b, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn ladd(
+    fn __ladd(
         a: ::core::arch::x86_64::__m256d,
         b: ::core::arch::x86_64::__m256d,
     ) -> ::core::arch::x86_64::__m256d {
@@ -122,7 +126,7 @@ impl Mixed7 {
     /// a − b, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lsub(
+    fn __lsub(
         a: ::core::arch::x86_64::__m256d,
         b: ::core::arch::x86_64::__m256d,
     ) -> ::core::arch::x86_64::__m256d {
@@ -131,7 +135,7 @@ impl Mixed7 {
     /// −a, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+    fn __lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
         unsafe {
             ::core::arch::x86_64::_mm256_sub_pd(
                 ::core::arch::x86_64::_mm256_setzero_pd(),
@@ -142,7 +146,10 @@ impl Mixed7 {
     /// k·a, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lmul(a: ::core::arch::x86_64::__m256d, k: f64) -> ::core::arch::x86_64::__m256d {
+    fn __lmul(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+    ) -> ::core::arch::x86_64::__m256d {
         unsafe {
             ::core::arch::x86_64::_mm256_mul_pd(
                 a,
@@ -153,7 +160,7 @@ impl Mixed7 {
     /// k·a + c, lane by lane, fused.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lfma(
+    fn __lfma(
         a: ::core::arch::x86_64::__m256d,
         k: f64,
         c: ::core::arch::x86_64::__m256d,
@@ -175,7 +182,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
         unsafe {
             [
                 ::core::arch::x86_64::_mm_set_pd(b, a),
@@ -191,7 +198,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
+    fn __lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
         let h = unsafe { ::core::arch::x86_64::_mm_set1_pd(a) };
         [h, h]
     }
@@ -203,7 +210,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+    fn __lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
         let half = a[L / 2];
         unsafe {
             if L % 2 == 0 {
@@ -223,7 +230,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn ladd(
+    fn __ladd(
         a: [::core::arch::x86_64::__m128d; 2],
         b: [::core::arch::x86_64::__m128d; 2],
     ) -> [::core::arch::x86_64::__m128d; 2] {
@@ -242,7 +249,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lsub(
+    fn __lsub(
         a: [::core::arch::x86_64::__m128d; 2],
         b: [::core::arch::x86_64::__m128d; 2],
     ) -> [::core::arch::x86_64::__m128d; 2] {
@@ -261,7 +268,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lneg(
+    fn __lneg(
         a: [::core::arch::x86_64::__m128d; 2],
     ) -> [::core::arch::x86_64::__m128d; 2] {
         unsafe {
@@ -280,7 +287,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lmul(
+    fn __lmul(
         a: [::core::arch::x86_64::__m128d; 2],
         k: f64,
     ) -> [::core::arch::x86_64::__m128d; 2] {
@@ -300,7 +307,7 @@ impl Mixed7 {
         )
     )]
     #[inline(always)]
-    fn lfma(
+    fn __lfma(
         a: [::core::arch::x86_64::__m128d; 2],
         k: f64,
         c: [::core::arch::x86_64::__m128d; 2],
@@ -322,54 +329,54 @@ impl Mixed7 {
     /// Four lanes.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
         [a, b, c, d]
     }
     /// a in every lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lsplat(a: f64) -> [f64; 4] {
+    fn __lsplat(a: f64) -> [f64; 4] {
         [a; 4]
     }
     /// Lane L.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lane<const L: usize>(a: [f64; 4]) -> f64 {
+    fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
         a[L]
     }
     /// a + b, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn __ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
     }
     /// a − b, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn __lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
     }
     /// −a, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lneg(a: [f64; 4]) -> [f64; 4] {
+    fn __lneg(a: [f64; 4]) -> [f64; 4] {
         [-a[0], -a[1], -a[2], -a[3]]
     }
     /// k·a, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+    fn __lmul(a: [f64; 4], k: f64) -> [f64; 4] {
         [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
     }
     /// k·a + c, lane by lane, fused where the target has FMA.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+    fn __lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
         [
-            Self::fma(a[0], k, c[0]),
-            Self::fma(a[1], k, c[1]),
-            Self::fma(a[2], k, c[2]),
-            Self::fma(a[3], k, c[3]),
+            Self::__fma(a[0], k, c[0]),
+            Self::__fma(a[1], k, c[1]),
+            Self::__fma(a[2], k, c[2]),
+            Self::__fma(a[3], k, c[3]),
         ]
     }
     /// The inertia matrix B(q), 7 × 7, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
@@ -381,233 +388,249 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v0_s0, v0_c0) = Self::sin_cos(0.3);
-        let (v0_s2, v0_c2) = Self::sin_cos(q[5]);
-        let (v0_s4, v0_c4) = Self::sin_cos(0.4);
-        let (v0_s6, v0_c6) = Self::sin_cos(q[6]);
-        let v0_12 = Self::fma(v0_s4, v0_s6, v0_c4 * v0_c6);
-        let v0_15 = Self::fma(-(v0_s4), v0_c6, v0_c4 * v0_s6);
+        let (v0_s0, v0_c0) = Self::__sin_cos(0.3);
+        let (v0_s2, v0_c2) = Self::__sin_cos(q[5]);
+        let (v0_s4, v0_c4) = Self::__sin_cos(0.4);
+        let (v0_s6, v0_c6) = Self::__sin_cos(q[6]);
+        let v0_12 = Self::__fma(v0_s4, v0_s6, v0_c4 * v0_c6);
+        let v0_15 = Self::__fma(-(v0_s4), v0_c6, v0_c4 * v0_s6);
         let v0_16 = -v0_15;
-        let v0_17 = Self::fma(0.004, v0_16, 0.008 * v0_12);
+        let v0_17 = Self::__fma(0.004, v0_16, 0.008 * v0_12);
         let v0_18 = v0_c2 * v0_17;
         let v0_19 = v0_15;
-        let v0_20 = Self::fma(0.008, v0_19, Self::fma(0.004, v0_12, 0.003));
-        let v0_23 = Self::fma(-(v0_20), v0_s2, v0_18);
+        let v0_20 = Self::__fma(0.008, v0_19, Self::__fma(0.004, v0_12, 0.003));
+        let v0_23 = Self::__fma(-(v0_20), v0_s2, v0_18);
         let v0_24 = v0_23 + 0.078;
         let v0_25 = -v0_24 + 0.555;
-        let (v0_s27, v0_c27) = Self::sin_cos(q[3]);
+        let (v0_s27, v0_c27) = Self::__sin_cos(q[3]);
         let v0_30 = v0_17 * v0_s2;
-        let v0_32 = Self::fma(v0_c2, v0_20, v0_30);
-        let v0_33 = Self::fma(1.1, q[4], v0_32 + 0.01);
+        let v0_32 = Self::__fma(v0_c2, v0_20, v0_30);
+        let v0_33 = Self::__fma(1.1, q[4], v0_32 + 0.01);
         let v0_34 = v0_c27 * v0_33;
-        let v0_36 = Self::fma(0.045, v0_s27, v0_34 + 0.015);
-        let v0_39 = Self::fma(v0_36, v0_s0, v0_c0 * v0_25);
+        let v0_36 = Self::__fma(0.045, v0_s27, v0_34 + 0.015);
+        let v0_39 = Self::__fma(v0_36, v0_s0, v0_c0 * v0_25);
         let v0_40 = v0_39;
         let v0_42 = self.M + 5.6;
-        let v0_43 = Self::fma(0.2, self.M, Self::fma((-0.1), v0_42, -v0_39 + (-0.22)));
-        let v0_44 = Self::fma(0.00038, v0_19, (-0.00004) * v0_12);
+        let v0_43 = Self::__fma(
+            0.2,
+            self.M,
+            Self::__fma((-0.1), v0_42, -v0_39 + (-0.22)),
+        );
+        let v0_44 = Self::__fma(0.00038, v0_19, (-0.00004) * v0_12);
         let v0_46 = v0_12 * v0_19;
-        let v0_47 = Self::fma((-0.00004), v0_19, 0.00022 * v0_12);
-        let v0_49 = Self::fma(0.004, v0_16, 0.002 * v0_12);
-        let v0_51 = Self::fma(0.002, v0_19, 0.004 * v0_12);
-        let v0_53 = Self::fma(v0_12, v0_51, v0_19 * v0_49);
-        let v0_54 = Self::fma(
+        let v0_47 = Self::__fma((-0.00004), v0_19, 0.00022 * v0_12);
+        let v0_49 = Self::__fma(0.004, v0_16, 0.002 * v0_12);
+        let v0_51 = Self::__fma(0.002, v0_19, 0.004 * v0_12);
+        let v0_53 = Self::__fma(v0_12, v0_51, v0_19 * v0_49);
+        let v0_54 = Self::__fma(
             v0_47,
             v0_16,
-            Self::fma(v0_12, v0_44, Self::fma((-0.03), v0_53, (-0.00018) * v0_46)),
+            Self::__fma(v0_12, v0_44, Self::__fma((-0.03), v0_53, (-0.00018) * v0_46)),
         );
-        let v0_56 = Self::fma((-0.00004), v0_16, 0.00038 * v0_12);
+        let v0_56 = Self::__fma((-0.00004), v0_16, 0.00038 * v0_12);
         let v0_58 = v0_19 * v0_19;
-        let v0_59 = Self::fma(0.0009, v0_58, 0.0064);
-        let v0_60 = Self::fma(0.00022, v0_16, (-0.00004) * v0_12);
+        let v0_59 = Self::__fma(0.0009, v0_58, 0.0064);
+        let v0_60 = Self::__fma(0.00022, v0_16, (-0.00004) * v0_12);
         let v0_62 = v0_19 * v0_51;
-        let v0_63 = Self::fma(
+        let v0_63 = Self::__fma(
             v0_16,
             v0_60,
-            Self::fma(
+            Self::__fma(
                 v0_12,
                 v0_56,
-                Self::fma(0.06, v0_62, Self::fma(0.2, v0_59, 0.0008)),
+                Self::__fma(0.06, v0_62, Self::__fma(0.2, v0_59, 0.0008)),
             ),
         );
-        let v0_65 = Self::fma(v0_63, v0_s2, v0_c2 * v0_54);
+        let v0_65 = Self::__fma(v0_63, v0_s2, v0_c2 * v0_54);
         let v0_67 = v0_23 + 0.006;
-        let v0_70 = Self::fma(
+        let v0_70 = Self::__fma(
             v0_12,
             v0_60,
-            Self::fma(v0_19, v0_56, Self::fma((-0.03), v0_53, (-0.00018) * v0_46)),
+            Self::__fma(v0_19, v0_56, Self::__fma((-0.03), v0_53, (-0.00018) * v0_46)),
         );
         let v0_73 = v0_12 * v0_12;
-        let v0_74 = Self::fma(0.0009, v0_73, 0.0064);
+        let v0_74 = Self::__fma(0.0009, v0_73, 0.0064);
         let v0_75 = v0_12 * v0_49;
-        let v0_77 = Self::fma(
+        let v0_77 = Self::__fma(
             v0_19,
             v0_44,
-            Self::fma(
+            Self::__fma(
                 v0_12,
                 v0_47,
-                Self::fma(0.06, v0_75, Self::fma(0.2, v0_74, 0.00087)),
+                Self::__fma(0.06, v0_75, Self::__fma(0.2, v0_74, 0.00087)),
             ),
         );
-        let v0_79 = Self::fma(v0_c2, v0_77, v0_70 * v0_s2);
-        let v0_81 = Self::fma(
+        let v0_79 = Self::__fma(v0_c2, v0_77, v0_70 * v0_s2);
+        let v0_81 = Self::__fma(
             v0_c2,
             v0_79,
-            Self::fma(v0_65, v0_s2, Self::fma(0.04, v0_67, 0.0235)),
+            Self::__fma(v0_65, v0_s2, Self::__fma(0.04, v0_67, 0.0235)),
         );
-        let v0_83 = Self::fma((-0.08), v0_49, Self::fma((-0.00053), v0_12, 0.0001));
+        let v0_83 = Self::__fma((-0.08), v0_49, Self::__fma((-0.00053), v0_12, 0.0001));
         let v0_85 = v0_32;
-        let v0_86 = Self::fma((-0.08), v0_51, Self::fma((-0.00053), v0_19, (-0.00009)));
-        let v0_88 = Self::fma(
+        let v0_86 = Self::__fma(
+            (-0.08),
+            v0_51,
+            Self::__fma((-0.00053), v0_19, (-0.00009)),
+        );
+        let v0_88 = Self::__fma(
             v0_c2,
             v0_86,
-            Self::fma(v0_83, v0_s2, Self::fma((-0.045), q[4], (-0.1) * v0_85)),
+            Self::__fma(v0_83, v0_s2, Self::__fma((-0.045), q[4], (-0.1) * v0_85)),
         );
         let v0_89 = v0_88 * v0_s27;
-        let v0_90 = Self::fma(v0_c27, v0_81, v0_89);
+        let v0_90 = Self::__fma(v0_c27, v0_81, v0_89);
         let v0_92 = v0_88 * v0_c27;
-        let v0_93 = Self::fma(0.0009, v0_73, 0.0009 * v0_58);
+        let v0_93 = Self::__fma(0.0009, v0_73, 0.0009 * v0_58);
         let v0_94 = v0_85 * q[4];
         let v0_95 = q[4] * q[4];
         let v0_96 = v0_95 + 0.0004;
         let v0_97 = v0_62 + v0_75;
-        let v0_98 = Self::fma(
+        let v0_98 = Self::__fma(
             0.06,
             v0_97,
-            Self::fma(
+            Self::__fma(
                 0.04,
                 v0_67,
-                Self::fma(
+                Self::__fma(
                     1.1,
                     v0_96,
-                    Self::fma(2.0, v0_94, Self::fma(0.2, v0_93, 0.01259)),
+                    Self::__fma(2.0, v0_94, Self::__fma(0.2, v0_93, 0.01259)),
                 ),
             ),
         );
-        let v0_100 = Self::fma(v0_98, v0_s27, v0_92);
-        let v0_102 = Self::fma(v0_c27, v0_100, Self::fma(-(v0_90), v0_s27, 0.00025));
-        let (v0_s103, v0_c103) = Self::sin_cos(q[2]);
+        let v0_100 = Self::__fma(v0_98, v0_s27, v0_92);
+        let v0_102 = Self::__fma(v0_c27, v0_100, Self::__fma(-(v0_90), v0_s27, 0.00025));
+        let (v0_s103, v0_c103) = Self::__sin_cos(q[2]);
         let v0_105 = v0_s103 * v0_c0;
-        let v0_108 = Self::fma(v0_98, v0_c27, -v0_89);
-        let v0_111 = Self::fma(-(v0_81), v0_s27, v0_92);
-        let v0_113 = Self::fma(
+        let v0_108 = Self::__fma(v0_98, v0_c27, -v0_89);
+        let v0_111 = Self::__fma(-(v0_81), v0_s27, v0_92);
+        let v0_113 = Self::__fma(
             -(v0_111),
             v0_s27,
-            Self::fma(v0_108, v0_c27, Self::fma((-0.5), v0_24, 0.142)),
+            Self::__fma(v0_108, v0_c27, Self::__fma((-0.5), v0_24, 0.142)),
         );
         let v0_116 = v0_67 * q[4];
-        let v0_119 = Self::fma(v0_c2, v0_63, -(v0_54) * v0_s2);
-        let v0_123 = Self::fma(-(v0_77), v0_s2, v0_c2 * v0_70);
-        let v0_125 = Self::fma(
+        let v0_119 = Self::__fma(v0_c2, v0_63, -(v0_54) * v0_s2);
+        let v0_123 = Self::__fma(-(v0_77), v0_s2, v0_c2 * v0_70);
+        let v0_125 = Self::__fma(
             v0_c2,
             v0_123,
-            Self::fma(
+            Self::__fma(
                 v0_119,
                 v0_s2,
-                Self::fma((-0.022), q[4], Self::fma((-0.02), v0_85, -v0_116 + 0.0005)),
+                Self::__fma(
+                    (-0.022),
+                    q[4],
+                    Self::__fma((-0.02), v0_85, -v0_116 + 0.0005),
+                ),
             ),
         );
         let v0_127 = v0_s27 * v0_33;
-        let v0_128 = Self::fma(0.045, v0_c27, -v0_127);
+        let v0_128 = Self::__fma(0.045, v0_c27, -v0_127);
         let v0_131 = v0_23;
-        let v0_132 = Self::fma(
+        let v0_132 = Self::__fma(
             -(v0_86),
             v0_s2,
-            Self::fma(v0_c2, v0_83, Self::fma((-0.1), v0_131, (-0.0006))),
+            Self::__fma(v0_c2, v0_83, Self::__fma((-0.1), v0_131, (-0.0006))),
         );
         let v0_133 = v0_c27 * v0_132;
-        let v0_134 = Self::fma(
+        let v0_134 = Self::__fma(
             v0_125,
             v0_s27,
-            Self::fma((-0.25), v0_128, -v0_133 + 0.0045),
+            Self::__fma((-0.25), v0_128, -v0_133 + 0.0045),
         );
         let v0_135 = v0_s103 * v0_s0;
-        let v0_137 = Self::fma(
+        let v0_137 = Self::__fma(
             v0_134,
             v0_135,
-            Self::fma(v0_113, v0_c103, -(v0_102) * v0_105),
+            Self::__fma(v0_113, v0_c103, -(v0_102) * v0_105),
         );
         let v0_139 = self.M + 3.6;
         let v0_141 = q[1] + 0.1;
-        let v0_143 = Self::fma((-0.2), self.M, v0_39 + 0.22);
-        let v0_146 = Self::fma(
+        let v0_143 = Self::__fma((-0.2), self.M, v0_39 + 0.22);
+        let v0_146 = Self::__fma(
             -(v0_79),
             v0_s2,
-            Self::fma(
+            Self::__fma(
                 v0_c2,
                 v0_65,
-                Self::fma((-0.022), q[4], Self::fma((-0.02), v0_85, -v0_116 + 0.0005)),
+                Self::__fma(
+                    (-0.022),
+                    q[4],
+                    Self::__fma((-0.02), v0_85, -v0_116 + 0.0005),
+                ),
             ),
         );
-        let v0_148 = Self::fma(-(v0_146), v0_s27, v0_133);
-        let v0_149 = Self::fma((-0.25), v0_128, -v0_148 + 0.0045);
-        let v0_151 = Self::fma(0.045, v0_s27, v0_34);
+        let v0_148 = Self::__fma(-(v0_146), v0_s27, v0_133);
+        let v0_149 = Self::__fma((-0.25), v0_128, -v0_148 + 0.0045);
+        let v0_151 = Self::__fma(0.045, v0_s27, v0_34);
         let v0_152 = v0_132 * v0_s27;
-        let v0_154 = Self::fma(v0_146, v0_c27, v0_152);
-        let v0_155 = Self::fma((-0.25), v0_151, -v0_154 + (-0.0003));
-        let v0_159 = Self::fma(-(v0_123), v0_s2, v0_c2 * v0_119);
-        let v0_160 = Self::fma(1.1, v0_95, Self::fma(2.0, v0_94, v0_159 + 0.0835));
-        let v0_162 = Self::fma(
+        let v0_154 = Self::__fma(v0_146, v0_c27, v0_152);
+        let v0_155 = Self::__fma((-0.25), v0_151, -v0_154 + (-0.0003));
+        let v0_159 = Self::__fma(-(v0_123), v0_s2, v0_c2 * v0_119);
+        let v0_160 = Self::__fma(1.1, v0_95, Self::__fma(2.0, v0_94, v0_159 + 0.0835));
+        let v0_162 = Self::__fma(
             v0_160,
             v0_135,
-            Self::fma(-(v0_155), v0_105, v0_c103 * v0_149),
+            Self::__fma(-(v0_155), v0_105, v0_c103 * v0_149),
         );
-        let v0_165 = Self::fma(
+        let v0_165 = Self::__fma(
             -(v0_125),
             v0_c27,
-            Self::fma((-0.25), v0_151, -v0_152 + (-0.0003)),
+            Self::__fma((-0.25), v0_151, -v0_152 + (-0.0003)),
         );
-        let v0_169 = Self::fma(v0_108, v0_s27, Self::fma(v0_111, v0_c27, 0.00025));
-        let v0_173 = Self::fma(
+        let v0_169 = Self::__fma(v0_108, v0_s27, Self::__fma(v0_111, v0_c27, 0.00025));
+        let v0_173 = Self::__fma(
             v0_100,
             v0_s27,
-            Self::fma(v0_90, v0_c27, Self::fma((-0.5), v0_24, 0.1956)),
+            Self::__fma(v0_90, v0_c27, Self::__fma((-0.5), v0_24, 0.1956)),
         );
-        let v0_175 = Self::fma(
+        let v0_175 = Self::__fma(
             -(v0_173),
             v0_105,
-            Self::fma(v0_169, v0_c103, v0_165 * v0_135),
+            Self::__fma(v0_169, v0_c103, v0_165 * v0_135),
         );
         let v0_178 = v0_s103 * self.L3;
         let v0_179 = v0_178;
         let v0_180 = v0_s0 * v0_25;
         let v0_182 = v0_c0 * v0_36;
-        let v0_184 = Self::fma(0.045, v0_c27, -v0_127 + (-0.225));
-        let v0_186 = Self::fma(v0_184, v0_s103, v0_c103 * v0_182);
-        let v0_187 = Self::fma(v0_c103, v0_180, -v0_186);
-        let v0_188 = Self::fma(3.6, v0_179, Self::fma(0.03, self.M, -v0_187));
+        let v0_184 = Self::__fma(0.045, v0_c27, -v0_127 + (-0.225));
+        let v0_186 = Self::__fma(v0_184, v0_s103, v0_c103 * v0_182);
+        let v0_187 = Self::__fma(v0_c103, v0_180, -v0_186);
+        let v0_188 = Self::__fma(3.6, v0_179, Self::__fma(0.03, self.M, -v0_187));
         let v0_189 = v0_188 * v0_141;
-        let v0_191 = Self::fma(self.L3 * self.L3 * v0_s103, v0_s103, 0.0025);
+        let v0_191 = Self::__fma(self.L3 * self.L3 * v0_s103, v0_s103, 0.0025);
         let v0_192 = -v0_187;
         let v0_193 = v0_192 * v0_178;
-        let v0_194 = Self::fma(
+        let v0_194 = Self::__fma(
             -(v0_175),
             v0_105,
-            Self::fma(
+            Self::__fma(
                 v0_162,
                 v0_135,
-                Self::fma(
+                Self::__fma(
                     v0_139 * v0_141,
                     v0_141,
-                    Self::fma(
+                    Self::__fma(
                         v0_137,
                         v0_c103,
-                        Self::fma(
+                        Self::__fma(
                             2.0,
                             v0_193,
-                            Self::fma(
+                            Self::__fma(
                                 3.6,
                                 v0_191,
-                                Self::fma(
+                                Self::__fma(
                                     (-2.0),
                                     v0_189,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.0409,
                                         self.M,
-                                        Self::fma(
+                                        Self::__fma(
                                             0.1,
                                             v0_143,
-                                            Self::fma((-0.1), v0_43, Self::fma(0.1, v0_40, 0.561)),
+                                            Self::__fma((-0.1), v0_43, Self::__fma(0.1, v0_40, 0.561)),
                                         ),
                                     ),
                                 ),
@@ -617,189 +640,217 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v0_195 = Self::fma((-0.2), self.M, v0_39 + 0.18);
-        let v0_196 = Self::fma((-0.1), v0_139, -v0_195);
+        let v0_195 = Self::__fma((-0.2), self.M, v0_39 + 0.18);
+        let v0_196 = Self::__fma((-0.1), v0_139, -v0_195);
         let v0_197 = v0_s0 * self.L3;
         let v0_200 = v0_c0 * self.L3;
         let v0_202 = v0_200;
-        let v0_204 = Self::fma(v0_184, v0_c0, 3.6 * v0_202);
+        let v0_204 = Self::__fma(v0_184, v0_c0, 3.6 * v0_202);
         let v0_206 = v0_197;
-        let v0_208 = Self::fma(-(v0_184), v0_s0, (-3.6) * v0_206);
-        let v0_210 = Self::fma(-(v0_208), v0_s0, v0_c0 * v0_204);
-        let v0_212 = Self::fma(
+        let v0_208 = Self::__fma(-(v0_184), v0_s0, (-3.6) * v0_206);
+        let v0_210 = Self::__fma(-(v0_208), v0_s0, v0_c0 * v0_204);
+        let v0_212 = Self::__fma(
             v0_c0,
             v0_149,
-            Self::fma(
+            Self::__fma(
                 -(v0_25),
                 v0_200,
-                Self::fma(v0_169, v0_s0, Self::fma(-(v0_36), v0_197, (-0.05) * v0_210)),
+                Self::__fma(
+                    v0_169,
+                    v0_s0,
+                    Self::__fma(-(v0_36), v0_197, (-0.05) * v0_210),
+                ),
             ),
         );
-        let v0_216 = Self::fma(v0_208, v0_c0, v0_204 * v0_s0);
-        let v0_221 = Self::fma(v0_c0, v0_155, Self::fma(v0_173, v0_s0, v0_184 * v0_197));
-        let v0_226 = Self::fma(v0_184, v0_200, Self::fma(v0_165, v0_s0, v0_160 * v0_c0));
+        let v0_216 = Self::__fma(v0_208, v0_c0, v0_204 * v0_s0);
+        let v0_221 = Self::__fma(
+            v0_c0,
+            v0_155,
+            Self::__fma(v0_173, v0_s0, v0_184 * v0_197),
+        );
+        let v0_226 = Self::__fma(
+            v0_184,
+            v0_200,
+            Self::__fma(v0_165, v0_s0, v0_160 * v0_c0),
+        );
         let v0_229 = v0_182;
         let v0_230 = v0_180;
         let v0_231 = -v0_229 + v0_230;
-        let v0_232 = Self::fma(
+        let v0_232 = Self::__fma(
             -(v0_216),
             self.L3,
-            Self::fma(-(v0_226), v0_s0, Self::fma(v0_c0, v0_221, 0.05 * v0_231)),
+            Self::__fma(-(v0_226), v0_s0, Self::__fma(v0_c0, v0_221, 0.05 * v0_231)),
         );
-        let v0_234 = Self::fma(
+        let v0_234 = Self::__fma(
             -(v0_232),
             v0_s103,
-            Self::fma(-(q[1]), v0_216, v0_212 * v0_c103),
+            Self::__fma(-(q[1]), v0_216, v0_212 * v0_c103),
         );
-        let v0_237 = Self::fma(v0_s103, v0_231, v0_210 * v0_c103);
-        let v0_238 = Self::fma(0.1, v0_237, Self::fma(0.1, v0_216, -v0_234));
-        let v0_240 = Self::fma((-0.045), v0_s27, -v0_34);
-        let v0_241 = Self::fma(1.1, v0_95, Self::fma(2.0, v0_94, v0_159 + 0.0196));
-        let v0_243 = Self::fma((-0.25), v0_33, -v0_146);
+        let v0_237 = Self::__fma(v0_s103, v0_231, v0_210 * v0_c103);
+        let v0_238 = Self::__fma(0.1, v0_237, Self::__fma(0.1, v0_216, -v0_234));
+        let v0_240 = Self::__fma((-0.045), v0_s27, -v0_34);
+        let v0_241 = Self::__fma(1.1, v0_95, Self::__fma(2.0, v0_94, v0_159 + 0.0196));
+        let v0_243 = Self::__fma((-0.25), v0_33, -v0_146);
         let v0_245 = -v0_132 + (-0.01125);
-        let v0_247 = Self::fma(v0_245, v0_s27, v0_c27 * v0_243);
-        let v0_249 = Self::fma(
+        let v0_247 = Self::__fma(v0_245, v0_s27, v0_c27 * v0_243);
+        let v0_249 = Self::__fma(
             v0_c0,
             v0_247,
-            Self::fma(-(v0_s0), v0_241, Self::fma(-(v0_128), v0_197, 0.05 * v0_240)),
+            Self::__fma(-(v0_s0), v0_241, Self::__fma(-(v0_128), v0_197, 0.05 * v0_240)),
         );
         let v0_251 = v0_s0 * v0_128;
         let v0_253 = v0_c0 * v0_128;
         let v0_254 = v0_253;
-        let v0_257 = Self::fma(
+        let v0_257 = Self::__fma(
             -(v0_243),
             v0_s27,
-            Self::fma(v0_245, v0_c27, (-0.05) * v0_254),
+            Self::__fma(v0_245, v0_c27, (-0.05) * v0_254),
         );
-        let v0_259 = Self::fma(
+        let v0_259 = Self::__fma(
             v0_257,
             v0_c103,
-            Self::fma(-(q[1]), v0_251, -(v0_249) * v0_s103),
+            Self::__fma(-(q[1]), v0_251, -(v0_249) * v0_s103),
         );
         let v0_260 = v0_251;
-        let v0_263 = Self::fma(v0_c103, v0_253, v0_240 * v0_s103);
-        let v0_264 = Self::fma(0.1, v0_263, Self::fma(0.1, v0_260, -v0_259));
+        let v0_263 = Self::__fma(v0_c103, v0_253, v0_240 * v0_s103);
+        let v0_264 = Self::__fma(0.1, v0_263, Self::__fma(0.1, v0_260, -v0_259));
         let v0_265 = v0_s103 * v0_s27;
         let v0_266 = v0_265;
         let v0_267 = v0_c0 * v0_c27;
         let v0_268 = v0_c103 * v0_267;
-        let v0_269 = Self::fma(1.1, v0_268, (-1.1) * v0_266);
+        let v0_269 = Self::__fma(1.1, v0_268, (-1.1) * v0_266);
         let v0_270 = v0_267;
         let v0_271 = -v0_67 + (-0.022);
         let v0_272 = -v0_271 + (-0.275);
-        let v0_274 = Self::fma(v0_c27, v0_272, (-0.055) * v0_270);
+        let v0_274 = Self::__fma(v0_c27, v0_272, (-0.055) * v0_270);
         let v0_276 = v0_c27 * v0_s0;
         let v0_277 = q[1] * v0_276;
         let v0_278 = v0_s27 * v0_272;
         let v0_280 = v0_c27 * v0_197;
-        let v0_281 = Self::fma(
+        let v0_281 = Self::__fma(
             v0_c0,
             v0_278,
-            Self::fma((-0.055), v0_s27, Self::fma((-0.045), v0_s0, (-1.1) * v0_280)),
+            Self::__fma((-0.055), v0_s27, Self::__fma((-0.045), v0_s0, (-1.1) * v0_280)),
         );
-        let v0_283 = Self::fma(
+        let v0_283 = Self::__fma(
             -(v0_281),
             v0_s103,
-            Self::fma(v0_274, v0_c103, (-1.1) * v0_277),
+            Self::__fma(v0_274, v0_c103, (-1.1) * v0_277),
         );
         let v0_284 = v0_276;
-        let v0_285 = Self::fma(0.11, v0_284, Self::fma(0.1, v0_269, -v0_283));
-        let v0_286 = Self::fma((-0.008), v0_19, Self::fma((-0.004), v0_12, (-0.003)));
-        let v0_288 = Self::fma(v0_c2, v0_286, -v0_30);
-        let v0_291 = Self::fma(v0_286, v0_s2, v0_18);
-        let v0_293 = Self::fma(v0_291, v0_276, -(v0_288) * v0_c0);
-        let v0_297 = Self::fma(v0_291, v0_267, v0_288 * v0_s0);
-        let v0_299 = Self::fma(v0_c103, v0_297, -(v0_291) * v0_265);
-        let v0_301 = Self::fma(0.06, v0_97, Self::fma(0.2, v0_93, 0.00093));
-        let v0_303 = Self::fma(v0_288, q[4], Self::fma((-0.02), v0_291, -v0_301));
-        let v0_304 = Self::fma((-0.25), v0_291, -v0_303);
-        let v0_306 = Self::fma(
+        let v0_285 = Self::__fma(0.11, v0_284, Self::__fma(0.1, v0_269, -v0_283));
+        let v0_286 = Self::__fma(
+            (-0.008),
+            v0_19,
+            Self::__fma((-0.004), v0_12, (-0.003)),
+        );
+        let v0_288 = Self::__fma(v0_c2, v0_286, -v0_30);
+        let v0_291 = Self::__fma(v0_286, v0_s2, v0_18);
+        let v0_293 = Self::__fma(v0_291, v0_276, -(v0_288) * v0_c0);
+        let v0_297 = Self::__fma(v0_291, v0_267, v0_288 * v0_s0);
+        let v0_299 = Self::__fma(v0_c103, v0_297, -(v0_291) * v0_265);
+        let v0_301 = Self::__fma(0.06, v0_97, Self::__fma(0.2, v0_93, 0.00093));
+        let v0_303 = Self::__fma(v0_288, q[4], Self::__fma((-0.02), v0_291, -v0_301));
+        let v0_304 = Self::__fma((-0.25), v0_291, -v0_303);
+        let v0_306 = Self::__fma(
             0.1,
             v0_286,
-            Self::fma((-0.08), v0_51, Self::fma((-0.00053), v0_19, (-0.00009))),
+            Self::__fma((-0.08), v0_51, Self::__fma((-0.00053), v0_19, (-0.00009))),
         );
-        let v0_308 = Self::fma(
+        let v0_308 = Self::__fma(
             (-0.08),
             v0_49,
-            Self::fma((-0.1), v0_17, Self::fma((-0.00053), v0_12, 0.0001)),
+            Self::__fma((-0.1), v0_17, Self::__fma((-0.00053), v0_12, 0.0001)),
         );
-        let v0_310 = Self::fma(v0_s2, v0_308, v0_c2 * v0_306);
-        let v0_312 = Self::fma(
+        let v0_310 = Self::__fma(v0_s2, v0_308, v0_c2 * v0_306);
+        let v0_312 = Self::__fma(
             -(v0_310),
             v0_s27,
-            Self::fma(v0_c27, v0_304, (-0.05) * v0_297),
+            Self::__fma(v0_c27, v0_304, (-0.05) * v0_297),
         );
-        let v0_316 = Self::fma(v0_310, v0_c27, v0_304 * v0_s27);
+        let v0_316 = Self::__fma(v0_310, v0_c27, v0_304 * v0_s27);
         let v0_318 = v0_291 * v0_s27;
-        let v0_321 = Self::fma(-(v0_306), v0_s2, v0_c2 * v0_308);
-        let v0_324 = Self::fma(
+        let v0_321 = Self::__fma(-(v0_306), v0_s2, v0_c2 * v0_308);
+        let v0_324 = Self::__fma(
             -(v0_293),
             self.L3,
-            Self::fma(v0_321, v0_s0, Self::fma(v0_316, v0_c0, (-0.05) * v0_318)),
+            Self::__fma(v0_321, v0_s0, Self::__fma(v0_316, v0_c0, (-0.05) * v0_318)),
         );
-        let v0_326 = Self::fma(
+        let v0_326 = Self::__fma(
             -(v0_s103),
             v0_324,
-            Self::fma(v0_312, v0_c103, -(q[1]) * v0_293),
+            Self::__fma(v0_312, v0_c103, -(q[1]) * v0_293),
         );
-        let v0_327 = Self::fma(0.1, v0_299, Self::fma(0.1, v0_293, -v0_326));
-        let v0_328 = Self::fma((-0.008), v0_s6, (-0.004) * v0_c6);
-        let v0_330 = Self::fma((-0.004), v0_s6, 0.008 * v0_c6);
-        let v0_332 = Self::fma(v0_c4, v0_330, -(v0_s4) * v0_328);
-        let v0_336 = Self::fma(v0_c4, v0_328, v0_s4 * v0_330);
-        let v0_338 = Self::fma(v0_c2, v0_336, -(v0_332) * v0_s2);
-        let v0_342 = Self::fma(v0_c2, v0_332, v0_336 * v0_s2);
-        let v0_344 = Self::fma(v0_342, v0_276, -(v0_c0) * v0_338);
-        let v0_346 = Self::fma((-0.00069), v0_s6, (-0.00032) * v0_c6);
-        let v0_348 = Self::fma(0.00032, v0_s6, (-0.00069) * v0_c6);
-        let v0_350 = Self::fma(-(v0_s4), v0_348, Self::fma(v0_c4, v0_346, 0.1 * v0_336));
-        let v0_354 = Self::fma(v0_348, v0_c4, Self::fma(v0_s4, v0_346, (-0.1) * v0_332));
-        let v0_356 = Self::fma(v0_c2, v0_354, -(v0_350) * v0_s2);
+        let v0_327 = Self::__fma(0.1, v0_299, Self::__fma(0.1, v0_293, -v0_326));
+        let v0_328 = Self::__fma((-0.008), v0_s6, (-0.004) * v0_c6);
+        let v0_330 = Self::__fma((-0.004), v0_s6, 0.008 * v0_c6);
+        let v0_332 = Self::__fma(v0_c4, v0_330, -(v0_s4) * v0_328);
+        let v0_336 = Self::__fma(v0_c4, v0_328, v0_s4 * v0_330);
+        let v0_338 = Self::__fma(v0_c2, v0_336, -(v0_332) * v0_s2);
+        let v0_342 = Self::__fma(v0_c2, v0_332, v0_336 * v0_s2);
+        let v0_344 = Self::__fma(v0_342, v0_276, -(v0_c0) * v0_338);
+        let v0_346 = Self::__fma((-0.00069), v0_s6, (-0.00032) * v0_c6);
+        let v0_348 = Self::__fma(0.00032, v0_s6, (-0.00069) * v0_c6);
+        let v0_350 = Self::__fma(
+            -(v0_s4),
+            v0_348,
+            Self::__fma(v0_c4, v0_346, 0.1 * v0_336),
+        );
+        let v0_354 = Self::__fma(
+            v0_348,
+            v0_c4,
+            Self::__fma(v0_s4, v0_346, (-0.1) * v0_332),
+        );
+        let v0_356 = Self::__fma(v0_c2, v0_354, -(v0_350) * v0_s2);
         let v0_358 = v0_342 * v0_s27;
-        let v0_361 = Self::fma(v0_c2, v0_350, v0_354 * v0_s2);
-        let v0_364 = Self::fma(q[4], v0_338, Self::fma((-0.02), v0_342, (-0.0008)));
-        let v0_365 = Self::fma((-0.25), v0_342, -v0_364);
-        let v0_367 = Self::fma(v0_365, v0_s27, v0_361 * v0_c27);
-        let v0_369 = Self::fma(
+        let v0_361 = Self::__fma(v0_c2, v0_350, v0_354 * v0_s2);
+        let v0_364 = Self::__fma(q[4], v0_338, Self::__fma((-0.02), v0_342, (-0.0008)));
+        let v0_365 = Self::__fma((-0.25), v0_342, -v0_364);
+        let v0_367 = Self::__fma(v0_365, v0_s27, v0_361 * v0_c27);
+        let v0_369 = Self::__fma(
             v0_367,
             v0_c0,
-            Self::fma(v0_356, v0_s0, Self::fma(-(v0_344), self.L3, (-0.05) * v0_358)),
+            Self::__fma(v0_356, v0_s0, Self::__fma(-(v0_344), self.L3, (-0.05) * v0_358)),
         );
-        let v0_375 = Self::fma(v0_342, v0_267, v0_s0 * v0_338);
-        let v0_377 = Self::fma(
+        let v0_375 = Self::__fma(v0_342, v0_267, v0_s0 * v0_338);
+        let v0_377 = Self::__fma(
             -(v0_361),
             v0_s27,
-            Self::fma(v0_365, v0_c27, (-0.05) * v0_375),
+            Self::__fma(v0_365, v0_c27, (-0.05) * v0_375),
         );
-        let v0_379 = Self::fma(
+        let v0_379 = Self::__fma(
             v0_c103,
             v0_377,
-            Self::fma(-(q[1]), v0_344, -(v0_369) * v0_s103),
+            Self::__fma(-(q[1]), v0_344, -(v0_369) * v0_s103),
         );
-        let v0_382 = Self::fma(v0_375, v0_c103, -(v0_342) * v0_265);
-        let v0_383 = Self::fma(0.1, v0_382, Self::fma(0.1, v0_344, -v0_379));
+        let v0_382 = Self::__fma(v0_375, v0_c103, -(v0_342) * v0_265);
+        let v0_383 = Self::__fma(0.1, v0_382, Self::__fma(0.1, v0_344, -v0_379));
         let v0_384 = -(v0_237);
         let v0_385 = -(v0_263);
         let v0_386 = -(v0_269);
         let v0_387 = -(v0_299);
         let v0_388 = -(v0_382);
-        let v0_392 = Self::fma(
+        let v0_392 = Self::__fma(
             v0_226,
             v0_c0,
-            Self::fma(v0_221, v0_s0, self.L3 * v0_210),
+            Self::__fma(v0_221, v0_s0, self.L3 * v0_210),
         );
-        let v0_396 = Self::fma(v0_c0, v0_241, Self::fma(v0_247, v0_s0, v0_128 * v0_200));
+        let v0_396 = Self::__fma(
+            v0_c0,
+            v0_241,
+            Self::__fma(v0_247, v0_s0, v0_128 * v0_200),
+        );
         let v0_398 = v0_c27 * v0_200;
-        let v0_399 = Self::fma(v0_s0, v0_278, Self::fma(1.1, v0_398, 0.045 * v0_c0));
-        let v0_403 = Self::fma(
+        let v0_399 = Self::__fma(v0_s0, v0_278, Self::__fma(1.1, v0_398, 0.045 * v0_c0));
+        let v0_403 = Self::__fma(
             -(v0_321),
             v0_c0,
-            Self::fma(v0_316, v0_s0, self.L3 * v0_297),
+            Self::__fma(v0_316, v0_s0, self.L3 * v0_297),
         );
-        let v0_407 = Self::fma(
+        let v0_407 = Self::__fma(
             v0_375,
             self.L3,
-            Self::fma(-(v0_356), v0_c0, v0_367 * v0_s0),
+            Self::__fma(-(v0_356), v0_c0, v0_367 * v0_s0),
         );
         let v0_409 = -(v0_321);
         let v0_410 = -(v0_356);
@@ -866,160 +917,168 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v1_s0, v1_c0) = Self::sin_cos(q[2]);
-        let (v1_s2, v1_c2) = Self::sin_cos(q[3]);
-        let (v1_s5, v1_c5) = Self::sin_cos(0.3);
-        let (v1_s14, v1_c14) = Self::sin_cos(0.4);
-        let (v1_s16, v1_c16) = Self::sin_cos(q[6]);
-        let (v1_s27, v1_c27) = Self::sin_cos(q[5]);
-        let (v1_s2602, v1_c2602) = Self::sin_cos(q[0]);
-        let (v1_s2604, v1_c2604) = Self::sin_cos(0.2);
+        let (v1_s0, v1_c0) = Self::__sin_cos(q[2]);
+        let (v1_s2, v1_c2) = Self::__sin_cos(q[3]);
+        let (v1_s5, v1_c5) = Self::__sin_cos(0.3);
+        let (v1_s14, v1_c14) = Self::__sin_cos(0.4);
+        let (v1_s16, v1_c16) = Self::__sin_cos(q[6]);
+        let (v1_s27, v1_c27) = Self::__sin_cos(q[5]);
+        let (v1_s2602, v1_c2602) = Self::__sin_cos(q[0]);
+        let (v1_s2604, v1_c2604) = Self::__sin_cos(0.2);
         let v1_2736 = self.g * v1_s2604;
         let v1_2738 = self.g * v1_c2604;
-        let v1_2740 = Self::fma(v1_2738, v1_c2602, -(v1_2736) * v1_s2602);
+        let v1_2740 = Self::__fma(v1_2738, v1_c2602, -(v1_2736) * v1_s2602);
         let v1_2741 = v1_2740 * v1_c0;
-        let v1_2745 = Self::fma(v1_2736, v1_c2602, v1_2738 * v1_s2602);
-        let v1_2747 = Self::fma(v1_2745, v1_s5, v1_2741 * v1_c5);
+        let v1_2745 = Self::__fma(v1_2736, v1_c2602, v1_2738 * v1_s2602);
+        let v1_2747 = Self::__fma(v1_2745, v1_s5, v1_2741 * v1_c5);
         let v1_2749 = v1_2740 * v1_s0;
-        let v1_2751 = Self::fma(-(v1_2749), v1_s2, v1_2747 * v1_c2);
-        let v1_2755 = Self::fma(-(v1_2741), v1_s5, v1_2745 * v1_c5);
-        let v1_2757 = Self::fma(-(v1_c27), v1_2755, v1_2751 * v1_s27);
-        let v1_2761 = Self::fma(v1_c27, v1_2751, v1_s27 * v1_2755);
-        let v1_2763 = Self::fma(-(v1_s14), v1_2761, v1_c14 * v1_2757);
-        let v1_2767 = Self::fma(v1_s14, v1_2757, v1_c14 * v1_2761);
-        let v1_2769 = Self::fma(v1_2767, v1_c16, -(v1_2763) * v1_s16);
+        let v1_2751 = Self::__fma(-(v1_2749), v1_s2, v1_2747 * v1_c2);
+        let v1_2755 = Self::__fma(-(v1_2741), v1_s5, v1_2745 * v1_c5);
+        let v1_2757 = Self::__fma(-(v1_c27), v1_2755, v1_2751 * v1_s27);
+        let v1_2761 = Self::__fma(v1_c27, v1_2751, v1_s27 * v1_2755);
+        let v1_2763 = Self::__fma(-(v1_s14), v1_2761, v1_c14 * v1_2757);
+        let v1_2767 = Self::__fma(v1_s14, v1_2757, v1_c14 * v1_2761);
+        let v1_2769 = Self::__fma(v1_2767, v1_c16, -(v1_2763) * v1_s16);
         let v1_2770 = v1_2769 * v1_s16;
-        let v1_2773 = Self::fma(v1_2767, v1_s16, v1_c16 * v1_2763);
+        let v1_2773 = Self::__fma(v1_2767, v1_s16, v1_c16 * v1_2763);
         let v1_2774 = v1_2773 * v1_c16;
-        let v1_2775 = Self::fma(0.2, v1_2774, (-0.2) * v1_2770);
+        let v1_2775 = Self::__fma(0.2, v1_2774, (-0.2) * v1_2770);
         let v1_2777 = v1_2773 * v1_s16;
         let v1_2778 = v1_2769 * v1_c16;
-        let v1_2779 = Self::fma(0.2, v1_2778, 0.2 * v1_2777);
-        let v1_2781 = Self::fma(v1_s14, v1_2779, v1_c14 * v1_2775);
-        let v1_2782 = Self::fma(0.3, v1_2757, v1_2781);
-        let v1_2786 = Self::fma(v1_2779, v1_c14, -(v1_s14) * v1_2775);
-        let v1_2787 = Self::fma(0.3, v1_2761, v1_2786);
-        let v1_2789 = Self::fma(-(v1_2787), v1_s27, v1_c27 * v1_2782);
-        let v1_2790 = Self::fma((-0.6), v1_2755, v1_2789);
+        let v1_2779 = Self::__fma(0.2, v1_2778, 0.2 * v1_2777);
+        let v1_2781 = Self::__fma(v1_s14, v1_2779, v1_c14 * v1_2775);
+        let v1_2782 = Self::__fma(0.3, v1_2757, v1_2781);
+        let v1_2786 = Self::__fma(v1_2779, v1_c14, -(v1_s14) * v1_2775);
+        let v1_2787 = Self::__fma(0.3, v1_2761, v1_2786);
+        let v1_2789 = Self::__fma(-(v1_2787), v1_s27, v1_c27 * v1_2782);
+        let v1_2790 = Self::__fma((-0.6), v1_2755, v1_2789);
         let v1_2791 = v1_2790 - v1_2755;
         let v1_2792 = -(v1_2791);
-        let v1_2793 = Self::fma(1.5, v1_2755, v1_2792);
-        let v1_2797 = Self::fma(v1_c27, v1_2787, v1_2782 * v1_s27);
-        let v1_2798 = Self::fma(0.6, v1_2751, v1_2797);
+        let v1_2793 = Self::__fma(1.5, v1_2755, v1_2792);
+        let v1_2797 = Self::__fma(v1_c27, v1_2787, v1_2782 * v1_s27);
+        let v1_2798 = Self::__fma(0.6, v1_2751, v1_2797);
         let v1_2799 = v1_2751 + v1_2798;
-        let v1_2803 = Self::fma(v1_2749, v1_c2, v1_2747 * v1_s2);
+        let v1_2803 = Self::__fma(v1_2749, v1_c2, v1_2747 * v1_s2);
         let v1_2804 = v1_2803 * v1_s2;
-        let v1_2805 = Self::fma(v1_c2, v1_2799, 2.1 * v1_2804);
-        let v1_2806 = Self::fma(1.5, v1_2747, v1_2805);
-        let v1_2808 = Self::fma(v1_2806, v1_s5, v1_c5 * v1_2793);
+        let v1_2805 = Self::__fma(v1_c2, v1_2799, 2.1 * v1_2804);
+        let v1_2806 = Self::__fma(1.5, v1_2747, v1_2805);
+        let v1_2808 = Self::__fma(v1_2806, v1_s5, v1_c5 * v1_2793);
         let v1_2809 = v1_2745 * self.M;
         let v1_2810 = v1_2808 + v1_2809;
         let v1_2813 = v1_2803 * v1_c2;
-        let v1_2814 = Self::fma(-(v1_2799), v1_s2, 2.1 * v1_2813);
-        let v1_2815 = Self::fma(1.5, v1_2749, v1_2814);
-        let v1_2819 = Self::fma(-(v1_2793), v1_s5, v1_2806 * v1_c5);
-        let v1_2821 = Self::fma(v1_2819, v1_c0, v1_2815 * v1_s0);
+        let v1_2814 = Self::__fma(-(v1_2799), v1_s2, 2.1 * v1_2813);
+        let v1_2815 = Self::__fma(1.5, v1_2749, v1_2814);
+        let v1_2819 = Self::__fma(-(v1_2793), v1_s5, v1_2806 * v1_c5);
+        let v1_2821 = Self::__fma(v1_2819, v1_c0, v1_2815 * v1_s0);
         let v1_2822 = self.M * v1_2740;
         let v1_2823 = v1_2821 + v1_2822;
         let v1_2824 = -(v1_2823);
-        let v1_2825 = Self::fma((-0.016), v1_2769, 0.004 * v1_2803);
-        let v1_2827 = Self::fma(0.016, v1_2773, (-0.008) * v1_2803);
-        let v1_2829 = Self::fma(-(v1_2827), v1_s16, v1_c16 * v1_2825);
+        let v1_2825 = Self::__fma((-0.016), v1_2769, 0.004 * v1_2803);
+        let v1_2827 = Self::__fma(0.016, v1_2773, (-0.008) * v1_2803);
+        let v1_2829 = Self::__fma(-(v1_2827), v1_s16, v1_c16 * v1_2825);
         let v1_2830 = v1_s14 * v1_2829;
-        let v1_2833 = Self::fma(v1_2825, v1_s16, v1_c16 * v1_2827);
+        let v1_2833 = Self::__fma(v1_2825, v1_s16, v1_c16 * v1_2827);
         let v1_2834 = v1_c14 * v1_2833;
-        let v1_2835 = Self::fma(
+        let v1_2835 = Self::__fma(
             0.009,
             v1_2757,
-            Self::fma(0.1, v1_2782, -v1_2830 + v1_2834),
+            Self::__fma(0.1, v1_2782, -v1_2830 + v1_2834),
         );
         let v1_2837 = v1_s14 * v1_2833;
         let v1_2838 = v1_c14 * v1_2829;
-        let v1_2839 = Self::fma(
+        let v1_2839 = Self::__fma(
             (-0.009),
             v1_2761,
-            Self::fma((-0.1), v1_2787, Self::fma(0.003, v1_2803, v1_2837 + v1_2838)),
+            Self::__fma((-0.1), v1_2787, Self::__fma(0.003, v1_2803, v1_2837 + v1_2838)),
         );
-        let v1_2841 = Self::fma(
+        let v1_2841 = Self::__fma(
             v1_2839,
             v1_s27,
-            Self::fma(v1_c27, v1_2835, Self::fma(0.03, v1_2755, 0.447 * v1_2803)),
+            Self::__fma(v1_c27, v1_2835, Self::__fma(0.03, v1_2755, 0.447 * v1_2803)),
         );
-        let v1_2844 = Self::fma(0.004, v1_2773, (-0.002) * v1_2769);
+        let v1_2844 = Self::__fma(0.004, v1_2773, (-0.002) * v1_2769);
         let v1_2845 = -(v1_2844);
-        let v1_2846 = Self::fma(0.006, v1_2769, v1_2845);
-        let v1_2847 = Self::fma((-0.003), v1_2757, v1_2846);
-        let v1_2848 = Self::fma(
+        let v1_2846 = Self::__fma(0.006, v1_2769, v1_2845);
+        let v1_2847 = Self::__fma((-0.003), v1_2757, v1_2846);
+        let v1_2848 = Self::__fma(
             -(v1_2790),
             q[4],
-            Self::fma(
+            Self::__fma(
                 0.01,
                 v1_2755,
-                Self::fma(
+                Self::__fma(
                     0.02,
                     v1_2798,
-                    Self::fma((-0.25), v1_2799, Self::fma(0.056, v1_2751, v1_2847)),
+                    Self::__fma((-0.25), v1_2799, Self::__fma(0.056, v1_2751, v1_2847)),
                 ),
             ),
         );
-        let v1_2850 = Self::fma(
+        let v1_2850 = Self::__fma(
             v1_2848,
             v1_s2,
-            Self::fma(v1_2841, v1_c2, Self::fma(0.225, v1_2755, 0.03 * v1_2749)),
+            Self::__fma(v1_2841, v1_c2, Self::__fma(0.225, v1_2755, 0.03 * v1_2749)),
         );
         let v1_2852 = v1_2803 * q[4];
         let v1_2853 = -v1_2830 + v1_2834;
-        let v1_2854 = Self::fma(0.009, v1_2757, v1_2853);
-        let v1_2855 = Self::fma(0.1, v1_2782, v1_2854);
+        let v1_2854 = Self::__fma(0.009, v1_2757, v1_2853);
+        let v1_2855 = Self::__fma(0.1, v1_2782, v1_2854);
         let v1_2857 = v1_2837 + v1_2838;
-        let v1_2858 = Self::fma((-0.009), v1_2761, Self::fma(0.003, v1_2803, v1_2857));
-        let v1_2859 = Self::fma((-0.1), v1_2787, v1_2858);
-        let v1_2861 = Self::fma(v1_c27, v1_2859, -(v1_2855) * v1_s27);
-        let v1_2862 = Self::fma(0.03, v1_2751, v1_2861);
-        let v1_2863 = Self::fma(1.1, v1_2852, v1_2862);
-        let v1_2864 = Self::fma(0.01, v1_2803, v1_2863);
+        let v1_2858 = Self::__fma(
+            (-0.009),
+            v1_2761,
+            Self::__fma(0.003, v1_2803, v1_2857),
+        );
+        let v1_2859 = Self::__fma((-0.1), v1_2787, v1_2858);
+        let v1_2861 = Self::__fma(v1_c27, v1_2859, -(v1_2855) * v1_s27);
+        let v1_2862 = Self::__fma(0.03, v1_2751, v1_2861);
+        let v1_2863 = Self::__fma(1.1, v1_2852, v1_2862);
+        let v1_2864 = Self::__fma(0.01, v1_2803, v1_2863);
         let v1_2865 = -(v1_2864);
-        let v1_2866 = Self::fma(
+        let v1_2866 = Self::__fma(
             (-0.225),
             v1_2747,
-            Self::fma((-0.015), v1_2749, v1_2865),
+            Self::__fma((-0.015), v1_2749, v1_2865),
         );
-        let v1_2869 = Self::fma(
+        let v1_2869 = Self::__fma(
             -(v1_2808),
             self.L3,
-            Self::fma(-(v1_2866), v1_s5, Self::fma(v1_2850, v1_c5, 0.05 * v1_2815)),
+            Self::__fma(-(v1_2866), v1_s5, Self::__fma(v1_2850, v1_c5, 0.05 * v1_2815)),
         );
-        let v1_2873 = Self::fma(
+        let v1_2873 = Self::__fma(
             -(v1_2841),
             v1_s2,
-            Self::fma(
+            Self::__fma(
                 v1_2848,
                 v1_c2,
-                Self::fma(0.015, v1_2755, Self::fma((-0.05), v1_2819, (-0.03) * v1_2747)),
+                Self::__fma(
+                    0.015,
+                    v1_2755,
+                    Self::__fma((-0.05), v1_2819, (-0.03) * v1_2747),
+                ),
             ),
         );
-        let v1_2875 = Self::fma(
+        let v1_2875 = Self::__fma(
             -(v1_2873),
             v1_c0,
-            Self::fma(
+            Self::__fma(
                 v1_s0,
                 v1_2869,
-                Self::fma(
+                Self::__fma(
                     v1_2810,
                     q[1],
-                    Self::fma(
+                    Self::__fma(
                         (-0.2),
                         v1_2822,
-                        Self::fma(
+                        Self::__fma(
                             (-0.03),
                             v1_2809,
-                            Self::fma(
+                            Self::__fma(
                                 0.24,
                                 v1_2740,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.1),
                                     v1_2824,
-                                    Self::fma(0.02, v1_2745, 0.1 * v1_2810),
+                                    Self::__fma(0.02, v1_2745, 0.1 * v1_2810),
                                 ),
                             ),
                         ),
@@ -1027,12 +1086,12 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v1_2879 = Self::fma(
+        let v1_2879 = Self::__fma(
             v1_2850,
             v1_s5,
-            Self::fma(v1_2866, v1_c5, v1_2819 * self.L3),
+            Self::__fma(v1_2866, v1_c5, v1_2819 * self.L3),
         );
-        let v1_2880 = Self::fma((-0.004), v1_2773, 0.008 * v1_2769);
+        let v1_2880 = Self::__fma((-0.004), v1_2773, 0.008 * v1_2769);
         <::nalgebra::SVector<
             f64,
             7,
@@ -1049,325 +1108,341 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v2_s0, v2_c0) = Self::sin_cos(0.2);
-        let (v2_s3, v2_c3) = Self::sin_cos(q[0]);
+        let (v2_s0, v2_c0) = Self::__sin_cos(0.2);
+        let (v2_s3, v2_c3) = Self::__sin_cos(q[0]);
         let v2_5 = self.g * v2_c3;
         let v2_10 = self.g * v2_s3;
-        let v2_12 = Self::fma(-(v2_s0), v2_10, Self::fma(v2_c0, v2_5, 0.1 * qdd[0]));
+        let v2_12 = Self::__fma(-(v2_s0), v2_10, Self::__fma(v2_c0, v2_5, 0.1 * qdd[0]));
         let v2_14 = qd[0] * qd[0];
-        let v2_17 = Self::fma(v2_c0, v2_10, v2_s0 * v2_5);
-        let v2_18 = Self::fma((-0.1), v2_14, v2_17);
+        let v2_17 = Self::__fma(v2_c0, v2_10, v2_s0 * v2_5);
+        let v2_18 = Self::__fma((-0.1), v2_14, v2_17);
         let v2_20 = self.M * qd[0] * qd[0];
-        let (v2_s21, v2_c21) = Self::sin_cos(0.3);
-        let (v2_s23, v2_c23) = Self::sin_cos(q[2]);
+        let (v2_s21, v2_c21) = Self::__sin_cos(0.3);
+        let (v2_s23, v2_c23) = Self::__sin_cos(q[2]);
         let v2_25 = v2_s23 * qd[0];
-        let v2_30 = Self::fma(qd[2], v2_s21, v2_c21 * v2_25);
+        let v2_30 = Self::__fma(qd[2], v2_s21, v2_c21 * v2_25);
         let v2_32 = v2_c23 * qd[0];
         let v2_33 = v2_32;
-        let v2_34 = Self::fma((-0.015), v2_33, 0.225 * v2_30);
-        let v2_39 = Self::fma(
+        let v2_34 = Self::__fma((-0.015), v2_33, 0.225 * v2_30);
+        let v2_39 = Self::__fma(
             -(q[1] * qd[0]),
             qd[0],
-            Self::fma((-0.1), v2_14, qdd[1] - v2_12),
+            Self::__fma((-0.1), v2_14, qdd[1] - v2_12),
         );
-        let v2_43 = Self::fma(qdd[0], v2_s23, qd[2] * v2_32);
+        let v2_43 = Self::__fma(qdd[0], v2_s23, qd[2] * v2_32);
         let v2_45 = self.L3 * qd[0] * qd[0];
-        let v2_48 = Self::fma(self.L3, qd[2], 0.05 * v2_33);
-        let v2_50 = Self::fma(
+        let v2_48 = Self::__fma(self.L3, qd[2], 0.05 * v2_33);
+        let v2_50 = Self::__fma(
             -(v2_48),
             qd[2],
-            Self::fma(
+            Self::__fma(
                 -(v2_s23 * v2_s23),
                 v2_45,
-                Self::fma(-(v2_39), v2_s23, 0.05 * v2_43),
+                Self::__fma(-(v2_39), v2_s23, 0.05 * v2_43),
             ),
         );
-        let (v2_s51, v2_c51) = Self::sin_cos(q[3]);
-        let v2_56 = Self::fma(v2_30, v2_c51, v2_s51 * v2_32);
-        let v2_60 = Self::fma(-(v2_s21), v2_25, qd[2] * v2_c21);
+        let (v2_s51, v2_c51) = Self::__sin_cos(q[3]);
+        let v2_56 = Self::__fma(v2_30, v2_c51, v2_s51 * v2_32);
+        let v2_60 = Self::__fma(-(v2_s21), v2_25, qd[2] * v2_c21);
         let v2_61 = qd[3] + v2_60;
         let v2_62 = v2_56 * v2_61;
         let v2_63 = v2_62;
-        let v2_64 = Self::fma((-0.01), v2_61, (-0.05) * v2_56);
-        let v2_68 = Self::fma(-(v2_c51), v2_32, v2_30 * v2_s51);
+        let v2_64 = Self::__fma((-0.01), v2_61, (-0.05) * v2_56);
+        let v2_68 = Self::__fma(-(v2_c51), v2_32, v2_30 * v2_s51);
         let v2_69 = v2_68;
         let v2_70 = v2_69 * v2_69;
         let v2_76 = qd[2] * v2_25;
-        let v2_77 = Self::fma(-(qdd[0]), v2_c23, v2_76);
-        let v2_83 = Self::fma(v2_43, v2_c21, qdd[2] * v2_s21);
-        let v2_85 = Self::fma(v2_s51, v2_83, qd[3] * v2_56);
-        let v2_86 = Self::fma(v2_77, v2_c51, v2_85);
+        let v2_77 = Self::__fma(-(qdd[0]), v2_c23, v2_76);
+        let v2_83 = Self::__fma(v2_43, v2_c21, qdd[2] * v2_s21);
+        let v2_85 = Self::__fma(v2_s51, v2_83, qd[3] * v2_56);
+        let v2_86 = Self::__fma(v2_77, v2_c51, v2_85);
         let v2_87 = v2_86;
         let v2_88 = v2_63 - v2_87;
-        let v2_92 = Self::fma(
+        let v2_92 = Self::__fma(
             -(v2_39),
             v2_c23,
-            Self::fma(
+            Self::__fma(
                 -(v2_s23 * v2_c23),
                 v2_45,
-                Self::fma(qdd[2], self.L3, Self::fma(0.05, v2_76, (-0.05) * v2_77)),
+                Self::__fma(qdd[2], self.L3, Self::__fma(0.05, v2_76, (-0.05) * v2_77)),
             ),
         );
         let v2_95 = qd[0] * qd[1];
         let v2_96 = v2_s23 * v2_s23 * qd[0] * qd[0];
-        let v2_100 = Self::fma(q[1], qdd[0], v2_17);
+        let v2_100 = Self::__fma(q[1], qdd[0], v2_17);
         let v2_101 = qdd[0] - v2_14;
-        let v2_102 = Self::fma(
+        let v2_102 = Self::__fma(
             -(v2_48),
             v2_32,
-            Self::fma(
+            Self::__fma(
                 -(v2_43),
                 self.L3,
-                Self::fma(
+                Self::__fma(
                     0.1,
                     v2_101,
-                    Self::fma((-0.05), v2_96, Self::fma(2.0, v2_95, v2_100)),
+                    Self::__fma((-0.05), v2_96, Self::__fma(2.0, v2_95, v2_100)),
                 ),
             ),
         );
-        let v2_104 = Self::fma(v2_102, v2_s21, v2_92 * v2_c21);
-        let v2_107 = Self::fma(-(v2_50), v2_s51, v2_104 * v2_c51);
-        let v2_108 = Self::fma(
+        let v2_104 = Self::__fma(v2_102, v2_s21, v2_92 * v2_c21);
+        let v2_107 = Self::__fma(-(v2_50), v2_s51, v2_104 * v2_c51);
+        let v2_108 = Self::__fma(
             -(v2_69 * v2_69),
             q[4],
-            Self::fma(-(v2_61 * v2_61), q[4], Self::fma(0.23, v2_88, qdd[4] + v2_107)),
+            Self::__fma(
+                -(v2_61 * v2_61),
+                q[4],
+                Self::__fma(0.23, v2_88, qdd[4] + v2_107),
+            ),
         );
-        let (v2_s109, v2_c109) = Self::sin_cos(q[6]);
-        let (v2_s111, v2_c111) = Self::sin_cos(0.4);
-        let (v2_s113, v2_c113) = Self::sin_cos(q[5]);
-        let v2_118 = Self::fma(v2_c113, v2_56, v2_61 * v2_s113);
-        let v2_123 = Self::fma(v2_56, v2_s113, -(v2_c113) * v2_61);
-        let v2_125 = Self::fma(v2_s111, v2_123, v2_c111 * v2_118);
-        let v2_129 = Self::fma(v2_c111, v2_123, -(v2_s111) * v2_118);
-        let v2_132 = Self::fma(-(v2_129), v2_s109, v2_125 * v2_c109);
-        let v2_135 = Self::fma(v2_125, v2_s109, v2_c109 * v2_129);
-        let v2_136 = Self::fma(0.002, v2_132, (-0.004) * v2_135);
+        let (v2_s109, v2_c109) = Self::__sin_cos(q[6]);
+        let (v2_s111, v2_c111) = Self::__sin_cos(0.4);
+        let (v2_s113, v2_c113) = Self::__sin_cos(q[5]);
+        let v2_118 = Self::__fma(v2_c113, v2_56, v2_61 * v2_s113);
+        let v2_123 = Self::__fma(v2_56, v2_s113, -(v2_c113) * v2_61);
+        let v2_125 = Self::__fma(v2_s111, v2_123, v2_c111 * v2_118);
+        let v2_129 = Self::__fma(v2_c111, v2_123, -(v2_s111) * v2_118);
+        let v2_132 = Self::__fma(-(v2_129), v2_s109, v2_125 * v2_c109);
+        let v2_135 = Self::__fma(v2_125, v2_s109, v2_c109 * v2_129);
+        let v2_136 = Self::__fma(0.002, v2_132, (-0.004) * v2_135);
         let v2_140 = qdd[5] + v2_86;
         let v2_141 = qdd[6] + v2_140;
-        let v2_145 = Self::fma(-(v2_102), v2_c21, v2_92 * v2_s21);
+        let v2_145 = Self::__fma(-(v2_102), v2_c21, v2_92 * v2_s21);
         let v2_146 = v2_56 * v2_56;
         let v2_147 = v2_70 + v2_146;
-        let v2_148 = Self::fma((-0.25), v2_147, -v2_145);
+        let v2_148 = Self::__fma((-0.25), v2_147, -v2_145);
         let v2_151 = v2_69 * qd[4];
-        let v2_152 = Self::fma(
+        let v2_152 = Self::__fma(
             -(q[4]),
             v2_87,
-            Self::fma(
+            Self::__fma(
                 -(q[4]),
                 v2_62,
-                Self::fma((-0.02), v2_147, Self::fma((-2.0), v2_151, -v2_148)),
+                Self::__fma((-0.02), v2_147, Self::__fma((-2.0), v2_151, -v2_148)),
             ),
         );
         let v2_155 = qd[5] + v2_68;
         let v2_156 = v2_155;
         let v2_157 = v2_156 * v2_118;
-        let v2_163 = Self::fma(-(qdd[2]), v2_c21, v2_43 * v2_s21);
+        let v2_163 = Self::__fma(-(qdd[2]), v2_c21, v2_43 * v2_s21);
         let v2_164 = qdd[3] - v2_163;
-        let v2_169 = Self::fma(
+        let v2_169 = Self::__fma(
             -(v2_77),
             v2_s51,
-            Self::fma(v2_c51, v2_83, -(v2_69) * qd[3]),
+            Self::__fma(v2_c51, v2_83, -(v2_69) * qd[3]),
         );
-        let v2_171 = Self::fma(
+        let v2_171 = Self::__fma(
             v2_169,
             v2_s113,
-            Self::fma(-(v2_c113), v2_164, qd[5] * v2_118),
+            Self::__fma(-(v2_c113), v2_164, qd[5] * v2_118),
         );
-        let v2_172 = Self::fma(
+        let v2_172 = Self::__fma(
             v2_c113,
             v2_108,
-            Self::fma(-(v2_152), v2_s113, Self::fma((-0.1), v2_171, 0.1 * v2_157)),
+            Self::__fma(-(v2_152), v2_s113, Self::__fma((-0.1), v2_171, 0.1 * v2_157)),
         );
-        let v2_180 = Self::fma(
+        let v2_180 = Self::__fma(
             v2_164,
             v2_s113,
-            Self::fma(v2_c113, v2_169, -(v2_123) * qd[5]),
+            Self::__fma(v2_c113, v2_169, -(v2_123) * qd[5]),
         );
-        let v2_181 = Self::fma(v2_123, v2_156, v2_180);
-        let v2_182 = Self::fma(
+        let v2_181 = Self::__fma(v2_123, v2_156, v2_180);
+        let v2_182 = Self::__fma(
             v2_c113,
             v2_152,
-            Self::fma(v2_108, v2_s113, 0.1 * v2_181),
+            Self::__fma(v2_108, v2_s113, 0.1 * v2_181),
         );
-        let v2_184 = Self::fma(v2_s111, v2_182, v2_c111 * v2_172);
+        let v2_184 = Self::__fma(v2_s111, v2_182, v2_c111 * v2_172);
         let v2_186 = v2_132 * v2_132;
-        let v2_189 = Self::fma(v2_s111, v2_171, v2_c111 * v2_180);
-        let v2_193 = Self::fma(v2_c111, v2_171, -(v2_s111) * v2_180);
-        let v2_197 = Self::fma(
+        let v2_189 = Self::__fma(v2_s111, v2_171, v2_c111 * v2_180);
+        let v2_193 = Self::__fma(v2_c111, v2_171, -(v2_s111) * v2_180);
+        let v2_197 = Self::__fma(
             -(v2_135),
             qd[6],
-            Self::fma(-(v2_s109), v2_193, v2_189 * v2_c109),
+            Self::__fma(-(v2_s109), v2_193, v2_189 * v2_c109),
         );
-        let v2_200 = Self::fma(v2_c111, v2_182, -(v2_s111) * v2_172);
+        let v2_200 = Self::__fma(v2_c111, v2_182, -(v2_s111) * v2_172);
         let v2_202 = qd[6] + v2_155;
-        let v2_203 = Self::fma(0.03, v2_202, (-0.08) * v2_135);
-        let v2_205 = Self::fma(
+        let v2_203 = Self::__fma(0.03, v2_202, (-0.08) * v2_135);
+        let v2_205 = Self::__fma(
             -(v2_202),
             v2_203,
-            Self::fma(
+            Self::__fma(
                 v2_c109,
                 v2_200,
-                Self::fma(v2_184, v2_s109, Self::fma(0.08, v2_197, (-0.03) * v2_186)),
+                Self::__fma(v2_184, v2_s109, Self::__fma(0.08, v2_197, (-0.03) * v2_186)),
             ),
         );
         let v2_206 = v2_202 * v2_202;
-        let v2_207 = Self::fma(
+        let v2_207 = Self::__fma(
             -(v2_132),
             v2_136,
-            Self::fma((-0.002), v2_206, Self::fma(0.2, v2_205, (-0.004) * v2_141)),
+            Self::__fma((-0.002), v2_206, Self::__fma(0.2, v2_205, (-0.004) * v2_141)),
         );
         let v2_210 = v2_202 * v2_132;
-        let v2_216 = Self::fma(
+        let v2_216 = Self::__fma(
             v2_189,
             v2_s109,
-            Self::fma(v2_132, qd[6], v2_c109 * v2_193),
+            Self::__fma(v2_132, qd[6], v2_c109 * v2_193),
         );
         let v2_217 = v2_135 * v2_132;
-        let v2_218 = Self::fma(
+        let v2_218 = Self::__fma(
             v2_184,
             v2_c109,
-            Self::fma(
+            Self::__fma(
                 -(v2_200),
                 v2_s109,
-                Self::fma(
+                Self::__fma(
                     0.03,
                     v2_217,
-                    Self::fma((-0.08), v2_216, Self::fma(0.03, v2_141, 0.08 * v2_210)),
-                ),
-            ),
-        );
-        let v2_219 = Self::fma(
-            v2_135,
-            v2_136,
-            Self::fma((-0.004), v2_206, Self::fma(0.2, v2_218, 0.002 * v2_141)),
-        );
-        let v2_221 = Self::fma(-(v2_219), v2_s109, v2_c109 * v2_207);
-        let v2_223 = v2_140;
-        let v2_226 = Self::fma(v2_219, v2_c109, v2_207 * v2_s109);
-        let v2_228 = v2_123 * v2_118;
-        let v2_229 = Self::fma(
-            v2_s111,
-            v2_226,
-            Self::fma(
-                v2_221,
-                v2_c111,
-                Self::fma(
-                    0.009,
-                    v2_181,
-                    Self::fma(0.003, v2_228, Self::fma((-0.003), v2_223, 0.3 * v2_182)),
-                ),
-            ),
-        );
-        let v2_232 = Self::fma(0.009, v2_118, (-0.003) * v2_156);
-        let v2_235 = v2_123 * v2_123;
-        let v2_236 = Self::fma(
-            v2_c111,
-            v2_226,
-            Self::fma(
-                v2_232,
-                v2_156,
-                Self::fma(
-                    -(v2_221),
-                    v2_s111,
-                    Self::fma(
-                        (-0.003),
-                        v2_235,
-                        Self::fma((-0.009), v2_171, 0.3 * v2_172),
+                    Self::__fma(
+                        (-0.08),
+                        v2_216,
+                        Self::__fma(0.03, v2_141, 0.08 * v2_210),
                     ),
                 ),
             ),
         );
-        let v2_238 = Self::fma(v2_c113, v2_236, v2_229 * v2_s113);
+        let v2_219 = Self::__fma(
+            v2_135,
+            v2_136,
+            Self::__fma((-0.004), v2_206, Self::__fma(0.2, v2_218, 0.002 * v2_141)),
+        );
+        let v2_221 = Self::__fma(-(v2_219), v2_s109, v2_c109 * v2_207);
+        let v2_223 = v2_140;
+        let v2_226 = Self::__fma(v2_219, v2_c109, v2_207 * v2_s109);
+        let v2_228 = v2_123 * v2_118;
+        let v2_229 = Self::__fma(
+            v2_s111,
+            v2_226,
+            Self::__fma(
+                v2_221,
+                v2_c111,
+                Self::__fma(
+                    0.009,
+                    v2_181,
+                    Self::__fma(
+                        0.003,
+                        v2_228,
+                        Self::__fma((-0.003), v2_223, 0.3 * v2_182),
+                    ),
+                ),
+            ),
+        );
+        let v2_232 = Self::__fma(0.009, v2_118, (-0.003) * v2_156);
+        let v2_235 = v2_123 * v2_123;
+        let v2_236 = Self::__fma(
+            v2_c111,
+            v2_226,
+            Self::__fma(
+                v2_232,
+                v2_156,
+                Self::__fma(
+                    -(v2_221),
+                    v2_s111,
+                    Self::__fma(
+                        (-0.003),
+                        v2_235,
+                        Self::__fma((-0.009), v2_171, 0.3 * v2_172),
+                    ),
+                ),
+            ),
+        );
+        let v2_238 = Self::__fma(v2_c113, v2_236, v2_229 * v2_s113);
         let v2_239 = v2_69 * v2_56;
         let v2_240 = v2_239;
         let v2_241 = v2_240 + v2_164;
-        let v2_242 = Self::fma(
+        let v2_242 = Self::__fma(
             v2_64,
             v2_61,
-            Self::fma(
+            Self::__fma(
                 (-0.03),
                 v2_241,
-                Self::fma(
+                Self::__fma(
                     (-0.194),
                     v2_87,
-                    Self::fma(
+                    Self::__fma(
                         0.6,
                         v2_108,
-                        Self::fma(
+                        Self::__fma(
                             (-0.01),
                             v2_70,
-                            Self::fma(0.244, v2_63, v2_107 + v2_238),
+                            Self::__fma(0.244, v2_63, v2_107 + v2_238),
                         ),
                     ),
                 ),
             ),
         );
         let v2_244 = v2_60;
-        let v2_245 = Self::fma((-0.225), v2_244, 0.03 * v2_33);
+        let v2_245 = Self::__fma((-0.225), v2_244, 0.03 * v2_33);
         let v2_247 = -v2_163;
-        let v2_250 = Self::fma(v2_104, v2_s51, v2_50 * v2_c51);
+        let v2_250 = Self::__fma(v2_104, v2_s51, v2_50 * v2_c51);
         let v2_251 = v2_69 * v2_61;
         let v2_252 = v2_169 + v2_251;
-        let v2_253 = Self::fma(0.25, v2_252, v2_250);
+        let v2_253 = Self::__fma(0.25, v2_252, v2_250);
         let v2_254 = v2_61 * qd[4];
-        let v2_257 = Self::fma(
+        let v2_257 = Self::__fma(
             v2_164,
             q[4],
-            Self::fma(
+            Self::__fma(
                 -(q[4]),
                 v2_239,
-                Self::fma(0.02, v2_252, Self::fma(2.0, v2_254, -v2_253)),
+                Self::__fma(0.02, v2_252, Self::__fma(2.0, v2_254, -v2_253)),
             ),
         );
-        let v2_259 = Self::fma(v2_118, v2_118, v2_235);
-        let v2_260 = Self::fma((-0.1), v2_259, -v2_257);
-        let v2_263 = Self::fma(
+        let v2_259 = Self::__fma(v2_118, v2_118, v2_235);
+        let v2_260 = Self::__fma((-0.1), v2_259, -v2_257);
+        let v2_263 = Self::__fma(
             v2_135,
             v2_203,
-            Self::fma(
+            Self::__fma(
                 (-0.1),
                 v2_259,
-                Self::fma((-0.03), v2_197, Self::fma((-0.08), v2_186, -v2_257)),
+                Self::__fma((-0.03), v2_197, Self::__fma((-0.08), v2_186, -v2_257)),
             ),
         );
         let v2_264 = v2_135 * v2_202;
-        let v2_265 = Self::fma(
+        let v2_265 = Self::__fma(
             (-0.004),
             v2_216,
-            Self::fma(
+            Self::__fma(
                 0.002,
                 v2_197,
-                Self::fma((-0.004), v2_210, Self::fma((-0.002), v2_264, (-0.2) * v2_263)),
+                Self::__fma(
+                    (-0.004),
+                    v2_210,
+                    Self::__fma((-0.002), v2_264, (-0.2) * v2_263),
+                ),
             ),
         );
-        let v2_266 = Self::fma((-0.03), v2_61, 0.006 * v2_69);
-        let v2_268 = Self::fma(v2_61, v2_266, v2_265);
-        let v2_269 = Self::fma(v2_232, v2_118, v2_268);
-        let v2_270 = Self::fma(
+        let v2_266 = Self::__fma((-0.03), v2_61, 0.006 * v2_69);
+        let v2_268 = Self::__fma(v2_61, v2_266, v2_265);
+        let v2_269 = Self::__fma(v2_232, v2_118, v2_268);
+        let v2_270 = Self::__fma(
             0.2,
             v2_251,
-            Self::fma(
+            Self::__fma(
                 (-0.009),
                 v2_235,
-                Self::fma(
+                Self::__fma(
                     0.003,
                     v2_171,
-                    Self::fma(
+                    Self::__fma(
                         (-0.01),
                         v2_164,
-                        Self::fma(
+                        Self::__fma(
                             0.01,
                             v2_240,
-                            Self::fma(
+                            Self::__fma(
                                 0.3,
                                 v2_260,
-                                Self::fma(
+                                Self::__fma(
                                     0.03,
                                     v2_146,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.6),
                                         v2_257,
-                                        Self::fma(0.194, v2_169, -v2_269 + v2_250),
+                                        Self::__fma(0.194, v2_169, -v2_269 + v2_250),
                                     ),
                                 ),
                             ),
@@ -1376,210 +1451,214 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_272 = Self::fma(
+        let v2_272 = Self::__fma(
             v2_270,
             v2_c51,
-            Self::fma(
+            Self::__fma(
                 -(v2_245),
                 v2_244,
-                Self::fma(
+                Self::__fma(
                     -(v2_242),
                     v2_s51,
-                    Self::fma(
+                    Self::__fma(
                         v2_30,
                         v2_34,
-                        Self::fma(0.03, v2_83, Self::fma((-0.015), v2_247, 1.5 * v2_50)),
+                        Self::__fma(
+                            0.03,
+                            v2_83,
+                            Self::__fma((-0.015), v2_247, 1.5 * v2_50),
+                        ),
                     ),
                 ),
             ),
         );
         let v2_274 = -v2_145;
-        let v2_275 = Self::fma((-0.015), v2_244, 0.03 * v2_30);
-        let v2_281 = Self::fma(-(v2_c113), v2_229, v2_236 * v2_s113);
-        let v2_282 = Self::fma(v2_69, v2_266, v2_281);
-        let v2_283 = Self::fma(
+        let v2_275 = Self::__fma((-0.015), v2_244, 0.03 * v2_30);
+        let v2_281 = Self::__fma(-(v2_c113), v2_229, v2_236 * v2_s113);
+        let v2_282 = Self::__fma(v2_69, v2_266, v2_281);
+        let v2_283 = Self::__fma(
             v2_64,
             v2_56,
-            Self::fma(
+            Self::__fma(
                 (-0.01),
                 v2_87,
-                Self::fma(
+                Self::__fma(
                     (-0.05),
                     v2_70,
-                    Self::fma(
+                    Self::__fma(
                         (-0.006),
                         v2_146,
-                        Self::fma(
+                        Self::__fma(
                             0.6,
                             v2_152,
-                            Self::fma((-0.03), v2_169, -v2_148 - v2_282),
+                            Self::__fma((-0.03), v2_169, -v2_148 - v2_282),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_285 = Self::fma(
+        let v2_285 = Self::__fma(
             -(v2_245),
             v2_32,
-            Self::fma(
+            Self::__fma(
                 -(v2_30),
                 v2_275,
-                Self::fma(
+                Self::__fma(
                     0.225,
                     v2_83,
-                    Self::fma(1.5, v2_274, Self::fma(0.015, v2_77, -v2_283)),
+                    Self::__fma(1.5, v2_274, Self::__fma(0.015, v2_77, -v2_283)),
                 ),
             ),
         );
-        let v2_291 = Self::fma(
+        let v2_291 = Self::__fma(
             v2_242,
             v2_c51,
-            Self::fma(
+            Self::__fma(
                 v2_270,
                 v2_s51,
-                Self::fma(
+                Self::__fma(
                     v2_275,
                     v2_244,
-                    Self::fma(
+                    Self::__fma(
                         v2_34,
                         v2_32,
-                        Self::fma(
+                        Self::__fma(
                             (-0.225),
                             v2_247,
-                            Self::fma(1.5, v2_104, (-0.03) * v2_77),
+                            Self::__fma(1.5, v2_104, (-0.03) * v2_77),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_293 = Self::fma(v2_291, v2_c21, -(v2_285) * v2_s21);
+        let v2_293 = Self::__fma(v2_291, v2_c21, -(v2_285) * v2_s21);
         let v2_295 = self.M * qdd[0];
         let v2_296 = self.M * v2_39;
-        let v2_297 = Self::fma(
+        let v2_297 = Self::__fma(
             v2_293,
             v2_c23,
-            Self::fma(
+            Self::__fma(
                 v2_272,
                 v2_s23,
-                Self::fma((-0.2), v2_295, Self::fma((-0.03), v2_20, -v2_296)),
+                Self::__fma((-0.2), v2_295, Self::__fma((-0.03), v2_20, -v2_296)),
             ),
         );
-        let v2_298 = Self::fma(
+        let v2_298 = Self::__fma(
             (-0.02),
             v2_14,
-            Self::fma((-0.04), qdd[0], Self::fma((-2.0), v2_12, -v2_297)),
+            Self::__fma((-0.04), qdd[0], Self::__fma((-2.0), v2_12, -v2_297)),
         );
-        let v2_299 = Self::fma(0.1, v2_101, Self::fma(2.0, v2_95, v2_100));
+        let v2_299 = Self::__fma(0.1, v2_101, Self::__fma(2.0, v2_95, v2_100));
         let v2_300 = v2_299 * self.M;
-        let v2_301 = Self::fma(0.0409, self.M, 0.02);
-        let v2_303 = Self::fma((-0.0035), v2_61, 0.0003 * v2_69);
-        let v2_305 = Self::fma((-0.0003), v2_61, 0.00106 * v2_69);
-        let v2_307 = Self::fma((-0.0061), v2_61, 0.0005 * v2_56);
-        let v2_309 = Self::fma((-0.0005), v2_202, 0.00005 * v2_135);
-        let v2_311 = Self::fma(0.00022, v2_132, (-0.00004) * v2_135);
-        let v2_313 = Self::fma(
+        let v2_301 = Self::__fma(0.0409, self.M, 0.02);
+        let v2_303 = Self::__fma((-0.0035), v2_61, 0.0003 * v2_69);
+        let v2_305 = Self::__fma((-0.0003), v2_61, 0.00106 * v2_69);
+        let v2_307 = Self::__fma((-0.0061), v2_61, 0.0005 * v2_56);
+        let v2_309 = Self::__fma((-0.0005), v2_202, 0.00005 * v2_135);
+        let v2_311 = Self::__fma(0.00022, v2_132, (-0.00004) * v2_135);
+        let v2_313 = Self::__fma(
             -(v2_202),
             v2_311,
-            Self::fma(
+            Self::__fma(
                 -(v2_132),
                 v2_309,
-                Self::fma(
+                Self::__fma(
                     0.00038,
                     v2_216,
-                    Self::fma(
+                    Self::__fma(
                         (-0.00004),
                         v2_197,
-                        Self::fma(
+                        Self::__fma(
                             (-0.08),
                             v2_219,
-                            Self::fma((-0.00005), v2_141, 0.004 * v2_263),
+                            Self::__fma((-0.00005), v2_141, 0.004 * v2_263),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_315 = Self::fma(
+        let v2_315 = Self::__fma(
             (-0.00004),
             v2_132,
-            Self::fma((-0.00005), v2_202, 0.00038 * v2_135),
+            Self::__fma((-0.00005), v2_202, 0.00038 * v2_135),
         );
-        let v2_318 = Self::fma(
+        let v2_318 = Self::__fma(
             v2_135,
             v2_309,
-            Self::fma(
+            Self::__fma(
                 v2_202,
                 v2_315,
-                Self::fma(
+                Self::__fma(
                     (-0.00004),
                     v2_216,
-                    Self::fma(
+                    Self::__fma(
                         0.08,
                         v2_207,
-                        Self::fma(
+                        Self::__fma(
                             0.00022,
                             v2_197,
-                            Self::fma(0.03, v2_265, (-0.002) * v2_263),
+                            Self::__fma(0.03, v2_265, (-0.002) * v2_263),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_320 = Self::fma(v2_318, v2_c109, v2_313 * v2_s109);
-        let v2_322 = Self::fma(
+        let v2_320 = Self::__fma(v2_318, v2_c109, v2_313 * v2_s109);
+        let v2_322 = Self::__fma(
             (-0.00009),
             v2_118,
-            Self::fma(0.00043, v2_156, 0.0001 * v2_123),
+            Self::__fma(0.00043, v2_156, 0.0001 * v2_123),
         );
-        let v2_324 = Self::fma(0.0001, v2_156, 0.0008 * v2_123);
-        let v2_328 = Self::fma(v2_313, v2_c109, -(v2_318) * v2_s109);
-        let v2_330 = Self::fma(
+        let v2_324 = Self::__fma(0.0001, v2_156, 0.0008 * v2_123);
+        let v2_328 = Self::__fma(v2_313, v2_c109, -(v2_318) * v2_s109);
+        let v2_330 = Self::__fma(
             -(v2_s111),
             v2_328,
-            Self::fma(
+            Self::__fma(
                 v2_324,
                 v2_156,
-                Self::fma(
+                Self::__fma(
                     -(v2_123),
                     v2_322,
-                    Self::fma(
+                    Self::__fma(
                         v2_c111,
                         v2_320,
-                        Self::fma(
+                        Self::__fma(
                             0.00087,
                             v2_180,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.00009),
                                 v2_223,
-                                Self::fma(0.009, v2_182, 0.1 * v2_229),
+                                Self::__fma(0.009, v2_182, 0.1 * v2_229),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_332 = Self::fma(0.00087, v2_118, (-0.00009) * v2_156);
-        let v2_337 = Self::fma(
+        let v2_332 = Self::__fma(0.00087, v2_118, (-0.00009) * v2_156);
+        let v2_337 = Self::__fma(
             v2_322,
             v2_118,
-            Self::fma(
+            Self::__fma(
                 v2_c111,
                 v2_328,
-                Self::fma(
+                Self::__fma(
                     v2_s111,
                     v2_320,
-                    Self::fma(
+                    Self::__fma(
                         -(v2_156),
                         v2_332,
-                        Self::fma(
+                        Self::__fma(
                             (-0.1),
                             v2_236,
-                            Self::fma(
+                            Self::__fma(
                                 0.0001,
                                 v2_223,
-                                Self::fma(
+                                Self::__fma(
                                     0.0008,
                                     v2_171,
-                                    Self::fma((-0.009), v2_172, 0.003 * v2_260),
+                                    Self::__fma((-0.009), v2_172, 0.003 * v2_260),
                                 ),
                             ),
                         ),
@@ -1587,57 +1666,61 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_339 = Self::fma(
+        let v2_339 = Self::__fma(
             (-0.009),
             v2_235,
-            Self::fma(
+            Self::__fma(
                 0.003,
                 v2_171,
-                Self::fma(
+                Self::__fma(
                     0.3,
                     v2_260,
-                    Self::fma(
+                    Self::__fma(
                         0.03,
                         v2_146,
-                        Self::fma((-0.6), v2_257, Self::fma((-0.006), v2_169, -v2_269)),
+                        Self::__fma(
+                            (-0.6),
+                            v2_257,
+                            Self::__fma((-0.006), v2_169, -v2_269),
+                        ),
                     ),
                 ),
             ),
         );
-        let v2_340 = Self::fma(
+        let v2_340 = Self::__fma(
             v2_337,
             v2_s113,
-            Self::fma(
+            Self::__fma(
                 v2_c113,
                 v2_330,
-                Self::fma(
+                Self::__fma(
                     v2_69,
                     v2_307,
-                    Self::fma(
+                    Self::__fma(
                         v2_305,
                         v2_61,
-                        Self::fma(
+                        Self::__fma(
                             v2_69,
                             v2_303,
-                            Self::fma(
+                            Self::__fma(
                                 0.0106,
                                 v2_251,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.02),
                                     v2_339,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.0005),
                                         v2_164,
-                                        Self::fma(
+                                        Self::__fma(
                                             0.25,
                                             v2_270,
-                                            Self::fma(
+                                            Self::__fma(
                                                 0.006,
                                                 v2_257,
-                                                Self::fma(
+                                                Self::__fma(
                                                     (-0.03),
                                                     v2_152,
-                                                    Self::fma(0.01306, v2_169, (-0.05) * v2_253),
+                                                    Self::__fma(0.01306, v2_169, (-0.05) * v2_253),
                                                 ),
                                             ),
                                         ),
@@ -1649,53 +1732,53 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_346 = Self::fma(
+        let v2_346 = Self::__fma(
             v2_132,
             v2_315,
-            Self::fma(
+            Self::__fma(
                 -(v2_135),
                 v2_311,
-                Self::fma(
+                Self::__fma(
                     0.004,
                     v2_205,
-                    Self::fma(
+                    Self::__fma(
                         (-0.002),
                         v2_218,
-                        Self::fma(0.00005, v2_216, (-0.0005) * v2_141),
+                        Self::__fma(0.00005, v2_216, (-0.0005) * v2_141),
                     ),
                 ),
             ),
         );
-        let v2_349 = Self::fma(-(v2_123), v2_332, v2_324 * v2_118);
+        let v2_349 = Self::__fma(-(v2_123), v2_332, v2_324 * v2_118);
         let v2_350 = v2_346 + v2_349;
-        let v2_351 = Self::fma(
+        let v2_351 = Self::__fma(
             -(v2_303),
             v2_56,
-            Self::fma(
+            Self::__fma(
                 0.00106,
                 v2_87,
-                Self::fma(
+                Self::__fma(
                     (-0.00009),
                     v2_180,
-                    Self::fma(
+                    Self::__fma(
                         0.00043,
                         v2_223,
-                        Self::fma(
+                        Self::__fma(
                             0.006,
                             v2_108,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.003),
                                 v2_182,
-                                Self::fma(
+                                Self::__fma(
                                     0.03,
                                     v2_219,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.0001,
                                         v2_171,
-                                        Self::fma(
+                                        Self::__fma(
                                             (-0.0003),
                                             v2_164,
-                                            Self::fma((-0.00356), v2_63, -v2_350),
+                                            Self::__fma((-0.00356), v2_63, -v2_350),
                                         ),
                                     ),
                                 ),
@@ -1705,71 +1788,71 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_352 = Self::fma(
+        let v2_352 = Self::__fma(
             (-0.03),
             v2_241,
-            Self::fma((-0.006), v2_88, Self::fma(0.6, v2_108, v2_238)),
+            Self::__fma((-0.006), v2_88, Self::__fma(0.6, v2_108, v2_238)),
         );
-        let v2_353 = Self::fma(
+        let v2_353 = Self::__fma(
             (-0.006),
             v2_146,
-            Self::fma(0.6, v2_152, Self::fma((-0.03), v2_169, -v2_282)),
+            Self::__fma(0.6, v2_152, Self::__fma((-0.03), v2_169, -v2_282)),
         );
-        let v2_355 = Self::fma(v2_353, q[4], Self::fma((-0.02), v2_352, -v2_351));
-        let v2_356 = Self::fma((-0.0005), v2_61, 0.0095 * v2_56);
-        let v2_358 = Self::fma(0.25, v2_88, v2_107);
-        let v2_359 = Self::fma(
+        let v2_355 = Self::__fma(v2_353, q[4], Self::__fma((-0.02), v2_352, -v2_351));
+        let v2_356 = Self::__fma((-0.0005), v2_61, 0.0095 * v2_56);
+        let v2_358 = Self::__fma(0.25, v2_88, v2_107);
+        let v2_359 = Self::__fma(
             -(v2_356),
             v2_61,
-            Self::fma(
+            Self::__fma(
                 -(v2_307),
                 v2_56,
-                Self::fma(
+                Self::__fma(
                     0.0106,
                     v2_87,
-                    Self::fma(
+                    Self::__fma(
                         0.05,
                         v2_358,
-                        Self::fma(0.01, v2_148, Self::fma((-0.25), v2_242, -v2_355)),
+                        Self::__fma(0.01, v2_148, Self::__fma((-0.25), v2_242, -v2_355)),
                     ),
                 ),
             ),
         );
-        let v2_361 = Self::fma(
+        let v2_361 = Self::__fma(
             0.0639,
             v2_244,
-            Self::fma((-0.0045), v2_33, (-0.0003) * v2_30),
+            Self::__fma((-0.0045), v2_33, (-0.0003) * v2_30),
         );
-        let v2_363 = Self::fma(
+        let v2_363 = Self::__fma(
             (-0.0003),
             v2_244,
-            Self::fma((-0.00025), v2_33, 0.06435 * v2_30),
+            Self::__fma((-0.00025), v2_33, 0.06435 * v2_30),
         );
-        let v2_365 = Self::fma(
+        let v2_365 = Self::__fma(
             -(v2_363),
             v2_244,
-            Self::fma(
+            Self::__fma(
                 v2_361,
                 v2_30,
-                Self::fma(
+                Self::__fma(
                     v2_359,
                     v2_c51,
-                    Self::fma(
+                    Self::__fma(
                         -(v2_340),
                         v2_s51,
-                        Self::fma(
+                        Self::__fma(
                             0.00025,
                             v2_83,
-                            Self::fma(
+                            Self::__fma(
                                 0.0045,
                                 v2_247,
-                                Self::fma(
+                                Self::__fma(
                                     0.015,
                                     v2_274,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.03),
                                         v2_104,
-                                        Self::fma((-0.05), v2_293, 0.01075 * v2_77),
+                                        Self::__fma((-0.05), v2_293, 0.01075 * v2_77),
                                     ),
                                 ),
                             ),
@@ -1778,34 +1861,34 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_372 = Self::fma(
+        let v2_372 = Self::__fma(
             q[4],
             v2_339,
-            Self::fma(
+            Self::__fma(
                 -(v2_69),
                 v2_356,
-                Self::fma(
+                Self::__fma(
                     -(v2_330),
                     v2_s113,
-                    Self::fma(
+                    Self::__fma(
                         v2_c113,
                         v2_337,
-                        Self::fma(
+                        Self::__fma(
                             v2_305,
                             v2_56,
-                            Self::fma(
+                            Self::__fma(
                                 0.0003,
                                 v2_87,
-                                Self::fma(
+                                Self::__fma(
                                     0.03,
                                     v2_108,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.0096),
                                         v2_164,
-                                        Self::fma(
+                                        Self::__fma(
                                             0.00704,
                                             v2_240,
-                                            Self::fma(0.0005, v2_169, 0.01 * v2_253),
+                                            Self::__fma(0.0005, v2_169, 0.01 * v2_253),
                                         ),
                                     ),
                                 ),
@@ -1815,58 +1898,58 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_373 = Self::fma(
+        let v2_373 = Self::__fma(
             0.0045,
             v2_244,
-            Self::fma((-0.01075), v2_33, 0.00025 * v2_30),
+            Self::__fma((-0.01075), v2_33, 0.00025 * v2_30),
         );
-        let v2_376 = Self::fma(
+        let v2_376 = Self::__fma(
             -(v2_363),
             v2_32,
-            Self::fma(
+            Self::__fma(
                 -(v2_373),
                 v2_30,
-                Self::fma(
+                Self::__fma(
                     (-0.0003),
                     v2_83,
-                    Self::fma(
+                    Self::__fma(
                         0.0639,
                         v2_247,
-                        Self::fma(
+                        Self::__fma(
                             (-0.015),
                             v2_50,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.225),
                                 v2_104,
-                                Self::fma(0.0045, v2_77, -v2_372),
+                                Self::__fma(0.0045, v2_77, -v2_372),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_382 = Self::fma(
+        let v2_382 = Self::__fma(
             v2_373,
             v2_244,
-            Self::fma(
+            Self::__fma(
                 v2_361,
                 v2_32,
-                Self::fma(
+                Self::__fma(
                     v2_340,
                     v2_c51,
-                    Self::fma(
+                    Self::__fma(
                         v2_359,
                         v2_s51,
-                        Self::fma(
+                        Self::__fma(
                             0.06435,
                             v2_83,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.0003),
                                 v2_247,
-                                Self::fma(
+                                Self::__fma(
                                     0.03,
                                     v2_50,
-                                    Self::fma(0.225, v2_274, 0.00025 * v2_77),
+                                    Self::__fma(0.225, v2_274, 0.00025 * v2_77),
                                 ),
                             ),
                         ),
@@ -1874,66 +1957,70 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v2_386 = Self::fma(v2_c21, v2_285, v2_291 * v2_s21);
+        let v2_386 = Self::__fma(v2_c21, v2_285, v2_291 * v2_s21);
         let v2_387 = v2_386;
-        let v2_389 = Self::fma(
+        let v2_389 = Self::__fma(
             -(self.L3),
             v2_387,
-            Self::fma(v2_c21, v2_382, Self::fma(-(v2_376), v2_s21, 0.05 * v2_272)),
+            Self::__fma(v2_c21, v2_382, Self::__fma(-(v2_376), v2_s21, 0.05 * v2_272)),
         );
-        let v2_391 = Self::fma((-0.03), v2_295, Self::fma(0.2, v2_20, v2_300 + v2_386));
-        let v2_393 = Self::fma(
+        let v2_391 = Self::__fma(
+            (-0.03),
+            v2_295,
+            Self::__fma(0.2, v2_20, v2_300 + v2_386),
+        );
+        let v2_393 = Self::__fma(
             -(q[1]),
             v2_391,
-            Self::fma(
+            Self::__fma(
                 -(v2_s23),
                 v2_389,
-                Self::fma(
+                Self::__fma(
                     v2_365,
                     v2_c23,
-                    Self::fma(
+                    Self::__fma(
                         -(qdd[0]),
                         v2_301,
-                        Self::fma((-0.2), v2_296, 0.03 * v2_300),
+                        Self::__fma((-0.2), v2_296, 0.03 * v2_300),
                     ),
                 ),
             ),
         );
-        let v2_394 = Self::fma(
+        let v2_394 = Self::__fma(
             0.1,
             v2_391,
-            Self::fma(
+            Self::__fma(
                 0.541,
                 qdd[0],
-                Self::fma(
+                Self::__fma(
                     (-0.1),
                     v2_298,
-                    Self::fma(0.02, v2_18, Self::fma(0.04, v2_12, -v2_393)),
+                    Self::__fma(0.02, v2_18, Self::__fma(0.04, v2_12, -v2_393)),
                 ),
             ),
         );
         let v2_395 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v2_396 = Self::fma(0.5, qd[1], Self::fma(0.2, v2_395, -v2_297));
-        let v2_400 = Self::fma(
+        let v2_396 = Self::__fma(0.5, qd[1], Self::__fma(0.2, v2_395, -v2_297));
+        let v2_400 = Self::__fma(
             v2_376,
             v2_c21,
-            Self::fma(v2_293, self.L3, v2_382 * v2_s21),
+            Self::__fma(v2_293, self.L3, v2_382 * v2_s21),
         );
         let v2_401 = -(v2_372);
-        let v2_402 = Self::fma(
+        let v2_402 = Self::__fma(
             (-0.00009),
             v2_180,
-            Self::fma(
+            Self::__fma(
                 0.00043,
                 v2_223,
-                Self::fma(
+                Self::__fma(
                     (-0.003),
                     v2_182,
-                    Self::fma(0.03, v2_219, Self::fma(0.0001, v2_171, -v2_350)),
+                    Self::__fma(0.03, v2_219, Self::__fma(0.0001, v2_171, -v2_350)),
                 ),
             ),
         );
-        let v2_403 = Self::fma(0.03, v2_219, -v2_346);
+        let v2_403 = Self::__fma(0.03, v2_219, -v2_346);
         <::nalgebra::SVector<
             f64,
             7,
@@ -1952,612 +2039,644 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let v3_2 = Self::fma(2.5, pi[0], pi[1]);
+        let v3_2 = Self::__fma(2.5, pi[0], pi[1]);
         let v3_5 = qd[0] * qd[1];
-        let (v3_s9, v3_c9) = Self::sin_cos(0.2);
-        let (v3_s12, v3_c12) = Self::sin_cos(q[0]);
+        let (v3_s9, v3_c9) = Self::__sin_cos(0.2);
+        let (v3_s12, v3_c12) = Self::__sin_cos(q[0]);
         let v3_14 = self.g * v3_c12;
         let v3_18 = self.g * v3_s12;
-        let v3_20 = Self::fma(v3_c9, v3_18, v3_s9 * v3_14);
-        let v3_21 = Self::fma(q[1], qdd[0], v3_20);
+        let v3_20 = Self::__fma(v3_c9, v3_18, v3_s9 * v3_14);
+        let v3_21 = Self::__fma(q[1], qdd[0], v3_20);
         let v3_22 = qd[0] * qd[0];
         let v3_23 = qdd[0] - v3_22;
-        let v3_24 = Self::fma(0.1, v3_23, Self::fma(2.0, v3_5, v3_21));
+        let v3_24 = Self::__fma(0.1, v3_23, Self::__fma(2.0, v3_5, v3_21));
         let v3_26 = pi[1] * qdd[0];
-        let (v3_s27, v3_c27) = Self::sin_cos(0.3);
+        let (v3_s27, v3_c27) = Self::__sin_cos(0.3);
         let v3_29 = 1.0 / (v3_c27);
-        let v3_30 = Self::fma(0.23, v3_29, 0.125);
-        let v3_32 = Self::fma(pi[0], v3_30, (-0.2) * pi[1]);
-        let (v3_s34, v3_c34) = Self::sin_cos(q[2]);
+        let v3_30 = Self::__fma(0.23, v3_29, 0.125);
+        let v3_32 = Self::__fma(pi[0], v3_30, (-0.2) * pi[1]);
+        let (v3_s34, v3_c34) = Self::__sin_cos(q[2]);
         let v3_36 = v3_s34 * qd[0];
-        let v3_41 = Self::fma(qd[2], v3_s27, v3_c27 * v3_36);
-        let v3_44 = Self::fma(-(v3_s27), v3_36, qd[2] * v3_c27);
+        let v3_41 = Self::__fma(qd[2], v3_s27, v3_c27 * v3_36);
+        let v3_44 = Self::__fma(-(v3_s27), v3_36, qd[2] * v3_c27);
         let v3_45 = v3_44;
         let v3_46 = v3_s27 / (v3_c27);
-        let v3_47 = Self::fma((-0.23), v3_46, 0.015);
+        let v3_47 = Self::__fma((-0.23), v3_46, 0.015);
         let v3_48 = pi[0] * v3_47;
         let v3_51 = v3_c34 * qd[0];
-        let v3_53 = Self::fma(2.5, self.L3, (-0.225));
+        let v3_53 = Self::__fma(2.5, self.L3, (-0.225));
         let v3_54 = pi[0] * v3_53;
         let v3_57 = qd[2] * v3_36;
-        let v3_58 = Self::fma(-(qdd[0]), v3_c34, v3_57);
-        let v3_64 = Self::fma(qdd[0], v3_s34, qd[2] * v3_51);
-        let v3_66 = Self::fma(v3_64, v3_c27, qdd[2] * v3_s27);
-        let (v3_s68, v3_c68) = Self::sin_cos(q[3]);
-        let v3_75 = Self::fma(v3_41, v3_c68, v3_s68 * v3_51);
-        let v3_78 = Self::fma(v3_s68, v3_66, qd[3] * v3_75);
-        let v3_79 = Self::fma(v3_58, v3_c68, v3_78);
+        let v3_58 = Self::__fma(-(qdd[0]), v3_c34, v3_57);
+        let v3_64 = Self::__fma(qdd[0], v3_s34, qd[2] * v3_51);
+        let v3_66 = Self::__fma(v3_64, v3_c27, qdd[2] * v3_s27);
+        let (v3_s68, v3_c68) = Self::__sin_cos(q[3]);
+        let v3_75 = Self::__fma(v3_41, v3_c68, v3_s68 * v3_51);
+        let v3_78 = Self::__fma(v3_s68, v3_66, qd[3] * v3_75);
+        let v3_79 = Self::__fma(v3_58, v3_c68, v3_78);
         let v3_80 = v3_79;
         let v3_81 = pi[0] * v3_80;
         let v3_82 = pi[0] * v3_75 * v3_75;
         let v3_84 = qd[3] + v3_44;
         let v3_85 = v3_75 * v3_84;
         let v3_88 = self.L3 * qd[0] * qd[0];
-        let v3_93 = Self::fma(-(v3_s9), v3_18, Self::fma(v3_c9, v3_14, 0.1 * qdd[0]));
-        let v3_95 = Self::fma(
+        let v3_93 = Self::__fma(
+            -(v3_s9),
+            v3_18,
+            Self::__fma(v3_c9, v3_14, 0.1 * qdd[0]),
+        );
+        let v3_95 = Self::__fma(
             -(q[1] * qd[0]),
             qd[0],
-            Self::fma((-0.1), v3_22, qdd[1] - v3_93),
+            Self::__fma((-0.1), v3_22, qdd[1] - v3_93),
         );
-        let v3_97 = Self::fma(
+        let v3_97 = Self::__fma(
             -(v3_95),
             v3_c34,
-            Self::fma(
+            Self::__fma(
                 -(v3_s34 * v3_c34),
                 v3_88,
-                Self::fma(qdd[2], self.L3, Self::fma(0.05, v3_57, (-0.05) * v3_58)),
+                Self::__fma(qdd[2], self.L3, Self::__fma(0.05, v3_57, (-0.05) * v3_58)),
             ),
         );
         let v3_99 = v3_s34 * v3_s34 * qd[0] * qd[0];
         let v3_102 = v3_51;
-        let v3_103 = Self::fma(self.L3, qd[2], 0.05 * v3_102);
-        let v3_105 = Self::fma(
+        let v3_103 = Self::__fma(self.L3, qd[2], 0.05 * v3_102);
+        let v3_105 = Self::__fma(
             -(v3_103),
             v3_51,
-            Self::fma(
+            Self::__fma(
                 -(v3_64),
                 self.L3,
-                Self::fma(
+                Self::__fma(
                     0.1,
                     v3_23,
-                    Self::fma((-0.05), v3_99, Self::fma(2.0, v3_5, v3_21)),
+                    Self::__fma((-0.05), v3_99, Self::__fma(2.0, v3_5, v3_21)),
                 ),
             ),
         );
-        let v3_107 = Self::fma(-(v3_105), v3_c27, v3_97 * v3_s27);
-        let v3_110 = Self::fma(-(v3_c68), v3_51, v3_41 * v3_s68);
+        let v3_107 = Self::__fma(-(v3_105), v3_c27, v3_97 * v3_s27);
+        let v3_110 = Self::__fma(-(v3_c68), v3_51, v3_41 * v3_s68);
         let v3_111 = v3_110;
-        let v3_114 = Self::fma(v3_75, v3_75, v3_111 * v3_111);
-        let v3_115 = Self::fma((-0.25), v3_114, -v3_107);
+        let v3_114 = Self::__fma(v3_75, v3_75, v3_111 * v3_111);
+        let v3_115 = Self::__fma((-0.25), v3_114, -v3_107);
         let v3_118 = v3_111 * qd[4];
-        let v3_119 = Self::fma(
+        let v3_119 = Self::__fma(
             -(q[4]),
             v3_80,
-            Self::fma(
+            Self::__fma(
                 -(q[4]),
                 v3_85,
-                Self::fma((-0.02), v3_114, Self::fma((-2.0), v3_118, -v3_115)),
+                Self::__fma((-0.02), v3_114, Self::__fma((-2.0), v3_118, -v3_115)),
             ),
         );
         let v3_120 = v3_119 * pi[0];
         let v3_121 = v3_84 * pi[0];
         let v3_122 = v3_75 * v3_121;
-        let v3_126 = Self::fma(
+        let v3_126 = Self::__fma(
             -(v3_58),
             v3_s68,
-            Self::fma(v3_c68, v3_66, -(v3_111) * qd[3]),
+            Self::__fma(v3_c68, v3_66, -(v3_111) * qd[3]),
         );
         let v3_127 = v3_126 * pi[0];
-        let (v3_s128, v3_c128) = Self::sin_cos(q[5]);
-        let (v3_s130, v3_c130) = Self::sin_cos(0.4);
-        let (v3_s132, v3_c132) = Self::sin_cos(q[6]);
+        let (v3_s128, v3_c128) = Self::__sin_cos(q[5]);
+        let (v3_s130, v3_c130) = Self::__sin_cos(0.4);
+        let (v3_s132, v3_c132) = Self::__sin_cos(q[6]);
         let v3_136 = qd[5] + v3_110;
         let v3_137 = qd[6] + v3_136;
         let v3_138 = pi[0] * v3_137 * v3_137;
-        let v3_142 = Self::fma(v3_c128, v3_75, v3_84 * v3_s128);
-        let v3_147 = Self::fma(v3_75, v3_s128, -(v3_c128) * v3_84);
-        let v3_149 = Self::fma(v3_c130, v3_147, -(v3_s130) * v3_142);
-        let v3_153 = Self::fma(v3_s130, v3_147, v3_c130 * v3_142);
-        let v3_156 = Self::fma(v3_153, v3_s132, v3_c132 * v3_149);
+        let v3_142 = Self::__fma(v3_c128, v3_75, v3_84 * v3_s128);
+        let v3_147 = Self::__fma(v3_75, v3_s128, -(v3_c128) * v3_84);
+        let v3_149 = Self::__fma(v3_c130, v3_147, -(v3_s130) * v3_142);
+        let v3_153 = Self::__fma(v3_s130, v3_147, v3_c130 * v3_142);
+        let v3_156 = Self::__fma(v3_153, v3_s132, v3_c132 * v3_149);
         let v3_157 = pi[0] * v3_156;
-        let v3_160 = Self::fma(-(v3_149), v3_s132, v3_153 * v3_c132);
+        let v3_160 = Self::__fma(-(v3_149), v3_s132, v3_153 * v3_c132);
         let v3_161 = pi[0] * v3_160;
-        let v3_162 = Self::fma(0.008, v3_161, (-0.004) * v3_157);
+        let v3_162 = Self::__fma(0.008, v3_161, (-0.004) * v3_157);
         let v3_166 = qdd[5] + v3_79;
         let v3_167 = qdd[6] + v3_166;
         let v3_168 = pi[0] * v3_167;
-        let v3_169 = Self::fma(
+        let v3_169 = Self::__fma(
             v3_156,
             v3_162,
-            Self::fma(0.008, v3_168, (-0.004) * v3_138),
+            Self::__fma(0.008, v3_168, (-0.004) * v3_138),
         );
-        let v3_172 = Self::fma(
+        let v3_172 = Self::__fma(
             -(v3_160),
             v3_162,
-            Self::fma((-0.004), v3_168, (-0.008) * v3_138),
+            Self::__fma((-0.004), v3_168, (-0.008) * v3_138),
         );
-        let v3_174 = Self::fma(v3_172, v3_s132, v3_c132 * v3_169);
-        let v3_178 = Self::fma(v3_172, v3_c132, -(v3_s132) * v3_169);
+        let v3_174 = Self::__fma(v3_172, v3_s132, v3_c132 * v3_169);
+        let v3_178 = Self::__fma(v3_172, v3_c132, -(v3_s132) * v3_169);
         let v3_180 = v3_147 * pi[0];
         let v3_181 = v3_142 * v3_180;
         let v3_182 = v3_166;
         let v3_183 = pi[0] * v3_182;
-        let v3_184 = Self::fma(
+        let v3_184 = Self::__fma(
             v3_c130,
             v3_178,
-            Self::fma(v3_s130, v3_174, Self::fma((-0.003), v3_183, 0.003 * v3_181)),
+            Self::__fma(v3_s130, v3_174, Self::__fma((-0.003), v3_183, 0.003 * v3_181)),
         );
         let v3_188 = pi[0] * v3_147 * v3_147;
         let v3_189 = v3_136;
         let v3_190 = pi[0] * v3_189 * v3_189;
-        let v3_191 = Self::fma(
+        let v3_191 = Self::__fma(
             v3_c130,
             v3_174,
-            Self::fma(-(v3_s130), v3_178, Self::fma((-0.003), v3_190, (-0.003) * v3_188)),
+            Self::__fma(
+                -(v3_s130),
+                v3_178,
+                Self::__fma((-0.003), v3_190, (-0.003) * v3_188),
+            ),
         );
         let v3_193 = v3_121;
         let v3_194 = pi[0] * v3_111;
-        let v3_195 = Self::fma(0.006, v3_194, 0.045 * v3_193);
-        let v3_197 = Self::fma(v3_111, v3_195, v3_191 * v3_s128);
-        let v3_198 = Self::fma(v3_c128, v3_184, -v3_197);
-        let v3_199 = Self::fma(
+        let v3_195 = Self::__fma(0.006, v3_194, 0.045 * v3_193);
+        let v3_197 = Self::__fma(v3_111, v3_195, v3_191 * v3_s128);
+        let v3_198 = Self::__fma(v3_c128, v3_184, -v3_197);
+        let v3_199 = Self::__fma(
             0.045,
             v3_127,
-            Self::fma(
+            Self::__fma(
                 (-0.01),
                 v3_122,
-                Self::fma(
+                Self::__fma(
                     1.1,
                     v3_120,
-                    Self::fma((-0.006), v3_82, Self::fma((-0.01), v3_81, v3_198)),
+                    Self::__fma((-0.006), v3_82, Self::__fma((-0.01), v3_81, v3_198)),
                 ),
             ),
         );
-        let v3_200 = Self::fma(
+        let v3_200 = Self::__fma(
             -(v3_66),
             v3_54,
-            Self::fma(
+            Self::__fma(
                 v3_58,
                 v3_48,
-                Self::fma(
+                Self::__fma(
                     -(v3_45 * v3_51),
                     v3_54,
-                    Self::fma(v3_41 * v3_45, v3_48, -v3_199),
+                    Self::__fma(v3_41 * v3_45, v3_48, -v3_199),
                 ),
             ),
         );
-        let v3_204 = Self::fma(-(v3_41), v3_54, -(v3_51) * v3_48);
+        let v3_204 = Self::__fma(-(v3_41), v3_54, -(v3_51) * v3_48);
         let v3_206 = pi[0] * v3_111 * v3_111;
-        let v3_210 = Self::fma(v3_105, v3_s27, v3_97 * v3_c27);
+        let v3_210 = Self::__fma(v3_105, v3_s27, v3_97 * v3_c27);
         let v3_212 = v3_85;
-        let v3_218 = Self::fma(
+        let v3_218 = Self::__fma(
             -(v3_103),
             qd[2],
-            Self::fma(
+            Self::__fma(
                 -(v3_s34 * v3_s34),
                 v3_88,
-                Self::fma(-(v3_95), v3_s34, 0.05 * v3_64),
+                Self::__fma(-(v3_95), v3_s34, 0.05 * v3_64),
             ),
         );
-        let v3_220 = Self::fma(
+        let v3_220 = Self::__fma(
             -(v3_218),
             v3_s68,
-            Self::fma(
+            Self::__fma(
                 -(v3_111 * v3_111),
                 q[4],
-                Self::fma(
+                Self::__fma(
                     v3_210,
                     v3_c68,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_84 * v3_84),
                         q[4],
-                        Self::fma((-0.23), v3_80, Self::fma(0.23, v3_212, qdd[4])),
+                        Self::__fma((-0.23), v3_80, Self::__fma(0.23, v3_212, qdd[4])),
                     ),
                 ),
             ),
         );
         let v3_221 = pi[0] * v3_220;
         let v3_222 = pi[0] * v3_84 * v3_84;
-        let v3_226 = Self::fma(-(qdd[2]), v3_c27, v3_64 * v3_s27);
+        let v3_226 = Self::__fma(-(qdd[2]), v3_c27, v3_64 * v3_s27);
         let v3_227 = qdd[3] - v3_226;
         let v3_228 = pi[0] * v3_227;
         let v3_229 = v3_75 * pi[0];
         let v3_230 = v3_111 * v3_229;
         let v3_231 = v3_228 + v3_230;
-        let v3_234 = Self::fma(v3_184, v3_s128, v3_c128 * v3_191);
+        let v3_234 = Self::__fma(v3_184, v3_s128, v3_c128 * v3_191);
         let v3_235 = v3_81 - v3_122;
-        let v3_236 = Self::fma(
+        let v3_236 = Self::__fma(
             0.006,
             v3_235,
-            Self::fma(
+            Self::__fma(
                 0.045,
                 v3_231,
-                Self::fma(
+                Self::__fma(
                     (-0.01),
                     v3_222,
-                    Self::fma(1.1, v3_221, Self::fma((-0.01), v3_206, v3_234)),
+                    Self::__fma(1.1, v3_221, Self::__fma((-0.01), v3_206, v3_234)),
                 ),
             ),
         );
         let v3_238 = -v3_226;
-        let v3_244 = Self::fma(v3_111, v3_84, v3_126);
-        let v3_245 = Self::fma(v3_210, v3_s68, Self::fma(v3_218, v3_c68, 0.25 * v3_244));
+        let v3_244 = Self::__fma(v3_111, v3_84, v3_126);
+        let v3_245 = Self::__fma(
+            v3_210,
+            v3_s68,
+            Self::__fma(v3_218, v3_c68, 0.25 * v3_244),
+        );
         let v3_246 = v3_84 * qd[4];
-        let v3_249 = Self::fma(
+        let v3_249 = Self::__fma(
             v3_227,
             q[4],
-            Self::fma(
+            Self::__fma(
                 -(v3_111 * v3_75),
                 q[4],
-                Self::fma(0.02, v3_244, Self::fma(2.0, v3_246, -v3_245)),
+                Self::__fma(0.02, v3_244, Self::__fma(2.0, v3_246, -v3_245)),
             ),
         );
         let v3_250 = pi[0] * v3_249;
         let v3_251 = v3_189 * pi[0];
-        let v3_256 = Self::fma(
+        let v3_256 = Self::__fma(
             v3_126,
             v3_s128,
-            Self::fma(-(v3_c128), v3_227, qd[5] * v3_142),
+            Self::__fma(-(v3_c128), v3_227, qd[5] * v3_142),
         );
         let v3_257 = pi[0] * v3_256;
-        let v3_258 = Self::fma(v3_142, v3_251, v3_257);
+        let v3_258 = Self::__fma(v3_142, v3_251, v3_257);
         let v3_260 = v3_137 * pi[0];
         let v3_261 = v3_160 * v3_260;
-        let v3_265 = Self::fma(
+        let v3_265 = Self::__fma(
             v3_227,
             v3_s128,
-            Self::fma(v3_c128, v3_126, -(v3_147) * qd[5]),
+            Self::__fma(v3_c128, v3_126, -(v3_147) * qd[5]),
         );
-        let v3_268 = Self::fma(v3_c130, v3_256, -(v3_s130) * v3_265);
-        let v3_273 = Self::fma(v3_s130, v3_256, v3_c130 * v3_265);
-        let v3_275 = Self::fma(
+        let v3_268 = Self::__fma(v3_c130, v3_256, -(v3_s130) * v3_265);
+        let v3_273 = Self::__fma(v3_s130, v3_256, v3_c130 * v3_265);
+        let v3_275 = Self::__fma(
             v3_273,
             v3_s132,
-            Self::fma(v3_160, qd[6], v3_c132 * v3_268),
+            Self::__fma(v3_160, qd[6], v3_c132 * v3_268),
         );
         let v3_276 = pi[0] * v3_275;
-        let v3_281 = Self::fma(
+        let v3_281 = Self::__fma(
             -(v3_156),
             qd[6],
-            Self::fma(-(v3_s132), v3_268, v3_273 * v3_c132),
+            Self::__fma(-(v3_s132), v3_268, v3_273 * v3_c132),
         );
-        let v3_283 = Self::fma(-(pi[0]), v3_281, v3_156 * v3_260);
-        let v3_284 = Self::fma(
+        let v3_283 = Self::__fma(-(pi[0]), v3_281, v3_156 * v3_260);
+        let v3_284 = Self::__fma(
             (-0.008),
             v3_283,
-            Self::fma((-0.004), v3_276, (-0.004) * v3_261),
+            Self::__fma((-0.004), v3_276, (-0.004) * v3_261),
         );
-        let v3_285 = Self::fma(v3_195, v3_84, v3_284);
-        let v3_286 = Self::fma(
+        let v3_285 = Self::__fma(v3_195, v3_84, v3_284);
+        let v3_286 = Self::__fma(
             0.003,
             v3_258,
-            Self::fma(
+            Self::__fma(
                 0.01,
                 v3_230,
-                Self::fma(
+                Self::__fma(
                     (-0.01),
                     v3_228,
-                    Self::fma(
+                    Self::__fma(
                         (-0.006),
                         v3_127,
-                        Self::fma((-1.1), v3_250, Self::fma((-0.045), v3_82, -v3_285)),
+                        Self::__fma(
+                            (-1.1),
+                            v3_250,
+                            Self::__fma((-0.045), v3_82, -v3_285),
+                        ),
                     ),
                 ),
             ),
         );
-        let v3_288 = Self::fma(
+        let v3_288 = Self::__fma(
             v3_286,
             v3_s68,
-            Self::fma(
+            Self::__fma(
                 -(v3_45 * v3_45),
                 v3_48,
-                Self::fma(v3_238, v3_54, Self::fma(v3_236, v3_c68, v3_204 * v3_51)),
+                Self::__fma(v3_238, v3_54, Self::__fma(v3_236, v3_c68, v3_204 * v3_51)),
             ),
         );
-        let v3_290 = Self::fma(v3_288, v3_s27, v3_200 * v3_c27);
-        let v3_291 = Self::fma(
+        let v3_290 = Self::__fma(v3_288, v3_s27, v3_200 * v3_c27);
+        let v3_291 = Self::__fma(
             -(v3_32 * qd[0]),
             qd[0],
-            Self::fma(v3_2, v3_24, Self::fma((-0.03), v3_26, v3_290)),
+            Self::__fma(v3_2, v3_24, Self::__fma((-0.03), v3_26, v3_290)),
         );
         let v3_292 = pi[0] * qdd[0];
-        let v3_295 = Self::fma(v3_288, v3_c27, -(v3_200) * v3_s27);
-        let v3_302 = Self::fma(
+        let v3_295 = Self::__fma(v3_288, v3_c27, -(v3_200) * v3_s27);
+        let v3_302 = Self::__fma(
             v3_c68,
             v3_286,
-            Self::fma(
+            Self::__fma(
                 v3_41,
                 v3_204,
-                Self::fma(
+                Self::__fma(
                     -(v3_236),
                     v3_s68,
-                    Self::fma(-(v3_45 * v3_45), v3_54, -(v3_238) * v3_48),
+                    Self::__fma(-(v3_45 * v3_45), v3_54, -(v3_238) * v3_48),
                 ),
             ),
         );
         let v3_304 = pi[1] * qd[0] * qd[0];
-        let v3_307 = Self::fma(
+        let v3_307 = Self::__fma(
             v3_32,
             qdd[0],
-            Self::fma(
+            Self::__fma(
                 -(v3_2),
                 v3_95,
-                Self::fma(v3_s34, v3_302, Self::fma(v3_295, v3_c34, (-0.03) * v3_304)),
+                Self::__fma(
+                    v3_s34,
+                    v3_302,
+                    Self::__fma(v3_295, v3_c34, (-0.03) * v3_304),
+                ),
             ),
         );
         let v3_308 = pi[0] * qd[0] * qd[0];
-        let v3_309 = Self::fma((-0.02), v3_308, Self::fma((-0.24), v3_292, -v3_307));
+        let v3_309 = Self::__fma((-0.02), v3_308, Self::__fma((-0.24), v3_292, -v3_307));
         let v3_310 = self.L3 * self.L3 / (v3_c27 * v3_c27);
         let v3_311 = 1.0 / (v3_c27 * v3_c27);
-        let v3_312 = Self::fma(
+        let v3_312 = Self::__fma(
             0.1271,
             v3_311,
-            Self::fma(0.023, v3_29, Self::fma((-2.5), v3_310, 0.54725)),
+            Self::__fma(0.023, v3_29, Self::__fma((-2.5), v3_310, 0.54725)),
         );
-        let v3_314 = Self::fma(pi[0], v3_312, 0.0409 * pi[1]);
-        let v3_316 = Self::fma((-0.1), v3_22, v3_20);
+        let v3_314 = Self::__fma(pi[0], v3_312, 0.0409 * pi[1]);
+        let v3_316 = Self::__fma((-0.1), v3_22, v3_20);
         let v3_317 = pi[0] * v3_316;
         let v3_318 = v3_24 * pi[1];
         let v3_320 = pi[0] * v3_115;
         let v3_321 = v3_147 * v3_189;
-        let v3_324 = Self::fma(
+        let v3_324 = Self::__fma(
             v3_c128,
             v3_119,
-            Self::fma(v3_220, v3_s128, Self::fma(0.1, v3_265, 0.1 * v3_321)),
+            Self::__fma(v3_220, v3_s128, Self::__fma(0.1, v3_265, 0.1 * v3_321)),
         );
         let v3_325 = pi[0] * v3_324;
         let v3_327 = v3_189 * v3_142;
-        let v3_329 = Self::fma(
+        let v3_329 = Self::__fma(
             v3_c128,
             v3_220,
-            Self::fma(-(v3_119), v3_s128, Self::fma((-0.1), v3_256, 0.1 * v3_327)),
+            Self::__fma(-(v3_119), v3_s128, Self::__fma((-0.1), v3_256, 0.1 * v3_327)),
         );
-        let v3_332 = Self::fma(v3_s130, v3_324, v3_c130 * v3_329);
+        let v3_332 = Self::__fma(v3_s130, v3_324, v3_c130 * v3_329);
         let v3_334 = v3_160 * v3_160;
-        let v3_337 = Self::fma(v3_c130, v3_324, -(v3_s130) * v3_329);
-        let v3_339 = Self::fma(0.03, v3_137, (-0.08) * v3_156);
-        let v3_341 = Self::fma(
+        let v3_337 = Self::__fma(v3_c130, v3_324, -(v3_s130) * v3_329);
+        let v3_339 = Self::__fma(0.03, v3_137, (-0.08) * v3_156);
+        let v3_341 = Self::__fma(
             -(v3_137),
             v3_339,
-            Self::fma(
+            Self::__fma(
                 v3_c132,
                 v3_337,
-                Self::fma(v3_332, v3_s132, Self::fma(0.08, v3_281, (-0.03) * v3_334)),
+                Self::__fma(v3_332, v3_s132, Self::__fma(0.08, v3_281, (-0.03) * v3_334)),
             ),
         );
         let v3_342 = pi[0] * v3_341;
         let v3_343 = v3_137 * v3_160;
         let v3_346 = v3_156 * v3_160;
-        let v3_347 = Self::fma(
+        let v3_347 = Self::__fma(
             v3_332,
             v3_c132,
-            Self::fma(
+            Self::__fma(
                 -(v3_337),
                 v3_s132,
-                Self::fma(
+                Self::__fma(
                     0.03,
                     v3_346,
-                    Self::fma((-0.08), v3_275, Self::fma(0.03, v3_167, 0.08 * v3_343)),
+                    Self::__fma(
+                        (-0.08),
+                        v3_275,
+                        Self::__fma(0.03, v3_167, 0.08 * v3_343),
+                    ),
                 ),
             ),
         );
         let v3_348 = pi[0] * v3_347;
         let v3_349 = pi[0] * v3_156 * v3_156;
         let v3_350 = v3_260;
-        let v3_351 = Self::fma(
+        let v3_351 = Self::__fma(
             (-0.00004),
             v3_161,
-            Self::fma(0.00034, v3_157, (-0.00005) * v3_350),
+            Self::__fma(0.00034, v3_157, (-0.00005) * v3_350),
         );
-        let v3_353 = Self::fma(
+        let v3_353 = Self::__fma(
             v3_160,
             v3_351,
-            Self::fma(
+            Self::__fma(
                 0.00005,
                 v3_276,
-                Self::fma(
+                Self::__fma(
                     0.00004,
                     v3_349,
-                    Self::fma(
+                    Self::__fma(
                         (-0.00032),
                         v3_168,
-                        Self::fma((-0.008), v3_348, 0.004 * v3_342),
+                        Self::__fma((-0.008), v3_348, 0.004 * v3_342),
                     ),
                 ),
             ),
         );
         let v3_354 = v3_180;
         let v3_355 = v3_251;
-        let v3_356 = Self::fma(0.0001, v3_355, (-0.00007) * v3_354);
-        let v3_358 = Self::fma(v3_356, v3_142, v3_353);
-        let v3_361 = Self::fma(pi[0], v3_265, v3_147 * v3_251);
-        let v3_362 = Self::fma(
+        let v3_356 = Self::__fma(0.0001, v3_355, (-0.00007) * v3_354);
+        let v3_358 = Self::__fma(v3_356, v3_142, v3_353);
+        let v3_361 = Self::__fma(pi[0], v3_265, v3_147 * v3_251);
+        let v3_362 = Self::__fma(
             (-0.00009),
             v3_361,
-            Self::fma(
+            Self::__fma(
                 0.03,
                 v3_169,
-                Self::fma(
+                Self::__fma(
                     0.00043,
                     v3_183,
-                    Self::fma(
+                    Self::__fma(
                         (-0.003),
                         v3_325,
-                        Self::fma(0.0001, v3_257, Self::fma(0.006, v3_221, -v3_358)),
+                        Self::__fma(0.0001, v3_257, Self::__fma(0.006, v3_221, -v3_358)),
                     ),
                 ),
             ),
         );
-        let v3_363 = Self::fma(
+        let v3_363 = Self::__fma(
             0.045,
             v3_127,
-            Self::fma(1.1, v3_120, Self::fma((-0.006), v3_82, v3_198)),
+            Self::__fma(1.1, v3_120, Self::__fma((-0.006), v3_82, v3_198)),
         );
-        let v3_365 = Self::fma(
+        let v3_365 = Self::__fma(
             0.006,
             v3_235,
-            Self::fma(0.045, v3_231, Self::fma(1.1, v3_221, v3_234)),
+            Self::__fma(0.045, v3_231, Self::__fma(1.1, v3_221, v3_234)),
         );
-        let v3_366 = Self::fma(v3_363, q[4], Self::fma((-0.02), v3_365, -v3_362));
+        let v3_366 = Self::__fma(v3_363, q[4], Self::__fma((-0.02), v3_365, -v3_362));
         let v3_367 = v3_229;
-        let v3_368 = Self::fma(
+        let v3_368 = Self::__fma(
             0.0005,
             v3_367,
-            Self::fma(0.0003, v3_194, (-0.02179) * v3_193),
+            Self::__fma(0.0003, v3_194, (-0.02179) * v3_193),
         );
-        let v3_370 = Self::fma(
+        let v3_370 = Self::__fma(
             -(v3_75),
             v3_368,
-            Self::fma(
+            Self::__fma(
                 (-0.0003),
                 v3_228,
-                Self::fma(
+                Self::__fma(
                     0.0005,
                     v3_222,
-                    Self::fma(
+                    Self::__fma(
                         0.01,
                         v3_320,
-                        Self::fma((-0.01359), v3_81, Self::fma((-0.25), v3_236, -v3_366)),
+                        Self::__fma(
+                            (-0.01359),
+                            v3_81,
+                            Self::__fma((-0.25), v3_236, -v3_366),
+                        ),
                     ),
                 ),
             ),
         );
         let v3_372 = -v3_107;
-        let v3_374 = Self::fma((-0.1271), v3_311, Self::fma(2.5, v3_310, 0.0735));
+        let v3_374 = Self::__fma((-0.1271), v3_311, Self::__fma(2.5, v3_310, 0.0735));
         let v3_375 = pi[0] * v3_374;
         let v3_377 = self.L3 * v3_s27 / (v3_c27);
-        let v3_378 = Self::fma((-0.23), v3_377, 0.00025);
+        let v3_378 = Self::__fma((-0.23), v3_377, 0.00025);
         let v3_379 = pi[0] * v3_378;
         let v3_381 = self.L3 * self.L3 * v3_s27 / (v3_c27);
-        let v3_382 = Self::fma(0.1271, v3_46, Self::fma((-2.5), v3_381, (-0.0003)));
+        let v3_382 = Self::__fma(0.1271, v3_46, Self::__fma((-2.5), v3_381, (-0.0003)));
         let v3_383 = pi[0] * v3_382;
-        let v3_385 = Self::fma(v3_45, v3_383, -(v3_51) * v3_379);
-        let v3_388 = Self::fma(0.00005, v3_157, (-0.00032) * v3_350);
-        let v3_394 = Self::fma(v3_142, v3_142, v3_147 * v3_147);
-        let v3_395 = Self::fma(
+        let v3_385 = Self::__fma(v3_45, v3_383, -(v3_51) * v3_379);
+        let v3_388 = Self::__fma(0.00005, v3_157, (-0.00032) * v3_350);
+        let v3_394 = Self::__fma(v3_142, v3_142, v3_147 * v3_147);
+        let v3_395 = Self::__fma(
             v3_156,
             v3_339,
-            Self::fma(
+            Self::__fma(
                 (-0.1),
                 v3_394,
-                Self::fma((-0.03), v3_281, Self::fma((-0.08), v3_334, -v3_249)),
+                Self::__fma((-0.03), v3_281, Self::__fma((-0.08), v3_334, -v3_249)),
             ),
         );
         let v3_396 = pi[0] * v3_395;
-        let v3_397 = Self::fma(
+        let v3_397 = Self::__fma(
             v3_137,
             v3_351,
-            Self::fma(
+            Self::__fma(
                 v3_156,
                 v3_388,
-                Self::fma(
+                Self::__fma(
                     (-0.008),
                     v3_396,
-                    Self::fma((-0.00004), v3_276, Self::fma(0.08, v3_172, 0.03 * v3_284)),
+                    Self::__fma(
+                        (-0.00004),
+                        v3_276,
+                        Self::__fma(0.08, v3_172, 0.03 * v3_284),
+                    ),
                 ),
             ),
         );
-        let v3_400 = Self::fma(
+        let v3_400 = Self::__fma(
             -(v3_160),
             v3_388,
-            Self::fma(
+            Self::__fma(
                 0.00004,
                 v3_283,
-                Self::fma(
+                Self::__fma(
                     0.004,
                     v3_396,
-                    Self::fma(
+                    Self::__fma(
                         0.00034,
                         v3_276,
-                        Self::fma((-0.08), v3_169, (-0.00005) * v3_168),
+                        Self::__fma((-0.08), v3_169, (-0.00005) * v3_168),
                     ),
                 ),
             ),
         );
-        let v3_402 = Self::fma(v3_400, v3_c132, -(v3_s132) * v3_397);
-        let v3_406 = Self::fma(v3_400, v3_s132, v3_c132 * v3_397);
-        let v3_408 = Self::fma((-0.1), v3_394, -v3_249);
+        let v3_402 = Self::__fma(v3_400, v3_c132, -(v3_s132) * v3_397);
+        let v3_406 = Self::__fma(v3_400, v3_s132, v3_c132 * v3_397);
+        let v3_408 = Self::__fma((-0.1), v3_394, -v3_249);
         let v3_409 = pi[0] * v3_408;
         let v3_410 = pi[0] * v3_142;
-        let v3_411 = Self::fma(
+        let v3_411 = Self::__fma(
             (-0.00009),
             v3_410,
-            Self::fma(0.00043, v3_355, 0.0001 * v3_354),
+            Self::__fma(0.00043, v3_355, 0.0001 * v3_354),
         );
-        let v3_413 = Self::fma(
+        let v3_413 = Self::__fma(
             v3_411,
             v3_142,
-            Self::fma(
+            Self::__fma(
                 v3_s130,
                 v3_406,
-                Self::fma(
+                Self::__fma(
                     v3_c130,
                     v3_402,
-                    Self::fma(
+                    Self::__fma(
                         0.00009,
                         v3_190,
-                        Self::fma(
+                        Self::__fma(
                             0.0001,
                             v3_183,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.00007),
                                 v3_257,
-                                Self::fma((-0.1), v3_191, 0.003 * v3_409),
+                                Self::__fma((-0.1), v3_191, 0.003 * v3_409),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_416 = Self::fma(
+        let v3_416 = Self::__fma(
             0.003,
             v3_258,
-            Self::fma(
+            Self::__fma(
                 (-0.006),
                 v3_127,
-                Self::fma((-1.1), v3_250, Self::fma((-0.045), v3_82, -v3_285)),
+                Self::__fma((-1.1), v3_250, Self::__fma((-0.045), v3_82, -v3_285)),
             ),
         );
-        let v3_417 = Self::fma((-0.01359), v3_194, (-0.0003) * v3_193);
-        let v3_423 = Self::fma(
+        let v3_417 = Self::__fma((-0.01359), v3_194, (-0.0003) * v3_193);
+        let v3_423 = Self::__fma(
             -(v3_s130),
             v3_402,
-            Self::fma(
+            Self::__fma(
                 -(v3_411),
                 v3_147,
-                Self::fma(
+                Self::__fma(
                     v3_c130,
                     v3_406,
-                    Self::fma(
+                    Self::__fma(
                         v3_189,
                         v3_356,
-                        Self::fma((-0.00009), v3_183, 0.1 * v3_184),
+                        Self::__fma((-0.00009), v3_183, 0.1 * v3_184),
                     ),
                 ),
             ),
         );
-        let v3_425 = Self::fma(
+        let v3_425 = Self::__fma(
             v3_c128,
             v3_423,
-            Self::fma(
+            Self::__fma(
                 v3_417,
                 v3_84,
-                Self::fma(
+                Self::__fma(
                     v3_111,
                     v3_368,
-                    Self::fma(
+                    Self::__fma(
                         v3_413,
                         v3_s128,
-                        Self::fma(
+                        Self::__fma(
                             0.25,
                             v3_286,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.0005),
                                 v3_228,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.02),
                                     v3_416,
-                                    Self::fma(0.006, v3_250, 0.045 * v3_120),
+                                    Self::__fma(0.006, v3_250, 0.045 * v3_120),
                                 ),
                             ),
                         ),
@@ -2565,42 +2684,42 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v3_427 = Self::fma((-0.23), self.L3, 0.0045);
+        let v3_427 = Self::__fma((-0.23), self.L3, 0.0045);
         let v3_428 = pi[0] * v3_427;
         let v3_430 = self.L3 * self.L3;
-        let v3_431 = Self::fma(
+        let v3_431 = Self::__fma(
             (-0.1271),
             v3_311,
-            Self::fma((-5.0), v3_430, Self::fma(2.5, v3_310, 0.191)),
+            Self::__fma((-5.0), v3_430, Self::__fma(2.5, v3_310, 0.191)),
         );
         let v3_432 = pi[0] * v3_431;
-        let v3_436 = Self::fma(
+        let v3_436 = Self::__fma(
             -(v3_51),
             v3_428,
-            Self::fma(v3_41, v3_383, v3_45 * v3_432),
+            Self::__fma(v3_41, v3_383, v3_45 * v3_432),
         );
-        let v3_438 = Self::fma(
+        let v3_438 = Self::__fma(
             v3_41,
             v3_436,
-            Self::fma(
+            Self::__fma(
                 v3_238,
                 v3_428,
-                Self::fma(
+                Self::__fma(
                     -(v3_425),
                     v3_s68,
-                    Self::fma(
+                    Self::__fma(
                         v3_66,
                         v3_379,
-                        Self::fma(
+                        Self::__fma(
                             -(v3_385),
                             v3_45,
-                            Self::fma(
+                            Self::__fma(
                                 v3_58,
                                 v3_375,
-                                Self::fma(
+                                Self::__fma(
                                     v3_372,
                                     v3_48,
-                                    Self::fma(v3_370, v3_c68, (-0.05) * v3_295),
+                                    Self::__fma(v3_370, v3_c68, (-0.05) * v3_295),
                                 ),
                             ),
                         ),
@@ -2608,27 +2727,27 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v3_444 = Self::fma(
+        let v3_444 = Self::__fma(
             v3_41,
             v3_379,
-            Self::fma(v3_45, v3_428, -(v3_51) * v3_375),
+            Self::__fma(v3_45, v3_428, -(v3_51) * v3_375),
         );
-        let v3_452 = Self::fma(
+        let v3_452 = Self::__fma(
             v3_436,
             v3_51,
-            Self::fma(
+            Self::__fma(
                 v3_370,
                 v3_s68,
-                Self::fma(
+                Self::__fma(
                     v3_425,
                     v3_c68,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_372),
                         v3_54,
-                        Self::fma(
+                        Self::__fma(
                             v3_238,
                             v3_383,
-                            Self::fma(v3_58, v3_379, v3_444 * v3_45),
+                            Self::__fma(v3_58, v3_379, v3_444 * v3_45),
                         ),
                     ),
                 ),
@@ -2636,31 +2755,31 @@ impl Mixed7 {
         );
         let v3_461 = v3_111 * v3_121;
         let v3_462 = v3_245 * pi[0];
-        let v3_465 = Self::fma(
+        let v3_465 = Self::__fma(
             -(v3_423),
             v3_s128,
-            Self::fma(
+            Self::__fma(
                 v3_c128,
                 v3_413,
-                Self::fma(
+                Self::__fma(
                     v3_416,
                     q[4],
-                    Self::fma(
+                    Self::__fma(
                         v3_75,
                         v3_417,
-                        Self::fma(
+                        Self::__fma(
                             (-0.02179),
                             v3_228,
-                            Self::fma(
+                            Self::__fma(
                                 0.01,
                                 v3_462,
-                                Self::fma(
+                                Self::__fma(
                                     0.0005,
                                     v3_127,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.0005,
                                         v3_461,
-                                        Self::fma((-0.045), v3_221, 0.0003 * v3_81),
+                                        Self::__fma((-0.045), v3_221, 0.0003 * v3_81),
                                     ),
                                 ),
                             ),
@@ -2669,25 +2788,25 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v3_468 = Self::fma(
+        let v3_468 = Self::__fma(
             v3_66,
             v3_383,
-            Self::fma(
+            Self::__fma(
                 -(v3_385),
                 v3_51,
-                Self::fma(
+                Self::__fma(
                     v3_58,
                     v3_428,
-                    Self::fma(
+                    Self::__fma(
                         v3_238,
                         v3_432,
-                        Self::fma(
+                        Self::__fma(
                             v3_210,
                             v3_54,
-                            Self::fma(
+                            Self::__fma(
                                 -(v3_41),
                                 v3_444,
-                                Self::fma(-(v3_218), v3_48, -v3_465),
+                                Self::__fma(-(v3_218), v3_48, -v3_465),
                             ),
                         ),
                     ),
@@ -2695,58 +2814,58 @@ impl Mixed7 {
             ),
         );
         let v3_470 = v3_290;
-        let v3_472 = Self::fma(
+        let v3_472 = Self::__fma(
             -(v3_470),
             self.L3,
-            Self::fma(-(v3_468), v3_s27, Self::fma(v3_452, v3_c27, 0.05 * v3_302)),
+            Self::__fma(-(v3_468), v3_s27, Self::__fma(v3_452, v3_c27, 0.05 * v3_302)),
         );
-        let v3_474 = Self::fma(
+        let v3_474 = Self::__fma(
             -(v3_472),
             v3_s34,
-            Self::fma(
+            Self::__fma(
                 v3_32,
                 v3_95,
-                Self::fma(v3_c34, v3_438, Self::fma(-(q[1]), v3_291, 0.03 * v3_318)),
+                Self::__fma(v3_c34, v3_438, Self::__fma(-(q[1]), v3_291, 0.03 * v3_318)),
             ),
         );
         let v3_475 = v3_93 * pi[0];
-        let v3_476 = Self::fma(
+        let v3_476 = Self::__fma(
             v3_314,
             qdd[0],
-            Self::fma(
+            Self::__fma(
                 0.24,
                 v3_475,
-                Self::fma(
+                Self::__fma(
                     0.02,
                     v3_317,
-                    Self::fma((-0.1), v3_309, Self::fma(0.1, v3_291, -v3_474)),
+                    Self::__fma((-0.1), v3_309, Self::__fma(0.1, v3_291, -v3_474)),
                 ),
             ),
         );
         let v3_477 = pi[0] * qd[1];
         let v3_478 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
         let v3_479 = pi[0] * v3_478;
-        let v3_480 = Self::fma(0.2, v3_479, Self::fma(0.5, v3_477, -v3_307));
-        let v3_484 = Self::fma(
+        let v3_480 = Self::__fma(0.2, v3_479, Self::__fma(0.5, v3_477, -v3_307));
+        let v3_484 = Self::__fma(
             v3_452,
             v3_s27,
-            Self::fma(v3_468, v3_c27, v3_295 * self.L3),
+            Self::__fma(v3_468, v3_c27, v3_295 * self.L3),
         );
         let v3_485 = -(v3_465);
-        let v3_486 = Self::fma(
+        let v3_486 = Self::__fma(
             (-0.00009),
             v3_361,
-            Self::fma(
+            Self::__fma(
                 0.03,
                 v3_169,
-                Self::fma(
+                Self::__fma(
                     0.00043,
                     v3_183,
-                    Self::fma((-0.003), v3_325, Self::fma(0.0001, v3_257, -v3_358)),
+                    Self::__fma((-0.003), v3_325, Self::__fma(0.0001, v3_257, -v3_358)),
                 ),
             ),
         );
-        let v3_487 = Self::fma(0.03, v3_169, -v3_353);
+        let v3_487 = Self::__fma(0.03, v3_169, -v3_353);
         <::nalgebra::SVector<
             f64,
             7,
@@ -2763,409 +2882,417 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 2> {
-        let (v4_s1, v4_c1) = Self::sin_cos(0.3);
+        let (v4_s1, v4_c1) = Self::__sin_cos(0.3);
         let v4_3 = self.L3 * self.L3 / (v4_c1 * v4_c1);
         let v4_4 = 1.0 / (v4_c1);
         let v4_5 = 1.0 / (v4_c1 * v4_c1);
-        let v4_6 = Self::fma(
+        let v4_6 = Self::__fma(
             0.1271,
             v4_5,
-            Self::fma(0.023, v4_4, Self::fma((-2.5), v4_3, 0.54725)),
+            Self::__fma(0.023, v4_4, Self::__fma((-2.5), v4_3, 0.54725)),
         );
-        let (v4_s13, v4_c13) = Self::sin_cos(q[2]);
+        let (v4_s13, v4_c13) = Self::__sin_cos(q[2]);
         let v4_16 = v4_s13 * qd[0];
-        let v4_18 = Self::fma(v4_c1, v4_16, qd[2] * v4_s1);
+        let v4_18 = Self::__fma(v4_c1, v4_16, qd[2] * v4_s1);
         let v4_19 = v4_18;
-        let (v4_s20, v4_c20) = Self::sin_cos(q[3]);
+        let (v4_s20, v4_c20) = Self::__sin_cos(q[3]);
         let v4_25 = v4_c13 * qd[0];
-        let v4_27 = Self::fma(-(v4_c20), v4_25, v4_19 * v4_s20);
+        let v4_27 = Self::__fma(-(v4_c20), v4_25, v4_19 * v4_s20);
         let v4_28 = qd[5] + v4_27;
         let v4_29 = v4_28;
         let v4_30 = -v4_28;
-        let (v4_s32, v4_c32) = Self::sin_cos(q[5]);
-        let v4_37 = Self::fma(-(v4_s1), v4_16, qd[2] * v4_c1);
+        let (v4_s32, v4_c32) = Self::__sin_cos(q[5]);
+        let v4_37 = Self::__fma(-(v4_s1), v4_16, qd[2] * v4_c1);
         let v4_38 = qd[3] + v4_37;
-        let v4_42 = Self::fma(v4_19, v4_c20, v4_s20 * v4_25);
+        let v4_42 = Self::__fma(v4_19, v4_c20, v4_s20 * v4_25);
         let v4_43 = v4_42;
-        let v4_46 = Self::fma(v4_43, v4_s32, -(v4_c32) * v4_38);
+        let v4_46 = Self::__fma(v4_43, v4_s32, -(v4_c32) * v4_38);
         let v4_47 = v4_46 * v4_46;
-        let v4_48 = Self::fma(v4_29, v4_30, -v4_47);
-        let v4_52 = Self::fma(v4_c32, v4_43, v4_38 * v4_s32);
+        let v4_48 = Self::__fma(v4_29, v4_30, -v4_47);
+        let v4_52 = Self::__fma(v4_c32, v4_43, v4_38 * v4_s32);
         let v4_53 = v4_52 * v4_46;
         let v4_54 = v4_53;
         let v4_57 = qd[2] * v4_16;
-        let v4_58 = Self::fma(qdd[0], v4_c13, -v4_57);
+        let v4_58 = Self::__fma(qdd[0], v4_c13, -v4_57);
         let v4_59 = -v4_58;
-        let v4_66 = Self::fma(qdd[0], v4_s13, qd[2] * v4_25);
-        let v4_68 = Self::fma(v4_66, v4_c1, qdd[2] * v4_s1);
+        let v4_66 = Self::__fma(qdd[0], v4_s13, qd[2] * v4_25);
+        let v4_68 = Self::__fma(v4_66, v4_c1, qdd[2] * v4_s1);
         let v4_69 = v4_68;
-        let v4_71 = Self::fma(v4_s20, v4_69, qd[3] * v4_43);
-        let v4_72 = Self::fma(v4_59, v4_c20, v4_71);
+        let v4_71 = Self::__fma(v4_s20, v4_69, qd[3] * v4_43);
+        let v4_72 = Self::__fma(v4_59, v4_c20, v4_71);
         let v4_73 = qdd[5] + v4_72;
         let v4_74 = v4_54 - v4_73;
         let v4_75 = v4_74;
         let v4_76 = v4_c32 * v4_75;
-        let v4_77 = Self::fma(-(v4_48), v4_s32, v4_76);
-        let v4_84 = Self::fma(-(qdd[2]), v4_c1, v4_66 * v4_s1);
+        let v4_77 = Self::__fma(-(v4_48), v4_s32, v4_76);
+        let v4_84 = Self::__fma(-(qdd[2]), v4_c1, v4_66 * v4_s1);
         let v4_85 = qdd[3] - v4_84;
         let v4_86 = v4_85;
         let v4_88 = v4_27;
-        let v4_92 = Self::fma(-(v4_59), v4_s20, v4_c20 * v4_69);
-        let v4_93 = Self::fma(v4_88, qd[3], -v4_92);
+        let v4_92 = Self::__fma(-(v4_59), v4_s20, v4_c20 * v4_69);
+        let v4_93 = Self::__fma(v4_88, qd[3], -v4_92);
         let v4_94 = -v4_93;
-        let v4_96 = Self::fma(-(v4_94), v4_s32, v4_c32 * v4_86);
-        let v4_97 = Self::fma(qd[5], v4_52, -v4_96);
-        let v4_98 = Self::fma(-(v4_30), v4_52, v4_97);
+        let v4_96 = Self::__fma(-(v4_94), v4_s32, v4_c32 * v4_86);
+        let v4_97 = Self::__fma(qd[5], v4_52, -v4_96);
+        let v4_98 = Self::__fma(-(v4_30), v4_52, v4_97);
         let v4_100 = v4_75 * v4_s32;
-        let v4_102 = Self::fma(v4_c32, v4_48, v4_100);
-        let v4_104 = Self::fma(v4_102, v4_c20, v4_98 * v4_s20);
-        let v4_106 = Self::fma(v4_104, v4_s1, -(v4_77) * v4_c1);
-        let v4_109 = Self::fma(v4_98, v4_c20, -(v4_102) * v4_s20);
-        let v4_113 = Self::fma(v4_77, v4_s1, v4_104 * v4_c1);
-        let v4_115 = Self::fma(v4_113, v4_c13, v4_109 * v4_s13);
+        let v4_102 = Self::__fma(v4_c32, v4_48, v4_100);
+        let v4_104 = Self::__fma(v4_102, v4_c20, v4_98 * v4_s20);
+        let v4_106 = Self::__fma(v4_104, v4_s1, -(v4_77) * v4_c1);
+        let v4_109 = Self::__fma(v4_98, v4_c20, -(v4_102) * v4_s20);
+        let v4_113 = Self::__fma(v4_77, v4_s1, v4_104 * v4_c1);
+        let v4_115 = Self::__fma(v4_113, v4_c13, v4_109 * v4_s13);
         let v4_116 = v4_43 * v4_38;
         let v4_117 = v4_116;
         let v4_118 = v4_72;
         let v4_119 = v4_117 - v4_118;
         let v4_121 = self.L3 * qd[0] * qd[0];
         let v4_123 = qd[0] * qd[0];
-        let (v4_s126, v4_c126) = Self::sin_cos(0.2);
-        let (v4_s129, v4_c129) = Self::sin_cos(q[0]);
+        let (v4_s126, v4_c126) = Self::__sin_cos(0.2);
+        let (v4_s129, v4_c129) = Self::__sin_cos(q[0]);
         let v4_131 = self.g * v4_c129;
         let v4_135 = self.g * v4_s129;
-        let v4_137 = Self::fma(-(v4_s126), v4_135, v4_c126 * v4_131);
-        let v4_138 = Self::fma(0.1, qdd[0], v4_137);
+        let v4_137 = Self::__fma(-(v4_s126), v4_135, v4_c126 * v4_131);
+        let v4_138 = Self::__fma(0.1, qdd[0], v4_137);
         let v4_140 = v4_138 - qdd[1];
-        let v4_141 = Self::fma(q[1] * qd[0], qd[0], v4_140);
-        let v4_142 = Self::fma((-0.1), v4_123, -v4_141);
-        let v4_144 = Self::fma(
+        let v4_141 = Self::__fma(q[1] * qd[0], qd[0], v4_140);
+        let v4_142 = Self::__fma((-0.1), v4_123, -v4_141);
+        let v4_144 = Self::__fma(
             -(v4_142),
             v4_c13,
-            Self::fma(
+            Self::__fma(
                 -(v4_s13 * v4_c13),
                 v4_121,
-                Self::fma(qdd[2], self.L3, Self::fma(0.05, v4_57, (-0.05) * v4_59)),
+                Self::__fma(qdd[2], self.L3, Self::__fma(0.05, v4_57, (-0.05) * v4_59)),
             ),
         );
         let v4_147 = qd[0] * qd[1];
         let v4_148 = v4_s13 * v4_s13 * qd[0] * qd[0];
         let v4_151 = v4_25;
-        let v4_152 = Self::fma(self.L3, qd[2], 0.05 * v4_151);
+        let v4_152 = Self::__fma(self.L3, qd[2], 0.05 * v4_151);
         let v4_154 = qdd[0] - v4_123;
         let v4_155 = q[1] * qdd[0];
-        let v4_158 = Self::fma(v4_c126, v4_135, v4_s126 * v4_131);
+        let v4_158 = Self::__fma(v4_c126, v4_135, v4_s126 * v4_131);
         let v4_159 = v4_155 + v4_158;
-        let v4_160 = Self::fma(
+        let v4_160 = Self::__fma(
             -(v4_152),
             v4_25,
-            Self::fma(
+            Self::__fma(
                 -(v4_66),
                 self.L3,
-                Self::fma(
+                Self::__fma(
                     0.1,
                     v4_154,
-                    Self::fma((-0.05), v4_148, Self::fma(2.0, v4_147, v4_159)),
+                    Self::__fma((-0.05), v4_148, Self::__fma(2.0, v4_147, v4_159)),
                 ),
             ),
         );
-        let v4_162 = Self::fma(v4_160, v4_s1, v4_144 * v4_c1);
-        let v4_171 = Self::fma(v4_152, qd[2], v4_s13 * v4_s13 * v4_121);
-        let v4_172 = Self::fma(v4_142, v4_s13, v4_171);
-        let v4_173 = Self::fma(0.05, v4_66, -v4_172);
-        let v4_175 = Self::fma(-(v4_173), v4_s20, qdd[4]);
-        let v4_176 = Self::fma(v4_88 * v4_88, q[4], -v4_175);
-        let v4_177 = Self::fma(v4_38 * v4_38, q[4], v4_176);
-        let v4_178 = Self::fma(v4_162, v4_c20, -v4_177);
-        let v4_179 = Self::fma(0.23, v4_119, v4_178);
+        let v4_162 = Self::__fma(v4_160, v4_s1, v4_144 * v4_c1);
+        let v4_171 = Self::__fma(v4_152, qd[2], v4_s13 * v4_s13 * v4_121);
+        let v4_172 = Self::__fma(v4_142, v4_s13, v4_171);
+        let v4_173 = Self::__fma(0.05, v4_66, -v4_172);
+        let v4_175 = Self::__fma(-(v4_173), v4_s20, qdd[4]);
+        let v4_176 = Self::__fma(v4_88 * v4_88, q[4], -v4_175);
+        let v4_177 = Self::__fma(v4_38 * v4_38, q[4], v4_176);
+        let v4_178 = Self::__fma(v4_162, v4_c20, -v4_177);
+        let v4_179 = Self::__fma(0.23, v4_119, v4_178);
         let v4_182 = v4_88 * qd[4];
         let v4_183 = v4_88 * v4_88;
         let v4_184 = v4_43 * v4_43;
         let v4_185 = v4_183 + v4_184;
-        let v4_189 = Self::fma(-(v4_160), v4_c1, v4_144 * v4_s1);
-        let v4_190 = Self::fma((-0.25), v4_185, -v4_189);
-        let v4_192 = Self::fma(q[4], v4_118, v4_190);
-        let v4_193 = Self::fma(q[4], v4_116, v4_192);
-        let v4_194 = Self::fma((-0.02), v4_185, Self::fma((-2.0), v4_182, -v4_193));
-        let v4_196 = Self::fma(v4_c32, v4_194, v4_179 * v4_s32);
+        let v4_189 = Self::__fma(-(v4_160), v4_c1, v4_144 * v4_s1);
+        let v4_190 = Self::__fma((-0.25), v4_185, -v4_189);
+        let v4_192 = Self::__fma(q[4], v4_118, v4_190);
+        let v4_193 = Self::__fma(q[4], v4_116, v4_192);
+        let v4_194 = Self::__fma((-0.02), v4_185, Self::__fma((-2.0), v4_182, -v4_193));
+        let v4_196 = Self::__fma(v4_c32, v4_194, v4_179 * v4_s32);
         let v4_197 = v4_46 * v4_29;
         let v4_198 = v4_197;
-        let v4_202 = Self::fma(v4_86, v4_s32, v4_c32 * v4_94);
-        let v4_203 = Self::fma(v4_46, qd[5], -v4_202);
+        let v4_202 = Self::__fma(v4_86, v4_s32, v4_c32 * v4_94);
+        let v4_203 = Self::__fma(v4_46, qd[5], -v4_202);
         let v4_204 = -v4_203;
         let v4_205 = v4_198 + v4_204;
-        let v4_206 = Self::fma((-0.1), v4_205, -v4_196);
-        let v4_208 = Self::fma(v4_77, q[4], Self::fma((-0.02), v4_102, -v4_206));
-        let v4_209 = Self::fma((-0.25), v4_102, -v4_208);
+        let v4_206 = Self::__fma((-0.1), v4_205, -v4_196);
+        let v4_208 = Self::__fma(v4_77, q[4], Self::__fma((-0.02), v4_102, -v4_206));
+        let v4_209 = Self::__fma((-0.25), v4_102, -v4_208);
         let v4_211 = v4_38 * qd[4];
         let v4_212 = v4_88 * v4_38;
         let v4_213 = v4_212;
         let v4_214 = v4_94 + v4_213;
-        let v4_217 = Self::fma(v4_162, v4_s20, Self::fma(v4_173, v4_c20, 0.25 * v4_214));
+        let v4_217 = Self::__fma(
+            v4_162,
+            v4_s20,
+            Self::__fma(v4_173, v4_c20, 0.25 * v4_214),
+        );
         let v4_218 = v4_88 * v4_43;
-        let v4_221 = Self::fma(-(v4_86), q[4], q[4] * v4_218);
+        let v4_221 = Self::__fma(-(v4_86), q[4], q[4] * v4_218);
         let v4_222 = v4_217 + v4_221;
-        let v4_223 = Self::fma(0.02, v4_214, Self::fma(2.0, v4_211, -v4_222));
+        let v4_223 = Self::__fma(0.02, v4_214, Self::__fma(2.0, v4_211, -v4_222));
         let v4_224 = v4_52 * v4_52;
         let v4_225 = v4_47 + v4_224;
-        let v4_226 = Self::fma((-0.1), v4_225, Self::fma((-0.1), v4_48, -v4_223));
-        let v4_228 = Self::fma(v4_226, v4_s32, Self::fma(0.1, v4_76, 0.23 * v4_98));
-        let v4_230 = Self::fma(
+        let v4_226 = Self::__fma((-0.1), v4_225, Self::__fma((-0.1), v4_48, -v4_223));
+        let v4_228 = Self::__fma(v4_226, v4_s32, Self::__fma(0.1, v4_76, 0.23 * v4_98));
+        let v4_230 = Self::__fma(
             -(v4_228),
             v4_s20,
-            Self::fma(v4_c20, v4_209, (-0.05) * v4_113),
+            Self::__fma(v4_c20, v4_209, (-0.05) * v4_113),
         );
-        let v4_234 = Self::fma(v4_228, v4_c20, v4_209 * v4_s20);
-        let v4_239 = Self::fma(v4_c32, v4_226, Self::fma(v4_98, q[4], (-0.1) * v4_100));
-        let v4_241 = Self::fma(
+        let v4_234 = Self::__fma(v4_228, v4_c20, v4_209 * v4_s20);
+        let v4_239 = Self::__fma(
+            v4_c32,
+            v4_226,
+            Self::__fma(v4_98, q[4], (-0.1) * v4_100),
+        );
+        let v4_241 = Self::__fma(
             v4_239,
             v4_s1,
-            Self::fma(-(v4_106), self.L3, Self::fma(v4_c1, v4_234, 0.05 * v4_109)),
+            Self::__fma(-(v4_106), self.L3, Self::__fma(v4_c1, v4_234, 0.05 * v4_109)),
         );
-        let v4_244 = Self::fma(
+        let v4_244 = Self::__fma(
             -(q[1]),
             v4_106,
-            Self::fma(-(v4_241), v4_s13, v4_230 * v4_c13),
+            Self::__fma(-(v4_241), v4_s13, v4_230 * v4_c13),
         );
-        let v4_245 = Self::fma(0.1, v4_115, Self::fma(0.1, v4_106, -v4_244));
+        let v4_245 = Self::__fma(0.1, v4_115, Self::__fma(0.1, v4_106, -v4_244));
         let v4_246 = -v4_27;
-        let v4_248 = Self::fma(-(v4_43), v4_246, -v4_86);
+        let v4_248 = Self::__fma(-(v4_43), v4_246, -v4_86);
         let v4_249 = v4_248 * v4_s20;
         let v4_251 = v4_38 * v4_38;
-        let v4_252 = Self::fma(v4_88, v4_246, -v4_251);
-        let v4_254 = Self::fma(v4_252, v4_c20, v4_249);
+        let v4_252 = Self::__fma(v4_88, v4_246, -v4_251);
+        let v4_254 = Self::__fma(v4_252, v4_c20, v4_249);
         let v4_256 = -v4_117 - v4_72;
-        let v4_258 = Self::fma(-(v4_256), v4_c1, v4_254 * v4_s1);
-        let v4_260 = Self::fma((-0.25), v4_185, Self::fma((-0.25), v4_252, -v4_189));
+        let v4_258 = Self::__fma(-(v4_256), v4_c1, v4_254 * v4_s1);
+        let v4_260 = Self::__fma((-0.25), v4_185, Self::__fma((-0.25), v4_252, -v4_189));
         let v4_262 = v4_c20 * v4_248;
-        let v4_263 = Self::fma(v4_s20, v4_260, 0.25 * v4_262);
-        let v4_266 = Self::fma(-(v4_252), v4_s20, v4_262);
-        let v4_268 = Self::fma(
+        let v4_263 = Self::__fma(v4_s20, v4_260, 0.25 * v4_262);
+        let v4_266 = Self::__fma(-(v4_252), v4_s20, v4_262);
+        let v4_268 = Self::__fma(
             v4_217,
             v4_s1,
-            Self::fma(v4_c1, v4_263, Self::fma(-(v4_258), self.L3, 0.05 * v4_266)),
+            Self::__fma(v4_c1, v4_263, Self::__fma(-(v4_258), self.L3, 0.05 * v4_266)),
         );
-        let v4_273 = Self::fma(v4_254, v4_c1, v4_256 * v4_s1);
-        let v4_275 = Self::fma(
+        let v4_273 = Self::__fma(v4_254, v4_c1, v4_256 * v4_s1);
+        let v4_275 = Self::__fma(
             v4_c20,
             v4_260,
-            Self::fma((-0.25), v4_249, (-0.05) * v4_273),
+            Self::__fma((-0.25), v4_249, (-0.05) * v4_273),
         );
-        let v4_277 = Self::fma(
+        let v4_277 = Self::__fma(
             v4_275,
             v4_c13,
-            Self::fma(-(q[1]), v4_258, -(v4_268) * v4_s13),
+            Self::__fma(-(q[1]), v4_258, -(v4_268) * v4_s13),
         );
-        let v4_280 = Self::fma(v4_266, v4_s13, v4_273 * v4_c13);
-        let v4_281 = Self::fma(0.1, v4_258, Self::fma(0.1, v4_280, -v4_277));
+        let v4_280 = Self::__fma(v4_266, v4_s13, v4_273 * v4_c13);
+        let v4_281 = Self::__fma(0.1, v4_258, Self::__fma(0.1, v4_280, -v4_277));
         let v4_282 = -v4_74;
         let v4_284 = v4_29 * v4_29;
         let v4_285 = v4_224 - v4_284;
-        let v4_287 = Self::fma(v4_285, v4_s32, v4_c32 * v4_282);
+        let v4_287 = Self::__fma(v4_285, v4_s32, v4_c32 * v4_282);
         let v4_289 = v4_198 - v4_203;
-        let v4_291 = Self::fma(v4_c20, v4_289, -(v4_287) * v4_s20);
-        let v4_295 = Self::fma(v4_c32, v4_285, -(v4_282) * v4_s32);
-        let v4_299 = Self::fma(v4_287, v4_c20, v4_289 * v4_s20);
-        let v4_301 = Self::fma(v4_299, v4_c1, v4_295 * v4_s1);
-        let v4_303 = Self::fma(-(v4_301), v4_s13, v4_291 * v4_c13);
+        let v4_291 = Self::__fma(v4_c20, v4_289, -(v4_287) * v4_s20);
+        let v4_295 = Self::__fma(v4_c32, v4_285, -(v4_282) * v4_s32);
+        let v4_299 = Self::__fma(v4_287, v4_c20, v4_289 * v4_s20);
+        let v4_301 = Self::__fma(v4_299, v4_c1, v4_295 * v4_s1);
+        let v4_303 = Self::__fma(-(v4_301), v4_s13, v4_291 * v4_c13);
         let v4_304 = v4_52 * v4_29;
         let v4_305 = v4_304;
         let v4_306 = -v4_305 + v4_97;
         let v4_308 = v4_284 - v4_47;
         let v4_310 = v4_54 + v4_73;
-        let v4_312 = Self::fma(v4_310, v4_s32, v4_c32 * v4_308);
-        let v4_314 = Self::fma(v4_c20, v4_312, v4_306 * v4_s20);
-        let v4_318 = Self::fma(v4_c32, v4_310, -(v4_308) * v4_s32);
-        let v4_320 = Self::fma(v4_s1, v4_318, v4_314 * v4_c1);
-        let v4_324 = Self::fma(-(v4_312), v4_s20, v4_306 * v4_c20);
-        let v4_326 = Self::fma(v4_324, v4_c13, -(v4_320) * v4_s13);
-        let v4_327 = Self::fma(0.2, qdd[0], v4_137);
-        let (v4_s328, v4_c328) = Self::sin_cos(0.4);
-        let v4_333 = Self::fma(v4_s328, v4_46, v4_c328 * v4_52);
-        let (v4_s334, v4_c334) = Self::sin_cos(q[6]);
-        let v4_339 = Self::fma(v4_c328, v4_46, -(v4_s328) * v4_52);
-        let v4_342 = Self::fma(-(v4_339), v4_s334, v4_333 * v4_c334);
+        let v4_312 = Self::__fma(v4_310, v4_s32, v4_c32 * v4_308);
+        let v4_314 = Self::__fma(v4_c20, v4_312, v4_306 * v4_s20);
+        let v4_318 = Self::__fma(v4_c32, v4_310, -(v4_308) * v4_s32);
+        let v4_320 = Self::__fma(v4_s1, v4_318, v4_314 * v4_c1);
+        let v4_324 = Self::__fma(-(v4_312), v4_s20, v4_306 * v4_c20);
+        let v4_326 = Self::__fma(v4_324, v4_c13, -(v4_320) * v4_s13);
+        let v4_327 = Self::__fma(0.2, qdd[0], v4_137);
+        let (v4_s328, v4_c328) = Self::__sin_cos(0.4);
+        let v4_333 = Self::__fma(v4_s328, v4_46, v4_c328 * v4_52);
+        let (v4_s334, v4_c334) = Self::__sin_cos(q[6]);
+        let v4_339 = Self::__fma(v4_c328, v4_46, -(v4_s328) * v4_52);
+        let v4_342 = Self::__fma(-(v4_339), v4_s334, v4_333 * v4_c334);
         let v4_344 = qd[6] + v4_28;
         let v4_345 = v4_342 * v4_344;
         let v4_346 = v4_345;
         let v4_348 = v4_97;
-        let v4_350 = Self::fma(v4_c328, v4_348, -(v4_s328) * v4_204);
-        let v4_355 = Self::fma(v4_s328, v4_348, v4_c328 * v4_204);
-        let v4_357 = Self::fma(v4_355, v4_s334, v4_342 * qd[6]);
-        let v4_358 = Self::fma(v4_c334, v4_350, v4_357);
+        let v4_350 = Self::__fma(v4_c328, v4_348, -(v4_s328) * v4_204);
+        let v4_355 = Self::__fma(v4_s328, v4_348, v4_c328 * v4_204);
+        let v4_357 = Self::__fma(v4_355, v4_s334, v4_342 * qd[6]);
+        let v4_358 = Self::__fma(v4_c334, v4_350, v4_357);
         let v4_359 = v4_346 + v4_358;
         let v4_360 = -v4_359;
-        let v4_364 = Self::fma(v4_333, v4_s334, v4_c334 * v4_339);
+        let v4_364 = Self::__fma(v4_333, v4_s334, v4_c334 * v4_339);
         let v4_365 = v4_364;
         let v4_366 = -v4_364;
         let v4_368 = v4_344 * v4_344;
-        let v4_369 = Self::fma(v4_365, v4_366, -v4_368);
+        let v4_369 = Self::__fma(v4_365, v4_366, -v4_368);
         let v4_372 = qdd[6] + v4_73;
         let v4_373 = v4_372;
-        let v4_375 = Self::fma(-(v4_342), v4_366, -v4_373);
-        let v4_377 = Self::fma(v4_375, v4_c334, -(v4_369) * v4_s334);
-        let v4_381 = Self::fma(v4_375, v4_s334, v4_369 * v4_c334);
-        let v4_383 = Self::fma(v4_s328, v4_381, v4_c328 * v4_377);
-        let v4_387 = Self::fma(-(v4_s328), v4_377, v4_c328 * v4_381);
-        let v4_389 = Self::fma(v4_c32, v4_387, v4_383 * v4_s32);
-        let v4_391 = Self::fma(v4_389, v4_c20, -(v4_360) * v4_s20);
-        let v4_395 = Self::fma(v4_c32, v4_383, -(v4_s32) * v4_387);
-        let v4_397 = Self::fma(-(v4_395), v4_c1, v4_391 * v4_s1);
-        let v4_401 = Self::fma(-(v4_389), v4_s20, -(v4_c20) * v4_360);
+        let v4_375 = Self::__fma(-(v4_342), v4_366, -v4_373);
+        let v4_377 = Self::__fma(v4_375, v4_c334, -(v4_369) * v4_s334);
+        let v4_381 = Self::__fma(v4_375, v4_s334, v4_369 * v4_c334);
+        let v4_383 = Self::__fma(v4_s328, v4_381, v4_c328 * v4_377);
+        let v4_387 = Self::__fma(-(v4_s328), v4_377, v4_c328 * v4_381);
+        let v4_389 = Self::__fma(v4_c32, v4_387, v4_383 * v4_s32);
+        let v4_391 = Self::__fma(v4_389, v4_c20, -(v4_360) * v4_s20);
+        let v4_395 = Self::__fma(v4_c32, v4_383, -(v4_s32) * v4_387);
+        let v4_397 = Self::__fma(-(v4_395), v4_c1, v4_391 * v4_s1);
+        let v4_401 = Self::__fma(-(v4_389), v4_s20, -(v4_c20) * v4_360);
         let v4_403 = v4_342 * v4_342;
-        let v4_407 = Self::fma(v4_365, qd[6], v4_s334 * v4_350);
-        let v4_408 = Self::fma(v4_355, v4_c334, -v4_407);
+        let v4_407 = Self::__fma(v4_365, qd[6], v4_s334 * v4_350);
+        let v4_408 = Self::__fma(v4_355, v4_c334, -v4_407);
         let v4_409 = v4_408;
-        let v4_410 = Self::fma(0.03, v4_344, (-0.08) * v4_365);
-        let v4_412 = Self::fma(-(v4_365), v4_410, v4_223);
-        let v4_413 = Self::fma(
+        let v4_410 = Self::__fma(0.03, v4_344, (-0.08) * v4_365);
+        let v4_412 = Self::__fma(-(v4_365), v4_410, v4_223);
+        let v4_413 = Self::__fma(
             (-0.1),
             v4_225,
-            Self::fma(
+            Self::__fma(
                 (-0.03),
                 v4_409,
-                Self::fma((-0.08), v4_403, Self::fma((-0.08), v4_369, -v4_412)),
+                Self::__fma((-0.08), v4_403, Self::__fma((-0.08), v4_369, -v4_412)),
             ),
         );
-        let v4_415 = Self::fma(0.03, v4_360, 0.08 * v4_375);
-        let v4_417 = Self::fma(v4_415, v4_c334, v4_413 * v4_s334);
-        let v4_421 = Self::fma(-(v4_415), v4_s334, v4_c334 * v4_413);
-        let v4_423 = Self::fma(
+        let v4_415 = Self::__fma(0.03, v4_360, 0.08 * v4_375);
+        let v4_417 = Self::__fma(v4_415, v4_c334, v4_413 * v4_s334);
+        let v4_421 = Self::__fma(-(v4_415), v4_s334, v4_c334 * v4_413);
+        let v4_423 = Self::__fma(
             v4_c328,
             v4_421,
-            Self::fma(v4_s328, v4_417, (-0.1) * v4_387),
+            Self::__fma(v4_s328, v4_417, (-0.1) * v4_387),
         );
-        let v4_427 = Self::fma(
+        let v4_427 = Self::__fma(
             v4_c328,
             v4_417,
-            Self::fma(-(v4_s328), v4_421, 0.1 * v4_383),
+            Self::__fma(-(v4_s328), v4_421, 0.1 * v4_383),
         );
-        let v4_429 = Self::fma(
+        let v4_429 = Self::__fma(
             v4_c32,
             v4_427,
-            Self::fma(v4_423, v4_s32, (-0.23) * v4_360),
+            Self::__fma(v4_423, v4_s32, (-0.23) * v4_360),
         );
-        let v4_434 = Self::fma(
+        let v4_434 = Self::__fma(
             v4_c32,
             v4_179,
-            Self::fma(-(v4_194), v4_s32, Self::fma((-0.1), v4_348, 0.1 * v4_305)),
+            Self::__fma(-(v4_194), v4_s32, Self::__fma((-0.1), v4_348, 0.1 * v4_305)),
         );
-        let v4_436 = Self::fma(0.1, v4_205, v4_196);
-        let v4_438 = Self::fma(v4_s328, v4_436, v4_c328 * v4_434);
-        let v4_442 = Self::fma(v4_c328, v4_436, -(v4_s328) * v4_434);
-        let v4_445 = Self::fma(
+        let v4_436 = Self::__fma(0.1, v4_205, v4_196);
+        let v4_438 = Self::__fma(v4_s328, v4_436, v4_c328 * v4_434);
+        let v4_442 = Self::__fma(v4_c328, v4_436, -(v4_s328) * v4_434);
+        let v4_445 = Self::__fma(
             -(v4_344),
             v4_410,
-            Self::fma(
+            Self::__fma(
                 v4_c334,
                 v4_442,
-                Self::fma(v4_438, v4_s334, Self::fma(0.08, v4_409, (-0.03) * v4_403)),
+                Self::__fma(v4_438, v4_s334, Self::__fma(0.08, v4_409, (-0.03) * v4_403)),
             ),
         );
-        let v4_446 = Self::fma(0.03, v4_369, -v4_445);
-        let v4_447 = Self::fma(v4_395, q[4], Self::fma((-0.02), v4_389, -v4_446));
-        let v4_448 = Self::fma((-0.25), v4_389, -v4_447);
-        let v4_450 = Self::fma(v4_448, v4_s20, v4_429 * v4_c20);
-        let v4_455 = Self::fma(
+        let v4_446 = Self::__fma(0.03, v4_369, -v4_445);
+        let v4_447 = Self::__fma(v4_395, q[4], Self::__fma((-0.02), v4_389, -v4_446));
+        let v4_448 = Self::__fma((-0.25), v4_389, -v4_447);
+        let v4_450 = Self::__fma(v4_448, v4_s20, v4_429 * v4_c20);
+        let v4_455 = Self::__fma(
             -(v4_427),
             v4_s32,
-            Self::fma(v4_c32, v4_423, -(v4_360) * q[4]),
+            Self::__fma(v4_c32, v4_423, -(v4_360) * q[4]),
         );
-        let v4_457 = Self::fma(
+        let v4_457 = Self::__fma(
             v4_455,
             v4_s1,
-            Self::fma(v4_450, v4_c1, Self::fma(-(self.L3), v4_397, 0.05 * v4_401)),
+            Self::__fma(v4_450, v4_c1, Self::__fma(-(self.L3), v4_397, 0.05 * v4_401)),
         );
-        let v4_462 = Self::fma(v4_395, v4_s1, v4_391 * v4_c1);
-        let v4_464 = Self::fma(
+        let v4_462 = Self::__fma(v4_395, v4_s1, v4_391 * v4_c1);
+        let v4_464 = Self::__fma(
             -(v4_429),
             v4_s20,
-            Self::fma(v4_448, v4_c20, (-0.05) * v4_462),
+            Self::__fma(v4_448, v4_c20, (-0.05) * v4_462),
         );
-        let v4_466 = Self::fma(
+        let v4_466 = Self::__fma(
             v4_464,
             v4_c13,
-            Self::fma(-(v4_s13), v4_457, -(q[1]) * v4_397),
+            Self::__fma(-(v4_s13), v4_457, -(q[1]) * v4_397),
         );
-        let v4_469 = Self::fma(v4_401, v4_s13, v4_462 * v4_c13);
-        let v4_470 = Self::fma(0.1, v4_397, Self::fma(0.1, v4_469, -v4_466));
-        let v4_471 = Self::fma(0.23, v4_4, 0.125);
-        let v4_472 = Self::fma((-0.1), v4_123, -v4_140);
-        let v4_473 = Self::fma(0.1, v4_154, -v4_472);
+        let v4_469 = Self::__fma(v4_401, v4_s13, v4_462 * v4_c13);
+        let v4_470 = Self::__fma(0.1, v4_397, Self::__fma(0.1, v4_469, -v4_466));
+        let v4_471 = Self::__fma(0.23, v4_4, 0.125);
+        let v4_472 = Self::__fma((-0.1), v4_123, -v4_140);
+        let v4_473 = Self::__fma(0.1, v4_154, -v4_472);
         let v4_475 = v4_183 - v4_251;
         let v4_477 = v4_218;
         let v4_478 = -v4_477 - v4_86;
-        let v4_480 = Self::fma(v4_478, v4_s20, v4_475 * v4_c20);
+        let v4_480 = Self::__fma(v4_478, v4_s20, v4_475 * v4_c20);
         let v4_482 = -v4_117 + v4_72;
-        let v4_484 = Self::fma(v4_482, v4_s1, v4_480 * v4_c1);
-        let v4_488 = Self::fma(-(v4_475), v4_s20, v4_c20 * v4_478);
-        let v4_490 = Self::fma(v4_488, v4_c13, -(v4_484) * v4_s13);
+        let v4_484 = Self::__fma(v4_482, v4_s1, v4_480 * v4_c1);
+        let v4_488 = Self::__fma(-(v4_475), v4_s20, v4_c20 * v4_478);
+        let v4_490 = Self::__fma(v4_488, v4_c13, -(v4_484) * v4_s13);
         let v4_491 = v4_358;
         let v4_493 = v4_365 * v4_344;
         let v4_494 = v4_c334 * v4_493;
-        let v4_495 = Self::fma(v4_491, v4_s334, v4_494);
+        let v4_495 = Self::__fma(v4_491, v4_s334, v4_494);
         let v4_497 = v4_s334 * v4_493;
-        let v4_499 = Self::fma(v4_c334, v4_491, -v4_497);
-        let v4_501 = Self::fma(-(v4_s328), v4_499, v4_c328 * v4_495);
-        let v4_505 = Self::fma(v4_c328, v4_499, v4_s328 * v4_495);
-        let v4_507 = Self::fma(v4_c32, v4_505, -(v4_501) * v4_s32);
+        let v4_499 = Self::__fma(v4_c334, v4_491, -v4_497);
+        let v4_501 = Self::__fma(-(v4_s328), v4_499, v4_c328 * v4_495);
+        let v4_505 = Self::__fma(v4_c328, v4_499, v4_s328 * v4_495);
+        let v4_507 = Self::__fma(v4_c32, v4_505, -(v4_501) * v4_s32);
         let v4_509 = v4_342 * v4_365;
-        let v4_513 = Self::fma(v4_c32, v4_501, v4_505 * v4_s32);
-        let v4_515 = Self::fma(v4_513, v4_c20, -(v4_s20) * v4_509);
-        let v4_517 = Self::fma(v4_515, v4_c1, v4_s1 * v4_507);
-        let v4_521 = Self::fma(-(v4_c20), v4_509, -(v4_513) * v4_s20);
-        let v4_523 = Self::fma(v4_521, v4_c13, -(v4_s13) * v4_517);
+        let v4_513 = Self::__fma(v4_c32, v4_501, v4_505 * v4_s32);
+        let v4_515 = Self::__fma(v4_513, v4_c20, -(v4_s20) * v4_509);
+        let v4_517 = Self::__fma(v4_515, v4_c1, v4_s1 * v4_507);
+        let v4_521 = Self::__fma(-(v4_c20), v4_509, -(v4_513) * v4_s20);
+        let v4_523 = Self::__fma(v4_521, v4_c13, -(v4_s13) * v4_517);
         let v4_525 = v4_s32 * v4_197;
-        let v4_526 = Self::fma(v4_c32, v4_348, -v4_525);
+        let v4_526 = Self::__fma(v4_c32, v4_348, -v4_525);
         let v4_528 = v4_c32 * v4_197;
-        let v4_530 = Self::fma(v4_348, v4_s32, v4_528);
-        let v4_533 = Self::fma(-(v4_s20), v4_53, v4_530 * v4_c20);
-        let v4_535 = Self::fma(v4_c1, v4_533, v4_s1 * v4_526);
-        let v4_539 = Self::fma(-(v4_530), v4_s20, -(v4_c20) * v4_53);
-        let v4_541 = Self::fma(v4_539, v4_c13, -(v4_535) * v4_s13);
+        let v4_530 = Self::__fma(v4_348, v4_s32, v4_528);
+        let v4_533 = Self::__fma(-(v4_s20), v4_53, v4_530 * v4_c20);
+        let v4_535 = Self::__fma(v4_c1, v4_533, v4_s1 * v4_526);
+        let v4_539 = Self::__fma(-(v4_530), v4_s20, -(v4_c20) * v4_53);
+        let v4_541 = Self::__fma(v4_539, v4_c13, -(v4_535) * v4_s13);
         let v4_542 = -v4_184 - v4_251;
         let v4_544 = v4_477 + v4_85;
-        let v4_546 = Self::fma(v4_544, v4_c20, v4_542 * v4_s20);
+        let v4_546 = Self::__fma(v4_544, v4_c20, v4_542 * v4_s20);
         let v4_548 = -v4_213 - v4_93;
-        let v4_550 = Self::fma(-(v4_c1), v4_548, v4_546 * v4_s1);
-        let v4_553 = Self::fma(v4_542, q[4], Self::fma((-0.23), v4_119, -v4_178));
-        let v4_556 = Self::fma(q[4], v4_548, (-0.02) * v4_544);
-        let v4_557 = Self::fma((-0.25), v4_544, -v4_556);
-        let v4_559 = Self::fma(
+        let v4_550 = Self::__fma(-(v4_c1), v4_548, v4_546 * v4_s1);
+        let v4_553 = Self::__fma(v4_542, q[4], Self::__fma((-0.23), v4_119, -v4_178));
+        let v4_556 = Self::__fma(q[4], v4_548, (-0.02) * v4_544);
+        let v4_557 = Self::__fma((-0.25), v4_544, -v4_556);
+        let v4_559 = Self::__fma(
             (-0.02),
             v4_185,
-            Self::fma((-2.0), v4_182, Self::fma(0.23, v4_542, -v4_193)),
+            Self::__fma((-2.0), v4_182, Self::__fma(0.23, v4_542, -v4_193)),
         );
-        let v4_561 = Self::fma(v4_c20, v4_559, v4_557 * v4_s20);
-        let v4_565 = Self::fma(-(v4_544), v4_s20, v4_542 * v4_c20);
-        let v4_566 = Self::fma(
+        let v4_561 = Self::__fma(v4_c20, v4_559, v4_557 * v4_s20);
+        let v4_565 = Self::__fma(-(v4_544), v4_s20, v4_542 * v4_c20);
+        let v4_566 = Self::__fma(
             v4_c1,
             v4_561,
-            Self::fma(v4_553, v4_s1, Self::fma(-(self.L3), v4_550, 0.05 * v4_565)),
+            Self::__fma(v4_553, v4_s1, Self::__fma(-(self.L3), v4_550, 0.05 * v4_565)),
         );
-        let v4_571 = Self::fma(v4_546, v4_c1, v4_548 * v4_s1);
-        let v4_574 = Self::fma(
+        let v4_571 = Self::__fma(v4_546, v4_c1, v4_548 * v4_s1);
+        let v4_574 = Self::__fma(
             v4_557,
             v4_c20,
-            Self::fma(-(v4_559), v4_s20, (-0.05) * v4_571),
+            Self::__fma(-(v4_559), v4_s20, (-0.05) * v4_571),
         );
-        let v4_576 = Self::fma(
+        let v4_576 = Self::__fma(
             v4_574,
             v4_c13,
-            Self::fma(-(q[1]), v4_550, -(v4_566) * v4_s13),
+            Self::__fma(-(q[1]), v4_550, -(v4_566) * v4_s13),
         );
-        let v4_579 = Self::fma(v4_571, v4_c13, v4_s13 * v4_565);
-        let v4_580 = Self::fma(0.1, v4_579, Self::fma(0.1, v4_550, -v4_576));
-        let v4_583 = Self::fma(v4_s334, v4_345, -v4_494);
-        let v4_586 = Self::fma(v4_c334, v4_345, v4_497);
-        let v4_588 = Self::fma(v4_c328, v4_586, v4_s328 * v4_583);
-        let v4_592 = Self::fma(-(v4_s328), v4_586, v4_c328 * v4_583);
-        let v4_594 = Self::fma(v4_c32, v4_592, v4_s32 * v4_588);
-        let v4_596 = Self::fma(-(v4_594), v4_s20, v4_373 * v4_c20);
-        let v4_600 = Self::fma(v4_c32, v4_588, -(v4_592) * v4_s32);
-        let v4_604 = Self::fma(v4_373, v4_s20, v4_c20 * v4_594);
-        let v4_606 = Self::fma(v4_604, v4_c1, v4_600 * v4_s1);
-        let v4_608 = Self::fma(-(v4_606), v4_s13, v4_c13 * v4_596);
-        let v4_609 = Self::fma((-0.23), self.L3, 0.0045);
+        let v4_579 = Self::__fma(v4_571, v4_c13, v4_s13 * v4_565);
+        let v4_580 = Self::__fma(0.1, v4_579, Self::__fma(0.1, v4_550, -v4_576));
+        let v4_583 = Self::__fma(v4_s334, v4_345, -v4_494);
+        let v4_586 = Self::__fma(v4_c334, v4_345, v4_497);
+        let v4_588 = Self::__fma(v4_c328, v4_586, v4_s328 * v4_583);
+        let v4_592 = Self::__fma(-(v4_s328), v4_586, v4_c328 * v4_583);
+        let v4_594 = Self::__fma(v4_c32, v4_592, v4_s32 * v4_588);
+        let v4_596 = Self::__fma(-(v4_594), v4_s20, v4_373 * v4_c20);
+        let v4_600 = Self::__fma(v4_c32, v4_588, -(v4_592) * v4_s32);
+        let v4_604 = Self::__fma(v4_373, v4_s20, v4_c20 * v4_594);
+        let v4_606 = Self::__fma(v4_604, v4_c1, v4_600 * v4_s1);
+        let v4_608 = Self::__fma(-(v4_606), v4_s13, v4_c13 * v4_596);
+        let v4_609 = Self::__fma((-0.23), self.L3, 0.0045);
         let v4_610 = v4_19 * v4_25;
         let v4_611 = v4_610;
         let v4_612 = -v4_611 - v4_84;
@@ -3176,343 +3303,343 @@ impl Mixed7 {
         let v4_619 = v4_614 * v4_614;
         let v4_620 = qd[0] * qd[0] * v4_c13 * v4_c13;
         let v4_621 = v4_619 - v4_620;
-        let v4_623 = Self::fma(v4_621, v4_c1, -(v4_617) * v4_s1);
-        let v4_625 = Self::fma(-(v4_623), v4_s13, v4_612 * v4_c13);
+        let v4_623 = Self::__fma(v4_621, v4_c1, -(v4_617) * v4_s1);
+        let v4_625 = Self::__fma(-(v4_623), v4_s13, v4_612 * v4_c13);
         let v4_628 = v4_223 * v4_s20;
-        let v4_629 = Self::fma(v4_179, v4_c20, -v4_628);
-        let v4_632 = Self::fma(-(v4_194), v4_c1, v4_629 * v4_s1);
+        let v4_629 = Self::__fma(v4_179, v4_c20, -v4_628);
+        let v4_632 = Self::__fma(-(v4_194), v4_c1, v4_629 * v4_s1);
         let v4_633 = v4_223 * v4_c20;
-        let v4_635 = Self::fma(-(v4_179), v4_s20, -v4_633);
-        let v4_639 = Self::fma(v4_194, v4_s1, v4_629 * v4_c1);
-        let v4_641 = Self::fma(v4_c13, v4_639, v4_635 * v4_s13);
+        let v4_635 = Self::__fma(-(v4_179), v4_s20, -v4_633);
+        let v4_639 = Self::__fma(v4_194, v4_s1, v4_629 * v4_c1);
+        let v4_641 = Self::__fma(v4_c13, v4_639, v4_635 * v4_s13);
         let v4_643 = q[4] * v4_223;
-        let v4_647 = Self::fma(v4_194, q[4], (-0.02) * v4_179);
-        let v4_648 = Self::fma((-0.25), v4_179, -v4_647);
-        let v4_650 = Self::fma(v4_648, v4_s20, (-0.23) * v4_633);
-        let v4_652 = Self::fma(
+        let v4_647 = Self::__fma(v4_194, q[4], (-0.02) * v4_179);
+        let v4_648 = Self::__fma((-0.25), v4_179, -v4_647);
+        let v4_650 = Self::__fma(v4_648, v4_s20, (-0.23) * v4_633);
+        let v4_652 = Self::__fma(
             v4_650,
             v4_c1,
-            Self::fma(-(self.L3), v4_632, Self::fma(-(v4_s1), v4_643, 0.05 * v4_635)),
+            Self::__fma(-(self.L3), v4_632, Self::__fma(-(v4_s1), v4_643, 0.05 * v4_635)),
         );
-        let v4_655 = Self::fma(
+        let v4_655 = Self::__fma(
             v4_648,
             v4_c20,
-            Self::fma((-0.05), v4_639, 0.23 * v4_628),
+            Self::__fma((-0.05), v4_639, 0.23 * v4_628),
         );
-        let v4_657 = Self::fma(
+        let v4_657 = Self::__fma(
             v4_c13,
             v4_655,
-            Self::fma(-(v4_s13), v4_652, -(q[1]) * v4_632),
+            Self::__fma(-(v4_s13), v4_652, -(q[1]) * v4_632),
         );
-        let v4_658 = Self::fma(0.1, v4_641, Self::fma(0.1, v4_632, -v4_657));
-        let v4_659 = Self::fma((-0.1271), v4_5, Self::fma(2.5, v4_3, 0.0735));
+        let v4_658 = Self::__fma(0.1, v4_641, Self::__fma(0.1, v4_632, -v4_657));
+        let v4_659 = Self::__fma((-0.1271), v4_5, Self::__fma(2.5, v4_3, 0.0735));
         let v4_660 = v4_614 * v4_25;
         let v4_661 = v4_c1 * v4_660;
-        let v4_663 = Self::fma(-(v4_s1), v4_610, -v4_661);
-        let v4_666 = Self::fma(v4_59, v4_c13, -(v4_s13) * v4_663);
+        let v4_663 = Self::__fma(-(v4_s1), v4_610, -v4_661);
+        let v4_666 = Self::__fma(v4_59, v4_c13, -(v4_s13) * v4_663);
         let v4_668 = self.L3 * self.L3 * v4_s1 / (v4_c1);
         let v4_669 = v4_s1 / (v4_c1);
-        let v4_670 = Self::fma(0.1271, v4_669, Self::fma((-2.5), v4_668, (-0.0003)));
+        let v4_670 = Self::__fma(0.1271, v4_669, Self::__fma((-2.5), v4_668, (-0.0003)));
         let v4_671 = v4_19 * v4_19;
         let v4_672 = -v4_619 + v4_671;
         let v4_674 = v4_611 - v4_84;
         let v4_675 = v4_674;
         let v4_677 = v4_660;
         let v4_678 = -v4_677 + v4_68;
-        let v4_680 = Self::fma(-(v4_678), v4_s1, v4_675 * v4_c1);
-        let v4_682 = Self::fma(-(v4_s13), v4_680, v4_c13 * v4_672);
+        let v4_680 = Self::__fma(-(v4_678), v4_s1, v4_675 * v4_c1);
+        let v4_682 = Self::__fma(-(v4_s13), v4_680, v4_c13 * v4_672);
         let v4_684 = v4_213 - v4_93;
         let v4_685 = v4_684;
         let v4_687 = v4_477 - v4_86;
         let v4_689 = -v4_184 + v4_251;
-        let v4_691 = Self::fma(v4_689, v4_s20, v4_687 * v4_c20);
-        let v4_693 = Self::fma(v4_c1, v4_691, v4_685 * v4_s1);
-        let v4_697 = Self::fma(-(v4_687), v4_s20, v4_689 * v4_c20);
-        let v4_699 = Self::fma(v4_697, v4_c13, -(v4_693) * v4_s13);
-        let v4_700 = Self::fma(0.1, v4_154, Self::fma(2.0, v4_147, v4_159));
+        let v4_691 = Self::__fma(v4_689, v4_s20, v4_687 * v4_c20);
+        let v4_693 = Self::__fma(v4_c1, v4_691, v4_685 * v4_s1);
+        let v4_697 = Self::__fma(-(v4_687), v4_s20, v4_689 * v4_c20);
+        let v4_699 = Self::__fma(v4_697, v4_c13, -(v4_693) * v4_s13);
+        let v4_700 = Self::__fma(0.1, v4_154, Self::__fma(2.0, v4_147, v4_159));
         let v4_701 = q[1] * v4_700;
         let v4_702 = v4_142 - v4_700;
-        let v4_703 = Self::fma((-0.1), v4_702, v4_701);
+        let v4_703 = Self::__fma((-0.1), v4_702, v4_701);
         let v4_704 = -v4_42;
-        let v4_706 = Self::fma(v4_43, v4_704, -v4_183);
-        let v4_709 = Self::fma(v4_704, v4_38, v4_72);
+        let v4_706 = Self::__fma(v4_43, v4_704, -v4_183);
+        let v4_709 = Self::__fma(v4_704, v4_38, v4_72);
         let v4_711 = -v4_684;
-        let v4_713 = Self::fma(v4_711, v4_s20, v4_c20 * v4_709);
-        let v4_715 = Self::fma(v4_713, v4_c1, v4_706 * v4_s1);
-        let v4_719 = Self::fma(v4_711, v4_c20, -(v4_s20) * v4_709);
-        let v4_721 = Self::fma(v4_719, v4_s13, v4_715 * v4_c13);
-        let v4_724 = Self::fma(-(v4_706), v4_c1, v4_713 * v4_s1);
-        let v4_727 = Self::fma(v4_706, q[4], Self::fma((-0.02), v4_709, -v4_179));
-        let v4_728 = Self::fma((-0.25), v4_709, -v4_727);
-        let v4_730 = Self::fma(
+        let v4_713 = Self::__fma(v4_711, v4_s20, v4_c20 * v4_709);
+        let v4_715 = Self::__fma(v4_713, v4_c1, v4_706 * v4_s1);
+        let v4_719 = Self::__fma(v4_711, v4_c20, -(v4_s20) * v4_709);
+        let v4_721 = Self::__fma(v4_719, v4_s13, v4_715 * v4_c13);
+        let v4_724 = Self::__fma(-(v4_706), v4_c1, v4_713 * v4_s1);
+        let v4_727 = Self::__fma(v4_706, q[4], Self::__fma((-0.02), v4_709, -v4_179));
+        let v4_728 = Self::__fma((-0.25), v4_709, -v4_727);
+        let v4_730 = Self::__fma(
             0.02,
             v4_214,
-            Self::fma(0.23, v4_711, Self::fma(2.0, v4_211, -v4_222)),
+            Self::__fma(0.23, v4_711, Self::__fma(2.0, v4_211, -v4_222)),
         );
-        let v4_732 = Self::fma(v4_c20, v4_730, v4_728 * v4_s20);
+        let v4_732 = Self::__fma(v4_c20, v4_730, v4_728 * v4_s20);
         let v4_735 = q[4] * v4_711;
-        let v4_737 = Self::fma(
+        let v4_737 = Self::__fma(
             v4_s1,
             v4_735,
-            Self::fma(-(self.L3), v4_724, Self::fma(v4_732, v4_c1, 0.05 * v4_719)),
+            Self::__fma(-(self.L3), v4_724, Self::__fma(v4_732, v4_c1, 0.05 * v4_719)),
         );
-        let v4_741 = Self::fma(
+        let v4_741 = Self::__fma(
             v4_728,
             v4_c20,
-            Self::fma(-(v4_730), v4_s20, (-0.05) * v4_715),
+            Self::__fma(-(v4_730), v4_s20, (-0.05) * v4_715),
         );
-        let v4_743 = Self::fma(
+        let v4_743 = Self::__fma(
             v4_741,
             v4_c13,
-            Self::fma(-(v4_737), v4_s13, -(q[1]) * v4_724),
+            Self::__fma(-(v4_737), v4_s13, -(q[1]) * v4_724),
         );
-        let v4_744 = Self::fma(0.1, v4_724, Self::fma(0.1, v4_721, -v4_743));
-        let v4_746 = Self::fma(v4_c32, v4_304, v4_525);
-        let v4_749 = Self::fma(v4_s32, v4_304, -v4_528);
+        let v4_744 = Self::__fma(0.1, v4_724, Self::__fma(0.1, v4_721, -v4_743));
+        let v4_746 = Self::__fma(v4_c32, v4_304, v4_525);
+        let v4_749 = Self::__fma(v4_s32, v4_304, -v4_528);
         let v4_751 = v4_73;
-        let v4_753 = Self::fma(v4_751, v4_s20, v4_749 * v4_c20);
-        let v4_755 = Self::fma(v4_c1, v4_753, v4_746 * v4_s1);
-        let v4_759 = Self::fma(-(v4_749), v4_s20, v4_751 * v4_c20);
-        let v4_761 = Self::fma(v4_c13, v4_759, -(v4_s13) * v4_755);
+        let v4_753 = Self::__fma(v4_751, v4_s20, v4_749 * v4_c20);
+        let v4_755 = Self::__fma(v4_c1, v4_753, v4_746 * v4_s1);
+        let v4_759 = Self::__fma(-(v4_749), v4_s20, v4_751 * v4_c20);
+        let v4_761 = Self::__fma(v4_c13, v4_759, -(v4_s13) * v4_755);
         let v4_762 = v4_s20 * v4_212;
-        let v4_764 = Self::fma(v4_c20, v4_118, -v4_762);
+        let v4_764 = Self::__fma(v4_c20, v4_118, -v4_762);
         let v4_767 = v4_c20 * v4_212;
-        let v4_769 = Self::fma(v4_118, v4_s20, v4_767);
-        let v4_771 = Self::fma(v4_769, v4_c1, v4_s1 * v4_218);
-        let v4_773 = Self::fma(-(v4_s13), v4_771, v4_764 * v4_c13);
+        let v4_769 = Self::__fma(v4_118, v4_s20, v4_767);
+        let v4_771 = Self::__fma(v4_769, v4_c1, v4_s1 * v4_218);
+        let v4_773 = Self::__fma(-(v4_s13), v4_771, v4_764 * v4_c13);
         let v4_774 = -v4_346 + v4_358;
         let v4_776 = v4_365 * v4_365;
         let v4_777 = v4_776 - v4_368;
         let v4_779 = v4_509;
         let v4_780 = v4_373 + v4_779;
         let v4_781 = -v4_780;
-        let v4_783 = Self::fma(v4_781, v4_s334, v4_c334 * v4_777);
-        let v4_787 = Self::fma(v4_781, v4_c334, -(v4_777) * v4_s334);
-        let v4_789 = Self::fma(-(v4_s328), v4_787, v4_c328 * v4_783);
-        let v4_793 = Self::fma(v4_c328, v4_787, v4_s328 * v4_783);
-        let v4_795 = Self::fma(v4_793, v4_s32, v4_c32 * v4_789);
-        let v4_797 = Self::fma(v4_795, v4_c20, -(v4_774) * v4_s20);
-        let v4_801 = Self::fma(v4_c32, v4_793, -(v4_789) * v4_s32);
-        let v4_803 = Self::fma(v4_801, v4_s1, v4_c1 * v4_797);
-        let v4_807 = Self::fma(-(v4_774), v4_c20, -(v4_795) * v4_s20);
-        let v4_809 = Self::fma(v4_c13, v4_807, -(v4_s13) * v4_803);
+        let v4_783 = Self::__fma(v4_781, v4_s334, v4_c334 * v4_777);
+        let v4_787 = Self::__fma(v4_781, v4_c334, -(v4_777) * v4_s334);
+        let v4_789 = Self::__fma(-(v4_s328), v4_787, v4_c328 * v4_783);
+        let v4_793 = Self::__fma(v4_c328, v4_787, v4_s328 * v4_783);
+        let v4_795 = Self::__fma(v4_793, v4_s32, v4_c32 * v4_789);
+        let v4_797 = Self::__fma(v4_795, v4_c20, -(v4_774) * v4_s20);
+        let v4_801 = Self::__fma(v4_c32, v4_793, -(v4_789) * v4_s32);
+        let v4_803 = Self::__fma(v4_801, v4_s1, v4_c1 * v4_797);
+        let v4_807 = Self::__fma(-(v4_774), v4_c20, -(v4_795) * v4_s20);
+        let v4_809 = Self::__fma(v4_c13, v4_807, -(v4_s13) * v4_803);
         let v4_810 = v4_158;
         let v4_811 = v4_677 + v4_68;
         let v4_812 = v4_811;
         let v4_814 = v4_616 - v4_58;
         let v4_816 = -v4_671 + v4_620;
-        let v4_818 = Self::fma(-(v4_816), v4_s1, v4_814 * v4_c1);
-        let v4_820 = Self::fma(-(v4_818), v4_s13, v4_812 * v4_c13);
+        let v4_818 = Self::__fma(-(v4_816), v4_s1, v4_814 * v4_c1);
+        let v4_820 = Self::__fma(-(v4_818), v4_s13, v4_812 * v4_c13);
         let v4_821 = self.L3 * v4_s1 / (v4_c1);
-        let v4_822 = Self::fma((-0.23), v4_821, 0.00025);
-        let v4_825 = Self::fma(v4_c20, v4_116, v4_762);
-        let v4_829 = Self::fma(v4_s20, v4_116, -v4_767);
-        let v4_831 = Self::fma(v4_829, v4_c1, -(v4_86) * v4_s1);
-        let v4_833 = Self::fma(-(v4_831), v4_s13, v4_825 * v4_c13);
-        let v4_834 = Self::fma((-0.23), v4_669, 0.015);
+        let v4_822 = Self::__fma((-0.23), v4_821, 0.00025);
+        let v4_825 = Self::__fma(v4_c20, v4_116, v4_762);
+        let v4_829 = Self::__fma(v4_s20, v4_116, -v4_767);
+        let v4_831 = Self::__fma(v4_829, v4_c1, -(v4_86) * v4_s1);
+        let v4_833 = Self::__fma(-(v4_831), v4_s13, v4_825 * v4_c13);
+        let v4_834 = Self::__fma((-0.23), v4_669, 0.015);
         let v4_835 = -v4_37;
-        let v4_837 = Self::fma(-(v4_19), v4_835, -v4_58);
-        let v4_840 = Self::fma(v4_614, v4_835, -v4_620);
-        let v4_842 = Self::fma(v4_c1, v4_840, -(v4_837) * v4_s1);
+        let v4_837 = Self::__fma(-(v4_19), v4_835, -v4_58);
+        let v4_840 = Self::__fma(v4_614, v4_835, -v4_620);
+        let v4_842 = Self::__fma(v4_c1, v4_840, -(v4_837) * v4_s1);
         let v4_844 = -v4_674;
-        let v4_846 = Self::fma(v4_844, v4_s13, v4_842 * v4_c13);
-        let v4_847 = Self::fma((-0.05), v4_66, v4_172);
-        let v4_851 = Self::fma(v4_840, v4_s1, v4_c1 * v4_837);
-        let v4_853 = Self::fma(
+        let v4_846 = Self::__fma(v4_844, v4_s13, v4_842 * v4_c13);
+        let v4_847 = Self::__fma((-0.05), v4_66, v4_172);
+        let v4_851 = Self::__fma(v4_840, v4_s1, v4_c1 * v4_837);
+        let v4_853 = Self::__fma(
             -(self.L3),
             v4_851,
-            Self::fma(-(v4_847), v4_s1, 0.05 * v4_844),
+            Self::__fma(-(v4_847), v4_s1, 0.05 * v4_844),
         );
-        let v4_856 = Self::fma((-0.05), v4_842, -v4_189);
-        let v4_858 = Self::fma(
+        let v4_856 = Self::__fma((-0.05), v4_842, -v4_189);
+        let v4_858 = Self::__fma(
             v4_856,
             v4_c13,
-            Self::fma(-(q[1]), v4_851, -(v4_853) * v4_s13),
+            Self::__fma(-(q[1]), v4_851, -(v4_853) * v4_s13),
         );
-        let v4_859 = Self::fma(0.1, v4_851, Self::fma(0.1, v4_846, -v4_858));
-        let v4_861 = Self::fma(2.5, self.L3, (-0.225));
+        let v4_859 = Self::__fma(0.1, v4_851, Self::__fma(0.1, v4_846, -v4_858));
+        let v4_861 = Self::__fma(2.5, self.L3, (-0.225));
         let v4_862 = -v4_18;
-        let v4_864 = Self::fma(v4_862, v4_25, -v4_84);
+        let v4_864 = Self::__fma(v4_862, v4_25, -v4_84);
         let v4_866 = -v4_811;
-        let v4_868 = Self::fma(v4_c1, v4_866, v4_864 * v4_s1);
-        let v4_870 = Self::fma(v4_19, v4_862, -v4_619);
-        let v4_874 = Self::fma(v4_864, v4_c1, -(v4_866) * v4_s1);
+        let v4_868 = Self::__fma(v4_c1, v4_866, v4_864 * v4_s1);
+        let v4_870 = Self::__fma(v4_19, v4_862, -v4_619);
+        let v4_874 = Self::__fma(v4_864, v4_c1, -(v4_866) * v4_s1);
         let v4_875 = v4_874 * v4_c13;
-        let v4_876 = Self::fma(v4_870, v4_s13, v4_875);
+        let v4_876 = Self::__fma(v4_870, v4_s13, v4_875);
         let v4_880 = v4_189;
-        let v4_882 = Self::fma(
+        let v4_882 = Self::__fma(
             v4_c1,
             v4_880,
-            Self::fma(-(v4_868), self.L3, Self::fma(-(v4_162), v4_s1, 0.05 * v4_870)),
+            Self::__fma(-(v4_868), self.L3, Self::__fma(-(v4_162), v4_s1, 0.05 * v4_870)),
         );
-        let v4_884 = Self::fma(
+        let v4_884 = Self::__fma(
             -(v4_882),
             v4_s13,
-            Self::fma(-(q[1]), v4_868, (-0.05) * v4_875),
+            Self::__fma(-(q[1]), v4_868, (-0.05) * v4_875),
         );
-        let v4_885 = Self::fma(0.1, v4_876, Self::fma(0.1, v4_868, -v4_884));
+        let v4_885 = Self::__fma(0.1, v4_876, Self::__fma(0.1, v4_868, -v4_884));
         let v4_887 = v4_493;
         let v4_888 = -v4_887 + v4_408;
         let v4_890 = v4_779 + v4_372;
         let v4_891 = v4_890 * v4_c334;
         let v4_892 = -v4_403 - v4_368;
-        let v4_894 = Self::fma(v4_892, v4_s334, v4_891);
+        let v4_894 = Self::__fma(v4_892, v4_s334, v4_891);
         let v4_897 = v4_890 * v4_s334;
-        let v4_898 = Self::fma(v4_892, v4_c334, -v4_897);
-        let v4_900 = Self::fma(v4_898, v4_c328, v4_s328 * v4_894);
-        let v4_904 = Self::fma(-(v4_s328), v4_898, v4_c328 * v4_894);
-        let v4_906 = Self::fma(v4_c32, v4_904, v4_900 * v4_s32);
-        let v4_908 = Self::fma(-(v4_906), v4_s20, -(v4_888) * v4_c20);
-        let v4_912 = Self::fma(-(v4_888), v4_s20, v4_906 * v4_c20);
-        let v4_916 = Self::fma(-(v4_904), v4_s32, v4_c32 * v4_900);
-        let v4_918 = Self::fma(v4_916, v4_s1, v4_912 * v4_c1);
-        let v4_920 = Self::fma(v4_918, v4_c13, v4_908 * v4_s13);
-        let v4_923 = Self::fma(v4_912, v4_s1, -(v4_916) * v4_c1);
-        let v4_925 = Self::fma(
+        let v4_898 = Self::__fma(v4_892, v4_c334, -v4_897);
+        let v4_900 = Self::__fma(v4_898, v4_c328, v4_s328 * v4_894);
+        let v4_904 = Self::__fma(-(v4_s328), v4_898, v4_c328 * v4_894);
+        let v4_906 = Self::__fma(v4_c32, v4_904, v4_900 * v4_s32);
+        let v4_908 = Self::__fma(-(v4_906), v4_s20, -(v4_888) * v4_c20);
+        let v4_912 = Self::__fma(-(v4_888), v4_s20, v4_906 * v4_c20);
+        let v4_916 = Self::__fma(-(v4_904), v4_s32, v4_c32 * v4_900);
+        let v4_918 = Self::__fma(v4_916, v4_s1, v4_912 * v4_c1);
+        let v4_920 = Self::__fma(v4_918, v4_c13, v4_908 * v4_s13);
+        let v4_923 = Self::__fma(v4_912, v4_s1, -(v4_916) * v4_c1);
+        let v4_925 = Self::__fma(
             (-0.1),
             v4_225,
-            Self::fma((-0.03), v4_409, Self::fma((-0.08), v4_403, -v4_412)),
+            Self::__fma((-0.03), v4_409, Self::__fma((-0.08), v4_403, -v4_412)),
         );
-        let v4_926 = Self::fma(0.08, v4_892, Self::fma(0.03, v4_888, -v4_925));
-        let v4_928 = Self::fma(v4_926, v4_c334, (-0.08) * v4_897);
-        let v4_931 = Self::fma(-(v4_926), v4_s334, (-0.08) * v4_891);
-        let v4_933 = Self::fma(
+        let v4_926 = Self::__fma(0.08, v4_892, Self::__fma(0.03, v4_888, -v4_925));
+        let v4_928 = Self::__fma(v4_926, v4_c334, (-0.08) * v4_897);
+        let v4_931 = Self::__fma(-(v4_926), v4_s334, (-0.08) * v4_891);
+        let v4_933 = Self::__fma(
             v4_c328,
             v4_931,
-            Self::fma(v4_928, v4_s328, (-0.1) * v4_904),
+            Self::__fma(v4_928, v4_s328, (-0.1) * v4_904),
         );
-        let v4_937 = Self::fma(
+        let v4_937 = Self::__fma(
             v4_928,
             v4_c328,
-            Self::fma(-(v4_s328), v4_931, 0.1 * v4_900),
+            Self::__fma(-(v4_s328), v4_931, 0.1 * v4_900),
         );
-        let v4_939 = Self::fma(
+        let v4_939 = Self::__fma(
             v4_c32,
             v4_937,
-            Self::fma(v4_933, v4_s32, (-0.23) * v4_888),
+            Self::__fma(v4_933, v4_s32, (-0.23) * v4_888),
         );
-        let v4_943 = Self::fma(
+        let v4_943 = Self::__fma(
             -(v4_438),
             v4_c334,
-            Self::fma(
+            Self::__fma(
                 v4_442,
                 v4_s334,
-                Self::fma((-0.03), v4_780, Self::fma(0.08, v4_491, (-0.08) * v4_346)),
+                Self::__fma((-0.03), v4_780, Self::__fma(0.08, v4_491, (-0.08) * v4_346)),
             ),
         );
-        let v4_944 = Self::fma(0.03, v4_890, -v4_943);
-        let v4_946 = Self::fma(v4_916, q[4], Self::fma((-0.02), v4_906, -v4_944));
-        let v4_947 = Self::fma((-0.25), v4_906, -v4_946);
-        let v4_949 = Self::fma(
+        let v4_944 = Self::__fma(0.03, v4_890, -v4_943);
+        let v4_946 = Self::__fma(v4_916, q[4], Self::__fma((-0.02), v4_906, -v4_944));
+        let v4_947 = Self::__fma((-0.25), v4_906, -v4_946);
+        let v4_949 = Self::__fma(
             v4_947,
             v4_c20,
-            Self::fma(-(v4_939), v4_s20, (-0.05) * v4_918),
+            Self::__fma(-(v4_939), v4_s20, (-0.05) * v4_918),
         );
-        let v4_953 = Self::fma(v4_947, v4_s20, v4_939 * v4_c20);
-        let v4_959 = Self::fma(
+        let v4_953 = Self::__fma(v4_947, v4_s20, v4_939 * v4_c20);
+        let v4_959 = Self::__fma(
             v4_c32,
             v4_933,
-            Self::fma(-(v4_888), q[4], -(v4_937) * v4_s32),
+            Self::__fma(-(v4_888), q[4], -(v4_937) * v4_s32),
         );
-        let v4_961 = Self::fma(
+        let v4_961 = Self::__fma(
             v4_959,
             v4_s1,
-            Self::fma(-(v4_923), self.L3, Self::fma(v4_953, v4_c1, 0.05 * v4_908)),
+            Self::__fma(-(v4_923), self.L3, Self::__fma(v4_953, v4_c1, 0.05 * v4_908)),
         );
-        let v4_963 = Self::fma(
+        let v4_963 = Self::__fma(
             -(v4_s13),
             v4_961,
-            Self::fma(v4_949, v4_c13, -(q[1]) * v4_923),
+            Self::__fma(v4_949, v4_c13, -(q[1]) * v4_923),
         );
-        let v4_964 = Self::fma(0.1, v4_923, Self::fma(0.1, v4_920, -v4_963));
+        let v4_964 = Self::__fma(0.1, v4_923, Self::__fma(0.1, v4_920, -v4_963));
         let v4_966 = v4_359;
-        let v4_968 = Self::fma(-(v4_966), v4_s334, v4_888 * v4_c334);
-        let v4_972 = Self::fma(v4_966, v4_c334, v4_888 * v4_s334);
-        let v4_974 = Self::fma(v4_c328, v4_972, -(v4_s328) * v4_968);
-        let v4_978 = Self::fma(v4_s328, v4_972, v4_c328 * v4_968);
-        let v4_980 = Self::fma(v4_978, v4_s32, v4_c32 * v4_974);
+        let v4_968 = Self::__fma(-(v4_966), v4_s334, v4_888 * v4_c334);
+        let v4_972 = Self::__fma(v4_966, v4_c334, v4_888 * v4_s334);
+        let v4_974 = Self::__fma(v4_c328, v4_972, -(v4_s328) * v4_968);
+        let v4_978 = Self::__fma(v4_s328, v4_972, v4_c328 * v4_968);
+        let v4_980 = Self::__fma(v4_978, v4_s32, v4_c32 * v4_974);
         let v4_982 = v4_403 - v4_776;
-        let v4_984 = Self::fma(-(v4_982), v4_s20, v4_c20 * v4_980);
-        let v4_988 = Self::fma(-(v4_974), v4_s32, v4_c32 * v4_978);
-        let v4_990 = Self::fma(v4_988, v4_s1, v4_c1 * v4_984);
-        let v4_994 = Self::fma(-(v4_s20), v4_980, -(v4_982) * v4_c20);
-        let v4_996 = Self::fma(v4_994, v4_c13, -(v4_990) * v4_s13);
+        let v4_984 = Self::__fma(-(v4_982), v4_s20, v4_c20 * v4_980);
+        let v4_988 = Self::__fma(-(v4_974), v4_s32, v4_c32 * v4_978);
+        let v4_990 = Self::__fma(v4_988, v4_s1, v4_c1 * v4_984);
+        let v4_994 = Self::__fma(-(v4_s20), v4_980, -(v4_982) * v4_c20);
+        let v4_996 = Self::__fma(v4_994, v4_c13, -(v4_990) * v4_s13);
         let v4_998 = -v4_84;
-        let v4_1000 = Self::fma(-(v4_998), v4_s1, v4_661);
-        let v4_1002 = Self::fma(-(v4_1000), v4_s13, v4_c13 * v4_615);
+        let v4_1000 = Self::__fma(-(v4_998), v4_s1, v4_661);
+        let v4_1002 = Self::__fma(-(v4_1000), v4_s13, v4_c13 * v4_615);
         let v4_1003 = self.L3 * self.L3;
-        let v4_1004 = Self::fma(
+        let v4_1004 = Self::__fma(
             (-0.1271),
             v4_5,
-            Self::fma((-5.0), v4_1003, Self::fma(2.5, v4_3, 0.191)),
+            Self::__fma((-5.0), v4_1003, Self::__fma(2.5, v4_3, 0.191)),
         );
-        let v4_1006_0 = Self::fma(
+        let v4_1006_0 = Self::__fma(
             -(v4_670),
             v4_682,
-            Self::fma(
+            Self::__fma(
                 -(v4_659),
                 v4_666,
-                Self::fma(
+                Self::__fma(
                     -(v4_609),
                     v4_625,
-                    Self::fma(
+                    Self::__fma(
                         v4_471,
                         v4_473,
-                        Self::fma(
+                        Self::__fma(
                             v4_6,
                             qdd[0],
-                            Self::fma(
+                            Self::__fma(
                                 0.02,
                                 v4_810,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.00005),
                                     v4_809,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.01359,
                                         v4_773,
-                                        Self::fma(
+                                        Self::__fma(
                                             (-0.00043),
                                             v4_761,
-                                            Self::fma(
+                                            Self::__fma(
                                                 0.006,
                                                 v4_744,
-                                                Self::fma(
+                                                Self::__fma(
                                                     2.5,
                                                     v4_703,
-                                                    Self::fma(
+                                                    Self::__fma(
                                                         (-0.0005),
                                                         v4_699,
-                                                        Self::fma(
+                                                        Self::__fma(
                                                             1.1,
                                                             v4_658,
-                                                            Self::fma(
+                                                            Self::__fma(
                                                                 (-0.00032),
                                                                 v4_608,
-                                                                Self::fma(
+                                                                Self::__fma(
                                                                     0.045,
                                                                     v4_580,
-                                                                    Self::fma(
+                                                                    Self::__fma(
                                                                         0.00007,
                                                                         v4_541,
-                                                                        Self::fma(
+                                                                        Self::__fma(
                                                                             (-0.00034),
                                                                             v4_523,
-                                                                            Self::fma(
+                                                                            Self::__fma(
                                                                                 (-0.0003),
                                                                                 v4_490,
-                                                                                Self::fma(
+                                                                                Self::__fma(
                                                                                     0.004,
                                                                                     v4_470,
-                                                                                    Self::fma(
+                                                                                    Self::__fma(
                                                                                         0.24,
                                                                                         v4_327,
-                                                                                        Self::fma(
+                                                                                        Self::__fma(
                                                                                             (-0.0001),
                                                                                             v4_326,
-                                                                                            Self::fma(
+                                                                                            Self::__fma(
                                                                                                 0.00009,
                                                                                                 v4_303,
-                                                                                                Self::fma(0.01, v4_281, 0.003 * v4_245),
+                                                                                                Self::__fma(0.01, v4_281, 0.003 * v4_245),
                                                                                             ),
                                                                                         ),
                                                                                     ),
@@ -3535,78 +3662,78 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v4_1006_1 = Self::fma(
+        let v4_1006_1 = Self::__fma(
             -(v4_1002),
             v4_1004,
-            Self::fma(
+            Self::__fma(
                 v4_861,
                 v4_885,
-                Self::fma(
+                Self::__fma(
                     v4_834,
                     v4_859,
-                    Self::fma(
+                    Self::__fma(
                         -(v4_820),
                         v4_822,
-                        Self::fma(
+                        Self::__fma(
                             0.00004,
                             v4_996,
-                            Self::fma(0.008, v4_964, (-0.02179) * v4_833),
+                            Self::__fma(0.008, v4_964, (-0.02179) * v4_833),
                         ),
                     ),
                 ),
             ),
         );
         let v4_1006 = v4_1006_0 + v4_1006_1 + 0.0;
-        let v4_1007 = Self::fma(
+        let v4_1007 = Self::__fma(
             0.1,
             v4_154,
-            Self::fma(2.0, v4_155, Self::fma(2.0, v4_147, v4_158)),
+            Self::__fma(2.0, v4_155, Self::__fma(2.0, v4_147, v4_158)),
         );
-        let v4_1008 = Self::fma((-0.1), v4_123, Self::fma((-0.1), qdd[0], -v4_1007));
-        let v4_1009 = Self::fma(
+        let v4_1008 = Self::__fma((-0.1), v4_123, Self::__fma((-0.1), qdd[0], -v4_1007));
+        let v4_1009 = Self::__fma(
             (-0.1),
             v4_702,
-            Self::fma(
+            Self::__fma(
                 (-0.2),
                 v4_473,
-                Self::fma(0.0409, qdd[0], Self::fma(0.03, v4_1008, v4_701)),
+                Self::__fma(0.0409, qdd[0], Self::__fma(0.03, v4_1008, v4_701)),
             ),
         );
         let v4_1013 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1014 = Self::fma(
+        let v4_1014 = Self::__fma(
             -(v4_471),
             qdd[0],
-            Self::fma(
+            Self::__fma(
                 -(v4_876),
                 v4_861,
-                Self::fma(
+                Self::__fma(
                     -(v4_846),
                     v4_834,
-                    Self::fma(
+                    Self::__fma(
                         0.5,
                         qd[1],
-                        Self::fma(
+                        Self::__fma(
                             (-0.045),
                             v4_579,
-                            Self::fma(
+                            Self::__fma(
                                 0.2,
                                 v4_1013,
-                                Self::fma(
+                                Self::__fma(
                                     (-1.1),
                                     v4_641,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.006),
                                         v4_721,
-                                        Self::fma(
+                                        Self::__fma(
                                             (-0.004),
                                             v4_469,
-                                            Self::fma(
+                                            Self::__fma(
                                                 2.5,
                                                 v4_142,
-                                                Self::fma(
+                                                Self::__fma(
                                                     (-0.01),
                                                     v4_280,
-                                                    Self::fma((-0.003), v4_115, (-0.008) * v4_920),
+                                                    Self::__fma((-0.003), v4_115, (-0.008) * v4_920),
                                                 ),
                                             ),
                                         ),
@@ -3618,133 +3745,133 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v4_1015 = Self::fma((-0.07), v4_123, Self::fma(0.2, qdd[0], -v4_141));
-        let v4_1019 = Self::fma(
+        let v4_1015 = Self::__fma((-0.07), v4_123, Self::__fma(0.2, qdd[0], -v4_141));
+        let v4_1019 = Self::__fma(
             v4_462,
             self.L3,
-            Self::fma(v4_450, v4_s1, -(v4_c1) * v4_455),
+            Self::__fma(v4_450, v4_s1, -(v4_c1) * v4_455),
         );
-        let v4_1023 = Self::fma(
+        let v4_1023 = Self::__fma(
             v4_880,
             v4_s1,
-            Self::fma(v4_874, self.L3, v4_162 * v4_c1),
+            Self::__fma(v4_874, self.L3, v4_162 * v4_c1),
         );
-        let v4_1028 = Self::fma(
+        let v4_1028 = Self::__fma(
             v4_263,
             v4_s1,
-            Self::fma(-(v4_217), v4_c1, v4_273 * self.L3),
+            Self::__fma(-(v4_217), v4_c1, v4_273 * self.L3),
         );
-        let v4_1032 = Self::fma(
+        let v4_1032 = Self::__fma(
             v4_561,
             v4_s1,
-            Self::fma(v4_571, self.L3, -(v4_553) * v4_c1),
+            Self::__fma(v4_571, self.L3, -(v4_553) * v4_c1),
         );
-        let v4_1035 = Self::fma(v4_604, v4_s1, -(v4_c1) * v4_600);
-        let v4_1038 = Self::fma(v4_984, v4_s1, -(v4_988) * v4_c1);
+        let v4_1035 = Self::__fma(v4_604, v4_s1, -(v4_c1) * v4_600);
+        let v4_1038 = Self::__fma(v4_984, v4_s1, -(v4_988) * v4_c1);
         let v4_1039 = v4_s1 * v4_660;
-        let v4_1041 = Self::fma(v4_c1, v4_610, -v4_1039);
-        let v4_1045 = Self::fma(v4_842, self.L3, v4_847 * v4_c1);
-        let v4_1049 = Self::fma(v4_675, v4_s1, v4_678 * v4_c1);
-        let v4_1053 = Self::fma(v4_816, v4_c1, v4_814 * v4_s1);
-        let v4_1058 = Self::fma(
+        let v4_1041 = Self::__fma(v4_c1, v4_610, -v4_1039);
+        let v4_1045 = Self::__fma(v4_842, self.L3, v4_847 * v4_c1);
+        let v4_1049 = Self::__fma(v4_675, v4_s1, v4_678 * v4_c1);
+        let v4_1053 = Self::__fma(v4_816, v4_c1, v4_814 * v4_s1);
+        let v4_1058 = Self::__fma(
             -(v4_959),
             v4_c1,
-            Self::fma(v4_953, v4_s1, v4_918 * self.L3),
+            Self::__fma(v4_953, v4_s1, v4_918 * self.L3),
         );
-        let v4_1062 = Self::fma(
+        let v4_1062 = Self::__fma(
             self.L3,
             v4_639,
-            Self::fma(v4_650, v4_s1, v4_c1 * v4_643),
+            Self::__fma(v4_650, v4_s1, v4_c1 * v4_643),
         );
-        let v4_1065 = Self::fma(-(v4_c1), v4_507, v4_515 * v4_s1);
-        let v4_1067 = Self::fma(v4_c1, v4_998, v4_1039);
-        let v4_1071 = Self::fma(-(v4_c1), v4_685, v4_691 * v4_s1);
-        let v4_1074 = Self::fma(v4_86, v4_c1, v4_829 * v4_s1);
-        let v4_1077 = Self::fma(v4_769, v4_s1, -(v4_c1) * v4_218);
-        let v4_1080 = Self::fma(v4_621, v4_s1, v4_617 * v4_c1);
-        let v4_1084 = Self::fma(v4_299, v4_s1, -(v4_295) * v4_c1);
-        let v4_1088 = Self::fma(
+        let v4_1065 = Self::__fma(-(v4_c1), v4_507, v4_515 * v4_s1);
+        let v4_1067 = Self::__fma(v4_c1, v4_998, v4_1039);
+        let v4_1071 = Self::__fma(-(v4_c1), v4_685, v4_691 * v4_s1);
+        let v4_1074 = Self::__fma(v4_86, v4_c1, v4_829 * v4_s1);
+        let v4_1077 = Self::__fma(v4_769, v4_s1, -(v4_c1) * v4_218);
+        let v4_1080 = Self::__fma(v4_621, v4_s1, v4_617 * v4_c1);
+        let v4_1084 = Self::__fma(v4_299, v4_s1, -(v4_295) * v4_c1);
+        let v4_1088 = Self::__fma(
             v4_715,
             self.L3,
-            Self::fma(-(v4_c1), v4_735, v4_732 * v4_s1),
+            Self::__fma(-(v4_c1), v4_735, v4_732 * v4_s1),
         );
-        let v4_1091 = Self::fma(v4_533, v4_s1, -(v4_c1) * v4_526);
-        let v4_1094 = Self::fma(v4_480, v4_s1, -(v4_c1) * v4_482);
-        let v4_1097 = Self::fma(v4_797, v4_s1, -(v4_801) * v4_c1);
-        let v4_1100 = Self::fma(v4_753, v4_s1, -(v4_746) * v4_c1);
-        let v4_1103 = Self::fma(v4_314, v4_s1, -(v4_c1) * v4_318);
-        let v4_1107 = Self::fma(
+        let v4_1091 = Self::__fma(v4_533, v4_s1, -(v4_c1) * v4_526);
+        let v4_1094 = Self::__fma(v4_480, v4_s1, -(v4_c1) * v4_482);
+        let v4_1097 = Self::__fma(v4_797, v4_s1, -(v4_801) * v4_c1);
+        let v4_1100 = Self::__fma(v4_753, v4_s1, -(v4_746) * v4_c1);
+        let v4_1103 = Self::__fma(v4_314, v4_s1, -(v4_c1) * v4_318);
+        let v4_1107 = Self::__fma(
             self.L3,
             v4_113,
-            Self::fma(-(v4_c1), v4_239, v4_s1 * v4_234),
+            Self::__fma(-(v4_c1), v4_239, v4_s1 * v4_234),
         );
-        let v4_1108_0 = Self::fma(
+        let v4_1108_0 = Self::__fma(
             v4_1080,
             v4_609,
-            Self::fma(
+            Self::__fma(
                 v4_1067,
                 v4_1004,
-                Self::fma(
+                Self::__fma(
                     v4_1053,
                     v4_822,
-                    Self::fma(
+                    Self::__fma(
                         v4_670,
                         v4_1049,
-                        Self::fma(
+                        Self::__fma(
                             v4_834,
                             v4_1045,
-                            Self::fma(
+                            Self::__fma(
                                 v4_659,
                                 v4_1041,
-                                Self::fma(
+                                Self::__fma(
                                     v4_1023,
                                     v4_861,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.00043,
                                         v4_1100,
-                                        Self::fma(
+                                        Self::__fma(
                                             0.00005,
                                             v4_1097,
-                                            Self::fma(
+                                            Self::__fma(
                                                 0.0003,
                                                 v4_1094,
-                                                Self::fma(
+                                                Self::__fma(
                                                     (-0.00007),
                                                     v4_1091,
-                                                    Self::fma(
+                                                    Self::__fma(
                                                         0.006,
                                                         v4_1088,
-                                                        Self::fma(
+                                                        Self::__fma(
                                                             (-0.00009),
                                                             v4_1084,
-                                                            Self::fma(
+                                                            Self::__fma(
                                                                 (-0.01359),
                                                                 v4_1077,
-                                                                Self::fma(
+                                                                Self::__fma(
                                                                     0.02179,
                                                                     v4_1074,
-                                                                    Self::fma(
+                                                                    Self::__fma(
                                                                         0.0005,
                                                                         v4_1071,
-                                                                        Self::fma(
+                                                                        Self::__fma(
                                                                             0.00034,
                                                                             v4_1065,
-                                                                            Self::fma(
+                                                                            Self::__fma(
                                                                                 1.1,
                                                                                 v4_1062,
-                                                                                Self::fma(
+                                                                                Self::__fma(
                                                                                     0.008,
                                                                                     v4_1058,
-                                                                                    Self::fma(
+                                                                                    Self::__fma(
                                                                                         (-0.00004),
                                                                                         v4_1038,
-                                                                                        Self::fma(
+                                                                                        Self::__fma(
                                                                                             0.00032,
                                                                                             v4_1035,
-                                                                                            Self::fma(
+                                                                                            Self::__fma(
                                                                                                 0.045,
                                                                                                 v4_1032,
-                                                                                                Self::fma(0.01, v4_1028, 0.004 * v4_1019),
+                                                                                                Self::__fma(0.01, v4_1028, 0.004 * v4_1019),
                                                                                             ),
                                                                                         ),
                                                                                     ),
@@ -3767,62 +3894,62 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v4_1108_1 = Self::fma(0.003, v4_1107, 0.0001 * v4_1103);
+        let v4_1108_1 = Self::__fma(0.003, v4_1107, 0.0001 * v4_1103);
         let v4_1108 = v4_1108_0 + v4_1108_1 + 0.0;
         let v4_1110 = v4_735;
         let v4_1111 = v4_643;
-        let v4_1112 = Self::fma(
+        let v4_1112 = Self::__fma(
             (-0.00034),
             v4_507,
-            Self::fma(
+            Self::__fma(
                 (-0.0001),
                 v4_318,
-                Self::fma(
+                Self::__fma(
                     1.1,
                     v4_1111,
-                    Self::fma(
+                    Self::__fma(
                         0.00007,
                         v4_526,
-                        Self::fma(
+                        Self::__fma(
                             (-0.00032),
                             v4_600,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.0005),
                                 v4_685,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.003),
                                     v4_239,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.004),
                                         v4_455,
-                                        Self::fma(
+                                        Self::__fma(
                                             (-0.0003),
                                             v4_482,
-                                            Self::fma(
+                                            Self::__fma(
                                                 (-0.00005),
                                                 v4_801,
-                                                Self::fma(
+                                                Self::__fma(
                                                     0.02179,
                                                     v4_86,
-                                                    Self::fma(
+                                                    Self::__fma(
                                                         (-0.008),
                                                         v4_959,
-                                                        Self::fma(
+                                                        Self::__fma(
                                                             (-0.006),
                                                             v4_1110,
-                                                            Self::fma(
+                                                            Self::__fma(
                                                                 0.00009,
                                                                 v4_295,
-                                                                Self::fma(
+                                                                Self::__fma(
                                                                     0.01359,
                                                                     v4_477,
-                                                                    Self::fma(
+                                                                    Self::__fma(
                                                                         0.00004,
                                                                         v4_988,
-                                                                        Self::fma(
+                                                                        Self::__fma(
                                                                             (-0.045),
                                                                             v4_553,
-                                                                            Self::fma((-0.00043), v4_746, (-0.01) * v4_217),
+                                                                            Self::__fma((-0.00043), v4_746, (-0.01) * v4_217),
                                                                         ),
                                                                     ),
                                                                 ),
@@ -3840,47 +3967,51 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v4_1113 = Self::fma(
+        let v4_1113 = Self::__fma(
             0.006,
             v4_709,
-            Self::fma(
+            Self::__fma(
                 1.1,
                 v4_179,
-                Self::fma(
+                Self::__fma(
                     0.045,
                     v4_544,
-                    Self::fma(0.008, v4_906, Self::fma(0.004, v4_389, 0.003 * v4_102)),
+                    Self::__fma(
+                        0.008,
+                        v4_906,
+                        Self::__fma(0.004, v4_389, 0.003 * v4_102),
+                    ),
                 ),
             ),
         );
-        let v4_1114 = Self::fma(
+        let v4_1114 = Self::__fma(
             0.00007,
             v4_54,
-            Self::fma(
+            Self::__fma(
                 (-0.00034),
                 v4_779,
-                Self::fma(
+                Self::__fma(
                     (-0.00009),
                     v4_289,
-                    Self::fma(
+                    Self::__fma(
                         0.00043,
                         v4_751,
-                        Self::fma(
+                        Self::__fma(
                             (-0.00005),
                             v4_774,
-                            Self::fma(
+                            Self::__fma(
                                 0.00032,
                                 v4_373,
-                                Self::fma(
+                                Self::__fma(
                                     0.00004,
                                     v4_982,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.008,
                                         v4_944,
-                                        Self::fma(
+                                        Self::__fma(
                                             0.004,
                                             v4_446,
-                                            Self::fma(0.003, v4_206, 0.0001 * v4_306),
+                                            Self::__fma(0.003, v4_206, 0.0001 * v4_306),
                                         ),
                                     ),
                                 ),
@@ -3890,16 +4021,20 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v4_1115 = Self::fma(
+        let v4_1115 = Self::__fma(
             (-0.00034),
             v4_779,
-            Self::fma(
+            Self::__fma(
                 (-0.00005),
                 v4_774,
-                Self::fma(
+                Self::__fma(
                     0.00032,
                     v4_373,
-                    Self::fma(0.00004, v4_982, Self::fma(0.008, v4_944, 0.004 * v4_446)),
+                    Self::__fma(
+                        0.00004,
+                        v4_982,
+                        Self::__fma(0.008, v4_944, 0.004 * v4_446),
+                    ),
                 ),
             ),
         );
@@ -3931,87 +4066,91 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::sin_cos(0.4);
-        let (v6_s2, v6_c2) = Self::sin_cos(q[5]);
-        let (v6_s4, v6_c4) = Self::sin_cos(0.3);
-        let (v6_s6, v6_c6) = Self::sin_cos(0.2);
-        let (v6_s8, v6_c8) = Self::sin_cos(q[0]);
-        let v6_14 = Self::fma(v6_c8, v6_c6, -(v6_s6) * v6_s8);
+        let (v6_s0, v6_c0) = Self::__sin_cos(0.4);
+        let (v6_s2, v6_c2) = Self::__sin_cos(q[5]);
+        let (v6_s4, v6_c4) = Self::__sin_cos(0.3);
+        let (v6_s6, v6_c6) = Self::__sin_cos(0.2);
+        let (v6_s8, v6_c8) = Self::__sin_cos(q[0]);
+        let v6_14 = Self::__fma(v6_c8, v6_c6, -(v6_s6) * v6_s8);
         let v6_15 = v6_s4 * v6_14;
         let v6_16 = v6_15;
-        let (v6_s18, v6_c18) = Self::sin_cos(q[2]);
-        let v6_22 = Self::fma(v6_c6, v6_s8, v6_c8 * v6_s6);
+        let (v6_s18, v6_c18) = Self::__sin_cos(q[2]);
+        let v6_22 = Self::__fma(v6_c6, v6_s8, v6_c8 * v6_s6);
         let v6_23 = -v6_22;
         let v6_24 = v6_c18 * v6_23;
-        let v6_26 = Self::fma(v6_c4, v6_24, v6_16);
-        let (v6_s27, v6_c27) = Self::sin_cos(q[3]);
+        let v6_26 = Self::__fma(v6_c4, v6_24, v6_16);
+        let (v6_s27, v6_c27) = Self::__sin_cos(q[3]);
         let v6_32 = v6_s18 * v6_23;
-        let v6_34 = Self::fma(-(v6_s27), v6_32, v6_26 * v6_c27);
+        let v6_34 = Self::__fma(-(v6_s27), v6_32, v6_26 * v6_c27);
         let v6_36 = v6_c4 * v6_14;
         let v6_37 = v6_36;
-        let v6_39 = Self::fma(-(v6_s4), v6_24, v6_37);
-        let v6_42 = Self::fma(v6_39, v6_s2, v6_c2 * v6_34);
-        let v6_47 = Self::fma(v6_34, v6_s2, -(v6_c2) * v6_39);
-        let v6_49 = Self::fma(v6_s0, v6_47, v6_c0 * v6_42);
-        let (v6_s50, v6_c50) = Self::sin_cos(q[6]);
-        let v6_55 = Self::fma(v6_c0, v6_47, -(v6_s0) * v6_42);
-        let v6_58 = Self::fma(v6_55, v6_c50, v6_49 * v6_s50);
-        let v6_61 = Self::fma(v6_26, v6_s27, v6_c27 * v6_32);
+        let v6_39 = Self::__fma(-(v6_s4), v6_24, v6_37);
+        let v6_42 = Self::__fma(v6_39, v6_s2, v6_c2 * v6_34);
+        let v6_47 = Self::__fma(v6_34, v6_s2, -(v6_c2) * v6_39);
+        let v6_49 = Self::__fma(v6_s0, v6_47, v6_c0 * v6_42);
+        let (v6_s50, v6_c50) = Self::__sin_cos(q[6]);
+        let v6_55 = Self::__fma(v6_c0, v6_47, -(v6_s0) * v6_42);
+        let v6_58 = Self::__fma(v6_55, v6_c50, v6_49 * v6_s50);
+        let v6_61 = Self::__fma(v6_26, v6_s27, v6_c27 * v6_32);
         let v6_62 = -(v6_61);
-        let v6_65 = Self::fma(-(v6_55), v6_s50, v6_49 * v6_c50);
-        let v6_72 = Self::fma(
+        let v6_65 = Self::__fma(-(v6_55), v6_s50, v6_49 * v6_c50);
+        let v6_72 = Self::__fma(
             -(q[1]),
             v6_23,
-            Self::fma(
+            Self::__fma(
                 self.L3,
                 v6_32,
-                Self::fma(
+                Self::__fma(
                     v6_34,
                     q[4],
-                    Self::fma(
+                    Self::__fma(
                         0.23,
                         v6_39,
-                        Self::fma(
+                        Self::__fma(
                             (-0.1),
                             v6_23,
-                            Self::fma(0.18, v6_61, Self::fma(0.03, v6_58, 0.15 * v6_14)),
+                            Self::__fma(
+                                0.18,
+                                v6_61,
+                                Self::__fma(0.03, v6_58, 0.15 * v6_14),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
         let v6_74 = v6_22;
-        let v6_76 = Self::fma(v6_74, v6_s4, v6_c18 * v6_36);
+        let v6_76 = Self::__fma(v6_74, v6_s4, v6_c18 * v6_36);
         let v6_78 = v6_s18 * v6_14;
-        let v6_80 = Self::fma(-(v6_s27), v6_78, v6_76 * v6_c27);
-        let v6_84 = Self::fma(-(v6_c18), v6_15, v6_c4 * v6_74);
-        let v6_86 = Self::fma(v6_84, v6_s2, v6_c2 * v6_80);
-        let v6_90 = Self::fma(-(v6_c2), v6_84, v6_s2 * v6_80);
-        let v6_92 = Self::fma(v6_s0, v6_90, v6_86 * v6_c0);
-        let v6_96 = Self::fma(v6_c0, v6_90, -(v6_s0) * v6_86);
-        let v6_98 = Self::fma(v6_96, v6_c50, v6_92 * v6_s50);
-        let v6_101 = Self::fma(v6_c27, v6_78, v6_76 * v6_s27);
+        let v6_80 = Self::__fma(-(v6_s27), v6_78, v6_76 * v6_c27);
+        let v6_84 = Self::__fma(-(v6_c18), v6_15, v6_c4 * v6_74);
+        let v6_86 = Self::__fma(v6_84, v6_s2, v6_c2 * v6_80);
+        let v6_90 = Self::__fma(-(v6_c2), v6_84, v6_s2 * v6_80);
+        let v6_92 = Self::__fma(v6_s0, v6_90, v6_86 * v6_c0);
+        let v6_96 = Self::__fma(v6_c0, v6_90, -(v6_s0) * v6_86);
+        let v6_98 = Self::__fma(v6_96, v6_c50, v6_92 * v6_s50);
+        let v6_101 = Self::__fma(v6_c27, v6_78, v6_76 * v6_s27);
         let v6_102 = -(v6_101);
-        let v6_105 = Self::fma(v6_92, v6_c50, -(v6_96) * v6_s50);
-        let v6_109 = Self::fma(
+        let v6_105 = Self::__fma(v6_92, v6_c50, -(v6_96) * v6_s50);
+        let v6_109 = Self::__fma(
             -(q[1]),
             v6_14,
-            Self::fma(
+            Self::__fma(
                 q[4],
                 v6_80,
-                Self::fma(
+                Self::__fma(
                     self.L3,
                     v6_78,
-                    Self::fma(
+                    Self::__fma(
                         0.15,
                         v6_74,
-                        Self::fma(
+                        Self::__fma(
                             0.23,
                             v6_84,
-                            Self::fma(
+                            Self::__fma(
                                 0.03,
                                 v6_98,
-                                Self::fma(0.18, v6_101, (-0.1) * v6_14),
+                                Self::__fma(0.18, v6_101, (-0.1) * v6_14),
                             ),
                         ),
                     ),
@@ -4020,26 +4159,26 @@ impl Mixed7 {
         );
         let v6_110 = v6_s18 * v6_s4;
         let v6_113 = v6_s18 * v6_c4;
-        let v6_115 = Self::fma(v6_c27, v6_113, v6_c18 * v6_s27);
-        let v6_117 = Self::fma(v6_c2, v6_115, -(v6_s2) * v6_110);
-        let v6_121 = Self::fma(v6_s2, v6_115, v6_c2 * v6_110);
-        let v6_123 = Self::fma(v6_c0, v6_121, -(v6_s0) * v6_117);
-        let v6_127 = Self::fma(v6_s0, v6_121, v6_c0 * v6_117);
-        let v6_129 = Self::fma(v6_127, v6_s50, v6_123 * v6_c50);
-        let v6_132 = Self::fma(v6_s27, v6_113, -(v6_c27) * v6_c18);
+        let v6_115 = Self::__fma(v6_c27, v6_113, v6_c18 * v6_s27);
+        let v6_117 = Self::__fma(v6_c2, v6_115, -(v6_s2) * v6_110);
+        let v6_121 = Self::__fma(v6_s2, v6_115, v6_c2 * v6_110);
+        let v6_123 = Self::__fma(v6_c0, v6_121, -(v6_s0) * v6_117);
+        let v6_127 = Self::__fma(v6_s0, v6_121, v6_c0 * v6_117);
+        let v6_129 = Self::__fma(v6_127, v6_s50, v6_123 * v6_c50);
+        let v6_132 = Self::__fma(v6_s27, v6_113, -(v6_c27) * v6_c18);
         let v6_133 = -(v6_132);
-        let v6_136 = Self::fma(-(v6_123), v6_s50, v6_c50 * v6_127);
+        let v6_136 = Self::__fma(-(v6_123), v6_s50, v6_c50 * v6_127);
         let v6_137 = v6_110;
-        let v6_140 = Self::fma(
+        let v6_140 = Self::__fma(
             -(self.L3),
             v6_c18,
-            Self::fma(
+            Self::__fma(
                 q[4],
                 v6_115,
-                Self::fma(
+                Self::__fma(
                     0.03,
                     v6_129,
-                    Self::fma(0.18, v6_132, Self::fma((-0.23), v6_137, 0.25)),
+                    Self::__fma(0.18, v6_132, Self::__fma((-0.23), v6_137, 0.25)),
                 ),
             ),
         );
@@ -4069,44 +4208,44 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v7_s0, v7_c0) = Self::sin_cos(0.2);
-        let (v7_s2, v7_c2) = Self::sin_cos(q[0]);
-        let v7_8 = Self::fma(v7_c2, v7_c0, -(v7_s0) * v7_s2);
-        let (v7_s9, v7_c9) = Self::sin_cos(q[2]);
-        let (v7_s11, v7_c11) = Self::sin_cos(0.3);
+        let (v7_s0, v7_c0) = Self::__sin_cos(0.2);
+        let (v7_s2, v7_c2) = Self::__sin_cos(q[0]);
+        let v7_8 = Self::__fma(v7_c2, v7_c0, -(v7_s0) * v7_s2);
+        let (v7_s9, v7_c9) = Self::__sin_cos(q[2]);
+        let (v7_s11, v7_c11) = Self::__sin_cos(0.3);
         let v7_13 = v7_c11 * v7_8;
-        let v7_17 = Self::fma(v7_c0, v7_s2, v7_c2 * v7_s0);
+        let v7_17 = Self::__fma(v7_c0, v7_s2, v7_c2 * v7_s0);
         let v7_18 = v7_17;
-        let v7_21 = Self::fma(v7_18, v7_s11, v7_c9 * v7_13);
-        let (v7_s22, v7_c22) = Self::sin_cos(q[3]);
+        let v7_21 = Self::__fma(v7_18, v7_s11, v7_c9 * v7_13);
+        let (v7_s22, v7_c22) = Self::__sin_cos(q[3]);
         let v7_27 = v7_s9 * v7_8;
-        let v7_29 = Self::fma(v7_c22, v7_27, v7_21 * v7_s22);
-        let (v7_s30, v7_c30) = Self::sin_cos(q[5]);
-        let v7_34 = Self::fma(-(v7_s22), v7_27, v7_21 * v7_c22);
+        let v7_29 = Self::__fma(v7_c22, v7_27, v7_21 * v7_s22);
+        let (v7_s30, v7_c30) = Self::__sin_cos(q[5]);
+        let v7_34 = Self::__fma(-(v7_s22), v7_27, v7_21 * v7_c22);
         let v7_37 = v7_s11 * v7_8;
-        let v7_39 = Self::fma(-(v7_c9), v7_37, v7_c11 * v7_18);
-        let v7_42 = Self::fma(v7_39, v7_s30, v7_c30 * v7_34);
-        let (v7_s43, v7_c43) = Self::sin_cos(0.4);
-        let v7_49 = Self::fma(-(v7_c30), v7_39, v7_s30 * v7_34);
-        let v7_51 = Self::fma(v7_s43, v7_49, v7_42 * v7_c43);
-        let (v7_s52, v7_c52) = Self::sin_cos(q[6]);
-        let v7_57 = Self::fma(v7_c43, v7_49, -(v7_s43) * v7_42);
-        let v7_60 = Self::fma(v7_57, v7_c52, v7_51 * v7_s52);
+        let v7_39 = Self::__fma(-(v7_c9), v7_37, v7_c11 * v7_18);
+        let v7_42 = Self::__fma(v7_39, v7_s30, v7_c30 * v7_34);
+        let (v7_s43, v7_c43) = Self::__sin_cos(0.4);
+        let v7_49 = Self::__fma(-(v7_c30), v7_39, v7_s30 * v7_34);
+        let v7_51 = Self::__fma(v7_s43, v7_49, v7_42 * v7_c43);
+        let (v7_s52, v7_c52) = Self::__sin_cos(q[6]);
+        let v7_57 = Self::__fma(v7_c43, v7_49, -(v7_s43) * v7_42);
+        let v7_60 = Self::__fma(v7_57, v7_c52, v7_51 * v7_s52);
         let v7_66 = q[4] * v7_34;
-        let v7_67 = Self::fma(self.L3, v7_27, v7_66);
-        let v7_68 = Self::fma(
+        let v7_67 = Self::__fma(self.L3, v7_27, v7_66);
+        let v7_68 = Self::__fma(
             q[1],
             v7_8,
-            Self::fma(
+            Self::__fma(
                 (-0.15),
                 v7_18,
-                Self::fma(
+                Self::__fma(
                     (-0.23),
                     v7_39,
-                    Self::fma(
+                    Self::__fma(
                         (-0.03),
                         v7_60,
-                        Self::fma((-0.18), v7_29, Self::fma(0.1, v7_8, -v7_67)),
+                        Self::__fma((-0.18), v7_29, Self::__fma(0.1, v7_8, -v7_67)),
                     ),
                 ),
             ),
@@ -4116,103 +4255,107 @@ impl Mixed7 {
         let v7_71 = v7_s9 * v7_s11;
         let v7_72 = v7_71;
         let v7_74 = v7_s9 * v7_c11;
-        let v7_76 = Self::fma(v7_c22, v7_74, v7_c9 * v7_s22);
+        let v7_76 = Self::__fma(v7_c22, v7_74, v7_c9 * v7_s22);
         let v7_77 = q[4] * v7_76;
-        let v7_80 = Self::fma(v7_s22, v7_74, -(v7_c22) * v7_c9);
-        let v7_83 = Self::fma(v7_c30, v7_76, -(v7_s30) * v7_71);
-        let v7_87 = Self::fma(v7_s30, v7_76, v7_c30 * v7_71);
-        let v7_89 = Self::fma(v7_c43, v7_87, -(v7_s43) * v7_83);
-        let v7_93 = Self::fma(v7_s43, v7_87, v7_c43 * v7_83);
-        let v7_95 = Self::fma(v7_93, v7_s52, v7_89 * v7_c52);
-        let v7_97 = Self::fma(
+        let v7_80 = Self::__fma(v7_s22, v7_74, -(v7_c22) * v7_c9);
+        let v7_83 = Self::__fma(v7_c30, v7_76, -(v7_s30) * v7_71);
+        let v7_87 = Self::__fma(v7_s30, v7_76, v7_c30 * v7_71);
+        let v7_89 = Self::__fma(v7_c43, v7_87, -(v7_s43) * v7_83);
+        let v7_93 = Self::__fma(v7_s43, v7_87, v7_c43 * v7_83);
+        let v7_95 = Self::__fma(v7_93, v7_s52, v7_89 * v7_c52);
+        let v7_97 = Self::__fma(
             -(self.L3),
             v7_c9,
-            Self::fma(
+            Self::__fma(
                 0.03,
                 v7_95,
-                Self::fma(0.18, v7_80, Self::fma((-0.23), v7_72, v7_77)),
+                Self::__fma(0.18, v7_80, Self::__fma((-0.23), v7_72, v7_77)),
             ),
         );
         let v7_98 = v7_97 * v7_18;
-        let v7_99 = Self::fma(
+        let v7_99 = Self::__fma(
             0.23,
             v7_39,
-            Self::fma(0.03, v7_60, Self::fma(0.18, v7_29, v7_66)),
+            Self::__fma(0.03, v7_60, Self::__fma(0.18, v7_29, v7_66)),
         );
-        let v7_101 = Self::fma(
+        let v7_101 = Self::__fma(
             0.03,
             v7_95,
-            Self::fma(0.18, v7_80, Self::fma((-0.23), v7_72, v7_77)),
+            Self::__fma(0.18, v7_80, Self::__fma((-0.23), v7_72, v7_77)),
         );
-        let v7_103 = Self::fma(v7_39, v7_101, v7_99 * v7_71);
+        let v7_103 = Self::__fma(v7_39, v7_101, v7_99 * v7_71);
         let v7_104 = v7_37;
         let v7_105 = v7_c9 * v7_69;
-        let v7_107 = Self::fma(v7_c11, v7_105, v7_104);
+        let v7_107 = Self::__fma(v7_c11, v7_105, v7_104);
         let v7_109 = v7_s9 * v7_69;
-        let v7_111 = Self::fma(-(v7_s22), v7_109, v7_107 * v7_c22);
-        let v7_112 = Self::fma(0.03, v7_60, 0.18 * v7_29);
-        let v7_114 = Self::fma(0.03, v7_95, 0.18 * v7_80);
-        let v7_116 = Self::fma(v7_29, v7_114, -(v7_80) * v7_112);
-        let v7_117 = Self::fma(0.03, v7_95, 0.08 * v7_80);
-        let v7_119 = Self::fma(0.03, v7_60, 0.08 * v7_29);
-        let v7_121 = Self::fma(-(v7_80), v7_119, v7_29 * v7_117);
+        let v7_111 = Self::__fma(-(v7_s22), v7_109, v7_107 * v7_c22);
+        let v7_112 = Self::__fma(0.03, v7_60, 0.18 * v7_29);
+        let v7_114 = Self::__fma(0.03, v7_95, 0.18 * v7_80);
+        let v7_116 = Self::__fma(v7_29, v7_114, -(v7_80) * v7_112);
+        let v7_117 = Self::__fma(0.03, v7_95, 0.08 * v7_80);
+        let v7_119 = Self::__fma(0.03, v7_60, 0.08 * v7_29);
+        let v7_121 = Self::__fma(-(v7_80), v7_119, v7_29 * v7_117);
         let v7_123 = v7_13;
-        let v7_125 = Self::fma(-(v7_s11), v7_105, v7_123);
-        let v7_127 = Self::fma(v7_125, v7_s30, v7_c30 * v7_111);
-        let v7_131 = Self::fma(v7_111, v7_s30, -(v7_c30) * v7_125);
-        let v7_133 = Self::fma(v7_s43, v7_131, v7_c43 * v7_127);
-        let v7_137 = Self::fma(v7_c43, v7_131, -(v7_s43) * v7_127);
-        let v7_139 = Self::fma(v7_137, v7_c52, v7_133 * v7_s52);
-        let v7_143 = Self::fma(v7_107, v7_s22, v7_c22 * v7_109);
+        let v7_125 = Self::__fma(-(v7_s11), v7_105, v7_123);
+        let v7_127 = Self::__fma(v7_125, v7_s30, v7_c30 * v7_111);
+        let v7_131 = Self::__fma(v7_111, v7_s30, -(v7_c30) * v7_125);
+        let v7_133 = Self::__fma(v7_s43, v7_131, v7_c43 * v7_127);
+        let v7_137 = Self::__fma(v7_c43, v7_131, -(v7_s43) * v7_127);
+        let v7_139 = Self::__fma(v7_137, v7_c52, v7_133 * v7_s52);
+        let v7_143 = Self::__fma(v7_107, v7_s22, v7_c22 * v7_109);
         let v7_144 = v7_111 * q[4];
-        let v7_146 = Self::fma(self.L3, v7_109, v7_144);
-        let v7_147 = Self::fma(
+        let v7_146 = Self::__fma(self.L3, v7_109, v7_144);
+        let v7_147 = Self::__fma(
             -(q[1]),
             v7_69,
-            Self::fma(
+            Self::__fma(
                 0.23,
                 v7_125,
-                Self::fma(
+                Self::__fma(
                     (-0.1),
                     v7_69,
-                    Self::fma(
+                    Self::__fma(
                         0.18,
                         v7_143,
-                        Self::fma(0.03, v7_139, Self::fma(0.15, v7_8, v7_146)),
+                        Self::__fma(0.03, v7_139, Self::__fma(0.15, v7_8, v7_146)),
                     ),
                 ),
             ),
         );
         let v7_148 = -(v7_8);
         let v7_149 = -(v7_8 * v7_97);
-        let v7_151 = Self::fma(
+        let v7_151 = Self::__fma(
             0.23,
             v7_125,
-            Self::fma(0.18, v7_143, Self::fma(0.03, v7_139, v7_144)),
+            Self::__fma(0.18, v7_143, Self::__fma(0.03, v7_139, v7_144)),
         );
-        let v7_153 = Self::fma(-(v7_151), v7_71, -(v7_101) * v7_125);
-        let v7_154 = Self::fma(0.18, v7_143, 0.03 * v7_139);
-        let v7_157 = Self::fma(-(v7_143), v7_114, v7_80 * v7_154);
-        let v7_158 = Self::fma(0.08, v7_143, 0.03 * v7_139);
-        let v7_161 = Self::fma(-(v7_117), v7_143, v7_80 * v7_158);
-        let v7_163 = Self::fma(
+        let v7_153 = Self::__fma(-(v7_151), v7_71, -(v7_101) * v7_125);
+        let v7_154 = Self::__fma(0.18, v7_143, 0.03 * v7_139);
+        let v7_157 = Self::__fma(-(v7_143), v7_114, v7_80 * v7_154);
+        let v7_158 = Self::__fma(0.08, v7_143, 0.03 * v7_139);
+        let v7_161 = Self::__fma(-(v7_117), v7_143, v7_80 * v7_158);
+        let v7_163 = Self::__fma(
             0.23,
             v7_125,
-            Self::fma(
+            Self::__fma(
                 0.18,
                 v7_143,
-                Self::fma(0.03, v7_139, Self::fma(0.05, v7_8, v7_146)),
+                Self::__fma(0.03, v7_139, Self::__fma(0.05, v7_8, v7_146)),
             ),
         );
-        let v7_165 = Self::fma(
+        let v7_165 = Self::__fma(
             0.05,
             v7_18,
-            Self::fma(0.23, v7_39, Self::fma(0.03, v7_60, Self::fma(0.18, v7_29, v7_67))),
+            Self::__fma(
+                0.23,
+                v7_39,
+                Self::__fma(0.03, v7_60, Self::__fma(0.18, v7_29, v7_67)),
+            ),
         );
-        let v7_167 = Self::fma(v7_8, v7_165, -(v7_163) * v7_18);
-        let v7_170 = Self::fma(v7_99, v7_125, -(v7_39) * v7_151);
-        let v7_173 = Self::fma(v7_112, v7_143, -(v7_29) * v7_154);
-        let v7_176 = Self::fma(-(v7_29), v7_158, v7_119 * v7_143);
+        let v7_167 = Self::__fma(v7_8, v7_165, -(v7_163) * v7_18);
+        let v7_170 = Self::__fma(v7_99, v7_125, -(v7_39) * v7_151);
+        let v7_173 = Self::__fma(v7_112, v7_143, -(v7_29) * v7_154);
+        let v7_176 = Self::__fma(-(v7_29), v7_158, v7_119 * v7_143);
         let v7_178 = -(v7_71);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 7>>::zeros();
@@ -4261,248 +4404,256 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v8_s0, v8_c0) = Self::sin_cos(q[2]);
-        let (v8_s2, v8_c2) = Self::sin_cos(q[3]);
-        let (v8_s5, v8_c5) = Self::sin_cos(0.3);
-        let (v8_s14, v8_c14) = Self::sin_cos(0.4);
-        let (v8_s16, v8_c16) = Self::sin_cos(q[6]);
-        let (v8_s27, v8_c27) = Self::sin_cos(q[5]);
+        let (v8_s0, v8_c0) = Self::__sin_cos(q[2]);
+        let (v8_s2, v8_c2) = Self::__sin_cos(q[3]);
+        let (v8_s5, v8_c5) = Self::__sin_cos(0.3);
+        let (v8_s14, v8_c14) = Self::__sin_cos(0.4);
+        let (v8_s16, v8_c16) = Self::__sin_cos(q[6]);
+        let (v8_s27, v8_c27) = Self::__sin_cos(q[5]);
         let v8_52 = v8_c2 * v8_s2;
         let v8_56 = v8_c2 * v8_c2;
         let v8_131 = q[4] * q[4];
         let v8_488 = self.M + 3.6;
         let v8_504 = self.L3 * v8_c5;
         let v8_508 = self.L3 * v8_s5;
-        let v8_522 = Self::fma((-0.004), v8_s16, 0.008 * v8_c16);
-        let v8_568 = Self::fma((-0.00069), v8_s16, (-0.00032) * v8_c16);
-        let v8_570 = Self::fma(0.00032, v8_s16, (-0.00069) * v8_c16);
-        let v8_1330 = Self::fma(0.008, v8_s16, 0.004 * v8_c16);
-        let v8_1333 = Self::fma(v8_c14, v8_522, v8_s14 * v8_1330);
+        let v8_522 = Self::__fma((-0.004), v8_s16, 0.008 * v8_c16);
+        let v8_568 = Self::__fma((-0.00069), v8_s16, (-0.00032) * v8_c16);
+        let v8_570 = Self::__fma(0.00032, v8_s16, (-0.00069) * v8_c16);
+        let v8_1330 = Self::__fma(0.008, v8_s16, 0.004 * v8_c16);
+        let v8_1333 = Self::__fma(v8_c14, v8_522, v8_s14 * v8_1330);
         let v8_1335 = v8_s14 * v8_522;
         let v8_1336 = v8_1330 * v8_c14;
         let v8_1337 = -v8_1335 + v8_1336 + 0.003;
-        let v8_1339 = Self::fma(-(v8_s27), v8_1337, v8_c27 * v8_1333);
+        let v8_1339 = Self::__fma(-(v8_s27), v8_1337, v8_c27 * v8_1333);
         let v8_1340 = v8_1339 + 0.028;
         let v8_1341 = -v8_1340 + 0.475;
         let v8_1342 = v8_1341 * v8_s5;
-        let v8_1345 = Self::fma(v8_c27, v8_1337, v8_1333 * v8_s27);
-        let v8_1346 = Self::fma(1.1, q[4], v8_1345);
+        let v8_1345 = Self::__fma(v8_c27, v8_1337, v8_1333 * v8_s27);
+        let v8_1346 = Self::__fma(1.1, q[4], v8_1345);
         let v8_1347 = v8_1346 + 0.01;
-        let v8_1349 = Self::fma(v8_1347, v8_c2, 0.045 * v8_s2);
+        let v8_1349 = Self::__fma(v8_1347, v8_c2, 0.045 * v8_s2);
         let v8_1350 = v8_1349 * v8_c5;
-        let v8_1351 = Self::fma(
+        let v8_1351 = Self::__fma(
             (-0.03),
             v8_s5,
-            Self::fma(0.015, v8_c5, -v8_1342 + v8_1350),
+            Self::__fma(0.015, v8_c5, -v8_1342 + v8_1350),
         );
-        let v8_1354 = Self::fma(-(v8_1347), v8_s2, 0.045 * v8_c2);
-        let v8_1355 = Self::fma(3.6, self.L3, v8_1354 + (-0.225));
-        let v8_1357 = Self::fma(v8_1355, v8_s0, v8_c0 * v8_1351);
-        let v8_1358 = Self::fma((-0.03), self.M, -v8_1357);
+        let v8_1354 = Self::__fma(-(v8_1347), v8_s2, 0.045 * v8_c2);
+        let v8_1355 = Self::__fma(3.6, self.L3, v8_1354 + (-0.225));
+        let v8_1357 = Self::__fma(v8_1355, v8_s0, v8_c0 * v8_1351);
+        let v8_1358 = Self::__fma((-0.03), self.M, -v8_1357);
         let v8_1360 = qd[6] * v8_s16;
         let v8_1361 = v8_c16 * qd[6];
-        let v8_1362 = Self::fma(0.004, v8_1361, (-0.002) * v8_1360);
-        let v8_1364 = Self::fma((-0.002), v8_1361, (-0.004) * v8_1360);
-        let v8_1366 = Self::fma(v8_c14, v8_1364, v8_s14 * v8_1362);
+        let v8_1362 = Self::__fma(0.004, v8_1361, (-0.002) * v8_1360);
+        let v8_1364 = Self::__fma((-0.002), v8_1361, (-0.004) * v8_1360);
+        let v8_1366 = Self::__fma(v8_c14, v8_1364, v8_s14 * v8_1362);
         let v8_1367 = qd[5] * v8_1337;
-        let v8_1368 = Self::fma((-0.5), v8_1367, v8_1366);
+        let v8_1368 = Self::__fma((-0.5), v8_1367, v8_1366);
         let v8_1370 = v8_1333 * qd[5];
-        let v8_1373 = Self::fma(-(v8_s14), v8_1364, v8_c14 * v8_1362);
-        let v8_1374 = Self::fma(0.5, v8_1370, v8_1373);
-        let v8_1376 = Self::fma(-(v8_1374), v8_s27, v8_c27 * v8_1368);
-        let v8_1379 = Self::fma(v8_c27, v8_1374, v8_1368 * v8_s27);
-        let v8_1380 = Self::fma(0.55, qd[4], v8_1379);
+        let v8_1373 = Self::__fma(-(v8_s14), v8_1364, v8_c14 * v8_1362);
+        let v8_1374 = Self::__fma(0.5, v8_1370, v8_1373);
+        let v8_1376 = Self::__fma(-(v8_1374), v8_s27, v8_c27 * v8_1368);
+        let v8_1379 = Self::__fma(v8_c27, v8_1374, v8_1368 * v8_s27);
+        let v8_1380 = Self::__fma(0.55, qd[4], v8_1379);
         let v8_1381 = v8_1380 * q[4];
         let v8_1382 = v8_1345 * qd[4];
-        let v8_1383 = Self::fma(2.0, v8_1381, Self::fma(0.04, v8_1376, v8_1382));
-        let v8_1384 = Self::fma((-0.5), v8_1376, v8_1383);
+        let v8_1383 = Self::__fma(2.0, v8_1381, Self::__fma(0.04, v8_1376, v8_1382));
+        let v8_1384 = Self::__fma((-0.5), v8_1376, v8_1383);
         let v8_1386 = -v8_1335 + v8_1336;
-        let v8_1388 = Self::fma(
+        let v8_1388 = Self::__fma(
             -(v8_s14),
             v8_570,
-            Self::fma(v8_c14, v8_568, Self::fma((-0.1), v8_1386, (-0.00039))),
+            Self::__fma(v8_c14, v8_568, Self::__fma((-0.1), v8_1386, (-0.00039))),
         );
-        let v8_1392 = Self::fma(
+        let v8_1392 = Self::__fma(
             v8_c14,
             v8_570,
-            Self::fma(v8_s14, v8_568, Self::fma((-0.1), v8_1333, 0.0001)),
+            Self::__fma(v8_s14, v8_568, Self::__fma((-0.1), v8_1333, 0.0001)),
         );
-        let v8_1394 = Self::fma(v8_s27, v8_1392, v8_c27 * v8_1388);
-        let v8_1395 = Self::fma(0.045, q[4], -v8_1394);
+        let v8_1394 = Self::__fma(v8_s27, v8_1392, v8_c27 * v8_1388);
+        let v8_1395 = Self::__fma(0.045, q[4], -v8_1394);
         let v8_1396 = qd[3] * v8_1395;
         let v8_1397 = v8_c16 * v8_s16;
         let v8_1398 = v8_c16 * v8_c16;
-        let v8_1399 = Self::fma(2.0, v8_1398, (-1.0));
-        let v8_1400 = Self::fma((-0.00016), v8_1399, (-0.00014) * v8_1397);
+        let v8_1399 = Self::__fma(2.0, v8_1398, (-1.0));
+        let v8_1400 = Self::__fma((-0.00016), v8_1399, (-0.00014) * v8_1397);
         let v8_1401 = v8_1400 * v8_c14;
-        let v8_1402 = Self::fma((-0.00014), v8_1398, 0.00032 * v8_1397);
+        let v8_1402 = Self::__fma((-0.00014), v8_1398, 0.00032 * v8_1397);
         let v8_1403 = v8_1402 + 0.0018;
-        let v8_1405 = Self::fma(-(v8_s14), v8_1403, v8_1401);
+        let v8_1405 = Self::__fma(-(v8_s14), v8_1403, v8_1401);
         let v8_1407 = v8_s14 * v8_1400;
         let v8_1408 = -v8_1402 + 0.00166;
-        let v8_1410 = Self::fma(v8_c14, v8_1408, -v8_1407);
-        let v8_1412 = Self::fma(v8_s14, v8_1410, v8_1405 * v8_c14);
+        let v8_1410 = Self::__fma(v8_c14, v8_1408, -v8_1407);
+        let v8_1412 = Self::__fma(v8_s14, v8_1410, v8_1405 * v8_c14);
         let v8_1413 = v8_1412 * qd[5];
         let v8_1414 = v8_1398 * qd[6];
         let v8_1415 = v8_1397 * qd[6];
-        let v8_1416 = Self::fma(0.00014, v8_1415, 0.00032 * v8_1414);
-        let v8_1417 = Self::fma(0.00016, qd[6], -v8_1416);
+        let v8_1416 = Self::__fma(0.00014, v8_1415, 0.00032 * v8_1414);
+        let v8_1417 = Self::__fma(0.00016, qd[6], -v8_1416);
         let v8_1419 = v8_1399 * qd[6];
-        let v8_1420 = Self::fma(0.00032, v8_1415, (-0.00007) * v8_1419);
+        let v8_1420 = Self::__fma(0.00032, v8_1415, (-0.00007) * v8_1419);
         let v8_1421 = v8_c14 * v8_1420;
-        let v8_1422 = Self::fma(v8_s14, v8_1417, v8_1421);
-        let v8_1424 = Self::fma((-0.00016), qd[6], v8_1416);
+        let v8_1422 = Self::__fma(v8_s14, v8_1417, v8_1421);
+        let v8_1424 = Self::__fma((-0.00016), qd[6], v8_1416);
         let v8_1426 = v8_s14 * v8_1420;
-        let v8_1427 = Self::fma(v8_1424, v8_c14, v8_1426);
-        let v8_1429 = Self::fma(v8_c14, v8_1427, v8_s14 * v8_1422);
+        let v8_1427 = Self::__fma(v8_1424, v8_c14, v8_1426);
+        let v8_1429 = Self::__fma(v8_c14, v8_1427, v8_s14 * v8_1422);
         let v8_1430 = v8_c27 * v8_c27;
-        let v8_1432 = Self::fma(v8_s14, v8_1408, v8_1401);
-        let v8_1435 = Self::fma(v8_c14, v8_1403, v8_1407);
-        let v8_1437 = Self::fma(-(v8_s14), v8_1435, v8_c14 * v8_1432);
+        let v8_1432 = Self::__fma(v8_s14, v8_1408, v8_1401);
+        let v8_1435 = Self::__fma(v8_c14, v8_1403, v8_1407);
+        let v8_1437 = Self::__fma(-(v8_s14), v8_1435, v8_c14 * v8_1432);
         let v8_1438 = v8_1437 * qd[5];
-        let v8_1440 = Self::fma(v8_c14, v8_1417, -v8_1426);
-        let v8_1443 = Self::fma(-(v8_1424), v8_s14, v8_1421);
-        let v8_1445 = Self::fma(-(v8_s14), v8_1443, v8_c14 * v8_1440);
+        let v8_1440 = Self::__fma(v8_c14, v8_1417, -v8_1426);
+        let v8_1443 = Self::__fma(-(v8_1424), v8_s14, v8_1421);
+        let v8_1445 = Self::__fma(-(v8_s14), v8_1443, v8_c14 * v8_1440);
         let v8_1446 = -v8_1413 + v8_1429 - v8_1438 - v8_1445;
-        let v8_1450 = Self::fma(-(v8_s14), v8_1427, v8_c14 * v8_1422);
-        let v8_1453 = Self::fma(v8_c14, v8_1410, Self::fma(-(v8_1405), v8_s14, 0.01087));
+        let v8_1450 = Self::__fma(-(v8_s14), v8_1427, v8_c14 * v8_1422);
+        let v8_1453 = Self::__fma(
+            v8_c14,
+            v8_1410,
+            Self::__fma(-(v8_1405), v8_s14, 0.01087),
+        );
         let v8_1454 = qd[5] * v8_1453;
-        let v8_1457 = Self::fma(v8_c14, v8_1435, Self::fma(v8_s14, v8_1432, 0.0108));
+        let v8_1457 = Self::__fma(v8_c14, v8_1435, Self::__fma(v8_s14, v8_1432, 0.0108));
         let v8_1458 = v8_1457 * qd[5];
-        let v8_1459 = Self::fma(0.5, v8_1458, Self::fma((-0.5), v8_1454, v8_1450));
+        let v8_1459 = Self::__fma(0.5, v8_1458, Self::__fma((-0.5), v8_1454, v8_1450));
         let v8_1460 = v8_c27 * v8_s27;
         let v8_1461 = v8_1459 * v8_1460;
-        let v8_1462 = Self::fma(v8_1430, v8_1446, (-2.0) * v8_1461);
-        let v8_1463 = Self::fma(
+        let v8_1462 = Self::__fma(v8_1430, v8_1446, (-2.0) * v8_1461);
+        let v8_1463 = Self::__fma(
             (-0.5),
             v8_1438,
-            Self::fma((-0.5), v8_1413, v8_1429 - v8_1462),
+            Self::__fma((-0.5), v8_1413, v8_1429 - v8_1462),
         );
-        let v8_1464 = Self::fma(0.04, v8_1376, v8_1463);
-        let v8_1465 = Self::fma((-0.5), v8_1376, v8_1464);
-        let v8_1466 = Self::fma(2.0, v8_1396, v8_1384 - v8_1465);
+        let v8_1464 = Self::__fma(0.04, v8_1376, v8_1463);
+        let v8_1465 = Self::__fma((-0.5), v8_1376, v8_1464);
+        let v8_1466 = Self::__fma(2.0, v8_1396, v8_1384 - v8_1465);
         let v8_1468 = v8_1388 * qd[5];
-        let v8_1469 = Self::fma(0.00016, v8_1361, 0.000345 * v8_1360);
-        let v8_1471 = Self::fma((-0.000345), v8_1361, 0.00016 * v8_1360);
-        let v8_1473 = Self::fma(
+        let v8_1469 = Self::__fma(0.00016, v8_1361, 0.000345 * v8_1360);
+        let v8_1471 = Self::__fma((-0.000345), v8_1361, 0.00016 * v8_1360);
+        let v8_1473 = Self::__fma(
             v8_s14,
             v8_1471,
-            Self::fma(v8_c14, v8_1469, (-0.1) * v8_1366),
+            Self::__fma(v8_c14, v8_1469, (-0.1) * v8_1366),
         );
-        let v8_1474 = Self::fma((-0.5), v8_1468, v8_1473);
-        let v8_1478 = Self::fma(
+        let v8_1474 = Self::__fma((-0.5), v8_1468, v8_1473);
+        let v8_1478 = Self::__fma(
             -(v8_s14),
             v8_1469,
-            Self::fma(v8_c14, v8_1471, (-0.1) * v8_1373),
+            Self::__fma(v8_c14, v8_1471, (-0.1) * v8_1373),
         );
         let v8_1479 = qd[5] * v8_1392;
-        let v8_1480 = Self::fma(0.5, v8_1479, v8_1478);
-        let v8_1482 = Self::fma(v8_c27, v8_1480, v8_s27 * v8_1474);
-        let v8_1483 = Self::fma(0.0225, qd[4], -v8_1482);
+        let v8_1480 = Self::__fma(0.5, v8_1479, v8_1478);
+        let v8_1482 = Self::__fma(v8_c27, v8_1480, v8_s27 * v8_1474);
+        let v8_1483 = Self::__fma(0.0225, qd[4], -v8_1482);
         let v8_1484 = v8_1457 - v8_1453;
         let v8_1486 = v8_1437 * v8_1460;
-        let v8_1487 = Self::fma(v8_1484, v8_1430, (-2.0) * v8_1486);
+        let v8_1487 = Self::__fma(v8_1484, v8_1430, (-2.0) * v8_1486);
         let v8_1488 = v8_1457 - v8_1487;
-        let v8_1489 = Self::fma(0.04, v8_1339, v8_1488 + 0.00424);
-        let v8_1490 = Self::fma((-0.5), v8_1340, v8_1489 + 0.11575);
+        let v8_1489 = Self::__fma(0.04, v8_1339, v8_1488 + 0.00424);
+        let v8_1490 = Self::__fma((-0.5), v8_1340, v8_1489 + 0.11575);
         let v8_1491 = qd[3] * v8_1490;
-        let v8_1492 = Self::fma(0.04, v8_1339, 0.00297);
+        let v8_1492 = Self::__fma(0.04, v8_1339, 0.00297);
         let v8_1493 = v8_1345 * q[4];
-        let v8_1494 = Self::fma(2.0, v8_1493, Self::fma(1.1, v8_131, v8_1492));
-        let v8_1495 = Self::fma((-0.5), v8_1340, v8_1494 + 0.11685);
+        let v8_1494 = Self::__fma(2.0, v8_1493, Self::__fma(1.1, v8_131, v8_1492));
+        let v8_1495 = Self::__fma((-0.5), v8_1340, v8_1494 + 0.11685);
         let v8_1496 = v8_1495 * qd[3];
-        let v8_1497 = Self::fma(0.5, v8_1496, Self::fma((-0.5), v8_1491, -v8_1483));
+        let v8_1497 = Self::__fma(0.5, v8_1496, Self::__fma((-0.5), v8_1491, -v8_1483));
         let v8_1498 = v8_52 * v8_1497;
-        let v8_1499 = Self::fma(v8_1466, v8_56, (-2.0) * v8_1498);
+        let v8_1499 = Self::__fma(v8_1466, v8_56, (-2.0) * v8_1498);
         let v8_1500 = v8_1384 + v8_1396 - v8_1499;
-        let v8_1503 = Self::fma(2.0, v8_1430, (-1.0));
-        let v8_1506 = Self::fma(v8_1484, v8_1460, v8_1437 * v8_1503);
-        let v8_1507 = Self::fma((-0.02), v8_1345, v8_1506);
-        let v8_1508 = Self::fma(-(v8_1340), q[4], v8_1507);
-        let v8_1509 = Self::fma((-0.25), v8_1346, -v8_1508 + (-0.003));
+        let v8_1503 = Self::__fma(2.0, v8_1430, (-1.0));
+        let v8_1506 = Self::__fma(v8_1484, v8_1460, v8_1437 * v8_1503);
+        let v8_1507 = Self::__fma((-0.02), v8_1345, v8_1506);
+        let v8_1508 = Self::__fma(-(v8_1340), q[4], v8_1507);
+        let v8_1509 = Self::__fma((-0.25), v8_1346, -v8_1508 + (-0.003));
         let v8_1510 = qd[3] * v8_1509;
-        let v8_1513 = Self::fma(v8_c27, v8_1474, -(v8_1480) * v8_s27);
-        let v8_1514 = Self::fma((-0.5), v8_1510, -v8_1513);
-        let v8_1518 = Self::fma(v8_c27, v8_1392, -(v8_1388) * v8_s27);
+        let v8_1513 = Self::__fma(v8_c27, v8_1474, -(v8_1480) * v8_s27);
+        let v8_1514 = Self::__fma((-0.5), v8_1510, -v8_1513);
+        let v8_1518 = Self::__fma(v8_c27, v8_1392, -(v8_1388) * v8_s27);
         let v8_1519 = -v8_1518 + 0.0006;
         let v8_1520 = v8_1519 + (-0.01125);
         let v8_1521 = qd[3] * v8_1520;
         let v8_1523 = v8_1340 * qd[4];
-        let v8_1526 = Self::fma(v8_1459, v8_1503, v8_1460 * v8_1446);
-        let v8_1527 = Self::fma((-0.02), v8_1379, v8_1526);
-        let v8_1528 = Self::fma(-(v8_1376), q[4], Self::fma((-0.5), v8_1523, v8_1527));
-        let v8_1529 = Self::fma((-0.25), v8_1380, -v8_1528);
-        let v8_1530 = Self::fma(0.5, v8_1521, v8_1529);
-        let v8_1532 = Self::fma(v8_1530, v8_c2, v8_1514 * v8_s2);
+        let v8_1526 = Self::__fma(v8_1459, v8_1503, v8_1460 * v8_1446);
+        let v8_1527 = Self::__fma((-0.02), v8_1379, v8_1526);
+        let v8_1528 = Self::__fma(
+            -(v8_1376),
+            q[4],
+            Self::__fma((-0.5), v8_1523, v8_1527),
+        );
+        let v8_1529 = Self::__fma((-0.25), v8_1380, -v8_1528);
+        let v8_1530 = Self::__fma(0.5, v8_1521, v8_1529);
+        let v8_1532 = Self::__fma(v8_1530, v8_c2, v8_1514 * v8_s2);
         let v8_1533 = v8_1532 * v8_s5;
-        let v8_1534 = Self::fma(v8_1500, v8_c5, -v8_1533);
+        let v8_1534 = Self::__fma(v8_1500, v8_c5, -v8_1533);
         let v8_1536 = v8_1532 * v8_c5;
-        let v8_1537 = Self::fma(
+        let v8_1537 = Self::__fma(
             0.5,
             v8_1438,
-            Self::fma(0.5, v8_1413, v8_1462 + v8_1445),
+            Self::__fma(0.5, v8_1413, v8_1462 + v8_1445),
         );
-        let v8_1538 = Self::fma(2.0, v8_1381, v8_1537 + v8_1382);
-        let v8_1540 = Self::fma(-(v8_s5), v8_1538, v8_1536);
+        let v8_1538 = Self::__fma(2.0, v8_1381, v8_1537 + v8_1382);
+        let v8_1540 = Self::__fma(-(v8_s5), v8_1538, v8_1536);
         let v8_1542 = v8_1347 * qd[3] * v8_c2;
-        let v8_1543 = Self::fma(0.0225, qd[3], v8_1380);
-        let v8_1545 = Self::fma(-(v8_s2), v8_1543, (-0.5) * v8_1542);
+        let v8_1543 = Self::__fma(0.0225, qd[3], v8_1380);
+        let v8_1545 = Self::__fma(-(v8_s2), v8_1543, (-0.5) * v8_1542);
         let v8_1546 = v8_1545 * self.L3;
         let v8_1547 = v8_1347 * qd[3] * v8_s2;
-        let v8_1549 = Self::fma(v8_c2, v8_1543, (-0.5) * v8_1547);
+        let v8_1549 = Self::__fma(v8_c2, v8_1543, (-0.5) * v8_1547);
         let v8_1550 = v8_1549 * v8_s5;
         let v8_1551 = v8_1376 * v8_c5;
         let v8_1552 = v8_1550 - v8_1551;
-        let v8_1553 = Self::fma(
+        let v8_1553 = Self::__fma(
             -(v8_1540),
             v8_s5,
-            Self::fma(v8_1534, v8_c5, Self::fma(0.1, v8_1552, 2.0 * v8_1546)),
+            Self::__fma(v8_1534, v8_c5, Self::__fma(0.1, v8_1552, 2.0 * v8_1546)),
         );
-        let v8_1554 = Self::fma(2.0, v8_56, (-1.0));
-        let v8_1557 = Self::fma(v8_1466, v8_52, v8_1554 * v8_1497);
-        let v8_1559 = Self::fma((-0.0639), v8_s5, (-0.0003) * v8_c5);
+        let v8_1554 = Self::__fma(2.0, v8_56, (-1.0));
+        let v8_1557 = Self::__fma(v8_1466, v8_52, v8_1554 * v8_1497);
+        let v8_1559 = Self::__fma((-0.0639), v8_s5, (-0.0003) * v8_c5);
         let v8_1560 = v8_s5 * v8_1559;
-        let v8_1561 = Self::fma(0.0003, v8_s5, 0.06435 * v8_c5);
+        let v8_1561 = Self::__fma(0.0003, v8_s5, 0.06435 * v8_c5);
         let v8_1562 = v8_c5 * v8_1561;
-        let v8_1563 = Self::fma(0.015, v8_s5, 0.03 * v8_c5);
+        let v8_1563 = Self::__fma(0.015, v8_s5, 0.03 * v8_c5);
         let v8_1564 = v8_52 * v8_1395;
         let v8_1565 = v8_1495 - v8_1490;
-        let v8_1567 = Self::fma(v8_1565, v8_56, 2.0 * v8_1564);
+        let v8_1567 = Self::__fma(v8_1565, v8_56, 2.0 * v8_1564);
         let v8_1568 = v8_1495 - v8_1567;
-        let v8_1572 = Self::fma(v8_1509, v8_c2, v8_1520 * v8_s2);
+        let v8_1572 = Self::__fma(v8_1509, v8_c2, v8_1520 * v8_s2);
         let v8_1573 = v8_1572 * v8_s5;
-        let v8_1574 = Self::fma(v8_c5, v8_1568, -v8_1573);
+        let v8_1574 = Self::__fma(v8_c5, v8_1568, -v8_1573);
         let v8_1576 = self.L3 * self.L3;
         let v8_1577 = v8_1576 + 0.0025;
         let v8_1578 = v8_1453 + v8_1487;
         let v8_1579 = v8_1578 + 0.0035;
-        let v8_1580 = Self::fma(2.0, v8_1493, Self::fma(1.1, v8_131, v8_1579));
+        let v8_1580 = Self::__fma(2.0, v8_1493, Self::__fma(1.1, v8_131, v8_1579));
         let v8_1581 = v8_1580 + 0.0061;
         let v8_1583 = v8_1572 * v8_c5;
-        let v8_1584 = Self::fma(-(v8_1581), v8_s5, v8_1583);
+        let v8_1584 = Self::__fma(-(v8_1581), v8_s5, v8_1583);
         let v8_1586 = self.L3 * v8_1354;
         let v8_1587 = v8_1349 * v8_s5;
         let v8_1588 = v8_1341 * v8_c5;
         let v8_1589 = v8_1587 + v8_1588;
-        let v8_1590 = Self::fma(
+        let v8_1590 = Self::__fma(
             -(v8_1584),
             v8_s5,
-            Self::fma(
+            Self::__fma(
                 v8_1574,
                 v8_c5,
-                Self::fma(
+                Self::__fma(
                     0.1,
                     v8_1589,
-                    Self::fma(
+                    Self::__fma(
                         (-0.45),
                         self.L3,
-                        Self::fma(
+                        Self::__fma(
                             2.0,
                             v8_1586,
-                            Self::fma(
+                            Self::__fma(
                                 3.6,
                                 v8_1577,
-                                Self::fma(0.1, v8_1563, -v8_1560 + v8_1562),
+                                Self::__fma(0.1, v8_1563, -v8_1560 + v8_1562),
                             ),
                         ),
                     ),
@@ -4510,84 +4661,84 @@ impl Mixed7 {
             ),
         );
         let v8_1591 = qd[2] * v8_1590;
-        let v8_1594 = Self::fma(v8_1514, v8_c2, -(v8_1530) * v8_s2);
-        let v8_1598 = Self::fma(v8_1549, v8_c5, v8_1376 * v8_s5);
+        let v8_1594 = Self::__fma(v8_1514, v8_c2, -(v8_1530) * v8_s2);
+        let v8_1598 = Self::__fma(v8_1549, v8_c5, v8_1376 * v8_s5);
         let v8_1600 = v8_1567 + v8_1490;
-        let v8_1601 = Self::fma(
+        let v8_1601 = Self::__fma(
             0.1,
             v8_1589,
-            Self::fma(0.1, v8_1563, v8_1600 + 0.01975),
+            Self::__fma(0.1, v8_1563, v8_1600 + 0.01975),
         );
         let v8_1602 = v8_1601 * qd[2];
-        let v8_1603 = Self::fma(
+        let v8_1603 = Self::__fma(
             -(self.L3),
             v8_1598,
-            Self::fma(
+            Self::__fma(
                 -(v8_1594),
                 v8_s5,
-                Self::fma(v8_1557, v8_c5, Self::fma(0.5, v8_1602, (-0.5) * v8_1591)),
+                Self::__fma(v8_1557, v8_c5, Self::__fma(0.5, v8_1602, (-0.5) * v8_1591)),
             ),
         );
         let v8_1604 = v8_1603 * v8_s0 * v8_c0;
         let v8_1605 = qd[2] * v8_1351;
-        let v8_1606 = Self::fma((-0.5), v8_1605, v8_1545);
+        let v8_1606 = Self::__fma((-0.5), v8_1605, v8_1545);
         let v8_1607 = v8_1606 * v8_s0;
-        let v8_1608 = Self::fma((-0.03), v8_s5, 0.015 * v8_c5);
+        let v8_1608 = Self::__fma((-0.03), v8_s5, 0.015 * v8_c5);
         let v8_1609 = self.L3 * v8_1608;
         let v8_1610 = -v8_1342 + v8_1350;
-        let v8_1614 = Self::fma(-(v8_1509), v8_s2, v8_1520 * v8_c2);
-        let v8_1618 = Self::fma(-(v8_1395), v8_1554, v8_52 * v8_1565);
-        let v8_1620 = Self::fma(
+        let v8_1614 = Self::__fma(-(v8_1509), v8_s2, v8_1520 * v8_c2);
+        let v8_1618 = Self::__fma(-(v8_1395), v8_1554, v8_52 * v8_1565);
+        let v8_1620 = Self::__fma(
             v8_1618,
             v8_c5,
-            Self::fma(
+            Self::__fma(
                 -(v8_1614),
                 v8_s5,
-                Self::fma(
+                Self::__fma(
                     -(v8_1610),
                     self.L3,
-                    Self::fma((-0.0045), v8_s5, Self::fma(0.00025, v8_c5, -v8_1609)),
+                    Self::__fma((-0.0045), v8_s5, Self::__fma(0.00025, v8_c5, -v8_1609)),
                 ),
             ),
         );
         let v8_1621 = v8_1620 * qd[2];
         let v8_1622 = v8_1355 * qd[2];
-        let v8_1623 = Self::fma(0.5, v8_1622, v8_1598);
+        let v8_1623 = Self::__fma(0.5, v8_1622, v8_1598);
         let v8_1624 = v8_1623 * v8_c0;
         let v8_1625 = v8_488 * qd[1];
-        let v8_1626 = Self::fma(
+        let v8_1626 = Self::__fma(
             (-0.1),
             v8_1551,
-            Self::fma(
+            Self::__fma(
                 (-2.0),
                 v8_1621,
-                Self::fma(0.1, v8_1550, -v8_1553 + v8_1465 - v8_1396 + v8_1499),
+                Self::__fma(0.1, v8_1550, -v8_1553 + v8_1465 - v8_1396 + v8_1499),
             ),
         );
-        let v8_1628 = Self::fma(0.5, v8_1625, -v8_1607 - v8_1624);
+        let v8_1628 = Self::__fma(0.5, v8_1625, -v8_1607 - v8_1624);
         let v8_1629 = q[1] * v8_1628;
-        let v8_1630 = Self::fma(
+        let v8_1630 = Self::__fma(
             v8_1626 * v8_c0,
             v8_c0,
-            Self::fma(
+            Self::__fma(
                 v8_1358,
                 qd[1],
-                Self::fma(
+                Self::__fma(
                     2.0,
                     v8_1629,
-                    Self::fma(
+                    Self::__fma(
                         0.1,
                         v8_1625,
-                        Self::fma(
+                        Self::__fma(
                             (-0.2),
                             v8_1624,
-                            Self::fma(
+                            Self::__fma(
                                 0.2,
                                 v8_1552,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.2),
                                     v8_1607,
-                                    Self::fma((-2.0), v8_1604, v8_1553 + v8_1621),
+                                    Self::__fma((-2.0), v8_1604, v8_1553 + v8_1621),
                                 ),
                             ),
                         ),
@@ -4597,359 +4748,375 @@ impl Mixed7 {
         );
         let v8_1633 = v8_1358 * qd[0];
         let v8_1634 = self.M * qd[0];
-        let v8_1635 = Self::fma(1.5, self.L3, (-0.225));
+        let v8_1635 = Self::__fma(1.5, self.L3, (-0.225));
         let v8_1636 = 0.5 * v8_s0 * qd[0];
         let v8_1638 = q[1] * qd[0];
-        let v8_1639 = Self::fma(0.05, qd[0], 0.5 * v8_1638);
+        let v8_1639 = Self::__fma(0.05, qd[0], 0.5 * v8_1638);
         let v8_1641 = qd[2] * v8_s5;
-        let v8_1642 = Self::fma(v8_1636, v8_c5, 0.5 * v8_1641);
+        let v8_1642 = Self::__fma(v8_1636, v8_c5, 0.5 * v8_1641);
         let v8_1644 = -(0.5 * qd[0] * v8_c0);
-        let v8_1646 = Self::fma(-(v8_1644), v8_s2, v8_c2 * v8_1642);
+        let v8_1646 = Self::__fma(-(v8_1644), v8_s2, v8_c2 * v8_1642);
         let v8_1649 = qd[2] * v8_c5;
-        let v8_1650 = Self::fma(-(v8_1636), v8_s5, 0.5 * v8_1649);
-        let v8_1651 = Self::fma(0.5, qd[3], v8_1650);
-        let v8_1653 = Self::fma(v8_1651, v8_s27, v8_c27 * v8_1646);
-        let v8_1656 = Self::fma(v8_1644, v8_c2, v8_1642 * v8_s2);
-        let v8_1657 = Self::fma(0.5, qd[5], v8_1656);
-        let v8_1661 = Self::fma(-(v8_c27), v8_1651, v8_1646 * v8_s27);
-        let v8_1663 = Self::fma(v8_s14, v8_1661, v8_1653 * v8_c14);
-        let v8_1667 = Self::fma(v8_c14, v8_1661, -(v8_s14) * v8_1653);
-        let v8_1669 = Self::fma(v8_1667, v8_c16, v8_1663 * v8_s16);
-        let v8_1671 = Self::fma(-(v8_1636), self.L3, v8_1639);
+        let v8_1650 = Self::__fma(-(v8_1636), v8_s5, 0.5 * v8_1649);
+        let v8_1651 = Self::__fma(0.5, qd[3], v8_1650);
+        let v8_1653 = Self::__fma(v8_1651, v8_s27, v8_c27 * v8_1646);
+        let v8_1656 = Self::__fma(v8_1644, v8_c2, v8_1642 * v8_s2);
+        let v8_1657 = Self::__fma(0.5, qd[5], v8_1656);
+        let v8_1661 = Self::__fma(-(v8_c27), v8_1651, v8_1646 * v8_s27);
+        let v8_1663 = Self::__fma(v8_s14, v8_1661, v8_1653 * v8_c14);
+        let v8_1667 = Self::__fma(v8_c14, v8_1661, -(v8_s14) * v8_1653);
+        let v8_1669 = Self::__fma(v8_1667, v8_c16, v8_1663 * v8_s16);
+        let v8_1671 = Self::__fma(-(v8_1636), self.L3, v8_1639);
         let v8_1673 = self.L3 * qd[2];
-        let v8_1674 = Self::fma(0.5, qd[1], (-0.05) * qd[0]);
+        let v8_1674 = Self::__fma(0.5, qd[1], (-0.05) * qd[0]);
         let v8_1675 = -(v8_1674 * v8_c0);
-        let v8_1676 = Self::fma(0.5, v8_1673, Self::fma((-0.05), v8_1644, v8_1675));
-        let v8_1678 = Self::fma(-(v8_1676), v8_s5, v8_1671 * v8_c5);
-        let v8_1680 = Self::fma(-(v8_1656), q[4], -v8_1678);
+        let v8_1676 = Self::__fma(0.5, v8_1673, Self::__fma((-0.05), v8_1644, v8_1675));
+        let v8_1678 = Self::__fma(-(v8_1676), v8_s5, v8_1671 * v8_c5);
+        let v8_1680 = Self::__fma(-(v8_1656), q[4], -v8_1678);
         let v8_1682 = -(v8_1674 * v8_s0);
-        let v8_1683 = Self::fma(0.05, v8_1636, v8_1682);
-        let v8_1687 = Self::fma(v8_c5, v8_1676, v8_1671 * v8_s5);
-        let v8_1689 = Self::fma(v8_c2, v8_1687, -(v8_1683) * v8_s2);
-        let v8_1690 = Self::fma((-0.25), v8_1656, v8_1689);
-        let v8_1691 = Self::fma(0.5, qd[4], v8_1690);
-        let v8_1692 = Self::fma(0.02, v8_1656, v8_1691);
-        let v8_1694 = Self::fma(v8_c27, v8_1692, -(v8_1680) * v8_s27);
-        let v8_1695 = Self::fma((-0.1), v8_1661, v8_1694);
-        let v8_1699 = Self::fma(v8_1692, v8_s27, v8_c27 * v8_1680);
-        let v8_1700 = Self::fma(0.1, v8_1653, v8_1699);
-        let v8_1702 = Self::fma(v8_s14, v8_1700, v8_c14 * v8_1695);
-        let v8_1706 = Self::fma(-(v8_s14), v8_1695, v8_1700 * v8_c14);
-        let v8_1708 = Self::fma(-(v8_1706), v8_s16, v8_c16 * v8_1702);
-        let v8_1709 = Self::fma(0.5, qd[6], v8_1657);
-        let v8_1710 = Self::fma(
+        let v8_1683 = Self::__fma(0.05, v8_1636, v8_1682);
+        let v8_1687 = Self::__fma(v8_c5, v8_1676, v8_1671 * v8_s5);
+        let v8_1689 = Self::__fma(v8_c2, v8_1687, -(v8_1683) * v8_s2);
+        let v8_1690 = Self::__fma((-0.25), v8_1656, v8_1689);
+        let v8_1691 = Self::__fma(0.5, qd[4], v8_1690);
+        let v8_1692 = Self::__fma(0.02, v8_1656, v8_1691);
+        let v8_1694 = Self::__fma(v8_c27, v8_1692, -(v8_1680) * v8_s27);
+        let v8_1695 = Self::__fma((-0.1), v8_1661, v8_1694);
+        let v8_1699 = Self::__fma(v8_1692, v8_s27, v8_c27 * v8_1680);
+        let v8_1700 = Self::__fma(0.1, v8_1653, v8_1699);
+        let v8_1702 = Self::__fma(v8_s14, v8_1700, v8_c14 * v8_1695);
+        let v8_1706 = Self::__fma(-(v8_s14), v8_1695, v8_1700 * v8_c14);
+        let v8_1708 = Self::__fma(-(v8_1706), v8_s16, v8_c16 * v8_1702);
+        let v8_1709 = Self::__fma(0.5, qd[6], v8_1657);
+        let v8_1710 = Self::__fma(
             0.008,
             v8_1709,
-            Self::fma(0.2, v8_1708, (-0.016) * v8_1669),
+            Self::__fma(0.2, v8_1708, (-0.016) * v8_1669),
         );
-        let v8_1714 = Self::fma(v8_1663, v8_c16, -(v8_1667) * v8_s16);
-        let v8_1717 = Self::fma(v8_s16, v8_1702, v8_1706 * v8_c16);
-        let v8_1718 = Self::fma(
+        let v8_1714 = Self::__fma(v8_1663, v8_c16, -(v8_1667) * v8_s16);
+        let v8_1717 = Self::__fma(v8_s16, v8_1702, v8_1706 * v8_c16);
+        let v8_1718 = Self::__fma(
             0.2,
             v8_1717,
-            Self::fma((-0.004), v8_1709, 0.016 * v8_1714),
+            Self::__fma((-0.004), v8_1709, 0.016 * v8_1714),
         );
-        let v8_1720 = Self::fma(v8_c16, v8_1718, -(v8_s16) * v8_1710);
-        let v8_1724 = Self::fma(v8_s16, v8_1718, v8_c16 * v8_1710);
-        let v8_1726 = Self::fma(v8_s14, v8_1724, v8_c14 * v8_1720);
-        let v8_1727 = Self::fma(
+        let v8_1720 = Self::__fma(v8_c16, v8_1718, -(v8_s16) * v8_1710);
+        let v8_1724 = Self::__fma(v8_s16, v8_1718, v8_c16 * v8_1710);
+        let v8_1726 = Self::__fma(v8_s14, v8_1724, v8_c14 * v8_1720);
+        let v8_1727 = Self::__fma(
             0.3,
             v8_1699,
-            Self::fma((-0.003), v8_1657, Self::fma(0.039, v8_1653, v8_1726)),
+            Self::__fma((-0.003), v8_1657, Self::__fma(0.039, v8_1653, v8_1726)),
         );
-        let v8_1731 = Self::fma(v8_c14, v8_1724, -(v8_s14) * v8_1720);
-        let v8_1732 = Self::fma((-0.039), v8_1661, Self::fma(0.3, v8_1694, v8_1731));
-        let v8_1734 = Self::fma(-(v8_1732), v8_s27, v8_c27 * v8_1727);
-        let v8_1735 = Self::fma((-0.03), v8_1646, Self::fma(0.6, v8_1680, v8_1734));
-        let v8_1736 = Self::fma(0.01, v8_1656, -v8_1735 + v8_1678);
-        let v8_1740 = Self::fma(v8_c27, v8_1732, v8_1727 * v8_s27);
-        let v8_1741 = Self::fma(
+        let v8_1731 = Self::__fma(v8_c14, v8_1724, -(v8_s14) * v8_1720);
+        let v8_1732 = Self::__fma((-0.039), v8_1661, Self::__fma(0.3, v8_1694, v8_1731));
+        let v8_1734 = Self::__fma(-(v8_1732), v8_s27, v8_c27 * v8_1727);
+        let v8_1735 = Self::__fma((-0.03), v8_1646, Self::__fma(0.6, v8_1680, v8_1734));
+        let v8_1736 = Self::__fma(0.01, v8_1656, -v8_1735 + v8_1678);
+        let v8_1740 = Self::__fma(v8_c27, v8_1732, v8_1727 * v8_s27);
+        let v8_1741 = Self::__fma(
             0.018,
             v8_1656,
-            Self::fma((-0.03), v8_1651, Self::fma(0.6, v8_1691, v8_1740)),
+            Self::__fma((-0.03), v8_1651, Self::__fma(0.6, v8_1691, v8_1740)),
         );
-        let v8_1742 = Self::fma((-0.2), v8_1656, v8_1689 + v8_1741);
-        let v8_1746 = Self::fma(v8_1683, v8_c2, v8_1687 * v8_s2);
-        let v8_1747 = Self::fma(0.25, v8_1646, v8_1746);
+        let v8_1742 = Self::__fma((-0.2), v8_1656, v8_1689 + v8_1741);
+        let v8_1746 = Self::__fma(v8_1683, v8_c2, v8_1687 * v8_s2);
+        let v8_1747 = Self::__fma(0.25, v8_1646, v8_1746);
         let v8_1748 = -(v8_1747);
-        let v8_1750 = Self::fma(v8_1651, q[4], v8_1748);
-        let v8_1751 = Self::fma(0.02, v8_1646, v8_1750);
+        let v8_1750 = Self::__fma(v8_1651, q[4], v8_1748);
+        let v8_1751 = Self::__fma(0.02, v8_1646, v8_1750);
         let v8_1752 = -(v8_1751);
-        let v8_1753 = Self::fma(
+        let v8_1753 = Self::__fma(
             0.2,
             v8_1752,
-            Self::fma((-0.008), v8_1714, 0.004 * v8_1669),
+            Self::__fma((-0.008), v8_1714, 0.004 * v8_1669),
         );
-        let v8_1754 = Self::fma(0.003, v8_1661, Self::fma(0.3, v8_1752, v8_1753));
-        let v8_1755 = Self::fma(0.6, v8_1750, Self::fma(0.018, v8_1646, -v8_1754));
-        let v8_1756 = Self::fma(
+        let v8_1754 = Self::__fma(0.003, v8_1661, Self::__fma(0.3, v8_1752, v8_1753));
+        let v8_1755 = Self::__fma(0.6, v8_1750, Self::__fma(0.018, v8_1646, -v8_1754));
+        let v8_1756 = Self::__fma(
             (-0.01),
             v8_1651,
-            Self::fma(0.2, v8_1646, v8_1746 - v8_1755),
+            Self::__fma(0.2, v8_1646, v8_1746 - v8_1755),
         );
-        let v8_1758 = Self::fma(v8_1756, v8_s2, v8_1742 * v8_c2);
-        let v8_1760 = Self::fma(v8_1758, v8_s5, v8_c5 * v8_1736);
-        let v8_1762 = Self::fma(
+        let v8_1758 = Self::__fma(v8_1756, v8_s2, v8_1742 * v8_c2);
+        let v8_1760 = Self::__fma(v8_1758, v8_s5, v8_c5 * v8_1736);
+        let v8_1762 = Self::__fma(
             v8_1644,
             v8_1608,
-            Self::fma(-(v8_1635), v8_1636, Self::fma(1.5, v8_1639, v8_1760)),
+            Self::__fma(-(v8_1635), v8_1636, Self::__fma(1.5, v8_1639, v8_1760)),
         );
-        let v8_1764 = Self::fma(v8_1639, self.M, Self::fma((-0.015), v8_1634, v8_1762));
-        let v8_1765 = Self::fma((-0.5), v8_1633, -v8_1764);
-        let v8_1767 = Self::fma(v8_1639, v8_488, v8_1552);
+        let v8_1764 = Self::__fma(
+            v8_1639,
+            self.M,
+            Self::__fma((-0.015), v8_1634, v8_1762),
+        );
+        let v8_1765 = Self::__fma((-0.5), v8_1633, -v8_1764);
+        let v8_1767 = Self::__fma(v8_1639, v8_488, v8_1552);
         let v8_1769 = v8_1355 * v8_1644;
         let v8_1770 = v8_1636 * v8_1351;
-        let v8_1777 = Self::fma(
+        let v8_1777 = Self::__fma(
             v8_1594,
             v8_c5,
-            Self::fma(-(self.L3), v8_1552, Self::fma(v8_1557, v8_s5, (-0.05) * v8_1545)),
+            Self::__fma(
+                -(self.L3),
+                v8_1552,
+                Self::__fma(v8_1557, v8_s5, (-0.05) * v8_1545),
+            ),
         );
         let v8_1778 = v8_1561 * v8_s5;
         let v8_1779 = v8_c5 * v8_1559;
-        let v8_1782 = Self::fma(
+        let v8_1782 = Self::__fma(
             v8_1574,
             v8_s5,
-            Self::fma(
+            Self::__fma(
                 v8_1584,
                 v8_c5,
-                Self::fma(
+                Self::__fma(
                     (-0.05),
                     v8_1608,
-                    Self::fma((-0.05), v8_1610, v8_1778 + v8_1779),
+                    Self::__fma((-0.05), v8_1610, v8_1778 + v8_1779),
                 ),
             ),
         );
         let v8_1783 = qd[2] * v8_1782;
-        let v8_1785 = Self::fma(v8_1568, v8_s5, v8_1583);
-        let v8_1788 = Self::fma(v8_c5, v8_1581, v8_1573);
-        let v8_1790 = Self::fma(0.06435, v8_s5, (-0.0003) * v8_c5);
-        let v8_1792 = Self::fma((-0.0003), v8_s5, 0.0639 * v8_c5);
-        let v8_1794 = Self::fma(
+        let v8_1785 = Self::__fma(v8_1568, v8_s5, v8_1583);
+        let v8_1788 = Self::__fma(v8_c5, v8_1581, v8_1573);
+        let v8_1790 = Self::__fma(0.06435, v8_s5, (-0.0003) * v8_c5);
+        let v8_1792 = Self::__fma((-0.0003), v8_s5, 0.0639 * v8_c5);
+        let v8_1794 = Self::__fma(
             v8_1792,
             v8_c5,
-            Self::fma(
+            Self::__fma(
                 v8_1790,
                 v8_s5,
-                Self::fma(
+                Self::__fma(
                     v8_c5,
                     v8_1788,
-                    Self::fma(
+                    Self::__fma(
                         v8_1785,
                         v8_s5,
-                        Self::fma(
+                        Self::__fma(
                             (-0.45),
                             self.L3,
-                            Self::fma(2.0, v8_1586, 3.6 * v8_1576),
+                            Self::__fma(2.0, v8_1586, 3.6 * v8_1576),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_1796 = Self::fma(
+        let v8_1796 = Self::__fma(
             v8_1794,
             v8_1636,
-            Self::fma(-(v8_1639), v8_1355, Self::fma((-0.5), v8_1783, v8_1777)),
+            Self::__fma(-(v8_1639), v8_1355, Self::__fma((-0.5), v8_1783, v8_1777)),
         );
-        let v8_1798 = Self::fma(
+        let v8_1798 = Self::__fma(
             0.015,
             v8_s5,
-            Self::fma(0.03, v8_c5, v8_1587 + v8_1588 + 0.18),
+            Self::__fma(0.03, v8_c5, v8_1587 + v8_1588 + 0.18),
         );
-        let v8_1800 = Self::fma(
+        let v8_1800 = Self::__fma(
             (-0.45),
             self.L3,
-            Self::fma(1.5, v8_1577, Self::fma(0.1, v8_1563, -v8_1560 + v8_1562)),
+            Self::__fma(1.5, v8_1577, Self::__fma(0.1, v8_1563, -v8_1560 + v8_1562)),
         );
-        let v8_1802 = Self::fma((-0.05), v8_1608, v8_1778 + v8_1779);
+        let v8_1802 = Self::__fma((-0.05), v8_1608, v8_1778 + v8_1779);
         let v8_1803 = v8_1802 * qd[2];
-        let v8_1804 = Self::fma(0.015, v8_s5, Self::fma(0.03, v8_c5, 0.075));
-        let v8_1806 = Self::fma((-0.0045), v8_s5, Self::fma(0.00025, v8_c5, -v8_1609));
-        let v8_1811 = Self::fma(-(v8_1742), v8_s2, v8_1756 * v8_c2);
-        let v8_1813 = Self::fma(
+        let v8_1804 = Self::__fma(0.015, v8_s5, Self::__fma(0.03, v8_c5, 0.075));
+        let v8_1806 = Self::__fma(
+            (-0.0045),
+            v8_s5,
+            Self::__fma(0.00025, v8_c5, -v8_1609),
+        );
+        let v8_1811 = Self::__fma(-(v8_1742), v8_s2, v8_1756 * v8_c2);
+        let v8_1813 = Self::__fma(
             (-0.00069),
             v8_1709,
-            Self::fma(
+            Self::__fma(
                 (-0.016),
                 v8_1708,
-                Self::fma(
+                Self::__fma(
                     0.004,
                     v8_1752,
-                    Self::fma((-0.00016), v8_1714, 0.00166 * v8_1669),
+                    Self::__fma((-0.00016), v8_1714, 0.00166 * v8_1669),
                 ),
             ),
         );
-        let v8_1815 = Self::fma(
+        let v8_1815 = Self::__fma(
             0.016,
             v8_1717,
-            Self::fma(
+            Self::__fma(
                 (-0.00032),
                 v8_1709,
-                Self::fma(
+                Self::__fma(
                     (-0.008),
                     v8_1752,
-                    Self::fma(0.0018, v8_1714, (-0.00016) * v8_1669),
+                    Self::__fma(0.0018, v8_1714, (-0.00016) * v8_1669),
                 ),
             ),
         );
-        let v8_1817 = Self::fma(v8_1815, v8_c16, v8_s16 * v8_1813);
-        let v8_1821 = Self::fma(-(v8_1815), v8_s16, v8_c16 * v8_1813);
-        let v8_1823 = Self::fma(
+        let v8_1817 = Self::__fma(v8_1815, v8_c16, v8_s16 * v8_1813);
+        let v8_1821 = Self::__fma(-(v8_1815), v8_s16, v8_c16 * v8_1813);
+        let v8_1823 = Self::__fma(
             v8_c14,
             v8_1821,
-            Self::fma(v8_1817, v8_s14, (-0.1) * v8_1731),
+            Self::__fma(v8_1817, v8_s14, (-0.1) * v8_1731),
         );
-        let v8_1824 = Self::fma(
+        let v8_1824 = Self::__fma(
             0.0001,
             v8_1657,
-            Self::fma(
+            Self::__fma(
                 0.0056,
                 v8_1661,
-                Self::fma(0.003, v8_1752, Self::fma((-0.039), v8_1694, v8_1823)),
+                Self::__fma(0.003, v8_1752, Self::__fma((-0.039), v8_1694, v8_1823)),
             ),
         );
-        let v8_1828 = Self::fma(
+        let v8_1828 = Self::__fma(
             -(v8_s14),
             v8_1821,
-            Self::fma(v8_1817, v8_c14, 0.1 * v8_1726),
+            Self::__fma(v8_1817, v8_c14, 0.1 * v8_1726),
         );
-        let v8_1829 = Self::fma(
+        let v8_1829 = Self::__fma(
             0.039,
             v8_1699,
-            Self::fma((-0.00039), v8_1657, Self::fma(0.00567, v8_1653, v8_1828)),
+            Self::__fma((-0.00039), v8_1657, Self::__fma(0.00567, v8_1653, v8_1828)),
         );
-        let v8_1831 = Self::fma(-(v8_1829), v8_s27, v8_c27 * v8_1824);
-        let v8_1832 = Self::fma(
+        let v8_1831 = Self::__fma(-(v8_1829), v8_s27, v8_c27 * v8_1824);
+        let v8_1832 = Self::__fma(
             0.0009,
             v8_1656,
-            Self::fma((-0.0035), v8_1651, Self::fma(0.03, v8_1691, v8_1831)),
+            Self::__fma((-0.0035), v8_1651, Self::__fma(0.03, v8_1691, v8_1831)),
         );
-        let v8_1833 = Self::fma(-(v8_1755), q[4], v8_1832);
-        let v8_1834 = Self::fma(
+        let v8_1833 = Self::__fma(-(v8_1755), q[4], v8_1832);
+        let v8_1834 = Self::__fma(
             0.0061,
             v8_1651,
-            Self::fma((-0.003), v8_1646, Self::fma((-0.01), v8_1746, -v8_1833)),
+            Self::__fma((-0.003), v8_1646, Self::__fma((-0.01), v8_1746, -v8_1833)),
         );
-        let v8_1838 = Self::fma(v8_1824, v8_s27, v8_c27 * v8_1829);
-        let v8_1839 = Self::fma((-0.02), v8_1754, v8_1838);
-        let v8_1840 = Self::fma(
+        let v8_1838 = Self::__fma(v8_1824, v8_s27, v8_c27 * v8_1829);
+        let v8_1839 = Self::__fma((-0.02), v8_1754, v8_1838);
+        let v8_1840 = Self::__fma(
             0.018,
             v8_1750,
-            Self::fma(0.00404, v8_1646, Self::fma((-0.03), v8_1680, v8_1839)),
+            Self::__fma(0.00404, v8_1646, Self::__fma((-0.03), v8_1680, v8_1839)),
         );
-        let v8_1841 = Self::fma((-0.25), v8_1755, v8_1840);
-        let v8_1842 = Self::fma(
+        let v8_1841 = Self::__fma((-0.25), v8_1755, v8_1840);
+        let v8_1842 = Self::__fma(
             (-0.003),
             v8_1651,
-            Self::fma(0.047, v8_1646, Self::fma(0.2, v8_1746, v8_1841)),
+            Self::__fma(0.047, v8_1646, Self::__fma(0.2, v8_1746, v8_1841)),
         );
-        let v8_1845 = Self::fma(
+        let v8_1845 = Self::__fma(
             (-0.004),
             v8_1717,
-            Self::fma(
+            Self::__fma(
                 0.0008,
                 v8_1709,
-                Self::fma(
+                Self::__fma(
                     0.008,
                     v8_1708,
-                    Self::fma((-0.00032), v8_1714, (-0.00069) * v8_1669),
+                    Self::__fma((-0.00032), v8_1714, (-0.00069) * v8_1669),
                 ),
             ),
         );
-        let v8_1846 = Self::fma(
+        let v8_1846 = Self::__fma(
             (-0.003),
             v8_1699,
-            Self::fma(
+            Self::__fma(
                 0.00043,
                 v8_1657,
-                Self::fma(0.0001, v8_1661, Self::fma((-0.00039), v8_1653, v8_1845)),
+                Self::__fma(0.0001, v8_1661, Self::__fma((-0.00039), v8_1653, v8_1845)),
             ),
         );
-        let v8_1847 = Self::fma((-0.02), v8_1740, -v8_1846);
-        let v8_1848 = Self::fma(
+        let v8_1847 = Self::__fma((-0.02), v8_1740, -v8_1846);
+        let v8_1848 = Self::__fma(
             (-0.00154),
             v8_1656,
-            Self::fma(0.0009, v8_1651, Self::fma((-0.018), v8_1691, v8_1847)),
+            Self::__fma(0.0009, v8_1651, Self::__fma((-0.018), v8_1691, v8_1847)),
         );
-        let v8_1849 = Self::fma(v8_1735, q[4], v8_1848);
-        let v8_1850 = Self::fma((-0.25), v8_1741, -v8_1849);
-        let v8_1851 = Self::fma(
+        let v8_1849 = Self::__fma(v8_1735, q[4], v8_1848);
+        let v8_1850 = Self::__fma((-0.25), v8_1741, -v8_1849);
+        let v8_1851 = Self::__fma(
             0.0481,
             v8_1656,
-            Self::fma((-0.2), v8_1689, Self::fma(0.01, v8_1678, v8_1850)),
+            Self::__fma((-0.2), v8_1689, Self::__fma(0.01, v8_1678, v8_1850)),
         );
-        let v8_1853 = Self::fma(v8_1851, v8_s2, v8_1842 * v8_c2);
-        let v8_1856 = Self::fma(
+        let v8_1853 = Self::__fma(v8_1851, v8_s2, v8_1842 * v8_c2);
+        let v8_1856 = Self::__fma(
             -(v8_1760),
             self.L3,
-            Self::fma(v8_1853, v8_c5, Self::fma(-(v8_1834), v8_s5, 0.05 * v8_1811)),
+            Self::__fma(v8_1853, v8_c5, Self::__fma(-(v8_1834), v8_s5, 0.05 * v8_1811)),
         );
-        let v8_1857 = Self::fma(
+        let v8_1857 = Self::__fma(
             -(v8_1635),
             v8_1639,
-            Self::fma(
+            Self::__fma(
                 v8_1644,
                 v8_1806,
-                Self::fma(
+                Self::__fma(
                     v8_1682,
                     v8_1804,
-                    Self::fma(v8_1800, v8_1636, Self::fma(0.5, v8_1803, v8_1856)),
+                    Self::__fma(v8_1800, v8_1636, Self::__fma(0.5, v8_1803, v8_1856)),
                 ),
             ),
         );
-        let v8_1859 = Self::fma(
+        let v8_1859 = Self::__fma(
             v8_1601,
             v8_1636,
-            Self::fma(v8_1682, v8_1798, Self::fma(-(v8_1620), v8_1644, -v8_1857)),
+            Self::__fma(v8_1682, v8_1798, Self::__fma(-(v8_1620), v8_1644, -v8_1857)),
         );
         let v8_1860 = v8_1796 + v8_1859;
-        let v8_1866 = Self::fma(-(v8_1736), v8_s5, v8_c5 * v8_1758);
-        let v8_1869 = Self::fma(v8_c2, v8_1851, -(v8_1842) * v8_s2);
-        let v8_1870 = Self::fma((-0.05), v8_1866, v8_1869);
+        let v8_1866 = Self::__fma(-(v8_1736), v8_s5, v8_c5 * v8_1758);
+        let v8_1869 = Self::__fma(v8_c2, v8_1851, -(v8_1842) * v8_s2);
+        let v8_1870 = Self::__fma((-0.05), v8_1866, v8_1869);
         let v8_1871 = v8_1563 * self.L3;
-        let v8_1872 = Self::fma(
+        let v8_1872 = Self::__fma(
             0.00025,
             v8_s5,
-            Self::fma(0.0045, v8_c5, Self::fma((-0.075), self.L3, -v8_1871 + 0.01125)),
+            Self::__fma(
+                0.0045,
+                v8_c5,
+                Self::__fma((-0.075), self.L3, -v8_1871 + 0.01125),
+            ),
         );
         let v8_1873 = v8_1872 * qd[2];
-        let v8_1876 = Self::fma(0.1, v8_1563, 0.0145);
-        let v8_1878 = Self::fma(
+        let v8_1876 = Self::__fma(0.1, v8_1563, 0.0145);
+        let v8_1878 = Self::__fma(
             v8_1644,
             v8_1876,
-            Self::fma(
+            Self::__fma(
                 v8_1636,
                 v8_1806,
-                Self::fma(
+                Self::__fma(
                     -(v8_1675),
                     v8_1804,
-                    Self::fma(v8_1639, v8_1608, Self::fma(0.5, v8_1873, v8_1870)),
+                    Self::__fma(v8_1639, v8_1608, Self::__fma(0.5, v8_1873, v8_1870)),
                 ),
             ),
         );
-        let v8_1881 = Self::fma(
+        let v8_1881 = Self::__fma(
             -(v8_1644),
             v8_1590,
-            Self::fma(v8_1675, v8_1798, Self::fma(v8_1620, v8_1636, v8_1878)),
+            Self::__fma(v8_1675, v8_1798, Self::__fma(v8_1620, v8_1636, v8_1878)),
         );
-        let v8_1885 = Self::fma(
+        let v8_1885 = Self::__fma(
             -(self.L3),
             v8_1589,
-            Self::fma(
+            Self::__fma(
                 v8_1618,
                 v8_s5,
-                Self::fma(
+                Self::__fma(
                     v8_1614,
                     v8_c5,
-                    Self::fma(
+                    Self::__fma(
                         0.00025,
                         v8_s5,
-                        Self::fma(
+                        Self::__fma(
                             (-0.05),
                             v8_1354,
-                            Self::fma(
+                            Self::__fma(
                                 0.0045,
                                 v8_c5,
-                                Self::fma((-0.18), self.L3, -v8_1871 + 0.01125),
+                                Self::__fma((-0.18), self.L3, -v8_1871 + 0.01125),
                             ),
                         ),
                     ),
@@ -4957,91 +5124,111 @@ impl Mixed7 {
             ),
         );
         let v8_1886 = v8_1885 * qd[2];
-        let v8_1889 = Self::fma(
+        let v8_1889 = Self::__fma(
             v8_c5,
             v8_1540,
-            Self::fma(v8_1534, v8_s5, (-0.05) * v8_1598),
+            Self::__fma(v8_1534, v8_s5, (-0.05) * v8_1598),
         );
-        let v8_1892 = Self::fma(
+        let v8_1892 = Self::__fma(
             -(v8_1639),
             v8_1351,
-            Self::fma(-(v8_1794), v8_1644, Self::fma(0.5, v8_1886, v8_1889)),
+            Self::__fma(-(v8_1794), v8_1644, Self::__fma(0.5, v8_1886, v8_1889)),
         );
         let v8_1893 = v8_1881 + v8_1892;
         let v8_1895 = qd[2] * v8_1608;
-        let v8_1897 = Self::fma(
+        let v8_1897 = Self::__fma(
             v8_1636,
             v8_1804,
-            Self::fma(1.5, v8_1682, Self::fma((-0.5), v8_1895, v8_1811)),
+            Self::__fma(1.5, v8_1682, Self::__fma((-0.5), v8_1895, v8_1811)),
         );
-        let v8_1899 = Self::fma(
+        let v8_1899 = Self::__fma(
             -(v8_1636),
             v8_1798,
-            Self::fma((-3.6), v8_1682, v8_1897),
+            Self::__fma((-3.6), v8_1682, v8_1897),
         );
         let v8_1900 = v8_1899 + v8_1606;
-        let v8_1902 = Self::fma((-0.5), v8_1622, -v8_1598);
+        let v8_1902 = Self::__fma((-0.5), v8_1622, -v8_1598);
         let v8_1903 = v8_1635 * qd[2];
-        let v8_1905 = Self::fma(
+        let v8_1905 = Self::__fma(
             -(v8_1644),
             v8_1804,
-            Self::fma(1.5, v8_1675, Self::fma(0.5, v8_1903, v8_1866)),
+            Self::__fma(1.5, v8_1675, Self::__fma(0.5, v8_1903, v8_1866)),
         );
-        let v8_1907 = Self::fma(-(v8_1644), v8_1798, Self::fma(3.6, v8_1675, -v8_1905));
+        let v8_1907 = Self::__fma(
+            -(v8_1644),
+            v8_1798,
+            Self::__fma(3.6, v8_1675, -v8_1905),
+        );
         let v8_1908 = v8_1902 + v8_1907;
-        let v8_1913 = Self::fma(-(v8_1341), v8_1656, Self::fma(2.1, v8_1689, -v8_1742));
-        let v8_1914 = Self::fma((-0.045), v8_1651, -v8_1380);
+        let v8_1913 = Self::__fma(
+            -(v8_1341),
+            v8_1656,
+            Self::__fma(2.1, v8_1689, -v8_1742),
+        );
+        let v8_1914 = Self::__fma((-0.045), v8_1651, -v8_1380);
         let v8_1915 = v8_1913 + v8_1914;
         let v8_1917 = -(v8_1347 * v8_1651);
-        let v8_1919 = Self::fma(
+        let v8_1919 = Self::__fma(
             -(v8_1646),
             v8_1341,
-            Self::fma((-2.1), v8_1746, v8_1756),
+            Self::__fma((-2.1), v8_1746, v8_1756),
         );
         let v8_1920 = v8_1917 + v8_1919;
         let v8_1924 = v8_1347 * v8_1646;
-        let v8_1934 = Self::fma(
+        let v8_1934 = Self::__fma(
             -(v8_1646),
             v8_1395,
-            Self::fma(v8_1341, v8_1689, Self::fma(-(v8_1656), v8_1490, v8_1851)),
+            Self::__fma(v8_1341, v8_1689, Self::__fma(-(v8_1656), v8_1490, v8_1851)),
         );
-        let v8_1938 = Self::fma(
+        let v8_1938 = Self::__fma(
             v8_1520,
             v8_1651,
-            Self::fma(-(v8_1656), v8_1581, Self::fma(-(v8_1347), v8_1678, v8_1529)),
+            Self::__fma(-(v8_1656), v8_1581, Self::__fma(-(v8_1347), v8_1678, v8_1529)),
         );
         let v8_1939 = v8_1934 + v8_1938;
-        let v8_1944 = Self::fma(
+        let v8_1944 = Self::__fma(
             v8_1746,
             v8_1341,
-            Self::fma(v8_1495, v8_1646, Self::fma(v8_1656, v8_1395, -v8_1842)),
+            Self::__fma(v8_1495, v8_1646, Self::__fma(v8_1656, v8_1395, -v8_1842)),
         );
-        let v8_1947 = Self::fma(
+        let v8_1947 = Self::__fma(
             -(v8_1509),
             v8_1651,
-            Self::fma(v8_1646, v8_1581, Self::fma((-0.045), v8_1678, -v8_1513)),
+            Self::__fma(v8_1646, v8_1581, Self::__fma((-0.045), v8_1678, -v8_1513)),
         );
         let v8_1948 = v8_1944 + v8_1947;
         let v8_1952 = v8_1347 * v8_1689;
         let v8_1953 = v8_1520 * v8_1646;
         let v8_1954 = v8_1509 * v8_1656;
-        let v8_1955 = Self::fma((-0.045), v8_1746, -v8_1952 + v8_1953 - v8_1954);
-        let v8_1956 = Self::fma(0.045, v8_1746, v8_1952 - v8_1953 + v8_1954 + v8_1538);
+        let v8_1955 = Self::__fma((-0.045), v8_1746, -v8_1952 + v8_1953 - v8_1954);
+        let v8_1956 = Self::__fma(0.045, v8_1746, v8_1952 - v8_1953 + v8_1954 + v8_1538);
         let v8_1957 = v8_1955 + v8_1956;
-        let v8_1980 = Self::fma((-0.045), v8_1646, Self::fma((-1.1), v8_1680, -v8_1376));
-        let v8_1982 = Self::fma(-(v8_1345), v8_1656, v8_1735);
+        let v8_1980 = Self::__fma(
+            (-0.045),
+            v8_1646,
+            Self::__fma((-1.1), v8_1680, -v8_1376),
+        );
+        let v8_1982 = Self::__fma(-(v8_1345), v8_1656, v8_1735);
         let v8_1983 = v8_1980 + v8_1982;
         let v8_1986 = v8_1340 * v8_1651;
-        let v8_1993 = Self::fma(-(v8_1345), v8_1651, -v8_1755);
-        let v8_1995 = Self::fma(v8_1646, v8_1340, 1.1 * v8_1750);
+        let v8_1993 = Self::__fma(-(v8_1345), v8_1651, -v8_1755);
+        let v8_1995 = Self::__fma(v8_1646, v8_1340, 1.1 * v8_1750);
         let v8_1996 = v8_1993 + v8_1995;
         let v8_2013 = v8_1653 * v8_1337;
         let v8_2014 = v8_1333 * v8_1661;
-        let v8_2018 = Self::fma(-(v8_1333), v8_1657, -v8_1373);
-        let v8_2019 = Self::fma((-0.075), v8_1661, Self::fma(0.5, v8_1694, -v8_1732));
+        let v8_2018 = Self::__fma(-(v8_1333), v8_1657, -v8_1373);
+        let v8_2019 = Self::__fma(
+            (-0.075),
+            v8_1661,
+            Self::__fma(0.5, v8_1694, -v8_1732),
+        );
         let v8_2020 = v8_2018 + v8_2019;
-        let v8_2022 = Self::fma((-0.5), v8_1699, Self::fma((-0.075), v8_1653, v8_1727));
-        let v8_2024 = Self::fma(-(v8_1657), v8_1337, v8_1366);
+        let v8_2022 = Self::__fma(
+            (-0.5),
+            v8_1699,
+            Self::__fma((-0.075), v8_1653, v8_1727),
+        );
+        let v8_2024 = Self::__fma(-(v8_1657), v8_1337, v8_1366);
         let v8_2025 = v8_2022 + v8_2024;
         let v8_2046 = v8_1333 * v8_1699;
         let v8_2047 = v8_1388 * v8_1661;
@@ -5050,67 +5237,79 @@ impl Mixed7 {
         let v8_2050 = -v8_2046 - v8_2047 - v8_2048 + v8_2049;
         let v8_2051 = v8_2046 + v8_2047 + v8_2048 - v8_2049;
         let v8_2052 = v8_2050 + v8_2051;
-        let v8_2059 = Self::fma(
+        let v8_2059 = Self::__fma(
             v8_1657,
             v8_1392,
-            Self::fma(-(v8_1752), v8_1337, Self::fma((-0.00123), v8_1661, v8_1478)),
+            Self::__fma(-(v8_1752), v8_1337, Self::__fma((-0.00123), v8_1661, v8_1478)),
         );
-        let v8_2062 = Self::fma(
+        let v8_2062 = Self::__fma(
             -(v8_1661),
             v8_1453,
-            Self::fma(v8_1412, v8_1653, Self::fma(0.075, v8_1694, v8_1824)),
+            Self::__fma(v8_1412, v8_1653, Self::__fma(0.075, v8_1694, v8_1824)),
         );
         let v8_2063 = v8_2059 + v8_2062;
-        let v8_2067 = Self::fma(
+        let v8_2067 = Self::__fma(
             -(v8_1437),
             v8_1661,
-            Self::fma(v8_1653, v8_1457, Self::fma(0.075, v8_1699, -v8_1829)),
+            Self::__fma(v8_1653, v8_1457, Self::__fma(0.075, v8_1699, -v8_1829)),
         );
-        let v8_2070 = Self::fma(
+        let v8_2070 = Self::__fma(
             -(v8_1333),
             v8_1752,
-            Self::fma(-(v8_1388), v8_1657, Self::fma(0.00123, v8_1653, v8_1473)),
+            Self::__fma(-(v8_1388), v8_1657, Self::__fma(0.00123, v8_1653, v8_1473)),
         );
         let v8_2071 = v8_2067 + v8_2070;
-        let v8_2094 = Self::fma(0.2, v8_1708, Self::fma((-0.016), v8_1669, -v8_1710));
-        let v8_2095 = Self::fma((-0.008), v8_1709, v8_2094);
-        let v8_2097 = Self::fma((-0.2), v8_1717, Self::fma((-0.016), v8_1714, v8_1718));
-        let v8_2098 = Self::fma((-0.004), v8_1709, v8_2097);
-        let v8_2133 = Self::fma(
+        let v8_2094 = Self::__fma(
+            0.2,
+            v8_1708,
+            Self::__fma((-0.016), v8_1669, -v8_1710),
+        );
+        let v8_2095 = Self::__fma((-0.008), v8_1709, v8_2094);
+        let v8_2097 = Self::__fma(
+            (-0.2),
+            v8_1717,
+            Self::__fma((-0.016), v8_1714, v8_1718),
+        );
+        let v8_2098 = Self::__fma((-0.004), v8_1709, v8_2097);
+        let v8_2133 = Self::__fma(
             (-0.008),
             v8_1717,
-            Self::fma(
+            Self::__fma(
                 (-0.004),
                 v8_1708,
-                Self::fma((-0.00069), v8_1714, 0.00032 * v8_1669),
+                Self::__fma((-0.00069), v8_1714, 0.00032 * v8_1669),
             ),
         );
-        let v8_2134 = Self::fma(
+        let v8_2134 = Self::__fma(
             0.008,
             v8_1717,
-            Self::fma(0.004, v8_1708, Self::fma(0.00069, v8_1714, (-0.00032) * v8_1669)),
+            Self::__fma(
+                0.004,
+                v8_1708,
+                Self::__fma(0.00069, v8_1714, (-0.00032) * v8_1669),
+            ),
         );
         let v8_2135 = v8_2133 + v8_2134;
-        let v8_2140 = Self::fma(
+        let v8_2140 = Self::__fma(
             (-0.00069),
             v8_1709,
-            Self::fma((-0.004), v8_1752, (-0.0008) * v8_1669),
+            Self::__fma((-0.004), v8_1752, (-0.0008) * v8_1669),
         );
-        let v8_2141 = Self::fma(
+        let v8_2141 = Self::__fma(
             0.016,
             v8_1708,
-            Self::fma((-0.00016), v8_1714, Self::fma((-0.0018), v8_1669, v8_1813)),
+            Self::__fma((-0.00016), v8_1714, Self::__fma((-0.0018), v8_1669, v8_1813)),
         );
         let v8_2142 = v8_2140 + v8_2141;
-        let v8_2144 = Self::fma(
+        let v8_2144 = Self::__fma(
             0.00032,
             v8_1709,
-            Self::fma((-0.008), v8_1752, 0.0008 * v8_1714),
+            Self::__fma((-0.008), v8_1752, 0.0008 * v8_1714),
         );
-        let v8_2145 = Self::fma(
+        let v8_2145 = Self::__fma(
             0.016,
             v8_1717,
-            Self::fma(0.00166, v8_1714, Self::fma(0.00016, v8_1669, -v8_1815)),
+            Self::__fma(0.00166, v8_1714, Self::__fma(0.00016, v8_1669, -v8_1815)),
         );
         let v8_2146 = v8_2144 + v8_2145;
         let v8_2181 = v8_1765 - v8_1767;
@@ -5118,8 +5317,8 @@ impl Mixed7 {
         let v8_2189 = -v8_1899 + v8_1606;
         let v8_2191 = v8_1902 - v8_1907;
         let v8_2194 = v8_1796 - v8_1859;
-        let v8_2205 = Self::fma(v8_c5, v8_1538, v8_1533);
-        let v8_2209 = Self::fma(v8_1500, v8_s5, v8_1536);
+        let v8_2205 = Self::__fma(v8_c5, v8_1538, v8_1533);
+        let v8_2209 = Self::__fma(v8_1500, v8_s5, v8_1536);
         let v8_2228 = v8_1917 - v8_1919;
         let v8_2230 = -v8_1913 + v8_1914;
         let v8_2241 = -v8_1934 + v8_1938;
@@ -5132,44 +5331,44 @@ impl Mixed7 {
         let v8_2317 = v8_2059 - v8_2062;
         let v8_2319 = -v8_2067 + v8_2070;
         let v8_2324 = -v8_2050 + v8_2051;
-        let v8_2389 = Self::fma((-0.008), v8_1709, -v8_2094);
-        let v8_2391 = Self::fma((-0.004), v8_1709, -v8_2097);
+        let v8_2389 = Self::__fma((-0.008), v8_1709, -v8_2094);
+        let v8_2391 = Self::__fma((-0.004), v8_1709, -v8_2097);
         let v8_2400 = v8_2144 - v8_2145;
         let v8_2402 = v8_2140 - v8_2141;
         let v8_2426 = -v8_2133 + v8_2134;
         let v8_2520 = v8_1885 * v8_1636;
         let v8_2521 = v8_1675 * v8_1351;
         let v8_2522 = v8_1355 * v8_1682;
-        let v8_2523 = Self::fma(
+        let v8_2523 = Self::__fma(
             v8_c5,
             v8_1790,
-            Self::fma(
+            Self::__fma(
                 -(v8_1788),
                 v8_s5,
-                Self::fma(
+                Self::__fma(
                     -(v8_1792),
                     v8_s5,
-                    Self::fma(
+                    Self::__fma(
                         v8_c5,
                         v8_1785,
-                        Self::fma((-0.05), v8_1608, (-0.05) * v8_1610),
+                        Self::__fma((-0.05), v8_1608, (-0.05) * v8_1610),
                     ),
                 ),
             ),
         );
-        let v8_2525 = Self::fma(-(v8_1644), v8_2523, v8_2520 - v8_2521 - v8_2522);
-        let v8_2526 = Self::fma(
+        let v8_2525 = Self::__fma(-(v8_1644), v8_2523, v8_2520 - v8_2521 - v8_2522);
+        let v8_2526 = Self::__fma(
             v8_2209,
             v8_s5,
-            Self::fma(v8_2205, v8_c5, 2.0 * v8_1546),
+            Self::__fma(v8_2205, v8_c5, 2.0 * v8_1546),
         );
-        let v8_2527 = Self::fma(
+        let v8_2527 = Self::__fma(
             v8_1644,
             v8_1782,
             -v8_2520 + v8_2521 + v8_2526 + v8_2522,
         );
         let v8_2528 = v8_2525 + v8_2527;
-        let v8_2534 = Self::fma(0.008, v8_1714, 0.016 * v8_1669);
+        let v8_2534 = Self::__fma(0.008, v8_1714, 0.016 * v8_1669);
         let v8_2535 = -(v8_s16);
         let v8_2536 = 0.1 * v8_s14;
         let v8_2537 = -(0.1 * v8_c14);
@@ -5179,7 +5378,7 @@ impl Mixed7 {
         let v8_2541 = -(2.0 * v8_1661);
         let v8_2542 = 2.0 * v8_1694;
         let v8_2543 = -(2.0 * v8_1699);
-        let v8_2544 = Self::fma(2.0, v8_2014, 2.0 * v8_2013);
+        let v8_2544 = Self::__fma(2.0, v8_2014, 2.0 * v8_2013);
         let v8_2545 = -(v8_s27);
         let v8_2549 = -(2.0 * v8_1656);
         let v8_2550 = -(2.0 * v8_1651);
@@ -5198,7 +5397,7 @@ impl Mixed7 {
         let v8_2566 = -(v8_s0);
         let v8_2567 = -(q[1]);
         let v8_2571 = -(v8_1337);
-        let v8_2572 = Self::fma(2.0, v8_1986, (-0.09) * v8_1656);
+        let v8_2572 = Self::__fma(2.0, v8_1986, (-0.09) * v8_1656);
         let v8_2573 = -(2.2 * v8_1656);
         let v8_2574 = 2.2 * v8_1651;
         let v8_2575 = -(q[4]);
@@ -5206,416 +5405,424 @@ impl Mixed7 {
         let v8_2577 = -(v8_c2);
         let v8_2579 = -(v8_1340);
         let v8_2581 = -(v8_1347);
-        let v8_2583 = Self::fma(0.09, v8_1656, 2.0 * v8_1924);
+        let v8_2583 = Self::__fma(0.09, v8_1656, 2.0 * v8_1924);
         let v8_2584 = 0.05 * v8_s5;
         let v8_2585 = -(v8_s5);
         let v8_2586 = -(self.L3 * v8_c5);
         let v8_2588 = -(v8_1351);
-        let v8_2589 = Self::fma(2.0, v8_1770, 2.0 * v8_1769);
+        let v8_2589 = Self::__fma(2.0, v8_1770, 2.0 * v8_1769);
         let v8_2590 = v8_1765 + v8_1767;
         let v8_2600 = v8_488 * qd[0];
-        let v8_l0 = Self::lanes(v8_2146, v8_2400, (-0.00069), 0.0);
-        let v8_l1 = Self::lanes(v8_2142, v8_2402, (-0.00032), 0.0);
-        let v8_l2 = Self::lanes(v8_2135, v8_2426, 0.0008, 0.0);
-        let v8_l3 = Self::lanes(v8_2095, v8_2389, (-0.004), 0.0);
-        let v8_l4 = Self::lanes(v8_2098, v8_2391, 0.008, 0.0);
-        let v8_l5 = Self::lanes(v8_2534, 0.0, 0.0, 0.0);
-        let v8_l6 = Self::lfma(v8_l1, v8_2535, Self::lmul(v8_l0, v8_c16));
-        let v8_l7 = Self::lfma(v8_l1, v8_c16, Self::lmul(v8_l0, v8_s16));
-        let v8_l8 = Self::lfma(v8_l4, v8_2535, Self::lmul(v8_l3, v8_c16));
-        let v8_l9 = Self::lfma(v8_l4, v8_c16, Self::lmul(v8_l3, v8_s16));
-        let v8_l10 = Self::lfma(
+        let v8_l0 = Self::__lanes(v8_2146, v8_2400, (-0.00069), 0.0);
+        let v8_l1 = Self::__lanes(v8_2142, v8_2402, (-0.00032), 0.0);
+        let v8_l2 = Self::__lanes(v8_2135, v8_2426, 0.0008, 0.0);
+        let v8_l3 = Self::__lanes(v8_2095, v8_2389, (-0.004), 0.0);
+        let v8_l4 = Self::__lanes(v8_2098, v8_2391, 0.008, 0.0);
+        let v8_l5 = Self::__lanes(v8_2534, 0.0, 0.0, 0.0);
+        let v8_l6 = Self::__lfma(v8_l1, v8_2535, Self::__lmul(v8_l0, v8_c16));
+        let v8_l7 = Self::__lfma(v8_l1, v8_c16, Self::__lmul(v8_l0, v8_s16));
+        let v8_l8 = Self::__lfma(v8_l4, v8_2535, Self::__lmul(v8_l3, v8_c16));
+        let v8_l9 = Self::__lfma(v8_l4, v8_c16, Self::__lmul(v8_l3, v8_s16));
+        let v8_l10 = Self::__lfma(
             v8_l9,
             v8_2537,
-            Self::lfma(
+            Self::__lfma(
                 v8_l8,
                 v8_2536,
-                Self::lfma(v8_l7, v8_s14, Self::lmul(v8_l6, v8_c14)),
+                Self::__lfma(v8_l7, v8_s14, Self::__lmul(v8_l6, v8_c14)),
             ),
         );
-        let v8_l11 = Self::lfma(
+        let v8_l11 = Self::__lfma(
             v8_l9,
             v8_2536,
-            Self::lfma(
+            Self::__lfma(
                 v8_l8,
                 v8_2539,
-                Self::lfma(v8_l7, v8_c14, Self::lmul(v8_l6, v8_2538)),
+                Self::__lfma(v8_l7, v8_c14, Self::__lmul(v8_l6, v8_2538)),
             ),
         );
-        let v8_l12 = Self::lfma(v8_l9, v8_s14, Self::lmul(v8_l8, v8_c14));
-        let v8_l13 = Self::lfma(v8_l9, v8_c14, Self::lmul(v8_l8, v8_2538));
-        let v8_l14 = Self::lfma(
+        let v8_l12 = Self::__lfma(v8_l9, v8_s14, Self::__lmul(v8_l8, v8_c14));
+        let v8_l13 = Self::__lfma(v8_l9, v8_c14, Self::__lmul(v8_l8, v8_2538));
+        let v8_l14 = Self::__lfma(
             v8_l13,
             v8_2543,
-            Self::lfma(
+            Self::__lfma(
                 v8_l12,
                 v8_2542,
-                Self::lfma(v8_l11, v8_2541, Self::lmul(v8_l10, v8_2540)),
+                Self::__lfma(v8_l11, v8_2541, Self::__lmul(v8_l10, v8_2540)),
             ),
         );
-        let v8_l15 = Self::lanes(0.0, 0.0, 0.0, v8_2071);
-        let v8_l16 = Self::lanes(0.0, 0.0, 0.0, v8_2063);
-        let v8_l17 = Self::lanes(0.0, 0.0, 0.0, v8_2052);
-        let v8_l18 = Self::lanes(0.0, 0.0, 0.0, v8_2020);
-        let v8_l19 = Self::lanes(0.0, 0.0, 0.0, v8_2025);
-        let v8_l20 = Self::lanes(0.0, 0.0, 0.0, v8_2544);
-        let v8_l21 = Self::lfma(
+        let v8_l15 = Self::__lanes(0.0, 0.0, 0.0, v8_2071);
+        let v8_l16 = Self::__lanes(0.0, 0.0, 0.0, v8_2063);
+        let v8_l17 = Self::__lanes(0.0, 0.0, 0.0, v8_2052);
+        let v8_l18 = Self::__lanes(0.0, 0.0, 0.0, v8_2020);
+        let v8_l19 = Self::__lanes(0.0, 0.0, 0.0, v8_2025);
+        let v8_l20 = Self::__lanes(0.0, 0.0, 0.0, v8_2544);
+        let v8_l21 = Self::__lfma(
             v8_l16,
             v8_2545,
-            Self::lfma(
+            Self::__lfma(
                 v8_l11,
                 v8_2545,
-                Self::lfma(v8_l15, v8_c27, Self::lmul(v8_l10, v8_c27)),
+                Self::__lfma(v8_l15, v8_c27, Self::__lmul(v8_l10, v8_c27)),
             ),
         );
-        let v8_l22 = Self::lfma(
+        let v8_l22 = Self::__lfma(
             v8_l16,
             v8_c27,
-            Self::lfma(
+            Self::__lfma(
                 v8_l11,
                 v8_c27,
-                Self::lfma(v8_l15, v8_s27, Self::lmul(v8_l10, v8_s27)),
+                Self::__lfma(v8_l15, v8_s27, Self::__lmul(v8_l10, v8_s27)),
             ),
         );
-        let v8_l23 = Self::ladd(v8_l2, v8_l17);
-        let v8_l24 = Self::lfma(
+        let v8_l23 = Self::__ladd(v8_l2, v8_l17);
+        let v8_l24 = Self::__lfma(
             v8_l19,
             v8_2545,
-            Self::lfma(
+            Self::__lfma(
                 v8_l13,
                 v8_2545,
-                Self::lfma(v8_l18, v8_c27, Self::lmul(v8_l12, v8_c27)),
+                Self::__lfma(v8_l18, v8_c27, Self::__lmul(v8_l12, v8_c27)),
             ),
         );
-        let v8_l25 = Self::lfma(
+        let v8_l25 = Self::__lfma(
             v8_l19,
             v8_c27,
-            Self::lfma(
+            Self::__lfma(
                 v8_l13,
                 v8_c27,
-                Self::lfma(v8_l18, v8_s27, Self::lmul(v8_l12, v8_s27)),
+                Self::__lfma(v8_l18, v8_s27, Self::__lmul(v8_l12, v8_s27)),
             ),
         );
-        let v8_l26 = Self::ladd(v8_l5, v8_l20);
-        let v8_l27 = Self::lfma(v8_l25, (-0.02), Self::lneg(v8_l23));
-        let v8_l28 = Self::lfma(v8_l26, (-0.02), v8_l22);
-        let v8_l29 = Self::lfma(v8_l26, v8_2550, Self::lmul(v8_l24, v8_2549));
-        let v8_l30 = Self::lfma(v8_l26, q[4], v8_l21);
-        let v8_l31 = Self::lfma(v8_l24, q[4], v8_l27);
-        let v8_l32 = Self::lfma(v8_l25, (-0.25), Self::lneg(v8_l31));
-        let v8_l33 = Self::lfma(v8_l26, 0.25, v8_l28);
-        let v8_l34 = Self::lneg(v8_l30);
-        let v8_l35 = Self::lneg(v8_l30);
-        let v8_l36 = Self::lfma(
+        let v8_l26 = Self::__ladd(v8_l5, v8_l20);
+        let v8_l27 = Self::__lfma(v8_l25, (-0.02), Self::__lneg(v8_l23));
+        let v8_l28 = Self::__lfma(v8_l26, (-0.02), v8_l22);
+        let v8_l29 = Self::__lfma(v8_l26, v8_2550, Self::__lmul(v8_l24, v8_2549));
+        let v8_l30 = Self::__lfma(v8_l26, q[4], v8_l21);
+        let v8_l31 = Self::__lfma(v8_l24, q[4], v8_l27);
+        let v8_l32 = Self::__lfma(v8_l25, (-0.25), Self::__lneg(v8_l31));
+        let v8_l33 = Self::__lfma(v8_l26, 0.25, v8_l28);
+        let v8_l34 = Self::__lneg(v8_l30);
+        let v8_l35 = Self::__lneg(v8_l30);
+        let v8_l36 = Self::__lfma(
             v8_l25,
             v8_2555,
-            Self::lfma(
+            Self::__lfma(
                 v8_l26,
                 v8_2554,
-                Self::lfma(v8_l33, v8_2549, Self::lmul(v8_l32, v8_2553)),
+                Self::__lfma(v8_l33, v8_2549, Self::__lmul(v8_l32, v8_2553)),
             ),
         );
-        let v8_l37 = Self::lneg(v8_l30);
-        let v8_l38 = Self::lfma(v8_l33, v8_2556, Self::lmul(v8_l32, v8_c2));
-        let v8_l39 = Self::lfma(v8_l33, v8_c2, Self::lmul(v8_l32, v8_s2));
-        let v8_l40 = Self::lfma(v8_l25, v8_2556, Self::lmul(v8_l26, v8_c2));
-        let v8_l41 = Self::lfma(v8_l25, v8_c2, Self::lmul(v8_l26, v8_s2));
-        let v8_l42 = Self::lfma(v8_l24, v8_2558, Self::lfma(v8_l41, v8_2557, v8_l38));
-        let v8_l43 = Self::lfma(
+        let v8_l37 = Self::__lneg(v8_l30);
+        let v8_l38 = Self::__lfma(v8_l33, v8_2556, Self::__lmul(v8_l32, v8_c2));
+        let v8_l39 = Self::__lfma(v8_l33, v8_c2, Self::__lmul(v8_l32, v8_s2));
+        let v8_l40 = Self::__lfma(v8_l25, v8_2556, Self::__lmul(v8_l26, v8_c2));
+        let v8_l41 = Self::__lfma(v8_l25, v8_c2, Self::__lmul(v8_l26, v8_s2));
+        let v8_l42 = Self::__lfma(
+            v8_l24,
+            v8_2558,
+            Self::__lfma(v8_l41, v8_2557, v8_l38),
+        );
+        let v8_l43 = Self::__lfma(
             v8_l24,
             v8_504,
-            Self::lfma(
+            Self::__lfma(
                 v8_l41,
                 v8_2560,
-                Self::lfma(
+                Self::__lfma(
                     v8_l40,
                     0.05,
-                    Self::lfma(v8_l30, v8_s5, Self::lmul(v8_l39, v8_c5)),
+                    Self::__lfma(v8_l30, v8_s5, Self::__lmul(v8_l39, v8_c5)),
                 ),
             ),
         );
-        let v8_l44 = Self::lfma(
+        let v8_l44 = Self::__lfma(
             v8_l24,
             v8_508,
-            Self::lfma(
+            Self::__lfma(
                 v8_l41,
                 v8_504,
-                Self::lfma(v8_l30, v8_2561, Self::lmul(v8_l39, v8_s5)),
+                Self::__lfma(v8_l30, v8_2561, Self::__lmul(v8_l39, v8_s5)),
             ),
         );
-        let v8_l45 = Self::lfma(v8_l24, v8_s5, Self::lmul(v8_l41, v8_c5));
-        let v8_l46 = Self::lfma(v8_l24, v8_2561, Self::lmul(v8_l41, v8_s5));
-        let v8_l47 = Self::lfma(
+        let v8_l45 = Self::__lfma(v8_l24, v8_s5, Self::__lmul(v8_l41, v8_c5));
+        let v8_l46 = Self::__lfma(v8_l24, v8_2561, Self::__lmul(v8_l41, v8_s5));
+        let v8_l47 = Self::__lfma(
             v8_l45,
             v8_2565,
-            Self::lfma(
+            Self::__lfma(
                 v8_l40,
                 v8_2564,
-                Self::lfma(v8_l43, v8_2563, Self::lmul(v8_l42, v8_2562)),
+                Self::__lfma(v8_l43, v8_2563, Self::__lmul(v8_l42, v8_2562)),
             ),
         );
-        let v8_l48 = Self::lfma(v8_l43, v8_2566, Self::lmul(v8_l42, v8_c0));
-        let v8_l51 = Self::lfma(v8_l45, v8_c0, Self::lmul(v8_l40, v8_s0));
-        let v8_l54 = Self::lneg(v8_l51);
-        let v8_l55 = Self::lneg(v8_l51);
-        let v8_l56 = Self::lmul(v8_l46, qd[0]);
-        let v8_l57 = Self::lneg(v8_l51);
-        let v8_l58 = Self::lfma(v8_l46, v8_2567, v8_l48);
-        let v8_l62 = Self::lfma(
+        let v8_l48 = Self::__lfma(v8_l43, v8_2566, Self::__lmul(v8_l42, v8_c0));
+        let v8_l51 = Self::__lfma(v8_l45, v8_c0, Self::__lmul(v8_l40, v8_s0));
+        let v8_l54 = Self::__lneg(v8_l51);
+        let v8_l55 = Self::__lneg(v8_l51);
+        let v8_l56 = Self::__lmul(v8_l46, qd[0]);
+        let v8_l57 = Self::__lneg(v8_l51);
+        let v8_l58 = Self::__lfma(v8_l46, v8_2567, v8_l48);
+        let v8_l62 = Self::__lfma(
             v8_l46,
             0.1,
-            Self::lfma(v8_l51, 0.1, Self::lneg(v8_l58)),
+            Self::__lfma(v8_l51, 0.1, Self::__lneg(v8_l58)),
         );
-        let v8_l63 = Self::lanes(v8_2319, v8_1392, 0.0, 0.0);
-        let v8_l64 = Self::lanes(v8_2317, v8_1388, 0.0, 0.0);
-        let v8_l65 = Self::lanes(v8_2324, 0.00123, 0.0, 0.0);
-        let v8_l66 = Self::lanes(v8_2304, v8_2571, 0.0, 0.0);
-        let v8_l67 = Self::lanes(v8_2306, v8_1333, 0.0, 0.0);
-        let v8_l68 = Self::lfma(v8_l64, v8_2545, Self::lmul(v8_l63, v8_c27));
-        let v8_l69 = Self::lfma(v8_l64, v8_c27, Self::lmul(v8_l63, v8_s27));
-        let v8_l70 = Self::lfma(v8_l67, v8_2545, Self::lmul(v8_l66, v8_c27));
-        let v8_l71 = Self::lfma(v8_l67, v8_c27, Self::lmul(v8_l66, v8_s27));
-        let v8_l72 = Self::lfma(v8_l71, (-0.02), Self::lneg(v8_l65));
-        let v8_l73 = Self::lmul(v8_l70, v8_2549);
-        let v8_l74 = Self::lanes(0.0, 0.0, v8_1996, v8_2276);
-        let v8_l75 = Self::lanes(0.0, 0.0, v8_1983, v8_2278);
-        let v8_l76 = Self::lanes(0.0, 0.0, v8_2572, 0.0);
-        let v8_l77 = Self::lanes(0.0, 0.0, v8_2573, 0.0);
-        let v8_l78 = Self::lanes(0.0, 0.0, v8_2574, 0.0);
-        let v8_l79 = Self::lfma(v8_l78, v8_2575, Self::ladd(v8_l68, v8_l74));
-        let v8_l80 = Self::lfma(
+        let v8_l63 = Self::__lanes(v8_2319, v8_1392, 0.0, 0.0);
+        let v8_l64 = Self::__lanes(v8_2317, v8_1388, 0.0, 0.0);
+        let v8_l65 = Self::__lanes(v8_2324, 0.00123, 0.0, 0.0);
+        let v8_l66 = Self::__lanes(v8_2304, v8_2571, 0.0, 0.0);
+        let v8_l67 = Self::__lanes(v8_2306, v8_1333, 0.0, 0.0);
+        let v8_l68 = Self::__lfma(v8_l64, v8_2545, Self::__lmul(v8_l63, v8_c27));
+        let v8_l69 = Self::__lfma(v8_l64, v8_c27, Self::__lmul(v8_l63, v8_s27));
+        let v8_l70 = Self::__lfma(v8_l67, v8_2545, Self::__lmul(v8_l66, v8_c27));
+        let v8_l71 = Self::__lfma(v8_l67, v8_c27, Self::__lmul(v8_l66, v8_s27));
+        let v8_l72 = Self::__lfma(v8_l71, (-0.02), Self::__lneg(v8_l65));
+        let v8_l73 = Self::__lmul(v8_l70, v8_2549);
+        let v8_l74 = Self::__lanes(0.0, 0.0, v8_1996, v8_2276);
+        let v8_l75 = Self::__lanes(0.0, 0.0, v8_1983, v8_2278);
+        let v8_l76 = Self::__lanes(0.0, 0.0, v8_2572, 0.0);
+        let v8_l77 = Self::__lanes(0.0, 0.0, v8_2573, 0.0);
+        let v8_l78 = Self::__lanes(0.0, 0.0, v8_2574, 0.0);
+        let v8_l79 = Self::__lfma(v8_l78, v8_2575, Self::__ladd(v8_l68, v8_l74));
+        let v8_l80 = Self::__lfma(
             v8_l77,
             q[4],
-            Self::lfma(v8_l70, q[4], Self::ladd(v8_l72, v8_l75)),
+            Self::__lfma(v8_l70, q[4], Self::__ladd(v8_l72, v8_l75)),
         );
-        let v8_l81 = Self::ladd(v8_l69, v8_l76);
-        let v8_l82 = Self::ladd(v8_l70, v8_l77);
-        let v8_l83 = Self::lfma(v8_l71, (-0.25), Self::lneg(v8_l80));
-        let v8_l84 = Self::lfma(v8_l78, (-0.25), v8_l81);
-        let v8_l85 = Self::lneg(v8_l79);
-        let v8_l86 = Self::lfma(
+        let v8_l81 = Self::__ladd(v8_l69, v8_l76);
+        let v8_l82 = Self::__ladd(v8_l70, v8_l77);
+        let v8_l83 = Self::__lfma(v8_l71, (-0.25), Self::__lneg(v8_l80));
+        let v8_l84 = Self::__lfma(v8_l78, (-0.25), v8_l81);
+        let v8_l85 = Self::__lneg(v8_l79);
+        let v8_l86 = Self::__lfma(
             v8_l71,
             v8_2555,
-            Self::lfma(
+            Self::__lfma(
                 v8_l78,
                 v8_2576,
-                Self::lfma(v8_l84, v8_2549, Self::lmul(v8_l83, v8_2553)),
+                Self::__lfma(v8_l84, v8_2549, Self::__lmul(v8_l83, v8_2553)),
             ),
         );
-        let v8_l87 = Self::lneg(v8_l79);
-        let v8_l88 = Self::lneg(v8_l79);
-        let v8_l89 = Self::lfma(v8_l84, v8_2556, Self::lmul(v8_l83, v8_c2));
-        let v8_l90 = Self::lfma(v8_l84, v8_c2, Self::lmul(v8_l83, v8_s2));
-        let v8_l91 = Self::lfma(v8_l71, v8_2556, Self::lmul(v8_l78, v8_2577));
-        let v8_l92 = Self::lfma(v8_l71, v8_c2, Self::lmul(v8_l78, v8_2556));
-        let v8_l93 = Self::lfma(v8_l82, v8_2558, Self::lfma(v8_l92, v8_2557, v8_l89));
-        let v8_l94 = Self::lfma(
+        let v8_l87 = Self::__lneg(v8_l79);
+        let v8_l88 = Self::__lneg(v8_l79);
+        let v8_l89 = Self::__lfma(v8_l84, v8_2556, Self::__lmul(v8_l83, v8_c2));
+        let v8_l90 = Self::__lfma(v8_l84, v8_c2, Self::__lmul(v8_l83, v8_s2));
+        let v8_l91 = Self::__lfma(v8_l71, v8_2556, Self::__lmul(v8_l78, v8_2577));
+        let v8_l92 = Self::__lfma(v8_l71, v8_c2, Self::__lmul(v8_l78, v8_2556));
+        let v8_l93 = Self::__lfma(
+            v8_l82,
+            v8_2558,
+            Self::__lfma(v8_l92, v8_2557, v8_l89),
+        );
+        let v8_l94 = Self::__lfma(
             v8_l82,
             v8_504,
-            Self::lfma(
+            Self::__lfma(
                 v8_l92,
                 v8_2560,
-                Self::lfma(
+                Self::__lfma(
                     v8_l91,
                     0.05,
-                    Self::lfma(v8_l79, v8_s5, Self::lmul(v8_l90, v8_c5)),
+                    Self::__lfma(v8_l79, v8_s5, Self::__lmul(v8_l90, v8_c5)),
                 ),
             ),
         );
-        let v8_l95 = Self::lfma(
+        let v8_l95 = Self::__lfma(
             v8_l82,
             v8_508,
-            Self::lfma(
+            Self::__lfma(
                 v8_l92,
                 v8_504,
-                Self::lfma(v8_l79, v8_2561, Self::lmul(v8_l90, v8_s5)),
+                Self::__lfma(v8_l79, v8_2561, Self::__lmul(v8_l90, v8_s5)),
             ),
         );
-        let v8_l96 = Self::lfma(v8_l82, v8_s5, Self::lmul(v8_l92, v8_c5));
-        let v8_l97 = Self::lfma(v8_l82, v8_2561, Self::lmul(v8_l92, v8_s5));
-        let v8_l98 = Self::lfma(
+        let v8_l96 = Self::__lfma(v8_l82, v8_s5, Self::__lmul(v8_l92, v8_c5));
+        let v8_l97 = Self::__lfma(v8_l82, v8_2561, Self::__lmul(v8_l92, v8_s5));
+        let v8_l98 = Self::__lfma(
             v8_l96,
             v8_2565,
-            Self::lfma(
+            Self::__lfma(
                 v8_l91,
                 v8_2564,
-                Self::lfma(v8_l94, v8_2563, Self::lmul(v8_l93, v8_2562)),
+                Self::__lfma(v8_l94, v8_2563, Self::__lmul(v8_l93, v8_2562)),
             ),
         );
-        let v8_l99 = Self::lfma(v8_l94, v8_2566, Self::lmul(v8_l93, v8_c0));
-        let v8_l102 = Self::lfma(v8_l96, v8_c0, Self::lmul(v8_l91, v8_s0));
-        let v8_l105 = Self::lneg(v8_l102);
-        let v8_l106 = Self::lmul(v8_l97, qd[0]);
-        let v8_l107 = Self::lneg(v8_l102);
-        let v8_l108 = Self::lneg(v8_l102);
-        let v8_l109 = Self::lfma(v8_l97, v8_2567, v8_l99);
-        let v8_l113 = Self::lfma(
+        let v8_l99 = Self::__lfma(v8_l94, v8_2566, Self::__lmul(v8_l93, v8_c0));
+        let v8_l102 = Self::__lfma(v8_l96, v8_c0, Self::__lmul(v8_l91, v8_s0));
+        let v8_l105 = Self::__lneg(v8_l102);
+        let v8_l106 = Self::__lmul(v8_l97, qd[0]);
+        let v8_l107 = Self::__lneg(v8_l102);
+        let v8_l108 = Self::__lneg(v8_l102);
+        let v8_l109 = Self::__lfma(v8_l97, v8_2567, v8_l99);
+        let v8_l113 = Self::__lfma(
             v8_l97,
             0.1,
-            Self::lfma(v8_l102, 0.1, Self::lneg(v8_l109)),
+            Self::__lfma(v8_l102, 0.1, Self::__lneg(v8_l109)),
         );
-        let v8_l114 = Self::lanes((-0.045), 0.0, 0.0, 0.0);
-        let v8_l115 = Self::lanes(v8_2579, 0.0, 0.0, 0.0);
-        let v8_l116 = Self::lanes(1.1, 0.0, 0.0, 0.0);
-        let v8_l117 = Self::lfma(v8_l116, (-0.25), Self::lneg(v8_l115));
-        let v8_l118 = Self::lfma(v8_l116, v8_2555, Self::lmul(v8_l117, v8_2553));
-        let v8_l119 = Self::lanes(0.0, v8_1948, v8_2243, v8_1520);
-        let v8_l120 = Self::lanes(0.0, v8_1939, v8_2241, v8_1509);
-        let v8_l121 = Self::lanes(0.0, v8_1957, v8_2253, v8_1581);
-        let v8_l122 = Self::lanes(0.0, v8_1915, v8_2230, v8_2581);
-        let v8_l123 = Self::lanes(0.0, v8_1920, v8_2228, 0.045);
-        let v8_l124 = Self::lanes(0.0, v8_2583, 0.0, 0.0);
-        let v8_l125 = Self::lfma(
+        let v8_l114 = Self::__lanes((-0.045), 0.0, 0.0, 0.0);
+        let v8_l115 = Self::__lanes(v8_2579, 0.0, 0.0, 0.0);
+        let v8_l116 = Self::__lanes(1.1, 0.0, 0.0, 0.0);
+        let v8_l117 = Self::__lfma(v8_l116, (-0.25), Self::__lneg(v8_l115));
+        let v8_l118 = Self::__lfma(v8_l116, v8_2555, Self::__lmul(v8_l117, v8_2553));
+        let v8_l119 = Self::__lanes(0.0, v8_1948, v8_2243, v8_1520);
+        let v8_l120 = Self::__lanes(0.0, v8_1939, v8_2241, v8_1509);
+        let v8_l121 = Self::__lanes(0.0, v8_1957, v8_2253, v8_1581);
+        let v8_l122 = Self::__lanes(0.0, v8_1915, v8_2230, v8_2581);
+        let v8_l123 = Self::__lanes(0.0, v8_1920, v8_2228, 0.045);
+        let v8_l124 = Self::__lanes(0.0, v8_2583, 0.0, 0.0);
+        let v8_l125 = Self::__lfma(
             v8_l120,
             v8_2556,
-            Self::lfma(v8_l119, v8_c2, Self::lmul(v8_l117, v8_c2)),
+            Self::__lfma(v8_l119, v8_c2, Self::__lmul(v8_l117, v8_c2)),
         );
-        let v8_l126 = Self::lfma(
+        let v8_l126 = Self::__lfma(
             v8_l120,
             v8_c2,
-            Self::lfma(v8_l119, v8_s2, Self::lmul(v8_l117, v8_s2)),
+            Self::__lfma(v8_l119, v8_s2, Self::__lmul(v8_l117, v8_s2)),
         );
-        let v8_l127 = Self::lsub(v8_l121, v8_l114);
-        let v8_l128 = Self::lfma(
+        let v8_l127 = Self::__lsub(v8_l121, v8_l114);
+        let v8_l128 = Self::__lfma(
             v8_l123,
             v8_2556,
-            Self::lfma(v8_l116, v8_2556, Self::lmul(v8_l122, v8_c2)),
+            Self::__lfma(v8_l116, v8_2556, Self::__lmul(v8_l122, v8_c2)),
         );
-        let v8_l129 = Self::lfma(
+        let v8_l129 = Self::__lfma(
             v8_l123,
             v8_c2,
-            Self::lfma(v8_l116, v8_c2, Self::lmul(v8_l122, v8_s2)),
+            Self::__lfma(v8_l116, v8_c2, Self::__lmul(v8_l122, v8_s2)),
         );
-        let v8_l130 = Self::lfma(
+        let v8_l130 = Self::__lfma(
             v8_l124,
             v8_2584,
-            Self::lfma(v8_l129, v8_2557, v8_l125),
+            Self::__lfma(v8_l129, v8_2557, v8_l125),
         );
-        let v8_l131 = Self::lfma(
+        let v8_l131 = Self::__lfma(
             v8_l124,
             v8_2586,
-            Self::lfma(
+            Self::__lfma(
                 v8_l129,
                 v8_2560,
-                Self::lfma(
+                Self::__lfma(
                     v8_l128,
                     0.05,
-                    Self::lfma(v8_l127, v8_2585, Self::lmul(v8_l126, v8_c5)),
+                    Self::__lfma(v8_l127, v8_2585, Self::__lmul(v8_l126, v8_c5)),
                 ),
             ),
         );
-        let v8_l132 = Self::lfma(
+        let v8_l132 = Self::__lfma(
             v8_l124,
             v8_2560,
-            Self::lfma(
+            Self::__lfma(
                 v8_l129,
                 v8_504,
-                Self::lfma(v8_l127, v8_c5, Self::lmul(v8_l126, v8_s5)),
+                Self::__lfma(v8_l127, v8_c5, Self::__lmul(v8_l126, v8_s5)),
             ),
         );
-        let v8_l133 = Self::lfma(v8_l124, v8_2585, Self::lmul(v8_l129, v8_c5));
-        let v8_l134 = Self::lfma(v8_l124, v8_c5, Self::lmul(v8_l129, v8_s5));
-        let v8_l135 = Self::lfma(
+        let v8_l133 = Self::__lfma(v8_l124, v8_2585, Self::__lmul(v8_l129, v8_c5));
+        let v8_l134 = Self::__lfma(v8_l124, v8_c5, Self::__lmul(v8_l129, v8_s5));
+        let v8_l135 = Self::__lfma(
             v8_l133,
             v8_2565,
-            Self::lfma(
+            Self::__lfma(
                 v8_l128,
                 v8_2564,
-                Self::lfma(v8_l131, v8_2563, Self::lmul(v8_l130, v8_2562)),
+                Self::__lfma(v8_l131, v8_2563, Self::__lmul(v8_l130, v8_2562)),
             ),
         );
-        let v8_l136 = Self::lfma(
+        let v8_l136 = Self::__lfma(
             v8_l133,
             v8_2565,
-            Self::lfma(
+            Self::__lfma(
                 v8_l128,
                 v8_2564,
-                Self::lfma(v8_l131, v8_2563, Self::lmul(v8_l130, v8_2562)),
+                Self::__lfma(v8_l131, v8_2563, Self::__lmul(v8_l130, v8_2562)),
             ),
         );
-        let v8_l137 = Self::lfma(v8_l131, v8_2566, Self::lmul(v8_l130, v8_c0));
-        let v8_l140 = Self::lfma(v8_l133, v8_c0, Self::lmul(v8_l128, v8_s0));
-        let v8_l143 = Self::lmul(v8_l134, qd[0]);
-        let v8_l144 = Self::lneg(v8_l140);
-        let v8_l145 = Self::lneg(v8_l140);
-        let v8_l146 = Self::lmul(v8_l134, qd[0]);
-        let v8_l147 = Self::lfma(v8_l134, v8_2567, v8_l137);
-        let v8_l151 = Self::lfma(
+        let v8_l137 = Self::__lfma(v8_l131, v8_2566, Self::__lmul(v8_l130, v8_c0));
+        let v8_l140 = Self::__lfma(v8_l133, v8_c0, Self::__lmul(v8_l128, v8_s0));
+        let v8_l143 = Self::__lmul(v8_l134, qd[0]);
+        let v8_l144 = Self::__lneg(v8_l140);
+        let v8_l145 = Self::__lneg(v8_l140);
+        let v8_l146 = Self::__lmul(v8_l134, qd[0]);
+        let v8_l147 = Self::__lfma(v8_l134, v8_2567, v8_l137);
+        let v8_l151 = Self::__lfma(
             v8_l134,
             0.1,
-            Self::lfma(v8_l140, 0.1, Self::lneg(v8_l147)),
+            Self::__lfma(v8_l140, 0.1, Self::__lneg(v8_l147)),
         );
-        let v8_l152 = Self::lanes(v8_1860, v8_2194, v8_1885, 0.0);
-        let v8_l153 = Self::lanes(v8_1893, v8_2187, v8_1782, 0.0);
-        let v8_l155 = Self::lanes(v8_1908, v8_2191, v8_2588, 0.0);
-        let v8_l156 = Self::lanes(v8_1900, v8_2189, v8_1355, 0.0);
-        let v8_l157 = Self::lanes(v8_2589, 0.0, 0.0, 0.0);
-        let v8_l158 = Self::lfma(v8_l153, v8_2566, Self::lmul(v8_l152, v8_c0));
-        let v8_l161 = Self::lfma(v8_l156, v8_c0, Self::lmul(v8_l155, v8_s0));
-        let v8_l164 = Self::lneg(v8_l161);
-        let v8_l165 = Self::lneg(v8_l161);
-        let v8_l166 = Self::lmul(v8_l157, qd[0]);
-        let v8_l167 = Self::lanes(0.0, 0.0, 0.0, v8_2590);
-        let v8_l170 = Self::lanes(0.0, 0.0, 0.0, v8_2600);
-        let v8_l171 = Self::lfma(
+        let v8_l152 = Self::__lanes(v8_1860, v8_2194, v8_1885, 0.0);
+        let v8_l153 = Self::__lanes(v8_1893, v8_2187, v8_1782, 0.0);
+        let v8_l155 = Self::__lanes(v8_1908, v8_2191, v8_2588, 0.0);
+        let v8_l156 = Self::__lanes(v8_1900, v8_2189, v8_1355, 0.0);
+        let v8_l157 = Self::__lanes(v8_2589, 0.0, 0.0, 0.0);
+        let v8_l158 = Self::__lfma(v8_l153, v8_2566, Self::__lmul(v8_l152, v8_c0));
+        let v8_l161 = Self::__lfma(v8_l156, v8_c0, Self::__lmul(v8_l155, v8_s0));
+        let v8_l164 = Self::__lneg(v8_l161);
+        let v8_l165 = Self::__lneg(v8_l161);
+        let v8_l166 = Self::__lmul(v8_l157, qd[0]);
+        let v8_l167 = Self::__lanes(0.0, 0.0, 0.0, v8_2590);
+        let v8_l170 = Self::__lanes(0.0, 0.0, 0.0, v8_2600);
+        let v8_l171 = Self::__lfma(
             v8_l170,
             v8_2567,
-            Self::lfma(v8_l157, v8_2567, Self::ladd(v8_l158, v8_l167)),
+            Self::__lfma(v8_l157, v8_2567, Self::__ladd(v8_l158, v8_l167)),
         );
-        let v8_l174 = Self::ladd(v8_l157, v8_l170);
-        let v8_l177 = Self::lfma(
+        let v8_l174 = Self::__ladd(v8_l157, v8_l170);
+        let v8_l177 = Self::__lfma(
             v8_l174,
             0.1,
-            Self::lfma(v8_l161, 0.1, Self::lneg(v8_l171)),
+            Self::__lfma(v8_l161, 0.1, Self::__lneg(v8_l171)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
             m[(0, 0)] = v8_1630;
-            m[(0, 1)] = Self::lane::<3>(v8_l177);
-            m[(0, 2)] = Self::lane::<0>(v8_l177);
-            m[(0, 3)] = Self::lane::<1>(v8_l151);
-            m[(0, 4)] = Self::lane::<2>(v8_l113);
-            m[(0, 5)] = Self::lane::<3>(v8_l62);
-            m[(0, 6)] = Self::lane::<0>(v8_l62);
+            m[(0, 1)] = Self::__lane::<3>(v8_l177);
+            m[(0, 2)] = Self::__lane::<0>(v8_l177);
+            m[(0, 3)] = Self::__lane::<1>(v8_l151);
+            m[(0, 4)] = Self::__lane::<2>(v8_l113);
+            m[(0, 5)] = Self::__lane::<3>(v8_l62);
+            m[(0, 6)] = Self::__lane::<0>(v8_l62);
             m[(1, 0)] = v8_2181;
-            m[(1, 2)] = Self::lane::<0>(v8_l164);
-            m[(1, 3)] = Self::lane::<1>(v8_l144);
-            m[(1, 4)] = Self::lane::<2>(v8_l107);
-            m[(1, 5)] = Self::lane::<3>(v8_l57);
-            m[(1, 6)] = Self::lane::<0>(v8_l54);
-            m[(2, 0)] = Self::lane::<1>(v8_l177);
-            m[(2, 1)] = Self::lane::<1>(v8_l165) + Self::lane::<2>(v8_l166);
+            m[(1, 2)] = Self::__lane::<0>(v8_l164);
+            m[(1, 3)] = Self::__lane::<1>(v8_l144);
+            m[(1, 4)] = Self::__lane::<2>(v8_l107);
+            m[(1, 5)] = Self::__lane::<3>(v8_l57);
+            m[(1, 6)] = Self::__lane::<0>(v8_l54);
+            m[(2, 0)] = Self::__lane::<1>(v8_l177);
+            m[(2, 1)] = Self::__lane::<1>(v8_l165) + Self::__lane::<2>(v8_l166);
             m[(2, 2)] = v8_2528;
-            m[(2, 3)] = Self::lane::<1>(v8_l132);
-            m[(2, 4)] = Self::lane::<2>(v8_l95);
-            m[(2, 5)] = Self::lane::<3>(v8_l44);
-            m[(2, 6)] = Self::lane::<0>(v8_l44);
-            m[(3, 0)] = Self::lane::<2>(v8_l151);
-            m[(3, 1)] = Self::lane::<2>(v8_l145) + Self::lane::<3>(v8_l146);
-            m[(3, 2)] = Self::lane::<2>(v8_l132) + Self::lane::<3>(v8_l136);
+            m[(2, 3)] = Self::__lane::<1>(v8_l132);
+            m[(2, 4)] = Self::__lane::<2>(v8_l95);
+            m[(2, 5)] = Self::__lane::<3>(v8_l44);
+            m[(2, 6)] = Self::__lane::<0>(v8_l44);
+            m[(3, 0)] = Self::__lane::<2>(v8_l151);
+            m[(3, 1)] = Self::__lane::<2>(v8_l145) + Self::__lane::<3>(v8_l146);
+            m[(3, 2)] = Self::__lane::<2>(v8_l132) + Self::__lane::<3>(v8_l136);
             m[(3, 3)] = v8_1957;
-            m[(3, 4)] = Self::lane::<2>(v8_l87);
-            m[(3, 5)] = Self::lane::<3>(v8_l37);
-            m[(3, 6)] = Self::lane::<0>(v8_l34);
-            m[(4, 0)] = Self::lane::<3>(v8_l113);
-            m[(4, 1)] = Self::lane::<3>(v8_l108) + Self::lane::<0>(v8_l143);
-            m[(4, 2)] = Self::lane::<3>(v8_l95) + Self::lane::<0>(v8_l135);
-            m[(4, 3)] = Self::lane::<3>(v8_l88) + Self::lane::<0>(v8_l118);
-            m[(4, 5)] = Self::lane::<3>(v8_l25);
-            m[(4, 6)] = Self::lane::<0>(v8_l25);
-            m[(5, 0)] = Self::lane::<0>(v8_l113);
-            m[(5, 1)] = Self::lane::<0>(v8_l105) + Self::lane::<1>(v8_l106);
-            m[(5, 2)] = Self::lane::<0>(v8_l95) + Self::lane::<1>(v8_l98);
-            m[(5, 3)] = Self::lane::<0>(v8_l85) + Self::lane::<1>(v8_l86);
-            m[(5, 4)] = Self::lane::<0>(v8_l71) + Self::lane::<1>(v8_l73);
+            m[(3, 4)] = Self::__lane::<2>(v8_l87);
+            m[(3, 5)] = Self::__lane::<3>(v8_l37);
+            m[(3, 6)] = Self::__lane::<0>(v8_l34);
+            m[(4, 0)] = Self::__lane::<3>(v8_l113);
+            m[(4, 1)] = Self::__lane::<3>(v8_l108) + Self::__lane::<0>(v8_l143);
+            m[(4, 2)] = Self::__lane::<3>(v8_l95) + Self::__lane::<0>(v8_l135);
+            m[(4, 3)] = Self::__lane::<3>(v8_l88) + Self::__lane::<0>(v8_l118);
+            m[(4, 5)] = Self::__lane::<3>(v8_l25);
+            m[(4, 6)] = Self::__lane::<0>(v8_l25);
+            m[(5, 0)] = Self::__lane::<0>(v8_l113);
+            m[(5, 1)] = Self::__lane::<0>(v8_l105) + Self::__lane::<1>(v8_l106);
+            m[(5, 2)] = Self::__lane::<0>(v8_l95) + Self::__lane::<1>(v8_l98);
+            m[(5, 3)] = Self::__lane::<0>(v8_l85) + Self::__lane::<1>(v8_l86);
+            m[(5, 4)] = Self::__lane::<0>(v8_l71) + Self::__lane::<1>(v8_l73);
             m[(5, 5)] = v8_2052;
-            m[(5, 6)] = Self::lane::<0>(v8_l2);
-            m[(6, 0)] = Self::lane::<1>(v8_l62);
-            m[(6, 1)] = Self::lane::<1>(v8_l55) + Self::lane::<2>(v8_l56);
-            m[(6, 2)] = Self::lane::<1>(v8_l44) + Self::lane::<2>(v8_l47);
-            m[(6, 3)] = Self::lane::<1>(v8_l35) + Self::lane::<2>(v8_l36);
-            m[(6, 4)] = Self::lane::<1>(v8_l25) + Self::lane::<2>(v8_l29);
-            m[(6, 5)] = Self::lane::<1>(v8_l2) + Self::lane::<2>(v8_l14);
+            m[(5, 6)] = Self::__lane::<0>(v8_l2);
+            m[(6, 0)] = Self::__lane::<1>(v8_l62);
+            m[(6, 1)] = Self::__lane::<1>(v8_l55) + Self::__lane::<2>(v8_l56);
+            m[(6, 2)] = Self::__lane::<1>(v8_l44) + Self::__lane::<2>(v8_l47);
+            m[(6, 3)] = Self::__lane::<1>(v8_l35) + Self::__lane::<2>(v8_l36);
+            m[(6, 4)] = Self::__lane::<1>(v8_l25) + Self::__lane::<2>(v8_l29);
+            m[(6, 5)] = Self::__lane::<1>(v8_l2) + Self::__lane::<2>(v8_l14);
             m[(6, 6)] = v8_2135;
             m
         }

@@ -10,7 +10,7 @@ impl Panda {
     pub const DOF: usize = 7;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]
-    fn fma(a: f64, b: f64, c: f64) -> f64 {
+    fn __fma(a: f64, b: f64, c: f64) -> f64 {
         #[cfg(target_feature = "fma")]
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
@@ -18,52 +18,56 @@ impl Panda {
     /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
     /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
     #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
+    fn __sin_cos(x: f64) -> (f64, f64) {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
         let round = 6755399441055744.0;
-        let t = Self::fma(x, 0.6366197723675814, round);
+        let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
         let kf = t - round;
-        let r = Self::fma(
+        let r = Self::__fma(
             -kf,
             0.00000000006077100506506192,
-            Self::fma(-kf, 1.5707963267341256, x),
+            Self::__fma(-kf, 1.5707963267341256, x),
         );
         let z = r * r;
         let z2 = z * z;
         let z4 = z2 * z2;
-        let sp0_0 = Self::fma((-0.008333333333333333), z, 0.16666666666666666);
-        let sp0_1 = Self::fma((-0.0000027557319223985893), z, 0.0001984126984126984);
-        let sp0_2 = Self::fma(
+        let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+        let sp0_1 = Self::__fma((-0.0000027557319223985893), z, 0.0001984126984126984);
+        let sp0_2 = Self::__fma(
             (-0.00000000016059043836821613),
             z,
             0.00000002505210838544172,
         );
-        let sp0_3 = Self::fma(
+        let sp0_3 = Self::__fma(
             (-0.0000000000000028114572543455206),
             z,
             0.0000000000007647163731819816,
         );
-        let sp1_0 = Self::fma(sp0_1, z2, sp0_0);
-        let sp1_1 = Self::fma(sp0_3, z2, sp0_2);
-        let sp2_0 = Self::fma(sp1_1, z4, sp1_0);
+        let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+        let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+        let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
         let sp = sp2_0;
-        let cp0_0 = Self::fma(0.041666666666666664, z, (-0.5));
-        let cp0_1 = Self::fma(0.0000248015873015873, z, (-0.001388888888888889));
-        let cp0_2 = Self::fma(0.00000000208767569878681, z, (-0.0000002755731922398589));
-        let cp0_3 = Self::fma(
+        let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+        let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+        let cp0_2 = Self::__fma(
+            0.00000000208767569878681,
+            z,
+            (-0.0000002755731922398589),
+        );
+        let cp0_3 = Self::__fma(
             0.00000000000004779477332387385,
             z,
             (-0.000000000011470745597729725),
         );
-        let cp1_0 = Self::fma(cp0_1, z2, cp0_0);
-        let cp1_1 = Self::fma(cp0_3, z2, cp0_2);
-        let cp2_0 = Self::fma(cp1_1, z4, cp1_0);
+        let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+        let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+        let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
         let cp = cp2_0;
-        let s = Self::fma(-(r * z), sp, r);
-        let c = Self::fma(z, cp, 1.0);
+        let s = Self::__fma(-(r * z), sp, r);
+        let c = Self::__fma(z, cp, 1.0);
         let odd = 0u64.wrapping_sub(k & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
@@ -77,19 +81,19 @@ impl Panda {
     /// the CPU features (AVX, FMA) their intrinsics need.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
         unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
     }
     /// a in every lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+    fn __lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
         unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
     }
     /// Lane L.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+    fn __lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
         unsafe {
             let half = if L < 2 {
                 ::core::arch::x86_64::_mm256_castpd256_pd128(a)
@@ -108,7 +112,7 @@ impl Panda {
     /// a + b, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn ladd(
+    fn __ladd(
         a: ::core::arch::x86_64::__m256d,
         b: ::core::arch::x86_64::__m256d,
     ) -> ::core::arch::x86_64::__m256d {
@@ -117,7 +121,7 @@ impl Panda {
     /// a − b, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lsub(
+    fn __lsub(
         a: ::core::arch::x86_64::__m256d,
         b: ::core::arch::x86_64::__m256d,
     ) -> ::core::arch::x86_64::__m256d {
@@ -126,7 +130,7 @@ impl Panda {
     /// −a, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+    fn __lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
         unsafe {
             ::core::arch::x86_64::_mm256_sub_pd(
                 ::core::arch::x86_64::_mm256_setzero_pd(),
@@ -137,7 +141,10 @@ impl Panda {
     /// k·a, lane by lane.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lmul(a: ::core::arch::x86_64::__m256d, k: f64) -> ::core::arch::x86_64::__m256d {
+    fn __lmul(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+    ) -> ::core::arch::x86_64::__m256d {
         unsafe {
             ::core::arch::x86_64::_mm256_mul_pd(
                 a,
@@ -148,7 +155,7 @@ impl Panda {
     /// k·a + c, lane by lane, fused.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
-    fn lfma(
+    fn __lfma(
         a: ::core::arch::x86_64::__m256d,
         k: f64,
         c: ::core::arch::x86_64::__m256d,
@@ -170,7 +177,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
         unsafe {
             [
                 ::core::arch::x86_64::_mm_set_pd(b, a),
@@ -186,7 +193,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
+    fn __lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
         let h = unsafe { ::core::arch::x86_64::_mm_set1_pd(a) };
         [h, h]
     }
@@ -198,7 +205,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+    fn __lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
         let half = a[L / 2];
         unsafe {
             if L % 2 == 0 {
@@ -218,7 +225,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn ladd(
+    fn __ladd(
         a: [::core::arch::x86_64::__m128d; 2],
         b: [::core::arch::x86_64::__m128d; 2],
     ) -> [::core::arch::x86_64::__m128d; 2] {
@@ -237,7 +244,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lsub(
+    fn __lsub(
         a: [::core::arch::x86_64::__m128d; 2],
         b: [::core::arch::x86_64::__m128d; 2],
     ) -> [::core::arch::x86_64::__m128d; 2] {
@@ -256,7 +263,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lneg(
+    fn __lneg(
         a: [::core::arch::x86_64::__m128d; 2],
     ) -> [::core::arch::x86_64::__m128d; 2] {
         unsafe {
@@ -275,7 +282,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lmul(
+    fn __lmul(
         a: [::core::arch::x86_64::__m128d; 2],
         k: f64,
     ) -> [::core::arch::x86_64::__m128d; 2] {
@@ -295,7 +302,7 @@ impl Panda {
         )
     )]
     #[inline(always)]
-    fn lfma(
+    fn __lfma(
         a: [::core::arch::x86_64::__m128d; 2],
         k: f64,
         c: [::core::arch::x86_64::__m128d; 2],
@@ -317,54 +324,54 @@ impl Panda {
     /// Four lanes.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
         [a, b, c, d]
     }
     /// a in every lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lsplat(a: f64) -> [f64; 4] {
+    fn __lsplat(a: f64) -> [f64; 4] {
         [a; 4]
     }
     /// Lane L.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lane<const L: usize>(a: [f64; 4]) -> f64 {
+    fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
         a[L]
     }
     /// a + b, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn __ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
     }
     /// a − b, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn __lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
     }
     /// −a, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lneg(a: [f64; 4]) -> [f64; 4] {
+    fn __lneg(a: [f64; 4]) -> [f64; 4] {
         [-a[0], -a[1], -a[2], -a[3]]
     }
     /// k·a, lane by lane.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+    fn __lmul(a: [f64; 4], k: f64) -> [f64; 4] {
         [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
     }
     /// k·a + c, lane by lane, fused where the target has FMA.
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
-    fn lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+    fn __lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
         [
-            Self::fma(a[0], k, c[0]),
-            Self::fma(a[1], k, c[1]),
-            Self::fma(a[2], k, c[2]),
-            Self::fma(a[3], k, c[3]),
+            Self::__fma(a[0], k, c[0]),
+            Self::__fma(a[1], k, c[1]),
+            Self::__fma(a[2], k, c[2]),
+            Self::__fma(a[3], k, c[3]),
         ]
     }
     /// The inertia matrix B(q), 7 × 7, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
@@ -376,440 +383,476 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v0_s1, v0_c1) = Self::sin_cos(q[1]);
-        let (v0_s3, v0_c3) = Self::sin_cos(q[5]);
-        let (v0_s5, v0_c5) = Self::sin_cos(q[6]);
-        let v0_8 = Self::fma(
+        let (v0_s1, v0_c1) = Self::__sin_cos(q[1]);
+        let (v0_s3, v0_c3) = Self::__sin_cos(q[5]);
+        let (v0_s5, v0_c5) = Self::__sin_cos(q[6]);
+        let v0_8 = Self::__fma(
             0.003127439544,
             v0_s5,
-            Self::fma(0.007735484874, v0_c5, 0.164967552695),
+            Self::__fma(0.007735484874, v0_c5, 0.164967552695),
         );
         let v0_10 = v0_8 * v0_s3;
-        let v0_11 = Self::fma(0.068832705569, v0_c3, -v0_10);
-        let (v0_s12, v0_c12) = Self::sin_cos(q[4]);
-        let (v0_s14, v0_c14) = Self::sin_cos(q[3]);
+        let v0_11 = Self::__fma(0.068832705569, v0_c3, -v0_10);
+        let (v0_s12, v0_c12) = Self::__sin_cos(q[4]);
+        let (v0_s14, v0_c14) = Self::__sin_cos(q[3]);
         let v0_18 = v0_c3 * v0_8;
-        let v0_19 = Self::fma(0.068832705569, v0_s3, v0_18);
-        let v0_21 = Self::fma(-(v0_s14), v0_19, v0_11 * v0_c12 * v0_c14);
-        let (v0_s22, v0_c22) = Self::sin_cos(q[2]);
+        let v0_19 = Self::__fma(0.068832705569, v0_s3, v0_18);
+        let v0_21 = Self::__fma(-(v0_s14), v0_19, v0_11 * v0_c12 * v0_c14);
+        let (v0_s22, v0_c22) = Self::__sin_cos(q[2]);
         let v0_28 = v0_11 * v0_s12;
-        let v0_29 = Self::fma(0.003127439544, v0_s5, 0.007735484874 * v0_c5);
-        let v0_30 = Self::fma(
+        let v0_29 = Self::__fma(0.003127439544, v0_s5, 0.007735484874 * v0_c5);
+        let v0_30 = Self::__fma(
             0.000882995137616232,
             v0_s5,
             (-0.000844785780265778) * v0_c5,
         );
-        let v0_31 = Self::fma(0.107, v0_29, -v0_30 + 0.005511034382675315);
-        let v0_33 = Self::fma(0.176, v0_29, 0.021173300468467895);
-        let v0_37 = Self::fma(0.000395108718315752, v0_s5, 0.014045526761273587 * v0_c5);
-        let v0_39 = Self::fma(
+        let v0_31 = Self::__fma(0.107, v0_29, -v0_30 + 0.005511034382675315);
+        let v0_33 = Self::__fma(0.176, v0_29, 0.021173300468467895);
+        let v0_37 = Self::__fma(
+            0.000395108718315752,
+            v0_s5,
+            0.014045526761273587 * v0_c5,
+        );
+        let v0_39 = Self::__fma(
             (-0.011624582982752357),
             v0_s5,
             (-0.000395108718315752) * v0_c5,
         );
-        let v0_41 = Self::fma(
+        let v0_41 = Self::__fma(
             -(v0_39),
             v0_s5,
-            Self::fma(v0_37, v0_c5, 0.00375494198784679),
+            Self::__fma(v0_37, v0_c5, 0.00375494198784679),
         );
-        let v0_43 = Self::fma(
+        let v0_43 = Self::__fma(
             0.107,
             v0_29,
-            Self::fma(
+            Self::__fma(
                 (-0.000882995137616232),
                 v0_s5,
-                Self::fma(0.000844785780265778, v0_c5, 0.005511034382675315),
+                Self::__fma(0.000844785780265778, v0_c5, 0.005511034382675315),
             ),
         );
-        let v0_49 = Self::fma(v0_c3, v0_41, -(v0_43) * v0_s3);
+        let v0_49 = Self::__fma(v0_c3, v0_41, -(v0_43) * v0_s3);
         let v0_50 = v0_49 * v0_s3;
-        let v0_53 = Self::fma(-(v0_33), v0_s3, v0_c3 * v0_31);
+        let v0_53 = Self::__fma(-(v0_33), v0_s3, v0_c3 * v0_31);
         let v0_54 = v0_53 * v0_c3;
-        let v0_57 = Self::fma(
+        let v0_57 = Self::__fma(
             (-0.000844785780265778),
             v0_s5,
             (-0.000882995137616232) * v0_c5,
         );
-        let v0_58 = Self::fma(0.007735484874, v0_s5, (-0.003127439544) * v0_c5);
-        let v0_59 = Self::fma(0.107, v0_58, -v0_57 + 0.000093569097314605);
+        let v0_58 = Self::__fma(0.007735484874, v0_s5, (-0.003127439544) * v0_c5);
+        let v0_59 = Self::__fma(0.107, v0_58, -v0_57 + 0.000093569097314605);
         let v0_60 = v0_c3 * v0_59;
-        let v0_61 = Self::fma(
+        let v0_61 = Self::__fma(
             0.014045526761273587,
             v0_s5,
             (-0.000395108718315752) * v0_c5,
         );
-        let v0_63 = Self::fma(
+        let v0_63 = Self::__fma(
             (-0.000395108718315752),
             v0_s5,
             0.011624582982752357 * v0_c5,
         );
-        let v0_65 = Self::fma(
+        let v0_65 = Self::__fma(
             -(v0_63),
             v0_s5,
-            Self::fma(v0_c5, v0_61, Self::fma((-0.088), v0_58, (-0.000103758917218685))),
+            Self::__fma(
+                v0_c5,
+                v0_61,
+                Self::__fma((-0.088), v0_58, (-0.000103758917218685)),
+            ),
         );
         let v0_66 = v0_65 * v0_s3;
-        let v0_71 = Self::fma(
+        let v0_71 = Self::__fma(
             0.000844785780265778,
             v0_s5,
-            Self::fma(
+            Self::__fma(
                 0.000882995137616232,
                 v0_c5,
-                Self::fma(0.107, v0_58, 0.000093569097314605),
+                Self::__fma(0.107, v0_58, 0.000093569097314605),
             ),
         );
         let v0_72 = v0_c3 * v0_71;
-        let v0_75 = Self::fma(
+        let v0_75 = Self::__fma(
             v0_39,
             v0_c5,
-            Self::fma(v0_37, v0_s5, Self::fma((-0.088), v0_58, (-0.000103758917218685))),
+            Self::__fma(
+                v0_37,
+                v0_s5,
+                Self::__fma((-0.088), v0_58, (-0.000103758917218685)),
+            ),
         );
         let v0_76 = v0_75 * v0_s3;
         let v0_77 = v0_72 + v0_76;
-        let v0_81 = Self::fma(v0_c3, v0_43, v0_41 * v0_s3);
+        let v0_81 = Self::__fma(v0_c3, v0_43, v0_41 * v0_s3);
         let v0_82 = v0_81 * v0_s3;
-        let v0_83 = Self::fma(v0_c3, v0_33, v0_31 * v0_s3);
+        let v0_83 = Self::__fma(v0_c3, v0_33, v0_31 * v0_s3);
         let v0_84 = v0_c3 * v0_83;
-        let v0_188 = Self::fma(
+        let v0_188 = Self::__fma(
             0.007735484874,
             v0_s5,
-            Self::fma((-0.003127439544), v0_c5, (-0.017527158935)),
+            Self::__fma((-0.003127439544), v0_c5, (-0.017527158935)),
         );
         let v0_189 = -v0_188 + 0.05034347249;
         let v0_190 = v0_189 * v0_s12;
-        let v0_191 = Self::fma(0.068832705569, v0_s3, v0_18 + (-0.014653732538));
+        let v0_191 = Self::__fma(0.068832705569, v0_s3, v0_18 + (-0.014653732538));
         let v0_192 = v0_191 * v0_c12;
         let v0_193 = -v0_190 + v0_192 + (-0.49008027465);
         let v0_194 = v0_193 * v0_s14;
-        let v0_195 = Self::fma(
+        let v0_195 = Self::__fma(
             v0_c3,
             v0_81,
-            Self::fma(-(v0_83), v0_s3, (-0.004600245517563106)),
+            Self::__fma(-(v0_83), v0_s3, (-0.004600245517563106)),
         );
         let v0_197 = -v0_77 + 0.00216405205209813;
         let v0_199 = -v0_190 + v0_192;
-        let v0_200 = Self::fma((-0.068832705569), v0_c3, v0_10 + (-0.047121686402));
-        let v0_201 = Self::fma(
+        let v0_200 = Self::__fma((-0.068832705569), v0_c3, v0_10 + (-0.047121686402));
+        let v0_201 = Self::__fma(
             -(v0_197),
             v0_s12,
-            Self::fma(
+            Self::__fma(
                 v0_c12,
                 v0_195,
-                Self::fma(
+                Self::__fma(
                     0.0825,
                     v0_200,
-                    Self::fma((-0.384), v0_199, 0.14265161181362584),
+                    Self::__fma((-0.384), v0_199, 0.14265161181362584),
                 ),
             ),
         );
         let v0_203 = v0_s5 * v0_61;
         let v0_204 = v0_c5 * v0_63;
-        let v0_205 = Self::fma(0.176, v0_29, v0_203 + v0_204 + 0.050225296553175335);
-        let v0_207 = Self::fma(v0_c3, v0_75, -(v0_71) * v0_s3);
+        let v0_205 = Self::__fma(0.176, v0_29, v0_203 + v0_204 + 0.050225296553175335);
+        let v0_207 = Self::__fma(v0_c3, v0_75, -(v0_71) * v0_s3);
         let v0_208 = -v0_207 + (-0.00151524447332703);
-        let v0_210 = Self::fma(v0_208, v0_c12, -(v0_s12) * v0_205);
-        let v0_212 = Self::fma(
+        let v0_210 = Self::__fma(v0_208, v0_c12, -(v0_s12) * v0_205);
+        let v0_212 = Self::__fma(
             -(v0_c3),
             v0_65,
-            Self::fma(v0_59, v0_s3, (-0.00151524447332703)),
+            Self::__fma(v0_59, v0_s3, (-0.00151524447332703)),
         );
-        let v0_214 = Self::fma(
+        let v0_214 = Self::__fma(
             -(v0_53),
             v0_s3,
-            Self::fma(v0_c3, v0_49, 0.03942757095803552),
+            Self::__fma(v0_c3, v0_49, 0.03942757095803552),
         );
-        let v0_216 = Self::fma(v0_214, v0_c12, -(v0_s12) * v0_212);
-        let v0_218 = Self::fma(
+        let v0_216 = Self::__fma(v0_214, v0_c12, -(v0_s12) * v0_212);
+        let v0_218 = Self::__fma(
             v0_c12,
             v0_216,
-            Self::fma(-(v0_210), v0_s12, Self::fma(0.768, v0_200, 0.6026510297388599)),
+            Self::__fma(
+                -(v0_210),
+                v0_s12,
+                Self::__fma(0.768, v0_200, 0.6026510297388599),
+            ),
         );
-        let v0_220 = Self::fma(v0_218, v0_s14, v0_201 * v0_c14);
+        let v0_220 = Self::__fma(v0_218, v0_s14, v0_201 * v0_c14);
         let v0_222 = -v0_60 - v0_66 + 0.00216405205209813;
         let v0_224 = v0_50 + v0_54 + (-0.004600245517563106);
-        let v0_226 = Self::fma(
+        let v0_226 = Self::__fma(
             v0_224,
             v0_c12,
-            Self::fma(
+            Self::__fma(
                 -(v0_222),
                 v0_s12,
-                Self::fma(
+                Self::__fma(
                     0.0825,
                     v0_200,
-                    Self::fma((-0.384), v0_199, 0.14265161181362584),
+                    Self::__fma((-0.384), v0_199, 0.14265161181362584),
                 ),
             ),
         );
-        let v0_228 = Self::fma((-0.165), v0_199, v0_82 + v0_84 + 0.06796217273102989);
-        let v0_230 = Self::fma(-(v0_228), v0_s14, v0_226 * v0_c14);
+        let v0_228 = Self::__fma((-0.165), v0_199, v0_82 + v0_84 + 0.06796217273102989);
+        let v0_230 = Self::__fma(-(v0_228), v0_s14, v0_226 * v0_c14);
         let v0_231 = v0_230 * v0_c14;
-        let v0_234 = Self::fma(v0_226, v0_s14, v0_228 * v0_c14);
-        let v0_238 = Self::fma(-(v0_201), v0_s14, v0_218 * v0_c14);
+        let v0_234 = Self::__fma(v0_226, v0_s14, v0_228 * v0_c14);
+        let v0_238 = Self::__fma(-(v0_201), v0_s14, v0_218 * v0_c14);
         let v0_239 = v0_238 * v0_s14;
-        let v0_240 = Self::fma((-0.068832705569), v0_c3, v0_10 + 1.720683553603);
+        let v0_240 = Self::__fma((-0.068832705569), v0_c3, v0_10 + 1.720683553603);
         let v0_241 = v0_240 * v0_c14;
         let v0_246 = v0_189 * v0_c12;
         let v0_247 = v0_191 * v0_s12;
         let v0_248 = -v0_246 - v0_247;
-        let v0_251 = Self::fma(
+        let v0_251 = Self::__fma(
             -(v0_222),
             v0_c12,
-            Self::fma(
+            Self::__fma(
                 -(v0_224),
                 v0_s12,
-                Self::fma((-0.384), v0_248, (-0.00164448757736927)),
+                Self::__fma((-0.384), v0_248, (-0.00164448757736927)),
             ),
         );
-        let v0_255 = Self::fma(-(v0_214), v0_s12, -(v0_c12) * v0_212);
-        let v0_259 = Self::fma(-(v0_c12), v0_205, -(v0_208) * v0_s12);
-        let v0_261 = Self::fma(
+        let v0_255 = Self::__fma(-(v0_214), v0_s12, -(v0_c12) * v0_212);
+        let v0_259 = Self::__fma(-(v0_c12), v0_205, -(v0_208) * v0_s12);
+        let v0_261 = Self::__fma(
             -(v0_259),
             v0_s12,
-            Self::fma(v0_c12, v0_255, Self::fma(0.0825, v0_248, 0.0039053550262761)),
+            Self::__fma(v0_c12, v0_255, Self::__fma(0.0825, v0_248, 0.0039053550262761)),
         );
         let v0_267 = v0_c14 * v0_193;
         let v0_270 = v0_240 * v0_s14;
         let v0_283 = v0_c14 * v0_251;
         let v0_284 = v0_s14 * v0_261;
-        let v0_293 = Self::fma(
+        let v0_293 = Self::__fma(
             -(v0_197),
             v0_c12,
-            Self::fma(
+            Self::__fma(
                 -(v0_s12),
                 v0_195,
-                Self::fma((-0.384), v0_248, (-0.00164448757736927)),
+                Self::__fma((-0.384), v0_248, (-0.00164448757736927)),
             ),
         );
-        let v0_297 = Self::fma(
+        let v0_297 = Self::__fma(
             -(v0_210),
             v0_c12,
-            Self::fma(-(v0_s12), v0_216, Self::fma(0.0825, v0_248, 0.0039053550262761)),
+            Self::__fma(
+                -(v0_s12),
+                v0_216,
+                Self::__fma(0.0825, v0_248, 0.0039053550262761),
+            ),
         );
-        let v0_299 = Self::fma(v0_297, v0_s14, v0_293 * v0_c14);
+        let v0_299 = Self::__fma(v0_297, v0_s14, v0_293 * v0_c14);
         let v0_309 = v0_220 * v0_s14;
         let v0_310 = v0_234 * v0_c14;
         let v0_319 = v0_194 + v0_241;
-        let v0_320 = Self::fma(
+        let v0_320 = Self::__fma(
             (-0.0825),
             v0_319,
             v0_231 + v0_239 + (-0.005487648106562256),
         );
         let v0_322 = -v0_283 - v0_284 + (-0.004377257121839584);
-        let v0_324 = Self::fma(-(v0_322), v0_s22, v0_320 * v0_c22);
+        let v0_324 = Self::__fma(-(v0_322), v0_s22, v0_320 * v0_c22);
         let v0_325 = v0_267 - v0_270 + 0.684157959872;
         let v0_327 = -v0_246 - v0_247 + 0.09850206933;
         let v0_328 = -v0_327 + 0.126729164208;
-        let v0_330 = Self::fma(-(v0_328), v0_s22, v0_325 * v0_c22);
-        let v0_331 = Self::fma(0.316, v0_330, -v0_324 + (-0.00398335888393552));
+        let v0_330 = Self::__fma(-(v0_328), v0_s22, v0_325 * v0_c22);
+        let v0_331 = Self::__fma(0.316, v0_330, -v0_324 + (-0.00398335888393552));
         let v0_333 = v0_267 - v0_270;
-        let v0_334 = Self::fma(0.165, v0_333, v0_309 + v0_310 + 0.09548682889221508);
-        let v0_340 = Self::fma(-(v0_s1), v0_331, -(v0_334) * v0_c1);
-        let v0_342 = Self::fma(-(v0_293), v0_s14, v0_c14 * v0_297);
-        let v0_343 = Self::fma(0.0825, v0_327, -v0_342 + (-0.008248333140675744));
+        let v0_334 = Self::__fma(0.165, v0_333, v0_309 + v0_310 + 0.09548682889221508);
+        let v0_340 = Self::__fma(-(v0_s1), v0_331, -(v0_334) * v0_c1);
+        let v0_342 = Self::__fma(-(v0_293), v0_s14, v0_c14 * v0_297);
+        let v0_343 = Self::__fma(0.0825, v0_327, -v0_342 + (-0.008248333140675744));
         let v0_345 = v0_259 * v0_c12;
         let v0_346 = v0_255 * v0_s12;
-        let v0_347 = Self::fma(
+        let v0_347 = Self::__fma(
             0.165,
             v0_333,
-            Self::fma(
+            Self::__fma(
                 0.768,
                 v0_200,
-                Self::fma((-0.165), v0_199, -v0_345 - v0_346 + 0.7392448639713957),
+                Self::__fma((-0.165), v0_199, -v0_345 - v0_346 + 0.7392448639713957),
             ),
         );
-        let v0_349 = Self::fma(-(v0_347), v0_s22, v0_343 * v0_c22);
+        let v0_349 = Self::__fma(-(v0_347), v0_s22, v0_343 * v0_c22);
         let v0_351 = v0_194 + v0_241 + (-0.214708623208);
-        let v0_352 = Self::fma(
+        let v0_352 = Self::__fma(
             v0_238,
             v0_c14,
-            Self::fma(-(v0_230), v0_s14, 0.05649492601407083),
+            Self::__fma(-(v0_230), v0_s14, 0.05649492601407083),
         );
-        let v0_354 = Self::fma(
+        let v0_354 = Self::__fma(
             -(v0_c14),
             v0_261,
-            Self::fma(v0_s14, v0_251, Self::fma(0.0825, v0_327, (-0.008248333140675744))),
+            Self::__fma(
+                v0_s14,
+                v0_251,
+                Self::__fma(0.0825, v0_327, (-0.008248333140675744)),
+            ),
         );
-        let v0_356 = Self::fma(-(v0_354), v0_s22, v0_c22 * v0_352);
-        let v0_358 = Self::fma(
+        let v0_356 = Self::__fma(-(v0_354), v0_s22, v0_c22 * v0_352);
+        let v0_358 = Self::__fma(
             v0_356,
             v0_c22,
-            Self::fma(-(v0_349), v0_s22, Self::fma(0.632, v0_351, 1.0514517004560215)),
+            Self::__fma(
+                -(v0_349),
+                v0_s22,
+                Self::__fma(0.632, v0_351, 1.0514517004560215),
+            ),
         );
-        let v0_360 = Self::fma(
+        let v0_360 = Self::__fma(
             -(v0_234),
             v0_s14,
-            Self::fma(
+            Self::__fma(
                 v0_c14,
                 v0_220,
-                Self::fma((-0.0825), v0_319, (-0.005487648106562256)),
+                Self::__fma((-0.0825), v0_319, (-0.005487648106562256)),
             ),
         );
         let v0_362 = -v0_299 + (-0.004377257121839584);
-        let v0_364 = Self::fma(
+        let v0_364 = Self::__fma(
             v0_362,
             v0_s22,
-            Self::fma(
+            Self::__fma(
                 -(v0_360),
                 v0_c22,
-                Self::fma(0.316, v0_330, (-0.00398335888393552)),
+                Self::__fma(0.316, v0_330, (-0.00398335888393552)),
             ),
         );
-        let v0_366 = Self::fma(-(v0_364), v0_c1, -(v0_358) * v0_s1);
-        let v0_456 = Self::fma(
+        let v0_366 = Self::__fma(-(v0_364), v0_c1, -(v0_358) * v0_s1);
+        let v0_456 = Self::__fma(
             (-0.001672482661783778),
             v0_s5,
             (-0.000548359106408232) * v0_c5,
         );
-        let v0_473 = Self::fma((-0.007735484874), v0_s5, 0.003127439544 * v0_c5);
+        let v0_473 = Self::__fma((-0.007735484874), v0_s5, 0.003127439544 * v0_c5);
         let v0_474 = v0_473 * v0_s3;
         let v0_643 = v0_c3 * v0_473;
-        let v0_644 = Self::fma(0.384, v0_643, -v0_456);
-        let v0_646 = Self::fma((-0.088), v0_29, (-0.004909651967360946));
-        let v0_648 = Self::fma(
+        let v0_644 = Self::__fma(0.384, v0_643, -v0_456);
+        let v0_646 = Self::__fma((-0.088), v0_29, (-0.004909651967360946));
+        let v0_648 = Self::__fma(
             0.000548359106408232,
             v0_s5,
             (-0.001672482661783778) * v0_c5,
         );
-        let v0_650 = Self::fma(
+        let v0_650 = Self::__fma(
             v0_c3,
             v0_648,
-            Self::fma(-(v0_646), v0_s3, 0.384 * v0_29),
+            Self::__fma(-(v0_646), v0_s3, 0.384 * v0_29),
         );
-        let v0_652 = Self::fma(v0_c12, v0_650, -(v0_s12) * v0_644);
+        let v0_652 = Self::__fma(v0_c12, v0_650, -(v0_s12) * v0_644);
         let v0_654 = v0_648 * v0_s3;
-        let v0_656 = Self::fma(-(v0_c12), v0_29, v0_c3 * v0_473 * v0_s12);
+        let v0_656 = Self::__fma(-(v0_c12), v0_29, v0_c3 * v0_473 * v0_s12);
         let v0_657 = v0_c3 * v0_646;
-        let v0_658 = Self::fma((-0.0825), v0_656, v0_654 + v0_657);
-        let v0_660 = Self::fma(
+        let v0_658 = Self::__fma((-0.0825), v0_656, v0_654 + v0_657);
+        let v0_660 = Self::__fma(
             -(v0_658),
             v0_s14,
-            Self::fma(v0_652, v0_c14, (-0.316) * v0_656),
+            Self::__fma(v0_652, v0_c14, (-0.316) * v0_656),
         );
-        let v0_663 = Self::fma(v0_c3 * v0_473, v0_c12, v0_s12 * v0_29);
-        let v0_665 = Self::fma(v0_663, v0_s14, v0_473 * v0_c14 * v0_s3);
-        let v0_667 = Self::fma(-(v0_473 * v0_s14), v0_s3, v0_663 * v0_c14);
-        let v0_670 = Self::fma(v0_c12, v0_644, v0_s12 * v0_650);
-        let v0_671 = Self::fma((-0.0825), v0_474, -v0_670);
-        let v0_672 = Self::fma(0.316, v0_667, Self::fma((-0.0825), v0_665, -v0_671));
-        let v0_674 = Self::fma(-(v0_s22), v0_672, v0_660 * v0_c22);
-        let v0_678 = Self::fma(
+        let v0_663 = Self::__fma(v0_c3 * v0_473, v0_c12, v0_s12 * v0_29);
+        let v0_665 = Self::__fma(v0_663, v0_s14, v0_473 * v0_c14 * v0_s3);
+        let v0_667 = Self::__fma(-(v0_473 * v0_s14), v0_s3, v0_663 * v0_c14);
+        let v0_670 = Self::__fma(v0_c12, v0_644, v0_s12 * v0_650);
+        let v0_671 = Self::__fma((-0.0825), v0_474, -v0_670);
+        let v0_672 = Self::__fma(0.316, v0_667, Self::__fma((-0.0825), v0_665, -v0_671));
+        let v0_674 = Self::__fma(-(v0_s22), v0_672, v0_660 * v0_c22);
+        let v0_678 = Self::__fma(
             v0_652,
             v0_s14,
-            Self::fma(v0_658, v0_c14, 0.0825 * v0_656),
+            Self::__fma(v0_658, v0_c14, 0.0825 * v0_656),
         );
-        let v0_684 = Self::fma(
+        let v0_684 = Self::__fma(
             (-0.384),
             v0_191,
             v0_50 + v0_54 + (-0.004600245517563106),
         );
         let v0_686 = v0_188 + (-0.05034347249);
-        let v0_687 = Self::fma(0.384, v0_686, -v0_60 - v0_66 + 0.00216405205209813);
-        let v0_689 = Self::fma(-(v0_687), v0_s12, v0_c12 * v0_684);
-        let v0_692 = Self::fma(v0_s12, v0_686, v0_192);
-        let v0_693 = Self::fma((-0.0825), v0_692, v0_82 + v0_84 + 0.010869510762828565);
-        let v0_695 = Self::fma(
+        let v0_687 = Self::__fma(0.384, v0_686, -v0_60 - v0_66 + 0.00216405205209813);
+        let v0_689 = Self::__fma(-(v0_687), v0_s12, v0_c12 * v0_684);
+        let v0_692 = Self::__fma(v0_s12, v0_686, v0_192);
+        let v0_693 = Self::__fma(
+            (-0.0825),
+            v0_692,
+            v0_82 + v0_84 + 0.010869510762828565,
+        );
+        let v0_695 = Self::__fma(
             -(v0_693),
             v0_s14,
-            Self::fma(v0_689, v0_c14, (-0.316) * v0_692),
+            Self::__fma(v0_689, v0_c14, (-0.316) * v0_692),
         );
         let v0_697 = v0_684 * v0_s12;
-        let v0_699 = Self::fma(v0_c12, v0_686, -v0_247);
+        let v0_699 = Self::__fma(v0_c12, v0_686, -v0_247);
         let v0_700 = v0_699 * v0_s14;
         let v0_701 = v0_699 * v0_c14;
         let v0_702 = v0_c12 * v0_687;
-        let v0_703 = Self::fma(
+        let v0_703 = Self::__fma(
             0.316,
             v0_701,
-            Self::fma((-0.0825), v0_700, v0_697 + v0_702),
+            Self::__fma((-0.0825), v0_700, v0_697 + v0_702),
         );
-        let v0_705 = Self::fma(-(v0_s22), v0_703, v0_695 * v0_c22);
-        let v0_709 = Self::fma(
+        let v0_705 = Self::__fma(-(v0_s22), v0_703, v0_695 * v0_c22);
+        let v0_709 = Self::__fma(
             v0_689,
             v0_s14,
-            Self::fma(v0_693, v0_c14, 0.0825 * v0_692),
+            Self::__fma(v0_693, v0_c14, 0.0825 * v0_692),
         );
-        let v0_735 = Self::fma(0.068832705569, v0_c3, -v0_10 + (-1.720683553603));
-        let v0_737 = Self::fma(v0_735, v0_s14, v0_267);
-        let v0_739 = Self::fma(v0_735, v0_c14, -v0_194);
-        let v0_740 = Self::fma(
+        let v0_735 = Self::__fma(0.068832705569, v0_c3, -v0_10 + (-1.720683553603));
+        let v0_737 = Self::__fma(v0_735, v0_s14, v0_267);
+        let v0_739 = Self::__fma(v0_735, v0_c14, -v0_194);
+        let v0_740 = Self::__fma(
             0.768,
             v0_200,
-            Self::fma((-0.165), v0_199, -v0_345 - v0_346 + 0.6372531400842896),
+            Self::__fma((-0.165), v0_199, -v0_345 - v0_346 + 0.6372531400842896),
         );
-        let v0_741 = Self::fma(0.316, v0_739, Self::fma((-0.0825), v0_737, -v0_740));
-        let v0_743 = Self::fma(-(v0_741), v0_s22, v0_342 * v0_c22);
-        let v0_758 = Self::fma(0.176, v0_29, v0_203 + v0_204 + 0.01876492422791495);
-        let v0_759 = Self::fma(0.384, v0_11, -v0_758);
-        let v0_762 = Self::fma(v0_c12, v0_207, -(v0_759) * v0_s12);
-        let v0_764 = Self::fma((-0.0825), v0_28, v0_72 + v0_76);
-        let v0_766 = Self::fma(
+        let v0_741 = Self::__fma(0.316, v0_739, Self::__fma((-0.0825), v0_737, -v0_740));
+        let v0_743 = Self::__fma(-(v0_741), v0_s22, v0_342 * v0_c22);
+        let v0_758 = Self::__fma(0.176, v0_29, v0_203 + v0_204 + 0.01876492422791495);
+        let v0_759 = Self::__fma(0.384, v0_11, -v0_758);
+        let v0_762 = Self::__fma(v0_c12, v0_207, -(v0_759) * v0_s12);
+        let v0_764 = Self::__fma((-0.0825), v0_28, v0_72 + v0_76);
+        let v0_766 = Self::__fma(
             v0_764,
             v0_c14,
-            Self::fma(v0_762, v0_s14, 0.0825 * v0_28),
+            Self::__fma(v0_762, v0_s14, 0.0825 * v0_28),
         );
-        let v0_768 = Self::fma(v0_11 * v0_c12, v0_s14, v0_c14 * v0_19);
-        let v0_771 = Self::fma(v0_s12, v0_207, v0_759 * v0_c12);
-        let v0_772 = Self::fma((-0.0825), v0_19, -v0_771);
-        let v0_773 = Self::fma(0.316, v0_21, Self::fma((-0.0825), v0_768, -v0_772));
-        let v0_777 = Self::fma(
+        let v0_768 = Self::__fma(v0_11 * v0_c12, v0_s14, v0_c14 * v0_19);
+        let v0_771 = Self::__fma(v0_s12, v0_207, v0_759 * v0_c12);
+        let v0_772 = Self::__fma((-0.0825), v0_19, -v0_771);
+        let v0_773 = Self::__fma(0.316, v0_21, Self::__fma((-0.0825), v0_768, -v0_772));
+        let v0_777 = Self::__fma(
             v0_762,
             v0_c14,
-            Self::fma(-(v0_764), v0_s14, (-0.316) * v0_28),
+            Self::__fma(-(v0_764), v0_s14, (-0.316) * v0_28),
         );
-        let v0_779 = Self::fma(v0_777, v0_c22, -(v0_773) * v0_s22);
-        let v0_783 = Self::fma(v0_328, v0_c22, v0_325 * v0_s22);
-        let v0_784 = Self::fma(
+        let v0_779 = Self::__fma(v0_777, v0_c22, -(v0_773) * v0_s22);
+        let v0_783 = Self::__fma(v0_328, v0_c22, v0_325 * v0_s22);
+        let v0_784 = Self::__fma(
             -(v0_362),
             v0_c22,
-            Self::fma(-(v0_360), v0_s22, Self::fma(0.316, v0_783, 0.0007689361029464)),
+            Self::__fma(
+                -(v0_360),
+                v0_s22,
+                Self::__fma(0.316, v0_783, 0.0007689361029464),
+            ),
         );
-        let v0_786 = Self::fma(
+        let v0_786 = Self::__fma(
             v0_356,
             v0_s22,
-            Self::fma(v0_349, v0_c22, 0.01026110182100817),
+            Self::__fma(v0_349, v0_c22, 0.01026110182100817),
         );
-        let v0_802 = Self::fma(0.165, v0_333, v0_309 + v0_310 + 0.0673625441800201);
-        let v0_804 = Self::fma(
+        let v0_802 = Self::__fma(0.165, v0_333, v0_309 + v0_310 + 0.0673625441800201);
+        let v0_804 = Self::__fma(
             (-0.0825),
             v0_319,
-            Self::fma((-0.316), v0_325, v0_231 + v0_239 + (-0.005487648106562256)),
+            Self::__fma((-0.316), v0_325, v0_231 + v0_239 + (-0.005487648106562256)),
         );
         let v0_806 = v0_327 + (-0.126729164208);
-        let v0_807 = Self::fma(
+        let v0_807 = Self::__fma(
             0.316,
             v0_806,
             -v0_283 - v0_284 + (-0.004377257121839584),
         );
-        let v0_809 = Self::fma(-(v0_807), v0_s22, v0_804 * v0_c22);
-        let v0_1206 = Self::fma(v0_354, v0_c22, v0_s22 * v0_352);
-        let v0_1208 = Self::fma(v0_347, v0_c22, v0_343 * v0_s22);
-        let v0_3676 = Self::fma(
+        let v0_809 = Self::__fma(-(v0_807), v0_s22, v0_804 * v0_c22);
+        let v0_1206 = Self::__fma(v0_354, v0_c22, v0_s22 * v0_352);
+        let v0_1208 = Self::__fma(v0_347, v0_c22, v0_343 * v0_s22);
+        let v0_3676 = Self::__fma(
             -(v0_340),
             v0_c1,
-            Self::fma(-(v0_366), v0_s1, 0.009213163777211224),
+            Self::__fma(-(v0_366), v0_s1, 0.009213163777211224),
         );
-        let v0_3679 = Self::fma(v0_c1, v0_784, v0_s1 * v0_786);
+        let v0_3679 = Self::__fma(v0_c1, v0_784, v0_s1 * v0_786);
         let v0_3680 = -(v0_3679);
-        let v0_3683 = Self::fma(-(v0_c1), v0_802, v0_809 * v0_s1);
+        let v0_3683 = Self::__fma(-(v0_c1), v0_802, v0_809 * v0_s1);
         let v0_3684 = -(v0_3683);
-        let v0_3687 = Self::fma(v0_743, v0_s1, -(v0_c1) * v0_299);
+        let v0_3687 = Self::__fma(v0_743, v0_s1, -(v0_c1) * v0_299);
         let v0_3688 = -(v0_3687);
-        let v0_3691 = Self::fma(-(v0_709), v0_c1, v0_705 * v0_s1);
+        let v0_3691 = Self::__fma(-(v0_709), v0_c1, v0_705 * v0_s1);
         let v0_3692 = -(v0_3691);
-        let v0_3695 = Self::fma(-(v0_c1), v0_766, v0_779 * v0_s1);
+        let v0_3695 = Self::__fma(-(v0_c1), v0_766, v0_779 * v0_s1);
         let v0_3696 = -(v0_3695);
-        let v0_3699 = Self::fma(v0_674, v0_s1, -(v0_c1) * v0_678);
+        let v0_3699 = Self::__fma(v0_674, v0_s1, -(v0_c1) * v0_678);
         let v0_3700 = -(v0_3699);
-        let v0_3703 = Self::fma(
+        let v0_3703 = Self::__fma(
             v0_c22,
             v0_1208,
-            Self::fma(v0_1206, v0_s22, Self::fma(0.632, v0_351, 1.0694831807336902)),
+            Self::__fma(v0_1206, v0_s22, Self::__fma(0.632, v0_351, 1.0694831807336902)),
         );
-        let v0_3704 = Self::fma(v0_804, v0_s22, v0_807 * v0_c22);
-        let v0_3705 = Self::fma(v0_741, v0_c22, v0_342 * v0_s22);
-        let v0_3706 = Self::fma(v0_695, v0_s22, v0_703 * v0_c22);
-        let v0_3707 = Self::fma(v0_777, v0_s22, v0_773 * v0_c22);
-        let v0_3708 = Self::fma(v0_s22, v0_660, v0_c22 * v0_672);
+        let v0_3704 = Self::__fma(v0_804, v0_s22, v0_807 * v0_c22);
+        let v0_3705 = Self::__fma(v0_741, v0_c22, v0_342 * v0_s22);
+        let v0_3706 = Self::__fma(v0_695, v0_s22, v0_703 * v0_c22);
+        let v0_3707 = Self::__fma(v0_777, v0_s22, v0_773 * v0_c22);
+        let v0_3708 = Self::__fma(v0_s22, v0_660, v0_c22 * v0_672);
         let v0_3709 = v0_697 + v0_702;
         let v0_3710 = -(v0_3709);
         let v0_3711 = v0_82 + v0_84 + 0.010869510762828565;
@@ -877,164 +920,176 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v1_s1, v1_c1) = Self::sin_cos(q[1]);
-        let (v1_s3, v1_c3) = Self::sin_cos(q[5]);
-        let (v1_s5, v1_c5) = Self::sin_cos(q[6]);
-        let (v1_s12, v1_c12) = Self::sin_cos(q[4]);
-        let (v1_s14, v1_c14) = Self::sin_cos(q[3]);
-        let (v1_s22, v1_c22) = Self::sin_cos(q[2]);
+        let (v1_s1, v1_c1) = Self::__sin_cos(q[1]);
+        let (v1_s3, v1_c3) = Self::__sin_cos(q[5]);
+        let (v1_s5, v1_c5) = Self::__sin_cos(q[6]);
+        let (v1_s12, v1_c12) = Self::__sin_cos(q[4]);
+        let (v1_s14, v1_c14) = Self::__sin_cos(q[3]);
+        let (v1_s22, v1_c22) = Self::__sin_cos(q[2]);
         let v1_2881 = -(9.81 * v1_c1);
         let v1_2882 = -(9.81 * v1_s1);
         let v1_2883 = v1_2882 * v1_c22;
-        let v1_2886 = Self::fma(-(v1_2881), v1_c14, -(v1_2883) * v1_s14);
+        let v1_2886 = Self::__fma(-(v1_2881), v1_c14, -(v1_2883) * v1_s14);
         let v1_2888 = -(v1_2882 * v1_s22);
-        let v1_2892 = Self::fma(-(v1_2881), v1_s14, v1_2883 * v1_c14);
-        let v1_2894 = Self::fma(v1_c12, v1_2892, v1_s12 * v1_2888);
-        let v1_2896 = Self::fma(v1_c3, v1_2894, v1_2886 * v1_s3);
-        let v1_2900 = Self::fma(v1_c12, v1_2888, -(v1_s12) * v1_2892);
-        let v1_2902 = Self::fma(-(v1_s5), v1_2900, v1_2896 * v1_c5);
+        let v1_2892 = Self::__fma(-(v1_2881), v1_s14, v1_2883 * v1_c14);
+        let v1_2894 = Self::__fma(v1_c12, v1_2892, v1_s12 * v1_2888);
+        let v1_2896 = Self::__fma(v1_c3, v1_2894, v1_2886 * v1_s3);
+        let v1_2900 = Self::__fma(v1_c12, v1_2888, -(v1_s12) * v1_2892);
+        let v1_2902 = Self::__fma(-(v1_s5), v1_2900, v1_2896 * v1_c5);
         let v1_2903 = v1_2902 * v1_s5;
-        let v1_2906 = Self::fma(-(v1_c5), v1_2900, -(v1_2896) * v1_s5);
+        let v1_2906 = Self::__fma(-(v1_c5), v1_2900, -(v1_2896) * v1_s5);
         let v1_2907 = v1_2906 * v1_c5;
-        let v1_2908 = Self::fma(0.735522, v1_2907, 0.735522 * v1_2903);
-        let v1_2909 = Self::fma((-1.666555), v1_2900, v1_2908);
-        let v1_2910 = Self::fma(1.225946, v1_2900, -v1_2909);
+        let v1_2908 = Self::__fma(0.735522, v1_2907, 0.735522 * v1_2903);
+        let v1_2909 = Self::__fma((-1.666555), v1_2900, v1_2908);
+        let v1_2910 = Self::__fma(1.225946, v1_2900, -v1_2909);
         let v1_2912 = v1_2902 * v1_c5;
         let v1_2913 = v1_2906 * v1_s5;
-        let v1_2914 = Self::fma((-0.735522), v1_2913, 0.735522 * v1_2912);
-        let v1_2915 = Self::fma(1.666555, v1_2896, v1_2914);
-        let v1_2919 = Self::fma(v1_c3, v1_2886, -(v1_s3) * v1_2894);
+        let v1_2914 = Self::__fma((-0.735522), v1_2913, 0.735522 * v1_2912);
+        let v1_2915 = Self::__fma(1.666555, v1_2896, v1_2914);
+        let v1_2919 = Self::__fma(v1_c3, v1_2886, -(v1_s3) * v1_2894);
         let v1_2920 = v1_2919 * v1_s3;
-        let v1_2921 = Self::fma(v1_c3, v1_2915, (-2.402077) * v1_2920);
-        let v1_2922 = Self::fma(1.225946, v1_2894, v1_2921);
-        let v1_2924 = Self::fma(v1_c12, v1_2922, -(v1_2910) * v1_s12);
-        let v1_2925 = Self::fma(3.587895, v1_2892, v1_2924);
+        let v1_2921 = Self::__fma(v1_c3, v1_2915, (-2.402077) * v1_2920);
+        let v1_2922 = Self::__fma(1.225946, v1_2894, v1_2921);
+        let v1_2924 = Self::__fma(v1_c12, v1_2922, -(v1_2910) * v1_s12);
+        let v1_2925 = Self::__fma(3.587895, v1_2892, v1_2924);
         let v1_2926 = v1_2925 * v1_s14;
         let v1_2927 = v1_c14 * v1_2925;
-        let v1_2928 = Self::fma(0.003127439544, v1_2902, 0.007735484874 * v1_2906);
-        let v1_2929 = Self::fma(
+        let v1_2928 = Self::__fma(0.003127439544, v1_2902, 0.007735484874 * v1_2906);
+        let v1_2929 = Self::__fma(
             0.100241616695,
             v1_2900,
-            Self::fma((-0.088), v1_2908, Self::fma((-0.017527158935), v1_2896, -v1_2928)),
+            Self::__fma(
+                (-0.088),
+                v1_2908,
+                Self::__fma((-0.017527158935), v1_2896, -v1_2928),
+            ),
         );
-        let v1_2931 = Self::fma(0.007735484874, v1_2919, (-0.033394905366) * v1_2902);
-        let v1_2932 = Self::fma(0.078700854, v1_2902, v1_2931);
-        let v1_2934 = Self::fma(0.003127439544, v1_2919, 0.033394905366 * v1_2906);
-        let v1_2935 = Self::fma((-0.078700854), v1_2906, v1_2934);
-        let v1_2937 = Self::fma(v1_c5, v1_2935, -(v1_2932) * v1_s5);
-        let v1_2938 = Self::fma(
+        let v1_2931 = Self::__fma(0.007735484874, v1_2919, (-0.033394905366) * v1_2902);
+        let v1_2932 = Self::__fma(0.078700854, v1_2902, v1_2931);
+        let v1_2934 = Self::__fma(0.003127439544, v1_2919, 0.033394905366 * v1_2906);
+        let v1_2935 = Self::__fma((-0.078700854), v1_2906, v1_2934);
+        let v1_2937 = Self::__fma(v1_c5, v1_2935, -(v1_2932) * v1_s5);
+        let v1_2938 = Self::__fma(
             0.023526756935,
             v1_2900,
-            Self::fma(0.017527158935, v1_2919, v1_2937),
+            Self::__fma(0.017527158935, v1_2919, v1_2937),
         );
-        let v1_2940 = Self::fma(v1_c3, v1_2938, -(v1_s3) * v1_2929);
-        let v1_2941 = Self::fma(
+        let v1_2940 = Self::__fma(v1_c3, v1_2938, -(v1_s3) * v1_2929);
+        let v1_2941 = Self::__fma(
             0.047121686402,
             v1_2900,
-            Self::fma(0.05034347249, v1_2886, v1_2940),
+            Self::__fma(0.05034347249, v1_2886, v1_2940),
         );
-        let v1_2942 = Self::fma((-0.384), v1_2910, v1_2941);
-        let v1_2946 = Self::fma(v1_s5, v1_2935, v1_2932 * v1_c5);
-        let v1_2947 = Self::fma(
+        let v1_2942 = Self::__fma((-0.384), v1_2910, v1_2941);
+        let v1_2946 = Self::__fma(v1_s5, v1_2935, v1_2932 * v1_c5);
+        let v1_2947 = Self::__fma(
             0.164967552695,
             v1_2919,
-            Self::fma(0.023526756935, v1_2896, v1_2946),
+            Self::__fma(0.023526756935, v1_2896, v1_2946),
         );
-        let v1_2948 = Self::fma(
+        let v1_2948 = Self::__fma(
             (-0.047121686402),
             v1_2894,
-            Self::fma(0.014653732538, v1_2886, -v1_2947),
+            Self::__fma(0.014653732538, v1_2886, -v1_2947),
         );
-        let v1_2949 = Self::fma(0.384, v1_2922, v1_2948);
-        let v1_2951 = Self::fma(v1_2949, v1_c12, v1_s12 * v1_2942);
+        let v1_2949 = Self::__fma(0.384, v1_2922, v1_2948);
+        let v1_2951 = Self::__fma(v1_2949, v1_c12, v1_s12 * v1_2942);
         let v1_2952 = v1_c3 * v1_2919;
-        let v1_2954 = Self::fma(v1_2915, v1_s3, 2.402077 * v1_2952);
-        let v1_2955 = Self::fma(1.225946, v1_2886, v1_2954);
-        let v1_2956 = Self::fma(
+        let v1_2954 = Self::__fma(v1_2915, v1_s3, 2.402077 * v1_2952);
+        let v1_2955 = Self::__fma(1.225946, v1_2886, v1_2954);
+        let v1_2956 = Self::__fma(
             (-0.374644408005),
             v1_2892,
-            Self::fma((-0.0825), v1_2955, Self::fma((-0.19076837715), v1_2886, -v1_2951)),
+            Self::__fma(
+                (-0.0825),
+                v1_2955,
+                Self::__fma((-0.19076837715), v1_2886, -v1_2951),
+            ),
         );
-        let v1_2957 = Self::fma(3.587895, v1_2886, v1_2955);
+        let v1_2957 = Self::__fma(3.587895, v1_2886, v1_2955);
         let v1_2958 = v1_2957 * v1_s14;
         let v1_2959 = v1_2957 * v1_c14;
-        let v1_2960 = Self::fma(
+        let v1_2960 = Self::__fma(
             (-0.0825),
             v1_2959,
-            Self::fma(
+            Self::__fma(
                 (-0.316),
                 v1_2958,
-                Self::fma(
+                Self::__fma(
                     0.316,
                     v1_2927,
-                    Self::fma(
+                    Self::__fma(
                         0.088844724872,
                         v1_2881,
-                        Self::fma(
+                        Self::__fma(
                             (-0.0825),
                             v1_2926,
-                            Self::fma(0.805530240792, v1_2883, -v1_2956),
+                            Self::__fma(0.805530240792, v1_2883, -v1_2956),
                         ),
                     ),
                 ),
             ),
         );
-        let v1_2964 = Self::fma(v1_c3, v1_2929, v1_2938 * v1_s3);
-        let v1_2965 = Self::fma(
+        let v1_2964 = Self::__fma(v1_c3, v1_2929, v1_2938 * v1_s3);
+        let v1_2965 = Self::__fma(
             (-0.014653732538),
             v1_2900,
-            Self::fma((-0.05034347249), v1_2894, v1_2964),
+            Self::__fma((-0.05034347249), v1_2894, v1_2964),
         );
-        let v1_2968 = Self::fma(v1_2910, v1_c12, v1_s12 * v1_2922);
-        let v1_2969 = Self::fma(
+        let v1_2968 = Self::__fma(v1_2910, v1_c12, v1_s12 * v1_2922);
+        let v1_2969 = Self::__fma(
             0.09850206933,
             v1_2892,
-            Self::fma((-0.19076837715), v1_2888, Self::fma((-0.0825), v1_2968, v1_2965)),
+            Self::__fma(
+                (-0.19076837715),
+                v1_2888,
+                Self::__fma((-0.0825), v1_2968, v1_2965),
+            ),
         );
-        let v1_2973 = Self::fma(v1_c12, v1_2942, -(v1_2949) * v1_s12);
-        let v1_2974 = Self::fma(
+        let v1_2973 = Self::__fma(v1_c12, v1_2942, -(v1_2949) * v1_s12);
+        let v1_2974 = Self::__fma(
             (-0.374644408005),
             v1_2888,
-            Self::fma((-0.09850206933), v1_2886, v1_2973),
+            Self::__fma((-0.09850206933), v1_2886, v1_2973),
         );
-        let v1_2976 = Self::fma((-3.587895), v1_2888, -v1_2968);
-        let v1_2977 = Self::fma(
+        let v1_2976 = Self::__fma((-3.587895), v1_2888, -v1_2968);
+        let v1_2977 = Self::__fma(
             v1_2974,
             v1_c14,
-            Self::fma(
+            Self::__fma(
                 -(v1_2969),
                 v1_s14,
-                Self::fma(
+                Self::__fma(
                     0.316,
                     v1_2976,
-                    Self::fma((-0.805530240792), v1_2888, (-0.126729164208) * v1_2881),
+                    Self::__fma((-0.805530240792), v1_2888, (-0.126729164208) * v1_2881),
                 ),
             ),
         );
-        let v1_2979 = Self::fma(
+        let v1_2979 = Self::__fma(
             v1_2977,
             v1_c22,
-            Self::fma(-(v1_2960), v1_s22, (-0.00226100637) * v1_2881),
+            Self::__fma(-(v1_2960), v1_s22, (-0.00226100637) * v1_2881),
         );
-        let v1_2983 = Self::fma(v1_2969, v1_c14, v1_2974 * v1_s14);
-        let v1_2984 = Self::fma(
+        let v1_2983 = Self::__fma(v1_2969, v1_c14, v1_2974 * v1_s14);
+        let v1_2984 = Self::__fma(
             (-0.0825),
             v1_2976,
-            Self::fma(
+            Self::__fma(
                 0.088844724872,
                 v1_2888,
-                Self::fma((-0.126729164208), v1_2883, v1_2983),
+                Self::__fma((-0.126729164208), v1_2883, v1_2983),
             ),
         );
-        let v1_2985 = Self::fma(0.00226100637, v1_2882, -v1_2984);
-        let v1_2987 = Self::fma(-(v1_c1), v1_2985, -(v1_2979) * v1_s1);
-        let v1_2990 = Self::fma(
+        let v1_2985 = Self::__fma(0.00226100637, v1_2882, -v1_2984);
+        let v1_2987 = Self::__fma(-(v1_c1), v1_2985, -(v1_2979) * v1_s1);
+        let v1_2990 = Self::__fma(
             v1_2977,
             v1_s22,
-            Self::fma(
+            Self::__fma(
                 v1_2960,
                 v1_c22,
-                Self::fma(0.01857971472, v1_2882, (-0.002031994566) * v1_2881),
+                Self::__fma(0.01857971472, v1_2882, (-0.002031994566) * v1_2881),
             ),
         );
         <::nalgebra::SVector<
@@ -1053,630 +1108,678 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v2_s1, v2_c1) = Self::sin_cos(q[1]);
-        let (v2_s3, v2_c3) = Self::sin_cos(q[5]);
-        let (v2_s5, v2_c5) = Self::sin_cos(q[6]);
-        let (v2_s12, v2_c12) = Self::sin_cos(q[4]);
-        let (v2_s14, v2_c14) = Self::sin_cos(q[3]);
-        let (v2_s22, v2_c22) = Self::sin_cos(q[2]);
+        let (v2_s1, v2_c1) = Self::__sin_cos(q[1]);
+        let (v2_s3, v2_c3) = Self::__sin_cos(q[5]);
+        let (v2_s5, v2_c5) = Self::__sin_cos(q[6]);
+        let (v2_s12, v2_c12) = Self::__sin_cos(q[4]);
+        let (v2_s14, v2_c14) = Self::__sin_cos(q[3]);
+        let (v2_s22, v2_c22) = Self::__sin_cos(q[2]);
         let v2_2881 = -(9.81 * v2_c1);
         let v2_2882 = -(9.81 * v2_s1);
         let v2_3316 = -(v2_c1 * qd[0]);
         let v2_3317 = qd[2] - v2_3316;
         let v2_3318 = -(v2_s1 * qd[0]);
-        let v2_3320 = Self::fma(-(v2_3318), v2_s22, v2_c22 * qd[1]);
-        let v2_3322 = Self::fma(v2_3318, v2_c22, v2_s22 * qd[1]);
-        let v2_3323 = Self::fma(
+        let v2_3320 = Self::__fma(-(v2_3318), v2_s22, v2_c22 * qd[1]);
+        let v2_3322 = Self::__fma(v2_3318, v2_c22, v2_s22 * qd[1]);
+        let v2_3323 = Self::__fma(
             (-0.008248333140675744),
             v2_3322,
-            Self::fma(0.052878381999606115, v2_3320, (-0.004377257121839584) * v2_3317),
+            Self::__fma(0.052878381999606115, v2_3320, (-0.004377257121839584) * v2_3317),
         );
-        let v2_3327 = Self::fma(-(qdd[0]), v2_s1, v2_3316 * qd[1]);
-        let v2_3329 = Self::fma(-(v2_3327), v2_s22, qdd[1] * v2_c22);
-        let v2_3331 = Self::fma(-(qd[2]), v2_3322, v2_3329);
-        let v2_3334 = Self::fma(v2_c14, v2_3322, v2_3317 * v2_s14);
+        let v2_3327 = Self::__fma(-(qdd[0]), v2_s1, v2_3316 * qd[1]);
+        let v2_3329 = Self::__fma(-(v2_3327), v2_s22, qdd[1] * v2_c22);
+        let v2_3331 = Self::__fma(-(qd[2]), v2_3322, v2_3329);
+        let v2_3334 = Self::__fma(v2_c14, v2_3322, v2_3317 * v2_s14);
         let v2_3335 = qd[3] - v2_3320;
-        let v2_3336 = Self::fma((-0.19076837715), v2_3335, (-0.09850206933) * v2_3334);
-        let v2_3340 = Self::fma(v2_3317, v2_c14, -(v2_s14) * v2_3322);
-        let v2_3341 = Self::fma((-0.374644408005), v2_3335, 0.09850206933 * v2_3340);
-        let v2_3346 = Self::fma(-(v2_c1), qdd[0], -(v2_3318) * qd[1]);
+        let v2_3336 = Self::__fma((-0.19076837715), v2_3335, (-0.09850206933) * v2_3334);
+        let v2_3340 = Self::__fma(v2_3317, v2_c14, -(v2_s14) * v2_3322);
+        let v2_3341 = Self::__fma((-0.374644408005), v2_3335, 0.09850206933 * v2_3340);
+        let v2_3346 = Self::__fma(-(v2_c1), qdd[0], -(v2_3318) * qd[1]);
         let v2_3347 = qdd[2] - v2_3346;
-        let v2_3351 = Self::fma(v2_3327, v2_c22, qdd[1] * v2_s22);
-        let v2_3352 = Self::fma(v2_3320, qd[2], v2_3351);
-        let v2_3354 = Self::fma(v2_c14, v2_3352, v2_3347 * v2_s14);
-        let v2_3355 = Self::fma(qd[3], v2_3340, v2_3354);
-        let v2_3358 = Self::fma(-(v2_3352), v2_s14, v2_3347 * v2_c14);
-        let v2_3360 = Self::fma(-(qd[3]), v2_3334, v2_3358);
+        let v2_3351 = Self::__fma(v2_3327, v2_c22, qdd[1] * v2_s22);
+        let v2_3352 = Self::__fma(v2_3320, qd[2], v2_3351);
+        let v2_3354 = Self::__fma(v2_c14, v2_3352, v2_3347 * v2_s14);
+        let v2_3355 = Self::__fma(qd[3], v2_3340, v2_3354);
+        let v2_3358 = Self::__fma(-(v2_3352), v2_s14, v2_3347 * v2_c14);
+        let v2_3360 = Self::__fma(-(qd[3]), v2_3334, v2_3358);
         let v2_3361 = v2_3320 * v2_3322;
         let v2_3362 = v2_3320 * v2_3317;
-        let v2_3363 = Self::fma(
+        let v2_3363 = Self::__fma(
             -(v2_2882),
             v2_s22,
-            Self::fma((-0.316), v2_3352, 0.316 * v2_3362),
+            Self::__fma((-0.316), v2_3352, 0.316 * v2_3362),
         );
-        let v2_3364 = Self::fma(0.0825, v2_3347, Self::fma(0.0825, v2_3361, v2_3363));
+        let v2_3364 = Self::__fma(
+            0.0825,
+            v2_3347,
+            Self::__fma(0.0825, v2_3361, v2_3363),
+        );
         let v2_3365 = -(v2_3364);
-        let v2_3368 = Self::fma(v2_c12, v2_3334, -(v2_s12) * v2_3335);
+        let v2_3368 = Self::__fma(v2_c12, v2_3334, -(v2_s12) * v2_3335);
         let v2_3371 = -v2_3331 + qdd[3];
-        let v2_3373 = Self::fma(-(v2_c12), v2_3371, -(v2_s12) * v2_3355);
-        let v2_3374 = Self::fma(-(v2_3368), qd[4], v2_3373);
+        let v2_3373 = Self::__fma(-(v2_c12), v2_3371, -(v2_s12) * v2_3355);
+        let v2_3374 = Self::__fma(-(v2_3368), qd[4], v2_3373);
         let v2_3375 = v2_3340 * v2_3340;
         let v2_3376 = v2_3317 * v2_3322;
-        let v2_3377 = Self::fma(
+        let v2_3377 = Self::__fma(
             v2_2882,
             v2_c22,
-            Self::fma(0.316, v2_3376, 0.316 * v2_3331),
+            Self::__fma(0.316, v2_3376, 0.316 * v2_3331),
         );
         let v2_3378 = v2_3320 * v2_3320;
         let v2_3379 = v2_3317 * v2_3317;
-        let v2_3380 = Self::fma(
+        let v2_3380 = Self::__fma(
             (-0.0825),
             v2_3379,
-            Self::fma((-0.0825), v2_3378, v2_3377),
+            Self::__fma((-0.0825), v2_3378, v2_3377),
         );
         let v2_3382 = v2_3317 * v2_3322;
         let v2_3383 = v2_3322 * v2_3322;
-        let v2_3384 = Self::fma(
+        let v2_3384 = Self::__fma(
             (-0.316),
             v2_3383,
-            Self::fma((-0.316), v2_3378, -v2_2881),
+            Self::__fma((-0.316), v2_3378, -v2_2881),
         );
-        let v2_3385 = Self::fma(0.0825, v2_3382, Self::fma((-0.0825), v2_3331, v2_3384));
-        let v2_3387 = Self::fma(v2_3385, v2_s14, v2_3380 * v2_c14);
+        let v2_3385 = Self::__fma(
+            0.0825,
+            v2_3382,
+            Self::__fma((-0.0825), v2_3331, v2_3384),
+        );
+        let v2_3387 = Self::__fma(v2_3385, v2_s14, v2_3380 * v2_c14);
         let v2_3388 = v2_3335 * v2_3335;
-        let v2_3389 = Self::fma(0.0825, v2_3388, Self::fma(0.0825, v2_3375, v2_3387));
+        let v2_3389 = Self::__fma(
+            0.0825,
+            v2_3388,
+            Self::__fma(0.0825, v2_3375, v2_3387),
+        );
         let v2_3391 = v2_3334 * v2_3335;
-        let v2_3392 = Self::fma((-0.0825), v2_3391, Self::fma(0.0825, v2_3360, v2_3365));
+        let v2_3392 = Self::__fma(
+            (-0.0825),
+            v2_3391,
+            Self::__fma(0.0825, v2_3360, v2_3365),
+        );
         let v2_3393 = -(v2_3392);
-        let v2_3395 = Self::fma(v2_3393, v2_s12, v2_c12 * v2_3389);
+        let v2_3395 = Self::__fma(v2_3393, v2_s12, v2_c12 * v2_3389);
         let v2_3396 = v2_3340 + qd[4];
         let v2_3397 = v2_3368 * v2_3396;
-        let v2_3398 = Self::fma(0.384, v2_3374, Self::fma(0.384, v2_3397, v2_3395));
-        let v2_3401 = Self::fma(-(v2_c12), v2_3335, -(v2_s12) * v2_3334);
+        let v2_3398 = Self::__fma(0.384, v2_3374, Self::__fma(0.384, v2_3397, v2_3395));
+        let v2_3401 = Self::__fma(-(v2_c12), v2_3335, -(v2_s12) * v2_3334);
         let v2_3402 = -v2_3401 + qd[5];
-        let v2_3405 = Self::fma(v2_c3, v2_3396, -(v2_3368) * v2_s3);
-        let v2_3406 = Self::fma((-0.017527158935), v2_3405, 0.023526756935 * v2_3402);
-        let v2_3410 = Self::fma(v2_s3, v2_3396, v2_c3 * v2_3368);
-        let v2_3411 = Self::fma((-0.100241616695), v2_3405, (-0.023526756935) * v2_3410);
-        let v2_3417 = Self::fma(v2_c12, v2_3355, -(v2_s12) * v2_3371);
-        let v2_3418 = Self::fma(v2_3401, qd[4], v2_3417);
+        let v2_3405 = Self::__fma(v2_c3, v2_3396, -(v2_3368) * v2_s3);
+        let v2_3406 = Self::__fma((-0.017527158935), v2_3405, 0.023526756935 * v2_3402);
+        let v2_3410 = Self::__fma(v2_s3, v2_3396, v2_c3 * v2_3368);
+        let v2_3411 = Self::__fma(
+            (-0.100241616695),
+            v2_3405,
+            (-0.023526756935) * v2_3410,
+        );
+        let v2_3417 = Self::__fma(v2_c12, v2_3355, -(v2_s12) * v2_3371);
+        let v2_3418 = Self::__fma(v2_3401, qd[4], v2_3417);
         let v2_3420 = qdd[4] + v2_3360;
-        let v2_3422 = Self::fma(v2_3420, v2_s3, v2_c3 * v2_3418);
-        let v2_3423 = Self::fma(qd[5], v2_3405, v2_3422);
+        let v2_3422 = Self::__fma(v2_3420, v2_s3, v2_c3 * v2_3418);
+        let v2_3423 = Self::__fma(qd[5], v2_3405, v2_3422);
         let v2_3424 = qd[6] - v2_3405;
-        let v2_3427 = Self::fma(v2_3402, v2_c5, -(v2_3410) * v2_s5);
-        let v2_3428 = Self::fma((-0.033394905366), v2_3427, 0.003127439544 * v2_3424);
-        let v2_3432 = Self::fma(v2_3402, v2_s5, v2_3410 * v2_c5);
+        let v2_3427 = Self::__fma(v2_3402, v2_c5, -(v2_3410) * v2_s5);
+        let v2_3428 = Self::__fma((-0.033394905366), v2_3427, 0.003127439544 * v2_3424);
+        let v2_3432 = Self::__fma(v2_3402, v2_s5, v2_3410 * v2_c5);
         let v2_3433 = v2_3432 * v2_3432;
         let v2_3434 = v2_3427 * v2_3427;
         let v2_3435 = -v2_3374 + qdd[5];
         let v2_3436 = v2_3410 * v2_3405;
         let v2_3437 = v2_3401 * v2_3401;
         let v2_3438 = v2_3368 * v2_3368;
-        let v2_3441 = Self::fma(-(v2_3380), v2_s14, v2_3385 * v2_c14);
+        let v2_3441 = Self::__fma(-(v2_3380), v2_s14, v2_3385 * v2_c14);
         let v2_3442 = v2_3340 * v2_3334;
-        let v2_3443 = Self::fma(
+        let v2_3443 = Self::__fma(
             (-0.0825),
             v2_3371,
-            Self::fma((-0.0825), v2_3442, v2_3441),
+            Self::__fma((-0.0825), v2_3442, v2_3441),
         );
-        let v2_3444 = Self::fma(
+        let v2_3444 = Self::__fma(
             (-0.384),
             v2_3438,
-            Self::fma((-0.384), v2_3437, v2_3443),
+            Self::__fma((-0.384), v2_3437, v2_3443),
         );
-        let v2_3447 = Self::fma(-(v2_3398), v2_s3, v2_c3 * v2_3444);
-        let v2_3448 = Self::fma(0.088, v2_3436, Self::fma(0.088, v2_3435, v2_3447));
+        let v2_3447 = Self::__fma(-(v2_3398), v2_s3, v2_c3 * v2_3444);
+        let v2_3448 = Self::__fma(0.088, v2_3436, Self::__fma(0.088, v2_3435, v2_3447));
         let v2_3449 = -(v2_3448);
-        let v2_3450 = Self::fma(
+        let v2_3450 = Self::__fma(
             (-0.107),
             v2_3434,
-            Self::fma((-0.107), v2_3433, v2_3449),
+            Self::__fma((-0.107), v2_3433, v2_3449),
         );
-        let v2_3454 = Self::fma(v2_3423, v2_c5, v2_3435 * v2_s5);
-        let v2_3455 = Self::fma(v2_3427, qd[6], v2_3454);
-        let v2_3456 = Self::fma(0.033394905366, v2_3432, 0.007735484874 * v2_3424);
-        let v2_3461 = Self::fma(-(v2_3423), v2_s5, v2_3435 * v2_c5);
-        let v2_3462 = Self::fma(-(v2_3432), qd[6], v2_3461);
-        let v2_3463 = Self::fma(
+        let v2_3454 = Self::__fma(v2_3423, v2_c5, v2_3435 * v2_s5);
+        let v2_3455 = Self::__fma(v2_3427, qd[6], v2_3454);
+        let v2_3456 = Self::__fma(0.033394905366, v2_3432, 0.007735484874 * v2_3424);
+        let v2_3461 = Self::__fma(-(v2_3423), v2_s5, v2_3435 * v2_c5);
+        let v2_3462 = Self::__fma(-(v2_3432), qd[6], v2_3461);
+        let v2_3463 = Self::__fma(
             v2_3456,
             v2_3432,
-            Self::fma(
+            Self::__fma(
                 -(v2_3428),
                 v2_3427,
-                Self::fma(
+                Self::__fma(
                     (-0.007735484874),
                     v2_3462,
-                    Self::fma((-0.003127439544), v2_3455, 0.735522 * v2_3450),
+                    Self::__fma((-0.003127439544), v2_3455, 0.735522 * v2_3450),
                 ),
             ),
         );
-        let v2_3464 = Self::fma(
+        let v2_3464 = Self::__fma(
             -(v2_3411),
             v2_3410,
-            Self::fma(
+            Self::__fma(
                 v2_3402,
                 v2_3406,
-                Self::fma(
+                Self::__fma(
                     1.666555,
                     v2_3447,
-                    Self::fma(
+                    Self::__fma(
                         0.100241616695,
                         v2_3435,
-                        Self::fma(0.017527158935, v2_3423, -v2_3463),
+                        Self::__fma(0.017527158935, v2_3423, -v2_3463),
                     ),
                 ),
             ),
         );
-        let v2_3469 = Self::fma(-(v2_3418), v2_s3, v2_c3 * v2_3420);
-        let v2_3471 = Self::fma(-(qd[5]), v2_3410, v2_3469);
-        let v2_3474 = Self::fma(v2_c3, v2_3398, v2_3444 * v2_s3);
-        let v2_3475 = Self::fma(0.017527158935, v2_3410, 0.100241616695 * v2_3402);
+        let v2_3469 = Self::__fma(-(v2_3418), v2_s3, v2_c3 * v2_3420);
+        let v2_3471 = Self::__fma(-(qd[5]), v2_3410, v2_3469);
+        let v2_3474 = Self::__fma(v2_c3, v2_3398, v2_3444 * v2_s3);
+        let v2_3475 = Self::__fma(0.017527158935, v2_3410, 0.100241616695 * v2_3402);
         let v2_3477 = v2_3424 * v2_3432;
         let v2_3478 = v2_3405 * v2_3405;
         let v2_3479 = v2_3402 * v2_3402;
-        let v2_3480 = Self::fma(
+        let v2_3480 = Self::__fma(
             (-0.088),
             v2_3479,
-            Self::fma((-0.088), v2_3478, v2_3474),
+            Self::__fma((-0.088), v2_3478, v2_3474),
         );
         let v2_3482 = v2_3402 * v2_3410;
         let v2_3483 = v2_3401 * v2_3396;
-        let v2_3486 = Self::fma(-(v2_s12), v2_3389, v2_c12 * v2_3393);
-        let v2_3487 = Self::fma(0.384, v2_3483, Self::fma((-0.384), v2_3418, v2_3486));
-        let v2_3488 = Self::fma((-0.088), v2_3471, Self::fma(0.088, v2_3482, -v2_3487));
-        let v2_3490 = Self::fma(v2_3488, v2_s5, v2_c5 * v2_3480);
-        let v2_3491 = Self::fma(0.107, v2_3462, Self::fma(0.107, v2_3477, v2_3490));
-        let v2_3492 = Self::fma((-0.003127439544), v2_3432, (-0.007735484874) * v2_3427);
+        let v2_3486 = Self::__fma(-(v2_s12), v2_3389, v2_c12 * v2_3393);
+        let v2_3487 = Self::__fma(
+            0.384,
+            v2_3483,
+            Self::__fma((-0.384), v2_3418, v2_3486),
+        );
+        let v2_3488 = Self::__fma(
+            (-0.088),
+            v2_3471,
+            Self::__fma(0.088, v2_3482, -v2_3487),
+        );
+        let v2_3490 = Self::__fma(v2_3488, v2_s5, v2_c5 * v2_3480);
+        let v2_3491 = Self::__fma(0.107, v2_3462, Self::__fma(0.107, v2_3477, v2_3490));
+        let v2_3492 = Self::__fma(
+            (-0.003127439544),
+            v2_3432,
+            (-0.007735484874) * v2_3427,
+        );
         let v2_3494 = qdd[6] - v2_3471;
-        let v2_3496 = Self::fma(
+        let v2_3496 = Self::__fma(
             -(v2_3424),
             v2_3456,
-            Self::fma(
+            Self::__fma(
                 v2_3427,
                 v2_3492,
-                Self::fma(
+                Self::__fma(
                     (-0.033394905366),
                     v2_3462,
-                    Self::fma(0.003127439544, v2_3494, 0.735522 * v2_3491),
+                    Self::__fma(0.003127439544, v2_3494, 0.735522 * v2_3491),
                 ),
             ),
         );
         let v2_3500 = v2_3424 * v2_3427;
-        let v2_3503 = Self::fma(-(v2_s5), v2_3480, v2_c5 * v2_3488);
-        let v2_3504 = Self::fma((-0.107), v2_3455, Self::fma(0.107, v2_3500, v2_3503));
-        let v2_3505 = Self::fma(
+        let v2_3503 = Self::__fma(-(v2_s5), v2_3480, v2_c5 * v2_3488);
+        let v2_3504 = Self::__fma(
+            (-0.107),
+            v2_3455,
+            Self::__fma(0.107, v2_3500, v2_3503),
+        );
+        let v2_3505 = Self::__fma(
             v2_3424,
             v2_3428,
-            Self::fma(
+            Self::__fma(
                 -(v2_3432),
                 v2_3492,
-                Self::fma(
+                Self::__fma(
                     0.735522,
                     v2_3504,
-                    Self::fma(0.033394905366, v2_3455, 0.007735484874 * v2_3494),
+                    Self::__fma(0.033394905366, v2_3455, 0.007735484874 * v2_3494),
                 ),
             ),
         );
-        let v2_3507 = Self::fma(-(v2_3505), v2_s5, v2_3496 * v2_c5);
-        let v2_3508 = Self::fma(
+        let v2_3507 = Self::__fma(-(v2_3505), v2_s5, v2_3496 * v2_c5);
+        let v2_3508 = Self::__fma(
             -(v2_3402),
             v2_3475,
-            Self::fma(
+            Self::__fma(
                 v2_3411,
                 v2_3405,
-                Self::fma(
+                Self::__fma(
                     1.666555,
                     v2_3474,
-                    Self::fma(
+                    Self::__fma(
                         (-0.017527158935),
                         v2_3471,
-                        Self::fma(0.023526756935, v2_3435, v2_3507),
+                        Self::__fma(0.023526756935, v2_3435, v2_3507),
                     ),
                 ),
             ),
         );
-        let v2_3510 = Self::fma(v2_c3, v2_3508, -(v2_3464) * v2_s3);
-        let v2_3511 = Self::fma(0.05034347249, v2_3368, 0.014653732538 * v2_3401);
-        let v2_3513 = Self::fma((-0.014653732538), v2_3396, 0.047121686402 * v2_3368);
-        let v2_3515 = Self::fma(
+        let v2_3510 = Self::__fma(v2_c3, v2_3508, -(v2_3464) * v2_s3);
+        let v2_3511 = Self::__fma(0.05034347249, v2_3368, 0.014653732538 * v2_3401);
+        let v2_3513 = Self::__fma((-0.014653732538), v2_3396, 0.047121686402 * v2_3368);
+        let v2_3515 = Self::__fma(
             -(v2_3513),
             v2_3396,
-            Self::fma(
+            Self::__fma(
                 v2_3401,
                 v2_3511,
-                Self::fma(
+                Self::__fma(
                     (-0.05034347249),
                     v2_3420,
-                    Self::fma(
+                    Self::__fma(
                         1.225946,
                         v2_3398,
-                        Self::fma((-0.047121686402), v2_3374, v2_3510),
+                        Self::__fma((-0.047121686402), v2_3374, v2_3510),
                     ),
                 ),
             ),
         );
-        let v2_3520 = Self::fma(v2_c5, v2_3505, v2_3496 * v2_s5);
-        let v2_3522 = Self::fma(
+        let v2_3520 = Self::__fma(v2_c5, v2_3505, v2_3496 * v2_s5);
+        let v2_3522 = Self::__fma(
             -(v2_3406),
             v2_3405,
-            Self::fma(
+            Self::__fma(
                 v2_3475,
                 v2_3410,
-                Self::fma(
+                Self::__fma(
                     (-0.100241616695),
                     v2_3471,
-                    Self::fma(
+                    Self::__fma(
                         (-1.666555),
                         v2_3487,
-                        Self::fma((-0.023526756935), v2_3423, v2_3520),
+                        Self::__fma((-0.023526756935), v2_3423, v2_3520),
                     ),
                 ),
             ),
         );
-        let v2_3523 = Self::fma((-0.05034347249), v2_3396, (-0.047121686402) * v2_3401);
-        let v2_3526 = Self::fma(
+        let v2_3523 = Self::__fma(
+            (-0.05034347249),
+            v2_3396,
+            (-0.047121686402) * v2_3401,
+        );
+        let v2_3526 = Self::__fma(
             -(v2_3368),
             v2_3511,
-            Self::fma(
+            Self::__fma(
                 v2_3523,
                 v2_3396,
-                Self::fma(
+                Self::__fma(
                     (-0.014653732538),
                     v2_3420,
-                    Self::fma(
+                    Self::__fma(
                         1.225946,
                         v2_3487,
-                        Self::fma(0.047121686402, v2_3418, -v2_3522),
+                        Self::__fma(0.047121686402, v2_3418, -v2_3522),
                     ),
                 ),
             ),
         );
-        let v2_3528 = Self::fma(v2_c12, v2_3526, v2_s12 * v2_3515);
-        let v2_3529 = Self::fma(
+        let v2_3528 = Self::__fma(v2_c12, v2_3526, v2_s12 * v2_3515);
+        let v2_3529 = Self::__fma(
             -(v2_3341),
             v2_3340,
-            Self::fma(
+            Self::__fma(
                 v2_3336,
                 v2_3334,
-                Self::fma(
+                Self::__fma(
                     3.587895,
                     v2_3365,
-                    Self::fma(
+                    Self::__fma(
                         0.19076837715,
                         v2_3360,
-                        Self::fma(0.374644408005, v2_3355, -v2_3528),
+                        Self::__fma(0.374644408005, v2_3355, -v2_3528),
                     ),
                 ),
             ),
         );
-        let v2_3530 = Self::fma(
+        let v2_3530 = Self::__fma(
             0.0775861490525396,
             v2_3335,
-            Self::fma(0.0039053550262761, v2_3334, (-0.00164448757736927) * v2_3340),
+            Self::__fma(0.0039053550262761, v2_3334, (-0.00164448757736927) * v2_3340),
         );
-        let v2_3532 = Self::fma(
+        let v2_3532 = Self::__fma(
             0.0039053550262761,
             v2_3335,
-            Self::fma(0.06767727025085991, v2_3334, 0.02771584317362585 * v2_3340),
+            Self::__fma(0.06767727025085991, v2_3334, 0.02771584317362585 * v2_3340),
         );
-        let v2_3534 = Self::fma(
+        let v2_3534 = Self::__fma(
             (-0.00164448757736927),
             v2_3371,
-            Self::fma(0.03239943042445132, v2_3360, 0.02771584317362585 * v2_3355),
+            Self::__fma(0.03239943042445132, v2_3360, 0.02771584317362585 * v2_3355),
         );
-        let v2_3535 = Self::fma(
+        let v2_3535 = Self::__fma(
             0.00216405205209813,
             v2_3396,
-            Self::fma((-0.00151524447332703), v2_3368, 0.03146037232526039 * v2_3401),
+            Self::__fma((-0.00151524447332703), v2_3368, 0.03146037232526039 * v2_3401),
         );
-        let v2_3537 = Self::fma(
+        let v2_3537 = Self::__fma(
             (-0.000882995137616232),
             v2_3462,
-            Self::fma((-0.000844785780265778), v2_3455, 0.004909651967360946 * v2_3494),
+            Self::__fma((-0.000844785780265778), v2_3455, 0.004909651967360946 * v2_3494),
         );
-        let v2_3538 = Self::fma(
+        let v2_3538 = Self::__fma(
             0.014045526761273587,
             v2_3432,
-            Self::fma(
+            Self::__fma(
                 (-0.000395108718315752),
                 v2_3427,
                 (-0.000844785780265778) * v2_3424,
             ),
         );
-        let v2_3540 = Self::fma(
+        let v2_3540 = Self::__fma(
             (-0.000395108718315752),
             v2_3432,
-            Self::fma(0.011624582982752357, v2_3427, (-0.000882995137616232) * v2_3424),
+            Self::__fma(0.011624582982752357, v2_3427, (-0.000882995137616232) * v2_3424),
         );
-        let v2_3542 = Self::fma(
+        let v2_3542 = Self::__fma(
             v2_3540,
             v2_3432,
-            Self::fma(
+            Self::__fma(
                 -(v2_3538),
                 v2_3427,
-                Self::fma(
+                Self::__fma(
                     0.007735484874,
                     v2_3504,
-                    Self::fma(0.003127439544, v2_3491, v2_3537),
+                    Self::__fma(0.003127439544, v2_3491, v2_3537),
                 ),
             ),
         );
-        let v2_3543 = Self::fma(
+        let v2_3543 = Self::__fma(
             0.001524110902883315,
             v2_3405,
-            Self::fma(0.00248046035817079, v2_3410, (-0.000103758917218685) * v2_3402),
+            Self::__fma(0.00248046035817079, v2_3410, (-0.000103758917218685) * v2_3402),
         );
-        let v2_3545 = Self::fma(
+        let v2_3545 = Self::__fma(
             0.000093569097314605,
             v2_3405,
-            Self::fma((-0.000103758917218685), v2_3410, 0.01179456023023895 * v2_3402),
+            Self::__fma((-0.000103758917218685), v2_3410, 0.01179456023023895 * v2_3402),
         );
-        let v2_3547 = Self::fma(
+        let v2_3547 = Self::__fma(
             0.01056776613310695,
             v2_3471,
-            Self::fma(0.000093569097314605, v2_3435, 0.001524110902883315 * v2_3423),
+            Self::__fma(0.000093569097314605, v2_3435, 0.001524110902883315 * v2_3423),
         );
-        let v2_3548 = Self::fma(
+        let v2_3548 = Self::__fma(
             -(v2_3410),
             v2_3545,
-            Self::fma(
+            Self::__fma(
                 v2_3402,
                 v2_3543,
-                Self::fma(
+                Self::__fma(
                     (-0.017527158935),
                     v2_3474,
-                    Self::fma(
+                    Self::__fma(
                         0.100241616695,
                         v2_3487,
-                        Self::fma((-0.088), v2_3520, -v2_3542 + v2_3547),
+                        Self::__fma((-0.088), v2_3520, -v2_3542 + v2_3547),
                     ),
                 ),
             ),
         );
-        let v2_3551 = Self::fma(
+        let v2_3551 = Self::__fma(
             (-0.000844785780265778),
             v2_3432,
-            Self::fma((-0.000882995137616232), v2_3427, 0.004909651967360946 * v2_3424),
+            Self::__fma((-0.000882995137616232), v2_3427, 0.004909651967360946 * v2_3424),
         );
-        let v2_3553 = Self::fma(
+        let v2_3553 = Self::__fma(
             0.011624582982752357,
             v2_3462,
-            Self::fma(
+            Self::__fma(
                 (-0.000395108718315752),
                 v2_3455,
                 (-0.000882995137616232) * v2_3494,
             ),
         );
-        let v2_3555 = Self::fma(
+        let v2_3555 = Self::__fma(
             v2_3424,
             v2_3538,
-            Self::fma(
+            Self::__fma(
                 -(v2_3432),
                 v2_3551,
-                Self::fma(
+                Self::__fma(
                     (-0.007735484874),
                     v2_3450,
-                    Self::fma((-0.033394905366), v2_3491, v2_3553),
+                    Self::__fma((-0.033394905366), v2_3491, v2_3553),
                 ),
             ),
         );
-        let v2_3556 = Self::fma(0.107, v2_3496, v2_3555);
-        let v2_3560 = Self::fma(
+        let v2_3556 = Self::__fma(0.107, v2_3496, v2_3555);
+        let v2_3560 = Self::__fma(
             (-0.000395108718315752),
             v2_3462,
-            Self::fma(0.014045526761273587, v2_3455, (-0.000844785780265778) * v2_3494),
+            Self::__fma(0.014045526761273587, v2_3455, (-0.000844785780265778) * v2_3494),
         );
-        let v2_3561 = Self::fma(
+        let v2_3561 = Self::__fma(
             -(v2_3424),
             v2_3540,
-            Self::fma(
+            Self::__fma(
                 v2_3427,
                 v2_3551,
-                Self::fma(
+                Self::__fma(
                     0.033394905366,
                     v2_3504,
-                    Self::fma((-0.003127439544), v2_3450, v2_3560),
+                    Self::__fma((-0.003127439544), v2_3450, v2_3560),
                 ),
             ),
         );
-        let v2_3562 = Self::fma((-0.107), v2_3505, v2_3561);
-        let v2_3564 = Self::fma(v2_c5, v2_3562, -(v2_3556) * v2_s5);
-        let v2_3565 = Self::fma(
+        let v2_3562 = Self::__fma((-0.107), v2_3505, v2_3561);
+        let v2_3564 = Self::__fma(v2_c5, v2_3562, -(v2_3556) * v2_s5);
+        let v2_3565 = Self::__fma(
             0.001524110902883315,
             v2_3471,
-            Self::fma((-0.000103758917218685), v2_3435, 0.00248046035817079 * v2_3423),
+            Self::__fma((-0.000103758917218685), v2_3435, 0.00248046035817079 * v2_3423),
         );
-        let v2_3566 = Self::fma(
+        let v2_3566 = Self::__fma(
             0.01056776613310695,
             v2_3405,
-            Self::fma(0.001524110902883315, v2_3410, 0.000093569097314605 * v2_3402),
+            Self::__fma(0.001524110902883315, v2_3410, 0.000093569097314605 * v2_3402),
         );
-        let v2_3568 = Self::fma(
+        let v2_3568 = Self::__fma(
             -(v2_3566),
             v2_3402,
-            Self::fma(
+            Self::__fma(
                 v2_3405,
                 v2_3545,
-                Self::fma(
+                Self::__fma(
                     0.023526756935,
                     v2_3487,
-                    Self::fma(0.017527158935, v2_3447, v2_3564 + v2_3565),
+                    Self::__fma(0.017527158935, v2_3447, v2_3564 + v2_3565),
                 ),
             ),
         );
-        let v2_3570 = Self::fma(v2_3568, v2_s3, v2_c3 * v2_3548);
-        let v2_3571 = Self::fma(
+        let v2_3570 = Self::__fma(v2_3568, v2_s3, v2_c3 * v2_3548);
+        let v2_3571 = Self::__fma(
             (-0.004600245517563106),
             v2_3396,
-            Self::fma(0.03942757095803552, v2_3368, (-0.00151524447332703) * v2_3401),
+            Self::__fma(0.03942757095803552, v2_3368, (-0.00151524447332703) * v2_3401),
         );
-        let v2_3573 = Self::fma(
+        let v2_3573 = Self::__fma(
             0.010869510762828565,
             v2_3420,
-            Self::fma((-0.004600245517563106), v2_3418, 0.00216405205209813 * v2_3374),
+            Self::__fma((-0.004600245517563106), v2_3418, 0.00216405205209813 * v2_3374),
         );
-        let v2_3574 = Self::fma(
+        let v2_3574 = Self::__fma(
             -(v2_3401),
             v2_3571,
-            Self::fma(
+            Self::__fma(
                 v2_3535,
                 v2_3368,
-                Self::fma(
+                Self::__fma(
                     (-0.014653732538),
                     v2_3487,
-                    Self::fma((-0.05034347249), v2_3398, v2_3570 + v2_3573),
+                    Self::__fma((-0.05034347249), v2_3398, v2_3570 + v2_3573),
                 ),
             ),
         );
-        let v2_3575 = Self::fma(
+        let v2_3575 = Self::__fma(
             v2_3532,
             v2_3335,
-            Self::fma(
+            Self::__fma(
                 -(v2_3530),
                 v2_3334,
-                Self::fma(
+                Self::__fma(
                     (-0.0825),
                     v2_3528,
-                    Self::fma(
+                    Self::__fma(
                         0.19076837715,
                         v2_3365,
-                        Self::fma(0.09850206933, v2_3387, v2_3534 + v2_3574),
+                        Self::__fma(0.09850206933, v2_3387, v2_3534 + v2_3574),
                     ),
                 ),
             ),
         );
-        let v2_3577 = Self::fma(
+        let v2_3577 = Self::__fma(
             (-0.005487648106562256),
             v2_3322,
-            Self::fma((-0.004377257121839584), v2_3320, 0.01824920229252011 * v2_3317),
+            Self::__fma((-0.004377257121839584), v2_3320, 0.01824920229252011 * v2_3317),
         );
-        let v2_3579 = Self::fma((-0.214708623208), v2_3320, (-0.126729164208) * v2_3317);
+        let v2_3579 = Self::__fma(
+            (-0.214708623208),
+            v2_3320,
+            (-0.126729164208) * v2_3317,
+        );
         let v2_3580 = v2_3317 * v2_3579;
-        let v2_3581 = Self::fma(0.126729164208, v2_3322, (-0.088844724872) * v2_3320);
+        let v2_3581 = Self::__fma(0.126729164208, v2_3322, (-0.088844724872) * v2_3320);
         let v2_3582 = v2_3322 * v2_3581;
-        let v2_3585 = Self::fma(-(v2_3548), v2_s3, v2_c3 * v2_3568);
-        let v2_3587 = Self::fma(
+        let v2_3585 = Self::__fma(-(v2_3548), v2_s3, v2_c3 * v2_3568);
+        let v2_3587 = Self::__fma(
             (-0.004600245517563106),
             v2_3420,
-            Self::fma(0.03942757095803552, v2_3418, (-0.00151524447332703) * v2_3374),
+            Self::__fma(0.03942757095803552, v2_3418, (-0.00151524447332703) * v2_3374),
         );
-        let v2_3588 = Self::fma(
+        let v2_3588 = Self::__fma(
             0.010869510762828565,
             v2_3396,
-            Self::fma((-0.004600245517563106), v2_3368, 0.00216405205209813 * v2_3401),
+            Self::__fma((-0.004600245517563106), v2_3368, 0.00216405205209813 * v2_3401),
         );
-        let v2_3590 = Self::fma(
+        let v2_3590 = Self::__fma(
             v2_3401,
             v2_3588,
-            Self::fma(
+            Self::__fma(
                 -(v2_3535),
                 v2_3396,
-                Self::fma(
+                Self::__fma(
                     0.047121686402,
                     v2_3487,
-                    Self::fma(0.05034347249, v2_3444, v2_3585 + v2_3587),
+                    Self::__fma(0.05034347249, v2_3444, v2_3585 + v2_3587),
                 ),
             ),
         );
-        let v2_3591 = Self::fma((-0.384), v2_3526, v2_3590);
-        let v2_3596 = Self::fma(v2_3556, v2_c5, v2_3562 * v2_s5);
-        let v2_3598 = Self::fma(
+        let v2_3591 = Self::__fma((-0.384), v2_3526, v2_3590);
+        let v2_3596 = Self::__fma(v2_3556, v2_c5, v2_3562 * v2_s5);
+        let v2_3598 = Self::__fma(
             0.000093569097314605,
             v2_3471,
-            Self::fma(0.01179456023023895, v2_3435, (-0.000103758917218685) * v2_3423),
+            Self::__fma(0.01179456023023895, v2_3435, (-0.000103758917218685) * v2_3423),
         );
-        let v2_3599 = Self::fma(
+        let v2_3599 = Self::__fma(
             v2_3566,
             v2_3410,
-            Self::fma(
+            Self::__fma(
                 -(v2_3405),
                 v2_3543,
-                Self::fma(
+                Self::__fma(
                     0.023526756935,
                     v2_3474,
-                    Self::fma(
+                    Self::__fma(
                         0.100241616695,
                         v2_3447,
-                        Self::fma((-0.088), v2_3463, v2_3596 + v2_3598),
+                        Self::__fma((-0.088), v2_3463, v2_3596 + v2_3598),
                     ),
                 ),
             ),
         );
-        let v2_3600 = Self::fma(
+        let v2_3600 = Self::__fma(
             0.00216405205209813,
             v2_3420,
-            Self::fma((-0.00151524447332703), v2_3418, 0.03146037232526039 * v2_3374),
+            Self::__fma((-0.00151524447332703), v2_3418, 0.03146037232526039 * v2_3374),
         );
-        let v2_3603 = Self::fma(
+        let v2_3603 = Self::__fma(
             -(v2_3588),
             v2_3368,
-            Self::fma(
+            Self::__fma(
                 v2_3571,
                 v2_3396,
-                Self::fma(
+                Self::__fma(
                     (-0.047121686402),
                     v2_3398,
-                    Self::fma(0.014653732538, v2_3444, -v2_3599 + v2_3600),
+                    Self::__fma(0.014653732538, v2_3444, -v2_3599 + v2_3600),
                 ),
             ),
         );
-        let v2_3604 = Self::fma(0.384, v2_3515, v2_3603);
-        let v2_3606 = Self::fma(-(v2_s12), v2_3604, v2_3591 * v2_c12);
-        let v2_3607 = Self::fma(
+        let v2_3604 = Self::__fma(0.384, v2_3515, v2_3603);
+        let v2_3606 = Self::__fma(-(v2_s12), v2_3604, v2_3591 * v2_c12);
+        let v2_3607 = Self::__fma(
             0.0039053550262761,
             v2_3371,
-            Self::fma(0.02771584317362585, v2_3360, 0.06767727025085991 * v2_3355),
+            Self::__fma(0.02771584317362585, v2_3360, 0.06767727025085991 * v2_3355),
         );
-        let v2_3608 = Self::fma(
+        let v2_3608 = Self::__fma(
             (-0.00164448757736927),
             v2_3335,
-            Self::fma(0.02771584317362585, v2_3334, 0.03239943042445132 * v2_3340),
+            Self::__fma(0.02771584317362585, v2_3334, 0.03239943042445132 * v2_3340),
         );
-        let v2_3611 = Self::fma(
+        let v2_3611 = Self::__fma(
             v2_3530,
             v2_3340,
-            Self::fma(
+            Self::__fma(
                 -(v2_3608),
                 v2_3335,
-                Self::fma(
+                Self::__fma(
                     0.374644408005,
                     v2_3365,
-                    Self::fma((-0.09850206933), v2_3441, v2_3606 + v2_3607),
+                    Self::__fma((-0.09850206933), v2_3441, v2_3606 + v2_3607),
                 ),
             ),
         );
-        let v2_3613 = Self::fma(
+        let v2_3613 = Self::__fma(
             v2_3611,
             v2_c14,
-            Self::fma(
+            Self::__fma(
                 v2_3577,
                 v2_3320,
-                Self::fma(
+                Self::__fma(
                     -(v2_3575),
                     v2_s14,
-                    Self::fma(
+                    Self::__fma(
                         -(v2_3317),
                         v2_3323,
-                        Self::fma(
+                        Self::__fma(
                             (-0.011352998919657168),
                             v2_3352,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.033562581166114255),
                                 v2_3347,
-                                Self::fma(
+                                Self::__fma(
                                     0.126729164208,
                                     v2_3384,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.316,
                                         v2_3582,
-                                        Self::fma(
+                                        Self::__fma(
                                             (-0.316),
                                             v2_3580,
-                                            Self::fma(
+                                            Self::__fma(
                                                 (-0.805530240792),
                                                 v2_3363,
-                                                Self::fma(0.316, v2_3529, (-0.008248333140675744) * v2_3331),
+                                                Self::__fma(
+                                                    0.316,
+                                                    v2_3529,
+                                                    (-0.008248333140675744) * v2_3331,
+                                                ),
                                             ),
                                         ),
                                     ),
@@ -1687,102 +1790,102 @@ impl Panda {
                 ),
             ),
         );
-        let v2_3615 = Self::fma(
+        let v2_3615 = Self::__fma(
             0.0007689361029464,
             qd[1],
-            Self::fma(0.028124284712194955, v2_3316, (-0.00398335888393552) * v2_3318),
+            Self::__fma(0.028124284712194955, v2_3316, (-0.00398335888393552) * v2_3318),
         );
-        let v2_3617 = Self::fma(
+        let v2_3617 = Self::__fma(
             0.02653499190169021,
             qd[1],
-            Self::fma(0.0007689361029464, v2_3316, 0.01026110182100817 * v2_3318),
+            Self::__fma(0.0007689361029464, v2_3316, 0.01026110182100817 * v2_3318),
         );
-        let v2_3620 = Self::fma(0.374644408005, v2_3334, 0.19076837715 * v2_3340);
-        let v2_3624 = Self::fma(-(v2_3526), v2_s12, v2_c12 * v2_3515);
-        let v2_3625 = Self::fma(
+        let v2_3620 = Self::__fma(0.374644408005, v2_3334, 0.19076837715 * v2_3340);
+        let v2_3624 = Self::__fma(-(v2_3526), v2_s12, v2_c12 * v2_3515);
+        let v2_3625 = Self::__fma(
             v2_3620,
             v2_3340,
-            Self::fma(
+            Self::__fma(
                 -(v2_3336),
                 v2_3335,
-                Self::fma(
+                Self::__fma(
                     (-0.374644408005),
                     v2_3371,
-                    Self::fma(
+                    Self::__fma(
                         0.09850206933,
                         v2_3360,
-                        Self::fma(3.587895, v2_3387, v2_3624),
+                        Self::__fma(3.587895, v2_3387, v2_3624),
                     ),
                 ),
             ),
         );
         let v2_3626 = v2_3625 * v2_s14;
-        let v2_3627 = Self::fma(0.214708623208, v2_3322, 0.088844724872 * v2_3317);
+        let v2_3627 = Self::__fma(0.214708623208, v2_3322, 0.088844724872 * v2_3317);
         let v2_3628 = v2_3627 * v2_3317;
-        let v2_3632 = Self::fma(
+        let v2_3632 = Self::__fma(
             0.0775861490525396,
             v2_3371,
-            Self::fma((-0.00164448757736927), v2_3360, 0.0039053550262761 * v2_3355),
+            Self::__fma((-0.00164448757736927), v2_3360, 0.0039053550262761 * v2_3355),
         );
-        let v2_3635 = Self::fma(v2_c12, v2_3604, v2_3591 * v2_s12);
-        let v2_3638 = Self::fma(v2_3508, v2_s3, v2_c3 * v2_3464);
-        let v2_3641 = Self::fma(
+        let v2_3635 = Self::__fma(v2_c12, v2_3604, v2_3591 * v2_s12);
+        let v2_3638 = Self::__fma(v2_3508, v2_s3, v2_c3 * v2_3464);
+        let v2_3641 = Self::__fma(
             -(v2_3401),
             v2_3523,
-            Self::fma(
+            Self::__fma(
                 v2_3368,
                 v2_3513,
-                Self::fma(
+                Self::__fma(
                     0.05034347249,
                     v2_3418,
-                    Self::fma(
+                    Self::__fma(
                         1.225946,
                         v2_3444,
-                        Self::fma(0.014653732538, v2_3374, v2_3638),
+                        Self::__fma(0.014653732538, v2_3374, v2_3638),
                     ),
                 ),
             ),
         );
-        let v2_3642 = Self::fma(
+        let v2_3642 = Self::__fma(
             -(v2_3532),
             v2_3340,
-            Self::fma(
+            Self::__fma(
                 v2_3608,
                 v2_3334,
-                Self::fma(
+                Self::__fma(
                     (-0.374644408005),
                     v2_3387,
-                    Self::fma(
+                    Self::__fma(
                         (-0.19076837715),
                         v2_3441,
-                        Self::fma((-0.0825), v2_3641, v2_3632 - v2_3635),
+                        Self::__fma((-0.0825), v2_3641, v2_3632 - v2_3635),
                     ),
                 ),
             ),
         );
         let v2_3643 = v2_3625 * v2_c14;
-        let v2_3646 = Self::fma(
+        let v2_3646 = Self::__fma(
             -(v2_3620),
             v2_3334,
-            Self::fma(
+            Self::__fma(
                 v2_3341,
                 v2_3335,
-                Self::fma(
+                Self::__fma(
                     (-0.19076837715),
                     v2_3371,
-                    Self::fma(
+                    Self::__fma(
                         (-0.09850206933),
                         v2_3355,
-                        Self::fma(3.587895, v2_3441, v2_3641),
+                        Self::__fma(3.587895, v2_3441, v2_3641),
                     ),
                 ),
             ),
         );
         let v2_3647 = v2_3646 * v2_s14;
-        let v2_3648 = Self::fma(
+        let v2_3648 = Self::__fma(
             0.05649492601407083,
             v2_3322,
-            Self::fma(
+            Self::__fma(
                 (-0.008248333140675744),
                 v2_3320,
                 (-0.005487648106562256) * v2_3317,
@@ -1790,43 +1893,43 @@ impl Panda {
         );
         let v2_3650 = v2_3320 * v2_3581;
         let v2_3651 = v2_3646 * v2_c14;
-        let v2_3652 = Self::fma(
+        let v2_3652 = Self::__fma(
             v2_3317,
             v2_3648,
-            Self::fma(
+            Self::__fma(
                 -(v2_3577),
                 v2_3322,
-                Self::fma(
+                Self::__fma(
                     (-0.008248333140675744),
                     v2_3352,
-                    Self::fma(
+                    Self::__fma(
                         (-0.0825),
                         v2_3651,
-                        Self::fma(
+                        Self::__fma(
                             (-0.044423673011567584),
                             v2_3347,
-                            Self::fma(
+                            Self::__fma(
                                 0.805530240792,
                                 v2_3377,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.088844724872),
                                     v2_3384,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.316,
                                         v2_3650,
-                                        Self::fma(
+                                        Self::__fma(
                                             (-0.316),
                                             v2_3647,
-                                            Self::fma(
+                                            Self::__fma(
                                                 0.316,
                                                 v2_3643,
-                                                Self::fma(
+                                                Self::__fma(
                                                     (-0.014969542934121888),
                                                     v2_3331,
-                                                    Self::fma(
+                                                    Self::__fma(
                                                         (-0.316),
                                                         v2_3628,
-                                                        Self::fma((-0.0825), v2_3626, -v2_3642),
+                                                        Self::__fma((-0.0825), v2_3626, -v2_3642),
                                                     ),
                                                 ),
                                             ),
@@ -1839,25 +1942,25 @@ impl Panda {
                 ),
             ),
         );
-        let v2_3654 = Self::fma(
+        let v2_3654 = Self::__fma(
             -(v2_s22),
             v2_3652,
-            Self::fma(
+            Self::__fma(
                 v2_3617,
                 v2_3316,
-                Self::fma(
+                Self::__fma(
                     -(v2_3615),
                     qd[1],
-                    Self::fma(
+                    Self::__fma(
                         v2_3613,
                         v2_c22,
-                        Self::fma(
+                        Self::__fma(
                             0.00850351162402155,
                             v2_3327,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.00226100637),
                                 v2_2881,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.00398335888393552),
                                     v2_3346,
                                     0.01026110182100817 * qdd[1],
@@ -1868,82 +1971,82 @@ impl Panda {
                 ),
             ),
         );
-        let v2_3659 = Self::fma(v2_3611, v2_s14, v2_c14 * v2_3575);
-        let v2_3660 = Self::fma(
+        let v2_3659 = Self::__fma(v2_3611, v2_s14, v2_c14 * v2_3575);
+        let v2_3660 = Self::__fma(
             (-0.005487648106562256),
             v2_3352,
-            Self::fma(0.01824920229252011, v2_3347, (-0.004377257121839584) * v2_3331),
+            Self::__fma(0.01824920229252011, v2_3347, (-0.004377257121839584) * v2_3331),
         );
-        let v2_3662 = Self::fma(
+        let v2_3662 = Self::__fma(
             v2_3323,
             v2_3322,
-            Self::fma(
+            Self::__fma(
                 -(v2_3320),
                 v2_3648,
-                Self::fma(
+                Self::__fma(
                     (-0.126729164208),
                     v2_3377,
-                    Self::fma(
+                    Self::__fma(
                         0.088844724872,
                         v2_3363,
-                        Self::fma((-0.0825), v2_3529, v2_3659 + v2_3660),
+                        Self::__fma((-0.0825), v2_3529, v2_3659 + v2_3660),
                     ),
                 ),
             ),
         );
-        let v2_3663 = Self::fma(
+        let v2_3663 = Self::__fma(
             0.01026110182100817,
             qd[1],
-            Self::fma((-0.00398335888393552), v2_3316, 0.00850351162402155 * v2_3318),
+            Self::__fma((-0.00398335888393552), v2_3316, 0.00850351162402155 * v2_3318),
         );
-        let v2_3666 = Self::fma(
+        let v2_3666 = Self::__fma(
             -(v2_3617),
             v2_3318,
-            Self::fma(
+            Self::__fma(
                 v2_3663,
                 qd[1],
-                Self::fma(
+                Self::__fma(
                     (-0.00398335888393552),
                     v2_3327,
-                    Self::fma(
+                    Self::__fma(
                         0.00226100637,
                         v2_2882,
-                        Self::fma(
+                        Self::__fma(
                             0.028124284712194955,
                             v2_3346,
-                            Self::fma(0.0007689361029464, qdd[1], -v2_3662),
+                            Self::__fma(0.0007689361029464, qdd[1], -v2_3662),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_3668 = Self::fma(
+        let v2_3668 = Self::__fma(
             -(v2_c1),
             v2_3666,
-            Self::fma(-(v2_3654), v2_s1, 0.009213163777211224 * qdd[0]),
+            Self::__fma(-(v2_3654), v2_s1, 0.009213163777211224 * qdd[0]),
         );
-        let v2_3673 = Self::fma(
+        let v2_3673 = Self::__fma(
             -(v2_3663),
             v2_3316,
-            Self::fma(
+            Self::__fma(
                 v2_c22,
                 v2_3652,
-                Self::fma(
+                Self::__fma(
                     v2_3318,
                     v2_3615,
-                    Self::fma(
+                    Self::__fma(
                         v2_3613,
                         v2_s22,
-                        Self::fma(
+                        Self::__fma(
                             0.01026110182100817,
                             v2_3327,
-                            Self::fma(
+                            Self::__fma(
                                 0.01857971472,
                                 v2_2882,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.002031994566),
                                     v2_2881,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.0007689361029464,
                                         v2_3346,
                                         0.02653499190169021 * qdd[1],
@@ -1973,291 +2076,327 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v3_s0, v3_c0) = Self::sin_cos(q[1]);
+        let (v3_s0, v3_c0) = Self::__sin_cos(q[1]);
         let v3_4 = v3_c0 * qd[0];
         let v3_8 = v3_s0 * qd[0];
-        let v3_13 = Self::fma(pi[3], qd[1], Self::fma(-(pi[1]), v3_8, -(pi[2]) * v3_4));
-        let v3_21 = Self::fma(-(qdd[0]), v3_s0, -(qd[1]) * v3_4);
-        let v3_26 = Self::fma(-(v3_c0), qdd[0], qd[1] * v3_8);
+        let v3_13 = Self::__fma(
+            pi[3],
+            qd[1],
+            Self::__fma(-(pi[1]), v3_8, -(pi[2]) * v3_4),
+        );
+        let v3_21 = Self::__fma(-(qdd[0]), v3_s0, -(qd[1]) * v3_4);
+        let v3_26 = Self::__fma(-(v3_c0), qdd[0], qd[1] * v3_8);
         let v3_28 = -v3_26 + qdd[2];
-        let (v3_s29, v3_c29) = Self::sin_cos(q[3]);
+        let (v3_s29, v3_c29) = Self::__sin_cos(q[3]);
         let v3_33 = v3_4;
         let v3_35 = v3_33 + qd[2];
-        let (v3_s38, v3_c38) = Self::sin_cos(q[2]);
-        let v3_43 = Self::fma(-(v3_c38), v3_8, v3_s38 * qd[1]);
-        let v3_45 = Self::fma(-(v3_43), v3_s29, v3_35 * v3_c29);
+        let (v3_s38, v3_c38) = Self::__sin_cos(q[2]);
+        let v3_43 = Self::__fma(-(v3_c38), v3_8, v3_s38 * qd[1]);
+        let v3_45 = Self::__fma(-(v3_43), v3_s29, v3_35 * v3_c29);
         let v3_46 = v3_45;
-        let v3_50 = Self::fma(v3_s38, v3_8, v3_c38 * qd[1]);
-        let v3_54 = Self::fma(qdd[1], v3_s38, Self::fma(v3_21, v3_c38, v3_50 * qd[2]));
-        let v3_56 = Self::fma(v3_54, v3_c29, Self::fma(qd[3], v3_46, v3_28 * v3_s29));
+        let v3_50 = Self::__fma(v3_s38, v3_8, v3_c38 * qd[1]);
+        let v3_54 = Self::__fma(
+            qdd[1],
+            v3_s38,
+            Self::__fma(v3_21, v3_c38, v3_50 * qd[2]),
+        );
+        let v3_56 = Self::__fma(
+            v3_54,
+            v3_c29,
+            Self::__fma(qd[3], v3_46, v3_28 * v3_s29),
+        );
         let v3_58 = qd[3] - v3_50;
-        let v3_64 = Self::fma(v3_35, v3_s29, v3_43 * v3_c29);
-        let v3_67 = Self::fma(v3_54, v3_s29, qd[3] * v3_64);
-        let v3_68 = Self::fma(v3_28, v3_c29, -v3_67);
+        let v3_64 = Self::__fma(v3_35, v3_s29, v3_43 * v3_c29);
+        let v3_67 = Self::__fma(v3_54, v3_s29, qd[3] * v3_64);
+        let v3_68 = Self::__fma(v3_28, v3_c29, -v3_67);
         let v3_69 = v3_68;
         let v3_72 = qdd[4] + v3_68;
-        let (v3_s75, v3_c75) = Self::sin_cos(q[4]);
-        let v3_80 = Self::fma(v3_64, v3_c75, -(v3_58) * v3_s75);
-        let v3_85 = Self::fma(-(v3_64), v3_s75, -(v3_58) * v3_c75);
-        let v3_87 = Self::fma(-(v3_85), pi[27], v3_80 * pi[28]);
-        let (v3_s90, v3_c90) = Self::sin_cos(q[5]);
+        let (v3_s75, v3_c75) = Self::__sin_cos(q[4]);
+        let v3_80 = Self::__fma(v3_64, v3_c75, -(v3_58) * v3_s75);
+        let v3_85 = Self::__fma(-(v3_64), v3_s75, -(v3_58) * v3_c75);
+        let v3_87 = Self::__fma(-(v3_85), pi[27], v3_80 * pi[28]);
+        let (v3_s90, v3_c90) = Self::__sin_cos(q[5]);
         let v3_94 = qd[4] + v3_45;
-        let v3_97 = Self::fma(v3_94, v3_s90, v3_c90 * v3_80);
+        let v3_97 = Self::__fma(v3_94, v3_s90, v3_c90 * v3_80);
         let v3_99 = qd[5] - v3_85;
         let v3_100 = v3_97 * v3_99;
-        let v3_106 = Self::fma(
+        let v3_106 = Self::__fma(
             qdd[1],
             v3_c38,
-            Self::fma(-(v3_s38), v3_21, -(v3_43) * qd[2]),
+            Self::__fma(-(v3_s38), v3_21, -(v3_43) * qd[2]),
         );
         let v3_108 = -v3_106 + qdd[3];
-        let v3_112 = Self::fma(
+        let v3_112 = Self::__fma(
             v3_85,
             qd[4],
-            Self::fma(v3_c75, v3_56, -(v3_108) * v3_s75),
+            Self::__fma(v3_c75, v3_56, -(v3_108) * v3_s75),
         );
-        let v3_116 = Self::fma(-(v3_80), v3_s90, v3_c90 * v3_94);
-        let v3_118 = Self::fma(qd[5], v3_116, Self::fma(v3_c90, v3_112, v3_72 * v3_s90));
-        let v3_125 = Self::fma(
+        let v3_116 = Self::__fma(-(v3_80), v3_s90, v3_c90 * v3_94);
+        let v3_118 = Self::__fma(
+            qd[5],
+            v3_116,
+            Self::__fma(v3_c90, v3_112, v3_72 * v3_s90),
+        );
+        let v3_125 = Self::__fma(
             -(v3_112),
             v3_s90,
-            Self::fma(-(qd[5]), v3_97, v3_c90 * v3_72),
+            Self::__fma(-(qd[5]), v3_97, v3_c90 * v3_72),
         );
-        let (v3_s127, v3_c127) = Self::sin_cos(q[6]);
+        let (v3_s127, v3_c127) = Self::__sin_cos(q[6]);
         let v3_131 = -v3_125 + qdd[6];
         let v3_134 = qd[6] - v3_116;
-        let v3_140 = Self::fma(v3_99, v3_c127, -(v3_s127) * v3_97);
-        let v3_144 = Self::fma(v3_99, v3_s127, v3_c127 * v3_97);
-        let v3_146 = Self::fma(pi[42], v3_144, -(v3_140) * pi[41]);
-        let v3_148 = Self::fma(
+        let v3_140 = Self::__fma(v3_99, v3_c127, -(v3_s127) * v3_97);
+        let v3_144 = Self::__fma(v3_99, v3_s127, v3_c127 * v3_97);
+        let v3_146 = Self::__fma(pi[42], v3_144, -(v3_140) * pi[41]);
+        let v3_148 = Self::__fma(
             v3_140,
             v3_146,
-            Self::fma(-(v3_134 * v3_134), pi[41], -(pi[42]) * v3_131),
+            Self::__fma(-(v3_134 * v3_134), pi[41], -(pi[42]) * v3_131),
         );
-        let v3_153 = Self::fma(
+        let v3_153 = Self::__fma(
             -(v3_144),
             v3_146,
-            Self::fma(pi[41], v3_131, -(v3_134 * v3_134) * pi[42]),
+            Self::__fma(pi[41], v3_131, -(v3_134 * v3_134) * pi[42]),
         );
-        let v3_155 = Self::fma(v3_153, v3_c127, v3_s127 * v3_148);
-        let v3_156 = Self::fma(
+        let v3_155 = Self::__fma(v3_153, v3_c127, v3_s127 * v3_148);
+        let v3_156 = Self::__fma(
             -(pi[34]),
             v3_125,
-            Self::fma(
+            Self::__fma(
                 pi[35] * v3_99,
                 v3_116,
-                Self::fma(v3_118, pi[35], Self::fma(pi[34], v3_100, v3_155)),
+                Self::__fma(v3_118, pi[35], Self::__fma(pi[34], v3_100, v3_155)),
             ),
         );
-        let v3_158 = Self::fma(
+        let v3_158 = Self::__fma(
             -(pi[28] * v3_94),
             v3_94,
-            Self::fma(-(v3_87), v3_80, Self::fma(v3_72, pi[27], -v3_156)),
+            Self::__fma(-(v3_87), v3_80, Self::__fma(v3_72, pi[27], -v3_156)),
         );
-        let v3_165 = Self::fma(
+        let v3_165 = Self::__fma(
             -(v3_s75),
             v3_56,
-            Self::fma(-(v3_c75), v3_108, -(v3_80) * qd[4]),
+            Self::__fma(-(v3_c75), v3_108, -(v3_80) * qd[4]),
         );
         let v3_166 = qdd[5] - v3_165;
-        let v3_171 = Self::fma(
+        let v3_171 = Self::__fma(
             v3_118,
             v3_c127,
-            Self::fma(v3_166, v3_s127, v3_140 * qd[6]),
+            Self::__fma(v3_166, v3_s127, v3_140 * qd[6]),
         );
-        let v3_176 = Self::fma(
+        let v3_176 = Self::__fma(
             -(v3_118),
             v3_s127,
-            Self::fma(-(qd[6]), v3_144, v3_166 * v3_c127),
+            Self::__fma(-(qd[6]), v3_144, v3_166 * v3_c127),
         );
         let v3_178 = v3_144 * v3_134;
         let v3_180 = v3_140 * v3_134;
-        let v3_182 = Self::fma(
+        let v3_182 = Self::__fma(
             pi[42],
             v3_180,
-            Self::fma(pi[41], v3_178, Self::fma(-(pi[41]), v3_176, pi[42] * v3_171)),
+            Self::__fma(pi[41], v3_178, Self::__fma(-(pi[41]), v3_176, pi[42] * v3_171)),
         );
-        let v3_186 = Self::fma(pi[35], v3_97, -(pi[34]) * v3_116);
-        let v3_188 = Self::fma(
+        let v3_186 = Self::__fma(pi[35], v3_97, -(pi[34]) * v3_116);
+        let v3_188 = Self::__fma(
             -(v3_186),
             v3_97,
-            Self::fma(-(pi[35] * v3_99), v3_99, Self::fma(v3_166, pi[34], -v3_182)),
+            Self::__fma(-(pi[35] * v3_99), v3_99, Self::__fma(v3_166, pi[34], -v3_182)),
         );
-        let v3_197 = Self::fma(
+        let v3_197 = Self::__fma(
             -(v3_153),
             v3_s127,
-            Self::fma(
+            Self::__fma(
                 v3_186,
                 v3_116,
-                Self::fma(
+                Self::__fma(
                     -(pi[34] * v3_99),
                     v3_99,
-                    Self::fma(v3_c127, v3_148, -(v3_166) * pi[35]),
+                    Self::__fma(v3_c127, v3_148, -(v3_166) * pi[35]),
                 ),
             ),
         );
-        let v3_199 = Self::fma(
+        let v3_199 = Self::__fma(
             v3_c90,
             v3_197,
-            Self::fma(
+            Self::__fma(
                 -(v3_72),
                 pi[28],
-                Self::fma(
+                Self::__fma(
                     -(pi[27] * v3_94),
                     v3_94,
-                    Self::fma(-(v3_188), v3_s90, v3_87 * v3_85),
+                    Self::__fma(-(v3_188), v3_s90, v3_87 * v3_85),
                 ),
             ),
         );
-        let v3_201 = Self::fma(v3_s75, v3_199, v3_158 * v3_c75);
+        let v3_201 = Self::__fma(v3_s75, v3_199, v3_158 * v3_c75);
         let v3_202 = v3_58 * v3_64;
-        let v3_204 = Self::fma(
+        let v3_204 = Self::__fma(
             pi[20],
             v3_202,
-            Self::fma(
+            Self::__fma(
                 -(pi[20]),
                 v3_69,
-                Self::fma(v3_58 * pi[21], v3_46, Self::fma(pi[21], v3_56, -v3_201)),
+                Self::__fma(v3_58 * pi[21], v3_46, Self::__fma(pi[21], v3_56, -v3_201)),
             ),
         );
         let v3_206 = v3_s0 * v3_c38;
         let v3_207 = v3_35 * v3_43;
         let v3_208 = v3_106 + v3_207;
-        let v3_209 = Self::fma(0.316, v3_208, (-9.81) * v3_206);
-        let v3_219 = Self::fma(pi[23], v3_85, Self::fma(pi[22], v3_80, pi[24] * v3_94));
-        let v3_225 = Self::fma(v3_85, pi[25], Self::fma(pi[24], v3_80, v3_94 * pi[26]));
+        let v3_209 = Self::__fma(0.316, v3_208, (-9.81) * v3_206);
+        let v3_219 = Self::__fma(
+            pi[23],
+            v3_85,
+            Self::__fma(pi[22], v3_80, pi[24] * v3_94),
+        );
+        let v3_225 = Self::__fma(
+            v3_85,
+            pi[25],
+            Self::__fma(pi[24], v3_80, v3_94 * pi[26]),
+        );
         let v3_228 = v3_85 * v3_85;
         let v3_229 = v3_64 * v3_46;
         let v3_230 = v3_80 * v3_80;
         let v3_232 = v3_50 * v3_50;
-        let v3_233 = Self::fma(v3_43, v3_43, v3_232);
-        let v3_234 = Self::fma(
+        let v3_233 = Self::__fma(v3_43, v3_43, v3_232);
+        let v3_234 = Self::__fma(
             (-0.316),
             v3_233,
-            Self::fma(0.0825, v3_207, Self::fma(9.81, v3_c0, (-0.0825) * v3_106)),
+            Self::__fma(0.0825, v3_207, Self::__fma(9.81, v3_c0, (-0.0825) * v3_106)),
         );
         let v3_236 = v3_35 * v3_35;
-        let v3_237 = Self::fma(
+        let v3_237 = Self::__fma(
             0.316,
             v3_208,
-            Self::fma((-9.81), v3_206, Self::fma((-0.0825), v3_232, (-0.0825) * v3_236)),
-        );
-        let v3_239 = Self::fma(-(v3_237), v3_s29, v3_234 * v3_c29);
-        let v3_240 = Self::fma(
-            (-0.384),
-            v3_230,
-            Self::fma(
-                (-0.0825),
-                v3_108,
-                Self::fma((-0.0825), v3_229, Self::fma((-0.384), v3_228, v3_239)),
+            Self::__fma(
+                (-9.81),
+                v3_206,
+                Self::__fma((-0.0825), v3_232, (-0.0825) * v3_236),
             ),
         );
-        let v3_246 = Self::fma(pi[30], v3_97, pi[32] * v3_99);
-        let v3_257 = Self::fma(v3_97, pi[29], Self::fma(pi[31], v3_99, pi[30] * v3_116));
+        let v3_239 = Self::__fma(-(v3_237), v3_s29, v3_234 * v3_c29);
+        let v3_240 = Self::__fma(
+            (-0.384),
+            v3_230,
+            Self::__fma(
+                (-0.0825),
+                v3_108,
+                Self::__fma((-0.0825), v3_229, Self::__fma((-0.384), v3_228, v3_239)),
+            ),
+        );
+        let v3_246 = Self::__fma(pi[30], v3_97, pi[32] * v3_99);
+        let v3_257 = Self::__fma(
+            v3_97,
+            pi[29],
+            Self::__fma(pi[31], v3_99, pi[30] * v3_116),
+        );
         let v3_259 = v3_116 * v3_97;
         let v3_260 = v3_58 * v3_58;
         let v3_261 = v3_46 * v3_46;
-        let v3_264 = Self::fma(v3_237, v3_c29, v3_234 * v3_s29);
-        let v3_265 = Self::fma(0.0825, v3_261, Self::fma(0.0825, v3_260, v3_264));
+        let v3_264 = Self::__fma(v3_237, v3_c29, v3_234 * v3_s29);
+        let v3_265 = Self::__fma(0.0825, v3_261, Self::__fma(0.0825, v3_260, v3_264));
         let v3_267 = v3_202;
         let v3_268 = v3_43 * v3_50;
         let v3_269 = v3_s0 * v3_s38;
-        let v3_271 = Self::fma(-(v3_35), v3_50, v3_54);
-        let v3_272 = Self::fma(
+        let v3_271 = Self::__fma(-(v3_35), v3_50, v3_54);
+        let v3_272 = Self::__fma(
             (-0.316),
             v3_271,
-            Self::fma(9.81, v3_269, Self::fma(0.0825, v3_268, 0.0825 * v3_28)),
+            Self::__fma(9.81, v3_269, Self::__fma(0.0825, v3_268, 0.0825 * v3_28)),
         );
-        let v3_273 = Self::fma((-0.0825), v3_267, Self::fma(0.0825, v3_69, -v3_272));
+        let v3_273 = Self::__fma((-0.0825), v3_267, Self::__fma(0.0825, v3_69, -v3_272));
         let v3_275 = v3_80 * v3_94;
         let v3_276 = v3_275;
-        let v3_277 = Self::fma(
+        let v3_277 = Self::__fma(
             -(v3_273),
             v3_s75,
-            Self::fma(v3_c75, v3_265, Self::fma(0.384, v3_276, 0.384 * v3_165)),
+            Self::__fma(v3_c75, v3_265, Self::__fma(0.384, v3_276, 0.384 * v3_165)),
         );
-        let v3_280 = Self::fma(-(v3_c90), v3_240, v3_277 * v3_s90);
-        let v3_281 = Self::fma(0.088, v3_259, Self::fma(0.088, v3_166, -v3_280));
+        let v3_280 = Self::__fma(-(v3_c90), v3_240, v3_277 * v3_s90);
+        let v3_281 = Self::__fma(0.088, v3_259, Self::__fma(0.088, v3_166, -v3_280));
         let v3_282 = v3_140 * v3_140;
         let v3_283 = v3_144 * v3_144;
-        let v3_284 = Self::fma((-0.107), v3_283, Self::fma((-0.107), v3_282, -v3_281));
-        let v3_293 = Self::fma(v3_134, pi[39], pi[37] * v3_144);
-        let v3_300 = Self::fma(
+        let v3_284 = Self::__fma(
+            (-0.107),
+            v3_283,
+            Self::__fma((-0.107), v3_282, -v3_281),
+        );
+        let v3_293 = Self::__fma(v3_134, pi[39], pi[37] * v3_144);
+        let v3_300 = Self::__fma(
             pi[39],
             v3_140,
-            Self::fma(v3_144, pi[38], v3_134 * pi[40]),
+            Self::__fma(v3_144, pi[38], v3_134 * pi[40]),
         );
-        let v3_303 = Self::fma(
+        let v3_303 = Self::__fma(
             v3_131,
             pi[38],
-            Self::fma(
+            Self::__fma(
                 v3_140,
                 v3_300,
-                Self::fma(
+                Self::__fma(
                     -(v3_134),
                     v3_293,
-                    Self::fma(
+                    Self::__fma(
                         v3_171,
                         pi[36],
-                        Self::fma(
+                        Self::__fma(
                             pi[37],
                             v3_176,
-                            Self::fma(pi[42], v3_284, (-0.107) * v3_153),
+                            Self::__fma(pi[42], v3_284, (-0.107) * v3_153),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_307 = Self::fma(v3_c90, v3_277, v3_240 * v3_s90);
+        let v3_307 = Self::__fma(v3_c90, v3_277, v3_240 * v3_s90);
         let v3_308 = v3_307;
-        let v3_315 = Self::fma(
+        let v3_315 = Self::__fma(
             v3_134,
             pi[38],
-            Self::fma(pi[36], v3_144, v3_140 * pi[37]),
+            Self::__fma(pi[36], v3_144, v3_140 * pi[37]),
         );
-        let v3_319 = Self::fma(
+        let v3_319 = Self::__fma(
             pi[39],
             v3_131,
-            Self::fma(
+            Self::__fma(
                 -(v3_300),
                 v3_144,
-                Self::fma(
+                Self::__fma(
                     v3_134,
                     v3_315,
-                    Self::fma(
+                    Self::__fma(
                         pi[37],
                         v3_171,
-                        Self::fma(-(pi[41]), v3_284, 0.107 * v3_148),
+                        Self::__fma(-(pi[41]), v3_284, 0.107 * v3_148),
                     ),
                 ),
             ),
         );
         let v3_321 = -v3_280;
-        let v3_323 = Self::fma(
+        let v3_323 = Self::__fma(
             pi[34],
             v3_321,
-            Self::fma(
+            Self::__fma(
                 v3_319,
                 v3_c127,
-                Self::fma(
+                Self::__fma(
                     -(v3_308),
                     pi[35],
-                    Self::fma(
+                    Self::__fma(
                         v3_303,
                         v3_s127,
-                        Self::fma(
+                        Self::__fma(
                             -(v3_257),
                             v3_116,
-                            Self::fma(
+                            Self::__fma(
                                 v3_166,
                                 pi[33],
-                                Self::fma(
+                                Self::__fma(
                                     pi[32],
                                     v3_125,
-                                    Self::fma(
+                                    Self::__fma(
                                         v3_118,
                                         pi[31],
-                                        Self::fma(v3_246, v3_97, (-0.088) * v3_182),
+                                        Self::__fma(v3_246, v3_97, (-0.088) * v3_182),
                                     ),
                                 ),
                             ),
@@ -2266,51 +2405,55 @@ impl Panda {
                 ),
             ),
         );
-        let v3_324 = Self::fma(
+        let v3_324 = Self::__fma(
             -(v3_240),
             pi[27],
-            Self::fma(
+            Self::__fma(
                 pi[23],
                 v3_112,
-                Self::fma(
+                Self::__fma(
                     -(v3_225),
                     v3_80,
-                    Self::fma(
+                    Self::__fma(
                         v3_219,
                         v3_94,
-                        Self::fma(v3_72, pi[25], Self::fma(0.384, v3_199, -v3_323)),
+                        Self::__fma(v3_72, pi[25], Self::__fma(0.384, v3_199, -v3_323)),
                     ),
                 ),
             ),
         );
-        let v3_332 = Self::fma(pi[23], v3_80, pi[25] * v3_94);
-        let v3_340 = Self::fma(v3_99, pi[33], Self::fma(pi[31], v3_97, pi[32] * v3_116));
+        let v3_332 = Self::__fma(pi[23], v3_80, pi[25] * v3_94);
+        let v3_340 = Self::__fma(
+            v3_99,
+            pi[33],
+            Self::__fma(pi[31], v3_97, pi[32] * v3_116),
+        );
         let v3_343 = v3_94 * v3_85;
         let v3_344 = v3_343;
-        let v3_346 = Self::fma(
+        let v3_346 = Self::__fma(
             -(v3_273),
             v3_c75,
-            Self::fma(-(v3_s75), v3_265, Self::fma(0.384, v3_344, (-0.384) * v3_112)),
+            Self::__fma(-(v3_s75), v3_265, Self::__fma(0.384, v3_344, (-0.384) * v3_112)),
         );
-        let v3_351 = Self::fma(
+        let v3_351 = Self::__fma(
             v3_125,
             pi[30],
-            Self::fma(
+            Self::__fma(
                 v3_166,
                 pi[31],
-                Self::fma(
+                Self::__fma(
                     v3_c127,
                     v3_303,
-                    Self::fma(
+                    Self::__fma(
                         -(pi[35]),
                         v3_346,
-                        Self::fma(
+                        Self::__fma(
                             v3_340,
                             v3_116,
-                            Self::fma(
+                            Self::__fma(
                                 -(v3_319),
                                 v3_s127,
-                                Self::fma(-(v3_99), v3_246, v3_118 * pi[29]),
+                                Self::__fma(-(v3_99), v3_246, v3_118 * pi[29]),
                             ),
                         ),
                     ),
@@ -2318,83 +2461,91 @@ impl Panda {
             ),
         );
         let v3_360 = v3_100;
-        let v3_361 = Self::fma(0.088, v3_360, Self::fma((-0.088), v3_125, -v3_346));
+        let v3_361 = Self::__fma(0.088, v3_360, Self::__fma((-0.088), v3_125, -v3_346));
         let v3_363 = v3_99 * v3_99;
         let v3_364 = v3_116 * v3_116;
-        let v3_365 = Self::fma((-0.088), v3_364, Self::fma((-0.088), v3_363, v3_307));
+        let v3_365 = Self::__fma(
+            (-0.088),
+            v3_364,
+            Self::__fma((-0.088), v3_363, v3_307),
+        );
         let v3_367 = v3_178;
-        let v3_368 = Self::fma(
+        let v3_368 = Self::__fma(
             v3_365,
             v3_c127,
-            Self::fma(v3_361, v3_s127, Self::fma(0.107, v3_367, 0.107 * v3_176)),
+            Self::__fma(v3_361, v3_s127, Self::__fma(0.107, v3_367, 0.107 * v3_176)),
         );
         let v3_370 = v3_180;
-        let v3_373 = Self::fma(
+        let v3_373 = Self::__fma(
             -(v3_365),
             v3_s127,
-            Self::fma(v3_361, v3_c127, Self::fma((-0.107), v3_171, 0.107 * v3_370)),
+            Self::__fma(v3_361, v3_c127, Self::__fma((-0.107), v3_171, 0.107 * v3_370)),
         );
-        let v3_375 = Self::fma(
+        let v3_375 = Self::__fma(
             v3_373,
             pi[41],
-            Self::fma(
+            Self::__fma(
                 -(pi[42]),
                 v3_368,
-                Self::fma(
+                Self::__fma(
                     -(v3_140),
                     v3_315,
-                    Self::fma(
+                    Self::__fma(
                         v3_144,
                         v3_293,
-                        Self::fma(
+                        Self::__fma(
                             v3_171,
                             pi[38],
-                            Self::fma(pi[39], v3_176, v3_131 * pi[40]),
+                            Self::__fma(pi[39], v3_176, v3_131 * pi[40]),
                         ),
                     ),
                 ),
             ),
         );
         let v3_378 = v3_155;
-        let v3_380 = Self::fma(
+        let v3_380 = Self::__fma(
             pi[34],
             v3_346,
-            Self::fma(
+            Self::__fma(
                 v3_166,
                 pi[32],
-                Self::fma(
+                Self::__fma(
                     v3_257,
                     v3_99,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_340),
                         v3_97,
-                        Self::fma(v3_118, pi[30], Self::fma((-0.088), v3_378, -v3_375)),
+                        Self::__fma(
+                            v3_118,
+                            pi[30],
+                            Self::__fma((-0.088), v3_378, -v3_375),
+                        ),
                     ),
                 ),
             ),
         );
-        let v3_385 = Self::fma(
+        let v3_385 = Self::__fma(
             pi[23],
             v3_165,
-            Self::fma(
+            Self::__fma(
                 v3_225,
                 v3_85,
-                Self::fma(
+                Self::__fma(
                     pi[24],
                     v3_72,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_380),
                         v3_s90,
-                        Self::fma(
+                        Self::__fma(
                             v3_c90,
                             v3_351,
-                            Self::fma(
+                            Self::__fma(
                                 -(v3_332),
                                 v3_94,
-                                Self::fma(
+                                Self::__fma(
                                     v3_240,
                                     pi[28],
-                                    Self::fma(v3_112, pi[22], (-0.384) * v3_158),
+                                    Self::__fma(v3_112, pi[22], (-0.384) * v3_158),
                                 ),
                             ),
                         ),
@@ -2402,87 +2553,103 @@ impl Panda {
                 ),
             ),
         );
-        let v3_391 = Self::fma(v3_58, pi[18], v3_64 * pi[16]);
-        let v3_398 = Self::fma(v3_58, pi[19], Self::fma(pi[17], v3_64, pi[18] * v3_46));
-        let v3_403 = Self::fma(
+        let v3_391 = Self::__fma(v3_58, pi[18], v3_64 * pi[16]);
+        let v3_398 = Self::__fma(
+            v3_58,
+            pi[19],
+            Self::__fma(pi[17], v3_64, pi[18] * v3_46),
+        );
+        let v3_403 = Self::__fma(
             pi[17],
             v3_108,
-            Self::fma(
+            Self::__fma(
                 pi[15],
                 v3_56,
-                Self::fma(
+                Self::__fma(
                     v3_398,
                     v3_46,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_58),
                         v3_391,
-                        Self::fma(
+                        Self::__fma(
                             -(pi[21]),
                             v3_272,
-                            Self::fma(
+                            Self::__fma(
                                 v3_c75,
                                 v3_385,
-                                Self::fma(pi[16], v3_69, -(v3_324) * v3_s75),
+                                Self::__fma(pi[16], v3_69, -(v3_324) * v3_s75),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_411 = Self::fma(v3_35, pi[10], Self::fma(v3_50, pi[9], v3_43 * pi[8]));
-        let v3_419 = Self::fma(v3_35, pi[11], v3_43 * pi[9]);
-        let v3_422 = Self::fma((-0.316), v3_271, 9.81 * v3_269);
-        let v3_428 = Self::fma(v3_58, pi[17], Self::fma(pi[16], v3_46, v3_64 * pi[15]));
-        let v3_442 = Self::fma(-(v3_80), v3_332, v3_219 * v3_85);
-        let v3_443 = Self::fma(pi[27], v3_346, -v3_442);
-        let v3_444 = Self::fma(v3_277, pi[28], -v3_443);
-        let v3_445 = Self::fma(v3_351, v3_s90, -v3_444);
-        let v3_446 = Self::fma(v3_380, v3_c90, v3_445);
-        let v3_447 = Self::fma(v3_165, pi[25], v3_446);
-        let v3_448 = Self::fma(pi[24], v3_112, v3_447);
-        let v3_449 = Self::fma(v3_72, pi[26], v3_448);
-        let v3_450 = Self::fma(
+        let v3_411 = Self::__fma(
+            v3_35,
+            pi[10],
+            Self::__fma(v3_50, pi[9], v3_43 * pi[8]),
+        );
+        let v3_419 = Self::__fma(v3_35, pi[11], v3_43 * pi[9]);
+        let v3_422 = Self::__fma((-0.316), v3_271, 9.81 * v3_269);
+        let v3_428 = Self::__fma(
+            v3_58,
+            pi[17],
+            Self::__fma(pi[16], v3_46, v3_64 * pi[15]),
+        );
+        let v3_442 = Self::__fma(-(v3_80), v3_332, v3_219 * v3_85);
+        let v3_443 = Self::__fma(pi[27], v3_346, -v3_442);
+        let v3_444 = Self::__fma(v3_277, pi[28], -v3_443);
+        let v3_445 = Self::__fma(v3_351, v3_s90, -v3_444);
+        let v3_446 = Self::__fma(v3_380, v3_c90, v3_445);
+        let v3_447 = Self::__fma(v3_165, pi[25], v3_446);
+        let v3_448 = Self::__fma(pi[24], v3_112, v3_447);
+        let v3_449 = Self::__fma(v3_72, pi[26], v3_448);
+        let v3_450 = Self::__fma(
             -(v3_398),
             v3_64,
-            Self::fma(
+            Self::__fma(
                 pi[20],
                 v3_272,
-                Self::fma(
+                Self::__fma(
                     pi[16],
                     v3_56,
-                    Self::fma(
+                    Self::__fma(
                         v3_58,
                         v3_428,
-                        Self::fma(v3_108, pi[18], Self::fma((-0.0825), v3_201, v3_449)),
+                        Self::__fma(
+                            v3_108,
+                            pi[18],
+                            Self::__fma((-0.0825), v3_201, v3_449),
+                        ),
                     ),
                 ),
             ),
         );
-        let v3_453 = Self::fma(
+        let v3_453 = Self::__fma(
             v3_106,
             pi[11],
-            Self::fma(
+            Self::__fma(
                 v3_450,
                 v3_c29,
-                Self::fma(
+                Self::__fma(
                     pi[13],
                     v3_422,
-                    Self::fma(
+                    Self::__fma(
                         v3_43,
                         v3_419,
-                        Self::fma(
+                        Self::__fma(
                             v3_54,
                             pi[10],
-                            Self::fma(
+                            Self::__fma(
                                 v3_28,
                                 pi[12],
-                                Self::fma(
+                                Self::__fma(
                                     -(v3_411),
                                     v3_50,
-                                    Self::fma(
+                                    Self::__fma(
                                         v3_403,
                                         v3_s29,
-                                        Self::fma(-(pi[14]), v3_209, (-0.0825) * v3_204),
+                                        Self::__fma(-(pi[14]), v3_209, (-0.0825) * v3_204),
                                     ),
                                 ),
                             ),
@@ -2491,68 +2658,76 @@ impl Panda {
                 ),
             ),
         );
-        let v3_458 = Self::fma(pi[5], qd[1], Self::fma(-(pi[3]), v3_8, -(pi[4]) * v3_4));
-        let v3_460 = Self::fma(
+        let v3_458 = Self::__fma(
+            pi[5],
+            qd[1],
+            Self::__fma(-(pi[3]), v3_8, -(pi[4]) * v3_4),
+        );
+        let v3_460 = Self::__fma(
             v3_458,
             v3_8,
-            Self::fma(
+            Self::__fma(
                 pi[2],
                 v3_21,
-                Self::fma(qdd[1], pi[4], Self::fma(v3_13, qd[1], -v3_453)),
+                Self::__fma(qdd[1], pi[4], Self::__fma(v3_13, qd[1], -v3_453)),
             ),
         );
-        let v3_468 = Self::fma(v3_43, pi[10], Self::fma(pi[11], v3_50, v3_35 * pi[12]));
-        let v3_475 = Self::fma(v3_64, pi[21], -(pi[20]) * v3_46);
-        let v3_478 = Self::fma(
+        let v3_468 = Self::__fma(
+            v3_43,
+            pi[10],
+            Self::__fma(pi[11], v3_50, v3_35 * pi[12]),
+        );
+        let v3_475 = Self::__fma(v3_64, pi[21], -(pi[20]) * v3_46);
+        let v3_478 = Self::__fma(
             v3_c75,
             v3_199,
-            Self::fma(
+            Self::__fma(
                 v3_475,
                 v3_46,
-                Self::fma(
+                Self::__fma(
                     -(v3_108),
                     pi[21],
-                    Self::fma(-(v3_158), v3_s75, -(v3_58 * v3_58) * pi[20]),
+                    Self::__fma(-(v3_158), v3_s75, -(v3_58 * v3_58) * pi[20]),
                 ),
             ),
         );
-        let v3_489 = Self::fma(v3_c90, v3_188, v3_112 * pi[28]);
-        let v3_490 = Self::fma(v3_197, v3_s90, v3_489);
-        let v3_491 = Self::fma(pi[28], v3_343, v3_490);
-        let v3_492 = Self::fma(v3_165, pi[27], -v3_491);
-        let v3_493 = Self::fma(pi[27], v3_275, -v3_492);
-        let v3_494 = Self::fma(
+        let v3_489 = Self::__fma(v3_c90, v3_188, v3_112 * pi[28]);
+        let v3_490 = Self::__fma(v3_197, v3_s90, v3_489);
+        let v3_491 = Self::__fma(pi[28], v3_343, v3_490);
+        let v3_492 = Self::__fma(v3_165, pi[27], -v3_491);
+        let v3_493 = Self::__fma(pi[27], v3_275, -v3_492);
+        let v3_494 = Self::__fma(
             pi[20],
             v3_108,
-            Self::fma(-(v3_58 * v3_58), pi[21], Self::fma(-(v3_64), v3_475, v3_493)),
+            Self::__fma(-(v3_58 * v3_58), pi[21], Self::__fma(-(v3_64), v3_475, v3_493)),
         );
-        let v3_496 = Self::fma(v3_494, v3_c29, v3_478 * v3_s29);
-        let v3_499 = Self::fma(v3_s75, v3_385, v3_324 * v3_c75);
+        let v3_496 = Self::__fma(v3_494, v3_c29, v3_478 * v3_s29);
+        let v3_499 = Self::__fma(v3_s75, v3_385, v3_324 * v3_c75);
         let v3_500 = v3_493;
         let v3_501 = v3_264;
         let v3_507 = v3_239;
-        let v3_510 = Self::fma(
+        let v3_510 = Self::__fma(
             pi[17],
             v3_56,
-            Self::fma(
+            Self::__fma(
                 pi[20],
                 v3_507,
-                Self::fma(
+                Self::__fma(
                     -(v3_46),
                     v3_428,
-                    Self::fma(
+                    Self::__fma(
                         v3_69,
                         pi[18],
-                        Self::fma(
+                        Self::__fma(
                             v3_64,
                             v3_391,
-                            Self::fma(
+                            Self::__fma(
                                 v3_108,
                                 pi[19],
-                                Self::fma(
+                                Self::__fma(
                                     -(v3_501),
                                     pi[21],
-                                    Self::fma((-0.0825), v3_500, -v3_499),
+                                    Self::__fma((-0.0825), v3_500, -v3_499),
                                 ),
                             ),
                         ),
@@ -2560,73 +2735,73 @@ impl Panda {
                 ),
             ),
         );
-        let v3_513 = Self::fma(pi[14], v3_43, -(pi[13]) * v3_50);
-        let v3_519 = Self::fma(
+        let v3_513 = Self::__fma(pi[14], v3_43, -(pi[13]) * v3_50);
+        let v3_519 = Self::__fma(
             -(v3_494),
             v3_s29,
-            Self::fma(
+            Self::__fma(
                 -(v3_28),
                 pi[14],
-                Self::fma(
+                Self::__fma(
                     -(pi[13] * v3_35),
                     v3_35,
-                    Self::fma(v3_478, v3_c29, v3_513 * v3_50),
+                    Self::__fma(v3_478, v3_c29, v3_513 * v3_50),
                 ),
             ),
         );
-        let v3_521 = Self::fma((-0.316), v3_233, 9.81 * v3_c0);
-        let v3_523 = Self::fma(
+        let v3_521 = Self::__fma((-0.316), v3_233, 9.81 * v3_c0);
+        let v3_523 = Self::__fma(
             -(pi[13]),
             v3_521,
-            Self::fma(
+            Self::__fma(
                 v3_54,
                 pi[9],
-                Self::fma(
+                Self::__fma(
                     -(v3_43),
                     v3_468,
-                    Self::fma(
+                    Self::__fma(
                         v3_28,
                         pi[11],
-                        Self::fma(
+                        Self::__fma(
                             v3_411,
                             v3_35,
-                            Self::fma(
+                            Self::__fma(
                                 0.316,
                                 v3_519,
-                                Self::fma((-0.0825), v3_496, -v3_510),
+                                Self::__fma((-0.0825), v3_496, -v3_510),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_534 = Self::fma(
+        let v3_534 = Self::__fma(
             v3_28,
             pi[13],
-            Self::fma(-(v3_513), v3_43, Self::fma(-(v3_35 * v3_35), pi[14], -v3_204)),
+            Self::__fma(-(v3_513), v3_43, Self::__fma(-(v3_35 * v3_35), pi[14], -v3_204)),
         );
-        let v3_538 = Self::fma(
+        let v3_538 = Self::__fma(
             v3_28,
             pi[10],
-            Self::fma(
+            Self::__fma(
                 v3_54,
                 pi[8],
-                Self::fma(
+                Self::__fma(
                     -(v3_450),
                     v3_s29,
-                    Self::fma(
+                    Self::__fma(
                         v3_50,
                         v3_468,
-                        Self::fma(
+                        Self::__fma(
                             v3_403,
                             v3_c29,
-                            Self::fma(
+                            Self::__fma(
                                 v3_521,
                                 pi[14],
-                                Self::fma(
+                                Self::__fma(
                                     -(v3_35),
                                     v3_419,
-                                    Self::fma(v3_106, pi[9], (-0.316) * v3_534),
+                                    Self::__fma(v3_106, pi[9], (-0.316) * v3_534),
                                 ),
                             ),
                         ),
@@ -2634,54 +2809,54 @@ impl Panda {
                 ),
             ),
         );
-        let v3_544 = Self::fma(-(pi[2]), v3_8, pi[4] * qd[1]);
-        let v3_546 = Self::fma(
+        let v3_544 = Self::__fma(-(pi[2]), v3_8, pi[4] * qd[1]);
+        let v3_546 = Self::__fma(
             -(v3_544),
             qd[1],
-            Self::fma(
+            Self::__fma(
                 v3_26,
                 pi[2],
-                Self::fma(
+                Self::__fma(
                     qdd[1],
                     pi[3],
-                    Self::fma(
+                    Self::__fma(
                         v3_538,
                         v3_c38,
-                        Self::fma(
+                        Self::__fma(
                             pi[1],
                             v3_21,
-                            Self::fma(-(v3_523), v3_s38, -(v3_458) * v3_4),
+                            Self::__fma(-(v3_523), v3_s38, -(v3_458) * v3_4),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_548 = Self::fma(v3_546, v3_s0, v3_c0 * v3_460);
-        let v3_551 = Self::fma(pi[0], qdd[0], -v3_548);
+        let v3_548 = Self::__fma(v3_546, v3_s0, v3_c0 * v3_460);
+        let v3_551 = Self::__fma(pi[0], qdd[0], -v3_548);
         let v3_557 = v3_s0 * pi[7];
         let v3_561 = v3_c0 * pi[6];
-        let v3_563 = Self::fma(
+        let v3_563 = Self::__fma(
             v3_26,
             pi[4],
-            Self::fma(
+            Self::__fma(
                 pi[3],
                 v3_21,
-                Self::fma(
+                Self::__fma(
                     v3_523,
                     v3_c38,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_544),
                         v3_8,
-                        Self::fma(
+                        Self::__fma(
                             qdd[1],
                             pi[5],
-                            Self::fma(
+                            Self::__fma(
                                 v3_13,
                                 v3_4,
-                                Self::fma(
+                                Self::__fma(
                                     v3_538,
                                     v3_s38,
-                                    Self::fma((-9.81), v3_561, 9.81 * v3_557),
+                                    Self::__fma((-9.81), v3_561, 9.81 * v3_557),
                                 ),
                             ),
                         ),
@@ -2706,7 +2881,7 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
-        let (v4_s1, v4_c1) = Self::sin_cos(q[1]);
+        let (v4_s1, v4_c1) = Self::__sin_cos(q[1]);
         let v4_6 = v4_c1 * qd[0];
         let v4_7 = qd[1] * v4_6;
         let v4_8 = v4_s1 * qdd[0];
@@ -2714,14 +2889,14 @@ impl Panda {
         let v4_10 = -v4_7 - v4_9;
         let v4_12 = v4_s1 * qd[0];
         let v4_13 = qd[1] * v4_12;
-        let v4_15 = Self::fma(-(v4_c1), v4_13, v4_s1 * v4_10);
+        let v4_15 = Self::__fma(-(v4_c1), v4_13, v4_s1 * v4_10);
         let v4_16 = -(v4_15);
-        let v4_17 = Self::fma((-2.0), v4_7, -v4_9);
+        let v4_17 = Self::__fma((-2.0), v4_7, -v4_9);
         let v4_19 = v4_13;
         let v4_20 = v4_c1 * qdd[0];
         let v4_21 = v4_20;
-        let v4_22 = Self::fma(2.0, v4_19, -v4_21);
-        let v4_24 = Self::fma(v4_s1, v4_22, v4_17 * v4_c1);
+        let v4_22 = Self::__fma(2.0, v4_19, -v4_21);
+        let v4_24 = Self::__fma(v4_s1, v4_22, v4_17 * v4_c1);
         let v4_25 = -(v4_24);
         let v4_27 = v4_s1 * qd[0] * qd[0];
         let v4_28 = v4_c1 * v4_27;
@@ -2730,41 +2905,41 @@ impl Panda {
         let v4_32 = v4_s1 * v4_s1 * qd[0] * qd[0];
         let v4_33 = qd[1] * qd[1];
         let v4_34 = -v4_32 + v4_33;
-        let v4_36 = Self::fma(v4_34, v4_c1, v4_30 * v4_s1);
+        let v4_36 = Self::__fma(v4_34, v4_c1, v4_30 * v4_s1);
         let v4_37 = -(v4_36);
         let v4_38 = qdd[1] - v4_29;
         let v4_40 = v4_c1 * v4_c1 * qd[0] * qd[0];
         let v4_41 = v4_40 - v4_33;
-        let v4_43 = Self::fma(v4_41, v4_s1, v4_38 * v4_c1);
+        let v4_43 = Self::__fma(v4_41, v4_s1, v4_38 * v4_c1);
         let v4_44 = -(v4_43);
-        let (v4_s46, v4_c46) = Self::sin_cos(q[2]);
-        let v4_51 = Self::fma(v4_s46, v4_12, v4_c46 * qd[1]);
+        let (v4_s46, v4_c46) = Self::__sin_cos(q[2]);
+        let v4_51 = Self::__fma(v4_s46, v4_12, v4_c46 * qd[1]);
         let v4_52 = v4_51;
-        let v4_55 = Self::fma(-(v4_c46), v4_12, v4_s46 * qd[1]);
+        let v4_55 = Self::__fma(-(v4_c46), v4_12, v4_s46 * qd[1]);
         let v4_56 = v4_52 * v4_55;
-        let v4_62 = Self::fma(qdd[1], v4_s46, v4_10 * v4_c46);
-        let v4_63 = Self::fma(v4_52, qd[2], v4_62);
+        let v4_62 = Self::__fma(qdd[1], v4_s46, v4_10 * v4_c46);
+        let v4_63 = Self::__fma(v4_52, qd[2], v4_62);
         let v4_64 = v4_63;
         let v4_66 = v4_6;
         let v4_67 = qd[2] + v4_66;
         let v4_68 = v4_67;
         let v4_69 = v4_55 * v4_68;
         let v4_70 = v4_s46 * v4_69;
-        let v4_71 = Self::fma(v4_64, v4_c46, -v4_70);
-        let v4_73 = Self::fma(v4_s1, v4_71, v4_c1 * v4_56);
+        let v4_71 = Self::__fma(v4_64, v4_c46, -v4_70);
+        let v4_73 = Self::__fma(v4_s1, v4_71, v4_c1 * v4_56);
         let v4_74 = -(v4_73);
         let v4_75 = v4_52 * v4_68;
         let v4_76 = v4_75;
         let v4_77 = v4_76 + v4_63;
         let v4_79 = v4_69;
-        let v4_83 = Self::fma(-(qdd[1]), v4_c46, v4_s46 * v4_10);
-        let v4_84 = Self::fma(v4_55, qd[2], v4_83);
+        let v4_83 = Self::__fma(-(qdd[1]), v4_c46, v4_s46 * v4_10);
+        let v4_84 = Self::__fma(v4_55, qd[2], v4_83);
         let v4_85 = -v4_79 - v4_84;
-        let v4_87 = Self::fma(v4_c46, v4_85, -(v4_77) * v4_s46);
+        let v4_87 = Self::__fma(v4_c46, v4_85, -(v4_77) * v4_s46);
         let v4_89 = v4_55 * v4_55;
         let v4_90 = v4_52 * v4_52;
         let v4_91 = v4_89 - v4_90;
-        let v4_93 = Self::fma(-(v4_c1), v4_91, v4_s1 * v4_87);
+        let v4_93 = Self::__fma(-(v4_c1), v4_91, v4_s1 * v4_87);
         let v4_94 = -(v4_93);
         let v4_95 = v4_56;
         let v4_96 = v4_19 - v4_21;
@@ -2772,341 +2947,361 @@ impl Panda {
         let v4_99 = v4_95 - v4_98;
         let v4_101 = v4_68 * v4_68;
         let v4_102 = -v4_89 + v4_101;
-        let v4_104 = Self::fma(-(v4_102), v4_s46, v4_99 * v4_c46);
+        let v4_104 = Self::__fma(-(v4_102), v4_s46, v4_99 * v4_c46);
         let v4_106 = -v4_76 + v4_63;
-        let v4_108 = Self::fma(-(v4_106), v4_c1, v4_104 * v4_s1);
+        let v4_108 = Self::__fma(-(v4_106), v4_c1, v4_104 * v4_s1);
         let v4_109 = -(v4_108);
         let v4_110 = v4_95 + v4_98;
         let v4_111 = -v4_110;
         let v4_113 = -v4_101 + v4_90;
-        let v4_115 = Self::fma(v4_113, v4_c46, -(v4_111) * v4_s46);
+        let v4_115 = Self::__fma(v4_113, v4_c46, -(v4_111) * v4_s46);
         let v4_117 = v4_79 - v4_84;
-        let v4_119 = Self::fma(-(v4_c1), v4_117, v4_115 * v4_s1);
+        let v4_119 = Self::__fma(-(v4_c1), v4_117, v4_115 * v4_s1);
         let v4_120 = -(v4_119);
-        let v4_122 = Self::fma(v4_c46, v4_75, v4_70);
+        let v4_122 = Self::__fma(v4_c46, v4_75, v4_70);
         let v4_124 = -v4_98;
-        let v4_126 = Self::fma(-(v4_124), v4_c1, v4_122 * v4_s1);
+        let v4_126 = Self::__fma(-(v4_124), v4_c1, v4_122 * v4_s1);
         let v4_127 = -(v4_126);
         let v4_128 = -v4_51;
-        let v4_130 = Self::fma(v4_128, v4_52, -v4_101);
+        let v4_130 = Self::__fma(v4_128, v4_52, -v4_101);
         let v4_131 = v4_89 + v4_90;
-        let v4_132 = Self::fma(0.316, v4_131, Self::fma(0.316, v4_130, (-9.81) * v4_c1));
-        let v4_135 = Self::fma(-(v4_128), v4_55, -v4_98);
+        let v4_132 = Self::__fma(
+            0.316,
+            v4_131,
+            Self::__fma(0.316, v4_130, (-9.81) * v4_c1),
+        );
+        let v4_135 = Self::__fma(-(v4_128), v4_55, -v4_98);
         let v4_136 = v4_135 * v4_c46;
-        let v4_137 = Self::fma(-(v4_132), v4_s46, (-0.316) * v4_136);
+        let v4_137 = Self::__fma(-(v4_132), v4_s46, (-0.316) * v4_136);
         let v4_139 = v4_s1 * v4_s46;
         let v4_140 = v4_64 - v4_76;
-        let v4_141 = Self::fma((-0.316), v4_140, 9.81 * v4_139);
-        let v4_143 = Self::fma(-(v4_c1), v4_141, v4_s1 * v4_137);
+        let v4_141 = Self::__fma((-0.316), v4_140, 9.81 * v4_139);
+        let v4_143 = Self::__fma(-(v4_c1), v4_141, v4_s1 * v4_137);
         let v4_144 = -(v4_143);
         let v4_145 = -v4_67;
-        let v4_147 = Self::fma(v4_68, v4_145, -v4_89);
-        let v4_148 = Self::fma(
+        let v4_147 = Self::__fma(v4_68, v4_145, -v4_89);
+        let v4_148 = Self::__fma(
             (-0.316),
             v4_131,
-            Self::fma((-0.316), v4_147, 9.81 * v4_c1),
+            Self::__fma((-0.316), v4_147, 9.81 * v4_c1),
         );
         let v4_150 = v4_110;
         let v4_151 = v4_150 * v4_s46;
-        let v4_152 = Self::fma(v4_148, v4_c46, (-0.316) * v4_151);
+        let v4_152 = Self::__fma(v4_148, v4_c46, (-0.316) * v4_151);
         let v4_154 = v4_s1 * v4_c46;
         let v4_155 = -v4_84;
         let v4_156 = v4_155 + v4_79;
-        let v4_157 = Self::fma((-0.316), v4_156, 9.81 * v4_154);
-        let v4_159 = Self::fma(-(v4_157), v4_c1, v4_s1 * v4_152);
+        let v4_157 = Self::__fma((-0.316), v4_156, 9.81 * v4_154);
+        let v4_159 = Self::__fma(-(v4_157), v4_c1, v4_s1 * v4_152);
         let v4_160 = -(v4_159);
-        let (v4_s161, v4_c161) = Self::sin_cos(q[3]);
+        let (v4_s161, v4_c161) = Self::__sin_cos(q[3]);
         let v4_164 = qd[3] - v4_52;
         let v4_165 = v4_164;
-        let v4_169 = Self::fma(v4_68, v4_s161, v4_55 * v4_c161);
+        let v4_169 = Self::__fma(v4_68, v4_s161, v4_55 * v4_c161);
         let v4_170 = v4_165 * v4_169;
         let v4_171 = v4_c161 * v4_170;
-        let v4_175 = Self::fma(-(v4_55), v4_s161, v4_68 * v4_c161);
+        let v4_175 = Self::__fma(-(v4_55), v4_s161, v4_68 * v4_c161);
         let v4_176 = v4_175;
-        let v4_179 = Self::fma(v4_64, v4_c161, qd[3] * v4_176);
-        let v4_180 = Self::fma(v4_124, v4_s161, v4_179);
+        let v4_179 = Self::__fma(v4_64, v4_c161, qd[3] * v4_176);
+        let v4_180 = Self::__fma(v4_124, v4_s161, v4_179);
         let v4_181 = v4_180;
-        let v4_183 = Self::fma(v4_181, v4_s161, v4_171);
+        let v4_183 = Self::__fma(v4_181, v4_s161, v4_171);
         let v4_186 = v4_s161 * v4_170;
-        let v4_187 = Self::fma(v4_c161, v4_181, -v4_186);
+        let v4_187 = Self::__fma(v4_c161, v4_181, -v4_186);
         let v4_189 = v4_169 * v4_176;
-        let v4_191 = Self::fma(-(v4_s46), v4_189, v4_187 * v4_c46);
-        let v4_193 = Self::fma(v4_191, v4_s1, -(v4_183) * v4_c1);
+        let v4_191 = Self::__fma(-(v4_s46), v4_189, v4_187 * v4_c46);
+        let v4_193 = Self::__fma(v4_191, v4_s1, -(v4_183) * v4_c1);
         let v4_194 = -(v4_193);
         let v4_195 = v4_169 * v4_169;
         let v4_196 = v4_176 * v4_176;
         let v4_197 = v4_195 - v4_196;
         let v4_199 = v4_170;
-        let v4_203 = Self::fma(v4_64, v4_s161, qd[3] * v4_169);
-        let v4_204 = Self::fma(v4_124, v4_c161, -v4_203);
+        let v4_203 = Self::__fma(v4_64, v4_s161, qd[3] * v4_169);
+        let v4_204 = Self::__fma(v4_124, v4_c161, -v4_203);
         let v4_205 = v4_199 - v4_204;
         let v4_206 = -v4_205;
         let v4_208 = v4_165 * v4_176;
         let v4_209 = v4_208;
         let v4_210 = v4_209 + v4_180;
-        let v4_212 = Self::fma(-(v4_210), v4_s161, v4_c161 * v4_206);
-        let v4_214 = Self::fma(v4_212, v4_c46, v4_197 * v4_s46);
-        let v4_218 = Self::fma(v4_206, v4_s161, v4_210 * v4_c161);
-        let v4_220 = Self::fma(-(v4_218), v4_c1, v4_214 * v4_s1);
+        let v4_212 = Self::__fma(-(v4_210), v4_s161, v4_c161 * v4_206);
+        let v4_214 = Self::__fma(v4_212, v4_c46, v4_197 * v4_s46);
+        let v4_218 = Self::__fma(v4_206, v4_s161, v4_210 * v4_c161);
+        let v4_220 = Self::__fma(-(v4_218), v4_c1, v4_214 * v4_s1);
         let v4_221 = -(v4_220);
         let v4_222 = v4_165 * v4_165;
         let v4_223 = v4_222 - v4_195;
         let v4_225 = v4_189;
         let v4_227 = v4_155 - qdd[3];
         let v4_228 = v4_225 - v4_227;
-        let v4_230 = Self::fma(v4_228, v4_s161, v4_223 * v4_c161);
-        let v4_234 = Self::fma(-(v4_223), v4_s161, v4_228 * v4_c161);
+        let v4_230 = Self::__fma(v4_228, v4_s161, v4_223 * v4_c161);
+        let v4_234 = Self::__fma(-(v4_223), v4_s161, v4_228 * v4_c161);
         let v4_236 = -v4_209 + v4_180;
-        let v4_238 = Self::fma(v4_236, v4_s46, v4_234 * v4_c46);
-        let v4_240 = Self::fma(v4_s1, v4_238, -(v4_c1) * v4_230);
+        let v4_238 = Self::__fma(v4_236, v4_s46, v4_234 * v4_c46);
+        let v4_240 = Self::__fma(v4_s1, v4_238, -(v4_c1) * v4_230);
         let v4_241 = -(v4_240);
         let v4_242 = -v4_222 + v4_196;
         let v4_244 = v4_225 + v4_227;
         let v4_245 = -v4_244;
-        let v4_247 = Self::fma(v4_245, v4_c161, v4_242 * v4_s161);
-        let v4_251 = Self::fma(-(v4_245), v4_s161, v4_242 * v4_c161);
+        let v4_247 = Self::__fma(v4_245, v4_c161, v4_242 * v4_s161);
+        let v4_251 = Self::__fma(-(v4_245), v4_s161, v4_242 * v4_c161);
         let v4_253 = v4_199 + v4_204;
-        let v4_255 = Self::fma(v4_253, v4_s46, v4_251 * v4_c46);
-        let v4_257 = Self::fma(v4_255, v4_s1, -(v4_c1) * v4_247);
+        let v4_255 = Self::__fma(v4_253, v4_s46, v4_251 * v4_c46);
+        let v4_257 = Self::__fma(v4_255, v4_s1, -(v4_c1) * v4_247);
         let v4_258 = -(v4_257);
         let v4_259 = -v4_227;
-        let v4_262 = Self::fma(v4_c161, v4_208, v4_186);
-        let v4_264 = Self::fma(v4_262, v4_c46, v4_259 * v4_s46);
-        let v4_267 = Self::fma(v4_s161, v4_208, -v4_171);
-        let v4_269 = Self::fma(-(v4_c1), v4_267, v4_s1 * v4_264);
+        let v4_262 = Self::__fma(v4_c161, v4_208, v4_186);
+        let v4_264 = Self::__fma(v4_262, v4_c46, v4_259 * v4_s46);
+        let v4_267 = Self::__fma(v4_s161, v4_208, -v4_171);
+        let v4_269 = Self::__fma(-(v4_c1), v4_267, v4_s1 * v4_264);
         let v4_270 = -(v4_269);
         let v4_271 = v4_205;
-        let v4_272 = Self::fma(
+        let v4_272 = Self::__fma(
             (-0.316),
             v4_140,
-            Self::fma(9.81, v4_139, Self::fma(0.0825, v4_95, 0.0825 * v4_124)),
+            Self::__fma(9.81, v4_139, Self::__fma(0.0825, v4_95, 0.0825 * v4_124)),
         );
         let v4_273 = v4_c161 * v4_272;
-        let v4_274 = Self::fma((-0.0825), v4_271, v4_273);
+        let v4_274 = Self::__fma((-0.0825), v4_271, v4_273);
         let v4_276 = v4_272 * v4_s161;
-        let v4_277 = Self::fma(0.316, v4_271, -v4_276);
-        let v4_279 = Self::fma(
+        let v4_277 = Self::__fma(0.316, v4_271, -v4_276);
+        let v4_279 = Self::__fma(
             (-0.316),
             v4_131,
-            Self::fma(0.0825, v4_79, Self::fma(9.81, v4_c1, (-0.0825) * v4_155)),
+            Self::__fma(0.0825, v4_79, Self::__fma(9.81, v4_c1, (-0.0825) * v4_155)),
         );
-        let v4_281 = Self::fma(
+        let v4_281 = Self::__fma(
             0.316,
             v4_156,
-            Self::fma((-9.81), v4_154, Self::fma((-0.0825), v4_90, (-0.0825) * v4_101)),
+            Self::__fma(
+                (-9.81),
+                v4_154,
+                Self::__fma((-0.0825), v4_90, (-0.0825) * v4_101),
+            ),
         );
-        let v4_283 = Self::fma(-(v4_281), v4_s161, v4_279 * v4_c161);
+        let v4_283 = Self::__fma(-(v4_281), v4_s161, v4_279 * v4_c161);
         let v4_284 = v4_283;
         let v4_285 = -v4_175;
-        let v4_287 = Self::fma(v4_285, v4_176, -v4_222);
-        let v4_290 = Self::fma(-(v4_285), v4_169, -v4_227);
-        let v4_292 = Self::fma(v4_290, v4_c161, v4_287 * v4_s161);
-        let v4_295 = Self::fma(-(v4_290), v4_s161, v4_c161 * v4_287);
-        let v4_296 = Self::fma(0.316, v4_295, Self::fma((-0.0825), v4_292, -v4_284));
-        let v4_298 = Self::fma(-(v4_s46), v4_296, v4_277 * v4_c46);
-        let v4_300 = Self::fma(v4_298, v4_s1, -(v4_274) * v4_c1);
+        let v4_287 = Self::__fma(v4_285, v4_176, -v4_222);
+        let v4_290 = Self::__fma(-(v4_285), v4_169, -v4_227);
+        let v4_292 = Self::__fma(v4_290, v4_c161, v4_287 * v4_s161);
+        let v4_295 = Self::__fma(-(v4_290), v4_s161, v4_c161 * v4_287);
+        let v4_296 = Self::__fma(0.316, v4_295, Self::__fma((-0.0825), v4_292, -v4_284));
+        let v4_298 = Self::__fma(-(v4_s46), v4_296, v4_277 * v4_c46);
+        let v4_300 = Self::__fma(v4_298, v4_s1, -(v4_274) * v4_c1);
         let v4_301 = -(v4_300);
         let v4_302 = -v4_164;
-        let v4_304 = Self::fma(v4_165, v4_302, -v4_195);
+        let v4_304 = Self::__fma(v4_165, v4_302, -v4_195);
         let v4_306 = v4_244;
-        let v4_308 = Self::fma(v4_306, v4_s161, v4_c161 * v4_304);
-        let v4_311 = Self::fma(-(v4_304), v4_s161, v4_306 * v4_c161);
-        let v4_314 = Self::fma(v4_281, v4_c161, v4_279 * v4_s161);
+        let v4_308 = Self::__fma(v4_306, v4_s161, v4_c161 * v4_304);
+        let v4_311 = Self::__fma(-(v4_304), v4_s161, v4_306 * v4_c161);
+        let v4_314 = Self::__fma(v4_281, v4_c161, v4_279 * v4_s161);
         let v4_315 = -v4_314;
-        let v4_316 = Self::fma(0.316, v4_311, Self::fma((-0.0825), v4_308, -v4_315));
-        let v4_319 = Self::fma(-(v4_302), v4_176, v4_180);
-        let v4_320 = Self::fma(0.316, v4_319, -v4_273);
-        let v4_322 = Self::fma(v4_320, v4_c46, -(v4_s46) * v4_316);
-        let v4_324 = Self::fma((-0.0825), v4_319, -v4_276);
-        let v4_326 = Self::fma(-(v4_324), v4_c1, v4_s1 * v4_322);
+        let v4_316 = Self::__fma(0.316, v4_311, Self::__fma((-0.0825), v4_308, -v4_315));
+        let v4_319 = Self::__fma(-(v4_302), v4_176, v4_180);
+        let v4_320 = Self::__fma(0.316, v4_319, -v4_273);
+        let v4_322 = Self::__fma(v4_320, v4_c46, -(v4_s46) * v4_316);
+        let v4_324 = Self::__fma((-0.0825), v4_319, -v4_276);
+        let v4_326 = Self::__fma(-(v4_324), v4_c1, v4_s1 * v4_322);
         let v4_327 = -(v4_326);
-        let (v4_s328, v4_c328) = Self::sin_cos(q[4]);
-        let v4_333 = Self::fma(v4_169, v4_c328, -(v4_165) * v4_s328);
+        let (v4_s328, v4_c328) = Self::__sin_cos(q[4]);
+        let v4_333 = Self::__fma(v4_169, v4_c328, -(v4_165) * v4_s328);
         let v4_335 = qd[4] + v4_175;
         let v4_336 = v4_335;
         let v4_337 = v4_333 * v4_336;
         let v4_338 = v4_c328 * v4_337;
-        let v4_343 = Self::fma(v4_169, v4_s328, v4_165 * v4_c328);
+        let v4_343 = Self::__fma(v4_169, v4_s328, v4_165 * v4_c328);
         let v4_344 = -v4_343;
-        let v4_346 = Self::fma(v4_344, qd[4], v4_c328 * v4_181);
-        let v4_347 = Self::fma(v4_259, v4_s328, -v4_346);
+        let v4_346 = Self::__fma(v4_344, qd[4], v4_c328 * v4_181);
+        let v4_347 = Self::__fma(v4_259, v4_s328, -v4_346);
         let v4_348 = -v4_347;
-        let v4_350 = Self::fma(v4_s328, v4_348, v4_338);
+        let v4_350 = Self::__fma(v4_s328, v4_348, v4_338);
         let v4_352 = v4_333 * v4_344;
         let v4_354 = v4_s328 * v4_337;
-        let v4_356 = Self::fma(v4_c328, v4_348, -v4_354);
-        let v4_358 = Self::fma(v4_356, v4_c161, v4_s161 * v4_352);
-        let v4_360 = Self::fma(v4_c46, v4_358, -(v4_s46) * v4_350);
-        let v4_364 = Self::fma(-(v4_c161), v4_352, v4_356 * v4_s161);
-        let v4_366 = Self::fma(-(v4_c1), v4_364, v4_360 * v4_s1);
+        let v4_356 = Self::__fma(v4_c328, v4_348, -v4_354);
+        let v4_358 = Self::__fma(v4_356, v4_c161, v4_s161 * v4_352);
+        let v4_360 = Self::__fma(v4_c46, v4_358, -(v4_s46) * v4_350);
+        let v4_364 = Self::__fma(-(v4_c161), v4_352, v4_356 * v4_s161);
+        let v4_366 = Self::__fma(-(v4_c1), v4_364, v4_360 * v4_s1);
         let v4_367 = -(v4_366);
         let v4_368 = v4_336 * v4_344;
         let v4_369 = v4_368;
         let v4_370 = v4_369 - v4_347;
         let v4_372 = v4_337;
-        let v4_376 = Self::fma(v4_s328, v4_181, v4_c328 * v4_259);
-        let v4_377 = Self::fma(v4_333, qd[4], v4_376);
+        let v4_376 = Self::__fma(v4_s328, v4_181, v4_c328 * v4_259);
+        let v4_377 = Self::__fma(v4_333, qd[4], v4_376);
         let v4_378 = v4_372 + v4_377;
         let v4_379 = -v4_378;
-        let v4_381 = Self::fma(v4_379, v4_c328, -(v4_s328) * v4_370);
+        let v4_381 = Self::__fma(v4_379, v4_c328, -(v4_s328) * v4_370);
         let v4_383 = v4_344 * v4_344;
         let v4_384 = v4_333 * v4_333;
         let v4_385 = -v4_383 + v4_384;
-        let v4_387 = Self::fma(v4_c161, v4_385, v4_381 * v4_s161);
-        let v4_391 = Self::fma(v4_379, v4_s328, v4_c328 * v4_370);
-        let v4_395 = Self::fma(-(v4_385), v4_s161, v4_381 * v4_c161);
-        let v4_397 = Self::fma(v4_395, v4_c46, -(v4_391) * v4_s46);
-        let v4_399 = Self::fma(v4_397, v4_s1, -(v4_c1) * v4_387);
+        let v4_387 = Self::__fma(v4_c161, v4_385, v4_381 * v4_s161);
+        let v4_391 = Self::__fma(v4_379, v4_s328, v4_c328 * v4_370);
+        let v4_395 = Self::__fma(-(v4_385), v4_s161, v4_381 * v4_c161);
+        let v4_397 = Self::__fma(v4_395, v4_c46, -(v4_391) * v4_s46);
+        let v4_399 = Self::__fma(v4_397, v4_s1, -(v4_c1) * v4_387);
         let v4_400 = -(v4_399);
         let v4_401 = v4_352;
         let v4_403 = qdd[4] + v4_204;
         let v4_404 = v4_401 + v4_403;
         let v4_406 = v4_336 * v4_336;
         let v4_407 = -v4_384 + v4_406;
-        let v4_409 = Self::fma(v4_c328, v4_407, v4_s328 * v4_404);
-        let v4_413 = Self::fma(-(v4_407), v4_s328, v4_c328 * v4_404);
+        let v4_409 = Self::__fma(v4_c328, v4_407, v4_s328 * v4_404);
+        let v4_413 = Self::__fma(-(v4_407), v4_s328, v4_c328 * v4_404);
         let v4_415 = -v4_369 - v4_347;
-        let v4_417 = Self::fma(-(v4_415), v4_s161, v4_413 * v4_c161);
-        let v4_419 = Self::fma(v4_c46, v4_417, -(v4_409) * v4_s46);
-        let v4_423 = Self::fma(v4_413, v4_s161, v4_415 * v4_c161);
-        let v4_425 = Self::fma(-(v4_c1), v4_423, v4_419 * v4_s1);
+        let v4_417 = Self::__fma(-(v4_415), v4_s161, v4_413 * v4_c161);
+        let v4_419 = Self::__fma(v4_c46, v4_417, -(v4_409) * v4_s46);
+        let v4_423 = Self::__fma(v4_413, v4_s161, v4_415 * v4_c161);
+        let v4_425 = Self::__fma(-(v4_c1), v4_423, v4_419 * v4_s1);
         let v4_426 = -(v4_425);
         let v4_427 = v4_372 - v4_377;
         let v4_429 = v4_383 - v4_406;
         let v4_431 = v4_401 - v4_403;
         let v4_432 = -v4_431;
-        let v4_434 = Self::fma(-(v4_432), v4_s328, v4_429 * v4_c328);
-        let v4_436 = Self::fma(v4_434, v4_s161, v4_427 * v4_c161);
-        let v4_440 = Self::fma(-(v4_427), v4_s161, v4_434 * v4_c161);
-        let v4_444 = Self::fma(v4_429, v4_s328, v4_c328 * v4_432);
-        let v4_446 = Self::fma(-(v4_444), v4_s46, v4_440 * v4_c46);
-        let v4_448 = Self::fma(v4_446, v4_s1, -(v4_436) * v4_c1);
+        let v4_434 = Self::__fma(-(v4_432), v4_s328, v4_429 * v4_c328);
+        let v4_436 = Self::__fma(v4_434, v4_s161, v4_427 * v4_c161);
+        let v4_440 = Self::__fma(-(v4_427), v4_s161, v4_434 * v4_c161);
+        let v4_444 = Self::__fma(v4_429, v4_s328, v4_c328 * v4_432);
+        let v4_446 = Self::__fma(-(v4_444), v4_s46, v4_440 * v4_c46);
+        let v4_448 = Self::__fma(v4_446, v4_s1, -(v4_436) * v4_c1);
         let v4_449 = -(v4_448);
-        let v4_451 = Self::fma(v4_c328, v4_368, v4_354);
+        let v4_451 = Self::__fma(v4_c328, v4_368, v4_354);
         let v4_453 = v4_403;
-        let v4_455 = Self::fma(v4_453, v4_c161, v4_451 * v4_s161);
-        let v4_459 = Self::fma(v4_451, v4_c161, -(v4_453) * v4_s161);
-        let v4_462 = Self::fma(v4_s328, v4_368, -v4_338);
-        let v4_464 = Self::fma(-(v4_462), v4_s46, v4_459 * v4_c46);
-        let v4_466 = Self::fma(v4_464, v4_s1, -(v4_455) * v4_c1);
+        let v4_455 = Self::__fma(v4_453, v4_c161, v4_451 * v4_s161);
+        let v4_459 = Self::__fma(v4_451, v4_c161, -(v4_453) * v4_s161);
+        let v4_462 = Self::__fma(v4_s328, v4_368, -v4_338);
+        let v4_464 = Self::__fma(-(v4_462), v4_s46, v4_459 * v4_c46);
+        let v4_466 = Self::__fma(v4_464, v4_s1, -(v4_455) * v4_c1);
         let v4_467 = -(v4_466);
         let v4_468 = v4_343;
-        let v4_470 = Self::fma(-(v4_468), v4_333, v4_403);
+        let v4_470 = Self::__fma(-(v4_468), v4_333, v4_403);
         let v4_471 = v4_470 * v4_c328;
-        let v4_473 = Self::fma(v4_468, v4_344, -v4_406);
-        let v4_475 = Self::fma(v4_473, v4_s328, v4_471);
+        let v4_473 = Self::__fma(v4_468, v4_344, -v4_406);
+        let v4_475 = Self::__fma(v4_473, v4_s328, v4_471);
         let v4_476 = v4_383 + v4_384;
         let v4_477 = v4_259 + v4_225;
-        let v4_478 = Self::fma(
+        let v4_478 = Self::__fma(
             0.0825,
             v4_477,
-            Self::fma(0.384, v4_476, Self::fma(0.384, v4_473, -v4_283)),
+            Self::__fma(0.384, v4_476, Self::__fma(0.384, v4_473, -v4_283)),
         );
-        let v4_480 = Self::fma(-(v4_s328), v4_478, (-0.384) * v4_471);
-        let v4_482 = Self::fma(0.0825, v4_196, Self::fma(0.0825, v4_222, v4_314));
+        let v4_480 = Self::__fma(-(v4_s328), v4_478, (-0.384) * v4_471);
+        let v4_482 = Self::__fma(0.0825, v4_196, Self::__fma(0.0825, v4_222, v4_314));
         let v4_484 = v4_204;
-        let v4_485 = Self::fma((-0.0825), v4_199, Self::fma(0.0825, v4_484, -v4_272));
-        let v4_487 = Self::fma(v4_485, v4_c328, v4_s328 * v4_482);
+        let v4_485 = Self::__fma(
+            (-0.0825),
+            v4_199,
+            Self::__fma(0.0825, v4_484, -v4_272),
+        );
+        let v4_487 = Self::__fma(v4_485, v4_c328, v4_s328 * v4_482);
         let v4_488 = v4_348 - v4_369;
-        let v4_489 = Self::fma((-0.384), v4_488, Self::fma((-0.0825), v4_475, -v4_487));
-        let v4_491 = Self::fma(
+        let v4_489 = Self::__fma(
+            (-0.384),
+            v4_488,
+            Self::__fma((-0.0825), v4_475, -v4_487),
+        );
+        let v4_491 = Self::__fma(
             v4_489,
             v4_c161,
-            Self::fma(v4_480, v4_s161, 0.0825 * v4_475),
+            Self::__fma(v4_480, v4_s161, 0.0825 * v4_475),
         );
         let v4_493 = v4_378;
         let v4_495 = v4_470 * v4_s328;
-        let v4_497 = Self::fma(v4_c328, v4_473, -v4_495);
-        let v4_499 = Self::fma(v4_497, v4_s161, v4_493 * v4_c161);
-        let v4_502 = Self::fma(-(v4_493), v4_s161, v4_497 * v4_c161);
-        let v4_504 = Self::fma(v4_c328, v4_478, (-0.384) * v4_495);
-        let v4_505 = Self::fma((-0.0825), v4_493, -v4_504);
-        let v4_506 = Self::fma(0.316, v4_502, Self::fma((-0.0825), v4_499, -v4_505));
-        let v4_510 = Self::fma(
+        let v4_497 = Self::__fma(v4_c328, v4_473, -v4_495);
+        let v4_499 = Self::__fma(v4_497, v4_s161, v4_493 * v4_c161);
+        let v4_502 = Self::__fma(-(v4_493), v4_s161, v4_497 * v4_c161);
+        let v4_504 = Self::__fma(v4_c328, v4_478, (-0.384) * v4_495);
+        let v4_505 = Self::__fma((-0.0825), v4_493, -v4_504);
+        let v4_506 = Self::__fma(0.316, v4_502, Self::__fma((-0.0825), v4_499, -v4_505));
+        let v4_510 = Self::__fma(
             -(v4_489),
             v4_s161,
-            Self::fma(v4_c161, v4_480, (-0.316) * v4_475),
+            Self::__fma(v4_c161, v4_480, (-0.316) * v4_475),
         );
-        let v4_512 = Self::fma(v4_510, v4_c46, -(v4_506) * v4_s46);
-        let v4_514 = Self::fma(v4_512, v4_s1, -(v4_c1) * v4_491);
+        let v4_512 = Self::__fma(v4_510, v4_c46, -(v4_506) * v4_s46);
+        let v4_514 = Self::__fma(v4_512, v4_s1, -(v4_c1) * v4_491);
         let v4_515 = -(v4_514);
         let v4_516 = -v4_335;
-        let v4_518 = Self::fma(-(v4_516), v4_344, -v4_347);
-        let v4_520 = Self::fma(v4_516, v4_336, -v4_384);
-        let v4_521 = Self::fma(
+        let v4_518 = Self::__fma(-(v4_516), v4_344, -v4_347);
+        let v4_520 = Self::__fma(v4_516, v4_336, -v4_384);
+        let v4_521 = Self::__fma(
             (-0.0825),
             v4_477,
-            Self::fma((-0.384), v4_476, Self::fma((-0.384), v4_520, v4_283)),
+            Self::__fma((-0.384), v4_476, Self::__fma((-0.384), v4_520, v4_283)),
         );
         let v4_523 = v4_431;
         let v4_524 = v4_523 * v4_c328;
-        let v4_525 = Self::fma(v4_s328, v4_521, 0.384 * v4_524);
-        let v4_526 = Self::fma((-0.0825), v4_518, -v4_525);
-        let v4_528 = Self::fma(-(v4_s328), v4_520, v4_524);
-        let v4_531 = Self::fma(v4_518, v4_c161, v4_528 * v4_s161);
-        let v4_534 = Self::fma(-(v4_518), v4_s161, v4_528 * v4_c161);
-        let v4_535 = Self::fma(0.316, v4_534, Self::fma((-0.0825), v4_531, -v4_526));
+        let v4_525 = Self::__fma(v4_s328, v4_521, 0.384 * v4_524);
+        let v4_526 = Self::__fma((-0.0825), v4_518, -v4_525);
+        let v4_528 = Self::__fma(-(v4_s328), v4_520, v4_524);
+        let v4_531 = Self::__fma(v4_518, v4_c161, v4_528 * v4_s161);
+        let v4_534 = Self::__fma(-(v4_518), v4_s161, v4_528 * v4_c161);
+        let v4_535 = Self::__fma(0.316, v4_534, Self::__fma((-0.0825), v4_531, -v4_526));
         let v4_538 = v4_523 * v4_s328;
-        let v4_539 = Self::fma(v4_c328, v4_521, (-0.384) * v4_538);
-        let v4_542 = Self::fma(v4_c328, v4_520, v4_538);
-        let v4_545 = Self::fma(-(v4_485), v4_s328, v4_c328 * v4_482);
+        let v4_539 = Self::__fma(v4_c328, v4_521, (-0.384) * v4_538);
+        let v4_542 = Self::__fma(v4_c328, v4_520, v4_538);
+        let v4_545 = Self::__fma(-(v4_485), v4_s328, v4_c328 * v4_482);
         let v4_546 = -v4_377;
         let v4_547 = v4_546 + v4_372;
-        let v4_548 = Self::fma((-0.384), v4_547, Self::fma((-0.0825), v4_542, -v4_545));
-        let v4_550 = Self::fma(
+        let v4_548 = Self::__fma(
+            (-0.384),
+            v4_547,
+            Self::__fma((-0.0825), v4_542, -v4_545),
+        );
+        let v4_550 = Self::__fma(
             -(v4_548),
             v4_s161,
-            Self::fma(v4_c161, v4_539, (-0.316) * v4_542),
+            Self::__fma(v4_c161, v4_539, (-0.316) * v4_542),
         );
-        let v4_552 = Self::fma(v4_550, v4_c46, -(v4_535) * v4_s46);
-        let v4_556 = Self::fma(
+        let v4_552 = Self::__fma(v4_550, v4_c46, -(v4_535) * v4_s46);
+        let v4_556 = Self::__fma(
             v4_539,
             v4_s161,
-            Self::fma(v4_548, v4_c161, 0.0825 * v4_542),
+            Self::__fma(v4_548, v4_c161, 0.0825 * v4_542),
         );
-        let v4_558 = Self::fma(-(v4_c1), v4_556, v4_552 * v4_s1);
+        let v4_558 = Self::__fma(-(v4_c1), v4_556, v4_552 * v4_s1);
         let v4_559 = -(v4_558);
-        let (v4_s560, v4_c560) = Self::sin_cos(q[5]);
-        let v4_565 = Self::fma(v4_336, v4_s560, v4_c560 * v4_333);
+        let (v4_s560, v4_c560) = Self::__sin_cos(q[5]);
+        let v4_565 = Self::__fma(v4_336, v4_s560, v4_c560 * v4_333);
         let v4_567 = qd[5] - v4_344;
         let v4_568 = v4_567;
         let v4_569 = v4_565 * v4_568;
         let v4_570 = v4_s560 * v4_569;
-        let v4_575 = Self::fma(-(v4_333), v4_s560, v4_c560 * v4_336);
+        let v4_575 = Self::__fma(-(v4_333), v4_s560, v4_c560 * v4_336);
         let v4_576 = v4_575;
-        let v4_578 = Self::fma(qd[5], v4_576, v4_c560 * v4_348);
-        let v4_579 = Self::fma(v4_453, v4_s560, v4_578);
+        let v4_578 = Self::__fma(qd[5], v4_576, v4_c560 * v4_348);
+        let v4_579 = Self::__fma(v4_453, v4_s560, v4_578);
         let v4_580 = v4_579;
-        let v4_582 = Self::fma(v4_c560, v4_580, -v4_570);
+        let v4_582 = Self::__fma(v4_c560, v4_580, -v4_570);
         let v4_584 = v4_576 * v4_565;
-        let v4_586 = Self::fma(-(v4_s328), v4_584, v4_c328 * v4_582);
+        let v4_586 = Self::__fma(-(v4_s328), v4_584, v4_c328 * v4_582);
         let v4_589 = v4_c560 * v4_569;
-        let v4_590 = Self::fma(v4_580, v4_s560, v4_589);
-        let v4_592 = Self::fma(v4_c161, v4_590, v4_586 * v4_s161);
-        let v4_596 = Self::fma(-(v4_590), v4_s161, v4_586 * v4_c161);
-        let v4_600 = Self::fma(v4_c328, v4_584, v4_582 * v4_s328);
-        let v4_602 = Self::fma(-(v4_600), v4_s46, v4_596 * v4_c46);
-        let v4_604 = Self::fma(v4_s1, v4_602, -(v4_c1) * v4_592);
+        let v4_590 = Self::__fma(v4_580, v4_s560, v4_589);
+        let v4_592 = Self::__fma(v4_c161, v4_590, v4_586 * v4_s161);
+        let v4_596 = Self::__fma(-(v4_590), v4_s161, v4_586 * v4_c161);
+        let v4_600 = Self::__fma(v4_c328, v4_584, v4_582 * v4_s328);
+        let v4_602 = Self::__fma(-(v4_600), v4_s46, v4_596 * v4_c46);
+        let v4_604 = Self::__fma(v4_s1, v4_602, -(v4_c1) * v4_592);
         let v4_605 = -(v4_604);
         let v4_606 = v4_576 * v4_568;
         let v4_607 = v4_606;
         let v4_608 = v4_607 + v4_579;
         let v4_610 = v4_569;
-        let v4_614 = Self::fma(v4_348, v4_s560, qd[5] * v4_565);
-        let v4_615 = Self::fma(v4_c560, v4_453, -v4_614);
+        let v4_614 = Self::__fma(v4_348, v4_s560, qd[5] * v4_565);
+        let v4_615 = Self::__fma(v4_c560, v4_453, -v4_614);
         let v4_616 = v4_610 - v4_615;
         let v4_617 = -v4_616;
-        let v4_619 = Self::fma(v4_c560, v4_617, -(v4_608) * v4_s560);
+        let v4_619 = Self::__fma(v4_c560, v4_617, -(v4_608) * v4_s560);
         let v4_621 = v4_576 * v4_576;
         let v4_622 = v4_565 * v4_565;
         let v4_623 = -v4_621 + v4_622;
-        let v4_625 = Self::fma(v4_s328, v4_623, v4_c328 * v4_619);
-        let v4_629 = Self::fma(v4_c560, v4_608, v4_617 * v4_s560);
-        let v4_631 = Self::fma(-(v4_629), v4_s161, v4_c161 * v4_625);
-        let v4_635 = Self::fma(v4_619, v4_s328, -(v4_c328) * v4_623);
-        let v4_637 = Self::fma(-(v4_635), v4_s46, v4_631 * v4_c46);
-        let v4_641 = Self::fma(v4_625, v4_s161, v4_629 * v4_c161);
-        let v4_643 = Self::fma(-(v4_641), v4_c1, v4_637 * v4_s1);
+        let v4_625 = Self::__fma(v4_s328, v4_623, v4_c328 * v4_619);
+        let v4_629 = Self::__fma(v4_c560, v4_608, v4_617 * v4_s560);
+        let v4_631 = Self::__fma(-(v4_629), v4_s161, v4_c161 * v4_625);
+        let v4_635 = Self::__fma(v4_619, v4_s328, -(v4_c328) * v4_623);
+        let v4_637 = Self::__fma(-(v4_635), v4_s46, v4_631 * v4_c46);
+        let v4_641 = Self::__fma(v4_625, v4_s161, v4_629 * v4_c161);
+        let v4_643 = Self::__fma(-(v4_641), v4_c1, v4_637 * v4_s1);
         let v4_644 = -(v4_643);
         let v4_645 = -v4_607 + v4_579;
         let v4_647 = v4_584;
@@ -3114,153 +3309,157 @@ impl Panda {
         let v4_650 = v4_647 - v4_649;
         let v4_652 = v4_568 * v4_568;
         let v4_653 = v4_652 - v4_622;
-        let v4_655 = Self::fma(-(v4_653), v4_s560, v4_c560 * v4_650);
-        let v4_657 = Self::fma(v4_s328, v4_655, -(v4_c328) * v4_645);
-        let v4_661 = Self::fma(v4_c328, v4_655, v4_645 * v4_s328);
-        let v4_665 = Self::fma(v4_s560, v4_650, v4_c560 * v4_653);
-        let v4_667 = Self::fma(-(v4_665), v4_s161, v4_c161 * v4_661);
-        let v4_669 = Self::fma(v4_667, v4_c46, -(v4_657) * v4_s46);
-        let v4_673 = Self::fma(v4_c161, v4_665, v4_661 * v4_s161);
-        let v4_675 = Self::fma(-(v4_c1), v4_673, v4_669 * v4_s1);
+        let v4_655 = Self::__fma(-(v4_653), v4_s560, v4_c560 * v4_650);
+        let v4_657 = Self::__fma(v4_s328, v4_655, -(v4_c328) * v4_645);
+        let v4_661 = Self::__fma(v4_c328, v4_655, v4_645 * v4_s328);
+        let v4_665 = Self::__fma(v4_s560, v4_650, v4_c560 * v4_653);
+        let v4_667 = Self::__fma(-(v4_665), v4_s161, v4_c161 * v4_661);
+        let v4_669 = Self::__fma(v4_667, v4_c46, -(v4_657) * v4_s46);
+        let v4_673 = Self::__fma(v4_c161, v4_665, v4_661 * v4_s161);
+        let v4_675 = Self::__fma(-(v4_c1), v4_673, v4_669 * v4_s1);
         let v4_676 = -(v4_675);
         let v4_677 = v4_647 + v4_649;
         let v4_678 = -v4_677;
         let v4_680 = -v4_652 + v4_621;
-        let v4_682 = Self::fma(v4_c560, v4_680, -(v4_678) * v4_s560);
+        let v4_682 = Self::__fma(v4_c560, v4_680, -(v4_678) * v4_s560);
         let v4_684 = v4_610 + v4_615;
-        let v4_686 = Self::fma(v4_684, v4_s328, v4_c328 * v4_682);
-        let v4_690 = Self::fma(v4_680, v4_s560, v4_c560 * v4_678);
-        let v4_692 = Self::fma(-(v4_s161), v4_690, v4_686 * v4_c161);
-        let v4_696 = Self::fma(v4_s328, v4_682, -(v4_684) * v4_c328);
-        let v4_698 = Self::fma(-(v4_696), v4_s46, v4_692 * v4_c46);
-        let v4_702 = Self::fma(v4_686, v4_s161, v4_c161 * v4_690);
-        let v4_704 = Self::fma(-(v4_c1), v4_702, v4_s1 * v4_698);
+        let v4_686 = Self::__fma(v4_684, v4_s328, v4_c328 * v4_682);
+        let v4_690 = Self::__fma(v4_680, v4_s560, v4_c560 * v4_678);
+        let v4_692 = Self::__fma(-(v4_s161), v4_690, v4_686 * v4_c161);
+        let v4_696 = Self::__fma(v4_s328, v4_682, -(v4_684) * v4_c328);
+        let v4_698 = Self::__fma(-(v4_696), v4_s46, v4_692 * v4_c46);
+        let v4_702 = Self::__fma(v4_686, v4_s161, v4_c161 * v4_690);
+        let v4_704 = Self::__fma(-(v4_c1), v4_702, v4_s1 * v4_698);
         let v4_705 = -(v4_704);
-        let v4_707 = Self::fma(v4_s560, v4_606, -v4_589);
+        let v4_707 = Self::__fma(v4_s560, v4_606, -v4_589);
         let v4_709 = -v4_649;
-        let v4_712 = Self::fma(v4_c560, v4_606, v4_570);
-        let v4_714 = Self::fma(v4_c328, v4_712, v4_709 * v4_s328);
-        let v4_716 = Self::fma(v4_714, v4_s161, v4_c161 * v4_707);
-        let v4_720 = Self::fma(v4_714, v4_c161, -(v4_s161) * v4_707);
-        let v4_724 = Self::fma(-(v4_709), v4_c328, v4_712 * v4_s328);
-        let v4_726 = Self::fma(-(v4_s46), v4_724, v4_720 * v4_c46);
-        let v4_728 = Self::fma(v4_726, v4_s1, -(v4_716) * v4_c1);
+        let v4_712 = Self::__fma(v4_c560, v4_606, v4_570);
+        let v4_714 = Self::__fma(v4_c328, v4_712, v4_709 * v4_s328);
+        let v4_716 = Self::__fma(v4_714, v4_s161, v4_c161 * v4_707);
+        let v4_720 = Self::__fma(v4_714, v4_c161, -(v4_s161) * v4_707);
+        let v4_724 = Self::__fma(-(v4_709), v4_c328, v4_712 * v4_s328);
+        let v4_726 = Self::__fma(-(v4_s46), v4_724, v4_720 * v4_c46);
+        let v4_728 = Self::__fma(v4_726, v4_s1, -(v4_716) * v4_c1);
         let v4_729 = -(v4_728);
         let v4_730 = -v4_575;
-        let v4_732 = Self::fma(-(v4_730), v4_565, -v4_649);
-        let v4_735 = Self::fma(v4_730, v4_576, -v4_652);
-        let v4_737 = Self::fma(v4_c560, v4_735, -(v4_732) * v4_s560);
+        let v4_732 = Self::__fma(-(v4_730), v4_565, -v4_649);
+        let v4_735 = Self::__fma(v4_730, v4_576, -v4_652);
+        let v4_737 = Self::__fma(v4_c560, v4_735, -(v4_732) * v4_s560);
         let v4_739 = v4_616;
-        let v4_741 = Self::fma(v4_s328, v4_739, v4_737 * v4_c328);
-        let v4_745 = Self::fma(v4_c560, v4_732, v4_735 * v4_s560);
-        let v4_747 = Self::fma(-(v4_745), v4_s161, v4_c161 * v4_741);
-        let v4_750 = Self::fma(v4_s161, v4_741, v4_745 * v4_c161);
-        let v4_751 = Self::fma((-0.384), v4_488, -v4_487);
+        let v4_741 = Self::__fma(v4_s328, v4_739, v4_737 * v4_c328);
+        let v4_745 = Self::__fma(v4_c560, v4_732, v4_735 * v4_s560);
+        let v4_747 = Self::__fma(-(v4_745), v4_s161, v4_c161 * v4_741);
+        let v4_750 = Self::__fma(v4_s161, v4_741, v4_745 * v4_c161);
+        let v4_751 = Self::__fma((-0.384), v4_488, -v4_487);
         let v4_752 = v4_s560 * v4_751;
         let v4_753 = v4_752;
-        let v4_754 = Self::fma(0.384, v4_739, -v4_753);
-        let v4_756 = Self::fma(0.384, v4_547, v4_545);
-        let v4_758 = Self::fma((-0.0825), v4_477, Self::fma((-0.384), v4_476, v4_283));
-        let v4_760 = Self::fma(-(v4_c560), v4_758, v4_756 * v4_s560);
+        let v4_754 = Self::__fma(0.384, v4_739, -v4_753);
+        let v4_756 = Self::__fma(0.384, v4_547, v4_545);
+        let v4_758 = Self::__fma(
+            (-0.0825),
+            v4_477,
+            Self::__fma((-0.384), v4_476, v4_283),
+        );
+        let v4_760 = Self::__fma(-(v4_c560), v4_758, v4_756 * v4_s560);
         let v4_761 = -v4_760;
-        let v4_762 = Self::fma(0.384, v4_737, -v4_761);
-        let v4_764 = Self::fma(v4_c328, v4_762, v4_s328 * v4_754);
-        let v4_765 = Self::fma((-0.0825), v4_745, -v4_764);
-        let v4_766 = Self::fma((-0.0825), v4_750, Self::fma(0.316, v4_747, -v4_765));
-        let v4_770 = Self::fma(-(v4_c328), v4_739, v4_737 * v4_s328);
+        let v4_762 = Self::__fma(0.384, v4_737, -v4_761);
+        let v4_764 = Self::__fma(v4_c328, v4_762, v4_s328 * v4_754);
+        let v4_765 = Self::__fma((-0.0825), v4_745, -v4_764);
+        let v4_766 = Self::__fma((-0.0825), v4_750, Self::__fma(0.316, v4_747, -v4_765));
+        let v4_770 = Self::__fma(-(v4_c328), v4_739, v4_737 * v4_s328);
         let v4_771 = v4_c560 * v4_751;
-        let v4_772 = Self::fma((-0.0825), v4_770, v4_771);
-        let v4_776 = Self::fma(v4_c328, v4_754, -(v4_s328) * v4_762);
-        let v4_778 = Self::fma(
+        let v4_772 = Self::__fma((-0.0825), v4_770, v4_771);
+        let v4_776 = Self::__fma(v4_c328, v4_754, -(v4_s328) * v4_762);
+        let v4_778 = Self::__fma(
             v4_776,
             v4_c161,
-            Self::fma(-(v4_772), v4_s161, (-0.316) * v4_770),
+            Self::__fma(-(v4_772), v4_s161, (-0.316) * v4_770),
         );
-        let v4_780 = Self::fma(v4_778, v4_c46, -(v4_s46) * v4_766);
-        let v4_784 = Self::fma(
+        let v4_780 = Self::__fma(v4_778, v4_c46, -(v4_s46) * v4_766);
+        let v4_784 = Self::__fma(
             v4_772,
             v4_c161,
-            Self::fma(v4_776, v4_s161, 0.0825 * v4_770),
+            Self::__fma(v4_776, v4_s161, 0.0825 * v4_770),
         );
-        let v4_786 = Self::fma(-(v4_784), v4_c1, v4_780 * v4_s1);
+        let v4_786 = Self::__fma(-(v4_784), v4_c1, v4_780 * v4_s1);
         let v4_787 = -(v4_786);
         let v4_788 = -v4_567;
-        let v4_790 = Self::fma(v4_568, v4_788, -v4_622);
+        let v4_790 = Self::__fma(v4_568, v4_788, -v4_622);
         let v4_792 = v4_677;
-        let v4_794 = Self::fma(v4_c560, v4_792, -(v4_790) * v4_s560);
-        let v4_797 = Self::fma(-(v4_788), v4_576, v4_579);
-        let v4_799 = Self::fma(-(v4_797), v4_c328, v4_s328 * v4_794);
-        let v4_800 = Self::fma((-0.0825), v4_799, -v4_753);
-        let v4_802 = Self::fma(0.384, v4_797, -v4_771);
-        let v4_806 = Self::fma(v4_c560, v4_756, v4_758 * v4_s560);
+        let v4_794 = Self::__fma(v4_c560, v4_792, -(v4_790) * v4_s560);
+        let v4_797 = Self::__fma(-(v4_788), v4_576, v4_579);
+        let v4_799 = Self::__fma(-(v4_797), v4_c328, v4_s328 * v4_794);
+        let v4_800 = Self::__fma((-0.0825), v4_799, -v4_753);
+        let v4_802 = Self::__fma(0.384, v4_797, -v4_771);
+        let v4_806 = Self::__fma(v4_c560, v4_756, v4_758 * v4_s560);
         let v4_807 = -v4_806;
-        let v4_808 = Self::fma(0.384, v4_794, -v4_807);
-        let v4_810 = Self::fma(-(v4_808), v4_s328, v4_c328 * v4_802);
-        let v4_812 = Self::fma(
+        let v4_808 = Self::__fma(0.384, v4_794, -v4_807);
+        let v4_810 = Self::__fma(-(v4_808), v4_s328, v4_c328 * v4_802);
+        let v4_812 = Self::__fma(
             v4_810,
             v4_s161,
-            Self::fma(v4_c161, v4_800, 0.0825 * v4_799),
+            Self::__fma(v4_c161, v4_800, 0.0825 * v4_799),
         );
-        let v4_816 = Self::fma(v4_802, v4_s328, v4_808 * v4_c328);
-        let v4_819 = Self::fma(v4_792, v4_s560, v4_c560 * v4_790);
-        let v4_820 = Self::fma((-0.0825), v4_819, -v4_816);
-        let v4_824 = Self::fma(v4_c328, v4_794, v4_797 * v4_s328);
-        let v4_826 = Self::fma(v4_824, v4_s161, v4_819 * v4_c161);
-        let v4_829 = Self::fma(v4_c161, v4_824, -(v4_819) * v4_s161);
-        let v4_830 = Self::fma(0.316, v4_829, Self::fma((-0.0825), v4_826, -v4_820));
-        let v4_834 = Self::fma(
+        let v4_816 = Self::__fma(v4_802, v4_s328, v4_808 * v4_c328);
+        let v4_819 = Self::__fma(v4_792, v4_s560, v4_c560 * v4_790);
+        let v4_820 = Self::__fma((-0.0825), v4_819, -v4_816);
+        let v4_824 = Self::__fma(v4_c328, v4_794, v4_797 * v4_s328);
+        let v4_826 = Self::__fma(v4_824, v4_s161, v4_819 * v4_c161);
+        let v4_829 = Self::__fma(v4_c161, v4_824, -(v4_819) * v4_s161);
+        let v4_830 = Self::__fma(0.316, v4_829, Self::__fma((-0.0825), v4_826, -v4_820));
+        let v4_834 = Self::__fma(
             v4_c161,
             v4_810,
-            Self::fma(-(v4_s161), v4_800, (-0.316) * v4_799),
+            Self::__fma(-(v4_s161), v4_800, (-0.316) * v4_799),
         );
-        let v4_836 = Self::fma(v4_834, v4_c46, -(v4_830) * v4_s46);
-        let v4_838 = Self::fma(v4_836, v4_s1, -(v4_c1) * v4_812);
+        let v4_836 = Self::__fma(v4_834, v4_c46, -(v4_830) * v4_s46);
+        let v4_838 = Self::__fma(v4_836, v4_s1, -(v4_c1) * v4_812);
         let v4_839 = -(v4_838);
-        let (v4_s840, v4_c840) = Self::sin_cos(q[6]);
-        let v4_845 = Self::fma(v4_568, v4_s840, v4_c840 * v4_565);
+        let (v4_s840, v4_c840) = Self::__sin_cos(q[6]);
+        let v4_845 = Self::__fma(v4_568, v4_s840, v4_c840 * v4_565);
         let v4_847 = qd[6] - v4_576;
         let v4_848 = v4_847;
         let v4_849 = v4_845 * v4_848;
         let v4_850 = v4_c840 * v4_849;
-        let v4_853 = Self::fma(-(v4_568), v4_c840, v4_s840 * v4_565);
+        let v4_853 = Self::__fma(-(v4_568), v4_c840, v4_s840 * v4_565);
         let v4_854 = -v4_853;
-        let v4_858 = Self::fma(v4_580, v4_c840, v4_709 * v4_s840);
-        let v4_859 = Self::fma(v4_854, qd[6], v4_858);
+        let v4_858 = Self::__fma(v4_580, v4_c840, v4_709 * v4_s840);
+        let v4_859 = Self::__fma(v4_854, qd[6], v4_858);
         let v4_860 = v4_859;
-        let v4_862 = Self::fma(v4_860, v4_s840, v4_850);
+        let v4_862 = Self::__fma(v4_860, v4_s840, v4_850);
         let v4_864 = v4_854 * v4_845;
         let v4_866 = v4_s840 * v4_849;
-        let v4_868 = Self::fma(v4_860, v4_c840, -v4_866);
-        let v4_870 = Self::fma(v4_c560, v4_868, -(v4_s560) * v4_864);
-        let v4_872 = Self::fma(v4_870, v4_c328, v4_s328 * v4_862);
-        let v4_876 = Self::fma(v4_868, v4_s560, v4_c560 * v4_864);
-        let v4_878 = Self::fma(v4_c161, v4_876, v4_872 * v4_s161);
-        let v4_882 = Self::fma(-(v4_c328), v4_862, v4_870 * v4_s328);
-        let v4_886 = Self::fma(-(v4_876), v4_s161, v4_872 * v4_c161);
-        let v4_888 = Self::fma(v4_886, v4_c46, -(v4_s46) * v4_882);
-        let v4_890 = Self::fma(v4_888, v4_s1, -(v4_c1) * v4_878);
+        let v4_868 = Self::__fma(v4_860, v4_c840, -v4_866);
+        let v4_870 = Self::__fma(v4_c560, v4_868, -(v4_s560) * v4_864);
+        let v4_872 = Self::__fma(v4_870, v4_c328, v4_s328 * v4_862);
+        let v4_876 = Self::__fma(v4_868, v4_s560, v4_c560 * v4_864);
+        let v4_878 = Self::__fma(v4_c161, v4_876, v4_872 * v4_s161);
+        let v4_882 = Self::__fma(-(v4_c328), v4_862, v4_870 * v4_s328);
+        let v4_886 = Self::__fma(-(v4_876), v4_s161, v4_872 * v4_c161);
+        let v4_888 = Self::__fma(v4_886, v4_c46, -(v4_s46) * v4_882);
+        let v4_890 = Self::__fma(v4_888, v4_s1, -(v4_c1) * v4_878);
         let v4_891 = -(v4_890);
         let v4_892 = v4_854 * v4_848;
         let v4_893 = v4_892;
         let v4_894 = v4_893 + v4_859;
         let v4_896 = v4_849;
-        let v4_900 = Self::fma(v4_580, v4_s840, qd[6] * v4_845);
-        let v4_901 = Self::fma(v4_709, v4_c840, -v4_900);
+        let v4_900 = Self::__fma(v4_580, v4_s840, qd[6] * v4_845);
+        let v4_901 = Self::__fma(v4_709, v4_c840, -v4_900);
         let v4_902 = v4_896 - v4_901;
         let v4_903 = -v4_902;
-        let v4_905 = Self::fma(v4_903, v4_c840, -(v4_894) * v4_s840);
+        let v4_905 = Self::__fma(v4_903, v4_c840, -(v4_894) * v4_s840);
         let v4_907 = v4_854 * v4_854;
         let v4_908 = v4_845 * v4_845;
         let v4_909 = -v4_907 + v4_908;
-        let v4_911 = Self::fma(v4_909, v4_s560, v4_c560 * v4_905);
-        let v4_915 = Self::fma(v4_903, v4_s840, v4_894 * v4_c840);
-        let v4_917 = Self::fma(-(v4_c328), v4_915, v4_911 * v4_s328);
-        let v4_921 = Self::fma(v4_c328, v4_911, v4_915 * v4_s328);
-        let v4_925 = Self::fma(v4_905, v4_s560, -(v4_c560) * v4_909);
-        let v4_927 = Self::fma(-(v4_925), v4_s161, v4_921 * v4_c161);
-        let v4_929 = Self::fma(v4_927, v4_c46, -(v4_917) * v4_s46);
-        let v4_933 = Self::fma(v4_921, v4_s161, v4_925 * v4_c161);
-        let v4_935 = Self::fma(-(v4_c1), v4_933, v4_929 * v4_s1);
+        let v4_911 = Self::__fma(v4_909, v4_s560, v4_c560 * v4_905);
+        let v4_915 = Self::__fma(v4_903, v4_s840, v4_894 * v4_c840);
+        let v4_917 = Self::__fma(-(v4_c328), v4_915, v4_911 * v4_s328);
+        let v4_921 = Self::__fma(v4_c328, v4_911, v4_915 * v4_s328);
+        let v4_925 = Self::__fma(v4_905, v4_s560, -(v4_c560) * v4_909);
+        let v4_927 = Self::__fma(-(v4_925), v4_s161, v4_921 * v4_c161);
+        let v4_929 = Self::__fma(v4_927, v4_c46, -(v4_917) * v4_s46);
+        let v4_933 = Self::__fma(v4_921, v4_s161, v4_925 * v4_c161);
+        let v4_935 = Self::__fma(-(v4_c1), v4_933, v4_929 * v4_s1);
         let v4_936 = -(v4_935);
         let v4_937 = -v4_893 + v4_859;
         let v4_939 = v4_864;
@@ -3269,160 +3468,172 @@ impl Panda {
         let v4_943 = v4_939 - v4_942;
         let v4_945 = v4_848 * v4_848;
         let v4_946 = v4_945 - v4_908;
-        let v4_948 = Self::fma(-(v4_946), v4_s840, v4_c840 * v4_943);
-        let v4_950 = Self::fma(v4_948, v4_s560, -(v4_c560) * v4_937);
-        let v4_954 = Self::fma(v4_s560, v4_937, v4_c560 * v4_948);
-        let v4_958 = Self::fma(v4_946, v4_c840, v4_943 * v4_s840);
-        let v4_960 = Self::fma(v4_s328, v4_958, v4_954 * v4_c328);
-        let v4_962 = Self::fma(v4_960, v4_s161, v4_950 * v4_c161);
-        let v4_966 = Self::fma(-(v4_c328), v4_958, v4_954 * v4_s328);
-        let v4_970 = Self::fma(v4_960, v4_c161, -(v4_950) * v4_s161);
-        let v4_972 = Self::fma(v4_970, v4_c46, -(v4_966) * v4_s46);
-        let v4_974 = Self::fma(v4_972, v4_s1, -(v4_962) * v4_c1);
+        let v4_948 = Self::__fma(-(v4_946), v4_s840, v4_c840 * v4_943);
+        let v4_950 = Self::__fma(v4_948, v4_s560, -(v4_c560) * v4_937);
+        let v4_954 = Self::__fma(v4_s560, v4_937, v4_c560 * v4_948);
+        let v4_958 = Self::__fma(v4_946, v4_c840, v4_943 * v4_s840);
+        let v4_960 = Self::__fma(v4_s328, v4_958, v4_954 * v4_c328);
+        let v4_962 = Self::__fma(v4_960, v4_s161, v4_950 * v4_c161);
+        let v4_966 = Self::__fma(-(v4_c328), v4_958, v4_954 * v4_s328);
+        let v4_970 = Self::__fma(v4_960, v4_c161, -(v4_950) * v4_s161);
+        let v4_972 = Self::__fma(v4_970, v4_c46, -(v4_966) * v4_s46);
+        let v4_974 = Self::__fma(v4_972, v4_s1, -(v4_962) * v4_c1);
         let v4_975 = -(v4_974);
         let v4_976 = v4_939 + v4_942;
         let v4_977 = -v4_976;
         let v4_979 = -v4_945 + v4_907;
-        let v4_981 = Self::fma(v4_979, v4_c840, -(v4_977) * v4_s840);
+        let v4_981 = Self::__fma(v4_979, v4_c840, -(v4_977) * v4_s840);
         let v4_983 = v4_896 + v4_901;
-        let v4_985 = Self::fma(-(v4_c560), v4_983, v4_981 * v4_s560);
-        let v4_989 = Self::fma(v4_c560, v4_981, v4_983 * v4_s560);
-        let v4_993 = Self::fma(v4_979, v4_s840, v4_977 * v4_c840);
-        let v4_995 = Self::fma(v4_993, v4_s328, v4_c328 * v4_989);
-        let v4_997 = Self::fma(v4_995, v4_c161, -(v4_985) * v4_s161);
-        let v4_1001 = Self::fma(v4_s328, v4_989, -(v4_993) * v4_c328);
-        let v4_1003 = Self::fma(-(v4_1001), v4_s46, v4_c46 * v4_997);
-        let v4_1007 = Self::fma(v4_995, v4_s161, v4_985 * v4_c161);
-        let v4_1009 = Self::fma(-(v4_c1), v4_1007, v4_1003 * v4_s1);
+        let v4_985 = Self::__fma(-(v4_c560), v4_983, v4_981 * v4_s560);
+        let v4_989 = Self::__fma(v4_c560, v4_981, v4_983 * v4_s560);
+        let v4_993 = Self::__fma(v4_979, v4_s840, v4_977 * v4_c840);
+        let v4_995 = Self::__fma(v4_993, v4_s328, v4_c328 * v4_989);
+        let v4_997 = Self::__fma(v4_995, v4_c161, -(v4_985) * v4_s161);
+        let v4_1001 = Self::__fma(v4_s328, v4_989, -(v4_993) * v4_c328);
+        let v4_1003 = Self::__fma(-(v4_1001), v4_s46, v4_c46 * v4_997);
+        let v4_1007 = Self::__fma(v4_995, v4_s161, v4_985 * v4_c161);
+        let v4_1009 = Self::__fma(-(v4_c1), v4_1007, v4_1003 * v4_s1);
         let v4_1010 = -(v4_1009);
-        let v4_1012 = Self::fma(v4_s840, v4_892, -v4_850);
-        let v4_1015 = Self::fma(v4_c840, v4_892, v4_866);
+        let v4_1012 = Self::__fma(v4_s840, v4_892, -v4_850);
+        let v4_1015 = Self::__fma(v4_c840, v4_892, v4_866);
         let v4_1017 = -v4_942;
-        let v4_1019 = Self::fma(v4_1017, v4_s560, v4_c560 * v4_1015);
-        let v4_1021 = Self::fma(v4_1019, v4_c328, v4_1012 * v4_s328);
-        let v4_1025 = Self::fma(v4_1015, v4_s560, -(v4_c560) * v4_1017);
-        let v4_1027 = Self::fma(v4_1025, v4_c161, v4_1021 * v4_s161);
-        let v4_1031 = Self::fma(-(v4_1012), v4_c328, v4_1019 * v4_s328);
-        let v4_1035 = Self::fma(v4_c161, v4_1021, -(v4_1025) * v4_s161);
-        let v4_1037 = Self::fma(v4_1035, v4_c46, -(v4_1031) * v4_s46);
-        let v4_1039 = Self::fma(v4_1037, v4_s1, -(v4_1027) * v4_c1);
+        let v4_1019 = Self::__fma(v4_1017, v4_s560, v4_c560 * v4_1015);
+        let v4_1021 = Self::__fma(v4_1019, v4_c328, v4_1012 * v4_s328);
+        let v4_1025 = Self::__fma(v4_1015, v4_s560, -(v4_c560) * v4_1017);
+        let v4_1027 = Self::__fma(v4_1025, v4_c161, v4_1021 * v4_s161);
+        let v4_1031 = Self::__fma(-(v4_1012), v4_c328, v4_1019 * v4_s328);
+        let v4_1035 = Self::__fma(v4_c161, v4_1021, -(v4_1025) * v4_s161);
+        let v4_1037 = Self::__fma(v4_1035, v4_c46, -(v4_1031) * v4_s46);
+        let v4_1039 = Self::__fma(v4_1037, v4_s1, -(v4_1027) * v4_c1);
         let v4_1040 = -(v4_1039);
         let v4_1041 = v4_853;
-        let v4_1043 = Self::fma(-(v4_845), v4_1041, -v4_942);
+        let v4_1043 = Self::__fma(-(v4_845), v4_1041, -v4_942);
         let v4_1044 = v4_1043 * v4_s840;
         let v4_1045 = v4_902;
-        let v4_1046 = Self::fma(0.088, v4_647, Self::fma(0.088, v4_709, -v4_760));
-        let v4_1048 = Self::fma(v4_854, v4_1041, -v4_945);
+        let v4_1046 = Self::__fma(0.088, v4_647, Self::__fma(0.088, v4_709, -v4_760));
+        let v4_1048 = Self::__fma(v4_854, v4_1041, -v4_945);
         let v4_1049 = v4_907 + v4_908;
-        let v4_1050 = Self::fma(0.107, v4_1049, Self::fma(0.107, v4_1048, v4_1046));
-        let v4_1052 = Self::fma(
+        let v4_1050 = Self::__fma(0.107, v4_1049, Self::__fma(0.107, v4_1048, v4_1046));
+        let v4_1052 = Self::__fma(
             v4_c840,
             v4_1050,
-            Self::fma((-0.088), v4_1045, (-0.107) * v4_1044),
+            Self::__fma((-0.088), v4_1045, (-0.107) * v4_1044),
         );
-        let v4_1055 = Self::fma(v4_1048, v4_c840, -v4_1044);
-        let v4_1057 = Self::fma(v4_c560, v4_1055, v4_1045 * v4_s560);
-        let v4_1058 = Self::fma(0.384, v4_1057, -v4_1052);
+        let v4_1055 = Self::__fma(v4_1048, v4_c840, -v4_1044);
+        let v4_1057 = Self::__fma(v4_c560, v4_1055, v4_1045 * v4_s560);
+        let v4_1058 = Self::__fma(0.384, v4_1057, -v4_1052);
         let v4_1060 = v4_c840 * v4_1043;
-        let v4_1062 = Self::fma(v4_1048, v4_s840, v4_1060);
-        let v4_1064 = Self::fma(-(v4_1050), v4_s840, (-0.107) * v4_1060);
-        let v4_1066 = Self::fma(0.088, v4_610, Self::fma((-0.088), v4_940, -v4_751));
-        let v4_1068 = Self::fma((-0.088), v4_621, Self::fma((-0.088), v4_652, v4_806));
-        let v4_1070 = Self::fma(
+        let v4_1062 = Self::__fma(v4_1048, v4_s840, v4_1060);
+        let v4_1064 = Self::__fma(-(v4_1050), v4_s840, (-0.107) * v4_1060);
+        let v4_1066 = Self::__fma(0.088, v4_610, Self::__fma((-0.088), v4_940, -v4_751));
+        let v4_1068 = Self::__fma(
+            (-0.088),
+            v4_621,
+            Self::__fma((-0.088), v4_652, v4_806),
+        );
+        let v4_1070 = Self::__fma(
             -(v4_1068),
             v4_s840,
-            Self::fma(v4_1066, v4_c840, Self::fma((-0.107), v4_860, 0.107 * v4_893)),
+            Self::__fma(v4_1066, v4_c840, Self::__fma((-0.107), v4_860, 0.107 * v4_893)),
         );
-        let v4_1071 = Self::fma((-0.088), v4_1062, -v4_1070);
-        let v4_1073 = Self::fma(
+        let v4_1071 = Self::__fma((-0.088), v4_1062, -v4_1070);
+        let v4_1073 = Self::__fma(
             -(v4_1071),
             v4_s560,
-            Self::fma(v4_1064, v4_c560, 0.384 * v4_1062),
+            Self::__fma(v4_1064, v4_c560, 0.384 * v4_1062),
         );
-        let v4_1075 = Self::fma(v4_c328, v4_1073, -(v4_1058) * v4_s328);
-        let v4_1079 = Self::fma(-(v4_c328), v4_1062, v4_s328 * v4_1057);
-        let v4_1082 = Self::fma(v4_1071, v4_c560, v4_1064 * v4_s560);
-        let v4_1083 = Self::fma((-0.0825), v4_1079, v4_1082);
-        let v4_1085 = Self::fma(
+        let v4_1075 = Self::__fma(v4_c328, v4_1073, -(v4_1058) * v4_s328);
+        let v4_1079 = Self::__fma(-(v4_c328), v4_1062, v4_s328 * v4_1057);
+        let v4_1082 = Self::__fma(v4_1071, v4_c560, v4_1064 * v4_s560);
+        let v4_1083 = Self::__fma((-0.0825), v4_1079, v4_1082);
+        let v4_1085 = Self::__fma(
             v4_1083,
             v4_c161,
-            Self::fma(v4_1075, v4_s161, 0.0825 * v4_1079),
+            Self::__fma(v4_1075, v4_s161, 0.0825 * v4_1079),
         );
-        let v4_1089 = Self::fma(v4_s560, v4_1055, -(v4_c560) * v4_1045);
-        let v4_1093 = Self::fma(v4_s328, v4_1062, v4_c328 * v4_1057);
-        let v4_1095 = Self::fma(v4_1093, v4_s161, v4_1089 * v4_c161);
-        let v4_1098 = Self::fma(v4_1058, v4_c328, v4_1073 * v4_s328);
-        let v4_1099 = Self::fma((-0.0825), v4_1089, -v4_1098);
-        let v4_1102 = Self::fma(v4_c161, v4_1093, -(v4_1089) * v4_s161);
-        let v4_1103 = Self::fma(0.316, v4_1102, Self::fma((-0.0825), v4_1095, -v4_1099));
-        let v4_1107 = Self::fma(
+        let v4_1089 = Self::__fma(v4_s560, v4_1055, -(v4_c560) * v4_1045);
+        let v4_1093 = Self::__fma(v4_s328, v4_1062, v4_c328 * v4_1057);
+        let v4_1095 = Self::__fma(v4_1093, v4_s161, v4_1089 * v4_c161);
+        let v4_1098 = Self::__fma(v4_1058, v4_c328, v4_1073 * v4_s328);
+        let v4_1099 = Self::__fma((-0.0825), v4_1089, -v4_1098);
+        let v4_1102 = Self::__fma(v4_c161, v4_1093, -(v4_1089) * v4_s161);
+        let v4_1103 = Self::__fma(
+            0.316,
+            v4_1102,
+            Self::__fma((-0.0825), v4_1095, -v4_1099),
+        );
+        let v4_1107 = Self::__fma(
             v4_1075,
             v4_c161,
-            Self::fma(-(v4_1083), v4_s161, (-0.316) * v4_1079),
+            Self::__fma(-(v4_1083), v4_s161, (-0.316) * v4_1079),
         );
-        let v4_1109 = Self::fma(v4_1107, v4_c46, -(v4_s46) * v4_1103);
-        let v4_1111 = Self::fma(v4_1109, v4_s1, -(v4_1085) * v4_c1);
+        let v4_1109 = Self::__fma(v4_1107, v4_c46, -(v4_s46) * v4_1103);
+        let v4_1111 = Self::__fma(v4_1109, v4_s1, -(v4_1085) * v4_c1);
         let v4_1112 = -(v4_1111);
         let v4_1113 = -v4_847;
-        let v4_1115 = Self::fma(v4_848, v4_1113, -v4_908);
+        let v4_1115 = Self::__fma(v4_848, v4_1113, -v4_908);
         let v4_1117 = v4_976;
         let v4_1118 = v4_1117 * v4_c840;
-        let v4_1119 = Self::fma(-(v4_1115), v4_s840, v4_1118);
-        let v4_1122 = Self::fma(-(v4_854), v4_1113, v4_859);
-        let v4_1124 = Self::fma(v4_1122, v4_s560, v4_c560 * v4_1119);
-        let v4_1125 = Self::fma(
+        let v4_1119 = Self::__fma(-(v4_1115), v4_s840, v4_1118);
+        let v4_1122 = Self::__fma(-(v4_854), v4_1113, v4_859);
+        let v4_1124 = Self::__fma(v4_1122, v4_s560, v4_c560 * v4_1119);
+        let v4_1125 = Self::__fma(
             (-0.107),
             v4_1049,
-            Self::fma((-0.107), v4_1115, -v4_1046),
+            Self::__fma((-0.107), v4_1115, -v4_1046),
         );
-        let v4_1127 = Self::fma(
+        let v4_1127 = Self::__fma(
             v4_1125,
             v4_s840,
-            Self::fma(0.107, v4_1118, (-0.088) * v4_1122),
+            Self::__fma(0.107, v4_1118, (-0.088) * v4_1122),
         );
-        let v4_1128 = Self::fma(0.384, v4_1124, -v4_1127);
+        let v4_1128 = Self::__fma(0.384, v4_1124, -v4_1127);
         let v4_1131 = v4_1117 * v4_s840;
-        let v4_1132 = Self::fma(v4_c840, v4_1125, (-0.107) * v4_1131);
-        let v4_1135 = Self::fma(v4_1115, v4_c840, v4_1131);
+        let v4_1132 = Self::__fma(v4_c840, v4_1125, (-0.107) * v4_1131);
+        let v4_1135 = Self::__fma(v4_1115, v4_c840, v4_1131);
         let v4_1138 = v4_901;
-        let v4_1139 = Self::fma(
+        let v4_1139 = Self::__fma(
             -(v4_1068),
             v4_c840,
-            Self::fma(
+            Self::__fma(
                 -(v4_1066),
                 v4_s840,
-                Self::fma((-0.107), v4_896, (-0.107) * v4_1138),
+                Self::__fma((-0.107), v4_896, (-0.107) * v4_1138),
             ),
         );
-        let v4_1140 = Self::fma((-0.088), v4_1135, -v4_1139);
-        let v4_1142 = Self::fma(
+        let v4_1140 = Self::__fma((-0.088), v4_1135, -v4_1139);
+        let v4_1142 = Self::__fma(
             -(v4_1140),
             v4_s560,
-            Self::fma(v4_c560, v4_1132, 0.384 * v4_1135),
+            Self::__fma(v4_c560, v4_1132, 0.384 * v4_1135),
         );
-        let v4_1144 = Self::fma(v4_1142, v4_c328, -(v4_s328) * v4_1128);
-        let v4_1148 = Self::fma(-(v4_c328), v4_1135, v4_1124 * v4_s328);
-        let v4_1151 = Self::fma(v4_c560, v4_1140, v4_1132 * v4_s560);
-        let v4_1152 = Self::fma((-0.0825), v4_1148, v4_1151);
-        let v4_1154 = Self::fma(
+        let v4_1144 = Self::__fma(v4_1142, v4_c328, -(v4_s328) * v4_1128);
+        let v4_1148 = Self::__fma(-(v4_c328), v4_1135, v4_1124 * v4_s328);
+        let v4_1151 = Self::__fma(v4_c560, v4_1140, v4_1132 * v4_s560);
+        let v4_1152 = Self::__fma((-0.0825), v4_1148, v4_1151);
+        let v4_1154 = Self::__fma(
             -(v4_1152),
             v4_s161,
-            Self::fma(v4_1144, v4_c161, (-0.316) * v4_1148),
+            Self::__fma(v4_1144, v4_c161, (-0.316) * v4_1148),
         );
-        let v4_1158 = Self::fma(v4_s328, v4_1135, v4_c328 * v4_1124);
-        let v4_1162 = Self::fma(v4_1119, v4_s560, -(v4_c560) * v4_1122);
-        let v4_1164 = Self::fma(-(v4_1162), v4_s161, v4_c161 * v4_1158);
-        let v4_1167 = Self::fma(v4_1162, v4_c161, v4_1158 * v4_s161);
-        let v4_1170 = Self::fma(v4_1142, v4_s328, v4_c328 * v4_1128);
-        let v4_1171 = Self::fma((-0.0825), v4_1162, -v4_1170);
-        let v4_1172 = Self::fma((-0.0825), v4_1167, Self::fma(0.316, v4_1164, -v4_1171));
-        let v4_1174 = Self::fma(-(v4_1172), v4_s46, v4_1154 * v4_c46);
-        let v4_1178 = Self::fma(
+        let v4_1158 = Self::__fma(v4_s328, v4_1135, v4_c328 * v4_1124);
+        let v4_1162 = Self::__fma(v4_1119, v4_s560, -(v4_c560) * v4_1122);
+        let v4_1164 = Self::__fma(-(v4_1162), v4_s161, v4_c161 * v4_1158);
+        let v4_1167 = Self::__fma(v4_1162, v4_c161, v4_1158 * v4_s161);
+        let v4_1170 = Self::__fma(v4_1142, v4_s328, v4_c328 * v4_1128);
+        let v4_1171 = Self::__fma((-0.0825), v4_1162, -v4_1170);
+        let v4_1172 = Self::__fma(
+            (-0.0825),
+            v4_1167,
+            Self::__fma(0.316, v4_1164, -v4_1171),
+        );
+        let v4_1174 = Self::__fma(-(v4_1172), v4_s46, v4_1154 * v4_c46);
+        let v4_1178 = Self::__fma(
             v4_1152,
             v4_c161,
-            Self::fma(v4_1144, v4_s161, 0.0825 * v4_1148),
+            Self::__fma(v4_1144, v4_s161, 0.0825 * v4_1148),
         );
-        let v4_1180 = Self::fma(-(v4_1178), v4_c1, v4_s1 * v4_1174);
+        let v4_1180 = Self::__fma(-(v4_1178), v4_c1, v4_s1 * v4_1174);
         let v4_1181 = -(v4_1180);
         let v4_1182 = -(v4_28);
         let v4_1183 = v4_32 - v4_40;
@@ -3431,43 +3642,43 @@ impl Panda {
         let v4_1186 = -(9.81 * v4_c1);
         let v4_1187 = 9.81 * v4_s1;
         let v4_1189 = v4_c46 * v4_69;
-        let v4_1190 = Self::fma(v4_64, v4_s46, v4_1189);
-        let v4_1193 = Self::fma(v4_77, v4_c46, v4_s46 * v4_85);
-        let v4_1196 = Self::fma(v4_99, v4_s46, v4_102 * v4_c46);
-        let v4_1199 = Self::fma(v4_111, v4_c46, v4_s46 * v4_113);
-        let v4_1201 = Self::fma(v4_s46, v4_75, -v4_1189);
+        let v4_1190 = Self::__fma(v4_64, v4_s46, v4_1189);
+        let v4_1193 = Self::__fma(v4_77, v4_c46, v4_s46 * v4_85);
+        let v4_1196 = Self::__fma(v4_99, v4_s46, v4_102 * v4_c46);
+        let v4_1199 = Self::__fma(v4_111, v4_c46, v4_s46 * v4_113);
+        let v4_1201 = Self::__fma(v4_s46, v4_75, -v4_1189);
         let v4_1203 = v4_135 * v4_s46;
-        let v4_1204 = Self::fma(v4_132, v4_c46, (-0.316) * v4_1203);
+        let v4_1204 = Self::__fma(v4_132, v4_c46, (-0.316) * v4_1203);
         let v4_1205 = v4_150 * v4_c46;
-        let v4_1207 = Self::fma(v4_s46, v4_148, 0.316 * v4_1205);
-        let v4_1210 = Self::fma(v4_187, v4_s46, v4_c46 * v4_189);
-        let v4_1213 = Self::fma(v4_212, v4_s46, -(v4_197) * v4_c46);
-        let v4_1216 = Self::fma(-(v4_236), v4_c46, v4_234 * v4_s46);
-        let v4_1219 = Self::fma(v4_251, v4_s46, -(v4_253) * v4_c46);
-        let v4_1222 = Self::fma(v4_262, v4_s46, -(v4_259) * v4_c46);
-        let v4_1225 = Self::fma(v4_296, v4_c46, v4_277 * v4_s46);
-        let v4_1228 = Self::fma(v4_c46, v4_316, v4_320 * v4_s46);
-        let v4_1231 = Self::fma(v4_c46, v4_350, v4_s46 * v4_358);
-        let v4_1234 = Self::fma(v4_395, v4_s46, v4_391 * v4_c46);
-        let v4_1237 = Self::fma(v4_s46, v4_417, v4_409 * v4_c46);
-        let v4_1240 = Self::fma(v4_444, v4_c46, v4_440 * v4_s46);
-        let v4_1243 = Self::fma(v4_459, v4_s46, v4_462 * v4_c46);
-        let v4_1246 = Self::fma(v4_510, v4_s46, v4_506 * v4_c46);
-        let v4_1249 = Self::fma(v4_535, v4_c46, v4_550 * v4_s46);
-        let v4_1252 = Self::fma(v4_596, v4_s46, v4_600 * v4_c46);
-        let v4_1255 = Self::fma(v4_631, v4_s46, v4_635 * v4_c46);
-        let v4_1258 = Self::fma(v4_667, v4_s46, v4_657 * v4_c46);
-        let v4_1261 = Self::fma(v4_s46, v4_692, v4_696 * v4_c46);
-        let v4_1264 = Self::fma(v4_s46, v4_720, v4_724 * v4_c46);
-        let v4_1267 = Self::fma(v4_766, v4_c46, v4_778 * v4_s46);
-        let v4_1270 = Self::fma(v4_834, v4_s46, v4_830 * v4_c46);
-        let v4_1273 = Self::fma(v4_c46, v4_882, v4_886 * v4_s46);
-        let v4_1276 = Self::fma(v4_917, v4_c46, v4_927 * v4_s46);
-        let v4_1279 = Self::fma(v4_966, v4_c46, v4_970 * v4_s46);
-        let v4_1282 = Self::fma(v4_1001, v4_c46, v4_s46 * v4_997);
-        let v4_1285 = Self::fma(v4_1031, v4_c46, v4_1035 * v4_s46);
-        let v4_1288 = Self::fma(v4_1103, v4_c46, v4_1107 * v4_s46);
-        let v4_1291 = Self::fma(v4_1172, v4_c46, v4_1154 * v4_s46);
+        let v4_1207 = Self::__fma(v4_s46, v4_148, 0.316 * v4_1205);
+        let v4_1210 = Self::__fma(v4_187, v4_s46, v4_c46 * v4_189);
+        let v4_1213 = Self::__fma(v4_212, v4_s46, -(v4_197) * v4_c46);
+        let v4_1216 = Self::__fma(-(v4_236), v4_c46, v4_234 * v4_s46);
+        let v4_1219 = Self::__fma(v4_251, v4_s46, -(v4_253) * v4_c46);
+        let v4_1222 = Self::__fma(v4_262, v4_s46, -(v4_259) * v4_c46);
+        let v4_1225 = Self::__fma(v4_296, v4_c46, v4_277 * v4_s46);
+        let v4_1228 = Self::__fma(v4_c46, v4_316, v4_320 * v4_s46);
+        let v4_1231 = Self::__fma(v4_c46, v4_350, v4_s46 * v4_358);
+        let v4_1234 = Self::__fma(v4_395, v4_s46, v4_391 * v4_c46);
+        let v4_1237 = Self::__fma(v4_s46, v4_417, v4_409 * v4_c46);
+        let v4_1240 = Self::__fma(v4_444, v4_c46, v4_440 * v4_s46);
+        let v4_1243 = Self::__fma(v4_459, v4_s46, v4_462 * v4_c46);
+        let v4_1246 = Self::__fma(v4_510, v4_s46, v4_506 * v4_c46);
+        let v4_1249 = Self::__fma(v4_535, v4_c46, v4_550 * v4_s46);
+        let v4_1252 = Self::__fma(v4_596, v4_s46, v4_600 * v4_c46);
+        let v4_1255 = Self::__fma(v4_631, v4_s46, v4_635 * v4_c46);
+        let v4_1258 = Self::__fma(v4_667, v4_s46, v4_657 * v4_c46);
+        let v4_1261 = Self::__fma(v4_s46, v4_692, v4_696 * v4_c46);
+        let v4_1264 = Self::__fma(v4_s46, v4_720, v4_724 * v4_c46);
+        let v4_1267 = Self::__fma(v4_766, v4_c46, v4_778 * v4_s46);
+        let v4_1270 = Self::__fma(v4_834, v4_s46, v4_830 * v4_c46);
+        let v4_1273 = Self::__fma(v4_c46, v4_882, v4_886 * v4_s46);
+        let v4_1276 = Self::__fma(v4_917, v4_c46, v4_927 * v4_s46);
+        let v4_1279 = Self::__fma(v4_966, v4_c46, v4_970 * v4_s46);
+        let v4_1282 = Self::__fma(v4_1001, v4_c46, v4_s46 * v4_997);
+        let v4_1285 = Self::__fma(v4_1031, v4_c46, v4_1035 * v4_s46);
+        let v4_1288 = Self::__fma(v4_1103, v4_c46, v4_1107 * v4_s46);
+        let v4_1291 = Self::__fma(v4_1172, v4_c46, v4_1154 * v4_s46);
         let v4_1292 = -(v4_56);
         let v4_1293 = -(v4_189);
         let v4_1294 = -(v4_350);
@@ -3486,7 +3697,7 @@ impl Panda {
         let v4_1307 = -(v4_1001);
         let v4_1308 = -(v4_1031);
         let v4_1309 = -(v4_352);
-        let v4_1310 = Self::fma((-0.384), v4_547, -v4_545);
+        let v4_1310 = Self::__fma((-0.384), v4_547, -v4_545);
         let v4_1311 = -(v4_752);
         let v4_1312 = v4_1082;
         let v4_1313 = v4_1151;
@@ -3745,98 +3956,98 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::sin_cos(q[4]);
-        let (v6_s2, v6_c2) = Self::sin_cos(q[2]);
-        let (v6_s4, v6_c4) = Self::sin_cos(q[0]);
+        let (v6_s0, v6_c0) = Self::__sin_cos(q[4]);
+        let (v6_s2, v6_c2) = Self::__sin_cos(q[2]);
+        let (v6_s4, v6_c4) = Self::__sin_cos(q[0]);
         let v6_6 = v6_c2 * v6_s4;
         let v6_7 = v6_6;
-        let (v6_s8, v6_c8) = Self::sin_cos(q[1]);
+        let (v6_s8, v6_c8) = Self::__sin_cos(q[1]);
         let v6_12 = v6_s2 * v6_c4;
-        let v6_14 = Self::fma(-(v6_c8), v6_12, -v6_7);
-        let (v6_s17, v6_c17) = Self::sin_cos(q[3]);
+        let v6_14 = Self::__fma(-(v6_c8), v6_12, -v6_7);
+        let (v6_s17, v6_c17) = Self::__sin_cos(q[3]);
         let v6_20 = v6_s8 * v6_c4;
         let v6_22 = v6_s2 * v6_s4;
         let v6_23 = v6_22;
         let v6_24 = v6_c2 * v6_c4;
-        let v6_26 = Self::fma(v6_c8, v6_24, -v6_23);
-        let v6_29 = Self::fma(v6_26, v6_c17, v6_s17 * v6_20);
-        let v6_31 = Self::fma(-(v6_s0), v6_29, v6_c0 * v6_14);
-        let (v6_s32, v6_c32) = Self::sin_cos(q[6]);
-        let (v6_s35, v6_c35) = Self::sin_cos(q[5]);
-        let v6_39 = Self::fma(v6_c0, v6_29, v6_14 * v6_s0);
-        let v6_43 = Self::fma(v6_c17, v6_20, -(v6_26) * v6_s17);
-        let v6_46 = Self::fma(v6_43, v6_s35, v6_c35 * v6_39);
-        let v6_49 = Self::fma(v6_46, v6_c32, -(v6_31) * v6_s32);
-        let v6_52 = Self::fma(-(v6_46), v6_s32, -(v6_c32) * v6_31);
-        let v6_55 = Self::fma(-(v6_39), v6_s35, v6_c35 * v6_43);
+        let v6_26 = Self::__fma(v6_c8, v6_24, -v6_23);
+        let v6_29 = Self::__fma(v6_26, v6_c17, v6_s17 * v6_20);
+        let v6_31 = Self::__fma(-(v6_s0), v6_29, v6_c0 * v6_14);
+        let (v6_s32, v6_c32) = Self::__sin_cos(q[6]);
+        let (v6_s35, v6_c35) = Self::__sin_cos(q[5]);
+        let v6_39 = Self::__fma(v6_c0, v6_29, v6_14 * v6_s0);
+        let v6_43 = Self::__fma(v6_c17, v6_20, -(v6_26) * v6_s17);
+        let v6_46 = Self::__fma(v6_43, v6_s35, v6_c35 * v6_39);
+        let v6_49 = Self::__fma(v6_46, v6_c32, -(v6_31) * v6_s32);
+        let v6_52 = Self::__fma(-(v6_46), v6_s32, -(v6_c32) * v6_31);
+        let v6_55 = Self::__fma(-(v6_39), v6_s35, v6_c35 * v6_43);
         let v6_56 = -(v6_55);
         let v6_57 = v6_20;
-        let v6_58 = Self::fma(
+        let v6_58 = Self::__fma(
             (-0.0825),
             v6_29,
-            Self::fma(
+            Self::__fma(
                 (-0.107),
                 v6_55,
-                Self::fma(
+                Self::__fma(
                     0.0825,
                     v6_26,
-                    Self::fma(0.384, v6_43, Self::fma(0.088, v6_46, 0.316 * v6_57)),
+                    Self::__fma(0.384, v6_43, Self::__fma(0.088, v6_46, 0.316 * v6_57)),
                 ),
             ),
         );
         let v6_60 = v6_12;
-        let v6_61 = Self::fma(v6_c8, v6_6, v6_60);
+        let v6_61 = Self::__fma(v6_c8, v6_6, v6_60);
         let v6_63 = v6_s8 * v6_s4;
-        let v6_65 = Self::fma(v6_c17, v6_63, -(v6_61) * v6_s17);
+        let v6_65 = Self::__fma(v6_c17, v6_63, -(v6_61) * v6_s17);
         let v6_68 = v6_24;
-        let v6_69 = Self::fma(-(v6_c8), v6_22, v6_68);
-        let v6_73 = Self::fma(v6_61, v6_c17, v6_s17 * v6_63);
-        let v6_75 = Self::fma(v6_c0, v6_73, v6_s0 * v6_69);
-        let v6_77 = Self::fma(v6_c35, v6_75, v6_65 * v6_s35);
-        let v6_81 = Self::fma(v6_c0, v6_69, -(v6_s0) * v6_73);
-        let v6_83 = Self::fma(-(v6_81), v6_s32, v6_c32 * v6_77);
-        let v6_86 = Self::fma(-(v6_77), v6_s32, -(v6_c32) * v6_81);
-        let v6_89 = Self::fma(-(v6_75), v6_s35, v6_c35 * v6_65);
+        let v6_69 = Self::__fma(-(v6_c8), v6_22, v6_68);
+        let v6_73 = Self::__fma(v6_61, v6_c17, v6_s17 * v6_63);
+        let v6_75 = Self::__fma(v6_c0, v6_73, v6_s0 * v6_69);
+        let v6_77 = Self::__fma(v6_c35, v6_75, v6_65 * v6_s35);
+        let v6_81 = Self::__fma(v6_c0, v6_69, -(v6_s0) * v6_73);
+        let v6_83 = Self::__fma(-(v6_81), v6_s32, v6_c32 * v6_77);
+        let v6_86 = Self::__fma(-(v6_77), v6_s32, -(v6_c32) * v6_81);
+        let v6_89 = Self::__fma(-(v6_75), v6_s35, v6_c35 * v6_65);
         let v6_90 = -(v6_89);
         let v6_91 = v6_63;
-        let v6_92 = Self::fma(
+        let v6_92 = Self::__fma(
             (-0.0825),
             v6_73,
-            Self::fma(
+            Self::__fma(
                 0.088,
                 v6_77,
-                Self::fma(
+                Self::__fma(
                     (-0.107),
                     v6_89,
-                    Self::fma(0.384, v6_65, Self::fma(0.0825, v6_61, 0.316 * v6_91)),
+                    Self::__fma(0.384, v6_65, Self::__fma(0.0825, v6_61, 0.316 * v6_91)),
                 ),
             ),
         );
         let v6_93 = v6_s2 * v6_s8;
         let v6_96 = v6_c2 * v6_s8;
-        let v6_98 = Self::fma(-(v6_c17), v6_96, v6_c8 * v6_s17);
-        let v6_100 = Self::fma(v6_c0, v6_98, v6_s0 * v6_93);
-        let v6_104 = Self::fma(v6_c8, v6_c17, v6_s17 * v6_96);
-        let v6_106 = Self::fma(v6_104, v6_s35, v6_c35 * v6_100);
-        let v6_110 = Self::fma(v6_c0, v6_93, -(v6_98) * v6_s0);
-        let v6_112 = Self::fma(-(v6_110), v6_s32, v6_106 * v6_c32);
-        let v6_115 = Self::fma(-(v6_110), v6_c32, -(v6_106) * v6_s32);
-        let v6_118 = Self::fma(-(v6_100), v6_s35, v6_c35 * v6_104);
+        let v6_98 = Self::__fma(-(v6_c17), v6_96, v6_c8 * v6_s17);
+        let v6_100 = Self::__fma(v6_c0, v6_98, v6_s0 * v6_93);
+        let v6_104 = Self::__fma(v6_c8, v6_c17, v6_s17 * v6_96);
+        let v6_106 = Self::__fma(v6_104, v6_s35, v6_c35 * v6_100);
+        let v6_110 = Self::__fma(v6_c0, v6_93, -(v6_98) * v6_s0);
+        let v6_112 = Self::__fma(-(v6_110), v6_s32, v6_106 * v6_c32);
+        let v6_115 = Self::__fma(-(v6_110), v6_c32, -(v6_106) * v6_s32);
+        let v6_118 = Self::__fma(-(v6_100), v6_s35, v6_c35 * v6_104);
         let v6_119 = -(v6_118);
         let v6_120 = v6_96;
-        let v6_121 = Self::fma(
+        let v6_121 = Self::__fma(
             (-0.0825),
             v6_120,
-            Self::fma(
+            Self::__fma(
                 (-0.0825),
                 v6_98,
-                Self::fma(
+                Self::__fma(
                     0.316,
                     v6_c8,
-                    Self::fma(
+                    Self::__fma(
                         (-0.107),
                         v6_118,
-                        Self::fma(0.088, v6_106, Self::fma(0.384, v6_104, 0.333)),
+                        Self::__fma(0.088, v6_106, Self::__fma(0.384, v6_104, 0.333)),
                     ),
                 ),
             ),
@@ -3867,134 +4078,146 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v7_s0, v7_c0) = Self::sin_cos(q[1]);
-        let (v7_s2, v7_c2) = Self::sin_cos(q[0]);
+        let (v7_s0, v7_c0) = Self::__sin_cos(q[1]);
+        let (v7_s2, v7_c2) = Self::__sin_cos(q[0]);
         let v7_4 = v7_s0 * v7_s2;
         let v7_5 = v7_4;
-        let (v7_s7, v7_c7) = Self::sin_cos(q[2]);
+        let (v7_s7, v7_c7) = Self::__sin_cos(q[2]);
         let v7_9 = v7_c7 * v7_s2;
         let v7_13 = v7_s7 * v7_c2;
         let v7_14 = v7_13;
-        let v7_15 = Self::fma(v7_c0, v7_9, v7_14);
-        let (v7_s16, v7_c16) = Self::sin_cos(q[3]);
-        let v7_21 = Self::fma(v7_c16, v7_4, -(v7_15) * v7_s16);
-        let (v7_s22, v7_c22) = Self::sin_cos(q[5]);
-        let (v7_s25, v7_c25) = Self::sin_cos(q[4]);
+        let v7_15 = Self::__fma(v7_c0, v7_9, v7_14);
+        let (v7_s16, v7_c16) = Self::__sin_cos(q[3]);
+        let v7_21 = Self::__fma(v7_c16, v7_4, -(v7_15) * v7_s16);
+        let (v7_s22, v7_c22) = Self::__sin_cos(q[5]);
+        let (v7_s25, v7_c25) = Self::__sin_cos(q[4]);
         let v7_27 = v7_s7 * v7_s2;
         let v7_29 = v7_c7 * v7_c2;
         let v7_30 = v7_29;
-        let v7_31 = Self::fma(-(v7_c0), v7_27, v7_30);
-        let v7_36 = Self::fma(v7_15, v7_c16, v7_s16 * v7_4);
-        let v7_38 = Self::fma(v7_c25, v7_36, v7_s25 * v7_31);
-        let v7_41 = Self::fma(-(v7_38), v7_s22, v7_c22 * v7_21);
-        let v7_44 = Self::fma(v7_c22, v7_38, v7_21 * v7_s22);
+        let v7_31 = Self::__fma(-(v7_c0), v7_27, v7_30);
+        let v7_36 = Self::__fma(v7_15, v7_c16, v7_s16 * v7_4);
+        let v7_38 = Self::__fma(v7_c25, v7_36, v7_s25 * v7_31);
+        let v7_41 = Self::__fma(-(v7_38), v7_s22, v7_c22 * v7_21);
+        let v7_44 = Self::__fma(v7_c22, v7_38, v7_21 * v7_s22);
         let v7_45 = v7_15 - v7_36;
-        let v7_46 = Self::fma(
+        let v7_46 = Self::__fma(
             (-0.0825),
             v7_45,
-            Self::fma(
+            Self::__fma(
                 (-0.088),
                 v7_44,
-                Self::fma(0.107, v7_41, Self::fma((-0.384), v7_21, (-0.316) * v7_5)),
+                Self::__fma(0.107, v7_41, Self::__fma((-0.384), v7_21, (-0.316) * v7_5)),
             ),
         );
         let v7_47 = v7_c7 * v7_s0;
-        let v7_50 = Self::fma(v7_c0, v7_c16, v7_s16 * v7_47);
+        let v7_50 = Self::__fma(v7_c0, v7_c16, v7_s16 * v7_47);
         let v7_51 = v7_s7 * v7_s0;
-        let v7_55 = Self::fma(-(v7_c16), v7_47, v7_c0 * v7_s16);
-        let v7_57 = Self::fma(v7_c25, v7_55, v7_s25 * v7_51);
-        let v7_60 = Self::fma(v7_50, v7_s22, v7_c22 * v7_57);
-        let v7_63 = Self::fma(-(v7_57), v7_s22, v7_c22 * v7_50);
+        let v7_55 = Self::__fma(-(v7_c16), v7_47, v7_c0 * v7_s16);
+        let v7_57 = Self::__fma(v7_c25, v7_55, v7_s25 * v7_51);
+        let v7_60 = Self::__fma(v7_50, v7_s22, v7_c22 * v7_57);
+        let v7_63 = Self::__fma(-(v7_57), v7_s22, v7_c22 * v7_50);
         let v7_64 = v7_47;
-        let v7_65 = Self::fma(
+        let v7_65 = Self::__fma(
             (-0.0825),
             v7_64,
-            Self::fma(
+            Self::__fma(
                 (-0.0825),
                 v7_55,
-                Self::fma(
+                Self::__fma(
                     0.316,
                     v7_c0,
-                    Self::fma((-0.107), v7_63, Self::fma(0.088, v7_60, 0.384 * v7_50)),
+                    Self::__fma(
+                        (-0.107),
+                        v7_63,
+                        Self::__fma(0.088, v7_60, 0.384 * v7_50),
+                    ),
                 ),
             ),
         );
         let v7_66 = v7_c2 * v7_65;
-        let v7_68 = Self::fma(
+        let v7_68 = Self::__fma(
             0.0825,
             v7_45,
-            Self::fma(
+            Self::__fma(
                 0.088,
                 v7_44,
-                Self::fma((-0.107), v7_41, Self::fma(0.384, v7_21, 0.316 * v7_5)),
+                Self::__fma((-0.107), v7_41, Self::__fma(0.384, v7_21, 0.316 * v7_5)),
             ),
         );
-        let v7_70 = Self::fma(-(v7_68), v7_c0, v7_65 * v7_4);
-        let v7_71 = Self::fma(
+        let v7_70 = Self::__fma(-(v7_68), v7_c0, v7_65 * v7_4);
+        let v7_71 = Self::__fma(
             (-0.0825),
             v7_36,
-            Self::fma(0.088, v7_44, Self::fma((-0.107), v7_41, 0.384 * v7_21)),
+            Self::__fma(0.088, v7_44, Self::__fma((-0.107), v7_41, 0.384 * v7_21)),
         );
-        let v7_73 = Self::fma(
+        let v7_73 = Self::__fma(
             (-0.0825),
             v7_55,
-            Self::fma((-0.107), v7_63, Self::fma(0.088, v7_60, 0.384 * v7_50)),
+            Self::__fma((-0.107), v7_63, Self::__fma(0.088, v7_60, 0.384 * v7_50)),
         );
-        let v7_75 = Self::fma(-(v7_31), v7_73, v7_71 * v7_51);
-        let v7_76 = Self::fma(0.088, v7_44, Self::fma((-0.107), v7_41, 0.384 * v7_21));
-        let v7_78 = Self::fma((-0.107), v7_63, Self::fma(0.088, v7_60, 0.384 * v7_50));
-        let v7_80 = Self::fma(v7_21, v7_78, -(v7_50) * v7_76);
-        let v7_81 = Self::fma((-0.107), v7_63, 0.088 * v7_60);
-        let v7_84 = Self::fma(v7_c25, v7_31, -(v7_s25) * v7_36);
-        let v7_88 = Self::fma(v7_c25, v7_51, -(v7_55) * v7_s25);
-        let v7_89 = Self::fma(0.088, v7_44, (-0.107) * v7_41);
-        let v7_91 = Self::fma(v7_88, v7_89, -(v7_81) * v7_84);
+        let v7_75 = Self::__fma(-(v7_31), v7_73, v7_71 * v7_51);
+        let v7_76 = Self::__fma(
+            0.088,
+            v7_44,
+            Self::__fma((-0.107), v7_41, 0.384 * v7_21),
+        );
+        let v7_78 = Self::__fma(
+            (-0.107),
+            v7_63,
+            Self::__fma(0.088, v7_60, 0.384 * v7_50),
+        );
+        let v7_80 = Self::__fma(v7_21, v7_78, -(v7_50) * v7_76);
+        let v7_81 = Self::__fma((-0.107), v7_63, 0.088 * v7_60);
+        let v7_84 = Self::__fma(v7_c25, v7_31, -(v7_s25) * v7_36);
+        let v7_88 = Self::__fma(v7_c25, v7_51, -(v7_55) * v7_s25);
+        let v7_89 = Self::__fma(0.088, v7_44, (-0.107) * v7_41);
+        let v7_91 = Self::__fma(v7_88, v7_89, -(v7_81) * v7_84);
         let v7_93 = v7_s0 * v7_c2;
         let v7_94 = v7_93;
         let v7_95 = v7_9;
-        let v7_97 = Self::fma(-(v7_c0), v7_13, -v7_95);
+        let v7_97 = Self::__fma(-(v7_c0), v7_13, -v7_95);
         let v7_100 = v7_27;
-        let v7_102 = Self::fma(v7_c0, v7_29, -v7_100);
-        let v7_104 = Self::fma(v7_102, v7_c16, v7_s16 * v7_93);
-        let v7_106 = Self::fma(v7_c25, v7_104, v7_97 * v7_s25);
-        let v7_110 = Self::fma(v7_c16, v7_93, -(v7_102) * v7_s16);
-        let v7_112 = Self::fma(v7_110, v7_s22, v7_c22 * v7_106);
-        let v7_115 = Self::fma(-(v7_106), v7_s22, v7_c22 * v7_110);
-        let v7_116 = Self::fma(
+        let v7_102 = Self::__fma(v7_c0, v7_29, -v7_100);
+        let v7_104 = Self::__fma(v7_102, v7_c16, v7_s16 * v7_93);
+        let v7_106 = Self::__fma(v7_c25, v7_104, v7_97 * v7_s25);
+        let v7_110 = Self::__fma(v7_c16, v7_93, -(v7_102) * v7_s16);
+        let v7_112 = Self::__fma(v7_110, v7_s22, v7_c22 * v7_106);
+        let v7_115 = Self::__fma(-(v7_106), v7_s22, v7_c22 * v7_110);
+        let v7_116 = Self::__fma(
             (-0.0825),
             v7_104,
-            Self::fma(
+            Self::__fma(
                 (-0.107),
                 v7_115,
-                Self::fma(
+                Self::__fma(
                     0.0825,
                     v7_102,
-                    Self::fma(0.384, v7_110, Self::fma(0.088, v7_112, 0.316 * v7_94)),
+                    Self::__fma(0.384, v7_110, Self::__fma(0.088, v7_112, 0.316 * v7_94)),
                 ),
             ),
         );
         let v7_117 = v7_s2 * v7_65;
-        let v7_120 = Self::fma(v7_c0, v7_116, -(v7_65) * v7_93);
-        let v7_122 = Self::fma(
+        let v7_120 = Self::__fma(v7_c0, v7_116, -(v7_65) * v7_93);
+        let v7_122 = Self::__fma(
             (-0.0825),
             v7_104,
-            Self::fma((-0.107), v7_115, Self::fma(0.384, v7_110, 0.088 * v7_112)),
+            Self::__fma((-0.107), v7_115, Self::__fma(0.384, v7_110, 0.088 * v7_112)),
         );
-        let v7_124 = Self::fma(-(v7_122), v7_51, v7_97 * v7_73);
-        let v7_125 = Self::fma(
+        let v7_124 = Self::__fma(-(v7_122), v7_51, v7_97 * v7_73);
+        let v7_125 = Self::__fma(
             (-0.107),
             v7_115,
-            Self::fma(0.384, v7_110, 0.088 * v7_112),
+            Self::__fma(0.384, v7_110, 0.088 * v7_112),
         );
-        let v7_128 = Self::fma(-(v7_110), v7_78, v7_50 * v7_125);
-        let v7_131 = Self::fma(-(v7_s25), v7_104, v7_c25 * v7_97);
-        let v7_133 = Self::fma((-0.107), v7_115, 0.088 * v7_112);
-        let v7_135 = Self::fma(-(v7_133), v7_88, v7_81 * v7_131);
-        let v7_138 = Self::fma(-(v7_68), v7_s2, -(v7_c2) * v7_116);
-        let v7_141 = Self::fma(-(v7_116), v7_4, v7_68 * v7_93);
-        let v7_144 = Self::fma(v7_31, v7_122, -(v7_97) * v7_71);
-        let v7_147 = Self::fma(-(v7_21), v7_125, v7_110 * v7_76);
-        let v7_150 = Self::fma(v7_133, v7_84, -(v7_89) * v7_131);
+        let v7_128 = Self::__fma(-(v7_110), v7_78, v7_50 * v7_125);
+        let v7_131 = Self::__fma(-(v7_s25), v7_104, v7_c25 * v7_97);
+        let v7_133 = Self::__fma((-0.107), v7_115, 0.088 * v7_112);
+        let v7_135 = Self::__fma(-(v7_133), v7_88, v7_81 * v7_131);
+        let v7_138 = Self::__fma(-(v7_68), v7_s2, -(v7_c2) * v7_116);
+        let v7_141 = Self::__fma(-(v7_116), v7_4, v7_68 * v7_93);
+        let v7_144 = Self::__fma(v7_31, v7_122, -(v7_97) * v7_71);
+        let v7_147 = Self::__fma(-(v7_21), v7_125, v7_110 * v7_76);
+        let v7_150 = Self::__fma(v7_133, v7_84, -(v7_89) * v7_131);
         let v7_151 = -(v7_s2);
         let v7_152 = -(v7_97);
         let v7_153 = -(v7_131);
@@ -4056,103 +4279,103 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v8_s1, v8_c1) = Self::sin_cos(q[1]);
-        let (v8_s3, v8_c3) = Self::sin_cos(q[5]);
-        let (v8_s5, v8_c5) = Self::sin_cos(q[6]);
-        let (v8_s12, v8_c12) = Self::sin_cos(q[4]);
-        let (v8_s14, v8_c14) = Self::sin_cos(q[3]);
-        let (v8_s22, v8_c22) = Self::sin_cos(q[2]);
-        let v8_29 = Self::fma(0.003127439544, v8_s5, 0.007735484874 * v8_c5);
-        let v8_58 = Self::fma(0.007735484874, v8_s5, (-0.003127439544) * v8_c5);
-        let v8_456 = Self::fma(
+        let (v8_s1, v8_c1) = Self::__sin_cos(q[1]);
+        let (v8_s3, v8_c3) = Self::__sin_cos(q[5]);
+        let (v8_s5, v8_c5) = Self::__sin_cos(q[6]);
+        let (v8_s12, v8_c12) = Self::__sin_cos(q[4]);
+        let (v8_s14, v8_c14) = Self::__sin_cos(q[3]);
+        let (v8_s22, v8_c22) = Self::__sin_cos(q[2]);
+        let v8_29 = Self::__fma(0.003127439544, v8_s5, 0.007735484874 * v8_c5);
+        let v8_58 = Self::__fma(0.007735484874, v8_s5, (-0.003127439544) * v8_c5);
+        let v8_456 = Self::__fma(
             (-0.001672482661783778),
             v8_s5,
             (-0.000548359106408232) * v8_c5,
         );
-        let v8_648 = Self::fma(
+        let v8_648 = Self::__fma(
             0.000548359106408232,
             v8_s5,
             (-0.001672482661783778) * v8_c5,
         );
         let v8_1548 = v8_29 + 0.164967552695;
-        let v8_1550 = Self::fma(v8_1548, v8_s3, (-0.068832705569) * v8_c3);
+        let v8_1550 = Self::__fma(v8_1548, v8_s3, (-0.068832705569) * v8_c3);
         let v8_1551 = v8_1550 + 1.346039145598;
         let v8_1552 = v8_1551 + 0.374644408005;
         let v8_1553 = qd[3] * v8_1552;
         let v8_1554 = qd[5] * v8_1548 * v8_s3;
         let v8_1555 = qd[6] * v8_s5;
         let v8_1556 = v8_c5 * qd[6];
-        let v8_1557 = Self::fma(0.001563719772, v8_1556, (-0.003867742437) * v8_1555);
-        let v8_1558 = Self::fma(0.0344163527845, qd[5], v8_1557);
-        let v8_1560 = Self::fma(v8_c3, v8_1558, (-0.5) * v8_1554);
+        let v8_1557 = Self::__fma(0.001563719772, v8_1556, (-0.003867742437) * v8_1555);
+        let v8_1558 = Self::__fma(0.0344163527845, qd[5], v8_1557);
+        let v8_1560 = Self::__fma(v8_c3, v8_1558, (-0.5) * v8_1554);
         let v8_1561 = v8_58 + (-0.017527158935);
         let v8_1562 = -v8_1561 + 0.05034347249;
         let v8_1563 = v8_1562 * qd[4];
-        let v8_1564 = Self::fma((-0.5), v8_1563, v8_1560);
-        let v8_1566 = Self::fma(0.003867742437, v8_1556, 0.001563719772 * v8_1555);
-        let v8_1568 = Self::fma(v8_c3, v8_1548, 0.068832705569 * v8_s3);
+        let v8_1564 = Self::__fma((-0.5), v8_1563, v8_1560);
+        let v8_1566 = Self::__fma(0.003867742437, v8_1556, 0.001563719772 * v8_1555);
+        let v8_1568 = Self::__fma(v8_c3, v8_1548, 0.068832705569 * v8_s3);
         let v8_1569 = v8_1568 + (-0.014653732538);
         let v8_1570 = v8_1569 * qd[4];
-        let v8_1571 = Self::fma(0.5, v8_1570, -v8_1566);
-        let v8_1573 = Self::fma(-(v8_1571), v8_s12, v8_1564 * v8_c12);
-        let v8_1574 = Self::fma((-0.5), v8_1553, v8_1573);
+        let v8_1571 = Self::__fma(0.5, v8_1570, -v8_1566);
+        let v8_1573 = Self::__fma(-(v8_1571), v8_s12, v8_1564 * v8_c12);
+        let v8_1574 = Self::__fma((-0.5), v8_1553, v8_1573);
         let v8_1577 = v8_c3 * qd[5] * v8_1548;
-        let v8_1578 = Self::fma(v8_1558, v8_s3, 0.5 * v8_1577);
-        let v8_1581 = Self::fma(v8_c12, v8_1569, -(v8_1562) * v8_s12);
+        let v8_1578 = Self::__fma(v8_1558, v8_s3, 0.5 * v8_1577);
+        let v8_1581 = Self::__fma(v8_c12, v8_1569, -(v8_1562) * v8_s12);
         let v8_1582 = v8_1581 + (-0.49008027465);
         let v8_1583 = qd[3] * v8_1582;
-        let v8_1584 = Self::fma(0.5, v8_1583, v8_1578);
-        let v8_1586 = Self::fma(-(v8_1584), v8_s14, v8_1574 * v8_c14);
+        let v8_1584 = Self::__fma(0.5, v8_1583, v8_1578);
+        let v8_1586 = Self::__fma(-(v8_1584), v8_s14, v8_1574 * v8_c14);
         let v8_1587 = v8_c5 * v8_c5;
         let v8_1588 = v8_1587 * qd[6];
         let v8_1589 = v8_c5 * v8_s5;
         let v8_1590 = v8_1589 * qd[6];
-        let v8_1591 = Self::fma(
+        let v8_1591 = Self::__fma(
             (-0.00242094377852123),
             v8_1590,
             0.000790217436631504 * v8_1588,
         );
-        let v8_1592 = Self::fma(0.000395108718315752, qd[6], -v8_1591);
-        let v8_1593 = Self::fma(0.176, v8_1557, v8_1592);
-        let v8_1594 = Self::fma(0.768, v8_1578, v8_1593);
-        let v8_1595 = Self::fma(2.0, v8_1587, (-1.0));
-        let v8_1596 = Self::fma(
+        let v8_1592 = Self::__fma(0.000395108718315752, qd[6], -v8_1591);
+        let v8_1593 = Self::__fma(0.176, v8_1557, v8_1592);
+        let v8_1594 = Self::__fma(0.768, v8_1578, v8_1593);
+        let v8_1595 = Self::__fma(2.0, v8_1587, (-1.0));
+        let v8_1596 = Self::__fma(
             (-0.000395108718315752),
             v8_1595,
             0.00242094377852123 * v8_1589,
         );
-        let v8_1597 = Self::fma((-0.088), v8_58, v8_1596 + (-0.000103758917218685));
+        let v8_1597 = Self::__fma((-0.088), v8_58, v8_1596 + (-0.000103758917218685));
         let v8_1599 = -v8_456 + 0.000093569097314605;
-        let v8_1601 = Self::fma(-(v8_s3), v8_1599, v8_c3 * v8_1597);
+        let v8_1601 = Self::__fma(-(v8_s3), v8_1599, v8_c3 * v8_1597);
         let v8_1602 = -v8_1601 + (-0.00151524447332703);
         let v8_1603 = v8_1602 * qd[4];
-        let v8_1604 = Self::fma(
+        let v8_1604 = Self::__fma(
             0.00242094377852123,
             v8_1587,
             0.000790217436631504 * v8_1589,
         );
         let v8_1605 = -v8_1604 + 0.015320008390949586;
-        let v8_1606 = Self::fma(0.176, v8_29, v8_1605 + 0.01749044259823895);
-        let v8_1607 = Self::fma(0.768, v8_1550, v8_1606 + 0.5302446766565244);
+        let v8_1606 = Self::__fma(0.176, v8_29, v8_1605 + 0.01749044259823895);
+        let v8_1607 = Self::__fma(0.768, v8_1550, v8_1606 + 0.5302446766565244);
         let v8_1608 = v8_1607 * qd[4];
         let v8_1609 = v8_1595 * qd[6];
-        let v8_1610 = Self::fma(
+        let v8_1610 = Self::__fma(
             0.000790217436631504,
             v8_1590,
             0.001210471889260615 * v8_1609,
         );
-        let v8_1611 = Self::fma((-0.088), v8_1566, v8_1610);
+        let v8_1611 = Self::__fma((-0.088), v8_1566, v8_1610);
         let v8_1612 = qd[5] * v8_1599;
-        let v8_1613 = Self::fma((-0.5), v8_1612, v8_1611);
+        let v8_1613 = Self::__fma((-0.5), v8_1612, v8_1611);
         let v8_1615 = qd[5] * v8_1597;
-        let v8_1616 = Self::fma(
+        let v8_1616 = Self::__fma(
             (-0.000836241330891889),
             v8_1556,
             0.000274179553204116 * v8_1555,
         );
-        let v8_1617 = Self::fma(0.5, v8_1615, -v8_1616);
-        let v8_1619 = Self::fma(-(v8_1617), v8_s3, v8_c3 * v8_1613);
-        let v8_1620 = Self::fma(0.176, v8_29, 0.021173300468467895);
+        let v8_1617 = Self::__fma(0.5, v8_1615, -v8_1616);
+        let v8_1619 = Self::__fma(-(v8_1617), v8_s3, v8_c3 * v8_1613);
+        let v8_1620 = Self::__fma(0.176, v8_29, 0.021173300468467895);
         let v8_1621 = v8_c3 * v8_c3;
         let v8_1622 = v8_1604 + 0.012899064612428356;
         let v8_1623 = v8_1622 + 0.00248046035817079;
@@ -4160,300 +4383,316 @@ impl Panda {
         let v8_1626 = v8_c3 * v8_s3;
         let v8_1627 = -v8_648 + 0.005511034382675315;
         let v8_1628 = v8_1626 * v8_1627;
-        let v8_1629 = Self::fma(v8_1621, v8_1624, (-2.0) * v8_1628);
+        let v8_1629 = Self::__fma(v8_1621, v8_1624, (-2.0) * v8_1628);
         let v8_1630 = v8_1620 + v8_1629;
-        let v8_1631 = Self::fma(0.768, v8_1550, v8_1630 + 0.5382118752892995);
+        let v8_1631 = Self::__fma(0.768, v8_1550, v8_1630 + 0.5382118752892995);
         let v8_1632 = v8_1631 * qd[4];
-        let v8_1633 = Self::fma(0.5, v8_1632, Self::fma((-0.5), v8_1608, -v8_1619));
+        let v8_1633 = Self::__fma(0.5, v8_1632, Self::__fma((-0.5), v8_1608, -v8_1619));
         let v8_1634 = v8_c12 * v8_s12;
         let v8_1635 = v8_1633 * v8_1634;
         let v8_1636 = v8_c12 * v8_c12;
         let v8_1637 = qd[5] * v8_1627;
         let v8_1638 = qd[5] * v8_1623;
         let v8_1639 = v8_1620 * qd[5];
-        let v8_1640 = Self::fma(
+        let v8_1640 = Self::__fma(
             0.000274179553204116,
             v8_1556,
             0.000836241330891889 * v8_1555,
         );
-        let v8_1641 = Self::fma((-0.5), v8_1639, Self::fma(0.5, v8_1638, -v8_1640));
+        let v8_1641 = Self::__fma((-0.5), v8_1639, Self::__fma(0.5, v8_1638, -v8_1640));
         let v8_1642 = v8_1626 * v8_1641;
-        let v8_1643 = Self::fma((-0.000395108718315752), qd[6], v8_1591);
-        let v8_1644 = Self::fma((-0.176), v8_1557, Self::fma((-2.0), v8_1637, v8_1643));
-        let v8_1646 = Self::fma(v8_1621, v8_1644, (-2.0) * v8_1642);
-        let v8_1647 = Self::fma(0.176, v8_1557, v8_1637 + v8_1646);
-        let v8_1648 = Self::fma(0.768, v8_1578, v8_1647);
-        let v8_1649 = Self::fma((-2.0), v8_1603, v8_1648 - v8_1594);
-        let v8_1651 = Self::fma(v8_1636, v8_1649, (-2.0) * v8_1635);
+        let v8_1643 = Self::__fma((-0.000395108718315752), qd[6], v8_1591);
+        let v8_1644 = Self::__fma(
+            (-0.176),
+            v8_1557,
+            Self::__fma((-2.0), v8_1637, v8_1643),
+        );
+        let v8_1646 = Self::__fma(v8_1621, v8_1644, (-2.0) * v8_1642);
+        let v8_1647 = Self::__fma(0.176, v8_1557, v8_1637 + v8_1646);
+        let v8_1648 = Self::__fma(0.768, v8_1578, v8_1647);
+        let v8_1649 = Self::__fma((-2.0), v8_1603, v8_1648 - v8_1594);
+        let v8_1651 = Self::__fma(v8_1636, v8_1649, (-2.0) * v8_1635);
         let v8_1652 = v8_1594 + v8_1603 + v8_1651;
-        let v8_1655 = Self::fma(v8_c3, v8_1599, v8_1597 * v8_s3);
-        let v8_1656 = Self::fma(0.384, v8_1561, -v8_1655 + (-0.01716784138406187));
-        let v8_1659 = Self::fma(2.0, v8_1621, (-1.0));
-        let v8_1661 = Self::fma(v8_1627, v8_1659, v8_1626 * v8_1624);
-        let v8_1662 = Self::fma((-0.384), v8_1568, v8_1661 + 0.001026787777028894);
-        let v8_1664 = Self::fma(v8_1662, v8_c12, -(v8_1656) * v8_s12);
-        let v8_1665 = Self::fma(0.0825, v8_1551, v8_1664 + 0.02771584317362585);
+        let v8_1655 = Self::__fma(v8_c3, v8_1599, v8_1597 * v8_s3);
+        let v8_1656 = Self::__fma(0.384, v8_1561, -v8_1655 + (-0.01716784138406187));
+        let v8_1659 = Self::__fma(2.0, v8_1621, (-1.0));
+        let v8_1661 = Self::__fma(v8_1627, v8_1659, v8_1626 * v8_1624);
+        let v8_1662 = Self::__fma((-0.384), v8_1568, v8_1661 + 0.001026787777028894);
+        let v8_1664 = Self::__fma(v8_1662, v8_c12, -(v8_1656) * v8_s12);
+        let v8_1665 = Self::__fma(0.0825, v8_1551, v8_1664 + 0.02771584317362585);
         let v8_1666 = v8_1665 * qd[3];
         let v8_1667 = v8_c14 * v8_c14;
         let v8_1668 = v8_1643 - v8_1637 - v8_1646;
-        let v8_1669 = Self::fma((-0.165), v8_1573, v8_1668);
-        let v8_1670 = Self::fma((-2.0), v8_1666, -v8_1669 + v8_1652);
+        let v8_1669 = Self::__fma((-0.165), v8_1573, v8_1668);
+        let v8_1670 = Self::__fma((-2.0), v8_1666, -v8_1669 + v8_1652);
         let v8_1672 = v8_c14 * v8_s14;
         let v8_1673 = v8_1602 * v8_1634;
         let v8_1674 = -v8_1607 + v8_1631;
-        let v8_1676 = Self::fma(v8_1636, v8_1674, (-2.0) * v8_1673);
+        let v8_1676 = Self::__fma(v8_1636, v8_1674, (-2.0) * v8_1673);
         let v8_1677 = v8_1607 + v8_1676;
         let v8_1678 = v8_1677 + 0.06767727025085991;
         let v8_1679 = qd[3] * v8_1678;
         let v8_1680 = -v8_1629 + v8_1623;
         let v8_1681 = v8_1680 + 0.010869510762828565;
-        let v8_1682 = Self::fma((-0.165), v8_1581, v8_1681 + 0.05709266196820132);
+        let v8_1682 = Self::__fma((-0.165), v8_1581, v8_1681 + 0.05709266196820132);
         let v8_1683 = qd[3] * v8_1682;
-        let v8_1686 = Self::fma(v8_1641, v8_1659, v8_1626 * v8_1644);
-        let v8_1687 = Self::fma((-0.384), v8_1560, v8_1686);
+        let v8_1686 = Self::__fma(v8_1641, v8_1659, v8_1626 * v8_1644);
+        let v8_1687 = Self::__fma((-0.384), v8_1560, v8_1686);
         let v8_1688 = v8_1656 * qd[4];
-        let v8_1689 = Self::fma((-0.5), v8_1688, v8_1687);
-        let v8_1693 = Self::fma(v8_c3, v8_1617, v8_1613 * v8_s3);
-        let v8_1694 = Self::fma(0.384, v8_1566, -v8_1693);
+        let v8_1689 = Self::__fma((-0.5), v8_1688, v8_1687);
+        let v8_1693 = Self::__fma(v8_c3, v8_1617, v8_1613 * v8_s3);
+        let v8_1694 = Self::__fma(0.384, v8_1566, -v8_1693);
         let v8_1695 = v8_1662 * qd[4];
-        let v8_1696 = Self::fma(0.5, v8_1695, v8_1694);
-        let v8_1698 = Self::fma(-(v8_1696), v8_s12, v8_1689 * v8_c12);
-        let v8_1699 = Self::fma(0.0825, v8_1578, v8_1698);
-        let v8_1700 = Self::fma((-0.5), v8_1683, Self::fma(0.5, v8_1679, v8_1699));
+        let v8_1696 = Self::__fma(0.5, v8_1695, v8_1694);
+        let v8_1698 = Self::__fma(-(v8_1696), v8_s12, v8_1689 * v8_c12);
+        let v8_1699 = Self::__fma(0.0825, v8_1578, v8_1698);
+        let v8_1700 = Self::__fma((-0.5), v8_1683, Self::__fma(0.5, v8_1679, v8_1699));
         let v8_1701 = v8_1672 * v8_1700;
-        let v8_1702 = Self::fma(v8_1667, v8_1670, (-2.0) * v8_1701);
+        let v8_1702 = Self::__fma(v8_1667, v8_1670, (-2.0) * v8_1701);
         let v8_1703 = v8_1652 - v8_1666 - v8_1702;
-        let v8_1704 = Self::fma(0.165, v8_1586, v8_1703);
-        let v8_1707 = Self::fma(v8_s12, v8_1569, v8_c12 * v8_1562);
+        let v8_1704 = Self::__fma(0.165, v8_1586, v8_1703);
+        let v8_1707 = Self::__fma(v8_s12, v8_1569, v8_c12 * v8_1562);
         let v8_1708 = -v8_1707 + 0.09850206933;
-        let v8_1709 = Self::fma(2.0, v8_1636, (-1.0));
-        let v8_1712 = Self::fma(v8_1674, v8_1634, v8_1602 * v8_1709);
-        let v8_1713 = Self::fma((-0.0825), v8_1707, -v8_1712 + 0.0039053550262761);
-        let v8_1717 = Self::fma(v8_c12, v8_1656, v8_1662 * v8_s12);
+        let v8_1709 = Self::__fma(2.0, v8_1636, (-1.0));
+        let v8_1712 = Self::__fma(v8_1674, v8_1634, v8_1602 * v8_1709);
+        let v8_1713 = Self::__fma((-0.0825), v8_1707, -v8_1712 + 0.0039053550262761);
+        let v8_1717 = Self::__fma(v8_c12, v8_1656, v8_1662 * v8_s12);
         let v8_1718 = -v8_1717 + (-0.00164448757736927);
-        let v8_1720 = Self::fma(-(v8_1718), v8_s14, v8_1713 * v8_c14);
-        let v8_1721 = Self::fma(0.0825, v8_1708, -v8_1720 + (-0.008248333140675744));
+        let v8_1720 = Self::__fma(-(v8_1718), v8_s14, v8_1713 * v8_c14);
+        let v8_1721 = Self::__fma(0.0825, v8_1708, -v8_1720 + (-0.008248333140675744));
         let v8_1722 = v8_1721 * qd[2];
         let v8_1723 = v8_1648 - v8_1603 - v8_1651;
-        let v8_1724 = Self::fma((-0.165), v8_1573, v8_1723);
-        let v8_1727 = Self::fma(v8_c14, v8_1584, v8_1574 * v8_s14);
-        let v8_1728 = Self::fma(0.632, v8_1727, Self::fma(0.165, v8_1586, v8_1724));
+        let v8_1724 = Self::__fma((-0.165), v8_1573, v8_1723);
+        let v8_1727 = Self::__fma(v8_c14, v8_1584, v8_1574 * v8_s14);
+        let v8_1728 = Self::__fma(0.632, v8_1727, Self::__fma(0.165, v8_1586, v8_1724));
         let v8_1729 = v8_c22 * v8_c22;
         let v8_1730 = v8_1669 + v8_1666 + v8_1702;
-        let v8_1731 = Self::fma(0.632, v8_1727, v8_1730);
-        let v8_1732 = Self::fma((-2.0), v8_1722, v8_1731 - v8_1728);
-        let v8_1736 = Self::fma(v8_c12, v8_1571, v8_1564 * v8_s12);
+        let v8_1731 = Self::__fma(0.632, v8_1727, v8_1730);
+        let v8_1732 = Self::__fma((-2.0), v8_1722, v8_1731 - v8_1728);
+        let v8_1736 = Self::__fma(v8_c12, v8_1571, v8_1564 * v8_s12);
         let v8_1737 = qd[3] * v8_1713;
-        let v8_1740 = Self::fma(v8_1689, v8_s12, v8_1696 * v8_c12);
-        let v8_1741 = Self::fma(0.5, v8_1737, -v8_1740);
+        let v8_1740 = Self::__fma(v8_1689, v8_s12, v8_1696 * v8_c12);
+        let v8_1741 = Self::__fma(0.5, v8_1737, -v8_1740);
         let v8_1743 = qd[3] * v8_1718;
-        let v8_1746 = Self::fma(v8_1633, v8_1709, v8_1649 * v8_1634);
-        let v8_1747 = Self::fma((-0.0825), v8_1736, -v8_1746);
-        let v8_1748 = Self::fma((-0.5), v8_1743, v8_1747);
-        let v8_1750 = Self::fma(v8_1748, v8_c14, -(v8_1741) * v8_s14);
-        let v8_1751 = Self::fma((-0.0825), v8_1736, -v8_1750);
-        let v8_1754 = Self::fma(v8_1582, v8_s14, v8_c14 * v8_1552);
+        let v8_1746 = Self::__fma(v8_1633, v8_1709, v8_1649 * v8_1634);
+        let v8_1747 = Self::__fma((-0.0825), v8_1736, -v8_1746);
+        let v8_1748 = Self::__fma((-0.5), v8_1743, v8_1747);
+        let v8_1750 = Self::__fma(v8_1748, v8_c14, -(v8_1741) * v8_s14);
+        let v8_1751 = Self::__fma((-0.0825), v8_1736, -v8_1750);
+        let v8_1754 = Self::__fma(v8_1582, v8_s14, v8_c14 * v8_1552);
         let v8_1755 = v8_1665 * v8_1672;
         let v8_1756 = v8_1678 - v8_1682;
-        let v8_1758 = Self::fma(v8_1756, v8_1667, (-2.0) * v8_1755);
+        let v8_1758 = Self::__fma(v8_1756, v8_1667, (-2.0) * v8_1755);
         let v8_1759 = v8_1758 + v8_1682;
-        let v8_1760 = Self::fma(0.632, v8_1754, v8_1759 + 0.9637472649786147);
+        let v8_1760 = Self::__fma(0.632, v8_1754, v8_1759 + 0.9637472649786147);
         let v8_1761 = v8_1760 * qd[2];
-        let v8_1764 = Self::fma(-(v8_1552), v8_s14, v8_1582 * v8_c14);
+        let v8_1764 = Self::__fma(-(v8_1552), v8_s14, v8_1582 * v8_c14);
         let v8_1765 = v8_1631 - v8_1676;
-        let v8_1766 = Self::fma((-0.165), v8_1581, v8_1765 + 0.1022793805962896);
-        let v8_1767 = Self::fma(
+        let v8_1766 = Self::__fma((-0.165), v8_1581, v8_1765 + 0.1022793805962896);
+        let v8_1767 = Self::__fma(
             0.165,
             v8_1764,
-            Self::fma(0.632, v8_1754, v8_1766 + 1.0092440628516501),
+            Self::__fma(0.632, v8_1754, v8_1766 + 1.0092440628516501),
         );
         let v8_1768 = v8_1767 * qd[2];
-        let v8_1769 = Self::fma((-0.5), v8_1768, Self::fma(0.5, v8_1761, v8_1751));
+        let v8_1769 = Self::__fma((-0.5), v8_1768, Self::__fma(0.5, v8_1761, v8_1751));
         let v8_1770 = v8_s22 * v8_c22;
         let v8_1771 = v8_1769 * v8_1770;
-        let v8_1772 = Self::fma(v8_1729, v8_1732, (-2.0) * v8_1771);
+        let v8_1772 = Self::__fma(v8_1729, v8_1732, (-2.0) * v8_1771);
         let v8_1773 = v8_1722 + v8_1728 + v8_1772;
-        let v8_1774 = Self::fma(2.0, v8_1667, (-1.0));
-        let v8_1777 = Self::fma(v8_1756, v8_1672, v8_1665 * v8_1774);
-        let v8_1778 = Self::fma(
+        let v8_1774 = Self::__fma(2.0, v8_1667, (-1.0));
+        let v8_1777 = Self::__fma(v8_1756, v8_1672, v8_1665 * v8_1774);
+        let v8_1778 = Self::__fma(
             (-0.316),
             v8_1764,
-            Self::fma((-0.0825), v8_1754, v8_1777 + (-0.22168156342611425)),
+            Self::__fma((-0.0825), v8_1754, v8_1777 + (-0.22168156342611425)),
         );
-        let v8_1782 = Self::fma(v8_1718, v8_c14, v8_1713 * v8_s14);
-        let v8_1783 = Self::fma(0.316, v8_1708, -v8_1782 + (-0.044423673011567584));
-        let v8_1785 = Self::fma(-(v8_1783), v8_s22, v8_1778 * v8_c22);
+        let v8_1782 = Self::__fma(v8_1718, v8_c14, v8_1713 * v8_s14);
+        let v8_1783 = Self::__fma(0.316, v8_1708, -v8_1782 + (-0.044423673011567584));
+        let v8_1785 = Self::__fma(-(v8_1783), v8_s22, v8_1778 * v8_c22);
         let v8_1786 = -v8_1785 + (-0.00398335888393552);
         let v8_1787 = v8_1786 * qd[1];
-        let v8_1788 = Self::fma((-2.0), v8_1787, -v8_1704 + v8_1773);
-        let v8_1792 = Self::fma(v8_1672, v8_1670, v8_1700 * v8_1774);
-        let v8_1793 = Self::fma(
+        let v8_1788 = Self::__fma((-2.0), v8_1787, -v8_1704 + v8_1773);
+        let v8_1792 = Self::__fma(v8_1672, v8_1670, v8_1700 * v8_1774);
+        let v8_1793 = Self::__fma(
             (-0.0825),
             v8_1727,
-            Self::fma((-0.316), v8_1586, v8_1792),
+            Self::__fma((-0.316), v8_1586, v8_1792),
         );
         let v8_1794 = v8_1783 * qd[2];
-        let v8_1795 = Self::fma((-0.5), v8_1794, v8_1793);
-        let v8_1799 = Self::fma(v8_1741, v8_c14, v8_1748 * v8_s14);
-        let v8_1800 = Self::fma((-0.316), v8_1736, -v8_1799);
+        let v8_1795 = Self::__fma((-0.5), v8_1794, v8_1793);
+        let v8_1799 = Self::__fma(v8_1741, v8_c14, v8_1748 * v8_s14);
+        let v8_1800 = Self::__fma((-0.316), v8_1736, -v8_1799);
         let v8_1801 = v8_1778 * qd[2];
-        let v8_1802 = Self::fma(0.5, v8_1801, v8_1800);
+        let v8_1802 = Self::__fma(0.5, v8_1801, v8_1800);
         let v8_1804 = -v8_1758 + v8_1678;
-        let v8_1805 = Self::fma(0.165, v8_1764, v8_1804 + 0.0673625441800201);
+        let v8_1805 = Self::__fma(0.165, v8_1764, v8_1804 + 0.0673625441800201);
         let v8_1806 = v8_1805 + 0.028124284712194955;
         let v8_1807 = v8_1806 * qd[1];
         let v8_1808 = v8_1721 * v8_1770;
         let v8_1809 = -v8_1767 + v8_1760;
-        let v8_1811 = Self::fma(v8_1729, v8_1809, (-2.0) * v8_1808);
+        let v8_1811 = Self::__fma(v8_1729, v8_1809, (-2.0) * v8_1808);
         let v8_1812 = v8_1767 + v8_1811;
         let v8_1813 = v8_1812 + 0.00850351162402155;
         let v8_1814 = v8_1813 * qd[1];
-        let v8_1815 = Self::fma(
+        let v8_1815 = Self::__fma(
             v8_1802,
             v8_s22,
-            Self::fma(-(v8_1795), v8_c22, Self::fma(0.5, v8_1814, (-0.5) * v8_1807)),
+            Self::__fma(-(v8_1795), v8_c22, Self::__fma(0.5, v8_1814, (-0.5) * v8_1807)),
         );
         let v8_1816 = v8_c1 * v8_s1 * v8_1815;
-        let v8_1817 = Self::fma(
+        let v8_1817 = Self::__fma(
             -(v8_1788 * v8_c1),
             v8_c1,
-            Self::fma(2.0, v8_1816, v8_1773 - v8_1787),
+            Self::__fma(2.0, v8_1816, v8_1773 - v8_1787),
         );
-        let v8_1820 = Self::fma(v8_1802, v8_c22, v8_1795 * v8_s22);
+        let v8_1820 = Self::__fma(v8_1802, v8_c22, v8_1795 * v8_s22);
         let v8_1821 = -(0.5 * v8_s1 * qd[0]);
         let v8_1822 = v8_1760 - v8_1811;
         let v8_1823 = v8_1822 + 0.02653499190169021;
-        let v8_1826 = Self::fma(2.0, v8_1729, (-1.0));
-        let v8_1828 = Self::fma(v8_1826, v8_1721, v8_1809 * v8_1770);
+        let v8_1826 = Self::__fma(2.0, v8_1729, (-1.0));
+        let v8_1828 = Self::__fma(v8_1826, v8_1721, v8_1809 * v8_1770);
         let v8_1829 = v8_1828 + 0.01026110182100817;
         let v8_1830 = v8_1829 * qd[1];
-        let v8_1831 = Self::fma(-(v8_1821), v8_1823, Self::fma(0.5, v8_1830, -v8_1820));
+        let v8_1831 = Self::__fma(
+            -(v8_1821),
+            v8_1823,
+            Self::__fma(0.5, v8_1830, -v8_1820),
+        );
         let v8_1833 = -(0.5 * v8_c1 * qd[0]);
         let v8_1836 = v8_s22 * qd[1];
-        let v8_1837 = Self::fma(v8_1821, v8_c22, 0.5 * v8_1836);
+        let v8_1837 = Self::__fma(v8_1821, v8_c22, 0.5 * v8_1836);
         let v8_1838 = v8_c22 * qd[1];
-        let v8_1840 = Self::fma(-(v8_1821), v8_s22, 0.5 * v8_1838);
-        let v8_1841 = Self::fma(0.5, qd[2], -v8_1833);
-        let v8_1842 = Self::fma(0.5, qd[3], -v8_1840);
+        let v8_1840 = Self::__fma(-(v8_1821), v8_s22, 0.5 * v8_1838);
+        let v8_1841 = Self::__fma(0.5, qd[2], -v8_1833);
+        let v8_1842 = Self::__fma(0.5, qd[3], -v8_1840);
         let v8_1843 = v8_1840 * v8_s14;
         let v8_1844 = v8_1840 * v8_c14;
-        let v8_1845 = Self::fma((-0.0825), v8_1844, (-0.316) * v8_1843);
-        let v8_1848 = Self::fma(v8_1841, v8_c14, -(v8_1837) * v8_s14);
-        let v8_1849 = Self::fma(0.5, qd[4], v8_1848);
-        let v8_1854 = Self::fma(v8_1837, v8_c14, v8_1841 * v8_s14);
-        let v8_1856 = Self::fma(v8_c12, v8_1854, -(v8_1842) * v8_s12);
-        let v8_1858 = Self::fma(-(v8_1856), v8_s3, v8_c3 * v8_1849);
-        let v8_1861 = Self::fma(-(v8_s12), v8_1854, -(v8_1842) * v8_c12);
-        let v8_1862 = Self::fma(0.5, qd[5], -v8_1861);
-        let v8_1866 = Self::fma(v8_c3, v8_1856, v8_1849 * v8_s3);
-        let v8_1868 = Self::fma(-(v8_1866), v8_s5, v8_1862 * v8_c5);
-        let v8_1869 = Self::fma(0.316, v8_1844, (-0.0825) * v8_1843);
-        let v8_1871 = Self::fma(0.0825, v8_1841, (-0.316) * v8_1837);
+        let v8_1845 = Self::__fma((-0.0825), v8_1844, (-0.316) * v8_1843);
+        let v8_1848 = Self::__fma(v8_1841, v8_c14, -(v8_1837) * v8_s14);
+        let v8_1849 = Self::__fma(0.5, qd[4], v8_1848);
+        let v8_1854 = Self::__fma(v8_1837, v8_c14, v8_1841 * v8_s14);
+        let v8_1856 = Self::__fma(v8_c12, v8_1854, -(v8_1842) * v8_s12);
+        let v8_1858 = Self::__fma(-(v8_1856), v8_s3, v8_c3 * v8_1849);
+        let v8_1861 = Self::__fma(-(v8_s12), v8_1854, -(v8_1842) * v8_c12);
+        let v8_1862 = Self::__fma(0.5, qd[5], -v8_1861);
+        let v8_1866 = Self::__fma(v8_c3, v8_1856, v8_1849 * v8_s3);
+        let v8_1868 = Self::__fma(-(v8_1866), v8_s5, v8_1862 * v8_c5);
+        let v8_1869 = Self::__fma(0.316, v8_1844, (-0.0825) * v8_1843);
+        let v8_1871 = Self::__fma(0.0825, v8_1841, (-0.316) * v8_1837);
         let v8_1872 = -(v8_1871);
-        let v8_1873 = Self::fma(0.0825, v8_1848, v8_1872);
+        let v8_1873 = Self::__fma(0.0825, v8_1848, v8_1872);
         let v8_1874 = -(v8_1873);
-        let v8_1876 = Self::fma(v8_c12, v8_1874, -(v8_s12) * v8_1869);
-        let v8_1877 = Self::fma((-0.384), v8_1856, v8_1876);
+        let v8_1876 = Self::__fma(v8_c12, v8_1874, -(v8_s12) * v8_1869);
+        let v8_1877 = Self::__fma((-0.384), v8_1856, v8_1876);
         let v8_1878 = -(v8_1877);
-        let v8_1879 = Self::fma((-0.088), v8_1858, v8_1878);
-        let v8_1881 = Self::fma((-0.0825), v8_1842, v8_1845);
-        let v8_1885 = Self::fma(v8_s12, v8_1874, v8_c12 * v8_1869);
-        let v8_1886 = Self::fma(0.384, v8_1861, v8_1885);
-        let v8_1888 = Self::fma(v8_c3, v8_1886, v8_1881 * v8_s3);
-        let v8_1890 = Self::fma(v8_1888, v8_c5, v8_1879 * v8_s5);
-        let v8_1891 = Self::fma(0.5, qd[6], -v8_1858);
-        let v8_1892 = Self::fma(
+        let v8_1879 = Self::__fma((-0.088), v8_1858, v8_1878);
+        let v8_1881 = Self::__fma((-0.0825), v8_1842, v8_1845);
+        let v8_1885 = Self::__fma(v8_s12, v8_1874, v8_c12 * v8_1869);
+        let v8_1886 = Self::__fma(0.384, v8_1861, v8_1885);
+        let v8_1888 = Self::__fma(v8_c3, v8_1886, v8_1881 * v8_s3);
+        let v8_1890 = Self::__fma(v8_1888, v8_c5, v8_1879 * v8_s5);
+        let v8_1891 = Self::__fma(0.5, qd[6], -v8_1858);
+        let v8_1892 = Self::__fma(
             0.003127439544,
             v8_1891,
-            Self::fma(0.735522, v8_1890, 0.045305948634 * v8_1868),
+            Self::__fma(0.735522, v8_1890, 0.045305948634 * v8_1868),
         );
-        let v8_1896 = Self::fma(v8_1862, v8_s5, v8_c5 * v8_1866);
-        let v8_1899 = Self::fma(v8_c5, v8_1879, -(v8_1888) * v8_s5);
-        let v8_1900 = Self::fma(
+        let v8_1896 = Self::__fma(v8_1862, v8_s5, v8_c5 * v8_1866);
+        let v8_1899 = Self::__fma(v8_c5, v8_1879, -(v8_1888) * v8_s5);
+        let v8_1900 = Self::__fma(
             0.735522,
             v8_1899,
-            Self::fma(0.007735484874, v8_1891, (-0.045305948634) * v8_1896),
+            Self::__fma(0.007735484874, v8_1891, (-0.045305948634) * v8_1896),
         );
-        let v8_1902 = Self::fma(-(v8_1900), v8_s5, v8_c5 * v8_1892);
-        let v8_1903 = Self::fma(
+        let v8_1902 = Self::__fma(-(v8_1900), v8_s5, v8_c5 * v8_1892);
+        let v8_1903 = Self::__fma(
             1.666555,
             v8_1888,
-            Self::fma(
+            Self::__fma(
                 0.023526756935,
                 v8_1862,
-                Self::fma((-0.017527158935), v8_1858, v8_1902),
+                Self::__fma((-0.017527158935), v8_1858, v8_1902),
             ),
         );
-        let v8_1907 = Self::fma(-(v8_1886), v8_s3, v8_c3 * v8_1881);
-        let v8_1908 = Self::fma(0.088, v8_1862, v8_1907);
+        let v8_1907 = Self::__fma(-(v8_1886), v8_s3, v8_c3 * v8_1881);
+        let v8_1908 = Self::__fma(0.088, v8_1862, v8_1907);
         let v8_1909 = -(v8_1908);
-        let v8_1910 = Self::fma(
+        let v8_1910 = Self::__fma(
             0.735522,
             v8_1909,
-            Self::fma((-0.007735484874), v8_1868, (-0.003127439544) * v8_1896),
+            Self::__fma((-0.007735484874), v8_1868, (-0.003127439544) * v8_1896),
         );
-        let v8_1911 = Self::fma(
+        let v8_1911 = Self::__fma(
             0.017527158935,
             v8_1866,
-            Self::fma(0.100241616695, v8_1862, Self::fma(1.666555, v8_1907, -v8_1910)),
+            Self::__fma(
+                0.100241616695,
+                v8_1862,
+                Self::__fma(1.666555, v8_1907, -v8_1910),
+            ),
         );
-        let v8_1913 = Self::fma(v8_c3, v8_1911, v8_1903 * v8_s3);
-        let v8_1914 = Self::fma(
+        let v8_1913 = Self::__fma(v8_c3, v8_1911, v8_1903 * v8_s3);
+        let v8_1914 = Self::__fma(
             0.05034347249,
             v8_1856,
-            Self::fma(1.225946, v8_1881, Self::fma(0.014653732538, v8_1861, v8_1913)),
+            Self::__fma(1.225946, v8_1881, Self::__fma(0.014653732538, v8_1861, v8_1913)),
         );
-        let v8_1915 = Self::fma(
+        let v8_1915 = Self::__fma(
             (-0.09850206933),
             v8_1854,
-            Self::fma(3.587895, v8_1845, Self::fma((-0.19076837715), v8_1842, v8_1914)),
+            Self::__fma(
+                3.587895,
+                v8_1845,
+                Self::__fma((-0.19076837715), v8_1842, v8_1914),
+            ),
         );
-        let v8_1919 = Self::fma(v8_c3, v8_1903, -(v8_1911) * v8_s3);
-        let v8_1920 = Self::fma(
+        let v8_1919 = Self::__fma(v8_c3, v8_1903, -(v8_1911) * v8_s3);
+        let v8_1920 = Self::__fma(
             (-0.05034347249),
             v8_1849,
-            Self::fma(1.225946, v8_1885, Self::fma(0.423641577598, v8_1861, v8_1919)),
+            Self::__fma(1.225946, v8_1885, Self::__fma(0.423641577598, v8_1861, v8_1919)),
         );
-        let v8_1924 = Self::fma(v8_c5, v8_1900, v8_s5 * v8_1892);
-        let v8_1925 = Self::fma(
+        let v8_1924 = Self::__fma(v8_c5, v8_1900, v8_s5 * v8_1892);
+        let v8_1925 = Self::__fma(
             1.666555,
             v8_1878,
-            Self::fma(
+            Self::__fma(
                 (-0.023526756935),
                 v8_1866,
-                Self::fma((-0.100241616695), v8_1858, v8_1924),
+                Self::__fma((-0.100241616695), v8_1858, v8_1924),
             ),
         );
-        let v8_1926 = Self::fma(
+        let v8_1926 = Self::__fma(
             1.225946,
             v8_1876,
-            Self::fma(
+            Self::__fma(
                 (-0.423641577598),
                 v8_1856,
-                Self::fma((-0.014653732538), v8_1849, -v8_1925),
+                Self::__fma((-0.014653732538), v8_1849, -v8_1925),
             ),
         );
-        let v8_1928 = Self::fma(-(v8_1926), v8_s12, v8_1920 * v8_c12);
-        let v8_1929 = Self::fma(
+        let v8_1928 = Self::__fma(-(v8_1926), v8_s12, v8_1920 * v8_c12);
+        let v8_1929 = Self::__fma(
             3.587895,
             v8_1869,
-            Self::fma(
+            Self::__fma(
                 0.09850206933,
                 v8_1848,
-                Self::fma((-0.374644408005), v8_1842, v8_1928),
+                Self::__fma((-0.374644408005), v8_1842, v8_1928),
             ),
         );
-        let v8_1931 = Self::fma(v8_1929, v8_s14, v8_c14 * v8_1915);
-        let v8_1932 = Self::fma(
+        let v8_1931 = Self::__fma(v8_1929, v8_s14, v8_c14 * v8_1915);
+        let v8_1932 = Self::__fma(
             (-0.003127439544),
             v8_1909,
-            Self::fma(
+            Self::__fma(
                 (-0.045305948634),
                 v8_1899,
-                Self::fma(
+                Self::__fma(
                     (-0.001672482661783778),
                     v8_1891,
-                    Self::fma(
+                    Self::__fma(
                         (-0.000395108718315752),
                         v8_1868,
                         0.015320008390949586 * v8_1896,
@@ -4461,16 +4700,16 @@ impl Panda {
                 ),
             ),
         );
-        let v8_1934 = Self::fma(
+        let v8_1934 = Self::__fma(
             (-0.007735484874),
             v8_1909,
-            Self::fma(
+            Self::__fma(
                 (-0.000548359106408232),
                 v8_1891,
-                Self::fma(
+                Self::__fma(
                     0.045305948634,
                     v8_1890,
-                    Self::fma(
+                    Self::__fma(
                         0.012899064612428356,
                         v8_1868,
                         (-0.000395108718315752) * v8_1896,
@@ -4478,71 +4717,71 @@ impl Panda {
                 ),
             ),
         );
-        let v8_1936 = Self::fma(v8_1934, v8_c5, v8_1932 * v8_s5);
-        let v8_1937 = Self::fma((-0.088), v8_1910, v8_1936);
-        let v8_1938 = Self::fma(
+        let v8_1936 = Self::__fma(v8_1934, v8_c5, v8_1932 * v8_s5);
+        let v8_1937 = Self::__fma((-0.088), v8_1910, v8_1936);
+        let v8_1938 = Self::__fma(
             (-0.000103758917218685),
             v8_1866,
-            Self::fma(
+            Self::__fma(
                 0.023526756935,
                 v8_1888,
-                Self::fma(
+                Self::__fma(
                     0.01179456023023895,
                     v8_1862,
-                    Self::fma(
+                    Self::__fma(
                         0.000093569097314605,
                         v8_1858,
-                        Self::fma(0.100241616695, v8_1907, v8_1937),
+                        Self::__fma(0.100241616695, v8_1907, v8_1937),
                     ),
                 ),
             ),
         );
-        let v8_1939 = Self::fma(0.384, v8_1919, -v8_1938);
-        let v8_1940 = Self::fma(
+        let v8_1939 = Self::__fma(0.384, v8_1919, -v8_1938);
+        let v8_1940 = Self::__fma(
             (-0.00151524447332703),
             v8_1856,
-            Self::fma(
+            Self::__fma(
                 (-0.01716784138406187),
                 v8_1849,
-                Self::fma(
+                Self::__fma(
                     0.423641577598,
                     v8_1885,
-                    Self::fma(
+                    Self::__fma(
                         0.014653732538,
                         v8_1881,
-                        Self::fma(0.17604401054452437, v8_1861, v8_1939),
+                        Self::__fma(0.17604401054452437, v8_1861, v8_1939),
                     ),
                 ),
             ),
         );
-        let v8_1944 = Self::fma(v8_1932, v8_c5, -(v8_1934) * v8_s5);
-        let v8_1945 = Self::fma(
+        let v8_1944 = Self::__fma(v8_1932, v8_c5, -(v8_1934) * v8_s5);
+        let v8_1945 = Self::__fma(
             (-0.023526756935),
             v8_1878,
-            Self::fma(
+            Self::__fma(
                 0.00248046035817079,
                 v8_1866,
-                Self::fma(
+                Self::__fma(
                     (-0.000103758917218685),
                     v8_1862,
-                    Self::fma(
+                    Self::__fma(
                         0.001524110902883315,
                         v8_1858,
-                        Self::fma(0.017527158935, v8_1907, v8_1944),
+                        Self::__fma(0.017527158935, v8_1907, v8_1944),
                     ),
                 ),
             ),
         );
-        let v8_1947 = Self::fma(
+        let v8_1947 = Self::__fma(
             0.007735484874,
             v8_1899,
-            Self::fma(
+            Self::__fma(
                 0.004909651967360946,
                 v8_1891,
-                Self::fma(
+                Self::__fma(
                     0.003127439544,
                     v8_1890,
-                    Self::fma(
+                    Self::__fma(
                         (-0.000548359106408232),
                         v8_1868,
                         (-0.001672482661783778) * v8_1896,
@@ -4550,211 +4789,219 @@ impl Panda {
                 ),
             ),
         );
-        let v8_1948 = Self::fma((-0.088), v8_1924, -v8_1947);
-        let v8_1949 = Self::fma(
+        let v8_1948 = Self::__fma((-0.088), v8_1924, -v8_1947);
+        let v8_1949 = Self::__fma(
             (-0.100241616695),
             v8_1878,
-            Self::fma(
+            Self::__fma(
                 0.001524110902883315,
                 v8_1866,
-                Self::fma(
+                Self::__fma(
                     (-0.017527158935),
                     v8_1888,
-                    Self::fma(
+                    Self::__fma(
                         0.000093569097314605,
                         v8_1862,
-                        Self::fma(0.01056776613310695, v8_1858, v8_1948),
+                        Self::__fma(0.01056776613310695, v8_1858, v8_1948),
                     ),
                 ),
             ),
         );
-        let v8_1951 = Self::fma(-(v8_1949), v8_s3, v8_c3 * v8_1945);
-        let v8_1952 = Self::fma(0.384, v8_1925, v8_1951);
-        let v8_1953 = Self::fma(
+        let v8_1951 = Self::__fma(-(v8_1949), v8_s3, v8_c3 * v8_1945);
+        let v8_1952 = Self::__fma(0.384, v8_1925, v8_1951);
+        let v8_1953 = Self::__fma(
             (-0.423641577598),
             v8_1876,
-            Self::fma(
+            Self::__fma(
                 0.18401120917729952,
                 v8_1856,
-                Self::fma(
+                Self::__fma(
                     0.001026787777028894,
                     v8_1849,
-                    Self::fma(
+                    Self::__fma(
                         0.05034347249,
                         v8_1881,
-                        Self::fma((-0.00151524447332703), v8_1861, v8_1952),
+                        Self::__fma((-0.00151524447332703), v8_1861, v8_1952),
                     ),
                 ),
             ),
         );
-        let v8_1955 = Self::fma(v8_s12, v8_1953, v8_c12 * v8_1940);
-        let v8_1956 = Self::fma((-0.0825), v8_1914, -v8_1955);
-        let v8_1957 = Self::fma(
+        let v8_1955 = Self::__fma(v8_s12, v8_1953, v8_c12 * v8_1940);
+        let v8_1956 = Self::__fma((-0.0825), v8_1914, -v8_1955);
+        let v8_1957 = Self::__fma(
             0.0039053550262761,
             v8_1854,
-            Self::fma(
+            Self::__fma(
                 (-0.374644408005),
                 v8_1869,
-                Self::fma(
+                Self::__fma(
                     (-0.19076837715),
                     v8_1845,
-                    Self::fma(
+                    Self::__fma(
                         (-0.00164448757736927),
                         v8_1848,
-                        Self::fma(0.0775861490525396, v8_1842, v8_1956),
+                        Self::__fma(0.0775861490525396, v8_1842, v8_1956),
                     ),
                 ),
             ),
         );
-        let v8_1960 = Self::fma(v8_1929, v8_c14, -(v8_1915) * v8_s14);
-        let v8_1961 = Self::fma(0.316, v8_1960, Self::fma((-0.0825), v8_1931, -v8_1957));
-        let v8_1962 = Self::fma(
+        let v8_1960 = Self::__fma(v8_1929, v8_c14, -(v8_1915) * v8_s14);
+        let v8_1961 = Self::__fma(
+            0.316,
+            v8_1960,
+            Self::__fma((-0.0825), v8_1931, -v8_1957),
+        );
+        let v8_1962 = Self::__fma(
             (-0.044423673011567584),
             v8_1841,
-            Self::fma(
+            Self::__fma(
                 0.2395780131561501,
                 v8_1840,
-                Self::fma((-0.008248333140675744), v8_1837, v8_1961),
+                Self::__fma((-0.008248333140675744), v8_1837, v8_1961),
             ),
         );
-        let v8_1966 = Self::fma(v8_1920, v8_s12, v8_1926 * v8_c12);
-        let v8_1969 = Self::fma(v8_1945, v8_s3, v8_c3 * v8_1949);
-        let v8_1970 = Self::fma(
+        let v8_1966 = Self::__fma(v8_1920, v8_s12, v8_1926 * v8_c12);
+        let v8_1969 = Self::__fma(v8_1945, v8_s3, v8_c3 * v8_1949);
+        let v8_1970 = Self::__fma(
             (-0.014653732538),
             v8_1876,
-            Self::fma(
+            Self::__fma(
                 0.001026787777028894,
                 v8_1856,
-                Self::fma(
+                Self::__fma(
                     0.010869510762828565,
                     v8_1849,
-                    Self::fma(
+                    Self::__fma(
                         (-0.05034347249),
                         v8_1885,
-                        Self::fma((-0.01716784138406187), v8_1861, v8_1969),
+                        Self::__fma((-0.01716784138406187), v8_1861, v8_1969),
                     ),
                 ),
             ),
         );
-        let v8_1971 = Self::fma((-0.0825), v8_1966, v8_1970);
-        let v8_1972 = Self::fma(
+        let v8_1971 = Self::__fma((-0.0825), v8_1966, v8_1970);
+        let v8_1972 = Self::__fma(
             0.02771584317362585,
             v8_1854,
-            Self::fma(
+            Self::__fma(
                 0.09850206933,
                 v8_1869,
-                Self::fma(
+                Self::__fma(
                     0.19076837715,
                     v8_1872,
-                    Self::fma(
+                    Self::__fma(
                         0.03239943042445132,
                         v8_1848,
-                        Self::fma((-0.00164448757736927), v8_1842, v8_1971),
+                        Self::__fma((-0.00164448757736927), v8_1842, v8_1971),
                     ),
                 ),
             ),
         );
-        let v8_1976 = Self::fma(-(v8_s12), v8_1940, v8_c12 * v8_1953);
-        let v8_1977 = Self::fma(
+        let v8_1976 = Self::__fma(-(v8_s12), v8_1940, v8_c12 * v8_1953);
+        let v8_1977 = Self::__fma(
             0.06767727025085991,
             v8_1854,
-            Self::fma(
+            Self::__fma(
                 0.374644408005,
                 v8_1872,
-                Self::fma(
+                Self::__fma(
                     (-0.09850206933),
                     v8_1845,
-                    Self::fma(
+                    Self::__fma(
                         0.02771584317362585,
                         v8_1848,
-                        Self::fma(0.0039053550262761, v8_1842, v8_1976),
+                        Self::__fma(0.0039053550262761, v8_1842, v8_1976),
                     ),
                 ),
             ),
         );
-        let v8_1979 = Self::fma(v8_1977, v8_c14, -(v8_1972) * v8_s14);
-        let v8_1980 = Self::fma(
+        let v8_1979 = Self::__fma(v8_1977, v8_c14, -(v8_1972) * v8_s14);
+        let v8_1980 = Self::__fma(
             0.374644408005,
             v8_1854,
-            Self::fma(3.587895, v8_1872, Self::fma(0.19076837715, v8_1848, -v8_1966)),
+            Self::__fma(3.587895, v8_1872, Self::__fma(0.19076837715, v8_1848, -v8_1966)),
         );
-        let v8_1981 = Self::fma(0.316, v8_1980, v8_1979);
-        let v8_1982 = Self::fma(
+        let v8_1981 = Self::__fma(0.316, v8_1980, v8_1979);
+        let v8_1982 = Self::__fma(
             (-0.033562581166114255),
             v8_1841,
-            Self::fma(
+            Self::__fma(
                 (-0.008248333140675744),
                 v8_1840,
-                Self::fma(0.24319455717061486, v8_1837, v8_1981),
+                Self::__fma(0.24319455717061486, v8_1837, v8_1981),
             ),
         );
-        let v8_1984 = Self::fma(v8_1982, v8_c22, -(v8_1962) * v8_s22);
-        let v8_1985 = Self::fma(
+        let v8_1984 = Self::__fma(v8_1982, v8_c22, -(v8_1962) * v8_s22);
+        let v8_1985 = Self::__fma(
             0.005130550910504085,
             qd[1],
-            Self::fma(
+            Self::__fma(
                 (-0.00398335888393552),
                 v8_1833,
-                Self::fma(0.00850351162402155, v8_1821, v8_1984),
+                Self::__fma(0.00850351162402155, v8_1821, v8_1984),
             ),
         );
-        let v8_1986 = Self::fma(
+        let v8_1986 = Self::__fma(
             v8_1833,
             v8_1786,
-            Self::fma(-(v8_1821), v8_1806, v8_1985),
+            Self::__fma(-(v8_1821), v8_1806, v8_1985),
         );
         let v8_1987 = v8_1831 + v8_1986;
-        let v8_1991 = Self::fma(v8_1783, v8_c22, v8_1778 * v8_s22);
+        let v8_1991 = Self::__fma(v8_1783, v8_c22, v8_1778 * v8_s22);
         let v8_1992 = -v8_1991 + 0.0007689361029464;
         let v8_1993 = v8_1992 * qd[1];
-        let v8_1996 = Self::fma(v8_1732, v8_1770, v8_1769 * v8_1826);
-        let v8_1998 = Self::fma(v8_1833, v8_1823, Self::fma((-0.5), v8_1993, v8_1996));
-        let v8_2003 = Self::fma(v8_c14, v8_1972, v8_1977 * v8_s14);
-        let v8_2004 = Self::fma((-0.0825), v8_1980, v8_2003);
-        let v8_2005 = Self::fma(
+        let v8_1996 = Self::__fma(v8_1732, v8_1770, v8_1769 * v8_1826);
+        let v8_1998 = Self::__fma(
+            v8_1833,
+            v8_1823,
+            Self::__fma((-0.5), v8_1993, v8_1996),
+        );
+        let v8_2003 = Self::__fma(v8_c14, v8_1972, v8_1977 * v8_s14);
+        let v8_2004 = Self::__fma((-0.0825), v8_1980, v8_2003);
+        let v8_2005 = Self::__fma(
             0.01824920229252011,
             v8_1841,
-            Self::fma(
+            Self::__fma(
                 (-0.044423673011567584),
                 v8_1840,
-                Self::fma((-0.033562581166114255), v8_1837, v8_2004),
+                Self::__fma((-0.033562581166114255), v8_1837, v8_2004),
             ),
         );
-        let v8_2006 = Self::fma(
+        let v8_2006 = Self::__fma(
             0.0003844680514732,
             qd[1],
-            Self::fma(
+            Self::__fma(
                 0.028124284712194955,
                 v8_1833,
-                Self::fma((-0.00398335888393552), v8_1821, -v8_2005),
+                Self::__fma((-0.00398335888393552), v8_1821, -v8_2005),
             ),
         );
-        let v8_2007 = Self::fma(
+        let v8_2007 = Self::__fma(
             v8_1833,
             v8_1813,
-            Self::fma(-(v8_1821), v8_1786, -v8_2006),
+            Self::__fma(-(v8_1821), v8_1786, -v8_2006),
         );
         let v8_2008 = v8_1998 + v8_2007;
-        let v8_2013 = Self::fma(
+        let v8_2013 = Self::__fma(
             -(v8_1721),
             v8_1837,
-            Self::fma(v8_1760, v8_1840, -v8_1962),
+            Self::__fma(v8_1760, v8_1840, -v8_1962),
         );
-        let v8_2016 = Self::fma(
+        let v8_2016 = Self::__fma(
             -(v8_1783),
             v8_1841,
-            Self::fma(v8_1805, v8_1840, v8_1793),
+            Self::__fma(v8_1805, v8_1840, v8_1793),
         );
         let v8_2017 = v8_2013 + v8_2016;
-        let v8_2021 = Self::fma(
+        let v8_2021 = Self::__fma(
             -(v8_1837),
             v8_1767,
-            Self::fma(v8_1721, v8_1840, v8_1982),
+            Self::__fma(v8_1721, v8_1840, v8_1982),
         );
-        let v8_2024 = Self::fma(
+        let v8_2024 = Self::__fma(
             -(v8_1805),
             v8_1837,
-            Self::fma(v8_1778, v8_1841, v8_1800),
+            Self::__fma(v8_1778, v8_1841, v8_1800),
         );
         let v8_2025 = v8_2021 + v8_2024;
         let v8_2029 = v8_1837 * v8_1783;
@@ -4764,26 +5011,26 @@ impl Panda {
         let v8_2033 = v8_2031 + v8_2032;
         let v8_2036 = v8_1582 * v8_1854;
         let v8_2037 = v8_1848 * v8_1552;
-        let v8_2042 = Self::fma(
+        let v8_2042 = Self::__fma(
             -(v8_1854),
             v8_1682,
-            Self::fma(v8_1708, v8_1845, Self::fma(v8_1665, v8_1848, v8_1977)),
+            Self::__fma(v8_1708, v8_1845, Self::__fma(v8_1665, v8_1848, v8_1977)),
         );
-        let v8_2046 = Self::fma(
+        let v8_2046 = Self::__fma(
             v8_1842,
             v8_1713,
-            Self::fma(-(v8_1872), v8_1552, Self::fma(-(v8_1854), v8_1766, -v8_1740)),
+            Self::__fma(-(v8_1872), v8_1552, Self::__fma(-(v8_1854), v8_1766, -v8_1740)),
         );
         let v8_2047 = v8_2042 + v8_2046;
-        let v8_2052 = Self::fma(
+        let v8_2052 = Self::__fma(
             -(v8_1665),
             v8_1854,
-            Self::fma(v8_1848, v8_1678, Self::fma(v8_1708, v8_1869, -v8_1972)),
+            Self::__fma(v8_1848, v8_1678, Self::__fma(v8_1708, v8_1869, -v8_1972)),
         );
-        let v8_2056 = Self::fma(
+        let v8_2056 = Self::__fma(
             -(v8_1872),
             v8_1582,
-            Self::fma(-(v8_1842), v8_1718, Self::fma(v8_1848, v8_1766, v8_1747)),
+            Self::__fma(-(v8_1842), v8_1718, Self::__fma(v8_1848, v8_1766, v8_1747)),
         );
         let v8_2057 = v8_2052 + v8_2056;
         let v8_2062 = v8_1845 * v8_1552;
@@ -4793,32 +5040,32 @@ impl Panda {
         let v8_2066 = v8_2062 + v8_1724 + v8_2063 + v8_2064 - v8_2065;
         let v8_2067 = -v8_2062 - v8_2063 - v8_2064 + v8_2065;
         let v8_2068 = v8_2066 + v8_2067;
-        let v8_2070 = Self::fma(
+        let v8_2070 = Self::__fma(
             -(v8_1708),
             v8_1848,
-            Self::fma((-7.215918), v8_1869, v8_1929),
+            Self::__fma((-7.215918), v8_1869, v8_1929),
         );
-        let v8_2072 = Self::fma(-(v8_1842), v8_1552, v8_1573);
+        let v8_2072 = Self::__fma(-(v8_1842), v8_1552, v8_1573);
         let v8_2073 = v8_2070 + v8_2072;
-        let v8_2076 = Self::fma(-(v8_1842), v8_1582, -v8_1578);
-        let v8_2078 = Self::fma(
+        let v8_2076 = Self::__fma(-(v8_1842), v8_1582, -v8_1578);
+        let v8_2078 = Self::__fma(
             -(v8_1708),
             v8_1854,
-            Self::fma(7.215918, v8_1845, -v8_1915),
+            Self::__fma(7.215918, v8_1845, -v8_1915),
         );
         let v8_2079 = v8_2076 + v8_2078;
-        let v8_2096 = Self::fma(
+        let v8_2096 = Self::__fma(
             -(v8_1551),
             v8_1861,
-            Self::fma((-3.628023), v8_1885, v8_1920),
+            Self::__fma((-3.628023), v8_1885, v8_1920),
         );
-        let v8_2098 = Self::fma(-(v8_1562), v8_1849, v8_1560);
+        let v8_2098 = Self::__fma(-(v8_1562), v8_1849, v8_1560);
         let v8_2099 = v8_2096 + v8_2098;
-        let v8_2102 = Self::fma(-(v8_1849), v8_1569, v8_1566);
-        let v8_2104 = Self::fma(
+        let v8_2102 = Self::__fma(-(v8_1849), v8_1569, v8_1566);
+        let v8_2104 = Self::__fma(
             -(v8_1551),
             v8_1856,
-            Self::fma(3.628023, v8_1876, -v8_1926),
+            Self::__fma(3.628023, v8_1876, -v8_1926),
         );
         let v8_2105 = v8_2102 + v8_2104;
         let v8_2108 = v8_1656 * v8_1856;
@@ -4828,109 +5075,109 @@ impl Panda {
         let v8_2112 = -v8_2108 + v8_2109 - v8_2110 - v8_2111;
         let v8_2113 = v8_2108 + v8_1668 - v8_2109 + v8_2110 + v8_2111;
         let v8_2114 = v8_2112 + v8_2113;
-        let v8_2120 = Self::fma(
+        let v8_2120 = Self::__fma(
             v8_1551,
             v8_1876,
-            Self::fma(v8_1861, v8_1602, Self::fma(-(v8_1607), v8_1856, v8_1953)),
+            Self::__fma(v8_1861, v8_1602, Self::__fma(-(v8_1607), v8_1856, v8_1953)),
         );
-        let v8_2124 = Self::fma(
+        let v8_2124 = Self::__fma(
             -(v8_1681),
             v8_1856,
-            Self::fma(v8_1662, v8_1849, Self::fma(-(v8_1881), v8_1562, v8_1694)),
+            Self::__fma(v8_1662, v8_1849, Self::__fma(-(v8_1881), v8_1562, v8_1694)),
         );
         let v8_2125 = v8_2120 + v8_2124;
-        let v8_2130 = Self::fma(
+        let v8_2130 = Self::__fma(
             -(v8_1881),
             v8_1569,
-            Self::fma(v8_1861, v8_1681, Self::fma(-(v8_1656), v8_1849, v8_1687)),
+            Self::__fma(v8_1861, v8_1681, Self::__fma(-(v8_1656), v8_1849, v8_1687)),
         );
-        let v8_2134 = Self::fma(
+        let v8_2134 = Self::__fma(
             -(v8_1602),
             v8_1856,
-            Self::fma(v8_1861, v8_1631, Self::fma(v8_1551, v8_1885, -v8_1940)),
+            Self::__fma(v8_1861, v8_1631, Self::__fma(v8_1551, v8_1885, -v8_1940)),
         );
         let v8_2135 = v8_2130 + v8_2134;
         let v8_2142 = v8_1861 * v8_1562;
         let v8_2143 = v8_1569 * v8_1856;
-        let v8_2171 = Self::fma(
+        let v8_2171 = Self::__fma(
             v8_1561,
             v8_1907,
-            Self::fma(-(v8_1620), v8_1866, Self::fma(v8_1858, v8_1627, v8_1945)),
+            Self::__fma(-(v8_1620), v8_1866, Self::__fma(v8_1858, v8_1627, v8_1945)),
         );
-        let v8_2174 = Self::fma(
+        let v8_2174 = Self::__fma(
             -(v8_1606),
             v8_1866,
-            Self::fma(v8_1862, v8_1597, Self::fma(0.068832705569, v8_1878, -v8_1616)),
+            Self::__fma(v8_1862, v8_1597, Self::__fma(0.068832705569, v8_1878, -v8_1616)),
         );
         let v8_2175 = v8_2171 + v8_2174;
-        let v8_2180 = Self::fma(
+        let v8_2180 = Self::__fma(
             -(v8_1548),
             v8_1878,
-            Self::fma(-(v8_1862), v8_1599, Self::fma(v8_1858, v8_1606, v8_1611)),
+            Self::__fma(-(v8_1862), v8_1599, Self::__fma(v8_1858, v8_1606, v8_1611)),
         );
-        let v8_2184 = Self::fma(
+        let v8_2184 = Self::__fma(
             v8_1561,
             v8_1888,
-            Self::fma(-(v8_1627), v8_1866, Self::fma(v8_1858, v8_1623, -v8_1949)),
+            Self::__fma(-(v8_1627), v8_1866, Self::__fma(v8_1858, v8_1623, -v8_1949)),
         );
         let v8_2185 = v8_2180 + v8_2184;
         let v8_2188 = -(v8_1862 * v8_1548);
-        let v8_2190 = Self::fma(
+        let v8_2190 = Self::__fma(
             -(v8_1561),
             v8_1866,
-            Self::fma(2.402077, v8_1907, -v8_1911),
+            Self::__fma(2.402077, v8_1907, -v8_1911),
         );
         let v8_2191 = v8_2188 + v8_2190;
-        let v8_2193 = Self::fma(0.068832705569, v8_1862, v8_1557);
-        let v8_2195 = Self::fma(
+        let v8_2193 = Self::__fma(0.068832705569, v8_1862, v8_1557);
+        let v8_2195 = Self::__fma(
             -(v8_1561),
             v8_1858,
-            Self::fma((-2.402077), v8_1888, v8_1903),
+            Self::__fma((-2.402077), v8_1888, v8_1903),
         );
         let v8_2196 = v8_2193 + v8_2195;
         let v8_2200 = v8_1866 * v8_1548;
         let v8_2211 = v8_1866 * v8_1599;
         let v8_2212 = v8_1888 * v8_1548;
         let v8_2213 = v8_1858 * v8_1597;
-        let v8_2214 = Self::fma(0.068832705569, v8_1907, -v8_2211 - v8_2212 + v8_2213);
-        let v8_2215 = Self::fma(
+        let v8_2214 = Self::__fma(0.068832705569, v8_1907, -v8_2211 - v8_2212 + v8_2213);
+        let v8_2215 = Self::__fma(
             (-0.068832705569),
             v8_1907,
             v8_2211 + v8_2212 + v8_1593 - v8_2213,
         );
         let v8_2216 = v8_2214 + v8_2215;
-        let v8_2250 = Self::fma(
+        let v8_2250 = Self::__fma(
             0.735522,
             v8_1899,
-            Self::fma((-0.045305948634), v8_1896, -v8_1900),
+            Self::__fma((-0.045305948634), v8_1896, -v8_1900),
         );
-        let v8_2251 = Self::fma((-0.007735484874), v8_1891, v8_2250);
-        let v8_2253 = Self::fma(
+        let v8_2251 = Self::__fma((-0.007735484874), v8_1891, v8_2250);
+        let v8_2253 = Self::__fma(
             (-0.735522),
             v8_1890,
-            Self::fma((-0.045305948634), v8_1868, v8_1892),
+            Self::__fma((-0.045305948634), v8_1868, v8_1892),
         );
-        let v8_2254 = Self::fma(0.003127439544, v8_1891, v8_2253);
-        let v8_2267 = Self::fma(
+        let v8_2254 = Self::__fma(0.003127439544, v8_1891, v8_2253);
+        let v8_2267 = Self::__fma(
             0.003127439544,
             v8_1899,
-            Self::fma(
+            Self::__fma(
                 (-0.007735484874),
                 v8_1890,
-                Self::fma(
+                Self::__fma(
                     (-0.001672482661783778),
                     v8_1868,
                     0.000548359106408232 * v8_1896,
                 ),
             ),
         );
-        let v8_2268 = Self::fma(
+        let v8_2268 = Self::__fma(
             (-0.003127439544),
             v8_1899,
-            Self::fma(
+            Self::__fma(
                 0.007735484874,
                 v8_1890,
-                Self::fma(
+                Self::__fma(
                     0.001672482661783778,
                     v8_1868,
                     (-0.000548359106408232) * v8_1896,
@@ -4938,43 +5185,43 @@ impl Panda {
             ),
         );
         let v8_2269 = v8_2267 + v8_2268;
-        let v8_2272 = Self::fma(
+        let v8_2272 = Self::__fma(
             0.045305948634,
             v8_1899,
-            Self::fma(
+            Self::__fma(
                 (-0.000395108718315752),
                 v8_1868,
-                Self::fma((-0.012899064612428356), v8_1896, v8_1932),
+                Self::__fma((-0.012899064612428356), v8_1896, v8_1932),
             ),
         );
-        let v8_2273 = Self::fma(
+        let v8_2273 = Self::__fma(
             0.003127439544,
             v8_1909,
-            Self::fma(
+            Self::__fma(
                 (-0.001672482661783778),
                 v8_1891,
                 (-0.004909651967360946) * v8_1896,
             ),
         );
         let v8_2274 = v8_2272 + v8_2273;
-        let v8_2276 = Self::fma(
+        let v8_2276 = Self::__fma(
             (-0.007735484874),
             v8_1909,
-            Self::fma(0.000548359106408232, v8_1891, 0.004909651967360946 * v8_1868),
+            Self::__fma(0.000548359106408232, v8_1891, 0.004909651967360946 * v8_1868),
         );
-        let v8_2277 = Self::fma(
+        let v8_2277 = Self::__fma(
             0.045305948634,
             v8_1890,
-            Self::fma(
+            Self::__fma(
                 0.015320008390949586,
                 v8_1868,
-                Self::fma(0.000395108718315752, v8_1896, -v8_1934),
+                Self::__fma(0.000395108718315752, v8_1896, -v8_1934),
             ),
         );
         let v8_2278 = v8_2276 + v8_2277;
         let v8_2327 = v8_1831 - v8_1986;
         let v8_2329 = v8_1998 - v8_2007;
-        let v8_2331 = Self::fma(-(v8_2329), v8_s1, -(v8_c1) * v8_2327);
+        let v8_2331 = Self::__fma(-(v8_2329), v8_s1, -(v8_c1) * v8_2327);
         let v8_2332 = v8_1731 - v8_1722 - v8_1772;
         let v8_2348 = -v8_2021 + v8_2024;
         let v8_2350 = -v8_2013 + v8_2016;
@@ -4994,8 +5241,8 @@ impl Panda {
         let v8_2467 = -v8_2171 + v8_2174;
         let v8_2469 = v8_2180 - v8_2184;
         let v8_2478 = -v8_2214 + v8_2215;
-        let v8_2556 = Self::fma(0.003127439544, v8_1891, -v8_2253);
-        let v8_2558 = Self::fma((-0.007735484874), v8_1891, -v8_2250);
+        let v8_2556 = Self::__fma(0.003127439544, v8_1891, -v8_2253);
+        let v8_2558 = Self::__fma((-0.007735484874), v8_1891, -v8_2250);
         let v8_2572 = -v8_2267 + v8_2268;
         let v8_2575 = v8_2276 - v8_2277;
         let v8_2577 = -v8_2272 + v8_2273;
@@ -5004,13 +5251,13 @@ impl Panda {
         let v8_2685 = v8_2683 - v8_2684;
         let v8_2686 = -v8_2683 + v8_2684 + v8_2332;
         let v8_2687 = v8_2685 + v8_2686;
-        let v8_2693 = Self::fma((-0.006254879088), v8_1868, 0.015470969748 * v8_1896);
+        let v8_2693 = Self::__fma((-0.006254879088), v8_1868, 0.015470969748 * v8_1896);
         let v8_2694 = -(v8_s5);
         let v8_2698 = 2.0 * v8_1858;
         let v8_2699 = -(2.0 * v8_1866);
         let v8_2700 = 2.0 * v8_1907;
         let v8_2701 = 2.0 * v8_1888;
-        let v8_2702 = Self::fma(2.0, v8_2200, (-0.137665411138) * v8_1858);
+        let v8_2702 = Self::__fma(2.0, v8_2200, (-0.137665411138) * v8_1858);
         let v8_2703 = -(v8_s3);
         let v8_2704 = -(v8_c3);
         let v8_2706 = 2.0 * v8_1861;
@@ -5030,334 +5277,338 @@ impl Panda {
         let v8_2724 = 2.0 * v8_1833;
         let v8_2725 = 2.0 * v8_1821;
         let v8_2726 = -(v8_c1);
-        let v8_2730 = Self::fma(2.0, v8_2143, 2.0 * v8_2142);
+        let v8_2730 = Self::__fma(2.0, v8_2143, 2.0 * v8_2142);
         let v8_2731 = -(v8_1562);
         let v8_2732 = -(v8_1552);
-        let v8_2733 = Self::fma(2.0, v8_2037, 2.0 * v8_2036);
-        let v8_l0 = Self::lanes(v8_2278, v8_2575, (-0.001672482661783778), 0.0);
-        let v8_l1 = Self::lanes(v8_2274, v8_2577, (-0.000548359106408232), 0.0);
-        let v8_l2 = Self::lanes(v8_2269, v8_2572, 0.004909651967360946, 0.0);
-        let v8_l3 = Self::lanes(v8_2251, v8_2558, 0.003127439544, 0.0);
-        let v8_l4 = Self::lanes(v8_2254, v8_2556, 0.007735484874, 0.0);
-        let v8_l5 = Self::lanes(v8_2693, 0.0, 0.0, 0.0);
-        let v8_l6 = Self::lfma(v8_l1, v8_2694, Self::lmul(v8_l0, v8_c5));
-        let v8_l7 = Self::lfma(v8_l1, v8_c5, Self::lmul(v8_l0, v8_s5));
-        let v8_l8 = Self::lfma(v8_l4, v8_2694, Self::lmul(v8_l3, v8_c5));
-        let v8_l9 = Self::lfma(v8_l4, v8_c5, Self::lmul(v8_l3, v8_s5));
-        let v8_l10 = Self::lfma(v8_l9, (-0.088), Self::lneg(v8_l2));
-        let v8_l11 = Self::lfma(v8_l5, (-0.088), v8_l7);
-        let v8_l12 = Self::lfma(
+        let v8_2733 = Self::__fma(2.0, v8_2037, 2.0 * v8_2036);
+        let v8_l0 = Self::__lanes(v8_2278, v8_2575, (-0.001672482661783778), 0.0);
+        let v8_l1 = Self::__lanes(v8_2274, v8_2577, (-0.000548359106408232), 0.0);
+        let v8_l2 = Self::__lanes(v8_2269, v8_2572, 0.004909651967360946, 0.0);
+        let v8_l3 = Self::__lanes(v8_2251, v8_2558, 0.003127439544, 0.0);
+        let v8_l4 = Self::__lanes(v8_2254, v8_2556, 0.007735484874, 0.0);
+        let v8_l5 = Self::__lanes(v8_2693, 0.0, 0.0, 0.0);
+        let v8_l6 = Self::__lfma(v8_l1, v8_2694, Self::__lmul(v8_l0, v8_c5));
+        let v8_l7 = Self::__lfma(v8_l1, v8_c5, Self::__lmul(v8_l0, v8_s5));
+        let v8_l8 = Self::__lfma(v8_l4, v8_2694, Self::__lmul(v8_l3, v8_c5));
+        let v8_l9 = Self::__lfma(v8_l4, v8_c5, Self::__lmul(v8_l3, v8_s5));
+        let v8_l10 = Self::__lfma(v8_l9, (-0.088), Self::__lneg(v8_l2));
+        let v8_l11 = Self::__lfma(v8_l5, (-0.088), v8_l7);
+        let v8_l12 = Self::__lfma(
             v8_l5,
             v8_2701,
-            Self::lfma(
+            Self::__lfma(
                 v8_l8,
                 v8_2700,
-                Self::lfma(v8_l10, v8_2699, Self::lmul(v8_l6, v8_2698)),
+                Self::__lfma(v8_l10, v8_2699, Self::__lmul(v8_l6, v8_2698)),
             ),
         );
-        let v8_l13 = Self::lanes(0.0, 0.0, 0.0, v8_2185);
-        let v8_l14 = Self::lanes(0.0, 0.0, 0.0, v8_2175);
-        let v8_l15 = Self::lanes(0.0, 0.0, 0.0, v8_2216);
-        let v8_l16 = Self::lanes(0.0, 0.0, 0.0, v8_2191);
-        let v8_l17 = Self::lanes(0.0, 0.0, 0.0, v8_2196);
-        let v8_l18 = Self::lanes(0.0, 0.0, 0.0, v8_2702);
-        let v8_l19 = Self::lfma(
+        let v8_l13 = Self::__lanes(0.0, 0.0, 0.0, v8_2185);
+        let v8_l14 = Self::__lanes(0.0, 0.0, 0.0, v8_2175);
+        let v8_l15 = Self::__lanes(0.0, 0.0, 0.0, v8_2216);
+        let v8_l16 = Self::__lanes(0.0, 0.0, 0.0, v8_2191);
+        let v8_l17 = Self::__lanes(0.0, 0.0, 0.0, v8_2196);
+        let v8_l18 = Self::__lanes(0.0, 0.0, 0.0, v8_2702);
+        let v8_l19 = Self::__lfma(
             v8_l14,
             v8_2703,
-            Self::lfma(
+            Self::__lfma(
                 v8_l10,
                 v8_2703,
-                Self::lfma(v8_l13, v8_c3, Self::lmul(v8_l6, v8_c3)),
+                Self::__lfma(v8_l13, v8_c3, Self::__lmul(v8_l6, v8_c3)),
             ),
         );
-        let v8_l20 = Self::lfma(
+        let v8_l20 = Self::__lfma(
             v8_l14,
             v8_c3,
-            Self::lfma(
+            Self::__lfma(
                 v8_l10,
                 v8_c3,
-                Self::lfma(v8_l13, v8_s3, Self::lmul(v8_l6, v8_s3)),
+                Self::__lfma(v8_l13, v8_s3, Self::__lmul(v8_l6, v8_s3)),
             ),
         );
-        let v8_l21 = Self::ladd(v8_l11, v8_l15);
-        let v8_l22 = Self::lfma(
+        let v8_l21 = Self::__ladd(v8_l11, v8_l15);
+        let v8_l22 = Self::__lfma(
             v8_l17,
             v8_2703,
-            Self::lfma(v8_l5, v8_s3, Self::lfma(v8_l16, v8_c3, Self::lmul(v8_l8, v8_c3))),
+            Self::__lfma(
+                v8_l5,
+                v8_s3,
+                Self::__lfma(v8_l16, v8_c3, Self::__lmul(v8_l8, v8_c3)),
+            ),
         );
-        let v8_l23 = Self::lfma(
+        let v8_l23 = Self::__lfma(
             v8_l17,
             v8_c3,
-            Self::lfma(
+            Self::__lfma(
                 v8_l5,
                 v8_2704,
-                Self::lfma(v8_l16, v8_s3, Self::lmul(v8_l8, v8_s3)),
+                Self::__lfma(v8_l16, v8_s3, Self::__lmul(v8_l8, v8_s3)),
             ),
         );
-        let v8_l24 = Self::ladd(v8_l9, v8_l18);
-        let v8_l25 = Self::lfma(v8_l24, 0.384, v8_l19);
-        let v8_l26 = Self::lfma(v8_l22, 0.384, Self::lneg(v8_l21));
-        let v8_l27 = Self::lfma(
+        let v8_l24 = Self::__ladd(v8_l9, v8_l18);
+        let v8_l25 = Self::__lfma(v8_l24, 0.384, v8_l19);
+        let v8_l26 = Self::__lfma(v8_l22, 0.384, Self::__lneg(v8_l21));
+        let v8_l27 = Self::__lfma(
             v8_l24,
             v8_2709,
-            Self::lfma(
+            Self::__lfma(
                 v8_l22,
                 v8_2708,
-                Self::lfma(v8_l26, v8_2707, Self::lmul(v8_l25, v8_2706)),
+                Self::__lfma(v8_l26, v8_2707, Self::__lmul(v8_l25, v8_2706)),
             ),
         );
-        let v8_l28 = Self::lfma(v8_l26, v8_2710, Self::lmul(v8_l25, v8_c12));
-        let v8_l29 = Self::lfma(v8_l26, v8_c12, Self::lmul(v8_l25, v8_s12));
-        let v8_l30 = Self::lfma(v8_l24, v8_s12, Self::lmul(v8_l22, v8_c12));
-        let v8_l31 = Self::lfma(v8_l24, v8_2711, Self::lmul(v8_l22, v8_s12));
-        let v8_l32 = Self::lfma(v8_l31, (-0.0825), v8_l20);
-        let v8_l33 = Self::lfma(v8_l23, (-0.0825), Self::lneg(v8_l29));
-        let v8_l34 = Self::lfma(
+        let v8_l28 = Self::__lfma(v8_l26, v8_2710, Self::__lmul(v8_l25, v8_c12));
+        let v8_l29 = Self::__lfma(v8_l26, v8_c12, Self::__lmul(v8_l25, v8_s12));
+        let v8_l30 = Self::__lfma(v8_l24, v8_s12, Self::__lmul(v8_l22, v8_c12));
+        let v8_l31 = Self::__lfma(v8_l24, v8_2711, Self::__lmul(v8_l22, v8_s12));
+        let v8_l32 = Self::__lfma(v8_l31, (-0.0825), v8_l20);
+        let v8_l33 = Self::__lfma(v8_l23, (-0.0825), Self::__lneg(v8_l29));
+        let v8_l34 = Self::__lfma(
             v8_l23,
             v8_2716,
-            Self::lfma(
+            Self::__lfma(
                 v8_l30,
                 v8_2715,
-                Self::lfma(v8_l32, v8_2714, Self::lmul(v8_l28, v8_2713)),
+                Self::__lfma(v8_l32, v8_2714, Self::__lmul(v8_l28, v8_2713)),
             ),
         );
-        let v8_l35 = Self::lfma(v8_l32, v8_2717, Self::lmul(v8_l28, v8_c14));
-        let v8_l36 = Self::lfma(v8_l32, v8_c14, Self::lmul(v8_l28, v8_s14));
-        let v8_l37 = Self::lfma(v8_l23, v8_2717, Self::lmul(v8_l30, v8_c14));
-        let v8_l38 = Self::lfma(v8_l23, v8_c14, Self::lmul(v8_l30, v8_s14));
-        let v8_l39 = Self::lfma(v8_l31, (-0.316), v8_l35);
-        let v8_l40 = Self::lfma(
+        let v8_l35 = Self::__lfma(v8_l32, v8_2717, Self::__lmul(v8_l28, v8_c14));
+        let v8_l36 = Self::__lfma(v8_l32, v8_c14, Self::__lmul(v8_l28, v8_s14));
+        let v8_l37 = Self::__lfma(v8_l23, v8_2717, Self::__lmul(v8_l30, v8_c14));
+        let v8_l38 = Self::__lfma(v8_l23, v8_c14, Self::__lmul(v8_l30, v8_s14));
+        let v8_l39 = Self::__lfma(v8_l31, (-0.316), v8_l35);
+        let v8_l40 = Self::__lfma(
             v8_l38,
             (-0.0825),
-            Self::lfma(v8_l37, 0.316, Self::lneg(v8_l33)),
+            Self::__lfma(v8_l37, 0.316, Self::__lneg(v8_l33)),
         );
-        let v8_l41 = Self::lfma(v8_l31, 0.0825, v8_l36);
-        let v8_l42 = Self::lfma(v8_l40, v8_2722, Self::lmul(v8_l39, v8_2721));
-        let v8_l43 = Self::lfma(v8_l40, v8_2723, Self::lmul(v8_l39, v8_c22));
-        let v8_l44 = Self::lfma(v8_l40, v8_c22, Self::lmul(v8_l39, v8_s22));
-        let v8_l47 = Self::lfma(v8_l41, v8_2725, Self::lmul(v8_l43, v8_2724));
-        let v8_l49 = Self::lfma(v8_l41, v8_2726, Self::lmul(v8_l43, v8_s1));
-        let v8_l54 = Self::lneg(v8_l49);
-        let v8_l55 = Self::lneg(v8_l49);
-        let v8_l56 = Self::lneg(v8_l49);
-        let v8_l57 = Self::lanes(v8_2469, v8_1597, 0.0, 0.0);
-        let v8_l58 = Self::lanes(v8_2467, v8_1599, 0.0, 0.0);
-        let v8_l59 = Self::lanes(v8_2478, v8_1606, 0.0, 0.0);
-        let v8_l60 = Self::lanes(v8_2463, 0.068832705569, 0.0, 0.0);
-        let v8_l61 = Self::lanes(v8_2461, v8_1548, 0.0, 0.0);
-        let v8_l62 = Self::lfma(v8_l58, v8_2703, Self::lmul(v8_l57, v8_c3));
-        let v8_l63 = Self::lfma(v8_l58, v8_c3, Self::lmul(v8_l57, v8_s3));
-        let v8_l64 = Self::lfma(v8_l61, v8_2703, Self::lmul(v8_l60, v8_c3));
-        let v8_l65 = Self::lfma(v8_l61, v8_c3, Self::lmul(v8_l60, v8_s3));
-        let v8_l66 = Self::lfma(v8_l64, 0.384, Self::lneg(v8_l59));
-        let v8_l67 = Self::lfma(
+        let v8_l41 = Self::__lfma(v8_l31, 0.0825, v8_l36);
+        let v8_l42 = Self::__lfma(v8_l40, v8_2722, Self::__lmul(v8_l39, v8_2721));
+        let v8_l43 = Self::__lfma(v8_l40, v8_2723, Self::__lmul(v8_l39, v8_c22));
+        let v8_l44 = Self::__lfma(v8_l40, v8_c22, Self::__lmul(v8_l39, v8_s22));
+        let v8_l47 = Self::__lfma(v8_l41, v8_2725, Self::__lmul(v8_l43, v8_2724));
+        let v8_l49 = Self::__lfma(v8_l41, v8_2726, Self::__lmul(v8_l43, v8_s1));
+        let v8_l54 = Self::__lneg(v8_l49);
+        let v8_l55 = Self::__lneg(v8_l49);
+        let v8_l56 = Self::__lneg(v8_l49);
+        let v8_l57 = Self::__lanes(v8_2469, v8_1597, 0.0, 0.0);
+        let v8_l58 = Self::__lanes(v8_2467, v8_1599, 0.0, 0.0);
+        let v8_l59 = Self::__lanes(v8_2478, v8_1606, 0.0, 0.0);
+        let v8_l60 = Self::__lanes(v8_2463, 0.068832705569, 0.0, 0.0);
+        let v8_l61 = Self::__lanes(v8_2461, v8_1548, 0.0, 0.0);
+        let v8_l62 = Self::__lfma(v8_l58, v8_2703, Self::__lmul(v8_l57, v8_c3));
+        let v8_l63 = Self::__lfma(v8_l58, v8_c3, Self::__lmul(v8_l57, v8_s3));
+        let v8_l64 = Self::__lfma(v8_l61, v8_2703, Self::__lmul(v8_l60, v8_c3));
+        let v8_l65 = Self::__lfma(v8_l61, v8_c3, Self::__lmul(v8_l60, v8_s3));
+        let v8_l66 = Self::__lfma(v8_l64, 0.384, Self::__lneg(v8_l59));
+        let v8_l67 = Self::__lfma(
             v8_l64,
             v8_2708,
-            Self::lfma(v8_l66, v8_2707, Self::lmul(v8_l62, v8_2706)),
+            Self::__lfma(v8_l66, v8_2707, Self::__lmul(v8_l62, v8_2706)),
         );
-        let v8_l68 = Self::lanes(0.0, 0.0, v8_2135, v8_2409);
-        let v8_l69 = Self::lanes(0.0, 0.0, v8_2125, v8_2407);
-        let v8_l70 = Self::lanes(0.0, 0.0, v8_2114, v8_2404);
-        let v8_l71 = Self::lanes(0.0, 0.0, v8_2105, v8_2399);
-        let v8_l72 = Self::lanes(0.0, 0.0, v8_2099, v8_2401);
-        let v8_l73 = Self::lanes(0.0, 0.0, v8_2730, 0.0);
-        let v8_l74 = Self::lfma(
+        let v8_l68 = Self::__lanes(0.0, 0.0, v8_2135, v8_2409);
+        let v8_l69 = Self::__lanes(0.0, 0.0, v8_2125, v8_2407);
+        let v8_l70 = Self::__lanes(0.0, 0.0, v8_2114, v8_2404);
+        let v8_l71 = Self::__lanes(0.0, 0.0, v8_2105, v8_2399);
+        let v8_l72 = Self::__lanes(0.0, 0.0, v8_2099, v8_2401);
+        let v8_l73 = Self::__lanes(0.0, 0.0, v8_2730, 0.0);
+        let v8_l74 = Self::__lfma(
             v8_l69,
             v8_2710,
-            Self::lfma(
+            Self::__lfma(
                 v8_l66,
                 v8_2710,
-                Self::lfma(v8_l68, v8_c12, Self::lmul(v8_l62, v8_c12)),
+                Self::__lfma(v8_l68, v8_c12, Self::__lmul(v8_l62, v8_c12)),
             ),
         );
-        let v8_l75 = Self::lfma(
+        let v8_l75 = Self::__lfma(
             v8_l69,
             v8_c12,
-            Self::lfma(
+            Self::__lfma(
                 v8_l66,
                 v8_c12,
-                Self::lfma(v8_l68, v8_s12, Self::lmul(v8_l62, v8_s12)),
+                Self::__lfma(v8_l68, v8_s12, Self::__lmul(v8_l62, v8_s12)),
             ),
         );
-        let v8_l76 = Self::ladd(v8_l63, v8_l70);
-        let v8_l77 = Self::lfma(
+        let v8_l76 = Self::__ladd(v8_l63, v8_l70);
+        let v8_l77 = Self::__lfma(
             v8_l72,
             v8_2710,
-            Self::lfma(v8_l71, v8_c12, Self::lmul(v8_l64, v8_c12)),
+            Self::__lfma(v8_l71, v8_c12, Self::__lmul(v8_l64, v8_c12)),
         );
-        let v8_l78 = Self::lfma(
+        let v8_l78 = Self::__lfma(
             v8_l72,
             v8_c12,
-            Self::lfma(v8_l71, v8_s12, Self::lmul(v8_l64, v8_s12)),
+            Self::__lfma(v8_l71, v8_s12, Self::__lmul(v8_l64, v8_s12)),
         );
-        let v8_l79 = Self::ladd(v8_l65, v8_l73);
-        let v8_l80 = Self::lfma(v8_l78, (-0.0825), v8_l76);
-        let v8_l81 = Self::lfma(v8_l79, (-0.0825), Self::lneg(v8_l75));
-        let v8_l82 = Self::lfma(
+        let v8_l79 = Self::__ladd(v8_l65, v8_l73);
+        let v8_l80 = Self::__lfma(v8_l78, (-0.0825), v8_l76);
+        let v8_l81 = Self::__lfma(v8_l79, (-0.0825), Self::__lneg(v8_l75));
+        let v8_l82 = Self::__lfma(
             v8_l79,
             v8_2716,
-            Self::lfma(
+            Self::__lfma(
                 v8_l77,
                 v8_2715,
-                Self::lfma(v8_l80, v8_2714, Self::lmul(v8_l74, v8_2713)),
+                Self::__lfma(v8_l80, v8_2714, Self::__lmul(v8_l74, v8_2713)),
             ),
         );
-        let v8_l83 = Self::lfma(v8_l80, v8_2717, Self::lmul(v8_l74, v8_c14));
-        let v8_l84 = Self::lfma(v8_l80, v8_c14, Self::lmul(v8_l74, v8_s14));
-        let v8_l85 = Self::lfma(v8_l79, v8_2717, Self::lmul(v8_l77, v8_c14));
-        let v8_l86 = Self::lfma(v8_l79, v8_c14, Self::lmul(v8_l77, v8_s14));
-        let v8_l87 = Self::lfma(v8_l78, (-0.316), v8_l83);
-        let v8_l88 = Self::lfma(
+        let v8_l83 = Self::__lfma(v8_l80, v8_2717, Self::__lmul(v8_l74, v8_c14));
+        let v8_l84 = Self::__lfma(v8_l80, v8_c14, Self::__lmul(v8_l74, v8_s14));
+        let v8_l85 = Self::__lfma(v8_l79, v8_2717, Self::__lmul(v8_l77, v8_c14));
+        let v8_l86 = Self::__lfma(v8_l79, v8_c14, Self::__lmul(v8_l77, v8_s14));
+        let v8_l87 = Self::__lfma(v8_l78, (-0.316), v8_l83);
+        let v8_l88 = Self::__lfma(
             v8_l86,
             (-0.0825),
-            Self::lfma(v8_l85, 0.316, Self::lneg(v8_l81)),
+            Self::__lfma(v8_l85, 0.316, Self::__lneg(v8_l81)),
         );
-        let v8_l89 = Self::lfma(v8_l78, 0.0825, v8_l84);
-        let v8_l90 = Self::lfma(v8_l88, v8_2722, Self::lmul(v8_l87, v8_2721));
-        let v8_l91 = Self::lfma(v8_l88, v8_2723, Self::lmul(v8_l87, v8_c22));
-        let v8_l92 = Self::lfma(v8_l88, v8_c22, Self::lmul(v8_l87, v8_s22));
-        let v8_l95 = Self::lfma(v8_l89, v8_2725, Self::lmul(v8_l91, v8_2724));
-        let v8_l97 = Self::lfma(v8_l89, v8_2726, Self::lmul(v8_l91, v8_s1));
-        let v8_l102 = Self::lneg(v8_l97);
-        let v8_l103 = Self::lneg(v8_l97);
-        let v8_l104 = Self::lneg(v8_l97);
-        let v8_l105 = Self::lanes(v8_1662, 0.0, 0.0, 0.0);
-        let v8_l106 = Self::lanes(v8_1656, 0.0, 0.0, 0.0);
-        let v8_l107 = Self::lanes(v8_1681, 0.0, 0.0, 0.0);
-        let v8_l108 = Self::lanes(v8_2731, 0.0, 0.0, 0.0);
-        let v8_l109 = Self::lanes(v8_1569, 0.0, 0.0, 0.0);
-        let v8_l110 = Self::lfma(v8_l106, v8_2710, Self::lmul(v8_l105, v8_c12));
-        let v8_l111 = Self::lfma(v8_l106, v8_c12, Self::lmul(v8_l105, v8_s12));
-        let v8_l112 = Self::lfma(v8_l109, v8_2710, Self::lmul(v8_l108, v8_c12));
-        let v8_l113 = Self::lfma(v8_l109, v8_c12, Self::lmul(v8_l108, v8_s12));
-        let v8_l114 = Self::lfma(v8_l113, (-0.0825), v8_l107);
-        let v8_l115 = Self::lfma(
+        let v8_l89 = Self::__lfma(v8_l78, 0.0825, v8_l84);
+        let v8_l90 = Self::__lfma(v8_l88, v8_2722, Self::__lmul(v8_l87, v8_2721));
+        let v8_l91 = Self::__lfma(v8_l88, v8_2723, Self::__lmul(v8_l87, v8_c22));
+        let v8_l92 = Self::__lfma(v8_l88, v8_c22, Self::__lmul(v8_l87, v8_s22));
+        let v8_l95 = Self::__lfma(v8_l89, v8_2725, Self::__lmul(v8_l91, v8_2724));
+        let v8_l97 = Self::__lfma(v8_l89, v8_2726, Self::__lmul(v8_l91, v8_s1));
+        let v8_l102 = Self::__lneg(v8_l97);
+        let v8_l103 = Self::__lneg(v8_l97);
+        let v8_l104 = Self::__lneg(v8_l97);
+        let v8_l105 = Self::__lanes(v8_1662, 0.0, 0.0, 0.0);
+        let v8_l106 = Self::__lanes(v8_1656, 0.0, 0.0, 0.0);
+        let v8_l107 = Self::__lanes(v8_1681, 0.0, 0.0, 0.0);
+        let v8_l108 = Self::__lanes(v8_2731, 0.0, 0.0, 0.0);
+        let v8_l109 = Self::__lanes(v8_1569, 0.0, 0.0, 0.0);
+        let v8_l110 = Self::__lfma(v8_l106, v8_2710, Self::__lmul(v8_l105, v8_c12));
+        let v8_l111 = Self::__lfma(v8_l106, v8_c12, Self::__lmul(v8_l105, v8_s12));
+        let v8_l112 = Self::__lfma(v8_l109, v8_2710, Self::__lmul(v8_l108, v8_c12));
+        let v8_l113 = Self::__lfma(v8_l109, v8_c12, Self::__lmul(v8_l108, v8_s12));
+        let v8_l114 = Self::__lfma(v8_l113, (-0.0825), v8_l107);
+        let v8_l115 = Self::__lfma(
             v8_l112,
             v8_2715,
-            Self::lfma(v8_l114, v8_2714, Self::lmul(v8_l110, v8_2713)),
+            Self::__lfma(v8_l114, v8_2714, Self::__lmul(v8_l110, v8_2713)),
         );
-        let v8_l116 = Self::lanes(0.0, v8_2057, v8_2375, v8_1713);
-        let v8_l117 = Self::lanes(0.0, v8_2047, v8_2373, v8_1718);
-        let v8_l118 = Self::lanes(0.0, v8_2068, v8_2362, v8_1766);
-        let v8_l119 = Self::lanes(0.0, v8_2079, v8_2365, v8_2732);
-        let v8_l120 = Self::lanes(0.0, v8_2073, v8_2363, v8_1582);
-        let v8_l121 = Self::lanes(0.0, v8_2733, 0.0, 0.0);
-        let v8_l122 = Self::lfma(
+        let v8_l116 = Self::__lanes(0.0, v8_2057, v8_2375, v8_1713);
+        let v8_l117 = Self::__lanes(0.0, v8_2047, v8_2373, v8_1718);
+        let v8_l118 = Self::__lanes(0.0, v8_2068, v8_2362, v8_1766);
+        let v8_l119 = Self::__lanes(0.0, v8_2079, v8_2365, v8_2732);
+        let v8_l120 = Self::__lanes(0.0, v8_2073, v8_2363, v8_1582);
+        let v8_l121 = Self::__lanes(0.0, v8_2733, 0.0, 0.0);
+        let v8_l122 = Self::__lfma(
             v8_l117,
             v8_2717,
-            Self::lfma(
+            Self::__lfma(
                 v8_l114,
                 v8_2717,
-                Self::lfma(v8_l116, v8_c14, Self::lmul(v8_l110, v8_c14)),
+                Self::__lfma(v8_l116, v8_c14, Self::__lmul(v8_l110, v8_c14)),
             ),
         );
-        let v8_l123 = Self::lfma(
+        let v8_l123 = Self::__lfma(
             v8_l117,
             v8_c14,
-            Self::lfma(
+            Self::__lfma(
                 v8_l114,
                 v8_c14,
-                Self::lfma(v8_l116, v8_s14, Self::lmul(v8_l110, v8_s14)),
+                Self::__lfma(v8_l116, v8_s14, Self::__lmul(v8_l110, v8_s14)),
             ),
         );
-        let v8_l124 = Self::lsub(v8_l118, v8_l111);
-        let v8_l125 = Self::lfma(
+        let v8_l124 = Self::__lsub(v8_l118, v8_l111);
+        let v8_l125 = Self::__lfma(
             v8_l120,
             v8_2717,
-            Self::lfma(v8_l119, v8_c14, Self::lmul(v8_l112, v8_c14)),
+            Self::__lfma(v8_l119, v8_c14, Self::__lmul(v8_l112, v8_c14)),
         );
-        let v8_l126 = Self::lfma(
+        let v8_l126 = Self::__lfma(
             v8_l120,
             v8_c14,
-            Self::lfma(v8_l119, v8_s14, Self::lmul(v8_l112, v8_s14)),
+            Self::__lfma(v8_l119, v8_s14, Self::__lmul(v8_l112, v8_s14)),
         );
-        let v8_l127 = Self::lsub(v8_l121, v8_l113);
-        let v8_l128 = Self::lfma(v8_l127, 0.316, v8_l122);
-        let v8_l129 = Self::lfma(
+        let v8_l127 = Self::__lsub(v8_l121, v8_l113);
+        let v8_l128 = Self::__lfma(v8_l127, 0.316, v8_l122);
+        let v8_l129 = Self::__lfma(
             v8_l126,
             (-0.0825),
-            Self::lfma(v8_l125, 0.316, Self::lneg(v8_l124)),
+            Self::__lfma(v8_l125, 0.316, Self::__lneg(v8_l124)),
         );
-        let v8_l130 = Self::lfma(v8_l127, (-0.0825), v8_l123);
-        let v8_l131 = Self::lfma(v8_l129, v8_2722, Self::lmul(v8_l128, v8_2721));
-        let v8_l132 = Self::lfma(v8_l129, v8_2722, Self::lmul(v8_l128, v8_2721));
-        let v8_l133 = Self::lfma(v8_l129, v8_2723, Self::lmul(v8_l128, v8_c22));
-        let v8_l134 = Self::lfma(v8_l129, v8_c22, Self::lmul(v8_l128, v8_s22));
-        let v8_l137 = Self::lfma(v8_l130, v8_2725, Self::lmul(v8_l133, v8_2724));
-        let v8_l138 = Self::lfma(v8_l130, v8_2725, Self::lmul(v8_l133, v8_2724));
-        let v8_l140 = Self::lfma(v8_l130, v8_2726, Self::lmul(v8_l133, v8_s1));
-        let v8_l145 = Self::lneg(v8_l140);
-        let v8_l146 = Self::lneg(v8_l140);
-        let v8_l147 = Self::lanes(v8_2017, v8_2350, v8_1778, 0.0);
-        let v8_l148 = Self::lanes(v8_2025, v8_2348, v8_1783, 0.0);
-        let v8_l149 = Self::lanes(v8_2033, v8_2354, v8_1805, 0.0);
-        let v8_l153 = Self::lfma(v8_l148, v8_2723, Self::lmul(v8_l147, v8_c22));
-        let v8_l154 = Self::lfma(v8_l148, v8_c22, Self::lmul(v8_l147, v8_s22));
-        let v8_l157 = Self::lfma(v8_l149, v8_2725, Self::lmul(v8_l153, v8_2724));
-        let v8_l158 = Self::lanes(0.0, 0.0, 0.0, v8_2008);
-        let v8_l159 = Self::lanes(0.0, 0.0, 0.0, v8_1987);
-        let v8_l165 = Self::lfma(
+        let v8_l130 = Self::__lfma(v8_l127, (-0.0825), v8_l123);
+        let v8_l131 = Self::__lfma(v8_l129, v8_2722, Self::__lmul(v8_l128, v8_2721));
+        let v8_l132 = Self::__lfma(v8_l129, v8_2722, Self::__lmul(v8_l128, v8_2721));
+        let v8_l133 = Self::__lfma(v8_l129, v8_2723, Self::__lmul(v8_l128, v8_c22));
+        let v8_l134 = Self::__lfma(v8_l129, v8_c22, Self::__lmul(v8_l128, v8_s22));
+        let v8_l137 = Self::__lfma(v8_l130, v8_2725, Self::__lmul(v8_l133, v8_2724));
+        let v8_l138 = Self::__lfma(v8_l130, v8_2725, Self::__lmul(v8_l133, v8_2724));
+        let v8_l140 = Self::__lfma(v8_l130, v8_2726, Self::__lmul(v8_l133, v8_s1));
+        let v8_l145 = Self::__lneg(v8_l140);
+        let v8_l146 = Self::__lneg(v8_l140);
+        let v8_l147 = Self::__lanes(v8_2017, v8_2350, v8_1778, 0.0);
+        let v8_l148 = Self::__lanes(v8_2025, v8_2348, v8_1783, 0.0);
+        let v8_l149 = Self::__lanes(v8_2033, v8_2354, v8_1805, 0.0);
+        let v8_l153 = Self::__lfma(v8_l148, v8_2723, Self::__lmul(v8_l147, v8_c22));
+        let v8_l154 = Self::__lfma(v8_l148, v8_c22, Self::__lmul(v8_l147, v8_s22));
+        let v8_l157 = Self::__lfma(v8_l149, v8_2725, Self::__lmul(v8_l153, v8_2724));
+        let v8_l158 = Self::__lanes(0.0, 0.0, 0.0, v8_2008);
+        let v8_l159 = Self::__lanes(0.0, 0.0, 0.0, v8_1987);
+        let v8_l165 = Self::__lfma(
             v8_l159,
             v8_c1,
-            Self::lfma(
+            Self::__lfma(
                 v8_l149,
                 v8_2726,
-                Self::lfma(v8_l158, v8_s1, Self::lmul(v8_l153, v8_s1)),
+                Self::__lfma(v8_l158, v8_s1, Self::__lmul(v8_l153, v8_s1)),
             ),
         );
-        let v8_l172 = Self::lneg(v8_l165);
-        let v8_l173 = Self::lneg(v8_l165);
-        let v8_l174 = Self::lneg(v8_l165);
+        let v8_l172 = Self::__lneg(v8_l165);
+        let v8_l173 = Self::__lneg(v8_l165);
+        let v8_l174 = Self::__lneg(v8_l165);
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
             m[(0, 0)] = v8_1817;
-            m[(0, 1)] = Self::lane::<3>(v8_l174);
-            m[(0, 2)] = Self::lane::<0>(v8_l172);
-            m[(0, 3)] = Self::lane::<1>(v8_l145);
-            m[(0, 4)] = Self::lane::<2>(v8_l103);
-            m[(0, 5)] = Self::lane::<3>(v8_l56);
-            m[(0, 6)] = Self::lane::<0>(v8_l54);
+            m[(0, 1)] = Self::__lane::<3>(v8_l174);
+            m[(0, 2)] = Self::__lane::<0>(v8_l172);
+            m[(0, 3)] = Self::__lane::<1>(v8_l145);
+            m[(0, 4)] = Self::__lane::<2>(v8_l103);
+            m[(0, 5)] = Self::__lane::<3>(v8_l56);
+            m[(0, 6)] = Self::__lane::<0>(v8_l54);
             m[(1, 0)] = v8_2331;
             m[(1, 1)] = v8_2687;
-            m[(1, 2)] = Self::lane::<0>(v8_l154);
-            m[(1, 3)] = Self::lane::<1>(v8_l134);
-            m[(1, 4)] = Self::lane::<2>(v8_l92);
-            m[(1, 5)] = Self::lane::<3>(v8_l44);
-            m[(1, 6)] = Self::lane::<0>(v8_l44);
-            m[(2, 0)] = Self::lane::<1>(v8_l173);
-            m[(2, 1)] = Self::lane::<1>(v8_l154) + Self::lane::<2>(v8_l157);
+            m[(1, 2)] = Self::__lane::<0>(v8_l154);
+            m[(1, 3)] = Self::__lane::<1>(v8_l134);
+            m[(1, 4)] = Self::__lane::<2>(v8_l92);
+            m[(1, 5)] = Self::__lane::<3>(v8_l44);
+            m[(1, 6)] = Self::__lane::<0>(v8_l44);
+            m[(2, 0)] = Self::__lane::<1>(v8_l173);
+            m[(2, 1)] = Self::__lane::<1>(v8_l154) + Self::__lane::<2>(v8_l157);
             m[(2, 2)] = v8_2033;
-            m[(2, 3)] = Self::lane::<1>(v8_l130);
-            m[(2, 4)] = Self::lane::<2>(v8_l89);
-            m[(2, 5)] = Self::lane::<3>(v8_l41);
-            m[(2, 6)] = Self::lane::<0>(v8_l41);
-            m[(3, 0)] = Self::lane::<2>(v8_l146);
-            m[(3, 1)] = Self::lane::<2>(v8_l134) + Self::lane::<3>(v8_l138);
-            m[(3, 2)] = Self::lane::<2>(v8_l130) + Self::lane::<3>(v8_l132);
+            m[(2, 3)] = Self::__lane::<1>(v8_l130);
+            m[(2, 4)] = Self::__lane::<2>(v8_l89);
+            m[(2, 5)] = Self::__lane::<3>(v8_l41);
+            m[(2, 6)] = Self::__lane::<0>(v8_l41);
+            m[(3, 0)] = Self::__lane::<2>(v8_l146);
+            m[(3, 1)] = Self::__lane::<2>(v8_l134) + Self::__lane::<3>(v8_l138);
+            m[(3, 2)] = Self::__lane::<2>(v8_l130) + Self::__lane::<3>(v8_l132);
             m[(3, 3)] = v8_2068;
-            m[(3, 4)] = Self::lane::<2>(v8_l81);
-            m[(3, 5)] = Self::lane::<3>(v8_l33);
-            m[(3, 6)] = Self::lane::<0>(v8_l33);
-            m[(4, 0)] = Self::lane::<3>(v8_l104);
-            m[(4, 1)] = Self::lane::<3>(v8_l92) + Self::lane::<0>(v8_l137);
-            m[(4, 2)] = Self::lane::<3>(v8_l89) + Self::lane::<0>(v8_l131);
-            m[(4, 3)] = Self::lane::<3>(v8_l81) + Self::lane::<0>(v8_l115);
+            m[(3, 4)] = Self::__lane::<2>(v8_l81);
+            m[(3, 5)] = Self::__lane::<3>(v8_l33);
+            m[(3, 6)] = Self::__lane::<0>(v8_l33);
+            m[(4, 0)] = Self::__lane::<3>(v8_l104);
+            m[(4, 1)] = Self::__lane::<3>(v8_l92) + Self::__lane::<0>(v8_l137);
+            m[(4, 2)] = Self::__lane::<3>(v8_l89) + Self::__lane::<0>(v8_l131);
+            m[(4, 3)] = Self::__lane::<3>(v8_l81) + Self::__lane::<0>(v8_l115);
             m[(4, 4)] = v8_2114;
-            m[(4, 5)] = Self::lane::<3>(v8_l20);
-            m[(4, 6)] = Self::lane::<0>(v8_l20);
-            m[(5, 0)] = Self::lane::<0>(v8_l102);
-            m[(5, 1)] = Self::lane::<0>(v8_l92) + Self::lane::<1>(v8_l95);
-            m[(5, 2)] = Self::lane::<0>(v8_l89) + Self::lane::<1>(v8_l90);
-            m[(5, 3)] = Self::lane::<0>(v8_l81) + Self::lane::<1>(v8_l82);
-            m[(5, 4)] = Self::lane::<0>(v8_l63) + Self::lane::<1>(v8_l67);
+            m[(4, 5)] = Self::__lane::<3>(v8_l20);
+            m[(4, 6)] = Self::__lane::<0>(v8_l20);
+            m[(5, 0)] = Self::__lane::<0>(v8_l102);
+            m[(5, 1)] = Self::__lane::<0>(v8_l92) + Self::__lane::<1>(v8_l95);
+            m[(5, 2)] = Self::__lane::<0>(v8_l89) + Self::__lane::<1>(v8_l90);
+            m[(5, 3)] = Self::__lane::<0>(v8_l81) + Self::__lane::<1>(v8_l82);
+            m[(5, 4)] = Self::__lane::<0>(v8_l63) + Self::__lane::<1>(v8_l67);
             m[(5, 5)] = v8_2216;
-            m[(5, 6)] = Self::lane::<0>(v8_l11);
-            m[(6, 0)] = Self::lane::<1>(v8_l55);
-            m[(6, 1)] = Self::lane::<1>(v8_l44) + Self::lane::<2>(v8_l47);
-            m[(6, 2)] = Self::lane::<1>(v8_l41) + Self::lane::<2>(v8_l42);
-            m[(6, 3)] = Self::lane::<1>(v8_l33) + Self::lane::<2>(v8_l34);
-            m[(6, 4)] = Self::lane::<1>(v8_l20) + Self::lane::<2>(v8_l27);
-            m[(6, 5)] = Self::lane::<1>(v8_l11) + Self::lane::<2>(v8_l12);
+            m[(5, 6)] = Self::__lane::<0>(v8_l11);
+            m[(6, 0)] = Self::__lane::<1>(v8_l55);
+            m[(6, 1)] = Self::__lane::<1>(v8_l44) + Self::__lane::<2>(v8_l47);
+            m[(6, 2)] = Self::__lane::<1>(v8_l41) + Self::__lane::<2>(v8_l42);
+            m[(6, 3)] = Self::__lane::<1>(v8_l33) + Self::__lane::<2>(v8_l34);
+            m[(6, 4)] = Self::__lane::<1>(v8_l20) + Self::__lane::<2>(v8_l27);
+            m[(6, 5)] = Self::__lane::<1>(v8_l11) + Self::__lane::<2>(v8_l12);
             m[(6, 6)] = v8_2269;
             m
         }

@@ -18,7 +18,7 @@ impl PrArm {
     pub const DOF: usize = 2;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]
-    fn fma(a: f64, b: f64, c: f64) -> f64 {
+    fn __fma(a: f64, b: f64, c: f64) -> f64 {
         #[cfg(target_feature = "fma")]
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
@@ -26,52 +26,56 @@ impl PrArm {
     /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
     /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
     #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
+    fn __sin_cos(x: f64) -> (f64, f64) {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
         let round = 6755399441055744.0;
-        let t = Self::fma(x, 0.6366197723675814, round);
+        let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
         let kf = t - round;
-        let r = Self::fma(
+        let r = Self::__fma(
             -kf,
             0.00000000006077100506506192,
-            Self::fma(-kf, 1.5707963267341256, x),
+            Self::__fma(-kf, 1.5707963267341256, x),
         );
         let z = r * r;
         let z2 = z * z;
         let z4 = z2 * z2;
-        let sp0_0 = Self::fma((-0.008333333333333333), z, 0.16666666666666666);
-        let sp0_1 = Self::fma((-0.0000027557319223985893), z, 0.0001984126984126984);
-        let sp0_2 = Self::fma(
+        let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+        let sp0_1 = Self::__fma((-0.0000027557319223985893), z, 0.0001984126984126984);
+        let sp0_2 = Self::__fma(
             (-0.00000000016059043836821613),
             z,
             0.00000002505210838544172,
         );
-        let sp0_3 = Self::fma(
+        let sp0_3 = Self::__fma(
             (-0.0000000000000028114572543455206),
             z,
             0.0000000000007647163731819816,
         );
-        let sp1_0 = Self::fma(sp0_1, z2, sp0_0);
-        let sp1_1 = Self::fma(sp0_3, z2, sp0_2);
-        let sp2_0 = Self::fma(sp1_1, z4, sp1_0);
+        let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+        let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+        let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
         let sp = sp2_0;
-        let cp0_0 = Self::fma(0.041666666666666664, z, (-0.5));
-        let cp0_1 = Self::fma(0.0000248015873015873, z, (-0.001388888888888889));
-        let cp0_2 = Self::fma(0.00000000208767569878681, z, (-0.0000002755731922398589));
-        let cp0_3 = Self::fma(
+        let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+        let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+        let cp0_2 = Self::__fma(
+            0.00000000208767569878681,
+            z,
+            (-0.0000002755731922398589),
+        );
+        let cp0_3 = Self::__fma(
             0.00000000000004779477332387385,
             z,
             (-0.000000000011470745597729725),
         );
-        let cp1_0 = Self::fma(cp0_1, z2, cp0_0);
-        let cp1_1 = Self::fma(cp0_3, z2, cp0_2);
-        let cp2_0 = Self::fma(cp1_1, z4, cp1_0);
+        let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+        let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+        let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
         let cp = cp2_0;
-        let s = Self::fma(-(r * z), sp, r);
-        let c = Self::fma(z, cp, 1.0);
+        let s = Self::__fma(-(r * z), sp, r);
+        let c = Self::__fma(z, cp, 1.0);
         let odd = 0u64.wrapping_sub(k & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
@@ -90,8 +94,8 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v0_s4, v0_c4) = Self::sin_cos(q[1]);
-        let v0_48 = Self::fma(self.m2 * self.l2, self.l2, self.I2);
+        let (v0_s4, v0_c4) = Self::__sin_cos(q[1]);
+        let v0_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v0_57 = self.m2 + self.m1;
         let v0_58 = self.m2 * v0_c4 * self.l2;
         {
@@ -112,7 +116,7 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v1_s4, v1_c4) = Self::sin_cos(q[1]);
+        let (v1_s4, v1_c4) = Self::__sin_cos(q[1]);
         let v1_20 = -(self.m2 * self.g * self.l2 * v1_s4);
         <::nalgebra::SVector<f64, 2>>::from([0.0, v1_20])
     }
@@ -128,14 +132,18 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let v2_3 = self.m2 * self.l2;
-        let (v2_s6, v2_c6) = Self::sin_cos(q[1]);
-        let v2_12 = Self::fma(qdd[0], v2_c6, -(self.g) * v2_s6);
-        let v2_14 = Self::fma(self.m2, v2_12, qdd[1] * v2_3);
-        let v2_22 = Self::fma(self.g, v2_c6, qdd[0] * v2_s6);
-        let v2_24 = Self::fma(self.m2, v2_22, -(qd[1] * qd[1]) * v2_3);
-        let v2_26 = Self::fma(v2_24, v2_s6, Self::fma(self.m1, qdd[0], v2_14 * v2_c6));
-        let v2_30 = Self::fma(self.m2 * self.l2, self.l2, self.I2);
-        let v2_32 = Self::fma(v2_30, qdd[1], v2_12 * v2_3);
+        let (v2_s6, v2_c6) = Self::__sin_cos(q[1]);
+        let v2_12 = Self::__fma(qdd[0], v2_c6, -(self.g) * v2_s6);
+        let v2_14 = Self::__fma(self.m2, v2_12, qdd[1] * v2_3);
+        let v2_22 = Self::__fma(self.g, v2_c6, qdd[0] * v2_s6);
+        let v2_24 = Self::__fma(self.m2, v2_22, -(qd[1] * qd[1]) * v2_3);
+        let v2_26 = Self::__fma(
+            v2_24,
+            v2_s6,
+            Self::__fma(self.m1, qdd[0], v2_14 * v2_c6),
+        );
+        let v2_30 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
+        let v2_32 = Self::__fma(v2_30, qdd[1], v2_12 * v2_3);
         <::nalgebra::SVector<f64, 2>>::from([v2_26, v2_32])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
@@ -151,14 +159,14 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v3_s4, v3_c4) = Self::sin_cos(q[1]);
-        let v3_31 = Self::fma(qdd[0], v3_c4, -(self.g) * v3_s4);
-        let v3_64 = Self::fma(
+        let (v3_s4, v3_c4) = Self::__sin_cos(q[1]);
+        let v3_31 = Self::__fma(qdd[0], v3_c4, -(self.g) * v3_s4);
+        let v3_64 = Self::__fma(
             pi[0],
             qdd[0],
-            Self::fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
+            Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
         );
-        let v3_68 = Self::fma(pi[2], v3_31, pi[1] * qdd[1]);
+        let v3_68 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
         <::nalgebra::SVector<f64, 2>>::from([v3_64, v3_68])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
@@ -172,9 +180,9 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v4_s4, v4_c4) = Self::sin_cos(q[1]);
-        let v4_31 = Self::fma(qdd[0], v4_c4, -(self.g) * v4_s4);
-        let v4_71 = Self::fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
+        let (v4_s4, v4_c4) = Self::__sin_cos(q[1]);
+        let v4_31 = Self::__fma(qdd[0], v4_c4, -(self.g) * v4_s4);
+        let v4_71 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
@@ -188,7 +196,7 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_48 = Self::fma(self.m2 * self.l2, self.l2, self.I2);
+        let v5_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v5_57 = self.m2 + self.m1;
         let v5_72 = self.m2 * self.l2;
         <::nalgebra::SVector<f64, 3>>::from([v5_57, v5_48, v5_72])
@@ -201,7 +209,7 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::sin_cos(q[1]);
+        let (v6_s0, v6_c0) = Self::__sin_cos(q[1]);
         let v6_3 = -(v6_s0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -241,7 +249,7 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v8_s4, v8_c4) = Self::sin_cos(q[1]);
+        let (v8_s4, v8_c4) = Self::__sin_cos(q[1]);
         let v8_6 = -(self.m2 * qd[1] * self.l2 * v8_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();

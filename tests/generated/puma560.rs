@@ -10,7 +10,7 @@ impl Puma560 {
     pub const DOF: usize = 6;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]
-    fn fma(a: f64, b: f64, c: f64) -> f64 {
+    fn __fma(a: f64, b: f64, c: f64) -> f64 {
         #[cfg(target_feature = "fma")]
         { <f64 as ::nalgebra::ComplexField>::mul_add(a, b, c) }
         #[cfg(not(target_feature = "fma"))] { a * b + c }
@@ -18,52 +18,56 @@ impl Puma560 {
     /// (sin x, cos x) in one pass: x = k·π/2 + r (Cody–Waite), Taylor series of sin r and
     /// cos r on |r| ≤ π/4, the quadrant through the bits; the library's beyond |x| = 10⁵.
     #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
+    fn __sin_cos(x: f64) -> (f64, f64) {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
         let round = 6755399441055744.0;
-        let t = Self::fma(x, 0.6366197723675814, round);
+        let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
         let kf = t - round;
-        let r = Self::fma(
+        let r = Self::__fma(
             -kf,
             0.00000000006077100506506192,
-            Self::fma(-kf, 1.5707963267341256, x),
+            Self::__fma(-kf, 1.5707963267341256, x),
         );
         let z = r * r;
         let z2 = z * z;
         let z4 = z2 * z2;
-        let sp0_0 = Self::fma((-0.008333333333333333), z, 0.16666666666666666);
-        let sp0_1 = Self::fma((-0.0000027557319223985893), z, 0.0001984126984126984);
-        let sp0_2 = Self::fma(
+        let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+        let sp0_1 = Self::__fma((-0.0000027557319223985893), z, 0.0001984126984126984);
+        let sp0_2 = Self::__fma(
             (-0.00000000016059043836821613),
             z,
             0.00000002505210838544172,
         );
-        let sp0_3 = Self::fma(
+        let sp0_3 = Self::__fma(
             (-0.0000000000000028114572543455206),
             z,
             0.0000000000007647163731819816,
         );
-        let sp1_0 = Self::fma(sp0_1, z2, sp0_0);
-        let sp1_1 = Self::fma(sp0_3, z2, sp0_2);
-        let sp2_0 = Self::fma(sp1_1, z4, sp1_0);
+        let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+        let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+        let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
         let sp = sp2_0;
-        let cp0_0 = Self::fma(0.041666666666666664, z, (-0.5));
-        let cp0_1 = Self::fma(0.0000248015873015873, z, (-0.001388888888888889));
-        let cp0_2 = Self::fma(0.00000000208767569878681, z, (-0.0000002755731922398589));
-        let cp0_3 = Self::fma(
+        let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+        let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+        let cp0_2 = Self::__fma(
+            0.00000000208767569878681,
+            z,
+            (-0.0000002755731922398589),
+        );
+        let cp0_3 = Self::__fma(
             0.00000000000004779477332387385,
             z,
             (-0.000000000011470745597729725),
         );
-        let cp1_0 = Self::fma(cp0_1, z2, cp0_0);
-        let cp1_1 = Self::fma(cp0_3, z2, cp0_2);
-        let cp2_0 = Self::fma(cp1_1, z4, cp1_0);
+        let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+        let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+        let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
         let cp = cp2_0;
-        let s = Self::fma(-(r * z), sp, r);
-        let c = Self::fma(z, cp, 1.0);
+        let s = Self::__fma(-(r * z), sp, r);
+        let c = Self::__fma(z, cp, 1.0);
         let odd = 0u64.wrapping_sub(k & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
@@ -82,246 +86,266 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v0_s0, v0_c0) = Self::sin_cos(q[1]);
-        let (v0_s3, v0_c3) = Self::sin_cos(q[4]);
+        let (v0_s0, v0_c0) = Self::__sin_cos(q[1]);
+        let (v0_s3, v0_c3) = Self::__sin_cos(q[4]);
         let v0_6 = v0_c3 * v0_s3;
         let v0_7 = v0_6;
-        let (v0_s8, v0_c8) = Self::sin_cos(q[5]);
-        let v0_13 = Self::fma(v0_s8, v0_s8, v0_c8 * v0_c8);
-        let v0_14 = Self::fma(0.00024216, v0_13, 0.0003);
+        let (v0_s8, v0_c8) = Self::__sin_cos(q[5]);
+        let v0_13 = Self::__fma(v0_s8, v0_s8, v0_c8 * v0_c8);
+        let v0_14 = Self::__fma(0.00024216, v0_13, 0.0003);
         let v0_15 = v0_14 * v0_6;
-        let v0_16 = Self::fma((-0.00034), v0_7, v0_15);
-        let (v0_s17, v0_c17) = Self::sin_cos(q[3]);
+        let v0_16 = Self::__fma((-0.00034), v0_7, v0_15);
+        let (v0_s17, v0_c17) = Self::__sin_cos(q[3]);
         let v0_20 = v0_c17 * v0_s3;
         let v0_21 = v0_20;
-        let v0_22 = Self::fma(v0_16, v0_c17, Self::fma(0.001243584, v0_21, 0.0068208));
-        let (v0_s23, v0_c23) = Self::sin_cos(q[2]);
+        let v0_22 = Self::__fma(
+            v0_16,
+            v0_c17,
+            Self::__fma(0.001243584, v0_21, 0.0068208),
+        );
+        let (v0_s23, v0_c23) = Self::__sin_cos(q[2]);
         let v0_25 = v0_22 * v0_s23;
         let v0_26 = v0_c3 * v0_c3;
         let v0_27 = v0_14 * v0_s3 * v0_s3;
-        let v0_28 = Self::fma(0.00034, v0_26, v0_27 + 0.01673232);
-        let v0_31 = Self::fma(v0_28, v0_c23, v0_25);
-        let v0_33 = Self::fma(0.00288, v0_c3, 0.01558);
+        let v0_28 = Self::__fma(0.00034, v0_26, v0_27 + 0.01673232);
+        let v0_31 = Self::__fma(v0_28, v0_c23, v0_25);
+        let v0_33 = Self::__fma(0.00288, v0_c3, 0.01558);
         let v0_34 = v0_s3 * v0_s3;
-        let v0_36 = Self::fma(
+        let v0_36 = Self::__fma(
             v0_14 * v0_c3,
             v0_c3,
-            Self::fma(0.00034, v0_34, 0.00209602),
+            Self::__fma(0.00034, v0_34, 0.00209602),
         );
-        let v0_38 = Self::fma(0.00024216, v0_13, 0.00249602);
-        let v0_41 = Self::fma(
+        let v0_38 = Self::__fma(0.00024216, v0_13, 0.00249602);
+        let v0_41 = Self::__fma(
             v0_38 * v0_s17,
             v0_s17,
-            Self::fma(v0_36 * v0_c17, v0_c17, Self::fma(0.8636, v0_33, 0.323538338)),
+            Self::__fma(v0_36 * v0_c17, v0_c17, Self::__fma(0.8636, v0_33, 0.323538338)),
         );
         let v0_43 = v0_22 * v0_c23;
-        let v0_44 = Self::fma(v0_41, v0_s23, v0_43);
+        let v0_44 = Self::__fma(v0_41, v0_s23, v0_43);
         let v0_46 = v0_s23 * v0_c23;
-        let v0_47 = Self::fma((-0.00288), v0_21, (-0.09744));
-        let v0_49 = Self::fma(0.00288, v0_c3, 0.89133);
-        let v0_51 = Self::fma(v0_49, v0_c23, v0_s23 * v0_47);
+        let v0_47 = Self::__fma((-0.00288), v0_21, (-0.09744));
+        let v0_49 = Self::__fma(0.00288, v0_c3, 0.89133);
+        let v0_51 = Self::__fma(v0_49, v0_c23, v0_s23 * v0_47);
         let v0_52 = v0_51;
         let v0_54 = v0_49 * v0_s23;
-        let v0_56 = Self::fma(-(v0_47), v0_c23, v0_54);
+        let v0_56 = Self::__fma(-(v0_47), v0_c23, v0_54);
         let v0_57 = -v0_56;
-        let v0_59 = Self::fma(v0_s23, v0_57, v0_c23 * v0_52);
-        let v0_60 = Self::fma(
+        let v0_59 = Self::__fma(v0_s23, v0_57, v0_c23 * v0_52);
+        let v0_60 = Self::__fma(
             v0_44,
             v0_c23,
-            Self::fma(
+            Self::__fma(
                 -(v0_31),
                 v0_s23,
-                Self::fma(
+                Self::__fma(
                     (-0.0203),
                     v0_59,
-                    Self::fma((-0.0024931445), v0_46, 0.03798072),
+                    Self::__fma((-0.0024931445), v0_46, 0.03798072),
                 ),
             ),
         );
         let v0_62 = v0_s23 * v0_s23;
-        let v0_63 = Self::fma(0.00041209, v0_62, 0.0225150025);
-        let v0_65 = Self::fma(-(v0_28), v0_s23, v0_43);
+        let v0_63 = Self::__fma(0.00041209, v0_62, 0.0225150025);
+        let v0_65 = Self::__fma(-(v0_28), v0_s23, v0_43);
         let v0_67 = v0_s23 * v0_52;
         let v0_68 = v0_s3 * v0_s17;
         let v0_69 = v0_68;
-        let v0_70 = Self::fma((-0.00288), v0_69, (-0.06768));
-        let v0_72 = Self::fma(v0_41, v0_c23, -v0_25);
-        let v0_74 = Self::fma(
+        let v0_70 = Self::__fma((-0.00288), v0_69, (-0.06768));
+        let v0_72 = Self::__fma(v0_41, v0_c23, -v0_25);
+        let v0_74 = Self::__fma(
             v0_72,
             v0_c23,
-            Self::fma(
+            Self::__fma(
                 -(v0_65),
                 v0_s23,
-                Self::fma(
+                Self::__fma(
                     (-0.3001),
                     v0_70,
-                    Self::fma(0.0406, v0_67, Self::fma(6.05, v0_63, 1.03118515)),
+                    Self::__fma(0.0406, v0_67, Self::__fma(6.05, v0_63, 1.03118515)),
                 ),
             ),
         );
-        let v0_76 = Self::fma(v0_74, v0_s0, v0_c0 * v0_60);
-        let v0_78 = Self::fma(0.122815, v0_c23, -v0_56 + (-6.33012));
-        let v0_80 = Self::fma(0.122815, v0_s23, v0_51 + 0.1044);
-        let v0_82 = Self::fma(-(v0_80), v0_s0, v0_c0 * v0_78);
+        let v0_76 = Self::__fma(v0_74, v0_s0, v0_c0 * v0_60);
+        let v0_78 = Self::__fma(0.122815, v0_c23, -v0_56 + (-6.33012));
+        let v0_80 = Self::__fma(0.122815, v0_s23, v0_51 + 0.1044);
+        let v0_82 = Self::__fma(-(v0_80), v0_s0, v0_c0 * v0_78);
         let v0_83 = v0_82 * v0_c0;
         let v0_84 = v0_c23 * v0_c23;
-        let v0_85 = Self::fma(0.00041209, v0_84, 0.0225150025);
+        let v0_85 = Self::__fma(0.00041209, v0_84, 0.0225150025);
         let v0_88 = v0_57 * v0_c23;
-        let v0_89 = Self::fma(
+        let v0_89 = Self::__fma(
             v0_31,
             v0_c23,
-            Self::fma(
+            Self::__fma(
                 v0_44,
                 v0_s23,
-                Self::fma(
+                Self::__fma(
                     0.0406,
                     v0_88,
-                    Self::fma(6.05, v0_85, Self::fma((-0.3001), v0_70, 3.727456406)),
+                    Self::__fma(6.05, v0_85, Self::__fma((-0.3001), v0_70, 3.727456406)),
                 ),
             ),
         );
-        let v0_93 = Self::fma(
+        let v0_93 = Self::__fma(
             v0_65,
             v0_c23,
-            Self::fma(
+            Self::__fma(
                 v0_72,
                 v0_s23,
-                Self::fma(
+                Self::__fma(
                     (-0.0203),
                     v0_59,
-                    Self::fma((-0.0024931445), v0_46, 0.03798072),
+                    Self::__fma((-0.0024931445), v0_46, 0.03798072),
                 ),
             ),
         );
-        let v0_95 = Self::fma(v0_s0, v0_93, v0_c0 * v0_89);
+        let v0_95 = Self::__fma(v0_s0, v0_93, v0_c0 * v0_89);
         let v0_97 = v0_c0 * v0_c0;
-        let v0_98 = Self::fma(
+        let v0_98 = Self::__fma(
             v0_95,
             v0_c0,
-            Self::fma(
+            Self::__fma(
                 v0_s0,
                 v0_76,
-                Self::fma(4.372281578, v0_97, Self::fma(0.8636, v0_83, 0.35)),
+                Self::__fma(4.372281578, v0_97, Self::__fma(0.8636, v0_83, 0.35)),
             ),
         );
         let v0_99 = v0_c17 * v0_s17;
-        let v0_102 = Self::fma(v0_36, v0_99, Self::fma(-(v0_38), v0_99, (-0.001373904)));
-        let v0_105 = Self::fma(v0_16, v0_s17, Self::fma(0.001243584, v0_69, 0.0047376));
-        let v0_107 = Self::fma(v0_105, v0_c23, v0_102 * v0_s23);
+        let v0_102 = Self::__fma(
+            v0_36,
+            v0_99,
+            Self::__fma(-(v0_38), v0_99, (-0.001373904)),
+        );
+        let v0_105 = Self::__fma(
+            v0_16,
+            v0_s17,
+            Self::__fma(0.001243584, v0_69, 0.0047376),
+        );
+        let v0_107 = Self::__fma(v0_105, v0_c23, v0_102 * v0_s23);
         let v0_108 = v0_70 * v0_s23;
-        let v0_109 = Self::fma(
+        let v0_109 = Self::__fma(
             (-0.15005),
             v0_52,
-            Self::fma(
+            Self::__fma(
                 0.0203,
                 v0_108,
-                Self::fma((-0.01842839075), v0_s23, -v0_107 + (-0.023751)),
+                Self::__fma((-0.01842839075), v0_s23, -v0_107 + (-0.023751)),
             ),
         );
         let v0_111 = v0_70 * v0_c23;
         let v0_112 = -v0_70 + 4.8663025;
-        let v0_115 = Self::fma(v0_102, v0_c23, -(v0_105) * v0_s23);
-        let v0_116 = Self::fma(
+        let v0_115 = Self::__fma(v0_102, v0_c23, -(v0_105) * v0_s23);
+        let v0_116 = Self::__fma(
             (-0.01842839075),
             v0_c23,
-            Self::fma(
+            Self::__fma(
                 (-0.4318),
                 v0_112,
-                Self::fma(
+                Self::__fma(
                     (-0.15005),
                     v0_57,
-                    Self::fma(0.0203, v0_111, -v0_115 + 1.4401023),
+                    Self::__fma(0.0203, v0_111, -v0_115 + 1.4401023),
                 ),
             ),
         );
-        let v0_118 = Self::fma(v0_s0, v0_116, v0_c0 * v0_109);
-        let v0_119 = Self::fma((-0.15005), v0_49, -v0_105);
-        let v0_121 = Self::fma((-0.00288), v0_21, 0.025375);
-        let v0_122 = Self::fma(0.0203, v0_70, Self::fma((-0.15005), v0_121, -v0_102));
-        let v0_124 = Self::fma(v0_122, v0_s23, v0_119 * v0_c23);
-        let v0_128 = Self::fma(v0_122, v0_c23, -(v0_119) * v0_s23);
-        let v0_130 = Self::fma(v0_128, v0_s0, v0_124 * v0_c0);
-        let v0_131 = Self::fma(0.001243584, v0_s3, Self::fma((-0.00034), v0_7, v0_15));
+        let v0_118 = Self::__fma(v0_s0, v0_116, v0_c0 * v0_109);
+        let v0_119 = Self::__fma((-0.15005), v0_49, -v0_105);
+        let v0_121 = Self::__fma((-0.00288), v0_21, 0.025375);
+        let v0_122 = Self::__fma(
+            0.0203,
+            v0_70,
+            Self::__fma((-0.15005), v0_121, -v0_102),
+        );
+        let v0_124 = Self::__fma(v0_122, v0_s23, v0_119 * v0_c23);
+        let v0_128 = Self::__fma(v0_122, v0_c23, -(v0_119) * v0_s23);
+        let v0_130 = Self::__fma(v0_128, v0_s0, v0_124 * v0_c0);
+        let v0_131 = Self::__fma(
+            0.001243584,
+            v0_s3,
+            Self::__fma((-0.00034), v0_7, v0_15),
+        );
         let v0_132 = v0_c17 * v0_131;
-        let v0_134 = Self::fma(
+        let v0_134 = Self::__fma(
             (-0.000058464),
             v0_21,
-            Self::fma(0.000432144, v0_69, Self::fma(0.00034, v0_26, v0_27 + 0.0013)),
+            Self::__fma(0.000432144, v0_69, Self::__fma(0.00034, v0_26, v0_27 + 0.0013)),
         );
-        let v0_136 = Self::fma(-(v0_134), v0_s23, v0_c23 * v0_132);
-        let v0_140 = Self::fma(
+        let v0_136 = Self::__fma(-(v0_134), v0_s23, v0_c23 * v0_132);
+        let v0_140 = Self::__fma(
             v0_134,
             v0_c23,
-            Self::fma(v0_s23, v0_132, (-0.001243584) * v0_21),
+            Self::__fma(v0_s23, v0_132, (-0.001243584) * v0_21),
         );
-        let v0_142 = Self::fma(v0_c0, v0_140, v0_136 * v0_s0);
+        let v0_142 = Self::__fma(v0_c0, v0_140, v0_136 * v0_s0);
         let v0_143 = v0_c3 * v0_s17;
         let v0_144 = v0_c3 * v0_c17;
-        let v0_145 = Self::fma((-0.000432144), v0_144, (-0.000058464) * v0_143);
-        let v0_147 = Self::fma(0.00024216, v0_13, 0.0004);
-        let v0_148 = Self::fma((-0.001243584), v0_c3, -v0_147);
-        let v0_150 = Self::fma(-(v0_148), v0_s17, 0.000432144 * v0_s3);
-        let v0_152 = Self::fma(
+        let v0_145 = Self::__fma((-0.000432144), v0_144, (-0.000058464) * v0_143);
+        let v0_147 = Self::__fma(0.00024216, v0_13, 0.0004);
+        let v0_148 = Self::__fma((-0.001243584), v0_c3, -v0_147);
+        let v0_150 = Self::__fma(-(v0_148), v0_s17, 0.000432144 * v0_s3);
+        let v0_152 = Self::__fma(
             v0_150,
             v0_s23,
-            Self::fma(v0_145, v0_c23, (-0.001243584) * v0_143),
+            Self::__fma(v0_145, v0_c23, (-0.001243584) * v0_143),
         );
-        let v0_156 = Self::fma(v0_150, v0_c23, -(v0_145) * v0_s23);
-        let v0_158 = Self::fma(v0_156, v0_s0, v0_152 * v0_c0);
+        let v0_156 = Self::__fma(v0_150, v0_c23, -(v0_145) * v0_s23);
+        let v0_158 = Self::__fma(v0_156, v0_s0, v0_152 * v0_c0);
         let v0_159 = v0_c23 * v0_20;
         let v0_160 = v0_c3 * v0_s23;
         let v0_161 = v0_160;
-        let v0_162 = Self::fma((-0.00004), v0_161, (-0.00004) * v0_159);
+        let v0_162 = Self::__fma((-0.00004), v0_161, (-0.00004) * v0_159);
         let v0_164 = v0_c3 * v0_c23;
         let v0_165 = v0_s23 * v0_20;
-        let v0_166 = Self::fma((-0.00004), v0_165, 0.00004 * v0_164);
-        let v0_168 = Self::fma(v0_c0, v0_166, v0_162 * v0_s0);
-        let v0_169 = Self::fma(0.122815, v0_c23, -v0_56 + 3.79559);
-        let v0_170 = Self::fma(0.00041209, v0_62, 0.00041209 * v0_84);
-        let v0_173 = Self::fma(v0_36 * v0_s17, v0_s17, v0_c17 * v0_c17 * v0_38);
-        let v0_174 = Self::fma(
+        let v0_166 = Self::__fma((-0.00004), v0_165, 0.00004 * v0_164);
+        let v0_168 = Self::__fma(v0_c0, v0_166, v0_162 * v0_s0);
+        let v0_169 = Self::__fma(0.122815, v0_c23, -v0_56 + 3.79559);
+        let v0_170 = Self::__fma(0.00041209, v0_62, 0.00041209 * v0_84);
+        let v0_173 = Self::__fma(v0_36 * v0_s17, v0_s17, v0_c17 * v0_c17 * v0_38);
+        let v0_174 = Self::__fma(
             0.0406,
             v0_88,
-            Self::fma(
+            Self::__fma(
                 0.4318,
                 v0_78,
-                Self::fma(
+                Self::__fma(
                     6.05,
                     v0_170,
-                    Self::fma(
+                    Self::__fma(
                         0.8636,
                         v0_33,
-                        Self::fma(
+                        Self::__fma(
                             0.4318,
                             v0_169,
-                            Self::fma(0.0406, v0_67, v0_173 + 3.187086138),
+                            Self::__fma(0.0406, v0_67, v0_173 + 3.187086138),
                         ),
                     ),
                 ),
             ),
         );
-        let v0_175 = Self::fma(0.8636, v0_33, v0_173 + 0.344562082);
-        let v0_176 = Self::fma((-0.0203), v0_47, -v0_175);
-        let v0_178 = Self::fma(v0_121, v0_c23, -v0_54);
-        let v0_179 = Self::fma(0.4318, v0_178, Self::fma(0.0203, v0_121, -v0_176));
+        let v0_175 = Self::__fma(0.8636, v0_33, v0_173 + 0.344562082);
+        let v0_176 = Self::__fma((-0.0203), v0_47, -v0_175);
+        let v0_178 = Self::__fma(v0_121, v0_c23, -v0_54);
+        let v0_179 = Self::__fma(0.4318, v0_178, Self::__fma(0.0203, v0_121, -v0_176));
         let v0_180 = v0_s23 * v0_68;
         let v0_181 = v0_s17 * v0_131;
         let v0_182 = v0_181;
-        let v0_183 = Self::fma(0.001243584, v0_180, -v0_182);
+        let v0_183 = Self::__fma(0.001243584, v0_180, -v0_182);
         let v0_184 = v0_148 * v0_c17;
         let v0_185 = v0_c17 * v0_160;
         let v0_186 = v0_s3 * v0_c23;
-        let v0_187 = Self::fma((-0.00288), v0_186, (-0.00288) * v0_185);
-        let v0_188 = Self::fma(
+        let v0_187 = Self::__fma((-0.00288), v0_186, (-0.00288) * v0_185);
+        let v0_188 = Self::__fma(
             0.4318,
             v0_187,
-            Self::fma((-0.000058464), v0_s3, -v0_184),
+            Self::__fma((-0.000058464), v0_s3, -v0_184),
         );
         let v0_189 = 0.00004 * v0_68;
-        let v0_190 = Self::fma(0.0203, v0_121, -v0_176);
+        let v0_190 = Self::__fma(0.0203, v0_121, -v0_176);
         let v0_191 = -(v0_181);
-        let v0_192 = Self::fma((-0.000058464), v0_s3, -v0_184);
-        let v0_193 = Self::fma(0.00034, v0_26, v0_27 + 0.0013);
+        let v0_192 = Self::__fma((-0.000058464), v0_s3, -v0_184);
+        let v0_193 = Self::__fma(0.00034, v0_26, v0_27 + 0.0013);
         let v0_195 = 0.00004 * v0_c3;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
@@ -369,79 +393,95 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v1_s0, v1_c0) = Self::sin_cos(q[1]);
-        let (v1_s2, v1_c2) = Self::sin_cos(q[2]);
+        let (v1_s0, v1_c0) = Self::__sin_cos(q[1]);
+        let (v1_s2, v1_c2) = Self::__sin_cos(q[2]);
         let v1_6 = v1_s0 * v1_c2;
         let v1_7 = v1_c0 * v1_s2;
-        let v1_8 = Self::fma(9.81, v1_7, 9.81 * v1_6);
-        let (v1_s9, v1_c9) = Self::sin_cos(q[3]);
+        let v1_8 = Self::__fma(9.81, v1_7, 9.81 * v1_6);
+        let (v1_s9, v1_c9) = Self::__sin_cos(q[3]);
         let v1_12 = v1_s9 * v1_8;
         let v1_13 = v1_12;
-        let (v1_s14, v1_c14) = Self::sin_cos(q[5]);
-        let (v1_s16, v1_c16) = Self::sin_cos(q[4]);
+        let (v1_s14, v1_c14) = Self::__sin_cos(q[5]);
+        let (v1_s16, v1_c16) = Self::__sin_cos(q[4]);
         let v1_18 = v1_c9 * v1_8;
         let v1_20 = v1_c0 * v1_c2;
         let v1_21 = v1_s0 * v1_s2;
-        let v1_22 = Self::fma((-9.81), v1_21, 9.81 * v1_20);
-        let v1_25 = Self::fma(v1_22, v1_s16, v1_c16 * v1_18);
-        let v1_29 = Self::fma(-(v1_c14), v1_12, -(v1_25) * v1_s14);
-        let v1_33 = Self::fma(-(v1_s14), v1_12, v1_c14 * v1_25);
-        let v1_35 = Self::fma(v1_33, v1_s14, v1_c14 * v1_29);
-        let v1_36 = Self::fma(0.09, v1_35, (-0.34) * v1_13);
-        let v1_37 = Self::fma(0.82, v1_13, -v1_36);
-        let v1_41 = Self::fma(-(v1_s16), v1_18, v1_22 * v1_c16);
+        let v1_22 = Self::__fma((-9.81), v1_21, 9.81 * v1_20);
+        let v1_25 = Self::__fma(v1_22, v1_s16, v1_c16 * v1_18);
+        let v1_29 = Self::__fma(-(v1_c14), v1_12, -(v1_25) * v1_s14);
+        let v1_33 = Self::__fma(-(v1_s14), v1_12, v1_c14 * v1_25);
+        let v1_35 = Self::__fma(v1_33, v1_s14, v1_c14 * v1_29);
+        let v1_36 = Self::__fma(0.09, v1_35, (-0.34) * v1_13);
+        let v1_37 = Self::__fma(0.82, v1_13, -v1_36);
+        let v1_41 = Self::__fma(-(v1_s16), v1_18, v1_22 * v1_c16);
         let v1_42 = v1_41 * v1_s16;
         let v1_43 = v1_18;
-        let v1_46 = Self::fma(-(v1_c14), v1_33, v1_29 * v1_s14);
-        let v1_47 = Self::fma((-0.09), v1_46, 0.34 * v1_25);
-        let v1_49 = Self::fma(v1_c16, v1_47, Self::fma(0.82, v1_43, (-0.43) * v1_42));
-        let v1_51 = Self::fma(v1_49, v1_s9, -(v1_c9) * v1_37);
-        let v1_54 = Self::fma(v1_c9, v1_49, Self::fma(v1_37, v1_s9, 4.8 * v1_8));
+        let v1_46 = Self::__fma(-(v1_c14), v1_33, v1_29 * v1_s14);
+        let v1_47 = Self::__fma((-0.09), v1_46, 0.34 * v1_25);
+        let v1_49 = Self::__fma(
+            v1_c16,
+            v1_47,
+            Self::__fma(0.82, v1_43, (-0.43) * v1_42),
+        );
+        let v1_51 = Self::__fma(v1_49, v1_s9, -(v1_c9) * v1_37);
+        let v1_54 = Self::__fma(v1_c9, v1_49, Self::__fma(v1_37, v1_s9, 4.8 * v1_8));
         let v1_55 = (-0.00288) * v1_35;
         let v1_56 = v1_s16 * v1_55;
-        let v1_57 = Self::fma(
+        let v1_57 = Self::__fma(
             0.15005,
             v1_54,
-            Self::fma(0.0203, v1_51, Self::fma(0.06768, v1_8, v1_56)),
+            Self::__fma(0.0203, v1_51, Self::__fma(0.06768, v1_8, v1_56)),
         );
         let v1_59 = (-0.00288) * v1_46;
-        let v1_60 = Self::fma((-0.01558), v1_43, -v1_59);
-        let v1_61 = Self::fma(0.4318, v1_49, -v1_60);
-        let v1_64 = Self::fma(v1_c16, v1_55, Self::fma(0.4318, v1_37, 0.01558 * v1_13));
+        let v1_60 = Self::__fma((-0.01558), v1_43, -v1_59);
+        let v1_61 = Self::__fma(0.4318, v1_49, -v1_60);
+        let v1_64 = Self::__fma(
+            v1_c16,
+            v1_55,
+            Self::__fma(0.4318, v1_37, 0.01558 * v1_13),
+        );
         let v1_67 = v1_41 * v1_c16;
-        let v1_68 = Self::fma(v1_s16, v1_47, Self::fma(0.43, v1_67, 5.62 * v1_22));
-        let v1_69 = Self::fma(
+        let v1_68 = Self::__fma(v1_s16, v1_47, Self::__fma(0.43, v1_67, 5.62 * v1_22));
+        let v1_69 = Self::__fma(
             v1_64,
             v1_c9,
-            Self::fma(-(v1_61), v1_s9, Self::fma((-0.15005), v1_68, (-0.06768) * v1_22)),
-        );
-        let v1_71 = Self::fma(
-            v1_69,
-            v1_c2,
-            Self::fma(-(v1_s2), v1_57, (-38.832885) * v1_c0),
-        );
-        let v1_75 = Self::fma(
-            v1_c2,
-            v1_57,
-            Self::fma(v1_s2, v1_69, Self::fma(38.832885, v1_s0, 0.4318 * v1_51)),
-        );
-        let v1_77 = Self::fma(v1_c0, v1_75, v1_71 * v1_s0);
-        let v1_80 = Self::fma(v1_s2, v1_54, Self::fma(v1_68, v1_c2, 170.694 * v1_c0));
-        let v1_83 = Self::fma(
-            v1_64,
-            v1_s9,
-            Self::fma(v1_c9, v1_61, Self::fma(0.336, v1_8, 0.09744 * v1_22)),
-        );
-        let v1_84 = Self::fma(
-            0.0203,
-            v1_68,
-            Self::fma(
-                (-1.024164),
-                v1_s0,
-                Self::fma((-62.0984772), v1_c0, Self::fma(0.4318, v1_80, -v1_83)),
+            Self::__fma(
+                -(v1_61),
+                v1_s9,
+                Self::__fma((-0.15005), v1_68, (-0.06768) * v1_22),
             ),
         );
-        let v1_85 = Self::fma(0.0203, v1_68, -v1_83);
+        let v1_71 = Self::__fma(
+            v1_69,
+            v1_c2,
+            Self::__fma(-(v1_s2), v1_57, (-38.832885) * v1_c0),
+        );
+        let v1_75 = Self::__fma(
+            v1_c2,
+            v1_57,
+            Self::__fma(v1_s2, v1_69, Self::__fma(38.832885, v1_s0, 0.4318 * v1_51)),
+        );
+        let v1_77 = Self::__fma(v1_c0, v1_75, v1_71 * v1_s0);
+        let v1_80 = Self::__fma(
+            v1_s2,
+            v1_54,
+            Self::__fma(v1_68, v1_c2, 170.694 * v1_c0),
+        );
+        let v1_83 = Self::__fma(
+            v1_64,
+            v1_s9,
+            Self::__fma(v1_c9, v1_61, Self::__fma(0.336, v1_8, 0.09744 * v1_22)),
+        );
+        let v1_84 = Self::__fma(
+            0.0203,
+            v1_68,
+            Self::__fma(
+                (-1.024164),
+                v1_s0,
+                Self::__fma((-62.0984772), v1_c0, Self::__fma(0.4318, v1_80, -v1_83)),
+            ),
+        );
+        let v1_85 = Self::__fma(0.0203, v1_68, -v1_83);
         let v1_86 = -(v1_59);
         <::nalgebra::SVector<f64, 6>>::from([v1_77, v1_84, v1_85, v1_56, v1_86, 0.0])
     }
@@ -456,203 +496,239 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v2_s3, v2_c3) = Self::sin_cos(q[1]);
+        let (v2_s3, v2_c3) = Self::__sin_cos(q[1]);
         let v2_6 = v2_s3 * qd[0];
         let v2_7 = qd[1] * v2_6;
-        let v2_10 = Self::fma(v2_c3, qdd[0], -v2_7);
+        let v2_10 = Self::__fma(v2_c3, qdd[0], -v2_7);
         let v2_11 = v2_c3 * v2_s3 * qd[0] * qd[0];
-        let v2_12 = Self::fma(0.4318, v2_11, Self::fma(9.81, v2_c3, 0.4318 * qdd[1]));
+        let v2_12 = Self::__fma(
+            0.4318,
+            v2_11,
+            Self::__fma(9.81, v2_c3, 0.4318 * qdd[1]),
+        );
         let v2_13 = v2_7 - v2_10;
         let v2_14 = 0.4318 * v2_13;
         let v2_16 = qd[2] + qd[1];
-        let (v2_s17, v2_c17) = Self::sin_cos(q[2]);
+        let (v2_s17, v2_c17) = Self::__sin_cos(q[2]);
         let v2_19 = v2_c3 * qd[0];
-        let v2_23 = Self::fma(v2_c17, v2_6, v2_s17 * v2_19);
-        let v2_26 = Self::fma(-(v2_c17), v2_19, v2_s17 * v2_6);
+        let v2_23 = Self::__fma(v2_c17, v2_6, v2_s17 * v2_19);
+        let v2_26 = Self::__fma(-(v2_c17), v2_19, v2_s17 * v2_6);
         let v2_27 = -v2_26;
-        let v2_28 = Self::fma(
+        let v2_28 = Self::__fma(
             0.01543232,
             v2_27,
-            Self::fma(0.0068208, v2_23, (-0.0047376) * v2_16),
+            Self::__fma(0.0068208, v2_23, (-0.0047376) * v2_16),
         );
-        let (v2_s30, v2_c30) = Self::sin_cos(q[5]);
-        let (v2_s32, v2_c32) = Self::sin_cos(q[4]);
+        let (v2_s30, v2_c30) = Self::__sin_cos(q[5]);
+        let (v2_s32, v2_c32) = Self::__sin_cos(q[4]);
         let v2_35 = qd[3] - v2_26;
-        let (v2_s38, v2_c38) = Self::sin_cos(q[3]);
-        let v2_43 = Self::fma(-(v2_16), v2_s38, v2_23 * v2_c38);
-        let v2_45 = Self::fma(v2_c32, v2_43, v2_s32 * v2_35);
-        let v2_50 = Self::fma(-(v2_23), v2_s38, -(v2_16) * v2_c38);
+        let (v2_s38, v2_c38) = Self::__sin_cos(q[3]);
+        let v2_43 = Self::__fma(-(v2_16), v2_s38, v2_23 * v2_c38);
+        let v2_45 = Self::__fma(v2_c32, v2_43, v2_s32 * v2_35);
+        let v2_50 = Self::__fma(-(v2_23), v2_s38, -(v2_16) * v2_c38);
         let v2_52 = -v2_50 + qd[4];
-        let v2_54 = Self::fma(-(v2_c30), v2_52, -(v2_45) * v2_s30);
-        let v2_58 = Self::fma(-(v2_43), v2_s32, v2_c32 * v2_35);
+        let v2_54 = Self::__fma(-(v2_c30), v2_52, -(v2_45) * v2_s30);
+        let v2_58 = Self::__fma(-(v2_43), v2_s32, v2_c32 * v2_35);
         let v2_59 = qd[5] + v2_58;
         let v2_60 = v2_54 * v2_59;
         let v2_61 = v2_58;
-        let v2_68 = Self::fma(qdd[0], v2_s3, qd[1] * v2_19);
-        let v2_70 = Self::fma(-(v2_68), v2_s17, v2_10 * v2_c17);
-        let v2_71 = Self::fma(v2_23, qd[2], -v2_70);
+        let v2_68 = Self::__fma(qdd[0], v2_s3, qd[1] * v2_19);
+        let v2_70 = Self::__fma(-(v2_68), v2_s17, v2_10 * v2_c17);
+        let v2_71 = Self::__fma(v2_23, qd[2], -v2_70);
         let v2_72 = qdd[3] - v2_71;
         let v2_75 = qdd[1] + qdd[2];
-        let v2_81 = Self::fma(qd[2], v2_27, Self::fma(v2_10, v2_s17, v2_68 * v2_c17));
-        let v2_83 = Self::fma(v2_81, v2_c38, Self::fma(v2_50, qd[3], -(v2_75) * v2_s38));
-        let v2_85 = Self::fma(v2_c32, v2_83, Self::fma(v2_s32, v2_72, v2_61 * qd[4]));
-        let v2_91 = Self::fma(
+        let v2_81 = Self::__fma(
+            qd[2],
+            v2_27,
+            Self::__fma(v2_10, v2_s17, v2_68 * v2_c17),
+        );
+        let v2_83 = Self::__fma(
+            v2_81,
+            v2_c38,
+            Self::__fma(v2_50, qd[3], -(v2_75) * v2_s38),
+        );
+        let v2_85 = Self::__fma(
+            v2_c32,
+            v2_83,
+            Self::__fma(v2_s32, v2_72, v2_61 * qd[4]),
+        );
+        let v2_91 = Self::__fma(
             -(qd[3]),
             v2_43,
-            Self::fma(-(v2_75), v2_c38, -(v2_81) * v2_s38),
+            Self::__fma(-(v2_75), v2_c38, -(v2_81) * v2_s38),
         );
         let v2_93 = -v2_91 + qdd[4];
-        let v2_95 = Self::fma(-(v2_93), v2_s30, Self::fma(qd[5], v2_54, v2_c30 * v2_85));
+        let v2_95 = Self::__fma(
+            -(v2_93),
+            v2_s30,
+            Self::__fma(qd[5], v2_54, v2_c30 * v2_85),
+        );
         let v2_97 = v2_c3 * v2_c3 * qd[0] * qd[0];
         let v2_98 = qd[1] * qd[1];
-        let v2_99 = Self::fma(
+        let v2_99 = Self::__fma(
             9.81,
             v2_s3,
-            Self::fma((-0.4318), v2_98, (-0.4318) * v2_97),
+            Self::__fma((-0.4318), v2_98, (-0.4318) * v2_97),
         );
-        let v2_101 = Self::fma(-(v2_99), v2_s17, v2_12 * v2_c17);
-        let v2_104 = Self::fma(v2_50, v2_50, v2_43 * v2_43);
-        let v2_106 = Self::fma(-(v2_16), v2_27, v2_81);
-        let v2_108 = Self::fma(v2_23, v2_27, v2_75);
-        let v2_109 = Self::fma(
+        let v2_101 = Self::__fma(-(v2_99), v2_s17, v2_12 * v2_c17);
+        let v2_104 = Self::__fma(v2_50, v2_50, v2_43 * v2_43);
+        let v2_106 = Self::__fma(-(v2_16), v2_27, v2_81);
+        let v2_108 = Self::__fma(v2_23, v2_27, v2_75);
+        let v2_109 = Self::__fma(
             0.0203,
             v2_108,
-            Self::fma((-0.15005), v2_106, Self::fma((-0.4318), v2_104, v2_101)),
+            Self::__fma((-0.15005), v2_106, Self::__fma((-0.4318), v2_104, v2_101)),
         );
         let v2_112 = v2_27 * v2_27;
-        let v2_113 = Self::fma((-0.15005), v2_23, 0.0203 * v2_16);
+        let v2_113 = Self::__fma((-0.15005), v2_23, 0.0203 * v2_16);
         let v2_115 = -v2_71;
-        let v2_117 = Self::fma(
+        let v2_117 = Self::__fma(
             v2_99,
             v2_c17,
-            Self::fma(
+            Self::__fma(
                 -(v2_16),
                 v2_113,
-                Self::fma(v2_12, v2_s17, Self::fma(0.15005, v2_115, (-0.0203) * v2_112)),
+                Self::__fma(
+                    v2_12,
+                    v2_s17,
+                    Self::__fma(0.15005, v2_115, (-0.0203) * v2_112),
+                ),
             ),
         );
-        let v2_120 = Self::fma(
+        let v2_120 = Self::__fma(
             v2_23,
             v2_113,
-            Self::fma(0.4318, v2_13, Self::fma((-0.0203), v2_115, (-0.15005) * v2_112)),
+            Self::__fma(
+                0.4318,
+                v2_13,
+                Self::__fma((-0.0203), v2_115, (-0.15005) * v2_112),
+            ),
         );
         let v2_122 = v2_43 * v2_35;
         let v2_123 = v2_91 + v2_122;
-        let v2_124 = Self::fma(
+        let v2_124 = Self::__fma(
             -(v2_120),
             v2_s38,
-            Self::fma(v2_117, v2_c38, 0.4318 * v2_123),
+            Self::__fma(v2_117, v2_c38, 0.4318 * v2_123),
         );
-        let v2_126 = Self::fma(v2_124, v2_c32, v2_s32 * v2_109);
+        let v2_126 = Self::__fma(v2_124, v2_c32, v2_s32 * v2_109);
         let v2_130 = v2_50 * v2_35;
         let v2_131 = v2_83 - v2_130;
-        let v2_132 = Self::fma(
+        let v2_132 = Self::__fma(
             -(v2_c38),
             v2_120,
-            Self::fma(-(v2_117), v2_s38, (-0.4318) * v2_131),
+            Self::__fma(-(v2_117), v2_s38, (-0.4318) * v2_131),
         );
-        let v2_134 = Self::fma(v2_c30, v2_132, -(v2_126) * v2_s30);
-        let v2_135 = Self::fma(
+        let v2_134 = Self::__fma(v2_c30, v2_132, -(v2_126) * v2_s30);
+        let v2_135 = Self::__fma(
             0.09,
             v2_134,
-            Self::fma((-0.00288), v2_95, 0.00288 * v2_60),
+            Self::__fma((-0.00288), v2_95, 0.00288 * v2_60),
         );
-        let v2_139 = Self::fma(-(v2_52), v2_s30, v2_c30 * v2_45);
-        let v2_143 = Self::fma(
+        let v2_139 = Self::__fma(-(v2_52), v2_s30, v2_c30 * v2_45);
+        let v2_143 = Self::__fma(
             -(v2_85),
             v2_s30,
-            Self::fma(-(v2_c30), v2_93, -(qd[5]) * v2_139),
+            Self::__fma(-(v2_c30), v2_93, -(qd[5]) * v2_139),
         );
-        let v2_146 = Self::fma(v2_c30, v2_126, v2_132 * v2_s30);
+        let v2_146 = Self::__fma(v2_c30, v2_126, v2_132 * v2_s30);
         let v2_147 = v2_59 * v2_139;
-        let v2_148 = Self::fma(
+        let v2_148 = Self::__fma(
             0.00288,
             v2_147,
-            Self::fma(0.09, v2_146, 0.00288 * v2_143),
+            Self::__fma(0.09, v2_146, 0.00288 * v2_143),
         );
-        let v2_150 = Self::fma(v2_148, v2_s30, Self::fma(v2_c30, v2_135, 0.34 * v2_132));
-        let v2_151 = Self::fma(0.01558, v2_131, Self::fma((-0.82), v2_132, -v2_150));
-        let v2_152 = Self::fma(
+        let v2_150 = Self::__fma(
+            v2_148,
+            v2_s30,
+            Self::__fma(v2_c30, v2_135, 0.34 * v2_132),
+        );
+        let v2_151 = Self::__fma(0.01558, v2_131, Self::__fma((-0.82), v2_132, -v2_150));
+        let v2_152 = Self::__fma(
             (-0.00288),
             v2_134,
-            Self::fma(0.00024216, v2_95, (-0.00020216) * v2_60),
+            Self::__fma(0.00024216, v2_95, (-0.00020216) * v2_60),
         );
-        let v2_154 = Self::fma(
+        let v2_154 = Self::__fma(
             0.00020216,
             v2_147,
-            Self::fma(0.00288, v2_146, 0.00024216 * v2_143),
+            Self::__fma(0.00288, v2_146, 0.00024216 * v2_143),
         );
         let v2_156 = v2_61 * v2_52;
-        let v2_157 = Self::fma(
+        let v2_157 = Self::__fma(
             -(v2_154),
             v2_s30,
-            Self::fma(v2_c30, v2_152, Self::fma(0.0001, v2_156, 0.0003 * v2_85)),
+            Self::__fma(v2_c30, v2_152, Self::__fma(0.0001, v2_156, 0.0003 * v2_85)),
         );
-        let v2_162 = Self::fma(-(v2_83), v2_s32, v2_c32 * v2_72);
-        let v2_163 = Self::fma(v2_45, qd[4], -v2_162);
+        let v2_162 = Self::__fma(-(v2_83), v2_s32, v2_c32 * v2_72);
+        let v2_163 = Self::__fma(v2_45, qd[4], -v2_162);
         let v2_164 = -v2_163;
         let v2_166 = qdd[5] - v2_163;
         let v2_167 = v2_52 * v2_45;
-        let v2_168 = Self::fma(
+        let v2_168 = Self::__fma(
             (-0.0001),
             v2_167,
-            Self::fma(0.00004, v2_166, 0.0003 * v2_164),
+            Self::__fma(0.00004, v2_166, 0.0003 * v2_164),
         );
-        let v2_170 = Self::fma(
+        let v2_170 = Self::__fma(
             -(v2_168),
             v2_s32,
-            Self::fma(
+            Self::__fma(
                 v2_157,
                 v2_c32,
-                Self::fma(
+                Self::__fma(
                     (-0.00079602),
                     v2_130,
-                    Self::fma(
+                    Self::__fma(
                         (-0.01558),
                         v2_132,
-                        Self::fma(0.00209602, v2_83, 0.4318 * v2_151),
+                        Self::__fma(0.00209602, v2_83, 0.4318 * v2_151),
                     ),
                 ),
             ),
         );
-        let v2_172 = Self::fma((-0.09744), v2_27, (-0.336) * v2_23);
-        let v2_174 = Self::fma(0.06768, v2_27, (-0.336) * v2_16);
-        let v2_178 = Self::fma(
+        let v2_172 = Self::__fma((-0.09744), v2_27, (-0.336) * v2_23);
+        let v2_174 = Self::__fma(0.06768, v2_27, (-0.336) * v2_16);
+        let v2_178 = Self::__fma(
             v2_c30,
             v2_148,
-            Self::fma(-(v2_135), v2_s30, 0.34 * v2_126),
+            Self::__fma(-(v2_135), v2_s30, 0.34 * v2_126),
         );
-        let v2_180 = Self::fma(0.0203, v2_108, Self::fma((-0.15005), v2_106, v2_101));
+        let v2_180 = Self::__fma(
+            0.0203,
+            v2_108,
+            Self::__fma((-0.15005), v2_106, v2_101),
+        );
         let v2_181 = v2_54 * v2_54;
-        let v2_184 = Self::fma(v2_c32, v2_109, -(v2_124) * v2_s32);
+        let v2_184 = Self::__fma(v2_c32, v2_109, -(v2_124) * v2_s32);
         let v2_185 = v2_139 * v2_139;
-        let v2_186 = Self::fma(
+        let v2_186 = Self::__fma(
             (-0.00288),
             v2_185,
-            Self::fma(0.43, v2_184, (-0.00288) * v2_181),
+            Self::__fma(0.43, v2_184, (-0.00288) * v2_181),
         );
-        let v2_188 = Self::fma(
+        let v2_188 = Self::__fma(
             v2_c32,
             v2_186,
-            Self::fma(
+            Self::__fma(
                 v2_178,
                 v2_s32,
-                Self::fma(
+                Self::__fma(
                     v2_16,
                     v2_174,
-                    Self::fma(
+                    Self::__fma(
                         v2_23,
                         v2_172,
-                        Self::fma(
+                        Self::__fma(
                             (-0.01558),
                             v2_104,
-                            Self::fma(
+                            Self::__fma(
                                 0.82,
                                 v2_109,
-                                Self::fma(
+                                Self::__fma(
                                     4.8,
                                     v2_180,
-                                    Self::fma((-0.06768), v2_81, (-0.09744) * v2_75),
+                                    Self::__fma((-0.06768), v2_81, (-0.09744) * v2_75),
                                 ),
                             ),
                         ),
@@ -660,52 +736,52 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_189 = Self::fma(
+        let v2_189 = Self::__fma(
             0.0047376,
             v2_27,
-            Self::fma((-0.001373904), v2_23, (-0.111498032) * v2_16),
+            Self::__fma((-0.001373904), v2_23, (-0.111498032) * v2_16),
         );
-        let v2_193 = Self::fma(
+        let v2_193 = Self::__fma(
             v2_178,
             v2_c32,
-            Self::fma(-(v2_s32), v2_186, Self::fma(0.01558, v2_123, 0.82 * v2_124)),
+            Self::__fma(-(v2_s32), v2_186, Self::__fma(0.01558, v2_123, 0.82 * v2_124)),
         );
-        let v2_196 = Self::fma(
+        let v2_196 = Self::__fma(
             v2_152,
             v2_s30,
-            Self::fma(v2_c30, v2_154, (-0.0004) * v2_93),
+            Self::__fma(v2_c30, v2_154, (-0.0004) * v2_93),
         );
-        let v2_197 = Self::fma(
+        let v2_197 = Self::__fma(
             (-0.00209602),
             v2_91,
-            Self::fma((-0.01558), v2_124, Self::fma((-0.00079602), v2_122, -v2_196)),
+            Self::__fma((-0.01558), v2_124, Self::__fma((-0.00079602), v2_122, -v2_196)),
         );
-        let v2_198 = Self::fma(0.4318, v2_193, -v2_197);
-        let v2_200 = Self::fma(
+        let v2_198 = Self::__fma(0.4318, v2_193, -v2_197);
+        let v2_200 = Self::__fma(
             -(v2_198),
             v2_s38,
-            Self::fma(
+            Self::__fma(
                 -(v2_189),
                 v2_27,
-                Self::fma(
+                Self::__fma(
                     v2_170,
                     v2_c38,
-                    Self::fma(
+                    Self::__fma(
                         -(v2_16),
                         v2_28,
-                        Self::fma(
+                        Self::__fma(
                             (-0.06768),
                             v2_180,
-                            Self::fma(
+                            Self::__fma(
                                 0.336,
                                 v2_120,
-                                Self::fma(
+                                Self::__fma(
                                     0.090474288,
                                     v2_81,
-                                    Self::fma(
+                                    Self::__fma(
                                         0.001373904,
                                         v2_75,
-                                        Self::fma(0.0068208, v2_115, (-0.15005) * v2_188),
+                                        Self::__fma(0.0068208, v2_115, (-0.15005) * v2_188),
                                     ),
                                 ),
                             ),
@@ -716,88 +792,88 @@ impl Puma560 {
         );
         let v2_202 = v2_19;
         let v2_203 = v2_6;
-        let v2_204 = Self::fma(
+        let v2_204 = Self::__fma(
             (-0.023751),
             qd[1],
-            Self::fma(0.03798072, v2_203, 3.727456406 * v2_202),
+            Self::__fma(0.03798072, v2_203, 3.727456406 * v2_202),
         );
-        let v2_209 = Self::fma((-0.06768), v2_23, (-0.09744) * v2_16);
-        let v2_212 = Self::fma(
+        let v2_209 = Self::__fma((-0.06768), v2_23, (-0.09744) * v2_16);
+        let v2_212 = Self::__fma(
             v2_193,
             v2_s38,
-            Self::fma(
+            Self::__fma(
                 -(v2_23),
                 v2_209,
-                Self::fma(
+                Self::__fma(
                     v2_27,
                     v2_174,
-                    Self::fma(
+                    Self::__fma(
                         -(v2_151),
                         v2_c38,
-                        Self::fma(
+                        Self::__fma(
                             (-4.8),
                             v2_120,
-                            Self::fma((-0.336), v2_81, (-0.09744) * v2_115),
+                            Self::__fma((-0.336), v2_81, (-0.09744) * v2_115),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_213 = Self::fma(
+        let v2_213 = Self::__fma(
             0.0068208,
             v2_27,
-            Self::fma(0.090474288, v2_23, 0.001373904 * v2_16),
+            Self::__fma(0.090474288, v2_23, 0.001373904 * v2_16),
         );
-        let v2_219 = Self::fma(
+        let v2_219 = Self::__fma(
             v2_151,
             v2_s38,
-            Self::fma(
+            Self::__fma(
                 -(v2_16),
                 v2_209,
-                Self::fma(
+                Self::__fma(
                     -(v2_172),
                     v2_27,
-                    Self::fma(
+                    Self::__fma(
                         v2_193,
                         v2_c38,
-                        Self::fma(
+                        Self::__fma(
                             (-0.336),
                             v2_75,
-                            Self::fma(0.06768, v2_115, 4.8 * v2_117),
+                            Self::__fma(0.06768, v2_115, 4.8 * v2_117),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_222 = Self::fma(v2_157, v2_s32, v2_168 * v2_c32);
-        let v2_223 = Self::fma(
+        let v2_222 = Self::__fma(v2_157, v2_s32, v2_168 * v2_c32);
+        let v2_223 = Self::__fma(
             v2_16,
             v2_213,
-            Self::fma(
+            Self::__fma(
                 v2_23,
                 v2_189,
-                Self::fma(
+                Self::__fma(
                     0.15005,
                     v2_219,
-                    Self::fma(
+                    Self::__fma(
                         0.0013,
                         v2_72,
-                        Self::fma(
+                        Self::__fma(
                             0.09744,
                             v2_120,
-                            Self::fma(
+                            Self::__fma(
                                 0.0068208,
                                 v2_81,
-                                Self::fma(
+                                Self::__fma(
                                     0.0203,
                                     v2_212,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.0047376),
                                         v2_75,
-                                        Self::fma(
+                                        Self::__fma(
                                             0.01543232,
                                             v2_115,
-                                            Self::fma(0.06768, v2_117, v2_222),
+                                            Self::__fma(0.06768, v2_117, v2_222),
                                         ),
                                     ),
                                 ),
@@ -807,33 +883,33 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_225 = Self::fma(
+        let v2_225 = Self::__fma(
             2.842524056,
             qd[1],
-            Self::fma(1.4401023, v2_203, (-0.023751) * v2_202),
+            Self::__fma(1.4401023, v2_203, (-0.023751) * v2_202),
         );
-        let v2_227 = Self::fma(
+        let v2_227 = Self::__fma(
             v2_225,
             v2_19,
-            Self::fma(
+            Self::__fma(
                 -(v2_223),
                 v2_s17,
-                Self::fma(
+                Self::__fma(
                     -(v2_204),
                     qd[1],
-                    Self::fma(
+                    Self::__fma(
                         v2_200,
                         v2_c17,
-                        Self::fma(
+                        Self::__fma(
                             1.03118515,
                             v2_68,
-                            Self::fma(
+                            Self::__fma(
                                 0.1044,
                                 v2_14,
-                                Self::fma(
+                                Self::__fma(
                                     (-3.9585),
                                     v2_12,
-                                    Self::fma(0.03798072, v2_10, 1.4401023 * qdd[1]),
+                                    Self::__fma(0.03798072, v2_10, 1.4401023 * qdd[1]),
                                 ),
                             ),
                         ),
@@ -841,51 +917,51 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_230 = Self::fma((-0.1044), qd[1], 3.9585 * v2_202);
-        let v2_232 = Self::fma((-6.33012), qd[1], (-3.9585) * v2_203);
-        let v2_234 = Self::fma(
+        let v2_230 = Self::__fma((-0.1044), qd[1], 3.9585 * v2_202);
+        let v2_232 = Self::__fma((-6.33012), qd[1], (-3.9585) * v2_203);
+        let v2_234 = Self::__fma(
             v2_232,
             v2_6,
-            Self::fma(
+            Self::__fma(
                 -(v2_230),
                 v2_19,
-                Self::fma(
+                Self::__fma(
                     0.1044,
                     v2_68,
-                    Self::fma(17.4, v2_14, Self::fma(6.33012, v2_10, -v2_212)),
+                    Self::__fma(17.4, v2_14, Self::__fma(6.33012, v2_10, -v2_212)),
                 ),
             ),
         );
-        let v2_236 = Self::fma(
+        let v2_236 = Self::__fma(
             1.4401023,
             qd[1],
-            Self::fma(1.03118515, v2_203, 0.03798072 * v2_202),
+            Self::__fma(1.03118515, v2_203, 0.03798072 * v2_202),
         );
-        let v2_239 = Self::fma(
+        let v2_239 = Self::__fma(
             v2_223,
             v2_c17,
-            Self::fma(
+            Self::__fma(
                 v2_236,
                 qd[1],
-                Self::fma(
+                Self::__fma(
                     v2_200,
                     v2_s17,
-                    Self::fma(
+                    Self::__fma(
                         -(v2_225),
                         v2_6,
-                        Self::fma(
+                        Self::__fma(
                             0.03798072,
                             v2_68,
-                            Self::fma(
+                            Self::__fma(
                                 6.33012,
                                 v2_14,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.4318),
                                     v2_234,
-                                    Self::fma(
+                                    Self::__fma(
                                         3.9585,
                                         v2_99,
-                                        Self::fma(3.727456406, v2_10, (-0.023751) * qdd[1]),
+                                        Self::__fma(3.727456406, v2_10, (-0.023751) * qdd[1]),
                                     ),
                                 ),
                             ),
@@ -894,51 +970,55 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_241 = Self::fma(v2_c3, v2_239, Self::fma(v2_227, v2_s3, 0.35 * qdd[0]));
-        let v2_245 = Self::fma(0.1044, v2_203, 6.33012 * v2_202);
-        let v2_247 = Self::fma(
+        let v2_241 = Self::__fma(
+            v2_c3,
+            v2_239,
+            Self::__fma(v2_227, v2_s3, 0.35 * qdd[0]),
+        );
+        let v2_245 = Self::__fma(0.1044, v2_203, 6.33012 * v2_202);
+        let v2_247 = Self::__fma(
             -(v2_245),
             v2_6,
-            Self::fma(
+            Self::__fma(
                 v2_s17,
                 v2_219,
-                Self::fma(
+                Self::__fma(
                     v2_188,
                     v2_c17,
-                    Self::fma(
+                    Self::__fma(
                         v2_230,
                         qd[1],
-                        Self::fma(
+                        Self::__fma(
                             (-3.9585),
                             v2_68,
-                            Self::fma(17.4, v2_12, (-6.33012) * qdd[1]),
+                            Self::__fma(17.4, v2_12, (-6.33012) * qdd[1]),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_253 = Self::fma(
+        let v2_253 = Self::__fma(
             v2_198,
             v2_c38,
-            Self::fma(
+            Self::__fma(
                 -(v2_23),
                 v2_28,
-                Self::fma(
+                Self::__fma(
                     v2_213,
                     v2_27,
-                    Self::fma(
+                    Self::__fma(
                         v2_170,
                         v2_s38,
-                        Self::fma(
+                        Self::__fma(
                             0.09744,
                             v2_180,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.001373904),
                                 v2_81,
-                                Self::fma(
+                                Self::__fma(
                                     (-0.111498032),
                                     v2_75,
-                                    Self::fma(0.0047376, v2_115, 0.336 * v2_117),
+                                    Self::__fma(0.0047376, v2_115, 0.336 * v2_117),
                                 ),
                             ),
                         ),
@@ -946,31 +1026,31 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_255 = Self::fma(
+        let v2_255 = Self::__fma(
             v2_204,
             v2_6,
-            Self::fma(
+            Self::__fma(
                 -(v2_236),
                 v2_19,
-                Self::fma(
+                Self::__fma(
                     1.4401023,
                     v2_68,
-                    Self::fma(
+                    Self::__fma(
                         0.0203,
                         v2_188,
-                        Self::fma(
+                        Self::__fma(
                             (-6.33012),
                             v2_12,
-                            Self::fma(
+                            Self::__fma(
                                 (-0.1044),
                                 v2_99,
-                                Self::fma(
+                                Self::__fma(
                                     0.4318,
                                     v2_247,
-                                    Self::fma(
+                                    Self::__fma(
                                         (-0.023751),
                                         v2_10,
-                                        Self::fma(2.842524056, qdd[1], -v2_253),
+                                        Self::__fma(2.842524056, qdd[1], -v2_253),
                                     ),
                                 ),
                             ),
@@ -979,8 +1059,8 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_256 = Self::fma(0.0203, v2_188, -v2_253);
-        let v2_257 = Self::fma(0.0013, v2_72, v2_222);
+        let v2_256 = Self::__fma(0.0203, v2_188, -v2_253);
+        let v2_257 = Self::__fma(0.0013, v2_72, v2_222);
         let v2_258 = -(v2_196);
         let v2_259 = 0.00004 * v2_166;
         <::nalgebra::SVector<
@@ -1001,382 +1081,426 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v3_s4, v3_c4) = Self::sin_cos(q[2]);
-        let (v3_s6, v3_c6) = Self::sin_cos(q[1]);
+        let (v3_s4, v3_c4) = Self::__sin_cos(q[2]);
+        let (v3_s6, v3_c6) = Self::__sin_cos(q[1]);
         let v3_9 = v3_s6 * qd[0];
         let v3_13 = v3_c6 * qd[0];
-        let v3_15 = Self::fma(-(v3_c4), v3_13, v3_s4 * v3_9);
+        let v3_15 = Self::__fma(-(v3_c4), v3_13, v3_s4 * v3_9);
         let v3_16 = -v3_15;
-        let v3_20 = Self::fma(v3_c4, v3_9, v3_s4 * v3_13);
-        let v3_23 = Self::fma(-(v3_20), pi[14], pi[12] * v3_16);
+        let v3_20 = Self::__fma(v3_c4, v3_9, v3_s4 * v3_13);
+        let v3_23 = Self::__fma(-(v3_20), pi[14], pi[12] * v3_16);
         let v3_27 = qd[2] + qd[1];
         let v3_31 = qdd[1] + qdd[2];
-        let (v3_s33, v3_c33) = Self::sin_cos(q[4]);
+        let (v3_s33, v3_c33) = Self::__sin_cos(q[4]);
         let v3_36 = qd[3] - v3_15;
-        let (v3_s38, v3_c38) = Self::sin_cos(q[3]);
-        let v3_43 = Self::fma(-(v3_27), v3_s38, v3_20 * v3_c38);
-        let v3_46 = Self::fma(-(v3_43), v3_s33, v3_c33 * v3_36);
+        let (v3_s38, v3_c38) = Self::__sin_cos(q[3]);
+        let v3_43 = Self::__fma(-(v3_27), v3_s38, v3_20 * v3_c38);
+        let v3_46 = Self::__fma(-(v3_43), v3_s33, v3_c33 * v3_36);
         let v3_47 = v3_46;
-        let v3_51 = Self::fma(v3_c33, v3_43, v3_s33 * v3_36);
-        let v3_55 = Self::fma(v3_47, pi[26], -(pi[28]) * v3_51);
+        let v3_51 = Self::__fma(v3_c33, v3_43, v3_s33 * v3_36);
+        let v3_55 = Self::__fma(v3_47, pi[26], -(pi[28]) * v3_51);
         let v3_62 = qd[1] * v3_9;
         let v3_63 = v3_62;
-        let v3_65 = Self::fma(v3_c6, qdd[0], -v3_63);
+        let v3_65 = Self::__fma(v3_c6, qdd[0], -v3_63);
         let v3_67 = qd[1] * v3_13;
         let v3_68 = v3_67;
-        let v3_70 = Self::fma(qdd[0], v3_s6, v3_68);
-        let v3_72 = Self::fma(-(v3_70), v3_s4, v3_65 * v3_c4);
-        let v3_73 = Self::fma(v3_20, qd[2], -v3_72);
+        let v3_70 = Self::__fma(qdd[0], v3_s6, v3_68);
+        let v3_72 = Self::__fma(-(v3_70), v3_s4, v3_65 * v3_c4);
+        let v3_73 = Self::__fma(v3_20, qd[2], -v3_72);
         let v3_74 = qdd[3] - v3_73;
-        let v3_79 = Self::fma(-(v3_20), v3_s38, -(v3_27) * v3_c38);
-        let v3_84 = Self::fma(qd[2], v3_16, Self::fma(v3_65, v3_s4, v3_70 * v3_c4));
-        let v3_86 = Self::fma(v3_84, v3_c38, Self::fma(v3_79, qd[3], -(v3_31) * v3_s38));
-        let v3_88 = Self::fma(-(v3_86), v3_s33, v3_c33 * v3_74);
-        let v3_89 = Self::fma(v3_51, qd[4], -v3_88);
+        let v3_79 = Self::__fma(-(v3_20), v3_s38, -(v3_27) * v3_c38);
+        let v3_84 = Self::__fma(qd[2], v3_16, Self::__fma(v3_65, v3_s4, v3_70 * v3_c4));
+        let v3_86 = Self::__fma(
+            v3_84,
+            v3_c38,
+            Self::__fma(v3_79, qd[3], -(v3_31) * v3_s38),
+        );
+        let v3_88 = Self::__fma(-(v3_86), v3_s33, v3_c33 * v3_74);
+        let v3_89 = Self::__fma(v3_51, qd[4], -v3_88);
         let v3_90 = qdd[5] - v3_89;
         let v3_95 = qd[5] + v3_46;
-        let (v3_s97, v3_c97) = Self::sin_cos(q[5]);
+        let (v3_s97, v3_c97) = Self::__sin_cos(q[5]);
         let v3_101 = -v3_79 + qd[4];
-        let v3_103 = Self::fma(-(v3_c97), v3_101, -(v3_51) * v3_s97);
-        let v3_107 = Self::fma(-(v3_101), v3_s97, v3_c97 * v3_51);
-        let v3_109 = Self::fma(pi[35], v3_107, -(pi[34]) * v3_103);
-        let v3_111 = Self::fma(
+        let v3_103 = Self::__fma(-(v3_c97), v3_101, -(v3_51) * v3_s97);
+        let v3_107 = Self::__fma(-(v3_101), v3_s97, v3_c97 * v3_51);
+        let v3_109 = Self::__fma(pi[35], v3_107, -(pi[34]) * v3_103);
+        let v3_111 = Self::__fma(
             -(v3_109),
             v3_107,
-            Self::fma(-(pi[35] * v3_95), v3_95, v3_90 * pi[34]),
+            Self::__fma(-(pi[35] * v3_95), v3_95, v3_90 * pi[34]),
         );
-        let v3_116 = Self::fma(
+        let v3_116 = Self::__fma(
             v3_103,
             v3_109,
-            Self::fma(-(pi[34] * v3_95), v3_95, -(v3_90) * pi[35]),
+            Self::__fma(-(pi[34] * v3_95), v3_95, -(v3_90) * pi[35]),
         );
-        let v3_122 = Self::fma(
+        let v3_122 = Self::__fma(
             -(qd[3]),
             v3_43,
-            Self::fma(-(v3_31), v3_c38, -(v3_84) * v3_s38),
+            Self::__fma(-(v3_31), v3_c38, -(v3_84) * v3_s38),
         );
         let v3_124 = -v3_122 + qdd[4];
-        let v3_126 = Self::fma(
+        let v3_126 = Self::__fma(
             -(v3_124),
             pi[28],
-            Self::fma(
+            Self::__fma(
                 -(v3_101 * v3_101),
                 pi[26],
-                Self::fma(v3_c97, v3_116, Self::fma(-(v3_111), v3_s97, -(v3_47) * v3_55)),
+                Self::__fma(
+                    v3_c97,
+                    v3_116,
+                    Self::__fma(-(v3_111), v3_s97, -(v3_47) * v3_55),
+                ),
             ),
         );
-        let v3_133 = Self::fma(-(v3_43), pi[21], -(v3_79) * pi[19]);
-        let v3_142 = Self::fma(v3_c33, v3_86, Self::fma(v3_s33, v3_74, v3_47 * qd[4]));
-        let v3_144 = Self::fma(
+        let v3_133 = Self::__fma(-(v3_43), pi[21], -(v3_79) * pi[19]);
+        let v3_142 = Self::__fma(
+            v3_c33,
+            v3_86,
+            Self::__fma(v3_s33, v3_74, v3_47 * qd[4]),
+        );
+        let v3_144 = Self::__fma(
             -(v3_142),
             v3_s97,
-            Self::fma(-(v3_c97), v3_124, -(qd[5]) * v3_107),
+            Self::__fma(-(v3_c97), v3_124, -(qd[5]) * v3_107),
         );
-        let v3_153 = Self::fma(
+        let v3_153 = Self::__fma(
             -(v3_124),
             v3_s97,
-            Self::fma(qd[5], v3_103, v3_c97 * v3_142),
+            Self::__fma(qd[5], v3_103, v3_c97 * v3_142),
         );
-        let v3_155 = Self::fma(
+        let v3_155 = Self::__fma(
             pi[35],
             v3_153,
-            Self::fma(
+            Self::__fma(
                 v3_124,
                 pi[26],
-                Self::fma(
+                Self::__fma(
                     -(v3_101 * v3_101),
                     pi[28],
-                    Self::fma(
+                    Self::__fma(
                         v3_103 * pi[35],
                         v3_95,
-                        Self::fma(
+                        Self::__fma(
                             v3_55,
                             v3_51,
-                            Self::fma(-(pi[34]), v3_144, pi[34] * v3_95 * v3_107),
+                            Self::__fma(-(pi[34]), v3_144, pi[34] * v3_95 * v3_107),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_157 = Self::fma(
+        let v3_157 = Self::__fma(
             -(v3_s33),
             v3_155,
-            Self::fma(
+            Self::__fma(
                 -(pi[19] * v3_36),
                 v3_36,
-                Self::fma(v3_79, v3_133, Self::fma(pi[21], v3_74, v3_c33 * v3_126)),
+                Self::__fma(v3_79, v3_133, Self::__fma(pi[21], v3_74, v3_c33 * v3_126)),
             ),
         );
         let v3_163 = -v3_89;
-        let v3_168 = Self::fma(
+        let v3_168 = Self::__fma(
             -(v3_101 * v3_51),
             pi[26],
-            Self::fma(
+            Self::__fma(
                 -(v3_142),
                 pi[28],
-                Self::fma(
+                Self::__fma(
                     v3_s97,
                     v3_116,
-                    Self::fma(
+                    Self::__fma(
                         v3_163,
                         pi[26],
-                        Self::fma(-(v3_47 * v3_101), pi[28], v3_c97 * v3_111),
+                        Self::__fma(-(v3_47 * v3_101), pi[28], v3_c97 * v3_111),
                     ),
                 ),
             ),
         );
-        let v3_170 = Self::fma(
+        let v3_170 = Self::__fma(
             -(pi[21] * v3_36),
             v3_36,
-            Self::fma(v3_43, v3_133, Self::fma(-(pi[19]), v3_74, -v3_168)),
+            Self::__fma(v3_43, v3_133, Self::__fma(-(pi[19]), v3_74, -v3_168)),
         );
-        let v3_172 = Self::fma(
+        let v3_172 = Self::__fma(
             v3_170,
             v3_s38,
-            Self::fma(
+            Self::__fma(
                 v3_157,
                 v3_c38,
-                Self::fma(
+                Self::__fma(
                     -(pi[14]),
                     v3_31,
-                    Self::fma(-(v3_27 * v3_27), pi[12], -(v3_23) * v3_16),
+                    Self::__fma(-(v3_27 * v3_27), pi[12], -(v3_23) * v3_16),
                 ),
             ),
         );
-        let v3_181 = Self::fma(
+        let v3_181 = Self::__fma(
             pi[11],
             v3_16,
-            Self::fma(-(v3_27), pi[13], v3_20 * pi[9]),
+            Self::__fma(-(v3_27), pi[13], v3_20 * pi[9]),
         );
-        let v3_187 = Self::fma(v3_20, pi[8], Self::fma(v3_16, pi[10], -(v3_27) * pi[9]));
+        let v3_187 = Self::__fma(
+            v3_20,
+            pi[8],
+            Self::__fma(v3_16, pi[10], -(v3_27) * pi[9]),
+        );
         let v3_191 = v3_27 * v3_16;
         let v3_195 = -v3_73;
-        let v3_197 = Self::fma(
+        let v3_197 = Self::__fma(
             v3_195,
             pi[12],
-            Self::fma(
+            Self::__fma(
                 -(v3_27 * v3_20),
                 pi[12],
-                Self::fma(
+                Self::__fma(
                     -(v3_170),
                     v3_c38,
-                    Self::fma(
+                    Self::__fma(
                         -(pi[14]),
                         v3_191,
-                        Self::fma(-(pi[14]), v3_84, v3_157 * v3_s38),
+                        Self::__fma(-(pi[14]), v3_84, v3_157 * v3_s38),
                     ),
                 ),
             ),
         );
         let v3_198 = v3_16 * v3_16;
-        let v3_199 = Self::fma((-0.15005), v3_20, 0.0203 * v3_27);
+        let v3_199 = Self::__fma((-0.15005), v3_20, 0.0203 * v3_27);
         let v3_201 = v3_63 - v3_65;
-        let v3_202 = Self::fma(
+        let v3_202 = Self::__fma(
             v3_20,
             v3_199,
-            Self::fma(0.4318, v3_201, Self::fma((-0.0203), v3_195, (-0.15005) * v3_198)),
+            Self::__fma(
+                0.4318,
+                v3_201,
+                Self::__fma((-0.0203), v3_195, (-0.15005) * v3_198),
+            ),
         );
         let v3_205 = v3_36 * v3_43;
         let v3_206 = v3_205;
         let v3_207 = v3_c6 * v3_s6 * qd[0] * qd[0];
-        let v3_208 = Self::fma(0.4318, v3_207, Self::fma(9.81, v3_c6, 0.4318 * qdd[1]));
+        let v3_208 = Self::__fma(
+            0.4318,
+            v3_207,
+            Self::__fma(9.81, v3_c6, 0.4318 * qdd[1]),
+        );
         let v3_211 = v3_c6 * v3_c6 * qd[0] * qd[0];
         let v3_212 = qd[1] * qd[1];
-        let v3_213 = Self::fma(
+        let v3_213 = Self::__fma(
             9.81,
             v3_s6,
-            Self::fma((-0.4318), v3_212, (-0.4318) * v3_211),
+            Self::__fma((-0.4318), v3_212, (-0.4318) * v3_211),
         );
-        let v3_215 = Self::fma(
+        let v3_215 = Self::__fma(
             v3_213,
             v3_c4,
-            Self::fma(
+            Self::__fma(
                 -(v3_27),
                 v3_199,
-                Self::fma(v3_208, v3_s4, Self::fma(0.15005, v3_195, (-0.0203) * v3_198)),
+                Self::__fma(
+                    v3_208,
+                    v3_s4,
+                    Self::__fma(0.15005, v3_195, (-0.0203) * v3_198),
+                ),
             ),
         );
-        let v3_218 = Self::fma(
+        let v3_218 = Self::__fma(
             -(v3_202),
             v3_s38,
-            Self::fma(v3_215, v3_c38, Self::fma(0.4318, v3_122, 0.4318 * v3_206)),
+            Self::__fma(v3_215, v3_c38, Self::__fma(0.4318, v3_122, 0.4318 * v3_206)),
         );
-        let v3_226 = Self::fma(
+        let v3_226 = Self::__fma(
             -(v3_79),
             pi[17],
-            Self::fma(v3_43, pi[15], pi[16] * v3_36),
+            Self::__fma(v3_43, pi[15], pi[16] * v3_36),
         );
-        let v3_238 = Self::fma(
+        let v3_238 = Self::__fma(
             pi[29],
             v3_107,
-            Self::fma(v3_103, pi[30], pi[31] * v3_95),
+            Self::__fma(v3_103, pi[30], pi[31] * v3_95),
         );
         let v3_241 = v3_43 * v3_43;
         let v3_242 = v3_79 * v3_79;
-        let v3_245 = Self::fma(-(v3_213), v3_s4, v3_208 * v3_c4);
+        let v3_245 = Self::__fma(-(v3_213), v3_s4, v3_208 * v3_c4);
         let v3_246 = v3_191;
         let v3_247 = v3_84 - v3_246;
-        let v3_249 = Self::fma(v3_20, v3_16, v3_31);
-        let v3_250 = Self::fma(
+        let v3_249 = Self::__fma(v3_20, v3_16, v3_31);
+        let v3_250 = Self::__fma(
             0.0203,
             v3_249,
-            Self::fma(
+            Self::__fma(
                 (-0.15005),
                 v3_247,
-                Self::fma((-0.4318), v3_242, Self::fma((-0.4318), v3_241, v3_245)),
+                Self::__fma((-0.4318), v3_242, Self::__fma((-0.4318), v3_241, v3_245)),
             ),
         );
-        let v3_252 = Self::fma(v3_c33, v3_250, -(v3_218) * v3_s33);
-        let v3_260 = Self::fma(
+        let v3_252 = Self::__fma(v3_c33, v3_250, -(v3_218) * v3_s33);
+        let v3_260 = Self::__fma(
             pi[32],
             v3_103,
-            Self::fma(pi[31], v3_107, pi[33] * v3_95),
+            Self::__fma(pi[31], v3_107, pi[33] * v3_95),
         );
-        let v3_263 = Self::fma(
+        let v3_263 = Self::__fma(
             pi[30],
             v3_153,
-            Self::fma(
+            Self::__fma(
                 -(v3_260),
                 v3_107,
-                Self::fma(v3_90, pi[32], Self::fma(-(pi[34]), v3_252, v3_238 * v3_95)),
+                Self::__fma(
+                    v3_90,
+                    pi[32],
+                    Self::__fma(-(pi[34]), v3_252, v3_238 * v3_95),
+                ),
             ),
         );
         let v3_267 = v3_36 * v3_79;
         let v3_268 = v3_267;
-        let v3_269 = Self::fma(
+        let v3_269 = Self::__fma(
             -(v3_c38),
             v3_202,
-            Self::fma(-(v3_215), v3_s38, Self::fma(0.4318, v3_268, (-0.4318) * v3_86)),
+            Self::__fma(
+                -(v3_215),
+                v3_s38,
+                Self::__fma(0.4318, v3_268, (-0.4318) * v3_86),
+            ),
         );
-        let v3_275 = Self::fma(-(v3_101), pi[25], pi[24] * v3_51);
-        let v3_282 = Self::fma(
+        let v3_275 = Self::__fma(-(v3_101), pi[25], pi[24] * v3_51);
+        let v3_282 = Self::__fma(
             v3_47,
             pi[25],
-            Self::fma(-(v3_101), pi[27], pi[23] * v3_51),
+            Self::__fma(-(v3_101), pi[27], pi[23] * v3_51),
         );
-        let v3_291 = Self::fma(pi[32], v3_95, pi[30] * v3_107);
-        let v3_295 = Self::fma(
+        let v3_291 = Self::__fma(pi[32], v3_95, pi[30] * v3_107);
+        let v3_295 = Self::__fma(
             v3_144,
             pi[30],
-            Self::fma(
+            Self::__fma(
                 v3_153,
                 pi[29],
-                Self::fma(
+                Self::__fma(
                     -(v3_95),
                     v3_291,
-                    Self::fma(v3_103, v3_260, Self::fma(v3_90, pi[31], pi[35] * v3_252)),
+                    Self::__fma(
+                        v3_103,
+                        v3_260,
+                        Self::__fma(v3_90, pi[31], pi[35] * v3_252),
+                    ),
                 ),
             ),
         );
-        let v3_297 = Self::fma(
+        let v3_297 = Self::__fma(
             v3_c97,
             v3_295,
-            Self::fma(
+            Self::__fma(
                 -(pi[23]),
                 v3_124,
-                Self::fma(
+                Self::__fma(
                     v3_163,
                     pi[24],
-                    Self::fma(
+                    Self::__fma(
                         -(v3_47),
                         v3_282,
-                        Self::fma(
+                        Self::__fma(
                             -(v3_275),
                             v3_101,
-                            Self::fma(
+                            Self::__fma(
                                 -(v3_269),
                                 pi[28],
-                                Self::fma(-(v3_263), v3_s97, v3_142 * pi[22]),
+                                Self::__fma(-(v3_263), v3_s97, v3_142 * pi[22]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_306 = Self::fma(
+        let v3_306 = Self::__fma(
             pi[24],
             v3_47,
-            Self::fma(-(pi[23]), v3_101, pi[22] * v3_51),
+            Self::__fma(-(pi[23]), v3_101, pi[22] * v3_51),
         );
-        let v3_310 = Self::fma(v3_218, v3_c33, v3_s33 * v3_250);
-        let v3_313 = Self::fma(v3_c97, v3_269, -(v3_310) * v3_s97);
-        let v3_318 = Self::fma(v3_c97, v3_310, v3_269 * v3_s97);
-        let v3_324 = Self::fma(pi[32], v3_144, v3_291 * v3_107);
-        let v3_325 = Self::fma(v3_90, pi[33], v3_324);
-        let v3_326 = Self::fma(v3_238, v3_103, -v3_325);
-        let v3_327 = Self::fma(v3_318, pi[35], v3_326);
-        let v3_328 = Self::fma(pi[31], v3_153, -v3_327);
-        let v3_329 = Self::fma(pi[34], v3_313, v3_328);
-        let v3_330 = Self::fma(
+        let v3_310 = Self::__fma(v3_218, v3_c33, v3_s33 * v3_250);
+        let v3_313 = Self::__fma(v3_c97, v3_269, -(v3_310) * v3_s97);
+        let v3_318 = Self::__fma(v3_c97, v3_310, v3_269 * v3_s97);
+        let v3_324 = Self::__fma(pi[32], v3_144, v3_291 * v3_107);
+        let v3_325 = Self::__fma(v3_90, pi[33], v3_324);
+        let v3_326 = Self::__fma(v3_238, v3_103, -v3_325);
+        let v3_327 = Self::__fma(v3_318, pi[35], v3_326);
+        let v3_328 = Self::__fma(pi[31], v3_153, -v3_327);
+        let v3_329 = Self::__fma(pi[34], v3_313, v3_328);
+        let v3_330 = Self::__fma(
             v3_306,
             v3_101,
-            Self::fma(
+            Self::__fma(
                 -(v3_124),
                 pi[25],
-                Self::fma(
+                Self::__fma(
                     v3_269,
                     pi[26],
-                    Self::fma(v3_51, v3_282, Self::fma(pi[24], v3_142, v3_329)),
+                    Self::__fma(v3_51, v3_282, Self::__fma(pi[24], v3_142, v3_329)),
                 ),
             ),
         );
-        let v3_338 = Self::fma(pi[18], v3_36, pi[17] * v3_43);
-        let v3_340 = Self::fma(-(v3_43), v3_338, pi[16] * v3_86);
-        let v3_341 = Self::fma(pi[20], v3_74, v3_340);
-        let v3_342 = Self::fma(v3_269, pi[19], v3_341);
-        let v3_343 = Self::fma(v3_c33, v3_330, v3_342);
-        let v3_344 = Self::fma(v3_s33, v3_297, v3_343);
-        let v3_345 = Self::fma(v3_122, pi[18], -v3_344);
-        let v3_346 = Self::fma(v3_79, v3_226, v3_345);
-        let v3_347 = Self::fma(v3_218, pi[21], -v3_346);
-        let v3_348 = Self::fma(
+        let v3_338 = Self::__fma(pi[18], v3_36, pi[17] * v3_43);
+        let v3_340 = Self::__fma(-(v3_43), v3_338, pi[16] * v3_86);
+        let v3_341 = Self::__fma(pi[20], v3_74, v3_340);
+        let v3_342 = Self::__fma(v3_269, pi[19], v3_341);
+        let v3_343 = Self::__fma(v3_c33, v3_330, v3_342);
+        let v3_344 = Self::__fma(v3_s33, v3_297, v3_343);
+        let v3_345 = Self::__fma(v3_122, pi[18], -v3_344);
+        let v3_346 = Self::__fma(v3_79, v3_226, v3_345);
+        let v3_347 = Self::__fma(v3_218, pi[21], -v3_346);
+        let v3_348 = Self::__fma(
             -(pi[11]),
             v3_31,
-            Self::fma(
+            Self::__fma(
                 -(pi[12]),
                 v3_202,
-                Self::fma(
+                Self::__fma(
                     v3_27,
                     v3_187,
-                    Self::fma(
+                    Self::__fma(
                         v3_20,
                         v3_181,
-                        Self::fma(
+                        Self::__fma(
                             v3_84,
                             pi[10],
-                            Self::fma(0.0203, v3_197, Self::fma(0.15005, v3_172, v3_347)),
+                            Self::__fma(
+                                0.0203,
+                                v3_197,
+                                Self::__fma(0.15005, v3_172, v3_347),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_354 = Self::fma(
+        let v3_354 = Self::__fma(
             -(v3_79),
             pi[18],
-            Self::fma(pi[16], v3_43, pi[20] * v3_36),
+            Self::__fma(pi[16], v3_43, pi[20] * v3_36),
         );
-        let v3_362 = Self::fma(
+        let v3_362 = Self::__fma(
             -(v3_s33),
             v3_330,
-            Self::fma(
+            Self::__fma(
                 v3_c33,
                 v3_297,
-                Self::fma(
+                Self::__fma(
                     v3_86,
                     pi[15],
-                    Self::fma(
+                    Self::__fma(
                         v3_36,
                         v3_338,
-                        Self::fma(
+                        Self::__fma(
                             pi[16],
                             v3_74,
-                            Self::fma(
+                            Self::__fma(
                                 -(pi[21]),
                                 v3_250,
-                                Self::fma(
+                                Self::__fma(
                                     v3_79,
                                     v3_354,
-                                    Self::fma(-(v3_122), pi[17], 0.4318 * v3_170),
+                                    Self::__fma(-(v3_122), pi[17], 0.4318 * v3_170),
                                 ),
                             ),
                         ),
@@ -1384,29 +1508,29 @@ impl Puma560 {
                 ),
             ),
         );
-        let v3_370 = Self::fma(v3_20, pi[10], -(v3_27) * pi[11]);
-        let v3_381 = Self::fma(
+        let v3_370 = Self::__fma(v3_20, pi[10], -(v3_27) * pi[11]);
+        let v3_381 = Self::__fma(
             -(v3_252),
             pi[26],
-            Self::fma(
+            Self::__fma(
                 pi[23],
                 v3_142,
-                Self::fma(
+                Self::__fma(
                     v3_c97,
                     v3_263,
-                    Self::fma(
+                    Self::__fma(
                         v3_295,
                         v3_s97,
-                        Self::fma(
+                        Self::__fma(
                             -(v3_124),
                             pi[27],
-                            Self::fma(
+                            Self::__fma(
                                 v3_310,
                                 pi[28],
-                                Self::fma(
+                                Self::__fma(
                                     -(v3_275),
                                     v3_51,
-                                    Self::fma(v3_163, pi[25], v3_47 * v3_306),
+                                    Self::__fma(v3_163, pi[25], v3_47 * v3_306),
                                 ),
                             ),
                         ),
@@ -1414,42 +1538,42 @@ impl Puma560 {
                 ),
             ),
         );
-        let v3_387 = Self::fma(
+        let v3_387 = Self::__fma(
             -(v3_226),
             v3_36,
-            Self::fma(
+            Self::__fma(
                 pi[18],
                 v3_74,
-                Self::fma(
+                Self::__fma(
                     pi[19],
                     v3_250,
-                    Self::fma(pi[17], v3_86, Self::fma(v3_43, v3_354, -v3_381)),
+                    Self::__fma(pi[17], v3_86, Self::__fma(v3_43, v3_354, -v3_381)),
                 ),
             ),
         );
-        let v3_388 = Self::fma(0.4318, v3_157, -v3_387);
-        let v3_400 = Self::fma(
+        let v3_388 = Self::__fma(0.4318, v3_157, -v3_387);
+        let v3_400 = Self::__fma(
             v3_20,
             v3_23,
-            Self::fma(
+            Self::__fma(
                 -(v3_27 * v3_27),
                 pi[14],
-                Self::fma(
+                Self::__fma(
                     pi[19],
                     v3_205,
-                    Self::fma(
+                    Self::__fma(
                         pi[12],
                         v3_31,
-                        Self::fma(
+                        Self::__fma(
                             -(pi[21]),
                             v3_86,
-                            Self::fma(
+                            Self::__fma(
                                 v3_c33,
                                 v3_155,
-                                Self::fma(
+                                Self::__fma(
                                     -(pi[21]),
                                     v3_267,
-                                    Self::fma(v3_s33, v3_126, -(v3_122) * pi[19]),
+                                    Self::__fma(v3_s33, v3_126, -(v3_122) * pi[19]),
                                 ),
                             ),
                         ),
@@ -1457,28 +1581,28 @@ impl Puma560 {
                 ),
             ),
         );
-        let v3_401 = Self::fma(
+        let v3_401 = Self::__fma(
             -(v3_16),
             v3_181,
-            Self::fma(
+            Self::__fma(
                 -(v3_388),
                 v3_s38,
-                Self::fma(
+                Self::__fma(
                     -(v3_27),
                     v3_370,
-                    Self::fma(
+                    Self::__fma(
                         -(v3_31),
                         pi[9],
-                        Self::fma(
+                        Self::__fma(
                             v3_195,
                             pi[10],
-                            Self::fma(
+                            Self::__fma(
                                 pi[14],
                                 v3_202,
-                                Self::fma(
+                                Self::__fma(
                                     v3_84,
                                     pi[8],
-                                    Self::fma(v3_362, v3_c38, (-0.15005) * v3_400),
+                                    Self::__fma(v3_362, v3_c38, (-0.15005) * v3_400),
                                 ),
                             ),
                         ),
@@ -1486,93 +1610,101 @@ impl Puma560 {
                 ),
             ),
         );
-        let v3_411 = Self::fma(pi[3], qd[1], Self::fma(pi[1], v3_9, pi[2] * v3_13));
-        let v3_419 = Self::fma(
+        let v3_411 = Self::__fma(pi[3], qd[1], Self::__fma(pi[1], v3_9, pi[2] * v3_13));
+        let v3_419 = Self::__fma(
             v3_70,
             pi[7],
-            Self::fma(
+            Self::__fma(
                 pi[7],
                 v3_67,
-                Self::fma(pi[6], v3_62, Self::fma(-(v3_65), pi[6], -v3_197)),
+                Self::__fma(pi[6], v3_62, Self::__fma(-(v3_65), pi[6], -v3_197)),
             ),
         );
         let v3_421 = 0.4318 * v3_201;
-        let v3_427 = Self::fma(pi[5], qd[1], Self::fma(pi[3], v3_9, pi[4] * v3_13));
-        let v3_429 = Self::fma(
+        let v3_427 = Self::__fma(pi[5], qd[1], Self::__fma(pi[3], v3_9, pi[4] * v3_13));
+        let v3_429 = Self::__fma(
             -(v3_427),
             v3_9,
-            Self::fma(
+            Self::__fma(
                 -(v3_421),
                 pi[6],
-                Self::fma(
+                Self::__fma(
                     pi[2],
                     v3_70,
-                    Self::fma(
+                    Self::__fma(
                         v3_411,
                         qd[1],
-                        Self::fma(
+                        Self::__fma(
                             qdd[1],
                             pi[4],
-                            Self::fma(
+                            Self::__fma(
                                 v3_401,
                                 v3_s4,
-                                Self::fma(v3_348, v3_c4, (-0.4318) * v3_419),
+                                Self::__fma(v3_348, v3_c4, (-0.4318) * v3_419),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_435 = Self::fma(pi[2], v3_9, pi[4] * qd[1]);
-        let v3_442 = Self::fma(
+        let v3_435 = Self::__fma(pi[2], v3_9, pi[4] * qd[1]);
+        let v3_442 = Self::__fma(
             v3_70,
             pi[1],
-            Self::fma(
+            Self::__fma(
                 v3_421,
                 pi[7],
-                Self::fma(
+                Self::__fma(
                     v3_65,
                     pi[2],
-                    Self::fma(
+                    Self::__fma(
                         qdd[1],
                         pi[3],
-                        Self::fma(
+                        Self::__fma(
                             v3_427,
                             v3_13,
-                            Self::fma(
+                            Self::__fma(
                                 -(v3_435),
                                 qd[1],
-                                Self::fma(v3_401, v3_c4, -(v3_348) * v3_s4),
+                                Self::__fma(v3_401, v3_c4, -(v3_348) * v3_s4),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_444 = Self::fma(v3_s6, v3_442, Self::fma(v3_429, v3_c6, pi[0] * qdd[0]));
-        let v3_455 = Self::fma(0.0203, v3_249, Self::fma((-0.15005), v3_247, v3_245));
-        let v3_460 = Self::fma(
+        let v3_444 = Self::__fma(
+            v3_s6,
+            v3_442,
+            Self::__fma(v3_429, v3_c6, pi[0] * qdd[0]),
+        );
+        let v3_455 = Self::__fma(
+            0.0203,
+            v3_249,
+            Self::__fma((-0.15005), v3_247, v3_245),
+        );
+        let v3_460 = Self::__fma(
             v3_388,
             v3_c38,
-            Self::fma(
+            Self::__fma(
                 v3_215,
                 pi[14],
-                Self::fma(
+                Self::__fma(
                     -(v3_20),
                     v3_370,
-                    Self::fma(
+                    Self::__fma(
                         -(pi[12]),
                         v3_455,
-                        Self::fma(
+                        Self::__fma(
                             -(pi[13]),
                             v3_31,
-                            Self::fma(
+                            Self::__fma(
                                 v3_195,
                                 pi[11],
-                                Self::fma(
+                                Self::__fma(
                                     v3_187,
                                     v3_16,
-                                    Self::fma(v3_362, v3_s38, v3_84 * pi[9]),
+                                    Self::__fma(v3_362, v3_s38, v3_84 * pi[9]),
                                 ),
                             ),
                         ),
@@ -1580,45 +1712,45 @@ impl Puma560 {
                 ),
             ),
         );
-        let v3_469 = Self::fma(pi[7], v3_9, -(pi[6]) * v3_13);
-        let v3_471 = Self::fma(
+        let v3_469 = Self::__fma(pi[7], v3_9, -(pi[6]) * v3_13);
+        let v3_471 = Self::__fma(
             -(v3_469),
             v3_9,
-            Self::fma(
+            Self::__fma(
                 qdd[1],
                 pi[6],
-                Self::fma(
+                Self::__fma(
                     v3_172,
                     v3_s4,
-                    Self::fma(-(pi[7] * qd[1]), qd[1], v3_400 * v3_c4),
+                    Self::__fma(-(pi[7] * qd[1]), qd[1], v3_400 * v3_c4),
                 ),
             ),
         );
-        let v3_472 = Self::fma(
+        let v3_472 = Self::__fma(
             v3_435,
             v3_9,
-            Self::fma(
+            Self::__fma(
                 v3_65,
                 pi[4],
-                Self::fma(
+                Self::__fma(
                     -(v3_213),
                     pi[7],
-                    Self::fma(
+                    Self::__fma(
                         qdd[1],
                         pi[5],
-                        Self::fma(
+                        Self::__fma(
                             -(v3_411),
                             v3_13,
-                            Self::fma(
+                            Self::__fma(
                                 pi[3],
                                 v3_70,
-                                Self::fma(
+                                Self::__fma(
                                     v3_208,
                                     pi[6],
-                                    Self::fma(
+                                    Self::__fma(
                                         0.4318,
                                         v3_471,
-                                        Self::fma(0.0203, v3_400, -v3_460),
+                                        Self::__fma(0.0203, v3_400, -v3_460),
                                     ),
                                 ),
                             ),
@@ -1627,7 +1759,7 @@ impl Puma560 {
                 ),
             ),
         );
-        let v3_473 = Self::fma(0.0203, v3_400, -v3_460);
+        let v3_473 = Self::__fma(0.0203, v3_400, -v3_460);
         let v3_474 = v3_347;
         let v3_475 = -(v3_381);
         let v3_476 = v3_329;
@@ -1647,20 +1779,20 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v4_s2, v4_c2) = Self::sin_cos(q[1]);
+        let (v4_s2, v4_c2) = Self::__sin_cos(q[1]);
         let v4_5 = v4_c2 * qd[0];
         let v4_6 = qd[1] * v4_5;
         let v4_7 = v4_6;
         let v4_9 = qdd[0] * v4_s2;
         let v4_10 = v4_7 + v4_9;
-        let v4_13 = Self::fma(v4_s2, v4_6, v4_10 * v4_s2);
+        let v4_13 = Self::__fma(v4_s2, v4_6, v4_10 * v4_s2);
         let v4_14 = v4_s2 * qd[0];
         let v4_15 = qd[1] * v4_14;
         let v4_16 = v4_c2 * qdd[0];
-        let v4_17 = Self::fma((-2.0), v4_15, v4_16);
-        let v4_19 = Self::fma(2.0, v4_7, v4_9);
+        let v4_17 = Self::__fma((-2.0), v4_15, v4_16);
+        let v4_19 = Self::__fma(2.0, v4_7, v4_9);
         let v4_20 = v4_c2 * v4_19;
-        let v4_21 = Self::fma(v4_17, v4_s2, v4_20);
+        let v4_21 = Self::__fma(v4_17, v4_s2, v4_20);
         let v4_23 = v4_c2 * qd[0] * qd[0];
         let v4_24 = v4_s2 * v4_23;
         let v4_25 = v4_24;
@@ -1669,33 +1801,33 @@ impl Puma560 {
         let v4_29 = v4_s2 * v4_s2 * qd[0] * qd[0];
         let v4_30 = qd[1] * qd[1];
         let v4_31 = -v4_29 + v4_30;
-        let v4_33 = Self::fma(v4_31, v4_c2, v4_27 * v4_s2);
+        let v4_33 = Self::__fma(v4_31, v4_c2, v4_27 * v4_s2);
         let v4_34 = qdd[1] - v4_25;
         let v4_36 = v4_c2 * v4_c2 * qd[0] * qd[0];
         let v4_37 = v4_36 - v4_30;
-        let v4_39 = Self::fma(v4_37, v4_s2, v4_34 * v4_c2);
-        let v4_41 = Self::fma(2.0, v4_15, -v4_16);
+        let v4_39 = Self::__fma(v4_37, v4_s2, v4_34 * v4_c2);
+        let v4_41 = Self::__fma(2.0, v4_15, -v4_16);
         let v4_42 = -v4_15 + v4_16;
         let v4_43 = v4_15 - v4_42;
-        let v4_44 = Self::fma((-0.4318), v4_43, (-0.4318) * v4_41);
+        let v4_44 = Self::__fma((-0.4318), v4_43, (-0.4318) * v4_41);
         let v4_45 = v4_c2 * v4_44;
         let v4_46 = 0.4318 * v4_43;
-        let v4_48 = Self::fma(v4_46, v4_s2, (-0.4318) * v4_20);
-        let (v4_s49, v4_c49) = Self::sin_cos(q[2]);
+        let v4_48 = Self::__fma(v4_46, v4_s2, (-0.4318) * v4_20);
+        let (v4_s49, v4_c49) = Self::__sin_cos(q[2]);
         let v4_52 = qd[2] + qd[1];
-        let v4_56 = Self::fma(v4_c49, v4_14, v4_s49 * v4_5);
+        let v4_56 = Self::__fma(v4_c49, v4_14, v4_s49 * v4_5);
         let v4_57 = v4_56;
         let v4_58 = v4_52 * v4_57;
         let v4_59 = v4_c49 * v4_58;
-        let v4_64 = Self::fma(-(v4_c49), v4_5, v4_s49 * v4_14);
+        let v4_64 = Self::__fma(-(v4_c49), v4_5, v4_s49 * v4_14);
         let v4_65 = -v4_64;
-        let v4_67 = Self::fma(qd[2], v4_65, v4_42 * v4_s49);
-        let v4_68 = Self::fma(v4_10, v4_c49, v4_67);
+        let v4_67 = Self::__fma(qd[2], v4_65, v4_42 * v4_s49);
+        let v4_68 = Self::__fma(v4_10, v4_c49, v4_67);
         let v4_69 = v4_68;
-        let v4_71 = Self::fma(v4_69, v4_s49, v4_59);
+        let v4_71 = Self::__fma(v4_69, v4_s49, v4_59);
         let v4_74 = v4_s49 * v4_58;
-        let v4_75 = Self::fma(v4_69, v4_c49, -v4_74);
-        let v4_77 = Self::fma(v4_s2, v4_75, v4_c2 * v4_71);
+        let v4_75 = Self::__fma(v4_69, v4_c49, -v4_74);
+        let v4_77 = Self::__fma(v4_s2, v4_75, v4_c2 * v4_71);
         let v4_79 = qdd[1] + qdd[2];
         let v4_80 = v4_79;
         let v4_81 = v4_57 * v4_65;
@@ -1705,86 +1837,86 @@ impl Puma560 {
         let v4_86 = v4_52 * v4_52;
         let v4_87 = v4_57 * v4_57;
         let v4_88 = -v4_86 + v4_87;
-        let v4_90 = Self::fma(-(v4_88), v4_s49, v4_84 * v4_c49);
-        let v4_94 = Self::fma(v4_88, v4_c49, v4_84 * v4_s49);
-        let v4_96 = Self::fma(v4_94, v4_c2, v4_90 * v4_s2);
+        let v4_90 = Self::__fma(-(v4_88), v4_s49, v4_84 * v4_c49);
+        let v4_94 = Self::__fma(v4_88, v4_c49, v4_84 * v4_s49);
+        let v4_96 = Self::__fma(v4_94, v4_c2, v4_90 * v4_s2);
         let v4_97 = v4_52 * v4_65;
         let v4_98 = v4_97;
         let v4_99 = v4_98 + v4_68;
         let v4_100 = v4_99;
         let v4_102 = v4_58;
-        let v4_106 = Self::fma(-(v4_10), v4_s49, v4_42 * v4_c49);
-        let v4_107 = Self::fma(v4_57, qd[2], -v4_106);
+        let v4_106 = Self::__fma(-(v4_10), v4_s49, v4_42 * v4_c49);
+        let v4_107 = Self::__fma(v4_57, qd[2], -v4_106);
         let v4_108 = -v4_102 - v4_107;
-        let v4_110 = Self::fma(v4_108, v4_s49, v4_100 * v4_c49);
-        let v4_114 = Self::fma(-(v4_100), v4_s49, v4_108 * v4_c49);
-        let v4_116 = Self::fma(v4_s2, v4_114, v4_110 * v4_c2);
+        let v4_110 = Self::__fma(v4_108, v4_s49, v4_100 * v4_c49);
+        let v4_114 = Self::__fma(-(v4_100), v4_s49, v4_108 * v4_c49);
+        let v4_116 = Self::__fma(v4_s2, v4_114, v4_110 * v4_c2);
         let v4_117 = -v4_80 + v4_82;
         let v4_119 = v4_65 * v4_65;
         let v4_120 = -v4_119 + v4_86;
-        let v4_122 = Self::fma(v4_120, v4_c49, -(v4_117) * v4_s49);
-        let v4_126 = Self::fma(v4_117, v4_c49, v4_120 * v4_s49);
-        let v4_128 = Self::fma(v4_126, v4_c2, v4_s2 * v4_122);
+        let v4_122 = Self::__fma(v4_120, v4_c49, -(v4_117) * v4_s49);
+        let v4_126 = Self::__fma(v4_117, v4_c49, v4_120 * v4_s49);
+        let v4_128 = Self::__fma(v4_126, v4_c2, v4_s2 * v4_122);
         let v4_129 = v4_82 + v4_79;
         let v4_130 = v4_s49 * v4_129;
         let v4_131 = -v4_119 - v4_86;
         let v4_132 = -v4_107;
-        let v4_133 = Self::fma((-0.15005), v4_57, 0.0203 * v4_52);
+        let v4_133 = Self::__fma((-0.15005), v4_57, 0.0203 * v4_52);
         let v4_134 = v4_57 * v4_133;
-        let v4_135 = Self::fma(
+        let v4_135 = Self::__fma(
             0.4318,
             v4_43,
-            Self::fma((-0.0203), v4_132, Self::fma((-0.15005), v4_119, v4_134)),
+            Self::__fma((-0.0203), v4_132, Self::__fma((-0.15005), v4_119, v4_134)),
         );
-        let v4_136 = Self::fma(0.15005, v4_131, Self::fma(0.0203, v4_108, -v4_135));
-        let v4_138 = Self::fma(
+        let v4_136 = Self::__fma(0.15005, v4_131, Self::__fma(0.0203, v4_108, -v4_135));
+        let v4_138 = Self::__fma(
             v4_136,
             v4_c49,
-            Self::fma((-0.15005), v4_130, 0.4318 * v4_108),
+            Self::__fma((-0.15005), v4_130, 0.4318 * v4_108),
         );
         let v4_140 = v4_129 * v4_c49;
-        let v4_142 = Self::fma(-(v4_136), v4_s49, (-0.15005) * v4_140);
-        let v4_144 = Self::fma(v4_142, v4_s2, v4_138 * v4_c2);
-        let v4_146 = Self::fma(v4_c49, v4_97, v4_74);
-        let v4_149 = Self::fma(v4_s49, v4_97, -v4_59);
-        let v4_151 = Self::fma(v4_c2, v4_149, v4_146 * v4_s2);
+        let v4_142 = Self::__fma(-(v4_136), v4_s49, (-0.15005) * v4_140);
+        let v4_144 = Self::__fma(v4_142, v4_s2, v4_138 * v4_c2);
+        let v4_146 = Self::__fma(v4_c49, v4_97, v4_74);
+        let v4_149 = Self::__fma(v4_s49, v4_97, -v4_59);
+        let v4_151 = Self::__fma(v4_c2, v4_149, v4_146 * v4_s2);
         let v4_152 = -v4_99;
         let v4_153 = -v4_56;
-        let v4_155 = Self::fma(-(v4_153), v4_65, -v4_80);
-        let v4_156 = Self::fma(0.0203, v4_152, 0.15005 * v4_155);
-        let v4_159 = Self::fma(v4_57, v4_153, -v4_86);
-        let v4_160 = Self::fma(
+        let v4_155 = Self::__fma(-(v4_153), v4_65, -v4_80);
+        let v4_156 = Self::__fma(0.0203, v4_152, 0.15005 * v4_155);
+        let v4_159 = Self::__fma(v4_57, v4_153, -v4_86);
+        let v4_160 = Self::__fma(
             0.4318,
             v4_43,
-            Self::fma(
+            Self::__fma(
                 (-0.15005),
                 v4_159,
-                Self::fma((-0.0203), v4_132, Self::fma((-0.15005), v4_119, v4_134)),
+                Self::__fma((-0.0203), v4_132, Self::__fma((-0.15005), v4_119, v4_134)),
             ),
         );
-        let v4_162 = Self::fma(
+        let v4_162 = Self::__fma(
             v4_160,
             v4_s49,
-            Self::fma(v4_c49, v4_156, 0.4318 * v4_152),
+            Self::__fma(v4_c49, v4_156, 0.4318 * v4_152),
         );
-        let v4_166 = Self::fma(-(v4_s49), v4_156, v4_160 * v4_c49);
-        let v4_168 = Self::fma(v4_166, v4_s2, v4_c2 * v4_162);
-        let (v4_s169, v4_c169) = Self::sin_cos(q[3]);
-        let v4_175 = Self::fma(-(v4_57), v4_s169, -(v4_52) * v4_c169);
-        let v4_179 = Self::fma(v4_69, v4_c169, v4_175 * qd[3]);
-        let v4_180 = Self::fma(v4_80, v4_s169, -v4_179);
+        let v4_166 = Self::__fma(-(v4_s49), v4_156, v4_160 * v4_c49);
+        let v4_168 = Self::__fma(v4_166, v4_s2, v4_c2 * v4_162);
+        let (v4_s169, v4_c169) = Self::__sin_cos(q[3]);
+        let v4_175 = Self::__fma(-(v4_57), v4_s169, -(v4_52) * v4_c169);
+        let v4_179 = Self::__fma(v4_69, v4_c169, v4_175 * qd[3]);
+        let v4_180 = Self::__fma(v4_80, v4_s169, -v4_179);
         let v4_181 = -v4_180;
         let v4_183 = qd[3] - v4_64;
         let v4_184 = v4_183;
-        let v4_187 = Self::fma(-(v4_52), v4_s169, v4_57 * v4_c169);
+        let v4_187 = Self::__fma(-(v4_52), v4_s169, v4_57 * v4_c169);
         let v4_188 = v4_187;
         let v4_189 = v4_184 * v4_188;
         let v4_190 = v4_s169 * v4_189;
-        let v4_191 = Self::fma(v4_181, v4_c169, -v4_190);
+        let v4_191 = Self::__fma(v4_181, v4_c169, -v4_190);
         let v4_193 = v4_188 * v4_175;
-        let v4_195 = Self::fma(-(v4_c49), v4_193, v4_191 * v4_s49);
-        let v4_199 = Self::fma(v4_s49, v4_193, v4_191 * v4_c49);
-        let v4_201 = Self::fma(v4_199, v4_s2, v4_c2 * v4_195);
+        let v4_195 = Self::__fma(-(v4_c49), v4_193, v4_191 * v4_s49);
+        let v4_199 = Self::__fma(v4_s49, v4_193, v4_191 * v4_c49);
+        let v4_201 = Self::__fma(v4_199, v4_s2, v4_c2 * v4_195);
         let v4_202 = v4_184 * v4_175;
         let v4_203 = v4_202;
         let v4_204 = -v4_203 - v4_180;
@@ -1795,140 +1927,144 @@ impl Puma560 {
         let v4_212 = qdd[3] - v4_107;
         let v4_213 = v4_210 + v4_212;
         let v4_214 = v4_213;
-        let v4_216 = Self::fma(v4_214, v4_c169, v4_208 * v4_s169);
-        let v4_218 = Self::fma(v4_216, v4_c49, -(v4_204) * v4_s49);
-        let v4_222 = Self::fma(v4_216, v4_s49, v4_204 * v4_c49);
-        let v4_224 = Self::fma(v4_c2, v4_222, v4_218 * v4_s2);
+        let v4_216 = Self::__fma(v4_214, v4_c169, v4_208 * v4_s169);
+        let v4_218 = Self::__fma(v4_216, v4_c49, -(v4_204) * v4_s49);
+        let v4_222 = Self::__fma(v4_216, v4_s49, v4_204 * v4_c49);
+        let v4_224 = Self::__fma(v4_c2, v4_222, v4_218 * v4_s2);
         let v4_225 = v4_203 - v4_180;
         let v4_226 = v4_225;
         let v4_228 = v4_189;
-        let v4_232 = Self::fma(
+        let v4_232 = Self::__fma(
             -(qd[3]),
             v4_188,
-            Self::fma(-(v4_80), v4_c169, -(v4_69) * v4_s169),
+            Self::__fma(-(v4_80), v4_c169, -(v4_69) * v4_s169),
         );
         let v4_233 = v4_228 - v4_232;
-        let v4_235 = Self::fma(v4_233, v4_c169, v4_226 * v4_s169);
+        let v4_235 = Self::__fma(v4_233, v4_c169, v4_226 * v4_s169);
         let v4_237 = v4_175 * v4_175;
         let v4_238 = -v4_206 + v4_237;
-        let v4_240 = Self::fma(v4_238, v4_c49, v4_235 * v4_s49);
-        let v4_244 = Self::fma(v4_235, v4_c49, -(v4_238) * v4_s49);
-        let v4_246 = Self::fma(v4_s2, v4_244, v4_240 * v4_c2);
+        let v4_240 = Self::__fma(v4_238, v4_c49, v4_235 * v4_s49);
+        let v4_244 = Self::__fma(v4_235, v4_c49, -(v4_238) * v4_s49);
+        let v4_246 = Self::__fma(v4_s2, v4_244, v4_240 * v4_c2);
         let v4_247 = -v4_210 + v4_212;
         let v4_249 = v4_207 - v4_237;
-        let v4_251 = Self::fma(v4_c169, v4_249, v4_247 * v4_s169);
+        let v4_251 = Self::__fma(v4_c169, v4_249, v4_247 * v4_s169);
         let v4_253 = v4_232 + v4_228;
         let v4_254 = -v4_253;
-        let v4_256 = Self::fma(v4_c49, v4_254, v4_251 * v4_s49);
-        let v4_260 = Self::fma(v4_251, v4_c49, -(v4_s49) * v4_254);
-        let v4_262 = Self::fma(v4_260, v4_s2, v4_256 * v4_c2);
+        let v4_256 = Self::__fma(v4_c49, v4_254, v4_251 * v4_s49);
+        let v4_260 = Self::__fma(v4_251, v4_c49, -(v4_s49) * v4_254);
+        let v4_262 = Self::__fma(v4_260, v4_s2, v4_256 * v4_c2);
         let v4_263 = -v4_183;
-        let v4_265 = Self::fma(v4_263, v4_184, -v4_237);
+        let v4_265 = Self::__fma(v4_263, v4_184, -v4_237);
         let v4_267 = -v4_213;
         let v4_268 = v4_267 * v4_s169;
-        let v4_269 = Self::fma(v4_265, v4_c169, v4_268);
+        let v4_269 = Self::__fma(v4_265, v4_c169, v4_268);
         let v4_270 = v4_267 * v4_c169;
-        let v4_272 = Self::fma(v4_265, v4_s169, -v4_270);
-        let v4_273 = Self::fma(0.4318, v4_26, 9.81 * v4_c2);
+        let v4_272 = Self::__fma(v4_265, v4_s169, -v4_270);
+        let v4_273 = Self::__fma(0.4318, v4_26, 9.81 * v4_c2);
         let v4_276 = v4_36 + v4_30;
-        let v4_277 = Self::fma((-0.4318), v4_276, 9.81 * v4_s2);
-        let v4_279 = Self::fma(
+        let v4_277 = Self::__fma((-0.4318), v4_276, 9.81 * v4_s2);
+        let v4_279 = Self::__fma(
             v4_277,
             v4_c49,
-            Self::fma(
+            Self::__fma(
                 -(v4_52),
                 v4_133,
-                Self::fma(v4_273, v4_s49, Self::fma(0.15005, v4_132, (-0.0203) * v4_119)),
+                Self::__fma(
+                    v4_273,
+                    v4_s49,
+                    Self::__fma(0.15005, v4_132, (-0.0203) * v4_119),
+                ),
             ),
         );
-        let v4_282 = Self::fma(v4_c169, v4_135, v4_279 * v4_s169);
+        let v4_282 = Self::__fma(v4_c169, v4_135, v4_279 * v4_s169);
         let v4_283 = v4_181 - v4_203;
-        let v4_284 = Self::fma(
+        let v4_284 = Self::__fma(
             (-0.4318),
             v4_283,
-            Self::fma(0.0203, v4_272, Self::fma(0.15005, v4_269, -v4_282)),
+            Self::__fma(0.0203, v4_272, Self::__fma(0.15005, v4_269, -v4_282)),
         );
-        let v4_288 = Self::fma(-(v4_277), v4_s49, v4_273 * v4_c49);
+        let v4_288 = Self::__fma(-(v4_277), v4_s49, v4_273 * v4_c49);
         let v4_289 = v4_69 - v4_98;
         let v4_290 = v4_206 + v4_237;
-        let v4_291 = Self::fma(
+        let v4_291 = Self::__fma(
             (-0.4318),
             v4_290,
-            Self::fma((-0.15005), v4_289, Self::fma(0.0203, v4_83, v4_288)),
+            Self::__fma((-0.15005), v4_289, Self::__fma(0.0203, v4_83, v4_288)),
         );
-        let v4_292 = Self::fma(0.4318, v4_265, -v4_291);
-        let v4_295 = Self::fma(-(v4_188), v4_263, -v4_232);
-        let v4_296 = Self::fma(
+        let v4_292 = Self::__fma(0.4318, v4_265, -v4_291);
+        let v4_295 = Self::__fma(-(v4_188), v4_263, -v4_232);
+        let v4_296 = Self::__fma(
             -(v4_292),
             v4_s169,
-            Self::fma(0.4318, v4_270, (-0.15005) * v4_295),
+            Self::__fma(0.4318, v4_270, (-0.15005) * v4_295),
         );
-        let v4_298 = Self::fma(v4_296, v4_c49, -(v4_284) * v4_s49);
-        let v4_302 = Self::fma(
+        let v4_298 = Self::__fma(v4_296, v4_c49, -(v4_284) * v4_s49);
+        let v4_302 = Self::__fma(
             v4_284,
             v4_c49,
-            Self::fma(v4_296, v4_s49, 0.4318 * v4_272),
+            Self::__fma(v4_296, v4_s49, 0.4318 * v4_272),
         );
-        let v4_304 = Self::fma(v4_302, v4_c2, v4_298 * v4_s2);
-        let v4_306 = Self::fma(v4_c169, v4_202, v4_190);
+        let v4_304 = Self::__fma(v4_302, v4_c2, v4_298 * v4_s2);
+        let v4_306 = Self::__fma(v4_c169, v4_202, v4_190);
         let v4_308 = v4_212;
-        let v4_310 = Self::fma(v4_308, v4_c49, v4_306 * v4_s49);
-        let v4_314 = Self::fma(-(v4_s49), v4_308, v4_306 * v4_c49);
-        let v4_316 = Self::fma(v4_s2, v4_314, v4_310 * v4_c2);
+        let v4_310 = Self::__fma(v4_308, v4_c49, v4_306 * v4_s49);
+        let v4_314 = Self::__fma(-(v4_s49), v4_308, v4_306 * v4_c49);
+        let v4_316 = Self::__fma(v4_s2, v4_314, v4_310 * v4_c2);
         let v4_317 = -v4_187;
-        let v4_319 = Self::fma(v4_175, v4_317, v4_212);
+        let v4_319 = Self::__fma(v4_175, v4_317, v4_212);
         let v4_320 = v4_319 * v4_s169;
-        let v4_322 = Self::fma(v4_188, v4_317, -v4_207);
-        let v4_323 = Self::fma(
+        let v4_322 = Self::__fma(v4_188, v4_317, -v4_207);
+        let v4_323 = Self::__fma(
             0.4318,
             v4_290,
-            Self::fma(
+            Self::__fma(
                 0.15005,
                 v4_289,
-                Self::fma((-0.0203), v4_83, Self::fma(0.4318, v4_322, -v4_288)),
+                Self::__fma((-0.0203), v4_83, Self::__fma(0.4318, v4_322, -v4_288)),
             ),
         );
         let v4_325 = -v4_225;
-        let v4_326 = Self::fma(
+        let v4_326 = Self::__fma(
             v4_323,
             v4_c169,
-            Self::fma((-0.15005), v4_325, (-0.4318) * v4_320),
+            Self::__fma((-0.15005), v4_325, (-0.4318) * v4_320),
         );
-        let v4_329 = Self::fma(-(v4_c169), v4_322, v4_320);
+        let v4_329 = Self::__fma(-(v4_c169), v4_322, v4_320);
         let v4_330 = v4_319 * v4_c169;
-        let v4_332 = Self::fma(v4_322, v4_s169, v4_330);
-        let v4_335 = Self::fma(-(v4_135), v4_s169, v4_279 * v4_c169);
-        let v4_336 = Self::fma(
+        let v4_332 = Self::__fma(v4_322, v4_s169, v4_330);
+        let v4_335 = Self::__fma(-(v4_135), v4_s169, v4_279 * v4_c169);
+        let v4_336 = Self::__fma(
             0.4318,
             v4_253,
-            Self::fma(0.15005, v4_332, Self::fma(0.0203, v4_329, v4_335)),
+            Self::__fma(0.15005, v4_332, Self::__fma(0.0203, v4_329, v4_335)),
         );
-        let v4_338 = Self::fma(-(v4_336), v4_s49, v4_326 * v4_c49);
-        let v4_342 = Self::fma(
+        let v4_338 = Self::__fma(-(v4_336), v4_s49, v4_326 * v4_c49);
+        let v4_342 = Self::__fma(
             v4_336,
             v4_c49,
-            Self::fma(v4_326, v4_s49, 0.4318 * v4_329),
+            Self::__fma(v4_326, v4_s49, 0.4318 * v4_329),
         );
-        let v4_344 = Self::fma(v4_c2, v4_342, v4_338 * v4_s2);
-        let (v4_s345, v4_c345) = Self::sin_cos(q[4]);
-        let v4_350 = Self::fma(v4_c345, v4_188, v4_s345 * v4_184);
+        let v4_344 = Self::__fma(v4_c2, v4_342, v4_338 * v4_s2);
+        let (v4_s345, v4_c345) = Self::__sin_cos(q[4]);
+        let v4_350 = Self::__fma(v4_c345, v4_188, v4_s345 * v4_184);
         let v4_351 = v4_350;
         let v4_353 = -v4_175 + qd[4];
         let v4_354 = v4_351 * v4_353;
         let v4_355 = v4_c345 * v4_354;
-        let v4_358 = Self::fma(-(v4_188), v4_s345, v4_c345 * v4_184);
+        let v4_358 = Self::__fma(-(v4_188), v4_s345, v4_c345 * v4_184);
         let v4_359 = v4_358;
-        let v4_363 = Self::fma(v4_c345, v4_181, v4_s345 * v4_308);
-        let v4_364 = Self::fma(v4_359, qd[4], v4_363);
+        let v4_363 = Self::__fma(v4_c345, v4_181, v4_s345 * v4_308);
+        let v4_364 = Self::__fma(v4_359, qd[4], v4_363);
         let v4_365 = v4_364;
-        let v4_367 = Self::fma(v4_365, v4_s345, v4_355);
+        let v4_367 = Self::__fma(v4_365, v4_s345, v4_355);
         let v4_369 = v4_351 * v4_359;
         let v4_371 = v4_s345 * v4_354;
-        let v4_373 = Self::fma(v4_365, v4_c345, -v4_371);
-        let v4_375 = Self::fma(v4_373, v4_c169, -(v4_s169) * v4_369);
-        let v4_377 = Self::fma(v4_c49, v4_375, -(v4_367) * v4_s49);
-        let v4_381 = Self::fma(v4_s49, v4_375, v4_367 * v4_c49);
-        let v4_383 = Self::fma(v4_c2, v4_381, v4_377 * v4_s2);
+        let v4_373 = Self::__fma(v4_365, v4_c345, -v4_371);
+        let v4_375 = Self::__fma(v4_373, v4_c169, -(v4_s169) * v4_369);
+        let v4_377 = Self::__fma(v4_c49, v4_375, -(v4_367) * v4_s49);
+        let v4_381 = Self::__fma(v4_s49, v4_375, v4_367 * v4_c49);
+        let v4_383 = Self::__fma(v4_c2, v4_381, v4_377 * v4_s2);
         let v4_384 = v4_353 * v4_359;
         let v4_385 = v4_384;
         let v4_386 = -v4_385 + v4_364;
@@ -1939,246 +2075,250 @@ impl Puma560 {
         let v4_394 = v4_232 - qdd[4];
         let v4_395 = -v4_394;
         let v4_396 = -v4_392 - v4_395;
-        let v4_398 = Self::fma(v4_c345, v4_396, -(v4_390) * v4_s345);
-        let v4_400 = Self::fma(v4_398, v4_c169, -(v4_386) * v4_s169);
-        let v4_404 = Self::fma(v4_s345, v4_396, v4_390 * v4_c345);
-        let v4_406 = Self::fma(v4_404, v4_c49, v4_s49 * v4_400);
-        let v4_410 = Self::fma(v4_c49, v4_400, -(v4_404) * v4_s49);
-        let v4_412 = Self::fma(v4_410, v4_s2, v4_406 * v4_c2);
+        let v4_398 = Self::__fma(v4_c345, v4_396, -(v4_390) * v4_s345);
+        let v4_400 = Self::__fma(v4_398, v4_c169, -(v4_386) * v4_s169);
+        let v4_404 = Self::__fma(v4_s345, v4_396, v4_390 * v4_c345);
+        let v4_406 = Self::__fma(v4_404, v4_c49, v4_s49 * v4_400);
+        let v4_410 = Self::__fma(v4_c49, v4_400, -(v4_404) * v4_s49);
+        let v4_412 = Self::__fma(v4_410, v4_s2, v4_406 * v4_c2);
         let v4_413 = v4_385 + v4_364;
         let v4_414 = v4_413;
         let v4_416 = v4_354;
-        let v4_420 = Self::fma(-(v4_181), v4_s345, v4_c345 * v4_308);
-        let v4_421 = Self::fma(v4_351, qd[4], -v4_420);
+        let v4_420 = Self::__fma(-(v4_181), v4_s345, v4_c345 * v4_308);
+        let v4_421 = Self::__fma(v4_351, qd[4], -v4_420);
         let v4_422 = -v4_416 - v4_421;
-        let v4_424 = Self::fma(v4_s345, v4_422, v4_c345 * v4_414);
+        let v4_424 = Self::__fma(v4_s345, v4_422, v4_c345 * v4_414);
         let v4_426 = v4_359 * v4_359;
         let v4_427 = -v4_389 + v4_426;
-        let v4_431 = Self::fma(v4_c345, v4_422, -(v4_414) * v4_s345);
-        let v4_433 = Self::fma(v4_431, v4_c169, -(v4_427) * v4_s169);
-        let v4_435 = Self::fma(v4_433, v4_s49, v4_424 * v4_c49);
-        let v4_439 = Self::fma(v4_433, v4_c49, -(v4_424) * v4_s49);
-        let v4_441 = Self::fma(v4_439, v4_s2, v4_c2 * v4_435);
+        let v4_431 = Self::__fma(v4_c345, v4_422, -(v4_414) * v4_s345);
+        let v4_433 = Self::__fma(v4_431, v4_c169, -(v4_427) * v4_s169);
+        let v4_435 = Self::__fma(v4_433, v4_s49, v4_424 * v4_c49);
+        let v4_439 = Self::__fma(v4_433, v4_c49, -(v4_424) * v4_s49);
+        let v4_441 = Self::__fma(v4_439, v4_s2, v4_c2 * v4_435);
         let v4_442 = v4_416 - v4_421;
         let v4_444 = v4_392 - v4_395;
         let v4_446 = v4_388 - v4_426;
-        let v4_448 = Self::fma(v4_c345, v4_446, -(v4_444) * v4_s345);
-        let v4_450 = Self::fma(v4_448, v4_c169, -(v4_442) * v4_s169);
-        let v4_454 = Self::fma(v4_c345, v4_444, v4_446 * v4_s345);
-        let v4_456 = Self::fma(-(v4_454), v4_s49, v4_450 * v4_c49);
-        let v4_460 = Self::fma(v4_450, v4_s49, v4_454 * v4_c49);
-        let v4_462 = Self::fma(v4_c2, v4_460, v4_456 * v4_s2);
+        let v4_448 = Self::__fma(v4_c345, v4_446, -(v4_444) * v4_s345);
+        let v4_450 = Self::__fma(v4_448, v4_c169, -(v4_442) * v4_s169);
+        let v4_454 = Self::__fma(v4_c345, v4_444, v4_446 * v4_s345);
+        let v4_456 = Self::__fma(-(v4_454), v4_s49, v4_450 * v4_c49);
+        let v4_460 = Self::__fma(v4_450, v4_s49, v4_454 * v4_c49);
+        let v4_462 = Self::__fma(v4_c2, v4_460, v4_456 * v4_s2);
         let v4_464 = v4_392 - v4_394;
         let v4_466 = -v4_388 - v4_426;
-        let v4_468 = Self::fma(v4_c345, v4_466, -(v4_s345) * v4_464);
-        let v4_470 = Self::fma(v4_468, v4_s169, v4_c169 * v4_422);
-        let v4_471 = Self::fma((-0.4318), v4_283, -v4_282);
+        let v4_468 = Self::__fma(v4_c345, v4_466, -(v4_s345) * v4_464);
+        let v4_470 = Self::__fma(v4_468, v4_s169, v4_c169 * v4_422);
+        let v4_471 = Self::__fma((-0.4318), v4_283, -v4_282);
         let v4_472 = v4_c345 * v4_471;
-        let v4_475 = Self::fma(v4_468, v4_c169, -(v4_s169) * v4_422);
-        let v4_476 = Self::fma(0.15005, v4_475, Self::fma(0.0203, v4_470, v4_472));
-        let v4_479 = Self::fma(-(v4_s345), v4_471, (-0.4318) * v4_422);
-        let v4_483 = Self::fma(v4_466, v4_s345, v4_c345 * v4_464);
-        let v4_484 = Self::fma(0.4318, v4_253, v4_335);
-        let v4_487 = Self::fma(-(v4_c345), v4_291, v4_484 * v4_s345);
-        let v4_488 = Self::fma(0.4318, v4_468, v4_487);
-        let v4_490 = Self::fma(
+        let v4_475 = Self::__fma(v4_468, v4_c169, -(v4_s169) * v4_422);
+        let v4_476 = Self::__fma(0.15005, v4_475, Self::__fma(0.0203, v4_470, v4_472));
+        let v4_479 = Self::__fma(-(v4_s345), v4_471, (-0.4318) * v4_422);
+        let v4_483 = Self::__fma(v4_466, v4_s345, v4_c345 * v4_464);
+        let v4_484 = Self::__fma(0.4318, v4_253, v4_335);
+        let v4_487 = Self::__fma(-(v4_c345), v4_291, v4_484 * v4_s345);
+        let v4_488 = Self::__fma(0.4318, v4_468, v4_487);
+        let v4_490 = Self::__fma(
             -(v4_488),
             v4_s169,
-            Self::fma(v4_479, v4_c169, (-0.15005) * v4_483),
+            Self::__fma(v4_479, v4_c169, (-0.15005) * v4_483),
         );
-        let v4_492 = Self::fma(v4_490, v4_c49, -(v4_476) * v4_s49);
-        let v4_496 = Self::fma(
+        let v4_492 = Self::__fma(v4_490, v4_c49, -(v4_476) * v4_s49);
+        let v4_496 = Self::__fma(
             v4_s49,
             v4_490,
-            Self::fma(v4_476, v4_c49, 0.4318 * v4_470),
+            Self::__fma(v4_476, v4_c49, 0.4318 * v4_470),
         );
-        let v4_498 = Self::fma(v4_c2, v4_496, v4_s2 * v4_492);
-        let v4_501 = Self::fma(v4_c345, v4_384, v4_371);
-        let v4_503 = Self::fma(v4_501, v4_c169, v4_395 * v4_s169);
-        let v4_506 = Self::fma(v4_s345, v4_384, -v4_355);
-        let v4_508 = Self::fma(v4_506, v4_c49, v4_503 * v4_s49);
-        let v4_512 = Self::fma(v4_503, v4_c49, -(v4_506) * v4_s49);
-        let v4_514 = Self::fma(v4_512, v4_s2, v4_508 * v4_c2);
-        let v4_515 = Self::fma(0.4318, v4_283, v4_282);
+        let v4_498 = Self::__fma(v4_c2, v4_496, v4_s2 * v4_492);
+        let v4_501 = Self::__fma(v4_c345, v4_384, v4_371);
+        let v4_503 = Self::__fma(v4_501, v4_c169, v4_395 * v4_s169);
+        let v4_506 = Self::__fma(v4_s345, v4_384, -v4_355);
+        let v4_508 = Self::__fma(v4_506, v4_c49, v4_503 * v4_s49);
+        let v4_512 = Self::__fma(v4_503, v4_c49, -(v4_506) * v4_s49);
+        let v4_514 = Self::__fma(v4_512, v4_s2, v4_508 * v4_c2);
+        let v4_515 = Self::__fma(0.4318, v4_283, v4_282);
         let v4_516 = v4_s345 * v4_515;
         let v4_517 = -v4_350;
-        let v4_519 = Self::fma(v4_517, v4_351, -v4_388);
-        let v4_522 = Self::fma(-(v4_517), v4_359, -v4_395);
-        let v4_524 = Self::fma(v4_c345, v4_522, -(v4_519) * v4_s345);
+        let v4_519 = Self::__fma(v4_517, v4_351, -v4_388);
+        let v4_522 = Self::__fma(-(v4_517), v4_359, -v4_395);
+        let v4_524 = Self::__fma(v4_c345, v4_522, -(v4_519) * v4_s345);
         let v4_526 = -v4_413;
-        let v4_528 = Self::fma(-(v4_526), v4_s169, v4_524 * v4_c169);
-        let v4_531 = Self::fma(v4_c169, v4_526, v4_524 * v4_s169);
-        let v4_532 = Self::fma(0.0203, v4_531, Self::fma(0.15005, v4_528, v4_516));
-        let v4_536 = Self::fma(v4_c345, v4_519, v4_s345 * v4_522);
-        let v4_539 = Self::fma(v4_484, v4_c345, v4_s345 * v4_291);
-        let v4_540 = Self::fma(0.4318, v4_524, v4_539);
-        let v4_543 = Self::fma(v4_c345, v4_515, (-0.4318) * v4_526);
-        let v4_545 = Self::fma(
+        let v4_528 = Self::__fma(-(v4_526), v4_s169, v4_524 * v4_c169);
+        let v4_531 = Self::__fma(v4_c169, v4_526, v4_524 * v4_s169);
+        let v4_532 = Self::__fma(0.0203, v4_531, Self::__fma(0.15005, v4_528, v4_516));
+        let v4_536 = Self::__fma(v4_c345, v4_519, v4_s345 * v4_522);
+        let v4_539 = Self::__fma(v4_484, v4_c345, v4_s345 * v4_291);
+        let v4_540 = Self::__fma(0.4318, v4_524, v4_539);
+        let v4_543 = Self::__fma(v4_c345, v4_515, (-0.4318) * v4_526);
+        let v4_545 = Self::__fma(
             v4_543,
             v4_c169,
-            Self::fma(-(v4_540), v4_s169, (-0.15005) * v4_536),
+            Self::__fma(-(v4_540), v4_s169, (-0.15005) * v4_536),
         );
-        let v4_547 = Self::fma(
+        let v4_547 = Self::__fma(
             v4_545,
             v4_s49,
-            Self::fma(v4_532, v4_c49, 0.4318 * v4_531),
+            Self::__fma(v4_532, v4_c49, 0.4318 * v4_531),
         );
-        let v4_551 = Self::fma(v4_545, v4_c49, -(v4_532) * v4_s49);
-        let v4_553 = Self::fma(v4_551, v4_s2, v4_547 * v4_c2);
-        let (v4_s554, v4_c554) = Self::sin_cos(q[5]);
-        let v4_561 = Self::fma(v4_c554, v4_353, v4_351 * v4_s554);
+        let v4_551 = Self::__fma(v4_545, v4_c49, -(v4_532) * v4_s49);
+        let v4_553 = Self::__fma(v4_551, v4_s2, v4_547 * v4_c2);
+        let (v4_s554, v4_c554) = Self::__sin_cos(q[5]);
+        let v4_561 = Self::__fma(v4_c554, v4_353, v4_351 * v4_s554);
         let v4_562 = -v4_561;
-        let v4_565 = Self::fma(-(v4_395), v4_s554, qd[5] * v4_562);
-        let v4_566 = Self::fma(v4_c554, v4_365, v4_565);
+        let v4_565 = Self::__fma(-(v4_395), v4_s554, qd[5] * v4_562);
+        let v4_566 = Self::__fma(v4_c554, v4_365, v4_565);
         let v4_567 = v4_566;
         let v4_569 = qd[5] + v4_358;
         let v4_570 = v4_569;
-        let v4_573 = Self::fma(-(v4_353), v4_s554, v4_c554 * v4_351);
+        let v4_573 = Self::__fma(-(v4_353), v4_s554, v4_c554 * v4_351);
         let v4_574 = v4_570 * v4_573;
         let v4_575 = v4_s554 * v4_574;
-        let v4_576 = Self::fma(v4_c554, v4_567, -v4_575);
+        let v4_576 = Self::__fma(v4_c554, v4_567, -v4_575);
         let v4_578 = v4_562 * v4_573;
-        let v4_580 = Self::fma(-(v4_c345), v4_578, v4_s345 * v4_576);
-        let v4_584 = Self::fma(v4_s345, v4_578, v4_c345 * v4_576);
+        let v4_580 = Self::__fma(-(v4_c345), v4_578, v4_s345 * v4_576);
+        let v4_584 = Self::__fma(v4_s345, v4_578, v4_c345 * v4_576);
         let v4_586 = v4_c554 * v4_574;
-        let v4_588 = Self::fma(v4_567, v4_s554, v4_586);
-        let v4_590 = Self::fma(-(v4_588), v4_s169, v4_c169 * v4_584);
-        let v4_592 = Self::fma(v4_590, v4_c49, -(v4_580) * v4_s49);
-        let v4_596 = Self::fma(v4_580, v4_c49, v4_590 * v4_s49);
-        let v4_598 = Self::fma(v4_c2, v4_596, v4_592 * v4_s2);
+        let v4_588 = Self::__fma(v4_567, v4_s554, v4_586);
+        let v4_590 = Self::__fma(-(v4_588), v4_s169, v4_c169 * v4_584);
+        let v4_592 = Self::__fma(v4_590, v4_c49, -(v4_580) * v4_s49);
+        let v4_596 = Self::__fma(v4_580, v4_c49, v4_590 * v4_s49);
+        let v4_598 = Self::__fma(v4_c2, v4_596, v4_592 * v4_s2);
         let v4_599 = v4_562 * v4_562;
         let v4_600 = v4_573 * v4_573;
         let v4_601 = -v4_599 + v4_600;
         let v4_603 = v4_574;
-        let v4_607 = Self::fma(v4_365, v4_s554, v4_c554 * v4_395);
-        let v4_608 = Self::fma(qd[5], v4_573, v4_607);
+        let v4_607 = Self::__fma(v4_365, v4_s554, v4_c554 * v4_395);
+        let v4_608 = Self::__fma(qd[5], v4_573, v4_607);
         let v4_609 = v4_603 + v4_608;
         let v4_610 = -v4_609;
         let v4_612 = v4_562 * v4_570;
         let v4_613 = v4_612;
         let v4_614 = v4_613 + v4_566;
-        let v4_616 = Self::fma(-(v4_614), v4_s554, v4_c554 * v4_610);
-        let v4_618 = Self::fma(v4_616, v4_s345, v4_c345 * v4_601);
-        let v4_622 = Self::fma(v4_s554, v4_610, v4_c554 * v4_614);
-        let v4_626 = Self::fma(-(v4_s345), v4_601, v4_c345 * v4_616);
-        let v4_628 = Self::fma(v4_626, v4_c169, -(v4_622) * v4_s169);
-        let v4_630 = Self::fma(v4_628, v4_c49, -(v4_618) * v4_s49);
-        let v4_634 = Self::fma(v4_618, v4_c49, v4_628 * v4_s49);
-        let v4_636 = Self::fma(v4_634, v4_c2, v4_630 * v4_s2);
+        let v4_616 = Self::__fma(-(v4_614), v4_s554, v4_c554 * v4_610);
+        let v4_618 = Self::__fma(v4_616, v4_s345, v4_c345 * v4_601);
+        let v4_622 = Self::__fma(v4_s554, v4_610, v4_c554 * v4_614);
+        let v4_626 = Self::__fma(-(v4_s345), v4_601, v4_c345 * v4_616);
+        let v4_628 = Self::__fma(v4_626, v4_c169, -(v4_622) * v4_s169);
+        let v4_630 = Self::__fma(v4_628, v4_c49, -(v4_618) * v4_s49);
+        let v4_634 = Self::__fma(v4_618, v4_c49, v4_628 * v4_s49);
+        let v4_636 = Self::__fma(v4_634, v4_c2, v4_630 * v4_s2);
         let v4_637 = -v4_613 + v4_566;
         let v4_639 = v4_570 * v4_570;
         let v4_640 = -v4_600 + v4_639;
         let v4_642 = v4_578;
         let v4_644 = qdd[5] - v4_421;
         let v4_645 = v4_642 + v4_644;
-        let v4_647 = Self::fma(v4_c554, v4_645, -(v4_640) * v4_s554);
-        let v4_649 = Self::fma(v4_647, v4_s345, v4_637 * v4_c345);
-        let v4_653 = Self::fma(v4_c554, v4_640, v4_645 * v4_s554);
-        let v4_657 = Self::fma(v4_647, v4_c345, -(v4_637) * v4_s345);
-        let v4_659 = Self::fma(v4_657, v4_c169, -(v4_653) * v4_s169);
-        let v4_661 = Self::fma(v4_659, v4_c49, -(v4_649) * v4_s49);
-        let v4_665 = Self::fma(v4_649, v4_c49, v4_659 * v4_s49);
-        let v4_667 = Self::fma(v4_c2, v4_665, v4_661 * v4_s2);
+        let v4_647 = Self::__fma(v4_c554, v4_645, -(v4_640) * v4_s554);
+        let v4_649 = Self::__fma(v4_647, v4_s345, v4_637 * v4_c345);
+        let v4_653 = Self::__fma(v4_c554, v4_640, v4_645 * v4_s554);
+        let v4_657 = Self::__fma(v4_647, v4_c345, -(v4_637) * v4_s345);
+        let v4_659 = Self::__fma(v4_657, v4_c169, -(v4_653) * v4_s169);
+        let v4_661 = Self::__fma(v4_659, v4_c49, -(v4_649) * v4_s49);
+        let v4_665 = Self::__fma(v4_649, v4_c49, v4_659 * v4_s49);
+        let v4_667 = Self::__fma(v4_c2, v4_665, v4_661 * v4_s2);
         let v4_668 = v4_603 - v4_608;
         let v4_670 = v4_642 - v4_644;
         let v4_671 = -v4_670;
         let v4_673 = v4_599 - v4_639;
-        let v4_675 = Self::fma(v4_c554, v4_673, -(v4_671) * v4_s554);
-        let v4_677 = Self::fma(v4_675, v4_c345, -(v4_668) * v4_s345);
-        let v4_681 = Self::fma(v4_s554, v4_673, v4_c554 * v4_671);
-        let v4_683 = Self::fma(-(v4_681), v4_s169, v4_c169 * v4_677);
-        let v4_687 = Self::fma(v4_675, v4_s345, v4_c345 * v4_668);
-        let v4_689 = Self::fma(-(v4_687), v4_s49, v4_683 * v4_c49);
-        let v4_693 = Self::fma(v4_687, v4_c49, v4_683 * v4_s49);
-        let v4_695 = Self::fma(v4_693, v4_c2, v4_689 * v4_s2);
-        let v4_697 = Self::fma(v4_s554, v4_612, -v4_586);
-        let v4_700 = Self::fma(v4_c554, v4_612, v4_575);
+        let v4_675 = Self::__fma(v4_c554, v4_673, -(v4_671) * v4_s554);
+        let v4_677 = Self::__fma(v4_675, v4_c345, -(v4_668) * v4_s345);
+        let v4_681 = Self::__fma(v4_s554, v4_673, v4_c554 * v4_671);
+        let v4_683 = Self::__fma(-(v4_681), v4_s169, v4_c169 * v4_677);
+        let v4_687 = Self::__fma(v4_675, v4_s345, v4_c345 * v4_668);
+        let v4_689 = Self::__fma(-(v4_687), v4_s49, v4_683 * v4_c49);
+        let v4_693 = Self::__fma(v4_687, v4_c49, v4_683 * v4_s49);
+        let v4_695 = Self::__fma(v4_693, v4_c2, v4_689 * v4_s2);
+        let v4_697 = Self::__fma(v4_s554, v4_612, -v4_586);
+        let v4_700 = Self::__fma(v4_c554, v4_612, v4_575);
         let v4_702 = v4_644;
-        let v4_704 = Self::fma(-(v4_702), v4_s345, v4_c345 * v4_700);
-        let v4_706 = Self::fma(v4_c169, v4_704, -(v4_697) * v4_s169);
-        let v4_710 = Self::fma(v4_702, v4_c345, v4_700 * v4_s345);
-        let v4_712 = Self::fma(-(v4_710), v4_s49, v4_706 * v4_c49);
-        let v4_716 = Self::fma(v4_710, v4_c49, v4_706 * v4_s49);
-        let v4_718 = Self::fma(v4_716, v4_c2, v4_712 * v4_s2);
+        let v4_704 = Self::__fma(-(v4_702), v4_s345, v4_c345 * v4_700);
+        let v4_706 = Self::__fma(v4_c169, v4_704, -(v4_697) * v4_s169);
+        let v4_710 = Self::__fma(v4_702, v4_c345, v4_700 * v4_s345);
+        let v4_712 = Self::__fma(-(v4_710), v4_s49, v4_706 * v4_c49);
+        let v4_716 = Self::__fma(v4_710, v4_c49, v4_706 * v4_s49);
+        let v4_718 = Self::__fma(v4_716, v4_c2, v4_712 * v4_s2);
         let v4_719 = v4_609;
         let v4_721 = v4_561;
-        let v4_723 = Self::fma(v4_562, v4_721, -v4_639);
-        let v4_726 = Self::fma(-(v4_721), v4_573, v4_644);
-        let v4_728 = Self::fma(-(v4_726), v4_s554, v4_723 * v4_c554);
-        let v4_730 = Self::fma(v4_c345, v4_728, -(v4_s345) * v4_719);
-        let v4_734 = Self::fma(v4_726, v4_c554, v4_723 * v4_s554);
-        let v4_736 = Self::fma(v4_c169, v4_734, v4_730 * v4_s169);
-        let v4_739 = Self::fma(v4_s345, v4_728, v4_c345 * v4_719);
+        let v4_723 = Self::__fma(v4_562, v4_721, -v4_639);
+        let v4_726 = Self::__fma(-(v4_721), v4_573, v4_644);
+        let v4_728 = Self::__fma(-(v4_726), v4_s554, v4_723 * v4_c554);
+        let v4_730 = Self::__fma(v4_c345, v4_728, -(v4_s345) * v4_719);
+        let v4_734 = Self::__fma(v4_726, v4_c554, v4_723 * v4_s554);
+        let v4_736 = Self::__fma(v4_c169, v4_734, v4_730 * v4_s169);
+        let v4_739 = Self::__fma(v4_s345, v4_728, v4_c345 * v4_719);
         let v4_740 = v4_539;
-        let v4_743 = Self::fma(v4_c554, v4_471, -(v4_740) * v4_s554);
+        let v4_743 = Self::__fma(v4_c554, v4_471, -(v4_740) * v4_s554);
         let v4_745 = v4_487;
         let v4_746 = v4_s554 * v4_745;
-        let v4_748 = Self::fma(
+        let v4_748 = Self::__fma(
             -(v4_c345),
             v4_746,
-            Self::fma(-(v4_s345), v4_743, (-0.4318) * v4_734),
+            Self::__fma(-(v4_s345), v4_743, (-0.4318) * v4_734),
         );
         let v4_750 = v4_c554 * v4_745;
         let v4_751 = v4_750;
-        let v4_752 = Self::fma(0.4318, v4_730, v4_751);
-        let v4_754 = Self::fma(
+        let v4_752 = Self::__fma(0.4318, v4_730, v4_751);
+        let v4_754 = Self::__fma(
             -(v4_752),
             v4_s169,
-            Self::fma(v4_748, v4_c169, (-0.15005) * v4_739),
+            Self::__fma(v4_748, v4_c169, (-0.15005) * v4_739),
         );
-        let v4_758 = Self::fma(-(v4_s169), v4_734, v4_730 * v4_c169);
-        let v4_761 = Self::fma(-(v4_c345), v4_743, v4_s345 * v4_746);
-        let v4_762 = Self::fma(0.0203, v4_736, Self::fma(0.15005, v4_758, -v4_761));
-        let v4_764 = Self::fma(
+        let v4_758 = Self::__fma(-(v4_s169), v4_734, v4_730 * v4_c169);
+        let v4_761 = Self::__fma(-(v4_c345), v4_743, v4_s345 * v4_746);
+        let v4_762 = Self::__fma(0.0203, v4_736, Self::__fma(0.15005, v4_758, -v4_761));
+        let v4_764 = Self::__fma(
             v4_762,
             v4_c49,
-            Self::fma(v4_754, v4_s49, 0.4318 * v4_736),
+            Self::__fma(v4_754, v4_s49, 0.4318 * v4_736),
         );
-        let v4_768 = Self::fma(v4_754, v4_c49, -(v4_762) * v4_s49);
-        let v4_770 = Self::fma(v4_768, v4_s2, v4_764 * v4_c2);
-        let v4_773 = Self::fma(-(v4_c554), v4_740, -(v4_471) * v4_s554);
+        let v4_768 = Self::__fma(v4_754, v4_c49, -(v4_762) * v4_s49);
+        let v4_770 = Self::__fma(v4_768, v4_s2, v4_764 * v4_c2);
+        let v4_773 = Self::__fma(-(v4_c554), v4_740, -(v4_471) * v4_s554);
         let v4_775 = v4_670;
         let v4_777 = -v4_569;
-        let v4_779 = Self::fma(v4_570, v4_777, -v4_600);
-        let v4_781 = Self::fma(v4_779, v4_c554, v4_775 * v4_s554);
+        let v4_779 = Self::__fma(v4_570, v4_777, -v4_600);
+        let v4_781 = Self::__fma(v4_779, v4_c554, v4_775 * v4_s554);
         let v4_782 = -v4_487;
         let v4_783 = v4_c554 * v4_782;
-        let v4_785 = Self::fma(
+        let v4_785 = Self::__fma(
             v4_c345,
             v4_783,
-            Self::fma(-(v4_s345), v4_773, (-0.4318) * v4_781),
+            Self::__fma(-(v4_s345), v4_773, (-0.4318) * v4_781),
         );
-        let v4_789 = Self::fma(-(v4_779), v4_s554, v4_c554 * v4_775);
-        let v4_792 = Self::fma(-(v4_562), v4_777, v4_566);
-        let v4_794 = Self::fma(v4_c345, v4_792, v4_s345 * v4_789);
-        let v4_797 = Self::fma(-(v4_s345), v4_792, v4_c345 * v4_789);
+        let v4_789 = Self::__fma(-(v4_779), v4_s554, v4_c554 * v4_775);
+        let v4_792 = Self::__fma(-(v4_562), v4_777, v4_566);
+        let v4_794 = Self::__fma(v4_c345, v4_792, v4_s345 * v4_789);
+        let v4_797 = Self::__fma(-(v4_s345), v4_792, v4_c345 * v4_789);
         let v4_798 = v4_s554 * v4_782;
         let v4_799 = v4_798;
-        let v4_800 = Self::fma(0.4318, v4_797, v4_799);
-        let v4_802 = Self::fma(
+        let v4_800 = Self::__fma(0.4318, v4_797, v4_799);
+        let v4_802 = Self::__fma(
             -(v4_800),
             v4_s169,
-            Self::fma(v4_785, v4_c169, (-0.15005) * v4_794),
+            Self::__fma(v4_785, v4_c169, (-0.15005) * v4_794),
         );
-        let v4_806 = Self::fma(-(v4_781), v4_s169, v4_797 * v4_c169);
-        let v4_809 = Self::fma(v4_797, v4_s169, v4_781 * v4_c169);
-        let v4_812 = Self::fma(v4_s345, v4_783, v4_c345 * v4_773);
-        let v4_813 = Self::fma(0.0203, v4_809, Self::fma(0.15005, v4_806, v4_812));
-        let v4_815 = Self::fma(-(v4_813), v4_s49, v4_802 * v4_c49);
-        let v4_819 = Self::fma(
+        let v4_806 = Self::__fma(-(v4_781), v4_s169, v4_797 * v4_c169);
+        let v4_809 = Self::__fma(v4_797, v4_s169, v4_781 * v4_c169);
+        let v4_812 = Self::__fma(v4_s345, v4_783, v4_c345 * v4_773);
+        let v4_813 = Self::__fma(0.0203, v4_809, Self::__fma(0.15005, v4_806, v4_812));
+        let v4_815 = Self::__fma(-(v4_813), v4_s49, v4_802 * v4_c49);
+        let v4_819 = Self::__fma(
             v4_802,
             v4_s49,
-            Self::fma(v4_813, v4_c49, 0.4318 * v4_809),
+            Self::__fma(v4_813, v4_c49, 0.4318 * v4_809),
         );
-        let v4_821 = Self::fma(v4_c2, v4_819, v4_s2 * v4_815);
+        let v4_821 = Self::__fma(v4_c2, v4_819, v4_s2 * v4_815);
         let v4_822 = -(v4_24);
         let v4_823 = v4_29 - v4_36;
-        let v4_824 = Self::fma(0.4318, v4_26, Self::fma(0.4318, v4_27, 9.81 * v4_c2));
+        let v4_824 = Self::__fma(
+            0.4318,
+            v4_26,
+            Self::__fma(0.4318, v4_27, 9.81 * v4_c2),
+        );
         let v4_825 = -v4_29 - v4_30;
-        let v4_826 = Self::fma(
+        let v4_826 = Self::__fma(
             0.4318,
             v4_276,
-            Self::fma((-9.81), v4_s2, 0.4318 * v4_825),
+            Self::__fma((-9.81), v4_s2, 0.4318 * v4_825),
         );
         let v4_827 = -(v4_81);
         let v4_828 = -v4_98 + v4_68;
@@ -2187,68 +2327,72 @@ impl Puma560 {
         let v4_831 = -(v4_830);
         let v4_832 = v4_102 - v4_107;
         let v4_833 = -(v4_832);
-        let v4_835 = Self::fma(v4_131, v4_s49, v4_140);
-        let v4_836 = Self::fma(0.15005, v4_289, Self::fma((-0.0203), v4_83, -v4_288));
-        let v4_837 = Self::fma(0.0203, v4_129, Self::fma(0.4318, v4_835, -v4_836));
-        let v4_840 = Self::fma(v4_159, v4_c49, v4_155 * v4_s49);
-        let v4_841 = Self::fma(0.0203, v4_159, Self::fma(0.4318, v4_840, -v4_279));
+        let v4_835 = Self::__fma(v4_131, v4_s49, v4_140);
+        let v4_836 = Self::__fma(
+            0.15005,
+            v4_289,
+            Self::__fma((-0.0203), v4_83, -v4_288),
+        );
+        let v4_837 = Self::__fma(0.0203, v4_129, Self::__fma(0.4318, v4_835, -v4_836));
+        let v4_840 = Self::__fma(v4_159, v4_c49, v4_155 * v4_s49);
+        let v4_841 = Self::__fma(0.0203, v4_159, Self::__fma(0.4318, v4_840, -v4_279));
         let v4_843 = v4_c169 * v4_189;
-        let v4_844 = Self::fma(v4_181, v4_s169, v4_843);
+        let v4_844 = Self::__fma(v4_181, v4_s169, v4_843);
         let v4_845 = -(v4_844);
-        let v4_848 = Self::fma(v4_214, v4_s169, -(v4_208) * v4_c169);
+        let v4_848 = Self::__fma(v4_214, v4_s169, -(v4_208) * v4_c169);
         let v4_849 = -(v4_848);
-        let v4_852 = Self::fma(v4_233, v4_s169, -(v4_226) * v4_c169);
+        let v4_852 = Self::__fma(v4_233, v4_s169, -(v4_226) * v4_c169);
         let v4_853 = -(v4_852);
-        let v4_856 = Self::fma(v4_249, v4_s169, -(v4_247) * v4_c169);
+        let v4_856 = Self::__fma(v4_249, v4_s169, -(v4_247) * v4_c169);
         let v4_857 = -(v4_856);
-        let v4_859 = Self::fma(v4_292, v4_c169, 0.4318 * v4_268);
-        let v4_862 = Self::fma(v4_295, v4_c49, v4_269 * v4_s49);
-        let v4_863 = Self::fma(0.4318, v4_862, Self::fma(0.0203, v4_295, -v4_859));
-        let v4_865 = Self::fma(v4_s169, v4_202, -v4_843);
+        let v4_859 = Self::__fma(v4_292, v4_c169, 0.4318 * v4_268);
+        let v4_862 = Self::__fma(v4_295, v4_c49, v4_269 * v4_s49);
+        let v4_863 = Self::__fma(0.4318, v4_862, Self::__fma(0.0203, v4_295, -v4_859));
+        let v4_865 = Self::__fma(v4_s169, v4_202, -v4_843);
         let v4_866 = -(v4_865);
-        let v4_869 = Self::fma(v4_s49, v4_332, v4_c49 * v4_325);
-        let v4_871 = Self::fma(v4_323, v4_s169, 0.4318 * v4_330);
-        let v4_872 = Self::fma(0.0203, v4_325, Self::fma(0.4318, v4_869, -v4_871));
-        let v4_875 = Self::fma(v4_c169, v4_369, v4_373 * v4_s169);
+        let v4_869 = Self::__fma(v4_s49, v4_332, v4_c49 * v4_325);
+        let v4_871 = Self::__fma(v4_323, v4_s169, 0.4318 * v4_330);
+        let v4_872 = Self::__fma(0.0203, v4_325, Self::__fma(0.4318, v4_869, -v4_871));
+        let v4_875 = Self::__fma(v4_c169, v4_369, v4_373 * v4_s169);
         let v4_876 = -(v4_875);
-        let v4_879 = Self::fma(v4_398, v4_s169, v4_386 * v4_c169);
+        let v4_879 = Self::__fma(v4_398, v4_s169, v4_386 * v4_c169);
         let v4_880 = -(v4_879);
-        let v4_883 = Self::fma(v4_431, v4_s169, v4_c169 * v4_427);
+        let v4_883 = Self::__fma(v4_431, v4_s169, v4_c169 * v4_427);
         let v4_884 = -(v4_883);
-        let v4_887 = Self::fma(v4_c169, v4_442, v4_448 * v4_s169);
+        let v4_887 = Self::__fma(v4_c169, v4_442, v4_448 * v4_s169);
         let v4_888 = -(v4_887);
-        let v4_891 = Self::fma(v4_475, v4_s49, v4_483 * v4_c49);
-        let v4_894 = Self::fma(v4_488, v4_c169, v4_479 * v4_s169);
-        let v4_895 = Self::fma(0.0203, v4_483, Self::fma(0.4318, v4_891, -v4_894));
-        let v4_898 = Self::fma(-(v4_c169), v4_395, v4_501 * v4_s169);
+        let v4_891 = Self::__fma(v4_475, v4_s49, v4_483 * v4_c49);
+        let v4_894 = Self::__fma(v4_488, v4_c169, v4_479 * v4_s169);
+        let v4_895 = Self::__fma(0.0203, v4_483, Self::__fma(0.4318, v4_891, -v4_894));
+        let v4_898 = Self::__fma(-(v4_c169), v4_395, v4_501 * v4_s169);
         let v4_899 = -(v4_898);
-        let v4_902 = Self::fma(v4_543, v4_s169, v4_540 * v4_c169);
-        let v4_905 = Self::fma(v4_536, v4_c49, v4_528 * v4_s49);
-        let v4_906 = Self::fma(0.4318, v4_905, Self::fma(0.0203, v4_536, -v4_902));
-        let v4_909 = Self::fma(v4_588, v4_c169, v4_s169 * v4_584);
+        let v4_902 = Self::__fma(v4_543, v4_s169, v4_540 * v4_c169);
+        let v4_905 = Self::__fma(v4_536, v4_c49, v4_528 * v4_s49);
+        let v4_906 = Self::__fma(0.4318, v4_905, Self::__fma(0.0203, v4_536, -v4_902));
+        let v4_909 = Self::__fma(v4_588, v4_c169, v4_s169 * v4_584);
         let v4_910 = -(v4_909);
-        let v4_913 = Self::fma(v4_622, v4_c169, v4_626 * v4_s169);
+        let v4_913 = Self::__fma(v4_622, v4_c169, v4_626 * v4_s169);
         let v4_914 = -(v4_913);
-        let v4_917 = Self::fma(v4_657, v4_s169, v4_653 * v4_c169);
+        let v4_917 = Self::__fma(v4_657, v4_s169, v4_653 * v4_c169);
         let v4_918 = -(v4_917);
-        let v4_921 = Self::fma(v4_681, v4_c169, v4_677 * v4_s169);
+        let v4_921 = Self::__fma(v4_681, v4_c169, v4_677 * v4_s169);
         let v4_922 = -(v4_921);
-        let v4_925 = Self::fma(v4_704, v4_s169, v4_697 * v4_c169);
+        let v4_925 = Self::__fma(v4_704, v4_s169, v4_697 * v4_c169);
         let v4_926 = -(v4_925);
-        let v4_929 = Self::fma(v4_748, v4_s169, v4_c169 * v4_752);
-        let v4_932 = Self::fma(v4_739, v4_c49, v4_758 * v4_s49);
-        let v4_933 = Self::fma(0.4318, v4_932, Self::fma(0.0203, v4_739, -v4_929));
-        let v4_936 = Self::fma(v4_800, v4_c169, v4_785 * v4_s169);
-        let v4_939 = Self::fma(v4_794, v4_c49, v4_806 * v4_s49);
-        let v4_940 = Self::fma(0.0203, v4_794, Self::fma(0.4318, v4_939, -v4_936));
-        let v4_941 = Self::fma(0.0203, v4_129, -v4_836);
-        let v4_942 = Self::fma(0.0203, v4_159, -v4_279);
-        let v4_943 = Self::fma(0.0203, v4_295, -v4_859);
-        let v4_944 = Self::fma(0.0203, v4_325, -v4_871);
-        let v4_945 = Self::fma(0.0203, v4_483, -v4_894);
-        let v4_946 = Self::fma(0.0203, v4_536, -v4_902);
-        let v4_947 = Self::fma(0.0203, v4_739, -v4_929);
-        let v4_948 = Self::fma(0.0203, v4_794, -v4_936);
+        let v4_929 = Self::__fma(v4_748, v4_s169, v4_c169 * v4_752);
+        let v4_932 = Self::__fma(v4_739, v4_c49, v4_758 * v4_s49);
+        let v4_933 = Self::__fma(0.4318, v4_932, Self::__fma(0.0203, v4_739, -v4_929));
+        let v4_936 = Self::__fma(v4_800, v4_c169, v4_785 * v4_s169);
+        let v4_939 = Self::__fma(v4_794, v4_c49, v4_806 * v4_s49);
+        let v4_940 = Self::__fma(0.0203, v4_794, Self::__fma(0.4318, v4_939, -v4_936));
+        let v4_941 = Self::__fma(0.0203, v4_129, -v4_836);
+        let v4_942 = Self::__fma(0.0203, v4_159, -v4_279);
+        let v4_943 = Self::__fma(0.0203, v4_295, -v4_859);
+        let v4_944 = Self::__fma(0.0203, v4_325, -v4_871);
+        let v4_945 = Self::__fma(0.0203, v4_483, -v4_894);
+        let v4_946 = Self::__fma(0.0203, v4_536, -v4_902);
+        let v4_947 = Self::__fma(0.0203, v4_739, -v4_929);
+        let v4_948 = Self::__fma(0.0203, v4_794, -v4_936);
         let v4_949 = -(v4_193);
         let v4_950 = -v4_761;
         let v4_951 = v4_812;
@@ -2465,58 +2609,58 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::sin_cos(q[5]);
-        let (v6_s2, v6_c2) = Self::sin_cos(q[0]);
-        let (v6_s4, v6_c4) = Self::sin_cos(q[2]);
-        let (v6_s6, v6_c6) = Self::sin_cos(q[1]);
+        let (v6_s0, v6_c0) = Self::__sin_cos(q[5]);
+        let (v6_s2, v6_c2) = Self::__sin_cos(q[0]);
+        let (v6_s4, v6_c4) = Self::__sin_cos(q[2]);
+        let (v6_s6, v6_c6) = Self::__sin_cos(q[1]);
         let v6_8 = v6_c4 * v6_s6;
         let v6_12 = v6_c6 * v6_c2;
-        let v6_14 = Self::fma(-(v6_s4), v6_12, -(v6_c2) * v6_8);
-        let (v6_s15, v6_c15) = Self::sin_cos(q[4]);
-        let (v6_s20, v6_c20) = Self::sin_cos(q[3]);
+        let v6_14 = Self::__fma(-(v6_s4), v6_12, -(v6_c2) * v6_8);
+        let (v6_s15, v6_c15) = Self::__sin_cos(q[4]);
+        let (v6_s20, v6_c20) = Self::__sin_cos(q[3]);
         let v6_23 = v6_s4 * v6_s6;
-        let v6_26 = Self::fma(v6_c4, v6_12, -(v6_c2) * v6_23);
-        let v6_29 = Self::fma(v6_26, v6_c20, -(v6_s2) * v6_s20);
-        let v6_31 = Self::fma(v6_c15, v6_29, v6_14 * v6_s15);
-        let v6_35 = Self::fma(-(v6_26), v6_s20, -(v6_s2) * v6_c20);
-        let v6_38 = Self::fma(v6_35, v6_s0, v6_c0 * v6_31);
-        let v6_41 = Self::fma(v6_c0, v6_35, -(v6_31) * v6_s0);
-        let v6_44 = Self::fma(v6_14, v6_c15, -(v6_s15) * v6_29);
+        let v6_26 = Self::__fma(v6_c4, v6_12, -(v6_c2) * v6_23);
+        let v6_29 = Self::__fma(v6_26, v6_c20, -(v6_s2) * v6_s20);
+        let v6_31 = Self::__fma(v6_c15, v6_29, v6_14 * v6_s15);
+        let v6_35 = Self::__fma(-(v6_26), v6_s20, -(v6_s2) * v6_c20);
+        let v6_38 = Self::__fma(v6_35, v6_s0, v6_c0 * v6_31);
+        let v6_41 = Self::__fma(v6_c0, v6_35, -(v6_31) * v6_s0);
+        let v6_44 = Self::__fma(v6_14, v6_c15, -(v6_s15) * v6_29);
         let v6_45 = v6_12;
-        let v6_46 = Self::fma(
+        let v6_46 = Self::__fma(
             0.15005,
             v6_s2,
-            Self::fma(0.0203, v6_26, Self::fma(0.4318, v6_45, 0.4318 * v6_14)),
+            Self::__fma(0.0203, v6_26, Self::__fma(0.4318, v6_45, 0.4318 * v6_14)),
         );
         let v6_47 = v6_c6 * v6_s2;
-        let v6_50 = Self::fma(-(v6_s2), v6_23, v6_c4 * v6_47);
-        let v6_53 = Self::fma(v6_c2, v6_c20, -(v6_50) * v6_s20);
-        let v6_57 = Self::fma(-(v6_s4), v6_47, -(v6_s2) * v6_8);
-        let v6_61 = Self::fma(v6_c2, v6_s20, v6_c20 * v6_50);
-        let v6_63 = Self::fma(v6_c15, v6_61, v6_57 * v6_s15);
-        let v6_65 = Self::fma(v6_c0, v6_63, v6_53 * v6_s0);
-        let v6_68 = Self::fma(v6_c0, v6_53, -(v6_63) * v6_s0);
-        let v6_71 = Self::fma(-(v6_s15), v6_61, v6_c15 * v6_57);
+        let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c4 * v6_47);
+        let v6_53 = Self::__fma(v6_c2, v6_c20, -(v6_50) * v6_s20);
+        let v6_57 = Self::__fma(-(v6_s4), v6_47, -(v6_s2) * v6_8);
+        let v6_61 = Self::__fma(v6_c2, v6_s20, v6_c20 * v6_50);
+        let v6_63 = Self::__fma(v6_c15, v6_61, v6_57 * v6_s15);
+        let v6_65 = Self::__fma(v6_c0, v6_63, v6_53 * v6_s0);
+        let v6_68 = Self::__fma(v6_c0, v6_53, -(v6_63) * v6_s0);
+        let v6_71 = Self::__fma(-(v6_s15), v6_61, v6_c15 * v6_57);
         let v6_72 = v6_47;
-        let v6_73 = Self::fma(
+        let v6_73 = Self::__fma(
             0.4318,
             v6_72,
-            Self::fma(0.0203, v6_50, Self::fma(0.4318, v6_57, (-0.15005) * v6_c2)),
+            Self::__fma(0.0203, v6_50, Self::__fma(0.4318, v6_57, (-0.15005) * v6_c2)),
         );
         let v6_75 = v6_23;
-        let v6_76 = Self::fma(v6_c6, v6_c4, -v6_75);
+        let v6_76 = Self::__fma(v6_c6, v6_c4, -v6_75);
         let v6_78 = v6_8;
-        let v6_80 = Self::fma(v6_c6, v6_s4, v6_78);
+        let v6_80 = Self::__fma(v6_c6, v6_s4, v6_78);
         let v6_81 = v6_c20 * v6_80;
-        let v6_83 = Self::fma(v6_c15, v6_81, v6_s15 * v6_76);
+        let v6_83 = Self::__fma(v6_c15, v6_81, v6_s15 * v6_76);
         let v6_85 = v6_s20 * v6_80;
-        let v6_87 = Self::fma(-(v6_s0), v6_85, v6_c0 * v6_83);
-        let v6_90 = Self::fma(-(v6_c0), v6_85, -(v6_83) * v6_s0);
-        let v6_93 = Self::fma(v6_c15, v6_76, -(v6_s15) * v6_81);
-        let v6_94 = Self::fma(
+        let v6_87 = Self::__fma(-(v6_s0), v6_85, v6_c0 * v6_83);
+        let v6_90 = Self::__fma(-(v6_c0), v6_85, -(v6_83) * v6_s0);
+        let v6_93 = Self::__fma(v6_c15, v6_76, -(v6_s15) * v6_81);
+        let v6_94 = Self::__fma(
             0.4318,
             v6_s6,
-            Self::fma(0.4318, v6_76, Self::fma(0.0203, v6_80, 0.6718299999999999)),
+            Self::__fma(0.4318, v6_76, Self::__fma(0.0203, v6_80, 0.6718299999999999)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -2544,66 +2688,74 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v7_s0, v7_c0) = Self::sin_cos(q[0]);
-        let (v7_s2, v7_c2) = Self::sin_cos(q[2]);
-        let (v7_s4, v7_c4) = Self::sin_cos(q[1]);
+        let (v7_s0, v7_c0) = Self::__sin_cos(q[0]);
+        let (v7_s2, v7_c2) = Self::__sin_cos(q[2]);
+        let (v7_s4, v7_c4) = Self::__sin_cos(q[1]);
         let v7_7 = v7_c4 * v7_s0;
         let v7_11 = v7_s2 * v7_s4;
-        let v7_13 = Self::fma(-(v7_s0), v7_11, v7_c2 * v7_7);
+        let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
         let v7_14 = v7_c2 * v7_s4;
-        let v7_17 = Self::fma(-(v7_s2), v7_7, -(v7_s0) * v7_14);
+        let v7_17 = Self::__fma(-(v7_s2), v7_7, -(v7_s0) * v7_14);
         let v7_18 = v7_7;
         let v7_19 = v7_17 + v7_18;
-        let v7_20 = Self::fma(
+        let v7_20 = Self::__fma(
             (-0.4318),
             v7_19,
-            Self::fma((-0.0203), v7_13, 0.15005 * v7_c0),
+            Self::__fma((-0.0203), v7_13, 0.15005 * v7_c0),
         );
         let v7_21 = v7_14;
-        let v7_23 = Self::fma(v7_c4, v7_s2, v7_21);
+        let v7_23 = Self::__fma(v7_c4, v7_s2, v7_21);
         let v7_25 = v7_11;
-        let v7_26 = Self::fma(v7_c4, v7_c2, -v7_25);
-        let v7_27 = Self::fma(0.4318, v7_s4, Self::fma(0.4318, v7_26, 0.0203 * v7_23));
+        let v7_26 = Self::__fma(v7_c4, v7_c2, -v7_25);
+        let v7_27 = Self::__fma(
+            0.4318,
+            v7_s4,
+            Self::__fma(0.4318, v7_26, 0.0203 * v7_23),
+        );
         let v7_28 = -(v7_27 * v7_c0);
-        let v7_29 = Self::fma(0.4318, v7_26, 0.0203 * v7_23);
+        let v7_29 = Self::__fma(0.4318, v7_26, 0.0203 * v7_23);
         let v7_30 = -(v7_c0 * v7_29);
         let v7_33 = v7_c4 * v7_c0;
-        let v7_35 = Self::fma(-(v7_s2), v7_33, -(v7_c0) * v7_14);
+        let v7_35 = Self::__fma(-(v7_s2), v7_33, -(v7_c0) * v7_14);
         let v7_36 = v7_33;
-        let v7_39 = Self::fma(v7_c2, v7_33, -(v7_c0) * v7_11);
-        let v7_40 = Self::fma(
+        let v7_39 = Self::__fma(v7_c2, v7_33, -(v7_c0) * v7_11);
+        let v7_40 = Self::__fma(
             0.15005,
             v7_s0,
-            Self::fma(0.0203, v7_39, Self::fma(0.4318, v7_36, 0.4318 * v7_35)),
+            Self::__fma(0.0203, v7_39, Self::__fma(0.4318, v7_36, 0.4318 * v7_35)),
         );
         let v7_41 = -(v7_27 * v7_s0);
         let v7_42 = -(v7_s0 * v7_29);
-        let v7_44 = Self::fma(
+        let v7_44 = Self::__fma(
             0.4318,
             v7_19,
-            Self::fma(0.0203, v7_13, (-0.15005) * v7_c0),
+            Self::__fma(0.0203, v7_13, (-0.15005) * v7_c0),
         );
-        let v7_46 = Self::fma(v7_s0, v7_44, v7_40 * v7_c0);
-        let v7_47 = Self::fma(0.15005, v7_s0, Self::fma(0.0203, v7_39, 0.4318 * v7_35));
-        let v7_49 = Self::fma(
+        let v7_46 = Self::__fma(v7_s0, v7_44, v7_40 * v7_c0);
+        let v7_47 = Self::__fma(
+            0.15005,
+            v7_s0,
+            Self::__fma(0.0203, v7_39, 0.4318 * v7_35),
+        );
+        let v7_49 = Self::__fma(
             0.0203,
             v7_13,
-            Self::fma(0.4318, v7_17, (-0.15005) * v7_c0),
+            Self::__fma(0.4318, v7_17, (-0.15005) * v7_c0),
         );
-        let v7_51 = Self::fma(v7_49, v7_s0, v7_c0 * v7_47);
-        let (v7_s52, v7_c52) = Self::sin_cos(q[3]);
-        let v7_57 = Self::fma(-(v7_39), v7_s52, -(v7_s0) * v7_c52);
+        let v7_51 = Self::__fma(v7_49, v7_s0, v7_c0 * v7_47);
+        let (v7_s52, v7_c52) = Self::__sin_cos(q[3]);
+        let v7_57 = Self::__fma(-(v7_39), v7_s52, -(v7_s0) * v7_c52);
         let v7_58 = -(v7_57);
-        let (v7_s59, v7_c59) = Self::sin_cos(q[4]);
-        let v7_63 = Self::fma(v7_39, v7_c52, -(v7_s0) * v7_s52);
-        let v7_67 = Self::fma(v7_35, v7_c59, -(v7_s59) * v7_63);
+        let (v7_s59, v7_c59) = Self::__sin_cos(q[4]);
+        let v7_63 = Self::__fma(v7_39, v7_c52, -(v7_s0) * v7_s52);
+        let v7_67 = Self::__fma(v7_35, v7_c59, -(v7_s59) * v7_63);
         let v7_68 = -(v7_c0);
-        let v7_71 = Self::fma(v7_c0, v7_c52, -(v7_13) * v7_s52);
+        let v7_71 = Self::__fma(v7_c0, v7_c52, -(v7_13) * v7_s52);
         let v7_72 = -(v7_71);
-        let v7_76 = Self::fma(v7_c0, v7_s52, v7_c52 * v7_13);
-        let v7_78 = Self::fma(-(v7_s59), v7_76, v7_c59 * v7_17);
+        let v7_76 = Self::__fma(v7_c0, v7_s52, v7_c52 * v7_13);
+        let v7_78 = Self::__fma(-(v7_s59), v7_76, v7_c59 * v7_17);
         let v7_80 = v7_23 * v7_s52;
-        let v7_83 = Self::fma(v7_c59, v7_26, -(v7_23 * v7_s59) * v7_c52);
+        let v7_83 = Self::__fma(v7_c59, v7_26, -(v7_23 * v7_s59) * v7_c52);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             m[(0, 0)] = v7_20;
@@ -2641,26 +2793,26 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v8_s0, v8_c0) = Self::sin_cos(q[4]);
-        let (v8_s2, v8_c2) = Self::sin_cos(q[3]);
-        let (v8_s4, v8_c4) = Self::sin_cos(q[2]);
+        let (v8_s0, v8_c0) = Self::__sin_cos(q[4]);
+        let (v8_s2, v8_c2) = Self::__sin_cos(q[3]);
+        let (v8_s4, v8_c4) = Self::__sin_cos(q[2]);
         let v8_6 = v8_c2 * v8_s4;
-        let v8_11 = Self::fma(v8_s0, v8_c4, v8_c0 * v8_6);
+        let v8_11 = Self::__fma(v8_s0, v8_c4, v8_c0 * v8_6);
         let v8_12 = (-0.00288) * v8_11;
-        let (v8_s13, v8_c13) = Self::sin_cos(q[1]);
+        let (v8_s13, v8_c13) = Self::__sin_cos(q[1]);
         let v8_18 = v8_c2 * v8_c4;
-        let v8_20 = Self::fma(-(v8_c0), v8_18, v8_s0 * v8_s4);
+        let v8_20 = Self::__fma(-(v8_c0), v8_18, v8_s0 * v8_s4);
         let v8_21 = 0.00288 * v8_20;
-        let v8_23 = Self::fma(v8_c13, v8_21, -(v8_12) * v8_s13);
+        let v8_23 = Self::__fma(v8_c13, v8_21, -(v8_12) * v8_s13);
         let v8_24 = v8_23 * v8_c13;
         let v8_25 = v8_21 * v8_c4;
         let v8_26 = v8_c0 * v8_s0;
         let v8_27 = v8_26;
-        let (v8_s28, v8_c28) = Self::sin_cos(q[5]);
-        let v8_33 = Self::fma(v8_s28, v8_s28, v8_c28 * v8_c28);
-        let v8_34 = Self::fma(0.00024216, v8_33, 0.0003);
+        let (v8_s28, v8_c28) = Self::__sin_cos(q[5]);
+        let v8_33 = Self::__fma(v8_s28, v8_s28, v8_c28 * v8_c28);
+        let v8_34 = Self::__fma(0.00024216, v8_33, 0.0003);
         let v8_35 = v8_34 * v8_26;
-        let v8_36 = Self::fma(2.0, v8_35, (-0.00068) * v8_27);
+        let v8_36 = Self::__fma(2.0, v8_35, (-0.00068) * v8_27);
         let v8_38 = v8_c0 * v8_c2;
         let v8_39 = v8_34 * v8_s0 * v8_s0;
         let v8_40 = v8_34 * v8_c0 * v8_c0;
@@ -2668,180 +2820,192 @@ impl Puma560 {
         let v8_42 = v8_s0 * v8_s0;
         let v8_43 = v8_c0 * v8_c0;
         let v8_44 = v8_42 - v8_43;
-        let v8_45 = Self::fma(0.00034, v8_44, -v8_41);
-        let v8_47 = Self::fma(v8_c2, v8_45, 0.001243584 * v8_38);
+        let v8_45 = Self::__fma(0.00034, v8_44, -v8_41);
+        let v8_47 = Self::__fma(v8_c2, v8_45, 0.001243584 * v8_38);
         let v8_48 = v8_47 * v8_s4;
-        let v8_49 = Self::fma(v8_36, v8_c4, v8_48);
+        let v8_49 = Self::__fma(v8_36, v8_c4, v8_48);
         let v8_51 = v8_47 * v8_c4;
-        let v8_52 = Self::fma((-2.0), v8_35, 0.00068 * v8_27);
-        let v8_54 = Self::fma(v8_52 * v8_c2, v8_c2, (-0.002487168) * v8_s0);
-        let v8_56 = Self::fma(v8_54, v8_s4, v8_51);
+        let v8_52 = Self::__fma((-2.0), v8_35, 0.00068 * v8_27);
+        let v8_54 = Self::__fma(v8_52 * v8_c2, v8_c2, (-0.002487168) * v8_s0);
+        let v8_56 = Self::__fma(v8_54, v8_s4, v8_51);
         let v8_59 = v8_c0 * v8_s2;
         let v8_60 = v8_59;
-        let v8_61 = Self::fma(
+        let v8_61 = Self::__fma(
             v8_56,
             v8_s4,
-            Self::fma(v8_49, v8_c4, Self::fma(0.000864288, v8_60, 0.0406 * v8_25)),
+            Self::__fma(v8_49, v8_c4, Self::__fma(0.000864288, v8_60, 0.0406 * v8_25)),
         );
-        let v8_64 = Self::fma(v8_54, v8_c4, -v8_48);
-        let v8_67 = Self::fma(-(v8_36), v8_s4, v8_51);
-        let v8_71 = Self::fma(v8_12, v8_c4, v8_s4 * v8_21);
-        let v8_72 = Self::fma(v8_67, v8_c4, Self::fma(v8_64, v8_s4, (-0.0203) * v8_71));
-        let v8_74 = Self::fma(v8_s13, v8_72, v8_c13 * v8_61);
+        let v8_64 = Self::__fma(v8_54, v8_c4, -v8_48);
+        let v8_67 = Self::__fma(-(v8_36), v8_s4, v8_51);
+        let v8_71 = Self::__fma(v8_12, v8_c4, v8_s4 * v8_21);
+        let v8_72 = Self::__fma(
+            v8_67,
+            v8_c4,
+            Self::__fma(v8_64, v8_s4, (-0.0203) * v8_71),
+        );
+        let v8_74 = Self::__fma(v8_s13, v8_72, v8_c13 * v8_61);
         let v8_77 = v8_12 * v8_s4;
-        let v8_79 = Self::fma(
+        let v8_79 = Self::__fma(
             v8_64,
             v8_c4,
-            Self::fma(-(v8_67), v8_s4, Self::fma(0.000864288, v8_60, 0.0406 * v8_77)),
+            Self::__fma(-(v8_67), v8_s4, Self::__fma(0.000864288, v8_60, 0.0406 * v8_77)),
         );
-        let v8_83 = Self::fma(
+        let v8_83 = Self::__fma(
             -(v8_49),
             v8_s4,
-            Self::fma(v8_56, v8_c4, (-0.0203) * v8_71),
+            Self::__fma(v8_56, v8_c4, (-0.0203) * v8_71),
         );
-        let v8_85 = Self::fma(v8_c13, v8_83, v8_79 * v8_s13);
-        let v8_87 = Self::fma(v8_85, v8_s13, Self::fma(v8_74, v8_c13, 0.8636 * v8_24));
+        let v8_85 = Self::__fma(v8_c13, v8_83, v8_79 * v8_s13);
+        let v8_87 = Self::__fma(
+            v8_85,
+            v8_s13,
+            Self::__fma(v8_74, v8_c13, 0.8636 * v8_24),
+        );
         let v8_89 = v8_87 * qd[4];
-        let v8_90 = Self::fma(0.00288, v8_c0, 0.01558);
-        let v8_91 = Self::fma(0.00034, v8_42, v8_40 + 0.00209602);
-        let v8_93 = Self::fma(0.00024216, v8_33, 0.00249602);
-        let v8_95 = Self::fma(v8_93 * v8_s2, v8_s2, v8_91 * v8_c2 * v8_c2);
-        let v8_96 = Self::fma(0.8636, v8_90, v8_95 + 0.323538338);
-        let v8_98 = Self::fma((-0.00034), v8_27, v8_35);
+        let v8_90 = Self::__fma(0.00288, v8_c0, 0.01558);
+        let v8_91 = Self::__fma(0.00034, v8_42, v8_40 + 0.00209602);
+        let v8_93 = Self::__fma(0.00024216, v8_33, 0.00249602);
+        let v8_95 = Self::__fma(v8_93 * v8_s2, v8_s2, v8_91 * v8_c2 * v8_c2);
+        let v8_96 = Self::__fma(0.8636, v8_90, v8_95 + 0.323538338);
+        let v8_98 = Self::__fma((-0.00034), v8_27, v8_35);
         let v8_99 = v8_98 * v8_c2;
         let v8_100 = v8_c2 * v8_s0;
         let v8_101 = v8_100;
-        let v8_102 = Self::fma(0.001243584, v8_101, v8_99 + 0.0068208);
+        let v8_102 = Self::__fma(0.001243584, v8_101, v8_99 + 0.0068208);
         let v8_103 = v8_102 * v8_c4;
-        let v8_104 = Self::fma(v8_96, v8_s4, v8_103);
+        let v8_104 = Self::__fma(v8_96, v8_s4, v8_103);
         let v8_105 = -v8_104;
         let v8_107 = v8_102 * v8_s4;
-        let v8_108 = Self::fma(0.00034, v8_43, v8_39 + 0.01673232);
-        let v8_110 = Self::fma(v8_108, v8_c4, v8_107);
+        let v8_108 = Self::__fma(0.00034, v8_43, v8_39 + 0.01673232);
+        let v8_110 = Self::__fma(v8_108, v8_c4, v8_107);
         let v8_111 = -v8_110;
         let v8_113 = v8_s4 * v8_c4;
-        let v8_115 = Self::fma(v8_96, v8_c4, -v8_107);
-        let v8_118 = Self::fma(-(v8_108), v8_s4, v8_103);
-        let v8_120 = Self::fma(v8_118, v8_c4, v8_115 * v8_s4);
-        let v8_121 = Self::fma((-0.00288), v8_101, (-0.09744));
-        let v8_123 = Self::fma(0.00288, v8_c0, 0.89133);
+        let v8_115 = Self::__fma(v8_96, v8_c4, -v8_107);
+        let v8_118 = Self::__fma(-(v8_108), v8_s4, v8_103);
+        let v8_120 = Self::__fma(v8_118, v8_c4, v8_115 * v8_s4);
+        let v8_121 = Self::__fma((-0.00288), v8_101, (-0.09744));
+        let v8_123 = Self::__fma(0.00288, v8_c0, 0.89133);
         let v8_124 = v8_123 * v8_c4;
-        let v8_125 = Self::fma(v8_s4, v8_121, v8_124);
+        let v8_125 = Self::__fma(v8_s4, v8_121, v8_124);
         let v8_126 = v8_125;
         let v8_127 = v8_c4 * v8_126;
-        let v8_130 = Self::fma(-(v8_121), v8_c4, v8_123 * v8_s4);
+        let v8_130 = Self::__fma(-(v8_121), v8_c4, v8_123 * v8_s4);
         let v8_131 = -v8_130;
         let v8_132 = v8_s4 * v8_131;
         let v8_133 = v8_127 + v8_132;
-        let v8_134 = Self::fma(
+        let v8_134 = Self::__fma(
             -(v8_s4),
             v8_111,
-            Self::fma(
+            Self::__fma(
                 v8_105,
                 v8_c4,
-                Self::fma(0.0406, v8_133, Self::fma(0.004986289, v8_113, -v8_120)),
+                Self::__fma(0.0406, v8_133, Self::__fma(0.004986289, v8_113, -v8_120)),
             ),
         );
         let v8_136 = v8_131 * v8_c4;
-        let v8_139 = Self::fma(-(v8_115), v8_c4, v8_118 * v8_s4);
+        let v8_139 = Self::__fma(-(v8_115), v8_c4, v8_118 * v8_s4);
         let v8_140 = v8_104;
         let v8_142 = v8_110;
-        let v8_144 = Self::fma(v8_142, v8_c4, v8_140 * v8_s4);
+        let v8_144 = Self::__fma(v8_142, v8_c4, v8_140 * v8_s4);
         let v8_145 = v8_s4 * v8_126;
         let v8_146 = -v8_125;
-        let v8_148 = Self::fma(-(v8_146), v8_s4, v8_145);
+        let v8_148 = Self::__fma(-(v8_146), v8_s4, v8_145);
         let v8_149 = v8_c4 * v8_c4;
         let v8_150 = v8_s4 * v8_s4;
         let v8_151 = v8_149 - v8_150;
-        let v8_152 = Self::fma(
+        let v8_152 = Self::__fma(
             (-0.0024931445),
             v8_151,
-            Self::fma(0.0203, v8_148, Self::fma((-0.0406), v8_136, -v8_139 - v8_144)),
+            Self::__fma(0.0203, v8_148, Self::__fma((-0.0406), v8_136, -v8_139 - v8_144)),
         );
-        let v8_154 = Self::fma(v8_152, v8_c13, v8_s13 * v8_134);
-        let v8_156 = Self::fma(0.122815, v8_c4, -v8_130);
-        let v8_158 = Self::fma((-0.122815), v8_s4, -v8_125);
-        let v8_160 = Self::fma(v8_c13, v8_158, -(v8_156) * v8_s13);
+        let v8_154 = Self::__fma(v8_152, v8_c13, v8_s13 * v8_134);
+        let v8_156 = Self::__fma(0.122815, v8_c4, -v8_130);
+        let v8_158 = Self::__fma((-0.122815), v8_s4, -v8_125);
+        let v8_160 = Self::__fma(v8_c13, v8_158, -(v8_156) * v8_s13);
         let v8_161 = v8_c13 * v8_160;
         let v8_162 = v8_146 * v8_c4;
-        let v8_165 = Self::fma(-(v8_140), v8_c4, v8_142 * v8_s4);
-        let v8_166 = Self::fma(
+        let v8_165 = Self::__fma(-(v8_140), v8_c4, v8_142 * v8_s4);
+        let v8_166 = Self::__fma(
             (-0.004986289),
             v8_113,
-            Self::fma((-0.0406), v8_132, Self::fma(0.0406, v8_162, v8_120 - v8_165)),
+            Self::__fma((-0.0406), v8_132, Self::__fma(0.0406, v8_162, v8_120 - v8_165)),
         );
-        let v8_170 = Self::fma(
+        let v8_170 = Self::__fma(
             v8_105,
             v8_s4,
-            Self::fma(
+            Self::__fma(
                 v8_c4,
                 v8_111,
-                Self::fma(
+                Self::__fma(
                     (-0.0024931445),
                     v8_151,
-                    Self::fma(0.0203, v8_148, Self::fma((-0.0406), v8_136, -v8_139)),
+                    Self::__fma(0.0203, v8_148, Self::__fma((-0.0406), v8_136, -v8_139)),
                 ),
             ),
         );
-        let v8_172 = Self::fma(v8_s13, v8_170, v8_c13 * v8_166);
-        let v8_174 = Self::fma(
+        let v8_172 = Self::__fma(v8_s13, v8_170, v8_c13 * v8_166);
+        let v8_174 = Self::__fma(
             v8_c13,
             v8_172,
-            Self::fma(v8_154, v8_s13, 0.8636 * v8_161),
+            Self::__fma(v8_154, v8_s13, 0.8636 * v8_161),
         );
         let v8_176 = v8_174 * qd[2];
-        let v8_177 = Self::fma(
+        let v8_177 = Self::__fma(
             (-0.0203),
             v8_133,
-            Self::fma((-0.0024931445), v8_113, -v8_165 + 0.03798072),
+            Self::__fma((-0.0024931445), v8_113, -v8_165 + 0.03798072),
         );
-        let v8_179 = Self::fma(0.00041209, v8_150, 0.0225150025);
+        let v8_179 = Self::__fma(0.00041209, v8_150, 0.0225150025);
         let v8_180 = v8_s0 * v8_s2;
         let v8_181 = v8_180;
-        let v8_182 = Self::fma((-0.00288), v8_181, (-0.06768));
-        let v8_183 = Self::fma(
+        let v8_182 = Self::__fma((-0.00288), v8_181, (-0.06768));
+        let v8_183 = Self::__fma(
             (-0.3001),
             v8_182,
-            Self::fma(0.0406, v8_145, Self::fma(6.05, v8_179, -v8_139 + 1.03118515)),
+            Self::__fma(0.0406, v8_145, Self::__fma(6.05, v8_179, -v8_139 + 1.03118515)),
         );
-        let v8_185 = Self::fma(v8_183, v8_s13, v8_c13 * v8_177);
+        let v8_185 = Self::__fma(v8_183, v8_s13, v8_c13 * v8_177);
         let v8_187 = v8_c13 * v8_s13;
-        let v8_188 = Self::fma(0.00041209, v8_149, 0.0225150025);
-        let v8_189 = Self::fma(
+        let v8_188 = Self::__fma(0.00041209, v8_149, 0.0225150025);
+        let v8_189 = Self::__fma(
             0.0406,
             v8_136,
-            Self::fma(6.05, v8_188, Self::fma((-0.3001), v8_182, v8_144 + 3.727456406)),
+            Self::__fma(
+                6.05,
+                v8_188,
+                Self::__fma((-0.3001), v8_182, v8_144 + 3.727456406),
+            ),
         );
-        let v8_191 = Self::fma(
+        let v8_191 = Self::__fma(
             (-0.0203),
             v8_133,
-            Self::fma((-0.0024931445), v8_113, v8_120 + 0.03798072),
+            Self::__fma((-0.0024931445), v8_113, v8_120 + 0.03798072),
         );
-        let v8_193 = Self::fma(v8_s13, v8_191, v8_c13 * v8_189);
-        let v8_197 = Self::fma(-(v8_s13), v8_189, v8_c13 * v8_191);
-        let v8_201 = Self::fma(-(v8_177), v8_s13, v8_c13 * v8_183);
-        let v8_203 = Self::fma(0.122815, v8_c4, -v8_130 + (-6.33012));
-        let v8_205 = Self::fma(0.122815, v8_s4, v8_125 + 0.1044);
-        let v8_207 = Self::fma(-(v8_205), v8_c13, -(v8_s13) * v8_203);
+        let v8_193 = Self::__fma(v8_s13, v8_191, v8_c13 * v8_189);
+        let v8_197 = Self::__fma(-(v8_s13), v8_189, v8_c13 * v8_191);
+        let v8_201 = Self::__fma(-(v8_177), v8_s13, v8_c13 * v8_183);
+        let v8_203 = Self::__fma(0.122815, v8_c4, -v8_130 + (-6.33012));
+        let v8_205 = Self::__fma(0.122815, v8_s4, v8_125 + 0.1044);
+        let v8_207 = Self::__fma(-(v8_205), v8_c13, -(v8_s13) * v8_203);
         let v8_208 = v8_207 * v8_c13;
-        let v8_211 = Self::fma(-(v8_205), v8_s13, v8_c13 * v8_203);
+        let v8_211 = Self::__fma(-(v8_205), v8_s13, v8_c13 * v8_203);
         let v8_212 = v8_211 * v8_s13;
-        let v8_213 = Self::fma(
+        let v8_213 = Self::__fma(
             v8_201,
             v8_s13,
-            Self::fma(
+            Self::__fma(
                 v8_c13,
                 v8_197,
-                Self::fma(
+                Self::__fma(
                     -(v8_193),
                     v8_s13,
-                    Self::fma(
+                    Self::__fma(
                         v8_c13,
                         v8_185,
-                        Self::fma(
+                        Self::__fma(
                             (-0.8636),
                             v8_212,
-                            Self::fma(0.8636, v8_208, (-8.744563156) * v8_187),
+                            Self::__fma(0.8636, v8_208, (-8.744563156) * v8_187),
                         ),
                     ),
                 ),
@@ -2852,496 +3016,536 @@ impl Puma560 {
         let v8_217 = v8_c13 * v8_216;
         let v8_218 = v8_s4 * v8_180;
         let v8_219 = v8_s13 * v8_218;
-        let v8_220 = Self::fma((-0.00288), v8_219, 0.00288 * v8_217);
+        let v8_220 = Self::__fma((-0.00288), v8_219, 0.00288 * v8_217);
         let v8_221 = v8_220 * v8_c13;
         let v8_222 = v8_c2 * v8_s2;
-        let v8_225 = Self::fma(-(v8_91), v8_222, v8_93 * v8_222);
+        let v8_225 = Self::__fma(-(v8_91), v8_222, v8_93 * v8_222);
         let v8_226 = 2.0 * v8_225;
         let v8_228 = v8_98 * v8_s2;
-        let v8_229 = Self::fma((-0.001243584), v8_181, -v8_228);
-        let v8_231 = Self::fma(-(v8_229), v8_s4, v8_226 * v8_c4);
+        let v8_229 = Self::__fma((-0.001243584), v8_181, -v8_228);
+        let v8_231 = Self::__fma(-(v8_229), v8_s4, v8_226 * v8_c4);
         let v8_233 = v8_s4 * v8_216;
-        let v8_235 = Self::fma(
+        let v8_235 = Self::__fma(
             v8_229 * v8_c4,
             v8_c4,
-            Self::fma(v8_231, v8_s4, (-0.000116928) * v8_233),
+            Self::__fma(v8_231, v8_s4, (-0.000116928) * v8_233),
         );
         let v8_237 = v8_c4 * v8_c4 * v8_180;
         let v8_238 = v8_c4 * v8_229;
         let v8_239 = v8_238;
-        let v8_241 = Self::fma(v8_226, v8_s4, v8_239);
+        let v8_241 = Self::__fma(v8_226, v8_s4, v8_239);
         let v8_243 = v8_s4 * v8_238;
-        let v8_244 = Self::fma(
+        let v8_244 = Self::__fma(
             v8_241,
             v8_s4,
-            Self::fma(0.000864288, v8_101, Self::fma(0.000116928, v8_237, v8_243)),
+            Self::__fma(0.000864288, v8_101, Self::__fma(0.000116928, v8_237, v8_243)),
         );
-        let v8_246 = Self::fma(v8_244, v8_c13, v8_235 * v8_s13);
-        let v8_250 = Self::fma(
+        let v8_246 = Self::__fma(v8_244, v8_c13, v8_235 * v8_s13);
+        let v8_250 = Self::__fma(
             v8_241,
             v8_c4,
-            Self::fma(-(v8_229 * v8_s4), v8_s4, (-0.000116928) * v8_233),
+            Self::__fma(-(v8_229 * v8_s4), v8_s4, (-0.000116928) * v8_233),
         );
         let v8_252 = v8_s4 * v8_s4 * v8_180;
-        let v8_254 = Self::fma(
+        let v8_254 = Self::__fma(
             v8_231,
             v8_c4,
-            Self::fma(0.000864288, v8_101, Self::fma(0.000116928, v8_252, -v8_243)),
+            Self::__fma(0.000864288, v8_101, Self::__fma(0.000116928, v8_252, -v8_243)),
         );
-        let v8_256 = Self::fma(v8_254, v8_s13, v8_250 * v8_c13);
-        let v8_258 = Self::fma(
+        let v8_256 = Self::__fma(v8_254, v8_s13, v8_250 * v8_c13);
+        let v8_258 = Self::__fma(
             v8_s13,
             v8_256,
-            Self::fma(v8_246, v8_c13, 0.8636 * v8_221),
+            Self::__fma(v8_246, v8_c13, 0.8636 * v8_221),
         );
         let v8_260 = v8_258 * qd[3];
-        let v8_261 = Self::fma(
+        let v8_261 = Self::__fma(
             0.5,
             v8_260,
-            Self::fma(0.5, v8_215, Self::fma(0.5, v8_176, 0.5 * v8_89)),
+            Self::__fma(0.5, v8_215, Self::__fma(0.5, v8_176, 0.5 * v8_89)),
         );
         let v8_262 = -v8_225 + (-0.001373904);
-        let v8_264 = Self::fma(0.001243584, v8_181, v8_228 + 0.0047376);
-        let v8_266 = Self::fma(v8_264, v8_c4, v8_262 * v8_s4);
+        let v8_264 = Self::__fma(0.001243584, v8_181, v8_228 + 0.0047376);
+        let v8_266 = Self::__fma(v8_264, v8_c4, v8_262 * v8_s4);
         let v8_267 = v8_266;
         let v8_268 = v8_182 * v8_s4;
-        let v8_269 = Self::fma(
+        let v8_269 = Self::__fma(
             (-0.15005),
             v8_126,
-            Self::fma(
+            Self::__fma(
                 0.0203,
                 v8_268,
-                Self::fma((-0.01842839075), v8_s4, -v8_267 + (-0.023751)),
+                Self::__fma((-0.01842839075), v8_s4, -v8_267 + (-0.023751)),
             ),
         );
         let v8_271 = v8_182 * v8_c4;
         let v8_272 = -v8_182 + 4.8663025;
-        let v8_275 = Self::fma(-(v8_262), v8_c4, v8_264 * v8_s4);
+        let v8_275 = Self::__fma(-(v8_262), v8_c4, v8_264 * v8_s4);
         let v8_276 = -v8_275;
-        let v8_277 = Self::fma(
+        let v8_277 = Self::__fma(
             (-0.01842839075),
             v8_c4,
-            Self::fma(
+            Self::__fma(
                 (-0.4318),
                 v8_272,
-                Self::fma(
+                Self::__fma(
                     (-0.15005),
                     v8_131,
-                    Self::fma(0.0203, v8_271, -v8_276 + 1.4401023),
+                    Self::__fma(0.0203, v8_271, -v8_276 + 1.4401023),
                 ),
             ),
         );
-        let v8_279 = Self::fma(v8_c13, v8_277, -(v8_s13) * v8_269);
+        let v8_279 = Self::__fma(v8_c13, v8_277, -(v8_s13) * v8_269);
         let v8_281 = v8_c4 * v8_59;
         let v8_282 = v8_45 * v8_s2;
-        let v8_283 = Self::fma(0.001243584, v8_60, v8_282);
+        let v8_283 = Self::__fma(0.001243584, v8_60, v8_282);
         let v8_285 = v8_52 * v8_222;
-        let v8_287 = Self::fma(
+        let v8_287 = Self::__fma(
             -(v8_c4),
             v8_285,
-            Self::fma(
+            Self::__fma(
                 v8_283,
                 v8_s4,
-                Self::fma(
+                Self::__fma(
                     (-0.000432144),
                     v8_20,
-                    Self::fma((-0.001243584), v8_60, (-0.000058464) * v8_281),
+                    Self::__fma((-0.001243584), v8_60, (-0.000058464) * v8_281),
                 ),
             ),
         );
         let v8_291 = v8_s4 * v8_59;
-        let v8_292 = Self::fma(
+        let v8_292 = Self::__fma(
             -(v8_s4),
             v8_285,
-            Self::fma(
+            Self::__fma(
                 -(v8_283),
                 v8_c4,
-                Self::fma(0.000432144, v8_11, (-0.000058464) * v8_291),
+                Self::__fma(0.000432144, v8_11, (-0.000058464) * v8_291),
             ),
         );
-        let v8_294 = Self::fma(v8_c13, v8_292, v8_287 * v8_s13);
+        let v8_294 = Self::__fma(v8_c13, v8_292, v8_287 * v8_s13);
         let v8_296 = v8_s4 * v8_100;
         let v8_297 = v8_218;
-        let v8_300 = Self::fma(v8_91 * v8_s2, v8_s2, -v8_95);
-        let v8_301 = Self::fma(v8_c2 * v8_c2, v8_93, v8_300);
+        let v8_300 = Self::__fma(v8_91 * v8_s2, v8_s2, -v8_95);
+        let v8_301 = Self::__fma(v8_c2 * v8_c2, v8_93, v8_300);
         let v8_302 = -v8_301;
-        let v8_304 = Self::fma(0.001243584, v8_101, v8_99);
-        let v8_306 = Self::fma(
+        let v8_304 = Self::__fma(0.001243584, v8_101, v8_99);
+        let v8_306 = Self::__fma(
             -(v8_304),
             v8_c4,
-            Self::fma(
+            Self::__fma(
                 -(v8_302),
                 v8_s4,
-                Self::fma((-0.000432144), v8_297, (-0.000058464) * v8_296),
+                Self::__fma((-0.000432144), v8_297, (-0.000058464) * v8_296),
             ),
         );
         let v8_308 = v8_c4 * v8_100;
         let v8_309 = v8_216;
-        let v8_312 = Self::fma(
+        let v8_312 = Self::__fma(
             -(v8_302),
             v8_c4,
-            Self::fma(
+            Self::__fma(
                 v8_304,
                 v8_s4,
-                Self::fma(
+                Self::__fma(
                     (-0.001243584),
                     v8_101,
-                    Self::fma((-0.000432144), v8_309, (-0.000058464) * v8_308),
+                    Self::__fma((-0.000432144), v8_309, (-0.000058464) * v8_308),
                 ),
             ),
         );
-        let v8_314 = Self::fma(v8_312, v8_s13, v8_306 * v8_c13);
-        let v8_316 = Self::fma(
+        let v8_314 = Self::__fma(v8_312, v8_s13, v8_306 * v8_c13);
+        let v8_316 = Self::__fma(
             0.15005,
             v8_130,
-            Self::fma((-0.01842839075), v8_c4, Self::fma(0.0203, v8_271, v8_275)),
+            Self::__fma((-0.01842839075), v8_c4, Self::__fma(0.0203, v8_271, v8_275)),
         );
-        let v8_318 = Self::fma(
+        let v8_318 = Self::__fma(
             0.15005,
             v8_125,
-            Self::fma((-0.0203), v8_268, Self::fma(0.01842839075, v8_s4, v8_266)),
+            Self::__fma((-0.0203), v8_268, Self::__fma(0.01842839075, v8_s4, v8_266)),
         );
-        let v8_320 = Self::fma(v8_318, v8_s13, v8_316 * v8_c13);
-        let v8_322 = Self::fma(v8_320, qd[2], v8_314 * qd[3]);
-        let v8_323 = Self::fma(v8_294, qd[4], v8_322);
+        let v8_320 = Self::__fma(v8_318, v8_s13, v8_316 * v8_c13);
+        let v8_322 = Self::__fma(v8_320, qd[2], v8_314 * qd[3]);
+        let v8_323 = Self::__fma(v8_294, qd[4], v8_322);
         let v8_325 = v8_c0 * v8_s4;
-        let v8_326 = Self::fma((-0.00004), v8_325, (-0.00004) * v8_308);
+        let v8_326 = Self::__fma((-0.00004), v8_325, (-0.00004) * v8_308);
         let v8_327 = v8_326 * v8_c13;
-        let v8_329 = Self::fma(v8_c0, v8_c4, -v8_296);
+        let v8_329 = Self::__fma(v8_c0, v8_c4, -v8_296);
         let v8_330 = 0.00004 * v8_329;
-        let v8_332 = Self::fma(-(v8_330), v8_s13, v8_327);
-        let v8_334 = Self::fma((-0.000432144), v8_38, (-0.000058464) * v8_60);
-        let v8_336 = Self::fma(0.00024216, v8_33, 0.0004);
-        let v8_337 = Self::fma((-0.001243584), v8_c0, -v8_336);
+        let v8_332 = Self::__fma(-(v8_330), v8_s13, v8_327);
+        let v8_334 = Self::__fma((-0.000432144), v8_38, (-0.000058464) * v8_60);
+        let v8_336 = Self::__fma(0.00024216, v8_33, 0.0004);
+        let v8_337 = Self::__fma((-0.001243584), v8_c0, -v8_336);
         let v8_338 = v8_s2 * v8_337;
         let v8_339 = v8_338;
-        let v8_340 = Self::fma(0.000432144, v8_s0, -v8_339);
-        let v8_342 = Self::fma(v8_340, v8_s4, v8_334 * v8_c4);
-        let v8_343 = Self::fma((-0.001243584), v8_60, v8_342);
-        let v8_347 = Self::fma(v8_340, v8_c4, -(v8_334) * v8_s4);
+        let v8_340 = Self::__fma(0.000432144, v8_s0, -v8_339);
+        let v8_342 = Self::__fma(v8_340, v8_s4, v8_334 * v8_c4);
+        let v8_343 = Self::__fma((-0.001243584), v8_60, v8_342);
+        let v8_347 = Self::__fma(v8_340, v8_c4, -(v8_334) * v8_s4);
         let v8_348 = v8_347 * v8_c13;
-        let v8_349 = Self::fma(-(v8_343), v8_s13, v8_348);
-        let v8_353 = Self::fma(0.001243584, v8_s0, Self::fma((-0.00034), v8_27, v8_35));
+        let v8_349 = Self::__fma(-(v8_343), v8_s13, v8_348);
+        let v8_353 = Self::__fma(
+            0.001243584,
+            v8_s0,
+            Self::__fma((-0.00034), v8_27, v8_35),
+        );
         let v8_354 = v8_c2 * v8_353;
-        let v8_356 = Self::fma(
+        let v8_356 = Self::__fma(
             (-0.000058464),
             v8_101,
-            Self::fma(0.000432144, v8_181, Self::fma(0.00034, v8_43, v8_39 + 0.0013)),
+            Self::__fma(0.000432144, v8_181, Self::__fma(0.00034, v8_43, v8_39 + 0.0013)),
         );
-        let v8_358 = Self::fma(v8_356, v8_c4, v8_s4 * v8_354);
-        let v8_359 = Self::fma((-0.001243584), v8_101, v8_358);
-        let v8_363 = Self::fma(-(v8_356), v8_s4, v8_c4 * v8_354);
+        let v8_358 = Self::__fma(v8_356, v8_c4, v8_s4 * v8_354);
+        let v8_359 = Self::__fma((-0.001243584), v8_101, v8_358);
+        let v8_363 = Self::__fma(-(v8_356), v8_s4, v8_c4 * v8_354);
         let v8_364 = v8_363 * v8_c13;
-        let v8_365 = Self::fma(-(v8_359), v8_s13, v8_364);
-        let v8_367 = Self::fma((-0.15005), v8_123, -v8_264);
-        let v8_369 = Self::fma((-0.00288), v8_101, 0.025375);
-        let v8_370 = Self::fma(0.0203, v8_182, Self::fma((-0.15005), v8_369, -v8_262));
-        let v8_372 = Self::fma(v8_370, v8_s4, v8_367 * v8_c4);
+        let v8_365 = Self::__fma(-(v8_359), v8_s13, v8_364);
+        let v8_367 = Self::__fma((-0.15005), v8_123, -v8_264);
+        let v8_369 = Self::__fma((-0.00288), v8_101, 0.025375);
+        let v8_370 = Self::__fma(
+            0.0203,
+            v8_182,
+            Self::__fma((-0.15005), v8_369, -v8_262),
+        );
+        let v8_372 = Self::__fma(v8_370, v8_s4, v8_367 * v8_c4);
         let v8_373 = v8_372;
-        let v8_377 = Self::fma(v8_370, v8_c4, -(v8_367) * v8_s4);
+        let v8_377 = Self::__fma(v8_370, v8_c4, -(v8_367) * v8_s4);
         let v8_378 = v8_377 * v8_c13;
-        let v8_379 = Self::fma(-(v8_373), v8_s13, v8_378);
-        let v8_381 = Self::fma(qd[2], v8_379, v8_365 * qd[3]);
-        let v8_382 = Self::fma(v8_213, qd[0], v8_381);
-        let v8_383 = Self::fma(v8_349, qd[4], v8_382);
-        let v8_384 = Self::fma(qd[5], v8_332, v8_383);
-        let v8_385 = Self::fma(v8_279, qd[1], Self::fma(0.5, v8_384, 0.5 * v8_323));
+        let v8_379 = Self::__fma(-(v8_373), v8_s13, v8_378);
+        let v8_381 = Self::__fma(qd[2], v8_379, v8_365 * qd[3]);
+        let v8_382 = Self::__fma(v8_213, qd[0], v8_381);
+        let v8_383 = Self::__fma(v8_349, qd[4], v8_382);
+        let v8_384 = Self::__fma(qd[5], v8_332, v8_383);
+        let v8_385 = Self::__fma(v8_279, qd[1], Self::__fma(0.5, v8_384, 0.5 * v8_323));
         let v8_386 = -v8_372;
-        let v8_388 = Self::fma(v8_386, v8_s13, v8_378);
+        let v8_388 = Self::__fma(v8_386, v8_s13, v8_378);
         let v8_390 = (-0.00004) * v8_329;
-        let v8_392 = Self::fma(v8_s13, v8_390, v8_327);
+        let v8_392 = Self::__fma(v8_s13, v8_390, v8_327);
         let v8_394 = -v8_342;
-        let v8_396 = Self::fma(v8_394, v8_s13, v8_348);
+        let v8_396 = Self::__fma(v8_394, v8_s13, v8_348);
         let v8_400 = -v8_358;
-        let v8_402 = Self::fma(v8_s13, v8_400, v8_364);
-        let v8_404 = Self::fma(qd[3], v8_402, v8_174 * qd[0]);
-        let v8_405 = Self::fma(v8_320, qd[1], v8_404);
-        let v8_406 = Self::fma(v8_396, qd[4], v8_405);
-        let v8_407 = Self::fma(qd[5], v8_392, v8_406);
-        let v8_408 = Self::fma((-0.001243584), v8_101, -v8_99);
-        let v8_410 = Self::fma(
+        let v8_402 = Self::__fma(v8_s13, v8_400, v8_364);
+        let v8_404 = Self::__fma(qd[3], v8_402, v8_174 * qd[0]);
+        let v8_405 = Self::__fma(v8_320, qd[1], v8_404);
+        let v8_406 = Self::__fma(v8_396, qd[4], v8_405);
+        let v8_407 = Self::__fma(qd[5], v8_392, v8_406);
+        let v8_408 = Self::__fma((-0.001243584), v8_101, -v8_99);
+        let v8_410 = Self::__fma(
             (-0.000058464),
             v8_101,
-            Self::fma((-0.000432144), v8_181, v8_301),
+            Self::__fma((-0.000432144), v8_181, v8_301),
         );
-        let v8_412 = Self::fma(v8_410, v8_c4, -(v8_s4) * v8_408);
-        let v8_416 = Self::fma(v8_408, v8_c4, v8_410 * v8_s4);
-        let v8_418 = Self::fma(v8_c13, v8_416, v8_s13 * v8_412);
-        let v8_421 = Self::fma(
+        let v8_412 = Self::__fma(v8_410, v8_c4, -(v8_s4) * v8_408);
+        let v8_416 = Self::__fma(v8_408, v8_c4, v8_410 * v8_s4);
+        let v8_418 = Self::__fma(v8_c13, v8_416, v8_s13 * v8_412);
+        let v8_421 = Self::__fma(
             0.000432144,
             v8_s0,
-            Self::fma((-0.001243584), v8_60, -v8_282),
+            Self::__fma((-0.001243584), v8_60, -v8_282),
         );
         let v8_423 = v8_285;
-        let v8_424 = Self::fma(
+        let v8_424 = Self::__fma(
             0.000432144,
             v8_38,
-            Self::fma((-0.000058464), v8_60, -v8_423),
+            Self::__fma((-0.000058464), v8_60, -v8_423),
         );
-        let v8_426 = Self::fma(v8_424, v8_c4, -(v8_s4) * v8_421);
-        let v8_430 = Self::fma(v8_424, v8_s4, v8_c4 * v8_421);
-        let v8_432 = Self::fma(v8_430, v8_c13, v8_426 * v8_s13);
-        let v8_434 = Self::fma(v8_432, qd[4], v8_379 * qd[1]);
-        let v8_435 = Self::fma(qd[3], v8_418, v8_434);
-        let v8_436 = Self::fma(v8_388, qd[2], Self::fma(0.5, v8_435, 0.5 * v8_407));
+        let v8_426 = Self::__fma(v8_424, v8_c4, -(v8_s4) * v8_421);
+        let v8_430 = Self::__fma(v8_424, v8_s4, v8_c4 * v8_421);
+        let v8_432 = Self::__fma(v8_430, v8_c13, v8_426 * v8_s13);
+        let v8_434 = Self::__fma(v8_432, qd[4], v8_379 * qd[1]);
+        let v8_435 = Self::__fma(qd[3], v8_418, v8_434);
+        let v8_436 = Self::__fma(v8_388, qd[2], Self::__fma(0.5, v8_435, 0.5 * v8_407));
         let v8_437 = v8_s2 * v8_353;
-        let v8_439 = Self::fma(0.000432144, v8_101, 0.000058464 * v8_181);
+        let v8_439 = Self::__fma(0.000432144, v8_101, 0.000058464 * v8_181);
         let v8_440 = v8_439 * v8_c4;
-        let v8_441 = Self::fma(-(v8_s4), v8_437, Self::fma(0.001243584, v8_181, v8_440));
+        let v8_441 = Self::__fma(
+            -(v8_s4),
+            v8_437,
+            Self::__fma(0.001243584, v8_181, v8_440),
+        );
         let v8_443 = v8_439 * v8_s4;
-        let v8_445 = Self::fma(-(v8_c4), v8_437, -v8_443);
-        let v8_447 = Self::fma(v8_445, v8_s13, v8_c13 * v8_441);
+        let v8_445 = Self::__fma(-(v8_c4), v8_437, -v8_443);
+        let v8_447 = Self::__fma(v8_445, v8_s13, v8_c13 * v8_441);
         let v8_450 = v8_c13 * v8_218;
         let v8_451 = v8_s13 * v8_216;
-        let v8_452 = Self::fma(0.00004, v8_451, 0.00004 * v8_450);
-        let v8_455 = Self::fma((-0.000058464), v8_38, 0.000432144 * v8_60);
-        let v8_458 = Self::fma(-(v8_337), v8_18, -(v8_455) * v8_s4);
-        let v8_462 = Self::fma(
+        let v8_452 = Self::__fma(0.00004, v8_451, 0.00004 * v8_450);
+        let v8_455 = Self::__fma((-0.000058464), v8_38, 0.000432144 * v8_60);
+        let v8_458 = Self::__fma(-(v8_337), v8_18, -(v8_455) * v8_s4);
+        let v8_462 = Self::__fma(
             v8_455,
             v8_c4,
-            Self::fma(-(v8_337), v8_6, (-0.001243584) * v8_38),
+            Self::__fma(-(v8_337), v8_6, (-0.001243584) * v8_38),
         );
-        let v8_464 = Self::fma(v8_462, v8_c13, v8_458 * v8_s13);
-        let v8_467 = Self::fma(v8_258, qd[0], v8_464 * qd[4]);
-        let v8_468 = Self::fma(v8_314, qd[1], v8_467);
-        let v8_469 = Self::fma(qd[5], v8_452, v8_468);
-        let v8_470 = Self::fma(v8_418, qd[2], v8_469);
-        let v8_471 = Self::fma(0.00034, v8_44, Self::fma(0.001243584, v8_c0, -v8_41));
-        let v8_473 = Self::fma(
+        let v8_464 = Self::__fma(v8_462, v8_c13, v8_458 * v8_s13);
+        let v8_467 = Self::__fma(v8_258, qd[0], v8_464 * qd[4]);
+        let v8_468 = Self::__fma(v8_314, qd[1], v8_467);
+        let v8_469 = Self::__fma(qd[5], v8_452, v8_468);
+        let v8_470 = Self::__fma(v8_418, qd[2], v8_469);
+        let v8_471 = Self::__fma(
+            0.00034,
+            v8_44,
+            Self::__fma(0.001243584, v8_c0, -v8_41),
+        );
+        let v8_473 = Self::__fma(
             2.0,
             v8_35,
-            Self::fma(
+            Self::__fma(
                 (-0.000058464),
                 v8_38,
-                Self::fma((-0.00068), v8_27, 0.000432144 * v8_60),
+                Self::__fma((-0.00068), v8_27, 0.000432144 * v8_60),
             ),
         );
-        let v8_475 = Self::fma(
+        let v8_475 = Self::__fma(
             v8_473,
             v8_c4,
-            Self::fma(v8_471, v8_6, (-0.001243584) * v8_38),
+            Self::__fma(v8_471, v8_6, (-0.001243584) * v8_38),
         );
-        let v8_479 = Self::fma(-(v8_473), v8_s4, v8_471 * v8_18);
-        let v8_481 = Self::fma(v8_479, v8_s13, v8_475 * v8_c13);
-        let v8_485 = Self::fma(v8_402, qd[2], v8_365 * qd[1]);
-        let v8_486 = Self::fma(qd[4], v8_481, v8_485);
-        let v8_487 = Self::fma(qd[3], v8_447, Self::fma(0.5, v8_486, 0.5 * v8_470));
-        let v8_488 = Self::fma((-0.001243584), v8_181, 0.000432144 * v8_c0);
-        let v8_490 = Self::fma(v8_488, v8_s4, Self::fma(0.001243584, v8_181, v8_440));
-        let v8_493 = Self::fma(v8_488, v8_c4, -v8_443);
-        let v8_495 = Self::fma(v8_493, v8_s13, v8_c13 * v8_490);
+        let v8_479 = Self::__fma(-(v8_473), v8_s4, v8_471 * v8_18);
+        let v8_481 = Self::__fma(v8_479, v8_s13, v8_475 * v8_c13);
+        let v8_485 = Self::__fma(v8_402, qd[2], v8_365 * qd[1]);
+        let v8_486 = Self::__fma(qd[4], v8_481, v8_485);
+        let v8_487 = Self::__fma(qd[3], v8_447, Self::__fma(0.5, v8_486, 0.5 * v8_470));
+        let v8_488 = Self::__fma((-0.001243584), v8_181, 0.000432144 * v8_c0);
+        let v8_490 = Self::__fma(
+            v8_488,
+            v8_s4,
+            Self::__fma(0.001243584, v8_181, v8_440),
+        );
+        let v8_493 = Self::__fma(v8_488, v8_c4, -v8_443);
+        let v8_495 = Self::__fma(v8_493, v8_s13, v8_c13 * v8_490);
         let v8_498 = (-0.00004) * v8_11;
         let v8_500 = 0.00004 * v8_20;
-        let v8_502 = Self::fma(v8_s13, v8_500, v8_498 * v8_c13);
-        let v8_507 = Self::fma(v8_87, qd[0], qd[3] * v8_481);
-        let v8_508 = Self::fma(v8_432, qd[2], v8_507);
-        let v8_509 = Self::fma(v8_502, qd[5], v8_508);
-        let v8_510 = Self::fma(v8_294, qd[1], v8_509);
-        let v8_514 = Self::fma(v8_396, qd[2], qd[3] * v8_464);
-        let v8_515 = Self::fma(v8_349, qd[1], v8_514);
-        let v8_516 = Self::fma(qd[4], v8_495, Self::fma(0.5, v8_515, 0.5 * v8_510));
+        let v8_502 = Self::__fma(v8_s13, v8_500, v8_498 * v8_c13);
+        let v8_507 = Self::__fma(v8_87, qd[0], qd[3] * v8_481);
+        let v8_508 = Self::__fma(v8_432, qd[2], v8_507);
+        let v8_509 = Self::__fma(v8_502, qd[5], v8_508);
+        let v8_510 = Self::__fma(v8_294, qd[1], v8_509);
+        let v8_514 = Self::__fma(v8_396, qd[2], qd[3] * v8_464);
+        let v8_515 = Self::__fma(v8_349, qd[1], v8_514);
+        let v8_516 = Self::__fma(qd[4], v8_495, Self::__fma(0.5, v8_515, 0.5 * v8_510));
         let v8_517 = qd[2] * v8_392;
         let v8_518 = v8_502 * qd[4];
         let v8_519 = v8_332 * qd[1];
         let v8_520 = qd[3] * v8_452;
-        let v8_521 = Self::fma(
+        let v8_521 = Self::__fma(
             0.5,
             v8_520,
-            Self::fma(0.5, v8_519, Self::fma(0.5, v8_518, 0.5 * v8_517)),
+            Self::__fma(0.5, v8_519, Self::__fma(0.5, v8_518, 0.5 * v8_517)),
         );
-        let v8_522 = Self::fma((-0.5), v8_384, 0.5 * v8_323);
-        let v8_523 = Self::fma(
+        let v8_522 = Self::__fma((-0.5), v8_384, 0.5 * v8_323);
+        let v8_523 = Self::__fma(
             (-0.8636),
             v8_125,
-            Self::fma((-0.106063034), v8_s4, Self::fma(0.0406, v8_162, 0.0406 * v8_127)),
+            Self::__fma(
+                (-0.106063034),
+                v8_s4,
+                Self::__fma(0.0406, v8_162, 0.0406 * v8_127),
+            ),
         );
         let v8_524 = qd[2] * v8_523;
-        let v8_525 = Self::fma(
+        let v8_525 = Self::__fma(
             (-2.0),
             v8_225,
-            Self::fma(
+            Self::__fma(
                 0.000116928,
                 v8_252,
-                Self::fma(0.000116928, v8_237, 0.002487168 * v8_309),
+                Self::__fma(0.000116928, v8_237, 0.002487168 * v8_309),
             ),
         );
         let v8_526 = qd[3] * v8_525;
         let v8_527 = v8_52 * v8_s2 * v8_s2;
-        let v8_528 = Self::fma(
+        let v8_528 = Self::__fma(
             0.002487168,
             v8_20,
-            Self::fma(
+            Self::__fma(
                 (-0.002487168),
                 v8_s0,
-                Self::fma(0.0406, v8_77, Self::fma(0.0406, v8_25, v8_527)),
+                Self::__fma(0.0406, v8_77, Self::__fma(0.0406, v8_25, v8_527)),
             ),
         );
         let v8_529 = v8_528 * qd[4];
-        let v8_530 = Self::fma(0.5, v8_529, Self::fma(0.5, v8_526, 0.5 * v8_524));
+        let v8_530 = Self::__fma(0.5, v8_529, Self::__fma(0.5, v8_526, 0.5 * v8_524));
         let v8_531 = v8_369 * v8_s4;
-        let v8_532 = Self::fma((-0.4318), v8_124, (-0.4318) * v8_531);
+        let v8_532 = Self::__fma((-0.4318), v8_124, (-0.4318) * v8_531);
         let v8_534 = qd[3] * v8_216;
         let v8_535 = 0.001243584 * v8_20;
-        let v8_540 = Self::fma(-(qd[0]), v8_379, v8_320 * qd[0]);
-        let v8_541 = Self::fma(v8_523, qd[1], v8_540);
-        let v8_542 = Self::fma(v8_535, qd[4], v8_541);
-        let v8_543 = Self::fma(
+        let v8_540 = Self::__fma(-(qd[0]), v8_379, v8_320 * qd[0]);
+        let v8_541 = Self::__fma(v8_523, qd[1], v8_540);
+        let v8_542 = Self::__fma(v8_535, qd[4], v8_541);
+        let v8_543 = Self::__fma(
             (-2.0),
             v8_225,
-            Self::fma(0.000116928, v8_181, 0.001243584 * v8_309),
+            Self::__fma(0.000116928, v8_181, 0.001243584 * v8_309),
         );
-        let v8_545 = Self::fma(
+        let v8_545 = Self::__fma(
             0.001243584,
             v8_20,
-            Self::fma((-0.000116928), v8_38, Self::fma((-0.002487168), v8_s0, v8_527)),
+            Self::__fma(
+                (-0.000116928),
+                v8_38,
+                Self::__fma((-0.002487168), v8_s0, v8_527),
+            ),
         );
-        let v8_547 = Self::fma(v8_545, qd[4], v8_543 * qd[3]);
-        let v8_548 = Self::fma(
+        let v8_547 = Self::__fma(v8_545, qd[4], v8_543 * qd[3]);
+        let v8_548 = Self::__fma(
             v8_532,
             qd[2],
-            Self::fma(0.5, v8_547, Self::fma(0.5, v8_542, 0.000621792 * v8_534)),
+            Self::__fma(0.5, v8_547, Self::__fma(0.5, v8_542, 0.000621792 * v8_534)),
         );
         let v8_549 = v8_354;
-        let v8_550 = Self::fma(0.001243584, v8_296, -v8_549);
+        let v8_550 = Self::__fma(0.001243584, v8_296, -v8_549);
         let v8_552 = qd[5] * v8_100;
         let v8_553 = qd[2] * v8_216;
         let v8_554 = v8_s2 * v8_471;
         let v8_555 = v8_554;
-        let v8_556 = Self::fma(0.001243584, v8_291, -v8_555);
+        let v8_556 = Self::__fma(0.001243584, v8_291, -v8_555);
         let v8_557 = v8_556 * qd[4];
-        let v8_562 = Self::fma(0.001243584, v8_291, v8_339);
-        let v8_564 = Self::fma(v8_562, qd[4], v8_543 * qd[2]);
-        let v8_565 = Self::fma(v8_365, qd[0], -v8_564);
-        let v8_566 = Self::fma(v8_314, qd[0], -v8_565);
-        let v8_567 = Self::fma(v8_525, qd[1], v8_566);
-        let v8_568 = Self::fma(
+        let v8_562 = Self::__fma(0.001243584, v8_291, v8_339);
+        let v8_564 = Self::__fma(v8_562, qd[4], v8_543 * qd[2]);
+        let v8_565 = Self::__fma(v8_365, qd[0], -v8_564);
+        let v8_566 = Self::__fma(v8_314, qd[0], -v8_565);
+        let v8_567 = Self::__fma(v8_525, qd[1], v8_566);
+        let v8_568 = Self::__fma(
             qd[3],
             v8_550,
-            Self::fma(
+            Self::__fma(
                 0.5,
                 v8_567,
-                Self::fma(0.5, v8_557, Self::fma(0.000621792, v8_553, 0.00002 * v8_552)),
+                Self::__fma(
+                    0.5,
+                    v8_557,
+                    Self::__fma(0.000621792, v8_553, 0.00002 * v8_552),
+                ),
             ),
         );
-        let v8_569 = Self::fma(
+        let v8_569 = Self::__fma(
             (-0.001243584),
             v8_329,
-            Self::fma((-0.001243584), v8_101, (-0.000058464) * v8_c0),
+            Self::__fma((-0.001243584), v8_101, (-0.000058464) * v8_c0),
         );
         let v8_571 = qd[5] * v8_59;
-        let v8_574 = Self::fma(qd[3], v8_562, v8_535 * qd[2]);
-        let v8_580 = Self::fma(v8_528, qd[1], v8_556 * qd[3]);
-        let v8_581 = Self::fma(v8_545, qd[2], v8_580);
-        let v8_582 = Self::fma(v8_349, qd[0], -v8_581);
-        let v8_583 = Self::fma(qd[0], v8_294, -v8_582);
-        let v8_584 = Self::fma(
+        let v8_574 = Self::__fma(qd[3], v8_562, v8_535 * qd[2]);
+        let v8_580 = Self::__fma(v8_528, qd[1], v8_556 * qd[3]);
+        let v8_581 = Self::__fma(v8_545, qd[2], v8_580);
+        let v8_582 = Self::__fma(v8_349, qd[0], -v8_581);
+        let v8_583 = Self::__fma(qd[0], v8_294, -v8_582);
+        let v8_584 = Self::__fma(
             v8_569,
             qd[4],
-            Self::fma(0.5, v8_583, Self::fma(0.5, v8_574, 0.00002 * v8_571)),
+            Self::__fma(0.5, v8_583, Self::__fma(0.5, v8_574, 0.00002 * v8_571)),
         );
         let v8_585 = v8_332 * qd[0];
-        let v8_588 = Self::fma(qd[3], v8_100, qd[4] * v8_59);
-        let v8_589 = Self::fma(0.00002, v8_588, (-0.5) * v8_585);
-        let v8_590 = Self::fma(0.5, v8_435, (-0.5) * v8_407);
-        let v8_591 = Self::fma(
+        let v8_588 = Self::__fma(qd[3], v8_100, qd[4] * v8_59);
+        let v8_589 = Self::__fma(0.00002, v8_588, (-0.5) * v8_585);
+        let v8_590 = Self::__fma(0.5, v8_435, (-0.5) * v8_407);
+        let v8_591 = Self::__fma(
             0.5,
             v8_547,
-            Self::fma((-0.5), v8_542, (-0.000621792) * v8_534),
+            Self::__fma((-0.5), v8_542, (-0.000621792) * v8_534),
         );
-        let v8_592 = Self::fma((-2.0), v8_225, 0.000116928 * v8_181);
+        let v8_592 = Self::__fma((-2.0), v8_225, 0.000116928 * v8_181);
         let v8_593 = qd[3] * v8_592;
-        let v8_594 = Self::fma(
+        let v8_594 = Self::__fma(
             (-0.000116928),
             v8_38,
-            Self::fma((-0.002487168), v8_s0, v8_527),
+            Self::__fma((-0.002487168), v8_s0, v8_527),
         );
         let v8_595 = v8_594 * qd[4];
-        let v8_596 = Self::fma(0.5, v8_595, 0.5 * v8_593);
+        let v8_596 = Self::__fma(0.5, v8_595, 0.5 * v8_593);
         let v8_597 = qd[4] * v8_554;
         let v8_599 = qd[1] * v8_216;
-        let v8_605 = Self::fma(-(v8_402), qd[0], qd[4] * v8_338);
-        let v8_606 = Self::fma(v8_543, qd[1], v8_605);
-        let v8_607 = Self::fma(v8_418, qd[0], v8_606);
-        let v8_608 = Self::fma(v8_592, qd[2], v8_607);
-        let v8_609 = Self::fma(
+        let v8_605 = Self::__fma(-(v8_402), qd[0], qd[4] * v8_338);
+        let v8_606 = Self::__fma(v8_543, qd[1], v8_605);
+        let v8_607 = Self::__fma(v8_418, qd[0], v8_606);
+        let v8_608 = Self::__fma(v8_592, qd[2], v8_607);
+        let v8_609 = Self::__fma(
             -(qd[3]),
             v8_354,
-            Self::fma(
+            Self::__fma(
                 0.5,
                 v8_608,
-                Self::fma(
+                Self::__fma(
                     (-0.000621792),
                     v8_599,
-                    Self::fma(0.00002, v8_552, (-0.5) * v8_597),
+                    Self::__fma(0.00002, v8_552, (-0.5) * v8_597),
                 ),
             ),
         );
         let v8_610 = qd[3] * v8_338;
-        let v8_611 = Self::fma((-0.001243584), v8_101, (-0.000058464) * v8_c0);
-        let v8_619 = Self::fma(qd[2], v8_594, v8_545 * qd[1]);
-        let v8_620 = Self::fma(qd[3], v8_554, -v8_619);
-        let v8_621 = Self::fma(v8_535, qd[1], v8_620);
-        let v8_622 = Self::fma(v8_432, qd[0], -v8_621);
-        let v8_623 = Self::fma(v8_396, qd[0], -v8_622);
-        let v8_624 = Self::fma(
+        let v8_611 = Self::__fma((-0.001243584), v8_101, (-0.000058464) * v8_c0);
+        let v8_619 = Self::__fma(qd[2], v8_594, v8_545 * qd[1]);
+        let v8_620 = Self::__fma(qd[3], v8_554, -v8_619);
+        let v8_621 = Self::__fma(v8_535, qd[1], v8_620);
+        let v8_622 = Self::__fma(v8_432, qd[0], -v8_621);
+        let v8_623 = Self::__fma(v8_396, qd[0], -v8_622);
+        let v8_624 = Self::__fma(
             v8_611,
             qd[4],
-            Self::fma((-0.5), v8_623, Self::fma(0.00002, v8_571, 0.5 * v8_610)),
+            Self::__fma((-0.5), v8_623, Self::__fma(0.00002, v8_571, 0.5 * v8_610)),
         );
         let v8_625 = qd[0] * v8_392;
-        let v8_626 = Self::fma(0.00002, v8_588, (-0.5) * v8_625);
-        let v8_627 = Self::fma(0.5, v8_486, (-0.5) * v8_470);
-        let v8_628 = Self::fma(
+        let v8_626 = Self::__fma(0.00002, v8_588, (-0.5) * v8_625);
+        let v8_627 = Self::__fma(0.5, v8_486, (-0.5) * v8_470);
+        let v8_628 = Self::__fma(
             (-0.5),
             v8_567,
-            Self::fma(0.5, v8_557, Self::fma(0.000621792, v8_553, (-0.00002) * v8_552)),
+            Self::__fma(
+                0.5,
+                v8_557,
+                Self::__fma(0.000621792, v8_553, (-0.00002) * v8_552),
+            ),
         );
-        let v8_629 = Self::fma(
+        let v8_629 = Self::__fma(
             (-0.5),
             v8_608,
-            Self::fma(
+            Self::__fma(
                 0.000621792,
                 v8_599,
-                Self::fma((-0.00002), v8_552, (-0.5) * v8_597),
+                Self::__fma((-0.00002), v8_552, (-0.5) * v8_597),
             ),
         );
         let v8_630 = 0.5 * v8_36 * qd[4];
         let v8_631 = qd[5] * v8_s0;
-        let v8_639 = Self::fma(qd[3], v8_36, qd[0] * v8_481);
-        let v8_640 = Self::fma(qd[2], v8_338, -v8_639);
-        let v8_641 = Self::fma(v8_562, qd[1], v8_640);
-        let v8_642 = Self::fma(qd[2], v8_554, v8_641);
-        let v8_643 = Self::fma(v8_556, qd[1], -v8_642);
-        let v8_644 = Self::fma(v8_464, qd[0], -v8_643);
-        let v8_645 = Self::fma((-0.5), v8_644, (-0.00002) * v8_631);
+        let v8_639 = Self::__fma(qd[3], v8_36, qd[0] * v8_481);
+        let v8_640 = Self::__fma(qd[2], v8_338, -v8_639);
+        let v8_641 = Self::__fma(v8_562, qd[1], v8_640);
+        let v8_642 = Self::__fma(qd[2], v8_554, v8_641);
+        let v8_643 = Self::__fma(v8_556, qd[1], -v8_642);
+        let v8_644 = Self::__fma(v8_464, qd[0], -v8_643);
+        let v8_645 = Self::__fma((-0.5), v8_644, (-0.00002) * v8_631);
         let v8_646 = v8_s0 * qd[4];
         let v8_647 = qd[0] * v8_452;
-        let v8_650 = Self::fma(qd[1], v8_100, qd[2] * v8_100);
-        let v8_651 = Self::fma(
+        let v8_650 = Self::__fma(qd[1], v8_100, qd[2] * v8_100);
+        let v8_651 = Self::__fma(
             (-0.00002),
             v8_650,
-            Self::fma((-0.5), v8_647, (-0.00002) * v8_646),
+            Self::__fma((-0.5), v8_647, (-0.00002) * v8_646),
         );
-        let v8_652 = Self::fma(0.5, v8_515, (-0.5) * v8_510);
-        let v8_653 = Self::fma(
+        let v8_652 = Self::__fma(0.5, v8_515, (-0.5) * v8_510);
+        let v8_653 = Self::__fma(
             (-0.5),
             v8_583,
-            Self::fma(0.5, v8_574, (-0.00002) * v8_571),
+            Self::__fma(0.5, v8_574, (-0.00002) * v8_571),
         );
-        let v8_654 = Self::fma(0.5, v8_623, Self::fma((-0.00002), v8_571, 0.5 * v8_610));
-        let v8_655 = Self::fma(0.5, v8_644, 0.00002 * v8_631);
+        let v8_654 = Self::__fma(
+            0.5,
+            v8_623,
+            Self::__fma((-0.00002), v8_571, 0.5 * v8_610),
+        );
+        let v8_655 = Self::__fma(0.5, v8_644, 0.00002 * v8_631);
         let v8_657 = v8_502 * qd[0];
-        let v8_661 = Self::fma(qd[1], v8_59, qd[2] * v8_59);
-        let v8_662 = Self::fma(qd[3], v8_s0, -v8_661);
-        let v8_663 = Self::fma(0.00002, v8_662, (-0.5) * v8_657);
-        let v8_664 = Self::fma(0.00002, v8_588, 0.5 * v8_585);
-        let v8_665 = Self::fma(0.00002, v8_588, 0.5 * v8_625);
-        let v8_666 = Self::fma(
+        let v8_661 = Self::__fma(qd[1], v8_59, qd[2] * v8_59);
+        let v8_662 = Self::__fma(qd[3], v8_s0, -v8_661);
+        let v8_663 = Self::__fma(0.00002, v8_662, (-0.5) * v8_657);
+        let v8_664 = Self::__fma(0.00002, v8_588, 0.5 * v8_585);
+        let v8_665 = Self::__fma(0.00002, v8_588, 0.5 * v8_625);
+        let v8_666 = Self::__fma(
             0.00002,
             v8_650,
-            Self::fma(0.5, v8_647, (-0.00002) * v8_646),
+            Self::__fma(0.5, v8_647, (-0.00002) * v8_646),
         );
-        let v8_667 = Self::fma((-0.00002), v8_662, 0.5 * v8_657);
+        let v8_667 = Self::__fma((-0.00002), v8_662, 0.5 * v8_657);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             m[(0, 0)] = v8_261;
