@@ -273,7 +273,7 @@ pub fn robot_code(
         },
     ) = cheapest(&b, candidates);
     let coriolis_doc = match which {
-        2 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: AVX where the target has AVX and FMA).",
+        2 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,\ntwo SSE2 registers on other x86-64, a [f64; 4] elsewhere).",
         0 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).",
         _ => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames).",
     };
@@ -408,11 +408,13 @@ fn lane_candidate(
     for d in program.defs.iter_mut() {
         match d {
             LaneDef::Pack(x) => {
-                *x = std::array::from_fn(|_| all.next().unwrap_or_else(Expr::zero));
+                *x = std::array::from_fn(|_| {
+                    all.next().expect("one inlined scalar per scalar read")
+                });
             }
             LaneDef::Lin(t) => {
                 for (_, c) in t.iter_mut() {
-                    *c = all.next().unwrap_or_else(Expr::zero);
+                    *c = all.next().expect("one inlined scalar per scalar read");
                 }
             }
         }

@@ -109,7 +109,10 @@ fn matrix_type(r: usize, c: usize) -> TokenStream {
 fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream, Stats) {
     let n = code.dof;
     let nodes: Vec<NodeId> = match &f.output {
-        Output::Vector(v) => v.clone(),
+        Output::Vector(v) => {
+            debug_assert!(f.lanes.is_none(), "vector code adds to matrix entries only");
+            v.clone()
+        }
         Output::Matrix {
             rows,
             cols,
@@ -147,6 +150,10 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
             entries,
             symmetric,
         } => {
+            debug_assert!(
+                !symmetric || f.lanes.is_none(),
+                "vector code adds to the entries of a full matrix"
+            );
             let mut sets = Vec::new();
             for i in 0..*rows {
                 for j in 0..*cols {
@@ -289,7 +296,7 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
         helpers.extend(crate::lanes::helpers());
     }
     quote! {
-        #[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
+        #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
         impl #name {
             /// The number of joints.
             pub const DOF: usize = #nl;

@@ -1,7 +1,7 @@
 //! Vector code: 4-lane values, each four scalars or a linear combination of earlier vectors with
-//! scalar coefficients, computed after a function's scalar statements; lanes of them add to
-//! output entries. The generated impl's `Self::__l*` helpers do the lane arithmetic on `[f64; 4]`,
-//! written so that the compiler keeps each vector in one SIMD register.
+//! scalar coefficients, computed after a function's scalar statements; lanes of them add to (or
+//! subtract from) output entries. The generated impl's `Self::__l*` helpers do the lane arithmetic
+//! in the target's form: one AVX register, two SSE2 registers, or a `[f64; 4]` (`helpers`).
 
 use crate::ir::{Graph, NodeId, Op};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -18,12 +18,16 @@ pub enum LaneOp {
     Lin(Vec<(Option<usize>, NodeId)>),
 }
 
+/// Lane l of vector d, negated or not: (d, l, negated).
+pub type LaneRead = (usize, usize, bool);
+
 /// A function's vector code.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Lanes {
     pub ops: Vec<LaneOp>,
-    /// Output entry (its index in the output's row-major entries) += Σ lane l of vector d, over (d, l).
-    pub entries: Vec<(usize, Vec<(usize, usize)>)>,
+    /// Output entry (its index in the output's row-major entries) += Σ ± lane l of vector d, over
+    /// (d, l, negated).
+    pub entries: Vec<(usize, Vec<LaneRead>)>,
 }
 
 /// The lowered vector code.
@@ -44,7 +48,7 @@ impl Lanes {
         let mut stack: Vec<usize> = self
             .entries
             .iter()
-            .flat_map(|(_, t)| t.iter().map(|(d, _)| *d))
+            .flat_map(|(_, t)| t.iter().map(|(d, _, _)| *d))
             .collect();
         while let Some(d) = stack.pop() {
             if std::mem::replace(&mut need[d], true) {
@@ -141,12 +145,19 @@ impl Lanes {
             .iter()
             .map(|(e, terms)| {
                 moves += terms.len();
-                let parts = terms.iter().map(|(d, l)| {
+                let mut sum = TokenStream::new();
+                for (k, (d, l, negated)) in terms.iter().enumerate() {
                     let v = name(*d);
                     let l = Literal::usize_unsuffixed(*l);
-                    quote!(Self::__lane::<#l>(#v))
-                });
-                (*e, quote!(#(#parts)+*))
+                    let read = quote!(Self::__lane::<#l>(#v));
+                    sum.extend(match (k, negated) {
+                        (0, false) => read,
+                        (0, true) => quote!(-#read),
+                        (_, false) => quote!(+ #read),
+                        (_, true) => quote!(- #read),
+                    });
+                }
+                (*e, sum)
             })
             .collect();
         LoweredLanes {
@@ -196,6 +207,7 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#avx)]
         #[inline(always)]
         fn __lane<const L: usize>(a: #v) -> f64 {
+            const { assert!(L < 4) };
             unsafe {
                 let half = if L < 2 {
                     #x::_mm256_castpd256_pd128(a)
@@ -265,6 +277,7 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#sse2)]
         #[inline(always)]
         fn __lane<const L: usize>(a: #w) -> f64 {
+            const { assert!(L < 4) };
             let half = a[L / 2];
             unsafe {
                 if L % 2 == 0 {
@@ -340,6 +353,7 @@ pub(crate) fn helpers() -> TokenStream {
         #[cfg(#plain)]
         #[inline(always)]
         fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
+            const { assert!(L < 4) };
             a[L]
         }
 

@@ -20,7 +20,7 @@ pub use emit::{
     Stats,
 };
 pub use ir::{Graph, NodeId, Op, Power};
-pub use lanes::{LaneOp, Lanes};
+pub use lanes::{LaneOp, LaneRead, Lanes};
 pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
 pub use share::{operation_count, operation_count_with_lanes};
 pub use write::{write_if_changed, WriteOutcome};

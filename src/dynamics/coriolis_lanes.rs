@@ -1,10 +1,12 @@
 //! The pairs of the recursive Coriolis matrix (`coriolis.rs`) carried four wrenches at a time.
 //!
 //! Every wrench that passes from joint frame k to frame k − 1 goes through the same transform, so
-//! the wrenches f1_i, f3_i and X_i of all joints i ≥ k travel together, level by level, as 4-lane
-//! vectors. A vector's components are linear combinations, with scalar coefficients, of earlier
-//! vectors ([`Lane`]); the generated code computes each with one vector operation per term, a
-//! third to a quarter of the scalar operations of carrying each wrench on its own. The program
+//! the wrenches f1_i, f3_i and X_i of all joints i ≥ k can travel together, four to a vector
+//! (lanes f1, f3, X of joint n − 1, f1 of joint n − 2, …; a vector from its first joint's frame
+//! down to frame 0, each joint's wrenches joining in its own frame). A vector's components are
+//! linear combinations, with scalar coefficients, of earlier vectors ([`Lane`]); the generated
+//! code computes each with one vector operation per term, about a quarter of the scalar
+//! operations of carrying each wrench on its own. The program
 //! ([`LaneProgram`]) is built by the same generic transport code as the scalar recursion, on the
 //! [`Lane`] scalar, and [`LaneProgram::evaluate`] runs it on any scalar (the tests' oracle).
 
@@ -141,12 +143,12 @@ pub enum LaneDef<S> {
     Lin(Terms<S>),
 }
 
-/// C(q, q̇) entry (row, col) += Σ lane l of vector d, over `terms` (d, l).
+/// C(q, q̇) entry (row, col) += Σ ± lane l of vector d, over `terms` (d, l, negated).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LaneEntry {
     pub row: usize,
     pub col: usize,
-    pub terms: Vec<(usize, usize)>,
+    pub terms: Vec<(usize, usize, bool)>,
 }
 
 /// The vectors, in order (each refers to earlier ones only), and the entries they give.
@@ -180,7 +182,10 @@ impl<S: Scalar> LaneProgram<S> {
         let mut c = scalar.to_vec();
         for e in &self.entries {
             let mut items = vec![c[e.row][e.col].clone()];
-            items.extend(e.terms.iter().map(|&(d, l)| values[d][l].clone()));
+            items.extend(e.terms.iter().map(|&(d, l, negated)| match negated {
+                false => values[d][l].clone(),
+                true => -values[d][l].clone(),
+            }));
             c[e.row][e.col] = S::sum(items.into_iter().filter(|x| !x.is_exact_zero()).collect());
         }
         c
@@ -236,8 +241,8 @@ pub fn coriolis_lanes<S: Scalar>(
         .flat_map(|i| [(i, Carried::F1), (i, Carried::F3), (i, Carried::X)])
         .collect();
     // Only full vectors: a lane that no entry reads may hold anything (the compiler may leave
-    // it undefined), and arithmetic on a garbage subnormal is slow. The wrenches left over (of
-    // joints 1 and 2, the shortest chains) are carried as scalars.
+    // it undefined), and arithmetic on a garbage subnormal is slow. The wrenches left over (at
+    // most three, of joint 1: the shortest chains) are carried as scalars.
     let bundles_len = items.len() / 4;
     if bundles_len == 0 {
         return None;
@@ -267,29 +272,32 @@ pub fn coriolis_lanes<S: Scalar>(
         .collect();
     let mut entries: Vec<LaneEntry> = Vec::new();
     let mut invalid = false;
+    // An entry reads lane `lane` of `v`, which is bound (one named vector, or its negation).
     let mut extract = |v: &Lane<S>, lane: usize, row: usize, col: usize, scalar: &mut [Vec<S>]| {
-        let terms = match bind_lane(v.clone()) {
+        let (d, negated) = match v {
             Lane::Scalar(s) => {
-                scalar[row][col] = scalar[row][col].clone() + s;
+                scalar[row][col] = scalar[row][col].clone() + s.clone();
                 return;
             }
-            Lane::Vector(t) => t,
+            Lane::Vector(t) => match t.as_slice() {
+                [] => return,
+                [(Some(d), c)] => (*d, !unit(c)),
+                _ => {
+                    invalid = true;
+                    return;
+                }
+            },
             Lane::Invalid => {
                 invalid = true;
                 return;
             }
         };
-        let d = match terms.as_slice() {
-            [] => return,
-            [(Some(d), c)] if unit(c) => *d,
-            _ => push(LaneDef::Lin(terms)),
-        };
         match entries.iter_mut().find(|e| e.row == row && e.col == col) {
-            Some(e) => e.terms.push((d, lane)),
+            Some(e) => e.terms.push((d, lane, negated)),
             None => entries.push(LaneEntry {
                 row,
                 col,
-                terms: vec![(d, lane)],
+                terms: vec![(d, lane, negated)],
             }),
         }
     };
@@ -331,10 +339,11 @@ pub fn coriolis_lanes<S: Scalar>(
             // c_{i,k−1}.
             let live = 3 * (n - k);
             *bundle = setup.to_parent(k, bundle, &bind6, &lift);
-            let along = setup.along(k - 1, bundle);
+            // Each read once per level, bound: the entries take lanes of the same vectors.
+            let along = bind_lane(setup.along(k - 1, bundle));
             let has_x = (0..4).any(|l| 4 * b + l < live && items[4 * b + l].1 == Carried::X);
             let sdot = if has_x {
-                setup.sdot_dot(k - 1, bundle, &lift)
+                bind_lane(setup.sdot_dot(k - 1, bundle, &lift))
             } else {
                 Lane::Vector(Vec::new())
             };

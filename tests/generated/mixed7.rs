@@ -9,7 +9,7 @@ pub struct Mixed7 {
     pub M: f64,
     pub g: f64,
 }
-#[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
+#[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl Mixed7 {
     /// The number of joints.
     pub const DOF: usize = 7;
@@ -99,6 +99,7 @@ impl Mixed7 {
     #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
     #[inline(always)]
     fn __lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+        const { assert!(L < 4) };
         unsafe {
             let half = if L < 2 {
                 ::core::arch::x86_64::_mm256_castpd256_pd128(a)
@@ -211,6 +212,7 @@ impl Mixed7 {
     )]
     #[inline(always)]
     fn __lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+        const { assert!(L < 4) };
         let half = a[L / 2];
         unsafe {
             if L % 2 == 0 {
@@ -342,6 +344,7 @@ impl Mixed7 {
     #[cfg(not(target_arch = "x86_64"))]
     #[inline(always)]
     fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
+        const { assert!(L < 4) };
         a[L]
     }
     /// a + b, lane by lane.
@@ -4395,9 +4398,10 @@ impl Mixed7 {
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:
     /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,
-    /// the wrenches carried from joint to joint four at a time in 4-lane vectors: AVX where the target has AVX and FMA).
+    /// the wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,
+    /// two SSE2 registers on other x86-64, a [f64; 4] elsewhere).
     ///
-    /// Operations: 711 multiplications, 569 additions, 6 trigonometric calls, 231 4-lane vector operations.
+    /// Operations: 711 multiplications, 569 additions, 6 trigonometric calls, 210 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -5503,9 +5507,7 @@ impl Mixed7 {
         let v8_l31 = Self::__lfma(v8_l24, q[4], v8_l27);
         let v8_l32 = Self::__lfma(v8_l25, (-0.25), Self::__lneg(v8_l31));
         let v8_l33 = Self::__lfma(v8_l26, 0.25, v8_l28);
-        let v8_l34 = Self::__lneg(v8_l30);
-        let v8_l35 = Self::__lneg(v8_l30);
-        let v8_l36 = Self::__lfma(
+        let v8_l34 = Self::__lfma(
             v8_l25,
             v8_2555,
             Self::__lfma(
@@ -5514,313 +5516,289 @@ impl Mixed7 {
                 Self::__lfma(v8_l33, v8_2549, Self::__lmul(v8_l32, v8_2553)),
             ),
         );
-        let v8_l37 = Self::__lneg(v8_l30);
-        let v8_l38 = Self::__lfma(v8_l33, v8_2556, Self::__lmul(v8_l32, v8_c2));
-        let v8_l39 = Self::__lfma(v8_l33, v8_c2, Self::__lmul(v8_l32, v8_s2));
-        let v8_l40 = Self::__lfma(v8_l25, v8_2556, Self::__lmul(v8_l26, v8_c2));
-        let v8_l41 = Self::__lfma(v8_l25, v8_c2, Self::__lmul(v8_l26, v8_s2));
-        let v8_l42 = Self::__lfma(
+        let v8_l35 = Self::__lfma(v8_l33, v8_2556, Self::__lmul(v8_l32, v8_c2));
+        let v8_l36 = Self::__lfma(v8_l33, v8_c2, Self::__lmul(v8_l32, v8_s2));
+        let v8_l37 = Self::__lfma(v8_l25, v8_2556, Self::__lmul(v8_l26, v8_c2));
+        let v8_l38 = Self::__lfma(v8_l25, v8_c2, Self::__lmul(v8_l26, v8_s2));
+        let v8_l39 = Self::__lfma(
             v8_l24,
             v8_2558,
-            Self::__lfma(v8_l41, v8_2557, v8_l38),
+            Self::__lfma(v8_l38, v8_2557, v8_l35),
         );
-        let v8_l43 = Self::__lfma(
+        let v8_l40 = Self::__lfma(
             v8_l24,
             v8_504,
             Self::__lfma(
-                v8_l41,
+                v8_l38,
                 v8_2560,
                 Self::__lfma(
-                    v8_l40,
+                    v8_l37,
                     0.05,
-                    Self::__lfma(v8_l30, v8_s5, Self::__lmul(v8_l39, v8_c5)),
+                    Self::__lfma(v8_l30, v8_s5, Self::__lmul(v8_l36, v8_c5)),
                 ),
             ),
         );
-        let v8_l44 = Self::__lfma(
+        let v8_l41 = Self::__lfma(
             v8_l24,
             v8_508,
             Self::__lfma(
-                v8_l41,
+                v8_l38,
                 v8_504,
-                Self::__lfma(v8_l30, v8_2561, Self::__lmul(v8_l39, v8_s5)),
+                Self::__lfma(v8_l30, v8_2561, Self::__lmul(v8_l36, v8_s5)),
             ),
         );
-        let v8_l45 = Self::__lfma(v8_l24, v8_s5, Self::__lmul(v8_l41, v8_c5));
-        let v8_l46 = Self::__lfma(v8_l24, v8_2561, Self::__lmul(v8_l41, v8_s5));
-        let v8_l47 = Self::__lfma(
-            v8_l45,
+        let v8_l42 = Self::__lfma(v8_l24, v8_s5, Self::__lmul(v8_l38, v8_c5));
+        let v8_l43 = Self::__lfma(v8_l24, v8_2561, Self::__lmul(v8_l38, v8_s5));
+        let v8_l44 = Self::__lfma(
+            v8_l42,
             v8_2565,
             Self::__lfma(
-                v8_l40,
+                v8_l37,
                 v8_2564,
-                Self::__lfma(v8_l43, v8_2563, Self::__lmul(v8_l42, v8_2562)),
+                Self::__lfma(v8_l40, v8_2563, Self::__lmul(v8_l39, v8_2562)),
             ),
         );
-        let v8_l48 = Self::__lfma(v8_l43, v8_2566, Self::__lmul(v8_l42, v8_c0));
-        let v8_l51 = Self::__lfma(v8_l45, v8_c0, Self::__lmul(v8_l40, v8_s0));
-        let v8_l54 = Self::__lneg(v8_l51);
-        let v8_l55 = Self::__lneg(v8_l51);
-        let v8_l56 = Self::__lmul(v8_l46, qd[0]);
-        let v8_l57 = Self::__lneg(v8_l51);
-        let v8_l58 = Self::__lfma(v8_l46, v8_2567, v8_l48);
-        let v8_l62 = Self::__lfma(
-            v8_l46,
+        let v8_l45 = Self::__lfma(v8_l40, v8_2566, Self::__lmul(v8_l39, v8_c0));
+        let v8_l48 = Self::__lfma(v8_l42, v8_c0, Self::__lmul(v8_l37, v8_s0));
+        let v8_l51 = Self::__lmul(v8_l43, qd[0]);
+        let v8_l52 = Self::__lfma(v8_l43, v8_2567, v8_l45);
+        let v8_l56 = Self::__lfma(
+            v8_l43,
             0.1,
-            Self::__lfma(v8_l51, 0.1, Self::__lneg(v8_l58)),
+            Self::__lfma(v8_l48, 0.1, Self::__lneg(v8_l52)),
         );
-        let v8_l63 = Self::__lanes(v8_2319, v8_1392, 0.0, 0.0);
-        let v8_l64 = Self::__lanes(v8_2317, v8_1388, 0.0, 0.0);
-        let v8_l65 = Self::__lanes(v8_2324, 0.00123, 0.0, 0.0);
-        let v8_l66 = Self::__lanes(v8_2304, v8_2571, 0.0, 0.0);
-        let v8_l67 = Self::__lanes(v8_2306, v8_1333, 0.0, 0.0);
-        let v8_l68 = Self::__lfma(v8_l64, v8_2545, Self::__lmul(v8_l63, v8_c27));
-        let v8_l69 = Self::__lfma(v8_l64, v8_c27, Self::__lmul(v8_l63, v8_s27));
-        let v8_l70 = Self::__lfma(v8_l67, v8_2545, Self::__lmul(v8_l66, v8_c27));
-        let v8_l71 = Self::__lfma(v8_l67, v8_c27, Self::__lmul(v8_l66, v8_s27));
-        let v8_l72 = Self::__lfma(v8_l71, (-0.02), Self::__lneg(v8_l65));
-        let v8_l73 = Self::__lmul(v8_l70, v8_2549);
-        let v8_l74 = Self::__lanes(0.0, 0.0, v8_1996, v8_2276);
-        let v8_l75 = Self::__lanes(0.0, 0.0, v8_1983, v8_2278);
-        let v8_l76 = Self::__lanes(0.0, 0.0, v8_2572, 0.0);
-        let v8_l77 = Self::__lanes(0.0, 0.0, v8_2573, 0.0);
-        let v8_l78 = Self::__lanes(0.0, 0.0, v8_2574, 0.0);
-        let v8_l79 = Self::__lfma(v8_l78, v8_2575, Self::__ladd(v8_l68, v8_l74));
-        let v8_l80 = Self::__lfma(
-            v8_l77,
-            q[4],
-            Self::__lfma(v8_l70, q[4], Self::__ladd(v8_l72, v8_l75)),
-        );
-        let v8_l81 = Self::__ladd(v8_l69, v8_l76);
-        let v8_l82 = Self::__ladd(v8_l70, v8_l77);
-        let v8_l83 = Self::__lfma(v8_l71, (-0.25), Self::__lneg(v8_l80));
-        let v8_l84 = Self::__lfma(v8_l78, (-0.25), v8_l81);
-        let v8_l85 = Self::__lneg(v8_l79);
-        let v8_l86 = Self::__lfma(
+        let v8_l57 = Self::__lanes(v8_2319, v8_1392, 0.0, 0.0);
+        let v8_l58 = Self::__lanes(v8_2317, v8_1388, 0.0, 0.0);
+        let v8_l59 = Self::__lanes(v8_2324, 0.00123, 0.0, 0.0);
+        let v8_l60 = Self::__lanes(v8_2304, v8_2571, 0.0, 0.0);
+        let v8_l61 = Self::__lanes(v8_2306, v8_1333, 0.0, 0.0);
+        let v8_l62 = Self::__lfma(v8_l58, v8_2545, Self::__lmul(v8_l57, v8_c27));
+        let v8_l63 = Self::__lfma(v8_l58, v8_c27, Self::__lmul(v8_l57, v8_s27));
+        let v8_l64 = Self::__lfma(v8_l61, v8_2545, Self::__lmul(v8_l60, v8_c27));
+        let v8_l65 = Self::__lfma(v8_l61, v8_c27, Self::__lmul(v8_l60, v8_s27));
+        let v8_l66 = Self::__lfma(v8_l65, (-0.02), Self::__lneg(v8_l59));
+        let v8_l67 = Self::__lmul(v8_l64, v8_2549);
+        let v8_l68 = Self::__lanes(0.0, 0.0, v8_1996, v8_2276);
+        let v8_l69 = Self::__lanes(0.0, 0.0, v8_1983, v8_2278);
+        let v8_l70 = Self::__lanes(0.0, 0.0, v8_2572, 0.0);
+        let v8_l71 = Self::__lanes(0.0, 0.0, v8_2573, 0.0);
+        let v8_l72 = Self::__lanes(0.0, 0.0, v8_2574, 0.0);
+        let v8_l73 = Self::__lfma(v8_l72, v8_2575, Self::__ladd(v8_l62, v8_l68));
+        let v8_l74 = Self::__lfma(
             v8_l71,
+            q[4],
+            Self::__lfma(v8_l64, q[4], Self::__ladd(v8_l66, v8_l69)),
+        );
+        let v8_l75 = Self::__ladd(v8_l63, v8_l70);
+        let v8_l76 = Self::__ladd(v8_l64, v8_l71);
+        let v8_l77 = Self::__lfma(v8_l65, (-0.25), Self::__lneg(v8_l74));
+        let v8_l78 = Self::__lfma(v8_l72, (-0.25), v8_l75);
+        let v8_l79 = Self::__lfma(
+            v8_l65,
             v8_2555,
             Self::__lfma(
-                v8_l78,
+                v8_l72,
                 v8_2576,
-                Self::__lfma(v8_l84, v8_2549, Self::__lmul(v8_l83, v8_2553)),
+                Self::__lfma(v8_l78, v8_2549, Self::__lmul(v8_l77, v8_2553)),
             ),
         );
-        let v8_l87 = Self::__lneg(v8_l79);
-        let v8_l88 = Self::__lneg(v8_l79);
-        let v8_l89 = Self::__lfma(v8_l84, v8_2556, Self::__lmul(v8_l83, v8_c2));
-        let v8_l90 = Self::__lfma(v8_l84, v8_c2, Self::__lmul(v8_l83, v8_s2));
-        let v8_l91 = Self::__lfma(v8_l71, v8_2556, Self::__lmul(v8_l78, v8_2577));
-        let v8_l92 = Self::__lfma(v8_l71, v8_c2, Self::__lmul(v8_l78, v8_2556));
-        let v8_l93 = Self::__lfma(
-            v8_l82,
+        let v8_l80 = Self::__lfma(v8_l78, v8_2556, Self::__lmul(v8_l77, v8_c2));
+        let v8_l81 = Self::__lfma(v8_l78, v8_c2, Self::__lmul(v8_l77, v8_s2));
+        let v8_l82 = Self::__lfma(v8_l65, v8_2556, Self::__lmul(v8_l72, v8_2577));
+        let v8_l83 = Self::__lfma(v8_l65, v8_c2, Self::__lmul(v8_l72, v8_2556));
+        let v8_l84 = Self::__lfma(
+            v8_l76,
             v8_2558,
-            Self::__lfma(v8_l92, v8_2557, v8_l89),
+            Self::__lfma(v8_l83, v8_2557, v8_l80),
         );
-        let v8_l94 = Self::__lfma(
-            v8_l82,
+        let v8_l85 = Self::__lfma(
+            v8_l76,
             v8_504,
             Self::__lfma(
-                v8_l92,
+                v8_l83,
                 v8_2560,
                 Self::__lfma(
-                    v8_l91,
+                    v8_l82,
                     0.05,
-                    Self::__lfma(v8_l79, v8_s5, Self::__lmul(v8_l90, v8_c5)),
+                    Self::__lfma(v8_l73, v8_s5, Self::__lmul(v8_l81, v8_c5)),
                 ),
             ),
         );
-        let v8_l95 = Self::__lfma(
-            v8_l82,
+        let v8_l86 = Self::__lfma(
+            v8_l76,
             v8_508,
             Self::__lfma(
-                v8_l92,
+                v8_l83,
                 v8_504,
-                Self::__lfma(v8_l79, v8_2561, Self::__lmul(v8_l90, v8_s5)),
+                Self::__lfma(v8_l73, v8_2561, Self::__lmul(v8_l81, v8_s5)),
             ),
         );
-        let v8_l96 = Self::__lfma(v8_l82, v8_s5, Self::__lmul(v8_l92, v8_c5));
-        let v8_l97 = Self::__lfma(v8_l82, v8_2561, Self::__lmul(v8_l92, v8_s5));
-        let v8_l98 = Self::__lfma(
-            v8_l96,
+        let v8_l87 = Self::__lfma(v8_l76, v8_s5, Self::__lmul(v8_l83, v8_c5));
+        let v8_l88 = Self::__lfma(v8_l76, v8_2561, Self::__lmul(v8_l83, v8_s5));
+        let v8_l89 = Self::__lfma(
+            v8_l87,
             v8_2565,
             Self::__lfma(
-                v8_l91,
+                v8_l82,
                 v8_2564,
-                Self::__lfma(v8_l94, v8_2563, Self::__lmul(v8_l93, v8_2562)),
+                Self::__lfma(v8_l85, v8_2563, Self::__lmul(v8_l84, v8_2562)),
             ),
         );
-        let v8_l99 = Self::__lfma(v8_l94, v8_2566, Self::__lmul(v8_l93, v8_c0));
-        let v8_l102 = Self::__lfma(v8_l96, v8_c0, Self::__lmul(v8_l91, v8_s0));
-        let v8_l105 = Self::__lneg(v8_l102);
-        let v8_l106 = Self::__lmul(v8_l97, qd[0]);
-        let v8_l107 = Self::__lneg(v8_l102);
-        let v8_l108 = Self::__lneg(v8_l102);
-        let v8_l109 = Self::__lfma(v8_l97, v8_2567, v8_l99);
-        let v8_l113 = Self::__lfma(
-            v8_l97,
+        let v8_l90 = Self::__lfma(v8_l85, v8_2566, Self::__lmul(v8_l84, v8_c0));
+        let v8_l93 = Self::__lfma(v8_l87, v8_c0, Self::__lmul(v8_l82, v8_s0));
+        let v8_l96 = Self::__lmul(v8_l88, qd[0]);
+        let v8_l97 = Self::__lfma(v8_l88, v8_2567, v8_l90);
+        let v8_l101 = Self::__lfma(
+            v8_l88,
             0.1,
-            Self::__lfma(v8_l102, 0.1, Self::__lneg(v8_l109)),
+            Self::__lfma(v8_l93, 0.1, Self::__lneg(v8_l97)),
         );
-        let v8_l114 = Self::__lanes((-0.045), 0.0, 0.0, 0.0);
-        let v8_l115 = Self::__lanes(v8_2579, 0.0, 0.0, 0.0);
-        let v8_l116 = Self::__lanes(1.1, 0.0, 0.0, 0.0);
-        let v8_l117 = Self::__lfma(v8_l116, (-0.25), Self::__lneg(v8_l115));
-        let v8_l118 = Self::__lfma(v8_l116, v8_2555, Self::__lmul(v8_l117, v8_2553));
-        let v8_l119 = Self::__lanes(0.0, v8_1948, v8_2243, v8_1520);
-        let v8_l120 = Self::__lanes(0.0, v8_1939, v8_2241, v8_1509);
-        let v8_l121 = Self::__lanes(0.0, v8_1957, v8_2253, v8_1581);
-        let v8_l122 = Self::__lanes(0.0, v8_1915, v8_2230, v8_2581);
-        let v8_l123 = Self::__lanes(0.0, v8_1920, v8_2228, 0.045);
-        let v8_l124 = Self::__lanes(0.0, v8_2583, 0.0, 0.0);
-        let v8_l125 = Self::__lfma(
-            v8_l120,
+        let v8_l102 = Self::__lanes((-0.045), 0.0, 0.0, 0.0);
+        let v8_l103 = Self::__lanes(v8_2579, 0.0, 0.0, 0.0);
+        let v8_l104 = Self::__lanes(1.1, 0.0, 0.0, 0.0);
+        let v8_l105 = Self::__lfma(v8_l104, (-0.25), Self::__lneg(v8_l103));
+        let v8_l106 = Self::__lfma(v8_l104, v8_2555, Self::__lmul(v8_l105, v8_2553));
+        let v8_l107 = Self::__lanes(0.0, v8_1948, v8_2243, v8_1520);
+        let v8_l108 = Self::__lanes(0.0, v8_1939, v8_2241, v8_1509);
+        let v8_l109 = Self::__lanes(0.0, v8_1957, v8_2253, v8_1581);
+        let v8_l110 = Self::__lanes(0.0, v8_1915, v8_2230, v8_2581);
+        let v8_l111 = Self::__lanes(0.0, v8_1920, v8_2228, 0.045);
+        let v8_l112 = Self::__lanes(0.0, v8_2583, 0.0, 0.0);
+        let v8_l113 = Self::__lfma(
+            v8_l108,
             v8_2556,
-            Self::__lfma(v8_l119, v8_c2, Self::__lmul(v8_l117, v8_c2)),
+            Self::__lfma(v8_l107, v8_c2, Self::__lmul(v8_l105, v8_c2)),
         );
-        let v8_l126 = Self::__lfma(
-            v8_l120,
+        let v8_l114 = Self::__lfma(
+            v8_l108,
             v8_c2,
-            Self::__lfma(v8_l119, v8_s2, Self::__lmul(v8_l117, v8_s2)),
+            Self::__lfma(v8_l107, v8_s2, Self::__lmul(v8_l105, v8_s2)),
         );
-        let v8_l127 = Self::__lsub(v8_l121, v8_l114);
-        let v8_l128 = Self::__lfma(
-            v8_l123,
+        let v8_l115 = Self::__lsub(v8_l109, v8_l102);
+        let v8_l116 = Self::__lfma(
+            v8_l111,
             v8_2556,
-            Self::__lfma(v8_l116, v8_2556, Self::__lmul(v8_l122, v8_c2)),
+            Self::__lfma(v8_l104, v8_2556, Self::__lmul(v8_l110, v8_c2)),
         );
-        let v8_l129 = Self::__lfma(
-            v8_l123,
+        let v8_l117 = Self::__lfma(
+            v8_l111,
             v8_c2,
-            Self::__lfma(v8_l116, v8_c2, Self::__lmul(v8_l122, v8_s2)),
+            Self::__lfma(v8_l104, v8_c2, Self::__lmul(v8_l110, v8_s2)),
         );
-        let v8_l130 = Self::__lfma(
-            v8_l124,
+        let v8_l118 = Self::__lfma(
+            v8_l112,
             v8_2584,
-            Self::__lfma(v8_l129, v8_2557, v8_l125),
+            Self::__lfma(v8_l117, v8_2557, v8_l113),
         );
-        let v8_l131 = Self::__lfma(
-            v8_l124,
+        let v8_l119 = Self::__lfma(
+            v8_l112,
             v8_2586,
             Self::__lfma(
-                v8_l129,
+                v8_l117,
                 v8_2560,
                 Self::__lfma(
-                    v8_l128,
+                    v8_l116,
                     0.05,
-                    Self::__lfma(v8_l127, v8_2585, Self::__lmul(v8_l126, v8_c5)),
+                    Self::__lfma(v8_l115, v8_2585, Self::__lmul(v8_l114, v8_c5)),
                 ),
             ),
         );
-        let v8_l132 = Self::__lfma(
-            v8_l124,
+        let v8_l120 = Self::__lfma(
+            v8_l112,
             v8_2560,
             Self::__lfma(
-                v8_l129,
+                v8_l117,
                 v8_504,
-                Self::__lfma(v8_l127, v8_c5, Self::__lmul(v8_l126, v8_s5)),
+                Self::__lfma(v8_l115, v8_c5, Self::__lmul(v8_l114, v8_s5)),
             ),
         );
-        let v8_l133 = Self::__lfma(v8_l124, v8_2585, Self::__lmul(v8_l129, v8_c5));
-        let v8_l134 = Self::__lfma(v8_l124, v8_c5, Self::__lmul(v8_l129, v8_s5));
+        let v8_l121 = Self::__lfma(v8_l112, v8_2585, Self::__lmul(v8_l117, v8_c5));
+        let v8_l122 = Self::__lfma(v8_l112, v8_c5, Self::__lmul(v8_l117, v8_s5));
+        let v8_l123 = Self::__lfma(
+            v8_l121,
+            v8_2565,
+            Self::__lfma(
+                v8_l116,
+                v8_2564,
+                Self::__lfma(v8_l119, v8_2563, Self::__lmul(v8_l118, v8_2562)),
+            ),
+        );
+        let v8_l124 = Self::__lfma(v8_l119, v8_2566, Self::__lmul(v8_l118, v8_c0));
+        let v8_l127 = Self::__lfma(v8_l121, v8_c0, Self::__lmul(v8_l116, v8_s0));
+        let v8_l130 = Self::__lmul(v8_l122, qd[0]);
+        let v8_l131 = Self::__lfma(v8_l122, v8_2567, v8_l124);
         let v8_l135 = Self::__lfma(
-            v8_l133,
-            v8_2565,
-            Self::__lfma(
-                v8_l128,
-                v8_2564,
-                Self::__lfma(v8_l131, v8_2563, Self::__lmul(v8_l130, v8_2562)),
-            ),
-        );
-        let v8_l136 = Self::__lfma(
-            v8_l133,
-            v8_2565,
-            Self::__lfma(
-                v8_l128,
-                v8_2564,
-                Self::__lfma(v8_l131, v8_2563, Self::__lmul(v8_l130, v8_2562)),
-            ),
-        );
-        let v8_l137 = Self::__lfma(v8_l131, v8_2566, Self::__lmul(v8_l130, v8_c0));
-        let v8_l140 = Self::__lfma(v8_l133, v8_c0, Self::__lmul(v8_l128, v8_s0));
-        let v8_l143 = Self::__lmul(v8_l134, qd[0]);
-        let v8_l144 = Self::__lneg(v8_l140);
-        let v8_l145 = Self::__lneg(v8_l140);
-        let v8_l146 = Self::__lmul(v8_l134, qd[0]);
-        let v8_l147 = Self::__lfma(v8_l134, v8_2567, v8_l137);
-        let v8_l151 = Self::__lfma(
-            v8_l134,
+            v8_l122,
             0.1,
-            Self::__lfma(v8_l140, 0.1, Self::__lneg(v8_l147)),
+            Self::__lfma(v8_l127, 0.1, Self::__lneg(v8_l131)),
         );
-        let v8_l152 = Self::__lanes(v8_1860, v8_2194, v8_1885, 0.0);
-        let v8_l153 = Self::__lanes(v8_1893, v8_2187, v8_1782, 0.0);
-        let v8_l155 = Self::__lanes(v8_1908, v8_2191, v8_2588, 0.0);
-        let v8_l156 = Self::__lanes(v8_1900, v8_2189, v8_1355, 0.0);
-        let v8_l157 = Self::__lanes(v8_2589, 0.0, 0.0, 0.0);
-        let v8_l158 = Self::__lfma(v8_l153, v8_2566, Self::__lmul(v8_l152, v8_c0));
-        let v8_l161 = Self::__lfma(v8_l156, v8_c0, Self::__lmul(v8_l155, v8_s0));
-        let v8_l164 = Self::__lneg(v8_l161);
-        let v8_l165 = Self::__lneg(v8_l161);
-        let v8_l166 = Self::__lmul(v8_l157, qd[0]);
-        let v8_l167 = Self::__lanes(0.0, 0.0, 0.0, v8_2590);
-        let v8_l170 = Self::__lanes(0.0, 0.0, 0.0, v8_2600);
-        let v8_l171 = Self::__lfma(
-            v8_l170,
+        let v8_l136 = Self::__lanes(v8_1860, v8_2194, v8_1885, 0.0);
+        let v8_l137 = Self::__lanes(v8_1893, v8_2187, v8_1782, 0.0);
+        let v8_l139 = Self::__lanes(v8_1908, v8_2191, v8_2588, 0.0);
+        let v8_l140 = Self::__lanes(v8_1900, v8_2189, v8_1355, 0.0);
+        let v8_l141 = Self::__lanes(v8_2589, 0.0, 0.0, 0.0);
+        let v8_l142 = Self::__lfma(v8_l137, v8_2566, Self::__lmul(v8_l136, v8_c0));
+        let v8_l145 = Self::__lfma(v8_l140, v8_c0, Self::__lmul(v8_l139, v8_s0));
+        let v8_l148 = Self::__lmul(v8_l141, qd[0]);
+        let v8_l149 = Self::__lanes(0.0, 0.0, 0.0, v8_2590);
+        let v8_l152 = Self::__lanes(0.0, 0.0, 0.0, v8_2600);
+        let v8_l153 = Self::__lfma(
+            v8_l152,
             v8_2567,
-            Self::__lfma(v8_l157, v8_2567, Self::__ladd(v8_l158, v8_l167)),
+            Self::__lfma(v8_l141, v8_2567, Self::__ladd(v8_l142, v8_l149)),
         );
-        let v8_l174 = Self::__ladd(v8_l157, v8_l170);
-        let v8_l177 = Self::__lfma(
-            v8_l174,
+        let v8_l156 = Self::__ladd(v8_l141, v8_l152);
+        let v8_l159 = Self::__lfma(
+            v8_l156,
             0.1,
-            Self::__lfma(v8_l161, 0.1, Self::__lneg(v8_l171)),
+            Self::__lfma(v8_l145, 0.1, Self::__lneg(v8_l153)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
             m[(0, 0)] = v8_1630;
-            m[(0, 1)] = Self::__lane::<3>(v8_l177);
-            m[(0, 2)] = Self::__lane::<0>(v8_l177);
-            m[(0, 3)] = Self::__lane::<1>(v8_l151);
-            m[(0, 4)] = Self::__lane::<2>(v8_l113);
-            m[(0, 5)] = Self::__lane::<3>(v8_l62);
-            m[(0, 6)] = Self::__lane::<0>(v8_l62);
+            m[(0, 1)] = Self::__lane::<3>(v8_l159);
+            m[(0, 2)] = Self::__lane::<0>(v8_l159);
+            m[(0, 3)] = Self::__lane::<1>(v8_l135);
+            m[(0, 4)] = Self::__lane::<2>(v8_l101);
+            m[(0, 5)] = Self::__lane::<3>(v8_l56);
+            m[(0, 6)] = Self::__lane::<0>(v8_l56);
             m[(1, 0)] = v8_2181;
-            m[(1, 2)] = Self::__lane::<0>(v8_l164);
-            m[(1, 3)] = Self::__lane::<1>(v8_l144);
-            m[(1, 4)] = Self::__lane::<2>(v8_l107);
-            m[(1, 5)] = Self::__lane::<3>(v8_l57);
-            m[(1, 6)] = Self::__lane::<0>(v8_l54);
-            m[(2, 0)] = Self::__lane::<1>(v8_l177);
-            m[(2, 1)] = Self::__lane::<1>(v8_l165) + Self::__lane::<2>(v8_l166);
+            m[(1, 2)] = -Self::__lane::<0>(v8_l145);
+            m[(1, 3)] = -Self::__lane::<1>(v8_l127);
+            m[(1, 4)] = -Self::__lane::<2>(v8_l93);
+            m[(1, 5)] = -Self::__lane::<3>(v8_l48);
+            m[(1, 6)] = -Self::__lane::<0>(v8_l48);
+            m[(2, 0)] = Self::__lane::<1>(v8_l159);
+            m[(2, 1)] = -Self::__lane::<1>(v8_l145) + Self::__lane::<2>(v8_l148);
             m[(2, 2)] = v8_2528;
-            m[(2, 3)] = Self::__lane::<1>(v8_l132);
-            m[(2, 4)] = Self::__lane::<2>(v8_l95);
-            m[(2, 5)] = Self::__lane::<3>(v8_l44);
-            m[(2, 6)] = Self::__lane::<0>(v8_l44);
-            m[(3, 0)] = Self::__lane::<2>(v8_l151);
-            m[(3, 1)] = Self::__lane::<2>(v8_l145) + Self::__lane::<3>(v8_l146);
-            m[(3, 2)] = Self::__lane::<2>(v8_l132) + Self::__lane::<3>(v8_l136);
+            m[(2, 3)] = Self::__lane::<1>(v8_l120);
+            m[(2, 4)] = Self::__lane::<2>(v8_l86);
+            m[(2, 5)] = Self::__lane::<3>(v8_l41);
+            m[(2, 6)] = Self::__lane::<0>(v8_l41);
+            m[(3, 0)] = Self::__lane::<2>(v8_l135);
+            m[(3, 1)] = -Self::__lane::<2>(v8_l127) + Self::__lane::<3>(v8_l130);
+            m[(3, 2)] = Self::__lane::<2>(v8_l120) + Self::__lane::<3>(v8_l123);
             m[(3, 3)] = v8_1957;
-            m[(3, 4)] = Self::__lane::<2>(v8_l87);
-            m[(3, 5)] = Self::__lane::<3>(v8_l37);
-            m[(3, 6)] = Self::__lane::<0>(v8_l34);
-            m[(4, 0)] = Self::__lane::<3>(v8_l113);
-            m[(4, 1)] = Self::__lane::<3>(v8_l108) + Self::__lane::<0>(v8_l143);
-            m[(4, 2)] = Self::__lane::<3>(v8_l95) + Self::__lane::<0>(v8_l135);
-            m[(4, 3)] = Self::__lane::<3>(v8_l88) + Self::__lane::<0>(v8_l118);
+            m[(3, 4)] = -Self::__lane::<2>(v8_l73);
+            m[(3, 5)] = -Self::__lane::<3>(v8_l30);
+            m[(3, 6)] = -Self::__lane::<0>(v8_l30);
+            m[(4, 0)] = Self::__lane::<3>(v8_l101);
+            m[(4, 1)] = -Self::__lane::<3>(v8_l93) + Self::__lane::<0>(v8_l130);
+            m[(4, 2)] = Self::__lane::<3>(v8_l86) + Self::__lane::<0>(v8_l123);
+            m[(4, 3)] = -Self::__lane::<3>(v8_l73) + Self::__lane::<0>(v8_l106);
             m[(4, 5)] = Self::__lane::<3>(v8_l25);
             m[(4, 6)] = Self::__lane::<0>(v8_l25);
-            m[(5, 0)] = Self::__lane::<0>(v8_l113);
-            m[(5, 1)] = Self::__lane::<0>(v8_l105) + Self::__lane::<1>(v8_l106);
-            m[(5, 2)] = Self::__lane::<0>(v8_l95) + Self::__lane::<1>(v8_l98);
-            m[(5, 3)] = Self::__lane::<0>(v8_l85) + Self::__lane::<1>(v8_l86);
-            m[(5, 4)] = Self::__lane::<0>(v8_l71) + Self::__lane::<1>(v8_l73);
+            m[(5, 0)] = Self::__lane::<0>(v8_l101);
+            m[(5, 1)] = -Self::__lane::<0>(v8_l93) + Self::__lane::<1>(v8_l96);
+            m[(5, 2)] = Self::__lane::<0>(v8_l86) + Self::__lane::<1>(v8_l89);
+            m[(5, 3)] = -Self::__lane::<0>(v8_l73) + Self::__lane::<1>(v8_l79);
+            m[(5, 4)] = Self::__lane::<0>(v8_l65) + Self::__lane::<1>(v8_l67);
             m[(5, 5)] = v8_2052;
             m[(5, 6)] = Self::__lane::<0>(v8_l2);
-            m[(6, 0)] = Self::__lane::<1>(v8_l62);
-            m[(6, 1)] = Self::__lane::<1>(v8_l55) + Self::__lane::<2>(v8_l56);
-            m[(6, 2)] = Self::__lane::<1>(v8_l44) + Self::__lane::<2>(v8_l47);
-            m[(6, 3)] = Self::__lane::<1>(v8_l35) + Self::__lane::<2>(v8_l36);
+            m[(6, 0)] = Self::__lane::<1>(v8_l56);
+            m[(6, 1)] = -Self::__lane::<1>(v8_l48) + Self::__lane::<2>(v8_l51);
+            m[(6, 2)] = Self::__lane::<1>(v8_l41) + Self::__lane::<2>(v8_l44);
+            m[(6, 3)] = -Self::__lane::<1>(v8_l30) + Self::__lane::<2>(v8_l34);
             m[(6, 4)] = Self::__lane::<1>(v8_l25) + Self::__lane::<2>(v8_l29);
             m[(6, 5)] = Self::__lane::<1>(v8_l2) + Self::__lane::<2>(v8_l14);
             m[(6, 6)] = v8_2135;

@@ -12,7 +12,7 @@ pub struct PrArm {
     pub m1: f64,
     pub m2: f64,
 }
-#[allow(non_snake_case, dead_code, unused_mut, unused_parens, clippy::all)]
+#[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl PrArm {
     /// The number of joints.
     pub const DOF: usize = 2;

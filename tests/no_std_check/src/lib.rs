@@ -1,5 +1,6 @@
 //! Compiles the generated Puma 560 and Panda models without the standard library (the Panda's
-//! C(q, q̇) has vector code: `[f64; 4]` lanes, or AVX intrinsics from `core::arch`).
+//! C(q, q̇) has vector code: SSE2 intrinsics from `core::arch` by default on x86-64, AVX ones with
+//! AVX and FMA enabled; .ci/run builds both).
 #![no_std]
 
 mod puma560 {
