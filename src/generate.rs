@@ -146,9 +146,9 @@ pub fn robot_code(
         .collect();
     let zero = vec![Expr::zero(); n];
     let qd = sym(robot.qd());
-    // C, g and τ two ways each; the one with fewer operations is generated (see `cheapest`).
-    // C from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm with its carried
-    // quantities named.
+    // C three ways, g and τ two ways each; the one with the fewest instructions is generated (see
+    // `cheapest`). C from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm with its
+    // carried quantities named.
     let moving = State {
         q: &q,
         trig: &trig,
@@ -273,9 +273,13 @@ pub fn robot_code(
         },
     ) = cheapest(&b, candidates);
     let coriolis_doc = match which {
-        2 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,\ntwo SSE2 registers on other x86-64, a [f64; 4] elsewhere).",
         0 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).",
-        _ => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames).",
+        _ => "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames",
+    };
+    let coriolis_doc = match which {
+        0 => coriolis_doc.to_string(),
+        1 => format!("{coriolis_doc})."),
+        _ => format!("{coriolis_doc},\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,\ntwo SSE2 registers on other x86-64, a [f64; 4] elsewhere)."),
     };
     let scalar_candidates = |b: &mut Builder, v: &[Vec<Expr>; 2]| -> Vec<Candidate> {
         v.iter().map(|c| Candidate::scalar(b, c)).collect()
@@ -288,7 +292,7 @@ pub fn robot_code(
     let p = pi.len();
     let coriolis_function = Function {
         name: "coriolis_matrix".into(),
-        doc: coriolis_doc.into(),
+        doc: coriolis_doc,
         args: vec!["q", "qd"],
         output: Output::Matrix {
             rows: n,

@@ -245,9 +245,7 @@ pub fn coriolis_matrix_with<S: Scalar>(
 ) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let setup = Setup::new(chain, x, bind);
-    let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
-    let same = |e: &S| e.clone();
-    let to_parent = |k: usize, w: &Spatial<S>| setup.to_parent(k, w, &bind6, &same);
+    let to_parent = |k: usize, w: &Spatial<S>| setup.carry(k, w, bind);
     let mut c = vec![vec![S::zero(); n]; n];
     for i in 0..n {
         let [mut f1, mut f3, mut x2] = setup.wrenches[i].clone();
@@ -257,7 +255,7 @@ pub fn coriolis_matrix_with<S: Scalar>(
             x2 = to_parent(k + 1, &x2);
             f3 = to_parent(k + 1, &f3);
             c[k][i] = setup.along(k, &f1);
-            c[i][k] = setup.crossed(k, &f3, &x2, &same);
+            c[i][k] = setup.crossed(k, &f3, &x2, &|e: &S| e.clone());
         }
     }
     c
@@ -298,6 +296,12 @@ impl<S: Scalar> Setup<S> {
         };
         let moved = bind6(wrench_to_parent(&lift_t(&self.motions[k]), w));
         bind6(wrench_to_parent(&lift_t(&self.fixed[k]), &moved))
+    }
+
+    /// A scalar wrench from joint frame k to k − 1, each component bound after each transform.
+    pub(crate) fn carry(&self, k: usize, w: &Spatial<S>, bind: &dyn Fn(&S) -> S) -> Spatial<S> {
+        let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
+        self.to_parent(k, w, &bind6, &|e: &S| e.clone())
     }
 
     /// c_ik = Ṡ_kᵀ X_i + S_kᵀ f3_i, with f3_i and X_i in frame k.

@@ -247,12 +247,11 @@ pub fn coriolis_lanes<S: Scalar>(
     if bundles_len == 0 {
         return None;
     }
-    let bind6_scalar = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
     let same = |e: &S| e.clone();
     for &(i, which) in &items[4 * bundles_len..] {
         let mut w = setup.wrenches[i][which as usize].clone();
         for k in (1..=i).rev() {
-            w = setup.to_parent(k, &w, &bind6_scalar, &same);
+            w = setup.carry(k, &w, bind);
             let (row, col, value) = match which {
                 Carried::F1 => (k - 1, i, setup.along(k - 1, &w)),
                 Carried::F3 => (i, k - 1, setup.along(k - 1, &w)),
