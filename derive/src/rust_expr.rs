@@ -4,7 +4,7 @@
 //! `sin`, `cos`, `tan`. Anything else is an error at its token; every error is collected.
 
 use crate::suggest::did_you_mean;
-use denavit::expr::{Expr, Rational};
+use denavit::expr::{Expr, Rational, MAX_NESTING};
 use denavit::model::float_rational;
 use std::collections::BTreeSet;
 use syn::spanned::Spanned;
@@ -54,6 +54,8 @@ pub struct Translator<'a> {
     pub suggested: BTreeSet<String>,
     /// The constants' paths as written, so that the expansion can make them resolve as in Rust.
     pub constants: Vec<syn::Path>,
+    /// How many `expr` calls are open.
+    depth: usize,
 }
 
 impl<'a> Translator<'a> {
@@ -65,11 +67,44 @@ impl<'a> Translator<'a> {
             unmentioned: Vec::new(),
             suggested: BTreeSet::new(),
             constants: Vec::new(),
+            depth: 0,
         }
     }
 
-    /// The value of `e`; `None` when it has errors (each pushed, at its token).
+    /// The value of `e`; `None` when it has errors (each pushed, at its token). Nesting deeper
+    /// than the text parser's limit is an error at the token where it passes the limit.
     pub fn expr(&mut self, e: &syn::Expr, errors: &mut Vec<syn::Error>) -> Option<Expr> {
+        if self.depth >= MAX_NESTING {
+            errors.push(syn::Error::new_spanned(
+                e,
+                format!("expression nested too deeply (at most {MAX_NESTING} levels)"),
+            ));
+            return None;
+        }
+        self.depth += 1;
+        let value = self.expr_inner(e, errors);
+        self.depth -= 1;
+        value
+    }
+
+    /// `a + b - c * d ...` parses left-deep: its left spine is walked in a loop, so that a long
+    /// sum neither recurses once per term nor counts as nesting.
+    fn binary_chain(&mut self, e: &syn::Expr, errors: &mut Vec<syn::Error>) -> Option<Expr> {
+        let mut spine = Vec::new();
+        let mut leftmost = e;
+        while let syn::Expr::Binary(b) = leftmost {
+            spine.push(b);
+            leftmost = &b.left;
+        }
+        let mut acc = self.expr(leftmost, errors);
+        for b in spine.into_iter().rev() {
+            let r = self.expr(&b.right, errors);
+            acc = binary(b, acc, r, errors);
+        }
+        acc
+    }
+
+    fn expr_inner(&mut self, e: &syn::Expr, errors: &mut Vec<syn::Error>) -> Option<Expr> {
         match e {
             syn::Expr::Lit(l) => number(&l.lit, errors),
             syn::Expr::Paren(p) => self.expr(&p.expr, errors),
@@ -78,30 +113,7 @@ impl<'a> Translator<'a> {
                 UnOp::Neg(_) => self.expr(&u.expr, errors).map(|x| -x),
                 _ => unsupported(e, "this operator", errors),
             },
-            syn::Expr::Binary(b) => {
-                let (l, r) = (self.expr(&b.left, errors), self.expr(&b.right, errors));
-                let (l, r) = (l?, r?);
-                match b.op {
-                    BinOp::Add(_) => Some(l + r),
-                    BinOp::Sub(_) => Some(l - r),
-                    BinOp::Mul(_) => Some(l * r),
-                    BinOp::Div(_) if r.is_zero() => {
-                        errors.push(syn::Error::new_spanned(&b.right, "division by zero"));
-                        None
-                    }
-                    BinOp::Div(_) => Some(l / r),
-                    op => {
-                        errors.push(syn::Error::new_spanned(
-                            op,
-                            format!(
-                                "unsupported operator `{}`: {SUPPORTED}",
-                                quote::quote!(#op).to_string().replace(' ', "")
-                            ),
-                        ));
-                        None
-                    }
-                }
-            }
+            syn::Expr::Binary(_) => self.binary_chain(e, errors),
             syn::Expr::Path(p) if p.qself.is_none() => self.path(&p.path, errors),
             syn::Expr::MethodCall(m) => {
                 let receiver = self.expr(&m.receiver, errors);
@@ -279,6 +291,36 @@ impl<'a> Translator<'a> {
 }
 
 /// A literal: an integer or float (no suffix, or `f64`) as the exact decimal written.
+/// `l op r` for the four arithmetic operators; any other is an error at its token.
+fn binary(
+    b: &syn::ExprBinary,
+    l: Option<Expr>,
+    r: Option<Expr>,
+    errors: &mut Vec<syn::Error>,
+) -> Option<Expr> {
+    let (l, r) = (l?, r?);
+    match b.op {
+        BinOp::Add(_) => Some(l + r),
+        BinOp::Sub(_) => Some(l - r),
+        BinOp::Mul(_) => Some(l * r),
+        BinOp::Div(_) if r.is_zero() => {
+            errors.push(syn::Error::new_spanned(&b.right, "division by zero"));
+            None
+        }
+        BinOp::Div(_) => Some(l / r),
+        op => {
+            errors.push(syn::Error::new_spanned(
+                op,
+                format!(
+                    "unsupported operator `{}`: {SUPPORTED}",
+                    quote::quote!(#op).to_string().replace(' ', "")
+                ),
+            ));
+            None
+        }
+    }
+}
+
 fn number(lit: &Lit, errors: &mut Vec<syn::Error>) -> Option<Expr> {
     let (digits, suffix, value) = match lit {
         Lit::Int(i) => (
@@ -445,6 +487,28 @@ mod tests {
         assert_eq!(
             err(parse_quote!(x + y)).matches("unknown symbol").count(),
             2
+        );
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_and_a_long_sum_is_not() {
+        let nested = |open: &str, close: &str, n: usize| -> syn::Expr {
+            syn::parse_str(&format!("{}l2{}", open.repeat(n), close.repeat(n))).expect("Rust")
+        };
+        for e in [
+            nested("(", ")", 300),
+            nested("-", "", 300),
+            nested("f64::sin(", ")", 300),
+        ] {
+            assert!(err(e).contains("nested too deeply"));
+        }
+        assert_eq!(ok(nested("(", ")", MAX_NESTING - 1)), Expr::sym("l2"));
+        let sum: syn::Expr = syn::parse_str(&vec!["l2"; 5000].join(" + ")).expect("Rust");
+        assert_eq!(ok(sum), Expr::sym("l2").scale(&Rational::int(5000)));
+        let mixed: syn::Expr = parse_quote!(a1 * l2 + m / 2.0 - l2);
+        assert_eq!(
+            ok(mixed),
+            Expr::sym("a1") * Expr::sym("l2") + Expr::sym("m") / Expr::int(2) - Expr::sym("l2")
         );
     }
 }

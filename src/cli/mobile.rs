@@ -62,8 +62,7 @@ pub enum MobileCommand {
 }
 
 fn number(text: &str, what: &str) -> Result<f64, String> {
-    let e = parse(text.trim())
-        .map_err(|e| format!("{what}: `{text}` does not parse: {}", e.message))?;
+    let e = parse(text.trim()).map_err(|e| format!("{what}: {}", e.describe(text)))?;
     Evaluator::new([])
         .eval(e)
         .ok()

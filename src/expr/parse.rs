@@ -14,6 +14,27 @@ pub struct ParseError {
     pub message: String,
 }
 
+impl ParseError {
+    /// "the expression `TEXT` does not parse: MESSAGE", with a long text cut to its first
+    /// characters (a hostile file's 100 000-character expression is not echoed whole).
+    pub fn describe(&self, text: &str) -> String {
+        format!(
+            "the expression `{}` does not parse: {}",
+            excerpt(text),
+            self.message
+        )
+    }
+}
+
+/// At most 60 characters of `text`, with `…` where it was cut.
+pub fn excerpt(text: &str) -> std::borrow::Cow<'_, str> {
+    const MAX: usize = 60;
+    match text.char_indices().nth(MAX) {
+        None => text.into(),
+        Some((at, _)) => format!("{}…", &text[..at]).into(),
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 enum Tok {
     Num(Rational),
@@ -97,15 +118,25 @@ impl<'a> Lexer<'a> {
 /// Larger exponents are refused: expanding them would take unbounded time and memory.
 const MAX_EXPONENT: i64 = 1024;
 
+/// Deeper nesting (parentheses, function calls, signs, exponents) is refused: the parser and
+/// every later pass over the expression recurse, and a hostile file must not overflow the stack.
+pub const MAX_NESTING: usize = 200;
+
 struct Parser {
     toks: Vec<(Tok, usize)>,
     pos: usize,
+    /// How many `unary` calls are open: every recursive path of the grammar passes through it.
+    depth: usize,
 }
 
 /// Parses an expression of the text grammar.
 pub fn parse(src: &str) -> Result<Expr, ParseError> {
     let toks = Lexer::run(src)?;
-    let mut p = Parser { toks, pos: 0 };
+    let mut p = Parser {
+        toks,
+        pos: 0,
+        depth: 0,
+    };
     if p.peek() == &Tok::End {
         return Err(ParseError {
             offset: 0,
@@ -198,6 +229,19 @@ impl Parser {
     }
 
     fn unary(&mut self) -> Result<Expr, ParseError> {
+        if self.depth >= MAX_NESTING {
+            return Err(ParseError {
+                offset: self.offset(),
+                message: format!("expression nested too deeply (at most {MAX_NESTING} levels)"),
+            });
+        }
+        self.depth += 1;
+        let e = self.unary_inner();
+        self.depth -= 1;
+        e
+    }
+
+    fn unary_inner(&mut self) -> Result<Expr, ParseError> {
         match self.peek() {
             Tok::Op('-') => {
                 self.bump();
@@ -347,5 +391,26 @@ mod tests {
             parse("2^99999999").unwrap_err().message,
             "exponent too large (at most 1024)"
         );
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let deep =
+            |open: &str, close: &str, n: usize| format!("{}x{}", open.repeat(n), close.repeat(n));
+        let ok = deep("(", ")", MAX_NESTING - 1);
+        assert_eq!(parse(&ok).unwrap(), Expr::sym("x"));
+        for src in [
+            deep("(", ")", 100_000),
+            deep("-", "", 100_000),
+            deep("sin(", ")", 100_000),
+            deep("2^", "", 100_000),
+            deep("+(", ")", 100_000),
+        ] {
+            let e = parse(&src).unwrap_err();
+            assert!(e.message.contains("nested too deeply"), "{e}");
+            assert!(e.offset > 0 && e.offset < src.len(), "{}", e.offset);
+            let described = e.describe(&src);
+            assert!(described.chars().count() < 200, "{described}");
+        }
     }
 }

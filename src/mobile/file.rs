@@ -79,17 +79,9 @@ impl Reader<'_> {
                     .map(Expr::num)
                     .ok_or_else(|| self.error(span.start, key, "not a finite number"))
             }
-            Value::String(s) => parse(s.value()).map_err(|e| {
-                self.error(
-                    span.start,
-                    key,
-                    format!(
-                        "the expression `{}` does not parse: {}",
-                        s.value(),
-                        e.message
-                    ),
-                )
-            }),
+            Value::String(s) => {
+                parse(s.value()).map_err(|e| self.error(span.start, key, e.describe(s.value())))
+            }
             _ => Err(self.error(
                 span.start,
                 key,

@@ -522,11 +522,7 @@ impl Reader<'_> {
                 let text = s.value();
                 let expr = parse(text).map_err(|e| {
                     let at = self.string_char_offset(&span, text, e.offset);
-                    self.error(
-                        at,
-                        path,
-                        format!("the expression `{text}` does not parse: {}", e.message),
-                    )
+                    self.error(at, path, e.describe(text))
                 })?;
                 self.written.push(Written {
                     expr,

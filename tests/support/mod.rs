@@ -62,9 +62,13 @@ pub fn e(s: &str) -> Expr {
     parse(s).expect("test expression parses")
 }
 
-/// ‖a − b‖∞ / max(‖b‖∞, floor).
+/// ‖a − b‖∞ / max(‖b‖∞, floor); infinite when any entry of either side is not finite (NaN or
+/// ±∞), so that a check built on it cannot pass on a broken output.
 pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), b.len());
+    if a.iter().chain(b).any(|x| !x.is_finite()) {
+        return f64::INFINITY;
+    }
     let diff = a
         .iter()
         .zip(b)

@@ -1,5 +1,5 @@
-// trybuild compiles this in target/tests/trybuild/denavit-derive: the path goes back to derive/.
-#[denavit_derive::robot(file = "../../../../derive/tests/ui/robots/bad_expression.toml")]
+// tests/ui.rs copies tests/ui/robots/ to robots/ in the folder trybuild compiles this in.
+#[denavit_derive::robot(file = "robots/bad_expression.toml")]
 pub struct Bad;
 
 fn main() {}
