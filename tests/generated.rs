@@ -345,7 +345,7 @@ fn build_script_api_writes_once() {
     std::fs::create_dir_all(&dir).expect("temp dir");
     let out = dir.join("pr_arm.rs");
     let file = root().join("examples/pr_arm.toml");
-    let path = denavit::build::Robot::new(&file)
+    let path = denavit::build::Generator::new(&file)
         .out(&out)
         .compile()
         .expect("compiles");
@@ -364,7 +364,7 @@ fn build_script_api_writes_once() {
         .and_then(|m| m.modified())
         .expect("mtime");
     std::thread::sleep(std::time::Duration::from_millis(20));
-    denavit::build::Robot::new(&file)
+    denavit::build::Generator::new(&file)
         .out(&out)
         .compile()
         .expect("compiles");
@@ -375,7 +375,7 @@ fn build_script_api_writes_once() {
         before,
         "an unchanged file is not rewritten"
     );
-    assert!(denavit::build::Robot::new(root().join("no/such.toml"))
+    assert!(denavit::build::Generator::new(root().join("no/such.toml"))
         .out(&out)
         .compile()
         .is_err());

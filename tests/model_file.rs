@@ -44,8 +44,8 @@ fn position_of(source: &str, needle: &str) -> (usize, usize) {
 fn assert_error(source: &str, needle: &str, key: &str, message: &str) {
     let e = parse_err(source);
     assert_eq!(e.file, "robot.toml");
-    assert_eq!((e.key.as_str(), e.message.as_str()), (key, message), "{e}");
-    assert_eq!((e.line, e.column), position_of(source, needle), "{e}");
+    assert_eq!((e.key(), e.message().as_str()), (key, message), "{e}");
+    assert_eq!((e.line(), e.column()), position_of(source, needle), "{e}");
 }
 
 fn num(n: i64, d: i64) -> Expr {
@@ -255,11 +255,11 @@ fn missing_required_keys() {
     let src = format!("{PR_ARM}\n[[joint]]\nmass = 1\n");
     let e = parse_err(&src);
     assert_eq!(
-        (e.key.as_str(), e.message.as_str()),
+        (e.key(), e.message().as_str()),
         ("joint[3].type", "missing required key `type`")
     );
     assert_eq!(
-        (e.line, e.column),
+        (e.line(), e.column()),
         (
             src[..src.rfind("[[joint]]").unwrap()].matches('\n').count() + 1,
             1
@@ -268,12 +268,12 @@ fn missing_required_keys() {
     let src = PR_ARM.replace("name = \"pr_arm\"\n", "");
     let e = parse_err(&src);
     assert_eq!(
-        (e.line, e.column, e.key.as_str(), e.message.as_str()),
+        (e.line(), e.column(), e.key(), e.message().as_str()),
         (1, 1, "name", "missing required key `name`")
     );
     let e = parse_err("name = \"r\"\ngravity = [0, 0, 0]\n");
     assert_eq!(
-        (e.line, e.column, e.key.as_str(), e.message.as_str()),
+        (e.line(), e.column(), e.key(), e.message().as_str()),
         (1, 1, "joint", "missing required key `joint`")
     );
 }
@@ -347,15 +347,15 @@ fn negative_inertia_or_mass_is_not_physical() {
 #[test]
 fn not_toml_at_all() {
     let e = parse_err("name = \"r\"\nthis is not toml\n");
-    assert_eq!((e.line, e.column, e.key.as_str()), (2, 6, ""), "{e}");
-    assert!(e.message.starts_with("not a valid TOML file: "), "{e}");
+    assert_eq!((e.line(), e.column(), e.key()), (2, 6, ""), "{e}");
+    assert!(e.message().starts_with("not a valid TOML file: "), "{e}");
     assert!(
-        !e.message.contains('\n') && !e.message.ends_with('.'),
+        !e.message().contains('\n') && !e.message().ends_with('.'),
         "{e}"
     );
     let e = parse_err("[[joint]\n");
-    assert_eq!(e.line, 1, "{e}");
-    assert!(e.message.starts_with("not a valid TOML file: "), "{e}");
+    assert_eq!(e.line(), 1, "{e}");
+    assert!(e.message().starts_with("not a valid TOML file: "), "{e}");
 }
 
 #[test]
@@ -383,9 +383,9 @@ fn joint_variable_used_as_a_constant() {
     );
     let src = PR_ARM.replace("name = \"theta2\"", "name = \"2theta\"");
     let e = parse_err(&src);
-    assert_eq!(e.key, "joint[2].name");
+    assert_eq!(e.key(), "joint[2].name");
     assert!(
-        e.message
+        e.message()
             .starts_with("joint name `2theta` is not an identifier"),
         "{e}"
     );
@@ -463,9 +463,12 @@ fn garbage_never_panics() {
     );
     for input in &inputs {
         if let Err(e) = parse_robot(input, "g.toml") {
-            assert!(e.line >= 1 && e.column >= 1, "{e}");
-            assert!(!e.message.is_empty() && !e.message.ends_with('.'), "{e}");
-            assert!(e.message.starts_with(|c: char| !c.is_uppercase()), "{e}");
+            assert!(e.line() >= 1 && e.column() >= 1, "{e}");
+            assert!(
+                !e.message().is_empty() && !e.message().ends_with('.'),
+                "{e}"
+            );
+            assert!(e.message().starts_with(|c: char| !c.is_uppercase()), "{e}");
         }
     }
 }
@@ -480,13 +483,13 @@ fn all_errors_are_reported() {
     let e = parse_err(source);
     let all: Vec<(String, String)> = std::iter::once(&e)
         .chain(&e.also)
-        .map(|e| (e.key.clone(), e.message.clone()))
+        .map(|e| (e.key().to_string(), e.message()))
         .collect();
     assert_eq!(all.len(), 3, "{e}");
     assert_eq!(all[0].0, "convention");
     assert_eq!(all[1].1, "unknown key `alpah`, did you mean `alpha`?");
     assert_eq!(all[2].0, "joint[3].type");
-    assert_eq!(e.also[1].line, position_of(source, "\"sliding\"").0);
+    assert_eq!(e.also[1].line(), position_of(source, "\"sliding\"").0);
     // Printed one per line.
     assert_eq!(e.to_string().lines().count(), 3);
 }

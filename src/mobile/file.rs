@@ -13,7 +13,7 @@
 use super::constraints::Pfaffian;
 use crate::expr::{parse, Expr, Symbol};
 use crate::model::file::{error_at, float_rational, parse_toml, read_source, suggestion};
-use crate::model::ModelError;
+use crate::model::{ModelError, ModelErrorKind};
 use toml_edit::{Item, TableLike, Value};
 
 const TOP_KEYS: &[&str] = &["name", "coordinates", "inputs", "constraint"];
@@ -27,8 +27,8 @@ struct Reader<'a> {
 type Result<T> = std::result::Result<T, ModelError>;
 
 impl Reader<'_> {
-    fn error(&self, at: usize, key: &str, message: impl Into<String>) -> ModelError {
-        error_at(self.source, self.file, at, key, message.into())
+    fn error(&self, at: usize, key: &str, kind: impl Into<ModelErrorKind>) -> ModelError {
+        error_at(self.source, self.file, at, key, kind.into())
     }
 
     fn check_keys(&self, t: &dyn TableLike, known: &[&str], path: &str) -> Result<()> {
@@ -39,14 +39,16 @@ impl Reader<'_> {
                     .and_then(|key| key.span())
                     .or_else(|| item.span())
                     .map_or(0, |s| s.start);
-                let hint = suggestion(k, known)
-                    .map_or(String::new(), |s| format!(", did you mean `{s}`?"));
                 let full = if path.is_empty() {
                     k.to_string()
                 } else {
                     format!("{path}.{k}")
                 };
-                return Err(self.error(at, &full, format!("unknown key `{k}`{hint}")));
+                let kind = ModelErrorKind::UnknownKey {
+                    key: k.to_string(),
+                    suggestion: suggestion(k, known).map(str::to_string),
+                };
+                return Err(self.error(at, &full, kind));
             }
         }
         Ok(())

@@ -1,29 +1,201 @@
-//! The error for a bad robot description: it names the file, the line and column, and the key.
+//! The error for a bad robot description, as data: the file, the location (line, column, key)
+//! and the kind of mistake with its values. The message is made from the kind when it is shown;
+//! no code reads it back.
 
+use crate::expr::{excerpt, ParseError};
 use std::fmt;
+
+/// Where in a file: 1-based line and column (in characters), and the key path concerned, such
+/// as `joint[2].alpha` (`None` when the error is not about one key: a TOML syntax error).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub line: usize,
+    pub column: usize,
+    pub key: Option<String>,
+}
+
+/// What is wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ModelErrorKind {
+    /// The file could not be read (the operating system's reason).
+    Unreadable {
+        reason: String,
+    },
+    /// Not TOML at all (the TOML parser's reason).
+    NotToml {
+        reason: String,
+    },
+    UnknownKey {
+        key: String,
+        suggestion: Option<String>,
+    },
+    MissingKey {
+        key: String,
+    },
+    WrongType {
+        expected: String,
+        found: String,
+    },
+    /// An expression string that does not parse.
+    Expression {
+        text: String,
+        error: ParseError,
+    },
+    /// A number written that is not finite (`inf`, `nan`).
+    NotFinite {
+        text: String,
+    },
+    /// A value that is not one of the allowed words (a convention, a joint type).
+    UnknownChoice {
+        what: &'static str,
+        found: String,
+        expected: &'static [&'static str],
+    },
+    /// A mass, an inertia's diagonal entry or a rotor inertia below zero.
+    Negative {
+        what: String,
+    },
+    /// A numeric inertia tensor with a negative eigenvalue.
+    InertiaNotSemidefinite,
+    /// A joint variable written in a constant of the model.
+    JointVariableInConstants {
+        name: String,
+    },
+    /// Any other rule of the format, said in words.
+    Invalid {
+        reason: String,
+    },
+}
+
+impl From<String> for ModelErrorKind {
+    fn from(reason: String) -> Self {
+        ModelErrorKind::Invalid { reason }
+    }
+}
+
+impl From<&str> for ModelErrorKind {
+    fn from(reason: &str) -> Self {
+        ModelErrorKind::Invalid {
+            reason: reason.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for ModelErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use ModelErrorKind::*;
+        match self {
+            Unreadable { reason } => write!(f, "cannot read the file: {reason}"),
+            NotToml { reason } => write!(f, "not a valid TOML file: {reason}"),
+            UnknownKey {
+                key,
+                suggestion: None,
+            } => write!(f, "unknown key `{key}`"),
+            UnknownKey {
+                key,
+                suggestion: Some(s),
+            } => write!(f, "unknown key `{key}`, did you mean `{s}`?"),
+            MissingKey { key } => write!(f, "missing required key `{key}`"),
+            WrongType { expected, found } => {
+                write!(f, "wrong type: expected {expected}, found {found}")
+            }
+            Expression { text, error } => f.write_str(&error.describe(text)),
+            NotFinite { text } => write!(f, "`{}` is not a finite number", excerpt(text)),
+            UnknownChoice {
+                what,
+                found,
+                expected,
+            } => {
+                let words: Vec<String> = expected.iter().map(|w| format!("`{w}`")).collect();
+                let (last, rest) = words.split_last().expect("a choice");
+                let expected = if rest.is_empty() {
+                    last.clone()
+                } else {
+                    format!("{} or {last}", rest.join(", "))
+                };
+                write!(
+                    f,
+                    "unknown {what} `{}`; expected {expected}",
+                    excerpt(found)
+                )
+            }
+            Negative { what } => write!(f, "negative {what}"),
+            InertiaNotSemidefinite => f.write_str("inertia is not positive semidefinite"),
+            JointVariableInConstants { name } => write!(
+                f,
+                "`{name}` is a joint variable and cannot appear in the robot's constants"
+            ),
+            Invalid { reason } => f.write_str(reason),
+        }
+    }
+}
 
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ModelError {
     pub file: String,
-    /// 1-based; 0 when the error concerns the whole file (it could not be read).
-    pub line: usize,
-    pub column: usize,
-    /// The key path, such as `joint[2].alpha` (empty when no key is concerned).
-    pub key: String,
-    pub message: String,
+    /// `None` when the error concerns the whole file (it could not be read).
+    pub location: Option<Location>,
+    pub kind: ModelErrorKind,
     /// The file's other errors, in source order (each joint table and top-level key is checked
     /// even when an earlier one is wrong).
     pub also: Vec<ModelError>,
 }
 
 impl ModelError {
+    /// An error about the whole file.
+    pub fn whole_file(file: &str, kind: ModelErrorKind) -> Self {
+        ModelError {
+            file: file.to_string(),
+            location: None,
+            kind,
+            also: Vec::new(),
+        }
+    }
+
     /// The first of several errors (sorted by position), carrying the others.
     pub fn combine(mut errors: Vec<ModelError>) -> Option<ModelError> {
-        errors.sort_by_key(|e| (e.line, e.column));
+        errors.sort_by_key(|e| (e.line(), e.column()));
         let mut it = errors.into_iter();
         let mut first = it.next()?;
         first.also.extend(it);
         Some(first)
+    }
+
+    /// 1-based; 0 when the error concerns the whole file.
+    pub fn line(&self) -> usize {
+        self.location.as_ref().map_or(0, |l| l.line)
+    }
+    /// 1-based; 0 when the error concerns the whole file.
+    pub fn column(&self) -> usize {
+        self.location.as_ref().map_or(0, |l| l.column)
+    }
+    /// The key path, or "" when no key is concerned.
+    pub fn key(&self) -> &str {
+        self.location
+            .as_ref()
+            .and_then(|l| l.key.as_deref())
+            .unwrap_or("")
+    }
+    /// What is wrong, in words (without the location).
+    pub fn message(&self) -> String {
+        self.kind.to_string()
+    }
+
+    fn fmt_one(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.location {
+            None => write!(f, "{}: {}", self.file, self.kind),
+            Some(Location {
+                line,
+                column,
+                key: None,
+            }) => write!(f, "{}:{line}:{column}: {}", self.file, self.kind),
+            Some(Location {
+                line,
+                column,
+                key: Some(key),
+            }) => write!(f, "{}:{line}:{column}: `{key}`: {}", self.file, self.kind),
+        }
     }
 }
 
@@ -35,24 +207,6 @@ impl fmt::Display for ModelError {
             e.fmt_one(f)?;
         }
         Ok(())
-    }
-}
-
-impl ModelError {
-    fn fmt_one(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match (self.line, self.key.is_empty()) {
-            (0, _) => write!(f, "{}: {}", self.file, self.message),
-            (_, true) => write!(
-                f,
-                "{}:{}:{}: {}",
-                self.file, self.line, self.column, self.message
-            ),
-            (_, false) => write!(
-                f,
-                "{}:{}:{}: `{}`: {}",
-                self.file, self.line, self.column, self.key, self.message
-            ),
-        }
     }
 }
 

@@ -7,8 +7,8 @@
 //! user wrote) or a string in the expression grammar of `crate::expr::parse`.
 
 use super::{
-    joint_variable_names, Convention, Coulomb, DhRow, Friction, Inertial, JointType, ModelError,
-    Robot, Rotor,
+    joint_variable_names, Convention, Coulomb, DhRow, Friction, Inertial, JointType, Location,
+    ModelError, ModelErrorKind, Robot, Rotor,
 };
 use crate::expr::{constant_value, free_symbols, parse, Expr, Rational};
 use crate::spatial::{M3, V3};
@@ -51,7 +51,7 @@ pub(crate) fn parse_toml<'s>(
             file,
             at,
             "",
-            format!("not a valid TOML file: {message}"),
+            ModelErrorKind::NotToml { reason: message },
         )
     })
 }
@@ -78,14 +78,12 @@ pub(crate) fn read_source(path: &Path) -> Result<(String, String), ModelError> {
     let name = path.display().to_string();
     match std::fs::read_to_string(path) {
         Ok(source) => Ok((source, name)),
-        Err(e) => Err(ModelError {
-            file: name,
-            line: 0,
-            column: 0,
-            key: String::new(),
-            message: format!("cannot read the file: {e}"),
-            also: Vec::new(),
-        }),
+        Err(e) => Err(ModelError::whole_file(
+            &name,
+            ModelErrorKind::Unreadable {
+                reason: e.to_string(),
+            },
+        )),
     }
 }
 
@@ -158,8 +156,8 @@ struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    fn error(&self, at: usize, key: &str, message: impl Into<String>) -> ModelError {
-        error_at(self.source, self.file, at, key, message.into())
+    fn error(&self, at: usize, key: &str, kind: impl Into<ModelErrorKind>) -> ModelError {
+        error_at(self.source, self.file, at, key, kind.into())
     }
 
     fn robot(&mut self, top: &dyn TableLike) -> Result<Robot> {
@@ -215,10 +213,17 @@ impl Reader<'_> {
                 // A misspelt key already says what is missing.
                 let suggested: Vec<String> = errors
                     .iter()
-                    .filter_map(|e| e.message.split("did you mean `").nth(1))
-                    .map(|k| format!("missing required key `{}", k.trim_end_matches('?')))
+                    .filter_map(|e| match &e.kind {
+                        ModelErrorKind::UnknownKey {
+                            suggestion: Some(s),
+                            ..
+                        } => Some(s.clone()),
+                        _ => None,
+                    })
                     .collect();
-                errors.retain(|e| !suggested.contains(&e.message));
+                errors.retain(|e| {
+                    !matches!(&e.kind, ModelErrorKind::MissingKey { key } if suggested.contains(key))
+                });
                 Err(ModelError::combine(errors).expect("at least one error"))
             }
         }
@@ -239,10 +244,15 @@ impl Reader<'_> {
             Some(f) => match self.string(&f)? {
                 "dh" => Ok(Convention::Dh),
                 "mdh" => Ok(Convention::Mdh),
-                other => {
-                    let msg = format!("unknown convention `{other}`; expected `dh` or `mdh`");
-                    Err(self.error(f.at, &f.path, msg))
-                }
+                other => Err(self.error(
+                    f.at,
+                    &f.path,
+                    ModelErrorKind::UnknownChoice {
+                        what: "convention",
+                        found: other.to_string(),
+                        expected: &["dh", "mdh"],
+                    },
+                )),
             },
         }
     }
@@ -258,7 +268,10 @@ impl Reader<'_> {
                 let mut out = Vec::new();
                 for (i, v) in array.iter().enumerate() {
                     let Value::InlineTable(t) = v else {
-                        let msg = format!("wrong type: expected a table, found {}", value_type(v));
+                        let msg = ModelErrorKind::WrongType {
+                            expected: "a table".into(),
+                            found: value_type(v).into(),
+                        };
                         return Err(self.error(
                             start(v.span(), f.at),
                             &format!("joint[{}]", i + 1),
@@ -284,9 +297,12 @@ impl Reader<'_> {
             "revolute" => JointType::Revolute,
             "prismatic" => JointType::Prismatic,
             other => {
-                let msg =
-                    format!("unknown joint type `{other}`; expected `revolute` or `prismatic`");
-                return Err(self.error(kind_field.at, &kind_field.path, msg));
+                let kind = ModelErrorKind::UnknownChoice {
+                    what: "joint type",
+                    found: other.to_string(),
+                    expected: &["revolute", "prismatic"],
+                };
+                return Err(self.error(kind_field.at, &kind_field.path, kind));
             }
         };
         let (variable, kind_name) = match kind {
@@ -315,7 +331,10 @@ impl Reader<'_> {
         let mass_field = self.required(t, "mass")?;
         let mass = self.expr(&mass_field)?;
         if constant_value(mass).is_some_and(|m| m < 0.0) {
-            return Err(self.error(mass_field.at, &mass_field.path, "negative mass"));
+            let kind = ModelErrorKind::Negative {
+                what: "mass".into(),
+            };
+            return Err(self.error(mass_field.at, &mass_field.path, kind));
         }
         let com = t
             .get("com")
@@ -404,11 +423,10 @@ impl Reader<'_> {
                 .into_iter()
                 .find(|s| forbidden.iter().any(|f| **f == *s.name()));
             if let Some(s) = used {
-                let name = s.name();
-                let msg = format!(
-                    "`{name}` is a joint variable and cannot appear in the robot's constants"
-                );
-                return Err(self.error(self.symbol_offset(&w.span, &name), &w.key, msg));
+                let name = s.name().to_string();
+                let at = self.symbol_offset(&w.span, &name);
+                let kind = ModelErrorKind::JointVariableInConstants { name };
+                return Err(self.error(at, &w.key, kind));
             }
         }
         Ok(())
@@ -442,30 +460,31 @@ impl Reader<'_> {
             if known.contains(&key) {
                 continue;
             }
-            let mut msg = format!("unknown key `{key}`");
-            if let Some(s) = suggestion(key, known) {
-                msg.push_str(&format!(", did you mean `{s}`?"));
-            }
-            return Err(self.error(t.key_at(key), &t.path(key), msg));
+            let kind = ModelErrorKind::UnknownKey {
+                key: key.to_string(),
+                suggestion: suggestion(key, known).map(str::to_string),
+            };
+            return Err(self.error(t.key_at(key), &t.path(key), kind));
         }
         Ok(())
     }
 
     /// A key that must be present; when it is not, the error points at the table holding it.
     fn required<'t>(&self, t: Table<'t>, key: &str) -> Result<Field<'t>> {
-        t.get(key)
-            .ok_or_else(|| self.error(t.at, &t.path(key), format!("missing required key `{key}`")))
+        t.get(key).ok_or_else(|| {
+            let kind = ModelErrorKind::MissingKey {
+                key: key.to_string(),
+            };
+            self.error(t.at, &t.path(key), kind)
+        })
     }
 
     fn wrong_type(&self, f: &Field<'_>, expected: &str) -> ModelError {
-        self.error(
-            f.at,
-            &f.path,
-            format!(
-                "wrong type: expected {expected}, found {}",
-                item_type(f.item)
-            ),
-        )
+        let kind = ModelErrorKind::WrongType {
+            expected: expected.to_string(),
+            found: item_type(f.item).to_string(),
+        };
+        self.error(f.at, &f.path, kind)
     }
 
     fn string<'t>(&self, f: &Field<'t>) -> Result<&'t str> {
@@ -514,7 +533,9 @@ impl Reader<'_> {
                     None => Err(self.error(
                         span.start,
                         path,
-                        format!("`{}` is not a finite number", raw.trim()),
+                        ModelErrorKind::NotFinite {
+                            text: raw.trim().to_string(),
+                        },
                     )),
                 }
             }
@@ -522,7 +543,11 @@ impl Reader<'_> {
                 let text = s.value();
                 let expr = parse(text).map_err(|e| {
                     let at = self.string_char_offset(&span, text, e.offset);
-                    self.error(at, path, e.describe(text))
+                    let kind = ModelErrorKind::Expression {
+                        text: text.to_string(),
+                        error: e,
+                    };
+                    self.error(at, path, kind)
                 })?;
                 self.written.push(Written {
                     expr,
@@ -532,11 +557,11 @@ impl Reader<'_> {
                 Ok(expr)
             }
             other => {
-                let msg = format!(
-                    "wrong type: expected a number or an expression string, found {}",
-                    value_type(other)
-                );
-                Err(self.error(span.start, path, msg))
+                let kind = ModelErrorKind::WrongType {
+                    expected: "a number or an expression string".into(),
+                    found: value_type(other).into(),
+                };
+                Err(self.error(span.start, path, kind))
             }
         }
     }
@@ -612,10 +637,10 @@ impl Reader<'_> {
             let row_path = format!("{}[{}]", f.path, i + 1);
             let row_at = start(row.span(), f.at);
             let Value::Array(entries) = row else {
-                let msg = format!(
-                    "wrong type: expected a row of 3 values, found {}",
-                    value_type(row)
-                );
+                let msg = ModelErrorKind::WrongType {
+                    expected: "a row of 3 values".into(),
+                    found: value_type(row).into(),
+                };
                 return Err(self.error(row_at, &row_path, msg));
             };
             if entries.len() != 3 {
@@ -669,15 +694,13 @@ impl Reader<'_> {
         let largest = v.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
         for (k, (path, at)) in entries.iter().take(3).enumerate() {
             if v[k][k] < -TOLERANCE * largest {
-                return Err(self.error(
-                    *at,
-                    path,
-                    format!("negative inertia: {} = {}", INERTIA_KEYS[k], m[k][k]),
-                ));
+                let what = format!("inertia: {} = {}", INERTIA_KEYS[k], m[k][k]);
+                return Err(self.error(*at, path, ModelErrorKind::Negative { what }));
             }
         }
         if inertia_semidefinite(m) == Some(false) {
-            return Err(self.error(f.at, &f.path, "inertia is not positive semidefinite"));
+            let kind = ModelErrorKind::InertiaNotSemidefinite;
+            return Err(self.error(f.at, &f.path, kind));
         }
         Ok(())
     }
@@ -705,11 +728,10 @@ impl Reader<'_> {
         let inertia_field = self.required(t, "inertia")?;
         let inertia = self.expr(&inertia_field)?;
         if constant_value(inertia).is_some_and(|x| x < 0.0) {
-            return Err(self.error(
-                inertia_field.at,
-                &inertia_field.path,
-                "negative rotor inertia",
-            ));
+            let kind = ModelErrorKind::Negative {
+                what: "rotor inertia".into(),
+            };
+            return Err(self.error(inertia_field.at, &inertia_field.path, kind));
         }
         let gear = self.optional_expr(t, "gear", Expr::one())?;
         Ok(Rotor { inertia, gear })
@@ -799,15 +821,17 @@ pub(crate) fn error_at(
     file: &str,
     offset: usize,
     key: &str,
-    message: String,
+    kind: ModelErrorKind,
 ) -> ModelError {
     let (line, column) = line_column(source, offset);
     ModelError {
         file: file.to_string(),
-        line,
-        column,
-        key: key.to_string(),
-        message,
+        location: Some(Location {
+            line,
+            column,
+            key: (!key.is_empty()).then(|| key.to_string()),
+        }),
+        kind,
         also: Vec::new(),
     }
 }

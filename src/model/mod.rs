@@ -9,7 +9,7 @@ mod error;
 pub(crate) mod file;
 
 pub use dh::{joint_variable_names, Convention, DhRow};
-pub use error::ModelError;
+pub use error::{Location, ModelError, ModelErrorKind};
 pub use file::{float_rational, inertia_semidefinite, load_file, parse_robot, RESERVED_NAMES};
 
 use crate::expr::{Expr, Symbol};

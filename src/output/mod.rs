@@ -1,14 +1,19 @@
-//! Printing a derived model: plain text, LaTeX in the seed's notation, and JSON (DESIGN.md keys).
+//! Printing a derived model: plain text, LaTeX in the seed's notation, and JSON (DESIGN.md keys;
+//! with the `cli` feature, as are the printers of the `force` and `mobile` commands).
 //!
 //! Every printer takes the model already in normal form and a selection of quantities, and
 //! returns the whole text, so that nothing is printed when a later step fails.
 
+#[cfg(feature = "cli")]
 pub mod force;
+#[cfg(feature = "cli")]
 mod json;
 mod latex;
+#[cfg(feature = "cli")]
 pub mod mobile;
 mod text;
 
+#[cfg(feature = "cli")]
 pub use json::{json_numeric, json_symbolic, NumericLinear};
 pub use latex::latex;
 pub use text::text;
