@@ -15,13 +15,14 @@
 //! # Ok::<(), denavit::Error>(())
 //! ```
 
-use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::base::{Grouping, LinearModel, Parameterisation};
 use crate::dynamics::{state_values, Dynamics, Options};
 use crate::expr::{free_symbols, Evaluator, Expr, Symbol};
 use crate::generate::{generate_source, struct_name};
 use crate::model::{load_file, parse_robot, Robot};
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
+use std::cell::OnceCell;
 use std::path::Path;
 
 impl Robot {
@@ -59,62 +60,75 @@ impl Robot {
     /// ```
     pub fn dynamics(&self) -> Result<Model, Error> {
         let options = Options::default();
-        let dynamics = Dynamics::derive(self, options).normal_form(self);
         let linear = LinearModel::derive(self, options, Parameterisation::File)
-            .map_err(|reason| Error::BaseParameters { reason })?
-            .normal_form();
+            .map_err(|reason| Error::BaseParameters { reason })?;
         Ok(Model {
             robot: self.clone(),
-            dynamics,
+            derived: Dynamics::derive(self, options),
             linear,
+            normal: OnceCell::new(),
         })
     }
 }
 
-/// A robot's exact symbolic model, entries in the polynomial normal form.
+/// A robot's exact symbolic model. Its entries are shown in the polynomial normal form (expanded
+/// on first use); `evaluate` evaluates the derived expressions, which is faster.
 #[derive(Clone, Debug)]
 pub struct Model {
     robot: Robot,
-    dynamics: Dynamics,
+    derived: Dynamics,
     linear: LinearModel,
+    normal: OnceCell<(Dynamics, LinearModel)>,
 }
 
 impl Model {
+    fn normal(&self) -> &(Dynamics, LinearModel) {
+        self.normal.get_or_init(|| {
+            (
+                self.derived.normal_form(&self.robot),
+                self.linear.normal_form(),
+            )
+        })
+    }
     /// B(q), n × n.
     pub fn mass_matrix(&self) -> &[Vec<Expr>] {
-        &self.dynamics.mass_matrix
+        &self.normal().0.mass_matrix
     }
     /// C(q, q̇), n × n, with the Christoffel symbols of the first kind.
     pub fn coriolis_matrix(&self) -> &[Vec<Expr>] {
-        &self.dynamics.coriolis_matrix
+        &self.normal().0.coriolis_matrix
     }
     /// g(q), the torque term on the left-hand side.
     pub fn gravity(&self) -> &[Expr] {
-        &self.dynamics.gravity
+        &self.normal().0.gravity
     }
     /// τ = B q̈ + C q̇ + g + friction.
     pub fn tau(&self) -> &[Expr] {
-        &self.dynamics.tau
+        &self.normal().0.tau
     }
     /// Y(q, q̇, q̈), n × p, with τ = Y·Π.
     pub fn regressor(&self) -> &[Vec<Expr>] {
-        &self.linear.regressor
+        &self.normal().1.regressor
     }
     /// Π, the p base parameters, polynomials in the dynamic parameters.
     pub fn base_parameters(&self) -> &[Expr] {
-        &self.linear.parameters
+        &self.normal().1.parameters
     }
     /// The names of Π's entries.
     pub fn base_parameter_names(&self) -> &[String] {
         &self.linear.names
     }
-    /// The whole symbolic model (B, C, g, friction, τ).
+    /// The whole symbolic model (B, C, g, friction, τ) in the normal form.
     pub fn dynamics(&self) -> &Dynamics {
-        &self.dynamics
+        &self.normal().0
     }
-    /// The linear parameterisation (Y, Π and how Π was found).
+    /// The linear parameterisation (Y, Π and how Π was found: `grouping`) in the normal form.
     pub fn linear(&self) -> &LinearModel {
-        &self.linear
+        &self.normal().1
+    }
+    /// How the grouping coefficients of Π were found.
+    pub fn grouping(&self) -> Grouping {
+        self.linear.grouping
     }
 
     /// The model at the state (q, q̇, q̈), with a value for every symbol of the robot file.
@@ -140,7 +154,7 @@ impl Model {
         let unbound = |u: crate::expr::Unbound| Error::MissingValues {
             symbols: vec![u.0.to_string()],
         };
-        let m = self.dynamics.eval(&values).map_err(unbound)?;
+        let m = self.derived.eval(&values).map_err(unbound)?;
         let mut ev = Evaluator::new(values.iter().copied());
         let regressor = self
             .linear

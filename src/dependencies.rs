@@ -214,6 +214,7 @@ fn fraction(
 /// One prime's run.
 fn run_prime(
     ncols: usize,
+    max_points: usize,
     constants: &Constants,
     rng: &mut Rng,
     sample: &mut impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
@@ -238,7 +239,7 @@ fn run_prime(
     for deg in 0..=MAX_DEGREE {
         let monos = monomials(constants, deg);
         let needed = 2 * monos.len() + 2;
-        if needed > 800 {
+        if needed > max_points {
             break;
         }
         let mut tries = 0;
@@ -284,13 +285,30 @@ pub fn find_dependencies(
     ncols: usize,
     constants: &Constants,
     seed: u64,
+    sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
+) -> Result<Dependencies, String> {
+    find_dependencies_within(ncols, constants, seed, MAX_POINTS, sample)
+}
+
+/// The most sample points one fit may need (twice its monomials, plus two).
+pub const MAX_POINTS: usize = 800;
+
+/// As [`find_dependencies`], giving up once a fit would need more than `max_points` samples
+/// (for a caller with another way to go on).
+pub fn find_dependencies_within(
+    ncols: usize,
+    constants: &Constants,
+    seed: u64,
+    max_points: usize,
     mut sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
 ) -> Result<Dependencies, String> {
     let mut runs: Vec<(u64, Residues)> = Vec::new();
     let mut previous: Option<FxHashMap<(usize, usize), Vec<Rational>>> = None;
     for (i, p) in primes(24).into_iter().enumerate() {
         let mut rng = Rng::new(seed.wrapping_add((i as u64).wrapping_mul(0x9E3779B97F4A7C15)));
-        let Some(run) = with_prime(p, || run_prime(ncols, constants, &mut rng, &mut sample))?
+        let Some(run) = with_prime(p, || {
+            run_prime(ncols, max_points, constants, &mut rng, &mut sample)
+        })?
         else {
             continue;
         };

@@ -111,6 +111,7 @@ pub fn run(
             regressor,
             parameters,
             names: linear.names.clone(),
+            grouping: linear.grouping,
         },
     )
     .map(|s| s + "\n")

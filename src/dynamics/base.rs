@@ -10,14 +10,22 @@
 //!    form of M (found the same way) gives the minimal set Π' and Y' = Y_B·M[:, pivots].
 
 use super::newton_euler::State;
+use super::numeric_grouping::numeric_dependencies;
+pub use super::numeric_grouping::{Grouping, NUMERIC_GROUPING_NOTE};
 use super::regressor::{standard_parameters, standard_regressor, Param};
 use super::Options;
-use crate::dependencies::{find_dependencies, Constants, Rng};
+use crate::dependencies::{
+    find_dependencies, find_dependencies_within, Constants, Rng, MAX_POINTS,
+};
 use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
 use crate::model::{friction_exprs, inertial_exprs, Robot};
 use crate::modular::{Fp, ModEvaluator, ModPoint};
 use crate::scalar::Trig;
 use rustc_hash::FxHashMap;
+
+/// The most sample points of the closed-form grouping of a numeric geometry before the numeric
+/// grouping is used instead.
+const EXACT_GROUPING_POINTS: usize = 120;
 
 /// Which symbols are the dynamic parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,6 +46,9 @@ pub struct LinearModel {
     pub names: Vec<String>,
     /// The parameterisation used (`File` falls back to `Standard` for a numeric file).
     pub parameterisation: Parameterisation,
+    /// How the grouping coefficients were found (exact, or numeric for a numeric geometry whose
+    /// exact grouping is out of reach).
+    pub grouping: Grouping,
     /// The standard parameters, with their values from the file (for `eval`).
     pub standard: Vec<(Param, Expr)>,
     /// The standard parameters of the base columns of Y_std, each as the combination Σ_k c_k·Π_k
@@ -177,9 +188,23 @@ impl LinearModel {
         // 1. Base columns of Y_std and the grouping of the standard parameters.
         let kinematic = constants_of(geometry_exprs(robot));
         let geometry = geometry_of(robot);
-        let deps = find_dependencies(params.len(), &kinematic, 1, |p, rng| {
+        // A numeric geometry has the numeric grouping to fall back on: the closed form is tried
+        // only while it stays cheap.
+        let budget = if kinematic.symbols.is_empty() {
+            EXACT_GROUPING_POINTS
+        } else {
+            MAX_POINTS
+        };
+        let exact = find_dependencies_within(params.len(), &kinematic, 1, budget, |p, rng| {
             sample_standard(&geometry, &params, options, p, rng)
-        })?;
+        });
+        let (deps, grouping) = match exact {
+            Ok(deps) => (deps, Grouping::Exact),
+            Err(closed_form) => match numeric_dependencies(&geometry, &params, options) {
+                Ok(deps) => (deps, Grouping::Numeric),
+                Err(numeric) => return Err(format!("{closed_form}; {numeric}")),
+            },
+        };
         let mut pi: Vec<Vec<(Expr, Expr)>> = deps
             .pivots
             .iter()
@@ -217,6 +242,7 @@ impl LinearModel {
                 parameters: pi_std,
                 names,
                 parameterisation: Parameterisation::Standard,
+                grouping,
                 standard,
                 base_columns: deps
                     .pivots
@@ -300,6 +326,7 @@ impl LinearModel {
                 .map(|&p| monomials[p].to_string())
                 .collect(),
             parameterisation: Parameterisation::File,
+            grouping,
             standard,
             // Y'_k = Σ_b M_b,p_k·Y_b: the base column b carries Σ_k M_b,p_k·Π'_k.
             base_columns: deps

@@ -9,6 +9,7 @@ pub mod coriolis_lanes;
 pub mod customised;
 pub mod lagrange;
 pub mod newton_euler;
+pub mod numeric_grouping;
 pub mod regressor;
 
 use crate::expr::{Evaluator, Expr, Normalizer, Poly, Rational, Symbol, Unbound};

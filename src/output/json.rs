@@ -3,7 +3,7 @@
 //! expression strings (`derive`) or numbers (`eval`).
 
 use super::Quantity;
-use crate::dynamics::base::LinearModel;
+use crate::dynamics::base::{Grouping, LinearModel};
 use crate::dynamics::{Dynamics, NumericModel};
 use crate::expr::to_text;
 use serde_json::{json, Map, Value};
@@ -39,6 +39,7 @@ pub fn json_symbolic(d: &Dynamics, linear: Option<&LinearModel>, only: &[Quantit
                     "Pi_names".into(),
                     vector(&m.names, |n| Value::String(n.clone())),
                 );
+                obj.insert("Pi_grouping".into(), json!(m.grouping.name()));
                 continue;
             }
         };
@@ -52,6 +53,7 @@ pub struct NumericLinear {
     pub regressor: Vec<Vec<f64>>,
     pub parameters: Vec<f64>,
     pub names: Vec<String>,
+    pub grouping: Grouping,
 }
 
 /// One JSON object with numbers; a non-finite value is an error naming its key.
@@ -86,5 +88,6 @@ pub fn json_numeric(n: &NumericModel, linear: &NumericLinear) -> Result<String, 
         "Pi_names".into(),
         vector(&linear.names, |s| Value::String(s.clone())),
     );
+    obj.insert("Pi_grouping".into(), json!(linear.grouping.name()));
     Ok(serde_json::to_string(&Value::Object(obj)).expect("finite numbers always serialise"))
 }

@@ -2,7 +2,7 @@
 //! accelerations as the seed writes them.
 
 use super::{equation, join_signed, product_text, Quantity};
-use crate::dynamics::base::LinearModel;
+use crate::dynamics::base::{Grouping, LinearModel, NUMERIC_GROUPING_NOTE};
 use crate::dynamics::Dynamics;
 use crate::expr::{to_text, Expr};
 use crate::model::{Convention, Robot};
@@ -63,6 +63,9 @@ pub fn text(
                 let Some(m) = linear else { continue };
                 let p = m.parameters.len();
                 let _ = writeln!(out, "Y(q, qd, qdd), {n} x {p}, with tau = Y*Pi:");
+                if m.grouping == Grouping::Numeric {
+                    let _ = writeln!(out, "  ({NUMERIC_GROUPING_NOTE})");
+                }
                 entries(&mut out, &m.regressor, false, |i, k| format!("y{i}_{k}"));
                 let _ = writeln!(out, "\nPi, {p} base parameters:");
                 for k in 0..p {

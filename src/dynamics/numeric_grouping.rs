@@ -1,0 +1,197 @@
+//! The grouping of the standard parameters when the exact one is out of reach: a robot whose
+//! geometry is all numbers but whose grouping coefficients are not low-degree rational functions
+//! of the sines and cosines of its angles (five or more generic twist angles, as a URDF with tilted
+//! axes gives).
+//!
+//! Y_std is sampled in f64 at random states; its base columns are found in column order (the
+//! order the exact method uses) by Gram–Schmidt with a relative tolerance, and every other column
+//! as a least-squares combination of them. The coefficients become exact decimals of their f64
+//! values (snapped to a nearby fraction with a small denominator, or to 0, when within rounding),
+//! so that the rest of the pipeline is unchanged; Y·Π = τ then holds to rounding, not exactly,
+//! and the model says so ([`Grouping::Numeric`]).
+
+use super::newton_euler::State;
+use super::regressor::{standard_regressor, Param};
+use super::Options;
+use crate::dependencies::Dependencies;
+use crate::expr::{Expr, Rational};
+use crate::model::Robot;
+use crate::scalar::Trig;
+use nalgebra::{DMatrix, DVector};
+
+/// What the printed model says of a numeric grouping.
+pub const NUMERIC_GROUPING_NOTE: &str = "the grouping coefficients of Pi are numeric: out of reach in closed form for these angles, found from f64 samples; Y*Pi = tau to rounding";
+
+/// How the grouping coefficients of the base parameters were found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grouping {
+    /// In closed form: Y·Π = τ exactly.
+    Exact,
+    /// From f64 samples (every constant a number): Y·Π = τ to rounding.
+    Numeric,
+}
+
+/// A column whose part outside the span of the earlier base columns is below this, relative to
+/// its norm, depends on them.
+const RANK_TOLERANCE: f64 = 1e-9;
+
+/// Below this, relative to the largest column, a column or a residual is rounding.
+const ROUNDING: f64 = 1e-11;
+
+/// The dependencies among the columns of Y_std for a geometry whose constants are all numbers;
+/// an error when one is a symbol.
+pub fn numeric_dependencies(
+    geometry: &Robot,
+    params: &[Param],
+    options: Options,
+) -> Result<Dependencies, String> {
+    let chain = geometry
+        .chain_f64(&[])
+        .map_err(|u| format!("the geometry has the symbol `{}`: no numeric grouping", u.0))?;
+    let n = geometry.dof();
+    let ncols = params.len();
+    let mut rng = Lcg(0x5DEECE66D);
+    let states = (3 * ncols).div_ceil(n) + 4;
+    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(states * n);
+    for _ in 0..states {
+        let mut draw = |scale: f64| -> Vec<f64> { (0..n).map(|_| rng.uniform(scale)).collect() };
+        let (q, mut qd, qdd) = (draw(3.0), draw(2.0), draw(2.0));
+        // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
+        for v in qd.iter_mut() {
+            if rng.next() % 4 == 0 {
+                *v = 0.0;
+            }
+        }
+        let trig = f64::cos_sin(&q);
+        let x = State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &qdd,
+        };
+        rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
+    }
+    let y = DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]);
+    let (pivots, basis) = base_columns(&y);
+    let largest = (0..ncols).map(|c| y.column(c).norm()).fold(0.0, f64::max);
+    let a = DMatrix::from_fn(y.nrows(), pivots.len(), |i, k| y[(i, pivots[k])]);
+    let solver = a.svd(true, true);
+    let mut relations = Vec::new();
+    for d in (0..ncols).filter(|d| !pivots.contains(d)) {
+        let column: DVector<f64> = y.column(d).into_owned();
+        let norm = column.norm();
+        let mut terms = Vec::new();
+        if norm > ROUNDING * largest && !basis.is_empty() {
+            let lambda = solver.solve(&column, 1e-14)?;
+            for (k, &b) in pivots.iter().enumerate() {
+                // The size of λ's contribution relative to the column it rebuilds.
+                let weight = lambda[k].abs() * y.column(b).norm() / norm;
+                if weight > RANK_TOLERANCE {
+                    terms.push((b, Expr::num(exact(lambda[k]))));
+                }
+            }
+        }
+        relations.push((d, terms));
+    }
+    Ok(Dependencies { pivots, relations })
+}
+
+/// The base columns of `y` in column order, and an orthonormal basis of their span. A column
+/// is zero when it is at the rounding level of the largest one (a coefficient that is exactly
+/// zero comes out as 1e-17 in f64), and independent when its part outside the earlier columns'
+/// span is above the tolerance relative to itself and above rounding relative to the largest.
+fn base_columns(y: &DMatrix<f64>) -> (Vec<usize>, Vec<DVector<f64>>) {
+    let (mut pivots, mut basis): (Vec<usize>, Vec<DVector<f64>>) = (Vec::new(), Vec::new());
+    let largest = (0..y.ncols())
+        .map(|c| y.column(c).norm())
+        .fold(0.0, f64::max);
+    for c in 0..y.ncols() {
+        let column: DVector<f64> = y.column(c).into_owned();
+        let norm = column.norm();
+        if norm <= ROUNDING * largest {
+            continue;
+        }
+        let mut r = column.clone();
+        for _ in 0..2 {
+            for e in &basis {
+                let along = e.dot(&r);
+                r -= e * along;
+            }
+        }
+        let rest = r.norm();
+        if rest > RANK_TOLERANCE * norm && rest > ROUNDING * largest {
+            pivots.push(c);
+            basis.push(r / rest);
+        }
+    }
+    (pivots, basis)
+}
+
+/// `x` as an exact rational: a fraction with a denominator up to 12 when within rounding of it,
+/// else the shortest decimal that reads back as `x`.
+fn exact(x: f64) -> Rational {
+    for d in 1..=12_i64 {
+        let k = (x * d as f64).round();
+        if (x - k / d as f64).abs() <= 1e-12 * x.abs().max(1.0) && k.abs() < 1e15 {
+            return Rational::new(k as i64, d);
+        }
+    }
+    Rational::from_f64_decimal(x).expect("a finite coefficient")
+}
+
+/// A small deterministic generator, so that the same robot gives the same grouping.
+struct Lcg(u64);
+
+impl Grouping {
+    /// `"exact"` or `"numeric"`, as JSON says it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Grouping::Exact => "exact",
+            Grouping::Numeric => "numeric",
+        }
+    }
+}
+
+impl Lcg {
+    fn next(&mut self) -> u64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        self.0 >> 11
+    }
+    /// Uniform in [−scale, scale].
+    fn uniform(&mut self, scale: f64) -> f64 {
+        scale * (2.0 * (self.next() as f64 / (1u64 << 53) as f64) - 1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coefficients_become_simple_fractions_or_shortest_decimals() {
+        assert_eq!(exact(0.5), Rational::new(1, 2));
+        assert_eq!(exact(-2.0 / 3.0 + 1e-15), Rational::new(-2, 3));
+        assert_eq!(exact(0.0), Rational::int(0));
+        let x = 1.1_f64.sin();
+        assert_eq!(exact(x), Rational::from_f64_decimal(x).expect("finite"));
+    }
+
+    #[test]
+    fn base_columns_are_the_first_independent_ones() {
+        // c2 = 2·c0, c3 = 0, c4 independent.
+        let y = DMatrix::from_row_slice(
+            4,
+            5,
+            &[
+                1.0, 0.0, 2.0, 0.0, 1.0, //
+                0.0, 1.0, 0.0, 0.0, 1.0, //
+                1.0, 1.0, 2.0, 0.0, 0.0, //
+                2.0, 0.0, 4.0, 0.0, 3.0,
+            ],
+        );
+        assert_eq!(base_columns(&y).0, vec![0, 1, 4]);
+    }
+}

@@ -1,0 +1,135 @@
+//! Robots with generic angles (twists and offsets not multiples of π/2, prismatic joints with
+//! θ ≠ 0, both conventions): their model against Pinocchio built from the same DH tables
+//! (tests/data/reference/pin_generic.json), and their base parameters, whose closed-form grouping
+//! is out of reach for the 6R arm: the numeric grouping gives Y·Π = τ to rounding with as many
+//! parameters as the standard regressor's numeric rank.
+
+mod support;
+
+use denavit::dynamics::base::Grouping;
+use denavit::dynamics::newton_euler::State;
+use denavit::dynamics::regressor::{standard_parameters, standard_regressor};
+use denavit::scalar::Trig;
+use denavit::Robot;
+use nalgebra::DMatrix;
+use serde_json::Value;
+use support::{rel_err, root};
+
+fn numbers(v: &Value) -> Vec<f64> {
+    match v.as_array().expect("array").first() {
+        Some(Value::Array(_)) => v
+            .as_array()
+            .expect("rows")
+            .iter()
+            .flat_map(numbers)
+            .collect(),
+        _ => v
+            .as_array()
+            .expect("array")
+            .iter()
+            .map(|x| x.as_f64().expect("number"))
+            .collect(),
+    }
+}
+
+fn reference(robot: &str) -> Vec<Value> {
+    let path = root().join("tests/data/reference/pin_generic.json");
+    let text = std::fs::read_to_string(path).expect("reference data");
+    let v: Value = serde_json::from_str(&text).expect("JSON");
+    v[robot].as_array().expect("samples").clone()
+}
+
+fn check_against_pinocchio(name: &str, grouping: Grouping) {
+    let robot = Robot::from_file(root().join(format!("tests/data/{name}.toml"))).expect("reads");
+    let model = robot.dynamics().expect("derives");
+    assert_eq!(model.grouping(), grouping, "{name}");
+    let samples = reference(name);
+    assert!(samples.len() >= 10);
+    for (k, s) in samples.iter().enumerate() {
+        let (q, qd, qdd) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
+        let n = model.evaluate(&q, &qd, &qdd, &[]).expect("a numeric robot");
+        let what = format!("{name} sample {k}");
+        // B is symmetric: nalgebra's column-major storage reads as the row-major reference.
+        assert!(
+            rel_err(n.mass_matrix.as_slice(), &numbers(&s["M"]), 1e-3) < 1e-10,
+            "B, {what}"
+        );
+        assert!(
+            rel_err(n.gravity.as_slice(), &numbers(&s["g"]), 1e-3) < 1e-10,
+            "g, {what}"
+        );
+        let cqd = &n.coriolis_matrix * nalgebra::DVector::from_vec(qd.clone());
+        assert!(
+            rel_err(cqd.as_slice(), &numbers(&s["Cqd"]), 1e-3) < 1e-10,
+            "C qd, {what}"
+        );
+        assert!(
+            rel_err(n.tau.as_slice(), &numbers(&s["tau"]), 1e-3) < 1e-10,
+            "tau, {what}"
+        );
+        let y_pi = &n.regressor * &n.base_parameters;
+        assert!(
+            rel_err(y_pi.as_slice(), n.tau.as_slice(), 1e-3) < 1e-11,
+            "Y Pi, {what}"
+        );
+    }
+}
+
+#[test]
+fn a_6r_arm_with_generic_twists_is_pinocchios_and_groups_numerically() {
+    check_against_pinocchio("generic6", Grouping::Numeric);
+}
+
+#[test]
+fn mdh_prismatic_joints_with_theta_offsets_and_twists_are_pinocchios() {
+    let robot = Robot::from_file(root().join("tests/data/generic_mdh5.toml")).expect("reads");
+    let grouping = robot.dynamics().expect("derives").grouping();
+    check_against_pinocchio("generic_mdh5", grouping);
+}
+
+/// The rank of Y_std stacked over random states, by the singular values (independent of how the
+/// grouping was found).
+fn standard_rank(robot: &Robot) -> usize {
+    let chain = robot.chain_f64(&[]).expect("numeric");
+    let params = standard_parameters(robot);
+    let n = robot.dof();
+    let mut rows = Vec::new();
+    for k in 0..(3 * params.len()).div_ceil(n) + 4 {
+        let (q, qd, qdd) = support::random_state(1000 + k as u64, n);
+        let trig = f64::cos_sin(&q);
+        let x = State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &qdd,
+        };
+        rows.extend(standard_regressor(&chain, &params, &x, true));
+    }
+    let y = DMatrix::from_fn(rows.len(), params.len(), |i, j| rows[i][j]);
+    let sv = y.singular_values();
+    let top = sv.max();
+    sv.iter().filter(|s| **s > 1e-9 * top).count()
+}
+
+#[test]
+fn the_base_parameter_count_is_the_numeric_rank() {
+    for name in ["generic6", "generic_mdh5"] {
+        let robot =
+            Robot::from_file(root().join(format!("tests/data/{name}.toml"))).expect("reads");
+        let model = robot.dynamics().expect("derives");
+        let p = model.base_parameters().len();
+        assert_eq!(p, standard_rank(&robot), "{name}");
+        // The base columns are independent: Y stacked over states has full column rank.
+        let mut rows = Vec::new();
+        for k in 0..(2 * p).div_ceil(robot.dof()) + 2 {
+            let (q, qd, qdd) = support::random_state(k as u64, robot.dof());
+            let n = model.evaluate(&q, &qd, &qdd, &[]).expect("evaluates");
+            for i in 0..robot.dof() {
+                rows.push(n.regressor.row(i).iter().copied().collect::<Vec<f64>>());
+            }
+        }
+        let y = DMatrix::from_fn(rows.len(), p, |i, j| rows[i][j]);
+        let sv = y.singular_values();
+        assert!(sv.min() > 1e-9 * sv.max(), "{name}: dependent base columns");
+    }
+}
