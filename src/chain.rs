@@ -9,6 +9,8 @@ use crate::spatial::{dot, mul, scale3, zero3, Transform, M3, V3};
 #[derive(Clone, Debug)]
 pub struct ChainJoint<S> {
     pub kind: JointType,
+    /// The parent joint (an earlier one), `None` on the base.
+    pub parent: Option<usize>,
     pub before: Transform<S>,
     pub after: Transform<S>,
     pub mass: S,
@@ -108,7 +110,35 @@ impl<S: Scalar> ChainJoint<S> {
 #[derive(Clone, Debug)]
 pub struct Chain<S> {
     pub gravity: V3<S>,
+    /// In topological order: a joint's parent comes before it.
     pub joints: Vec<ChainJoint<S>>,
+}
+
+impl<S> Chain<S> {
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        self.joints[i].parent
+    }
+    /// Joint i, its parent, its parent's parent, ... up to the joint on the base.
+    pub fn path_to_base(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::successors(Some(i), move |&k| self.joints[k].parent)
+    }
+    /// The children of each joint, in increasing order.
+    pub fn children(&self) -> Vec<Vec<usize>> {
+        let mut out = vec![Vec::new(); self.joints.len()];
+        for (i, j) in self.joints.iter().enumerate() {
+            if let Some(p) = j.parent {
+                out[p].push(i);
+            }
+        }
+        out
+    }
+    /// Whether every joint's parent is the joint before it.
+    pub fn is_serial(&self) -> bool {
+        self.joints
+            .iter()
+            .enumerate()
+            .all(|(i, j)| j.parent == i.checked_sub(1))
+    }
 }
 
 /// Expressions of the friction and rotor coefficients, in the order of `ChainJoint`.
@@ -159,6 +189,7 @@ impl Robot {
             let l = &j.link;
             joints.push(ChainJoint {
                 kind: j.kind,
+                parent: j.parent,
                 before,
                 after,
                 mass: f(l.mass)?,

@@ -10,7 +10,7 @@ pub use crate::model::{Location, ModelError, ModelErrorKind};
 pub enum Error {
     /// A robot description with mistakes: the first (by position) and, in `also`, the others.
     #[error(transparent)]
-    Model(#[from] ModelError),
+    Model(Box<ModelError>),
     /// A state vector of the wrong length.
     #[error("{what} has {found} values but the robot has {expected} joints")]
     WrongLength {
@@ -39,6 +39,12 @@ pub enum Error {
     /// The code generator refused the model.
     #[error("code generation: {reason}")]
     Generation { reason: String },
+}
+
+impl From<ModelError> for Error {
+    fn from(e: ModelError) -> Self {
+        Error::Model(Box::new(e))
+    }
 }
 
 impl Error {

@@ -1,7 +1,7 @@
 //! Forward kinematics, centre-of-mass positions and Jacobians, generic over the scalar.
 //!
 //! Siciliano et al., Robotics (2009), §3.1: the geometric Jacobian of a point p on link i has
-//! columns j ≤ i equal to [z_{j} × (p − o_{j}); z_{j}] for a revolute joint and [z_{j}; 0] for a
+//! columns j on the path from link i to the base (j ≤ i in a chain) equal to [z_{j} × (p − o_{j}); z_{j}] for a revolute joint and [z_{j}; 0] for a
 //! prismatic one, where z_j and o_j are joint j's axis and origin in the base frame.
 
 use crate::chain::Chain;
@@ -30,15 +30,17 @@ pub fn forward_kinematics<S: Trig>(chain: &Chain<S>, q: &[S]) -> Frames<S> {
     forward_kinematics_with(chain, q, &S::cos_sin(q))
 }
 
-/// Forward kinematics with (cos q_i, sin q_i) given.
+/// Forward kinematics with (cos q_i, sin q_i) given: each joint from its parent's link frame.
 pub fn forward_kinematics_with<S: Scalar>(chain: &Chain<S>, q: &[S], trig: &[(S, S)]) -> Frames<S> {
-    let mut t = Transform::identity();
-    let (mut joint, mut link) = (Vec::new(), Vec::new());
+    let (mut joint, mut link): (Vec<Transform<S>>, Vec<Transform<S>>) = (Vec::new(), Vec::new());
     for ((j, qi), cs) in chain.joints.iter().zip(q).zip(trig) {
-        let jf = t.then(&j.before);
-        t = jf.then(&joint_motion(j.kind, qi, cs)).then(&j.after);
+        let jf = match j.parent {
+            Some(p) => link[p].then(&j.before),
+            None => Transform::identity().then(&j.before),
+        };
+        let t = jf.then(&joint_motion(j.kind, qi, cs)).then(&j.after);
         joint.push(jf);
-        link.push(t.clone());
+        link.push(t);
     }
     Frames { joint, link }
 }
@@ -66,7 +68,8 @@ pub fn com_positions<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<V3<
 /// Jacobian columns: one 3-vector per joint.
 pub type Columns<S> = Vec<V3<S>>;
 
-/// The geometric Jacobian (J_P, J_O) of point p carried by link `link`: n columns of 3-vectors.
+/// The geometric Jacobian (J_P, J_O) of point p carried by link `link`: n columns of 3-vectors,
+/// non-zero for the joints on the path from the link to the base.
 pub fn point_jacobian<S: Scalar>(
     chain: &Chain<S>,
     frames: &Frames<S>,
@@ -75,7 +78,9 @@ pub fn point_jacobian<S: Scalar>(
 ) -> (Columns<S>, Columns<S>) {
     let n = chain.joints.len();
     let (mut jp, mut jo) = (vec![zero3(); n], vec![zero3(); n]);
-    for j in 0..=link {
+    let mut path: Vec<usize> = chain.path_to_base(link).collect();
+    path.reverse();
+    for j in path {
         let z = frames.axis(j);
         match chain.joints[j].kind {
             JointType::Revolute => {

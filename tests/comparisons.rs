@@ -13,6 +13,7 @@ fn a_non_finite_entry_is_an_infinite_error() {
         let broken = [1.0, bad, 3.0];
         assert_eq!(rel_err(&broken, &good, 1e-3), f64::INFINITY);
         assert_eq!(rel_err(&good, &broken, 1e-3), f64::INFINITY);
-        assert!(!(rel_err(&broken, &good, 1e-3) < 1e-6));
+        let a_check_passes = rel_err(&broken, &good, 1e-3) < 1e-6;
+        assert!(!a_check_passes);
     }
 }

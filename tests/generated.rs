@@ -60,6 +60,11 @@ mod panda {
 mod mixed7 {
     include!("generated/mixed7.rs");
 }
+/// A branched robot (tests/data/tree5.toml): two arms on a yaw joint, a symbolic mass, a rotor
+/// and friction.
+mod tree5 {
+    include!("generated/tree5.rs");
+}
 
 use denavit::chain::Chain;
 use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
@@ -177,6 +182,7 @@ generated!(pr_arm::PrArm, 2);
 generated!(puma560::Puma560, 6);
 generated!(panda::Panda, 7);
 generated!(mixed7::Mixed7, 7);
+generated!(tree5::Tree5, 5);
 
 fn close(a: &[f64], b: &[f64], what: &str) {
     let e = rel_err(a, b, 1.0);
@@ -310,6 +316,16 @@ fn mixed7_matches_the_engine() {
     check(&data_robot("mixed7"), &values, &code);
 }
 
+#[test]
+fn tree5_matches_the_engine() {
+    let code = tree5::Tree5 { g: 9.81, m3: 0.9 };
+    let values: Vec<(Symbol, f64)> = [("g", 9.81), ("m3", 0.9)]
+        .iter()
+        .map(|(n, v)| (Symbol::new(n), *v))
+        .collect();
+    check(&data_robot("tree5"), &values, &code);
+}
+
 /// Regenerating gives the checked-in bytes (prost's bootstrap test).
 #[test]
 fn generated_files_are_up_to_date() {
@@ -318,6 +334,7 @@ fn generated_files_are_up_to_date() {
         ("examples", "puma560"),
         ("examples", "panda"),
         ("tests/data", "mixed7"),
+        ("tests/data", "tree5"),
     ] {
         let robot = match dir {
             "examples" => example(name).1,

@@ -11,8 +11,9 @@
 //! f3_i = B_i^Cᵀ S_i = ½(Ẋ_i − I_i^C Ṡ_i − S_i ×* h_i),   X_i = I_i^C S_i, Ẋ_i = v_i ×* X_i + İ_i^C S_i,
 //!
 //! where B^C is the composite of the body factorisation B(I, v) = ½((v×*)I − I(v×) + (Iv)×̄*);
-//! then for k ≤ i: c_ki = S_kᵀ f1_i and, for k < i, c_ik = Ṡ_kᵀ X_i + S_kᵀ f3_i, each wrench carried
-//! from link i back to link k as in the composite rigid body algorithm. This C is the one of the
+//! then for k on the path from i to the base: c_ki = S_kᵀ f1_i and, for k ≠ i,
+//! c_ik = Ṡ_kᵀ X_i + S_kᵀ f3_i, each wrench carried from link i back to link k as in the composite
+//! rigid body algorithm (entries of joints on other branches are zero). This C is the one of the
 //! Christoffel symbols of B (the unique one with C(q, q̇)e_j = ½ ∂(C q̇)/∂q̇_j), so Ḃ − 2C is
 //! skew-symmetric and C q̇ is Newton–Euler's velocity term. It is the O(n²) numeric C of the
 //! library, and the generated code's C where it takes fewer operations than the closed form
@@ -250,12 +251,14 @@ pub fn coriolis_matrix_with<S: Scalar>(
     for i in 0..n {
         let [mut f1, mut f3, mut x2] = setup.wrenches[i].clone();
         c[i][i] = setup.along(i, &f1);
-        for k in (0..i).rev() {
-            f1 = to_parent(k + 1, &f1);
-            x2 = to_parent(k + 1, &x2);
-            f3 = to_parent(k + 1, &f3);
+        let mut child = i;
+        while let Some(k) = chain.parent(child) {
+            f1 = to_parent(child, &f1);
+            x2 = to_parent(child, &x2);
+            f3 = to_parent(child, &f3);
             c[k][i] = setup.along(k, &f1);
             c[i][k] = setup.crossed(k, &f3, &x2, &|e: &S| e.clone());
+            child = k;
         }
     }
     c
@@ -263,7 +266,7 @@ pub fn coriolis_matrix_with<S: Scalar>(
 
 /// What the pairs (k, i) of the recursion start from: per joint i, the wrenches f1_i, f3_i and
 /// X_i in joint frame i (the O(n) part: velocities, composite inertias, their rates, momenta),
-/// Ṡ_k at the full q̇, and the transforms that carry a wrench from frame k to frame k − 1.
+/// Ṡ_k at the full q̇, and the transforms that carry a wrench from frame k to its parent's.
 pub(crate) struct Setup<S> {
     pub(crate) kinds: Vec<JointType>,
     pub(crate) motions: Vec<Transform<S>>,
@@ -282,7 +285,7 @@ impl<S: Scalar> Setup<S> {
         }
     }
 
-    /// A wrench from joint frame k to joint frame k − 1, with `bind6` after each transform.
+    /// A wrench from joint frame k to its parent's, with `bind6` after each transform.
     pub(crate) fn to_parent<T: Scalar>(
         &self,
         k: usize,
@@ -298,7 +301,8 @@ impl<S: Scalar> Setup<S> {
         bind6(wrench_to_parent(&lift_t(&self.fixed[k]), &moved))
     }
 
-    /// A scalar wrench from joint frame k to k − 1, each component bound after each transform.
+    /// A scalar wrench from joint frame k to its parent's, each component bound after each
+    /// transform.
     pub(crate) fn carry(&self, k: usize, w: &Spatial<S>, bind: &dyn Fn(&S) -> S) -> Spatial<S> {
         let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
         self.to_parent(k, w, &bind6, &|e: &S| e.clone())
@@ -345,9 +349,9 @@ impl<S: Scalar> Setup<S> {
             .collect();
         // fixed[i]: the parent's joint frame (after its motion) → joint i's frame before its motion.
         let fixed: Vec<Transform<S>> = (0..n)
-            .map(|i| match i {
-                0 => chain.joints[0].before.clone(),
-                _ => chain.joints[i - 1].after.then(&chain.joints[i].before),
+            .map(|i| match chain.parent(i) {
+                None => chain.joints[i].before.clone(),
+                Some(p) => chain.joints[p].after.then(&chain.joints[i].before),
             })
             .collect();
         let axis = |i: usize| -> Spatial<S> {
@@ -356,7 +360,7 @@ impl<S: Scalar> Setup<S> {
                 JointType::Prismatic => (zero3(), ez()),
             }
         };
-        // A wrench from joint frame k to joint frame k − 1.
+        // A wrench from joint frame k to its parent's.
         let to_parent = |k: usize, w: &Spatial<S>| {
             bind6(wrench_to_parent(
                 &fixed[k],
@@ -386,18 +390,17 @@ impl<S: Scalar> Setup<S> {
         };
         // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
         let hqd: Vec<S> = x.qd.iter().map(|e| bind(&e.half())).collect();
-        let mut v: Spatial<S> = (zero3(), zero3());
-        let mut vel = Vec::with_capacity(n);
+        let mut vel: Vec<Spatial<S>> = Vec::with_capacity(n);
         for (i, j) in chain.joints.iter().enumerate() {
-            v = bind6(motion_to_child(&fixed[i], &v));
+            let from = j.parent.map_or((zero3(), zero3()), |p| vel[p].clone());
+            let mut v = bind6(motion_to_child(&fixed[i], &from));
             v = motion_to_child(&motions[i], &v);
             let rate = hqd[i].clone();
             match j.kind {
                 JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
                 JointType::Prismatic => v.1[2] = v.1[2].clone() + rate,
             }
-            v = bind6(v);
-            vel.push(v.clone());
+            vel.push(bind6(v));
         }
         let links: Vec<LinkInertia<S>> = chain
             .joints
@@ -411,19 +414,21 @@ impl<S: Scalar> Setup<S> {
         };
         let mut composite = links.clone();
         let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| no_inertia()).collect();
-        for j in (1..n).rev() {
+        for j in (0..n).rev() {
+            let Some(p) = chain.parent(j) else { continue };
             let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);
             let dj = add_inertia(&derivative[j], &rate);
             let moved = inertia_up(j, &composite[j]);
-            composite[j - 1] = bind_inertia(add_inertia(&composite[j - 1], &moved));
+            composite[p] = bind_inertia(add_inertia(&composite[p], &moved));
             let moved = inertia_up(j, &dj);
-            derivative[j - 1] = bind_inertia(add_inertia(&derivative[j - 1], &moved));
+            derivative[p] = bind_inertia(add_inertia(&derivative[p], &moved));
         }
+        let children = chain.children();
         let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
         for i in (0..n).rev() {
             let mut h = apply(&links[i], &vel[i]);
-            if i + 1 < n {
-                h = add6(&h, &to_parent(i + 1, &momentum[i + 1]));
+            for &c in &children[i] {
+                h = add6(&h, &to_parent(c, &momentum[c]));
             }
             momentum[i] = bind6(h);
         }

@@ -203,13 +203,17 @@ enum Carried {
 /// C(q, q̇) as a scalar part (the diagonal, the wrenches left over from full vectors, anything
 /// uniform across lanes) plus a lane program for the pairs k < i; `None` for fewer than four
 /// carried wrenches (two joints) or if the carried arithmetic left the linear combinations (it
-/// does not for the transforms of a chain). `bind` names the scalar intermediates, as in
-/// [`super::coriolis::coriolis_matrix_with`].
+/// does not for the transforms of a chain), and for a tree: the lanes carry the wrenches of
+/// consecutive joints through one transform, which only a serial chain shares. `bind` names the
+/// scalar intermediates, as in [`super::coriolis::coriolis_matrix_with`].
 pub fn coriolis_lanes<S: Scalar>(
     chain: &Chain<S>,
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,
 ) -> Option<(Vec<Vec<S>>, LaneProgram<S>)> {
+    if !chain.is_serial() {
+        return None;
+    }
     let n = chain.joints.len();
     let setup = Setup::new(chain, x, bind);
     let defs: RefCell<Vec<LaneDef<S>>> = RefCell::new(Vec::new());

@@ -1,11 +1,13 @@
 //! The recursive Newton–Euler algorithm, generic over the scalar (Featherstone, Rigid Body
-//! Dynamics Algorithms, ch. 5; Siciliano et al. §7.5), on the joint chain:
+//! Dynamics Algorithms, ch. 5; Siciliano et al. §7.5), on the kinematic tree (a chain is the
+//! case parent(i) = i − 1):
 //!
-//! forward, base to tip: angular velocity ω, angular acceleration ω̇ and origin acceleration a of
-//! each frame, starting from a₀ = −g₀ so gravity enters as a base acceleration;
+//! forward, base to leaves: angular velocity ω, angular acceleration ω̇ and origin acceleration a
+//! of each frame from its parent's, starting from a₀ = −g₀ so gravity enters as a base acceleration;
 //! per link, with the standard parameters about the link origin (m, h = m·c, I_O):
 //! F = m·a + ω̇ × h + ω × (ω × h), N_O = I_O·ω̇ + ω × (I_O·ω) + h × a — linear in (m, h, I_O);
-//! backward, tip to base: force f and moment n at each frame origin; τ_i is the joint-axis
+//! backward, leaves to base: force f and moment n at each frame origin, each child's added to its
+//! parent's; τ_i is the joint-axis
 //! component of n (revolute) or of f (prismatic). Each joint is three stages: the fixed transform
 //! before it, the motion about/along z, the fixed transform after it.
 
@@ -116,9 +118,9 @@ pub(crate) fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>)
     (fp, np)
 }
 
-/// The forward pass: each link frame's motion.
+/// The forward pass: each link frame's motion, from its parent's (the base's for a root joint).
 pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<Motion<S>> {
-    let mut m = Motion {
+    let base = Motion {
         w: zero3(),
         dw: zero3(),
         a: if gravity {
@@ -127,13 +129,14 @@ pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<
             zero3()
         },
     };
-    let mut out = Vec::with_capacity(chain.joints.len());
+    let mut out: Vec<Motion<S>> = Vec::with_capacity(chain.joints.len());
     for (i, j) in chain.joints.iter().enumerate() {
         let mj = joint_motion(j.kind, &x.q[i], &x.trig[i]);
-        m = through_fixed(&j.before, &m);
+        let from = j.parent.map_or(&base, |p| &out[p]);
+        let mut m = through_fixed(&j.before, from);
         m = through_joint(j.kind, &mj, &m, &x.q[i], &x.qd[i], &x.qdd[i]);
         m = through_fixed(&j.after, &m);
-        out.push(m.clone());
+        out.push(m);
     }
     out
 }
@@ -192,16 +195,19 @@ pub fn rnea<S: Scalar>(
     let n = chain.joints.len();
     let motions = forward(chain, x, terms.gravity);
     let mut tau = vec![S::zero(); n];
-    let mut carried: Option<(V3<S>, V3<S>)> = None;
+    // The wrenches the children of each joint pass to its link, in the order they arrive.
+    let mut carried: Vec<Vec<(V3<S>, V3<S>)>> = vec![Vec::new(); n];
     for i in (0..n).rev() {
         let (mut f, mut nm) = link_wrench(&links[i], &motions[i]);
-        if let Some((fc, nc)) = carried.take() {
+        for (fc, nc) in std::mem::take(&mut carried[i]) {
             f = add3(&f, &fc);
             nm = add3(&nm, &nc);
         }
         let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
         tau[i] = t;
-        carried = Some((fp, np));
+        if let Some(p) = chain.parent(i) {
+            carried[p].push((fp, np));
+        }
         if terms.drives {
             let mut all = vec![tau[i].clone()];
             all.extend(drive_torque(&drives[i], &x.qd[i], &x.qdd[i]));
@@ -307,19 +313,21 @@ pub(crate) fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> 
 
 /// B(q) by the composite rigid body algorithm (Featherstone, ch. 6): the composite inertia of
 /// each subtree, moved to the link frame; the wrench it needs for a unit acceleration of joint j,
-/// carried back to the base, gives column j (rotor inertia on the diagonal).
+/// carried back to the base, gives column j on the path to the base (rotor inertia on the
+/// diagonal; entries of joints on other branches are zero).
 pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let mut composite: Vec<LinkInertia<S>> =
         chain.joints.iter().map(|j| j.link_inertia()).collect();
-    for j in (1..n).rev() {
+    for j in (0..n).rev() {
         let jj = &chain.joints[j];
+        let Some(parent) = jj.parent else { continue };
         let parent_from_link = jj
             .before
             .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
             .then(&jj.after);
         let moved = inertia_to_parent(&parent_from_link, &composite[j]);
-        composite[j - 1] = add_inertia(&composite[j - 1], &moved);
+        composite[parent] = add_inertia(&composite[parent], &moved);
     }
     let mut b = vec![vec![S::zero(); n]; n];
     for j in 0..n {
@@ -340,7 +348,7 @@ pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>
         let f = add3(&scale3(&c.mass, &v), &cross(&w, &c.first_moment));
         let nm = add3(&mat_vec(&c.inertia, &w), &cross(&c.first_moment, &v));
         let (mut f, mut nm) = (f, nm);
-        for i in (0..=j).rev() {
+        for i in chain.path_to_base(j) {
             let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
             b[i][j] = t;
             (f, nm) = (fp, np);

@@ -58,7 +58,7 @@ pub fn numeric_dependencies(
         let (q, mut qd, qdd) = (draw(3.0), draw(2.0), draw(2.0));
         // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
         for v in qd.iter_mut() {
-            if rng.next() % 4 == 0 {
+            if rng.next().is_multiple_of(4) {
                 *v = 0.0;
             }
         }

@@ -218,7 +218,7 @@ pub fn standard_regressor<S: Scalar>(
             continue;
         }
         let (mut f, mut m) = link_wrench(&p.unit(), &motions[j]);
-        for i in (0..=j).rev() {
+        for i in chain.path_to_base(j) {
             let (t, fp, np) = through_joint_back(chain, i, x, &f, &m);
             y[i][col] = t;
             (f, m) = (fp, np);

@@ -9,6 +9,10 @@
 //! ```
 //!
 //! Errors name the file, line, column and key, like the robot file's.
+//!
+//! Errors are the cold path: the readers return `ModelError` by value (the library's `Error`
+//! boxes it).
+#![allow(clippy::result_large_err)]
 
 use super::constraints::Pfaffian;
 use crate::expr::{parse, Expr, Symbol};

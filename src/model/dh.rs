@@ -48,7 +48,7 @@ fn trans_x(a: Expr) -> Transform<Expr> {
 }
 
 impl Robot {
-    /// Builds the chain from a DH table.
+    /// Builds the serial chain from a DH table (each joint's parent is the joint before it).
     pub fn from_dh(
         name: &str,
         convention: Convention,
@@ -84,6 +84,7 @@ impl Robot {
                 let [q, qd, qdd] = joint_variable_names(i + 1, row.name.as_deref());
                 Joint {
                     kind: row.kind,
+                    parent: i.checked_sub(1),
                     before,
                     after,
                     link: row.link,

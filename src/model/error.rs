@@ -58,6 +58,16 @@ pub enum ModelErrorKind {
     },
     /// A numeric inertia tensor with a negative eigenvalue.
     InertiaNotSemidefinite,
+    /// A `parent` that names no earlier joint.
+    UnknownJoint {
+        name: String,
+        suggestion: Option<String>,
+    },
+    /// A `parent` that names a joint written after this one (1-based `joint`).
+    ParentNotBefore {
+        name: String,
+        joint: usize,
+    },
     /// A joint variable written in a constant of the model.
     JointVariableInConstants {
         name: String,
@@ -122,6 +132,18 @@ impl fmt::Display for ModelErrorKind {
             }
             Negative { what } => write!(f, "negative {what}"),
             InertiaNotSemidefinite => f.write_str("inertia is not positive semidefinite"),
+            UnknownJoint {
+                name,
+                suggestion: None,
+            } => write!(f, "no earlier joint is named `{name}`"),
+            UnknownJoint {
+                name,
+                suggestion: Some(s),
+            } => write!(f, "no earlier joint is named `{name}`, did you mean `{s}`?"),
+            ParentNotBefore { name, joint } => write!(
+                f,
+                "`{name}` is joint[{joint}], not before this one: a parent comes before its children"
+            ),
             JointVariableInConstants { name } => write!(
                 f,
                 "`{name}` is a joint variable and cannot appear in the robot's constants"

@@ -5,6 +5,10 @@
 //!
 //! A value is a TOML integer, a float (read from its source text, so it is the exact decimal the
 //! user wrote) or a string in the expression grammar of `crate::expr::parse`.
+//!
+//! Errors are the cold path: the readers return `ModelError` by value (the library's `Error`
+//! boxes it).
+#![allow(clippy::result_large_err)]
 
 use super::{
     joint_variable_names, Convention, Coulomb, DhRow, Friction, Inertial, JointType, Location,
@@ -20,8 +24,8 @@ use toml_edit::{ImDocument, Item, TableLike, Value};
 const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "joint"];
 /// The keys of a `[[joint]]` table.
 const JOINT_KEYS: &[&str] = &[
-    "type", "name", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "friction",
-    "rotor",
+    "type", "name", "parent", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia",
+    "friction", "rotor",
 ];
 /// The keys of an inertia table, in the order xx, yy, zz, xy, yz, xz.
 const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "xz"];
@@ -99,6 +103,8 @@ struct JointVars {
     names: [String; 3],
     at: usize,
     key: String,
+    /// The `parent` key: the name written, where, and its key path.
+    parent: Option<(String, usize, String)>,
 }
 
 /// A table of the file, with its key path and where it is written.
@@ -203,7 +209,12 @@ impl Reader<'_> {
         match (name, convention, gravity, tables) {
             (Ok(name), Ok(convention), Ok(gravity), Ok(_)) if errors.is_empty() => {
                 self.check_joint_variables(&vars)?;
-                Ok(Robot::from_dh(&name, convention, gravity, rows))
+                let parents = self.parents(&rows, &vars)?;
+                let mut robot = Robot::from_dh(&name, convention, gravity, rows);
+                for (joint, parent) in robot.joints.iter_mut().zip(parents) {
+                    joint.parent = parent;
+                }
+                Ok(robot)
             }
             (name, convention, gravity, tables) => {
                 errors.extend(name.err());
@@ -323,6 +334,10 @@ impl Reader<'_> {
                 Some(name.to_string())
             }
         };
+        let parent = match t.get("parent") {
+            None => None,
+            Some(f) => Some((self.string(&f)?.to_string(), f.at, f.path.clone())),
+        };
         let theta = self.optional_expr(t, "theta", Expr::zero())?;
         let d = self.optional_expr(t, "d", Expr::zero())?;
         let a = self.optional_expr(t, "a", Expr::zero())?;
@@ -353,11 +368,13 @@ impl Reader<'_> {
                 names: joint_variable_names(index, Some(n)),
                 at: f.at,
                 key: f.path,
+                parent,
             },
             _ => JointVars {
                 names: joint_variable_names(index, None),
                 at: t.at,
                 key: t.path.to_string(),
+                parent,
             },
         };
         let link = Inertial { mass, com, inertia };
@@ -376,6 +393,39 @@ impl Reader<'_> {
             },
             vars,
         ))
+    }
+
+    /// Each joint's parent: the joint named by its `parent` key, which must come earlier, or
+    /// the joint just above it.
+    fn parents(&self, rows: &[DhRow], vars: &[JointVars]) -> Result<Vec<Option<usize>>> {
+        let position = |name: &str| rows.iter().position(|r| r.name.as_deref() == Some(name));
+        let mut out = Vec::with_capacity(rows.len());
+        for (i, v) in vars.iter().enumerate() {
+            let Some((name, at, key)) = &v.parent else {
+                out.push(i.checked_sub(1));
+                continue;
+            };
+            match position(name) {
+                Some(p) if p < i => out.push(Some(p)),
+                Some(p) => {
+                    let kind = ModelErrorKind::ParentNotBefore {
+                        name: name.clone(),
+                        joint: p + 1,
+                    };
+                    return Err(self.error(*at, key, kind));
+                }
+                None => {
+                    let earlier: Vec<&str> =
+                        rows[..i].iter().filter_map(|r| r.name.as_deref()).collect();
+                    let kind = ModelErrorKind::UnknownJoint {
+                        name: name.clone(),
+                        suggestion: suggestion(name, &earlier).map(str::to_string),
+                    };
+                    return Err(self.error(*at, key, kind));
+                }
+            }
+        }
+        Ok(out)
     }
 
     fn check_joint_name(&self, name: &str, f: &Field<'_>) -> Result<()> {

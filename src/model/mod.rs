@@ -1,5 +1,7 @@
-//! The robot: a chain of joints, each a fixed transform, a motion about or along its z axis, and
-//! a second fixed transform to the link frame, with the link's inertial data, friction and rotor.
+//! The robot: a kinematic tree of joints, each with its parent joint (a serial chain is the case
+//! parent(i) = i − 1), a fixed transform from the parent's link frame, a motion about or along its
+//! z axis, and a second fixed transform to the link frame, with the link's inertial data, friction
+//! and rotor. Joints come in topological order: a parent before its children.
 //!
 //! DH and modified DH tables build this chain (`dh.rs`); the TOML file reader is `file.rs`. The
 //! derivations see only the chain, so a URDF reader can be added without touching them.
@@ -53,6 +55,9 @@ pub struct Rotor {
 #[derive(Clone, Debug)]
 pub struct Joint {
     pub kind: JointType,
+    /// The joint whose link this joint's `before` starts from (an earlier joint), or `None` for a
+    /// joint on the base.
+    pub parent: Option<usize>,
     /// Parent link frame → joint frame; the joint moves about or along the joint frame's z axis.
     pub before: Transform<Expr>,
     /// Joint frame after the motion → link frame, in which `link` is given.
@@ -79,6 +84,13 @@ pub struct Robot {
 impl Robot {
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+    /// Whether every joint's parent is the joint before it.
+    pub fn is_serial(&self) -> bool {
+        self.joints
+            .iter()
+            .enumerate()
+            .all(|(i, j)| j.parent == i.checked_sub(1))
     }
     pub fn q(&self) -> Vec<Symbol> {
         self.joints.iter().map(|j| j.q).collect()

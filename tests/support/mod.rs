@@ -216,6 +216,21 @@ pub fn random_robot_with(seed: u64, max: usize, symbolic: bool, generic_angles: 
     Robot::from_dh("random", convention, gravity, rows)
 }
 
+/// A random kinematic tree of 1..=max joints: a random robot of `random_robot` whose joints
+/// hang from random earlier joints (now and then from the base: a forest).
+pub fn random_tree(seed: u64, max: usize, symbolic: bool) -> Robot {
+    let mut robot = random_robot(seed, max, symbolic);
+    let mut g = Lcg(seed ^ 0x7F4A_7C15_9E37_79B9);
+    for i in 1..robot.joints.len() {
+        robot.joints[i].parent = if g.chance(10) {
+            None
+        } else {
+            Some((g.next() % i as u64) as usize)
+        };
+    }
+    robot
+}
+
 /// Random joint state from the same generator.
 pub fn random_state(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut g = Lcg(seed ^ 0x9E3779B97F4A7C15);

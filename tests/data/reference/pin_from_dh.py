@@ -1,6 +1,7 @@
-"""Reference dynamics for the generic-angle test robots, from Pinocchio (pip package `pin`),
-built from the same DH tables independently of denavit: one revolute/prismatic z joint per row,
-placed at the previous row's part after its motion times this row's part before it.
+"""Reference dynamics for the generic-angle and tree test robots, from Pinocchio (pip package
+`pin`), built from the same DH tables independently of denavit: one revolute/prismatic z joint per
+row, placed at its parent row's part after the motion times this row's part before it (the
+parent is the row above unless `parent` names another; rigid bodies: no friction, no rotors).
 
 Run: python3 tests/data/reference/pin_from_dh.py > tests/data/reference/pin_generic.json
 (pin 4.1, numpy; the robots' values are written below as in their TOML files).
@@ -44,14 +45,17 @@ def split(convention, row):
 def model_of(robot):
     model = pin.Model()
     model.gravity.linear = np.array(robot["gravity"], dtype=float)
-    parent, previous_after = 0, pin.SE3.Identity()
+    ids, afters = [], []
     for i, row in enumerate(robot["joints"]):
         before, after = split(robot["convention"], row)
+        parent = row.get("parent", i - 1)
+        placement = before if parent < 0 else afters[parent] * before
         joint = pin.JointModelRZ() if row["type"] == "revolute" else pin.JointModelPZ()
-        jid = model.addJoint(parent, joint, previous_after * before, f"j{i + 1}")
+        jid = model.addJoint(0 if parent < 0 else ids[parent], joint, placement, f"j{i + 1}")
         inertia = pin.Inertia(row["mass"], np.array(row["com"]), np.array(row["inertia"]))
         model.appendBodyToJoint(jid, inertia, after)
-        parent, previous_after = jid, after
+        ids.append(jid)
+        afters.append(after)
     return model
 
 
@@ -94,6 +98,24 @@ GENERIC_MDH5 = {
 }
 
 
+# tests/data/tree5.toml with m3 = 0.9 and g = 9.81, rigid (its friction and rotor left out).
+TREE5 = {
+    "name": "tree5", "convention": "dh", "gravity": [0, 0, -9.81],
+    "joints": [
+        dict(type="revolute", d=0.4, a=0.0, alpha=math.pi / 2, mass=3.0, com=[0, -0.1, 0],
+             inertia=inertia(0.05, 0.04, 0.06, xy=0.002)),
+        dict(type="revolute", d=0.15, a=0.3, alpha=0.0, mass=1.4, com=[-0.15, 0, 0.01],
+             inertia=inertia(0.003, 0.012, 0.012, xz=0.0005)),
+        dict(type="revolute", d=0.0, a=0.25, alpha=-math.pi / 2, mass=0.9, com=[-0.1, 0.01, 0],
+             inertia=inertia(0.002, 0.008, 0.008)),
+        dict(type="revolute", parent=0, offset=math.pi / 2, d=-0.15, a=0.3, alpha=math.pi / 2,
+             mass=1.3, com=[-0.14, 0, 0.02], inertia=inertia(0.003, 0.011, 0.011, yz=0.0004)),
+        dict(type="prismatic", parent=3, theta=math.pi / 2, a=0.05, alpha=0.0, mass=0.7,
+             com=[0, 0, -0.1], inertia=inertia(0.004, 0.004, 0.001)),
+    ],
+}
+
+
 def samples(robot, count=10, seed=7):
     model = model_of(robot)
     data = model.createData()
@@ -117,4 +139,5 @@ print(json.dumps({
     "conventions": "as shared/refdata: g on the left-hand side, Cqd = C(q, qd) qd, M row-major",
     "generic6": samples(GENERIC6),
     "generic_mdh5": samples(GENERIC_MDH5),
+    "tree5": samples(TREE5),
 }, indent=1))

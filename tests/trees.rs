@@ -1,0 +1,247 @@
+//! Kinematic trees: every algorithm over parents. On random trees (revolute and prismatic, DH
+//! and MDH, generic angles, symbolic lengths, drives) Newton–Euler, the composite rigid body B and
+//! the recursive C equal the Lagrange (Jacobian) model exactly; B is positive definite and zero
+//! between branches; Y·Π = τ. The branched tests/data/tree5.toml against Pinocchio, and the TOML
+//! `parent` key and its errors.
+#![allow(clippy::needless_range_loop)]
+
+mod support;
+
+use denavit::dynamics::base::{LinearModel, Parameterisation};
+use denavit::dynamics::coriolis::coriolis_matrix;
+use denavit::dynamics::newton_euler::{mass_matrix_crba, State};
+use denavit::dynamics::{state_values, Dynamics, Options};
+use denavit::error::ModelErrorKind;
+use denavit::expr::{Evaluator, Expr, Normalizer, Symbol};
+use denavit::model::Robot;
+use denavit::scalar::Trig;
+use proptest::prelude::*;
+use support::{data_robot, flat, random_state, random_tree, rel_err, root};
+
+fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
+    v.into_iter().map(Expr::symbol).collect()
+}
+
+/// Whether joint a is joint b or on its path to the base.
+fn on_path(robot: &Robot, a: usize, b: usize) -> bool {
+    std::iter::successors(Some(b), |&k| robot.joints[k].parent).any(|k| k == a)
+}
+
+fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
+    let n = robot.dof();
+    let d = Dynamics::derive(robot, Options::default());
+    let (q, qd, qdd) = (
+        symbols(robot.q()),
+        symbols(robot.qd()),
+        symbols(robot.qdd()),
+    );
+    let trig = Expr::cos_sin(&q);
+    let x = State {
+        q: &q,
+        trig: &trig,
+        qd: &qd,
+        qdd: &qdd,
+    };
+    let chain = robot.chain();
+    let b = mass_matrix_crba(&chain, &x);
+    let c = coriolis_matrix(&chain, &x);
+    let ne = Dynamics::tau_newton_euler(robot, Options::default());
+    let mut nf = Normalizer::new();
+    for i in 0..n {
+        prop_assert!(nf.poly(ne[i] - d.tau[i]).is_zero(), "tau{}", i + 1);
+        for j in 0..n {
+            prop_assert!(
+                nf.poly(b[i][j] - d.mass_matrix[i][j]).is_zero(),
+                "b{}{}",
+                i,
+                j
+            );
+            prop_assert!(
+                nf.poly(c[i][j] - d.coriolis_matrix[i][j]).is_zero(),
+                "c{}{}",
+                i,
+                j
+            );
+            if !on_path(robot, i, j) && !on_path(robot, j, i) {
+                prop_assert!(
+                    d.mass_matrix[i][j].is_zero() || nf.poly(d.mass_matrix[i][j]).is_zero(),
+                    "b{}{} couples two branches",
+                    i,
+                    j
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn numeric_checks(robot: &Robot, seed: u64) {
+    let n = robot.dof();
+    let values: Vec<(Symbol, f64)> = [("L", 0.35), ("M", 1.3)]
+        .iter()
+        .map(|(s, v)| (Symbol::new(s), *v))
+        .collect();
+    let d = Dynamics::derive(robot, Options::default());
+    let linear = LinearModel::derive(robot, Options::default(), Parameterisation::File)
+        .expect("base parameters");
+    let (q, qd, qdd) = random_state(seed, n);
+    let mut all = values.clone();
+    all.extend(state_values(robot, &q, &qd, &qdd));
+    let m = d.eval(&all).expect("bound");
+    let b = nalgebra::DMatrix::from_fn(n, n, |i, j| m.mass_matrix[i][j]);
+    assert!(
+        b.clone().cholesky().is_some(),
+        "B is not positive definite: {b}"
+    );
+    let mut ev = Evaluator::new(all.iter().copied());
+    let pi = linear.parameter_values(&all).expect("bound");
+    let y_pi: Vec<f64> = linear
+        .regressor
+        .iter()
+        .map(|r| {
+            r.iter()
+                .zip(&pi)
+                .map(|(y, p)| ev.eval(*y).expect("bound") * p)
+                .sum()
+        })
+        .collect();
+    assert!(
+        rel_err(&y_pi, &m.tau, 1e-3) < 1e-9,
+        "Y Pi: {y_pi:?} vs {:?}",
+        m.tau
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_trees_are_the_lagrange_model_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        exact_checks(&random_tree(seed, 4, symbolic))?;
+    }
+
+    #[test]
+    fn random_trees_are_positive_definite_and_linear_in_their_base_parameters(seed in any::<u64>(), symbolic in any::<bool>()) {
+        // Symbolic lengths with generic angles group in closed form up to about three joints
+        // (beyond, the grouping's degree is out of reach and there is no numeric fallback).
+        numeric_checks(&random_tree(seed, if symbolic { 3 } else { 5 }, symbolic), seed);
+    }
+}
+
+#[test]
+fn random_trees_branch() {
+    // The generator makes trees, not only chains (else the tests above would prove nothing new).
+    let branched = (0..64u64)
+        .filter(|&s| !random_tree(s, 4, false).is_serial())
+        .count();
+    assert!(branched > 20, "{branched} of 64 random robots branch");
+}
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    match v.as_array().expect("array").first() {
+        Some(serde_json::Value::Array(_)) => v
+            .as_array()
+            .expect("rows")
+            .iter()
+            .flat_map(numbers)
+            .collect(),
+        _ => v
+            .as_array()
+            .expect("array")
+            .iter()
+            .map(|x| x.as_f64().expect("number"))
+            .collect(),
+    }
+}
+
+#[test]
+fn tree5_is_pinocchios() {
+    let mut robot = data_robot("tree5");
+    assert!(!robot.is_serial());
+    assert_eq!(
+        robot.joints.iter().map(|j| j.parent).collect::<Vec<_>>(),
+        [None, Some(0), Some(1), Some(0), Some(3)]
+    );
+    // Pinocchio's model is rigid: the same robot without its friction and rotor.
+    for j in &mut robot.joints {
+        (j.friction, j.rotor) = (None, None);
+    }
+    exact_checks(&robot).expect("exact");
+    let d = Dynamics::derive(&robot, Options::default());
+    let text = std::fs::read_to_string(root().join("tests/data/reference/pin_generic.json"))
+        .expect("reference");
+    let reference: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    for (k, s) in reference["tree5"]
+        .as_array()
+        .expect("samples")
+        .iter()
+        .enumerate()
+    {
+        let (q, qd, qdd) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
+        let mut values = vec![(Symbol::new("m3"), 0.9), (Symbol::new("g"), 9.81)];
+        values.extend(state_values(&robot, &q, &qd, &qdd));
+        let m = d.eval(&values).expect("bound");
+        assert!(
+            rel_err(&flat(&m.mass_matrix), &numbers(&s["M"]), 1e-3) < 1e-10,
+            "B {k}"
+        );
+        assert!(
+            rel_err(&m.gravity, &numbers(&s["g"]), 1e-3) < 1e-10,
+            "g {k}"
+        );
+        assert!(
+            rel_err(&m.tau, &numbers(&s["tau"]), 1e-3) < 1e-10,
+            "tau {k}"
+        );
+        let cqd: Vec<f64> = m
+            .coriolis_matrix
+            .iter()
+            .map(|r| r.iter().zip(&qd).map(|(c, v)| c * v).sum())
+            .collect();
+        assert!(rel_err(&cqd, &numbers(&s["Cqd"]), 1e-3) < 1e-10, "C qd {k}");
+    }
+}
+
+fn parse_err(source: &str) -> denavit::model::ModelError {
+    denavit::model::parse_robot(source, "tree.toml").expect_err("a mistake")
+}
+
+const TWO_JOINTS: &str = r#"name = "t"
+gravity = [0, 0, -9.81]
+[[joint]]
+type = "revolute"
+name = "shoulder"
+mass = 1
+[[joint]]
+type = "revolute"
+name = "elbow"
+PARENT
+mass = 1
+"#;
+
+#[test]
+fn parent_names_an_earlier_joint() {
+    let e = parse_err(&TWO_JOINTS.replace("PARENT", "parent = \"sholder\""));
+    assert_eq!(
+        e.kind,
+        ModelErrorKind::UnknownJoint {
+            name: "sholder".into(),
+            suggestion: Some("shoulder".into())
+        }
+    );
+    assert_eq!((e.line(), e.key()), (10, "joint[2].parent"));
+    let e = parse_err(&TWO_JOINTS.replace("PARENT", "parent = \"elbow\""));
+    assert_eq!(
+        e.kind,
+        ModelErrorKind::ParentNotBefore {
+            name: "elbow".into(),
+            joint: 2
+        }
+    );
+    let e = parse_err(&TWO_JOINTS.replace("PARENT", "parent = 1"));
+    assert!(matches!(e.kind, ModelErrorKind::WrongType { .. }), "{e}");
+    let ok =
+        denavit::model::parse_robot(&TWO_JOINTS.replace("PARENT", "parent = \"shoulder\""), "t")
+            .expect("a chain written with its parent");
+    assert!(ok.is_serial());
+}
