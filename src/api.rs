@@ -50,6 +50,20 @@ impl Robot {
         Ok(parse_robot(text, "<string>")?)
     }
 
+    /// What no real body has in the robot's numeric inertial data (the triangle inequality of an
+    /// inertia broken, a joint that moves nothing, a centre of mass far outside): the model is
+    /// derived all the same; the command line prints these to stderr.
+    ///
+    /// ```
+    /// let puma = denavit::Robot::from_file("examples/puma560.toml")?;
+    /// let joints: Vec<usize> = puma.warnings().iter().map(|w| w.joint + 1).collect();
+    /// assert_eq!(joints, [1, 3]); // the Robotics Toolbox's link 1 has Izz alone
+    /// # Ok::<(), denavit::Error>(())
+    /// ```
+    pub fn warnings(&self) -> Vec<crate::model::Warning> {
+        crate::model::physical_warnings(self)
+    }
+
     /// The exact symbolic model: B, C, g, τ and the base regressor Y with its parameters Π.
     ///
     /// ```

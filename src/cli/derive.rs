@@ -4,7 +4,6 @@ use super::{parameterisation, Format, Parameters};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::regressor::with_standard_parameters;
 use crate::dynamics::{Dynamics, Options};
-use crate::model::load_file;
 use crate::output::{json_symbolic, latex, text, Quantity};
 use std::path::Path;
 
@@ -31,7 +30,7 @@ pub fn run(
     p: Parameters,
 ) -> Result<String, String> {
     let only = selection(only)?;
-    let file_robot = load_file(path).map_err(|e| e.to_string())?;
+    let file_robot = super::load_robot(path)?;
     let options = Options {
         coriolis: !no_coriolis,
     };

@@ -4,7 +4,6 @@ use super::{parameterisation, Parameters};
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::{state_values, Dynamics, Options};
 use crate::expr::{free_symbols, parse, Evaluator, Symbol};
-use crate::model::load_file;
 use crate::output::{json_numeric, NumericLinear};
 use std::path::Path;
 
@@ -44,7 +43,7 @@ pub fn run(
     no_coriolis: bool,
     p: Parameters,
 ) -> Result<String, String> {
-    let robot = load_file(path).map_err(|e| e.to_string())?;
+    let robot = super::load_robot(path)?;
     let n = robot.dof();
     let (q, qd, qdd) = (
         vector("q", Some(q), n)?,

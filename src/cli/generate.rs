@@ -2,7 +2,6 @@
 
 use super::{parameterisation, Parameters};
 use crate::generate::{generate_source, struct_name};
-use crate::model::load_file;
 use denavit_codegen::{write_if_changed, WriteOutcome};
 use std::fmt::Write;
 use std::path::Path;
@@ -11,7 +10,7 @@ fn source(
     path: &Path,
     p: Parameters,
 ) -> Result<(String, Vec<(String, denavit_codegen::Stats)>), String> {
-    let robot = load_file(path).map_err(|e| e.to_string())?;
+    let robot = super::load_robot(path)?;
     let file = path
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())

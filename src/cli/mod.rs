@@ -137,6 +137,15 @@ pub fn run(cli: Cli) -> Result<String, String> {
     }
 }
 
+/// Reads a robot file; its physical-consistency warnings go to stderr, naming the file.
+fn load_robot(path: &std::path::Path) -> Result<crate::model::Robot, String> {
+    let robot = crate::model::load_file(path).map_err(|e| e.to_string())?;
+    for w in crate::model::physical_warnings(&robot) {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(robot)
+}
+
 fn parameterisation(p: Parameters) -> crate::dynamics::base::Parameterisation {
     match p {
         Parameters::File => crate::dynamics::base::Parameterisation::File,

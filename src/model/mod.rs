@@ -6,10 +6,12 @@
 //! DH and modified DH tables build this chain (`dh.rs`); the TOML file reader is `file.rs`. The
 //! derivations see only the chain, so a URDF reader can be added without touching them.
 
+mod consistency;
 mod dh;
 mod error;
 pub(crate) mod file;
 
+pub use consistency::{physical_warnings, Warning, WarningKind};
 pub use dh::{joint_variable_names, Convention, DhRow};
 pub use error::{Location, ModelError, ModelErrorKind};
 pub use file::{float_rational, inertia_semidefinite, load_file, parse_robot, RESERVED_NAMES};
@@ -84,6 +86,10 @@ pub struct Robot {
 impl Robot {
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+    /// Whether joint `a` is joint `b` or on its path to the base.
+    pub fn is_on_path(&self, a: usize, b: usize) -> bool {
+        std::iter::successors(Some(b), |&k| self.joints[k].parent).any(|k| k == a)
     }
     /// Whether every joint's parent is the joint before it.
     pub fn is_serial(&self) -> bool {
