@@ -103,10 +103,55 @@ impl Builder {
                 }
             }
         };
+        // A function of constants is a constant: computed here once, not on every call.
+        let op = match constant_fold(&self.graph, &op) {
+            Some(x) => Op::Const(x),
+            None => op,
+        };
         let id = self.graph.push(op);
         self.memo.insert(e, id);
         id
     }
+}
+
+/// The value of an operation whose operands are all literals (`sin(0.7)`, `sqrt(2)`, `3·0.5`).
+fn constant_fold(graph: &Graph, op: &Op) -> Option<f64> {
+    let value = |id: NodeId| match graph.nodes[id] {
+        Op::Const(x) => Some(x),
+        _ => None,
+    };
+    let x = match op {
+        Op::Const(_) | Op::Input(_) => return None,
+        Op::Add(c, terms) => terms
+            .iter()
+            .try_fold(*c, |acc, (t, k)| Some(acc + k * value(*t)?))?,
+        Op::Mul(c, factors) => factors.iter().try_fold(*c, |acc, (f, p)| {
+            let v = value(*f)?;
+            Some(
+                acc * match p {
+                    Power::Int(n) => v.powi(*n),
+                    Power::Sqrt => v.sqrt(),
+                    Power::Real(r) => v.powf(*r),
+                },
+            )
+        })?,
+        Op::Sin(a) => value(*a)?.sin(),
+        Op::Cos(a) => value(*a)?.cos(),
+        Op::Tan(a) => value(*a)?.tan(),
+        Op::Atan(a) => value(*a)?.atan(),
+        Op::Atan2(y, x) => value(*y)?.atan2(value(*x)?),
+        Op::Sign(a) => {
+            let v = value(*a)?;
+            if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        }
+    };
+    x.is_finite().then_some(x)
 }
 
 /// The robot's generated code, before formatting.

@@ -326,6 +326,54 @@ fn tree5_matches_the_engine() {
     check(&data_robot("tree5"), &values, &code);
 }
 
+/// Functions of constants are literals (no `sin_cos(0.7)` on every call) and no `let` copies
+/// another: in the goldens and in the code of an arm with five generic twist angles.
+#[test]
+fn constants_are_folded_and_nothing_is_copied() {
+    let robot = data_robot("generic6");
+    let (generic, _) = denavit::generate::generate_source(
+        &robot,
+        "Generic6",
+        denavit::dynamics::base::Parameterisation::File,
+        "",
+    )
+    .expect("generates");
+    let mut sources = vec![("generic6".to_string(), generic)];
+    for name in ["pr_arm", "puma560", "panda", "mixed7", "tree5"] {
+        let path = root().join("tests/generated").join(format!("{name}.rs"));
+        sources.push((name.into(), std::fs::read_to_string(path).expect("golden")));
+    }
+    for (name, text) in &sources {
+        for line in text.lines().map(str::trim) {
+            if let Some(arg) = line
+                .split("__sin_cos(")
+                .nth(1)
+                .filter(|_| line.starts_with("let ("))
+            {
+                assert!(
+                    arg.starts_with("q[") || arg.starts_with("self.") || arg.starts_with('v'),
+                    "{name}: a constant's sine at run time: {line}"
+                );
+            }
+            let copy = line
+                .strip_prefix("let ")
+                .and_then(|l| l.split_once(" = "))
+                .is_some_and(|(lhs, rhs)| {
+                    let rhs = rhs.trim_end_matches(';');
+                    lhs.starts_with('v')
+                        && !lhs.contains('(')
+                        && rhs.starts_with('v')
+                        && rhs.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                });
+            assert!(!copy, "{name}: a plain copy: {line}");
+        }
+    }
+    assert!(
+        sources[0].1.contains("0.8912073600614354"),
+        "sin(1.1) folded to its literal"
+    );
+}
+
 /// Regenerating gives the checked-in bytes (prost's bootstrap test).
 #[test]
 fn generated_files_are_up_to_date() {

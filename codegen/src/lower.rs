@@ -231,6 +231,11 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
             }
             Op::Mul(c, factors) => product(*c, factors, &tok, &mut stats, &cf),
         };
+        if is_plain_name(&value) {
+            // A copy (`let v0_7 = v0_6;`): the node is the same value, not a new `let`.
+            tok[i] = Some(value);
+            continue;
+        }
         stmts.push(quote!(let #name = #value;));
         tok[i] = Some(quote!(#name));
     }
@@ -243,6 +248,15 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
         values,
         stats,
     }
+}
+
+/// Whether `value` is one identifier.
+fn is_plain_name(value: &TokenStream) -> bool {
+    let mut it = value.clone().into_iter();
+    matches!(
+        (it.next(), it.next()),
+        (Some(proc_macro2::TokenTree::Ident(_)), None)
+    )
 }
 
 /// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::__fma(k, t, acc)`, and the

@@ -95,7 +95,6 @@ impl BicycleFlatPlan {
     pub fn coefficients(&self) -> ::nalgebra::SVector<f64, 8> {
         let (v0_s1, v0_c1) = Self::__sin_cos(self.theta_i);
         let v0_4 = v0_c1 * self.v_i;
-        let v0_5 = v0_4;
         let v0_7 = self.x_i / (self.t_f * self.t_f);
         let v0_9 = self.x_f / (self.t_f * self.t_f);
         let (v0_s11, v0_c11) = Self::__sin_cos(self.theta_f);
@@ -113,7 +112,6 @@ impl BicycleFlatPlan {
         let v0_20 = self.x_i / (self.t_f * self.t_f * self.t_f);
         let v0_21 = Self::__fma(2.0, v0_20, Self::__fma((-2.0), v0_17, v0_18 + v0_19));
         let v0_24 = self.v_i * v0_s1;
-        let v0_25 = v0_24;
         let v0_27 = self.v_f * v0_s11;
         let v0_28 = v0_27 / (self.t_f);
         let v0_29 = self.y_i / (self.t_f * self.t_f);
@@ -132,7 +130,7 @@ impl BicycleFlatPlan {
         <::nalgebra::SVector<
             f64,
             8,
-        >>::from([self.x_i, v0_5, v0_16, v0_21, self.y_i, v0_25, v0_33, v0_38])
+        >>::from([self.x_i, v0_4, v0_16, v0_21, self.y_i, v0_24, v0_33, v0_38])
     }
     /// The state and input at time t: [x, y, θ, v, phi], with
     /// θ = atan2(s ẏ, s ẋ), v = s √(ẋ² + ẏ²) and φ = atan(ℓ(ẋÿ − ẏẍ)/v³), the steering angle.
@@ -181,13 +179,11 @@ impl BicycleFlatPlan {
         );
         let v1_48 = v1_45 * t;
         let v1_49 = v1_37 * t * t;
-        let v1_50 = v1_35;
-        let v1_51 = Self::__fma(3.0, v1_49, Self::__fma(2.0, v1_48, v1_50));
+        let v1_51 = Self::__fma(3.0, v1_49, Self::__fma(2.0, v1_48, v1_35));
         let v1_53 = v1_51 * s;
         let v1_54 = v1_24 * t * t;
-        let v1_55 = v1_10;
         let v1_56 = v1_16 * t;
-        let v1_57 = Self::__fma(2.0, v1_56, Self::__fma(3.0, v1_54, v1_55));
+        let v1_57 = Self::__fma(2.0, v1_56, Self::__fma(3.0, v1_54, v1_10));
         let v1_58 = v1_57 * s;
         let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
         let v1_62 = Self::__fma(v1_57, v1_57, v1_51 * v1_51);

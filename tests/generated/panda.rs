@@ -2091,12 +2091,10 @@ impl Panda {
         let v3_26 = Self::__fma(-(v3_c0), qdd[0], qd[1] * v3_8);
         let v3_28 = -v3_26 + qdd[2];
         let (v3_s29, v3_c29) = Self::__sin_cos(q[3]);
-        let v3_33 = v3_4;
-        let v3_35 = v3_33 + qd[2];
+        let v3_35 = v3_4 + qd[2];
         let (v3_s38, v3_c38) = Self::__sin_cos(q[2]);
         let v3_43 = Self::__fma(-(v3_c38), v3_8, v3_s38 * qd[1]);
         let v3_45 = Self::__fma(-(v3_43), v3_s29, v3_35 * v3_c29);
-        let v3_46 = v3_45;
         let v3_50 = Self::__fma(v3_s38, v3_8, v3_c38 * qd[1]);
         let v3_54 = Self::__fma(
             qdd[1],
@@ -2106,13 +2104,12 @@ impl Panda {
         let v3_56 = Self::__fma(
             v3_54,
             v3_c29,
-            Self::__fma(qd[3], v3_46, v3_28 * v3_s29),
+            Self::__fma(qd[3], v3_45, v3_28 * v3_s29),
         );
         let v3_58 = qd[3] - v3_50;
         let v3_64 = Self::__fma(v3_35, v3_s29, v3_43 * v3_c29);
         let v3_67 = Self::__fma(v3_54, v3_s29, qd[3] * v3_64);
         let v3_68 = Self::__fma(v3_28, v3_c29, -v3_67);
-        let v3_69 = v3_68;
         let v3_72 = qdd[4] + v3_68;
         let (v3_s75, v3_c75) = Self::__sin_cos(q[4]);
         let v3_80 = Self::__fma(v3_64, v3_c75, -(v3_58) * v3_s75);
@@ -2238,8 +2235,8 @@ impl Panda {
             v3_202,
             Self::__fma(
                 -(pi[20]),
-                v3_69,
-                Self::__fma(v3_58 * pi[21], v3_46, Self::__fma(pi[21], v3_56, -v3_201)),
+                v3_68,
+                Self::__fma(v3_58 * pi[21], v3_45, Self::__fma(pi[21], v3_56, -v3_201)),
             ),
         );
         let v3_206 = v3_s0 * v3_c38;
@@ -2257,7 +2254,7 @@ impl Panda {
             Self::__fma(pi[24], v3_80, v3_94 * pi[26]),
         );
         let v3_228 = v3_85 * v3_85;
-        let v3_229 = v3_64 * v3_46;
+        let v3_229 = v3_64 * v3_45;
         let v3_230 = v3_80 * v3_80;
         let v3_232 = v3_50 * v3_50;
         let v3_233 = Self::__fma(v3_43, v3_43, v3_232);
@@ -2294,10 +2291,9 @@ impl Panda {
         );
         let v3_259 = v3_116 * v3_97;
         let v3_260 = v3_58 * v3_58;
-        let v3_261 = v3_46 * v3_46;
+        let v3_261 = v3_45 * v3_45;
         let v3_264 = Self::__fma(v3_237, v3_c29, v3_234 * v3_s29);
         let v3_265 = Self::__fma(0.0825, v3_261, Self::__fma(0.0825, v3_260, v3_264));
-        let v3_267 = v3_202;
         let v3_268 = v3_43 * v3_50;
         let v3_269 = v3_s0 * v3_s38;
         let v3_271 = Self::__fma(-(v3_35), v3_50, v3_54);
@@ -2306,13 +2302,12 @@ impl Panda {
             v3_271,
             Self::__fma(9.81, v3_269, Self::__fma(0.0825, v3_268, 0.0825 * v3_28)),
         );
-        let v3_273 = Self::__fma((-0.0825), v3_267, Self::__fma(0.0825, v3_69, -v3_272));
+        let v3_273 = Self::__fma((-0.0825), v3_202, Self::__fma(0.0825, v3_68, -v3_272));
         let v3_275 = v3_80 * v3_94;
-        let v3_276 = v3_275;
         let v3_277 = Self::__fma(
             -(v3_273),
             v3_s75,
-            Self::__fma(v3_c75, v3_265, Self::__fma(0.384, v3_276, 0.384 * v3_165)),
+            Self::__fma(v3_c75, v3_265, Self::__fma(0.384, v3_275, 0.384 * v3_165)),
         );
         let v3_280 = Self::__fma(-(v3_c90), v3_240, v3_277 * v3_s90);
         let v3_281 = Self::__fma(0.088, v3_259, Self::__fma(0.088, v3_166, -v3_280));
@@ -2351,7 +2346,6 @@ impl Panda {
             ),
         );
         let v3_307 = Self::__fma(v3_c90, v3_277, v3_240 * v3_s90);
-        let v3_308 = v3_307;
         let v3_315 = Self::__fma(
             v3_134,
             pi[38],
@@ -2382,7 +2376,7 @@ impl Panda {
                 v3_319,
                 v3_c127,
                 Self::__fma(
-                    -(v3_308),
+                    -(v3_307),
                     pi[35],
                     Self::__fma(
                         v3_303,
@@ -2432,11 +2426,10 @@ impl Panda {
             Self::__fma(pi[31], v3_97, pi[32] * v3_116),
         );
         let v3_343 = v3_94 * v3_85;
-        let v3_344 = v3_343;
         let v3_346 = Self::__fma(
             -(v3_273),
             v3_c75,
-            Self::__fma(-(v3_s75), v3_265, Self::__fma(0.384, v3_344, (-0.384) * v3_112)),
+            Self::__fma(-(v3_s75), v3_265, Self::__fma(0.384, v3_343, (-0.384) * v3_112)),
         );
         let v3_351 = Self::__fma(
             v3_125,
@@ -2463,8 +2456,7 @@ impl Panda {
                 ),
             ),
         );
-        let v3_360 = v3_100;
-        let v3_361 = Self::__fma(0.088, v3_360, Self::__fma((-0.088), v3_125, -v3_346));
+        let v3_361 = Self::__fma(0.088, v3_100, Self::__fma((-0.088), v3_125, -v3_346));
         let v3_363 = v3_99 * v3_99;
         let v3_364 = v3_116 * v3_116;
         let v3_365 = Self::__fma(
@@ -2472,17 +2464,15 @@ impl Panda {
             v3_364,
             Self::__fma((-0.088), v3_363, v3_307),
         );
-        let v3_367 = v3_178;
         let v3_368 = Self::__fma(
             v3_365,
             v3_c127,
-            Self::__fma(v3_361, v3_s127, Self::__fma(0.107, v3_367, 0.107 * v3_176)),
+            Self::__fma(v3_361, v3_s127, Self::__fma(0.107, v3_178, 0.107 * v3_176)),
         );
-        let v3_370 = v3_180;
         let v3_373 = Self::__fma(
             -(v3_365),
             v3_s127,
-            Self::__fma(v3_361, v3_c127, Self::__fma((-0.107), v3_171, 0.107 * v3_370)),
+            Self::__fma(v3_361, v3_c127, Self::__fma((-0.107), v3_171, 0.107 * v3_180)),
         );
         let v3_375 = Self::__fma(
             v3_373,
@@ -2505,7 +2495,6 @@ impl Panda {
                 ),
             ),
         );
-        let v3_378 = v3_155;
         let v3_380 = Self::__fma(
             pi[34],
             v3_346,
@@ -2521,7 +2510,7 @@ impl Panda {
                         Self::__fma(
                             v3_118,
                             pi[30],
-                            Self::__fma((-0.088), v3_378, -v3_375),
+                            Self::__fma((-0.088), v3_155, -v3_375),
                         ),
                     ),
                 ),
@@ -2560,7 +2549,7 @@ impl Panda {
         let v3_398 = Self::__fma(
             v3_58,
             pi[19],
-            Self::__fma(pi[17], v3_64, pi[18] * v3_46),
+            Self::__fma(pi[17], v3_64, pi[18] * v3_45),
         );
         let v3_403 = Self::__fma(
             pi[17],
@@ -2570,7 +2559,7 @@ impl Panda {
                 v3_56,
                 Self::__fma(
                     v3_398,
-                    v3_46,
+                    v3_45,
                     Self::__fma(
                         -(v3_58),
                         v3_391,
@@ -2580,7 +2569,7 @@ impl Panda {
                             Self::__fma(
                                 v3_c75,
                                 v3_385,
-                                Self::__fma(pi[16], v3_69, -(v3_324) * v3_s75),
+                                Self::__fma(pi[16], v3_68, -(v3_324) * v3_s75),
                             ),
                         ),
                     ),
@@ -2597,7 +2586,7 @@ impl Panda {
         let v3_428 = Self::__fma(
             v3_58,
             pi[17],
-            Self::__fma(pi[16], v3_46, v3_64 * pi[15]),
+            Self::__fma(pi[16], v3_45, v3_64 * pi[15]),
         );
         let v3_442 = Self::__fma(-(v3_80), v3_332, v3_219 * v3_85);
         let v3_443 = Self::__fma(pi[27], v3_346, -v3_442);
@@ -2680,13 +2669,13 @@ impl Panda {
             pi[10],
             Self::__fma(pi[11], v3_50, v3_35 * pi[12]),
         );
-        let v3_475 = Self::__fma(v3_64, pi[21], -(pi[20]) * v3_46);
+        let v3_475 = Self::__fma(v3_64, pi[21], -(pi[20]) * v3_45);
         let v3_478 = Self::__fma(
             v3_c75,
             v3_199,
             Self::__fma(
                 v3_475,
-                v3_46,
+                v3_45,
                 Self::__fma(
                     -(v3_108),
                     pi[21],
@@ -2706,20 +2695,17 @@ impl Panda {
         );
         let v3_496 = Self::__fma(v3_494, v3_c29, v3_478 * v3_s29);
         let v3_499 = Self::__fma(v3_s75, v3_385, v3_324 * v3_c75);
-        let v3_500 = v3_493;
-        let v3_501 = v3_264;
-        let v3_507 = v3_239;
         let v3_510 = Self::__fma(
             pi[17],
             v3_56,
             Self::__fma(
                 pi[20],
-                v3_507,
+                v3_239,
                 Self::__fma(
-                    -(v3_46),
+                    -(v3_45),
                     v3_428,
                     Self::__fma(
-                        v3_69,
+                        v3_68,
                         pi[18],
                         Self::__fma(
                             v3_64,
@@ -2728,9 +2714,9 @@ impl Panda {
                                 v3_108,
                                 pi[19],
                                 Self::__fma(
-                                    -(v3_501),
+                                    -(v3_264),
                                     pi[21],
-                                    Self::__fma((-0.0825), v3_500, -v3_499),
+                                    Self::__fma((-0.0825), v3_493, -v3_499),
                                 ),
                             ),
                         ),
@@ -2867,11 +2853,10 @@ impl Panda {
                 ),
             ),
         );
-        let v3_564 = v3_449;
         <::nalgebra::SVector<
             f64,
             7,
-        >>::from([v3_551, v3_563, v3_453, v3_510, v3_564, v3_323, v3_375])
+        >>::from([v3_551, v3_563, v3_453, v3_510, v3_449, v3_323, v3_375])
     }
     /// The regressor Y(q, q̇, q̈), 7 × 43, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2, Izz2R, mx2, my2R, Ixx3R, Ixy3R, Ixz3, Iyz3, Izz3R, mx3R, my3R, Ixx4R, Ixy4R, Ixz4, Iyz4, Izz4R, mx4R, my4R, Ixx5R, Ixy5, Ixz5, Iyz5, Izz5R, mx5, my5R, Ixx6R, Ixy6R, Ixz6, Iyz6, Izz6R, mx6R, my6R, Ixx7R, Ixy7, Ixz7, Iyz7, Izz7, mx7, my7).
@@ -2888,77 +2873,66 @@ impl Panda {
         let v4_6 = v4_c1 * qd[0];
         let v4_7 = qd[1] * v4_6;
         let v4_8 = v4_s1 * qdd[0];
-        let v4_9 = v4_8;
-        let v4_10 = -v4_7 - v4_9;
+        let v4_10 = -v4_7 - v4_8;
         let v4_12 = v4_s1 * qd[0];
         let v4_13 = qd[1] * v4_12;
         let v4_15 = Self::__fma(-(v4_c1), v4_13, v4_s1 * v4_10);
         let v4_16 = -(v4_15);
-        let v4_17 = Self::__fma((-2.0), v4_7, -v4_9);
-        let v4_19 = v4_13;
+        let v4_17 = Self::__fma((-2.0), v4_7, -v4_8);
         let v4_20 = v4_c1 * qdd[0];
-        let v4_21 = v4_20;
-        let v4_22 = Self::__fma(2.0, v4_19, -v4_21);
+        let v4_22 = Self::__fma(2.0, v4_13, -v4_20);
         let v4_24 = Self::__fma(v4_s1, v4_22, v4_17 * v4_c1);
         let v4_25 = -(v4_24);
         let v4_27 = v4_s1 * qd[0] * qd[0];
         let v4_28 = v4_c1 * v4_27;
-        let v4_29 = v4_28;
-        let v4_30 = qdd[1] + v4_29;
+        let v4_30 = qdd[1] + v4_28;
         let v4_32 = v4_s1 * v4_s1 * qd[0] * qd[0];
         let v4_33 = qd[1] * qd[1];
         let v4_34 = -v4_32 + v4_33;
         let v4_36 = Self::__fma(v4_34, v4_c1, v4_30 * v4_s1);
         let v4_37 = -(v4_36);
-        let v4_38 = qdd[1] - v4_29;
+        let v4_38 = qdd[1] - v4_28;
         let v4_40 = v4_c1 * v4_c1 * qd[0] * qd[0];
         let v4_41 = v4_40 - v4_33;
         let v4_43 = Self::__fma(v4_41, v4_s1, v4_38 * v4_c1);
         let v4_44 = -(v4_43);
         let (v4_s46, v4_c46) = Self::__sin_cos(q[2]);
         let v4_51 = Self::__fma(v4_s46, v4_12, v4_c46 * qd[1]);
-        let v4_52 = v4_51;
         let v4_55 = Self::__fma(-(v4_c46), v4_12, v4_s46 * qd[1]);
-        let v4_56 = v4_52 * v4_55;
+        let v4_56 = v4_51 * v4_55;
         let v4_62 = Self::__fma(qdd[1], v4_s46, v4_10 * v4_c46);
-        let v4_63 = Self::__fma(v4_52, qd[2], v4_62);
-        let v4_64 = v4_63;
-        let v4_66 = v4_6;
-        let v4_67 = qd[2] + v4_66;
-        let v4_68 = v4_67;
-        let v4_69 = v4_55 * v4_68;
+        let v4_63 = Self::__fma(v4_51, qd[2], v4_62);
+        let v4_67 = qd[2] + v4_6;
+        let v4_69 = v4_55 * v4_67;
         let v4_70 = v4_s46 * v4_69;
-        let v4_71 = Self::__fma(v4_64, v4_c46, -v4_70);
+        let v4_71 = Self::__fma(v4_63, v4_c46, -v4_70);
         let v4_73 = Self::__fma(v4_s1, v4_71, v4_c1 * v4_56);
         let v4_74 = -(v4_73);
-        let v4_75 = v4_52 * v4_68;
-        let v4_76 = v4_75;
-        let v4_77 = v4_76 + v4_63;
-        let v4_79 = v4_69;
+        let v4_75 = v4_51 * v4_67;
+        let v4_77 = v4_75 + v4_63;
         let v4_83 = Self::__fma(-(qdd[1]), v4_c46, v4_s46 * v4_10);
         let v4_84 = Self::__fma(v4_55, qd[2], v4_83);
-        let v4_85 = -v4_79 - v4_84;
+        let v4_85 = -v4_69 - v4_84;
         let v4_87 = Self::__fma(v4_c46, v4_85, -(v4_77) * v4_s46);
         let v4_89 = v4_55 * v4_55;
-        let v4_90 = v4_52 * v4_52;
+        let v4_90 = v4_51 * v4_51;
         let v4_91 = v4_89 - v4_90;
         let v4_93 = Self::__fma(-(v4_c1), v4_91, v4_s1 * v4_87);
         let v4_94 = -(v4_93);
-        let v4_95 = v4_56;
-        let v4_96 = v4_19 - v4_21;
+        let v4_96 = v4_13 - v4_20;
         let v4_98 = v4_96 - qdd[2];
-        let v4_99 = v4_95 - v4_98;
-        let v4_101 = v4_68 * v4_68;
+        let v4_99 = v4_56 - v4_98;
+        let v4_101 = v4_67 * v4_67;
         let v4_102 = -v4_89 + v4_101;
         let v4_104 = Self::__fma(-(v4_102), v4_s46, v4_99 * v4_c46);
-        let v4_106 = -v4_76 + v4_63;
+        let v4_106 = -v4_75 + v4_63;
         let v4_108 = Self::__fma(-(v4_106), v4_c1, v4_104 * v4_s1);
         let v4_109 = -(v4_108);
-        let v4_110 = v4_95 + v4_98;
+        let v4_110 = v4_56 + v4_98;
         let v4_111 = -v4_110;
         let v4_113 = -v4_101 + v4_90;
         let v4_115 = Self::__fma(v4_113, v4_c46, -(v4_111) * v4_s46);
-        let v4_117 = v4_79 - v4_84;
+        let v4_117 = v4_69 - v4_84;
         let v4_119 = Self::__fma(-(v4_c1), v4_117, v4_115 * v4_s1);
         let v4_120 = -(v4_119);
         let v4_122 = Self::__fma(v4_c46, v4_75, v4_70);
@@ -2966,7 +2940,7 @@ impl Panda {
         let v4_126 = Self::__fma(-(v4_124), v4_c1, v4_122 * v4_s1);
         let v4_127 = -(v4_126);
         let v4_128 = -v4_51;
-        let v4_130 = Self::__fma(v4_128, v4_52, -v4_101);
+        let v4_130 = Self::__fma(v4_128, v4_51, -v4_101);
         let v4_131 = v4_89 + v4_90;
         let v4_132 = Self::__fma(
             0.316,
@@ -2977,77 +2951,70 @@ impl Panda {
         let v4_136 = v4_135 * v4_c46;
         let v4_137 = Self::__fma(-(v4_132), v4_s46, (-0.316) * v4_136);
         let v4_139 = v4_s1 * v4_s46;
-        let v4_140 = v4_64 - v4_76;
+        let v4_140 = v4_63 - v4_75;
         let v4_141 = Self::__fma((-0.316), v4_140, 9.81 * v4_139);
         let v4_143 = Self::__fma(-(v4_c1), v4_141, v4_s1 * v4_137);
         let v4_144 = -(v4_143);
         let v4_145 = -v4_67;
-        let v4_147 = Self::__fma(v4_68, v4_145, -v4_89);
+        let v4_147 = Self::__fma(v4_67, v4_145, -v4_89);
         let v4_148 = Self::__fma(
             (-0.316),
             v4_131,
             Self::__fma((-0.316), v4_147, 9.81 * v4_c1),
         );
-        let v4_150 = v4_110;
-        let v4_151 = v4_150 * v4_s46;
+        let v4_151 = v4_110 * v4_s46;
         let v4_152 = Self::__fma(v4_148, v4_c46, (-0.316) * v4_151);
         let v4_154 = v4_s1 * v4_c46;
         let v4_155 = -v4_84;
-        let v4_156 = v4_155 + v4_79;
+        let v4_156 = v4_155 + v4_69;
         let v4_157 = Self::__fma((-0.316), v4_156, 9.81 * v4_154);
         let v4_159 = Self::__fma(-(v4_157), v4_c1, v4_s1 * v4_152);
         let v4_160 = -(v4_159);
         let (v4_s161, v4_c161) = Self::__sin_cos(q[3]);
-        let v4_164 = qd[3] - v4_52;
-        let v4_165 = v4_164;
-        let v4_169 = Self::__fma(v4_68, v4_s161, v4_55 * v4_c161);
-        let v4_170 = v4_165 * v4_169;
+        let v4_164 = qd[3] - v4_51;
+        let v4_169 = Self::__fma(v4_67, v4_s161, v4_55 * v4_c161);
+        let v4_170 = v4_164 * v4_169;
         let v4_171 = v4_c161 * v4_170;
-        let v4_175 = Self::__fma(-(v4_55), v4_s161, v4_68 * v4_c161);
-        let v4_176 = v4_175;
-        let v4_179 = Self::__fma(v4_64, v4_c161, qd[3] * v4_176);
+        let v4_175 = Self::__fma(-(v4_55), v4_s161, v4_67 * v4_c161);
+        let v4_179 = Self::__fma(v4_63, v4_c161, qd[3] * v4_175);
         let v4_180 = Self::__fma(v4_124, v4_s161, v4_179);
-        let v4_181 = v4_180;
-        let v4_183 = Self::__fma(v4_181, v4_s161, v4_171);
+        let v4_183 = Self::__fma(v4_180, v4_s161, v4_171);
         let v4_186 = v4_s161 * v4_170;
-        let v4_187 = Self::__fma(v4_c161, v4_181, -v4_186);
-        let v4_189 = v4_169 * v4_176;
+        let v4_187 = Self::__fma(v4_c161, v4_180, -v4_186);
+        let v4_189 = v4_169 * v4_175;
         let v4_191 = Self::__fma(-(v4_s46), v4_189, v4_187 * v4_c46);
         let v4_193 = Self::__fma(v4_191, v4_s1, -(v4_183) * v4_c1);
         let v4_194 = -(v4_193);
         let v4_195 = v4_169 * v4_169;
-        let v4_196 = v4_176 * v4_176;
+        let v4_196 = v4_175 * v4_175;
         let v4_197 = v4_195 - v4_196;
-        let v4_199 = v4_170;
-        let v4_203 = Self::__fma(v4_64, v4_s161, qd[3] * v4_169);
+        let v4_203 = Self::__fma(v4_63, v4_s161, qd[3] * v4_169);
         let v4_204 = Self::__fma(v4_124, v4_c161, -v4_203);
-        let v4_205 = v4_199 - v4_204;
+        let v4_205 = v4_170 - v4_204;
         let v4_206 = -v4_205;
-        let v4_208 = v4_165 * v4_176;
-        let v4_209 = v4_208;
-        let v4_210 = v4_209 + v4_180;
+        let v4_208 = v4_164 * v4_175;
+        let v4_210 = v4_208 + v4_180;
         let v4_212 = Self::__fma(-(v4_210), v4_s161, v4_c161 * v4_206);
         let v4_214 = Self::__fma(v4_212, v4_c46, v4_197 * v4_s46);
         let v4_218 = Self::__fma(v4_206, v4_s161, v4_210 * v4_c161);
         let v4_220 = Self::__fma(-(v4_218), v4_c1, v4_214 * v4_s1);
         let v4_221 = -(v4_220);
-        let v4_222 = v4_165 * v4_165;
+        let v4_222 = v4_164 * v4_164;
         let v4_223 = v4_222 - v4_195;
-        let v4_225 = v4_189;
         let v4_227 = v4_155 - qdd[3];
-        let v4_228 = v4_225 - v4_227;
+        let v4_228 = v4_189 - v4_227;
         let v4_230 = Self::__fma(v4_228, v4_s161, v4_223 * v4_c161);
         let v4_234 = Self::__fma(-(v4_223), v4_s161, v4_228 * v4_c161);
-        let v4_236 = -v4_209 + v4_180;
+        let v4_236 = -v4_208 + v4_180;
         let v4_238 = Self::__fma(v4_236, v4_s46, v4_234 * v4_c46);
         let v4_240 = Self::__fma(v4_s1, v4_238, -(v4_c1) * v4_230);
         let v4_241 = -(v4_240);
         let v4_242 = -v4_222 + v4_196;
-        let v4_244 = v4_225 + v4_227;
+        let v4_244 = v4_189 + v4_227;
         let v4_245 = -v4_244;
         let v4_247 = Self::__fma(v4_245, v4_c161, v4_242 * v4_s161);
         let v4_251 = Self::__fma(-(v4_245), v4_s161, v4_242 * v4_c161);
-        let v4_253 = v4_199 + v4_204;
+        let v4_253 = v4_170 + v4_204;
         let v4_255 = Self::__fma(v4_253, v4_s46, v4_251 * v4_c46);
         let v4_257 = Self::__fma(v4_255, v4_s1, -(v4_c1) * v4_247);
         let v4_258 = -(v4_257);
@@ -3057,20 +3024,19 @@ impl Panda {
         let v4_267 = Self::__fma(v4_s161, v4_208, -v4_171);
         let v4_269 = Self::__fma(-(v4_c1), v4_267, v4_s1 * v4_264);
         let v4_270 = -(v4_269);
-        let v4_271 = v4_205;
         let v4_272 = Self::__fma(
             (-0.316),
             v4_140,
-            Self::__fma(9.81, v4_139, Self::__fma(0.0825, v4_95, 0.0825 * v4_124)),
+            Self::__fma(9.81, v4_139, Self::__fma(0.0825, v4_56, 0.0825 * v4_124)),
         );
         let v4_273 = v4_c161 * v4_272;
-        let v4_274 = Self::__fma((-0.0825), v4_271, v4_273);
+        let v4_274 = Self::__fma((-0.0825), v4_205, v4_273);
         let v4_276 = v4_272 * v4_s161;
-        let v4_277 = Self::__fma(0.316, v4_271, -v4_276);
+        let v4_277 = Self::__fma(0.316, v4_205, -v4_276);
         let v4_279 = Self::__fma(
             (-0.316),
             v4_131,
-            Self::__fma(0.0825, v4_79, Self::__fma(9.81, v4_c1, (-0.0825) * v4_155)),
+            Self::__fma(0.0825, v4_69, Self::__fma(9.81, v4_c1, (-0.0825) * v4_155)),
         );
         let v4_281 = Self::__fma(
             0.316,
@@ -3082,39 +3048,36 @@ impl Panda {
             ),
         );
         let v4_283 = Self::__fma(-(v4_281), v4_s161, v4_279 * v4_c161);
-        let v4_284 = v4_283;
         let v4_285 = -v4_175;
-        let v4_287 = Self::__fma(v4_285, v4_176, -v4_222);
+        let v4_287 = Self::__fma(v4_285, v4_175, -v4_222);
         let v4_290 = Self::__fma(-(v4_285), v4_169, -v4_227);
         let v4_292 = Self::__fma(v4_290, v4_c161, v4_287 * v4_s161);
         let v4_295 = Self::__fma(-(v4_290), v4_s161, v4_c161 * v4_287);
-        let v4_296 = Self::__fma(0.316, v4_295, Self::__fma((-0.0825), v4_292, -v4_284));
+        let v4_296 = Self::__fma(0.316, v4_295, Self::__fma((-0.0825), v4_292, -v4_283));
         let v4_298 = Self::__fma(-(v4_s46), v4_296, v4_277 * v4_c46);
         let v4_300 = Self::__fma(v4_298, v4_s1, -(v4_274) * v4_c1);
         let v4_301 = -(v4_300);
         let v4_302 = -v4_164;
-        let v4_304 = Self::__fma(v4_165, v4_302, -v4_195);
-        let v4_306 = v4_244;
-        let v4_308 = Self::__fma(v4_306, v4_s161, v4_c161 * v4_304);
-        let v4_311 = Self::__fma(-(v4_304), v4_s161, v4_306 * v4_c161);
+        let v4_304 = Self::__fma(v4_164, v4_302, -v4_195);
+        let v4_308 = Self::__fma(v4_244, v4_s161, v4_c161 * v4_304);
+        let v4_311 = Self::__fma(-(v4_304), v4_s161, v4_244 * v4_c161);
         let v4_314 = Self::__fma(v4_281, v4_c161, v4_279 * v4_s161);
         let v4_315 = -v4_314;
         let v4_316 = Self::__fma(0.316, v4_311, Self::__fma((-0.0825), v4_308, -v4_315));
-        let v4_319 = Self::__fma(-(v4_302), v4_176, v4_180);
+        let v4_319 = Self::__fma(-(v4_302), v4_175, v4_180);
         let v4_320 = Self::__fma(0.316, v4_319, -v4_273);
         let v4_322 = Self::__fma(v4_320, v4_c46, -(v4_s46) * v4_316);
         let v4_324 = Self::__fma((-0.0825), v4_319, -v4_276);
         let v4_326 = Self::__fma(-(v4_324), v4_c1, v4_s1 * v4_322);
         let v4_327 = -(v4_326);
         let (v4_s328, v4_c328) = Self::__sin_cos(q[4]);
-        let v4_333 = Self::__fma(v4_169, v4_c328, -(v4_165) * v4_s328);
+        let v4_333 = Self::__fma(v4_169, v4_c328, -(v4_164) * v4_s328);
         let v4_335 = qd[4] + v4_175;
-        let v4_336 = v4_335;
-        let v4_337 = v4_333 * v4_336;
+        let v4_337 = v4_333 * v4_335;
         let v4_338 = v4_c328 * v4_337;
-        let v4_343 = Self::__fma(v4_169, v4_s328, v4_165 * v4_c328);
+        let v4_343 = Self::__fma(v4_169, v4_s328, v4_164 * v4_c328);
         let v4_344 = -v4_343;
-        let v4_346 = Self::__fma(v4_344, qd[4], v4_c328 * v4_181);
+        let v4_346 = Self::__fma(v4_344, qd[4], v4_c328 * v4_180);
         let v4_347 = Self::__fma(v4_259, v4_s328, -v4_346);
         let v4_348 = -v4_347;
         let v4_350 = Self::__fma(v4_s328, v4_348, v4_338);
@@ -3126,13 +3089,11 @@ impl Panda {
         let v4_364 = Self::__fma(-(v4_c161), v4_352, v4_356 * v4_s161);
         let v4_366 = Self::__fma(-(v4_c1), v4_364, v4_360 * v4_s1);
         let v4_367 = -(v4_366);
-        let v4_368 = v4_336 * v4_344;
-        let v4_369 = v4_368;
-        let v4_370 = v4_369 - v4_347;
-        let v4_372 = v4_337;
-        let v4_376 = Self::__fma(v4_s328, v4_181, v4_c328 * v4_259);
+        let v4_368 = v4_335 * v4_344;
+        let v4_370 = v4_368 - v4_347;
+        let v4_376 = Self::__fma(v4_s328, v4_180, v4_c328 * v4_259);
         let v4_377 = Self::__fma(v4_333, qd[4], v4_376);
-        let v4_378 = v4_372 + v4_377;
+        let v4_378 = v4_337 + v4_377;
         let v4_379 = -v4_378;
         let v4_381 = Self::__fma(v4_379, v4_c328, -(v4_s328) * v4_370);
         let v4_383 = v4_344 * v4_344;
@@ -3144,22 +3105,21 @@ impl Panda {
         let v4_397 = Self::__fma(v4_395, v4_c46, -(v4_391) * v4_s46);
         let v4_399 = Self::__fma(v4_397, v4_s1, -(v4_c1) * v4_387);
         let v4_400 = -(v4_399);
-        let v4_401 = v4_352;
         let v4_403 = qdd[4] + v4_204;
-        let v4_404 = v4_401 + v4_403;
-        let v4_406 = v4_336 * v4_336;
+        let v4_404 = v4_352 + v4_403;
+        let v4_406 = v4_335 * v4_335;
         let v4_407 = -v4_384 + v4_406;
         let v4_409 = Self::__fma(v4_c328, v4_407, v4_s328 * v4_404);
         let v4_413 = Self::__fma(-(v4_407), v4_s328, v4_c328 * v4_404);
-        let v4_415 = -v4_369 - v4_347;
+        let v4_415 = -v4_368 - v4_347;
         let v4_417 = Self::__fma(-(v4_415), v4_s161, v4_413 * v4_c161);
         let v4_419 = Self::__fma(v4_c46, v4_417, -(v4_409) * v4_s46);
         let v4_423 = Self::__fma(v4_413, v4_s161, v4_415 * v4_c161);
         let v4_425 = Self::__fma(-(v4_c1), v4_423, v4_419 * v4_s1);
         let v4_426 = -(v4_425);
-        let v4_427 = v4_372 - v4_377;
+        let v4_427 = v4_337 - v4_377;
         let v4_429 = v4_383 - v4_406;
-        let v4_431 = v4_401 - v4_403;
+        let v4_431 = v4_352 - v4_403;
         let v4_432 = -v4_431;
         let v4_434 = Self::__fma(-(v4_432), v4_s328, v4_429 * v4_c328);
         let v4_436 = Self::__fma(v4_434, v4_s161, v4_427 * v4_c161);
@@ -3169,20 +3129,18 @@ impl Panda {
         let v4_448 = Self::__fma(v4_446, v4_s1, -(v4_436) * v4_c1);
         let v4_449 = -(v4_448);
         let v4_451 = Self::__fma(v4_c328, v4_368, v4_354);
-        let v4_453 = v4_403;
-        let v4_455 = Self::__fma(v4_453, v4_c161, v4_451 * v4_s161);
-        let v4_459 = Self::__fma(v4_451, v4_c161, -(v4_453) * v4_s161);
+        let v4_455 = Self::__fma(v4_403, v4_c161, v4_451 * v4_s161);
+        let v4_459 = Self::__fma(v4_451, v4_c161, -(v4_403) * v4_s161);
         let v4_462 = Self::__fma(v4_s328, v4_368, -v4_338);
         let v4_464 = Self::__fma(-(v4_462), v4_s46, v4_459 * v4_c46);
         let v4_466 = Self::__fma(v4_464, v4_s1, -(v4_455) * v4_c1);
         let v4_467 = -(v4_466);
-        let v4_468 = v4_343;
-        let v4_470 = Self::__fma(-(v4_468), v4_333, v4_403);
+        let v4_470 = Self::__fma(-(v4_343), v4_333, v4_403);
         let v4_471 = v4_470 * v4_c328;
-        let v4_473 = Self::__fma(v4_468, v4_344, -v4_406);
+        let v4_473 = Self::__fma(v4_343, v4_344, -v4_406);
         let v4_475 = Self::__fma(v4_473, v4_s328, v4_471);
         let v4_476 = v4_383 + v4_384;
-        let v4_477 = v4_259 + v4_225;
+        let v4_477 = v4_259 + v4_189;
         let v4_478 = Self::__fma(
             0.0825,
             v4_477,
@@ -3190,14 +3148,13 @@ impl Panda {
         );
         let v4_480 = Self::__fma(-(v4_s328), v4_478, (-0.384) * v4_471);
         let v4_482 = Self::__fma(0.0825, v4_196, Self::__fma(0.0825, v4_222, v4_314));
-        let v4_484 = v4_204;
         let v4_485 = Self::__fma(
             (-0.0825),
-            v4_199,
-            Self::__fma(0.0825, v4_484, -v4_272),
+            v4_170,
+            Self::__fma(0.0825, v4_204, -v4_272),
         );
         let v4_487 = Self::__fma(v4_485, v4_c328, v4_s328 * v4_482);
-        let v4_488 = v4_348 - v4_369;
+        let v4_488 = v4_348 - v4_368;
         let v4_489 = Self::__fma(
             (-0.384),
             v4_488,
@@ -3208,13 +3165,12 @@ impl Panda {
             v4_c161,
             Self::__fma(v4_480, v4_s161, 0.0825 * v4_475),
         );
-        let v4_493 = v4_378;
         let v4_495 = v4_470 * v4_s328;
         let v4_497 = Self::__fma(v4_c328, v4_473, -v4_495);
-        let v4_499 = Self::__fma(v4_497, v4_s161, v4_493 * v4_c161);
-        let v4_502 = Self::__fma(-(v4_493), v4_s161, v4_497 * v4_c161);
+        let v4_499 = Self::__fma(v4_497, v4_s161, v4_378 * v4_c161);
+        let v4_502 = Self::__fma(-(v4_378), v4_s161, v4_497 * v4_c161);
         let v4_504 = Self::__fma(v4_c328, v4_478, (-0.384) * v4_495);
-        let v4_505 = Self::__fma((-0.0825), v4_493, -v4_504);
+        let v4_505 = Self::__fma((-0.0825), v4_378, -v4_504);
         let v4_506 = Self::__fma(0.316, v4_502, Self::__fma((-0.0825), v4_499, -v4_505));
         let v4_510 = Self::__fma(
             -(v4_489),
@@ -3226,26 +3182,25 @@ impl Panda {
         let v4_515 = -(v4_514);
         let v4_516 = -v4_335;
         let v4_518 = Self::__fma(-(v4_516), v4_344, -v4_347);
-        let v4_520 = Self::__fma(v4_516, v4_336, -v4_384);
+        let v4_520 = Self::__fma(v4_516, v4_335, -v4_384);
         let v4_521 = Self::__fma(
             (-0.0825),
             v4_477,
             Self::__fma((-0.384), v4_476, Self::__fma((-0.384), v4_520, v4_283)),
         );
-        let v4_523 = v4_431;
-        let v4_524 = v4_523 * v4_c328;
+        let v4_524 = v4_431 * v4_c328;
         let v4_525 = Self::__fma(v4_s328, v4_521, 0.384 * v4_524);
         let v4_526 = Self::__fma((-0.0825), v4_518, -v4_525);
         let v4_528 = Self::__fma(-(v4_s328), v4_520, v4_524);
         let v4_531 = Self::__fma(v4_518, v4_c161, v4_528 * v4_s161);
         let v4_534 = Self::__fma(-(v4_518), v4_s161, v4_528 * v4_c161);
         let v4_535 = Self::__fma(0.316, v4_534, Self::__fma((-0.0825), v4_531, -v4_526));
-        let v4_538 = v4_523 * v4_s328;
+        let v4_538 = v4_431 * v4_s328;
         let v4_539 = Self::__fma(v4_c328, v4_521, (-0.384) * v4_538);
         let v4_542 = Self::__fma(v4_c328, v4_520, v4_538);
         let v4_545 = Self::__fma(-(v4_485), v4_s328, v4_c328 * v4_482);
         let v4_546 = -v4_377;
-        let v4_547 = v4_546 + v4_372;
+        let v4_547 = v4_546 + v4_337;
         let v4_548 = Self::__fma(
             (-0.384),
             v4_547,
@@ -3265,37 +3220,32 @@ impl Panda {
         let v4_558 = Self::__fma(-(v4_c1), v4_556, v4_552 * v4_s1);
         let v4_559 = -(v4_558);
         let (v4_s560, v4_c560) = Self::__sin_cos(q[5]);
-        let v4_565 = Self::__fma(v4_336, v4_s560, v4_c560 * v4_333);
+        let v4_565 = Self::__fma(v4_335, v4_s560, v4_c560 * v4_333);
         let v4_567 = qd[5] - v4_344;
-        let v4_568 = v4_567;
-        let v4_569 = v4_565 * v4_568;
+        let v4_569 = v4_565 * v4_567;
         let v4_570 = v4_s560 * v4_569;
-        let v4_575 = Self::__fma(-(v4_333), v4_s560, v4_c560 * v4_336);
-        let v4_576 = v4_575;
-        let v4_578 = Self::__fma(qd[5], v4_576, v4_c560 * v4_348);
-        let v4_579 = Self::__fma(v4_453, v4_s560, v4_578);
-        let v4_580 = v4_579;
-        let v4_582 = Self::__fma(v4_c560, v4_580, -v4_570);
-        let v4_584 = v4_576 * v4_565;
+        let v4_575 = Self::__fma(-(v4_333), v4_s560, v4_c560 * v4_335);
+        let v4_578 = Self::__fma(qd[5], v4_575, v4_c560 * v4_348);
+        let v4_579 = Self::__fma(v4_403, v4_s560, v4_578);
+        let v4_582 = Self::__fma(v4_c560, v4_579, -v4_570);
+        let v4_584 = v4_575 * v4_565;
         let v4_586 = Self::__fma(-(v4_s328), v4_584, v4_c328 * v4_582);
         let v4_589 = v4_c560 * v4_569;
-        let v4_590 = Self::__fma(v4_580, v4_s560, v4_589);
+        let v4_590 = Self::__fma(v4_579, v4_s560, v4_589);
         let v4_592 = Self::__fma(v4_c161, v4_590, v4_586 * v4_s161);
         let v4_596 = Self::__fma(-(v4_590), v4_s161, v4_586 * v4_c161);
         let v4_600 = Self::__fma(v4_c328, v4_584, v4_582 * v4_s328);
         let v4_602 = Self::__fma(-(v4_600), v4_s46, v4_596 * v4_c46);
         let v4_604 = Self::__fma(v4_s1, v4_602, -(v4_c1) * v4_592);
         let v4_605 = -(v4_604);
-        let v4_606 = v4_576 * v4_568;
-        let v4_607 = v4_606;
-        let v4_608 = v4_607 + v4_579;
-        let v4_610 = v4_569;
+        let v4_606 = v4_575 * v4_567;
+        let v4_608 = v4_606 + v4_579;
         let v4_614 = Self::__fma(v4_348, v4_s560, qd[5] * v4_565);
-        let v4_615 = Self::__fma(v4_c560, v4_453, -v4_614);
-        let v4_616 = v4_610 - v4_615;
+        let v4_615 = Self::__fma(v4_c560, v4_403, -v4_614);
+        let v4_616 = v4_569 - v4_615;
         let v4_617 = -v4_616;
         let v4_619 = Self::__fma(v4_c560, v4_617, -(v4_608) * v4_s560);
-        let v4_621 = v4_576 * v4_576;
+        let v4_621 = v4_575 * v4_575;
         let v4_622 = v4_565 * v4_565;
         let v4_623 = -v4_621 + v4_622;
         let v4_625 = Self::__fma(v4_s328, v4_623, v4_c328 * v4_619);
@@ -3306,11 +3256,10 @@ impl Panda {
         let v4_641 = Self::__fma(v4_625, v4_s161, v4_629 * v4_c161);
         let v4_643 = Self::__fma(-(v4_641), v4_c1, v4_637 * v4_s1);
         let v4_644 = -(v4_643);
-        let v4_645 = -v4_607 + v4_579;
-        let v4_647 = v4_584;
+        let v4_645 = -v4_606 + v4_579;
         let v4_649 = v4_546 - qdd[5];
-        let v4_650 = v4_647 - v4_649;
-        let v4_652 = v4_568 * v4_568;
+        let v4_650 = v4_584 - v4_649;
+        let v4_652 = v4_567 * v4_567;
         let v4_653 = v4_652 - v4_622;
         let v4_655 = Self::__fma(-(v4_653), v4_s560, v4_c560 * v4_650);
         let v4_657 = Self::__fma(v4_s328, v4_655, -(v4_c328) * v4_645);
@@ -3321,11 +3270,11 @@ impl Panda {
         let v4_673 = Self::__fma(v4_c161, v4_665, v4_661 * v4_s161);
         let v4_675 = Self::__fma(-(v4_c1), v4_673, v4_669 * v4_s1);
         let v4_676 = -(v4_675);
-        let v4_677 = v4_647 + v4_649;
+        let v4_677 = v4_584 + v4_649;
         let v4_678 = -v4_677;
         let v4_680 = -v4_652 + v4_621;
         let v4_682 = Self::__fma(v4_c560, v4_680, -(v4_678) * v4_s560);
-        let v4_684 = v4_610 + v4_615;
+        let v4_684 = v4_569 + v4_615;
         let v4_686 = Self::__fma(v4_684, v4_s328, v4_c328 * v4_682);
         let v4_690 = Self::__fma(v4_680, v4_s560, v4_c560 * v4_678);
         let v4_692 = Self::__fma(-(v4_s161), v4_690, v4_686 * v4_c161);
@@ -3346,17 +3295,15 @@ impl Panda {
         let v4_729 = -(v4_728);
         let v4_730 = -v4_575;
         let v4_732 = Self::__fma(-(v4_730), v4_565, -v4_649);
-        let v4_735 = Self::__fma(v4_730, v4_576, -v4_652);
+        let v4_735 = Self::__fma(v4_730, v4_575, -v4_652);
         let v4_737 = Self::__fma(v4_c560, v4_735, -(v4_732) * v4_s560);
-        let v4_739 = v4_616;
-        let v4_741 = Self::__fma(v4_s328, v4_739, v4_737 * v4_c328);
+        let v4_741 = Self::__fma(v4_s328, v4_616, v4_737 * v4_c328);
         let v4_745 = Self::__fma(v4_c560, v4_732, v4_735 * v4_s560);
         let v4_747 = Self::__fma(-(v4_745), v4_s161, v4_c161 * v4_741);
         let v4_750 = Self::__fma(v4_s161, v4_741, v4_745 * v4_c161);
         let v4_751 = Self::__fma((-0.384), v4_488, -v4_487);
         let v4_752 = v4_s560 * v4_751;
-        let v4_753 = v4_752;
-        let v4_754 = Self::__fma(0.384, v4_739, -v4_753);
+        let v4_754 = Self::__fma(0.384, v4_616, -v4_752);
         let v4_756 = Self::__fma(0.384, v4_547, v4_545);
         let v4_758 = Self::__fma(
             (-0.0825),
@@ -3369,7 +3316,7 @@ impl Panda {
         let v4_764 = Self::__fma(v4_c328, v4_762, v4_s328 * v4_754);
         let v4_765 = Self::__fma((-0.0825), v4_745, -v4_764);
         let v4_766 = Self::__fma((-0.0825), v4_750, Self::__fma(0.316, v4_747, -v4_765));
-        let v4_770 = Self::__fma(-(v4_c328), v4_739, v4_737 * v4_s328);
+        let v4_770 = Self::__fma(-(v4_c328), v4_616, v4_737 * v4_s328);
         let v4_771 = v4_c560 * v4_751;
         let v4_772 = Self::__fma((-0.0825), v4_770, v4_771);
         let v4_776 = Self::__fma(v4_c328, v4_754, -(v4_s328) * v4_762);
@@ -3387,12 +3334,11 @@ impl Panda {
         let v4_786 = Self::__fma(-(v4_784), v4_c1, v4_780 * v4_s1);
         let v4_787 = -(v4_786);
         let v4_788 = -v4_567;
-        let v4_790 = Self::__fma(v4_568, v4_788, -v4_622);
-        let v4_792 = v4_677;
-        let v4_794 = Self::__fma(v4_c560, v4_792, -(v4_790) * v4_s560);
-        let v4_797 = Self::__fma(-(v4_788), v4_576, v4_579);
+        let v4_790 = Self::__fma(v4_567, v4_788, -v4_622);
+        let v4_794 = Self::__fma(v4_c560, v4_677, -(v4_790) * v4_s560);
+        let v4_797 = Self::__fma(-(v4_788), v4_575, v4_579);
         let v4_799 = Self::__fma(-(v4_797), v4_c328, v4_s328 * v4_794);
-        let v4_800 = Self::__fma((-0.0825), v4_799, -v4_753);
+        let v4_800 = Self::__fma((-0.0825), v4_799, -v4_752);
         let v4_802 = Self::__fma(0.384, v4_797, -v4_771);
         let v4_806 = Self::__fma(v4_c560, v4_756, v4_758 * v4_s560);
         let v4_807 = -v4_806;
@@ -3404,7 +3350,7 @@ impl Panda {
             Self::__fma(v4_c161, v4_800, 0.0825 * v4_799),
         );
         let v4_816 = Self::__fma(v4_802, v4_s328, v4_808 * v4_c328);
-        let v4_819 = Self::__fma(v4_792, v4_s560, v4_c560 * v4_790);
+        let v4_819 = Self::__fma(v4_677, v4_s560, v4_c560 * v4_790);
         let v4_820 = Self::__fma((-0.0825), v4_819, -v4_816);
         let v4_824 = Self::__fma(v4_c328, v4_794, v4_797 * v4_s328);
         let v4_826 = Self::__fma(v4_824, v4_s161, v4_819 * v4_c161);
@@ -3419,20 +3365,18 @@ impl Panda {
         let v4_838 = Self::__fma(v4_836, v4_s1, -(v4_c1) * v4_812);
         let v4_839 = -(v4_838);
         let (v4_s840, v4_c840) = Self::__sin_cos(q[6]);
-        let v4_845 = Self::__fma(v4_568, v4_s840, v4_c840 * v4_565);
-        let v4_847 = qd[6] - v4_576;
-        let v4_848 = v4_847;
-        let v4_849 = v4_845 * v4_848;
+        let v4_845 = Self::__fma(v4_567, v4_s840, v4_c840 * v4_565);
+        let v4_847 = qd[6] - v4_575;
+        let v4_849 = v4_845 * v4_847;
         let v4_850 = v4_c840 * v4_849;
-        let v4_853 = Self::__fma(-(v4_568), v4_c840, v4_s840 * v4_565);
+        let v4_853 = Self::__fma(-(v4_567), v4_c840, v4_s840 * v4_565);
         let v4_854 = -v4_853;
-        let v4_858 = Self::__fma(v4_580, v4_c840, v4_709 * v4_s840);
+        let v4_858 = Self::__fma(v4_579, v4_c840, v4_709 * v4_s840);
         let v4_859 = Self::__fma(v4_854, qd[6], v4_858);
-        let v4_860 = v4_859;
-        let v4_862 = Self::__fma(v4_860, v4_s840, v4_850);
+        let v4_862 = Self::__fma(v4_859, v4_s840, v4_850);
         let v4_864 = v4_854 * v4_845;
         let v4_866 = v4_s840 * v4_849;
-        let v4_868 = Self::__fma(v4_860, v4_c840, -v4_866);
+        let v4_868 = Self::__fma(v4_859, v4_c840, -v4_866);
         let v4_870 = Self::__fma(v4_c560, v4_868, -(v4_s560) * v4_864);
         let v4_872 = Self::__fma(v4_870, v4_c328, v4_s328 * v4_862);
         let v4_876 = Self::__fma(v4_868, v4_s560, v4_c560 * v4_864);
@@ -3442,13 +3386,11 @@ impl Panda {
         let v4_888 = Self::__fma(v4_886, v4_c46, -(v4_s46) * v4_882);
         let v4_890 = Self::__fma(v4_888, v4_s1, -(v4_c1) * v4_878);
         let v4_891 = -(v4_890);
-        let v4_892 = v4_854 * v4_848;
-        let v4_893 = v4_892;
-        let v4_894 = v4_893 + v4_859;
-        let v4_896 = v4_849;
-        let v4_900 = Self::__fma(v4_580, v4_s840, qd[6] * v4_845);
+        let v4_892 = v4_854 * v4_847;
+        let v4_894 = v4_892 + v4_859;
+        let v4_900 = Self::__fma(v4_579, v4_s840, qd[6] * v4_845);
         let v4_901 = Self::__fma(v4_709, v4_c840, -v4_900);
-        let v4_902 = v4_896 - v4_901;
+        let v4_902 = v4_849 - v4_901;
         let v4_903 = -v4_902;
         let v4_905 = Self::__fma(v4_903, v4_c840, -(v4_894) * v4_s840);
         let v4_907 = v4_854 * v4_854;
@@ -3464,12 +3406,10 @@ impl Panda {
         let v4_933 = Self::__fma(v4_921, v4_s161, v4_925 * v4_c161);
         let v4_935 = Self::__fma(-(v4_c1), v4_933, v4_929 * v4_s1);
         let v4_936 = -(v4_935);
-        let v4_937 = -v4_893 + v4_859;
-        let v4_939 = v4_864;
-        let v4_940 = v4_615;
-        let v4_942 = v4_940 - qdd[6];
-        let v4_943 = v4_939 - v4_942;
-        let v4_945 = v4_848 * v4_848;
+        let v4_937 = -v4_892 + v4_859;
+        let v4_942 = v4_615 - qdd[6];
+        let v4_943 = v4_864 - v4_942;
+        let v4_945 = v4_847 * v4_847;
         let v4_946 = v4_945 - v4_908;
         let v4_948 = Self::__fma(-(v4_946), v4_s840, v4_c840 * v4_943);
         let v4_950 = Self::__fma(v4_948, v4_s560, -(v4_c560) * v4_937);
@@ -3482,11 +3422,11 @@ impl Panda {
         let v4_972 = Self::__fma(v4_970, v4_c46, -(v4_966) * v4_s46);
         let v4_974 = Self::__fma(v4_972, v4_s1, -(v4_962) * v4_c1);
         let v4_975 = -(v4_974);
-        let v4_976 = v4_939 + v4_942;
+        let v4_976 = v4_864 + v4_942;
         let v4_977 = -v4_976;
         let v4_979 = -v4_945 + v4_907;
         let v4_981 = Self::__fma(v4_979, v4_c840, -(v4_977) * v4_s840);
-        let v4_983 = v4_896 + v4_901;
+        let v4_983 = v4_849 + v4_901;
         let v4_985 = Self::__fma(-(v4_c560), v4_983, v4_981 * v4_s560);
         let v4_989 = Self::__fma(v4_c560, v4_981, v4_983 * v4_s560);
         let v4_993 = Self::__fma(v4_979, v4_s840, v4_977 * v4_c840);
@@ -3509,26 +3449,24 @@ impl Panda {
         let v4_1037 = Self::__fma(v4_1035, v4_c46, -(v4_1031) * v4_s46);
         let v4_1039 = Self::__fma(v4_1037, v4_s1, -(v4_1027) * v4_c1);
         let v4_1040 = -(v4_1039);
-        let v4_1041 = v4_853;
-        let v4_1043 = Self::__fma(-(v4_845), v4_1041, -v4_942);
+        let v4_1043 = Self::__fma(-(v4_845), v4_853, -v4_942);
         let v4_1044 = v4_1043 * v4_s840;
-        let v4_1045 = v4_902;
-        let v4_1046 = Self::__fma(0.088, v4_647, Self::__fma(0.088, v4_709, -v4_760));
-        let v4_1048 = Self::__fma(v4_854, v4_1041, -v4_945);
+        let v4_1046 = Self::__fma(0.088, v4_584, Self::__fma(0.088, v4_709, -v4_760));
+        let v4_1048 = Self::__fma(v4_854, v4_853, -v4_945);
         let v4_1049 = v4_907 + v4_908;
         let v4_1050 = Self::__fma(0.107, v4_1049, Self::__fma(0.107, v4_1048, v4_1046));
         let v4_1052 = Self::__fma(
             v4_c840,
             v4_1050,
-            Self::__fma((-0.088), v4_1045, (-0.107) * v4_1044),
+            Self::__fma((-0.088), v4_902, (-0.107) * v4_1044),
         );
         let v4_1055 = Self::__fma(v4_1048, v4_c840, -v4_1044);
-        let v4_1057 = Self::__fma(v4_c560, v4_1055, v4_1045 * v4_s560);
+        let v4_1057 = Self::__fma(v4_c560, v4_1055, v4_902 * v4_s560);
         let v4_1058 = Self::__fma(0.384, v4_1057, -v4_1052);
         let v4_1060 = v4_c840 * v4_1043;
         let v4_1062 = Self::__fma(v4_1048, v4_s840, v4_1060);
         let v4_1064 = Self::__fma(-(v4_1050), v4_s840, (-0.107) * v4_1060);
-        let v4_1066 = Self::__fma(0.088, v4_610, Self::__fma((-0.088), v4_940, -v4_751));
+        let v4_1066 = Self::__fma(0.088, v4_569, Self::__fma((-0.088), v4_615, -v4_751));
         let v4_1068 = Self::__fma(
             (-0.088),
             v4_621,
@@ -3537,7 +3475,7 @@ impl Panda {
         let v4_1070 = Self::__fma(
             -(v4_1068),
             v4_s840,
-            Self::__fma(v4_1066, v4_c840, Self::__fma((-0.107), v4_860, 0.107 * v4_893)),
+            Self::__fma(v4_1066, v4_c840, Self::__fma((-0.107), v4_859, 0.107 * v4_892)),
         );
         let v4_1071 = Self::__fma((-0.088), v4_1062, -v4_1070);
         let v4_1073 = Self::__fma(
@@ -3554,7 +3492,7 @@ impl Panda {
             v4_c161,
             Self::__fma(v4_1075, v4_s161, 0.0825 * v4_1079),
         );
-        let v4_1089 = Self::__fma(v4_s560, v4_1055, -(v4_c560) * v4_1045);
+        let v4_1089 = Self::__fma(v4_s560, v4_1055, -(v4_c560) * v4_902);
         let v4_1093 = Self::__fma(v4_s328, v4_1062, v4_c328 * v4_1057);
         let v4_1095 = Self::__fma(v4_1093, v4_s161, v4_1089 * v4_c161);
         let v4_1098 = Self::__fma(v4_1058, v4_c328, v4_1073 * v4_s328);
@@ -3574,9 +3512,8 @@ impl Panda {
         let v4_1111 = Self::__fma(v4_1109, v4_s1, -(v4_1085) * v4_c1);
         let v4_1112 = -(v4_1111);
         let v4_1113 = -v4_847;
-        let v4_1115 = Self::__fma(v4_848, v4_1113, -v4_908);
-        let v4_1117 = v4_976;
-        let v4_1118 = v4_1117 * v4_c840;
+        let v4_1115 = Self::__fma(v4_847, v4_1113, -v4_908);
+        let v4_1118 = v4_976 * v4_c840;
         let v4_1119 = Self::__fma(-(v4_1115), v4_s840, v4_1118);
         let v4_1122 = Self::__fma(-(v4_854), v4_1113, v4_859);
         let v4_1124 = Self::__fma(v4_1122, v4_s560, v4_c560 * v4_1119);
@@ -3591,17 +3528,16 @@ impl Panda {
             Self::__fma(0.107, v4_1118, (-0.088) * v4_1122),
         );
         let v4_1128 = Self::__fma(0.384, v4_1124, -v4_1127);
-        let v4_1131 = v4_1117 * v4_s840;
+        let v4_1131 = v4_976 * v4_s840;
         let v4_1132 = Self::__fma(v4_c840, v4_1125, (-0.107) * v4_1131);
         let v4_1135 = Self::__fma(v4_1115, v4_c840, v4_1131);
-        let v4_1138 = v4_901;
         let v4_1139 = Self::__fma(
             -(v4_1068),
             v4_c840,
             Self::__fma(
                 -(v4_1066),
                 v4_s840,
-                Self::__fma((-0.107), v4_896, (-0.107) * v4_1138),
+                Self::__fma((-0.107), v4_849, (-0.107) * v4_901),
             ),
         );
         let v4_1140 = Self::__fma((-0.088), v4_1135, -v4_1139);
@@ -3645,14 +3581,14 @@ impl Panda {
         let v4_1186 = -(9.81 * v4_c1);
         let v4_1187 = 9.81 * v4_s1;
         let v4_1189 = v4_c46 * v4_69;
-        let v4_1190 = Self::__fma(v4_64, v4_s46, v4_1189);
+        let v4_1190 = Self::__fma(v4_63, v4_s46, v4_1189);
         let v4_1193 = Self::__fma(v4_77, v4_c46, v4_s46 * v4_85);
         let v4_1196 = Self::__fma(v4_99, v4_s46, v4_102 * v4_c46);
         let v4_1199 = Self::__fma(v4_111, v4_c46, v4_s46 * v4_113);
         let v4_1201 = Self::__fma(v4_s46, v4_75, -v4_1189);
         let v4_1203 = v4_135 * v4_s46;
         let v4_1204 = Self::__fma(v4_132, v4_c46, (-0.316) * v4_1203);
-        let v4_1205 = v4_150 * v4_c46;
+        let v4_1205 = v4_110 * v4_c46;
         let v4_1207 = Self::__fma(v4_s46, v4_148, 0.316 * v4_1205);
         let v4_1210 = Self::__fma(v4_187, v4_s46, v4_c46 * v4_189);
         let v4_1213 = Self::__fma(v4_212, v4_s46, -(v4_197) * v4_c46);
@@ -3702,8 +3638,6 @@ impl Panda {
         let v4_1309 = -(v4_352);
         let v4_1310 = Self::__fma((-0.384), v4_547, -v4_545);
         let v4_1311 = -(v4_752);
-        let v4_1312 = v4_1082;
-        let v4_1313 = v4_1151;
         let v4_1314 = -(v4_584);
         let v4_1315 = -(v4_864);
         {
@@ -3830,7 +3764,7 @@ impl Panda {
             m[(3, 17)] = v4_236;
             m[(3, 18)] = v4_253;
             m[(3, 19)] = v4_259;
-            m[(3, 20)] = v4_284;
+            m[(3, 20)] = v4_283;
             m[(3, 21)] = v4_315;
             m[(3, 22)] = v4_1294;
             m[(3, 23)] = v4_1295;
@@ -3857,7 +3791,7 @@ impl Panda {
             m[(4, 23)] = v4_385;
             m[(4, 24)] = v4_415;
             m[(4, 25)] = v4_427;
-            m[(4, 26)] = v4_453;
+            m[(4, 26)] = v4_403;
             m[(4, 27)] = v4_751;
             m[(4, 28)] = v4_1310;
             m[(4, 29)] = v4_590;
@@ -3872,8 +3806,8 @@ impl Panda {
             m[(4, 38)] = v4_950;
             m[(4, 39)] = v4_985;
             m[(4, 40)] = v4_1025;
-            m[(4, 41)] = v4_1312;
-            m[(4, 42)] = v4_1313;
+            m[(4, 41)] = v4_1082;
+            m[(4, 42)] = v4_1151;
             m[(5, 29)] = v4_1314;
             m[(5, 30)] = v4_623;
             m[(5, 31)] = v4_645;
@@ -3963,16 +3897,14 @@ impl Panda {
         let (v6_s2, v6_c2) = Self::__sin_cos(q[2]);
         let (v6_s4, v6_c4) = Self::__sin_cos(q[0]);
         let v6_6 = v6_c2 * v6_s4;
-        let v6_7 = v6_6;
         let (v6_s8, v6_c8) = Self::__sin_cos(q[1]);
         let v6_12 = v6_s2 * v6_c4;
-        let v6_14 = Self::__fma(-(v6_c8), v6_12, -v6_7);
+        let v6_14 = Self::__fma(-(v6_c8), v6_12, -v6_6);
         let (v6_s17, v6_c17) = Self::__sin_cos(q[3]);
         let v6_20 = v6_s8 * v6_c4;
         let v6_22 = v6_s2 * v6_s4;
-        let v6_23 = v6_22;
         let v6_24 = v6_c2 * v6_c4;
-        let v6_26 = Self::__fma(v6_c8, v6_24, -v6_23);
+        let v6_26 = Self::__fma(v6_c8, v6_24, -v6_22);
         let v6_29 = Self::__fma(v6_26, v6_c17, v6_s17 * v6_20);
         let v6_31 = Self::__fma(-(v6_s0), v6_29, v6_c0 * v6_14);
         let (v6_s32, v6_c32) = Self::__sin_cos(q[6]);
@@ -3984,7 +3916,6 @@ impl Panda {
         let v6_52 = Self::__fma(-(v6_46), v6_s32, -(v6_c32) * v6_31);
         let v6_55 = Self::__fma(-(v6_39), v6_s35, v6_c35 * v6_43);
         let v6_56 = -(v6_55);
-        let v6_57 = v6_20;
         let v6_58 = Self::__fma(
             (-0.0825),
             v6_29,
@@ -3994,16 +3925,14 @@ impl Panda {
                 Self::__fma(
                     0.0825,
                     v6_26,
-                    Self::__fma(0.384, v6_43, Self::__fma(0.088, v6_46, 0.316 * v6_57)),
+                    Self::__fma(0.384, v6_43, Self::__fma(0.088, v6_46, 0.316 * v6_20)),
                 ),
             ),
         );
-        let v6_60 = v6_12;
-        let v6_61 = Self::__fma(v6_c8, v6_6, v6_60);
+        let v6_61 = Self::__fma(v6_c8, v6_6, v6_12);
         let v6_63 = v6_s8 * v6_s4;
         let v6_65 = Self::__fma(v6_c17, v6_63, -(v6_61) * v6_s17);
-        let v6_68 = v6_24;
-        let v6_69 = Self::__fma(-(v6_c8), v6_22, v6_68);
+        let v6_69 = Self::__fma(-(v6_c8), v6_22, v6_24);
         let v6_73 = Self::__fma(v6_61, v6_c17, v6_s17 * v6_63);
         let v6_75 = Self::__fma(v6_c0, v6_73, v6_s0 * v6_69);
         let v6_77 = Self::__fma(v6_c35, v6_75, v6_65 * v6_s35);
@@ -4012,7 +3941,6 @@ impl Panda {
         let v6_86 = Self::__fma(-(v6_77), v6_s32, -(v6_c32) * v6_81);
         let v6_89 = Self::__fma(-(v6_75), v6_s35, v6_c35 * v6_65);
         let v6_90 = -(v6_89);
-        let v6_91 = v6_63;
         let v6_92 = Self::__fma(
             (-0.0825),
             v6_73,
@@ -4022,7 +3950,7 @@ impl Panda {
                 Self::__fma(
                     (-0.107),
                     v6_89,
-                    Self::__fma(0.384, v6_65, Self::__fma(0.0825, v6_61, 0.316 * v6_91)),
+                    Self::__fma(0.384, v6_65, Self::__fma(0.0825, v6_61, 0.316 * v6_63)),
                 ),
             ),
         );
@@ -4037,10 +3965,9 @@ impl Panda {
         let v6_115 = Self::__fma(-(v6_110), v6_c32, -(v6_106) * v6_s32);
         let v6_118 = Self::__fma(-(v6_100), v6_s35, v6_c35 * v6_104);
         let v6_119 = -(v6_118);
-        let v6_120 = v6_96;
         let v6_121 = Self::__fma(
             (-0.0825),
-            v6_120,
+            v6_96,
             Self::__fma(
                 (-0.0825),
                 v6_98,
@@ -4084,20 +4011,17 @@ impl Panda {
         let (v7_s0, v7_c0) = Self::__sin_cos(q[1]);
         let (v7_s2, v7_c2) = Self::__sin_cos(q[0]);
         let v7_4 = v7_s0 * v7_s2;
-        let v7_5 = v7_4;
         let (v7_s7, v7_c7) = Self::__sin_cos(q[2]);
         let v7_9 = v7_c7 * v7_s2;
         let v7_13 = v7_s7 * v7_c2;
-        let v7_14 = v7_13;
-        let v7_15 = Self::__fma(v7_c0, v7_9, v7_14);
+        let v7_15 = Self::__fma(v7_c0, v7_9, v7_13);
         let (v7_s16, v7_c16) = Self::__sin_cos(q[3]);
         let v7_21 = Self::__fma(v7_c16, v7_4, -(v7_15) * v7_s16);
         let (v7_s22, v7_c22) = Self::__sin_cos(q[5]);
         let (v7_s25, v7_c25) = Self::__sin_cos(q[4]);
         let v7_27 = v7_s7 * v7_s2;
         let v7_29 = v7_c7 * v7_c2;
-        let v7_30 = v7_29;
-        let v7_31 = Self::__fma(-(v7_c0), v7_27, v7_30);
+        let v7_31 = Self::__fma(-(v7_c0), v7_27, v7_29);
         let v7_36 = Self::__fma(v7_15, v7_c16, v7_s16 * v7_4);
         let v7_38 = Self::__fma(v7_c25, v7_36, v7_s25 * v7_31);
         let v7_41 = Self::__fma(-(v7_38), v7_s22, v7_c22 * v7_21);
@@ -4109,7 +4033,7 @@ impl Panda {
             Self::__fma(
                 (-0.088),
                 v7_44,
-                Self::__fma(0.107, v7_41, Self::__fma((-0.384), v7_21, (-0.316) * v7_5)),
+                Self::__fma(0.107, v7_41, Self::__fma((-0.384), v7_21, (-0.316) * v7_4)),
             ),
         );
         let v7_47 = v7_c7 * v7_s0;
@@ -4119,10 +4043,9 @@ impl Panda {
         let v7_57 = Self::__fma(v7_c25, v7_55, v7_s25 * v7_51);
         let v7_60 = Self::__fma(v7_50, v7_s22, v7_c22 * v7_57);
         let v7_63 = Self::__fma(-(v7_57), v7_s22, v7_c22 * v7_50);
-        let v7_64 = v7_47;
         let v7_65 = Self::__fma(
             (-0.0825),
-            v7_64,
+            v7_47,
             Self::__fma(
                 (-0.0825),
                 v7_55,
@@ -4144,7 +4067,7 @@ impl Panda {
             Self::__fma(
                 0.088,
                 v7_44,
-                Self::__fma((-0.107), v7_41, Self::__fma(0.384, v7_21, 0.316 * v7_5)),
+                Self::__fma((-0.107), v7_41, Self::__fma(0.384, v7_21, 0.316 * v7_4)),
             ),
         );
         let v7_70 = Self::__fma(-(v7_68), v7_c0, v7_65 * v7_4);
@@ -4176,11 +4099,8 @@ impl Panda {
         let v7_89 = Self::__fma(0.088, v7_44, (-0.107) * v7_41);
         let v7_91 = Self::__fma(v7_88, v7_89, -(v7_81) * v7_84);
         let v7_93 = v7_s0 * v7_c2;
-        let v7_94 = v7_93;
-        let v7_95 = v7_9;
-        let v7_97 = Self::__fma(-(v7_c0), v7_13, -v7_95);
-        let v7_100 = v7_27;
-        let v7_102 = Self::__fma(v7_c0, v7_29, -v7_100);
+        let v7_97 = Self::__fma(-(v7_c0), v7_13, -v7_9);
+        let v7_102 = Self::__fma(v7_c0, v7_29, -v7_27);
         let v7_104 = Self::__fma(v7_102, v7_c16, v7_s16 * v7_93);
         let v7_106 = Self::__fma(v7_c25, v7_104, v7_97 * v7_s25);
         let v7_110 = Self::__fma(v7_c16, v7_93, -(v7_102) * v7_s16);
@@ -4195,7 +4115,7 @@ impl Panda {
                 Self::__fma(
                     0.0825,
                     v7_102,
-                    Self::__fma(0.384, v7_110, Self::__fma(0.088, v7_112, 0.316 * v7_94)),
+                    Self::__fma(0.384, v7_110, Self::__fma(0.088, v7_112, 0.316 * v7_93)),
                 ),
             ),
         );
@@ -4251,13 +4171,13 @@ impl Panda {
             m[(2, 4)] = v7_147;
             m[(2, 5)] = v7_150;
             m[(3, 1)] = v7_151;
-            m[(3, 2)] = v7_94;
+            m[(3, 2)] = v7_93;
             m[(3, 3)] = v7_152;
             m[(3, 4)] = v7_110;
             m[(3, 5)] = v7_153;
             m[(3, 6)] = v7_154;
             m[(4, 1)] = v7_c2;
-            m[(4, 2)] = v7_5;
+            m[(4, 2)] = v7_4;
             m[(4, 3)] = v7_155;
             m[(4, 4)] = v7_21;
             m[(4, 5)] = v7_156;

@@ -89,19 +89,17 @@ impl Puma560 {
         let (v0_s0, v0_c0) = Self::__sin_cos(q[1]);
         let (v0_s3, v0_c3) = Self::__sin_cos(q[4]);
         let v0_6 = v0_c3 * v0_s3;
-        let v0_7 = v0_6;
         let (v0_s8, v0_c8) = Self::__sin_cos(q[5]);
         let v0_13 = Self::__fma(v0_s8, v0_s8, v0_c8 * v0_c8);
         let v0_14 = Self::__fma(0.00024216, v0_13, 0.0003);
         let v0_15 = v0_14 * v0_6;
-        let v0_16 = Self::__fma((-0.00034), v0_7, v0_15);
+        let v0_16 = Self::__fma((-0.00034), v0_6, v0_15);
         let (v0_s17, v0_c17) = Self::__sin_cos(q[3]);
         let v0_20 = v0_c17 * v0_s3;
-        let v0_21 = v0_20;
         let v0_22 = Self::__fma(
             v0_16,
             v0_c17,
-            Self::__fma(0.001243584, v0_21, 0.0068208),
+            Self::__fma(0.001243584, v0_20, 0.0068208),
         );
         let (v0_s23, v0_c23) = Self::__sin_cos(q[2]);
         let v0_25 = v0_22 * v0_s23;
@@ -125,14 +123,13 @@ impl Puma560 {
         let v0_43 = v0_22 * v0_c23;
         let v0_44 = Self::__fma(v0_41, v0_s23, v0_43);
         let v0_46 = v0_s23 * v0_c23;
-        let v0_47 = Self::__fma((-0.00288), v0_21, (-0.09744));
+        let v0_47 = Self::__fma((-0.00288), v0_20, (-0.09744));
         let v0_49 = Self::__fma(0.00288, v0_c3, 0.89133);
         let v0_51 = Self::__fma(v0_49, v0_c23, v0_s23 * v0_47);
-        let v0_52 = v0_51;
         let v0_54 = v0_49 * v0_s23;
         let v0_56 = Self::__fma(-(v0_47), v0_c23, v0_54);
         let v0_57 = -v0_56;
-        let v0_59 = Self::__fma(v0_s23, v0_57, v0_c23 * v0_52);
+        let v0_59 = Self::__fma(v0_s23, v0_57, v0_c23 * v0_51);
         let v0_60 = Self::__fma(
             v0_44,
             v0_c23,
@@ -149,10 +146,9 @@ impl Puma560 {
         let v0_62 = v0_s23 * v0_s23;
         let v0_63 = Self::__fma(0.00041209, v0_62, 0.0225150025);
         let v0_65 = Self::__fma(-(v0_28), v0_s23, v0_43);
-        let v0_67 = v0_s23 * v0_52;
+        let v0_67 = v0_s23 * v0_51;
         let v0_68 = v0_s3 * v0_s17;
-        let v0_69 = v0_68;
-        let v0_70 = Self::__fma((-0.00288), v0_69, (-0.06768));
+        let v0_70 = Self::__fma((-0.00288), v0_68, (-0.06768));
         let v0_72 = Self::__fma(v0_41, v0_c23, -v0_25);
         let v0_74 = Self::__fma(
             v0_72,
@@ -221,13 +217,13 @@ impl Puma560 {
         let v0_105 = Self::__fma(
             v0_16,
             v0_s17,
-            Self::__fma(0.001243584, v0_69, 0.0047376),
+            Self::__fma(0.001243584, v0_68, 0.0047376),
         );
         let v0_107 = Self::__fma(v0_105, v0_c23, v0_102 * v0_s23);
         let v0_108 = v0_70 * v0_s23;
         let v0_109 = Self::__fma(
             (-0.15005),
-            v0_52,
+            v0_51,
             Self::__fma(
                 0.0203,
                 v0_108,
@@ -252,7 +248,7 @@ impl Puma560 {
         );
         let v0_118 = Self::__fma(v0_s0, v0_116, v0_c0 * v0_109);
         let v0_119 = Self::__fma((-0.15005), v0_49, -v0_105);
-        let v0_121 = Self::__fma((-0.00288), v0_21, 0.025375);
+        let v0_121 = Self::__fma((-0.00288), v0_20, 0.025375);
         let v0_122 = Self::__fma(
             0.0203,
             v0_70,
@@ -264,19 +260,19 @@ impl Puma560 {
         let v0_131 = Self::__fma(
             0.001243584,
             v0_s3,
-            Self::__fma((-0.00034), v0_7, v0_15),
+            Self::__fma((-0.00034), v0_6, v0_15),
         );
         let v0_132 = v0_c17 * v0_131;
         let v0_134 = Self::__fma(
             (-0.000058464),
-            v0_21,
-            Self::__fma(0.000432144, v0_69, Self::__fma(0.00034, v0_26, v0_27 + 0.0013)),
+            v0_20,
+            Self::__fma(0.000432144, v0_68, Self::__fma(0.00034, v0_26, v0_27 + 0.0013)),
         );
         let v0_136 = Self::__fma(-(v0_134), v0_s23, v0_c23 * v0_132);
         let v0_140 = Self::__fma(
             v0_134,
             v0_c23,
-            Self::__fma(v0_s23, v0_132, (-0.001243584) * v0_21),
+            Self::__fma(v0_s23, v0_132, (-0.001243584) * v0_20),
         );
         let v0_142 = Self::__fma(v0_c0, v0_140, v0_136 * v0_s0);
         let v0_143 = v0_c3 * v0_s17;
@@ -294,8 +290,7 @@ impl Puma560 {
         let v0_158 = Self::__fma(v0_156, v0_s0, v0_152 * v0_c0);
         let v0_159 = v0_c23 * v0_20;
         let v0_160 = v0_c3 * v0_s23;
-        let v0_161 = v0_160;
-        let v0_162 = Self::__fma((-0.00004), v0_161, (-0.00004) * v0_159);
+        let v0_162 = Self::__fma((-0.00004), v0_160, (-0.00004) * v0_159);
         let v0_164 = v0_c3 * v0_c23;
         let v0_165 = v0_s23 * v0_20;
         let v0_166 = Self::__fma((-0.00004), v0_165, 0.00004 * v0_164);
@@ -330,8 +325,7 @@ impl Puma560 {
         let v0_179 = Self::__fma(0.4318, v0_178, Self::__fma(0.0203, v0_121, -v0_176));
         let v0_180 = v0_s23 * v0_68;
         let v0_181 = v0_s17 * v0_131;
-        let v0_182 = v0_181;
-        let v0_183 = Self::__fma(0.001243584, v0_180, -v0_182);
+        let v0_183 = Self::__fma(0.001243584, v0_180, -v0_181);
         let v0_184 = v0_148 * v0_c17;
         let v0_185 = v0_c17 * v0_160;
         let v0_186 = v0_s3 * v0_c23;
@@ -400,7 +394,6 @@ impl Puma560 {
         let v1_8 = Self::__fma(9.81, v1_7, 9.81 * v1_6);
         let (v1_s9, v1_c9) = Self::__sin_cos(q[3]);
         let v1_12 = v1_s9 * v1_8;
-        let v1_13 = v1_12;
         let (v1_s14, v1_c14) = Self::__sin_cos(q[5]);
         let (v1_s16, v1_c16) = Self::__sin_cos(q[4]);
         let v1_18 = v1_c9 * v1_8;
@@ -411,17 +404,16 @@ impl Puma560 {
         let v1_29 = Self::__fma(-(v1_c14), v1_12, -(v1_25) * v1_s14);
         let v1_33 = Self::__fma(-(v1_s14), v1_12, v1_c14 * v1_25);
         let v1_35 = Self::__fma(v1_33, v1_s14, v1_c14 * v1_29);
-        let v1_36 = Self::__fma(0.09, v1_35, (-0.34) * v1_13);
-        let v1_37 = Self::__fma(0.82, v1_13, -v1_36);
+        let v1_36 = Self::__fma(0.09, v1_35, (-0.34) * v1_12);
+        let v1_37 = Self::__fma(0.82, v1_12, -v1_36);
         let v1_41 = Self::__fma(-(v1_s16), v1_18, v1_22 * v1_c16);
         let v1_42 = v1_41 * v1_s16;
-        let v1_43 = v1_18;
         let v1_46 = Self::__fma(-(v1_c14), v1_33, v1_29 * v1_s14);
         let v1_47 = Self::__fma((-0.09), v1_46, 0.34 * v1_25);
         let v1_49 = Self::__fma(
             v1_c16,
             v1_47,
-            Self::__fma(0.82, v1_43, (-0.43) * v1_42),
+            Self::__fma(0.82, v1_18, (-0.43) * v1_42),
         );
         let v1_51 = Self::__fma(v1_49, v1_s9, -(v1_c9) * v1_37);
         let v1_54 = Self::__fma(v1_c9, v1_49, Self::__fma(v1_37, v1_s9, 4.8 * v1_8));
@@ -433,12 +425,12 @@ impl Puma560 {
             Self::__fma(0.0203, v1_51, Self::__fma(0.06768, v1_8, v1_56)),
         );
         let v1_59 = (-0.00288) * v1_46;
-        let v1_60 = Self::__fma((-0.01558), v1_43, -v1_59);
+        let v1_60 = Self::__fma((-0.01558), v1_18, -v1_59);
         let v1_61 = Self::__fma(0.4318, v1_49, -v1_60);
         let v1_64 = Self::__fma(
             v1_c16,
             v1_55,
-            Self::__fma(0.4318, v1_37, 0.01558 * v1_13),
+            Self::__fma(0.4318, v1_37, 0.01558 * v1_12),
         );
         let v1_67 = v1_41 * v1_c16;
         let v1_68 = Self::__fma(v1_s16, v1_47, Self::__fma(0.43, v1_67, 5.62 * v1_22));
@@ -531,7 +523,6 @@ impl Puma560 {
         let v2_58 = Self::__fma(-(v2_43), v2_s32, v2_c32 * v2_35);
         let v2_59 = qd[5] + v2_58;
         let v2_60 = v2_54 * v2_59;
-        let v2_61 = v2_58;
         let v2_68 = Self::__fma(qdd[0], v2_s3, qd[1] * v2_19);
         let v2_70 = Self::__fma(-(v2_68), v2_s17, v2_10 * v2_c17);
         let v2_71 = Self::__fma(v2_23, qd[2], -v2_70);
@@ -550,7 +541,7 @@ impl Puma560 {
         let v2_85 = Self::__fma(
             v2_c32,
             v2_83,
-            Self::__fma(v2_s32, v2_72, v2_61 * qd[4]),
+            Self::__fma(v2_s32, v2_72, v2_58 * qd[4]),
         );
         let v2_91 = Self::__fma(
             -(qd[3]),
@@ -654,7 +645,7 @@ impl Puma560 {
             v2_147,
             Self::__fma(0.00288, v2_146, 0.00024216 * v2_143),
         );
-        let v2_156 = v2_61 * v2_52;
+        let v2_156 = v2_58 * v2_52;
         let v2_157 = Self::__fma(
             -(v2_154),
             v2_s30,
@@ -790,12 +781,10 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_202 = v2_19;
-        let v2_203 = v2_6;
         let v2_204 = Self::__fma(
             (-0.023751),
             qd[1],
-            Self::__fma(0.03798072, v2_203, 3.727456406 * v2_202),
+            Self::__fma(0.03798072, v2_6, 3.727456406 * v2_19),
         );
         let v2_209 = Self::__fma((-0.06768), v2_23, (-0.09744) * v2_16);
         let v2_212 = Self::__fma(
@@ -886,7 +875,7 @@ impl Puma560 {
         let v2_225 = Self::__fma(
             2.842524056,
             qd[1],
-            Self::__fma(1.4401023, v2_203, (-0.023751) * v2_202),
+            Self::__fma(1.4401023, v2_6, (-0.023751) * v2_19),
         );
         let v2_227 = Self::__fma(
             v2_225,
@@ -917,8 +906,8 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_230 = Self::__fma((-0.1044), qd[1], 3.9585 * v2_202);
-        let v2_232 = Self::__fma((-6.33012), qd[1], (-3.9585) * v2_203);
+        let v2_230 = Self::__fma((-0.1044), qd[1], 3.9585 * v2_19);
+        let v2_232 = Self::__fma((-6.33012), qd[1], (-3.9585) * v2_6);
         let v2_234 = Self::__fma(
             v2_232,
             v2_6,
@@ -935,7 +924,7 @@ impl Puma560 {
         let v2_236 = Self::__fma(
             1.4401023,
             qd[1],
-            Self::__fma(1.03118515, v2_203, 0.03798072 * v2_202),
+            Self::__fma(1.03118515, v2_6, 0.03798072 * v2_19),
         );
         let v2_239 = Self::__fma(
             v2_223,
@@ -975,7 +964,7 @@ impl Puma560 {
             v2_239,
             Self::__fma(v2_227, v2_s3, 0.35 * qdd[0]),
         );
-        let v2_245 = Self::__fma(0.1044, v2_203, 6.33012 * v2_202);
+        let v2_245 = Self::__fma(0.1044, v2_6, 6.33012 * v2_19);
         let v2_247 = Self::__fma(
             -(v2_245),
             v2_6,
@@ -1096,15 +1085,12 @@ impl Puma560 {
         let (v3_s38, v3_c38) = Self::__sin_cos(q[3]);
         let v3_43 = Self::__fma(-(v3_27), v3_s38, v3_20 * v3_c38);
         let v3_46 = Self::__fma(-(v3_43), v3_s33, v3_c33 * v3_36);
-        let v3_47 = v3_46;
         let v3_51 = Self::__fma(v3_c33, v3_43, v3_s33 * v3_36);
-        let v3_55 = Self::__fma(v3_47, pi[26], -(pi[28]) * v3_51);
+        let v3_55 = Self::__fma(v3_46, pi[26], -(pi[28]) * v3_51);
         let v3_62 = qd[1] * v3_9;
-        let v3_63 = v3_62;
-        let v3_65 = Self::__fma(v3_c6, qdd[0], -v3_63);
+        let v3_65 = Self::__fma(v3_c6, qdd[0], -v3_62);
         let v3_67 = qd[1] * v3_13;
-        let v3_68 = v3_67;
-        let v3_70 = Self::__fma(qdd[0], v3_s6, v3_68);
+        let v3_70 = Self::__fma(qdd[0], v3_s6, v3_67);
         let v3_72 = Self::__fma(-(v3_70), v3_s4, v3_65 * v3_c4);
         let v3_73 = Self::__fma(v3_20, qd[2], -v3_72);
         let v3_74 = qdd[3] - v3_73;
@@ -1149,7 +1135,7 @@ impl Puma560 {
                 Self::__fma(
                     v3_c97,
                     v3_116,
-                    Self::__fma(-(v3_111), v3_s97, -(v3_47) * v3_55),
+                    Self::__fma(-(v3_111), v3_s97, -(v3_46) * v3_55),
                 ),
             ),
         );
@@ -1157,7 +1143,7 @@ impl Puma560 {
         let v3_142 = Self::__fma(
             v3_c33,
             v3_86,
-            Self::__fma(v3_s33, v3_74, v3_47 * qd[4]),
+            Self::__fma(v3_s33, v3_74, v3_46 * qd[4]),
         );
         let v3_144 = Self::__fma(
             -(v3_142),
@@ -1212,7 +1198,7 @@ impl Puma560 {
                     Self::__fma(
                         v3_163,
                         pi[26],
-                        Self::__fma(-(v3_47 * v3_101), pi[28], v3_c97 * v3_111),
+                        Self::__fma(-(v3_46 * v3_101), pi[28], v3_c97 * v3_111),
                     ),
                 ),
             ),
@@ -1266,7 +1252,7 @@ impl Puma560 {
         );
         let v3_198 = v3_16 * v3_16;
         let v3_199 = Self::__fma((-0.15005), v3_20, 0.0203 * v3_27);
-        let v3_201 = v3_63 - v3_65;
+        let v3_201 = v3_62 - v3_65;
         let v3_202 = Self::__fma(
             v3_20,
             v3_199,
@@ -1277,7 +1263,6 @@ impl Puma560 {
             ),
         );
         let v3_205 = v3_36 * v3_43;
-        let v3_206 = v3_205;
         let v3_207 = v3_c6 * v3_s6 * qd[0] * qd[0];
         let v3_208 = Self::__fma(
             0.4318,
@@ -1307,7 +1292,7 @@ impl Puma560 {
         let v3_218 = Self::__fma(
             -(v3_202),
             v3_s38,
-            Self::__fma(v3_215, v3_c38, Self::__fma(0.4318, v3_122, 0.4318 * v3_206)),
+            Self::__fma(v3_215, v3_c38, Self::__fma(0.4318, v3_122, 0.4318 * v3_205)),
         );
         let v3_226 = Self::__fma(
             -(v3_79),
@@ -1322,8 +1307,7 @@ impl Puma560 {
         let v3_241 = v3_43 * v3_43;
         let v3_242 = v3_79 * v3_79;
         let v3_245 = Self::__fma(-(v3_213), v3_s4, v3_208 * v3_c4);
-        let v3_246 = v3_191;
-        let v3_247 = v3_84 - v3_246;
+        let v3_247 = v3_84 - v3_191;
         let v3_249 = Self::__fma(v3_20, v3_16, v3_31);
         let v3_250 = Self::__fma(
             0.0203,
@@ -1354,19 +1338,18 @@ impl Puma560 {
             ),
         );
         let v3_267 = v3_36 * v3_79;
-        let v3_268 = v3_267;
         let v3_269 = Self::__fma(
             -(v3_c38),
             v3_202,
             Self::__fma(
                 -(v3_215),
                 v3_s38,
-                Self::__fma(0.4318, v3_268, (-0.4318) * v3_86),
+                Self::__fma(0.4318, v3_267, (-0.4318) * v3_86),
             ),
         );
         let v3_275 = Self::__fma(-(v3_101), pi[25], pi[24] * v3_51);
         let v3_282 = Self::__fma(
-            v3_47,
+            v3_46,
             pi[25],
             Self::__fma(-(v3_101), pi[27], pi[23] * v3_51),
         );
@@ -1398,7 +1381,7 @@ impl Puma560 {
                     v3_163,
                     pi[24],
                     Self::__fma(
-                        -(v3_47),
+                        -(v3_46),
                         v3_282,
                         Self::__fma(
                             -(v3_275),
@@ -1415,7 +1398,7 @@ impl Puma560 {
         );
         let v3_306 = Self::__fma(
             pi[24],
-            v3_47,
+            v3_46,
             Self::__fma(-(pi[23]), v3_101, pi[22] * v3_51),
         );
         let v3_310 = Self::__fma(v3_218, v3_c33, v3_s33 * v3_250);
@@ -1530,7 +1513,7 @@ impl Puma560 {
                                 Self::__fma(
                                     -(v3_275),
                                     v3_51,
-                                    Self::__fma(v3_163, pi[25], v3_47 * v3_306),
+                                    Self::__fma(v3_163, pi[25], v3_46 * v3_306),
                                 ),
                             ),
                         ),
@@ -1760,13 +1743,11 @@ impl Puma560 {
             ),
         );
         let v3_473 = Self::__fma(0.0203, v3_400, -v3_460);
-        let v3_474 = v3_347;
         let v3_475 = -(v3_381);
-        let v3_476 = v3_329;
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v3_444, v3_472, v3_473, v3_474, v3_475, v3_476])
+        >>::from([v3_444, v3_472, v3_473, v3_347, v3_475, v3_329])
     }
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Iyy1R, Ixx2R, Ixy2, Ixz2R, Iyz2, Izz2R, mx2R, my2, Ixx3R, Ixy3R, Ixz3, Iyz3, mx3R, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, Izz6, mx6, my6).
@@ -1782,27 +1763,24 @@ impl Puma560 {
         let (v4_s2, v4_c2) = Self::__sin_cos(q[1]);
         let v4_5 = v4_c2 * qd[0];
         let v4_6 = qd[1] * v4_5;
-        let v4_7 = v4_6;
         let v4_9 = qdd[0] * v4_s2;
-        let v4_10 = v4_7 + v4_9;
+        let v4_10 = v4_6 + v4_9;
         let v4_13 = Self::__fma(v4_s2, v4_6, v4_10 * v4_s2);
         let v4_14 = v4_s2 * qd[0];
         let v4_15 = qd[1] * v4_14;
         let v4_16 = v4_c2 * qdd[0];
         let v4_17 = Self::__fma((-2.0), v4_15, v4_16);
-        let v4_19 = Self::__fma(2.0, v4_7, v4_9);
+        let v4_19 = Self::__fma(2.0, v4_6, v4_9);
         let v4_20 = v4_c2 * v4_19;
         let v4_21 = Self::__fma(v4_17, v4_s2, v4_20);
         let v4_23 = v4_c2 * qd[0] * qd[0];
         let v4_24 = v4_s2 * v4_23;
-        let v4_25 = v4_24;
-        let v4_26 = qdd[1] + v4_25;
-        let v4_27 = v4_26;
+        let v4_26 = qdd[1] + v4_24;
         let v4_29 = v4_s2 * v4_s2 * qd[0] * qd[0];
         let v4_30 = qd[1] * qd[1];
         let v4_31 = -v4_29 + v4_30;
-        let v4_33 = Self::__fma(v4_31, v4_c2, v4_27 * v4_s2);
-        let v4_34 = qdd[1] - v4_25;
+        let v4_33 = Self::__fma(v4_31, v4_c2, v4_26 * v4_s2);
+        let v4_34 = qdd[1] - v4_24;
         let v4_36 = v4_c2 * v4_c2 * qd[0] * qd[0];
         let v4_37 = v4_36 - v4_30;
         let v4_39 = Self::__fma(v4_37, v4_s2, v4_34 * v4_c2);
@@ -1816,53 +1794,46 @@ impl Puma560 {
         let (v4_s49, v4_c49) = Self::__sin_cos(q[2]);
         let v4_52 = qd[2] + qd[1];
         let v4_56 = Self::__fma(v4_c49, v4_14, v4_s49 * v4_5);
-        let v4_57 = v4_56;
-        let v4_58 = v4_52 * v4_57;
+        let v4_58 = v4_52 * v4_56;
         let v4_59 = v4_c49 * v4_58;
         let v4_64 = Self::__fma(-(v4_c49), v4_5, v4_s49 * v4_14);
         let v4_65 = -v4_64;
         let v4_67 = Self::__fma(qd[2], v4_65, v4_42 * v4_s49);
         let v4_68 = Self::__fma(v4_10, v4_c49, v4_67);
-        let v4_69 = v4_68;
-        let v4_71 = Self::__fma(v4_69, v4_s49, v4_59);
+        let v4_71 = Self::__fma(v4_68, v4_s49, v4_59);
         let v4_74 = v4_s49 * v4_58;
-        let v4_75 = Self::__fma(v4_69, v4_c49, -v4_74);
+        let v4_75 = Self::__fma(v4_68, v4_c49, -v4_74);
         let v4_77 = Self::__fma(v4_s2, v4_75, v4_c2 * v4_71);
         let v4_79 = qdd[1] + qdd[2];
-        let v4_80 = v4_79;
-        let v4_81 = v4_57 * v4_65;
-        let v4_82 = v4_81;
-        let v4_83 = v4_80 + v4_82;
+        let v4_81 = v4_56 * v4_65;
+        let v4_83 = v4_79 + v4_81;
         let v4_84 = -v4_83;
         let v4_86 = v4_52 * v4_52;
-        let v4_87 = v4_57 * v4_57;
+        let v4_87 = v4_56 * v4_56;
         let v4_88 = -v4_86 + v4_87;
         let v4_90 = Self::__fma(-(v4_88), v4_s49, v4_84 * v4_c49);
         let v4_94 = Self::__fma(v4_88, v4_c49, v4_84 * v4_s49);
         let v4_96 = Self::__fma(v4_94, v4_c2, v4_90 * v4_s2);
         let v4_97 = v4_52 * v4_65;
-        let v4_98 = v4_97;
-        let v4_99 = v4_98 + v4_68;
-        let v4_100 = v4_99;
-        let v4_102 = v4_58;
+        let v4_99 = v4_97 + v4_68;
         let v4_106 = Self::__fma(-(v4_10), v4_s49, v4_42 * v4_c49);
-        let v4_107 = Self::__fma(v4_57, qd[2], -v4_106);
-        let v4_108 = -v4_102 - v4_107;
-        let v4_110 = Self::__fma(v4_108, v4_s49, v4_100 * v4_c49);
-        let v4_114 = Self::__fma(-(v4_100), v4_s49, v4_108 * v4_c49);
+        let v4_107 = Self::__fma(v4_56, qd[2], -v4_106);
+        let v4_108 = -v4_58 - v4_107;
+        let v4_110 = Self::__fma(v4_108, v4_s49, v4_99 * v4_c49);
+        let v4_114 = Self::__fma(-(v4_99), v4_s49, v4_108 * v4_c49);
         let v4_116 = Self::__fma(v4_s2, v4_114, v4_110 * v4_c2);
-        let v4_117 = -v4_80 + v4_82;
+        let v4_117 = -v4_79 + v4_81;
         let v4_119 = v4_65 * v4_65;
         let v4_120 = -v4_119 + v4_86;
         let v4_122 = Self::__fma(v4_120, v4_c49, -(v4_117) * v4_s49);
         let v4_126 = Self::__fma(v4_117, v4_c49, v4_120 * v4_s49);
         let v4_128 = Self::__fma(v4_126, v4_c2, v4_s2 * v4_122);
-        let v4_129 = v4_82 + v4_79;
+        let v4_129 = v4_81 + v4_79;
         let v4_130 = v4_s49 * v4_129;
         let v4_131 = -v4_119 - v4_86;
         let v4_132 = -v4_107;
-        let v4_133 = Self::__fma((-0.15005), v4_57, 0.0203 * v4_52);
-        let v4_134 = v4_57 * v4_133;
+        let v4_133 = Self::__fma((-0.15005), v4_56, 0.0203 * v4_52);
+        let v4_134 = v4_56 * v4_133;
         let v4_135 = Self::__fma(
             0.4318,
             v4_43,
@@ -1882,9 +1853,9 @@ impl Puma560 {
         let v4_151 = Self::__fma(v4_c2, v4_149, v4_146 * v4_s2);
         let v4_152 = -v4_99;
         let v4_153 = -v4_56;
-        let v4_155 = Self::__fma(-(v4_153), v4_65, -v4_80);
+        let v4_155 = Self::__fma(-(v4_153), v4_65, -v4_79);
         let v4_156 = Self::__fma(0.0203, v4_152, 0.15005 * v4_155);
-        let v4_159 = Self::__fma(v4_57, v4_153, -v4_86);
+        let v4_159 = Self::__fma(v4_56, v4_153, -v4_86);
         let v4_160 = Self::__fma(
             0.4318,
             v4_43,
@@ -1902,60 +1873,53 @@ impl Puma560 {
         let v4_166 = Self::__fma(-(v4_s49), v4_156, v4_160 * v4_c49);
         let v4_168 = Self::__fma(v4_166, v4_s2, v4_c2 * v4_162);
         let (v4_s169, v4_c169) = Self::__sin_cos(q[3]);
-        let v4_175 = Self::__fma(-(v4_57), v4_s169, -(v4_52) * v4_c169);
-        let v4_179 = Self::__fma(v4_69, v4_c169, v4_175 * qd[3]);
-        let v4_180 = Self::__fma(v4_80, v4_s169, -v4_179);
+        let v4_175 = Self::__fma(-(v4_56), v4_s169, -(v4_52) * v4_c169);
+        let v4_179 = Self::__fma(v4_68, v4_c169, v4_175 * qd[3]);
+        let v4_180 = Self::__fma(v4_79, v4_s169, -v4_179);
         let v4_181 = -v4_180;
         let v4_183 = qd[3] - v4_64;
-        let v4_184 = v4_183;
-        let v4_187 = Self::__fma(-(v4_52), v4_s169, v4_57 * v4_c169);
-        let v4_188 = v4_187;
-        let v4_189 = v4_184 * v4_188;
+        let v4_187 = Self::__fma(-(v4_52), v4_s169, v4_56 * v4_c169);
+        let v4_189 = v4_183 * v4_187;
         let v4_190 = v4_s169 * v4_189;
         let v4_191 = Self::__fma(v4_181, v4_c169, -v4_190);
-        let v4_193 = v4_188 * v4_175;
+        let v4_193 = v4_187 * v4_175;
         let v4_195 = Self::__fma(-(v4_c49), v4_193, v4_191 * v4_s49);
         let v4_199 = Self::__fma(v4_s49, v4_193, v4_191 * v4_c49);
         let v4_201 = Self::__fma(v4_199, v4_s2, v4_c2 * v4_195);
-        let v4_202 = v4_184 * v4_175;
-        let v4_203 = v4_202;
-        let v4_204 = -v4_203 - v4_180;
-        let v4_206 = v4_188 * v4_188;
-        let v4_207 = v4_184 * v4_184;
+        let v4_202 = v4_183 * v4_175;
+        let v4_204 = -v4_202 - v4_180;
+        let v4_206 = v4_187 * v4_187;
+        let v4_207 = v4_183 * v4_183;
         let v4_208 = v4_206 - v4_207;
-        let v4_210 = v4_193;
         let v4_212 = qdd[3] - v4_107;
-        let v4_213 = v4_210 + v4_212;
-        let v4_214 = v4_213;
-        let v4_216 = Self::__fma(v4_214, v4_c169, v4_208 * v4_s169);
+        let v4_213 = v4_193 + v4_212;
+        let v4_216 = Self::__fma(v4_213, v4_c169, v4_208 * v4_s169);
         let v4_218 = Self::__fma(v4_216, v4_c49, -(v4_204) * v4_s49);
         let v4_222 = Self::__fma(v4_216, v4_s49, v4_204 * v4_c49);
         let v4_224 = Self::__fma(v4_c2, v4_222, v4_218 * v4_s2);
-        let v4_225 = v4_203 - v4_180;
-        let v4_226 = v4_225;
-        let v4_228 = v4_189;
+        let v4_225 = v4_202 - v4_180;
         let v4_232 = Self::__fma(
             -(qd[3]),
-            v4_188,
-            Self::__fma(-(v4_80), v4_c169, -(v4_69) * v4_s169),
+            v4_187,
+            Self::__fma(-(v4_79), v4_c169, -(v4_68) * v4_s169),
         );
-        let v4_233 = v4_228 - v4_232;
-        let v4_235 = Self::__fma(v4_233, v4_c169, v4_226 * v4_s169);
+        let v4_233 = v4_189 - v4_232;
+        let v4_235 = Self::__fma(v4_233, v4_c169, v4_225 * v4_s169);
         let v4_237 = v4_175 * v4_175;
         let v4_238 = -v4_206 + v4_237;
         let v4_240 = Self::__fma(v4_238, v4_c49, v4_235 * v4_s49);
         let v4_244 = Self::__fma(v4_235, v4_c49, -(v4_238) * v4_s49);
         let v4_246 = Self::__fma(v4_s2, v4_244, v4_240 * v4_c2);
-        let v4_247 = -v4_210 + v4_212;
+        let v4_247 = -v4_193 + v4_212;
         let v4_249 = v4_207 - v4_237;
         let v4_251 = Self::__fma(v4_c169, v4_249, v4_247 * v4_s169);
-        let v4_253 = v4_232 + v4_228;
+        let v4_253 = v4_232 + v4_189;
         let v4_254 = -v4_253;
         let v4_256 = Self::__fma(v4_c49, v4_254, v4_251 * v4_s49);
         let v4_260 = Self::__fma(v4_251, v4_c49, -(v4_s49) * v4_254);
         let v4_262 = Self::__fma(v4_260, v4_s2, v4_256 * v4_c2);
         let v4_263 = -v4_183;
-        let v4_265 = Self::__fma(v4_263, v4_184, -v4_237);
+        let v4_265 = Self::__fma(v4_263, v4_183, -v4_237);
         let v4_267 = -v4_213;
         let v4_268 = v4_267 * v4_s169;
         let v4_269 = Self::__fma(v4_265, v4_c169, v4_268);
@@ -1978,14 +1942,14 @@ impl Puma560 {
             ),
         );
         let v4_282 = Self::__fma(v4_c169, v4_135, v4_279 * v4_s169);
-        let v4_283 = v4_181 - v4_203;
+        let v4_283 = v4_181 - v4_202;
         let v4_284 = Self::__fma(
             (-0.4318),
             v4_283,
             Self::__fma(0.0203, v4_272, Self::__fma(0.15005, v4_269, -v4_282)),
         );
         let v4_288 = Self::__fma(-(v4_277), v4_s49, v4_273 * v4_c49);
-        let v4_289 = v4_69 - v4_98;
+        let v4_289 = v4_68 - v4_97;
         let v4_290 = v4_206 + v4_237;
         let v4_291 = Self::__fma(
             (-0.4318),
@@ -1993,7 +1957,7 @@ impl Puma560 {
             Self::__fma((-0.15005), v4_289, Self::__fma(0.0203, v4_83, v4_288)),
         );
         let v4_292 = Self::__fma(0.4318, v4_265, -v4_291);
-        let v4_295 = Self::__fma(-(v4_188), v4_263, -v4_232);
+        let v4_295 = Self::__fma(-(v4_187), v4_263, -v4_232);
         let v4_296 = Self::__fma(
             -(v4_292),
             v4_s169,
@@ -2007,14 +1971,13 @@ impl Puma560 {
         );
         let v4_304 = Self::__fma(v4_302, v4_c2, v4_298 * v4_s2);
         let v4_306 = Self::__fma(v4_c169, v4_202, v4_190);
-        let v4_308 = v4_212;
-        let v4_310 = Self::__fma(v4_308, v4_c49, v4_306 * v4_s49);
-        let v4_314 = Self::__fma(-(v4_s49), v4_308, v4_306 * v4_c49);
+        let v4_310 = Self::__fma(v4_212, v4_c49, v4_306 * v4_s49);
+        let v4_314 = Self::__fma(-(v4_s49), v4_212, v4_306 * v4_c49);
         let v4_316 = Self::__fma(v4_s2, v4_314, v4_310 * v4_c2);
         let v4_317 = -v4_187;
         let v4_319 = Self::__fma(v4_175, v4_317, v4_212);
         let v4_320 = v4_319 * v4_s169;
-        let v4_322 = Self::__fma(v4_188, v4_317, -v4_207);
+        let v4_322 = Self::__fma(v4_187, v4_317, -v4_207);
         let v4_323 = Self::__fma(
             0.4318,
             v4_290,
@@ -2047,56 +2010,49 @@ impl Puma560 {
         );
         let v4_344 = Self::__fma(v4_c2, v4_342, v4_338 * v4_s2);
         let (v4_s345, v4_c345) = Self::__sin_cos(q[4]);
-        let v4_350 = Self::__fma(v4_c345, v4_188, v4_s345 * v4_184);
-        let v4_351 = v4_350;
+        let v4_350 = Self::__fma(v4_c345, v4_187, v4_s345 * v4_183);
         let v4_353 = -v4_175 + qd[4];
-        let v4_354 = v4_351 * v4_353;
+        let v4_354 = v4_350 * v4_353;
         let v4_355 = v4_c345 * v4_354;
-        let v4_358 = Self::__fma(-(v4_188), v4_s345, v4_c345 * v4_184);
-        let v4_359 = v4_358;
-        let v4_363 = Self::__fma(v4_c345, v4_181, v4_s345 * v4_308);
-        let v4_364 = Self::__fma(v4_359, qd[4], v4_363);
-        let v4_365 = v4_364;
-        let v4_367 = Self::__fma(v4_365, v4_s345, v4_355);
-        let v4_369 = v4_351 * v4_359;
+        let v4_358 = Self::__fma(-(v4_187), v4_s345, v4_c345 * v4_183);
+        let v4_363 = Self::__fma(v4_c345, v4_181, v4_s345 * v4_212);
+        let v4_364 = Self::__fma(v4_358, qd[4], v4_363);
+        let v4_367 = Self::__fma(v4_364, v4_s345, v4_355);
+        let v4_369 = v4_350 * v4_358;
         let v4_371 = v4_s345 * v4_354;
-        let v4_373 = Self::__fma(v4_365, v4_c345, -v4_371);
+        let v4_373 = Self::__fma(v4_364, v4_c345, -v4_371);
         let v4_375 = Self::__fma(v4_373, v4_c169, -(v4_s169) * v4_369);
         let v4_377 = Self::__fma(v4_c49, v4_375, -(v4_367) * v4_s49);
         let v4_381 = Self::__fma(v4_s49, v4_375, v4_367 * v4_c49);
         let v4_383 = Self::__fma(v4_c2, v4_381, v4_377 * v4_s2);
-        let v4_384 = v4_353 * v4_359;
-        let v4_385 = v4_384;
-        let v4_386 = -v4_385 + v4_364;
+        let v4_384 = v4_353 * v4_358;
+        let v4_386 = -v4_384 + v4_364;
         let v4_388 = v4_353 * v4_353;
-        let v4_389 = v4_351 * v4_351;
+        let v4_389 = v4_350 * v4_350;
         let v4_390 = -v4_388 + v4_389;
-        let v4_392 = v4_369;
         let v4_394 = v4_232 - qdd[4];
         let v4_395 = -v4_394;
-        let v4_396 = -v4_392 - v4_395;
+        let v4_396 = -v4_369 - v4_395;
         let v4_398 = Self::__fma(v4_c345, v4_396, -(v4_390) * v4_s345);
         let v4_400 = Self::__fma(v4_398, v4_c169, -(v4_386) * v4_s169);
         let v4_404 = Self::__fma(v4_s345, v4_396, v4_390 * v4_c345);
         let v4_406 = Self::__fma(v4_404, v4_c49, v4_s49 * v4_400);
         let v4_410 = Self::__fma(v4_c49, v4_400, -(v4_404) * v4_s49);
         let v4_412 = Self::__fma(v4_410, v4_s2, v4_406 * v4_c2);
-        let v4_413 = v4_385 + v4_364;
-        let v4_414 = v4_413;
-        let v4_416 = v4_354;
-        let v4_420 = Self::__fma(-(v4_181), v4_s345, v4_c345 * v4_308);
-        let v4_421 = Self::__fma(v4_351, qd[4], -v4_420);
-        let v4_422 = -v4_416 - v4_421;
-        let v4_424 = Self::__fma(v4_s345, v4_422, v4_c345 * v4_414);
-        let v4_426 = v4_359 * v4_359;
+        let v4_413 = v4_384 + v4_364;
+        let v4_420 = Self::__fma(-(v4_181), v4_s345, v4_c345 * v4_212);
+        let v4_421 = Self::__fma(v4_350, qd[4], -v4_420);
+        let v4_422 = -v4_354 - v4_421;
+        let v4_424 = Self::__fma(v4_s345, v4_422, v4_c345 * v4_413);
+        let v4_426 = v4_358 * v4_358;
         let v4_427 = -v4_389 + v4_426;
-        let v4_431 = Self::__fma(v4_c345, v4_422, -(v4_414) * v4_s345);
+        let v4_431 = Self::__fma(v4_c345, v4_422, -(v4_413) * v4_s345);
         let v4_433 = Self::__fma(v4_431, v4_c169, -(v4_427) * v4_s169);
         let v4_435 = Self::__fma(v4_433, v4_s49, v4_424 * v4_c49);
         let v4_439 = Self::__fma(v4_433, v4_c49, -(v4_424) * v4_s49);
         let v4_441 = Self::__fma(v4_439, v4_s2, v4_c2 * v4_435);
-        let v4_442 = v4_416 - v4_421;
-        let v4_444 = v4_392 - v4_395;
+        let v4_442 = v4_354 - v4_421;
+        let v4_444 = v4_369 - v4_395;
         let v4_446 = v4_388 - v4_426;
         let v4_448 = Self::__fma(v4_c345, v4_446, -(v4_444) * v4_s345);
         let v4_450 = Self::__fma(v4_448, v4_c169, -(v4_442) * v4_s169);
@@ -2104,7 +2060,7 @@ impl Puma560 {
         let v4_456 = Self::__fma(-(v4_454), v4_s49, v4_450 * v4_c49);
         let v4_460 = Self::__fma(v4_450, v4_s49, v4_454 * v4_c49);
         let v4_462 = Self::__fma(v4_c2, v4_460, v4_456 * v4_s2);
-        let v4_464 = v4_392 - v4_394;
+        let v4_464 = v4_369 - v4_394;
         let v4_466 = -v4_388 - v4_426;
         let v4_468 = Self::__fma(v4_c345, v4_466, -(v4_s345) * v4_464);
         let v4_470 = Self::__fma(v4_468, v4_s169, v4_c169 * v4_422);
@@ -2138,8 +2094,8 @@ impl Puma560 {
         let v4_515 = Self::__fma(0.4318, v4_283, v4_282);
         let v4_516 = v4_s345 * v4_515;
         let v4_517 = -v4_350;
-        let v4_519 = Self::__fma(v4_517, v4_351, -v4_388);
-        let v4_522 = Self::__fma(-(v4_517), v4_359, -v4_395);
+        let v4_519 = Self::__fma(v4_517, v4_350, -v4_388);
+        let v4_522 = Self::__fma(-(v4_517), v4_358, -v4_395);
         let v4_524 = Self::__fma(v4_c345, v4_522, -(v4_519) * v4_s345);
         let v4_526 = -v4_413;
         let v4_528 = Self::__fma(-(v4_526), v4_s169, v4_524 * v4_c169);
@@ -2162,22 +2118,20 @@ impl Puma560 {
         let v4_551 = Self::__fma(v4_545, v4_c49, -(v4_532) * v4_s49);
         let v4_553 = Self::__fma(v4_551, v4_s2, v4_547 * v4_c2);
         let (v4_s554, v4_c554) = Self::__sin_cos(q[5]);
-        let v4_561 = Self::__fma(v4_c554, v4_353, v4_351 * v4_s554);
+        let v4_561 = Self::__fma(v4_c554, v4_353, v4_350 * v4_s554);
         let v4_562 = -v4_561;
         let v4_565 = Self::__fma(-(v4_395), v4_s554, qd[5] * v4_562);
-        let v4_566 = Self::__fma(v4_c554, v4_365, v4_565);
-        let v4_567 = v4_566;
+        let v4_566 = Self::__fma(v4_c554, v4_364, v4_565);
         let v4_569 = qd[5] + v4_358;
-        let v4_570 = v4_569;
-        let v4_573 = Self::__fma(-(v4_353), v4_s554, v4_c554 * v4_351);
-        let v4_574 = v4_570 * v4_573;
+        let v4_573 = Self::__fma(-(v4_353), v4_s554, v4_c554 * v4_350);
+        let v4_574 = v4_569 * v4_573;
         let v4_575 = v4_s554 * v4_574;
-        let v4_576 = Self::__fma(v4_c554, v4_567, -v4_575);
+        let v4_576 = Self::__fma(v4_c554, v4_566, -v4_575);
         let v4_578 = v4_562 * v4_573;
         let v4_580 = Self::__fma(-(v4_c345), v4_578, v4_s345 * v4_576);
         let v4_584 = Self::__fma(v4_s345, v4_578, v4_c345 * v4_576);
         let v4_586 = v4_c554 * v4_574;
-        let v4_588 = Self::__fma(v4_567, v4_s554, v4_586);
+        let v4_588 = Self::__fma(v4_566, v4_s554, v4_586);
         let v4_590 = Self::__fma(-(v4_588), v4_s169, v4_c169 * v4_584);
         let v4_592 = Self::__fma(v4_590, v4_c49, -(v4_580) * v4_s49);
         let v4_596 = Self::__fma(v4_580, v4_c49, v4_590 * v4_s49);
@@ -2185,14 +2139,12 @@ impl Puma560 {
         let v4_599 = v4_562 * v4_562;
         let v4_600 = v4_573 * v4_573;
         let v4_601 = -v4_599 + v4_600;
-        let v4_603 = v4_574;
-        let v4_607 = Self::__fma(v4_365, v4_s554, v4_c554 * v4_395);
+        let v4_607 = Self::__fma(v4_364, v4_s554, v4_c554 * v4_395);
         let v4_608 = Self::__fma(qd[5], v4_573, v4_607);
-        let v4_609 = v4_603 + v4_608;
+        let v4_609 = v4_574 + v4_608;
         let v4_610 = -v4_609;
-        let v4_612 = v4_562 * v4_570;
-        let v4_613 = v4_612;
-        let v4_614 = v4_613 + v4_566;
+        let v4_612 = v4_562 * v4_569;
+        let v4_614 = v4_612 + v4_566;
         let v4_616 = Self::__fma(-(v4_614), v4_s554, v4_c554 * v4_610);
         let v4_618 = Self::__fma(v4_616, v4_s345, v4_c345 * v4_601);
         let v4_622 = Self::__fma(v4_s554, v4_610, v4_c554 * v4_614);
@@ -2201,12 +2153,11 @@ impl Puma560 {
         let v4_630 = Self::__fma(v4_628, v4_c49, -(v4_618) * v4_s49);
         let v4_634 = Self::__fma(v4_618, v4_c49, v4_628 * v4_s49);
         let v4_636 = Self::__fma(v4_634, v4_c2, v4_630 * v4_s2);
-        let v4_637 = -v4_613 + v4_566;
-        let v4_639 = v4_570 * v4_570;
+        let v4_637 = -v4_612 + v4_566;
+        let v4_639 = v4_569 * v4_569;
         let v4_640 = -v4_600 + v4_639;
-        let v4_642 = v4_578;
         let v4_644 = qdd[5] - v4_421;
-        let v4_645 = v4_642 + v4_644;
+        let v4_645 = v4_578 + v4_644;
         let v4_647 = Self::__fma(v4_c554, v4_645, -(v4_640) * v4_s554);
         let v4_649 = Self::__fma(v4_647, v4_s345, v4_637 * v4_c345);
         let v4_653 = Self::__fma(v4_c554, v4_640, v4_645 * v4_s554);
@@ -2215,8 +2166,8 @@ impl Puma560 {
         let v4_661 = Self::__fma(v4_659, v4_c49, -(v4_649) * v4_s49);
         let v4_665 = Self::__fma(v4_649, v4_c49, v4_659 * v4_s49);
         let v4_667 = Self::__fma(v4_c2, v4_665, v4_661 * v4_s2);
-        let v4_668 = v4_603 - v4_608;
-        let v4_670 = v4_642 - v4_644;
+        let v4_668 = v4_574 - v4_608;
+        let v4_670 = v4_578 - v4_644;
         let v4_671 = -v4_670;
         let v4_673 = v4_599 - v4_639;
         let v4_675 = Self::__fma(v4_c554, v4_673, -(v4_671) * v4_s554);
@@ -2229,34 +2180,28 @@ impl Puma560 {
         let v4_695 = Self::__fma(v4_693, v4_c2, v4_689 * v4_s2);
         let v4_697 = Self::__fma(v4_s554, v4_612, -v4_586);
         let v4_700 = Self::__fma(v4_c554, v4_612, v4_575);
-        let v4_702 = v4_644;
-        let v4_704 = Self::__fma(-(v4_702), v4_s345, v4_c345 * v4_700);
+        let v4_704 = Self::__fma(-(v4_644), v4_s345, v4_c345 * v4_700);
         let v4_706 = Self::__fma(v4_c169, v4_704, -(v4_697) * v4_s169);
-        let v4_710 = Self::__fma(v4_702, v4_c345, v4_700 * v4_s345);
+        let v4_710 = Self::__fma(v4_644, v4_c345, v4_700 * v4_s345);
         let v4_712 = Self::__fma(-(v4_710), v4_s49, v4_706 * v4_c49);
         let v4_716 = Self::__fma(v4_710, v4_c49, v4_706 * v4_s49);
         let v4_718 = Self::__fma(v4_716, v4_c2, v4_712 * v4_s2);
-        let v4_719 = v4_609;
-        let v4_721 = v4_561;
-        let v4_723 = Self::__fma(v4_562, v4_721, -v4_639);
-        let v4_726 = Self::__fma(-(v4_721), v4_573, v4_644);
+        let v4_723 = Self::__fma(v4_562, v4_561, -v4_639);
+        let v4_726 = Self::__fma(-(v4_561), v4_573, v4_644);
         let v4_728 = Self::__fma(-(v4_726), v4_s554, v4_723 * v4_c554);
-        let v4_730 = Self::__fma(v4_c345, v4_728, -(v4_s345) * v4_719);
+        let v4_730 = Self::__fma(v4_c345, v4_728, -(v4_s345) * v4_609);
         let v4_734 = Self::__fma(v4_726, v4_c554, v4_723 * v4_s554);
         let v4_736 = Self::__fma(v4_c169, v4_734, v4_730 * v4_s169);
-        let v4_739 = Self::__fma(v4_s345, v4_728, v4_c345 * v4_719);
-        let v4_740 = v4_539;
-        let v4_743 = Self::__fma(v4_c554, v4_471, -(v4_740) * v4_s554);
-        let v4_745 = v4_487;
-        let v4_746 = v4_s554 * v4_745;
+        let v4_739 = Self::__fma(v4_s345, v4_728, v4_c345 * v4_609);
+        let v4_743 = Self::__fma(v4_c554, v4_471, -(v4_539) * v4_s554);
+        let v4_746 = v4_s554 * v4_487;
         let v4_748 = Self::__fma(
             -(v4_c345),
             v4_746,
             Self::__fma(-(v4_s345), v4_743, (-0.4318) * v4_734),
         );
-        let v4_750 = v4_c554 * v4_745;
-        let v4_751 = v4_750;
-        let v4_752 = Self::__fma(0.4318, v4_730, v4_751);
+        let v4_750 = v4_c554 * v4_487;
+        let v4_752 = Self::__fma(0.4318, v4_730, v4_750);
         let v4_754 = Self::__fma(
             -(v4_752),
             v4_s169,
@@ -2272,11 +2217,10 @@ impl Puma560 {
         );
         let v4_768 = Self::__fma(v4_754, v4_c49, -(v4_762) * v4_s49);
         let v4_770 = Self::__fma(v4_768, v4_s2, v4_764 * v4_c2);
-        let v4_773 = Self::__fma(-(v4_c554), v4_740, -(v4_471) * v4_s554);
-        let v4_775 = v4_670;
+        let v4_773 = Self::__fma(-(v4_c554), v4_539, -(v4_471) * v4_s554);
         let v4_777 = -v4_569;
-        let v4_779 = Self::__fma(v4_570, v4_777, -v4_600);
-        let v4_781 = Self::__fma(v4_779, v4_c554, v4_775 * v4_s554);
+        let v4_779 = Self::__fma(v4_569, v4_777, -v4_600);
+        let v4_781 = Self::__fma(v4_779, v4_c554, v4_670 * v4_s554);
         let v4_782 = -v4_487;
         let v4_783 = v4_c554 * v4_782;
         let v4_785 = Self::__fma(
@@ -2284,13 +2228,12 @@ impl Puma560 {
             v4_783,
             Self::__fma(-(v4_s345), v4_773, (-0.4318) * v4_781),
         );
-        let v4_789 = Self::__fma(-(v4_779), v4_s554, v4_c554 * v4_775);
+        let v4_789 = Self::__fma(-(v4_779), v4_s554, v4_c554 * v4_670);
         let v4_792 = Self::__fma(-(v4_562), v4_777, v4_566);
         let v4_794 = Self::__fma(v4_c345, v4_792, v4_s345 * v4_789);
         let v4_797 = Self::__fma(-(v4_s345), v4_792, v4_c345 * v4_789);
         let v4_798 = v4_s554 * v4_782;
-        let v4_799 = v4_798;
-        let v4_800 = Self::__fma(0.4318, v4_797, v4_799);
+        let v4_800 = Self::__fma(0.4318, v4_797, v4_798);
         let v4_802 = Self::__fma(
             -(v4_800),
             v4_s169,
@@ -2312,7 +2255,7 @@ impl Puma560 {
         let v4_824 = Self::__fma(
             0.4318,
             v4_26,
-            Self::__fma(0.4318, v4_27, 9.81 * v4_c2),
+            Self::__fma(0.4318, v4_26, 9.81 * v4_c2),
         );
         let v4_825 = -v4_29 - v4_30;
         let v4_826 = Self::__fma(
@@ -2321,11 +2264,11 @@ impl Puma560 {
             Self::__fma((-9.81), v4_s2, 0.4318 * v4_825),
         );
         let v4_827 = -(v4_81);
-        let v4_828 = -v4_98 + v4_68;
+        let v4_828 = -v4_97 + v4_68;
         let v4_829 = -(v4_828);
         let v4_830 = v4_119 - v4_87;
         let v4_831 = -(v4_830);
-        let v4_832 = v4_102 - v4_107;
+        let v4_832 = v4_58 - v4_107;
         let v4_833 = -(v4_832);
         let v4_835 = Self::__fma(v4_131, v4_s49, v4_140);
         let v4_836 = Self::__fma(
@@ -2339,9 +2282,9 @@ impl Puma560 {
         let v4_843 = v4_c169 * v4_189;
         let v4_844 = Self::__fma(v4_181, v4_s169, v4_843);
         let v4_845 = -(v4_844);
-        let v4_848 = Self::__fma(v4_214, v4_s169, -(v4_208) * v4_c169);
+        let v4_848 = Self::__fma(v4_213, v4_s169, -(v4_208) * v4_c169);
         let v4_849 = -(v4_848);
-        let v4_852 = Self::__fma(v4_233, v4_s169, -(v4_226) * v4_c169);
+        let v4_852 = Self::__fma(v4_233, v4_s169, -(v4_225) * v4_c169);
         let v4_853 = -(v4_852);
         let v4_856 = Self::__fma(v4_249, v4_s169, -(v4_247) * v4_c169);
         let v4_857 = -(v4_856);
@@ -2395,13 +2338,12 @@ impl Puma560 {
         let v4_948 = Self::__fma(0.0203, v4_794, -v4_936);
         let v4_949 = -(v4_193);
         let v4_950 = -v4_761;
-        let v4_951 = v4_812;
         let v4_952 = -(v4_369);
         let v4_953 = -(v4_386);
         let v4_954 = -(v4_427);
         let v4_955 = -(v4_442);
-        let v4_956 = -(v4_745);
-        let v4_957 = -(v4_740);
+        let v4_956 = -(v4_487);
+        let v4_957 = -(v4_539);
         let v4_958 = -(v4_588);
         let v4_959 = -(v4_622);
         let v4_960 = -(v4_653);
@@ -2459,7 +2401,7 @@ impl Puma560 {
             m[(1, 10)] = v4_831;
             m[(1, 11)] = v4_833;
             m[(1, 12)] = v4_837;
-            m[(1, 13)] = v4_80;
+            m[(1, 13)] = v4_79;
             m[(1, 14)] = v4_841;
             m[(1, 15)] = v4_845;
             m[(1, 16)] = v4_849;
@@ -2487,7 +2429,7 @@ impl Puma560 {
             m[(2, 10)] = v4_831;
             m[(2, 11)] = v4_833;
             m[(2, 12)] = v4_941;
-            m[(2, 13)] = v4_80;
+            m[(2, 13)] = v4_79;
             m[(2, 14)] = v4_942;
             m[(2, 15)] = v4_845;
             m[(2, 16)] = v4_849;
@@ -2515,7 +2457,7 @@ impl Puma560 {
             m[(3, 17)] = v4_238;
             m[(3, 18)] = v4_254;
             m[(3, 19)] = v4_471;
-            m[(3, 20)] = v4_308;
+            m[(3, 20)] = v4_212;
             m[(3, 21)] = v4_484;
             m[(3, 22)] = v4_367;
             m[(3, 23)] = v4_404;
@@ -2530,7 +2472,7 @@ impl Puma560 {
             m[(3, 32)] = v4_687;
             m[(3, 33)] = v4_710;
             m[(3, 34)] = v4_950;
-            m[(3, 35)] = v4_951;
+            m[(3, 35)] = v4_812;
             m[(4, 22)] = v4_952;
             m[(4, 23)] = v4_953;
             m[(4, 24)] = v4_954;
@@ -2549,7 +2491,7 @@ impl Puma560 {
             m[(5, 30)] = v4_601;
             m[(5, 31)] = v4_637;
             m[(5, 32)] = v4_668;
-            m[(5, 33)] = v4_702;
+            m[(5, 33)] = v4_644;
             m[(5, 34)] = v4_743;
             m[(5, 35)] = v4_773;
             m
@@ -2626,11 +2568,10 @@ impl Puma560 {
         let v6_38 = Self::__fma(v6_35, v6_s0, v6_c0 * v6_31);
         let v6_41 = Self::__fma(v6_c0, v6_35, -(v6_31) * v6_s0);
         let v6_44 = Self::__fma(v6_14, v6_c15, -(v6_s15) * v6_29);
-        let v6_45 = v6_12;
         let v6_46 = Self::__fma(
             0.15005,
             v6_s2,
-            Self::__fma(0.0203, v6_26, Self::__fma(0.4318, v6_45, 0.4318 * v6_14)),
+            Self::__fma(0.0203, v6_26, Self::__fma(0.4318, v6_12, 0.4318 * v6_14)),
         );
         let v6_47 = v6_c6 * v6_s2;
         let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c4 * v6_47);
@@ -2641,16 +2582,13 @@ impl Puma560 {
         let v6_65 = Self::__fma(v6_c0, v6_63, v6_53 * v6_s0);
         let v6_68 = Self::__fma(v6_c0, v6_53, -(v6_63) * v6_s0);
         let v6_71 = Self::__fma(-(v6_s15), v6_61, v6_c15 * v6_57);
-        let v6_72 = v6_47;
         let v6_73 = Self::__fma(
             0.4318,
-            v6_72,
+            v6_47,
             Self::__fma(0.0203, v6_50, Self::__fma(0.4318, v6_57, (-0.15005) * v6_c2)),
         );
-        let v6_75 = v6_23;
-        let v6_76 = Self::__fma(v6_c6, v6_c4, -v6_75);
-        let v6_78 = v6_8;
-        let v6_80 = Self::__fma(v6_c6, v6_s4, v6_78);
+        let v6_76 = Self::__fma(v6_c6, v6_c4, -v6_23);
+        let v6_80 = Self::__fma(v6_c6, v6_s4, v6_8);
         let v6_81 = v6_c20 * v6_80;
         let v6_83 = Self::__fma(v6_c15, v6_81, v6_s15 * v6_76);
         let v6_85 = v6_s20 * v6_80;
@@ -2696,17 +2634,14 @@ impl Puma560 {
         let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
         let v7_14 = v7_c2 * v7_s4;
         let v7_17 = Self::__fma(-(v7_s2), v7_7, -(v7_s0) * v7_14);
-        let v7_18 = v7_7;
-        let v7_19 = v7_17 + v7_18;
+        let v7_19 = v7_17 + v7_7;
         let v7_20 = Self::__fma(
             (-0.4318),
             v7_19,
             Self::__fma((-0.0203), v7_13, 0.15005 * v7_c0),
         );
-        let v7_21 = v7_14;
-        let v7_23 = Self::__fma(v7_c4, v7_s2, v7_21);
-        let v7_25 = v7_11;
-        let v7_26 = Self::__fma(v7_c4, v7_c2, -v7_25);
+        let v7_23 = Self::__fma(v7_c4, v7_s2, v7_14);
+        let v7_26 = Self::__fma(v7_c4, v7_c2, -v7_11);
         let v7_27 = Self::__fma(
             0.4318,
             v7_s4,
@@ -2717,12 +2652,11 @@ impl Puma560 {
         let v7_30 = -(v7_c0 * v7_29);
         let v7_33 = v7_c4 * v7_c0;
         let v7_35 = Self::__fma(-(v7_s2), v7_33, -(v7_c0) * v7_14);
-        let v7_36 = v7_33;
         let v7_39 = Self::__fma(v7_c2, v7_33, -(v7_c0) * v7_11);
         let v7_40 = Self::__fma(
             0.15005,
             v7_s0,
-            Self::__fma(0.0203, v7_39, Self::__fma(0.4318, v7_36, 0.4318 * v7_35)),
+            Self::__fma(0.0203, v7_39, Self::__fma(0.4318, v7_33, 0.4318 * v7_35)),
         );
         let v7_41 = -(v7_27 * v7_s0);
         let v7_42 = -(v7_s0 * v7_29);
@@ -2807,12 +2741,11 @@ impl Puma560 {
         let v8_24 = v8_23 * v8_c13;
         let v8_25 = v8_21 * v8_c4;
         let v8_26 = v8_c0 * v8_s0;
-        let v8_27 = v8_26;
         let (v8_s28, v8_c28) = Self::__sin_cos(q[5]);
         let v8_33 = Self::__fma(v8_s28, v8_s28, v8_c28 * v8_c28);
         let v8_34 = Self::__fma(0.00024216, v8_33, 0.0003);
         let v8_35 = v8_34 * v8_26;
-        let v8_36 = Self::__fma(2.0, v8_35, (-0.00068) * v8_27);
+        let v8_36 = Self::__fma(2.0, v8_35, (-0.00068) * v8_26);
         let v8_38 = v8_c0 * v8_c2;
         let v8_39 = v8_34 * v8_s0 * v8_s0;
         let v8_40 = v8_34 * v8_c0 * v8_c0;
@@ -2825,15 +2758,14 @@ impl Puma560 {
         let v8_48 = v8_47 * v8_s4;
         let v8_49 = Self::__fma(v8_36, v8_c4, v8_48);
         let v8_51 = v8_47 * v8_c4;
-        let v8_52 = Self::__fma((-2.0), v8_35, 0.00068 * v8_27);
+        let v8_52 = Self::__fma((-2.0), v8_35, 0.00068 * v8_26);
         let v8_54 = Self::__fma(v8_52 * v8_c2, v8_c2, (-0.002487168) * v8_s0);
         let v8_56 = Self::__fma(v8_54, v8_s4, v8_51);
         let v8_59 = v8_c0 * v8_s2;
-        let v8_60 = v8_59;
         let v8_61 = Self::__fma(
             v8_56,
             v8_s4,
-            Self::__fma(v8_49, v8_c4, Self::__fma(0.000864288, v8_60, 0.0406 * v8_25)),
+            Self::__fma(v8_49, v8_c4, Self::__fma(0.000864288, v8_59, 0.0406 * v8_25)),
         );
         let v8_64 = Self::__fma(v8_54, v8_c4, -v8_48);
         let v8_67 = Self::__fma(-(v8_36), v8_s4, v8_51);
@@ -2848,7 +2780,7 @@ impl Puma560 {
         let v8_79 = Self::__fma(
             v8_64,
             v8_c4,
-            Self::__fma(-(v8_67), v8_s4, Self::__fma(0.000864288, v8_60, 0.0406 * v8_77)),
+            Self::__fma(-(v8_67), v8_s4, Self::__fma(0.000864288, v8_59, 0.0406 * v8_77)),
         );
         let v8_83 = Self::__fma(
             -(v8_49),
@@ -2867,11 +2799,10 @@ impl Puma560 {
         let v8_93 = Self::__fma(0.00024216, v8_33, 0.00249602);
         let v8_95 = Self::__fma(v8_93 * v8_s2, v8_s2, v8_91 * v8_c2 * v8_c2);
         let v8_96 = Self::__fma(0.8636, v8_90, v8_95 + 0.323538338);
-        let v8_98 = Self::__fma((-0.00034), v8_27, v8_35);
+        let v8_98 = Self::__fma((-0.00034), v8_26, v8_35);
         let v8_99 = v8_98 * v8_c2;
         let v8_100 = v8_c2 * v8_s0;
-        let v8_101 = v8_100;
-        let v8_102 = Self::__fma(0.001243584, v8_101, v8_99 + 0.0068208);
+        let v8_102 = Self::__fma(0.001243584, v8_100, v8_99 + 0.0068208);
         let v8_103 = v8_102 * v8_c4;
         let v8_104 = Self::__fma(v8_96, v8_s4, v8_103);
         let v8_105 = -v8_104;
@@ -2883,12 +2814,11 @@ impl Puma560 {
         let v8_115 = Self::__fma(v8_96, v8_c4, -v8_107);
         let v8_118 = Self::__fma(-(v8_108), v8_s4, v8_103);
         let v8_120 = Self::__fma(v8_118, v8_c4, v8_115 * v8_s4);
-        let v8_121 = Self::__fma((-0.00288), v8_101, (-0.09744));
+        let v8_121 = Self::__fma((-0.00288), v8_100, (-0.09744));
         let v8_123 = Self::__fma(0.00288, v8_c0, 0.89133);
         let v8_124 = v8_123 * v8_c4;
         let v8_125 = Self::__fma(v8_s4, v8_121, v8_124);
-        let v8_126 = v8_125;
-        let v8_127 = v8_c4 * v8_126;
+        let v8_127 = v8_c4 * v8_125;
         let v8_130 = Self::__fma(-(v8_121), v8_c4, v8_123 * v8_s4);
         let v8_131 = -v8_130;
         let v8_132 = v8_s4 * v8_131;
@@ -2904,10 +2834,8 @@ impl Puma560 {
         );
         let v8_136 = v8_131 * v8_c4;
         let v8_139 = Self::__fma(-(v8_115), v8_c4, v8_118 * v8_s4);
-        let v8_140 = v8_104;
-        let v8_142 = v8_110;
-        let v8_144 = Self::__fma(v8_142, v8_c4, v8_140 * v8_s4);
-        let v8_145 = v8_s4 * v8_126;
+        let v8_144 = Self::__fma(v8_110, v8_c4, v8_104 * v8_s4);
+        let v8_145 = v8_s4 * v8_125;
         let v8_146 = -v8_125;
         let v8_148 = Self::__fma(-(v8_146), v8_s4, v8_145);
         let v8_149 = v8_c4 * v8_c4;
@@ -2924,7 +2852,7 @@ impl Puma560 {
         let v8_160 = Self::__fma(v8_c13, v8_158, -(v8_156) * v8_s13);
         let v8_161 = v8_c13 * v8_160;
         let v8_162 = v8_146 * v8_c4;
-        let v8_165 = Self::__fma(-(v8_140), v8_c4, v8_142 * v8_s4);
+        let v8_165 = Self::__fma(-(v8_104), v8_c4, v8_110 * v8_s4);
         let v8_166 = Self::__fma(
             (-0.004986289),
             v8_113,
@@ -2957,8 +2885,7 @@ impl Puma560 {
         );
         let v8_179 = Self::__fma(0.00041209, v8_150, 0.0225150025);
         let v8_180 = v8_s0 * v8_s2;
-        let v8_181 = v8_180;
-        let v8_182 = Self::__fma((-0.00288), v8_181, (-0.06768));
+        let v8_182 = Self::__fma((-0.00288), v8_180, (-0.06768));
         let v8_183 = Self::__fma(
             (-0.3001),
             v8_182,
@@ -3022,7 +2949,7 @@ impl Puma560 {
         let v8_225 = Self::__fma(-(v8_91), v8_222, v8_93 * v8_222);
         let v8_226 = 2.0 * v8_225;
         let v8_228 = v8_98 * v8_s2;
-        let v8_229 = Self::__fma((-0.001243584), v8_181, -v8_228);
+        let v8_229 = Self::__fma((-0.001243584), v8_180, -v8_228);
         let v8_231 = Self::__fma(-(v8_229), v8_s4, v8_226 * v8_c4);
         let v8_233 = v8_s4 * v8_216;
         let v8_235 = Self::__fma(
@@ -3032,13 +2959,12 @@ impl Puma560 {
         );
         let v8_237 = v8_c4 * v8_c4 * v8_180;
         let v8_238 = v8_c4 * v8_229;
-        let v8_239 = v8_238;
-        let v8_241 = Self::__fma(v8_226, v8_s4, v8_239);
+        let v8_241 = Self::__fma(v8_226, v8_s4, v8_238);
         let v8_243 = v8_s4 * v8_238;
         let v8_244 = Self::__fma(
             v8_241,
             v8_s4,
-            Self::__fma(0.000864288, v8_101, Self::__fma(0.000116928, v8_237, v8_243)),
+            Self::__fma(0.000864288, v8_100, Self::__fma(0.000116928, v8_237, v8_243)),
         );
         let v8_246 = Self::__fma(v8_244, v8_c13, v8_235 * v8_s13);
         let v8_250 = Self::__fma(
@@ -3050,7 +2976,7 @@ impl Puma560 {
         let v8_254 = Self::__fma(
             v8_231,
             v8_c4,
-            Self::__fma(0.000864288, v8_101, Self::__fma(0.000116928, v8_252, -v8_243)),
+            Self::__fma(0.000864288, v8_100, Self::__fma(0.000116928, v8_252, -v8_243)),
         );
         let v8_256 = Self::__fma(v8_254, v8_s13, v8_250 * v8_c13);
         let v8_258 = Self::__fma(
@@ -3065,17 +2991,16 @@ impl Puma560 {
             Self::__fma(0.5, v8_215, Self::__fma(0.5, v8_176, 0.5 * v8_89)),
         );
         let v8_262 = -v8_225 + (-0.001373904);
-        let v8_264 = Self::__fma(0.001243584, v8_181, v8_228 + 0.0047376);
+        let v8_264 = Self::__fma(0.001243584, v8_180, v8_228 + 0.0047376);
         let v8_266 = Self::__fma(v8_264, v8_c4, v8_262 * v8_s4);
-        let v8_267 = v8_266;
         let v8_268 = v8_182 * v8_s4;
         let v8_269 = Self::__fma(
             (-0.15005),
-            v8_126,
+            v8_125,
             Self::__fma(
                 0.0203,
                 v8_268,
-                Self::__fma((-0.01842839075), v8_s4, -v8_267 + (-0.023751)),
+                Self::__fma((-0.01842839075), v8_s4, -v8_266 + (-0.023751)),
             ),
         );
         let v8_271 = v8_182 * v8_c4;
@@ -3098,7 +3023,7 @@ impl Puma560 {
         let v8_279 = Self::__fma(v8_c13, v8_277, -(v8_s13) * v8_269);
         let v8_281 = v8_c4 * v8_59;
         let v8_282 = v8_45 * v8_s2;
-        let v8_283 = Self::__fma(0.001243584, v8_60, v8_282);
+        let v8_283 = Self::__fma(0.001243584, v8_59, v8_282);
         let v8_285 = v8_52 * v8_222;
         let v8_287 = Self::__fma(
             -(v8_c4),
@@ -3109,7 +3034,7 @@ impl Puma560 {
                 Self::__fma(
                     (-0.000432144),
                     v8_20,
-                    Self::__fma((-0.001243584), v8_60, (-0.000058464) * v8_281),
+                    Self::__fma((-0.001243584), v8_59, (-0.000058464) * v8_281),
                 ),
             ),
         );
@@ -3125,22 +3050,20 @@ impl Puma560 {
         );
         let v8_294 = Self::__fma(v8_c13, v8_292, v8_287 * v8_s13);
         let v8_296 = v8_s4 * v8_100;
-        let v8_297 = v8_218;
         let v8_300 = Self::__fma(v8_91 * v8_s2, v8_s2, -v8_95);
         let v8_301 = Self::__fma(v8_c2 * v8_c2, v8_93, v8_300);
         let v8_302 = -v8_301;
-        let v8_304 = Self::__fma(0.001243584, v8_101, v8_99);
+        let v8_304 = Self::__fma(0.001243584, v8_100, v8_99);
         let v8_306 = Self::__fma(
             -(v8_304),
             v8_c4,
             Self::__fma(
                 -(v8_302),
                 v8_s4,
-                Self::__fma((-0.000432144), v8_297, (-0.000058464) * v8_296),
+                Self::__fma((-0.000432144), v8_218, (-0.000058464) * v8_296),
             ),
         );
         let v8_308 = v8_c4 * v8_100;
-        let v8_309 = v8_216;
         let v8_312 = Self::__fma(
             -(v8_302),
             v8_c4,
@@ -3149,8 +3072,8 @@ impl Puma560 {
                 v8_s4,
                 Self::__fma(
                     (-0.001243584),
-                    v8_101,
-                    Self::__fma((-0.000432144), v8_309, (-0.000058464) * v8_308),
+                    v8_100,
+                    Self::__fma((-0.000432144), v8_216, (-0.000058464) * v8_308),
                 ),
             ),
         );
@@ -3174,45 +3097,43 @@ impl Puma560 {
         let v8_329 = Self::__fma(v8_c0, v8_c4, -v8_296);
         let v8_330 = 0.00004 * v8_329;
         let v8_332 = Self::__fma(-(v8_330), v8_s13, v8_327);
-        let v8_334 = Self::__fma((-0.000432144), v8_38, (-0.000058464) * v8_60);
+        let v8_334 = Self::__fma((-0.000432144), v8_38, (-0.000058464) * v8_59);
         let v8_336 = Self::__fma(0.00024216, v8_33, 0.0004);
         let v8_337 = Self::__fma((-0.001243584), v8_c0, -v8_336);
         let v8_338 = v8_s2 * v8_337;
-        let v8_339 = v8_338;
-        let v8_340 = Self::__fma(0.000432144, v8_s0, -v8_339);
+        let v8_340 = Self::__fma(0.000432144, v8_s0, -v8_338);
         let v8_342 = Self::__fma(v8_340, v8_s4, v8_334 * v8_c4);
-        let v8_343 = Self::__fma((-0.001243584), v8_60, v8_342);
+        let v8_343 = Self::__fma((-0.001243584), v8_59, v8_342);
         let v8_347 = Self::__fma(v8_340, v8_c4, -(v8_334) * v8_s4);
         let v8_348 = v8_347 * v8_c13;
         let v8_349 = Self::__fma(-(v8_343), v8_s13, v8_348);
         let v8_353 = Self::__fma(
             0.001243584,
             v8_s0,
-            Self::__fma((-0.00034), v8_27, v8_35),
+            Self::__fma((-0.00034), v8_26, v8_35),
         );
         let v8_354 = v8_c2 * v8_353;
         let v8_356 = Self::__fma(
             (-0.000058464),
-            v8_101,
-            Self::__fma(0.000432144, v8_181, Self::__fma(0.00034, v8_43, v8_39 + 0.0013)),
+            v8_100,
+            Self::__fma(0.000432144, v8_180, Self::__fma(0.00034, v8_43, v8_39 + 0.0013)),
         );
         let v8_358 = Self::__fma(v8_356, v8_c4, v8_s4 * v8_354);
-        let v8_359 = Self::__fma((-0.001243584), v8_101, v8_358);
+        let v8_359 = Self::__fma((-0.001243584), v8_100, v8_358);
         let v8_363 = Self::__fma(-(v8_356), v8_s4, v8_c4 * v8_354);
         let v8_364 = v8_363 * v8_c13;
         let v8_365 = Self::__fma(-(v8_359), v8_s13, v8_364);
         let v8_367 = Self::__fma((-0.15005), v8_123, -v8_264);
-        let v8_369 = Self::__fma((-0.00288), v8_101, 0.025375);
+        let v8_369 = Self::__fma((-0.00288), v8_100, 0.025375);
         let v8_370 = Self::__fma(
             0.0203,
             v8_182,
             Self::__fma((-0.15005), v8_369, -v8_262),
         );
         let v8_372 = Self::__fma(v8_370, v8_s4, v8_367 * v8_c4);
-        let v8_373 = v8_372;
         let v8_377 = Self::__fma(v8_370, v8_c4, -(v8_367) * v8_s4);
         let v8_378 = v8_377 * v8_c13;
-        let v8_379 = Self::__fma(-(v8_373), v8_s13, v8_378);
+        let v8_379 = Self::__fma(-(v8_372), v8_s13, v8_378);
         let v8_381 = Self::__fma(qd[2], v8_379, v8_365 * qd[3]);
         let v8_382 = Self::__fma(v8_213, qd[0], v8_381);
         let v8_383 = Self::__fma(v8_349, qd[4], v8_382);
@@ -3230,11 +3151,11 @@ impl Puma560 {
         let v8_405 = Self::__fma(v8_320, qd[1], v8_404);
         let v8_406 = Self::__fma(v8_396, qd[4], v8_405);
         let v8_407 = Self::__fma(qd[5], v8_392, v8_406);
-        let v8_408 = Self::__fma((-0.001243584), v8_101, -v8_99);
+        let v8_408 = Self::__fma((-0.001243584), v8_100, -v8_99);
         let v8_410 = Self::__fma(
             (-0.000058464),
-            v8_101,
-            Self::__fma((-0.000432144), v8_181, v8_301),
+            v8_100,
+            Self::__fma((-0.000432144), v8_180, v8_301),
         );
         let v8_412 = Self::__fma(v8_410, v8_c4, -(v8_s4) * v8_408);
         let v8_416 = Self::__fma(v8_408, v8_c4, v8_410 * v8_s4);
@@ -3242,13 +3163,12 @@ impl Puma560 {
         let v8_421 = Self::__fma(
             0.000432144,
             v8_s0,
-            Self::__fma((-0.001243584), v8_60, -v8_282),
+            Self::__fma((-0.001243584), v8_59, -v8_282),
         );
-        let v8_423 = v8_285;
         let v8_424 = Self::__fma(
             0.000432144,
             v8_38,
-            Self::__fma((-0.000058464), v8_60, -v8_423),
+            Self::__fma((-0.000058464), v8_59, -v8_285),
         );
         let v8_426 = Self::__fma(v8_424, v8_c4, -(v8_s4) * v8_421);
         let v8_430 = Self::__fma(v8_424, v8_s4, v8_c4 * v8_421);
@@ -3257,12 +3177,12 @@ impl Puma560 {
         let v8_435 = Self::__fma(qd[3], v8_418, v8_434);
         let v8_436 = Self::__fma(v8_388, qd[2], Self::__fma(0.5, v8_435, 0.5 * v8_407));
         let v8_437 = v8_s2 * v8_353;
-        let v8_439 = Self::__fma(0.000432144, v8_101, 0.000058464 * v8_181);
+        let v8_439 = Self::__fma(0.000432144, v8_100, 0.000058464 * v8_180);
         let v8_440 = v8_439 * v8_c4;
         let v8_441 = Self::__fma(
             -(v8_s4),
             v8_437,
-            Self::__fma(0.001243584, v8_181, v8_440),
+            Self::__fma(0.001243584, v8_180, v8_440),
         );
         let v8_443 = v8_439 * v8_s4;
         let v8_445 = Self::__fma(-(v8_c4), v8_437, -v8_443);
@@ -3270,7 +3190,7 @@ impl Puma560 {
         let v8_450 = v8_c13 * v8_218;
         let v8_451 = v8_s13 * v8_216;
         let v8_452 = Self::__fma(0.00004, v8_451, 0.00004 * v8_450);
-        let v8_455 = Self::__fma((-0.000058464), v8_38, 0.000432144 * v8_60);
+        let v8_455 = Self::__fma((-0.000058464), v8_38, 0.000432144 * v8_59);
         let v8_458 = Self::__fma(-(v8_337), v8_18, -(v8_455) * v8_s4);
         let v8_462 = Self::__fma(
             v8_455,
@@ -3293,7 +3213,7 @@ impl Puma560 {
             Self::__fma(
                 (-0.000058464),
                 v8_38,
-                Self::__fma((-0.00068), v8_27, 0.000432144 * v8_60),
+                Self::__fma((-0.00068), v8_26, 0.000432144 * v8_59),
             ),
         );
         let v8_475 = Self::__fma(
@@ -3306,11 +3226,11 @@ impl Puma560 {
         let v8_485 = Self::__fma(v8_402, qd[2], v8_365 * qd[1]);
         let v8_486 = Self::__fma(qd[4], v8_481, v8_485);
         let v8_487 = Self::__fma(qd[3], v8_447, Self::__fma(0.5, v8_486, 0.5 * v8_470));
-        let v8_488 = Self::__fma((-0.001243584), v8_181, 0.000432144 * v8_c0);
+        let v8_488 = Self::__fma((-0.001243584), v8_180, 0.000432144 * v8_c0);
         let v8_490 = Self::__fma(
             v8_488,
             v8_s4,
-            Self::__fma(0.001243584, v8_181, v8_440),
+            Self::__fma(0.001243584, v8_180, v8_440),
         );
         let v8_493 = Self::__fma(v8_488, v8_c4, -v8_443);
         let v8_495 = Self::__fma(v8_493, v8_s13, v8_c13 * v8_490);
@@ -3350,7 +3270,7 @@ impl Puma560 {
             Self::__fma(
                 0.000116928,
                 v8_252,
-                Self::__fma(0.000116928, v8_237, 0.002487168 * v8_309),
+                Self::__fma(0.000116928, v8_237, 0.002487168 * v8_216),
             ),
         );
         let v8_526 = qd[3] * v8_525;
@@ -3376,7 +3296,7 @@ impl Puma560 {
         let v8_543 = Self::__fma(
             (-2.0),
             v8_225,
-            Self::__fma(0.000116928, v8_181, 0.001243584 * v8_309),
+            Self::__fma(0.000116928, v8_180, 0.001243584 * v8_216),
         );
         let v8_545 = Self::__fma(
             0.001243584,
@@ -3393,15 +3313,13 @@ impl Puma560 {
             qd[2],
             Self::__fma(0.5, v8_547, Self::__fma(0.5, v8_542, 0.000621792 * v8_534)),
         );
-        let v8_549 = v8_354;
-        let v8_550 = Self::__fma(0.001243584, v8_296, -v8_549);
+        let v8_550 = Self::__fma(0.001243584, v8_296, -v8_354);
         let v8_552 = qd[5] * v8_100;
         let v8_553 = qd[2] * v8_216;
         let v8_554 = v8_s2 * v8_471;
-        let v8_555 = v8_554;
-        let v8_556 = Self::__fma(0.001243584, v8_291, -v8_555);
+        let v8_556 = Self::__fma(0.001243584, v8_291, -v8_554);
         let v8_557 = v8_556 * qd[4];
-        let v8_562 = Self::__fma(0.001243584, v8_291, v8_339);
+        let v8_562 = Self::__fma(0.001243584, v8_291, v8_338);
         let v8_564 = Self::__fma(v8_562, qd[4], v8_543 * qd[2]);
         let v8_565 = Self::__fma(v8_365, qd[0], -v8_564);
         let v8_566 = Self::__fma(v8_314, qd[0], -v8_565);
@@ -3422,7 +3340,7 @@ impl Puma560 {
         let v8_569 = Self::__fma(
             (-0.001243584),
             v8_329,
-            Self::__fma((-0.001243584), v8_101, (-0.000058464) * v8_c0),
+            Self::__fma((-0.001243584), v8_100, (-0.000058464) * v8_c0),
         );
         let v8_571 = qd[5] * v8_59;
         let v8_574 = Self::__fma(qd[3], v8_562, v8_535 * qd[2]);
@@ -3444,7 +3362,7 @@ impl Puma560 {
             v8_547,
             Self::__fma((-0.5), v8_542, (-0.000621792) * v8_534),
         );
-        let v8_592 = Self::__fma((-2.0), v8_225, 0.000116928 * v8_181);
+        let v8_592 = Self::__fma((-2.0), v8_225, 0.000116928 * v8_180);
         let v8_593 = qd[3] * v8_592;
         let v8_594 = Self::__fma(
             (-0.000116928),
@@ -3473,7 +3391,7 @@ impl Puma560 {
             ),
         );
         let v8_610 = qd[3] * v8_338;
-        let v8_611 = Self::__fma((-0.001243584), v8_101, (-0.000058464) * v8_c0);
+        let v8_611 = Self::__fma((-0.001243584), v8_100, (-0.000058464) * v8_c0);
         let v8_619 = Self::__fma(qd[2], v8_594, v8_545 * qd[1]);
         let v8_620 = Self::__fma(qd[3], v8_554, -v8_619);
         let v8_621 = Self::__fma(v8_535, qd[1], v8_620);

@@ -239,7 +239,6 @@ impl Tree5 {
     ) -> ::nalgebra::SVector<f64, 5> {
         let (v1_s0, v1_c0) = Self::__sin_cos(q[1]);
         let v1_3 = v1_c0 * self.g;
-        let v1_4 = v1_3;
         let (v1_s5, v1_c5) = Self::__sin_cos(q[2]);
         let v1_11 = v1_s0 * self.g;
         let v1_13 = Self::__fma(-(v1_s5), v1_11, v1_c5 * v1_3);
@@ -247,30 +246,26 @@ impl Tree5 {
         let v1_18 = Self::__fma(v1_s5, v1_3, v1_c5 * v1_11);
         let v1_19 = self.m3 * v1_18;
         let v1_21 = Self::__fma(v1_s5, v1_19, v1_c5 * v1_14);
-        let v1_22 = Self::__fma(1.4, v1_4, v1_21);
+        let v1_22 = Self::__fma(1.4, v1_3, v1_21);
         let v1_23 = Self::__fma(
             0.01,
             v1_21,
-            Self::__fma((-0.014), v1_4, (-0.15) * v1_22),
+            Self::__fma((-0.014), v1_3, (-0.15) * v1_22),
         );
-        let v1_25 = v1_11;
         let v1_28 = Self::__fma(-(v1_c5), v1_19, v1_s5 * v1_14);
-        let v1_29 = Self::__fma(1.4, v1_25, -v1_28);
-        let v1_30 = Self::__fma(0.01, v1_28, Self::__fma(0.15, v1_29, 0.014 * v1_25));
+        let v1_29 = Self::__fma(1.4, v1_11, -v1_28);
+        let v1_30 = Self::__fma(0.01, v1_28, Self::__fma(0.15, v1_29, 0.014 * v1_11));
         let v1_32 = Self::__fma(v1_c0, v1_30, v1_23 * v1_s0);
-        let v1_33 = v1_14;
-        let v1_34 = Self::__fma((-0.21), v1_4, Self::__fma(0.15, v1_33, 0.3 * v1_22));
+        let v1_34 = Self::__fma((-0.21), v1_3, Self::__fma(0.15, v1_14, 0.3 * v1_22));
         let v1_35 = 0.15 * v1_14;
         let (v1_s36, v1_c36) = Self::__sin_cos(q[3]);
         let v1_38 = v1_s36 * self.g;
-        let v1_39 = v1_38;
         let v1_42 = v1_c36 * self.g;
         let v1_43 = q[4] * v1_42;
-        let v1_44 = v1_42;
         let v1_45 = Self::__fma(
             (-0.044),
-            v1_44,
-            Self::__fma(0.7, v1_43, (-0.418) * v1_39),
+            v1_42,
+            Self::__fma(0.7, v1_43, (-0.418) * v1_38),
         );
         let v1_46 = 0.7 * v1_38;
         <::nalgebra::SVector<f64, 5>>::from([v1_32, v1_34, v1_35, v1_45, v1_46])
@@ -779,14 +774,11 @@ impl Tree5 {
         let v3_12 = qd[0] * qd[0] * v3_s1 * v3_s1;
         let v3_14 = v3_s1 * qd[0];
         let v3_15 = qd[3] * v3_14;
-        let v3_16 = v3_15;
-        let v3_18 = Self::__fma(qdd[0], v3_c1, -v3_16);
+        let v3_18 = Self::__fma(qdd[0], v3_c1, -v3_15);
         let v3_21 = qd[4] * v3_7;
-        let v3_22 = v3_7;
-        let v3_23 = Self::__fma(0.3, qd[3], 0.15 * v3_22);
+        let v3_23 = Self::__fma(0.3, qd[3], 0.15 * v3_7);
         let v3_24 = v3_23 * v3_7;
         let v3_25 = v3_c1 * v3_c1 * qd[0] * qd[0];
-        let v3_26 = v3_25;
         let v3_28 = Self::__fma(
             q[4],
             v3_15,
@@ -795,7 +787,7 @@ impl Tree5 {
                 v3_18,
                 Self::__fma(
                     (-0.05),
-                    v3_26,
+                    v3_25,
                     Self::__fma(
                         (-2.0),
                         v3_21,
@@ -818,8 +810,7 @@ impl Tree5 {
         let v3_38 = pi[0] * v3_14;
         let v3_39 = pi[0] * qd[3];
         let v3_40 = Self::__fma(0.181, v3_39, 0.0004 * v3_38);
-        let v3_42 = v3_30;
-        let v3_43 = Self::__fma(0.09404, v3_42, 0.00364 * v3_38);
+        let v3_43 = Self::__fma(0.09404, v3_30, 0.00364 * v3_38);
         let v3_45 = v3_s1 * qd[0] * qd[0];
         let v3_46 = v3_c1 * v3_45;
         let v3_47 = pi[0] * v3_46;
@@ -860,7 +851,7 @@ impl Tree5 {
             ),
         );
         let v3_61 = pi[0] * qd[3] * qd[3];
-        let v3_62 = Self::__fma((-0.026), v3_42, 0.208 * v3_38);
+        let v3_62 = Self::__fma((-0.026), v3_30, 0.208 * v3_38);
         let v3_64 = Self::__fma(
             -(v3_62),
             v3_14,
@@ -875,16 +866,14 @@ impl Tree5 {
         let v3_81 = v3_c67 * qd[0];
         let v3_83 = Self::__fma(v3_s75, v3_81, v3_c75 * v3_78);
         let v3_84 = v3_83 * pi[1];
-        let v3_85 = v3_84;
-        let v3_86 = Self::__fma(-(v3_70), v3_73, (-0.0015) * v3_85);
+        let v3_86 = Self::__fma(-(v3_70), v3_73, (-0.0015) * v3_84);
         let v3_89 = Self::__fma(v3_c75, v3_81, -(v3_s75) * v3_78);
         let v3_93 = qdd[2] + qdd[1];
         let v3_94 = v3_93 * pi[1];
         let v3_95 = qd[1] * v3_81;
         let v3_97 = Self::__fma(qdd[0], v3_s67, v3_95);
         let v3_99 = qd[1] * v3_78;
-        let v3_100 = v3_99;
-        let v3_102 = Self::__fma(qdd[0], v3_c67, -v3_100);
+        let v3_102 = Self::__fma(qdd[0], v3_c67, -v3_99);
         let v3_105 = Self::__fma(
             qd[2],
             v3_89,
@@ -900,8 +889,7 @@ impl Tree5 {
         let v3_112 = Self::__fma(0.003, pi[1], (-0.0016) * pi[0]);
         let v3_114 = Self::__fma(v3_112, v3_78, qd[1] * v3_110);
         let v3_116 = Self::__fma(0.3, pi[1], 0.21 * pi[0]);
-        let v3_117 = v3_78;
-        let v3_118 = Self::__fma(0.3, qd[1], (-0.15) * v3_117);
+        let v3_118 = Self::__fma(0.3, qd[1], (-0.15) * v3_78);
         let v3_119 = v3_118 * v3_78;
         let v3_120 = qd[0] * qd[0] * v3_c67 * v3_c67;
         let v3_121 = Self::__fma((-0.3), v3_102, Self::__fma((-0.15), v3_120, v3_119));
@@ -994,12 +982,11 @@ impl Tree5 {
             ),
         );
         let v3_174 = pi[0] * v3_25;
-        let v3_176 = v3_46;
-        let v3_178 = v3_16 + v3_18;
+        let v3_178 = v3_15 + v3_18;
         let v3_179 = Self::__fma(
             -(self.g),
             v3_s1,
-            Self::__fma(0.15, v3_178, Self::__fma(0.3, qdd[3], (-0.3) * v3_176)),
+            Self::__fma(0.15, v3_178, Self::__fma(0.3, qdd[3], (-0.3) * v3_46)),
         );
         let v3_182 = Self::__fma(
             -(q[4] * qd[3]),
@@ -1014,7 +1001,7 @@ impl Tree5 {
             q[4],
             Self::__fma((-0.05), v3_184, (-0.07) * v3_29),
         );
-        let v3_188 = Self::__fma(0.0004, v3_39, 0.00364 * v3_42);
+        let v3_188 = Self::__fma(0.0004, v3_39, 0.00364 * v3_30);
         let v3_192 = Self::__fma(
             v3_62,
             v3_7,
@@ -1163,14 +1150,12 @@ impl Tree5 {
         let v4_10 = qd[0] * qd[0] * v4_s1 * v4_s1;
         let v4_12 = qd[4] * v4_7;
         let v4_13 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_14 = v4_7;
-        let v4_15 = Self::__fma(0.3, qd[3], 0.15 * v4_14);
+        let v4_15 = Self::__fma(0.3, qd[3], 0.15 * v4_7);
         let v4_16 = v4_15 * v4_7;
         let v4_18 = v4_s1 * qd[3];
         let v4_19 = qd[0] * v4_18;
-        let v4_20 = v4_19;
         let v4_21 = qdd[0] * v4_c1;
-        let v4_22 = -v4_20 + v4_21;
+        let v4_22 = -v4_19 + v4_21;
         let v4_25 = Self::__fma(-(q[4]), v4_19, q[4] * v4_22);
         let v4_26 = v4_16 - v4_25;
         let v4_27 = Self::__fma(
@@ -1195,7 +1180,7 @@ impl Tree5 {
         let v4_46 = self.g * v4_s1;
         let v4_47 = qd[0] * qd[0] * v4_31;
         let v4_48 = v4_47 - qdd[3];
-        let v4_49 = v4_20 + v4_22;
+        let v4_49 = v4_19 + v4_22;
         let v4_50 = Self::__fma(0.15, v4_49, Self::__fma((-0.3), v4_48, -v4_46));
         let v4_53 = Self::__fma(
             -(q[4] * qd[3]),
@@ -1209,15 +1194,14 @@ impl Tree5 {
         let v4_55 = Self::__fma(v4_27, q[4], (-0.05) * v4_53);
         let v4_56 = Self::__fma((-0.15), v4_53, -v4_55);
         let v4_58 = Self::__fma(v4_56, v4_c1, -(v4_43) * v4_s1);
-        let v4_59 = v4_48;
-        let v4_60 = v4_59 * v4_c1;
+        let v4_60 = v4_48 * v4_c1;
         let v4_61 = -v4_9 + v4_8;
         let v4_62 = qd[3] * qd[3];
         let v4_63 = -v4_10 - v4_62;
         let v4_64 = Self::__fma(0.15, v4_10, Self::__fma((-0.3), v4_9, v4_16));
         let v4_65 = Self::__fma((-0.15), v4_63, Self::__fma((-0.3), v4_61, -v4_64));
         let v4_67 = Self::__fma(-(v4_s1), v4_65, (-0.15) * v4_60);
-        let v4_69 = Self::__fma((-2.0), v4_20, v4_21);
+        let v4_69 = Self::__fma((-2.0), v4_19, v4_21);
         let v4_71 = Self::__fma(v4_69, v4_s1, v4_61 * v4_c1);
         let (v4_s73, v4_c73) = Self::__sin_cos(q[1]);
         let v4_75 = v4_c73 * qd[0];
@@ -1227,20 +1211,18 @@ impl Tree5 {
         let (v4_s80, v4_c80) = Self::__sin_cos(q[2]);
         let v4_84 = v4_s73 * qd[0];
         let v4_85 = qd[1] * v4_84;
-        let v4_86 = v4_85;
         let v4_87 = qdd[0] * v4_c73;
-        let v4_88 = -v4_86 + v4_87;
+        let v4_88 = -v4_85 + v4_87;
         let v4_93 = Self::__fma(v4_c80, v4_75, -(v4_s80) * v4_84);
         let v4_95 = Self::__fma(qd[2], v4_93, v4_s80 * v4_88);
         let v4_96 = Self::__fma(v4_79, v4_c80, v4_95);
-        let v4_97 = v4_96;
         let v4_99 = qd[2] + qd[1];
         let v4_102 = Self::__fma(v4_s80, v4_75, v4_c80 * v4_84);
         let v4_103 = v4_99 * v4_102;
         let v4_104 = v4_s80 * v4_103;
-        let v4_105 = Self::__fma(v4_97, v4_c80, -v4_104);
+        let v4_105 = Self::__fma(v4_96, v4_c80, -v4_104);
         let v4_107 = v4_c80 * v4_103;
-        let v4_109 = Self::__fma(v4_97, v4_s80, v4_107);
+        let v4_109 = Self::__fma(v4_96, v4_s80, v4_107);
         let v4_111 = Self::__fma(v4_109, v4_c73, v4_105 * v4_s73);
         let v4_112 = v4_99 * v4_93;
         let v4_114 = Self::__fma(v4_s80, v4_112, -v4_107);
@@ -1251,19 +1233,17 @@ impl Tree5 {
         let v4_125 = Self::__fma(-(qd[0] * qd[0] * v4_s73), v4_s73, v4_123);
         let v4_127 = qd[0] * qd[0] * v4_c73 * v4_s73;
         let v4_129 = v4_127 + qdd[1];
-        let v4_130 = v4_129;
-        let v4_131 = v4_130 * v4_s73;
+        let v4_131 = v4_129 * v4_s73;
         let v4_132 = Self::__fma(v4_125, v4_c73, v4_131);
         let v4_133 = -v4_13 - v4_62;
         let v4_134 = v4_10 + v4_133;
         let v4_135 = Self::__fma((-0.15), v4_134, Self::__fma(0.3, v4_9, -v4_16));
-        let v4_137 = Self::__fma(2.0, v4_20, -v4_21);
+        let v4_137 = Self::__fma(2.0, v4_19, -v4_21);
         let v4_138 = v4_47 + qdd[3];
-        let v4_139 = v4_138;
-        let v4_140 = Self::__fma((-0.15), v4_139, (-0.3) * v4_137);
+        let v4_140 = Self::__fma((-0.15), v4_138, (-0.3) * v4_137);
         let v4_142 = Self::__fma(-(v4_140), v4_s1, v4_135 * v4_c1);
         let v4_143 = -v4_138;
-        let v4_144 = v4_20 - v4_22;
+        let v4_144 = v4_19 - v4_22;
         let v4_145 = Self::__fma((-0.3), v4_144, 0.1 * v4_143);
         let v4_148 = Self::__fma(
             v4_144,
@@ -1286,11 +1266,10 @@ impl Tree5 {
         let v4_151 = Self::__fma(v4_149, v4_c1, -(v4_s1) * v4_145);
         let v4_154 = Self::__fma(-(v4_7), v4_18, v4_c1 * v4_22);
         let v4_155 = -v4_10 + v4_62;
-        let v4_158 = Self::__fma(v4_s1, v4_139, v4_155 * v4_c1);
-        let v4_159 = v4_84;
-        let v4_160 = Self::__fma(0.3, qd[1], (-0.15) * v4_159);
+        let v4_158 = Self::__fma(v4_s1, v4_138, v4_155 * v4_c1);
+        let v4_160 = Self::__fma(0.3, qd[1], (-0.15) * v4_84);
         let v4_161 = v4_160 * v4_84;
-        let v4_162 = Self::__fma(2.0, v4_86, -v4_87);
+        let v4_162 = Self::__fma(2.0, v4_85, -v4_87);
         let v4_163 = qd[0] * qd[0] * v4_c73 * v4_c73;
         let v4_164 = -v4_123 - v4_163;
         let v4_165 = Self::__fma(
@@ -1354,7 +1333,6 @@ impl Tree5 {
         let v4_174 = v4_99 * v4_99;
         let v4_176 = Self::__fma(-(v4_93), v4_93, -v4_174);
         let v4_178 = Self::__fma(v4_176, v4_s80, v4_172 * v4_c80);
-        let v4_179 = v4_103;
         let v4_183 = Self::__fma(-(v4_88), v4_c80, v4_79 * v4_s80);
         let v4_184 = Self::__fma(v4_102, qd[2], v4_183);
         let v4_185 = -v4_184;
@@ -1364,10 +1342,10 @@ impl Tree5 {
             Self::__fma(
                 (-0.15),
                 v4_163,
-                Self::__fma((-0.25), v4_185, Self::__fma(0.25, v4_179, v4_161)),
+                Self::__fma((-0.25), v4_185, Self::__fma(0.25, v4_103, v4_161)),
             ),
         );
-        let v4_187 = -v4_179 - v4_184;
+        let v4_187 = -v4_103 - v4_184;
         let v4_188 = Self::__fma(0.25, v4_187, -v4_186);
         let v4_190 = Self::__fma(-(v4_188), v4_s80, (-0.15) * v4_178);
         let v4_194 = Self::__fma(v4_176, v4_c80, -(v4_172) * v4_s80);
@@ -1378,8 +1356,7 @@ impl Tree5 {
         );
         let v4_198 = Self::__fma(v4_196, v4_c73, v4_190 * v4_s73);
         let v4_200 = Self::__fma(v4_102, v4_102, -v4_174);
-        let v4_202 = v4_171;
-        let v4_203 = v4_169 + v4_202;
+        let v4_203 = v4_169 + v4_171;
         let v4_204 = -v4_203;
         let v4_206 = Self::__fma(v4_s80, v4_204, v4_200 * v4_c80);
         let v4_210 = Self::__fma(-(v4_200), v4_s80, v4_204 * v4_c80);
@@ -1414,7 +1391,7 @@ impl Tree5 {
         let v4_216 = Self::__fma(
             0.15,
             v4_215,
-            Self::__fma(0.3, v4_129, Self::__fma(0.3, v4_130, v4_214)),
+            Self::__fma(0.3, v4_129, Self::__fma(0.3, v4_129, v4_214)),
         );
         let v4_217 = Self::__fma(
             (-0.0825),
@@ -1427,7 +1404,7 @@ impl Tree5 {
                     v4_216,
                     Self::__fma(
                         0.008,
-                        v4_202,
+                        v4_171,
                         Self::__fma(0.006, v4_169, (-0.0855) * v4_127),
                     ),
                 ),
@@ -1445,8 +1422,7 @@ impl Tree5 {
             Self::__fma(-(v4_218), v4_c80, (-0.25) * v4_203),
         );
         let v4_225 = Self::__fma(0.25, v4_172, Self::__fma(0.3, v4_178, -v4_224));
-        let v4_226 = v4_112;
-        let v4_227 = -v4_226 + v4_96;
+        let v4_227 = -v4_112 + v4_96;
         let v4_228 = Self::__fma(
             (-0.09),
             v4_129,
@@ -1464,7 +1440,7 @@ impl Tree5 {
         let v4_230 = Self::__fma(
             0.05,
             v4_229,
-            Self::__fma(0.008, v4_202, Self::__fma(0.006, v4_169, 0.1 * qd[2])),
+            Self::__fma(0.008, v4_171, Self::__fma(0.006, v4_169, 0.1 * qd[2])),
         );
         let v4_231 = Self::__fma(0.25, v4_172, -v4_224);
         let v4_232 = Self::__fma(
@@ -1477,7 +1453,7 @@ impl Tree5 {
         let v4_235 = Self::__fma(
             0.15,
             v4_49,
-            Self::__fma((-0.3), v4_48, Self::__fma((-0.3), v4_59, -v4_46)),
+            Self::__fma((-0.3), v4_48, Self::__fma((-0.3), v4_48, -v4_46)),
         );
         let v4_236 = v4_10 - v4_13;
         let v4_238 = Self::__fma(
@@ -1547,12 +1523,10 @@ impl Tree5 {
         let (v6_s3, v6_c3) = Self::__sin_cos(q[3]);
         let v6_5 = v6_c0 * v6_s3;
         let v6_7 = v6_c3 * v6_c0;
-        let v6_8 = v6_7;
         let v6_11 = Self::__fma(q[4], v6_7, Self::__fma((-0.1), v6_s0, (-0.3) * v6_5));
         let v6_12 = -(v6_c0);
         let v6_13 = v6_s0 * v6_s3;
         let v6_14 = v6_c3 * v6_s0;
-        let v6_15 = v6_14;
         let v6_17 = Self::__fma(q[4], v6_14, Self::__fma((-0.3), v6_13, 0.1 * v6_c0));
         let v6_19 = -(v6_c3);
         let v6_21 = Self::__fma(v6_s3, q[4], Self::__fma(0.3, v6_c3, 0.4));
@@ -1560,11 +1534,11 @@ impl Tree5 {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
             m[(0, 0)] = v6_s0;
             m[(0, 1)] = v6_5;
-            m[(0, 2)] = v6_8;
+            m[(0, 2)] = v6_7;
             m[(0, 3)] = v6_11;
             m[(1, 0)] = v6_12;
             m[(1, 1)] = v6_13;
-            m[(1, 2)] = v6_15;
+            m[(1, 2)] = v6_14;
             m[(1, 3)] = v6_17;
             m[(2, 1)] = v6_19;
             m[(2, 2)] = v6_s3;
@@ -1590,11 +1564,9 @@ impl Tree5 {
         let v7_13 = Self::__fma(v7_s3, q[4], 0.3 * v7_c3);
         let v7_14 = -(v7_c0 * v7_13);
         let v7_15 = v7_c3 * v7_c0;
-        let v7_16 = v7_15;
         let v7_17 = v7_c0 * v7_s3;
         let v7_19 = Self::__fma(q[4], v7_15, Self::__fma((-0.1), v7_s0, (-0.3) * v7_17));
         let v7_20 = -(v7_s0 * v7_13);
-        let v7_21 = v7_8;
         let v7_23 = Self::__fma((-0.3), v7_5, Self::__fma(0.1, v7_c0, v7_9));
         let v7_25 = Self::__fma(v7_23, v7_s0, v7_c0 * v7_19);
         let v7_26 = -(v7_c0);
@@ -1602,10 +1574,10 @@ impl Tree5 {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
             m[(0, 0)] = v7_10;
             m[(0, 3)] = v7_14;
-            m[(0, 4)] = v7_16;
+            m[(0, 4)] = v7_15;
             m[(1, 0)] = v7_19;
             m[(1, 3)] = v7_20;
-            m[(1, 4)] = v7_21;
+            m[(1, 4)] = v7_8;
             m[(2, 3)] = v7_25;
             m[(2, 4)] = v7_s3;
             m[(3, 3)] = v7_s0;
@@ -1629,8 +1601,7 @@ impl Tree5 {
         let v8_6 = self.m3 * v8_s4;
         let v8_7 = v8_s1 * v8_6;
         let v8_9 = self.m3 * v8_c4;
-        let v8_10 = v8_9;
-        let v8_11 = Self::__fma(0.15, v8_10, (-0.21));
+        let v8_11 = Self::__fma(0.15, v8_9, (-0.21));
         let v8_14 = Self::__fma(v8_11, v8_c1, (-0.15) * v8_7);
         let v8_15 = v8_s1 * v8_14;
         let v8_16 = self.m3 + 1.4;
@@ -1736,40 +1707,34 @@ impl Tree5 {
             Self::__fma(0.5, v8_100, Self::__fma(0.5, v8_83, 0.5 * v8_55)),
         );
         let v8_107 = Self::__fma((-0.01), self.m3, 0.014);
-        let v8_108 = Self::__fma(0.15, v8_10, Self::__fma(0.3, v8_16, (-0.21)));
+        let v8_108 = Self::__fma(0.15, v8_9, Self::__fma(0.3, v8_16, (-0.21)));
         let v8_109 = Self::__fma(
             (-0.15),
             v8_108,
-            Self::__fma((-0.3), v8_107, Self::__fma(0.0015, v8_10, 0.0026)),
+            Self::__fma((-0.3), v8_107, Self::__fma(0.0015, v8_9, 0.0026)),
         );
         let v8_111 = Self::__fma(v8_109, v8_c1, 0.021 * v8_7);
         let v8_113 = v8_c1 * v8_9;
         let v8_114 = Self::__fma(0.021, v8_7, (-0.021) * v8_113);
         let v8_115 = v8_114 * qd[2];
         let v8_117 = v8_54 * qd[0];
-        let v8_118 = v8_117;
-        let v8_119 = Self::__fma(qd[1], v8_111, Self::__fma(0.5, v8_118, v8_115));
+        let v8_119 = Self::__fma(qd[1], v8_111, Self::__fma(0.5, v8_117, v8_115));
         let v8_121 = v8_99 * qd[0];
-        let v8_122 = v8_121;
-        let v8_123 = Self::__fma(v8_114, qd[1], Self::__fma(0.5, v8_122, v8_115));
+        let v8_123 = Self::__fma(v8_114, qd[1], Self::__fma(0.5, v8_121, v8_115));
         let v8_124 = v8_81 * qd[0];
-        let v8_125 = v8_124;
         let v8_126 = Self::__fma((-0.035), q[4], 0.0039);
         let v8_127 = Self::__fma((-0.15), v8_62, -v8_126);
         let v8_129 = Self::__fma(-(v8_127), v8_c56, (-0.0522) * v8_s56);
         let v8_131 = qd[4] * v8_s56;
-        let v8_132 = Self::__fma(v8_129, qd[3], Self::__fma(0.07, v8_131, 0.5 * v8_125));
+        let v8_132 = Self::__fma(v8_129, qd[3], Self::__fma(0.07, v8_131, 0.5 * v8_124));
         let v8_133 = v8_103 * qd[0];
-        let v8_134 = v8_133;
         let v8_135 = v8_s56 * qd[3];
-        let v8_136 = Self::__fma(0.07, v8_135, 0.5 * v8_134);
+        let v8_136 = Self::__fma(0.07, v8_135, 0.5 * v8_133);
         let v8_137 = -(0.5 * v8_117);
         let v8_138 = qd[2] * v8_6;
         let v8_139 = -(0.045 * v8_138);
-        let v8_140 = v8_138;
         let v8_141 = qd[1] * v8_6;
-        let v8_142 = v8_141;
-        let v8_143 = Self::__fma((-0.045), v8_142, (-0.045) * v8_140);
+        let v8_143 = Self::__fma((-0.045), v8_141, (-0.045) * v8_138);
         let v8_145 = -(0.5 * v8_121);
         let v8_146 = 0.045 * v8_141;
         let v8_147 = -(0.5 * v8_124);
