@@ -107,8 +107,17 @@ trait Generated<const N: usize> {
         kp: &SVector<f64, N>,
         kd: &SVector<f64, N>,
     ) -> SVector<f64, N>;
-    fn ct(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, v: &SVector<f64, N>)
-        -> SVector<f64, N>;
+    #[allow(clippy::too_many_arguments)]
+    fn ct(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        q_des: &SVector<f64, N>,
+        qd_des: &SVector<f64, N>,
+        qdd_des: &SVector<f64, N>,
+        kp: &SVector<f64, N>,
+        kd: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
     fn pose(&self, q: &SVector<f64, N>) -> SMatrix<f64, 4, 4>;
     fn jac(&self, q: &SVector<f64, N>) -> SMatrix<f64, 6, N>;
 }
@@ -163,11 +172,13 @@ macro_rules! generated {
                 &self,
                 q: &SVector<f64, $n>,
                 qd: &SVector<f64, $n>,
-                v: &SVector<f64, $n>,
+                q_des: &SVector<f64, $n>,
+                qd_des: &SVector<f64, $n>,
+                qdd_des: &SVector<f64, $n>,
+                kp: &SVector<f64, $n>,
+                kd: &SVector<f64, $n>,
             ) -> SVector<f64, $n> {
-                // Zero gains and desired state equal to the actual one: τ = inverse_dynamics(q, q̇, v).
-                let z = SVector::<f64, $n>::zeros();
-                self.computed_torque(q, qd, q, qd, v, &z, &z)
+                self.computed_torque(q, qd, q_des, qd_des, qdd_des, kp, kd)
             }
             fn pose(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 4, 4> {
                 self.end_effector_pose(q)
@@ -226,13 +237,21 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
             &tau,
             "tau from the base parameters",
         );
-        close(
-            code.ct(&qv, &qdv, &qddv).as_slice(),
-            &tau,
-            "computed_torque",
-        );
         let kp = SVector::<f64, N>::from_fn(|i, _| 10.0 + i as f64);
         let kd = SVector::<f64, N>::from_fn(|i, _| 2.0 + i as f64);
+        // Computed torque with errors and gains: v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q) by hand,
+        // then the engine's Newton–Euler τ(q, q̇, v).
+        let (q_des, qd_des) = (qv.map(|x| x - 0.2), qdv.map(|x| 0.5 * x + 0.3));
+        let v: Vec<f64> = (0..N)
+            .map(|i| qdd[i] + kd[i] * (qd_des[i] - qd[i]) + kp[i] * (q_des[i] - q[i]))
+            .collect();
+        let want = inverse_dynamics(&chain, &q, &qd, &v, Terms::ALL);
+        close(
+            code.ct(&qv, &qdv, &q_des, &qd_des, &qddv, &kp, &kd)
+                .as_slice(),
+            &want,
+            "computed_torque",
+        );
         let qdes = qv.map(|x| x + 0.1);
         let want: Vec<f64> = (0..N)
             .map(|i| kp[i] * 0.1 - kd[i] * qd[i] + m.gravity[i])

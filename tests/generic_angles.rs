@@ -7,9 +7,6 @@
 mod support;
 
 use denavit::dynamics::base::Grouping;
-use denavit::dynamics::newton_euler::State;
-use denavit::dynamics::regressor::{standard_parameters, standard_regressor};
-use denavit::scalar::Trig;
 use denavit::Robot;
 use nalgebra::DMatrix;
 use serde_json::Value;
@@ -87,30 +84,6 @@ fn mdh_prismatic_joints_with_theta_offsets_and_twists_are_pinocchios() {
     check_against_pinocchio("generic_mdh5", grouping);
 }
 
-/// The rank of Y_std stacked over random states, by the singular values (independent of how the
-/// grouping was found).
-fn standard_rank(robot: &Robot) -> usize {
-    let chain = robot.chain_f64(&[]).expect("numeric");
-    let params = standard_parameters(robot);
-    let n = robot.dof();
-    let mut rows = Vec::new();
-    for k in 0..(3 * params.len()).div_ceil(n) + 4 {
-        let (q, qd, qdd) = support::random_state(1000 + k as u64, n);
-        let trig = f64::cos_sin(&q);
-        let x = State {
-            q: &q,
-            trig: &trig,
-            qd: &qd,
-            qdd: &qdd,
-        };
-        rows.extend(standard_regressor(&chain, &params, &x, true));
-    }
-    let y = DMatrix::from_fn(rows.len(), params.len(), |i, j| rows[i][j]);
-    let sv = y.singular_values();
-    let top = sv.max();
-    sv.iter().filter(|s| **s > 1e-9 * top).count()
-}
-
 #[test]
 fn the_base_parameter_count_is_the_numeric_rank() {
     for name in ["generic6", "generic_mdh5"] {
@@ -118,7 +91,7 @@ fn the_base_parameter_count_is_the_numeric_rank() {
             Robot::from_file(root().join(format!("tests/data/{name}.toml"))).expect("reads");
         let model = robot.dynamics().expect("derives");
         let p = model.base_parameters().len();
-        assert_eq!(p, standard_rank(&robot), "{name}");
+        assert_eq!(p, support::standard_rank(&robot), "{name}");
         // The base columns are independent: Y stacked over states has full column rank.
         let mut rows = Vec::new();
         for k in 0..(2 * p).div_ceil(robot.dof()) + 2 {

@@ -226,6 +226,15 @@ proptest! {
         let values = [(Symbol::new("L"), 0.37), (Symbol::new("M"), 1.7)];
         prop_assert_eq!(m.parameters.len(), numerical_rank(&robot, &values));
     }
+
+    /// With `--parameters standard`, on numeric random robots with prismatic joints, offsets, MDH
+    /// and generic angles: as many base parameters as the rank of Y_std, and Y·Π = τ.
+    #[test]
+    fn standard_base_count_is_the_numerical_rank(seed in any::<u64>()) {
+        let robot = random_robot_with(seed, 4, false, true);
+        let m = LinearModel::derive(&robot, Options::default(), Parameterisation::Standard).expect("derives");
+        prop_assert_eq!(m.parameters.len(), support::standard_rank(&robot));
+    }
 }
 
 /// A generic (not a multiple of π/2) angle makes the grouping coefficients rational functions of

@@ -106,7 +106,8 @@ impl Lcg {
     }
 }
 
-/// A random physical inertia tensor: R diag(a, b, c) Rᵀ with the triangle inequality.
+/// A random physical inertia tensor: R diag(a, b, c) Rᵀ with the triangle inequality, R a
+/// rotation about a random axis (every entry non-zero in general, Ixz and Iyz included).
 fn inertia(g: &mut Lcg) -> [[Expr; 3]; 3] {
     let (a, b) = (
         0.05 + (g.next() % 100) as f64 / 400.0,
@@ -115,19 +116,27 @@ fn inertia(g: &mut Lcg) -> [[Expr; 3]; 3] {
     let c = (a - b).abs()
         + 0.01
         + (g.next() % 100) as f64 / 1000.0 * (a + b - (a - b).abs() - 0.01).max(0.0);
+    let mut unit = || (g.next() % 2001) as f64 / 1000.0 - 1.0;
+    let axis = [unit(), unit(), unit() + 0.01];
+    let norm = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let [x, y, z] = axis.map(|v| v / norm);
     let th = (g.next() % 628) as f64 / 100.0;
     let (s, co) = th.sin_cos();
-    // rotation about z then the diagonal; entries rounded to exact rationals keep it PSD enough
-    let m = [
-        [a * co * co + b * s * s, (a - b) * s * co, 0.0],
-        [(a - b) * s * co, a * s * s + b * co * co, 0.0],
-        [0.0, 0.0, c],
+    let t = 1.0 - co;
+    // Rodrigues' rotation about (x, y, z) by th.
+    let r = [
+        [co + x * x * t, x * y * t - z * s, x * z * t + y * s],
+        [y * x * t + z * s, co + y * y * t, y * z * t - x * s],
+        [z * x * t - y * s, z * y * t + x * s, co + z * z * t],
     ];
-    let r = |x: f64| Expr::num(Rational::new((x * 1e6).round() as i64, 1_000_000));
+    let d = [a, b, c];
+    let m = |i: usize, j: usize| (0..3).map(|k| r[i][k] * d[k] * r[j][k]).sum::<f64>();
+    // Entries rounded to exact rationals: the margins above keep the tensor physical.
+    let q = |x: f64| Expr::num(Rational::new((x * 1e6).round() as i64, 1_000_000));
     [
-        [r(m[0][0]), r(m[0][1]), r(m[0][2])],
-        [r(m[1][0]), r(m[1][1]), r(m[1][2])],
-        [r(m[2][0]), r(m[2][1]), r(m[2][2])],
+        [q(m(0, 0)), q(m(0, 1)), q(m(0, 2))],
+        [q(m(0, 1)), q(m(1, 1)), q(m(1, 2))],
+        [q(m(0, 2)), q(m(1, 2)), q(m(2, 2))],
     ]
 }
 
@@ -240,4 +249,35 @@ pub fn random_state(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
             .collect::<Vec<_>>()
     };
     (v(-3.1, 3.1), v(-2.0, 2.0), v(-2.0, 2.0))
+}
+
+/// The rank of the standard regressor Y_std of a numeric robot stacked over random states, by its
+/// singular values: the number of base parameters, found independently of the grouping.
+pub fn standard_rank(robot: &Robot) -> usize {
+    use denavit::dynamics::newton_euler::State;
+    use denavit::dynamics::regressor::{standard_parameters, standard_regressor};
+    use denavit::scalar::Trig;
+    let chain = robot.chain_f64(&[]).expect("a numeric robot");
+    let params = standard_parameters(robot);
+    let n = robot.dof();
+    let mut rows = Vec::new();
+    for k in 0..(3 * params.len()).div_ceil(n) + 4 {
+        let (q, mut qd, qdd) = random_state(1000 + k as u64, n);
+        // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
+        if k % 3 == 0 {
+            qd[k % n] = 0.0;
+        }
+        let trig = f64::cos_sin(&q);
+        let x = State {
+            q: &q,
+            trig: &trig,
+            qd: &qd,
+            qdd: &qdd,
+        };
+        rows.extend(standard_regressor(&chain, &params, &x, true));
+    }
+    let y = nalgebra::DMatrix::from_fn(rows.len(), params.len(), |i, j| rows[i][j]);
+    let sv = y.singular_values();
+    let top = sv.max();
+    sv.iter().filter(|s| **s > 1e-9 * top).count()
 }
