@@ -18,6 +18,8 @@ pub mod dynamics;
 pub mod error;
 pub mod expr;
 pub mod force;
+#[doc(hidden)]
+pub mod fuzz;
 pub mod generate;
 pub mod kinematics;
 pub mod linalg;

@@ -122,6 +122,10 @@ impl Expr {
         if self.is_zero() {
             return Expr::zero();
         }
+        // Parity first, so that tan(atan(−z)) = tan(−atan(z)) still meets the rule below.
+        if self.looks_negative() {
+            return -(-self).tan();
+        }
         // tan(atan(z)) = z for every real z.
         if let Node::Fun(Func::Atan, args) = &*self.node() {
             return args[0];

@@ -19,7 +19,7 @@ pub use diff::{diff, Derivative};
 pub use eval::{constant_value, free_symbols, Evaluator, Unbound};
 pub use exact::exact_atoms;
 pub use node::{Expr, Func, Node, Symbol};
-pub use parse::{excerpt, parse, ParseError, MAX_NESTING};
+pub use parse::{excerpt, parse, ParseError, MAX_EXPONENT, MAX_NESTING};
 pub use poly::{equivalent, normal_form, Normalizer, Poly};
 pub use print::{latex_symbol, to_latex, to_text, LatexNames};
 pub use rational::Rational;

@@ -4,7 +4,7 @@
 //! `-x^2` is `-(x^2)` and `^` groups to the right, as in SymPy. Exponents must be numbers.
 
 use super::node::{Expr, Func};
-use super::rational::Rational;
+use super::rational::{Rational, MAX_DECIMAL_DIGITS};
 
 /// A parse error: the byte offset in the input and what went wrong there.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -83,7 +83,10 @@ impl<'a> Lexer<'a> {
                 let text = &lx.src[start..i];
                 let r = Rational::parse_decimal(text).ok_or_else(|| ParseError {
                     offset: start,
-                    message: format!("malformed number `{text}`"),
+                    message: format!(
+                        "malformed number `{}`, or its exponent beyond ±{MAX_DECIMAL_DIGITS}",
+                        excerpt(text)
+                    ),
                 })?;
                 lx.toks.push((Tok::Num(r), start));
             } else if c.is_ascii_alphabetic() || c == '_' {
@@ -116,7 +119,7 @@ impl<'a> Lexer<'a> {
 }
 
 /// Larger exponents are refused: expanding them would take unbounded time and memory.
-const MAX_EXPONENT: i64 = 1024;
+pub const MAX_EXPONENT: i64 = 1024;
 
 /// Deeper nesting (parentheses, function calls, signs, exponents) is refused: the parser and
 /// every later pass over the expression recurse, and a hostile file must not overflow the stack.
@@ -268,6 +271,12 @@ impl Parser {
                 offset: at,
                 message: format!("exponent too large (at most {MAX_EXPONENT})"),
             }),
+            Some(r) if base.as_num().is_some_and(|b| too_big_power(&b, &r)) => Err(ParseError {
+                offset: at,
+                message: format!(
+                    "the power is too large to compute exactly (over {MAX_DECIMAL_DIGITS} digits)"
+                ),
+            }),
             Some(r) => {
                 if base.is_zero() && r.is_negative() {
                     return Err(ParseError {
@@ -341,6 +350,13 @@ impl Parser {
     }
 }
 
+/// Whether the number `b^r` would have more than [`MAX_DECIMAL_DIGITS`] digits.
+fn too_big_power(b: &Rational, r: &Rational) -> bool {
+    let digits = b.to_string().len() as f64;
+    let exponent = r.to_f64().abs();
+    digits > 1.0 && digits * exponent > MAX_DECIMAL_DIGITS as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -391,6 +407,19 @@ mod tests {
             parse("2^99999999").unwrap_err().message,
             "exponent too large (at most 1024)"
         );
+        assert!(parse("44e-2324201")
+            .unwrap_err()
+            .message
+            .contains("exponent beyond"));
+        assert!(parse("(10^900)^1000")
+            .unwrap_err()
+            .message
+            .contains("too large"));
+        assert_eq!(
+            parse("2^1000").unwrap(),
+            Expr::int(2).pow(Rational::int(1000))
+        );
+        assert_eq!(parse("1.5e-3").unwrap(), Expr::num(Rational::new(3, 2000)));
     }
 
     #[test]

@@ -9,6 +9,9 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::cmp::Ordering;
 use std::fmt;
 
+/// The most places a decimal literal's exponent may move its point, and the most digits a power
+/// of a number may have.
+pub const MAX_DECIMAL_DIGITS: usize = 1000;
 #[derive(Clone, PartialEq, Eq, Hash)]
 pub enum Rational {
     Small(i64, i64),
@@ -86,7 +89,10 @@ impl Rational {
         }
     }
 
-    /// Parses `123`, `-4.5`, `1e-3`, `2.5E+2`: the exact decimal value.
+    /// Parses `123`, `-4.5`, `1e-3`, `2.5E+2`: the exact decimal value; `None` for a malformed
+    /// one, or one whose exponent moves the point by more than [`MAX_DECIMAL_DIGITS`] places
+    /// (`1e-2324201` would take a minute and megabytes to build; the digits written cost only
+    /// what the text does).
     pub fn parse_decimal(s: &str) -> Option<Self> {
         let s = s.trim();
         let (neg, body) = match s.strip_prefix('-') {
@@ -112,11 +118,14 @@ impl Rational {
             return None;
         }
         let digits = format!("{int_part}{frac_part}");
+        let scale = exp as i64 - frac_part.len() as i64;
+        if scale.unsigned_abs() > MAX_DECIMAL_DIGITS as u64 {
+            return None;
+        }
         let mut n: BigInt = digits.parse().ok()?;
         if neg {
             n = -n;
         }
-        let scale = exp - frac_part.len() as i32;
         let ten = BigInt::from(10);
         let r = if scale >= 0 {
             Rational::from_big(n * num_traits::pow(ten, scale as usize), BigInt::one())
