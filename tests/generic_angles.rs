@@ -10,24 +10,7 @@ use denavit::dynamics::base::Grouping;
 use denavit::Robot;
 use nalgebra::DMatrix;
 use serde_json::Value;
-use support::{rel_err, root};
-
-fn numbers(v: &Value) -> Vec<f64> {
-    match v.as_array().expect("array").first() {
-        Some(Value::Array(_)) => v
-            .as_array()
-            .expect("rows")
-            .iter()
-            .flat_map(numbers)
-            .collect(),
-        _ => v
-            .as_array()
-            .expect("array")
-            .iter()
-            .map(|x| x.as_f64().expect("number"))
-            .collect(),
-    }
-}
+use support::{numbers, rel_err, root};
 
 fn reference(robot: &str) -> Vec<Value> {
     let path = root().join("tests/data/reference/pin_generic.json");

@@ -16,7 +16,7 @@ use denavit::expr::{Evaluator, Expr, Normalizer, Symbol};
 use denavit::model::Robot;
 use denavit::scalar::Trig;
 use proptest::prelude::*;
-use support::{data_robot, flat, random_state, random_tree, rel_err, root};
+use support::{data_robot, flat, numbers, random_state, random_tree, rel_err, root};
 
 fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
     v.into_iter().map(Expr::symbol).collect()
@@ -135,23 +135,6 @@ fn random_trees_branch() {
         .filter(|&s| !random_tree(s, 4, false).is_serial())
         .count();
     assert!(branched > 20, "{branched} of 64 random robots branch");
-}
-
-fn numbers(v: &serde_json::Value) -> Vec<f64> {
-    match v.as_array().expect("array").first() {
-        Some(serde_json::Value::Array(_)) => v
-            .as_array()
-            .expect("rows")
-            .iter()
-            .flat_map(numbers)
-            .collect(),
-        _ => v
-            .as_array()
-            .expect("array")
-            .iter()
-            .map(|x| x.as_f64().expect("number"))
-            .collect(),
-    }
 }
 
 #[test]

@@ -281,3 +281,21 @@ pub fn standard_rank(robot: &Robot) -> usize {
     let top = sv.max();
     sv.iter().filter(|s| **s > 1e-9 * top).count()
 }
+
+/// The numbers of a JSON vector, or of a matrix's rows one after the other (row-major).
+pub fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    match v.as_array().expect("array").first() {
+        Some(serde_json::Value::Array(_)) => v
+            .as_array()
+            .expect("rows")
+            .iter()
+            .flat_map(numbers)
+            .collect(),
+        _ => v
+            .as_array()
+            .expect("array")
+            .iter()
+            .map(|x| x.as_f64().expect("number"))
+            .collect(),
+    }
+}
