@@ -1,4 +1,4 @@
-//! Compiles the generated Puma 560 and Panda models without the standard library (the Panda's
+//! Compiles every generated golden model without the standard library (the Panda's and mixed7's
 //! C(q, q̇) has vector code: SSE2 intrinsics from `core::arch` by default on x86-64, AVX ones with
 //! AVX and FMA enabled; .ci/run builds both).
 #![no_std]
@@ -8,6 +8,16 @@ mod puma560 {
 }
 mod panda {
     include!("../../generated/panda.rs");
+}
+#[allow(non_snake_case)]
+mod pr_arm {
+    include!("../../generated/pr_arm.rs");
+}
+mod mixed7 {
+    include!("../../generated/mixed7.rs");
+}
+mod tree5 {
+    include!("../../generated/tree5.rs");
 }
 
 /// One call of each generated function, so that all of them are compiled.
@@ -23,4 +33,19 @@ pub fn touch(q: &nalgebra::SVector<f64, 6>) -> f64 {
 /// The Panda's C(q, q̇).
 pub fn touch_panda(q: &nalgebra::SVector<f64, 7>) -> f64 {
     panda::Panda.coriolis_matrix(q, q)[(1, 2)]
+}
+
+/// The other goldens: each function of the seed's arm, the mixed arm and the tree.
+pub fn touch_others(q2: &nalgebra::SVector<f64, 2>, q7: &nalgebra::SVector<f64, 7>, q5: &nalgebra::SVector<f64, 5>) -> f64 {
+    let arm = pr_arm::PrArm { I2: 0.1, a1: 0.3, g: 9.81, l2: 0.5, m1: 1.5, m2: 2.0 };
+    let m7 = mixed7::Mixed7 { L3: 0.35, M: 1.2, g: 9.81 };
+    let t5 = tree5::Tree5 { g: 9.81, m3: 0.9 };
+    arm.inverse_dynamics(q2, q2, q2)[0]
+        + arm.regressor(q2, q2, q2)[(0, 0)]
+        + m7.coriolis_matrix(q7, q7)[(1, 2)]
+        + m7.inverse_dynamics(q7, q7, q7)[0]
+        + t5.mass_matrix(q5)[(0, 0)]
+        + t5.coriolis_matrix(q5, q5)[(1, 2)]
+        + t5.regressor(q5, q5, q5)[(0, 0)]
+        + t5.jacobian(q5)[(0, 0)]
 }
