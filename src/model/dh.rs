@@ -5,7 +5,7 @@
 //! Trans_z(d_i), joint i about/along z_i; a row holds the a and α that precede it.
 //! θ_i = q_i + offset for a revolute joint, d_i = q_i + offset for a prismatic one.
 
-use super::{Friction, Inertial, Joint, JointType, Robot, Rotor};
+use super::{Frame, Friction, Inertial, Joint, JointType, Robot, Rotor};
 use crate::expr::{Expr, Symbol};
 use crate::spatial::{Transform, V3};
 
@@ -13,6 +13,8 @@ use crate::spatial::{Transform, V3};
 pub enum Convention {
     Dh,
     Mdh,
+    /// Not a table: joints given by their origin and axis (a URDF file).
+    Urdf,
 }
 
 /// One row of a DH table. For a revolute joint `theta` is ignored (θ = q + offset); for a
@@ -72,7 +74,7 @@ impl Robot {
                         };
                         (offset, tail.then(&rot_x(row.alpha)))
                     }
-                    Convention::Mdh => {
+                    Convention::Mdh | Convention::Urdf => {
                         let head = rot_x(row.alpha).then(&trans_x(row.a));
                         let tail = match row.kind {
                             JointType::Revolute => trans_z(row.d),
@@ -84,6 +86,7 @@ impl Robot {
                 let [q, qd, qdd] = joint_variable_names(i + 1, row.name.as_deref());
                 Joint {
                     kind: row.kind,
+                    name: q.clone(),
                     parent: i.checked_sub(1),
                     before,
                     after,
@@ -95,12 +98,20 @@ impl Robot {
                     qdd: Symbol::new(&qdd),
                 }
             })
+            .collect::<Vec<Joint>>();
+        let frames = (0..joints.len())
+            .map(|i| Frame {
+                name: format!("link{}", i + 1),
+                body: Some(i),
+                pose: Transform::identity(),
+            })
             .collect();
         Robot {
             name: name.to_string(),
             gravity,
             joints,
             convention,
+            frames,
         }
     }
 }

@@ -26,6 +26,19 @@ pub enum ModelErrorKind {
     NotToml {
         reason: String,
     },
+    /// Not XML at all (the XML parser's reason): a URDF file.
+    NotXml {
+        reason: String,
+    },
+    /// A URDF joint's `parent` or `child` that names no link.
+    UnknownLink {
+        name: String,
+        suggestion: Option<String>,
+    },
+    /// Something of the format that denavit does not read yet (a `planar` joint, say).
+    Unsupported {
+        what: String,
+    },
     UnknownKey {
         key: String,
         suggestion: Option<String>,
@@ -98,6 +111,16 @@ impl fmt::Display for ModelErrorKind {
         match self {
             Unreadable { reason } => write!(f, "cannot read the file: {reason}"),
             NotToml { reason } => write!(f, "not a valid TOML file: {reason}"),
+            NotXml { reason } => write!(f, "not a valid XML file: {reason}"),
+            UnknownLink {
+                name,
+                suggestion: None,
+            } => write!(f, "no link is named `{name}`"),
+            UnknownLink {
+                name,
+                suggestion: Some(s),
+            } => write!(f, "no link is named `{name}`, did you mean `{s}`?"),
+            Unsupported { what } => write!(f, "{what} is not supported"),
             UnknownKey {
                 key,
                 suggestion: None,

@@ -71,10 +71,19 @@ pub fn parse_robot(source: &str, file: &str) -> Result<Robot, ModelError> {
     .robot(doc.as_table())
 }
 
-/// Reads and parses a robot file.
+/// Reads and parses a robot file: a URDF file (by its extension, `.urdf`) or a TOML one.
 pub fn load_file(path: &Path) -> Result<Robot, ModelError> {
     let (source, name) = read_source(path)?;
-    parse_robot(&source, &name)
+    parse_source(&source, &name)
+}
+
+/// Parses a robot description named `file`: URDF when the name ends in `.urdf`, else TOML.
+pub fn parse_source(source: &str, file: &str) -> Result<Robot, ModelError> {
+    if super::urdf::is_urdf_path(file) {
+        super::urdf::parse_urdf(source, file, &super::urdf::UrdfOptions::default())
+    } else {
+        parse_robot(source, file)
+    }
 }
 
 /// A file's text and its name for messages; an error that names it when it cannot be read.
@@ -886,7 +895,7 @@ pub(crate) fn error_at(
     }
 }
 
-fn line_column(source: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_column(source: &str, offset: usize) -> (usize, usize) {
     let bytes = &source.as_bytes()[..offset.min(source.len())];
     let line_start = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let line = 1 + bytes.iter().filter(|&&b| b == b'\n').count();

@@ -10,11 +10,14 @@ mod consistency;
 mod dh;
 mod error;
 pub(crate) mod file;
+pub mod urdf;
 
 pub use consistency::{physical_warnings, Warning, WarningKind};
 pub use dh::{joint_variable_names, Convention, DhRow};
 pub use error::{Location, ModelError, ModelErrorKind};
-pub use file::{float_rational, inertia_semidefinite, load_file, parse_robot, RESERVED_NAMES};
+pub use file::{
+    float_rational, inertia_semidefinite, load_file, parse_robot, parse_source, RESERVED_NAMES,
+};
 
 use crate::expr::{Expr, Symbol};
 use crate::spatial::{Transform, M3, V3};
@@ -57,6 +60,8 @@ pub struct Rotor {
 #[derive(Clone, Debug)]
 pub struct Joint {
     pub kind: JointType,
+    /// The joint's name as written (a URDF joint's name; a TOML joint's `name`, else `q{i}`).
+    pub name: String,
     /// The joint whose link this joint's `before` starts from (an earlier joint), or `None` for a
     /// joint on the base.
     pub parent: Option<usize>,
@@ -81,6 +86,16 @@ pub struct Robot {
     pub joints: Vec<Joint>,
     /// The table the chain was built from, kept for printing.
     pub convention: Convention,
+    /// Named frames fixed to the bodies (a URDF's links, merged ones included), for poses.
+    pub frames: Vec<Frame>,
+}
+
+/// A frame fixed to a body: its pose in the link frame of joint `body` (`None`: fixed to the base).
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub name: String,
+    pub body: Option<usize>,
+    pub pose: Transform<Expr>,
 }
 
 impl Robot {
@@ -100,6 +115,10 @@ impl Robot {
     }
     pub fn q(&self) -> Vec<Symbol> {
         self.joints.iter().map(|j| j.q).collect()
+    }
+    /// The joints' names, in the order of q.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
     }
     pub fn qd(&self) -> Vec<Symbol> {
         self.joints.iter().map(|j| j.qd).collect()

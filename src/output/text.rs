@@ -29,6 +29,7 @@ pub fn text(
     let conv = match robot.convention {
         Convention::Dh => "standard DH",
         Convention::Mdh => "modified DH",
+        Convention::Urdf => "URDF",
     };
     let _ = writeln!(
         out,

@@ -1,0 +1,421 @@
+//! The URDF's XML read into records: each link's inertial data and each joint's type, links,
+//! origin, axis, friction and mimic, with the byte offset where each is written so that a mistake
+//! is reported at its line. Unknown elements and attributes are skipped, as URDF readers do.
+
+use super::numbers::{angle, decimal, rpy_rotation, unit, z_to_axis};
+use super::{Snapped, DEFAULT_SNAP};
+use crate::expr::{Expr, Rational};
+use crate::model::file::error_at;
+use crate::model::{Coulomb, Friction, Inertial, ModelError, ModelErrorKind};
+use crate::spatial::{mat_mul, transpose, Transform, M3};
+use roxmltree::{Document, Node, ParsingOptions};
+
+/// The joint types of URDF this reader takes.
+pub const JOINT_TYPES: &[&str] = &["revolute", "continuous", "prismatic", "fixed"];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Revolute,
+    Continuous,
+    Prismatic,
+    Fixed,
+}
+
+pub struct Link {
+    pub name: String,
+    pub at: usize,
+    /// `None` for a link without `<inertial>`: massless.
+    pub inertial: Option<Inertial>,
+}
+
+pub struct Joint {
+    pub name: String,
+    pub at: usize,
+    pub kind: Kind,
+    pub parent: String,
+    pub parent_at: usize,
+    pub child: String,
+    pub child_at: usize,
+    /// Parent link frame → child link frame at q = 0.
+    pub origin: Transform<Expr>,
+    /// A rotation whose z axis is the joint's axis, in the child frame.
+    pub axis_frame: M3<Expr>,
+    pub friction: Option<Friction>,
+    /// `<mimic>`: where it is written.
+    pub mimic_at: Option<usize>,
+}
+
+pub struct Description {
+    pub name: String,
+    pub links: Vec<Link>,
+    pub joints: Vec<Joint>,
+}
+
+pub struct Reader<'s> {
+    pub source: &'s str,
+    pub file: &'s str,
+    snap: f64,
+    pub snapped: Vec<Snapped>,
+}
+
+impl<'s> Reader<'s> {
+    pub fn new(source: &'s str, file: &'s str, snap: f64) -> Self {
+        Reader {
+            source,
+            file,
+            snap,
+            snapped: Vec::new(),
+        }
+    }
+
+    pub fn error(&self, at: usize, key: &str, kind: impl Into<ModelErrorKind>) -> ModelError {
+        error_at(self.source, self.file, at, key, kind.into())
+    }
+
+    /// The whole file: every link and joint, or the first error of each element.
+    pub fn description(&mut self) -> Result<Description, ModelError> {
+        let options = ParsingOptions {
+            allow_dtd: false,
+            ..ParsingOptions::default()
+        };
+        let doc = Document::parse_with_options(self.source, options).map_err(|e| {
+            let p = e.pos();
+            ModelError {
+                file: self.file.to_string(),
+                location: Some(crate::model::Location {
+                    line: p.row as usize,
+                    column: p.col as usize,
+                    key: None,
+                }),
+                kind: ModelErrorKind::NotXml {
+                    reason: e.to_string(),
+                },
+                also: Vec::new(),
+            }
+        })?;
+        let root = doc.root_element();
+        if root.tag_name().name() != "robot" {
+            return Err(self.error(
+                root.range().start,
+                "",
+                format!(
+                    "the root element is `<{}>`; a URDF file has `<robot>`",
+                    root.tag_name().name()
+                ),
+            ));
+        }
+        let name = root.attribute("name").unwrap_or("robot").to_string();
+        let (mut links, mut joints, mut errors) = (Vec::new(), Vec::new(), Vec::new());
+        for node in root.children().filter(Node::is_element) {
+            match node.tag_name().name() {
+                "link" => match self.link(node) {
+                    Ok(l) => links.push(l),
+                    Err(e) => errors.push(e),
+                },
+                "joint" => match self.joint(node) {
+                    Ok(j) => joints.push(j),
+                    Err(e) => errors.push(e),
+                },
+                _ => {}
+            }
+        }
+        match ModelError::combine(errors) {
+            Some(e) => Err(e),
+            None => Ok(Description {
+                name,
+                links,
+                joints,
+            }),
+        }
+    }
+
+    fn required<'a>(
+        &self,
+        node: Node<'a, '_>,
+        attr: &str,
+        key: &str,
+    ) -> Result<&'a str, ModelError> {
+        node.attribute(attr).ok_or_else(|| {
+            self.error(
+                node.range().start,
+                key,
+                ModelErrorKind::MissingKey {
+                    key: attr.to_string(),
+                },
+            )
+        })
+    }
+
+    fn child<'a, 'i>(node: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
+        node.children()
+            .find(|c| c.is_element() && c.tag_name().name() == tag)
+    }
+
+    /// The numbers of attribute `attr` (`count` of them, whitespace-separated), or `default`
+    /// when it is not written.
+    fn numbers<const N: usize>(
+        &self,
+        node: Node,
+        attr: &str,
+        key: &str,
+        default: Option<[Rational; N]>,
+    ) -> Result<[Rational; N], ModelError> {
+        let Some(a) = node.attributes().find(|a| a.name() == attr) else {
+            return default.ok_or_else(|| {
+                self.error(
+                    node.range().start,
+                    key,
+                    ModelErrorKind::MissingKey {
+                        key: attr.to_string(),
+                    },
+                )
+            });
+        };
+        let at = a.range_value().start;
+        let words: Vec<&str> = a.value().split_whitespace().collect();
+        if words.len() != N {
+            let what = if N == 1 {
+                "one number".to_string()
+            } else {
+                format!("{N} numbers")
+            };
+            return Err(self.error(
+                at,
+                key,
+                ModelErrorKind::WrongType {
+                    expected: what,
+                    found: format!("`{}`", crate::expr::excerpt(a.value())),
+                },
+            ));
+        }
+        let mut out = Vec::with_capacity(N);
+        for w in words {
+            out.push(decimal(w).ok_or_else(|| {
+                self.error(
+                    at,
+                    key,
+                    ModelErrorKind::NotFinite {
+                        text: w.to_string(),
+                    },
+                )
+            })?);
+        }
+        Ok(out.try_into().unwrap_or_else(|_| unreachable!("N numbers")))
+    }
+
+    /// `<origin xyz rpy>` (both default to zero) as a transform.
+    fn origin(&mut self, node: Option<Node>, key: &str) -> Result<Transform<Expr>, ModelError> {
+        let Some(node) = node else {
+            return Ok(Transform::identity());
+        };
+        let zero = || Some([0, 0, 0].map(Rational::int));
+        let xyz = self.numbers::<3>(node, "xyz", &format!("{key}.xyz"), zero())?;
+        let rpy_key = format!("{key}.rpy");
+        let rpy = self.numbers::<3>(node, "rpy", &rpy_key, zero())?;
+        let line = node
+            .attribute_node("rpy")
+            .map_or(node.range().start, |a| a.range_value().start);
+        let [roll, pitch, yaw] = rpy.map(|r| {
+            let (e, snapped) = angle(&r, self.snap);
+            if let Some((k, off)) = snapped {
+                if off > DEFAULT_SNAP {
+                    self.snapped.push(Snapped {
+                        line: crate::model::file::line_column(self.source, line).0,
+                        key: rpy_key.clone(),
+                        written: r.to_string(),
+                        quarter_turns: k,
+                    });
+                }
+            }
+            e
+        });
+        Ok(Transform {
+            rot: rpy_rotation(roll, pitch, yaw),
+            pos: xyz.map(Expr::num),
+        })
+    }
+
+    fn link(&mut self, node: Node) -> Result<Link, ModelError> {
+        let at = node.range().start;
+        let name = self.required(node, "name", "link")?.to_string();
+        let key = format!("link[{name}]");
+        let inertial = match Self::child(node, "inertial") {
+            None => None,
+            Some(i) => Some(self.inertial(i, &format!("{key}.inertial"))?),
+        };
+        Ok(Link { name, at, inertial })
+    }
+
+    fn inertial(&mut self, node: Node, key: &str) -> Result<Inertial, ModelError> {
+        let origin = self.origin(Self::child(node, "origin"), &format!("{key}.origin"))?;
+        let missing = |tag: &str| {
+            self.error(
+                node.range().start,
+                key,
+                ModelErrorKind::MissingKey {
+                    key: tag.to_string(),
+                },
+            )
+        };
+        let mass_node = Self::child(node, "mass").ok_or_else(|| missing("mass"))?;
+        let mass_key = format!("{key}.mass");
+        let [mass] = self.numbers::<1>(mass_node, "value", &mass_key, None)?;
+        if mass.is_negative() {
+            return Err(self.error(
+                mass_node.range().start,
+                &mass_key,
+                ModelErrorKind::Negative {
+                    what: "mass".into(),
+                },
+            ));
+        }
+        let inertia_node = Self::child(node, "inertia").ok_or_else(|| missing("inertia"))?;
+        let mut v = Vec::new();
+        for a in ["ixx", "iyy", "izz", "ixy", "iyz", "ixz"] {
+            let [x] = self.numbers::<1>(inertia_node, a, &format!("{key}.inertia.{a}"), None)?;
+            v.push(Expr::num(x));
+        }
+        let (xx, yy, zz, xy, yz, xz) = (v[0], v[1], v[2], v[3], v[4], v[5]);
+        let principal: M3<Expr> = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
+        if crate::model::inertia_semidefinite(&principal) == Some(false) {
+            return Err(self.error(
+                inertia_node.range().start,
+                &format!("{key}.inertia"),
+                ModelErrorKind::InertiaNotSemidefinite,
+            ));
+        }
+        // The inertia about the centre of mass, in the link frame's axes: R·I·Rᵀ.
+        let inertia = mat_mul(&mat_mul(&origin.rot, &principal), &transpose(&origin.rot));
+        Ok(Inertial {
+            mass: Expr::num(mass),
+            com: origin.pos,
+            inertia,
+        })
+    }
+
+    fn joint(&mut self, node: Node) -> Result<Joint, ModelError> {
+        let at = node.range().start;
+        let name = self.required(node, "name", "joint")?.to_string();
+        let key = format!("joint[{name}]");
+        let type_attr = node.attribute_node("type");
+        let written = self.required(node, "type", &key)?;
+        let type_at = type_attr.map_or(at, |a| a.range_value().start);
+        let kind = match written {
+            "revolute" => Kind::Revolute,
+            "continuous" => Kind::Continuous,
+            "prismatic" => Kind::Prismatic,
+            "fixed" => Kind::Fixed,
+            "floating" | "planar" => {
+                return Err(self.error(
+                    type_at,
+                    &format!("{key}.type"),
+                    ModelErrorKind::Unsupported {
+                        what: format!("a `{written}` joint"),
+                    },
+                ))
+            }
+            other => {
+                return Err(self.error(
+                    type_at,
+                    &format!("{key}.type"),
+                    ModelErrorKind::UnknownChoice {
+                        what: "joint type",
+                        found: other.to_string(),
+                        expected: JOINT_TYPES,
+                    },
+                ))
+            }
+        };
+        let link_of = |tag: &str| -> Result<(String, usize), ModelError> {
+            let n = Self::child(node, tag).ok_or_else(|| {
+                self.error(
+                    at,
+                    &key,
+                    ModelErrorKind::MissingKey {
+                        key: tag.to_string(),
+                    },
+                )
+            })?;
+            let l = self.required(n, "link", &format!("{key}.{tag}"))?;
+            Ok((l.to_string(), n.range().start))
+        };
+        let (parent, parent_at) = link_of("parent")?;
+        let (child, child_at) = link_of("child")?;
+        let origin = self.origin(Self::child(node, "origin"), &format!("{key}.origin"))?;
+        let axis_key = format!("{key}.axis.xyz");
+        let axis_node = Self::child(node, "axis");
+        let raw = match axis_node {
+            Some(n) => {
+                self.numbers::<3>(n, "xyz", &axis_key, Some([1, 0, 0].map(Rational::int)))?
+            }
+            None => [1, 0, 0].map(Rational::int),
+        };
+        let axis_frame = match unit(&raw) {
+            Some(a) => z_to_axis(&a, &raw),
+            None if kind == Kind::Fixed => crate::spatial::identity3(),
+            None => {
+                let at = axis_node.map_or(at, |n| n.range().start);
+                return Err(self.error(at, &axis_key, "the joint axis is the zero vector"));
+            }
+        };
+        let friction = match Self::child(node, "dynamics") {
+            Some(d) if kind != Kind::Fixed => self.friction(d, &format!("{key}.dynamics"))?,
+            _ => None,
+        };
+        if let Some(l) = Self::child(node, "limit") {
+            for a in ["lower", "upper", "effort", "velocity"] {
+                if l.attribute(a).is_some() {
+                    self.numbers::<1>(l, a, &format!("{key}.limit.{a}"), None)?;
+                }
+            }
+        }
+        let mimic_at = Self::child(node, "mimic").map(|m| m.range().start);
+        Ok(Joint {
+            name,
+            at,
+            kind,
+            parent,
+            parent_at,
+            child,
+            child_at,
+            origin,
+            axis_frame,
+            friction,
+            mimic_at,
+        })
+    }
+
+    /// `<dynamics damping friction>`: viscous and Coulomb friction (`None` when both are zero).
+    fn friction(&self, node: Node, key: &str) -> Result<Option<Friction>, ModelError> {
+        let zero = Some([Rational::int(0)]);
+        let [viscous] =
+            self.numbers::<1>(node, "damping", &format!("{key}.damping"), zero.clone())?;
+        let [coulomb] = self.numbers::<1>(node, "friction", &format!("{key}.friction"), zero)?;
+        for (v, a) in [(&viscous, "damping"), (&coulomb, "friction")] {
+            if v.is_negative() {
+                return Err(self.error(
+                    node.range().start,
+                    &format!("{key}.{a}"),
+                    ModelErrorKind::Negative {
+                        what: format!("{a} coefficient"),
+                    },
+                ));
+            }
+        }
+        if viscous.is_zero() && coulomb.is_zero() {
+            return Ok(None);
+        }
+        Ok(Some(Friction {
+            viscous: Expr::num(viscous),
+            coulomb: Coulomb::Symmetric(Expr::num(coulomb)),
+        }))
+    }
+}
+
+/// The axis frame's transpose: the joint frame after the motion → the child link frame.
+pub fn after_motion(axis_frame: &M3<Expr>) -> Transform<Expr> {
+    Transform {
+        rot: transpose(axis_frame),
+        pos: crate::spatial::zero3(),
+    }
+}

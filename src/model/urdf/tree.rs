@@ -1,0 +1,355 @@
+//! The URDF's links and joints turned into the robot's tree: one root link, each other link the
+//! child of exactly one joint, no loop; joints visited depth first from the root with the child
+//! joints of a link in byte order of their names (Pinocchio's order); a fixed joint's child link
+//! merged into the moving body it hangs from (its inertia added, its frame kept).
+
+use super::read::{after_motion, Description, Kind, Reader};
+use crate::expr::{Expr, Rational, Symbol};
+use crate::model::{
+    Convention, Frame, Inertial, Joint, JointType, ModelError, ModelErrorKind, Robot,
+    RESERVED_NAMES,
+};
+use crate::spatial::{add3, dot, mat_mul, scale3, transpose, Transform, M3, V3};
+use std::collections::HashMap;
+
+/// The standard parameters of a body about its frame's origin: mass, first moment, inertia.
+struct Body {
+    mass: Expr,
+    first_moment: V3<Expr>,
+    inertia: M3<Expr>,
+    /// The link's own data when it is the body's only contribution (kept as written).
+    single: Option<Inertial>,
+    contributions: usize,
+}
+
+impl Body {
+    fn new() -> Self {
+        let z = Expr::zero();
+        Body {
+            mass: z,
+            first_moment: [z; 3],
+            inertia: [[z; 3]; 3],
+            single: None,
+            contributions: 0,
+        }
+    }
+
+    /// Adds a link's inertial data given in a frame at `pose` in the body frame.
+    fn add(&mut self, l: &Inertial, pose: &Transform<Expr>) {
+        if l.mass.is_zero() && l.inertia.iter().flatten().all(|e| e.is_zero()) {
+            return;
+        }
+        self.contributions += 1;
+        self.single = Some(Inertial {
+            mass: l.mass,
+            com: pose.apply(&l.com),
+            inertia: mat_mul(&mat_mul(&pose.rot, &l.inertia), &transpose(&pose.rot)),
+        });
+        let s = self.single.as_ref().expect("just set");
+        let shifted = parallel_axis(&s.inertia, s.mass, &s.com, true);
+        self.mass = self.mass + s.mass;
+        self.first_moment = add3(&self.first_moment, &scale3(&s.mass, &s.com));
+        self.inertia = [0, 1, 2].map(|i| [0, 1, 2].map(|j| self.inertia[i][j] + shifted[i][j]));
+    }
+
+    fn inertial(self) -> Inertial {
+        match (self.contributions, self.single) {
+            (0, _) => Inertial {
+                mass: Expr::zero(),
+                com: [Expr::zero(); 3],
+                inertia: [[Expr::zero(); 3]; 3],
+            },
+            (1, Some(s)) => s,
+            _ => {
+                let com = if self.mass.is_zero() {
+                    [Expr::zero(); 3]
+                } else {
+                    let k = self.mass.recip();
+                    self.first_moment.map(|h| h * k)
+                };
+                Inertial {
+                    inertia: parallel_axis(&self.inertia, self.mass, &com, false),
+                    mass: self.mass,
+                    com,
+                }
+            }
+        }
+    }
+}
+
+/// I ± m(|c|²·1 − c cᵀ): from the centre of mass to the origin (`to_origin`) or back.
+fn parallel_axis(i: &M3<Expr>, m: Expr, c: &V3<Expr>, to_origin: bool) -> M3<Expr> {
+    let c2 = dot(c, c);
+    [0, 1, 2].map(|a| {
+        [0, 1, 2].map(|b| {
+            let mut s = -(c[a] * c[b]);
+            if a == b {
+                s = c2 + s;
+            }
+            let s = m * s;
+            if to_origin {
+                i[a][b] + s
+            } else {
+                i[a][b] - s
+            }
+        })
+    })
+}
+
+/// A joint name as a symbol of the expression grammar: letters, digits and `_`, not starting
+/// with a digit, not a reserved word.
+fn symbol_name(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if s.is_empty()
+        || s.starts_with(|c: char| c.is_ascii_digit())
+        || RESERVED_NAMES.contains(&s.as_str())
+    {
+        s.insert_str(0, "q_");
+    }
+    s
+}
+
+pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
+    let mut link_index: HashMap<&str, usize> = HashMap::new();
+    for (i, l) in d.links.iter().enumerate() {
+        if let Some(&first) = link_index.get(l.name.as_str()) {
+            let line = crate::model::file::line_column(r.source, d.links[first].at).0;
+            return Err(r.error(
+                l.at,
+                &format!("link[{}]", l.name),
+                format!(
+                    "a second link named `{}` (the first is on line {line})",
+                    l.name
+                ),
+            ));
+        }
+        link_index.insert(&l.name, i);
+    }
+    let mut joint_names: HashMap<&str, usize> = HashMap::new();
+    let mut parent_joint: Vec<Option<usize>> = vec![None; d.links.len()];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); d.links.len()];
+    let mut errors = Vec::new();
+    for (k, j) in d.joints.iter().enumerate() {
+        let key = format!("joint[{}]", j.name);
+        if let Some(&first) = joint_names.get(j.name.as_str()) {
+            let line = crate::model::file::line_column(r.source, d.joints[first].at).0;
+            errors.push(r.error(
+                j.at,
+                &key,
+                format!(
+                    "a second joint named `{}` (the first is on line {line})",
+                    j.name
+                ),
+            ));
+            continue;
+        }
+        joint_names.insert(&j.name, k);
+        let find = |name: &str, at: usize, tag: &str| {
+            link_index.get(name).copied().ok_or_else(|| {
+                r.error(
+                    at,
+                    &format!("{key}.{tag}"),
+                    ModelErrorKind::UnknownLink {
+                        name: name.to_string(),
+                        suggestion: crate::suggest::closest(
+                            name,
+                            d.links.iter().map(|l| l.name.as_str()),
+                            false,
+                        )
+                        .map(str::to_string),
+                    },
+                )
+            })
+        };
+        let (p, c) = match (
+            find(&j.parent, j.parent_at, "parent"),
+            find(&j.child, j.child_at, "child"),
+        ) {
+            (Ok(p), Ok(c)) => (p, c),
+            (Err(e), _) | (_, Err(e)) => {
+                errors.push(e);
+                continue;
+            }
+        };
+        if let Some(first) = parent_joint[c] {
+            errors.push(r.error(
+                j.child_at,
+                &format!("{key}.child"),
+                format!(
+                    "link `{}` is already the child of joint `{}`: a link has one parent joint",
+                    j.child, d.joints[first].name
+                ),
+            ));
+            continue;
+        }
+        if let Some(at) = j.mimic_at {
+            errors.push(r.error(
+                at,
+                &format!("{key}.mimic"),
+                ModelErrorKind::Unsupported {
+                    what: "a `<mimic>` joint".into(),
+                },
+            ));
+            continue;
+        }
+        parent_joint[c] = Some(k);
+        children[p].push(k);
+    }
+    if let Some(e) = ModelError::combine(errors) {
+        return Err(e);
+    }
+    let roots: Vec<usize> = (0..d.links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [] if d.links.is_empty() => {
+            return Err(r.error(0, "", "no `<link>`: the robot is empty"));
+        }
+        [] => {
+            let j = &d.joints[0];
+            return Err(r.error(
+                j.at,
+                &format!("joint[{}]", j.name),
+                "every link is the child of a joint: the joints form a loop, and there is no root link",
+            ));
+        }
+        [root] => *root,
+        [first, second, ..] => {
+            let line = crate::model::file::line_column(r.source, d.links[*first].at).0;
+            return Err(r.error(
+                d.links[*second].at,
+                &format!("link[{}]", d.links[*second].name),
+                format!(
+                    "a second root link (no joint has it as its child; the first root is `{}` on line {line}): a robot has one root",
+                    d.links[*first].name
+                ),
+            ));
+        }
+    };
+    for c in &mut children {
+        c.sort_by(|&a, &b| d.joints[a].name.as_bytes().cmp(d.joints[b].name.as_bytes()));
+    }
+
+    // Depth first from the root, iteratively (a hostile file may nest deeply). Each entry: a
+    // link, the body it hangs from, its pose in that body's frame (before the joint that leads
+    // to it, when that joint moves), and that moving joint.
+    let mut bodies: Vec<Body> = Vec::new();
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut visited = vec![false; d.links.len()];
+    let mut taken: HashMap<String, usize> = HashMap::new();
+    let mut stack = vec![(root, None, Transform::identity(), None)];
+    while let Some((link, parent, pose, via)) = stack.pop() {
+        visited[link] = true;
+        let (body, pose) = match via {
+            None => (parent, pose),
+            Some(k) => {
+                let j = &d.joints[k];
+                let index = joints.len();
+                joints.push(moving_joint(j, parent, pose, index, &mut taken));
+                bodies.push(Body::new());
+                (Some(index), Transform::identity())
+            }
+        };
+        let l = &d.links[link];
+        if let (Some(b), Some(inertial)) = (body, &l.inertial) {
+            bodies[b].add(inertial, &pose);
+        }
+        for &k in children[link].iter().rev() {
+            let j = &d.joints[k];
+            let c = link_index[j.child.as_str()];
+            let at = pose.then(&j.origin);
+            if j.kind == Kind::Fixed {
+                stack.push((c, body, at, None));
+            } else {
+                stack.push((c, body, pose.clone(), Some(k)));
+            }
+        }
+        frames.push(Frame {
+            name: l.name.clone(),
+            body,
+            pose,
+        });
+    }
+    if let Some(link) = (0..d.links.len()).find(|&l| !visited[l]) {
+        let j = &d.joints[parent_joint[link].expect("a non-root link has a parent joint")];
+        return Err(r.error(
+            j.at,
+            &format!("joint[{}]", j.name),
+            format!(
+                "link `{}` is not connected to the root link `{}`: the joints form a loop",
+                d.links[link].name, d.links[root].name
+            ),
+        ));
+    }
+    if joints.is_empty() {
+        return Err(r.error(
+            d.links[root].at,
+            &format!("link[{}]", d.links[root].name),
+            "the robot has no moving joint (revolute, continuous or prismatic)",
+        ));
+    }
+    for (j, b) in joints.iter_mut().zip(bodies) {
+        j.link = b.inertial();
+    }
+    Ok(Robot {
+        name: d.name.clone(),
+        gravity: [
+            Expr::zero(),
+            Expr::zero(),
+            -Expr::num(Rational::new(981, 100)),
+        ],
+        joints,
+        convention: Convention::Urdf,
+        frames,
+    })
+}
+
+/// The model's joint for a moving URDF joint below `parent`, whose parent link is at `pose` in
+/// the parent body's frame: `before` = pose · origin · (z → axis), `after` = (z → axis)ᵀ, so that
+/// the link frame is the URDF child link's frame.
+fn moving_joint(
+    j: &super::read::Joint,
+    parent: Option<usize>,
+    pose: Transform<Expr>,
+    index: usize,
+    taken: &mut HashMap<String, usize>,
+) -> Joint {
+    let mut base = symbol_name(&j.name);
+    let variables = |b: &str| [b.to_string(), format!("{b}_d"), format!("{b}_dd")];
+    if variables(&base).iter().any(|n| taken.contains_key(n)) {
+        base = format!("{base}_{}", index + 1);
+    }
+    for n in variables(&base) {
+        taken.insert(n, index);
+    }
+    let axis = Transform {
+        rot: j.axis_frame,
+        pos: [Expr::zero(); 3],
+    };
+    let z = Expr::zero();
+    Joint {
+        kind: if j.kind == Kind::Prismatic {
+            JointType::Prismatic
+        } else {
+            JointType::Revolute
+        },
+        name: j.name.clone(),
+        parent,
+        before: pose.then(&j.origin).then(&axis),
+        after: after_motion(&j.axis_frame),
+        link: Inertial {
+            mass: z,
+            com: [z; 3],
+            inertia: [[z; 3]; 3],
+        },
+        friction: j.friction.clone(),
+        rotor: None,
+        q: Symbol::new(&base),
+        qd: Symbol::new(&format!("{base}_d")),
+        qdd: Symbol::new(&format!("{base}_dd")),
+    }
+}
