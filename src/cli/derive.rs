@@ -5,7 +5,6 @@ use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::regressor::with_standard_parameters;
 use crate::dynamics::{Dynamics, Options};
 use crate::output::{json_symbolic, latex, text, Quantity};
-use std::path::Path;
 
 pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
     match only {
@@ -23,7 +22,7 @@ pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
 }
 
 pub fn run(
-    path: &Path,
+    path: &super::RobotInput,
     format: Format,
     only: Option<&[String]>,
     no_coriolis: bool,
@@ -51,6 +50,6 @@ pub fn run(
     Ok(match format {
         Format::Text => text(&robot, &d, linear, &only),
         Format::Latex => latex(&robot, &d, linear, &only),
-        Format::Json => json_symbolic(&d, linear, &only) + "\n",
+        Format::Json => json_symbolic(&robot, &d, linear, &only) + "\n",
     })
 }

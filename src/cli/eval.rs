@@ -5,7 +5,6 @@ use crate::dynamics::base::LinearModel;
 use crate::dynamics::{state_values, Dynamics, Options};
 use crate::expr::{free_symbols, parse, Evaluator, Symbol};
 use crate::output::{json_numeric, NumericLinear};
-use std::path::Path;
 
 /// Parses `0.1,-0.2,pi/2` into n numbers.
 pub fn vector(flag: &str, text: Option<&str>, n: usize) -> Result<Vec<f64>, String> {
@@ -35,7 +34,7 @@ fn number(s: &str) -> Result<f64, String> {
 }
 
 pub fn run(
-    path: &Path,
+    path: &super::RobotInput,
     q: &str,
     qd: Option<&str>,
     qdd: Option<&str>,
@@ -105,6 +104,7 @@ pub fn run(
         .parameter_values(&values)
         .map_err(|u| u.to_string())?;
     json_numeric(
+        &robot,
         &m,
         &NumericLinear {
             regressor,

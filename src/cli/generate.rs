@@ -7,11 +7,12 @@ use std::fmt::Write;
 use std::path::Path;
 
 fn source(
-    path: &Path,
+    path: &super::RobotInput,
     p: Parameters,
 ) -> Result<(String, Vec<(String, denavit_codegen::Stats)>), String> {
     let robot = super::load_robot(path)?;
     let file = path
+        .robot
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_default();
@@ -24,7 +25,7 @@ fn source(
     )
 }
 
-pub fn run(path: &Path, output: &Path, p: Parameters) -> Result<String, String> {
+pub fn run(path: &super::RobotInput, output: &Path, p: Parameters) -> Result<String, String> {
     let (text, _) = source(path, p)?;
     match write_if_changed(output, &text)
         .map_err(|e| format!("{}: cannot write: {e}", output.display()))?
@@ -38,7 +39,7 @@ pub fn run(path: &Path, output: &Path, p: Parameters) -> Result<String, String> 
     }
 }
 
-pub fn stats(path: &Path, p: Parameters) -> Result<String, String> {
+pub fn stats(path: &super::RobotInput, p: Parameters) -> Result<String, String> {
     let (_, stats) = source(path, p)?;
     let mut out = String::from("function                  mul      add     trig   vector\n");
     for (name, s) in stats {

@@ -36,12 +36,27 @@ pub enum Parameters {
     Standard,
 }
 
+/// The robot file and how to read it.
+#[derive(clap::Args, Debug)]
+pub struct RobotInput {
+    /// The robot description: a TOML file, or a URDF file (`.urdf`).
+    pub robot: PathBuf,
+    /// URDF: read angles within TOL radians of a multiple of pi/2 as that multiple (default 1e-9;
+    /// the angles a wider TOL snaps are reported).
+    #[arg(long, value_name = "TOL")]
+    pub snap: Option<f64>,
+    /// The gravity vector gx,gy,gz in the base frame, instead of the file's (a URDF has none:
+    /// 0,0,-9.81).
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+    pub gravity: Option<String>,
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Derive B(q), C(q, qd), g(q), tau and tau = Y*Pi symbolically and print them.
     Derive {
-        /// The robot description (TOML).
-        robot: PathBuf,
+        #[command(flatten)]
+        robot: RobotInput,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
         /// Comma-separated quantities: B, C, g, tau, Y (Y brings Pi and Pi_names).
@@ -58,7 +73,8 @@ pub enum Command {
     },
     /// Generate Rust code (nalgebra only) for the model: written only when it changed, atomically.
     Generate {
-        robot: PathBuf,
+        #[command(flatten)]
+        robot: RobotInput,
         /// The file to write.
         #[arg(short = 'o', long = "output")]
         output: PathBuf,
@@ -67,7 +83,8 @@ pub enum Command {
     },
     /// Evaluate the model numerically at one state and print one JSON object.
     Eval {
-        robot: PathBuf,
+        #[command(flatten)]
+        robot: RobotInput,
         /// Joint positions, comma-separated (expressions allowed: pi/2).
         #[arg(long, allow_hyphen_values = true)]
         q: String,
@@ -137,11 +154,41 @@ pub fn run(cli: Cli) -> Result<String, String> {
     }
 }
 
-/// Reads a robot file; its physical-consistency warnings go to stderr, naming the file.
-fn load_robot(path: &std::path::Path) -> Result<crate::model::Robot, String> {
-    let robot = crate::model::load_file(path).map_err(|e| e.to_string())?;
+/// Reads a robot file; its physical-consistency warnings and the angles a wide `--snap` made
+/// right angles go to stderr, naming the file.
+fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
+    use crate::model::urdf::{is_urdf_path, parse_urdf_reporting, UrdfOptions, DEFAULT_SNAP};
+    let path = &input.robot;
+    let name = path.display().to_string();
+    let mut robot = if is_urdf_path(&name) {
+        let snap = input.snap.unwrap_or(DEFAULT_SNAP);
+        if !(0.0..0.5).contains(&snap) {
+            return Err(format!("--snap {snap}: expected a tolerance in radians, from 0 to 0.5"));
+        }
+        let (source, name) = crate::model::file::read_source(path).map_err(|e| e.to_string())?;
+        let (robot, snapped) = parse_urdf_reporting(&source, &name, &UrdfOptions { snap })
+            .map_err(|e| e.to_string())?;
+        for s in snapped {
+            eprintln!("note: {name}: {s}");
+        }
+        robot
+    } else {
+        if input.snap.is_some() {
+            return Err(format!("--snap applies to URDF files; {name} is not one"));
+        }
+        crate::model::load_file(path).map_err(|e| e.to_string())?
+    };
+    if let Some(text) = &input.gravity {
+        let g = text
+            .split(',')
+            .map(|s| crate::expr::parse(s.trim()).map_err(|e| format!("--gravity `{}`: {e}", s.trim())))
+            .collect::<Result<Vec<_>, _>>()?;
+        robot.gravity = g
+            .try_into()
+            .map_err(|g: Vec<_>| format!("--gravity has {} values; expected gx,gy,gz", g.len()))?;
+    }
     for w in crate::model::physical_warnings(&robot) {
-        eprintln!("warning: {}: {w}", path.display());
+        eprintln!("warning: {name}: {w}");
     }
     Ok(robot)
 }

@@ -1,4 +1,4 @@
-//! JSON output with DESIGN.md's keys: `dof`, `B`, `C`, `g`, `tau`, `Y`, `Pi`, `Pi_names` (row-major
+//! JSON output with DESIGN.md's keys: `dof`, `nq`, `nv`, `joints` (names in the order of q), `B`, `C`, `g`, `tau`, `Y`, `Pi`, `Pi_names` (row-major
 //! nested arrays), as
 //! expression strings (`derive`) or numbers (`eval`).
 
@@ -6,6 +6,7 @@ use super::Quantity;
 use crate::dynamics::base::{Grouping, LinearModel};
 use crate::dynamics::{Dynamics, NumericModel};
 use crate::expr::to_text;
+use crate::model::Robot;
 use serde_json::{json, Map, Value};
 
 fn matrix<T>(m: &[Vec<T>], f: impl Fn(&T) -> Value) -> Value {
@@ -16,15 +17,29 @@ fn matrix<T>(m: &[Vec<T>], f: impl Fn(&T) -> Value) -> Value {
     )
 }
 
+/// `dof`, `nq`, `nv` and the joints' names in the order of q.
+fn header(obj: &mut Map<String, Value>, robot: &Robot) {
+    let n = robot.dof();
+    obj.insert("dof".into(), json!(n));
+    obj.insert("nq".into(), json!(n));
+    obj.insert("nv".into(), json!(n));
+    obj.insert("joints".into(), json!(robot.joint_names()));
+}
+
 fn vector<T>(v: &[T], f: impl Fn(&T) -> Value) -> Value {
     Value::Array(v.iter().map(f).collect())
 }
 
 /// Each entry as an expression string in the text grammar.
-pub fn json_symbolic(d: &Dynamics, linear: Option<&LinearModel>, only: &[Quantity]) -> String {
+pub fn json_symbolic(
+    robot: &Robot,
+    d: &Dynamics,
+    linear: Option<&LinearModel>,
+    only: &[Quantity],
+) -> String {
     let s = |e: &crate::expr::Expr| Value::String(to_text(*e));
     let mut obj = Map::new();
-    obj.insert("dof".into(), json!(d.dof));
+    header(&mut obj, robot);
     for q in only {
         let v = match q {
             Quantity::B => matrix(&d.mass_matrix, s),
@@ -57,7 +72,11 @@ pub struct NumericLinear {
 }
 
 /// One JSON object with numbers; a non-finite value is an error naming its key.
-pub fn json_numeric(n: &NumericModel, linear: &NumericLinear) -> Result<String, String> {
+pub fn json_numeric(
+    robot: &Robot,
+    n: &NumericModel,
+    linear: &NumericLinear,
+) -> Result<String, String> {
     let num = |x: &f64| json!(x);
     let all = n
         .mass_matrix
@@ -77,7 +96,7 @@ pub fn json_numeric(n: &NumericModel, linear: &NumericLinear) -> Result<String, 
         }
     }
     let mut obj = Map::new();
-    obj.insert("dof".into(), json!(n.tau.len()));
+    header(&mut obj, robot);
     obj.insert("B".into(), matrix(&n.mass_matrix, num));
     obj.insert("C".into(), matrix(&n.coriolis_matrix, num));
     obj.insert("g".into(), vector(&n.gravity, num));

@@ -47,7 +47,7 @@ impl Body {
         });
         let s = self.single.as_ref().expect("just set");
         let shifted = parallel_axis(&s.inertia, s.mass, &s.com, true);
-        self.mass = self.mass + s.mass;
+        self.mass += s.mass;
         self.first_moment = add3(&self.first_moment, &scale3(&s.mass, &s.com));
         self.inertia = [0, 1, 2].map(|i| [0, 1, 2].map(|j| self.inertia[i][j] + shifted[i][j]));
     }
