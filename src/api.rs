@@ -26,7 +26,8 @@ use std::cell::OnceCell;
 use std::path::Path;
 
 impl Robot {
-    /// Reads a robot file (TOML). Errors carry the file, line, column and key.
+    /// Reads a robot file: URDF when its name ends in `.urdf`, else TOML. Errors carry the file,
+    /// line, column and key.
     ///
     /// ```
     /// let robot = denavit::Robot::from_file("examples/pr_arm.toml")?;
@@ -48,6 +49,31 @@ impl Robot {
     /// ```
     pub fn from_toml_str(text: &str) -> Result<Robot, Error> {
         Ok(parse_robot(text, "<string>")?)
+    }
+
+    /// Reads a robot from URDF text (errors name the file `<string>`); joints come in Pinocchio's
+    /// order (depth first, siblings by name), fixed joints merged, gravity `[0, 0, -9.81]`.
+    ///
+    /// ```
+    /// let text = r#"<robot name="pendulum">
+    ///   <link name="base"/>
+    ///   <joint name="hinge" type="continuous">
+    ///     <parent link="base"/> <child link="bob"/> <axis xyz="0 1 0"/>
+    ///   </joint>
+    ///   <link name="bob">
+    ///     <inertial> <origin xyz="0 0 -0.5"/> <mass value="2"/>
+    ///       <inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/> </inertial>
+    ///   </link>
+    /// </robot>"#;
+    /// let model = denavit::Robot::from_urdf_str(text)?.dynamics()?;
+    /// assert_eq!(model.mass_matrix()[0][0].to_string(), "1/2");
+    /// let n = model.evaluate(&[0.3], &[0.0], &[0.0], &[])?;
+    /// assert!((n.gravity[0] - 2.0 * 9.81 * 0.5 * 0.3_f64.sin()).abs() < 1e-12);
+    /// # Ok::<(), denavit::Error>(())
+    /// ```
+    pub fn from_urdf_str(text: &str) -> Result<Robot, Error> {
+        let options = crate::model::urdf::UrdfOptions::default();
+        Ok(crate::model::urdf::parse_urdf(text, "<string>", &options)?)
     }
 
     /// What no real body has in the robot's numeric inertial data (the triangle inequality of an

@@ -7,7 +7,7 @@ use crate::inline;
 use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
 use denavit::generate::generate_robot_tokens;
-use denavit::model::{parse_robot, Convention};
+use denavit::model::{parse_robot, parse_source, Convention};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
@@ -147,7 +147,7 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
     let source = std::fs::read_to_string(&path).map_err(|e| {
         syn::Error::new(file.span(), format!("cannot read `{}`: {e}", file.value()))
     })?;
-    let robot = parse_robot(&source, &file.value())
+    let robot = parse_source(&source, &file.value())
         .map_err(|e| syn::Error::new(file.span(), e.to_string()))?;
     let code = generate_robot_tokens(&robot, &item.ident.to_string(), args.parameters)
         .map_err(|e| syn::Error::new(file.span(), e))?;

@@ -163,7 +163,9 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
     let mut robot = if is_urdf_path(&name) {
         let snap = input.snap.unwrap_or(DEFAULT_SNAP);
         if !(0.0..0.5).contains(&snap) {
-            return Err(format!("--snap {snap}: expected a tolerance in radians, from 0 to 0.5"));
+            return Err(format!(
+                "--snap {snap}: expected a tolerance in radians, from 0 to 0.5"
+            ));
         }
         let (source, name) = crate::model::file::read_source(path).map_err(|e| e.to_string())?;
         let (robot, snapped) = parse_urdf_reporting(&source, &name, &UrdfOptions { snap })
@@ -181,7 +183,9 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
     if let Some(text) = &input.gravity {
         let g = text
             .split(',')
-            .map(|s| crate::expr::parse(s.trim()).map_err(|e| format!("--gravity `{}`: {e}", s.trim())))
+            .map(|s| {
+                crate::expr::parse(s.trim()).map_err(|e| format!("--gravity `{}`: {e}", s.trim()))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         robot.gravity = g
             .try_into()

@@ -21,6 +21,61 @@ pub enum Kind {
     Fixed,
 }
 
+/// The deepest nesting of elements read (a URDF nests 4 deep; the XML parser recurses).
+pub const MAX_DEPTH: usize = 256;
+
+/// Where the elements first nest deeper than [`MAX_DEPTH`], by a scan that skips comments,
+/// CDATA, processing instructions, declarations and quoted attribute values.
+fn too_deep(source: &str) -> Option<usize> {
+    let b = source.as_bytes();
+    let (mut i, mut depth) = (0, 0usize);
+    let skip_to = |from: usize, end: &str| {
+        source[from..]
+            .find(end)
+            .map_or(b.len(), |k| from + k + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &source[i..];
+        if rest.starts_with("<!--") {
+            i = skip_to(i + 4, "-->");
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_to(i + 9, "]]>");
+        } else if rest.starts_with("<?") {
+            i = skip_to(i + 2, "?>");
+        } else if rest.starts_with("<!") {
+            i = skip_to(i + 2, ">");
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, ">");
+        } else {
+            let start = i;
+            i += 1;
+            let mut quote = None;
+            while i < b.len() {
+                match (quote, b[i]) {
+                    (None, b'"' | b'\'') => quote = Some(b[i]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                i += 1;
+            }
+            if b.get(i.wrapping_sub(1)) != Some(&b'/') {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return Some(start);
+                }
+            }
+            i += 1;
+        }
+    }
+    None
+}
+
 pub struct Link {
     pub name: String,
     pub at: usize,
@@ -74,6 +129,13 @@ impl<'s> Reader<'s> {
 
     /// The whole file: every link and joint, or the first error of each element.
     pub fn description(&mut self) -> Result<Description, ModelError> {
+        if let Some(at) = too_deep(self.source) {
+            return Err(self.error(
+                at,
+                "",
+                format!("elements nest more than {MAX_DEPTH} deep: not a robot description"),
+            ));
+        }
         let options = ParsingOptions {
             allow_dtd: false,
             ..ParsingOptions::default()

@@ -1,0 +1,190 @@
+//! URDF robots against Pinocchio (tests/data/reference/urdf/, made by Pinocchio 4.1.0 from the same
+//! files): B, g, C q̇ and τ at the reference states, joints matched by name, and the base-parameter
+//! count against the rank Pinocchio's regressor gives. τ here has the URDF's `<dynamics damping
+//! friction>` terms, which Pinocchio leaves out: they are read from the file independently and
+//! added to the reference.
+
+mod support;
+
+use denavit::Robot;
+use serde_json::Value;
+use std::collections::HashMap;
+use support::{numbers, rel_err, root};
+
+/// (damping, friction) of each moving joint, by name, read from the XML without denavit.
+fn joint_friction(urdf: &str) -> HashMap<String, (f64, f64)> {
+    let doc = roxmltree::Document::parse(urdf).expect("XML");
+    let mut out = HashMap::new();
+    for j in doc.descendants().filter(|n| n.has_tag_name("joint")) {
+        let d = j.children().find(|c| c.has_tag_name("dynamics"));
+        let get = |a: &str| {
+            d.and_then(|d| d.attribute(a))
+                .map_or(0.0, |v| v.trim().parse::<f64>().expect("a number"))
+        };
+        out.insert(
+            j.attribute("name").expect("named").to_string(),
+            (get("damping"), get("friction")),
+        );
+    }
+    out
+}
+
+struct Case {
+    urdf: std::path::PathBuf,
+    reference: Value,
+}
+
+fn case(dir: &str, name: &str) -> Case {
+    let reference = root().join(format!("tests/data/reference/urdf/{name}.json"));
+    Case {
+        urdf: root().join(format!("{dir}/{name}.urdf")),
+        reference: serde_json::from_str(&std::fs::read_to_string(reference).expect("reference"))
+            .expect("JSON"),
+    }
+}
+
+const FIXED_BASE: &[(&str, &str)] = &[
+    ("examples/urdf", "ur5"),
+    ("examples/urdf", "panda"),
+    ("examples/urdf", "allegro_right_hand"),
+    ("examples/urdf", "double_pendulum_continuous"),
+    ("tests/data/urdf", "tilted_tree"),
+];
+
+fn check_against_pinocchio(c: &Case) {
+    let robot = Robot::from_file(&c.urdf).expect("the URDF reads");
+    let ours = robot.joint_names();
+    let theirs: Vec<&str> = c.reference["joints"]
+        .as_array()
+        .expect("joints")
+        .iter()
+        .map(|j| j.as_str().expect("a name"))
+        .collect();
+    let n = theirs.len();
+    assert_eq!(robot.dof(), n, "{}", c.urdf.display());
+    // Pinocchio's joint i is our joint perm[i].
+    let perm: Vec<usize> = theirs
+        .iter()
+        .map(|t| ours.iter().position(|o| o == t).expect("the same joints"))
+        .collect();
+    let friction = joint_friction(&std::fs::read_to_string(&c.urdf).expect("readable"));
+    let model = robot.dynamics().expect("the model");
+    for (k, s) in c.reference["samples"]
+        .as_array()
+        .expect("samples")
+        .iter()
+        .enumerate()
+    {
+        let (q_ref, qd_ref, qdd_ref) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
+        let mut q = vec![0.0; n];
+        let (mut qd, mut qdd) = (q.clone(), q.clone());
+        for i in 0..n {
+            q[perm[i]] = q_ref[i];
+            qd[perm[i]] = qd_ref[i];
+            qdd[perm[i]] = qdd_ref[i];
+        }
+        let x = model.evaluate(&q, &qd, &qdd, &[]).expect("numbers");
+        let c_qd = &x.coriolis_matrix * nalgebra::DVector::from_vec(qd.clone());
+        let b: Vec<f64> = (0..n * n)
+            .map(|ij| x.mass_matrix[(perm[ij / n], perm[ij % n])])
+            .collect();
+        let g: Vec<f64> = (0..n).map(|i| x.gravity[perm[i]]).collect();
+        let cqd: Vec<f64> = (0..n).map(|i| c_qd[perm[i]]).collect();
+        let tau: Vec<f64> = (0..n).map(|i| x.tau[perm[i]]).collect();
+        let tau_ref: Vec<f64> = numbers(&s["tau"])
+            .iter()
+            .zip(&theirs)
+            .zip(&qd_ref)
+            .map(|((t, name), v)| {
+                let (fv, fc) = friction[*name];
+                t + fv * v + fc * v.signum()
+            })
+            .collect();
+        let what = format!("{} sample {k}", c.urdf.display());
+        for (label, mine, reference) in [
+            ("B", b, numbers(&s["M"])),
+            ("g", g, numbers(&s["g"])),
+            ("C qd", cqd, numbers(&s["Cqd"])),
+            ("tau", tau, tau_ref),
+        ] {
+            let err = rel_err(&mine, &reference, 1.0);
+            assert!(err < 1e-9, "{what}: {label} differs by {err:e}");
+        }
+    }
+}
+
+#[test]
+fn fixed_base_urdf_robots_agree_with_pinocchio() {
+    for (dir, name) in FIXED_BASE {
+        check_against_pinocchio(&case(dir, name));
+    }
+}
+
+#[test]
+fn joints_come_in_pinocchios_order() {
+    let hand = Robot::from_file(root().join("examples/urdf/allegro_right_hand.urdf")).unwrap();
+    let fingers: Vec<&str> = hand.joint_names().iter().step_by(4).copied().collect();
+    assert_eq!(
+        fingers,
+        ["joint_0.0", "joint_12.0", "joint_4.0", "joint_8.0"]
+    );
+    // The tree: each finger's first joint hangs from the palm, the others from the one before.
+    let parents: Vec<Option<usize>> = hand.joints.iter().map(|j| j.parent).collect();
+    for f in 0..4 {
+        assert_eq!(parents[4 * f], None);
+        for k in 1..4 {
+            assert_eq!(parents[4 * f + k], Some(4 * f + k - 1));
+        }
+    }
+}
+
+/// The base-parameter count is the rank of Pinocchio's regressor, plus Fv and Fc of each joint
+/// with friction (a non-zero coefficient in `<dynamics>`; Pinocchio has no friction), and the
+/// rank of the standard regressor found numerically.
+#[test]
+fn base_parameter_counts_equal_pinocchios_rank() {
+    for (dir, name) in FIXED_BASE {
+        let c = case(dir, name);
+        let robot = Robot::from_file(&c.urdf).unwrap();
+        let friction = joint_friction(&std::fs::read_to_string(&c.urdf).unwrap());
+        let columns: usize = robot
+            .joint_names()
+            .iter()
+            .map(|j| {
+                let (fv, fc) = friction[*j];
+                2 * usize::from(fv != 0.0 || fc != 0.0)
+            })
+            .sum();
+        let rank = c.reference["base_parameter_count"].as_u64().unwrap() as usize;
+        let model = robot.dynamics().unwrap();
+        assert_eq!(model.base_parameters().len(), rank + columns, "{name}");
+        assert_eq!(support::standard_rank(&robot), rank + columns, "{name}");
+    }
+}
+
+#[test]
+fn right_angles_are_exact_and_the_model_is_symbolic_where_it_should_be() {
+    // The UR5 writes π/2 as 1.57079632679: read as π/2, so B has no sin(1.57079632679); with
+    // no snapping it has.
+    use denavit::model::urdf::{parse_urdf, UrdfOptions};
+    let text = std::fs::read_to_string(root().join("examples/urdf/ur5.urdf")).unwrap();
+    let b_text = |snap: f64| {
+        let robot = parse_urdf(&text, "ur5.urdf", &UrdfOptions { snap }).unwrap();
+        let model = robot.dynamics().unwrap();
+        let b: Vec<String> = model
+            .mass_matrix()
+            .iter()
+            .flatten()
+            .map(|e| e.to_string())
+            .collect();
+        b.join("; ")
+    };
+    let (snapped, exact) = (b_text(1e-9), b_text(0.0));
+    assert!(!snapped.contains("1.57079632679"), "{snapped}");
+    assert!(exact.contains("sin(1.57079632679)"), "{exact}");
+    let pendulum =
+        Robot::from_file(root().join("examples/urdf/double_pendulum_continuous.urdf")).unwrap();
+    let model = pendulum.dynamics().unwrap();
+    let b11 = model.mass_matrix()[0][0].to_string();
+    assert!(b11.contains("cos("), "B depends on the elbow angle: {b11}");
+}
