@@ -73,6 +73,30 @@ pub fn robot_toml(text: &str) {
     }
 }
 
+/// Reads `text` as a URDF file: a located error or a robot whose joints come parents first.
+pub fn robot_urdf(text: &str) {
+    let options = crate::model::urdf::UrdfOptions::default();
+    match crate::model::urdf::parse_urdf(text, "fuzz.urdf", &options) {
+        Ok(robot) => {
+            let _ = physical_warnings(&robot);
+            let _ = robot.chain_f64(&[]);
+            assert!(robot.dof() > 0);
+            assert!(robot
+                .joints
+                .iter()
+                .enumerate()
+                .all(|(i, j)| j.parent.is_none_or(|p| p < i)));
+        }
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            assert!(e
+                .location
+                .as_ref()
+                .is_none_or(|l| l.line >= 1 && l.column >= 1));
+        }
+    }
+}
+
 /// Reads `text` as a Pfaffian constraint file.
 pub fn constraints_toml(text: &str) {
     if let Err(e) = crate::mobile::file::parse_constraints(text, "fuzz.toml") {

@@ -30,6 +30,11 @@ fn robot_file_inputs() {
 }
 
 #[test]
+fn urdf_file_inputs() {
+    replay("robot_urdf", denavit::fuzz::robot_urdf);
+}
+
+#[test]
 fn constraint_file_inputs() {
     replay("constraints_toml", denavit::fuzz::constraints_toml);
 }

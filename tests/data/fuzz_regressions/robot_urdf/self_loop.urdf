@@ -1,0 +1,1 @@
+<robot name="r"><link name="base"/><joint name="j" type="revolute"><parent link="base"/><child link="base"/></joint></robot>
