@@ -66,7 +66,7 @@ impl Robot {
     ///   </link>
     /// </robot>"#;
     /// let model = denavit::Robot::from_urdf_str(text)?.dynamics()?;
-    /// assert_eq!(model.mass_matrix()[0][0].to_string(), "1/2");
+    /// assert_eq!(model.mass_matrix()[0][0].to_string(), "0.5"); // m·r² = 2·0.5²
     /// let n = model.evaluate(&[0.3], &[0.0], &[0.0], &[])?;
     /// assert!((n.gravity[0] - 2.0 * 9.81 * 0.5 * 0.3_f64.sin()).abs() < 1e-12);
     /// # Ok::<(), denavit::Error>(())

@@ -66,6 +66,14 @@ mod tree5 {
     include!("generated/tree5.rs");
 }
 
+/// URDF robots: an arm (the UR5) and a 16-joint tree (the Allegro hand).
+mod ur5 {
+    include!("generated/ur5.rs");
+}
+mod allegro_right_hand {
+    include!("generated/allegro_right_hand.rs");
+}
+
 use denavit::chain::Chain;
 use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
 use denavit::expr::Symbol;
@@ -194,6 +202,8 @@ generated!(puma560::Puma560, 6);
 generated!(panda::Panda, 7);
 generated!(mixed7::Mixed7, 7);
 generated!(tree5::Tree5, 5);
+generated!(ur5::Ur5, 6);
+generated!(allegro_right_hand::AllegroHandRight, 16);
 
 fn close(a: &[f64], b: &[f64], what: &str) {
     let e = rel_err(a, b, 1.0);
@@ -345,6 +355,37 @@ fn tree5_matches_the_engine() {
     check(&data_robot("tree5"), &values, &code);
 }
 
+#[test]
+fn urdf_robots_match_the_engine() {
+    let urdf = |f: &str| Robot::from_file(root().join("examples/urdf").join(f)).expect("reads");
+    check(&urdf("ur5.urdf"), &[], &ur5::Ur5);
+    check(
+        &urdf("allegro_right_hand.urdf"),
+        &[],
+        &allegro_right_hand::AllegroHandRight,
+    );
+}
+
+/// The tree's structure in the code: entries of B between two fingers are structural zeros,
+/// never computed nor written.
+#[test]
+fn the_hand_skips_the_entries_between_fingers() {
+    let text = include_str!("generated/allegro_right_hand.rs");
+    let hand = Robot::from_file(root().join("examples/urdf/allegro_right_hand.urdf")).unwrap();
+    let body = text
+        .split("pub fn mass_matrix(")
+        .nth(1)
+        .and_then(|b| b.split("pub fn gravity(").next())
+        .expect("mass_matrix");
+    for i in 0..16 {
+        for j in 0..16 {
+            let written = body.contains(&format!("m[({i}, {j})]"));
+            let related = hand.is_on_path(i, j) || hand.is_on_path(j, i);
+            assert_eq!(written, related, "b[{i}][{j}]");
+        }
+    }
+}
+
 /// Functions of constants are literals (no `sin_cos(0.7)` on every call) and no `let` copies
 /// another: in the goldens and in the code of an arm with five generic twist angles.
 #[test]
@@ -358,7 +399,7 @@ fn constants_are_folded_and_nothing_is_copied() {
     )
     .expect("generates");
     let mut sources = vec![("generic6".to_string(), generic)];
-    for name in ["pr_arm", "puma560", "panda", "mixed7", "tree5"] {
+    for name in GOLDEN.map(|(_, f)| f.split('.').next().expect("a stem")) {
         let path = root().join("tests/generated").join(format!("{name}.rs"));
         sources.push((name.into(), std::fs::read_to_string(path).expect("golden")));
     }
@@ -393,22 +434,24 @@ fn constants_are_folded_and_nothing_is_copied() {
     );
 }
 
+/// The robots of tests/generated/: folder and file.
+const GOLDEN: [(&str, &str); 7] = [
+    ("examples", "pr_arm.toml"),
+    ("examples", "puma560.toml"),
+    ("examples", "panda.toml"),
+    ("tests/data", "mixed7.toml"),
+    ("tests/data", "tree5.toml"),
+    ("examples/urdf", "ur5.urdf"),
+    ("examples/urdf", "allegro_right_hand.urdf"),
+];
+
 /// Regenerating gives the checked-in bytes (prost's bootstrap test).
 #[test]
 fn generated_files_are_up_to_date() {
-    for (dir, name) in [
-        ("examples", "pr_arm"),
-        ("examples", "puma560"),
-        ("examples", "panda"),
-        ("tests/data", "mixed7"),
-        ("tests/data", "tree5"),
-    ] {
-        let robot = match dir {
-            "examples" => example(name).1,
-            _ => data_robot(name),
-        };
-        let header =
-            format!("From {name}.toml; regenerate with `denavit generate {name}.toml -o FILE.rs`.");
+    for (dir, file) in GOLDEN {
+        let robot = Robot::from_file(root().join(dir).join(file)).expect("reads");
+        let name = file.split('.').next().expect("a stem");
+        let header = format!("From {file}; regenerate with `denavit generate {file} -o FILE.rs`.");
         let (text, _) = denavit::generate::generate_source(
             &robot,
             &denavit::generate::struct_name(&robot.name),
@@ -418,7 +461,7 @@ fn generated_files_are_up_to_date() {
         .expect("generates");
         let path = root().join("tests/generated").join(format!("{name}.rs"));
         let old = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(old == text, "tests/generated/{name}.rs is out of date: run `cargo run -- generate {dir}/{name}.toml -o tests/generated/{name}.rs` and review the diff");
+        assert!(old == text, "tests/generated/{name}.rs is out of date: run `cargo run -- generate {dir}/{file} -o tests/generated/{name}.rs` from {dir} and review the diff");
     }
 }
 

@@ -298,7 +298,11 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     quote! {
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
         impl #name {
-            /// The number of joints.
+            /// The number of joint coordinates: the length of q.
+            pub const NQ: usize = #nl;
+            /// The number of joint velocities: the length of q̇, q̈ and τ.
+            pub const NV: usize = #nl;
+            /// The degrees of freedom (= NV).
             pub const DOF: usize = #nl;
 
             #helpers

@@ -699,6 +699,8 @@ pub fn stub(item: &ItemStruct, dof: usize) -> TokenStream {
     quote! {
         #[allow(dead_code, unused_variables, clippy::all)]
         impl #name {
+            pub const NQ: usize = #n;
+            pub const NV: usize = #n;
             pub const DOF: usize = #n;
             pub fn mass_matrix(&self, q: &#v) -> #m { #never }
             pub fn coriolis_matrix(&self, q: &#v, qd: &#v) -> #m { #never }

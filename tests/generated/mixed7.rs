@@ -11,7 +11,11 @@ pub struct Mixed7 {
 }
 #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl Mixed7 {
-    /// The number of joints.
+    /// The number of joint coordinates: the length of q.
+    pub const NQ: usize = 7;
+    /// The number of joint velocities: the length of q̇, q̈ and τ.
+    pub const NV: usize = 7;
+    /// The degrees of freedom (= NV).
     pub const DOF: usize = 7;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]

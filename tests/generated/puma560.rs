@@ -6,7 +6,11 @@
 pub struct Puma560;
 #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl Puma560 {
-    /// The number of joints.
+    /// The number of joint coordinates: the length of q.
+    pub const NQ: usize = 6;
+    /// The number of joint velocities: the length of q̇, q̈ and τ.
+    pub const NV: usize = 6;
+    /// The degrees of freedom (= NV).
     pub const DOF: usize = 6;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]

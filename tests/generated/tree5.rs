@@ -10,7 +10,11 @@ pub struct Tree5 {
 }
 #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl Tree5 {
-    /// The number of joints.
+    /// The number of joint coordinates: the length of q.
+    pub const NQ: usize = 5;
+    /// The number of joint velocities: the length of q̇, q̈ and τ.
+    pub const NV: usize = 5;
+    /// The degrees of freedom (= NV).
     pub const DOF: usize = 5;
     /// a·b + c, fused where the target has FMA.
     #[inline(always)]

@@ -102,10 +102,10 @@ mod tests {
             to_text(angle(&decimal("-3.14159265359").unwrap(), 1e-9).0),
             "-pi"
         );
-        assert_eq!(to_text(angle(&decimal("0.3").unwrap(), 1e-9).0), "3/10");
+        assert_eq!(to_text(angle(&decimal("0.3").unwrap(), 1e-9).0), "0.3");
         assert_eq!(
             to_text(angle(&decimal("1.5707").unwrap(), 1e-9).0),
-            "15707/10000"
+            "1.5707"
         );
         assert_eq!(to_text(angle(&decimal("1.5707").unwrap(), 1e-3).0), "pi/2");
         assert!(decimal("nan").is_none() && decimal("inf").is_none() && decimal("1..2").is_none());
