@@ -465,6 +465,22 @@ fn generated_files_are_up_to_date() {
     }
 }
 
+/// A URDF through the build-script API gives the golden file's functions (the same code as
+/// `denavit generate`, but for the header line).
+#[test]
+fn build_script_api_reads_urdf() {
+    let dir = std::env::temp_dir().join(format!("denavit-build-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = denavit::build::Generator::new(root().join("examples/urdf/ur5.urdf"))
+        .out(dir.join("ur5.rs"))
+        .compile()
+        .expect("compiles");
+    let text = std::fs::read_to_string(&path).expect("written");
+    let body = |t: &str| t.lines().skip(2).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&text), body(include_str!("generated/ur5.rs")));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// The build-script API writes the same code as `denavit generate`, and only when it changed.
 #[test]
 fn build_script_api_writes_once() {
@@ -514,13 +530,22 @@ fn build_script_api_writes_once() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Reviewed snapshots: the seed's arm's generated code, and the operation counts of the Puma 560's
-/// and the Panda's generated functions.
+/// Reviewed snapshots: the seed's arm's generated code, and the operation counts of the generated
+/// functions of the Puma 560, the Panda, and the UR5 and the Allegro hand from their URDFs.
 #[test]
 fn generated_code_snapshots() {
     use denavit::dynamics::base::Parameterisation;
-    for name in ["pr_arm", "puma560", "panda"] {
-        let (src, robot) = example(name);
+    for name in ["pr_arm", "puma560", "panda", "ur5", "allegro_right_hand"] {
+        let (src, robot) = match name {
+            "ur5" | "allegro_right_hand" => {
+                let file = format!("examples/urdf/{name}.urdf");
+                (
+                    file.clone(),
+                    Robot::from_file(root().join(&file)).expect("reads"),
+                )
+            }
+            _ => example(name),
+        };
         let (text, stats) = denavit::generate::generate_source(
             &robot,
             &denavit::generate::struct_name(&robot.name),

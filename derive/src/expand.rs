@@ -251,6 +251,25 @@ mod tests {
         assert!(macro_out[file_out.len()..].contains("include_bytes"));
     }
 
+    /// A URDF file through the macro gives the tokens of `denavit generate` too.
+    #[test]
+    fn parity_with_the_generated_file_for_a_urdf() {
+        let macro_out = expand(quote!(file = "../examples/urdf/ur5.urdf"));
+        let src = std::fs::read_to_string("../examples/urdf/ur5.urdf").expect("example");
+        let robot = parse_source(&src, "ur5.urdf").expect("parses");
+        let file_out = generate_robot_tokens(&robot, "PrArm", Parameterisation::File)
+            .expect("generates")
+            .to_string();
+        assert!(
+            macro_out.starts_with(&file_out),
+            "the URDF's expansion differs"
+        );
+        assert!(
+            file_out.contains("pub const NV : usize = 6"),
+            "the UR5 has six joints"
+        );
+    }
+
     /// The expansion for the seed's arm, formatted, as a reviewed snapshot.
     #[test]
     fn expansion_snapshot() {
