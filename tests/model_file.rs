@@ -493,3 +493,48 @@ fn all_errors_are_reported() {
     // Printed one per line.
     assert_eq!(e.to_string().lines().count(), 3);
 }
+
+/// Joints given by `origin` and `axis`: symbolic origins are kept exactly; DH values beside them,
+/// a zero or symbolic axis and unknown origin keys are errors at their keys.
+#[test]
+fn joints_by_origin_and_axis() {
+    let robot = parse_ok(&one_joint(
+        "type = \"revolute\"\norigin = { xyz = [0, \"l1\", 0], rpy = [\"pi/2\", 0, 0] }\naxis = [0, 0, 2]\nmass = 1\ncom = [1, 0, 0]",
+    ));
+    let j = &robot.joints[0];
+    assert_eq!(j.before.pos[1].to_string(), "l1");
+    // Rot_x(π/2) exactly: its entries are 0 and ±1.
+    let rot: Vec<String> = j
+        .before
+        .rot
+        .iter()
+        .flatten()
+        .map(|e| e.to_string())
+        .collect();
+    assert_eq!(rot, ["1", "0", "0", "0", "0", "-1", "0", "1", "0"]);
+    let src = one_joint("type = \"revolute\"\naxis = [0, 0, 1]\nalpha = 0\nmass = 1");
+    assert_error(
+        &src,
+        "alpha",
+        "joint[1].alpha",
+        "`alpha` is a DH value; a joint given by `origin` and `axis` takes none",
+    );
+    let src = one_joint("type = \"prismatic\"\norigin = { xyz = [0, 0, 1] }\nmass = 1");
+    assert_eq!(parse_err(&src).message(), "missing required key `axis`");
+    for axis in ["[0, 0, 0]", "[\"x\", 0, 0]"] {
+        let src = one_joint(&format!("type = \"revolute\"\naxis = {axis}\nmass = 1"));
+        assert_error(
+            &src,
+            axis,
+            "joint[1].axis",
+            "the axis must be a non-zero vector of numbers",
+        );
+    }
+    let src = one_joint("type = \"revolute\"\norigin = { xyz = [0, 0, 1], rpz = [0, 0, 0] }\naxis = [1, 0, 0]\nmass = 1");
+    assert_error(
+        &src,
+        "rpz",
+        "joint[1].origin.rpz",
+        "unknown key `rpz`, did you mean `rpy`?",
+    );
+}

@@ -30,6 +30,7 @@ fn joint_friction(urdf: &str) -> HashMap<String, (f64, f64)> {
 }
 
 struct Case {
+    /// The robot file (a URDF, or a TOML file of the same robot).
     urdf: std::path::PathBuf,
     reference: Value,
 }
@@ -67,7 +68,12 @@ fn check_against_pinocchio(c: &Case) {
         .iter()
         .map(|t| ours.iter().position(|o| o == t).expect("the same joints"))
         .collect();
-    let friction = joint_friction(&std::fs::read_to_string(&c.urdf).expect("readable"));
+    let text = std::fs::read_to_string(&c.urdf).expect("readable");
+    let friction = if text.trim_start().starts_with('<') {
+        joint_friction(&text)
+    } else {
+        theirs.iter().map(|j| (j.to_string(), (0.0, 0.0))).collect()
+    };
     let model = robot.dynamics().expect("the model");
     for (k, s) in c.reference["samples"]
         .as_array()
@@ -118,6 +124,15 @@ fn fixed_base_urdf_robots_agree_with_pinocchio() {
     for (dir, name) in FIXED_BASE {
         check_against_pinocchio(&case(dir, name));
     }
+}
+
+/// The UR5 written in TOML with `origin` and `axis` (tests/data/ur5_origin.toml) is the URDF's
+/// robot: Pinocchio's dynamics of the URDF hold for it.
+#[test]
+fn a_toml_robot_with_origins_and_axes_agrees_with_pinocchio() {
+    let mut c = case("examples/urdf", "ur5");
+    c.urdf = root().join("tests/data/ur5_origin.toml");
+    check_against_pinocchio(&c);
 }
 
 #[test]

@@ -10,12 +10,13 @@
 //! boxes it).
 #![allow(clippy::result_large_err)]
 
+use super::geometry::{joint_frames, rpy_rotation, unit, z_to_axis};
 use super::{
     joint_variable_names, Convention, Coulomb, DhRow, Friction, Inertial, JointType, Location,
     ModelError, ModelErrorKind, Robot, Rotor,
 };
 use crate::expr::{constant_value, free_symbols, parse, Expr, Rational};
-use crate::spatial::{M3, V3};
+use crate::spatial::{Transform, M3, V3};
 use std::ops::Range;
 use std::path::Path;
 use toml_edit::{ImDocument, Item, TableLike, Value};
@@ -24,9 +25,13 @@ use toml_edit::{ImDocument, Item, TableLike, Value};
 const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "joint"];
 /// The keys of a `[[joint]]` table.
 const JOINT_KEYS: &[&str] = &[
-    "type", "name", "parent", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia",
-    "friction", "rotor",
+    "type", "name", "parent", "theta", "d", "a", "alpha", "offset", "origin", "axis", "mass",
+    "com", "inertia", "friction", "rotor",
 ];
+/// The DH values, which a joint given by `origin` and `axis` does not take.
+const DH_KEYS: [&str; 4] = ["theta", "d", "a", "alpha"];
+/// The keys of an `origin` table.
+const ORIGIN_KEYS: &[&str] = &["xyz", "rpy"];
 /// The keys of an inertia table, in the order xx, yy, zz, xy, yz, xz.
 const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "xz"];
 const FRICTION_KEYS: &[&str] = &["viscous", "coulomb"];
@@ -105,6 +110,12 @@ struct Written {
     expr: Expr,
     span: Range<usize>,
     key: String,
+}
+
+/// A joint given by its origin and axis.
+struct Geometric {
+    origin: Transform<Expr>,
+    axis_frame: M3<Expr>,
 }
 
 /// One joint's variables and where its name was written (or its header, for an unnamed joint).
@@ -197,6 +208,7 @@ impl Reader<'_> {
             .and_then(|f| self.joint_tables(&f));
         let mut rows = Vec::new();
         let mut vars = Vec::new();
+        let mut geometry = Vec::new();
         for (i, (table, header)) in tables.clone().unwrap_or_default().into_iter().enumerate() {
             let path = format!("joint[{}]", i + 1);
             let joint = self.joint(
@@ -208,9 +220,10 @@ impl Reader<'_> {
                 },
             );
             match joint {
-                Ok((row, v)) => {
+                Ok((row, v, g)) => {
                     rows.push(row);
                     vars.push(v);
+                    geometry.push(g);
                 }
                 Err(e) => errors.push(e),
             }
@@ -219,9 +232,14 @@ impl Reader<'_> {
             (Ok(name), Ok(convention), Ok(gravity), Ok(_)) if errors.is_empty() => {
                 self.check_joint_variables(&vars)?;
                 let parents = self.parents(&rows, &vars)?;
+                let offsets: Vec<Expr> = rows.iter().map(|r| r.offset).collect();
                 let mut robot = Robot::from_dh(&name, convention, gravity, rows);
-                for (joint, parent) in robot.joints.iter_mut().zip(parents) {
+                for (i, (joint, parent)) in robot.joints.iter_mut().zip(parents).enumerate() {
                     joint.parent = parent;
+                    if let Some(g) = &geometry[i] {
+                        (joint.before, joint.after) =
+                            joint_frames(&g.origin, &g.axis_frame, joint.kind, offsets[i]);
+                    }
                 }
                 Ok(robot)
             }
@@ -310,7 +328,11 @@ impl Reader<'_> {
         Ok(tables)
     }
 
-    fn joint(&mut self, index: usize, t: Table<'_>) -> Result<(DhRow, JointVars)> {
+    fn joint(
+        &mut self,
+        index: usize,
+        t: Table<'_>,
+    ) -> Result<(DhRow, JointVars, Option<Geometric>)> {
         self.check_keys(t, JOINT_KEYS)?;
         let kind_field = self.required(t, "type")?;
         let kind = match self.string(&kind_field)? {
@@ -329,7 +351,8 @@ impl Reader<'_> {
             JointType::Revolute => ("theta", "revolute"),
             JointType::Prismatic => ("d", "prismatic"),
         };
-        if t.table.contains_key(variable) {
+        let geometric = self.geometric(t)?;
+        if t.table.contains_key(variable) && geometric.is_none() {
             let msg =
                 format!("`{variable}` is the joint variable of a {kind_name} joint; use `offset`");
             return Err(self.error(t.key_at(variable), &t.path(variable), msg));
@@ -401,7 +424,52 @@ impl Reader<'_> {
                 rotor,
             },
             vars,
+            geometric,
         ))
+    }
+
+    /// A joint given by `origin = { xyz, rpy }` and `axis = [x, y, z]` instead of DH values
+    /// (`None` for a DH joint): the origin as a transform and a rotation taking z to the axis.
+    fn geometric(&mut self, t: Table<'_>) -> Result<Option<Geometric>> {
+        if !t.table.contains_key("origin") && !t.table.contains_key("axis") {
+            return Ok(None);
+        }
+        if let Some(k) = DH_KEYS.into_iter().find(|k| t.table.contains_key(k)) {
+            let msg =
+                format!("`{k}` is a DH value; a joint given by `origin` and `axis` takes none");
+            return Err(self.error(t.key_at(k), &t.path(k), msg));
+        }
+        let origin = match t.get("origin") {
+            None => Transform::identity(),
+            Some(f) => {
+                let o = self.table(&f)?;
+                self.check_keys(o, ORIGIN_KEYS)?;
+                let mut v = |key: &str| -> Result<V3<Expr>> {
+                    o.get(key)
+                        .map(|f| self.vec3(&f))
+                        .transpose()
+                        .map(|v| v.unwrap_or([Expr::zero(); 3]))
+                };
+                let (xyz, [roll, pitch, yaw]) = (v("xyz")?, v("rpy")?);
+                Transform {
+                    rot: rpy_rotation(roll, pitch, yaw),
+                    pos: xyz,
+                }
+            }
+        };
+        let axis_field = self.required(t, "axis")?;
+        let axis = self.vec3(&axis_field)?;
+        let Some(unit) = unit(&axis) else {
+            return Err(self.error(
+                axis_field.at,
+                &axis_field.path,
+                "the axis must be a non-zero vector of numbers",
+            ));
+        };
+        Ok(Some(Geometric {
+            origin,
+            axis_frame: z_to_axis(&unit),
+        }))
     }
 
     /// Each joint's parent: the joint named by its `parent` key, which must come earlier, or

@@ -10,6 +10,7 @@ mod consistency;
 mod dh;
 mod error;
 pub(crate) mod file;
+pub mod geometry;
 pub mod urdf;
 
 pub use consistency::{physical_warnings, Warning, WarningKind};

@@ -1,8 +1,6 @@
-//! The exact numbers and rotations of a URDF: decimals as written, right angles exact, the
-//! rotation of roll-pitch-yaw angles, and a rotation that takes the z axis to a joint's axis.
+//! The exact numbers of a URDF: decimals as written, angles near a multiple of π/2 exactly that.
 
 use crate::expr::{Expr, Rational};
-use crate::spatial::{mat_mul, M3, V3};
 
 /// The written decimal, exactly; `None` when it is not a finite decimal number.
 pub fn decimal(text: &str) -> Option<Rational> {
@@ -34,61 +32,6 @@ pub fn angle(r: &Rational, snap: f64) -> (Expr, Option<(i64, f64)>) {
     (Expr::num(r.clone()), None)
 }
 
-fn num(k: i64) -> Expr {
-    Expr::int(k)
-}
-
-/// R = Rz(yaw)·Ry(pitch)·Rx(roll), URDF's fixed-axis roll-pitch-yaw.
-pub fn rpy_rotation(roll: Expr, pitch: Expr, yaw: Expr) -> M3<Expr> {
-    let (cr, sr) = (roll.cos(), roll.sin());
-    let (cp, sp) = (pitch.cos(), pitch.sin());
-    let (cy, sy) = (yaw.cos(), yaw.sin());
-    let (o, z) = (num(1), num(0));
-    let rx = [[o, z, z], [z, cr, -sr], [z, sr, cr]];
-    let ry = [[cp, z, sp], [z, o, z], [-sp, z, cp]];
-    let rz = [[cy, -sy, z], [sy, cy, z], [z, z, o]];
-    mat_mul(&rz, &mat_mul(&ry, &rx))
-}
-
-/// The unit vector along `raw` (exact: a square root only when |raw|² is not 1); `None` for
-/// the zero vector.
-pub fn unit(raw: &[Rational; 3]) -> Option<V3<Expr>> {
-    let n2 = raw
-        .iter()
-        .fold(Rational::int(0), |acc, x| acc.add(&x.mul(x)));
-    if n2.is_zero() {
-        return None;
-    }
-    let e = raw.clone().map(Expr::num);
-    if n2.is_one() {
-        return Some(e);
-    }
-    let k = Expr::num(n2).sqrt().recip();
-    Some(e.map(|x| x * k))
-}
-
-/// A rotation R whose third column is the unit vector `a` (so R·Rot_z(q)·Rᵀ turns about `a`):
-/// the smallest rotation from z to `a`, entries rational in `a`; a half turn about x when `a` is −z.
-/// `raw` is `a` before normalising, to tell the axis cases exactly.
-pub fn z_to_axis(a: &V3<Expr>, raw: &[Rational; 3]) -> M3<Expr> {
-    let (o, z) = (num(1), num(0));
-    if raw[0].is_zero() && raw[1].is_zero() {
-        return if raw[2].is_negative() {
-            [[o, z, z], [z, -o, z], [z, z, -o]]
-        } else {
-            [[o, z, z], [z, o, z], [z, z, o]]
-        };
-    }
-    let [x, y, c] = *a;
-    let k = (o + c).recip();
-    let xy = x * y * k;
-    [
-        [o - x * x * k, -xy, x],
-        [-xy, o - y * y * k, y],
-        [-x, -y, c],
-    ]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,33 +52,5 @@ mod tests {
         );
         assert_eq!(to_text(angle(&decimal("1.5707").unwrap(), 1e-3).0), "pi/2");
         assert!(decimal("nan").is_none() && decimal("inf").is_none() && decimal("1..2").is_none());
-    }
-
-    #[test]
-    fn the_axis_rotation_takes_z_to_the_axis_and_is_a_rotation() {
-        for raw in [
-            [0, 1, 0],
-            [-1, 0, 0],
-            [0, 0, -1],
-            [1, 2, 2],
-            [3, -4, 0],
-            [1, 1, -1],
-        ] {
-            let raw = raw.map(Rational::int);
-            let a = unit(&raw).unwrap();
-            let r = z_to_axis(&a, &raw);
-            let v = |e: Expr| crate::expr::constant_value(e).unwrap();
-            for i in 0..3 {
-                assert!((v(r[i][2]) - v(a[i])).abs() < 1e-15);
-                for j in 0..3 {
-                    let dot: f64 = (0..3).map(|k| v(r[k][i]) * v(r[k][j])).sum();
-                    assert!((dot - f64::from(u8::from(i == j))).abs() < 1e-14, "{raw:?}");
-                }
-            }
-            let det = v(r[0][0]) * (v(r[1][1]) * v(r[2][2]) - v(r[1][2]) * v(r[2][1]))
-                - v(r[0][1]) * (v(r[1][0]) * v(r[2][2]) - v(r[1][2]) * v(r[2][0]))
-                + v(r[0][2]) * (v(r[1][0]) * v(r[2][1]) - v(r[1][1]) * v(r[2][0]));
-            assert!((det - 1.0).abs() < 1e-14);
-        }
     }
 }

@@ -2,10 +2,11 @@
 //! origin, axis, friction and mimic, with the byte offset where each is written so that a mistake
 //! is reported at its line. Unknown elements and attributes are skipped, as URDF readers do.
 
-use super::numbers::{angle, decimal, rpy_rotation, unit, z_to_axis};
+use super::numbers::{angle, decimal};
 use super::{Snapped, DEFAULT_SNAP};
 use crate::expr::{Expr, Rational};
 use crate::model::file::error_at;
+use crate::model::geometry::{rpy_rotation, unit, z_to_axis};
 use crate::model::{Coulomb, Friction, Inertial, ModelError, ModelErrorKind};
 use crate::spatial::{mat_mul, transpose, Transform, M3};
 use roxmltree::{Document, Node, ParsingOptions};
@@ -412,8 +413,8 @@ impl<'s> Reader<'s> {
             }
             None => [1, 0, 0].map(Rational::int),
         };
-        let axis_frame = match unit(&raw) {
-            Some(a) => z_to_axis(&a, &raw),
+        let axis_frame = match unit(&raw.map(Expr::num)) {
+            Some(a) => z_to_axis(&a),
             None if kind == Kind::Fixed => crate::spatial::identity3(),
             None => {
                 let at = axis_node.map_or(at, |n| n.range().start);
@@ -471,13 +472,5 @@ impl<'s> Reader<'s> {
             viscous: Expr::num(viscous),
             coulomb: Coulomb::Symmetric(Expr::num(coulomb)),
         }))
-    }
-}
-
-/// The axis frame's transpose: the joint frame after the motion → the child link frame.
-pub fn after_motion(axis_frame: &M3<Expr>) -> Transform<Expr> {
-    Transform {
-        rot: transpose(axis_frame),
-        pos: crate::spatial::zero3(),
     }
 }

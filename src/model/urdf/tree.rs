@@ -3,8 +3,9 @@
 //! joints of a link in byte order of their names (Pinocchio's order); a fixed joint's child link
 //! merged into the moving body it hangs from (its inertia added, its frame kept).
 
-use super::read::{after_motion, Description, Kind, Reader};
+use super::read::{Description, Kind, Reader};
 use crate::expr::{Expr, Rational, Symbol};
+use crate::model::geometry::joint_frames;
 use crate::model::{
     Convention, Frame, Inertial, Joint, JointType, ModelError, ModelErrorKind, Robot,
     RESERVED_NAMES,
@@ -326,21 +327,19 @@ fn moving_joint(
     for n in variables(&base) {
         taken.insert(n, index);
     }
-    let axis = Transform {
-        rot: j.axis_frame,
-        pos: [Expr::zero(); 3],
+    let kind = if j.kind == Kind::Prismatic {
+        JointType::Prismatic
+    } else {
+        JointType::Revolute
     };
+    let (before, after) = joint_frames(&pose.then(&j.origin), &j.axis_frame, kind, Expr::zero());
     let z = Expr::zero();
     Joint {
-        kind: if j.kind == Kind::Prismatic {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        },
+        kind,
         name: j.name.clone(),
         parent,
-        before: pose.then(&j.origin).then(&axis),
-        after: after_motion(&j.axis_frame),
+        before,
+        after,
         link: Inertial {
             mass: z,
             com: [z; 3],
