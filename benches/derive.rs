@@ -149,5 +149,82 @@ fn codegen(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, codegen);
+/// A URDF chain of `n` revolute joints with what real files carry beside the dynamics (visual
+/// and collision meshes, transmissions, gazebo tags), to time the reader.
+fn long_urdf(n: usize) -> String {
+    let mut s =
+        String::from("<?xml version=\"1.0\"?>\n<robot name=\"long\">\n<link name=\"l0\"/>\n");
+    for i in 1..=n {
+        s += &format!(
+            "<link name=\"l{i}\"><inertial><origin xyz=\"0.01 0 0.1\" rpy=\"0 0 0\"/><mass value=\"1.5\"/>\
+             <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.005\"/></inertial>\
+             <visual><geometry><mesh filename=\"package://robot/meshes/l{i}.dae\"/></geometry></visual>\
+             <collision><geometry><mesh filename=\"package://robot/meshes/l{i}.stl\"/></geometry></collision></link>\n\
+             <joint name=\"j{i:03}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/>\
+             <origin xyz=\"0 0 0.2\" rpy=\"1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"2\"/><dynamics damping=\"0.1\"/></joint>\n\
+             <transmission name=\"t{i}\"><type>transmission_interface/SimpleTransmission</type>\
+             <joint name=\"j{i:03}\"><hardwareInterface>EffortJointInterface</hardwareInterface></joint></transmission>\n\
+             <gazebo reference=\"l{i}\"><material>Gazebo/Grey</material></gazebo>\n",
+            i - 1
+        );
+    }
+    s + "</robot>\n"
+}
+
+/// Two Allegro hands (32 joints, 42 in the file) on one torso: a 33-body tree.
+fn two_hands() -> String {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let hand = std::fs::read_to_string(root.join("examples/urdf/allegro_right_hand.urdf"))
+        .expect("the hand");
+    let start = hand
+        .find("<robot")
+        .and_then(|i| hand[i..].find('>').map(|k| i + k + 1));
+    let body = &hand[start.expect("<robot>")..hand.rfind("</robot>").expect("</robot>")];
+    let mut s = String::from("<robot name=\"two_hands\">\n<link name=\"torso\"/>\n");
+    for (p, y) in [("l_", "0.2"), ("r_", "-0.2")] {
+        s += &body
+            .replace("name=\"", &format!("name=\"{p}"))
+            .replace("link=\"", &format!("link=\"{p}"));
+        s += &format!("<joint name=\"{p}mount\" type=\"fixed\"><parent link=\"torso\"/><child link=\"{p}palm_link\"/><origin xyz=\"0 {y} 0\" rpy=\"0 0.3 0\"/></joint>\n");
+    }
+    s + "</robot>\n"
+}
+
+/// Reading URDF files, and a 33-body tree read, derived and generated.
+fn urdf(c: &mut Criterion) {
+    use denavit::model::urdf::{parse_urdf, UrdfOptions};
+    let mut g = c.benchmark_group("urdf");
+    g.sample_size(20);
+    let long = long_urdf(200);
+    g.bench_function("read/200_joints_with_meshes", |b| {
+        b.iter_custom(|iters| {
+            fresh(iters, || {
+                let r = parse_urdf(&long, "long.urdf", &UrdfOptions::default());
+                std::hint::black_box(r.expect("reads"));
+            })
+        })
+    });
+    let hands = two_hands();
+    g.sample_size(10);
+    g.bench_function("two_hands/read_derive_generate", |b| {
+        b.iter_custom(|iters| {
+            fresh(iters, || {
+                let robot =
+                    parse_urdf(&hands, "two_hands.urdf", &UrdfOptions::default()).expect("reads");
+                assert_eq!(robot.dof(), 32);
+                let code = denavit::generate::generate_source(
+                    &robot,
+                    "TwoHands",
+                    Parameterisation::File,
+                    "",
+                );
+                std::hint::black_box(code.expect("generates"));
+            })
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, codegen, urdf);
 criterion_main!(benches);
