@@ -231,6 +231,21 @@ pub fn robot_code(
             Terms::ALL,
         )),
     ];
+    // C(q, q̇)q̇ without C: Newton–Euler with q̈ = 0 and no gravity, friction or rotor.
+    let velocity_terms = Terms {
+        gravity: false,
+        drives: false,
+    };
+    let coriolis_times_qd = [
+        inverse_dynamics(&chain, &q, &qd, &zero, velocity_terms),
+        Named::exprs(inverse_dynamics(
+            &named_chain,
+            &nq,
+            &Named::all(&qd),
+            &nzero,
+            velocity_terms,
+        )),
+    ];
     // Names used once are put back where they are used (their sums then cancel exactly).
     let names = named::take_names();
     let coriolis = coriolis.map(|c| flat_rows(&c));
@@ -240,6 +255,7 @@ pub fn robot_code(
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
     let gravity = [gravity[0].clone(), inline(&gravity[1])];
     let tau = [tau[0].clone(), inline(&tau[1])];
+    let coriolis_times_qd = [coriolis_times_qd[0].clone(), inline(&coriolis_times_qd[1])];
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let mut back = Substitution::new(
         linear
@@ -284,6 +300,7 @@ pub fn robot_code(
         .chain(coriolis.iter().flatten())
         .chain(gravity.iter().flatten())
         .chain(tau.iter().flatten())
+        .chain(coriolis_times_qd.iter().flatten())
         .chain(names.values())
         .chain(&tau_base)
         .chain(linear.regressor.iter().flatten())
@@ -333,6 +350,14 @@ pub fn robot_code(
     let (_, Candidate { ids: gravity, .. }) = cheapest(&b, candidates);
     let candidates = scalar_candidates(&mut b, &tau);
     let (_, Candidate { ids: tau, .. }) = cheapest(&b, candidates);
+    let candidates = scalar_candidates(&mut b, &coriolis_times_qd);
+    let (
+        _,
+        Candidate {
+            ids: coriolis_times_qd,
+            ..
+        },
+    ) = cheapest(&b, candidates);
     let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let p = pi.len();
     let coriolis_function = Function {
@@ -414,6 +439,14 @@ pub fn robot_code(
             lanes: None,
         },
         coriolis_function,
+        Function {
+            name: "coriolis_vector".into(),
+            doc: "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).".into(),
+            args: vec!["q", "qd"],
+            output: Output::Vector(coriolis_times_qd),
+            private: false,
+            lanes: None,
+        },
     ];
     Ok(RobotCode {
         base_parameters: p,

@@ -1,5 +1,5 @@
 //! The generated code (tests/generated/, checked in, reviewed like a snapshot) compiled and
-//! compared with the engine: B, C, g, τ, Y·Π = τ, pd_gravity, computed_torque, the pose and the
+//! compared with the engine: B, C, C q̇, g, τ, Y·Π = τ, pd_gravity, computed_torque, the pose and the
 //! Jacobian, to 1e-12; and a golden check that regenerating gives the same bytes.
 #![allow(clippy::needless_range_loop)]
 
@@ -88,6 +88,7 @@ const TOL: f64 = 1e-12;
 trait Generated<const N: usize> {
     fn b(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
     fn c(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    fn c_qd(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N>;
     fn g(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
     fn tau(
         &self,
@@ -138,6 +139,9 @@ macro_rules! generated {
             }
             fn c(&self, q: &SVector<f64, $n>, qd: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
                 self.coriolis_matrix(q, qd)
+            }
+            fn c_qd(&self, q: &SVector<f64, $n>, qd: &SVector<f64, $n>) -> SVector<f64, $n> {
+                self.coriolis_vector(q, qd)
             }
             fn g(&self, q: &SVector<f64, $n>) -> SVector<f64, $n> {
                 self.gravity(q)
@@ -238,6 +242,10 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
             &flat(&m.coriolis_matrix),
             "C",
         );
+        let c_qd: Vec<f64> = (0..N)
+            .map(|i| (0..N).map(|j| m.coriolis_matrix[i][j] * qd[j]).sum())
+            .collect();
+        close(code.c_qd(&qv, &qdv).as_slice(), &c_qd, "C qd");
         close(code.g(&qv).as_slice(), &m.gravity, "g");
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
         close(code.tau(&qv, &qdv, &qddv).as_slice(), &tau, "tau");

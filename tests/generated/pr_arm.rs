@@ -100,12 +100,12 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v0_s4, v0_c4) = Self::__sin_cos(q[1]);
         let v0_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v0_57 = self.m2 + self.m1;
-        let v0_58 = self.m2 * v0_c4 * self.l2;
+        let v0_58 = self.m2 + self.m1;
+        let v0_59 = self.m2 * v0_c4 * self.l2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_57;
-            m[(0, 1)] = v0_58;
+            m[(0, 0)] = v0_58;
+            m[(0, 1)] = v0_59;
             m[(1, 0)] = m[(0, 1)];
             m[(1, 1)] = v0_48;
             m
@@ -165,13 +165,13 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::__sin_cos(q[1]);
         let v3_31 = Self::__fma(qdd[0], v3_c4, -(self.g) * v3_s4);
-        let v3_64 = Self::__fma(
+        let v3_65 = Self::__fma(
             pi[0],
             qdd[0],
             Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
         );
-        let v3_68 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_64, v3_68])
+        let v3_69 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
+        <::nalgebra::SVector<f64, 2>>::from([v3_65, v3_69])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -186,11 +186,11 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::__sin_cos(q[1]);
         let v4_31 = Self::__fma(qdd[0], v4_c4, -(self.g) * v4_s4);
-        let v4_71 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
+        let v4_72 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_71;
+            m[(0, 2)] = v4_72;
             m[(1, 1)] = qdd[1];
             m[(1, 2)] = v4_31;
             m
@@ -201,9 +201,9 @@ impl PrArm {
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v5_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v5_57 = self.m2 + self.m1;
-        let v5_72 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_57, v5_48, v5_72])
+        let v5_58 = self.m2 + self.m1;
+        let v5_73 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_58, v5_48, v5_73])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -260,6 +260,20 @@ impl PrArm {
             m[(0, 1)] = v8_6;
             m
         }
+    }
+    /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
+    /// and no gravity, friction or rotor).
+    ///
+    /// Operations: 4 multiplications, 0 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn coriolis_vector(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 2> {
+        let (v9_s4, v9_c4) = Self::__sin_cos(q[1]);
+        let v9_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v9_s4);
+        <::nalgebra::SVector<f64, 2>>::from([v9_57, 0.0])
     }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.

@@ -3507,6 +3507,508 @@ impl Puma560 {
             m
         }
     }
+    /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
+    /// and no gravity, friction or rotor).
+    ///
+    /// Operations: 261 multiplications, 181 additions, 5 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn coriolis_vector(
+        &self,
+        q: &::nalgebra::SVector<f64, 6>,
+        qd: &::nalgebra::SVector<f64, 6>,
+    ) -> ::nalgebra::SVector<f64, 6> {
+        let (v9_s0, v9_c0) = Self::__sin_cos(q[1]);
+        let v9_3 = v9_c0 * qd[0];
+        let v9_6 = v9_s0 * qd[0];
+        let v9_9 = Self::__fma(
+            2.842524056,
+            qd[1],
+            Self::__fma(1.4401023, v9_6, (-0.023751) * v9_3),
+        );
+        let v9_11 = qd[1] * v9_6;
+        let (v9_s13, v9_c13) = Self::__sin_cos(q[4]);
+        let v9_15 = v9_c0 * v9_c0 * qd[0] * qd[0];
+        let v9_16 = qd[1] * qd[1];
+        let v9_17 = Self::__fma((-0.4318), v9_16, (-0.4318) * v9_15);
+        let (v9_s18, v9_c18) = Self::__sin_cos(q[2]);
+        let v9_20 = v9_17 * v9_s18;
+        let v9_24 = Self::__fma(v9_c18, v9_6, v9_s18 * v9_3);
+        let v9_27 = Self::__fma(-(v9_c18), v9_3, v9_s18 * v9_6);
+        let v9_28 = -v9_27;
+        let v9_29 = v9_24 * v9_28;
+        let v9_30 = v9_c0 * qd[0] * qd[0];
+        let v9_31 = v9_s0 * v9_30;
+        let v9_32 = v9_c18 * v9_31;
+        let v9_34 = qd[2] + qd[1];
+        let v9_36 = qd[1] * v9_3;
+        let v9_40 = Self::__fma(
+            qd[2],
+            v9_28,
+            Self::__fma(-(v9_s18), v9_11, v9_c18 * v9_36),
+        );
+        let v9_41 = Self::__fma(v9_34, v9_28, -v9_40);
+        let (v9_s42, v9_c42) = Self::__sin_cos(q[3]);
+        let v9_47 = Self::__fma(-(v9_34), v9_s42, v9_24 * v9_c42);
+        let v9_51 = Self::__fma(-(v9_24), v9_s42, -(v9_34) * v9_c42);
+        let v9_53 = Self::__fma(v9_51, v9_51, v9_47 * v9_47);
+        let v9_54 = Self::__fma(
+            (-0.4318),
+            v9_53,
+            Self::__fma(
+                0.15005,
+                v9_41,
+                Self::__fma(0.4318, v9_32, Self::__fma(0.0203, v9_29, -v9_20)),
+            ),
+        );
+        let v9_59 = Self::__fma(
+            -(v9_24),
+            qd[2],
+            Self::__fma(-(v9_s18), v9_36, -(v9_c18) * v9_11),
+        );
+        let v9_60 = v9_28 * v9_28;
+        let v9_61 = Self::__fma((-0.15005), v9_24, 0.0203 * v9_34);
+        let v9_64 = v9_s18 * v9_31;
+        let v9_65 = Self::__fma(
+            v9_17,
+            v9_c18,
+            Self::__fma(
+                -(v9_34),
+                v9_61,
+                Self::__fma(
+                    0.4318,
+                    v9_64,
+                    Self::__fma((-0.0203), v9_60, 0.15005 * v9_59),
+                ),
+            ),
+        );
+        let v9_68 = Self::__fma(
+            v9_24,
+            v9_61,
+            Self::__fma(0.8636, v9_11, Self::__fma((-0.15005), v9_60, (-0.0203) * v9_59)),
+        );
+        let v9_71 = qd[3] - v9_27;
+        let v9_72 = v9_47 * v9_71;
+        let v9_75 = Self::__fma(-(qd[3]), v9_47, -(v9_s42) * v9_40);
+        let v9_76 = v9_72 + v9_75;
+        let v9_77 = Self::__fma(
+            -(v9_68),
+            v9_s42,
+            Self::__fma(v9_65, v9_c42, 0.4318 * v9_76),
+        );
+        let v9_80 = Self::__fma(v9_77, v9_c13, v9_s13 * v9_54);
+        let (v9_s81, v9_c81) = Self::__sin_cos(q[5]);
+        let v9_86 = Self::__fma(v9_c13, v9_47, v9_s13 * v9_71);
+        let v9_89 = -v9_51 + qd[4];
+        let v9_92 = Self::__fma(-(v9_89), v9_s81, v9_c81 * v9_86);
+        let v9_97 = Self::__fma(v9_c42, v9_40, v9_51 * qd[3]);
+        let v9_101 = Self::__fma(-(v9_47), v9_s13, v9_c13 * v9_71);
+        let v9_105 = Self::__fma(
+            v9_59,
+            v9_s13,
+            Self::__fma(v9_101, qd[4], v9_c13 * v9_97),
+        );
+        let v9_107 = Self::__fma(
+            -(v9_105),
+            v9_s81,
+            Self::__fma(v9_c81, v9_75, -(qd[5]) * v9_92),
+        );
+        let v9_108 = qd[5] + v9_101;
+        let v9_109 = v9_108 * v9_92;
+        let v9_112 = v9_51 * v9_71;
+        let v9_113 = v9_112 - v9_97;
+        let v9_114 = Self::__fma(
+            -(v9_68),
+            v9_c42,
+            Self::__fma(-(v9_65), v9_s42, 0.4318 * v9_113),
+        );
+        let v9_117 = Self::__fma(v9_c81, v9_80, v9_114 * v9_s81);
+        let v9_118 = Self::__fma(
+            0.09,
+            v9_117,
+            Self::__fma(0.00288, v9_109, 0.00288 * v9_107),
+        );
+        let v9_122 = Self::__fma(-(v9_c81), v9_89, -(v9_86) * v9_s81);
+        let v9_123 = v9_122 * v9_108;
+        let v9_126 = Self::__fma(v9_c81, v9_114, -(v9_80) * v9_s81);
+        let v9_130 = Self::__fma(
+            v9_75,
+            v9_s81,
+            Self::__fma(qd[5], v9_122, v9_c81 * v9_105),
+        );
+        let v9_131 = Self::__fma(
+            (-0.00288),
+            v9_130,
+            Self::__fma(0.09, v9_126, 0.00288 * v9_123),
+        );
+        let v9_133 = Self::__fma(
+            -(v9_131),
+            v9_s81,
+            Self::__fma(v9_c81, v9_118, 0.34 * v9_80),
+        );
+        let v9_135 = Self::__fma((-0.09744), v9_28, (-0.336) * v9_24);
+        let v9_137 = Self::__fma(0.06768, v9_28, (-0.336) * v9_34);
+        let v9_139 = v9_122 * v9_122;
+        let v9_140 = v9_92 * v9_92;
+        let v9_143 = Self::__fma(-(v9_77), v9_s13, v9_c13 * v9_54);
+        let v9_144 = Self::__fma(
+            0.43,
+            v9_143,
+            Self::__fma((-0.00288), v9_140, (-0.00288) * v9_139),
+        );
+        let v9_146 = Self::__fma(
+            0.15005,
+            v9_41,
+            Self::__fma(0.4318, v9_32, Self::__fma(0.0203, v9_29, -v9_20)),
+        );
+        let v9_147 = Self::__fma(
+            v9_144,
+            v9_c13,
+            Self::__fma(
+                v9_34,
+                v9_137,
+                Self::__fma(
+                    v9_24,
+                    v9_135,
+                    Self::__fma(
+                        v9_133,
+                        v9_s13,
+                        Self::__fma(
+                            (-0.01558),
+                            v9_53,
+                            Self::__fma(
+                                (-0.06768),
+                                v9_40,
+                                Self::__fma(0.82, v9_54, 4.8 * v9_146),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_148 = Self::__fma(
+            0.01543232,
+            v9_28,
+            Self::__fma(0.0068208, v9_24, (-0.0047376) * v9_34),
+        );
+        let v9_150 = Self::__fma(
+            0.0047376,
+            v9_28,
+            Self::__fma((-0.001373904), v9_24, (-0.111498032) * v9_34),
+        );
+        let v9_152 = Self::__fma(
+            0.00024216,
+            v9_130,
+            Self::__fma((-0.00288), v9_126, (-0.00020216) * v9_123),
+        );
+        let v9_154 = Self::__fma(
+            0.00288,
+            v9_117,
+            Self::__fma(0.00020216, v9_109, 0.00024216 * v9_107),
+        );
+        let v9_156 = Self::__fma(
+            v9_c81,
+            v9_154,
+            Self::__fma(v9_152, v9_s81, 0.0004 * v9_75),
+        );
+        let v9_157 = Self::__fma(
+            (-0.00209602),
+            v9_75,
+            Self::__fma((-0.01558), v9_77, Self::__fma((-0.00079602), v9_72, -v9_156)),
+        );
+        let v9_160 = Self::__fma(
+            v9_c13,
+            v9_133,
+            Self::__fma(-(v9_144), v9_s13, Self::__fma(0.01558, v9_76, 0.82 * v9_77)),
+        );
+        let v9_161 = Self::__fma(0.4318, v9_160, -v9_157);
+        let v9_165 = v9_101 * v9_89;
+        let v9_166 = Self::__fma(
+            -(v9_154),
+            v9_s81,
+            Self::__fma(v9_c81, v9_152, Self::__fma(0.0001, v9_165, 0.0003 * v9_105)),
+        );
+        let v9_168 = v9_89 * v9_86;
+        let v9_172 = Self::__fma(
+            v9_59,
+            v9_c13,
+            Self::__fma(-(v9_86), qd[4], -(v9_97) * v9_s13),
+        );
+        let v9_173 = Self::__fma(0.00034, v9_172, (-0.0001) * v9_168);
+        let v9_177 = Self::__fma(
+            v9_118,
+            v9_s81,
+            Self::__fma(v9_c81, v9_131, 0.34 * v9_114),
+        );
+        let v9_178 = Self::__fma(
+            (-0.01558),
+            v9_113,
+            Self::__fma((-0.82), v9_114, -v9_177),
+        );
+        let v9_179 = Self::__fma(
+            -(v9_173),
+            v9_s13,
+            Self::__fma(
+                v9_c13,
+                v9_166,
+                Self::__fma(
+                    (-0.00079602),
+                    v9_112,
+                    Self::__fma(
+                        0.4318,
+                        v9_178,
+                        Self::__fma((-0.01558), v9_114, 0.00209602 * v9_97),
+                    ),
+                ),
+            ),
+        );
+        let v9_181 = Self::__fma(
+            v9_179,
+            v9_c42,
+            Self::__fma(
+                -(v9_161),
+                v9_s42,
+                Self::__fma(
+                    -(v9_150),
+                    v9_28,
+                    Self::__fma(
+                        -(v9_34),
+                        v9_148,
+                        Self::__fma(
+                            0.090474288,
+                            v9_40,
+                            Self::__fma(
+                                (-0.06768),
+                                v9_146,
+                                Self::__fma(
+                                    0.336,
+                                    v9_68,
+                                    Self::__fma(0.0068208, v9_59, (-0.15005) * v9_147),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_183 = Self::__fma((-0.1044), qd[1], 3.9585 * v9_3);
+        let v9_188 = Self::__fma((-0.06768), v9_24, (-0.09744) * v9_34);
+        let v9_190 = Self::__fma(
+            -(v9_24),
+            v9_188,
+            Self::__fma(
+                v9_28,
+                v9_137,
+                Self::__fma(
+                    -(v9_c42),
+                    v9_178,
+                    Self::__fma(
+                        v9_s42,
+                        v9_160,
+                        Self::__fma(
+                            (-0.336),
+                            v9_40,
+                            Self::__fma((-4.8), v9_68, (-0.09744) * v9_59),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_192 = Self::__fma((-6.33012), qd[1], (-3.9585) * v9_6);
+        let v9_194 = Self::__fma(
+            v9_192,
+            v9_6,
+            Self::__fma(
+                -(v9_183),
+                v9_3,
+                Self::__fma(0.1044, v9_36, Self::__fma(8.69652, v9_11, -v9_190)),
+            ),
+        );
+        let v9_195 = Self::__fma(
+            1.4401023,
+            qd[1],
+            Self::__fma(1.03118515, v9_6, 0.03798072 * v9_3),
+        );
+        let v9_202 = Self::__fma(
+            v9_c42,
+            v9_160,
+            Self::__fma(
+                -(v9_34),
+                v9_188,
+                Self::__fma(
+                    -(v9_135),
+                    v9_28,
+                    Self::__fma(v9_178, v9_s42, Self::__fma(4.8, v9_65, 0.06768 * v9_59)),
+                ),
+            ),
+        );
+        let v9_203 = Self::__fma(
+            0.0068208,
+            v9_28,
+            Self::__fma(0.090474288, v9_24, 0.001373904 * v9_34),
+        );
+        let v9_207 = Self::__fma(v9_s13, v9_166, v9_173 * v9_c13);
+        let v9_208 = Self::__fma(
+            v9_34,
+            v9_203,
+            Self::__fma(
+                v9_24,
+                v9_150,
+                Self::__fma(
+                    0.0068208,
+                    v9_40,
+                    Self::__fma(
+                        0.0203,
+                        v9_190,
+                        Self::__fma(
+                            0.09744,
+                            v9_68,
+                            Self::__fma(
+                                0.15005,
+                                v9_202,
+                                Self::__fma(
+                                    0.06768,
+                                    v9_65,
+                                    Self::__fma(0.01673232, v9_59, v9_207),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_210 = Self::__fma(
+            v9_208,
+            v9_c18,
+            Self::__fma(
+                v9_195,
+                qd[1],
+                Self::__fma(
+                    v9_181,
+                    v9_s18,
+                    Self::__fma(
+                        -(v9_9),
+                        v9_6,
+                        Self::__fma(
+                            0.03798072,
+                            v9_36,
+                            Self::__fma(
+                                3.9585,
+                                v9_17,
+                                Self::__fma((-0.4318), v9_194, 1.739235226 * v9_11),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_213 = Self::__fma(
+            (-0.023751),
+            qd[1],
+            Self::__fma(0.03798072, v9_6, 3.727456406 * v9_3),
+        );
+        let v9_218 = Self::__fma(
+            -(v9_208),
+            v9_s18,
+            Self::__fma(
+                v9_9,
+                v9_3,
+                Self::__fma(
+                    -(v9_213),
+                    qd[1],
+                    Self::__fma(
+                        v9_181,
+                        v9_c18,
+                        Self::__fma(
+                            1.03118515,
+                            v9_36,
+                            Self::__fma((-1.7092803), v9_31, 0.05217912 * v9_11),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_220 = Self::__fma(v9_218, v9_s0, v9_210 * v9_c0);
+        let v9_225 = Self::__fma(
+            v9_179,
+            v9_s42,
+            Self::__fma(
+                -(v9_24),
+                v9_148,
+                Self::__fma(
+                    v9_c42,
+                    v9_161,
+                    Self::__fma(
+                        v9_203,
+                        v9_28,
+                        Self::__fma(
+                            (-0.001373904),
+                            v9_40,
+                            Self::__fma(
+                                0.09744,
+                                v9_146,
+                                Self::__fma(0.336, v9_65, 0.0047376 * v9_59),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_230 = Self::__fma(0.1044, v9_6, 6.33012 * v9_3);
+        let v9_232 = Self::__fma(
+            -(v9_230),
+            v9_6,
+            Self::__fma(
+                v9_202,
+                v9_s18,
+                Self::__fma(
+                    v9_183,
+                    qd[1],
+                    Self::__fma(
+                        v9_147,
+                        v9_c18,
+                        Self::__fma((-3.9585), v9_36, 7.51332 * v9_31),
+                    ),
+                ),
+            ),
+        );
+        let v9_234 = Self::__fma(
+            v9_213,
+            v9_6,
+            Self::__fma(
+                -(v9_195),
+                v9_3,
+                Self::__fma(
+                    1.4401023,
+                    v9_36,
+                    Self::__fma(
+                        (-2.733345816),
+                        v9_31,
+                        Self::__fma(
+                            0.4318,
+                            v9_232,
+                            Self::__fma(
+                                (-0.1044),
+                                v9_17,
+                                Self::__fma(
+                                    0.023751,
+                                    v9_11,
+                                    Self::__fma(0.0203, v9_147, -v9_225),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_235 = Self::__fma(0.0203, v9_147, -v9_225);
+        let v9_236 = Self::__fma(0.0013, v9_59, v9_207);
+        let v9_237 = -(v9_156);
+        let v9_238 = 0.00004 * v9_172;
+        <::nalgebra::SVector<
+            f64,
+            6,
+        >>::from([v9_220, v9_234, v9_235, v9_236, v9_237, v9_238])
+    }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
     pub fn pd_gravity(

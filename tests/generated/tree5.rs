@@ -144,13 +144,13 @@ impl Tree5 {
         let v0_118 = Self::__fma((-0.15), v0_56, -v0_117);
         let v0_141 = v0_c4 * v0_c4;
         let v0_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v0_753 = v0_63 * v0_s50;
-        let v0_754 = v0_c1 * v0_c1;
-        let v0_755 = Self::__fma(0.09, v0_754, 0.0225);
-        let v0_759 = v0_s50 * v0_s50;
-        let v0_760 = Self::__fma(0.09, v0_759, 0.0225);
-        let v0_763 = v0_c1 * v0_12;
-        let v0_764 = Self::__fma(
+        let v0_896 = v0_63 * v0_s50;
+        let v0_897 = v0_c1 * v0_c1;
+        let v0_898 = Self::__fma(0.09, v0_897, 0.0225);
+        let v0_902 = v0_s50 * v0_s50;
+        let v0_903 = Self::__fma(0.09, v0_902, 0.0225);
+        let v0_906 = v0_c1 * v0_12;
+        let v0_907 = Self::__fma(
             v0_70,
             v0_c50,
             Self::__fma(
@@ -164,17 +164,17 @@ impl Tree5 {
                         v0_43,
                         Self::__fma(
                             v0_14,
-                            v0_755,
+                            v0_898,
                             Self::__fma(
                                 0.6,
-                                v0_763,
+                                v0_906,
                                 Self::__fma(
                                     2.0,
-                                    v0_760,
+                                    v0_903,
                                     Self::__fma(
                                         0.3,
                                         v0_101,
-                                        Self::__fma((-0.6), v0_753, 0.0295),
+                                        Self::__fma((-0.6), v0_896, 0.0295),
                                     ),
                                 ),
                             ),
@@ -183,15 +183,15 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_766 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
-        let v0_767 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
-        let v0_769 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
-        let v0_770 = -(0.07 * v0_c50);
-        let v0_771 = v0_s4 * v0_s4;
-        let v0_772 = Self::__fma(0.0625, v0_771, 0.0625 * v0_141);
-        let v0_774 = Self::__fma(
+        let v0_909 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
+        let v0_910 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
+        let v0_912 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
+        let v0_913 = -(0.07 * v0_c50);
+        let v0_914 = v0_s4 * v0_s4;
+        let v0_915 = Self::__fma(0.0625, v0_914, 0.0625 * v0_141);
+        let v0_917 = Self::__fma(
             self.m3,
-            v0_772,
+            v0_915,
             Self::__fma(
                 0.3,
                 v0_102,
@@ -206,26 +206,26 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_775 = Self::__fma(0.025, self.m3, -v0_549);
-        let v0_776 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_775));
-        let v0_777 = Self::__fma(0.0375, self.m3, -v0_775);
-        let v0_778 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
+        let v0_918 = Self::__fma(0.025, self.m3, -v0_549);
+        let v0_919 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_918));
+        let v0_920 = Self::__fma(0.0375, self.m3, -v0_918);
+        let v0_921 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v0_764;
-            m[(0, 1)] = v0_766;
+            m[(0, 0)] = v0_907;
+            m[(0, 1)] = v0_909;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_767;
+            m[(0, 2)] = v0_910;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_769;
+            m[(0, 3)] = v0_912;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_770;
+            m[(0, 4)] = v0_913;
             m[(4, 0)] = m[(0, 4)];
-            m[(1, 1)] = v0_774;
-            m[(1, 2)] = v0_776;
+            m[(1, 1)] = v0_917;
+            m[(1, 2)] = v0_919;
             m[(2, 1)] = m[(1, 2)];
-            m[(2, 2)] = v0_777;
-            m[(3, 3)] = v0_778;
+            m[(2, 2)] = v0_920;
+            m[(3, 3)] = v0_921;
             m[(3, 4)] = (-0.21);
             m[(4, 3)] = m[(3, 4)];
             m[(4, 4)] = 0.7;
@@ -1766,6 +1766,363 @@ impl Tree5 {
             m[(4, 3)] = v8_152;
             m
         }
+    }
+    /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
+    /// and no gravity, friction or rotor).
+    ///
+    /// Operations: 226 multiplications, 139 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn coriolis_vector(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        qd: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SVector<f64, 5> {
+        let (v9_s1, v9_c1) = Self::__sin_cos(q[3]);
+        let v9_4 = v9_s1 * qd[0];
+        let v9_5 = qd[3] * v9_4;
+        let v9_7 = qd[0] * qd[0] * v9_s1 * v9_s1;
+        let v9_9 = v9_c1 * qd[0];
+        let v9_11 = Self::__fma(0.3, qd[3], 0.15 * v9_9);
+        let v9_12 = v9_11 * v9_9;
+        let v9_13 = qd[3] * v9_9;
+        let v9_14 = Self::__fma(0.3, v9_13, Self::__fma(0.15, v9_7, v9_12));
+        let v9_16 = qd[4] * v9_9;
+        let v9_17 = qd[0] * qd[0] * v9_c1 * v9_c1;
+        let v9_19 = q[4] * v9_5;
+        let v9_20 = Self::__fma(
+            2.0,
+            v9_19,
+            Self::__fma(
+                0.3,
+                v9_13,
+                Self::__fma(
+                    (-0.05),
+                    v9_17,
+                    Self::__fma((-2.0), v9_16, Self::__fma(0.1, v9_7, v9_12)),
+                ),
+            ),
+        );
+        let v9_21 = Self::__fma(
+            0.7,
+            v9_20,
+            Self::__fma((-0.364), v9_13, Self::__fma(1.3, v9_14, (-0.088) * v9_5)),
+        );
+        let v9_23 = Self::__fma((-0.182), v9_4, (-0.026) * v9_9);
+        let v9_26 = Self::__fma(
+            -(v9_11),
+            qd[3],
+            Self::__fma(0.15, v9_13, (-0.3) * v9_7),
+        );
+        let v9_27 = v9_c1 * v9_s1;
+        let v9_28 = qd[0] * qd[0] * v9_27;
+        let v9_29 = q[4] * qd[0] * qd[0];
+        let v9_31 = qd[4] * qd[3];
+        let v9_32 = Self::__fma(-(v9_29), v9_27, Self::__fma((-2.0), v9_31, -v9_26));
+        let v9_33 = Self::__fma(0.7, v9_32, 0.07 * v9_28);
+        let v9_34 = qd[3] * qd[3];
+        let v9_35 = Self::__fma(
+            -(v9_23),
+            v9_4,
+            Self::__fma(0.182, v9_34, Self::__fma(1.3, v9_26, -v9_33)),
+        );
+        let v9_36 = Self::__fma(0.00364, v9_4, 0.00352 * v9_9);
+        let v9_38 = Self::__fma(0.037, qd[3], 0.0004 * v9_4);
+        let v9_40 = Self::__fma(
+            v9_38,
+            v9_9,
+            Self::__fma(
+                -(v9_36),
+                qd[3],
+                Self::__fma(
+                    0.03748,
+                    v9_13,
+                    Self::__fma(
+                        (-0.182),
+                        v9_14,
+                        Self::__fma(0.05, v9_33, (-0.00364) * v9_5),
+                    ),
+                ),
+            ),
+        );
+        let v9_41 = Self::__fma((-0.15), v9_35, Self::__fma((-0.3), v9_21, -v9_40));
+        let (v9_s43, v9_c43) = Self::__sin_cos(q[1]);
+        let v9_47 = v9_s43 * qd[0];
+        let v9_48 = qd[1] * v9_47;
+        let v9_51 = Self::__fma(0.3, qd[1], (-0.15) * v9_47);
+        let v9_52 = v9_51 * v9_47;
+        let v9_53 = qd[0] * qd[0] * v9_c43 * v9_c43;
+        let v9_54 = Self::__fma((-0.15), v9_53, Self::__fma(0.3, v9_48, v9_52));
+        let v9_55 = Self::__fma((-0.21), qd[1], (-0.014) * v9_47);
+        let (v9_s58, v9_c58) = Self::__sin_cos(q[2]);
+        let v9_62 = v9_c43 * qd[0];
+        let v9_64 = Self::__fma(v9_c58, v9_62, -(v9_s58) * v9_47);
+        let v9_65 = self.m3 * v9_64 * v9_64;
+        let v9_68 = Self::__fma(v9_s58, v9_62, v9_c58 * v9_47);
+        let v9_69 = v9_68 * self.m3;
+        let v9_71 = qd[2] + qd[1];
+        let v9_72 = self.m3 * v9_71;
+        let v9_73 = Self::__fma((-0.1), v9_72, 0.01 * v9_69);
+        let v9_75 = v9_68 * v9_71;
+        let v9_76 = qd[1] * v9_62;
+        let v9_80 = Self::__fma(
+            -(v9_c58),
+            v9_48,
+            Self::__fma(-(v9_68), qd[2], -(v9_s58) * v9_76),
+        );
+        let v9_81 = Self::__fma(
+            (-0.25),
+            v9_80,
+            Self::__fma(
+                (-0.15),
+                v9_53,
+                Self::__fma(0.3, v9_48, Self::__fma(0.25, v9_75, v9_52)),
+            ),
+        );
+        let v9_82 = self.m3 * v9_81;
+        let v9_83 = self.m3 * v9_80;
+        let v9_84 = Self::__fma(
+            -(v9_68),
+            v9_73,
+            Self::__fma((-0.1), v9_83, Self::__fma((-0.01), v9_65, -v9_82)),
+        );
+        let v9_85 = Self::__fma(
+            v9_55,
+            v9_47,
+            Self::__fma(
+                (-0.014),
+                v9_53,
+                Self::__fma(1.4, v9_54, Self::__fma((-0.21), v9_48, -v9_84)),
+            ),
+        );
+        let v9_86 = Self::__fma(0.0026, qd[1], 0.00314 * v9_47);
+        let v9_89 = v9_71 * v9_71;
+        let v9_91 = Self::__fma(
+            -(v9_51),
+            qd[1],
+            Self::__fma((-0.3), v9_53, (-0.15) * v9_48),
+        );
+        let v9_93 = v9_64 * v9_64;
+        let v9_94 = v9_c43 * qd[0] * qd[0];
+        let v9_95 = v9_s43 * v9_94;
+        let v9_96 = v9_s58 * v9_95;
+        let v9_97 = Self::__fma(
+            v9_91,
+            v9_c58,
+            Self::__fma(0.3, v9_96, Self::__fma((-0.25), v9_93, (-0.25) * v9_89)),
+        );
+        let v9_98 = self.m3 * v9_97;
+        let v9_99 = Self::__fma(
+            -(v9_73),
+            v9_71,
+            Self::__fma((-0.01), v9_83, Self::__fma(0.1, v9_65, v9_98)),
+        );
+        let v9_101 = v9_64 * v9_68;
+        let v9_102 = self.m3 * v9_101;
+        let v9_106 = Self::__fma(
+            v9_c58,
+            v9_76,
+            Self::__fma(qd[2], v9_64, -(v9_s58) * v9_48),
+        );
+        let v9_107 = self.m3 * v9_106;
+        let v9_110 = v9_c58 * v9_95;
+        let v9_111 = Self::__fma(
+            -(v9_91),
+            v9_s58,
+            Self::__fma(0.3, v9_110, 0.25 * v9_101),
+        );
+        let v9_112 = self.m3 * v9_111;
+        let v9_113 = v9_71 * v9_64;
+        let v9_114 = self.m3 * v9_113;
+        let v9_115 = Self::__fma(
+            (-0.01),
+            v9_114,
+            Self::__fma(0.01, v9_107, Self::__fma((-0.1), v9_102, v9_112)),
+        );
+        let v9_118 = Self::__fma(
+            -(qd[1]),
+            v9_55,
+            Self::__fma(
+                -(v9_115),
+                v9_s58,
+                Self::__fma(
+                    v9_99,
+                    v9_c58,
+                    Self::__fma(0.21, v9_53, Self::__fma(1.4, v9_91, (-0.014) * v9_48)),
+                ),
+            ),
+        );
+        let v9_119 = Self::__fma(0.01, self.m3, 0.008);
+        let v9_121 = Self::__fma(-(v9_119), v9_71, 0.001 * v9_69);
+        let v9_123 = Self::__fma(0.0001, self.m3, 0.002);
+        let v9_125 = Self::__fma(0.0101, self.m3, 0.008);
+        let v9_127 = Self::__fma(
+            -(v9_125),
+            v9_113,
+            Self::__fma(v9_106, v9_123, Self::__fma(-(v9_121), v9_64, 0.01 * v9_112)),
+        );
+        let v9_131 = Self::__fma(v9_68, v9_123, (-0.001) * v9_72);
+        let v9_134 = Self::__fma(
+            v9_68,
+            v9_121,
+            Self::__fma(
+                v9_131,
+                v9_71,
+                Self::__fma(
+                    v9_125,
+                    v9_80,
+                    Self::__fma((-0.01), v9_98, Self::__fma(0.25, v9_84, 0.1 * v9_82)),
+                ),
+            ),
+        );
+        let v9_136 = Self::__fma(0.0435, qd[1], 0.0026 * v9_47);
+        let v9_138 = Self::__fma(
+            -(v9_136),
+            v9_47,
+            Self::__fma(
+                v9_134,
+                v9_c58,
+                Self::__fma(
+                    v9_127,
+                    v9_s58,
+                    Self::__fma(
+                        qd[1],
+                        v9_86,
+                        Self::__fma(
+                            0.21,
+                            v9_54,
+                            Self::__fma(
+                                0.014,
+                                v9_91,
+                                Self::__fma(
+                                    0.15,
+                                    v9_118,
+                                    Self::__fma((-0.04364), v9_48, (-0.3) * v9_85),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_143 = Self::__fma(
+            v9_99,
+            v9_s58,
+            Self::__fma(v9_115, v9_c58, 0.21 * v9_95),
+        );
+        let v9_148 = Self::__fma(
+            v9_127,
+            v9_c58,
+            Self::__fma(
+                v9_136,
+                v9_62,
+                Self::__fma(
+                    -(v9_134),
+                    v9_s58,
+                    Self::__fma(
+                        (-0.0405),
+                        v9_76,
+                        Self::__fma((-0.15), v9_143, (-0.0042) * v9_95),
+                    ),
+                ),
+            ),
+        );
+        let v9_150 = Self::__fma(
+            0.0004,
+            qd[3],
+            Self::__fma(0.03648, v9_4, 0.00364 * v9_9),
+        );
+        let v9_153 = Self::__fma(0.7, v9_20, (-0.14) * v9_5);
+        let v9_157 = Self::__fma(
+            -(q[4] * qd[3]),
+            qd[3],
+            Self::__fma(-(v9_c1 * v9_c1), v9_29, 0.3 * v9_28),
+        );
+        let v9_158 = Self::__fma(0.07, v9_34, Self::__fma(0.07, v9_17, 0.7 * v9_157));
+        let v9_159 = Self::__fma(
+            v9_153,
+            q[4],
+            Self::__fma((-0.07), v9_20, Self::__fma((-0.05), v9_158, 0.021 * v9_5)),
+        );
+        let v9_161 = Self::__fma(
+            v9_23,
+            v9_9,
+            Self::__fma(
+                0.044,
+                v9_34,
+                Self::__fma(0.07, v9_17, Self::__fma(0.39, v9_28, 0.7 * v9_157)),
+            ),
+        );
+        let v9_162 = Self::__fma(
+            -(v9_38),
+            v9_4,
+            Self::__fma(
+                v9_150,
+                qd[3],
+                Self::__fma(
+                    0.00364,
+                    v9_13,
+                    Self::__fma(
+                        (-0.026),
+                        v9_14,
+                        Self::__fma(
+                            (-0.15),
+                            v9_161,
+                            Self::__fma((-0.00352), v9_5, -v9_159),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_164 = Self::__fma(
+            v9_162,
+            v9_c1,
+            Self::__fma(v9_s43, v9_148, Self::__fma(v9_c43, v9_138, -(v9_41) * v9_s1)),
+        );
+        let v9_168 = Self::__fma(
+            v9_131,
+            v9_64,
+            Self::__fma(-(v9_125), v9_101, Self::__fma(0.1, v9_112, 0.001 * v9_107)),
+        );
+        let v9_169 = Self::__fma(
+            -(v9_86),
+            v9_62,
+            Self::__fma(
+                0.0026,
+                v9_76,
+                Self::__fma(
+                    0.3,
+                    v9_143,
+                    Self::__fma(0.25, v9_115, Self::__fma((-0.01936), v9_95, -v9_168)),
+                ),
+            ),
+        );
+        let v9_170 = Self::__fma(0.25, v9_115, -v9_168);
+        let v9_174 = Self::__fma(
+            -(v9_33),
+            q[4],
+            Self::__fma(
+                -(v9_150),
+                v9_9,
+                Self::__fma(
+                    v9_36,
+                    v9_4,
+                    Self::__fma(
+                        0.07,
+                        v9_32,
+                        Self::__fma(
+                            0.0004,
+                            v9_13,
+                            Self::__fma(
+                                (-0.3),
+                                v9_161,
+                                Self::__fma(0.026, v9_26, 0.0646 * v9_28),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        <::nalgebra::SVector<f64, 5>>::from([v9_164, v9_169, v9_170, v9_174, v9_158])
     }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
