@@ -457,6 +457,7 @@ pub fn robot_code(
         ),
         fields,
         dof: n,
+        parents: robot.joints.iter().map(|j| j.parent).collect(),
         graph: b.graph,
         functions,
         stats: Vec::new(),

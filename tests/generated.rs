@@ -1,5 +1,5 @@
 //! The generated code (tests/generated/, checked in, reviewed like a snapshot) compiled and
-//! compared with the engine: B, C, C q̇, g, τ, Y·Π = τ, pd_gravity, computed_torque, the pose and the
+//! compared with the engine: B, C, C q̇, g, τ, forward dynamics and B⁻¹, Y·Π = τ, pd_gravity, computed_torque, the pose and the
 //! Jacobian, to 1e-12; and a golden check that regenerating gives the same bytes.
 #![allow(clippy::needless_range_loop)]
 
@@ -89,6 +89,13 @@ trait Generated<const N: usize> {
     fn b(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
     fn c(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N>;
     fn c_qd(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N>;
+    fn fd(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
+    fn b_inv(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
     fn g(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
     fn tau(
         &self,
@@ -142,6 +149,17 @@ macro_rules! generated {
             }
             fn c_qd(&self, q: &SVector<f64, $n>, qd: &SVector<f64, $n>) -> SVector<f64, $n> {
                 self.coriolis_vector(q, qd)
+            }
+            fn fd(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                tau: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                self.forward_dynamics(q, qd, tau)
+            }
+            fn b_inv(&self, q: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
+                self.mass_matrix_inverse(q)
             }
             fn g(&self, q: &SVector<f64, $n>) -> SVector<f64, $n> {
                 self.gravity(q)
@@ -249,6 +267,26 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
         close(code.g(&qv).as_slice(), &m.gravity, "g");
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
         close(code.tau(&qv, &qdv, &qddv).as_slice(), &tau, "tau");
+        // Forward dynamics inverts the engine's τ and B⁻¹ inverts the engine's B, to round-off:
+        // backward errors, B(q̈_fd − q̈) = B q̈_fd + bias − τ against |τ| + |B||q̈|, and B·B⁻¹ − 1
+        // against |B||B⁻¹| (a hand's B is 10⁻⁵, so q̈ itself is only good to |B⁻¹|·ε|τ|).
+        let bm = SMatrix::<f64, N, N>::from_fn(|i, j| m.mass_matrix[i][j]);
+        let norm = |x: &SMatrix<f64, N, N>| x.abs().column_sum().max();
+        let tau_v = SVector::<f64, N>::from_column_slice(&tau);
+        let fd = code.fd(&qv, &qdv, &tau_v);
+        let residual = (bm * (fd - qddv)).amax();
+        let scale = tau_v.amax() + norm(&bm.transpose()) * qddv.amax();
+        assert!(
+            residual.is_finite() && residual < 1e-13 * scale,
+            "forward_dynamics: residual {residual:e} of {scale:e}"
+        );
+        let inv = code.b_inv(&qv);
+        let residual = (bm * inv - SMatrix::<f64, N, N>::identity()).amax();
+        let scale = norm(&bm.transpose()) * norm(&inv.transpose());
+        assert!(
+            residual.is_finite() && residual < 1e-13 * scale,
+            "mass_matrix_inverse: residual {residual:e} of {scale:e}"
+        );
         close(code.y_pi(&qv, &qdv, &qddv).as_slice(), &tau, "Y Pi");
         close(
             code.tau_base(&qv, &qdv, &qddv).as_slice(),

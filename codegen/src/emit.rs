@@ -84,6 +84,9 @@ pub struct RobotCode {
     /// Parameter fields, sorted by name.
     pub fields: Vec<String>,
     pub dof: usize,
+    /// Each joint's parent joint (an earlier one; `None` on the base): the tree's sparsity of B,
+    /// which the factorisation of `forward_dynamics` keeps.
+    pub parents: Vec<Option<usize>>,
     /// The number of base parameters (the length of a `pi` argument).
     pub base_parameters: usize,
     pub graph: Graph,
@@ -290,7 +293,12 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
         fns.push(t);
     }
     let v = vector_type(n);
+    let m = {
+        let nl = lit(n);
+        quote!(::nalgebra::SMatrix<f64, #nl, #nl>)
+    };
     let nl = lit(n);
+    let ltdl = ltdl_tokens(&code.parents, &v, &m);
     let mut helpers = helpers();
     if code.functions.iter().any(|f| f.lanes.is_some()) {
         helpers.extend(crate::lanes::helpers());
@@ -309,6 +317,32 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
 
             #(#fns)*
 
+            #ltdl
+
+            /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
+            /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
+            /// between branches) and solved.
+            pub fn forward_dynamics(&self, q: &#v, qd: &#v, tau: &#v) -> #v {
+                let mut h = self.mass_matrix(q);
+                let mut x = tau - self.inverse_dynamics(q, qd, &<#v>::zeros());
+                Self::__ltdl(&mut h);
+                Self::__ltdl_solve(&h, &mut x);
+                x
+            }
+
+            /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
+            pub fn mass_matrix_inverse(&self, q: &#v) -> #m {
+                let mut h = self.mass_matrix(q);
+                Self::__ltdl(&mut h);
+                let mut inv = <#m>::identity();
+                for c in 0..#nl {
+                    let mut x = inv.column(c).into_owned();
+                    Self::__ltdl_solve(&h, &mut x);
+                    inv.set_column(c, &x);
+                }
+                inv
+            }
+
             /// The PD control law with gravity compensation (the seed's Exercise 1.4):
             /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
             pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
@@ -322,6 +356,60 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
                 let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
                 self.inverse_dynamics(q, qd, &v)
             }
+        }
+    }
+}
+
+/// The LᵀDL factorisation of a matrix with the sparsity of a tree (`parents`), in place (D on
+/// the diagonal, L below it, the upper triangle left as it was), and the solve of H x = b with
+/// its factors: straight-line code, one statement per non-zero (Featherstone, Tables 6.3, 6.4).
+fn ltdl_tokens(parents: &[Option<usize>], v: &TokenStream, m: &TokenStream) -> TokenStream {
+    let ancestors = |i: usize| std::iter::successors(parents[i], |&j| parents[j]);
+    let mut factor = Vec::new();
+    for k in (0..parents.len()).rev() {
+        let kk = lit(k);
+        if parents[k].is_some() {
+            factor.push(quote!(let d = 1.0 / h[(#kk, #kk)];));
+        }
+        for i in ancestors(k) {
+            let il = lit(i);
+            factor.push(quote!(let a = h[(#kk, #il)] * d;));
+            for j in std::iter::once(i).chain(ancestors(i)) {
+                let jl = lit(j);
+                factor.push(quote!(h[(#il, #jl)] -= a * h[(#kk, #jl)];));
+            }
+            factor.push(quote!(h[(#kk, #il)] = a;));
+        }
+    }
+    let mut solve = Vec::new();
+    for i in (0..parents.len()).rev() {
+        let il = lit(i);
+        for j in ancestors(i) {
+            let jl = lit(j);
+            solve.push(quote!(x[#jl] -= h[(#il, #jl)] * x[#il];));
+        }
+    }
+    for i in 0..parents.len() {
+        let il = lit(i);
+        solve.push(quote!(x[#il] /= h[(#il, #il)];));
+    }
+    for i in 0..parents.len() {
+        let il = lit(i);
+        for j in ancestors(i) {
+            let jl = lit(j);
+            solve.push(quote!(x[#il] -= h[(#il, #jl)] * x[#jl];));
+        }
+    }
+    quote! {
+        /// H = LᵀDL in place, for H with the tree's sparsity.
+        #[inline(always)]
+        fn __ltdl(h: &mut #m) {
+            #(#factor)*
+        }
+        /// x ← H⁻¹x from the factors of `__ltdl`.
+        #[inline(always)]
+        fn __ltdl_solve(h: &#m, x: &mut #v) {
+            #(#solve)*
         }
     }
 }

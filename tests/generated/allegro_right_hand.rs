@@ -7784,6 +7784,212 @@ impl AllegroHandRight {
             v9_4465,
         ])
     }
+    /// H = LᵀDL in place, for H with the tree's sparsity.
+    #[inline(always)]
+    fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 16, 16>) {
+        let d = 1.0 / h[(15, 15)];
+        let a = h[(15, 14)] * d;
+        h[(14, 14)] -= a * h[(15, 14)];
+        h[(14, 13)] -= a * h[(15, 13)];
+        h[(14, 12)] -= a * h[(15, 12)];
+        h[(15, 14)] = a;
+        let a = h[(15, 13)] * d;
+        h[(13, 13)] -= a * h[(15, 13)];
+        h[(13, 12)] -= a * h[(15, 12)];
+        h[(15, 13)] = a;
+        let a = h[(15, 12)] * d;
+        h[(12, 12)] -= a * h[(15, 12)];
+        h[(15, 12)] = a;
+        let d = 1.0 / h[(14, 14)];
+        let a = h[(14, 13)] * d;
+        h[(13, 13)] -= a * h[(14, 13)];
+        h[(13, 12)] -= a * h[(14, 12)];
+        h[(14, 13)] = a;
+        let a = h[(14, 12)] * d;
+        h[(12, 12)] -= a * h[(14, 12)];
+        h[(14, 12)] = a;
+        let d = 1.0 / h[(13, 13)];
+        let a = h[(13, 12)] * d;
+        h[(12, 12)] -= a * h[(13, 12)];
+        h[(13, 12)] = a;
+        let d = 1.0 / h[(11, 11)];
+        let a = h[(11, 10)] * d;
+        h[(10, 10)] -= a * h[(11, 10)];
+        h[(10, 9)] -= a * h[(11, 9)];
+        h[(10, 8)] -= a * h[(11, 8)];
+        h[(11, 10)] = a;
+        let a = h[(11, 9)] * d;
+        h[(9, 9)] -= a * h[(11, 9)];
+        h[(9, 8)] -= a * h[(11, 8)];
+        h[(11, 9)] = a;
+        let a = h[(11, 8)] * d;
+        h[(8, 8)] -= a * h[(11, 8)];
+        h[(11, 8)] = a;
+        let d = 1.0 / h[(10, 10)];
+        let a = h[(10, 9)] * d;
+        h[(9, 9)] -= a * h[(10, 9)];
+        h[(9, 8)] -= a * h[(10, 8)];
+        h[(10, 9)] = a;
+        let a = h[(10, 8)] * d;
+        h[(8, 8)] -= a * h[(10, 8)];
+        h[(10, 8)] = a;
+        let d = 1.0 / h[(9, 9)];
+        let a = h[(9, 8)] * d;
+        h[(8, 8)] -= a * h[(9, 8)];
+        h[(9, 8)] = a;
+        let d = 1.0 / h[(7, 7)];
+        let a = h[(7, 6)] * d;
+        h[(6, 6)] -= a * h[(7, 6)];
+        h[(6, 5)] -= a * h[(7, 5)];
+        h[(6, 4)] -= a * h[(7, 4)];
+        h[(7, 6)] = a;
+        let a = h[(7, 5)] * d;
+        h[(5, 5)] -= a * h[(7, 5)];
+        h[(5, 4)] -= a * h[(7, 4)];
+        h[(7, 5)] = a;
+        let a = h[(7, 4)] * d;
+        h[(4, 4)] -= a * h[(7, 4)];
+        h[(7, 4)] = a;
+        let d = 1.0 / h[(6, 6)];
+        let a = h[(6, 5)] * d;
+        h[(5, 5)] -= a * h[(6, 5)];
+        h[(5, 4)] -= a * h[(6, 4)];
+        h[(6, 5)] = a;
+        let a = h[(6, 4)] * d;
+        h[(4, 4)] -= a * h[(6, 4)];
+        h[(6, 4)] = a;
+        let d = 1.0 / h[(5, 5)];
+        let a = h[(5, 4)] * d;
+        h[(4, 4)] -= a * h[(5, 4)];
+        h[(5, 4)] = a;
+        let d = 1.0 / h[(3, 3)];
+        let a = h[(3, 2)] * d;
+        h[(2, 2)] -= a * h[(3, 2)];
+        h[(2, 1)] -= a * h[(3, 1)];
+        h[(2, 0)] -= a * h[(3, 0)];
+        h[(3, 2)] = a;
+        let a = h[(3, 1)] * d;
+        h[(1, 1)] -= a * h[(3, 1)];
+        h[(1, 0)] -= a * h[(3, 0)];
+        h[(3, 1)] = a;
+        let a = h[(3, 0)] * d;
+        h[(0, 0)] -= a * h[(3, 0)];
+        h[(3, 0)] = a;
+        let d = 1.0 / h[(2, 2)];
+        let a = h[(2, 1)] * d;
+        h[(1, 1)] -= a * h[(2, 1)];
+        h[(1, 0)] -= a * h[(2, 0)];
+        h[(2, 1)] = a;
+        let a = h[(2, 0)] * d;
+        h[(0, 0)] -= a * h[(2, 0)];
+        h[(2, 0)] = a;
+        let d = 1.0 / h[(1, 1)];
+        let a = h[(1, 0)] * d;
+        h[(0, 0)] -= a * h[(1, 0)];
+        h[(1, 0)] = a;
+    }
+    /// x ← H⁻¹x from the factors of `__ltdl`.
+    #[inline(always)]
+    fn __ltdl_solve(
+        h: &::nalgebra::SMatrix<f64, 16, 16>,
+        x: &mut ::nalgebra::SVector<f64, 16>,
+    ) {
+        x[14] -= h[(15, 14)] * x[15];
+        x[13] -= h[(15, 13)] * x[15];
+        x[12] -= h[(15, 12)] * x[15];
+        x[13] -= h[(14, 13)] * x[14];
+        x[12] -= h[(14, 12)] * x[14];
+        x[12] -= h[(13, 12)] * x[13];
+        x[10] -= h[(11, 10)] * x[11];
+        x[9] -= h[(11, 9)] * x[11];
+        x[8] -= h[(11, 8)] * x[11];
+        x[9] -= h[(10, 9)] * x[10];
+        x[8] -= h[(10, 8)] * x[10];
+        x[8] -= h[(9, 8)] * x[9];
+        x[6] -= h[(7, 6)] * x[7];
+        x[5] -= h[(7, 5)] * x[7];
+        x[4] -= h[(7, 4)] * x[7];
+        x[5] -= h[(6, 5)] * x[6];
+        x[4] -= h[(6, 4)] * x[6];
+        x[4] -= h[(5, 4)] * x[5];
+        x[2] -= h[(3, 2)] * x[3];
+        x[1] -= h[(3, 1)] * x[3];
+        x[0] -= h[(3, 0)] * x[3];
+        x[1] -= h[(2, 1)] * x[2];
+        x[0] -= h[(2, 0)] * x[2];
+        x[0] -= h[(1, 0)] * x[1];
+        x[0] /= h[(0, 0)];
+        x[1] /= h[(1, 1)];
+        x[2] /= h[(2, 2)];
+        x[3] /= h[(3, 3)];
+        x[4] /= h[(4, 4)];
+        x[5] /= h[(5, 5)];
+        x[6] /= h[(6, 6)];
+        x[7] /= h[(7, 7)];
+        x[8] /= h[(8, 8)];
+        x[9] /= h[(9, 9)];
+        x[10] /= h[(10, 10)];
+        x[11] /= h[(11, 11)];
+        x[12] /= h[(12, 12)];
+        x[13] /= h[(13, 13)];
+        x[14] /= h[(14, 14)];
+        x[15] /= h[(15, 15)];
+        x[1] -= h[(1, 0)] * x[0];
+        x[2] -= h[(2, 1)] * x[1];
+        x[2] -= h[(2, 0)] * x[0];
+        x[3] -= h[(3, 2)] * x[2];
+        x[3] -= h[(3, 1)] * x[1];
+        x[3] -= h[(3, 0)] * x[0];
+        x[5] -= h[(5, 4)] * x[4];
+        x[6] -= h[(6, 5)] * x[5];
+        x[6] -= h[(6, 4)] * x[4];
+        x[7] -= h[(7, 6)] * x[6];
+        x[7] -= h[(7, 5)] * x[5];
+        x[7] -= h[(7, 4)] * x[4];
+        x[9] -= h[(9, 8)] * x[8];
+        x[10] -= h[(10, 9)] * x[9];
+        x[10] -= h[(10, 8)] * x[8];
+        x[11] -= h[(11, 10)] * x[10];
+        x[11] -= h[(11, 9)] * x[9];
+        x[11] -= h[(11, 8)] * x[8];
+        x[13] -= h[(13, 12)] * x[12];
+        x[14] -= h[(14, 13)] * x[13];
+        x[14] -= h[(14, 12)] * x[12];
+        x[15] -= h[(15, 14)] * x[14];
+        x[15] -= h[(15, 13)] * x[13];
+        x[15] -= h[(15, 12)] * x[12];
+    }
+    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
+    /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
+    /// between branches) and solved.
+    pub fn forward_dynamics(
+        &self,
+        q: &::nalgebra::SVector<f64, 16>,
+        qd: &::nalgebra::SVector<f64, 16>,
+        tau: &::nalgebra::SVector<f64, 16>,
+    ) -> ::nalgebra::SVector<f64, 16> {
+        let mut h = self.mass_matrix(q);
+        let mut x = tau
+            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 16>>::zeros());
+        Self::__ltdl(&mut h);
+        Self::__ltdl_solve(&h, &mut x);
+        x
+    }
+    /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
+    pub fn mass_matrix_inverse(
+        &self,
+        q: &::nalgebra::SVector<f64, 16>,
+    ) -> ::nalgebra::SMatrix<f64, 16, 16> {
+        let mut h = self.mass_matrix(q);
+        Self::__ltdl(&mut h);
+        let mut inv = <::nalgebra::SMatrix<f64, 16, 16>>::identity();
+        for c in 0..16 {
+            let mut x = inv.column(c).into_owned();
+            Self::__ltdl_solve(&h, &mut x);
+            inv.set_column(c, &x);
+        }
+        inv
+    }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
     pub fn pd_gravity(

@@ -7281,6 +7281,201 @@ impl Mixed7 {
             7,
         >>::from([v9_351, v9_352, v9_356, v9_357, v9_260, v9_358, v9_359])
     }
+    /// H = LᵀDL in place, for H with the tree's sparsity.
+    #[inline(always)]
+    fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 7, 7>) {
+        let d = 1.0 / h[(6, 6)];
+        let a = h[(6, 5)] * d;
+        h[(5, 5)] -= a * h[(6, 5)];
+        h[(5, 4)] -= a * h[(6, 4)];
+        h[(5, 3)] -= a * h[(6, 3)];
+        h[(5, 2)] -= a * h[(6, 2)];
+        h[(5, 1)] -= a * h[(6, 1)];
+        h[(5, 0)] -= a * h[(6, 0)];
+        h[(6, 5)] = a;
+        let a = h[(6, 4)] * d;
+        h[(4, 4)] -= a * h[(6, 4)];
+        h[(4, 3)] -= a * h[(6, 3)];
+        h[(4, 2)] -= a * h[(6, 2)];
+        h[(4, 1)] -= a * h[(6, 1)];
+        h[(4, 0)] -= a * h[(6, 0)];
+        h[(6, 4)] = a;
+        let a = h[(6, 3)] * d;
+        h[(3, 3)] -= a * h[(6, 3)];
+        h[(3, 2)] -= a * h[(6, 2)];
+        h[(3, 1)] -= a * h[(6, 1)];
+        h[(3, 0)] -= a * h[(6, 0)];
+        h[(6, 3)] = a;
+        let a = h[(6, 2)] * d;
+        h[(2, 2)] -= a * h[(6, 2)];
+        h[(2, 1)] -= a * h[(6, 1)];
+        h[(2, 0)] -= a * h[(6, 0)];
+        h[(6, 2)] = a;
+        let a = h[(6, 1)] * d;
+        h[(1, 1)] -= a * h[(6, 1)];
+        h[(1, 0)] -= a * h[(6, 0)];
+        h[(6, 1)] = a;
+        let a = h[(6, 0)] * d;
+        h[(0, 0)] -= a * h[(6, 0)];
+        h[(6, 0)] = a;
+        let d = 1.0 / h[(5, 5)];
+        let a = h[(5, 4)] * d;
+        h[(4, 4)] -= a * h[(5, 4)];
+        h[(4, 3)] -= a * h[(5, 3)];
+        h[(4, 2)] -= a * h[(5, 2)];
+        h[(4, 1)] -= a * h[(5, 1)];
+        h[(4, 0)] -= a * h[(5, 0)];
+        h[(5, 4)] = a;
+        let a = h[(5, 3)] * d;
+        h[(3, 3)] -= a * h[(5, 3)];
+        h[(3, 2)] -= a * h[(5, 2)];
+        h[(3, 1)] -= a * h[(5, 1)];
+        h[(3, 0)] -= a * h[(5, 0)];
+        h[(5, 3)] = a;
+        let a = h[(5, 2)] * d;
+        h[(2, 2)] -= a * h[(5, 2)];
+        h[(2, 1)] -= a * h[(5, 1)];
+        h[(2, 0)] -= a * h[(5, 0)];
+        h[(5, 2)] = a;
+        let a = h[(5, 1)] * d;
+        h[(1, 1)] -= a * h[(5, 1)];
+        h[(1, 0)] -= a * h[(5, 0)];
+        h[(5, 1)] = a;
+        let a = h[(5, 0)] * d;
+        h[(0, 0)] -= a * h[(5, 0)];
+        h[(5, 0)] = a;
+        let d = 1.0 / h[(4, 4)];
+        let a = h[(4, 3)] * d;
+        h[(3, 3)] -= a * h[(4, 3)];
+        h[(3, 2)] -= a * h[(4, 2)];
+        h[(3, 1)] -= a * h[(4, 1)];
+        h[(3, 0)] -= a * h[(4, 0)];
+        h[(4, 3)] = a;
+        let a = h[(4, 2)] * d;
+        h[(2, 2)] -= a * h[(4, 2)];
+        h[(2, 1)] -= a * h[(4, 1)];
+        h[(2, 0)] -= a * h[(4, 0)];
+        h[(4, 2)] = a;
+        let a = h[(4, 1)] * d;
+        h[(1, 1)] -= a * h[(4, 1)];
+        h[(1, 0)] -= a * h[(4, 0)];
+        h[(4, 1)] = a;
+        let a = h[(4, 0)] * d;
+        h[(0, 0)] -= a * h[(4, 0)];
+        h[(4, 0)] = a;
+        let d = 1.0 / h[(3, 3)];
+        let a = h[(3, 2)] * d;
+        h[(2, 2)] -= a * h[(3, 2)];
+        h[(2, 1)] -= a * h[(3, 1)];
+        h[(2, 0)] -= a * h[(3, 0)];
+        h[(3, 2)] = a;
+        let a = h[(3, 1)] * d;
+        h[(1, 1)] -= a * h[(3, 1)];
+        h[(1, 0)] -= a * h[(3, 0)];
+        h[(3, 1)] = a;
+        let a = h[(3, 0)] * d;
+        h[(0, 0)] -= a * h[(3, 0)];
+        h[(3, 0)] = a;
+        let d = 1.0 / h[(2, 2)];
+        let a = h[(2, 1)] * d;
+        h[(1, 1)] -= a * h[(2, 1)];
+        h[(1, 0)] -= a * h[(2, 0)];
+        h[(2, 1)] = a;
+        let a = h[(2, 0)] * d;
+        h[(0, 0)] -= a * h[(2, 0)];
+        h[(2, 0)] = a;
+        let d = 1.0 / h[(1, 1)];
+        let a = h[(1, 0)] * d;
+        h[(0, 0)] -= a * h[(1, 0)];
+        h[(1, 0)] = a;
+    }
+    /// x ← H⁻¹x from the factors of `__ltdl`.
+    #[inline(always)]
+    fn __ltdl_solve(
+        h: &::nalgebra::SMatrix<f64, 7, 7>,
+        x: &mut ::nalgebra::SVector<f64, 7>,
+    ) {
+        x[5] -= h[(6, 5)] * x[6];
+        x[4] -= h[(6, 4)] * x[6];
+        x[3] -= h[(6, 3)] * x[6];
+        x[2] -= h[(6, 2)] * x[6];
+        x[1] -= h[(6, 1)] * x[6];
+        x[0] -= h[(6, 0)] * x[6];
+        x[4] -= h[(5, 4)] * x[5];
+        x[3] -= h[(5, 3)] * x[5];
+        x[2] -= h[(5, 2)] * x[5];
+        x[1] -= h[(5, 1)] * x[5];
+        x[0] -= h[(5, 0)] * x[5];
+        x[3] -= h[(4, 3)] * x[4];
+        x[2] -= h[(4, 2)] * x[4];
+        x[1] -= h[(4, 1)] * x[4];
+        x[0] -= h[(4, 0)] * x[4];
+        x[2] -= h[(3, 2)] * x[3];
+        x[1] -= h[(3, 1)] * x[3];
+        x[0] -= h[(3, 0)] * x[3];
+        x[1] -= h[(2, 1)] * x[2];
+        x[0] -= h[(2, 0)] * x[2];
+        x[0] -= h[(1, 0)] * x[1];
+        x[0] /= h[(0, 0)];
+        x[1] /= h[(1, 1)];
+        x[2] /= h[(2, 2)];
+        x[3] /= h[(3, 3)];
+        x[4] /= h[(4, 4)];
+        x[5] /= h[(5, 5)];
+        x[6] /= h[(6, 6)];
+        x[1] -= h[(1, 0)] * x[0];
+        x[2] -= h[(2, 1)] * x[1];
+        x[2] -= h[(2, 0)] * x[0];
+        x[3] -= h[(3, 2)] * x[2];
+        x[3] -= h[(3, 1)] * x[1];
+        x[3] -= h[(3, 0)] * x[0];
+        x[4] -= h[(4, 3)] * x[3];
+        x[4] -= h[(4, 2)] * x[2];
+        x[4] -= h[(4, 1)] * x[1];
+        x[4] -= h[(4, 0)] * x[0];
+        x[5] -= h[(5, 4)] * x[4];
+        x[5] -= h[(5, 3)] * x[3];
+        x[5] -= h[(5, 2)] * x[2];
+        x[5] -= h[(5, 1)] * x[1];
+        x[5] -= h[(5, 0)] * x[0];
+        x[6] -= h[(6, 5)] * x[5];
+        x[6] -= h[(6, 4)] * x[4];
+        x[6] -= h[(6, 3)] * x[3];
+        x[6] -= h[(6, 2)] * x[2];
+        x[6] -= h[(6, 1)] * x[1];
+        x[6] -= h[(6, 0)] * x[0];
+    }
+    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
+    /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
+    /// between branches) and solved.
+    pub fn forward_dynamics(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+        qd: &::nalgebra::SVector<f64, 7>,
+        tau: &::nalgebra::SVector<f64, 7>,
+    ) -> ::nalgebra::SVector<f64, 7> {
+        let mut h = self.mass_matrix(q);
+        let mut x = tau
+            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 7>>::zeros());
+        Self::__ltdl(&mut h);
+        Self::__ltdl_solve(&h, &mut x);
+        x
+    }
+    /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
+    pub fn mass_matrix_inverse(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+    ) -> ::nalgebra::SMatrix<f64, 7, 7> {
+        let mut h = self.mass_matrix(q);
+        Self::__ltdl(&mut h);
+        let mut inv = <::nalgebra::SMatrix<f64, 7, 7>>::identity();
+        for c in 0..7 {
+            let mut x = inv.column(c).into_owned();
+            Self::__ltdl_solve(&h, &mut x);
+            inv.set_column(c, &x);
+        }
+        inv
+    }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
     pub fn pd_gravity(

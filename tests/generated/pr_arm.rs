@@ -275,6 +275,56 @@ impl PrArm {
         let v9_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v9_s4);
         <::nalgebra::SVector<f64, 2>>::from([v9_57, 0.0])
     }
+    /// H = LᵀDL in place, for H with the tree's sparsity.
+    #[inline(always)]
+    fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 2, 2>) {
+        let d = 1.0 / h[(1, 1)];
+        let a = h[(1, 0)] * d;
+        h[(0, 0)] -= a * h[(1, 0)];
+        h[(1, 0)] = a;
+    }
+    /// x ← H⁻¹x from the factors of `__ltdl`.
+    #[inline(always)]
+    fn __ltdl_solve(
+        h: &::nalgebra::SMatrix<f64, 2, 2>,
+        x: &mut ::nalgebra::SVector<f64, 2>,
+    ) {
+        x[0] -= h[(1, 0)] * x[1];
+        x[0] /= h[(0, 0)];
+        x[1] /= h[(1, 1)];
+        x[1] -= h[(1, 0)] * x[0];
+    }
+    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
+    /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
+    /// between branches) and solved.
+    pub fn forward_dynamics(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        tau: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 2> {
+        let mut h = self.mass_matrix(q);
+        let mut x = tau
+            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 2>>::zeros());
+        Self::__ltdl(&mut h);
+        Self::__ltdl_solve(&h, &mut x);
+        x
+    }
+    /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
+    pub fn mass_matrix_inverse(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SMatrix<f64, 2, 2> {
+        let mut h = self.mass_matrix(q);
+        Self::__ltdl(&mut h);
+        let mut inv = <::nalgebra::SMatrix<f64, 2, 2>>::identity();
+        for c in 0..2 {
+            let mut x = inv.column(c).into_owned();
+            Self::__ltdl_solve(&h, &mut x);
+            inv.set_column(c, &x);
+        }
+        inv
+    }
     /// The PD control law with gravity compensation (the seed's Exercise 1.4):
     /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
     pub fn pd_gravity(
