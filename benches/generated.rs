@@ -1,5 +1,5 @@
 //! ns per call of the generated functions (tests/generated/, as `denavit generate` writes them)
-//! for the Puma 560 and the Panda, 64 inputs cycled, results kept with `black_box`.
+//! for the Puma 560, the Panda and the UR5 (from its URDF), 64 inputs cycled, results kept with `black_box`.
 //!
 //! cargo bench --bench generated
 
@@ -14,6 +14,11 @@ mod puma560 {
 #[allow(dead_code)]
 mod panda {
     include!("../tests/generated/panda.rs");
+}
+
+#[allow(dead_code)]
+mod ur5 {
+    include!("../tests/generated/ur5.rs");
 }
 
 fn inputs<const N: usize>() -> Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)> {
@@ -66,6 +71,20 @@ macro_rules! bench_robot {
                 black_box(r.coriolis_matrix(black_box(q), black_box(qd)) * qd)
             })
         });
+        g.bench_function("coriolis_vector", |b| {
+            b.iter(|| {
+                let (q, qd, _) = &xs[i % 64];
+                i += 1;
+                black_box(r.coriolis_vector(black_box(q), black_box(qd)))
+            })
+        });
+        g.bench_function("forward_dynamics", |b| {
+            b.iter(|| {
+                let (q, qd, tau) = &xs[i % 64];
+                i += 1;
+                black_box(r.forward_dynamics(black_box(q), black_box(qd), black_box(tau)))
+            })
+        });
         g.bench_function("regressor", |b| {
             b.iter(|| {
                 let (q, qd, qdd) = &xs[i % 64];
@@ -80,6 +99,7 @@ macro_rules! bench_robot {
 fn bench(c: &mut Criterion) {
     bench_robot!(c, "generated/puma560", puma560::Puma560, 6);
     bench_robot!(c, "generated/panda", panda::Panda, 7);
+    bench_robot!(c, "generated/ur5", ur5::Ur5, 6);
 }
 
 criterion_group!(benches, bench);
