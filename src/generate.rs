@@ -246,6 +246,22 @@ pub fn robot_code(
             velocity_terms,
         )),
     ];
+    // ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
+    // differentiated once per variable): row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k.
+    let dtau: Vec<Expr> = {
+        let columns: Vec<Vec<Expr>> = robot
+            .q()
+            .into_iter()
+            .chain(robot.qd())
+            .map(|v| {
+                let mut d = crate::expr::Derivative::new(v);
+                tau[0].iter().map(|e| d.of(*e)).collect()
+            })
+            .collect();
+        (0..n)
+            .flat_map(|i| columns.iter().map(move |c| c[i]))
+            .collect()
+    };
     // Names used once are put back where they are used (their sums then cancel exactly).
     let names = named::take_names();
     let coriolis = coriolis.map(|c| flat_rows(&c));
@@ -301,6 +317,7 @@ pub fn robot_code(
         .chain(gravity.iter().flatten())
         .chain(tau.iter().flatten())
         .chain(coriolis_times_qd.iter().flatten())
+        .chain(&dtau)
         .chain(names.values())
         .chain(&tau_base)
         .chain(linear.regressor.iter().flatten())
@@ -439,6 +456,14 @@ pub fn robot_code(
             lanes: None,
         },
         coriolis_function,
+        Function {
+            name: "__inverse_dynamics_derivatives".into(),
+            doc: format!("[∂τ/∂q | ∂τ/∂q̇], {n} × {}, by differentiation of the Newton–Euler expression graph.", 2 * n),
+            args: vec!["q", "qd", "qdd"],
+            output: Output::Matrix { rows: n, cols: 2 * n, entries: ids(&dtau), symmetric: false },
+            private: true,
+            lanes: None,
+        },
         Function {
             name: "coriolis_vector".into(),
             doc: "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).".into(),

@@ -96,6 +96,13 @@ trait Generated<const N: usize> {
         tau: &SVector<f64, N>,
     ) -> SVector<f64, N>;
     fn b_inv(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    #[allow(clippy::type_complexity)]
+    fn dtau(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>);
     fn g(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
     fn tau(
         &self,
@@ -160,6 +167,14 @@ macro_rules! generated {
             }
             fn b_inv(&self, q: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
                 self.mass_matrix_inverse(q)
+            }
+            fn dtau(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                qdd: &SVector<f64, $n>,
+            ) -> (SMatrix<f64, $n, $n>, SMatrix<f64, $n, $n>) {
+                self.inverse_dynamics_derivatives(q, qd, qdd)
             }
             fn g(&self, q: &SVector<f64, $n>) -> SVector<f64, $n> {
                 self.gravity(q)
@@ -267,6 +282,29 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
         close(code.g(&qv).as_slice(), &m.gravity, "g");
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
         close(code.tau(&qv, &qdv, &qddv).as_slice(), &tau, "tau");
+        // ∂τ/∂q and ∂τ/∂q̇ against central differences of the engine's τ (step 10⁻⁶; Coulomb
+        // friction's sgn(q̇) does not change: no joint rate within the step of 0).
+        let (dq, dqd) = code.dtau(&qv, &qdv, &qddv);
+        for (which, analytic) in [(0, dq), (1, dqd)] {
+            let mut fd = Vec::new();
+            for i in 0..N {
+                for k in 0..N {
+                    let at = |h: f64| {
+                        let (mut a, mut b) = (q.clone(), qd.clone());
+                        if which == 0 {
+                            a[k] += h
+                        } else {
+                            b[k] += h
+                        }
+                        inverse_dynamics(&chain, &a, &b, &qdd, Terms::ALL)[i]
+                    };
+                    fd.push((at(1e-6) - at(-1e-6)) / 2e-6);
+                }
+            }
+            let mine = rows(&|i, k| analytic[(i, k)], N, N);
+            let e = rel_err(&mine, &fd, 1.0);
+            assert!(e < 1e-7, "d tau / d {}: {e:e}", ["q", "qd"][which]);
+        }
         // Forward dynamics inverts the engine's τ and B⁻¹ inverts the engine's B, to round-off:
         // backward errors, B(q̈_fd − q̈) = B q̈_fd + bias − τ against |τ| + |B||q̈|, and B·B⁻¹ − 1
         // against |B||B⁻¹| (a hand's B is 10⁻⁵, so q̈ itself is only good to |B⁻¹|·ε|τ|).
@@ -410,6 +448,44 @@ fn urdf_robots_match_the_engine() {
         &[],
         &allegro_right_hand::AllegroHandRight,
     );
+}
+
+/// The generated derivatives of the URDF robots against Pinocchio's `computeRNEADerivatives`
+/// (tests/data/reference/urdf/), its ∂τ/∂q̇ plus the file's viscous friction.
+#[test]
+fn urdf_derivatives_agree_with_pinocchio() {
+    fn compare<const N: usize>(name: &str, code: &impl Generated<N>) {
+        let path = root().join(format!("tests/data/reference/urdf/{name}.json"));
+        let reference: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let urdf = root().join(format!("examples/urdf/{name}.urdf"));
+        let robot = Robot::from_file(&urdf).unwrap();
+        let names: Vec<&str> = reference["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j.as_str().unwrap())
+            .collect();
+        assert_eq!(robot.joint_names(), names, "the same order as Pinocchio's");
+        let friction = support::joint_friction(&std::fs::read_to_string(&urdf).unwrap());
+        for s in reference["samples"].as_array().unwrap() {
+            let v = |k: &str| SVector::<f64, N>::from_column_slice(&support::numbers(&s[k]));
+            let (dq, dqd) = code.dtau(&v("q"), &v("qd"), &v("qdd"));
+            let mut want_dqd = support::numbers(&s["dtau_dqd"]);
+            for (i, j) in names.iter().enumerate() {
+                want_dqd[i * N + i] += friction[*j].0;
+            }
+            let flat =
+                |m: SMatrix<f64, N, N>| (0..N * N).map(|k| m[(k / N, k % N)]).collect::<Vec<_>>();
+            // 10⁻⁹: the UR5's file writes π/2 as 1.57079632679, which denavit reads as π/2.
+            let e = rel_err(&flat(dq), &support::numbers(&s["dtau_dq"]), 1.0);
+            assert!(e < 1e-9, "{name}: dtau_dq {e:e}");
+            let e = rel_err(&flat(dqd), &want_dqd, 1.0);
+            assert!(e < 1e-9, "{name}: dtau_dqd {e:e}");
+        }
+    }
+    compare("ur5", &ur5::Ur5);
+    compare("allegro_right_hand", &allegro_right_hand::AllegroHandRight);
 }
 
 /// The tree's structure in the code: entries of B between two fingers are structural zeros,

@@ -8,26 +8,7 @@ mod support;
 
 use denavit::Robot;
 use serde_json::Value;
-use std::collections::HashMap;
-use support::{numbers, rel_err, root};
-
-/// (damping, friction) of each moving joint, by name, read from the XML without denavit.
-fn joint_friction(urdf: &str) -> HashMap<String, (f64, f64)> {
-    let doc = roxmltree::Document::parse(urdf).expect("XML");
-    let mut out = HashMap::new();
-    for j in doc.descendants().filter(|n| n.has_tag_name("joint")) {
-        let d = j.children().find(|c| c.has_tag_name("dynamics"));
-        let get = |a: &str| {
-            d.and_then(|d| d.attribute(a))
-                .map_or(0.0, |v| v.trim().parse::<f64>().expect("a number"))
-        };
-        out.insert(
-            j.attribute("name").expect("named").to_string(),
-            (get("damping"), get("friction")),
-        );
-    }
-    out
-}
+use support::{joint_friction, numbers, rel_err, root};
 
 struct Case {
     /// The robot file (a URDF, or a TOML file of the same robot).

@@ -319,6 +319,14 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
 
             #ltdl
 
+            /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
+            /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
+            /// sgn(q̇) counts as constant.
+            pub fn inverse_dynamics_derivatives(&self, q: &#v, qd: &#v, qdd: &#v) -> (#m, #m) {
+                let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
+                (d.fixed_columns::<#nl>(0).into_owned(), d.fixed_columns::<#nl>(#nl).into_owned())
+            }
+
             /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
             /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
             /// between branches) and solved.

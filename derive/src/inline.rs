@@ -705,6 +705,9 @@ pub fn stub(item: &ItemStruct, dof: usize) -> TokenStream {
             pub fn mass_matrix(&self, q: &#v) -> #m { #never }
             pub fn coriolis_matrix(&self, q: &#v, qd: &#v) -> #m { #never }
             pub fn coriolis_vector(&self, q: &#v, qd: &#v) -> #v { #never }
+            pub fn inverse_dynamics_derivatives(&self, q: &#v, qd: &#v, qdd: &#v) -> (#m, #m) { #never }
+            pub fn forward_dynamics(&self, q: &#v, qd: &#v, tau: &#v) -> #v { #never }
+            pub fn mass_matrix_inverse(&self, q: &#v) -> #m { #never }
             pub fn gravity(&self, q: &#v) -> #v { #never }
             pub fn inverse_dynamics(&self, q: &#v, qd: &#v, qdd: &#v) -> #v { #never }
             pub fn end_effector_pose(&self, q: &#v) -> ::nalgebra::SMatrix<f64, 4, 4> { #never }

@@ -261,6 +261,43 @@ impl PrArm {
             m
         }
     }
+    /// [∂τ/∂q | ∂τ/∂q̇], 2 × 4, by differentiation of the Newton–Euler expression graph.
+    ///
+    /// Operations: 19 multiplications, 7 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __inverse_dynamics_derivatives(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        qdd: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SMatrix<f64, 2, 4> {
+        let v9_4 = self.m2 * self.l2;
+        let (v9_s7, v9_c7) = Self::__sin_cos(q[1]);
+        let v9_13 = Self::__fma(qdd[0], v9_c7, -(self.g) * v9_s7);
+        let v9_14 = self.m2 * v9_13;
+        let v9_16 = Self::__fma(qdd[1], v9_4, v9_14);
+        let v9_20 = Self::__fma(self.g, v9_c7, qdd[0] * v9_s7);
+        let v9_21 = -v9_20;
+        let v9_27 = Self::__fma(self.m2, v9_20, -(qd[1] * qd[1]) * v9_4);
+        let v9_30 = Self::__fma(
+            v9_s7,
+            v9_14,
+            Self::__fma(
+                v9_27,
+                v9_c7,
+                Self::__fma(self.m2 * v9_21, v9_c7, -(v9_16) * v9_s7),
+            ),
+        );
+        let v9_31 = -(2.0 * qd[1] * v9_s7 * v9_4);
+        let v9_32 = v9_21 * v9_4;
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 2, 4>>::zeros();
+            m[(0, 1)] = v9_30;
+            m[(0, 3)] = v9_31;
+            m[(1, 1)] = v9_32;
+            m
+        }
+    }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
@@ -271,9 +308,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v9_s4, v9_c4) = Self::__sin_cos(q[1]);
-        let v9_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v9_s4);
-        <::nalgebra::SVector<f64, 2>>::from([v9_57, 0.0])
+        let (v10_s4, v10_c4) = Self::__sin_cos(q[1]);
+        let v10_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
+        <::nalgebra::SVector<f64, 2>>::from([v10_57, 0.0])
     }
     /// H = LᵀDL in place, for H with the tree's sparsity.
     #[inline(always)]
@@ -293,6 +330,18 @@ impl PrArm {
         x[0] /= h[(0, 0)];
         x[1] /= h[(1, 1)];
         x[1] -= h[(1, 0)] * x[0];
+    }
+    /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
+    /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
+    /// sgn(q̇) counts as constant.
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        qdd: &::nalgebra::SVector<f64, 2>,
+    ) -> (::nalgebra::SMatrix<f64, 2, 2>, ::nalgebra::SMatrix<f64, 2, 2>) {
+        let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
+        (d.fixed_columns::<2>(0).into_owned(), d.fixed_columns::<2>(2).into_owned())
     }
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
     /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in

@@ -299,3 +299,21 @@ pub fn numbers(v: &serde_json::Value) -> Vec<f64> {
             .collect(),
     }
 }
+
+/// (damping, friction) of each moving joint, by name, read from the XML without denavit.
+pub fn joint_friction(urdf: &str) -> std::collections::HashMap<String, (f64, f64)> {
+    let doc = roxmltree::Document::parse(urdf).expect("XML");
+    let mut out = std::collections::HashMap::new();
+    for j in doc.descendants().filter(|n| n.has_tag_name("joint")) {
+        let d = j.children().find(|c| c.has_tag_name("dynamics"));
+        let get = |a: &str| {
+            d.and_then(|d| d.attribute(a))
+                .map_or(0.0, |v| v.trim().parse::<f64>().expect("a number"))
+        };
+        out.insert(
+            j.attribute("name").expect("named").to_string(),
+            (get("damping"), get("friction")),
+        );
+    }
+    out
+}
