@@ -184,3 +184,77 @@ fn right_angles_are_exact_and_the_model_is_symbolic_where_it_should_be() {
     let b11 = model.mass_matrix()[0][0].to_string();
     assert!(b11.contains("cos("), "B depends on the elbow angle: {b11}");
 }
+
+/// `denavit eval ROBOT.urdf --derivatives --tau ...` against Pinocchio: the joints, nq and nv,
+/// ∂τ/∂q, ∂τ/∂q̇ (plus the file's viscous friction) and the forward dynamics (given τ plus the
+/// friction Pinocchio leaves out).
+#[test]
+fn eval_prints_joints_derivatives_and_forward_dynamics() {
+    for (dir, name) in [
+        ("examples/urdf", "panda"),
+        ("tests/data/urdf", "tilted_tree"),
+    ] {
+        let c = case(dir, name);
+        let text = std::fs::read_to_string(&c.urdf).unwrap();
+        let friction = joint_friction(&text);
+        let names: Vec<String> = c.reference["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j.as_str().unwrap().to_string())
+            .collect();
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:e}"))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let urdf = c.urdf.display().to_string();
+        for s in c.reference["samples"].as_array().unwrap().iter().take(3) {
+            let (q, qd, qdd) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
+            let mut args = vec![
+                "eval".to_string(),
+                urdf.clone(),
+                format!("--q={}", list(&q)),
+                format!("--qd={}", list(&qd)),
+                format!("--qdd={}", list(&qdd)),
+                "--derivatives".into(),
+            ];
+            {
+                let tau_in: Vec<f64> = numbers(&s["tau_in"])
+                    .iter()
+                    .zip(&names)
+                    .zip(&qd)
+                    .map(|((t, j), v)| t + friction[j].0 * v + friction[j].1 * v.signum())
+                    .collect();
+                args.push(format!("--tau={}", list(&tau_in)));
+            }
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (ok, out, err) = support::denavit(&args);
+            assert!(ok, "{err}");
+            let got: Value = serde_json::from_str(&out).unwrap();
+            assert_eq!(got["joints"], c.reference["joints"], "{name}");
+            assert_eq!(
+                (got["nq"].as_u64(), got["nv"].as_u64()),
+                (Some(names.len() as u64), Some(names.len() as u64))
+            );
+            let n = names.len();
+            {
+                let dq = &s["dtau_dq"];
+                let mut want_dqd = numbers(&s["dtau_dqd"]);
+                for (i, j) in names.iter().enumerate() {
+                    want_dqd[i * n + i] += friction[j].0;
+                }
+                let e = rel_err(&numbers(&got["dtau_dq"]), &numbers(dq), 1.0);
+                assert!(e < 1e-9, "{name}: dtau_dq {e:e}");
+                let e = rel_err(&numbers(&got["dtau_dqd"]), &want_dqd, 1.0);
+                assert!(e < 1e-9, "{name}: dtau_dqd {e:e}");
+            }
+            {
+                let f = &s["qdd_forward"];
+                let e = rel_err(&numbers(&got["qdd_forward"]), &numbers(f), 1.0);
+                assert!(e < 1e-9, "{name}: qdd_forward {e:e}");
+            }
+        }
+    }
+}

@@ -33,21 +33,42 @@ fn number(s: &str) -> Result<f64, String> {
         .map_err(|u| format!("`{}` is not a number (symbol `{}`)", s.trim(), u.0))
 }
 
-pub fn run(
-    path: &super::RobotInput,
-    q: &str,
-    qd: Option<&str>,
-    qdd: Option<&str>,
-    set: &[String],
+#[derive(clap::Args, Debug)]
+pub struct EvalArgs {
+    #[command(flatten)]
+    robot: super::RobotInput,
+    /// Joint positions, comma-separated (expressions allowed: pi/2).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Joint velocities (default: zeros).
+    #[arg(long, allow_hyphen_values = true)]
+    qd: Option<String>,
+    /// Joint accelerations (default: zeros).
+    #[arg(long, allow_hyphen_values = true)]
+    qdd: Option<String>,
+    /// A value for a symbol of the file: SYMBOL=VALUE (repeatable).
+    #[arg(long = "set", value_name = "SYMBOL=VALUE")]
+    set: Vec<String>,
+    #[arg(long)]
     no_coriolis: bool,
-    p: Parameters,
-) -> Result<String, String> {
-    let robot = super::load_robot(path)?;
+    #[arg(long, value_enum, default_value = "file")]
+    parameters: Parameters,
+    /// Also print `dtau_dq` and `dtau_dqd`, the derivatives of tau at the state.
+    #[arg(long)]
+    derivatives: bool,
+    /// Joint torques: also print `qdd_forward`, the forward dynamics B⁻¹(tau − C qd − g − friction).
+    #[arg(long, allow_hyphen_values = true, value_name = "T1,...")]
+    tau: Option<String>,
+}
+
+pub fn run(args: &EvalArgs) -> Result<String, String> {
+    let (set, no_coriolis, p) = (&args.set, args.no_coriolis, args.parameters);
+    let robot = super::load_robot(&args.robot)?;
     let n = robot.dof();
     let (q, qd, qdd) = (
-        vector("q", Some(q), n)?,
-        vector("qd", qd, n)?,
-        vector("qdd", qdd, n)?,
+        vector("q", Some(&args.q), n)?,
+        vector("qd", args.qd.as_deref(), n)?,
+        vector("qdd", args.qdd.as_deref(), n)?,
     );
     let known = free_symbols(robot.constants());
     let mut values: Vec<(Symbol, f64)> = Vec::new();
@@ -103,6 +124,33 @@ pub fn run(
     let parameters = linear
         .parameter_values(&values)
         .map_err(|u| u.to_string())?;
+    let mut extras: Vec<(&str, Vec<Vec<f64>>)> = Vec::new();
+    if args.derivatives {
+        for (key, vars) in [("dtau_dq", robot.q()), ("dtau_dqd", robot.qd())] {
+            let mut rows = vec![vec![0.0; n]; n];
+            for (k, v) in vars.into_iter().enumerate() {
+                let mut diff = crate::expr::Derivative::new(v);
+                for (i, row) in rows.iter_mut().enumerate() {
+                    row[k] = ev.eval(diff.of(d.tau[i])).map_err(|u| u.to_string())?;
+                }
+            }
+            extras.push((key, rows));
+        }
+    }
+    if let Some(text) = &args.tau {
+        let tau_in = vector("tau", Some(text), n)?;
+        let b = nalgebra::DMatrix::from_fn(n, n, |i, j| m.mass_matrix[i][j]);
+        // The bias C q̇ + g + friction is τ − B q̈ at the given state.
+        let rhs = nalgebra::DVector::from_fn(n, |i, _| {
+            let b_qdd: f64 = (0..n).map(|j| m.mass_matrix[i][j] * qdd[j]).sum();
+            tau_in[i] - (m.tau[i] - b_qdd)
+        });
+        let x = b
+            .cholesky()
+            .ok_or("B(q) is not positive definite at this state")?
+            .solve(&rhs);
+        extras.push(("qdd_forward", vec![x.iter().copied().collect()]));
+    }
     json_numeric(
         &robot,
         &m,
@@ -112,6 +160,7 @@ pub fn run(
             names: linear.names.clone(),
             grouping: linear.grouping,
         },
+        &extras,
     )
     .map(|s| s + "\n")
 }

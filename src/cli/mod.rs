@@ -82,26 +82,7 @@ pub enum Command {
         parameters: Parameters,
     },
     /// Evaluate the model numerically at one state and print one JSON object.
-    Eval {
-        #[command(flatten)]
-        robot: RobotInput,
-        /// Joint positions, comma-separated (expressions allowed: pi/2).
-        #[arg(long, allow_hyphen_values = true)]
-        q: String,
-        /// Joint velocities (default: zeros).
-        #[arg(long, allow_hyphen_values = true)]
-        qd: Option<String>,
-        /// Joint accelerations (default: zeros).
-        #[arg(long, allow_hyphen_values = true)]
-        qdd: Option<String>,
-        /// A value for a symbol of the file: SYMBOL=VALUE (repeatable).
-        #[arg(long = "set", value_name = "SYMBOL=VALUE")]
-        set: Vec<String>,
-        #[arg(long)]
-        no_coriolis: bool,
-        #[arg(long, value_enum, default_value = "file")]
-        parameters: Parameters,
-    },
+    Eval(eval::EvalArgs),
     /// Interaction control: contact-task constraints and force controller design.
     #[command(subcommand)]
     Force(force::ForceCommand),
@@ -132,23 +113,7 @@ pub fn run(cli: Cli) -> Result<String, String> {
             output,
             parameters,
         } => generate::run(&robot, &output, parameters),
-        Command::Eval {
-            robot,
-            q,
-            qd,
-            qdd,
-            set,
-            no_coriolis,
-            parameters,
-        } => eval::run(
-            &robot,
-            &q,
-            qd.as_deref(),
-            qdd.as_deref(),
-            &set,
-            no_coriolis,
-            parameters,
-        ),
+        Command::Eval(args) => eval::run(&args),
         Command::Force(cmd) => force::run(cmd),
         Command::Mobile(cmd) => mobile::run(cmd),
     }

@@ -76,6 +76,7 @@ pub fn json_numeric(
     robot: &Robot,
     n: &NumericModel,
     linear: &NumericLinear,
+    extras: &[(&str, Vec<Vec<f64>>)],
 ) -> Result<String, String> {
     let num = |x: &f64| json!(x);
     let all = n
@@ -87,7 +88,12 @@ pub fn json_numeric(
         .chain(n.gravity.iter().map(|x| ("g", x)))
         .chain(n.tau.iter().map(|x| ("tau", x)))
         .chain(linear.regressor.iter().flatten().map(|x| ("Y", x)))
-        .chain(linear.parameters.iter().map(|x| ("Pi", x)));
+        .chain(linear.parameters.iter().map(|x| ("Pi", x)))
+        .chain(
+            extras
+                .iter()
+                .flat_map(|(k, m)| m.iter().flatten().map(move |x| (*k, x))),
+        );
     for (k, x) in all {
         if !x.is_finite() {
             return Err(format!(
@@ -108,5 +114,13 @@ pub fn json_numeric(
         vector(&linear.names, |s| Value::String(s.clone())),
     );
     obj.insert("Pi_grouping".into(), json!(linear.grouping.name()));
+    // Matrices as rows; a one-row entry is a vector.
+    for (k, m) in extras {
+        let v = match m.as_slice() {
+            [row] => vector(row, num),
+            _ => matrix(m, num),
+        };
+        obj.insert((*k).into(), v);
+    }
     Ok(serde_json::to_string(&Value::Object(obj)).expect("finite numbers always serialise"))
 }

@@ -45,8 +45,13 @@ for _ in range(8):
     g = pin.computeGeneralizedGravity(model, data, qp)
     nle = pin.nonLinearEffects(model, data, qp, qd)
     tau = pin.rnea(model, data, qp, qd, qdd)
+    dq, dv, _ = pin.computeRNEADerivatives(model, data, qp, qd, qdd)
+    tau_in = pin.rnea(model, data, qp, qd, rng.uniform(-2, 2, model.nv))
+    fwd = pin.aba(model, data, qp, qd, tau_in)
     samples.append({"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "M": M.tolist(),
-                    "g": g.tolist(), "Cqd": (nle - g).tolist(), "tau": tau.tolist()})
+                    "g": g.tolist(), "Cqd": (nle - g).tolist(), "tau": tau.tolist(),
+                    "dtau_dq": np.array(dq).tolist(), "dtau_dqd": np.array(dv).tolist(),
+                    "tau_in": tau_in.tolist(), "qdd_forward": np.array(fwd).tolist()})
 
 rows = []
 for _ in range(60):
