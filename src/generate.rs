@@ -289,6 +289,32 @@ pub fn robot_code(
         pose.push(ee.pos[i]);
     }
     pose.extend([Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
+    // The frames on the leaf bodies (end effectors, fingertips): poses and Jacobians.
+    let children = chain.children();
+    let leaves: Vec<&crate::model::Frame> = robot
+        .frames
+        .iter()
+        .filter(|f| f.body.is_some_and(|b| children[b].is_empty()))
+        .collect();
+    let leaf_kinematics: Vec<(Vec<Expr>, Vec<Expr>)> = leaves
+        .iter()
+        .map(|f| {
+            let b = f.body.expect("on a body");
+            let t = frames.link[b].then(&f.pose);
+            let mut pose = Vec::with_capacity(16);
+            for i in 0..3 {
+                pose.extend(t.rot[i].iter().copied());
+                pose.push(t.pos[i]);
+            }
+            pose.extend([Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
+            let (jp, jo) = crate::kinematics::point_jacobian(&chain, &frames, b, &t.pos);
+            let jac = (0..6)
+                .flat_map(|r| (0..n).map(move |c| (r, c)))
+                .map(|(r, c)| if r < 3 { jp[c][r] } else { jo[c][r - 3] })
+                .collect();
+            (pose, jac)
+        })
+        .collect();
     let jac = end_effector_jacobian(&chain, &frames);
     let jacobian: Vec<Expr> = (0..6)
         .flat_map(|r| jac.iter().map(move |col| col[r]))
@@ -324,6 +350,7 @@ pub fn robot_code(
         .chain(&pi)
         .chain(&pose)
         .chain(&jacobian)
+        .chain(leaf_kinematics.iter().flat_map(|(p, j)| p.iter().chain(j)))
         .copied()
         .collect();
     let fields: Vec<String> = free_symbols(all)
@@ -473,7 +500,40 @@ pub fn robot_code(
             lanes: None,
         },
     ];
+    let mut functions = functions;
+    for (k, (pose, jac)) in leaf_kinematics.iter().enumerate() {
+        functions.push(Function {
+            name: format!("__link_pose_{k}"),
+            doc: format!("The pose of frame `{}` (see `link_pose`).", leaves[k].name),
+            args: vec!["q"],
+            output: Output::Matrix {
+                rows: 4,
+                cols: 4,
+                entries: ids(pose),
+                symmetric: false,
+            },
+            private: true,
+            lanes: None,
+        });
+        functions.push(Function {
+            name: format!("__link_jacobian_{k}"),
+            doc: format!(
+                "The Jacobian of frame `{}` (see `link_jacobian`).",
+                leaves[k].name
+            ),
+            args: vec!["q"],
+            output: Output::Matrix {
+                rows: 6,
+                cols: n,
+                entries: ids(jac),
+                symmetric: false,
+            },
+            private: true,
+            lanes: None,
+        });
+    }
     Ok(RobotCode {
+        links: leaves.iter().map(|f| f.name.clone()).collect(),
         base_parameters: p,
         struct_name: name.to_string(),
         doc: format!(

@@ -488,6 +488,85 @@ fn urdf_derivatives_agree_with_pinocchio() {
     compare("allegro_right_hand", &allegro_right_hand::AllegroHandRight);
 }
 
+/// The generated `link_pose` of every leaf frame against the independent forward kinematics, and
+/// `link_jacobian` against central differences of `link_pose` (linear: the origin's velocity;
+/// angular: the vee of Ṙ Rᵀ).
+#[test]
+fn urdf_link_poses_and_jacobians() {
+    fn compare<const N: usize, L: Copy + std::fmt::Debug>(
+        name: &str,
+        links: &[L],
+        link_name: impl Fn(L) -> &'static str,
+        pose: impl Fn(&SVector<f64, N>, L) -> SMatrix<f64, 4, 4>,
+        jacobian: impl Fn(&SVector<f64, N>, L) -> SMatrix<f64, 6, N>,
+    ) {
+        let urdf =
+            std::fs::read_to_string(root().join(format!("examples/urdf/{name}.urdf"))).unwrap();
+        let robot = Robot::from_urdf_str(&urdf).unwrap();
+        for s in 0..4u64 {
+            let (q, _, _) = random_state(300 + s, N);
+            let qv = SVector::<f64, N>::from_column_slice(&q);
+            let values = robot
+                .joint_names()
+                .iter()
+                .map(|j| j.to_string())
+                .zip(q.iter().copied())
+                .collect();
+            for &l in links {
+                let want = support::urdf_frame_pose(&urdf, link_name(l), &values).to_homogeneous();
+                let got = pose(&qv, l);
+                // 10⁻⁹: the UR5 writes π/2 as 1.57079632679, read as π/2.
+                let e = rel_err(got.as_slice(), want.as_slice(), 1.0);
+                assert!(e < 1e-9, "{name}: pose of {}: {e:e}", link_name(l));
+                let j = jacobian(&qv, l);
+                let h = 1e-6;
+                for k in 0..N {
+                    let at = |d: f64| {
+                        let mut x = qv;
+                        x[k] += d;
+                        pose(&x, l)
+                    };
+                    let (plus, minus) = (at(h), at(-h));
+                    let dt = (plus - minus) / (2.0 * h);
+                    let r = got.fixed_view::<3, 3>(0, 0);
+                    let w = dt.fixed_view::<3, 3>(0, 0) * r.transpose();
+                    let fd = [
+                        dt[(0, 3)],
+                        dt[(1, 3)],
+                        dt[(2, 3)],
+                        w[(2, 1)],
+                        w[(0, 2)],
+                        w[(1, 0)],
+                    ];
+                    let col: Vec<f64> = (0..6).map(|r| j[(r, k)]).collect();
+                    let e = rel_err(&col, &fd, 1.0);
+                    assert!(
+                        e < 1e-7,
+                        "{name}: Jacobian of {} column {k}: {e:e}",
+                        link_name(l)
+                    );
+                }
+            }
+        }
+    }
+    compare::<6, _>(
+        "ur5",
+        &ur5::Ur5Link::ALL,
+        ur5::Ur5Link::name,
+        |q, l| ur5::Ur5.link_pose(q, l),
+        |q, l| ur5::Ur5.link_jacobian(q, l),
+    );
+    use allegro_right_hand::{AllegroHandRight as Hand, AllegroHandRightLink as Link};
+    assert_eq!(Link::ALL.len(), 8, "four fingers, each a link and its tip");
+    compare::<16, _>(
+        "allegro_right_hand",
+        &Link::ALL,
+        Link::name,
+        |q, l| Hand.link_pose(q, l),
+        |q, l| Hand.link_jacobian(q, l),
+    );
+}
+
 /// The tree's structure in the code: entries of B between two fingers are structural zeros,
 /// never computed nor written.
 #[test]

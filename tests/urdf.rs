@@ -234,6 +234,21 @@ fn eval_prints_joints_derivatives_and_forward_dynamics() {
             assert!(ok, "{err}");
             let got: Value = serde_json::from_str(&out).unwrap();
             assert_eq!(got["joints"], c.reference["joints"], "{name}");
+            // Every link's pose, against a forward kinematics independent of denavit.
+            let values = names.iter().cloned().zip(q.iter().copied()).collect();
+            let poses = got["poses"].as_object().expect("poses");
+            let links = roxmltree::Document::parse(&text)
+                .unwrap()
+                .descendants()
+                .filter(|n| n.has_tag_name("link"))
+                .count();
+            assert_eq!(poses.len(), links, "{name}: one pose per link");
+            for (link, pose) in poses {
+                let want = support::urdf_frame_pose(&text, link, &values).to_homogeneous();
+                let want: Vec<f64> = (0..16).map(|k| want[(k / 4, k % 4)]).collect();
+                let e = rel_err(&numbers(pose), &want, 1.0);
+                assert!(e < 1e-12, "{name}: pose of {link}: {e:e}");
+            }
             assert_eq!(
                 (got["nq"].as_u64(), got["nv"].as_u64()),
                 (Some(names.len() as u64), Some(names.len() as u64))

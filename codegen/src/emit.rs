@@ -84,6 +84,9 @@ pub struct RobotCode {
     /// Parameter fields, sorted by name.
     pub fields: Vec<String>,
     pub dof: usize,
+    /// The frames of the leaf bodies, by name (a URDF's link names), in the order of the private
+    /// functions `__link_pose_{k}` and `__link_jacobian_{k}` that compute their poses and Jacobians.
+    pub links: Vec<String>,
     /// Each joint's parent joint (an earlier one; `None` on the base): the tree's sparsity of B,
     /// which the factorisation of `forward_dynamics` keeps.
     pub parents: Vec<Option<usize>>,
@@ -299,11 +302,14 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     };
     let nl = lit(n);
     let ltdl = ltdl_tokens(&code.parents, &v, &m);
+    let (link_enum, link_methods) = link_tokens(code, &v);
     let mut helpers = helpers();
     if code.functions.iter().any(|f| f.lanes.is_some()) {
         helpers.extend(crate::lanes::helpers());
     }
     quote! {
+        #link_enum
+
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
         impl #name {
             /// The number of joint coordinates: the length of q.
@@ -318,6 +324,8 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
             #(#fns)*
 
             #ltdl
+
+            #link_methods
 
             /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
             /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
@@ -366,6 +374,87 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
             }
         }
     }
+}
+
+/// An identifier in CamelCase for a frame's name (`wrist_3_link` → `Wrist3Link`).
+fn camel_case(name: &str) -> String {
+    let mut out = String::new();
+    for word in name
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|w| !w.is_empty())
+    {
+        let mut chars = word.chars();
+        if let Some(first) = chars.next() {
+            out.push(first.to_ascii_uppercase());
+            out.extend(chars);
+        }
+    }
+    if !out.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        out.insert(0, 'L');
+    }
+    out
+}
+
+/// `pub enum {Struct}Link` of the leaf bodies' frames, and `link_pose` and `link_jacobian`
+/// dispatching to each frame's generated functions.
+fn link_tokens(code: &RobotCode, v: &TokenStream) -> (TokenStream, TokenStream) {
+    let enum_name = format_ident!("{}Link", code.struct_name);
+    let mut variants: Vec<Ident> = Vec::new();
+    for l in &code.links {
+        let mut id = camel_case(l);
+        while variants.iter().any(|v| *v == id) {
+            id.push('_');
+        }
+        variants.push(format_ident!("{}", id));
+    }
+    let docs: Vec<String> = code
+        .links
+        .iter()
+        .map(|l| format!(" The frame `{l}`."))
+        .collect();
+    let names = &code.links;
+    let k = lit(code.links.len());
+    let n = lit(code.dof);
+    let poses: Vec<Ident> = (0..code.links.len())
+        .map(|i| format_ident!("__link_pose_{}", i))
+        .collect();
+    let jacobians: Vec<Ident> = (0..code.links.len())
+        .map(|i| format_ident!("__link_jacobian_{}", i))
+        .collect();
+    let enum_doc = format!(
+        " The frames on the leaf bodies of [`{}`] (end effectors, fingertips), for `link_pose` and
+ `link_jacobian`.",
+        code.struct_name
+    );
+    let def = quote! {
+        #[doc = #enum_doc]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[allow(dead_code)]
+        pub enum #enum_name {
+            #( #[doc = #docs] #variants ),*
+        }
+        #[allow(dead_code)]
+        impl #enum_name {
+            /// Every frame, in the order of the robot's joints.
+            pub const ALL: [Self; #k] = [#(Self::#variants),*];
+            /// The frame's name, as the robot file writes it.
+            pub fn name(self) -> &'static str {
+                match self { #(Self::#variants => #names),* }
+            }
+        }
+    };
+    let methods = quote! {
+        /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
+        pub fn link_pose(&self, q: &#v, link: #enum_name) -> ::nalgebra::SMatrix<f64, 4, 4> {
+            match link { #(#enum_name::#variants => self.#poses(q)),* }
+        }
+        /// The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's
+        /// angular velocity) in the base frame, 6 × n, rows [linear; angular].
+        pub fn link_jacobian(&self, q: &#v, link: #enum_name) -> ::nalgebra::SMatrix<f64, 6, #n> {
+            match link { #(#enum_name::#variants => self.#jacobians(q)),* }
+        }
+    };
+    (def, methods)
 }
 
 /// The LᵀDL factorisation of a matrix with the sparsity of a tree (`parents`), in place (D on

@@ -7,7 +7,7 @@ use crate::inline;
 use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
 use denavit::generate::generate_robot_tokens;
-use denavit::model::{parse_robot, parse_source, Convention};
+use denavit::model::{parse_source, Convention};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
@@ -224,6 +224,7 @@ pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use denavit::model::parse_robot;
 
     fn expand(attr: TokenStream) -> String {
         robot(
@@ -344,7 +345,7 @@ mod tests {
             ),
         );
         let (a, b) = (impls(inline.clone()), impls(file));
-        assert_eq!(a.len(), 1);
+        assert_eq!(a.len(), 2, "the robot's impl and its link enum's");
         assert_eq!(a, b, "the inline form's impl differs from the file form's");
         let parsed: syn::File = syn::parse2(inline).expect("parses");
         let syn::Item::Struct(s) = &parsed.items[0] else {

@@ -1,5 +1,5 @@
 //! denavit-derive: the `#[robot]` attribute, which expands a robot definition into the same struct
-//! and impl as `denavit generate` writes for it. The robot comes from a TOML file or is written
+//! and impl as `denavit generate` writes for it. The robot comes from a TOML or URDF file (`file = "robots/ur5.urdf"`) or is written
 //! inline, in Rust.
 //!
 //! # The file form
@@ -95,7 +95,7 @@ mod suggest;
 
 use proc_macro::TokenStream;
 
-/// Generates a robot's model from its TOML file, `#[robot(file = "robots/pr_arm.toml")]`, or
+/// Generates a robot's model from its TOML or URDF file, `#[robot(file = "robots/pr_arm.toml")]`, or
 /// from the `#[joint(...)]` attributes that follow it,
 /// `#[robot(gravity = [0.0, -g, 0.0])] #[joint(revolute, a = l1, mass = m1)]`; both take an
 /// optional `parameters = "standard"`. See the crate documentation for the syntax.

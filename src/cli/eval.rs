@@ -161,6 +161,48 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
             grouping: linear.grouping,
         },
         &extras,
+        &frame_poses(&robot, &values)?,
     )
     .map(|s| s + "\n")
+}
+
+/// A frame's name and its pose as rows.
+type NamedPose = (String, Vec<Vec<f64>>);
+
+/// Every named frame's pose in the base frame (4 × 4, row-major) at the state in `values`.
+fn frame_poses(
+    robot: &crate::model::Robot,
+    values: &[(Symbol, f64)],
+) -> Result<Vec<NamedPose>, String> {
+    let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
+    let q: Vec<f64> = robot
+        .q()
+        .iter()
+        .map(|s| values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x))
+        .collect();
+    let frames = crate::kinematics::forward_kinematics(&chain, &q);
+    let mut ev = Evaluator::new(values.iter().copied());
+    let mut out = Vec::new();
+    for f in &robot.frames {
+        let mut err = None;
+        let pose = f.pose.map(&mut |e| {
+            ev.eval(*e).unwrap_or_else(|u| {
+                err = Some(u.to_string());
+                f64::NAN
+            })
+        });
+        if let Some(e) = err {
+            return Err(e);
+        }
+        let t = match f.body {
+            Some(b) => frames.link[b].then(&pose),
+            None => pose,
+        };
+        let mut m: Vec<Vec<f64>> = (0..3)
+            .map(|i| vec![t.rot[i][0], t.rot[i][1], t.rot[i][2], t.pos[i]])
+            .collect();
+        m.push(vec![0.0, 0.0, 0.0, 1.0]);
+        out.push((f.name.clone(), m));
+    }
+    Ok(out)
 }

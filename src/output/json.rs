@@ -77,6 +77,7 @@ pub fn json_numeric(
     n: &NumericModel,
     linear: &NumericLinear,
     extras: &[(&str, Vec<Vec<f64>>)],
+    poses: &[(String, Vec<Vec<f64>>)],
 ) -> Result<String, String> {
     let num = |x: &f64| json!(x);
     let all = n
@@ -114,6 +115,11 @@ pub fn json_numeric(
         vector(&linear.names, |s| Value::String(s.clone())),
     );
     obj.insert("Pi_grouping".into(), json!(linear.grouping.name()));
+    let mut frames = Map::new();
+    for (name, m) in poses {
+        frames.insert(name.clone(), matrix(m, num));
+    }
+    obj.insert("poses".into(), Value::Object(frames));
     // Matrices as rows; a one-row entry is a vector.
     for (k, m) in extras {
         let v = match m.as_slice() {

@@ -9,6 +9,25 @@ pub struct Mixed7 {
     pub M: f64,
     pub g: f64,
 }
+/** The frames on the leaf bodies of [`Mixed7`] (end effectors, fingertips), for `link_pose` and
+ `link_jacobian`.*/
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(dead_code)]
+pub enum Mixed7Link {
+    /// The frame `link7`.
+    Link7,
+}
+#[allow(dead_code)]
+impl Mixed7Link {
+    /// Every frame, in the order of the robot's joints.
+    pub const ALL: [Self; 1] = [Self::Link7];
+    /// The frame's name, as the robot file writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Link7 => "link7",
+        }
+    }
+}
 #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl Mixed7 {
     /// The number of joint coordinates: the length of q.
@@ -16494,6 +16513,391 @@ impl Mixed7 {
             7,
         >>::from([v10_351, v10_352, v10_356, v10_357, v10_260, v10_358, v10_359])
     }
+    /// The pose of frame `link7` (see `link_pose`).
+    ///
+    /// Operations: 86 multiplications, 49 additions, 5 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_pose_0(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let (v11_s1, v11_c1) = Self::__sin_cos(q[5]);
+        let (v11_s5, v11_c5) = Self::__sin_cos(q[0]);
+        let v11_11 = Self::__fma(
+            v11_c5,
+            0.9800665778412416,
+            -(0.19866933079506122) * v11_s5,
+        );
+        let v11_12 = 0.29552020666133955 * v11_11;
+        let (v11_s15, v11_c15) = Self::__sin_cos(q[2]);
+        let v11_19 = Self::__fma(
+            0.9800665778412416,
+            v11_s5,
+            v11_c5 * 0.19866933079506122,
+        );
+        let v11_20 = -v11_19;
+        let v11_21 = v11_c15 * v11_20;
+        let v11_23 = Self::__fma(0.955336489125606, v11_21, v11_12);
+        let (v11_s24, v11_c24) = Self::__sin_cos(q[3]);
+        let v11_29 = v11_s15 * v11_20;
+        let v11_31 = Self::__fma(-(v11_s24), v11_29, v11_23 * v11_c24);
+        let v11_33 = 0.955336489125606 * v11_11;
+        let v11_36 = Self::__fma(-(0.29552020666133955), v11_21, v11_33);
+        let v11_39 = Self::__fma(v11_36, v11_s1, v11_c1 * v11_31);
+        let v11_44 = Self::__fma(v11_31, v11_s1, -(v11_c1) * v11_36);
+        let v11_46 = Self::__fma(
+            0.3894183423086505,
+            v11_44,
+            0.9210609940028851 * v11_39,
+        );
+        let (v11_s47, v11_c47) = Self::__sin_cos(q[6]);
+        let v11_52 = Self::__fma(
+            0.9210609940028851,
+            v11_44,
+            -(0.3894183423086505) * v11_39,
+        );
+        let v11_55 = Self::__fma(v11_52, v11_c47, v11_46 * v11_s47);
+        let v11_58 = Self::__fma(v11_23, v11_s24, v11_c24 * v11_29);
+        let v11_59 = -(v11_58);
+        let v11_62 = Self::__fma(-(v11_52), v11_s47, v11_46 * v11_c47);
+        let v11_69 = Self::__fma(
+            -(q[1]),
+            v11_20,
+            Self::__fma(
+                self.L3,
+                v11_29,
+                Self::__fma(
+                    v11_31,
+                    q[4],
+                    Self::__fma(
+                        0.23,
+                        v11_36,
+                        Self::__fma(
+                            (-0.1),
+                            v11_20,
+                            Self::__fma(
+                                0.18,
+                                v11_58,
+                                Self::__fma(0.03, v11_55, 0.15 * v11_11),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_73 = Self::__fma(v11_19, 0.29552020666133955, v11_c15 * v11_33);
+        let v11_75 = v11_s15 * v11_11;
+        let v11_77 = Self::__fma(-(v11_s24), v11_75, v11_73 * v11_c24);
+        let v11_81 = Self::__fma(-(v11_c15), v11_12, 0.955336489125606 * v11_19);
+        let v11_83 = Self::__fma(v11_81, v11_s1, v11_c1 * v11_77);
+        let v11_87 = Self::__fma(-(v11_c1), v11_81, v11_s1 * v11_77);
+        let v11_89 = Self::__fma(
+            0.3894183423086505,
+            v11_87,
+            v11_83 * 0.9210609940028851,
+        );
+        let v11_93 = Self::__fma(
+            0.9210609940028851,
+            v11_87,
+            -(0.3894183423086505) * v11_83,
+        );
+        let v11_95 = Self::__fma(v11_93, v11_c47, v11_89 * v11_s47);
+        let v11_98 = Self::__fma(v11_c24, v11_75, v11_73 * v11_s24);
+        let v11_99 = -(v11_98);
+        let v11_102 = Self::__fma(v11_89, v11_c47, -(v11_93) * v11_s47);
+        let v11_106 = Self::__fma(
+            -(q[1]),
+            v11_11,
+            Self::__fma(
+                q[4],
+                v11_77,
+                Self::__fma(
+                    self.L3,
+                    v11_75,
+                    Self::__fma(
+                        0.15,
+                        v11_19,
+                        Self::__fma(
+                            0.23,
+                            v11_81,
+                            Self::__fma(
+                                0.03,
+                                v11_95,
+                                Self::__fma(0.18, v11_98, (-0.1) * v11_11),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_107 = v11_s15 * 0.29552020666133955;
+        let v11_110 = v11_s15 * 0.955336489125606;
+        let v11_112 = Self::__fma(v11_c24, v11_110, v11_c15 * v11_s24);
+        let v11_114 = Self::__fma(v11_c1, v11_112, -(v11_s1) * v11_107);
+        let v11_118 = Self::__fma(v11_s1, v11_112, v11_c1 * v11_107);
+        let v11_120 = Self::__fma(
+            0.9210609940028851,
+            v11_118,
+            -(0.3894183423086505) * v11_114,
+        );
+        let v11_124 = Self::__fma(
+            0.3894183423086505,
+            v11_118,
+            0.9210609940028851 * v11_114,
+        );
+        let v11_126 = Self::__fma(v11_124, v11_s47, v11_120 * v11_c47);
+        let v11_129 = Self::__fma(v11_s24, v11_110, -(v11_c24) * v11_c15);
+        let v11_130 = -(v11_129);
+        let v11_133 = Self::__fma(-(v11_120), v11_s47, v11_c47 * v11_124);
+        let v11_137 = Self::__fma(
+            -(self.L3),
+            v11_c15,
+            Self::__fma(
+                q[4],
+                v11_112,
+                Self::__fma(
+                    0.03,
+                    v11_126,
+                    Self::__fma(0.18, v11_129, Self::__fma((-0.23), v11_107, 0.25)),
+                ),
+            ),
+        );
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+            m[(0, 0)] = v11_55;
+            m[(0, 1)] = v11_59;
+            m[(0, 2)] = v11_62;
+            m[(0, 3)] = v11_69;
+            m[(1, 0)] = v11_95;
+            m[(1, 1)] = v11_99;
+            m[(1, 2)] = v11_102;
+            m[(1, 3)] = v11_106;
+            m[(2, 0)] = v11_126;
+            m[(2, 1)] = v11_130;
+            m[(2, 2)] = v11_133;
+            m[(2, 3)] = v11_137;
+            m[(3, 3)] = 1.0;
+            m
+        }
+    }
+    /// The Jacobian of frame `link7` (see `link_jacobian`).
+    ///
+    /// Operations: 131 multiplications, 78 additions, 5 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_jacobian_0(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+    ) -> ::nalgebra::SMatrix<f64, 6, 7> {
+        let (v12_s1, v12_c1) = Self::__sin_cos(q[0]);
+        let v12_7 = Self::__fma(
+            v12_c1,
+            0.9800665778412416,
+            -(0.19866933079506122) * v12_s1,
+        );
+        let (v12_s8, v12_c8) = Self::__sin_cos(q[2]);
+        let v12_11 = 0.955336489125606 * v12_7;
+        let v12_15 = Self::__fma(
+            0.9800665778412416,
+            v12_s1,
+            v12_c1 * 0.19866933079506122,
+        );
+        let v12_19 = Self::__fma(v12_15, 0.29552020666133955, v12_c8 * v12_11);
+        let (v12_s20, v12_c20) = Self::__sin_cos(q[3]);
+        let v12_25 = v12_s8 * v12_7;
+        let v12_27 = Self::__fma(v12_c20, v12_25, v12_19 * v12_s20);
+        let (v12_s28, v12_c28) = Self::__sin_cos(q[5]);
+        let v12_32 = Self::__fma(-(v12_s20), v12_25, v12_19 * v12_c20);
+        let v12_35 = 0.29552020666133955 * v12_7;
+        let v12_37 = Self::__fma(-(v12_c8), v12_35, 0.955336489125606 * v12_15);
+        let v12_40 = Self::__fma(v12_37, v12_s28, v12_c28 * v12_32);
+        let v12_46 = Self::__fma(-(v12_c28), v12_37, v12_s28 * v12_32);
+        let v12_48 = Self::__fma(
+            0.3894183423086505,
+            v12_46,
+            v12_40 * 0.9210609940028851,
+        );
+        let (v12_s49, v12_c49) = Self::__sin_cos(q[6]);
+        let v12_54 = Self::__fma(
+            0.9210609940028851,
+            v12_46,
+            -(0.3894183423086505) * v12_40,
+        );
+        let v12_57 = Self::__fma(v12_54, v12_c49, v12_48 * v12_s49);
+        let v12_63 = q[4] * v12_32;
+        let v12_64 = Self::__fma(self.L3, v12_25, v12_63);
+        let v12_65 = Self::__fma(
+            q[1],
+            v12_7,
+            Self::__fma(
+                (-0.15),
+                v12_15,
+                Self::__fma(
+                    (-0.23),
+                    v12_37,
+                    Self::__fma(
+                        (-0.03),
+                        v12_57,
+                        Self::__fma((-0.18), v12_27, Self::__fma(0.1, v12_7, -v12_64)),
+                    ),
+                ),
+            ),
+        );
+        let v12_66 = -v12_15;
+        let v12_67 = -(v12_66);
+        let v12_68 = v12_s8 * 0.29552020666133955;
+        let v12_71 = v12_s8 * 0.955336489125606;
+        let v12_73 = Self::__fma(v12_c20, v12_71, v12_c8 * v12_s20);
+        let v12_74 = q[4] * v12_73;
+        let v12_77 = Self::__fma(v12_s20, v12_71, -(v12_c20) * v12_c8);
+        let v12_80 = Self::__fma(v12_c28, v12_73, -(v12_s28) * v12_68);
+        let v12_84 = Self::__fma(v12_s28, v12_73, v12_c28 * v12_68);
+        let v12_86 = Self::__fma(
+            0.9210609940028851,
+            v12_84,
+            -(0.3894183423086505) * v12_80,
+        );
+        let v12_90 = Self::__fma(
+            0.3894183423086505,
+            v12_84,
+            0.9210609940028851 * v12_80,
+        );
+        let v12_92 = Self::__fma(v12_90, v12_s49, v12_86 * v12_c49);
+        let v12_94 = Self::__fma(
+            -(self.L3),
+            v12_c8,
+            Self::__fma(
+                0.03,
+                v12_92,
+                Self::__fma(0.18, v12_77, Self::__fma((-0.23), v12_68, v12_74)),
+            ),
+        );
+        let v12_95 = v12_94 * v12_15;
+        let v12_96 = Self::__fma(
+            0.23,
+            v12_37,
+            Self::__fma(0.03, v12_57, Self::__fma(0.18, v12_27, v12_63)),
+        );
+        let v12_98 = Self::__fma(
+            0.03,
+            v12_92,
+            Self::__fma(0.18, v12_77, Self::__fma((-0.23), v12_68, v12_74)),
+        );
+        let v12_100 = Self::__fma(v12_37, v12_98, v12_96 * v12_68);
+        let v12_102 = v12_c8 * v12_66;
+        let v12_104 = Self::__fma(0.955336489125606, v12_102, v12_35);
+        let v12_106 = v12_s8 * v12_66;
+        let v12_108 = Self::__fma(-(v12_s20), v12_106, v12_104 * v12_c20);
+        let v12_109 = Self::__fma(0.03, v12_57, 0.18 * v12_27);
+        let v12_111 = Self::__fma(0.03, v12_92, 0.18 * v12_77);
+        let v12_113 = Self::__fma(v12_27, v12_111, -(v12_77) * v12_109);
+        let v12_114 = Self::__fma(0.03, v12_92, 0.08 * v12_77);
+        let v12_116 = Self::__fma(0.03, v12_57, 0.08 * v12_27);
+        let v12_118 = Self::__fma(-(v12_77), v12_116, v12_27 * v12_114);
+        let v12_122 = Self::__fma(-(0.29552020666133955), v12_102, v12_11);
+        let v12_124 = Self::__fma(v12_122, v12_s28, v12_c28 * v12_108);
+        let v12_128 = Self::__fma(v12_108, v12_s28, -(v12_c28) * v12_122);
+        let v12_130 = Self::__fma(
+            0.3894183423086505,
+            v12_128,
+            0.9210609940028851 * v12_124,
+        );
+        let v12_134 = Self::__fma(
+            0.9210609940028851,
+            v12_128,
+            -(0.3894183423086505) * v12_124,
+        );
+        let v12_136 = Self::__fma(v12_134, v12_c49, v12_130 * v12_s49);
+        let v12_140 = Self::__fma(v12_104, v12_s20, v12_c20 * v12_106);
+        let v12_141 = v12_108 * q[4];
+        let v12_143 = Self::__fma(self.L3, v12_106, v12_141);
+        let v12_144 = Self::__fma(
+            -(q[1]),
+            v12_66,
+            Self::__fma(
+                0.23,
+                v12_122,
+                Self::__fma(
+                    (-0.1),
+                    v12_66,
+                    Self::__fma(
+                        0.18,
+                        v12_140,
+                        Self::__fma(0.03, v12_136, Self::__fma(0.15, v12_7, v12_143)),
+                    ),
+                ),
+            ),
+        );
+        let v12_145 = -(v12_7);
+        let v12_146 = -(v12_7 * v12_94);
+        let v12_148 = Self::__fma(
+            0.23,
+            v12_122,
+            Self::__fma(0.18, v12_140, Self::__fma(0.03, v12_136, v12_141)),
+        );
+        let v12_150 = Self::__fma(-(v12_148), v12_68, -(v12_98) * v12_122);
+        let v12_151 = Self::__fma(0.18, v12_140, 0.03 * v12_136);
+        let v12_154 = Self::__fma(-(v12_140), v12_111, v12_77 * v12_151);
+        let v12_155 = Self::__fma(0.08, v12_140, 0.03 * v12_136);
+        let v12_158 = Self::__fma(-(v12_114), v12_140, v12_77 * v12_155);
+        let v12_160 = Self::__fma(
+            0.23,
+            v12_122,
+            Self::__fma(
+                0.18,
+                v12_140,
+                Self::__fma(0.03, v12_136, Self::__fma(0.05, v12_7, v12_143)),
+            ),
+        );
+        let v12_162 = Self::__fma(
+            0.05,
+            v12_15,
+            Self::__fma(
+                0.23,
+                v12_37,
+                Self::__fma(0.03, v12_57, Self::__fma(0.18, v12_27, v12_64)),
+            ),
+        );
+        let v12_164 = Self::__fma(v12_7, v12_162, -(v12_160) * v12_15);
+        let v12_167 = Self::__fma(v12_96, v12_122, -(v12_37) * v12_148);
+        let v12_170 = Self::__fma(v12_109, v12_140, -(v12_27) * v12_151);
+        let v12_173 = Self::__fma(-(v12_27), v12_155, v12_116 * v12_140);
+        let v12_175 = -(v12_68);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 6, 7>>::zeros();
+            m[(0, 0)] = v12_65;
+            m[(0, 1)] = v12_67;
+            m[(0, 2)] = v12_95;
+            m[(0, 3)] = v12_100;
+            m[(0, 4)] = v12_108;
+            m[(0, 5)] = v12_113;
+            m[(0, 6)] = v12_118;
+            m[(1, 0)] = v12_144;
+            m[(1, 1)] = v12_145;
+            m[(1, 2)] = v12_146;
+            m[(1, 3)] = v12_150;
+            m[(1, 4)] = v12_32;
+            m[(1, 5)] = v12_154;
+            m[(1, 6)] = v12_158;
+            m[(2, 2)] = v12_164;
+            m[(2, 3)] = v12_167;
+            m[(2, 4)] = v12_73;
+            m[(2, 5)] = v12_170;
+            m[(2, 6)] = v12_173;
+            m[(3, 2)] = v12_7;
+            m[(3, 3)] = v12_122;
+            m[(3, 5)] = v12_140;
+            m[(3, 6)] = v12_140;
+            m[(4, 2)] = v12_15;
+            m[(4, 3)] = v12_37;
+            m[(4, 5)] = v12_27;
+            m[(4, 6)] = v12_27;
+            m[(5, 0)] = 1.0;
+            m[(5, 3)] = v12_175;
+            m[(5, 5)] = v12_77;
+            m[(5, 6)] = v12_77;
+            m
+        }
+    }
     /// H = LᵀDL in place, for H with the tree's sparsity.
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 7, 7>) {
@@ -16657,6 +17061,27 @@ impl Mixed7 {
         x[6] -= h[(6, 2)] * x[2];
         x[6] -= h[(6, 1)] * x[1];
         x[6] -= h[(6, 0)] * x[0];
+    }
+    /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
+    pub fn link_pose(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+        link: Mixed7Link,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        match link {
+            Mixed7Link::Link7 => self.__link_pose_0(q),
+        }
+    }
+    /// The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's
+    /// angular velocity) in the base frame, 6 × n, rows [linear; angular].
+    pub fn link_jacobian(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+        link: Mixed7Link,
+    ) -> ::nalgebra::SMatrix<f64, 6, 7> {
+        match link {
+            Mixed7Link::Link7 => self.__link_jacobian_0(q),
+        }
     }
     /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
     /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's

@@ -12,6 +12,25 @@ pub struct PrArm {
     pub m1: f64,
     pub m2: f64,
 }
+/** The frames on the leaf bodies of [`PrArm`] (end effectors, fingertips), for `link_pose` and
+ `link_jacobian`.*/
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(dead_code)]
+pub enum PrArmLink {
+    /// The frame `link2`.
+    Link2,
+}
+#[allow(dead_code)]
+impl PrArmLink {
+    /// Every frame, in the order of the robot's joints.
+    pub const ALL: [Self; 1] = [Self::Link2];
+    /// The frame's name, as the robot file writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Link2 => "link2",
+        }
+    }
+}
 #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl PrArm {
     /// The number of joint coordinates: the length of q.
@@ -312,6 +331,44 @@ impl PrArm {
         let v10_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
         <::nalgebra::SVector<f64, 2>>::from([v10_57, 0.0])
     }
+    /// The pose of frame `link2` (see `link_pose`).
+    ///
+    /// Operations: 0 multiplications, 0 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_pose_0(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let (v11_s0, v11_c0) = Self::__sin_cos(q[1]);
+        let v11_3 = -(v11_s0);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+            m[(0, 0)] = v11_c0;
+            m[(0, 1)] = v11_3;
+            m[(0, 3)] = self.a1;
+            m[(1, 2)] = (-1.0);
+            m[(2, 0)] = v11_s0;
+            m[(2, 1)] = v11_c0;
+            m[(2, 3)] = q[0];
+            m[(3, 3)] = 1.0;
+            m
+        }
+    }
+    /// The Jacobian of frame `link2` (see `link_jacobian`).
+    ///
+    /// Operations: 0 multiplications, 0 additions, 0 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_jacobian_0(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SMatrix<f64, 6, 2> {
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 6, 2>>::zeros();
+            m[(2, 0)] = 1.0;
+            m[(4, 1)] = (-1.0);
+            m
+        }
+    }
     /// H = LᵀDL in place, for H with the tree's sparsity.
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 2, 2>) {
@@ -330,6 +387,27 @@ impl PrArm {
         x[0] /= h[(0, 0)];
         x[1] /= h[(1, 1)];
         x[1] -= h[(1, 0)] * x[0];
+    }
+    /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
+    pub fn link_pose(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        link: PrArmLink,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        match link {
+            PrArmLink::Link2 => self.__link_pose_0(q),
+        }
+    }
+    /// The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's
+    /// angular velocity) in the base frame, 6 × n, rows [linear; angular].
+    pub fn link_jacobian(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        link: PrArmLink,
+    ) -> ::nalgebra::SMatrix<f64, 6, 2> {
+        match link {
+            PrArmLink::Link2 => self.__link_jacobian_0(q),
+        }
     }
     /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
     /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's

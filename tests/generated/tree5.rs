@@ -8,6 +8,28 @@ pub struct Tree5 {
     pub g: f64,
     pub m3: f64,
 }
+/** The frames on the leaf bodies of [`Tree5`] (end effectors, fingertips), for `link_pose` and
+ `link_jacobian`.*/
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(dead_code)]
+pub enum Tree5Link {
+    /// The frame `link3`.
+    Link3,
+    /// The frame `link5`.
+    Link5,
+}
+#[allow(dead_code)]
+impl Tree5Link {
+    /// Every frame, in the order of the robot's joints.
+    pub const ALL: [Self; 2] = [Self::Link3, Self::Link5];
+    /// The frame's name, as the robot file writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Link3 => "link3",
+            Self::Link5 => "link5",
+        }
+    }
+}
 #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
 impl Tree5 {
     /// The number of joint coordinates: the length of q.
@@ -3675,6 +3697,195 @@ impl Tree5 {
             5,
         >>::from([v10_164, v10_169, v10_170, v10_174, v10_158])
     }
+    /// The pose of frame `link3` (see `link_pose`).
+    ///
+    /// Operations: 22 multiplications, 12 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_pose_0(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let (v11_s0, v11_c0) = Self::__sin_cos(q[0]);
+        let (v11_s2, v11_c2) = Self::__sin_cos(q[1]);
+        let (v11_s4, v11_c4) = Self::__sin_cos(q[2]);
+        let v11_6 = v11_s2 * v11_s4;
+        let v11_10 = v11_c2 * v11_c0;
+        let v11_12 = Self::__fma(v11_c4, v11_10, -(v11_c0) * v11_6);
+        let v11_14 = -(v11_s0);
+        let v11_16 = v11_s2 * v11_c4;
+        let v11_18 = Self::__fma(-(v11_c0), v11_16, -(v11_s4) * v11_10);
+        let v11_20 = Self::__fma(0.25, v11_12, Self::__fma(0.3, v11_10, 0.15 * v11_s0));
+        let v11_21 = v11_c2 * v11_s0;
+        let v11_24 = Self::__fma(-(v11_s0), v11_6, v11_c4 * v11_21);
+        let v11_27 = Self::__fma(-(v11_s4), v11_21, -(v11_s0) * v11_16);
+        let v11_29 = Self::__fma(
+            0.3,
+            v11_21,
+            Self::__fma(0.25, v11_24, (-0.15) * v11_c0),
+        );
+        let v11_32 = Self::__fma(v11_c2, v11_s4, v11_16);
+        let v11_36 = Self::__fma(v11_c2, v11_c4, -v11_6);
+        let v11_37 = Self::__fma(0.25, v11_32, Self::__fma(0.3, v11_s2, 0.4));
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+            m[(0, 0)] = v11_12;
+            m[(0, 1)] = v11_14;
+            m[(0, 2)] = v11_18;
+            m[(0, 3)] = v11_20;
+            m[(1, 0)] = v11_24;
+            m[(1, 1)] = v11_c0;
+            m[(1, 2)] = v11_27;
+            m[(1, 3)] = v11_29;
+            m[(2, 0)] = v11_32;
+            m[(2, 2)] = v11_36;
+            m[(2, 3)] = v11_37;
+            m[(3, 3)] = 1.0;
+            m
+        }
+    }
+    /// The Jacobian of frame `link3` (see `link_jacobian`).
+    ///
+    /// Operations: 32 multiplications, 12 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_jacobian_0(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SMatrix<f64, 6, 5> {
+        let (v12_s0, v12_c0) = Self::__sin_cos(q[0]);
+        let (v12_s2, v12_c2) = Self::__sin_cos(q[2]);
+        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
+        let v12_7 = v12_c4 * v12_s0;
+        let v12_11 = v12_s4 * v12_s2;
+        let v12_13 = Self::__fma(-(v12_s0), v12_11, v12_c2 * v12_7);
+        let v12_15 = Self::__fma(
+            (-0.3),
+            v12_7,
+            Self::__fma((-0.25), v12_13, 0.15 * v12_c0),
+        );
+        let v12_18 = Self::__fma(v12_s4, v12_c2, v12_c4 * v12_s2);
+        let v12_19 = Self::__fma(0.25, v12_18, 0.3 * v12_s4);
+        let v12_20 = -(v12_c0 * v12_19);
+        let v12_21 = -(0.25 * v12_c0 * v12_18);
+        let v12_23 = v12_c4 * v12_c0;
+        let v12_27 = Self::__fma(v12_c2, v12_23, -(v12_c0) * v12_11);
+        let v12_28 = Self::__fma(0.25, v12_27, Self::__fma(0.3, v12_23, 0.15 * v12_s0));
+        let v12_29 = -(v12_s0 * v12_19);
+        let v12_30 = -(0.25 * v12_s0 * v12_18);
+        let v12_31 = Self::__fma(
+            0.3,
+            v12_7,
+            Self::__fma(0.25, v12_13, (-0.15) * v12_c0),
+        );
+        let v12_34 = Self::__fma(v12_c0, v12_28, v12_s0 * v12_31);
+        let v12_35 = v12_13 * v12_s0;
+        let v12_36 = v12_c0 * v12_27;
+        let v12_37 = Self::__fma(0.25, v12_36, 0.25 * v12_35);
+        let v12_38 = -(v12_c0);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
+            m[(0, 0)] = v12_15;
+            m[(0, 1)] = v12_20;
+            m[(0, 2)] = v12_21;
+            m[(1, 0)] = v12_28;
+            m[(1, 1)] = v12_29;
+            m[(1, 2)] = v12_30;
+            m[(2, 1)] = v12_34;
+            m[(2, 2)] = v12_37;
+            m[(3, 1)] = v12_s0;
+            m[(3, 2)] = v12_s0;
+            m[(4, 1)] = v12_38;
+            m[(4, 2)] = v12_38;
+            m[(5, 0)] = 1.0;
+            m
+        }
+    }
+    /// The pose of frame `link5` (see `link_pose`).
+    ///
+    /// Operations: 12 multiplications, 6 additions, 2 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_pose_1(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let (v13_s0, v13_c0) = Self::__sin_cos(q[0]);
+        let (v13_s3, v13_c3) = Self::__sin_cos(q[3]);
+        let v13_5 = v13_c0 * v13_s3;
+        let v13_7 = v13_c3 * v13_c0;
+        let v13_11 = Self::__fma(
+            q[4],
+            v13_7,
+            Self::__fma((-0.1), v13_s0, (-0.3) * v13_5),
+        );
+        let v13_12 = -(v13_c0);
+        let v13_13 = v13_s0 * v13_s3;
+        let v13_14 = v13_c3 * v13_s0;
+        let v13_17 = Self::__fma(
+            q[4],
+            v13_14,
+            Self::__fma((-0.3), v13_13, 0.1 * v13_c0),
+        );
+        let v13_19 = -(v13_c3);
+        let v13_21 = Self::__fma(v13_s3, q[4], Self::__fma(0.3, v13_c3, 0.4));
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+            m[(0, 0)] = v13_s0;
+            m[(0, 1)] = v13_5;
+            m[(0, 2)] = v13_7;
+            m[(0, 3)] = v13_11;
+            m[(1, 0)] = v13_12;
+            m[(1, 1)] = v13_13;
+            m[(1, 2)] = v13_14;
+            m[(1, 3)] = v13_17;
+            m[(2, 1)] = v13_19;
+            m[(2, 2)] = v13_s3;
+            m[(2, 3)] = v13_21;
+            m[(3, 3)] = 1.0;
+            m
+        }
+    }
+    /// The Jacobian of frame `link5` (see `link_jacobian`).
+    ///
+    /// Operations: 18 multiplications, 8 additions, 2 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __link_jacobian_1(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SMatrix<f64, 6, 5> {
+        let (v14_s0, v14_c0) = Self::__sin_cos(q[0]);
+        let (v14_s3, v14_c3) = Self::__sin_cos(q[3]);
+        let v14_5 = v14_s0 * v14_s3;
+        let v14_8 = v14_c3 * v14_s0;
+        let v14_9 = q[4] * v14_8;
+        let v14_10 = Self::__fma(0.3, v14_5, Self::__fma((-0.1), v14_c0, -v14_9));
+        let v14_13 = Self::__fma(v14_s3, q[4], 0.3 * v14_c3);
+        let v14_14 = -(v14_c0 * v14_13);
+        let v14_15 = v14_c3 * v14_c0;
+        let v14_17 = v14_c0 * v14_s3;
+        let v14_19 = Self::__fma(
+            q[4],
+            v14_15,
+            Self::__fma((-0.1), v14_s0, (-0.3) * v14_17),
+        );
+        let v14_20 = -(v14_s0 * v14_13);
+        let v14_23 = Self::__fma((-0.3), v14_5, Self::__fma(0.1, v14_c0, v14_9));
+        let v14_25 = Self::__fma(v14_23, v14_s0, v14_c0 * v14_19);
+        let v14_26 = -(v14_c0);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
+            m[(0, 0)] = v14_10;
+            m[(0, 3)] = v14_14;
+            m[(0, 4)] = v14_15;
+            m[(1, 0)] = v14_19;
+            m[(1, 3)] = v14_20;
+            m[(1, 4)] = v14_8;
+            m[(2, 3)] = v14_25;
+            m[(2, 4)] = v14_s3;
+            m[(3, 3)] = v14_s0;
+            m[(4, 3)] = v14_26;
+            m[(5, 0)] = 1.0;
+            m
+        }
+    }
     /// H = LᵀDL in place, for H with the tree's sparsity.
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 5, 5>) {
@@ -3726,6 +3937,29 @@ impl Tree5 {
         x[3] -= h[(3, 0)] * x[0];
         x[4] -= h[(4, 3)] * x[3];
         x[4] -= h[(4, 0)] * x[0];
+    }
+    /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
+    pub fn link_pose(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        link: Tree5Link,
+    ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        match link {
+            Tree5Link::Link3 => self.__link_pose_0(q),
+            Tree5Link::Link5 => self.__link_pose_1(q),
+        }
+    }
+    /// The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's
+    /// angular velocity) in the base frame, 6 × n, rows [linear; angular].
+    pub fn link_jacobian(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        link: Tree5Link,
+    ) -> ::nalgebra::SMatrix<f64, 6, 5> {
+        match link {
+            Tree5Link::Link3 => self.__link_jacobian_0(q),
+            Tree5Link::Link5 => self.__link_jacobian_1(q),
+        }
     }
     /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
     /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's

@@ -317,3 +317,59 @@ pub fn joint_friction(urdf: &str) -> std::collections::HashMap<String, (f64, f64
     }
     out
 }
+
+/// Each frame's pose in the base, by a forward kinematics independent of denavit: the URDF's
+/// joints read with roxmltree, their transforms composed with nalgebra (URDF's rpy is nalgebra's
+/// `from_euler_angles(roll, pitch, yaw)`), joint values by name.
+pub fn urdf_frame_pose(
+    urdf: &str,
+    frame: &str,
+    q: &std::collections::HashMap<String, f64>,
+) -> nalgebra::Isometry3<f64> {
+    use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+    let doc = roxmltree::Document::parse(urdf).unwrap();
+    let nums = |n: Option<roxmltree::Node>, a: &str, d: [f64; 3]| -> [f64; 3] {
+        n.and_then(|n| n.attribute(a)).map_or(d, |v| {
+            let x: Vec<f64> = v.split_whitespace().map(|w| w.parse().unwrap()).collect();
+            [x[0], x[1], x[2]]
+        })
+    };
+    let mut pose = Isometry3::identity();
+    let mut link = frame.to_string();
+    while let Some(j) = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("joint"))
+        .find(|j| {
+            j.children()
+                .any(|c| c.has_tag_name("child") && c.attribute("link") == Some(&link))
+        })
+    {
+        let child = |t: &str| j.children().find(|c| c.has_tag_name(t));
+        let [x, y, z] = nums(child("origin"), "xyz", [0.0; 3]);
+        let [r, p, w] = nums(child("origin"), "rpy", [0.0; 3]);
+        let origin = Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(r, p, w),
+        );
+        let axis = Unit::new_normalize(Vector3::from(nums(child("axis"), "xyz", [1.0, 0.0, 0.0])));
+        let value = q.get(j.attribute("name").unwrap()).copied().unwrap_or(0.0);
+        let motion = match j.attribute("type").unwrap() {
+            "prismatic" => Isometry3::from_parts(
+                Translation3::from(axis.into_inner() * value),
+                UnitQuaternion::identity(),
+            ),
+            "fixed" => Isometry3::identity(),
+            _ => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&axis, value),
+            ),
+        };
+        pose = origin * motion * pose;
+        link = child("parent")
+            .unwrap()
+            .attribute("link")
+            .unwrap()
+            .to_string();
+    }
+    pose
+}
