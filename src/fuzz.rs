@@ -53,30 +53,19 @@ fn largest_exponent(e: Expr) -> Rational {
 /// Reads `text` as a robot file: an error with a message and a location, or a robot whose
 /// warnings and numeric chain can be computed.
 pub fn robot_toml(text: &str) {
-    match parse_robot(text, "fuzz.toml") {
-        Ok(robot) => {
-            let _ = physical_warnings(&robot);
-            let _ = robot.chain_f64(&[]);
-            assert!(robot
-                .joints
-                .iter()
-                .enumerate()
-                .all(|(i, j)| j.parent.is_none_or(|p| p < i)));
-        }
-        Err(e) => {
-            assert!(!e.to_string().is_empty());
-            assert!(e
-                .location
-                .as_ref()
-                .is_none_or(|l| l.line >= 1 && l.column >= 1));
-        }
-    }
+    check_read(parse_robot(text, "fuzz.toml"));
 }
 
-/// Reads `text` as a URDF file: a located error or a robot whose joints come parents first.
+/// Reads `text` as a URDF file: the same checks.
 pub fn robot_urdf(text: &str) {
     let options = crate::model::urdf::UrdfOptions::default();
-    match crate::model::urdf::parse_urdf(text, "fuzz.urdf", &options) {
+    check_read(crate::model::urdf::parse_urdf(text, "fuzz.urdf", &options));
+}
+
+/// A robot with joints, parents first, whose warnings and numeric chain can be computed; or an
+/// error with a message and a 1-based location.
+fn check_read(read: Result<crate::model::Robot, crate::model::ModelError>) {
+    match read {
         Ok(robot) => {
             let _ = physical_warnings(&robot);
             let _ = robot.chain_f64(&[]);

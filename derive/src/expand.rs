@@ -224,7 +224,6 @@ pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use denavit::model::parse_robot;
 
     fn expand(attr: TokenStream) -> String {
         robot(
@@ -236,37 +235,34 @@ mod tests {
         .to_string()
     }
 
-    /// The macro and `denavit generate` give the same struct and impl.
-    #[test]
-    fn parity_with_the_generated_file() {
-        let macro_out = expand(quote!(file = "../examples/pr_arm.toml"));
-        let src = std::fs::read_to_string("../examples/pr_arm.toml").expect("example");
-        let robot = parse_robot(&src, "pr_arm.toml").expect("parses");
+    /// The macro's expansion of `file` against the tokens of `denavit generate` for it.
+    fn assert_parity(path: &str, name: &str) -> String {
+        let macro_out = expand(quote!(file = #path));
+        let src = std::fs::read_to_string(path).expect("example");
+        let robot = parse_source(&src, name).expect("parses");
         let file_out = generate_robot_tokens(&robot, "PrArm", Parameterisation::File)
             .expect("generates")
             .to_string();
         assert!(
             macro_out.starts_with(&file_out),
-            "the macro's expansion differs from the generated file's tokens"
+            "the macro's expansion of {name} differs from the generated file's tokens"
         );
         assert!(macro_out[file_out.len()..].contains("include_bytes"));
+        file_out
+    }
+
+    /// The macro and `denavit generate` give the same struct and impl.
+    #[test]
+    fn parity_with_the_generated_file() {
+        assert_parity("../examples/pr_arm.toml", "pr_arm.toml");
     }
 
     /// A URDF file through the macro gives the tokens of `denavit generate` too.
     #[test]
     fn parity_with_the_generated_file_for_a_urdf() {
-        let macro_out = expand(quote!(file = "../examples/urdf/ur5.urdf"));
-        let src = std::fs::read_to_string("../examples/urdf/ur5.urdf").expect("example");
-        let robot = parse_source(&src, "ur5.urdf").expect("parses");
-        let file_out = generate_robot_tokens(&robot, "PrArm", Parameterisation::File)
-            .expect("generates")
-            .to_string();
+        let tokens = assert_parity("../examples/urdf/ur5.urdf", "ur5.urdf");
         assert!(
-            macro_out.starts_with(&file_out),
-            "the URDF's expansion differs"
-        );
-        assert!(
-            file_out.contains("pub const NV : usize = 6"),
+            tokens.contains("pub const NV : usize = 6"),
             "the UR5 has six joints"
         );
     }
