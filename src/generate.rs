@@ -315,6 +315,27 @@ pub fn robot_code(
             (pose, jac)
         })
         .collect();
+    // The energies: T = ½ q̇ᵀB(q)q̇ (rotors included, as in B) and U = −Σ m_i g₀ᵀ p_ci (zero with
+    // every centre of mass at the base frame's origin).
+    let kinetic = {
+        let mut terms = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                terms.push(mass_matrix[i][j] * qd[i] * qd[j]);
+            }
+        }
+        Expr::add_all(terms).scale(&crate::expr::Rational::new(1, 2))
+    };
+    let potential = {
+        let coms = crate::kinematics::com_positions(&chain, &frames);
+        let terms: Vec<Expr> = chain
+            .joints
+            .iter()
+            .zip(&coms)
+            .map(|(j, p)| -(j.mass * crate::spatial::dot(&chain.gravity, p)))
+            .collect();
+        Expr::add_all(terms)
+    };
     let jac = end_effector_jacobian(&chain, &frames);
     let jacobian: Vec<Expr> = (0..6)
         .flat_map(|r| jac.iter().map(move |col| col[r]))
@@ -351,6 +372,7 @@ pub fn robot_code(
         .chain(&pose)
         .chain(&jacobian)
         .chain(leaf_kinematics.iter().flat_map(|(p, j)| p.iter().chain(j)))
+        .chain([&kinetic, &potential])
         .copied()
         .collect();
     let fields: Vec<String> = free_symbols(all)
@@ -501,6 +523,29 @@ pub fn robot_code(
         },
     ];
     let mut functions = functions;
+    for (name, doc, args, e) in [
+        (
+            "__kinetic_energy",
+            "T = ½ q̇ᵀB(q)q̇.",
+            vec!["q", "qd"],
+            kinetic,
+        ),
+        (
+            "__potential_energy",
+            "U = −Σ_i m_i g₀ᵀ p_ci.",
+            vec!["q"],
+            potential,
+        ),
+    ] {
+        functions.push(Function {
+            name: name.into(),
+            doc: doc.into(),
+            args,
+            output: Output::Vector(ids(&[e])),
+            private: true,
+            lanes: None,
+        });
+    }
     for (k, (pose, jac)) in leaf_kinematics.iter().enumerate() {
         functions.push(Function {
             name: format!("__link_pose_{k}"),

@@ -1,5 +1,5 @@
 //! The generated code (tests/generated/, checked in, reviewed like a snapshot) compiled and
-//! compared with the engine: B, C, C q̇, g, τ, forward dynamics and B⁻¹, Y·Π = τ, pd_gravity, computed_torque, the pose and the
+//! compared with the engine: B, C, C q̇, g, τ, forward dynamics and B⁻¹, the energies, Y·Π = τ, pd_gravity, computed_torque, the pose and the
 //! Jacobian, to 1e-12; and a golden check that regenerating gives the same bytes.
 #![allow(clippy::needless_range_loop)]
 
@@ -96,6 +96,7 @@ trait Generated<const N: usize> {
         tau: &SVector<f64, N>,
     ) -> SVector<f64, N>;
     fn b_inv(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    fn energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> (f64, f64);
     #[allow(clippy::type_complexity)]
     fn dtau(
         &self,
@@ -167,6 +168,9 @@ macro_rules! generated {
             }
             fn b_inv(&self, q: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
                 self.mass_matrix_inverse(q)
+            }
+            fn energy(&self, q: &SVector<f64, $n>, qd: &SVector<f64, $n>) -> (f64, f64) {
+                (self.kinetic_energy(q, qd), self.potential_energy(q))
             }
             fn dtau(
                 &self,
@@ -305,6 +309,44 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
             let e = rel_err(&mine, &fd, 1.0);
             assert!(e < 1e-7, "d tau / d {}: {e:e}", ["q", "qd"][which]);
         }
+        // The energies: T = ½ q̇ᵀBq̇ with the engine's B; g = ∂U/∂q; and the power balance
+        // dE/dt = q̇ᵀ(B q̈ + C q̇ + g) along q(t) = q + t q̇ + t²q̈/2 (central differences).
+        let (t0, _) = code.energy(&qv, &qdv);
+        let bm_qd: f64 = (0..N)
+            .map(|i| {
+                (0..N)
+                    .map(|j| m.mass_matrix[i][j] * qd[i] * qd[j])
+                    .sum::<f64>()
+            })
+            .sum();
+        close(&[t0], &[0.5 * bm_qd], "kinetic energy");
+        let du: Vec<f64> = (0..N)
+            .map(|k| {
+                let at = |h: f64| {
+                    let mut x = qv;
+                    x[k] += h;
+                    code.energy(&x, &qdv).1
+                };
+                (at(1e-6) - at(-1e-6)) / 2e-6
+            })
+            .collect();
+        let e = rel_err(&du, &m.gravity, 1.0);
+        assert!(e < 1e-7, "g = dU/dq: {e:e}");
+        let energy_at = |t: f64| {
+            let (a, b) = code.energy(&(qv + qdv * t + qddv * (t * t / 2.0)), &(qdv + qddv * t));
+            a + b
+        };
+        let power = (energy_at(1e-6) - energy_at(-1e-6)) / 2e-6;
+        let want: f64 = (0..N)
+            .map(|i| {
+                let row: f64 = (0..N)
+                    .map(|j| m.mass_matrix[i][j] * qdd[j] + m.coriolis_matrix[i][j] * qd[j])
+                    .sum();
+                qd[i] * (row + m.gravity[i])
+            })
+            .sum();
+        let e = rel_err(&[power], &[want], 1.0);
+        assert!(e < 1e-6, "power balance: {power} against {want}");
         // Forward dynamics inverts the engine's τ and B⁻¹ inverts the engine's B, to round-off:
         // backward errors, B(q̈_fd − q̈) = B q̈_fd + bias − τ against |τ| + |B||q̈|, and B·B⁻¹ − 1
         // against |B||B⁻¹| (a hand's B is 10⁻⁵, so q̈ itself is only good to |B⁻¹|·ε|τ|).

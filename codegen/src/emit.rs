@@ -327,6 +327,17 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
 
             #link_methods
 
+            /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
+            pub fn kinetic_energy(&self, q: &#v, qd: &#v) -> f64 {
+                self.__kinetic_energy(q, qd)[0]
+            }
+
+            /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
+            /// at the base frame's origin), so that g(q) = ∂U/∂q.
+            pub fn potential_energy(&self, q: &#v) -> f64 {
+                self.__potential_energy(q)[0]
+            }
+
             /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
             /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
             /// sgn(q̇) counts as constant.

@@ -708,6 +708,8 @@ pub fn stub(item: &ItemStruct, dof: usize) -> TokenStream {
             pub fn inverse_dynamics_derivatives(&self, q: &#v, qd: &#v, qdd: &#v) -> (#m, #m) { #never }
             pub fn forward_dynamics(&self, q: &#v, qd: &#v, tau: &#v) -> #v { #never }
             pub fn mass_matrix_inverse(&self, q: &#v) -> #m { #never }
+            pub fn kinetic_energy(&self, q: &#v, qd: &#v) -> f64 { #never }
+            pub fn potential_energy(&self, q: &#v) -> f64 { #never }
             pub fn gravity(&self, q: &#v) -> #v { #never }
             pub fn inverse_dynamics(&self, q: &#v, qd: &#v, qdd: &#v) -> #v { #never }
             pub fn end_effector_pose(&self, q: &#v) -> ::nalgebra::SMatrix<f64, 4, 4> { #never }

@@ -331,6 +331,40 @@ impl PrArm {
         let v10_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
         <::nalgebra::SVector<f64, 2>>::from([v10_57, 0.0])
     }
+    /// T = ½ q̇ᵀB(q)q̇.
+    ///
+    /// Operations: 12 multiplications, 4 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
+        let v11_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
+        let v11_58 = self.m2 + self.m1;
+        let v11_87 = qd[0] * qd[0] * v11_58;
+        let v11_89 = qd[1] * qd[1] * v11_48;
+        let v11_90 = Self::__fma(
+            qd[0] * self.m2 * qd[1] * v11_c4,
+            self.l2,
+            Self::__fma(0.5, v11_89, 0.5 * v11_87),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v11_90])
+    }
+    /// U = −Σ_i m_i g₀ᵀ p_ci.
+    ///
+    /// Operations: 5 multiplications, 2 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __potential_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
+        let v12_92 = Self::__fma(v12_c4, self.l2, self.a1);
+        let v12_95 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v12_92);
+        <::nalgebra::SVector<f64, 1>>::from([v12_95])
+    }
     /// The pose of frame `link2` (see `link_pose`).
     ///
     /// Operations: 0 multiplications, 0 additions, 1 trigonometric calls.
@@ -339,16 +373,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v11_s0, v11_c0) = Self::__sin_cos(q[1]);
-        let v11_3 = -(v11_s0);
+        let (v13_s0, v13_c0) = Self::__sin_cos(q[1]);
+        let v13_3 = -(v13_s0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v11_c0;
-            m[(0, 1)] = v11_3;
+            m[(0, 0)] = v13_c0;
+            m[(0, 1)] = v13_3;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v11_s0;
-            m[(2, 1)] = v11_c0;
+            m[(2, 0)] = v13_s0;
+            m[(2, 1)] = v13_c0;
             m[(2, 3)] = q[0];
             m[(3, 3)] = 1.0;
             m
@@ -408,6 +442,19 @@ impl PrArm {
         match link {
             PrArmLink::Link2 => self.__link_jacobian_0(q),
         }
+    }
+    /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
+    pub fn kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+    ) -> f64 {
+        self.__kinetic_energy(q, qd)[0]
+    }
+    /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
+    /// at the base frame's origin), so that g(q) = ∂U/∂q.
+    pub fn potential_energy(&self, q: &::nalgebra::SVector<f64, 2>) -> f64 {
+        self.__potential_energy(q)[0]
     }
     /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
     /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's

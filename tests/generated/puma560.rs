@@ -6755,6 +6755,416 @@ impl Puma560 {
             6,
         >>::from([v10_220, v10_234, v10_235, v10_236, v10_237, v10_238])
     }
+    /// T = ½ q̇ᵀB(q)q̇.
+    ///
+    /// Operations: 223 multiplications, 143 additions, 5 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 6>,
+        qd: &::nalgebra::SVector<f64, 6>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v11_s2, v11_c2) = Self::__sin_cos(q[2]);
+        let (v11_s4, v11_c4) = Self::__sin_cos(q[3]);
+        let (v11_s6, v11_c6) = Self::__sin_cos(q[4]);
+        let v11_8 = v11_c4 * v11_s6;
+        let v11_9 = v11_c2 * v11_8;
+        let v11_12 = v11_c6 * v11_s2;
+        let v11_14 = Self::__fma((-0.00004), v11_12, (-0.00004) * v11_9);
+        let (v11_s15, v11_c15) = Self::__sin_cos(q[1]);
+        let v11_19 = v11_c6 * v11_c2;
+        let v11_20 = v11_s2 * v11_8;
+        let v11_21 = Self::__fma((-0.00004), v11_20, 0.00004 * v11_19);
+        let v11_23 = Self::__fma(v11_c15, v11_21, v11_14 * v11_s15);
+        let v11_26 = v11_c6 * v11_c6;
+        let (v11_s27, v11_c27) = Self::__sin_cos(q[5]);
+        let v11_32 = Self::__fma(v11_s27, v11_s27, v11_c27 * v11_c27);
+        let v11_33 = Self::__fma(0.00024216, v11_32, 0.0003);
+        let v11_34 = v11_33 * v11_s6 * v11_s6;
+        let v11_35 = Self::__fma(0.00034, v11_26, v11_34 + 0.0013);
+        let v11_36 = qd[3] * qd[3] * v11_35;
+        let v11_39 = v11_s6 * v11_s4;
+        let v11_40 = qd[5] * v11_39;
+        let v11_41 = qd[1] * v11_40;
+        let v11_42 = v11_c6 * v11_s4;
+        let v11_43 = v11_c6 * v11_c4;
+        let v11_44 = Self::__fma((-0.000432144), v11_43, (-0.000058464) * v11_42);
+        let v11_46 = Self::__fma(0.00024216, v11_32, 0.0004);
+        let v11_47 = Self::__fma((-0.001243584), v11_c6, -v11_46);
+        let v11_49 = Self::__fma(-(v11_47), v11_s4, 0.000432144 * v11_s6);
+        let v11_51 = Self::__fma(
+            v11_49,
+            v11_s2,
+            Self::__fma(v11_44, v11_c2, (-0.001243584) * v11_42),
+        );
+        let v11_55 = Self::__fma(v11_49, v11_c2, -(v11_44) * v11_s2);
+        let v11_57 = Self::__fma(v11_55, v11_s15, v11_51 * v11_c15);
+        let v11_60 = v11_c6 * v11_s6;
+        let v11_62 = v11_33 * v11_60;
+        let v11_63 = Self::__fma((-0.00034), v11_60, v11_62);
+        let v11_66 = Self::__fma(
+            v11_63,
+            v11_c4,
+            Self::__fma(0.001243584, v11_8, 0.0068208),
+        );
+        let v11_67 = v11_66 * v11_s2;
+        let v11_68 = Self::__fma(0.00034, v11_26, v11_34 + 0.01673232);
+        let v11_70 = Self::__fma(v11_68, v11_c2, v11_67);
+        let v11_72 = Self::__fma(0.00288, v11_c6, 0.01558);
+        let v11_73 = v11_s6 * v11_s6;
+        let v11_75 = Self::__fma(
+            v11_33 * v11_c6,
+            v11_c6,
+            Self::__fma(0.00034, v11_73, 0.00209602),
+        );
+        let v11_77 = Self::__fma(0.00024216, v11_32, 0.00249602);
+        let v11_79 = Self::__fma(
+            v11_77 * v11_s4,
+            v11_s4,
+            Self::__fma(
+                v11_75 * v11_c4,
+                v11_c4,
+                Self::__fma(0.8636, v11_72, 0.323538338),
+            ),
+        );
+        let v11_81 = v11_66 * v11_c2;
+        let v11_82 = Self::__fma(v11_79, v11_s2, v11_81);
+        let v11_84 = v11_s2 * v11_c2;
+        let v11_85 = Self::__fma((-0.00288), v11_8, (-0.09744));
+        let v11_87 = Self::__fma(0.00288, v11_c6, 0.89133);
+        let v11_89 = Self::__fma(v11_87, v11_c2, v11_s2 * v11_85);
+        let v11_92 = v11_87 * v11_s2;
+        let v11_94 = Self::__fma(-(v11_85), v11_c2, v11_92);
+        let v11_95 = -v11_94;
+        let v11_97 = Self::__fma(v11_s2, v11_95, v11_c2 * v11_89);
+        let v11_98 = Self::__fma(
+            v11_82,
+            v11_c2,
+            Self::__fma(
+                -(v11_70),
+                v11_s2,
+                Self::__fma(
+                    (-0.0203),
+                    v11_97,
+                    Self::__fma((-0.0024931445), v11_84, 0.03798072),
+                ),
+            ),
+        );
+        let v11_100 = v11_s2 * v11_s2;
+        let v11_101 = Self::__fma(0.00041209, v11_100, 0.0225150025);
+        let v11_103 = Self::__fma(-(v11_68), v11_s2, v11_81);
+        let v11_105 = v11_s2 * v11_89;
+        let v11_107 = Self::__fma((-0.00288), v11_39, (-0.06768));
+        let v11_109 = Self::__fma(v11_79, v11_c2, -v11_67);
+        let v11_111 = Self::__fma(
+            v11_109,
+            v11_c2,
+            Self::__fma(
+                -(v11_103),
+                v11_s2,
+                Self::__fma(
+                    (-0.3001),
+                    v11_107,
+                    Self::__fma(0.0406, v11_105, Self::__fma(6.05, v11_101, 1.03118515)),
+                ),
+            ),
+        );
+        let v11_113 = Self::__fma(v11_111, v11_s15, v11_c15 * v11_98);
+        let v11_115 = Self::__fma(0.122815, v11_c2, -v11_94 + (-6.33012));
+        let v11_117 = Self::__fma(0.122815, v11_s2, v11_89 + 0.1044);
+        let v11_119 = Self::__fma(-(v11_117), v11_s15, v11_c15 * v11_115);
+        let v11_120 = v11_119 * v11_c15;
+        let v11_121 = v11_c2 * v11_c2;
+        let v11_122 = Self::__fma(0.00041209, v11_121, 0.0225150025);
+        let v11_125 = v11_95 * v11_c2;
+        let v11_126 = Self::__fma(
+            v11_70,
+            v11_c2,
+            Self::__fma(
+                v11_82,
+                v11_s2,
+                Self::__fma(
+                    0.0406,
+                    v11_125,
+                    Self::__fma(
+                        6.05,
+                        v11_122,
+                        Self::__fma((-0.3001), v11_107, 3.727456406),
+                    ),
+                ),
+            ),
+        );
+        let v11_130 = Self::__fma(
+            v11_103,
+            v11_c2,
+            Self::__fma(
+                v11_109,
+                v11_s2,
+                Self::__fma(
+                    (-0.0203),
+                    v11_97,
+                    Self::__fma((-0.0024931445), v11_84, 0.03798072),
+                ),
+            ),
+        );
+        let v11_132 = Self::__fma(v11_s15, v11_130, v11_c15 * v11_126);
+        let v11_134 = v11_c15 * v11_c15;
+        let v11_135 = Self::__fma(
+            v11_132,
+            v11_c15,
+            Self::__fma(
+                v11_s15,
+                v11_113,
+                Self::__fma(4.372281578, v11_134, Self::__fma(0.8636, v11_120, 0.35)),
+            ),
+        );
+        let v11_136 = v11_135 * qd[0] * qd[0];
+        let v11_137 = Self::__fma(
+            0.001243584,
+            v11_s6,
+            Self::__fma((-0.00034), v11_60, v11_62),
+        );
+        let v11_138 = v11_c4 * v11_137;
+        let v11_140 = Self::__fma(
+            (-0.000058464),
+            v11_8,
+            Self::__fma(
+                0.000432144,
+                v11_39,
+                Self::__fma(0.00034, v11_26, v11_34 + 0.0013),
+            ),
+        );
+        let v11_142 = Self::__fma(-(v11_140), v11_s2, v11_c2 * v11_138);
+        let v11_146 = Self::__fma(
+            v11_140,
+            v11_c2,
+            Self::__fma(v11_s2, v11_138, (-0.001243584) * v11_8),
+        );
+        let v11_148 = Self::__fma(v11_c15, v11_146, v11_142 * v11_s15);
+        let v11_150 = v11_46 * qd[4] * qd[4];
+        let v11_151 = v11_47 * v11_c4;
+        let v11_152 = Self::__fma((-0.000058464), v11_s6, -v11_151);
+        let v11_155 = Self::__fma(0.122815, v11_c2, -v11_94 + 3.79559);
+        let v11_156 = Self::__fma(0.00041209, v11_100, 0.00041209 * v11_121);
+        let v11_159 = Self::__fma(v11_75 * v11_s4, v11_s4, v11_c4 * v11_c4 * v11_77);
+        let v11_160 = Self::__fma(
+            0.0406,
+            v11_125,
+            Self::__fma(
+                0.4318,
+                v11_115,
+                Self::__fma(
+                    6.05,
+                    v11_156,
+                    Self::__fma(
+                        0.8636,
+                        v11_72,
+                        Self::__fma(
+                            0.4318,
+                            v11_155,
+                            Self::__fma(0.0406, v11_105, v11_159 + 3.187086138),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_161 = v11_160 * qd[1] * qd[1];
+        let v11_162 = qd[5] * qd[5];
+        let v11_163 = qd[2] * v11_40;
+        let v11_165 = Self::__fma(
+            v11_63,
+            v11_s4,
+            Self::__fma(0.001243584, v11_39, 0.0047376),
+        );
+        let v11_166 = Self::__fma((-0.15005), v11_87, -v11_165);
+        let v11_168 = Self::__fma((-0.00288), v11_8, 0.025375);
+        let v11_169 = v11_c4 * v11_s4;
+        let v11_172 = Self::__fma(
+            v11_75,
+            v11_169,
+            Self::__fma(-(v11_77), v11_169, (-0.001373904)),
+        );
+        let v11_173 = Self::__fma(
+            0.0203,
+            v11_107,
+            Self::__fma((-0.15005), v11_168, -v11_172),
+        );
+        let v11_175 = Self::__fma(v11_173, v11_s2, v11_166 * v11_c2);
+        let v11_179 = Self::__fma(v11_173, v11_c2, -(v11_166) * v11_s2);
+        let v11_181 = Self::__fma(v11_179, v11_s15, v11_175 * v11_c15);
+        let v11_183 = v11_s4 * v11_137;
+        let v11_185 = Self::__fma(0.8636, v11_72, v11_159 + 0.344562082);
+        let v11_186 = Self::__fma((-0.0203), v11_85, -v11_185);
+        let v11_187 = Self::__fma(0.0203, v11_168, -v11_186);
+        let v11_188 = qd[2] * qd[2] * v11_187;
+        let v11_189 = v11_s2 * v11_39;
+        let v11_191 = Self::__fma(0.001243584, v11_189, -v11_183);
+        let v11_193 = qd[3] * qd[5] * v11_c6;
+        let v11_196 = Self::__fma(v11_165, v11_c2, v11_172 * v11_s2);
+        let v11_197 = v11_107 * v11_s2;
+        let v11_198 = Self::__fma(
+            (-0.15005),
+            v11_89,
+            Self::__fma(
+                0.0203,
+                v11_197,
+                Self::__fma((-0.01842839075), v11_s2, -v11_196 + (-0.023751)),
+            ),
+        );
+        let v11_200 = v11_107 * v11_c2;
+        let v11_201 = -v11_107 + 4.8663025;
+        let v11_204 = Self::__fma(v11_172, v11_c2, -(v11_165) * v11_s2);
+        let v11_205 = Self::__fma(
+            (-0.01842839075),
+            v11_c2,
+            Self::__fma(
+                (-0.4318),
+                v11_201,
+                Self::__fma(
+                    (-0.15005),
+                    v11_95,
+                    Self::__fma(0.0203, v11_200, -v11_204 + 1.4401023),
+                ),
+            ),
+        );
+        let v11_207 = Self::__fma(v11_s15, v11_205, v11_c15 * v11_198);
+        let v11_210 = Self::__fma(v11_168, v11_c2, -v11_92);
+        let v11_211 = Self::__fma(
+            0.4318,
+            v11_210,
+            Self::__fma(0.0203, v11_168, -v11_186),
+        );
+        let v11_213 = v11_c4 * v11_12;
+        let v11_214 = v11_s6 * v11_c2;
+        let v11_215 = Self::__fma((-0.00288), v11_214, (-0.00288) * v11_213);
+        let v11_216 = Self::__fma(
+            0.4318,
+            v11_215,
+            Self::__fma((-0.000058464), v11_s6, -v11_151),
+        );
+        let v11_218 = Self::__fma(
+            v11_216 * qd[4],
+            qd[1],
+            Self::__fma(
+                qd[2] * v11_211,
+                qd[1],
+                Self::__fma(
+                    v11_207 * qd[0],
+                    qd[1],
+                    Self::__fma(
+                        qd[3] * v11_191,
+                        qd[1],
+                        Self::__fma(
+                            -(qd[3] * qd[2]),
+                            v11_183,
+                            Self::__fma(
+                                qd[2] * qd[0],
+                                v11_181,
+                                Self::__fma(
+                                    v11_152 * qd[2],
+                                    qd[4],
+                                    Self::__fma(
+                                        v11_148 * qd[3],
+                                        qd[0],
+                                        Self::__fma(
+                                            v11_57 * qd[0],
+                                            qd[4],
+                                            Self::__fma(
+                                                qd[5] * qd[0],
+                                                v11_23,
+                                                Self::__fma(
+                                                    0.00004,
+                                                    v11_193,
+                                                    Self::__fma(
+                                                        0.5,
+                                                        v11_188,
+                                                        Self::__fma(
+                                                            0.00004,
+                                                            v11_163,
+                                                            Self::__fma(
+                                                                0.00002,
+                                                                v11_162,
+                                                                Self::__fma(
+                                                                    0.5,
+                                                                    v11_161,
+                                                                    Self::__fma(
+                                                                        0.5,
+                                                                        v11_150,
+                                                                        Self::__fma(
+                                                                            0.5,
+                                                                            v11_136,
+                                                                            Self::__fma(0.00004, v11_41, 0.5 * v11_36),
+                                                                        ),
+                                                                    ),
+                                                                ),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v11_218])
+    }
+    /// U = −Σ_i m_i g₀ᵀ p_ci.
+    ///
+    /// Operations: 24 multiplications, 20 additions, 4 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __potential_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 6>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v12_s0, v12_c0) = Self::__sin_cos(q[1]);
+        let (v12_s2, v12_c2) = Self::__sin_cos(q[2]);
+        let v12_8 = Self::__fma(v12_c0, v12_s2, v12_s0 * v12_c2);
+        let v12_11 = Self::__fma(-(v12_s0), v12_s2, v12_c0 * v12_c2);
+        let v12_12 = v12_s0 + v12_11;
+        let v12_13 = Self::__fma(
+            0.4318,
+            v12_12,
+            Self::__fma(0.0203, v12_8, 0.6718299999999999),
+        );
+        let v12_14 = Self::__fma(
+            0.4318,
+            v12_s0,
+            Self::__fma(0.07, v12_11, 0.6718299999999999),
+        );
+        let (v12_s15, v12_c15) = Self::__sin_cos(q[4]);
+        let (v12_s17, v12_c17) = Self::__sin_cos(q[3]);
+        let v12_22 = Self::__fma(v12_c15, v12_11, -(v12_8 * v12_s15) * v12_c17);
+        let v12_23 = Self::__fma(
+            0.4318,
+            v12_12,
+            Self::__fma(0.032, v12_22, Self::__fma(0.0203, v12_8, 0.6718299999999999)),
+        );
+        let v12_24 = Self::__fma(
+            0.068,
+            v12_s0,
+            Self::__fma(0.006, v12_c0, 0.6718299999999999),
+        );
+        let v12_25 = Self::__fma(
+            0.4318,
+            v12_s0,
+            Self::__fma(0.4508, v12_11, Self::__fma(0.0203, v12_8, 0.6718299999999999)),
+        );
+        let v12_26 = Self::__fma(
+            8.0442,
+            v12_25,
+            Self::__fma(
+                170.694,
+                v12_24,
+                Self::__fma(0.8829, v12_23, Self::__fma(47.088, v12_14, 3.3354 * v12_13)),
+            ),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v12_26])
+    }
     /// The pose of frame `link6` (see `link_pose`).
     ///
     /// Operations: 59 multiplications, 31 additions, 6 trigonometric calls.
@@ -6763,69 +7173,69 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v11_s0, v11_c0) = Self::__sin_cos(q[5]);
-        let (v11_s2, v11_c2) = Self::__sin_cos(q[0]);
-        let (v11_s4, v11_c4) = Self::__sin_cos(q[2]);
-        let (v11_s6, v11_c6) = Self::__sin_cos(q[1]);
-        let v11_8 = v11_c4 * v11_s6;
-        let v11_12 = v11_c6 * v11_c2;
-        let v11_14 = Self::__fma(-(v11_s4), v11_12, -(v11_c2) * v11_8);
-        let (v11_s15, v11_c15) = Self::__sin_cos(q[4]);
-        let (v11_s20, v11_c20) = Self::__sin_cos(q[3]);
-        let v11_23 = v11_s4 * v11_s6;
-        let v11_26 = Self::__fma(v11_c4, v11_12, -(v11_c2) * v11_23);
-        let v11_29 = Self::__fma(v11_26, v11_c20, -(v11_s2) * v11_s20);
-        let v11_31 = Self::__fma(v11_c15, v11_29, v11_14 * v11_s15);
-        let v11_35 = Self::__fma(-(v11_26), v11_s20, -(v11_s2) * v11_c20);
-        let v11_38 = Self::__fma(v11_35, v11_s0, v11_c0 * v11_31);
-        let v11_41 = Self::__fma(v11_c0, v11_35, -(v11_31) * v11_s0);
-        let v11_44 = Self::__fma(v11_14, v11_c15, -(v11_s15) * v11_29);
-        let v11_46 = Self::__fma(
+        let (v13_s0, v13_c0) = Self::__sin_cos(q[5]);
+        let (v13_s2, v13_c2) = Self::__sin_cos(q[0]);
+        let (v13_s4, v13_c4) = Self::__sin_cos(q[2]);
+        let (v13_s6, v13_c6) = Self::__sin_cos(q[1]);
+        let v13_8 = v13_c4 * v13_s6;
+        let v13_12 = v13_c6 * v13_c2;
+        let v13_14 = Self::__fma(-(v13_s4), v13_12, -(v13_c2) * v13_8);
+        let (v13_s15, v13_c15) = Self::__sin_cos(q[4]);
+        let (v13_s20, v13_c20) = Self::__sin_cos(q[3]);
+        let v13_23 = v13_s4 * v13_s6;
+        let v13_26 = Self::__fma(v13_c4, v13_12, -(v13_c2) * v13_23);
+        let v13_29 = Self::__fma(v13_26, v13_c20, -(v13_s2) * v13_s20);
+        let v13_31 = Self::__fma(v13_c15, v13_29, v13_14 * v13_s15);
+        let v13_35 = Self::__fma(-(v13_26), v13_s20, -(v13_s2) * v13_c20);
+        let v13_38 = Self::__fma(v13_35, v13_s0, v13_c0 * v13_31);
+        let v13_41 = Self::__fma(v13_c0, v13_35, -(v13_31) * v13_s0);
+        let v13_44 = Self::__fma(v13_14, v13_c15, -(v13_s15) * v13_29);
+        let v13_46 = Self::__fma(
             0.15005,
-            v11_s2,
-            Self::__fma(0.0203, v11_26, Self::__fma(0.4318, v11_12, 0.4318 * v11_14)),
+            v13_s2,
+            Self::__fma(0.0203, v13_26, Self::__fma(0.4318, v13_12, 0.4318 * v13_14)),
         );
-        let v11_47 = v11_c6 * v11_s2;
-        let v11_50 = Self::__fma(-(v11_s2), v11_23, v11_c4 * v11_47);
-        let v11_53 = Self::__fma(v11_c2, v11_c20, -(v11_50) * v11_s20);
-        let v11_57 = Self::__fma(-(v11_s4), v11_47, -(v11_s2) * v11_8);
-        let v11_61 = Self::__fma(v11_c2, v11_s20, v11_c20 * v11_50);
-        let v11_63 = Self::__fma(v11_c15, v11_61, v11_57 * v11_s15);
-        let v11_65 = Self::__fma(v11_c0, v11_63, v11_53 * v11_s0);
-        let v11_68 = Self::__fma(v11_c0, v11_53, -(v11_63) * v11_s0);
-        let v11_71 = Self::__fma(-(v11_s15), v11_61, v11_c15 * v11_57);
-        let v11_73 = Self::__fma(
+        let v13_47 = v13_c6 * v13_s2;
+        let v13_50 = Self::__fma(-(v13_s2), v13_23, v13_c4 * v13_47);
+        let v13_53 = Self::__fma(v13_c2, v13_c20, -(v13_50) * v13_s20);
+        let v13_57 = Self::__fma(-(v13_s4), v13_47, -(v13_s2) * v13_8);
+        let v13_61 = Self::__fma(v13_c2, v13_s20, v13_c20 * v13_50);
+        let v13_63 = Self::__fma(v13_c15, v13_61, v13_57 * v13_s15);
+        let v13_65 = Self::__fma(v13_c0, v13_63, v13_53 * v13_s0);
+        let v13_68 = Self::__fma(v13_c0, v13_53, -(v13_63) * v13_s0);
+        let v13_71 = Self::__fma(-(v13_s15), v13_61, v13_c15 * v13_57);
+        let v13_73 = Self::__fma(
             0.4318,
-            v11_47,
-            Self::__fma(0.0203, v11_50, Self::__fma(0.4318, v11_57, (-0.15005) * v11_c2)),
+            v13_47,
+            Self::__fma(0.0203, v13_50, Self::__fma(0.4318, v13_57, (-0.15005) * v13_c2)),
         );
-        let v11_76 = Self::__fma(v11_c6, v11_c4, -v11_23);
-        let v11_80 = Self::__fma(v11_c6, v11_s4, v11_8);
-        let v11_81 = v11_c20 * v11_80;
-        let v11_83 = Self::__fma(v11_c15, v11_81, v11_s15 * v11_76);
-        let v11_85 = v11_s20 * v11_80;
-        let v11_87 = Self::__fma(-(v11_s0), v11_85, v11_c0 * v11_83);
-        let v11_90 = Self::__fma(-(v11_c0), v11_85, -(v11_83) * v11_s0);
-        let v11_93 = Self::__fma(v11_c15, v11_76, -(v11_s15) * v11_81);
-        let v11_94 = Self::__fma(
+        let v13_76 = Self::__fma(v13_c6, v13_c4, -v13_23);
+        let v13_80 = Self::__fma(v13_c6, v13_s4, v13_8);
+        let v13_81 = v13_c20 * v13_80;
+        let v13_83 = Self::__fma(v13_c15, v13_81, v13_s15 * v13_76);
+        let v13_85 = v13_s20 * v13_80;
+        let v13_87 = Self::__fma(-(v13_s0), v13_85, v13_c0 * v13_83);
+        let v13_90 = Self::__fma(-(v13_c0), v13_85, -(v13_83) * v13_s0);
+        let v13_93 = Self::__fma(v13_c15, v13_76, -(v13_s15) * v13_81);
+        let v13_94 = Self::__fma(
             0.4318,
-            v11_s6,
-            Self::__fma(0.4318, v11_76, Self::__fma(0.0203, v11_80, 0.6718299999999999)),
+            v13_s6,
+            Self::__fma(0.4318, v13_76, Self::__fma(0.0203, v13_80, 0.6718299999999999)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v11_38;
-            m[(0, 1)] = v11_41;
-            m[(0, 2)] = v11_44;
-            m[(0, 3)] = v11_46;
-            m[(1, 0)] = v11_65;
-            m[(1, 1)] = v11_68;
-            m[(1, 2)] = v11_71;
-            m[(1, 3)] = v11_73;
-            m[(2, 0)] = v11_87;
-            m[(2, 1)] = v11_90;
-            m[(2, 2)] = v11_93;
-            m[(2, 3)] = v11_94;
+            m[(0, 0)] = v13_38;
+            m[(0, 1)] = v13_41;
+            m[(0, 2)] = v13_44;
+            m[(0, 3)] = v13_46;
+            m[(1, 0)] = v13_65;
+            m[(1, 1)] = v13_68;
+            m[(1, 2)] = v13_71;
+            m[(1, 3)] = v13_73;
+            m[(2, 0)] = v13_87;
+            m[(2, 1)] = v13_90;
+            m[(2, 2)] = v13_93;
+            m[(2, 3)] = v13_94;
             m[(3, 3)] = 1.0;
             m
         }
@@ -6838,94 +7248,94 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v12_s0, v12_c0) = Self::__sin_cos(q[0]);
-        let (v12_s2, v12_c2) = Self::__sin_cos(q[2]);
-        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
-        let v12_7 = v12_c4 * v12_s0;
-        let v12_11 = v12_s2 * v12_s4;
-        let v12_13 = Self::__fma(-(v12_s0), v12_11, v12_c2 * v12_7);
-        let v12_14 = v12_c2 * v12_s4;
-        let v12_17 = Self::__fma(-(v12_s2), v12_7, -(v12_s0) * v12_14);
-        let v12_19 = v12_17 + v12_7;
-        let v12_20 = Self::__fma(
+        let (v14_s0, v14_c0) = Self::__sin_cos(q[0]);
+        let (v14_s2, v14_c2) = Self::__sin_cos(q[2]);
+        let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
+        let v14_7 = v14_c4 * v14_s0;
+        let v14_11 = v14_s2 * v14_s4;
+        let v14_13 = Self::__fma(-(v14_s0), v14_11, v14_c2 * v14_7);
+        let v14_14 = v14_c2 * v14_s4;
+        let v14_17 = Self::__fma(-(v14_s2), v14_7, -(v14_s0) * v14_14);
+        let v14_19 = v14_17 + v14_7;
+        let v14_20 = Self::__fma(
             (-0.4318),
-            v12_19,
-            Self::__fma((-0.0203), v12_13, 0.15005 * v12_c0),
+            v14_19,
+            Self::__fma((-0.0203), v14_13, 0.15005 * v14_c0),
         );
-        let v12_23 = Self::__fma(v12_c4, v12_s2, v12_14);
-        let v12_26 = Self::__fma(v12_c4, v12_c2, -v12_11);
-        let v12_27 = Self::__fma(
+        let v14_23 = Self::__fma(v14_c4, v14_s2, v14_14);
+        let v14_26 = Self::__fma(v14_c4, v14_c2, -v14_11);
+        let v14_27 = Self::__fma(
             0.4318,
-            v12_s4,
-            Self::__fma(0.4318, v12_26, 0.0203 * v12_23),
+            v14_s4,
+            Self::__fma(0.4318, v14_26, 0.0203 * v14_23),
         );
-        let v12_28 = -(v12_27 * v12_c0);
-        let v12_29 = Self::__fma(0.4318, v12_26, 0.0203 * v12_23);
-        let v12_30 = -(v12_c0 * v12_29);
-        let v12_33 = v12_c4 * v12_c0;
-        let v12_35 = Self::__fma(-(v12_s2), v12_33, -(v12_c0) * v12_14);
-        let v12_39 = Self::__fma(v12_c2, v12_33, -(v12_c0) * v12_11);
-        let v12_40 = Self::__fma(
+        let v14_28 = -(v14_27 * v14_c0);
+        let v14_29 = Self::__fma(0.4318, v14_26, 0.0203 * v14_23);
+        let v14_30 = -(v14_c0 * v14_29);
+        let v14_33 = v14_c4 * v14_c0;
+        let v14_35 = Self::__fma(-(v14_s2), v14_33, -(v14_c0) * v14_14);
+        let v14_39 = Self::__fma(v14_c2, v14_33, -(v14_c0) * v14_11);
+        let v14_40 = Self::__fma(
             0.15005,
-            v12_s0,
-            Self::__fma(0.0203, v12_39, Self::__fma(0.4318, v12_33, 0.4318 * v12_35)),
+            v14_s0,
+            Self::__fma(0.0203, v14_39, Self::__fma(0.4318, v14_33, 0.4318 * v14_35)),
         );
-        let v12_41 = -(v12_27 * v12_s0);
-        let v12_42 = -(v12_s0 * v12_29);
-        let v12_44 = Self::__fma(
+        let v14_41 = -(v14_27 * v14_s0);
+        let v14_42 = -(v14_s0 * v14_29);
+        let v14_44 = Self::__fma(
             0.4318,
-            v12_19,
-            Self::__fma(0.0203, v12_13, (-0.15005) * v12_c0),
+            v14_19,
+            Self::__fma(0.0203, v14_13, (-0.15005) * v14_c0),
         );
-        let v12_46 = Self::__fma(v12_s0, v12_44, v12_40 * v12_c0);
-        let v12_47 = Self::__fma(
+        let v14_46 = Self::__fma(v14_s0, v14_44, v14_40 * v14_c0);
+        let v14_47 = Self::__fma(
             0.15005,
-            v12_s0,
-            Self::__fma(0.0203, v12_39, 0.4318 * v12_35),
+            v14_s0,
+            Self::__fma(0.0203, v14_39, 0.4318 * v14_35),
         );
-        let v12_49 = Self::__fma(
+        let v14_49 = Self::__fma(
             0.0203,
-            v12_13,
-            Self::__fma(0.4318, v12_17, (-0.15005) * v12_c0),
+            v14_13,
+            Self::__fma(0.4318, v14_17, (-0.15005) * v14_c0),
         );
-        let v12_51 = Self::__fma(v12_49, v12_s0, v12_c0 * v12_47);
-        let (v12_s52, v12_c52) = Self::__sin_cos(q[3]);
-        let v12_57 = Self::__fma(-(v12_39), v12_s52, -(v12_s0) * v12_c52);
-        let v12_58 = -(v12_57);
-        let (v12_s59, v12_c59) = Self::__sin_cos(q[4]);
-        let v12_63 = Self::__fma(v12_39, v12_c52, -(v12_s0) * v12_s52);
-        let v12_67 = Self::__fma(v12_35, v12_c59, -(v12_s59) * v12_63);
-        let v12_68 = -(v12_c0);
-        let v12_71 = Self::__fma(v12_c0, v12_c52, -(v12_13) * v12_s52);
-        let v12_72 = -(v12_71);
-        let v12_76 = Self::__fma(v12_c0, v12_s52, v12_c52 * v12_13);
-        let v12_78 = Self::__fma(-(v12_s59), v12_76, v12_c59 * v12_17);
-        let v12_80 = v12_23 * v12_s52;
-        let v12_83 = Self::__fma(v12_c59, v12_26, -(v12_23 * v12_s59) * v12_c52);
+        let v14_51 = Self::__fma(v14_49, v14_s0, v14_c0 * v14_47);
+        let (v14_s52, v14_c52) = Self::__sin_cos(q[3]);
+        let v14_57 = Self::__fma(-(v14_39), v14_s52, -(v14_s0) * v14_c52);
+        let v14_58 = -(v14_57);
+        let (v14_s59, v14_c59) = Self::__sin_cos(q[4]);
+        let v14_63 = Self::__fma(v14_39, v14_c52, -(v14_s0) * v14_s52);
+        let v14_67 = Self::__fma(v14_35, v14_c59, -(v14_s59) * v14_63);
+        let v14_68 = -(v14_c0);
+        let v14_71 = Self::__fma(v14_c0, v14_c52, -(v14_13) * v14_s52);
+        let v14_72 = -(v14_71);
+        let v14_76 = Self::__fma(v14_c0, v14_s52, v14_c52 * v14_13);
+        let v14_78 = Self::__fma(-(v14_s59), v14_76, v14_c59 * v14_17);
+        let v14_80 = v14_23 * v14_s52;
+        let v14_83 = Self::__fma(v14_c59, v14_26, -(v14_23 * v14_s59) * v14_c52);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v12_20;
-            m[(0, 1)] = v12_28;
-            m[(0, 2)] = v12_30;
-            m[(1, 0)] = v12_40;
-            m[(1, 1)] = v12_41;
-            m[(1, 2)] = v12_42;
-            m[(2, 1)] = v12_46;
-            m[(2, 2)] = v12_51;
-            m[(3, 1)] = v12_s0;
-            m[(3, 2)] = v12_s0;
-            m[(3, 3)] = v12_35;
-            m[(3, 4)] = v12_58;
-            m[(3, 5)] = v12_67;
-            m[(4, 1)] = v12_68;
-            m[(4, 2)] = v12_68;
-            m[(4, 3)] = v12_17;
-            m[(4, 4)] = v12_72;
-            m[(4, 5)] = v12_78;
+            m[(0, 0)] = v14_20;
+            m[(0, 1)] = v14_28;
+            m[(0, 2)] = v14_30;
+            m[(1, 0)] = v14_40;
+            m[(1, 1)] = v14_41;
+            m[(1, 2)] = v14_42;
+            m[(2, 1)] = v14_46;
+            m[(2, 2)] = v14_51;
+            m[(3, 1)] = v14_s0;
+            m[(3, 2)] = v14_s0;
+            m[(3, 3)] = v14_35;
+            m[(3, 4)] = v14_58;
+            m[(3, 5)] = v14_67;
+            m[(4, 1)] = v14_68;
+            m[(4, 2)] = v14_68;
+            m[(4, 3)] = v14_17;
+            m[(4, 4)] = v14_72;
+            m[(4, 5)] = v14_78;
             m[(5, 0)] = 1.0;
-            m[(5, 3)] = v12_26;
-            m[(5, 4)] = v12_80;
-            m[(5, 5)] = v12_83;
+            m[(5, 3)] = v14_26;
+            m[(5, 4)] = v14_80;
+            m[(5, 5)] = v14_83;
             m
         }
     }
@@ -7066,6 +7476,19 @@ impl Puma560 {
         match link {
             Puma560Link::Link6 => self.__link_jacobian_0(q),
         }
+    }
+    /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
+    pub fn kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 6>,
+        qd: &::nalgebra::SVector<f64, 6>,
+    ) -> f64 {
+        self.__kinetic_energy(q, qd)[0]
+    }
+    /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
+    /// at the base frame's origin), so that g(q) = ∂U/∂q.
+    pub fn potential_energy(&self, q: &::nalgebra::SVector<f64, 6>) -> f64 {
+        self.__potential_energy(q)[0]
     }
     /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
     /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's

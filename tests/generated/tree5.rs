@@ -3697,6 +3697,210 @@ impl Tree5 {
             5,
         >>::from([v10_164, v10_169, v10_170, v10_174, v10_158])
     }
+    /// T = ½ q̇ᵀB(q)q̇.
+    ///
+    /// Operations: 120 multiplications, 68 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        qd: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v11_s1, v11_c1) = Self::__sin_cos(q[1]);
+        let (v11_s4, v11_c4) = Self::__sin_cos(q[2]);
+        let v11_6 = self.m3 * v11_s1 * v11_s4;
+        let v11_8 = self.m3 * v11_c4;
+        let v11_9 = Self::__fma(0.15, v11_8, (-0.21));
+        let v11_12 = Self::__fma(v11_9, v11_c1, (-0.15) * v11_6);
+        let v11_14 = self.m3 + 1.4;
+        let v11_16 = Self::__fma(0.0001, self.m3, 0.002);
+        let v11_18 = Self::__fma(0.0101, self.m3, 0.008);
+        let v11_20 = self.m3 * v11_s4 * v11_c4;
+        let v11_21 = Self::__fma(
+            -(v11_18 * v11_s4),
+            v11_c4,
+            Self::__fma(v11_s4 * v11_16, v11_c4, (-0.0125) * v11_20),
+        );
+        let v11_23 = self.m3 * v11_c4 * v11_c4;
+        let v11_26 = Self::__fma(
+            v11_18 * v11_c4,
+            v11_c4,
+            Self::__fma(v11_s4 * v11_s4, v11_16, Self::__fma(0.0125, v11_23, 0.04364)),
+        );
+        let v11_31 = self.m3 * v11_c1 * v11_s4;
+        let v11_35 = self.m3 * v11_s4 * v11_s4;
+        let v11_38 = Self::__fma(
+            v11_18 * v11_s4,
+            v11_s4,
+            Self::__fma(v11_16 * v11_c4, v11_c4, Self::__fma(0.0125, v11_35, 0.00314)),
+        );
+        let v11_43 = Self::__fma(v11_21, v11_s1, v11_26 * v11_c1);
+        let v11_46 = Self::__fma(v11_s1, v11_38, v11_21 * v11_c1);
+        let (v11_s50, v11_c50) = Self::__sin_cos(q[3]);
+        let v11_53 = Self::__fma(0.00364, v11_c50, 0.03923 * v11_s50);
+        let v11_56 = Self::__fma(0.7, q[4], (-0.044));
+        let v11_63 = Self::__fma(v11_56, v11_c50, 0.182 * v11_s50);
+        let v11_66 = q[4] * q[4];
+        let v11_67 = v11_66 + 0.0025;
+        let v11_68 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v11_67, 0.01452));
+        let v11_70 = Self::__fma(v11_c50, v11_68, 0.00364 * v11_s50);
+        let v11_85 = self.m3 * v11_s1 * v11_c4;
+        let v11_101 = Self::__fma((-0.01), self.m3, 0.014);
+        let v11_102 = Self::__fma(0.15, v11_8, Self::__fma(0.3, v11_14, (-0.21)));
+        let v11_103 = Self::__fma(
+            (-0.15),
+            v11_102,
+            Self::__fma((-0.3), v11_101, Self::__fma(0.0015, v11_8, 0.0026)),
+        );
+        let v11_117 = Self::__fma((-0.035), q[4], 0.0039);
+        let v11_118 = Self::__fma((-0.15), v11_56, -v11_117);
+        let v11_141 = v11_c4 * v11_c4;
+        let v11_457 = qd[0] * qd[4] * v11_c50;
+        let v11_469 = qd[4] * qd[3];
+        let v11_549 = Self::__fma(0.01, self.m3, 0.008);
+        let v11_896 = v11_63 * v11_s50;
+        let v11_897 = v11_c1 * v11_c1;
+        let v11_898 = Self::__fma(0.09, v11_897, 0.0225);
+        let v11_902 = v11_s50 * v11_s50;
+        let v11_903 = Self::__fma(0.09, v11_902, 0.0225);
+        let v11_906 = v11_c1 * v11_12;
+        let v11_907 = Self::__fma(
+            v11_70,
+            v11_c50,
+            Self::__fma(
+                v11_46,
+                v11_s1,
+                Self::__fma(
+                    v11_s50,
+                    v11_53,
+                    Self::__fma(
+                        v11_c1,
+                        v11_43,
+                        Self::__fma(
+                            v11_14,
+                            v11_898,
+                            Self::__fma(
+                                0.6,
+                                v11_906,
+                                Self::__fma(
+                                    2.0,
+                                    v11_903,
+                                    Self::__fma(
+                                        0.3,
+                                        v11_101,
+                                        Self::__fma((-0.6), v11_896, 0.0295),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_909 = Self::__fma(v11_103, v11_s1, (-0.021) * v11_31);
+        let v11_910 = Self::__fma((-0.021), v11_31, (-0.021) * v11_85);
+        let v11_912 = Self::__fma(-(v11_118), v11_s50, 0.0522 * v11_c50);
+        let v11_914 = v11_s4 * v11_s4;
+        let v11_915 = Self::__fma(0.0625, v11_914, 0.0625 * v11_141);
+        let v11_917 = Self::__fma(
+            self.m3,
+            v11_915,
+            Self::__fma(
+                0.3,
+                v11_102,
+                Self::__fma(
+                    (-0.05),
+                    v11_35,
+                    Self::__fma(
+                        (-0.05),
+                        v11_23,
+                        Self::__fma(0.01, self.m3, Self::__fma(0.3, v11_9, 0.0515)),
+                    ),
+                ),
+            ),
+        );
+        let v11_918 = Self::__fma(0.025, self.m3, -v11_549);
+        let v11_919 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v11_8, -v11_918));
+        let v11_920 = Self::__fma(0.0375, self.m3, -v11_918);
+        let v11_921 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v11_66, 0.3688));
+        let v11_1505 = qd[1] * qd[1] * v11_917;
+        let v11_1507 = qd[2] * qd[2] * v11_920;
+        let v11_1510 = qd[4] * qd[4];
+        let v11_1511 = v11_907 * qd[0] * qd[0];
+        let v11_1512 = v11_921 * qd[3] * qd[3];
+        let v11_1513 = Self::__fma(
+            qd[0] * v11_912,
+            qd[3],
+            Self::__fma(
+                qd[2] * qd[0],
+                v11_910,
+                Self::__fma(
+                    qd[0] * v11_909,
+                    qd[1],
+                    Self::__fma(
+                        qd[2] * v11_919,
+                        qd[1],
+                        Self::__fma(
+                            0.5,
+                            v11_1512,
+                            Self::__fma(
+                                (-0.21),
+                                v11_469,
+                                Self::__fma(
+                                    0.5,
+                                    v11_1511,
+                                    Self::__fma(
+                                        0.35,
+                                        v11_1510,
+                                        Self::__fma(
+                                            0.5,
+                                            v11_1507,
+                                            Self::__fma((-0.07), v11_457, 0.5 * v11_1505),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v11_1513])
+    }
+    /// U = −Σ_i m_i g₀ᵀ p_ci.
+    ///
+    /// Operations: 19 multiplications, 13 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __potential_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v12_s1, v12_c1) = Self::__sin_cos(q[1]);
+        let (v12_s4, v12_c4) = Self::__sin_cos(q[2]);
+        let (v12_s50, v12_c50) = Self::__sin_cos(q[3]);
+        let v12_1306 = Self::__fma(v12_s1, v12_c4, v12_c1 * v12_s4);
+        let v12_1514 = Self::__fma(0.15, v12_1306, Self::__fma(0.3, v12_s1, 0.4));
+        let v12_1516 = Self::__fma(
+            v12_s50,
+            q[4],
+            Self::__fma(0.3, v12_c50, Self::__fma((-0.1), v12_s50, 0.4)),
+        );
+        let v12_1517 = v12_1516 * self.g;
+        let v12_1518 = Self::__fma(0.15, v12_s1, 0.4);
+        let v12_1519 = self.g * v12_1518;
+        let v12_1520 = Self::__fma(0.16, v12_c50, Self::__fma(0.02, v12_s50, 0.4));
+        let v12_1521 = v12_1520 * self.g;
+        let v12_1522 = Self::__fma(
+            self.m3 * self.g,
+            v12_1514,
+            Self::__fma(
+                1.3,
+                v12_1521,
+                Self::__fma(1.4, v12_1519, Self::__fma(0.7, v12_1517, 0.9 * self.g)),
+            ),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v12_1522])
+    }
     /// The pose of frame `link3` (see `link_pose`).
     ///
     /// Operations: 22 multiplications, 12 additions, 3 trigonometric calls.
@@ -3705,40 +3909,40 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v11_s0, v11_c0) = Self::__sin_cos(q[0]);
-        let (v11_s2, v11_c2) = Self::__sin_cos(q[1]);
-        let (v11_s4, v11_c4) = Self::__sin_cos(q[2]);
-        let v11_6 = v11_s2 * v11_s4;
-        let v11_10 = v11_c2 * v11_c0;
-        let v11_12 = Self::__fma(v11_c4, v11_10, -(v11_c0) * v11_6);
-        let v11_14 = -(v11_s0);
-        let v11_16 = v11_s2 * v11_c4;
-        let v11_18 = Self::__fma(-(v11_c0), v11_16, -(v11_s4) * v11_10);
-        let v11_20 = Self::__fma(0.25, v11_12, Self::__fma(0.3, v11_10, 0.15 * v11_s0));
-        let v11_21 = v11_c2 * v11_s0;
-        let v11_24 = Self::__fma(-(v11_s0), v11_6, v11_c4 * v11_21);
-        let v11_27 = Self::__fma(-(v11_s4), v11_21, -(v11_s0) * v11_16);
-        let v11_29 = Self::__fma(
+        let (v13_s0, v13_c0) = Self::__sin_cos(q[0]);
+        let (v13_s2, v13_c2) = Self::__sin_cos(q[1]);
+        let (v13_s4, v13_c4) = Self::__sin_cos(q[2]);
+        let v13_6 = v13_s2 * v13_s4;
+        let v13_10 = v13_c2 * v13_c0;
+        let v13_12 = Self::__fma(v13_c4, v13_10, -(v13_c0) * v13_6);
+        let v13_14 = -(v13_s0);
+        let v13_16 = v13_s2 * v13_c4;
+        let v13_18 = Self::__fma(-(v13_c0), v13_16, -(v13_s4) * v13_10);
+        let v13_20 = Self::__fma(0.25, v13_12, Self::__fma(0.3, v13_10, 0.15 * v13_s0));
+        let v13_21 = v13_c2 * v13_s0;
+        let v13_24 = Self::__fma(-(v13_s0), v13_6, v13_c4 * v13_21);
+        let v13_27 = Self::__fma(-(v13_s4), v13_21, -(v13_s0) * v13_16);
+        let v13_29 = Self::__fma(
             0.3,
-            v11_21,
-            Self::__fma(0.25, v11_24, (-0.15) * v11_c0),
+            v13_21,
+            Self::__fma(0.25, v13_24, (-0.15) * v13_c0),
         );
-        let v11_32 = Self::__fma(v11_c2, v11_s4, v11_16);
-        let v11_36 = Self::__fma(v11_c2, v11_c4, -v11_6);
-        let v11_37 = Self::__fma(0.25, v11_32, Self::__fma(0.3, v11_s2, 0.4));
+        let v13_32 = Self::__fma(v13_c2, v13_s4, v13_16);
+        let v13_36 = Self::__fma(v13_c2, v13_c4, -v13_6);
+        let v13_37 = Self::__fma(0.25, v13_32, Self::__fma(0.3, v13_s2, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v11_12;
-            m[(0, 1)] = v11_14;
-            m[(0, 2)] = v11_18;
-            m[(0, 3)] = v11_20;
-            m[(1, 0)] = v11_24;
-            m[(1, 1)] = v11_c0;
-            m[(1, 2)] = v11_27;
-            m[(1, 3)] = v11_29;
-            m[(2, 0)] = v11_32;
-            m[(2, 2)] = v11_36;
-            m[(2, 3)] = v11_37;
+            m[(0, 0)] = v13_12;
+            m[(0, 1)] = v13_14;
+            m[(0, 2)] = v13_18;
+            m[(0, 3)] = v13_20;
+            m[(1, 0)] = v13_24;
+            m[(1, 1)] = v13_c0;
+            m[(1, 2)] = v13_27;
+            m[(1, 3)] = v13_29;
+            m[(2, 0)] = v13_32;
+            m[(2, 2)] = v13_36;
+            m[(2, 3)] = v13_37;
             m[(3, 3)] = 1.0;
             m
         }
@@ -3751,50 +3955,50 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v12_s0, v12_c0) = Self::__sin_cos(q[0]);
-        let (v12_s2, v12_c2) = Self::__sin_cos(q[2]);
-        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
-        let v12_7 = v12_c4 * v12_s0;
-        let v12_11 = v12_s4 * v12_s2;
-        let v12_13 = Self::__fma(-(v12_s0), v12_11, v12_c2 * v12_7);
-        let v12_15 = Self::__fma(
+        let (v14_s0, v14_c0) = Self::__sin_cos(q[0]);
+        let (v14_s2, v14_c2) = Self::__sin_cos(q[2]);
+        let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
+        let v14_7 = v14_c4 * v14_s0;
+        let v14_11 = v14_s4 * v14_s2;
+        let v14_13 = Self::__fma(-(v14_s0), v14_11, v14_c2 * v14_7);
+        let v14_15 = Self::__fma(
             (-0.3),
-            v12_7,
-            Self::__fma((-0.25), v12_13, 0.15 * v12_c0),
+            v14_7,
+            Self::__fma((-0.25), v14_13, 0.15 * v14_c0),
         );
-        let v12_18 = Self::__fma(v12_s4, v12_c2, v12_c4 * v12_s2);
-        let v12_19 = Self::__fma(0.25, v12_18, 0.3 * v12_s4);
-        let v12_20 = -(v12_c0 * v12_19);
-        let v12_21 = -(0.25 * v12_c0 * v12_18);
-        let v12_23 = v12_c4 * v12_c0;
-        let v12_27 = Self::__fma(v12_c2, v12_23, -(v12_c0) * v12_11);
-        let v12_28 = Self::__fma(0.25, v12_27, Self::__fma(0.3, v12_23, 0.15 * v12_s0));
-        let v12_29 = -(v12_s0 * v12_19);
-        let v12_30 = -(0.25 * v12_s0 * v12_18);
-        let v12_31 = Self::__fma(
+        let v14_18 = Self::__fma(v14_s4, v14_c2, v14_c4 * v14_s2);
+        let v14_19 = Self::__fma(0.25, v14_18, 0.3 * v14_s4);
+        let v14_20 = -(v14_c0 * v14_19);
+        let v14_21 = -(0.25 * v14_c0 * v14_18);
+        let v14_23 = v14_c4 * v14_c0;
+        let v14_27 = Self::__fma(v14_c2, v14_23, -(v14_c0) * v14_11);
+        let v14_28 = Self::__fma(0.25, v14_27, Self::__fma(0.3, v14_23, 0.15 * v14_s0));
+        let v14_29 = -(v14_s0 * v14_19);
+        let v14_30 = -(0.25 * v14_s0 * v14_18);
+        let v14_31 = Self::__fma(
             0.3,
-            v12_7,
-            Self::__fma(0.25, v12_13, (-0.15) * v12_c0),
+            v14_7,
+            Self::__fma(0.25, v14_13, (-0.15) * v14_c0),
         );
-        let v12_34 = Self::__fma(v12_c0, v12_28, v12_s0 * v12_31);
-        let v12_35 = v12_13 * v12_s0;
-        let v12_36 = v12_c0 * v12_27;
-        let v12_37 = Self::__fma(0.25, v12_36, 0.25 * v12_35);
-        let v12_38 = -(v12_c0);
+        let v14_34 = Self::__fma(v14_c0, v14_28, v14_s0 * v14_31);
+        let v14_35 = v14_13 * v14_s0;
+        let v14_36 = v14_c0 * v14_27;
+        let v14_37 = Self::__fma(0.25, v14_36, 0.25 * v14_35);
+        let v14_38 = -(v14_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v12_15;
-            m[(0, 1)] = v12_20;
-            m[(0, 2)] = v12_21;
-            m[(1, 0)] = v12_28;
-            m[(1, 1)] = v12_29;
-            m[(1, 2)] = v12_30;
-            m[(2, 1)] = v12_34;
-            m[(2, 2)] = v12_37;
-            m[(3, 1)] = v12_s0;
-            m[(3, 2)] = v12_s0;
-            m[(4, 1)] = v12_38;
-            m[(4, 2)] = v12_38;
+            m[(0, 0)] = v14_15;
+            m[(0, 1)] = v14_20;
+            m[(0, 2)] = v14_21;
+            m[(1, 0)] = v14_28;
+            m[(1, 1)] = v14_29;
+            m[(1, 2)] = v14_30;
+            m[(2, 1)] = v14_34;
+            m[(2, 2)] = v14_37;
+            m[(3, 1)] = v14_s0;
+            m[(3, 2)] = v14_s0;
+            m[(4, 1)] = v14_38;
+            m[(4, 2)] = v14_38;
             m[(5, 0)] = 1.0;
             m
         }
@@ -3807,38 +4011,38 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v13_s0, v13_c0) = Self::__sin_cos(q[0]);
-        let (v13_s3, v13_c3) = Self::__sin_cos(q[3]);
-        let v13_5 = v13_c0 * v13_s3;
-        let v13_7 = v13_c3 * v13_c0;
-        let v13_11 = Self::__fma(
+        let (v15_s0, v15_c0) = Self::__sin_cos(q[0]);
+        let (v15_s3, v15_c3) = Self::__sin_cos(q[3]);
+        let v15_5 = v15_c0 * v15_s3;
+        let v15_7 = v15_c3 * v15_c0;
+        let v15_11 = Self::__fma(
             q[4],
-            v13_7,
-            Self::__fma((-0.1), v13_s0, (-0.3) * v13_5),
+            v15_7,
+            Self::__fma((-0.1), v15_s0, (-0.3) * v15_5),
         );
-        let v13_12 = -(v13_c0);
-        let v13_13 = v13_s0 * v13_s3;
-        let v13_14 = v13_c3 * v13_s0;
-        let v13_17 = Self::__fma(
+        let v15_12 = -(v15_c0);
+        let v15_13 = v15_s0 * v15_s3;
+        let v15_14 = v15_c3 * v15_s0;
+        let v15_17 = Self::__fma(
             q[4],
-            v13_14,
-            Self::__fma((-0.3), v13_13, 0.1 * v13_c0),
+            v15_14,
+            Self::__fma((-0.3), v15_13, 0.1 * v15_c0),
         );
-        let v13_19 = -(v13_c3);
-        let v13_21 = Self::__fma(v13_s3, q[4], Self::__fma(0.3, v13_c3, 0.4));
+        let v15_19 = -(v15_c3);
+        let v15_21 = Self::__fma(v15_s3, q[4], Self::__fma(0.3, v15_c3, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v13_s0;
-            m[(0, 1)] = v13_5;
-            m[(0, 2)] = v13_7;
-            m[(0, 3)] = v13_11;
-            m[(1, 0)] = v13_12;
-            m[(1, 1)] = v13_13;
-            m[(1, 2)] = v13_14;
-            m[(1, 3)] = v13_17;
-            m[(2, 1)] = v13_19;
-            m[(2, 2)] = v13_s3;
-            m[(2, 3)] = v13_21;
+            m[(0, 0)] = v15_s0;
+            m[(0, 1)] = v15_5;
+            m[(0, 2)] = v15_7;
+            m[(0, 3)] = v15_11;
+            m[(1, 0)] = v15_12;
+            m[(1, 1)] = v15_13;
+            m[(1, 2)] = v15_14;
+            m[(1, 3)] = v15_17;
+            m[(2, 1)] = v15_19;
+            m[(2, 2)] = v15_s3;
+            m[(2, 3)] = v15_21;
             m[(3, 3)] = 1.0;
             m
         }
@@ -3851,37 +4055,37 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v14_s0, v14_c0) = Self::__sin_cos(q[0]);
-        let (v14_s3, v14_c3) = Self::__sin_cos(q[3]);
-        let v14_5 = v14_s0 * v14_s3;
-        let v14_8 = v14_c3 * v14_s0;
-        let v14_9 = q[4] * v14_8;
-        let v14_10 = Self::__fma(0.3, v14_5, Self::__fma((-0.1), v14_c0, -v14_9));
-        let v14_13 = Self::__fma(v14_s3, q[4], 0.3 * v14_c3);
-        let v14_14 = -(v14_c0 * v14_13);
-        let v14_15 = v14_c3 * v14_c0;
-        let v14_17 = v14_c0 * v14_s3;
-        let v14_19 = Self::__fma(
+        let (v16_s0, v16_c0) = Self::__sin_cos(q[0]);
+        let (v16_s3, v16_c3) = Self::__sin_cos(q[3]);
+        let v16_5 = v16_s0 * v16_s3;
+        let v16_8 = v16_c3 * v16_s0;
+        let v16_9 = q[4] * v16_8;
+        let v16_10 = Self::__fma(0.3, v16_5, Self::__fma((-0.1), v16_c0, -v16_9));
+        let v16_13 = Self::__fma(v16_s3, q[4], 0.3 * v16_c3);
+        let v16_14 = -(v16_c0 * v16_13);
+        let v16_15 = v16_c3 * v16_c0;
+        let v16_17 = v16_c0 * v16_s3;
+        let v16_19 = Self::__fma(
             q[4],
-            v14_15,
-            Self::__fma((-0.1), v14_s0, (-0.3) * v14_17),
+            v16_15,
+            Self::__fma((-0.1), v16_s0, (-0.3) * v16_17),
         );
-        let v14_20 = -(v14_s0 * v14_13);
-        let v14_23 = Self::__fma((-0.3), v14_5, Self::__fma(0.1, v14_c0, v14_9));
-        let v14_25 = Self::__fma(v14_23, v14_s0, v14_c0 * v14_19);
-        let v14_26 = -(v14_c0);
+        let v16_20 = -(v16_s0 * v16_13);
+        let v16_23 = Self::__fma((-0.3), v16_5, Self::__fma(0.1, v16_c0, v16_9));
+        let v16_25 = Self::__fma(v16_23, v16_s0, v16_c0 * v16_19);
+        let v16_26 = -(v16_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v14_10;
-            m[(0, 3)] = v14_14;
-            m[(0, 4)] = v14_15;
-            m[(1, 0)] = v14_19;
-            m[(1, 3)] = v14_20;
-            m[(1, 4)] = v14_8;
-            m[(2, 3)] = v14_25;
-            m[(2, 4)] = v14_s3;
-            m[(3, 3)] = v14_s0;
-            m[(4, 3)] = v14_26;
+            m[(0, 0)] = v16_10;
+            m[(0, 3)] = v16_14;
+            m[(0, 4)] = v16_15;
+            m[(1, 0)] = v16_19;
+            m[(1, 3)] = v16_20;
+            m[(1, 4)] = v16_8;
+            m[(2, 3)] = v16_25;
+            m[(2, 4)] = v16_s3;
+            m[(3, 3)] = v16_s0;
+            m[(4, 3)] = v16_26;
             m[(5, 0)] = 1.0;
             m
         }
@@ -3960,6 +4164,19 @@ impl Tree5 {
             Tree5Link::Link3 => self.__link_jacobian_0(q),
             Tree5Link::Link5 => self.__link_jacobian_1(q),
         }
+    }
+    /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
+    pub fn kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        qd: &::nalgebra::SVector<f64, 5>,
+    ) -> f64 {
+        self.__kinetic_energy(q, qd)[0]
+    }
+    /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
+    /// at the base frame's origin), so that g(q) = ∂U/∂q.
+    pub fn potential_energy(&self, q: &::nalgebra::SVector<f64, 5>) -> f64 {
+        self.__potential_energy(q)[0]
     }
     /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
     /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
