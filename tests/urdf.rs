@@ -273,3 +273,41 @@ fn eval_prints_joints_derivatives_and_forward_dynamics() {
         }
     }
 }
+
+/// `--snap TOL` reads angles within TOL of a multiple of π/2 as that multiple and says which;
+/// `--gravity` replaces the URDF's default.
+#[test]
+fn snap_and_gravity_on_the_command_line() {
+    let text =
+        std::fs::read_to_string(root().join("examples/urdf/double_pendulum_continuous.urdf"))
+            .unwrap()
+            .replace(
+                "<origin xyz=\"0.0060872 0 0.035\" rpy=\"0 0 0\" />",
+                "<origin xyz=\"0.0060872 0 0.035\" rpy=\"1.5707 0 0\" />",
+            );
+    let path = std::env::temp_dir().join(format!("denavit-snap-{}.urdf", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let file = path.display().to_string();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["eval", &file, "--q", "0.3,0.2"];
+        args.extend(extra);
+        let (ok, out, err) = support::denavit(&args);
+        assert!(ok, "{err}");
+        (serde_json::from_str::<Value>(&out).unwrap(), err)
+    };
+    let (plain, err) = run(&[]);
+    assert!(!err.contains("note:"), "{err}");
+    let (snapped, err) = run(&["--snap", "0.001"]);
+    assert!(err.contains("is read as pi/2 (--snap)"), "{err}");
+    assert_ne!(
+        plain["g"], snapped["g"],
+        "the snapped robot is another robot"
+    );
+    let (up, _) = run(&["--gravity", "0,0,9.81"]);
+    let (g, g_up) = (numbers(&plain["g"]), numbers(&up["g"]));
+    assert!(g
+        .iter()
+        .zip(&g_up)
+        .all(|(a, b)| (a + b).abs() < 1e-12 * (1.0 + a.abs())));
+    std::fs::remove_file(&path).ok();
+}

@@ -263,9 +263,10 @@ pub fn standard_rank(robot: &Robot) -> usize {
     let mut rows = Vec::new();
     for k in 0..(3 * params.len()).div_ceil(n) + 4 {
         let (q, mut qd, qdd) = random_state(1000 + k as u64, n);
-        // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
+        // Each joint at rest in some samples, so that sgn(q̇)² is told apart from a constant
+        // (every joint in turn: `k % n` alone would stop the same joint whenever n divides 3).
         if k % 3 == 0 {
-            qd[k % n] = 0.0;
+            qd[(k / 3) % n] = 0.0;
         }
         let trig = f64::cos_sin(&q);
         let x = State {

@@ -46,6 +46,8 @@ impl std::fmt::Display for Snapped {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let angle = match self.quarter_turns {
             0 => "0".to_string(),
+            1 => "pi/2".to_string(),
+            -1 => "-pi/2".to_string(),
             2 => "pi".to_string(),
             -2 => "-pi".to_string(),
             k if k % 2 == 0 => format!("{}*pi", k / 2),

@@ -275,7 +275,7 @@ impl<'s> Reader<'s> {
         let xyz = self.numbers::<3>(node, "xyz", &format!("{key}.xyz"), zero())?;
         let rpy_key = format!("{key}.rpy");
         let rpy = self.numbers::<3>(node, "rpy", &rpy_key, zero())?;
-        let line = node
+        let rpy_at = node
             .attribute_node("rpy")
             .map_or(node.range().start, |a| a.range_value().start);
         let [roll, pitch, yaw] = rpy.map(|r| {
@@ -283,7 +283,7 @@ impl<'s> Reader<'s> {
             if let Some((k, off)) = snapped {
                 if off > DEFAULT_SNAP {
                     self.snapped.push(Snapped {
-                        line: crate::model::file::line_column(self.source, line).0,
+                        line: crate::model::file::line_column(self.source, rpy_at).0,
                         key: rpy_key.clone(),
                         written: r.to_string(),
                         quarter_turns: k,
