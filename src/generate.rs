@@ -1,21 +1,27 @@
 //! The robot's model as generated Rust code: which expressions each generated function computes
 //! (B by the composite rigid body algorithm; C, g and τ each by the cheaper of two algorithms;
-//! the base regressor, Π, the pose and the Jacobian), turned into denavit-codegen's graph.
+//! the base regressor, Π, the pose and the Jacobian; the further outputs in `outputs.rs`), turned
+//! into denavit-codegen's graph (`builder.rs`).
 
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::customised::tau_from_base_parameters;
 use crate::dynamics::newton_euler::{mass_matrix_crba, State};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
-use crate::expr::{free_symbols, Expr, Func, Node, Rational, Substitution, Symbol};
+use crate::expr::{free_symbols, Expr, Substitution, Symbol};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
 use crate::model::Robot;
 use crate::named::{self, Named};
 use crate::scalar::Trig;
 use denavit_codegen::{
-    generate_file, generate_tokens, impl_tokens, Function, Graph, Input, NodeId, Op, Output, Power,
-    RobotCode, Stats,
+    generate_file, generate_tokens, impl_tokens, Function, Graph, Input, NodeId, Output, RobotCode,
+    Stats,
 };
 use rustc_hash::FxHashMap;
+
+mod builder;
+mod outputs;
+
+pub(crate) use builder::Builder;
 
 /// `pr_arm` → `PrArm`.
 pub fn struct_name(robot_name: &str) -> String {
@@ -34,124 +40,6 @@ pub fn struct_name(robot_name: &str) -> String {
         out.insert_str(0, "Robot");
     }
     out
-}
-
-/// Expressions → graph nodes, shared through the hash-consed DAG.
-pub(crate) struct Builder {
-    pub(crate) graph: Graph,
-    memo: FxHashMap<Expr, NodeId>,
-    inputs: FxHashMap<Symbol, Input>,
-    /// Named intermediate quantities (`crate::named`): a name stands for its definition's node.
-    lets: FxHashMap<Symbol, Expr>,
-}
-
-impl Builder {
-    /// A builder whose symbols map to `inputs` (any other symbol becomes a struct field).
-    pub(crate) fn new(inputs: FxHashMap<Symbol, Input>) -> Builder {
-        Builder {
-            graph: Graph::default(),
-            memo: FxHashMap::default(),
-            inputs,
-            lets: FxHashMap::default(),
-        }
-    }
-
-    pub(crate) fn node(&mut self, e: Expr) -> NodeId {
-        if let Some(&id) = self.memo.get(&e) {
-            return id;
-        }
-        let f = |r: &Rational| r.to_f64();
-        let op = match &*e.node() {
-            Node::Num(r) => Op::Const(f(r)),
-            Node::Sym(s) if self.lets.contains_key(s) => {
-                let id = self.node(self.lets[s]);
-                self.memo.insert(e, id);
-                return id;
-            }
-            Node::Sym(s) => Op::Input(
-                self.inputs
-                    .get(s)
-                    .cloned()
-                    .unwrap_or_else(|| Input::Field(s.name().to_string())),
-            ),
-            Node::Add(c, ts) => Op::Add(
-                f(c),
-                ts.iter().map(|(t, k)| (self.node(*t), f(k))).collect(),
-            ),
-            Node::Mul(c, fs) => Op::Mul(
-                f(c),
-                fs.iter()
-                    .map(|(b, k)| {
-                        let p = match k.as_i64() {
-                            Some(n) => Power::Int(n as i32),
-                            None if *k == Rational::new(1, 2) => Power::Sqrt,
-                            None => Power::Real(k.to_f64()),
-                        };
-                        (self.node(*b), p)
-                    })
-                    .collect(),
-            ),
-            Node::Fun(func, args) => {
-                let a: Vec<NodeId> = args.iter().map(|x| self.node(*x)).collect();
-                match func {
-                    Func::Sin => Op::Sin(a[0]),
-                    Func::Cos => Op::Cos(a[0]),
-                    Func::Tan => Op::Tan(a[0]),
-                    Func::Atan => Op::Atan(a[0]),
-                    Func::Atan2 => Op::Atan2(a[0], a[1]),
-                    Func::Sign => Op::Sign(a[0]),
-                }
-            }
-        };
-        // A function of constants is a constant: computed here once, not on every call.
-        let op = match constant_fold(&self.graph, &op) {
-            Some(x) => Op::Const(x),
-            None => op,
-        };
-        let id = self.graph.push(op);
-        self.memo.insert(e, id);
-        id
-    }
-}
-
-/// The value of an operation whose operands are all literals (`sin(0.7)`, `sqrt(2)`, `3·0.5`).
-fn constant_fold(graph: &Graph, op: &Op) -> Option<f64> {
-    let value = |id: NodeId| match graph.nodes[id] {
-        Op::Const(x) => Some(x),
-        _ => None,
-    };
-    let x = match op {
-        Op::Const(_) | Op::Input(_) => return None,
-        Op::Add(c, terms) => terms
-            .iter()
-            .try_fold(*c, |acc, (t, k)| Some(acc + k * value(*t)?))?,
-        Op::Mul(c, factors) => factors.iter().try_fold(*c, |acc, (f, p)| {
-            let v = value(*f)?;
-            Some(
-                acc * match p {
-                    Power::Int(n) => v.powi(*n),
-                    Power::Sqrt => v.sqrt(),
-                    Power::Real(r) => v.powf(*r),
-                },
-            )
-        })?,
-        Op::Sin(a) => value(*a)?.sin(),
-        Op::Cos(a) => value(*a)?.cos(),
-        Op::Tan(a) => value(*a)?.tan(),
-        Op::Atan(a) => value(*a)?.atan(),
-        Op::Atan2(y, x) => value(*y)?.atan2(value(*x)?),
-        Op::Sign(a) => {
-            let v = value(*a)?;
-            if v > 0.0 {
-                1.0
-            } else if v < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        }
-    };
-    x.is_finite().then_some(x)
 }
 
 /// The robot's generated code, before formatting.
@@ -246,22 +134,7 @@ pub fn robot_code(
             velocity_terms,
         )),
     ];
-    // ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
-    // differentiated once per variable): row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k.
-    let dtau: Vec<Expr> = {
-        let columns: Vec<Vec<Expr>> = robot
-            .q()
-            .into_iter()
-            .chain(robot.qd())
-            .map(|v| {
-                let mut d = crate::expr::Derivative::new(v);
-                tau[0].iter().map(|e| d.of(*e)).collect()
-            })
-            .collect();
-        (0..n)
-            .flat_map(|i| columns.iter().map(move |c| c[i]))
-            .collect()
-    };
+    let dtau = outputs::tau_derivatives(robot, &tau[0]);
     // Names used once are put back where they are used (their sums then cancel exactly).
     let names = named::take_names();
     let coriolis = coriolis.map(|c| flat_rows(&c));
@@ -289,53 +162,8 @@ pub fn robot_code(
         pose.push(ee.pos[i]);
     }
     pose.extend([Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
-    // The frames on the leaf bodies (end effectors, fingertips): poses and Jacobians.
-    let children = chain.children();
-    let leaves: Vec<&crate::model::Frame> = robot
-        .frames
-        .iter()
-        .filter(|f| f.body.is_some_and(|b| children[b].is_empty()))
-        .collect();
-    let leaf_kinematics: Vec<(Vec<Expr>, Vec<Expr>)> = leaves
-        .iter()
-        .map(|f| {
-            let b = f.body.expect("on a body");
-            let t = frames.link[b].then(&f.pose);
-            let mut pose = Vec::with_capacity(16);
-            for i in 0..3 {
-                pose.extend(t.rot[i].iter().copied());
-                pose.push(t.pos[i]);
-            }
-            pose.extend([Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
-            let (jp, jo) = crate::kinematics::point_jacobian(&chain, &frames, b, &t.pos);
-            let jac = (0..6)
-                .flat_map(|r| (0..n).map(move |c| (r, c)))
-                .map(|(r, c)| if r < 3 { jp[c][r] } else { jo[c][r - 3] })
-                .collect();
-            (pose, jac)
-        })
-        .collect();
-    // The energies: T = ½ q̇ᵀB(q)q̇ (rotors included, as in B) and U = −Σ m_i g₀ᵀ p_ci (zero with
-    // every centre of mass at the base frame's origin).
-    let kinetic = {
-        let mut terms = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                terms.push(mass_matrix[i][j] * qd[i] * qd[j]);
-            }
-        }
-        Expr::add_all(terms).scale(&crate::expr::Rational::new(1, 2))
-    };
-    let potential = {
-        let coms = crate::kinematics::com_positions(&chain, &frames);
-        let terms: Vec<Expr> = chain
-            .joints
-            .iter()
-            .zip(&coms)
-            .map(|(j, p)| -(j.mass * crate::spatial::dot(&chain.gravity, p)))
-            .collect();
-        Expr::add_all(terms)
-    };
+    let (leaves, leaf_kinematics) = outputs::leaf_kinematics(robot, &chain, &frames);
+    let (kinetic, potential) = outputs::energies(&chain, &frames, &mass_matrix, &qd);
     let jac = end_effector_jacobian(&chain, &frames);
     let jacobian: Vec<Expr> = (0..6)
         .flat_map(|r| jac.iter().map(move |col| col[r]))
