@@ -23,23 +23,9 @@ mod outputs;
 
 pub(crate) use builder::Builder;
 
-/// `pr_arm` → `PrArm`.
+/// `pr_arm` → `PrArm` (`Robot` first when the name does not start with a letter).
 pub fn struct_name(robot_name: &str) -> String {
-    let mut out = String::new();
-    for part in robot_name
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .filter(|p| !p.is_empty())
-    {
-        let mut cs = part.chars();
-        if let Some(c) = cs.next() {
-            out.extend(c.to_uppercase());
-            out.push_str(cs.as_str());
-        }
-    }
-    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
-        out.insert_str(0, "Robot");
-    }
-    out
+    denavit_codegen::camel_case(robot_name, "Robot")
 }
 
 /// The robot's generated code, before formatting.

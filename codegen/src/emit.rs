@@ -387,8 +387,11 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     }
 }
 
-/// An identifier in CamelCase for a frame's name (`wrist_3_link` → `Wrist3Link`).
-fn camel_case(name: &str) -> String {
+/// A name in CamelCase as a Rust identifier (`wrist_3_link` → `Wrist3Link`, `pr_arm` → `PrArm`):
+/// words split at every character that is not an ASCII letter or digit, each capitalised, and
+/// `prefix` put first when the result does not start with a letter (it is empty or starts
+/// with a digit).
+pub fn camel_case(name: &str, prefix: &str) -> String {
     let mut out = String::new();
     for word in name
         .split(|c: char| !c.is_ascii_alphanumeric())
@@ -401,7 +404,7 @@ fn camel_case(name: &str) -> String {
         }
     }
     if !out.starts_with(|c: char| c.is_ascii_alphabetic()) {
-        out.insert(0, 'L');
+        out.insert_str(0, prefix);
     }
     out
 }
@@ -412,7 +415,7 @@ fn link_tokens(code: &RobotCode, v: &TokenStream) -> (TokenStream, TokenStream) 
     let enum_name = format_ident!("{}Link", code.struct_name);
     let mut variants: Vec<Ident> = Vec::new();
     for l in &code.links {
-        let mut id = camel_case(l);
+        let mut id = camel_case(l, "L");
         while variants.iter().any(|v| *v == id) {
             id.push('_');
         }

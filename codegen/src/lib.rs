@@ -16,8 +16,8 @@ mod trig;
 mod write;
 
 pub use emit::{
-    generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input, Output, RobotCode,
-    Stats,
+    camel_case, generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input,
+    Output, RobotCode, Stats,
 };
 pub use ir::{Graph, NodeId, Op, Power};
 pub use lanes::{LaneOp, LaneRead, Lanes};
