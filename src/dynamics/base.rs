@@ -347,6 +347,38 @@ impl LinearModel {
         })
     }
 
+    /// The standard parameters of the base columns, in the order of `base_columns`.
+    pub fn base_column_parameters(&self) -> Vec<Param> {
+        self.base_columns.iter().map(|(p, _)| *p).collect()
+    }
+
+    /// A matrix with the base regressor's structure from one column per base column's standard
+    /// parameter (in the order of `base_columns`, each of the same length r): entry (i, k) =
+    /// Σ_b c_bk·columns[b][i]. With Y_std's columns it is Y itself; with another quantity linear
+    /// in the standard parameters (the Slotine–Li regressor, the energies) it is that quantity's
+    /// regressor in the same Π.
+    pub fn combine(&self, columns: &[Vec<Expr>]) -> Vec<Vec<Expr>> {
+        assert_eq!(
+            columns.len(),
+            self.base_columns.len(),
+            "one column per base column"
+        );
+        let rows = columns.first().map_or(0, Vec::len);
+        let p = self.parameters.len();
+        let mut terms: Vec<Vec<Vec<Expr>>> = vec![vec![Vec::new(); p]; rows];
+        for ((_, carried), c) in self.base_columns.iter().zip(columns) {
+            for (k, coefficient) in carried {
+                for (i, e) in c.iter().enumerate() {
+                    terms[i][*k].push(*coefficient * *e);
+                }
+            }
+        }
+        terms
+            .into_iter()
+            .map(|r| r.into_iter().map(Expr::add_all).collect())
+            .collect()
+    }
+
     /// Y and Π expanded into the polynomial normal form.
     pub fn normal_form(&self) -> LinearModel {
         let mut nf = Normalizer::new();

@@ -7,10 +7,12 @@ pub mod base;
 pub mod coriolis;
 pub mod coriolis_lanes;
 pub mod customised;
+pub mod energy;
 pub mod lagrange;
 pub mod newton_euler;
 pub mod numeric_grouping;
 pub mod regressor;
+pub mod slotine_li;
 
 use crate::expr::{Evaluator, Expr, Normalizer, Poly, Rational, Symbol, Unbound};
 use crate::kinematics::forward_kinematics;

@@ -127,6 +127,20 @@ impl Robot {
     pub fn qdd(&self) -> Vec<Symbol> {
         self.joints.iter().map(|j| j.qdd).collect()
     }
+    /// The reference velocities q̇_r of the Slotine–Li regressor, one per joint: `{qd}_r`.
+    pub fn qd_ref(&self) -> Vec<Symbol> {
+        self.joints
+            .iter()
+            .map(|j| Symbol::new(&format!("{}_r", j.qd.name())))
+            .collect()
+    }
+    /// The reference accelerations q̈_r: `{qdd}_r`.
+    pub fn qdd_ref(&self) -> Vec<Symbol> {
+        self.joints
+            .iter()
+            .map(|j| Symbol::new(&format!("{}_r", j.qdd.name())))
+            .collect()
+    }
     /// Every expression of the model's constants (not the joint variables).
     pub fn constants(&self) -> Vec<Expr> {
         let mut out: Vec<Expr> = self.gravity.to_vec();

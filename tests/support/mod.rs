@@ -228,7 +228,12 @@ pub fn random_robot_with(seed: u64, max: usize, symbolic: bool, generic_angles: 
 /// A random kinematic tree of 1..=max joints: a random robot of `random_robot` whose joints
 /// hang from random earlier joints (now and then from the base: a forest).
 pub fn random_tree(seed: u64, max: usize, symbolic: bool) -> Robot {
-    let mut robot = random_robot(seed, max, symbolic);
+    random_tree_with(seed, max, symbolic, true)
+}
+
+/// As `random_tree`; without `generic_angles` every angle is a multiple of π/2.
+pub fn random_tree_with(seed: u64, max: usize, symbolic: bool, generic_angles: bool) -> Robot {
+    let mut robot = random_robot_with(seed, max, symbolic, generic_angles);
     let mut g = Lcg(seed ^ 0x7F4A_7C15_9E37_79B9);
     for i in 1..robot.joints.len() {
         robot.joints[i].parent = if g.chance(10) {

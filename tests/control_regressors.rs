@@ -1,0 +1,185 @@
+//! The regressors for control: Slotine–Li's Y_r with Y_r·Π = B q̈_r + C q̇_r + g + friction(q̇),
+//! and the energies' y_T·Π = T, ∂(y_U·Π)/∂q = g; exactly on small robots (serial, trees,
+//! symbolic lengths, friction and rotors), at random states on the bundled arms.
+#![allow(clippy::needless_range_loop)]
+
+mod support;
+
+use denavit::dynamics::base::{LinearModel, Parameterisation};
+use denavit::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
+use denavit::dynamics::slotine_li::slotine_li_regressor;
+use denavit::dynamics::{state_values, Dynamics, Options};
+use denavit::expr::{free_symbols, normal_form, Derivative, Evaluator, Expr, Substitution, Symbol};
+use denavit::model::Robot;
+use support::{
+    data_robot, example, random_robot_with, random_state, random_tree, random_tree_with, rel_err,
+};
+
+fn sym(v: Vec<Symbol>) -> Vec<Expr> {
+    v.into_iter().map(Expr::symbol).collect()
+}
+
+/// Π in the file's symbols (the standard parameters written back in the file's data).
+fn pi_of(m: &LinearModel) -> Vec<Expr> {
+    let mut back = Substitution::new(m.standard.iter().map(|(p, v)| (p.symbol(), *v)).collect());
+    m.parameters.iter().map(|p| back.apply(*p)).collect()
+}
+
+fn dot(y: &[Expr], pi: &[Expr]) -> Expr {
+    Expr::add_all(y.iter().zip(pi).map(|(a, b)| *a * *b).collect::<Vec<_>>())
+}
+
+/// Small robots of every kind the exact checks run on (angles at multiples of π/2: with generic
+/// ones the grouping's rational functions of sin(0.3) are not canonical in the normal form; the
+/// numeric checks below take those).
+fn small_robots() -> Vec<(String, Robot)> {
+    let mut out = vec![("pr_arm".to_string(), example("pr_arm").1)];
+    for seed in 0..6 {
+        let symbolic = seed % 2 == 0;
+        out.push((
+            format!("chain {seed}"),
+            random_robot_with(seed, 3, symbolic, false),
+        ));
+        out.push((
+            format!("tree {seed}"),
+            random_tree_with(100 + seed, 3, !symbolic, false),
+        ));
+    }
+    out
+}
+
+/// A value for each of the robot's own symbols (lengths, masses), so that it can be evaluated.
+fn constant_values(robot: &Robot) -> Vec<(Symbol, f64)> {
+    free_symbols(robot.constants())
+        .into_iter()
+        .enumerate()
+        .map(|(k, s)| (s, 0.7 + 0.1 * k as f64))
+        .collect()
+}
+
+#[test]
+fn slotine_li_is_b_qdd_r_plus_c_qd_r_plus_g_exactly() {
+    for (name, robot) in small_robots() {
+        let options = Options::default();
+        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
+        let yr = slotine_li_regressor(&robot, &m, options);
+        let d = Dynamics::derive(&robot, options);
+        let pi = pi_of(&m);
+        let n = robot.dof();
+        let (qd_r, qdd_r) = (sym(robot.qd_ref()), sym(robot.qdd_ref()));
+        for i in 0..n {
+            let mut want = vec![d.gravity[i], d.friction[i]];
+            for j in 0..n {
+                want.push(d.mass_matrix[i][j] * qdd_r[j]);
+                want.push(d.coriolis_matrix[i][j] * qd_r[j]);
+            }
+            let r = normal_form(dot(&yr[i], &pi) - Expr::add_all(want));
+            assert!(
+                r.is_zero(),
+                "{name}, joint {}: Y_r·Π − (B q̈_r + C q̇_r + g + F) = {r}",
+                i + 1
+            );
+        }
+        // At the actual state, Y_r is Y.
+        let mut at_state = Substitution::new(
+            robot
+                .qd_ref()
+                .into_iter()
+                .zip(sym(robot.qd()))
+                .chain(robot.qdd_ref().into_iter().zip(sym(robot.qdd())))
+                .collect(),
+        );
+        for i in 0..n {
+            for k in 0..m.parameters.len() {
+                let r = normal_form(at_state.apply(yr[i][k]) - m.regressor[i][k]);
+                assert!(r.is_zero(), "{name}: Y_r(q, q̇, q̇, q̈)[{i}][{k}] − Y = {r}");
+            }
+        }
+    }
+}
+
+#[test]
+fn energy_regressors_give_t_and_the_gravity_exactly() {
+    for (name, robot) in small_robots() {
+        let options = Options::default();
+        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
+        let d = Dynamics::derive(&robot, options);
+        let pi = pi_of(&m);
+        let qd = sym(robot.qd());
+        let n = robot.dof();
+        let mut kinetic = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                kinetic.push(d.mass_matrix[i][j] * qd[i] * qd[j]);
+            }
+        }
+        let half = denavit::expr::Rational::new(1, 2);
+        let t = Expr::add_all(kinetic).scale(&half);
+        let yt = kinetic_energy_regressor(&robot, &m);
+        let r = normal_form(dot(&yt, &pi) - t);
+        assert!(r.is_zero(), "{name}: y_T·Π − ½q̇ᵀBq̇ = {r}");
+        let u = dot(&potential_energy_regressor(&robot, &m), &pi);
+        for (i, qi) in robot.q().into_iter().enumerate() {
+            let r = normal_form(Derivative::new(qi).of(u) - d.gravity[i]);
+            assert!(r.is_zero(), "{name}: ∂(y_U·Π)/∂q{} − g = {r}", i + 1);
+        }
+    }
+}
+
+/// Y_r·Π against the engine's B, C, g and friction at random states (reference values apart from
+/// the actual ones), on the bundled arms with friction and rotors and on a URDF arm.
+#[test]
+fn slotine_li_against_the_engine_on_the_bundled_arms() {
+    let mut robots = vec![
+        example("puma560").1,
+        data_robot("puma560_drives"),
+        data_robot("tree5"),
+        Robot::from_file(support::root().join("examples/urdf/ur5.urdf")).expect("reads"),
+    ];
+    // Numeric trees with generic angles.
+    robots.extend((0..4).map(|seed| random_tree(200 + seed, 4, false)));
+    for robot in robots {
+        let options = Options::default();
+        let n = robot.dof();
+        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
+        let yr = slotine_li_regressor(&robot, &m, options);
+        let d = Dynamics::derive(&robot, options);
+        for seed in 0..3 {
+            let (q, qd, _) = random_state(seed, n);
+            let (_, qd_r, qdd_r) = random_state(seed + 50, n);
+            let mut values = constant_values(&robot);
+            values.extend(state_values(&robot, &q, &qd, &vec![0.0; n]));
+            values.extend(robot.qd_ref().into_iter().zip(qd_r.iter().copied()));
+            values.extend(robot.qdd_ref().into_iter().zip(qdd_r.iter().copied()));
+            let pi = m.parameter_values(&values).expect("numeric");
+            let num = d.eval(&values).expect("numeric");
+            let mut ev = Evaluator::new(values.iter().copied());
+            let friction: Vec<f64> = d
+                .friction
+                .iter()
+                .map(|f| ev.eval(*f).expect("numeric"))
+                .collect();
+            let got: Vec<f64> = (0..n)
+                .map(|i| {
+                    (0..pi.len())
+                        .map(|k| ev.eval(yr[i][k]).expect("numeric") * pi[k])
+                        .sum()
+                })
+                .collect();
+            let want: Vec<f64> = (0..n)
+                .map(|i| {
+                    num.gravity[i]
+                        + friction[i]
+                        + (0..n)
+                            .map(|j| {
+                                num.mass_matrix[i][j] * qdd_r[j]
+                                    + num.coriolis_matrix[i][j] * qd_r[j]
+                            })
+                            .sum::<f64>()
+                })
+                .collect();
+            let err = rel_err(&got, &want, 1.0);
+            assert!(err < 1e-9, "{}: relative error {err:e}", robot.name);
+        }
+    }
+}
