@@ -132,6 +132,9 @@ pub fn robot_code(
     let tau = [tau[0].clone(), inline(&tau[1])];
     let coriolis_times_qd = [coriolis_times_qd[0].clone(), inline(&coriolis_times_qd[1])];
     let linear = LinearModel::derive(robot, options, parameterisation)?;
+    let slotine_li = crate::dynamics::slotine_li::slotine_li_regressor(robot, &linear, options);
+    let kinetic_regressor = crate::dynamics::energy::kinetic_energy_regressor(robot, &linear);
+    let potential_regressor = crate::dynamics::energy::potential_energy_regressor(robot, &linear);
     let mut back = Substitution::new(
         linear
             .standard
@@ -161,6 +164,10 @@ pub fn robot_code(
         inputs.insert(j.qd, Input::Qd(i));
         inputs.insert(j.qdd, Input::Qdd(i));
     }
+    for (i, (r, rr)) in robot.qd_ref().into_iter().zip(robot.qdd_ref()).enumerate() {
+        inputs.insert(r, Input::QdRef(i));
+        inputs.insert(rr, Input::QddRef(i));
+    }
     inputs.insert(Symbol::new("pi"), Input::Pi);
     // τ from the base parameters, an argument: the customised Newton–Euler algorithm.
     let base_symbols: Vec<Expr> = (0..linear.parameters.len())
@@ -182,6 +189,9 @@ pub fn robot_code(
         .chain(names.values())
         .chain(&tau_base)
         .chain(linear.regressor.iter().flatten())
+        .chain(slotine_li.iter().flatten())
+        .chain(&kinetic_regressor)
+        .chain(&potential_regressor)
         .chain(&pi)
         .chain(&pose)
         .chain(&jacobian)
@@ -332,6 +342,30 @@ pub fn robot_code(
             doc: "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).".into(),
             args: vec!["q", "qd"],
             output: Output::Vector(coriolis_times_qd),
+            private: false,
+            lanes: None,
+        },
+        Function {
+            name: "regressor_slotine_li".into(),
+            doc: format!("The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), {n} × {p}, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)\nfor the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:\nthe adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈)."),
+            args: vec!["q", "qd", "qd_r", "qdd_r"],
+            output: Output::Matrix { rows: n, cols: p, entries: ids(&flat_rows(&slotine_li)), symmetric: false },
+            private: false,
+            lanes: None,
+        },
+        Function {
+            name: "kinetic_energy_regressor".into(),
+            doc: format!("The kinetic energy's regressor y_T(q, q̇) ({p} entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of\n`regressor` (energy-based identification: the power balance needs no accelerations)."),
+            args: vec!["q", "qd"],
+            output: Output::Vector(ids(&kinetic_regressor)),
+            private: false,
+            lanes: None,
+        },
+        Function {
+            name: "potential_energy_regressor".into(),
+            doc: format!("The potential energy's regressor y_U(q) ({p} entries): U = y_U·Π + U₀ for the base parameters Π of\n`regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the\nmodel does not see (a link's height on a vertical first axis), so only differences of U are given."),
+            args: vec!["q"],
+            output: Output::Vector(ids(&potential_regressor)),
             private: false,
             lanes: None,
         },

@@ -142,6 +142,16 @@ trait Generated<const N: usize> {
         kp: &SVector<f64, N>,
         kd: &SVector<f64, N>,
     ) -> SVector<f64, N>;
+    /// Y_r·Π with the generated base parameters.
+    fn y_ref_pi(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qd_r: &SVector<f64, N>,
+        qdd_r: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
+    /// (y_T·Π, y_U·Π).
+    fn energy_pi(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> (f64, f64);
     fn pose(&self, q: &SVector<f64, N>) -> SMatrix<f64, 4, 4>;
     fn jac(&self, q: &SVector<f64, N>) -> SMatrix<f64, 6, N>;
 }
@@ -229,6 +239,22 @@ macro_rules! generated {
             ) -> SVector<f64, $n> {
                 self.computed_torque(q, qd, q_des, qd_des, qdd_des, kp, kd)
             }
+            fn y_ref_pi(
+                &self,
+                q: &SVector<f64, $n>,
+                qd: &SVector<f64, $n>,
+                qd_r: &SVector<f64, $n>,
+                qdd_r: &SVector<f64, $n>,
+            ) -> SVector<f64, $n> {
+                self.regressor_slotine_li(q, qd, qd_r, qdd_r) * self.base_parameters()
+            }
+            fn energy_pi(&self, q: &SVector<f64, $n>, qd: &SVector<f64, $n>) -> (f64, f64) {
+                let pi = self.base_parameters();
+                (
+                    self.kinetic_energy_regressor(q, qd).dot(&pi),
+                    self.potential_energy_regressor(q).dot(&pi),
+                )
+            }
             fn pose(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 4, 4> {
                 self.end_effector_pose(q)
             }
@@ -254,6 +280,7 @@ fn close(a: &[f64], b: &[f64], what: &str) {
 fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Generated<N>) {
     let d = Dynamics::derive(robot, Options::default());
     let chain: Chain<f64> = robot.chain_f64(values).expect("bound");
+    let mut u_offset: Option<f64> = None;
     for s in 0..8u64 {
         let (q, qd, qdd) = random_state(s + 100, N);
         let (qv, qdv, qddv) = (
@@ -368,6 +395,38 @@ fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Ge
             "mass_matrix_inverse: residual {residual:e} of {scale:e}"
         );
         close(code.y_pi(&qv, &qdv, &qddv).as_slice(), &tau, "Y Pi");
+        // Slotine–Li: Y_r·Π = B q̈_r + C q̇_r + g + friction(q̇), the friction being the engine's
+        // τ − B q̈ − C q̇ − g at the state.
+        let (_, qd_r, qdd_r) = random_state(s + 300, N);
+        let want: Vec<f64> = (0..N)
+            .map(|i| {
+                let row = |v: &[f64], x: &[Vec<f64>]| (0..N).map(|j| x[i][j] * v[j]).sum::<f64>();
+                let friction = m.tau[i]
+                    - row(&qdd, &m.mass_matrix)
+                    - row(&qd, &m.coriolis_matrix)
+                    - m.gravity[i];
+                row(&qdd_r, &m.mass_matrix)
+                    + row(&qd_r, &m.coriolis_matrix)
+                    + m.gravity[i]
+                    + friction
+            })
+            .collect();
+        let r = |v: &[f64]| SVector::<f64, N>::from_column_slice(v);
+        close(
+            code.y_ref_pi(&qv, &qdv, &r(&qd_r), &r(&qdd_r)).as_slice(),
+            &want,
+            "Y_r Pi",
+        );
+        // The energy regressors: y_T·Π = T, and y_U·Π = U + U₀ with one constant U₀ throughout.
+        let ((t, u), (t_pi, u_pi)) = (code.energy(&qv, &qdv), code.energy_pi(&qv, &qdv));
+        close(&[t_pi], &[t], "y_T Pi");
+        let offset = u_pi - u;
+        let scale = u.abs() + u_pi.abs() + 1.0;
+        let first = *u_offset.get_or_insert(offset);
+        assert!(
+            (offset - first).abs() < 1e-12 * scale,
+            "y_U Pi - U = {offset} here, {first} at the first state"
+        );
         close(
             code.tau_base(&qv, &qdv, &qddv).as_slice(),
             &tau,

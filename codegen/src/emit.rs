@@ -13,6 +13,10 @@ pub enum Input {
     Q(usize),
     Qd(usize),
     Qdd(usize),
+    /// Entry k of the reference velocity `qd_r` (Slotine–Li).
+    QdRef(usize),
+    /// Entry k of the reference acceleration `qdd_r`.
+    QddRef(usize),
     /// A parameter field of the struct.
     Field(String),
     /// An `f64` argument of the function (plain functions only).

@@ -40,6 +40,14 @@ pub(crate) fn input_tokens(i: &Input) -> TokenStream {
             let k = Literal::usize_unsuffixed(*k);
             quote!(qdd[#k])
         }
+        Input::QdRef(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!(qd_r[#k])
+        }
+        Input::QddRef(k) => {
+            let k = Literal::usize_unsuffixed(*k);
+            quote!(qdd_r[#k])
+        }
         Input::Field(name) => {
             let f = format_ident!("{}", name);
             quote!(self.#f)

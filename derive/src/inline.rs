@@ -720,6 +720,9 @@ pub fn stub(item: &ItemStruct, dof: usize) -> TokenStream {
             // The number of base parameters is not known without a model: the caller's types say it.
             pub fn regressor<const P: usize>(&self, q: &#v, qd: &#v, qdd: &#v) -> ::nalgebra::SMatrix<f64, #n, P> { #never }
             pub fn base_parameters<const P: usize>(&self) -> ::nalgebra::SVector<f64, P> { #never }
+            pub fn regressor_slotine_li<const P: usize>(&self, q: &#v, qd: &#v, qd_r: &#v, qdd_r: &#v) -> ::nalgebra::SMatrix<f64, #n, P> { #never }
+            pub fn kinetic_energy_regressor<const P: usize>(&self, q: &#v, qd: &#v) -> ::nalgebra::SVector<f64, P> { #never }
+            pub fn potential_energy_regressor<const P: usize>(&self, q: &#v) -> ::nalgebra::SVector<f64, P> { #never }
             pub fn inverse_dynamics_base<const P: usize>(&self, pi: &::nalgebra::SVector<f64, P>, q: &#v, qd: &#v, qdd: &#v) -> #v { #never }
         }
     }

@@ -1,21 +1,23 @@
 //! The energies as regressors in the base parameters Π of τ = Y·Π: T(q, q̇) = y_T·Π and
 //! U(q) = y_U·Π + U₀ (energy is linear in the standard parameters, Gautier and Khalil 1988).
 //!
-//! - Kinetic: B(q)a = (Y(q, 0, a) − Y(q, 0, 0))·Π (the velocity and friction terms vanish at
-//!   rest, the gravity cancels), so T = ½ q̇ᵀB q̇ = ½ q̇ᵀ(Y(q, 0, q̇) − Y(q, 0, 0))·Π exactly, rotors
-//!   included.
+//! - Kinetic: each link's T = ½ m v·v + h·(v × ω) + ½ ωᵀI_O ω (v its origin's velocity, all in
+//!   its axes) is linear in m, h and I_O, and a rotor's is ½ I_a q̇²; the columns are combined as
+//!   Y's. Every standard parameter that τ does not see leaves T unchanged (a Lagrangian ½q̇ᵀK(q)q̇
+//!   with no equations of motion has K = 0), so T = y_T·Π exactly.
 //! - Potential: U = −Σ_i g₀ᵀ(m_i p_i + R_i h_i) is linear in each link's mass m_i and first
 //!   moment h_i (in its frame at p_i, R_i); its columns are combined as Y's. A standard parameter
 //!   that τ does not see may still shift U by a constant (a link's height on a vertical first
 //!   axis): U₀ depends on the parameters but not on q, and ∂(y_U·Π)/∂q = g(q) exactly.
 
 use super::base::LinearModel;
-use super::newton_euler::State;
-use super::regressor::{standard_regressor, Kind};
+use super::newton_euler::{forward, State};
+use super::regressor::Kind;
 use crate::expr::{Expr, Rational, Symbol};
 use crate::kinematics::forward_kinematics;
 use crate::model::Robot;
 use crate::scalar::Trig;
+use crate::spatial::cross;
 
 /// y_T (p entries) in the symbols of q and q̇.
 pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
@@ -25,28 +27,38 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
     let trig = Expr::cos_sin(&q);
     let zero = vec![Expr::zero(); n];
-    let params = linear.base_column_parameters();
-    // Y(q, 0, q̇) − Y(q, 0, 0): B q̇ without the gravity.
-    let at_rest = |qdd: &[Expr]| {
-        let x = State {
-            q: &q,
-            trig: &trig,
-            qd: &zero,
-            qdd,
-        };
-        standard_regressor(&chain, &params, &x, true)
+    // The accelerations at rest with q̈ = q̇ and no gravity are the velocities: ω in `dw`, the
+    // origin's velocity v in `a`, each link in its own axes.
+    let x = State {
+        q: &q,
+        trig: &trig,
+        qd: &zero,
+        qdd: &qd,
     };
-    let (y, y_g) = (at_rest(&qd), at_rest(&zero));
+    let velocities = forward(&chain, &x, false);
     let half = Rational::new(1, 2);
-    let columns: Vec<Vec<Expr>> = params
+    let columns: Vec<Vec<Expr>> = linear
+        .base_column_parameters()
         .iter()
-        .enumerate()
-        .map(|(b, p)| {
-            if matches!(p.kind, Kind::Fv | Kind::Fc | Kind::Fo) {
-                return vec![Expr::zero()];
-            }
-            let terms: Vec<Expr> = (0..n).map(|i| qd[i] * (y[i][b] - y_g[i][b])).collect();
-            vec![Expr::add_all(terms).scale(&half)]
+        .map(|p| {
+            let (w, v) = (&velocities[p.joint].dw, &velocities[p.joint].a);
+            let square = |x: &Expr| (*x * *x).scale(&half);
+            // T = ½ m v·v + h·(v × ω) + ½ ωᵀI_O ω (+ ½ I_a q̇² for a rotor).
+            let wv = cross(v, w);
+            vec![match p.kind {
+                Kind::M => Expr::add_all(v.iter().map(square).collect::<Vec<_>>()),
+                Kind::MX => wv[0],
+                Kind::MY => wv[1],
+                Kind::MZ => wv[2],
+                Kind::XX => square(&w[0]),
+                Kind::YY => square(&w[1]),
+                Kind::ZZ => square(&w[2]),
+                Kind::XY => w[0] * w[1],
+                Kind::XZ => w[0] * w[2],
+                Kind::YZ => w[1] * w[2],
+                Kind::Ia => square(&qd[p.joint]),
+                Kind::Fv | Kind::Fc | Kind::Fo => Expr::zero(),
+            }]
         })
         .collect();
     linear.combine(&columns).remove(0)

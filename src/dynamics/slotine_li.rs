@@ -12,7 +12,7 @@ use super::base::LinearModel;
 use super::newton_euler::State;
 use super::regressor::{standard_regressor, Kind};
 use super::Options;
-use crate::expr::{Derivative, Expr, Rational, Symbol};
+use crate::expr::{Derivative, Expr, Rational, Substitution, Symbol};
 use crate::model::Robot;
 use crate::scalar::Trig;
 
@@ -39,10 +39,16 @@ pub fn slotine_li_regressor(
         };
         standard_regressor(&chain, &params, &x, options.coriolis)
     };
-    // B q̈_r + g, and the velocity terms C(q, q̇)q̇ with friction.
+    // B q̈_r + g; the velocity terms with friction; and along q̇ + ε q̇_r for the polarisation,
+    // one directional derivative: Σ_k q̇_r,k ∂y/∂q̇_k = ∂y(q̇ + ε q̇_r)/∂ε at ε = 0.
     let accelerated = regressor_at(&zero, &qdd_r);
     let moving = regressor_at(&qd, &zero);
-    let mut derivatives: Vec<Derivative> = robot.qd().into_iter().map(Derivative::new).collect();
+    let epsilon = Symbol::new("__slotine_li_epsilon");
+    let e = Expr::symbol(epsilon);
+    let along: Vec<Expr> = qd.iter().zip(&qd_r).map(|(v, r)| *v + e * *r).collect();
+    let along = regressor_at(&along, &zero);
+    let mut derivative = Derivative::new(epsilon);
+    let mut at_zero = Substitution::new([(epsilon, Expr::zero())].into_iter().collect());
     let half = Rational::new(1, 2);
     let columns: Vec<Vec<Expr>> = params
         .iter()
@@ -50,16 +56,11 @@ pub fn slotine_li_regressor(
         .map(|(b, p)| {
             (0..n)
                 .map(|i| {
-                    let y = moving[i][b];
                     if matches!(p.kind, Kind::Fv | Kind::Fc | Kind::Fo) {
-                        return y;
+                        return moving[i][b];
                     }
-                    let polar: Vec<Expr> = derivatives
-                        .iter_mut()
-                        .zip(&qd_r)
-                        .map(|(d, r)| d.of(y) * *r)
-                        .collect();
-                    accelerated[i][b] + Expr::add_all(polar).scale(&half)
+                    let polar = at_zero.apply(derivative.of(along[i][b]));
+                    accelerated[i][b] + polar.scale(&half)
                 })
                 .collect()
         })

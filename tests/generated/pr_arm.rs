@@ -331,6 +331,62 @@ impl PrArm {
         let v10_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
         <::nalgebra::SVector<f64, 2>>::from([v10_57, 0.0])
     }
+    /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 2 × 3, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
+    /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
+    /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
+    ///
+    /// Operations: 5 multiplications, 2 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn regressor_slotine_li(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        qd_r: &::nalgebra::SVector<f64, 2>,
+        qdd_r: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SMatrix<f64, 2, 3> {
+        let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
+        let v11_92 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
+        let v11_94 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            m[(0, 0)] = qdd_r[0];
+            m[(0, 2)] = v11_92;
+            m[(1, 1)] = qdd_r[1];
+            m[(1, 2)] = v11_94;
+            m
+        }
+    }
+    /// The kinetic energy's regressor y_T(q, q̇) (3 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
+    /// `regressor` (energy-based identification: the power balance needs no accelerations).
+    ///
+    /// Operations: 6 multiplications, 0 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn kinetic_energy_regressor(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 3> {
+        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
+        let v12_95 = 0.5 * qd[0] * qd[0];
+        let v12_96 = 0.5 * qd[1] * qd[1];
+        let v12_97 = qd[0] * qd[1] * v12_c4;
+        <::nalgebra::SVector<f64, 3>>::from([v12_95, v12_96, v12_97])
+    }
+    /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
+    /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
+    /// model does not see (a link's height on a vertical first axis), so only differences of U are given.
+    ///
+    /// Operations: 2 multiplications, 0 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn potential_energy_regressor(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+    ) -> ::nalgebra::SVector<f64, 3> {
+        let (v13_s4, v13_c4) = Self::__sin_cos(q[1]);
+        let v13_39 = self.g * v13_c4;
+        let v13_98 = self.a1 * self.g;
+        <::nalgebra::SVector<f64, 3>>::from([v13_98, 0.0, v13_39])
+    }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
     /// Operations: 12 multiplications, 4 additions, 1 trigonometric calls.
@@ -340,17 +396,17 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
-        let v11_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v11_58 = self.m2 + self.m1;
-        let v11_87 = qd[0] * qd[0] * v11_58;
-        let v11_89 = qd[1] * qd[1] * v11_48;
-        let v11_90 = Self::__fma(
-            qd[0] * self.m2 * qd[1] * v11_c4,
+        let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
+        let v14_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
+        let v14_58 = self.m2 + self.m1;
+        let v14_99 = qd[0] * qd[0] * v14_58;
+        let v14_101 = qd[1] * qd[1] * v14_48;
+        let v14_102 = Self::__fma(
+            qd[0] * self.m2 * qd[1] * v14_c4,
             self.l2,
-            Self::__fma(0.5, v11_89, 0.5 * v11_87),
+            Self::__fma(0.5, v14_101, 0.5 * v14_99),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v11_90])
+        <::nalgebra::SVector<f64, 1>>::from([v14_102])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -360,10 +416,10 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
-        let v12_92 = Self::__fma(v12_c4, self.l2, self.a1);
-        let v12_95 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v12_92);
-        <::nalgebra::SVector<f64, 1>>::from([v12_95])
+        let (v15_s4, v15_c4) = Self::__sin_cos(q[1]);
+        let v15_104 = Self::__fma(v15_c4, self.l2, self.a1);
+        let v15_107 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_104);
+        <::nalgebra::SVector<f64, 1>>::from([v15_107])
     }
     /// The pose of frame `link2` (see `link_pose`).
     ///
@@ -373,16 +429,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v13_s0, v13_c0) = Self::__sin_cos(q[1]);
-        let v13_3 = -(v13_s0);
+        let (v16_s0, v16_c0) = Self::__sin_cos(q[1]);
+        let v16_3 = -(v16_s0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v13_c0;
-            m[(0, 1)] = v13_3;
+            m[(0, 0)] = v16_c0;
+            m[(0, 1)] = v16_3;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v13_s0;
-            m[(2, 1)] = v13_c0;
+            m[(2, 0)] = v16_s0;
+            m[(2, 1)] = v16_c0;
             m[(2, 3)] = q[0];
             m[(3, 3)] = 1.0;
             m

@@ -3697,165 +3697,291 @@ impl Tree5 {
             5,
         >>::from([v10_164, v10_169, v10_170, v10_174, v10_158])
     }
-    /// T = ½ q̇ᵀB(q)q̇.
+    /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 5 × 2, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
+    /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
+    /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 120 multiplications, 68 additions, 3 trigonometric calls.
+    /// Operations: 369 multiplications, 234 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
-    fn __kinetic_energy(
+    pub fn regressor_slotine_li(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
-    ) -> ::nalgebra::SVector<f64, 1> {
-        let (v11_s1, v11_c1) = Self::__sin_cos(q[1]);
-        let (v11_s4, v11_c4) = Self::__sin_cos(q[2]);
-        let v11_6 = self.m3 * v11_s1 * v11_s4;
-        let v11_8 = self.m3 * v11_c4;
-        let v11_9 = Self::__fma(0.15, v11_8, (-0.21));
-        let v11_12 = Self::__fma(v11_9, v11_c1, (-0.15) * v11_6);
-        let v11_14 = self.m3 + 1.4;
-        let v11_16 = Self::__fma(0.0001, self.m3, 0.002);
-        let v11_18 = Self::__fma(0.0101, self.m3, 0.008);
-        let v11_20 = self.m3 * v11_s4 * v11_c4;
-        let v11_21 = Self::__fma(
-            -(v11_18 * v11_s4),
-            v11_c4,
-            Self::__fma(v11_s4 * v11_16, v11_c4, (-0.0125) * v11_20),
+        qd_r: &::nalgebra::SVector<f64, 5>,
+        qdd_r: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SMatrix<f64, 5, 2> {
+        let (v11_s1, v11_c1) = Self::__sin_cos(q[3]);
+        let v11_4 = v11_c1 * qdd_r[3];
+        let v11_8 = qd[0] * qd_r[0];
+        let v11_9 = v11_c1 * v11_c1 * v11_8;
+        let v11_10 = v11_s1 * v11_9;
+        let v11_11 = qdd_r[0] * v11_s1 * v11_s1;
+        let v11_14 = qd[3] * qd_r[3];
+        let v11_16 = qd[0] * qd_r[3];
+        let v11_18 = qd[3] * qd_r[0];
+        let v11_20 = Self::__fma(v11_c1, v11_18, v11_c1 * v11_16);
+        let v11_21 = v11_c1 * qd[0];
+        let v11_23 = Self::__fma(0.3, qd[3], 0.15 * v11_21);
+        let v11_24 = v11_c1 * qd_r[0];
+        let v11_27 = Self::__fma(0.15, v11_24, 0.3 * qd_r[3]);
+        let v11_29 = Self::__fma(v11_27, v11_21, v11_23 * v11_24);
+        let v11_30 = Self::__fma((-0.9), v11_20, Self::__fma(0.3, v11_14, -v11_29));
+        let v11_31 = v11_30 * v11_s1;
+        let v11_32 = Self::__fma(
+            (-0.5),
+            v11_31,
+            Self::__fma(0.6, v11_11, Self::__fma((-0.15), v11_10, 0.15 * v11_4)),
         );
-        let v11_23 = self.m3 * v11_c4 * v11_c4;
-        let v11_26 = Self::__fma(
-            v11_18 * v11_c4,
-            v11_c4,
-            Self::__fma(v11_s4 * v11_s4, v11_16, Self::__fma(0.0125, v11_23, 0.04364)),
-        );
-        let v11_31 = self.m3 * v11_c1 * v11_s4;
-        let v11_35 = self.m3 * v11_s4 * v11_s4;
-        let v11_38 = Self::__fma(
-            v11_18 * v11_s4,
-            v11_s4,
-            Self::__fma(v11_16 * v11_c4, v11_c4, Self::__fma(0.0125, v11_35, 0.00314)),
-        );
-        let v11_43 = Self::__fma(v11_21, v11_s1, v11_26 * v11_c1);
-        let v11_46 = Self::__fma(v11_s1, v11_38, v11_21 * v11_c1);
-        let (v11_s50, v11_c50) = Self::__sin_cos(q[3]);
-        let v11_53 = Self::__fma(0.00364, v11_c50, 0.03923 * v11_s50);
-        let v11_56 = Self::__fma(0.7, q[4], (-0.044));
-        let v11_63 = Self::__fma(v11_56, v11_c50, 0.182 * v11_s50);
-        let v11_66 = q[4] * q[4];
-        let v11_67 = v11_66 + 0.0025;
-        let v11_68 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v11_67, 0.01452));
-        let v11_70 = Self::__fma(v11_c50, v11_68, 0.00364 * v11_s50);
-        let v11_85 = self.m3 * v11_s1 * v11_c4;
-        let v11_101 = Self::__fma((-0.01), self.m3, 0.014);
-        let v11_102 = Self::__fma(0.15, v11_8, Self::__fma(0.3, v11_14, (-0.21)));
-        let v11_103 = Self::__fma(
-            (-0.15),
-            v11_102,
-            Self::__fma((-0.3), v11_101, Self::__fma(0.0015, v11_8, 0.0026)),
-        );
-        let v11_117 = Self::__fma((-0.035), q[4], 0.0039);
-        let v11_118 = Self::__fma((-0.15), v11_56, -v11_117);
-        let v11_141 = v11_c4 * v11_c4;
-        let v11_457 = qd[0] * qd[4] * v11_c50;
-        let v11_469 = qd[4] * qd[3];
-        let v11_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v11_896 = v11_63 * v11_s50;
-        let v11_897 = v11_c1 * v11_c1;
-        let v11_898 = Self::__fma(0.09, v11_897, 0.0225);
-        let v11_902 = v11_s50 * v11_s50;
-        let v11_903 = Self::__fma(0.09, v11_902, 0.0225);
-        let v11_906 = v11_c1 * v11_12;
-        let v11_907 = Self::__fma(
-            v11_70,
-            v11_c50,
+        let v11_36 = Self::__fma(v11_27, qd[3], qd_r[3] * v11_23);
+        let v11_38 = v11_s1 * v11_18;
+        let v11_44 = v11_s1 * v11_16;
+        let v11_46 = Self::__fma(-(q[4]), v11_44, qd[4] * v11_24);
+        let v11_47 = Self::__fma(qd_r[4], v11_21, v11_46);
+        let v11_48 = Self::__fma(q[4], v11_38, -v11_47);
+        let v11_49 = v11_c1 * v11_s1;
+        let v11_50 = v11_8 * v11_49;
+        let v11_51 = q[4] * v11_50;
+        let v11_54 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
+        let v11_55 = v11_51 + v11_54;
+        let v11_56 = Self::__fma(
+            (-0.2),
+            v11_55,
             Self::__fma(
-                v11_46,
-                v11_s1,
+                (-0.6),
+                v11_48,
                 Self::__fma(
-                    v11_s50,
-                    v11_53,
+                    0.1,
+                    v11_36,
                     Self::__fma(
-                        v11_c1,
-                        v11_43,
-                        Self::__fma(
-                            v11_14,
-                            v11_898,
-                            Self::__fma(
-                                0.6,
-                                v11_906,
-                                Self::__fma(
-                                    2.0,
-                                    v11_903,
-                                    Self::__fma(
-                                        0.3,
-                                        v11_101,
-                                        Self::__fma((-0.6), v11_896, 0.0295),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        (-0.3),
+                        v11_29,
+                        Self::__fma((-0.105), v11_20, 0.03 * v11_9),
                     ),
                 ),
             ),
         );
-        let v11_909 = Self::__fma(v11_103, v11_s1, (-0.021) * v11_31);
-        let v11_910 = Self::__fma((-0.021), v11_31, (-0.021) * v11_85);
-        let v11_912 = Self::__fma(-(v11_118), v11_s50, 0.0522 * v11_c50);
-        let v11_914 = v11_s4 * v11_s4;
-        let v11_915 = Self::__fma(0.0625, v11_914, 0.0625 * v11_141);
-        let v11_917 = Self::__fma(
-            self.m3,
-            v11_915,
+        let v11_57 = v11_56 * v11_s1;
+        let v11_58 = v11_c1 * qdd_r[0];
+        let v11_61 = self.g * v11_s1;
+        let v11_62 = Self::__fma(0.3, qdd_r[3], Self::__fma(0.15, v11_58, -v11_61));
+        let v11_64 = v11_62 - qdd_r[4];
+        let v11_65 = Self::__fma(0.05, v11_58, -v11_64);
+        let v11_66 = qdd_r[0] * v11_s1;
+        let v11_67 = q[4] * v11_58;
+        let v11_68 = Self::__fma(0.3, v11_66, -v11_67);
+        let v11_70 = Self::__fma(v11_68, q[4], (-0.05) * v11_65);
+        let v11_71 = Self::__fma((-0.15), v11_65, -v11_70);
+        let v11_73 = q[4] * qdd_r[3];
+        let v11_74 = self.g * v11_c1;
+        let v11_75 = Self::__fma(0.15, v11_66, v11_74);
+        let v11_76 = Self::__fma(0.05, v11_66, -v11_73 - v11_75);
+        let v11_77 = Self::__fma((-0.3), v11_68, 0.1 * v11_76);
+        let v11_79 = v11_s1 * v11_s1 * v11_8;
+        let v11_81 = Self::__fma(
+            2.0,
+            v11_48,
             Self::__fma(
                 0.3,
-                v11_102,
+                v11_20,
+                Self::__fma((-0.1), v11_9, Self::__fma(0.2, v11_79, v11_29)),
+            ),
+        );
+        let v11_86 = Self::__fma(q[4], v11_14, q[4] * v11_9);
+        let v11_87 = Self::__fma(
+            -(q[4]),
+            v11_81,
+            Self::__fma(0.2, v11_86, (-0.06) * v11_50),
+        );
+        let v11_88 = v11_87 * v11_c1;
+        let v11_89 = Self::__fma(
+            -(v11_77),
+            v11_s1,
+            Self::__fma(v11_c1, v11_71, Self::__fma(0.5, v11_88, (-0.5) * v11_57)),
+        );
+        let v11_90 = Self::__fma((-0.15), qdd_r[3], 0.3 * v11_58);
+        let v11_92 = v11_14 - v11_79;
+        let v11_93 = v11_9 + v11_92;
+        let v11_94 = Self::__fma(0.3, v11_93, Self::__fma((-0.3), v11_20, -v11_29));
+        let v11_95 = v11_c1 * v11_94;
+        let v11_96 = qdd_r[0] * v11_49;
+        let v11_99 = v11_44 + v11_38;
+        let v11_100 = Self::__fma((-0.6), v11_99, (-0.3) * v11_50);
+        let v11_101 = v11_100 * v11_s1;
+        let v11_102 = Self::__fma(
+            -(v11_90),
+            v11_s1,
+            Self::__fma((-0.5), v11_101, Self::__fma((-0.3), v11_96, 0.5 * v11_95)),
+        );
+        let (v11_s103, v11_c103) = Self::__sin_cos(q[1]);
+        let v11_106 = v11_s103 * v11_s103 * v11_8;
+        let v11_109 = qd[1] * qd_r[1];
+        let v11_110 = Self::__fma(2.0, v11_109, (-2.0) * v11_106);
+        let v11_111 = v11_c103 * v11_110;
+        let v11_112 = v11_c103 * v11_8;
+        let v11_116 = Self::__fma(qdd_r[1], v11_s103, v11_s103 * v11_s103 * v11_112);
+        let v11_117 = Self::__fma(0.5, v11_111, v11_116);
+        let v11_121 = Self::__fma(
+            -(v11_18),
+            v11_49,
+            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_16) * v11_49),
+        );
+        let v11_124 = 2.0 * v11_92;
+        let v11_125 = v11_124 * v11_c1;
+        let v11_126 = Self::__fma(
+            v11_c1,
+            v11_79,
+            Self::__fma(v11_s1, qdd_r[3], 0.5 * v11_125),
+        );
+        let v11_127 = qdd_r[0] * v11_c103 * v11_c103;
+        let v11_128 = v11_s103 * qd[0];
+        let v11_129 = qd_r[1] * v11_128;
+        let v11_131 = v11_s103 * qd_r[0];
+        let v11_132 = qd[1] * v11_131;
+        let v11_134 = v11_129 + v11_132;
+        let v11_136 = Self::__fma(0.3, qd_r[1], (-0.15) * v11_131);
+        let v11_139 = Self::__fma(0.3, qd[1], (-0.15) * v11_128);
+        let v11_141 = Self::__fma(v11_139, v11_131, v11_136 * v11_128);
+        let v11_142 = Self::__fma(
+            (-0.9),
+            v11_134,
+            Self::__fma((-0.3), v11_109, -v11_141),
+        );
+        let v11_143 = v11_142 * v11_c103;
+        let v11_144 = Self::__fma(
+            (-0.15),
+            v11_116,
+            Self::__fma(0.5, v11_143, 0.6 * v11_127),
+        );
+        let v11_145 = 2.0 * v11_99;
+        let v11_147 = Self::__fma(
+            -(v11_145),
+            q[4],
+            Self::__fma(
+                (-2.0),
+                v11_48,
                 Self::__fma(
-                    (-0.05),
-                    v11_35,
-                    Self::__fma(
-                        (-0.05),
-                        v11_23,
-                        Self::__fma(0.01, self.m3, Self::__fma(0.3, v11_9, 0.0515)),
-                    ),
+                    0.2,
+                    v11_92,
+                    Self::__fma((-0.3), v11_20, Self::__fma(0.3, v11_9, -v11_29)),
                 ),
             ),
         );
-        let v11_918 = Self::__fma(0.025, self.m3, -v11_549);
-        let v11_919 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v11_8, -v11_918));
-        let v11_920 = Self::__fma(0.0375, self.m3, -v11_918);
-        let v11_921 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v11_66, 0.3688));
-        let v11_1505 = qd[1] * qd[1] * v11_917;
-        let v11_1507 = qd[2] * qd[2] * v11_920;
-        let v11_1510 = qd[4] * qd[4];
-        let v11_1511 = v11_907 * qd[0] * qd[0];
-        let v11_1512 = v11_921 * qd[3] * qd[3];
-        let v11_1513 = Self::__fma(
-            qd[0] * v11_912,
-            qd[3],
+        let v11_148 = v11_c1 * v11_147;
+        let v11_149 = Self::__fma((-2.0), v11_67, 0.3 * v11_66);
+        let v11_151 = Self::__fma((-0.1), qdd_r[3], 0.3 * v11_58);
+        let v11_153 = Self::__fma((-0.6), v11_99, (-0.2) * v11_50);
+        let v11_154 = v11_153 * v11_s1;
+        let v11_155 = Self::__fma(
+            -(v11_151),
+            v11_s1,
+            Self::__fma(-(v11_149), v11_c1, Self::__fma((-0.5), v11_154, 0.5 * v11_148)),
+        );
+        let v11_160 = Self::__fma(
+            v11_c1 * v11_c1,
+            v11_18,
             Self::__fma(
-                qd[2] * qd[0],
-                v11_910,
+                -(v11_s1 * v11_s1),
+                v11_18,
                 Self::__fma(
-                    qd[0] * v11_909,
-                    qd[1],
+                    v11_c1 * v11_c1,
+                    v11_16,
+                    Self::__fma(-(v11_s1 * v11_s1), v11_16, 2.0 * v11_96),
+                ),
+            ),
+        );
+        let (v11_s161, v11_c161) = Self::__sin_cos(q[2]);
+        let v11_164 = qd[2] + qd[1];
+        let v11_166 = v11_c161 * v11_c103;
+        let v11_167 = qd_r[0] * v11_166;
+        let v11_170 = Self::__fma(-(v11_s161), v11_131, v11_167);
+        let v11_171 = v11_164 * v11_170;
+        let v11_174 = qd[0] * v11_166;
+        let v11_176 = Self::__fma(-(v11_s161), v11_128, v11_174);
+        let v11_178 = qd_r[2] + qd_r[1];
+        let v11_179 = v11_176 * v11_178;
+        let v11_182 = v11_s161 * v11_c103;
+        let v11_183 = qd[0] * v11_182;
+        let v11_185 = Self::__fma(v11_c161, v11_128, v11_183);
+        let v11_186 = v11_185 * v11_178;
+        let v11_188 = qd_r[0] * v11_182;
+        let v11_191 = Self::__fma(v11_c161, v11_131, v11_188);
+        let v11_192 = v11_164 * v11_191;
+        let v11_194 = Self::__fma(v11_c161, v11_192, v11_c161 * v11_186);
+        let v11_195 = Self::__fma(
+            v11_s161,
+            v11_179,
+            Self::__fma(v11_s161, v11_171, -v11_194),
+        );
+        let v11_196 = v11_c103 * v11_195;
+        let v11_201 = Self::__fma(v11_s161, v11_192, v11_s161 * v11_186);
+        let v11_202 = Self::__fma(
+            v11_c161,
+            v11_171,
+            Self::__fma(v11_c161, v11_179, v11_201),
+        );
+        let v11_203 = v11_s103 * v11_202;
+        let v11_204 = Self::__fma(0.5, v11_203, 0.5 * v11_196);
+        let v11_208 = Self::__fma(
+            v11_c103,
+            v11_132,
+            Self::__fma(v11_c103, v11_129, qdd_r[0] * v11_s103 * v11_s103),
+        );
+        let v11_215 = Self::__fma(-(v11_s161), v11_132, qd[2] * v11_170);
+        let v11_216 = Self::__fma(qd_r[2], v11_176, v11_215);
+        let v11_217 = Self::__fma(v11_s161, v11_129, -v11_216);
+        let v11_218 = Self::__fma(qd_r[1], v11_174, -v11_217);
+        let v11_219 = Self::__fma(qd[1], v11_167, v11_218);
+        let v11_222 = Self::__fma(v11_219, v11_s161, v11_194);
+        let v11_223 = v11_c103 * v11_222;
+        let v11_225 = v11_s103 * qdd_r[0];
+        let v11_227 = Self::__fma(v11_c161, v11_225, qdd_r[0] * v11_182);
+        let v11_231 = Self::__fma(v11_219, v11_c161, -v11_201);
+        let v11_232 = v11_231 * v11_s103;
+        let v11_233 = Self::__fma(
+            v11_227,
+            v11_182,
+            Self::__fma(
+                v11_s103 * v11_c161,
+                v11_227,
+                Self::__fma(0.5, v11_232, 0.5 * v11_223),
+            ),
+        );
+        let v11_234 = Self::__fma(
+            (-0.006),
+            v11_233,
+            Self::__fma(
+                0.0855,
+                v11_208,
+                Self::__fma(
+                    0.008,
+                    v11_204,
                     Self::__fma(
-                        qd[2] * v11_919,
-                        qd[1],
+                        0.00364,
+                        v11_160,
                         Self::__fma(
-                            0.5,
-                            v11_1512,
+                            (-0.07),
+                            v11_155,
                             Self::__fma(
-                                (-0.21),
-                                v11_469,
+                                0.21,
+                                v11_144,
                                 Self::__fma(
-                                    0.5,
-                                    v11_1511,
+                                    0.0004,
+                                    v11_126,
                                     Self::__fma(
-                                        0.35,
-                                        v11_1510,
+                                        0.09404,
+                                        v11_121,
                                         Self::__fma(
-                                            0.5,
-                                            v11_1507,
-                                            Self::__fma((-0.07), v11_457, 0.5 * v11_1505),
+                                            (-0.0016),
+                                            v11_117,
+                                            Self::__fma(
+                                                0.026,
+                                                v11_102,
+                                                Self::__fma(
+                                                    0.7,
+                                                    v11_89,
+                                                    Self::__fma(0.208, v11_32, (-0.04893) * qdd_r[0]),
+                                                ),
+                                            ),
                                         ),
                                     ),
                                 ),
@@ -3865,7 +3991,619 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v11_1513])
+        let v11_237 = Self::__fma(-(v11_s161), v11_225, qdd_r[0] * v11_166);
+        let v11_238 = qdd_r[0] * v11_c103;
+        let v11_239 = Self::__fma((-0.3), v11_238, (-0.25) * v11_237);
+        let v11_240 = Self::__fma(0.25, v11_237, -v11_239);
+        let v11_243 = qdd_r[1] + qdd_r[2];
+        let v11_244 = v11_c161 * v11_243;
+        let v11_246 = Self::__fma(-(v11_s161), v11_240, (-0.15) * v11_244);
+        let v11_248 = v11_c103 * v11_c103 * v11_8;
+        let v11_257 = Self::__fma(v11_c161, v11_132, v11_185 * qd_r[2]);
+        let v11_258 = Self::__fma(v11_c161, v11_129, v11_257);
+        let v11_259 = v11_186 + v11_258;
+        let v11_260 = v11_192 + v11_259;
+        let v11_261 = Self::__fma(qd[1], v11_188, v11_260);
+        let v11_262 = Self::__fma(qd[2], v11_191, v11_261);
+        let v11_263 = Self::__fma(qd_r[1], v11_183, v11_262);
+        let v11_264 = Self::__fma(
+            (-0.5),
+            v11_263,
+            Self::__fma((-0.3), v11_134, Self::__fma(0.3, v11_248, -v11_141)),
+        );
+        let v11_266 = v11_164 * v11_178;
+        let v11_267 = v11_170 * v11_176;
+        let v11_268 = Self::__fma((-2.0), v11_267, (-2.0) * v11_266);
+        let v11_270 = v11_185 * v11_170;
+        let v11_272 = v11_176 * v11_191;
+        let v11_274 = Self::__fma(v11_c161, v11_272, v11_c161 * v11_270);
+        let v11_275 = Self::__fma(v11_268, v11_s161, v11_274);
+        let v11_276 = Self::__fma(-(v11_s161), v11_264, (-0.15) * v11_275);
+        let v11_277 = v11_s103 * v11_276;
+        let v11_278 = v11_s161 * v11_243;
+        let v11_280 = Self::__fma(
+            v11_c161,
+            v11_240,
+            Self::__fma(0.3, v11_237, (-0.15) * v11_278),
+        );
+        let v11_283 = v11_268 * v11_c161;
+        let v11_286 = Self::__fma(v11_s161, v11_270, v11_s161 * v11_272);
+        let v11_287 = Self::__fma(
+            v11_264,
+            v11_c161,
+            Self::__fma((-0.3), v11_263, Self::__fma((-0.15), v11_286, 0.15 * v11_283)),
+        );
+        let v11_288 = v11_c103 * v11_287;
+        let v11_289 = Self::__fma(
+            v11_280,
+            v11_c103,
+            Self::__fma(v11_246, v11_s103, Self::__fma(0.5, v11_288, 0.5 * v11_277)),
+        );
+        let v11_290 = v11_185 * v11_191;
+        let v11_291 = Self::__fma(2.0, v11_290, (-2.0) * v11_266);
+        let v11_293 = Self::__fma(-(v11_291), v11_s161, -v11_274);
+        let v11_294 = v11_s103 * v11_293;
+        let v11_298 = Self::__fma(v11_291, v11_c161, -v11_286);
+        let v11_299 = v11_298 * v11_c103;
+        let v11_300 = Self::__fma(
+            -(v11_s103),
+            v11_244,
+            Self::__fma(-(v11_243), v11_182, Self::__fma(0.5, v11_299, 0.5 * v11_294)),
+        );
+        let v11_301 = Self::__fma(
+            0.0525,
+            v11_233,
+            Self::__fma(
+                0.09,
+                v11_208,
+                Self::__fma(
+                    (-0.0525),
+                    v11_204,
+                    Self::__fma(
+                        (-0.0015),
+                        v11_300,
+                        Self::__fma(
+                            0.3,
+                            v11_144,
+                            Self::__fma(
+                                0.003,
+                                v11_117,
+                                Self::__fma(0.15, v11_289, (-0.1229) * qdd_r[0]),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_302 = v11_s103 * v11_112;
+        let v11_304 = self.g * v11_c103;
+        let v11_305 = qdd_r[1] + v11_302;
+        let v11_306 = Self::__fma(0.6, v11_305, Self::__fma((-0.15), v11_225, v11_304));
+        let v11_309 = v11_270 + v11_272;
+        let v11_310 = (-0.5) * v11_309;
+        let v11_311 = Self::__fma(
+            (-0.006),
+            v11_310,
+            Self::__fma(
+                0.21,
+                v11_306,
+                Self::__fma(
+                    0.008,
+                    v11_243,
+                    Self::__fma(
+                        (-0.0825),
+                        qdd_r[1],
+                        Self::__fma((-0.0016), v11_225, (-0.0855) * v11_302),
+                    ),
+                ),
+            ),
+        );
+        let v11_314 = Self::__fma(
+            (-0.5),
+            v11_219,
+            Self::__fma(0.5, v11_179, Self::__fma(0.5, v11_171, -v11_227)),
+        );
+        let v11_315 = Self::__fma(0.3, qdd_r[1], Self::__fma((-0.15), v11_225, v11_304));
+        let v11_318 = Self::__fma(self.g, v11_s103, 0.15 * v11_238);
+        let v11_320 = Self::__fma(
+            v11_s161,
+            v11_318,
+            Self::__fma(-(v11_315), v11_c161, (-0.25) * v11_243),
+        );
+        let v11_321 = v11_s103 * v11_8 * v11_166;
+        let v11_324 = Self::__fma(
+            -(v11_139),
+            qd_r[1],
+            Self::__fma(
+                -(v11_136),
+                qd[1],
+                Self::__fma((-0.15), v11_134, (-0.6) * v11_248),
+            ),
+        );
+        let v11_325 = v11_s161 * v11_324;
+        let v11_326 = v11_243 + v11_309;
+        let v11_327 = Self::__fma(
+            0.25,
+            v11_326,
+            Self::__fma(
+                0.15,
+                v11_275,
+                Self::__fma(
+                    (-0.5),
+                    v11_325,
+                    Self::__fma(0.3, v11_321, Self::__fma(0.3, v11_244, -v11_320)),
+                ),
+            ),
+        );
+        let v11_328 = v11_243 - v11_310;
+        let v11_329 = Self::__fma(
+            (-0.09),
+            v11_305,
+            Self::__fma(
+                (-0.0525),
+                v11_328,
+                Self::__fma(
+                    0.3,
+                    v11_306,
+                    Self::__fma(
+                        0.15,
+                        v11_327,
+                        Self::__fma(0.003, v11_225, (-0.0015) * v11_314),
+                    ),
+                ),
+            ),
+        );
+        let v11_330 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v11_331 = Self::__fma(
+            (-0.006),
+            v11_310,
+            Self::__fma(0.05, v11_330, Self::__fma(0.008, v11_243, 0.1 * qd[2])),
+        );
+        let v11_332 = Self::__fma(
+            0.25,
+            v11_326,
+            Self::__fma((-0.5), v11_325, Self::__fma(0.3, v11_321, -v11_320)),
+        );
+        let v11_333 = Self::__fma(
+            (-0.0525),
+            v11_328,
+            Self::__fma(0.15, v11_332, (-0.0015) * v11_314),
+        );
+        let v11_334 = Self::__fma(
+            0.6,
+            qdd_r[3],
+            Self::__fma((-0.6), v11_50, Self::__fma(0.15, v11_58, -v11_61)),
+        );
+        let v11_335 = v11_79 - v11_9;
+        let v11_336 = Self::__fma(
+            0.3,
+            v11_93,
+            Self::__fma(
+                (-0.5),
+                v11_36,
+                Self::__fma(0.075, v11_20, Self::__fma(0.15, v11_66, v11_74)),
+            ),
+        );
+        let v11_337 = Self::__fma(
+            (-2.0),
+            v11_55,
+            Self::__fma((-0.15), v11_20, Self::__fma(0.6, v11_79, v11_36)),
+        );
+        let v11_338 = q[4] * v11_337;
+        let v11_340 = Self::__fma(
+            -(v11_76),
+            q[4],
+            Self::__fma(
+                0.3,
+                v11_86,
+                Self::__fma(
+                    (-0.09),
+                    v11_50,
+                    Self::__fma((-0.5), v11_338, (-0.3) * v11_65),
+                ),
+            ),
+        );
+        let v11_341 = Self::__fma(
+            0.3,
+            v11_93,
+            Self::__fma(
+                (-0.5),
+                v11_36,
+                Self::__fma(
+                    0.075,
+                    v11_20,
+                    Self::__fma(
+                        2.0,
+                        v11_73,
+                        Self::__fma(
+                            2.0,
+                            v11_51,
+                            Self::__fma((-0.05), v11_66, v11_75 + v11_54),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_342 = Self::__fma(
+            (-0.07),
+            v11_341,
+            Self::__fma(
+                0.181,
+                qdd_r[3],
+                Self::__fma(
+                    0.09404,
+                    v11_50,
+                    Self::__fma(
+                        0.7,
+                        v11_340,
+                        Self::__fma(
+                            0.026,
+                            v11_336,
+                            Self::__fma(
+                                0.00364,
+                                v11_335,
+                                Self::__fma(0.208, v11_334, 0.0004 * v11_66),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_344 = Self::__fma(
+            0.3,
+            v11_50,
+            Self::__fma(0.05, v11_58, -v11_86 - v11_64),
+        );
+        let v11_345 = -v11_14 - v11_9;
+        let v11_346 = Self::__fma((-0.07), v11_345, 0.7 * v11_344);
+        {
+            let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
+            m[(0, 0)] = v11_234;
+            m[(0, 1)] = v11_301;
+            m[(1, 0)] = v11_311;
+            m[(1, 1)] = v11_329;
+            m[(2, 0)] = v11_331;
+            m[(2, 1)] = v11_333;
+            m[(3, 0)] = v11_342;
+            m[(4, 0)] = v11_346;
+            m
+        }
+    }
+    /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
+    /// `regressor` (energy-based identification: the power balance needs no accelerations).
+    ///
+    /// Operations: 85 multiplications, 41 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn kinetic_energy_regressor(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        qd: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SVector<f64, 2> {
+        let (v12_s1, v12_c1) = Self::__sin_cos(q[3]);
+        let v12_4 = v12_s1 * qd[0];
+        let v12_5 = qd[3] * v12_4;
+        let v12_6 = qd[0] * qd[0] * v12_s1 * v12_s1;
+        let v12_8 = v12_c1 * qd[0];
+        let v12_10 = Self::__fma(0.3, qd[3], 0.15 * v12_8);
+        let v12_12 = Self::__fma(v12_10, qd[3], 0.3 * v12_6);
+        let v12_15 = qd[2] + qd[1];
+        let v12_16 = v12_15 * v12_15;
+        let (v12_s17, v12_c17) = Self::__sin_cos(q[1]);
+        let v12_19 = v12_s17 * qd[0];
+        let v12_20 = qd[1] * v12_19;
+        let v12_21 = qd[0] * qd[0] * v12_s1 * v12_c1;
+        let v12_22 = qd[1] * qd[1];
+        let v12_24 = Self::__fma(0.3, qd[1], (-0.15) * v12_19);
+        let v12_27 = qd[0] * qd[0] * v12_c17 * v12_c17;
+        let v12_28 = Self::__fma(v12_24, qd[1], 0.3 * v12_27);
+        let v12_29 = qd[0] * qd[0] * v12_s17 * v12_s17;
+        let v12_30 = qd[0] * qd[0];
+        let v12_31 = qd[0] * qd[0] * v12_c1 * v12_c1;
+        let v12_32 = qd[3] * qd[3];
+        let v12_36 = Self::__fma(-(q[4]), qd[3], (-0.1) * v12_4);
+        let v12_39 = Self::__fma(-(q[4]), v12_8, 0.3 * v12_4);
+        let v12_41 = Self::__fma(-(v12_39), v12_8, -(v12_36) * qd[3]);
+        let v12_42 = Self::__fma((-0.3), v12_21, 0.15 * v12_5);
+        let v12_43 = v12_36 * v12_36;
+        let v12_44 = v12_39 * v12_39;
+        let v12_46 = Self::__fma(0.05, v12_8, qd[4] - v12_10);
+        let v12_47 = v12_46 * v12_46;
+        let v12_48 = Self::__fma(0.5, v12_47, Self::__fma(0.5, v12_44, 0.5 * v12_43));
+        let (v12_s49, v12_c49) = Self::__sin_cos(q[2]);
+        let v12_53 = v12_c17 * qd[0];
+        let v12_54 = v12_s49 * v12_53;
+        let v12_55 = Self::__fma(v12_c49, v12_19, v12_54);
+        let v12_56 = v12_55 * v12_55;
+        let v12_57 = Self::__fma(
+            (-0.003),
+            v12_56,
+            Self::__fma(
+                0.7,
+                v12_48,
+                Self::__fma(
+                    0.026,
+                    v12_42,
+                    Self::__fma(
+                        (-0.07),
+                        v12_41,
+                        Self::__fma(
+                            0.0905,
+                            v12_32,
+                            Self::__fma(
+                                0.04702,
+                                v12_31,
+                                Self::__fma(
+                                    (-0.024465),
+                                    v12_30,
+                                    Self::__fma(
+                                        0.04275,
+                                        v12_29,
+                                        Self::__fma(
+                                            0.21,
+                                            v12_28,
+                                            Self::__fma(
+                                                (-0.04125),
+                                                v12_22,
+                                                Self::__fma(
+                                                    0.00364,
+                                                    v12_21,
+                                                    Self::__fma(
+                                                        (-0.0016),
+                                                        v12_20,
+                                                        Self::__fma(
+                                                            0.004,
+                                                            v12_16,
+                                                            Self::__fma(0.208, v12_12, 0.0004 * v12_5),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v12_58 = v12_55 * v12_15;
+        let v12_60 = Self::__fma(
+            v12_24,
+            v12_c49,
+            Self::__fma((-0.15), v12_54, 0.25 * v12_15),
+        );
+        let v12_65 = Self::__fma(v12_c49, v12_53, -(v12_s49) * v12_19);
+        let v12_66 = Self::__fma((-0.25), v12_65, (-0.3) * v12_53);
+        let v12_68 = Self::__fma(-(v12_66), v12_65, v12_60 * v12_15);
+        let v12_69 = Self::__fma(
+            0.02625,
+            v12_56,
+            Self::__fma(
+                0.15,
+                v12_68,
+                Self::__fma(
+                    (-0.06145),
+                    v12_30,
+                    Self::__fma(
+                        0.045,
+                        v12_29,
+                        Self::__fma(
+                            0.3,
+                            v12_28,
+                            Self::__fma(
+                                (-0.045),
+                                v12_22,
+                                Self::__fma(
+                                    0.003,
+                                    v12_20,
+                                    Self::__fma((-0.02625), v12_16, 0.0015 * v12_58),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        <::nalgebra::SVector<f64, 2>>::from([v12_57, v12_69])
+    }
+    /// The potential energy's regressor y_U(q) (2 entries): U = y_U·Π + U₀ for the base parameters Π of
+    /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
+    /// model does not see (a link's height on a vertical first axis), so only differences of U are given.
+    ///
+    /// Operations: 15 multiplications, 7 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    pub fn potential_energy_regressor(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SVector<f64, 2> {
+        let (v13_s1, v13_c1) = Self::__sin_cos(q[1]);
+        let (v13_s4, v13_c4) = Self::__sin_cos(q[2]);
+        let (v13_s50, v13_c50) = Self::__sin_cos(q[3]);
+        let v13_379 = self.g * v13_s1;
+        let v13_389 = self.g * v13_s50;
+        let v13_391 = self.g * v13_c50;
+        let v13_1186 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
+        let v13_1306 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
+        let v13_1771 = self.g * v13_1186;
+        let v13_1772 = Self::__fma(
+            0.208,
+            v13_391,
+            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_1771)),
+        );
+        let v13_1773 = self.g * v13_1306;
+        let v13_1774 = Self::__fma(0.3, v13_379, 0.15 * v13_1773);
+        <::nalgebra::SVector<f64, 2>>::from([v13_1772, v13_1774])
+    }
+    /// T = ½ q̇ᵀB(q)q̇.
+    ///
+    /// Operations: 120 multiplications, 68 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __kinetic_energy(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        qd: &::nalgebra::SVector<f64, 5>,
+    ) -> ::nalgebra::SVector<f64, 1> {
+        let (v14_s1, v14_c1) = Self::__sin_cos(q[1]);
+        let (v14_s4, v14_c4) = Self::__sin_cos(q[2]);
+        let v14_6 = self.m3 * v14_s1 * v14_s4;
+        let v14_8 = self.m3 * v14_c4;
+        let v14_9 = Self::__fma(0.15, v14_8, (-0.21));
+        let v14_12 = Self::__fma(v14_9, v14_c1, (-0.15) * v14_6);
+        let v14_14 = self.m3 + 1.4;
+        let v14_16 = Self::__fma(0.0001, self.m3, 0.002);
+        let v14_18 = Self::__fma(0.0101, self.m3, 0.008);
+        let v14_20 = self.m3 * v14_s4 * v14_c4;
+        let v14_21 = Self::__fma(
+            -(v14_18 * v14_s4),
+            v14_c4,
+            Self::__fma(v14_s4 * v14_16, v14_c4, (-0.0125) * v14_20),
+        );
+        let v14_23 = self.m3 * v14_c4 * v14_c4;
+        let v14_26 = Self::__fma(
+            v14_18 * v14_c4,
+            v14_c4,
+            Self::__fma(v14_s4 * v14_s4, v14_16, Self::__fma(0.0125, v14_23, 0.04364)),
+        );
+        let v14_31 = self.m3 * v14_c1 * v14_s4;
+        let v14_35 = self.m3 * v14_s4 * v14_s4;
+        let v14_38 = Self::__fma(
+            v14_18 * v14_s4,
+            v14_s4,
+            Self::__fma(v14_16 * v14_c4, v14_c4, Self::__fma(0.0125, v14_35, 0.00314)),
+        );
+        let v14_43 = Self::__fma(v14_21, v14_s1, v14_26 * v14_c1);
+        let v14_46 = Self::__fma(v14_s1, v14_38, v14_21 * v14_c1);
+        let (v14_s50, v14_c50) = Self::__sin_cos(q[3]);
+        let v14_53 = Self::__fma(0.00364, v14_c50, 0.03923 * v14_s50);
+        let v14_56 = Self::__fma(0.7, q[4], (-0.044));
+        let v14_63 = Self::__fma(v14_56, v14_c50, 0.182 * v14_s50);
+        let v14_66 = q[4] * q[4];
+        let v14_67 = v14_66 + 0.0025;
+        let v14_68 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_67, 0.01452));
+        let v14_70 = Self::__fma(v14_c50, v14_68, 0.00364 * v14_s50);
+        let v14_85 = self.m3 * v14_s1 * v14_c4;
+        let v14_101 = Self::__fma((-0.01), self.m3, 0.014);
+        let v14_102 = Self::__fma(0.15, v14_8, Self::__fma(0.3, v14_14, (-0.21)));
+        let v14_103 = Self::__fma(
+            (-0.15),
+            v14_102,
+            Self::__fma((-0.3), v14_101, Self::__fma(0.0015, v14_8, 0.0026)),
+        );
+        let v14_117 = Self::__fma((-0.035), q[4], 0.0039);
+        let v14_118 = Self::__fma((-0.15), v14_56, -v14_117);
+        let v14_141 = v14_c4 * v14_c4;
+        let v14_457 = qd[0] * qd[4] * v14_c50;
+        let v14_469 = qd[4] * qd[3];
+        let v14_549 = Self::__fma(0.01, self.m3, 0.008);
+        let v14_896 = v14_63 * v14_s50;
+        let v14_897 = v14_c1 * v14_c1;
+        let v14_898 = Self::__fma(0.09, v14_897, 0.0225);
+        let v14_902 = v14_s50 * v14_s50;
+        let v14_903 = Self::__fma(0.09, v14_902, 0.0225);
+        let v14_906 = v14_c1 * v14_12;
+        let v14_907 = Self::__fma(
+            v14_70,
+            v14_c50,
+            Self::__fma(
+                v14_46,
+                v14_s1,
+                Self::__fma(
+                    v14_s50,
+                    v14_53,
+                    Self::__fma(
+                        v14_c1,
+                        v14_43,
+                        Self::__fma(
+                            v14_14,
+                            v14_898,
+                            Self::__fma(
+                                0.6,
+                                v14_906,
+                                Self::__fma(
+                                    2.0,
+                                    v14_903,
+                                    Self::__fma(
+                                        0.3,
+                                        v14_101,
+                                        Self::__fma((-0.6), v14_896, 0.0295),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v14_909 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
+        let v14_910 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
+        let v14_912 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
+        let v14_914 = v14_s4 * v14_s4;
+        let v14_915 = Self::__fma(0.0625, v14_914, 0.0625 * v14_141);
+        let v14_917 = Self::__fma(
+            self.m3,
+            v14_915,
+            Self::__fma(
+                0.3,
+                v14_102,
+                Self::__fma(
+                    (-0.05),
+                    v14_35,
+                    Self::__fma(
+                        (-0.05),
+                        v14_23,
+                        Self::__fma(0.01, self.m3, Self::__fma(0.3, v14_9, 0.0515)),
+                    ),
+                ),
+            ),
+        );
+        let v14_918 = Self::__fma(0.025, self.m3, -v14_549);
+        let v14_919 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v14_8, -v14_918));
+        let v14_920 = Self::__fma(0.0375, self.m3, -v14_918);
+        let v14_921 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
+        let v14_1776 = qd[1] * qd[1] * v14_917;
+        let v14_1778 = qd[2] * qd[2] * v14_920;
+        let v14_1781 = qd[4] * qd[4];
+        let v14_1782 = v14_907 * qd[0] * qd[0];
+        let v14_1783 = v14_921 * qd[3] * qd[3];
+        let v14_1784 = Self::__fma(
+            qd[0] * v14_912,
+            qd[3],
+            Self::__fma(
+                qd[2] * qd[0],
+                v14_910,
+                Self::__fma(
+                    qd[0] * v14_909,
+                    qd[1],
+                    Self::__fma(
+                        qd[2] * v14_919,
+                        qd[1],
+                        Self::__fma(
+                            0.5,
+                            v14_1783,
+                            Self::__fma(
+                                (-0.21),
+                                v14_469,
+                                Self::__fma(
+                                    0.5,
+                                    v14_1782,
+                                    Self::__fma(
+                                        0.35,
+                                        v14_1781,
+                                        Self::__fma(
+                                            0.5,
+                                            v14_1778,
+                                            Self::__fma((-0.07), v14_457, 0.5 * v14_1776),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v14_1784])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3875,31 +4613,31 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v12_s1, v12_c1) = Self::__sin_cos(q[1]);
-        let (v12_s4, v12_c4) = Self::__sin_cos(q[2]);
-        let (v12_s50, v12_c50) = Self::__sin_cos(q[3]);
-        let v12_1306 = Self::__fma(v12_s1, v12_c4, v12_c1 * v12_s4);
-        let v12_1514 = Self::__fma(0.15, v12_1306, Self::__fma(0.3, v12_s1, 0.4));
-        let v12_1516 = Self::__fma(
-            v12_s50,
+        let (v15_s1, v15_c1) = Self::__sin_cos(q[1]);
+        let (v15_s4, v15_c4) = Self::__sin_cos(q[2]);
+        let (v15_s50, v15_c50) = Self::__sin_cos(q[3]);
+        let v15_1306 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
+        let v15_1785 = Self::__fma(0.15, v15_1306, Self::__fma(0.3, v15_s1, 0.4));
+        let v15_1787 = Self::__fma(
+            v15_s50,
             q[4],
-            Self::__fma(0.3, v12_c50, Self::__fma((-0.1), v12_s50, 0.4)),
+            Self::__fma(0.3, v15_c50, Self::__fma((-0.1), v15_s50, 0.4)),
         );
-        let v12_1517 = v12_1516 * self.g;
-        let v12_1518 = Self::__fma(0.15, v12_s1, 0.4);
-        let v12_1519 = self.g * v12_1518;
-        let v12_1520 = Self::__fma(0.16, v12_c50, Self::__fma(0.02, v12_s50, 0.4));
-        let v12_1521 = v12_1520 * self.g;
-        let v12_1522 = Self::__fma(
+        let v15_1788 = v15_1787 * self.g;
+        let v15_1789 = Self::__fma(0.15, v15_s1, 0.4);
+        let v15_1790 = self.g * v15_1789;
+        let v15_1791 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
+        let v15_1792 = v15_1791 * self.g;
+        let v15_1793 = Self::__fma(
             self.m3 * self.g,
-            v12_1514,
+            v15_1785,
             Self::__fma(
                 1.3,
-                v12_1521,
-                Self::__fma(1.4, v12_1519, Self::__fma(0.7, v12_1517, 0.9 * self.g)),
+                v15_1792,
+                Self::__fma(1.4, v15_1790, Self::__fma(0.7, v15_1788, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v12_1522])
+        <::nalgebra::SVector<f64, 1>>::from([v15_1793])
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
@@ -3909,40 +4647,40 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v13_s0, v13_c0) = Self::__sin_cos(q[0]);
-        let (v13_s2, v13_c2) = Self::__sin_cos(q[1]);
-        let (v13_s4, v13_c4) = Self::__sin_cos(q[2]);
-        let v13_6 = v13_s2 * v13_s4;
-        let v13_10 = v13_c2 * v13_c0;
-        let v13_12 = Self::__fma(v13_c4, v13_10, -(v13_c0) * v13_6);
-        let v13_14 = -(v13_s0);
-        let v13_16 = v13_s2 * v13_c4;
-        let v13_18 = Self::__fma(-(v13_c0), v13_16, -(v13_s4) * v13_10);
-        let v13_20 = Self::__fma(0.25, v13_12, Self::__fma(0.3, v13_10, 0.15 * v13_s0));
-        let v13_21 = v13_c2 * v13_s0;
-        let v13_24 = Self::__fma(-(v13_s0), v13_6, v13_c4 * v13_21);
-        let v13_27 = Self::__fma(-(v13_s4), v13_21, -(v13_s0) * v13_16);
-        let v13_29 = Self::__fma(
+        let (v16_s0, v16_c0) = Self::__sin_cos(q[0]);
+        let (v16_s2, v16_c2) = Self::__sin_cos(q[1]);
+        let (v16_s4, v16_c4) = Self::__sin_cos(q[2]);
+        let v16_6 = v16_s2 * v16_s4;
+        let v16_10 = v16_c2 * v16_c0;
+        let v16_12 = Self::__fma(v16_c4, v16_10, -(v16_c0) * v16_6);
+        let v16_14 = -(v16_s0);
+        let v16_16 = v16_s2 * v16_c4;
+        let v16_18 = Self::__fma(-(v16_c0), v16_16, -(v16_s4) * v16_10);
+        let v16_20 = Self::__fma(0.25, v16_12, Self::__fma(0.3, v16_10, 0.15 * v16_s0));
+        let v16_21 = v16_c2 * v16_s0;
+        let v16_24 = Self::__fma(-(v16_s0), v16_6, v16_c4 * v16_21);
+        let v16_27 = Self::__fma(-(v16_s4), v16_21, -(v16_s0) * v16_16);
+        let v16_29 = Self::__fma(
             0.3,
-            v13_21,
-            Self::__fma(0.25, v13_24, (-0.15) * v13_c0),
+            v16_21,
+            Self::__fma(0.25, v16_24, (-0.15) * v16_c0),
         );
-        let v13_32 = Self::__fma(v13_c2, v13_s4, v13_16);
-        let v13_36 = Self::__fma(v13_c2, v13_c4, -v13_6);
-        let v13_37 = Self::__fma(0.25, v13_32, Self::__fma(0.3, v13_s2, 0.4));
+        let v16_32 = Self::__fma(v16_c2, v16_s4, v16_16);
+        let v16_36 = Self::__fma(v16_c2, v16_c4, -v16_6);
+        let v16_37 = Self::__fma(0.25, v16_32, Self::__fma(0.3, v16_s2, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v13_12;
-            m[(0, 1)] = v13_14;
-            m[(0, 2)] = v13_18;
-            m[(0, 3)] = v13_20;
-            m[(1, 0)] = v13_24;
-            m[(1, 1)] = v13_c0;
-            m[(1, 2)] = v13_27;
-            m[(1, 3)] = v13_29;
-            m[(2, 0)] = v13_32;
-            m[(2, 2)] = v13_36;
-            m[(2, 3)] = v13_37;
+            m[(0, 0)] = v16_12;
+            m[(0, 1)] = v16_14;
+            m[(0, 2)] = v16_18;
+            m[(0, 3)] = v16_20;
+            m[(1, 0)] = v16_24;
+            m[(1, 1)] = v16_c0;
+            m[(1, 2)] = v16_27;
+            m[(1, 3)] = v16_29;
+            m[(2, 0)] = v16_32;
+            m[(2, 2)] = v16_36;
+            m[(2, 3)] = v16_37;
             m[(3, 3)] = 1.0;
             m
         }
@@ -3955,50 +4693,50 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v14_s0, v14_c0) = Self::__sin_cos(q[0]);
-        let (v14_s2, v14_c2) = Self::__sin_cos(q[2]);
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
-        let v14_7 = v14_c4 * v14_s0;
-        let v14_11 = v14_s4 * v14_s2;
-        let v14_13 = Self::__fma(-(v14_s0), v14_11, v14_c2 * v14_7);
-        let v14_15 = Self::__fma(
+        let (v17_s0, v17_c0) = Self::__sin_cos(q[0]);
+        let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
+        let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
+        let v17_7 = v17_c4 * v17_s0;
+        let v17_11 = v17_s4 * v17_s2;
+        let v17_13 = Self::__fma(-(v17_s0), v17_11, v17_c2 * v17_7);
+        let v17_15 = Self::__fma(
             (-0.3),
-            v14_7,
-            Self::__fma((-0.25), v14_13, 0.15 * v14_c0),
+            v17_7,
+            Self::__fma((-0.25), v17_13, 0.15 * v17_c0),
         );
-        let v14_18 = Self::__fma(v14_s4, v14_c2, v14_c4 * v14_s2);
-        let v14_19 = Self::__fma(0.25, v14_18, 0.3 * v14_s4);
-        let v14_20 = -(v14_c0 * v14_19);
-        let v14_21 = -(0.25 * v14_c0 * v14_18);
-        let v14_23 = v14_c4 * v14_c0;
-        let v14_27 = Self::__fma(v14_c2, v14_23, -(v14_c0) * v14_11);
-        let v14_28 = Self::__fma(0.25, v14_27, Self::__fma(0.3, v14_23, 0.15 * v14_s0));
-        let v14_29 = -(v14_s0 * v14_19);
-        let v14_30 = -(0.25 * v14_s0 * v14_18);
-        let v14_31 = Self::__fma(
+        let v17_18 = Self::__fma(v17_s4, v17_c2, v17_c4 * v17_s2);
+        let v17_19 = Self::__fma(0.25, v17_18, 0.3 * v17_s4);
+        let v17_20 = -(v17_c0 * v17_19);
+        let v17_21 = -(0.25 * v17_c0 * v17_18);
+        let v17_23 = v17_c4 * v17_c0;
+        let v17_27 = Self::__fma(v17_c2, v17_23, -(v17_c0) * v17_11);
+        let v17_28 = Self::__fma(0.25, v17_27, Self::__fma(0.3, v17_23, 0.15 * v17_s0));
+        let v17_29 = -(v17_s0 * v17_19);
+        let v17_30 = -(0.25 * v17_s0 * v17_18);
+        let v17_31 = Self::__fma(
             0.3,
-            v14_7,
-            Self::__fma(0.25, v14_13, (-0.15) * v14_c0),
+            v17_7,
+            Self::__fma(0.25, v17_13, (-0.15) * v17_c0),
         );
-        let v14_34 = Self::__fma(v14_c0, v14_28, v14_s0 * v14_31);
-        let v14_35 = v14_13 * v14_s0;
-        let v14_36 = v14_c0 * v14_27;
-        let v14_37 = Self::__fma(0.25, v14_36, 0.25 * v14_35);
-        let v14_38 = -(v14_c0);
+        let v17_34 = Self::__fma(v17_c0, v17_28, v17_s0 * v17_31);
+        let v17_35 = v17_13 * v17_s0;
+        let v17_36 = v17_c0 * v17_27;
+        let v17_37 = Self::__fma(0.25, v17_36, 0.25 * v17_35);
+        let v17_38 = -(v17_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v14_15;
-            m[(0, 1)] = v14_20;
-            m[(0, 2)] = v14_21;
-            m[(1, 0)] = v14_28;
-            m[(1, 1)] = v14_29;
-            m[(1, 2)] = v14_30;
-            m[(2, 1)] = v14_34;
-            m[(2, 2)] = v14_37;
-            m[(3, 1)] = v14_s0;
-            m[(3, 2)] = v14_s0;
-            m[(4, 1)] = v14_38;
-            m[(4, 2)] = v14_38;
+            m[(0, 0)] = v17_15;
+            m[(0, 1)] = v17_20;
+            m[(0, 2)] = v17_21;
+            m[(1, 0)] = v17_28;
+            m[(1, 1)] = v17_29;
+            m[(1, 2)] = v17_30;
+            m[(2, 1)] = v17_34;
+            m[(2, 2)] = v17_37;
+            m[(3, 1)] = v17_s0;
+            m[(3, 2)] = v17_s0;
+            m[(4, 1)] = v17_38;
+            m[(4, 2)] = v17_38;
             m[(5, 0)] = 1.0;
             m
         }
@@ -4011,38 +4749,38 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[0]);
-        let (v15_s3, v15_c3) = Self::__sin_cos(q[3]);
-        let v15_5 = v15_c0 * v15_s3;
-        let v15_7 = v15_c3 * v15_c0;
-        let v15_11 = Self::__fma(
+        let (v18_s0, v18_c0) = Self::__sin_cos(q[0]);
+        let (v18_s3, v18_c3) = Self::__sin_cos(q[3]);
+        let v18_5 = v18_c0 * v18_s3;
+        let v18_7 = v18_c3 * v18_c0;
+        let v18_11 = Self::__fma(
             q[4],
-            v15_7,
-            Self::__fma((-0.1), v15_s0, (-0.3) * v15_5),
+            v18_7,
+            Self::__fma((-0.1), v18_s0, (-0.3) * v18_5),
         );
-        let v15_12 = -(v15_c0);
-        let v15_13 = v15_s0 * v15_s3;
-        let v15_14 = v15_c3 * v15_s0;
-        let v15_17 = Self::__fma(
+        let v18_12 = -(v18_c0);
+        let v18_13 = v18_s0 * v18_s3;
+        let v18_14 = v18_c3 * v18_s0;
+        let v18_17 = Self::__fma(
             q[4],
-            v15_14,
-            Self::__fma((-0.3), v15_13, 0.1 * v15_c0),
+            v18_14,
+            Self::__fma((-0.3), v18_13, 0.1 * v18_c0),
         );
-        let v15_19 = -(v15_c3);
-        let v15_21 = Self::__fma(v15_s3, q[4], Self::__fma(0.3, v15_c3, 0.4));
+        let v18_19 = -(v18_c3);
+        let v18_21 = Self::__fma(v18_s3, q[4], Self::__fma(0.3, v18_c3, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v15_s0;
-            m[(0, 1)] = v15_5;
-            m[(0, 2)] = v15_7;
-            m[(0, 3)] = v15_11;
-            m[(1, 0)] = v15_12;
-            m[(1, 1)] = v15_13;
-            m[(1, 2)] = v15_14;
-            m[(1, 3)] = v15_17;
-            m[(2, 1)] = v15_19;
-            m[(2, 2)] = v15_s3;
-            m[(2, 3)] = v15_21;
+            m[(0, 0)] = v18_s0;
+            m[(0, 1)] = v18_5;
+            m[(0, 2)] = v18_7;
+            m[(0, 3)] = v18_11;
+            m[(1, 0)] = v18_12;
+            m[(1, 1)] = v18_13;
+            m[(1, 2)] = v18_14;
+            m[(1, 3)] = v18_17;
+            m[(2, 1)] = v18_19;
+            m[(2, 2)] = v18_s3;
+            m[(2, 3)] = v18_21;
             m[(3, 3)] = 1.0;
             m
         }
@@ -4055,37 +4793,37 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[0]);
-        let (v16_s3, v16_c3) = Self::__sin_cos(q[3]);
-        let v16_5 = v16_s0 * v16_s3;
-        let v16_8 = v16_c3 * v16_s0;
-        let v16_9 = q[4] * v16_8;
-        let v16_10 = Self::__fma(0.3, v16_5, Self::__fma((-0.1), v16_c0, -v16_9));
-        let v16_13 = Self::__fma(v16_s3, q[4], 0.3 * v16_c3);
-        let v16_14 = -(v16_c0 * v16_13);
-        let v16_15 = v16_c3 * v16_c0;
-        let v16_17 = v16_c0 * v16_s3;
-        let v16_19 = Self::__fma(
+        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
+        let (v19_s3, v19_c3) = Self::__sin_cos(q[3]);
+        let v19_5 = v19_s0 * v19_s3;
+        let v19_8 = v19_c3 * v19_s0;
+        let v19_9 = q[4] * v19_8;
+        let v19_10 = Self::__fma(0.3, v19_5, Self::__fma((-0.1), v19_c0, -v19_9));
+        let v19_13 = Self::__fma(v19_s3, q[4], 0.3 * v19_c3);
+        let v19_14 = -(v19_c0 * v19_13);
+        let v19_15 = v19_c3 * v19_c0;
+        let v19_17 = v19_c0 * v19_s3;
+        let v19_19 = Self::__fma(
             q[4],
-            v16_15,
-            Self::__fma((-0.1), v16_s0, (-0.3) * v16_17),
+            v19_15,
+            Self::__fma((-0.1), v19_s0, (-0.3) * v19_17),
         );
-        let v16_20 = -(v16_s0 * v16_13);
-        let v16_23 = Self::__fma((-0.3), v16_5, Self::__fma(0.1, v16_c0, v16_9));
-        let v16_25 = Self::__fma(v16_23, v16_s0, v16_c0 * v16_19);
-        let v16_26 = -(v16_c0);
+        let v19_20 = -(v19_s0 * v19_13);
+        let v19_23 = Self::__fma((-0.3), v19_5, Self::__fma(0.1, v19_c0, v19_9));
+        let v19_25 = Self::__fma(v19_23, v19_s0, v19_c0 * v19_19);
+        let v19_26 = -(v19_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v16_10;
-            m[(0, 3)] = v16_14;
-            m[(0, 4)] = v16_15;
-            m[(1, 0)] = v16_19;
-            m[(1, 3)] = v16_20;
-            m[(1, 4)] = v16_8;
-            m[(2, 3)] = v16_25;
-            m[(2, 4)] = v16_s3;
-            m[(3, 3)] = v16_s0;
-            m[(4, 3)] = v16_26;
+            m[(0, 0)] = v19_10;
+            m[(0, 3)] = v19_14;
+            m[(0, 4)] = v19_15;
+            m[(1, 0)] = v19_19;
+            m[(1, 3)] = v19_20;
+            m[(1, 4)] = v19_8;
+            m[(2, 3)] = v19_25;
+            m[(2, 4)] = v19_s3;
+            m[(3, 3)] = v19_s0;
+            m[(4, 3)] = v19_26;
             m[(5, 0)] = 1.0;
             m
         }
