@@ -183,3 +183,79 @@ fn slotine_li_against_the_engine_on_the_bundled_arms() {
         }
     }
 }
+
+/// `denavit eval --qd-ref --qdd-ref` prints `Y_ref`: Y_ref·Pi = B q̈_r + C q̇_r + g + friction(q̇)
+/// with the B, C, g, tau and Pi of the same output, and Y_ref = Y at the reference q̇_r = q̇,
+/// q̈_r = q̈; a wrong count is an error naming the flag.
+#[test]
+fn eval_prints_the_slotine_li_regressor() {
+    for robot in ["tests/data/puma560_drives.toml", "examples/urdf/ur5.urdf"] {
+        let n = 6;
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:e}"))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let (q, qd, qdd) = random_state(7, n);
+        let (_, qd_r, qdd_r) = random_state(8, n);
+        let run = |qd_r: &[f64], qdd_r: &[f64]| -> serde_json::Value {
+            let args = [
+                "eval".to_string(),
+                robot.to_string(),
+                format!("--q={}", list(&q)),
+                format!("--qd={}", list(&qd)),
+                format!("--qdd={}", list(&qdd)),
+                format!("--qd-ref={}", list(qd_r)),
+                format!("--qdd-ref={}", list(qdd_r)),
+            ];
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (ok, out, err) = support::denavit(&args);
+            assert!(ok, "{err}");
+            serde_json::from_str(&out).expect("JSON")
+        };
+        let got = run(&qd_r, &qdd_r);
+        let rows = |key: &str| -> Vec<Vec<f64>> {
+            got[key]
+                .as_array()
+                .expect("rows")
+                .iter()
+                .map(support::numbers)
+                .collect()
+        };
+        let (b, c, y_ref) = (rows("B"), rows("C"), rows("Y_ref"));
+        let (g, tau, pi) = (
+            support::numbers(&got["g"]),
+            support::numbers(&got["tau"]),
+            support::numbers(&got["Pi"]),
+        );
+        let times = |m: &[Vec<f64>], v: &[f64], i: usize| -> f64 {
+            (0..v.len()).map(|j| m[i][j] * v[j]).sum()
+        };
+        let want: Vec<f64> = (0..n)
+            .map(|i| {
+                let friction = tau[i] - times(&b, &qdd, i) - times(&c, &qd, i) - g[i];
+                times(&b, &qdd_r, i) + times(&c, &qd_r, i) + g[i] + friction
+            })
+            .collect();
+        let y_pi: Vec<f64> = (0..n).map(|i| times(&y_ref, &pi, i)).collect();
+        let e = rel_err(&y_pi, &want, 1.0);
+        assert!(e < 1e-9, "{robot}: Y_ref Pi: {e:e}");
+        let at_state = run(&qd, &qdd);
+        let e = rel_err(
+            &support::numbers(&at_state["Y_ref"]),
+            &support::numbers(&at_state["Y"]),
+            1.0,
+        );
+        assert!(e < 1e-12, "{robot}: Y_ref at the state against Y: {e:e}");
+    }
+    let (ok, _, err) = support::denavit(&[
+        "eval",
+        "examples/puma560.toml",
+        "--q",
+        "0,0,0,0,0,0",
+        "--qd-ref",
+        "1",
+    ]);
+    assert!(!ok && err.contains("--qd-ref has 1 values"), "{err}");
+}

@@ -59,6 +59,13 @@ pub struct EvalArgs {
     /// Joint torques: also print `qdd_forward`, the forward dynamics B⁻¹(tau − C qd − g − friction).
     #[arg(long, allow_hyphen_values = true, value_name = "T1,...")]
     tau: Option<String>,
+    /// Reference velocities q̇_r: also print `Y_ref`, the Slotine–Li regressor with
+    /// Y_ref·Pi = B qdd_r + C(q, qd) qd_r + g + friction(qd) (default: zeros).
+    #[arg(long, allow_hyphen_values = true, value_name = "QD_R1,...")]
+    qd_ref: Option<String>,
+    /// Reference accelerations q̈_r for `Y_ref` (default: zeros).
+    #[arg(long, allow_hyphen_values = true, value_name = "QDD_R1,...")]
+    qdd_ref: Option<String>,
 }
 
 pub fn run(args: &EvalArgs) -> Result<String, String> {
@@ -111,16 +118,7 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
     let m = d.eval(&values).map_err(|u| u.to_string())?;
     let linear = LinearModel::derive(&robot, options, parameterisation(p))?;
     let mut ev = Evaluator::new(values.iter().copied());
-    let regressor = linear
-        .regressor
-        .iter()
-        .map(|r| {
-            r.iter()
-                .map(|e| ev.eval(*e))
-                .collect::<Result<Vec<f64>, _>>()
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|u| u.to_string())?;
+    let regressor = eval_matrix(&mut ev, &linear.regressor)?;
     let parameters = linear
         .parameter_values(&values)
         .map_err(|u| u.to_string())?;
@@ -136,6 +134,18 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
             }
             extras.push((key, rows));
         }
+    }
+    if args.qd_ref.is_some() || args.qdd_ref.is_some() {
+        let qd_r = vector("qd-ref", args.qd_ref.as_deref(), n)?;
+        let qdd_r = vector("qdd-ref", args.qdd_ref.as_deref(), n)?;
+        let y_ref = crate::dynamics::slotine_li::slotine_li_regressor(&robot, &linear, options);
+        let mut reference = values.clone();
+        reference.extend(robot.qd_ref().into_iter().zip(qd_r));
+        reference.extend(robot.qdd_ref().into_iter().zip(qdd_r));
+        extras.push((
+            "Y_ref",
+            eval_matrix(&mut Evaluator::new(reference), &y_ref)?,
+        ));
     }
     if let Some(text) = &args.tau {
         let tau_in = vector("tau", Some(text), n)?;
@@ -164,6 +174,18 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         &frame_poses(&robot, &values)?,
     )
     .map(|s| s + "\n")
+}
+
+/// Every entry of a matrix of expressions as a number.
+fn eval_matrix(ev: &mut Evaluator, m: &[Vec<crate::expr::Expr>]) -> Result<Vec<Vec<f64>>, String> {
+    m.iter()
+        .map(|r| {
+            r.iter()
+                .map(|e| ev.eval(*e))
+                .collect::<Result<Vec<f64>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|u| u.to_string())
 }
 
 /// A frame's name and its pose as rows.

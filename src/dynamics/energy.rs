@@ -81,7 +81,7 @@ pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Ex
             };
             let axis = |a: usize| [0, 1, 2].map(|i| t.rot[i][a]);
             vec![match p.kind {
-                Kind::M => along(t.pos.clone()),
+                Kind::M => along(t.pos),
                 Kind::MX => along(axis(0)),
                 Kind::MY => along(axis(1)),
                 Kind::MZ => along(axis(2)),
