@@ -152,7 +152,8 @@ pub fn robot_code(
     }
     pose.extend([Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
     let (leaves, leaf_kinematics) = outputs::leaf_kinematics(robot, &chain, &frames);
-    let (kinetic, potential) = outputs::energies(&chain, &frames, &mass_matrix, &qd);
+    let (kinetic, potential) =
+        crate::dynamics::energy::energies(&chain, &frames, &mass_matrix, &qd);
     let jac = end_effector_jacobian(&chain, &frames);
     let jacobian: Vec<Expr> = (0..6)
         .flat_map(|r| jac.iter().map(move |col| col[r]))

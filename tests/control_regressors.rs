@@ -259,3 +259,118 @@ fn eval_prints_the_slotine_li_regressor() {
     ]);
     assert!(!ok && err.contains("--qd-ref has 1 values"), "{err}");
 }
+
+/// `derive --only Cqd,dtau,Y_ref,energy` in JSON, parsed back and checked exactly against the
+/// seed's quantities of the same output: C q̇ = C·q̇, ∂τ/∂q and ∂τ/∂q̇ of τ, Y_ref = Y at the state,
+/// T = ½q̇ᵀBq̇ = Y_T·Π, ∂U/∂q = ∂(Y_U·Π)/∂q = g; and the text and LaTeX reports of the PR arm
+/// (a snapshot).
+#[test]
+fn derive_prints_the_further_quantities() {
+    use denavit::expr::{equivalent, parse};
+    // The numeric URDF in the standard parameters, so that B and Π are in the same symbols.
+    for (robot, parameters) in [
+        ("examples/pr_arm.toml", "file"),
+        ("examples/urdf/double_pendulum_continuous.urdf", "standard"),
+    ] {
+        let out = support::json(&[
+            "derive",
+            robot,
+            "--only",
+            "B,C,g,tau,Y,Cqd,dtau,Y_ref,energy",
+            "--parameters",
+            parameters,
+        ]);
+        let ex = |v: &serde_json::Value| parse(v.as_str().expect("a string")).expect("parses");
+        let vector =
+            |k: &str| -> Vec<Expr> { out[k].as_array().expect(k).iter().map(ex).collect() };
+        let matrix = |k: &str| -> Vec<Vec<Expr>> {
+            out[k]
+                .as_array()
+                .expect(k)
+                .iter()
+                .map(|r| r.as_array().expect("row").iter().map(ex).collect())
+                .collect()
+        };
+        let r = Robot::from_file(support::root().join(robot)).expect("reads");
+        let n = r.dof();
+        let (q, qd, qdd) = (sym(r.q()), sym(r.qd()), sym(r.qdd()));
+        let (b, c, g, tau) = (matrix("B"), matrix("C"), vector("g"), vector("tau"));
+        let (y, pi) = (matrix("Y"), vector("Pi"));
+        let (cqd, dq, dqd, y_ref) = (
+            vector("Cqd"),
+            matrix("dtau_dq"),
+            matrix("dtau_dqd"),
+            matrix("Y_ref"),
+        );
+        let (t, u) = (ex(&out["T"]), ex(&out["U"]));
+        let (y_t, y_u) = (vector("Y_T"), vector("Y_U"));
+        let mut at_state = Substitution::new(
+            r.qd_ref()
+                .into_iter()
+                .zip(qd.iter().copied())
+                .chain(r.qdd_ref().into_iter().zip(qdd.iter().copied()))
+                .collect(),
+        );
+        let mut kinetic = Vec::new();
+        for i in 0..n {
+            let c_qd = Expr::add_all((0..n).map(|j| c[i][j] * qd[j]).collect::<Vec<_>>());
+            assert!(equivalent(cqd[i], c_qd), "{robot}: Cqd{}", i + 1);
+            for k in 0..n {
+                let (sq, sqd) = (q[k].as_symbol().unwrap(), qd[k].as_symbol().unwrap());
+                assert!(
+                    equivalent(dq[i][k], Derivative::new(sq).of(tau[i])),
+                    "{robot}: dtau_dq"
+                );
+                assert!(
+                    equivalent(dqd[i][k], Derivative::new(sqd).of(tau[i])),
+                    "{robot}: dtau_dqd"
+                );
+                kinetic.push(b[i][k] * qd[i] * qd[k]);
+            }
+            for k in 0..pi.len() {
+                assert!(
+                    equivalent(at_state.apply(y_ref[i][k]), y[i][k]),
+                    "{robot}: Y_ref at the state"
+                );
+            }
+        }
+        let half = denavit::expr::Rational::new(1, 2);
+        let kinetic = Expr::add_all(kinetic).scale(&half);
+        assert!(equivalent(t, kinetic), "{robot}: T");
+        assert!(equivalent(dot(&y_t, &pi), kinetic), "{robot}: Y_T Pi");
+        for (i, qi) in r.q().into_iter().enumerate() {
+            assert!(
+                equivalent(Derivative::new(qi).of(u), g[i]),
+                "{robot}: dU/dq"
+            );
+            assert!(
+                equivalent(Derivative::new(qi).of(dot(&y_u, &pi)), g[i]),
+                "{robot}: d(Y_U Pi)/dq"
+            );
+        }
+    }
+    let only = "Cqd,dtau,Y_ref,energy";
+    let (ok, text, err) = support::denavit(&["derive", "examples/pr_arm.toml", "--only", only]);
+    assert!(ok, "{err}");
+    let (ok, latex, err) = support::denavit(&[
+        "derive",
+        "examples/pr_arm.toml",
+        "--only",
+        only,
+        "--format",
+        "latex",
+    ]);
+    assert!(ok, "{err}");
+    support::snapshot_settings(
+        "derive",
+        "derive examples/pr_arm.toml --only Cqd,dtau,Y_ref,energy",
+    )
+    .bind(|| {
+        insta::assert_snapshot!("pr_arm__further_quantities", format!("{text}\n{latex}"));
+    });
+    let (ok, _, err) = support::denavit(&["derive", "examples/pr_arm.toml", "--only", "qdd"]);
+    assert!(
+        !ok && err.contains("unknown quantity `qdd`") && err.contains("Y_ref"),
+        "{err}"
+    );
+}

@@ -4,7 +4,10 @@ use super::{parameterisation, Format, Parameters};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::regressor::with_standard_parameters;
 use crate::dynamics::{Dynamics, Options};
-use crate::output::{json_symbolic, latex, text, Quantity};
+use crate::expr::{Derivative, Expr, Normalizer};
+use crate::model::Robot;
+use crate::output::extra::{extras_latex, extras_text, Extra, Shape};
+use crate::output::{json_symbolic, latex, latex_names, text, Quantity};
 
 pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
     match only {
@@ -34,7 +37,8 @@ pub fn run(
         coriolis: !no_coriolis,
     };
     let parameters = parameterisation(p);
-    let linear = if only.contains(&Quantity::Y) {
+    let needs_linear = [Quantity::Y, Quantity::SlotineLi, Quantity::Energy];
+    let linear = if needs_linear.iter().any(|q| only.contains(q)) {
         Some(LinearModel::derive(&file_robot, options, parameters)?.normal_form())
     } else {
         None
@@ -43,13 +47,151 @@ pub fn run(
     let robot = if parameters == Parameterisation::Standard {
         with_standard_parameters(&file_robot)
     } else {
-        file_robot
+        file_robot.clone()
     };
     let d = Dynamics::derive(&robot, options).normal_form(&robot);
+    let extras = further(&file_robot, &robot, &d, linear.as_ref(), options, &only);
     let linear = linear.as_ref();
     Ok(match format {
-        Format::Text => text(&robot, &d, linear, &only),
-        Format::Latex => latex(&robot, &d, linear, &only),
-        Format::Json => json_symbolic(&robot, &d, linear, &only) + "\n",
+        Format::Text => text(&robot, &d, linear, &only) + &extras_text(&extras),
+        Format::Latex => {
+            latex(&robot, &d, linear, &only) + &extras_latex(&extras, &latex_names(&robot))
+        }
+        Format::Json => json_symbolic(&robot, &d, linear, &only, &extras) + "\n",
     })
+}
+
+/// The selected quantities beyond the seed's, in normal form: C q̇ and the derivatives of τ from
+/// the model `d` (in the parameters of Π), the Slotine–Li and energy regressors from the file's
+/// robot and Π, T and U from `robot`.
+fn further(
+    file_robot: &Robot,
+    robot: &Robot,
+    d: &Dynamics,
+    linear: Option<&LinearModel>,
+    options: Options,
+    only: &[Quantity],
+) -> Vec<Extra> {
+    let mut nf = Normalizer::new();
+    let mut nf_rows = |m: Vec<Vec<Expr>>| -> Vec<Vec<Expr>> {
+        m.into_iter()
+            .map(|r| r.into_iter().map(|e| nf.normalize(e)).collect())
+            .collect()
+    };
+    let sym =
+        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd) = (sym(robot.q()), sym(robot.qd()));
+    let n = robot.dof();
+    let mut out = Vec::new();
+    for quantity in only.iter().filter(|q| !q.is_seed()) {
+        match quantity {
+            Quantity::CoriolisVector => {
+                let cqd = (0..n)
+                    .map(|i| {
+                        Expr::add_all(
+                            (0..n)
+                                .map(|j| d.coriolis_matrix[i][j] * qd[j])
+                                .collect::<Vec<_>>(),
+                        )
+                    })
+                    .collect();
+                out.push(Extra {
+                    key: "Cqd",
+                    title: "C(q, qd) qd",
+                    text: "cqd",
+                    latex: "(C\\dot{q})",
+                    shape: Shape::Vector,
+                    rows: nf_rows(vec![cqd]),
+                });
+            }
+            Quantity::Derivatives => {
+                for (key, title, text, latex, vars) in [
+                    (
+                        "dtau_dq",
+                        "dtau/dq",
+                        "dtau_dq",
+                        "\\left(\\partial\\tau/\\partial q\\right)",
+                        robot.q(),
+                    ),
+                    (
+                        "dtau_dqd",
+                        "dtau/dqd",
+                        "dtau_dqd",
+                        "\\left(\\partial\\tau/\\partial\\dot{q}\\right)",
+                        robot.qd(),
+                    ),
+                ] {
+                    let mut columns: Vec<Derivative> =
+                        vars.into_iter().map(Derivative::new).collect();
+                    let rows = (0..n)
+                        .map(|i| columns.iter_mut().map(|c| c.of(d.tau[i])).collect())
+                        .collect();
+                    out.push(Extra {
+                        key,
+                        title,
+                        text,
+                        latex,
+                        shape: Shape::Matrix,
+                        rows: nf_rows(rows),
+                    });
+                }
+            }
+            Quantity::SlotineLi => {
+                let Some(m) = linear else { continue };
+                let rows =
+                    crate::dynamics::slotine_li::slotine_li_regressor(file_robot, m, options);
+                out.push(Extra {
+                    key: "Y_ref",
+                    title: "Y_ref(q, qd, qd_r, qdd_r), the Slotine-Li regressor: Y_ref*Pi = B qdd_r + C qd_r + g + friction(qd)",
+                    text: "y_ref",
+                    latex: "y^{r}",
+                    shape: Shape::Matrix,
+                    rows: nf_rows(rows),
+                });
+            }
+            Quantity::Energy => {
+                use crate::dynamics::energy as e;
+                let chain = robot.chain();
+                let frames = crate::kinematics::forward_kinematics(&chain, &q);
+                let (t, u) = e::energies(&chain, &frames, &d.mass_matrix, &qd);
+                out.push(Extra {
+                    key: "T",
+                    title: "kinetic energy T(q, qd)",
+                    text: "T",
+                    latex: "T",
+                    shape: Shape::Scalar,
+                    rows: nf_rows(vec![vec![t]]),
+                });
+                out.push(Extra {
+                    key: "U",
+                    title: "potential energy U(q)",
+                    text: "U",
+                    latex: "U",
+                    shape: Shape::Scalar,
+                    rows: nf_rows(vec![vec![u]]),
+                });
+                let Some(m) = linear else { continue };
+                let yt = e::kinetic_energy_regressor(file_robot, m);
+                let yu = e::potential_energy_regressor(file_robot, m);
+                out.push(Extra {
+                    key: "Y_T",
+                    title: "kinetic energy regressor: T = Y_T*Pi",
+                    text: "y_T",
+                    latex: "y^{T}",
+                    shape: Shape::Vector,
+                    rows: nf_rows(vec![yt]),
+                });
+                out.push(Extra {
+                    key: "Y_U",
+                    title: "potential energy regressor: U = Y_U*Pi + U0 (U0 constant)",
+                    text: "y_U",
+                    latex: "y^{U}",
+                    shape: Shape::Vector,
+                    rows: nf_rows(vec![yu]),
+                });
+            }
+            _ => {}
+        }
+    }
+    out
 }

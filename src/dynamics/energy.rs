@@ -1,4 +1,4 @@
-//! The energies as regressors in the base parameters Π of τ = Y·Π: T(q, q̇) = y_T·Π and
+//! The energies T(q, q̇) and U(q), and their regressors in the base parameters Π of τ = Y·Π: T(q, q̇) = y_T·Π and
 //! U(q) = y_U·Π + U₀ (energy is linear in the standard parameters, Gautier and Khalil 1988).
 //!
 //! - Kinetic: each link's T = ½ m v·v + h·(v × ω) + ½ ωᵀI_O ω (v its origin's velocity, all in
@@ -13,11 +13,12 @@
 use super::base::LinearModel;
 use super::newton_euler::{forward, State};
 use super::regressor::Kind;
+use crate::chain::Chain;
 use crate::expr::{Expr, Rational, Symbol};
-use crate::kinematics::forward_kinematics;
+use crate::kinematics::{com_positions, forward_kinematics, Frames};
 use crate::model::Robot;
 use crate::scalar::Trig;
-use crate::spatial::cross;
+use crate::spatial::{cross, dot};
 
 /// y_T (p entries) in the symbols of q and q̇.
 pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
@@ -90,4 +91,31 @@ pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Ex
         })
         .collect();
     linear.combine(&columns).remove(0)
+}
+
+/// T = ½ q̇ᵀB(q)q̇ (rotors included, as in B) and U = −Σ m_i g₀ᵀ p_ci (zero with every centre
+/// of mass at the base frame's origin).
+pub fn energies(
+    chain: &Chain<Expr>,
+    frames: &Frames<Expr>,
+    mass_matrix: &[Vec<Expr>],
+    qd: &[Expr],
+) -> (Expr, Expr) {
+    let mut terms = Vec::new();
+    for (i, row) in mass_matrix.iter().enumerate() {
+        for (j, b) in row.iter().enumerate() {
+            terms.push(*b * qd[i] * qd[j]);
+        }
+    }
+    let kinetic = Expr::add_all(terms).scale(&Rational::new(1, 2));
+    let coms = com_positions(chain, frames);
+    let potential = Expr::add_all(
+        chain
+            .joints
+            .iter()
+            .zip(&coms)
+            .map(|(j, p)| -(j.mass * dot(&chain.gravity, p)))
+            .collect::<Vec<_>>(),
+    );
+    (kinetic, potential)
 }

@@ -271,6 +271,17 @@ const GREEK: [&str; 24] = [
 
 /// LaTeX for a symbol name: `theta2_dd` → `\ddot{\vartheta}_{2}`, `qd1` → `\dot{q}_{1}`, `m2` → `m_{2}`.
 pub fn latex_symbol(name: &str) -> String {
+    // A reference velocity or acceleration of the Slotine–Li regressor (`qd1_r`, `theta2_d_r`).
+    if let Some(stem) = name.strip_suffix("_r") {
+        let rate = stem.ends_with("_d")
+            || stem.ends_with("_dd")
+            || stem
+                .strip_prefix("qd")
+                .is_some_and(|n| is_digits(n.trim_start_matches('d')));
+        if rate {
+            return format!("{}^{{r}}", latex_symbol(stem));
+        }
+    }
     let (stem, dots) = if let Some(s) = name.strip_suffix("_dd") {
         (s, 2)
     } else if let Some(s) = name.strip_suffix("_d") {

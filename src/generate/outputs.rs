@@ -1,11 +1,10 @@
 //! Expressions of the generated functions beyond B, C, g and τ: the derivatives of τ, the poses
-//! and Jacobians of the leaf bodies' frames, and the energies.
+//! and Jacobians of the leaf bodies' frames.
 
 use crate::chain::Chain;
-use crate::expr::{Derivative, Expr, Rational};
-use crate::kinematics::{com_positions, point_jacobian, Frames};
+use crate::expr::{Derivative, Expr};
+use crate::kinematics::{point_jacobian, Frames};
 use crate::model::{Frame, Robot};
-use crate::spatial::dot;
 
 /// ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
 /// differentiated once per variable), row-major n × 2n: row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k.
@@ -60,31 +59,4 @@ pub fn leaf_kinematics<'r>(
         })
         .collect();
     (leaves, kinematics)
-}
-
-/// T = ½ q̇ᵀB(q)q̇ (rotors included, as in B) and U = −Σ m_i g₀ᵀ p_ci (zero with every centre
-/// of mass at the base frame's origin).
-pub fn energies(
-    chain: &Chain<Expr>,
-    frames: &Frames<Expr>,
-    mass_matrix: &[Vec<Expr>],
-    qd: &[Expr],
-) -> (Expr, Expr) {
-    let mut terms = Vec::new();
-    for (i, row) in mass_matrix.iter().enumerate() {
-        for (j, b) in row.iter().enumerate() {
-            terms.push(*b * qd[i] * qd[j]);
-        }
-    }
-    let kinetic = Expr::add_all(terms).scale(&Rational::new(1, 2));
-    let coms = com_positions(chain, frames);
-    let potential = Expr::add_all(
-        chain
-            .joints
-            .iter()
-            .zip(&coms)
-            .map(|(j, p)| -(j.mass * dot(&chain.gravity, p)))
-            .collect::<Vec<_>>(),
-    );
-    (kinetic, potential)
 }

@@ -36,11 +36,12 @@ pub fn json_symbolic(
     d: &Dynamics,
     linear: Option<&LinearModel>,
     only: &[Quantity],
+    extras: &[super::extra::Extra],
 ) -> String {
     let s = |e: &crate::expr::Expr| Value::String(to_text(*e));
     let mut obj = Map::new();
     header(&mut obj, robot);
-    for q in only {
+    for q in only.iter().filter(|q| q.is_seed()) {
         let v = match q {
             Quantity::B => matrix(&d.mass_matrix, s),
             Quantity::C => matrix(&d.coriolis_matrix, s),
@@ -57,9 +58,11 @@ pub fn json_symbolic(
                 obj.insert("Pi_grouping".into(), json!(m.grouping.name()));
                 continue;
             }
+            _ => continue,
         };
         obj.insert(q.key().into(), v);
     }
+    super::extra::extras_json(&mut obj, extras);
     serde_json::to_string_pretty(&Value::Object(obj)).expect("a JSON value always serialises")
 }
 

@@ -18,6 +18,15 @@ fn block(out: &mut String, title: &str, rows: &[(String, String)]) {
     let _ = writeln!(out, "\\end{{aligned}}");
 }
 
+/// The joint variables' indices, so that sin and cos of joint i print as s_i and c_i.
+pub fn latex_names(robot: &Robot) -> LatexNames {
+    let mut names = LatexNames::default();
+    for (i, s) in robot.q().into_iter().enumerate() {
+        names.joints.insert(s, i + 1);
+    }
+    names
+}
+
 pub fn latex(
     robot: &Robot,
     d: &Dynamics,
@@ -25,14 +34,11 @@ pub fn latex(
     only: &[Quantity],
 ) -> String {
     let n = d.dof;
-    let mut names = LatexNames::default();
-    for (i, s) in robot.q().into_iter().enumerate() {
-        names.joints.insert(s, i + 1);
-    }
+    let names = latex_names(robot);
     let tex = |e: Expr| to_latex(e, &names);
     let mut out = String::new();
     let _ = writeln!(out, "% {}: {n} joints", robot.name);
-    for q in only {
+    for q in only.iter().filter(|q| q.is_seed()) {
         match q {
             Quantity::B => {
                 let rows: Vec<_> = (0..n)
@@ -104,6 +110,7 @@ pub fn latex(
                     .collect();
                 block(&mut out, "model equations", &rows);
             }
+            _ => {}
         }
     }
     out

@@ -4,6 +4,7 @@
 //! Every printer takes the model already in normal form and a selection of quantities, and
 //! returns the whole text, so that nothing is printed when a later step fails.
 
+pub mod extra;
 #[cfg(feature = "cli")]
 pub mod force;
 #[cfg(feature = "cli")]
@@ -15,7 +16,7 @@ mod text;
 
 #[cfg(feature = "cli")]
 pub use json::{json_numeric, json_symbolic, NumericLinear};
-pub use latex::latex;
+pub use latex::{latex, latex_names};
 pub use text::text;
 
 use crate::dynamics::Dynamics;
@@ -30,9 +31,18 @@ pub enum Quantity {
     Tau,
     /// The regressor Y with the base parameters Π and their names.
     Y,
+    /// C(q, q̇)q̇ (`Cqd`).
+    CoriolisVector,
+    /// ∂τ/∂q and ∂τ/∂q̇ (`dtau_dq`, `dtau_dqd`).
+    Derivatives,
+    /// The Slotine–Li regressor (`Y_ref`).
+    SlotineLi,
+    /// T, U and their regressors (`T`, `U`, `Y_T`, `Y_U`).
+    Energy,
 }
 
 impl Quantity {
+    /// What `derive` prints without `--only`: the seed's model.
     pub const ALL: [Quantity; 5] = [
         Quantity::B,
         Quantity::C,
@@ -48,13 +58,17 @@ impl Quantity {
             "g" => Ok(Quantity::G),
             "tau" => Ok(Quantity::Tau),
             "Y" | "Pi" => Ok(Quantity::Y),
+            "Cqd" => Ok(Quantity::CoriolisVector),
+            "dtau" | "dtau_dq" | "dtau_dqd" => Ok(Quantity::Derivatives),
+            "Y_ref" => Ok(Quantity::SlotineLi),
+            "energy" | "T" | "U" => Ok(Quantity::Energy),
             other => Err(format!(
-                "unknown quantity `{other}`: expected B, C, g, tau or Y"
+                "unknown quantity `{other}`: expected B, C, g, tau, Y, Cqd, dtau, Y_ref or energy"
             )),
         }
     }
 
-    /// The JSON key.
+    /// The JSON key of the seed's quantities (the others are `extra::Extra` blocks).
     pub fn key(self) -> &'static str {
         match self {
             Quantity::B => "B",
@@ -62,7 +76,16 @@ impl Quantity {
             Quantity::G => "g",
             Quantity::Tau => "tau",
             Quantity::Y => "Y",
+            Quantity::CoriolisVector => "Cqd",
+            Quantity::Derivatives => "dtau_dq",
+            Quantity::SlotineLi => "Y_ref",
+            Quantity::Energy => "T",
         }
+    }
+
+    /// One of the seed's quantities, printed by `text`, `latex` and `json_symbolic` themselves.
+    pub fn is_seed(self) -> bool {
+        Quantity::ALL.contains(&self)
     }
 }
 

@@ -37,7 +37,7 @@ pub fn text(
         robot.name,
         names.join(", ")
     );
-    for q in only {
+    for q in only.iter().filter(|q| q.is_seed()) {
         out.push('\n');
         match q {
             Quantity::B => {
@@ -100,6 +100,7 @@ pub fn text(
                     let _ = writeln!(out, "  {} = tau{}", join_signed(&pieces), i + 1);
                 }
             }
+            _ => {}
         }
     }
     out
