@@ -21,6 +21,7 @@ pub mod force;
 #[doc(hidden)]
 pub mod fuzz;
 pub mod generate;
+pub mod identify;
 pub mod kinematics;
 pub mod linalg;
 pub mod mobile;

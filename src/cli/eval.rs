@@ -77,39 +77,7 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         vector("qd", args.qd.as_deref(), n)?,
         vector("qdd", args.qdd.as_deref(), n)?,
     );
-    let known = free_symbols(robot.constants());
-    let mut values: Vec<(Symbol, f64)> = Vec::new();
-    for item in set {
-        let (name, value) = item
-            .split_once('=')
-            .ok_or_else(|| format!("--set `{item}`: expected SYMBOL=VALUE"))?;
-        let sym = Symbol::new(name.trim());
-        if !known.contains(&sym) {
-            let list: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
-            return Err(format!(
-                "--set `{}`: not a symbol of the robot (its symbols: {})",
-                name.trim(),
-                list.join(", ")
-            ));
-        }
-        values.push((
-            sym,
-            number(value).map_err(|e| format!("--set {}: {e}", name.trim()))?,
-        ));
-    }
-    let missing: Vec<String> = known
-        .iter()
-        .filter(|s| !values.iter().any(|(v, _)| v == *s))
-        .map(|s| s.name().to_string())
-        .collect();
-    if !missing.is_empty() {
-        let hint: Vec<String> = missing.iter().map(|m| format!("--set {m}=VALUE")).collect();
-        return Err(format!(
-            "symbols without a value: {} (give them with {})",
-            missing.join(", "),
-            hint.join(" ")
-        ));
-    }
+    let mut values = symbol_values(&robot, set)?;
     values.extend(state_values(&robot, &q, &qd, &qdd));
     let options = Options {
         coriolis: !no_coriolis,
@@ -174,6 +142,48 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         &frame_poses(&robot, &values)?,
     )
     .map(|s| s + "\n")
+}
+
+/// The values `--set SYMBOL=VALUE` gives the robot's symbols: every symbol needs one, and each
+/// must be a symbol of the robot.
+pub(super) fn symbol_values(
+    robot: &crate::model::Robot,
+    set: &[String],
+) -> Result<Vec<(Symbol, f64)>, String> {
+    let known = free_symbols(robot.constants());
+    let mut values: Vec<(Symbol, f64)> = Vec::new();
+    for item in set {
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| format!("--set `{item}`: expected SYMBOL=VALUE"))?;
+        let sym = Symbol::new(name.trim());
+        if !known.contains(&sym) {
+            let list: Vec<String> = known.iter().map(|s| s.name().to_string()).collect();
+            return Err(format!(
+                "--set `{}`: not a symbol of the robot (its symbols: {})",
+                name.trim(),
+                list.join(", ")
+            ));
+        }
+        values.push((
+            sym,
+            number(value).map_err(|e| format!("--set {}: {e}", name.trim()))?,
+        ));
+    }
+    let missing: Vec<String> = known
+        .iter()
+        .filter(|s| !values.iter().any(|(v, _)| v == *s))
+        .map(|s| s.name().to_string())
+        .collect();
+    if !missing.is_empty() {
+        let hint: Vec<String> = missing.iter().map(|m| format!("--set {m}=VALUE")).collect();
+        return Err(format!(
+            "symbols without a value: {} (give them with {})",
+            missing.join(", "),
+            hint.join(" ")
+        ));
+    }
+    Ok(values)
 }
 
 /// Every entry of a matrix of expressions as a number.

@@ -4,6 +4,7 @@ mod derive;
 mod eval;
 mod force;
 mod generate;
+mod identify;
 mod mobile;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -83,6 +84,8 @@ pub enum Command {
     },
     /// Evaluate the model numerically at one state and print one JSON object.
     Eval(eval::EvalArgs),
+    /// Estimate the base parameters from measured data (least squares) and print one JSON object.
+    Identify(identify::IdentifyArgs),
     /// Interaction control: contact-task constraints and force controller design.
     #[command(subcommand)]
     Force(force::ForceCommand),
@@ -114,6 +117,7 @@ pub fn run(cli: Cli) -> Result<String, String> {
             parameters,
         } => generate::run(&robot, &output, parameters),
         Command::Eval(args) => eval::run(&args),
+        Command::Identify(args) => identify::run(&args),
         Command::Force(cmd) => force::run(cmd),
         Command::Mobile(cmd) => mobile::run(cmd),
     }

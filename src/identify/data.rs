@@ -1,0 +1,201 @@
+//! Measured data for identification: a CSV file with a header row (`t`, then per joint q, q̇, q̈
+//! and τ by their variable names, `q1`/`qd1`/`qdd1`/`tau1` or `theta2`/`theta2_d`/`theta2_dd`/
+//! `tau_theta2`), read with errors that name the row and the column; missing q̇ and q̈ columns
+//! estimated from q.
+
+use crate::model::Robot;
+
+/// The samples, one row per time: t, and per joint q, q̇, q̈, τ.
+#[derive(Clone, Debug)]
+pub struct Samples {
+    pub t: Vec<f64>,
+    pub q: Vec<Vec<f64>>,
+    pub qd: Vec<Vec<f64>>,
+    pub qdd: Vec<Vec<f64>>,
+    pub tau: Vec<Vec<f64>>,
+    /// How q̇ and q̈ were obtained when the file lacks them (None: read from the file).
+    pub estimated: Option<&'static str>,
+}
+
+/// How missing rates are estimated.
+pub const ESTIMATE: &str = "central differences of q smoothed twice (zero phase) by a centred 5-point moving average; the first and last 4 samples left out";
+
+/// Samples left out at each end when the rates are estimated.
+const TRIM: usize = 4;
+
+/// The header names of joint i's columns: [q, q̇, q̈, τ], and the numbered τ name accepted too.
+fn column_names(robot: &Robot, i: usize) -> ([String; 4], String) {
+    let j = &robot.joints[i];
+    let q = j.q.name().to_string();
+    let numbered = format!("tau{}", i + 1);
+    let tau = if q == format!("q{}", i + 1) {
+        numbered.clone()
+    } else {
+        format!("tau_{q}")
+    };
+    (
+        [q, j.qd.name().to_string(), j.qdd.name().to_string(), tau],
+        numbered,
+    )
+}
+
+/// Reads the CSV text `src` of file `file` for `robot`.
+pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, String> {
+    let mut lines = src
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| format!("{file}: empty file (expected a header row)"))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |want: &str| names.iter().position(|n| *n == want);
+    let n = robot.dof();
+    let t_col = find("t")
+        .ok_or_else(|| format!("{file}, row 1: no `t` column (the header is {header})"))?;
+    let mut cols: Vec<[Option<usize>; 4]> = Vec::with_capacity(n);
+    for i in 0..n {
+        let (want, numbered) = column_names(robot, i);
+        let mut c = [0, 1, 2, 3].map(|k| find(&want[k]));
+        if c[3].is_none() {
+            c[3] = find(&numbered);
+        }
+        for k in [0, 3] {
+            if c[k].is_none() {
+                return Err(format!(
+                    "{file}, row 1: no `{}` column (joint {}'s {})",
+                    want[k],
+                    i + 1,
+                    ["q", "", "", "torque"][k]
+                ));
+            }
+        }
+        cols.push(c);
+    }
+    let has = |k: usize| cols.iter().filter(|c| c[k].is_some()).count();
+    for (k, what) in [(1, "qd"), (2, "qdd")] {
+        if has(k) != 0 && has(k) != n {
+            return Err(format!(
+                "{file}, row 1: `{what}` columns for some joints only: give all or none"
+            ));
+        }
+    }
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (line_no, line) in lines {
+        let row = line_no + 1;
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() != names.len() {
+            return Err(format!(
+                "{file}, row {row}: {} values but the header has {} columns",
+                cells.len(),
+                names.len()
+            ));
+        }
+        let values = cells
+            .iter()
+            .enumerate()
+            .map(|(c, s)| match s.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(format!(
+                    "{file}, row {row}, column {} (`{}`): `{s}` is not a finite number",
+                    c + 1,
+                    names[c]
+                )),
+            })
+            .collect::<Result<Vec<f64>, String>>()?;
+        if let Some(prev) = rows.last() {
+            if values[t_col] <= prev[t_col] {
+                return Err(format!("{file}, row {row}, column {} (`t`): time {} does not increase (the row before has {})", t_col + 1, values[t_col], prev[t_col]));
+            }
+        }
+        rows.push(values);
+    }
+    let take = |k: usize| -> Vec<Vec<f64>> {
+        rows.iter()
+            .map(|r| {
+                cols.iter()
+                    .map(|c| c[k].map_or(f64::NAN, |x| r[x]))
+                    .collect()
+            })
+            .collect()
+    };
+    let t: Vec<f64> = rows.iter().map(|r| r[t_col]).collect();
+    let q = take(0);
+    let (mut qd, mut qdd, mut estimated) = (take(1), take(2), None);
+    if has(1) == 0 || has(2) == 0 {
+        if t.len() < 2 * TRIM + 2 {
+            return Err(format!(
+                "{file}: {} samples are too few to estimate the rates (at least {})",
+                t.len(),
+                2 * TRIM + 2
+            ));
+        }
+        let smooth = |x: &[Vec<f64>]| -> Vec<Vec<f64>> { smoothed(x) };
+        if has(1) == 0 {
+            qd = differentiate(&t, &smooth(&q));
+        }
+        if has(2) == 0 {
+            qdd = differentiate(&t, &smooth(&qd));
+        }
+        estimated = Some(ESTIMATE);
+    }
+    let mut samples = Samples {
+        t,
+        q,
+        qd,
+        qdd,
+        tau: take(3),
+        estimated,
+    };
+    if estimated.is_some() {
+        // The first and last samples' estimates are one-sided: left out of the fit.
+        let m = samples.t.len();
+        let keep = TRIM..m - TRIM;
+        samples.t = samples.t[keep.clone()].to_vec();
+        for v in [
+            &mut samples.q,
+            &mut samples.qd,
+            &mut samples.qdd,
+            &mut samples.tau,
+        ] {
+            *v = v[keep.clone()].to_vec();
+        }
+    }
+    Ok(samples)
+}
+
+/// Each column smoothed by a centred 5-point moving average, twice (zero phase), the window
+/// shrinking symmetrically at the ends.
+fn smoothed(x: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let pass = |x: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        let m = x.len();
+        (0..m)
+            .map(|k| {
+                // Symmetric about k, so that a sloped signal is not shifted near the ends.
+                let half = 2.min(k).min(m - 1 - k);
+                let (lo, hi) = (k - half, k + half);
+                let w = (hi - lo + 1) as f64;
+                (0..x[k].len())
+                    .map(|j| (lo..=hi).map(|i| x[i][j]).sum::<f64>() / w)
+                    .collect()
+            })
+            .collect()
+    };
+    let forward = pass(x);
+    let mut back: Vec<Vec<f64>> = forward.into_iter().rev().collect();
+    back = pass(&back);
+    back.into_iter().rev().collect()
+}
+
+/// dx/dt by central differences (one-sided at the ends), for uneven steps too.
+fn differentiate(t: &[f64], x: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let m = t.len();
+    (0..m)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(m - 1));
+            (0..x[k].len())
+                .map(|j| (x[b][j] - x[a][j]) / (t[b] - t[a]))
+                .collect()
+        })
+        .collect()
+}

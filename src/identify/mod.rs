@@ -1,0 +1,152 @@
+//! Identification of the base parameters Π from measured data: least squares on the regressor
+//! stacked over the samples, τ = Y(q, q̇, q̈)·Π (ordinary, or weighted by each joint's residual
+//! variance, Gautier 1997), with the standard deviations from the residual variance, each joint's
+//! residual and the condition number of the stacked regressor.
+
+pub mod data;
+
+use crate::dynamics::base::LinearModel;
+use crate::dynamics::newton_euler::State;
+use crate::dynamics::regressor::standard_regressor;
+use crate::dynamics::Options;
+use crate::expr::{Evaluator, Symbol};
+use crate::model::Robot;
+use crate::scalar::Trig;
+use data::Samples;
+use nalgebra::{DMatrix, DVector};
+
+/// The least-squares estimate.
+#[derive(Clone, Debug)]
+pub struct Estimate {
+    pub pi: Vec<f64>,
+    pub pi_std: Vec<f64>,
+    /// Per joint, the root mean square of τ − Y·Π̂ over the samples.
+    pub residual_rms: Vec<f64>,
+    /// σ_max/σ_min of the stacked (unweighted) regressor.
+    pub condition_number: f64,
+    /// The weights 1/σ_j of each joint's rows (weighted least squares only).
+    pub weights: Option<Vec<f64>>,
+}
+
+/// The base regressor stacked over the samples (joint rows of each sample together), numerically:
+/// Y_std's base columns by Newton–Euler on the numeric chain, combined by the grouping's
+/// coefficients (`LinearModel::combine`'s rule) evaluated once.
+pub fn stacked_regressor(
+    robot: &Robot,
+    linear: &LinearModel,
+    values: &[(Symbol, f64)],
+    options: Options,
+    samples: &Samples,
+) -> Result<DMatrix<f64>, String> {
+    let n = robot.dof();
+    let p = linear.parameters.len();
+    let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
+    let params = linear.base_column_parameters();
+    let mut ev = Evaluator::new(values.iter().copied());
+    let mut carried: Vec<Vec<(usize, f64)>> = Vec::with_capacity(params.len());
+    for (_, terms) in &linear.base_columns {
+        let mut c = Vec::with_capacity(terms.len());
+        for (k, e) in terms {
+            c.push((*k, ev.eval(*e).map_err(|u| u.to_string())?));
+        }
+        carried.push(c);
+    }
+    let m = samples.t.len();
+    let mut y = DMatrix::<f64>::zeros(m * n, p);
+    for s in 0..m {
+        let trig = f64::cos_sin(&samples.q[s]);
+        let x = State {
+            q: &samples.q[s],
+            trig: &trig,
+            qd: &samples.qd[s],
+            qdd: &samples.qdd[s],
+        };
+        let std = standard_regressor(&chain, &params, &x, options.coriolis);
+        for i in 0..n {
+            for (b, c) in carried.iter().enumerate() {
+                for (k, coefficient) in c {
+                    y[(s * n + i, *k)] += coefficient * std[i][b];
+                }
+            }
+        }
+    }
+    Ok(y)
+}
+
+/// Least squares on the stacked regressor `y` (rows joint by joint, n per sample) and the
+/// measured torques; `weighted` re-solves with each joint's rows scaled by 1/σ_j, σ_j² its
+/// residual variance from the ordinary solution.
+pub fn least_squares(
+    y: &DMatrix<f64>,
+    tau: &[Vec<f64>],
+    weighted: bool,
+) -> Result<Estimate, String> {
+    let n = tau.first().map_or(0, Vec::len);
+    let (rows, p) = y.shape();
+    if rows <= p {
+        return Err(format!(
+            "{} samples of {n} joints give {rows} equations for {p} base parameters: at least {} samples are needed",
+            tau.len(),
+            p / n.max(1) + 1
+        ));
+    }
+    let t = DVector::from_iterator(rows, tau.iter().flatten().copied());
+    let sv = y.clone().singular_values();
+    let (top, bottom) = (sv.max(), sv.min());
+    let condition_number = top / bottom;
+    if !(bottom > 1e-12 * top) {
+        return Err(format!(
+            "the data do not excite every base parameter (condition number of the stacked regressor {condition_number:.3e}): use a richer trajectory"
+        ));
+    }
+    let solve = |a: &DMatrix<f64>, b: &DVector<f64>| -> Result<(DVector<f64>, Vec<f64>), String> {
+        let svd = a.clone().svd(true, true);
+        let x = svd.solve(b, 1e-14 * top).map_err(|e| e.to_string())?;
+        let r = b - a * &x;
+        let sigma2 = r.norm_squared() / (a.nrows() - a.ncols()) as f64;
+        let v = svd.v_t.as_ref().expect("V computed").transpose();
+        let std = (0..a.ncols())
+            .map(|k| {
+                let s: f64 = (0..svd.singular_values.len())
+                    .map(|l| (v[(k, l)] / svd.singular_values[l]).powi(2))
+                    .sum();
+                (sigma2 * s).sqrt()
+            })
+            .collect();
+        Ok((x, std))
+    };
+    let per_joint_rms = |x: &DVector<f64>| -> Vec<f64> {
+        let r = &t - y * x;
+        let m = tau.len() as f64;
+        (0..n)
+            .map(|i| ((0..tau.len()).map(|s| r[s * n + i].powi(2)).sum::<f64>() / m).sqrt())
+            .collect()
+    };
+    let (mut pi, mut pi_std) = solve(y, &t)?;
+    let mut weights = None;
+    if weighted {
+        let rms = per_joint_rms(&pi);
+        let floor = 1e-12
+            * rms
+                .iter()
+                .cloned()
+                .fold(0.0, f64::max)
+                .max(f64::MIN_POSITIVE);
+        let w: Vec<f64> = rms.iter().map(|s| 1.0 / s.max(floor)).collect();
+        let mut a = y.clone();
+        let mut b = t.clone();
+        for r in 0..rows {
+            a.row_mut(r).scale_mut(w[r % n]);
+            b[r] *= w[r % n];
+        }
+        (pi, pi_std) = solve(&a, &b)?;
+        weights = Some(w);
+    }
+    Ok(Estimate {
+        residual_rms: per_joint_rms(&pi),
+        pi: pi.iter().copied().collect(),
+        pi_std,
+        condition_number,
+        weights,
+    })
+}

@@ -1,0 +1,182 @@
+//! `denavit identify` on synthetic measurements of the Puma 560 (tests/data/identification/, from
+//! the Robotics Toolbox: see REFDATA.md): exact data give the file's base parameters, noisy data
+//! estimates within their standard deviations that predict another trajectory's torques, rates
+//! estimated from q, and located errors for bad files.
+
+mod support;
+
+use denavit::dynamics::base::{LinearModel, Parameterisation};
+use denavit::dynamics::Options;
+use denavit::identify::data::read_samples;
+use denavit::identify::stacked_regressor;
+use serde_json::Value;
+use support::{denavit, example, numbers, root};
+
+const DATA: &str = "tests/data/identification";
+
+fn identify(extra: &[&str]) -> Value {
+    let mut args = vec!["identify", "examples/puma560.toml"];
+    args.extend(extra);
+    let (ok, out, err) = denavit(&args);
+    assert!(ok, "{err}");
+    serde_json::from_str(&out).expect("one JSON object")
+}
+
+#[test]
+fn exact_data_give_the_files_base_parameters() {
+    let got = identify(&[&format!("{DATA}/puma560_excitation_clean.csv")]);
+    let (pi, file) = (numbers(&got["Pi"]), numbers(&got["Pi_file"]));
+    assert_eq!(pi.len(), 36, "the Puma 560's 36 base parameters");
+    let e = support::rel_err(&pi, &file, 1.0);
+    assert!(e < 1e-9, "Pi against the file's: {e:e}");
+    assert!(numbers(&got["residual_rms"]).iter().all(|r| *r < 1e-9));
+    assert!(got["condition_number"].as_f64().unwrap() > 1.0);
+    assert_eq!(got["rates"], "read from the file");
+}
+
+/// From noisy torques (σ_j 1 % of each joint's range), ordinary and weighted: every estimate
+/// within 4 of its standard deviations of the true value, and the validation trajectory's
+/// torques predicted within 3 % (relative to their root mean square).
+#[test]
+fn noisy_data_predict_another_trajectory() {
+    let (_, robot) = example("puma560");
+    let linear = LinearModel::derive(&robot, Options::default(), Parameterisation::File).unwrap();
+    let path = root().join(DATA).join("puma560_validation.csv");
+    let src = std::fs::read_to_string(&path).unwrap();
+    let validation = read_samples(&robot, &src, "validation").unwrap();
+    let y = stacked_regressor(&robot, &linear, &[], Options::default(), &validation).unwrap();
+    let tau: Vec<f64> = validation.tau.iter().flatten().copied().collect();
+    for weighted in [false, true] {
+        let mut args = vec![format!("{DATA}/puma560_excitation_noisy.csv")];
+        if weighted {
+            args.push("--weighted".into());
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let got = identify(&args);
+        let (pi, std, file) = (
+            numbers(&got["Pi"]),
+            numbers(&got["Pi_std"]),
+            numbers(&got["Pi_file"]),
+        );
+        for k in 0..pi.len() {
+            let z = (pi[k] - file[k]) / std[k];
+            assert!(
+                z.abs() < 4.0,
+                "weighted {weighted}: Pi[{k}] is {z:.1} standard deviations off"
+            );
+        }
+        let predicted = &y * nalgebra::DVector::from_column_slice(&pi);
+        let err: f64 = tau
+            .iter()
+            .zip(predicted.iter())
+            .map(|(a, b)| (a - b).powi(2))
+            .sum();
+        let scale: f64 = tau.iter().map(|a| a * a).sum();
+        let rel = (err / scale).sqrt();
+        assert!(
+            rel < 0.03,
+            "weighted {weighted}: validation torques off by {:.2} %",
+            100.0 * rel
+        );
+        assert_eq!(got["weights"].is_array(), weighted);
+    }
+}
+
+/// Without qd and qdd columns the rates come from q (and the output says how): the torques are
+/// still fitted to a percent of the largest joint torque.
+#[test]
+fn rates_estimated_from_q() {
+    let src =
+        std::fs::read_to_string(root().join(DATA).join("puma560_excitation_clean.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = src.lines().map(|l| l.split(',').collect()).collect();
+    let keep: Vec<usize> = (0..rows[0].len())
+        .filter(|&i| !rows[0][i].starts_with("qd"))
+        .collect();
+    let text: String = rows
+        .iter()
+        .map(|r| keep.iter().map(|&i| r[i]).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let path = std::env::temp_dir().join(format!("denavit-noqd-{}.csv", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let got = identify(&[path.to_str().unwrap()]);
+    assert!(
+        got["rates"]
+            .as_str()
+            .unwrap()
+            .contains("central differences"),
+        "{}",
+        got["rates"]
+    );
+    let rms = numbers(&got["residual_rms"]);
+    let tau_rms: Vec<f64> = (0..6)
+        .map(|j| {
+            let col = rows[0]
+                .iter()
+                .position(|n| *n == format!("tau{}", j + 1))
+                .unwrap();
+            let v: Vec<f64> = rows[1..]
+                .iter()
+                .map(|r| r[col].parse::<f64>().unwrap())
+                .collect();
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        })
+        .collect();
+    // The wrist's torques are a thousandth of the shoulder's: the differentiation error is
+    // measured against the largest joint torque.
+    let top = tau_rms.iter().cloned().fold(0.0, f64::max);
+    for j in 0..6 {
+        assert!(
+            rms[j] < 0.01 * top,
+            "joint {}: residual {} of {top}",
+            j + 1,
+            rms[j]
+        );
+    }
+}
+
+#[test]
+fn bad_data_are_located_errors() {
+    let header = "t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tau1,tau2,tau3,tau4,tau5,tau6";
+    let row = |t: f64| format!("{t},{}", vec!["0.1"; 24].join(","));
+    let cases: Vec<(String, &str)> = vec![
+        (
+            format!("{header}\n{}\n0.1,0.2\n", row(0.0)),
+            "row 3: 2 values but the header has 25 columns",
+        ),
+        (
+            format!(
+                "{header}\n{}\n{}\n",
+                row(0.0),
+                row(0.0).replacen("0.1", "nan", 1)
+            ),
+            "row 3, column 2 (`q1`): `nan` is not a finite number",
+        ),
+        (
+            format!("{header}\n{}\n{}\n", row(0.5), row(0.2)),
+            "row 3, column 1 (`t`): time 0.2 does not increase",
+        ),
+        (
+            format!("{header}\n{}\n{}\n", row(0.0), row(0.1)),
+            "at least 7 samples are needed",
+        ),
+        (
+            format!("{}\n{}\n", header.replace(",tau3", ",torque3"), row(0.0)),
+            "row 1: no `tau3` column",
+        ),
+        (
+            format!("{}\n{}\n", header.replace(",qd2,", ",x,"), row(0.0)),
+            "`qd` columns for some joints only",
+        ),
+    ];
+    for (k, (text, want)) in cases.iter().enumerate() {
+        let path = std::env::temp_dir().join(format!("denavit-bad-{}-{k}.csv", std::process::id()));
+        std::fs::write(&path, text).unwrap();
+        let (ok, out, err) =
+            denavit(&["identify", "examples/puma560.toml", path.to_str().unwrap()]);
+        assert!(!ok && out.is_empty(), "case {k}: {out}");
+        assert!(
+            err.contains(want) && err.contains(path.to_str().unwrap()),
+            "case {k}: {err}"
+        );
+    }
+}
