@@ -3,6 +3,8 @@
 //! estimates within their standard deviations that predict another trajectory's torques, rates
 //! estimated from q, and located errors for bad files.
 
+#![allow(clippy::needless_range_loop)]
+
 mod support;
 
 use denavit::dynamics::base::{LinearModel, Parameterisation};

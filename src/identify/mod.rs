@@ -94,7 +94,7 @@ pub fn least_squares(
     let sv = y.clone().singular_values();
     let (top, bottom) = (sv.max(), sv.min());
     let condition_number = top / bottom;
-    if !(bottom > 1e-12 * top) {
+    if bottom.is_nan() || bottom <= 1e-12 * top {
         return Err(format!(
             "the data do not excite every base parameter (condition number of the stacked regressor {condition_number:.3e}): use a richer trajectory"
         ));
