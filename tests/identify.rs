@@ -182,3 +182,92 @@ fn bad_data_are_located_errors() {
         );
     }
 }
+
+/// `--consistent`: every body has m > 0 and an inertia about its centre of mass that is positive
+/// definite within the triangle inequalities, and fits the noisy data as well as least squares
+/// (each joint's residual within 1 %); `-o` writes the robot back, and the written robot predicts
+/// the validation trajectory's torques by Newton–Euler within 3 %.
+#[test]
+fn consistent_parameters_are_physical_and_written_back() {
+    let out = std::env::temp_dir().join(format!("denavit-identified-{}.toml", std::process::id()));
+    let _ = std::fs::remove_file(&out);
+    let got = identify(&[
+        &format!("{DATA}/puma560_excitation_noisy.csv"),
+        "--consistent",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let bodies = got["standard"].as_array().expect("one body per joint");
+    assert_eq!(bodies.len(), 6);
+    for (k, b) in bodies.iter().enumerate() {
+        assert!(b["mass"].as_f64().unwrap() > 0.0, "body {k}: mass");
+        let i = numbers(&b["inertia"]);
+        let m = nalgebra::Matrix3::from_row_slice(&i);
+        assert!((m - m.transpose()).amax() < 1e-12 * m.amax());
+        let mut ev: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
+        ev.sort_by(f64::total_cmp);
+        assert!(
+            ev[0] > 0.0,
+            "body {k}: inertia not positive definite: {ev:?}"
+        );
+        assert!(
+            ev[0] + ev[1] >= ev[2],
+            "body {k}: triangle inequality: {ev:?}"
+        );
+    }
+    let (ols, fit) = (
+        numbers(&got["residual_rms"]),
+        numbers(&got["consistent_residual_rms"]),
+    );
+    for j in 0..6 {
+        assert!(
+            fit[j] <= 1.01 * ols[j] + 1e-4,
+            "joint {}: {} against {}",
+            j + 1,
+            fit[j],
+            ols[j]
+        );
+    }
+    // The written robot, by the engine's Newton–Euler on the validation trajectory.
+    let src = std::fs::read_to_string(&out).expect("written");
+    let robot = denavit::model::parse_robot(&src, "identified").expect("the written robot reads");
+    let chain = robot.chain_f64(&[]).expect("numeric");
+    let validation =
+        std::fs::read_to_string(root().join(DATA).join("puma560_validation.csv")).unwrap();
+    let samples = read_samples(&robot, &validation, "validation").unwrap();
+    let (mut err, mut scale) = (0.0, 0.0);
+    for s in 0..samples.t.len() {
+        let tau = denavit::dynamics::inverse_dynamics(
+            &chain,
+            &samples.q[s],
+            &samples.qd[s],
+            &samples.qdd[s],
+            denavit::dynamics::Terms::ALL,
+        );
+        for j in 0..6 {
+            err += (tau[j] - samples.tau[s][j]).powi(2);
+            scale += samples.tau[s][j].powi(2);
+        }
+    }
+    let rel = (err / scale).sqrt();
+    assert!(
+        rel < 0.03,
+        "the written robot's validation torques are off by {:.2} %",
+        100.0 * rel
+    );
+    let _ = std::fs::remove_file(&out);
+    // A URDF is not written back, and a failed run writes nothing.
+    let urdf_out = std::env::temp_dir().join(format!(
+        "denavit-identified-{}.urdf.toml",
+        std::process::id()
+    ));
+    let (ok, _, err) = denavit(&[
+        "identify",
+        "examples/urdf/ur5.urdf",
+        &format!("{DATA}/puma560_excitation_clean.csv"),
+        "-o",
+        urdf_out.to_str().unwrap(),
+    ]);
+    assert!(!ok && !urdf_out.exists(), "{err}");
+    assert!(err.contains("-o writes TOML robot files"), "{err}");
+}

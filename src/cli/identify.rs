@@ -25,9 +25,22 @@ pub struct IdentifyArgs {
     /// standard deviation from the ordinary solution.
     #[arg(long)]
     weighted: bool,
+    /// Also fit a physically consistent set of standard parameters per body (`"standard"`):
+    /// m > 0, inertia about the centre of mass positive definite within the triangle
+    /// inequalities, friction ≥ 0.
+    #[arg(long)]
+    consistent: bool,
+    /// Write the robot file back with the consistent parameters (implies --consistent; TOML
+    /// robot files).
+    #[arg(short = 'o', long = "output", value_name = "FILE.toml")]
+    output: Option<PathBuf>,
 }
 
 pub fn run(args: &IdentifyArgs) -> Result<String, String> {
+    let file = args.robot.robot.display().to_string();
+    if args.output.is_some() && crate::model::urdf::is_urdf_path(&file) {
+        return Err(format!("{file}: -o writes TOML robot files; this robot is a URDF (use --consistent and the \"standard\" values)"));
+    }
     let robot = super::load_robot(&args.robot)?;
     let name = args.data.display().to_string();
     let src = std::fs::read_to_string(&args.data).map_err(|e| format!("{name}: {e}"))?;
@@ -62,6 +75,28 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
     if let Some(w) = &estimate.weights {
         obj.insert("weights".into(), json!(w));
     }
+    let mut written = None;
+    if args.consistent || args.output.is_some() {
+        let fit = crate::identify::consistent_fit(
+            &robot,
+            &values,
+            options,
+            &samples,
+            estimate.weights.as_deref(),
+        )
+        .map_err(|e| format!("{name}: {e}"))?;
+        obj.insert(
+            "standard".into(),
+            Value::Array(fit.bodies.iter().map(body_json).collect()),
+        );
+        obj.insert("consistent_residual_rms".into(), json!(fit.residual_rms));
+        if let Some(out) = &args.output {
+            written = Some((
+                out,
+                robot_file_with(&args.robot.robot, &robot, &values, &fit.bodies)?,
+            ));
+        }
+    }
     // The file's own values of Π, where it has numbers for them, to compare with.
     if let Ok(file) = linear.parameter_values(&values) {
         obj.insert("Pi_file".into(), json!(file));
@@ -73,5 +108,54 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
             ));
         }
     }
-    Ok(serde_json::to_string(&Value::Object(obj)).expect("finite numbers serialise") + "\n")
+    let text = serde_json::to_string(&Value::Object(obj)).expect("finite numbers serialise") + "\n";
+    // The robot file last, once everything else has succeeded.
+    if let Some((out, robot_text)) = written {
+        denavit_codegen::write_if_changed(out, &robot_text)
+            .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
+    }
+    Ok(text)
+}
+
+/// The robot file `path` with the bodies' values written in (TOML only).
+fn robot_file_with(
+    path: &std::path::Path,
+    robot: &crate::model::Robot,
+    values: &[(crate::expr::Symbol, f64)],
+    bodies: &[crate::identify::consistent::Body],
+) -> Result<String, String> {
+    let file = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+    let mut ev = crate::expr::Evaluator::new(values.iter().copied());
+    let gears = robot
+        .joints
+        .iter()
+        .map(|j| j.rotor.as_ref().map_or(Ok(1.0), |r| ev.eval(r.gear)))
+        .collect::<Result<Vec<f64>, _>>()
+        .map_err(|u| u.to_string())?;
+    crate::identify::write::with_bodies(&src, &file, bodies, &gears)
+}
+
+/// One body as DESIGN.md's `"standard"` entry: mass, com, inertia about the centre of mass,
+/// friction and rotor where the joint has them.
+fn body_json(b: &crate::identify::consistent::Body) -> Value {
+    let mut o = Map::new();
+    o.insert("mass".into(), json!(b.mass));
+    o.insert("com".into(), json!(b.com));
+    o.insert("inertia".into(), json!(b.inertia));
+    if let Some((viscous, coulomb, offset)) = b.friction {
+        let coulomb = match offset {
+            None => json!(coulomb),
+            // Fc± = Fo ± Fc.
+            Some(o) => json!([o + coulomb, o - coulomb]),
+        };
+        o.insert(
+            "friction".into(),
+            json!({"viscous": viscous, "coulomb": coulomb}),
+        );
+    }
+    if let Some(ia) = b.rotor {
+        o.insert("rotor".into(), json!({"inertia": ia}));
+    }
+    Value::Object(o)
 }

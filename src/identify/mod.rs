@@ -3,7 +3,9 @@
 //! variance, Gautier 1997), with the standard deviations from the residual variance, each joint's
 //! residual and the condition number of the stacked regressor.
 
+pub mod consistent;
 pub mod data;
+pub mod write;
 
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::newton_euler::State;
@@ -148,5 +150,87 @@ pub fn least_squares(
         pi_std,
         condition_number,
         weights,
+    })
+}
+
+/// The physically consistent fit (`consistent.rs`): the bodies, each joint's residual with them,
+/// and the standard parameters φ with their values.
+pub struct ConsistentFit {
+    pub bodies: Vec<consistent::Body>,
+    pub residual_rms: Vec<f64>,
+    pub standard: Vec<(crate::dynamics::regressor::Param, f64)>,
+}
+
+/// Fits a physically consistent set of standard parameters to the samples (rows scaled by
+/// `weights`, one per joint, when given), in the standard parameterisation whatever the file's.
+pub fn consistent_fit(
+    robot: &Robot,
+    values: &[(Symbol, f64)],
+    options: Options,
+    samples: &Samples,
+    weights: Option<&[f64]>,
+) -> Result<ConsistentFit, String> {
+    use crate::dynamics::base::Parameterisation;
+    let n = robot.dof();
+    let linear = LinearModel::derive(robot, options, Parameterisation::Standard)?;
+    let params: Vec<_> = linear.standard.iter().map(|(p, _)| *p).collect();
+    let mut ev = Evaluator::new(values.iter().copied());
+    let prior = linear
+        .standard
+        .iter()
+        .map(|(_, e)| ev.eval(*e))
+        .collect::<Result<Vec<f64>, _>>()
+        .map_err(|u| u.to_string())?;
+    // K: Π_b = Σ_s K_bs φ_s, Π linear in the standard parameters.
+    let p = linear.parameters.len();
+    let mut k = DMatrix::<f64>::zeros(p, params.len());
+    for (s, param) in params.iter().enumerate() {
+        let mut unit: Vec<(Symbol, f64)> = values.to_vec();
+        unit.extend(
+            params
+                .iter()
+                .map(|q| (q.symbol(), if q == param { 1.0 } else { 0.0 })),
+        );
+        let mut ev = Evaluator::new(unit);
+        for b in 0..p {
+            k[(b, s)] = ev.eval(linear.parameters[b]).map_err(|u| u.to_string())?;
+        }
+    }
+    let mut y = stacked_regressor(robot, &linear, values, options, samples)?;
+    let mut t = DVector::from_iterator(y.nrows(), samples.tau.iter().flatten().copied());
+    let (y0, t0) = (y.clone(), t.clone());
+    if let Some(w) = weights {
+        for r in 0..y.nrows() {
+            y.row_mut(r).scale_mut(w[r % n]);
+            t[r] *= w[r % n];
+        }
+    }
+    let svd = y.svd(true, true);
+    let u = svd.u.as_ref().expect("U computed");
+    let a = DMatrix::from_diagonal(&svd.singular_values) * svd.v_t.as_ref().expect("V computed");
+    let b = u.transpose() * &t;
+    let problem = consistent::Problem {
+        params: &params,
+        prior: &prior,
+        k: &k,
+        a: &a,
+        b: &b,
+    };
+    let (phi, bodies) = problem.solve();
+    let r = &t0 - &y0 * (&k * DVector::from_column_slice(&phi));
+    let m = samples.t.len() as f64;
+    let residual_rms = (0..n)
+        .map(|i| {
+            ((0..samples.t.len())
+                .map(|s| r[s * n + i].powi(2))
+                .sum::<f64>()
+                / m)
+                .sqrt()
+        })
+        .collect();
+    Ok(ConsistentFit {
+        bodies,
+        residual_rms,
+        standard: params.into_iter().zip(phi).collect(),
     })
 }
