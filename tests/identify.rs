@@ -271,3 +271,26 @@ fn consistent_parameters_are_physical_and_written_back() {
     assert!(!ok && !urdf_out.exists(), "{err}");
     assert!(err.contains("-o writes TOML robot files"), "{err}");
 }
+
+/// The consistent set of noise-free data reproduces the base parameters: its torques agree to
+/// 10⁻⁷ N m and its Π with the file's to 10⁻⁵ of the largest (the wrist's base parameters are
+/// weakly excited: the condition number is about 460).
+#[test]
+fn consistent_set_of_exact_data_reproduces_pi() {
+    let got = identify(&[
+        &format!("{DATA}/puma560_excitation_clean.csv"),
+        "--consistent",
+    ]);
+    let (pi, file) = (numbers(&got["Pi_consistent"]), numbers(&got["Pi_file"]));
+    let top = file.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = pi
+        .iter()
+        .zip(&file)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(
+        worst < 1e-5 * top,
+        "Pi of the consistent set off by {worst:e} of {top}"
+    );
+    let rms = numbers(&got["consistent_residual_rms"]);
+    assert!(rms.iter().all(|r| *r < 1e-7), "{rms:?}");
+}

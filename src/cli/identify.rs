@@ -90,6 +90,10 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
             Value::Array(fit.bodies.iter().map(body_json).collect()),
         );
         obj.insert("consistent_residual_rms".into(), json!(fit.residual_rms));
+        // Π of the consistent set, where Π is in the standard parameters (numeric files).
+        if linear.parameterisation == crate::dynamics::base::Parameterisation::Standard {
+            obj.insert("Pi_consistent".into(), json!(fit.pi));
+        }
         if let Some(out) = &args.output {
             written = Some((
                 out,

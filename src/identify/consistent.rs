@@ -206,13 +206,23 @@ impl Problem<'_> {
     /// The consistent standard parameters φ (in the order of `params`) and the bodies.
     pub fn solve(&self) -> (Vec<f64>, Vec<Body>) {
         let sv = self.a.clone().singular_values();
-        // Far below every identifiable direction's weight: it only chooses among the others.
-        let pull = 1e-4 * sv.min().max(1e-9 * sv.max());
         let mut theta = initial(self.params, self.prior);
+        // The pull only chooses among what the data cannot see, but it also biases what they
+        // can: it is made fainter in stages, each stage starting where the last ended.
+        for faint in [1e-4, 1e-6, 1e-8] {
+            let pull = faint * sv.min().max(1e-9 * sv.max());
+            theta = self.minimise(theta, pull);
+        }
+        let phi = standard_of(self.params, &theta);
+        (phi.clone(), bodies(self.params, &phi))
+    }
+
+    /// Levenberg–Marquardt from `theta` at one strength of the pull.
+    fn minimise(&self, mut theta: Vec<f64>, pull: f64) -> Vec<f64> {
         let mut r = self.residual(&theta, pull);
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
-        for _ in 0..400 {
+        for _ in 0..1000 {
             let n = theta.len();
             let mut jac = DMatrix::<f64>::zeros(r.len(), n);
             for c in 0..n {
@@ -244,7 +254,7 @@ impl Problem<'_> {
                 let rt = self.residual(&t, pull);
                 let ct = rt.norm_squared();
                 if ct.is_finite() && ct < cost {
-                    let done = (cost - ct) <= 1e-10 * cost;
+                    let done = (cost - ct) <= 1e-14 * cost;
                     (theta, r, cost) = (t, rt, ct);
                     lambda = (lambda / 3.0).max(1e-12);
                     improved = !done;
@@ -256,8 +266,7 @@ impl Problem<'_> {
                 break;
             }
         }
-        let phi = standard_of(self.params, &theta);
-        (phi.clone(), bodies(self.params, &phi))
+        theta
     }
 }
 

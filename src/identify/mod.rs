@@ -157,6 +157,8 @@ pub fn least_squares(
 /// and the standard parameters φ with their values.
 pub struct ConsistentFit {
     pub bodies: Vec<consistent::Body>,
+    /// The base parameters of the consistent set, in the standard parameterisation.
+    pub pi: Vec<f64>,
     pub residual_rms: Vec<f64>,
     pub standard: Vec<(crate::dynamics::regressor::Param, f64)>,
 }
@@ -229,6 +231,10 @@ pub fn consistent_fit(
         })
         .collect();
     Ok(ConsistentFit {
+        pi: (&k * DVector::from_column_slice(&phi))
+            .iter()
+            .copied()
+            .collect(),
         bodies,
         residual_rms,
         standard: params.into_iter().zip(phi).collect(),
