@@ -226,5 +226,58 @@ fn urdf(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, codegen, urdf);
+/// Identification of the Panda (7 joints, 43 base parameters) from 10 000 samples of a Fourier
+/// trajectory with the model's torques: the base model derived, the regressor stacked (numeric
+/// Newton–Euler per sample), least squares by SVD.
+fn identify(c: &mut Criterion) {
+    use denavit::dynamics::{inverse_dynamics, Terms};
+    use denavit::identify::excite::Fourier;
+    use denavit::identify::{least_squares, stacked_regressor};
+    // The samples and their torques (the robot's expressions stay in this thread's arena).
+    let samples = {
+        let robot = load("panda");
+        let n = robot.dof();
+        assert_eq!(n, 7);
+        let f = Fourier {
+            period: 50.0,
+            q0: (0..n).map(|j| 0.1 * j as f64).collect(),
+            a: (0..n)
+                .map(|j| vec![0.3, -0.2 + 0.05 * j as f64, 0.1])
+                .collect(),
+            b: (0..n)
+                .map(|j| vec![0.1 * j as f64 - 0.2, 0.25, -0.15])
+                .collect(),
+        };
+        let mut samples = f.samples(10_000);
+        let chain = robot.chain_f64(&[]).expect("numeric");
+        for s in 0..samples.t.len() {
+            samples.tau[s] = inverse_dynamics(
+                &chain,
+                &samples.q[s],
+                &samples.qd[s],
+                &samples.qdd[s],
+                Terms::ALL,
+            );
+        }
+        samples
+    };
+    let mut g = c.benchmark_group("identify");
+    g.sample_size(10);
+    g.bench_function("panda/10000_samples/derive_stack_solve", |b| {
+        b.iter_custom(|iters| {
+            fresh(iters, || {
+                let robot = load("panda");
+                let linear =
+                    LinearModel::derive(&robot, Options::default(), Parameterisation::File)
+                        .expect("derives");
+                let y = stacked_regressor(&robot, &linear, &[], Options::default(), &samples)
+                    .expect("stacks");
+                std::hint::black_box(least_squares(&y, &samples.tau, false).expect("solves"));
+            })
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, codegen, urdf, identify);
 criterion_main!(benches);

@@ -48,6 +48,10 @@ impl Rng {
         self.0 ^= self.0 << 17;
         self.0
     }
+    /// A number drawn uniformly from [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
     pub fn value(&mut self) -> Fp {
         Fp::new(self.next_u64())
     }

@@ -2,6 +2,7 @@
 
 mod derive;
 mod eval;
+mod excite;
 mod force;
 mod generate;
 mod identify;
@@ -86,6 +87,9 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Estimate the base parameters from measured data (least squares) and print one JSON object.
     Identify(identify::IdentifyArgs),
+    /// An excitation trajectory for identification (a Fourier series per joint of least
+    /// condition number within the joint limits), written as CSV.
+    Excite(excite::ExciteArgs),
     /// Interaction control: contact-task constraints and force controller design.
     #[command(subcommand)]
     Force(force::ForceCommand),
@@ -118,6 +122,7 @@ pub fn run(cli: Cli) -> Result<String, String> {
         } => generate::run(&robot, &output, parameters),
         Command::Eval(args) => eval::run(&args),
         Command::Identify(args) => identify::run(&args),
+        Command::Excite(args) => excite::run(&args),
         Command::Force(cmd) => force::run(cmd),
         Command::Mobile(cmd) => mobile::run(cmd),
     }

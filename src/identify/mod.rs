@@ -5,6 +5,7 @@
 
 pub mod consistent;
 pub mod data;
+pub mod excite;
 pub mod write;
 
 use crate::dynamics::base::LinearModel;
@@ -40,39 +41,95 @@ pub fn stacked_regressor(
     options: Options,
     samples: &Samples,
 ) -> Result<DMatrix<f64>, String> {
-    let n = robot.dof();
-    let p = linear.parameters.len();
-    let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
-    let params = linear.base_column_parameters();
-    let mut ev = Evaluator::new(values.iter().copied());
-    let mut carried: Vec<Vec<(usize, f64)>> = Vec::with_capacity(params.len());
-    for (_, terms) in &linear.base_columns {
-        let mut c = Vec::with_capacity(terms.len());
-        for (k, e) in terms {
-            c.push((*k, ev.eval(*e).map_err(|u| u.to_string())?));
+    Ok(Stacker::new(robot, linear, values, options)?.stack(samples))
+}
+
+/// The numeric pieces of the base regressor, evaluated once for many stackings.
+pub struct Stacker {
+    chain: crate::chain::Chain<f64>,
+    params: Vec<crate::dynamics::regressor::Param>,
+    /// Per base column: the base parameters it carries and the coefficients.
+    carried: Vec<Vec<(usize, f64)>>,
+    p: usize,
+    options: Options,
+}
+
+impl Stacker {
+    pub fn new(
+        robot: &Robot,
+        linear: &LinearModel,
+        values: &[(Symbol, f64)],
+        options: Options,
+    ) -> Result<Stacker, String> {
+        let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
+        let mut ev = Evaluator::new(values.iter().copied());
+        let mut carried = Vec::with_capacity(linear.base_columns.len());
+        for (_, terms) in &linear.base_columns {
+            let mut c = Vec::with_capacity(terms.len());
+            for (k, e) in terms {
+                c.push((*k, ev.eval(*e).map_err(|u| u.to_string())?));
+            }
+            carried.push(c);
         }
-        carried.push(c);
+        Ok(Stacker {
+            chain,
+            params: linear.base_column_parameters(),
+            carried,
+            p: linear.parameters.len(),
+            options,
+        })
     }
-    let m = samples.t.len();
-    let mut y = DMatrix::<f64>::zeros(m * n, p);
-    for s in 0..m {
-        let trig = f64::cos_sin(&samples.q[s]);
-        let x = State {
-            q: &samples.q[s],
-            trig: &trig,
-            qd: &samples.qd[s],
-            qdd: &samples.qdd[s],
-        };
-        let std = standard_regressor(&chain, &params, &x, options.coriolis);
-        for i in 0..n {
-            for (b, c) in carried.iter().enumerate() {
-                for (k, coefficient) in c {
-                    y[(s * n + i, *k)] += coefficient * std[i][b];
+
+    /// The stacked regressor, n rows per sample, the samples shared out among the CPU's cores.
+    pub fn stack(&self, samples: &Samples) -> DMatrix<f64> {
+        let n = self.chain.joints.len();
+        let m = samples.t.len();
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |t| t.get())
+            .min(m.div_ceil(256))
+            .max(1);
+        let chunk = m.div_ceil(threads);
+        let parts: Vec<Vec<f64>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads)
+                .map(|k| {
+                    let range = (k * chunk).min(m)..((k + 1) * chunk).min(m);
+                    scope.spawn(move || self.rows(samples, range))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("a stacking thread"))
+                .collect()
+        });
+        // Row-major rows of all parts, in sample order.
+        let flat: Vec<f64> = parts.into_iter().flatten().collect();
+        DMatrix::from_row_slice(m * n, self.p, &flat)
+    }
+
+    /// The rows of the samples in `range`, row-major.
+    fn rows(&self, samples: &Samples, range: std::ops::Range<usize>) -> Vec<f64> {
+        let n = self.chain.joints.len();
+        let mut out = vec![0.0; range.len() * n * self.p];
+        for (r, s) in range.enumerate() {
+            let trig = f64::cos_sin(&samples.q[s]);
+            let x = State {
+                q: &samples.q[s],
+                trig: &trig,
+                qd: &samples.qd[s],
+                qdd: &samples.qdd[s],
+            };
+            let std = standard_regressor(&self.chain, &self.params, &x, self.options.coriolis);
+            for i in 0..n {
+                let row = &mut out[(r * n + i) * self.p..(r * n + i + 1) * self.p];
+                for (b, c) in self.carried.iter().enumerate() {
+                    for (k, coefficient) in c {
+                        row[*k] += coefficient * std[i][b];
+                    }
                 }
             }
         }
+        out
     }
-    Ok(y)
 }
 
 /// Least squares on the stacked regressor `y` (rows joint by joint, n per sample) and the
@@ -93,7 +150,16 @@ pub fn least_squares(
         ));
     }
     let t = DVector::from_iterator(rows, tau.iter().flatten().copied());
-    let sv = y.clone().singular_values();
+    // Householder QR of the tall matrix, then the SVD of its p × p factor R: the singular values
+    // are Y's, without forming the tall U.
+    let reduce = |a: &DMatrix<f64>, b: &DVector<f64>| {
+        let qr = a.clone().qr();
+        let mut qtb = b.clone();
+        qr.q_tr_mul(&mut qtb);
+        (qr.r(), qtb.rows(0, a.ncols()).into_owned())
+    };
+    let (r0, qtb0) = reduce(y, &t);
+    let sv = r0.clone().singular_values();
     let (top, bottom) = (sv.max(), sv.min());
     let condition_number = top / bottom;
     if bottom.is_nan() || bottom <= 1e-12 * top {
@@ -101,11 +167,15 @@ pub fn least_squares(
             "the data do not excite every base parameter (condition number of the stacked regressor {condition_number:.3e}): use a richer trajectory"
         ));
     }
-    let solve = |a: &DMatrix<f64>, b: &DVector<f64>| -> Result<(DVector<f64>, Vec<f64>), String> {
-        let svd = a.clone().svd(true, true);
-        let x = svd.solve(b, 1e-14 * top).map_err(|e| e.to_string())?;
-        let r = b - a * &x;
-        let sigma2 = r.norm_squared() / (a.nrows() - a.ncols()) as f64;
+    // x from R x = Qᵀb (through R's SVD, for the rank's tolerance and the covariance).
+    let solve = |a: &DMatrix<f64>,
+                 b: &DVector<f64>,
+                 (r, qtb): (DMatrix<f64>, DVector<f64>)|
+     -> Result<(DVector<f64>, Vec<f64>), String> {
+        let svd = r.svd(true, true);
+        let x = svd.solve(&qtb, 1e-14 * top).map_err(|e| e.to_string())?;
+        let residual = b - a * &x;
+        let sigma2 = residual.norm_squared() / (a.nrows() - a.ncols()) as f64;
         let v = svd.v_t.as_ref().expect("V computed").transpose();
         let std = (0..a.ncols())
             .map(|k| {
@@ -124,7 +194,7 @@ pub fn least_squares(
             .map(|i| ((0..tau.len()).map(|s| r[s * n + i].powi(2)).sum::<f64>() / m).sqrt())
             .collect()
     };
-    let (mut pi, mut pi_std) = solve(y, &t)?;
+    let (mut pi, mut pi_std) = solve(y, &t, (r0, qtb0))?;
     let mut weights = None;
     if weighted {
         let rms = per_joint_rms(&pi);
@@ -141,7 +211,8 @@ pub fn least_squares(
             a.row_mut(r).scale_mut(w[r % n]);
             b[r] *= w[r % n];
         }
-        (pi, pi_std) = solve(&a, &b)?;
+        let reduced = reduce(&a, &b);
+        (pi, pi_std) = solve(&a, &b, reduced)?;
         weights = Some(w);
     }
     Ok(Estimate {
