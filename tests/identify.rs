@@ -294,3 +294,112 @@ fn consistent_set_of_exact_data_reproduces_pi() {
     let rms = numbers(&got["consistent_residual_rms"]);
     assert!(rms.iter().all(|r| *r < 1e-7), "{rms:?}");
 }
+
+/// `denavit excite`: a better condition number than the random start's, every sample of the CSV
+/// within the limits file's bounds, the same bytes for the same seed, torques that identify gives
+/// back the file's Π from; a bad limits file is an error naming the key.
+#[test]
+fn excite_improves_the_condition_number_within_the_limits() {
+    let dir = std::env::temp_dir();
+    let pid = std::process::id();
+    let limits = dir.join(format!("denavit-limits-{pid}.toml"));
+    std::fs::write(
+        &limits,
+        "q_min = [-1.0, -0.5, -1.2, -2.0, -1.0, -2.0]\nq_max = [1.0, 1.5, 0.8, 2.0, 1.0, 2.0]\nqd_max = [1.0, 1.0, 1.0, 2.0, 2.0, 2.0]\nqdd_max = [2.0, 2.0, 2.0, 4.0, 4.0, 4.0]\n",
+    )
+    .unwrap();
+    let run = |out: &std::path::Path| -> Value {
+        let (ok, stdout, err) = denavit(&[
+            "excite",
+            "examples/puma560.toml",
+            "--period",
+            "5",
+            "--harmonics",
+            "3",
+            "--budget",
+            "150",
+            "--seed",
+            "3",
+            "--limits",
+            limits.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(ok, "{err}");
+        serde_json::from_str(&stdout).unwrap()
+    };
+    let (a, b) = (
+        dir.join(format!("denavit-excite-{pid}-a.csv")),
+        dir.join(format!("denavit-excite-{pid}-b.csv")),
+    );
+    let got = run(&a);
+    let (c, random) = (
+        got["condition_number"].as_f64().unwrap(),
+        got["random_condition_number"].as_f64().unwrap(),
+    );
+    assert!(
+        c < random,
+        "excite: {c} against the random start's {random}"
+    );
+    run(&b);
+    let text = std::fs::read_to_string(&a).unwrap();
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&b).unwrap(),
+        "the same seed, the same trajectory"
+    );
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 1000, "5 s at 200 samples per second");
+    let (q_min, q_max) = (
+        [-1.0, -0.5, -1.2, -2.0, -1.0, -2.0],
+        [1.0, 1.5, 0.8, 2.0, 1.0, 2.0],
+    );
+    let (qd_max, qdd_max) = (
+        [1.0, 1.0, 1.0, 2.0, 2.0, 2.0],
+        [2.0, 2.0, 2.0, 4.0, 4.0, 4.0],
+    );
+    for r in &rows {
+        for j in 0..6 {
+            assert!(
+                r[1 + j] >= q_min[j] && r[1 + j] <= q_max[j],
+                "q{} = {}",
+                j + 1,
+                r[1 + j]
+            );
+            assert!(r[7 + j].abs() <= qd_max[j], "qd{} = {}", j + 1, r[7 + j]);
+            assert!(
+                r[13 + j].abs() <= qdd_max[j],
+                "qdd{} = {}",
+                j + 1,
+                r[13 + j]
+            );
+        }
+    }
+    let id = identify(&[a.to_str().unwrap()]);
+    let e = support::rel_err(&numbers(&id["Pi"]), &numbers(&id["Pi_file"]), 1.0);
+    assert!(e < 1e-9, "identified from the excitation's torques: {e:e}");
+    std::fs::write(&limits, "q_min = [-1.0, 1.0]\n").unwrap();
+    let (ok, _, err) = denavit(&[
+        "excite",
+        "examples/puma560.toml",
+        "--period",
+        "5",
+        "--harmonics",
+        "3",
+        "--limits",
+        limits.to_str().unwrap(),
+        "-o",
+        a.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("`q_min`: expected an array of 6 numbers"),
+        "{err}"
+    );
+    for p in [&limits, &a, &b] {
+        let _ = std::fs::remove_file(p);
+    }
+}
