@@ -403,3 +403,62 @@ fn excite_improves_the_condition_number_within_the_limits() {
         let _ = std::fs::remove_file(p);
     }
 }
+
+/// The Puma 560 with its drives (rotor inertias, gears, viscous and asymmetric Coulomb friction)
+/// simulated by the Robotics Toolbox (`tests/data/identification/rtb_drives.py`), 1 % torque
+/// noise: weighted least squares predicts another trajectory's torques within 3 %, every
+/// estimate within 4 standard deviations, and the consistent set has friction ≥ 0 and rotors.
+#[test]
+fn drives_identified_from_the_robotics_toolbox() {
+    let robot = support::data_robot("puma560_drives");
+    let got = {
+        let (ok, out, err) = denavit(&[
+            "identify",
+            "tests/data/puma560_drives.toml",
+            &format!("{DATA}/puma560_drives_excitation_noisy.csv"),
+            "--weighted",
+            "--consistent",
+        ]);
+        assert!(ok, "{err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    let (pi, std, file) = (
+        numbers(&got["Pi"]),
+        numbers(&got["Pi_std"]),
+        numbers(&got["Pi_file"]),
+    );
+    assert!(
+        pi.len() > 36,
+        "friction and rotor columns: {} base parameters",
+        pi.len()
+    );
+    for k in 0..pi.len() {
+        let z = (pi[k] - file[k]) / std[k];
+        assert!(
+            z.abs() < 4.0,
+            "Pi[{k}] ({}) is {z:.1} standard deviations off",
+            got["Pi_names"][k]
+        );
+    }
+    let linear = LinearModel::derive(&robot, Options::default(), Parameterisation::File).unwrap();
+    let src =
+        std::fs::read_to_string(root().join(DATA).join("puma560_drives_validation.csv")).unwrap();
+    let validation = read_samples(&robot, &src, "validation").unwrap();
+    let y = stacked_regressor(&robot, &linear, &[], Options::default(), &validation).unwrap();
+    let predicted = &y * nalgebra::DVector::from_column_slice(&pi);
+    let tau: Vec<f64> = validation.tau.iter().flatten().copied().collect();
+    let err: f64 = tau
+        .iter()
+        .zip(predicted.iter())
+        .map(|(a, b)| (a - b).powi(2))
+        .sum();
+    let rel = (err / tau.iter().map(|a| a * a).sum::<f64>()).sqrt();
+    assert!(rel < 0.03, "validation torques off by {:.2} %", 100.0 * rel);
+    for (k, b) in got["standard"].as_array().unwrap().iter().enumerate() {
+        let f = &b["friction"];
+        assert!(f["viscous"].as_f64().unwrap() >= 0.0, "body {k}: {f}");
+        let c = numbers(&f["coulomb"]);
+        assert!(c[0] - c[1] >= 0.0, "body {k}: Fc+ − Fc− = 2 Fc ≥ 0: {f}");
+        assert!(b["rotor"]["inertia"].as_f64().unwrap() >= 0.0, "body {k}");
+    }
+}
