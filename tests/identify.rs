@@ -462,3 +462,56 @@ fn drives_identified_from_the_robotics_toolbox() {
         assert!(b["rotor"]["inertia"].as_f64().unwrap() >= 0.0, "body {k}");
     }
 }
+
+/// A robot file with symbolic inertial data (the seed's PR arm): the geometry's symbols are
+/// given, the inertial ones are what is identified (Π in the file's symbols, m1 + m2, m2·l2,
+/// m2·l2² + I2); excite writes torques only when every symbol has a value.
+#[test]
+fn symbolic_inertial_data_are_identified() {
+    let dir = std::env::temp_dir();
+    let csv = dir.join(format!("denavit-pr-{}.csv", std::process::id()));
+    let geometry = ["--set", "a1=0.3", "--set", "g=9.81"];
+    let inertial = [
+        "--set", "m1=1.5", "--set", "m2=2", "--set", "l2=0.5", "--set", "I2=0.1",
+    ];
+    let mut args = vec![
+        "excite",
+        "examples/pr_arm.toml",
+        "--period",
+        "4",
+        "--harmonics",
+        "2",
+        "--budget",
+        "50",
+        "-o",
+        csv.to_str().unwrap(),
+    ];
+    args.extend(geometry);
+    let (ok, out, err) = denavit(&args);
+    assert!(ok, "{err}");
+    assert!(out.contains("\"torques\":false"), "{out}");
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().next(),
+        Some("t,q1,q2,qd1,qd2,qdd1,qdd2")
+    );
+    args.extend(inertial);
+    let (ok, _, err) = denavit(&args);
+    assert!(ok, "{err}");
+    let mut id = vec!["identify", "examples/pr_arm.toml", csv.to_str().unwrap()];
+    id.extend(geometry);
+    let (ok, out, err) = denavit(&id);
+    assert!(ok, "{err}");
+    let got: Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        got.get("Pi_file").is_none(),
+        "no values for the inertial symbols: {out}"
+    );
+    id.extend(inertial);
+    let (ok, out, err) = denavit(&id);
+    assert!(ok, "{err}");
+    let want: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(want["Pi_names"], got["Pi_names"]);
+    let e = support::rel_err(&numbers(&got["Pi"]), &numbers(&want["Pi_file"]), 1.0);
+    assert!(e < 1e-9, "Pi {} against {}", got["Pi"], want["Pi_file"]);
+    let _ = std::fs::remove_file(&csv);
+}

@@ -150,6 +150,16 @@ pub(super) fn symbol_values(
     robot: &crate::model::Robot,
     set: &[String],
 ) -> Result<Vec<(Symbol, f64)>, String> {
+    symbol_values_requiring(robot, set, &free_symbols(robot.constants()))
+}
+
+/// As `symbol_values`, with only the symbols in `required` needing a value (identification
+/// needs the geometry's; the inertial parameters are what it estimates).
+pub(super) fn symbol_values_requiring(
+    robot: &crate::model::Robot,
+    set: &[String],
+    required: &[Symbol],
+) -> Result<Vec<(Symbol, f64)>, String> {
     let known = free_symbols(robot.constants());
     let mut values: Vec<(Symbol, f64)> = Vec::new();
     for item in set {
@@ -170,7 +180,7 @@ pub(super) fn symbol_values(
             number(value).map_err(|e| format!("--set {}: {e}", name.trim()))?,
         ));
     }
-    let missing: Vec<String> = known
+    let missing: Vec<String> = required
         .iter()
         .filter(|s| !values.iter().any(|(v, _)| v == *s))
         .map(|s| s.name().to_string())

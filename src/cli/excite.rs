@@ -37,7 +37,8 @@ pub struct ExciteArgs {
     set: Vec<String>,
     #[arg(long, value_enum, default_value = "file")]
     parameters: Parameters,
-    /// The CSV to write: t, q, qd, qdd and the model's tau over one period.
+    /// The CSV to write: t, q, qd, qdd and the model's tau (when every symbol has a value) over
+    /// one period.
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
 }
@@ -105,7 +106,9 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
         Some(p) => read_limits(p, n)?,
         None => Limits::default_for(n),
     };
-    let values = super::eval::symbol_values(&robot, &args.set)?;
+    // The geometry's symbols need values; the inertial ones are what is identified.
+    let required = crate::dynamics::base::kinematic_symbols(&robot);
+    let values = super::eval::symbol_values_requiring(&robot, &args.set, &required)?;
     let options = Options::default();
     let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))?;
     let found = excite(
@@ -120,26 +123,35 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
     )?;
     let f = &found.trajectory;
     // The CSV: one period at the given rate, with the model's torques (friction included).
-    let chain = robot.chain_f64(&values).map_err(|u| u.to_string())?;
+    // Without values for the inertial symbols there are no torques to write.
+    let chain = robot.chain_f64(&values).ok();
     let m = (args.period * args.rate).round().max(1.0) as usize;
     let samples = f.samples(m);
     let mut csv = String::from("t");
-    for prefix in ["q", "qd", "qdd", "tau"] {
+    let prefixes: &[&str] = if chain.is_some() {
+        &["q", "qd", "qdd", "tau"]
+    } else {
+        &["q", "qd", "qdd"]
+    };
+    for prefix in prefixes {
         for j in 1..=n {
             let _ = write!(csv, ",{prefix}{j}");
         }
     }
     csv.push('\n');
     for i in 0..m {
-        let tau = inverse_dynamics(
-            &chain,
-            &samples.q[i],
-            &samples.qd[i],
-            &samples.qdd[i],
-            Terms::ALL,
-        );
+        let tau = chain.as_ref().map(|c| {
+            inverse_dynamics(
+                c,
+                &samples.q[i],
+                &samples.qd[i],
+                &samples.qdd[i],
+                Terms::ALL,
+            )
+        });
         let _ = write!(csv, "{}", samples.t[i]);
-        for row in [&samples.q[i], &samples.qd[i], &samples.qdd[i], &tau] {
+        let rows = [&samples.q[i], &samples.qd[i], &samples.qdd[i]];
+        for row in rows.into_iter().chain(tau.as_ref()) {
             for x in row.iter() {
                 let _ = write!(csv, ",{x:.12e}");
             }
@@ -156,6 +168,7 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
         "a": f.a,
         "b": f.b,
         "samples": m,
+        "torques": chain.is_some(),
     });
     denavit_codegen::write_if_changed(&args.output, &csv)
         .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;

@@ -45,7 +45,9 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
     let name = args.data.display().to_string();
     let src = std::fs::read_to_string(&args.data).map_err(|e| format!("{name}: {e}"))?;
     let samples = read_samples(&robot, &src, &name)?;
-    let values = super::eval::symbol_values(&robot, &args.set)?;
+    // The geometry's symbols need values; the inertial ones are what is identified.
+    let required = crate::dynamics::base::kinematic_symbols(&robot);
+    let values = super::eval::symbol_values_requiring(&robot, &args.set, &required)?;
     let options = Options::default();
     let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))?;
     let y = stacked_regressor(&robot, &linear, &values, options, &samples)?;

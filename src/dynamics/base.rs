@@ -103,7 +103,7 @@ fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
 
 /// The robot with its inertial data, friction and rotors removed: the regressor uses unit
 /// parameters, so sampling needs only the geometry.
-fn geometry_of(robot: &Robot) -> Robot {
+pub fn geometry_of(robot: &Robot) -> Robot {
     let mut geometry = robot.clone();
     let z = Expr::zero();
     for j in &mut geometry.joints {

@@ -23,20 +23,23 @@ pub const ESTIMATE: &str = "central differences of q smoothed twice (zero phase)
 /// Samples left out at each end when the rates are estimated.
 const TRIM: usize = 4;
 
-/// The header names of joint i's columns: [q, q̇, q̈, τ], and the numbered τ name accepted too.
-fn column_names(robot: &Robot, i: usize) -> ([String; 4], String) {
+/// The header names of joint i's columns, [q, q̇, q̈, τ]: the numbered ones (`q1`, `qd1`, `qdd1`,
+/// `tau1`) and the joint's variable names (`theta2`, `theta2_d`, `theta2_dd`, `tau_theta2`).
+fn column_names(robot: &Robot, i: usize) -> [[String; 2]; 4] {
     let j = &robot.joints[i];
-    let q = j.q.name().to_string();
-    let numbered = format!("tau{}", i + 1);
-    let tau = if q == format!("q{}", i + 1) {
-        numbered.clone()
+    let k = i + 1;
+    // An unnamed joint's variables are the numbered ones: its torque is `tau{k}` either way.
+    let tau = if *j.q.name() == format!("q{k}") {
+        format!("tau{k}")
     } else {
-        format!("tau_{q}")
+        format!("tau_{}", j.q.name())
     };
-    (
-        [q, j.qd.name().to_string(), j.qdd.name().to_string(), tau],
-        numbered,
-    )
+    [
+        [format!("q{k}"), j.q.name().to_string()],
+        [format!("qd{k}"), j.qd.name().to_string()],
+        [format!("qdd{k}"), j.qdd.name().to_string()],
+        [format!("tau{k}"), tau],
+    ]
 }
 
 /// Reads the CSV text `src` of file `file` for `robot`.
@@ -55,18 +58,20 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
         .ok_or_else(|| format!("{file}, row 1: no `t` column (the header is {header})"))?;
     let mut cols: Vec<[Option<usize>; 4]> = Vec::with_capacity(n);
     for i in 0..n {
-        let (want, numbered) = column_names(robot, i);
-        let mut c = [0, 1, 2, 3].map(|k| find(&want[k]));
-        if c[3].is_none() {
-            c[3] = find(&numbered);
-        }
+        let names = column_names(robot, i);
+        let c = [0, 1, 2, 3].map(|k| find(&names[k][0]).or_else(|| find(&names[k][1])));
         for k in [0, 3] {
             if c[k].is_none() {
+                let [numbered, named] = &names[k];
+                let also = if numbered == named {
+                    String::new()
+                } else {
+                    format!(" or `{named}`")
+                };
                 return Err(format!(
-                    "{file}, row 1: no `{}` column (joint {}'s {})",
-                    want[k],
+                    "{file}, row 1: no `{numbered}`{also} column (joint {}'s {})",
                     i + 1,
-                    ["q", "", "", "torque"][k]
+                    ["position", "", "", "torque"][k]
                 ));
             }
         }

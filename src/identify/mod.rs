@@ -61,7 +61,10 @@ impl Stacker {
         values: &[(Symbol, f64)],
         options: Options,
     ) -> Result<Stacker, String> {
-        let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
+        // The regressor needs the geometry only: the inertial data may be the unknowns.
+        let chain = crate::dynamics::base::geometry_of(robot)
+            .chain_f64(values)
+            .map_err(|u| u.to_string())?;
         let mut ev = Evaluator::new(values.iter().copied());
         let mut carried = Vec::with_capacity(linear.base_columns.len());
         for (_, terms) in &linear.base_columns {
@@ -248,12 +251,12 @@ pub fn consistent_fit(
     let linear = LinearModel::derive(robot, options, Parameterisation::Standard)?;
     let params: Vec<_> = linear.standard.iter().map(|(p, _)| *p).collect();
     let mut ev = Evaluator::new(values.iter().copied());
-    let prior = linear
+    // The file's values where it has them (a symbol without a value pulls towards 0).
+    let prior: Vec<f64> = linear
         .standard
         .iter()
-        .map(|(_, e)| ev.eval(*e))
-        .collect::<Result<Vec<f64>, _>>()
-        .map_err(|u| u.to_string())?;
+        .map(|(_, e)| ev.eval(*e).unwrap_or(0.0))
+        .collect();
     // K: Π_b = Σ_s K_bs φ_s, Π linear in the standard parameters.
     let p = linear.parameters.len();
     let mut k = DMatrix::<f64>::zeros(p, params.len());
