@@ -126,6 +126,9 @@ pub fn robot_code(
     let coriolis = coriolis.map(|c| flat_rows(&c));
     let inline = |v: &[Expr]| named::inline_single_use(v, &names);
     let coriolis = [coriolis[0].clone(), inline(&coriolis[1])];
+    // ∂τ/∂q̇ also as 2C + F_v with either scalar form of C.
+    let dtau_with_c =
+        coriolis.clone().map(|c| outputs::tau_derivatives_with_coriolis(robot, &tau[0], &c));
     let coriolis_lanes =
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
     let gravity = [gravity[0].clone(), inline(&gravity[1])];
@@ -249,6 +252,13 @@ pub fn robot_code(
             ..
         },
     ) = cheapest(&b, candidates);
+    let mut candidates = vec![Candidate::scalar(&mut b, &dtau)];
+    candidates.extend(dtau_with_c.iter().map(|d| Candidate::scalar(&mut b, d)));
+    let (dtau_which, Candidate { ids: dtau, .. }) = cheapest(&b, candidates);
+    let dtau_doc = match dtau_which {
+        0 => "by differentiation of the Newton–Euler expression graph",
+        _ => "∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
+    };
     let mut ids = |v: &[Expr]| -> Vec<NodeId> { v.iter().map(|e| b.node(*e)).collect() };
     let p = pi.len();
     let coriolis_function = Function {
@@ -332,9 +342,9 @@ pub fn robot_code(
         coriolis_function,
         Function {
             name: "__inverse_dynamics_derivatives".into(),
-            doc: format!("[∂τ/∂q | ∂τ/∂q̇], {n} × {}, by differentiation of the Newton–Euler expression graph.", 2 * n),
+            doc: format!("[∂τ/∂q | ∂τ/∂q̇], {n} × {}, {dtau_doc}.", 2 * n),
             args: vec!["q", "qd", "qdd"],
-            output: Output::Matrix { rows: n, cols: 2 * n, entries: ids(&dtau), symmetric: false },
+            output: Output::Matrix { rows: n, cols: 2 * n, entries: dtau, symmetric: false },
             private: true,
             lanes: None,
         },

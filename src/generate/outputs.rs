@@ -2,24 +2,57 @@
 //! and Jacobians of the leaf bodies' frames.
 
 use crate::chain::Chain;
-use crate::expr::{Derivative, Expr};
+use crate::expr::{Derivative, Expr, Rational};
 use crate::kinematics::{point_jacobian, Frames};
 use crate::model::{Frame, Robot};
 
 /// ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
 /// differentiated once per variable), row-major n × 2n: row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k.
 pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
-    let columns: Vec<Vec<Expr>> = robot
-        .q()
-        .into_iter()
-        .chain(robot.qd())
+    let dq = derivative_columns(robot.q(), tau);
+    let dqd = derivative_columns(robot.qd(), tau);
+    side_by_side(&dq, &dqd)
+}
+
+/// ∂τ/∂q by differentiation, and ∂τ/∂q̇ = 2C(q, q̇) + F_v: τ's velocity part is
+/// Σ_jk c_ijk q̇_j q̇_k with the Christoffel symbols c_ijk symmetric in j, k, so its derivative
+/// in q̇_l is 2 Σ_k c_ilk q̇_k = 2 c_il; viscous friction adds F_v on the diagonal (Coulomb's
+/// sgn(q̇) counts as constant, the rotors' B as constant too). `coriolis` is C row-major.
+pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Expr]) -> Vec<Expr> {
+    let n = robot.dof();
+    let dq = derivative_columns(robot.q(), tau);
+    let two = Rational::int(2);
+    let dqd: Vec<Vec<Expr>> = (0..n)
+        .map(|k| {
+            (0..n)
+                .map(|i| {
+                    let c = coriolis[i * n + k].scale(&two);
+                    match (&robot.joints[i].friction, i == k) {
+                        (Some(f), true) => c + f.viscous,
+                        _ => c,
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    side_by_side(&dq, &dqd)
+}
+
+/// Each variable's column of derivatives of `tau`.
+fn derivative_columns(vars: Vec<crate::expr::Symbol>, tau: &[Expr]) -> Vec<Vec<Expr>> {
+    vars.into_iter()
         .map(|v| {
             let mut d = Derivative::new(v);
             tau.iter().map(|e| d.of(*e)).collect()
         })
-        .collect();
-    (0..tau.len())
-        .flat_map(|i| columns.iter().map(move |c| c[i]))
+        .collect()
+}
+
+/// [left | right], row-major, from two lists of columns.
+fn side_by_side(left: &[Vec<Expr>], right: &[Vec<Expr>]) -> Vec<Expr> {
+    let rows = left.first().map_or(0, Vec::len);
+    (0..rows)
+        .flat_map(|i| left.iter().chain(right).map(move |c| c[i]))
         .collect()
 }
 

@@ -119,12 +119,12 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v0_s4, v0_c4) = Self::__sin_cos(q[1]);
         let v0_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v0_58 = self.m2 + self.m1;
-        let v0_59 = self.m2 * v0_c4 * self.l2;
+        let v0_68 = self.m2 + self.m1;
+        let v0_69 = self.m2 * v0_c4 * self.l2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_58;
-            m[(0, 1)] = v0_59;
+            m[(0, 0)] = v0_68;
+            m[(0, 1)] = v0_69;
             m[(1, 0)] = m[(0, 1)];
             m[(1, 1)] = v0_48;
             m
@@ -184,13 +184,13 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::__sin_cos(q[1]);
         let v3_31 = Self::__fma(qdd[0], v3_c4, -(self.g) * v3_s4);
-        let v3_65 = Self::__fma(
+        let v3_75 = Self::__fma(
             pi[0],
             qdd[0],
             Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
         );
-        let v3_69 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_65, v3_69])
+        let v3_79 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
+        <::nalgebra::SVector<f64, 2>>::from([v3_75, v3_79])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -205,11 +205,11 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::__sin_cos(q[1]);
         let v4_31 = Self::__fma(qdd[0], v4_c4, -(self.g) * v4_s4);
-        let v4_72 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
+        let v4_82 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_72;
+            m[(0, 2)] = v4_82;
             m[(1, 1)] = qdd[1];
             m[(1, 2)] = v4_31;
             m
@@ -220,9 +220,9 @@ impl PrArm {
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v5_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v5_58 = self.m2 + self.m1;
-        let v5_73 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_58, v5_48, v5_73])
+        let v5_68 = self.m2 + self.m1;
+        let v5_83 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_68, v5_48, v5_83])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -345,14 +345,14 @@ impl PrArm {
         qdd_r: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
-        let v11_92 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
-        let v11_94 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
+        let v11_94 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
+        let v11_96 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
-            m[(0, 2)] = v11_92;
+            m[(0, 2)] = v11_94;
             m[(1, 1)] = qdd_r[1];
-            m[(1, 2)] = v11_94;
+            m[(1, 2)] = v11_96;
             m
         }
     }
@@ -367,10 +367,10 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
-        let v12_95 = 0.5 * qd[0] * qd[0];
-        let v12_96 = 0.5 * qd[1] * qd[1];
-        let v12_97 = qd[0] * qd[1] * v12_c4;
-        <::nalgebra::SVector<f64, 3>>::from([v12_95, v12_96, v12_97])
+        let v12_97 = 0.5 * qd[0] * qd[0];
+        let v12_98 = 0.5 * qd[1] * qd[1];
+        let v12_99 = qd[0] * qd[1] * v12_c4;
+        <::nalgebra::SVector<f64, 3>>::from([v12_97, v12_98, v12_99])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -384,8 +384,8 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v13_s4, v13_c4) = Self::__sin_cos(q[1]);
         let v13_39 = self.g * v13_c4;
-        let v13_98 = self.a1 * self.g;
-        <::nalgebra::SVector<f64, 3>>::from([v13_98, 0.0, v13_39])
+        let v13_100 = self.a1 * self.g;
+        <::nalgebra::SVector<f64, 3>>::from([v13_100, 0.0, v13_39])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -398,15 +398,15 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
         let v14_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v14_58 = self.m2 + self.m1;
-        let v14_99 = qd[0] * qd[0] * v14_58;
-        let v14_101 = qd[1] * qd[1] * v14_48;
-        let v14_102 = Self::__fma(
+        let v14_68 = self.m2 + self.m1;
+        let v14_101 = qd[0] * qd[0] * v14_68;
+        let v14_103 = qd[1] * qd[1] * v14_48;
+        let v14_104 = Self::__fma(
             qd[0] * self.m2 * qd[1] * v14_c4,
             self.l2,
-            Self::__fma(0.5, v14_101, 0.5 * v14_99),
+            Self::__fma(0.5, v14_103, 0.5 * v14_101),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_102])
+        <::nalgebra::SVector<f64, 1>>::from([v14_104])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -417,9 +417,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v15_s4, v15_c4) = Self::__sin_cos(q[1]);
-        let v15_104 = Self::__fma(v15_c4, self.l2, self.a1);
-        let v15_107 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_104);
-        <::nalgebra::SVector<f64, 1>>::from([v15_107])
+        let v15_106 = Self::__fma(v15_c4, self.l2, self.a1);
+        let v15_109 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_106);
+        <::nalgebra::SVector<f64, 1>>::from([v15_109])
     }
     /// The pose of frame `link2` (see `link_pose`).
     ///

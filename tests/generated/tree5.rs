@@ -166,13 +166,13 @@ impl Tree5 {
         let v0_118 = Self::__fma((-0.15), v0_56, -v0_117);
         let v0_141 = v0_c4 * v0_c4;
         let v0_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v0_896 = v0_63 * v0_s50;
-        let v0_897 = v0_c1 * v0_c1;
-        let v0_898 = Self::__fma(0.09, v0_897, 0.0225);
-        let v0_902 = v0_s50 * v0_s50;
-        let v0_903 = Self::__fma(0.09, v0_902, 0.0225);
-        let v0_906 = v0_c1 * v0_12;
-        let v0_907 = Self::__fma(
+        let v0_1238 = v0_63 * v0_s50;
+        let v0_1239 = v0_c1 * v0_c1;
+        let v0_1240 = Self::__fma(0.09, v0_1239, 0.0225);
+        let v0_1244 = v0_s50 * v0_s50;
+        let v0_1245 = Self::__fma(0.09, v0_1244, 0.0225);
+        let v0_1248 = v0_c1 * v0_12;
+        let v0_1249 = Self::__fma(
             v0_70,
             v0_c50,
             Self::__fma(
@@ -186,17 +186,17 @@ impl Tree5 {
                         v0_43,
                         Self::__fma(
                             v0_14,
-                            v0_898,
+                            v0_1240,
                             Self::__fma(
                                 0.6,
-                                v0_906,
+                                v0_1248,
                                 Self::__fma(
                                     2.0,
-                                    v0_903,
+                                    v0_1245,
                                     Self::__fma(
                                         0.3,
                                         v0_101,
-                                        Self::__fma((-0.6), v0_896, 0.0295),
+                                        Self::__fma((-0.6), v0_1238, 0.0295),
                                     ),
                                 ),
                             ),
@@ -205,15 +205,15 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_909 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
-        let v0_910 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
-        let v0_912 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
-        let v0_913 = -(0.07 * v0_c50);
-        let v0_914 = v0_s4 * v0_s4;
-        let v0_915 = Self::__fma(0.0625, v0_914, 0.0625 * v0_141);
-        let v0_917 = Self::__fma(
+        let v0_1251 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
+        let v0_1252 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
+        let v0_1254 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
+        let v0_1255 = -(0.07 * v0_c50);
+        let v0_1256 = v0_s4 * v0_s4;
+        let v0_1257 = Self::__fma(0.0625, v0_1256, 0.0625 * v0_141);
+        let v0_1259 = Self::__fma(
             self.m3,
-            v0_915,
+            v0_1257,
             Self::__fma(
                 0.3,
                 v0_102,
@@ -228,26 +228,26 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_918 = Self::__fma(0.025, self.m3, -v0_549);
-        let v0_919 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_918));
-        let v0_920 = Self::__fma(0.0375, self.m3, -v0_918);
-        let v0_921 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
+        let v0_1260 = Self::__fma(0.025, self.m3, -v0_549);
+        let v0_1261 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_1260));
+        let v0_1262 = Self::__fma(0.0375, self.m3, -v0_1260);
+        let v0_1263 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v0_907;
-            m[(0, 1)] = v0_909;
+            m[(0, 0)] = v0_1249;
+            m[(0, 1)] = v0_1251;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_910;
+            m[(0, 2)] = v0_1252;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_912;
+            m[(0, 3)] = v0_1254;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_913;
+            m[(0, 4)] = v0_1255;
             m[(4, 0)] = m[(0, 4)];
-            m[(1, 1)] = v0_917;
-            m[(1, 2)] = v0_919;
+            m[(1, 1)] = v0_1259;
+            m[(1, 2)] = v0_1261;
             m[(2, 1)] = m[(1, 2)];
-            m[(2, 2)] = v0_920;
-            m[(3, 3)] = v0_921;
+            m[(2, 2)] = v0_1262;
+            m[(3, 3)] = v0_1263;
             m[(3, 4)] = (-0.21);
             m[(4, 3)] = m[(3, 4)];
             m[(4, 4)] = 0.7;
@@ -1789,9 +1789,9 @@ impl Tree5 {
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 5 × 10, by differentiation of the Newton–Euler expression graph.
+    /// [∂τ/∂q | ∂τ/∂q̇], 5 × 10, ∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 776 multiplications, 541 additions, 3 trigonometric calls.
+    /// Operations: 620 multiplications, 431 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -1805,12 +1805,13 @@ impl Tree5 {
         let v9_9 = qdd[0] * v9_s2;
         let v9_10 = v9_6 + v9_9;
         let v9_13 = self.g * v9_c2;
-        let v9_14 = qd[0] * qd[0] * v9_c2 * v9_s2;
-        let v9_16 = v9_14 + qdd[1];
-        let v9_17 = v9_6 - v9_10;
-        let v9_18 = Self::__fma(0.15, v9_17, Self::__fma(0.3, v9_16, v9_13));
-        let v9_21 = qd[1] + qd[2];
-        let v9_23 = v9_21 * v9_21;
+        let v9_14 = v9_s2 * v9_c2;
+        let v9_15 = qd[0] * qd[0] * v9_14;
+        let v9_17 = v9_15 + qdd[1];
+        let v9_18 = v9_6 - v9_10;
+        let v9_19 = Self::__fma(0.15, v9_18, Self::__fma(0.3, v9_17, v9_13));
+        let v9_22 = qd[2] + qd[1];
+        let v9_23 = v9_22 * v9_22;
         let (v9_s24, v9_c24) = Self::__sin_cos(q[2]);
         let v9_26 = v9_s2 * qd[0];
         let v9_30 = Self::__fma(v9_c24, v9_5, -(v9_s24) * v9_26);
@@ -1826,7 +1827,7 @@ impl Tree5 {
             qd[1],
             Self::__fma(0.15, v9_39, Self::__fma((-0.3), v9_36, v9_35)),
         );
-        let v9_43 = Self::__fma(v9_18, v9_s24, v9_40 * v9_c24);
+        let v9_43 = Self::__fma(v9_19, v9_s24, v9_40 * v9_c24);
         let v9_44 = Self::__fma((-0.25), v9_31, Self::__fma((-0.25), v9_23, v9_43));
         let v9_45 = self.m3 * v9_44;
         let v9_46 = self.m3 * v9_30 * v9_30;
@@ -1835,23 +1836,24 @@ impl Tree5 {
         let v9_53 = v9_39 * v9_c24;
         let v9_54 = Self::__fma(-(v9_49), qd[2], -v9_52 + v9_53);
         let v9_55 = self.m3 * v9_54;
-        let v9_56 = self.m3 * v9_49;
-        let v9_58 = self.m3 * v9_21;
-        let v9_60 = Self::__fma((-0.1), v9_58, 0.01 * v9_56);
-        let v9_62 = Self::__fma(
-            -(v9_60),
-            v9_21,
+        let v9_56 = v9_49 * self.m3;
+        let v9_57 = self.m3 * v9_22;
+        let v9_58 = Self::__fma((-0.1), v9_57, 0.01 * v9_56);
+        let v9_60 = Self::__fma(
+            -(v9_58),
+            v9_22,
             Self::__fma((-0.01), v9_55, Self::__fma(0.1, v9_46, v9_45)),
         );
-        let v9_64 = v9_30 * v9_56;
-        let v9_68 = Self::__fma(qd[2], v9_30, v9_s24 * v9_39);
-        let v9_69 = Self::__fma(v9_10, v9_c24, v9_68);
-        let v9_71 = self.m3 * v9_69;
-        let v9_72 = v9_30 * v9_58;
-        let v9_73 = v9_49 * v9_30;
+        let v9_62 = v9_30 * v9_49;
+        let v9_63 = self.m3 * v9_62;
+        let v9_67 = Self::__fma(qd[2], v9_30, v9_s24 * v9_39);
+        let v9_68 = Self::__fma(v9_10, v9_c24, v9_67);
+        let v9_70 = self.m3 * v9_68;
+        let v9_71 = v9_22 * v9_30;
+        let v9_72 = self.m3 * v9_71;
         let v9_75 = qdd[2] + qdd[1];
-        let v9_78 = Self::__fma(-(v9_40), v9_s24, v9_18 * v9_c24);
-        let v9_79 = Self::__fma(0.25, v9_75, Self::__fma(0.25, v9_73, v9_78));
+        let v9_78 = Self::__fma(-(v9_40), v9_s24, v9_19 * v9_c24);
+        let v9_79 = Self::__fma(0.25, v9_75, Self::__fma(0.25, v9_62, v9_78));
         let v9_80 = self.m3 * v9_79;
         let v9_81 = self.m3 * v9_75;
         let v9_82 = Self::__fma(
@@ -1860,21 +1862,20 @@ impl Tree5 {
             Self::__fma(
                 (-0.01),
                 v9_72,
-                Self::__fma(0.01, v9_71, Self::__fma((-0.1), v9_64, v9_80)),
+                Self::__fma(0.01, v9_70, Self::__fma((-0.1), v9_63, v9_80)),
             ),
         );
-        let v9_84 = Self::__fma(v9_82, v9_c24, v9_62 * v9_s24);
+        let v9_84 = Self::__fma(v9_82, v9_c24, v9_60 * v9_s24);
         let v9_85 = Self::__fma(
             0.014,
-            v9_17,
-            Self::__fma((-0.21), v9_16, Self::__fma(1.4, v9_18, v9_84)),
+            v9_18,
+            Self::__fma((-0.21), v9_17, Self::__fma(1.4, v9_19, v9_84)),
         );
         let v9_86 = Self::__fma(0.0435, qd[1], 0.0026 * v9_26);
         let v9_87 = v9_86 * v9_5;
         let v9_88 = Self::__fma(0.0001, self.m3, 0.002);
-        let v9_89 = v9_49 * v9_88;
-        let v9_90 = Self::__fma((-0.001), v9_58, v9_89);
-        let v9_92 = v9_49 * v9_21;
+        let v9_90 = Self::__fma(v9_49, v9_88, (-0.001) * v9_57);
+        let v9_92 = v9_49 * v9_22;
         let v9_93 = v9_33 * v9_26;
         let v9_94 = Self::__fma(
             (-0.3),
@@ -1888,12 +1889,12 @@ impl Tree5 {
         let v9_95 = v9_94 * self.m3;
         let v9_97 = Self::__fma(
             -(v9_49),
-            v9_60,
+            v9_58,
             Self::__fma((-0.1), v9_55, Self::__fma((-0.01), v9_46, -v9_95)),
         );
         let v9_98 = Self::__fma(0.0101, self.m3, 0.008);
         let v9_100 = Self::__fma(0.01, self.m3, 0.008);
-        let v9_102 = Self::__fma(-(v9_100), v9_21, 0.001 * v9_56);
+        let v9_102 = Self::__fma(-(v9_100), v9_22, 0.001 * v9_56);
         let v9_104 = Self::__fma(
             v9_49,
             v9_102,
@@ -1902,24 +1903,23 @@ impl Tree5 {
                 v9_54,
                 Self::__fma(
                     v9_90,
-                    v9_21,
+                    v9_22,
                     Self::__fma(0.25, v9_97, Self::__fma(0.1, v9_95, (-0.01) * v9_45)),
                 ),
             ),
         );
         let v9_106 = v9_102 * v9_30;
-        let v9_107 = v9_21 * v9_30;
-        let v9_110 = Self::__fma(
-            v9_69,
+        let v9_109 = Self::__fma(
+            v9_68,
             v9_88,
             Self::__fma(
                 -(v9_98),
-                v9_107,
+                v9_71,
                 Self::__fma((-0.001), v9_81, Self::__fma(0.01, v9_80, -v9_106)),
             ),
         );
-        let v9_112 = Self::__fma(-(v9_c24), v9_110, v9_104 * v9_s24);
-        let v9_113 = Self::__fma(
+        let v9_111 = Self::__fma(-(v9_c24), v9_109, v9_104 * v9_s24);
+        let v9_112 = Self::__fma(
             0.0026,
             qdd[1],
             Self::__fma(
@@ -1927,97 +1927,98 @@ impl Tree5 {
                 v9_85,
                 Self::__fma(
                     (-0.014),
-                    v9_18,
+                    v9_19,
                     Self::__fma(
                         (-0.04364),
                         v9_6,
-                        Self::__fma(0.00314, v9_10, v9_87 - v9_112),
+                        Self::__fma(0.00314, v9_10, v9_87 - v9_111),
                     ),
                 ),
             ),
         );
-        let v9_115 = -v9_49;
-        let v9_116 = v9_30 * v9_115;
-        let v9_117 = self.m3 * v9_116;
-        let v9_118 = v9_60 * v9_30;
-        let v9_119 = qd[0] * qd[0] * v9_s2 * v9_s2;
-        let v9_120 = Self::__fma(
+        let v9_114 = -v9_49;
+        let v9_115 = v9_30 * v9_114;
+        let v9_116 = self.m3 * v9_115;
+        let v9_117 = v9_58 * v9_30;
+        let v9_118 = qd[0] * qd[0] * v9_s2 * v9_s2;
+        let v9_119 = Self::__fma(
             0.3,
             v9_36,
-            Self::__fma((-0.3), v9_119, Self::__fma((-0.15), v9_38, -v9_35)),
+            Self::__fma((-0.3), v9_118, Self::__fma((-0.15), v9_38, -v9_35)),
         );
-        let v9_123 = Self::__fma((-0.15), v9_9, Self::__fma(0.6, v9_14, v9_13));
-        let v9_125 = Self::__fma(
-            v9_123,
+        let v9_122 = Self::__fma((-0.15), v9_9, Self::__fma(0.6, v9_15, v9_13));
+        let v9_124 = Self::__fma(
+            v9_122,
             v9_c24,
-            Self::__fma(v9_120, v9_s24, (-0.5) * v9_116),
+            Self::__fma(v9_119, v9_s24, (-0.5) * v9_115),
         );
-        let v9_126 = self.m3 * v9_125;
-        let v9_127 = -v9_10;
-        let v9_129 = Self::__fma(v9_127, v9_c24, -v9_68);
-        let v9_131 = self.m3 * v9_129;
-        let v9_134 = v9_33 * v9_5;
-        let v9_135 = Self::__fma(
+        let v9_125 = self.m3 * v9_124;
+        let v9_126 = -v9_10;
+        let v9_128 = Self::__fma(v9_126, v9_c24, -v9_67);
+        let v9_130 = self.m3 * v9_128;
+        let v9_133 = v9_33 * v9_5;
+        let v9_134 = Self::__fma(
             (-0.25),
-            v9_129,
+            v9_128,
             Self::__fma(
                 0.3,
                 v9_10,
-                Self::__fma(0.25, v9_107, Self::__fma(0.15, v9_14, v9_134)),
+                Self::__fma(0.25, v9_71, Self::__fma(0.15, v9_15, v9_133)),
             ),
         );
-        let v9_136 = self.m3 * v9_135;
-        let v9_138 = Self::__fma(v9_88, v9_107, v9_106);
-        let v9_139 = Self::__fma(
+        let v9_135 = self.m3 * v9_134;
+        let v9_137 = Self::__fma(v9_88, v9_71, v9_106);
+        let v9_138 = Self::__fma(
             v9_98,
-            v9_129,
+            v9_128,
             Self::__fma(
                 (-0.15),
-                v9_136,
+                v9_135,
                 Self::__fma(
                     (-0.025),
-                    v9_131,
+                    v9_130,
                     Self::__fma(
                         (-0.01),
-                        v9_126,
+                        v9_125,
                         Self::__fma(
                             (-0.25),
-                            v9_118,
+                            v9_117,
                             Self::__fma(
                                 (-0.005),
-                                v9_117,
-                                Self::__fma((-0.0015), v9_64, v9_138),
+                                v9_116,
+                                Self::__fma((-0.0015), v9_63, v9_137),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_141 = v9_86 * v9_26;
-        let v9_144 = Self::__fma(qd[2], v9_115, v9_53);
-        let v9_145 = Self::__fma(v9_127, v9_s24, v9_144);
-        let v9_150 = Self::__fma(v9_49, v9_115, v9_31);
+        let v9_140 = v9_86 * v9_26;
+        let v9_143 = Self::__fma(qd[2], v9_114, v9_53);
+        let v9_144 = Self::__fma(v9_126, v9_s24, v9_143);
+        let v9_148 = v9_49 * v9_114;
+        let v9_150 = v9_31 + v9_148;
         let v9_151 = Self::__fma(
-            -(v9_123),
+            -(v9_122),
             v9_s24,
-            Self::__fma(v9_120, v9_c24, 0.25 * v9_150),
+            Self::__fma(v9_119, v9_c24, 0.25 * v9_150),
         );
         let v9_152 = self.m3 * v9_151;
-        let v9_153 = v9_98 * v9_115;
-        let v9_156 = Self::__fma(v9_102, v9_115, v9_21 * v9_153);
+        let v9_153 = v9_22 * v9_114;
+        let v9_156 = Self::__fma(v9_102, v9_114, v9_98 * v9_153);
         let v9_157 = Self::__fma(
-            v9_145,
+            v9_144,
             v9_88,
             Self::__fma(0.01, v9_152, Self::__fma((-0.001), v9_46, -v9_156)),
         );
         let v9_159 = Self::__fma(
             (-0.01),
             v9_72,
-            Self::__fma((-0.01), v9_131, Self::__fma(0.2, v9_117, v9_126)),
+            Self::__fma((-0.01), v9_130, Self::__fma(0.2, v9_116, v9_125)),
         );
-        let v9_161 = self.m3 * v9_145;
-        let v9_162 = v9_115 * v9_58;
-        let v9_164 = Self::__fma(v9_115, v9_56, v9_46);
+        let v9_161 = self.m3 * v9_144;
+        let v9_162 = self.m3 * v9_153;
+        let v9_164 = Self::__fma(self.m3, v9_148, v9_46);
         let v9_165 = Self::__fma(
             (-0.1),
             v9_164,
@@ -2028,7 +2029,7 @@ impl Tree5 {
             v9_157,
             v9_c24,
             Self::__fma(
-                -(v9_139),
+                -(v9_138),
                 v9_s24,
                 Self::__fma(
                     (-0.15),
@@ -2041,11 +2042,11 @@ impl Tree5 {
                             v9_35,
                             Self::__fma(
                                 0.0357,
-                                v9_119,
+                                v9_118,
                                 Self::__fma(
                                     0.03884,
                                     v9_38,
-                                    Self::__fma(0.0405, v9_37, -v9_141),
+                                    Self::__fma(0.0405, v9_37, -v9_140),
                                 ),
                             ),
                         ),
@@ -2065,7 +2066,7 @@ impl Tree5 {
                 Self::__fma(1.4, v9_174, Self::__fma((-0.014), v9_36, -v9_97)),
             ),
         );
-        let v9_179 = Self::__fma(-(v9_62), v9_c24, v9_82 * v9_s24);
+        let v9_179 = Self::__fma(-(v9_60), v9_c24, v9_82 * v9_s24);
         let v9_180 = Self::__fma(
             -(qd[1]),
             v9_172,
@@ -2075,7 +2076,7 @@ impl Tree5 {
                 Self::__fma(0.21, v9_36, Self::__fma(1.4, v9_40, -v9_179)),
             ),
         );
-        let v9_183 = Self::__fma(v9_104, v9_c24, v9_s24 * v9_110);
+        let v9_183 = Self::__fma(v9_104, v9_c24, v9_s24 * v9_109);
         let v9_184 = Self::__fma(
             qd[1],
             v9_170,
@@ -2091,7 +2092,7 @@ impl Tree5 {
                         Self::__fma(
                             0.014,
                             v9_40,
-                            Self::__fma((-0.3), v9_175, -v9_141 + v9_183),
+                            Self::__fma((-0.3), v9_175, -v9_140 + v9_183),
                         ),
                     ),
                 ),
@@ -2104,7 +2105,7 @@ impl Tree5 {
             v9_s24,
             v9_157,
             Self::__fma(
-                v9_139,
+                v9_138,
                 v9_c24,
                 Self::__fma(
                     0.15,
@@ -2117,7 +2118,7 @@ impl Tree5 {
                             v9_189,
                             Self::__fma(
                                 (-0.3),
-                                v9_136,
+                                v9_135,
                                 Self::__fma(
                                     0.224,
                                     v9_13,
@@ -2126,23 +2127,23 @@ impl Tree5 {
                                         v9_188,
                                         Self::__fma(
                                             (-0.21),
-                                            v9_134,
+                                            v9_133,
                                             Self::__fma(
                                                 (-0.03),
-                                                v9_131,
+                                                v9_130,
                                                 Self::__fma(
                                                     (-0.0405),
                                                     v9_6,
                                                     Self::__fma(
                                                         (-0.3),
-                                                        v9_118,
+                                                        v9_117,
                                                         Self::__fma(
                                                             0.0331,
-                                                            v9_14,
+                                                            v9_15,
                                                             Self::__fma(
                                                                 (-0.006),
-                                                                v9_117,
-                                                                Self::__fma((-0.003), v9_64, -v9_87),
+                                                                v9_116,
+                                                                Self::__fma((-0.003), v9_63, -v9_87),
                                                             ),
                                                         ),
                                                     ),
@@ -2160,9 +2161,9 @@ impl Tree5 {
         let v9_193 = Self::__fma(
             v9_191,
             v9_c2,
-            Self::__fma(-(v9_184), v9_s2, Self::__fma(v9_s2, v9_168, v9_113 * v9_c2)),
+            Self::__fma(-(v9_184), v9_s2, Self::__fma(v9_s2, v9_168, v9_112 * v9_c2)),
         );
-        let v9_194 = -v9_52 + v9_144;
+        let v9_194 = -v9_52 + v9_143;
         let v9_196 = Self::__fma(0.25, v9_150, -v9_43);
         let v9_197 = self.m3 * v9_196;
         let v9_198 = Self::__fma(
@@ -2170,11 +2171,11 @@ impl Tree5 {
             v9_88,
             Self::__fma(0.01, v9_197, Self::__fma((-0.001), v9_46, -v9_156)),
         );
-        let v9_200 = -v9_69;
-        let v9_202 = Self::__fma((-0.5), v9_116, v9_78);
+        let v9_200 = -v9_68;
+        let v9_202 = Self::__fma((-0.5), v9_115, v9_78);
         let v9_203 = self.m3 * v9_202;
         let v9_204 = self.m3 * v9_200;
-        let v9_205 = Self::__fma(0.25, v9_69, 0.25 * v9_107);
+        let v9_205 = Self::__fma(0.25, v9_68, 0.25 * v9_71);
         let v9_206 = self.m3 * v9_205;
         let v9_207 = Self::__fma(
             v9_98,
@@ -2190,11 +2191,11 @@ impl Tree5 {
                         v9_203,
                         Self::__fma(
                             (-0.25),
-                            v9_118,
+                            v9_117,
                             Self::__fma(
                                 (-0.005),
-                                v9_117,
-                                Self::__fma((-0.0015), v9_64, v9_138),
+                                v9_116,
+                                Self::__fma((-0.0015), v9_63, v9_137),
                             ),
                         ),
                     ),
@@ -2210,7 +2211,7 @@ impl Tree5 {
         let v9_212 = Self::__fma(
             (-0.01),
             v9_204,
-            Self::__fma((-0.01), v9_72, Self::__fma(0.2, v9_117, v9_203)),
+            Self::__fma((-0.01), v9_72, Self::__fma(0.2, v9_116, v9_203)),
         );
         let v9_214 = Self::__fma(v9_s24, v9_212, -v9_179);
         let v9_215 = Self::__fma(v9_210, v9_c24, v9_214);
@@ -2244,11 +2245,11 @@ impl Tree5 {
                                     v9_218,
                                     Self::__fma(
                                         (-0.3),
-                                        v9_118,
+                                        v9_117,
                                         Self::__fma(
                                             (-0.006),
-                                            v9_117,
-                                            Self::__fma((-0.003), v9_64, -v9_112),
+                                            v9_116,
+                                            Self::__fma((-0.003), v9_63, -v9_111),
                                         ),
                                     ),
                                 ),
@@ -2262,74 +2263,73 @@ impl Tree5 {
         let (v9_s226, v9_c226) = Self::__sin_cos(q[3]);
         let v9_228 = v9_s226 * qd[0];
         let v9_229 = qd[3] * v9_228;
-        let v9_230 = qd[0] * qd[0] * v9_s226 * v9_s226;
-        let v9_232 = v9_c226 * v9_s226;
-        let v9_233 = qd[0] * qd[0] * v9_232;
-        let v9_235 = Self::__fma(0.037, qd[3], 0.0004 * v9_228);
-        let v9_236 = v9_235 * v9_228;
-        let v9_237 = self.g * v9_s226;
-        let v9_238 = v9_c226 * qd[0];
-        let v9_240 = Self::__fma((-0.182), v9_228, (-0.026) * v9_238);
-        let v9_241 = v9_240 * v9_238;
-        let v9_242 = Self::__fma(0.3, qd[3], 0.15 * v9_238);
-        let v9_243 = v9_242 * v9_228;
-        let v9_244 = Self::__fma((-0.00352), v9_228, 0.00364 * v9_238);
-        let v9_246 = qd[0] * qd[0] * v9_c226 * v9_c226;
-        let v9_247 = qdd[0] * v9_s226;
-        let v9_248 = qd[3] * v9_238;
-        let v9_249 = qdd[0] * v9_c226;
-        let v9_251 = qd[4] * v9_228;
-        let v9_252 = Self::__fma(0.026, v9_228, (-0.182) * v9_238);
-        let v9_253 = v9_252 * v9_228;
-        let v9_255 = q[4] * qd[3];
-        let v9_257 = -v9_247 - v9_248;
-        let v9_259 = Self::__fma(-(v9_257), q[4], v9_238 * v9_255);
-        let v9_260 = q[4] * qd[0] * qd[0];
-        let v9_261 = v9_c226 * v9_c226 * v9_260;
-        let v9_263 = Self::__fma(-(v9_s226 * v9_s226), v9_260, v9_261);
-        let v9_264 = Self::__fma(
-            v9_244,
+        let v9_231 = qd[0] * qd[0] * v9_s226 * v9_s226;
+        let v9_233 = v9_c226 * v9_s226;
+        let v9_234 = qd[0] * qd[0] * v9_233;
+        let v9_236 = Self::__fma(0.037, qd[3], 0.0004 * v9_228);
+        let v9_237 = v9_236 * v9_228;
+        let v9_238 = self.g * v9_s226;
+        let v9_239 = v9_c226 * qd[0];
+        let v9_241 = Self::__fma((-0.182), v9_228, (-0.026) * v9_239);
+        let v9_242 = v9_241 * v9_239;
+        let v9_243 = Self::__fma(0.3, qd[3], 0.15 * v9_239);
+        let v9_244 = v9_243 * v9_228;
+        let v9_245 = Self::__fma((-0.00352), v9_228, 0.00364 * v9_239);
+        let v9_247 = qd[0] * qd[0] * v9_c226 * v9_c226;
+        let v9_248 = qdd[0] * v9_s226;
+        let v9_249 = qd[3] * v9_239;
+        let v9_251 = qdd[0] * v9_c226;
+        let v9_253 = qd[4] * v9_228;
+        let v9_254 = Self::__fma(0.026, v9_228, (-0.182) * v9_239);
+        let v9_255 = v9_254 * v9_228;
+        let v9_258 = -v9_248 - v9_249;
+        let v9_260 = Self::__fma(-(v9_258), q[4], q[4] * v9_249);
+        let v9_261 = q[4] * qd[0] * qd[0];
+        let v9_262 = v9_c226 * v9_c226 * v9_261;
+        let v9_264 = Self::__fma(-(v9_s226 * v9_s226), v9_261, v9_262);
+        let v9_265 = Self::__fma(
+            v9_245,
             qd[3],
             Self::__fma(
                 (-0.07),
-                v9_263,
+                v9_264,
                 Self::__fma(
                     (-0.21),
-                    v9_259,
+                    v9_260,
                     Self::__fma(
                         0.15,
-                        v9_253,
+                        v9_255,
                         Self::__fma(
                             (-0.42),
-                            v9_251,
+                            v9_253,
                             Self::__fma(
                                 (-0.14453),
-                                v9_249,
+                                v9_251,
                                 Self::__fma(
                                     0.03004,
-                                    v9_248,
+                                    v9_249,
                                     Self::__fma(
                                         0.01684,
-                                        v9_247,
+                                        v9_248,
                                         Self::__fma(
                                             0.0066,
-                                            v9_246,
+                                            v9_247,
                                             Self::__fma(
                                                 0.418,
-                                                v9_243,
+                                                v9_244,
                                                 Self::__fma(
                                                     0.15,
-                                                    v9_241,
+                                                    v9_242,
                                                     Self::__fma(
                                                         0.265,
-                                                        v9_237,
+                                                        v9_238,
                                                         Self::__fma(
                                                             0.0963,
-                                                            v9_233,
+                                                            v9_234,
                                                             Self::__fma(
                                                                 (-0.007),
-                                                                v9_230,
-                                                                Self::__fma(0.05368, v9_229, v9_236),
+                                                                v9_231,
+                                                                Self::__fma(0.05368, v9_229, v9_237),
                                                             ),
                                                         ),
                                                     ),
@@ -2344,72 +2344,72 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_266 = v9_260 * v9_232;
-        let v9_267 = v9_229 - v9_249;
-        let v9_268 = Self::__fma(
+        let v9_267 = v9_261 * v9_233;
+        let v9_268 = v9_229 - v9_251;
+        let v9_269 = Self::__fma(
             (-0.21),
-            v9_267,
+            v9_268,
             Self::__fma(
                 0.7,
-                v9_259,
+                v9_260,
                 Self::__fma(
                     1.4,
-                    v9_251,
+                    v9_253,
                     Self::__fma(
                         (-0.14),
-                        v9_248,
+                        v9_249,
                         Self::__fma(
                             (-0.07),
-                            v9_247,
-                            Self::__fma((-0.7), v9_243, 0.105 * v9_233),
+                            v9_248,
+                            Self::__fma((-0.7), v9_244, 0.105 * v9_234),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_270 = Self::__fma((-0.00364), v9_228, 0.03648 * v9_238);
-        let v9_272 = v9_235 * v9_238;
-        let v9_273 = self.g * v9_c226;
-        let v9_274 = v9_246 - v9_230;
-        let v9_275 = v9_240 * v9_228;
-        let v9_277 = Self::__fma(-(v9_252), v9_238, v9_275);
-        let v9_278 = Self::__fma(
-            v9_270,
+        let v9_271 = Self::__fma((-0.00364), v9_228, 0.03648 * v9_239);
+        let v9_273 = v9_236 * v9_239;
+        let v9_274 = self.g * v9_c226;
+        let v9_275 = v9_247 - v9_231;
+        let v9_276 = v9_241 * v9_228;
+        let v9_278 = Self::__fma(-(v9_254), v9_239, v9_276);
+        let v9_279 = Self::__fma(
+            v9_271,
             qd[3],
             Self::__fma(
                 -(q[4]),
-                v9_268,
+                v9_269,
                 Self::__fma(
                     0.15,
-                    v9_277,
+                    v9_278,
                     Self::__fma(
                         (-0.01684),
-                        v9_267,
+                        v9_268,
                         Self::__fma(
                             0.07,
-                            v9_259,
+                            v9_260,
                             Self::__fma(
                                 (-0.0795),
-                                v9_274,
+                                v9_275,
                                 Self::__fma(
                                     (-0.265),
-                                    v9_273,
+                                    v9_274,
                                     Self::__fma(
                                         0.14,
-                                        v9_251,
+                                        v9_253,
                                         Self::__fma(
                                             (-0.02452),
-                                            v9_248,
+                                            v9_249,
                                             Self::__fma(
                                                 (-0.05077),
-                                                v9_247,
+                                                v9_248,
                                                 Self::__fma(
                                                     (-0.044),
-                                                    v9_243,
+                                                    v9_244,
                                                     Self::__fma(
                                                         0.0202,
-                                                        v9_233,
-                                                        Self::__fma((-0.14), v9_266, -v9_272),
+                                                        v9_234,
+                                                        Self::__fma((-0.14), v9_267, -v9_273),
                                                     ),
                                                 ),
                                             ),
@@ -2422,616 +2422,313 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_282 = qd[4] * qd[3];
-        let v9_284 = Self::__fma(
-            -(v9_242),
-            qd[3],
-            Self::__fma((-0.3), v9_230, Self::__fma((-0.15), v9_257, v9_273)),
-        );
+        let v9_283 = qd[4] * qd[3];
         let v9_285 = Self::__fma(
+            -(v9_243),
+            qd[3],
+            Self::__fma((-0.3), v9_231, Self::__fma((-0.15), v9_258, v9_274)),
+        );
+        let v9_286 = Self::__fma(
             -(q[4]),
             qdd[3],
             Self::__fma(
                 (-2.0),
-                v9_282,
+                v9_283,
                 Self::__fma(
                     (-0.05),
-                    v9_248,
-                    Self::__fma((-0.05), v9_257, -v9_266 - v9_284),
+                    v9_249,
+                    Self::__fma((-0.05), v9_258, -v9_267 - v9_285),
                 ),
             ),
         );
-        let v9_286 = v9_233 + qdd[3];
-        let v9_287 = Self::__fma(0.07, v9_286, 0.7 * v9_285);
-        let v9_288 = qd[3] * qd[3];
-        let v9_289 = Self::__fma(
+        let v9_287 = v9_234 + qdd[3];
+        let v9_288 = Self::__fma(0.07, v9_287, 0.7 * v9_286);
+        let v9_289 = qd[3] * qd[3];
+        let v9_290 = Self::__fma(
             0.026,
             qdd[3],
-            Self::__fma(1.3, v9_284, Self::__fma(0.182, v9_288, -v9_275 - v9_287)),
+            Self::__fma(1.3, v9_285, Self::__fma(0.182, v9_289, -v9_276 - v9_288)),
         );
-        let v9_290 = -v9_267;
-        let v9_292 = qd[4] * v9_238;
-        let v9_293 = v9_242 * v9_238;
-        let v9_295 = Self::__fma(
-            v9_228,
-            v9_255,
+        let v9_291 = -v9_268;
+        let v9_293 = qd[4] * v9_239;
+        let v9_294 = v9_243 * v9_239;
+        let v9_296 = Self::__fma(
+            q[4],
+            v9_229,
             Self::__fma(
                 -(q[4]),
-                v9_290,
+                v9_291,
                 Self::__fma(
                     (-0.05),
-                    v9_246,
+                    v9_247,
                     Self::__fma(
                         (-2.0),
-                        v9_292,
-                        Self::__fma(0.1, v9_230, Self::__fma((-0.3), v9_257, v9_293)),
+                        v9_293,
+                        Self::__fma(0.1, v9_231, Self::__fma((-0.3), v9_258, v9_294)),
                     ),
                 ),
             ),
         );
-        let v9_296 = Self::__fma(0.15, v9_230, Self::__fma((-0.3), v9_257, v9_293));
-        let v9_297 = v9_229 - v9_290;
-        let v9_298 = Self::__fma(
+        let v9_297 = Self::__fma(0.15, v9_231, Self::__fma((-0.3), v9_258, v9_294));
+        let v9_298 = v9_229 - v9_291;
+        let v9_299 = Self::__fma(
             (-0.044),
-            v9_297,
+            v9_298,
             Self::__fma(
                 (-0.182),
-                v9_248,
-                Self::__fma(1.3, v9_296, Self::__fma(0.7, v9_295, 0.182 * v9_257)),
+                v9_249,
+                Self::__fma(1.3, v9_297, Self::__fma(0.7, v9_296, 0.182 * v9_258)),
             ),
         );
-        let v9_299 = Self::__fma(0.00364, v9_228, 0.00352 * v9_238);
-        let v9_301 = Self::__fma(
-            -(v9_299),
+        let v9_300 = Self::__fma(0.00364, v9_228, 0.00352 * v9_239);
+        let v9_302 = Self::__fma(
+            -(v9_300),
             qd[3],
             Self::__fma(
                 0.00364,
-                v9_290,
+                v9_291,
                 Self::__fma(
                     0.0004,
                     qdd[3],
                     Self::__fma(
                         (-0.182),
-                        v9_296,
+                        v9_297,
                         Self::__fma(
                             0.05,
-                            v9_287,
-                            Self::__fma((-0.03748), v9_257, v9_272),
+                            v9_288,
+                            Self::__fma((-0.03748), v9_258, v9_273),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_302 = Self::__fma((-0.3), v9_298, Self::__fma((-0.15), v9_289, -v9_301));
-        let v9_304 = Self::__fma(
+        let v9_303 = Self::__fma((-0.3), v9_299, Self::__fma((-0.15), v9_290, -v9_302));
+        let v9_305 = Self::__fma(
             0.0004,
             qd[3],
-            Self::__fma(0.03648, v9_228, 0.00364 * v9_238),
+            Self::__fma(0.03648, v9_228, 0.00364 * v9_239),
         );
-        let v9_306 = v9_229 + v9_290;
-        let v9_307 = Self::__fma(
+        let v9_307 = v9_229 + v9_291;
+        let v9_308 = Self::__fma(
             0.15,
-            v9_306,
-            Self::__fma(0.3, qdd[3], Self::__fma((-0.3), v9_233, -v9_237)),
-        );
-        let v9_310 = Self::__fma(
-            -(q[4] * qd[3]),
-            qd[3],
-            Self::__fma(0.05, v9_306, qdd[4] - v9_307 - v9_261),
+            v9_307,
+            Self::__fma(0.3, qdd[3], Self::__fma((-0.3), v9_234, -v9_238)),
         );
         let v9_311 = Self::__fma(
+            -(q[4] * qd[3]),
+            qd[3],
+            Self::__fma(0.05, v9_307, qdd[4] - v9_308 - v9_262),
+        );
+        let v9_312 = Self::__fma(
             0.182,
             qdd[3],
             Self::__fma(
                 0.044,
-                v9_288,
+                v9_289,
                 Self::__fma(
                     0.07,
-                    v9_246,
-                    Self::__fma(0.7, v9_310, Self::__fma((-1.3), v9_307, v9_241)),
+                    v9_247,
+                    Self::__fma(0.7, v9_311, Self::__fma((-1.3), v9_308, v9_242)),
                 ),
             ),
         );
-        let v9_312 = v9_246 + v9_288;
-        let v9_313 = Self::__fma(0.07, v9_312, 0.7 * v9_310);
-        let v9_314 = Self::__fma((-0.07), v9_297, 0.7 * v9_295);
-        let v9_316 = Self::__fma(
-            v9_314,
+        let v9_313 = v9_247 + v9_289;
+        let v9_314 = Self::__fma(0.07, v9_313, 0.7 * v9_311);
+        let v9_315 = Self::__fma((-0.07), v9_298, 0.7 * v9_296);
+        let v9_317 = Self::__fma(
+            v9_315,
             q[4],
             Self::__fma(
                 (-0.011),
-                v9_290,
-                Self::__fma((-0.05), v9_313, Self::__fma((-0.07), v9_295, 0.01 * v9_229)),
+                v9_291,
+                Self::__fma((-0.05), v9_314, Self::__fma((-0.07), v9_296, 0.01 * v9_229)),
             ),
         );
-        let v9_317 = Self::__fma(
-            v9_304,
+        let v9_318 = Self::__fma(
+            v9_305,
             qd[3],
             Self::__fma(
                 0.00352,
-                v9_290,
+                v9_291,
                 Self::__fma(
                     (-0.026),
-                    v9_296,
+                    v9_297,
                     Self::__fma(
                         (-0.00364),
-                        v9_257,
-                        Self::__fma((-0.15), v9_311, -v9_236 - v9_316),
+                        v9_258,
+                        Self::__fma((-0.15), v9_312, -v9_237 - v9_317),
                     ),
                 ),
             ),
         );
-        let v9_319 = Self::__fma(
-            -(v9_317),
+        let v9_320 = Self::__fma(
+            -(v9_318),
             v9_s226,
             Self::__fma(
-                -(v9_302),
+                -(v9_303),
                 v9_c226,
-                Self::__fma(v9_278, v9_c226, -(v9_264) * v9_s226),
+                Self::__fma(v9_279, v9_c226, -(v9_265) * v9_s226),
             ),
         );
-        let v9_320 = Self::__fma((-0.7), v9_249, 1.4 * v9_229);
-        let v9_322 = Self::__fma(
-            -(v9_320),
+        let v9_321 = Self::__fma((-0.7), v9_251, 1.4 * v9_229);
+        let v9_323 = Self::__fma(
+            -(v9_321),
             q[4],
             Self::__fma(
                 0.07,
-                v9_312,
+                v9_313,
                 Self::__fma(
                     (-0.07),
-                    v9_290,
+                    v9_291,
                     Self::__fma(
                         (-0.07),
-                        v9_249,
-                        Self::__fma((-0.7), v9_295, 0.21 * v9_229),
+                        v9_251,
+                        Self::__fma((-0.7), v9_296, 0.21 * v9_229),
                     ),
                 ),
             ),
         );
-        let v9_324 = Self::__fma(
+        let v9_325 = Self::__fma(
             (-0.07),
-            v9_286,
-            Self::__fma(0.21, v9_249, (-0.42) * v9_229),
+            v9_287,
+            Self::__fma(0.21, v9_251, (-0.42) * v9_229),
         );
-        let v9_326 = Self::__fma(-(v9_324), v9_s226, v9_322 * v9_c226);
-        let v9_329 = Self::__fma(v9_s2, v9_c24, v9_c2 * v9_s24);
-        let v9_330 = v9_329 * v9_56;
-        let v9_333 = Self::__fma(v9_c2, v9_c24, -(v9_s2) * v9_s24);
-        let v9_334 = v9_333 * v9_58;
-        let v9_336 = qd[1] * v9_c24;
-        let v9_338 = qd[1] * v9_s24;
-        let v9_340 = Self::__fma(
-            -(v9_s2),
-            v9_338,
-            Self::__fma(v9_c2, v9_336, v9_333 * qd[2]),
-        );
-        let v9_341 = self.m3 * v9_340;
-        let v9_342 = v9_49 * v9_333;
-        let v9_344 = v9_30 * v9_329;
-        let v9_346 = v9_c2 * v9_c2 * qd[0];
-        let v9_347 = v9_s24 * v9_346;
-        let v9_348 = v9_c2 * v9_26;
-        let v9_349 = v9_c24 * v9_348;
-        let v9_350 = Self::__fma(
-            0.6,
-            v9_349,
-            Self::__fma(0.6, v9_347, Self::__fma(0.25, v9_344, 0.25 * v9_342)),
-        );
-        let v9_351 = self.m3 * v9_350;
-        let v9_353 = self.m3 * v9_344;
-        let v9_354 = Self::__fma(v9_333, v9_56, v9_353);
-        let v9_355 = Self::__fma(
-            (-0.1),
-            v9_354,
-            Self::__fma(0.01, v9_341, Self::__fma((-0.01), v9_334, v9_351)),
-        );
-        let v9_356 = v9_355 * v9_s24;
-        let v9_357 = v9_30 * v9_333;
-        let v9_358 = self.m3 * v9_357;
-        let v9_359 = v9_33 * v9_s2;
-        let v9_361 = v9_172 * v9_s2;
-        let v9_362 = qd[1] * v9_s2;
-        let v9_364 = v9_21 * v9_329;
-        let v9_366 = qd[0] * v9_s2 * v9_s2;
-        let v9_370 = Self::__fma(v9_c2, v9_338, v9_s2 * v9_336);
-        let v9_371 = Self::__fma(qd[2], v9_329, v9_370);
+        let v9_327 = Self::__fma(-(v9_325), v9_s226, v9_323 * v9_c226);
+        let v9_328 = self.m3 * v9_s24;
+        let v9_329 = v9_s2 * v9_328;
+        let v9_330 = self.m3 * v9_c24;
+        let v9_332 = Self::__fma(0.15, v9_330, (-0.21));
+        let v9_334 = Self::__fma(v9_332, v9_c2, (-0.15) * v9_329);
+        let v9_335 = v9_s2 * v9_334;
+        let v9_336 = self.m3 + 1.4;
+        let v9_337 = v9_336 * v9_14;
+        let v9_338 = v9_c24 * v9_328;
+        let v9_339 = v9_s24 * v9_c24;
+        let v9_342 = Self::__fma(-(v9_98), v9_339, v9_88 * v9_339);
+        let v9_343 = Self::__fma((-0.0125), v9_338, v9_342);
+        let v9_344 = v9_343 * v9_c2;
+        let v9_345 = self.m3 * v9_c24 * v9_c24;
+        let v9_348 = Self::__fma(v9_98 * v9_c24, v9_c24, v9_s24 * v9_s24 * v9_88);
+        let v9_349 = Self::__fma(0.0125, v9_345, v9_348 + 0.04364);
+        let v9_351 = Self::__fma(-(v9_349), v9_s2, v9_344);
+        let v9_354 = v9_c2 * v9_328;
+        let v9_355 = Self::__fma(-(v9_332), v9_s2, (-0.15) * v9_354);
+        let v9_356 = v9_c2 * v9_355;
+        let v9_357 = v9_343 * v9_s2;
+        let v9_358 = self.m3 * v9_s24 * v9_s24;
+        let v9_361 = Self::__fma(v9_98 * v9_s24, v9_s24, v9_88 * v9_c24 * v9_c24);
+        let v9_362 = Self::__fma(0.0125, v9_358, v9_361 + 0.00314);
+        let v9_364 = Self::__fma(v9_c2, v9_362, -v9_357);
+        let v9_367 = Self::__fma(v9_349, v9_c2, v9_357);
+        let v9_370 = Self::__fma(v9_s2, v9_362, v9_344);
         let v9_372 = Self::__fma(
-            0.25,
-            v9_371,
+            v9_c2,
+            v9_370,
             Self::__fma(
-                (-0.15),
-                v9_366,
+                -(v9_s2),
+                v9_367,
                 Self::__fma(
-                    0.25,
                     v9_364,
-                    Self::__fma(0.3, v9_362, Self::__fma((-0.3), v9_346, v9_359)),
-                ),
-            ),
-        );
-        let v9_373 = v9_372 * self.m3;
-        let v9_377 = Self::__fma(
-            -(v9_333),
-            v9_102,
-            Self::__fma(
-                -(v9_333 * v9_98),
-                v9_21,
-                Self::__fma(v9_88, v9_340, Self::__fma(0.01, v9_351, (-0.001) * v9_353)),
-            ),
-        );
-        let v9_379 = v9_s24 * v9_348;
-        let v9_380 = v9_c24 * v9_346;
-        let v9_382 = Self::__fma(
-            (-0.5),
-            v9_357,
-            Self::__fma((-0.6), v9_380, 0.6 * v9_379),
-        );
-        let v9_383 = self.m3 * v9_382;
-        let v9_384 = v9_329 * v9_58;
-        let v9_385 = -v9_371;
-        let v9_386 = self.m3 * v9_385;
-        let v9_387 = Self::__fma(
-            (-0.01),
-            v9_386,
-            Self::__fma((-0.01), v9_384, Self::__fma(0.2, v9_358, v9_383)),
-        );
-        let v9_388 = v9_387 * v9_c24;
-        let v9_392 = v9_60 * v9_329;
-        let v9_393 = Self::__fma(
-            v9_102,
-            v9_329,
-            Self::__fma(
-                v9_88,
-                v9_364,
-                Self::__fma(
-                    v9_98,
-                    v9_385,
-                    Self::__fma(
-                        (-0.25),
-                        v9_392,
-                        Self::__fma(
-                            (-0.025),
-                            v9_386,
-                            Self::__fma(
-                                (-0.15),
-                                v9_373,
-                                Self::__fma(
-                                    (-0.01),
-                                    v9_383,
-                                    Self::__fma((-0.005), v9_358, (-0.0015) * v9_330),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_395 = Self::__fma(
-            v9_c24,
-            v9_393,
-            Self::__fma(
-                v9_377,
-                v9_s24,
-                Self::__fma(
-                    -(v9_86),
                     v9_s2,
                     Self::__fma(
-                        0.0331,
-                        v9_366,
+                        v9_c2,
+                        v9_351,
                         Self::__fma(
-                            (-0.3),
-                            v9_392,
-                            Self::__fma(
-                                (-0.03),
-                                v9_386,
-                                Self::__fma(
-                                    0.15,
-                                    v9_388,
-                                    Self::__fma(
-                                        (-0.3),
-                                        v9_373,
-                                        Self::__fma(
-                                            (-0.0405),
-                                            v9_362,
-                                            Self::__fma(
-                                                (-0.3),
-                                                v9_361,
-                                                Self::__fma(
-                                                    (-0.21),
-                                                    v9_359,
-                                                    Self::__fma(
-                                                        (-0.006),
-                                                        v9_358,
-                                                        Self::__fma((-0.15), v9_356, (-0.003) * v9_330),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
+                            0.6,
+                            v9_356,
+                            Self::__fma((-0.18), v9_337, (-0.6) * v9_335),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_397 = v9_c226 * v9_228;
-        let v9_398 = v9_c226 * v9_c226 * qd[0];
-        let v9_399 = q[4] * v9_398;
-        let v9_401 = qd[0] * v9_s226 * v9_s226;
-        let v9_402 = v9_s226 * qd[3];
-        let v9_403 = v9_242 * v9_c226;
-        let v9_404 = v9_c226 * qd[3];
-        let v9_407 = Self::__fma(-(qd[4]), v9_c226, v9_s226 * v9_255);
-        let v9_408 = Self::__fma(
-            1.4,
-            v9_407,
-            Self::__fma(
-                0.21,
-                v9_404,
-                Self::__fma(
-                    0.7,
-                    v9_403,
-                    Self::__fma(
-                        (-0.14),
-                        v9_402,
-                        Self::__fma(0.14, v9_401, 0.035 * v9_398),
-                    ),
-                ),
-            ),
-        );
-        let v9_411 = Self::__fma(0.00364, v9_c226, 0.03648 * v9_s226);
-        let v9_414 = Self::__fma((-0.026), v9_c226, (-0.182) * v9_s226);
-        let v9_416 = Self::__fma(v9_414, v9_238, v9_240 * v9_c226);
-        let v9_417 = Self::__fma(
-            v9_411,
-            qd[3],
-            Self::__fma(
-                -(v9_s226),
-                v9_235,
-                Self::__fma(
-                    -(v9_408),
-                    q[4],
-                    Self::__fma(
-                        (-0.15),
-                        v9_416,
-                        Self::__fma(
-                            0.14,
-                            v9_407,
-                            Self::__fma(
-                                0.01684,
-                                v9_404,
-                                Self::__fma(
-                                    0.044,
-                                    v9_403,
-                                    Self::__fma(
-                                        (-0.02452),
-                                        v9_402,
-                                        Self::__fma(
-                                            0.0058,
-                                            v9_401,
-                                            Self::__fma(
-                                                (-0.0144),
-                                                v9_398,
-                                                Self::__fma(0.14, v9_399, (-0.159) * v9_397),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_419 = v9_240 * v9_s226;
-        let v9_421 = Self::__fma(0.00352, v9_c226, 0.00364 * v9_s226);
-        let v9_423 = v9_414 * v9_228;
-        let v9_424 = q[4] * v9_228;
-        let v9_425 = v9_c226 * v9_424;
-        let v9_426 = Self::__fma(
-            v9_421,
-            qd[3],
-            Self::__fma(
-                -(v9_235),
-                v9_c226,
-                Self::__fma(
-                    (-0.42),
-                    v9_407,
-                    Self::__fma(
-                        (-0.05368),
-                        v9_404,
-                        Self::__fma(
-                            (-0.14),
-                            v9_425,
-                            Self::__fma(
-                                (-0.418),
-                                v9_403,
-                                Self::__fma(
-                                    0.03004,
-                                    v9_402,
-                                    Self::__fma(
-                                        0.0546,
-                                        v9_401,
-                                        Self::__fma(
-                                            0.15,
-                                            v9_423,
-                                            Self::__fma(
-                                                (-0.0417),
-                                                v9_398,
-                                                Self::__fma(0.0136, v9_397, 0.15 * v9_419),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_431 = qd[1] * v9_c2;
-        let v9_435 = Self::__fma(v9_387, v9_s24, v9_355 * v9_c24);
-        let v9_436 = Self::__fma(
-            -(v9_s24),
+        let v9_374 = Self::__fma(0.00364, v9_c226, 0.03923 * v9_s226);
+        let v9_376 = Self::__fma(0.7, q[4], (-0.044));
+        let v9_378 = Self::__fma(-(v9_376), v9_s226, 0.182 * v9_c226);
+        let v9_379 = v9_s226 * v9_378;
+        let v9_380 = Self::__fma(0.03923, v9_c226, (-0.00364) * v9_s226);
+        let v9_383 = Self::__fma(v9_376, v9_c226, 0.182 * v9_s226);
+        let v9_384 = v9_383 * v9_c226;
+        let v9_387 = Self::__fma(q[4], q[4], 0.0025);
+        let v9_388 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v9_387, 0.01452));
+        let v9_390 = Self::__fma(v9_c226, v9_388, 0.00364 * v9_s226);
+        let v9_393 = Self::__fma(-(v9_s226), v9_388, 0.00364 * v9_c226);
+        let v9_395 = Self::__fma(
+            v9_c226,
             v9_393,
             Self::__fma(
-                v9_86,
-                v9_c2,
+                -(v9_390),
+                v9_s226,
                 Self::__fma(
-                    v9_377,
-                    v9_c24,
+                    v9_s226,
+                    v9_380,
                     Self::__fma(
-                        (-0.15),
-                        v9_435,
-                        Self::__fma((-0.0688), v9_348, (-0.0405) * v9_431),
-                    ),
-                ),
-            ),
-        );
-        let v9_438 = Self::__fma(
-            v9_s2,
-            v9_436,
-            Self::__fma(-(v9_426), v9_s226, Self::__fma(v9_417, v9_c226, v9_c2 * v9_395)),
-        );
-        let v9_441 = Self::__fma((-0.5), v9_21, (-0.6) * v9_336);
-        let v9_442 = self.m3 * v9_441;
-        let v9_443 = Self::__fma(0.5, v9_49, 0.6 * v9_26);
-        let v9_444 = self.m3 * v9_443;
-        let v9_445 = self.m3 * v9_115;
-        let v9_446 = v9_56 - v9_445;
-        let v9_447 = Self::__fma((-0.01), self.m3, (-0.008));
-        let v9_450 = Self::__fma(v9_447, v9_49, v9_153);
-        let v9_451 = v9_89 + v9_450;
-        let v9_452 = Self::__fma(
-            0.025,
-            v9_446,
-            Self::__fma(
-                (-0.002),
-                v9_58,
-                Self::__fma((-0.15), v9_444, Self::__fma((-0.01), v9_442, v9_451)),
-            ),
-        );
-        let v9_454 = self.m3 * v9_338;
-        let v9_455 = v9_c24 * v9_454;
-        let v9_456 = v9_56 + v9_445;
-        let v9_457 = Self::__fma((-0.01), v9_456, Self::__fma(0.2, v9_58, v9_442));
-        let v9_458 = v9_457 * v9_s24;
-        let v9_463 = Self::__fma(-(v9_98), v9_30, v9_30 * v9_88);
-        let v9_464 = Self::__fma(v9_447, v9_30, -v9_463);
-        let v9_465 = Self::__fma(0.006, v9_454, -v9_464);
-        let v9_467 = Self::__fma(
-            v9_465,
-            v9_c24,
-            Self::__fma(
-                -(v9_452),
-                v9_s24,
-                Self::__fma((-0.15), v9_458, Self::__fma((-0.09), v9_455, 0.003 * v9_5)),
-            ),
-        );
-        let v9_470 = v9_457 * v9_c24;
-        let v9_472 = self.m3 * qd[1] * v9_s24 * v9_s24;
-        let v9_473 = Self::__fma(
-            v9_465,
-            v9_s24,
-            Self::__fma(
-                v9_452,
-                v9_c24,
-                Self::__fma(
-                    0.03,
-                    v9_446,
-                    Self::__fma(
-                        (-0.09),
-                        v9_472,
+                        v9_c226,
+                        v9_374,
                         Self::__fma(
-                            (-0.3),
-                            v9_444,
-                            Self::__fma(
-                                (-0.0662),
-                                qd[1],
-                                Self::__fma(0.15, v9_470, (-0.084) * v9_26),
-                            ),
+                            0.36,
+                            v9_233,
+                            Self::__fma((-0.6), v9_384, (-0.6) * v9_379),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_475 = Self::__fma(v9_473, v9_c2, v9_s2 * v9_467);
-        let v9_476 = 0.5 * v9_49;
-        let v9_477 = self.m3 * v9_476;
-        let v9_478 = (-0.5) * v9_21;
-        let v9_479 = self.m3 * v9_478;
-        let v9_480 = Self::__fma(
-            0.025,
-            v9_446,
-            Self::__fma(
-                (-0.01),
-                v9_479,
-                Self::__fma((-0.002), v9_58, Self::__fma((-0.15), v9_477, v9_451)),
-            ),
+        let v9_397 = Self::__fma(
+            0.0125,
+            v9_358,
+            Self::__fma((-0.0125), v9_345, v9_361 - v9_348),
         );
-        let v9_482 = -v9_464;
-        let v9_484 = Self::__fma((-0.01), v9_456, Self::__fma(0.2, v9_58, v9_479));
-        let v9_485 = v9_484 * v9_c24;
-        let v9_486 = Self::__fma(
-            v9_482,
-            v9_s24,
-            Self::__fma(
-                v9_480,
-                v9_c24,
-                Self::__fma(0.03, v9_446, Self::__fma(0.15, v9_485, (-0.3) * v9_477)),
-            ),
+        let v9_399 = Self::__fma(2.0, v9_342, (-0.025) * v9_338);
+        let v9_401 = Self::__fma(v9_c2, v9_399, v9_397 * v9_s2);
+        let v9_403 = v9_s2 * v9_330;
+        let v9_404 = Self::__fma((-0.15), v9_354, (-0.15) * v9_403);
+        let v9_405 = v9_404 * v9_c2;
+        let v9_407 = Self::__fma((-2.0), v9_342, 0.025 * v9_338);
+        let v9_409 = Self::__fma(v9_s2, v9_407, v9_c2 * v9_397);
+        let v9_411 = Self::__fma(
+            v9_409,
+            v9_s2,
+            Self::__fma(v9_401, v9_c2, 0.6 * v9_405),
         );
-        let v9_490 = v9_s24 * v9_484;
-        let v9_492 = Self::__fma(
-            -(v9_480),
-            v9_s24,
-            Self::__fma(v9_482, v9_c24, (-0.15) * v9_490),
+        let v9_413 = Self::__fma(1.4, q[4], (-0.14));
+        let v9_415 = Self::__fma(v9_413 * v9_c226, v9_c226, (-0.42) * v9_233);
+        let v9_417 = Self::__fma(
+            v9_415,
+            qd[4],
+            Self::__fma(qd[2], v9_411, Self::__fma(v9_395, qd[3], qd[1] * v9_372)),
         );
-        let v9_494 = Self::__fma(v9_492, v9_s2, v9_486 * v9_c2);
-        let v9_496 = Self::__fma(
-            0.1044,
-            qd[3],
-            Self::__fma(
-                0.03368,
-                v9_228,
-                Self::__fma(
-                    (-0.42),
-                    v9_424,
-                    Self::__fma((-0.21256), v9_238, (-0.14) * qd[4]),
-                ),
-            ),
+        let v9_418 = Self::__fma((-0.01), self.m3, 0.014);
+        let v9_419 = Self::__fma(0.15, v9_330, Self::__fma(0.3, v9_336, (-0.21)));
+        let v9_420 = Self::__fma(
+            (-0.15),
+            v9_419,
+            Self::__fma((-0.3), v9_418, Self::__fma(0.0015, v9_330, 0.0026)),
         );
-        let v9_499 = Self::__fma(
-            (-0.14),
-            v9_228,
-            Self::__fma(1.4, v9_424, 0.42 * v9_238),
-        );
-        let v9_501 = Self::__fma(
-            -(v9_499),
-            q[4],
-            Self::__fma(
-                (-0.0054),
-                qd[3],
-                Self::__fma(
-                    (-0.02504),
-                    v9_228,
-                    Self::__fma(
-                        0.14,
-                        v9_424,
-                        Self::__fma(0.14, v9_255, 0.03368 * v9_238),
-                    ),
-                ),
-            ),
-        );
-        let v9_503 = Self::__fma(v9_501, v9_c226, -(v9_s226) * v9_496);
-        let v9_504 = Self::__fma((-0.14), qd[3], 0.42 * v9_238);
-        let v9_506 = q[4] * v9_238;
-        let v9_507 = Self::__fma((-0.14), v9_238, 1.4 * v9_506);
-        let v9_509 = Self::__fma(v9_507, v9_c226, -(v9_s226) * v9_504);
-        let v9_515 = Self::__fma(v9_49, v9_153, v9_98 * v9_30 * v9_30);
-        let v9_516 = Self::__fma(v9_90, v9_115, -v9_515);
-        let v9_517 = Self::__fma(v9_30 * v9_30, v9_88, v9_516);
-        let v9_518 = Self::__fma(
+        let v9_422 = Self::__fma(v9_420, v9_c2, 0.021 * v9_329);
+        let v9_423 = qd[1] * v9_422;
+        let v9_424 = v9_c2 * v9_330;
+        let v9_425 = Self::__fma(0.021, v9_329, (-0.021) * v9_424);
+        let v9_426 = v9_425 * qd[2];
+        let v9_427 = v9_372 * qd[0];
+        let v9_429 = Self::__fma(2.0, v9_426, Self::__fma(2.0, v9_423, v9_427));
+        let v9_430 = v9_425 * qd[1];
+        let v9_431 = v9_411 * qd[0];
+        let v9_433 = Self::__fma(2.0, v9_426, Self::__fma(2.0, v9_430, v9_431));
+        let v9_434 = v9_395 * qd[0];
+        let v9_436 = Self::__fma((-0.035), q[4], 0.0039);
+        let v9_437 = Self::__fma((-0.15), v9_376, -v9_436);
+        let v9_439 = Self::__fma(-(v9_437), v9_c226, (-0.0522) * v9_s226);
+        let v9_440 = v9_439 * qd[3];
+        let v9_441 = qd[4] * v9_s226;
+        let v9_442 = Self::__fma(0.14, v9_441, Self::__fma(2.0, v9_440, v9_434));
+        let v9_443 = v9_415 * qd[0];
+        let v9_445 = v9_s226 * qd[3];
+        let v9_446 = Self::__fma(0.14, v9_445, v9_443);
+        let v9_452 = Self::__fma(v9_98, v9_148, v9_98 * v9_30 * v9_30);
+        let v9_453 = Self::__fma(v9_90, v9_114, -v9_452);
+        let v9_454 = Self::__fma(v9_30 * v9_30, v9_88, v9_453);
+        let v9_455 = Self::__fma(
             v9_170,
             v9_26,
             Self::__fma(
@@ -3051,7 +2748,7 @@ impl Tree5 {
                                 v9_162,
                                 Self::__fma(
                                     (-0.04364),
-                                    v9_119,
+                                    v9_118,
                                     Self::__fma(
                                         0.15,
                                         v9_152,
@@ -3061,7 +2758,7 @@ impl Tree5 {
                                             Self::__fma(
                                                 (-0.0331),
                                                 v9_38,
-                                                Self::__fma((-0.0026), v9_37, -v9_517),
+                                                Self::__fma((-0.0026), v9_37, -v9_454),
                                             ),
                                         ),
                                     ),
@@ -3072,7 +2769,7 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_519 = Self::__fma(
+        let v9_456 = Self::__fma(
             0.3,
             v9_215,
             Self::__fma(
@@ -3081,121 +2778,84 @@ impl Tree5 {
                 Self::__fma(
                     0.15,
                     v9_197,
-                    Self::__fma((-0.0025), v9_162, Self::__fma(0.0015, v9_209, -v9_517)),
+                    Self::__fma((-0.0025), v9_162, Self::__fma(0.0015, v9_209, -v9_454)),
                 ),
             ),
         );
-        let v9_525 = Self::__fma(-(v9_90), v9_333, v9_98 * v9_344);
-        let v9_526 = Self::__fma(v9_88, v9_344, -v9_525);
-        let v9_527 = Self::__fma(v9_98, v9_342, -v9_526);
-        let v9_528 = Self::__fma(
-            -(v9_c2),
-            v9_170,
-            Self::__fma(
-                0.3,
-                v9_435,
-                Self::__fma(
-                    (-0.025),
-                    v9_354,
-                    Self::__fma(
-                        0.15,
-                        v9_351,
-                        Self::__fma(
-                            0.0015,
-                            v9_341,
-                            Self::__fma(
-                                0.08414,
-                                v9_348,
-                                Self::__fma(
-                                    (-0.0025),
-                                    v9_334,
-                                    Self::__fma(0.0026, v9_431, v9_527),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_529 = Self::__fma(0.3, v9_458, Self::__fma(0.18, v9_455, 0.09 * v9_454));
-        let v9_530 = 0.3 * v9_490;
-        let v9_531 = Self::__fma(
+        let v9_457 = -(v9_427);
+        let v9_458 = qd[2] * v9_328;
+        let v9_459 = -(0.09 * v9_458);
+        let v9_461 = qd[1] * v9_328;
+        let v9_463 = Self::__fma((-0.09), v9_461, (-0.09) * v9_458);
+        let v9_464 = Self::__fma(
             (-0.025),
             v9_164,
             Self::__fma(
                 (-0.0025),
                 v9_162,
-                Self::__fma(0.15, v9_152, Self::__fma(0.0015, v9_161, -v9_517)),
+                Self::__fma(0.15, v9_152, Self::__fma(0.0015, v9_161, -v9_454)),
             ),
         );
-        let v9_532 = Self::__fma(
+        let v9_465 = Self::__fma(
             (-0.025),
             v9_164,
             Self::__fma(
                 0.15,
                 v9_197,
-                Self::__fma((-0.0025), v9_162, Self::__fma(0.0015, v9_209, -v9_517)),
+                Self::__fma((-0.0025), v9_162, Self::__fma(0.0015, v9_209, -v9_454)),
             ),
         );
-        let v9_533 = Self::__fma(
-            (-0.025),
-            v9_354,
-            Self::__fma(
-                0.15,
-                v9_351,
-                Self::__fma(0.0015, v9_341, Self::__fma((-0.0025), v9_334, v9_527)),
-            ),
-        );
-        let v9_534 = 0.09 * v9_454;
-        let v9_540 = Self::__fma(
+        let v9_466 = -(v9_431);
+        let v9_467 = 0.09 * v9_461;
+        let v9_473 = Self::__fma(
             (-0.7),
-            v9_263,
+            v9_264,
             Self::__fma(
                 0.07,
-                v9_274,
-                Self::__fma((-0.07), v9_249, Self::__fma(0.7, v9_237, 0.42 * v9_233)),
+                v9_275,
+                Self::__fma((-0.07), v9_251, Self::__fma(0.7, v9_238, 0.42 * v9_234)),
             ),
         );
-        let v9_542 = Self::__fma(
+        let v9_475 = Self::__fma(
             -(q[4]),
-            v9_540,
+            v9_473,
             Self::__fma(
-                -(v9_270),
-                v9_238,
+                -(v9_271),
+                v9_239,
                 Self::__fma(
-                    v9_244,
+                    v9_245,
                     v9_228,
                     Self::__fma(
-                        v9_299,
-                        v9_238,
+                        v9_300,
+                        v9_239,
                         Self::__fma(
-                            v9_304,
+                            v9_305,
                             v9_228,
                             Self::__fma(
                                 0.3,
-                                v9_277,
+                                v9_278,
                                 Self::__fma(
                                     (-0.07),
-                                    v9_263,
+                                    v9_264,
                                     Self::__fma(
                                         (-0.1154),
-                                        v9_274,
+                                        v9_275,
                                         Self::__fma(
                                             (-0.418),
-                                            v9_273,
+                                            v9_274,
                                             Self::__fma(
                                                 (-0.0027),
-                                                v9_249,
+                                                v9_251,
                                                 Self::__fma(
                                                     (-0.0522),
-                                                    v9_247,
+                                                    v9_248,
                                                     Self::__fma(
                                                         0.044,
-                                                        v9_237,
+                                                        v9_238,
                                                         Self::__fma(
                                                             0.0684,
-                                                            v9_233,
-                                                            Self::__fma((-0.42), v9_266, (-0.0004) * v9_229),
+                                                            v9_234,
+                                                            Self::__fma((-0.42), v9_267, (-0.0004) * v9_229),
                                                         ),
                                                     ),
                                                 ),
@@ -3209,111 +2869,57 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_543 = (-0.7) * v9_286;
-        let v9_545 = Self::__fma(
-            -(v9_543),
+        let v9_476 = (-0.7) * v9_287;
+        let v9_478 = Self::__fma(
+            -(v9_476),
             q[4],
-            Self::__fma((-0.14), v9_286, Self::__fma(0.21, v9_312, (-0.7) * v9_285)),
+            Self::__fma((-0.14), v9_287, Self::__fma(0.21, v9_313, (-0.7) * v9_286)),
         );
-        let v9_547 = Self::__fma(
-            (-1.4),
-            v9_425,
-            Self::__fma(0.42, v9_401, 0.14 * v9_397),
-        );
-        let v9_552 = Self::__fma(
-            -(v9_411),
-            v9_238,
-            Self::__fma(
-                -(v9_304),
-                v9_c226,
-                Self::__fma(
-                    v9_s226,
-                    v9_299,
-                    Self::__fma(
-                        -(v9_547),
-                        q[4],
-                        Self::__fma(
-                            v9_421,
-                            v9_228,
-                            Self::__fma(
-                                (-0.3),
-                                v9_416,
-                                Self::__fma(
-                                    0.0004,
-                                    v9_404,
-                                    Self::__fma(
-                                        (-0.14),
-                                        v9_425,
-                                        Self::__fma(
-                                            0.0264,
-                                            v9_401,
-                                            Self::__fma(
-                                                (-0.042),
-                                                v9_398,
-                                                Self::__fma(0.42, v9_399, (-0.2308) * v9_397),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_553 = Self::__fma(0.42, qd[3], (-1.4) * qd[4]);
-        let v9_555 = Self::__fma(
-            -(v9_553),
-            q[4],
-            Self::__fma(0.42, v9_255, (-0.14) * qd[4]),
-        );
-        let v9_556 = Self::__fma((-0.14), qd[3], 1.4 * v9_255);
-        let v9_557 = Self::__fma(
+        let v9_479 = -(v9_434);
+        let v9_480 = qd[4] * v9_413;
+        let v9_481 = qd[3] * v9_413;
+        let v9_483 = Self::__fma(
             0.21,
-            v9_274,
+            v9_275,
             Self::__fma(
                 0.7,
-                v9_273,
-                Self::__fma(0.07, v9_247, Self::__fma((-0.14), v9_233, 1.4 * v9_266)),
+                v9_274,
+                Self::__fma(0.07, v9_248, Self::__fma((-0.14), v9_234, 1.4 * v9_267)),
             ),
         );
-        let v9_558 = (-0.7) * v9_312;
-        let v9_559 = Self::__fma(
-            0.14,
-            v9_398,
-            Self::__fma((-1.4), v9_399, 0.42 * v9_397),
-        );
-        let v9_560 = Self::__fma(0.14, qd[3], (-1.4) * v9_255);
+        let v9_484 = (-0.7) * v9_313;
+        let v9_485 = -(v9_443);
+        let v9_486 = -(v9_481);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 10>>::zeros();
             m[(0, 1)] = v9_193;
             m[(0, 2)] = v9_224;
-            m[(0, 3)] = v9_319;
-            m[(0, 4)] = v9_326;
-            m[(0, 5)] = v9_438;
-            m[(0, 6)] = v9_475;
-            m[(0, 7)] = v9_494;
-            m[(0, 8)] = v9_503;
-            m[(0, 9)] = v9_509;
-            m[(1, 1)] = v9_518;
-            m[(1, 2)] = v9_519;
-            m[(1, 5)] = v9_528;
-            m[(1, 6)] = v9_529;
-            m[(1, 7)] = v9_530;
-            m[(2, 1)] = v9_531;
-            m[(2, 2)] = v9_532;
-            m[(2, 5)] = v9_533;
-            m[(2, 6)] = v9_534;
+            m[(0, 3)] = v9_320;
+            m[(0, 4)] = v9_327;
+            m[(0, 5)] = v9_417;
+            m[(0, 6)] = v9_429;
+            m[(0, 7)] = v9_433;
+            m[(0, 8)] = v9_442;
+            m[(0, 9)] = v9_446;
+            m[(1, 1)] = v9_455;
+            m[(1, 2)] = v9_456;
+            m[(1, 5)] = v9_457;
+            m[(1, 6)] = v9_459;
+            m[(1, 7)] = v9_463;
+            m[(2, 1)] = v9_464;
+            m[(2, 2)] = v9_465;
+            m[(2, 5)] = v9_466;
+            m[(2, 6)] = v9_467;
             m[(2, 7)] = 0.1;
-            m[(3, 3)] = v9_542;
-            m[(3, 4)] = v9_545;
-            m[(3, 5)] = v9_552;
-            m[(3, 8)] = v9_555;
-            m[(3, 9)] = v9_556;
-            m[(4, 3)] = v9_557;
-            m[(4, 4)] = v9_558;
-            m[(4, 5)] = v9_559;
-            m[(4, 8)] = v9_560;
+            m[(3, 3)] = v9_475;
+            m[(3, 4)] = v9_478;
+            m[(3, 5)] = v9_479;
+            m[(3, 8)] = v9_480;
+            m[(3, 9)] = v9_481;
+            m[(4, 3)] = v9_483;
+            m[(4, 4)] = v9_484;
+            m[(4, 5)] = v9_485;
+            m[(4, 8)] = v9_486;
             m
         }
     }
@@ -4423,17 +4029,17 @@ impl Tree5 {
         let v13_379 = self.g * v13_s1;
         let v13_389 = self.g * v13_s50;
         let v13_391 = self.g * v13_c50;
-        let v13_1186 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
-        let v13_1306 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
-        let v13_1771 = self.g * v13_1186;
-        let v13_1772 = Self::__fma(
+        let v13_1010 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
+        let v13_1526 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
+        let v13_1801 = self.g * v13_1526;
+        let v13_1802 = Self::__fma(
             0.208,
             v13_391,
-            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_1771)),
+            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_1801)),
         );
-        let v13_1773 = self.g * v13_1306;
-        let v13_1774 = Self::__fma(0.3, v13_379, 0.15 * v13_1773);
-        <::nalgebra::SVector<f64, 2>>::from([v13_1772, v13_1774])
+        let v13_1803 = self.g * v13_1010;
+        let v13_1804 = Self::__fma(0.3, v13_379, 0.15 * v13_1803);
+        <::nalgebra::SVector<f64, 2>>::from([v13_1802, v13_1804])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -4496,13 +4102,13 @@ impl Tree5 {
         let v14_457 = qd[0] * qd[4] * v14_c50;
         let v14_469 = qd[4] * qd[3];
         let v14_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v14_896 = v14_63 * v14_s50;
-        let v14_897 = v14_c1 * v14_c1;
-        let v14_898 = Self::__fma(0.09, v14_897, 0.0225);
-        let v14_902 = v14_s50 * v14_s50;
-        let v14_903 = Self::__fma(0.09, v14_902, 0.0225);
-        let v14_906 = v14_c1 * v14_12;
-        let v14_907 = Self::__fma(
+        let v14_1238 = v14_63 * v14_s50;
+        let v14_1239 = v14_c1 * v14_c1;
+        let v14_1240 = Self::__fma(0.09, v14_1239, 0.0225);
+        let v14_1244 = v14_s50 * v14_s50;
+        let v14_1245 = Self::__fma(0.09, v14_1244, 0.0225);
+        let v14_1248 = v14_c1 * v14_12;
+        let v14_1249 = Self::__fma(
             v14_70,
             v14_c50,
             Self::__fma(
@@ -4516,17 +4122,17 @@ impl Tree5 {
                         v14_43,
                         Self::__fma(
                             v14_14,
-                            v14_898,
+                            v14_1240,
                             Self::__fma(
                                 0.6,
-                                v14_906,
+                                v14_1248,
                                 Self::__fma(
                                     2.0,
-                                    v14_903,
+                                    v14_1245,
                                     Self::__fma(
                                         0.3,
                                         v14_101,
-                                        Self::__fma((-0.6), v14_896, 0.0295),
+                                        Self::__fma((-0.6), v14_1238, 0.0295),
                                     ),
                                 ),
                             ),
@@ -4535,14 +4141,14 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_909 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
-        let v14_910 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
-        let v14_912 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
-        let v14_914 = v14_s4 * v14_s4;
-        let v14_915 = Self::__fma(0.0625, v14_914, 0.0625 * v14_141);
-        let v14_917 = Self::__fma(
+        let v14_1251 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
+        let v14_1252 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
+        let v14_1254 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
+        let v14_1256 = v14_s4 * v14_s4;
+        let v14_1257 = Self::__fma(0.0625, v14_1256, 0.0625 * v14_141);
+        let v14_1259 = Self::__fma(
             self.m3,
-            v14_915,
+            v14_1257,
             Self::__fma(
                 0.3,
                 v14_102,
@@ -4557,43 +4163,47 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_918 = Self::__fma(0.025, self.m3, -v14_549);
-        let v14_919 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v14_8, -v14_918));
-        let v14_920 = Self::__fma(0.0375, self.m3, -v14_918);
-        let v14_921 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
-        let v14_1776 = qd[1] * qd[1] * v14_917;
-        let v14_1778 = qd[2] * qd[2] * v14_920;
-        let v14_1781 = qd[4] * qd[4];
-        let v14_1782 = v14_907 * qd[0] * qd[0];
-        let v14_1783 = v14_921 * qd[3] * qd[3];
-        let v14_1784 = Self::__fma(
-            qd[0] * v14_912,
+        let v14_1260 = Self::__fma(0.025, self.m3, -v14_549);
+        let v14_1261 = Self::__fma(
+            0.0375,
+            self.m3,
+            Self::__fma(0.045, v14_8, -v14_1260),
+        );
+        let v14_1262 = Self::__fma(0.0375, self.m3, -v14_1260);
+        let v14_1263 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
+        let v14_1806 = qd[1] * qd[1] * v14_1259;
+        let v14_1808 = qd[2] * qd[2] * v14_1262;
+        let v14_1811 = qd[4] * qd[4];
+        let v14_1812 = v14_1249 * qd[0] * qd[0];
+        let v14_1813 = v14_1263 * qd[3] * qd[3];
+        let v14_1814 = Self::__fma(
+            qd[0] * v14_1254,
             qd[3],
             Self::__fma(
                 qd[2] * qd[0],
-                v14_910,
+                v14_1252,
                 Self::__fma(
-                    qd[0] * v14_909,
+                    qd[0] * v14_1251,
                     qd[1],
                     Self::__fma(
-                        qd[2] * v14_919,
+                        qd[2] * v14_1261,
                         qd[1],
                         Self::__fma(
                             0.5,
-                            v14_1783,
+                            v14_1813,
                             Self::__fma(
                                 (-0.21),
                                 v14_469,
                                 Self::__fma(
                                     0.5,
-                                    v14_1782,
+                                    v14_1812,
                                     Self::__fma(
                                         0.35,
-                                        v14_1781,
+                                        v14_1811,
                                         Self::__fma(
                                             0.5,
-                                            v14_1778,
-                                            Self::__fma((-0.07), v14_457, 0.5 * v14_1776),
+                                            v14_1808,
+                                            Self::__fma((-0.07), v14_457, 0.5 * v14_1806),
                                         ),
                                     ),
                                 ),
@@ -4603,7 +4213,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_1784])
+        <::nalgebra::SVector<f64, 1>>::from([v14_1814])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -4616,28 +4226,28 @@ impl Tree5 {
         let (v15_s1, v15_c1) = Self::__sin_cos(q[1]);
         let (v15_s4, v15_c4) = Self::__sin_cos(q[2]);
         let (v15_s50, v15_c50) = Self::__sin_cos(q[3]);
-        let v15_1306 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
-        let v15_1785 = Self::__fma(0.15, v15_1306, Self::__fma(0.3, v15_s1, 0.4));
-        let v15_1787 = Self::__fma(
+        let v15_1010 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
+        let v15_1815 = Self::__fma(0.15, v15_1010, Self::__fma(0.3, v15_s1, 0.4));
+        let v15_1817 = Self::__fma(
             v15_s50,
             q[4],
             Self::__fma(0.3, v15_c50, Self::__fma((-0.1), v15_s50, 0.4)),
         );
-        let v15_1788 = v15_1787 * self.g;
-        let v15_1789 = Self::__fma(0.15, v15_s1, 0.4);
-        let v15_1790 = self.g * v15_1789;
-        let v15_1791 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
-        let v15_1792 = v15_1791 * self.g;
-        let v15_1793 = Self::__fma(
+        let v15_1818 = v15_1817 * self.g;
+        let v15_1819 = Self::__fma(0.15, v15_s1, 0.4);
+        let v15_1820 = self.g * v15_1819;
+        let v15_1821 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
+        let v15_1822 = v15_1821 * self.g;
+        let v15_1823 = Self::__fma(
             self.m3 * self.g,
-            v15_1785,
+            v15_1815,
             Self::__fma(
                 1.3,
-                v15_1792,
-                Self::__fma(1.4, v15_1790, Self::__fma(0.7, v15_1788, 0.9 * self.g)),
+                v15_1822,
+                Self::__fma(1.4, v15_1820, Self::__fma(0.7, v15_1818, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_1793])
+        <::nalgebra::SVector<f64, 1>>::from([v15_1823])
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
