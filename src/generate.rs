@@ -127,8 +127,9 @@ pub fn robot_code(
     let inline = |v: &[Expr]| named::inline_single_use(v, &names);
     let coriolis = [coriolis[0].clone(), inline(&coriolis[1])];
     // ∂τ/∂q̇ also as 2C + F_v with either scalar form of C.
-    let dtau_with_c =
-        coriolis.clone().map(|c| outputs::tau_derivatives_with_coriolis(robot, &tau[0], &c));
+    let dtau_with_c = coriolis
+        .clone()
+        .map(|c| outputs::tau_derivatives_with_coriolis(robot, &tau[0], &c));
     let coriolis_lanes =
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
     let gravity = [gravity[0].clone(), inline(&gravity[1])];
