@@ -169,6 +169,14 @@ fn bad_data_are_located_errors() {
             format!("{}\n{}\n", header.replace(",qd2,", ",x,"), row(0.0)),
             "`qd` columns for some joints only",
         ),
+        (
+            format!("\n\n{header}\n"),
+            "no data rows after the header (row 3)",
+        ),
+        (
+            format!("{},q1\n{}\n", header, row(0.0)),
+            "row 1, column 26: `q1` is a second column of that name",
+        ),
     ];
     for (k, (text, want)) in cases.iter().enumerate() {
         let path = std::env::temp_dir().join(format!("denavit-bad-{}-{k}.csv", std::process::id()));
@@ -514,4 +522,65 @@ fn symbolic_inertial_data_are_identified() {
     let e = support::rel_err(&numbers(&got["Pi"]), &numbers(&want["Pi_file"]), 1.0);
     assert!(e < 1e-9, "Pi {} against {}", got["Pi"], want["Pi_file"]);
     let _ = std::fs::remove_file(&csv);
+}
+
+/// Edge cases: weighted least squares on exact data (zero residuals) still gives Π exactly; a
+/// value that is not finite is refused before any work; an excitation with many harmonics
+/// keeps every written sample within the limits, and the search never ends worse than the best
+/// random start.
+#[test]
+fn weighted_exact_data_infinite_values_and_many_harmonics() {
+    let got = identify(&[
+        &format!("{DATA}/puma560_excitation_clean.csv"),
+        "--weighted",
+    ]);
+    let e = support::rel_err(&numbers(&got["Pi"]), &numbers(&got["Pi_file"]), 1.0);
+    assert!(e < 1e-9, "weighted on exact data: {e:e}");
+    let (ok, _, err) = denavit(&[
+        "identify",
+        "examples/pr_arm.toml",
+        &format!("{DATA}/puma560_excitation_clean.csv"),
+        "--set",
+        "a1=0.3",
+        "--set",
+        "g=9.81",
+        "--set",
+        "m2=1e400",
+        "--consistent",
+    ]);
+    assert!(
+        !ok && err.contains("`1e400` is not a finite number"),
+        "{err}"
+    );
+    let out = std::env::temp_dir().join(format!("denavit-h50-{}.csv", std::process::id()));
+    let (ok, stdout, err) = denavit(&[
+        "excite",
+        "examples/puma560.toml",
+        "--period",
+        "10",
+        "--harmonics",
+        "50",
+        "--budget",
+        "30",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let json: Value = serde_json::from_str(&stdout).unwrap();
+    let (c, best) = (
+        json["condition_number"].as_f64().unwrap(),
+        json["best_random_condition_number"].as_f64().unwrap(),
+    );
+    assert!(c <= best && best <= json["random_condition_number"].as_f64().unwrap());
+    let text = std::fs::read_to_string(&out).unwrap();
+    for line in text.lines().skip(1) {
+        let r: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        for j in 0..6 {
+            assert!(
+                r[1 + j].abs() <= 1.5 && r[7 + j].abs() <= 1.5 && r[13 + j].abs() <= 3.0,
+                "{line}"
+            );
+        }
+    }
+    let _ = std::fs::remove_file(&out);
 }

@@ -28,9 +28,13 @@ pub fn vector(flag: &str, text: Option<&str>, n: usize) -> Result<Vec<f64>, Stri
 /// A number or a constant expression (`pi/2`).
 fn number(s: &str) -> Result<f64, String> {
     let e = parse(s.trim()).map_err(|e| format!("`{}`: {e}", s.trim()))?;
-    Evaluator::new([])
+    let x = Evaluator::new([])
         .eval(e)
-        .map_err(|u| format!("`{}` is not a number (symbol `{}`)", s.trim(), u.0))
+        .map_err(|u| format!("`{}` is not a number (symbol `{}`)", s.trim(), u.0))?;
+    if !x.is_finite() {
+        return Err(format!("`{}` is not a finite number", s.trim()));
+    }
+    Ok(x)
 }
 
 #[derive(clap::Args, Debug)]

@@ -121,11 +121,13 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
         args.seed,
         args.budget,
     )?;
-    let f = &found.trajectory;
+    let m = (args.period * args.rate).round().max(1.0) as usize;
+    // Checked again at the CSV's own times (it only shrinks if a peak fell between the
+    // search's samples), so that every written sample is within the limits.
+    let f = &found.trajectory.feasible(&limits, m);
     // The CSV: one period at the given rate, with the model's torques (friction included).
     // Without values for the inertial symbols there are no torques to write.
     let chain = robot.chain_f64(&values).ok();
-    let m = (args.period * args.rate).round().max(1.0) as usize;
     let samples = f.samples(m);
     let mut csv = String::from("t");
     let prefixes: &[&str] = if chain.is_some() {
@@ -161,6 +163,7 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
     let out = json!({
         "condition_number": found.condition_number,
         "random_condition_number": found.random_condition_number,
+        "best_random_condition_number": found.best_random_condition_number,
         "evaluations": found.evaluations,
         "period": f.period,
         "harmonics": args.harmonics,

@@ -160,9 +160,11 @@ fn initial(params: &[Param], prior: &[f64]) -> Vec<f64> {
         }
         // J = U Uᵀ, U upper triangular: the lower Cholesky factor of the reversed matrix, reversed.
         let rev = |m: &Matrix4<f64>| Matrix4::from_fn(|a, b| m[(3 - a, 3 - b)]);
+        // (A prior beyond what f64 can shift, such as 1e300, starts from the unit body.)
         let l = rev(&jm)
             .cholesky()
-            .expect("shifted to positive definite")
+            .or_else(|| rev(&Matrix4::identity()).cholesky())
+            .expect("the identity is positive definite")
             .l();
         let u = rev(&l);
         let e = u[(3, 3)];

@@ -18,10 +18,10 @@ pub struct Samples {
 }
 
 /// How missing rates are estimated.
-pub const ESTIMATE: &str = "central differences of q smoothed twice (zero phase) by a centred 5-point moving average; the first and last 4 samples left out";
+pub const ESTIMATE: &str = "central differences of q smoothed twice (zero phase) by a centred 5-point moving average; the first and last 10 samples left out";
 
 /// Samples left out at each end when the rates are estimated.
-const TRIM: usize = 4;
+const TRIM: usize = 10;
 
 /// The header names of joint i's columns, [q, q̇, q̈, τ]: the numbered ones (`q1`, `qd1`, `qdd1`,
 /// `tau1`) and the joint's variable names (`theta2`, `theta2_d`, `theta2_dd`, `tau_theta2`).
@@ -48,14 +48,23 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
+    let (header_line, header) = lines
         .next()
         .ok_or_else(|| format!("{file}: empty file (expected a header row)"))?;
+    let hrow = header_line + 1;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    for (c, name) in names.iter().enumerate() {
+        if names[..c].contains(name) {
+            return Err(format!(
+                "{file}, row {hrow}, column {}: `{name}` is a second column of that name",
+                c + 1
+            ));
+        }
+    }
     let find = |want: &str| names.iter().position(|n| *n == want);
     let n = robot.dof();
     let t_col = find("t")
-        .ok_or_else(|| format!("{file}, row 1: no `t` column (the header is {header})"))?;
+        .ok_or_else(|| format!("{file}, row {hrow}: no `t` column (the header is {header})"))?;
     let mut cols: Vec<[Option<usize>; 4]> = Vec::with_capacity(n);
     for i in 0..n {
         let names = column_names(robot, i);
@@ -69,7 +78,7 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
                     format!(" or `{named}`")
                 };
                 return Err(format!(
-                    "{file}, row 1: no `{numbered}`{also} column (joint {}'s {})",
+                    "{file}, row {hrow}: no `{numbered}`{also} column (joint {}'s {})",
                     i + 1,
                     ["position", "", "", "torque"][k]
                 ));
@@ -81,7 +90,7 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
     for (k, what) in [(1, "qd"), (2, "qdd")] {
         if has(k) != 0 && has(k) != n {
             return Err(format!(
-                "{file}, row 1: `{what}` columns for some joints only: give all or none"
+                "{file}, row {hrow}: `{what}` columns for some joints only: give all or none"
             ));
         }
     }
@@ -114,6 +123,11 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
             }
         }
         rows.push(values);
+    }
+    if rows.is_empty() {
+        return Err(format!(
+            "{file}: no data rows after the header (row {hrow})"
+        ));
     }
     let take = |k: usize| -> Vec<Vec<f64>> {
         rows.iter()
@@ -153,7 +167,8 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
         estimated,
     };
     if estimated.is_some() {
-        // The first and last samples' estimates are one-sided: left out of the fit.
+        // The estimates within reach of the ends (the smoothing's shrunk windows, the one-sided
+        // differences, twice) are left out of the fit.
         let m = samples.t.len();
         let keep = TRIM..m - TRIM;
         samples.t = samples.t[keep.clone()].to_vec();
@@ -169,8 +184,8 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
     Ok(samples)
 }
 
-/// Each column smoothed by a centred 5-point moving average, twice (zero phase), the window
-/// shrinking symmetrically at the ends.
+/// Each column smoothed by a centred 5-point moving average, twice (a symmetric window: zero
+/// phase), the window shrinking symmetrically at the ends.
 fn smoothed(x: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let pass = |x: &[Vec<f64>]| -> Vec<Vec<f64>> {
         let m = x.len();
@@ -186,10 +201,7 @@ fn smoothed(x: &[Vec<f64>]) -> Vec<Vec<f64>> {
             })
             .collect()
     };
-    let forward = pass(x);
-    let mut back: Vec<Vec<f64>> = forward.into_iter().rev().collect();
-    back = pass(&back);
-    back.into_iter().rev().collect()
+    pass(&pass(x))
 }
 
 /// dx/dt by central differences (one-sided at the ends), for uneven steps too.

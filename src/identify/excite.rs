@@ -82,7 +82,7 @@ impl Fourier {
 
     /// The same harmonics scaled per joint to fit `limits` (checked on `m` samples), q0
     /// centring each joint's range.
-    fn feasible(&self, limits: &Limits, m: usize) -> Fourier {
+    pub fn feasible(&self, limits: &Limits, m: usize) -> Fourier {
         let mut out = self.clone();
         let n = self.q0.len();
         for j in 0..n {
@@ -115,12 +115,20 @@ impl Fourier {
     }
 }
 
-/// The search's result: the trajectory, its condition number, and the best random start's.
+/// The search's result: the trajectory, its condition number, the first random start's (a
+/// random Fourier trajectory within the limits) and the best random start's.
 pub struct Excitation {
     pub trajectory: Fourier,
     pub condition_number: f64,
     pub random_condition_number: f64,
+    pub best_random_condition_number: f64,
     pub evaluations: usize,
+}
+
+/// Samples per period that the limits are checked on: 40 per period of the highest harmonic
+/// (a sampled peak is then within about 1 % of the true one; the scaling keeps a 2 % margin).
+pub fn limit_samples(harmonics: usize) -> usize {
+    SAMPLES.max(40 * harmonics)
 }
 
 /// How many samples per period score a candidate.
@@ -142,16 +150,15 @@ pub fn excite(
     let n = robot.dof();
     let mut rng = Rng::new(seed);
     let stacker = Stacker::new(robot, linear, values, Options::default())?;
-    let evaluations = std::cell::Cell::new(0usize);
-    let score = |f: &Fourier| -> Result<(f64, Fourier), String> {
-        evaluations.set(evaluations.get() + 1);
-        let f = f.feasible(limits, SAMPLES);
+    let check = limit_samples(harmonics);
+    let score = |f: &Fourier| -> (f64, Fourier) {
+        let f = f.feasible(limits, check);
         let y = stacker.stack(&f.samples(SAMPLES));
         // From the eigenvalues of YᵀY (p × p), far cheaper than the SVD of Y and exact enough
         // for the condition numbers a search compares (up to about 10⁷).
         let ev = (y.transpose() * &y).symmetric_eigenvalues();
         let c = (ev.max() / ev.min()).sqrt();
-        Ok((if c.is_finite() { c } else { f64::MAX }, f))
+        (if c.is_finite() { c } else { f64::MAX }, f)
     };
     let random = |rng: &mut Rng| Fourier {
         period,
@@ -164,26 +171,28 @@ pub fn excite(
             .collect(),
     };
     let starts = (budget / 10).max(1);
-    let (mut best_c, mut best) = score(&random(&mut rng))?;
-    let first = best_c;
+    let (mut best_c, mut best) = score(&random(&mut rng));
+    let mut evaluations = 1;
+    let random_condition_number = best_c;
     for _ in 1..starts {
-        let (c, f) = score(&random(&mut rng))?;
+        let (c, f) = score(&random(&mut rng));
+        evaluations += 1;
         if c < best_c {
             (best_c, best) = (c, f);
         }
     }
-    let random_condition_number = first;
+    let best_random_condition_number = best_c;
     // Pattern search: each coefficient up and down by the step; the step halves when no move
     // helps.
     let mut step = 0.5;
-    while evaluations.get() < budget && step > 1e-3 {
+    'search: while evaluations < budget && step > 1e-3 {
         let mut moved = false;
         for j in 0..n {
             for k in 0..harmonics {
                 for which in 0..2 {
                     for sign in [1.0, -1.0] {
-                        if evaluations.get() >= budget {
-                            break;
+                        if evaluations >= budget {
+                            break 'search;
                         }
                         let mut f = best.clone();
                         let c = if which == 0 {
@@ -192,7 +201,8 @@ pub fn excite(
                             &mut f.b[j][k]
                         };
                         *c += sign * step * c.abs().max(0.1);
-                        let (cf, ff) = score(&f)?;
+                        let (cf, ff) = score(&f);
+                        evaluations += 1;
                         if cf < best_c {
                             (best_c, best) = (cf, ff);
                             moved = true;
@@ -209,6 +219,7 @@ pub fn excite(
         trajectory: best,
         condition_number: best_c,
         random_condition_number,
-        evaluations: evaluations.get(),
+        best_random_condition_number,
+        evaluations,
     })
 }

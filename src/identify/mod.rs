@@ -143,7 +143,9 @@ pub fn least_squares(
     tau: &[Vec<f64>],
     weighted: bool,
 ) -> Result<Estimate, String> {
-    let n = tau.first().map_or(0, Vec::len);
+    let Some(n) = tau.first().map(Vec::len) else {
+        return Err("no samples".into());
+    };
     let (rows, p) = y.shape();
     if rows <= p {
         return Err(format!(
@@ -176,7 +178,8 @@ pub fn least_squares(
                  (r, qtb): (DMatrix<f64>, DVector<f64>)|
      -> Result<(DVector<f64>, Vec<f64>), String> {
         let svd = r.svd(true, true);
-        let x = svd.solve(&qtb, 1e-14 * top).map_err(|e| e.to_string())?;
+        let tolerance = 1e-14 * svd.singular_values.max();
+        let x = svd.solve(&qtb, tolerance).map_err(|e| e.to_string())?;
         let residual = b - a * &x;
         let sigma2 = residual.norm_squared() / (a.nrows() - a.ncols()) as f64;
         let v = svd.v_t.as_ref().expect("V computed").transpose();
@@ -201,13 +204,17 @@ pub fn least_squares(
     let mut weights = None;
     if weighted {
         let rms = per_joint_rms(&pi);
-        let floor = 1e-12
-            * rms
-                .iter()
-                .cloned()
-                .fold(0.0, f64::max)
-                .max(f64::MIN_POSITIVE);
-        let w: Vec<f64> = rms.iter().map(|s| 1.0 / s.max(floor)).collect();
+        // A joint whose residual is zero (exact data) is weighted as if its residual were
+        // 10⁻¹² of its torques' root mean square (of 1 N m, when they are smaller).
+        let m = tau.len() as f64;
+        let w: Vec<f64> = (0..n)
+            .map(|i| {
+                let scale = (tau.iter().map(|r| r[i] * r[i]).sum::<f64>() / m)
+                    .sqrt()
+                    .max(1.0);
+                1.0 / rms[i].max(1e-12 * scale)
+            })
+            .collect();
         let mut a = y.clone();
         let mut b = t.clone();
         for r in 0..rows {
@@ -227,14 +234,13 @@ pub fn least_squares(
     })
 }
 
-/// The physically consistent fit (`consistent.rs`): the bodies, each joint's residual with them,
-/// and the standard parameters φ with their values.
+/// The physically consistent fit (`consistent.rs`): the bodies, their base parameters and each
+/// joint's residual with them.
 pub struct ConsistentFit {
     pub bodies: Vec<consistent::Body>,
     /// The base parameters of the consistent set, in the standard parameterisation.
     pub pi: Vec<f64>,
     pub residual_rms: Vec<f64>,
-    pub standard: Vec<(crate::dynamics::regressor::Param, f64)>,
 }
 
 /// Fits a physically consistent set of standard parameters to the samples (rows scaled by
@@ -311,6 +317,5 @@ pub fn consistent_fit(
             .collect(),
         bodies,
         residual_rms,
-        standard: params.into_iter().zip(phi).collect(),
     })
 }

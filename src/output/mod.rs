@@ -68,7 +68,8 @@ impl Quantity {
         }
     }
 
-    /// The JSON key of the seed's quantities (the others are `extra::Extra` blocks).
+    /// The JSON key of the seed's quantities; for the others (printed as `extra::Extra`
+    /// blocks, under their own keys) the name `--only` takes.
     pub fn key(self) -> &'static str {
         match self {
             Quantity::B => "B",
@@ -77,9 +78,9 @@ impl Quantity {
             Quantity::Tau => "tau",
             Quantity::Y => "Y",
             Quantity::CoriolisVector => "Cqd",
-            Quantity::Derivatives => "dtau_dq",
+            Quantity::Derivatives => "dtau",
             Quantity::SlotineLi => "Y_ref",
-            Quantity::Energy => "T",
+            Quantity::Energy => "energy",
         }
     }
 
