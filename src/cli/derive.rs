@@ -4,7 +4,7 @@ use super::{parameterisation, Format, Parameters};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::regressor::with_standard_parameters;
 use crate::dynamics::{Dynamics, Options};
-use crate::expr::{Derivative, Expr, Normalizer};
+use crate::expr::{Expr, Normalizer};
 use crate::model::Robot;
 use crate::output::extra::{extras_latex, extras_text, Extra, Shape};
 use crate::output::{json_symbolic, latex, latex_names, text, Quantity};
@@ -121,11 +121,7 @@ fn further(
                         robot.qd(),
                     ),
                 ] {
-                    let mut columns: Vec<Derivative> =
-                        vars.into_iter().map(Derivative::new).collect();
-                    let rows = (0..n)
-                        .map(|i| columns.iter_mut().map(|c| c.of(d.tau[i])).collect())
-                        .collect();
+                    let rows = crate::expr::jacobian(&d.tau, &vars);
                     out.push(Extra {
                         key,
                         title,

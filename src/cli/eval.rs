@@ -97,13 +97,7 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
     let mut extras: Vec<(&str, Vec<Vec<f64>>)> = Vec::new();
     if args.derivatives {
         for (key, vars) in [("dtau_dq", robot.q()), ("dtau_dqd", robot.qd())] {
-            let mut rows = vec![vec![0.0; n]; n];
-            for (k, v) in vars.into_iter().enumerate() {
-                let mut diff = crate::expr::Derivative::new(v);
-                for (i, row) in rows.iter_mut().enumerate() {
-                    row[k] = ev.eval(diff.of(d.tau[i])).map_err(|u| u.to_string())?;
-                }
-            }
+            let rows = eval_matrix(&mut ev, &crate::expr::jacobian(&d.tau, &vars))?;
             extras.push((key, rows));
         }
     }

@@ -71,6 +71,21 @@ pub fn diff(e: Expr, x: Symbol) -> Expr {
     Derivative::new(x).of(e)
 }
 
+/// The Jacobian ∂f_i/∂x_k as rows (one per f_i), each variable's derivatives sharing one memo
+/// over the DAG.
+pub fn jacobian(f: &[Expr], vars: &[Symbol]) -> Vec<Vec<Expr>> {
+    let columns: Vec<Vec<Expr>> = vars
+        .iter()
+        .map(|v| {
+            let mut d = Derivative::new(*v);
+            f.iter().map(|e| d.of(*e)).collect()
+        })
+        .collect();
+    (0..f.len())
+        .map(|i| columns.iter().map(|c| c[i]).collect())
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

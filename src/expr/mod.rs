@@ -15,7 +15,7 @@ mod print;
 mod rational;
 mod subs;
 
-pub use diff::{diff, Derivative};
+pub use diff::{diff, jacobian, Derivative};
 pub use eval::{constant_value, free_symbols, Evaluator, Unbound};
 pub use exact::exact_atoms;
 pub use node::{Expr, Func, Node, Symbol};

@@ -2,15 +2,15 @@
 //! and Jacobians of the leaf bodies' frames.
 
 use crate::chain::Chain;
-use crate::expr::{Derivative, Expr, Rational};
+use crate::expr::{jacobian, Expr, Rational};
 use crate::kinematics::{point_jacobian, Frames};
 use crate::model::{Frame, Robot};
 
 /// ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
 /// differentiated once per variable), row-major n × 2n: row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k.
 pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
-    let dq = derivative_columns(robot.q(), tau);
-    let dqd = derivative_columns(robot.qd(), tau);
+    let dq = jacobian(tau, &robot.q());
+    let dqd = jacobian(tau, &robot.qd());
     side_by_side(&dq, &dqd)
 }
 
@@ -20,12 +20,12 @@ pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
 /// sgn(q̇) counts as constant, the rotors' B as constant too). `coriolis` is C row-major.
 pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Expr]) -> Vec<Expr> {
     let n = robot.dof();
-    let dq = derivative_columns(robot.q(), tau);
+    let dq = jacobian(tau, &robot.q());
     let two = Rational::int(2);
     let dqd: Vec<Vec<Expr>> = (0..n)
-        .map(|k| {
+        .map(|i| {
             (0..n)
-                .map(|i| {
+                .map(|k| {
                     let c = coriolis[i * n + k].scale(&two);
                     match (&robot.joints[i].friction, i == k) {
                         (Some(f), true) => c + f.viscous,
@@ -38,21 +38,11 @@ pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Ex
     side_by_side(&dq, &dqd)
 }
 
-/// Each variable's column of derivatives of `tau`.
-fn derivative_columns(vars: Vec<crate::expr::Symbol>, tau: &[Expr]) -> Vec<Vec<Expr>> {
-    vars.into_iter()
-        .map(|v| {
-            let mut d = Derivative::new(v);
-            tau.iter().map(|e| d.of(*e)).collect()
-        })
-        .collect()
-}
-
-/// [left | right], row-major, from two lists of columns.
+/// [left | right], row-major, from two matrices' rows.
 fn side_by_side(left: &[Vec<Expr>], right: &[Vec<Expr>]) -> Vec<Expr> {
-    let rows = left.first().map_or(0, Vec::len);
-    (0..rows)
-        .flat_map(|i| left.iter().chain(right).map(move |c| c[i]))
+    left.iter()
+        .zip(right)
+        .flat_map(|(l, r)| l.iter().chain(r).copied())
         .collect()
 }
 
