@@ -155,14 +155,6 @@ pub fn least_squares(
         ));
     }
     let t = DVector::from_iterator(rows, tau.iter().flatten().copied());
-    // Householder QR of the tall matrix, then the SVD of its p × p factor R: the singular values
-    // are Y's, without forming the tall U.
-    let reduce = |a: &DMatrix<f64>, b: &DVector<f64>| {
-        let qr = a.clone().qr();
-        let mut qtb = b.clone();
-        qr.q_tr_mul(&mut qtb);
-        (qr.r(), qtb.rows(0, a.ncols()).into_owned())
-    };
     let (r0, qtb0) = reduce(y, &t);
     let sv = r0.clone().singular_values();
     let (top, bottom) = (sv.max(), sv.min());
@@ -193,13 +185,7 @@ pub fn least_squares(
             .collect();
         Ok((x, std))
     };
-    let per_joint_rms = |x: &DVector<f64>| -> Vec<f64> {
-        let r = &t - y * x;
-        let m = tau.len() as f64;
-        (0..n)
-            .map(|i| ((0..tau.len()).map(|s| r[s * n + i].powi(2)).sum::<f64>() / m).sqrt())
-            .collect()
-    };
+    let per_joint_rms = |x: &DVector<f64>| per_joint_rms(&(&t - y * x), n);
     let (mut pi, mut pi_std) = solve(y, &t, (r0, qtb0))?;
     let mut weights = None;
     if weighted {
@@ -287,10 +273,8 @@ pub fn consistent_fit(
             t[r] *= w[r % n];
         }
     }
-    let svd = y.svd(true, true);
-    let u = svd.u.as_ref().expect("U computed");
-    let a = DMatrix::from_diagonal(&svd.singular_values) * svd.v_t.as_ref().expect("V computed");
-    let b = u.transpose() * &t;
+    // ‖YΠ − τ‖² = ‖RΠ − Qᵀτ‖² + a constant.
+    let (a, b) = reduce(&y, &t);
     let problem = consistent::Problem {
         params: &params,
         prior: &prior,
@@ -300,16 +284,7 @@ pub fn consistent_fit(
     };
     let (phi, bodies) = problem.solve();
     let r = &t0 - &y0 * (&k * DVector::from_column_slice(&phi));
-    let m = samples.t.len() as f64;
-    let residual_rms = (0..n)
-        .map(|i| {
-            ((0..samples.t.len())
-                .map(|s| r[s * n + i].powi(2))
-                .sum::<f64>()
-                / m)
-                .sqrt()
-        })
-        .collect();
+    let residual_rms = per_joint_rms(&r, n);
     Ok(ConsistentFit {
         pi: (&k * DVector::from_column_slice(&phi))
             .iter()
@@ -318,4 +293,22 @@ pub fn consistent_fit(
         bodies,
         residual_rms,
     })
+}
+
+/// Householder QR of a tall matrix and Qᵀb: (R, the first p entries of Qᵀb), so that
+/// ‖a x − b‖² = ‖R x − Qᵀb‖² + a constant, without forming the tall Q (R's singular values are
+/// a's).
+fn reduce(a: &DMatrix<f64>, b: &DVector<f64>) -> (DMatrix<f64>, DVector<f64>) {
+    let qr = a.clone().qr();
+    let mut qtb = b.clone();
+    qr.q_tr_mul(&mut qtb);
+    (qr.r(), qtb.rows(0, a.ncols()).into_owned())
+}
+
+/// Per joint, the root mean square of a stacked residual (n rows per sample).
+fn per_joint_rms(r: &DVector<f64>, n: usize) -> Vec<f64> {
+    let m = (r.len() / n.max(1)) as f64;
+    (0..n)
+        .map(|i| (r.iter().skip(i).step_by(n).map(|x| x * x).sum::<f64>() / m).sqrt())
+        .collect()
 }
