@@ -311,3 +311,40 @@ fn snap_and_gravity_on_the_command_line() {
         .all(|(a, b)| (a + b).abs() < 1e-12 * (1.0 + a.abs())));
     std::fs::remove_file(&path).ok();
 }
+
+/// `--rigid` leaves out the URDF's damping and friction: the Panda's τ is then Pinocchio's as it
+/// stands, and without it τ differs by the file's friction.
+#[test]
+fn rigid_leaves_out_the_friction() {
+    let c = case("examples/urdf", "panda");
+    let s = &c.reference["samples"][0];
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:e}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (q, qd, qdd) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
+    let urdf = c.urdf.display().to_string();
+    let tau = |extra: &[&str]| -> Vec<f64> {
+        let mut args = vec![
+            "eval".to_string(),
+            urdf.clone(),
+            format!("--q={}", list(&q)),
+            format!("--qd={}", list(&qd)),
+            format!("--qdd={}", list(&qdd)),
+        ];
+        args.extend(extra.iter().map(|a| a.to_string()));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (ok, out, err) = support::denavit(&args);
+        assert!(ok, "{err}");
+        numbers(&serde_json::from_str::<Value>(&out).unwrap()["tau"])
+    };
+    let want = numbers(&s["tau"]);
+    let e = rel_err(&tau(&["--rigid"]), &want, 1.0);
+    assert!(e < 1e-9, "--rigid: {e:e}");
+    assert!(
+        rel_err(&tau(&[]), &want, 1.0) > 1e-6,
+        "the file's friction is in τ without --rigid"
+    );
+}

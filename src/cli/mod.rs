@@ -51,6 +51,10 @@ pub struct RobotInput {
     /// 0,0,-9.81).
     #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
     pub gravity: Option<String>,
+    /// The rigid bodies only: the file's friction (a URDF's damping and friction) and rotors
+    /// left out, as Pinocchio and CasADi's URDF models have them.
+    #[arg(long)]
+    pub rigid: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -164,6 +168,12 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
         robot.gravity = g
             .try_into()
             .map_err(|g: Vec<_>| format!("--gravity has {} values; expected gx,gy,gz", g.len()))?;
+    }
+    if input.rigid {
+        for j in &mut robot.joints {
+            j.friction = None;
+            j.rotor = None;
+        }
     }
     for w in crate::model::physical_warnings(&robot) {
         eprintln!("warning: {name}: {w}");
