@@ -226,11 +226,12 @@ impl Model {
         values: &[(&str, f64)],
     ) -> Result<Vec<(Symbol, f64)>, Error> {
         let n = self.robot.dof();
-        for (what, v) in [("q", q), ("qd", qd), ("qdd", qdd)] {
-            if v.len() != n {
+        let nq = self.robot.nq();
+        for (what, v, expected) in [("q", q, nq), ("qd", qd, n), ("qdd", qdd, n)] {
+            if v.len() != expected {
                 return Err(Error::WrongLength {
                     what,
-                    expected: n,
+                    expected,
                     found: v.len(),
                 });
             }

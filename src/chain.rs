@@ -77,17 +77,16 @@ impl<S: Scalar> Drive<S> {
     }
 }
 
-impl<S: Scalar> ChainJoint<S> {
-    /// The link's standard parameters from its mass, centre of mass and inertia about the centre.
-    pub fn link_inertia(&self) -> LinkInertia<S> {
-        let (m, c) = (&self.mass, &self.com);
+impl<S: Scalar> LinkInertia<S> {
+    /// A body's standard parameters from its mass, centre of mass and inertia about the centre.
+    pub fn of_body(m: &S, c: &V3<S>, inertia_about_com: &M3<S>) -> Self {
         let first_moment = scale3(m, c);
         let c2 = dot(c, c);
         let inertia = [0, 1, 2].map(|i| {
             [0, 1, 2].map(|j| {
                 let mut shift = mul(&c[i], &c[j]);
                 shift = if i == j { c2.clone() - shift } else { -shift };
-                self.inertia[i][j].clone() + mul(m, &shift)
+                inertia_about_com[i][j].clone() + mul(m, &shift)
             })
         });
         LinkInertia {
@@ -95,6 +94,13 @@ impl<S: Scalar> ChainJoint<S> {
             first_moment,
             inertia,
         }
+    }
+}
+
+impl<S: Scalar> ChainJoint<S> {
+    /// The link's standard parameters from its mass, centre of mass and inertia about the centre.
+    pub fn link_inertia(&self) -> LinkInertia<S> {
+        LinkInertia::of_body(&self.mass, &self.com, &self.inertia)
     }
 
     pub fn drive(&self) -> Drive<S> {
@@ -109,12 +115,25 @@ impl<S: Scalar> ChainJoint<S> {
 
 #[derive(Clone, Debug)]
 pub struct Chain<S> {
+    /// In the world frame (the base frame of a fixed base).
     pub gravity: V3<S>,
     /// In topological order: a joint's parent comes before it.
     pub joints: Vec<ChainJoint<S>>,
+    /// A floating base's body (its standard parameters about the base frame's origin), `None`
+    /// for a fixed base. The algorithms then give six more rows and columns, first: the base's
+    /// (force, then torque, in the base frame), and take the base's motion from `State::base`.
+    pub base: Option<LinkInertia<S>>,
 }
 
 impl<S> Chain<S> {
+    /// The base's degrees of freedom: 6 for a floating base, 0 for a fixed one.
+    pub fn base_dof(&self) -> usize {
+        if self.base.is_some() {
+            6
+        } else {
+            0
+        }
+    }
     pub fn parent(&self, i: usize) -> Option<usize> {
         self.joints[i].parent
     }
@@ -205,7 +224,27 @@ impl Robot {
                 rotor: f(rotor)?,
             });
         }
-        Ok(Chain { gravity, joints })
+        let base = match &self.floating {
+            None => None,
+            Some(b) => {
+                let l = &b.link;
+                let inertia = [
+                    map3(&l.inertia[0], &mut f)?,
+                    map3(&l.inertia[1], &mut f)?,
+                    map3(&l.inertia[2], &mut f)?,
+                ];
+                Some(LinkInertia::of_body(
+                    &f(l.mass)?,
+                    &map3(&l.com, &mut f)?,
+                    &inertia,
+                ))
+            }
+        };
+        Ok(Chain {
+            gravity,
+            joints,
+            base,
+        })
     }
 
     /// The symbolic chain.

@@ -50,6 +50,7 @@ pub fn robot_code(
             trig: &trig,
             qd: &still,
             qdd: &still,
+            base: None,
         },
     );
     let derivatives: Vec<Vec<Vec<Expr>>> = robot
@@ -73,6 +74,7 @@ pub fn robot_code(
         trig: &trig,
         qd: &qd,
         qdd: &still,
+        base: None,
     };
     let bind = |e: &Expr| named::bind(*e);
     let coriolis = [

@@ -159,3 +159,38 @@ impl<S: Scalar> Transform<S> {
         }
     }
 }
+
+/// The rotation of the unit quaternion x i + y j + z k + w (scalar last, as Pinocchio and Eigen
+/// store it): R = (w² − |u|²)·1 + 2 u uᵀ + 2w [u]×, written with 1 − 2(·) on the diagonal.
+pub fn quaternion_rotation<S: Scalar>(x: &S, y: &S, z: &S, w: &S) -> M3<S> {
+    let two = S::from_i64(2);
+    let p = |a: &S, b: &S| mul(&two, &mul(a, b));
+    let one = S::one();
+    [
+        [
+            one.clone() - p(y, y) - p(z, z),
+            p(x, y) - p(z, w),
+            p(x, z) + p(y, w),
+        ],
+        [
+            p(x, y) + p(z, w),
+            one.clone() - p(x, x) - p(z, z),
+            p(y, z) - p(x, w),
+        ],
+        [
+            p(x, z) - p(y, w),
+            p(y, z) + p(x, w),
+            one - p(x, x) - p(y, y),
+        ],
+    ]
+}
+
+/// The cross-product matrix [a]×, with [a]×·b = a × b.
+pub fn skew<S: Scalar>(a: &V3<S>) -> M3<S> {
+    let z = S::zero();
+    [
+        [z.clone(), -a[2].clone(), a[1].clone()],
+        [a[2].clone(), z.clone(), -a[0].clone()],
+        [-a[1].clone(), a[0].clone(), z],
+    ]
+}

@@ -125,6 +125,7 @@ fn generated_graph_matches_the_engine_on_random_robots() {
                 trig: &trig,
                 qd: &qd,
                 qdd: &zero,
+                base: None,
             },
         );
         let want: Vec<f64> = c.iter().flatten().copied().collect();

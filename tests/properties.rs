@@ -211,7 +211,7 @@ proptest! {
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
         let trig = Expr::cos_sin(&q);
-        let b = mass_matrix_crba(&chain, &State { q: &q, trig: &trig, qd: &qd, qdd: &qdd });
+        let b = mass_matrix_crba(&chain, &State { q: &q, trig: &trig, qd: &qd, qdd: &qdd, base: None });
         let mut nf = Normalizer::new();
         for i in 0..robot.dof() {
             for j in 0..robot.dof() {
@@ -243,6 +243,7 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
             trig: &trig,
             qd: &qd,
             qdd: &zero,
+            base: None,
         },
     );
     let e = rel_err(&flat(&c), &flat(&m.coriolis_matrix), 1.0);
@@ -260,6 +261,7 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
             trig: &trig,
             qd: &qd,
             qdd: &zero,
+            base: None,
         },
         &|e: &f64| *e,
     );
@@ -318,6 +320,7 @@ fn check_exact_coriolis(
             trig: &trig,
             qd: &qd,
             qdd: &zero,
+            base: None,
         },
     );
     let mut nf = Normalizer::new();

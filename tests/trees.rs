@@ -41,6 +41,7 @@ fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
         trig: &trig,
         qd: &qd,
         qdd: &qdd,
+        base: None,
     };
     let chain = robot.chain();
     let b = mass_matrix_crba(&chain, &x);

@@ -55,6 +55,10 @@ pub struct RobotInput {
     /// left out, as Pinocchio and CasADi's URDF models have them.
     #[arg(long)]
     pub rigid: bool,
+    /// A free-flyer joint between the world and the root body: q = [x, y, z, qx, qy, qz, qw,
+    /// joints], v = [base linear and angular velocity in the base frame, joint rates].
+    #[arg(long)]
+    pub floating_base: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -146,8 +150,15 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
             ));
         }
         let (source, name) = crate::model::file::read_source(path).map_err(|e| e.to_string())?;
-        let (robot, snapped) = parse_urdf_reporting(&source, &name, &UrdfOptions { snap })
-            .map_err(|e| e.to_string())?;
+        let (robot, snapped) = parse_urdf_reporting(
+            &source,
+            &name,
+            &UrdfOptions {
+                snap,
+                floating_base: input.floating_base,
+            },
+        )
+        .map_err(|e| e.to_string())?;
         for s in snapped {
             eprintln!("note: {name}: {s}");
         }
@@ -156,7 +167,11 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
         if input.snap.is_some() {
             return Err(format!("--snap applies to URDF files; {name} is not one"));
         }
-        crate::model::load_file(path).map_err(|e| e.to_string())?
+        let mut robot = crate::model::load_file(path).map_err(|e| e.to_string())?;
+        if input.floating_base && robot.floating.is_none() {
+            robot.floating = Some(crate::model::FloatingBase::massless("base"));
+        }
+        robot
     };
     if let Some(text) = &input.gravity {
         let g = text

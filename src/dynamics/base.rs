@@ -9,7 +9,7 @@
 //!    Π_b expanded over monomials μ of the dynamic parameters, Π_b = Σ_μ M_bμ·μ; the reduced row
 //!    form of M (found the same way) gives the minimal set Π' and Y' = Y_B·M[:, pivots].
 
-use super::newton_euler::State;
+use super::newton_euler::Split;
 use super::numeric_grouping::numeric_dependencies;
 pub use super::numeric_grouping::{Grouping, NUMERIC_GROUPING_NOTE};
 use super::regressor::{standard_parameters, standard_regressor, Param};
@@ -72,7 +72,11 @@ pub fn kinematic_symbols(robot: &Robot) -> Vec<Symbol> {
 /// Symbols that appear only in link inertial data, friction and rotors.
 pub fn dynamic_symbols(robot: &Robot) -> Vec<Symbol> {
     let kin = kinematic_symbols(robot);
-    let mut exprs = Vec::new();
+    let mut exprs: Vec<Expr> = robot
+        .floating
+        .iter()
+        .flat_map(|b| inertial_exprs(&b.link))
+        .collect();
     for j in &robot.joints {
         exprs.extend(inertial_exprs(&j.link));
         exprs.extend(j.friction.iter().flat_map(friction_exprs));
@@ -106,6 +110,9 @@ fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
 pub fn geometry_of(robot: &Robot) -> Robot {
     let mut geometry = robot.clone();
     let z = Expr::zero();
+    if let Some(b) = &mut geometry.floating {
+        b.link = crate::model::FloatingBase::massless(&b.name).link;
+    }
     for j in &mut geometry.joints {
         j.link = crate::model::Inertial {
             mass: z,
@@ -130,25 +137,21 @@ fn sample_standard(
     let chain = geometry
         .chain_with(|e| ev.eval(e))
         .map_err(|e| format!("cannot sample the regressor exactly: {e}"))?;
-    let n = geometry.dof();
+    let (n, nq) = (geometry.dof(), geometry.nq());
     let states = (params.len() + 4).div_ceil(n) + 2;
     let mut rows = Vec::with_capacity(states * n);
     for _ in 0..states {
-        let trig: Vec<(Fp, Fp)> = (0..n).map(|_| rng.angle()).collect();
-        let mut draw = || -> Vec<Fp> { (0..n).map(|_| rng.value()).collect() };
-        let (q, mut qd, qdd) = (draw(), draw(), draw());
+        let trig: Vec<(Fp, Fp)> = (0..geometry.joints.len()).map(|_| rng.angle()).collect();
+        let mut draw = |k: usize| -> Vec<Fp> { (0..k).map(|_| rng.value()).collect() };
+        let (q, mut qd, qdd) = (draw(nq), draw(n), draw(n));
         // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
         for v in qd.iter_mut() {
             if rng.next_u64().is_multiple_of(4) {
                 *v = Fp(0);
             }
         }
-        let x = State {
-            q: &q,
-            trig: &trig,
-            qd: &qd,
-            qdd: &qdd,
-        };
+        let split = Split::new(geometry.floating.is_some(), &q, &qd, &qdd);
+        let x = split.state(&trig);
         rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
     }
     Ok(rows)
@@ -164,26 +167,15 @@ impl LinearModel {
         let chain = robot.chain();
         let mut params = standard_parameters(robot);
         params.sort_by_key(|p| p.elimination_rank());
-        let standard: Vec<(Param, Expr)> = params
-            .iter()
-            .map(|p| (*p, p.value(&chain.joints[p.joint])))
-            .collect();
+        let standard: Vec<(Param, Expr)> =
+            params.iter().map(|p| (*p, p.value_in(&chain))).collect();
 
         // The symbolic regressor of the standard parameters.
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
-        let trig = Expr::cos_sin(&q);
-        let y_std = standard_regressor(
-            &chain,
-            &params,
-            &State {
-                q: &q,
-                trig: &trig,
-                qd: &qd,
-                qdd: &qdd,
-            },
-            options.coriolis,
-        );
+        let split = Split::new(robot.floating.is_some(), &q, &qd, &qdd);
+        let trig = Expr::cos_sin(&split.q);
+        let y_std = standard_regressor(&chain, &params, &split.state(&trig), options.coriolis);
 
         // 1. Base columns of Y_std and the grouping of the standard parameters.
         let kinematic = constants_of(geometry_exprs(robot));

@@ -35,6 +35,7 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
         trig: &trig,
         qd: &zero,
         qdd: &qd,
+        base: None,
     };
     let velocities = forward(&chain, &x, false);
     let half = Rational::new(1, 2);

@@ -8,6 +8,7 @@ pub mod coriolis;
 pub mod coriolis_lanes;
 pub mod customised;
 pub mod energy;
+pub mod floating;
 pub mod lagrange;
 pub mod newton_euler;
 pub mod numeric_grouping;
@@ -50,6 +51,9 @@ pub struct Dynamics {
 impl Dynamics {
     /// Derives B, C, g and τ by the Lagrange (Jacobian) method.
     pub fn derive(robot: &Robot, options: Options) -> Dynamics {
+        if robot.floating.is_some() {
+            return floating::derive(robot, options);
+        }
         let chain = robot.chain();
         let q: Vec<Expr> = robot.q().into_iter().map(Expr::symbol).collect();
         let qd: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
@@ -115,26 +119,44 @@ impl Dynamics {
         let qd: Vec<Rc<Poly>> = robot.qd().into_iter().map(|s| var(s, &mut nf)).collect();
         let qdd: Vec<Rc<Poly>> = robot.qdd().into_iter().map(|s| var(s, &mut nf)).collect();
         let c: Vec<Vec<Poly>> = if self.options.coriolis {
-            // d[k][i][j] = ∂b_ij/∂q_k, symmetric in i, j.
+            // d[k][i][j] = ∂b_ij/∂q_k, symmetric in i, j (zero for a floating base's velocities).
             let d: Vec<Vec<Vec<Poly>>> = robot
-                .q()
+                .velocity_coordinates()
                 .into_iter()
                 .map(|qk| {
                     (0..n)
                         .map(|i| {
                             (0..n)
-                                .map(|j| nf.diff(&b[i.min(j)][i.max(j)], qk))
+                                .map(|j| match qk {
+                                    Some(qk) => nf.diff(&b[i.min(j)][i.max(j)], qk),
+                                    None => Poly::zero(),
+                                })
                                 .collect()
                         })
                         .collect()
                 })
                 .collect();
+            // A floating base's Euler terms (`floating.rs`).
+            let euler: Option<Vec<Vec<Rc<Poly>>>> = robot.floating.as_ref().map(|_| {
+                let be: Vec<Vec<Expr>> = b
+                    .iter()
+                    .map(|r| r.iter().map(|p| p.to_expr()).collect())
+                    .collect();
+                let v: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
+                floating::base_euler_terms(&be, &v)
+                    .into_iter()
+                    .map(|r| r.into_iter().map(|e| nf.poly(e)).collect())
+                    .collect()
+            });
             let half = Rational::new(1, 2);
             (0..n)
                 .map(|i| {
                     (0..n)
                         .map(|j| {
-                            let mut acc = Poly::zero();
+                            let mut acc = match &euler {
+                                Some(e) => (*e[i][j]).clone(),
+                                None => Poly::zero(),
+                            };
                             for k in 0..n {
                                 let gamma = d[k][i][j].add(&d[j][i][k]).sub(&d[i][j][k]);
                                 acc = acc.add(&gamma.mul(&qd[k]).scale(&half));
@@ -193,16 +215,18 @@ pub(crate) fn tau_with(
     } else {
         vec![Expr::zero(); robot.dof()]
     };
-    let trig = <Expr as crate::scalar::Trig>::cos_sin(&q);
-    let state = newton_euler::State {
-        q: &q,
-        trig: &trig,
-        qd: &qd,
-        qdd: &qdd,
-    };
-    let mut tau = newton_euler::rnea(&robot.chain(), links, drives, &state, Terms::ALL);
+    let split = newton_euler::Split::new(robot.floating.is_some(), &q, &qd, &qdd);
+    let trig = <Expr as crate::scalar::Trig>::cos_sin(&split.q);
+    let mut tau = newton_euler::rnea(
+        &robot.chain(),
+        links,
+        drives,
+        &split.state(&trig),
+        Terms::ALL,
+    );
     if !options.coriolis {
-        for (t, (d, v)) in tau.iter_mut().zip(drives.iter().zip(&qd_all)) {
+        let o = robot.base_dof();
+        for (t, (d, v)) in tau[o..].iter_mut().zip(drives.iter().zip(&qd_all[o..])) {
             *t += d.friction(v);
         }
     }

@@ -44,12 +44,73 @@ pub struct Motion<S> {
     pub a: V3<S>,
 }
 
-/// The joint state: q, (cos q, sin q), q̇, q̈.
+/// The joint state: q, (cos q, sin q), q̇, q̈ of the joints, and a floating base's motion.
 pub struct State<'a, S> {
     pub q: &'a [S],
     pub trig: &'a [(S, S)],
     pub qd: &'a [S],
     pub qdd: &'a [S],
+    /// For a chain with a floating base (`None`: the base at rest, level).
+    pub base: Option<&'a BaseState<S>>,
+}
+
+/// A floating base's motion: its orientation (world_from_base), and its velocity (v, ω) and
+/// acceleration (v̇, ω̇) in its own frame, as Pinocchio's free flyer has them.
+#[derive(Clone, Debug)]
+pub struct BaseState<S> {
+    pub rot: crate::spatial::M3<S>,
+    pub v: V3<S>,
+    pub w: V3<S>,
+    pub dv: V3<S>,
+    pub dw: V3<S>,
+}
+
+impl<S: Scalar> BaseState<S> {
+    /// From the base's configuration [x, y, z, qx, qy, qz, qw] (the unit quaternion's rotation),
+    /// velocity [v, ω] and acceleration [v̇, ω̇].
+    pub fn new(q: &[S], v: &[S], a: &[S]) -> Self {
+        let three = |s: &[S]| [s[0].clone(), s[1].clone(), s[2].clone()];
+        BaseState {
+            rot: crate::spatial::quaternion_rotation(&q[3], &q[4], &q[5], &q[6]),
+            v: three(&v[0..3]),
+            w: three(&v[3..6]),
+            dv: three(&a[0..3]),
+            dw: three(&a[3..6]),
+        }
+    }
+}
+
+/// A whole state (q with nq entries, q̇ and q̈ with nv) split into the joints' part and a floating
+/// base's motion, for building a [`State`].
+pub struct Split<S> {
+    pub q: Vec<S>,
+    pub qd: Vec<S>,
+    pub qdd: Vec<S>,
+    pub base: Option<BaseState<S>>,
+}
+
+impl<S: Scalar> Split<S> {
+    /// `floating`: whether the first 7 entries of q and 6 of q̇, q̈ are the base's.
+    pub fn new(floating: bool, q: &[S], qd: &[S], qdd: &[S]) -> Self {
+        let (nq, nv) = if floating { (7, 6) } else { (0, 0) };
+        Split {
+            q: q[nq..].to_vec(),
+            qd: qd[nv..].to_vec(),
+            qdd: qdd[nv..].to_vec(),
+            base: floating.then(|| BaseState::new(q, qd, qdd)),
+        }
+    }
+
+    /// The state, with the joints' (cos q, sin q) given.
+    pub fn state<'a>(&'a self, trig: &'a [(S, S)]) -> State<'a, S> {
+        State {
+            q: &self.q,
+            trig,
+            qd: &self.qd,
+            qdd: &self.qdd,
+            base: self.base.as_ref(),
+        }
+    }
 }
 
 fn ez<S: Scalar>(k: &S) -> V3<S> {
@@ -118,17 +179,32 @@ pub(crate) fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>)
     (fp, np)
 }
 
+/// The base frame's motion: at rest for a fixed base, the free flyer's for a floating one
+/// (ω, ω̇ and the origin's acceleration v̇ + ω × v, in base axes); gravity enters as the base
+/// accelerating by −g₀.
+pub fn base_motion<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Motion<S> {
+    let g: V3<S> = if gravity {
+        chain.gravity.clone().map(|g| -g)
+    } else {
+        zero3()
+    };
+    match (&chain.base, x.base) {
+        (Some(_), Some(b)) => Motion {
+            w: b.w.clone(),
+            dw: b.dw.clone(),
+            a: add3(&add3(&b.dv, &cross(&b.w, &b.v)), &mat_t_vec(&b.rot, &g)),
+        },
+        _ => Motion {
+            w: zero3(),
+            dw: zero3(),
+            a: g,
+        },
+    }
+}
+
 /// The forward pass: each link frame's motion, from its parent's (the base's for a root joint).
 pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<Motion<S>> {
-    let base = Motion {
-        w: zero3(),
-        dw: zero3(),
-        a: if gravity {
-            chain.gravity.clone().map(|g| -g)
-        } else {
-            zero3()
-        },
-    };
+    let base = base_motion(chain, x, gravity);
     let mut out: Vec<Motion<S>> = Vec::with_capacity(chain.joints.len());
     for (i, j) in chain.joints.iter().enumerate() {
         let mj = joint_motion(j.kind, &x.q[i], &x.trig[i]);
@@ -184,7 +260,8 @@ pub fn drive_torque<S: Scalar>(d: &Drive<S>, qd: &S, qdd: &S) -> Vec<S> {
     terms.into_iter().filter(|t| !t.is_exact_zero()).collect()
 }
 
-/// τ with the given link parameters and drives.
+/// τ with the given link parameters and drives: with a floating base, the wrench on the base
+/// (force, torque, base frame; its body's parameters `chain.base`) first, then the joints'.
 pub fn rnea<S: Scalar>(
     chain: &Chain<S>,
     links: &[LinkInertia<S>],
@@ -195,6 +272,7 @@ pub fn rnea<S: Scalar>(
     let n = chain.joints.len();
     let motions = forward(chain, x, terms.gravity);
     let mut tau = vec![S::zero(); n];
+    let mut at_base: Vec<(V3<S>, V3<S>)> = Vec::new();
     // The wrenches the children of each joint pass to its link, in the order they arrive.
     let mut carried: Vec<Vec<(V3<S>, V3<S>)>> = vec![Vec::new(); n];
     for i in (0..n).rev() {
@@ -205,8 +283,9 @@ pub fn rnea<S: Scalar>(
         }
         let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
         tau[i] = t;
-        if let Some(p) = chain.parent(i) {
-            carried[p].push((fp, np));
+        match chain.parent(i) {
+            Some(p) => carried[p].push((fp, np)),
+            None => at_base.push((fp, np)),
         }
         if terms.drives {
             let mut all = vec![tau[i].clone()];
@@ -214,10 +293,21 @@ pub fn rnea<S: Scalar>(
             tau[i] = S::sum(all);
         }
     }
-    tau
+    match &chain.base {
+        None => tau,
+        Some(body) => {
+            let own = link_wrench(body, &base_motion(chain, x, terms.gravity));
+            let (f, n) = at_base
+                .into_iter()
+                .fold(own, |(f, n), (fc, nc)| (add3(&f, &fc), add3(&n, &nc)));
+            f.into_iter().chain(n).chain(tau).collect()
+        }
+    }
 }
 
-/// τ = B(q)q̈ + C(q,q̇)q̇ + g(q) (+ friction and rotor terms when `terms.drives`).
+/// τ = B(q)q̈ + C(q,q̇)q̇ + g(q) (+ friction and rotor terms when `terms.drives`). With a
+/// floating base, q has the base's seven coordinates first and q̇, q̈ its six velocities and
+/// accelerations (Pinocchio's layout), and τ the base wrench first.
 pub fn inverse_dynamics<S: Trig>(
     chain: &Chain<S>,
     q: &[S],
@@ -227,24 +317,14 @@ pub fn inverse_dynamics<S: Trig>(
 ) -> Vec<S> {
     let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
     let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
-    let trig = S::cos_sin(q);
-    rnea(
-        chain,
-        &links,
-        &drives,
-        &State {
-            q,
-            trig: &trig,
-            qd,
-            qdd,
-        },
-        terms,
-    )
+    let split = Split::new(chain.base.is_some(), q, qd, qdd);
+    let trig = S::cos_sin(&split.q);
+    rnea(chain, &links, &drives, &split.state(&trig), terms)
 }
 
 /// B(q) column by column: B e_j = τ(q, 0, e_j) without gravity (rotor inertia included).
 pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
-    let n = q.len();
+    let n = chain.joints.len() + chain.base_dof();
     let zero = vec![S::zero(); n];
     let cols: Vec<Vec<S>> = (0..n)
         .map(|j| {
@@ -317,19 +397,42 @@ pub(crate) fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> 
 /// diagonal; entries of joints on other branches are zero).
 pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
     let n = chain.joints.len();
+    let o = chain.base_dof();
     let mut composite: Vec<LinkInertia<S>> =
         chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let mut base = chain.base.clone();
     for j in (0..n).rev() {
         let jj = &chain.joints[j];
-        let Some(parent) = jj.parent else { continue };
-        let parent_from_link = jj
-            .before
-            .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
-            .then(&jj.after);
-        let moved = inertia_to_parent(&parent_from_link, &composite[j]);
-        composite[parent] = add_inertia(&composite[parent], &moved);
+        let parent_from_link = || {
+            jj.before
+                .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
+                .then(&jj.after)
+        };
+        match (jj.parent, &mut base) {
+            (Some(parent), _) => {
+                let moved = inertia_to_parent(&parent_from_link(), &composite[j]);
+                composite[parent] = add_inertia(&composite[parent], &moved);
+            }
+            (None, Some(b)) => {
+                *b = add_inertia(b, &inertia_to_parent(&parent_from_link(), &composite[j]))
+            }
+            (None, None) => {}
+        }
     }
-    let mut b = vec![vec![S::zero(); n]; n];
+    let mut b = vec![vec![S::zero(); n + o]; n + o];
+    if let Some(c) = &base {
+        // The whole robot's spatial inertia at the base origin, rows (f, n), columns (v̇, ω̇):
+        // f = m·v̇ − h × ω̇, n = h × v̇ + I_O·ω̇.
+        let hx = crate::spatial::skew(&c.first_moment);
+        for i in 0..3 {
+            b[i][i] = c.mass.clone();
+            for k in 0..3 {
+                b[i][3 + k] = -hx[i][k].clone();
+                b[3 + i][k] = hx[i][k].clone();
+                b[3 + i][3 + k] = c.inertia[i][k].clone();
+            }
+        }
+    }
     for j in 0..n {
         let jj = &chain.joints[j];
         // The joint's unit motion at the link origin, in link axes: the axis a = afterᵀ·e_z through
@@ -350,18 +453,24 @@ pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>
         let (mut f, mut nm) = (f, nm);
         for i in chain.path_to_base(j) {
             let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
-            b[i][j] = t;
+            b[o + i][o + j] = t;
             (f, nm) = (fp, np);
         }
-        b[j][j] = S::sum(
-            [b[j][j].clone(), jj.rotor.clone()]
+        if o > 0 {
+            for (k, e) in f.into_iter().chain(nm).enumerate() {
+                b[k][o + j] = e;
+            }
+        }
+        let d = o + j;
+        b[d][d] = S::sum(
+            [b[d][d].clone(), jj.rotor.clone()]
                 .into_iter()
                 .filter(|s| !s.is_exact_zero())
                 .collect(),
         );
-        let column: Vec<S> = b.iter().take(j).map(|row| row[j].clone()).collect();
+        let column: Vec<S> = b.iter().take(d).map(|row| row[d].clone()).collect();
         for (i, v) in column.into_iter().enumerate() {
-            b[j][i] = v;
+            b[d][i] = v;
         }
     }
     b

@@ -10,7 +10,7 @@
 //! so that the rest of the pipeline is unchanged; Y·Π = τ then holds to rounding, not exactly,
 //! and the model says so ([`Grouping::Numeric`]).
 
-use super::newton_euler::State;
+use super::newton_euler::Split;
 use super::regressor::{standard_regressor, Param};
 use super::Options;
 use crate::dependencies::Dependencies;
@@ -48,27 +48,24 @@ pub fn numeric_dependencies(
     let chain = geometry
         .chain_f64(&[])
         .map_err(|u| format!("the geometry has the symbol `{}`: no numeric grouping", u.0))?;
-    let n = geometry.dof();
+    let (n, nq) = (geometry.dof(), geometry.nq());
     let ncols = params.len();
     let mut rng = Lcg(0x5DEECE66D);
     let states = (3 * ncols).div_ceil(n) + 4;
     let mut rows: Vec<Vec<f64>> = Vec::with_capacity(states * n);
     for _ in 0..states {
-        let mut draw = |scale: f64| -> Vec<f64> { (0..n).map(|_| rng.uniform(scale)).collect() };
-        let (q, mut qd, qdd) = (draw(3.0), draw(2.0), draw(2.0));
+        let mut draw =
+            |k: usize, scale: f64| -> Vec<f64> { (0..k).map(|_| rng.uniform(scale)).collect() };
+        let (q, mut qd, qdd) = (draw(nq, 3.0), draw(n, 2.0), draw(n, 2.0));
         // Some joints at rest, so that sgn(q̇)² is told apart from a constant.
         for v in qd.iter_mut() {
             if rng.next().is_multiple_of(4) {
                 *v = 0.0;
             }
         }
-        let trig = f64::cos_sin(&q);
-        let x = State {
-            q: &q,
-            trig: &trig,
-            qd: &qd,
-            qdd: &qdd,
-        };
+        let split = Split::new(geometry.floating.is_some(), &q, &qd, &qdd);
+        let trig = f64::cos_sin(&split.q);
+        let x = split.state(&trig);
         rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
     }
     let y = DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]);

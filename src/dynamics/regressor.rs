@@ -6,7 +6,7 @@
 //! Y_std is computed by Newton–Euler: the forward pass once, then, for each parameter, the wrench
 //! it causes on its link alone (the link wrench is linear in m, h, I_O) carried back to the base.
 
-use super::newton_euler::{forward, link_wrench, through_joint_back, State};
+use super::newton_euler::{base_motion, forward, link_wrench, through_joint_back, State};
 use crate::chain::{Chain, ChainJoint, Drive, LinkInertia};
 use crate::expr::Symbol;
 use crate::model::{Coulomb, Robot};
@@ -44,10 +44,13 @@ pub const INERTIAL: [Kind; 10] = [
     Kind::ZZ,
 ];
 
-/// One standard parameter of one joint's link or drive.
+/// The `joint` of a floating base's body parameters (named with body number 0: `m0`, `Ixx0`).
+pub const BASE_BODY: usize = usize::MAX;
+
+/// One standard parameter of one joint's link or drive, or of a floating base's body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Param {
-    /// 0-based joint index.
+    /// 0-based joint index, or [`BASE_BODY`].
     pub joint: usize,
     pub kind: Kind,
 }
@@ -70,7 +73,12 @@ impl Param {
             Kind::Fo => "Fo",
             Kind::Ia => "Ia",
         };
-        format!("{prefix}{}", self.joint + 1)
+        format!("{prefix}{}", self.body())
+    }
+
+    /// The body's number: 0 for a floating base, joint index + 1 for a link.
+    pub fn body(&self) -> usize {
+        self.joint.wrapping_add(1)
     }
 
     pub fn symbol(&self) -> Symbol {
@@ -97,12 +105,32 @@ impl Param {
             Kind::Fc => 12,
             Kind::Fo => 13,
         };
-        (self.joint, k)
+        (self.body(), k)
+    }
+
+    /// The parameter's value in a chain (a joint's link or drive, or the floating base's body).
+    pub fn value_in<S: Scalar>(&self, chain: &Chain<S>) -> S {
+        match (self.joint, &chain.base) {
+            (BASE_BODY, Some(base)) => self.inertial_value(base),
+            (BASE_BODY, None) => S::zero(),
+            (j, _) => self.value(&chain.joints[j]),
+        }
     }
 
     /// The parameter's value from a joint's data.
     pub fn value<S: Scalar>(&self, j: &ChainJoint<S>) -> S {
-        let l = j.link_inertia();
+        match self.kind {
+            Kind::Fv => j.fv.clone(),
+            Kind::Fc => j.fc_odd.clone(),
+            Kind::Fo => j.fc_even.clone(),
+            Kind::Ia => j.rotor.clone(),
+            _ => self.inertial_value(&j.link_inertia()),
+        }
+    }
+
+    /// An inertial parameter's value in a body's standard parameters (zero for a drive's).
+    fn inertial_value<S: Scalar>(&self, l: &LinkInertia<S>) -> S {
+        let l = l.clone();
         match self.kind {
             Kind::M => l.mass,
             Kind::MX => l.first_moment[0].clone(),
@@ -114,10 +142,7 @@ impl Param {
             Kind::XZ => l.inertia[0][2].clone(),
             Kind::YZ => l.inertia[1][2].clone(),
             Kind::ZZ => l.inertia[2][2].clone(),
-            Kind::Fv => j.fv.clone(),
-            Kind::Fc => j.fc_odd.clone(),
-            Kind::Fo => j.fc_even.clone(),
-            Kind::Ia => j.rotor.clone(),
+            Kind::Fv | Kind::Fc | Kind::Fo | Kind::Ia => S::zero(),
         }
     }
 
@@ -154,9 +179,16 @@ impl Param {
     }
 }
 
-/// The standard parameters of a robot, joint by joint, in Pinocchio's order then the drives.
+/// The standard parameters of a robot, body by body (a floating base's first), in Pinocchio's
+/// order then the drives.
 pub fn standard_parameters(robot: &Robot) -> Vec<Param> {
     let mut out = Vec::new();
+    if robot.floating.is_some() {
+        out.extend(INERTIAL.iter().map(|&kind| Param {
+            joint: BASE_BODY,
+            kind,
+        }));
+    }
     for (i, j) in robot.joints.iter().enumerate() {
         out.extend(INERTIAL.iter().map(|&kind| Param { joint: i, kind }));
         if let Some(f) = &j.friction {
@@ -185,8 +217,9 @@ pub fn standard_parameters(robot: &Robot) -> Vec<Param> {
     out
 }
 
-/// Y_std (n × params.len()) at a state. Without `coriolis` the velocity terms of the rigid body
-/// are dropped (friction keeps q̇).
+/// Y_std (nv × params.len()) at a state; with a floating base its first six rows are the base
+/// wrench's. Without `coriolis` the velocity terms of the rigid body are dropped (friction keeps
+/// q̇).
 pub fn standard_regressor<S: Scalar>(
     chain: &Chain<S>,
     params: &[Param],
@@ -194,17 +227,35 @@ pub fn standard_regressor<S: Scalar>(
     coriolis: bool,
 ) -> Vec<Vec<S>> {
     let n = chain.joints.len();
+    let o = chain.base_dof();
     let still = vec![S::zero(); n];
+    let still_base = x.base.map(|b| super::newton_euler::BaseState {
+        v: crate::spatial::zero3(),
+        w: crate::spatial::zero3(),
+        ..b.clone()
+    });
     let motion_state = State {
         q: x.q,
         trig: x.trig,
         qd: if coriolis { x.qd } else { &still },
         qdd: x.qdd,
+        base: if coriolis {
+            x.base
+        } else {
+            still_base.as_ref()
+        },
     };
     let motions = forward(chain, &motion_state, true);
-    let mut y = vec![vec![S::zero(); params.len()]; n];
+    let mut y = vec![vec![S::zero(); params.len()]; n + o];
     for (col, p) in params.iter().enumerate() {
         let j = p.joint;
+        if j == BASE_BODY {
+            let (f, m) = link_wrench(&p.unit(), &base_motion(chain, &motion_state, true));
+            for (k, e) in f.into_iter().chain(m).enumerate() {
+                y[k][col] = e;
+            }
+            continue;
+        }
         let (qd, qdd) = (&x.qd[j], &x.qdd[j]);
         let drive = match p.kind {
             Kind::Ia => Some(qdd.clone()),
@@ -214,14 +265,19 @@ pub fn standard_regressor<S: Scalar>(
             _ => None,
         };
         if let Some(v) = drive {
-            y[j][col] = v;
+            y[o + j][col] = v;
             continue;
         }
         let (mut f, mut m) = link_wrench(&p.unit(), &motions[j]);
         for i in chain.path_to_base(j) {
             let (t, fp, np) = through_joint_back(chain, i, x, &f, &m);
-            y[i][col] = t;
+            y[o + i][col] = t;
             (f, m) = (fp, np);
+        }
+        if o > 0 {
+            for (k, e) in f.into_iter().chain(m).enumerate() {
+                y[k][col] = e;
+            }
         }
     }
     y
@@ -232,33 +288,14 @@ pub fn standard_regressor<S: Scalar>(
 /// cancel in the normal form, where the model is linear in the standard parameters.
 pub fn with_standard_parameters(robot: &Robot) -> Robot {
     use crate::expr::Expr;
-    use crate::model::{Friction, Inertial, Rotor};
+    use crate::model::{Friction, Rotor};
     let mut out = robot.clone();
+    if let Some(b) = &mut out.floating {
+        b.link = standard_inertial(BASE_BODY);
+    }
     for (i, j) in out.joints.iter_mut().enumerate() {
         let p = |kind: Kind| Expr::symbol(Param { joint: i, kind }.symbol());
-        let m = p(Kind::M);
-        let h = [p(Kind::MX), p(Kind::MY), p(Kind::MZ)];
-        let io = [
-            [p(Kind::XX), p(Kind::XY), p(Kind::XZ)],
-            [p(Kind::XY), p(Kind::YY), p(Kind::YZ)],
-            [p(Kind::XZ), p(Kind::YZ), p(Kind::ZZ)],
-        ];
-        let h2 = Expr::add_all(h.iter().map(|x| x.powi(2)).collect::<Vec<_>>());
-        let inertia = [0, 1, 2].map(|a| {
-            [0, 1, 2].map(|b| {
-                let shift = if a == b {
-                    h2 - h[a] * h[b]
-                } else {
-                    -(h[a] * h[b])
-                };
-                io[a][b] - shift / m
-            })
-        });
-        j.link = Inertial {
-            mass: m,
-            com: h.map(|x| x / m),
-            inertia,
-        };
+        j.link = standard_inertial(i);
         if let Some(f) = &j.friction {
             let coulomb = match f.coulomb {
                 Coulomb::Symmetric(_) => Coulomb::Symmetric(p(Kind::Fc)),
@@ -280,4 +317,33 @@ pub fn with_standard_parameters(robot: &Robot) -> Robot {
         }
     }
     out
+}
+
+/// A body's inertial data written in its standard parameters (`m{k}`, `mx{k}`, …, `Izz{k}`).
+fn standard_inertial(joint: usize) -> crate::model::Inertial {
+    use crate::expr::Expr;
+    let p = |kind: Kind| Expr::symbol(Param { joint, kind }.symbol());
+    let m = p(Kind::M);
+    let h = [p(Kind::MX), p(Kind::MY), p(Kind::MZ)];
+    let io = [
+        [p(Kind::XX), p(Kind::XY), p(Kind::XZ)],
+        [p(Kind::XY), p(Kind::YY), p(Kind::YZ)],
+        [p(Kind::XZ), p(Kind::YZ), p(Kind::ZZ)],
+    ];
+    let h2 = Expr::add_all(h.iter().map(|x| x.powi(2)).collect::<Vec<_>>());
+    let inertia = [0, 1, 2].map(|a| {
+        [0, 1, 2].map(|b| {
+            let shift = if a == b {
+                h2 - h[a] * h[b]
+            } else {
+                -(h[a] * h[b])
+            };
+            io[a][b] - shift / m
+        })
+    });
+    crate::model::Inertial {
+        mass: m,
+        com: h.map(|x| x / m),
+        inertia,
+    }
 }

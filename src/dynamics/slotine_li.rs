@@ -36,6 +36,7 @@ pub fn slotine_li_regressor(
             trig: &trig,
             qd,
             qdd,
+            base: None,
         };
         standard_regressor(&chain, &params, &x, options.coriolis)
     };

@@ -120,6 +120,7 @@ impl Stacker {
                 trig: &trig,
                 qd: &samples.qd[s],
                 qdd: &samples.qdd[s],
+                base: None,
             };
             let std = standard_regressor(&self.chain, &self.params, &x, self.options.coriolis);
             for i in 0..n {

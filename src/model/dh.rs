@@ -112,6 +112,7 @@ impl Robot {
             joints,
             convention,
             frames,
+            floating: None,
         }
     }
 }

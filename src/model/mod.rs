@@ -89,7 +89,55 @@ pub struct Robot {
     pub convention: Convention,
     /// Named frames fixed to the bodies (a URDF's links, merged ones included), for poses.
     pub frames: Vec<Frame>,
+    /// A free-flyer joint between the world and the root body, or `None` for a fixed base.
+    pub floating: Option<FloatingBase>,
 }
+
+/// A floating base: the root body joined to the world by a free-flyer joint, with Pinocchio's
+/// conventions (DESIGN.md, "Floating base"). Its configuration is the base position in the world
+/// and the unit quaternion of the base-to-world rotation (x, y, z, w: seven coordinates); its
+/// velocity is the base's linear and angular velocity in the base frame (six), so the model has
+/// nq = nv + 1. Frames and joints with no parent hang from this body.
+#[derive(Clone, Debug)]
+pub struct FloatingBase {
+    /// The root body's name (a URDF's root link, the child of its floating joint).
+    pub name: String,
+    /// The root body's inertial data in its frame (links fixed to it merged in).
+    pub link: Inertial,
+}
+
+impl FloatingBase {
+    /// A base body without mass (the robot's mass is in its links).
+    pub fn massless(name: &str) -> Self {
+        let z = Expr::zero();
+        FloatingBase {
+            name: name.to_string(),
+            link: Inertial {
+                mass: z,
+                com: [z; 3],
+                inertia: [[z; 3]; 3],
+            },
+        }
+    }
+}
+
+/// The base's seven configuration symbols: position, then the quaternion (scalar last).
+pub const BASE_Q: [&str; 7] = [
+    "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
+];
+/// The base's six velocity symbols: linear, then angular velocity, in the base frame.
+pub const BASE_V: [&str; 6] = [
+    "base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz",
+];
+/// Their time derivatives (the base's spatial acceleration in the base frame).
+pub const BASE_A: [&str; 6] = [
+    "base_vx_d",
+    "base_vy_d",
+    "base_vz_d",
+    "base_wx_d",
+    "base_wy_d",
+    "base_wz_d",
+];
 
 /// A frame fixed to a body: its pose in the link frame of joint `body` (`None`: fixed to the base).
 #[derive(Clone, Debug)]
@@ -100,8 +148,30 @@ pub struct Frame {
 }
 
 impl Robot {
+    /// The degrees of freedom nv: the joints, and six more with a floating base.
     pub fn dof(&self) -> usize {
-        self.joints.len()
+        self.joints.len() + self.base_dof()
+    }
+    /// The number of configuration coordinates nq: nv, or nv + 1 with a floating base.
+    pub fn nq(&self) -> usize {
+        self.joints.len() + if self.floating.is_some() { 7 } else { 0 }
+    }
+    /// The velocities of the base before the joints' in q̇: 6 with a floating base, else 0.
+    pub fn base_dof(&self) -> usize {
+        if self.floating.is_some() {
+            6
+        } else {
+            0
+        }
+    }
+    /// An error naming `what` for a robot with a floating base (for what is not built for one).
+    pub fn require_fixed_base(&self, what: &str) -> Result<(), String> {
+        match &self.floating {
+            None => Ok(()),
+            Some(_) => Err(format!(
+                "{what} is not available for a robot with a floating base yet"
+            )),
+        }
     }
     /// Whether joint `a` is joint `b` or on its path to the base.
     pub fn is_on_path(&self, a: usize, b: usize) -> bool {
@@ -114,36 +184,50 @@ impl Robot {
             .enumerate()
             .all(|(i, j)| j.parent == i.checked_sub(1))
     }
+    /// The configuration symbols, nq of them: the base's (`BASE_Q`) first with a floating base.
     pub fn q(&self) -> Vec<Symbol> {
+        let base = self.floating.iter().flat_map(|_| BASE_Q.map(Symbol::new));
+        base.chain(self.joints.iter().map(|j| j.q)).collect()
+    }
+    /// The joints' own coordinates (q without the base's).
+    pub fn joint_q(&self) -> Vec<Symbol> {
         self.joints.iter().map(|j| j.q).collect()
+    }
+    /// For each velocity (entry of q̇), the coordinate it is the rate of: `None` for the base's,
+    /// whose velocities are not rates of coordinates (the model does not depend on the base's
+    /// pose but through gravity's direction).
+    pub fn velocity_coordinates(&self) -> Vec<Option<Symbol>> {
+        let base = std::iter::repeat_n(None, self.base_dof());
+        base.chain(self.joints.iter().map(|j| Some(j.q))).collect()
     }
     /// The joints' names, in the order of q.
     pub fn joint_names(&self) -> Vec<&str> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
     }
+    /// The velocity symbols, nv of them: the base's (`BASE_V`) first with a floating base.
     pub fn qd(&self) -> Vec<Symbol> {
-        self.joints.iter().map(|j| j.qd).collect()
+        let base = self.floating.iter().flat_map(|_| BASE_V.map(Symbol::new));
+        base.chain(self.joints.iter().map(|j| j.qd)).collect()
     }
+    /// The acceleration symbols (`BASE_A` first with a floating base).
     pub fn qdd(&self) -> Vec<Symbol> {
-        self.joints.iter().map(|j| j.qdd).collect()
+        let base = self.floating.iter().flat_map(|_| BASE_A.map(Symbol::new));
+        base.chain(self.joints.iter().map(|j| j.qdd)).collect()
     }
-    /// The reference velocities q̇_r of the Slotine–Li regressor, one per joint: `{qd}_r`.
+    /// The reference velocities q̇_r of the Slotine–Li regressor, one per velocity: `{qd}_r`.
     pub fn qd_ref(&self) -> Vec<Symbol> {
-        self.joints
-            .iter()
-            .map(|j| Symbol::new(&format!("{}_r", j.qd.name())))
-            .collect()
+        let r = |s: Symbol| Symbol::new(&format!("{}_r", s.name()));
+        self.qd().into_iter().map(r).collect()
     }
     /// The reference accelerations q̈_r: `{qdd}_r`.
     pub fn qdd_ref(&self) -> Vec<Symbol> {
-        self.joints
-            .iter()
-            .map(|j| Symbol::new(&format!("{}_r", j.qdd.name())))
-            .collect()
+        let r = |s: Symbol| Symbol::new(&format!("{}_r", s.name()));
+        self.qdd().into_iter().map(r).collect()
     }
     /// Every expression of the model's constants (not the joint variables).
     pub fn constants(&self) -> Vec<Expr> {
         let mut out: Vec<Expr> = self.gravity.to_vec();
+        out.extend(self.floating.iter().flat_map(|b| inertial_exprs(&b.link)));
         for j in &self.joints {
             out.extend(inertial_exprs(&j.link));
             out.extend(j.friction.iter().flat_map(friction_exprs));

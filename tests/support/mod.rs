@@ -279,6 +279,7 @@ pub fn standard_rank(robot: &Robot) -> usize {
             trig: &trig,
             qd: &qd,
             qdd: &qdd,
+            base: None,
         };
         rows.extend(standard_regressor(&chain, &params, &x, true));
     }

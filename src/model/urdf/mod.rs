@@ -21,11 +21,17 @@ pub const DEFAULT_SNAP: f64 = 1e-9;
 pub struct UrdfOptions {
     /// Angles within `snap` radians of a multiple of π/2 are read as that multiple.
     pub snap: f64,
+    /// A free-flyer joint between the world and the root link (`--floating-base`); a URDF whose
+    /// root joint is of type `floating` has one without it.
+    pub floating_base: bool,
 }
 
 impl Default for UrdfOptions {
     fn default() -> Self {
-        UrdfOptions { snap: DEFAULT_SNAP }
+        UrdfOptions {
+            snap: DEFAULT_SNAP,
+            floating_base: false,
+        }
     }
 }
 
@@ -74,7 +80,7 @@ pub fn parse_urdf_reporting(
 ) -> Result<(Robot, Vec<Snapped>), ModelError> {
     let mut reader = read::Reader::new(source, file, options.snap);
     let description = reader.description()?;
-    let robot = tree::build(&description, &reader)?;
+    let robot = tree::build(&description, &reader, options.floating_base)?;
     Ok((robot, reader.snapped))
 }
 

@@ -12,7 +12,7 @@ use crate::spatial::{mat_mul, transpose, Transform, M3};
 use roxmltree::{Document, Node, ParsingOptions};
 
 /// The joint types of URDF this reader takes.
-pub const JOINT_TYPES: &[&str] = &["revolute", "continuous", "prismatic", "fixed"];
+pub const JOINT_TYPES: &[&str] = &["revolute", "continuous", "prismatic", "fixed", "floating"];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -20,6 +20,8 @@ pub enum Kind {
     Continuous,
     Prismatic,
     Fixed,
+    /// A free flyer: only as the root link's one joint (the world's), making a floating base.
+    Floating,
 }
 
 /// The deepest nesting of elements read (a URDF nests 4 deep; the XML parser recurses).
@@ -368,7 +370,8 @@ impl<'s> Reader<'s> {
             "continuous" => Kind::Continuous,
             "prismatic" => Kind::Prismatic,
             "fixed" => Kind::Fixed,
-            "floating" | "planar" => {
+            "floating" => Kind::Floating,
+            "planar" => {
                 return Err(self.error(
                     type_at,
                     &format!("{key}.type"),
@@ -415,14 +418,16 @@ impl<'s> Reader<'s> {
         };
         let axis_frame = match unit(&raw.map(Expr::num)) {
             Some(a) => z_to_axis(&a),
-            None if kind == Kind::Fixed => crate::spatial::identity3(),
+            None if matches!(kind, Kind::Fixed | Kind::Floating) => crate::spatial::identity3(),
             None => {
                 let at = axis_node.map_or(at, |n| n.range().start);
                 return Err(self.error(at, &axis_key, "the joint axis is the zero vector"));
             }
         };
         let friction = match Self::child(node, "dynamics") {
-            Some(d) if kind != Kind::Fixed => self.friction(d, &format!("{key}.dynamics"))?,
+            Some(d) if matches!(kind, Kind::Revolute | Kind::Continuous | Kind::Prismatic) => {
+                self.friction(d, &format!("{key}.dynamics"))?
+            }
             _ => None,
         };
         if let Some(l) = Self::child(node, "limit") {

@@ -113,7 +113,9 @@ fn symbol_name(name: &str) -> String {
     s
 }
 
-pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
+/// The robot of a URDF description; with `floating_base`, a free flyer joins the root link to the
+/// world (as a URDF root joint of type `floating` does).
+pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, ModelError> {
     let mut link_index: HashMap<&str, usize> = HashMap::new();
     for (i, l) in d.links.iter().enumerate() {
         if let Some(&first) = link_index.get(l.name.as_str()) {
@@ -233,6 +235,10 @@ pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
     for c in &mut children {
         c.sort_by(|&a, &b| d.joints[a].name.as_bytes().cmp(d.joints[b].name.as_bytes()));
     }
+    let free_flyer = floating_root_joint(d, r, root, &children)?;
+    // With a floating root joint the tree starts at its child: the root link is the world.
+    let base_link = free_flyer.map_or(root, |k| link_index[d.joints[k].child.as_str()]);
+    let floating = floating_base || free_flyer.is_some();
 
     // Depth first from the root, iteratively (a hostile file may nest deeply). Each entry: a
     // link, the body it hangs from, its pose in that body's frame (before the joint that leads
@@ -242,7 +248,9 @@ pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
     let mut frames: Vec<Frame> = Vec::new();
     let mut visited = vec![false; d.links.len()];
     let mut taken: HashMap<String, usize> = HashMap::new();
-    let mut stack = vec![(root, None, Transform::identity(), None)];
+    let mut base_body = Body::new();
+    visited[root] = true;
+    let mut stack = vec![(base_link, None, Transform::identity(), None)];
     while let Some((link, parent, pose, via)) = stack.pop() {
         visited[link] = true;
         let (body, pose) = match via {
@@ -256,8 +264,10 @@ pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
             }
         };
         let l = &d.links[link];
-        if let (Some(b), Some(inertial)) = (body, &l.inertial) {
-            bodies[b].add(inertial, &pose);
+        match (body, &l.inertial) {
+            (Some(b), Some(inertial)) => bodies[b].add(inertial, &pose),
+            (None, Some(inertial)) if floating => base_body.add(inertial, &pose),
+            _ => {}
         }
         for &k in children[link].iter().rev() {
             let j = &d.joints[k];
@@ -286,7 +296,7 @@ pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
             ),
         ));
     }
-    if joints.is_empty() {
+    if joints.is_empty() && !floating {
         return Err(r.error(
             d.links[root].at,
             &format!("link[{}]", d.links[root].name),
@@ -306,7 +316,38 @@ pub fn build(d: &Description, r: &Reader) -> Result<Robot, ModelError> {
         joints,
         convention: Convention::Urdf,
         frames,
+        floating: floating.then(|| crate::model::FloatingBase {
+            name: d.links[base_link].name.clone(),
+            link: base_body.inertial(),
+        }),
     })
+}
+
+/// The URDF's own free flyer: a joint of type `floating` must be the root link's only joint
+/// (the root link is then the world); anywhere else it is an error at the joint.
+fn floating_root_joint(
+    d: &Description,
+    r: &Reader,
+    root: usize,
+    children: &[Vec<usize>],
+) -> Result<Option<usize>, ModelError> {
+    let mut found = None;
+    for (k, j) in d.joints.iter().enumerate() {
+        if j.kind != Kind::Floating {
+            continue;
+        }
+        let at_root = children[root].contains(&k);
+        if !at_root || children[root].len() > 1 {
+            let why = if at_root {
+                "the root link has other joints too: a floating joint must be the only joint of the root link (the world)"
+            } else {
+                "a floating joint only joins the root link (the world) to the robot's base"
+            };
+            return Err(r.error(j.at, &format!("joint[{}].type", j.name), why));
+        }
+        found = Some(k);
+    }
+    Ok(found)
 }
 
 /// The model's joint for a moving URDF joint below `parent`, whose parent link is at `pose` in
