@@ -124,3 +124,15 @@ pub fn end_effector_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) ->
         })
         .collect()
 }
+
+/// The floating base's pose world_from_base from its coordinates [x, y, z, qx, qy, qz, qw]
+/// (the identity for a fixed base, whose coordinates are none).
+pub fn world_from_base<S: Scalar>(base: &[S]) -> Transform<S> {
+    match base {
+        [x, y, z, qx, qy, qz, qw] => Transform {
+            rot: crate::spatial::quaternion_rotation(qx, qy, qz, qw),
+            pos: [x.clone(), y.clone(), z.clone()],
+        },
+        _ => Transform::identity(),
+    }
+}

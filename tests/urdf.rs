@@ -165,7 +165,15 @@ fn right_angles_are_exact_and_the_model_is_symbolic_where_it_should_be() {
     use denavit::model::urdf::{parse_urdf, UrdfOptions};
     let text = std::fs::read_to_string(root().join("examples/urdf/ur5.urdf")).unwrap();
     let b_text = |snap: f64| {
-        let robot = parse_urdf(&text, "ur5.urdf", &UrdfOptions { snap }).unwrap();
+        let robot = parse_urdf(
+            &text,
+            "ur5.urdf",
+            &UrdfOptions {
+                snap,
+                ..UrdfOptions::default()
+            },
+        )
+        .unwrap();
         let model = robot.dynamics().unwrap();
         let b: Vec<String> = model
             .mass_matrix()

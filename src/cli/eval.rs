@@ -77,7 +77,7 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
     let robot = super::load_robot(&args.robot)?;
     let n = robot.dof();
     let (q, qd, qdd) = (
-        vector("q", Some(&args.q), n)?,
+        vector("q", Some(&args.q), robot.nq())?,
         vector("qd", args.qd.as_deref(), n)?,
         vector("qdd", args.qdd.as_deref(), n)?,
     );
@@ -96,12 +96,22 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         .map_err(|u| u.to_string())?;
     let mut extras: Vec<(&str, Vec<Vec<f64>>)> = Vec::new();
     if args.derivatives {
-        for (key, vars) in [("dtau_dq", robot.q()), ("dtau_dqd", robot.qd())] {
-            let rows = eval_matrix(&mut ev, &crate::expr::jacobian(&d.tau, &vars))?;
-            extras.push((key, rows));
-        }
+        // ∂τ/∂q in the tangent space (a floating base's pose perturbed as q ⊕ δ).
+        let dq = eval_matrix(&mut ev, &crate::expr::jacobian(&d.tau, &robot.q()))?;
+        let t = eval_matrix(&mut ev, &crate::dynamics::floating::tangent_map(&robot))?;
+        let tangent = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|k| (0..t.len()).map(|j| dq[i][j] * t[j][k]).sum())
+                    .collect()
+            })
+            .collect();
+        extras.push(("dtau_dq", tangent));
+        let dqd = eval_matrix(&mut ev, &crate::expr::jacobian(&d.tau, &robot.qd()))?;
+        extras.push(("dtau_dqd", dqd));
     }
     if args.qd_ref.is_some() || args.qdd_ref.is_some() {
+        robot.require_fixed_base("the Slotine–Li regressor (--qd-ref, --qdd-ref)")?;
         let qd_r = vector("qd-ref", args.qd_ref.as_deref(), n)?;
         let qdd_r = vector("qdd-ref", args.qdd_ref.as_deref(), n)?;
         let y_ref = crate::dynamics::slotine_li::slotine_li_regressor(&robot, &linear, options);
@@ -215,12 +225,11 @@ fn frame_poses(
     values: &[(Symbol, f64)],
 ) -> Result<Vec<NamedPose>, String> {
     let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
-    let q: Vec<f64> = robot
-        .q()
-        .iter()
-        .map(|s| values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x))
-        .collect();
-    let frames = crate::kinematics::forward_kinematics(&chain, &q);
+    let value = |s: &Symbol| values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x);
+    let q: Vec<f64> = robot.q().iter().map(value).collect();
+    let o = robot.nq() - robot.joints.len();
+    let frames = crate::kinematics::forward_kinematics(&chain, &q[o..]);
+    let world = crate::kinematics::world_from_base(&q[..o]);
     let mut ev = Evaluator::new(values.iter().copied());
     let mut out = Vec::new();
     for f in &robot.frames {
@@ -238,6 +247,7 @@ fn frame_poses(
             Some(b) => frames.link[b].then(&pose),
             None => pose,
         };
+        let t = world.then(&t);
         let mut m: Vec<Vec<f64>> = (0..3)
             .map(|i| vec![t.rot[i][0], t.rot[i][1], t.rot[i][2], t.pos[i]])
             .collect();

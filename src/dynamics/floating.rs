@@ -164,3 +164,33 @@ pub fn base_euler_terms(b: &[Vec<Expr>], v: &[Expr]) -> Vec<Vec<Expr>> {
     }
     c
 }
+
+/// The map from the tangent space to the coordinates, nq × nv: ∂q/∂δ at δ = 0 for q ⊕ δ
+/// (Pinocchio's `integrate`: the base pose times exp(δ), δ's translation and rotation in base
+/// axes), so that a derivative in the tangent space is ∂f/∂q · this. The base position moves by
+/// R·δ_v, the quaternion by ½ q ⊗ (δ_ω, 0), the joints one to one. For a fixed base, the identity.
+pub fn tangent_map(robot: &Robot) -> Vec<Vec<Expr>> {
+    let (nq, nv, o) = (robot.nq(), robot.dof(), robot.base_dof());
+    let mut t = vec![vec![Expr::zero(); nv]; nq];
+    let joints = robot.joints.len();
+    for j in 0..joints {
+        t[nq - joints + j][nv - joints + j] = Expr::one();
+    }
+    if o == 6 {
+        let q: Vec<Expr> = robot.q().into_iter().map(Expr::symbol).collect();
+        let r = crate::spatial::quaternion_rotation(&q[3], &q[4], &q[5], &q[6]);
+        let half = Rational::new(1, 2);
+        let (u, w) = ([q[3], q[4], q[5]], q[6]);
+        let ux = crate::spatial::skew(&u);
+        for i in 0..3 {
+            for k in 0..3 {
+                t[i][k] = r[i][k];
+                // d(u)/dδ_ω = ½(w·1 + [u]×), d(w)/dδ_ω = −½ uᵀ.
+                let diagonal = if i == k { w } else { Expr::zero() };
+                t[3 + i][3 + k] = (diagonal + ux[i][k]).scale(&half);
+            }
+            t[6][3 + i] = (-u[i]).scale(&half);
+        }
+    }
+    t
+}

@@ -21,7 +21,7 @@ fn matrix<T>(m: &[Vec<T>], f: impl Fn(&T) -> Value) -> Value {
 fn header(obj: &mut Map<String, Value>, robot: &Robot) {
     let n = robot.dof();
     obj.insert("dof".into(), json!(n));
-    obj.insert("nq".into(), json!(n));
+    obj.insert("nq".into(), json!(robot.nq()));
     obj.insert("nv".into(), json!(n));
     obj.insert("joints".into(), json!(robot.joint_names()));
 }
