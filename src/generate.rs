@@ -19,6 +19,7 @@ use denavit_codegen::{
 use rustc_hash::FxHashMap;
 
 mod builder;
+mod floating;
 mod outputs;
 
 pub(crate) use builder::Builder;
@@ -34,6 +35,9 @@ pub fn robot_code(
     name: &str,
     parameterisation: Parameterisation,
 ) -> Result<RobotCode, String> {
+    if robot.floating.is_some() {
+        return floating::floating_robot_code(robot, name, parameterisation);
+    }
     let n = robot.dof();
     let options = Options::default();
     named::take_names();
@@ -449,6 +453,7 @@ pub fn robot_code(
         ),
         fields,
         dof: n,
+        nq: n,
         parents: robot.joints.iter().map(|j| j.parent).collect(),
         graph: b.graph,
         functions,

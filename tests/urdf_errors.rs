@@ -43,11 +43,32 @@ fn unknown_and_unsupported_joint_types() {
         matches!(&e.kind, ModelErrorKind::UnknownChoice { found, .. } if found == "hinge"),
         "{e}"
     );
-    for t in ["planar", "floating"] {
-        let e = error(&urdf(&ARM.replace("revolute", t)));
-        assert!(matches!(e.kind, ModelErrorKind::Unsupported { .. }), "{e}");
-        assert_eq!(at(&e), (3, "joint[j1].type"));
-    }
+    let e = error(&urdf(&ARM.replace("revolute", "planar")));
+    assert!(matches!(e.kind, ModelErrorKind::Unsupported { .. }), "{e}");
+    assert_eq!(at(&e), (3, "joint[j1].type"));
+}
+
+#[test]
+fn a_floating_joint_is_the_root_joint_only() {
+    // As the root link's one joint it makes a floating base: here a free body (nq 7, nv 6).
+    let free = ARM.replace("revolute", "floating");
+    let robot = parse_urdf(&urdf(&free), "free.urdf", &UrdfOptions::default()).unwrap();
+    assert_eq!((robot.nq(), robot.dof()), (7, 6));
+    assert_eq!(robot.floating.as_ref().map(|b| b.name.as_str()), Some("l1"));
+    // Anywhere else it is an error at its type.
+    let below = format!(
+        "{ARM}\n<joint name=\"jf\" type=\"floating\">\n<parent link=\"l1\"/>\n<child link=\"l2\"/>\n</joint>\n<link name=\"l2\"/>"
+    );
+    let e = error(&urdf(&below));
+    assert_eq!(e.key(), "joint[jf].type", "{e}");
+    assert!(e.to_string().contains("root link"), "{e}");
+    // Beside another joint of the root link, too.
+    let beside = format!(
+        "{ARM}\n<joint name=\"jf\" type=\"floating\">\n<parent link=\"base\"/>\n<child link=\"l2\"/>\n</joint>\n<link name=\"l2\"/>"
+    );
+    let e = error(&urdf(&beside));
+    assert_eq!(e.key(), "joint[jf].type", "{e}");
+    assert!(e.to_string().contains("only joint"), "{e}");
 }
 
 #[test]

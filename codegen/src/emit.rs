@@ -87,7 +87,10 @@ pub struct RobotCode {
     pub doc: String,
     /// Parameter fields, sorted by name.
     pub fields: Vec<String>,
+    /// NV: the length of q̇, q̈ and τ.
     pub dof: usize,
+    /// NQ: the length of q (NV + 1 with a floating base's quaternion).
+    pub nq: usize,
     /// The frames of the leaf bodies, by name (a URDF's link names), in the order of the private
     /// functions `__link_pose_{k}` and `__link_jacobian_{k}` that compute their poses and Jacobians.
     pub links: Vec<String>,
@@ -197,7 +200,11 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     };
     let args = f.args.iter().map(|a| {
         let id = Ident::new(a, Span::call_site());
-        let ty = vector_type(if *a == "pi" { code.base_parameters } else { n });
+        let ty = vector_type(match *a {
+            "pi" => code.base_parameters,
+            "q" => code.nq,
+            _ => n,
+        });
         quote!(#id: &#ty)
     });
     let name = format_ident!("{}", f.name);
@@ -300,80 +307,52 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
         fns.push(t);
     }
     let v = vector_type(n);
+    let qv = vector_type(code.nq);
     let m = {
         let nl = lit(n);
         quote!(::nalgebra::SMatrix<f64, #nl, #nl>)
     };
     let nl = lit(n);
+    let nql = lit(code.nq);
     let ltdl = ltdl_tokens(&code.parents, &v, &m);
-    let (link_enum, link_methods) = link_tokens(code, &v);
+    let (link_enum, link_methods) = link_tokens(code, &qv);
     let mut helpers = helpers();
     if code.functions.iter().any(|f| f.lanes.is_some()) {
         helpers.extend(crate::lanes::helpers());
     }
-    quote! {
-        #link_enum
-
-        #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
-        impl #name {
-            /// The number of joint coordinates: the length of q.
-            pub const NQ: usize = #nl;
-            /// The number of joint velocities: the length of q̇, q̈ and τ.
-            pub const NV: usize = #nl;
-            /// The degrees of freedom (= NV).
-            pub const DOF: usize = #nl;
-
-            #helpers
-
-            #(#fns)*
-
-            #ltdl
-
-            #link_methods
-
+    let has = |name: &str| code.functions.iter().any(|f| f.name == name);
+    let energies = if has("__kinetic_energy") && has("__potential_energy") {
+        quote! {
             /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
-            pub fn kinetic_energy(&self, q: &#v, qd: &#v) -> f64 {
+            pub fn kinetic_energy(&self, q: &#qv, qd: &#v) -> f64 {
                 self.__kinetic_energy(q, qd)[0]
             }
 
             /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
             /// at the base frame's origin), so that g(q) = ∂U/∂q.
-            pub fn potential_energy(&self, q: &#v) -> f64 {
+            pub fn potential_energy(&self, q: &#qv) -> f64 {
                 self.__potential_energy(q)[0]
             }
-
+        }
+    } else {
+        quote!()
+    };
+    let derivatives = if has("__inverse_dynamics_derivatives") {
+        quote! {
             /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
             /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
             /// sgn(q̇) counts as constant.
-            pub fn inverse_dynamics_derivatives(&self, q: &#v, qd: &#v, qdd: &#v) -> (#m, #m) {
+            pub fn inverse_dynamics_derivatives(&self, q: &#qv, qd: &#v, qdd: &#v) -> (#m, #m) {
                 let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
                 (d.fixed_columns::<#nl>(0).into_owned(), d.fixed_columns::<#nl>(#nl).into_owned())
             }
-
-            /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
-            /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
-            /// between branches) and solved.
-            pub fn forward_dynamics(&self, q: &#v, qd: &#v, tau: &#v) -> #v {
-                let mut h = self.mass_matrix(q);
-                let mut x = tau - self.inverse_dynamics(q, qd, &<#v>::zeros());
-                Self::__ltdl(&mut h);
-                Self::__ltdl_solve(&h, &mut x);
-                x
-            }
-
-            /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
-            pub fn mass_matrix_inverse(&self, q: &#v) -> #m {
-                let mut h = self.mass_matrix(q);
-                Self::__ltdl(&mut h);
-                let mut inv = <#m>::identity();
-                for c in 0..#nl {
-                    let mut x = inv.column(c).into_owned();
-                    Self::__ltdl_solve(&h, &mut x);
-                    inv.set_column(c, &x);
-                }
-                inv
-            }
-
+        }
+    } else {
+        quote!()
+    };
+    // The control laws subtract q from q_des: for robots whose q and q̇ have the same length.
+    let control = if code.nq == n {
+        quote! {
             /// The PD control law with gravity compensation (the seed's Exercise 1.4):
             /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
             pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
@@ -387,6 +366,59 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
                 let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
                 self.inverse_dynamics(q, qd, &v)
             }
+        }
+    } else {
+        quote!()
+    };
+    quote! {
+        #link_enum
+
+        #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
+        impl #name {
+            /// The number of joint coordinates: the length of q.
+            pub const NQ: usize = #nql;
+            /// The number of joint velocities: the length of q̇, q̈ and τ.
+            pub const NV: usize = #nl;
+            /// The degrees of freedom (= NV).
+            pub const DOF: usize = #nl;
+
+            #helpers
+
+            #(#fns)*
+
+            #ltdl
+
+            #link_methods
+
+            #energies
+
+            #derivatives
+
+            /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
+            /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
+            /// between branches) and solved.
+            pub fn forward_dynamics(&self, q: &#qv, qd: &#v, tau: &#v) -> #v {
+                let mut h = self.mass_matrix(q);
+                let mut x = tau - self.inverse_dynamics(q, qd, &<#v>::zeros());
+                Self::__ltdl(&mut h);
+                Self::__ltdl_solve(&h, &mut x);
+                x
+            }
+
+            /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
+            pub fn mass_matrix_inverse(&self, q: &#qv) -> #m {
+                let mut h = self.mass_matrix(q);
+                Self::__ltdl(&mut h);
+                let mut inv = <#m>::identity();
+                for c in 0..#nl {
+                    let mut x = inv.column(c).into_owned();
+                    Self::__ltdl_solve(&h, &mut x);
+                    inv.set_column(c, &x);
+                }
+                inv
+            }
+
+            #control
         }
     }
 }
@@ -415,7 +447,7 @@ pub fn camel_case(name: &str, prefix: &str) -> String {
 
 /// `pub enum {Struct}Link` of the leaf bodies' frames, and `link_pose` and `link_jacobian`
 /// dispatching to each frame's generated functions.
-fn link_tokens(code: &RobotCode, v: &TokenStream) -> (TokenStream, TokenStream) {
+fn link_tokens(code: &RobotCode, qv: &TokenStream) -> (TokenStream, TokenStream) {
     let enum_name = format_ident!("{}Link", code.struct_name);
     let mut variants: Vec<Ident> = Vec::new();
     for l in &code.links {
@@ -461,14 +493,22 @@ fn link_tokens(code: &RobotCode, v: &TokenStream) -> (TokenStream, TokenStream) 
             }
         }
     };
+    let frame = if code.nq == code.dof { "base" } else { "world" };
+    let pose_doc = format!(
+        " The pose of a leaf body's frame: the homogeneous transform {frame}_from_frame (4 × 4)."
+    );
+    let jacobian_doc = [
+        " The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's"
+            .to_string(),
+        format!(" angular velocity) in the {frame} frame, 6 × n, rows [linear; angular]."),
+    ];
     let methods = quote! {
-        /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
-        pub fn link_pose(&self, q: &#v, link: #enum_name) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        #[doc = #pose_doc]
+        pub fn link_pose(&self, q: &#qv, link: #enum_name) -> ::nalgebra::SMatrix<f64, 4, 4> {
             match link { #(#enum_name::#variants => self.#poses(q)),* }
         }
-        /// The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's
-        /// angular velocity) in the base frame, 6 × n, rows [linear; angular].
-        pub fn link_jacobian(&self, q: &#v, link: #enum_name) -> ::nalgebra::SMatrix<f64, 6, #n> {
+        #(#[doc = #jacobian_doc])*
+        pub fn link_jacobian(&self, q: &#qv, link: #enum_name) -> ::nalgebra::SMatrix<f64, 6, #n> {
             match link { #(#enum_name::#variants => self.#jacobians(q)),* }
         }
     };

@@ -403,6 +403,7 @@ mod tests {
                 trig: &trig,
                 qd: &qd,
                 qdd: &zero,
+                base: None,
             };
             let want = coriolis_matrix(&chain, &state);
             let Some((scalar, program)) = coriolis_lanes(&chain, &state, &|e: &f64| *e) else {

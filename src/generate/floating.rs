@@ -1,0 +1,394 @@
+//! The generated code of a robot on a floating base (DESIGN.md, "Floating base"): q has NQ = NV + 1
+//! entries (base position, unit quaternion x y z w, joints), the velocities, accelerations and
+//! torques NV (base linear and angular velocity in the base frame, joint rates; the base wrench
+//! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler, each the
+//! cheaper of two forms), C (Christoffel symbols over the joints and the base's Euler terms),
+//! Y and Π, and the whole-body quantities a legged-robot controller needs: the pose and
+//! Jacobian of every leaf body in the world frame, the centre of mass and its Jacobian, and the
+//! centroidal momentum matrix A_G (h_G = A_G v), all three from B's first six rows.
+
+use super::{cheapest, flat_rows, Builder, Candidate};
+use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::newton_euler::{mass_matrix_crba, State};
+use crate::dynamics::{inverse_dynamics, Options, Terms};
+use crate::expr::{free_symbols, Expr, Substitution, Symbol};
+use crate::kinematics::{forward_kinematics, point_jacobian, world_from_base};
+use crate::model::Robot;
+use crate::named::{self, Named};
+use crate::scalar::Trig;
+use crate::spatial::{mat_vec, skew, Transform, M3};
+use denavit_codegen::{Function, Graph, Input, Output, RobotCode};
+use rustc_hash::FxHashMap;
+
+/// One generated function's name, rustdoc, arguments and output expressions (row-major).
+struct Spec {
+    name: String,
+    doc: String,
+    args: Vec<&'static str>,
+    rows: usize,
+    cols: usize,
+    exprs: Vec<Expr>,
+    private: bool,
+}
+
+impl Spec {
+    fn matrix(name: &str, doc: String, args: Vec<&'static str>, m: &[Vec<Expr>]) -> Spec {
+        Spec {
+            name: name.into(),
+            doc,
+            args,
+            rows: m.len(),
+            cols: m.first().map_or(0, Vec::len),
+            exprs: flat_rows(m),
+            private: false,
+        }
+    }
+}
+
+/// The floating-base robot's code, before formatting.
+pub fn floating_robot_code(
+    robot: &Robot,
+    name: &str,
+    parameterisation: Parameterisation,
+) -> Result<RobotCode, String> {
+    let (nv, nq, o) = (robot.dof(), robot.nq(), robot.base_dof());
+    let joints = robot.joints.len();
+    named::take_names();
+    let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
+    let chain = robot.chain();
+    let joint_q = &q[nq - joints..];
+    let trig = Expr::cos_sin(joint_q);
+    let still = vec![Expr::zero(); joints];
+    let mass_matrix = mass_matrix_crba(
+        &chain,
+        &State {
+            q: joint_q,
+            trig: &trig,
+            qd: &still,
+            qdd: &still,
+            base: None,
+        },
+    );
+    let zero = vec![Expr::zero(); nv];
+    // g, τ and C q̇ by Newton–Euler on the expressions, and on named ones.
+    let named_chain = Named::chain(robot);
+    let nqs = Named::all(&q);
+    let velocity_terms = Terms {
+        gravity: false,
+        drives: false,
+    };
+    let two_ways = |v: &[Expr], a: &[Expr], terms: Terms| -> [Vec<Expr>; 2] {
+        [
+            inverse_dynamics(&chain, &q, v, a, terms),
+            Named::exprs(inverse_dynamics(
+                &named_chain,
+                &nqs,
+                &Named::all(v),
+                &Named::all(a),
+                terms,
+            )),
+        ]
+    };
+    let gravity = two_ways(&zero, &zero, Terms::RIGID);
+    let tau = two_ways(&qd, &qdd, Terms::ALL);
+    let coriolis_times_qd = two_ways(&qd, &zero, velocity_terms);
+    let names = named::take_names();
+    let inline = |v: &[Expr]| named::inline_single_use(v, &names);
+    let [gravity, tau, coriolis_times_qd] =
+        [gravity, tau, coriolis_times_qd].map(|[a, b]| [a, inline(&b)]);
+    let coriolis = crate::dynamics::floating::coriolis_matrix(
+        &mass_matrix,
+        &robot.velocity_coordinates(),
+        &qd,
+    );
+    let linear = LinearModel::derive(robot, Options::default(), parameterisation)?;
+    let mut back = Substitution::new(
+        linear
+            .standard
+            .iter()
+            .map(|(p, v)| (p.symbol(), *v))
+            .collect(),
+    );
+    let pi: Vec<Expr> = linear.parameters.iter().map(|e| back.apply(*e)).collect();
+    let whole_body = whole_body(robot, &mass_matrix, &q[..7]);
+
+    let mut inputs = FxHashMap::default();
+    for (i, s) in robot.q().into_iter().enumerate() {
+        inputs.insert(s, Input::Q(i));
+    }
+    for (i, (v, a)) in robot.qd().into_iter().zip(robot.qdd()).enumerate() {
+        inputs.insert(v, Input::Qd(i));
+        inputs.insert(a, Input::Qdd(i));
+    }
+    inputs.insert(Symbol::new("pi"), Input::Pi);
+    let mut b = Builder {
+        graph: Graph::default(),
+        memo: FxHashMap::default(),
+        inputs,
+        lets: names,
+    };
+    let pick = |b: &mut Builder, v: &[Vec<Expr>; 2]| {
+        let candidates = v.iter().map(|c| Candidate::scalar(b, c)).collect();
+        cheapest(b, candidates).1.ids
+    };
+    let gravity = pick(&mut b, &gravity);
+    let tau = pick(&mut b, &tau);
+    let coriolis_times_qd = pick(&mut b, &coriolis_times_qd);
+    let p = pi.len();
+    let mut specs = vec![
+        Spec::matrix(
+            "mass_matrix",
+            format!("The inertia matrix B(q), {nv} × {nv}, symmetric (the base's six velocities first; computed by the\ncomposite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose."),
+            vec!["q"],
+            &mass_matrix,
+        ),
+        Spec::matrix(
+            "coriolis_matrix",
+            format!("The Coriolis and centrifugal matrix C(q, v), {nv} × {nv}, with Ḃ − 2C skew-symmetric: the Christoffel\nsymbols of B over the joint coordinates plus the base's Euler terms (v_b ×*)·B_b· v in skew form."),
+            vec!["q", "qd"],
+            &coriolis,
+        ),
+        Spec::matrix(
+            "regressor",
+            format!("The regressor Y(q, v, v̇), {nv} × {p}, with τ = Y·Π for the base parameters Π\n({}).", linear.names.join(", ")),
+            vec!["q", "qd", "qdd"],
+            &linear.regressor,
+        ),
+        Spec {
+            name: "base_parameters".into(),
+            doc: format!("The {p} base parameters Π, so that regressor(q, v, v̇)·Π = inverse_dynamics(q, v, v̇)."),
+            args: vec![],
+            rows: p,
+            cols: 1,
+            exprs: pi,
+            private: false,
+        },
+        Spec::matrix(
+            "center_of_mass",
+            "The centre of mass of the whole robot in the world frame (3 × 1).".into(),
+            vec!["q"],
+            &whole_body.com,
+        ),
+        Spec::matrix(
+            "center_of_mass_jacobian",
+            format!("The Jacobian of the centre of mass in the world frame, 3 × {nv}: ċ = J_c v (from the linear\nmomentum, B's first three rows, over the total mass)."),
+            vec!["q"],
+            &whole_body.com_jacobian,
+        ),
+        Spec::matrix(
+            "centroidal_momentum_matrix",
+            format!("The centroidal momentum matrix A_G(q), 6 × {nv}: h_G = A_G v, the linear and angular momentum about\nthe centre of mass in world-aligned axes (Orin and Goswami; Pinocchio's `ccrba`), from B's first six rows."),
+            vec!["q"],
+            &whole_body.centroidal,
+        ),
+    ];
+    let (leaves, leaf_kinematics) = leaf_kinematics(robot, &q);
+    for (k, (pose, jac)) in leaf_kinematics.into_iter().enumerate() {
+        let frame = &leaves[k];
+        specs.push(Spec {
+            private: true,
+            ..Spec::matrix(
+                &format!("__link_pose_{k}"),
+                format!("The pose of frame `{frame}` (see `link_pose`)."),
+                vec!["q"],
+                &pose,
+            )
+        });
+        specs.push(Spec {
+            private: true,
+            ..Spec::matrix(
+                &format!("__link_jacobian_{k}"),
+                format!("The Jacobian of frame `{frame}` (see `link_jacobian`)."),
+                vec!["q"],
+                &jac,
+            )
+        });
+    }
+    let all: Vec<Expr> = specs.iter().flat_map(|s| s.exprs.iter().copied()).collect();
+    let mut functions = vec![
+        Function {
+            name: "gravity".into(),
+            doc: "The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold\nthe robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).".into(),
+            args: vec!["q"],
+            output: Output::Vector(gravity),
+            private: false,
+            lanes: None,
+        },
+        Function {
+            name: "inverse_dynamics".into(),
+            doc: "τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)\nthen the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).".into(),
+            args: vec!["q", "qd", "qdd"],
+            output: Output::Vector(tau),
+            private: false,
+            lanes: None,
+        },
+        Function {
+            name: "coriolis_vector".into(),
+            doc: "The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no\ngravity or friction).".into(),
+            args: vec!["q", "qd"],
+            output: Output::Vector(coriolis_times_qd),
+            private: false,
+            lanes: None,
+        },
+    ];
+    for s in specs {
+        let entries = s.exprs.iter().map(|e| b.node(*e)).collect();
+        let output = if s.cols == 1 && s.name == "base_parameters" {
+            Output::Vector(entries)
+        } else {
+            Output::Matrix {
+                rows: s.rows,
+                cols: s.cols,
+                entries,
+                symmetric: s.name == "mass_matrix",
+            }
+        };
+        functions.push(Function {
+            name: s.name,
+            doc: s.doc,
+            args: s.args,
+            output,
+            private: s.private,
+            lanes: None,
+        });
+    }
+    let fields: Vec<String> = free_symbols(all.into_iter().chain(names_values(&b)))
+        .into_iter()
+        .filter(|s| !b.inputs.contains_key(s) && !b.lets.contains_key(s))
+        .map(|s| s.name().to_string())
+        .collect();
+    // B's sparsity for its LᵀDL factors: the base's six as a chain, the root joints below it.
+    let mut parents: Vec<Option<usize>> = (0..o).map(|i| i.checked_sub(1)).collect();
+    parents.extend(
+        robot
+            .joints
+            .iter()
+            .map(|j| Some(j.parent.map_or(o - 1, |p| p + o))),
+    );
+    Ok(RobotCode {
+        links: leaves,
+        base_parameters: p,
+        struct_name: name.to_string(),
+        doc: format!(
+            "The `{}` robot on a floating base ({joints} joints, NQ = {nq}, NV = {nv}): model generated by denavit.",
+            robot.name
+        ),
+        fields,
+        dof: nv,
+        nq,
+        parents,
+        graph: b.graph,
+        functions,
+        stats: Vec::new(),
+    })
+}
+
+/// The symbols the named definitions use (their fields count too).
+fn names_values(b: &Builder) -> Vec<Expr> {
+    b.lets.values().copied().collect()
+}
+
+/// The centre of mass, its Jacobian and the centroidal momentum matrix, from B's first six rows
+/// (the robot's momentum at the base origin in base axes: p = B_b· v).
+struct WholeBody {
+    com: Vec<Vec<Expr>>,
+    com_jacobian: Vec<Vec<Expr>>,
+    centroidal: Vec<Vec<Expr>>,
+}
+
+fn whole_body(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr]) -> WholeBody {
+    let world = world_from_base(base_q);
+    let mass = b[0][0];
+    let inverse = mass.recip();
+    // The centre of mass in base axes: c_b = h/m with h from the spatial inertia's block [h]×.
+    let c_b = [b[5][1], b[3][2], b[4][0]].map(|h| h * inverse);
+    let c_w = world.apply(&c_b);
+    let rot: &M3<Expr> = &world.rot;
+    let nv = robot.dof();
+    let column = |k: usize, rows: std::ops::Range<usize>| -> [Expr; 3] {
+        let r: Vec<Expr> = rows.map(|i| b[i][k]).collect();
+        [r[0], r[1], r[2]]
+    };
+    let cx = skew(&c_b);
+    let mut com_jacobian = vec![Vec::with_capacity(nv); 3];
+    let mut centroidal = vec![Vec::with_capacity(nv); 6];
+    for k in 0..nv {
+        let l = column(k, 0..3);
+        let n = column(k, 3..6);
+        let l_w = mat_vec(rot, &l);
+        // k_G = k_b − c_b × l_b.
+        let cl = mat_vec(&cx, &l);
+        let k_g = mat_vec(rot, &[n[0] - cl[0], n[1] - cl[1], n[2] - cl[2]]);
+        for i in 0..3 {
+            com_jacobian[i].push(l_w[i] * inverse);
+            centroidal[i].push(l_w[i]);
+            centroidal[3 + i].push(k_g[i]);
+        }
+    }
+    WholeBody {
+        com: c_w.iter().map(|e| vec![*e]).collect(),
+        com_jacobian,
+        centroidal,
+    }
+}
+
+/// The frames on the leaf bodies, each with its pose (4 × 4) in the world and its Jacobian
+/// (6 × NV, rows [linear; angular], world axes: the frame origin's velocity and the body's angular
+/// velocity), from the base's twist and the joints' base-frame Jacobian.
+fn leaf_kinematics(
+    robot: &Robot,
+    q: &[Expr],
+) -> (Vec<String>, Vec<(Vec<Vec<Expr>>, Vec<Vec<Expr>>)>) {
+    let chain = robot.chain();
+    let o = robot.nq() - robot.joints.len();
+    let frames = forward_kinematics(&chain, &q[o..]);
+    let world = world_from_base(&q[..o]);
+    let children = chain.children();
+    let leaves: Vec<&crate::model::Frame> = robot
+        .frames
+        .iter()
+        .filter(|f| f.body.is_some_and(|b| children[b].is_empty()))
+        .collect();
+    let nv = robot.dof();
+    let kinematics = leaves
+        .iter()
+        .map(|f| {
+            let body = f.body.expect("on a body");
+            let t: Transform<Expr> = frames.link[body].then(&f.pose);
+            let w = world.then(&t);
+            let mut pose: Vec<Vec<Expr>> = (0..3)
+                .map(|i| vec![w.rot[i][0], w.rot[i][1], w.rot[i][2], w.pos[i]])
+                .collect();
+            pose.push(vec![Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
+            let (jp, jo) = point_jacobian(&chain, &frames, body, &t.pos);
+            // In base axes: linear [1, −[p]×, J_P], angular [0, 1, J_O]; then rotated to the world.
+            let px = skew(&t.pos);
+            let mut jac = vec![vec![Expr::zero(); nv]; 6];
+            for c in 0..nv {
+                let (lin, ang): ([Expr; 3], [Expr; 3]) = if c < 3 {
+                    let e = unit(c);
+                    (e, [Expr::zero(); 3])
+                } else if c < 6 {
+                    let k = c - 3;
+                    ([-px[0][k], -px[1][k], -px[2][k]], unit(k))
+                } else {
+                    (jp[c - 6], jo[c - 6])
+                };
+                let (lin, ang) = (mat_vec(&world.rot, &lin), mat_vec(&world.rot, &ang));
+                for i in 0..3 {
+                    jac[i][c] = lin[i];
+                    jac[3 + i][c] = ang[i];
+                }
+            }
+            (pose, jac)
+        })
+        .collect();
+    (leaves.iter().map(|f| f.name.clone()).collect(), kinematics)
+}
+
+fn unit(k: usize) -> [Expr; 3] {
+    let mut e = [Expr::zero(); 3];
+    e[k] = Expr::one();
+    e
+}
