@@ -65,3 +65,88 @@ fn solo12_agrees_with_pinocchio() {
     let count = reference["base_parameter_count"].as_u64().expect("a count") as usize;
     assert_eq!(model.base_parameters().len(), count, "Pinocchio's rank");
 }
+
+/// A URDF whose own root joint is `floating` (the world link, then the free flyer) is the same
+/// robot as the file without it read with `--floating-base`.
+#[test]
+fn a_floating_root_joint_in_the_file_is_the_free_flyer() {
+    let (robot, reference) = solo12();
+    let text = std::fs::read_to_string(root().join("examples/urdf/solo12.urdf")).unwrap();
+    let at = text.find("<link").expect("a link");
+    let own = format!(
+        "{}<link name=\"world\"/>\n<joint name=\"root\" type=\"floating\">\n<parent link=\"world\"/>\n<child link=\"base_link\"/>\n</joint>\n{}",
+        &text[..at],
+        &text[at..]
+    );
+    let theirs = parse_urdf(&own, "own_root.urdf", &UrdfOptions::default()).expect("reads");
+    assert_eq!(theirs.joint_names(), robot.joint_names());
+    assert_eq!(
+        theirs.floating.as_ref().map(|b| b.name.as_str()),
+        Some("base_link")
+    );
+    let (a, b) = (robot.dynamics().unwrap(), theirs.dynamics().unwrap());
+    let s = &reference["samples"][3];
+    let (q, qd, qdd) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
+    let (x, y) = (
+        a.evaluate(&q, &qd, &qdd, &[]).unwrap(),
+        b.evaluate(&q, &qd, &qdd, &[]).unwrap(),
+    );
+    assert!((&x.tau - &y.tau).amax() < 1e-12 * x.tau.amax());
+    assert!((&x.mass_matrix - &y.mass_matrix).amax() < 1e-12);
+}
+
+/// A TOML robot on a floating base (`base = "floating"`, its body in `[base_link]`): B is
+/// symmetric positive definite, C v equals Newton–Euler's velocity terms, Ḃ − 2C is skew (Ḃ by
+/// differentiating B along the joint rates), Y·Π = τ, and the base parameters number the
+/// regressor's rank.
+#[test]
+fn a_toml_robot_on_a_floating_base_passes_the_cross_checks() {
+    use denavit::dynamics::{inverse_dynamics, Terms};
+    let robot = support::data_robot("floating_arm");
+    assert_eq!((robot.nq(), robot.dof()), (10, 9));
+    let model = robot.dynamics().expect("the model");
+    let chain = robot.chain_f64(&[]).expect("numeric");
+    for seed in 0..5 {
+        let (mut q, qd, qdd) = support::random_state(40 + seed, 10);
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let (qd, qdd) = (qd[..9].to_vec(), qdd[..9].to_vec());
+        let x = model.evaluate(&q, &qd, &qdd, &[]).expect("numbers");
+        let b = &x.mass_matrix;
+        assert!((b - b.transpose()).amax() < 1e-12);
+        assert!(b.clone().cholesky().is_some(), "B positive definite");
+        let zero = vec![0.0; 9];
+        let velocity = Terms {
+            gravity: false,
+            drives: false,
+        };
+        let ne = inverse_dynamics(&chain, &q, &qd, &zero, velocity);
+        let c_qd = &x.coriolis_matrix * nalgebra::DVector::from_vec(qd.clone());
+        assert!(
+            rel_err(c_qd.as_slice(), &ne, 1.0) < 1e-12,
+            "C v against Newton–Euler"
+        );
+        let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
+        assert!(
+            rel_err(x.tau.as_slice(), &tau, 1.0) < 1e-12,
+            "τ against Newton–Euler"
+        );
+        let y_pi = &x.regressor * &x.base_parameters;
+        assert!(rel_err(y_pi.as_slice(), &tau, 1.0) < 1e-12, "Y·Π = τ");
+        // Ḃ by central differences along the joint rates.
+        let h = 1e-6;
+        let at = |s: f64| {
+            let mut p = q.clone();
+            for j in 0..3 {
+                p[7 + j] += s * qd[6 + j];
+            }
+            model.evaluate(&p, &qd, &qdd, &[]).unwrap().mass_matrix
+        };
+        let n = (at(h) - at(-h)) / (2.0 * h) - 2.0 * &x.coriolis_matrix;
+        assert!((&n + n.transpose()).amax() < 1e-7 * n.amax(), "Ḃ − 2C skew");
+    }
+    assert_eq!(
+        model.base_parameters().len(),
+        support::standard_rank(&robot)
+    );
+}

@@ -16,7 +16,22 @@ fn source(
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let header = format!("From {file}; regenerate with `denavit generate {file} -o FILE.rs`.");
+    // The flags that change the model, so that the header's command gives the same file.
+    let mut flags = String::new();
+    if path.floating_base {
+        flags.push_str(" --floating-base");
+    }
+    if path.rigid {
+        flags.push_str(" --rigid");
+    }
+    if let Some(g) = &path.gravity {
+        let _ = write!(flags, " --gravity {g}");
+    }
+    if let Some(t) = path.snap {
+        let _ = write!(flags, " --snap {t}");
+    }
+    let header =
+        format!("From {file}; regenerate with `denavit generate {file}{flags} -o FILE.rs`.");
     generate_source(
         &robot,
         &struct_name(&robot.name),

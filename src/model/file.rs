@@ -30,7 +30,16 @@ use std::path::Path;
 use toml_edit::{ImDocument, Item, TableLike, Value};
 
 /// The keys of the file's top level.
-const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "joint"];
+const TOP_KEYS: &[&str] = &[
+    "name",
+    "convention",
+    "gravity",
+    "base",
+    "base_link",
+    "joint",
+];
+/// The keys of `[base_link]`, a floating base's body.
+const BASE_LINK_KEYS: &[&str] = &["mass", "com", "inertia"];
 /// The keys of a `[[joint]]` table.
 const JOINT_KEYS: &[&str] = &[
     "type", "name", "parent", "theta", "d", "a", "alpha", "offset", "origin", "axis", "mass",
@@ -211,6 +220,7 @@ impl Reader<'_> {
         let name = self.name(top);
         let convention = self.convention(top);
         let gravity = self.required(top, "gravity").and_then(|f| self.vec3(&f));
+        let base = self.base(top);
         let tables = self
             .required(top, "joint")
             .and_then(|f| self.joint_tables(&f));
@@ -236,8 +246,8 @@ impl Reader<'_> {
                 Err(e) => errors.push(e),
             }
         }
-        match (name, convention, gravity, tables) {
-            (Ok(name), Ok(convention), Ok(gravity), Ok(_)) if errors.is_empty() => {
+        match (name, convention, gravity, tables, base) {
+            (Ok(name), Ok(convention), Ok(gravity), Ok(_), Ok(base)) if errors.is_empty() => {
                 self.check_joint_variables(&vars)?;
                 let parents = self.parents(&rows, &vars)?;
                 let offsets: Vec<Expr> = rows.iter().map(|r| r.offset).collect();
@@ -249,9 +259,11 @@ impl Reader<'_> {
                             joint_frames(&g.origin, &g.axis_frame, joint.kind, offsets[i]);
                     }
                 }
+                robot.floating = base;
                 Ok(robot)
             }
-            (name, convention, gravity, tables) => {
+            (name, convention, gravity, tables, base) => {
+                errors.extend(base.err());
                 errors.extend(name.err());
                 errors.extend(convention.err());
                 errors.extend(gravity.err());
@@ -271,6 +283,71 @@ impl Reader<'_> {
                     !matches!(&e.kind, ModelErrorKind::MissingKey { key } if suggested.contains(key))
                 });
                 Err(ModelError::combine(errors).expect("at least one error"))
+            }
+        }
+    }
+
+    /// A body's `mass` (required), `com` and `inertia` (zero when left out).
+    fn inertial(&mut self, t: Table<'_>) -> Result<Inertial> {
+        let mass_field = self.required(t, "mass")?;
+        let mass = self.expr(&mass_field)?;
+        if constant_value(mass).is_some_and(|m| m < 0.0) {
+            let kind = ModelErrorKind::Negative {
+                what: "mass".into(),
+            };
+            return Err(self.error(mass_field.at, &mass_field.path, kind));
+        }
+        let com = t
+            .get("com")
+            .map(|f| self.vec3(&f))
+            .transpose()?
+            .unwrap_or([Expr::zero(); 3]);
+        let inertia = t
+            .get("inertia")
+            .map(|f| self.inertia(&f))
+            .transpose()?
+            .unwrap_or([[Expr::zero(); 3]; 3]);
+        Ok(Inertial { mass, com, inertia })
+    }
+
+    /// `base = "fixed"` (the default) or `"floating"`, with the floating base's body in
+    /// `[base_link]` (massless when left out).
+    fn base(&mut self, top: Table<'_>) -> Result<Option<crate::model::FloatingBase>> {
+        let link = top.get("base_link");
+        let floating = match top.get("base") {
+            None => false,
+            Some(f) => match self.string(&f)? {
+                "fixed" => false,
+                "floating" => true,
+                other => {
+                    return Err(self.error(
+                        f.at,
+                        &f.path,
+                        ModelErrorKind::UnknownChoice {
+                            what: "base",
+                            found: other.to_string(),
+                            expected: &["fixed", "floating"],
+                        },
+                    ))
+                }
+            },
+        };
+        match (floating, link) {
+            (false, None) => Ok(None),
+            (false, Some(f)) => Err(self.error(
+                f.at,
+                &f.path,
+                "`base_link` is the body of a floating base: it needs `base = \"floating\"`",
+            )),
+            (true, None) => Ok(Some(crate::model::FloatingBase::massless("base"))),
+            (true, Some(f)) => {
+                let t = self.table(&f)?;
+                self.check_keys(t, BASE_LINK_KEYS)?;
+                let link = self.inertial(t)?;
+                Ok(Some(crate::model::FloatingBase {
+                    name: "base".into(),
+                    link,
+                }))
             }
         }
     }
@@ -383,24 +460,7 @@ impl Reader<'_> {
         let a = self.optional_expr(t, "a", Expr::zero())?;
         let alpha = self.optional_expr(t, "alpha", Expr::zero())?;
         let offset = self.optional_expr(t, "offset", Expr::zero())?;
-        let mass_field = self.required(t, "mass")?;
-        let mass = self.expr(&mass_field)?;
-        if constant_value(mass).is_some_and(|m| m < 0.0) {
-            let kind = ModelErrorKind::Negative {
-                what: "mass".into(),
-            };
-            return Err(self.error(mass_field.at, &mass_field.path, kind));
-        }
-        let com = t
-            .get("com")
-            .map(|f| self.vec3(&f))
-            .transpose()?
-            .unwrap_or([Expr::zero(); 3]);
-        let inertia = t
-            .get("inertia")
-            .map(|f| self.inertia(&f))
-            .transpose()?
-            .unwrap_or([[Expr::zero(); 3]; 3]);
+        let link = self.inertial(t)?;
         let friction = t.get("friction").map(|f| self.friction(&f)).transpose()?;
         let rotor = t.get("rotor").map(|f| self.rotor(&f)).transpose()?;
         let vars = match (&name, name_field) {
@@ -417,7 +477,7 @@ impl Reader<'_> {
                 parent,
             },
         };
-        let link = Inertial { mass, com, inertia };
+
         Ok((
             DhRow {
                 kind,

@@ -259,29 +259,29 @@ pub fn random_state(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 /// The rank of the standard regressor Y_std of a numeric robot stacked over random states, by its
 /// singular values: the number of base parameters, found independently of the grouping.
 pub fn standard_rank(robot: &Robot) -> usize {
-    use denavit::dynamics::newton_euler::State;
+    use denavit::dynamics::newton_euler::Split;
     use denavit::dynamics::regressor::{standard_parameters, standard_regressor};
     use denavit::scalar::Trig;
     let chain = robot.chain_f64(&[]).expect("a numeric robot");
     let params = standard_parameters(robot);
-    let n = robot.dof();
+    let (n, nq) = (robot.dof(), robot.nq());
     let mut rows = Vec::new();
     for k in 0..(3 * params.len()).div_ceil(n) + 4 {
-        let (q, mut qd, qdd) = random_state(1000 + k as u64, n);
+        let (q, mut qd, qdd) = random_state(1000 + k as u64, nq);
+        let (qd, qdd) = (&mut qd[..n], &qdd[..n]);
         // Each joint at rest in some samples, so that sgn(q̇)² is told apart from a constant
         // (every joint in turn: `k % n` alone would stop the same joint whenever n divides 3).
         if k % 3 == 0 {
             qd[(k / 3) % n] = 0.0;
         }
-        let trig = f64::cos_sin(&q);
-        let x = State {
-            q: &q,
-            trig: &trig,
-            qd: &qd,
-            qdd: &qdd,
-            base: None,
-        };
-        rows.extend(standard_regressor(&chain, &params, &x, true));
+        let split = Split::new(robot.floating.is_some(), &q, qd, qdd);
+        let trig = f64::cos_sin(&split.q);
+        rows.extend(standard_regressor(
+            &chain,
+            &params,
+            &split.state(&trig),
+            true,
+        ));
     }
     let y = nalgebra::DMatrix::from_fn(rows.len(), params.len(), |i, j| rows[i][j]);
     let sv = y.singular_values();

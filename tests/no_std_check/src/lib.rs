@@ -19,6 +19,10 @@ mod mixed7 {
 mod tree5 {
     include!("../../generated/tree5.rs");
 }
+/// A floating base (q has NQ = 19 entries, v NV = 18).
+mod solo12 {
+    include!("../../generated/solo12.rs");
+}
 
 /// One call of each generated function, so that all of them are compiled.
 pub fn touch(q: &nalgebra::SVector<f64, 6>) -> f64 {
@@ -48,4 +52,22 @@ pub fn touch_others(q2: &nalgebra::SVector<f64, 2>, q7: &nalgebra::SVector<f64, 
         + t5.coriolis_matrix(q5, q5)[(1, 2)]
         + t5.regressor(q5, q5, q5)[(0, 0)]
         + t5.jacobian(q5)[(0, 0)]
+}
+
+/// The floating-base quadruped: every generated function and the whole-body quantities.
+pub fn touch_floating(q: &nalgebra::SVector<f64, 19>, v: &nalgebra::SVector<f64, 18>) -> f64 {
+    let r = solo12::Solo;
+    r.inverse_dynamics(q, v, v)[0]
+        + r.mass_matrix(q)[(0, 0)]
+        + r.gravity(q)[2]
+        + r.coriolis_vector(q, v)[3]
+        + r.coriolis_matrix(q, v)[(1, 2)]
+        + r.regressor(q, v, v)[(0, 0)]
+        + r.base_parameters()[0]
+        + r.center_of_mass(q)[2]
+        + r.center_of_mass_jacobian(q)[(0, 0)]
+        + r.centroidal_momentum_matrix(q)[(3, 4)]
+        + r.link_pose(q, solo12::SoloLink::FLFOOT)[(0, 3)]
+        + r.link_jacobian(q, solo12::SoloLink::HRFOOT)[(2, 7)]
+        + r.forward_dynamics(q, v, v)[0]
 }

@@ -1,0 +1,327 @@
+//! The generated code of a floating-base robot (tests/generated/solo12.rs, checked in, reviewed
+//! like a snapshot) against the engine at random states with unit quaternions: B, C, C q̇, g, τ,
+//! Y·Π = τ, forward dynamics, the centre of mass, the centroidal momentum (against each body's
+//! momentum summed), the leaf frames' poses and velocities (J v against the forward pass), to
+//! 1e-12; Ḃ − 2C skew-symmetric; and the golden check that regenerating gives the same bytes.
+#![allow(clippy::needless_range_loop)]
+
+mod support;
+
+mod solo12 {
+    include!("generated/solo12.rs");
+}
+
+use denavit::dynamics::newton_euler::{forward, mass_matrix_crba, BaseState, State};
+use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
+use denavit::kinematics::{forward_kinematics, world_from_base};
+use denavit::model::urdf::{parse_urdf, UrdfOptions};
+use denavit::model::Robot;
+use denavit::scalar::Trig;
+use nalgebra::SVector;
+use solo12::{Solo, SoloLink};
+use support::{rel_err, root};
+
+const TOL: f64 = 1e-12;
+const FILE: &str = "examples/urdf/solo12.urdf";
+
+fn robot() -> Robot {
+    let text = std::fs::read_to_string(root().join(FILE)).expect("solo12.urdf");
+    let options = UrdfOptions {
+        floating_base: true,
+        ..UrdfOptions::default()
+    };
+    parse_urdf(&text, "solo12.urdf", &options).expect("reads")
+}
+
+/// A random state: base position in (−1, 1), a unit quaternion, angles, velocities and
+/// accelerations.
+fn state(seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mut s = seed.wrapping_mul(0x9e3779b97f4a7c15) | 1;
+    let mut r = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        2.0 * ((s >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    };
+    let mut q: Vec<f64> = (0..19).map(|_| 3.0 * r()).collect();
+    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+    for x in &mut q[3..7] {
+        *x /= norm;
+    }
+    let qd = (0..18).map(|_| 2.0 * r()).collect();
+    let qdd = (0..18).map(|_| 2.0 * r()).collect();
+    (q, qd, qdd)
+}
+
+fn v<const N: usize>(x: &[f64]) -> SVector<f64, N> {
+    SVector::from_column_slice(x)
+}
+
+fn entries<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Vec<f64> {
+    m.iter().copied().collect()
+}
+
+#[test]
+fn solo12_agrees_with_the_engine() {
+    let robot = robot();
+    let chain = robot.chain_f64(&[]).expect("numeric");
+    let d = Dynamics::derive(&robot, Options::default());
+    let code = Solo::default();
+    assert_eq!((Solo::NQ, Solo::NV, Solo::DOF), (19, 18, 18));
+    for seed in 0..8 {
+        let (q, qd, qdd) = state(seed);
+        let (gq, gv, ga) = (v::<19>(&q), v::<18>(&qd), v::<18>(&qdd));
+        let what = format!("solo12 state {seed}");
+        let check = |label: &str, mine: Vec<f64>, engine: Vec<f64>| {
+            let err = rel_err(&mine, &engine, 1.0);
+            assert!(err < TOL, "{what}: {label} differs by {err:e}");
+        };
+        let zero = vec![0.0; 18];
+        let trig = f64::cos_sin(&q[7..]);
+        let still = vec![0.0; 12];
+        let x = State {
+            q: &q[7..],
+            trig: &trig,
+            qd: &still,
+            qdd: &still,
+            base: None,
+        };
+        let b = mass_matrix_crba(&chain, &x);
+        let b_code = code.mass_matrix(&gq);
+        check(
+            "B",
+            entries(&b_code),
+            (0..18 * 18).map(|k| b[k % 18][k / 18]).collect(),
+        );
+        check(
+            "tau",
+            entries(&code.inverse_dynamics(&gq, &gv, &ga)),
+            inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL),
+        );
+        check(
+            "g",
+            entries(&code.gravity(&gq)),
+            inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID),
+        );
+        let velocity = Terms {
+            gravity: false,
+            drives: false,
+        };
+        let c_qd = inverse_dynamics(&chain, &q, &qd, &zero, velocity);
+        check(
+            "C qd",
+            entries(&code.coriolis_vector(&gq, &gv)),
+            c_qd.clone(),
+        );
+        let c = code.coriolis_matrix(&gq, &gv);
+        check("C v", entries(&(c * gv)), c_qd);
+        let values = state_values(&robot, &q, &qd, &qdd);
+        let m = d.eval(&values).expect("numbers");
+        check(
+            "C",
+            entries(&c),
+            (0..18 * 18)
+                .map(|k| m.coriolis_matrix[k % 18][k / 18])
+                .collect(),
+        );
+        let y_pi = code.regressor(&gq, &gv, &ga) * code.base_parameters();
+        check(
+            "Y Pi",
+            entries(&y_pi),
+            entries(&code.inverse_dynamics(&gq, &gv, &ga)),
+        );
+        let tau = code.inverse_dynamics(&gq, &gv, &ga);
+        check(
+            "forward dynamics",
+            entries(&code.forward_dynamics(&gq, &gv, &tau)),
+            qdd.clone(),
+        );
+        whole_body(&robot, &code, &q, &qd, &what);
+    }
+}
+
+/// Ḃ − 2C is skew-symmetric: Ḃ by central differences of the generated B along the joint rates
+/// (B does not depend on the base's pose).
+#[test]
+fn bdot_minus_2c_is_skew() {
+    let code = Solo::default();
+    for seed in 10..14 {
+        let (q, qd, _) = state(seed);
+        let h = 1e-6;
+        let at = |s: f64| {
+            let mut x = q.clone();
+            for j in 0..12 {
+                x[7 + j] += s * qd[6 + j];
+            }
+            code.mass_matrix(&v::<19>(&x))
+        };
+        let bdot = (at(h) - at(-h)) / (2.0 * h);
+        let n = bdot - 2.0 * code.coriolis_matrix(&v::<19>(&q), &v::<18>(&qd));
+        let skew = (n + n.transpose()).amax() / n.amax();
+        assert!(skew < 1e-7, "state {seed}: (N + Nᵀ) / |N| = {skew:e}");
+    }
+}
+
+/// The centre of mass, the centroidal momentum and the leaf frames against the forward pass:
+/// each body's velocity from Newton–Euler's recursion (q̈ = v at rest, no gravity), its momentum
+/// summed about the centre of mass in world axes.
+fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
+    let chain = robot.chain_f64(&[]).expect("numeric");
+    let frames = forward_kinematics(&chain, &q[7..]);
+    let world = world_from_base(&q[..7]);
+    let trig = f64::cos_sin(&q[7..]);
+    let still = vec![0.0; 12];
+    let base = BaseState {
+        rot: world.rot,
+        v: [0.0; 3],
+        w: [0.0; 3],
+        dv: [qd[0], qd[1], qd[2]],
+        dw: [qd[3], qd[4], qd[5]],
+    };
+    let velocities = forward(
+        &chain,
+        &State {
+            q: &q[7..],
+            trig: &trig,
+            qd: &still,
+            qdd: &qd[6..],
+            base: Some(&base),
+        },
+        false,
+    );
+    // Each body: (mass, first moment, inertia at its origin), pose, (ω, v_origin) in its axes.
+    let base_body = chain.base.clone().expect("floating");
+    let mut bodies = vec![(
+        base_body,
+        world.clone(),
+        ([qd[3], qd[4], qd[5]], [qd[0], qd[1], qd[2]]),
+    )];
+    for (i, j) in chain.joints.iter().enumerate() {
+        bodies.push((
+            j.link_inertia(),
+            world.then(&frames.link[i]),
+            (velocities[i].dw, velocities[i].a),
+        ));
+    }
+    let total: f64 = bodies.iter().map(|(l, _, _)| l.mass).sum();
+    let mut com = [0.0; 3];
+    for (l, t, _) in &bodies {
+        let c = t.apply(&l.first_moment.map(|h| h / l.mass));
+        for k in 0..3 {
+            com[k] += l.mass * c[k] / total;
+        }
+    }
+    let err = rel_err(&entries(&code.center_of_mass(&v::<19>(q))), &com, 1.0);
+    assert!(err < TOL, "{what}: centre of mass differs by {err:e}");
+    let mut h = [0.0; 6];
+    for (l, t, (w, vo)) in &bodies {
+        let cross = |a: &[f64; 3], b: &[f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let rot = |x: &[f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|i| (0..3).map(|k| t.rot[i][k] * x[k]).sum())
+        };
+        // At the body origin, body axes: l = m v + ω × h, n = I_O ω + h × v.
+        let wh = cross(w, &l.first_moment);
+        let lin: [f64; 3] = std::array::from_fn(|i| l.mass * vo[i] + wh[i]);
+        let hv = cross(&l.first_moment, vo);
+        let ang: [f64; 3] =
+            std::array::from_fn(|i| (0..3).map(|k| l.inertia[i][k] * w[k]).sum::<f64>() + hv[i]);
+        let (lw, aw) = (rot(&lin), rot(&ang));
+        let r: [f64; 3] = std::array::from_fn(|i| t.pos[i] - com[i]);
+        let rl = cross(&r, &lw);
+        for i in 0..3 {
+            h[i] += lw[i];
+            h[3 + i] += aw[i] + rl[i];
+        }
+    }
+    let gq = v::<19>(q);
+    let h_code = code.centroidal_momentum_matrix(&gq) * v::<18>(qd);
+    let err = rel_err(&entries(&h_code), &h, 1.0);
+    assert!(err < TOL, "{what}: centroidal momentum differs by {err:e}");
+    let cdot = code.center_of_mass_jacobian(&gq) * v::<18>(qd);
+    let expected: Vec<f64> = h[..3].iter().map(|l| l / total).collect();
+    let err = rel_err(&entries(&cdot), &expected, 1.0);
+    assert!(err < TOL, "{what}: J_c v differs by {err:e}");
+    // The leaf frames: pose, and J v = the frame origin's velocity and the body's ω in the world.
+    for link in SoloLink::ALL {
+        let f = robot
+            .frames
+            .iter()
+            .find(|f| f.name == link.name())
+            .expect("a frame");
+        let body = f.body.expect("on a link");
+        let pose = f
+            .pose
+            .map(&mut |e| denavit::expr::constant_value(*e).expect("numeric"));
+        let t = world.then(&frames.link[body]).then(&pose);
+        let mut expected: Vec<f64> = Vec::new();
+        for i in 0..4 {
+            for j in 0..4 {
+                expected.push(match (i, j) {
+                    (3, 3) => 1.0,
+                    (3, _) => 0.0,
+                    (_, 3) => t.pos[i],
+                    _ => t.rot[i][j],
+                });
+            }
+        }
+        let mine: Vec<f64> = code
+            .link_pose(&gq, link)
+            .transpose()
+            .iter()
+            .copied()
+            .collect();
+        let err = rel_err(&mine, &expected, 1.0);
+        assert!(
+            err < TOL,
+            "{what}: pose of {} differs by {err:e}",
+            link.name()
+        );
+        let (w, vo) = (velocities[body].dw, velocities[body].a);
+        let p = pose.pos;
+        let vp = [
+            vo[0] + w[1] * p[2] - w[2] * p[1],
+            vo[1] + w[2] * p[0] - w[0] * p[2],
+            vo[2] + w[0] * p[1] - w[1] * p[0],
+        ];
+        let r = world.then(&frames.link[body]).rot;
+        let rot = |x: &[f64; 3]| -> Vec<f64> {
+            (0..3)
+                .map(|i| (0..3).map(|k| r[i][k] * x[k]).sum())
+                .collect()
+        };
+        let mut twist = rot(&vp);
+        twist.extend(rot(&w));
+        let jv = code.link_jacobian(&gq, link) * v::<18>(qd);
+        let err = rel_err(&entries(&jv), &twist, 1.0);
+        assert!(
+            err < TOL,
+            "{what}: J v of {} differs by {err:e}",
+            link.name()
+        );
+    }
+}
+
+/// Regenerating gives the checked-in bytes.
+#[test]
+fn generated_file_is_up_to_date() {
+    let robot = robot();
+    let header = "From solo12.urdf; regenerate with `denavit generate solo12.urdf --floating-base -o FILE.rs`.";
+    let (text, _) = denavit::generate::generate_source(
+        &robot,
+        &denavit::generate::struct_name(&robot.name),
+        denavit::dynamics::base::Parameterisation::File,
+        header,
+    )
+    .expect("generates");
+    let old = std::fs::read_to_string(root().join("tests/generated/solo12.rs")).unwrap_or_default();
+    assert!(
+        old == text,
+        "tests/generated/solo12.rs is out of date: run `denavit generate solo12.urdf --floating-base -o ../../tests/generated/solo12.rs` from examples/urdf and review the diff"
+    );
+}
