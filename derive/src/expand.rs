@@ -7,16 +7,22 @@ use crate::inline;
 use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
 use denavit::generate::generate_robot_tokens;
-use denavit::model::{parse_source, Convention};
+use denavit::model::{parse_source, parse_source_with, Convention};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
 use syn::punctuated::Punctuated;
 use syn::{Expr, ExprLit, ItemStruct, Lit, LitStr, Meta, Token};
 
-/// The keys `#[robot(...)]` takes: `file` for the file form, `convention` and `gravity` for the
-/// inline form, `parameters` for both.
-const KEYS: &[&str] = &["file", "parameters", "convention", "gravity"];
+/// The keys `#[robot(...)]` takes: `file` (and `floating_base = true`) for the file form,
+/// `convention` and `gravity` for the inline form, `parameters` for both.
+const KEYS: &[&str] = &[
+    "file",
+    "parameters",
+    "floating_base",
+    "convention",
+    "gravity",
+];
 
 struct Args {
     file: Option<LitStr>,
@@ -25,6 +31,8 @@ struct Args {
     /// The inline form's keys as written, for the error when they come with `file`.
     inline_keys: Vec<syn::Path>,
     gravity: Option<Expr>,
+    /// A free flyer between the world and the file's root body.
+    floating_base: bool,
 }
 
 fn suggestion(key: &str) -> String {
@@ -39,6 +47,7 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
         convention: Convention::Dh,
         inline_keys: Vec::new(),
         gravity: None,
+        floating_base: false,
     };
     let metas =
         match syn::parse::Parser::parse2(Punctuated::<Meta, Token![,]>::parse_terminated, attr) {
@@ -72,6 +81,24 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
         seen.push(key.clone());
         if key == "gravity" || key == "convention" {
             args.inline_keys.push(meta.path().clone());
+        }
+        if key == "floating_base" {
+            match &meta {
+                Meta::NameValue(nv) => match &nv.value {
+                    Expr::Lit(ExprLit {
+                        lit: Lit::Bool(b), ..
+                    }) => args.floating_base = b.value,
+                    other => errors.push(syn::Error::new_spanned(
+                        other,
+                        "`floating_base` takes `true` or `false`",
+                    )),
+                },
+                _ => errors.push(syn::Error::new_spanned(
+                    &meta,
+                    "`floating_base` takes a value: `floating_base = true`",
+                )),
+            }
+            continue;
         }
         if key == "gravity" {
             match &meta {
@@ -147,7 +174,7 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
     let source = std::fs::read_to_string(&path).map_err(|e| {
         syn::Error::new(file.span(), format!("cannot read `{}`: {e}", file.value()))
     })?;
-    let robot = parse_source(&source, &file.value())
+    let robot = parse_source_with(&source, &file.value(), args.floating_base)
         .map_err(|e| syn::Error::new(file.span(), e.to_string()))?;
     let code = generate_robot_tokens(&robot, &item.ident.to_string(), args.parameters)
         .map_err(|e| syn::Error::new(file.span(), e))?;
@@ -179,6 +206,12 @@ pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
         .partition(inline::is_joint);
     item.attrs = others;
     let inline_form = args.file.is_none() && (!joints.is_empty() || !args.inline_keys.is_empty());
+    if inline_form && args.floating_base {
+        errors.push(syn::Error::new(
+            Span::call_site(),
+            "`floating_base = true` is for the file form (`file = \"robot.urdf\"`): the inline form describes fixed-base robots",
+        ));
+    }
     if inline_form {
         let inline_args = inline::RobotArgs {
             tokens: &attr,

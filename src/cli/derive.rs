@@ -33,6 +33,12 @@ pub fn run(
 ) -> Result<String, String> {
     let only = selection(only)?;
     let file_robot = super::load_robot(path)?;
+    if only.contains(&Quantity::SlotineLi) {
+        file_robot.require_fixed_base("the Slotine–Li regressor (Y_ref)")?;
+    }
+    if only.contains(&Quantity::Energy) {
+        file_robot.require_fixed_base("the energies and their regressors")?;
+    }
     let options = Options {
         coriolis: !no_coriolis,
     };
@@ -121,7 +127,11 @@ fn further(
                         robot.qd(),
                     ),
                 ] {
-                    let rows = crate::expr::jacobian(&d.tau, &vars);
+                    // ∂τ/∂q in the tangent space with a floating base.
+                    let rows = match key {
+                        "dtau_dq" => crate::dynamics::floating::tangent_jacobian(robot, &d.tau),
+                        _ => crate::expr::jacobian(&d.tau, &vars),
+                    };
                     out.push(Extra {
                         key,
                         title,

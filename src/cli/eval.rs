@@ -97,16 +97,8 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
     let mut extras: Vec<(&str, Vec<Vec<f64>>)> = Vec::new();
     if args.derivatives {
         // ∂τ/∂q in the tangent space (a floating base's pose perturbed as q ⊕ δ).
-        let dq = eval_matrix(&mut ev, &crate::expr::jacobian(&d.tau, &robot.q()))?;
-        let t = eval_matrix(&mut ev, &crate::dynamics::floating::tangent_map(&robot))?;
-        let tangent = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|k| (0..t.len()).map(|j| dq[i][j] * t[j][k]).sum())
-                    .collect()
-            })
-            .collect();
-        extras.push(("dtau_dq", tangent));
+        let dq = crate::dynamics::floating::tangent_jacobian(&robot, &d.tau);
+        extras.push(("dtau_dq", eval_matrix(&mut ev, &dq)?));
         let dqd = eval_matrix(&mut ev, &crate::expr::jacobian(&d.tau, &robot.qd()))?;
         extras.push(("dtau_dqd", dqd));
     }

@@ -42,6 +42,7 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
         return Err(format!("{file}: -o writes TOML robot files; this robot is a URDF (use --consistent and the \"standard\" values)"));
     }
     let robot = super::load_robot(&args.robot)?;
+    robot.require_fixed_base("identification")?;
     let name = args.data.display().to_string();
     let src = std::fs::read_to_string(&args.data).map_err(|e| format!("{name}: {e}"))?;
     let samples = read_samples(&robot, &src, &name)?;

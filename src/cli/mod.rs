@@ -167,11 +167,9 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
         if input.snap.is_some() {
             return Err(format!("--snap applies to URDF files; {name} is not one"));
         }
-        let mut robot = crate::model::load_file(path).map_err(|e| e.to_string())?;
-        if input.floating_base && robot.floating.is_none() {
-            robot.floating = Some(crate::model::FloatingBase::massless("base"));
-        }
-        robot
+        let (source, name) = crate::model::file::read_source(path).map_err(|e| e.to_string())?;
+        crate::model::parse_source_with(&source, &name, input.floating_base)
+            .map_err(|e| e.to_string())?
     };
     if let Some(text) = &input.gravity {
         let g = text

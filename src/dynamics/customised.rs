@@ -5,10 +5,34 @@
 //! full inertial data. This is the τ to use with identified base parameters.
 
 use super::base::LinearModel;
+use super::regressor::BASE_BODY;
 use super::{tau_with, Options};
 use crate::chain::{Drive, LinkInertia};
 use crate::expr::Expr;
 use crate::model::Robot;
+
+/// The bodies of the customised algorithm: each link's (and a floating base's) standard
+/// parameters replaced by the base parameters `pi` they carry, zero for the regrouped ones; and
+/// the drives likewise.
+pub fn base_parameter_bodies(
+    robot: &Robot,
+    linear: &LinearModel,
+    pi: &[Expr],
+) -> (Vec<LinkInertia<Expr>>, Vec<Drive<Expr>>, LinkInertia<Expr>) {
+    let n = robot.joints.len();
+    let mut links: Vec<LinkInertia<Expr>> = (0..n).map(|_| LinkInertia::zero()).collect();
+    let mut drives: Vec<Drive<Expr>> = (0..n).map(|_| Drive::zero()).collect();
+    // A floating base's body (its parameters have `joint` BASE_BODY; it has no drive).
+    let (mut base, mut no_drive) = (LinkInertia::zero(), Drive::zero());
+    for (param, terms) in &linear.base_columns {
+        let v = Expr::add_all(terms.iter().map(|(k, c)| *c * pi[*k]).collect::<Vec<_>>());
+        match param.joint {
+            BASE_BODY => param.set_in(&mut base, &mut no_drive, v),
+            j => param.set_in(&mut links[j], &mut drives[j], v),
+        }
+    }
+    (links, drives, base)
+}
 
 /// τ as a function of the base parameters `pi` (one expression each, in Π's order).
 pub fn tau_from_base_parameters(
@@ -17,14 +41,8 @@ pub fn tau_from_base_parameters(
     pi: &[Expr],
     options: Options,
 ) -> Vec<Expr> {
-    let n = robot.dof();
-    let mut links: Vec<LinkInertia<Expr>> = (0..n).map(|_| LinkInertia::zero()).collect();
-    let mut drives: Vec<Drive<Expr>> = (0..n).map(|_| Drive::zero()).collect();
-    for (param, terms) in &linear.base_columns {
-        let v = Expr::add_all(terms.iter().map(|(k, c)| *c * pi[*k]).collect::<Vec<_>>());
-        param.set_in(&mut links[param.joint], &mut drives[param.joint], v);
-    }
-    tau_with(robot, &links, &drives, options)
+    let (links, drives, base) = base_parameter_bodies(robot, linear, pi);
+    tau_with(robot, &links, &drives, Some(base), options)
 }
 
 #[cfg(test)]

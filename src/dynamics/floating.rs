@@ -194,3 +194,28 @@ pub fn tangent_map(robot: &Robot) -> Vec<Vec<Expr>> {
     }
     t
 }
+
+/// ∂f/∂q in the tangent space, one row per entry of f and nv columns: ∂f/∂q · `tangent_map`
+/// (for a fixed base, the plain Jacobian).
+pub fn tangent_jacobian(robot: &Robot, f: &[Expr]) -> Vec<Vec<Expr>> {
+    let dq = crate::expr::jacobian(f, &robot.q());
+    if robot.floating.is_none() {
+        return dq;
+    }
+    let t = tangent_map(robot);
+    dq.iter()
+        .map(|row| {
+            (0..robot.dof())
+                .map(|k| {
+                    let terms: Vec<Expr> = row
+                        .iter()
+                        .zip(&t)
+                        .filter(|(d, m)| !d.is_zero() && !m[k].is_zero())
+                        .map(|(d, m)| *d * m[k])
+                        .collect();
+                    Expr::add_all(terms)
+                })
+                .collect()
+        })
+        .collect()
+}

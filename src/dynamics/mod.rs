@@ -98,7 +98,7 @@ impl Dynamics {
         let chain = robot.chain();
         let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
         let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
-        tau_with(robot, &links, &drives, options)
+        tau_with(robot, &links, &drives, chain.base.clone(), options)
     }
 
     /// Every entry expanded into the polynomial normal form (sin² + cos² = 1 applied).
@@ -205,6 +205,7 @@ pub(crate) fn tau_with(
     robot: &Robot,
     links: &[crate::chain::LinkInertia<Expr>],
     drives: &[crate::chain::Drive<Expr>],
+    base: Option<crate::chain::LinkInertia<Expr>>,
     options: Options,
 ) -> Vec<Expr> {
     let sym =
@@ -217,13 +218,11 @@ pub(crate) fn tau_with(
     };
     let split = newton_euler::Split::new(robot.floating.is_some(), &q, &qd, &qdd);
     let trig = <Expr as crate::scalar::Trig>::cos_sin(&split.q);
-    let mut tau = newton_euler::rnea(
-        &robot.chain(),
-        links,
-        drives,
-        &split.state(&trig),
-        Terms::ALL,
-    );
+    let mut chain = robot.chain();
+    if chain.base.is_some() {
+        chain.base = base;
+    }
+    let mut tau = newton_euler::rnea(&chain, links, drives, &split.state(&trig), Terms::ALL);
     if !options.coriolis {
         let o = robot.base_dof();
         for (t, (d, v)) in tau[o..].iter_mut().zip(drives.iter().zip(&qd_all[o..])) {

@@ -396,11 +396,24 @@ pub(crate) fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> 
 /// carried back to the base, gives column j on the path to the base (rotor inertia on the
 /// diagonal; entries of joints on other branches are zero).
 pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+    let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let rotors: Vec<S> = chain.joints.iter().map(|j| j.rotor.clone()).collect();
+    mass_matrix_crba_with(chain, links, chain.base.clone(), &rotors, x)
+}
+
+/// [`mass_matrix_crba`] with the bodies' parameters (`links`, a floating base's `base`) and the
+/// reflected rotor inertias given (the customised algorithm's base parameters).
+pub fn mass_matrix_crba_with<S: Scalar>(
+    chain: &Chain<S>,
+    links: Vec<LinkInertia<S>>,
+    base: Option<LinkInertia<S>>,
+    rotors: &[S],
+    x: &State<S>,
+) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let o = chain.base_dof();
-    let mut composite: Vec<LinkInertia<S>> =
-        chain.joints.iter().map(|j| j.link_inertia()).collect();
-    let mut base = chain.base.clone();
+    let mut composite = links;
+    let mut base = (o > 0).then(|| base.unwrap_or_else(LinkInertia::zero));
     for j in (0..n).rev() {
         let jj = &chain.joints[j];
         let parent_from_link = || {
@@ -463,7 +476,7 @@ pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>
         }
         let d = o + j;
         b[d][d] = S::sum(
-            [b[d][d].clone(), jj.rotor.clone()]
+            [b[d][d].clone(), rotors[j].clone()]
                 .into_iter()
                 .filter(|s| !s.is_exact_zero())
                 .collect(),

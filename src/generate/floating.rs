@@ -9,7 +9,8 @@
 
 use super::{cheapest, flat_rows, Builder, Candidate};
 use crate::dynamics::base::{LinearModel, Parameterisation};
-use crate::dynamics::newton_euler::{mass_matrix_crba, State};
+use crate::dynamics::customised::{base_parameter_bodies, tau_from_base_parameters};
+use crate::dynamics::newton_euler::{mass_matrix_crba, mass_matrix_crba_with, State};
 use crate::dynamics::{inverse_dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Substitution, Symbol};
 use crate::kinematics::{forward_kinematics, point_jacobian, world_from_base};
@@ -59,14 +60,14 @@ pub fn floating_robot_code(
     let chain = robot.chain();
     let joint_q = &q[nq - joints..];
     let trig = Expr::cos_sin(joint_q);
-    let still = vec![Expr::zero(); joints];
+    let still_joints = vec![Expr::zero(); joints];
     let mass_matrix = mass_matrix_crba(
         &chain,
         &State {
             q: joint_q,
             trig: &trig,
-            qd: &still,
-            qdd: &still,
+            qd: &still_joints,
+            qdd: &still_joints,
             base: None,
         },
     );
@@ -111,6 +112,45 @@ pub fn floating_robot_code(
             .collect(),
     );
     let pi: Vec<Expr> = linear.parameters.iter().map(|e| back.apply(*e)).collect();
+    // τ and g also from the base parameters with their values folded in (Khalil's customised
+    // Newton–Euler: the regrouped parameters are zero, so their products vanish).
+    let tau_base = tau_from_base_parameters(robot, &linear, &pi, Options::default());
+    let mut at_rest = Substitution::new(
+        robot
+            .qd()
+            .into_iter()
+            .chain(robot.qdd())
+            .map(|s| (s, Expr::zero()))
+            .collect(),
+    );
+    let gravity_base: Vec<Expr> = tau_base.iter().map(|e| at_rest.apply(*e)).collect();
+    let mut still = robot.clone();
+    still.gravity = [Expr::zero(); 3];
+    let mut unaccelerated =
+        Substitution::new(robot.qdd().into_iter().map(|s| (s, Expr::zero())).collect());
+    let frictionless = robot.joints.iter().all(|j| j.friction.is_none());
+    let mut coriolis_times_qd = coriolis_times_qd.to_vec();
+    if frictionless {
+        let from_base = tau_from_base_parameters(&still, &linear, &pi, Options::default());
+        coriolis_times_qd.push(from_base.iter().map(|e| unaccelerated.apply(*e)).collect());
+    }
+    let [gravity, tau] = [(gravity, gravity_base), (tau, tau_base)].map(|([a, b], c)| [a, b, c]);
+    // B also by the composite rigid body algorithm on the base parameters' bodies.
+    let (links, drives, base) = base_parameter_bodies(robot, &linear, &pi);
+    let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();
+    let mass_matrix_base = mass_matrix_crba_with(
+        &chain,
+        links,
+        Some(base),
+        &rotors,
+        &State {
+            q: joint_q,
+            trig: &trig,
+            qd: &still_joints,
+            qdd: &still_joints,
+            base: None,
+        },
+    );
     let whole_body = whole_body(robot, &mass_matrix, &q[..7]);
 
     let mut inputs = FxHashMap::default();
@@ -128,20 +168,33 @@ pub fn floating_robot_code(
         inputs,
         lets: names,
     };
-    let pick = |b: &mut Builder, v: &[Vec<Expr>; 2]| {
+    let pick = |b: &mut Builder, v: &[Vec<Expr>]| {
         let candidates = v.iter().map(|c| Candidate::scalar(b, c)).collect();
         cheapest(b, candidates).1.ids
     };
     let gravity = pick(&mut b, &gravity);
     let tau = pick(&mut b, &tau);
     let coriolis_times_qd = pick(&mut b, &coriolis_times_qd);
+    // B's upper triangle is what is computed.
+    let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
+        (0..nv)
+            .flat_map(|i| (i..nv).map(move |j| m[i][j]))
+            .collect()
+    };
+    let candidates = [&mass_matrix, &mass_matrix_base]
+        .map(|m| Candidate::scalar(&mut b, &upper(m)))
+        .into();
+    let chosen_mass_matrix = match cheapest(&b, candidates).0 {
+        0 => &mass_matrix,
+        _ => &mass_matrix_base,
+    };
     let p = pi.len();
     let mut specs = vec![
         Spec::matrix(
             "mass_matrix",
             format!("The inertia matrix B(q), {nv} × {nv}, symmetric (the base's six velocities first; computed by the\ncomposite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose."),
             vec!["q"],
-            &mass_matrix,
+            chosen_mass_matrix,
         ),
         Spec::matrix(
             "coriolis_matrix",

@@ -101,10 +101,29 @@ pub fn load_file(path: &Path) -> Result<Robot, ModelError> {
 
 /// Parses a robot description named `file`: URDF when the name ends in `.urdf`, else TOML.
 pub fn parse_source(source: &str, file: &str) -> Result<Robot, ModelError> {
+    parse_source_with(source, file, false)
+}
+
+/// [`parse_source`], with `floating_base` putting a free flyer between the world and the root
+/// body (`--floating-base`): a URDF's root link becomes the base body; a TOML robot without
+/// `base = "floating"` gets a massless one.
+pub fn parse_source_with(
+    source: &str,
+    file: &str,
+    floating_base: bool,
+) -> Result<Robot, ModelError> {
     if super::urdf::is_urdf_path(file) {
-        super::urdf::parse_urdf(source, file, &super::urdf::UrdfOptions::default())
+        let options = super::urdf::UrdfOptions {
+            floating_base,
+            ..super::urdf::UrdfOptions::default()
+        };
+        super::urdf::parse_urdf(source, file, &options)
     } else {
-        parse_robot(source, file)
+        let mut robot = parse_robot(source, file)?;
+        if floating_base && robot.floating.is_none() {
+            robot.floating = Some(super::FloatingBase::massless("base"));
+        }
+        Ok(robot)
     }
 }
 

@@ -17,7 +17,8 @@ pub use consistency::{physical_warnings, Warning, WarningKind};
 pub use dh::{joint_variable_names, Convention, DhRow};
 pub use error::{Location, ModelError, ModelErrorKind};
 pub use file::{
-    float_rational, inertia_semidefinite, load_file, parse_robot, parse_source, RESERVED_NAMES,
+    float_rational, inertia_semidefinite, load_file, parse_robot, parse_source, parse_source_with,
+    RESERVED_NAMES,
 };
 
 use crate::expr::{Expr, Symbol};
