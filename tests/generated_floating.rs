@@ -1,8 +1,8 @@
 //! The generated code of a floating-base robot (tests/generated/solo12.rs, checked in, reviewed
-//! like a snapshot) against the engine at random states with unit quaternions: B, C, C q̇, g, τ,
+//! like a snapshot) against the engine at random states with unit quaternions: B, C q̇, g, τ,
 //! Y·Π = τ, forward dynamics, the centre of mass, the centroidal momentum (against each body's
 //! momentum summed), the leaf frames' poses and velocities (J v against the forward pass), to
-//! 1e-12; Ḃ − 2C skew-symmetric; and the golden check that regenerating gives the same bytes.
+//! 1e-12; and the golden check that regenerating gives the same bytes.
 #![allow(clippy::needless_range_loop)]
 
 mod support;
@@ -12,7 +12,7 @@ mod solo12 {
 }
 
 use denavit::dynamics::newton_euler::{forward, mass_matrix_crba, BaseState, State};
-use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
+use denavit::dynamics::{inverse_dynamics, Terms};
 use denavit::kinematics::{forward_kinematics, world_from_base};
 use denavit::model::urdf::{parse_urdf, UrdfOptions};
 use denavit::model::Robot;
@@ -65,7 +65,6 @@ fn entries<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> 
 fn solo12_agrees_with_the_engine() {
     let robot = robot();
     let chain = robot.chain_f64(&[]).expect("numeric");
-    let d = Dynamics::derive(&robot, Options::default());
     let code = Solo::default();
     assert_eq!((Solo::NQ, Solo::NV, Solo::DOF), (19, 18, 18));
     for seed in 0..8 {
@@ -113,17 +112,6 @@ fn solo12_agrees_with_the_engine() {
             entries(&code.coriolis_vector(&gq, &gv)),
             c_qd.clone(),
         );
-        let c = code.coriolis_matrix(&gq, &gv);
-        check("C v", entries(&(c * gv)), c_qd);
-        let values = state_values(&robot, &q, &qd, &qdd);
-        let m = d.eval(&values).expect("numbers");
-        check(
-            "C",
-            entries(&c),
-            (0..18 * 18)
-                .map(|k| m.coriolis_matrix[k % 18][k / 18])
-                .collect(),
-        );
         let y_pi = code.regressor(&gq, &gv, &ga) * code.base_parameters();
         check(
             "Y Pi",
@@ -137,28 +125,6 @@ fn solo12_agrees_with_the_engine() {
             qdd.clone(),
         );
         whole_body(&robot, &code, &q, &qd, &what);
-    }
-}
-
-/// Ḃ − 2C is skew-symmetric: Ḃ by central differences of the generated B along the joint rates
-/// (B does not depend on the base's pose).
-#[test]
-fn bdot_minus_2c_is_skew() {
-    let code = Solo::default();
-    for seed in 10..14 {
-        let (q, qd, _) = state(seed);
-        let h = 1e-6;
-        let at = |s: f64| {
-            let mut x = q.clone();
-            for j in 0..12 {
-                x[7 + j] += s * qd[6 + j];
-            }
-            code.mass_matrix(&v::<19>(&x))
-        };
-        let bdot = (at(h) - at(-h)) / (2.0 * h);
-        let n = bdot - 2.0 * code.coriolis_matrix(&v::<19>(&q), &v::<18>(&qd));
-        let skew = (n + n.transpose()).amax() / n.amax();
-        assert!(skew < 1e-7, "state {seed}: (N + Nᵀ) / |N| = {skew:e}");
     }
 }
 

@@ -1,11 +1,12 @@
 //! The generated code of a robot on a floating base (DESIGN.md, "Floating base"): q has NQ = NV + 1
 //! entries (base position, unit quaternion x y z w, joints), the velocities, accelerations and
 //! torques NV (base linear and angular velocity in the base frame, joint rates; the base wrench
-//! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler, each the
-//! cheaper of two forms), C (Christoffel symbols over the joints and the base's Euler terms),
-//! Y and Π, and the whole-body quantities a legged-robot controller needs: the pose and
+//! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler; each the
+//! cheapest of its forms, one from the base parameters), Y and Π, and the whole-body quantities a legged-robot controller needs: the pose and
 //! Jacobian of every leaf body in the world frame, the centre of mass and its Jacobian, and the
-//! centroidal momentum matrix A_G (h_G = A_G v), all three from B's first six rows.
+//! centroidal momentum matrix A_G (h_G = A_G v), all three from B's first six rows. C itself is
+//! not generated for a floating base (the engine has it: `dynamics::floating`): it is n² sums of
+//! n terms, 20 000 multiplications for a 30-joint humanoid, where controllers use C q̇.
 
 use super::{cheapest, flat_rows, Builder, Candidate};
 use crate::dynamics::base::{LinearModel, Parameterisation};
@@ -98,11 +99,6 @@ pub fn floating_robot_code(
     let inline = |v: &[Expr]| named::inline_single_use(v, &names);
     let [gravity, tau, coriolis_times_qd] =
         [gravity, tau, coriolis_times_qd].map(|[a, b]| [a, inline(&b)]);
-    let coriolis = crate::dynamics::floating::coriolis_matrix(
-        &mass_matrix,
-        &robot.velocity_coordinates(),
-        &qd,
-    );
     let linear = LinearModel::derive(robot, Options::default(), parameterisation)?;
     let mut back = Substitution::new(
         linear
@@ -195,12 +191,6 @@ pub fn floating_robot_code(
             format!("The inertia matrix B(q), {nv} × {nv}, symmetric (the base's six velocities first; computed by the\ncomposite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose."),
             vec!["q"],
             chosen_mass_matrix,
-        ),
-        Spec::matrix(
-            "coriolis_matrix",
-            format!("The Coriolis and centrifugal matrix C(q, v), {nv} × {nv}, with Ḃ − 2C skew-symmetric: the Christoffel\nsymbols of B over the joint coordinates plus the base's Euler terms (v_b ×*)·B_b· v in skew form."),
-            vec!["q", "qd"],
-            &coriolis,
         ),
         Spec::matrix(
             "regressor",

@@ -61,7 +61,6 @@ pub fn touch_floating(q: &nalgebra::SVector<f64, 19>, v: &nalgebra::SVector<f64,
         + r.mass_matrix(q)[(0, 0)]
         + r.gravity(q)[2]
         + r.coriolis_vector(q, v)[3]
-        + r.coriolis_matrix(q, v)[(1, 2)]
         + r.regressor(q, v, v)[(0, 0)]
         + r.base_parameters()[0]
         + r.center_of_mass(q)[2]
