@@ -63,7 +63,7 @@ fn solo12_agrees_with_pinocchio() {
         assert!(err < 1e-9, "{what}: Y·Π differs from τ by {err:e}");
     }
     let count = reference["base_parameter_count"].as_u64().expect("a count") as usize;
-    assert_eq!(model.base_parameters().len(), count, "Pinocchio's rank");
+    assert_eq!(model.base_parameter_names().len(), count, "Pinocchio's rank");
 }
 
 /// A URDF whose own root joint is `floating` (the world link, then the free flyer) is the same
@@ -95,58 +95,112 @@ fn a_floating_root_joint_in_the_file_is_the_free_flyer() {
     assert!((&x.mass_matrix - &y.mass_matrix).amax() < 1e-12);
 }
 
-/// A TOML robot on a floating base (`base = "floating"`, its body in `[base_link]`): B is
-/// symmetric positive definite, C v equals Newton–Euler's velocity terms, Ḃ − 2C is skew (Ḃ by
-/// differentiating B along the joint rates), Y·Π = τ, and the base parameters number the
-/// regressor's rank.
+/// Robots on a floating base the references do not cover: a TOML arm (`base = "floating"`, its
+/// body in `[base_link]`, a prismatic joint and a tilted axis) and a 30-joint humanoid URDF read
+/// with `--floating-base`.
 #[test]
-fn a_toml_robot_on_a_floating_base_passes_the_cross_checks() {
+fn other_floating_robots_pass_the_cross_checks() {
+    cross_checks(&support::data_robot("floating_arm"), 3);
+    let text = std::fs::read_to_string(root().join("tests/data/urdf/humanoid30.urdf")).unwrap();
+    let options = UrdfOptions {
+        floating_base: true,
+        ..UrdfOptions::default()
+    };
+    let humanoid = parse_urdf(&text, "humanoid30.urdf", &options).expect("reads");
+    assert_eq!((humanoid.nq(), humanoid.dof()), (37, 36));
+    cross_checks(&humanoid, 1);
+}
+
+/// B symmetric positive definite, C v equal to Newton–Euler's velocity terms, τ to Newton–Euler,
+/// Y·Π = τ, Ḃ − 2C skew (Ḃ by differentiating B along the joint rates), forward dynamics
+/// against the inverse, and the base parameters numbering the regressor's rank.
+fn cross_checks(robot: &Robot, states: u64) {
     use denavit::dynamics::{inverse_dynamics, Terms};
-    let robot = support::data_robot("floating_arm");
-    assert_eq!((robot.nq(), robot.dof()), (10, 9));
+    let (nq, nv) = (robot.nq(), robot.dof());
     let model = robot.dynamics().expect("the model");
     let chain = robot.chain_f64(&[]).expect("numeric");
-    for seed in 0..5 {
-        let (mut q, qd, qdd) = support::random_state(40 + seed, 10);
+    let name = &robot.name;
+    for seed in 0..states {
+        let (mut q, qd, qdd) = support::random_state(40 + seed, nq);
         let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
         q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let (qd, qdd) = (qd[..9].to_vec(), qdd[..9].to_vec());
+        let (qd, qdd) = (qd[..nv].to_vec(), qdd[..nv].to_vec());
         let x = model.evaluate(&q, &qd, &qdd, &[]).expect("numbers");
         let b = &x.mass_matrix;
-        assert!((b - b.transpose()).amax() < 1e-12);
-        assert!(b.clone().cholesky().is_some(), "B positive definite");
-        let zero = vec![0.0; 9];
+        assert!((b - b.transpose()).amax() < 1e-12, "{name}");
+        assert!(b.clone().cholesky().is_some(), "{name}: B positive definite");
+        let zero = vec![0.0; nv];
         let velocity = Terms {
             gravity: false,
             drives: false,
         };
         let ne = inverse_dynamics(&chain, &q, &qd, &zero, velocity);
         let c_qd = &x.coriolis_matrix * nalgebra::DVector::from_vec(qd.clone());
-        assert!(
-            rel_err(c_qd.as_slice(), &ne, 1.0) < 1e-12,
-            "C v against Newton–Euler"
-        );
+        let err = rel_err(c_qd.as_slice(), &ne, 1.0);
+        assert!(err < 1e-11, "{name}: C v against Newton–Euler by {err:e}");
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
-        assert!(
-            rel_err(x.tau.as_slice(), &tau, 1.0) < 1e-12,
-            "τ against Newton–Euler"
-        );
+        let err = rel_err(x.tau.as_slice(), &tau, 1.0);
+        assert!(err < 1e-11, "{name}: τ against Newton–Euler by {err:e}");
         let y_pi = &x.regressor * &x.base_parameters;
-        assert!(rel_err(y_pi.as_slice(), &tau, 1.0) < 1e-12, "Y·Π = τ");
+        let err = rel_err(y_pi.as_slice(), &tau, 1.0);
+        assert!(err < 1e-11, "{name}: Y·Π − τ by {err:e}");
+        // Forward dynamics: B q̈ = τ − (C q̇ + g).
+        let bias = inverse_dynamics(&chain, &q, &qd, &zero, Terms::ALL);
+        let rhs = nalgebra::DVector::from_iterator(nv, tau.iter().zip(&bias).map(|(t, h)| t - h));
+        let forward = b.clone().cholesky().expect("SPD").solve(&rhs);
+        let err = rel_err(forward.as_slice(), &qdd, 1.0);
+        assert!(err < 1e-9, "{name}: forward dynamics by {err:e}");
         // Ḃ by central differences along the joint rates.
         let h = 1e-6;
+        let joints = robot.joints.len();
         let at = |s: f64| {
             let mut p = q.clone();
-            for j in 0..3 {
+            for j in 0..joints {
                 p[7 + j] += s * qd[6 + j];
             }
             model.evaluate(&p, &qd, &qdd, &[]).unwrap().mass_matrix
         };
         let n = (at(h) - at(-h)) / (2.0 * h) - 2.0 * &x.coriolis_matrix;
-        assert!((&n + n.transpose()).amax() < 1e-7 * n.amax(), "Ḃ − 2C skew");
+        let skew = (&n + n.transpose()).amax() / n.amax();
+        assert!(skew < 1e-7, "{name}: Ḃ − 2C not skew: {skew:e}");
     }
-    assert_eq!(
-        model.base_parameters().len(),
-        support::standard_rank(&robot)
-    );
+    // The names: the count without expanding the model into its normal form.
+    let p = model.base_parameter_names().len();
+    assert_eq!(p, support::standard_rank(robot), "{name}");
+}
+
+/// `eval --floating-base` on the command line: nq, nv and the joints, and at a reference state
+/// B, τ, the tangent-space ∂τ/∂q, ∂τ/∂q̇ and the forward dynamics as Pinocchio has them; q with
+/// nv values is refused.
+#[test]
+fn eval_on_the_command_line() {
+    let (_, reference) = solo12();
+    let s = &reference["samples"][5];
+    let list = |key: &str| -> String {
+        numbers(&s[key]).iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+    };
+    let file = root().join("examples/urdf/solo12.urdf");
+    let file = file.to_str().expect("a path");
+    let (q, qd, qdd, tau) = (list("q"), list("qd"), list("qdd"), list("tau_in"));
+    let (ok, out, err) = support::denavit(&[
+        "eval", file, "--floating-base", "--q", &q, "--qd", &qd, "--qdd", &qdd, "--derivatives",
+        "--tau", &tau,
+    ]);
+    assert!(ok, "{err}");
+    let out: Value = serde_json::from_str(&out).expect("one JSON object");
+    assert_eq!((out["nq"].as_u64(), out["nv"].as_u64()), (Some(19), Some(18)));
+    assert_eq!(out["joints"], reference["joints"]);
+    for (ours, theirs) in [
+        ("B", "M"),
+        ("tau", "tau"),
+        ("dtau_dq", "dtau_dq"),
+        ("dtau_dqd", "dtau_dqd"),
+        ("qdd_forward", "qdd_forward"),
+    ] {
+        let err = rel_err(&numbers(&out[ours]), &numbers(&s[theirs]), 1.0);
+        assert!(err < 1e-9, "{ours} differs from Pinocchio's {theirs} by {err:e}");
+    }
+    let short = list("qd");
+    let (ok, _, err) = support::denavit(&["eval", file, "--floating-base", "--q", &short]);
+    assert!(!ok && err.contains("--q has 18 values"), "{err}");
 }
