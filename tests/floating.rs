@@ -63,7 +63,11 @@ fn solo12_agrees_with_pinocchio() {
         assert!(err < 1e-9, "{what}: Y·Π differs from τ by {err:e}");
     }
     let count = reference["base_parameter_count"].as_u64().expect("a count") as usize;
-    assert_eq!(model.base_parameter_names().len(), count, "Pinocchio's rank");
+    assert_eq!(
+        model.base_parameter_names().len(),
+        count,
+        "Pinocchio's rank"
+    );
 }
 
 /// A URDF whose own root joint is `floating` (the world link, then the free flyer) is the same
@@ -128,7 +132,10 @@ fn cross_checks(robot: &Robot, states: u64) {
         let x = model.evaluate(&q, &qd, &qdd, &[]).expect("numbers");
         let b = &x.mass_matrix;
         assert!((b - b.transpose()).amax() < 1e-12, "{name}");
-        assert!(b.clone().cholesky().is_some(), "{name}: B positive definite");
+        assert!(
+            b.clone().cholesky().is_some(),
+            "{name}: B positive definite"
+        );
         let zero = vec![0.0; nv];
         let velocity = Terms {
             gravity: false,
@@ -177,18 +184,35 @@ fn eval_on_the_command_line() {
     let (_, reference) = solo12();
     let s = &reference["samples"][5];
     let list = |key: &str| -> String {
-        numbers(&s[key]).iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+        numbers(&s[key])
+            .iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(",")
     };
     let file = root().join("examples/urdf/solo12.urdf");
     let file = file.to_str().expect("a path");
     let (q, qd, qdd, tau) = (list("q"), list("qd"), list("qdd"), list("tau_in"));
     let (ok, out, err) = support::denavit(&[
-        "eval", file, "--floating-base", "--q", &q, "--qd", &qd, "--qdd", &qdd, "--derivatives",
-        "--tau", &tau,
+        "eval",
+        file,
+        "--floating-base",
+        "--q",
+        &q,
+        "--qd",
+        &qd,
+        "--qdd",
+        &qdd,
+        "--derivatives",
+        "--tau",
+        &tau,
     ]);
     assert!(ok, "{err}");
     let out: Value = serde_json::from_str(&out).expect("one JSON object");
-    assert_eq!((out["nq"].as_u64(), out["nv"].as_u64()), (Some(19), Some(18)));
+    assert_eq!(
+        (out["nq"].as_u64(), out["nv"].as_u64()),
+        (Some(19), Some(18))
+    );
     assert_eq!(out["joints"], reference["joints"]);
     for (ours, theirs) in [
         ("B", "M"),
@@ -198,7 +222,10 @@ fn eval_on_the_command_line() {
         ("qdd_forward", "qdd_forward"),
     ] {
         let err = rel_err(&numbers(&out[ours]), &numbers(&s[theirs]), 1.0);
-        assert!(err < 1e-9, "{ours} differs from Pinocchio's {theirs} by {err:e}");
+        assert!(
+            err < 1e-9,
+            "{ours} differs from Pinocchio's {theirs} by {err:e}"
+        );
     }
     let short = list("qd");
     let (ok, _, err) = support::denavit(&["eval", file, "--floating-base", "--q", &short]);

@@ -300,6 +300,31 @@ mod tests {
         );
     }
 
+    /// `floating_base = true` gives the floating-base robot of `denavit generate --floating-base`;
+    /// it is refused in the inline form and takes a boolean.
+    #[test]
+    fn floating_base_in_the_file_form() {
+        let path = "../examples/urdf/solo12.urdf";
+        let out = expand(quote!(file = #path, floating_base = true));
+        let src = std::fs::read_to_string(path).expect("example");
+        let robot = parse_source_with(&src, "solo12.urdf", true).expect("parses");
+        let file_out = generate_robot_tokens(&robot, "PrArm", Parameterisation::File)
+            .expect("generates")
+            .to_string();
+        assert!(
+            out.starts_with(&file_out),
+            "the macro's floating-base expansion differs"
+        );
+        assert!(
+            file_out.contains("pub const NQ : usize = 19"),
+            "nq = nv + 1"
+        );
+        let inline = expand(quote!(gravity = [0.0, 0.0, -9.81], floating_base = true));
+        assert!(inline.contains("is for the file form"), "{inline}");
+        let bad = expand(quote!(file = #path, floating_base = "yes"));
+        assert!(bad.contains("takes `true` or `false`"), "{bad}");
+    }
+
     /// The expansion for the seed's arm, formatted, as a reviewed snapshot.
     #[test]
     fn expansion_snapshot() {
