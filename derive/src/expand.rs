@@ -7,7 +7,7 @@ use crate::inline;
 use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
 use denavit::generate::generate_robot_tokens;
-use denavit::model::{parse_source, parse_source_with, Convention};
+use denavit::model::{parse_source_with, Convention};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
@@ -257,6 +257,7 @@ pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use denavit::model::parse_source;
 
     fn expand(attr: TokenStream) -> String {
         robot(

@@ -53,24 +53,7 @@ pub fn derive(robot: &Robot, options: Options) -> Dynamics {
             None => Expr::zero(),
         })
         .collect();
-    let tau = (0..n)
-        .map(|i| {
-            let mut t: Vec<Expr> = (0..n).map(|j| b[i][j] * qdd[j]).collect();
-            t.extend((0..n).map(|j| c[i][j] * qd[j]));
-            t.push(g[i]);
-            t.push(friction[i]);
-            Expr::add_all(t)
-        })
-        .collect();
-    Dynamics {
-        dof: n,
-        mass_matrix: b,
-        coriolis_matrix: c,
-        gravity: g,
-        friction,
-        tau,
-        options,
-    }
+    Dynamics::assemble(b, c, g, friction, &qd, &qdd, options)
 }
 
 /// C = C_J + C_B (module docs): `coordinates[k]` is the coordinate velocity k is the rate of

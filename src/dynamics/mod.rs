@@ -73,6 +73,20 @@ impl Dynamics {
             .zip(&qd)
             .map(|(j, v)| j.drive().friction(v))
             .collect();
+        Dynamics::assemble(b, c, g, friction, &qd, &qdd, options)
+    }
+
+    /// The model from B, C, g and the friction: τ = B q̈ + C q̇ + g + friction.
+    pub(crate) fn assemble(
+        b: Vec<Vec<Expr>>,
+        c: Vec<Vec<Expr>>,
+        g: Vec<Expr>,
+        friction: Vec<Expr>,
+        qd: &[Expr],
+        qdd: &[Expr],
+        options: Options,
+    ) -> Dynamics {
+        let n = g.len();
         let tau = (0..n)
             .map(|i| {
                 let mut t: Vec<Expr> = (0..n).map(|j| b[i][j] * qdd[j]).collect();

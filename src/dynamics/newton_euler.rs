@@ -10,6 +10,10 @@
 //! parent's; τ_i is the joint-axis
 //! component of n (revolute) or of f (prismatic). Each joint is three stages: the fixed transform
 //! before it, the motion about/along z, the fixed transform after it.
+//!
+//! With a floating base (`Chain::base`, `State::base`) the base's motion starts the forward pass
+//! and the base body's wrench, plus what the root joints carry back, ends the backward one: six
+//! more entries of τ, first (force, then torque, base frame), as Pinocchio's free flyer.
 
 use crate::chain::{Chain, Drive, LinkInertia};
 use crate::kinematics::joint_motion;

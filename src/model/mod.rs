@@ -3,8 +3,11 @@
 //! z axis, and a second fixed transform to the link frame, with the link's inertial data, friction
 //! and rotor. Joints come in topological order: a parent before its children.
 //!
-//! DH and modified DH tables build this chain (`dh.rs`); the TOML file reader is `file.rs`. The
-//! derivations see only the chain, so a URDF reader can be added without touching them.
+//! A floating base (`FloatingBase`) joins the root body to the world by a free flyer: joints
+//! without a parent then hang from that body, and q, q̇ and q̈ start with its coordinates.
+//!
+//! DH and modified DH tables build this chain (`dh.rs`); the TOML file reader is `file.rs`, the
+//! URDF reader `urdf/`. The derivations see only the chain.
 
 mod consistency;
 mod dh;
@@ -163,6 +166,19 @@ impl Robot {
             6
         } else {
             0
+        }
+    }
+    /// "6 joints", or "a floating base and 12 joints (nv = 18)": for headings.
+    pub fn size_text(&self) -> String {
+        let j = self.joints.len();
+        let joints = if j == 1 {
+            "1 joint".to_string()
+        } else {
+            format!("{j} joints")
+        };
+        match &self.floating {
+            None => joints,
+            Some(_) => format!("a floating base and {joints} (nv = {})", self.dof()),
         }
     }
     /// An error naming `what` for a robot with a floating base (for what is not built for one).

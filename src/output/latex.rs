@@ -37,7 +37,7 @@ pub fn latex(
     let names = latex_names(robot);
     let tex = |e: Expr| to_latex(e, &names);
     let mut out = String::new();
-    let _ = writeln!(out, "% {}: {n} joints", robot.name);
+    let _ = writeln!(out, "% {}: {}", robot.name, robot.size_text());
     for q in only.iter().filter(|q| q.is_seed()) {
         match q {
             Quantity::B => {

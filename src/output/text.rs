@@ -33,8 +33,9 @@ pub fn text(
     };
     let _ = writeln!(
         out,
-        "robot {} ({n} joints, {conv}), q = [{}]",
+        "robot {} ({}, {conv}), q = [{}]",
         robot.name,
+        robot.size_text(),
         names.join(", ")
     );
     for q in only.iter().filter(|q| q.is_seed()) {
