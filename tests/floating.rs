@@ -231,3 +231,33 @@ fn eval_on_the_command_line() {
     let (ok, _, err) = support::denavit(&["eval", file, "--floating-base", "--q", &short]);
     assert!(!ok && err.contains("--q has 18 values"), "{err}");
 }
+
+/// The TOML file's base keys: a wrong `base` and a `[base_link]` without a floating base are
+/// errors at their keys; `[base_link]` takes the body keys only.
+#[test]
+fn toml_base_errors_are_located() {
+    let arm =
+        "name = \"a\"\ngravity = [0, 0, -9.81]\n{BASE}\n[[joint]]\ntype = \"revolute\"\nmass = 1\n";
+    let error =
+        |base: &str| Robot::from_toml_str(&arm.replace("{BASE}", base)).expect_err("an error");
+    let e = error("base = \"flying\"");
+    assert_eq!(
+        e.location().and_then(|l| l.key.as_deref()),
+        Some("base"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("floating"), "{e}");
+    let e = error("[base_link]\nmass = 2\n");
+    assert!(e.to_string().contains("base = \"floating\""), "{e}");
+    let e = error("base = \"floating\"\n[base_link]\nmass = 2\nmas = 3\n");
+    assert_eq!(
+        e.location().and_then(|l| l.key.as_deref()),
+        Some("base_link.mas"),
+        "{e}"
+    );
+    let ok = Robot::from_toml_str(
+        &arm.replace("{BASE}", "base = \"floating\"\n[base_link]\nmass = 2\n"),
+    )
+    .expect("reads");
+    assert_eq!((ok.nq(), ok.dof()), (8, 7));
+}
