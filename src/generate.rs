@@ -7,7 +7,7 @@ use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::customised::tau_from_base_parameters;
 use crate::dynamics::newton_euler::{mass_matrix_crba, State};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
-use crate::expr::{free_symbols, Expr, Substitution, Symbol};
+use crate::expr::{free_symbols, Expr, Symbol};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
 use crate::model::Robot;
 use crate::named::{self, Named};
@@ -148,14 +148,7 @@ pub fn robot_code(
     let slotine_li = crate::dynamics::slotine_li::slotine_li_regressor(robot, &linear, options);
     let kinetic_regressor = crate::dynamics::energy::kinetic_energy_regressor(robot, &linear);
     let potential_regressor = crate::dynamics::energy::potential_energy_regressor(robot, &linear);
-    let mut back = Substitution::new(
-        linear
-            .standard
-            .iter()
-            .map(|(p, v)| (p.symbol(), *v))
-            .collect(),
-    );
-    let pi: Vec<Expr> = linear.parameters.iter().map(|e| back.apply(*e)).collect();
+    let pi: Vec<Expr> = linear.parameters_in_file_values();
     let frames = forward_kinematics(&chain, &q);
     let ee = frames.end_effector();
     let mut pose: Vec<Expr> = Vec::with_capacity(16);

@@ -339,6 +339,18 @@ impl LinearModel {
         })
     }
 
+    /// Π with each standard parameter replaced by its value from the file (numbers, or the
+    /// file's symbols): what the generated `base_parameters` returns.
+    pub fn parameters_in_file_values(&self) -> Vec<Expr> {
+        let mut back = Substitution::new(
+            self.standard
+                .iter()
+                .map(|(p, v)| (p.symbol(), *v))
+                .collect(),
+        );
+        self.parameters.iter().map(|e| back.apply(*e)).collect()
+    }
+
     /// The standard parameters of the base columns, in the order of `base_columns`.
     pub fn base_column_parameters(&self) -> Vec<Param> {
         self.base_columns.iter().map(|(p, _)| *p).collect()

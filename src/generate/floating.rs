@@ -62,16 +62,15 @@ pub fn floating_robot_code(
     let joint_q = &q[nq - joints..];
     let trig = Expr::cos_sin(joint_q);
     let still_joints = vec![Expr::zero(); joints];
-    let mass_matrix = mass_matrix_crba(
-        &chain,
-        &State {
-            q: joint_q,
-            trig: &trig,
-            qd: &still_joints,
-            qdd: &still_joints,
-            base: None,
-        },
-    );
+    // B depends on the joints only: the state at rest.
+    let rest = State {
+        q: joint_q,
+        trig: &trig,
+        qd: &still_joints,
+        qdd: &still_joints,
+        base: None,
+    };
+    let mass_matrix = mass_matrix_crba(&chain, &rest);
     let zero = vec![Expr::zero(); nv];
     // g, τ and C q̇ by Newton–Euler on the expressions, and on named ones.
     let named_chain = Named::chain(robot);
@@ -100,14 +99,7 @@ pub fn floating_robot_code(
     let [gravity, tau, coriolis_times_qd] =
         [gravity, tau, coriolis_times_qd].map(|[a, b]| [a, inline(&b)]);
     let linear = LinearModel::derive(robot, Options::default(), parameterisation)?;
-    let mut back = Substitution::new(
-        linear
-            .standard
-            .iter()
-            .map(|(p, v)| (p.symbol(), *v))
-            .collect(),
-    );
-    let pi: Vec<Expr> = linear.parameters.iter().map(|e| back.apply(*e)).collect();
+    let pi: Vec<Expr> = linear.parameters_in_file_values();
     // τ and g also from the base parameters with their values folded in (Khalil's customised
     // Newton–Euler: the regrouped parameters are zero, so their products vanish).
     let tau_base = tau_from_base_parameters(robot, &linear, &pi, Options::default());
@@ -134,19 +126,7 @@ pub fn floating_robot_code(
     // B also by the composite rigid body algorithm on the base parameters' bodies.
     let (links, drives, base) = base_parameter_bodies(robot, &linear, &pi);
     let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();
-    let mass_matrix_base = mass_matrix_crba_with(
-        &chain,
-        links,
-        Some(base),
-        &rotors,
-        &State {
-            q: joint_q,
-            trig: &trig,
-            qd: &still_joints,
-            qdd: &still_joints,
-            base: None,
-        },
-    );
+    let mass_matrix_base = mass_matrix_crba_with(&chain, links, Some(base), &rotors, &rest);
     let whole_body = whole_body(robot, &mass_matrix, &q[..7]);
 
     let mut inputs = FxHashMap::default();
