@@ -52,10 +52,10 @@ fn main() {
     // Static balance: the base rows of g = Σ J_kᵀ f_k, f_k the force at foot k (world axes).
     let g = robot.gravity(&q);
     let feet = [
-        SoloLink::FLFOOT,
-        SoloLink::FRFOOT,
-        SoloLink::HLFOOT,
-        SoloLink::HRFOOT,
+        SoloLink::FlFoot,
+        SoloLink::FrFoot,
+        SoloLink::HlFoot,
+        SoloLink::HrFoot,
     ];
     let jacobians: Vec<_> = feet.iter().map(|f| robot.link_jacobian(&q, *f)).collect();
     // J_c: 12 × 18, the feet's linear velocities.

@@ -29,6 +29,8 @@ pub mod model;
 pub mod modular;
 pub mod named;
 pub mod output;
+#[cfg(feature = "cli")]
+pub mod plot;
 pub mod scalar;
 pub mod spatial;
 pub mod suggest;

@@ -1,4 +1,5 @@
-//! `denavit mobile constraints`, `denavit mobile flat` and `denavit mobile linearize`.
+//! `denavit mobile constraints`, `denavit mobile flat`, `denavit mobile plan` and
+//! `denavit mobile linearize`.
 
 use super::Format;
 use crate::expr::{parse, Evaluator};
@@ -8,7 +9,11 @@ use crate::mobile::flat::FlatPlan;
 use crate::mobile::flat_code::flat_source;
 use crate::mobile::linearize::linearize;
 use crate::mobile::models::model;
+use crate::mobile::plan::code::plan_source;
+use crate::mobile::plan::file::{load_obstacles, ObstacleFile};
+use crate::mobile::plan::{plan, Problem, Vehicle};
 use crate::output::mobile as out;
+use crate::output::plan as plan_out;
 use clap::Subcommand;
 use denavit_codegen::write_if_changed;
 use std::path::PathBuf;
@@ -46,6 +51,38 @@ pub enum MobileCommand {
         #[arg(long)]
         samples: Option<usize>,
         /// Also write the plan as generated Rust code to this file.
+        #[arg(long, value_name = "FILE.rs")]
+        emit_rust: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+    /// Kinodynamic RRT* between two states, steering by the flat cubics.
+    Plan {
+        /// bicycle or unicycle.
+        #[arg(long, default_value = "bicycle")]
+        model: String,
+        /// The start state x,y,theta,v (expressions allowed: pi/2).
+        #[arg(long, allow_hyphen_values = true)]
+        start: String,
+        /// The goal state x,y,theta,v.
+        #[arg(long, allow_hyphen_values = true)]
+        goal: String,
+        /// Obstacles, bounds, limits and cost weights (TOML: [[obstacle]], bounds, [limits], [cost]).
+        #[arg(long, value_name = "FILE.toml")]
+        obstacles: Option<PathBuf>,
+        /// The bicycle's wheelbase.
+        #[arg(long, default_value = "1")]
+        l: String,
+        /// Samples drawn.
+        #[arg(long, default_value_t = 5000)]
+        iterations: usize,
+        /// The random generator's seed: the same seed gives the same plan.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Also draw the obstacles, the tree and the path with the heading to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
+        /// Also write the plan as generated Rust code to this file (when a path is found).
         #[arg(long, value_name = "FILE.rs")]
         emit_rust: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "text")]
@@ -148,6 +185,68 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
             if samples.is_some() || format == Format::Json {
                 if let Some(w) = out::flat_warning(&plan) {
                     eprintln!("warning: {w}");
+                }
+            }
+            Ok(text)
+        }
+        MobileCommand::Plan {
+            model,
+            start,
+            goal,
+            obstacles,
+            l,
+            iterations,
+            seed,
+            plot,
+            emit_rust,
+            format,
+        } => {
+            let vehicle = match model.as_str() {
+                "bicycle" => Vehicle::Bicycle {
+                    l: number(&l, "--l")?,
+                },
+                "unicycle" => Vehicle::Unicycle,
+                _ => {
+                    return Err(format!(
+                        "unknown model `{model}` for plan: expected one of bicycle, unicycle"
+                    ))
+                }
+            };
+            let file = match &obstacles {
+                Some(f) => load_obstacles(f, &model).map_err(|e| e.to_string())?,
+                None => ObstacleFile::default(),
+            };
+            let problem = Problem::new(
+                vehicle,
+                state(&start, "--start")?,
+                state(&goal, "--goal")?,
+                file,
+                iterations,
+                seed,
+            );
+            let p = plan(&problem)?;
+            // Everything is computed before anything is written.
+            let text = match format {
+                Format::Text => plan_out::plan_text(&p),
+                Format::Json => plan_out::plan_json(&p),
+                Format::Latex => return Err("mobile plan prints text or json".into()),
+            };
+            let picture = plot.as_ref().map(|_| crate::plot::plan_svg(&p)).transpose()?;
+            let source = emit_rust.as_ref().and_then(|_| plan_source(&p));
+            if let (Some(path), Some(svg)) = (&plot, picture) {
+                write_if_changed(path, &svg)
+                    .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+            }
+            if let Some(path) = &emit_rust {
+                match source {
+                    Some(code) => {
+                        write_if_changed(path, &code)
+                            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+                    }
+                    None => eprintln!(
+                        "warning: no path found, so {} was not written",
+                        path.display()
+                    ),
                 }
             }
             Ok(text)

@@ -33,6 +33,8 @@ pub struct Design {
     pub crossover: f64,
     /// 180° + ∠L_f(jω_c), degrees.
     pub phase_margin: f64,
+    /// L_f with the designed gains (numeric coefficients), for its frequency response.
+    pub designed_loop: Tf,
 }
 
 fn sym(s: &str) -> Expr {
@@ -110,6 +112,7 @@ pub fn design(scheme: Scheme, bandwidth: f64) -> Result<Design, String> {
         k_if,
         crossover,
         phase_margin: 180.0 + phase.to_degrees(),
+        designed_loop: loop_tf,
     })
 }
 

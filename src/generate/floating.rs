@@ -334,8 +334,8 @@ fn whole_body(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr]) -> WholeBody {
         [r[0], r[1], r[2]]
     };
     let cx = skew(&c_b);
-    let mut com_jacobian = vec![Vec::with_capacity(nv); 3];
-    let mut centroidal = vec![Vec::with_capacity(nv); 6];
+    let mut com_jacobian: Vec<Vec<Expr>> = (0..3).map(|_| Vec::with_capacity(nv)).collect();
+    let mut centroidal: Vec<Vec<Expr>> = (0..6).map(|_| Vec::with_capacity(nv)).collect();
     for k in 0..nv {
         let l = column(k, 0..3);
         let n = column(k, 3..6);
@@ -356,13 +356,13 @@ fn whole_body(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr]) -> WholeBody {
     }
 }
 
+/// Rows of entries.
+type Matrix = Vec<Vec<Expr>>;
+
 /// The frames on the leaf bodies, each with its pose (4 × 4) in the world and its Jacobian
 /// (6 × NV, rows [linear; angular], world axes: the frame origin's velocity and the body's angular
 /// velocity), from the base's twist and the joints' base-frame Jacobian.
-fn leaf_kinematics(
-    robot: &Robot,
-    q: &[Expr],
-) -> (Vec<String>, Vec<(Vec<Vec<Expr>>, Vec<Vec<Expr>>)>) {
+fn leaf_kinematics(robot: &Robot, q: &[Expr]) -> (Vec<String>, Vec<(Matrix, Matrix)>) {
     let chain = robot.chain();
     let o = robot.nq() - robot.joints.len();
     let frames = forward_kinematics(&chain, &q[o..]);

@@ -8,4 +8,5 @@ pub mod flat;
 pub mod flat_code;
 pub mod linearize;
 pub mod models;
+pub mod plan;
 pub mod tire;

@@ -12,6 +12,8 @@ mod json;
 mod latex;
 #[cfg(feature = "cli")]
 pub mod mobile;
+#[cfg(feature = "cli")]
+pub mod plan;
 mod text;
 
 #[cfg(feature = "cli")]

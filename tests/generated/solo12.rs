@@ -10,46 +10,46 @@ pub struct Solo;
 #[allow(dead_code)]
 pub enum SoloLink {
     /// The frame `FL_LOWER_LEG`.
-    FLLOWERLEG,
+    FlLowerLeg,
     /// The frame `FL_FOOT`.
-    FLFOOT,
+    FlFoot,
     /// The frame `FR_LOWER_LEG`.
-    FRLOWERLEG,
+    FrLowerLeg,
     /// The frame `FR_FOOT`.
-    FRFOOT,
+    FrFoot,
     /// The frame `HL_LOWER_LEG`.
-    HLLOWERLEG,
+    HlLowerLeg,
     /// The frame `HL_FOOT`.
-    HLFOOT,
+    HlFoot,
     /// The frame `HR_LOWER_LEG`.
-    HRLOWERLEG,
+    HrLowerLeg,
     /// The frame `HR_FOOT`.
-    HRFOOT,
+    HrFoot,
 }
 #[allow(dead_code)]
 impl SoloLink {
     /// Every frame, in the order of the robot's joints.
     pub const ALL: [Self; 8] = [
-        Self::FLLOWERLEG,
-        Self::FLFOOT,
-        Self::FRLOWERLEG,
-        Self::FRFOOT,
-        Self::HLLOWERLEG,
-        Self::HLFOOT,
-        Self::HRLOWERLEG,
-        Self::HRFOOT,
+        Self::FlLowerLeg,
+        Self::FlFoot,
+        Self::FrLowerLeg,
+        Self::FrFoot,
+        Self::HlLowerLeg,
+        Self::HlFoot,
+        Self::HrLowerLeg,
+        Self::HrFoot,
     ];
     /// The frame's name, as the robot file writes it.
     pub fn name(self) -> &'static str {
         match self {
-            Self::FLLOWERLEG => "FL_LOWER_LEG",
-            Self::FLFOOT => "FL_FOOT",
-            Self::FRLOWERLEG => "FR_LOWER_LEG",
-            Self::FRFOOT => "FR_FOOT",
-            Self::HLLOWERLEG => "HL_LOWER_LEG",
-            Self::HLFOOT => "HL_FOOT",
-            Self::HRLOWERLEG => "HR_LOWER_LEG",
-            Self::HRFOOT => "HR_FOOT",
+            Self::FlLowerLeg => "FL_LOWER_LEG",
+            Self::FlFoot => "FL_FOOT",
+            Self::FrLowerLeg => "FR_LOWER_LEG",
+            Self::FrFoot => "FR_FOOT",
+            Self::HlLowerLeg => "HL_LOWER_LEG",
+            Self::HlFoot => "HL_FOOT",
+            Self::HrLowerLeg => "HR_LOWER_LEG",
+            Self::HrFoot => "HR_FOOT",
         }
     }
 }
@@ -12434,14 +12434,14 @@ impl Solo {
         link: SoloLink,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         match link {
-            SoloLink::FLLOWERLEG => self.__link_pose_0(q),
-            SoloLink::FLFOOT => self.__link_pose_1(q),
-            SoloLink::FRLOWERLEG => self.__link_pose_2(q),
-            SoloLink::FRFOOT => self.__link_pose_3(q),
-            SoloLink::HLLOWERLEG => self.__link_pose_4(q),
-            SoloLink::HLFOOT => self.__link_pose_5(q),
-            SoloLink::HRLOWERLEG => self.__link_pose_6(q),
-            SoloLink::HRFOOT => self.__link_pose_7(q),
+            SoloLink::FlLowerLeg => self.__link_pose_0(q),
+            SoloLink::FlFoot => self.__link_pose_1(q),
+            SoloLink::FrLowerLeg => self.__link_pose_2(q),
+            SoloLink::FrFoot => self.__link_pose_3(q),
+            SoloLink::HlLowerLeg => self.__link_pose_4(q),
+            SoloLink::HlFoot => self.__link_pose_5(q),
+            SoloLink::HrLowerLeg => self.__link_pose_6(q),
+            SoloLink::HrFoot => self.__link_pose_7(q),
         }
     }
     /// The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's
@@ -12452,14 +12452,14 @@ impl Solo {
         link: SoloLink,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
         match link {
-            SoloLink::FLLOWERLEG => self.__link_jacobian_0(q),
-            SoloLink::FLFOOT => self.__link_jacobian_1(q),
-            SoloLink::FRLOWERLEG => self.__link_jacobian_2(q),
-            SoloLink::FRFOOT => self.__link_jacobian_3(q),
-            SoloLink::HLLOWERLEG => self.__link_jacobian_4(q),
-            SoloLink::HLFOOT => self.__link_jacobian_5(q),
-            SoloLink::HRLOWERLEG => self.__link_jacobian_6(q),
-            SoloLink::HRFOOT => self.__link_jacobian_7(q),
+            SoloLink::FlLowerLeg => self.__link_jacobian_0(q),
+            SoloLink::FlFoot => self.__link_jacobian_1(q),
+            SoloLink::FrLowerLeg => self.__link_jacobian_2(q),
+            SoloLink::FrFoot => self.__link_jacobian_3(q),
+            SoloLink::HlLowerLeg => self.__link_jacobian_4(q),
+            SoloLink::HlFoot => self.__link_jacobian_5(q),
+            SoloLink::HrLowerLeg => self.__link_jacobian_6(q),
+            SoloLink::HrFoot => self.__link_jacobian_7(q),
         }
     }
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler

@@ -1,0 +1,263 @@
+//! Kinodynamic planning for the bicycle and the unicycle (the seed's Exercise 4.2): RRT* whose
+//! steering function is the exact flat solution of the two-point boundary value problem.
+//!
+//! - `poly`: polynomials on an interval, their sign and roots (Bernstein subdivision);
+//! - `edge`: one edge, its cost J = ∫ (1 + r φ² + r_a a²) dt, its best duration and its limits;
+//! - `world`: the bounds and obstacles, and the exact collision test of an edge;
+//! - `file`: the obstacles file (`[[obstacle]]`, `bounds`, `[limits]`, `[cost]`);
+//! - `rrt`: the search.
+//!
+//! `Problem::check` refuses what cannot be planned (a start or goal outside the bounds or in an
+//! obstacle, a stop or a reversal between them, limits broken at either end); `plan` always
+//! answers, with `found = false` when no path was found.
+
+pub mod code;
+pub mod edge;
+pub mod file;
+pub mod poly;
+pub mod rrt;
+pub mod world;
+
+pub use edge::{Edge, Limits, Point, State, Vehicle, Weights};
+pub use world::{Bounds, Obstacle, World};
+
+/// Everything the planner needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    pub vehicle: Vehicle,
+    pub start: State,
+    pub goal: State,
+    pub world: World,
+    pub limits: Limits,
+    pub weights: Weights,
+    pub iterations: usize,
+    pub seed: u64,
+}
+
+/// A plan: the path's edges from the start to the goal (none when not found) and the tree.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub problem: Problem,
+    pub found: bool,
+    /// The total J of the path.
+    pub cost: Option<f64>,
+    pub segments: Vec<Edge>,
+    /// Every edge of the final tree (for the picture).
+    pub tree: Vec<Edge>,
+    pub iterations: usize,
+    /// The tree's nodes, and the edges steered while growing it.
+    pub nodes: usize,
+    pub steered: usize,
+}
+
+/// The limits where the file gives none: v_max twice the faster end's speed, φ_max = π/4,
+/// ω_max = π/2 rad/s, v_min = 0.
+pub const DEFAULT_PHI_MAX: f64 = std::f64::consts::FRAC_PI_4;
+pub const DEFAULT_OMEGA_MAX: f64 = std::f64::consts::FRAC_PI_2;
+
+/// The bounds where the file gives none: the box of the start, the goal and the obstacles,
+/// widened by a quarter of its larger side (at least 1) on every side.
+pub fn default_bounds(start: &State, goal: &State, obstacles: &[Obstacle]) -> Bounds {
+    let mut b = [
+        start[0].min(goal[0]),
+        start[0].max(goal[0]),
+        start[1].min(goal[1]),
+        start[1].max(goal[1]),
+    ];
+    for o in obstacles {
+        let c = o.bounding_box();
+        b = [b[0].min(c[0]), b[1].max(c[1]), b[2].min(c[2]), b[3].max(c[3])];
+    }
+    let pad = (0.25 * (b[1] - b[0]).max(b[3] - b[2])).max(1.0);
+    [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad]
+}
+
+impl Problem {
+    /// The problem from the command line's values and an obstacles file (or none), with the
+    /// defaults above for what the file leaves out, and r_φ = r_a = 1.
+    pub fn new(
+        vehicle: Vehicle,
+        start: State,
+        goal: State,
+        file: file::ObstacleFile,
+        iterations: usize,
+        seed: u64,
+    ) -> Problem {
+        let bounds = file
+            .bounds
+            .unwrap_or_else(|| default_bounds(&start, &goal, &file.obstacles));
+        let turn_max = file.turn_max.unwrap_or(match vehicle {
+            Vehicle::Bicycle { .. } => DEFAULT_PHI_MAX,
+            Vehicle::Unicycle => DEFAULT_OMEGA_MAX,
+        });
+        Problem {
+            vehicle,
+            start,
+            goal,
+            world: World::new(bounds, file.obstacles),
+            limits: Limits {
+                v_max: file
+                    .v_max
+                    .unwrap_or(2.0 * start[3].abs().max(goal[3].abs())),
+                v_min: file.v_min.unwrap_or(0.0),
+                turn_max,
+            },
+            weights: Weights {
+                r_turn: file.r_turn.unwrap_or(1.0),
+                r_a: file.r_a.unwrap_or(1.0),
+            },
+            iterations,
+            seed,
+        }
+    }
+
+    /// The reasons a problem cannot be planned, as one message naming the state and the rule.
+    pub fn check(&self) -> Result<(), String> {
+        let all = self.start.iter().chain(&self.goal);
+        if all.clone().any(|v| !v.is_finite()) {
+            return Err("the start and goal states must be finite numbers".into());
+        }
+        let l = &self.limits;
+        if !(l.v_max.is_finite() && l.v_max > 0.0) {
+            return Err(format!("v_max must be a positive speed, not {}", l.v_max));
+        }
+        if !(l.v_min.is_finite() && l.v_min >= 0.0 && l.v_min < l.v_max) {
+            return Err(format!("v_min must be in [0, v_max), not {}", l.v_min));
+        }
+        let turn = self.vehicle.input();
+        let turn_key = format!("{turn}_max");
+        let bad_turn = match self.vehicle {
+            Vehicle::Bicycle { l } => {
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(format!("the wheelbase l must be positive, not {l}"));
+                }
+                !(self.limits.turn_max > 0.0 && self.limits.turn_max < std::f64::consts::FRAC_PI_2)
+            }
+            Vehicle::Unicycle => !(self.limits.turn_max.is_finite() && self.limits.turn_max > 0.0),
+        };
+        if bad_turn {
+            return Err(format!(
+                "{turn_key} must be positive{}, not {}",
+                if turn == "phi" { " and below π/2" } else { "" },
+                self.limits.turn_max
+            ));
+        }
+        let w = &self.weights;
+        if ![w.r_turn, w.r_a].iter().all(|r| r.is_finite() && *r >= 0.0) {
+            return Err("the cost weights must be non-negative numbers".into());
+        }
+        let b = &self.world.bounds;
+        if !(b.iter().all(|v| v.is_finite()) && b[0] < b[1] && b[2] < b[3]) {
+            return Err(format!(
+                "the bounds [xmin, xmax, ymin, ymax] must be finite with xmin < xmax and ymin < ymax, not {b:?}"
+            ));
+        }
+        for (what, s) in [("start", &self.start), ("goal", &self.goal)] {
+            if !(s[0] > b[0] && s[0] < b[1] && s[1] > b[2] && s[1] < b[3]) {
+                return Err(format!(
+                    "the {what} {} is outside the bounds [{}, {}] × [{}, {}]",
+                    describe(s),
+                    b[0],
+                    b[1],
+                    b[2],
+                    b[3]
+                ));
+            }
+            if let Some(i) = self.world.obstacle_at(s[0], s[1]) {
+                return Err(format!(
+                    "the {what} {} is inside obstacle {} (obstacle[{}] of the file)",
+                    describe(s),
+                    i + 1,
+                    i + 1
+                ));
+            }
+            if s[3] == 0.0 {
+                return Err(format!(
+                    "the {what}'s speed is 0: the flat recovery is singular at a stop (the heading cannot be imposed there); give a small non-zero speed"
+                ));
+            }
+            if s[3].abs() > l.v_max || s[3].abs() < l.v_min {
+                return Err(format!(
+                    "the {what}'s speed {} is outside the limits v_min = {} ≤ |v| ≤ v_max = {}",
+                    s[3], l.v_min, l.v_max
+                ));
+            }
+        }
+        if self.start[3].signum() != self.goal[3].signum() {
+            return Err(
+                "the start and goal speeds have opposite signs: the plan would pass a cusp (v = 0), where the flat recovery is singular; cusps are rejected, so both speeds must have the same sign"
+                    .into(),
+            );
+        }
+        if self.iterations == 0 {
+            return Err("--iterations takes at least 1".into());
+        }
+        Ok(())
+    }
+}
+
+fn describe(s: &State) -> String {
+    format!("({}, {}, {}, {})", s[0], s[1], s[2], s[3])
+}
+
+/// Plans: RRT* from the start, `found = false` when the goal was not reached.
+pub fn plan(problem: &Problem) -> Result<Plan, String> {
+    problem.check()?;
+    let s = rrt::search(problem);
+    let mut segments = Vec::new();
+    if let Some(mut n) = s.goal {
+        while let Some(e) = s.nodes[n].edge {
+            segments.push(e);
+            n = s.nodes[n].parent;
+        }
+        segments.reverse();
+    }
+    Ok(Plan {
+        problem: problem.clone(),
+        found: s.goal.is_some(),
+        cost: s.goal.map(|g| s.nodes[g].cost),
+        segments,
+        tree: s.nodes.iter().filter_map(|n| n.edge).collect(),
+        iterations: s.iterations,
+        nodes: s.nodes.len(),
+        steered: s.steered,
+    })
+}
+
+impl Plan {
+    /// The path's total duration.
+    pub fn duration(&self) -> f64 {
+        self.segments.iter().map(|e| e.duration).sum()
+    }
+
+    /// The state and inputs at time t of the path (clamped to [0, duration]).
+    pub fn sample(&self, t: f64) -> Option<Point> {
+        let mut t0 = 0.0;
+        let last = self.segments.len().checked_sub(1)?;
+        for (k, e) in self.segments.iter().enumerate() {
+            if t <= t0 + e.duration || k == last {
+                return Some(e.at(self.problem.vehicle, (t - t0).clamp(0.0, e.duration)));
+            }
+            t0 += e.duration;
+        }
+        None
+    }
+
+    /// Rows [t, x, y, θ, v, φ or ω]: `per_segment` steps in each segment, from the start state
+    /// to the goal state (the segments' ends included once).
+    pub fn samples(&self, per_segment: usize) -> Vec<[f64; 6]> {
+        let mut rows = Vec::new();
+        let mut t0 = 0.0;
+        let n = per_segment.max(1);
+        for (k, e) in self.segments.iter().enumerate() {
+            let first = if k == 0 { 0 } else { 1 };
+            for i in first..=n {
+                let t = e.duration * i as f64 / n as f64;
+                let p = e.at(self.problem.vehicle, t);
+                rows.push([t0 + t, p.x, p.y, p.theta, p.v, p.turn]);
+            }
+            t0 += e.duration;
+        }
+        rows
+    }
+}
