@@ -65,7 +65,7 @@ fn entries<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> 
 fn solo12_agrees_with_the_engine() {
     let robot = robot();
     let chain = robot.chain_f64(&[]).expect("numeric");
-    let code = Solo::default();
+    let code = Solo;
     assert_eq!((Solo::NQ, Solo::NV, Solo::DOF), (19, 18, 18));
     for seed in 0..8 {
         let (q, qd, qdd) = state(seed);

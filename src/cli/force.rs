@@ -54,6 +54,9 @@ pub enum ForceCommand {
         /// The PI zero k_if/k_pf relative to k_pf (implicit; the seed's choice is 3).
         #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
         zero_ratio: f64,
+        /// Also draw the loop's Bode plot (crossover and phase margin marked) to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<std::path::PathBuf>,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
     },
@@ -102,6 +105,7 @@ pub fn run(cmd: ForceCommand) -> Result<String, String> {
             implicit,
             bandwidth,
             zero_ratio,
+            plot,
             format,
         } => {
             let scheme = match (explicit, implicit) {
@@ -110,11 +114,17 @@ pub fn run(cmd: ForceCommand) -> Result<String, String> {
                 _ => return Err("give --explicit or --implicit".into()),
             };
             let d = design(scheme, bandwidth)?;
-            Ok(match format {
+            let text = match format {
                 Format::Text => out::design_text(&d),
                 Format::Latex => out::design_latex(&d),
                 Format::Json => out::design_json(&d),
-            })
+            };
+            if let Some(path) = plot {
+                let svg = crate::plot::bode_svg(&d)?;
+                denavit_codegen::write_if_changed(&path, &svg)
+                    .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+            }
+            Ok(text)
         }
     }
 }

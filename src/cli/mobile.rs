@@ -53,6 +53,9 @@ pub enum MobileCommand {
         /// Also write the plan as generated Rust code to this file.
         #[arg(long, value_name = "FILE.rs")]
         emit_rust: Option<PathBuf>,
+        /// Also draw the path with the heading to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
     },
@@ -153,6 +156,7 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
             l,
             samples,
             emit_rust,
+            plot,
             format,
         } => {
             let plan = FlatPlan::new(
@@ -177,10 +181,13 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
                     Format::Json => out::flat_json(&plan),
                 },
             };
-            if let Some(path) = emit_rust {
-                let source = flat_source(&model)?;
-                write_if_changed(&path, &source)
-                    .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+            let source = emit_rust.as_ref().map(|_| flat_source(&model)).transpose()?;
+            let picture = plot.as_ref().map(|_| crate::plot::flat_svg(&plan)).transpose()?;
+            for (path, content) in [(emit_rust, source), (plot, picture)] {
+                if let (Some(path), Some(content)) = (path, content) {
+                    write_if_changed(&path, &content)
+                        .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+                }
             }
             if samples.is_some() || format == Format::Json {
                 if let Some(w) = out::flat_warning(&plan) {

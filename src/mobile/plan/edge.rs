@@ -8,7 +8,7 @@
 //! the flat recovery is singular and the robot would reverse at a cusp, makes it infeasible.
 //! Cusps are rejected, not split.
 
-use super::poly::{combine, derivative, eval, mul, positive_on};
+use super::poly::{combine, derivative, mul, positive_on};
 
 /// x, y, θ, v.
 pub type State = [f64; 4];
@@ -80,8 +80,9 @@ pub struct Point {
     pub accel: f64,
 }
 
-/// 12-point Gauss–Legendre nodes and weights on [−1, 1] (the positive half).
-const GAUSS: [(f64, f64); 6] = [
+/// Gauss–Legendre nodes and weights on [−1, 1] (the positive half): 12 points for the cost of an
+/// edge (relative error below 1e-10 on the edges here), 8 for the duration search.
+const GAUSS_12: [(f64, f64); 6] = [
     (0.125_233_408_511_469, 0.249_147_045_813_403),
     (0.367_831_498_998_180, 0.233_492_536_538_355),
     (0.587_317_954_286_617, 0.203_167_426_723_066),
@@ -89,26 +90,50 @@ const GAUSS: [(f64, f64); 6] = [
     (0.904_117_256_370_475, 0.106_939_325_995_318),
     (0.981_560_634_246_719, 0.047_175_336_386_512),
 ];
+const GAUSS_8: [(f64, f64); 4] = [
+    (0.183_434_642_495_650, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887),
+    (0.796_666_477_413_627, 0.222_381_034_453_374),
+    (0.960_289_856_497_536, 0.101_228_536_290_376),
+];
 
-/// The coefficients (lowest first) of the cubics joining `from` to `to` in time τ (the seed's
-/// closed form: a_0 = x_i, a_1 = v_i cos θ_i, and the 4×4 solve for a_2, a_3).
+/// The boundary values of the flat outputs: position and velocity of x and y at both ends.
+#[derive(Clone, Copy, Debug)]
+struct Ends {
+    /// (z_i, ż_i, z_f, ż_f) for x, then y.
+    x: [f64; 4],
+    y: [f64; 4],
+}
+
+impl Ends {
+    fn new(from: &State, to: &State) -> Ends {
+        let (si, ci) = from[2].sin_cos();
+        let (sf, cf) = to[2].sin_cos();
+        Ends {
+            x: [from[0], from[3] * ci, to[0], to[3] * cf],
+            y: [from[1], from[3] * si, to[1], to[3] * sf],
+        }
+    }
+
+    /// The seed's closed form: a_0 = z_i, a_1 = ż_i, and the 4×4 solve for a_2, a_3.
+    fn cubics(&self, tau: f64) -> ([f64; 4], [f64; 4]) {
+        let one = |[p0, d0, p1, d1]: [f64; 4]| {
+            let gap = p1 - p0 - d0 * tau;
+            let dv = d1 - d0;
+            [
+                p0,
+                d0,
+                (3.0 * gap - dv * tau) / (tau * tau),
+                (dv * tau - 2.0 * gap) / (tau * tau * tau),
+            ]
+        };
+        (one(self.x), one(self.y))
+    }
+}
+
+/// The coefficients (lowest first) of the cubics joining `from` to `to` in time τ.
 pub fn cubics(from: &State, to: &State, tau: f64) -> ([f64; 4], [f64; 4]) {
-    let one = |p0: f64, d0: f64, p1: f64, d1: f64| {
-        let gap = p1 - p0 - d0 * tau;
-        let dv = d1 - d0;
-        [
-            p0,
-            d0,
-            (3.0 * gap - dv * tau) / (tau * tau),
-            (dv * tau - 2.0 * gap) / (tau * tau * tau),
-        ]
-    };
-    let (si, ci) = from[2].sin_cos();
-    let (sf, cf) = to[2].sin_cos();
-    (
-        one(from[0], from[3] * ci, to[0], to[3] * cf),
-        one(from[1], from[3] * si, to[1], to[3] * sf),
-    )
+    Ends::new(from, to).cubics(tau)
 }
 
 impl Edge {
@@ -120,17 +145,22 @@ impl Edge {
         to: &State,
         tau: f64,
     ) -> Edge {
-        let (a, b) = cubics(from, to, tau);
-        let mut e = Edge {
+        let mut e = Edge::between(from, to, &Ends::new(from, to), tau);
+        e.cost = e.integrate(vehicle, weights, &GAUSS_12);
+        e
+    }
+
+    /// The edge without its cost.
+    fn between(from: &State, to: &State, ends: &Ends, tau: f64) -> Edge {
+        let (a, b) = ends.cubics(tau);
+        Edge {
             from: *from,
             to: *to,
             duration: tau,
             a,
             b,
-            cost: 0.0,
-        };
-        e.cost = e.integrate(vehicle, weights);
-        e
+            cost: f64::NAN,
+        }
     }
 
     /// The direction of motion, the sign of v at both ends.
@@ -142,49 +172,80 @@ impl Edge {
         }
     }
 
-    pub fn at(&self, vehicle: Vehicle, t: f64) -> Point {
+    /// ẋ, ẏ, ẍ, ÿ at t.
+    fn rates(&self, t: f64) -> [f64; 4] {
         let (a, b) = (&self.a, &self.b);
-        let x = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
-        let y = b[0] + t * (b[1] + t * (b[2] + t * b[3]));
-        let xd = a[1] + t * (2.0 * a[2] + 3.0 * t * a[3]);
-        let yd = b[1] + t * (2.0 * b[2] + 3.0 * t * b[3]);
-        let xdd = 2.0 * a[2] + 6.0 * t * a[3];
-        let ydd = 2.0 * b[2] + 6.0 * t * b[3];
-        let s = self.direction();
+        [
+            a[1] + t * (2.0 * a[2] + 3.0 * t * a[3]),
+            b[1] + t * (2.0 * b[2] + 3.0 * t * b[3]),
+            2.0 * a[2] + 6.0 * t * a[3],
+            2.0 * b[2] + 6.0 * t * b[3],
+        ]
+    }
+
+    /// The turning input and the acceleration at t (0 and 0 where the edge stops).
+    fn inputs(&self, vehicle: Vehicle, [xd, yd, xdd, ydd]: [f64; 4]) -> (f64, f64) {
         let p = xd * xd + yd * yd;
+        if p <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let s = self.direction();
         let speed = p.sqrt();
         let c = xd * ydd - yd * xdd;
-        let (turn, accel) = if p > 0.0 {
-            let turn = match vehicle {
-                Vehicle::Bicycle { l } => (l * c / (s * p * speed)).atan(),
-                Vehicle::Unicycle => c / p,
-            };
-            (turn, s * (xd * xdd + yd * ydd) / speed)
-        } else {
-            (0.0, 0.0)
+        let turn = match vehicle {
+            Vehicle::Bicycle { l } => (l * c / (s * p * speed)).atan(),
+            Vehicle::Unicycle => c / p,
         };
+        (turn, s * (xd * xdd + yd * ydd) / speed)
+    }
+
+    pub fn at(&self, vehicle: Vehicle, t: f64) -> Point {
+        let (a, b) = (&self.a, &self.b);
+        let rates = self.rates(t);
+        let [xd, yd, ..] = rates;
+        let (turn, accel) = self.inputs(vehicle, rates);
+        let s = self.direction();
         Point {
-            x,
-            y,
+            x: a[0] + t * (a[1] + t * (a[2] + t * a[3])),
+            y: b[0] + t * (b[1] + t * (b[2] + t * b[3])),
             theta: (s * yd).atan2(s * xd),
-            v: s * speed,
+            v: s * xd.hypot(yd),
             turn,
             accel,
         }
     }
 
     /// J = ∫ (1 + r_turn turn² + r_a a²) dt by Gauss–Legendre quadrature.
-    fn integrate(&self, vehicle: Vehicle, w: Weights) -> f64 {
+    fn integrate(&self, vehicle: Vehicle, w: Weights, rule: &[(f64, f64)]) -> f64 {
+        self.integrate_checked(vehicle, w, rule, None).0
+    }
+
+    /// J, and with `limits` how far the quadrature nodes go beyond them (the largest excess of
+    /// |turn| over its limit plus that of the speed over v_max, 0 when within).
+    fn integrate_checked(
+        &self,
+        vehicle: Vehicle,
+        w: Weights,
+        rule: &[(f64, f64)],
+        limits: Option<&Limits>,
+    ) -> (f64, f64) {
         let half = 0.5 * self.duration;
-        let f = |t: f64| {
-            let p = self.at(vehicle, t);
-            1.0 + w.r_turn * p.turn * p.turn + w.r_a * p.accel * p.accel
+        let mut excess = 0.0f64;
+        let mut f = |t: f64| {
+            let rates = self.rates(t);
+            let (turn, accel) = self.inputs(vehicle, rates);
+            if let Some(l) = limits {
+                let speed = rates[0].hypot(rates[1]);
+                let over = (turn.abs() - l.turn_max).max(0.0) + (speed - l.v_max).max(0.0);
+                excess = excess.max(over);
+            }
+            1.0 + w.r_turn * turn * turn + w.r_a * accel * accel
         };
-        let sum: f64 = GAUSS
+        let sum: f64 = rule
             .iter()
             .map(|&(x, wt)| wt * (f(half * (1.0 - x)) + f(half * (1.0 + x))))
             .sum();
-        half * sum
+        (half * sum, excess)
     }
 
     /// The speed and turning limits hold on the whole edge (and the speed never reaches 0).
@@ -221,24 +282,19 @@ impl Edge {
         // Where c ≡ 0 (a straight edge) the bound is P's power, already positive.
         positive_on(&bound, tau) || c.iter().all(|&k| k.abs() <= 1e-15 * norm(&p))
     }
-
-    /// The x or y cubic.
-    pub fn axis(&self, k: usize) -> &[f64; 4] {
-        if k == 0 {
-            &self.a
-        } else {
-            &self.b
-        }
-    }
 }
 
 fn norm(p: &[f64]) -> f64 {
     p.iter().fold(0.0f64, |m, c| m.max(c.abs()))
 }
 
-/// The edge from `from` to `to` whose duration minimises J: a geometric grid from the fastest
+/// The weight of the limits' excess in the duration search (J per radian or m/s beyond).
+const PENALTY: f64 = 100.0;
+
+/// The edge from `from` to `to` whose duration minimises J (within the limits where the
+/// quadrature nodes can tell): a geometric grid from the fastest
 /// duration the speed limit allows to eight times the chord at the mean boundary speed, then a
-/// golden-section search in the best cell. `None` when the states are the same point.
+/// golden-section search about the best point, finished by a parabola. `None` when the states are the same point.
 pub fn steer(
     vehicle: Vehicle,
     weights: Weights,
@@ -255,34 +311,50 @@ pub fn steer(
     let typical = (chord / mean.max(1e-9 * limits.v_max)).max(fastest);
     let lo = (0.25 * typical).max(fastest);
     let hi = (8.0 * typical).max(2.0 * lo);
-    const GRID: usize = 9;
+    const GRID: usize = 7;
     let ratio = (hi / lo).powf(1.0 / (GRID - 1) as f64);
-    let edge = |tau: f64| Edge::new(vehicle, weights, from, to, tau);
+    let ends = Ends::new(from, to);
+    // The search minimises J plus a penalty on the limits broken at the quadrature nodes, so
+    // that it settles on the cheapest duration that keeps within them where one exists.
+    let edge = |tau: f64| {
+        let mut e = Edge::between(from, to, &ends, tau);
+        let (j, excess) = e.integrate_checked(vehicle, weights, &GAUSS_8, Some(limits));
+        e.cost = j + PENALTY * excess;
+        e
+    };
     let grid: Vec<Edge> = (0..GRID).map(|k| edge(lo * ratio.powi(k as i32))).collect();
     let best = (0..GRID)
         .min_by(|&i, &j| grid[i].cost.total_cmp(&grid[j].cost))
         .unwrap();
-    let (mut l, mut h) = (
-        grid[best.saturating_sub(1)].duration,
-        grid[(best + 1).min(GRID - 1)].duration,
-    );
     let mut winner = grid[best];
+    // Golden sections of the best cell and its neighbours, then a parabola through the last
+    // three points.
+    let (mut l, mut h) = (grid[best.saturating_sub(1)], grid[(best + 1).min(GRID - 1)]);
     let golden = 0.618_033_988_749_894_9;
-    let (mut m1, mut m2) = (h - golden * (h - l), l + golden * (h - l));
-    let (mut e1, mut e2) = (edge(m1), edge(m2));
-    for _ in 0..14 {
+    let at = |l: &Edge, h: &Edge, f: f64| edge(h.duration - f * (h.duration - l.duration));
+    let (mut e1, mut e2) = (at(&l, &h, golden), at(&l, &h, 1.0 - golden));
+    for _ in 0..8 {
         if e1.cost < e2.cost {
-            h = m2;
-            m2 = m1;
+            h = e2;
             e2 = e1;
-            m1 = h - golden * (h - l);
-            e1 = edge(m1);
+            e1 = at(&l, &h, golden);
         } else {
-            l = m1;
-            m1 = m2;
+            l = e1;
             e1 = e2;
-            m2 = l + golden * (h - l);
-            e2 = edge(m2);
+            e2 = at(&l, &h, 1.0 - golden);
+        }
+    }
+    let (a, b, c) = if e1.cost < e2.cost { (l, e1, e2) } else { (e1, e2, h) };
+    let (x0, x1, x2) = (a.duration, b.duration, c.duration);
+    let (f0, f1, f2) = (a.cost, b.cost, c.cost);
+    let den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
+    if den != 0.0 {
+        let x = x1 - 0.5 * ((x1 - x0).powi(2) * (f1 - f2) - (x1 - x2).powi(2) * (f1 - f0)) / den;
+        if x > x0 && x < x2 {
+            let e = edge(x);
+            if e.cost < b.cost {
+                e1 = e;
+            }
         }
     }
     for e in [e1, e2] {
@@ -290,12 +362,8 @@ pub fn steer(
             winner = e;
         }
     }
+    winner.cost = winner.integrate(vehicle, weights, &GAUSS_12);
     Some(winner)
-}
-
-/// Evaluates a cubic's value (for callers holding the coefficients only).
-pub fn cubic(c: &[f64; 4], t: f64) -> f64 {
-    eval(c, t)
 }
 
 #[cfg(test)]

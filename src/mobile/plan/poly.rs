@@ -70,20 +70,35 @@ pub fn bernstein(p: &[f64], tau: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Splits Bernstein coefficients at u = 1/2 into the two halves'.
-fn split(b: &[f64]) -> (Vec<f64>, Vec<f64>) {
+/// Coefficients kept on the stack up to this many (degree 15; the planner's are at most 12).
+const STACK: usize = 16;
+
+/// Splits Bernstein coefficients at u = 1/2 into the two halves' (`left` and `right` as long
+/// as `b`).
+fn split_into(b: &[f64], left: &mut [f64], right: &mut [f64]) {
     let n = b.len();
-    let mut work = b.to_vec();
-    let mut left = Vec::with_capacity(n);
-    let mut right = vec![0.0; n];
+    let mut work = [0.0; STACK];
+    let mut heap;
+    let work: &mut [f64] = if n <= STACK {
+        &mut work[..n]
+    } else {
+        heap = b.to_vec();
+        &mut heap
+    };
+    work.copy_from_slice(b);
     for level in 0..n {
-        left.push(work[0]);
+        left[level] = work[0];
         right[n - 1 - level] = work[n - 1 - level];
         for i in 0..n - 1 - level {
             work[i] = 0.5 * (work[i] + work[i + 1]);
         }
     }
-    (left, right)
+}
+
+fn split(b: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let (mut l, mut r) = (vec![0.0; b.len()], vec![0.0; b.len()]);
+    split_into(b, &mut l, &mut r);
+    (l, r)
 }
 
 /// p(t) > 0 for every t in [0, τ], proven by subdivision.
@@ -102,8 +117,15 @@ fn positive(b: &[f64], depth: u32) -> bool {
     if b[0] <= 0.0 || b[b.len() - 1] <= 0.0 || depth == 0 {
         return false;
     }
-    let (l, r) = split(b);
-    positive(&l, depth - 1) && positive(&r, depth - 1)
+    let n = b.len();
+    if n <= STACK {
+        let (mut l, mut r) = ([0.0; STACK], [0.0; STACK]);
+        split_into(b, &mut l[..n], &mut r[..n]);
+        positive(&l[..n], depth - 1) && positive(&r[..n], depth - 1)
+    } else {
+        let (l, r) = split(b);
+        positive(&l, depth - 1) && positive(&r, depth - 1)
+    }
 }
 
 /// The roots of p in [0, τ], in increasing order (a tangency counts as a root). A polynomial

@@ -4,12 +4,13 @@
 //! is cheaper. The near set shrinks as γ (log n / n)^(1/4) in the state space scaled to the unit
 //! box (x and y by the bounds, θ by 2π, v by v_max), at most `NEAR_MAX` nodes. A new state within
 //! the goal region tries an exact edge to the goal; the goal is then a node of the tree, and later
-//! nodes may rewire it. Edges are tried in order of a lower bound of their cost (J ≥ τ ≥ chord /
+//! nodes may rewire it. An edge's duration is the one of least J, or when that edge breaks a
+//! limit or hits an obstacle, the first of `SLOWER` times it that does not. Edges are tried in order of a lower bound of their cost (J ≥ τ ≥ chord /
 //! v_max), so most are never steered.
 //!
 //! One seeded ChaCha8 generator draws every random number: the same seed gives the same plan.
 
-use super::edge::{steer, Edge, State};
+use super::edge::{steer, Edge, State, Vehicle};
 use super::Problem;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -21,10 +22,18 @@ const GAMMA: f64 = 1.0;
 const STEP: f64 = 0.2;
 /// At most this many near nodes are tried.
 const NEAR_MAX: usize = 24;
-/// The probability of sampling the goal.
+/// The probability of trying the goal from its near nodes, and that of sampling a state on the
+/// goal's approach (the uniform samples keep the density bounded below everywhere).
 const GOAL_BIAS: f64 = 0.05;
-/// The goal region: new states this close to the goal (in the unit box) try to reach it.
-const GOAL_REGION: f64 = 0.15;
+/// How far behind the goal an approach sample lies, at most, relative to the workspace.
+const APPROACH: f64 = 0.2;
+/// The slower durations tried when the best edge is not feasible, relative to its duration.
+const SLOWER: [f64; 2] = [1.5, 2.25];
+/// Half the width of the biased headings about the direction from the nearest node.
+const HEADING_SPREAD: f64 = 0.6;
+/// The goal region: new states this close to the goal in the plane (in the unit box, whatever
+/// their heading and speed) try to reach it.
+const GOAL_REGION: f64 = 0.25;
 
 const NONE: usize = usize::MAX;
 
@@ -54,6 +63,8 @@ struct Tree<'p> {
     /// The states in the unit box, for distances.
     scaled: Vec<[f64; 4]>,
     goal: Option<usize>,
+    /// The nodes whose edge to the goal is not feasible or not free.
+    goal_failed: Vec<bool>,
     steered: usize,
 }
 
@@ -99,33 +110,41 @@ impl Tree<'_> {
         (a[0] - b[0]).hypot(a[1] - b[1]) / self.p.limits.v_max
     }
 
-    /// The edge, if it is feasible and collision-free.
+    /// The edge of least J if it is feasible and collision-free; else the first of the slower
+    /// edges (SLOWER times its duration) that is.
     fn connect(&mut self, from: &State, to: &State) -> Option<Edge> {
         self.steered += 1;
         let p = self.p;
-        let e = steer(p.vehicle, p.weights, &p.limits, from, to)?;
-        (e.feasible(p.vehicle, &p.limits) && p.world.edge_free(&e)).then_some(e)
+        let best = steer(p.vehicle, p.weights, &p.limits, from, to)?;
+        let ok = |e: &Edge| e.feasible(p.vehicle, &p.limits) && p.world.edge_free(e);
+        if ok(&best) {
+            return Some(best);
+        }
+        SLOWER
+            .iter()
+            .map(|f| Edge::new(p.vehicle, p.weights, from, to, f * best.duration))
+            .find(ok)
     }
 
     /// The nodes near the scaled state, nearest first (the nearest node at least).
     fn near(&self, at: &[f64; 4]) -> Vec<usize> {
         let n = self.nodes.len() as f64;
         let r = (GAMMA * ((n + 1.0).ln() / (n + 1.0)).powf(0.25)).min(STEP * 1.5);
-        let mut d: Vec<(f64, usize)> = self
-            .scaled
-            .iter()
-            .enumerate()
-            .map(|(i, s)| (Self::distance2(s, at), i))
-            .collect();
+        let mut nearest = (f64::INFINITY, 0);
+        let mut d: Vec<(f64, usize)> = Vec::new();
+        for (i, s) in self.scaled.iter().enumerate() {
+            let d2 = Self::distance2(s, at);
+            if d2 < nearest.0 {
+                nearest = (d2, i);
+            }
+            if d2 <= r * r {
+                d.push((d2, i));
+            }
+        }
         d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut out: Vec<usize> = d
-            .iter()
-            .take(NEAR_MAX)
-            .filter(|(d2, _)| *d2 <= r * r)
-            .map(|&(_, i)| i)
-            .collect();
+        let mut out: Vec<usize> = d.iter().take(NEAR_MAX).map(|&(_, i)| i).collect();
         if out.is_empty() {
-            out.push(d[0].1);
+            out.push(nearest.1);
         }
         out
     }
@@ -184,8 +203,15 @@ impl Tree<'_> {
         }
     }
 
-    /// Tries the exact edge from node `from` to the goal.
+    /// Tries the exact edge from node `from` to the goal (not again once it failed: the edge
+    /// between two fixed states does not change).
     fn try_goal(&mut self, from: usize) {
+        if self.goal_failed.len() <= from {
+            self.goal_failed.resize(self.nodes.len(), false);
+        }
+        if self.goal_failed[from] {
+            return;
+        }
         let goal = self.p.goal;
         let start = self.nodes[from].state;
         if let Some(g) = self.goal {
@@ -194,6 +220,7 @@ impl Tree<'_> {
             }
         }
         let Some(e) = self.connect(&start, &goal) else {
+            self.goal_failed[from] = true;
             return;
         };
         let c = self.nodes[from].cost + e.cost;
@@ -213,6 +240,7 @@ pub fn search(p: &Problem) -> Search {
         nodes: Vec::new(),
         scaled: Vec::new(),
         goal: None,
+        goal_failed: Vec::new(),
         steered: 0,
     };
     tree.add(p.start, NONE, None);
@@ -222,7 +250,7 @@ pub fn search(p: &Problem) -> Search {
     let (v_lo, v_hi) = (p.limits.v_min.max(0.1 * p.limits.v_max), p.limits.v_max);
     tree.try_goal(0);
     for _ in 0..p.iterations {
-        let draw: [f64; 5] = [rng.random(), rng.random(), rng.random(), rng.random(), rng.random()];
+        let draw: [f64; 6] = std::array::from_fn(|_| rng.random());
         if draw[4] < GOAL_BIAS {
             // The goal: improve its parent from the nodes near it.
             let near = tree.near(&goal_scaled);
@@ -237,6 +265,20 @@ pub fn search(p: &Problem) -> Search {
             PI * (2.0 * draw[2] - 1.0),
             sign * (v_lo + draw[3] * (v_hi - v_lo)),
         ];
+        if draw[4] < 2.0 * GOAL_BIAS {
+            // A state on the goal's approach: behind the goal along its heading (a twentieth to
+            // a fifth of the workspace), the heading and speed near the goal's.
+            let g = p.goal;
+            let back = APPROACH * (b[1] - b[0]).max(b[3] - b[2]) * (0.25 + 0.75 * draw[0]);
+            let side = 0.3 * back * (2.0 * draw[1] - 1.0);
+            let (sn, cs) = g[2].sin_cos();
+            state = [
+                g[0] - sign * back * cs - side * sn,
+                g[1] - sign * back * sn + side * cs,
+                g[2] + 0.5 * HEADING_SPREAD * (2.0 * draw[2] - 1.0),
+                (g[3] * (0.7 + 0.6 * draw[3])).clamp(-v_hi, v_hi),
+            ];
+        }
         let mut scaled = tree.scale(&state);
         // Steps no longer than STEP in the plane from the nearest node.
         let nearest = (0..tree.nodes.len())
@@ -246,19 +288,41 @@ pub fn search(p: &Problem) -> Search {
             })
             .unwrap_or(0);
         let from = tree.scaled[nearest];
+        let at = tree.nodes[nearest].state;
         let planar = (scaled[0] - from[0]).hypot(scaled[1] - from[1]);
         if planar > STEP {
             let k = STEP / planar;
-            let at = tree.nodes[nearest].state;
             state[0] = at[0] + k * (state[0] - at[0]);
             state[1] = at[1] + k * (state[1] - at[1]);
-            scaled = tree.scale(&state);
         }
+        // Half of the samples are moved into the nearest node's reachable cone: the point at
+        // the same distance along a circular arc of at most 0.6 times the largest curvature, turned
+        // toward the sample, and the arc's heading there (±HEADING_SPREAD). The other half stay
+        // uniform, so that the density is bounded below everywhere, as RRT* needs; the arcs
+        // make far fewer edges that turn more than the limits allow.
+        if draw[5] < 0.5 && draw[4] >= 2.0 * GOAL_BIAS {
+            let (dx, dy) = (state[0] - at[0], state[1] - at[1]);
+            let d = dx.hypot(dy);
+            let kappa = match p.vehicle {
+                Vehicle::Bicycle { l } => p.limits.turn_max.tan() / l,
+                Vehicle::Unicycle => p.limits.turn_max / at[3].abs().max(1e-9),
+            };
+            let cone = (0.3 * d * kappa).min(0.6);
+            let toward = (sign * dy).atan2(sign * dx) - at[2];
+            let delta = ((toward + PI).rem_euclid(2.0 * PI) - PI).clamp(-cone, cone);
+            let (sn, cs) = (at[2] + delta).sin_cos();
+            state[0] = at[0] + sign * d * cs;
+            state[1] = at[1] + sign * d * sn;
+            state[2] = at[2] + 2.0 * delta + HEADING_SPREAD * 0.25 * (2.0 * draw[2] - 1.0);
+            state[2] = (state[2] + PI).rem_euclid(2.0 * PI) - PI;
+        }
+        scaled = tree.scale(&state);
         if !p.world.free(state[0], state[1]) {
             continue;
         }
         if let Some(id) = tree.extend(state, scaled) {
-            if Tree::distance2(&scaled, &goal_scaled) <= GOAL_REGION * GOAL_REGION {
+            let planar = (scaled[0] - goal_scaled[0]).hypot(scaled[1] - goal_scaled[1]);
+            if planar <= GOAL_REGION {
                 tree.try_goal(id);
             }
         }
