@@ -5,8 +5,12 @@
 //! box (x and y by the bounds, θ by 2π, v by v_max), at most `NEAR_MAX` nodes. A new state within
 //! the goal region tries an exact edge to the goal; the goal is then a node of the tree, and later
 //! nodes may rewire it. An edge's duration is the one of least J, or when that edge breaks a
-//! limit or hits an obstacle, the first of `SLOWER` times it that does not. Edges are tried in order of a lower bound of their cost (J ≥ τ ≥ chord /
-//! v_max), so most are never steered.
+//! limit or hits an obstacle, the first of `SLOWER` times it that does not. Edges are tried in
+//! order of a lower bound of their cost (J ≥ τ ≥ chord / v_max), so most are never steered.
+//!
+//! Samples: half uniform in (x, y, θ, v) (the density stays bounded below everywhere, as RRT*
+//! needs), the rest in the nearest node's reachable cone or on the goal's approach, where far
+//! fewer edges turn more than the limits allow.
 //!
 //! One seeded ChaCha8 generator draws every random number: the same seed gives the same plan.
 
@@ -29,7 +33,8 @@ const GOAL_BIAS: f64 = 0.05;
 const APPROACH: f64 = 0.2;
 /// The slower durations tried when the best edge is not feasible, relative to its duration.
 const SLOWER: [f64; 2] = [1.5, 2.25];
-/// Half the width of the biased headings about the direction from the nearest node.
+/// Half the width of the headings of the goal's approach samples (half of it) and of the cone
+/// samples (a quarter of it) about their arcs' headings.
 const HEADING_SPREAD: f64 = 0.6;
 /// The goal region: new states this close to the goal in the plane (in the unit box, whatever
 /// their heading and speed) try to reach it.
@@ -296,10 +301,9 @@ pub fn search(p: &Problem) -> Search {
             state[1] = at[1] + k * (state[1] - at[1]);
         }
         // Half of the samples are moved into the nearest node's reachable cone: the point at
-        // the same distance along a circular arc of at most 0.6 times the largest curvature, turned
-        // toward the sample, and the arc's heading there (±HEADING_SPREAD). The other half stay
-        // uniform, so that the density is bounded below everywhere, as RRT* needs; the arcs
-        // make far fewer edges that turn more than the limits allow.
+        // the same distance along a circular arc of at most 0.6 times the largest curvature,
+        // turned toward the sample, with the arc's heading there (± a quarter of
+        // HEADING_SPREAD).
         if draw[5] < 0.5 && draw[4] >= 2.0 * GOAL_BIAS {
             let (dx, dy) = (state[0] - at[0], state[1] - at[1]);
             let d = dx.hypot(dy);
