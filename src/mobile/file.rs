@@ -16,7 +16,9 @@
 
 use super::constraints::Pfaffian;
 use crate::expr::{parse, Expr, Symbol};
-use crate::model::file::{error_at, float_rational, parse_toml, read_source, suggestion};
+use crate::model::file::{
+    error_at, first_unknown_key, float_rational, parse_toml, read_source, unknown_key,
+};
 use crate::model::{ModelError, ModelErrorKind};
 use toml_edit::{Item, TableLike, Value};
 
@@ -36,26 +38,10 @@ impl Reader<'_> {
     }
 
     fn check_keys(&self, t: &dyn TableLike, known: &[&str], path: &str) -> Result<()> {
-        for (k, item) in t.iter() {
-            if !known.contains(&k) {
-                let at = t
-                    .key(k)
-                    .and_then(|key| key.span())
-                    .or_else(|| item.span())
-                    .map_or(0, |s| s.start);
-                let full = if path.is_empty() {
-                    k.to_string()
-                } else {
-                    format!("{path}.{k}")
-                };
-                let kind = ModelErrorKind::UnknownKey {
-                    key: k.to_string(),
-                    suggestion: suggestion(k, known).map(str::to_string),
-                };
-                return Err(self.error(at, &full, kind));
-            }
+        match first_unknown_key(t, known, path) {
+            None => Ok(()),
+            Some((k, at, full)) => Err(self.error(at, &full, unknown_key(k, known))),
         }
-        Ok(())
     }
 
     fn strings(&self, item: &Item, key: &str) -> Result<Vec<(String, usize)>> {

@@ -21,7 +21,7 @@
 
 use super::world::{Bounds, Obstacle};
 use crate::expr::{parse, Evaluator};
-use crate::model::file::{error_at, parse_toml, read_source, suggestion};
+use crate::model::file::{error_at, first_unknown_key, parse_toml, read_source, unknown_key};
 use crate::model::{ModelError, ModelErrorKind};
 use std::path::Path;
 use toml_edit::{Item, TableLike, Value};
@@ -62,37 +62,20 @@ impl Reader<'_> {
     }
 
     fn check_keys(&self, t: &dyn TableLike, known: &[&str], path: &str) -> Result<()> {
-        for (k, item) in t.iter() {
-            if known.contains(&k) {
-                continue;
-            }
-            let at = t
-                .key(k)
-                .and_then(|key| key.span())
-                .or_else(|| item.span())
-                .map_or(0, |s| s.start);
-            let full = if path.is_empty() {
-                k.to_string()
-            } else {
-                format!("{path}.{k}")
-            };
-            let other = if self.turn == "phi" { "omega" } else { "phi" };
-            if k.contains(other) {
-                let theirs = if other == "phi" { "bicycle" } else { "unicycle" };
-                let own = k.replace(other, self.turn);
-                return Err(self.error(
-                    at,
-                    &full,
-                    format!("`{k}` is the {theirs}'s; this model's key is `{own}`"),
-                ));
-            }
-            let kind = ModelErrorKind::UnknownKey {
-                key: k.to_string(),
-                suggestion: suggestion(k, known).map(str::to_string),
-            };
-            return Err(self.error(at, &full, kind));
+        let Some((k, at, full)) = first_unknown_key(t, known, path) else {
+            return Ok(());
+        };
+        let other = if self.turn == "phi" { "omega" } else { "phi" };
+        if k.contains(other) {
+            let theirs = if other == "phi" { "bicycle" } else { "unicycle" };
+            let own = k.replace(other, self.turn);
+            return Err(self.error(
+                at,
+                &full,
+                format!("`{k}` is the {theirs}'s; this model's key is `{own}`"),
+            ));
         }
-        Ok(())
+        Err(self.error(at, &full, unknown_key(k, known)))
     }
 
     fn number_value(&self, v: &Value, key: &str) -> Result<f64> {
