@@ -30,7 +30,11 @@ fn bench(c: &mut Criterion) {
     g.bench_function("forest_20_obstacles_5000_iterations", |b| {
         b.iter(|| black_box(plan(black_box(&forest)).unwrap().found))
     });
-    let wall = problem("examples/mobile/circle_and_wall.toml", [10.0, 0.0, 0.0, 1.0], 3000);
+    let wall = problem(
+        "examples/mobile/circle_and_wall.toml",
+        [10.0, 0.0, 0.0, 1.0],
+        3000,
+    );
     g.bench_function("circle_and_wall_3000_iterations", |b| {
         b.iter(|| black_box(plan(black_box(&wall)).unwrap().found))
     });

@@ -89,7 +89,11 @@ pub fn plan_svg(p: &Plan) -> Result<String, String> {
                 p.segments.len(),
                 p.nodes
             ),
-            None => format!("{}: no path found, {} nodes", p.problem.vehicle.name(), p.nodes),
+            None => format!(
+                "{}: no path found, {} nodes",
+                p.problem.vehicle.name(),
+                p.nodes
+            ),
         };
         let mut chart = plane(&root, &caption, b)?;
         for o in &p.problem.world.obstacles {
@@ -103,7 +107,10 @@ pub fn plan_svg(p: &Plan) -> Result<String, String> {
                 Obstacle::Polygon { points } => points.iter().map(|q| (q[0], q[1])).collect(),
             };
             chart
-                .draw_series(std::iter::once(Polygon::new(points, OBSTACLE.mix(0.6).filled())))
+                .draw_series(std::iter::once(Polygon::new(
+                    points,
+                    OBSTACLE.mix(0.6).filled(),
+                )))
                 .map_err(err)?;
         }
         let vehicle = p.problem.vehicle;
@@ -126,11 +133,8 @@ pub fn plan_svg(p: &Plan) -> Result<String, String> {
                 .map_err(err)?;
         }
         let len = 0.025 * (b[1] - b[0]).max(b[3] - b[2]);
-        let arrows: Vec<(f64, f64, f64)> = p
-            .samples(4)
-            .iter()
-            .map(|r| (r[1], r[2], r[3]))
-            .collect();
+        let arrows: Vec<(f64, f64, f64)> =
+            p.samples(4).iter().map(|r| (r[1], r[2], r[3])).collect();
         headings(&mut chart, &arrows, len)?;
         let s = p.problem.start;
         let g = p.problem.goal;
@@ -148,8 +152,13 @@ pub fn plan_svg(p: &Plan) -> Result<String, String> {
 /// The flat trajectory: the path (blue) with heading arrows (red), the start and the end.
 pub fn flat_svg(p: &FlatPlan) -> Result<String, String> {
     let n = 200;
-    let samples: Vec<_> = (0..=n).map(|k| p.sample(p.tf * k as f64 / n as f64)).collect();
-    let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
+    let samples: Vec<_> = (0..=n)
+        .map(|k| p.sample(p.tf * k as f64 / n as f64))
+        .collect();
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
     for s in &samples {
         lo = (lo.0.min(s.x), lo.1.min(s.y));
         hi = (hi.0.max(s.x), hi.1.max(s.y));
@@ -237,9 +246,12 @@ pub fn bode_svg(d: &Design) -> Result<String, String> {
             .y_desc("|L_f| (dB)")
             .draw()
             .map_err(err)?;
-        mag.draw_series(LineSeries::new(rows.iter().map(|r| (r.0, r.1)), PATH.stroke_width(2)))
-            .map_err(err)?
-            .label("|L_f(jω)|");
+        mag.draw_series(LineSeries::new(
+            rows.iter().map(|r| (r.0, r.1)),
+            PATH.stroke_width(2),
+        ))
+        .map_err(err)?
+        .label("|L_f(jω)|");
         mag.draw_series(LineSeries::new([(lo, 0.0), (hi, 0.0)], BLACK.mix(0.5)))
             .map_err(err)?;
         mag.draw_series([Circle::new((wc, 0.0), 5, HEADING.filled())])
@@ -263,14 +275,23 @@ pub fn bode_svg(d: &Design) -> Result<String, String> {
             .draw()
             .map_err(err)?;
         phase
-            .draw_series(LineSeries::new(rows.iter().map(|r| (r.0, r.2)), PATH.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                rows.iter().map(|r| (r.0, r.2)),
+                PATH.stroke_width(2),
+            ))
             .map_err(err)?;
         phase
-            .draw_series(LineSeries::new([(lo, -180.0), (hi, -180.0)], BLACK.mix(0.5)))
+            .draw_series(LineSeries::new(
+                [(lo, -180.0), (hi, -180.0)],
+                BLACK.mix(0.5),
+            ))
             .map_err(err)?;
         let at = d.phase_margin - 180.0;
         phase
-            .draw_series(LineSeries::new([(wc, -180.0), (wc, at)], HEADING.stroke_width(3)))
+            .draw_series(LineSeries::new(
+                [(wc, -180.0), (wc, at)],
+                HEADING.stroke_width(3),
+            ))
             .map_err(err)?;
         phase
             .draw_series([Text::new(

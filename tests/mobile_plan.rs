@@ -14,6 +14,24 @@ mod generated {
     include!("generated/bicycle_plan.rs");
 }
 
+/// `denavit mobile plan --start START --goal GOAL --obstacles FILE` and more arguments.
+fn plan_cli(start: &str, goal: &str, file: &str, more: &[&str]) -> (bool, String, String) {
+    let mut args = vec![
+        "mobile",
+        "plan",
+        "--start",
+        start,
+        "--goal",
+        goal,
+        "--obstacles",
+        file,
+    ];
+    args.extend_from_slice(more);
+    denavit(&args)
+}
+
+const WALL: &str = "examples/mobile/circle_and_wall.toml";
+
 const START: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
 const GOAL: [f64; 4] = [10.0, 0.0, 0.0, 1.0];
 
@@ -49,8 +67,14 @@ fn assert_edges_valid(p: &Plan, edges: &[denavit::mobile::plan::Edge]) {
                 assert!(!o.contains(q.x, q.y), "edge {k} enters {o:?} at t = {t}");
             }
             assert!(q.v > 0.0, "edge {k} stops or reverses at t = {t}: {q:?}");
-            assert!(q.v.abs() <= pr.limits.v_max * (1.0 + 1e-9), "edge {k}: {q:?}");
-            assert!(q.turn.abs() <= pr.limits.turn_max * (1.0 + 1e-9), "edge {k}: {q:?}");
+            assert!(
+                q.v.abs() <= pr.limits.v_max * (1.0 + 1e-9),
+                "edge {k}: {q:?}"
+            );
+            assert!(
+                q.turn.abs() <= pr.limits.turn_max * (1.0 + 1e-9),
+                "edge {k}: {q:?}"
+            );
         }
     }
 }
@@ -64,7 +88,11 @@ fn a_plan_around_a_circle_and_a_wall() {
     // The path's ends are the start and the goal, and the segments join exactly.
     let rows = p.samples(50);
     let (first, last) = (rows[0], rows[rows.len() - 1]);
-    for (got, want) in first[1..5].iter().zip(&START).chain(last[1..5].iter().zip(&GOAL)) {
+    for (got, want) in first[1..5]
+        .iter()
+        .zip(&START)
+        .chain(last[1..5].iter().zip(&GOAL))
+    {
         assert!((got - want).abs() <= 1e-9, "{got} vs {want}");
     }
     for w in p.segments.windows(2) {
@@ -100,9 +128,8 @@ fn the_bicycle_driven_by_the_recovered_inputs_reaches_the_goal() {
         };
         let n = 4000;
         let h = e.duration / n as f64;
-        let add = |s: [f64; 3], d: [f64; 3], c: f64| {
-            [s[0] + c * d[0], s[1] + c * d[1], s[2] + c * d[2]]
-        };
+        let add =
+            |s: [f64; 3], d: [f64; 3], c: f64| [s[0] + c * d[0], s[1] + c * d[1], s[2] + c * d[2]];
         for k in 0..n {
             let t = k as f64 * h;
             let k1 = f(s, t);
@@ -147,7 +174,7 @@ fn the_same_seed_gives_the_same_plan_byte_for_byte() {
             "--goal",
             "10,0,0,1",
             "--obstacles",
-            "examples/mobile/circle_and_wall.toml",
+            WALL,
             "--iterations",
             "3000",
             "--seed",
@@ -183,7 +210,10 @@ fn the_same_seed_gives_the_same_plan_byte_for_byte() {
     let samples = v["samples"].as_array().unwrap();
     assert!(samples.iter().all(|r| r.as_array().unwrap().len() == 6));
     let last = samples.last().unwrap();
-    let total: f64 = segments.iter().map(|s| s["duration"].as_f64().unwrap()).sum();
+    let total: f64 = segments
+        .iter()
+        .map(|s| s["duration"].as_f64().unwrap())
+        .sum();
     assert!((last[0].as_f64().unwrap() - total).abs() < 1e-9);
     assert!((last[1].as_f64().unwrap() - 10.0).abs() < 1e-9);
     let cost: f64 = segments.iter().map(|s| s["cost"].as_f64().unwrap()).sum();
@@ -193,21 +223,20 @@ fn the_same_seed_gives_the_same_plan_byte_for_byte() {
 #[test]
 fn impossible_problems_are_clear_errors_and_no_path_is_reported() {
     let bad = |start: &str, goal: &str, needle: &str| {
-        let (ok, out, err) = denavit(&[
-            "mobile",
-            "plan",
-            "--start",
-            start,
-            "--goal",
-            goal,
-            "--obstacles",
-            "examples/mobile/circle_and_wall.toml",
-        ]);
+        let (ok, out, err) = plan_cli(start, goal, WALL, &[]);
         assert!(!ok && out.is_empty(), "{out}");
         assert!(err.contains(needle), "{err}");
     };
-    bad("0,0,0,1", "3,0.5,0,1", "the goal (3, 0.5, 0, 1) is inside obstacle 1");
-    bad("-5,0,0,1", "10,0,0,1", "the start (-5, 0, 0, 1) is outside the bounds");
+    bad(
+        "0,0,0,1",
+        "3,0.5,0,1",
+        "the goal (3, 0.5, 0, 1) is inside obstacle 1",
+    );
+    bad(
+        "-5,0,0,1",
+        "10,0,0,1",
+        "the start (-5, 0, 0, 1) is outside the bounds",
+    );
     bad("0,0,0,1", "10,0,0,-1", "opposite signs");
     bad("0,0,0,0", "10,0,0,1", "the start's speed is 0");
     bad("0,0,0,5", "10,0,0,1", "outside the limits");
@@ -221,20 +250,9 @@ fn impossible_problems_are_clear_errors_and_no_path_is_reported() {
     )
     .unwrap();
     let out = dir.join("plan.rs");
-    let (ok, text, err) = denavit(&[
-        "mobile",
-        "plan",
-        "--start",
-        "0,0,0,1",
-        "--goal",
-        "10,0,0,1",
-        "--obstacles",
-        f.to_str().unwrap(),
-        "--iterations",
-        "300",
-        "--emit-rust",
-        out.to_str().unwrap(),
-    ]);
+    let blocked = f.to_str().unwrap();
+    let emit = ["--iterations", "300", "--emit-rust", out.to_str().unwrap()];
+    let (ok, text, err) = plan_cli("0,0,0,1", "10,0,0,1", blocked, &emit);
     assert!(ok, "{err}");
     assert!(text.contains("no path found in 300 iterations"), "{text}");
     assert!(err.contains("no path found") && !out.exists(), "{err}");
@@ -250,21 +268,18 @@ fn impossible_problems_are_clear_errors_and_no_path_is_reported() {
         "--iterations",
         "300",
     ]);
-    assert_eq!((v["found"].as_bool(), v["cost"].is_null()), (Some(false), true));
+    assert_eq!(
+        (v["found"].as_bool(), v["cost"].is_null()),
+        (Some(false), true)
+    );
     assert_eq!(v["segments"], serde_json::json!([]));
     // A file error names the place.
     std::fs::write(&f, "[[obstacle]]\ncenter = [1, 2]\nradius = 0\n").unwrap();
-    let (ok, _, err) = denavit(&[
-        "mobile",
-        "plan",
-        "--start",
-        "0,0,0,1",
-        "--goal",
-        "10,0,0,1",
-        "--obstacles",
-        f.to_str().unwrap(),
-    ]);
-    assert!(!ok && err.contains("blocked.toml:3:10: `obstacle[1].radius`"), "{err}");
+    let (ok, _, err) = plan_cli("0,0,0,1", "10,0,0,1", blocked, &[]);
+    assert!(
+        !ok && err.contains("blocked.toml:3:10: `obstacle[1].radius`"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -286,7 +301,10 @@ fn the_generated_plan_is_up_to_date_and_samples_as_the_library() {
         let got = g.sample(t);
         let want = [want.x, want.y, want.theta, want.v, want.turn];
         for i in 0..5 {
-            assert!((got[i] - want[i]).abs() < 1e-12, "t = {t}, {i}: {got:?} vs {want:?}");
+            assert!(
+                (got[i] - want[i]).abs() < 1e-12,
+                "t = {t}, {i}: {got:?} vs {want:?}"
+            );
         }
     }
 }
@@ -309,7 +327,10 @@ fn svg_elements(path: &std::path::Path) -> std::collections::BTreeMap<String, us
 }
 
 fn caption(count: &std::collections::BTreeMap<String, usize>) -> &str {
-    count.keys().find_map(|k| k.strip_prefix("text:")).unwrap_or("")
+    count
+        .keys()
+        .find_map(|k| k.strip_prefix("text:"))
+        .unwrap_or("")
 }
 
 #[test]
@@ -317,18 +338,12 @@ fn the_pictures_parse_and_hold_what_they_show() {
     let dir = std::env::temp_dir().join(format!("denavit-plots-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let plan_svg = dir.join("plan.svg");
-    let (ok, out, err) = denavit(&[
-        "mobile",
-        "plan",
-        "--start",
+    let (ok, out, err) = plan_cli(
         "0,0,0,1",
-        "--goal",
         "10,0,0,1",
-        "--obstacles",
-        "examples/mobile/circle_and_wall.toml",
-        "--plot",
-        plan_svg.to_str().unwrap(),
-    ]);
+        WALL,
+        &["--plot", plan_svg.to_str().unwrap()],
+    );
     assert!(ok, "{err}");
     let nodes: usize = out
         .split(" nodes")
@@ -345,12 +360,23 @@ fn the_pictures_parse_and_hold_what_they_show() {
     assert!(caption(&c).contains("bicycle plan:"), "{c:?}");
     let flat_svg = dir.join("flat.svg");
     let (ok, _, err) = denavit(&[
-        "mobile", "flat", "--qi", "0,0,0,1", "--qf", "4,3,pi/2,1", "--tf", "5", "--plot",
+        "mobile",
+        "flat",
+        "--qi",
+        "0,0,0,1",
+        "--qf",
+        "4,3,pi/2,1",
+        "--tf",
+        "5",
+        "--plot",
         flat_svg.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
     let c = svg_elements(&flat_svg);
-    assert!(c["polyline"] >= 1 && c["polygon"] >= 10 && c["circle"] == 2, "{c:?}");
+    assert!(
+        c["polyline"] >= 1 && c["polygon"] >= 10 && c["circle"] == 2,
+        "{c:?}"
+    );
     assert!(caption(&c).contains("bicycle flat trajectory"), "{c:?}");
     let bode_svg = dir.join("bode.svg");
     let (ok, _, err) = denavit(&[

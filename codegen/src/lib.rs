@@ -10,17 +10,19 @@ mod emit;
 mod ir;
 mod lanes;
 mod lower;
+mod names;
 mod plain;
 mod share;
 mod trig;
 mod write;
 
 pub use emit::{
-    camel_case, generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input,
-    Output, RobotCode, Stats,
+    generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input, Output, RobotCode,
+    Stats,
 };
 pub use ir::{Graph, NodeId, Op, Power};
 pub use lanes::{LaneOp, LaneRead, Lanes};
+pub use names::camel_case;
 pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
 pub use share::{operation_count, operation_count_with_lanes};
 pub use write::{write_if_changed, WriteOutcome};

@@ -181,8 +181,14 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
                     Format::Json => out::flat_json(&plan),
                 },
             };
-            let source = emit_rust.as_ref().map(|_| flat_source(&model)).transpose()?;
-            let picture = plot.as_ref().map(|_| crate::plot::flat_svg(&plan)).transpose()?;
+            let source = emit_rust
+                .as_ref()
+                .map(|_| flat_source(&model))
+                .transpose()?;
+            let picture = plot
+                .as_ref()
+                .map(|_| crate::plot::flat_svg(&plan))
+                .transpose()?;
             for (path, content) in [(emit_rust, source), (plot, picture)] {
                 if let (Some(path), Some(content)) = (path, content) {
                     write_if_changed(&path, &content)
@@ -238,7 +244,10 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
                 Format::Json => plan_out::plan_json(&p),
                 Format::Latex => return Err("mobile plan prints text or json".into()),
             };
-            let picture = plot.as_ref().map(|_| crate::plot::plan_svg(&p)).transpose()?;
+            let picture = plot
+                .as_ref()
+                .map(|_| crate::plot::plan_svg(&p))
+                .transpose()?;
             let source = emit_rust.as_ref().and_then(|_| plan_source(&p));
             if let (Some(path), Some(svg)) = (&plot, picture) {
                 write_if_changed(path, &svg)

@@ -13,9 +13,11 @@
 mod body;
 mod geometric;
 mod inertial;
+mod keys;
 mod values;
 
 pub use inertial::inertia_semidefinite;
+pub(crate) use keys::{first_unknown_key, suggestion, unknown_key};
 pub use values::float_rational;
 use values::{start, value_type};
 
@@ -558,40 +560,6 @@ impl Reader<'_> {
         }
         span.start
     }
-}
-
-/// The first key of `t` that is not one of `known` (for the readers that walk `toml_edit`
-/// tables themselves): the key, its byte offset, and its dotted path under `path`.
-pub(crate) fn first_unknown_key<'t>(
-    t: &'t dyn toml_edit::TableLike,
-    known: &[&str],
-    path: &str,
-) -> Option<(&'t str, usize, String)> {
-    let (k, item) = t.iter().find(|(k, _)| !known.contains(k))?;
-    let at = t
-        .key(k)
-        .and_then(|key| key.span())
-        .or_else(|| item.span())
-        .map_or(0, |s| s.start);
-    let full = if path.is_empty() {
-        k.to_string()
-    } else {
-        format!("{path}.{k}")
-    };
-    Some((k, at, full))
-}
-
-/// The error of an unknown key, with the closest known one.
-pub(crate) fn unknown_key(key: &str, known: &[&str]) -> ModelErrorKind {
-    ModelErrorKind::UnknownKey {
-        key: key.to_string(),
-        suggestion: suggestion(key, known).map(str::to_string),
-    }
-}
-
-/// The closest known key (see `crate::suggest`).
-pub(crate) fn suggestion<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
-    crate::suggest::closest(key, known.iter().copied(), false)
 }
 
 /// A `ModelError` at byte `offset` of `source`, with a 1-based line and column (in characters).

@@ -59,7 +59,10 @@ pub fn plan_text(p: &Plan) -> String {
         p.duration(),
         cost
     );
-    let _ = writeln!(out, "segment  duration     cost         from (x, y, theta, v) -> to");
+    let _ = writeln!(
+        out,
+        "segment  duration     cost         from (x, y, theta, v) -> to"
+    );
     for (k, e) in p.segments.iter().enumerate() {
         let s = |s: &[f64; 4]| format!("({:.4}, {:.4}, {:.4}, {:.4})", s[0], s[1], s[2], s[3]);
         let _ = writeln!(

@@ -31,10 +31,7 @@ pub fn plan_source(plan: &Plan) -> Option<String> {
             "φ = atan(ℓ(ẋÿ − ẏẍ)/v³), the steering angle",
             format!("(({}) * c / (v * p)).atan()", lit(l)),
         ),
-        Vehicle::Unicycle => (
-            "ω = (ẋÿ − ẏẍ)/v², the turning rate",
-            "c / p".to_string(),
-        ),
+        Vehicle::Unicycle => ("ω = (ẋÿ − ẏẍ)/v², the turning rate", "c / p".to_string()),
     };
     let cost = plan.cost.unwrap_or(f64::NAN);
     Some(format!(

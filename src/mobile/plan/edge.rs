@@ -138,13 +138,7 @@ pub fn cubics(from: &State, to: &State, tau: f64) -> ([f64; 4], [f64; 4]) {
 
 impl Edge {
     /// The edge of duration τ (its cost evaluated).
-    pub fn new(
-        vehicle: Vehicle,
-        weights: Weights,
-        from: &State,
-        to: &State,
-        tau: f64,
-    ) -> Edge {
+    pub fn new(vehicle: Vehicle, weights: Weights, from: &State, to: &State, tau: f64) -> Edge {
         let mut e = Edge::between(from, to, &Ends::new(from, to), tau);
         e.cost = e.integrate(vehicle, weights, &GAUSS_12);
         e
@@ -344,7 +338,11 @@ pub fn steer(
             e2 = at(&l, &h, 1.0 - golden);
         }
     }
-    let (a, b, c) = if e1.cost < e2.cost { (l, e1, e2) } else { (e1, e2, h) };
+    let (a, b, c) = if e1.cost < e2.cost {
+        (l, e1, e2)
+    } else {
+        (e1, e2, h)
+    };
     let (x0, x1, x2) = (a.duration, b.duration, c.duration);
     let (f0, f1, f2) = (a.cost, b.cost, c.cost);
     let den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
@@ -414,7 +412,10 @@ mod tests {
         let scan = (1..=10_000)
             .map(|k| Edge::new(BIKE, W, &from, &to, 2.0 + 1e-4 * k as f64).cost)
             .fold(f64::INFINITY, f64::min);
-        assert!(e.cost < 3.0 && (e.cost - scan).abs() < 1e-6, "{e:?} vs {scan}");
+        assert!(
+            e.cost < 3.0 && (e.cost - scan).abs() < 1e-6,
+            "{e:?} vs {scan}"
+        );
         assert!(e.feasible(BIKE, &limits));
         // The cost of an edge is the integral: a finer rule agrees.
         let e = Edge::new(BIKE, W, &[0.0, 0.0, 0.0, 1.0], &[3.0, 2.0, 1.0, 1.5], 3.5);
@@ -430,7 +431,11 @@ mod tests {
                 h / 6.0 * (f(t) + 4.0 * f(t + 0.5 * h) + f(t + h))
             })
             .sum();
-        assert!((simpson - e.cost).abs() < 1e-8 * simpson, "{simpson} vs {}", e.cost);
+        assert!(
+            (simpson - e.cost).abs() < 1e-8 * simpson,
+            "{simpson} vs {}",
+            e.cost
+        );
     }
 
     #[test]
@@ -460,7 +465,13 @@ mod tests {
         let e = Edge::new(BIKE, W, &[0.0, 0.0, 0.0, 1.0], &[0.0, 0.0, 0.0, 1.0], 2.0);
         assert!(!e.feasible(BIKE, &loose));
         // The speed limit: a fast middle.
-        let e = Edge::new(Vehicle::Unicycle, W, &[0.0, 0.0, 0.0, 1.0], &[6.0, 0.0, 0.0, 1.0], 2.0);
+        let e = Edge::new(
+            Vehicle::Unicycle,
+            W,
+            &[0.0, 0.0, 0.0, 1.0],
+            &[6.0, 0.0, 0.0, 1.0],
+            2.0,
+        );
         let vmax = e.at(Vehicle::Unicycle, 1.0).v;
         let speed = |v_max| Limits {
             v_max,

@@ -67,7 +67,11 @@ impl Reader<'_> {
         };
         let other = if self.turn == "phi" { "omega" } else { "phi" };
         if k.contains(other) {
-            let theirs = if other == "phi" { "bicycle" } else { "unicycle" };
+            let theirs = if other == "phi" {
+                "bicycle"
+            } else {
+                "unicycle"
+            };
             let own = k.replace(other, self.turn);
             return Err(self.error(
                 at,
@@ -84,10 +88,11 @@ impl Reader<'_> {
             Value::Integer(i) => *i.value() as f64,
             Value::Float(f) => *f.value(),
             Value::String(s) => {
-                let e = parse(s.value()).map_err(|e| self.error(start, key, e.describe(s.value())))?;
-                Evaluator::new([]).eval(e).map_err(|u| {
-                    self.error(start, key, format!("`{}` has no value here", u.0))
-                })?
+                let e =
+                    parse(s.value()).map_err(|e| self.error(start, key, e.describe(s.value())))?;
+                Evaluator::new([])
+                    .eval(e)
+                    .map_err(|u| self.error(start, key, format!("`{}` has no value here", u.0)))?
             }
             _ => {
                 return Err(self.error(
@@ -191,7 +196,9 @@ impl Reader<'_> {
         if let Some(b) = top.get("bounds") {
             let v = match b.as_value() {
                 Some(v) => self.numbers(v, "bounds", Some(4))?,
-                None => return Err(self.error(at(b), "bounds", "expected [xmin, xmax, ymin, ymax]")),
+                None => {
+                    return Err(self.error(at(b), "bounds", "expected [xmin, xmax, ymin, ymax]"))
+                }
             };
             if !(v[0] < v[1] && v[2] < v[3]) {
                 return Err(self.error(
@@ -244,7 +251,11 @@ impl Reader<'_> {
                 if let Some(v) = t.get(k) {
                     let x = self.number(v, &format!("cost.{k}"))?;
                     if x < 0.0 {
-                        return Err(self.error(at(v), &format!("cost.{k}"), "must not be negative"));
+                        return Err(self.error(
+                            at(v),
+                            &format!("cost.{k}"),
+                            "must not be negative",
+                        ));
                     }
                     *slot = Some(x);
                 }
@@ -285,18 +296,34 @@ mod tests {
 
     #[test]
     fn errors_name_the_line_and_key() {
-        let e = |src: &str, model: &str| parse_obstacles(src, "o.toml", model).unwrap_err().to_string();
+        let e = |src: &str, model: &str| {
+            parse_obstacles(src, "o.toml", model)
+                .unwrap_err()
+                .to_string()
+        };
         let s = e("[[obstacle]]\ncenter = [1, 2]\nradius = -1\n", "bicycle");
-        assert!(s.starts_with("o.toml:3:10: `obstacle[1].radius`: must be positive"), "{s}");
+        assert!(
+            s.starts_with("o.toml:3:10: `obstacle[1].radius`: must be positive"),
+            "{s}"
+        );
         let s = e("[[obstacle]]\ncentre = [1, 2]\nradius = 1\n", "bicycle");
-        assert!(s.contains("`obstacle[1].centre`") && s.contains("did you mean `center`?"), "{s}");
+        assert!(
+            s.contains("`obstacle[1].centre`") && s.contains("did you mean `center`?"),
+            "{s}"
+        );
         let s = e("[limits]\nomega_max = 1\n", "bicycle");
-        assert!(s.contains("o.toml:2:1") && s.contains("this model's key is `phi_max`"), "{s}");
+        assert!(
+            s.contains("o.toml:2:1") && s.contains("this model's key is `phi_max`"),
+            "{s}"
+        );
         let s = e("[[obstacle]]\npoints = [[0, 0], [1, 1]]\n", "unicycle");
         assert!(s.contains("at least 3 points"), "{s}");
         let s = e("bounds = [1, 0, 0, 1]\n", "unicycle");
         assert!(s.starts_with("o.toml:1:10: `bounds`"), "{s}");
-        let s = e("[[obstacle]]\ncenter = [1, \"x\"]\nradius = 1\n", "unicycle");
+        let s = e(
+            "[[obstacle]]\ncenter = [1, \"x\"]\nradius = 1\n",
+            "unicycle",
+        );
         assert!(s.contains("`x` has no value"), "{s}");
     }
 }

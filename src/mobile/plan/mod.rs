@@ -66,7 +66,12 @@ pub fn default_bounds(start: &State, goal: &State, obstacles: &[Obstacle]) -> Bo
     ];
     for o in obstacles {
         let c = o.bounding_box();
-        b = [b[0].min(c[0]), b[1].max(c[1]), b[2].min(c[2]), b[3].max(c[3])];
+        b = [
+            b[0].min(c[0]),
+            b[1].max(c[1]),
+            b[2].min(c[2]),
+            b[3].max(c[3]),
+        ];
     }
     let pad = (0.25 * (b[1] - b[0]).max(b[3] - b[2])).max(1.0);
     [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad]

@@ -220,7 +220,10 @@ mod tests {
         assert!(!positive_on(&[0.99, -2.0, 1.0], 3.0));
         let r = roots_on(&[0.99, -2.0, 1.0], 3.0).unwrap();
         assert_eq!(r.len(), 2);
-        assert!((r[0] - 0.9).abs() < 1e-12 && (r[1] - 1.1).abs() < 1e-12, "{r:?}");
+        assert!(
+            (r[0] - 0.9).abs() < 1e-12 && (r[1] - 1.1).abs() < 1e-12,
+            "{r:?}"
+        );
         // A tangency is not positive, and is a root.
         assert!(!positive_on(&[1.0, -2.0, 1.0], 3.0));
         let r = roots_on(&[1.0, -2.0, 1.0], 3.0).unwrap();

@@ -159,7 +159,12 @@ impl Tree<'_> {
         let near = self.near(&scaled);
         let mut order: Vec<(f64, usize)> = near
             .iter()
-            .map(|&i| (self.nodes[i].cost + self.lower_bound(&self.nodes[i].state, &state), i))
+            .map(|&i| {
+                (
+                    self.nodes[i].cost + self.lower_bound(&self.nodes[i].state, &state),
+                    i,
+                )
+            })
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut best: Option<(f64, usize, Edge)> = None;
@@ -220,7 +225,9 @@ impl Tree<'_> {
         let goal = self.p.goal;
         let start = self.nodes[from].state;
         if let Some(g) = self.goal {
-            if from == g || self.nodes[from].cost + self.lower_bound(&start, &goal) >= self.nodes[g].cost {
+            if from == g
+                || self.nodes[from].cost + self.lower_bound(&start, &goal) >= self.nodes[g].cost
+            {
                 return;
             }
         }

@@ -14,9 +14,14 @@ use super::poly::{bernstein, combine, mul, positive_on, roots_on};
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Obstacle {
-    Circle { center: [f64; 2], radius: f64 },
+    Circle {
+        center: [f64; 2],
+        radius: f64,
+    },
     /// The vertices in order (either orientation; not necessarily convex).
-    Polygon { points: Vec<[f64; 2]> },
+    Polygon {
+        points: Vec<[f64; 2]>,
+    },
 }
 
 /// xmin, xmax, ymin, ymax.
@@ -40,8 +45,20 @@ impl Obstacle {
                 center[1] + radius,
             ],
             Obstacle::Polygon { points } => points.iter().fold(
-                [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY],
-                |b, p| [b[0].min(p[0]), b[1].max(p[0]), b[2].min(p[1]), b[3].max(p[1])],
+                [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                |b, p| {
+                    [
+                        b[0].min(p[0]),
+                        b[1].max(p[0]),
+                        b[2].min(p[1]),
+                        b[3].max(p[1]),
+                    ]
+                },
             ),
         }
     }
@@ -49,9 +66,7 @@ impl Obstacle {
     /// The point is inside or on the boundary.
     pub fn contains(&self, x: f64, y: f64) -> bool {
         match self {
-            Obstacle::Circle { center, radius } => {
-                (x - center[0]).hypot(y - center[1]) <= *radius
-            }
+            Obstacle::Circle { center, radius } => (x - center[0]).hypot(y - center[1]) <= *radius,
             Obstacle::Polygon { points } => {
                 let n = points.len();
                 let mut inside = false;
@@ -154,7 +169,12 @@ fn hits(o: &Obstacle, e: &Edge) -> bool {
                 let (p, q) = (points[i], points[(i + 1) % n]);
                 let (sx, sy) = (q[0] - p[0], q[1] - p[1]);
                 // n·(z − p) with n = (−s_y, s_x), and the position along the side.
-                let line = combine(-sy, &combine(1.0, &e.a, -1.0, &[p[0]]), sx, &combine(1.0, &e.b, -1.0, &[p[1]]));
+                let line = combine(
+                    -sy,
+                    &combine(1.0, &e.a, -1.0, &[p[0]]),
+                    sx,
+                    &combine(1.0, &e.b, -1.0, &[p[1]]),
+                );
                 let along = |t: f64| {
                     let x = super::poly::eval(&e.a, t) - p[0];
                     let y = super::poly::eval(&e.b, t) - p[1];
@@ -223,7 +243,14 @@ mod tests {
     #[test]
     fn points_in_polygons() {
         let l = Obstacle::Polygon {
-            points: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]],
+            points: vec![
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [2.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 2.0],
+                [0.0, 2.0],
+            ],
         };
         assert!(l.contains(0.5, 1.5) && l.contains(1.5, 0.5) && l.contains(2.0, 0.5));
         assert!(!l.contains(1.5, 1.5) && !l.contains(-0.1, 0.5));
