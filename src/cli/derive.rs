@@ -24,12 +24,17 @@ pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
     }
 }
 
+/// The default budget of the expansion (`--max-terms`): the largest bundled robots form under
+/// 2 million terms (the generic 6R arm 1.6 M in 6 s); 5 million is about 20 s and 0.5 GB.
+pub const MAX_TERMS: u64 = 5_000_000;
+
 pub fn run(
     path: &super::RobotInput,
     format: Format,
     only: Option<&[String]>,
     no_coriolis: bool,
     p: Parameters,
+    max_terms: u64,
 ) -> Result<String, String> {
     let only = selection(only)?;
     let file_robot = super::load_robot(path)?;
@@ -43,9 +48,21 @@ pub fn run(
         coriolis: !no_coriolis,
     };
     let parameters = parameterisation(p);
+    let too_large = |what: &str| {
+        format!(
+            "the expanded {what} of {} is too large to print: its normal form passed {max_terms} terms and was stopped. \
+             `denavit eval` evaluates it and `denavit generate` compiles it without expanding; \
+             --max-terms raises the limit (about 4 µs and 100 bytes a term)",
+            file_robot.name
+        )
+    };
     let needs_linear = [Quantity::Y, Quantity::SlotineLi, Quantity::Energy];
     let linear = if needs_linear.iter().any(|q| only.contains(q)) {
-        Some(LinearModel::derive(&file_robot, options, parameters)?.normal_form())
+        let l = LinearModel::derive(&file_robot, options, parameters)?;
+        Some(
+            l.normal_form_within(max_terms)
+                .map_err(|_| too_large("regressor"))?,
+        )
     } else {
         None
     };
@@ -55,8 +72,22 @@ pub fn run(
     } else {
         file_robot.clone()
     };
-    let d = Dynamics::derive(&robot, options).normal_form(&robot);
-    let extras = further(&file_robot, &robot, &d, linear.as_ref(), options, &only);
+    let d = Dynamics::derive(&robot, options)
+        .normal_form_within(&robot, max_terms)
+        .map_err(|_| too_large("model"))?;
+    let mut nf = Normalizer::with_budget(max_terms);
+    let extras = further(
+        &mut nf,
+        &file_robot,
+        &robot,
+        &d,
+        linear.as_ref(),
+        options,
+        &only,
+    );
+    if nf.exceeded() {
+        return Err(too_large("model's further quantities"));
+    }
     let linear = linear.as_ref();
     Ok(match format {
         Format::Text => text(&robot, &d, linear, &only) + &extras_text(&extras),
@@ -71,6 +102,7 @@ pub fn run(
 /// the model `d` (in the parameters of Π), the Slotine–Li and energy regressors from the file's
 /// robot and Π, T and U from `robot`.
 fn further(
+    nf: &mut Normalizer,
     file_robot: &Robot,
     robot: &Robot,
     d: &Dynamics,
@@ -78,7 +110,6 @@ fn further(
     options: Options,
     only: &[Quantity],
 ) -> Vec<Extra> {
-    let mut nf = Normalizer::new();
     let mut nf_rows = |m: Vec<Vec<Expr>>| -> Vec<Vec<Expr>> {
         m.into_iter()
             .map(|r| r.into_iter().map(|e| nf.normalize(e)).collect())

@@ -80,6 +80,10 @@ pub enum Command {
         stats: bool,
         #[arg(long, value_enum, default_value = "file")]
         parameters: Parameters,
+        /// Refuse a model whose expansion into normal form forms more terms than this (the
+        /// printed model would be unreadably large; eval and generate do not expand).
+        #[arg(long, value_name = "N", default_value_t = derive::MAX_TERMS)]
+        max_terms: u64,
     },
     /// Generate Rust code (nalgebra only) for the model: written only when it changed, atomically.
     Generate {
@@ -116,11 +120,13 @@ pub fn run(cli: Cli) -> Result<String, String> {
             no_coriolis,
             parameters,
             stats,
+            max_terms,
         } => {
             if stats {
                 generate::stats(&robot, parameters)
             } else {
-                derive::run(&robot, format, only.as_deref(), no_coriolis, parameters)
+                let only = only.as_deref();
+                derive::run(&robot, format, only, no_coriolis, parameters, max_terms)
             }
         }
         Command::Generate {

@@ -385,8 +385,17 @@ impl LinearModel {
 
     /// Y and Π expanded into the polynomial normal form.
     pub fn normal_form(&self) -> LinearModel {
-        let mut nf = Normalizer::new();
-        LinearModel {
+        self.expand(Normalizer::new())
+            .expect("an expansion without a budget always finishes")
+    }
+
+    /// The normal form, refused when its expansion forms more than `budget` terms.
+    pub fn normal_form_within(&self, budget: u64) -> Result<LinearModel, super::TooLarge> {
+        self.expand(Normalizer::with_budget(budget))
+    }
+
+    fn expand(&self, mut nf: Normalizer) -> Result<LinearModel, super::TooLarge> {
+        let out = LinearModel {
             regressor: self
                 .regressor
                 .iter()
@@ -394,7 +403,11 @@ impl LinearModel {
                 .collect(),
             parameters: self.parameters.iter().map(|e| nf.normalize(*e)).collect(),
             ..self.clone()
+        };
+        if nf.exceeded() {
+            return Err(super::TooLarge { spent: nf.spent() });
         }
+        Ok(out)
     }
 
     /// Values of the symbols Π is written in, from the file's numbers (standard parameters) and

@@ -120,8 +120,18 @@ impl Dynamics {
     /// B and g are expanded; C and τ are then built from B's normal form (Christoffel symbols
     /// by differentiating the polynomials), which avoids expanding the products twice.
     pub fn normal_form(&self, robot: &Robot) -> Dynamics {
+        self.expand(robot, Normalizer::new())
+            .expect("an expansion without a budget always finishes")
+    }
+
+    /// The normal form, refused when its expansion forms more than `budget` terms (see
+    /// `Normalizer::with_budget`): for printing, where a model of millions of terms is no use.
+    pub fn normal_form_within(&self, robot: &Robot, budget: u64) -> Result<Dynamics, TooLarge> {
+        self.expand(robot, Normalizer::with_budget(budget))
+    }
+
+    fn expand(&self, robot: &Robot, mut nf: Normalizer) -> Result<Dynamics, TooLarge> {
         let n = self.dof;
-        let mut nf = Normalizer::new();
         let b: Vec<Vec<Rc<Poly>>> = self
             .mass_matrix
             .iter()
@@ -172,6 +182,10 @@ impl Dynamics {
                                 None => Poly::zero(),
                             };
                             for k in 0..n {
+                                let work = d[k][i][j].len() + d[j][i][k].len() + d[i][j][k].len();
+                                if !nf.charge(work as u64) {
+                                    break;
+                                }
                                 let gamma = d[k][i][j].add(&d[j][i][k]).sub(&d[i][j][k]);
                                 acc = acc.add(&gamma.mul(&qd[k]).scale(&half));
                             }
@@ -183,6 +197,9 @@ impl Dynamics {
         } else {
             vec![vec![Poly::zero(); n]; n]
         };
+        if nf.exceeded() {
+            return Err(TooLarge { spent: nf.spent() });
+        }
         let tau: Vec<Expr> = (0..n)
             .map(|i| {
                 let mut acc = g[i].add(&friction[i]);
@@ -197,7 +214,7 @@ impl Dynamics {
                 .map(|r| r.iter().map(Poly::to_expr).collect())
                 .collect()
         };
-        Dynamics {
+        Ok(Dynamics {
             dof: n,
             mass_matrix: b
                 .iter()
@@ -208,8 +225,15 @@ impl Dynamics {
             friction: friction.iter().map(|p| p.to_expr()).collect(),
             tau,
             options: self.options,
-        }
+        })
     }
+}
+
+/// An expansion into normal form that passed its budget.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TooLarge {
+    /// The terms formed when it stopped (just past the budget).
+    pub spent: u64,
 }
 
 /// τ by Newton–Euler on the robot's geometry with the given link parameters and drives (the

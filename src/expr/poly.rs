@@ -366,11 +366,18 @@ fn reduce(m: &Mono) -> Vec<(Mono, Rational)> {
 }
 
 /// Expands expressions into normal form; reuse one for expressions that share subtrees.
+///
+/// `with_budget` bounds the work: every term formed (each pair of a product, each term kept)
+/// is counted, and once the count passes the budget every further expansion gives zero at once,
+/// so an expansion that would take hours and gigabytes stops in a moment; `exceeded` tells the
+/// caller to discard the result.
 #[derive(Default)]
 pub struct Normalizer {
     memo: FxHashMap<Expr, Rc<Poly>>,
     /// ∂(atom)/∂x in normal form.
     atom_derivatives: FxHashMap<(Var, Symbol), Rc<Poly>>,
+    budget: Option<u64>,
+    spent: u64,
 }
 
 impl Normalizer {
@@ -378,11 +385,39 @@ impl Normalizer {
         Self::default()
     }
 
+    /// A normalizer that stops expanding after `terms` terms formed.
+    pub fn with_budget(terms: u64) -> Self {
+        Normalizer {
+            budget: Some(terms),
+            ..Self::default()
+        }
+    }
+
+    /// The budget was passed: the results are not the normal form.
+    pub fn exceeded(&self) -> bool {
+        self.budget.is_some_and(|b| self.spent > b)
+    }
+
+    /// The terms formed so far.
+    pub fn spent(&self) -> u64 {
+        self.spent
+    }
+
+    /// Counts `terms` of work; false once the budget is passed.
+    pub fn charge(&mut self, terms: u64) -> bool {
+        self.spent = self.spent.saturating_add(terms);
+        !self.exceeded()
+    }
+
     pub fn poly(&mut self, e: Expr) -> Rc<Poly> {
         if let Some(p) = self.memo.get(&e) {
             return p.clone();
         }
+        if self.exceeded() {
+            return Rc::new(Poly::zero());
+        }
         let p = Rc::new(self.compute(e));
+        self.charge(p.len() as u64);
         self.memo.insert(e, p.clone());
         p
     }
@@ -395,6 +430,9 @@ impl Normalizer {
     /// ∂p/∂x computed on the normal form itself: linear in the number of terms, with no
     /// re-expansion of the products that built p.
     pub fn diff(&mut self, p: &Poly, x: Symbol) -> Poly {
+        if !self.charge(p.len() as u64) {
+            return Poly::zero();
+        }
         let mut acc: FxHashMap<Mono, Rational> = FxHashMap::default();
         for (m, c) in &p.terms {
             for (k, &(v, e)) in m.0.iter().enumerate() {
@@ -458,6 +496,9 @@ impl Normalizer {
                 let mut acc = Poly::constant(c.clone());
                 for (b, k) in fs.iter() {
                     let p = self.power(*b, k);
+                    if !self.charge(acc.len() as u64 * p.len() as u64) {
+                        return Poly::zero();
+                    }
                     acc = acc.mul(&p);
                 }
                 acc
@@ -469,7 +510,13 @@ impl Normalizer {
     fn power(&mut self, b: Expr, k: &Rational) -> Poly {
         let base = self.poly(b);
         match k.as_i64() {
-            Some(n) if n > 0 => base.powi(n as u32),
+            Some(n) if n > 0 => {
+                let estimate = (base.len() as u64).saturating_pow(n.min(64) as u32);
+                if !self.charge(estimate) {
+                    return Poly::zero();
+                }
+                base.powi(n as u32)
+            }
             Some(n) if n < 0 => match base.terms.as_slice() {
                 // (c·m)^n = c^n · m^n for a single term: exponents scale by n.
                 [(m, c)] => {
@@ -618,6 +665,28 @@ pub fn equivalent(a: Expr, b: Expr) -> bool {
 mod tests {
     use super::*;
     use crate::expr::parse;
+
+    #[test]
+    fn a_budget_stops_an_expansion() {
+        // (x1 + … + x12)^4 has 1 365 terms and forms far more on the way.
+        let sum = (1..=12)
+            .map(|k| format!("x{k}"))
+            .collect::<Vec<_>>()
+            .join(" + ");
+        let e = parse(&format!("({sum})^4")).unwrap();
+        let full = Normalizer::new().poly(e);
+        assert_eq!(full.len(), 1365);
+        let mut within = Normalizer::with_budget(1_000_000);
+        assert_eq!(*within.poly(e), *full);
+        assert!(!within.exceeded() && within.spent() > 1365);
+        let mut small = Normalizer::with_budget(1000);
+        small.poly(e);
+        assert!(small.exceeded());
+        // Once passed, further expansions cost nothing and give zero.
+        let spent = small.spent();
+        assert!(small.poly(parse("(a + b)^2").unwrap()).is_zero());
+        assert_eq!(small.spent(), spent);
+    }
 
     fn nf(s: &str) -> String {
         normal_form(parse(s).unwrap()).to_string()
