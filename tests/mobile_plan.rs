@@ -6,7 +6,7 @@
 mod support;
 
 use denavit::mobile::plan::file::{load_obstacles, ObstacleFile};
-use denavit::mobile::plan::{plan, Obstacle, Plan, Problem, Vehicle};
+use denavit::mobile::plan::{plan, End, Obstacle, Plan, PlanError, Problem, Vehicle};
 use support::{denavit, json, root};
 
 #[allow(dead_code, clippy::all)]
@@ -161,6 +161,27 @@ fn the_unicycle_plans_with_its_turning_rate() {
     let p = plan(&pr).unwrap();
     assert!(p.found);
     assert_edges_valid(&p, &p.segments);
+}
+
+#[test]
+fn the_library_tells_the_errors_apart_by_kind() {
+    let bike = Vehicle::Bicycle { l: 1.0 };
+    let mut p = problem(bike, WALL, 100, 1);
+    p.goal = [3.0, 0.5, 0.0, 1.0];
+    assert!(matches!(
+        plan(&p),
+        Err(PlanError::InObstacle {
+            end: End::Goal,
+            obstacle: 1,
+            ..
+        })
+    ));
+    p.goal = GOAL;
+    p.start[3] = 0.0;
+    assert_eq!(plan(&p).unwrap_err(), PlanError::Stop { end: End::Start });
+    p.start[3] = 1.0;
+    p.limits.turn_max = 2.0;
+    assert!(matches!(plan(&p), Err(PlanError::BadValue { value, .. }) if value == 2.0));
 }
 
 #[test]

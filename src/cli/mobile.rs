@@ -237,7 +237,7 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
                 iterations,
                 seed,
             );
-            let p = plan(&problem)?;
+            let p = plan(&problem).map_err(|e| e.to_string())?;
             // Everything is computed before anything is written.
             let text = match format {
                 Format::Text => plan_out::plan_text(&p),

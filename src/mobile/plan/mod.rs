@@ -5,12 +5,14 @@
 //! - `edge`: one edge, its cost J = ∫ (1 + r φ² + r_a a²) dt, its best duration and its limits;
 //! - `world`: the bounds and obstacles, and the exact collision test of an edge;
 //! - `file`: the obstacles file (`[[obstacle]]`, `bounds`, `[limits]`, `[cost]`);
-//! - `rrt`: the search.
+//! - `rrt`: the search;
+//! - `check`: what cannot be planned, as `PlanError`.
 //!
 //! `Problem::check` refuses what cannot be planned (a start or goal outside the bounds or in an
 //! obstacle, a stop or a reversal between them, limits broken at either end); `plan` always
 //! answers, with `found = false` when no path was found.
 
+mod check;
 pub mod code;
 pub mod edge;
 pub mod file;
@@ -18,6 +20,7 @@ pub mod poly;
 pub mod rrt;
 pub mod world;
 
+pub use check::{End, PlanError};
 pub use edge::{Edge, Limits, Point, State, Vehicle, Weights};
 pub use world::{Bounds, Obstacle, World};
 
@@ -115,98 +118,10 @@ impl Problem {
             seed,
         }
     }
-
-    /// The reasons a problem cannot be planned, as one message naming the state and the rule.
-    pub fn check(&self) -> Result<(), String> {
-        let all = self.start.iter().chain(&self.goal);
-        if all.clone().any(|v| !v.is_finite()) {
-            return Err("the start and goal states must be finite numbers".into());
-        }
-        let l = &self.limits;
-        if !(l.v_max.is_finite() && l.v_max > 0.0) {
-            return Err(format!("v_max must be a positive speed, not {}", l.v_max));
-        }
-        if !(l.v_min.is_finite() && l.v_min >= 0.0 && l.v_min < l.v_max) {
-            return Err(format!("v_min must be in [0, v_max), not {}", l.v_min));
-        }
-        let turn = self.vehicle.input();
-        let turn_key = format!("{turn}_max");
-        let bad_turn = match self.vehicle {
-            Vehicle::Bicycle { l } => {
-                if !(l.is_finite() && l > 0.0) {
-                    return Err(format!("the wheelbase l must be positive, not {l}"));
-                }
-                !(self.limits.turn_max > 0.0 && self.limits.turn_max < std::f64::consts::FRAC_PI_2)
-            }
-            Vehicle::Unicycle => !(self.limits.turn_max.is_finite() && self.limits.turn_max > 0.0),
-        };
-        if bad_turn {
-            return Err(format!(
-                "{turn_key} must be positive{}, not {}",
-                if turn == "phi" { " and below π/2" } else { "" },
-                self.limits.turn_max
-            ));
-        }
-        let w = &self.weights;
-        if ![w.r_turn, w.r_a].iter().all(|r| r.is_finite() && *r >= 0.0) {
-            return Err("the cost weights must be non-negative numbers".into());
-        }
-        let b = &self.world.bounds;
-        if !(b.iter().all(|v| v.is_finite()) && b[0] < b[1] && b[2] < b[3]) {
-            return Err(format!(
-                "the bounds [xmin, xmax, ymin, ymax] must be finite with xmin < xmax and ymin < ymax, not {b:?}"
-            ));
-        }
-        for (what, s) in [("start", &self.start), ("goal", &self.goal)] {
-            if !(s[0] > b[0] && s[0] < b[1] && s[1] > b[2] && s[1] < b[3]) {
-                return Err(format!(
-                    "the {what} {} is outside the bounds [{}, {}] × [{}, {}]",
-                    describe(s),
-                    b[0],
-                    b[1],
-                    b[2],
-                    b[3]
-                ));
-            }
-            if let Some(i) = self.world.obstacle_at(s[0], s[1]) {
-                return Err(format!(
-                    "the {what} {} is inside obstacle {} (obstacle[{}] of the file)",
-                    describe(s),
-                    i + 1,
-                    i + 1
-                ));
-            }
-            if s[3] == 0.0 {
-                return Err(format!(
-                    "the {what}'s speed is 0: the flat recovery is singular at a stop (the heading cannot be imposed there); give a small non-zero speed"
-                ));
-            }
-            if s[3].abs() > l.v_max || s[3].abs() < l.v_min {
-                return Err(format!(
-                    "the {what}'s speed {} is outside the limits v_min = {} ≤ |v| ≤ v_max = {}",
-                    s[3], l.v_min, l.v_max
-                ));
-            }
-        }
-        if self.start[3].signum() != self.goal[3].signum() {
-            return Err(
-                "the start and goal speeds have opposite signs: the plan would pass a cusp (v = 0), where the flat recovery is singular; cusps are rejected, so both speeds must have the same sign"
-                    .into(),
-            );
-        }
-        if self.iterations == 0 {
-            return Err("--iterations takes at least 1".into());
-        }
-        Ok(())
-    }
-}
-
-fn describe(s: &State) -> String {
-    format!("({}, {}, {}, {})", s[0], s[1], s[2], s[3])
 }
 
 /// Plans: RRT* from the start, `found = false` when the goal was not reached.
-pub fn plan(problem: &Problem) -> Result<Plan, String> {
+pub fn plan(problem: &Problem) -> Result<Plan, PlanError> {
     problem.check()?;
     let s = rrt::search(problem);
     let mut segments = Vec::new();
