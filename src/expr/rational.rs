@@ -177,12 +177,15 @@ impl Rational {
         match self {
             Rational::Small(n, d) => *n as f64 / *d as f64,
             Rational::Big(b) => {
-                // Scale so that both fit in f64's range before dividing.
+                // Each part brought under 2^1000 by its own shift, the shifts' difference put
+                // back as a power of two (in two halves, so that neither overflows alone).
                 let (n, d) = (&b.0, &b.1);
-                let shift = (n.bits().max(d.bits()) as i64 - 1000).max(0) as usize;
-                let nf = (n >> shift).to_f64().unwrap_or(f64::NAN);
-                let df = (d >> shift).to_f64().unwrap_or(f64::NAN);
-                nf / df
+                let shift = |x: &BigInt| (x.bits() as i64 - 1000).max(0);
+                let (sn, sd) = (shift(n), shift(d));
+                let nf = (n >> sn as usize).to_f64().unwrap_or(f64::NAN);
+                let df = (d >> sd as usize).to_f64().unwrap_or(f64::NAN);
+                let e = (sn - sd).clamp(-4000, 4000) as i32;
+                nf / df * 2f64.powi(e / 2) * 2f64.powi(e - e / 2)
             }
         }
     }
@@ -365,6 +368,22 @@ impl std::ops::Neg for Rational {
     type Output = Rational;
     fn neg(self) -> Rational {
         Rational::neg(&self)
+    }
+}
+
+#[cfg(test)]
+mod to_f64_tests {
+    use super::*;
+
+    #[test]
+    fn big_rationals_convert_at_the_ends_of_the_range() {
+        let ten = |k: u32| BigInt::from(10).pow(k);
+        let r = |n: BigInt, d: BigInt| Rational::from_big_parts(n, d).to_f64();
+        assert_eq!(r(ten(308), BigInt::from(1)), 1e308);
+        assert_eq!(r(BigInt::from(1), ten(308)), 1e-308);
+        assert_eq!(r(BigInt::from(3) * ten(300), ten(300)), 3.0);
+        assert_eq!(r(ten(400), BigInt::from(1)), f64::INFINITY);
+        assert_eq!(r(BigInt::from(1), ten(400)), 0.0);
     }
 }
 
