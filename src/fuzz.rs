@@ -92,3 +92,33 @@ pub fn constraints_toml(text: &str) {
         assert!(!e.to_string().is_empty());
     }
 }
+
+/// Reads `text` as the planner's obstacles file for both models; what reads is planned for a
+/// few iterations between two fixed states (or refused by `Problem::check`), and every edge of
+/// the tree lies within the bounds at its ends.
+pub fn obstacles_toml(text: &str) {
+    use crate::mobile::plan::{file::parse_obstacles, plan, Problem, Vehicle};
+    for vehicle in [Vehicle::Bicycle { l: 1.0 }, Vehicle::Unicycle] {
+        match parse_obstacles(text, "fuzz.toml", vehicle.name()) {
+            Err(e) => assert!(!e.to_string().is_empty()),
+            Ok(file) => {
+                let p = Problem::new(
+                    vehicle,
+                    [0.0, 0.0, 0.0, 1.0],
+                    [3.0, 1.0, 0.5, 1.0],
+                    file,
+                    30,
+                    1,
+                );
+                if let Ok(found) = plan(&p) {
+                    let b = p.world.bounds;
+                    for e in &found.tree {
+                        for s in [e.from, e.to] {
+                            assert!(s[0] > b[0] && s[0] < b[1] && s[1] > b[2] && s[1] < b[3]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

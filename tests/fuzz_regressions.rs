@@ -38,3 +38,8 @@ fn urdf_file_inputs() {
 fn constraint_file_inputs() {
     replay("constraints_toml", denavit::fuzz::constraints_toml);
 }
+
+#[test]
+fn obstacle_file_inputs() {
+    replay("obstacles_toml", denavit::fuzz::obstacles_toml);
+}
