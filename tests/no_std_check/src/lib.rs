@@ -66,7 +66,7 @@ pub fn touch_floating(q: &nalgebra::SVector<f64, 19>, v: &nalgebra::SVector<f64,
         + r.center_of_mass(q)[2]
         + r.center_of_mass_jacobian(q)[(0, 0)]
         + r.centroidal_momentum_matrix(q)[(3, 4)]
-        + r.link_pose(q, solo12::SoloLink::FLFOOT)[(0, 3)]
-        + r.link_jacobian(q, solo12::SoloLink::HRFOOT)[(2, 7)]
+        + r.link_pose(q, solo12::SoloLink::FlFoot)[(0, 3)]
+        + r.link_jacobian(q, solo12::SoloLink::HrFoot)[(2, 7)]
         + r.forward_dynamics(q, v, v)[0]
 }
