@@ -214,6 +214,9 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
             emit_rust,
             format,
         } => {
+            if format == Format::Latex {
+                return Err("mobile plan prints text or json".into());
+            }
             let vehicle = match model.as_str() {
                 "bicycle" => Vehicle::Bicycle {
                     l: number(&l, "--l")?,
@@ -241,8 +244,7 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
             // Everything is computed before anything is written.
             let text = match format {
                 Format::Text => plan_out::plan_text(&p),
-                Format::Json => plan_out::plan_json(&p),
-                Format::Latex => return Err("mobile plan prints text or json".into()),
+                Format::Json | Format::Latex => plan_out::plan_json(&p),
             };
             let picture = plot
                 .as_ref()
