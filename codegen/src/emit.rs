@@ -151,7 +151,7 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
-    let stmts = &low.stmts;
+    let stmts = &crate::flat_lets::flatten(std::mem::take(&mut low.stmts));
     let (ret, build) = match &f.output {
         Output::Vector(v) => {
             let vals = v.iter().map(|id| &low.values[id]);

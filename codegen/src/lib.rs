@@ -7,6 +7,7 @@
 //! and `write.rs` writes a file only when it changed, atomically.
 
 mod emit;
+mod flat_lets;
 mod ir;
 mod lanes;
 mod lower;
