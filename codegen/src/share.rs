@@ -8,7 +8,8 @@
 //! first coefficient), so no coefficient is rounded; factors pair with their exponents.
 
 use crate::ir::{Graph, NodeId, Op, Power};
-use std::collections::{BTreeMap, HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use std::collections::BTreeMap;
 
 /// Sums or products longer than this are left as they are (their pairs are too many to count).
 const LONGEST: usize = 48;
@@ -17,13 +18,17 @@ const LONGEST: usize = 48;
 /// negated first; for products, the two (positive integer) exponents.
 type Key = (NodeId, NodeId, i32, i32);
 
-fn add_pairs(terms: &[(NodeId, f64)]) -> Vec<Key> {
+/// The pairs of a sum's terms, or only those with the term of node `with`.
+fn add_pairs(terms: &[(NodeId, f64)], with: Option<NodeId>) -> Vec<Key> {
     let mut out = Vec::new();
     if terms.len() > LONGEST {
         return out;
     }
     for (x, &(a, ka)) in terms.iter().enumerate() {
         for &(b, kb) in &terms[x + 1..] {
+            if with.is_some_and(|w| w != a && w != b) {
+                continue;
+            }
             if kb == ka || kb == -ka {
                 let (lo, hi, flip) = if a < b {
                     (a, b, kb != ka)
@@ -37,7 +42,9 @@ fn add_pairs(terms: &[(NodeId, f64)]) -> Vec<Key> {
     out
 }
 
-fn mul_pairs(factors: &[(NodeId, Power)]) -> Vec<Key> {
+/// The pairs of a product's factors with positive integer exponents, or only those with the
+/// factor of node `with`.
+fn mul_pairs(factors: &[(NodeId, Power)], with: Option<NodeId>) -> Vec<Key> {
     let mut out = Vec::new();
     if factors.len() > LONGEST {
         return out;
@@ -49,6 +56,9 @@ fn mul_pairs(factors: &[(NodeId, Power)]) -> Vec<Key> {
     for (x, (a, pa)) in factors.iter().enumerate() {
         let Some(pa) = int(pa) else { continue };
         for (b, pb) in &factors[x + 1..] {
+            if with.is_some_and(|w| w != *a && w != *b) {
+                continue;
+            }
             let Some(pb) = int(pb) else { continue };
             let (lo, hi, plo, phi) = if a < b {
                 (*a, *b, pa, pb)
@@ -62,9 +72,14 @@ fn mul_pairs(factors: &[(NodeId, Power)]) -> Vec<Key> {
 }
 
 fn pairs(op: &Op) -> Vec<Key> {
+    pairs_with(op, None)
+}
+
+/// A node's pairs, or those that hold child `with` (what a rewrite of that child changes).
+fn pairs_with(op: &Op, with: Option<NodeId>) -> Vec<Key> {
     match op {
-        Op::Add(_, t) => add_pairs(t),
-        Op::Mul(_, f) => mul_pairs(f),
+        Op::Add(_, t) => add_pairs(t, with),
+        Op::Mul(_, f) => mul_pairs(f, with),
         _ => Vec::new(),
     }
 }
@@ -105,23 +120,29 @@ fn rewrite(op: &mut Op, key: Key, new: NodeId) -> bool {
 
 /// The graph with shared pairs, reordered children first, and the outputs' new ids.
 pub(crate) fn share_pairs(graph: &Graph, outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
-    let mut nodes = graph.nodes.clone();
-    // Only the nodes this function needs take part.
-    let mut need = vec![false; nodes.len()];
+    // Only the nodes this function needs take part (and are copied: the graph holds every
+    // function's nodes).
+    let mut need = vec![false; graph.nodes.len()];
     let mut stack: Vec<NodeId> = outputs.to_vec();
     while let Some(i) = stack.pop() {
         if std::mem::replace(&mut need[i], true) {
             continue;
         }
-        stack.extend(children(&nodes[i]));
+        stack.extend(children(&graph.nodes[i]));
     }
+    let mut nodes: Vec<Op> = graph
+        .nodes
+        .iter()
+        .zip(&need)
+        .map(|(op, &n)| if n { op.clone() } else { Op::Const(0.0) })
+        .collect();
     // Products first: their pairs are factors, untouched by the sums' rewriting.
     for products in [true, false] {
         let is_kind = |op: &Op| {
             matches!(op, Op::Mul(..)) == products && matches!(op, Op::Mul(..) | Op::Add(..))
         };
-        let mut count: HashMap<Key, usize> = HashMap::new();
-        let mut holders: HashMap<Key, HashSet<NodeId>> = HashMap::new();
+        let mut count: HashMap<Key, usize> = HashMap::default();
+        let mut holders: HashMap<Key, HashSet<NodeId>> = HashMap::default();
         for (i, op) in nodes.iter().enumerate() {
             if need[i] && is_kind(op) {
                 for k in pairs(op) {
@@ -154,11 +175,18 @@ pub(crate) fn share_pairs(graph: &Graph, outputs: &[NodeId]) -> (Graph, Vec<Node
                 .into_iter()
                 .collect();
             for i in users {
-                let before = pairs(&nodes[i]);
+                // A rewrite replaces a and b by the new node: only the pairs with a, b or the
+                // new node change.
+                let mut before = pairs_with(&nodes[i], Some(a));
+                before.extend(
+                    pairs_with(&nodes[i], Some(b))
+                        .into_iter()
+                        .filter(|k| (k.0, k.1) != (a.min(b), a.max(b))),
+                );
                 if !rewrite(&mut nodes[i], key, new) {
                     continue;
                 }
-                let after = pairs(&nodes[i]);
+                let after = pairs_with(&nodes[i], Some(new));
                 for k in before {
                     if let Some(n) = count.get_mut(&k) {
                         queue.remove(&(*n, k));
