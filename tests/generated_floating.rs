@@ -180,6 +180,7 @@ fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
     let err = rel_err(&entries(&code.center_of_mass(&v::<19>(q))), &com, 1.0);
     assert!(err < TOL, "{what}: centre of mass differs by {err:e}");
     let mut h = [0.0; 6];
+    let mut kinetic = 0.0;
     for (l, t, (w, vo)) in &bodies {
         let cross = |a: &[f64; 3], b: &[f64; 3]| {
             [
@@ -198,6 +199,8 @@ fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
         let ang: [f64; 3] =
             std::array::from_fn(|i| (0..3).map(|k| l.inertia[i][k] * w[k]).sum::<f64>() + hv[i]);
         let (lw, aw) = (rot(&lin), rot(&ang));
+        // T = ½ (v_O·l + ω·n) at the body origin.
+        kinetic += 0.5 * (0..3).map(|i| vo[i] * lin[i] + w[i] * ang[i]).sum::<f64>();
         let r: [f64; 3] = std::array::from_fn(|i| t.pos[i] - com[i]);
         let rl = cross(&r, &lw);
         for i in 0..3 {
@@ -206,6 +209,18 @@ fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
         }
     }
     let gq = v::<19>(q);
+    let g0: Vec<f64> = robot
+        .gravity
+        .iter()
+        .map(|g| denavit::expr::constant_value(*g).expect("numeric"))
+        .collect();
+    let potential = -total * (0..3).map(|i| g0[i] * com[i]).sum::<f64>();
+    let energies = [
+        code.kinetic_energy(&gq, &v::<18>(qd)),
+        code.potential_energy(&gq),
+    ];
+    let err = rel_err(&energies, &[kinetic, potential], 1.0);
+    assert!(err < TOL, "{what}: T, U differ by {err:e}");
     let h_code = code.centroidal_momentum_matrix(&gq) * v::<18>(qd);
     let err = rel_err(&entries(&h_code), &h, 1.0);
     assert!(err < TOL, "{what}: centroidal momentum differs by {err:e}");
@@ -270,6 +285,36 @@ fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
             "{what}: J v of {} differs by {err:e}",
             link.name()
         );
+    }
+}
+
+/// ∂τ/∂q (tangent space) and ∂τ/∂v of the generated code against Pinocchio's
+/// `computeRNEADerivatives` at the reference states (tests/data/reference/urdf/solo12.json).
+#[test]
+fn solo12_derivatives_agree_with_pinocchio() {
+    let path = root().join("tests/data/reference/urdf/solo12.json");
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("reference")).expect("JSON");
+    let code = Solo;
+    let samples = reference["samples"].as_array().expect("samples");
+    assert!(samples.len() >= 10);
+    for (k, s) in samples.iter().enumerate() {
+        let (q, qd, qdd) = (
+            support::numbers(&s["q"]),
+            support::numbers(&s["qd"]),
+            support::numbers(&s["qdd"]),
+        );
+        let (dq, dqd) =
+            code.inverse_dynamics_derivatives(&v::<19>(&q), &v::<18>(&qd), &v::<18>(&qdd));
+        // Row-major, as the reference writes them.
+        let rows = |m: &nalgebra::SMatrix<f64, 18, 18>| entries(&m.transpose());
+        for (label, mine, theirs) in [
+            ("dtau_dq", rows(&dq), support::numbers(&s["dtau_dq"])),
+            ("dtau_dqd", rows(&dqd), support::numbers(&s["dtau_dqd"])),
+        ] {
+            let err = rel_err(&mine, &theirs, 1.0);
+            assert!(err < 1e-9, "solo12 sample {k}: {label} differs by {err:e}");
+        }
     }
 }
 

@@ -338,11 +338,24 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
     } else {
         quote!()
     };
+    // With more coordinates than velocities (a floating base), ∂τ/∂q is taken in the tangent space.
+    let tangent = if code.nq == n {
+        quote!()
+    } else {
+        quote! {
+            ///
+            /// With the floating base, q has NQ = NV + 1 entries and ∂τ/∂q is taken in the tangent
+            /// space, NV columns: the derivative along δ of τ at q ⊕ δ (the base pose times exp(δ),
+            /// δ's translation then rotation in base axes), as Pinocchio's `computeRNEADerivatives`;
+            /// τ does not depend on the base's position, so its three columns are zero.
+        }
+    };
     let derivatives = if has("__inverse_dynamics_derivatives") {
         quote! {
             /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
             /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
             /// sgn(q̇) counts as constant.
+            #tangent
             pub fn inverse_dynamics_derivatives(&self, q: &#qv, qd: &#v, qdd: &#v) -> (#m, #m) {
                 let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
                 (d.fixed_columns::<#nl>(0).into_owned(), d.fixed_columns::<#nl>(#nl).into_owned())

@@ -2,11 +2,13 @@
 //! entries (base position, unit quaternion x y z w, joints), the velocities, accelerations and
 //! torques NV (base linear and angular velocity in the base frame, joint rates; the base wrench
 //! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler; each the
-//! cheapest of its forms, one from the base parameters), Y and Π, and the whole-body quantities a legged-robot controller needs: the pose and
-//! Jacobian of every leaf body in the world frame, the centre of mass and its Jacobian, and the
-//! centroidal momentum matrix A_G (h_G = A_G v), all three from B's first six rows. C itself is
-//! not generated for a floating base (the engine has it: `dynamics::floating`): it is n² sums of
-//! n terms, 20 000 multiplications for a 30-joint humanoid, where controllers use C q̇.
+//! cheapest of its forms, one from the base parameters), ∂τ/∂q (tangent space) and ∂τ/∂v (the
+//! derivative of τ's expression graph), Y and Π, the energies, and the whole-body quantities a
+//! legged-robot controller needs: the pose and Jacobian of every leaf body in the world frame, the
+//! centre of mass and its Jacobian, and the centroidal momentum matrix A_G (h_G = A_G v), all three
+//! from B's first six rows. C itself is not generated for a floating base (the engine has it:
+//! `dynamics::floating`): it is n² sums of n terms, 20 000 multiplications for a 30-joint
+//! humanoid, where controllers use C q̇; nor is the Slotine–Li regressor, which needs it.
 
 use super::{cheapest, flat_rows, Builder, Candidate};
 use crate::dynamics::base::{LinearModel, Parameterisation};
@@ -19,7 +21,7 @@ use crate::model::Robot;
 use crate::named::{self, Named};
 use crate::scalar::Trig;
 use crate::spatial::{mat_vec, skew, Transform, M3};
-use denavit_codegen::{Function, Graph, Input, Output, RobotCode};
+use denavit_codegen::{Function, Graph, Input, NodeId, Output, RobotCode};
 use rustc_hash::FxHashMap;
 
 /// One generated function's name, rustdoc, arguments and output expressions (row-major).
@@ -128,6 +130,7 @@ pub fn floating_robot_code(
     let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();
     let mass_matrix_base = mass_matrix_crba_with(&chain, links, Some(base), &rotors, &rest);
     let whole_body = whole_body(robot, &mass_matrix, &q[..7]);
+    let energies = energies(robot, &mass_matrix, &q[..7], &qd);
 
     let mut inputs = FxHashMap::default();
     for (i, s) in robot.q().into_iter().enumerate() {
@@ -149,7 +152,19 @@ pub fn floating_robot_code(
         cheapest(b, candidates).1.ids
     };
     let gravity = pick(&mut b, &gravity);
-    let tau = pick(&mut b, &tau);
+    // ∂τ/∂q (tangent space) and ∂τ/∂v: the derivative of the form of τ that is generated. It is
+    // not costed against the others' derivatives: lowering a function of thousands of entries to
+    // count it takes longer than deriving the whole robot.
+    let (which, tau_ids) = {
+        let candidates = tau.iter().map(|c| Candidate::scalar(&mut b, c)).collect();
+        let (k, c) = cheapest(&b, candidates);
+        (k, c.ids)
+    };
+    let dtau: Vec<NodeId> = super::outputs::tau_derivatives(robot, &tau[which])
+        .iter()
+        .map(|e| b.node(*e))
+        .collect();
+    let tau = tau_ids;
     let coriolis_times_qd = pick(&mut b, &coriolis_times_qd);
     // B's upper triangle is what is computed.
     let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
@@ -205,6 +220,24 @@ pub fn floating_robot_code(
             vec!["q"],
             &whole_body.centroidal,
         ),
+        Spec {
+            private: true,
+            ..Spec::matrix(
+                "__kinetic_energy",
+                "T = ½ vᵀB(q)v.".into(),
+                vec!["q", "qd"],
+                &[vec![energies.0]],
+            )
+        },
+        Spec {
+            private: true,
+            ..Spec::matrix(
+                "__potential_energy",
+                "U = −g₀ᵀ(m p_base + R h_base).".into(),
+                vec!["q"],
+                &[vec![energies.1]],
+            )
+        },
     ];
     let (leaves, leaf_kinematics) = leaf_kinematics(robot, &q);
     for (k, (pose, jac)) in leaf_kinematics.into_iter().enumerate() {
@@ -244,6 +277,14 @@ pub fn floating_robot_code(
             args: vec!["q", "qd", "qdd"],
             output: Output::Vector(tau),
             private: false,
+            lanes: None,
+        },
+        Function {
+            name: "__inverse_dynamics_derivatives".into(),
+            doc: format!("[∂τ/∂q | ∂τ/∂v], {nv} × {}, ∂τ/∂q in the tangent space (q ⊕ δ, δ's translation and rotation in\nbase axes, as Pinocchio's `computeRNEADerivatives`), by differentiating Newton–Euler's expression graph.", 2 * nv),
+            args: vec!["q", "qd", "qdd"],
+            output: Output::Matrix { rows: nv, cols: 2 * nv, entries: dtau, symmetric: false },
+            private: true,
             lanes: None,
         },
         Function {
@@ -354,6 +395,27 @@ fn whole_body(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr]) -> WholeBody {
         com_jacobian,
         centroidal,
     }
+}
+
+/// T = ½ vᵀB(q)v, and U = −g₀ᵀ(m p + R h): the whole robot's mass m and first moment h about the
+/// base origin in base axes (B's upper-left block holds m·1 and [h]×ᵀ), p and R the base's pose.
+fn energies(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr], v: &[Expr]) -> (Expr, Expr) {
+    let mut terms = Vec::new();
+    for (i, row) in b.iter().enumerate() {
+        for (j, bij) in row.iter().enumerate() {
+            terms.push(*bij * v[i] * v[j]);
+        }
+    }
+    let kinetic = Expr::add_all(terms).scale(&crate::expr::Rational::new(1, 2));
+    let world = world_from_base(base_q);
+    let h = mat_vec(&world.rot, &[b[5][1], b[3][2], b[4][0]]);
+    let mass = b[0][0];
+    let potential = -Expr::add_all(
+        (0..3)
+            .map(|i| robot.gravity[i] * (mass * world.pos[i] + h[i]))
+            .collect::<Vec<_>>(),
+    );
+    (kinetic, potential)
 }
 
 /// Rows of entries.

@@ -7,9 +7,10 @@ use crate::kinematics::{point_jacobian, Frames};
 use crate::model::{Frame, Robot};
 
 /// ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
-/// differentiated once per variable), row-major n × 2n: row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k.
+/// differentiated once per variable), row-major nv × 2nv: row i holds ∂τ_i/∂q_k, then ∂τ_i/∂q̇_k
+/// (∂τ/∂q in the tangent space for a floating base, as Pinocchio's).
 pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
-    let dq = jacobian(tau, &robot.q());
+    let dq = crate::dynamics::floating::tangent_jacobian(robot, tau);
     let dqd = jacobian(tau, &robot.qd());
     side_by_side(&dq, &dqd)
 }
