@@ -1,14 +1,19 @@
 //! The bodies of the fuzz targets (`fuzz/`): here, so that `cargo test` replays the inputs the
 //! fuzzers found (`tests/fuzz_regressions.rs`) through the same code. Each must return or fail
-//! an assertion; a panic anywhere else is a bug.
+//! an assertion; a panic anywhere else is a bug. Each input runs on a scratch thread
+//! (`expr::scratch`), so that a fuzzer's process keeps no expression from one input to the next.
 
-use crate::expr::{parse, Expr, Node, Rational, MAX_EXPONENT};
+use crate::expr::{parse, scratch, Expr, Node, Rational, MAX_EXPONENT};
 use crate::model::{parse_robot, physical_warnings};
 
 /// Parses `text`; what parses prints to text that parses back to the same expression (when the
 /// printed exponents are within what the parser admits: a product merges `x^600*x^600` into
 /// `x^1200`, beyond the limit on a written exponent).
 pub fn expression(text: &str) {
+    scratch(|| expression_round_trip(text));
+}
+
+fn expression_round_trip(text: &str) {
     if let Ok(e) = parse(text) {
         if largest_exponent(e) > Rational::int(MAX_EXPONENT) {
             return;
@@ -53,13 +58,13 @@ fn largest_exponent(e: Expr) -> Rational {
 /// Reads `text` as a robot file: an error with a message and a location, or a robot whose
 /// warnings and numeric chain can be computed.
 pub fn robot_toml(text: &str) {
-    check_read(parse_robot(text, "fuzz.toml"));
+    scratch(|| check_read(parse_robot(text, "fuzz.toml")));
 }
 
 /// Reads `text` as a URDF file: the same checks.
 pub fn robot_urdf(text: &str) {
     let options = crate::model::urdf::UrdfOptions::default();
-    check_read(crate::model::urdf::parse_urdf(text, "fuzz.urdf", &options));
+    scratch(|| check_read(crate::model::urdf::parse_urdf(text, "fuzz.urdf", &options)));
 }
 
 /// A robot with joints, parents first, whose warnings and numeric chain can be computed; or an
@@ -88,15 +93,21 @@ fn check_read(read: Result<crate::model::Robot, crate::model::ModelError>) {
 
 /// Reads `text` as a Pfaffian constraint file.
 pub fn constraints_toml(text: &str) {
-    if let Err(e) = crate::mobile::file::parse_constraints(text, "fuzz.toml") {
-        assert!(!e.to_string().is_empty());
-    }
+    scratch(|| {
+        if let Err(e) = crate::mobile::file::parse_constraints(text, "fuzz.toml") {
+            assert!(!e.to_string().is_empty());
+        }
+    });
 }
 
 /// Reads `text` as the planner's obstacles file for both models; what reads is planned for a
 /// few iterations between two fixed states (or refused by `Problem::check`), and every edge of
 /// the tree lies within the bounds at its ends.
 pub fn obstacles_toml(text: &str) {
+    scratch(|| plan_obstacles(text));
+}
+
+fn plan_obstacles(text: &str) {
     use crate::mobile::plan::{file::parse_obstacles, plan, Problem, Vehicle};
     for vehicle in [Vehicle::Bicycle { l: 1.0 }, Vehicle::Unicycle] {
         match parse_obstacles(text, "fuzz.toml", vehicle.name()) {

@@ -6,8 +6,7 @@
 use crate::inline;
 use crate::suggest::did_you_mean;
 use denavit::dynamics::base::Parameterisation;
-use denavit::generate::generate_robot_tokens;
-use denavit::model::{parse_source_with, Convention};
+use denavit::model::Convention;
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
@@ -174,10 +173,14 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
     let source = std::fs::read_to_string(&path).map_err(|e| {
         syn::Error::new(file.span(), format!("cannot read `{}`: {e}", file.value()))
     })?;
-    let robot = parse_source_with(&source, &file.value(), args.floating_base)
-        .map_err(|e| syn::Error::new(file.span(), e.to_string()))?;
-    let code = generate_robot_tokens(&robot, &item.ident.to_string(), args.parameters)
-        .map_err(|e| syn::Error::new(file.span(), e))?;
+    let code = crate::scratch::file_tokens(
+        &source,
+        &file.value(),
+        args.floating_base,
+        &item.ident.to_string(),
+        args.parameters,
+    )
+    .map_err(|e| syn::Error::new(file.span(), e))?;
     let tracked = path.display().to_string();
     // Rebuild when the robot file changes.
     Ok(quote! {
@@ -257,7 +260,8 @@ pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use denavit::model::parse_source;
+    use denavit::generate::generate_robot_tokens;
+    use denavit::model::{parse_source, parse_source_with};
 
     fn expand(attr: TokenStream) -> String {
         robot(
@@ -289,6 +293,37 @@ mod tests {
     #[test]
     fn parity_with_the_generated_file() {
         assert_parity("../examples/pr_arm.toml", "pr_arm.toml");
+    }
+
+    /// The file form derives on a scratch thread: the expansion's thread keeps no expression, and
+    /// the inline form's keeps only those of its attributes (not the derivation's thousands).
+    #[test]
+    fn an_expansion_keeps_no_expressions() {
+        let _ = denavit::expr::parse("x").expect("parses");
+        let before = denavit::expr::Expr::arena_size();
+        let out = expand(quote!(file = "../examples/urdf/ur5.urdf"));
+        assert!(out.contains("fn mass_matrix"), "generated");
+        assert_eq!(denavit::expr::Expr::arena_size(), before);
+        let inline = robot(
+            quote!(gravity = [0.0, -g, 0.0]),
+            quote!(
+                #[joint(revolute, a = l1, mass = m1, com = [-l1 / 2.0, 0.0, 0.0], inertia(zz = i1))]
+                #[joint(revolute, a = l2, mass = m2, com = [-l2 / 2.0, 0.0, 0.0], inertia(zz = i2))]
+                pub struct TwoLink {
+                    g: f64,
+                    l1: f64,
+                    l2: f64,
+                    m1: f64,
+                    m2: f64,
+                    i1: f64,
+                    i2: f64,
+                }
+            ),
+        )
+        .to_string();
+        assert!(inline.contains("fn mass_matrix"), "{inline}");
+        let grown = denavit::expr::Expr::arena_size() - before;
+        assert!(grown < 200, "the inline expansion kept {grown} nodes");
     }
 
     /// A URDF file through the macro gives the tokens of `denavit generate` too.

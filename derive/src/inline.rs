@@ -7,8 +7,7 @@ mod stub;
 
 use crate::rust_expr::Translator;
 use denavit::dynamics::base::Parameterisation;
-use denavit::generate::generate_impl_tokens;
-use denavit::model::{joint_variable_names, Convention, DhRow, Robot};
+use denavit::model::{joint_variable_names, Convention, DhRow};
 use proc_macro2::{Span, TokenStream};
 use quote::{quote, ToTokens};
 use reader::Reader;
@@ -125,14 +124,14 @@ fn expand_with(
     }
     let rows: Vec<DhRow> = rows.into_iter().flatten().map(|(row, _)| row).collect();
     let gravity = gravity?;
-    let robot = Robot::from_dh(
-        &snake_case(&item.ident.to_string()),
-        args.convention,
+    let robot = crate::scratch::InlineRobot {
+        name: snake_case(&item.ident.to_string()),
+        convention: args.convention,
         gravity,
         rows,
-    );
+    };
     let (code, model_fields) =
-        match generate_impl_tokens(&robot, &item.ident.to_string(), args.parameters) {
+        match crate::scratch::impl_tokens(robot, &item.ident.to_string(), args.parameters) {
             Ok(x) => x,
             Err(e) => {
                 errors.push(syn::Error::new(Span::call_site(), e));

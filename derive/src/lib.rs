@@ -86,11 +86,13 @@
 //! Only the entry point lives here: `expand.rs` (the attribute's keys, the two forms),
 //! `inline.rs` (the `#[joint]` attributes → the DH table), `rust_expr.rs` (Rust expressions →
 //! the engine's expressions) and `suggest.rs` (did you mean) work on `proc_macro2` types so that
-//! they can be tested.
+//! they can be tested; `scratch.rs` runs the derivation on a thread of its own, so that the
+//! compiler's proc-macro server keeps no memory from one expansion to the next.
 
 mod expand;
 mod inline;
 mod rust_expr;
+mod scratch;
 mod suggest;
 
 use proc_macro::TokenStream;

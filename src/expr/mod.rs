@@ -14,6 +14,7 @@ mod parse;
 mod poly;
 mod print;
 mod rational;
+mod scratch;
 mod subs;
 
 pub use diff::{diff, jacobian, Derivative};
@@ -25,4 +26,5 @@ pub use parse::{excerpt, parse, ParseError, MAX_EXPONENT, MAX_NESTING};
 pub use poly::Poly;
 pub use print::{latex_symbol, to_latex, to_text, LatexNames};
 pub use rational::Rational;
+pub use scratch::scratch;
 pub use subs::{subs, Substitution};
