@@ -221,6 +221,16 @@ fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
     ];
     let err = rel_err(&energies, &[kinetic, potential], 1.0);
     assert!(err < TOL, "{what}: T, U differ by {err:e}");
+    // The energies' regressors: y_T·Π = T, and y_U·Π − U the same at every state (U₀, here the
+    // base parameters do not lose any mass: 0).
+    let pi = code.base_parameters();
+    let y_t = code.kinetic_energy_regressor(&gq, &v::<18>(qd)).dot(&pi);
+    let y_u = code.potential_energy_regressor(&gq).dot(&pi);
+    let err = rel_err(&[y_t, y_u], &[kinetic, potential], 1.0);
+    assert!(
+        err < TOL,
+        "{what}: y_T·Π, y_U·Π differ from T, U by {err:e}"
+    );
     let h_code = code.centroidal_momentum_matrix(&gq) * v::<18>(qd);
     let err = rel_err(&entries(&h_code), &h, 1.0);
     assert!(err < TOL, "{what}: centroidal momentum differs by {err:e}");

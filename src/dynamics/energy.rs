@@ -11,31 +11,42 @@
 //!   axis): U₀ depends on the parameters but not on q, and ∂(y_U·Π)/∂q = g(q) exactly.
 
 use super::base::LinearModel;
-use super::newton_euler::{forward, State};
-use super::regressor::Kind;
+use super::newton_euler::{forward, BaseState, State};
+use super::regressor::{Kind, BASE_BODY};
 use crate::chain::Chain;
 use crate::expr::{Expr, Rational, Symbol};
-use crate::kinematics::{com_positions, forward_kinematics, Frames};
+use crate::kinematics::{com_positions, forward_kinematics, world_from_base, Frames};
 use crate::model::Robot;
 use crate::scalar::Trig;
-use crate::spatial::{cross, dot};
+use crate::spatial::{cross, dot, identity3, zero3, Transform};
 
-/// y_T (p entries) in the symbols of q and q̇.
+/// y_T (p entries) in the symbols of q and q̇ (with a floating base, its body's velocity is the
+/// base's six entries of q̇, and the joints' velocities follow from it).
 pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
-    let n = robot.dof();
+    let (o, joints) = (robot.base_dof(), robot.joints.len());
     let chain = robot.chain();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
-    let trig = Expr::cos_sin(&q);
-    let zero = vec![Expr::zero(); n];
+    let (joint_q, joint_qd) = (&q[q.len() - joints..], &qd[o..]);
+    let trig = Expr::cos_sin(joint_q);
+    let zero = vec![Expr::zero(); joints];
     // The accelerations at rest with q̈ = q̇ and no gravity are the velocities: ω in `dw`, the
-    // origin's velocity v in `a`, each link in its own axes.
+    // origin's velocity v in `a`, each link in its own axes (the base's velocity as its
+    // acceleration, the base at rest).
+    let three = |s: &[Expr]| [s[0], s[1], s[2]];
+    let base = robot.floating.as_ref().map(|_| BaseState {
+        rot: identity3(),
+        v: zero3(),
+        w: zero3(),
+        dv: three(&qd[0..3]),
+        dw: three(&qd[3..6]),
+    });
     let x = State {
-        q: &q,
+        q: joint_q,
         trig: &trig,
         qd: &zero,
-        qdd: &qd,
-        base: None,
+        qdd: joint_qd,
+        base: base.as_ref(),
     };
     let velocities = forward(&chain, &x, false);
     let half = Rational::new(1, 2);
@@ -43,10 +54,13 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
         .base_column_parameters()
         .iter()
         .map(|p| {
-            let (w, v) = (&velocities[p.joint].dw, &velocities[p.joint].a);
+            let (w, v) = match p.joint {
+                BASE_BODY => (three(&qd[3..6]), three(&qd[0..3])),
+                j => (velocities[j].dw, velocities[j].a),
+            };
             let square = |x: &Expr| (*x * *x).scale(&half);
             // T = ½ m v·v + h·(v × ω) + ½ ωᵀI_O ω (+ ½ I_a q̇² for a rotor).
-            let wv = cross(v, w);
+            let wv = cross(&v, &w);
             vec![match p.kind {
                 Kind::M => Expr::add_all(v.iter().map(square).collect::<Vec<_>>()),
                 Kind::MX => wv[0],
@@ -58,7 +72,7 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
                 Kind::XY => w[0] * w[1],
                 Kind::XZ => w[0] * w[2],
                 Kind::YZ => w[1] * w[2],
-                Kind::Ia => square(&qd[p.joint]),
+                Kind::Ia => square(&joint_qd[p.joint]),
                 Kind::Fv | Kind::Fc | Kind::Fo => Expr::zero(),
             }]
         })
@@ -66,17 +80,26 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
     linear.combine(&columns).remove(0)
 }
 
-/// y_U (p entries) in the symbols of q.
+/// y_U (p entries) in the symbols of q (with a floating base, each body's pose in the world
+/// from the base's position and quaternion).
 pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
     let chain = robot.chain();
     let q: Vec<Expr> = robot.q().into_iter().map(Expr::symbol).collect();
-    let frames = forward_kinematics(&chain, &q);
+    let o = q.len() - robot.joints.len();
+    let frames = forward_kinematics(&chain, &q[o..]);
+    let world = match robot.floating {
+        Some(_) => world_from_base(&q[..o]),
+        None => Transform::identity(),
+    };
     let g = &chain.gravity;
     let columns: Vec<Vec<Expr>> = linear
         .base_column_parameters()
         .iter()
         .map(|p| {
-            let t = &frames.link[p.joint];
+            let t = match p.joint {
+                BASE_BODY => world.clone(),
+                j => world.then(&frames.link[j]),
+            };
             // −g₀ᵀ times the link's origin (for m) or its frame's axis (for a first moment).
             let along = |v: [Expr; 3]| -> Expr {
                 -Expr::add_all((0..3).map(|i| g[i] * v[i]).collect::<Vec<_>>())

@@ -3,7 +3,7 @@
 //! torques NV (base linear and angular velocity in the base frame, joint rates; the base wrench
 //! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler; each the
 //! cheapest of its forms, one from the base parameters), ∂τ/∂q (tangent space) and ∂τ/∂v (the
-//! derivative of τ's expression graph), Y and Π, the energies, and the whole-body quantities a
+//! derivative of τ's expression graph), Y and Π, the energies and their regressors, and the whole-body quantities a
 //! legged-robot controller needs: the pose and Jacobian of every leaf body in the world frame, the
 //! centre of mass and its Jacobian, and the centroidal momentum matrix A_G (h_G = A_G v), all three
 //! from B's first six rows. C itself is not generated for a floating base (the engine has it:
@@ -13,6 +13,7 @@
 use super::{cheapest, flat_rows, Builder, Candidate};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::customised::{base_parameter_bodies, tau_from_base_parameters};
+use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
 use crate::dynamics::newton_euler::{mass_matrix_crba, mass_matrix_crba_with, State};
 use crate::dynamics::{inverse_dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Substitution, Symbol};
@@ -33,6 +34,8 @@ struct Spec {
     cols: usize,
     exprs: Vec<Expr>,
     private: bool,
+    /// Returned as an `SVector` (else an `SMatrix`).
+    vector: bool,
 }
 
 impl Spec {
@@ -45,6 +48,20 @@ impl Spec {
             cols: m.first().map_or(0, Vec::len),
             exprs: flat_rows(m),
             private: false,
+            vector: false,
+        }
+    }
+
+    fn vector(name: &str, doc: String, args: Vec<&'static str>, v: Vec<Expr>) -> Spec {
+        Spec {
+            name: name.into(),
+            doc,
+            args,
+            rows: v.len(),
+            cols: 1,
+            exprs: v,
+            private: false,
+            vector: true,
         }
     }
 }
@@ -193,15 +210,24 @@ pub fn floating_robot_code(
             vec!["q", "qd", "qdd"],
             &linear.regressor,
         ),
-        Spec {
-            name: "base_parameters".into(),
-            doc: format!("The {p} base parameters Π, so that regressor(q, v, v̇)·Π = inverse_dynamics(q, v, v̇)."),
-            args: vec![],
-            rows: p,
-            cols: 1,
-            exprs: pi,
-            private: false,
-        },
+        Spec::vector(
+            "base_parameters",
+            format!("The {p} base parameters Π, so that regressor(q, v, v̇)·Π = inverse_dynamics(q, v, v̇)."),
+            vec![],
+            pi,
+        ),
+        Spec::vector(
+            "kinetic_energy_regressor",
+            format!("The kinetic energy's regressor y_T(q, v) ({p} entries): T = y_T·Π = ½ vᵀB(q)v for the base parameters Π of\n`regressor` (energy-based identification: the power balance needs no accelerations)."),
+            vec!["q", "qd"],
+            kinetic_energy_regressor(robot, &linear),
+        ),
+        Spec::vector(
+            "potential_energy_regressor",
+            format!("The potential energy's regressor y_U(q) ({p} entries): U = y_U·Π + U₀ for the base parameters Π of\n`regressor`; the constant U₀ holds the standard parameters that the model does not see, so only\ndifferences of U are given."),
+            vec!["q"],
+            potential_energy_regressor(robot, &linear),
+        ),
         Spec::matrix(
             "center_of_mass",
             "The centre of mass of the whole robot in the world frame (3 × 1).".into(),
@@ -298,7 +324,7 @@ pub fn floating_robot_code(
     ];
     for s in specs {
         let entries = s.exprs.iter().map(|e| b.node(*e)).collect();
-        let output = if s.cols == 1 && s.name == "base_parameters" {
+        let output = if s.vector {
             Output::Vector(entries)
         } else {
             Output::Matrix {
