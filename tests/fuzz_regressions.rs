@@ -1,6 +1,7 @@
 //! The inputs kept in tests/data/fuzz_regressions/<target>/ (hostile cases written by hand, and
 //! every input a fuzzer of fuzz/ found) replayed through the fuzz targets' bodies
-//! (`denavit::fuzz`): each returns, none panics.
+//! (`denavit::fuzz`): each returns, none panics. The macro's (`macro_attribute/`) are replayed by
+//! the derive crate's own tests (`derive/src/fuzz.rs`): a proc-macro crate exports only macros.
 
 mod support;
 use support::root;

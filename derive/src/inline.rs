@@ -2,7 +2,10 @@
 //! (through the file reader's builder, `Robot::from_dh`) and the generated impl, with every
 //! mistake collected as a compile error at the user's token.
 
+// Paths written out: the fuzz target includes this file by path, where `inline/` would not be found.
+#[path = "inline/reader.rs"]
 mod reader;
+#[path = "inline/stub.rs"]
 mod stub;
 
 use crate::rust_expr::Translator;

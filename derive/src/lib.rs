@@ -90,6 +90,9 @@
 //! compiler's proc-macro server keeps no memory from one expansion to the next.
 
 mod expand;
+// The fuzz target's body; the fuzz crate includes these modules by path.
+#[allow(dead_code)]
+mod fuzz;
 mod inline;
 mod rust_expr;
 mod scratch;
