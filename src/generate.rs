@@ -149,6 +149,16 @@ pub fn robot_code(
     let kinetic_regressor = crate::dynamics::energy::kinetic_energy_regressor(robot, &linear);
     let potential_regressor = crate::dynamics::energy::potential_energy_regressor(robot, &linear);
     let pi: Vec<Expr> = linear.parameters_in_file_values();
+    // τ and g also from the base parameters with their values folded in (Khalil's customised
+    // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
+    // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
+    let [gravity, tau, coriolis_times_qd] = with_base_parameter_forms(
+        robot,
+        &linear,
+        &pi,
+        [gravity, tau, coriolis_times_qd],
+        false,
+    );
     let frames = forward_kinematics(&chain, &q);
     let ee = frames.end_effector();
     let mut pose: Vec<Expr> = Vec::with_capacity(16);
@@ -240,21 +250,31 @@ pub fn robot_code(
         1 => format!("{coriolis_doc})."),
         _ => format!("{coriolis_doc},\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,\ntwo SSE2 registers on other x86-64, a [f64; 4] elsewhere)."),
     };
-    let scalar_candidates = |b: &mut Builder, v: &[Vec<Expr>; 2]| -> Vec<Candidate> {
+    let scalar_candidates = |b: &mut Builder, v: &[Vec<Expr>]| -> Vec<Candidate> {
         v.iter().map(|c| Candidate::scalar(b, c)).collect()
     };
+    // The third candidate of each is the form on the base parameters' bodies.
+    let on_base_bodies = |which: usize| {
+        match which {
+        2 => "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed).",
+        _ => "",
+    }
+    };
     let candidates = scalar_candidates(&mut b, &gravity);
-    let (_, Candidate { ids: gravity, .. }) = cheapest(&b, candidates);
+    let (which, Candidate { ids: gravity, .. }) = cheapest(&b, candidates);
+    let gravity_doc = format!("The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).{}", on_base_bodies(which));
     let candidates = scalar_candidates(&mut b, &tau);
-    let (_, Candidate { ids: tau, .. }) = cheapest(&b, candidates);
+    let (which, Candidate { ids: tau, .. }) = cheapest(&b, candidates);
+    let tau_doc = format!("The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).{}", on_base_bodies(which));
     let candidates = scalar_candidates(&mut b, &coriolis_times_qd);
     let (
-        _,
+        which,
         Candidate {
             ids: coriolis_times_qd,
             ..
         },
     ) = cheapest(&b, candidates);
+    let coriolis_vector_doc = format!("The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).{}", on_base_bodies(which));
     let mut candidates = vec![Candidate::scalar(&mut b, &dtau)];
     candidates.extend(dtau_with_c.iter().map(|d| Candidate::scalar(&mut b, d)));
     let (dtau_which, Candidate { ids: dtau, .. }) = cheapest(&b, candidates);
@@ -288,7 +308,7 @@ pub fn robot_code(
         },
         Function {
             name: "gravity".into(),
-            doc: "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).".into(),
+            doc: gravity_doc,
             args: vec!["q"],
             output: Output::Vector(gravity),
             private: false,
@@ -296,7 +316,7 @@ pub fn robot_code(
         },
         Function {
             name: "inverse_dynamics".into(),
-            doc: "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).".into(),
+            doc: tau_doc,
             args: vec!["q", "qd", "qdd"],
             output: Output::Vector(tau),
             private: false,
@@ -353,7 +373,7 @@ pub fn robot_code(
         },
         Function {
             name: "coriolis_vector".into(),
-            doc: "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).".into(),
+            doc: coriolis_vector_doc,
             args: vec!["q", "qd"],
             output: Output::Vector(coriolis_times_qd),
             private: false,
@@ -483,6 +503,37 @@ impl Candidate {
         }
         .instructions()
     }
+}
+
+/// g, τ and (with `coriolis_vector`) C q̇, each with a third candidate: the same quantity from
+/// the base parameters Π (numeric values folded in), by Khalil's customised Newton–Euler
+/// algorithm; C q̇ so only for a robot without friction (the customised pass has the drives'
+/// terms in it).
+fn with_base_parameter_forms(
+    robot: &Robot,
+    linear: &LinearModel,
+    pi: &[Expr],
+    [gravity, tau, coriolis_times_qd]: [[Vec<Expr>; 2]; 3],
+    coriolis_vector: bool,
+) -> [Vec<Vec<Expr>>; 3] {
+    let options = Options::default();
+    let tau_base = tau_from_base_parameters(robot, linear, pi, options);
+    let zero = |symbols: Vec<Symbol>| symbols.into_iter().map(|s| (s, Expr::zero()));
+    let mut at_rest =
+        crate::expr::Substitution::new(zero(robot.qd()).chain(zero(robot.qdd())).collect());
+    let gravity_base = tau_base.iter().map(|e| at_rest.apply(*e)).collect();
+    let mut unaccelerated = crate::expr::Substitution::new(zero(robot.qdd()).collect());
+    let mut coriolis_times_qd = coriolis_times_qd.to_vec();
+    if coriolis_vector && robot.joints.iter().all(|j| j.friction.is_none()) {
+        let mut still = robot.clone();
+        still.gravity = [Expr::zero(); 3];
+        let from_base = tau_from_base_parameters(&still, linear, pi, options);
+        coriolis_times_qd.push(from_base.iter().map(|e| unaccelerated.apply(*e)).collect());
+    }
+    let [mut gravity, mut tau] = [gravity, tau].map(|v| v.to_vec());
+    gravity.push(gravity_base);
+    tau.push(tau_base);
+    [gravity, tau, coriolis_times_qd]
 }
 
 /// Of candidates for one output, the index and the one with the fewest instructions as emitted

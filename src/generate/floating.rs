@@ -12,11 +12,11 @@
 
 use super::{cheapest, flat_rows, Builder, Candidate};
 use crate::dynamics::base::{LinearModel, Parameterisation};
-use crate::dynamics::customised::{base_parameter_bodies, tau_from_base_parameters};
+use crate::dynamics::customised::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
 use crate::dynamics::newton_euler::{mass_matrix_crba, mass_matrix_crba_with, State};
 use crate::dynamics::{inverse_dynamics, Options, Terms};
-use crate::expr::{free_symbols, Expr, Substitution, Symbol};
+use crate::expr::{free_symbols, Expr, Symbol};
 use crate::kinematics::{forward_kinematics, point_jacobian, world_from_base};
 use crate::model::Robot;
 use crate::named::{self, Named};
@@ -119,29 +119,14 @@ pub fn floating_robot_code(
         [gravity, tau, coriolis_times_qd].map(|[a, b]| [a, inline(&b)]);
     let linear = LinearModel::derive(robot, Options::default(), parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
-    // τ and g also from the base parameters with their values folded in (Khalil's customised
-    // Newton–Euler: the regrouped parameters are zero, so their products vanish).
-    let tau_base = tau_from_base_parameters(robot, &linear, &pi, Options::default());
-    let mut at_rest = Substitution::new(
-        robot
-            .qd()
-            .into_iter()
-            .chain(robot.qdd())
-            .map(|s| (s, Expr::zero()))
-            .collect(),
+    // τ, g and C q̇ also from the base parameters with their values folded in.
+    let [gravity, tau, coriolis_times_qd] = super::with_base_parameter_forms(
+        robot,
+        &linear,
+        &pi,
+        [gravity, tau, coriolis_times_qd],
+        true,
     );
-    let gravity_base: Vec<Expr> = tau_base.iter().map(|e| at_rest.apply(*e)).collect();
-    let mut still = robot.clone();
-    still.gravity = [Expr::zero(); 3];
-    let mut unaccelerated =
-        Substitution::new(robot.qdd().into_iter().map(|s| (s, Expr::zero())).collect());
-    let frictionless = robot.joints.iter().all(|j| j.friction.is_none());
-    let mut coriolis_times_qd = coriolis_times_qd.to_vec();
-    if frictionless {
-        let from_base = tau_from_base_parameters(&still, &linear, &pi, Options::default());
-        coriolis_times_qd.push(from_base.iter().map(|e| unaccelerated.apply(*e)).collect());
-    }
-    let [gravity, tau] = [(gravity, gravity_base), (tau, tau_base)].map(|([a, b], c)| [a, b, c]);
     // B also by the composite rigid body algorithm on the base parameters' bodies.
     let (links, drives, base) = base_parameter_bodies(robot, &linear, &pi);
     let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();

@@ -119,12 +119,12 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v0_s4, v0_c4) = Self::__sin_cos(q[1]);
         let v0_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v0_68 = self.m2 + self.m1;
-        let v0_69 = self.m2 * v0_c4 * self.l2;
+        let v0_59 = self.m2 + self.m1;
+        let v0_73 = self.m2 * v0_c4 * self.l2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_68;
-            m[(0, 1)] = v0_69;
+            m[(0, 0)] = v0_59;
+            m[(0, 1)] = v0_73;
             m[(1, 0)] = m[(0, 1)];
             m[(1, 1)] = v0_48;
             m
@@ -145,8 +145,10 @@ impl PrArm {
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 17 multiplications, 8 additions, 1 trigonometric calls.
+    /// Operations: 13 multiplications, 6 additions, 1 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -154,20 +156,18 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let v2_3 = self.m2 * self.l2;
-        let (v2_s6, v2_c6) = Self::__sin_cos(q[1]);
-        let v2_12 = Self::__fma(qdd[0], v2_c6, -(self.g) * v2_s6);
-        let v2_14 = Self::__fma(self.m2, v2_12, qdd[1] * v2_3);
-        let v2_22 = Self::__fma(self.g, v2_c6, qdd[0] * v2_s6);
-        let v2_24 = Self::__fma(self.m2, v2_22, -(qd[1] * qd[1]) * v2_3);
-        let v2_26 = Self::__fma(
-            v2_24,
-            v2_s6,
-            Self::__fma(self.m1, qdd[0], v2_14 * v2_c6),
+        let (v2_s1, v2_c1) = Self::__sin_cos(q[1]);
+        let v2_5 = self.m2 * self.l2;
+        let v2_12 = self.m2 + self.m1;
+        let v2_14 = Self::__fma(
+            qdd[0],
+            v2_12,
+            Self::__fma(v2_c1 * qdd[1], v2_5, -(qd[1] * qd[1] * v2_s1) * v2_5),
         );
-        let v2_30 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v2_32 = Self::__fma(v2_30, qdd[1], v2_12 * v2_3);
-        <::nalgebra::SVector<f64, 2>>::from([v2_26, v2_32])
+        let v2_18 = Self::__fma(qdd[0], v2_c1, -(self.g) * v2_s1);
+        let v2_22 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
+        let v2_24 = Self::__fma(v2_22, qdd[1], v2_18 * v2_5);
+        <::nalgebra::SVector<f64, 2>>::from([v2_14, v2_24])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -184,13 +184,13 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::__sin_cos(q[1]);
         let v3_31 = Self::__fma(qdd[0], v3_c4, -(self.g) * v3_s4);
-        let v3_75 = Self::__fma(
+        let v3_79 = Self::__fma(
             pi[0],
             qdd[0],
             Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
         );
-        let v3_79 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_75, v3_79])
+        let v3_83 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
+        <::nalgebra::SVector<f64, 2>>::from([v3_79, v3_83])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -205,11 +205,11 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::__sin_cos(q[1]);
         let v4_31 = Self::__fma(qdd[0], v4_c4, -(self.g) * v4_s4);
-        let v4_82 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
+        let v4_86 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_82;
+            m[(0, 2)] = v4_86;
             m[(1, 1)] = qdd[1];
             m[(1, 2)] = v4_31;
             m
@@ -220,9 +220,9 @@ impl PrArm {
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v5_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v5_68 = self.m2 + self.m1;
-        let v5_83 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_68, v5_48, v5_83])
+        let v5_59 = self.m2 + self.m1;
+        let v5_87 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_59, v5_48, v5_87])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -328,8 +328,8 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v10_s4, v10_c4) = Self::__sin_cos(q[1]);
-        let v10_57 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
-        <::nalgebra::SVector<f64, 2>>::from([v10_57, 0.0])
+        let v10_62 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
+        <::nalgebra::SVector<f64, 2>>::from([v10_62, 0.0])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 2 × 3, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -345,14 +345,14 @@ impl PrArm {
         qdd_r: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
-        let v11_94 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
-        let v11_96 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
+        let v11_98 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
+        let v11_100 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
-            m[(0, 2)] = v11_94;
+            m[(0, 2)] = v11_98;
             m[(1, 1)] = qdd_r[1];
-            m[(1, 2)] = v11_96;
+            m[(1, 2)] = v11_100;
             m
         }
     }
@@ -367,10 +367,10 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
-        let v12_97 = 0.5 * qd[0] * qd[0];
-        let v12_98 = 0.5 * qd[1] * qd[1];
-        let v12_99 = qd[0] * qd[1] * v12_c4;
-        <::nalgebra::SVector<f64, 3>>::from([v12_97, v12_98, v12_99])
+        let v12_101 = 0.5 * qd[0] * qd[0];
+        let v12_102 = 0.5 * qd[1] * qd[1];
+        let v12_103 = qd[0] * qd[1] * v12_c4;
+        <::nalgebra::SVector<f64, 3>>::from([v12_101, v12_102, v12_103])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -384,8 +384,8 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v13_s4, v13_c4) = Self::__sin_cos(q[1]);
         let v13_39 = self.g * v13_c4;
-        let v13_100 = self.a1 * self.g;
-        <::nalgebra::SVector<f64, 3>>::from([v13_100, 0.0, v13_39])
+        let v13_104 = self.a1 * self.g;
+        <::nalgebra::SVector<f64, 3>>::from([v13_104, 0.0, v13_39])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -398,15 +398,15 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
         let v14_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v14_68 = self.m2 + self.m1;
-        let v14_101 = qd[0] * qd[0] * v14_68;
-        let v14_103 = qd[1] * qd[1] * v14_48;
-        let v14_104 = Self::__fma(
+        let v14_59 = self.m2 + self.m1;
+        let v14_105 = qd[0] * qd[0] * v14_59;
+        let v14_107 = qd[1] * qd[1] * v14_48;
+        let v14_108 = Self::__fma(
             qd[0] * self.m2 * qd[1] * v14_c4,
             self.l2,
-            Self::__fma(0.5, v14_103, 0.5 * v14_101),
+            Self::__fma(0.5, v14_107, 0.5 * v14_105),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_104])
+        <::nalgebra::SVector<f64, 1>>::from([v14_108])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -417,9 +417,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v15_s4, v15_c4) = Self::__sin_cos(q[1]);
-        let v15_106 = Self::__fma(v15_c4, self.l2, self.a1);
-        let v15_109 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_106);
-        <::nalgebra::SVector<f64, 1>>::from([v15_109])
+        let v15_110 = Self::__fma(v15_c4, self.l2, self.a1);
+        let v15_113 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_110);
+        <::nalgebra::SVector<f64, 1>>::from([v15_113])
     }
     /// The pose of frame `link2` (see `link_pose`).
     ///

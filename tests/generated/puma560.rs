@@ -403,107 +403,69 @@ impl Puma560 {
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 76 multiplications, 44 additions, 5 trigonometric calls.
+    /// Operations: 37 multiplications, 15 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
         let (v1_s0, v1_c0) = Self::__sin_cos(q[1]);
-        let (v1_s2, v1_c2) = Self::__sin_cos(q[2]);
-        let v1_6 = v1_s0 * v1_c2;
-        let v1_7 = v1_c0 * v1_s2;
-        let v1_8 = Self::__fma(9.81, v1_7, 9.81 * v1_6);
-        let (v1_s9, v1_c9) = Self::__sin_cos(q[3]);
-        let v1_12 = v1_s9 * v1_8;
-        let (v1_s14, v1_c14) = Self::__sin_cos(q[5]);
-        let (v1_s16, v1_c16) = Self::__sin_cos(q[4]);
-        let v1_18 = v1_c9 * v1_8;
-        let v1_20 = v1_c0 * v1_c2;
-        let v1_21 = v1_s0 * v1_s2;
-        let v1_22 = Self::__fma((-9.81), v1_21, 9.81 * v1_20);
-        let v1_25 = Self::__fma(v1_22, v1_s16, v1_c16 * v1_18);
-        let v1_29 = Self::__fma(-(v1_c14), v1_12, -(v1_25) * v1_s14);
-        let v1_33 = Self::__fma(-(v1_s14), v1_12, v1_c14 * v1_25);
-        let v1_35 = Self::__fma(v1_33, v1_s14, v1_c14 * v1_29);
-        let v1_36 = Self::__fma(0.09, v1_35, (-0.34) * v1_12);
-        let v1_37 = Self::__fma(0.82, v1_12, -v1_36);
-        let v1_41 = Self::__fma(-(v1_s16), v1_18, v1_22 * v1_c16);
-        let v1_42 = v1_41 * v1_s16;
-        let v1_46 = Self::__fma(-(v1_c14), v1_33, v1_29 * v1_s14);
-        let v1_47 = Self::__fma((-0.09), v1_46, 0.34 * v1_25);
-        let v1_49 = Self::__fma(
-            v1_c16,
-            v1_47,
-            Self::__fma(0.82, v1_18, (-0.43) * v1_42),
-        );
-        let v1_51 = Self::__fma(v1_49, v1_s9, -(v1_c9) * v1_37);
-        let v1_54 = Self::__fma(v1_c9, v1_49, Self::__fma(v1_37, v1_s9, 4.8 * v1_8));
-        let v1_55 = (-0.00288) * v1_35;
-        let v1_56 = v1_s16 * v1_55;
-        let v1_57 = Self::__fma(
-            0.15005,
-            v1_54,
-            Self::__fma(0.0203, v1_51, Self::__fma(0.06768, v1_8, v1_56)),
-        );
-        let v1_59 = (-0.00288) * v1_46;
-        let v1_60 = Self::__fma((-0.01558), v1_18, -v1_59);
-        let v1_61 = Self::__fma(0.4318, v1_49, -v1_60);
-        let v1_64 = Self::__fma(
-            v1_c16,
-            v1_55,
-            Self::__fma(0.4318, v1_37, 0.01558 * v1_12),
-        );
-        let v1_67 = v1_41 * v1_c16;
-        let v1_68 = Self::__fma(v1_s16, v1_47, Self::__fma(0.43, v1_67, 5.62 * v1_22));
-        let v1_69 = Self::__fma(
-            v1_64,
-            v1_c9,
+        let (v1_s2, v1_c2) = Self::__sin_cos(q[3]);
+        let (v1_s4, v1_c4) = Self::__sin_cos(q[4]);
+        let (v1_s7, v1_c7) = Self::__sin_cos(q[2]);
+        let v1_12 = Self::__fma(v1_c0, v1_s7, v1_s0 * v1_c7);
+        let v1_13 = 9.81 * v1_12;
+        let v1_14 = v1_c4 * v1_13;
+        let v1_18 = Self::__fma(-(v1_s0), v1_s7, v1_c0 * v1_c7);
+        let v1_19 = 9.81 * v1_18;
+        let v1_22 = Self::__fma(v1_19, v1_s4, v1_c2 * v1_14);
+        let v1_23 = 0.00288 * v1_22;
+        let v1_26 = v1_s2 * v1_13;
+        let v1_27 = v1_c4 * v1_c2 * v1_26;
+        let v1_28 = Self::__fma(-(v1_23), v1_s2, 0.00288 * v1_27);
+        let v1_30 = v1_s4 * v1_26;
+        let v1_31 = v1_c7 * v1_30;
+        let v1_32 = Self::__fma(v1_28, v1_s7, 0.00288 * v1_31);
+        let v1_35 = v1_s7 * v1_30;
+        let v1_36 = Self::__fma(v1_28, v1_c7, (-0.00288) * v1_35);
+        let v1_38 = Self::__fma(v1_36, v1_s0, v1_c0 * v1_32);
+        let v1_39 = v1_s2 * v1_s2 * v1_14;
+        let v1_40 = v1_23 * v1_c2;
+        let v1_41 = Self::__fma(
+            (-8.7439473),
+            v1_12,
             Self::__fma(
-                -(v1_61),
-                v1_s9,
-                Self::__fma((-0.15005), v1_68, (-0.06768) * v1_22),
+                0.24892875,
+                v1_18,
+                Self::__fma(
+                    (-0.00288),
+                    v1_39,
+                    Self::__fma(
+                        (-1.024164),
+                        v1_s0,
+                        Self::__fma(37.2347379, v1_c0, -v1_40),
+                    ),
+                ),
             ),
         );
-        let v1_71 = Self::__fma(
-            v1_69,
-            v1_c2,
-            Self::__fma(-(v1_s2), v1_57, (-38.832885) * v1_c0),
+        let v1_42 = Self::__fma(
+            (-8.7439473),
+            v1_12,
+            Self::__fma(0.24892875, v1_18, Self::__fma((-0.00288), v1_39, -v1_40)),
         );
-        let v1_75 = Self::__fma(
-            v1_c2,
-            v1_57,
-            Self::__fma(v1_s2, v1_69, Self::__fma(38.832885, v1_s0, 0.4318 * v1_51)),
-        );
-        let v1_77 = Self::__fma(v1_c0, v1_75, v1_71 * v1_s0);
-        let v1_80 = Self::__fma(
-            v1_s2,
-            v1_54,
-            Self::__fma(v1_68, v1_c2, 170.694 * v1_c0),
-        );
-        let v1_83 = Self::__fma(
-            v1_64,
-            v1_s9,
-            Self::__fma(v1_c9, v1_61, Self::__fma(0.336, v1_8, 0.09744 * v1_22)),
-        );
-        let v1_84 = Self::__fma(
-            0.0203,
-            v1_68,
-            Self::__fma(
-                (-1.024164),
-                v1_s0,
-                Self::__fma((-62.0984772), v1_c0, Self::__fma(0.4318, v1_80, -v1_83)),
-            ),
-        );
-        let v1_85 = Self::__fma(0.0203, v1_68, -v1_83);
-        let v1_86 = -(v1_59);
-        <::nalgebra::SVector<f64, 6>>::from([v1_77, v1_84, v1_85, v1_56, v1_86, 0.0])
+        let v1_43 = 0.00288 * v1_30;
+        let v1_44 = (-0.00288) * v1_22;
+        <::nalgebra::SVector<f64, 6>>::from([v1_38, v1_41, v1_42, v1_43, v1_44, 0.0])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 282 multiplications, 208 additions, 5 trigonometric calls.
+    /// Operations: 232 multiplications, 160 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -511,382 +473,209 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v2_s3, v2_c3) = Self::__sin_cos(q[1]);
-        let v2_6 = v2_s3 * qd[0];
-        let v2_7 = qd[1] * v2_6;
-        let v2_10 = Self::__fma(v2_c3, qdd[0], -v2_7);
-        let v2_11 = v2_c3 * v2_s3 * qd[0] * qd[0];
-        let v2_12 = Self::__fma(
-            0.4318,
-            v2_11,
-            Self::__fma(9.81, v2_c3, 0.4318 * qdd[1]),
-        );
-        let v2_13 = v2_7 - v2_10;
-        let v2_14 = 0.4318 * v2_13;
-        let v2_16 = qd[2] + qd[1];
-        let (v2_s17, v2_c17) = Self::__sin_cos(q[2]);
-        let v2_19 = v2_c3 * qd[0];
-        let v2_23 = Self::__fma(v2_c17, v2_6, v2_s17 * v2_19);
-        let v2_26 = Self::__fma(-(v2_c17), v2_19, v2_s17 * v2_6);
+        let (v2_s2, v2_c2) = Self::__sin_cos(q[1]);
+        let v2_5 = v2_c2 * qd[0];
+        let v2_6 = qd[1] * v2_5;
+        let v2_10 = Self::__fma(qdd[0], v2_s2, v2_6);
+        let (v2_s11, v2_c11) = Self::__sin_cos(q[2]);
+        let v2_15 = v2_s2 * qd[0];
+        let v2_17 = Self::__fma(v2_c11, v2_15, v2_s11 * v2_5);
+        let v2_20 = qd[1] * v2_15;
+        let v2_22 = Self::__fma(v2_c2, qdd[0], -v2_20);
+        let v2_25 = Self::__fma(-(v2_10), v2_s11, v2_22 * v2_c11);
+        let v2_26 = Self::__fma(v2_17, qd[2], -v2_25);
         let v2_27 = -v2_26;
-        let v2_28 = Self::__fma(
-            0.01543232,
-            v2_27,
-            Self::__fma(0.0068208, v2_23, (-0.0047376) * v2_16),
-        );
-        let (v2_s30, v2_c30) = Self::__sin_cos(q[5]);
-        let (v2_s32, v2_c32) = Self::__sin_cos(q[4]);
-        let v2_35 = qd[3] - v2_26;
-        let (v2_s38, v2_c38) = Self::__sin_cos(q[3]);
-        let v2_43 = Self::__fma(-(v2_16), v2_s38, v2_23 * v2_c38);
-        let v2_45 = Self::__fma(v2_c32, v2_43, v2_s32 * v2_35);
-        let v2_50 = Self::__fma(-(v2_23), v2_s38, -(v2_16) * v2_c38);
-        let v2_52 = -v2_50 + qd[4];
-        let v2_54 = Self::__fma(-(v2_c30), v2_52, -(v2_45) * v2_s30);
-        let v2_58 = Self::__fma(-(v2_43), v2_s32, v2_c32 * v2_35);
-        let v2_59 = qd[5] + v2_58;
-        let v2_60 = v2_54 * v2_59;
-        let v2_68 = Self::__fma(qdd[0], v2_s3, qd[1] * v2_19);
-        let v2_70 = Self::__fma(-(v2_68), v2_s17, v2_10 * v2_c17);
-        let v2_71 = Self::__fma(v2_23, qd[2], -v2_70);
-        let v2_72 = qdd[3] - v2_71;
-        let v2_75 = qdd[1] + qdd[2];
-        let v2_81 = Self::__fma(
+        let (v2_s28, v2_c28) = Self::__sin_cos(q[3]);
+        let (v2_s30, v2_c30) = Self::__sin_cos(q[4]);
+        let v2_35 = Self::__fma(-(v2_c11), v2_5, v2_s11 * v2_15);
+        let v2_36 = qd[3] - v2_35;
+        let v2_39 = qd[2] + qd[1];
+        let v2_42 = Self::__fma(-(v2_39), v2_s28, v2_17 * v2_c28);
+        let v2_45 = Self::__fma(-(v2_42), v2_s30, v2_c30 * v2_36);
+        let v2_50 = qdd[3] - v2_26;
+        let v2_53 = qdd[1] + qdd[2];
+        let v2_57 = Self::__fma(-(v2_17), v2_s28, -(v2_39) * v2_c28);
+        let v2_61 = -v2_35;
+        let v2_63 = Self::__fma(
             qd[2],
-            v2_27,
-            Self::__fma(v2_10, v2_s17, v2_68 * v2_c17),
+            v2_61,
+            Self::__fma(v2_22, v2_s11, v2_10 * v2_c11),
         );
-        let v2_83 = Self::__fma(
-            v2_81,
-            v2_c38,
-            Self::__fma(v2_50, qd[3], -(v2_75) * v2_s38),
+        let v2_65 = Self::__fma(
+            v2_63,
+            v2_c28,
+            Self::__fma(v2_57, qd[3], -(v2_53) * v2_s28),
         );
-        let v2_85 = Self::__fma(
-            v2_c32,
-            v2_83,
-            Self::__fma(v2_s32, v2_72, v2_58 * qd[4]),
+        let v2_67 = Self::__fma(
+            v2_c30,
+            v2_65,
+            Self::__fma(v2_s30, v2_50, v2_45 * qd[4]),
         );
-        let v2_91 = Self::__fma(
+        let v2_68 = -v2_57 + qd[4];
+        let v2_69 = v2_45 * v2_68;
+        let v2_70 = Self::__fma((-0.00288), v2_69, (-0.00288) * v2_67);
+        let v2_72 = v2_39 * v2_61;
+        let v2_75 = Self::__fma(v2_c30, v2_42, v2_s30 * v2_36);
+        let v2_76 = v2_45 * v2_75;
+        let v2_80 = Self::__fma(
             -(qd[3]),
-            v2_43,
-            Self::__fma(-(v2_75), v2_c38, -(v2_81) * v2_s38),
+            v2_42,
+            Self::__fma(-(v2_53), v2_c28, -(v2_63) * v2_s28),
         );
-        let v2_93 = -v2_91 + qdd[4];
-        let v2_95 = Self::__fma(
-            -(v2_93),
-            v2_s30,
-            Self::__fma(qd[5], v2_54, v2_c30 * v2_85),
-        );
-        let v2_97 = v2_c3 * v2_c3 * qd[0] * qd[0];
-        let v2_98 = qd[1] * qd[1];
-        let v2_99 = Self::__fma(
-            9.81,
-            v2_s3,
-            Self::__fma((-0.4318), v2_98, (-0.4318) * v2_97),
-        );
-        let v2_101 = Self::__fma(-(v2_99), v2_s17, v2_12 * v2_c17);
-        let v2_104 = Self::__fma(v2_50, v2_50, v2_43 * v2_43);
-        let v2_106 = Self::__fma(-(v2_16), v2_27, v2_81);
-        let v2_108 = Self::__fma(v2_23, v2_27, v2_75);
-        let v2_109 = Self::__fma(
-            0.0203,
-            v2_108,
-            Self::__fma((-0.15005), v2_106, Self::__fma((-0.4318), v2_104, v2_101)),
-        );
-        let v2_112 = v2_27 * v2_27;
-        let v2_113 = Self::__fma((-0.15005), v2_23, 0.0203 * v2_16);
-        let v2_115 = -v2_71;
-        let v2_117 = Self::__fma(
-            v2_99,
-            v2_c17,
+        let v2_82 = -v2_80 + qdd[4];
+        let v2_83 = Self::__fma((-0.00288), v2_82, 0.00288 * v2_76);
+        let v2_85 = v2_68 * v2_68;
+        let v2_86 = v2_75 * v2_75;
+        let v2_87 = Self::__fma((-0.00288), v2_86, (-0.00288) * v2_85);
+        let v2_89 = Self::__fma(-(v2_87), v2_s30, v2_83 * v2_c30);
+        let v2_91 = v2_39 * v2_17;
+        let v2_92 = Self::__fma(
+            v2_89,
+            v2_s28,
             Self::__fma(
-                -(v2_16),
-                v2_113,
+                v2_c28,
+                v2_70,
                 Self::__fma(
-                    v2_12,
-                    v2_s17,
-                    Self::__fma(0.15005, v2_115, (-0.0203) * v2_112),
+                    (-0.89133),
+                    v2_63,
+                    Self::__fma(
+                        (-0.025375),
+                        v2_91,
+                        Self::__fma((-0.89133), v2_72, 0.025375 * v2_27),
+                    ),
                 ),
             ),
         );
-        let v2_120 = Self::__fma(
-            v2_23,
-            v2_113,
+        let v2_93 = v2_20 - v2_22;
+        let v2_94 = Self::__fma(
+            3.79559,
+            v2_93,
+            Self::__fma(0.1044, v2_6, Self::__fma(0.1044, v2_10, -v2_92)),
+        );
+        let v2_97 = Self::__fma(
+            (-1.529757522),
+            qd[1],
+            Self::__fma((-0.6903913435), v2_15, (-0.023751) * v2_5),
+        );
+        let v2_99 = Self::__fma(0.0047376, v2_61, (-0.3576198455) * v2_39);
+        let v2_101 = Self::__fma(0.0068208, v2_61, 0.3261500705 * v2_17);
+        let v2_103 = v2_57 * v2_42;
+        let v2_104 = Self::__fma(0.025375, v2_61, (-0.89133) * v2_17);
+        let v2_107 = v2_39 * v2_39;
+        let v2_109 = Self::__fma(
+            v2_89,
+            v2_c28,
+            Self::__fma(
+                -(v2_70),
+                v2_s28,
+                Self::__fma(
+                    -(v2_104),
+                    v2_61,
+                    Self::__fma((-0.025375), v2_107, (-0.89133) * v2_53),
+                ),
+            ),
+        );
+        let v2_110 = v2_61 * v2_61;
+        let v2_111 = Self::__fma((-0.15005), v2_17, 0.0203 * v2_39);
+        let v2_113 = Self::__fma(
+            v2_17,
+            v2_111,
             Self::__fma(
                 0.4318,
-                v2_13,
-                Self::__fma((-0.0203), v2_115, (-0.15005) * v2_112),
+                v2_93,
+                Self::__fma((-0.0203), v2_27, (-0.15005) * v2_110),
             ),
         );
-        let v2_122 = v2_43 * v2_35;
-        let v2_123 = v2_91 + v2_122;
-        let v2_124 = Self::__fma(
-            -(v2_120),
-            v2_s38,
-            Self::__fma(v2_117, v2_c38, 0.4318 * v2_123),
-        );
-        let v2_126 = Self::__fma(v2_124, v2_c32, v2_s32 * v2_109);
-        let v2_130 = v2_50 * v2_35;
-        let v2_131 = v2_83 - v2_130;
-        let v2_132 = Self::__fma(
-            -(v2_c38),
-            v2_120,
-            Self::__fma(-(v2_117), v2_s38, (-0.4318) * v2_131),
-        );
-        let v2_134 = Self::__fma(v2_c30, v2_132, -(v2_126) * v2_s30);
-        let v2_135 = Self::__fma(
-            0.09,
-            v2_134,
-            Self::__fma((-0.00288), v2_95, 0.00288 * v2_60),
-        );
-        let v2_139 = Self::__fma(-(v2_52), v2_s30, v2_c30 * v2_45);
-        let v2_143 = Self::__fma(
-            -(v2_85),
+        let v2_118 = Self::__fma(
+            -(v2_65),
             v2_s30,
-            Self::__fma(-(v2_c30), v2_93, -(qd[5]) * v2_139),
+            Self::__fma(v2_c30, v2_50, Self::__fma(-(v2_75), qd[4], qdd[5])),
         );
-        let v2_146 = Self::__fma(v2_c30, v2_126, v2_132 * v2_s30);
-        let v2_147 = v2_59 * v2_139;
-        let v2_148 = Self::__fma(
-            0.00288,
-            v2_147,
-            Self::__fma(0.09, v2_146, 0.00288 * v2_143),
+        let v2_119 = v2_68 * v2_75;
+        let v2_120 = Self::__fma((-0.0004), v2_119, 0.00004 * v2_118);
+        let (v2_s122, v2_c122) = Self::__sin_cos(q[5]);
+        let v2_127 = Self::__fma(-(v2_c122), v2_68, -(v2_75) * v2_s122);
+        let v2_129 = qd[5] + v2_45;
+        let v2_130 = v2_127 * v2_129;
+        let v2_131 = v2_c122 * v2_130;
+        let v2_132 = v2_c2 * v2_s2 * qd[0] * qd[0];
+        let v2_133 = Self::__fma(
+            0.4318,
+            v2_132,
+            Self::__fma(9.81, v2_c2, 0.4318 * qdd[1]),
         );
-        let v2_150 = Self::__fma(
-            v2_148,
-            v2_s30,
-            Self::__fma(v2_c30, v2_135, 0.34 * v2_132),
+        let v2_136 = v2_c2 * v2_c2 * qd[0] * qd[0];
+        let v2_137 = qd[1] * qd[1];
+        let v2_138 = Self::__fma(
+            9.81,
+            v2_s2,
+            Self::__fma((-0.4318), v2_137, (-0.4318) * v2_136),
         );
-        let v2_151 = Self::__fma(0.01558, v2_131, Self::__fma((-0.82), v2_132, -v2_150));
-        let v2_152 = Self::__fma(
-            (-0.00288),
-            v2_134,
-            Self::__fma(0.00024216, v2_95, (-0.00020216) * v2_60),
-        );
-        let v2_154 = Self::__fma(
-            0.00020216,
-            v2_147,
-            Self::__fma(0.00288, v2_146, 0.00024216 * v2_143),
-        );
-        let v2_156 = v2_58 * v2_52;
-        let v2_157 = Self::__fma(
-            -(v2_154),
-            v2_s30,
-            Self::__fma(v2_c30, v2_152, Self::__fma(0.0001, v2_156, 0.0003 * v2_85)),
-        );
-        let v2_162 = Self::__fma(-(v2_83), v2_s32, v2_c32 * v2_72);
-        let v2_163 = Self::__fma(v2_45, qd[4], -v2_162);
-        let v2_164 = -v2_163;
-        let v2_166 = qdd[5] - v2_163;
-        let v2_167 = v2_52 * v2_45;
-        let v2_168 = Self::__fma(
-            (-0.0001),
-            v2_167,
-            Self::__fma(0.00004, v2_166, 0.0003 * v2_164),
-        );
-        let v2_170 = Self::__fma(
-            -(v2_168),
-            v2_s32,
+        let v2_140 = Self::__fma(
+            v2_138,
+            v2_c11,
             Self::__fma(
-                v2_157,
-                v2_c32,
+                -(v2_39),
+                v2_111,
                 Self::__fma(
-                    (-0.00079602),
-                    v2_130,
-                    Self::__fma(
-                        (-0.01558),
-                        v2_132,
-                        Self::__fma(0.00209602, v2_83, 0.4318 * v2_151),
-                    ),
+                    v2_133,
+                    v2_s11,
+                    Self::__fma(0.15005, v2_27, (-0.0203) * v2_110),
                 ),
             ),
         );
-        let v2_172 = Self::__fma((-0.09744), v2_27, (-0.336) * v2_23);
-        let v2_174 = Self::__fma(0.06768, v2_27, (-0.336) * v2_16);
-        let v2_178 = Self::__fma(
-            v2_c30,
-            v2_148,
-            Self::__fma(-(v2_135), v2_s30, 0.34 * v2_126),
-        );
-        let v2_180 = Self::__fma(
-            0.0203,
-            v2_108,
-            Self::__fma((-0.15005), v2_106, v2_101),
-        );
-        let v2_181 = v2_54 * v2_54;
-        let v2_184 = Self::__fma(v2_c32, v2_109, -(v2_124) * v2_s32);
-        let v2_185 = v2_139 * v2_139;
-        let v2_186 = Self::__fma(
-            (-0.00288),
-            v2_185,
-            Self::__fma(0.43, v2_184, (-0.00288) * v2_181),
-        );
-        let v2_188 = Self::__fma(
-            v2_c32,
-            v2_186,
+        let v2_143 = v2_57 * v2_36;
+        let v2_144 = Self::__fma(
+            -(v2_c28),
+            v2_113,
             Self::__fma(
-                v2_178,
-                v2_s32,
+                -(v2_140),
+                v2_s28,
+                Self::__fma(0.4318, v2_143, (-0.4318) * v2_65),
+            ),
+        );
+        let v2_147 = Self::__fma(-(v2_68), v2_s122, v2_c122 * v2_75);
+        let v2_148 = v2_129 * v2_147;
+        let v2_149 = v2_s122 * v2_148;
+        let v2_150 = Self::__fma(
+            0.00004,
+            v2_149,
+            Self::__fma(
+                (-0.00288),
+                v2_144,
                 Self::__fma(
-                    v2_16,
-                    v2_174,
+                    0.00064216,
+                    v2_69,
+                    Self::__fma(0.00004, v2_131, 0.00024216 * v2_67),
+                ),
+            ),
+        );
+        let v2_152 = Self::__fma(v2_150, v2_s30, v2_c30 * v2_120);
+        let v2_153 = Self::__fma(
+            v2_39,
+            v2_101,
+            Self::__fma(
+                v2_17,
+                v2_99,
+                Self::__fma(
+                    0.0203,
+                    v2_92,
                     Self::__fma(
-                        v2_23,
-                        v2_172,
+                        0.0016,
+                        v2_50,
                         Self::__fma(
-                            (-0.01558),
-                            v2_104,
+                            (-0.025375),
+                            v2_113,
                             Self::__fma(
-                                0.82,
+                                0.15005,
                                 v2_109,
                                 Self::__fma(
-                                    4.8,
-                                    v2_180,
-                                    Self::__fma((-0.06768), v2_81, (-0.09744) * v2_75),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_189 = Self::__fma(
-            0.0047376,
-            v2_27,
-            Self::__fma((-0.001373904), v2_23, (-0.111498032) * v2_16),
-        );
-        let v2_193 = Self::__fma(
-            v2_178,
-            v2_c32,
-            Self::__fma(-(v2_s32), v2_186, Self::__fma(0.01558, v2_123, 0.82 * v2_124)),
-        );
-        let v2_196 = Self::__fma(
-            v2_152,
-            v2_s30,
-            Self::__fma(v2_c30, v2_154, (-0.0004) * v2_93),
-        );
-        let v2_197 = Self::__fma(
-            (-0.00209602),
-            v2_91,
-            Self::__fma((-0.01558), v2_124, Self::__fma((-0.00079602), v2_122, -v2_196)),
-        );
-        let v2_198 = Self::__fma(0.4318, v2_193, -v2_197);
-        let v2_200 = Self::__fma(
-            -(v2_198),
-            v2_s38,
-            Self::__fma(
-                -(v2_189),
-                v2_27,
-                Self::__fma(
-                    v2_170,
-                    v2_c38,
-                    Self::__fma(
-                        -(v2_16),
-                        v2_28,
-                        Self::__fma(
-                            (-0.06768),
-                            v2_180,
-                            Self::__fma(
-                                0.336,
-                                v2_120,
-                                Self::__fma(
-                                    0.090474288,
-                                    v2_81,
-                                    Self::__fma(
-                                        0.001373904,
-                                        v2_75,
-                                        Self::__fma(0.0068208, v2_115, (-0.15005) * v2_188),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_204 = Self::__fma(
-            (-0.023751),
-            qd[1],
-            Self::__fma(0.03798072, v2_6, 3.727456406 * v2_19),
-        );
-        let v2_209 = Self::__fma((-0.06768), v2_23, (-0.09744) * v2_16);
-        let v2_212 = Self::__fma(
-            v2_193,
-            v2_s38,
-            Self::__fma(
-                -(v2_23),
-                v2_209,
-                Self::__fma(
-                    v2_27,
-                    v2_174,
-                    Self::__fma(
-                        -(v2_151),
-                        v2_c38,
-                        Self::__fma(
-                            (-4.8),
-                            v2_120,
-                            Self::__fma((-0.336), v2_81, (-0.09744) * v2_115),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_213 = Self::__fma(
-            0.0068208,
-            v2_27,
-            Self::__fma(0.090474288, v2_23, 0.001373904 * v2_16),
-        );
-        let v2_219 = Self::__fma(
-            v2_151,
-            v2_s38,
-            Self::__fma(
-                -(v2_16),
-                v2_209,
-                Self::__fma(
-                    -(v2_172),
-                    v2_27,
-                    Self::__fma(
-                        v2_193,
-                        v2_c38,
-                        Self::__fma(
-                            (-0.336),
-                            v2_75,
-                            Self::__fma(0.06768, v2_115, 4.8 * v2_117),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_222 = Self::__fma(v2_157, v2_s32, v2_168 * v2_c32);
-        let v2_223 = Self::__fma(
-            v2_16,
-            v2_213,
-            Self::__fma(
-                v2_23,
-                v2_189,
-                Self::__fma(
-                    0.15005,
-                    v2_219,
-                    Self::__fma(
-                        0.0013,
-                        v2_72,
-                        Self::__fma(
-                            0.09744,
-                            v2_120,
-                            Self::__fma(
-                                0.0068208,
-                                v2_81,
-                                Self::__fma(
-                                    0.0203,
-                                    v2_212,
+                                    0.0068208,
+                                    v2_63,
                                     Self::__fma(
                                         (-0.0047376),
-                                        v2_75,
-                                        Self::__fma(
-                                            0.01543232,
-                                            v2_115,
-                                            Self::__fma(0.06768, v2_117, v2_222),
-                                        ),
+                                        v2_53,
+                                        Self::__fma((-0.0003), v2_103, v2_152),
                                     ),
                                 ),
                             ),
@@ -895,174 +684,227 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_225 = Self::__fma(
-            2.842524056,
+        let v2_155 = 0.4318 * v2_93;
+        let v2_156 = Self::__fma(
+            (-0.6903913435),
             qd[1],
-            Self::__fma(1.4401023, v2_6, (-0.023751) * v2_19),
+            Self::__fma(1.676010322, v2_15, 0.03798072 * v2_5),
         );
-        let v2_227 = Self::__fma(
-            v2_225,
-            v2_19,
+        let v2_158 = Self::__fma(0.0068208, v2_17, (-0.0047376) * v2_39);
+        let v2_162 = Self::__fma(
+            -(v2_120),
+            v2_s30,
             Self::__fma(
-                -(v2_223),
-                v2_s17,
+                v2_150,
+                v2_c30,
                 Self::__fma(
-                    -(v2_204),
-                    qd[1],
+                    0.0016,
+                    v2_143,
+                    Self::__fma((-0.4318), v2_70, 0.0003 * v2_65),
+                ),
+            ),
+        );
+        let v2_168 = Self::__fma(
+            v2_87,
+            v2_c30,
+            Self::__fma(
+                v2_83,
+                v2_s30,
+                Self::__fma(
+                    v2_17,
+                    v2_104,
+                    Self::__fma((-0.89133), v2_107, 0.025375 * v2_53),
+                ),
+            ),
+        );
+        let v2_169 = v2_42 * v2_36;
+        let v2_170 = v2_42 * v2_42;
+        let v2_171 = v2_57 * v2_57;
+        let v2_174 = Self::__fma(-(v2_138), v2_s11, v2_133 * v2_c11);
+        let v2_175 = v2_63 - v2_72;
+        let v2_177 = Self::__fma(v2_17, v2_61, v2_53);
+        let v2_178 = Self::__fma(
+            0.0203,
+            v2_177,
+            Self::__fma(
+                (-0.15005),
+                v2_175,
+                Self::__fma((-0.4318), v2_171, Self::__fma((-0.4318), v2_170, v2_174)),
+            ),
+        );
+        let v2_182 = Self::__fma(
+            -(v2_113),
+            v2_s28,
+            Self::__fma(v2_140, v2_c28, Self::__fma(0.4318, v2_80, 0.4318 * v2_169)),
+        );
+        let v2_184 = Self::__fma(v2_182, v2_c30, v2_s30 * v2_178);
+        let v2_185 = v2_c122 * v2_148;
+        let v2_186 = v2_s122 * v2_130;
+        let v2_187 = Self::__fma(
+            0.00004,
+            v2_186,
+            Self::__fma(
+                (-0.00064216),
+                v2_82,
+                Self::__fma(
+                    0.00024216,
+                    v2_76,
+                    Self::__fma((-0.00004), v2_185, 0.00288 * v2_184),
+                ),
+            ),
+        );
+        let v2_188 = Self::__fma(0.0013, v2_169, -v2_187);
+        let v2_189 = Self::__fma(0.4318, v2_89, -v2_188);
+        let v2_191 = Self::__fma(
+            -(v2_189),
+            v2_s28,
+            Self::__fma(
+                -(v2_61),
+                v2_99,
+                Self::__fma(
+                    v2_162,
+                    v2_c28,
                     Self::__fma(
-                        v2_200,
-                        v2_c17,
+                        -(v2_39),
+                        v2_158,
                         Self::__fma(
-                            1.03118515,
-                            v2_68,
+                            (-0.15005),
+                            v2_168,
                             Self::__fma(
-                                0.1044,
-                                v2_14,
-                                Self::__fma(
-                                    (-3.9585),
-                                    v2_12,
-                                    Self::__fma(0.03798072, v2_10, 1.4401023 * qdd[1]),
-                                ),
+                                0.89133,
+                                v2_113,
+                                Self::__fma(0.3261500705, v2_63, 0.0068208 * v2_27),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_230 = Self::__fma((-0.1044), qd[1], 3.9585 * v2_19);
-        let v2_232 = Self::__fma((-6.33012), qd[1], (-3.9585) * v2_6);
-        let v2_234 = Self::__fma(
-            v2_232,
-            v2_6,
+        let v2_193 = Self::__fma(
+            v2_191,
+            v2_s11,
             Self::__fma(
-                -(v2_230),
-                v2_19,
-                Self::__fma(
-                    0.1044,
-                    v2_68,
-                    Self::__fma(17.4, v2_14, Self::__fma(6.33012, v2_10, -v2_212)),
-                ),
-            ),
-        );
-        let v2_236 = Self::__fma(
-            1.4401023,
-            qd[1],
-            Self::__fma(1.03118515, v2_6, 0.03798072 * v2_19),
-        );
-        let v2_239 = Self::__fma(
-            v2_223,
-            v2_c17,
-            Self::__fma(
-                v2_236,
+                v2_156,
                 qd[1],
                 Self::__fma(
-                    v2_200,
-                    v2_s17,
+                    v2_153,
+                    v2_c11,
                     Self::__fma(
-                        -(v2_225),
-                        v2_6,
+                        -(v2_97),
+                        v2_15,
                         Self::__fma(
                             0.03798072,
-                            v2_68,
+                            v2_10,
                             Self::__fma(
-                                6.33012,
-                                v2_14,
-                                Self::__fma(
-                                    (-0.4318),
-                                    v2_234,
-                                    Self::__fma(
-                                        3.9585,
-                                        v2_99,
-                                        Self::__fma(3.727456406, v2_10, (-0.023751) * qdd[1]),
-                                    ),
-                                ),
+                                (-3.79559),
+                                v2_155,
+                                Self::__fma((-0.4318), v2_94, (-0.023751) * qdd[1]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_241 = Self::__fma(
-            v2_c3,
-            v2_239,
-            Self::__fma(v2_227, v2_s3, 0.35 * qdd[0]),
-        );
-        let v2_245 = Self::__fma(0.1044, v2_6, 6.33012 * v2_19);
-        let v2_247 = Self::__fma(
-            -(v2_245),
-            v2_6,
+        let v2_195 = Self::__fma((-0.023751), qd[1], 0.03798072 * v2_15);
+        let v2_200 = Self::__fma(
+            -(v2_153),
+            v2_s11,
             Self::__fma(
-                v2_s17,
-                v2_219,
+                v2_191,
+                v2_c11,
                 Self::__fma(
-                    v2_188,
-                    v2_c17,
+                    v2_97,
+                    v2_5,
                     Self::__fma(
-                        v2_230,
+                        -(v2_195),
                         qd[1],
                         Self::__fma(
-                            (-3.9585),
-                            v2_68,
-                            Self::__fma(17.4, v2_12, (-6.33012) * qdd[1]),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_253 = Self::__fma(
-            v2_198,
-            v2_c38,
-            Self::__fma(
-                -(v2_23),
-                v2_28,
-                Self::__fma(
-                    v2_213,
-                    v2_27,
-                    Self::__fma(
-                        v2_170,
-                        v2_s38,
-                        Self::__fma(
-                            0.09744,
-                            v2_180,
+                            1.676010322,
+                            v2_10,
                             Self::__fma(
-                                (-0.001373904),
-                                v2_81,
-                                Self::__fma(
-                                    (-0.111498032),
-                                    v2_75,
-                                    Self::__fma(0.0047376, v2_115, 0.336 * v2_117),
-                                ),
+                                0.1044,
+                                v2_155,
+                                Self::__fma(0.03798072, v2_22, (-0.6903913435) * qdd[1]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_255 = Self::__fma(
-            v2_204,
-            v2_6,
+        let v2_202 = Self::__fma(
+            v2_200,
+            v2_s2,
+            Self::__fma(v2_193, v2_c2, (-0.125359463375) * qdd[0]),
+        );
+        let v2_205 = Self::__fma(0.1044, v2_15, (-3.79559) * v2_5);
+        let v2_207 = Self::__fma(
+            -(v2_205),
+            v2_15,
             Self::__fma(
-                -(v2_236),
-                v2_19,
+                v2_168,
+                v2_c11,
                 Self::__fma(
-                    1.4401023,
-                    v2_68,
+                    v2_109,
+                    v2_s11,
+                    Self::__fma((-0.1044), v2_137, 3.79559 * qdd[1]),
+                ),
+            ),
+        );
+        let v2_214 = Self::__fma(
+            0.0203,
+            v2_177,
+            Self::__fma((-0.15005), v2_175, v2_174),
+        );
+        let v2_215 = Self::__fma(
+            v2_c28,
+            v2_189,
+            Self::__fma(
+                v2_101,
+                v2_61,
+                Self::__fma(
+                    -(v2_17),
+                    v2_158,
                     Self::__fma(
-                        0.0203,
-                        v2_188,
+                        v2_162,
+                        v2_s28,
                         Self::__fma(
-                            (-6.33012),
-                            v2_12,
+                            (-0.025375),
+                            v2_214,
+                            Self::__fma(
+                                (-0.3576198455),
+                                v2_53,
+                                Self::__fma(0.0047376, v2_27, 0.89133 * v2_140),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_216 = Self::__fma(
+            v2_195,
+            v2_15,
+            Self::__fma(
+                -(v2_156),
+                v2_5,
+                Self::__fma(
+                    0.0203,
+                    v2_168,
+                    Self::__fma(
+                        (-0.6903913435),
+                        v2_10,
+                        Self::__fma(
+                            3.79559,
+                            v2_133,
                             Self::__fma(
                                 (-0.1044),
-                                v2_99,
+                                v2_138,
                                 Self::__fma(
                                     0.4318,
-                                    v2_247,
+                                    v2_207,
                                     Self::__fma(
                                         (-0.023751),
-                                        v2_10,
-                                        Self::__fma(2.842524056, qdd[1], -v2_253),
+                                        v2_22,
+                                        Self::__fma((-1.529757522), qdd[1], -v2_215),
                                     ),
                                 ),
                             ),
@@ -1071,14 +913,14 @@ impl Puma560 {
                 ),
             ),
         );
-        let v2_256 = Self::__fma(0.0203, v2_188, -v2_253);
-        let v2_257 = Self::__fma(0.0013, v2_72, v2_222);
-        let v2_258 = -(v2_196);
-        let v2_259 = 0.00004 * v2_166;
+        let v2_217 = Self::__fma(0.0203, v2_168, -v2_215);
+        let v2_218 = Self::__fma(0.0016, v2_50, Self::__fma((-0.0003), v2_103, v2_152));
+        let v2_219 = -(v2_187);
+        let v2_220 = 0.00004 * v2_118;
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v2_241, v2_255, v2_256, v2_257, v2_258, v2_259])
+        >>::from([v2_202, v2_216, v2_217, v2_218, v2_219, v2_220])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 36 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard

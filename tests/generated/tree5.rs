@@ -165,14 +165,14 @@ impl Tree5 {
         let v0_117 = Self::__fma((-0.035), q[4], 0.0039);
         let v0_118 = Self::__fma((-0.15), v0_56, -v0_117);
         let v0_141 = v0_c4 * v0_c4;
-        let v0_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v0_1238 = v0_63 * v0_s50;
-        let v0_1239 = v0_c1 * v0_c1;
-        let v0_1240 = Self::__fma(0.09, v0_1239, 0.0225);
-        let v0_1244 = v0_s50 * v0_s50;
-        let v0_1245 = Self::__fma(0.09, v0_1244, 0.0225);
-        let v0_1248 = v0_c1 * v0_12;
-        let v0_1249 = Self::__fma(
+        let v0_552 = Self::__fma(0.01, self.m3, 0.008);
+        let v0_1328 = v0_63 * v0_s50;
+        let v0_1329 = v0_c1 * v0_c1;
+        let v0_1330 = Self::__fma(0.09, v0_1329, 0.0225);
+        let v0_1334 = v0_s50 * v0_s50;
+        let v0_1335 = Self::__fma(0.09, v0_1334, 0.0225);
+        let v0_1338 = v0_c1 * v0_12;
+        let v0_1339 = Self::__fma(
             v0_70,
             v0_c50,
             Self::__fma(
@@ -186,17 +186,17 @@ impl Tree5 {
                         v0_43,
                         Self::__fma(
                             v0_14,
-                            v0_1240,
+                            v0_1330,
                             Self::__fma(
                                 0.6,
-                                v0_1248,
+                                v0_1338,
                                 Self::__fma(
                                     2.0,
-                                    v0_1245,
+                                    v0_1335,
                                     Self::__fma(
                                         0.3,
                                         v0_101,
-                                        Self::__fma((-0.6), v0_1238, 0.0295),
+                                        Self::__fma((-0.6), v0_1328, 0.0295),
                                     ),
                                 ),
                             ),
@@ -205,15 +205,15 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_1251 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
-        let v0_1252 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
-        let v0_1254 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
-        let v0_1255 = -(0.07 * v0_c50);
-        let v0_1256 = v0_s4 * v0_s4;
-        let v0_1257 = Self::__fma(0.0625, v0_1256, 0.0625 * v0_141);
-        let v0_1259 = Self::__fma(
+        let v0_1341 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
+        let v0_1342 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
+        let v0_1344 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
+        let v0_1345 = -(0.07 * v0_c50);
+        let v0_1346 = v0_s4 * v0_s4;
+        let v0_1347 = Self::__fma(0.0625, v0_1346, 0.0625 * v0_141);
+        let v0_1349 = Self::__fma(
             self.m3,
-            v0_1257,
+            v0_1347,
             Self::__fma(
                 0.3,
                 v0_102,
@@ -228,26 +228,26 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_1260 = Self::__fma(0.025, self.m3, -v0_549);
-        let v0_1261 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_1260));
-        let v0_1262 = Self::__fma(0.0375, self.m3, -v0_1260);
-        let v0_1263 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
+        let v0_1350 = Self::__fma(0.025, self.m3, -v0_552);
+        let v0_1351 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_1350));
+        let v0_1352 = Self::__fma(0.0375, self.m3, -v0_1350);
+        let v0_1353 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v0_1249;
-            m[(0, 1)] = v0_1251;
+            m[(0, 0)] = v0_1339;
+            m[(0, 1)] = v0_1341;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_1252;
+            m[(0, 2)] = v0_1342;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_1254;
+            m[(0, 3)] = v0_1344;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_1255;
+            m[(0, 4)] = v0_1345;
             m[(4, 0)] = m[(0, 4)];
-            m[(1, 1)] = v0_1259;
-            m[(1, 2)] = v0_1261;
+            m[(1, 1)] = v0_1349;
+            m[(1, 2)] = v0_1351;
             m[(2, 1)] = m[(1, 2)];
-            m[(2, 2)] = v0_1262;
-            m[(3, 3)] = v0_1263;
+            m[(2, 2)] = v0_1352;
+            m[(3, 3)] = v0_1353;
             m[(3, 4)] = (-0.21);
             m[(4, 3)] = m[(3, 4)];
             m[(4, 4)] = 0.7;
@@ -256,50 +256,41 @@ impl Tree5 {
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 33 multiplications, 15 additions, 3 trigonometric calls.
+    /// Operations: 16 multiplications, 5 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let (v1_s0, v1_c0) = Self::__sin_cos(q[1]);
-        let v1_3 = v1_c0 * self.g;
-        let (v1_s5, v1_c5) = Self::__sin_cos(q[2]);
-        let v1_11 = v1_s0 * self.g;
-        let v1_13 = Self::__fma(-(v1_s5), v1_11, v1_c5 * v1_3);
-        let v1_14 = self.m3 * v1_13;
-        let v1_18 = Self::__fma(v1_s5, v1_3, v1_c5 * v1_11);
-        let v1_19 = self.m3 * v1_18;
-        let v1_21 = Self::__fma(v1_s5, v1_19, v1_c5 * v1_14);
-        let v1_22 = Self::__fma(1.4, v1_3, v1_21);
-        let v1_23 = Self::__fma(
-            0.01,
-            v1_21,
-            Self::__fma((-0.014), v1_3, (-0.15) * v1_22),
-        );
-        let v1_28 = Self::__fma(-(v1_c5), v1_19, v1_s5 * v1_14);
-        let v1_29 = Self::__fma(1.4, v1_11, -v1_28);
-        let v1_30 = Self::__fma(0.01, v1_28, Self::__fma(0.15, v1_29, 0.014 * v1_11));
-        let v1_32 = Self::__fma(v1_c0, v1_30, v1_23 * v1_s0);
-        let v1_34 = Self::__fma((-0.21), v1_3, Self::__fma(0.15, v1_14, 0.3 * v1_22));
-        let v1_35 = 0.15 * v1_14;
-        let (v1_s36, v1_c36) = Self::__sin_cos(q[3]);
-        let v1_38 = v1_s36 * self.g;
-        let v1_42 = v1_c36 * self.g;
-        let v1_43 = q[4] * v1_42;
-        let v1_45 = Self::__fma(
+        let v1_2 = Self::__fma(0.3, self.m3, 0.21);
+        let (v1_s3, v1_c3) = Self::__sin_cos(q[1]);
+        let v1_6 = v1_c3 * self.g;
+        let (v1_s8, v1_c8) = Self::__sin_cos(q[2]);
+        let v1_14 = Self::__fma(-(self.g * v1_s3), v1_s8, v1_c8 * v1_6);
+        let v1_15 = self.m3 * v1_14;
+        let v1_17 = Self::__fma(v1_2, v1_6, 0.15 * v1_15);
+        let v1_18 = 0.15 * v1_15;
+        let (v1_s19, v1_c19) = Self::__sin_cos(q[3]);
+        let v1_21 = v1_s19 * self.g;
+        let v1_25 = v1_c19 * self.g;
+        let v1_26 = q[4] * v1_25;
+        let v1_28 = Self::__fma(
             (-0.044),
-            v1_42,
-            Self::__fma(0.7, v1_43, (-0.418) * v1_38),
+            v1_25,
+            Self::__fma(0.7, v1_26, (-0.418) * v1_21),
         );
-        let v1_46 = 0.7 * v1_38;
-        <::nalgebra::SVector<f64, 5>>::from([v1_32, v1_34, v1_35, v1_45, v1_46])
+        let v1_29 = 0.7 * v1_21;
+        <::nalgebra::SVector<f64, 5>>::from([0.0, v1_17, v1_18, v1_28, v1_29])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 257 multiplications, 178 additions, 3 trigonometric calls.
+    /// Operations: 235 multiplications, 151 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -307,469 +298,355 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let (v2_s1, v2_c1) = Self::__sin_cos(q[1]);
+        let v2_1 = Self::__fma(0.3, self.m3, 0.21);
         let (v2_s4, v2_c4) = Self::__sin_cos(q[2]);
-        let v2_16 = Self::__fma(0.0001, self.m3, 0.002);
-        let v2_18 = Self::__fma(0.0101, self.m3, 0.008);
-        let (v2_s50, v2_c50) = Self::__sin_cos(q[3]);
-        let v2_427 = qd[0] * v2_c50;
-        let v2_445 = qd[3] * qd[3];
-        let v2_469 = qd[4] * qd[3];
-        let v2_488 = qd[2] + qd[1];
-        let v2_489 = v2_488 * v2_488;
-        let v2_490 = qd[0] * v2_s1;
-        let v2_530 = qdd[2] + qdd[1];
-        let v2_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v2_586 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v2_592 = -(qd[0] * v2_s50);
-        let v2_593 = v2_592 * qd[3];
-        let v2_594 = Self::__fma(qdd[0], v2_c50, v2_593);
-        let v2_596 = v2_427 * qd[3];
-        let v2_597 = Self::__fma(-(qdd[0]), v2_s50, -v2_596);
-        let v2_598 = Self::__fma(0.3, qd[3], 0.15 * v2_427);
-        let v2_600 = v2_592 * v2_592;
-        let v2_601 = Self::__fma(
-            v2_427,
-            v2_598,
-            Self::__fma(0.15, v2_600, (-0.3) * v2_597),
+        let (v2_s6, v2_c6) = Self::__sin_cos(q[1]);
+        let v2_9 = v2_s6 * qd[0];
+        let v2_13 = v2_c6 * qd[0];
+        let v2_15 = Self::__fma(v2_c4, v2_13, -(v2_s4) * v2_9);
+        let v2_18 = Self::__fma(v2_s4, v2_13, v2_c4 * v2_9);
+        let v2_19 = self.m3 * v2_18;
+        let v2_20 = v2_15 * v2_19;
+        let v2_22 = qdd[2] + qdd[1];
+        let v2_23 = self.m3 * v2_22;
+        let v2_24 = Self::__fma(0.15, v2_23, 0.15 * v2_20);
+        let v2_26 = qd[0] * qd[0] * v2_1;
+        let v2_27 = v2_s6 * v2_c6;
+        let v2_29 = self.m3 * v2_15 * v2_15;
+        let v2_32 = qd[2] + qd[1];
+        let v2_33 = self.m3 * v2_32 * v2_32;
+        let v2_34 = Self::__fma((-0.15), v2_33, (-0.15) * v2_29);
+        let v2_36 = Self::__fma(
+            v2_34,
+            v2_s4,
+            Self::__fma(v2_26, v2_27, Self::__fma(v2_24, v2_c4, v2_1 * qdd[1])),
         );
-        let v2_603 = v2_427 * qd[4];
-        let v2_604 = v2_427 * v2_427;
-        let v2_606 = Self::__fma(
-            -(v2_594),
-            q[4],
+        let v2_38 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v2_40 = Self::__fma(-(v2_38), v2_32, (-0.0015) * v2_19);
+        let v2_42 = qd[1] * v2_13;
+        let v2_45 = Self::__fma(qdd[0], v2_s6, v2_42);
+        let v2_47 = qd[1] * v2_9;
+        let v2_50 = Self::__fma(qdd[0], v2_c6, -v2_47);
+        let v2_53 = Self::__fma(qd[2], v2_15, Self::__fma(v2_s4, v2_50, v2_45 * v2_c4));
+        let v2_54 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v2_56 = Self::__fma(
+            v2_53,
+            v2_54,
+            Self::__fma(-(v2_40), v2_15, 0.0015 * v2_23),
+        );
+        let v2_58 = Self::__fma(0.003, self.m3, (-0.0016));
+        let v2_61 = Self::__fma((-0.09), self.m3, (-0.0825));
+        let v2_63 = Self::__fma(v2_61, qd[1], v2_58 * v2_9);
+        let v2_66 = v2_18 * v2_32;
+        let v2_70 = Self::__fma(
+            v2_50,
+            v2_c4,
+            Self::__fma(-(v2_45), v2_s4, -(v2_18) * qd[2]),
+        );
+        let v2_72 = Self::__fma(0.3, qd[1], (-0.15) * v2_9);
+        let v2_73 = v2_72 * v2_9;
+        let v2_74 = qd[0] * qd[0] * v2_c6 * v2_c6;
+        let v2_75 = Self::__fma(
+            (-0.3),
+            v2_50,
             Self::__fma(
-                -(v2_592 * q[4]),
+                (-0.15),
+                v2_74,
+                Self::__fma((-0.25), v2_70, Self::__fma(0.25, v2_66, v2_73)),
+            ),
+        );
+        let v2_76 = v2_75 * self.m3;
+        let v2_77 = self.m3 * v2_70;
+        let v2_78 = v2_32 * v2_19;
+        let v2_79 = Self::__fma((-0.15), v2_78, 0.15 * v2_77);
+        let v2_80 = self.m3 * v2_32;
+        let v2_82 = Self::__fma(v2_18, v2_54, 0.0015 * v2_80);
+        let v2_84 = Self::__fma(
+            v2_82,
+            v2_32,
+            Self::__fma(v2_18, v2_40, Self::__fma(0.25, v2_79, (-0.15) * v2_76)),
+        );
+        let v2_86 = Self::__fma(0.09, self.m3, 0.0855);
+        let v2_88 = Self::__fma(
+            v2_45,
+            v2_86,
+            Self::__fma(
+                -(v2_s4),
+                v2_84,
+                Self::__fma(
+                    v2_63,
+                    v2_13,
+                    Self::__fma(
+                        v2_58,
+                        qdd[1],
+                        Self::__fma(v2_56, v2_c4, (-0.15) * v2_36),
+                    ),
+                ),
+            ),
+        );
+        let (v2_s90, v2_c90) = Self::__sin_cos(q[3]);
+        let v2_93 = v2_c90 * v2_s90;
+        let v2_94 = qd[0] * qd[0] * v2_93;
+        let v2_97 = v2_c90 * qd[0];
+        let v2_98 = qd[3] * v2_97;
+        let v2_99 = Self::__fma(-(qdd[0]), v2_s90, -v2_98);
+        let v2_101 = q[4] * qd[0] * qd[0];
+        let v2_106 = qd[4] * qd[3];
+        let v2_107 = qd[0] * qd[0] * v2_s90 * v2_s90;
+        let v2_109 = Self::__fma(0.3, qd[3], 0.15 * v2_97);
+        let v2_113 = Self::__fma(
+            self.g,
+            v2_c90,
+            Self::__fma(-(v2_109), qd[3], Self::__fma((-0.3), v2_107, (-0.15) * v2_99)),
+        );
+        let v2_114 = Self::__fma(
+            -(q[4]),
+            qdd[3],
+            Self::__fma(
+                -(v2_101),
+                v2_93,
+                Self::__fma(
+                    (-2.0),
+                    v2_106,
+                    Self::__fma((-0.05), v2_98, Self::__fma((-0.05), v2_99, -v2_113)),
+                ),
+            ),
+        );
+        let v2_115 = Self::__fma(0.07, qdd[3], Self::__fma(0.7, v2_114, 0.07 * v2_94));
+        let v2_116 = v2_s90 * qd[0];
+        let v2_118 = Self::__fma(0.208, v2_116, (-0.026) * v2_97);
+        let v2_120 = qd[3] * qd[3];
+        let v2_121 = Self::__fma(
+            -(v2_118),
+            v2_116,
+            Self::__fma(0.026, qdd[3], Self::__fma((-0.208), v2_120, -v2_115)),
+        );
+        let v2_122 = Self::__fma(0.00364, v2_116, 0.09404 * v2_97);
+        let v2_124 = Self::__fma(0.181, qd[3], 0.0004 * v2_116);
+        let v2_126 = v2_109 * v2_97;
+        let v2_127 = Self::__fma(0.15, v2_107, Self::__fma((-0.3), v2_99, v2_126));
+        let v2_128 = qd[3] * v2_116;
+        let v2_131 = Self::__fma(qdd[0], v2_c90, -v2_128);
+        let v2_132 = Self::__fma(
+            v2_124,
+            v2_97,
+            Self::__fma(
+                -(v2_122),
                 qd[3],
                 Self::__fma(
-                    (-0.05),
-                    v2_600,
-                    Self::__fma((-0.05), v2_604, Self::__fma((-2.0), v2_603, v2_601)),
+                    0.00364,
+                    v2_131,
+                    Self::__fma(
+                        0.0004,
+                        qdd[3],
+                        Self::__fma(0.208, v2_127, 0.05 * v2_115),
+                    ),
                 ),
             ),
         );
-        let v2_607 = Self::__fma(0.07, v2_593, Self::__fma(0.7, v2_606, 0.07 * v2_594));
-        let v2_608 = -(v2_597);
-        let v2_609 = Self::__fma(0.037, qd[3], (-0.0004) * v2_592);
-        let v2_612 = Self::__fma(
-            self.g,
-            v2_c50,
-            Self::__fma(-(v2_598), qd[3], Self::__fma((-0.3), v2_600, (-0.15) * v2_597)),
-        );
-        let v2_613 = Self::__fma(0.182, v2_592, (-0.026) * v2_427);
-        let v2_614 = v2_592 * v2_613;
-        let v2_616 = Self::__fma(
-            v2_427 * v2_592,
+        let v2_134 = qd[4] * v2_97;
+        let v2_135 = qd[0] * qd[0] * v2_c90 * v2_c90;
+        let v2_137 = Self::__fma(
             q[4],
+            v2_128,
             Self::__fma(
                 -(q[4]),
-                qdd[3],
+                v2_131,
                 Self::__fma(
                     (-0.05),
-                    v2_596,
-                    Self::__fma((-2.0), v2_469, Self::__fma(0.05, v2_608, -v2_612)),
-                ),
-            ),
-        );
-        let v2_617 = v2_427 * v2_592;
-        let v2_618 = Self::__fma(
-            0.07,
-            qdd[3],
-            Self::__fma((-0.07), v2_617, 0.7 * v2_616),
-        );
-        let v2_619 = Self::__fma((-0.00364), v2_592, 0.00352 * v2_427);
-        let v2_621 = Self::__fma(
-            qd[3],
-            v2_619,
-            Self::__fma(
-                -(v2_427),
-                v2_609,
-                Self::__fma(
-                    (-0.0043),
-                    qdd[3],
+                    v2_135,
                     Self::__fma(
-                        0.0546,
-                        v2_596,
-                        Self::__fma(
-                            0.0078,
-                            v2_593,
-                            Self::__fma(
-                                0.1,
-                                v2_618,
-                                Self::__fma(
-                                    (-0.15),
-                                    v2_614,
-                                    Self::__fma(
-                                        (-0.0273),
-                                        v2_445,
-                                        Self::__fma(
-                                            (-0.195),
-                                            v2_612,
-                                            Self::__fma(
-                                                0.01712,
-                                                v2_608,
-                                                Self::__fma(
-                                                    (-0.3),
-                                                    v2_607,
-                                                    Self::__fma((-0.208), v2_601, 0.00416 * v2_594),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        (-2.0),
+                        v2_134,
+                        Self::__fma(0.1, v2_107, Self::__fma((-0.3), v2_99, v2_126)),
                     ),
                 ),
             ),
         );
-        let v2_623 = qd[0] * v2_c1;
-        let v2_624 = qd[1] * v2_623;
-        let v2_625 = Self::__fma(qdd[0], v2_s1, v2_624);
-        let v2_626 = Self::__fma(0.0026, v2_490, 0.0435 * qd[1]);
-        let v2_628 = -(v2_488);
-        let v2_631 = Self::__fma(v2_623, v2_c4, -(v2_490) * v2_s4);
-        let v2_632 = v2_628 * self.m3 * v2_631;
-        let v2_633 = -(v2_530);
-        let v2_634 = self.m3 * v2_633;
-        let v2_637 = Self::__fma(v2_490, v2_c4, v2_623 * v2_s4);
-        let v2_638 = self.m3 * v2_637 * v2_631;
-        let v2_641 = Self::__fma(qdd[0], v2_c1, -(qd[1]) * v2_490);
-        let v2_643 = Self::__fma(v2_641, v2_s4, v2_625 * v2_c4);
-        let v2_645 = Self::__fma(qd[2], v2_631, v2_643);
-        let v2_646 = v2_645 * self.m3;
-        let v2_647 = v2_637 * v2_631;
-        let v2_648 = v2_623 * v2_623;
-        let v2_649 = Self::__fma((-0.15), v2_490, 0.3 * qd[1]);
-        let v2_651 = Self::__fma(
-            self.g,
-            v2_s1,
-            Self::__fma(-(qd[1]), v2_649, Self::__fma(0.15, v2_641, (-0.3) * v2_648)),
+        let v2_138 = v2_128 - v2_131;
+        let v2_139 = Self::__fma(
+            (-0.044),
+            v2_138,
+            Self::__fma(0.208, v2_98, Self::__fma(0.7, v2_137, (-0.208) * v2_99)),
         );
-        let v2_653 = v2_623 * v2_490;
-        let v2_654 = Self::__fma(
-            self.g,
-            v2_c1,
-            Self::__fma(
-                0.3,
-                qdd[1],
-                Self::__fma((-0.15), v2_625, Self::__fma(0.15, v2_624, 0.3 * v2_653)),
-            ),
-        );
-        let v2_656 = Self::__fma(v2_654, v2_c4, -(v2_651) * v2_s4);
-        let v2_657 = Self::__fma(0.25, v2_530, Self::__fma(0.25, v2_647, v2_656));
-        let v2_658 = self.m3 * v2_657;
-        let v2_659 = Self::__fma(
-            0.01,
-            v2_646,
-            Self::__fma(
-                (-0.1),
-                v2_638,
-                Self::__fma(0.1, v2_634, Self::__fma(0.01, v2_632, v2_658)),
-            ),
-        );
-        let v2_661 = self.m3 * v2_631 * v2_631;
-        let v2_662 = v2_631 * v2_631;
-        let v2_663 = v2_654 * v2_s4;
-        let v2_664 = v2_651 * v2_c4;
-        let v2_665 = v2_663 + v2_664;
-        let v2_666 = Self::__fma((-0.25), v2_489, Self::__fma((-0.25), v2_662, v2_665));
-        let v2_668 = qd[2] * v2_637;
-        let v2_669 = v2_625 * v2_s4;
-        let v2_670 = v2_641 * v2_c4;
-        let v2_671 = -v2_669 + v2_670;
-        let v2_672 = -v2_668 + v2_671;
-        let v2_673 = self.m3 * v2_672;
-        let v2_674 = self.m3 * v2_637;
-        let v2_675 = v2_628 * self.m3;
-        let v2_676 = Self::__fma(0.1, v2_675, 0.01 * v2_674);
-        let v2_678 = Self::__fma(
-            v2_628,
-            v2_676,
-            Self::__fma(self.m3, v2_666, Self::__fma((-0.01), v2_673, 0.1 * v2_661)),
-        );
-        let v2_680 = Self::__fma(v2_678, v2_s4, v2_c4 * v2_659);
-        let v2_681 = Self::__fma(
-            (-0.21),
-            qdd[1],
-            Self::__fma(
-                1.4,
-                v2_654,
-                Self::__fma(
-                    0.014,
-                    v2_624,
-                    Self::__fma((-0.21), v2_653, Self::__fma((-0.014), v2_625, v2_680)),
-                ),
-            ),
-        );
-        let v2_683 = Self::__fma(v2_645, v2_16, 0.001 * v2_634);
-        let v2_684 = v2_18 * v2_631;
-        let v2_687 = Self::__fma(v2_549, v2_628, 0.001 * v2_674);
-        let v2_689 = Self::__fma(
-            -(v2_687),
-            v2_631,
-            Self::__fma(v2_628, v2_684, Self::__fma(0.01, v2_658, v2_683)),
-        );
-        let v2_694 = Self::__fma(
-            v2_649,
-            v2_490,
-            Self::__fma((-0.3), v2_641, (-0.15) * v2_648),
-        );
-        let v2_695 = v2_637 * v2_488;
-        let v2_696 = Self::__fma(
-            0.25,
-            v2_670,
-            Self::__fma(
-                (-0.25),
-                v2_669,
-                Self::__fma((-0.25), v2_695, Self::__fma((-0.25), v2_668, -v2_694)),
-            ),
-        );
-        let v2_697 = self.m3 * v2_696;
-        let v2_699 = Self::__fma(v2_637, v2_16, 0.001 * v2_675);
-        let v2_701 = Self::__fma(
-            (-0.25),
-            v2_489,
-            Self::__fma((-0.25), v2_662, v2_663 + v2_664),
-        );
-        let v2_702 = self.m3 * v2_701;
-        let v2_704 = Self::__fma((-0.25), v2_672, Self::__fma(0.25, v2_695, v2_694));
-        let v2_705 = -(v2_704);
-        let v2_707 = Self::__fma(
-            self.m3,
-            v2_705,
-            Self::__fma(-(v2_637), v2_676, Self::__fma((-0.1), v2_673, (-0.01) * v2_661)),
-        );
-        let v2_708 = -(v2_707);
-        let v2_709 = Self::__fma(
-            -(v2_628),
-            v2_699,
-            Self::__fma(
-                v2_18,
-                v2_672,
-                Self::__fma(
-                    v2_637,
-                    v2_687,
-                    Self::__fma(
-                        (-0.25),
-                        v2_708,
-                        Self::__fma((-0.01), v2_702, (-0.1) * v2_697),
-                    ),
-                ),
-            ),
-        );
-        let v2_711 = Self::__fma(
-            -(v2_s4),
-            v2_709,
-            Self::__fma(
-                v2_689,
-                v2_c4,
-                Self::__fma(
-                    v2_626,
-                    v2_623,
-                    Self::__fma(
-                        0.0026,
-                        qdd[1],
-                        Self::__fma(
-                            (-0.014),
-                            v2_654,
-                            Self::__fma(
-                                (-0.04364),
-                                v2_624,
-                                Self::__fma((-0.15), v2_681, 0.00314 * v2_625),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_713 = Self::__fma(
+        let v2_140 = Self::__fma((-0.3), v2_139, Self::__fma((-0.15), v2_121, -v2_132));
+        let v2_142 = Self::__fma((-0.1229), self.m3, (-0.04893));
+        let v2_147 = v2_128 + v2_131;
+        let v2_148 = Self::__fma(
             -(self.g),
-            v2_s50,
-            Self::__fma(
-                0.3,
-                qdd[3],
-                Self::__fma((-0.15), v2_593, Self::__fma(0.3, v2_617, 0.15 * v2_594)),
-            ),
+            v2_s90,
+            Self::__fma(0.15, v2_147, Self::__fma(0.3, qdd[3], (-0.3) * v2_94)),
         );
-        let v2_714 = -(v2_713);
-        let v2_716 = Self::__fma(
+        let v2_151 = Self::__fma(
             -(q[4] * qd[3]),
             qd[3],
             Self::__fma(
-                -(v2_427 * v2_427),
-                q[4],
-                Self::__fma((-0.05), v2_593, Self::__fma(0.05, v2_594, qdd[4] + v2_714)),
+                -(v2_c90 * v2_c90),
+                v2_101,
+                Self::__fma(0.05, v2_147, qdd[4] - v2_148),
             ),
         );
-        let v2_717 = Self::__fma(0.07, v2_445, Self::__fma(0.7, v2_716, 0.07 * v2_604));
-        let v2_719 = Self::__fma(
-            0.0004,
-            qd[3],
-            Self::__fma((-0.03648), v2_592, 0.00364 * v2_427),
-        );
-        let v2_723 = Self::__fma(
-            v2_427,
-            v2_613,
-            Self::__fma(
-                0.182,
-                qdd[3],
-                Self::__fma((-0.026), v2_445, Self::__fma(1.3, v2_714, v2_717)),
-            ),
-        );
-        let v2_724 = -(v2_723);
-        let v2_725 = Self::__fma(
-            -(v2_607),
+        let v2_152 = Self::__fma(0.07, v2_120, Self::__fma(0.07, v2_135, 0.7 * v2_151));
+        let v2_153 = Self::__fma((-0.07), v2_138, 0.7 * v2_137);
+        let v2_155 = Self::__fma(
+            v2_153,
             q[4],
+            Self::__fma((-0.05), v2_152, (-0.07) * v2_137),
+        );
+        let v2_157 = Self::__fma(
+            v2_118,
+            v2_97,
             Self::__fma(
-                v2_719,
-                qd[3],
+                (-0.208),
+                qdd[3],
+                Self::__fma(0.044, v2_120, Self::__fma(0.07, v2_135, 0.7 * v2_151)),
+            ),
+        );
+        let v2_158 = Self::__fma(0.0004, qd[3], 0.00364 * v2_97);
+        let v2_160 = Self::__fma(
+            v2_158,
+            qd[3],
+            Self::__fma(
+                -(v2_124),
+                v2_116,
                 Self::__fma(
-                    v2_592,
-                    v2_609,
+                    0.09404,
+                    v2_131,
                     Self::__fma(
-                        0.15,
-                        v2_724,
+                        (-0.15),
+                        v2_157,
                         Self::__fma(
-                            0.01,
-                            v2_593,
-                            Self::__fma(
-                                0.07,
-                                v2_606,
-                                Self::__fma(
-                                    0.00364,
-                                    v2_608,
-                                    Self::__fma(
-                                        0.05,
-                                        v2_717,
-                                        Self::__fma((-0.026), v2_601, 0.01452 * v2_594),
-                                    ),
-                                ),
-                            ),
+                            (-0.026),
+                            v2_127,
+                            Self::__fma((-0.00364), v2_99, -v2_155),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_728 = v2_s4 * v2_659;
-        let v2_729 = Self::__fma((-0.014), v2_490, (-0.21) * qd[1]);
-        let v2_730 = qd[1] * v2_729;
-        let v2_731 = v2_490 * v2_729;
-        let v2_733 = Self::__fma(0.00314, v2_490, 0.0026 * qd[1]);
-        let v2_736 = v2_678 * v2_c4;
-        let v2_737 = Self::__fma(
-            v2_689,
+        let v2_164 = Self::__fma(v2_1, v2_47, Self::__fma(-(v2_1), v2_50, -v2_79));
+        let v2_169 = Self::__fma(
+            v2_34,
+            v2_c4,
+            Self::__fma(
+                -(qd[1] * qd[1]),
+                v2_1,
+                Self::__fma(-(v2_s4), v2_24, -(v2_c6 * v2_c6) * v2_26),
+            ),
+        );
+        let v2_172 = Self::__fma(v2_86, v2_9, v2_58 * qd[1]);
+        let v2_174 = Self::__fma((-0.3), v2_50, Self::__fma((-0.15), v2_74, v2_73));
+        let v2_179 = Self::__fma(
+            v2_56,
             v2_s4,
             Self::__fma(
-                v2_733,
-                qd[1],
+                -(v2_63),
+                v2_9,
                 Self::__fma(
-                    -(v2_626),
-                    v2_490,
+                    v2_c4,
+                    v2_84,
                     Self::__fma(
-                        v2_c4,
-                        v2_709,
+                        -(v2_1),
+                        v2_174,
                         Self::__fma(
-                            0.15,
-                            v2_736,
-                            Self::__fma(
-                                (-0.01726),
-                                v2_641,
-                                Self::__fma(
-                                    (-0.3),
-                                    v2_708,
-                                    Self::__fma(
-                                        (-0.3),
-                                        v2_731,
-                                        Self::__fma(
-                                            (-0.21),
-                                            v2_694,
-                                            Self::__fma(
-                                                0.0357,
-                                                v2_648,
-                                                Self::__fma(
-                                                    (-0.15),
-                                                    v2_730,
-                                                    Self::__fma((-0.15), v2_728, 0.224 * v2_651),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
+                            qd[1],
+                            v2_172,
+                            Self::__fma(0.15, v2_169, (-0.3) * v2_164),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_739 = Self::__fma(
-            v2_c1,
-            v2_737,
+        let v2_181 = Self::__fma(
+            v2_c6,
+            v2_179,
             Self::__fma(
-                v2_725,
-                v2_c50,
-                Self::__fma(v2_711, v2_s1, Self::__fma(-(v2_621), v2_s50, 0.04 * qdd[0])),
+                v2_160,
+                v2_c90,
+                Self::__fma(
+                    qdd[0],
+                    v2_142,
+                    Self::__fma(-(v2_140), v2_s90, v2_88 * v2_s6),
+                ),
             ),
         );
-        let v2_741 = Self::__fma(v2_549, v2_633, 0.001 * v2_646);
-        let v2_744 = Self::__fma(
-            v2_699,
-            v2_631,
-            Self::__fma(-(v2_637), v2_684, Self::__fma(0.1, v2_658, v2_741)),
-        );
-        let v2_745 = -(v2_744);
-        let v2_747 = Self::__fma(
-            -(v2_733),
-            v2_623,
+        let v2_183 = self.m3 * v2_53;
+        let v2_185 = v2_18 * v2_15;
+        let v2_186 = qd[0] * qd[0] * v2_27;
+        let v2_188 = Self::__fma(
+            self.g,
+            v2_c6,
             Self::__fma(
-                0.0435,
+                0.3,
+                qdd[1],
+                Self::__fma(0.15, v2_42, Self::__fma(0.3, v2_186, (-0.15) * v2_45)),
+            ),
+        );
+        let v2_192 = Self::__fma(
+            self.g,
+            v2_s6,
+            Self::__fma(-(v2_72), qd[1], Self::__fma(0.15, v2_50, (-0.3) * v2_74)),
+        );
+        let v2_194 = Self::__fma(
+            -(v2_192),
+            v2_s4,
+            Self::__fma(v2_188, v2_c4, Self::__fma(0.25, v2_22, 0.25 * v2_185)),
+        );
+        let v2_195 = self.m3 * v2_194;
+        let v2_196 = Self::__fma(
+            v2_82,
+            v2_15,
+            Self::__fma(
+                -(v2_22),
+                v2_38,
+                Self::__fma((-0.15), v2_195, (-0.0015) * v2_183),
+            ),
+        );
+        let v2_201 = Self::__fma(
+            -(v2_172),
+            v2_13,
+            Self::__fma(
+                v2_61,
                 qdd[1],
                 Self::__fma(
-                    0.25,
-                    v2_659,
+                    v2_188,
+                    v2_1,
                     Self::__fma(
-                        (-0.21),
-                        v2_654,
-                        Self::__fma(
-                            0.04364,
-                            v2_653,
-                            Self::__fma(0.3, v2_681, Self::__fma(0.0026, v2_625, v2_745)),
-                        ),
+                        v2_45,
+                        v2_58,
+                        Self::__fma(0.25, v2_24, Self::__fma(0.3, v2_36, -v2_196)),
                     ),
                 ),
             ),
         );
-        let v2_748 = Self::__fma(
-            0.25,
-            v2_659,
-            Self::__fma(0.05, v2_586, Self::__fma(0.1, qd[2], v2_745)),
+        let v2_202 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v2_203 = Self::__fma(
+            0.05,
+            v2_202,
+            Self::__fma(0.25, v2_24, Self::__fma(0.1, qd[2], -v2_196)),
         );
-        let v2_752 = Self::__fma(
-            -(v2_592),
-            v2_619,
+        let v2_207 = Self::__fma(
+            v2_122,
+            v2_116,
             Self::__fma(
-                -(v2_427),
-                v2_719,
+                -(v2_158),
+                v2_97,
                 Self::__fma(
-                    -(v2_618),
+                    -(v2_115),
                     q[4],
                     Self::__fma(
-                        0.298,
+                        0.181,
                         qdd[3],
                         Self::__fma(
-                            0.3,
-                            v2_724,
+                            0.026,
+                            v2_113,
                             Self::__fma(
-                                (-0.01),
-                                v2_617,
+                                0.07,
+                                v2_114,
                                 Self::__fma(
-                                    0.026,
-                                    v2_612,
-                                    Self::__fma(
-                                        0.182,
-                                        v2_714,
-                                        Self::__fma(0.0004, v2_608, 0.07 * v2_616),
-                                    ),
+                                    (-0.3),
+                                    v2_157,
+                                    Self::__fma(0.208, v2_148, (-0.0004) * v2_99),
                                 ),
                             ),
                         ),
@@ -777,7 +654,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 5>>::from([v2_739, v2_747, v2_748, v2_752, v2_717])
+        <::nalgebra::SVector<f64, 5>>::from([v2_181, v2_201, v2_203, v2_207, v2_152])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 2 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -4029,17 +3906,17 @@ impl Tree5 {
         let v13_379 = self.g * v13_s1;
         let v13_389 = self.g * v13_s50;
         let v13_391 = self.g * v13_c50;
-        let v13_1010 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
-        let v13_1526 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
-        let v13_1801 = self.g * v13_1526;
-        let v13_1802 = Self::__fma(
+        let v13_1100 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
+        let v13_1616 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
+        let v13_1891 = self.g * v13_1616;
+        let v13_1892 = Self::__fma(
             0.208,
             v13_391,
-            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_1801)),
+            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_1891)),
         );
-        let v13_1803 = self.g * v13_1010;
-        let v13_1804 = Self::__fma(0.3, v13_379, 0.15 * v13_1803);
-        <::nalgebra::SVector<f64, 2>>::from([v13_1802, v13_1804])
+        let v13_1893 = self.g * v13_1100;
+        let v13_1894 = Self::__fma(0.3, v13_379, 0.15 * v13_1893);
+        <::nalgebra::SVector<f64, 2>>::from([v13_1892, v13_1894])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -4099,16 +3976,16 @@ impl Tree5 {
         let v14_117 = Self::__fma((-0.035), q[4], 0.0039);
         let v14_118 = Self::__fma((-0.15), v14_56, -v14_117);
         let v14_141 = v14_c4 * v14_c4;
-        let v14_457 = qd[0] * qd[4] * v14_c50;
-        let v14_469 = qd[4] * qd[3];
-        let v14_549 = Self::__fma(0.01, self.m3, 0.008);
-        let v14_1238 = v14_63 * v14_s50;
-        let v14_1239 = v14_c1 * v14_c1;
-        let v14_1240 = Self::__fma(0.09, v14_1239, 0.0225);
-        let v14_1244 = v14_s50 * v14_s50;
-        let v14_1245 = Self::__fma(0.09, v14_1244, 0.0225);
-        let v14_1248 = v14_c1 * v14_12;
-        let v14_1249 = Self::__fma(
+        let v14_460 = qd[0] * qd[4] * v14_c50;
+        let v14_472 = qd[4] * qd[3];
+        let v14_552 = Self::__fma(0.01, self.m3, 0.008);
+        let v14_1328 = v14_63 * v14_s50;
+        let v14_1329 = v14_c1 * v14_c1;
+        let v14_1330 = Self::__fma(0.09, v14_1329, 0.0225);
+        let v14_1334 = v14_s50 * v14_s50;
+        let v14_1335 = Self::__fma(0.09, v14_1334, 0.0225);
+        let v14_1338 = v14_c1 * v14_12;
+        let v14_1339 = Self::__fma(
             v14_70,
             v14_c50,
             Self::__fma(
@@ -4122,17 +3999,17 @@ impl Tree5 {
                         v14_43,
                         Self::__fma(
                             v14_14,
-                            v14_1240,
+                            v14_1330,
                             Self::__fma(
                                 0.6,
-                                v14_1248,
+                                v14_1338,
                                 Self::__fma(
                                     2.0,
-                                    v14_1245,
+                                    v14_1335,
                                     Self::__fma(
                                         0.3,
                                         v14_101,
-                                        Self::__fma((-0.6), v14_1238, 0.0295),
+                                        Self::__fma((-0.6), v14_1328, 0.0295),
                                     ),
                                 ),
                             ),
@@ -4141,14 +4018,14 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_1251 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
-        let v14_1252 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
-        let v14_1254 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
-        let v14_1256 = v14_s4 * v14_s4;
-        let v14_1257 = Self::__fma(0.0625, v14_1256, 0.0625 * v14_141);
-        let v14_1259 = Self::__fma(
+        let v14_1341 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
+        let v14_1342 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
+        let v14_1344 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
+        let v14_1346 = v14_s4 * v14_s4;
+        let v14_1347 = Self::__fma(0.0625, v14_1346, 0.0625 * v14_141);
+        let v14_1349 = Self::__fma(
             self.m3,
-            v14_1257,
+            v14_1347,
             Self::__fma(
                 0.3,
                 v14_102,
@@ -4163,47 +4040,47 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_1260 = Self::__fma(0.025, self.m3, -v14_549);
-        let v14_1261 = Self::__fma(
+        let v14_1350 = Self::__fma(0.025, self.m3, -v14_552);
+        let v14_1351 = Self::__fma(
             0.0375,
             self.m3,
-            Self::__fma(0.045, v14_8, -v14_1260),
+            Self::__fma(0.045, v14_8, -v14_1350),
         );
-        let v14_1262 = Self::__fma(0.0375, self.m3, -v14_1260);
-        let v14_1263 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
-        let v14_1806 = qd[1] * qd[1] * v14_1259;
-        let v14_1808 = qd[2] * qd[2] * v14_1262;
-        let v14_1811 = qd[4] * qd[4];
-        let v14_1812 = v14_1249 * qd[0] * qd[0];
-        let v14_1813 = v14_1263 * qd[3] * qd[3];
-        let v14_1814 = Self::__fma(
-            qd[0] * v14_1254,
+        let v14_1352 = Self::__fma(0.0375, self.m3, -v14_1350);
+        let v14_1353 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
+        let v14_1896 = qd[1] * qd[1] * v14_1349;
+        let v14_1898 = qd[2] * qd[2] * v14_1352;
+        let v14_1901 = qd[4] * qd[4];
+        let v14_1902 = v14_1339 * qd[0] * qd[0];
+        let v14_1903 = v14_1353 * qd[3] * qd[3];
+        let v14_1904 = Self::__fma(
+            qd[0] * v14_1344,
             qd[3],
             Self::__fma(
                 qd[2] * qd[0],
-                v14_1252,
+                v14_1342,
                 Self::__fma(
-                    qd[0] * v14_1251,
+                    qd[0] * v14_1341,
                     qd[1],
                     Self::__fma(
-                        qd[2] * v14_1261,
+                        qd[2] * v14_1351,
                         qd[1],
                         Self::__fma(
                             0.5,
-                            v14_1813,
+                            v14_1903,
                             Self::__fma(
                                 (-0.21),
-                                v14_469,
+                                v14_472,
                                 Self::__fma(
                                     0.5,
-                                    v14_1812,
+                                    v14_1902,
                                     Self::__fma(
                                         0.35,
-                                        v14_1811,
+                                        v14_1901,
                                         Self::__fma(
                                             0.5,
-                                            v14_1808,
-                                            Self::__fma((-0.07), v14_457, 0.5 * v14_1806),
+                                            v14_1898,
+                                            Self::__fma((-0.07), v14_460, 0.5 * v14_1896),
                                         ),
                                     ),
                                 ),
@@ -4213,7 +4090,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_1814])
+        <::nalgebra::SVector<f64, 1>>::from([v14_1904])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -4226,28 +4103,28 @@ impl Tree5 {
         let (v15_s1, v15_c1) = Self::__sin_cos(q[1]);
         let (v15_s4, v15_c4) = Self::__sin_cos(q[2]);
         let (v15_s50, v15_c50) = Self::__sin_cos(q[3]);
-        let v15_1010 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
-        let v15_1815 = Self::__fma(0.15, v15_1010, Self::__fma(0.3, v15_s1, 0.4));
-        let v15_1817 = Self::__fma(
+        let v15_1100 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
+        let v15_1905 = Self::__fma(0.15, v15_1100, Self::__fma(0.3, v15_s1, 0.4));
+        let v15_1907 = Self::__fma(
             v15_s50,
             q[4],
             Self::__fma(0.3, v15_c50, Self::__fma((-0.1), v15_s50, 0.4)),
         );
-        let v15_1818 = v15_1817 * self.g;
-        let v15_1819 = Self::__fma(0.15, v15_s1, 0.4);
-        let v15_1820 = self.g * v15_1819;
-        let v15_1821 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
-        let v15_1822 = v15_1821 * self.g;
-        let v15_1823 = Self::__fma(
+        let v15_1908 = v15_1907 * self.g;
+        let v15_1909 = Self::__fma(0.15, v15_s1, 0.4);
+        let v15_1910 = self.g * v15_1909;
+        let v15_1911 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
+        let v15_1912 = v15_1911 * self.g;
+        let v15_1913 = Self::__fma(
             self.m3 * self.g,
-            v15_1815,
+            v15_1905,
             Self::__fma(
                 1.3,
-                v15_1822,
-                Self::__fma(1.4, v15_1820, Self::__fma(0.7, v15_1818, 0.9 * self.g)),
+                v15_1912,
+                Self::__fma(1.4, v15_1910, Self::__fma(0.7, v15_1908, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_1823])
+        <::nalgebra::SVector<f64, 1>>::from([v15_1913])
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
