@@ -115,6 +115,81 @@ fn other_floating_robots_pass_the_cross_checks() {
     cross_checks(&humanoid, 1);
 }
 
+/// The energies of a floating-base robot: the power balance d(T + U)/dt = vᵀτ (rigid terms), with
+/// dT/dt = Σ_j ∂T/∂q_j q̇_j + ∂T/∂v·v̇ (T does not depend on the base's pose) and dU/dt the tangent
+/// derivative of U times v; and ∂U/∂δ = g in the tangent space. Then y_T·Π = T and y_U·Π = U
+/// (no standard parameter of a floating robot is invisible to τ, so U₀ = 0).
+#[test]
+fn floating_energies_balance_the_power() {
+    use denavit::dynamics::energy::{
+        kinetic_energy_regressor, potential_energy_regressor, robot_energies,
+    };
+    use denavit::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
+    use denavit::expr::{jacobian, Evaluator};
+    let robot = support::data_robot("floating_arm");
+    let (nq, nv, joints) = (robot.nq(), robot.dof(), robot.joints.len());
+    let d = Dynamics::derive(&robot, Options::default());
+    let (t, u) = robot_energies(&robot, &d.mass_matrix);
+    let dt_dq = jacobian(&[t], &robot.joint_q()).remove(0);
+    let dt_dv = jacobian(&[t], &robot.qd()).remove(0);
+    let du = denavit::dynamics::floating::tangent_jacobian(&robot, &[u]).remove(0);
+    let linear = denavit::dynamics::base::LinearModel::derive(
+        &robot,
+        Options::default(),
+        denavit::dynamics::base::Parameterisation::File,
+    )
+    .expect("the base parameters");
+    let (y_t, y_u) = (
+        kinetic_energy_regressor(&robot, &linear),
+        potential_energy_regressor(&robot, &linear),
+    );
+    let pi = linear.parameters_in_file_values();
+    let chain = robot.chain_f64(&[]).expect("numeric");
+    for seed in 0..4 {
+        let (mut q, qd, qdd) = support::random_state(70 + seed, nq);
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let (qd, qdd) = (qd[..nv].to_vec(), qdd[..nv].to_vec());
+        let mut ev = Evaluator::new(denavit::dynamics::state_values(&robot, &q, &qd, &qdd));
+        let mut value = |e| ev.eval(e).expect("a number");
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let dt_dq: Vec<f64> = dt_dq.iter().map(|e| value(*e)).collect();
+        let dt_dv: Vec<f64> = dt_dv.iter().map(|e| value(*e)).collect();
+        let du: Vec<f64> = du.iter().map(|e| value(*e)).collect();
+        let power = dot(&dt_dq, &qd[nv - joints..]) + dot(&dt_dv, &qdd) + dot(&du, &qd);
+        let tau = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::RIGID);
+        let err = rel_err(&[power], &[dot(&qd, &tau)], 1.0);
+        assert!(err < 1e-10, "state {seed}: d(T + U)/dt − vᵀτ by {err:e}");
+        let zero = vec![0.0; nv];
+        let g = inverse_dynamics(&chain, &q, &zero, &zero, Terms::RIGID);
+        let err = rel_err(&du, &g, 1.0);
+        assert!(err < 1e-10, "state {seed}: ∂U/∂δ − g by {err:e}");
+        let pi: Vec<f64> = pi.iter().map(|e| value(*e)).collect();
+        let y_t: Vec<f64> = y_t.iter().map(|e| value(*e)).collect();
+        let y_u: Vec<f64> = y_u.iter().map(|e| value(*e)).collect();
+        let (t, u) = (value(t), value(u));
+        let err = rel_err(&[dot(&y_t, &pi), dot(&y_u, &pi)], &[t, u], 1.0);
+        assert!(
+            err < 1e-10,
+            "state {seed}: y_T·Π, y_U·Π against T, U by {err:e}"
+        );
+    }
+}
+
+/// `derive --only energy` of a floating robot prints T, U and their regressors, each an
+/// expression in the base's velocity and pose (the quaternion) and the joints.
+#[test]
+fn derive_prints_the_energies_of_a_floating_base() {
+    let out = support::json(&["derive", "tests/data/floating_arm.toml", "--only", "energy"]);
+    for key in ["T", "U", "Y_T", "Y_U"] {
+        assert!(out.get(key).is_some(), "{key} in {out}");
+    }
+    let t = out["T"].as_str().expect("text");
+    let u = out["U"].as_str().expect("text");
+    assert!(t.contains("base_wx") && t.contains("reach"), "{t}");
+    assert!(u.contains("base_qx") && u.contains("base_z"), "{u}");
+}
+
 /// B symmetric positive definite, C v equal to Newton–Euler's velocity terms, τ to Newton–Euler,
 /// Y·Π = τ, Ḃ − 2C skew (Ḃ by differentiating B along the joint rates), forward dynamics
 /// against the inverse, and the base parameters numbering the regressor's rank.

@@ -41,9 +41,6 @@ pub fn run(
     if only.contains(&Quantity::SlotineLi) {
         file_robot.require_fixed_base("the Slotine–Li regressor (Y_ref)")?;
     }
-    if only.contains(&Quantity::Energy) {
-        file_robot.require_fixed_base("the energies and their regressors")?;
-    }
     let options = Options {
         coriolis: !no_coriolis,
     };
@@ -115,9 +112,7 @@ fn further(
             .map(|r| r.into_iter().map(|e| nf.normalize(e)).collect())
             .collect()
     };
-    let sym =
-        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
-    let (q, qd) = (sym(robot.q()), sym(robot.qd()));
+    let qd: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
     let n = robot.dof();
     let mut out = Vec::new();
     for quantity in only.iter().filter(|q| !q.is_seed()) {
@@ -188,9 +183,7 @@ fn further(
             }
             Quantity::Energy => {
                 use crate::dynamics::energy as e;
-                let chain = robot.chain();
-                let frames = crate::kinematics::forward_kinematics(&chain, &q);
-                let (t, u) = e::energies(&chain, &frames, &d.mass_matrix, &qd);
+                let (t, u) = e::robot_energies(robot, &d.mass_matrix);
                 out.push(Extra {
                     key: "T",
                     title: "kinetic energy T(q, qd)",

@@ -18,7 +18,7 @@ use crate::expr::{Expr, Rational, Symbol};
 use crate::kinematics::{com_positions, forward_kinematics, world_from_base, Frames};
 use crate::model::Robot;
 use crate::scalar::Trig;
-use crate::spatial::{cross, dot, identity3, zero3, Transform};
+use crate::spatial::{cross, dot, identity3, mat_vec, zero3, Transform};
 
 /// y_T (p entries) in the symbols of q and q̇ (with a floating base, its body's velocity is the
 /// base's six entries of q̇, and the joints' velocities follow from it).
@@ -142,4 +142,43 @@ pub fn energies(
             .collect::<Vec<_>>(),
     );
     (kinetic, potential)
+}
+
+/// T = ½ vᵀB(q)v and U = −g₀ᵀ(m p + R h) of a robot on a floating base: the whole robot's mass m
+/// and first moment h about the base origin in base axes (B's upper-left block holds m·1 and
+/// [h]×ᵀ), p and R the base's pose (`base_q`: position and quaternion).
+pub fn floating_energies(
+    robot: &Robot,
+    b: &[Vec<Expr>],
+    base_q: &[Expr],
+    v: &[Expr],
+) -> (Expr, Expr) {
+    let mut terms = Vec::new();
+    for (i, row) in b.iter().enumerate() {
+        for (j, bij) in row.iter().enumerate() {
+            terms.push(*bij * v[i] * v[j]);
+        }
+    }
+    let kinetic = Expr::add_all(terms).scale(&Rational::new(1, 2));
+    let world = world_from_base(base_q);
+    let h = mat_vec(&world.rot, &[b[5][1], b[3][2], b[4][0]]);
+    let mass = b[0][0];
+    let potential = -Expr::add_all(
+        (0..3)
+            .map(|i| robot.gravity[i] * (mass * world.pos[i] + h[i]))
+            .collect::<Vec<_>>(),
+    );
+    (kinetic, potential)
+}
+
+/// T and U of the robot in its own symbols, from its inertia matrix B (fixed or floating base).
+pub fn robot_energies(robot: &Robot, b: &[Vec<Expr>]) -> (Expr, Expr) {
+    let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd) = (sym(robot.q()), sym(robot.qd()));
+    if robot.floating.is_some() {
+        return floating_energies(robot, b, &q[..7], &qd);
+    }
+    let chain = robot.chain();
+    let frames = forward_kinematics(&chain, &q);
+    energies(&chain, &frames, b, &qd)
 }

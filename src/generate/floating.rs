@@ -132,7 +132,7 @@ pub fn floating_robot_code(
     let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();
     let mass_matrix_base = mass_matrix_crba_with(&chain, links, Some(base), &rotors, &rest);
     let whole_body = whole_body(robot, &mass_matrix, &q[..7]);
-    let energies = energies(robot, &mass_matrix, &q[..7], &qd);
+    let energies = crate::dynamics::energy::floating_energies(robot, &mass_matrix, &q[..7], &qd);
 
     let mut inputs = FxHashMap::default();
     for (i, s) in robot.q().into_iter().enumerate() {
@@ -406,27 +406,6 @@ fn whole_body(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr]) -> WholeBody {
         com_jacobian,
         centroidal,
     }
-}
-
-/// T = ½ vᵀB(q)v, and U = −g₀ᵀ(m p + R h): the whole robot's mass m and first moment h about the
-/// base origin in base axes (B's upper-left block holds m·1 and [h]×ᵀ), p and R the base's pose.
-fn energies(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr], v: &[Expr]) -> (Expr, Expr) {
-    let mut terms = Vec::new();
-    for (i, row) in b.iter().enumerate() {
-        for (j, bij) in row.iter().enumerate() {
-            terms.push(*bij * v[i] * v[j]);
-        }
-    }
-    let kinetic = Expr::add_all(terms).scale(&crate::expr::Rational::new(1, 2));
-    let world = world_from_base(base_q);
-    let h = mat_vec(&world.rot, &[b[5][1], b[3][2], b[4][0]]);
-    let mass = b[0][0];
-    let potential = -Expr::add_all(
-        (0..3)
-            .map(|i| robot.gravity[i] * (mass * world.pos[i] + h[i]))
-            .collect::<Vec<_>>(),
-    );
-    (kinetic, potential)
 }
 
 /// Rows of entries.
