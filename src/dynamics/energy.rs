@@ -9,6 +9,9 @@
 //!   moment h_i (in its frame at p_i, R_i); its columns are combined as Y's. A standard parameter
 //!   that τ does not see may still shift U by a constant (a link's height on a vertical first
 //!   axis): U₀ depends on the parameters but not on q, and ∂(y_U·Π)/∂q = g(q) exactly.
+//! - A floating base's body is one more body: its velocity is the base's (the first six entries of
+//!   q̇) and its pose the base's (position and quaternion); T and U of the whole robot then come
+//!   from B's base block (`floating_energies`), and U₀ = 0, since τ sees every body's mass.
 
 use super::base::LinearModel;
 use super::newton_euler::{forward, BaseState, State};
