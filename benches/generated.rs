@@ -45,58 +45,43 @@ fn inputs<const N: usize>() -> Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f6
         .collect()
 }
 
+/// Times `f` on the inputs in turn (the input behind `black_box`, the result kept).
+fn time<X, R>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    xs: &[X],
+    f: impl Fn(&X) -> R,
+) {
+    let mut i = 0usize;
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            i += 1;
+            black_box(f(black_box(&xs[i % xs.len()])))
+        })
+    });
+}
+
 macro_rules! bench_robot {
     ($c:expr, $name:literal, $robot:expr, $n:literal) => {{
         let r = $robot;
         let xs = inputs::<$n>();
         let mut g = $c.benchmark_group($name);
-        let mut i = 0usize;
-        g.bench_function("inverse_dynamics", |b| {
-            b.iter(|| {
-                let (q, qd, qdd) = &xs[i % 64];
-                i += 1;
-                black_box(r.inverse_dynamics(black_box(q), black_box(qd), black_box(qdd)))
-            })
+        time(&mut g, "inverse_dynamics", &xs, |(q, qd, qdd)| {
+            r.inverse_dynamics(q, qd, qdd)
         });
-        g.bench_function("mass_matrix", |b| {
-            b.iter(|| {
-                i += 1;
-                black_box(r.mass_matrix(black_box(&xs[i % 64].0)))
-            })
+        time(&mut g, "mass_matrix", &xs, |(q, _, _)| r.mass_matrix(q));
+        time(&mut g, "gravity", &xs, |(q, _, _)| r.gravity(q));
+        time(&mut g, "coriolis_matrix_times_qd", &xs, |(q, qd, _)| {
+            r.coriolis_matrix(q, qd) * qd
         });
-        g.bench_function("gravity", |b| {
-            b.iter(|| {
-                i += 1;
-                black_box(r.gravity(black_box(&xs[i % 64].0)))
-            })
+        time(&mut g, "coriolis_vector", &xs, |(q, qd, _)| {
+            r.coriolis_vector(q, qd)
         });
-        g.bench_function("coriolis_matrix_times_qd", |b| {
-            b.iter(|| {
-                let (q, qd, _) = &xs[i % 64];
-                i += 1;
-                black_box(r.coriolis_matrix(black_box(q), black_box(qd)) * qd)
-            })
+        time(&mut g, "forward_dynamics", &xs, |(q, qd, tau)| {
+            r.forward_dynamics(q, qd, tau)
         });
-        g.bench_function("coriolis_vector", |b| {
-            b.iter(|| {
-                let (q, qd, _) = &xs[i % 64];
-                i += 1;
-                black_box(r.coriolis_vector(black_box(q), black_box(qd)))
-            })
-        });
-        g.bench_function("forward_dynamics", |b| {
-            b.iter(|| {
-                let (q, qd, tau) = &xs[i % 64];
-                i += 1;
-                black_box(r.forward_dynamics(black_box(q), black_box(qd), black_box(tau)))
-            })
-        });
-        g.bench_function("regressor", |b| {
-            b.iter(|| {
-                let (q, qd, qdd) = &xs[i % 64];
-                i += 1;
-                black_box(r.regressor(black_box(q), black_box(qd), black_box(qdd)))
-            })
+        time(&mut g, "regressor", &xs, |(q, qd, qdd)| {
+            r.regressor(q, qd, qdd)
         });
         g.finish();
     }};
@@ -119,40 +104,21 @@ fn bench_floating(c: &mut Criterion) {
         })
         .collect();
     let mut g = c.benchmark_group("generated/solo12_floating");
-    let mut i = 0usize;
-    g.bench_function("inverse_dynamics", |b| {
-        b.iter(|| {
-            let (q, qd, qdd) = &xs[i % 64];
-            i += 1;
-            black_box(r.inverse_dynamics(black_box(q), black_box(qd), black_box(qdd)))
-        })
+    time(&mut g, "inverse_dynamics", &xs, |(q, qd, qdd)| {
+        r.inverse_dynamics(q, qd, qdd)
     });
-    g.bench_function("mass_matrix", |b| {
-        b.iter(|| {
-            i += 1;
-            black_box(r.mass_matrix(black_box(&xs[i % 64].0)))
-        })
+    time(&mut g, "mass_matrix", &xs, |(q, _, _)| r.mass_matrix(q));
+    time(&mut g, "coriolis_vector", &xs, |(q, qd, _)| {
+        r.coriolis_vector(q, qd)
     });
-    g.bench_function("coriolis_vector", |b| {
-        b.iter(|| {
-            let (q, qd, _) = &xs[i % 64];
-            i += 1;
-            black_box(r.coriolis_vector(black_box(q), black_box(qd)))
-        })
-    });
-    g.bench_function("inverse_dynamics_derivatives", |b| {
-        b.iter(|| {
-            let (q, qd, qdd) = &xs[i % 64];
-            i += 1;
-            black_box(r.inverse_dynamics_derivatives(black_box(q), black_box(qd), black_box(qdd)))
-        })
-    });
-    g.bench_function("forward_dynamics", |b| {
-        b.iter(|| {
-            let (q, qd, tau) = &xs[i % 64];
-            i += 1;
-            black_box(r.forward_dynamics(black_box(q), black_box(qd), black_box(tau)))
-        })
+    time(
+        &mut g,
+        "inverse_dynamics_derivatives",
+        &xs,
+        |(q, qd, qdd)| r.inverse_dynamics_derivatives(q, qd, qdd),
+    );
+    time(&mut g, "forward_dynamics", &xs, |(q, qd, tau)| {
+        r.forward_dynamics(q, qd, tau)
     });
     g.finish();
 }
