@@ -11,6 +11,10 @@ mod solo12 {
     include!("generated/solo12.rs");
 }
 
+mod floating_arm {
+    include!("generated/floating_arm.rs");
+}
+
 use denavit::dynamics::newton_euler::{forward, mass_matrix_crba, BaseState, State};
 use denavit::dynamics::{inverse_dynamics, Terms};
 use denavit::kinematics::{forward_kinematics, world_from_base};
@@ -328,6 +332,55 @@ fn solo12_derivatives_agree_with_pinocchio() {
     }
 }
 
+/// A second robot, from TOML (origins and axes; its τ is generated in the named form): τ, B and
+/// the derivatives against the engine's symbolic model, ∂τ/∂q in the tangent space
+/// (`dynamics::floating::tangent_jacobian`) and ∂τ/∂v by differentiation, evaluated.
+#[test]
+fn floating_arm_agrees_with_the_engine() {
+    use denavit::dynamics::floating::tangent_jacobian;
+    use denavit::dynamics::{Dynamics, Options};
+    use denavit::expr::{jacobian, Evaluator};
+    let robot = support::data_robot("floating_arm");
+    let code = floating_arm::FloatingArm;
+    let d = Dynamics::derive(&robot, Options::default());
+    let dq = tangent_jacobian(&robot, &d.tau);
+    let dv = jacobian(&d.tau, &robot.qd());
+    for seed in 0..6 {
+        let (mut q, qd, qdd) = support::random_state(90 + seed, 10);
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let (qd, qdd) = (qd[..9].to_vec(), qdd[..9].to_vec());
+        let mut ev = Evaluator::new(denavit::dynamics::state_values(&robot, &q, &qd, &qdd));
+        let mut rows = |m: &[Vec<denavit::expr::Expr>]| -> Vec<f64> {
+            m.iter()
+                .flatten()
+                .map(|e| ev.eval(*e).expect("a number"))
+                .collect()
+        };
+        let (engine_dq, engine_dv, engine_b) = (rows(&dq), rows(&dv), rows(&d.mass_matrix));
+        let engine_tau = rows(&[d.tau.clone()]);
+        let (gq, gv, ga) = (v::<10>(&q), v::<9>(&qd), v::<9>(&qdd));
+        let (code_dq, code_dv) = code.inverse_dynamics_derivatives(&gq, &gv, &ga);
+        let row_major = |m: &nalgebra::SMatrix<f64, 9, 9>| entries(&m.transpose());
+        for (label, mine, engine) in [
+            (
+                "tau",
+                entries(&code.inverse_dynamics(&gq, &gv, &ga)),
+                engine_tau,
+            ),
+            ("B", row_major(&code.mass_matrix(&gq)), engine_b),
+            ("dtau_dq", row_major(&code_dq), engine_dq),
+            ("dtau_dqd", row_major(&code_dv), engine_dv),
+        ] {
+            let err = rel_err(&mine, &engine, 1.0);
+            assert!(
+                err < TOL,
+                "floating_arm state {seed}: {label} differs by {err:e}"
+            );
+        }
+    }
+}
+
 /// Regenerating gives the checked-in bytes.
 #[test]
 fn generated_file_is_up_to_date() {
@@ -344,5 +397,21 @@ fn generated_file_is_up_to_date() {
     assert!(
         old == text,
         "tests/generated/solo12.rs is out of date: run `denavit generate solo12.urdf --floating-base -o ../../tests/generated/solo12.rs` from examples/urdf and review the diff"
+    );
+    let robot = support::data_robot("floating_arm");
+    let header =
+        "From floating_arm.toml; regenerate with `denavit generate floating_arm.toml -o FILE.rs`.";
+    let (text, _) = denavit::generate::generate_source(
+        &robot,
+        &denavit::generate::struct_name(&robot.name),
+        denavit::dynamics::base::Parameterisation::File,
+        header,
+    )
+    .expect("generates");
+    let old =
+        std::fs::read_to_string(root().join("tests/generated/floating_arm.rs")).unwrap_or_default();
+    assert!(
+        old == text,
+        "tests/generated/floating_arm.rs is out of date: run `denavit generate floating_arm.toml -o ../generated/floating_arm.rs` from tests/data and review the diff"
     );
 }

@@ -154,15 +154,18 @@ pub fn floating_robot_code(
         cheapest(b, candidates).1.ids
     };
     let gravity = pick(&mut b, &gravity);
-    // ∂τ/∂q (tangent space) and ∂τ/∂v: the derivative of the form of τ that is generated. It is
-    // not costed against the others' derivatives: lowering a function of thousands of entries to
-    // count it takes longer than deriving the whole robot.
+    // ∂τ/∂q (tangent space) and ∂τ/∂v: the derivative of the form of τ that is generated (the
+    // plain Newton–Euler one for the named form, whose names a derivative would take for
+    // constants). It is not costed against the others' derivatives: lowering a function of
+    // thousands of entries to count it takes longer than deriving the whole robot.
     let (which, tau_ids) = {
         let candidates = tau.iter().map(|c| Candidate::scalar(&mut b, c)).collect();
         let (k, c) = cheapest(&b, candidates);
         (k, c.ids)
     };
-    let dtau: Vec<NodeId> = super::outputs::tau_derivatives(robot, &tau[which])
+    const NAMED: usize = 1;
+    let differentiated = if which == NAMED { 0 } else { which };
+    let dtau: Vec<NodeId> = super::outputs::tau_derivatives(robot, &tau[differentiated])
         .iter()
         .map(|e| b.node(*e))
         .collect();

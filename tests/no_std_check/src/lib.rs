@@ -19,9 +19,20 @@ mod mixed7 {
 mod tree5 {
     include!("../../generated/tree5.rs");
 }
+/// URDF robots: an arm and a tree.
+mod ur5 {
+    include!("../../generated/ur5.rs");
+}
+mod allegro_right_hand {
+    include!("../../generated/allegro_right_hand.rs");
+}
 /// A floating base (q has NQ = 19 entries, v NV = 18).
 mod solo12 {
     include!("../../generated/solo12.rs");
+}
+/// A floating base from TOML (origins and axes).
+mod floating_arm {
+    include!("../../generated/floating_arm.rs");
 }
 
 /// One call of each generated function, so that all of them are compiled.
