@@ -459,6 +459,7 @@ pub fn robot_code(
             lanes: None,
         });
     }
+    b.check_finite(&robot.name)?;
     Ok(RobotCode {
         links: leaves.iter().map(|f| f.name.clone()).collect(),
         base_parameters: p,

@@ -358,7 +358,7 @@ fn floating_arm_agrees_with_the_engine() {
                 .collect()
         };
         let (engine_dq, engine_dv, engine_b) = (rows(&dq), rows(&dv), rows(&d.mass_matrix));
-        let engine_tau = rows(&[d.tau.clone()]);
+        let engine_tau = rows(std::slice::from_ref(&d.tau));
         let (gq, gv, ga) = (v::<10>(&q), v::<9>(&qd), v::<9>(&qdd));
         let (code_dq, code_dv) = code.inverse_dynamics_derivatives(&gq, &gv, &ga);
         let row_major = |m: &nalgebra::SMatrix<f64, 9, 9>| entries(&m.transpose());

@@ -538,3 +538,23 @@ fn joints_by_origin_and_axis() {
         "unknown key `rpz`, did you mean `rpy`?",
     );
 }
+
+/// A value written as an expression whose number is beyond f64's range (`1e300*1e300`) is an
+/// error at it; a symbolic one is left to the derivations, and a large one in range reads.
+#[test]
+fn a_value_beyond_f64_is_a_located_error() {
+    let joint = |a: &str| {
+        one_joint(&format!(
+            "type = \"revolute\"\na = \"{a}\"\nmass = 1\ncom = [0, 0, 0]\ninertia = {{ xx = 1, yy = 1, zz = 1 }}"
+        ))
+    };
+    let source = joint("1e300*1e300");
+    assert_error(
+        &source,
+        "\"1e300*1e300\"",
+        "joint[1].a",
+        "`1e300*1e300` is not a finite number",
+    );
+    parse_ok(&joint("1e300*1e8"));
+    parse_ok(&joint("1e300*1e300*l"));
+}

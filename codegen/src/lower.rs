@@ -18,6 +18,11 @@ pub(crate) struct Lowered {
 }
 
 pub(crate) fn literal(x: f64) -> TokenStream {
+    // Not a number a literal can write (the caller refuses such a model before emitting it,
+    // `denavit::generate`; costing a candidate lowers it first).
+    if !x.is_finite() {
+        return quote!(f64::NAN);
+    }
     let lit = Literal::f64_unsuffixed(x.abs());
     if x < 0.0 {
         quote!((-#lit))

@@ -84,6 +84,15 @@ impl<'a> Translator<'a> {
         self.depth += 1;
         let value = self.expr_inner(e, errors);
         self.depth -= 1;
+        // A number beyond f64's range (`1e300 * 1e300`) has no value to compute with.
+        let number = value.map(|v| denavit::expr::Evaluator::new([]).eval(v));
+        if self.depth == 0 && number.is_some_and(|x| x.is_ok_and(|x| !x.is_finite())) {
+            errors.push(syn::Error::new_spanned(
+                e,
+                "this value is not a finite number: it is beyond the range of f64",
+            ));
+            return None;
+        }
         value
     }
 
@@ -488,6 +497,20 @@ mod tests {
             err(parse_quote!(x + y)).matches("unknown symbol").count(),
             2
         );
+    }
+
+    /// A value beyond f64's range is an error at its token (exactly it is a number, but none the
+    /// generated code could compute with); a large one inside range is not.
+    #[test]
+    fn a_value_beyond_f64_is_an_error() {
+        let huge: syn::Expr = parse_quote!(1e300 * 1e300 * l2);
+        assert!(
+            ok(huge.clone()) != Expr::zero(),
+            "symbolic: its value is not known here"
+        );
+        let beyond: syn::Expr = parse_quote!(1e300 * 1e300);
+        assert!(err(beyond).contains("not a finite number"));
+        assert!(ok(parse_quote!(1e300 * 1e8)) != Expr::zero());
     }
 
     #[test]

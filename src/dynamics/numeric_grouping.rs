@@ -69,8 +69,19 @@ pub fn numeric_dependencies(
         rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
     }
     let y = DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]);
+    if y.iter().any(|x| !x.is_finite()) {
+        return Err(format!(
+            "the regressor of {} is not finite at a random state: a constant of the model is beyond the range of f64",
+            geometry.name
+        ));
+    }
     let (pivots, basis) = base_columns(&y);
     let largest = (0..ncols).map(|c| y.column(c).norm()).fold(0.0, f64::max);
+    if pivots.is_empty() {
+        // Every column is zero: no base parameter (a robot that nothing moves).
+        let relations = (0..ncols).map(|d| (d, Vec::new())).collect();
+        return Ok(Dependencies { pivots, relations });
+    }
     let a = DMatrix::from_fn(y.nrows(), pivots.len(), |i, k| y[(i, pivots[k])]);
     let solver = a.svd(true, true);
     let mut relations = Vec::new();

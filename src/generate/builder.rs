@@ -26,6 +26,21 @@ impl Builder {
         }
     }
 
+    /// An error when a constant of the graph is not a finite f64 (an exact number beyond f64's
+    /// range, as a product of large literals can be): its literal could not be written.
+    pub(crate) fn check_finite(&self, robot: &str) -> Result<(), String> {
+        for op in &self.graph.nodes {
+            if let Op::Const(x) = op {
+                if !x.is_finite() {
+                    return Err(format!(
+                        "a constant of the model of {robot} is beyond the range of f64 ({x}): its generated code would not compile; check the robot's values"
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     pub(crate) fn node(&mut self, e: Expr) -> NodeId {
         if let Some(&id) = self.memo.get(&e) {
             return id;

@@ -344,6 +344,7 @@ pub fn floating_robot_code(
             .iter()
             .map(|j| Some(j.parent.map_or(o - 1, |p| p + o))),
     );
+    b.check_finite(&robot.name)?;
     Ok(RobotCode {
         links: leaves,
         base_parameters: p,

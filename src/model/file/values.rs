@@ -104,6 +104,14 @@ impl Reader<'_> {
                     };
                     self.error(at, path, kind)
                 })?;
+                // A number beyond f64's range (`1e300*1e300`) has no value to compute with.
+                let value = crate::expr::Evaluator::new([]).eval(expr);
+                if value.is_ok_and(|x| !x.is_finite()) {
+                    let kind = ModelErrorKind::NotFinite {
+                        text: text.to_string(),
+                    };
+                    return Err(self.error(span.start, path, kind));
+                }
                 self.written.push(Written {
                     expr,
                     span,
