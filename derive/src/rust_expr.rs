@@ -84,9 +84,7 @@ impl<'a> Translator<'a> {
         self.depth += 1;
         let value = self.expr_inner(e, errors);
         self.depth -= 1;
-        // A number beyond f64's range (`1e300 * 1e300`) has no value to compute with.
-        let number = value.map(|v| denavit::expr::Evaluator::new([]).eval(v));
-        if self.depth == 0 && number.is_some_and(|x| x.is_ok_and(|x| !x.is_finite())) {
+        if self.depth == 0 && value.is_some_and(denavit::expr::beyond_f64) {
             errors.push(syn::Error::new_spanned(
                 e,
                 "this value is not a finite number: it is beyond the range of f64",

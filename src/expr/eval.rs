@@ -84,6 +84,12 @@ pub fn constant_value(e: Expr) -> Option<f64> {
     Evaluator::new([]).eval(e).ok().filter(|x| x.is_finite())
 }
 
+/// Whether `e` is a number (no symbols) whose value is beyond f64's range (`1e300*1e300`): exact,
+/// but no value the derivations or the generated code could compute with.
+pub fn beyond_f64(e: Expr) -> bool {
+    Evaluator::new([]).eval(e).is_ok_and(|x| !x.is_finite())
+}
+
 /// The symbols of an expression, sorted by name.
 pub fn free_symbols(exprs: impl IntoIterator<Item = Expr>) -> Vec<Symbol> {
     let mut seen = rustc_hash::FxHashSet::default();

@@ -18,7 +18,7 @@ mod scratch;
 mod subs;
 
 pub use diff::{diff, jacobian, Derivative};
-pub use eval::{constant_value, free_symbols, Evaluator, Unbound};
+pub use eval::{beyond_f64, constant_value, free_symbols, Evaluator, Unbound};
 pub use exact::exact_atoms;
 pub use node::{Expr, Func, Node, Symbol};
 pub use normalizer::{equivalent, normal_form, Normalizer};

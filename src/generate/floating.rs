@@ -149,20 +149,18 @@ pub fn floating_robot_code(
         inputs,
         lets: names,
     };
+    // Of the candidates, the index and the nodes of the one generated.
     let pick = |b: &mut Builder, v: &[Vec<Expr>]| {
         let candidates = v.iter().map(|c| Candidate::scalar(b, c)).collect();
-        cheapest(b, candidates).1.ids
+        let (k, c) = cheapest(b, candidates);
+        (k, c.ids)
     };
-    let gravity = pick(&mut b, &gravity);
+    let (_, gravity) = pick(&mut b, &gravity);
     // ∂τ/∂q (tangent space) and ∂τ/∂v: the derivative of the form of τ that is generated (the
     // plain Newton–Euler one for the named form, whose names a derivative would take for
     // constants). It is not costed against the others' derivatives: lowering a function of
     // thousands of entries to count it takes longer than deriving the whole robot.
-    let (which, tau_ids) = {
-        let candidates = tau.iter().map(|c| Candidate::scalar(&mut b, c)).collect();
-        let (k, c) = cheapest(&b, candidates);
-        (k, c.ids)
-    };
+    let (which, tau_ids) = pick(&mut b, &tau);
     const NAMED: usize = 1;
     let differentiated = if which == NAMED { 0 } else { which };
     let dtau: Vec<NodeId> = super::outputs::tau_derivatives(robot, &tau[differentiated])
@@ -170,7 +168,7 @@ pub fn floating_robot_code(
         .map(|e| b.node(*e))
         .collect();
     let tau = tau_ids;
-    let coriolis_times_qd = pick(&mut b, &coriolis_times_qd);
+    let (_, coriolis_times_qd) = pick(&mut b, &coriolis_times_qd);
     // B's upper triangle is what is computed.
     let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
         (0..nv)

@@ -104,9 +104,7 @@ impl Reader<'_> {
                     };
                     self.error(at, path, kind)
                 })?;
-                // A number beyond f64's range (`1e300*1e300`) has no value to compute with.
-                let value = crate::expr::Evaluator::new([]).eval(expr);
-                if value.is_ok_and(|x| !x.is_finite()) {
+                if crate::expr::beyond_f64(expr) {
                     let kind = ModelErrorKind::NotFinite {
                         text: text.to_string(),
                     };
