@@ -24,6 +24,11 @@ pub struct ChainJoint<S> {
     pub fc_even: S,
     /// Reflected rotor inertia gear²·I_m, added to b_ii.
     pub rotor: S,
+    /// The joints' coordinate (index in q without the base's) this joint moves with: its own,
+    /// or for a mimic joint the followed joint's.
+    pub coordinate: usize,
+    /// A mimic joint's (multiplier, offset): q_j = multiplier · q_coordinate + offset.
+    pub mimic: Option<(S, S)>,
 }
 
 /// The ten standard inertial parameters of a link, about the link frame's origin.
@@ -151,12 +156,148 @@ impl<S> Chain<S> {
         }
         out
     }
-    /// Whether every joint's parent is the joint before it.
+    /// Whether every joint's parent is the joint before it (and each joint its own coordinate).
     pub fn is_serial(&self) -> bool {
+        !self.has_mimic()
+            && self
+                .joints
+                .iter()
+                .enumerate()
+                .all(|(i, j)| j.parent == i.checked_sub(1))
+    }
+    /// Whether a joint follows another's coordinate (a mimic joint).
+    pub fn has_mimic(&self) -> bool {
+        self.joints.iter().any(|j| j.mimic.is_some())
+    }
+}
+
+/// Mimic joints: the model's coordinates (q without the base's, one per free joint) mapped to one
+/// value per joint, q_joint = G q + o, and what the algorithms give per joint mapped back by Gᵀ
+/// (a torque on a mimic joint acts on the joint it follows). Without mimic joints G = 1 and each
+/// map returns its argument.
+impl<S: Scalar> Chain<S> {
+    /// The number of the joints' coordinates.
+    pub fn coordinates(&self) -> usize {
+        self.joints.iter().filter(|j| j.mimic.is_none()).count()
+    }
+
+    /// Each joint's position from the coordinates (q_j = m q_i + o for a mimic joint).
+    pub fn joint_positions(&self, q: &[S]) -> Vec<S> {
+        self.expand(q, true)
+    }
+
+    /// Each joint's rate (velocity or acceleration) from the coordinates' (m q̇_i for a mimic).
+    pub fn joint_rates(&self, v: &[S]) -> Vec<S> {
+        self.expand(v, false)
+    }
+
+    fn expand(&self, x: &[S], offset: bool) -> Vec<S> {
+        if !self.has_mimic() {
+            return x.to_vec();
+        }
         self.joints
             .iter()
-            .enumerate()
-            .all(|(i, j)| j.parent == i.checked_sub(1))
+            .map(|j| {
+                let c = x[j.coordinate].clone();
+                match &j.mimic {
+                    None => c,
+                    Some((m, o)) => {
+                        let v = m.clone() * c;
+                        if offset && !o.is_exact_zero() {
+                            v + o.clone()
+                        } else {
+                            v
+                        }
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// The friction torques on the coordinates at their rates `v`: each joint's friction at its own
+    /// rate, a mimic joint's acting on the joint it follows (Gᵀ f(G v)).
+    pub fn friction(&self, v: &[S]) -> Vec<S> {
+        let rates = self.joint_rates(v);
+        let f = self
+            .joints
+            .iter()
+            .zip(&rates)
+            .map(|(j, r)| j.drive().friction(r))
+            .collect();
+        self.gather(f, 0)
+    }
+
+    /// Each coordinate's viscous friction coefficient (the diagonal Gᵀ F_v G: a mimic joint's
+    /// times its multiplier squared).
+    pub fn viscous(&self) -> Vec<S> {
+        let f = self
+            .joints
+            .iter()
+            .map(|j| match &j.mimic {
+                None => j.fv.clone(),
+                Some((m, _)) => j.fv.clone() * m.clone(),
+            })
+            .collect();
+        self.gather(f, 0)
+    }
+
+    /// Gᵀ f: one entry per joint (after `skip` entries of a floating base, kept) summed onto the
+    /// coordinates, a mimic joint's times its multiplier.
+    pub fn gather(&self, f: Vec<S>, skip: usize) -> Vec<S> {
+        if !self.has_mimic() {
+            return f;
+        }
+        debug_assert_eq!(f.len(), skip + self.joints.len());
+        let mut out: Vec<Vec<S>> = vec![Vec::new(); skip + self.coordinates()];
+        for (k, v) in f.into_iter().enumerate() {
+            if k < skip {
+                out[k].push(v);
+                continue;
+            }
+            let j = &self.joints[k - skip];
+            out[skip + j.coordinate].push(match &j.mimic {
+                None => v,
+                Some((m, _)) => m.clone() * v,
+            });
+        }
+        out.into_iter().map(S::sum).collect()
+    }
+
+    /// Gᵀ M G of a matrix whose rows and columns are per joint (after `skip` of a base).
+    pub fn gather_matrix(&self, m: Vec<Vec<S>>, skip: usize) -> Vec<Vec<S>> {
+        if !self.has_mimic() {
+            return m;
+        }
+        let rows: Vec<Vec<S>> = m.into_iter().map(|r| self.gather(r, skip)).collect();
+        self.gather_rows(rows, skip)
+    }
+
+    /// Gᵀ M of a matrix whose rows are per joint (after `skip` of a base), any columns.
+    pub fn gather_rows(&self, m: Vec<Vec<S>>, skip: usize) -> Vec<Vec<S>> {
+        if !self.has_mimic() {
+            return m;
+        }
+        let width = m.first().map_or(0, Vec::len);
+        let columns: Vec<Vec<S>> = (0..width)
+            .map(|c| self.gather(m.iter().map(|r| r[c].clone()).collect(), skip))
+            .collect();
+        (0..skip + self.coordinates())
+            .map(|r| columns.iter().map(|c| c[r].clone()).collect())
+            .collect()
+    }
+
+    /// J G of Jacobian columns given per joint: one column per coordinate.
+    pub fn gather_columns(&self, columns: Vec<V3<S>>) -> Vec<V3<S>> {
+        if !self.has_mimic() {
+            return columns;
+        }
+        let [x, y, z] =
+            [0, 1, 2].map(|r| self.gather(columns.iter().map(|c| c[r].clone()).collect(), 0));
+        x.into_iter()
+            .zip(y)
+            .zip(z)
+            .map(|((a, b), c)| [a, b, c])
+            .collect()
     }
 }
 
@@ -192,7 +333,8 @@ impl Robot {
         };
         let gravity = map3(&self.gravity, &mut f)?;
         let mut joints = Vec::with_capacity(self.joints.len());
-        for j in &self.joints {
+        let coordinates = self.joint_coordinates();
+        for (j, &coordinate) in self.joints.iter().zip(&coordinates) {
             let mut tr = |t: &Transform<Expr>| -> Result<Transform<S>, E> {
                 Ok(Transform {
                     rot: [
@@ -222,6 +364,11 @@ impl Robot {
                 fc_odd: f(fc_odd)?,
                 fc_even: f(fc_even)?,
                 rotor: f(rotor)?,
+                coordinate,
+                mimic: match &j.mimic {
+                    None => None,
+                    Some(m) => Some((f(m.multiplier)?, f(m.offset)?)),
+                },
             });
         }
         let base = match &self.floating {

@@ -26,11 +26,14 @@ pub struct Frames<S> {
     pub link: Vec<Transform<S>>,
 }
 
+/// The frames at the joints' coordinates `q` (one per free joint; a floating base's excluded).
 pub fn forward_kinematics<S: Trig>(chain: &Chain<S>, q: &[S]) -> Frames<S> {
-    forward_kinematics_with(chain, q, &S::cos_sin(q))
+    let q = chain.joint_positions(q);
+    forward_kinematics_with(chain, &q, &S::cos_sin(&q))
 }
 
 /// Forward kinematics with (cos q_i, sin q_i) given: each joint from its parent's link frame.
+/// `q` and `trig` are per joint (`Chain::joint_positions`).
 pub fn forward_kinematics_with<S: Scalar>(chain: &Chain<S>, q: &[S], trig: &[(S, S)]) -> Frames<S> {
     let (mut joint, mut link): (Vec<Transform<S>>, Vec<Transform<S>>) = (Vec::new(), Vec::new());
     for ((j, qi), cs) in chain.joints.iter().zip(q).zip(trig) {
@@ -68,9 +71,21 @@ pub fn com_positions<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<V3<
 /// Jacobian columns: one 3-vector per joint.
 pub type Columns<S> = Vec<V3<S>>;
 
-/// The geometric Jacobian (J_P, J_O) of point p carried by link `link`: n columns of 3-vectors,
-/// non-zero for the joints on the path from the link to the base.
+/// The geometric Jacobian (J_P, J_O) of point p carried by link `link`: one column of 3-vectors
+/// per coordinate (the joints', a mimic joint's column added to the one of the joint it follows
+/// times its multiplier), non-zero for the joints on the path from the link to the base.
 pub fn point_jacobian<S: Scalar>(
+    chain: &Chain<S>,
+    frames: &Frames<S>,
+    link: usize,
+    p: &V3<S>,
+) -> (Columns<S>, Columns<S>) {
+    let (jp, jo) = joint_point_jacobian(chain, frames, link, p);
+    (chain.gather_columns(jp), chain.gather_columns(jo))
+}
+
+/// [`point_jacobian`] with one column per joint (mimic joints' their own).
+pub fn joint_point_jacobian<S: Scalar>(
     chain: &Chain<S>,
     frames: &Frames<S>,
     link: usize,
@@ -93,7 +108,8 @@ pub fn point_jacobian<S: Scalar>(
     (jp, jo)
 }
 
-/// J_P^(l_i) and J_O^(l_i) for every link's centre of mass, the seed's link Jacobians.
+/// J_P^(l_i) and J_O^(l_i) for every link's centre of mass, the seed's link Jacobians (one
+/// column per joint).
 pub fn link_jacobians<S: Scalar>(
     chain: &Chain<S>,
     frames: &Frames<S>,
@@ -101,7 +117,7 @@ pub fn link_jacobians<S: Scalar>(
     let coms = com_positions(chain, frames);
     coms.iter()
         .enumerate()
-        .map(|(i, p)| point_jacobian(chain, frames, i, p))
+        .map(|(i, p)| joint_point_jacobian(chain, frames, i, p))
         .collect()
 }
 

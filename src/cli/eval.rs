@@ -219,7 +219,7 @@ fn frame_poses(
     let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
     let value = |s: &Symbol| values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x);
     let q: Vec<f64> = robot.q().iter().map(value).collect();
-    let o = robot.nq() - robot.joints.len();
+    let o = robot.nq() - robot.joint_dof();
     let frames = crate::kinematics::forward_kinematics(&chain, &q[o..]);
     let world = crate::kinematics::world_from_base(&q[..o]);
     let mut ev = Evaluator::new(values.iter().copied());

@@ -97,6 +97,7 @@ fn constants_of(exprs: impl IntoIterator<Item = Expr>) -> Constants {
 fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
     let mut v: Vec<Expr> = robot.gravity.to_vec();
     for j in &robot.joints {
+        v.extend(j.mimic.iter().flat_map(|m| [m.multiplier, m.offset]));
         for t in [&j.before, &j.after] {
             v.extend(t.rot.iter().flatten().copied());
             v.extend(t.pos.iter().copied());
@@ -133,6 +134,12 @@ fn sample_standard(
     point: &ModPoint,
     rng: &mut Rng,
 ) -> Result<Vec<Vec<Fp>>, String> {
+    if geometry.has_mimic() {
+        // The angles drawn are independent; a mimic joint's is a function of another's.
+        return Err(
+            "mimic joints couple the angles, which the exact sampling draws independently".into(),
+        );
+    }
     let mut ev = ModEvaluator::new(point);
     let chain = geometry
         .chain_with(|e| ev.eval(e))
@@ -150,7 +157,7 @@ fn sample_standard(
                 *v = Fp(0);
             }
         }
-        let split = Split::new(geometry.floating.is_some(), &q, &qd, &qdd);
+        let split = Split::new(&chain, &q, &qd, &qdd);
         let x = split.state(&trig);
         rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
     }
@@ -173,7 +180,7 @@ impl LinearModel {
         // The symbolic regressor of the standard parameters.
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
-        let split = Split::new(robot.floating.is_some(), &q, &qd, &qdd);
+        let split = Split::new(&chain, &q, &qd, &qdd);
         let trig = Expr::cos_sin(&split.q);
         let y_std = standard_regressor(&chain, &params, &split.state(&trig), options.coriolis);
 

@@ -261,7 +261,7 @@ pub fn coriolis_matrix_with<S: Scalar>(
             child = k;
         }
     }
-    c
+    chain.gather_matrix(c, 0)
 }
 
 /// What the pairs (k, i) of the recursion start from: per joint i, the wrenches f1_i, f3_i and

@@ -26,13 +26,15 @@ use crate::spatial::{cross, dot, identity3, mat_vec, zero3, Transform};
 /// y_T (p entries) in the symbols of q and q̇ (with a floating base, its body's velocity is the
 /// base's six entries of q̇, and the joints' velocities follow from it).
 pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
-    let (o, joints) = (robot.base_dof(), robot.joints.len());
+    let o = robot.base_dof();
     let chain = robot.chain();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
-    let (joint_q, joint_qd) = (&q[q.len() - joints..], &qd[o..]);
-    let trig = Expr::cos_sin(joint_q);
-    let zero = vec![Expr::zero(); joints];
+    // One position and rate per joint (a mimic joint's from the joint it follows).
+    let joint_q = chain.joint_positions(&q[q.len() - robot.joint_dof()..]);
+    let joint_qd = chain.joint_rates(&qd[o..]);
+    let trig = Expr::cos_sin(&joint_q);
+    let zero = vec![Expr::zero(); chain.joints.len()];
     // The accelerations at rest with q̈ = q̇ and no gravity are the velocities: ω in `dw`, the
     // origin's velocity v in `a`, each link in its own axes (the base's velocity as its
     // acceleration, the base at rest).
@@ -45,10 +47,10 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
         dw: three(&qd[3..6]),
     });
     let x = State {
-        q: joint_q,
+        q: &joint_q,
         trig: &trig,
         qd: &zero,
-        qdd: joint_qd,
+        qdd: &joint_qd,
         base: base.as_ref(),
     };
     let velocities = forward(&chain, &x, false);
@@ -88,7 +90,7 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
 pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
     let chain = robot.chain();
     let q: Vec<Expr> = robot.q().into_iter().map(Expr::symbol).collect();
-    let o = q.len() - robot.joints.len();
+    let o = robot.nq() - robot.joint_dof();
     let frames = forward_kinematics(&chain, &q[o..]);
     let world = match robot.floating {
         Some(_) => world_from_base(&q[..o]),

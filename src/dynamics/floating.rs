@@ -27,7 +27,7 @@ pub fn derive(robot: &Robot, options: Options) -> Dynamics {
     let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
     let n = robot.dof();
     let o = robot.base_dof();
-    let joints = sym(robot.joint_q());
+    let joints = chain.joint_positions(&sym(robot.joint_q()));
     let trig = Expr::cos_sin(&joints);
     let still = vec![Expr::zero(); robot.joints.len()];
     let b = mass_matrix_crba(
@@ -47,11 +47,8 @@ pub fn derive(robot: &Robot, options: Options) -> Dynamics {
     } else {
         vec![vec![Expr::zero(); n]; n]
     };
-    let friction: Vec<Expr> = (0..n)
-        .map(|i| match i.checked_sub(o) {
-            Some(j) => chain.joints[j].drive().friction(&qd[i]),
-            None => Expr::zero(),
-        })
+    let friction: Vec<Expr> = std::iter::repeat_n(Expr::zero(), o)
+        .chain(chain.friction(&qd[o..]))
         .collect();
     Dynamics::assemble(b, c, g, friction, &qd, &qdd, options)
 }
@@ -155,7 +152,7 @@ pub fn base_euler_terms(b: &[Vec<Expr>], v: &[Expr]) -> Vec<Vec<Expr>> {
 pub fn tangent_map(robot: &Robot) -> Vec<Vec<Expr>> {
     let (nq, nv, o) = (robot.nq(), robot.dof(), robot.base_dof());
     let mut t = vec![vec![Expr::zero(); nv]; nq];
-    let joints = robot.joints.len();
+    let joints = robot.joint_dof();
     for j in 0..joints {
         t[nq - joints + j][nv - joints + j] = Expr::one();
     }

@@ -41,14 +41,14 @@ pub fn mass_matrix<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<Vec<S
             m[b][a] = m[a][b].clone();
         }
     }
-    m
+    chain.gather_matrix(m, 0)
 }
 
 /// g(q), the gravity torques on the left-hand side of the model.
 pub fn gravity<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<S> {
     let n = chain.joints.len();
     let jac = link_jacobians(chain, frames);
-    (0..n)
+    let g = (0..n)
         .map(|r| {
             let t: Vec<S> = jac
                 .iter()
@@ -58,7 +58,8 @@ pub fn gravity<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<S> {
                 .collect();
             -S::sum(t)
         })
-        .collect()
+        .collect();
+    chain.gather(g, 0)
 }
 
 /// C(q, q̇) from the Christoffel symbols of B: c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k.

@@ -67,12 +67,7 @@ impl Dynamics {
         } else {
             vec![vec![Expr::zero(); n]; n]
         };
-        let friction: Vec<Expr> = chain
-            .joints
-            .iter()
-            .zip(&qd)
-            .map(|(j, v)| j.drive().friction(v))
-            .collect();
+        let friction = chain.friction(&qd);
         Dynamics::assemble(b, c, g, friction, &qd, &qdd, options)
     }
 
@@ -254,17 +249,23 @@ pub(crate) fn tau_with(
     } else {
         vec![Expr::zero(); robot.dof()]
     };
-    let split = newton_euler::Split::new(robot.floating.is_some(), &q, &qd, &qdd);
-    let trig = <Expr as crate::scalar::Trig>::cos_sin(&split.q);
     let mut chain = robot.chain();
     if chain.base.is_some() {
         chain.base = base;
     }
+    let split = newton_euler::Split::new(&chain, &q, &qd, &qdd);
+    let trig = <Expr as crate::scalar::Trig>::cos_sin(&split.q);
     let mut tau = newton_euler::rnea(&chain, links, drives, &split.state(&trig), Terms::ALL);
     if !options.coriolis {
         let o = robot.base_dof();
-        for (t, (d, v)) in tau[o..].iter_mut().zip(drives.iter().zip(&qd_all[o..])) {
-            *t += d.friction(v);
+        let rates = chain.joint_rates(&qd_all[o..]);
+        let friction = drives
+            .iter()
+            .zip(&rates)
+            .map(|(d, v)| d.friction(v))
+            .collect();
+        for (t, f) in tau[o..].iter_mut().zip(chain.gather(friction, 0)) {
+            *t += f;
         }
     }
     tau

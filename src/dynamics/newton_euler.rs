@@ -94,13 +94,16 @@ pub struct Split<S> {
 }
 
 impl<S: Scalar> Split<S> {
-    /// `floating`: whether the first 7 entries of q and 6 of q̇, q̈ are the base's.
-    pub fn new(floating: bool, q: &[S], qd: &[S], qdd: &[S]) -> Self {
+    /// The first 7 entries of q and 6 of q̇, q̈ are the base's when the chain has a floating base;
+    /// the rest are the joints' coordinates, mapped to one value per joint (`Chain::joint_positions`:
+    /// mimic joints).
+    pub fn new(chain: &Chain<S>, q: &[S], qd: &[S], qdd: &[S]) -> Self {
+        let floating = chain.base.is_some();
         let (nq, nv) = if floating { (7, 6) } else { (0, 0) };
         Split {
-            q: q[nq..].to_vec(),
-            qd: qd[nv..].to_vec(),
-            qdd: qdd[nv..].to_vec(),
+            q: chain.joint_positions(&q[nq..]),
+            qd: chain.joint_rates(&qd[nv..]),
+            qdd: chain.joint_rates(&qdd[nv..]),
             base: floating.then(|| BaseState::new(q, qd, qdd)),
         }
     }
@@ -298,13 +301,13 @@ pub fn rnea<S: Scalar>(
         }
     }
     match &chain.base {
-        None => tau,
+        None => chain.gather(tau, 0),
         Some(body) => {
             let own = link_wrench(body, &base_motion(chain, x, terms.gravity));
             let (f, n) = at_base
                 .into_iter()
                 .fold(own, |(f, n), (fc, nc)| (add3(&f, &fc), add3(&n, &nc)));
-            f.into_iter().chain(n).chain(tau).collect()
+            chain.gather(f.into_iter().chain(n).chain(tau).collect(), 6)
         }
     }
 }
@@ -321,14 +324,14 @@ pub fn inverse_dynamics<S: Trig>(
 ) -> Vec<S> {
     let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
     let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
-    let split = Split::new(chain.base.is_some(), q, qd, qdd);
+    let split = Split::new(chain, q, qd, qdd);
     let trig = S::cos_sin(&split.q);
     rnea(chain, &links, &drives, &split.state(&trig), terms)
 }
 
 /// B(q) column by column: B e_j = τ(q, 0, e_j) without gravity (rotor inertia included).
 pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
-    let n = chain.joints.len() + chain.base_dof();
+    let n = chain.coordinates() + chain.base_dof();
     let zero = vec![S::zero(); n];
     let cols: Vec<Vec<S>> = (0..n)
         .map(|j| {
@@ -490,5 +493,5 @@ pub fn mass_matrix_crba_with<S: Scalar>(
             b[d][i] = v;
         }
     }
-    b
+    chain.gather_matrix(b, o)
 }

@@ -63,7 +63,7 @@ pub fn numeric_dependencies(
                 *v = 0.0;
             }
         }
-        let split = Split::new(geometry.floating.is_some(), &q, &qd, &qdd);
+        let split = Split::new(&chain, &q, &qd, &qdd);
         let trig = f64::cos_sin(&split.q);
         let x = split.state(&trig);
         rows.extend(standard_regressor(&chain, params, &x, options.coriolis));

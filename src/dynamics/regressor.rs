@@ -280,7 +280,7 @@ pub fn standard_regressor<S: Scalar>(
             }
         }
     }
-    y
+    chain.gather_rows(y, o)
 }
 
 /// The robot with its inertial data, friction and rotors written in the standard parameters:

@@ -9,7 +9,7 @@
 //! same Π, and Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
 
 use super::base::LinearModel;
-use super::newton_euler::State;
+use super::newton_euler::Split;
 use super::regressor::{standard_regressor, Kind};
 use super::Options;
 use crate::expr::{Derivative, Expr, Rational, Substitution, Symbol};
@@ -27,18 +27,12 @@ pub fn slotine_li_regressor(
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
     let (qd_r, qdd_r) = (sym(robot.qd_ref()), sym(robot.qdd_ref()));
-    let trig = Expr::cos_sin(&q);
+    let trig = Expr::cos_sin(&chain.joint_positions(&q));
     let zero = vec![Expr::zero(); n];
     let params = linear.base_column_parameters();
     let regressor_at = |qd: &[Expr], qdd: &[Expr]| {
-        let x = State {
-            q: &q,
-            trig: &trig,
-            qd,
-            qdd,
-            base: None,
-        };
-        standard_regressor(&chain, &params, &x, options.coriolis)
+        let x = Split::new(&chain, &q, qd, qdd);
+        standard_regressor(&chain, &params, &x.state(&trig), options.coriolis)
     };
     // B q̈_r + g; the velocity terms with friction; and along q̇ + ε q̇_r for the polarisation,
     // one directional derivative: Σ_k q̇_r,k ∂y/∂q̇_k = ∂y(q̇ + ε q̇_r)/∂ε at ε = 0.

@@ -73,17 +73,18 @@ pub fn floating_robot_code(
     parameterisation: Parameterisation,
 ) -> Result<RobotCode, String> {
     let (nv, nq, o) = (robot.dof(), robot.nq(), robot.base_dof());
-    let joints = robot.joints.len();
+    let joints = robot.joint_dof();
     named::take_names();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
     let chain = robot.chain();
-    let joint_q = &q[nq - joints..];
-    let trig = Expr::cos_sin(joint_q);
-    let still_joints = vec![Expr::zero(); joints];
+    // One position per joint (a mimic joint's from the one it follows).
+    let joint_q = chain.joint_positions(&q[nq - joints..]);
+    let trig = Expr::cos_sin(&joint_q);
+    let still_joints = vec![Expr::zero(); chain.joints.len()];
     // B depends on the joints only: the state at rest.
     let rest = State {
-        q: joint_q,
+        q: &joint_q,
         trig: &trig,
         qd: &still_joints,
         qdd: &still_joints,
@@ -338,9 +339,9 @@ pub fn floating_robot_code(
     let mut parents: Vec<Option<usize>> = (0..o).map(|i| i.checked_sub(1)).collect();
     parents.extend(
         robot
-            .joints
-            .iter()
-            .map(|j| Some(j.parent.map_or(o - 1, |p| p + o))),
+            .coordinate_parents()
+            .into_iter()
+            .map(|p| Some(p.map_or(o - 1, |p| p + o))),
     );
     b.check_finite(&robot.name)?;
     Ok(RobotCode {
@@ -418,7 +419,7 @@ type Matrix = Vec<Vec<Expr>>;
 /// velocity), from the base's twist and the joints' base-frame Jacobian.
 fn leaf_kinematics(robot: &Robot, q: &[Expr]) -> (Vec<String>, Vec<(Matrix, Matrix)>) {
     let chain = robot.chain();
-    let o = robot.nq() - robot.joints.len();
+    let o = robot.nq() - robot.joint_dof();
     let frames = forward_kinematics(&chain, &q[o..]);
     let world = world_from_base(&q[..o]);
     let children = chain.children();

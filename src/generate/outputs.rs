@@ -20,7 +20,8 @@ pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
 /// in q̇_l is 2 Σ_k c_ilk q̇_k = 2 c_il; viscous friction adds F_v on the diagonal (Coulomb's
 /// sgn(q̇) counts as constant, the rotors' B as constant too). `coriolis` is C row-major.
 pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Expr]) -> Vec<Expr> {
-    let n = robot.dof();
+    let (n, o) = (robot.dof(), robot.base_dof());
+    let viscous = robot.chain().viscous();
     let dq = jacobian(tau, &robot.q());
     let two = Rational::int(2);
     let dqd: Vec<Vec<Expr>> = (0..n)
@@ -28,8 +29,8 @@ pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Ex
             (0..n)
                 .map(|k| {
                     let c = coriolis[i * n + k].scale(&two);
-                    match (&robot.joints[i].friction, i == k) {
-                        (Some(f), true) => c + f.viscous,
+                    match i.checked_sub(o).map(|j| viscous[j]) {
+                        Some(f) if i == k && !f.is_zero() => c + f,
                         _ => c,
                     }
                 })

@@ -26,7 +26,7 @@ const TRIM: usize = 10;
 /// The header names of joint i's columns, [q, q̇, q̈, τ]: the numbered ones (`q1`, `qd1`, `qdd1`,
 /// `tau1`) and the joint's variable names (`theta2`, `theta2_d`, `theta2_dd`, `tau_theta2`).
 fn column_names(robot: &Robot, i: usize) -> [[String; 2]; 4] {
-    let j = &robot.joints[i];
+    let j = robot.free_joints().nth(i).expect("a joint of q");
     let k = i + 1;
     // An unnamed joint's variables are the numbered ones: its torque is `tau{k}` either way.
     let tau = if *j.q.name() == format!("q{k}") {

@@ -9,7 +9,7 @@ pub mod excite;
 pub mod write;
 
 use crate::dynamics::base::LinearModel;
-use crate::dynamics::newton_euler::State;
+use crate::dynamics::newton_euler::Split;
 use crate::dynamics::regressor::standard_regressor;
 use crate::dynamics::Options;
 use crate::expr::{Evaluator, Symbol};
@@ -85,7 +85,7 @@ impl Stacker {
 
     /// The stacked regressor, n rows per sample, the samples shared out among the CPU's cores.
     pub fn stack(&self, samples: &Samples) -> DMatrix<f64> {
-        let n = self.chain.joints.len();
+        let n = self.chain.coordinates();
         let m = samples.t.len();
         let threads = std::thread::available_parallelism()
             .map_or(1, |t| t.get())
@@ -111,18 +111,17 @@ impl Stacker {
 
     /// The rows of the samples in `range`, row-major.
     fn rows(&self, samples: &Samples, range: std::ops::Range<usize>) -> Vec<f64> {
-        let n = self.chain.joints.len();
+        let n = self.chain.coordinates();
         let mut out = vec![0.0; range.len() * n * self.p];
         for (r, s) in range.enumerate() {
-            let trig = f64::cos_sin(&samples.q[s]);
-            let x = State {
-                q: &samples.q[s],
-                trig: &trig,
-                qd: &samples.qd[s],
-                qdd: &samples.qdd[s],
-                base: None,
-            };
-            let std = standard_regressor(&self.chain, &self.params, &x, self.options.coriolis);
+            let x = Split::new(&self.chain, &samples.q[s], &samples.qd[s], &samples.qdd[s]);
+            let trig = f64::cos_sin(&x.q);
+            let std = standard_regressor(
+                &self.chain,
+                &self.params,
+                &x.state(&trig),
+                self.options.coriolis,
+            );
             for i in 0..n {
                 let row = &mut out[(r * n + i) * self.p..(r * n + i + 1) * self.p];
                 for (b, c) in self.carried.iter().enumerate() {

@@ -96,6 +96,7 @@ impl Robot {
                     q: Symbol::new(&q),
                     qd: Symbol::new(&qd),
                     qdd: Symbol::new(&qdd),
+                    mimic: None,
                 }
             })
             .collect::<Vec<Joint>>();

@@ -78,9 +78,24 @@ pub struct Joint {
     pub friction: Option<Friction>,
     pub rotor: Option<Rotor>,
     /// The joint variable q_i and its derivatives (named `name`, `name_d`, `name_dd` or q_i, qd_i, qdd_i).
+    /// A mimic joint's are not coordinates of the model (it follows another joint's).
     pub q: Symbol,
     pub qd: Symbol,
     pub qdd: Symbol,
+    /// A joint that follows another (a URDF `<mimic>`): not a degree of freedom.
+    pub mimic: Option<Mimic>,
+}
+
+/// q_j = multiplier · q_i + offset: joint j follows joint i (a free joint, before or after it), so
+/// q̇_j = multiplier · q̇_i and its torque acts on q_i (τ_i gets multiplier · τ_j: the model is
+/// the free one's with q = G q_r + o, B_r = Gᵀ B G, τ_r = Gᵀ τ, Featherstone's explicit
+/// constraint).
+#[derive(Clone, Debug)]
+pub struct Mimic {
+    /// The index of the joint it follows, in `Robot::joints`.
+    pub joint: usize,
+    pub multiplier: Expr,
+    pub offset: Expr,
 }
 
 #[derive(Clone, Debug)]
@@ -152,13 +167,51 @@ pub struct Frame {
 }
 
 impl Robot {
-    /// The degrees of freedom nv: the joints, and six more with a floating base.
+    /// The degrees of freedom nv: the free joints, and six more with a floating base.
     pub fn dof(&self) -> usize {
-        self.joints.len() + self.base_dof()
+        self.joint_dof() + self.base_dof()
     }
     /// The number of configuration coordinates nq: nv, or nv + 1 with a floating base.
     pub fn nq(&self) -> usize {
-        self.joints.len() + if self.floating.is_some() { 7 } else { 0 }
+        self.joint_dof() + if self.floating.is_some() { 7 } else { 0 }
+    }
+    /// The joints that are degrees of freedom (all but the mimic ones), in the order of q.
+    pub fn free_joints(&self) -> impl Iterator<Item = &Joint> + '_ {
+        self.joints.iter().filter(|j| j.mimic.is_none())
+    }
+    /// The number of free joints: the joints' entries of q (and of q̇).
+    pub fn joint_dof(&self) -> usize {
+        self.free_joints().count()
+    }
+    /// Whether a joint follows another (a mimic joint).
+    pub fn has_mimic(&self) -> bool {
+        self.joints.iter().any(|j| j.mimic.is_some())
+    }
+    /// For each joint, the index of the joints' coordinate it moves with (its own, or for a
+    /// mimic joint the one of the joint it follows).
+    pub fn joint_coordinates(&self) -> Vec<usize> {
+        let mut own = Vec::with_capacity(self.joints.len());
+        let mut next = 0;
+        for j in &self.joints {
+            own.push(next);
+            if j.mimic.is_none() {
+                next += 1;
+            }
+        }
+        self.joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| j.mimic.as_ref().map_or(own[i], |m| own[m.joint]))
+            .collect()
+    }
+    /// For each joint coordinate, the coordinate of its parent joint (`None` at the root): B's
+    /// sparsity (B_ij = 0 unless one is the other's ancestor). Mimic joints couple branches, so a
+    /// robot with them is taken as a chain of its coordinates (no structural zero).
+    pub fn coordinate_parents(&self) -> Vec<Option<usize>> {
+        if self.has_mimic() {
+            return (0..self.joint_dof()).map(|i| i.checked_sub(1)).collect();
+        }
+        self.joints.iter().map(|j| j.parent).collect()
     }
     /// The velocities of the base before the joints' in q̇: 6 with a floating base, else 0.
     pub fn base_dof(&self) -> usize {
@@ -168,14 +221,18 @@ impl Robot {
             0
         }
     }
-    /// "6 joints", or "a floating base and 12 joints (nv = 18)": for headings.
+    /// "6 joints", "4 joints and 3 mimic", or "a floating base and 12 joints (nv = 18)": for headings.
     pub fn size_text(&self) -> String {
-        let j = self.joints.len();
-        let joints = if j == 1 {
+        let j = self.joint_dof();
+        let mut joints = if j == 1 {
             "1 joint".to_string()
         } else {
             format!("{j} joints")
         };
+        let mimic = self.joints.len() - j;
+        if mimic > 0 {
+            joints += &format!(" and {mimic} mimic");
+        }
         match &self.floating {
             None => joints,
             Some(_) => format!("a floating base and {joints} (nv = {})", self.dof()),
@@ -204,32 +261,32 @@ impl Robot {
     /// The configuration symbols, nq of them: the base's (`BASE_Q`) first with a floating base.
     pub fn q(&self) -> Vec<Symbol> {
         let base = self.floating.iter().flat_map(|_| BASE_Q.map(Symbol::new));
-        base.chain(self.joints.iter().map(|j| j.q)).collect()
+        base.chain(self.free_joints().map(|j| j.q)).collect()
     }
     /// The joints' own coordinates (q without the base's).
     pub fn joint_q(&self) -> Vec<Symbol> {
-        self.joints.iter().map(|j| j.q).collect()
+        self.free_joints().map(|j| j.q).collect()
     }
     /// For each velocity (entry of q̇), the coordinate it is the rate of: `None` for the base's,
     /// whose velocities are not rates of coordinates (the model does not depend on the base's
     /// pose but through gravity's direction).
     pub fn velocity_coordinates(&self) -> Vec<Option<Symbol>> {
         let base = std::iter::repeat_n(None, self.base_dof());
-        base.chain(self.joints.iter().map(|j| Some(j.q))).collect()
+        base.chain(self.free_joints().map(|j| Some(j.q))).collect()
     }
-    /// The joints' names, in the order of q.
+    /// The joints' names, in the order of q (the mimic joints are not in q).
     pub fn joint_names(&self) -> Vec<&str> {
-        self.joints.iter().map(|j| j.name.as_str()).collect()
+        self.free_joints().map(|j| j.name.as_str()).collect()
     }
     /// The velocity symbols, nv of them: the base's (`BASE_V`) first with a floating base.
     pub fn qd(&self) -> Vec<Symbol> {
         let base = self.floating.iter().flat_map(|_| BASE_V.map(Symbol::new));
-        base.chain(self.joints.iter().map(|j| j.qd)).collect()
+        base.chain(self.free_joints().map(|j| j.qd)).collect()
     }
     /// The acceleration symbols (`BASE_A` first with a floating base).
     pub fn qdd(&self) -> Vec<Symbol> {
         let base = self.floating.iter().flat_map(|_| BASE_A.map(Symbol::new));
-        base.chain(self.joints.iter().map(|j| j.qdd)).collect()
+        base.chain(self.free_joints().map(|j| j.qdd)).collect()
     }
     /// The reference velocities q̇_r of the Slotine–Li regressor, one per velocity: `{qd}_r`.
     pub fn qd_ref(&self) -> Vec<Symbol> {
@@ -249,6 +306,7 @@ impl Robot {
             out.extend(inertial_exprs(&j.link));
             out.extend(j.friction.iter().flat_map(friction_exprs));
             out.extend(j.rotor.iter().flat_map(|r| [r.inertia, r.gear]));
+            out.extend(j.mimic.iter().flat_map(|m| [m.multiplier, m.offset]));
             for t in [&j.before, &j.after] {
                 out.extend(t.rot.iter().flatten().copied());
                 out.extend(t.pos.iter().copied());

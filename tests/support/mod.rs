@@ -274,7 +274,7 @@ pub fn standard_rank(robot: &Robot) -> usize {
         if k % 3 == 0 {
             qd[(k / 3) % n] = 0.0;
         }
-        let split = Split::new(robot.floating.is_some(), &q, qd, qdd);
+        let split = Split::new(&chain, &q, qd, qdd);
         let trig = f64::cos_sin(&split.q);
         rows.extend(standard_regressor(
             &chain,
@@ -327,7 +327,8 @@ pub fn joint_friction(urdf: &str) -> std::collections::HashMap<String, (f64, f64
 
 /// Each frame's pose in the base, by a forward kinematics independent of denavit: the URDF's
 /// joints read with roxmltree, their transforms composed with nalgebra (URDF's rpy is nalgebra's
-/// `from_euler_angles(roll, pitch, yaw)`), joint values by name.
+/// `from_euler_angles(roll, pitch, yaw)`), joint values by name (a mimic joint's from the
+/// joint it follows).
 pub fn urdf_frame_pose(
     urdf: &str,
     frame: &str,
@@ -359,7 +360,17 @@ pub fn urdf_frame_pose(
             UnitQuaternion::from_euler_angles(r, p, w),
         );
         let axis = Unit::new_normalize(Vector3::from(nums(child("axis"), "xyz", [1.0, 0.0, 0.0])));
-        let value = q.get(j.attribute("name").unwrap()).copied().unwrap_or(0.0);
+        let value_of = |name: &str| q.get(name).copied().unwrap_or(0.0);
+        // A mimic joint's value is multiplier · (the followed joint's) + offset.
+        let value = match child("mimic") {
+            Some(m) => {
+                let number =
+                    |a: &str, d: f64| m.attribute(a).map_or(d, |v| v.trim().parse().unwrap());
+                number("multiplier", 1.0) * value_of(m.attribute("joint").unwrap())
+                    + number("offset", 0.0)
+            }
+            None => value_of(j.attribute("name").unwrap()),
+        };
         let motion = match j.attribute("type").unwrap() {
             "prismatic" => Isometry3::from_parts(
                 Translation3::from(axis.into_inner() * value),
