@@ -142,9 +142,6 @@ fn bad_numbers_are_located_errors() {
 
 #[test]
 fn other_rules_of_the_format() {
-    let e = error(&urdf(&ARM.replace("<axis", "<mimic joint=\"j0\"/>\n<axis")));
-    assert!(matches!(e.kind, ModelErrorKind::Unsupported { .. }), "{e}");
-    assert_eq!(at(&e), (6, "joint[j1].mimic"));
     let twice = format!("{ARM}\n{}", ARM.replace("l1", "l2"));
     let e = error(&urdf(&twice));
     assert!(e.to_string().contains("a second joint named `j1`"), "{e}");
@@ -206,4 +203,83 @@ fn nesting_is_limited_before_the_xml_parser_sees_it() {
         "<c/>".repeat(300)
     ));
     parse_urdf(&fine, "fine.urdf", &UrdfOptions::default()).unwrap();
+}
+
+/// ARM with joints j2 (below l1) and j3 (below l2), `mimic2` and `mimic3` written in them.
+fn three(mimic2: &str, mimic3: &str) -> String {
+    let joint = |k: usize, mimic: &str| {
+        format!(
+            "<joint name=\"j{k}\" type=\"revolute\">\n<parent link=\"l{}\"/>\n<child link=\"l{k}\"/>\n{mimic}\n<axis xyz=\"1 0 0\"/>\n</joint>\n<link name=\"l{k}\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>",
+            k - 1
+        )
+    };
+    urdf(&format!(
+        "{ARM}\n{}\n{}",
+        joint(2, mimic2),
+        joint(3, mimic3)
+    ))
+}
+
+#[test]
+fn mimic_joints_follow_a_moving_joint() {
+    // j3 follows j2, which follows j1: q3 = 3 (2 q1 + 0.5) − 1, and only j1 is a coordinate.
+    let text = three(
+        "<mimic joint=\"j1\" multiplier=\"2\" offset=\"0.5\"/>",
+        "<mimic joint=\"j2\" multiplier=\"3\" offset=\"-1\"/>",
+    );
+    let robot = parse_urdf(&text, "ok.urdf", &UrdfOptions::default()).unwrap();
+    assert_eq!(robot.joint_names(), ["j1"]);
+    assert_eq!((robot.nq(), robot.dof()), (1, 1));
+    let m = robot.joints[2].mimic.as_ref().expect("j3 is a mimic");
+    assert_eq!(m.joint, 0);
+    assert_eq!(
+        (m.multiplier.to_string(), m.offset.to_string()),
+        ("6".into(), "0.5".into())
+    );
+    // The multiplier defaults to 1 and the offset to 0.
+    let text = three("<mimic joint=\"j1\"/>", "");
+    let robot = parse_urdf(&text, "ok.urdf", &UrdfOptions::default()).unwrap();
+    assert_eq!(robot.joint_names(), ["j1", "j3"]);
+    let m = robot.joints[1].mimic.as_ref().expect("j2 is a mimic");
+    assert_eq!(
+        (m.multiplier.to_string(), m.offset.to_string()),
+        ("1".into(), "0".into())
+    );
+}
+
+#[test]
+fn mimic_mistakes_are_located() {
+    // j2's `<mimic>` is on line 12 (ARM is lines 3–8, j2 starts on line 9).
+    let e = error(&three("<mimic joint=\"j0\"/>", ""));
+    assert_eq!(at(&e), (12, "joint[j2].mimic.joint"), "{e}");
+    assert!(e.to_string().contains("no joint is named `j0`"), "{e}");
+    let e = error(&three("<mimic joint=\"j33\"/>", ""));
+    assert!(e.to_string().contains("did you mean `j3`?"), "{e}");
+    let e = error(&three("<mimic joint=\"j2\"/>", ""));
+    assert!(e.to_string().contains("form a loop"), "{e}");
+    let e = error(&three("<mimic joint=\"j3\"/>", "<mimic joint=\"j2\"/>"));
+    assert!(e.to_string().contains("form a loop"), "{e}");
+    let e = error(&three("<mimic multiplier=\"2\"/>", ""));
+    assert_eq!(at(&e), (12, "joint[j2].mimic.joint"), "{e}");
+    assert!(matches!(e.kind, ModelErrorKind::MissingKey { .. }), "{e}");
+    let e = error(&three("<mimic joint=\"j1\" multiplier=\"two\"/>", ""));
+    assert_eq!(at(&e), (12, "joint[j2].mimic.multiplier"), "{e}");
+    let e = error(&three("<mimic joint=\"j1\" offset=\"1 2\"/>", ""));
+    assert_eq!(at(&e), (12, "joint[j2].mimic.offset"), "{e}");
+    // A fixed joint does not move: it cannot be followed (and its own `<mimic>` is ignored).
+    let weld = three("", "").replace(
+        "name=\"j1\" type=\"revolute\"",
+        "name=\"j1\" type=\"fixed\"",
+    );
+    let e = error(&weld.replace(
+        "<axis xyz=\"1 0 0\"/>\n</joint>\n<link name=\"l2\"",
+        "<mimic joint=\"j1\"/>\n<axis xyz=\"1 0 0\"/>\n</joint>\n<link name=\"l2\"",
+    ));
+    assert!(e.to_string().contains("does not move (it is fixed)"), "{e}");
+    let welded_mimic = weld.replace(
+        "<axis xyz=\"0 0 1\"/>",
+        "<mimic joint=\"j2\"/>\n<axis xyz=\"0 0 1\"/>",
+    );
+    let robot = parse_urdf(&welded_mimic, "ok.urdf", &UrdfOptions::default()).unwrap();
+    assert_eq!(robot.joint_names(), ["j2", "j3"]);
 }

@@ -1,7 +1,8 @@
 //! Reading a URDF file (DESIGN.md, "URDF input, kinematic trees, floating bases"): the XML
 //! elements the dynamics needs, read into records with their places in the file (`read.rs`),
 //! then turned into the robot's tree (`tree.rs`): joints depth first in Pinocchio's order, fixed
-//! joints merged into their parent body, exact numbers and exact right angles.
+//! joints merged into their parent body, mimic joints made followers of a free joint (not
+//! coordinates), exact numbers and exact right angles.
 //!
 //! Everything but `<link>`'s `<inertial>` and `<joint>`'s `origin`, `axis`, `parent`, `child`,
 //! `limit`, `mimic` and `dynamics` is ignored (visual, collision, gazebo, transmission).

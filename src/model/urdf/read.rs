@@ -99,8 +99,15 @@ pub struct Joint {
     /// A rotation whose z axis is the joint's axis, in the child frame.
     pub axis_frame: M3<Expr>,
     pub friction: Option<Friction>,
-    /// `<mimic>`: where it is written.
-    pub mimic_at: Option<usize>,
+    pub mimic: Option<MimicSpec>,
+}
+
+/// `<mimic joint multiplier offset>`: this joint's position is multiplier · q_joint + offset.
+pub struct MimicSpec {
+    pub joint: String,
+    pub joint_at: usize,
+    pub multiplier: Rational,
+    pub offset: Rational,
 }
 
 pub struct Description {
@@ -437,7 +444,10 @@ impl<'s> Reader<'s> {
                 }
             }
         }
-        let mimic_at = Self::child(node, "mimic").map(|m| m.range().start);
+        let mimic = match Self::child(node, "mimic") {
+            Some(m) => Some(self.mimic(m, &format!("{key}.mimic"))?),
+            None => None,
+        };
         Ok(Joint {
             name,
             at,
@@ -449,7 +459,34 @@ impl<'s> Reader<'s> {
             origin,
             axis_frame,
             friction,
-            mimic_at,
+            mimic,
+        })
+    }
+
+    /// `<mimic>`: the followed joint's name, the multiplier (default 1) and the offset (default 0).
+    fn mimic(&self, node: Node, key: &str) -> Result<MimicSpec, ModelError> {
+        let joint = self.required(node, "joint", &format!("{key}.joint"))?;
+        let joint_at = node
+            .attributes()
+            .find(|a| a.name() == "joint")
+            .map_or(node.range().start, |a| a.range_value().start);
+        let [multiplier] = self.numbers::<1>(
+            node,
+            "multiplier",
+            &format!("{key}.multiplier"),
+            Some([Rational::int(1)]),
+        )?;
+        let [offset] = self.numbers::<1>(
+            node,
+            "offset",
+            &format!("{key}.offset"),
+            Some([Rational::int(0)]),
+        )?;
+        Ok(MimicSpec {
+            joint: joint.to_string(),
+            joint_at,
+            multiplier,
+            offset,
         })
     }
 

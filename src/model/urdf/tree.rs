@@ -1,13 +1,14 @@
 //! The URDF's links and joints turned into the robot's tree: one root link, each other link the
 //! child of exactly one joint, no loop; joints visited depth first from the root with the child
 //! joints of a link in byte order of their names (Pinocchio's order); a fixed joint's child link
-//! merged into the moving body it hangs from (its inertia added, its frame kept).
+//! merged into the moving body it hangs from (its inertia added, its frame kept); a `<mimic>`
+//! joint resolved to the free joint it follows in the end.
 
 use super::read::{Description, Kind, Reader};
 use crate::expr::{Expr, Rational, Symbol};
 use crate::model::geometry::joint_frames;
 use crate::model::{
-    Convention, Frame, Inertial, Joint, JointType, ModelError, ModelErrorKind, Robot,
+    Convention, Frame, Inertial, Joint, JointType, Mimic, ModelError, ModelErrorKind, Robot,
     RESERVED_NAMES,
 };
 use crate::spatial::{add3, dot, mat_mul, scale3, transpose, Transform, M3, V3};
@@ -188,16 +189,6 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
             ));
             continue;
         }
-        if let Some(at) = j.mimic_at {
-            errors.push(r.error(
-                at,
-                &format!("{key}.mimic"),
-                ModelErrorKind::Unsupported {
-                    what: "a `<mimic>` joint".into(),
-                },
-            ));
-            continue;
-        }
         parent_joint[c] = Some(k);
         children[p].push(k);
     }
@@ -249,6 +240,7 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
     let mut visited = vec![false; d.links.len()];
     let mut taken: HashMap<String, usize> = HashMap::new();
     let mut base_body = Body::new();
+    let mut model_joint: Vec<Option<usize>> = vec![None; d.joints.len()];
     visited[root] = true;
     let mut stack = vec![(base_link, None, Transform::identity(), None)];
     while let Some((link, parent, pose, via)) = stack.pop() {
@@ -258,6 +250,7 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
             Some(k) => {
                 let j = &d.joints[k];
                 let index = joints.len();
+                model_joint[k] = Some(index);
                 joints.push(moving_joint(j, parent, pose, index, &mut taken));
                 bodies.push(Body::new());
                 (Some(index), Transform::identity())
@@ -306,6 +299,15 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
     for (j, b) in joints.iter_mut().zip(bodies) {
         j.link = b.inertial();
     }
+    // A fixed joint's `<mimic>` moves nothing: ignored.
+    for (k, m) in mimics(d, r, &joint_names, &model_joint)?
+        .into_iter()
+        .enumerate()
+    {
+        if let (Some(m), Some(me)) = (m, model_joint[k]) {
+            joints[me].mimic = Some(m);
+        }
+    }
     Ok(Robot {
         name: d.name.clone(),
         gravity: [
@@ -321,6 +323,96 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
             link: base_body.inertial(),
         }),
     })
+}
+
+/// What each moving URDF joint's `<mimic>` makes of it (`None` without one): the free joint it
+/// follows in the end (a mimic of a mimic composes the two maps, q = m q' + o) and the composed
+/// multiplier and offset. Each joint is resolved once (a long chain of mimics stays linear), and
+/// the first mistake is the error.
+fn mimics(
+    d: &Description,
+    r: &Reader,
+    joint_names: &HashMap<&str, usize>,
+    model_joint: &[Option<usize>],
+) -> Result<Vec<Option<Mimic>>, ModelError> {
+    // Per URDF joint once resolved: (the free joint it follows, multiplier, offset).
+    let mut done: Vec<Option<(usize, Rational, Rational)>> = vec![None; d.joints.len()];
+    let mut out = vec![None; d.joints.len()];
+    for k in 0..d.joints.len() {
+        if d.joints[k].mimic.is_none() || model_joint[k].is_none() {
+            continue;
+        }
+        // Walk to a free joint or a resolved one, then compose back along the path.
+        let (mut path, mut on_path) = (Vec::new(), std::collections::HashSet::new());
+        let mut at = k;
+        let mut end = loop {
+            if let Some(x) = &done[at] {
+                break x.clone();
+            }
+            let Some(spec) = &d.joints[at].mimic else {
+                break (at, Rational::int(1), Rational::int(0));
+            };
+            path.push(at);
+            on_path.insert(at);
+            let key = format!("joint[{}].mimic.joint", d.joints[at].name);
+            let err = |why: String| r.error(spec.joint_at, &key, why);
+            let Some(&t) = joint_names.get(spec.joint.as_str()) else {
+                let hint = crate::suggest::closest(
+                    &spec.joint,
+                    d.joints
+                        .iter()
+                        .map(|j| j.name.as_str())
+                        .filter(|n| *n != d.joints[at].name),
+                    false,
+                )
+                .map_or(String::new(), |s| format!(", did you mean `{s}`?"));
+                return Err(err(format!("no joint is named `{}`{hint}", spec.joint)));
+            };
+            if on_path.contains(&t) {
+                return Err(err(format!(
+                    "joint `{}` follows `{}`, which follows it back: the mimic joints form a loop",
+                    d.joints[at].name, spec.joint
+                )));
+            }
+            if model_joint[t].is_none() {
+                let what = if d.joints[t].kind == Kind::Fixed {
+                    "fixed"
+                } else {
+                    "the floating base"
+                };
+                return Err(err(format!(
+                    "joint `{}` does not move (it is {what}): a mimic joint follows a revolute, continuous or prismatic joint",
+                    spec.joint
+                )));
+            }
+            at = t;
+        };
+        for &p in path.iter().rev() {
+            let spec = d.joints[p].mimic.as_ref().expect("on the path: a mimic");
+            // q_p = m_p q_t + o_p and q_t = m q_f + o  ⇒  q_p = (m_p m) q_f + (m_p o + o_p).
+            let (f, m, o) = end;
+            end = (
+                f,
+                spec.multiplier.clone() * m,
+                spec.multiplier.clone() * o + spec.offset.clone(),
+            );
+            if !(end.1.to_f64().is_finite() && end.2.to_f64().is_finite()) {
+                return Err(r.error(
+                    spec.joint_at,
+                    &format!("joint[{}].mimic", d.joints[p].name),
+                    "the chain of mimic joints multiplies to a value beyond f64",
+                ));
+            }
+            done[p] = Some(end.clone());
+        }
+        let (f, m, o) = done[k].clone().expect("resolved");
+        out[k] = Some(Mimic {
+            joint: model_joint[f].expect("checked: the followed joint moves"),
+            multiplier: Expr::num(m),
+            offset: Expr::num(o),
+        });
+    }
+    Ok(out)
 }
 
 /// The URDF's own free flyer: a joint of type `floating` must be the root link's only joint
@@ -391,5 +483,6 @@ fn moving_joint(
         q: Symbol::new(&base),
         qd: Symbol::new(&format!("{base}_d")),
         qdd: Symbol::new(&format!("{base}_dd")),
+        mimic: None,
     }
 }
