@@ -11,23 +11,27 @@ use denavit::Robot;
 use serde_json::Value;
 use support::{numbers, rel_err, root};
 
-fn solo12() -> (Robot, Value) {
-    let path = root().join("examples/urdf/solo12.urdf");
-    let text = std::fs::read_to_string(&path).expect("solo12.urdf");
+/// A URDF read with `--floating-base`, and its reference (tests/data/reference/urdf/`reference`).
+fn floating(file: &str, reference: &str) -> (Robot, Value) {
+    let path = root().join(file);
+    let text = std::fs::read_to_string(&path).expect("the URDF");
     let options = UrdfOptions {
         floating_base: true,
         ..UrdfOptions::default()
     };
-    let robot = parse_urdf(&text, "solo12.urdf", &options).expect("the URDF reads");
-    let reference = root().join("tests/data/reference/urdf/solo12.json");
+    let robot = parse_urdf(&text, file, &options).expect("the URDF reads");
+    let reference = root().join("tests/data/reference/urdf").join(reference);
     let reference = serde_json::from_str(&std::fs::read_to_string(reference).expect("reference"))
         .expect("JSON");
     (robot, reference)
 }
 
-#[test]
-fn solo12_agrees_with_pinocchio() {
-    let (robot, reference) = solo12();
+fn solo12() -> (Robot, Value) {
+    floating("examples/urdf/solo12.urdf", "solo12.json")
+}
+
+/// B, g, C q̇, τ and Y·Π at the reference's states, and the base-parameter count.
+fn agrees_with_pinocchio(robot: &Robot, reference: &Value) {
     let theirs: Vec<&str> = reference["joints"]
         .as_array()
         .expect("joints")
@@ -36,7 +40,10 @@ fn solo12_agrees_with_pinocchio() {
         .collect();
     assert_eq!(robot.joint_names(), theirs, "Pinocchio's joint order");
     let (nv, nq) = (robot.dof(), robot.nq());
-    assert_eq!((nq, nv), (19, 18));
+    assert_eq!(
+        (Some(nq as u64), Some(nv as u64)),
+        (reference["nq"].as_u64(), reference["nv"].as_u64())
+    );
     let model = robot.dynamics().expect("the model");
     for (k, s) in reference["samples"]
         .as_array()
@@ -48,7 +55,7 @@ fn solo12_agrees_with_pinocchio() {
         let x = model.evaluate(&q, &qd, &qdd, &[]).expect("numbers");
         let c_qd = &x.coriolis_matrix * nalgebra::DVector::from_vec(qd.clone());
         let b: Vec<f64> = x.mass_matrix.transpose().iter().copied().collect();
-        let what = format!("solo12 sample {k}");
+        let what = format!("{} sample {k}", robot.name);
         for (label, mine, theirs) in [
             ("B", b, numbers(&s["M"])),
             ("g", x.gravity.iter().copied().collect(), numbers(&s["g"])),
@@ -66,8 +73,32 @@ fn solo12_agrees_with_pinocchio() {
     assert_eq!(
         model.base_parameter_names().len(),
         count,
-        "Pinocchio's rank"
+        "{}: Pinocchio's rank",
+        robot.name
     );
+}
+
+#[test]
+fn solo12_agrees_with_pinocchio() {
+    let (robot, reference) = solo12();
+    assert_eq!((robot.nq(), robot.dof()), (19, 18));
+    agrees_with_pinocchio(&robot, &reference);
+}
+
+/// The mimic gripper on a free flyer (its reference from Pinocchio's mimic model): 4 of its 7
+/// joints are coordinates. Without the file's friction, which Pinocchio leaves out.
+#[test]
+fn a_floating_robot_with_mimic_joints_agrees_with_pinocchio() {
+    let (mut robot, reference) = floating(
+        "tests/data/urdf/mimic_gripper.urdf",
+        "mimic_gripper_floating.json",
+    );
+    for j in &mut robot.joints {
+        j.friction = None;
+    }
+    assert_eq!((robot.nq(), robot.dof(), robot.joints.len()), (11, 10, 7));
+    agrees_with_pinocchio(&robot, &reference);
+    cross_checks(&robot, 2);
 }
 
 /// A URDF whose own root joint is `floating` (the world link, then the free flyer) is the same
@@ -234,7 +265,7 @@ fn cross_checks(robot: &Robot, states: u64) {
         assert!(err < 1e-9, "{name}: forward dynamics by {err:e}");
         // Ḃ by central differences along the joint rates.
         let h = 1e-6;
-        let joints = robot.joints.len();
+        let joints = robot.joint_dof();
         let at = |s: f64| {
             let mut p = q.clone();
             for j in 0..joints {

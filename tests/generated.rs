@@ -73,6 +73,10 @@ mod ur5 {
 mod allegro_right_hand {
     include!("generated/allegro_right_hand.rs");
 }
+/// A gripper with mimic joints (tests/data/urdf/mimic_gripper.urdf): 7 joints, 4 coordinates.
+mod mimic_gripper {
+    include!("generated/mimic_gripper.rs");
+}
 
 #[macro_use]
 #[path = "generated_parts/engine_check.rs"]
@@ -93,6 +97,7 @@ generated!(mixed7::Mixed7, 7);
 generated!(tree5::Tree5, 5);
 generated!(ur5::Ur5, 6);
 generated!(allegro_right_hand::AllegroHandRight, 16);
+generated!(mimic_gripper::MimicGripper, 4);
 
 #[test]
 fn pr_arm_matches_the_engine() {
@@ -167,17 +172,19 @@ fn urdf_robots_match_the_engine() {
         &[],
         &allegro_right_hand::AllegroHandRight,
     );
+    let gripper = Robot::from_file(root().join("tests/data/urdf/mimic_gripper.urdf")).unwrap();
+    check(&gripper, &[], &mimic_gripper::MimicGripper);
 }
 
 /// The generated derivatives of the URDF robots against Pinocchio's `computeRNEADerivatives`
 /// (tests/data/reference/urdf/), its ∂τ/∂q̇ plus the file's viscous friction.
 #[test]
 fn urdf_derivatives_agree_with_pinocchio() {
-    fn compare<const N: usize>(name: &str, code: &impl Generated<N>) {
+    fn compare<const N: usize>(dir: &str, name: &str, code: &impl Generated<N>) {
         let path = root().join(format!("tests/data/reference/urdf/{name}.json"));
         let reference: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-        let urdf = root().join(format!("examples/urdf/{name}.urdf"));
+        let urdf = root().join(format!("{dir}/{name}.urdf"));
         let robot = Robot::from_file(&urdf).unwrap();
         let names: Vec<&str> = reference["joints"]
             .as_array()
@@ -203,8 +210,17 @@ fn urdf_derivatives_agree_with_pinocchio() {
             assert!(e < 1e-9, "{name}: dtau_dqd {e:e}");
         }
     }
-    compare("ur5", &ur5::Ur5);
-    compare("allegro_right_hand", &allegro_right_hand::AllegroHandRight);
+    compare("examples/urdf", "ur5", &ur5::Ur5);
+    compare(
+        "examples/urdf",
+        "allegro_right_hand",
+        &allegro_right_hand::AllegroHandRight,
+    );
+    compare(
+        "tests/data/urdf",
+        "mimic_gripper",
+        &mimic_gripper::MimicGripper,
+    );
 }
 
 /// The generated `link_pose` of every leaf frame against the independent forward kinematics, and
@@ -213,14 +229,14 @@ fn urdf_derivatives_agree_with_pinocchio() {
 #[test]
 fn urdf_link_poses_and_jacobians() {
     fn compare<const N: usize, L: Copy + std::fmt::Debug>(
+        dir: &str,
         name: &str,
         links: &[L],
         link_name: impl Fn(L) -> &'static str,
         pose: impl Fn(&SVector<f64, N>, L) -> SMatrix<f64, 4, 4>,
         jacobian: impl Fn(&SVector<f64, N>, L) -> SMatrix<f64, 6, N>,
     ) {
-        let urdf =
-            std::fs::read_to_string(root().join(format!("examples/urdf/{name}.urdf"))).unwrap();
+        let urdf = std::fs::read_to_string(root().join(format!("{dir}/{name}.urdf"))).unwrap();
         let robot = Robot::from_urdf_str(&urdf).unwrap();
         for s in 0..4u64 {
             let (q, _, _) = random_state(300 + s, N);
@@ -269,6 +285,7 @@ fn urdf_link_poses_and_jacobians() {
         }
     }
     compare::<6, _>(
+        "examples/urdf",
         "ur5",
         &ur5::Ur5Link::ALL,
         ur5::Ur5Link::name,
@@ -278,11 +295,22 @@ fn urdf_link_poses_and_jacobians() {
     use allegro_right_hand::{AllegroHandRight as Hand, AllegroHandRightLink as Link};
     assert_eq!(Link::ALL.len(), 8, "four fingers, each a link and its tip");
     compare::<16, _>(
+        "examples/urdf",
         "allegro_right_hand",
         &Link::ALL,
         Link::name,
         |q, l| Hand.link_pose(q, l),
         |q, l| Hand.link_jacobian(q, l),
+    );
+    // The gripper's leaves move with mimic joints: their columns gather the followed joints'.
+    use mimic_gripper::{MimicGripper as Gripper, MimicGripperLink as GripperLink};
+    compare::<4, _>(
+        "tests/data/urdf",
+        "mimic_gripper",
+        &GripperLink::ALL,
+        GripperLink::name,
+        |q, l| Gripper.link_pose(q, l),
+        |q, l| Gripper.link_jacobian(q, l),
     );
 }
 
@@ -355,7 +383,7 @@ fn constants_are_folded_and_nothing_is_copied() {
 }
 
 /// The robots of tests/generated/: folder and file.
-const GOLDEN: [(&str, &str); 7] = [
+const GOLDEN: [(&str, &str); 8] = [
     ("examples", "pr_arm.toml"),
     ("examples", "puma560.toml"),
     ("examples", "panda.toml"),
@@ -363,6 +391,7 @@ const GOLDEN: [(&str, &str); 7] = [
     ("tests/data", "tree5.toml"),
     ("examples/urdf", "ur5.urdf"),
     ("examples/urdf", "allegro_right_hand.urdf"),
+    ("tests/data/urdf", "mimic_gripper.urdf"),
 ];
 
 /// Regenerating gives the checked-in bytes (prost's bootstrap test).

@@ -31,6 +31,7 @@ const FIXED_BASE: &[(&str, &str)] = &[
     ("examples/urdf", "allegro_right_hand"),
     ("examples/urdf", "double_pendulum_continuous"),
     ("tests/data/urdf", "tilted_tree"),
+    ("tests/data/urdf", "mimic_gripper"),
 ];
 
 fn check_against_pinocchio(c: &Case) {
@@ -201,6 +202,7 @@ fn eval_prints_joints_derivatives_and_forward_dynamics() {
     for (dir, name) in [
         ("examples/urdf", "panda"),
         ("tests/data/urdf", "tilted_tree"),
+        ("tests/data/urdf", "mimic_gripper"),
     ] {
         let c = case(dir, name);
         let text = std::fs::read_to_string(&c.urdf).unwrap();
