@@ -334,6 +334,15 @@ mod tests {
             tokens.contains("pub const NV : usize = 6"),
             "the UR5 has six joints"
         );
+        // Mimic joints are not coordinates: the gripper's 7 joints give 4.
+        let tokens = assert_parity(
+            "../tests/data/urdf/mimic_gripper.urdf",
+            "mimic_gripper.urdf",
+        );
+        assert!(
+            tokens.contains("pub const NV : usize = 4"),
+            "the gripper has four free joints"
+        );
     }
 
     /// `floating_base = true` gives the floating-base robot of `denavit generate --floating-base`;
