@@ -249,7 +249,7 @@ fn identify(c: &mut Criterion) {
                 .collect(),
         };
         let mut samples = f.samples(10_000);
-        let chain = robot.chain_f64(&[]).expect("numeric");
+        let chain = robot.instance_f64(&[]).expect("numeric");
         for s in 0..samples.t.len() {
             samples.tau[s] = inverse_dynamics(
                 &chain,

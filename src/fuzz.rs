@@ -73,7 +73,7 @@ fn check_read(read: Result<crate::model::Robot, crate::model::ModelError>) {
     match read {
         Ok(robot) => {
             let _ = physical_warnings(&robot);
-            let _ = robot.chain_f64(&[]);
+            let _ = robot.instance_f64(&[]);
             assert!(robot.dof() > 0);
             assert!(robot
                 .joints

@@ -4,7 +4,7 @@
 //! table of functions (`spec.rs`) is lowered into denavit-codegen's graph (`builder.rs`).
 
 use crate::dynamics::base::{LinearModel, Parameterisation};
-use crate::dynamics::customised::tau_from_base_parameters;
+use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::Options;
 use crate::expr::{Expr, Symbol};
 use crate::model::Robot;

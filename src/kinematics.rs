@@ -4,7 +4,7 @@
 //! columns j on the path from link i to the base (j ≤ i in a chain) equal to [z_{j} × (p − o_{j}); z_{j}] for a revolute joint and [z_{j}; 0] for a
 //! prismatic one, where z_j and o_j are joint j's axis and origin in the base frame.
 
-use crate::chain::Chain;
+use crate::model::instance::Instance;
 use crate::model::JointType;
 use crate::scalar::{Scalar, Trig};
 use crate::spatial::{cross, sub3, zero3, Transform, V3};
@@ -27,14 +27,18 @@ pub struct Frames<S> {
 }
 
 /// The frames at the joints' coordinates `q` (one per free joint; a floating base's excluded).
-pub fn forward_kinematics<S: Trig>(chain: &Chain<S>, q: &[S]) -> Frames<S> {
+pub fn forward_kinematics<S: Trig>(chain: &Instance<S>, q: &[S]) -> Frames<S> {
     let q = chain.joint_positions(q);
     forward_kinematics_with(chain, &q, &S::cos_sin(&q))
 }
 
 /// Forward kinematics with (cos q_i, sin q_i) given: each joint from its parent's link frame.
-/// `q` and `trig` are per joint (`Chain::joint_positions`).
-pub fn forward_kinematics_with<S: Scalar>(chain: &Chain<S>, q: &[S], trig: &[(S, S)]) -> Frames<S> {
+/// `q` and `trig` are per joint (`Instance::joint_positions`).
+pub fn forward_kinematics_with<S: Scalar>(
+    chain: &Instance<S>,
+    q: &[S],
+    trig: &[(S, S)],
+) -> Frames<S> {
     let (mut joint, mut link): (Vec<Transform<S>>, Vec<Transform<S>>) = (Vec::new(), Vec::new());
     for ((j, qi), cs) in chain.joints.iter().zip(q).zip(trig) {
         let jf = match j.parent {
@@ -59,7 +63,7 @@ impl<S: Scalar> Frames<S> {
 }
 
 /// Centre of mass of each link in the base frame.
-pub fn com_positions<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<V3<S>> {
+pub fn com_positions<S: Scalar>(chain: &Instance<S>, frames: &Frames<S>) -> Vec<V3<S>> {
     chain
         .joints
         .iter()
@@ -75,7 +79,7 @@ pub type Columns<S> = Vec<V3<S>>;
 /// per coordinate (the joints', a mimic joint's column added to the one of the joint it follows
 /// times its multiplier), non-zero for the joints on the path from the link to the base.
 pub fn point_jacobian<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     frames: &Frames<S>,
     link: usize,
     p: &V3<S>,
@@ -86,7 +90,7 @@ pub fn point_jacobian<S: Scalar>(
 
 /// [`point_jacobian`] with one column per joint (mimic joints' their own).
 pub fn joint_point_jacobian<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     frames: &Frames<S>,
     link: usize,
     p: &V3<S>,
@@ -111,7 +115,7 @@ pub fn joint_point_jacobian<S: Scalar>(
 /// J_P^(l_i) and J_O^(l_i) for every link's centre of mass, the seed's link Jacobians (one
 /// column per joint).
 pub fn link_jacobians<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     frames: &Frames<S>,
 ) -> Vec<(Columns<S>, Columns<S>)> {
     let coms = com_positions(chain, frames);
@@ -122,7 +126,7 @@ pub fn link_jacobians<S: Scalar>(
 }
 
 /// The end-effector geometric Jacobian in the base frame, rows [linear; angular] (6 × n).
-pub fn end_effector_jacobian<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<[S; 6]> {
+pub fn end_effector_jacobian<S: Scalar>(chain: &Instance<S>, frames: &Frames<S>) -> Vec<[S; 6]> {
     let n = chain.joints.len();
     let p = frames.end_effector().pos.clone();
     let (jp, jo) = point_jacobian(chain, frames, n - 1, &p);

@@ -10,10 +10,8 @@
 
 mod api;
 pub mod build;
-pub mod chain;
 #[cfg(feature = "cli")]
 pub mod cli;
-pub mod dependencies;
 pub mod dynamics;
 pub mod error;
 pub mod expr;
@@ -22,12 +20,11 @@ pub mod force;
 pub mod fuzz;
 pub mod generate;
 pub mod identify;
+pub mod intermediates;
 pub mod kinematics;
 pub mod linalg;
 pub mod mobile;
 pub mod model;
-pub mod modular;
-pub mod named;
 pub mod output;
 #[cfg(feature = "cli")]
 pub mod plot;

@@ -4,10 +4,16 @@
 //!
 //! "Generic" means at a random point of the symbols: a rank found there is the rank of the matrix
 //! over the field of functions, except with a probability of the order of 10⁻¹⁵ per sample.
+//!
+//! Beneath it: arithmetic modulo large primes (`modular`) and the exact linear relations among a
+//! matrix's columns (`relations`), which the base parameters are found by.
 
-use crate::dependencies::{rref, Rng};
+pub mod modular;
+pub mod relations;
+
 use crate::expr::{free_symbols, Evaluator, Expr, Func, Node, Normalizer};
-use crate::modular::{primes, with_prime, Fp, ModEvaluator, ModPoint};
+use modular::{primes, with_prime, Fp, ModEvaluator, ModPoint};
+use relations::{rref, Rng};
 use rustc_hash::FxHashSet;
 
 /// A matrix of expressions, row-major.

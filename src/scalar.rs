@@ -1,5 +1,5 @@
 //! The scalar the algorithms are generic over: the symbolic [`Expr`], `f64`, or residues modulo a
-//! prime (`crate::modular::Fp`).
+//! prime (`crate::linalg::modular::Fp`).
 //!
 //! One algorithm, two instances: the f64 one is an independent numeric oracle for the symbolic one.
 

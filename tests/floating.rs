@@ -175,7 +175,7 @@ fn floating_energies_balance_the_power() {
         potential_energy_regressor(&robot, &linear),
     );
     let pi = linear.parameters_in_file_values();
-    let chain = robot.chain_f64(&[]).expect("numeric");
+    let chain = robot.instance_f64(&[]).expect("numeric");
     for seed in 0..4 {
         let (mut q, qd, qdd) = support::random_state(70 + seed, nq);
         let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -228,7 +228,7 @@ fn cross_checks(robot: &Robot, states: u64) {
     use denavit::dynamics::{inverse_dynamics, Terms};
     let (nq, nv) = (robot.nq(), robot.dof());
     let model = robot.dynamics().expect("the model");
-    let chain = robot.chain_f64(&[]).expect("numeric");
+    let chain = robot.instance_f64(&[]).expect("numeric");
     let name = &robot.name;
     for seed in 0..states {
         let (mut q, qd, qdd) = support::random_state(40 + seed, nq);

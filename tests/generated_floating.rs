@@ -68,7 +68,7 @@ fn entries<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> 
 #[test]
 fn solo12_agrees_with_the_engine() {
     let robot = robot();
-    let chain = robot.chain_f64(&[]).expect("numeric");
+    let chain = robot.instance_f64(&[]).expect("numeric");
     let code = Solo;
     assert_eq!((Solo::NQ, Solo::NV, Solo::DOF), (19, 18, 18));
     for seed in 0..8 {
@@ -136,7 +136,7 @@ fn solo12_agrees_with_the_engine() {
 /// each body's velocity from Newton–Euler's recursion (q̈ = v at rest, no gravity), its momentum
 /// summed about the centre of mass in world axes.
 fn whole_body(robot: &Robot, code: &Solo, q: &[f64], qd: &[f64], what: &str) {
-    let chain = robot.chain_f64(&[]).expect("numeric");
+    let chain = robot.instance_f64(&[]).expect("numeric");
     let frames = forward_kinematics(&chain, &q[7..]);
     let world = world_from_base(&q[..7]);
     let trig = f64::cos_sin(&q[7..]);

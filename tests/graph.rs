@@ -113,7 +113,7 @@ fn generated_graph_matches_the_engine_on_random_robots() {
         if code.functions.iter().any(|f| f.lanes.is_some()) {
             with_lanes += 1;
         }
-        let chain = robot.chain_f64(&values).expect("bound");
+        let chain = robot.instance_f64(&values).expect("bound");
         let (q, qd, qdd) = random_state(seed + 7, n);
         let v = evaluate(&code, &q, &qd, &qdd, &values);
         let trig: Vec<(f64, f64)> = q.iter().map(|x| (x.cos(), x.sin())).collect();

@@ -239,7 +239,7 @@ fn consistent_parameters_are_physical_and_written_back() {
     // The written robot, by the engine's Newton–Euler on the validation trajectory.
     let src = std::fs::read_to_string(&out).expect("written");
     let robot = denavit::model::parse_robot(&src, "identified").expect("the written robot reads");
-    let chain = robot.chain_f64(&[]).expect("numeric");
+    let chain = robot.instance_f64(&[]).expect("numeric");
     let validation =
         std::fs::read_to_string(root().join(DATA).join("puma560_validation.csv")).unwrap();
     let samples = read_samples(&robot, &validation, "validation").unwrap();

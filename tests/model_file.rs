@@ -379,7 +379,7 @@ fn joint_variable_used_as_a_constant() {
         &src,
         "\"d1\"\nd = 0",
         "joint[2].name",
-        "joint variable `d1` is already used by joint[1]",
+        "joint variable `d1` is already used by joint 1",
     );
     let src = PR_ARM.replace("name = \"theta2\"", "name = \"2theta\"");
     let e = parse_err(&src);

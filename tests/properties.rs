@@ -86,7 +86,7 @@ fn check_numeric(seed: u64, symbolic: bool) {
     let c0 = eval_matrix(&d.coriolis_matrix, &mut Evaluator::new(at_rest));
     assert!(flat(&c0).iter().all(|x| *x == 0.0), "C(q, 0) = {c0:?}");
     // Newton–Euler (numeric instance) = Lagrange (symbolic, evaluated), drives included.
-    let chain = robot.chain_f64(&symbol_values()).expect("bound");
+    let chain = robot.instance_f64(&symbol_values()).expect("bound");
     let ne = inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL);
     assert!(
         rel_err(&ne, &m.tau, 1.0) < 1e-10,
@@ -155,7 +155,7 @@ proptest! {
 fn check_jacobian(seed: u64) {
     use denavit::kinematics::{end_effector_jacobian, forward_kinematics};
     let robot = random_robot(seed, 5, true);
-    let chain = robot.chain_f64(&symbol_values()).expect("bound");
+    let chain = robot.instance_f64(&symbol_values()).expect("bound");
     let n = robot.dof();
     let (q, _, _) = random_state(seed, n);
     let frames = forward_kinematics(&chain, &q);
@@ -207,7 +207,7 @@ proptest! {
         use denavit::scalar::Trig;
         let robot = random_robot(seed, 3, symbolic);
         let d = Dynamics::derive(&robot, Options::default());
-        let chain = robot.chain();
+        let chain = robot.instance();
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
         let trig = Expr::cos_sin(&q);
@@ -233,7 +233,7 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
     let mut values = symbol_values();
     values.extend(state_values(&robot, &q, &qd, &qdd));
     let m = d.eval(&values).expect("bound");
-    let chain = robot.chain_f64(&symbol_values()).expect("bound");
+    let chain = robot.instance_f64(&symbol_values()).expect("bound");
     let trig: Vec<(f64, f64)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
     let zero = vec![0.0; n];
     let c = coriolis_matrix(
@@ -346,7 +346,7 @@ proptest! {
     #[test]
     fn recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
         check_exact_coriolis(seed, symbolic, |robot, x| {
-            denavit::dynamics::coriolis::coriolis_matrix(&robot.chain(), x)
+            denavit::dynamics::coriolis::coriolis_matrix(&robot.instance(), x)
         })?;
     }
 
@@ -354,10 +354,10 @@ proptest! {
     /// generated code has it (the remaining names replaced by their definitions to compare).
     #[test]
     fn named_recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::named::{bind, inline_single_use, take_names};
+        use denavit::intermediates::{bind, inline_single_use, take_names};
         check_exact_coriolis(seed, symbolic, |robot, x| {
             take_names();
-            let c = denavit::dynamics::coriolis::coriolis_matrix_with(&robot.chain(), x, &|e: &Expr| bind(*e));
+            let c = denavit::dynamics::coriolis::coriolis_matrix_with(&robot.instance(), x, &|e: &Expr| bind(*e));
             let names = take_names();
             let flat: Vec<Expr> = c.iter().flatten().copied().collect();
             let inlined = inline_single_use(&flat, &names);
@@ -370,11 +370,11 @@ proptest! {
     /// program evaluated on the expressions.
     #[test]
     fn coriolis_in_lanes_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::named::{bind, take_names};
+        use denavit::intermediates::{bind, take_names};
         check_exact_coriolis(seed, symbolic, |robot, x| {
             take_names();
             let lanes = denavit::dynamics::coriolis_lanes::coriolis_lanes(
-                &robot.chain(),
+                &robot.instance(),
                 x,
                 &|e: &Expr| bind(*e),
             );
@@ -382,7 +382,7 @@ proptest! {
                 Some((scalar, program)) => program.evaluate(&scalar),
                 None => {
                     assert!(robot.dof() <= 2, "no lane program for {} joints", robot.dof());
-                    denavit::dynamics::coriolis::coriolis_matrix(&robot.chain(), x)
+                    denavit::dynamics::coriolis::coriolis_matrix(&robot.instance(), x)
                 }
             };
             let mut back = denavit::expr::Substitution::recursive(take_names());
@@ -400,7 +400,7 @@ proptest! {
             let n = robot.dof();
             let zero = vec![Expr::zero(); n];
             let still = denavit::dynamics::newton_euler::State { qd: &zero, qdd: &zero, ..*x };
-            let b = mass_matrix_crba(&robot.chain(), &still);
+            let b = mass_matrix_crba(&robot.instance(), &still);
             let dk: Vec<Vec<Vec<Expr>>> = robot
                 .q()
                 .into_iter()

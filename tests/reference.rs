@@ -45,7 +45,7 @@ fn mat_vec(m: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
 
 fn check(robot: &Robot, file: &str, set: &str) {
     let d = Dynamics::derive(robot, Options::default());
-    let chain = robot.chain_f64(&[]).expect("numeric robot");
+    let chain = robot.instance_f64(&[]).expect("numeric robot");
     let terms = if set == "samples_rigid" {
         Terms::RIGID
     } else {

@@ -110,7 +110,7 @@ fn snapshots_text_and_latex() {
 fn link_jacobians_are_the_seeds() {
     use denavit::kinematics::{com_positions, forward_kinematics, link_jacobians};
     let (_, robot) = example("pr_arm");
-    let chain = robot.chain();
+    let chain = robot.instance();
     let q: Vec<_> = robot
         .q()
         .into_iter()

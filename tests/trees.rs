@@ -43,7 +43,7 @@ fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
         qdd: &qdd,
         base: None,
     };
-    let chain = robot.chain();
+    let chain = robot.instance();
     let b = mass_matrix_crba(&chain, &x);
     let c = coriolis_matrix(&chain, &x);
     let ne = Dynamics::tau_newton_euler(robot, Options::default());

@@ -141,6 +141,24 @@ fn bad_numbers_are_located_errors() {
 }
 
 #[test]
+fn inertia_rules_are_the_robot_files() {
+    // The rules of `denavit::model::validate`, as for a TOML file: a negative diagonal entry at
+    // its attribute, a tensor no body has at the element.
+    let e = error(&urdf(&ARM.replace("iyy=\"1\"", "iyy=\"-2\"")));
+    assert_eq!(at(&e), (8, "link[l1].inertial.inertia.iyy"), "{e}");
+    assert!(
+        matches!(&e.kind, ModelErrorKind::Negative { what } if what == "inertia: yy = -2"),
+        "{e}"
+    );
+    let e = error(&urdf(&ARM.replace("ixy=\"0\"", "ixy=\"3\"")));
+    assert_eq!(at(&e), (8, "link[l1].inertial.inertia"), "{e}");
+    assert!(
+        matches!(e.kind, ModelErrorKind::InertiaNotSemidefinite),
+        "{e}"
+    );
+}
+
+#[test]
 fn other_rules_of_the_format() {
     let twice = format!("{ARM}\n{}", ARM.replace("l1", "l2"));
     let e = error(&urdf(&twice));

@@ -3,10 +3,12 @@
 
 use crate::ir::{Graph, NodeId, Op};
 use crate::lanes::Lanes;
-use crate::names::camel_case;
 use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
+
+mod links;
+use links::{link_tokens, ltdl_tokens};
 
 /// Where an input value comes from.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -433,130 +435,6 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
             }
 
             #control
-        }
-    }
-}
-
-/// `pub enum {Struct}Link` of the leaf bodies' frames, and `link_pose` and `link_jacobian`
-/// dispatching to each frame's generated functions.
-fn link_tokens(code: &RobotCode, qv: &TokenStream) -> (TokenStream, TokenStream) {
-    let enum_name = format_ident!("{}Link", code.struct_name);
-    let mut variants: Vec<Ident> = Vec::new();
-    for l in &code.links {
-        let mut id = camel_case(l, "L");
-        while variants.iter().any(|v| *v == id) {
-            id.push('_');
-        }
-        variants.push(format_ident!("{}", id));
-    }
-    let docs: Vec<String> = code
-        .links
-        .iter()
-        .map(|l| format!(" The frame `{l}`."))
-        .collect();
-    let names = &code.links;
-    let k = lit(code.links.len());
-    let n = lit(code.dof);
-    let poses: Vec<Ident> = (0..code.links.len())
-        .map(|i| format_ident!("__link_pose_{}", i))
-        .collect();
-    let jacobians: Vec<Ident> = (0..code.links.len())
-        .map(|i| format_ident!("__link_jacobian_{}", i))
-        .collect();
-    let enum_doc = format!(
-        " The frames on the leaf bodies of [`{}`] (end effectors, fingertips), for `link_pose` and
- `link_jacobian`.",
-        code.struct_name
-    );
-    let def = quote! {
-        #[doc = #enum_doc]
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-        #[allow(dead_code)]
-        pub enum #enum_name {
-            #( #[doc = #docs] #variants ),*
-        }
-        #[allow(dead_code)]
-        impl #enum_name {
-            /// Every frame, in the order of the robot's joints.
-            pub const ALL: [Self; #k] = [#(Self::#variants),*];
-            /// The frame's name, as the robot file writes it.
-            pub fn name(self) -> &'static str {
-                match self { #(Self::#variants => #names),* }
-            }
-        }
-    };
-    let frame = if code.nq == code.dof { "base" } else { "world" };
-    let pose_doc = format!(
-        " The pose of a leaf body's frame: the homogeneous transform {frame}_from_frame (4 × 4)."
-    );
-    let jacobian_doc = [
-        " The geometric Jacobian of a leaf body's frame (its origin's velocity and the body's"
-            .to_string(),
-        format!(" angular velocity) in the {frame} frame, 6 × n, rows [linear; angular]."),
-    ];
-    let methods = quote! {
-        #[doc = #pose_doc]
-        pub fn link_pose(&self, q: &#qv, link: #enum_name) -> ::nalgebra::SMatrix<f64, 4, 4> {
-            match link { #(#enum_name::#variants => self.#poses(q)),* }
-        }
-        #(#[doc = #jacobian_doc])*
-        pub fn link_jacobian(&self, q: &#qv, link: #enum_name) -> ::nalgebra::SMatrix<f64, 6, #n> {
-            match link { #(#enum_name::#variants => self.#jacobians(q)),* }
-        }
-    };
-    (def, methods)
-}
-
-/// The LᵀDL factorisation of a matrix with the sparsity of a tree (`parents`), in place (D on
-/// the diagonal, L below it, the upper triangle left as it was), and the solve of H x = b with
-/// its factors: straight-line code, one statement per non-zero (Featherstone, Tables 6.3, 6.4).
-fn ltdl_tokens(parents: &[Option<usize>], v: &TokenStream, m: &TokenStream) -> TokenStream {
-    let ancestors = |i: usize| std::iter::successors(parents[i], |&j| parents[j]);
-    let mut factor = Vec::new();
-    for k in (0..parents.len()).rev() {
-        let kk = lit(k);
-        if parents[k].is_some() {
-            factor.push(quote!(let d = 1.0 / h[(#kk, #kk)];));
-        }
-        for i in ancestors(k) {
-            let il = lit(i);
-            factor.push(quote!(let a = h[(#kk, #il)] * d;));
-            for j in std::iter::once(i).chain(ancestors(i)) {
-                let jl = lit(j);
-                factor.push(quote!(h[(#il, #jl)] -= a * h[(#kk, #jl)];));
-            }
-            factor.push(quote!(h[(#kk, #il)] = a;));
-        }
-    }
-    let mut solve = Vec::new();
-    for i in (0..parents.len()).rev() {
-        let il = lit(i);
-        for j in ancestors(i) {
-            let jl = lit(j);
-            solve.push(quote!(x[#jl] -= h[(#il, #jl)] * x[#il];));
-        }
-    }
-    for i in 0..parents.len() {
-        let il = lit(i);
-        solve.push(quote!(x[#il] /= h[(#il, #il)];));
-    }
-    for i in 0..parents.len() {
-        let il = lit(i);
-        for j in ancestors(i) {
-            let jl = lit(j);
-            solve.push(quote!(x[#il] -= h[(#il, #jl)] * x[#jl];));
-        }
-    }
-    quote! {
-        /// H = LᵀDL in place, for H with the tree's sparsity.
-        #[inline(always)]
-        fn __ltdl(h: &mut #m) {
-            #(#factor)*
-        }
-        /// x ← H⁻¹x from the factors of `__ltdl`.
-        #[inline(always)]
-        fn __ltdl_solve(h: &#m, x: &mut #v) {
-            #(#solve)*
         }
     }
 }

@@ -10,7 +10,7 @@ mod stub;
 
 use crate::rust_expr::Translator;
 use denavit::dynamics::base::Parameterisation;
-use denavit::model::{joint_variable_names, Convention, DhRow};
+use denavit::model::{keys, validate, Convention, DhRow};
 use proc_macro2::{Span, TokenStream};
 use quote::{quote, ToTokens};
 use reader::Reader;
@@ -18,15 +18,16 @@ use std::collections::BTreeSet;
 pub use stub::stub;
 use syn::{Attribute, Ident, ItemStruct, LitStr};
 
-const KINDS: &[&str] = &["revolute", "prismatic"];
-/// The keys of `#[joint(...)]`, as in the robot file's `[[joint]]` tables.
-const JOINT_KEYS: &[&str] = &[
-    "name", "theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "friction", "rotor",
-];
-/// The keys of `inertia(...)`, in the order xx, yy, zz, xy, yz, xz.
-const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "xz"];
-const FRICTION_KEYS: &[&str] = &["viscous", "coulomb"];
-const ROTOR_KEYS: &[&str] = &["inertia", "gear"];
+/// The keys of `#[joint(...)]`: a robot file's joint keys (`denavit::model::keys::JOINT`) but the
+/// type, which comes first as a word, and those only a file takes.
+fn joint_keys() -> Vec<&'static str> {
+    let file_only = |k: &&str| *k == "type" || keys::FILE_ONLY_JOINT.contains(k);
+    keys::JOINT
+        .iter()
+        .copied()
+        .filter(|k| !file_only(k))
+        .collect()
+}
 
 /// What `#[robot(...)]` says about an inline robot.
 pub struct RobotArgs<'a> {
@@ -108,13 +109,13 @@ fn expand_with(
     }
     let rows: Vec<Option<(DhRow, Option<LitStr>)>> =
         joints.iter().map(|attr| reader.joint(attr)).collect();
-    check_joint_variable_names(&rows, fields, reader.errors);
+    let joint_variables = check_joint_variable_names(joints, &rows, fields, reader.errors);
     for f in fields {
         let name = f.to_string();
         // A field suggested for an unknown name already has its error there.
         if !used.contains(&name)
             && !tr.suggested.contains(&name)
-            && !is_joint_variable(&name, &rows)
+            && !joint_variables.contains(&name)
         {
             errors.push(syn::Error::new_spanned(
                 f,
@@ -222,44 +223,35 @@ fn fields(item: &ItemStruct, errors: &mut Vec<syn::Error>) -> (Vec<Ident>, Vec<I
     (out, mistyped)
 }
 
-fn is_joint_variable(name: &str, rows: &[Option<(DhRow, Option<LitStr>)>]) -> bool {
-    (1..=rows.len()).any(|i| joint_variable_names(i, None).iter().any(|v| v == name))
-        || rows.iter().flatten().any(|(row, _)| {
-            row.name
-                .as_deref()
-                .is_some_and(|n| joint_variable_names(0, Some(n)).iter().any(|v| v == name))
-        })
-}
-
-/// The joint variables are distinct, and none of them is a field (a field is a constant).
+/// The joint variables are distinct, and none of them is a field (a field is a constant): the
+/// names that no field may take.
 fn check_joint_variable_names(
+    joints: &[Attribute],
     rows: &[Option<(DhRow, Option<LitStr>)>],
     fields: &[Ident],
     errors: &mut Vec<syn::Error>,
-) {
-    let mut seen: Vec<(String, usize)> = Vec::new();
-    for (i, row) in rows.iter().enumerate() {
-        let Some((row, lit)) = row else { continue };
-        for v in joint_variable_names(i + 1, row.name.as_deref()) {
-            if let Some((_, j)) = seen.iter().find(|(w, _)| *w == v) {
-                let span = lit.as_ref().map_or(Span::call_site(), LitStr::span);
-                errors.push(syn::Error::new(
-                    span,
-                    format!("joint variable `{v}` is already used by joint {j}"),
-                ));
-                break;
-            }
-            seen.push((v, i + 1));
-        }
+) -> Vec<String> {
+    let names: Vec<Option<&str>> = rows
+        .iter()
+        .map(|r| r.as_ref().and_then(|(row, _)| row.name.as_deref()))
+        .collect();
+    if let Err((i, kind)) = validate::distinct_joint_variables(&names) {
+        let error = match rows[i].as_ref().and_then(|(_, lit)| lit.as_ref()) {
+            Some(lit) => syn::Error::new(lit.span(), kind),
+            None => syn::Error::new_spanned(&joints[i], kind),
+        };
+        errors.push(error);
     }
+    let forbidden = validate::joint_variable_set(&names);
     for f in fields {
-        if is_joint_variable(&f.to_string(), rows) {
+        if forbidden.contains(&f.to_string()) {
             errors.push(syn::Error::new_spanned(
                 f,
                 format!("field `{f}` is a joint variable (an argument `q`, `qd` or `qdd` of the generated functions), not a constant of the robot; rename it"),
             ));
         }
     }
+    forbidden
 }
 
 /// `PrArm` → `pr_arm`.

@@ -1,10 +1,18 @@
 //! "Did you mean": the closest of the known words to a misspelt one, by edit distance.
 
-/// `, did you mean `x`?` for the closest candidate (case folded, see `denavit::suggest`); empty
-/// when none is close.
-pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+/// The closest candidate (case folded, see `denavit::suggest`), if one is close.
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     denavit::suggest::closest(word, candidates, true)
-        .map_or(String::new(), |c| format!(", did you mean `{c}`?"))
+}
+
+/// `, did you mean `x`?` for a suggestion; empty for none.
+pub fn hint(suggestion: Option<&str>) -> String {
+    suggestion.map_or(String::new(), |c| format!(", did you mean `{c}`?"))
+}
+
+/// `, did you mean `x`?` for the closest candidate; empty when none is close.
+pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    hint(closest(word, candidates))
 }
 
 #[cfg(test)]

@@ -216,7 +216,7 @@ fn frame_poses(
     robot: &crate::model::Robot,
     values: &[(Symbol, f64)],
 ) -> Result<Vec<NamedPose>, String> {
-    let chain = robot.chain_f64(values).map_err(|u| u.to_string())?;
+    let chain = robot.instance_f64(values).map_err(|u| u.to_string())?;
     let value = |s: &Symbol| values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x);
     let q: Vec<f64> = robot.q().iter().map(value).collect();
     let o = robot.nq() - robot.joint_dof();

@@ -128,7 +128,7 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
     let f = &found.trajectory.feasible(&limits, m);
     // The CSV: one period at the given rate, with the model's torques (friction included).
     // Without values for the inertial symbols there are no torques to write.
-    let chain = robot.chain_f64(&values).ok();
+    let chain = robot.instance_f64(&values).ok();
     let samples = f.samples(m);
     let mut csv = String::from("t");
     let prefixes: &[&str] = if chain.is_some() {

@@ -2,7 +2,7 @@
 //!
 //! 1. Y_std, the regressor of the standard parameters φ (`regressor.rs`), is sampled exactly at
 //!    random rational states; its reduced form gives the base columns and the others as
-//!    combinations of them, λ polynomials in the kinematic constants (`crate::dependencies`).
+//!    combinations of them, λ polynomials in the kinematic constants (`crate::linalg::relations`).
 //!    Then τ = Σ_b Y_b·Π_b with Π_b = φ_b + Σ_d λ_db·φ_d (Khalil's grouping, found rather than
 //!    coded as rules).
 //! 2. With the file's own parameters, each φ is replaced by its value in the file's symbols and
@@ -14,12 +14,12 @@ use super::numeric_grouping::numeric_dependencies;
 pub use super::numeric_grouping::{Grouping, NUMERIC_GROUPING_NOTE};
 use super::regressor::{standard_parameters, standard_regressor, Param};
 use super::Options;
-use crate::dependencies::{
+use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
+use crate::linalg::modular::{Fp, ModEvaluator, ModPoint};
+use crate::linalg::relations::{
     find_dependencies, find_dependencies_within, Constants, Rng, MAX_POINTS,
 };
-use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
 use crate::model::{friction_exprs, inertial_exprs, Robot};
-use crate::modular::{Fp, ModEvaluator, ModPoint};
 use crate::scalar::Trig;
 use rustc_hash::FxHashMap;
 
@@ -53,7 +53,7 @@ pub struct LinearModel {
     pub standard: Vec<(Param, Expr)>,
     /// The standard parameters of the base columns of Y_std, each as the combination Σ_k c_k·Π_k
     /// of base parameters (by index) whose regressor it carries: Newton–Euler run with these
-    /// values (and 0 for every other standard parameter) gives τ = Y·Π (`customised.rs`).
+    /// values (and 0 for every other standard parameter) gives τ = Y·Π (`base_newton_euler.rs`).
     pub base_columns: Vec<(Param, Vec<(usize, Expr)>)>,
 }
 
@@ -142,7 +142,7 @@ fn sample_standard(
     }
     let mut ev = ModEvaluator::new(point);
     let chain = geometry
-        .chain_with(|e| ev.eval(e))
+        .instance_with(|e| ev.eval(e))
         .map_err(|e| format!("cannot sample the regressor exactly: {e}"))?;
     let (n, nq) = (geometry.dof(), geometry.nq());
     let states = (params.len() + 4).div_ceil(n) + 2;
@@ -171,7 +171,7 @@ impl LinearModel {
         parameterisation: Parameterisation,
     ) -> Result<LinearModel, String> {
         let n = robot.dof();
-        let chain = robot.chain();
+        let chain = robot.instance();
         let mut params = standard_parameters(robot);
         params.sort_by_key(|p| p.elimination_rank());
         let standard: Vec<(Param, Expr)> =

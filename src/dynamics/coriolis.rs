@@ -20,8 +20,8 @@
 //! ½(Ḃ + P − Pᵀ) (`generate.rs`, with its carried quantities named: the Panda, not the Puma 560).
 
 use super::newton_euler::{add_inertia, force_to_parent, inertia_to_parent, State};
-use crate::chain::{Chain, LinkInertia};
 use crate::kinematics::joint_motion;
+use crate::model::instance::{Instance, LinkInertia};
 use crate::model::JointType;
 use crate::scalar::Scalar;
 use crate::spatial::{add3, cross, dot, mat_t_vec, mat_vec, scale3, zero3, Transform, V3};
@@ -231,7 +231,7 @@ fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkIne
 /// every S_i is e_z: S_kᵀ w is one component, Ṡ_i = v_i × e_z is sparse, and İ^C comes from
 /// the coordinate derivative D_i of the composite inertia, D_{i−1} = X_i(D_i + q̇_i·ρ_i(I^C_i)),
 /// with ρ_i the inertia's rate under the joint's own motion (no dual transforms of whole chains).
-pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+pub fn coriolis_matrix<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<S>> {
     coriolis_matrix_with(chain, x, &|e: &S| e.clone())
 }
 
@@ -240,7 +240,7 @@ pub fn coriolis_matrix<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>>
 /// are computed once instead of being flattened into every later sum.
 #[allow(clippy::needless_range_loop)] // c[i][k] and c[k][i]
 pub fn coriolis_matrix_with<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,
 ) -> Vec<Vec<S>> {
@@ -333,7 +333,7 @@ impl<S: Scalar> Setup<S> {
         T::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect())
     }
 
-    pub(crate) fn new(chain: &Chain<S>, x: &State<S>, bind: &dyn Fn(&S) -> S) -> Setup<S> {
+    pub(crate) fn new(chain: &Instance<S>, x: &State<S>, bind: &dyn Fn(&S) -> S) -> Setup<S> {
         let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
         let bind_inertia = |l: LinkInertia<S>| LinkInertia {
             mass: bind(&l.mass),
@@ -407,13 +407,8 @@ impl<S: Scalar> Setup<S> {
             .iter()
             .map(|j| inertia_to_parent(&j.after, &j.link_inertia()))
             .collect();
-        let no_inertia = || LinkInertia {
-            mass: S::zero(),
-            first_moment: zero3(),
-            inertia: [zero3(), zero3(), zero3()],
-        };
         let mut composite = links.clone();
-        let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| no_inertia()).collect();
+        let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| LinkInertia::zero()).collect();
         for j in (0..n).rev() {
             let Some(p) = chain.parent(j) else { continue };
             let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);

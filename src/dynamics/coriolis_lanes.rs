@@ -12,7 +12,7 @@
 
 use super::coriolis::{Setup, Spatial};
 use super::newton_euler::State;
-use crate::chain::Chain;
+use crate::model::instance::Instance;
 use crate::scalar::Scalar;
 use std::cell::RefCell;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -207,7 +207,7 @@ enum Carried {
 /// consecutive joints through one transform, which only a serial chain shares. `bind` names the
 /// scalar intermediates, as in [`super::coriolis::coriolis_matrix_with`].
 pub fn coriolis_lanes<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,
 ) -> Option<(Vec<Vec<S>>, LaneProgram<S>)> {
@@ -384,7 +384,7 @@ mod tests {
             .iter()
             .map(|(s, v)| (crate::expr::Symbol::new(s), *v))
             .collect();
-        let chain = robot.chain_f64(&values).expect("numeric robot");
+        let chain = robot.instance_f64(&values).expect("numeric robot");
         let n = robot.dof();
         let mut seed = 7u64;
         let mut r = || {

@@ -16,9 +16,9 @@
 use super::base::LinearModel;
 use super::newton_euler::{forward, BaseState, State};
 use super::regressor::{Kind, BASE_BODY};
-use crate::chain::Chain;
 use crate::expr::{Expr, Rational, Symbol};
 use crate::kinematics::{com_positions, forward_kinematics, world_from_base, Frames};
+use crate::model::instance::Instance;
 use crate::model::Robot;
 use crate::scalar::Trig;
 use crate::spatial::{cross, dot, identity3, mat_vec, zero3, Transform};
@@ -27,7 +27,7 @@ use crate::spatial::{cross, dot, identity3, mat_vec, zero3, Transform};
 /// base's six entries of q̇, and the joints' velocities follow from it).
 pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
     let o = robot.base_dof();
-    let chain = robot.chain();
+    let chain = robot.instance();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
     // One position and rate per joint (a mimic joint's from the joint it follows).
@@ -88,7 +88,7 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
 /// y_U (p entries) in the symbols of q (with a floating base, each body's pose in the world
 /// from the base's position and quaternion).
 pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr> {
-    let chain = robot.chain();
+    let chain = robot.instance();
     let q: Vec<Expr> = robot.q().into_iter().map(Expr::symbol).collect();
     let o = robot.nq() - robot.joint_dof();
     let frames = forward_kinematics(&chain, &q[o..]);
@@ -125,7 +125,7 @@ pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Ex
 /// T = ½ q̇ᵀB(q)q̇ (rotors included, as in B) and U = −Σ m_i g₀ᵀ p_ci (zero with every centre
 /// of mass at the base frame's origin).
 pub fn energies(
-    chain: &Chain<Expr>,
+    chain: &Instance<Expr>,
     frames: &Frames<Expr>,
     mass_matrix: &[Vec<Expr>],
     qd: &[Expr],
@@ -183,7 +183,7 @@ pub fn robot_energies(robot: &Robot, b: &[Vec<Expr>]) -> (Expr, Expr) {
     if robot.floating.is_some() {
         return floating_energies(robot, b, &q[..7], &qd);
     }
-    let chain = robot.chain();
+    let chain = robot.instance();
     let frames = forward_kinematics(&chain, &q);
     energies(&chain, &frames, b, &qd)
 }

@@ -22,7 +22,7 @@ use crate::scalar::Trig;
 
 /// B, C, g and τ = B q̈ + C q̇ + g + friction of a floating-base robot.
 pub fn derive(robot: &Robot, options: Options) -> Dynamics {
-    let chain = robot.chain();
+    let chain = robot.instance();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
     let n = robot.dof();

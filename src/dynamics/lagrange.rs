@@ -4,14 +4,14 @@
 //! c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k
 //! g_i  = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
 
-use crate::chain::Chain;
 use crate::expr::{Derivative, Expr, Rational, Symbol};
 use crate::kinematics::{link_jacobians, Frames};
+use crate::model::instance::Instance;
 use crate::scalar::Scalar;
 use crate::spatial::{dot, mat_t_vec, mat_vec, mul, V3};
 
 /// B(q), n × n, symmetric (the upper triangle is computed and mirrored).
-pub fn mass_matrix<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<Vec<S>> {
+pub fn mass_matrix<S: Scalar>(chain: &Instance<S>, frames: &Frames<S>) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let jac = link_jacobians(chain, frames);
     let mut terms: Vec<Vec<Vec<S>>> = vec![vec![Vec::new(); n]; n];
@@ -45,7 +45,7 @@ pub fn mass_matrix<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<Vec<S
 }
 
 /// g(q), the gravity torques on the left-hand side of the model.
-pub fn gravity<S: Scalar>(chain: &Chain<S>, frames: &Frames<S>) -> Vec<S> {
+pub fn gravity<S: Scalar>(chain: &Instance<S>, frames: &Frames<S>) -> Vec<S> {
     let n = chain.joints.len();
     let jac = link_jacobians(chain, frames);
     let g = (0..n)

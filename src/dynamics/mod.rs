@@ -4,9 +4,9 @@
 //! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle.
 
 pub mod base;
+pub mod base_newton_euler;
 pub mod coriolis;
 pub mod coriolis_lanes;
-pub mod customised;
 pub mod energy;
 pub mod floating;
 pub mod lagrange;
@@ -54,7 +54,7 @@ impl Dynamics {
         if robot.floating.is_some() {
             return floating::derive(robot, options);
         }
-        let chain = robot.chain();
+        let chain = robot.instance();
         let q: Vec<Expr> = robot.q().into_iter().map(Expr::symbol).collect();
         let qd: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
         let qdd: Vec<Expr> = robot.qdd().into_iter().map(Expr::symbol).collect();
@@ -104,7 +104,7 @@ impl Dynamics {
 
     /// τ by the recursive Newton–Euler algorithm on the symbolic chain.
     pub fn tau_newton_euler(robot: &Robot, options: Options) -> Vec<Expr> {
-        let chain = robot.chain();
+        let chain = robot.instance();
         let links: Vec<_> = chain.joints.iter().map(|j| j.link_inertia()).collect();
         let drives: Vec<_> = chain.joints.iter().map(|j| j.drive()).collect();
         tau_with(robot, &links, &drives, chain.base.clone(), options)
@@ -232,13 +232,13 @@ pub struct TooLarge {
 }
 
 /// τ by Newton–Euler on the robot's geometry with the given link parameters and drives (the
-/// robot's own in `tau_newton_euler`, base parameters in `customised.rs`). Without the Coriolis
+/// robot's own in `tau_newton_euler`, base parameters in `base_newton_euler.rs`). Without the Coriolis
 /// terms the velocities are zero in the recursion, but friction still sees q̇.
 pub(crate) fn tau_with(
     robot: &Robot,
-    links: &[crate::chain::LinkInertia<Expr>],
-    drives: &[crate::chain::Drive<Expr>],
-    base: Option<crate::chain::LinkInertia<Expr>>,
+    links: &[crate::model::instance::LinkInertia<Expr>],
+    drives: &[crate::model::instance::Drive<Expr>],
+    base: Option<crate::model::instance::LinkInertia<Expr>>,
     options: Options,
 ) -> Vec<Expr> {
     let sym =
@@ -249,7 +249,7 @@ pub(crate) fn tau_with(
     } else {
         vec![Expr::zero(); robot.dof()]
     };
-    let mut chain = robot.chain();
+    let mut chain = robot.instance();
     if chain.base.is_some() {
         chain.base = base;
     }

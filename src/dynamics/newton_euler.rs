@@ -11,12 +11,12 @@
 //! component of n (revolute) or of f (prismatic). Each joint is three stages: the fixed transform
 //! before it, the motion about/along z, the fixed transform after it.
 //!
-//! With a floating base (`Chain::base`, `State::base`) the base's motion starts the forward pass
+//! With a floating base (`Instance::base`, `State::base`) the base's motion starts the forward pass
 //! and the base body's wrench, plus what the root joints carry back, ends the backward one: six
 //! more entries of τ, first (force, then torque, base frame), as Pinocchio's free flyer.
 
-use crate::chain::{Chain, Drive, LinkInertia};
 use crate::kinematics::joint_motion;
+use crate::model::instance::{Drive, Instance, LinkInertia};
 use crate::model::JointType;
 use crate::scalar::{Scalar, Trig};
 use crate::spatial::{add3, cross, mat_t_vec, mat_vec, scale3, zero3, Transform, V3};
@@ -95,9 +95,9 @@ pub struct Split<S> {
 
 impl<S: Scalar> Split<S> {
     /// The first 7 entries of q and 6 of q̇, q̈ are the base's when the chain has a floating base;
-    /// the rest are the joints' coordinates, mapped to one value per joint (`Chain::joint_positions`:
+    /// the rest are the joints' coordinates, mapped to one value per joint (`Instance::joint_positions`:
     /// mimic joints).
-    pub fn new(chain: &Chain<S>, q: &[S], qd: &[S], qdd: &[S]) -> Self {
+    pub fn new(chain: &Instance<S>, q: &[S], qd: &[S], qdd: &[S]) -> Self {
         let floating = chain.base.is_some();
         let (nq, nv) = if floating { (7, 6) } else { (0, 0) };
         Split {
@@ -189,7 +189,7 @@ pub(crate) fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>)
 /// The base frame's motion: at rest for a fixed base, the free flyer's for a floating one
 /// (ω, ω̇ and the origin's acceleration v̇ + ω × v, in base axes); gravity enters as the base
 /// accelerating by −g₀.
-pub fn base_motion<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Motion<S> {
+pub fn base_motion<S: Scalar>(chain: &Instance<S>, x: &State<S>, gravity: bool) -> Motion<S> {
     let g: V3<S> = if gravity {
         chain.gravity.clone().map(|g| -g)
     } else {
@@ -210,7 +210,7 @@ pub fn base_motion<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> 
 }
 
 /// The forward pass: each link frame's motion, from its parent's (the base's for a root joint).
-pub fn forward<S: Scalar>(chain: &Chain<S>, x: &State<S>, gravity: bool) -> Vec<Motion<S>> {
+pub fn forward<S: Scalar>(chain: &Instance<S>, x: &State<S>, gravity: bool) -> Vec<Motion<S>> {
     let base = base_motion(chain, x, gravity);
     let mut out: Vec<Motion<S>> = Vec::with_capacity(chain.joints.len());
     for (i, j) in chain.joints.iter().enumerate() {
@@ -244,7 +244,7 @@ pub fn link_wrench<S: Scalar>(p: &LinkInertia<S>, m: &Motion<S>) -> (V3<S>, V3<S
 /// Carries a wrench at link i's origin back through joint i: returns τ_i's rigid part and the
 /// wrench at the parent link's origin.
 pub fn through_joint_back<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     i: usize,
     x: &State<S>,
     f: &V3<S>,
@@ -270,7 +270,7 @@ pub fn drive_torque<S: Scalar>(d: &Drive<S>, qd: &S, qdd: &S) -> Vec<S> {
 /// τ with the given link parameters and drives: with a floating base, the wrench on the base
 /// (force, torque, base frame; its body's parameters `chain.base`) first, then the joints'.
 pub fn rnea<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     links: &[LinkInertia<S>],
     drives: &[Drive<S>],
     x: &State<S>,
@@ -316,7 +316,7 @@ pub fn rnea<S: Scalar>(
 /// floating base, q has the base's seven coordinates first and q̇, q̈ its six velocities and
 /// accelerations (Pinocchio's layout), and τ the base wrench first.
 pub fn inverse_dynamics<S: Trig>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     q: &[S],
     qd: &[S],
     qdd: &[S],
@@ -330,7 +330,7 @@ pub fn inverse_dynamics<S: Trig>(
 }
 
 /// B(q) column by column: B e_j = τ(q, 0, e_j) without gravity (rotor inertia included).
-pub fn mass_matrix_rnea<S: Trig>(chain: &Chain<S>, q: &[S]) -> Vec<Vec<S>> {
+pub fn mass_matrix_rnea<S: Trig>(chain: &Instance<S>, q: &[S]) -> Vec<Vec<S>> {
     let n = chain.coordinates() + chain.base_dof();
     let zero = vec![S::zero(); n];
     let cols: Vec<Vec<S>> = (0..n)
@@ -402,7 +402,7 @@ pub(crate) fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> 
 /// each subtree, moved to the link frame; the wrench it needs for a unit acceleration of joint j,
 /// carried back to the base, gives column j on the path to the base (rotor inertia on the
 /// diagonal; entries of joints on other branches are zero).
-pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>> {
+pub fn mass_matrix_crba<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<S>> {
     let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
     let rotors: Vec<S> = chain.joints.iter().map(|j| j.rotor.clone()).collect();
     mass_matrix_crba_with(chain, links, chain.base.clone(), &rotors, x)
@@ -411,7 +411,7 @@ pub fn mass_matrix_crba<S: Scalar>(chain: &Chain<S>, x: &State<S>) -> Vec<Vec<S>
 /// [`mass_matrix_crba`] with the bodies' parameters (`links`, a floating base's `base`) and the
 /// reflected rotor inertias given (the customised algorithm's base parameters).
 pub fn mass_matrix_crba_with<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     links: Vec<LinkInertia<S>>,
     base: Option<LinkInertia<S>>,
     rotors: &[S],

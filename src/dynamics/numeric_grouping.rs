@@ -13,8 +13,8 @@
 use super::newton_euler::Split;
 use super::regressor::{standard_regressor, Param};
 use super::Options;
-use crate::dependencies::Dependencies;
 use crate::expr::{Expr, Rational};
+use crate::linalg::relations::Dependencies;
 use crate::model::Robot;
 use crate::scalar::Trig;
 use nalgebra::{DMatrix, DVector};
@@ -46,7 +46,7 @@ pub fn numeric_dependencies(
     options: Options,
 ) -> Result<Dependencies, String> {
     let chain = geometry
-        .chain_f64(&[])
+        .instance_f64(&[])
         .map_err(|u| format!("the geometry has the symbol `{}`: no numeric grouping", u.0))?;
     let (n, nq) = (geometry.dof(), geometry.nq());
     let ncols = params.len();

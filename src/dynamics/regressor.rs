@@ -7,8 +7,8 @@
 //! it causes on its link alone (the link wrench is linear in m, h, I_O) carried back to the base.
 
 use super::newton_euler::{base_motion, forward, link_wrench, through_joint_back, State};
-use crate::chain::{Chain, ChainJoint, Drive, LinkInertia};
 use crate::expr::Symbol;
+use crate::model::instance::{Drive, Instance, InstanceJoint, LinkInertia};
 use crate::model::{Coulomb, Robot};
 use crate::scalar::Scalar;
 
@@ -109,7 +109,7 @@ impl Param {
     }
 
     /// The parameter's value in a chain (a joint's link or drive, or the floating base's body).
-    pub fn value_in<S: Scalar>(&self, chain: &Chain<S>) -> S {
+    pub fn value_in<S: Scalar>(&self, chain: &Instance<S>) -> S {
         match (self.joint, &chain.base) {
             (BASE_BODY, Some(base)) => self.inertial_value(base),
             (BASE_BODY, None) => S::zero(),
@@ -118,7 +118,7 @@ impl Param {
     }
 
     /// The parameter's value from a joint's data.
-    pub fn value<S: Scalar>(&self, j: &ChainJoint<S>) -> S {
+    pub fn value<S: Scalar>(&self, j: &InstanceJoint<S>) -> S {
         match self.kind {
             Kind::Fv => j.fv.clone(),
             Kind::Fc => j.fc_odd.clone(),
@@ -221,7 +221,7 @@ pub fn standard_parameters(robot: &Robot) -> Vec<Param> {
 /// wrench's. Without `coriolis` the velocity terms of the rigid body are dropped (friction keeps
 /// q̇).
 pub fn standard_regressor<S: Scalar>(
-    chain: &Chain<S>,
+    chain: &Instance<S>,
     params: &[Param],
     x: &State<S>,
     coriolis: bool,

@@ -23,7 +23,7 @@ pub fn slotine_li_regressor(
     options: Options,
 ) -> Vec<Vec<Expr>> {
     let n = robot.dof();
-    let chain = robot.chain();
+    let chain = robot.instance();
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
     let (qd_r, qdd_r) = (sym(robot.qd_ref()), sym(robot.qdd_ref()));

@@ -1,5 +1,5 @@
 //! The atoms a point must give values to when an expression is sampled exactly (modulo a prime,
-//! in `crate::modular`): its plain symbols, and the arguments of its sines and cosines.
+//! in `crate::linalg::modular`): its plain symbols, and the arguments of its sines and cosines.
 
 use super::node::{Expr, Func, Node, Symbol};
 

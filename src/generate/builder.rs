@@ -11,7 +11,7 @@ pub(crate) struct Builder {
     pub(crate) graph: Graph,
     pub(crate) memo: FxHashMap<Expr, NodeId>,
     pub(crate) inputs: FxHashMap<Symbol, Input>,
-    /// Named intermediate quantities (`crate::named`): a name stands for its definition's node.
+    /// Named intermediate quantities (`crate::intermediates`): a name stands for its definition's node.
     pub(crate) lets: FxHashMap<Symbol, Expr>,
 }
 

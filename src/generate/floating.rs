@@ -10,22 +10,23 @@
 //! `dynamics::floating`): it is n² sums of n terms, 20 000 multiplications for a 30-joint
 //! humanoid, where controllers use C q̇; nor is the Slotine–Li regressor, which needs it.
 
+mod whole_body;
+
 use super::spec::{lower_all, Planned, Spec};
 use super::{cheapest, Builder, Candidate};
-use crate::chain::Chain;
 use crate::dynamics::base::{LinearModel, Parameterisation};
-use crate::dynamics::customised::base_parameter_bodies;
+use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
 use crate::dynamics::newton_euler::{mass_matrix_crba, mass_matrix_crba_with, State};
 use crate::dynamics::{inverse_dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Symbol};
-use crate::kinematics::{forward_kinematics, point_jacobian, world_from_base};
+use crate::intermediates::{self, Named};
+use crate::model::instance::Instance;
 use crate::model::Robot;
-use crate::named::{self, Named};
 use crate::scalar::Trig;
-use crate::spatial::{mat_vec, skew, Transform, M3};
 use denavit_codegen::{Function, Graph, Input, NodeId, Output, RobotCode};
 use rustc_hash::FxHashMap;
+use whole_body::{leaf_kinematics, whole_body, WholeBody};
 
 /// The floating-base robot's code, before formatting.
 pub fn floating_robot_code(
@@ -34,9 +35,9 @@ pub fn floating_robot_code(
     parameterisation: Parameterisation,
 ) -> Result<RobotCode, String> {
     let (nv, nq) = (robot.dof(), robot.nq());
-    named::take_names();
+    intermediates::take_names();
     let q = symbols(robot.q());
-    let chain = robot.chain();
+    let chain = robot.instance();
     let forms = dynamics_forms(robot, &chain, &q);
     let linear = LinearModel::derive(robot, Options::default(), parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
@@ -106,7 +107,7 @@ struct DynamicsForms {
 
 /// The forms on the bodies (the base parameters' forms are added by
 /// `with_base_parameter_forms`).
-fn dynamics_forms(robot: &Robot, chain: &Chain<Expr>, q: &[Expr]) -> DynamicsForms {
+fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> DynamicsForms {
     let (nv, nq, joints) = (robot.dof(), robot.nq(), robot.joint_dof());
     let (qd, qdd) = (symbols(robot.qd()), symbols(robot.qdd()));
     // One position per joint (a mimic joint's from the one it follows).
@@ -116,7 +117,7 @@ fn dynamics_forms(robot: &Robot, chain: &Chain<Expr>, q: &[Expr]) -> DynamicsFor
     // B depends on the joints only: the state at rest.
     let mass_matrix = mass_matrix_crba(chain, &at_rest(&joint_q, &trig, &still_joints));
     let zero = vec![Expr::zero(); nv];
-    let named_chain = Named::chain(robot);
+    let named_chain = Named::instance(robot);
     let nqs = Named::all(q);
     let velocity_terms = Terms {
         gravity: false,
@@ -137,8 +138,8 @@ fn dynamics_forms(robot: &Robot, chain: &Chain<Expr>, q: &[Expr]) -> DynamicsFor
     let gravity = two_ways(&zero, &zero, Terms::RIGID);
     let tau = two_ways(&qd, &qdd, Terms::ALL);
     let coriolis_times_qd = two_ways(&qd, &zero, velocity_terms);
-    let names = named::take_names();
-    let inline = |v: &[Expr]| named::inline_single_use(v, &names);
+    let names = intermediates::take_names();
+    let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
     let [gravity, tau, coriolis_times_qd] =
         [gravity, tau, coriolis_times_qd].map(|[a, b]| vec![a, inline(&b)]);
     DynamicsForms {
@@ -165,7 +166,7 @@ fn at_rest<'a>(q: &'a [Expr], trig: &'a [(Expr, Expr)], still: &'a [Expr]) -> St
 /// composite rigid body algorithm on the base parameters' bodies.
 fn with_base_parameter_forms(
     robot: &Robot,
-    chain: &Chain<Expr>,
+    chain: &Instance<Expr>,
     forms: DynamicsForms,
     linear: &LinearModel,
     pi: &[Expr],
@@ -416,108 +417,4 @@ fn parents(robot: &Robot) -> Vec<Option<usize>> {
             .map(|p| Some(p.map_or(o - 1, |p| p + o))),
     );
     parents
-}
-
-/// The centre of mass, its Jacobian and the centroidal momentum matrix, from B's first six rows
-/// (the robot's momentum at the base origin in base axes: p = B_b· v).
-struct WholeBody {
-    com: Vec<Vec<Expr>>,
-    com_jacobian: Vec<Vec<Expr>>,
-    centroidal: Vec<Vec<Expr>>,
-}
-
-fn whole_body(robot: &Robot, b: &[Vec<Expr>], base_q: &[Expr]) -> WholeBody {
-    let world = world_from_base(base_q);
-    let mass = b[0][0];
-    let inverse = mass.recip();
-    // The centre of mass in base axes: c_b = h/m with h from the spatial inertia's block [h]×.
-    let c_b = [b[5][1], b[3][2], b[4][0]].map(|h| h * inverse);
-    let c_w = world.apply(&c_b);
-    let rot: &M3<Expr> = &world.rot;
-    let nv = robot.dof();
-    let column = |k: usize, rows: std::ops::Range<usize>| -> [Expr; 3] {
-        let r: Vec<Expr> = rows.map(|i| b[i][k]).collect();
-        [r[0], r[1], r[2]]
-    };
-    let cx = skew(&c_b);
-    let mut com_jacobian: Vec<Vec<Expr>> = (0..3).map(|_| Vec::with_capacity(nv)).collect();
-    let mut centroidal: Vec<Vec<Expr>> = (0..6).map(|_| Vec::with_capacity(nv)).collect();
-    for k in 0..nv {
-        let l = column(k, 0..3);
-        let n = column(k, 3..6);
-        let l_w = mat_vec(rot, &l);
-        // k_G = k_b − c_b × l_b.
-        let cl = mat_vec(&cx, &l);
-        let k_g = mat_vec(rot, &[n[0] - cl[0], n[1] - cl[1], n[2] - cl[2]]);
-        for i in 0..3 {
-            com_jacobian[i].push(l_w[i] * inverse);
-            centroidal[i].push(l_w[i]);
-            centroidal[3 + i].push(k_g[i]);
-        }
-    }
-    WholeBody {
-        com: c_w.iter().map(|e| vec![*e]).collect(),
-        com_jacobian,
-        centroidal,
-    }
-}
-
-/// Rows of entries.
-type Matrix = Vec<Vec<Expr>>;
-
-/// The frames on the leaf bodies, each with its pose (4 × 4) in the world and its Jacobian
-/// (6 × NV, rows [linear; angular], world axes: the frame origin's velocity and the body's angular
-/// velocity), from the base's twist and the joints' base-frame Jacobian.
-fn leaf_kinematics(robot: &Robot, q: &[Expr]) -> (Vec<String>, Vec<(Matrix, Matrix)>) {
-    let chain = robot.chain();
-    let o = robot.nq() - robot.joint_dof();
-    let frames = forward_kinematics(&chain, &q[o..]);
-    let world = world_from_base(&q[..o]);
-    let children = chain.children();
-    let leaves: Vec<&crate::model::Frame> = robot
-        .frames
-        .iter()
-        .filter(|f| f.body.is_some_and(|b| children[b].is_empty()))
-        .collect();
-    let nv = robot.dof();
-    let kinematics = leaves
-        .iter()
-        .map(|f| {
-            let body = f.body.expect("on a body");
-            let t: Transform<Expr> = frames.link[body].then(&f.pose);
-            let w = world.then(&t);
-            let mut pose: Vec<Vec<Expr>> = (0..3)
-                .map(|i| vec![w.rot[i][0], w.rot[i][1], w.rot[i][2], w.pos[i]])
-                .collect();
-            pose.push(vec![Expr::zero(), Expr::zero(), Expr::zero(), Expr::one()]);
-            let (jp, jo) = point_jacobian(&chain, &frames, body, &t.pos);
-            // In base axes: linear [1, −[p]×, J_P], angular [0, 1, J_O]; then rotated to the world.
-            let px = skew(&t.pos);
-            let mut jac = vec![vec![Expr::zero(); nv]; 6];
-            for c in 0..nv {
-                let (lin, ang): ([Expr; 3], [Expr; 3]) = if c < 3 {
-                    let e = unit(c);
-                    (e, [Expr::zero(); 3])
-                } else if c < 6 {
-                    let k = c - 3;
-                    ([-px[0][k], -px[1][k], -px[2][k]], unit(k))
-                } else {
-                    (jp[c - 6], jo[c - 6])
-                };
-                let (lin, ang) = (mat_vec(&world.rot, &lin), mat_vec(&world.rot, &ang));
-                for i in 0..3 {
-                    jac[i][c] = lin[i];
-                    jac[3 + i][c] = ang[i];
-                }
-            }
-            (pose, jac)
-        })
-        .collect();
-    (leaves.iter().map(|f| f.name.clone()).collect(), kinematics)
-}
-
-fn unit(k: usize) -> [Expr; 3] {
-    let mut e = [Expr::zero(); 3];
-    e[k] = Expr::one();
-    e
 }

@@ -1,9 +1,9 @@
 //! Expressions of the generated functions beyond B, C, g and τ: the derivatives of τ, the poses
 //! and Jacobians of the leaf bodies' frames.
 
-use crate::chain::Chain;
 use crate::expr::{jacobian, Expr, Rational};
 use crate::kinematics::{point_jacobian, Frames};
+use crate::model::instance::Instance;
 use crate::model::{Frame, Robot};
 
 /// ∂τ/∂q and ∂τ/∂q̇ by differentiating Newton–Euler's expression graph (shared subexpressions
@@ -21,7 +21,7 @@ pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
 /// sgn(q̇) counts as constant, the rotors' B as constant too). `coriolis` is C row-major.
 pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Expr]) -> Vec<Expr> {
     let (n, o) = (robot.dof(), robot.base_dof());
-    let viscous = robot.chain().viscous();
+    let viscous = robot.instance().viscous();
     let dq = jacobian(tau, &robot.q());
     let two = Rational::int(2);
     let dqd: Vec<Vec<Expr>> = (0..n)
@@ -54,7 +54,7 @@ pub type FrameKinematics = (Vec<Expr>, Vec<Expr>);
 /// The frames on the leaf bodies (end effectors, fingertips), each with its kinematics.
 pub fn leaf_kinematics<'r>(
     robot: &'r Robot,
-    chain: &Chain<Expr>,
+    chain: &Instance<Expr>,
     frames: &Frames<Expr>,
 ) -> (Vec<&'r Frame>, Vec<FrameKinematics>) {
     let n = robot.dof();

@@ -9,10 +9,10 @@
 
 use super::data::Samples;
 use super::Stacker;
-use crate::dependencies::Rng;
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::Options;
 use crate::expr::Symbol;
+use crate::linalg::relations::Rng;
 use crate::model::Robot;
 
 /// Per joint: position bounds, speed and acceleration limits.

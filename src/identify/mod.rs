@@ -46,7 +46,7 @@ pub fn stacked_regressor(
 
 /// The numeric pieces of the base regressor, evaluated once for many stackings.
 pub struct Stacker {
-    chain: crate::chain::Chain<f64>,
+    chain: crate::model::instance::Instance<f64>,
     params: Vec<crate::dynamics::regressor::Param>,
     /// Per base column: the base parameters it carries and the coefficients.
     carried: Vec<Vec<(usize, f64)>>,
@@ -63,7 +63,7 @@ impl Stacker {
     ) -> Result<Stacker, String> {
         // The regressor needs the geometry only: the inertial data may be the unknowns.
         let chain = crate::dynamics::base::geometry_of(robot)
-            .chain_f64(values)
+            .instance_f64(values)
             .map_err(|u| u.to_string())?;
         let mut ev = Evaluator::new(values.iter().copied());
         let mut carried = Vec::with_capacity(linear.base_columns.len());

@@ -71,6 +71,14 @@ pub enum ModelErrorKind {
     },
     /// A numeric inertia tensor with a negative eigenvalue.
     InertiaNotSemidefinite,
+    /// An inertia written as an array whose entry (`row`, `column`, 1-based, above the diagonal)
+    /// is not its mirror's.
+    InertiaNotSymmetric {
+        row: usize,
+        column: usize,
+        upper: String,
+        lower: String,
+    },
     /// A `parent` that names no earlier joint.
     UnknownJoint {
         name: String,
@@ -83,6 +91,24 @@ pub enum ModelErrorKind {
     },
     /// A joint variable written in a constant of the model.
     JointVariableInConstants {
+        name: String,
+    },
+    /// A joint variable that an earlier joint (1-based `joint`) already has.
+    JointVariableReused {
+        name: String,
+        joint: usize,
+    },
+    /// A joint's own variable written as a constant (`theta` of a revolute joint).
+    OwnVariableWritten {
+        key: &'static str,
+        joint: &'static str,
+    },
+    /// A joint name that is not an identifier.
+    NotAnIdentifier {
+        name: String,
+    },
+    /// A joint name that the expression grammar reserves (`pi`, `sin`, …).
+    ReservedName {
         name: String,
     },
     /// Any other rule of the format, said in words.
@@ -155,6 +181,15 @@ impl fmt::Display for ModelErrorKind {
             }
             Negative { what } => write!(f, "negative {what}"),
             InertiaNotSemidefinite => f.write_str("inertia is not positive semidefinite"),
+            InertiaNotSymmetric {
+                row,
+                column,
+                upper,
+                lower,
+            } => write!(
+                f,
+                "inertia is not symmetric: [{row}][{column}] = {upper} but [{column}][{row}] = {lower}"
+            ),
             UnknownJoint {
                 name,
                 suggestion: None,
@@ -171,6 +206,19 @@ impl fmt::Display for ModelErrorKind {
                 f,
                 "`{name}` is a joint variable and cannot appear in the robot's constants"
             ),
+            JointVariableReused { name, joint } => {
+                write!(f, "joint variable `{name}` is already used by joint {joint}")
+            }
+            OwnVariableWritten { key, joint } => {
+                write!(f, "`{key}` is the joint variable of a {joint} joint; use `offset`")
+            }
+            NotAnIdentifier { name } => write!(
+                f,
+                "joint name `{name}` is not an identifier (letters, digits and `_`, not starting with a digit)"
+            ),
+            ReservedName { name } => {
+                write!(f, "`{name}` is a reserved name and cannot name a joint")
+            }
             Invalid { reason } => f.write_str(reason),
         }
     }

@@ -13,52 +13,22 @@
 mod body;
 mod geometric;
 mod inertial;
+mod joint;
 mod keys;
 mod values;
 
-pub use inertial::inertia_semidefinite;
 pub(crate) use keys::{first_unknown_key, suggestion, unknown_key};
 pub use values::float_rational;
 use values::{start, value_type};
 
 use super::geometry::joint_frames;
-use super::{
-    joint_variable_names, Convention, DhRow, JointType, Location, ModelError, ModelErrorKind, Robot,
-};
-use crate::expr::{free_symbols, Expr};
+use super::keys::TOP as TOP_KEYS;
+use super::{Convention, Location, ModelError, ModelErrorKind, Robot};
+use crate::expr::Expr;
 use crate::spatial::{Transform, M3};
 use std::ops::Range;
 use std::path::Path;
 use toml_edit::{ImDocument, Item, TableLike, Value};
-
-/// The keys of the file's top level.
-const TOP_KEYS: &[&str] = &[
-    "name",
-    "convention",
-    "gravity",
-    "base",
-    "base_link",
-    "joint",
-];
-/// The keys of `[base_link]`, a floating base's body.
-const BASE_LINK_KEYS: &[&str] = &["mass", "com", "inertia"];
-/// The keys of a `[[joint]]` table.
-const JOINT_KEYS: &[&str] = &[
-    "type", "name", "parent", "theta", "d", "a", "alpha", "offset", "origin", "axis", "mass",
-    "com", "inertia", "friction", "rotor",
-];
-/// The DH values, which a joint given by `origin` and `axis` does not take.
-const DH_KEYS: [&str; 4] = ["theta", "d", "a", "alpha"];
-/// The keys of an `origin` table.
-const ORIGIN_KEYS: &[&str] = &["xyz", "rpy"];
-/// The keys of an inertia table, in the order xx, yy, zz, xy, yz, xz.
-const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "xz"];
-const FRICTION_KEYS: &[&str] = &["viscous", "coulomb"];
-const ROTOR_KEYS: &[&str] = &["inertia", "gear"];
-/// Relative tolerance of the inertia checks, times the largest entry.
-const TOLERANCE: f64 = 1e-12;
-/// Names of the expression grammar that cannot name a joint.
-pub const RESERVED_NAMES: &[&str] = &["pi", "sin", "cos", "tan", "sqrt", "atan", "atan2", "sign"];
 
 /// The TOML document, or an error at the place where it stops being TOML.
 pub(crate) fn parse_toml<'s>(
@@ -154,15 +124,6 @@ struct Written {
 struct Geometric {
     origin: Transform<Expr>,
     axis_frame: M3<Expr>,
-}
-
-/// One joint's variables and where its name was written (or its header, for an unnamed joint).
-struct JointVars {
-    names: [String; 3],
-    at: usize,
-    key: String,
-    /// The `parent` key: the name written, where, and its key path.
-    parent: Option<(String, usize, String)>,
 }
 
 /// A table of the file, with its key path and where it is written.
@@ -367,198 +328,6 @@ impl Reader<'_> {
             return Err(self.error(f.at, &f.path, "the robot needs at least one joint"));
         }
         Ok(tables)
-    }
-
-    fn joint(
-        &mut self,
-        index: usize,
-        t: Table<'_>,
-    ) -> Result<(DhRow, JointVars, Option<Geometric>)> {
-        self.check_keys(t, JOINT_KEYS)?;
-        let kind_field = self.required(t, "type")?;
-        let kind = match self.string(&kind_field)? {
-            "revolute" => JointType::Revolute,
-            "prismatic" => JointType::Prismatic,
-            other => {
-                let kind = ModelErrorKind::UnknownChoice {
-                    what: "joint type",
-                    found: other.to_string(),
-                    expected: &["revolute", "prismatic"],
-                };
-                return Err(self.error(kind_field.at, &kind_field.path, kind));
-            }
-        };
-        let (variable, kind_name) = match kind {
-            JointType::Revolute => ("theta", "revolute"),
-            JointType::Prismatic => ("d", "prismatic"),
-        };
-        let geometric = self.geometric(t)?;
-        if t.table.contains_key(variable) && geometric.is_none() {
-            let msg =
-                format!("`{variable}` is the joint variable of a {kind_name} joint; use `offset`");
-            return Err(self.error(t.key_at(variable), &t.path(variable), msg));
-        }
-        let name_field = t.get("name");
-        let name = match &name_field {
-            None => None,
-            Some(f) => {
-                let name = self.string(f)?;
-                self.check_joint_name(name, f)?;
-                Some(name.to_string())
-            }
-        };
-        let parent = match t.get("parent") {
-            None => None,
-            Some(f) => Some((self.string(&f)?.to_string(), f.at, f.path.clone())),
-        };
-        let theta = self.optional_expr(t, "theta", Expr::zero())?;
-        let d = self.optional_expr(t, "d", Expr::zero())?;
-        let a = self.optional_expr(t, "a", Expr::zero())?;
-        let alpha = self.optional_expr(t, "alpha", Expr::zero())?;
-        let offset = self.optional_expr(t, "offset", Expr::zero())?;
-        let link = self.inertial(t)?;
-        let friction = t.get("friction").map(|f| self.friction(&f)).transpose()?;
-        let rotor = t.get("rotor").map(|f| self.rotor(&f)).transpose()?;
-        let vars = match (&name, name_field) {
-            (Some(n), Some(f)) => JointVars {
-                names: joint_variable_names(index, Some(n)),
-                at: f.at,
-                key: f.path,
-                parent,
-            },
-            _ => JointVars {
-                names: joint_variable_names(index, None),
-                at: t.at,
-                key: t.path.to_string(),
-                parent,
-            },
-        };
-
-        Ok((
-            DhRow {
-                kind,
-                name,
-                theta,
-                d,
-                a,
-                alpha,
-                offset,
-                link,
-                friction,
-                rotor,
-            },
-            vars,
-            geometric,
-        ))
-    }
-
-    /// Each joint's parent: the joint named by its `parent` key, which must come earlier, or
-    /// the joint just above it.
-    fn parents(&self, rows: &[DhRow], vars: &[JointVars]) -> Result<Vec<Option<usize>>> {
-        let position = |name: &str| rows.iter().position(|r| r.name.as_deref() == Some(name));
-        let mut out = Vec::with_capacity(rows.len());
-        for (i, v) in vars.iter().enumerate() {
-            let Some((name, at, key)) = &v.parent else {
-                out.push(i.checked_sub(1));
-                continue;
-            };
-            match position(name) {
-                Some(p) if p < i => out.push(Some(p)),
-                Some(p) => {
-                    let kind = ModelErrorKind::ParentNotBefore {
-                        name: name.clone(),
-                        joint: p + 1,
-                    };
-                    return Err(self.error(*at, key, kind));
-                }
-                None => {
-                    let earlier: Vec<&str> =
-                        rows[..i].iter().filter_map(|r| r.name.as_deref()).collect();
-                    let kind = ModelErrorKind::UnknownJoint {
-                        name: name.clone(),
-                        suggestion: suggestion(name, &earlier).map(str::to_string),
-                    };
-                    return Err(self.error(*at, key, kind));
-                }
-            }
-        }
-        Ok(out)
-    }
-
-    fn check_joint_name(&self, name: &str, f: &Field<'_>) -> Result<()> {
-        let mut chars = name.chars();
-        let identifier = chars
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
-        if !identifier {
-            let msg = format!(
-                "joint name `{name}` is not an identifier (letters, digits and `_`, not starting with a digit)"
-            );
-            return Err(self.error(f.at, &f.path, msg));
-        }
-        if RESERVED_NAMES.contains(&name) {
-            return Err(self.error(
-                f.at,
-                &f.path,
-                format!("`{name}` is a reserved name and cannot name a joint"),
-            ));
-        }
-        Ok(())
-    }
-
-    /// The joint variables are distinct and no constant of the file uses one of them.
-    fn check_joint_variables(&self, vars: &[JointVars]) -> Result<()> {
-        let n = vars.len();
-        let mut forbidden: Vec<String> = (1..=n)
-            .flat_map(|i| joint_variable_names(i, None))
-            .collect();
-        for (i, v) in vars.iter().enumerate() {
-            for name in &v.names {
-                if let Some(j) = vars[..i].iter().position(|w| w.names.contains(name)) {
-                    let msg = format!(
-                        "joint variable `{name}` is already used by joint[{}]",
-                        j + 1
-                    );
-                    return Err(self.error(v.at, &v.key, msg));
-                }
-            }
-            forbidden.extend(v.names.iter().cloned());
-        }
-        for w in &self.written {
-            let used = free_symbols([w.expr])
-                .into_iter()
-                .find(|s| forbidden.iter().any(|f| **f == *s.name()));
-            if let Some(s) = used {
-                let name = s.name().to_string();
-                let at = self.symbol_offset(&w.span, &name);
-                let kind = ModelErrorKind::JointVariableInConstants { name };
-                return Err(self.error(at, &w.key, kind));
-            }
-        }
-        Ok(())
-    }
-
-    /// Where the identifier `name` is written inside the value at `span` (else the value's start).
-    fn symbol_offset(&self, span: &Range<usize>, name: &str) -> usize {
-        let raw = self.source.get(span.clone()).unwrap_or("");
-        let is_ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
-        let bytes = raw.as_bytes();
-        let mut i = 0;
-        while i < bytes.len() {
-            if !is_ident(bytes[i]) {
-                i += 1;
-                continue;
-            }
-            let begin = i;
-            while i < bytes.len() && is_ident(bytes[i]) {
-                i += 1;
-            }
-            if &raw[begin..i] == name {
-                return span.start + begin;
-            }
-        }
-        span.start
     }
 }
 

@@ -14,15 +14,16 @@ mod dh;
 mod error;
 pub(crate) mod file;
 pub mod geometry;
+pub mod instance;
+pub mod keys;
 pub mod urdf;
+pub mod validate;
 
 pub use consistency::{physical_warnings, Warning, WarningKind};
 pub use dh::{joint_variable_names, Convention, DhRow};
 pub use error::{Location, ModelError, ModelErrorKind};
-pub use file::{
-    float_rational, inertia_semidefinite, load_file, parse_robot, parse_source, parse_source_with,
-    RESERVED_NAMES,
-};
+pub use file::{float_rational, load_file, parse_robot, parse_source, parse_source_with};
+pub use validate::{inertia_semidefinite, RESERVED_NAMES};
 
 use crate::expr::{Expr, Symbol};
 use crate::spatial::{Transform, M3, V3};

@@ -2,10 +2,10 @@
 //! generated functions (`Generated`, implemented for each robot by `generated!`).
 
 use super::support::{random_state, rel_err};
-use denavit::chain::Chain;
 use denavit::dynamics::{inverse_dynamics, state_values, Dynamics, Options, Terms};
 use denavit::expr::Symbol;
 use denavit::kinematics::{end_effector_jacobian, forward_kinematics};
+use denavit::model::instance::Instance;
 use denavit::model::Robot;
 use nalgebra::{SMatrix, SVector};
 pub const TOL: f64 = 1e-12;
@@ -197,7 +197,7 @@ pub fn close(a: &[f64], b: &[f64], what: &str) {
 
 pub fn check<const N: usize>(robot: &Robot, values: &[(Symbol, f64)], code: &impl Generated<N>) {
     let d = Dynamics::derive(robot, Options::default());
-    let chain: Chain<f64> = robot.chain_f64(values).expect("bound");
+    let chain: Instance<f64> = robot.instance_f64(values).expect("bound");
     let mut u_offset: Option<f64> = None;
     for s in 0..8u64 {
         let (q, qd, qdd) = random_state(s + 100, N);

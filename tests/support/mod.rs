@@ -262,7 +262,7 @@ pub fn standard_rank(robot: &Robot) -> usize {
     use denavit::dynamics::newton_euler::Split;
     use denavit::dynamics::regressor::{standard_parameters, standard_regressor};
     use denavit::scalar::Trig;
-    let chain = robot.chain_f64(&[]).expect("a numeric robot");
+    let chain = robot.instance_f64(&[]).expect("a numeric robot");
     let params = standard_parameters(robot);
     let (n, nq) = (robot.dof(), robot.nq());
     let mut rows = Vec::new();

@@ -1,15 +1,18 @@
 //! The reader of the `#[joint(...)]` attributes' values: keys, numbers and expressions, vectors
 //! and the inertia, friction and rotor lists, each mistake collected as an error at its token.
 
-use super::{FRICTION_KEYS, INERTIA_KEYS, JOINT_KEYS, KINDS, ROTOR_KEYS};
+use super::joint_keys;
 use crate::rust_expr::Translator;
-use crate::suggest::did_you_mean;
-use denavit::expr::{constant_value, Expr};
-use denavit::model::{Coulomb, DhRow, Friction, Inertial, JointType, Rotor, RESERVED_NAMES};
+use crate::suggest::{closest, hint};
+use denavit::expr::Expr;
+use denavit::model::keys::{
+    self, FRICTION as FRICTION_KEYS, INERTIA as INERTIA_KEYS, ROTOR as ROTOR_KEYS,
+};
+use denavit::model::{validate, Coulomb, DhRow, Friction, Inertial, JointType, Rotor};
 use denavit::spatial::{M3, V3};
 use std::collections::BTreeMap;
 use syn::punctuated::Punctuated;
-use syn::{Attribute, Ident, Lit, LitStr, Meta, Token};
+use syn::{Attribute, Lit, LitStr, Meta, Token};
 
 /// Reads the attributes' values, collecting the errors.
 pub(super) struct Reader<'r, 'a> {
@@ -39,15 +42,24 @@ impl Reader<'_, '_> {
                 .get_ident()
                 .map(|i| i.to_string())
                 .unwrap_or_default();
+            let joint = context == "#[joint(...)]";
+            if joint && keys::FILE_ONLY_JOINT.contains(&key.as_str()) {
+                self.error(
+                    meta.path(),
+                    format!("`{key}` is a key of a robot file's `[[joint]]`, not of {context}: describe such a robot in a file, `#[robot(file = \"...\")]`"),
+                );
+                continue;
+            }
             if !known.contains(&key.as_str()) {
-                let hint = if key == "type" && context == "#[joint(...)]" {
+                let hint = if key == "type" && joint {
                     ": the joint type comes first, as a word: `#[joint(revolute, ...)]`".to_string()
                 } else {
-                    did_you_mean(&key, known.iter().copied())
+                    let close = closest(&key, known.iter().copied());
+                    if let Some(k) = close {
+                        self.suggested.push(k.to_string());
+                    }
+                    hint(close)
                 };
-                if let Some(k) = hint.split('`').nth(1) {
-                    self.suggested.push(k.to_string());
-                }
                 let path = quote::ToTokens::to_token_stream(meta.path());
                 self.error(
                     meta.path(),
@@ -152,6 +164,7 @@ impl Reader<'_, '_> {
 
     /// One `#[joint(kind, key = value, ...)]`: the row and the joint's name as written.
     pub(super) fn joint(&mut self, attr: &Attribute) -> Option<(DhRow, Option<LitStr>)> {
+        let joint_keys = joint_keys();
         let before = self.errors.len();
         self.suggested.clear();
         let metas = match &attr.meta {
@@ -173,7 +186,7 @@ impl Reader<'_, '_> {
                 Meta::Path(p) => p.get_ident().map(|i| i.to_string()),
                 _ => None,
             };
-            let Some(word) = word.filter(|w| !JOINT_KEYS.contains(&w.as_str())) else {
+            let Some(word) = word.filter(|w| !joint_keys.contains(&w.as_str())) else {
                 rest.push(meta);
                 continue;
             };
@@ -181,13 +194,13 @@ impl Reader<'_, '_> {
                 "revolute" => JointType::Revolute,
                 "prismatic" => JointType::Prismatic,
                 _ => {
-                    let mut hint = did_you_mean(&word, KINDS.iter().copied());
-                    if hint.is_empty() {
-                        let key = did_you_mean(&word, JOINT_KEYS.iter().copied());
-                        if !key.is_empty() {
-                            hint = key.replace("did you mean `", "or did you mean the key `");
-                        }
-                    }
+                    let hint = match closest(&word, keys::JOINT_TYPES.iter().copied()) {
+                        Some(t) => format!(", did you mean `{t}`?"),
+                        None => closest(&word, joint_keys.iter().copied())
+                            .map_or(String::new(), |k| {
+                                format!(", or did you mean the key `{k}`?")
+                            }),
+                    };
                     let msg = format!(
                         "unknown joint type `{word}`: expected `revolute` or `prismatic`{hint}"
                     );
@@ -207,19 +220,11 @@ impl Reader<'_, '_> {
                 "missing joint type: `#[joint(revolute, ...)]` or `#[joint(prismatic, ...)]`",
             );
         }
-        let keys = self.keyed(rest, JOINT_KEYS, "#[joint(...)]");
+        let keys = self.keyed(rest, &joint_keys, "#[joint(...)]");
         if let Some(k) = kind {
-            let (variable, kind_name) = match k {
-                JointType::Revolute => ("theta", "revolute"),
-                JointType::Prismatic => ("d", "prismatic"),
-            };
+            let (variable, own) = validate::own_variable(k);
             if let Some(m) = keys.get(variable) {
-                self.error(
-                    m.path(),
-                    format!(
-                        "`{variable}` is the joint variable of a {kind_name} joint; use `offset`"
-                    ),
-                );
+                self.error(m.path(), own);
             }
         }
         let name = keys.get("name").and_then(|m| self.joint_name(m));
@@ -231,8 +236,8 @@ impl Reader<'_, '_> {
         let mass = match keys.get("mass") {
             Some(m) => {
                 let mass = self.scalar("mass", m);
-                if mass.is_some_and(|x| constant_value(x).is_some_and(|v| v < 0.0)) {
-                    self.error(m, "negative mass");
+                if let Some(Err(kind)) = mass.map(|x| validate::not_negative(x, "mass")) {
+                    self.error(m, kind);
                 }
                 mass
             }
@@ -254,13 +259,7 @@ impl Reader<'_, '_> {
         };
         let inertia = match keys.get("inertia") {
             // As the file reader: numbers that no body can have are an error.
-            Some(m) => match self.inertia(m) {
-                Some(i) if denavit::model::inertia_semidefinite(&i) == Some(false) => {
-                    self.error(m, "inertia is not positive semidefinite");
-                    None
-                }
-                other => other,
-            },
+            Some(m) => self.inertia(m),
             None => Some([[Expr::zero(); 3]; 3]),
         };
         let friction = keys.get("friction").map(|m| self.friction(m));
@@ -296,16 +295,8 @@ impl Reader<'_, '_> {
             self.error(v, "`name` takes a string: `name = \"theta1\"`");
             return None;
         };
-        let name = s.value();
-        if syn::parse_str::<Ident>(&name).is_err() {
-            self.error(s, format!("joint name `{name}` is not an identifier"));
-            return None;
-        }
-        if RESERVED_NAMES.contains(&name.as_str()) {
-            self.error(
-                s,
-                format!("`{name}` is a reserved name and cannot name a joint"),
-            );
+        if let Err(kind) = validate::joint_name(&s.value()) {
+            self.error(s, kind);
             return None;
         }
         Some(s.clone())
@@ -339,17 +330,13 @@ impl Reader<'_, '_> {
             if !ok {
                 return None;
             }
-            for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-                if out[i][j] != out[j][i] {
-                    self.error(
-                        cells[j][i],
-                        format!(
-                            "inertia is not symmetric: [{i}][{j}] = {} but [{j}][{i}] = {}",
-                            out[i][j], out[j][i]
-                        ),
-                    );
-                    return None;
-                }
+            if let Err(((i, j), kind)) = validate::symmetric(&out) {
+                self.error(cells[i][j], kind);
+                return None;
+            }
+            if let Err(fault) = validate::inertia(&out) {
+                self.error(m, fault.kind);
+                return None;
             }
             return Some(out);
         }
@@ -359,14 +346,16 @@ impl Reader<'_, '_> {
             .iter()
             .map(|k| self.optional(&keys, k, Expr::zero()))
             .collect();
-        for (k, v) in INERTIA_KEYS.iter().zip(&e).take(3) {
-            if v.is_some_and(|x| constant_value(x).is_some_and(|x| x < 0.0)) {
-                self.error(&keys[*k], format!("negative inertia: `{k}`"));
-                return None;
-            }
-        }
         let [xx, yy, zz, xy, yz, xz] = [e[0]?, e[1]?, e[2]?, e[3]?, e[4]?, e[5]?];
-        Some([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        let inertia = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
+        if let Err(fault) = validate::inertia(&inertia) {
+            match fault.entry.and_then(|k| keys.get(INERTIA_KEYS[k])) {
+                Some(entry) => self.error(entry, fault.kind),
+                None => self.error(m, fault.kind),
+            }
+            return None;
+        }
+        Some(inertia)
     }
 
     /// `friction(viscous = ..., coulomb = ... | [positive, negative])`.
@@ -405,7 +394,15 @@ impl Reader<'_, '_> {
         let entries = self.list("rotor", m, "inertia = ..., gear = ...")?;
         let keys = self.keyed(entries, ROTOR_KEYS, "rotor(...)");
         let inertia = match keys.get("inertia") {
-            Some(i) => self.scalar("inertia", i),
+            Some(i) => {
+                let inertia = self.scalar("inertia", i);
+                if let Some(Err(kind)) = inertia.map(|x| validate::not_negative(x, "rotor inertia"))
+                {
+                    self.error(i, kind);
+                    return None;
+                }
+                inertia
+            }
             None => {
                 self.error(
                     m,

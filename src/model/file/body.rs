@@ -1,21 +1,18 @@
 //! A body's inertial data (`mass`, `com`, `inertia`: a joint's link, or `[base_link]`), and the
 //! base: `base = "fixed"` or `"floating"` with the floating base's body in `[base_link]`.
 
-use super::{Reader, Result, Table, BASE_LINK_KEYS};
-use crate::expr::{constant_value, Expr};
-use crate::model::{FloatingBase, Inertial, ModelErrorKind};
+use super::{Reader, Result, Table};
+use crate::expr::Expr;
+use crate::model::keys::BASE_LINK as BASE_LINK_KEYS;
+use crate::model::{validate, FloatingBase, Inertial, ModelErrorKind};
 
 impl Reader<'_> {
     /// A body's `mass` (required), `com` and `inertia` (zero when left out).
     pub(super) fn inertial(&mut self, t: Table<'_>) -> Result<Inertial> {
         let mass_field = self.required(t, "mass")?;
         let mass = self.expr(&mass_field)?;
-        if constant_value(mass).is_some_and(|m| m < 0.0) {
-            let kind = ModelErrorKind::Negative {
-                what: "mass".into(),
-            };
-            return Err(self.error(mass_field.at, &mass_field.path, kind));
-        }
+        validate::not_negative(mass, "mass")
+            .map_err(|k| self.error(mass_field.at, &mass_field.path, k))?;
         let com = t
             .get("com")
             .map(|f| self.vec3(&f))

@@ -1,8 +1,9 @@
 //! A TOML joint given by `origin = { xyz, rpy }` and `axis = [x, y, z]` instead of DH values.
 
-use super::{Geometric, Reader, Result, Table, DH_KEYS, ORIGIN_KEYS};
+use super::{Geometric, Reader, Result, Table};
 use crate::expr::Expr;
 use crate::model::geometry::{rpy_rotation, unit, z_to_axis};
+use crate::model::keys::{DH as DH_KEYS, ORIGIN as ORIGIN_KEYS};
 use crate::spatial::{Transform, V3};
 
 impl Reader<'_> {

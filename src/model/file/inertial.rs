@@ -2,9 +2,10 @@
 //! semidefinite when numeric), its friction and its rotor.
 
 use super::values::{start, value_type};
-use super::{Entries, Field, Reader, Result, FRICTION_KEYS, INERTIA_KEYS, ROTOR_KEYS, TOLERANCE};
-use crate::expr::{constant_value, Expr};
-use crate::model::{Coulomb, Friction, ModelErrorKind, Rotor};
+use super::{Entries, Field, Reader, Result};
+use crate::expr::Expr;
+use crate::model::keys::{FRICTION as FRICTION_KEYS, INERTIA as INERTIA_KEYS, ROTOR as ROTOR_KEYS};
+use crate::model::{validate, Coulomb, Friction, ModelErrorKind, Rotor};
 use crate::spatial::M3;
 use toml_edit::{Item, Value};
 
@@ -58,15 +59,8 @@ impl Reader<'_> {
                 offsets[i][j] = start(v.span(), row_at);
             }
         }
-        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-            if m[i][j] != m[j][i] {
-                let (r, c) = (i + 1, j + 1);
-                let msg = format!(
-                    "inertia is not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}",
-                    m[i][j], m[j][i]
-                );
-                return Err(self.error(offsets[j][i], &entry_path(j, i), msg));
-            }
+        if let Err(((i, j), kind)) = validate::symmetric(&m) {
+            return Err(self.error(offsets[i][j], &entry_path(i, j), kind));
         }
         let entry = |i: usize, j: usize| (entry_path(i, j), offsets[i][j]);
         Ok((
@@ -89,27 +83,10 @@ impl Reader<'_> {
         entries: &Entries,
         f: &Field<'_>,
     ) -> Result<()> {
-        let mut v = [[0.0; 3]; 3];
-        for (i, row) in m.iter().enumerate() {
-            for (j, e) in row.iter().enumerate() {
-                match constant_value(*e) {
-                    Some(x) => v[i][j] = x,
-                    None => return Ok(()),
-                }
-            }
-        }
-        let largest = v.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
-        for (k, (path, at)) in entries.iter().take(3).enumerate() {
-            if v[k][k] < -TOLERANCE * largest {
-                let what = format!("inertia: {} = {}", INERTIA_KEYS[k], m[k][k]);
-                return Err(self.error(*at, path, ModelErrorKind::Negative { what }));
-            }
-        }
-        if inertia_semidefinite(m) == Some(false) {
-            let kind = ModelErrorKind::InertiaNotSemidefinite;
-            return Err(self.error(f.at, &f.path, kind));
-        }
-        Ok(())
+        validate::inertia(m).map_err(|fault| match fault.entry {
+            Some(k) => self.error(entries[k].1, &entries[k].0, fault.kind),
+            None => self.error(f.at, &f.path, fault.kind),
+        })
     }
 
     pub(super) fn friction(&mut self, f: &Field<'_>) -> Result<Friction> {
@@ -134,40 +111,9 @@ impl Reader<'_> {
         self.check_keys(t, ROTOR_KEYS)?;
         let inertia_field = self.required(t, "inertia")?;
         let inertia = self.expr(&inertia_field)?;
-        if constant_value(inertia).is_some_and(|x| x < 0.0) {
-            let kind = ModelErrorKind::Negative {
-                what: "rotor inertia".into(),
-            };
-            return Err(self.error(inertia_field.at, &inertia_field.path, kind));
-        }
+        validate::not_negative(inertia, "rotor inertia")
+            .map_err(|k| self.error(inertia_field.at, &inertia_field.path, k))?;
         let gear = self.optional_expr(t, "gear", Expr::one())?;
         Ok(Rotor { inertia, gear })
     }
-}
-
-/// Whether an inertia tensor whose entries are all numbers is positive semidefinite (`None` when
-/// one is symbolic): the file reader's check, also the inline macro's.
-pub fn inertia_semidefinite(m: &M3<Expr>) -> Option<bool> {
-    let mut v = [[0.0; 3]; 3];
-    for (i, row) in m.iter().enumerate() {
-        for (j, e) in row.iter().enumerate() {
-            v[i][j] = constant_value(*e)?;
-        }
-    }
-    let largest = v.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
-    Some(positive_semidefinite(&v, largest))
-}
-
-/// All principal minors of the symmetric matrix are ≥ 0, up to `TOLERANCE` relative to `largest`
-/// (its largest entry in magnitude), scaled to each minor's degree.
-fn positive_semidefinite(m: &[[f64; 3]; 3], largest: f64) -> bool {
-    let tol = |degree: i32| -TOLERANCE * largest.powi(degree);
-    let minor2 = |i: usize, j: usize| m[i][i] * m[j][j] - m[i][j] * m[j][i];
-    let det = m[0][0] * minor2(1, 2) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    (0..3).all(|i| m[i][i] >= tol(1))
-        && [(0, 1), (0, 2), (1, 2)]
-            .iter()
-            .all(|&(i, j)| minor2(i, j) >= tol(2))
-        && det >= tol(3)
 }

@@ -7,7 +7,7 @@ use super::{Snapped, DEFAULT_SNAP};
 use crate::expr::{Expr, Rational};
 use crate::model::file::error_at;
 use crate::model::geometry::{rpy_rotation, unit, z_to_axis};
-use crate::model::{Coulomb, Friction, Inertial, ModelError, ModelErrorKind};
+use crate::model::{validate, Coulomb, Friction, Inertial, ModelError, ModelErrorKind};
 use crate::spatial::{mat_mul, transpose, Transform, M3};
 use roxmltree::{Document, Node, ParsingOptions};
 
@@ -332,34 +332,29 @@ impl<'s> Reader<'s> {
         let mass_node = Self::child(node, "mass").ok_or_else(|| missing("mass"))?;
         let mass_key = format!("{key}.mass");
         let [mass] = self.numbers::<1>(mass_node, "value", &mass_key, None)?;
-        if mass.is_negative() {
-            return Err(self.error(
-                mass_node.range().start,
-                &mass_key,
-                ModelErrorKind::Negative {
-                    what: "mass".into(),
-                },
-            ));
-        }
+        let mass = Expr::num(mass);
+        validate::not_negative(mass, "mass")
+            .map_err(|k| self.error(mass_node.range().start, &mass_key, k))?;
         let inertia_node = Self::child(node, "inertia").ok_or_else(|| missing("inertia"))?;
+        const ATTRIBUTES: [&str; 6] = ["ixx", "iyy", "izz", "ixy", "iyz", "ixz"];
         let mut v = Vec::new();
-        for a in ["ixx", "iyy", "izz", "ixy", "iyz", "ixz"] {
+        for a in ATTRIBUTES {
             let [x] = self.numbers::<1>(inertia_node, a, &format!("{key}.inertia.{a}"), None)?;
             v.push(Expr::num(x));
         }
         let (xx, yy, zz, xy, yz, xz) = (v[0], v[1], v[2], v[3], v[4], v[5]);
         let principal: M3<Expr> = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
-        if crate::model::inertia_semidefinite(&principal) == Some(false) {
-            return Err(self.error(
-                inertia_node.range().start,
-                &format!("{key}.inertia"),
-                ModelErrorKind::InertiaNotSemidefinite,
-            ));
-        }
+        validate::inertia(&principal).map_err(|fault| {
+            let key = match fault.entry {
+                Some(k) => format!("{key}.inertia.{}", ATTRIBUTES[k]),
+                None => format!("{key}.inertia"),
+            };
+            self.error(inertia_node.range().start, &key, fault.kind)
+        })?;
         // The inertia about the centre of mass, in the link frame's axes: R·I·Rᵀ.
         let inertia = mat_mul(&mat_mul(&origin.rot, &principal), &transpose(&origin.rot));
         Ok(Inertial {
-            mass: Expr::num(mass),
+            mass,
             com: origin.pos,
             inertia,
         })
@@ -497,15 +492,8 @@ impl<'s> Reader<'s> {
             self.numbers::<1>(node, "damping", &format!("{key}.damping"), zero.clone())?;
         let [coulomb] = self.numbers::<1>(node, "friction", &format!("{key}.friction"), zero)?;
         for (v, a) in [(&viscous, "damping"), (&coulomb, "friction")] {
-            if v.is_negative() {
-                return Err(self.error(
-                    node.range().start,
-                    &format!("{key}.{a}"),
-                    ModelErrorKind::Negative {
-                        what: format!("{a} coefficient"),
-                    },
-                ));
-            }
+            validate::not_negative(Expr::num(v.clone()), &format!("{a} coefficient"))
+                .map_err(|k| self.error(node.range().start, &format!("{key}.{a}"), k))?;
         }
         if viscous.is_zero() && coulomb.is_zero() {
             return Ok(None);

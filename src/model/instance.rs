@@ -7,7 +7,7 @@ use crate::scalar::Scalar;
 use crate::spatial::{dot, mul, scale3, zero3, Transform, M3, V3};
 
 #[derive(Clone, Debug)]
-pub struct ChainJoint<S> {
+pub struct InstanceJoint<S> {
     pub kind: JointType,
     /// The parent joint (an earlier one), `None` on the base.
     pub parent: Option<usize>,
@@ -102,7 +102,7 @@ impl<S: Scalar> LinkInertia<S> {
     }
 }
 
-impl<S: Scalar> ChainJoint<S> {
+impl<S: Scalar> InstanceJoint<S> {
     /// The link's standard parameters from its mass, centre of mass and inertia about the centre.
     pub fn link_inertia(&self) -> LinkInertia<S> {
         LinkInertia::of_body(&self.mass, &self.com, &self.inertia)
@@ -119,18 +119,18 @@ impl<S: Scalar> ChainJoint<S> {
 }
 
 #[derive(Clone, Debug)]
-pub struct Chain<S> {
+pub struct Instance<S> {
     /// In the world frame (the base frame of a fixed base).
     pub gravity: V3<S>,
     /// In topological order: a joint's parent comes before it.
-    pub joints: Vec<ChainJoint<S>>,
+    pub joints: Vec<InstanceJoint<S>>,
     /// A floating base's body (its standard parameters about the base frame's origin), `None`
     /// for a fixed base. The algorithms then give six more rows and columns, first: the base's
     /// (force, then torque, in the base frame), and take the base's motion from `State::base`.
     pub base: Option<LinkInertia<S>>,
 }
 
-impl<S> Chain<S> {
+impl<S> Instance<S> {
     /// The base's degrees of freedom: 6 for a floating base, 0 for a fixed one.
     pub fn base_dof(&self) -> usize {
         if self.base.is_some() {
@@ -175,7 +175,7 @@ impl<S> Chain<S> {
 /// value per joint, q_joint = G q + o, and what the algorithms give per joint mapped back by Gᵀ
 /// (a torque on a mimic joint acts on the joint it follows). Without mimic joints G = 1 and each
 /// map returns its argument.
-impl<S: Scalar> Chain<S> {
+impl<S: Scalar> Instance<S> {
     /// The number of the joints' coordinates.
     pub fn coordinates(&self) -> usize {
         self.joints.iter().filter(|j| j.mimic.is_none()).count()
@@ -301,7 +301,7 @@ impl<S: Scalar> Chain<S> {
     }
 }
 
-/// Expressions of the friction and rotor coefficients, in the order of `ChainJoint`.
+/// Expressions of the friction and rotor coefficients, in the order of `InstanceJoint`.
 fn drive_exprs(j: &crate::model::Joint) -> [Expr; 4] {
     let half = Rational::new(1, 2);
     let (fv, odd, even) = match &j.friction {
@@ -324,10 +324,10 @@ fn drive_exprs(j: &crate::model::Joint) -> [Expr; 4] {
 
 impl Robot {
     /// The chain with each constant mapped through `f`.
-    pub fn chain_with<S: Scalar, E>(
+    pub fn instance_with<S: Scalar, E>(
         &self,
         mut f: impl FnMut(Expr) -> Result<S, E>,
-    ) -> Result<Chain<S>, E> {
+    ) -> Result<Instance<S>, E> {
         let map3 = |v: &V3<Expr>, f: &mut dyn FnMut(Expr) -> Result<S, E>| -> Result<V3<S>, E> {
             Ok([f(v[0])?, f(v[1])?, f(v[2])?])
         };
@@ -348,7 +348,7 @@ impl Robot {
             let (before, after) = (tr(&j.before)?, tr(&j.after)?);
             let [fv, fc_odd, fc_even, rotor] = drive_exprs(j);
             let l = &j.link;
-            joints.push(ChainJoint {
+            joints.push(InstanceJoint {
                 kind: j.kind,
                 parent: j.parent,
                 before,
@@ -387,7 +387,7 @@ impl Robot {
                 ))
             }
         };
-        Ok(Chain {
+        Ok(Instance {
             gravity,
             joints,
             base,
@@ -395,14 +395,14 @@ impl Robot {
     }
 
     /// The symbolic chain.
-    pub fn chain(&self) -> Chain<Expr> {
-        self.chain_with(Ok::<Expr, std::convert::Infallible>)
+    pub fn instance(&self) -> Instance<Expr> {
+        self.instance_with(Ok::<Expr, std::convert::Infallible>)
             .unwrap_or_else(|e| match e {})
     }
 
     /// The numeric chain under values for the file's symbols.
-    pub fn chain_f64(&self, values: &[(Symbol, f64)]) -> Result<Chain<f64>, Unbound> {
+    pub fn instance_f64(&self, values: &[(Symbol, f64)]) -> Result<Instance<f64>, Unbound> {
         let mut ev = Evaluator::new(values.iter().copied());
-        self.chain_with(|e| ev.eval(e))
+        self.instance_with(|e| ev.eval(e))
     }
 }

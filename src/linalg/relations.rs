@@ -10,7 +10,7 @@
 //! relation would need every random point to be a root of some non-zero polynomial.
 
 use crate::expr::{Expr, Rational, Symbol};
-use crate::modular::{crt, primes, reconstruct, with_prime, Fp, ModPoint};
+use crate::linalg::modular::{crt, primes, reconstruct, with_prime, Fp, ModPoint};
 use rustc_hash::FxHashMap;
 
 /// The constants the entries may depend on.
@@ -389,7 +389,7 @@ pub fn find_dependencies_within(
 mod tests {
     use super::*;
     use crate::expr::parse;
-    use crate::modular::ModEvaluator;
+    use crate::linalg::modular::ModEvaluator;
 
     /// `rows` rows of the columns at random x and y, with the constants at `p`.
     fn sample(cols: &[Expr], p: &ModPoint, rng: &mut Rng, rows: usize) -> Vec<Vec<Fp>> {

@@ -7,8 +7,8 @@
 use super::base::LinearModel;
 use super::regressor::BASE_BODY;
 use super::{tau_with, Options};
-use crate::chain::{Drive, LinkInertia};
 use crate::expr::Expr;
+use crate::model::instance::{Drive, LinkInertia};
 use crate::model::Robot;
 
 /// The bodies of the customised algorithm: each link's (and a floating base's) standard

@@ -4,8 +4,8 @@
 //! builder (`generate.rs`) turns each name back into its definition's node. [`Named`] is the
 //! scalar whose every `sum` is bound; [`bind`] is the hook for algorithms that name their own.
 
-use crate::chain::Chain;
 use crate::expr::{Expr, Node, Symbol};
+use crate::model::instance::Instance;
 use crate::model::Robot;
 use crate::scalar::{Scalar, Trig};
 use rustc_hash::FxHashMap;
@@ -114,9 +114,9 @@ impl Named {
     }
 
     /// The robot's chain over named expressions.
-    pub fn chain(robot: &Robot) -> Chain<Named> {
+    pub fn instance(robot: &Robot) -> Instance<Named> {
         robot
-            .chain_with(|e| Ok::<_, std::convert::Infallible>(Named(e)))
+            .instance_with(|e| Ok::<_, std::convert::Infallible>(Named(e)))
             .unwrap_or_else(|e| match e {})
     }
 }

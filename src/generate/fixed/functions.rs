@@ -1,0 +1,241 @@
+//! The fixed-base robot's generated functions: the costed forms of C, g, τ, C q̇ and ∂τ with the
+//! cheapest chosen, and the table of every function with its arguments, shape and rustdoc, in
+//! the file's order.
+
+use super::{DynamicsForms, Kinematics};
+use crate::dynamics::base::LinearModel;
+use crate::dynamics::Options;
+use crate::expr::Expr;
+use crate::generate::spec::{Planned, Spec};
+use crate::generate::{cheapest, flat_rows, Builder, Candidate};
+use crate::model::Robot;
+use denavit_codegen::{Function, Output};
+
+/// The costed outputs, each in its cheapest form with the rustdoc of that form.
+pub(super) struct Chosen {
+    coriolis: Function,
+    gravity: Function,
+    tau: Function,
+    coriolis_vector: Function,
+    dtau: Function,
+}
+
+/// The forms of C, g, τ, C q̇ (three each: the third on the base parameters' bodies) and ∂τ
+/// costed, the cheapest chosen.
+pub(super) fn choose(
+    b: &mut Builder,
+    forms: &DynamicsForms,
+    [gravity, tau, coriolis_times_qd]: [&[Vec<Expr>]; 3],
+    n: usize,
+) -> Chosen {
+    let mut candidates: Vec<Candidate> = forms
+        .coriolis
+        .iter()
+        .map(|c| Candidate::scalar(b, c))
+        .collect();
+    if let Some(l) = &forms.coriolis_lanes {
+        candidates.push(l.nodes(b, n));
+    }
+    let (which, chosen) = cheapest(b, candidates);
+    let coriolis = Function {
+        name: "coriolis_matrix".into(),
+        doc: coriolis_doc(which),
+        args: vec!["q", "qd"],
+        output: Output::Matrix {
+            rows: n,
+            cols: n,
+            entries: chosen.ids,
+            symmetric: false,
+        },
+        private: false,
+        lanes: chosen.lanes,
+    };
+    let mut pick = |v: &[Vec<Expr>], name: &str, doc: &str, args: Vec<&'static str>| {
+        let candidates = v.iter().map(|c| Candidate::scalar(b, c)).collect();
+        let (which, chosen) = cheapest(b, candidates);
+        Function {
+            name: name.into(),
+            doc: format!("{doc}{}", on_base_bodies(which)),
+            args,
+            output: Output::Vector(chosen.ids),
+            private: false,
+            lanes: None,
+        }
+    };
+    let gravity = pick(gravity, "gravity", GRAVITY_DOC, vec!["q"]);
+    let tau = pick(tau, "inverse_dynamics", TAU_DOC, vec!["q", "qd", "qdd"]);
+    let coriolis_vector = pick(
+        coriolis_times_qd,
+        "coriolis_vector",
+        CORIOLIS_VECTOR_DOC,
+        vec!["q", "qd"],
+    );
+    let mut candidates = vec![Candidate::scalar(b, &forms.dtau)];
+    candidates.extend(forms.dtau_with_c.iter().map(|d| Candidate::scalar(b, d)));
+    let (which, chosen) = cheapest(b, candidates);
+    let how = match which {
+        0 => "by differentiation of the Newton–Euler expression graph",
+        _ => "∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
+    };
+    let dtau = Function {
+        name: "__inverse_dynamics_derivatives".into(),
+        doc: format!("[∂τ/∂q | ∂τ/∂q̇], {n} × {}, {how}.", 2 * n),
+        args: vec!["q", "qd", "qdd"],
+        output: Output::Matrix {
+            rows: n,
+            cols: 2 * n,
+            entries: chosen.ids,
+            symmetric: false,
+        },
+        private: true,
+        lanes: None,
+    };
+    Chosen {
+        coriolis,
+        gravity,
+        tau,
+        coriolis_vector,
+        dtau,
+    }
+}
+
+const GRAVITY_DOC: &str = "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).";
+const TAU_DOC: &str = "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).";
+const CORIOLIS_VECTOR_DOC: &str = "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).";
+
+/// The rustdoc of C's form `which` (closed form, recursive, recursive in vector lanes).
+fn coriolis_doc(which: usize) -> String {
+    let christoffel = "The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:\nc_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames";
+    match which {
+        0 => "The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:\nC = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).".to_string(),
+        1 => format!("{christoffel})."),
+        _ => format!("{christoffel},\nthe wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,\ntwo SSE2 registers on other x86-64, a [f64; 4] elsewhere)."),
+    }
+}
+
+/// Said of g, τ or C q̇ when the form chosen (the third) is on the base parameters' bodies.
+fn on_base_bodies(which: usize) -> &'static str {
+    match which {
+        2 => "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed).",
+        _ => "",
+    }
+}
+
+/// The generated functions in the file's order.
+pub(super) fn table(
+    robot: &Robot,
+    forms: &DynamicsForms,
+    linear: &LinearModel,
+    pi: Vec<Expr>,
+    tau_base: Vec<Expr>,
+    k: &Kinematics,
+    chosen: Chosen,
+) -> Vec<Planned> {
+    let n = robot.dof();
+    let p = pi.len();
+    let slotine_li =
+        crate::dynamics::slotine_li::slotine_li_regressor(robot, linear, Options::default());
+    let mut table: Vec<Planned> = vec![
+        Spec::rows(
+            "mass_matrix",
+            format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6)."),
+            vec!["q"],
+            &forms.mass_matrix,
+        ).symmetric().into(),
+        chosen.gravity.into(),
+        chosen.tau.into(),
+        Spec::vector(
+            "inverse_dynamics_base",
+            format!("The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, {p} of them),\nby the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard\nparameter carries its base parameters and the regrouped ones are zero."),
+            vec!["pi", "q", "qd", "qdd"],
+            tau_base,
+        ).into(),
+        Spec::matrix(
+            "regressor",
+            format!("The regressor Y(q, q̇, q̈), {n} × {p}, with τ = Y·Π for the base parameters Π\n({}).", linear.names.join(", ")),
+            vec!["q", "qd", "qdd"],
+            (n, p),
+            flat_rows(&linear.regressor),
+        ).into(),
+        Spec::vector(
+            "base_parameters",
+            format!("The {p} base parameters Π, so that regressor(q, q̇, q̈)·Π = inverse_dynamics(q, q̇, q̈)."),
+            vec![],
+            pi,
+        ).into(),
+        Spec::matrix(
+            "end_effector_pose",
+            "The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).".into(),
+            vec!["q"],
+            (4, 4),
+            k.pose.clone(),
+        ).into(),
+        Spec::matrix(
+            "jacobian",
+            format!("The end-effector geometric Jacobian in the base frame, 6 × {n}, rows [linear; angular]."),
+            vec!["q"],
+            (6, n),
+            k.jacobian.clone(),
+        ).into(),
+        chosen.coriolis.into(),
+        chosen.dtau.into(),
+        chosen.coriolis_vector.into(),
+        Spec::matrix(
+            "regressor_slotine_li",
+            format!("The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), {n} × {p}, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)\nfor the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:\nthe adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈)."),
+            vec!["q", "qd", "qd_r", "qdd_r"],
+            (n, p),
+            flat_rows(&slotine_li),
+        ).into(),
+        Spec::vector(
+            "kinetic_energy_regressor",
+            format!("The kinetic energy's regressor y_T(q, q̇) ({p} entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of\n`regressor` (energy-based identification: the power balance needs no accelerations)."),
+            vec!["q", "qd"],
+            crate::dynamics::energy::kinetic_energy_regressor(robot, linear),
+        ).into(),
+        Spec::vector(
+            "potential_energy_regressor",
+            format!("The potential energy's regressor y_U(q) ({p} entries): U = y_U·Π + U₀ for the base parameters Π of\n`regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the\nmodel does not see (a link's height on a vertical first axis), so only differences of U are given."),
+            vec!["q"],
+            crate::dynamics::energy::potential_energy_regressor(robot, linear),
+        ).into(),
+        Spec::vector(
+            "__kinetic_energy",
+            "T = ½ q̇ᵀB(q)q̇.".into(),
+            vec!["q", "qd"],
+            vec![k.kinetic],
+        ).private().into(),
+        Spec::vector(
+            "__potential_energy",
+            "U = −Σ_i m_i g₀ᵀ p_ci.".into(),
+            vec!["q"],
+            vec![k.potential],
+        ).private().into(),
+    ];
+    for (i, (pose, jac)) in k.leaf_kinematics.iter().enumerate() {
+        let frame = &k.leaves[i].name;
+        table.push(
+            Spec::matrix(
+                &format!("__link_pose_{i}"),
+                format!("The pose of frame `{frame}` (see `link_pose`)."),
+                vec!["q"],
+                (4, 4),
+                pose.clone(),
+            )
+            .private()
+            .into(),
+        );
+        table.push(
+            Spec::matrix(
+                &format!("__link_jacobian_{i}"),
+                format!("The Jacobian of frame `{frame}` (see `link_jacobian`)."),
+                vec!["q"],
+                (6, n),
+                jac.clone(),
+            )
+            .private()
+            .into(),
+        );
+    }
+    table
+}
