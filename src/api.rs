@@ -100,8 +100,7 @@ impl Robot {
     /// ```
     pub fn dynamics(&self) -> Result<Model, Error> {
         let options = Options::default();
-        let linear = LinearModel::derive(self, options, Parameterisation::File)
-            .map_err(|reason| Error::BaseParameters { reason })?;
+        let linear = LinearModel::derive(self, options, Parameterisation::File)?;
         Ok(Model {
             robot: self.clone(),
             derived: Dynamics::derive(self, options),
@@ -321,7 +320,6 @@ pub fn generate(robot: &Robot, options: &GenerateOptions) -> Result<String, Erro
         .struct_name
         .clone()
         .unwrap_or_else(|| struct_name(&robot.name));
-    let (text, _) = generate_source(robot, &name, options.parameters, &options.header)
-        .map_err(|reason| Error::Generation { reason })?;
+    let (text, _) = generate_source(robot, &name, options.parameters, &options.header)?;
     Ok(text)
 }

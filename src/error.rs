@@ -27,9 +27,9 @@ pub enum Error {
     /// A value that is not a finite number (NaN or infinity) given for a state or a symbol.
     #[error("{what} is not a finite number: {value}")]
     NotFinite { what: String, value: f64 },
-    /// The base parameters could not be found exactly (the reason says which step failed).
-    #[error("base parameters: {reason}")]
-    BaseParameters { reason: String },
+    /// The base parameters could not be found (the error says which step failed).
+    #[error("base parameters: {0}")]
+    BaseParameters(#[from] crate::dynamics::base::BaseParameterError),
     /// A generated file could not be written.
     #[error("{path}: cannot write: {reason}")]
     Write { path: String, reason: String },
@@ -37,8 +37,8 @@ pub enum Error {
     #[error("OUT_DIR is not set: call compile() from build.rs or give out()")]
     NoOutputDirectory,
     /// The code generator refused the model.
-    #[error("code generation: {reason}")]
-    Generation { reason: String },
+    #[error("code generation: {0}")]
+    Generation(#[from] crate::generate::GenerateError),
 }
 
 impl From<ModelError> for Error {

@@ -3,7 +3,7 @@
 //! several forms of which the one with the fewest instructions is generated (`cheapest`); the
 //! table of functions (`spec.rs`) is lowered into denavit-codegen's graph (`builder.rs`).
 
-use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::base::{BaseParameterError, LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::Options;
 use crate::expr::{Expr, Symbol};
@@ -24,12 +24,25 @@ pub fn struct_name(robot_name: &str) -> String {
     denavit_codegen::camel_case(robot_name, "Robot")
 }
 
+/// Why a robot's code was not generated.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    #[error("base parameters: {0}")]
+    BaseParameters(#[from] BaseParameterError),
+    /// A constant of the model that no f64 holds (an exact product of large literals).
+    #[error("a constant of the model of {robot} is beyond the range of f64 ({value}): its generated code would not compile; check the robot's values")]
+    BeyondF64 { robot: String, value: f64 },
+    /// The emitted tokens did not parse as a file (a bug of the emitter).
+    #[error("{0}")]
+    Emit(String),
+}
+
 /// The robot's generated code, before formatting.
 pub fn robot_code(
     robot: &Robot,
     name: &str,
     parameterisation: Parameterisation,
-) -> Result<RobotCode, String> {
+) -> Result<RobotCode, GenerateError> {
     match robot.floating {
         Some(_) => floating::floating_robot_code(robot, name, parameterisation),
         None => fixed::robot_code(robot, name, parameterisation),
@@ -116,9 +129,9 @@ pub fn generate_source(
     name: &str,
     parameterisation: Parameterisation,
     header: &str,
-) -> Result<(String, Vec<(String, Stats)>), String> {
+) -> Result<(String, Vec<(String, Stats)>), GenerateError> {
     let mut code = robot_code(robot, name, parameterisation)?;
-    let text = generate_file(&mut code, header)?;
+    let text = generate_file(&mut code, header).map_err(GenerateError::Emit)?;
     Ok((text, code.stats))
 }
 
@@ -127,7 +140,7 @@ pub fn generate_robot_tokens(
     robot: &Robot,
     name: &str,
     parameterisation: Parameterisation,
-) -> Result<proc_macro2::TokenStream, String> {
+) -> Result<proc_macro2::TokenStream, GenerateError> {
     let mut code = robot_code(robot, name, parameterisation)?;
     Ok(generate_tokens(&mut code))
 }
@@ -138,7 +151,7 @@ pub fn generate_impl_tokens(
     robot: &Robot,
     name: &str,
     parameterisation: Parameterisation,
-) -> Result<(proc_macro2::TokenStream, Vec<String>), String> {
+) -> Result<(proc_macro2::TokenStream, Vec<String>), GenerateError> {
     let mut code = robot_code(robot, name, parameterisation)?;
     Ok((impl_tokens(&mut code), code.fields.clone()))
 }

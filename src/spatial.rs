@@ -1,7 +1,15 @@
-//! Small fixed-size linear algebra over any [`Scalar`]: 3-vectors, 3×3 matrices, rigid transforms.
+//! Small fixed-size linear algebra over any [`Scalar`]: 3-vectors, 3×3 matrices, rigid transforms;
+//! and the spatial layer on them: motion and force vectors in one order (`motion`), and a body's
+//! spatial inertia (`inertia`).
 //!
 //! Zeros are skipped when multiplying, which keeps symbolic results small (DH tables are full of
 //! exact zeros and ones).
+
+pub mod inertia;
+pub mod motion;
+
+pub use inertia::LinkInertia;
+pub use motion::Spatial;
 
 use crate::scalar::Scalar;
 

@@ -183,3 +183,38 @@ fn generate_is_the_command_lines_code() {
     let golden = std::fs::read_to_string(root().join("tests/generated/pr_arm.rs")).expect("golden");
     assert_eq!(code, golden);
 }
+
+#[test]
+fn errors_of_the_derivation_are_typed() {
+    use denavit::dynamics::base::BaseParameterError;
+    use denavit::generate::GenerateError;
+    use denavit::linalg::relations::RelationError;
+    // A mass that no f64 holds (the readers refuse one; a robot built in code can have it): its
+    // base parameters' exact rationals outgrow the primes, and the error says so as data, through
+    // every layer.
+    let mut robot = Robot::from_file(root().join("examples/pr_arm.toml")).expect("reads");
+    robot.joints[1].link.mass = e("10^400");
+    let error = denavit::generate(&robot, &GenerateOptions::default()).expect_err("refused");
+    assert!(
+        matches!(
+            &error,
+            Error::Generation(GenerateError::BaseParameters(
+                BaseParameterError::Regrouping(RelationError::Unsettled { primes: 24 })
+            ))
+        ),
+        "{error:?}"
+    );
+    assert!(
+        error.to_string().contains("did not settle over 24 primes"),
+        "{error}"
+    );
+    // The front door's `dynamics` the same, without the generator's layer.
+    let error = robot.dynamics().err().expect("refused");
+    assert!(
+        matches!(
+            &error,
+            Error::BaseParameters(BaseParameterError::Regrouping(_))
+        ),
+        "{error:?}"
+    );
+}

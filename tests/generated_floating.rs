@@ -15,7 +15,8 @@ mod floating_arm {
     include!("generated/floating_arm.rs");
 }
 
-use denavit::dynamics::newton_euler::{forward, mass_matrix_crba, BaseState, State};
+use denavit::dynamics::crba::mass_matrix_crba;
+use denavit::dynamics::newton_euler::{forward, BaseState, State};
 use denavit::dynamics::{inverse_dynamics, Terms};
 use denavit::kinematics::{forward_kinematics, world_from_base};
 use denavit::model::urdf::{parse_urdf, UrdfOptions};

@@ -203,7 +203,7 @@ proptest! {
     /// The composite rigid body algorithm gives the Lagrange B exactly.
     #[test]
     fn crba_equals_lagrange_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::dynamics::newton_euler::{mass_matrix_crba, State};
+        use denavit::dynamics::{crba::mass_matrix_crba, newton_euler::State};
         use denavit::scalar::Trig;
         let robot = random_robot(seed, 3, symbolic);
         let d = Dynamics::derive(&robot, Options::default());
@@ -395,7 +395,7 @@ proptest! {
     #[test]
     fn coriolis_from_crba_derivatives_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
         use denavit::dynamics::lagrange::coriolis_from_derivatives;
-        use denavit::dynamics::newton_euler::mass_matrix_crba;
+        use denavit::dynamics::crba::mass_matrix_crba;
         check_exact_coriolis(seed, symbolic, |robot, x| {
             let n = robot.dof();
             let zero = vec![Expr::zero(); n];

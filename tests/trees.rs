@@ -9,7 +9,7 @@ mod support;
 
 use denavit::dynamics::base::{LinearModel, Parameterisation};
 use denavit::dynamics::coriolis::coriolis_matrix;
-use denavit::dynamics::newton_euler::{mass_matrix_crba, State};
+use denavit::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use denavit::dynamics::{state_values, Dynamics, Options};
 use denavit::error::ModelErrorKind;
 use denavit::expr::{Evaluator, Expr, Normalizer, Symbol};

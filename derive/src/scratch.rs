@@ -30,6 +30,7 @@ pub fn file_tokens(
         let robot = parse_source_with(source, file, floating_base).map_err(|e| e.to_string())?;
         denavit::generate::generate_robot_tokens(&robot, struct_name, parameters)
             .map(|code| code.to_string())
+            .map_err(|e| e.to_string())
     })?;
     tokens(&text)
 }
@@ -51,6 +52,7 @@ pub fn impl_tokens(
     let generate = |r: InlineRobot| {
         let robot = Robot::from_dh(&r.name, r.convention, r.gravity, r.rows);
         denavit::generate::generate_impl_tokens(&robot, struct_name, parameters)
+            .map_err(|e| e.to_string())
     };
     let (shapes, exprs) = flatten(&robot);
     let texts: Vec<String> = exprs.iter().map(|e| e.to_string()).collect();

@@ -55,7 +55,7 @@ pub fn run(
     };
     let needs_linear = [Quantity::Y, Quantity::SlotineLi, Quantity::Energy];
     let linear = if needs_linear.iter().any(|q| only.contains(q)) {
-        let l = LinearModel::derive(&file_robot, options, parameters)?;
+        let l = LinearModel::derive(&file_robot, options, parameters).map_err(|e| e.to_string())?;
         Some(
             l.normal_form_within(max_terms)
                 .map_err(|_| too_large("regressor"))?,

@@ -88,7 +88,8 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
     };
     let d = Dynamics::derive(&robot, options);
     let m = d.eval(&values).map_err(|u| u.to_string())?;
-    let linear = LinearModel::derive(&robot, options, parameterisation(p))?;
+    let linear =
+        LinearModel::derive(&robot, options, parameterisation(p)).map_err(|e| e.to_string())?;
     let mut ev = Evaluator::new(values.iter().copied());
     let regressor = eval_matrix(&mut ev, &linear.regressor)?;
     let parameters = linear

@@ -111,7 +111,8 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
     let required = crate::dynamics::base::kinematic_symbols(&robot);
     let values = super::eval::symbol_values_requiring(&robot, &args.set, &required)?;
     let options = Options::default();
-    let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))?;
+    let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))
+        .map_err(|e| e.to_string())?;
     let found = excite(
         &robot,
         &linear,

@@ -38,6 +38,7 @@ fn source(
         parameterisation(p),
         &header,
     )
+    .map_err(|e| e.to_string())
 }
 
 pub fn run(path: &super::RobotInput, output: &Path, p: Parameters) -> Result<String, String> {

@@ -50,7 +50,8 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
     let required = crate::dynamics::base::kinematic_symbols(&robot);
     let values = super::eval::symbol_values_requiring(&robot, &args.set, &required)?;
     let options = Options::default();
-    let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))?;
+    let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))
+        .map_err(|e| e.to_string())?;
     let y = stacked_regressor(&robot, &linear, &values, options, &samples)?;
     let estimate =
         least_squares(&y, &samples.tau, args.weighted).map_err(|e| format!("{name}: {e}"))?;

@@ -11,13 +11,13 @@
 
 use super::newton_euler::Split;
 use super::numeric_grouping::numeric_dependencies;
-pub use super::numeric_grouping::{Grouping, NUMERIC_GROUPING_NOTE};
+pub use super::numeric_grouping::{Grouping, NumericGroupingError, NUMERIC_GROUPING_NOTE};
 use super::regressor::{standard_parameters, standard_regressor, Param};
 use super::Options;
 use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
-use crate::linalg::modular::{Fp, ModEvaluator, ModPoint};
+use crate::linalg::modular::{Fp, ModError, ModEvaluator, ModPoint};
 use crate::linalg::relations::{
-    find_dependencies, find_dependencies_within, Constants, Rng, MAX_POINTS,
+    find_dependencies, find_dependencies_within, Constants, RelationError, Rng, MAX_POINTS,
 };
 use crate::model::{friction_exprs, inertial_exprs, Robot};
 use crate::scalar::Trig;
@@ -133,17 +133,9 @@ fn sample_standard(
     options: Options,
     point: &ModPoint,
     rng: &mut Rng,
-) -> Result<Vec<Vec<Fp>>, String> {
-    if geometry.has_mimic() {
-        // The angles drawn are independent; a mimic joint's is a function of another's.
-        return Err(
-            "mimic joints couple the angles, which the exact sampling draws independently".into(),
-        );
-    }
+) -> Result<Vec<Vec<Fp>>, ModError> {
     let mut ev = ModEvaluator::new(point);
-    let chain = geometry
-        .instance_with(|e| ev.eval(e))
-        .map_err(|e| format!("cannot sample the regressor exactly: {e}"))?;
+    let chain = geometry.instance_with(|e| ev.eval(e))?;
     let (n, nq) = (geometry.dof(), geometry.nq());
     let states = (params.len() + 4).div_ceil(n) + 2;
     let mut rows = Vec::with_capacity(states * n);
@@ -164,12 +156,35 @@ fn sample_standard(
     Ok(rows)
 }
 
+/// Why the exact grouping of the standard parameters was not found.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ExactGroupingError {
+    #[error("mimic joints couple the angles, which the exact sampling draws independently")]
+    MimicJoints,
+    #[error(transparent)]
+    Relations(RelationError),
+}
+
+/// Why the base parameters were not found.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum BaseParameterError {
+    /// Neither grouping could be made: the exact one's reason, then the numeric one's.
+    #[error("{exact}; {numeric}")]
+    NoGrouping {
+        exact: ExactGroupingError,
+        numeric: NumericGroupingError,
+    },
+    /// The base parameters' monomials could not be reduced exactly.
+    #[error("cannot group the parameters exactly: {0}")]
+    Regrouping(RelationError),
+}
+
 impl LinearModel {
     pub fn derive(
         robot: &Robot,
         options: Options,
         parameterisation: Parameterisation,
-    ) -> Result<LinearModel, String> {
+    ) -> Result<LinearModel, BaseParameterError> {
         let n = robot.dof();
         let chain = robot.instance();
         let mut params = standard_parameters(robot);
@@ -194,14 +209,25 @@ impl LinearModel {
         } else {
             MAX_POINTS
         };
-        let exact = find_dependencies_within(params.len(), &kinematic, 1, budget, |p, rng| {
-            sample_standard(&geometry, &params, options, p, rng)
-        });
+        // The angles drawn are independent; a mimic joint's is a function of another's.
+        let exact = if geometry.has_mimic() {
+            Err(ExactGroupingError::MimicJoints)
+        } else {
+            find_dependencies_within(params.len(), &kinematic, 1, budget, |p, rng| {
+                sample_standard(&geometry, &params, options, p, rng)
+            })
+            .map_err(ExactGroupingError::Relations)
+        };
         let (deps, grouping) = match exact {
             Ok(deps) => (deps, Grouping::Exact),
             Err(closed_form) => match numeric_dependencies(&geometry, &params, options) {
                 Ok(deps) => (deps, Grouping::Numeric),
-                Err(numeric) => return Err(format!("{closed_form}; {numeric}")),
+                Err(numeric) => {
+                    return Err(BaseParameterError::NoGrouping {
+                        exact: closed_form,
+                        numeric,
+                    })
+                }
             },
         };
         let mut pi: Vec<Vec<(Expr, Expr)>> = deps
@@ -283,16 +309,10 @@ impl LinearModel {
             let mut ev = ModEvaluator::new(p);
             matrix
                 .iter()
-                .map(|row| {
-                    row.iter()
-                        .map(|e| {
-                            ev.eval(*e)
-                                .map_err(|e| format!("cannot group the parameters exactly: {e}"))
-                        })
-                        .collect()
-                })
+                .map(|row| row.iter().map(|e| ev.eval(*e)).collect())
                 .collect()
-        })?;
+        })
+        .map_err(BaseParameterError::Regrouping)?;
         let mut parameters: Vec<Vec<Expr>> =
             reduced.pivots.iter().map(|&p| vec![monomials[p]]).collect();
         for (d, terms) in &reduced.relations {

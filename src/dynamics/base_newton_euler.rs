@@ -8,8 +8,9 @@ use super::base::LinearModel;
 use super::regressor::BASE_BODY;
 use super::{tau_with, Options};
 use crate::expr::Expr;
-use crate::model::instance::{Drive, LinkInertia};
+use crate::model::instance::Drive;
 use crate::model::Robot;
+use crate::spatial::LinkInertia;
 
 /// The bodies of the customised algorithm: each link's (and a floating base's) standard
 /// parameters replaced by the base parameters `pi` they carry, zero for the regrouped ones; and

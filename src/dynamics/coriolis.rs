@@ -19,12 +19,13 @@
 //! library, and the generated code's C where it takes fewer operations than the closed form
 //! ½(Ḃ + P − Pᵀ) (`generate.rs`, with its carried quantities named: the Panda, not the Puma 560).
 
-use super::newton_euler::{add_inertia, force_to_parent, inertia_to_parent, State};
+use super::newton_euler::State;
 use crate::kinematics::joint_motion;
-use crate::model::instance::{Instance, LinkInertia};
+use crate::model::instance::Instance;
 use crate::model::JointType;
 use crate::scalar::Scalar;
-use crate::spatial::{add3, cross, dot, mat_t_vec, mat_vec, scale3, zero3, Transform, V3};
+use crate::spatial::motion::{add6, force_cross, force_to_parent, motion_cross, motion_to_child};
+use crate::spatial::{dot, zero3, LinkInertia, Spatial, Transform, V3};
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A value and its time derivative.
@@ -119,52 +120,8 @@ impl<S: Scalar> Scalar for Dual<S> {
     }
 }
 
-/// A spatial motion (ω, v at the frame origin) or force (n about the origin, f).
-pub(crate) type Spatial<S> = (V3<S>, V3<S>);
-
-/// A motion through a fixed transform parent_from_child: (Rᵀω, Rᵀ(v + ω × p)).
-fn motion_to_child<S: Scalar>(t: &Transform<S>, m: &Spatial<S>) -> Spatial<S> {
-    let v = add3(&m.1, &cross(&m.0, &t.pos));
-    (mat_t_vec(&t.rot, &m.0), mat_t_vec(&t.rot, &v))
-}
-
-/// (ω, v) × (w, u) = (ω × w, ω × u + v × w).
-fn motion_cross<S: Scalar>(a: &Spatial<S>, b: &Spatial<S>) -> Spatial<S> {
-    (
-        cross(&a.0, &b.0),
-        add3(&cross(&a.0, &b.1), &cross(&a.1, &b.0)),
-    )
-}
-
-/// (ω, v) ×* (n, f) = (ω × n + v × f, ω × f).
-fn force_cross<S: Scalar>(a: &Spatial<S>, f: &Spatial<S>) -> Spatial<S> {
-    (
-        add3(&cross(&a.0, &f.0), &cross(&a.1, &f.1)),
-        cross(&a.0, &f.1),
-    )
-}
-
-/// The spatial inertia (m, h, I_O) applied to the motion (w, u): (I_O w + h × u, m u + w × h).
-fn apply<S: Scalar>(l: &LinkInertia<S>, m: &Spatial<S>) -> Spatial<S> {
-    let h = &l.first_moment;
-    (
-        add3(&mat_vec(&l.inertia, &m.0), &cross(h, &m.1)),
-        add3(&scale3(&l.mass, &m.1), &cross(&m.0, h)),
-    )
-}
-
-fn add6<S: Scalar>(a: &Spatial<S>, b: &Spatial<S>) -> Spatial<S> {
-    (add3(&a.0, &b.0), add3(&a.1, &b.1))
-}
-
 fn ez<S: Scalar>() -> V3<S> {
     [S::zero(), S::zero(), S::one()]
-}
-
-/// The wrench (n, f) carried through a fixed transform parent_from_child.
-fn wrench_to_parent<S: Scalar>(t: &Transform<S>, w: &Spatial<S>) -> Spatial<S> {
-    let (f, n) = force_to_parent(t, &w.1, &w.0);
-    (n, f)
 }
 
 /// A body's inertia (m, h, I_O) through the rotation about z by (c, s), child → parent, with
@@ -218,7 +175,7 @@ fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkIne
         first_moment: y.first_moment.clone().map(|c| d(&c)),
         inertia: y.inertia.clone().map(|r| r.map(|c| d(&c))),
     };
-    let m = inertia_to_parent(&t, &yd);
+    let m = yd.to_parent(&t);
     LinkInertia {
         mass: S::zero(),
         first_moment: m.first_moment.map(|c| c.du),
@@ -297,8 +254,8 @@ impl<S: Scalar> Setup<S> {
             rot: t.rot.clone().map(|r| r.map(|e| lift(&e))),
             pos: t.pos.clone().map(|e| lift(&e)),
         };
-        let moved = bind6(wrench_to_parent(&lift_t(&self.motions[k]), w));
-        bind6(wrench_to_parent(&lift_t(&self.fixed[k]), &moved))
+        let moved = bind6(force_to_parent(&lift_t(&self.motions[k]), w));
+        bind6(force_to_parent(&lift_t(&self.fixed[k]), &moved))
     }
 
     /// A scalar wrench from joint frame k to its parent's, each component bound after each
@@ -362,9 +319,9 @@ impl<S: Scalar> Setup<S> {
         };
         // A wrench from joint frame k to its parent's.
         let to_parent = |k: usize, w: &Spatial<S>| {
-            bind6(wrench_to_parent(
+            bind6(force_to_parent(
                 &fixed[k],
-                &bind6(wrench_to_parent(&motions[k], w)),
+                &bind6(force_to_parent(&motions[k], w)),
             ))
         };
         // Per revolute joint: c², cs and 2c² − 1 for the inertia's rotation.
@@ -384,9 +341,9 @@ impl<S: Scalar> Setup<S> {
         let inertia_up = |k: usize, l: &LinkInertia<S>| {
             let moved = match chain.joints[k].kind {
                 JointType::Revolute => inertia_through_rot_z(&x.trig[k], &double[k], l, bind),
-                JointType::Prismatic => inertia_to_parent(&motions[k], l),
+                JointType::Prismatic => l.to_parent(&motions[k]),
             };
-            inertia_to_parent(&fixed[k], &bind_inertia(moved))
+            bind_inertia(moved).to_parent(&fixed[k])
         };
         // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
         let hqd: Vec<S> = x.qd.iter().map(|e| bind(&e.half())).collect();
@@ -405,23 +362,23 @@ impl<S: Scalar> Setup<S> {
         let links: Vec<LinkInertia<S>> = chain
             .joints
             .iter()
-            .map(|j| inertia_to_parent(&j.after, &j.link_inertia()))
+            .map(|j| j.link_inertia().to_parent(&j.after))
             .collect();
         let mut composite = links.clone();
         let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| LinkInertia::zero()).collect();
         for j in (0..n).rev() {
             let Some(p) = chain.parent(j) else { continue };
             let rate = joint_rate(chain.joints[j].kind, &composite[j], &hqd[j]);
-            let dj = add_inertia(&derivative[j], &rate);
+            let dj = derivative[j].add(&rate);
             let moved = inertia_up(j, &composite[j]);
-            composite[p] = bind_inertia(add_inertia(&composite[p], &moved));
+            composite[p] = bind_inertia(composite[p].add(&moved));
             let moved = inertia_up(j, &dj);
-            derivative[p] = bind_inertia(add_inertia(&derivative[p], &moved));
+            derivative[p] = bind_inertia(derivative[p].add(&moved));
         }
         let children = chain.children();
         let mut momentum: Vec<Spatial<S>> = vec![(zero3(), zero3()); n];
         for i in (0..n).rev() {
-            let mut h = apply(&links[i], &vel[i]);
+            let mut h = links[i].apply(&vel[i]);
             for &c in &children[i] {
                 h = add6(&h, &to_parent(c, &momentum[c]));
             }
@@ -442,10 +399,10 @@ impl<S: Scalar> Setup<S> {
         let wrenches = (0..n)
             .map(|i| {
                 let s = axis(i);
-                let xi = apply(&composite[i], &s);
-                let xdot = add6(&force_cross(&vel[i], &xi), &apply(&derivative[i], &s));
+                let xi = composite[i].apply(&s);
+                let xdot = add6(&force_cross(&vel[i], &xi), &derivative[i].apply(&s));
                 let g = add6(
-                    &apply(&composite[i], &sdot[i]),
+                    &composite[i].apply(&sdot[i]),
                     &force_cross(&s, &momentum[i]),
                 );
                 let (xdot, g) = (bind6(xdot), bind6(g));

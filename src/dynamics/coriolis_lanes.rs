@@ -10,10 +10,11 @@
 //! ([`LaneProgram`]) is built by the same generic transport code as the scalar recursion, on the
 //! [`Lane`] scalar, and [`LaneProgram::evaluate`] runs it on any scalar (the tests' oracle).
 
-use super::coriolis::{Setup, Spatial};
+use super::coriolis::Setup;
 use super::newton_euler::State;
 use crate::model::instance::Instance;
 use crate::scalar::Scalar;
+use crate::spatial::Spatial;
 use std::cell::RefCell;
 use std::ops::{Add, Mul, Neg, Sub};
 

@@ -14,7 +14,10 @@
 //! are X and −Xᵀ for X = Eᵀ(v_b ×*)B_b· (as (v×)ᵀ = −(v×*)) and (p ×̄*) is skew, so C_B is
 //! skew-symmetric, and Ḃ − 2C = (Ḃ − 2C_J) − 2C_B is skew as for a fixed base.
 
-use super::newton_euler::{inverse_dynamics, mass_matrix_crba, State, Terms};
+use super::{
+    crba::mass_matrix_crba,
+    newton_euler::{inverse_dynamics, State, Terms},
+};
 use super::{Dynamics, Options};
 use crate::expr::{Derivative, Expr, Rational, Symbol};
 use crate::model::Robot;

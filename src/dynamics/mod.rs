@@ -7,6 +7,7 @@ pub mod base;
 pub mod base_newton_euler;
 pub mod coriolis;
 pub mod coriolis_lanes;
+pub mod crba;
 pub mod energy;
 pub mod floating;
 pub mod lagrange;
@@ -236,9 +237,9 @@ pub struct TooLarge {
 /// terms the velocities are zero in the recursion, but friction still sees q̇.
 pub(crate) fn tau_with(
     robot: &Robot,
-    links: &[crate::model::instance::LinkInertia<Expr>],
+    links: &[crate::spatial::LinkInertia<Expr>],
     drives: &[crate::model::instance::Drive<Expr>],
-    base: Option<crate::model::instance::LinkInertia<Expr>>,
+    base: Option<crate::spatial::LinkInertia<Expr>>,
     options: Options,
 ) -> Vec<Expr> {
     let sym =

@@ -16,10 +16,13 @@
 //! more entries of τ, first (force, then torque, base frame), as Pinocchio's free flyer.
 
 use crate::kinematics::joint_motion;
-use crate::model::instance::{Drive, Instance, LinkInertia};
+use crate::model::instance::{Drive, Instance};
 use crate::model::JointType;
 use crate::scalar::{Scalar, Trig};
-use crate::spatial::{add3, cross, mat_t_vec, mat_vec, scale3, zero3, Transform, V3};
+use crate::spatial::motion::{add6, force_to_parent};
+use crate::spatial::{
+    add3, cross, mat_t_vec, mat_vec, scale3, zero3, LinkInertia, Spatial, Transform, V3,
+};
 
 /// Which terms of the model to include.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -179,13 +182,6 @@ fn through_joint<S: Scalar>(
     }
 }
 
-/// (f, n) at the child frame origin, expressed in the parent frame at its origin.
-pub(crate) fn force_to_parent<S: Scalar>(t: &Transform<S>, f: &V3<S>, n: &V3<S>) -> (V3<S>, V3<S>) {
-    let fp = mat_vec(&t.rot, f);
-    let np = add3(&mat_vec(&t.rot, n), &cross(&t.pos, &fp));
-    (fp, np)
-}
-
 /// The base frame's motion: at rest for a fixed base, the free flyer's for a floating one
 /// (ω, ω̇ and the origin's acceleration v̇ + ω × v, in base axes); gravity enters as the base
 /// accelerating by −g₀.
@@ -224,8 +220,8 @@ pub fn forward<S: Scalar>(chain: &Instance<S>, x: &State<S>, gravity: bool) -> V
     out
 }
 
-/// The inertial wrench (F, N_O) of a link, at its origin and in its axes.
-pub fn link_wrench<S: Scalar>(p: &LinkInertia<S>, m: &Motion<S>) -> (V3<S>, V3<S>) {
+/// The inertial wrench (N_O, F) of a link, at its origin and in its axes.
+pub fn link_wrench<S: Scalar>(p: &LinkInertia<S>, m: &Motion<S>) -> Spatial<S> {
     let h = &p.first_moment;
     let f = add3(
         &add3(&scale3(&p.mass, &m.a), &cross(&m.dw, h)),
@@ -238,27 +234,25 @@ pub fn link_wrench<S: Scalar>(p: &LinkInertia<S>, m: &Motion<S>) -> (V3<S>, V3<S
         ),
         &cross(h, &m.a),
     );
-    (f, n)
+    (n, f)
 }
 
-/// Carries a wrench at link i's origin back through joint i: returns τ_i's rigid part and the
-/// wrench at the parent link's origin.
+/// Carries a wrench (n, f) at link i's origin back through joint i: returns τ_i's rigid part and
+/// the wrench at the parent link's origin.
 pub fn through_joint_back<S: Scalar>(
     chain: &Instance<S>,
     i: usize,
     x: &State<S>,
-    f: &V3<S>,
-    n: &V3<S>,
-) -> (S, V3<S>, V3<S>) {
+    w: &Spatial<S>,
+) -> (S, Spatial<S>) {
     let j = &chain.joints[i];
-    let (f1, n1) = force_to_parent(&j.after, f, n);
+    let w1 = force_to_parent(&j.after, w);
     let tau = match j.kind {
-        JointType::Revolute => n1[2].clone(),
-        JointType::Prismatic => f1[2].clone(),
+        JointType::Revolute => w1.0[2].clone(),
+        JointType::Prismatic => w1.1[2].clone(),
     };
-    let (f0, n0) = force_to_parent(&joint_motion(j.kind, &x.q[i], &x.trig[i]), &f1, &n1);
-    let (fp, np) = force_to_parent(&j.before, &f0, &n0);
-    (tau, fp, np)
+    let w0 = force_to_parent(&joint_motion(j.kind, &x.q[i], &x.trig[i]), &w1);
+    (tau, force_to_parent(&j.before, &w0))
 }
 
 /// The drive torque of joint i: I_a·q̈ + F_v·q̇ + F_c,odd·sgn(q̇) + F_c,even·sgn(q̇)².
@@ -279,20 +273,19 @@ pub fn rnea<S: Scalar>(
     let n = chain.joints.len();
     let motions = forward(chain, x, terms.gravity);
     let mut tau = vec![S::zero(); n];
-    let mut at_base: Vec<(V3<S>, V3<S>)> = Vec::new();
+    let mut at_base: Vec<Spatial<S>> = Vec::new();
     // The wrenches the children of each joint pass to its link, in the order they arrive.
-    let mut carried: Vec<Vec<(V3<S>, V3<S>)>> = vec![Vec::new(); n];
+    let mut carried: Vec<Vec<Spatial<S>>> = vec![Vec::new(); n];
     for i in (0..n).rev() {
-        let (mut f, mut nm) = link_wrench(&links[i], &motions[i]);
-        for (fc, nc) in std::mem::take(&mut carried[i]) {
-            f = add3(&f, &fc);
-            nm = add3(&nm, &nc);
+        let mut w = link_wrench(&links[i], &motions[i]);
+        for c in std::mem::take(&mut carried[i]) {
+            w = add6(&w, &c);
         }
-        let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
+        let (t, up) = through_joint_back(chain, i, x, &w);
         tau[i] = t;
         match chain.parent(i) {
-            Some(p) => carried[p].push((fp, np)),
-            None => at_base.push((fp, np)),
+            Some(p) => carried[p].push(up),
+            None => at_base.push(up),
         }
         if terms.drives {
             let mut all = vec![tau[i].clone()];
@@ -304,9 +297,8 @@ pub fn rnea<S: Scalar>(
         None => chain.gather(tau, 0),
         Some(body) => {
             let own = link_wrench(body, &base_motion(chain, x, terms.gravity));
-            let (f, n) = at_base
-                .into_iter()
-                .fold(own, |(f, n), (fc, nc)| (add3(&f, &fc), add3(&n, &nc)));
+            let (n, f) = at_base.iter().fold(own, |w, c| add6(&w, c));
+            // The base wrench as Pinocchio's free flyer: force, then torque.
             chain.gather(f.into_iter().chain(n).chain(tau).collect(), 6)
         }
     }
@@ -352,146 +344,4 @@ pub fn mass_matrix_rnea<S: Trig>(chain: &Instance<S>, q: &[S]) -> Vec<Vec<S>> {
     (0..n)
         .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
         .collect()
-}
-
-/// A rigid body's inertia (m, h, I_O) moved from a child frame to its parent frame:
-/// h' = m·p + R·h, I' = R·I·Rᵀ − [p]×[R·h]× − [R·h]×[p]× − m·[p]×[p]×.
-pub(crate) fn inertia_to_parent<S: Scalar>(t: &Transform<S>, l: &LinkInertia<S>) -> LinkInertia<S> {
-    use crate::spatial::{dot, mat_mul, mul, transpose};
-    let (p, m) = (&t.pos, &l.mass);
-    let rh = mat_vec(&t.rot, &l.first_moment);
-    let first_moment = add3(&scale3(m, p), &rh);
-    let rot = mat_mul(&mat_mul(&t.rot, &l.inertia), &transpose(&t.rot));
-    // −[a]×[b]× = (a·b)·1 − b aᵀ
-    let neg_cross2 = |a: &V3<S>, b: &V3<S>, i: usize, j: usize| -> S {
-        let d = if i == j { dot(a, b) } else { S::zero() };
-        d - mul(&b[i], &a[j])
-    };
-    let inertia = [0, 1, 2].map(|i| {
-        [0, 1, 2].map(|j| {
-            S::sum(
-                [
-                    rot[i][j].clone(),
-                    neg_cross2(p, &rh, i, j),
-                    neg_cross2(&rh, p, i, j),
-                    mul(m, &neg_cross2(p, p, i, j)),
-                ]
-                .into_iter()
-                .filter(|x| !x.is_exact_zero())
-                .collect(),
-            )
-        })
-    });
-    LinkInertia {
-        mass: m.clone(),
-        first_moment,
-        inertia,
-    }
-}
-
-pub(crate) fn add_inertia<S: Scalar>(a: &LinkInertia<S>, b: &LinkInertia<S>) -> LinkInertia<S> {
-    LinkInertia {
-        mass: a.mass.clone() + b.mass.clone(),
-        first_moment: add3(&a.first_moment, &b.first_moment),
-        inertia: [0, 1, 2]
-            .map(|i| [0, 1, 2].map(|j| a.inertia[i][j].clone() + b.inertia[i][j].clone())),
-    }
-}
-
-/// B(q) by the composite rigid body algorithm (Featherstone, ch. 6): the composite inertia of
-/// each subtree, moved to the link frame; the wrench it needs for a unit acceleration of joint j,
-/// carried back to the base, gives column j on the path to the base (rotor inertia on the
-/// diagonal; entries of joints on other branches are zero).
-pub fn mass_matrix_crba<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<S>> {
-    let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
-    let rotors: Vec<S> = chain.joints.iter().map(|j| j.rotor.clone()).collect();
-    mass_matrix_crba_with(chain, links, chain.base.clone(), &rotors, x)
-}
-
-/// [`mass_matrix_crba`] with the bodies' parameters (`links`, a floating base's `base`) and the
-/// reflected rotor inertias given (the customised algorithm's base parameters).
-pub fn mass_matrix_crba_with<S: Scalar>(
-    chain: &Instance<S>,
-    links: Vec<LinkInertia<S>>,
-    base: Option<LinkInertia<S>>,
-    rotors: &[S],
-    x: &State<S>,
-) -> Vec<Vec<S>> {
-    let n = chain.joints.len();
-    let o = chain.base_dof();
-    let mut composite = links;
-    let mut base = (o > 0).then(|| base.unwrap_or_else(LinkInertia::zero));
-    for j in (0..n).rev() {
-        let jj = &chain.joints[j];
-        let parent_from_link = || {
-            jj.before
-                .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
-                .then(&jj.after)
-        };
-        match (jj.parent, &mut base) {
-            (Some(parent), _) => {
-                let moved = inertia_to_parent(&parent_from_link(), &composite[j]);
-                composite[parent] = add_inertia(&composite[parent], &moved);
-            }
-            (None, Some(b)) => {
-                *b = add_inertia(b, &inertia_to_parent(&parent_from_link(), &composite[j]))
-            }
-            (None, None) => {}
-        }
-    }
-    let mut b = vec![vec![S::zero(); n + o]; n + o];
-    if let Some(c) = &base {
-        // The whole robot's spatial inertia at the base origin, rows (f, n), columns (v̇, ω̇):
-        // f = m·v̇ − h × ω̇, n = h × v̇ + I_O·ω̇.
-        let hx = crate::spatial::skew(&c.first_moment);
-        for i in 0..3 {
-            b[i][i] = c.mass.clone();
-            for k in 0..3 {
-                b[i][3 + k] = -hx[i][k].clone();
-                b[3 + i][k] = hx[i][k].clone();
-                b[3 + i][3 + k] = c.inertia[i][k].clone();
-            }
-        }
-    }
-    for j in 0..n {
-        let jj = &chain.joints[j];
-        // The joint's unit motion at the link origin, in link axes: the axis a = afterᵀ·e_z through
-        // the joint frame's origin o = −afterᵀ·after.pos.
-        let rt = crate::spatial::transpose(&jj.after.rot);
-        let a = [rt[0][2].clone(), rt[1][2].clone(), rt[2][2].clone()];
-        let (w, v) = match jj.kind {
-            JointType::Revolute => {
-                let o = mat_vec(&rt, &jj.after.pos).map(|c| -c);
-                let v = cross(&o, &a);
-                (a, v)
-            }
-            JointType::Prismatic => (zero3(), a),
-        };
-        let c = &composite[j];
-        let f = add3(&scale3(&c.mass, &v), &cross(&w, &c.first_moment));
-        let nm = add3(&mat_vec(&c.inertia, &w), &cross(&c.first_moment, &v));
-        let (mut f, mut nm) = (f, nm);
-        for i in chain.path_to_base(j) {
-            let (t, fp, np) = through_joint_back(chain, i, x, &f, &nm);
-            b[o + i][o + j] = t;
-            (f, nm) = (fp, np);
-        }
-        if o > 0 {
-            for (k, e) in f.into_iter().chain(nm).enumerate() {
-                b[k][o + j] = e;
-            }
-        }
-        let d = o + j;
-        b[d][d] = S::sum(
-            [b[d][d].clone(), rotors[j].clone()]
-                .into_iter()
-                .filter(|s| !s.is_exact_zero())
-                .collect(),
-        );
-        let column: Vec<S> = b.iter().take(d).map(|row| row[d].clone()).collect();
-        for (i, v) in column.into_iter().enumerate() {
-            b[d][i] = v;
-        }
-    }
-    chain.gather_matrix(b, o)
 }

@@ -38,16 +38,30 @@ const RANK_TOLERANCE: f64 = 1e-9;
 /// Below this, relative to the largest column, a column or a residual is rounding.
 const ROUNDING: f64 = 1e-11;
 
+/// Why the numeric grouping cannot be made.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum NumericGroupingError {
+    #[error("the geometry has the symbol `{symbol}`: no numeric grouping")]
+    SymbolicGeometry { symbol: String },
+    /// nalgebra's SVD refused the least-squares solve.
+    #[error("the least-squares solve failed: {reason}")]
+    Svd { reason: &'static str },
+    #[error("the regressor of {robot} is not finite at a random state: a constant of the model is beyond the range of f64")]
+    NotFinite { robot: String },
+}
+
 /// The dependencies among the columns of Y_std for a geometry whose constants are all numbers;
 /// an error when one is a symbol.
 pub fn numeric_dependencies(
     geometry: &Robot,
     params: &[Param],
     options: Options,
-) -> Result<Dependencies, String> {
+) -> Result<Dependencies, NumericGroupingError> {
     let chain = geometry
         .instance_f64(&[])
-        .map_err(|u| format!("the geometry has the symbol `{}`: no numeric grouping", u.0))?;
+        .map_err(|u| NumericGroupingError::SymbolicGeometry {
+            symbol: u.0.to_string(),
+        })?;
     let (n, nq) = (geometry.dof(), geometry.nq());
     let ncols = params.len();
     let mut rng = Lcg(0x5DEECE66D);
@@ -70,10 +84,9 @@ pub fn numeric_dependencies(
     }
     let y = DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]);
     if y.iter().any(|x| !x.is_finite()) {
-        return Err(format!(
-            "the regressor of {} is not finite at a random state: a constant of the model is beyond the range of f64",
-            geometry.name
-        ));
+        return Err(NumericGroupingError::NotFinite {
+            robot: geometry.name.clone(),
+        });
     }
     let (pivots, basis) = base_columns(&y);
     let largest = (0..ncols).map(|c| y.column(c).norm()).fold(0.0, f64::max);
@@ -90,7 +103,9 @@ pub fn numeric_dependencies(
         let norm = column.norm();
         let mut terms = Vec::new();
         if norm > ROUNDING * largest && !basis.is_empty() {
-            let lambda = solver.solve(&column, 1e-14)?;
+            let lambda = solver
+                .solve(&column, 1e-14)
+                .map_err(|reason| NumericGroupingError::Svd { reason })?;
             for (k, &b) in pivots.iter().enumerate() {
                 // The size of λ's contribution relative to the column it rebuilds.
                 let weight = lambda[k].abs() * y.column(b).norm() / norm;

@@ -8,9 +8,10 @@
 
 use super::newton_euler::{base_motion, forward, link_wrench, through_joint_back, State};
 use crate::expr::Symbol;
-use crate::model::instance::{Drive, Instance, InstanceJoint, LinkInertia};
+use crate::model::instance::{Drive, Instance, InstanceJoint};
 use crate::model::{Coulomb, Robot};
 use crate::scalar::Scalar;
+use crate::spatial::LinkInertia;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Kind {
@@ -250,7 +251,7 @@ pub fn standard_regressor<S: Scalar>(
     for (col, p) in params.iter().enumerate() {
         let j = p.joint;
         if j == BASE_BODY {
-            let (f, m) = link_wrench(&p.unit(), &base_motion(chain, &motion_state, true));
+            let (m, f) = link_wrench(&p.unit(), &base_motion(chain, &motion_state, true));
             for (k, e) in f.into_iter().chain(m).enumerate() {
                 y[k][col] = e;
             }
@@ -268,13 +269,15 @@ pub fn standard_regressor<S: Scalar>(
             y[o + j][col] = v;
             continue;
         }
-        let (mut f, mut m) = link_wrench(&p.unit(), &motions[j]);
+        let mut w = link_wrench(&p.unit(), &motions[j]);
         for i in chain.path_to_base(j) {
-            let (t, fp, np) = through_joint_back(chain, i, x, &f, &m);
+            let (t, up) = through_joint_back(chain, i, x, &w);
             y[o + i][col] = t;
-            (f, m) = (fp, np);
+            w = up;
         }
         if o > 0 {
+            // Force, then torque, as the base's rows.
+            let (m, f) = w;
             for (k, e) in f.into_iter().chain(m).enumerate() {
                 y[k][col] = e;
             }

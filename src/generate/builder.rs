@@ -2,6 +2,7 @@
 //! the hash-consed DAG), inputs for the joint variables and base parameters, named sums as `let`s,
 //! and operations on literals folded into literals.
 
+use super::GenerateError;
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use denavit_codegen::{Graph, Input, NodeId, Op, Power};
 use rustc_hash::FxHashMap;
@@ -28,13 +29,14 @@ impl Builder {
 
     /// An error when a constant of the graph is not a finite f64 (an exact number beyond f64's
     /// range, as a product of large literals can be): its literal could not be written.
-    pub(crate) fn check_finite(&self, robot: &str) -> Result<(), String> {
+    pub(crate) fn check_finite(&self, robot: &str) -> Result<(), GenerateError> {
         for op in &self.graph.nodes {
             if let Op::Const(x) = op {
                 if !x.is_finite() {
-                    return Err(format!(
-                        "a constant of the model of {robot} is beyond the range of f64 ({x}): its generated code would not compile; check the robot's values"
-                    ));
+                    return Err(GenerateError::BeyondF64 {
+                        robot: robot.to_string(),
+                        value: *x,
+                    });
                 }
             }
         }

@@ -7,10 +7,10 @@ mod functions;
 use super::lanes::{lane_candidate, LaneCandidate};
 use super::outputs::{self, FrameKinematics};
 use super::spec::{lower_all, Planned};
-use super::{flat_rows, with_base_parameter_forms, Builder};
+use super::{flat_rows, with_base_parameter_forms, Builder, GenerateError};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::tau_from_base_parameters;
-use crate::dynamics::newton_euler::{mass_matrix_crba, State};
+use crate::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Symbol};
 use crate::intermediates::{self, Named};
@@ -27,7 +27,7 @@ pub(super) fn robot_code(
     robot: &Robot,
     name: &str,
     parameterisation: Parameterisation,
-) -> Result<RobotCode, String> {
+) -> Result<RobotCode, GenerateError> {
     let n = robot.dof();
     intermediates::take_names();
     let q = symbols(robot.q());

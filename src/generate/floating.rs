@@ -13,11 +13,14 @@
 mod whole_body;
 
 use super::spec::{lower_all, Planned, Spec};
-use super::{cheapest, Builder, Candidate};
+use super::{cheapest, Builder, Candidate, GenerateError};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
-use crate::dynamics::newton_euler::{mass_matrix_crba, mass_matrix_crba_with, State};
+use crate::dynamics::{
+    crba::{mass_matrix_crba, mass_matrix_crba_with},
+    newton_euler::State,
+};
 use crate::dynamics::{inverse_dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Symbol};
 use crate::intermediates::{self, Named};
@@ -33,7 +36,7 @@ pub fn floating_robot_code(
     robot: &Robot,
     name: &str,
     parameterisation: Parameterisation,
-) -> Result<RobotCode, String> {
+) -> Result<RobotCode, GenerateError> {
     let (nv, nq) = (robot.dof(), robot.nq());
     intermediates::take_names();
     let q = symbols(robot.q());

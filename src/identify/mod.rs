@@ -240,7 +240,8 @@ pub fn consistent_fit(
 ) -> Result<ConsistentFit, String> {
     use crate::dynamics::base::Parameterisation;
     let n = robot.dof();
-    let linear = LinearModel::derive(robot, options, Parameterisation::Standard)?;
+    let linear = LinearModel::derive(robot, options, Parameterisation::Standard)
+        .map_err(|e| e.to_string())?;
     let params: Vec<_> = linear.standard.iter().map(|(p, _)| *p).collect();
     let mut ev = Evaluator::new(values.iter().copied());
     // The file's values where it has them (a symbol without a value pulls towards 0).

@@ -148,6 +148,19 @@ pub struct ModEvaluator<'a> {
     memo: FxHashMap<Expr, Fp>,
 }
 
+/// Why an expression has no value modulo the prime at a point.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ModError {
+    #[error("the prime divides a denominator")]
+    DenominatorDivisible,
+    #[error("symbol `{0}` has no value")]
+    NoValue(String),
+    #[error("`{0}` has no exact value")]
+    NotExact(String),
+    #[error("division by zero")]
+    DivisionByZero,
+}
+
 impl<'a> ModEvaluator<'a> {
     pub fn new(point: &'a ModPoint) -> Self {
         ModEvaluator {
@@ -156,20 +169,18 @@ impl<'a> ModEvaluator<'a> {
         }
     }
 
-    pub fn eval(&mut self, e: Expr) -> Result<Fp, String> {
+    pub fn eval(&mut self, e: Expr) -> Result<Fp, ModError> {
         if let Some(v) = self.memo.get(&e) {
             return Ok(*v);
         }
-        let num = |r: &Rational| {
-            Fp::from_rational(r).ok_or_else(|| "the prime divides a denominator".to_string())
-        };
+        let num = |r: &Rational| Fp::from_rational(r).ok_or(ModError::DenominatorDivisible);
         let v = match &*e.node() {
             Node::Num(r) => num(r)?,
             Node::Sym(s) => *self
                 .point
                 .symbols
                 .get(s)
-                .ok_or_else(|| format!("symbol `{}` has no value", s.name()))?,
+                .ok_or_else(|| ModError::NoValue(s.name().to_string()))?,
             Node::Add(c, ts) => {
                 let mut acc = num(c)?;
                 for (t, k) in ts.iter() {
@@ -182,10 +193,10 @@ impl<'a> ModEvaluator<'a> {
                 for (b, k) in fs.iter() {
                     let n = k
                         .as_i64()
-                        .ok_or_else(|| format!("`{e}` has no exact value"))?;
+                        .ok_or_else(|| ModError::NotExact(e.to_string()))?;
                     let x = self.eval(*b)?;
                     let x = if n < 0 {
-                        x.inv().ok_or("division by zero")?
+                        x.inv().ok_or(ModError::DivisionByZero)?
                     } else {
                         x
                     };
@@ -198,7 +209,7 @@ impl<'a> ModEvaluator<'a> {
                     .point
                     .trig
                     .get(&args[0])
-                    .ok_or_else(|| format!("`{e}` has no exact value"))?;
+                    .ok_or_else(|| ModError::NotExact(e.to_string()))?;
                 if *f == Func::Sin {
                     *s
                 } else {
@@ -206,7 +217,7 @@ impl<'a> ModEvaluator<'a> {
                 }
             }
             Node::Fun(Func::Sign, args) => self.eval(args[0])?.sign(),
-            Node::Fun(..) => return Err(format!("`{e}` has no exact value")),
+            Node::Fun(..) => return Err(ModError::NotExact(e.to_string())),
         };
         self.memo.insert(e, v);
         Ok(v)

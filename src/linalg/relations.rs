@@ -10,7 +10,7 @@
 //! relation would need every random point to be a root of some non-zero polynomial.
 
 use crate::expr::{Expr, Rational, Symbol};
-use crate::linalg::modular::{crt, primes, reconstruct, with_prime, Fp, ModPoint};
+use crate::linalg::modular::{crt, primes, reconstruct, with_prime, Fp, ModError, ModPoint};
 use rustc_hash::FxHashMap;
 
 /// The constants the entries may depend on.
@@ -221,8 +221,8 @@ fn run_prime(
     max_points: usize,
     constants: &Constants,
     rng: &mut Rng,
-    sample: &mut impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
-) -> Result<Option<Residues>, String> {
+    sample: &mut impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, ModError>,
+) -> Result<Option<Residues>, RelationError> {
     let first = constants_point(constants, rng);
     let (pivots, coef) = reduce_at(sample(&first, rng)?, ncols);
     let pairs: Vec<(usize, usize)> = (0..ncols)
@@ -280,8 +280,28 @@ fn run_prime(
             return Ok(Some(Residues { pivots, values }));
         }
     }
-    Err(format!("could not find the grouping relations as ratios of polynomials of degree at most {MAX_DEGREE} in the constants"))
+    Err(RelationError::NoRationalForm {
+        max_degree: MAX_DEGREE as usize,
+    })
 }
+
+/// Why the exact relations were not found.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum RelationError {
+    /// Some coefficient is not a ratio of polynomials of at most this degree in the constants
+    /// (within the points allowed).
+    #[error("could not find the grouping relations as ratios of polynomials of degree at most {max_degree} in the constants")]
+    NoRationalForm { max_degree: usize },
+    /// The rational reconstructions changed up to the last prime.
+    #[error("the grouping coefficients did not settle over {primes} primes")]
+    Unsettled { primes: usize },
+    /// The matrix could not be sampled modulo a prime.
+    #[error("cannot sample exactly: {0}")]
+    Sample(#[from] ModError),
+}
+
+/// The primes tried before giving up.
+const PRIMES: usize = 24;
 
 /// Finds the dependencies among `ncols` columns; `sample(point, rng)` gives the matrix (rows of
 /// `ncols` residues) with the constants at `point`, sampling whatever else it needs from `rng`.
@@ -289,8 +309,8 @@ pub fn find_dependencies(
     ncols: usize,
     constants: &Constants,
     seed: u64,
-    sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
-) -> Result<Dependencies, String> {
+    sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, ModError>,
+) -> Result<Dependencies, RelationError> {
     find_dependencies_within(ncols, constants, seed, MAX_POINTS, sample)
 }
 
@@ -304,11 +324,11 @@ pub fn find_dependencies_within(
     constants: &Constants,
     seed: u64,
     max_points: usize,
-    mut sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, String>,
-) -> Result<Dependencies, String> {
+    mut sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, ModError>,
+) -> Result<Dependencies, RelationError> {
     let mut runs: Vec<(u64, Residues)> = Vec::new();
     let mut previous: Option<FxHashMap<(usize, usize), Vec<Rational>>> = None;
-    for (i, p) in primes(24).into_iter().enumerate() {
+    for (i, p) in primes(PRIMES).into_iter().enumerate() {
         let mut rng = Rng::new(seed.wrapping_add((i as u64).wrapping_mul(0x9E3779B97F4A7C15)));
         let Some(run) = with_prime(p, || {
             run_prime(ncols, max_points, constants, &mut rng, &mut sample)
@@ -382,7 +402,7 @@ pub fn find_dependencies_within(
             relations,
         });
     }
-    Err("the grouping coefficients did not settle over 24 primes".into())
+    Err(RelationError::Unsettled { primes: PRIMES })
 }
 
 #[cfg(test)]

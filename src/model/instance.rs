@@ -4,7 +4,7 @@
 use crate::expr::{Evaluator, Expr, Rational, Symbol, Unbound};
 use crate::model::{Coulomb, JointType, Robot};
 use crate::scalar::Scalar;
-use crate::spatial::{dot, mul, scale3, zero3, Transform, M3, V3};
+use crate::spatial::{LinkInertia, Transform, M3, V3};
 
 #[derive(Clone, Debug)]
 pub struct InstanceJoint<S> {
@@ -29,26 +29,6 @@ pub struct InstanceJoint<S> {
     pub coordinate: usize,
     /// A mimic joint's (multiplier, offset): q_j = multiplier · q_coordinate + offset.
     pub mimic: Option<(S, S)>,
-}
-
-/// The ten standard inertial parameters of a link, about the link frame's origin.
-#[derive(Clone, Debug)]
-pub struct LinkInertia<S> {
-    pub mass: S,
-    /// m·c, the first moment of mass.
-    pub first_moment: V3<S>,
-    /// I_O = I_C + m(|c|²·1 − c cᵀ).
-    pub inertia: M3<S>,
-}
-
-impl<S: Scalar> LinkInertia<S> {
-    pub fn zero() -> Self {
-        LinkInertia {
-            mass: S::zero(),
-            first_moment: zero3(),
-            inertia: [zero3(), zero3(), zero3()],
-        }
-    }
 }
 
 /// The drive terms of a joint: friction and reflected rotor inertia.
@@ -78,26 +58,6 @@ impl<S: Scalar> Drive<S> {
             fc_odd: S::zero(),
             fc_even: S::zero(),
             rotor: S::zero(),
-        }
-    }
-}
-
-impl<S: Scalar> LinkInertia<S> {
-    /// A body's standard parameters from its mass, centre of mass and inertia about the centre.
-    pub fn of_body(m: &S, c: &V3<S>, inertia_about_com: &M3<S>) -> Self {
-        let first_moment = scale3(m, c);
-        let c2 = dot(c, c);
-        let inertia = [0, 1, 2].map(|i| {
-            [0, 1, 2].map(|j| {
-                let mut shift = mul(&c[i], &c[j]);
-                shift = if i == j { c2.clone() - shift } else { -shift };
-                inertia_about_com[i][j].clone() + mul(m, &shift)
-            })
-        });
-        LinkInertia {
-            mass: m.clone(),
-            first_moment,
-            inertia,
         }
     }
 }

@@ -1,0 +1,105 @@
+//! The joint-space inertia matrix B(q) by the composite rigid body algorithm (Featherstone, Rigid
+//! Body Dynamics Algorithms, ch. 6), generic over the scalar, on the kinematic tree with a fixed or
+//! a floating base.
+
+use super::newton_euler::{through_joint_back, State};
+use crate::kinematics::joint_motion;
+use crate::model::instance::Instance;
+use crate::model::JointType;
+use crate::scalar::Scalar;
+use crate::spatial::{cross, mat_vec, zero3, LinkInertia};
+
+/// B(q) by the composite rigid body algorithm (Featherstone, ch. 6): the composite inertia of
+/// each subtree, moved to the link frame; the wrench it needs for a unit acceleration of joint j,
+/// carried back to the base, gives column j on the path to the base (rotor inertia on the
+/// diagonal; entries of joints on other branches are zero).
+pub fn mass_matrix_crba<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<S>> {
+    let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let rotors: Vec<S> = chain.joints.iter().map(|j| j.rotor.clone()).collect();
+    mass_matrix_crba_with(chain, links, chain.base.clone(), &rotors, x)
+}
+
+/// [`mass_matrix_crba`] with the bodies' parameters (`links`, a floating base's `base`) and the
+/// reflected rotor inertias given (the customised algorithm's base parameters).
+pub fn mass_matrix_crba_with<S: Scalar>(
+    chain: &Instance<S>,
+    links: Vec<LinkInertia<S>>,
+    base: Option<LinkInertia<S>>,
+    rotors: &[S],
+    x: &State<S>,
+) -> Vec<Vec<S>> {
+    let n = chain.joints.len();
+    let o = chain.base_dof();
+    let mut composite = links;
+    let mut base = (o > 0).then(|| base.unwrap_or_else(LinkInertia::zero));
+    for j in (0..n).rev() {
+        let jj = &chain.joints[j];
+        let parent_from_link = || {
+            jj.before
+                .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
+                .then(&jj.after)
+        };
+        match (jj.parent, &mut base) {
+            (Some(parent), _) => {
+                let moved = composite[j].to_parent(&parent_from_link());
+                composite[parent] = composite[parent].add(&moved);
+            }
+            (None, Some(b)) => *b = b.add(&composite[j].to_parent(&parent_from_link())),
+            (None, None) => {}
+        }
+    }
+    let mut b = vec![vec![S::zero(); n + o]; n + o];
+    if let Some(c) = &base {
+        // The whole robot's spatial inertia at the base origin, rows (f, n), columns (v̇, ω̇):
+        // f = m·v̇ − h × ω̇, n = h × v̇ + I_O·ω̇.
+        let hx = crate::spatial::skew(&c.first_moment);
+        for i in 0..3 {
+            b[i][i] = c.mass.clone();
+            for k in 0..3 {
+                b[i][3 + k] = -hx[i][k].clone();
+                b[3 + i][k] = hx[i][k].clone();
+                b[3 + i][3 + k] = c.inertia[i][k].clone();
+            }
+        }
+    }
+    for j in 0..n {
+        let jj = &chain.joints[j];
+        // The joint's unit motion at the link origin, in link axes: the axis a = afterᵀ·e_z through
+        // the joint frame's origin o = −afterᵀ·after.pos.
+        let rt = crate::spatial::transpose(&jj.after.rot);
+        let a = [rt[0][2].clone(), rt[1][2].clone(), rt[2][2].clone()];
+        let (w, v) = match jj.kind {
+            JointType::Revolute => {
+                let o = mat_vec(&rt, &jj.after.pos).map(|c| -c);
+                let v = cross(&o, &a);
+                (a, v)
+            }
+            JointType::Prismatic => (zero3(), a),
+        };
+        // The composite body's momentum at that unit motion, carried back to the base.
+        let mut w = composite[j].apply(&(w, v));
+        for i in chain.path_to_base(j) {
+            let (t, up) = through_joint_back(chain, i, x, &w);
+            b[o + i][o + j] = t;
+            w = up;
+        }
+        if o > 0 {
+            // Force, then torque, as the base's rows.
+            for (k, e) in w.1.into_iter().chain(w.0).enumerate() {
+                b[k][o + j] = e;
+            }
+        }
+        let d = o + j;
+        b[d][d] = S::sum(
+            [b[d][d].clone(), rotors[j].clone()]
+                .into_iter()
+                .filter(|s| !s.is_exact_zero())
+                .collect(),
+        );
+        let column: Vec<S> = b.iter().take(d).map(|row| row[d].clone()).collect();
+        for (i, v) in column.into_iter().enumerate() {
+            b[d][i] = v;
+        }
+    }
+    chain.gather_matrix(b, o)
+}
