@@ -209,7 +209,9 @@ fn errors_of_the_derivation_are_typed() {
         "{error}"
     );
     // The front door's `dynamics` the same, without the generator's layer.
-    let error = robot.dynamics().err().expect("refused");
+    let Err(error) = robot.dynamics() else {
+        panic!("refused")
+    };
     assert!(
         matches!(
             &error,
