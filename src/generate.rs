@@ -49,6 +49,11 @@ pub fn robot_code(
     }
 }
 
+/// The symbols as expressions.
+fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
+    v.into_iter().map(Expr::symbol).collect()
+}
+
 fn flat_rows(m: &[Vec<Expr>]) -> Vec<Expr> {
     m.iter().flatten().copied().collect()
 }

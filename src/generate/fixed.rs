@@ -7,7 +7,7 @@ mod functions;
 use super::lanes::{lane_candidate, LaneCandidate};
 use super::outputs::{self, FrameKinematics};
 use super::spec::{lower_all, Planned};
-use super::{flat_rows, with_base_parameter_forms, Builder, GenerateError};
+use super::{flat_rows, symbols, with_base_parameter_forms, Builder, GenerateError};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::{crba::mass_matrix_crba, newton_euler::State};
@@ -102,10 +102,6 @@ pub(super) fn robot_code(
         functions,
         stats: Vec::new(),
     })
-}
-
-fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
-    v.into_iter().map(Expr::symbol).collect()
 }
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.

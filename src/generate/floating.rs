@@ -13,7 +13,7 @@
 mod whole_body;
 
 use super::spec::{lower_all, Planned, Spec};
-use super::{cheapest, Builder, Candidate, GenerateError};
+use super::{cheapest, symbols, Builder, Candidate, GenerateError};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
@@ -89,10 +89,6 @@ pub fn floating_robot_code(
         functions,
         stats: Vec::new(),
     })
-}
-
-fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
-    v.into_iter().map(Expr::symbol).collect()
 }
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.
