@@ -1,7 +1,12 @@
 //! The dynamic model τ = B(q)q̈ + C(q,q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), derived symbolically.
 //!
 //! `lagrange.rs` gives B, C and g by the seed's Jacobian method; `newton_euler.rs` gives τ by the
-//! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle.
+//! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle;
+//! `crba.rs` gives B by the composite rigid body algorithm, `coriolis.rs` (and its lane form) C by
+//! a recursion, `floating.rs` the floating base's terms, `energy.rs` and `slotine_li.rs` the
+//! energies and the Slotine–Li regressor. The identification model: the standard regressor
+//! (`regressor.rs`), the base parameters (`base.rs`, `numeric_grouping.rs`) and τ on them
+//! (`base_newton_euler.rs`). All of them work on `crate::spatial`'s motion, force and inertia.
 
 pub mod base;
 pub mod base_newton_euler;
