@@ -21,12 +21,17 @@ fn prime() -> u64 {
     PRIME.with(|p| p.get())
 }
 
-/// Runs `f` with arithmetic modulo `p`.
+/// Runs `f` with arithmetic modulo `p`; the thread's prime before is restored when `f` returns or
+/// panics.
 pub fn with_prime<T>(p: u64, f: impl FnOnce() -> T) -> T {
-    let old = PRIME.with(|c| c.replace(p));
-    let out = f();
-    PRIME.with(|c| c.set(old));
-    out
+    struct Restore(u64);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            PRIME.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(PRIME.with(|c| c.replace(p)));
+    f()
 }
 
 /// An element of ℤ/pℤ for the thread's prime.
@@ -319,6 +324,18 @@ pub fn reconstruct(x: &BigInt, m: &BigInt) -> Option<Rational> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_prime_is_restored_after_a_panic() {
+        let before = super::prime();
+        let caught = std::panic::catch_unwind(|| {
+            super::with_prime::<()>(1_000_000_007, || panic!("inside"))
+        });
+        assert!(caught.is_err());
+        assert_eq!(super::prime(), before);
+        assert_eq!(super::with_prime(101, super::prime), 101);
+        assert_eq!(super::prime(), before);
+    }
+
     use super::*;
 
     #[test]
