@@ -49,6 +49,9 @@ pub fn robot_code(
     }
 }
 
+/// π in the generated code (the graph input of the symbol `pi`).
+pub const PI: &str = "::core::f64::consts::PI";
+
 /// The symbols as expressions.
 fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
     v.into_iter().map(Expr::symbol).collect()

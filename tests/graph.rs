@@ -25,15 +25,15 @@ fn evaluate(
     for op in &code.graph.nodes {
         let x = match op {
             Op::Const(c) => *c,
-            Op::Input(Input::Q(i)) => q[*i],
-            Op::Input(Input::Qd(i)) => qd[*i],
-            Op::Input(Input::Qdd(i)) => qdd[*i],
+            Op::Input(Input::Entry("q", i)) => q[*i],
+            Op::Input(Input::Entry("qd", i)) => qd[*i],
+            Op::Input(Input::Entry("qdd", i)) => qdd[*i],
             Op::Input(Input::Field(name)) => fields
                 .iter()
                 .find(|(s, _)| &*s.name() == name.as_str())
                 .map(|(_, x)| *x)
                 .unwrap_or(f64::NAN),
-            Op::Input(Input::Pi) => std::f64::consts::PI,
+            Op::Input(Input::Path(p)) if *p == denavit::generate::PI => std::f64::consts::PI,
             Op::Input(_) => f64::NAN,
             Op::Add(c, ts) => c + ts.iter().map(|(t, k)| k * v[*t]).sum::<f64>(),
             Op::Mul(c, fs) => {

@@ -13,20 +13,14 @@ use links::{link_tokens, ltdl_tokens};
 /// Where an input value comes from.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Input {
-    Q(usize),
-    Qd(usize),
-    Qdd(usize),
-    /// Entry k of the reference velocity `qd_r` (Slotine–Li).
-    QdRef(usize),
-    /// Entry k of the reference acceleration `qdd_r`.
-    QddRef(usize),
+    /// Entry k of a vector argument of the function, `name[k]` (the caller's names: `q`, `qd`).
+    Entry(&'static str, usize),
     /// A parameter field of the struct.
     Field(String),
     /// An `f64` argument of the function (plain functions only).
     Arg(String),
-    /// Entry k of the base-parameter argument `pi`.
-    BaseParameter(usize),
-    Pi,
+    /// A constant written by its path (`::core::f64::consts::PI`).
+    Path(&'static str),
 }
 
 /// Operation counts of a generated function.
@@ -102,6 +96,9 @@ pub struct RobotCode {
     pub parents: Vec<Option<usize>>,
     /// The number of base parameters (the length of a `pi` argument).
     pub base_parameters: usize,
+    /// The length of each vector argument that is not NV long (`q`: NQ; `pi`: the base
+    /// parameters), by name.
+    pub argument_lengths: Vec<(&'static str, usize)>,
     pub graph: Graph,
     pub functions: Vec<Function>,
     /// Operation counts, filled by `generate_tokens`.
@@ -203,11 +200,8 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     };
     let args = f.args.iter().map(|a| {
         let id = Ident::new(a, Span::call_site());
-        let ty = vector_type(match *a {
-            "pi" => code.base_parameters,
-            "q" => code.nq,
-            _ => n,
-        });
+        let length = code.argument_lengths.iter().find(|(name, _)| name == a);
+        let ty = vector_type(length.map_or(n, |(_, l)| *l));
         quote!(#id: &#ty)
     });
     let name = format_ident!("{}", f.name);

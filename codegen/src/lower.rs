@@ -33,25 +33,9 @@ pub(crate) fn literal(x: f64) -> TokenStream {
 
 pub(crate) fn input_tokens(i: &Input) -> TokenStream {
     match i {
-        Input::Q(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            quote!(q[#k])
-        }
-        Input::Qd(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            quote!(qd[#k])
-        }
-        Input::Qdd(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            quote!(qdd[#k])
-        }
-        Input::QdRef(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            quote!(qd_r[#k])
-        }
-        Input::QddRef(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            quote!(qdd_r[#k])
+        Input::Entry(name, k) => {
+            let (a, k) = (format_ident!("{}", name), Literal::usize_unsuffixed(*k));
+            quote!(#a[#k])
         }
         Input::Field(name) => {
             let f = format_ident!("{}", name);
@@ -61,11 +45,7 @@ pub(crate) fn input_tokens(i: &Input) -> TokenStream {
             let a = format_ident!("{}", name);
             quote!(#a)
         }
-        Input::BaseParameter(k) => {
-            let k = Literal::usize_unsuffixed(*k);
-            quote!(pi[#k])
-        }
-        Input::Pi => quote!(::core::f64::consts::PI),
+        Input::Path(path) => path.parse().expect("a path"),
     }
 }
 
