@@ -14,6 +14,7 @@ mod builder;
 mod fixed;
 mod floating;
 mod lanes;
+mod methods;
 mod outputs;
 mod spec;
 

@@ -7,9 +7,6 @@ use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-mod links;
-use links::{link_tokens, ltdl_tokens};
-
 /// Where an input value comes from.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Input {
@@ -88,12 +85,6 @@ pub struct RobotCode {
     pub dof: usize,
     /// NQ: the length of q (NV + 1 with a floating base's quaternion).
     pub nq: usize,
-    /// The frames of the leaf bodies, by name (a URDF's link names), in the order of the private
-    /// functions `__link_pose_{k}` and `__link_jacobian_{k}` that compute their poses and Jacobians.
-    pub links: Vec<String>,
-    /// Each joint's parent joint (an earlier one; `None` on the base): the tree's sparsity of B,
-    /// which the factorisation of `forward_dynamics` keeps.
-    pub parents: Vec<Option<usize>>,
     /// The number of base parameters (the length of a `pi` argument).
     pub base_parameters: usize,
     /// The length of each vector argument that is not NV long (`q`: NQ; `pi`: the base
@@ -101,6 +92,11 @@ pub struct RobotCode {
     pub argument_lengths: Vec<(&'static str, usize)>,
     pub graph: Graph,
     pub functions: Vec<Function>,
+    /// Items written before the impl, passed in by the caller (a robot's enum of frames).
+    pub items: TokenStream,
+    /// Methods written after the generated functions in the impl, passed in by the caller (a
+    /// robot's wrappers around them: forward dynamics, control laws).
+    pub methods: TokenStream,
     /// Operation counts, filled by `generate_tokens`.
     pub stats: Vec<(String, Stats)>,
 }
@@ -303,85 +299,15 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
         code.stats.push((f.name.clone(), s));
         fns.push(t);
     }
-    let v = vector_type(n);
-    let qv = vector_type(code.nq);
-    let m = {
-        let nl = lit(n);
-        quote!(::nalgebra::SMatrix<f64, #nl, #nl>)
-    };
     let nl = lit(n);
     let nql = lit(code.nq);
-    let ltdl = ltdl_tokens(&code.parents, &v, &m);
-    let (link_enum, link_methods) = link_tokens(code, &qv);
     let mut helpers = helpers();
     if code.functions.iter().any(|f| f.lanes.is_some()) {
         helpers.extend(crate::lanes::helpers());
     }
-    let has = |name: &str| code.functions.iter().any(|f| f.name == name);
-    let energies = if has("__kinetic_energy") && has("__potential_energy") {
-        quote! {
-            /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
-            pub fn kinetic_energy(&self, q: &#qv, qd: &#v) -> f64 {
-                self.__kinetic_energy(q, qd)[0]
-            }
-
-            /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
-            /// at the base frame's origin), so that g(q) = ∂U/∂q.
-            pub fn potential_energy(&self, q: &#qv) -> f64 {
-                self.__potential_energy(q)[0]
-            }
-        }
-    } else {
-        quote!()
-    };
-    // With more coordinates than velocities (a floating base), ∂τ/∂q is taken in the tangent space.
-    let tangent = if code.nq == n {
-        quote!()
-    } else {
-        quote! {
-            ///
-            /// With the floating base, q has NQ = NV + 1 entries and ∂τ/∂q is taken in the tangent
-            /// space, NV columns: the derivative along δ of τ at q ⊕ δ (the base pose times exp(δ),
-            /// δ's translation then rotation in base axes), as Pinocchio's `computeRNEADerivatives`;
-            /// τ does not depend on the base's position, so its three columns are zero.
-        }
-    };
-    let derivatives = if has("__inverse_dynamics_derivatives") {
-        quote! {
-            /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
-            /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
-            /// sgn(q̇) counts as constant.
-            #tangent
-            pub fn inverse_dynamics_derivatives(&self, q: &#qv, qd: &#v, qdd: &#v) -> (#m, #m) {
-                let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
-                (d.fixed_columns::<#nl>(0).into_owned(), d.fixed_columns::<#nl>(#nl).into_owned())
-            }
-        }
-    } else {
-        quote!()
-    };
-    // The control laws subtract q from q_des: for robots whose q and q̇ have the same length.
-    let control = if code.nq == n {
-        quote! {
-            /// The PD control law with gravity compensation (the seed's Exercise 1.4):
-            /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
-            pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
-                kp.component_mul(&(q_des - q)) - kd.component_mul(qd) + self.gravity(q)
-            }
-
-            /// Computed torque (inverse dynamics control): τ = B(q)v + C(q, q̇)q̇ + g(q) (+ friction)
-            /// with v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q).
-            #[allow(clippy::too_many_arguments)]
-            pub fn computed_torque(&self, q: &#v, qd: &#v, q_des: &#v, qd_des: &#v, qdd_des: &#v, kp: &#v, kd: &#v) -> #v {
-                let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
-                self.inverse_dynamics(q, qd, &v)
-            }
-        }
-    } else {
-        quote!()
-    };
+    let (items, methods) = (&code.items, &code.methods);
     quote! {
-        #link_enum
+        #items
 
         #[allow(non_snake_case, dead_code, unused_mut, unused_parens, unsafe_code, clippy::all)]
         impl #name {
@@ -396,39 +322,7 @@ pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
 
             #(#fns)*
 
-            #ltdl
-
-            #link_methods
-
-            #energies
-
-            #derivatives
-
-            /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
-            /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
-            /// between branches) and solved.
-            pub fn forward_dynamics(&self, q: &#qv, qd: &#v, tau: &#v) -> #v {
-                let mut h = self.mass_matrix(q);
-                let mut x = tau - self.inverse_dynamics(q, qd, &<#v>::zeros());
-                Self::__ltdl(&mut h);
-                Self::__ltdl_solve(&h, &mut x);
-                x
-            }
-
-            /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
-            pub fn mass_matrix_inverse(&self, q: &#qv) -> #m {
-                let mut h = self.mass_matrix(q);
-                Self::__ltdl(&mut h);
-                let mut inv = <#m>::identity();
-                for c in 0..#nl {
-                    let mut x = inv.column(c).into_owned();
-                    Self::__ltdl_solve(&h, &mut x);
-                    inv.set_column(c, &x);
-                }
-                inv
-            }
-
-            #control
+            #methods
         }
     }
 }

@@ -5,6 +5,7 @@
 mod functions;
 
 use super::lanes::{lane_candidate, LaneCandidate};
+use super::methods;
 use super::outputs::{self, FrameKinematics};
 use super::spec::{lower_all, Planned};
 use super::{flat_rows, symbols, with_base_parameter_forms, Builder, GenerateError, PI};
@@ -20,6 +21,7 @@ use crate::model::{Frame, Robot};
 use crate::scalar::Trig;
 use denavit_codegen::{Graph, Input, RobotCode};
 use functions::{choose, table};
+use proc_macro2::TokenStream;
 use rustc_hash::FxHashMap;
 
 /// The fixed-base robot's code, before formatting.
@@ -85,8 +87,7 @@ pub(super) fn robot_code(
         .collect();
     let functions = lower_all(table, &mut b);
     b.check_finite(&robot.name)?;
-    Ok(RobotCode {
-        links: kinematics.leaves.iter().map(|f| f.name.clone()).collect(),
+    let mut code = RobotCode {
         base_parameters: linear.parameters.len(),
         argument_lengths: vec![("q", n), ("pi", linear.parameters.len())],
         struct_name: name.to_string(),
@@ -98,11 +99,15 @@ pub(super) fn robot_code(
         fields,
         dof: n,
         nq: n,
-        parents: robot.coordinate_parents(),
         graph: b.graph,
         functions,
+        items: TokenStream::new(),
+        methods: TokenStream::new(),
         stats: Vec::new(),
-    })
+    };
+    let links: Vec<String> = kinematics.leaves.iter().map(|f| f.name.clone()).collect();
+    methods::attach(&mut code, &links, &robot.coordinate_parents());
+    Ok(code)
 }
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.

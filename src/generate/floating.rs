@@ -12,6 +12,7 @@
 
 mod whole_body;
 
+use super::methods;
 use super::spec::{lower_all, Planned, Spec};
 use super::{cheapest, symbols, Builder, Candidate, GenerateError, PI};
 use crate::dynamics::base::{LinearModel, Parameterisation};
@@ -28,6 +29,7 @@ use crate::model::instance::Instance;
 use crate::model::Robot;
 use crate::scalar::Trig;
 use denavit_codegen::{Function, Graph, Input, NodeId, Output, RobotCode};
+use proc_macro2::TokenStream;
 use rustc_hash::FxHashMap;
 use whole_body::{leaf_kinematics, whole_body, WholeBody};
 
@@ -72,8 +74,7 @@ pub fn floating_robot_code(
     table.extend(specs.into_iter().map(Planned::from));
     let functions = lower_all(table, &mut b);
     b.check_finite(&robot.name)?;
-    Ok(RobotCode {
-        links: leaves,
+    let mut code = RobotCode {
         base_parameters: linear.parameters.len(),
         argument_lengths: vec![("q", nq), ("pi", linear.parameters.len())],
         struct_name: name.to_string(),
@@ -85,11 +86,14 @@ pub fn floating_robot_code(
         fields,
         dof: nv,
         nq,
-        parents: parents(robot),
         graph: b.graph,
         functions,
+        items: TokenStream::new(),
+        methods: TokenStream::new(),
         stats: Vec::new(),
-    })
+    };
+    methods::attach(&mut code, &leaves, &parents(robot));
+    Ok(code)
 }
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.

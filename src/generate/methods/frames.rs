@@ -1,36 +1,36 @@
-//! The parts of the generated impl built from the robot's tree rather than from an expression
+//! The parts of a robot's generated impl built from its tree rather than from an expression
 //! graph: the enum of leaf-body frames with `link_pose` and `link_jacobian`, and the straight-line
 //! LᵀDL factorisation and solve of a matrix with the tree's sparsity.
 
-use super::{lit, RobotCode};
-use crate::names::camel_case;
+use super::lit;
+use denavit_codegen::{camel_case, RobotCode};
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 /// `pub enum {Struct}Link` of the leaf bodies' frames, and `link_pose` and `link_jacobian`
 /// dispatching to each frame's generated functions.
-pub(super) fn link_tokens(code: &RobotCode, qv: &TokenStream) -> (TokenStream, TokenStream) {
+pub(super) fn link_tokens(
+    code: &RobotCode,
+    links: &[String],
+    qv: &TokenStream,
+) -> (TokenStream, TokenStream) {
     let enum_name = format_ident!("{}Link", code.struct_name);
     let mut variants: Vec<Ident> = Vec::new();
-    for l in &code.links {
+    for l in links {
         let mut id = camel_case(l, "L");
         while variants.iter().any(|v| *v == id) {
             id.push('_');
         }
         variants.push(format_ident!("{}", id));
     }
-    let docs: Vec<String> = code
-        .links
-        .iter()
-        .map(|l| format!(" The frame `{l}`."))
-        .collect();
-    let names = &code.links;
-    let k = lit(code.links.len());
+    let docs: Vec<String> = links.iter().map(|l| format!(" The frame `{l}`.")).collect();
+    let names = links;
+    let k = lit(links.len());
     let n = lit(code.dof);
-    let poses: Vec<Ident> = (0..code.links.len())
+    let poses: Vec<Ident> = (0..links.len())
         .map(|i| format_ident!("__link_pose_{}", i))
         .collect();
-    let jacobians: Vec<Ident> = (0..code.links.len())
+    let jacobians: Vec<Ident> = (0..links.len())
         .map(|i| format_ident!("__link_jacobian_{}", i))
         .collect();
     let enum_doc = format!(
