@@ -281,7 +281,7 @@ fn run_prime(
         }
     }
     Err(RelationError::NoRationalForm {
-        max_degree: MAX_DEGREE as usize,
+        max_degree: MAX_DEGREE,
     })
 }
 
@@ -291,7 +291,7 @@ pub enum RelationError {
     /// Some coefficient is not a ratio of polynomials of at most this degree in the constants
     /// (within the points allowed).
     #[error("could not find the grouping relations as ratios of polynomials of degree at most {max_degree} in the constants")]
-    NoRationalForm { max_degree: usize },
+    NoRationalForm { max_degree: u32 },
     /// The rational reconstructions changed up to the last prime.
     #[error("the grouping coefficients did not settle over {primes} primes")]
     Unsettled { primes: usize },
