@@ -3,7 +3,7 @@
 //!
 //! `-x^2` is `-(x^2)` and `^` groups to the right, as in SymPy. Exponents must be numbers.
 
-use super::node::{Expr, Func};
+use super::node::{Expr, Func, Node};
 use super::rational::{Rational, MAX_DECIMAL_DIGITS};
 
 /// A parse error: the byte offset in the input and what went wrong there.
@@ -267,17 +267,10 @@ impl Parser {
         let at = self.offset();
         let exp = self.unary()?;
         match exp.as_num() {
-            Some(r) if r.abs() > Rational::int(MAX_EXPONENT) => Err(ParseError {
-                offset: at,
-                message: format!("exponent too large (at most {MAX_EXPONENT})"),
-            }),
-            Some(r) if base.as_num().is_some_and(|b| too_big_power(&b, &r)) => Err(ParseError {
-                offset: at,
-                message: format!(
-                    "the power is too large to compute exactly (over {MAX_DECIMAL_DIGITS} digits)"
-                ),
-            }),
             Some(r) => {
+                if let Some(message) = power_refused(base, &r) {
+                    return Err(ParseError { offset: at, message });
+                }
                 if base.is_zero() && r.is_negative() {
                     return Err(ParseError {
                         offset: at,
@@ -350,11 +343,46 @@ impl Parser {
     }
 }
 
-/// Whether the number `b^r` would have more than [`MAX_DECIMAL_DIGITS`] digits.
-fn too_big_power(b: &Rational, r: &Rational) -> bool {
-    let digits = b.to_string().len() as f64;
-    let exponent = r.to_f64().abs();
-    digits > 1.0 && digits * exponent > MAX_DECIMAL_DIGITS as f64
+/// Why `base^r` is refused, if it is: a written exponent beyond [`MAX_EXPONENT`]; a power of a
+/// product whose exponents multiply beyond it (`(x^1024)^1024`, whose expansion would never
+/// end); or an exact number (the base, a product's coefficient or a numeric factor) whose power
+/// would have more than [`MAX_DECIMAL_DIGITS`] digits. Each check costs what the base's text
+/// does, so nested powers cannot build numbers of unbounded size.
+fn power_refused(base: Expr, r: &Rational) -> Option<String> {
+    let limit = Rational::int(MAX_EXPONENT);
+    if r.abs() > limit {
+        return Some(format!("exponent too large (at most {MAX_EXPONENT})"));
+    }
+    let too_many_digits = || {
+        Some(format!(
+            "the power is too large to compute exactly (over {MAX_DECIMAL_DIGITS} digits)"
+        ))
+    };
+    let digits_of_power = |b: &Rational, k: &Rational| b.decimal_size() * k.to_f64().abs();
+    match &*base.node() {
+        Node::Num(b) if digits_of_power(b, r) > MAX_DECIMAL_DIGITS as f64 => too_many_digits(),
+        // A product is distributed over only by an integer power (`build::push_factor`).
+        Node::Mul(c, fs) if r.is_integer() => {
+            if digits_of_power(c, r) > MAX_DECIMAL_DIGITS as f64 {
+                return too_many_digits();
+            }
+            for (b, k) in fs.iter() {
+                let k = k.mul(r);
+                if k.abs() > limit {
+                    return Some(format!(
+                        "exponent too large: the power raises a factor to {k} (at most {MAX_EXPONENT})"
+                    ));
+                }
+                if let Node::Num(b) = &*b.node() {
+                    if digits_of_power(b, &k) > MAX_DECIMAL_DIGITS as f64 {
+                        return too_many_digits();
+                    }
+                }
+            }
+            None
+        }
+        _ => None,
+    }
 }
 
 #[cfg(test)]
@@ -415,6 +443,23 @@ mod tests {
             .unwrap_err()
             .message
             .contains("too large"));
+        // Nested powers cannot build numbers or exponents of unbounded size (fuzz findings of
+        // stop 27: a product's coefficient raised again took seconds).
+        for (text, says) in [
+            ("(125e26^21*x)^402", "digits"),
+            ("((sqrt(2)*x)^1000)^1000", "digits"),
+            ("(x^1024)^1024", "raises a factor to 1048576"),
+            ("((a+b)^600*c)^2", "raises a factor to 1200"),
+        ] {
+            let err = parse(text).unwrap_err();
+            assert!(err.message.contains(says), "{text}: {}", err.message);
+            assert_eq!(err.offset, text.rfind('^').unwrap() + 1, "{text}");
+        }
+        assert_eq!(parse("9^1024").unwrap(), Expr::int(9).powi(1024));
+        assert_eq!(
+            parse("(3*x^2)^512").unwrap(),
+            Expr::int(3).powi(512) * Expr::sym("x").powi(1024)
+        );
         assert_eq!(
             parse("2^1000").unwrap(),
             Expr::int(2).pow(Rational::int(1000))
