@@ -374,3 +374,87 @@ fn derive_prints_the_further_quantities() {
         "{err}"
     );
 }
+
+/// A random floating-base state: q = [x, y, z, unit quaternion (x, y, z, w), joints], v, v̇.
+fn floating_state(seed: u64, robot: &Robot) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (nq, nv) = (robot.nq(), robot.dof());
+    let (mut q, qd, qdd) = random_state(seed, nv);
+    q.insert(0, 0.3);
+    let (_, quat, _) = random_state(seed + 900, 4);
+    let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for (k, x) in quat.iter().enumerate() {
+        q[3 + k] = x / norm;
+    }
+    assert_eq!(q.len(), nq);
+    (q, qd, qdd)
+}
+
+/// On a floating base, C = C_J + C_B is not symmetric in its two velocities: Y_r·Π is still
+/// B v̇_r + C(q, v)v_r + g + friction with the engine's C (the one with Ḃ − 2C skew), and Y_r at
+/// v_r = v, v̇_r = v̇ is Y; on the TOML floating arm and Solo-12 at random states.
+#[test]
+fn slotine_li_on_a_floating_base_uses_the_base_euler_terms() {
+    let solo = {
+        let path = support::root().join("examples/urdf/solo12.urdf");
+        let text = std::fs::read_to_string(&path).expect("the URDF");
+        let options = denavit::model::urdf::UrdfOptions {
+            floating_base: true,
+            ..Default::default()
+        };
+        denavit::model::urdf::parse_urdf(&text, "solo12.urdf", &options).expect("reads")
+    };
+    for robot in [data_robot("floating_arm"), solo] {
+        let options = Options::default();
+        let n = robot.dof();
+        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
+        let yr = slotine_li_regressor(&robot, &m, options);
+        let d = Dynamics::derive(&robot, options);
+        for seed in 0..3 {
+            let (q, qd, qdd) = floating_state(seed, &robot);
+            let (_, qd_r, qdd_r) = random_state(seed + 50, n);
+            let mut values = state_values(&robot, &q, &qd, &qdd);
+            values.extend(robot.qd_ref().into_iter().zip(qd_r.iter().copied()));
+            values.extend(robot.qdd_ref().into_iter().zip(qdd_r.iter().copied()));
+            let pi = m.parameter_values(&values).expect("numeric");
+            let num = d.eval(&values).expect("numeric");
+            let mut ev = Evaluator::new(values.iter().copied());
+            let y_pi = |y: &[Vec<Expr>], ev: &mut Evaluator| -> Vec<f64> {
+                (0..n)
+                    .map(|i| {
+                        (0..pi.len())
+                            .map(|k| ev.eval(y[i][k]).expect("numeric") * pi[k])
+                            .sum()
+                    })
+                    .collect()
+            };
+            let got = y_pi(&yr, &mut ev);
+            let want: Vec<f64> = (0..n)
+                .map(|i| {
+                    num.gravity[i]
+                        + ev.eval(d.friction[i]).expect("numeric")
+                        + (0..n)
+                            .map(|j| {
+                                num.mass_matrix[i][j] * qdd_r[j]
+                                    + num.coriolis_matrix[i][j] * qd_r[j]
+                            })
+                            .sum::<f64>()
+                })
+                .collect();
+            let err = rel_err(&got, &want, 1.0);
+            assert!(err < 1e-9, "{} seed {seed}: Y_r·Π: {err:e}", robot.name);
+            // At the actual state, Y_r·Π is τ.
+            let mut at_state = Evaluator::new(
+                state_values(&robot, &q, &qd, &qdd)
+                    .into_iter()
+                    .chain(robot.qd_ref().into_iter().zip(qd.iter().copied()))
+                    .chain(robot.qdd_ref().into_iter().zip(qdd.iter().copied())),
+            );
+            let err = rel_err(&y_pi(&yr, &mut at_state), &num.tau, 1.0);
+            assert!(
+                err < 1e-9,
+                "{} seed {seed}: Y_r(v, v̇)·Π − τ: {err:e}",
+                robot.name
+            );
+        }
+    }
+}

@@ -283,8 +283,8 @@ fn cross_checks(robot: &Robot, states: u64) {
 }
 
 /// `eval --floating-base` on the command line: nq, nv and the joints, and at a reference state
-/// B, τ, the tangent-space ∂τ/∂q, ∂τ/∂q̇ and the forward dynamics as Pinocchio has them; q with
-/// nv values is refused.
+/// B, τ, the tangent-space ∂τ/∂q, ∂τ/∂q̇ and the forward dynamics as Pinocchio has them, and
+/// Y_ref at the reference v_r = v is Y; q with nv values is refused.
 #[test]
 fn eval_on_the_command_line() {
     let (_, reference) = solo12();
@@ -312,9 +312,19 @@ fn eval_on_the_command_line() {
         "--derivatives",
         "--tau",
         &tau,
+        "--qd-ref",
+        &qd,
+        "--qdd-ref",
+        &qdd,
     ]);
     assert!(ok, "{err}");
     let out: Value = serde_json::from_str(&out).expect("one JSON object");
+    // The Slotine–Li regressor at the reference v_r = v, v̇_r = v̇ is Y.
+    let err = rel_err(&numbers(&out["Y_ref"]), &numbers(&out["Y"]), 1.0);
+    assert!(
+        err < 1e-12 && !numbers(&out["Y"]).is_empty(),
+        "Y_ref against Y: {err:e}"
+    );
     assert_eq!(
         (out["nq"].as_u64(), out["nv"].as_u64()),
         (Some(19), Some(18))

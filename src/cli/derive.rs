@@ -38,9 +38,6 @@ pub fn run(
 ) -> Result<String, String> {
     let only = selection(only)?;
     let file_robot = super::load_robot(path)?;
-    if only.contains(&Quantity::SlotineLi) {
-        file_robot.require_fixed_base("the Slotine–Li regressor (Y_ref)")?;
-    }
     let options = Options {
         coriolis: !no_coriolis,
     };

@@ -104,7 +104,6 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         extras.push(("dtau_dqd", dqd));
     }
     if args.qd_ref.is_some() || args.qdd_ref.is_some() {
-        robot.require_fixed_base("the Slotine–Li regressor (--qd-ref, --qdd-ref)")?;
         let qd_r = vector("qd-ref", args.qd_ref.as_deref(), n)?;
         let qdd_r = vector("qdd-ref", args.qdd_ref.as_deref(), n)?;
         let y_ref = crate::dynamics::slotine_li::slotine_li_regressor(&robot, &linear, options);

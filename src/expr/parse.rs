@@ -269,7 +269,10 @@ impl Parser {
         match exp.as_num() {
             Some(r) => {
                 if let Some(message) = power_refused(base, &r) {
-                    return Err(ParseError { offset: at, message });
+                    return Err(ParseError {
+                        offset: at,
+                        message,
+                    });
                 }
                 if base.is_zero() && r.is_negative() {
                     return Err(ParseError {

@@ -76,7 +76,9 @@ impl Rational {
     /// (log10 |n| + log10 d): the cost of computing with the number, and of its powers.
     pub fn decimal_size(&self) -> f64 {
         match self {
-            Rational::Small(n, d) => (n.unsigned_abs() as f64).max(1.0).log10() + (*d as f64).log10(),
+            Rational::Small(n, d) => {
+                (n.unsigned_abs() as f64).max(1.0).log10() + (*d as f64).log10()
+            }
             Rational::Big(b) => (b.0.bits() + b.1.bits()) as f64 * std::f64::consts::LOG10_2,
         }
     }
