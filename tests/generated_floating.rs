@@ -360,6 +360,21 @@ fn floating_arm_agrees_with_the_engine() {
         };
         let (engine_dq, engine_dv, engine_b) = (rows(&dq), rows(&dv), rows(&d.mass_matrix));
         let engine_tau = rows(std::slice::from_ref(&d.tau));
+        let (engine_c, engine_g) = (
+            rows(&d.coriolis_matrix),
+            rows(std::slice::from_ref(&d.gravity)),
+        );
+        // The Slotine–Li regressor at reference rates apart from the state's: Y_r·Π = B v̇_r +
+        // C v_r + g with the engine's C (the joints' Christoffel symbols and the base's Euler terms).
+        let (_, qd_r, qdd_r) = support::random_state(190 + seed, 9);
+        let engine_yr: Vec<f64> = (0..9)
+            .map(|i| {
+                engine_g[i]
+                    + (0..9)
+                        .map(|j| engine_b[i * 9 + j] * qdd_r[j] + engine_c[i * 9 + j] * qd_r[j])
+                        .sum::<f64>()
+            })
+            .collect();
         let (gq, gv, ga) = (v::<10>(&q), v::<9>(&qd), v::<9>(&qdd));
         let (code_dq, code_dv) = code.inverse_dynamics_derivatives(&gq, &gv, &ga);
         let row_major = |m: &nalgebra::SMatrix<f64, 9, 9>| entries(&m.transpose());
@@ -372,6 +387,14 @@ fn floating_arm_agrees_with_the_engine() {
             ("B", row_major(&code.mass_matrix(&gq)), engine_b),
             ("dtau_dq", row_major(&code_dq), engine_dq),
             ("dtau_dqd", row_major(&code_dv), engine_dv),
+            (
+                "Y_r Pi",
+                entries(
+                    &(code.regressor_slotine_li(&gq, &gv, &v::<9>(&qd_r), &v::<9>(&qdd_r))
+                        * code.base_parameters()),
+                ),
+                engine_yr,
+            ),
         ] {
             let err = rel_err(&mine, &engine, 1.0);
             assert!(

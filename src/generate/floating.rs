@@ -6,9 +6,10 @@
 //! derivative of τ's expression graph), Y and Π, the energies and their regressors, and the whole-body quantities a
 //! legged-robot controller needs: the pose and Jacobian of every leaf body in the world frame, the
 //! centre of mass and its Jacobian, and the centroidal momentum matrix A_G (h_G = A_G v), all three
-//! from B's first six rows. C itself is not generated for a floating base (the engine has it:
-//! `dynamics::floating`): it is n² sums of n terms, 20 000 multiplications for a 30-joint
-//! humanoid, where controllers use C q̇; nor is the Slotine–Li regressor, which needs it.
+//! from B's first six rows; the Slotine–Li regressor (from the regressor's polarisation, without
+//! C). C itself is not generated for a floating base (the engine has it: `dynamics::floating`):
+//! it is n² sums of n terms, 20 000 multiplications for a 30-joint humanoid, where controllers
+//! use C q̇ (and adaptive ones Y_r).
 
 mod whole_body;
 
@@ -212,7 +213,7 @@ fn with_base_parameter_forms(
     }
 }
 
-/// q (NQ entries), v and v̇ (NV), and π.
+/// q (NQ entries), v and v̇ (NV), the Slotine–Li reference rates v_r and v̇_r (NV), and π.
 fn inputs(robot: &Robot) -> FxHashMap<Symbol, Input> {
     let mut inputs = FxHashMap::default();
     for (i, s) in robot.q().into_iter().enumerate() {
@@ -221,6 +222,10 @@ fn inputs(robot: &Robot) -> FxHashMap<Symbol, Input> {
     for (i, (v, a)) in robot.qd().into_iter().zip(robot.qdd()).enumerate() {
         inputs.insert(v, Input::Entry("qd", i));
         inputs.insert(a, Input::Entry("qdd", i));
+    }
+    for (i, (r, rr)) in robot.qd_ref().into_iter().zip(robot.qdd_ref()).enumerate() {
+        inputs.insert(r, Input::Entry("qd_r", i));
+        inputs.insert(rr, Input::Entry("qdd_r", i));
     }
     inputs.insert(Symbol::new("pi"), Input::Path(PI));
     inputs
@@ -336,6 +341,12 @@ fn specs(
             format!("The {p} base parameters Π, so that regressor(q, v, v̇)·Π = inverse_dynamics(q, v, v̇)."),
             vec![],
             pi,
+        ),
+        Spec::rows(
+            "regressor_slotine_li",
+            format!("The Slotine–Li regressor Y_r(q, v, v_r, v̇_r), {nv} × {p}, with Y_r·Π = B(q)v̇_r + C(q, v)v_r + g(q) + friction(v)\nfor the base parameters Π of `regressor`, C = C_J + C_B the one with Ḃ − 2C skew (the joints' Christoffel\nsymbols and the base's Euler terms, `dynamics::floating`), so that the adaptive law τ = Y_r·Π̂ − K_D s,\ndΠ̂/dt = −Γ Y_rᵀ s with s = v − v_r is stable. Y_r(q, v, v, v̇) = Y(q, v, v̇)."),
+            vec!["q", "qd", "qd_r", "qdd_r"],
+            &crate::dynamics::slotine_li::slotine_li_regressor(robot, linear, Options::default()),
         ),
         Spec::vector(
             "kinetic_energy_regressor",
