@@ -189,7 +189,49 @@ fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
     })
 }
 
+/// The most token trees the attribute and the item may hold together (a 100-joint inline robot
+/// has about 6 000): beyond, the definition belongs in a robot file.
+const MAX_TOKEN_TREES: usize = 20_000;
+
+/// The stack a token tree may need while syn parses it and the translator walks it: syn
+/// recurses once or more per level of nesting, and in a release build a level of parentheses
+/// took over 7 KiB (300 levels overflowed a 2 MiB thread).
+const STACK_PER_TREE: usize = 32 * 1024;
+
+/// Expands `#[robot(ATTR)] ITEM`, or says why not at the user's tokens. The compiler's parser
+/// passes any nesting through (it grows its stack), and syn's parser recurses: so the whole
+/// expansion runs on a stack sized for the deepest nesting its tokens allow (reserved, not
+/// touched, beyond what the recursion uses), and a definition of more than
+/// [`MAX_TOKEN_TREES`] trees is refused.
 pub fn robot(attr: TokenStream, item: TokenStream) -> TokenStream {
+    let trees = token_trees(&attr) + token_trees(&item);
+    if trees > MAX_TOKEN_TREES {
+        let err = syn::Error::new(
+            Span::call_site(),
+            format!("this robot definition has {trees} tokens, more than the {MAX_TOKEN_TREES} the macro reads: put the robot in a file (`#[robot(file = \"robot.toml\")]`)"),
+        )
+        .to_compile_error();
+        return quote!(#err);
+    }
+    stacker::grow((1 << 20) + trees * STACK_PER_TREE, || expand(attr, item))
+}
+
+/// How many token trees `tokens` holds, groups' contents included (without recursion).
+fn token_trees(tokens: &TokenStream) -> usize {
+    let mut count = 0;
+    let mut open = vec![tokens.clone()];
+    while let Some(stream) = open.pop() {
+        for tree in stream {
+            count += 1;
+            if let proc_macro2::TokenTree::Group(g) = tree {
+                open.push(g.stream());
+            }
+        }
+    }
+    count
+}
+
+fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
     let args = parse_args(attr.clone(), &mut errors);
     let mut item: ItemStruct = match syn::parse2(item.clone()) {

@@ -257,3 +257,62 @@ fn errors_point_at_the_users_tokens() {
     );
     assert!(out.to_string().contains("goes on a unit struct"));
 }
+
+/// Nesting that would overflow a thread's stack in syn's parser (300 levels of parentheses did
+/// on a 2 MiB test thread in a release build) is an error at the tokens, never a crash: in the
+/// attribute, in a `#[joint]` attribute, in the item; and too many tokens are refused at once.
+#[test]
+fn deep_nesting_anywhere_is_an_error_not_a_crash() {
+    let deep = |n: usize| -> TokenStream {
+        format!("{}l2{}", "(".repeat(n), ")".repeat(n))
+            .parse()
+            .expect("tokens")
+    };
+    let minus: TokenStream = format!("{}l2", "- ".repeat(5000)).parse().expect("tokens");
+    for value in [deep(300), deep(8000), minus] {
+        let out = robot(
+            quote!(gravity = [0.0, #value, 0.0]),
+            quote!(
+                pub struct Deep;
+            ),
+        )
+        .to_string();
+        assert!(
+            out.contains("nested too deeply"),
+            "{}",
+            &out[..out.len().min(300)]
+        );
+        let joint = quote!(
+            #[joint(revolute, a = #value, mass = m1)]
+            pub struct Deep;
+        );
+        let out = robot(quote!(gravity = [0.0, -g, 0.0]), joint).to_string();
+        assert!(
+            out.contains("nested too deeply"),
+            "{}",
+            &out[..out.len().min(300)]
+        );
+    }
+    let item: TokenStream = format!(
+        "pub struct Deep {{ x: {}f64{} }}",
+        "Vec<".repeat(3000),
+        ">".repeat(3000)
+    )
+    .parse()
+    .expect("tokens");
+    let out = robot(quote!(file = "../examples/pr_arm.toml"), item).to_string();
+    assert!(
+        out.contains("goes on a unit struct"),
+        "{}",
+        &out[..out.len().min(300)]
+    );
+    let huge = deep(30000);
+    let out = robot(
+        quote!(gravity = [0.0, #huge, 0.0]),
+        quote!(
+            pub struct Deep;
+        ),
+    )
+    .to_string();
+    assert!(out.contains("more than the 20000"), "{out}");
+}

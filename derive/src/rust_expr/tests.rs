@@ -129,6 +129,12 @@ fn a_value_beyond_f64_is_an_error() {
 
 #[test]
 fn deep_nesting_is_an_error_and_a_long_sum_is_not() {
+    // syn's own parse of 300 levels overflows a 2 MiB test thread in a release build: the test
+    // parses on the stack the macro gives its expansion (`expand::robot`).
+    stacker::grow(64 << 20, deep_nesting_checks);
+}
+
+fn deep_nesting_checks() {
     let nested = |open: &str, close: &str, n: usize| -> syn::Expr {
         syn::parse_str(&format!("{}l2{}", open.repeat(n), close.repeat(n))).expect("Rust")
     };
