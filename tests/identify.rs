@@ -584,3 +584,38 @@ fn weighted_exact_data_infinite_values_and_many_harmonics() {
     }
     let _ = std::fs::remove_file(&out);
 }
+
+/// The library's reader says where and what as data, not only as text: the row, the column and
+/// its header, and the kind (with its values), so that a program can point at the cell.
+#[test]
+fn data_errors_are_typed() {
+    use denavit::identify::{DataError, DataErrorKind};
+    let robot = example("puma560").1;
+    let header = "t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tau1,tau2,tau3,tau4,tau5,tau6";
+    let row = |t: f64| format!("{t},{}", vec!["0.1"; 24].join(","));
+    let text = format!("{header}\n{}\n{}\n", row(0.5), row(0.2));
+    let err = read_samples(&robot, &text, "data.csv").unwrap_err();
+    assert_eq!(
+        err,
+        DataError {
+            file: "data.csv".into(),
+            row: Some(3),
+            column: Some((1, Some("t".into()))),
+            kind: DataErrorKind::TimeNotIncreasing {
+                time: 0.2,
+                before: 0.5
+            },
+        }
+    );
+    let text = format!("{}\n{}\n", header.replace(",tau3", ",torque3"), row(0.0));
+    let err = read_samples(&robot, &text, "data.csv").unwrap_err();
+    assert_eq!((err.row, err.column.clone()), (Some(1), None));
+    assert!(
+        matches!(&err.kind, DataErrorKind::MissingColumn { numbered, joint: 3, what: "torque", .. } if numbered == "tau3"),
+        "{err:?}"
+    );
+    assert_eq!(
+        err.to_string(),
+        "data.csv, row 1: no `tau3` column (joint 3's torque)"
+    );
+}

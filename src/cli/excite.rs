@@ -122,7 +122,8 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
         &limits,
         args.seed,
         args.budget,
-    )?;
+    )
+    .map_err(|e| e.to_string())?;
     let m = (args.period * args.rate).round().max(1.0) as usize;
     // Checked again at the CSV's own times (it only shrinks if a peak fell between the
     // search's samples), so that every written sample is within the limits.

@@ -45,14 +45,15 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
     robot.require_fixed_base("identification")?;
     let name = args.data.display().to_string();
     let src = std::fs::read_to_string(&args.data).map_err(|e| format!("{name}: {e}"))?;
-    let samples = read_samples(&robot, &src, &name)?;
+    let samples = read_samples(&robot, &src, &name).map_err(|e| e.to_string())?;
     // The geometry's symbols need values; the inertial ones are what is identified.
     let required = crate::dynamics::base::kinematic_symbols(&robot);
     let values = super::eval::symbol_values_requiring(&robot, &args.set, &required)?;
     let options = Options::default();
     let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))
         .map_err(|e| e.to_string())?;
-    let y = stacked_regressor(&robot, &linear, &values, options, &samples)?;
+    let y = stacked_regressor(&robot, &linear, &values, options, &samples)
+        .map_err(|e| e.to_string())?;
     let estimate =
         least_squares(&y, &samples.tau, args.weighted).map_err(|e| format!("{name}: {e}"))?;
     let mut obj = Map::new();
@@ -141,7 +142,7 @@ fn robot_file_with(
         .map(|j| j.rotor.as_ref().map_or(Ok(1.0), |r| ev.eval(r.gear)))
         .collect::<Result<Vec<f64>, _>>()
         .map_err(|u| u.to_string())?;
-    crate::identify::write::with_bodies(&src, &file, bodies, &gears)
+    crate::identify::write::with_bodies(&src, &file, bodies, &gears).map_err(|e| e.to_string())
 }
 
 /// One body as DESIGN.md's `"standard"` entry: mass, com, inertia about the centre of mass,

@@ -3,6 +3,7 @@
 //! `tau_theta2`), read with errors that name the row and the column; missing q̇ and q̈ columns
 //! estimated from q.
 
+use super::error::{DataError, DataErrorKind};
 use crate::model::Robot;
 
 /// The samples, one row per time: t, and per joint q, q̇, q̈, τ.
@@ -43,28 +44,32 @@ fn column_names(robot: &Robot, i: usize) -> [[String; 2]; 4] {
 }
 
 /// Reads the CSV text `src` of file `file` for `robot`.
-pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, String> {
+pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, DataError> {
+    let error = |row: Option<usize>, column: Option<(usize, Option<String>)>, kind| DataError {
+        file: file.to_string(),
+        row,
+        column,
+        kind,
+    };
     let mut lines = src
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
     let (header_line, header) = lines
         .next()
-        .ok_or_else(|| format!("{file}: empty file (expected a header row)"))?;
+        .ok_or_else(|| error(None, None, DataErrorKind::Empty))?;
     let hrow = header_line + 1;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     for (c, name) in names.iter().enumerate() {
         if names[..c].contains(name) {
-            return Err(format!(
-                "{file}, row {hrow}, column {}: `{name}` is a second column of that name",
-                c + 1
-            ));
+            let kind = DataErrorKind::DuplicateColumn(name.to_string());
+            return Err(error(Some(hrow), Some((c + 1, None)), kind));
         }
     }
     let find = |want: &str| names.iter().position(|n| *n == want);
     let n = robot.dof();
     let t_col = find("t")
-        .ok_or_else(|| format!("{file}, row {hrow}: no `t` column (the header is {header})"))?;
+        .ok_or_else(|| error(Some(hrow), None, DataErrorKind::NoTime(header.to_string())))?;
     let mut cols: Vec<[Option<usize>; 4]> = Vec::with_capacity(n);
     for i in 0..n {
         let names = column_names(robot, i);
@@ -72,16 +77,13 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
         for k in [0, 3] {
             if c[k].is_none() {
                 let [numbered, named] = &names[k];
-                let also = if numbered == named {
-                    String::new()
-                } else {
-                    format!(" or `{named}`")
+                let kind = DataErrorKind::MissingColumn {
+                    numbered: numbered.clone(),
+                    named: (numbered != named).then(|| named.clone()),
+                    joint: i + 1,
+                    what: ["position", "", "", "torque"][k],
                 };
-                return Err(format!(
-                    "{file}, row {hrow}: no `{numbered}`{also} column (joint {}'s {})",
-                    i + 1,
-                    ["position", "", "", "torque"][k]
-                ));
+                return Err(error(Some(hrow), None, kind));
             }
         }
         cols.push(c);
@@ -89,9 +91,7 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
     let has = |k: usize| cols.iter().filter(|c| c[k].is_some()).count();
     for (k, what) in [(1, "qd"), (2, "qdd")] {
         if has(k) != 0 && has(k) != n {
-            return Err(format!(
-                "{file}, row {hrow}: `{what}` columns for some joints only: give all or none"
-            ));
+            return Err(error(Some(hrow), None, DataErrorKind::SomeRatesOnly(what)));
         }
     }
     let mut rows: Vec<Vec<f64>> = Vec::new();
@@ -99,35 +99,37 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
         let row = line_no + 1;
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
-            return Err(format!(
-                "{file}, row {row}: {} values but the header has {} columns",
-                cells.len(),
-                names.len()
-            ));
+            let kind = DataErrorKind::WrongWidth {
+                found: cells.len(),
+                expected: names.len(),
+            };
+            return Err(error(Some(row), None, kind));
         }
         let values = cells
             .iter()
             .enumerate()
             .map(|(c, s)| match s.parse::<f64>() {
                 Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(format!(
-                    "{file}, row {row}, column {} (`{}`): `{s}` is not a finite number",
-                    c + 1,
-                    names[c]
+                _ => Err(error(
+                    Some(row),
+                    Some((c + 1, Some(names[c].to_string()))),
+                    DataErrorKind::NotANumber(s.to_string()),
                 )),
             })
-            .collect::<Result<Vec<f64>, String>>()?;
+            .collect::<Result<Vec<f64>, DataError>>()?;
         if let Some(prev) = rows.last() {
             if values[t_col] <= prev[t_col] {
-                return Err(format!("{file}, row {row}, column {} (`t`): time {} does not increase (the row before has {})", t_col + 1, values[t_col], prev[t_col]));
+                let kind = DataErrorKind::TimeNotIncreasing {
+                    time: values[t_col],
+                    before: prev[t_col],
+                };
+                return Err(error(Some(row), Some((t_col + 1, Some("t".into()))), kind));
             }
         }
         rows.push(values);
     }
     if rows.is_empty() {
-        return Err(format!(
-            "{file}: no data rows after the header (row {hrow})"
-        ));
+        return Err(error(None, None, DataErrorKind::NoRows(hrow)));
     }
     let take = |k: usize| -> Vec<Vec<f64>> {
         rows.iter()
@@ -143,11 +145,11 @@ pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, Str
     let (mut qd, mut qdd, mut estimated) = (take(1), take(2), None);
     if has(1) == 0 || has(2) == 0 {
         if t.len() < 2 * TRIM + 2 {
-            return Err(format!(
-                "{file}: {} samples are too few to estimate the rates (at least {})",
-                t.len(),
-                2 * TRIM + 2
-            ));
+            let kind = DataErrorKind::TooFewToEstimate {
+                samples: t.len(),
+                needed: 2 * TRIM + 2,
+            };
+            return Err(error(None, None, kind));
         }
         let smooth = |x: &[Vec<f64>]| -> Vec<Vec<f64>> { smoothed(x) };
         if has(1) == 0 {

@@ -146,7 +146,7 @@ pub fn excite(
     limits: &Limits,
     seed: u64,
     budget: usize,
-) -> Result<Excitation, String> {
+) -> Result<Excitation, super::IdentifyError> {
     let n = robot.dof();
     let mut rng = Rng::new(seed);
     let stacker = Stacker::new(robot, linear, values, Options::default())?;

@@ -5,6 +5,7 @@
 
 pub mod consistent;
 pub mod data;
+pub mod error;
 pub mod excite;
 pub mod write;
 
@@ -16,6 +17,7 @@ use crate::expr::{Evaluator, Symbol};
 use crate::model::Robot;
 use crate::scalar::Trig;
 use data::Samples;
+pub use error::{DataError, DataErrorKind, IdentifyError};
 use nalgebra::{DMatrix, DVector};
 
 /// The least-squares estimate.
@@ -40,7 +42,7 @@ pub fn stacked_regressor(
     values: &[(Symbol, f64)],
     options: Options,
     samples: &Samples,
-) -> Result<DMatrix<f64>, String> {
+) -> Result<DMatrix<f64>, IdentifyError> {
     Ok(Stacker::new(robot, linear, values, options)?.stack(samples))
 }
 
@@ -60,17 +62,15 @@ impl Stacker {
         linear: &LinearModel,
         values: &[(Symbol, f64)],
         options: Options,
-    ) -> Result<Stacker, String> {
+    ) -> Result<Stacker, IdentifyError> {
         // The regressor needs the geometry only: the inertial data may be the unknowns.
-        let chain = crate::dynamics::base::geometry_of(robot)
-            .instance_f64(values)
-            .map_err(|u| u.to_string())?;
+        let chain = crate::dynamics::base::geometry_of(robot).instance_f64(values)?;
         let mut ev = Evaluator::new(values.iter().copied());
         let mut carried = Vec::with_capacity(linear.base_columns.len());
         for (_, terms) in &linear.base_columns {
             let mut c = Vec::with_capacity(terms.len());
             for (k, e) in terms {
-                c.push((*k, ev.eval(*e).map_err(|u| u.to_string())?));
+                c.push((*k, ev.eval(*e)?));
             }
             carried.push(c);
         }
@@ -142,17 +142,19 @@ pub fn least_squares(
     y: &DMatrix<f64>,
     tau: &[Vec<f64>],
     weighted: bool,
-) -> Result<Estimate, String> {
+) -> Result<Estimate, IdentifyError> {
     let Some(n) = tau.first().map(Vec::len) else {
-        return Err("no samples".into());
+        return Err(IdentifyError::NoSamples);
     };
     let (rows, p) = y.shape();
     if rows <= p {
-        return Err(format!(
-            "{} samples of {n} joints give {rows} equations for {p} base parameters: at least {} samples are needed",
-            tau.len(),
-            p / n.max(1) + 1
-        ));
+        return Err(IdentifyError::TooFewSamples {
+            samples: tau.len(),
+            joints: n,
+            equations: rows,
+            parameters: p,
+            needed: p / n.max(1) + 1,
+        });
     }
     let t = DVector::from_iterator(rows, tau.iter().flatten().copied());
     let (r0, qtb0) = reduce(y, &t);
@@ -160,18 +162,16 @@ pub fn least_squares(
     let (top, bottom) = (sv.max(), sv.min());
     let condition_number = top / bottom;
     if bottom.is_nan() || bottom <= 1e-12 * top {
-        return Err(format!(
-            "the data do not excite every base parameter (condition number of the stacked regressor {condition_number:.3e}): use a richer trajectory"
-        ));
+        return Err(IdentifyError::NotExcited { condition_number });
     }
     // x from R x = Qᵀb (through R's SVD, for the rank's tolerance and the covariance).
     let solve = |a: &DMatrix<f64>,
                  b: &DVector<f64>,
                  (r, qtb): (DMatrix<f64>, DVector<f64>)|
-     -> Result<(DVector<f64>, Vec<f64>), String> {
+     -> Result<(DVector<f64>, Vec<f64>), IdentifyError> {
         let svd = r.svd(true, true);
         let tolerance = 1e-14 * svd.singular_values.max();
-        let x = svd.solve(&qtb, tolerance).map_err(|e| e.to_string())?;
+        let x = svd.solve(&qtb, tolerance).map_err(IdentifyError::Solve)?;
         let residual = b - a * &x;
         let sigma2 = residual.norm_squared() / (a.nrows() - a.ncols()) as f64;
         let v = svd.v_t.as_ref().expect("V computed").transpose();
@@ -237,11 +237,10 @@ pub fn consistent_fit(
     options: Options,
     samples: &Samples,
     weights: Option<&[f64]>,
-) -> Result<ConsistentFit, String> {
+) -> Result<ConsistentFit, IdentifyError> {
     use crate::dynamics::base::Parameterisation;
     let n = robot.dof();
-    let linear = LinearModel::derive(robot, options, Parameterisation::Standard)
-        .map_err(|e| e.to_string())?;
+    let linear = LinearModel::derive(robot, options, Parameterisation::Standard)?;
     let params: Vec<_> = linear.standard.iter().map(|(p, _)| *p).collect();
     let mut ev = Evaluator::new(values.iter().copied());
     // The file's values where it has them (a symbol without a value pulls towards 0).
@@ -262,7 +261,7 @@ pub fn consistent_fit(
         );
         let mut ev = Evaluator::new(unit);
         for b in 0..p {
-            k[(b, s)] = ev.eval(linear.parameters[b]).map_err(|u| u.to_string())?;
+            k[(b, s)] = ev.eval(linear.parameters[b])?;
         }
     }
     let mut y = stacked_regressor(robot, &linear, values, options, samples)?;

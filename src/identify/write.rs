@@ -3,6 +3,7 @@
 //! `friction` and rotor `inertia` replaced by the consistent body's numbers.
 
 use super::consistent::Body;
+use super::IdentifyError;
 use toml_edit::{value, Array, DocumentMut, InlineTable, Item, Value};
 
 /// The robot file `src` with `bodies` (one per `[[joint]]`, in order) written in; `gears` are the
@@ -12,18 +13,22 @@ pub fn with_bodies(
     file: &str,
     bodies: &[Body],
     gears: &[f64],
-) -> Result<String, String> {
-    let mut doc: DocumentMut = src.parse().map_err(|e| format!("{file}: {e}"))?;
+) -> Result<String, IdentifyError> {
+    let error = |reason: String| IdentifyError::RobotFile {
+        file: file.to_string(),
+        reason,
+    };
+    let mut doc: DocumentMut = src.parse().map_err(|e| error(format!("{e}")))?;
     let joints = doc
         .get_mut("joint")
         .and_then(Item::as_array_of_tables_mut)
-        .ok_or_else(|| format!("{file}: no [[joint]] tables to write the parameters into"))?;
+        .ok_or_else(|| error("no [[joint]] tables to write the parameters into".into()))?;
     if joints.len() != bodies.len() {
-        return Err(format!(
-            "{file}: {} [[joint]] tables for {} bodies",
+        return Err(error(format!(
+            "{} [[joint]] tables for {} bodies",
             joints.len(),
             bodies.len()
-        ));
+        )));
     }
     for (k, (t, b)) in joints.iter_mut().zip(bodies).enumerate() {
         t["mass"] = value(b.mass);
@@ -58,7 +63,7 @@ pub fn with_bodies(
                 .get_mut("rotor")
                 .and_then(Item::as_table_like_mut)
                 .ok_or_else(|| {
-                    format!("{file}: joint {} has a rotor but no `rotor` table", k + 1)
+                    error(format!("joint {} has a rotor but no `rotor` table", k + 1))
                 })?;
             rotor.insert("inertia", value(ia / (gear * gear)));
         }
