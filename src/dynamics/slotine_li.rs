@@ -84,8 +84,8 @@ fn base_shifted(robot: &Robot, qd: &[Expr], qd_r: &[Expr], qdd_r: &[Expr]) -> Ve
         let base = motion_cross(&(v3(qd, 3), v3(qd, 0)), &(v3(qd_r, 3), v3(qd_r, 0)));
         let half = Rational::new(1, 2);
         for k in 0..3 {
-            out[k] = out[k] + base.1[k].scale(&half);
-            out[3 + k] = out[3 + k] + base.0[k].scale(&half);
+            out[k] += base.1[k].scale(&half);
+            out[3 + k] += base.0[k].scale(&half);
         }
     }
     out

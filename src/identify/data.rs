@@ -2,6 +2,8 @@
 //! and τ by their variable names, `q1`/`qd1`/`qdd1`/`tau1` or `theta2`/`theta2_d`/`theta2_dd`/
 //! `tau_theta2`), read with errors that name the row and the column; missing q̇ and q̈ columns
 //! estimated from q.
+// A reader's error carries its location and the offending text, as the robot files' do.
+#![allow(clippy::result_large_err)]
 
 use super::error::{DataError, DataErrorKind};
 use crate::model::Robot;

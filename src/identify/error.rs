@@ -61,7 +61,7 @@ pub enum DataErrorKind {
 #[non_exhaustive]
 pub enum IdentifyError {
     #[error(transparent)]
-    Data(#[from] DataError),
+    Data(Box<DataError>),
     /// A symbol of the robot (a length, an inertial value) without a value.
     #[error(transparent)]
     Unbound(#[from] Unbound),
@@ -85,4 +85,10 @@ pub enum IdentifyError {
     /// The robot file the identified values are written into.
     #[error("{file}: {reason}")]
     RobotFile { file: String, reason: String },
+}
+
+impl From<DataError> for IdentifyError {
+    fn from(e: DataError) -> Self {
+        IdentifyError::Data(Box::new(e))
+    }
 }
