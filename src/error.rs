@@ -36,6 +36,9 @@ pub enum Error {
     /// A build script's generator without an output path, outside a build script.
     #[error("OUT_DIR is not set: call compile() from build.rs or give out()")]
     NoOutputDirectory,
+    /// What is not built for a robot on a floating base yet (identification, excitation).
+    #[error("{what} is not available for a robot with a floating base yet")]
+    FloatingBase { what: &'static str },
     /// The code generator refused the model.
     #[error("code generation: {0}")]
     Generation(#[from] crate::generate::GenerateError),

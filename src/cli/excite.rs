@@ -97,7 +97,9 @@ fn read_limits(path: &std::path::Path, n: usize) -> Result<Limits, String> {
 
 pub fn run(args: &ExciteArgs) -> Result<String, String> {
     let robot = super::load_robot(&args.robot)?;
-    robot.require_fixed_base("an excitation trajectory")?;
+    robot
+        .require_fixed_base("an excitation trajectory")
+        .map_err(|e| e.to_string())?;
     let n = robot.dof();
     let positive = |x: f64| x > 0.0 && x.is_finite();
     if !positive(args.period) || args.harmonics == 0 || !positive(args.rate) {

@@ -42,7 +42,9 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
         return Err(format!("{file}: -o writes TOML robot files; this robot is a URDF (use --consistent and the \"standard\" values)"));
     }
     let robot = super::load_robot(&args.robot)?;
-    robot.require_fixed_base("identification")?;
+    robot
+        .require_fixed_base("identification")
+        .map_err(|e| e.to_string())?;
     let name = args.data.display().to_string();
     let src = std::fs::read_to_string(&args.data).map_err(|e| format!("{name}: {e}"))?;
     let samples = read_samples(&robot, &src, &name).map_err(|e| e.to_string())?;

@@ -134,7 +134,7 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
         } => {
             let system = match (file, name) {
                 (Some(f), None) => load_constraints(&f).map_err(|e| e.to_string())?,
-                (None, Some(m)) => model(&m)?,
+                (None, Some(m)) => model(&m).map_err(|e| e.to_string())?,
                 _ => {
                     return Err(
                         "give a constraint file or --model wheel|unicycle|bicycle|car".into(),
@@ -165,7 +165,8 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
                 state(&qf, "--qf")?,
                 number(&tf, "--tf")?,
                 number(&l, "--l")?,
-            )?;
+            )
+            .map_err(|e| e.to_string())?;
             // Everything is computed before anything is written.
             let text = match samples {
                 Some(0) => return Err("--samples takes at least 1".into()),
@@ -184,7 +185,8 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
             let source = emit_rust
                 .as_ref()
                 .map(|_| flat_source(&model))
-                .transpose()?;
+                .transpose()
+                .map_err(|e| e.to_string())?;
             let picture = plot
                 .as_ref()
                 .map(|_| crate::plot::flat_svg(&plan))
@@ -270,7 +272,7 @@ pub fn run(cmd: MobileCommand) -> Result<String, String> {
             Ok(text)
         }
         MobileCommand::Linearize { model, format } => {
-            let l = linearize(&model)?;
+            let l = linearize(&model).map_err(|e| e.to_string())?;
             Ok(match format {
                 Format::Text => out::linearize_text(&l),
                 Format::Latex => out::linearize_latex(&l),

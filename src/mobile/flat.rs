@@ -9,6 +9,7 @@
 //!
 //! The same expressions give the numbers here and the generated Rust code.
 
+use super::MobileError;
 use crate::expr::{diff, Evaluator, Expr, Normalizer, Symbol};
 use crate::linalg::solve;
 
@@ -50,12 +51,13 @@ fn sym(s: &str) -> Expr {
 }
 
 /// Derives the closed form of the plan for `model`.
-pub fn flat_model(model: &str) -> Result<FlatModel, String> {
+pub fn flat_model(model: &str) -> Result<FlatModel, MobileError> {
     if !MODELS.contains(&model) {
-        return Err(format!(
-            "unknown model `{model}` for flat: expected one of {}",
-            MODELS.join(", ")
-        ));
+        return Err(MobileError::UnknownModel {
+            model: model.to_string(),
+            what: Some("flat"),
+            expected: MODELS,
+        });
     }
     let b: Vec<Expr> = BOUNDARY.iter().map(|s| sym(s)).collect();
     let (xi, yi, thi, vi, xf, yf, thf, vf) = (b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
@@ -78,7 +80,7 @@ pub fn flat_model(model: &str) -> Result<FlatModel, String> {
         vf * thf.cos() - a1,
         vf * thf.sin() - b1,
     ];
-    let s = solve(&m, &rhs).ok_or("the boundary system is singular")?;
+    let s = solve(&m, &rhs).ok_or(MobileError::Singular("boundary system"))?;
     let a = [a0, a1, s[0], s[1]];
     let bc = [b0, b1, s[2], s[3]];
     let t = Symbol::new("t");
@@ -136,19 +138,19 @@ impl FlatPlan {
         qf: [f64; 4],
         tf: f64,
         l: f64,
-    ) -> Result<FlatPlan, String> {
+    ) -> Result<FlatPlan, MobileError> {
         if !(tf.is_finite() && tf > 0.0) {
-            return Err(format!("t_f must be a positive number, not {tf}"));
+            return Err(MobileError::FinalTime(tf));
         }
         if qi.iter().chain(&qf).any(|v| !v.is_finite()) || !l.is_finite() {
-            return Err("the boundary states and l must be finite numbers".into());
+            return Err(MobileError::NotFinite);
         }
         let model = flat_model(model)?;
         let mut ev = Evaluator::new(Self::values(&qi, &qf, tf, l));
-        let mut coefficients = |c: &[Expr; 4]| -> Result<[f64; 4], String> {
+        let mut coefficients = |c: &[Expr; 4]| -> Result<[f64; 4], MobileError> {
             let mut out = [0.0; 4];
             for (o, e) in out.iter_mut().zip(c) {
-                *o = ev.eval(*e).map_err(|u| format!("no value for `{}`", u.0))?;
+                *o = ev.eval(*e).map_err(|u| MobileError::Unbound(u.0))?;
             }
             Ok(out)
         };

@@ -9,7 +9,7 @@ use denavit_codegen::{arg, generate_plain_file, PlainCode, PlainFunction};
 use rustc_hash::FxHashMap;
 
 /// The generated source for `model`'s plan.
-pub fn flat_source(model: &str) -> Result<String, String> {
+pub fn flat_source(model: &str) -> Result<String, super::MobileError> {
     let m = flat_model(model)?;
     let mut inputs = FxHashMap::default();
     inputs.insert(Symbol::new("t"), arg("t"));
@@ -63,4 +63,5 @@ pub fn flat_source(model: &str) -> Result<String, String> {
         &code,
         &format!("The {model}'s flat trajectory plan (denavit mobile flat)."),
     )
+    .map_err(super::MobileError::Emit)
 }

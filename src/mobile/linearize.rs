@@ -3,6 +3,7 @@
 //! input map Ṗ = M(θ)·(v, ω) is inverted symbolically, the closed loop Ṗ = (v_xP, v_yP) is
 //! checked exactly, and the state the output does not fix (θ) is reported with its dynamics.
 
+use super::MobileError;
 use crate::expr::{diff, parse, subs, Expr, Normalizer, Symbol};
 use crate::linalg::{is_zero, solve};
 
@@ -31,12 +32,13 @@ fn e(s: &str) -> Expr {
 }
 
 /// Derives the linearising law for `model`.
-pub fn linearize(model: &str) -> Result<Linearization, String> {
+pub fn linearize(model: &str) -> Result<Linearization, MobileError> {
     if !MODELS.contains(&model) {
-        return Err(format!(
-            "unknown model `{model}` for linearize: expected one of {}",
-            MODELS.join(", ")
-        ));
+        return Err(MobileError::UnknownModel {
+            model: model.to_string(),
+            what: Some("linearize"),
+            expected: MODELS,
+        });
     }
     let (x, y, theta) = (Symbol::new("x"), Symbol::new("y"), Symbol::new("theta"));
     let (v, omega, phi) = (Symbol::new("v"), Symbol::new("omega"), Symbol::new("phi"));
@@ -66,15 +68,15 @@ pub fn linearize(model: &str) -> Result<Linearization, String> {
     ];
     let m = vec![input_map[0].to_vec(), input_map[1].to_vec()];
     let target = [Expr::sym("vxP"), Expr::sym("vyP")];
-    let u = solve(&m, &target).ok_or("the input map is singular")?;
+    let u = solve(&m, &target).ok_or(MobileError::Singular("input map"))?;
     let law = [(v, u[0]), (omega, u[1])];
     let mut closed_loop = [Expr::zero(), Expr::zero()];
     for i in 0..2 {
         closed_loop[i] = norm.normalize(subs(pdot[i], &law));
         if !is_zero(&mut norm, closed_loop[i] - target[i]) {
-            return Err(format!(
+            return Err(MobileError::LawCheck(format!(
                 "the law does not close the loop on P's component {i}"
-            ));
+            )));
         }
     }
     let mut hidden = vec![(theta, u[1])];
@@ -83,7 +85,9 @@ pub fn linearize(model: &str) -> Result<Linearization, String> {
         let law = (Expr::sym("l") * u[1] / u[0]).atan();
         let theta_dot = subs(e("v*tan(phi)/l"), &[(v, u[0]), (phi, law)]);
         if !is_zero(&mut norm, theta_dot - u[1]) {
-            return Err("the steering law does not give the heading rate".into());
+            return Err(MobileError::LawCheck(
+                "the steering law does not give the heading rate".into(),
+            ));
         }
         hidden = vec![(theta, norm.normalize(theta_dot))];
         Some(law)

@@ -3,6 +3,7 @@
 //! wheel–ground force models.
 
 pub mod constraints;
+pub mod error;
 pub mod file;
 pub mod flat;
 pub mod flat_code;
@@ -10,3 +11,5 @@ pub mod linearize;
 pub mod models;
 pub mod plan;
 pub mod tire;
+
+pub use error::MobileError;

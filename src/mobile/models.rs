@@ -22,7 +22,7 @@ fn system(name: &str, coords: &[&str], rows: &[&[&str]], inputs: &[&str]) -> Pfa
 }
 
 /// A built-in model by name.
-pub fn model(name: &str) -> Result<Pfaffian, String> {
+pub fn model(name: &str) -> Result<Pfaffian, super::MobileError> {
     let rolling = ["sin(theta)", "-cos(theta)", "0"];
     match name {
         "wheel" => Ok(system(
@@ -48,10 +48,11 @@ pub fn model(name: &str) -> Result<Pfaffian, String> {
             ],
             &[],
         )),
-        other => Err(format!(
-            "unknown model `{other}`: expected one of {}",
-            MODELS.join(", ")
-        )),
+        other => Err(super::MobileError::UnknownModel {
+            model: other.to_string(),
+            what: None,
+            expected: MODELS,
+        }),
     }
 }
 
@@ -69,8 +70,11 @@ mod tests {
             assert_eq!(a.accessibility_rank, m.coordinates.len(), "{name}");
             assert_eq!(a.kinematic_model.len(), m.coordinates.len() - m.rows.len());
         }
-        assert!(model("tricycle")
-            .unwrap_err()
-            .contains("expected one of wheel"));
+        let err = model("tricycle").unwrap_err();
+        assert!(
+            matches!(&err, super::super::MobileError::UnknownModel { model, .. } if model == "tricycle"),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("expected one of wheel"));
     }
 }

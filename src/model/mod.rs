@@ -240,12 +240,10 @@ impl Robot {
         }
     }
     /// An error naming `what` for a robot with a floating base (for what is not built for one).
-    pub fn require_fixed_base(&self, what: &str) -> Result<(), String> {
+    pub fn require_fixed_base(&self, what: &'static str) -> Result<(), crate::Error> {
         match &self.floating {
             None => Ok(()),
-            Some(_) => Err(format!(
-                "{what} is not available for a robot with a floating base yet"
-            )),
+            Some(_) => Err(crate::Error::FloatingBase { what }),
         }
     }
     /// Whether joint `a` is joint `b` or on its path to the base.
