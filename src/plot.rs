@@ -205,7 +205,10 @@ pub fn bode_svg(d: &Design) -> Result<String, String> {
     let mut rows = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let w = lo * (hi / lo).powf(k as f64 / n as f64);
-        let (m, ph) = d.designed_loop.frequency_response(w)?;
+        let (m, ph) = d
+            .designed_loop
+            .frequency_response(w)
+            .map_err(|e| e.to_string())?;
         rows.push((w, 20.0 * m.log10(), ph.to_degrees()));
     }
     let range = |f: fn(&(f64, f64, f64)) -> f64, extra: f64| {

@@ -63,6 +63,7 @@ pub enum ForceCommand {
 }
 
 pub fn run(cmd: ForceCommand) -> Result<String, String> {
+    let parse = |s: &str| Axis::parse(s).map_err(|e| e.to_string());
     match cmd {
         ForceCommand::Constraints {
             surface,
@@ -76,15 +77,15 @@ pub fn run(cmd: ForceCommand) -> Result<String, String> {
         } => {
             let task = match (surface, peg, crank) {
                 (Some(Surface::Frictionless), false, false) => Task::Surface {
-                    normal: Axis::parse(&normal)?,
+                    normal: parse(&normal)?,
                     rotations,
                 },
                 (None, true, false) => Task::Peg {
-                    axis: Axis::parse(&axis)?,
+                    axis: parse(&axis)?,
                 },
                 (None, false, true) => Task::Crank {
-                    axis: Axis::parse(&axis)?,
-                    radial: Axis::parse(&radial)?,
+                    axis: parse(&axis)?,
+                    radial: parse(&radial)?,
                 },
                 _ => {
                     return Err(
@@ -93,7 +94,7 @@ pub fn run(cmd: ForceCommand) -> Result<String, String> {
                     )
                 }
             };
-            let c = constraints(task)?;
+            let c = constraints(task).map_err(|e| e.to_string())?;
             Ok(match format {
                 Format::Text => out::constraints_text(&c),
                 Format::Latex => out::constraints_latex(&c),
@@ -113,7 +114,7 @@ pub fn run(cmd: ForceCommand) -> Result<String, String> {
                 (false, true) => Scheme::Implicit { zero_ratio },
                 _ => return Err("give --explicit or --implicit".into()),
             };
-            let d = design(scheme, bandwidth)?;
+            let d = design(scheme, bandwidth).map_err(|e| e.to_string())?;
             let text = match format {
                 Format::Text => out::design_text(&d),
                 Format::Latex => out::design_latex(&d),

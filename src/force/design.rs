@@ -11,6 +11,7 @@
 //! approximation is.
 
 use super::tf::{SPoly, Tf};
+use super::ForceError;
 use crate::expr::{Expr, Rational, Symbol};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,18 +42,20 @@ fn sym(s: &str) -> Expr {
     Expr::sym(s)
 }
 
-fn number(x: f64) -> Result<Expr, String> {
+fn number(x: f64) -> Result<Expr, ForceError> {
     Rational::from_f64_decimal(x)
         .map(Expr::num)
-        .ok_or_else(|| format!("`{x}` is not a finite number"))
+        .ok_or(ForceError::NotFinite(x))
 }
 
 /// Designs the controller for the bandwidth (rad/s).
-pub fn design(scheme: Scheme, bandwidth: f64) -> Result<Design, String> {
+pub fn design(scheme: Scheme, bandwidth: f64) -> Result<Design, ForceError> {
     if !(bandwidth.is_finite() && bandwidth > 0.0) {
-        return Err(format!(
-            "the bandwidth must be a positive number of rad/s, not {bandwidth}"
-        ));
+        return Err(ForceError::NotPositive {
+            what: "the bandwidth",
+            unit: " of rad/s",
+            value: bandwidth,
+        });
     }
     let s = || SPoly::s();
     let (kpf, kif) = (sym("k_pf"), sym("k_if"));
@@ -71,9 +74,11 @@ pub fn design(scheme: Scheme, bandwidth: f64) -> Result<Design, String> {
         }
         Scheme::Implicit { zero_ratio } => {
             if !(zero_ratio.is_finite() && zero_ratio > 0.0) {
-                return Err(format!(
-                    "the zero ratio k_if/k_pf must be a positive number, not {zero_ratio}"
-                ));
+                return Err(ForceError::NotPositive {
+                    what: "the zero ratio k_if/k_pf",
+                    unit: "",
+                    value: zero_ratio,
+                });
             }
             let pid = SPoly::new(vec![sym("K_I"), sym("K_P"), sym("K_D")]);
             let r = Tf::new(vec![pid.clone()], vec![s()]);
@@ -98,10 +103,12 @@ pub fn design(scheme: Scheme, bandwidth: f64) -> Result<Design, String> {
         .iter()
         .find(|(n, _)| *n == "L_f")
         .map(|(_, l)| l.subs(&gains))
-        .ok_or("no loop")?;
+        .ok_or(ForceError::Design("no loop"))?;
     let crossover = loop_tf
         .crossover(bandwidth * 1e-4, bandwidth * 1e4)?
-        .ok_or("the designed loop's gain does not cross 1")?;
+        .ok_or(ForceError::Design(
+            "the designed loop's gain does not cross 1",
+        ))?;
     let (_, phase) = loop_tf.frequency_response(crossover)?;
     Ok(Design {
         scheme,

@@ -4,5 +4,8 @@
 //! bandwidth, with the actual crossover and phase margin of the loop (`design.rs`).
 
 pub mod design;
+pub mod error;
 pub mod tasks;
 pub mod tf;
+
+pub use error::ForceError;

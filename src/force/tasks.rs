@@ -4,6 +4,7 @@
 //! force, so the motion is controlled: ṗ = ṗ_d). The diagonal selection matrices mark the
 //! force-controlled (`S_force`) and motion-controlled (`S_velocity`) directions.
 
+use super::ForceError;
 use std::fmt;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -14,12 +15,12 @@ pub enum Axis {
 }
 
 impl Axis {
-    pub fn parse(s: &str) -> Result<Axis, String> {
+    pub fn parse(s: &str) -> Result<Axis, ForceError> {
         match s.trim() {
             "x" | "X" => Ok(Axis::X),
             "y" | "Y" => Ok(Axis::Y),
             "z" | "Z" => Ok(Axis::Z),
-            other => Err(format!("unknown axis `{other}`: expected x, y or z")),
+            other => Err(ForceError::UnknownAxis(other.to_string())),
         }
     }
     pub fn index(self) -> usize {
@@ -139,7 +140,7 @@ pub struct Constraints {
 }
 
 /// The natural and artificial constraints of a task.
-pub fn constraints(task: Task) -> Result<Constraints, String> {
+pub fn constraints(task: Task) -> Result<Constraints, ForceError> {
     // For each direction: does the environment block the motion there?
     let (linear_blocked, angular_blocked): ([bool; 3], Option<[bool; 3]>) = match task {
         Task::Surface { normal, rotations } => {
@@ -160,10 +161,7 @@ pub fn constraints(task: Task) -> Result<Constraints, String> {
         }
         Task::Crank { axis, radial } => {
             if axis == radial {
-                return Err(format!(
-                    "the crank's axis and arm are both along {}: give two different axes",
-                    axis.name()
-                ));
+                return Err(ForceError::CrankAxes(axis.name()));
             }
             // The handle slides along the tangent (neither axis nor arm) and turns about its axis.
             let mut lin = [true; 3];

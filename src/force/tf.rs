@@ -2,6 +2,7 @@
 //! composition cancels equal factors (such as a compensator's denominator against the
 //! controller's numerator), and a loop is evaluated at s = jω for its crossover and phase.
 
+use super::ForceError;
 use crate::expr::{Evaluator, Expr, Normalizer, Symbol};
 
 /// A polynomial in s, coefficients in ascending powers, each in normal form.
@@ -132,15 +133,13 @@ impl Tf {
 
     /// L(jω) as (magnitude, phase in radians), the phase summed factor by factor so that it is
     /// continuous (no wrap at ±π). The coefficients must be numbers.
-    pub fn frequency_response(&self, omega: f64) -> Result<(f64, f64), String> {
+    pub fn frequency_response(&self, omega: f64) -> Result<(f64, f64), ForceError> {
         let mut ev = Evaluator::new([]);
-        let mut at = |p: &SPoly| -> Result<(f64, f64), String> {
+        let mut at = |p: &SPoly| -> Result<(f64, f64), ForceError> {
             // Horner at jω: (re, im).
             let (mut re, mut im) = (0.0, 0.0);
             for c in p.0.iter().rev() {
-                let c = ev
-                    .eval(*c)
-                    .map_err(|u| format!("the coefficient has a symbol: `{}`", u.0))?;
+                let c = ev.eval(*c).map_err(|u| ForceError::Symbolic(u.0))?;
                 let (r, i) = (re * 0.0 - im * omega, re * omega + im * 0.0);
                 re = r + c;
                 im = i;
@@ -163,7 +162,7 @@ impl Tf {
 
     /// The gain crossover frequency (|L(jω)| = 1) between `lo` and `hi`, by bisection on log ω
     /// from a scan; `None` when |L| does not cross 1 there.
-    pub fn crossover(&self, lo: f64, hi: f64) -> Result<Option<f64>, String> {
+    pub fn crossover(&self, lo: f64, hi: f64) -> Result<Option<f64>, ForceError> {
         let steps = 2000;
         let w = |k: usize| lo * (hi / lo).powf(k as f64 / steps as f64);
         let mut prev = (w(0), self.frequency_response(w(0))?.0 - 1.0);
