@@ -34,8 +34,8 @@ pub enum GenerateError {
     #[error("a constant of the model of {robot} is beyond the range of f64 ({value}): its generated code would not compile; check the robot's values")]
     BeyondF64 { robot: String, value: f64 },
     /// The emitted tokens did not parse as a file (a bug of the emitter).
-    #[error("{0}")]
-    Emit(String),
+    #[error(transparent)]
+    Emit(#[from] denavit_codegen::Unparsable),
 }
 
 /// The robot's generated code, before formatting.

@@ -19,7 +19,7 @@ mod write;
 
 pub use emit::{
     generate_file, generate_tokens, impl_tokens, struct_tokens, Function, Input, Output, RobotCode,
-    Stats,
+    Stats, Unparsable,
 };
 pub use ir::{Graph, NodeId, Op, Power};
 pub use lanes::{LaneOp, LaneRead, Lanes};

@@ -78,7 +78,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
 }
 
 /// The whole file, formatted, with the `// @generated` header.
-pub fn generate_plain_file(code: &PlainCode, header: &str) -> Result<String, String> {
+pub fn generate_plain_file(code: &PlainCode, header: &str) -> Result<String, crate::Unparsable> {
     format_file(plain_tokens(code), header)
 }
 

@@ -27,7 +27,7 @@ pub enum MobileError {
     /// The derived law fails its own check (a bug, not bad input).
     #[error("{0}")]
     LawCheck(String),
-    /// The plan's generated code could not be formatted.
-    #[error("the generated code: {0}")]
-    Emit(String),
+    /// The plan's generated code could not be formatted (a bug of the emitter).
+    #[error(transparent)]
+    Emit(#[from] denavit_codegen::Unparsable),
 }
