@@ -87,14 +87,12 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         coriolis: !no_coriolis,
     };
     let d = Dynamics::derive(&robot, options);
-    let m = d.eval(&values).map_err(|u| u.to_string())?;
+    let m = d.eval(&values).map_err(super::unbound)?;
     let linear =
         LinearModel::derive(&robot, options, parameterisation(p)).map_err(|e| e.to_string())?;
     let mut ev = Evaluator::new(values.iter().copied());
     let regressor = eval_matrix(&mut ev, &linear.regressor)?;
-    let parameters = linear
-        .parameter_values(&values)
-        .map_err(|u| u.to_string())?;
+    let parameters = linear.parameter_values(&values).map_err(super::unbound)?;
     let mut extras: Vec<(&str, Vec<Vec<f64>>)> = Vec::new();
     if args.derivatives {
         // ∂τ/∂q in the tangent space (a floating base's pose perturbed as q ⊕ δ).
@@ -205,7 +203,7 @@ fn eval_matrix(ev: &mut Evaluator, m: &[Vec<crate::expr::Expr>]) -> Result<Vec<V
                 .collect::<Result<Vec<f64>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|u| u.to_string())
+        .map_err(super::unbound)
 }
 
 /// A frame's name and its pose as rows.
@@ -216,7 +214,7 @@ fn frame_poses(
     robot: &crate::model::Robot,
     values: &[(Symbol, f64)],
 ) -> Result<Vec<NamedPose>, String> {
-    let chain = robot.instance_f64(values).map_err(|u| u.to_string())?;
+    let chain = robot.instance_f64(values).map_err(super::unbound)?;
     let value = |s: &Symbol| values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x);
     let q: Vec<f64> = robot.q().iter().map(value).collect();
     let o = robot.nq() - robot.joint_dof();

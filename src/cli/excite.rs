@@ -125,7 +125,7 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
         args.seed,
         args.budget,
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(super::identify_error)?;
     let m = (args.period * args.rate).round().max(1.0) as usize;
     // Checked again at the CSV's own times (it only shrinks if a peak fell between the
     // search's samples), so that every written sample is within the limits.

@@ -55,7 +55,7 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
     let linear = LinearModel::derive(&robot, options, parameterisation(args.parameters))
         .map_err(|e| e.to_string())?;
     let y = stacked_regressor(&robot, &linear, &values, options, &samples)
-        .map_err(|e| e.to_string())?;
+        .map_err(super::identify_error)?;
     let estimate =
         least_squares(&y, &samples.tau, args.weighted).map_err(|e| format!("{name}: {e}"))?;
     let mut obj = Map::new();
@@ -91,7 +91,7 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
             &samples,
             estimate.weights.as_deref(),
         )
-        .map_err(|e| format!("{name}: {e}"))?;
+        .map_err(|e| format!("{name}: {}", super::identify_error(e)))?;
         obj.insert(
             "standard".into(),
             Value::Array(fit.bodies.iter().map(body_json).collect()),
@@ -143,7 +143,7 @@ fn robot_file_with(
         .iter()
         .map(|j| j.rotor.as_ref().map_or(Ok(1.0), |r| ev.eval(r.gear)))
         .collect::<Result<Vec<f64>, _>>()
-        .map_err(|u| u.to_string())?;
+        .map_err(super::unbound)?;
     crate::identify::write::with_bodies(&src, &file, bodies, &gears).map_err(|e| e.to_string())
 }
 

@@ -200,6 +200,19 @@ fn load_robot(input: &RobotInput) -> Result<crate::model::Robot, String> {
     Ok(robot)
 }
 
+/// A symbol without a value, said with the flag that gives it one.
+fn unbound(u: crate::expr::Unbound) -> String {
+    format!("{u} (give it one with --set {}=VALUE)", u.0)
+}
+
+/// An identification error; a symbol without a value said with its flag.
+fn identify_error(e: crate::identify::IdentifyError) -> String {
+    match e {
+        crate::identify::IdentifyError::Unbound(u) => unbound(u),
+        e => e.to_string(),
+    }
+}
+
 fn parameterisation(p: Parameters) -> crate::dynamics::base::Parameterisation {
     match p {
         Parameters::File => crate::dynamics::base::Parameterisation::File,

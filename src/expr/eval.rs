@@ -5,7 +5,7 @@ use rustc_hash::FxHashMap;
 
 /// A symbol had no value.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("symbol `{0}` has no value (give it one with --set {0}=VALUE)")]
+#[error("symbol `{0}` has no value")]
 pub struct Unbound(pub String);
 
 /// Evaluates expressions under one assignment of the symbols; `pi` is π.
