@@ -47,145 +47,204 @@ fn column_names(robot: &Robot, i: usize) -> [[String; 2]; 4] {
 
 /// Reads the CSV text `src` of file `file` for `robot`.
 pub fn read_samples(robot: &Robot, src: &str, file: &str) -> Result<Samples, DataError> {
-    let error = |row: Option<usize>, column: Option<(usize, Option<String>)>, kind| DataError {
-        file: file.to_string(),
-        row,
-        column,
-        kind,
-    };
+    let at = At { file };
     let mut lines = src
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
-    let (header_line, header) = lines
+    let (header_line, text) = lines
         .next()
-        .ok_or_else(|| error(None, None, DataErrorKind::Empty))?;
-    let hrow = header_line + 1;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    for (c, name) in names.iter().enumerate() {
-        if names[..c].contains(name) {
-            let kind = DataErrorKind::DuplicateColumn(name.to_string());
-            return Err(error(Some(hrow), Some((c + 1, None)), kind));
-        }
-    }
-    let find = |want: &str| names.iter().position(|n| *n == want);
-    let n = robot.dof();
-    let t_col = find("t")
-        .ok_or_else(|| error(Some(hrow), None, DataErrorKind::NoTime(header.to_string())))?;
-    let mut cols: Vec<[Option<usize>; 4]> = Vec::with_capacity(n);
-    for i in 0..n {
-        let names = column_names(robot, i);
-        let c = [0, 1, 2, 3].map(|k| find(&names[k][0]).or_else(|| find(&names[k][1])));
-        for k in [0, 3] {
-            if c[k].is_none() {
-                let [numbered, named] = &names[k];
-                let kind = DataErrorKind::MissingColumn {
-                    numbered: numbered.clone(),
-                    named: (numbered != named).then(|| named.clone()),
-                    joint: i + 1,
-                    what: ["position", "", "", "torque"][k],
-                };
-                return Err(error(Some(hrow), None, kind));
-            }
-        }
-        cols.push(c);
-    }
-    let has = |k: usize| cols.iter().filter(|c| c[k].is_some()).count();
-    for (k, what) in [(1, "qd"), (2, "qdd")] {
-        if has(k) != 0 && has(k) != n {
-            return Err(error(Some(hrow), None, DataErrorKind::SomeRatesOnly(what)));
-        }
-    }
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    for (line_no, line) in lines {
-        let row = line_no + 1;
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() != names.len() {
-            let kind = DataErrorKind::WrongWidth {
-                found: cells.len(),
-                expected: names.len(),
-            };
-            return Err(error(Some(row), None, kind));
-        }
-        let values = cells
-            .iter()
-            .enumerate()
-            .map(|(c, s)| match s.parse::<f64>() {
-                Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(error(
-                    Some(row),
-                    Some((c + 1, Some(names[c].to_string()))),
-                    DataErrorKind::NotANumber(s.to_string()),
-                )),
-            })
-            .collect::<Result<Vec<f64>, DataError>>()?;
-        if let Some(prev) = rows.last() {
-            if values[t_col] <= prev[t_col] {
-                let kind = DataErrorKind::TimeNotIncreasing {
-                    time: values[t_col],
-                    before: prev[t_col],
-                };
-                return Err(error(Some(row), Some((t_col + 1, Some("t".into()))), kind));
-            }
-        }
-        rows.push(values);
-    }
-    if rows.is_empty() {
-        return Err(error(None, None, DataErrorKind::NoRows(hrow)));
-    }
+        .ok_or_else(|| at.error(None, None, DataErrorKind::Empty))?;
+    let header = Header::read(robot, header_line + 1, text, &at)?;
+    let rows = header.rows(lines, &at)?;
     let take = |k: usize| -> Vec<Vec<f64>> {
         rows.iter()
             .map(|r| {
-                cols.iter()
+                header
+                    .cols
+                    .iter()
                     .map(|c| c[k].map_or(f64::NAN, |x| r[x]))
                     .collect()
             })
             .collect()
     };
-    let t: Vec<f64> = rows.iter().map(|r| r[t_col]).collect();
-    let q = take(0);
-    let (mut qd, mut qdd, mut estimated) = (take(1), take(2), None);
-    if has(1) == 0 || has(2) == 0 {
-        if t.len() < 2 * TRIM + 2 {
-            let kind = DataErrorKind::TooFewToEstimate {
-                samples: t.len(),
-                needed: 2 * TRIM + 2,
-            };
-            return Err(error(None, None, kind));
-        }
-        let smooth = |x: &[Vec<f64>]| -> Vec<Vec<f64>> { smoothed(x) };
-        if has(1) == 0 {
-            qd = differentiate(&t, &smooth(&q));
-        }
-        if has(2) == 0 {
-            qdd = differentiate(&t, &smooth(&qd));
-        }
-        estimated = Some(ESTIMATE);
-    }
     let mut samples = Samples {
-        t,
-        q,
-        qd,
-        qdd,
+        t: rows.iter().map(|r| r[header.t]).collect(),
+        q: take(0),
+        qd: take(1),
+        qdd: take(2),
         tau: take(3),
-        estimated,
+        estimated: None,
     };
-    if estimated.is_some() {
-        // The estimates within reach of the ends (the smoothing's shrunk windows, the one-sided
-        // differences, twice) are left out of the fit.
-        let m = samples.t.len();
-        let keep = TRIM..m - TRIM;
-        samples.t = samples.t[keep.clone()].to_vec();
-        for v in [
-            &mut samples.q,
-            &mut samples.qd,
-            &mut samples.qdd,
-            &mut samples.tau,
-        ] {
-            *v = v[keep.clone()].to_vec();
-        }
+    let (with_qd, with_qdd) = (header.has(1), header.has(2));
+    if !(with_qd && with_qdd) {
+        estimate_rates(&mut samples, with_qd, with_qdd, &at)?;
     }
     Ok(samples)
+}
+
+/// The file, for errors that say where.
+struct At<'a> {
+    file: &'a str,
+}
+
+impl At<'_> {
+    fn error(
+        &self,
+        row: Option<usize>,
+        column: Option<(usize, Option<String>)>,
+        kind: DataErrorKind,
+    ) -> DataError {
+        DataError {
+            file: self.file.to_string(),
+            row,
+            column,
+            kind,
+        }
+    }
+}
+
+/// The header row: its number, the column names, the time's column and each joint's columns of
+/// q, q̇, q̈ and τ (q and τ always there; q̇ and q̈ for every joint or none).
+struct Header<'a> {
+    row: usize,
+    names: Vec<&'a str>,
+    t: usize,
+    cols: Vec<[Option<usize>; 4]>,
+}
+
+impl<'a> Header<'a> {
+    fn read(robot: &Robot, row: usize, text: &'a str, at: &At) -> Result<Header<'a>, DataError> {
+        let names: Vec<&str> = text.split(',').map(str::trim).collect();
+        for (c, name) in names.iter().enumerate() {
+            if names[..c].contains(name) {
+                let kind = DataErrorKind::DuplicateColumn(name.to_string());
+                return Err(at.error(Some(row), Some((c + 1, None)), kind));
+            }
+        }
+        let find = |want: &str| names.iter().position(|n| *n == want);
+        let t = find("t")
+            .ok_or_else(|| at.error(Some(row), None, DataErrorKind::NoTime(text.to_string())))?;
+        let mut cols: Vec<[Option<usize>; 4]> = Vec::with_capacity(robot.dof());
+        for i in 0..robot.dof() {
+            let names = column_names(robot, i);
+            let c = [0, 1, 2, 3].map(|k| find(&names[k][0]).or_else(|| find(&names[k][1])));
+            for k in [0, 3] {
+                if c[k].is_none() {
+                    let [numbered, named] = &names[k];
+                    let kind = DataErrorKind::MissingColumn {
+                        numbered: numbered.clone(),
+                        named: (numbered != named).then(|| named.clone()),
+                        joint: i + 1,
+                        what: ["position", "", "", "torque"][k],
+                    };
+                    return Err(at.error(Some(row), None, kind));
+                }
+            }
+            cols.push(c);
+        }
+        let header = Header {
+            row,
+            names,
+            t,
+            cols,
+        };
+        for (k, what) in [(1, "qd"), (2, "qdd")] {
+            let count = header.cols.iter().filter(|c| c[k].is_some()).count();
+            if count != 0 && count != robot.dof() {
+                return Err(at.error(Some(row), None, DataErrorKind::SomeRatesOnly(what)));
+            }
+        }
+        Ok(header)
+    }
+
+    /// Whether the file has column kind `k` (1: q̇, 2: q̈) for the joints.
+    fn has(&self, k: usize) -> bool {
+        self.cols.iter().any(|c| c[k].is_some())
+    }
+
+    /// The data rows: as many finite numbers as there are columns, the time increasing.
+    fn rows<'l>(
+        &self,
+        lines: impl Iterator<Item = (usize, &'l str)>,
+        at: &At,
+    ) -> Result<Vec<Vec<f64>>, DataError> {
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        for (line_no, line) in lines {
+            let row = line_no + 1;
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            if cells.len() != self.names.len() {
+                let kind = DataErrorKind::WrongWidth {
+                    found: cells.len(),
+                    expected: self.names.len(),
+                };
+                return Err(at.error(Some(row), None, kind));
+            }
+            let values = cells
+                .iter()
+                .enumerate()
+                .map(|(c, s)| match s.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(x),
+                    _ => Err(at.error(
+                        Some(row),
+                        Some((c + 1, Some(self.names[c].to_string()))),
+                        DataErrorKind::NotANumber(s.to_string()),
+                    )),
+                })
+                .collect::<Result<Vec<f64>, DataError>>()?;
+            if let Some(prev) = rows.last() {
+                let t = self.t;
+                if values[t] <= prev[t] {
+                    let kind = DataErrorKind::TimeNotIncreasing {
+                        time: values[t],
+                        before: prev[t],
+                    };
+                    return Err(at.error(Some(row), Some((t + 1, Some("t".into()))), kind));
+                }
+            }
+            rows.push(values);
+        }
+        if rows.is_empty() {
+            return Err(at.error(None, None, DataErrorKind::NoRows(self.row)));
+        }
+        Ok(rows)
+    }
+}
+
+/// The rates the file lacks, estimated from q ([`ESTIMATE`]); then the samples within reach
+/// of the ends (the smoothing's shrunk windows, the one-sided differences, twice) left out.
+fn estimate_rates(
+    samples: &mut Samples,
+    with_qd: bool,
+    with_qdd: bool,
+    at: &At,
+) -> Result<(), DataError> {
+    let m = samples.t.len();
+    if m < 2 * TRIM + 2 {
+        let kind = DataErrorKind::TooFewToEstimate {
+            samples: m,
+            needed: 2 * TRIM + 2,
+        };
+        return Err(at.error(None, None, kind));
+    }
+    if !with_qd {
+        samples.qd = differentiate(&samples.t, &smoothed(&samples.q));
+    }
+    if !with_qdd {
+        samples.qdd = differentiate(&samples.t, &smoothed(&samples.qd));
+    }
+    samples.estimated = Some(ESTIMATE);
+    let keep = TRIM..m - TRIM;
+    samples.t = samples.t[keep.clone()].to_vec();
+    for v in [
+        &mut samples.q,
+        &mut samples.qd,
+        &mut samples.qdd,
+        &mut samples.tau,
+    ] {
+        *v = v[keep.clone()].to_vec();
+    }
+    Ok(())
 }
 
 /// Each column smoothed by a centred 5-point moving average, twice (a symmetric window: zero
