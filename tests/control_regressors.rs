@@ -126,6 +126,37 @@ fn energy_regressors_give_t_and_the_gravity_exactly() {
     }
 }
 
+/// Y·Π evaluated row by row.
+fn times_pi(y: &[Vec<Expr>], pi: &[f64], ev: &mut Evaluator) -> Vec<f64> {
+    y.iter()
+        .map(|row| {
+            row.iter()
+                .zip(pi)
+                .map(|(e, p)| ev.eval(*e).expect("numeric") * p)
+                .sum()
+        })
+        .collect()
+}
+
+/// B q̈_r + C q̇_r + g + friction from the engine's numbers.
+fn reference_torques(
+    num: &denavit::dynamics::NumericModel,
+    friction: &[f64],
+    qd_r: &[f64],
+    qdd_r: &[f64],
+) -> Vec<f64> {
+    (0..num.gravity.len())
+        .map(|i| {
+            let row =
+                |m: &[Vec<f64>], v: &[f64]| -> f64 { m[i].iter().zip(v).map(|(a, b)| a * b).sum() };
+            num.gravity[i]
+                + friction[i]
+                + row(&num.mass_matrix, qdd_r)
+                + row(&num.coriolis_matrix, qd_r)
+        })
+        .collect()
+}
+
 /// Y_r·Π against the engine's B, C, g and friction at random states (reference values apart from
 /// the actual ones), on the bundled arms with friction and rotors and on a URDF arm.
 #[test]
@@ -159,25 +190,8 @@ fn slotine_li_against_the_engine_on_the_bundled_arms() {
                 .iter()
                 .map(|f| ev.eval(*f).expect("numeric"))
                 .collect();
-            let got: Vec<f64> = (0..n)
-                .map(|i| {
-                    (0..pi.len())
-                        .map(|k| ev.eval(yr[i][k]).expect("numeric") * pi[k])
-                        .sum()
-                })
-                .collect();
-            let want: Vec<f64> = (0..n)
-                .map(|i| {
-                    num.gravity[i]
-                        + friction[i]
-                        + (0..n)
-                            .map(|j| {
-                                num.mass_matrix[i][j] * qdd_r[j]
-                                    + num.coriolis_matrix[i][j] * qd_r[j]
-                            })
-                            .sum::<f64>()
-                })
-                .collect();
+            let got = times_pi(&yr, &pi, &mut ev);
+            let want = reference_torques(&num, &friction, &qd_r, &qdd_r);
             let err = rel_err(&got, &want, 1.0);
             assert!(err < 1e-9, "{}: relative error {err:e}", robot.name);
         }
@@ -418,28 +432,13 @@ fn slotine_li_on_a_floating_base_uses_the_base_euler_terms() {
             let pi = m.parameter_values(&values).expect("numeric");
             let num = d.eval(&values).expect("numeric");
             let mut ev = Evaluator::new(values.iter().copied());
-            let y_pi = |y: &[Vec<Expr>], ev: &mut Evaluator| -> Vec<f64> {
-                (0..n)
-                    .map(|i| {
-                        (0..pi.len())
-                            .map(|k| ev.eval(y[i][k]).expect("numeric") * pi[k])
-                            .sum()
-                    })
-                    .collect()
-            };
-            let got = y_pi(&yr, &mut ev);
-            let want: Vec<f64> = (0..n)
-                .map(|i| {
-                    num.gravity[i]
-                        + ev.eval(d.friction[i]).expect("numeric")
-                        + (0..n)
-                            .map(|j| {
-                                num.mass_matrix[i][j] * qdd_r[j]
-                                    + num.coriolis_matrix[i][j] * qd_r[j]
-                            })
-                            .sum::<f64>()
-                })
+            let got = times_pi(&yr, &pi, &mut ev);
+            let friction: Vec<f64> = d
+                .friction
+                .iter()
+                .map(|f| ev.eval(*f).expect("numeric"))
                 .collect();
+            let want = reference_torques(&num, &friction, &qd_r, &qdd_r);
             let err = rel_err(&got, &want, 1.0);
             assert!(err < 1e-9, "{} seed {seed}: Y_r·Π: {err:e}", robot.name);
             // At the actual state, Y_r·Π is τ.
@@ -449,7 +448,7 @@ fn slotine_li_on_a_floating_base_uses_the_base_euler_terms() {
                     .chain(robot.qd_ref().into_iter().zip(qd.iter().copied()))
                     .chain(robot.qdd_ref().into_iter().zip(qdd.iter().copied())),
             );
-            let err = rel_err(&y_pi(&yr, &mut at_state), &num.tau, 1.0);
+            let err = rel_err(&times_pi(&yr, &pi, &mut at_state), &num.tau, 1.0);
             assert!(
                 err < 1e-9,
                 "{} seed {seed}: Y_r(v, v̇)·Π − τ: {err:e}",
