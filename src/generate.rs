@@ -58,6 +58,17 @@ fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
     v.into_iter().map(Expr::symbol).collect()
 }
 
+/// The Slotine–Li reference rates as inputs: `qd_r[i]` and `qdd_r[i]`.
+fn insert_reference_rates(
+    robot: &Robot,
+    inputs: &mut rustc_hash::FxHashMap<Symbol, denavit_codegen::Input>,
+) {
+    for (i, (r, rr)) in robot.qd_ref().into_iter().zip(robot.qdd_ref()).enumerate() {
+        inputs.insert(r, denavit_codegen::Input::Entry("qd_r", i));
+        inputs.insert(rr, denavit_codegen::Input::Entry("qdd_r", i));
+    }
+}
+
 fn flat_rows(m: &[Vec<Expr>]) -> Vec<Expr> {
     m.iter().flatten().copied().collect()
 }

@@ -295,10 +295,7 @@ fn inputs(robot: &Robot, linear: &LinearModel) -> (FxHashMap<Symbol, Input>, Vec
         inputs.insert(j.qd, Input::Entry("qd", i));
         inputs.insert(j.qdd, Input::Entry("qdd", i));
     }
-    for (i, (r, rr)) in robot.qd_ref().into_iter().zip(robot.qdd_ref()).enumerate() {
-        inputs.insert(r, Input::Entry("qd_r", i));
-        inputs.insert(rr, Input::Entry("qdd_r", i));
-    }
+    super::insert_reference_rates(robot, &mut inputs);
     inputs.insert(Symbol::new("pi"), Input::Path(PI));
     let base_symbols = (0..linear.parameters.len())
         .map(|k| {

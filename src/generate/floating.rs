@@ -223,10 +223,7 @@ fn inputs(robot: &Robot) -> FxHashMap<Symbol, Input> {
         inputs.insert(v, Input::Entry("qd", i));
         inputs.insert(a, Input::Entry("qdd", i));
     }
-    for (i, (r, rr)) in robot.qd_ref().into_iter().zip(robot.qdd_ref()).enumerate() {
-        inputs.insert(r, Input::Entry("qd_r", i));
-        inputs.insert(rr, Input::Entry("qdd_r", i));
-    }
+    super::insert_reference_rates(robot, &mut inputs);
     inputs.insert(Symbol::new("pi"), Input::Path(PI));
     inputs
 }
