@@ -29,6 +29,13 @@ fn dot(y: &[Expr], pi: &[Expr]) -> Expr {
     Expr::add_all(y.iter().zip(pi).map(|(a, b)| *a * *b).collect::<Vec<_>>())
 }
 
+/// The linear model in the file's parameters, its Slotine–Li regressor, and the dynamics.
+fn slotine_li_model(robot: &Robot, options: Options) -> (LinearModel, Vec<Vec<Expr>>, Dynamics) {
+    let m = LinearModel::derive(robot, options, Parameterisation::File).expect("derives");
+    let yr = slotine_li_regressor(robot, &m, options);
+    (m, yr, Dynamics::derive(robot, options))
+}
+
 /// Small robots of every kind the exact checks run on (angles at multiples of π/2: with generic
 /// ones the grouping's rational functions of sin(0.3) are not canonical in the normal form; the
 /// numeric checks below take those).
@@ -61,9 +68,7 @@ fn constant_values(robot: &Robot) -> Vec<(Symbol, f64)> {
 fn slotine_li_is_b_qdd_r_plus_c_qd_r_plus_g_exactly() {
     for (name, robot) in small_robots() {
         let options = Options::default();
-        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
-        let yr = slotine_li_regressor(&robot, &m, options);
-        let d = Dynamics::derive(&robot, options);
+        let (m, yr, d) = slotine_li_model(&robot, options);
         let pi = pi_of(&m);
         let n = robot.dof();
         let (qd_r, qdd_r) = (sym(robot.qd_ref()), sym(robot.qdd_ref()));
@@ -172,9 +177,7 @@ fn slotine_li_against_the_engine_on_the_bundled_arms() {
     for robot in robots {
         let options = Options::default();
         let n = robot.dof();
-        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
-        let yr = slotine_li_regressor(&robot, &m, options);
-        let d = Dynamics::derive(&robot, options);
+        let (m, yr, d) = slotine_li_model(&robot, options);
         for seed in 0..3 {
             let (q, qd, _) = random_state(seed, n);
             let (_, qd_r, qdd_r) = random_state(seed + 50, n);
@@ -420,9 +423,7 @@ fn slotine_li_on_a_floating_base_uses_the_base_euler_terms() {
     for robot in [data_robot("floating_arm"), solo] {
         let options = Options::default();
         let n = robot.dof();
-        let m = LinearModel::derive(&robot, options, Parameterisation::File).expect("derives");
-        let yr = slotine_li_regressor(&robot, &m, options);
-        let d = Dynamics::derive(&robot, options);
+        let (m, yr, d) = slotine_li_model(&robot, options);
         for seed in 0..3 {
             let (q, qd, qdd) = floating_state(seed, &robot);
             let (_, qd_r, qdd_r) = random_state(seed + 50, n);
