@@ -1,18 +1,24 @@
 //! Kinematic trees: every algorithm over parents. On random trees (revolute and prismatic, DH
 //! and MDH, generic angles, symbolic lengths, drives) Newton–Euler, the composite rigid body B and
-//! the recursive C equal the Lagrange (Jacobian) model exactly; B is positive definite and zero
-//! between branches; Y·Π = τ. The branched tests/data/tree5.toml against Pinocchio, and the TOML
+//! the recursive C equal the Lagrange (Jacobian) model exactly, the recursive ∂τ/∂q the derivative
+//! of Newton–Euler's τ; B is positive definite and zero
+//! between branches; Y·Π = τ, and the recursions on the base parameters' bodies give the same
+//! ∂τ/∂q and C. The branched tests/data/tree5.toml against Pinocchio, and the TOML
 //! `parent` key and its errors.
 #![allow(clippy::needless_range_loop)]
 
 mod support;
 
 use denavit::dynamics::base::{LinearModel, Parameterisation};
-use denavit::dynamics::coriolis::coriolis_matrix;
+use denavit::dynamics::base_newton_euler::base_parameter_bodies;
+use denavit::dynamics::coriolis::{coriolis_matrix, coriolis_matrix_on};
+use denavit::dynamics::rnea_derivatives::{
+    tau_position_derivatives, tau_position_derivatives_with,
+};
 use denavit::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use denavit::dynamics::{state_values, Dynamics, Options};
 use denavit::error::ModelErrorKind;
-use denavit::expr::{Evaluator, Expr, Normalizer, Symbol};
+use denavit::expr::{jacobian, Evaluator, Expr, Normalizer, Symbol};
 use denavit::model::Robot;
 use denavit::scalar::Trig;
 use proptest::prelude::*;
@@ -47,10 +53,18 @@ fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
     let b = mass_matrix_crba(&chain, &x);
     let c = coriolis_matrix(&chain, &x);
     let ne = Dynamics::tau_newton_euler(robot, Options::default());
+    let dq = tau_position_derivatives(&chain, &x).expect("a fixed base");
+    let dq_exact = jacobian(&ne, &robot.q());
     let mut nf = Normalizer::new();
     for i in 0..n {
         prop_assert!(nf.poly(ne[i] - d.tau[i]).is_zero(), "tau{}", i + 1);
         for j in 0..n {
+            prop_assert!(
+                nf.poly(dq[i][j] - dq_exact[i][j]).is_zero(),
+                "dtau{}/dq{}",
+                i + 1,
+                j + 1
+            );
             prop_assert!(
                 nf.poly(b[i][j] - d.mass_matrix[i][j]).is_zero(),
                 "b{}{}",
@@ -110,6 +124,41 @@ fn numeric_checks(robot: &Robot, seed: u64) {
         rel_err(&y_pi, &m.tau, 1e-3) < 1e-9,
         "Y Pi: {y_pi:?} vs {:?}",
         m.tau
+    ); // ∂τ/∂q and C by the recursions on Khalil's bodies of the base parameters are the model's.
+    let (bodies, _, _) = base_parameter_bodies(robot, &linear, &linear.parameters_in_file_values());
+    let (q, qd, qdd) = (
+        symbols(robot.q()),
+        symbols(robot.qd()),
+        symbols(robot.qdd()),
+    );
+    let trig = Expr::cos_sin(&q);
+    let x = State {
+        q: &q,
+        trig: &trig,
+        qd: &qd,
+        qdd: &qdd,
+        base: None,
+    };
+    let chain = robot.instance();
+    let same = |e: &Expr| *e;
+    let on_links = tau_position_derivatives(&chain, &x).expect("a fixed base");
+    let on_base = tau_position_derivatives_with(&chain, &bodies, &x, &same).expect("fixed");
+    let c_on_base = coriolis_matrix_on(&chain, &bodies, &x, &same);
+    let mut values = |m: &[Vec<Expr>]| -> Vec<f64> {
+        m.iter()
+            .flatten()
+            .map(|e| ev.eval(*e).expect("bound"))
+            .collect()
+    };
+    let (want, got) = (values(&on_links), values(&on_base));
+    assert!(
+        rel_err(&got, &want, 1e-3) < 1e-9,
+        "dtau/dq on the base bodies"
+    );
+    let got = values(&c_on_base);
+    assert!(
+        rel_err(&got, &flat(&m.coriolis_matrix), 1e-3) < 1e-9,
+        "C on the base bodies"
     );
 }
 

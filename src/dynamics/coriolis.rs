@@ -124,6 +124,14 @@ fn ez<S: Scalar>() -> V3<S> {
     [S::zero(), S::zero(), S::one()]
 }
 
+/// A joint's motion subspace S in its own frame: z, about (revolute) or along (prismatic).
+pub(crate) fn axis<S: Scalar>(kind: JointType) -> Spatial<S> {
+    match kind {
+        JointType::Revolute => (ez(), zero3()),
+        JointType::Prismatic => (zero3(), ez()),
+    }
+}
+
 /// A body's inertia (m, h, I_O) through the rotation about z by (c, s), child → parent, with
 /// c² + s² = 1: with d = I_xx − I_yy, u = c²·d − 2cs·I_xy, I'_xx = I_yy + u, I'_yy = I_xx − u,
 /// I'_xy = cs·d + (2c² − 1)·I_xy (`cc` = c², `cs` = c·s and `c2` = 2c² − 1 are shared per joint).
@@ -195,14 +203,26 @@ pub fn coriolis_matrix<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<
 /// [`coriolis_matrix`] with `bind` applied to the intermediate quantities (each
 /// carried wrench, composite inertia, velocity): the symbolic instance can name them so their sums
 /// are computed once instead of being flattened into every later sum.
-#[allow(clippy::needless_range_loop)] // c[i][k] and c[k][i]
 pub fn coriolis_matrix_with<S: Scalar>(
     chain: &Instance<S>,
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,
 ) -> Vec<Vec<S>> {
+    coriolis_matrix_on(chain, &chain.link_inertias(), x, bind)
+}
+
+/// [`coriolis_matrix_with`] with the links' inertias (in link frames) given: Khalil's customised
+/// bodies on the base parameters (`base_newton_euler.rs`) have the same B up to constants, so the
+/// same C.
+#[allow(clippy::needless_range_loop)] // c[i][k] and c[k][i]
+pub fn coriolis_matrix_on<S: Scalar>(
+    chain: &Instance<S>,
+    bodies: &[LinkInertia<S>],
+    x: &State<S>,
+    bind: &dyn Fn(&S) -> S,
+) -> Vec<Vec<S>> {
     let n = chain.joints.len();
-    let setup = Setup::new(chain, x, bind);
+    let setup = Setup::on_bodies(chain, bodies, x, bind);
     let to_parent = |k: usize, w: &Spatial<S>| setup.carry(k, w, bind);
     let mut c = vec![vec![S::zero(); n]; n];
     for i in 0..n {
@@ -231,6 +251,15 @@ pub(crate) struct Setup<S> {
     /// f1_i, f3_i, X_i.
     pub(crate) wrenches: Vec<[Spatial<S>; 3]>,
     pub(crate) sdot2: Vec<Spatial<S>>,
+    /// The O(n) quantities, in joint frame i, with q̇/2 where linear in q̇ (the ½ of f1, f3):
+    /// the parent's velocity v_λ(i)/2 and the link's v_i/2, the link's inertia I_i, the
+    /// composite I_i^C, its rate İ_i^C/2 and the subtree's momentum h_i/2.
+    pub(crate) parent_vel: Vec<Spatial<S>>,
+    pub(crate) vel: Vec<Spatial<S>>,
+    pub(crate) links: Vec<LinkInertia<S>>,
+    pub(crate) composite: Vec<LinkInertia<S>>,
+    pub(crate) derivative: Vec<LinkInertia<S>>,
+    pub(crate) momentum: Vec<Spatial<S>>,
 }
 
 impl<S: Scalar> Setup<S> {
@@ -291,6 +320,16 @@ impl<S: Scalar> Setup<S> {
     }
 
     pub(crate) fn new(chain: &Instance<S>, x: &State<S>, bind: &dyn Fn(&S) -> S) -> Setup<S> {
+        Setup::on_bodies(chain, &chain.link_inertias(), x, bind)
+    }
+
+    /// With the links' inertias (in link frames) given.
+    pub(crate) fn on_bodies(
+        chain: &Instance<S>,
+        bodies: &[LinkInertia<S>],
+        x: &State<S>,
+        bind: &dyn Fn(&S) -> S,
+    ) -> Setup<S> {
         let bind6 = |w: Spatial<S>| (w.0.map(|e| bind(&e)), w.1.map(|e| bind(&e)));
         let bind_inertia = |l: LinkInertia<S>| LinkInertia {
             mass: bind(&l.mass),
@@ -311,12 +350,7 @@ impl<S: Scalar> Setup<S> {
                 Some(p) => chain.joints[p].after.then(&chain.joints[i].before),
             })
             .collect();
-        let axis = |i: usize| -> Spatial<S> {
-            match chain.joints[i].kind {
-                JointType::Revolute => (ez(), zero3()),
-                JointType::Prismatic => (zero3(), ez()),
-            }
-        };
+        let axis = |i: usize| axis(chain.joints[i].kind);
         // A wrench from joint frame k to its parent's.
         let to_parent = |k: usize, w: &Spatial<S>| {
             bind6(force_to_parent(
@@ -348,10 +382,12 @@ impl<S: Scalar> Setup<S> {
         // Everything linear in q̇ is computed with q̇/2, which takes the ½ of f1 and f3.
         let hqd: Vec<S> = x.qd.iter().map(|e| bind(&e.half())).collect();
         let mut vel: Vec<Spatial<S>> = Vec::with_capacity(n);
+        let mut parent_vel: Vec<Spatial<S>> = Vec::with_capacity(n);
         for (i, j) in chain.joints.iter().enumerate() {
             let from = j.parent.map_or((zero3(), zero3()), |p| vel[p].clone());
             let mut v = bind6(motion_to_child(&fixed[i], &from));
             v = motion_to_child(&motions[i], &v);
+            parent_vel.push(v.clone());
             let rate = hqd[i].clone();
             match j.kind {
                 JointType::Revolute => v.0[2] = v.0[2].clone() + rate,
@@ -362,7 +398,8 @@ impl<S: Scalar> Setup<S> {
         let links: Vec<LinkInertia<S>> = chain
             .joints
             .iter()
-            .map(|j| j.link_inertia().to_parent(&j.after))
+            .zip(bodies)
+            .map(|(j, b)| b.to_parent(&j.after))
             .collect();
         let mut composite = links.clone();
         let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| LinkInertia::zero()).collect();
@@ -417,6 +454,12 @@ impl<S: Scalar> Setup<S> {
             fixed,
             wrenches,
             sdot2,
+            parent_vel,
+            vel,
+            links,
+            composite,
+            derivative,
+            momentum,
         }
     }
 }

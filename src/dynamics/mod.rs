@@ -19,6 +19,7 @@ pub mod lagrange;
 pub mod newton_euler;
 pub mod numeric_grouping;
 pub mod regressor;
+pub mod rnea_derivatives;
 pub mod slotine_li;
 
 use crate::expr::{Evaluator, Expr, Normalizer, Poly, Rational, Symbol, Unbound};

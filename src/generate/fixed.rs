@@ -10,7 +10,10 @@ use super::outputs::{self, FrameKinematics};
 use super::spec::{lower_all, Planned};
 use super::{flat_rows, symbols, with_base_parameter_forms, Builder, GenerateError, PI};
 use crate::dynamics::base::{LinearModel, Parameterisation};
+use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::base_newton_euler::tau_from_base_parameters;
+use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
+use crate::dynamics::rnea_derivatives::tau_position_derivatives_with;
 use crate::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Symbol};
@@ -19,6 +22,7 @@ use crate::kinematics::{end_effector_jacobian, forward_kinematics};
 use crate::model::instance::Instance;
 use crate::model::{Frame, Robot};
 use crate::scalar::Trig;
+use crate::spatial::LinkInertia;
 use denavit_codegen::{Graph, Input, RobotCode};
 use functions::{choose, table};
 use proc_macro2::TokenStream;
@@ -34,10 +38,11 @@ pub(super) fn robot_code(
     intermediates::take_names();
     let q = symbols(robot.q());
     let chain = robot.instance();
-    let forms = dynamics_forms(robot, &chain, &q);
     let options = Options::default();
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
+    let (on_base, _, _) = base_parameter_bodies(robot, &linear, &pi);
+    let forms = dynamics_forms(robot, &chain, &q, &on_base);
     // τ and g also from the base parameters with their values folded in (Khalil's customised
     // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
     // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
@@ -52,6 +57,20 @@ pub(super) fn robot_code(
         ],
         false,
     );
+    // ∂τ also from τ on the base parameters (fewer products to differentiate).
+    let mut forms = forms;
+    let on_base = tau.last().expect("the base parameters' τ");
+    let dq_on_base = crate::expr::jacobian(on_base, &robot.q());
+    forms.dtau.push((
+        "by differentiation of τ on the base parameters (their values folded in)",
+        outputs::tau_derivatives(robot, on_base),
+    ));
+    for c in &forms.coriolis {
+        forms.dtau.push((
+            "∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
+            outputs::tau_derivatives_with_coriolis(robot, &dq_on_base, c),
+        ));
+    }
     let kinematics = kinematics(robot, &chain, &q, &forms.mass_matrix);
     let (inputs, base_symbols) = inputs(robot, &linear);
     // τ from the base parameters, an argument: the customised Newton–Euler algorithm.
@@ -121,9 +140,8 @@ struct DynamicsForms {
     gravity: [Vec<Expr>; 2],
     tau: [Vec<Expr>; 2],
     coriolis_times_qd: [Vec<Expr>; 2],
-    /// [∂τ/∂q | ∂τ/∂q̇] by differentiating τ's graph; then with ∂τ/∂q̇ = 2C + F_v for each C.
-    dtau: Vec<Expr>,
-    dtau_with_c: [Vec<Expr>; 2],
+    /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made.
+    dtau: Vec<(&'static str, Vec<Expr>)>,
     /// The names the named forms use.
     names: FxHashMap<Symbol, Expr>,
 }
@@ -135,13 +153,20 @@ impl DynamicsForms {
             .iter()
             .flatten()
             .chain(self.coriolis.iter().flatten())
-            .chain(&self.dtau)
+            .chain(self.dtau.iter().flat_map(|(_, d)| d))
     }
 }
 
 /// The dynamics' candidate forms. The recursions take one position and rate per joint (a mimic
 /// joint's from the one it follows).
-fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> DynamicsForms {
+/// `on_base`: Khalil's customised bodies on the base parameters, for the recursions that take
+/// bodies.
+fn dynamics_forms(
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    q: &[Expr],
+    on_base: &[LinkInertia<Expr>],
+) -> DynamicsForms {
     let n = robot.dof();
     let joint_q = chain.joint_positions(q);
     let trig = Expr::cos_sin(&joint_q);
@@ -179,8 +204,24 @@ fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> Dynamics
     let bind = |e: &Expr| intermediates::bind(*e);
     let coriolis = [
         crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd),
-        crate::dynamics::coriolis::coriolis_matrix_with(chain, &moving, &bind),
+        coriolis_matrix_with(chain, &moving, &bind),
     ];
+    let qdd = symbols(robot.qdd());
+    let joint_qdd = chain.joint_rates(&qdd);
+    let accelerating = State {
+        qdd: &joint_qdd,
+        ..moving
+    };
+    // ∂τ/∂q by the recursion, with the recursive C it shares wrenches with: on the links, and on
+    // the base parameters' bodies.
+    type DqAndC = (Vec<Vec<Expr>>, Vec<Vec<Expr>>);
+    let recursive: Vec<Option<DqAndC>> = [chain.link_inertias(), on_base.to_vec()]
+        .iter()
+        .map(|bodies| {
+            let dq = tau_position_derivatives_with(chain, bodies, &accelerating, &bind)?;
+            Some((dq, coriolis_matrix_on(chain, bodies, &moving, &bind)))
+        })
+        .collect();
     let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(chain, &moving, &bind);
     // Newton–Euler on named expressions: each force and velocity sum once.
     let named_chain = Named::instance(robot);
@@ -204,7 +245,6 @@ fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> Dynamics
             Terms::RIGID,
         )),
     ];
-    let qdd = symbols(robot.qdd());
     let tau = [
         Dynamics::tau_newton_euler(robot, Options::default()),
         named(&qd, &qdd, Terms::ALL),
@@ -218,15 +258,38 @@ fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> Dynamics
         inverse_dynamics(chain, q, &qd, &zero, velocity_terms),
         named(&qd, &zero, velocity_terms),
     ];
-    let dtau = outputs::tau_derivatives(robot, &tau[0]);
     // Names used once are put back where they are used (their sums then cancel exactly).
     let names = intermediates::take_names();
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
     let [c0, c1] = coriolis.map(|c| flat_rows(&c));
+    let mut dtau = vec![(
+        "by differentiation of the Newton–Euler expression graph",
+        outputs::tau_derivatives(robot, &tau[0]),
+    )];
+    let recursive: Vec<Vec<Expr>> = recursive
+        .into_iter()
+        .flatten()
+        .map(|(dq, c)| {
+            inline(&outputs::tau_derivatives_with_coriolis(
+                robot,
+                &dq,
+                &flat_rows(&c),
+            ))
+        })
+        .collect();
     let coriolis = [c0, inline(&c1)];
-    let dtau_with_c = coriolis
-        .clone()
-        .map(|c| outputs::tau_derivatives_with_coriolis(robot, &tau[0], &c));
+    let dq = crate::expr::jacobian(&tau[0], &robot.q());
+    dtau.extend(coriolis.iter().map(|c| {
+        (
+            "∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
+            outputs::tau_derivatives_with_coriolis(robot, &dq, c),
+        )
+    }));
+    let how = [
+        "∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches)",
+        "∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies",
+    ];
+    dtau.extend(how.into_iter().zip(recursive));
     let coriolis_lanes =
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
     let [gravity, tau, coriolis_times_qd] =
@@ -239,7 +302,6 @@ fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> Dynamics
         tau,
         coriolis_times_qd,
         dtau,
-        dtau_with_c,
         names,
     }
 }

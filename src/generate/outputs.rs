@@ -15,14 +15,17 @@ pub fn tau_derivatives(robot: &Robot, tau: &[Expr]) -> Vec<Expr> {
     side_by_side(&dq, &dqd)
 }
 
-/// ∂τ/∂q by differentiation, and ∂τ/∂q̇ = 2C(q, q̇) + F_v: τ's velocity part is
+/// [∂τ/∂q | ∂τ/∂q̇] from ∂τ/∂q (`dq`) and ∂τ/∂q̇ = 2C(q, q̇) + F_v: τ's velocity part is
 /// Σ_jk c_ijk q̇_j q̇_k with the Christoffel symbols c_ijk symmetric in j, k, so its derivative
 /// in q̇_l is 2 Σ_k c_ilk q̇_k = 2 c_il; viscous friction adds F_v on the diagonal (Coulomb's
 /// sgn(q̇) counts as constant, the rotors' B as constant too). `coriolis` is C row-major.
-pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Expr]) -> Vec<Expr> {
+pub fn tau_derivatives_with_coriolis(
+    robot: &Robot,
+    dq: &[Vec<Expr>],
+    coriolis: &[Expr],
+) -> Vec<Expr> {
     let (n, o) = (robot.dof(), robot.base_dof());
     let viscous = robot.instance().viscous();
-    let dq = jacobian(tau, &robot.q());
     let two = Rational::int(2);
     let dqd: Vec<Vec<Expr>> = (0..n)
         .map(|i| {
@@ -37,7 +40,7 @@ pub fn tau_derivatives_with_coriolis(robot: &Robot, tau: &[Expr], coriolis: &[Ex
                 .collect()
         })
         .collect();
-    side_by_side(&dq, &dqd)
+    side_by_side(dq, &dqd)
 }
 
 /// [left | right], row-major, from two matrices' rows.

@@ -136,6 +136,11 @@ impl<S> Instance<S> {
 /// (a torque on a mimic joint acts on the joint it follows). Without mimic joints G = 1 and each
 /// map returns its argument.
 impl<S: Scalar> Instance<S> {
+    /// Each link's inertia (m, h, I_O) in its own frame.
+    pub fn link_inertias(&self) -> Vec<LinkInertia<S>> {
+        self.joints.iter().map(|j| j.link_inertia()).collect()
+    }
+
     /// The number of the joints' coordinates.
     pub fn coordinates(&self) -> usize {
         self.joints.iter().filter(|j| j.mimic.is_none()).count()

@@ -120,11 +120,11 @@ impl PrArm {
         let (v0_s4, v0_c4) = Self::__sin_cos(q[1]);
         let v0_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v0_59 = self.m2 + self.m1;
-        let v0_73 = self.m2 * v0_c4 * self.l2;
+        let v0_109 = self.m2 * v0_c4 * self.l2;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             m[(0, 0)] = v0_59;
-            m[(0, 1)] = v0_73;
+            m[(0, 1)] = v0_109;
             m[(1, 0)] = m[(0, 1)];
             m[(1, 1)] = v0_48;
             m
@@ -184,13 +184,13 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s4, v3_c4) = Self::__sin_cos(q[1]);
         let v3_31 = Self::__fma(qdd[0], v3_c4, -(self.g) * v3_s4);
-        let v3_79 = Self::__fma(
+        let v3_115 = Self::__fma(
             pi[0],
             qdd[0],
             Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
         );
-        let v3_83 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_79, v3_83])
+        let v3_119 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
+        <::nalgebra::SVector<f64, 2>>::from([v3_115, v3_119])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -205,11 +205,11 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s4, v4_c4) = Self::__sin_cos(q[1]);
         let v4_31 = Self::__fma(qdd[0], v4_c4, -(self.g) * v4_s4);
-        let v4_86 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
+        let v4_122 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_86;
+            m[(0, 2)] = v4_122;
             m[(1, 1)] = qdd[1];
             m[(1, 2)] = v4_31;
             m
@@ -221,8 +221,8 @@ impl PrArm {
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v5_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v5_59 = self.m2 + self.m1;
-        let v5_87 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_59, v5_48, v5_87])
+        let v5_123 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_59, v5_48, v5_123])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -280,9 +280,9 @@ impl PrArm {
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 2 × 4, by differentiation of the Newton–Euler expression graph.
+    /// [∂τ/∂q | ∂τ/∂q̇], 2 × 4, by differentiation of τ on the base parameters (their values folded in).
     ///
-    /// Operations: 19 multiplications, 7 additions, 1 trigonometric calls.
+    /// Operations: 11 multiplications, 2 additions, 1 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -290,30 +290,18 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 4> {
-        let v9_4 = self.m2 * self.l2;
-        let (v9_s7, v9_c7) = Self::__sin_cos(q[1]);
-        let v9_13 = Self::__fma(qdd[0], v9_c7, -(self.g) * v9_s7);
-        let v9_14 = self.m2 * v9_13;
-        let v9_16 = Self::__fma(qdd[1], v9_4, v9_14);
-        let v9_20 = Self::__fma(self.g, v9_c7, qdd[0] * v9_s7);
-        let v9_21 = -v9_20;
-        let v9_27 = Self::__fma(self.m2, v9_20, -(qd[1] * qd[1]) * v9_4);
-        let v9_30 = Self::__fma(
-            v9_s7,
-            v9_14,
-            Self::__fma(
-                v9_27,
-                v9_c7,
-                Self::__fma(self.m2 * v9_21, v9_c7, -(v9_16) * v9_s7),
-            ),
-        );
-        let v9_31 = -(2.0 * qd[1] * v9_s7 * v9_4);
-        let v9_32 = v9_21 * v9_4;
+        let (v9_s2, v9_c2) = Self::__sin_cos(q[1]);
+        let v9_6 = self.m2 * self.l2;
+        let v9_10 = v9_s2 * v9_6;
+        let v9_12 = Self::__fma(-(qdd[1]), v9_10, -(qd[1] * qd[1] * v9_c2) * v9_6);
+        let v9_13 = -(2.0 * qd[1] * v9_10);
+        let v9_18 = Self::__fma(-(self.g), v9_c2, -(qdd[0]) * v9_s2);
+        let v9_19 = v9_18 * v9_6;
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 4>>::zeros();
-            m[(0, 1)] = v9_30;
-            m[(0, 3)] = v9_31;
-            m[(1, 1)] = v9_32;
+            m[(0, 1)] = v9_12;
+            m[(0, 3)] = v9_13;
+            m[(1, 1)] = v9_19;
             m
         }
     }
@@ -345,14 +333,14 @@ impl PrArm {
         qdd_r: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
-        let v11_98 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
-        let v11_100 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
+        let v11_134 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
+        let v11_136 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
-            m[(0, 2)] = v11_98;
+            m[(0, 2)] = v11_134;
             m[(1, 1)] = qdd_r[1];
-            m[(1, 2)] = v11_100;
+            m[(1, 2)] = v11_136;
             m
         }
     }
@@ -367,10 +355,10 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
-        let v12_101 = 0.5 * qd[0] * qd[0];
-        let v12_102 = 0.5 * qd[1] * qd[1];
-        let v12_103 = qd[0] * qd[1] * v12_c4;
-        <::nalgebra::SVector<f64, 3>>::from([v12_101, v12_102, v12_103])
+        let v12_137 = 0.5 * qd[0] * qd[0];
+        let v12_138 = 0.5 * qd[1] * qd[1];
+        let v12_139 = qd[0] * qd[1] * v12_c4;
+        <::nalgebra::SVector<f64, 3>>::from([v12_137, v12_138, v12_139])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -384,8 +372,8 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v13_s4, v13_c4) = Self::__sin_cos(q[1]);
         let v13_39 = self.g * v13_c4;
-        let v13_104 = self.a1 * self.g;
-        <::nalgebra::SVector<f64, 3>>::from([v13_104, 0.0, v13_39])
+        let v13_140 = self.a1 * self.g;
+        <::nalgebra::SVector<f64, 3>>::from([v13_140, 0.0, v13_39])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -399,14 +387,14 @@ impl PrArm {
         let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
         let v14_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v14_59 = self.m2 + self.m1;
-        let v14_105 = qd[0] * qd[0] * v14_59;
-        let v14_107 = qd[1] * qd[1] * v14_48;
-        let v14_108 = Self::__fma(
+        let v14_141 = qd[0] * qd[0] * v14_59;
+        let v14_143 = qd[1] * qd[1] * v14_48;
+        let v14_144 = Self::__fma(
             qd[0] * self.m2 * qd[1] * v14_c4,
             self.l2,
-            Self::__fma(0.5, v14_107, 0.5 * v14_105),
+            Self::__fma(0.5, v14_143, 0.5 * v14_141),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_108])
+        <::nalgebra::SVector<f64, 1>>::from([v14_144])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -417,9 +405,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v15_s4, v15_c4) = Self::__sin_cos(q[1]);
-        let v15_110 = Self::__fma(v15_c4, self.l2, self.a1);
-        let v15_113 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_110);
-        <::nalgebra::SVector<f64, 1>>::from([v15_113])
+        let v15_146 = Self::__fma(v15_c4, self.l2, self.a1);
+        let v15_149 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_146);
+        <::nalgebra::SVector<f64, 1>>::from([v15_149])
     }
     /// The pose of frame `link2` (see `link_pose`).
     ///

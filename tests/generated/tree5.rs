@@ -166,13 +166,13 @@ impl Tree5 {
         let v0_118 = Self::__fma((-0.15), v0_56, -v0_117);
         let v0_141 = v0_c4 * v0_c4;
         let v0_552 = Self::__fma(0.01, self.m3, 0.008);
-        let v0_1328 = v0_63 * v0_s50;
-        let v0_1329 = v0_c1 * v0_c1;
-        let v0_1330 = Self::__fma(0.09, v0_1329, 0.0225);
-        let v0_1334 = v0_s50 * v0_s50;
-        let v0_1335 = Self::__fma(0.09, v0_1334, 0.0225);
-        let v0_1338 = v0_c1 * v0_12;
-        let v0_1339 = Self::__fma(
+        let v0_2162 = v0_63 * v0_s50;
+        let v0_2163 = v0_c1 * v0_c1;
+        let v0_2164 = Self::__fma(0.09, v0_2163, 0.0225);
+        let v0_2168 = v0_s50 * v0_s50;
+        let v0_2169 = Self::__fma(0.09, v0_2168, 0.0225);
+        let v0_2172 = v0_c1 * v0_12;
+        let v0_2173 = Self::__fma(
             v0_70,
             v0_c50,
             Self::__fma(
@@ -186,17 +186,17 @@ impl Tree5 {
                         v0_43,
                         Self::__fma(
                             v0_14,
-                            v0_1330,
+                            v0_2164,
                             Self::__fma(
                                 0.6,
-                                v0_1338,
+                                v0_2172,
                                 Self::__fma(
                                     2.0,
-                                    v0_1335,
+                                    v0_2169,
                                     Self::__fma(
                                         0.3,
                                         v0_101,
-                                        Self::__fma((-0.6), v0_1328, 0.0295),
+                                        Self::__fma((-0.6), v0_2162, 0.0295),
                                     ),
                                 ),
                             ),
@@ -205,15 +205,15 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_1341 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
-        let v0_1342 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
-        let v0_1344 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
-        let v0_1345 = -(0.07 * v0_c50);
-        let v0_1346 = v0_s4 * v0_s4;
-        let v0_1347 = Self::__fma(0.0625, v0_1346, 0.0625 * v0_141);
-        let v0_1349 = Self::__fma(
+        let v0_2175 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
+        let v0_2176 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
+        let v0_2178 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
+        let v0_2179 = -(0.07 * v0_c50);
+        let v0_2180 = v0_s4 * v0_s4;
+        let v0_2181 = Self::__fma(0.0625, v0_2180, 0.0625 * v0_141);
+        let v0_2183 = Self::__fma(
             self.m3,
-            v0_1347,
+            v0_2181,
             Self::__fma(
                 0.3,
                 v0_102,
@@ -228,26 +228,26 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_1350 = Self::__fma(0.025, self.m3, -v0_552);
-        let v0_1351 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_1350));
-        let v0_1352 = Self::__fma(0.0375, self.m3, -v0_1350);
-        let v0_1353 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
+        let v0_2184 = Self::__fma(0.025, self.m3, -v0_552);
+        let v0_2185 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_2184));
+        let v0_2186 = Self::__fma(0.0375, self.m3, -v0_2184);
+        let v0_2187 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v0_1339;
-            m[(0, 1)] = v0_1341;
+            m[(0, 0)] = v0_2173;
+            m[(0, 1)] = v0_2175;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_1342;
+            m[(0, 2)] = v0_2176;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_1344;
+            m[(0, 3)] = v0_2178;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_1345;
+            m[(0, 4)] = v0_2179;
             m[(4, 0)] = m[(0, 4)];
-            m[(1, 1)] = v0_1349;
-            m[(1, 2)] = v0_1351;
+            m[(1, 1)] = v0_2183;
+            m[(1, 2)] = v0_2185;
             m[(2, 1)] = m[(1, 2)];
-            m[(2, 2)] = v0_1352;
-            m[(3, 3)] = v0_1353;
+            m[(2, 2)] = v0_2186;
+            m[(3, 3)] = v0_2187;
             m[(3, 4)] = (-0.21);
             m[(4, 3)] = m[(3, 4)];
             m[(4, 4)] = 0.7;
@@ -1666,9 +1666,9 @@ impl Tree5 {
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 5 × 10, ∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
+    /// [∂τ/∂q | ∂τ/∂q̇], 5 × 10, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 620 multiplications, 431 additions, 3 trigonometric calls.
+    /// Operations: 541 multiplications, 363 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -1676,356 +1676,106 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 10> {
-        let (v9_s2, v9_c2) = Self::__sin_cos(q[1]);
-        let v9_5 = v9_c2 * qd[0];
-        let v9_6 = qd[1] * v9_5;
-        let v9_9 = qdd[0] * v9_s2;
-        let v9_10 = v9_6 + v9_9;
-        let v9_13 = self.g * v9_c2;
-        let v9_14 = v9_s2 * v9_c2;
-        let v9_15 = qd[0] * qd[0] * v9_14;
-        let v9_17 = v9_15 + qdd[1];
-        let v9_18 = v9_6 - v9_10;
-        let v9_19 = Self::__fma(0.15, v9_18, Self::__fma(0.3, v9_17, v9_13));
-        let v9_22 = qd[2] + qd[1];
-        let v9_23 = v9_22 * v9_22;
-        let (v9_s24, v9_c24) = Self::__sin_cos(q[2]);
-        let v9_26 = v9_s2 * qd[0];
-        let v9_30 = Self::__fma(v9_c24, v9_5, -(v9_s24) * v9_26);
-        let v9_31 = v9_30 * v9_30;
-        let v9_33 = Self::__fma(0.3, qd[1], (-0.15) * v9_26);
-        let v9_35 = self.g * v9_s2;
-        let v9_36 = qd[0] * qd[0] * v9_c2 * v9_c2;
-        let v9_37 = qd[1] * v9_26;
-        let v9_38 = qdd[0] * v9_c2;
-        let v9_39 = -v9_37 + v9_38;
-        let v9_40 = Self::__fma(
-            -(v9_33),
-            qd[1],
-            Self::__fma(0.15, v9_39, Self::__fma((-0.3), v9_36, v9_35)),
-        );
-        let v9_43 = Self::__fma(v9_19, v9_s24, v9_40 * v9_c24);
-        let v9_44 = Self::__fma((-0.25), v9_31, Self::__fma((-0.25), v9_23, v9_43));
-        let v9_45 = self.m3 * v9_44;
-        let v9_46 = self.m3 * v9_30 * v9_30;
-        let v9_49 = Self::__fma(v9_s24, v9_5, v9_c24 * v9_26);
-        let v9_52 = v9_10 * v9_s24;
-        let v9_53 = v9_39 * v9_c24;
-        let v9_54 = Self::__fma(-(v9_49), qd[2], -v9_52 + v9_53);
-        let v9_55 = self.m3 * v9_54;
-        let v9_56 = v9_49 * self.m3;
-        let v9_57 = self.m3 * v9_22;
-        let v9_58 = Self::__fma((-0.1), v9_57, 0.01 * v9_56);
-        let v9_60 = Self::__fma(
-            -(v9_58),
-            v9_22,
-            Self::__fma((-0.01), v9_55, Self::__fma(0.1, v9_46, v9_45)),
-        );
-        let v9_62 = v9_30 * v9_49;
-        let v9_63 = self.m3 * v9_62;
-        let v9_67 = Self::__fma(qd[2], v9_30, v9_s24 * v9_39);
-        let v9_68 = Self::__fma(v9_10, v9_c24, v9_67);
-        let v9_70 = self.m3 * v9_68;
-        let v9_71 = v9_22 * v9_30;
-        let v9_72 = self.m3 * v9_71;
-        let v9_75 = qdd[2] + qdd[1];
-        let v9_78 = Self::__fma(-(v9_40), v9_s24, v9_19 * v9_c24);
-        let v9_79 = Self::__fma(0.25, v9_75, Self::__fma(0.25, v9_62, v9_78));
-        let v9_80 = self.m3 * v9_79;
-        let v9_81 = self.m3 * v9_75;
-        let v9_82 = Self::__fma(
-            (-0.1),
-            v9_81,
-            Self::__fma(
-                (-0.01),
-                v9_72,
-                Self::__fma(0.01, v9_70, Self::__fma((-0.1), v9_63, v9_80)),
-            ),
-        );
-        let v9_84 = Self::__fma(v9_82, v9_c24, v9_60 * v9_s24);
-        let v9_85 = Self::__fma(
-            0.014,
-            v9_18,
-            Self::__fma((-0.21), v9_17, Self::__fma(1.4, v9_19, v9_84)),
-        );
-        let v9_86 = Self::__fma(0.0435, qd[1], 0.0026 * v9_26);
-        let v9_87 = v9_86 * v9_5;
-        let v9_88 = Self::__fma(0.0001, self.m3, 0.002);
-        let v9_90 = Self::__fma(v9_49, v9_88, (-0.001) * v9_57);
-        let v9_92 = v9_49 * v9_22;
-        let v9_93 = v9_33 * v9_26;
-        let v9_94 = Self::__fma(
-            (-0.3),
-            v9_39,
-            Self::__fma(
-                (-0.15),
-                v9_36,
-                Self::__fma((-0.25), v9_54, Self::__fma(0.25, v9_92, v9_93)),
-            ),
-        );
-        let v9_95 = v9_94 * self.m3;
-        let v9_97 = Self::__fma(
-            -(v9_49),
-            v9_58,
-            Self::__fma((-0.1), v9_55, Self::__fma((-0.01), v9_46, -v9_95)),
-        );
-        let v9_98 = Self::__fma(0.0101, self.m3, 0.008);
-        let v9_100 = Self::__fma(0.01, self.m3, 0.008);
-        let v9_102 = Self::__fma(-(v9_100), v9_22, 0.001 * v9_56);
-        let v9_104 = Self::__fma(
-            v9_49,
-            v9_102,
-            Self::__fma(
-                v9_98,
-                v9_54,
-                Self::__fma(
-                    v9_90,
-                    v9_22,
-                    Self::__fma(0.25, v9_97, Self::__fma(0.1, v9_95, (-0.01) * v9_45)),
-                ),
-            ),
-        );
-        let v9_106 = v9_102 * v9_30;
-        let v9_109 = Self::__fma(
-            v9_68,
-            v9_88,
-            Self::__fma(
-                -(v9_98),
-                v9_71,
-                Self::__fma((-0.001), v9_81, Self::__fma(0.01, v9_80, -v9_106)),
-            ),
-        );
-        let v9_111 = Self::__fma(-(v9_c24), v9_109, v9_104 * v9_s24);
-        let v9_112 = Self::__fma(
-            0.0026,
-            qdd[1],
-            Self::__fma(
-                (-0.15),
-                v9_85,
-                Self::__fma(
-                    (-0.014),
-                    v9_19,
-                    Self::__fma(
-                        (-0.04364),
-                        v9_6,
-                        Self::__fma(0.00314, v9_10, v9_87 - v9_111),
-                    ),
-                ),
-            ),
-        );
-        let v9_114 = -v9_49;
-        let v9_115 = v9_30 * v9_114;
-        let v9_116 = self.m3 * v9_115;
-        let v9_117 = v9_58 * v9_30;
-        let v9_118 = qd[0] * qd[0] * v9_s2 * v9_s2;
-        let v9_119 = Self::__fma(
-            0.3,
-            v9_36,
-            Self::__fma((-0.3), v9_118, Self::__fma((-0.15), v9_38, -v9_35)),
-        );
-        let v9_122 = Self::__fma((-0.15), v9_9, Self::__fma(0.6, v9_15, v9_13));
-        let v9_124 = Self::__fma(
-            v9_122,
-            v9_c24,
-            Self::__fma(v9_119, v9_s24, (-0.5) * v9_115),
-        );
-        let v9_125 = self.m3 * v9_124;
-        let v9_126 = -v9_10;
-        let v9_128 = Self::__fma(v9_126, v9_c24, -v9_67);
-        let v9_130 = self.m3 * v9_128;
-        let v9_133 = v9_33 * v9_5;
-        let v9_134 = Self::__fma(
+        let (v9_s1, v9_c1) = Self::__sin_cos(q[2]);
+        let (v9_s3, v9_c3) = Self::__sin_cos(q[1]);
+        let v9_6 = v9_s3 * qd[0];
+        let v9_10 = v9_c3 * qd[0];
+        let v9_12 = Self::__fma(v9_c1, v9_10, -(v9_s1) * v9_6);
+        let v9_16 = Self::__fma(v9_s1, v9_10, v9_c1 * v9_6);
+        let v9_18 = self.m3 * v9_16;
+        let v9_19 = v9_12 * v9_18;
+        let v9_21 = qd[1] * v9_10;
+        let v9_24 = qdd[0] * v9_s3;
+        let v9_25 = v9_21 + v9_24;
+        let v9_26 = -v9_25;
+        let v9_28 = qd[1] * v9_6;
+        let v9_30 = qdd[0] * v9_c3;
+        let v9_31 = -v9_28 + v9_30;
+        let v9_35 = Self::__fma(qd[2], v9_12, v9_s1 * v9_31);
+        let v9_36 = Self::__fma(v9_26, v9_c1, -v9_35);
+        let v9_38 = self.m3 * v9_36;
+        let v9_39 = qd[2] + qd[1];
+        let v9_40 = v9_39 * v9_12;
+        let v9_41 = self.m3 * v9_40;
+        let v9_42 = v9_s3 * v9_c3;
+        let v9_43 = qd[0] * qd[0] * v9_42;
+        let v9_47 = Self::__fma(0.3, qd[1], (-0.15) * v9_6);
+        let v9_48 = v9_47 * v9_10;
+        let v9_49 = Self::__fma(
             (-0.25),
-            v9_128,
+            v9_36,
             Self::__fma(
                 0.3,
-                v9_10,
-                Self::__fma(0.25, v9_71, Self::__fma(0.15, v9_15, v9_133)),
+                v9_25,
+                Self::__fma(0.25, v9_40, Self::__fma(0.15, v9_43, v9_48)),
             ),
         );
-        let v9_135 = self.m3 * v9_134;
-        let v9_137 = Self::__fma(v9_88, v9_71, v9_106);
-        let v9_138 = Self::__fma(
-            v9_98,
-            v9_128,
+        let v9_50 = self.m3 * v9_49;
+        let v9_52 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v9_54 = Self::__fma(-(v9_52), v9_39, (-0.0015) * v9_18);
+        let v9_55 = v9_54 * v9_12;
+        let v9_56 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v9_58 = Self::__fma(v9_56, v9_40, v9_55);
+        let v9_59 = Self::__fma(
+            (-0.15),
+            v9_50,
             Self::__fma(
-                (-0.15),
-                v9_135,
-                Self::__fma(
-                    (-0.025),
-                    v9_130,
-                    Self::__fma(
-                        (-0.01),
-                        v9_125,
-                        Self::__fma(
-                            (-0.25),
-                            v9_117,
-                            Self::__fma(
-                                (-0.005),
-                                v9_116,
-                                Self::__fma((-0.0015), v9_63, v9_137),
-                            ),
-                        ),
-                    ),
-                ),
+                (-0.0375),
+                v9_41,
+                Self::__fma(0.0375, v9_38, Self::__fma((-0.0015), v9_19, v9_58)),
             ),
         );
-        let v9_140 = v9_86 * v9_26;
-        let v9_143 = Self::__fma(qd[2], v9_114, v9_53);
-        let v9_144 = Self::__fma(v9_126, v9_s24, v9_143);
-        let v9_148 = v9_49 * v9_114;
-        let v9_150 = v9_31 + v9_148;
-        let v9_151 = Self::__fma(
-            -(v9_122),
-            v9_s24,
-            Self::__fma(v9_119, v9_c24, 0.25 * v9_150),
-        );
-        let v9_152 = self.m3 * v9_151;
-        let v9_153 = v9_22 * v9_114;
-        let v9_156 = Self::__fma(v9_102, v9_114, v9_98 * v9_153);
-        let v9_157 = Self::__fma(
-            v9_144,
-            v9_88,
-            Self::__fma(0.01, v9_152, Self::__fma((-0.001), v9_46, -v9_156)),
-        );
-        let v9_159 = Self::__fma(
-            (-0.01),
-            v9_72,
-            Self::__fma((-0.01), v9_130, Self::__fma(0.2, v9_116, v9_125)),
-        );
-        let v9_161 = self.m3 * v9_144;
-        let v9_162 = self.m3 * v9_153;
-        let v9_164 = Self::__fma(self.m3, v9_148, v9_46);
-        let v9_165 = Self::__fma(
-            (-0.1),
-            v9_164,
-            Self::__fma((-0.01), v9_162, Self::__fma(0.01, v9_161, v9_152)),
-        );
-        let v9_167 = Self::__fma(v9_165, v9_c24, v9_159 * v9_s24);
-        let v9_168 = Self::__fma(
-            v9_157,
-            v9_c24,
+        let v9_61 = Self::__fma(0.003, self.m3, (-0.0016));
+        let v9_63 = Self::__fma(0.3, self.m3, 0.21);
+        let v9_64 = v9_63 * v9_43;
+        let v9_65 = Self::__fma(0.3, v9_25, Self::__fma(0.15, v9_43, v9_48));
+        let v9_68 = v9_31 * v9_c1;
+        let v9_69 = -v9_16;
+        let v9_71 = Self::__fma(qd[2], v9_69, v9_68);
+        let v9_72 = Self::__fma(v9_26, v9_s1, v9_71);
+        let v9_74 = self.m3 * v9_12 * v9_12;
+        let v9_75 = v9_54 * v9_69;
+        let v9_76 = Self::__fma(v9_56, v9_72, Self::__fma(0.0015, v9_74, -v9_75));
+        let v9_78 = v9_63 * v9_21;
+        let v9_80 = Self::__fma((-0.09), self.m3, (-0.0825));
+        let v9_82 = Self::__fma(v9_80, qd[1], v9_61 * v9_6);
+        let v9_83 = v9_82 * v9_10;
+        let v9_84 = Self::__fma(0.09, self.m3, 0.0855);
+        let v9_87 = Self::__fma(v9_69, v9_18, v9_74);
+        let v9_88 = 0.15 * v9_87;
+        let v9_89 = v9_88 * v9_s1;
+        let v9_90 = v9_26 * v9_63;
+        let v9_91 = self.m3 * v9_c1;
+        let v9_92 = v9_12 * v9_69;
+        let v9_94 = Self::__fma(v9_91, v9_92, v9_41);
+        let v9_95 = Self::__fma(
+            v9_84,
+            v9_21,
             Self::__fma(
-                -(v9_138),
-                v9_s24,
+                v9_76,
+                v9_s1,
                 Self::__fma(
-                    (-0.15),
-                    v9_167,
+                    -(v9_65),
+                    v9_63,
                     Self::__fma(
-                        (-0.0331),
-                        v9_36,
+                        -(v9_61),
+                        v9_43,
                         Self::__fma(
-                            0.224,
-                            v9_35,
+                            v9_59,
+                            v9_c1,
                             Self::__fma(
-                                0.0357,
-                                v9_118,
+                                (-0.045),
+                                v9_94,
                                 Self::__fma(
-                                    0.03884,
-                                    v9_38,
-                                    Self::__fma(0.0405, v9_37, -v9_140),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_170 = Self::__fma(0.0026, qd[1], 0.00314 * v9_26);
-        let v9_172 = Self::__fma((-0.21), qd[1], (-0.014) * v9_26);
-        let v9_174 = Self::__fma((-0.3), v9_39, Self::__fma((-0.15), v9_36, v9_93));
-        let v9_175 = Self::__fma(
-            v9_172,
-            v9_26,
-            Self::__fma(
-                0.21,
-                v9_39,
-                Self::__fma(1.4, v9_174, Self::__fma((-0.014), v9_36, -v9_97)),
-            ),
-        );
-        let v9_179 = Self::__fma(-(v9_60), v9_c24, v9_82 * v9_s24);
-        let v9_180 = Self::__fma(
-            -(qd[1]),
-            v9_172,
-            Self::__fma(
-                0.014,
-                v9_39,
-                Self::__fma(0.21, v9_36, Self::__fma(1.4, v9_40, -v9_179)),
-            ),
-        );
-        let v9_183 = Self::__fma(v9_104, v9_c24, v9_s24 * v9_109);
-        let v9_184 = Self::__fma(
-            qd[1],
-            v9_170,
-            Self::__fma(
-                0.04364,
-                v9_39,
-                Self::__fma(
-                    0.21,
-                    v9_174,
-                    Self::__fma(
-                        0.15,
-                        v9_180,
-                        Self::__fma(
-                            0.014,
-                            v9_40,
-                            Self::__fma((-0.3), v9_175, -v9_140 + v9_183),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_188 = v9_165 * v9_s24;
-        let v9_189 = v9_172 * v9_5;
-        let v9_190 = v9_159 * v9_c24;
-        let v9_191 = Self::__fma(
-            v9_s24,
-            v9_157,
-            Self::__fma(
-                v9_138,
-                v9_c24,
-                Self::__fma(
-                    0.15,
-                    v9_190,
-                    Self::__fma(
-                        (-0.07934),
-                        v9_9,
-                        Self::__fma(
-                            (-0.3),
-                            v9_189,
-                            Self::__fma(
-                                (-0.3),
-                                v9_135,
-                                Self::__fma(
-                                    0.224,
-                                    v9_13,
+                                    0.3,
+                                    v9_90,
                                     Self::__fma(
                                         (-0.15),
-                                        v9_188,
+                                        v9_89,
                                         Self::__fma(
-                                            (-0.21),
-                                            v9_133,
-                                            Self::__fma(
-                                                (-0.03),
-                                                v9_130,
-                                                Self::__fma(
-                                                    (-0.0405),
-                                                    v9_6,
-                                                    Self::__fma(
-                                                        (-0.3),
-                                                        v9_117,
-                                                        Self::__fma(
-                                                            0.0331,
-                                                            v9_15,
-                                                            Self::__fma(
-                                                                (-0.006),
-                                                                v9_116,
-                                                                Self::__fma((-0.003), v9_63, -v9_87),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
+                                            (-0.3),
+                                            v9_78,
+                                            Self::__fma(0.045, v9_38, Self::__fma(0.3, v9_64, -v9_83)),
                                         ),
                                     ),
                                 ),
@@ -2035,607 +1785,290 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_193 = Self::__fma(
-            v9_191,
-            v9_c2,
-            Self::__fma(-(v9_184), v9_s2, Self::__fma(v9_s2, v9_168, v9_112 * v9_c2)),
+        let v9_99 = self.m3 * v9_s1;
+        let v9_100 = v9_99 * v9_92;
+        let v9_102 = v9_c3 * v9_c3 * qd[0] * qd[0];
+        let v9_104 = v9_82 * v9_6;
+        let v9_105 = v9_63 * v9_102;
+        let v9_106 = v9_88 * v9_c1;
+        let v9_107 = v9_s3 * v9_s3 * qd[0] * qd[0];
+        let v9_109 = Self::__fma(-(v9_63), v9_107, v9_106);
+        let v9_110 = v9_105 + v9_109;
+        let v9_111 = Self::__fma(
+            v9_61,
+            v9_102,
+            Self::__fma(
+                v9_84,
+                v9_31,
+                Self::__fma(
+                    -(v9_59),
+                    v9_s1,
+                    Self::__fma(
+                        v9_76,
+                        v9_c1,
+                        Self::__fma((-0.15), v9_110, Self::__fma(0.045, v9_100, -v9_104)),
+                    ),
+                ),
+            ),
         );
-        let v9_194 = -v9_52 + v9_143;
-        let v9_196 = Self::__fma(0.25, v9_150, -v9_43);
-        let v9_197 = self.m3 * v9_196;
-        let v9_198 = Self::__fma(
-            v9_194,
-            v9_88,
-            Self::__fma(0.01, v9_197, Self::__fma((-0.001), v9_46, -v9_156)),
-        );
-        let v9_200 = -v9_68;
-        let v9_202 = Self::__fma((-0.5), v9_115, v9_78);
-        let v9_203 = self.m3 * v9_202;
-        let v9_204 = self.m3 * v9_200;
-        let v9_205 = Self::__fma(0.25, v9_68, 0.25 * v9_71);
-        let v9_206 = self.m3 * v9_205;
-        let v9_207 = Self::__fma(
-            v9_98,
-            v9_200,
+        let v9_116 = qdd[2] + qdd[1];
+        let v9_117 = self.m3 * v9_116;
+        let v9_118 = Self::__fma(0.15, v9_117, 0.15 * v9_19);
+        let v9_120 = self.m3 * v9_39 * v9_39;
+        let v9_121 = Self::__fma((-0.15), v9_120, (-0.15) * v9_74);
+        let v9_123 = Self::__fma(v9_121, v9_s1, v9_118 * v9_c1);
+        let v9_124 = Self::__fma(v9_63, qdd[1], v9_64 + v9_123);
+        let v9_129 = Self::__fma(v9_25, v9_c1, v9_35);
+        let v9_132 = Self::__fma(v9_129, v9_56, Self::__fma(0.0015, v9_117, -v9_55));
+        let v9_135 = v9_16 * v9_39;
+        let v9_137 = v9_25 * v9_s1;
+        let v9_138 = Self::__fma(-(v9_16), qd[2], -v9_137 + v9_68);
+        let v9_139 = v9_47 * v9_6;
+        let v9_141 = Self::__fma(
+            (-0.3),
+            v9_31,
             Self::__fma(
                 (-0.15),
-                v9_206,
+                v9_102,
+                Self::__fma((-0.25), v9_138, Self::__fma(0.25, v9_135, v9_139)),
+            ),
+        );
+        let v9_142 = v9_141 * self.m3;
+        let v9_143 = self.m3 * v9_138;
+        let v9_144 = v9_39 * v9_18;
+        let v9_145 = Self::__fma((-0.15), v9_144, 0.15 * v9_143);
+        let v9_146 = self.m3 * v9_39;
+        let v9_148 = Self::__fma(v9_16, v9_56, 0.0015 * v9_146);
+        let v9_150 = Self::__fma(
+            v9_148,
+            v9_39,
+            Self::__fma(v9_16, v9_54, Self::__fma(0.25, v9_145, (-0.15) * v9_142)),
+        );
+        let v9_152 = Self::__fma(-(v9_s1), v9_150, v9_132 * v9_c1);
+        let v9_153 = Self::__fma(
+            v9_25,
+            v9_84,
+            Self::__fma(v9_61, qdd[1], Self::__fma((-0.15), v9_124, v9_83 + v9_152)),
+        );
+        let v9_157 = Self::__fma(v9_63, v9_28, Self::__fma(-(v9_63), v9_31, -v9_145));
+        let v9_161 = Self::__fma(-(v9_121), v9_c1, v9_s1 * v9_118);
+        let v9_162 = Self::__fma(-(qd[1] * qd[1]), v9_63, -v9_105 - v9_161);
+        let v9_165 = Self::__fma(v9_84, v9_6, v9_61 * qd[1]);
+        let v9_167 = Self::__fma((-0.3), v9_31, Self::__fma((-0.15), v9_102, v9_139));
+        let v9_171 = Self::__fma(v9_132, v9_s1, v9_c1 * v9_150);
+        let v9_172 = Self::__fma(
+            -(v9_63),
+            v9_167,
+            Self::__fma(
+                qd[1],
+                v9_165,
+                Self::__fma(0.15, v9_162, Self::__fma((-0.3), v9_157, -v9_104 + v9_171)),
+            ),
+        );
+        let v9_174 = Self::__fma(
+            -(v9_s3),
+            v9_172,
+            Self::__fma(v9_153, v9_c3, Self::__fma(v9_111, v9_s3, v9_95 * v9_c3)),
+        );
+        let v9_175 = -v9_137 + v9_71;
+        let v9_177 = Self::__fma(v9_56, v9_175, Self::__fma(0.0015, v9_74, -v9_75));
+        let v9_179 = -v9_129;
+        let v9_180 = self.m3 * v9_179;
+        let v9_181 = Self::__fma(0.25, v9_129, 0.25 * v9_40);
+        let v9_182 = self.m3 * v9_181;
+        let v9_183 = Self::__fma(
+            (-0.15),
+            v9_182,
+            Self::__fma(
+                0.0375,
+                v9_180,
+                Self::__fma((-0.0375), v9_41, Self::__fma((-0.0015), v9_19, v9_58)),
+            ),
+        );
+        let v9_185 = Self::__fma(
+            v9_183,
+            v9_c1,
+            Self::__fma(
+                v9_177,
+                v9_s1,
                 Self::__fma(
-                    (-0.025),
-                    v9_204,
+                    (-0.045),
+                    v9_94,
                     Self::__fma(
-                        (-0.01),
-                        v9_203,
-                        Self::__fma(
-                            (-0.25),
-                            v9_117,
-                            Self::__fma(
-                                (-0.005),
-                                v9_116,
-                                Self::__fma((-0.0015), v9_63, v9_137),
-                            ),
-                        ),
+                        (-0.15),
+                        v9_123,
+                        Self::__fma((-0.15), v9_89, Self::__fma(0.045, v9_180, v9_152)),
                     ),
                 ),
             ),
         );
-        let v9_209 = self.m3 * v9_194;
-        let v9_210 = Self::__fma(
-            (-0.1),
-            v9_164,
-            Self::__fma((-0.01), v9_162, Self::__fma(0.01, v9_209, v9_197)),
+        let v9_189 = v9_106 - v9_161;
+        let v9_190 = Self::__fma(
+            v9_177,
+            v9_c1,
+            Self::__fma(
+                -(v9_183),
+                v9_s1,
+                Self::__fma((-0.15), v9_189, Self::__fma(0.045, v9_100, -v9_171)),
+            ),
         );
-        let v9_212 = Self::__fma(
-            (-0.01),
-            v9_204,
-            Self::__fma((-0.01), v9_72, Self::__fma(0.2, v9_116, v9_203)),
-        );
-        let v9_214 = Self::__fma(v9_s24, v9_212, -v9_179);
-        let v9_215 = Self::__fma(v9_210, v9_c24, v9_214);
+        let v9_192 = Self::__fma(v9_190, v9_s3, v9_185 * v9_c3);
+        let (v9_s193, v9_c193) = Self::__sin_cos(q[3]);
+        let v9_195 = qdd[0] * v9_s193;
+        let v9_198 = v9_c193 * qd[0];
+        let v9_199 = qd[3] * v9_198;
+        let v9_201 = -v9_195 - v9_199;
+        let v9_203 = q[4] * qd[0] * qd[0];
+        let v9_204 = v9_c193 * v9_s193;
+        let v9_205 = v9_203 * v9_204;
+        let v9_209 = qd[4] * qd[3];
+        let v9_210 = qd[0] * qd[0] * v9_s193 * v9_s193;
+        let v9_212 = Self::__fma(0.3, qd[3], 0.15 * v9_198);
+        let v9_215 = self.g * v9_c193;
         let v9_216 = Self::__fma(
-            -(v9_207),
-            v9_s24,
-            Self::__fma(v9_198, v9_c24, Self::__fma((-0.15), v9_215, -v9_183)),
-        );
-        let v9_218 = v9_210 * v9_s24;
-        let v9_220 = v9_c24 * v9_212;
-        let v9_222 = Self::__fma(
-            v9_198,
-            v9_s24,
-            Self::__fma(
-                v9_207,
-                v9_c24,
-                Self::__fma(
-                    (-0.15),
-                    v9_84,
-                    Self::__fma(
-                        (-0.3),
-                        v9_206,
-                        Self::__fma(
-                            (-0.03),
-                            v9_204,
-                            Self::__fma(
-                                0.15,
-                                v9_220,
-                                Self::__fma(
-                                    (-0.15),
-                                    v9_218,
-                                    Self::__fma(
-                                        (-0.3),
-                                        v9_117,
-                                        Self::__fma(
-                                            (-0.006),
-                                            v9_116,
-                                            Self::__fma((-0.003), v9_63, -v9_111),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_224 = Self::__fma(v9_222, v9_c2, v9_216 * v9_s2);
-        let (v9_s226, v9_c226) = Self::__sin_cos(q[3]);
-        let v9_228 = v9_s226 * qd[0];
-        let v9_229 = qd[3] * v9_228;
-        let v9_231 = qd[0] * qd[0] * v9_s226 * v9_s226;
-        let v9_233 = v9_c226 * v9_s226;
-        let v9_234 = qd[0] * qd[0] * v9_233;
-        let v9_236 = Self::__fma(0.037, qd[3], 0.0004 * v9_228);
-        let v9_237 = v9_236 * v9_228;
-        let v9_238 = self.g * v9_s226;
-        let v9_239 = v9_c226 * qd[0];
-        let v9_241 = Self::__fma((-0.182), v9_228, (-0.026) * v9_239);
-        let v9_242 = v9_241 * v9_239;
-        let v9_243 = Self::__fma(0.3, qd[3], 0.15 * v9_239);
-        let v9_244 = v9_243 * v9_228;
-        let v9_245 = Self::__fma((-0.00352), v9_228, 0.00364 * v9_239);
-        let v9_247 = qd[0] * qd[0] * v9_c226 * v9_c226;
-        let v9_248 = qdd[0] * v9_s226;
-        let v9_249 = qd[3] * v9_239;
-        let v9_251 = qdd[0] * v9_c226;
-        let v9_253 = qd[4] * v9_228;
-        let v9_254 = Self::__fma(0.026, v9_228, (-0.182) * v9_239);
-        let v9_255 = v9_254 * v9_228;
-        let v9_258 = -v9_248 - v9_249;
-        let v9_260 = Self::__fma(-(v9_258), q[4], q[4] * v9_249);
-        let v9_261 = q[4] * qd[0] * qd[0];
-        let v9_262 = v9_c226 * v9_c226 * v9_261;
-        let v9_264 = Self::__fma(-(v9_s226 * v9_s226), v9_261, v9_262);
-        let v9_265 = Self::__fma(
-            v9_245,
+            -(v9_212),
             qd[3],
-            Self::__fma(
-                (-0.07),
-                v9_264,
-                Self::__fma(
-                    (-0.21),
-                    v9_260,
-                    Self::__fma(
-                        0.15,
-                        v9_255,
-                        Self::__fma(
-                            (-0.42),
-                            v9_253,
-                            Self::__fma(
-                                (-0.14453),
-                                v9_251,
-                                Self::__fma(
-                                    0.03004,
-                                    v9_249,
-                                    Self::__fma(
-                                        0.01684,
-                                        v9_248,
-                                        Self::__fma(
-                                            0.0066,
-                                            v9_247,
-                                            Self::__fma(
-                                                0.418,
-                                                v9_244,
-                                                Self::__fma(
-                                                    0.15,
-                                                    v9_242,
-                                                    Self::__fma(
-                                                        0.265,
-                                                        v9_238,
-                                                        Self::__fma(
-                                                            0.0963,
-                                                            v9_234,
-                                                            Self::__fma(
-                                                                (-0.007),
-                                                                v9_231,
-                                                                Self::__fma(0.05368, v9_229, v9_237),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            Self::__fma((-0.3), v9_210, Self::__fma((-0.15), v9_201, v9_215)),
         );
-        let v9_267 = v9_261 * v9_233;
-        let v9_268 = v9_229 - v9_251;
-        let v9_269 = Self::__fma(
-            (-0.21),
-            v9_268,
-            Self::__fma(
-                0.7,
-                v9_260,
-                Self::__fma(
-                    1.4,
-                    v9_253,
-                    Self::__fma(
-                        (-0.14),
-                        v9_249,
-                        Self::__fma(
-                            (-0.07),
-                            v9_248,
-                            Self::__fma((-0.7), v9_244, 0.105 * v9_234),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_271 = Self::__fma((-0.00364), v9_228, 0.03648 * v9_239);
-        let v9_273 = v9_236 * v9_239;
-        let v9_274 = self.g * v9_c226;
-        let v9_275 = v9_247 - v9_231;
-        let v9_276 = v9_241 * v9_228;
-        let v9_278 = Self::__fma(-(v9_254), v9_239, v9_276);
-        let v9_279 = Self::__fma(
-            v9_271,
-            qd[3],
-            Self::__fma(
-                -(q[4]),
-                v9_269,
-                Self::__fma(
-                    0.15,
-                    v9_278,
-                    Self::__fma(
-                        (-0.01684),
-                        v9_268,
-                        Self::__fma(
-                            0.07,
-                            v9_260,
-                            Self::__fma(
-                                (-0.0795),
-                                v9_275,
-                                Self::__fma(
-                                    (-0.265),
-                                    v9_274,
-                                    Self::__fma(
-                                        0.14,
-                                        v9_253,
-                                        Self::__fma(
-                                            (-0.02452),
-                                            v9_249,
-                                            Self::__fma(
-                                                (-0.05077),
-                                                v9_248,
-                                                Self::__fma(
-                                                    (-0.044),
-                                                    v9_244,
-                                                    Self::__fma(
-                                                        0.0202,
-                                                        v9_234,
-                                                        Self::__fma((-0.14), v9_267, -v9_273),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_283 = qd[4] * qd[3];
-        let v9_285 = Self::__fma(
-            -(v9_243),
-            qd[3],
-            Self::__fma((-0.3), v9_231, Self::__fma((-0.15), v9_258, v9_274)),
-        );
-        let v9_286 = Self::__fma(
+        let v9_217 = Self::__fma(
             -(q[4]),
             qdd[3],
             Self::__fma(
                 (-2.0),
-                v9_283,
+                v9_209,
                 Self::__fma(
                     (-0.05),
-                    v9_249,
-                    Self::__fma((-0.05), v9_258, -v9_267 - v9_285),
+                    v9_199,
+                    Self::__fma((-0.05), v9_201, -v9_205 - v9_216),
                 ),
             ),
         );
-        let v9_287 = v9_234 + qdd[3];
-        let v9_288 = Self::__fma(0.07, v9_287, 0.7 * v9_286);
-        let v9_289 = qd[3] * qd[3];
-        let v9_290 = Self::__fma(
+        let v9_218 = qd[0] * qd[0] * v9_204;
+        let v9_219 = v9_218 + qdd[3];
+        let v9_220 = Self::__fma(0.07, v9_219, 0.7 * v9_217);
+        let v9_221 = v9_s193 * qd[0];
+        let v9_223 = Self::__fma(0.208, v9_221, (-0.026) * v9_198);
+        let v9_224 = v9_223 * v9_221;
+        let v9_225 = qd[3] * qd[3];
+        let v9_226 = Self::__fma(
             0.026,
             qdd[3],
-            Self::__fma(1.3, v9_285, Self::__fma(0.182, v9_289, -v9_276 - v9_288)),
+            Self::__fma((-0.208), v9_225, -v9_220 - v9_224),
         );
-        let v9_291 = -v9_268;
-        let v9_293 = qd[4] * v9_239;
-        let v9_294 = v9_243 * v9_239;
-        let v9_296 = Self::__fma(
-            q[4],
-            v9_229,
-            Self::__fma(
-                -(q[4]),
-                v9_291,
-                Self::__fma(
-                    (-0.05),
-                    v9_247,
-                    Self::__fma(
-                        (-2.0),
-                        v9_293,
-                        Self::__fma(0.1, v9_231, Self::__fma((-0.3), v9_258, v9_294)),
-                    ),
-                ),
-            ),
-        );
-        let v9_297 = Self::__fma(0.15, v9_231, Self::__fma((-0.3), v9_258, v9_294));
-        let v9_298 = v9_229 - v9_291;
-        let v9_299 = Self::__fma(
-            (-0.044),
-            v9_298,
-            Self::__fma(
-                (-0.182),
-                v9_249,
-                Self::__fma(1.3, v9_297, Self::__fma(0.7, v9_296, 0.182 * v9_258)),
-            ),
-        );
-        let v9_300 = Self::__fma(0.00364, v9_228, 0.00352 * v9_239);
-        let v9_302 = Self::__fma(
-            -(v9_300),
+        let v9_227 = Self::__fma(0.00364, v9_221, 0.09404 * v9_198);
+        let v9_229 = Self::__fma(0.181, qd[3], 0.0004 * v9_221);
+        let v9_230 = v9_229 * v9_198;
+        let v9_231 = v9_212 * v9_198;
+        let v9_232 = Self::__fma(0.15, v9_210, Self::__fma((-0.3), v9_201, v9_231));
+        let v9_233 = qd[3] * v9_221;
+        let v9_235 = qdd[0] * v9_c193;
+        let v9_236 = v9_233 - v9_235;
+        let v9_237 = -v9_236;
+        let v9_238 = Self::__fma(
+            -(v9_227),
             qd[3],
             Self::__fma(
                 0.00364,
-                v9_291,
+                v9_237,
                 Self::__fma(
                     0.0004,
                     qdd[3],
+                    Self::__fma(0.208, v9_232, Self::__fma(0.05, v9_220, v9_230)),
+                ),
+            ),
+        );
+        let v9_240 = qd[4] * v9_198;
+        let v9_241 = qd[0] * qd[0] * v9_c193 * v9_c193;
+        let v9_243 = Self::__fma(
+            q[4],
+            v9_233,
+            Self::__fma(
+                -(q[4]),
+                v9_237,
+                Self::__fma(
+                    (-0.05),
+                    v9_241,
                     Self::__fma(
-                        (-0.182),
-                        v9_297,
+                        (-2.0),
+                        v9_240,
+                        Self::__fma(0.1, v9_210, Self::__fma((-0.3), v9_201, v9_231)),
+                    ),
+                ),
+            ),
+        );
+        let v9_244 = v9_233 - v9_237;
+        let v9_245 = Self::__fma(
+            (-0.044),
+            v9_244,
+            Self::__fma(0.208, v9_199, Self::__fma(0.7, v9_243, (-0.208) * v9_201)),
+        );
+        let v9_246 = Self::__fma((-0.3), v9_245, Self::__fma((-0.15), v9_226, -v9_238));
+        let v9_248 = v9_212 * v9_221;
+        let v9_249 = qd[4] * v9_221;
+        let v9_252 = Self::__fma(-(v9_201), q[4], q[4] * v9_199);
+        let v9_253 = Self::__fma(
+            (-0.21),
+            v9_236,
+            Self::__fma(
+                0.7,
+                v9_252,
+                Self::__fma(
+                    1.4,
+                    v9_249,
+                    Self::__fma(
+                        (-0.14),
+                        v9_199,
                         Self::__fma(
-                            0.05,
-                            v9_288,
-                            Self::__fma((-0.03748), v9_258, v9_273),
+                            (-0.07),
+                            v9_195,
+                            Self::__fma((-0.7), v9_248, 0.105 * v9_218),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_303 = Self::__fma((-0.3), v9_299, Self::__fma((-0.15), v9_290, -v9_302));
-        let v9_305 = Self::__fma(
-            0.0004,
-            qd[3],
-            Self::__fma(0.03648, v9_228, 0.00364 * v9_239),
-        );
-        let v9_307 = v9_229 + v9_291;
-        let v9_308 = Self::__fma(
-            0.15,
-            v9_307,
-            Self::__fma(0.3, qdd[3], Self::__fma((-0.3), v9_234, -v9_238)),
-        );
-        let v9_311 = Self::__fma(
-            -(q[4] * qd[3]),
-            qd[3],
-            Self::__fma(0.05, v9_307, qdd[4] - v9_308 - v9_262),
-        );
-        let v9_312 = Self::__fma(
-            0.182,
-            qdd[3],
+        let v9_255 = v9_241 - v9_210;
+        let v9_256 = Self::__fma(0.026, v9_221, 0.208 * v9_198);
+        let v9_258 = Self::__fma(-(v9_256), v9_198, v9_224);
+        let v9_259 = Self::__fma(
+            -(q[4]),
+            v9_253,
             Self::__fma(
-                0.044,
-                v9_289,
+                0.15,
+                v9_258,
                 Self::__fma(
                     0.07,
-                    v9_247,
-                    Self::__fma(0.7, v9_311, Self::__fma((-1.3), v9_308, v9_242)),
-                ),
-            ),
-        );
-        let v9_313 = v9_247 + v9_289;
-        let v9_314 = Self::__fma(0.07, v9_313, 0.7 * v9_311);
-        let v9_315 = Self::__fma((-0.07), v9_298, 0.7 * v9_296);
-        let v9_317 = Self::__fma(
-            v9_315,
-            q[4],
-            Self::__fma(
-                (-0.011),
-                v9_291,
-                Self::__fma((-0.05), v9_314, Self::__fma((-0.07), v9_296, 0.01 * v9_229)),
-            ),
-        );
-        let v9_318 = Self::__fma(
-            v9_305,
-            qd[3],
-            Self::__fma(
-                0.00352,
-                v9_291,
-                Self::__fma(
-                    (-0.026),
-                    v9_297,
+                    v9_252,
                     Self::__fma(
-                        (-0.00364),
-                        v9_258,
-                        Self::__fma((-0.15), v9_312, -v9_237 - v9_317),
-                    ),
-                ),
-            ),
-        );
-        let v9_320 = Self::__fma(
-            -(v9_318),
-            v9_s226,
-            Self::__fma(
-                -(v9_303),
-                v9_c226,
-                Self::__fma(v9_279, v9_c226, -(v9_265) * v9_s226),
-            ),
-        );
-        let v9_321 = Self::__fma((-0.7), v9_251, 1.4 * v9_229);
-        let v9_323 = Self::__fma(
-            -(v9_321),
-            q[4],
-            Self::__fma(
-                0.07,
-                v9_313,
-                Self::__fma(
-                    (-0.07),
-                    v9_291,
-                    Self::__fma(
-                        (-0.07),
-                        v9_251,
-                        Self::__fma((-0.7), v9_296, 0.21 * v9_229),
-                    ),
-                ),
-            ),
-        );
-        let v9_325 = Self::__fma(
-            (-0.07),
-            v9_287,
-            Self::__fma(0.21, v9_251, (-0.42) * v9_229),
-        );
-        let v9_327 = Self::__fma(-(v9_325), v9_s226, v9_323 * v9_c226);
-        let v9_328 = self.m3 * v9_s24;
-        let v9_329 = v9_s2 * v9_328;
-        let v9_330 = self.m3 * v9_c24;
-        let v9_332 = Self::__fma(0.15, v9_330, (-0.21));
-        let v9_334 = Self::__fma(v9_332, v9_c2, (-0.15) * v9_329);
-        let v9_335 = v9_s2 * v9_334;
-        let v9_336 = self.m3 + 1.4;
-        let v9_337 = v9_336 * v9_14;
-        let v9_338 = v9_c24 * v9_328;
-        let v9_339 = v9_s24 * v9_c24;
-        let v9_342 = Self::__fma(-(v9_98), v9_339, v9_88 * v9_339);
-        let v9_343 = Self::__fma((-0.0125), v9_338, v9_342);
-        let v9_344 = v9_343 * v9_c2;
-        let v9_345 = self.m3 * v9_c24 * v9_c24;
-        let v9_348 = Self::__fma(v9_98 * v9_c24, v9_c24, v9_s24 * v9_s24 * v9_88);
-        let v9_349 = Self::__fma(0.0125, v9_345, v9_348 + 0.04364);
-        let v9_351 = Self::__fma(-(v9_349), v9_s2, v9_344);
-        let v9_354 = v9_c2 * v9_328;
-        let v9_355 = Self::__fma(-(v9_332), v9_s2, (-0.15) * v9_354);
-        let v9_356 = v9_c2 * v9_355;
-        let v9_357 = v9_343 * v9_s2;
-        let v9_358 = self.m3 * v9_s24 * v9_s24;
-        let v9_361 = Self::__fma(v9_98 * v9_s24, v9_s24, v9_88 * v9_c24 * v9_c24);
-        let v9_362 = Self::__fma(0.0125, v9_358, v9_361 + 0.00314);
-        let v9_364 = Self::__fma(v9_c2, v9_362, -v9_357);
-        let v9_367 = Self::__fma(v9_349, v9_c2, v9_357);
-        let v9_370 = Self::__fma(v9_s2, v9_362, v9_344);
-        let v9_372 = Self::__fma(
-            v9_c2,
-            v9_370,
-            Self::__fma(
-                -(v9_s2),
-                v9_367,
-                Self::__fma(
-                    v9_364,
-                    v9_s2,
-                    Self::__fma(
-                        v9_c2,
-                        v9_351,
+                        (-0.021),
+                        v9_255,
                         Self::__fma(
-                            0.6,
-                            v9_356,
-                            Self::__fma((-0.18), v9_337, (-0.6) * v9_335),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_374 = Self::__fma(0.00364, v9_c226, 0.03923 * v9_s226);
-        let v9_376 = Self::__fma(0.7, q[4], (-0.044));
-        let v9_378 = Self::__fma(-(v9_376), v9_s226, 0.182 * v9_c226);
-        let v9_379 = v9_s226 * v9_378;
-        let v9_380 = Self::__fma(0.03923, v9_c226, (-0.00364) * v9_s226);
-        let v9_383 = Self::__fma(v9_376, v9_c226, 0.182 * v9_s226);
-        let v9_384 = v9_383 * v9_c226;
-        let v9_387 = Self::__fma(q[4], q[4], 0.0025);
-        let v9_388 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v9_387, 0.01452));
-        let v9_390 = Self::__fma(v9_c226, v9_388, 0.00364 * v9_s226);
-        let v9_393 = Self::__fma(-(v9_s226), v9_388, 0.00364 * v9_c226);
-        let v9_395 = Self::__fma(
-            v9_c226,
-            v9_393,
-            Self::__fma(
-                -(v9_390),
-                v9_s226,
-                Self::__fma(
-                    v9_s226,
-                    v9_380,
-                    Self::__fma(
-                        v9_c226,
-                        v9_374,
-                        Self::__fma(
-                            0.36,
-                            v9_233,
-                            Self::__fma((-0.6), v9_384, (-0.6) * v9_379),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_397 = Self::__fma(
-            0.0125,
-            v9_358,
-            Self::__fma((-0.0125), v9_345, v9_361 - v9_348),
-        );
-        let v9_399 = Self::__fma(2.0, v9_342, (-0.025) * v9_338);
-        let v9_401 = Self::__fma(v9_c2, v9_399, v9_397 * v9_s2);
-        let v9_403 = v9_s2 * v9_330;
-        let v9_404 = Self::__fma((-0.15), v9_354, (-0.15) * v9_403);
-        let v9_405 = v9_404 * v9_c2;
-        let v9_407 = Self::__fma((-2.0), v9_342, 0.025 * v9_338);
-        let v9_409 = Self::__fma(v9_s2, v9_407, v9_c2 * v9_397);
-        let v9_411 = Self::__fma(
-            v9_409,
-            v9_s2,
-            Self::__fma(v9_401, v9_c2, 0.6 * v9_405),
-        );
-        let v9_413 = Self::__fma(1.4, q[4], (-0.14));
-        let v9_415 = Self::__fma(v9_413 * v9_c226, v9_c226, (-0.42) * v9_233);
-        let v9_417 = Self::__fma(
-            v9_415,
-            qd[4],
-            Self::__fma(qd[2], v9_411, Self::__fma(v9_395, qd[3], qd[1] * v9_372)),
-        );
-        let v9_418 = Self::__fma((-0.01), self.m3, 0.014);
-        let v9_419 = Self::__fma(0.15, v9_330, Self::__fma(0.3, v9_336, (-0.21)));
-        let v9_420 = Self::__fma(
-            (-0.15),
-            v9_419,
-            Self::__fma((-0.3), v9_418, Self::__fma(0.0015, v9_330, 0.0026)),
-        );
-        let v9_422 = Self::__fma(v9_420, v9_c2, 0.021 * v9_329);
-        let v9_423 = qd[1] * v9_422;
-        let v9_424 = v9_c2 * v9_330;
-        let v9_425 = Self::__fma(0.021, v9_329, (-0.021) * v9_424);
-        let v9_426 = v9_425 * qd[2];
-        let v9_427 = v9_372 * qd[0];
-        let v9_429 = Self::__fma(2.0, v9_426, Self::__fma(2.0, v9_423, v9_427));
-        let v9_430 = v9_425 * qd[1];
-        let v9_431 = v9_411 * qd[0];
-        let v9_433 = Self::__fma(2.0, v9_426, Self::__fma(2.0, v9_430, v9_431));
-        let v9_434 = v9_395 * qd[0];
-        let v9_436 = Self::__fma((-0.035), q[4], 0.0039);
-        let v9_437 = Self::__fma((-0.15), v9_376, -v9_436);
-        let v9_439 = Self::__fma(-(v9_437), v9_c226, (-0.0522) * v9_s226);
-        let v9_440 = v9_439 * qd[3];
-        let v9_441 = qd[4] * v9_s226;
-        let v9_442 = Self::__fma(0.14, v9_441, Self::__fma(2.0, v9_440, v9_434));
-        let v9_443 = v9_415 * qd[0];
-        let v9_445 = v9_s226 * qd[3];
-        let v9_446 = Self::__fma(0.14, v9_445, v9_443);
-        let v9_452 = Self::__fma(v9_98, v9_148, v9_98 * v9_30 * v9_30);
-        let v9_453 = Self::__fma(v9_90, v9_114, -v9_452);
-        let v9_454 = Self::__fma(v9_30 * v9_30, v9_88, v9_453);
-        let v9_455 = Self::__fma(
-            v9_170,
-            v9_26,
-            Self::__fma(
-                0.3,
-                v9_167,
-                Self::__fma(
-                    (-0.025),
-                    v9_164,
-                    Self::__fma(
-                        0.0405,
-                        v9_36,
-                        Self::__fma(
-                            (-0.21),
-                            v9_35,
+                            (-0.07),
+                            v9_215,
                             Self::__fma(
-                                (-0.0025),
-                                v9_162,
+                                0.14,
+                                v9_249,
                                 Self::__fma(
-                                    (-0.04364),
-                                    v9_118,
+                                    0.01684,
+                                    v9_235,
                                     Self::__fma(
-                                        0.15,
-                                        v9_152,
+                                        (-0.09404),
+                                        v9_199,
                                         Self::__fma(
-                                            0.0015,
-                                            v9_161,
+                                            (-0.10104),
+                                            v9_195,
                                             Self::__fma(
-                                                (-0.0331),
-                                                v9_38,
-                                                Self::__fma((-0.0026), v9_37, -v9_454),
+                                                (-0.044),
+                                                v9_248,
+                                                Self::__fma(
+                                                    0.0202,
+                                                    v9_218,
+                                                    Self::__fma(
+                                                        (-0.14),
+                                                        v9_205,
+                                                        Self::__fma((-0.02048), v9_233, -v9_230),
+                                                    ),
+                                                ),
                                             ),
                                         ),
                                     ),
@@ -2646,93 +2079,100 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_456 = Self::__fma(
-            0.3,
-            v9_215,
+        let v9_261 = v9_229 * v9_221;
+        let v9_263 = self.g * v9_s193;
+        let v9_264 = v9_233 + v9_237;
+        let v9_265 = Self::__fma(
+            0.15,
+            v9_264,
+            Self::__fma(0.3, qdd[3], Self::__fma((-0.3), v9_218, -v9_263)),
+        );
+        let v9_266 = v9_c193 * v9_c193 * v9_203;
+        let v9_268 = Self::__fma(
+            -(q[4] * qd[3]),
+            qd[3],
+            Self::__fma(0.05, v9_264, qdd[4] - v9_265 - v9_266),
+        );
+        let v9_269 = v9_241 + v9_225;
+        let v9_270 = Self::__fma(0.07, v9_269, 0.7 * v9_268);
+        let v9_271 = Self::__fma((-0.07), v9_244, 0.7 * v9_243);
+        let v9_273 = Self::__fma(
+            v9_271,
+            q[4],
+            Self::__fma((-0.05), v9_270, (-0.07) * v9_243),
+        );
+        let v9_274 = v9_223 * v9_198;
+        let v9_275 = Self::__fma(
+            (-0.208),
+            qdd[3],
             Self::__fma(
-                (-0.025),
-                v9_164,
+                0.044,
+                v9_225,
+                Self::__fma(0.07, v9_241, Self::__fma(0.7, v9_268, v9_274)),
+            ),
+        );
+        let v9_276 = Self::__fma(0.0004, qd[3], 0.00364 * v9_198);
+        let v9_278 = Self::__fma(
+            v9_276,
+            qd[3],
+            Self::__fma(
+                0.09404,
+                v9_237,
                 Self::__fma(
-                    0.15,
-                    v9_197,
-                    Self::__fma((-0.0025), v9_162, Self::__fma(0.0015, v9_209, -v9_454)),
+                    (-0.15),
+                    v9_275,
+                    Self::__fma(
+                        (-0.026),
+                        v9_232,
+                        Self::__fma((-0.00364), v9_201, -v9_261 - v9_273),
+                    ),
                 ),
             ),
         );
-        let v9_457 = -(v9_427);
-        let v9_458 = qd[2] * v9_328;
-        let v9_459 = -(0.09 * v9_458);
-        let v9_461 = qd[1] * v9_328;
-        let v9_463 = Self::__fma((-0.09), v9_461, (-0.09) * v9_458);
-        let v9_464 = Self::__fma(
-            (-0.025),
-            v9_164,
-            Self::__fma(
-                (-0.0025),
-                v9_162,
-                Self::__fma(0.15, v9_152, Self::__fma(0.0015, v9_161, -v9_454)),
-            ),
-        );
-        let v9_465 = Self::__fma(
-            (-0.025),
-            v9_164,
-            Self::__fma(
-                0.15,
-                v9_197,
-                Self::__fma((-0.0025), v9_162, Self::__fma(0.0015, v9_209, -v9_454)),
-            ),
-        );
-        let v9_466 = -(v9_431);
-        let v9_467 = 0.09 * v9_461;
-        let v9_473 = Self::__fma(
-            (-0.7),
-            v9_264,
+        let v9_280 = v9_256 * v9_221;
+        let v9_281 = Self::__fma((-0.09404), v9_221, 0.00364 * v9_198);
+        let v9_284 = Self::__fma(-(v9_s193 * v9_s193), v9_203, v9_266);
+        let v9_285 = v9_263 - v9_284;
+        let v9_286 = Self::__fma(
+            v9_281,
+            qd[3],
             Self::__fma(
                 0.07,
-                v9_275,
-                Self::__fma((-0.07), v9_251, Self::__fma(0.7, v9_238, 0.42 * v9_234)),
-            ),
-        );
-        let v9_475 = Self::__fma(
-            -(q[4]),
-            v9_473,
-            Self::__fma(
-                -(v9_271),
-                v9_239,
+                v9_285,
                 Self::__fma(
-                    v9_245,
-                    v9_228,
+                    (-0.21),
+                    v9_252,
                     Self::__fma(
-                        v9_300,
-                        v9_239,
+                        (-0.42),
+                        v9_249,
                         Self::__fma(
-                            v9_305,
-                            v9_228,
+                            (-0.1948),
+                            v9_235,
                             Self::__fma(
-                                0.3,
-                                v9_278,
+                                0.03004,
+                                v9_199,
                                 Self::__fma(
-                                    (-0.07),
-                                    v9_264,
+                                    0.01684,
+                                    v9_195,
                                     Self::__fma(
-                                        (-0.1154),
-                                        v9_275,
+                                        0.0066,
+                                        v9_241,
                                         Self::__fma(
-                                            (-0.418),
+                                            0.15,
                                             v9_274,
                                             Self::__fma(
-                                                (-0.0027),
-                                                v9_251,
+                                                0.418,
+                                                v9_248,
                                                 Self::__fma(
-                                                    (-0.0522),
-                                                    v9_248,
+                                                    (-0.0207),
+                                                    v9_218,
                                                     Self::__fma(
-                                                        0.044,
-                                                        v9_238,
+                                                        (-0.007),
+                                                        v9_210,
                                                         Self::__fma(
-                                                            0.0684,
-                                                            v9_234,
-                                                            Self::__fma((-0.42), v9_267, (-0.0004) * v9_229),
+                                                            0.2502,
+                                                            v9_233,
+                                                            Self::__fma(0.15, v9_280, v9_261),
                                                         ),
                                                     ),
                                                 ),
@@ -2746,57 +2186,376 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_476 = (-0.7) * v9_287;
-        let v9_478 = Self::__fma(
-            -(v9_476),
-            q[4],
-            Self::__fma((-0.14), v9_287, Self::__fma(0.21, v9_313, (-0.7) * v9_286)),
-        );
-        let v9_479 = -(v9_434);
-        let v9_480 = qd[4] * v9_413;
-        let v9_481 = qd[3] * v9_413;
-        let v9_483 = Self::__fma(
-            0.21,
-            v9_275,
+        let v9_288 = Self::__fma(
+            -(v9_286),
+            v9_s193,
             Self::__fma(
-                0.7,
-                v9_274,
-                Self::__fma(0.07, v9_248, Self::__fma((-0.14), v9_234, 1.4 * v9_267)),
+                -(v9_278),
+                v9_s193,
+                Self::__fma(v9_259, v9_c193, -(v9_246) * v9_c193),
             ),
         );
-        let v9_484 = (-0.7) * v9_313;
-        let v9_485 = -(v9_443);
-        let v9_486 = -(v9_481);
+        let v9_289 = Self::__fma((-0.7), v9_235, 1.4 * v9_233);
+        let v9_291 = Self::__fma(
+            -(v9_289),
+            q[4],
+            Self::__fma(
+                0.07,
+                v9_269,
+                Self::__fma(
+                    (-0.07),
+                    v9_237,
+                    Self::__fma(
+                        (-0.07),
+                        v9_235,
+                        Self::__fma((-0.7), v9_243, 0.21 * v9_233),
+                    ),
+                ),
+            ),
+        );
+        let v9_293 = Self::__fma(
+            (-0.07),
+            v9_219,
+            Self::__fma(0.21, v9_235, (-0.42) * v9_233),
+        );
+        let v9_295 = Self::__fma(-(v9_293), v9_s193, v9_291 * v9_c193);
+        let v9_296 = v9_s3 * v9_99;
+        let v9_298 = Self::__fma(0.15, v9_91, (-0.21));
+        let v9_300 = Self::__fma(v9_298, v9_c3, (-0.15) * v9_296);
+        let v9_301 = v9_s3 * v9_300;
+        let v9_302 = self.m3 + 1.4;
+        let v9_303 = v9_302 * v9_42;
+        let v9_304 = v9_c1 * v9_99;
+        let v9_305 = Self::__fma(0.0001, self.m3, 0.002);
+        let v9_306 = v9_s1 * v9_c1;
+        let v9_308 = Self::__fma(0.0101, self.m3, 0.008);
+        let v9_310 = Self::__fma(-(v9_308), v9_306, v9_305 * v9_306);
+        let v9_311 = Self::__fma((-0.0125), v9_304, v9_310);
+        let v9_312 = v9_311 * v9_c3;
+        let v9_313 = self.m3 * v9_c1 * v9_c1;
+        let v9_316 = Self::__fma(v9_308 * v9_c1, v9_c1, v9_s1 * v9_s1 * v9_305);
+        let v9_317 = Self::__fma(0.0125, v9_313, v9_316 + 0.04364);
+        let v9_319 = Self::__fma(-(v9_317), v9_s3, v9_312);
+        let v9_322 = v9_c3 * v9_99;
+        let v9_323 = Self::__fma(-(v9_298), v9_s3, (-0.15) * v9_322);
+        let v9_324 = v9_c3 * v9_323;
+        let v9_325 = v9_311 * v9_s3;
+        let v9_326 = self.m3 * v9_s1 * v9_s1;
+        let v9_329 = Self::__fma(v9_308 * v9_s1, v9_s1, v9_305 * v9_c1 * v9_c1);
+        let v9_330 = Self::__fma(0.0125, v9_326, v9_329 + 0.00314);
+        let v9_332 = Self::__fma(v9_c3, v9_330, -v9_325);
+        let v9_335 = Self::__fma(v9_317, v9_c3, v9_325);
+        let v9_338 = Self::__fma(v9_s3, v9_330, v9_312);
+        let v9_340 = Self::__fma(
+            v9_c3,
+            v9_338,
+            Self::__fma(
+                -(v9_s3),
+                v9_335,
+                Self::__fma(
+                    v9_332,
+                    v9_s3,
+                    Self::__fma(
+                        v9_c3,
+                        v9_319,
+                        Self::__fma(
+                            0.6,
+                            v9_324,
+                            Self::__fma((-0.18), v9_303, (-0.6) * v9_301),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_342 = Self::__fma(0.00364, v9_c193, 0.03923 * v9_s193);
+        let v9_344 = Self::__fma(0.7, q[4], (-0.044));
+        let v9_346 = Self::__fma(-(v9_344), v9_s193, 0.182 * v9_c193);
+        let v9_347 = v9_s193 * v9_346;
+        let v9_348 = Self::__fma(0.03923, v9_c193, (-0.00364) * v9_s193);
+        let v9_351 = Self::__fma(v9_344, v9_c193, 0.182 * v9_s193);
+        let v9_352 = v9_351 * v9_c193;
+        let v9_355 = Self::__fma(q[4], q[4], 0.0025);
+        let v9_356 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v9_355, 0.01452));
+        let v9_358 = Self::__fma(v9_c193, v9_356, 0.00364 * v9_s193);
+        let v9_361 = Self::__fma(-(v9_s193), v9_356, 0.00364 * v9_c193);
+        let v9_363 = Self::__fma(
+            v9_c193,
+            v9_361,
+            Self::__fma(
+                -(v9_358),
+                v9_s193,
+                Self::__fma(
+                    v9_s193,
+                    v9_348,
+                    Self::__fma(
+                        v9_c193,
+                        v9_342,
+                        Self::__fma(
+                            0.36,
+                            v9_204,
+                            Self::__fma((-0.6), v9_352, (-0.6) * v9_347),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_365 = Self::__fma(
+            0.0125,
+            v9_326,
+            Self::__fma((-0.0125), v9_313, v9_329 - v9_316),
+        );
+        let v9_367 = Self::__fma(2.0, v9_310, (-0.025) * v9_304);
+        let v9_369 = Self::__fma(v9_c3, v9_367, v9_365 * v9_s3);
+        let v9_371 = v9_s3 * v9_91;
+        let v9_372 = Self::__fma((-0.15), v9_322, (-0.15) * v9_371);
+        let v9_373 = v9_372 * v9_c3;
+        let v9_375 = Self::__fma((-2.0), v9_310, 0.025 * v9_304);
+        let v9_377 = Self::__fma(v9_s3, v9_375, v9_c3 * v9_365);
+        let v9_379 = Self::__fma(
+            v9_377,
+            v9_s3,
+            Self::__fma(v9_369, v9_c3, 0.6 * v9_373),
+        );
+        let v9_381 = Self::__fma(1.4, q[4], (-0.14));
+        let v9_383 = Self::__fma(v9_381 * v9_c193, v9_c193, (-0.42) * v9_204);
+        let v9_385 = Self::__fma(
+            v9_383,
+            qd[4],
+            Self::__fma(qd[2], v9_379, Self::__fma(v9_363, qd[3], qd[1] * v9_340)),
+        );
+        let v9_386 = Self::__fma((-0.01), self.m3, 0.014);
+        let v9_387 = Self::__fma(0.15, v9_91, Self::__fma(0.3, v9_302, (-0.21)));
+        let v9_388 = Self::__fma(
+            (-0.15),
+            v9_387,
+            Self::__fma((-0.3), v9_386, Self::__fma(0.0015, v9_91, 0.0026)),
+        );
+        let v9_390 = Self::__fma(v9_388, v9_c3, 0.021 * v9_296);
+        let v9_391 = qd[1] * v9_390;
+        let v9_392 = v9_c3 * v9_91;
+        let v9_393 = Self::__fma(0.021, v9_296, (-0.021) * v9_392);
+        let v9_394 = v9_393 * qd[2];
+        let v9_395 = v9_340 * qd[0];
+        let v9_397 = Self::__fma(2.0, v9_394, Self::__fma(2.0, v9_391, v9_395));
+        let v9_398 = v9_393 * qd[1];
+        let v9_399 = v9_379 * qd[0];
+        let v9_401 = Self::__fma(2.0, v9_394, Self::__fma(2.0, v9_398, v9_399));
+        let v9_402 = v9_363 * qd[0];
+        let v9_404 = Self::__fma((-0.035), q[4], 0.0039);
+        let v9_405 = Self::__fma((-0.15), v9_344, -v9_404);
+        let v9_407 = Self::__fma(-(v9_405), v9_c193, (-0.0522) * v9_s193);
+        let v9_408 = v9_407 * qd[3];
+        let v9_409 = qd[4] * v9_s193;
+        let v9_410 = Self::__fma(0.14, v9_409, Self::__fma(2.0, v9_408, v9_402));
+        let v9_411 = v9_383 * qd[0];
+        let v9_413 = v9_s193 * qd[3];
+        let v9_414 = Self::__fma(0.14, v9_413, v9_411);
+        let v9_416 = self.m3 * v9_72;
+        let v9_418 = self.g * v9_s3;
+        let v9_419 = Self::__fma(
+            0.3,
+            v9_102,
+            Self::__fma((-0.3), v9_107, Self::__fma((-0.15), v9_30, -v9_418)),
+        );
+        let v9_421 = self.g * v9_c3;
+        let v9_422 = Self::__fma((-0.15), v9_24, Self::__fma(0.6, v9_43, v9_421));
+        let v9_426 = Self::__fma(v9_16, v9_69, v9_12 * v9_12);
+        let v9_427 = Self::__fma(
+            -(v9_422),
+            v9_s1,
+            Self::__fma(v9_419, v9_c1, 0.25 * v9_426),
+        );
+        let v9_428 = self.m3 * v9_427;
+        let v9_434 = Self::__fma(v9_69, v9_148, v9_56 * v9_12 * v9_12);
+        let v9_435 = Self::__fma(
+            v9_419,
+            v9_63,
+            Self::__fma(
+                -(v9_84),
+                v9_102,
+                Self::__fma(
+                    v9_61,
+                    v9_31,
+                    Self::__fma(
+                        v9_165,
+                        v9_6,
+                        Self::__fma(
+                            0.3,
+                            v9_110,
+                            Self::__fma(
+                                0.0375,
+                                v9_87,
+                                Self::__fma(
+                                    (-0.09),
+                                    v9_100,
+                                    Self::__fma(
+                                        0.15,
+                                        v9_428,
+                                        Self::__fma(0.0015, v9_416, -v9_434),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_436 = self.m3 * v9_175;
+        let v9_438 = Self::__fma(
+            -(v9_47),
+            qd[1],
+            Self::__fma(0.15, v9_31, Self::__fma((-0.3), v9_102, v9_418)),
+        );
+        let v9_440 = Self::__fma(
+            0.3,
+            qdd[1],
+            Self::__fma(
+                0.15,
+                v9_21,
+                Self::__fma(0.3, v9_43, Self::__fma((-0.15), v9_25, v9_421)),
+            ),
+        );
+        let v9_442 = Self::__fma(
+            -(v9_440),
+            v9_s1,
+            Self::__fma(-(v9_438), v9_c1, 0.25 * v9_426),
+        );
+        let v9_443 = self.m3 * v9_442;
+        let v9_444 = Self::__fma(
+            0.3,
+            v9_189,
+            Self::__fma(
+                0.0375,
+                v9_87,
+                Self::__fma(
+                    0.15,
+                    v9_443,
+                    Self::__fma((-0.09), v9_100, Self::__fma(0.0015, v9_436, -v9_434)),
+                ),
+            ),
+        );
+        let v9_445 = -(v9_395);
+        let v9_446 = qd[2] * v9_99;
+        let v9_447 = -(0.09 * v9_446);
+        let v9_449 = qd[1] * v9_99;
+        let v9_451 = Self::__fma((-0.09), v9_449, (-0.09) * v9_446);
+        let v9_452 = Self::__fma(
+            0.0375,
+            v9_87,
+            Self::__fma(0.15, v9_428, Self::__fma(0.0015, v9_416, -v9_434)),
+        );
+        let v9_453 = Self::__fma(
+            0.0375,
+            v9_87,
+            Self::__fma(0.15, v9_443, Self::__fma(0.0015, v9_436, -v9_434)),
+        );
+        let v9_454 = -(v9_399);
+        let v9_455 = 0.09 * v9_449;
+        let v9_457 = Self::__fma(
+            0.7,
+            v9_285,
+            Self::__fma(0.07, v9_255, Self::__fma((-0.07), v9_235, 0.42 * v9_218)),
+        );
+        let v9_462 = Self::__fma(
+            v9_227,
+            v9_198,
+            Self::__fma(
+                v9_281,
+                v9_221,
+                Self::__fma(
+                    v9_276,
+                    v9_221,
+                    Self::__fma(
+                        -(q[4]),
+                        v9_457,
+                        Self::__fma(
+                            0.3,
+                            v9_258,
+                            Self::__fma(
+                                (-0.07),
+                                v9_284,
+                                Self::__fma(
+                                    (-0.1254),
+                                    v9_255,
+                                    Self::__fma(
+                                        (-0.418),
+                                        v9_215,
+                                        Self::__fma(
+                                            (-0.0027),
+                                            v9_235,
+                                            Self::__fma(
+                                                (-0.0522),
+                                                v9_195,
+                                                Self::__fma(
+                                                    0.044,
+                                                    v9_263,
+                                                    Self::__fma(
+                                                        0.07204,
+                                                        v9_218,
+                                                        Self::__fma((-0.42), v9_205, (-0.0004) * v9_233),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_463 = (-0.7) * v9_219;
+        let v9_465 = Self::__fma(
+            -(v9_463),
+            q[4],
+            Self::__fma((-0.14), v9_219, Self::__fma(0.21, v9_269, (-0.7) * v9_217)),
+        );
+        let v9_466 = -(v9_402);
+        let v9_467 = qd[4] * v9_381;
+        let v9_468 = qd[3] * v9_381;
+        let v9_470 = Self::__fma(
+            0.21,
+            v9_255,
+            Self::__fma(
+                0.7,
+                v9_215,
+                Self::__fma(0.07, v9_195, Self::__fma((-0.14), v9_218, 1.4 * v9_205)),
+            ),
+        );
+        let v9_471 = (-0.7) * v9_269;
+        let v9_472 = -(v9_411);
+        let v9_473 = -(v9_468);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 10>>::zeros();
-            m[(0, 1)] = v9_193;
-            m[(0, 2)] = v9_224;
-            m[(0, 3)] = v9_320;
-            m[(0, 4)] = v9_327;
-            m[(0, 5)] = v9_417;
-            m[(0, 6)] = v9_429;
-            m[(0, 7)] = v9_433;
-            m[(0, 8)] = v9_442;
-            m[(0, 9)] = v9_446;
-            m[(1, 1)] = v9_455;
-            m[(1, 2)] = v9_456;
-            m[(1, 5)] = v9_457;
-            m[(1, 6)] = v9_459;
-            m[(1, 7)] = v9_463;
-            m[(2, 1)] = v9_464;
-            m[(2, 2)] = v9_465;
-            m[(2, 5)] = v9_466;
-            m[(2, 6)] = v9_467;
+            m[(0, 1)] = v9_174;
+            m[(0, 2)] = v9_192;
+            m[(0, 3)] = v9_288;
+            m[(0, 4)] = v9_295;
+            m[(0, 5)] = v9_385;
+            m[(0, 6)] = v9_397;
+            m[(0, 7)] = v9_401;
+            m[(0, 8)] = v9_410;
+            m[(0, 9)] = v9_414;
+            m[(1, 1)] = v9_435;
+            m[(1, 2)] = v9_444;
+            m[(1, 5)] = v9_445;
+            m[(1, 6)] = v9_447;
+            m[(1, 7)] = v9_451;
+            m[(2, 1)] = v9_452;
+            m[(2, 2)] = v9_453;
+            m[(2, 5)] = v9_454;
+            m[(2, 6)] = v9_455;
             m[(2, 7)] = 0.1;
-            m[(3, 3)] = v9_475;
-            m[(3, 4)] = v9_478;
-            m[(3, 5)] = v9_479;
-            m[(3, 8)] = v9_480;
-            m[(3, 9)] = v9_481;
-            m[(4, 3)] = v9_483;
-            m[(4, 4)] = v9_484;
-            m[(4, 5)] = v9_485;
-            m[(4, 8)] = v9_486;
+            m[(3, 3)] = v9_462;
+            m[(3, 4)] = v9_465;
+            m[(3, 5)] = v9_466;
+            m[(3, 8)] = v9_467;
+            m[(3, 9)] = v9_468;
+            m[(4, 3)] = v9_470;
+            m[(4, 4)] = v9_471;
+            m[(4, 5)] = v9_472;
+            m[(4, 8)] = v9_473;
             m
         }
     }
@@ -3907,16 +3666,16 @@ impl Tree5 {
         let v13_389 = self.g * v13_s50;
         let v13_391 = self.g * v13_c50;
         let v13_1100 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
-        let v13_1616 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
-        let v13_1891 = self.g * v13_1616;
-        let v13_1892 = Self::__fma(
+        let v13_2450 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
+        let v13_2725 = self.g * v13_2450;
+        let v13_2726 = Self::__fma(
             0.208,
             v13_391,
-            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_1891)),
+            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_2725)),
         );
-        let v13_1893 = self.g * v13_1100;
-        let v13_1894 = Self::__fma(0.3, v13_379, 0.15 * v13_1893);
-        <::nalgebra::SVector<f64, 2>>::from([v13_1892, v13_1894])
+        let v13_2727 = self.g * v13_1100;
+        let v13_2728 = Self::__fma(0.3, v13_379, 0.15 * v13_2727);
+        <::nalgebra::SVector<f64, 2>>::from([v13_2726, v13_2728])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3979,13 +3738,13 @@ impl Tree5 {
         let v14_460 = qd[0] * qd[4] * v14_c50;
         let v14_472 = qd[4] * qd[3];
         let v14_552 = Self::__fma(0.01, self.m3, 0.008);
-        let v14_1328 = v14_63 * v14_s50;
-        let v14_1329 = v14_c1 * v14_c1;
-        let v14_1330 = Self::__fma(0.09, v14_1329, 0.0225);
-        let v14_1334 = v14_s50 * v14_s50;
-        let v14_1335 = Self::__fma(0.09, v14_1334, 0.0225);
-        let v14_1338 = v14_c1 * v14_12;
-        let v14_1339 = Self::__fma(
+        let v14_2162 = v14_63 * v14_s50;
+        let v14_2163 = v14_c1 * v14_c1;
+        let v14_2164 = Self::__fma(0.09, v14_2163, 0.0225);
+        let v14_2168 = v14_s50 * v14_s50;
+        let v14_2169 = Self::__fma(0.09, v14_2168, 0.0225);
+        let v14_2172 = v14_c1 * v14_12;
+        let v14_2173 = Self::__fma(
             v14_70,
             v14_c50,
             Self::__fma(
@@ -3999,17 +3758,17 @@ impl Tree5 {
                         v14_43,
                         Self::__fma(
                             v14_14,
-                            v14_1330,
+                            v14_2164,
                             Self::__fma(
                                 0.6,
-                                v14_1338,
+                                v14_2172,
                                 Self::__fma(
                                     2.0,
-                                    v14_1335,
+                                    v14_2169,
                                     Self::__fma(
                                         0.3,
                                         v14_101,
-                                        Self::__fma((-0.6), v14_1328, 0.0295),
+                                        Self::__fma((-0.6), v14_2162, 0.0295),
                                     ),
                                 ),
                             ),
@@ -4018,14 +3777,14 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_1341 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
-        let v14_1342 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
-        let v14_1344 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
-        let v14_1346 = v14_s4 * v14_s4;
-        let v14_1347 = Self::__fma(0.0625, v14_1346, 0.0625 * v14_141);
-        let v14_1349 = Self::__fma(
+        let v14_2175 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
+        let v14_2176 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
+        let v14_2178 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
+        let v14_2180 = v14_s4 * v14_s4;
+        let v14_2181 = Self::__fma(0.0625, v14_2180, 0.0625 * v14_141);
+        let v14_2183 = Self::__fma(
             self.m3,
-            v14_1347,
+            v14_2181,
             Self::__fma(
                 0.3,
                 v14_102,
@@ -4040,47 +3799,47 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_1350 = Self::__fma(0.025, self.m3, -v14_552);
-        let v14_1351 = Self::__fma(
+        let v14_2184 = Self::__fma(0.025, self.m3, -v14_552);
+        let v14_2185 = Self::__fma(
             0.0375,
             self.m3,
-            Self::__fma(0.045, v14_8, -v14_1350),
+            Self::__fma(0.045, v14_8, -v14_2184),
         );
-        let v14_1352 = Self::__fma(0.0375, self.m3, -v14_1350);
-        let v14_1353 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
-        let v14_1896 = qd[1] * qd[1] * v14_1349;
-        let v14_1898 = qd[2] * qd[2] * v14_1352;
-        let v14_1901 = qd[4] * qd[4];
-        let v14_1902 = v14_1339 * qd[0] * qd[0];
-        let v14_1903 = v14_1353 * qd[3] * qd[3];
-        let v14_1904 = Self::__fma(
-            qd[0] * v14_1344,
+        let v14_2186 = Self::__fma(0.0375, self.m3, -v14_2184);
+        let v14_2187 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
+        let v14_2730 = qd[1] * qd[1] * v14_2183;
+        let v14_2732 = qd[2] * qd[2] * v14_2186;
+        let v14_2735 = qd[4] * qd[4];
+        let v14_2736 = v14_2173 * qd[0] * qd[0];
+        let v14_2737 = v14_2187 * qd[3] * qd[3];
+        let v14_2738 = Self::__fma(
+            qd[0] * v14_2178,
             qd[3],
             Self::__fma(
                 qd[2] * qd[0],
-                v14_1342,
+                v14_2176,
                 Self::__fma(
-                    qd[0] * v14_1341,
+                    qd[0] * v14_2175,
                     qd[1],
                     Self::__fma(
-                        qd[2] * v14_1351,
+                        qd[2] * v14_2185,
                         qd[1],
                         Self::__fma(
                             0.5,
-                            v14_1903,
+                            v14_2737,
                             Self::__fma(
                                 (-0.21),
                                 v14_472,
                                 Self::__fma(
                                     0.5,
-                                    v14_1902,
+                                    v14_2736,
                                     Self::__fma(
                                         0.35,
-                                        v14_1901,
+                                        v14_2735,
                                         Self::__fma(
                                             0.5,
-                                            v14_1898,
-                                            Self::__fma((-0.07), v14_460, 0.5 * v14_1896),
+                                            v14_2732,
+                                            Self::__fma((-0.07), v14_460, 0.5 * v14_2730),
                                         ),
                                     ),
                                 ),
@@ -4090,7 +3849,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_1904])
+        <::nalgebra::SVector<f64, 1>>::from([v14_2738])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -4104,27 +3863,27 @@ impl Tree5 {
         let (v15_s4, v15_c4) = Self::__sin_cos(q[2]);
         let (v15_s50, v15_c50) = Self::__sin_cos(q[3]);
         let v15_1100 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
-        let v15_1905 = Self::__fma(0.15, v15_1100, Self::__fma(0.3, v15_s1, 0.4));
-        let v15_1907 = Self::__fma(
+        let v15_2739 = Self::__fma(0.15, v15_1100, Self::__fma(0.3, v15_s1, 0.4));
+        let v15_2741 = Self::__fma(
             v15_s50,
             q[4],
             Self::__fma(0.3, v15_c50, Self::__fma((-0.1), v15_s50, 0.4)),
         );
-        let v15_1908 = v15_1907 * self.g;
-        let v15_1909 = Self::__fma(0.15, v15_s1, 0.4);
-        let v15_1910 = self.g * v15_1909;
-        let v15_1911 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
-        let v15_1912 = v15_1911 * self.g;
-        let v15_1913 = Self::__fma(
+        let v15_2742 = v15_2741 * self.g;
+        let v15_2743 = Self::__fma(0.15, v15_s1, 0.4);
+        let v15_2744 = self.g * v15_2743;
+        let v15_2745 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
+        let v15_2746 = v15_2745 * self.g;
+        let v15_2747 = Self::__fma(
             self.m3 * self.g,
-            v15_1905,
+            v15_2739,
             Self::__fma(
                 1.3,
-                v15_1912,
-                Self::__fma(1.4, v15_1910, Self::__fma(0.7, v15_1908, 0.9 * self.g)),
+                v15_2746,
+                Self::__fma(1.4, v15_2744, Self::__fma(0.7, v15_2742, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_1913])
+        <::nalgebra::SVector<f64, 1>>::from([v15_2747])
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///

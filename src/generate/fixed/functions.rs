@@ -70,13 +70,13 @@ pub(super) fn choose(
         CORIOLIS_VECTOR_DOC,
         vec!["q", "qd"],
     );
-    let mut candidates = vec![Candidate::scalar(b, &forms.dtau)];
-    candidates.extend(forms.dtau_with_c.iter().map(|d| Candidate::scalar(b, d)));
+    let candidates = forms
+        .dtau
+        .iter()
+        .map(|(_, d)| Candidate::scalar(b, d))
+        .collect();
     let (which, chosen) = cheapest(b, candidates);
-    let how = match which {
-        0 => "by differentiation of the Newton–Euler expression graph",
-        _ => "∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
-    };
+    let how = forms.dtau[which].0;
     let dtau = Function {
         name: "__inverse_dynamics_derivatives".into(),
         doc: format!("[∂τ/∂q | ∂τ/∂q̇], {n} × {}, {how}.", 2 * n),
