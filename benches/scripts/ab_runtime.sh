@@ -1,0 +1,93 @@
+#!/bin/bash
+# A/B of generated code at run time: two generated files of the same robot in one binary, their
+# function timed alternately (64 rotating inputs, opaque calls, 25 loops of 100 000 calls per
+# round, six rounds), the minimum and the median ns per call of each side and b/a per round.
+#   benches/scripts/ab_runtime.sh A.rs B.rs FUNCTION     (FUNCTION: tau M g cqd dtau fd Y)
+# Make A from the old binary: git worktree add /tmp/old REV && (cd /tmp/old && cargo build
+# --release --bin denavit) && /tmp/old/target/release/denavit generate ROBOT -o A.rs; B from the
+# new one. Pinned to the last CPU, built for the native CPU (as ../shared/bench does).
+set -eu
+a=$(realpath "${1:?the first generated file}"); b=$(realpath "${2:?the second generated file}")
+which=${3:?the function: tau M g cqd dtau fd Y}
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+name() { grep -m1 -o "pub struct [A-Za-z0-9_]*" "$1" | cut -d' ' -f3; }
+sa=$(name "$a"); sb=$(name "$b")
+mkdir -p "$dir/src"
+cat > "$dir/Cargo.toml" <<'EOF'
+[package]
+name = "ab"
+version = "0.1.0"
+edition = "2021"
+[dependencies]
+nalgebra = { version = "0.33", default-features = false, features = ["std"] }
+[profile.release]
+codegen-units = 1
+[workspace]
+EOF
+cat > "$dir/src/main.rs" <<EOF
+#![allow(dead_code, clippy::all)]
+use nalgebra::SVector;
+use std::hint::black_box;
+use std::time::Instant;
+mod a { include!("$a"); }
+mod b { include!("$b"); }
+const NQ: usize = a::$sa::NQ;
+const NV: usize = a::$sa::NV;
+type X = (SVector<f64, NQ>, SVector<f64, NV>, SVector<f64, NV>);
+fn inputs() -> Vec<X> {
+    let mut s = 12345u64;
+    let mut r = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    (0..64)
+        .map(|_| (SVector::from_fn(|_, _| r()), SVector::from_fn(|_, _| r()), SVector::from_fn(|_, _| r())))
+        .collect()
+}
+/// (minimum, median) ns per call over 25 loops.
+fn time(xs: &[X], f: &dyn Fn(&X) -> f64) -> (f64, f64) {
+    let mut t: Vec<f64> = (0..25)
+        .map(|_| {
+            let start = Instant::now();
+            let mut acc = 0.0;
+            for i in 0..100_000 {
+                acc += f(black_box(&xs[i % 64]));
+            }
+            black_box(acc);
+            start.elapsed().as_nanos() as f64 / 100_000.0
+        })
+        .collect();
+    t.sort_by(|x, y| x.partial_cmp(y).unwrap());
+    (t[0], t[12])
+}
+macro_rules! call {
+    (\$r:expr, \$which:expr, \$x:expr) => {{
+        let (q, qd, qdd) = \$x;
+        match \$which {
+            "tau" => \$r.inverse_dynamics(q, qd, qdd)[1],
+            "M" => \$r.mass_matrix(q)[(1, 1)],
+            "g" => \$r.gravity(q)[1],
+            "cqd" => \$r.coriolis_vector(q, qd)[1],
+            "dtau" => { let (x, y) = \$r.inverse_dynamics_derivatives(q, qd, qdd); x[(1, 1)] + y[(1, 1)] }
+            "fd" => \$r.forward_dynamics(q, qd, qdd)[1],
+            "Y" => \$r.regressor(q, qd, qdd)[(1, 1)],
+            w => panic!("no function {w}"),
+        }
+    }};
+}
+fn main() {
+    let xs = inputs();
+    let (ra, rb) = (a::$sa::default(), b::$sb::default());
+    let which = "$which";
+    for round in 0..6 {
+        let (ta, tb) = (time(&xs, &|x| call!(ra, which, x)), time(&xs, &|x| call!(rb, which, x)));
+        println!(
+            "round {round} {which}: a min {:.1} median {:.1} ns, b min {:.1} median {:.1} ns, b/a min {:.3} median {:.3}",
+            ta.0, ta.1, tb.0, tb.1, tb.0 / ta.0, tb.1 / ta.1
+        );
+    }
+}
+EOF
+(cd "$dir" && RUSTFLAGS="-C target-cpu=native" cargo build --release -q)
+taskset -c "$(($(nproc) - 1))" "$dir/target/release/ab"
