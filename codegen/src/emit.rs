@@ -115,7 +115,30 @@ fn matrix_type(r: usize, c: usize) -> TokenStream {
     quote!(::nalgebra::SMatrix<f64, #r, #c>)
 }
 
-fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream, Stats) {
+/// What a function's code needs of the robot's: the shared graph and the arguments' lengths (no
+/// token streams, so it crosses threads).
+pub(crate) struct Shape<'c> {
+    graph: &'c Graph,
+    dof: usize,
+    argument_lengths: &'c [(&'static str, usize)],
+}
+
+impl RobotCode {
+    pub(crate) fn shape(&self) -> Shape<'_> {
+        Shape {
+            graph: &self.graph,
+            dof: self.dof,
+            argument_lengths: &self.argument_lengths,
+        }
+    }
+}
+
+/// The prefix of function k's local names.
+pub(crate) fn prefix(k: usize) -> String {
+    format!("v{k}_")
+}
+
+pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (TokenStream, Stats) {
     let n = code.dof;
     let nodes: Vec<NodeId> = match &f.output {
         Output::Vector(v) => {
@@ -137,10 +160,10 @@ fn function_tokens(code: &RobotCode, f: &Function, prefix: &str) -> (TokenStream
     if let Some(lanes) = &f.lanes {
         wanted.extend(lanes.scalar_inputs());
     }
-    let mut low = lower_shared(&code.graph, &wanted, prefix);
+    let mut low = lower_shared(code.graph, &wanted, prefix);
     let mut lane_entries = std::collections::HashMap::new();
     if let Some(lanes) = &f.lanes {
-        let l = lanes.lower(&code.graph, &low.values, prefix);
+        let l = lanes.lower(code.graph, &low.values, prefix);
         low.stmts.extend(l.stmts);
         low.stats.vector = l.ops;
         low.stats.lane_moves = l.moves;
@@ -290,15 +313,23 @@ pub fn struct_tokens(code: &RobotCode) -> TokenStream {
 
 /// The impl alone (it reads the fields as `self.name`); fills `code.stats`.
 pub fn impl_tokens(code: &mut RobotCode) -> TokenStream {
-    let name = format_ident!("{}", code.struct_name);
-    let n = code.dof;
     let mut fns = Vec::new();
     code.stats.clear();
+    let shape = code.shape();
+    let mut stats = Vec::new();
     for (k, f) in code.functions.iter().enumerate() {
-        let (t, s) = function_tokens(code, f, &format!("v{k}_"));
-        code.stats.push((f.name.clone(), s));
+        let (t, s) = function_tokens(&shape, f, &prefix(k));
+        stats.push((f.name.clone(), s));
         fns.push(t);
     }
+    code.stats = stats;
+    impl_tokens_with(code, &fns)
+}
+
+/// The impl with the generated functions' tokens `fns` in it.
+pub(crate) fn impl_tokens_with(code: &RobotCode, fns: &[TokenStream]) -> TokenStream {
+    let name = format_ident!("{}", code.struct_name);
+    let n = code.dof;
     let nl = lit(n);
     let nql = lit(code.nq);
     let mut helpers = helpers();
@@ -347,9 +378,10 @@ impl std::fmt::Display for Unparsable {
 
 impl std::error::Error for Unparsable {}
 
-/// The whole file: `// @generated` header, then the prettyplease-formatted tokens.
+/// The whole file: `// @generated` header, then the prettyplease-formatted tokens; the
+/// functions lowered and formatted on worker threads (`parallel.rs`).
 pub fn generate_file(code: &mut RobotCode, header: &str) -> Result<String, Unparsable> {
-    format_file(generate_tokens(code), header)
+    crate::parallel::generate_file(code, header)
 }
 
 /// Tokens → a formatted file with the `// @generated` header.

@@ -3,7 +3,8 @@
 //! The input is a small IR (`ir.rs`): nodes whose children come first, so one forward pass emits
 //! them; equal subexpressions are one node (the caller hash-conses them). `lower.rs` turns the
 //! nodes a function needs into `let` statements (sine and cosine of one angle through one
-//! `sin_cos`, `trig.rs`), `emit.rs` builds the struct, the impl and the file (`syn::File` → `prettyplease`),
+//! `sin_cos`, `trig.rs`), `emit.rs` builds the struct, the impl and the file (`syn::File` → `prettyplease`; each
+//! function on a worker thread, `parallel.rs`),
 //! and `write.rs` writes a file only when it changed, atomically.
 
 mod emit;
@@ -12,6 +13,7 @@ mod ir;
 mod lanes;
 mod lower;
 mod names;
+mod parallel;
 mod plain;
 mod share;
 mod trig;
