@@ -8,7 +8,9 @@ use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::Options;
 use crate::expr::{Expr, Symbol};
 use crate::model::Robot;
-use denavit_codegen::{generate_file, generate_tokens, impl_tokens, NodeId, RobotCode, Stats};
+use denavit_codegen::{
+    generate_file, generate_tokens, impl_tokens, Graph, NodeId, RobotCode, Stats,
+};
 
 mod builder;
 mod fixed;
@@ -88,10 +90,10 @@ impl Candidate {
     }
 
     /// Roughly its instructions as emitted (`Stats::instructions`).
-    fn cost(&self, b: &Builder) -> usize {
+    fn cost(&self, graph: &Graph) -> usize {
         match &self.lanes {
-            None => denavit_codegen::operation_count(&b.graph, &self.ids),
-            Some(l) => denavit_codegen::operation_count_with_lanes(&b.graph, &self.ids, l),
+            None => denavit_codegen::operation_count(graph, &self.ids),
+            Some(l) => denavit_codegen::operation_count_with_lanes(graph, &self.ids, l),
         }
         .instructions()
     }
@@ -132,9 +134,11 @@ fn with_base_parameter_forms(
 /// (the first of equals): different algorithms for the same quantity win on different robots
 /// (the recursive Coriolis matrix on long arms, the closed form on short ones).
 fn cheapest(b: &Builder, candidates: Vec<Candidate>) -> (usize, Candidate) {
+    // The graph alone crosses threads (an expression is bound to its thread's arena).
+    let graph = &b.graph;
+    let costs = denavit_codegen::parallel::parallel_map(&candidates, |_, c| c.cost(graph));
     let mut best: Option<(usize, usize, Candidate)> = None;
-    for (k, c) in candidates.into_iter().enumerate() {
-        let cost = c.cost(b);
+    for ((k, c), cost) in candidates.into_iter().enumerate().zip(costs) {
         if best.as_ref().is_none_or(|(o, _, _)| cost < *o) {
             best = Some((cost, k, c));
         }

@@ -13,7 +13,7 @@ mod ir;
 mod lanes;
 mod lower;
 mod names;
-mod parallel;
+pub mod parallel;
 mod plain;
 mod share;
 mod trig;

@@ -5,7 +5,7 @@
 //! the file of one `prettyplease::unparse` of the whole (the golden files check it).
 
 use crate::emit::{format_file, function_tokens, impl_tokens_with, prefix, struct_tokens};
-use crate::emit::{RobotCode, Stats, Unparsable};
+use crate::emit::{RobotCode, Unparsable};
 use quote::quote;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -26,24 +26,20 @@ fn format_function(tokens: proc_macro2::TokenStream) -> Result<String, Unparsabl
     Ok(body.to_string())
 }
 
-/// A function's text and operation counts, once a worker has done it.
-type Done = Option<Result<(String, Stats), Unparsable>>;
-
-pub(crate) fn generate_file(code: &mut RobotCode, header: &str) -> Result<String, Unparsable> {
-    let shape = code.shape();
-    let functions = &code.functions;
+/// `f` of each item, on as many threads as the machine has (the calling one too), in order.
+/// Each worker takes the next item left, so long and short items balance.
+pub fn parallel_map<T: Sync, R: Send>(items: &[T], f: impl Fn(usize, &T) -> R + Sync) -> Vec<R> {
     let next = AtomicUsize::new(0);
-    let done: Mutex<Vec<Done>> = Mutex::new(vec![None; functions.len()]);
+    let done: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
     let work = || loop {
         let k = next.fetch_add(1, Ordering::Relaxed);
-        let Some(f) = functions.get(k) else { break };
-        let (tokens, stats) = function_tokens(&shape, f, &prefix(k));
-        let text = format_function(tokens).map(|t| (t, stats));
-        done.lock().expect("no worker panicked")[k] = Some(text);
+        let Some(item) = items.get(k) else { break };
+        let r = f(k, item);
+        done.lock().expect("no worker panicked")[k] = Some(r);
     };
     let workers = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
-        .min(functions.len());
+        .min(items.len());
     std::thread::scope(|s| {
         let spawned: Vec<_> = (1..workers)
             .map(|_| {
@@ -60,11 +56,22 @@ pub(crate) fn generate_file(code: &mut RobotCode, header: &str) -> Result<String
             }
         }
     });
-    let mut texts = String::new();
-    let mut stats = Vec::with_capacity(functions.len());
     let done = done.into_inner().expect("no worker panicked");
-    for (f, d) in functions.iter().zip(done) {
-        let (text, s) = d.expect("every function done")?;
+    done.into_iter()
+        .map(|r| r.expect("every item done"))
+        .collect()
+}
+
+pub(crate) fn generate_file(code: &mut RobotCode, header: &str) -> Result<String, Unparsable> {
+    let shape = code.shape();
+    let done = parallel_map(&code.functions, |k, f| {
+        let (tokens, stats) = function_tokens(&shape, f, &prefix(k));
+        format_function(tokens).map(|t| (t, stats))
+    });
+    let mut texts = String::new();
+    let mut stats = Vec::with_capacity(done.len());
+    for (f, d) in code.functions.iter().zip(done) {
+        let (text, s) = d?;
         texts.push_str(&text);
         stats.push((f.name.clone(), s));
     }
