@@ -13,13 +13,14 @@ use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
+use crate::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_with};
+use crate::dynamics::newton_euler::State;
 use crate::dynamics::rnea_derivatives::tau_position_derivatives_with;
-use crate::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Symbol};
 use crate::intermediates::{self, Named};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
-use crate::model::instance::Instance;
+use crate::model::instance::{Drive, Instance};
 use crate::model::{Frame, Robot};
 use crate::scalar::Trig;
 use crate::spatial::LinkInertia;
@@ -41,8 +42,8 @@ pub(super) fn robot_code(
     let options = Options::default();
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
-    let (on_base, _, _) = base_parameter_bodies(robot, &linear, &pi);
-    let forms = dynamics_forms(robot, &chain, &q, &on_base);
+    let (on_base, drives, _) = base_parameter_bodies(robot, &linear, &pi);
+    let forms = dynamics_forms(robot, &chain, &q, (&on_base, &drives));
     // τ and g also from the base parameters with their values folded in (Khalil's customised
     // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
     // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
@@ -131,7 +132,9 @@ pub(super) fn robot_code(
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 struct DynamicsForms {
+    /// B by the composite rigid body algorithm, on the links and on the base parameters' bodies.
     mass_matrix: Vec<Vec<Expr>>,
+    mass_matrix_on_base: Vec<Vec<Expr>>,
     /// C row-major: from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm.
     coriolis: [Vec<Expr>; 2],
     /// The recursion with its pairs carried four wrenches at a time in vector lanes.
@@ -151,6 +154,7 @@ impl DynamicsForms {
     fn candidates(&self) -> impl Iterator<Item = &Expr> {
         self.mass_matrix
             .iter()
+            .chain(&self.mass_matrix_on_base)
             .flatten()
             .chain(self.coriolis.iter().flatten())
             .chain(self.dtau.iter().flat_map(|(_, d)| d))
@@ -159,13 +163,13 @@ impl DynamicsForms {
 
 /// The dynamics' candidate forms. The recursions take one position and rate per joint (a mimic
 /// joint's from the one it follows).
-/// `on_base`: Khalil's customised bodies on the base parameters, for the recursions that take
-/// bodies.
+/// `on_base`: Khalil's customised bodies and drives on the base parameters, for the algorithms
+/// that take bodies.
 fn dynamics_forms(
     robot: &Robot,
     chain: &Instance<Expr>,
     q: &[Expr],
-    on_base: &[LinkInertia<Expr>],
+    (on_base, on_base_drives): (&[LinkInertia<Expr>], &[Drive<Expr>]),
 ) -> DynamicsForms {
     let n = robot.dof();
     let joint_q = chain.joint_positions(q);
@@ -180,6 +184,9 @@ fn dynamics_forms(
         base: None,
     };
     let mass_matrix = mass_matrix_crba(chain, &at_rest);
+    let rotors: Vec<Expr> = on_base_drives.iter().map(|d| d.rotor).collect();
+    let mass_matrix_on_base =
+        mass_matrix_crba_with(chain, on_base.to_vec(), None, &rotors, &at_rest);
     let derivatives: Vec<Vec<Vec<Expr>>> = robot
         .q()
         .into_iter()
@@ -296,6 +303,7 @@ fn dynamics_forms(
         [gravity, tau, coriolis_times_qd].map(|[a, b]| [a, inline(&b)]);
     DynamicsForms {
         mass_matrix,
+        mass_matrix_on_base,
         coriolis,
         coriolis_lanes,
         gravity,

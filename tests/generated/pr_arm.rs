@@ -117,16 +117,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v0_s4, v0_c4) = Self::__sin_cos(q[1]);
-        let v0_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v0_59 = self.m2 + self.m1;
-        let v0_109 = self.m2 * v0_c4 * self.l2;
+        let v0_2 = self.m2 + self.m1;
+        let (v0_s3, v0_c3) = Self::__sin_cos(q[1]);
+        let v0_6 = self.m2 * v0_c3 * self.l2;
+        let v0_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_59;
-            m[(0, 1)] = v0_109;
+            m[(0, 0)] = v0_2;
+            m[(0, 1)] = v0_6;
             m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v0_48;
+            m[(1, 1)] = v0_9;
             m
         }
     }
@@ -139,9 +139,9 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v1_s4, v1_c4) = Self::__sin_cos(q[1]);
-        let v1_20 = -(self.m2 * self.g * self.l2 * v1_s4);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_20])
+        let (v1_s3, v1_c3) = Self::__sin_cos(q[1]);
+        let v1_26 = -(self.m2 * self.g * self.l2 * v1_s3);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_26])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -182,14 +182,14 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v3_s4, v3_c4) = Self::__sin_cos(q[1]);
-        let v3_31 = Self::__fma(qdd[0], v3_c4, -(self.g) * v3_s4);
+        let (v3_s3, v3_c3) = Self::__sin_cos(q[1]);
+        let v3_37 = Self::__fma(qdd[0], v3_c3, -(self.g) * v3_s3);
         let v3_115 = Self::__fma(
             pi[0],
             qdd[0],
-            Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s4, pi[2] * v3_c4 * qdd[1]),
+            Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s3, pi[2] * v3_c3 * qdd[1]),
         );
-        let v3_119 = Self::__fma(pi[2], v3_31, pi[1] * qdd[1]);
+        let v3_119 = Self::__fma(pi[2], v3_37, pi[1] * qdd[1]);
         <::nalgebra::SVector<f64, 2>>::from([v3_115, v3_119])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
@@ -203,15 +203,15 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v4_s4, v4_c4) = Self::__sin_cos(q[1]);
-        let v4_31 = Self::__fma(qdd[0], v4_c4, -(self.g) * v4_s4);
-        let v4_122 = Self::__fma(-(qd[1] * qd[1]), v4_s4, v4_c4 * qdd[1]);
+        let (v4_s3, v4_c3) = Self::__sin_cos(q[1]);
+        let v4_37 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
+        let v4_122 = Self::__fma(-(qd[1] * qd[1]), v4_s3, v4_c3 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
             m[(0, 2)] = v4_122;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_31;
+            m[(1, 2)] = v4_37;
             m
         }
     }
@@ -219,10 +219,10 @@ impl PrArm {
     ///
     /// Operations: 3 multiplications, 2 additions, 0 trigonometric calls.
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
-        let v5_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v5_59 = self.m2 + self.m1;
+        let v5_2 = self.m2 + self.m1;
+        let v5_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v5_123 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_59, v5_48, v5_123])
+        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_9, v5_123])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -272,11 +272,11 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let (v8_s4, v8_c4) = Self::__sin_cos(q[1]);
-        let v8_6 = -(self.m2 * qd[1] * self.l2 * v8_s4);
+        let (v8_s3, v8_c3) = Self::__sin_cos(q[1]);
+        let v8_13 = -(self.m2 * qd[1] * self.l2 * v8_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 1)] = v8_6;
+            m[(0, 1)] = v8_13;
             m
         }
     }
@@ -315,9 +315,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v10_s4, v10_c4) = Self::__sin_cos(q[1]);
-        let v10_62 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s4);
-        <::nalgebra::SVector<f64, 2>>::from([v10_62, 0.0])
+        let (v10_s3, v10_c3) = Self::__sin_cos(q[1]);
+        let v10_63 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s3);
+        <::nalgebra::SVector<f64, 2>>::from([v10_63, 0.0])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 2 × 3, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -332,9 +332,9 @@ impl PrArm {
         qd_r: &::nalgebra::SVector<f64, 2>,
         qdd_r: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
-        let (v11_s4, v11_c4) = Self::__sin_cos(q[1]);
-        let v11_134 = Self::__fma(qdd_r[1], v11_c4, -(qd_r[1] * qd[1]) * v11_s4);
-        let v11_136 = Self::__fma(v11_c4, qdd_r[0], -(self.g) * v11_s4);
+        let (v11_s3, v11_c3) = Self::__sin_cos(q[1]);
+        let v11_134 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
+        let v11_136 = Self::__fma(v11_c3, qdd_r[0], -(self.g) * v11_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
@@ -354,10 +354,10 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
-        let (v12_s4, v12_c4) = Self::__sin_cos(q[1]);
+        let (v12_s3, v12_c3) = Self::__sin_cos(q[1]);
         let v12_137 = 0.5 * qd[0] * qd[0];
         let v12_138 = 0.5 * qd[1] * qd[1];
-        let v12_139 = qd[0] * qd[1] * v12_c4;
+        let v12_139 = qd[0] * qd[1] * v12_c3;
         <::nalgebra::SVector<f64, 3>>::from([v12_137, v12_138, v12_139])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
@@ -370,10 +370,10 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
-        let (v13_s4, v13_c4) = Self::__sin_cos(q[1]);
-        let v13_39 = self.g * v13_c4;
+        let (v13_s3, v13_c3) = Self::__sin_cos(q[1]);
+        let v13_44 = self.g * v13_c3;
         let v13_140 = self.a1 * self.g;
-        <::nalgebra::SVector<f64, 3>>::from([v13_140, 0.0, v13_39])
+        <::nalgebra::SVector<f64, 3>>::from([v13_140, 0.0, v13_44])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -384,13 +384,13 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[1]);
-        let v14_48 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v14_59 = self.m2 + self.m1;
-        let v14_141 = qd[0] * qd[0] * v14_59;
-        let v14_143 = qd[1] * qd[1] * v14_48;
+        let v14_2 = self.m2 + self.m1;
+        let (v14_s3, v14_c3) = Self::__sin_cos(q[1]);
+        let v14_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
+        let v14_141 = qd[0] * qd[0] * v14_2;
+        let v14_143 = qd[1] * qd[1] * v14_9;
         let v14_144 = Self::__fma(
-            qd[0] * self.m2 * qd[1] * v14_c4,
+            qd[0] * self.m2 * qd[1] * v14_c3,
             self.l2,
             Self::__fma(0.5, v14_143, 0.5 * v14_141),
         );
@@ -404,8 +404,8 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s4, v15_c4) = Self::__sin_cos(q[1]);
-        let v15_146 = Self::__fma(v15_c4, self.l2, self.a1);
+        let (v15_s3, v15_c3) = Self::__sin_cos(q[1]);
+        let v15_146 = Self::__fma(v15_c3, self.l2, self.a1);
         let v15_149 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_146);
         <::nalgebra::SVector<f64, 1>>::from([v15_149])
     }

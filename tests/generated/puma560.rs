@@ -102,301 +102,235 @@ impl Puma560 {
     }
     /// The inertia matrix B(q), 6 × 6, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 180 multiplications, 125 additions, 5 trigonometric calls.
+    /// Operations: 149 multiplications, 95 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v0_s0, v0_c0) = Self::__sin_cos(q[1]);
-        let (v0_s3, v0_c3) = Self::__sin_cos(q[4]);
-        let v0_6 = v0_c3 * v0_s3;
-        let (v0_s8, v0_c8) = Self::__sin_cos(q[5]);
-        let v0_13 = Self::__fma(v0_s8, v0_s8, v0_c8 * v0_c8);
-        let v0_14 = Self::__fma(0.00024216, v0_13, 0.0003);
-        let v0_15 = v0_14 * v0_6;
-        let v0_16 = Self::__fma((-0.00034), v0_6, v0_15);
-        let (v0_s17, v0_c17) = Self::__sin_cos(q[3]);
-        let v0_20 = v0_c17 * v0_s3;
-        let v0_22 = Self::__fma(
+        let (v0_s0, v0_c0) = Self::__sin_cos(q[4]);
+        let (v0_s3, v0_c3) = Self::__sin_cos(q[3]);
+        let v0_5 = v0_s0 * v0_c3;
+        let v0_6 = v0_c0 * v0_5;
+        let v0_8 = Self::__fma(
+            0.001243584,
+            v0_5,
+            Self::__fma(0.00020216, v0_6, 0.0068208),
+        );
+        let (v0_s9, v0_c9) = Self::__sin_cos(q[2]);
+        let v0_11 = v0_8 * v0_s9;
+        let v0_13 = v0_s3 * v0_s3;
+        let v0_14 = v0_s0 * v0_s0;
+        let v0_15 = v0_c0 * v0_c0;
+        let v0_16 = Self::__fma(0.00024216, v0_15, Self::__fma(0.00004, v0_14, 0.0003));
+        let v0_18 = Self::__fma(
+            v0_c3 * v0_c3,
             v0_16,
-            v0_c17,
-            Self::__fma(0.001243584, v0_20, 0.0068208),
+            Self::__fma(0.00064216, v0_13, Self::__fma(0.002487168, v0_c0, 0.3261500705)),
         );
-        let (v0_s23, v0_c23) = Self::__sin_cos(q[2]);
-        let v0_25 = v0_22 * v0_s23;
-        let v0_26 = v0_c3 * v0_c3;
-        let v0_27 = v0_14 * v0_s3 * v0_s3;
-        let v0_28 = Self::__fma(0.00034, v0_26, v0_27 + 0.01673232);
-        let v0_31 = Self::__fma(v0_28, v0_c23, v0_25);
-        let v0_33 = Self::__fma(0.00288, v0_c3, 0.01558);
-        let v0_34 = v0_s3 * v0_s3;
-        let v0_36 = Self::__fma(
-            v0_14 * v0_c3,
-            v0_c3,
-            Self::__fma(0.00034, v0_34, 0.00209602),
-        );
-        let v0_38 = Self::__fma(0.00024216, v0_13, 0.00249602);
-        let v0_41 = Self::__fma(
-            v0_38 * v0_s17,
-            v0_s17,
-            Self::__fma(v0_36 * v0_c17, v0_c17, Self::__fma(0.8636, v0_33, 0.323538338)),
-        );
-        let v0_43 = v0_22 * v0_c23;
-        let v0_44 = Self::__fma(v0_41, v0_s23, v0_43);
-        let v0_46 = v0_s23 * v0_c23;
-        let v0_47 = Self::__fma((-0.00288), v0_20, (-0.09744));
-        let v0_49 = Self::__fma(0.00288, v0_c3, 0.89133);
-        let v0_51 = Self::__fma(v0_49, v0_c23, v0_s23 * v0_47);
-        let v0_54 = v0_49 * v0_s23;
-        let v0_56 = Self::__fma(-(v0_47), v0_c23, v0_54);
-        let v0_57 = -v0_56;
-        let v0_59 = Self::__fma(v0_s23, v0_57, v0_c23 * v0_51);
-        let v0_60 = Self::__fma(
-            v0_44,
-            v0_c23,
+        let v0_21 = Self::__fma(v0_18, v0_c9, -v0_11);
+        let v0_23 = Self::__fma(0.00288, v0_c0, 0.89133);
+        let v0_25 = Self::__fma((-0.00288), v0_5, 0.025375);
+        let v0_27 = Self::__fma(v0_25, v0_s9, v0_23 * v0_c9);
+        let v0_29 = v0_27 * v0_s9;
+        let v0_30 = Self::__fma(0.00004, v0_15, Self::__fma(0.00024216, v0_14, 0.0016));
+        let v0_32 = v0_8 * v0_c9;
+        let v0_33 = Self::__fma(-(v0_30), v0_s9, v0_32);
+        let v0_35 = v0_s0 * v0_s3;
+        let v0_37 = Self::__fma(
+            -(v0_33),
+            v0_s9,
             Self::__fma(
-                -(v0_31),
-                v0_s23,
-                Self::__fma(
-                    (-0.0203),
-                    v0_59,
-                    Self::__fma((-0.0024931445), v0_46, 0.03798072),
-                ),
+                v0_21,
+                v0_c9,
+                Self::__fma(0.000864288, v0_35, Self::__fma(0.0406, v0_29, 1.676010322)),
             ),
         );
-        let v0_62 = v0_s23 * v0_s23;
-        let v0_63 = Self::__fma(0.00041209, v0_62, 0.0225150025);
-        let v0_65 = Self::__fma(-(v0_28), v0_s23, v0_43);
-        let v0_67 = v0_s23 * v0_51;
-        let v0_68 = v0_s3 * v0_s17;
-        let v0_70 = Self::__fma((-0.00288), v0_68, (-0.06768));
-        let v0_72 = Self::__fma(v0_41, v0_c23, -v0_25);
-        let v0_74 = Self::__fma(
-            v0_72,
-            v0_c23,
+        let (v0_s38, v0_c38) = Self::__sin_cos(q[1]);
+        let v0_42 = Self::__fma(v0_18, v0_s9, v0_32);
+        let v0_45 = Self::__fma(v0_30, v0_c9, v0_11);
+        let v0_49 = Self::__fma(-(v0_25), v0_c9, v0_23 * v0_s9);
+        let v0_50 = -v0_49;
+        let v0_53 = Self::__fma(v0_27, v0_c9, v0_50 * v0_s9);
+        let v0_54 = Self::__fma(
+            -(v0_45),
+            v0_s9,
+            Self::__fma(v0_42, v0_c9, Self::__fma((-0.0203), v0_53, 0.03798072)),
+        );
+        let v0_57 = Self::__fma(v0_54, v0_c38, v0_37 * v0_s38);
+        let v0_61 = Self::__fma(
+            v0_33,
+            v0_c9,
+            Self::__fma(v0_21, v0_s9, Self::__fma((-0.0203), v0_53, 0.03798072)),
+        );
+        let v0_64 = v0_50 * v0_c9;
+        let v0_66 = Self::__fma(
+            v0_45,
+            v0_c9,
+            Self::__fma(v0_42, v0_s9, Self::__fma(0.000864288, v0_35, 0.0406 * v0_64)),
+        );
+        let v0_68 = Self::__fma(v0_66, v0_c38, v0_61 * v0_s38);
+        let v0_70 = -v0_49 + 3.79559;
+        let v0_72 = v0_27 + 0.1044;
+        let v0_74 = Self::__fma(-(v0_s38), v0_72, v0_70 * v0_c38);
+        let v0_75 = v0_74 * v0_c38;
+        let v0_76 = Self::__fma(
+            v0_c38,
+            v0_68,
+            Self::__fma(v0_57, v0_s38, Self::__fma(0.8636, v0_75, (-0.125359463375))),
+        );
+        let v0_77 = v0_c3 * v0_s3;
+        let v0_80 = Self::__fma(v0_16, v0_77, (-0.00064216) * v0_77);
+        let v0_82 = v0_c0 * v0_35;
+        let v0_83 = Self::__fma(
+            0.001243584,
+            v0_35,
+            Self::__fma(0.00020216, v0_82, 0.0047376),
+        );
+        let v0_85 = Self::__fma(v0_83, v0_c9, v0_s9 * v0_80);
+        let v0_86 = v0_s9 * v0_35;
+        let v0_87 = Self::__fma(
+            (-0.000058464),
+            v0_86,
+            Self::__fma((-0.15005), v0_27, -v0_85 + (-0.023751)),
+        );
+        let v0_89 = v0_c9 * v0_35;
+        let v0_92 = Self::__fma(v0_80, v0_c9, -(v0_83) * v0_s9);
+        let v0_93 = Self::__fma(
+            (-0.15005),
+            v0_50,
             Self::__fma(
-                -(v0_65),
-                v0_s23,
-                Self::__fma(
-                    (-0.3001),
-                    v0_70,
-                    Self::__fma(0.0406, v0_67, Self::__fma(6.05, v0_63, 1.03118515)),
-                ),
+                (-0.001243584),
+                v0_35,
+                Self::__fma((-0.000058464), v0_89, -v0_92 + (-0.6903913435)),
             ),
         );
-        let v0_76 = Self::__fma(v0_74, v0_s0, v0_c0 * v0_60);
-        let v0_78 = Self::__fma(0.122815, v0_c23, -v0_56 + (-6.33012));
-        let v0_80 = Self::__fma(0.122815, v0_s23, v0_51 + 0.1044);
-        let v0_82 = Self::__fma(-(v0_80), v0_s0, v0_c0 * v0_78);
-        let v0_83 = v0_82 * v0_c0;
-        let v0_84 = v0_c23 * v0_c23;
-        let v0_85 = Self::__fma(0.00041209, v0_84, 0.0225150025);
-        let v0_88 = v0_57 * v0_c23;
-        let v0_89 = Self::__fma(
-            v0_31,
-            v0_c23,
+        let v0_95 = Self::__fma(v0_93, v0_s38, v0_87 * v0_c38);
+        let v0_96 = Self::__fma((-0.15005), v0_23, -v0_83);
+        let v0_98 = Self::__fma(
+            (-0.000058464),
+            v0_35,
+            Self::__fma((-0.15005), v0_25, -v0_80),
+        );
+        let v0_100 = Self::__fma(v0_98, v0_c9, -(v0_s9) * v0_96);
+        let v0_104 = Self::__fma(v0_c9, v0_96, v0_98 * v0_s9);
+        let v0_106 = Self::__fma(v0_104, v0_c38, v0_100 * v0_s38);
+        let v0_107 = Self::__fma(
+            (-0.000058464),
+            v0_5,
             Self::__fma(
-                v0_44,
-                v0_s23,
+                0.000432144,
+                v0_35,
+                Self::__fma(0.00004, v0_15, Self::__fma(0.00024216, v0_14, 0.0016)),
+            ),
+        );
+        let v0_109 = v0_c0 * v0_s0;
+        let v0_110 = Self::__fma(0.001243584, v0_s0, 0.00020216 * v0_109);
+        let v0_111 = v0_c3 * v0_110;
+        let v0_113 = Self::__fma(v0_c9, v0_111, -(v0_107) * v0_s9);
+        let v0_117 = Self::__fma(
+            v0_s9,
+            v0_111,
+            Self::__fma(v0_107, v0_c9, (-0.001243584) * v0_5),
+        );
+        let v0_119 = Self::__fma(v0_117, v0_c38, v0_s38 * v0_113);
+        let v0_120 = Self::__fma((-0.001243584), v0_c0, (-0.00064216));
+        let v0_122 = Self::__fma(-(v0_120), v0_s3, 0.000432144 * v0_s0);
+        let v0_124 = v0_c0 * v0_s3;
+        let v0_125 = v0_c3 * v0_c0;
+        let v0_127 = Self::__fma((-0.000432144), v0_125, (-0.000058464) * v0_124);
+        let v0_129 = Self::__fma(
+            v0_127,
+            v0_c9,
+            Self::__fma(v0_122, v0_s9, (-0.001243584) * v0_124),
+        );
+        let v0_133 = Self::__fma(-(v0_127), v0_s9, v0_122 * v0_c9);
+        let v0_135 = Self::__fma(v0_133, v0_s38, v0_c38 * v0_129);
+        let v0_136 = v0_c9 * v0_5;
+        let v0_137 = v0_c0 * v0_s9;
+        let v0_138 = Self::__fma((-0.00004), v0_137, (-0.00004) * v0_136);
+        let v0_140 = v0_c0 * v0_c9;
+        let v0_141 = v0_s9 * v0_5;
+        let v0_142 = Self::__fma((-0.00004), v0_141, 0.00004 * v0_140);
+        let v0_144 = Self::__fma(v0_c38, v0_142, v0_138 * v0_s38);
+        let v0_145 = v0_16 * v0_s3 * v0_s3;
+        let v0_146 = v0_c3 * v0_c3;
+        let v0_147 = Self::__fma(
+            0.00064216,
+            v0_146,
+            Self::__fma(
+                0.002487168,
+                v0_c0,
                 Self::__fma(
                     0.0406,
-                    v0_88,
-                    Self::__fma(6.05, v0_85, Self::__fma((-0.3001), v0_70, 3.727456406)),
-                ),
-            ),
-        );
-        let v0_93 = Self::__fma(
-            v0_65,
-            v0_c23,
-            Self::__fma(
-                v0_72,
-                v0_s23,
-                Self::__fma(
-                    (-0.0203),
-                    v0_59,
-                    Self::__fma((-0.0024931445), v0_46, 0.03798072),
-                ),
-            ),
-        );
-        let v0_95 = Self::__fma(v0_s0, v0_93, v0_c0 * v0_89);
-        let v0_97 = v0_c0 * v0_c0;
-        let v0_98 = Self::__fma(
-            v0_95,
-            v0_c0,
-            Self::__fma(
-                v0_s0,
-                v0_76,
-                Self::__fma(4.372281578, v0_97, Self::__fma(0.8636, v0_83, 0.35)),
-            ),
-        );
-        let v0_99 = v0_c17 * v0_s17;
-        let v0_102 = Self::__fma(
-            v0_36,
-            v0_99,
-            Self::__fma(-(v0_38), v0_99, (-0.001373904)),
-        );
-        let v0_105 = Self::__fma(
-            v0_16,
-            v0_s17,
-            Self::__fma(0.001243584, v0_68, 0.0047376),
-        );
-        let v0_107 = Self::__fma(v0_105, v0_c23, v0_102 * v0_s23);
-        let v0_108 = v0_70 * v0_s23;
-        let v0_109 = Self::__fma(
-            (-0.15005),
-            v0_51,
-            Self::__fma(
-                0.0203,
-                v0_108,
-                Self::__fma((-0.01842839075), v0_s23, -v0_107 + (-0.023751)),
-            ),
-        );
-        let v0_111 = v0_70 * v0_c23;
-        let v0_112 = -v0_70 + 4.8663025;
-        let v0_115 = Self::__fma(v0_102, v0_c23, -(v0_105) * v0_s23);
-        let v0_116 = Self::__fma(
-            (-0.01842839075),
-            v0_c23,
-            Self::__fma(
-                (-0.4318),
-                v0_112,
-                Self::__fma(
-                    (-0.15005),
-                    v0_57,
-                    Self::__fma(0.0203, v0_111, -v0_115 + 1.4401023),
-                ),
-            ),
-        );
-        let v0_118 = Self::__fma(v0_s0, v0_116, v0_c0 * v0_109);
-        let v0_119 = Self::__fma((-0.15005), v0_49, -v0_105);
-        let v0_121 = Self::__fma((-0.00288), v0_20, 0.025375);
-        let v0_122 = Self::__fma(
-            0.0203,
-            v0_70,
-            Self::__fma((-0.15005), v0_121, -v0_102),
-        );
-        let v0_124 = Self::__fma(v0_122, v0_s23, v0_119 * v0_c23);
-        let v0_128 = Self::__fma(v0_122, v0_c23, -(v0_119) * v0_s23);
-        let v0_130 = Self::__fma(v0_128, v0_s0, v0_124 * v0_c0);
-        let v0_131 = Self::__fma(
-            0.001243584,
-            v0_s3,
-            Self::__fma((-0.00034), v0_6, v0_15),
-        );
-        let v0_132 = v0_c17 * v0_131;
-        let v0_134 = Self::__fma(
-            (-0.000058464),
-            v0_20,
-            Self::__fma(0.000432144, v0_68, Self::__fma(0.00034, v0_26, v0_27 + 0.0013)),
-        );
-        let v0_136 = Self::__fma(-(v0_134), v0_s23, v0_c23 * v0_132);
-        let v0_140 = Self::__fma(
-            v0_134,
-            v0_c23,
-            Self::__fma(v0_s23, v0_132, (-0.001243584) * v0_20),
-        );
-        let v0_142 = Self::__fma(v0_c0, v0_140, v0_136 * v0_s0);
-        let v0_143 = v0_c3 * v0_s17;
-        let v0_144 = v0_c3 * v0_c17;
-        let v0_145 = Self::__fma((-0.000432144), v0_144, (-0.000058464) * v0_143);
-        let v0_147 = Self::__fma(0.00024216, v0_13, 0.0004);
-        let v0_148 = Self::__fma((-0.001243584), v0_c3, -v0_147);
-        let v0_150 = Self::__fma(-(v0_148), v0_s17, 0.000432144 * v0_s3);
-        let v0_152 = Self::__fma(
-            v0_150,
-            v0_s23,
-            Self::__fma(v0_145, v0_c23, (-0.001243584) * v0_143),
-        );
-        let v0_156 = Self::__fma(v0_150, v0_c23, -(v0_145) * v0_s23);
-        let v0_158 = Self::__fma(v0_156, v0_s0, v0_152 * v0_c0);
-        let v0_159 = v0_c23 * v0_20;
-        let v0_160 = v0_c3 * v0_s23;
-        let v0_162 = Self::__fma((-0.00004), v0_160, (-0.00004) * v0_159);
-        let v0_164 = v0_c3 * v0_c23;
-        let v0_165 = v0_s23 * v0_20;
-        let v0_166 = Self::__fma((-0.00004), v0_165, 0.00004 * v0_164);
-        let v0_168 = Self::__fma(v0_c0, v0_166, v0_162 * v0_s0);
-        let v0_169 = Self::__fma(0.122815, v0_c23, -v0_56 + 3.79559);
-        let v0_170 = Self::__fma(0.00041209, v0_62, 0.00041209 * v0_84);
-        let v0_173 = Self::__fma(v0_36 * v0_s17, v0_s17, v0_c17 * v0_c17 * v0_38);
-        let v0_174 = Self::__fma(
-            0.0406,
-            v0_88,
-            Self::__fma(
-                0.4318,
-                v0_78,
-                Self::__fma(
-                    6.05,
-                    v0_170,
+                    v0_64,
                     Self::__fma(
-                        0.8636,
-                        v0_33,
-                        Self::__fma(
-                            0.4318,
-                            v0_169,
-                            Self::__fma(0.0406, v0_67, v0_173 + 3.187086138),
-                        ),
+                        0.0406,
+                        v0_29,
+                        Self::__fma(0.8636, v0_70, v0_145 + (-1.1721376765)),
                     ),
                 ),
             ),
         );
-        let v0_175 = Self::__fma(0.8636, v0_33, v0_173 + 0.344562082);
-        let v0_176 = Self::__fma((-0.0203), v0_47, -v0_175);
-        let v0_178 = Self::__fma(v0_121, v0_c23, -v0_54);
-        let v0_179 = Self::__fma(0.4318, v0_178, Self::__fma(0.0203, v0_121, -v0_176));
-        let v0_180 = v0_s23 * v0_68;
-        let v0_181 = v0_s17 * v0_131;
-        let v0_183 = Self::__fma(0.001243584, v0_180, -v0_181);
-        let v0_184 = v0_148 * v0_c17;
-        let v0_185 = v0_c17 * v0_160;
-        let v0_186 = v0_s3 * v0_c23;
-        let v0_187 = Self::__fma((-0.00288), v0_186, (-0.00288) * v0_185);
-        let v0_188 = Self::__fma(
-            0.4318,
-            v0_187,
-            Self::__fma((-0.000058464), v0_s3, -v0_184),
+        let v0_148 = Self::__fma(
+            0.00064216,
+            v0_146,
+            Self::__fma(0.002487168, v0_c0, v0_145 + 0.3576198455),
         );
-        let v0_189 = 0.00004 * v0_68;
-        let v0_190 = Self::__fma(0.0203, v0_121, -v0_176);
-        let v0_191 = -(v0_181);
-        let v0_192 = Self::__fma((-0.000058464), v0_s3, -v0_184);
-        let v0_193 = Self::__fma(0.00034, v0_26, v0_27 + 0.0013);
-        let v0_195 = 0.00004 * v0_c3;
+        let v0_149 = Self::__fma((-0.0203), v0_25, -v0_148);
+        let v0_150 = Self::__fma(0.4318, v0_50, Self::__fma(0.0203, v0_25, -v0_149));
+        let v0_151 = v0_s3 * v0_110;
+        let v0_153 = Self::__fma(0.001243584, v0_86, -v0_151);
+        let v0_154 = v0_120 * v0_c3;
+        let v0_155 = v0_s9 * v0_125;
+        let v0_156 = v0_s0 * v0_c9;
+        let v0_157 = Self::__fma((-0.00288), v0_156, (-0.00288) * v0_155);
+        let v0_158 = Self::__fma(
+            0.4318,
+            v0_157,
+            Self::__fma((-0.000058464), v0_s0, -v0_154),
+        );
+        let v0_159 = 0.00004 * v0_35;
+        let v0_160 = Self::__fma(0.0203, v0_25, -v0_149);
+        let v0_161 = -(v0_151);
+        let v0_162 = Self::__fma((-0.000058464), v0_s0, -v0_154);
+        let v0_164 = 0.00004 * v0_c0;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v0_98;
-            m[(0, 1)] = v0_118;
+            m[(0, 0)] = v0_76;
+            m[(0, 1)] = v0_95;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_130;
+            m[(0, 2)] = v0_106;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_142;
+            m[(0, 3)] = v0_119;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_158;
+            m[(0, 4)] = v0_135;
             m[(4, 0)] = m[(0, 4)];
-            m[(0, 5)] = v0_168;
+            m[(0, 5)] = v0_144;
             m[(5, 0)] = m[(0, 5)];
-            m[(1, 1)] = v0_174;
-            m[(1, 2)] = v0_179;
+            m[(1, 1)] = v0_147;
+            m[(1, 2)] = v0_150;
             m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v0_183;
+            m[(1, 3)] = v0_153;
             m[(3, 1)] = m[(1, 3)];
-            m[(1, 4)] = v0_188;
+            m[(1, 4)] = v0_158;
             m[(4, 1)] = m[(1, 4)];
-            m[(1, 5)] = v0_189;
+            m[(1, 5)] = v0_159;
             m[(5, 1)] = m[(1, 5)];
-            m[(2, 2)] = v0_190;
-            m[(2, 3)] = v0_191;
+            m[(2, 2)] = v0_160;
+            m[(2, 3)] = v0_161;
             m[(3, 2)] = m[(2, 3)];
-            m[(2, 4)] = v0_192;
+            m[(2, 4)] = v0_162;
             m[(4, 2)] = m[(2, 4)];
-            m[(2, 5)] = v0_189;
+            m[(2, 5)] = v0_159;
             m[(5, 2)] = m[(2, 5)];
-            m[(3, 3)] = v0_193;
-            m[(3, 5)] = v0_195;
+            m[(3, 3)] = v0_30;
+            m[(3, 5)] = v0_164;
             m[(5, 3)] = m[(3, 5)];
-            m[(4, 4)] = v0_147;
+            m[(4, 4)] = 0.00064216;
             m[(5, 5)] = 0.00004;
             m
         }
@@ -2418,15 +2352,15 @@ impl Puma560 {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v6_s0, v6_c0) = Self::__sin_cos(q[5]);
         let (v6_s2, v6_c2) = Self::__sin_cos(q[0]);
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[2]);
-        let (v6_s6, v6_c6) = Self::__sin_cos(q[1]);
-        let v6_8 = v6_c4 * v6_s6;
-        let v6_12 = v6_c6 * v6_c2;
-        let v6_14 = Self::__fma(-(v6_s4), v6_12, -(v6_c2) * v6_8);
+        let (v6_s4, v6_c4) = Self::__sin_cos(q[1]);
+        let (v6_s6, v6_c6) = Self::__sin_cos(q[2]);
+        let v6_8 = v6_s4 * v6_c6;
+        let v6_12 = v6_c4 * v6_c2;
+        let v6_14 = Self::__fma(-(v6_s6), v6_12, -(v6_c2) * v6_8);
         let (v6_s15, v6_c15) = Self::__sin_cos(q[4]);
         let (v6_s20, v6_c20) = Self::__sin_cos(q[3]);
         let v6_23 = v6_s4 * v6_s6;
-        let v6_26 = Self::__fma(v6_c4, v6_12, -(v6_c2) * v6_23);
+        let v6_26 = Self::__fma(v6_c6, v6_12, -(v6_c2) * v6_23);
         let v6_29 = Self::__fma(v6_26, v6_c20, -(v6_s2) * v6_s20);
         let v6_31 = Self::__fma(v6_c15, v6_29, v6_14 * v6_s15);
         let v6_35 = Self::__fma(-(v6_26), v6_s20, -(v6_s2) * v6_c20);
@@ -2438,10 +2372,10 @@ impl Puma560 {
             v6_s2,
             Self::__fma(0.0203, v6_26, Self::__fma(0.4318, v6_12, 0.4318 * v6_14)),
         );
-        let v6_47 = v6_c6 * v6_s2;
-        let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c4 * v6_47);
+        let v6_47 = v6_c4 * v6_s2;
+        let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c6 * v6_47);
         let v6_53 = Self::__fma(v6_c2, v6_c20, -(v6_50) * v6_s20);
-        let v6_57 = Self::__fma(-(v6_s4), v6_47, -(v6_s2) * v6_8);
+        let v6_57 = Self::__fma(-(v6_s6), v6_47, -(v6_s2) * v6_8);
         let v6_61 = Self::__fma(v6_c2, v6_s20, v6_c20 * v6_50);
         let v6_63 = Self::__fma(v6_c15, v6_61, v6_57 * v6_s15);
         let v6_65 = Self::__fma(v6_c0, v6_63, v6_53 * v6_s0);
@@ -2452,8 +2386,8 @@ impl Puma560 {
             v6_47,
             Self::__fma(0.0203, v6_50, Self::__fma(0.4318, v6_57, (-0.15005) * v6_c2)),
         );
-        let v6_76 = Self::__fma(v6_c6, v6_c4, -v6_23);
-        let v6_80 = Self::__fma(v6_c6, v6_s4, v6_8);
+        let v6_76 = Self::__fma(v6_c4, v6_c6, -v6_23);
+        let v6_80 = Self::__fma(v6_c4, v6_s6, v6_8);
         let v6_81 = v6_c20 * v6_80;
         let v6_83 = Self::__fma(v6_c15, v6_81, v6_s15 * v6_76);
         let v6_85 = v6_s20 * v6_80;
@@ -2462,7 +2396,7 @@ impl Puma560 {
         let v6_93 = Self::__fma(v6_c15, v6_76, -(v6_s15) * v6_81);
         let v6_94 = Self::__fma(
             0.4318,
-            v6_s6,
+            v6_s4,
             Self::__fma(0.4318, v6_76, Self::__fma(0.0203, v6_80, 0.6718299999999999)),
         );
         {
@@ -2495,9 +2429,9 @@ impl Puma560 {
         let (v7_s2, v7_c2) = Self::__sin_cos(q[2]);
         let (v7_s4, v7_c4) = Self::__sin_cos(q[1]);
         let v7_7 = v7_c4 * v7_s0;
-        let v7_11 = v7_s2 * v7_s4;
+        let v7_11 = v7_s4 * v7_s2;
         let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
-        let v7_14 = v7_c2 * v7_s4;
+        let v7_14 = v7_s4 * v7_c2;
         let v7_17 = Self::__fma(-(v7_s2), v7_7, -(v7_s0) * v7_14);
         let v7_19 = v7_17 + v7_7;
         let v7_20 = Self::__fma(
@@ -2592,779 +2526,775 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v8_s0, v8_c0) = Self::__sin_cos(q[4]);
+        let (v8_s0, v8_c0) = Self::__sin_cos(q[2]);
         let (v8_s2, v8_c2) = Self::__sin_cos(q[3]);
-        let (v8_s4, v8_c4) = Self::__sin_cos(q[2]);
-        let v8_6 = v8_c2 * v8_s4;
-        let v8_11 = Self::__fma(v8_s0, v8_c4, v8_c0 * v8_6);
+        let (v8_s4, v8_c4) = Self::__sin_cos(q[4]);
+        let v8_6 = v8_c2 * v8_c4;
+        let v8_11 = Self::__fma(v8_s4, v8_c0, v8_s0 * v8_6);
         let v8_12 = (-0.00288) * v8_11;
         let (v8_s13, v8_c13) = Self::__sin_cos(q[1]);
-        let v8_18 = v8_c2 * v8_c4;
-        let v8_20 = Self::__fma(-(v8_c0), v8_18, v8_s0 * v8_s4);
-        let v8_21 = 0.00288 * v8_20;
-        let v8_23 = Self::__fma(v8_c13, v8_21, -(v8_12) * v8_s13);
-        let v8_24 = v8_23 * v8_c13;
-        let v8_25 = v8_21 * v8_c4;
-        let v8_26 = v8_c0 * v8_s0;
-        let (v8_s28, v8_c28) = Self::__sin_cos(q[5]);
-        let v8_33 = Self::__fma(v8_s28, v8_s28, v8_c28 * v8_c28);
-        let v8_34 = Self::__fma(0.00024216, v8_33, 0.0003);
-        let v8_35 = v8_34 * v8_26;
-        let v8_36 = Self::__fma(2.0, v8_35, (-0.00068) * v8_26);
-        let v8_38 = v8_c0 * v8_c2;
-        let v8_39 = v8_34 * v8_s0 * v8_s0;
-        let v8_40 = v8_34 * v8_c0 * v8_c0;
-        let v8_41 = v8_39 - v8_40;
-        let v8_42 = v8_s0 * v8_s0;
-        let v8_43 = v8_c0 * v8_c0;
-        let v8_44 = v8_42 - v8_43;
-        let v8_45 = Self::__fma(0.00034, v8_44, -v8_41);
-        let v8_47 = Self::__fma(v8_c2, v8_45, 0.001243584 * v8_38);
-        let v8_48 = v8_47 * v8_s4;
-        let v8_49 = Self::__fma(v8_36, v8_c4, v8_48);
-        let v8_51 = v8_47 * v8_c4;
-        let v8_52 = Self::__fma((-2.0), v8_35, 0.00068 * v8_26);
-        let v8_54 = Self::__fma(v8_52 * v8_c2, v8_c2, (-0.002487168) * v8_s0);
-        let v8_56 = Self::__fma(v8_54, v8_s4, v8_51);
-        let v8_59 = v8_c0 * v8_s2;
-        let v8_61 = Self::__fma(
-            v8_56,
-            v8_s4,
-            Self::__fma(v8_49, v8_c4, Self::__fma(0.000864288, v8_59, 0.0406 * v8_25)),
+        let v8_19 = Self::__fma(-(v8_c0), v8_6, v8_s4 * v8_s0);
+        let v8_20 = 0.00288 * v8_19;
+        let v8_22 = Self::__fma(v8_c13, v8_20, -(v8_12) * v8_s13);
+        let v8_23 = v8_22 * v8_c13;
+        let v8_24 = v8_20 * v8_c0;
+        let v8_25 = v8_s4 * v8_c4;
+        let (v8_s27, v8_c27) = Self::__sin_cos(q[5]);
+        let v8_32 = Self::__fma(v8_s27, v8_s27, v8_c27 * v8_c27);
+        let v8_33 = Self::__fma(0.00024216, v8_32, 0.0003);
+        let v8_34 = v8_33 * v8_25;
+        let v8_35 = Self::__fma(2.0, v8_34, (-0.00068) * v8_25);
+        let v8_38 = v8_33 * v8_s4 * v8_s4;
+        let v8_39 = v8_33 * v8_c4 * v8_c4;
+        let v8_40 = v8_38 - v8_39;
+        let v8_41 = v8_c4 * v8_c4;
+        let v8_42 = v8_s4 * v8_s4;
+        let v8_43 = v8_41 - v8_42;
+        let v8_44 = Self::__fma((-0.00034), v8_43, -v8_40);
+        let v8_46 = Self::__fma(v8_c2, v8_44, 0.001243584 * v8_6);
+        let v8_47 = v8_46 * v8_s0;
+        let v8_48 = Self::__fma(v8_35, v8_c0, v8_47);
+        let v8_50 = v8_46 * v8_c0;
+        let v8_51 = Self::__fma((-2.0), v8_34, 0.00068 * v8_25);
+        let v8_53 = Self::__fma(v8_51 * v8_c2, v8_c2, (-0.002487168) * v8_s4);
+        let v8_55 = Self::__fma(v8_53, v8_s0, v8_50);
+        let v8_58 = v8_c4 * v8_s2;
+        let v8_60 = Self::__fma(
+            v8_55,
+            v8_s0,
+            Self::__fma(v8_48, v8_c0, Self::__fma(0.000864288, v8_58, 0.0406 * v8_24)),
         );
-        let v8_64 = Self::__fma(v8_54, v8_c4, -v8_48);
-        let v8_67 = Self::__fma(-(v8_36), v8_s4, v8_51);
-        let v8_71 = Self::__fma(v8_12, v8_c4, v8_s4 * v8_21);
-        let v8_72 = Self::__fma(
-            v8_67,
-            v8_c4,
-            Self::__fma(v8_64, v8_s4, (-0.0203) * v8_71),
+        let v8_63 = Self::__fma(v8_53, v8_c0, -v8_47);
+        let v8_66 = Self::__fma(-(v8_35), v8_s0, v8_50);
+        let v8_70 = Self::__fma(v8_12, v8_c0, v8_s0 * v8_20);
+        let v8_71 = Self::__fma(
+            v8_66,
+            v8_c0,
+            Self::__fma(v8_63, v8_s0, (-0.0203) * v8_70),
         );
-        let v8_74 = Self::__fma(v8_s13, v8_72, v8_c13 * v8_61);
-        let v8_77 = v8_12 * v8_s4;
-        let v8_79 = Self::__fma(
-            v8_64,
-            v8_c4,
-            Self::__fma(-(v8_67), v8_s4, Self::__fma(0.000864288, v8_59, 0.0406 * v8_77)),
+        let v8_73 = Self::__fma(v8_s13, v8_71, v8_c13 * v8_60);
+        let v8_76 = v8_12 * v8_s0;
+        let v8_78 = Self::__fma(
+            v8_63,
+            v8_c0,
+            Self::__fma(-(v8_66), v8_s0, Self::__fma(0.000864288, v8_58, 0.0406 * v8_76)),
         );
-        let v8_83 = Self::__fma(
-            -(v8_49),
-            v8_s4,
-            Self::__fma(v8_56, v8_c4, (-0.0203) * v8_71),
+        let v8_82 = Self::__fma(
+            -(v8_48),
+            v8_s0,
+            Self::__fma(v8_55, v8_c0, (-0.0203) * v8_70),
         );
-        let v8_85 = Self::__fma(v8_c13, v8_83, v8_79 * v8_s13);
-        let v8_87 = Self::__fma(
-            v8_85,
+        let v8_84 = Self::__fma(v8_c13, v8_82, v8_78 * v8_s13);
+        let v8_86 = Self::__fma(
+            v8_84,
             v8_s13,
-            Self::__fma(v8_74, v8_c13, 0.8636 * v8_24),
+            Self::__fma(v8_73, v8_c13, 0.8636 * v8_23),
         );
-        let v8_89 = v8_87 * qd[4];
-        let v8_90 = Self::__fma(0.00288, v8_c0, 0.01558);
-        let v8_91 = Self::__fma(0.00034, v8_42, v8_40 + 0.00209602);
-        let v8_93 = Self::__fma(0.00024216, v8_33, 0.00249602);
-        let v8_95 = Self::__fma(v8_93 * v8_s2, v8_s2, v8_91 * v8_c2 * v8_c2);
-        let v8_96 = Self::__fma(0.8636, v8_90, v8_95 + 0.323538338);
-        let v8_98 = Self::__fma((-0.00034), v8_26, v8_35);
-        let v8_99 = v8_98 * v8_c2;
-        let v8_100 = v8_c2 * v8_s0;
-        let v8_102 = Self::__fma(0.001243584, v8_100, v8_99 + 0.0068208);
-        let v8_103 = v8_102 * v8_c4;
-        let v8_104 = Self::__fma(v8_96, v8_s4, v8_103);
-        let v8_105 = -v8_104;
-        let v8_107 = v8_102 * v8_s4;
-        let v8_108 = Self::__fma(0.00034, v8_43, v8_39 + 0.01673232);
-        let v8_110 = Self::__fma(v8_108, v8_c4, v8_107);
-        let v8_111 = -v8_110;
-        let v8_113 = v8_s4 * v8_c4;
-        let v8_115 = Self::__fma(v8_96, v8_c4, -v8_107);
-        let v8_118 = Self::__fma(-(v8_108), v8_s4, v8_103);
-        let v8_120 = Self::__fma(v8_118, v8_c4, v8_115 * v8_s4);
-        let v8_121 = Self::__fma((-0.00288), v8_100, (-0.09744));
-        let v8_123 = Self::__fma(0.00288, v8_c0, 0.89133);
-        let v8_124 = v8_123 * v8_c4;
-        let v8_125 = Self::__fma(v8_s4, v8_121, v8_124);
-        let v8_127 = v8_c4 * v8_125;
-        let v8_130 = Self::__fma(-(v8_121), v8_c4, v8_123 * v8_s4);
-        let v8_131 = -v8_130;
-        let v8_132 = v8_s4 * v8_131;
-        let v8_133 = v8_127 + v8_132;
-        let v8_134 = Self::__fma(
-            -(v8_s4),
-            v8_111,
+        let v8_88 = v8_86 * qd[4];
+        let v8_89 = Self::__fma(0.00288, v8_c4, 0.01558);
+        let v8_90 = Self::__fma(0.00034, v8_42, v8_39 + 0.00209602);
+        let v8_92 = Self::__fma(0.00024216, v8_32, 0.00249602);
+        let v8_94 = Self::__fma(v8_92 * v8_s2, v8_s2, v8_90 * v8_c2 * v8_c2);
+        let v8_95 = Self::__fma(0.8636, v8_89, v8_94 + 0.323538338);
+        let v8_97 = Self::__fma((-0.00034), v8_25, v8_34);
+        let v8_98 = v8_97 * v8_c2;
+        let v8_99 = v8_s4 * v8_c2;
+        let v8_101 = Self::__fma(0.001243584, v8_99, v8_98 + 0.0068208);
+        let v8_102 = v8_101 * v8_c0;
+        let v8_103 = Self::__fma(v8_95, v8_s0, v8_102);
+        let v8_104 = -v8_103;
+        let v8_106 = v8_101 * v8_s0;
+        let v8_107 = Self::__fma(0.00034, v8_41, v8_38 + 0.01673232);
+        let v8_109 = Self::__fma(v8_107, v8_c0, v8_106);
+        let v8_110 = -v8_109;
+        let v8_112 = v8_s0 * v8_c0;
+        let v8_114 = Self::__fma(v8_95, v8_c0, -v8_106);
+        let v8_117 = Self::__fma(-(v8_107), v8_s0, v8_102);
+        let v8_119 = Self::__fma(v8_117, v8_c0, v8_114 * v8_s0);
+        let v8_120 = Self::__fma((-0.00288), v8_99, (-0.09744));
+        let v8_122 = Self::__fma(0.00288, v8_c4, 0.89133);
+        let v8_123 = v8_122 * v8_c0;
+        let v8_124 = Self::__fma(v8_s0, v8_120, v8_123);
+        let v8_126 = v8_c0 * v8_124;
+        let v8_129 = Self::__fma(-(v8_120), v8_c0, v8_122 * v8_s0);
+        let v8_130 = -v8_129;
+        let v8_131 = v8_s0 * v8_130;
+        let v8_132 = v8_126 + v8_131;
+        let v8_133 = Self::__fma(
+            -(v8_s0),
+            v8_110,
             Self::__fma(
-                v8_105,
-                v8_c4,
-                Self::__fma(0.0406, v8_133, Self::__fma(0.004986289, v8_113, -v8_120)),
+                v8_104,
+                v8_c0,
+                Self::__fma(0.0406, v8_132, Self::__fma(0.004986289, v8_112, -v8_119)),
             ),
         );
-        let v8_136 = v8_131 * v8_c4;
-        let v8_139 = Self::__fma(-(v8_115), v8_c4, v8_118 * v8_s4);
-        let v8_144 = Self::__fma(v8_110, v8_c4, v8_104 * v8_s4);
-        let v8_145 = v8_s4 * v8_125;
-        let v8_146 = -v8_125;
-        let v8_148 = Self::__fma(-(v8_146), v8_s4, v8_145);
-        let v8_149 = v8_c4 * v8_c4;
-        let v8_150 = v8_s4 * v8_s4;
-        let v8_151 = v8_149 - v8_150;
-        let v8_152 = Self::__fma(
-            (-0.0024931445),
-            v8_151,
-            Self::__fma(0.0203, v8_148, Self::__fma((-0.0406), v8_136, -v8_139 - v8_144)),
+        let v8_135 = v8_130 * v8_c0;
+        let v8_138 = Self::__fma(-(v8_114), v8_c0, v8_117 * v8_s0);
+        let v8_143 = Self::__fma(v8_109, v8_c0, v8_103 * v8_s0);
+        let v8_144 = v8_s0 * v8_124;
+        let v8_145 = -v8_124;
+        let v8_147 = Self::__fma(-(v8_145), v8_s0, v8_144);
+        let v8_148 = v8_s0 * v8_s0;
+        let v8_149 = v8_c0 * v8_c0;
+        let v8_150 = v8_148 - v8_149;
+        let v8_151 = Self::__fma(
+            0.0024931445,
+            v8_150,
+            Self::__fma(0.0203, v8_147, Self::__fma((-0.0406), v8_135, -v8_138 - v8_143)),
         );
-        let v8_154 = Self::__fma(v8_152, v8_c13, v8_s13 * v8_134);
-        let v8_156 = Self::__fma(0.122815, v8_c4, -v8_130);
-        let v8_158 = Self::__fma((-0.122815), v8_s4, -v8_125);
-        let v8_160 = Self::__fma(v8_c13, v8_158, -(v8_156) * v8_s13);
-        let v8_161 = v8_c13 * v8_160;
-        let v8_162 = v8_146 * v8_c4;
-        let v8_165 = Self::__fma(-(v8_104), v8_c4, v8_110 * v8_s4);
-        let v8_166 = Self::__fma(
+        let v8_153 = Self::__fma(v8_151, v8_c13, v8_s13 * v8_133);
+        let v8_155 = Self::__fma(0.122815, v8_c0, -v8_129);
+        let v8_157 = Self::__fma((-0.122815), v8_s0, -v8_124);
+        let v8_159 = Self::__fma(v8_c13, v8_157, -(v8_155) * v8_s13);
+        let v8_160 = v8_c13 * v8_159;
+        let v8_161 = v8_145 * v8_c0;
+        let v8_164 = Self::__fma(-(v8_103), v8_c0, v8_109 * v8_s0);
+        let v8_165 = Self::__fma(
             (-0.004986289),
-            v8_113,
-            Self::__fma((-0.0406), v8_132, Self::__fma(0.0406, v8_162, v8_120 - v8_165)),
+            v8_112,
+            Self::__fma((-0.0406), v8_131, Self::__fma(0.0406, v8_161, v8_119 - v8_164)),
         );
-        let v8_170 = Self::__fma(
-            v8_105,
-            v8_s4,
+        let v8_169 = Self::__fma(
+            v8_104,
+            v8_s0,
             Self::__fma(
-                v8_c4,
-                v8_111,
+                v8_c0,
+                v8_110,
                 Self::__fma(
-                    (-0.0024931445),
-                    v8_151,
-                    Self::__fma(0.0203, v8_148, Self::__fma((-0.0406), v8_136, -v8_139)),
+                    0.0024931445,
+                    v8_150,
+                    Self::__fma(0.0203, v8_147, Self::__fma((-0.0406), v8_135, -v8_138)),
                 ),
             ),
         );
-        let v8_172 = Self::__fma(v8_s13, v8_170, v8_c13 * v8_166);
-        let v8_174 = Self::__fma(
+        let v8_171 = Self::__fma(v8_s13, v8_169, v8_c13 * v8_165);
+        let v8_173 = Self::__fma(
             v8_c13,
-            v8_172,
-            Self::__fma(v8_154, v8_s13, 0.8636 * v8_161),
+            v8_171,
+            Self::__fma(v8_153, v8_s13, 0.8636 * v8_160),
         );
-        let v8_176 = v8_174 * qd[2];
-        let v8_177 = Self::__fma(
+        let v8_175 = v8_173 * qd[2];
+        let v8_176 = Self::__fma(
             (-0.0203),
-            v8_133,
-            Self::__fma((-0.0024931445), v8_113, -v8_165 + 0.03798072),
+            v8_132,
+            Self::__fma((-0.0024931445), v8_112, -v8_164 + 0.03798072),
         );
-        let v8_179 = Self::__fma(0.00041209, v8_150, 0.0225150025);
-        let v8_180 = v8_s0 * v8_s2;
-        let v8_182 = Self::__fma((-0.00288), v8_180, (-0.06768));
-        let v8_183 = Self::__fma(
+        let v8_178 = Self::__fma(0.00041209, v8_148, 0.0225150025);
+        let v8_179 = v8_s4 * v8_s2;
+        let v8_181 = Self::__fma((-0.00288), v8_179, (-0.06768));
+        let v8_182 = Self::__fma(
             (-0.3001),
-            v8_182,
-            Self::__fma(0.0406, v8_145, Self::__fma(6.05, v8_179, -v8_139 + 1.03118515)),
+            v8_181,
+            Self::__fma(0.0406, v8_144, Self::__fma(6.05, v8_178, -v8_138 + 1.03118515)),
         );
-        let v8_185 = Self::__fma(v8_183, v8_s13, v8_c13 * v8_177);
-        let v8_187 = v8_c13 * v8_s13;
-        let v8_188 = Self::__fma(0.00041209, v8_149, 0.0225150025);
-        let v8_189 = Self::__fma(
+        let v8_184 = Self::__fma(v8_182, v8_s13, v8_c13 * v8_176);
+        let v8_186 = v8_c13 * v8_s13;
+        let v8_187 = Self::__fma(0.00041209, v8_149, 0.0225150025);
+        let v8_188 = Self::__fma(
             0.0406,
-            v8_136,
+            v8_135,
             Self::__fma(
                 6.05,
-                v8_188,
-                Self::__fma((-0.3001), v8_182, v8_144 + 3.727456406),
+                v8_187,
+                Self::__fma((-0.3001), v8_181, v8_143 + 3.727456406),
             ),
         );
-        let v8_191 = Self::__fma(
+        let v8_190 = Self::__fma(
             (-0.0203),
-            v8_133,
-            Self::__fma((-0.0024931445), v8_113, v8_120 + 0.03798072),
+            v8_132,
+            Self::__fma((-0.0024931445), v8_112, v8_119 + 0.03798072),
         );
-        let v8_193 = Self::__fma(v8_s13, v8_191, v8_c13 * v8_189);
-        let v8_197 = Self::__fma(-(v8_s13), v8_189, v8_c13 * v8_191);
-        let v8_201 = Self::__fma(-(v8_177), v8_s13, v8_c13 * v8_183);
-        let v8_203 = Self::__fma(0.122815, v8_c4, -v8_130 + (-6.33012));
-        let v8_205 = Self::__fma(0.122815, v8_s4, v8_125 + 0.1044);
-        let v8_207 = Self::__fma(-(v8_205), v8_c13, -(v8_s13) * v8_203);
-        let v8_208 = v8_207 * v8_c13;
-        let v8_211 = Self::__fma(-(v8_205), v8_s13, v8_c13 * v8_203);
-        let v8_212 = v8_211 * v8_s13;
-        let v8_213 = Self::__fma(
-            v8_201,
+        let v8_192 = Self::__fma(v8_s13, v8_190, v8_c13 * v8_188);
+        let v8_196 = Self::__fma(-(v8_s13), v8_188, v8_c13 * v8_190);
+        let v8_200 = Self::__fma(-(v8_176), v8_s13, v8_c13 * v8_182);
+        let v8_202 = Self::__fma(0.122815, v8_c0, -v8_129 + (-6.33012));
+        let v8_204 = Self::__fma(0.122815, v8_s0, v8_124 + 0.1044);
+        let v8_206 = Self::__fma(-(v8_204), v8_c13, -(v8_s13) * v8_202);
+        let v8_207 = v8_206 * v8_c13;
+        let v8_210 = Self::__fma(-(v8_204), v8_s13, v8_c13 * v8_202);
+        let v8_211 = v8_210 * v8_s13;
+        let v8_212 = Self::__fma(
+            v8_200,
             v8_s13,
             Self::__fma(
                 v8_c13,
-                v8_197,
+                v8_196,
                 Self::__fma(
-                    -(v8_193),
+                    -(v8_192),
                     v8_s13,
                     Self::__fma(
                         v8_c13,
-                        v8_185,
+                        v8_184,
                         Self::__fma(
                             (-0.8636),
-                            v8_212,
-                            Self::__fma(0.8636, v8_208, (-8.744563156) * v8_187),
+                            v8_211,
+                            Self::__fma(0.8636, v8_207, (-8.744563156) * v8_186),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_215 = v8_213 * qd[1];
-        let v8_216 = v8_c4 * v8_180;
-        let v8_217 = v8_c13 * v8_216;
-        let v8_218 = v8_s4 * v8_180;
-        let v8_219 = v8_s13 * v8_218;
-        let v8_220 = Self::__fma((-0.00288), v8_219, 0.00288 * v8_217);
-        let v8_221 = v8_220 * v8_c13;
-        let v8_222 = v8_c2 * v8_s2;
-        let v8_225 = Self::__fma(-(v8_91), v8_222, v8_93 * v8_222);
-        let v8_226 = 2.0 * v8_225;
-        let v8_228 = v8_98 * v8_s2;
-        let v8_229 = Self::__fma((-0.001243584), v8_180, -v8_228);
-        let v8_231 = Self::__fma(-(v8_229), v8_s4, v8_226 * v8_c4);
-        let v8_233 = v8_s4 * v8_216;
+        let v8_214 = v8_212 * qd[1];
+        let v8_215 = v8_c0 * v8_179;
+        let v8_216 = v8_c13 * v8_215;
+        let v8_217 = v8_s0 * v8_179;
+        let v8_218 = v8_s13 * v8_217;
+        let v8_219 = Self::__fma((-0.00288), v8_218, 0.00288 * v8_216);
+        let v8_220 = v8_219 * v8_c13;
+        let v8_221 = v8_c2 * v8_s2;
+        let v8_224 = Self::__fma(-(v8_90), v8_221, v8_92 * v8_221);
+        let v8_225 = 2.0 * v8_224;
+        let v8_227 = v8_97 * v8_s2;
+        let v8_228 = Self::__fma((-0.001243584), v8_179, -v8_227);
+        let v8_229 = v8_s0 * v8_228;
+        let v8_231 = Self::__fma(v8_225, v8_c0, -v8_229);
+        let v8_233 = v8_s0 * v8_215;
         let v8_235 = Self::__fma(
-            v8_229 * v8_c4,
-            v8_c4,
-            Self::__fma(v8_231, v8_s4, (-0.000116928) * v8_233),
+            v8_228 * v8_c0,
+            v8_c0,
+            Self::__fma(v8_231, v8_s0, (-0.000116928) * v8_233),
         );
-        let v8_237 = v8_c4 * v8_c4 * v8_180;
-        let v8_238 = v8_c4 * v8_229;
-        let v8_241 = Self::__fma(v8_226, v8_s4, v8_238);
-        let v8_243 = v8_s4 * v8_238;
-        let v8_244 = Self::__fma(
-            v8_241,
-            v8_s4,
-            Self::__fma(0.000864288, v8_100, Self::__fma(0.000116928, v8_237, v8_243)),
+        let v8_237 = v8_c0 * v8_c0 * v8_179;
+        let v8_240 = Self::__fma(v8_225, v8_s0, v8_228 * v8_c0);
+        let v8_242 = v8_c0 * v8_229;
+        let v8_243 = Self::__fma(
+            v8_240,
+            v8_s0,
+            Self::__fma(0.000864288, v8_99, Self::__fma(0.000116928, v8_237, v8_242)),
         );
-        let v8_246 = Self::__fma(v8_244, v8_c13, v8_235 * v8_s13);
-        let v8_250 = Self::__fma(
-            v8_241,
-            v8_c4,
-            Self::__fma(-(v8_229 * v8_s4), v8_s4, (-0.000116928) * v8_233),
+        let v8_245 = Self::__fma(v8_243, v8_c13, v8_235 * v8_s13);
+        let v8_249 = Self::__fma(
+            v8_240,
+            v8_c0,
+            Self::__fma(-(v8_228 * v8_s0), v8_s0, (-0.000116928) * v8_233),
         );
-        let v8_252 = v8_s4 * v8_s4 * v8_180;
-        let v8_254 = Self::__fma(
+        let v8_251 = v8_s0 * v8_s0 * v8_179;
+        let v8_253 = Self::__fma(
             v8_231,
-            v8_c4,
-            Self::__fma(0.000864288, v8_100, Self::__fma(0.000116928, v8_252, -v8_243)),
+            v8_c0,
+            Self::__fma(0.000864288, v8_99, Self::__fma(0.000116928, v8_251, -v8_242)),
         );
-        let v8_256 = Self::__fma(v8_254, v8_s13, v8_250 * v8_c13);
-        let v8_258 = Self::__fma(
+        let v8_255 = Self::__fma(v8_253, v8_s13, v8_249 * v8_c13);
+        let v8_257 = Self::__fma(
             v8_s13,
-            v8_256,
-            Self::__fma(v8_246, v8_c13, 0.8636 * v8_221),
+            v8_255,
+            Self::__fma(v8_245, v8_c13, 0.8636 * v8_220),
         );
-        let v8_260 = v8_258 * qd[3];
-        let v8_261 = Self::__fma(
+        let v8_259 = v8_257 * qd[3];
+        let v8_260 = Self::__fma(
             0.5,
-            v8_260,
-            Self::__fma(0.5, v8_215, Self::__fma(0.5, v8_176, 0.5 * v8_89)),
+            v8_259,
+            Self::__fma(0.5, v8_214, Self::__fma(0.5, v8_175, 0.5 * v8_88)),
         );
-        let v8_262 = -v8_225 + (-0.001373904);
-        let v8_264 = Self::__fma(0.001243584, v8_180, v8_228 + 0.0047376);
-        let v8_266 = Self::__fma(v8_264, v8_c4, v8_262 * v8_s4);
-        let v8_268 = v8_182 * v8_s4;
-        let v8_269 = Self::__fma(
+        let v8_261 = -v8_224 + (-0.001373904);
+        let v8_263 = Self::__fma(0.001243584, v8_179, v8_227 + 0.0047376);
+        let v8_265 = Self::__fma(v8_263, v8_c0, v8_261 * v8_s0);
+        let v8_267 = v8_181 * v8_s0;
+        let v8_268 = Self::__fma(
             (-0.15005),
-            v8_125,
+            v8_124,
             Self::__fma(
                 0.0203,
-                v8_268,
-                Self::__fma((-0.01842839075), v8_s4, -v8_266 + (-0.023751)),
+                v8_267,
+                Self::__fma((-0.01842839075), v8_s0, -v8_265 + (-0.023751)),
             ),
         );
-        let v8_271 = v8_182 * v8_c4;
-        let v8_272 = -v8_182 + 4.8663025;
-        let v8_275 = Self::__fma(-(v8_262), v8_c4, v8_264 * v8_s4);
-        let v8_276 = -v8_275;
-        let v8_277 = Self::__fma(
+        let v8_270 = v8_181 * v8_c0;
+        let v8_271 = -v8_181 + 4.8663025;
+        let v8_274 = Self::__fma(-(v8_261), v8_c0, v8_263 * v8_s0);
+        let v8_275 = -v8_274;
+        let v8_276 = Self::__fma(
             (-0.01842839075),
-            v8_c4,
+            v8_c0,
             Self::__fma(
                 (-0.4318),
-                v8_272,
+                v8_271,
                 Self::__fma(
                     (-0.15005),
-                    v8_131,
-                    Self::__fma(0.0203, v8_271, -v8_276 + 1.4401023),
+                    v8_130,
+                    Self::__fma(0.0203, v8_270, -v8_275 + 1.4401023),
                 ),
             ),
         );
-        let v8_279 = Self::__fma(v8_c13, v8_277, -(v8_s13) * v8_269);
-        let v8_281 = v8_c4 * v8_59;
-        let v8_282 = v8_45 * v8_s2;
-        let v8_283 = Self::__fma(0.001243584, v8_59, v8_282);
-        let v8_285 = v8_52 * v8_222;
-        let v8_287 = Self::__fma(
-            -(v8_c4),
-            v8_285,
+        let v8_278 = Self::__fma(v8_c13, v8_276, -(v8_s13) * v8_268);
+        let v8_280 = v8_c0 * v8_58;
+        let v8_281 = v8_44 * v8_s2;
+        let v8_282 = Self::__fma(0.001243584, v8_58, v8_281);
+        let v8_284 = v8_51 * v8_221;
+        let v8_286 = Self::__fma(
+            -(v8_c0),
+            v8_284,
             Self::__fma(
-                v8_283,
-                v8_s4,
+                v8_282,
+                v8_s0,
                 Self::__fma(
                     (-0.000432144),
-                    v8_20,
-                    Self::__fma((-0.001243584), v8_59, (-0.000058464) * v8_281),
+                    v8_19,
+                    Self::__fma((-0.001243584), v8_58, (-0.000058464) * v8_280),
                 ),
             ),
         );
-        let v8_291 = v8_s4 * v8_59;
-        let v8_292 = Self::__fma(
-            -(v8_s4),
-            v8_285,
+        let v8_290 = v8_s0 * v8_58;
+        let v8_291 = Self::__fma(
+            -(v8_s0),
+            v8_284,
             Self::__fma(
-                -(v8_283),
-                v8_c4,
-                Self::__fma(0.000432144, v8_11, (-0.000058464) * v8_291),
+                -(v8_282),
+                v8_c0,
+                Self::__fma(0.000432144, v8_11, (-0.000058464) * v8_290),
             ),
         );
-        let v8_294 = Self::__fma(v8_c13, v8_292, v8_287 * v8_s13);
-        let v8_296 = v8_s4 * v8_100;
-        let v8_300 = Self::__fma(v8_91 * v8_s2, v8_s2, -v8_95);
-        let v8_301 = Self::__fma(v8_c2 * v8_c2, v8_93, v8_300);
-        let v8_302 = -v8_301;
-        let v8_304 = Self::__fma(0.001243584, v8_100, v8_99);
-        let v8_306 = Self::__fma(
-            -(v8_304),
-            v8_c4,
+        let v8_293 = Self::__fma(v8_c13, v8_291, v8_286 * v8_s13);
+        let v8_295 = v8_s0 * v8_99;
+        let v8_299 = Self::__fma(v8_90 * v8_s2, v8_s2, -v8_94);
+        let v8_300 = Self::__fma(v8_c2 * v8_c2, v8_92, v8_299);
+        let v8_301 = -v8_300;
+        let v8_303 = Self::__fma(0.001243584, v8_99, v8_98);
+        let v8_305 = Self::__fma(
+            -(v8_303),
+            v8_c0,
             Self::__fma(
-                -(v8_302),
-                v8_s4,
-                Self::__fma((-0.000432144), v8_218, (-0.000058464) * v8_296),
+                -(v8_301),
+                v8_s0,
+                Self::__fma((-0.000432144), v8_217, (-0.000058464) * v8_295),
             ),
         );
-        let v8_308 = v8_c4 * v8_100;
-        let v8_312 = Self::__fma(
-            -(v8_302),
-            v8_c4,
+        let v8_307 = v8_c0 * v8_99;
+        let v8_311 = Self::__fma(
+            -(v8_301),
+            v8_c0,
             Self::__fma(
-                v8_304,
-                v8_s4,
+                v8_303,
+                v8_s0,
                 Self::__fma(
                     (-0.001243584),
-                    v8_100,
-                    Self::__fma((-0.000432144), v8_216, (-0.000058464) * v8_308),
+                    v8_99,
+                    Self::__fma((-0.000432144), v8_215, (-0.000058464) * v8_307),
                 ),
             ),
         );
-        let v8_314 = Self::__fma(v8_312, v8_s13, v8_306 * v8_c13);
-        let v8_316 = Self::__fma(
+        let v8_313 = Self::__fma(v8_311, v8_s13, v8_305 * v8_c13);
+        let v8_315 = Self::__fma(
             0.15005,
-            v8_130,
-            Self::__fma((-0.01842839075), v8_c4, Self::__fma(0.0203, v8_271, v8_275)),
+            v8_129,
+            Self::__fma((-0.01842839075), v8_c0, Self::__fma(0.0203, v8_270, v8_274)),
         );
-        let v8_318 = Self::__fma(
+        let v8_317 = Self::__fma(
             0.15005,
-            v8_125,
-            Self::__fma((-0.0203), v8_268, Self::__fma(0.01842839075, v8_s4, v8_266)),
+            v8_124,
+            Self::__fma((-0.0203), v8_267, Self::__fma(0.01842839075, v8_s0, v8_265)),
         );
-        let v8_320 = Self::__fma(v8_318, v8_s13, v8_316 * v8_c13);
-        let v8_322 = Self::__fma(v8_320, qd[2], v8_314 * qd[3]);
-        let v8_323 = Self::__fma(v8_294, qd[4], v8_322);
-        let v8_325 = v8_c0 * v8_s4;
-        let v8_326 = Self::__fma((-0.00004), v8_325, (-0.00004) * v8_308);
-        let v8_327 = v8_326 * v8_c13;
-        let v8_329 = Self::__fma(v8_c0, v8_c4, -v8_296);
-        let v8_330 = 0.00004 * v8_329;
-        let v8_332 = Self::__fma(-(v8_330), v8_s13, v8_327);
-        let v8_334 = Self::__fma((-0.000432144), v8_38, (-0.000058464) * v8_59);
-        let v8_336 = Self::__fma(0.00024216, v8_33, 0.0004);
-        let v8_337 = Self::__fma((-0.001243584), v8_c0, -v8_336);
-        let v8_338 = v8_s2 * v8_337;
-        let v8_340 = Self::__fma(0.000432144, v8_s0, -v8_338);
-        let v8_342 = Self::__fma(v8_340, v8_s4, v8_334 * v8_c4);
-        let v8_343 = Self::__fma((-0.001243584), v8_59, v8_342);
-        let v8_347 = Self::__fma(v8_340, v8_c4, -(v8_334) * v8_s4);
-        let v8_348 = v8_347 * v8_c13;
-        let v8_349 = Self::__fma(-(v8_343), v8_s13, v8_348);
-        let v8_353 = Self::__fma(
+        let v8_319 = Self::__fma(v8_317, v8_s13, v8_315 * v8_c13);
+        let v8_321 = Self::__fma(v8_319, qd[2], v8_313 * qd[3]);
+        let v8_322 = Self::__fma(v8_293, qd[4], v8_321);
+        let v8_324 = v8_c4 * v8_s0;
+        let v8_325 = Self::__fma((-0.00004), v8_324, (-0.00004) * v8_307);
+        let v8_326 = v8_325 * v8_c13;
+        let v8_328 = Self::__fma(v8_c4, v8_c0, -v8_295);
+        let v8_329 = 0.00004 * v8_328;
+        let v8_331 = Self::__fma(-(v8_329), v8_s13, v8_326);
+        let v8_333 = Self::__fma((-0.000432144), v8_6, (-0.000058464) * v8_58);
+        let v8_335 = Self::__fma(0.00024216, v8_32, 0.0004);
+        let v8_336 = Self::__fma((-0.001243584), v8_c4, -v8_335);
+        let v8_337 = v8_s2 * v8_336;
+        let v8_339 = Self::__fma(0.000432144, v8_s4, -v8_337);
+        let v8_341 = Self::__fma(v8_339, v8_s0, v8_333 * v8_c0);
+        let v8_342 = Self::__fma((-0.001243584), v8_58, v8_341);
+        let v8_346 = Self::__fma(v8_339, v8_c0, -(v8_333) * v8_s0);
+        let v8_347 = v8_346 * v8_c13;
+        let v8_348 = Self::__fma(-(v8_342), v8_s13, v8_347);
+        let v8_352 = Self::__fma(
             0.001243584,
-            v8_s0,
-            Self::__fma((-0.00034), v8_26, v8_35),
+            v8_s4,
+            Self::__fma((-0.00034), v8_25, v8_34),
         );
-        let v8_354 = v8_c2 * v8_353;
-        let v8_356 = Self::__fma(
+        let v8_353 = v8_c2 * v8_352;
+        let v8_355 = Self::__fma(
             (-0.000058464),
-            v8_100,
-            Self::__fma(0.000432144, v8_180, Self::__fma(0.00034, v8_43, v8_39 + 0.0013)),
+            v8_99,
+            Self::__fma(0.000432144, v8_179, Self::__fma(0.00034, v8_41, v8_38 + 0.0013)),
         );
-        let v8_358 = Self::__fma(v8_356, v8_c4, v8_s4 * v8_354);
-        let v8_359 = Self::__fma((-0.001243584), v8_100, v8_358);
-        let v8_363 = Self::__fma(-(v8_356), v8_s4, v8_c4 * v8_354);
-        let v8_364 = v8_363 * v8_c13;
-        let v8_365 = Self::__fma(-(v8_359), v8_s13, v8_364);
-        let v8_367 = Self::__fma((-0.15005), v8_123, -v8_264);
-        let v8_369 = Self::__fma((-0.00288), v8_100, 0.025375);
-        let v8_370 = Self::__fma(
+        let v8_357 = Self::__fma(v8_355, v8_c0, v8_s0 * v8_353);
+        let v8_358 = Self::__fma((-0.001243584), v8_99, v8_357);
+        let v8_362 = Self::__fma(-(v8_355), v8_s0, v8_c0 * v8_353);
+        let v8_363 = v8_362 * v8_c13;
+        let v8_364 = Self::__fma(-(v8_358), v8_s13, v8_363);
+        let v8_366 = Self::__fma((-0.15005), v8_122, -v8_263);
+        let v8_368 = Self::__fma((-0.00288), v8_99, 0.025375);
+        let v8_369 = Self::__fma(
             0.0203,
-            v8_182,
-            Self::__fma((-0.15005), v8_369, -v8_262),
+            v8_181,
+            Self::__fma((-0.15005), v8_368, -v8_261),
         );
-        let v8_372 = Self::__fma(v8_370, v8_s4, v8_367 * v8_c4);
-        let v8_377 = Self::__fma(v8_370, v8_c4, -(v8_367) * v8_s4);
-        let v8_378 = v8_377 * v8_c13;
-        let v8_379 = Self::__fma(-(v8_372), v8_s13, v8_378);
-        let v8_381 = Self::__fma(qd[2], v8_379, v8_365 * qd[3]);
-        let v8_382 = Self::__fma(v8_213, qd[0], v8_381);
-        let v8_383 = Self::__fma(v8_349, qd[4], v8_382);
-        let v8_384 = Self::__fma(qd[5], v8_332, v8_383);
-        let v8_385 = Self::__fma(v8_279, qd[1], Self::__fma(0.5, v8_384, 0.5 * v8_323));
-        let v8_386 = -v8_372;
-        let v8_388 = Self::__fma(v8_386, v8_s13, v8_378);
-        let v8_390 = (-0.00004) * v8_329;
-        let v8_392 = Self::__fma(v8_s13, v8_390, v8_327);
-        let v8_394 = -v8_342;
-        let v8_396 = Self::__fma(v8_394, v8_s13, v8_348);
-        let v8_400 = -v8_358;
-        let v8_402 = Self::__fma(v8_s13, v8_400, v8_364);
-        let v8_404 = Self::__fma(qd[3], v8_402, v8_174 * qd[0]);
-        let v8_405 = Self::__fma(v8_320, qd[1], v8_404);
-        let v8_406 = Self::__fma(v8_396, qd[4], v8_405);
-        let v8_407 = Self::__fma(qd[5], v8_392, v8_406);
-        let v8_408 = Self::__fma((-0.001243584), v8_100, -v8_99);
-        let v8_410 = Self::__fma(
+        let v8_371 = Self::__fma(v8_369, v8_s0, v8_366 * v8_c0);
+        let v8_376 = Self::__fma(v8_369, v8_c0, -(v8_366) * v8_s0);
+        let v8_377 = v8_376 * v8_c13;
+        let v8_378 = Self::__fma(-(v8_371), v8_s13, v8_377);
+        let v8_380 = Self::__fma(qd[2], v8_378, v8_364 * qd[3]);
+        let v8_381 = Self::__fma(v8_212, qd[0], v8_380);
+        let v8_382 = Self::__fma(v8_348, qd[4], v8_381);
+        let v8_383 = Self::__fma(qd[5], v8_331, v8_382);
+        let v8_384 = Self::__fma(v8_278, qd[1], Self::__fma(0.5, v8_383, 0.5 * v8_322));
+        let v8_385 = -v8_371;
+        let v8_387 = Self::__fma(v8_385, v8_s13, v8_377);
+        let v8_389 = (-0.00004) * v8_328;
+        let v8_391 = Self::__fma(v8_s13, v8_389, v8_326);
+        let v8_393 = -v8_341;
+        let v8_395 = Self::__fma(v8_393, v8_s13, v8_347);
+        let v8_399 = -v8_357;
+        let v8_401 = Self::__fma(v8_s13, v8_399, v8_363);
+        let v8_403 = Self::__fma(qd[3], v8_401, v8_173 * qd[0]);
+        let v8_404 = Self::__fma(v8_319, qd[1], v8_403);
+        let v8_405 = Self::__fma(v8_395, qd[4], v8_404);
+        let v8_406 = Self::__fma(qd[5], v8_391, v8_405);
+        let v8_407 = Self::__fma((-0.001243584), v8_99, -v8_98);
+        let v8_409 = Self::__fma(
             (-0.000058464),
-            v8_100,
-            Self::__fma((-0.000432144), v8_180, v8_301),
+            v8_99,
+            Self::__fma((-0.000432144), v8_179, v8_300),
         );
-        let v8_412 = Self::__fma(v8_410, v8_c4, -(v8_s4) * v8_408);
-        let v8_416 = Self::__fma(v8_408, v8_c4, v8_410 * v8_s4);
-        let v8_418 = Self::__fma(v8_c13, v8_416, v8_s13 * v8_412);
-        let v8_421 = Self::__fma(
+        let v8_411 = Self::__fma(v8_409, v8_c0, -(v8_s0) * v8_407);
+        let v8_415 = Self::__fma(v8_407, v8_c0, v8_409 * v8_s0);
+        let v8_417 = Self::__fma(v8_c13, v8_415, v8_s13 * v8_411);
+        let v8_420 = Self::__fma(
             0.000432144,
-            v8_s0,
-            Self::__fma((-0.001243584), v8_59, -v8_282),
+            v8_s4,
+            Self::__fma((-0.001243584), v8_58, -v8_281),
         );
-        let v8_424 = Self::__fma(
+        let v8_423 = Self::__fma(
             0.000432144,
-            v8_38,
-            Self::__fma((-0.000058464), v8_59, -v8_285),
+            v8_6,
+            Self::__fma((-0.000058464), v8_58, -v8_284),
         );
-        let v8_426 = Self::__fma(v8_424, v8_c4, -(v8_s4) * v8_421);
-        let v8_430 = Self::__fma(v8_424, v8_s4, v8_c4 * v8_421);
-        let v8_432 = Self::__fma(v8_430, v8_c13, v8_426 * v8_s13);
-        let v8_434 = Self::__fma(v8_432, qd[4], v8_379 * qd[1]);
-        let v8_435 = Self::__fma(qd[3], v8_418, v8_434);
-        let v8_436 = Self::__fma(v8_388, qd[2], Self::__fma(0.5, v8_435, 0.5 * v8_407));
-        let v8_437 = v8_s2 * v8_353;
-        let v8_439 = Self::__fma(0.000432144, v8_100, 0.000058464 * v8_180);
-        let v8_440 = v8_439 * v8_c4;
-        let v8_441 = Self::__fma(
-            -(v8_s4),
-            v8_437,
-            Self::__fma(0.001243584, v8_180, v8_440),
+        let v8_425 = Self::__fma(v8_423, v8_c0, -(v8_s0) * v8_420);
+        let v8_429 = Self::__fma(v8_423, v8_s0, v8_c0 * v8_420);
+        let v8_431 = Self::__fma(v8_429, v8_c13, v8_425 * v8_s13);
+        let v8_433 = Self::__fma(v8_431, qd[4], v8_378 * qd[1]);
+        let v8_434 = Self::__fma(qd[3], v8_417, v8_433);
+        let v8_435 = Self::__fma(v8_387, qd[2], Self::__fma(0.5, v8_434, 0.5 * v8_406));
+        let v8_436 = v8_s2 * v8_352;
+        let v8_438 = Self::__fma(0.000432144, v8_99, 0.000058464 * v8_179);
+        let v8_439 = v8_438 * v8_c0;
+        let v8_440 = Self::__fma(
+            -(v8_s0),
+            v8_436,
+            Self::__fma(0.001243584, v8_179, v8_439),
         );
-        let v8_443 = v8_439 * v8_s4;
-        let v8_445 = Self::__fma(-(v8_c4), v8_437, -v8_443);
-        let v8_447 = Self::__fma(v8_445, v8_s13, v8_c13 * v8_441);
-        let v8_450 = v8_c13 * v8_218;
-        let v8_451 = v8_s13 * v8_216;
-        let v8_452 = Self::__fma(0.00004, v8_451, 0.00004 * v8_450);
-        let v8_455 = Self::__fma((-0.000058464), v8_38, 0.000432144 * v8_59);
-        let v8_458 = Self::__fma(-(v8_337), v8_18, -(v8_455) * v8_s4);
+        let v8_442 = v8_438 * v8_s0;
+        let v8_444 = Self::__fma(-(v8_c0), v8_436, -v8_442);
+        let v8_446 = Self::__fma(v8_444, v8_s13, v8_c13 * v8_440);
+        let v8_449 = v8_c13 * v8_217;
+        let v8_450 = v8_s13 * v8_215;
+        let v8_451 = Self::__fma(0.00004, v8_450, 0.00004 * v8_449);
+        let v8_454 = Self::__fma((-0.000058464), v8_6, 0.000432144 * v8_58);
+        let v8_456 = v8_c2 * v8_336;
+        let v8_458 = Self::__fma(-(v8_c0), v8_456, -(v8_454) * v8_s0);
         let v8_462 = Self::__fma(
-            v8_455,
-            v8_c4,
-            Self::__fma(-(v8_337), v8_6, (-0.001243584) * v8_38),
+            v8_454,
+            v8_c0,
+            Self::__fma(-(v8_s0), v8_456, (-0.001243584) * v8_6),
         );
         let v8_464 = Self::__fma(v8_462, v8_c13, v8_458 * v8_s13);
-        let v8_467 = Self::__fma(v8_258, qd[0], v8_464 * qd[4]);
-        let v8_468 = Self::__fma(v8_314, qd[1], v8_467);
-        let v8_469 = Self::__fma(qd[5], v8_452, v8_468);
-        let v8_470 = Self::__fma(v8_418, qd[2], v8_469);
+        let v8_467 = Self::__fma(v8_257, qd[0], v8_464 * qd[4]);
+        let v8_468 = Self::__fma(v8_313, qd[1], v8_467);
+        let v8_469 = Self::__fma(qd[5], v8_451, v8_468);
+        let v8_470 = Self::__fma(v8_417, qd[2], v8_469);
         let v8_471 = Self::__fma(
-            0.00034,
-            v8_44,
-            Self::__fma(0.001243584, v8_c0, -v8_41),
+            (-0.00034),
+            v8_43,
+            Self::__fma(0.001243584, v8_c4, -v8_40),
         );
-        let v8_473 = Self::__fma(
+        let v8_472 = v8_c2 * v8_471;
+        let v8_474 = Self::__fma(
             2.0,
-            v8_35,
+            v8_34,
             Self::__fma(
                 (-0.000058464),
-                v8_38,
-                Self::__fma((-0.00068), v8_26, 0.000432144 * v8_59),
+                v8_6,
+                Self::__fma((-0.00068), v8_25, 0.000432144 * v8_58),
             ),
         );
-        let v8_475 = Self::__fma(
-            v8_473,
-            v8_c4,
-            Self::__fma(v8_471, v8_6, (-0.001243584) * v8_38),
+        let v8_476 = Self::__fma(
+            v8_474,
+            v8_c0,
+            Self::__fma(v8_s0, v8_472, (-0.001243584) * v8_6),
         );
-        let v8_479 = Self::__fma(-(v8_473), v8_s4, v8_471 * v8_18);
-        let v8_481 = Self::__fma(v8_479, v8_s13, v8_475 * v8_c13);
-        let v8_485 = Self::__fma(v8_402, qd[2], v8_365 * qd[1]);
-        let v8_486 = Self::__fma(qd[4], v8_481, v8_485);
-        let v8_487 = Self::__fma(qd[3], v8_447, Self::__fma(0.5, v8_486, 0.5 * v8_470));
-        let v8_488 = Self::__fma((-0.001243584), v8_180, 0.000432144 * v8_c0);
-        let v8_490 = Self::__fma(
-            v8_488,
-            v8_s4,
-            Self::__fma(0.001243584, v8_180, v8_440),
+        let v8_480 = Self::__fma(-(v8_474), v8_s0, v8_c0 * v8_472);
+        let v8_482 = Self::__fma(v8_480, v8_s13, v8_476 * v8_c13);
+        let v8_486 = Self::__fma(v8_401, qd[2], v8_364 * qd[1]);
+        let v8_487 = Self::__fma(qd[4], v8_482, v8_486);
+        let v8_488 = Self::__fma(qd[3], v8_446, Self::__fma(0.5, v8_487, 0.5 * v8_470));
+        let v8_489 = Self::__fma((-0.001243584), v8_179, 0.000432144 * v8_c4);
+        let v8_491 = Self::__fma(
+            v8_489,
+            v8_s0,
+            Self::__fma(0.001243584, v8_179, v8_439),
         );
-        let v8_493 = Self::__fma(v8_488, v8_c4, -v8_443);
-        let v8_495 = Self::__fma(v8_493, v8_s13, v8_c13 * v8_490);
-        let v8_498 = (-0.00004) * v8_11;
-        let v8_500 = 0.00004 * v8_20;
-        let v8_502 = Self::__fma(v8_s13, v8_500, v8_498 * v8_c13);
-        let v8_507 = Self::__fma(v8_87, qd[0], qd[3] * v8_481);
-        let v8_508 = Self::__fma(v8_432, qd[2], v8_507);
-        let v8_509 = Self::__fma(v8_502, qd[5], v8_508);
-        let v8_510 = Self::__fma(v8_294, qd[1], v8_509);
-        let v8_514 = Self::__fma(v8_396, qd[2], qd[3] * v8_464);
-        let v8_515 = Self::__fma(v8_349, qd[1], v8_514);
-        let v8_516 = Self::__fma(qd[4], v8_495, Self::__fma(0.5, v8_515, 0.5 * v8_510));
-        let v8_517 = qd[2] * v8_392;
-        let v8_518 = v8_502 * qd[4];
-        let v8_519 = v8_332 * qd[1];
-        let v8_520 = qd[3] * v8_452;
-        let v8_521 = Self::__fma(
+        let v8_494 = Self::__fma(v8_489, v8_c0, -v8_442);
+        let v8_496 = Self::__fma(v8_494, v8_s13, v8_c13 * v8_491);
+        let v8_499 = (-0.00004) * v8_11;
+        let v8_501 = 0.00004 * v8_19;
+        let v8_503 = Self::__fma(v8_s13, v8_501, v8_499 * v8_c13);
+        let v8_508 = Self::__fma(v8_86, qd[0], qd[3] * v8_482);
+        let v8_509 = Self::__fma(v8_431, qd[2], v8_508);
+        let v8_510 = Self::__fma(v8_503, qd[5], v8_509);
+        let v8_511 = Self::__fma(v8_293, qd[1], v8_510);
+        let v8_515 = Self::__fma(v8_395, qd[2], qd[3] * v8_464);
+        let v8_516 = Self::__fma(v8_348, qd[1], v8_515);
+        let v8_517 = Self::__fma(qd[4], v8_496, Self::__fma(0.5, v8_516, 0.5 * v8_511));
+        let v8_518 = qd[2] * v8_391;
+        let v8_519 = v8_503 * qd[4];
+        let v8_520 = v8_331 * qd[1];
+        let v8_521 = qd[3] * v8_451;
+        let v8_522 = Self::__fma(
             0.5,
-            v8_520,
-            Self::__fma(0.5, v8_519, Self::__fma(0.5, v8_518, 0.5 * v8_517)),
+            v8_521,
+            Self::__fma(0.5, v8_520, Self::__fma(0.5, v8_519, 0.5 * v8_518)),
         );
-        let v8_522 = Self::__fma((-0.5), v8_384, 0.5 * v8_323);
-        let v8_523 = Self::__fma(
+        let v8_523 = Self::__fma((-0.5), v8_383, 0.5 * v8_322);
+        let v8_524 = Self::__fma(
             (-0.8636),
-            v8_125,
+            v8_124,
             Self::__fma(
                 (-0.106063034),
-                v8_s4,
-                Self::__fma(0.0406, v8_162, 0.0406 * v8_127),
+                v8_s0,
+                Self::__fma(0.0406, v8_161, 0.0406 * v8_126),
             ),
         );
-        let v8_524 = qd[2] * v8_523;
-        let v8_525 = Self::__fma(
+        let v8_525 = qd[2] * v8_524;
+        let v8_526 = Self::__fma(
             (-2.0),
-            v8_225,
+            v8_224,
             Self::__fma(
                 0.000116928,
-                v8_252,
-                Self::__fma(0.000116928, v8_237, 0.002487168 * v8_216),
+                v8_251,
+                Self::__fma(0.000116928, v8_237, 0.002487168 * v8_215),
             ),
         );
-        let v8_526 = qd[3] * v8_525;
-        let v8_527 = v8_52 * v8_s2 * v8_s2;
-        let v8_528 = Self::__fma(
+        let v8_527 = qd[3] * v8_526;
+        let v8_528 = v8_51 * v8_s2 * v8_s2;
+        let v8_529 = Self::__fma(
             0.002487168,
-            v8_20,
+            v8_19,
             Self::__fma(
                 (-0.002487168),
-                v8_s0,
-                Self::__fma(0.0406, v8_77, Self::__fma(0.0406, v8_25, v8_527)),
+                v8_s4,
+                Self::__fma(0.0406, v8_76, Self::__fma(0.0406, v8_24, v8_528)),
             ),
         );
-        let v8_529 = v8_528 * qd[4];
-        let v8_530 = Self::__fma(0.5, v8_529, Self::__fma(0.5, v8_526, 0.5 * v8_524));
-        let v8_531 = v8_369 * v8_s4;
-        let v8_532 = Self::__fma((-0.4318), v8_124, (-0.4318) * v8_531);
-        let v8_534 = qd[3] * v8_216;
-        let v8_535 = 0.001243584 * v8_20;
-        let v8_540 = Self::__fma(-(qd[0]), v8_379, v8_320 * qd[0]);
-        let v8_541 = Self::__fma(v8_523, qd[1], v8_540);
-        let v8_542 = Self::__fma(v8_535, qd[4], v8_541);
-        let v8_543 = Self::__fma(
+        let v8_530 = v8_529 * qd[4];
+        let v8_531 = Self::__fma(0.5, v8_530, Self::__fma(0.5, v8_527, 0.5 * v8_525));
+        let v8_532 = v8_368 * v8_s0;
+        let v8_533 = Self::__fma((-0.4318), v8_123, (-0.4318) * v8_532);
+        let v8_535 = qd[3] * v8_215;
+        let v8_536 = 0.001243584 * v8_19;
+        let v8_541 = Self::__fma(-(qd[0]), v8_378, v8_319 * qd[0]);
+        let v8_542 = Self::__fma(v8_524, qd[1], v8_541);
+        let v8_543 = Self::__fma(v8_536, qd[4], v8_542);
+        let v8_544 = Self::__fma(
             (-2.0),
-            v8_225,
-            Self::__fma(0.000116928, v8_180, 0.001243584 * v8_216),
+            v8_224,
+            Self::__fma(0.000116928, v8_179, 0.001243584 * v8_215),
         );
-        let v8_545 = Self::__fma(
+        let v8_546 = Self::__fma(
             0.001243584,
-            v8_20,
-            Self::__fma(
-                (-0.000116928),
-                v8_38,
-                Self::__fma((-0.002487168), v8_s0, v8_527),
-            ),
+            v8_19,
+            Self::__fma((-0.000116928), v8_6, Self::__fma((-0.002487168), v8_s4, v8_528)),
         );
-        let v8_547 = Self::__fma(v8_545, qd[4], v8_543 * qd[3]);
-        let v8_548 = Self::__fma(
-            v8_532,
+        let v8_548 = Self::__fma(v8_546, qd[4], v8_544 * qd[3]);
+        let v8_549 = Self::__fma(
+            v8_533,
             qd[2],
-            Self::__fma(0.5, v8_547, Self::__fma(0.5, v8_542, 0.000621792 * v8_534)),
+            Self::__fma(0.5, v8_548, Self::__fma(0.5, v8_543, 0.000621792 * v8_535)),
         );
-        let v8_550 = Self::__fma(0.001243584, v8_296, -v8_354);
-        let v8_552 = qd[5] * v8_100;
-        let v8_553 = qd[2] * v8_216;
-        let v8_554 = v8_s2 * v8_471;
-        let v8_556 = Self::__fma(0.001243584, v8_291, -v8_554);
-        let v8_557 = v8_556 * qd[4];
-        let v8_562 = Self::__fma(0.001243584, v8_291, v8_338);
-        let v8_564 = Self::__fma(v8_562, qd[4], v8_543 * qd[2]);
-        let v8_565 = Self::__fma(v8_365, qd[0], -v8_564);
-        let v8_566 = Self::__fma(v8_314, qd[0], -v8_565);
-        let v8_567 = Self::__fma(v8_525, qd[1], v8_566);
-        let v8_568 = Self::__fma(
+        let v8_551 = Self::__fma(0.001243584, v8_295, -v8_353);
+        let v8_553 = qd[5] * v8_99;
+        let v8_554 = qd[2] * v8_215;
+        let v8_555 = v8_s2 * v8_471;
+        let v8_557 = Self::__fma(0.001243584, v8_290, -v8_555);
+        let v8_558 = v8_557 * qd[4];
+        let v8_563 = Self::__fma(0.001243584, v8_290, v8_337);
+        let v8_565 = Self::__fma(v8_563, qd[4], v8_544 * qd[2]);
+        let v8_566 = Self::__fma(v8_364, qd[0], -v8_565);
+        let v8_567 = Self::__fma(v8_313, qd[0], -v8_566);
+        let v8_568 = Self::__fma(v8_526, qd[1], v8_567);
+        let v8_569 = Self::__fma(
             qd[3],
-            v8_550,
+            v8_551,
             Self::__fma(
                 0.5,
-                v8_567,
+                v8_568,
                 Self::__fma(
                     0.5,
-                    v8_557,
-                    Self::__fma(0.000621792, v8_553, 0.00002 * v8_552),
+                    v8_558,
+                    Self::__fma(0.000621792, v8_554, 0.00002 * v8_553),
                 ),
             ),
         );
-        let v8_569 = Self::__fma(
+        let v8_570 = Self::__fma(
             (-0.001243584),
-            v8_329,
-            Self::__fma((-0.001243584), v8_100, (-0.000058464) * v8_c0),
+            v8_328,
+            Self::__fma((-0.001243584), v8_99, (-0.000058464) * v8_c4),
         );
-        let v8_571 = qd[5] * v8_59;
-        let v8_574 = Self::__fma(qd[3], v8_562, v8_535 * qd[2]);
-        let v8_580 = Self::__fma(v8_528, qd[1], v8_556 * qd[3]);
-        let v8_581 = Self::__fma(v8_545, qd[2], v8_580);
-        let v8_582 = Self::__fma(v8_349, qd[0], -v8_581);
-        let v8_583 = Self::__fma(qd[0], v8_294, -v8_582);
-        let v8_584 = Self::__fma(
-            v8_569,
+        let v8_572 = qd[5] * v8_58;
+        let v8_575 = Self::__fma(qd[3], v8_563, v8_536 * qd[2]);
+        let v8_581 = Self::__fma(v8_529, qd[1], v8_557 * qd[3]);
+        let v8_582 = Self::__fma(v8_546, qd[2], v8_581);
+        let v8_583 = Self::__fma(v8_348, qd[0], -v8_582);
+        let v8_584 = Self::__fma(qd[0], v8_293, -v8_583);
+        let v8_585 = Self::__fma(
+            v8_570,
             qd[4],
-            Self::__fma(0.5, v8_583, Self::__fma(0.5, v8_574, 0.00002 * v8_571)),
+            Self::__fma(0.5, v8_584, Self::__fma(0.5, v8_575, 0.00002 * v8_572)),
         );
-        let v8_585 = v8_332 * qd[0];
-        let v8_588 = Self::__fma(qd[3], v8_100, qd[4] * v8_59);
-        let v8_589 = Self::__fma(0.00002, v8_588, (-0.5) * v8_585);
-        let v8_590 = Self::__fma(0.5, v8_435, (-0.5) * v8_407);
-        let v8_591 = Self::__fma(
+        let v8_586 = v8_331 * qd[0];
+        let v8_589 = Self::__fma(qd[3], v8_99, qd[4] * v8_58);
+        let v8_590 = Self::__fma(0.00002, v8_589, (-0.5) * v8_586);
+        let v8_591 = Self::__fma(0.5, v8_434, (-0.5) * v8_406);
+        let v8_592 = Self::__fma(
             0.5,
-            v8_547,
-            Self::__fma((-0.5), v8_542, (-0.000621792) * v8_534),
+            v8_548,
+            Self::__fma((-0.5), v8_543, (-0.000621792) * v8_535),
         );
-        let v8_592 = Self::__fma((-2.0), v8_225, 0.000116928 * v8_180);
-        let v8_593 = qd[3] * v8_592;
-        let v8_594 = Self::__fma(
+        let v8_593 = Self::__fma((-2.0), v8_224, 0.000116928 * v8_179);
+        let v8_594 = qd[3] * v8_593;
+        let v8_595 = Self::__fma(
             (-0.000116928),
-            v8_38,
-            Self::__fma((-0.002487168), v8_s0, v8_527),
+            v8_6,
+            Self::__fma((-0.002487168), v8_s4, v8_528),
         );
-        let v8_595 = v8_594 * qd[4];
-        let v8_596 = Self::__fma(0.5, v8_595, 0.5 * v8_593);
-        let v8_597 = qd[4] * v8_554;
-        let v8_599 = qd[1] * v8_216;
-        let v8_605 = Self::__fma(-(v8_402), qd[0], qd[4] * v8_338);
-        let v8_606 = Self::__fma(v8_543, qd[1], v8_605);
-        let v8_607 = Self::__fma(v8_418, qd[0], v8_606);
-        let v8_608 = Self::__fma(v8_592, qd[2], v8_607);
-        let v8_609 = Self::__fma(
+        let v8_596 = v8_595 * qd[4];
+        let v8_597 = Self::__fma(0.5, v8_596, 0.5 * v8_594);
+        let v8_598 = qd[4] * v8_555;
+        let v8_600 = qd[1] * v8_215;
+        let v8_606 = Self::__fma(-(v8_401), qd[0], qd[4] * v8_337);
+        let v8_607 = Self::__fma(v8_544, qd[1], v8_606);
+        let v8_608 = Self::__fma(v8_417, qd[0], v8_607);
+        let v8_609 = Self::__fma(v8_593, qd[2], v8_608);
+        let v8_610 = Self::__fma(
             -(qd[3]),
-            v8_354,
+            v8_353,
             Self::__fma(
                 0.5,
-                v8_608,
+                v8_609,
                 Self::__fma(
                     (-0.000621792),
-                    v8_599,
-                    Self::__fma(0.00002, v8_552, (-0.5) * v8_597),
+                    v8_600,
+                    Self::__fma(0.00002, v8_553, (-0.5) * v8_598),
                 ),
             ),
         );
-        let v8_610 = qd[3] * v8_338;
-        let v8_611 = Self::__fma((-0.001243584), v8_100, (-0.000058464) * v8_c0);
-        let v8_619 = Self::__fma(qd[2], v8_594, v8_545 * qd[1]);
-        let v8_620 = Self::__fma(qd[3], v8_554, -v8_619);
-        let v8_621 = Self::__fma(v8_535, qd[1], v8_620);
-        let v8_622 = Self::__fma(v8_432, qd[0], -v8_621);
-        let v8_623 = Self::__fma(v8_396, qd[0], -v8_622);
-        let v8_624 = Self::__fma(
-            v8_611,
+        let v8_611 = qd[3] * v8_337;
+        let v8_612 = Self::__fma((-0.001243584), v8_99, (-0.000058464) * v8_c4);
+        let v8_620 = Self::__fma(qd[2], v8_595, v8_546 * qd[1]);
+        let v8_621 = Self::__fma(qd[3], v8_555, -v8_620);
+        let v8_622 = Self::__fma(v8_536, qd[1], v8_621);
+        let v8_623 = Self::__fma(v8_431, qd[0], -v8_622);
+        let v8_624 = Self::__fma(v8_395, qd[0], -v8_623);
+        let v8_625 = Self::__fma(
+            v8_612,
             qd[4],
-            Self::__fma((-0.5), v8_623, Self::__fma(0.00002, v8_571, 0.5 * v8_610)),
+            Self::__fma((-0.5), v8_624, Self::__fma(0.00002, v8_572, 0.5 * v8_611)),
         );
-        let v8_625 = qd[0] * v8_392;
-        let v8_626 = Self::__fma(0.00002, v8_588, (-0.5) * v8_625);
-        let v8_627 = Self::__fma(0.5, v8_486, (-0.5) * v8_470);
-        let v8_628 = Self::__fma(
-            (-0.5),
-            v8_567,
-            Self::__fma(
-                0.5,
-                v8_557,
-                Self::__fma(0.000621792, v8_553, (-0.00002) * v8_552),
-            ),
-        );
+        let v8_626 = qd[0] * v8_391;
+        let v8_627 = Self::__fma(0.00002, v8_589, (-0.5) * v8_626);
+        let v8_628 = Self::__fma(0.5, v8_487, (-0.5) * v8_470);
         let v8_629 = Self::__fma(
             (-0.5),
-            v8_608,
+            v8_568,
             Self::__fma(
-                0.000621792,
-                v8_599,
-                Self::__fma((-0.00002), v8_552, (-0.5) * v8_597),
+                0.5,
+                v8_558,
+                Self::__fma(0.000621792, v8_554, (-0.00002) * v8_553),
             ),
         );
-        let v8_630 = 0.5 * v8_36 * qd[4];
-        let v8_631 = qd[5] * v8_s0;
-        let v8_639 = Self::__fma(qd[3], v8_36, qd[0] * v8_481);
-        let v8_640 = Self::__fma(qd[2], v8_338, -v8_639);
-        let v8_641 = Self::__fma(v8_562, qd[1], v8_640);
-        let v8_642 = Self::__fma(qd[2], v8_554, v8_641);
-        let v8_643 = Self::__fma(v8_556, qd[1], -v8_642);
-        let v8_644 = Self::__fma(v8_464, qd[0], -v8_643);
-        let v8_645 = Self::__fma((-0.5), v8_644, (-0.00002) * v8_631);
-        let v8_646 = v8_s0 * qd[4];
-        let v8_647 = qd[0] * v8_452;
-        let v8_650 = Self::__fma(qd[1], v8_100, qd[2] * v8_100);
-        let v8_651 = Self::__fma(
-            (-0.00002),
-            v8_650,
-            Self::__fma((-0.5), v8_647, (-0.00002) * v8_646),
-        );
-        let v8_652 = Self::__fma(0.5, v8_515, (-0.5) * v8_510);
-        let v8_653 = Self::__fma(
+        let v8_630 = Self::__fma(
             (-0.5),
-            v8_583,
-            Self::__fma(0.5, v8_574, (-0.00002) * v8_571),
+            v8_609,
+            Self::__fma(
+                0.000621792,
+                v8_600,
+                Self::__fma((-0.00002), v8_553, (-0.5) * v8_598),
+            ),
         );
+        let v8_631 = 0.5 * v8_35 * qd[4];
+        let v8_632 = qd[5] * v8_s4;
+        let v8_640 = Self::__fma(qd[3], v8_35, qd[0] * v8_482);
+        let v8_641 = Self::__fma(qd[2], v8_337, -v8_640);
+        let v8_642 = Self::__fma(v8_563, qd[1], v8_641);
+        let v8_643 = Self::__fma(qd[2], v8_555, v8_642);
+        let v8_644 = Self::__fma(v8_557, qd[1], -v8_643);
+        let v8_645 = Self::__fma(v8_464, qd[0], -v8_644);
+        let v8_646 = Self::__fma((-0.5), v8_645, (-0.00002) * v8_632);
+        let v8_647 = v8_s4 * qd[4];
+        let v8_648 = qd[0] * v8_451;
+        let v8_651 = Self::__fma(qd[1], v8_99, qd[2] * v8_99);
+        let v8_652 = Self::__fma(
+            (-0.00002),
+            v8_651,
+            Self::__fma((-0.5), v8_648, (-0.00002) * v8_647),
+        );
+        let v8_653 = Self::__fma(0.5, v8_516, (-0.5) * v8_511);
         let v8_654 = Self::__fma(
+            (-0.5),
+            v8_584,
+            Self::__fma(0.5, v8_575, (-0.00002) * v8_572),
+        );
+        let v8_655 = Self::__fma(
             0.5,
-            v8_623,
-            Self::__fma((-0.00002), v8_571, 0.5 * v8_610),
+            v8_624,
+            Self::__fma((-0.00002), v8_572, 0.5 * v8_611),
         );
-        let v8_655 = Self::__fma(0.5, v8_644, 0.00002 * v8_631);
-        let v8_657 = v8_502 * qd[0];
-        let v8_661 = Self::__fma(qd[1], v8_59, qd[2] * v8_59);
-        let v8_662 = Self::__fma(qd[3], v8_s0, -v8_661);
-        let v8_663 = Self::__fma(0.00002, v8_662, (-0.5) * v8_657);
-        let v8_664 = Self::__fma(0.00002, v8_588, 0.5 * v8_585);
-        let v8_665 = Self::__fma(0.00002, v8_588, 0.5 * v8_625);
-        let v8_666 = Self::__fma(
+        let v8_656 = Self::__fma(0.5, v8_645, 0.00002 * v8_632);
+        let v8_658 = v8_503 * qd[0];
+        let v8_662 = Self::__fma(qd[1], v8_58, qd[2] * v8_58);
+        let v8_663 = Self::__fma(qd[3], v8_s4, -v8_662);
+        let v8_664 = Self::__fma(0.00002, v8_663, (-0.5) * v8_658);
+        let v8_665 = Self::__fma(0.00002, v8_589, 0.5 * v8_586);
+        let v8_666 = Self::__fma(0.00002, v8_589, 0.5 * v8_626);
+        let v8_667 = Self::__fma(
             0.00002,
-            v8_650,
-            Self::__fma(0.5, v8_647, (-0.00002) * v8_646),
+            v8_651,
+            Self::__fma(0.5, v8_648, (-0.00002) * v8_647),
         );
-        let v8_667 = Self::__fma((-0.00002), v8_662, 0.5 * v8_657);
+        let v8_668 = Self::__fma((-0.00002), v8_663, 0.5 * v8_658);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v8_261;
-            m[(0, 1)] = v8_385;
-            m[(0, 2)] = v8_436;
-            m[(0, 3)] = v8_487;
-            m[(0, 4)] = v8_516;
-            m[(0, 5)] = v8_521;
-            m[(1, 0)] = v8_522;
-            m[(1, 1)] = v8_530;
-            m[(1, 2)] = v8_548;
-            m[(1, 3)] = v8_568;
-            m[(1, 4)] = v8_584;
-            m[(1, 5)] = v8_589;
-            m[(2, 0)] = v8_590;
-            m[(2, 1)] = v8_591;
-            m[(2, 2)] = v8_596;
-            m[(2, 3)] = v8_609;
-            m[(2, 4)] = v8_624;
-            m[(2, 5)] = v8_626;
-            m[(3, 0)] = v8_627;
-            m[(3, 1)] = v8_628;
-            m[(3, 2)] = v8_629;
-            m[(3, 3)] = v8_630;
-            m[(3, 4)] = v8_645;
-            m[(3, 5)] = v8_651;
-            m[(4, 0)] = v8_652;
-            m[(4, 1)] = v8_653;
-            m[(4, 2)] = v8_654;
-            m[(4, 3)] = v8_655;
-            m[(4, 5)] = v8_663;
-            m[(5, 0)] = v8_521;
-            m[(5, 1)] = v8_664;
-            m[(5, 2)] = v8_665;
-            m[(5, 3)] = v8_666;
-            m[(5, 4)] = v8_667;
+            m[(0, 0)] = v8_260;
+            m[(0, 1)] = v8_384;
+            m[(0, 2)] = v8_435;
+            m[(0, 3)] = v8_488;
+            m[(0, 4)] = v8_517;
+            m[(0, 5)] = v8_522;
+            m[(1, 0)] = v8_523;
+            m[(1, 1)] = v8_531;
+            m[(1, 2)] = v8_549;
+            m[(1, 3)] = v8_569;
+            m[(1, 4)] = v8_585;
+            m[(1, 5)] = v8_590;
+            m[(2, 0)] = v8_591;
+            m[(2, 1)] = v8_592;
+            m[(2, 2)] = v8_597;
+            m[(2, 3)] = v8_610;
+            m[(2, 4)] = v8_625;
+            m[(2, 5)] = v8_627;
+            m[(3, 0)] = v8_628;
+            m[(3, 1)] = v8_629;
+            m[(3, 2)] = v8_630;
+            m[(3, 3)] = v8_631;
+            m[(3, 4)] = v8_646;
+            m[(3, 5)] = v8_652;
+            m[(4, 0)] = v8_653;
+            m[(4, 1)] = v8_654;
+            m[(4, 2)] = v8_655;
+            m[(4, 3)] = v8_656;
+            m[(4, 5)] = v8_664;
+            m[(5, 0)] = v8_522;
+            m[(5, 1)] = v8_665;
+            m[(5, 2)] = v8_666;
+            m[(5, 3)] = v8_667;
+            m[(5, 4)] = v8_668;
             m
         }
     }
@@ -4385,7 +4315,7 @@ impl Puma560 {
         let v9_627 = v9_s48 * v9_626;
         let v9_629 = v9_624 * v9_175;
         let v9_630 = Self::__fma(0.00004, v9_176, 0.00004 * v9_629);
-        let v9_632 = v9_c48 * v9_c46;
+        let v9_632 = v9_c46 * v9_c48;
         let v9_634 = Self::__fma(v9_626, v9_632, -(v9_630) * v9_s46);
         let v9_636 = Self::__fma(v9_c13, v9_634, -(v9_s13) * v9_627);
         let v9_640 = Self::__fma(v9_c13, v9_627, v9_s13 * v9_634);
@@ -4393,18 +4323,19 @@ impl Puma560 {
         let v9_645 = Self::__fma(-(v9_s3), v9_s13, v9_c3 * v9_c13);
         let v9_648 = 0.0047376 * v9_645;
         let v9_650 = v9_s3 * qd[1];
-        let v9_654 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
-        let v9_655 = 0.0068208 * v9_654;
-        let v9_657 = v9_645 * v9_37;
-        let v9_659 = v9_c46 * v9_654;
-        let v9_662 = v9_c3 * qd[1];
-        let v9_665 = Self::__fma(-(v9_s13), v9_650, v9_c13 * v9_662);
+        let v9_653 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
+        let v9_654 = 0.0068208 * v9_653;
+        let v9_656 = v9_645 * v9_37;
+        let v9_658 = v9_c46 * v9_653;
+        let v9_661 = v9_c13 * qd[1];
+        let v9_663 = v9_s13 * qd[1];
+        let v9_665 = Self::__fma(-(v9_s3), v9_663, v9_c3 * v9_661);
         let v9_666 = Self::__fma(qd[2], v9_645, v9_665);
-        let v9_669 = Self::__fma(v9_666, v9_s46, qd[3] * v9_659);
-        let v9_672 = Self::__fma(v9_c48, v9_659, v9_s48 * v9_645);
-        let v9_676 = Self::__fma(v9_c48, v9_645, -(v9_s48) * v9_659);
+        let v9_669 = Self::__fma(v9_666, v9_s46, qd[3] * v9_658);
+        let v9_672 = Self::__fma(v9_c48, v9_658, v9_s48 * v9_645);
+        let v9_676 = Self::__fma(v9_c48, v9_645, -(v9_s48) * v9_658);
         let v9_678 = Self::__fma(v9_676, v9_90, v9_60 * v9_672);
-        let v9_679 = v9_s46 * v9_654;
+        let v9_679 = v9_s46 * v9_653;
         let v9_680 = v9_83 * v9_679;
         let v9_681 = v9_90 * v9_672;
         let v9_682 = Self::__fma((-0.00576), v9_681, (-0.00576) * v9_680);
@@ -4415,14 +4346,14 @@ impl Puma560 {
         let v9_697 = Self::__fma(-(v9_676), v9_357, v9_676 * v9_360);
         let v9_698 = Self::__fma(v9_693, v9_154, -v9_697);
         let v9_699 = Self::__fma(v9_689, v9_175, -v9_698);
-        let v9_703 = Self::__fma(v9_c13, v9_650, v9_s13 * v9_662);
-        let v9_704 = Self::__fma(v9_654, qd[2], v9_703);
-        let v9_705 = (-0.15005) * v9_654;
-        let v9_708 = Self::__fma(v9_654, v9_134, v9_19 * v9_705);
+        let v9_703 = Self::__fma(v9_s3, v9_661, v9_c3 * v9_663);
+        let v9_704 = Self::__fma(v9_653, qd[2], v9_703);
+        let v9_705 = (-0.15005) * v9_653;
+        let v9_708 = Self::__fma(v9_653, v9_134, v9_19 * v9_705);
         let v9_709 = Self::__fma(
             0.0203,
             v9_704,
-            Self::__fma((-0.3001), v9_657, Self::__fma(0.8636, v9_650, v9_708)),
+            Self::__fma((-0.3001), v9_656, Self::__fma(0.8636, v9_650, v9_708)),
         );
         let v9_711 = v9_32 * v9_705;
         let v9_712 = v9_s3 * v9_6;
@@ -4431,9 +4362,9 @@ impl Puma560 {
         let v9_717 = Self::__fma(
             0.8636,
             v9_716,
-            Self::__fma((-0.15005), v9_704, Self::__fma((-0.0406), v9_657, -v9_711)),
+            Self::__fma((-0.15005), v9_704, Self::__fma((-0.0406), v9_656, -v9_711)),
         );
-        let v9_721 = Self::__fma(v9_56, v9_645, v9_51 * v9_659);
+        let v9_721 = Self::__fma(v9_56, v9_645, v9_51 * v9_658);
         let v9_722 = Self::__fma(
             v9_717,
             v9_c46,
@@ -4443,9 +4374,9 @@ impl Puma560 {
                 Self::__fma(0.4318, v9_721, (-0.4318) * v9_669),
             ),
         );
-        let v9_724 = v9_56 * v9_659;
+        let v9_724 = v9_56 * v9_658;
         let v9_725 = v9_73 * v9_679;
-        let v9_728 = Self::__fma(v9_19, v9_645, v9_654 * v9_37);
+        let v9_728 = Self::__fma(v9_19, v9_645, v9_653 * v9_37);
         let v9_731 = Self::__fma(v9_s13, v9_714, v9_c13 * v9_712);
         let v9_732 = v9_32 * v9_645;
         let v9_733 = v9_732 - v9_666;
@@ -4548,8 +4479,8 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_775 = Self::__fma(0.025375, v9_645, (-0.89133) * v9_654);
-        let v9_780 = Self::__fma(v9_c48, v9_682, v9_654 * v9_126);
+        let v9_775 = Self::__fma(0.025375, v9_645, (-0.89133) * v9_653);
+        let v9_780 = Self::__fma(v9_c48, v9_682, v9_653 * v9_126);
         let v9_781 = Self::__fma(v9_684, v9_s48, v9_780);
         let v9_782 = Self::__fma(v9_19, v9_775, v9_781);
         let v9_783 = Self::__fma(
@@ -4560,7 +4491,7 @@ impl Puma560 {
                 v9_s46,
                 Self::__fma(
                     -(v9_32),
-                    v9_655,
+                    v9_654,
                     Self::__fma(
                         -(v9_648),
                         v9_37,
@@ -4579,7 +4510,7 @@ impl Puma560 {
                                         Self::__fma(
                                             0.011273199,
                                             v9_704,
-                                            Self::__fma((-0.267488133), v9_657, 0.769752588 * v9_650),
+                                            Self::__fma((-0.267488133), v9_656, 0.769752588 * v9_650),
                                         ),
                                     ),
                                 ),
@@ -4589,12 +4520,13 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_786 = v9_32 * v9_654;
-        let v9_789 = Self::__fma(0.0068208, v9_645, 0.3261500705 * v9_654);
+        let v9_785 = v9_c3 * qd[1];
+        let v9_786 = v9_32 * v9_653;
+        let v9_789 = Self::__fma(0.0068208, v9_645, 0.3261500705 * v9_653);
         let v9_791 = -v9_686;
         let v9_793 = (-0.00288) * v9_772;
         let v9_795 = Self::__fma(v9_c46, v9_793, v9_791 * v9_s46);
-        let v9_798 = Self::__fma(-(v9_73), v9_659, v9_56 * v9_679);
+        let v9_798 = Self::__fma(-(v9_73), v9_658, v9_56 * v9_679);
         let v9_803 = Self::__fma(v9_126, v9_645, v9_775 * v9_37);
         let v9_804 = Self::__fma(v9_791, v9_c46, -v9_803);
         let v9_805 = Self::__fma(v9_793, v9_s46, -v9_804);
@@ -4603,7 +4535,7 @@ impl Puma560 {
             v9_32,
             v9_789,
             Self::__fma(
-                v9_654,
+                v9_653,
                 v9_121,
                 Self::__fma(
                     v9_648,
@@ -4628,7 +4560,7 @@ impl Puma560 {
                                             v9_704,
                                             Self::__fma(
                                                 0.0076150375,
-                                                v9_657,
+                                                v9_656,
                                                 Self::__fma(
                                                     (-0.02191385),
                                                     v9_650,
@@ -4661,7 +4593,7 @@ impl Puma560 {
                     Self::__fma(
                         v9_783,
                         v9_c13,
-                        Self::__fma(1.676010322, v9_662, 0.0141984 * v9_650),
+                        Self::__fma(1.676010322, v9_785, 0.0141984 * v9_650),
                     ),
                 ),
             ),
@@ -4693,7 +4625,7 @@ impl Puma560 {
                                         v9_704,
                                         Self::__fma(
                                             (-0.05217912),
-                                            v9_662,
+                                            v9_785,
                                             Self::__fma(
                                                 (-6.555743048),
                                                 v9_650,
@@ -4732,12 +4664,11 @@ impl Puma560 {
         let v9_863 = v9_19 + v9_19;
         let v9_864 = Self::__fma(0.0203, v9_863, 0.8636 * v9_17);
         let v9_865 = v9_864 * v9_c46;
-        let v9_866 = v9_c13 * qd[1];
         let v9_867 = v9_19 - v9_19;
         let v9_868 = Self::__fma(
             0.15005,
             v9_867,
-            Self::__fma((-0.8636), v9_866, (-0.0406) * v9_32),
+            Self::__fma((-0.8636), v9_661, (-0.0406) * v9_32),
         );
         let v9_869 = v9_868 * v9_s46;
         let v9_873 = Self::__fma(v9_s146, v9_828, -(v9_c146) * v9_c46);
@@ -4828,9 +4759,8 @@ impl Puma560 {
             v9_c46,
             Self::__fma(-(v9_864), v9_s46, (-0.4318) * v9_912),
         );
-        let v9_915 = v9_s13 * qd[1];
         let v9_918 = Self::__fma(v9_56, v9_s46, v9_73 * v9_c46);
-        let v9_919 = Self::__fma(0.8636, v9_918, 0.8636 * v9_915);
+        let v9_919 = Self::__fma(0.8636, v9_918, 0.8636 * v9_663);
         let v9_921 = Self::__fma(v9_919, v9_s48, v9_913 * v9_c48);
         let v9_922 = Self::__fma(
             0.00288,
@@ -5334,8 +5264,8 @@ impl Puma560 {
         let v9_1137 = -v9_805;
         let v9_1138 = v9_1137 * v9_s13;
         let v9_1147 = Self::__fma(v9_123, v9_645, v9_789 * v9_37);
-        let v9_1148 = Self::__fma(v9_19, v9_655, -v9_1147);
-        let v9_1149 = Self::__fma(v9_654, v9_182, v9_1148);
+        let v9_1148 = Self::__fma(v9_19, v9_654, -v9_1147);
+        let v9_1149 = Self::__fma(v9_653, v9_182, v9_1148);
         let v9_1150 = Self::__fma(v9_737, v9_c46, -v9_1149);
         let v9_1151 = Self::__fma(v9_773, v9_s46, v9_1150);
         let v9_1152 = Self::__fma(
@@ -5376,13 +5306,13 @@ impl Puma560 {
                                                         v9_1136,
                                                         Self::__fma(
                                                             0.036187998,
-                                                            v9_657,
+                                                            v9_656,
                                                             Self::__fma(
                                                                 0.4318,
                                                                 v9_1135,
                                                                 Self::__fma(
                                                                     (-0.6903913435),
-                                                                    v9_662,
+                                                                    v9_785,
                                                                     Self::__fma(
                                                                         0.023751,
                                                                         v9_650,
@@ -5434,8 +5364,8 @@ impl Puma560 {
                         v9_926,
                         Self::__fma(
                             0.02191385,
-                            v9_915,
-                            Self::__fma(0.769752588, v9_866, -v9_1156),
+                            v9_663,
+                            Self::__fma(0.769752588, v9_661, -v9_1156),
                         ),
                     ),
                 ),
@@ -5562,7 +5492,7 @@ impl Puma560 {
                                 v9_704,
                                 Self::__fma(
                                     0.036187998,
-                                    v9_657,
+                                    v9_656,
                                     Self::__fma(0.89133, v9_711, -v9_1151),
                                 ),
                             ),
@@ -5582,8 +5512,8 @@ impl Puma560 {
                     v9_926,
                     Self::__fma(
                         0.02191385,
-                        v9_915,
-                        Self::__fma(0.769752588, v9_866, -v9_1156),
+                        v9_663,
+                        Self::__fma(0.769752588, v9_661, -v9_1156),
                     ),
                 ),
             ),
@@ -6345,10 +6275,10 @@ impl Puma560 {
             Self::__fma((-0.8636), v11_21, (-0.2159) * v11_49),
         );
         let (v11_s51, v11_c51) = Self::__sin_cos(q[2]);
-        let v11_54 = v11_s51 * v11_s1;
+        let v11_54 = v11_s1 * v11_s51;
         let v11_57 = Self::__fma(-(v11_c51), v11_7, qd_r[0] * v11_54);
         let v11_58 = -v11_57;
-        let v11_64 = v11_c51 * v11_c1;
+        let v11_64 = v11_c1 * v11_c51;
         let v11_66 = Self::__fma(-(qd[0]), v11_64, qd[0] * v11_54);
         let v11_67 = -v11_66;
         let v11_72 = Self::__fma(v11_12, v11_64, v11_c51 * v11_8);
@@ -6356,8 +6286,8 @@ impl Puma560 {
         let v11_74 = Self::__fma(qd_r[2], v11_67, -v11_73);
         let v11_75 = Self::__fma(v11_54, v11_17, -v11_74);
         let v11_76 = Self::__fma(v11_58, qd[2], -v11_75);
-        let v11_79 = v11_s51 * v11_c1;
-        let v11_81 = v11_c51 * v11_s1;
+        let v11_79 = v11_c1 * v11_s51;
+        let v11_81 = v11_s1 * v11_c51;
         let v11_83 = Self::__fma(qd[0], v11_81, qd[0] * v11_79);
         let v11_85 = qd_r[1] + qd_r[2];
         let v11_87 = v11_83 * v11_85;
@@ -6559,7 +6489,7 @@ impl Puma560 {
             Self::__fma(v11_79, v11_264, Self::__fma(0.5, v11_313, 0.5 * v11_307)),
         );
         let v11_316 = qdd_r[3] + v11_164;
-        let v11_318 = v11_c257 * v11_s51;
+        let v11_318 = v11_s51 * v11_c257;
         let v11_319 = v11_316 * v11_318;
         let v11_321 = Self::__fma(v11_c51, v11_262, v11_319);
         let v11_325 = v11_302 + v11_304;
@@ -6577,7 +6507,7 @@ impl Puma560 {
         let v11_344 = v11_343 * v11_s1;
         let v11_347 = Self::__fma(v11_333, v11_s51, v11_340 * v11_c51);
         let v11_348 = v11_c1 * v11_347;
-        let v11_349 = v11_c257 * v11_c51;
+        let v11_349 = v11_c51 * v11_c257;
         let v11_352 = Self::__fma(-(v11_s51), v11_262, v11_316 * v11_349);
         let v11_354 = Self::__fma(
             v11_s1,
@@ -6840,8 +6770,8 @@ impl Puma560 {
         let v11_613 = Self::__fma(v11_c553, v11_262, v11_s553 * v11_316);
         let v11_615 = v11_c553 * v11_613;
         let v11_617 = v11_s553 * v11_613;
-        let v11_619 = Self::__fma(-(v11_s51), v11_617, v11_349 * v11_615);
-        let v11_623 = Self::__fma(v11_318, v11_615, v11_c51 * v11_617);
+        let v11_619 = Self::__fma(-(v11_s51), v11_617, v11_615 * v11_349);
+        let v11_623 = Self::__fma(v11_615, v11_318, v11_c51 * v11_617);
         let v11_625 = Self::__fma(
             v11_623,
             v11_c1,
@@ -8253,65 +8183,65 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v14_s2, v14_c2) = Self::__sin_cos(q[2]);
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[3]);
-        let (v14_s6, v14_c6) = Self::__sin_cos(q[4]);
-        let v14_8 = v14_c4 * v14_s6;
+        let (v14_s4, v14_c4) = Self::__sin_cos(q[4]);
+        let (v14_s6, v14_c6) = Self::__sin_cos(q[3]);
+        let v14_8 = v14_s4 * v14_c6;
         let v14_9 = v14_c2 * v14_8;
-        let v14_12 = v14_c6 * v14_s2;
-        let v14_14 = Self::__fma((-0.00004), v14_12, (-0.00004) * v14_9);
-        let (v14_s15, v14_c15) = Self::__sin_cos(q[1]);
-        let v14_19 = v14_c6 * v14_c2;
-        let v14_20 = v14_s2 * v14_8;
-        let v14_21 = Self::__fma((-0.00004), v14_20, 0.00004 * v14_19);
-        let v14_23 = Self::__fma(v14_c15, v14_21, v14_14 * v14_s15);
-        let v14_26 = v14_c6 * v14_c6;
-        let (v14_s27, v14_c27) = Self::__sin_cos(q[5]);
-        let v14_32 = Self::__fma(v14_s27, v14_s27, v14_c27 * v14_c27);
-        let v14_33 = Self::__fma(0.00024216, v14_32, 0.0003);
-        let v14_34 = v14_33 * v14_s6 * v14_s6;
-        let v14_35 = Self::__fma(0.00034, v14_26, v14_34 + 0.0013);
-        let v14_36 = qd[3] * qd[3] * v14_35;
-        let v14_39 = v14_s6 * v14_s4;
-        let v14_40 = qd[5] * v14_39;
-        let v14_41 = qd[1] * v14_40;
-        let v14_42 = v14_c6 * v14_s4;
-        let v14_43 = v14_c6 * v14_c4;
-        let v14_44 = Self::__fma((-0.000432144), v14_43, (-0.000058464) * v14_42);
-        let v14_46 = Self::__fma(0.00024216, v14_32, 0.0004);
-        let v14_47 = Self::__fma((-0.001243584), v14_c6, -v14_46);
-        let v14_49 = Self::__fma(-(v14_47), v14_s4, 0.000432144 * v14_s6);
+        let v14_12 = v14_c4 * v14_s2;
+        let v14_13 = Self::__fma((-0.00004), v14_12, (-0.00004) * v14_9);
+        let (v14_s14, v14_c14) = Self::__sin_cos(q[1]);
+        let v14_18 = v14_c4 * v14_c2;
+        let v14_19 = v14_s2 * v14_8;
+        let v14_20 = Self::__fma((-0.00004), v14_19, 0.00004 * v14_18);
+        let v14_22 = Self::__fma(v14_c14, v14_20, v14_13 * v14_s14);
+        let v14_25 = v14_c4 * v14_c4;
+        let (v14_s26, v14_c26) = Self::__sin_cos(q[5]);
+        let v14_31 = Self::__fma(v14_s26, v14_s26, v14_c26 * v14_c26);
+        let v14_32 = Self::__fma(0.00024216, v14_31, 0.0003);
+        let v14_33 = v14_32 * v14_s4 * v14_s4;
+        let v14_34 = Self::__fma(0.00034, v14_25, v14_33 + 0.0013);
+        let v14_35 = qd[3] * qd[3] * v14_34;
+        let v14_38 = v14_s4 * v14_s6;
+        let v14_39 = qd[5] * v14_38;
+        let v14_40 = qd[1] * v14_39;
+        let v14_41 = v14_c4 * v14_s6;
+        let v14_42 = v14_c6 * v14_c4;
+        let v14_44 = Self::__fma((-0.000432144), v14_42, (-0.000058464) * v14_41);
+        let v14_46 = Self::__fma(0.00024216, v14_31, 0.0004);
+        let v14_47 = Self::__fma((-0.001243584), v14_c4, -v14_46);
+        let v14_49 = Self::__fma(-(v14_47), v14_s6, 0.000432144 * v14_s4);
         let v14_51 = Self::__fma(
             v14_49,
             v14_s2,
-            Self::__fma(v14_44, v14_c2, (-0.001243584) * v14_42),
+            Self::__fma(v14_44, v14_c2, (-0.001243584) * v14_41),
         );
         let v14_55 = Self::__fma(v14_49, v14_c2, -(v14_44) * v14_s2);
-        let v14_57 = Self::__fma(v14_55, v14_s15, v14_51 * v14_c15);
-        let v14_60 = v14_c6 * v14_s6;
-        let v14_62 = v14_33 * v14_60;
+        let v14_57 = Self::__fma(v14_55, v14_s14, v14_51 * v14_c14);
+        let v14_60 = v14_s4 * v14_c4;
+        let v14_62 = v14_32 * v14_60;
         let v14_63 = Self::__fma((-0.00034), v14_60, v14_62);
         let v14_66 = Self::__fma(
             v14_63,
-            v14_c4,
+            v14_c6,
             Self::__fma(0.001243584, v14_8, 0.0068208),
         );
         let v14_67 = v14_66 * v14_s2;
-        let v14_68 = Self::__fma(0.00034, v14_26, v14_34 + 0.01673232);
+        let v14_68 = Self::__fma(0.00034, v14_25, v14_33 + 0.01673232);
         let v14_70 = Self::__fma(v14_68, v14_c2, v14_67);
-        let v14_72 = Self::__fma(0.00288, v14_c6, 0.01558);
-        let v14_73 = v14_s6 * v14_s6;
+        let v14_72 = Self::__fma(0.00288, v14_c4, 0.01558);
+        let v14_73 = v14_s4 * v14_s4;
         let v14_75 = Self::__fma(
-            v14_33 * v14_c6,
-            v14_c6,
+            v14_32 * v14_c4,
+            v14_c4,
             Self::__fma(0.00034, v14_73, 0.00209602),
         );
-        let v14_77 = Self::__fma(0.00024216, v14_32, 0.00249602);
+        let v14_77 = Self::__fma(0.00024216, v14_31, 0.00249602);
         let v14_79 = Self::__fma(
-            v14_77 * v14_s4,
-            v14_s4,
+            v14_77 * v14_s6,
+            v14_s6,
             Self::__fma(
-                v14_75 * v14_c4,
-                v14_c4,
+                v14_75 * v14_c6,
+                v14_c6,
                 Self::__fma(0.8636, v14_72, 0.323538338),
             ),
         );
@@ -8319,7 +8249,7 @@ impl Puma560 {
         let v14_82 = Self::__fma(v14_79, v14_s2, v14_81);
         let v14_84 = v14_s2 * v14_c2;
         let v14_85 = Self::__fma((-0.00288), v14_8, (-0.09744));
-        let v14_87 = Self::__fma(0.00288, v14_c6, 0.89133);
+        let v14_87 = Self::__fma(0.00288, v14_c4, 0.89133);
         let v14_89 = Self::__fma(v14_87, v14_c2, v14_s2 * v14_85);
         let v14_92 = v14_87 * v14_s2;
         let v14_94 = Self::__fma(-(v14_85), v14_c2, v14_92);
@@ -8342,7 +8272,7 @@ impl Puma560 {
         let v14_101 = Self::__fma(0.00041209, v14_100, 0.0225150025);
         let v14_103 = Self::__fma(-(v14_68), v14_s2, v14_81);
         let v14_105 = v14_s2 * v14_89;
-        let v14_107 = Self::__fma((-0.00288), v14_39, (-0.06768));
+        let v14_107 = Self::__fma((-0.00288), v14_38, (-0.06768));
         let v14_109 = Self::__fma(v14_79, v14_c2, -v14_67);
         let v14_111 = Self::__fma(
             v14_109,
@@ -8357,11 +8287,11 @@ impl Puma560 {
                 ),
             ),
         );
-        let v14_113 = Self::__fma(v14_111, v14_s15, v14_c15 * v14_98);
+        let v14_113 = Self::__fma(v14_111, v14_s14, v14_c14 * v14_98);
         let v14_115 = Self::__fma(0.122815, v14_c2, -v14_94 + (-6.33012));
         let v14_117 = Self::__fma(0.122815, v14_s2, v14_89 + 0.1044);
-        let v14_119 = Self::__fma(-(v14_117), v14_s15, v14_c15 * v14_115);
-        let v14_120 = v14_119 * v14_c15;
+        let v14_119 = Self::__fma(-(v14_117), v14_s14, v14_c14 * v14_115);
+        let v14_120 = v14_119 * v14_c14;
         let v14_121 = v14_c2 * v14_c2;
         let v14_122 = Self::__fma(0.00041209, v14_121, 0.0225150025);
         let v14_125 = v14_95 * v14_c2;
@@ -8395,13 +8325,13 @@ impl Puma560 {
                 ),
             ),
         );
-        let v14_132 = Self::__fma(v14_s15, v14_130, v14_c15 * v14_126);
-        let v14_134 = v14_c15 * v14_c15;
+        let v14_132 = Self::__fma(v14_s14, v14_130, v14_c14 * v14_126);
+        let v14_134 = v14_c14 * v14_c14;
         let v14_135 = Self::__fma(
             v14_132,
-            v14_c15,
+            v14_c14,
             Self::__fma(
-                v14_s15,
+                v14_s14,
                 v14_113,
                 Self::__fma(4.372281578, v14_134, Self::__fma(0.8636, v14_120, 0.35)),
             ),
@@ -8409,17 +8339,17 @@ impl Puma560 {
         let v14_136 = v14_135 * qd[0] * qd[0];
         let v14_137 = Self::__fma(
             0.001243584,
-            v14_s6,
+            v14_s4,
             Self::__fma((-0.00034), v14_60, v14_62),
         );
-        let v14_138 = v14_c4 * v14_137;
+        let v14_138 = v14_c6 * v14_137;
         let v14_140 = Self::__fma(
             (-0.000058464),
             v14_8,
             Self::__fma(
                 0.000432144,
-                v14_39,
-                Self::__fma(0.00034, v14_26, v14_34 + 0.0013),
+                v14_38,
+                Self::__fma(0.00034, v14_25, v14_33 + 0.0013),
             ),
         );
         let v14_142 = Self::__fma(-(v14_140), v14_s2, v14_c2 * v14_138);
@@ -8428,13 +8358,13 @@ impl Puma560 {
             v14_c2,
             Self::__fma(v14_s2, v14_138, (-0.001243584) * v14_8),
         );
-        let v14_148 = Self::__fma(v14_c15, v14_146, v14_142 * v14_s15);
+        let v14_148 = Self::__fma(v14_c14, v14_146, v14_142 * v14_s14);
         let v14_150 = v14_46 * qd[4] * qd[4];
-        let v14_151 = v14_47 * v14_c4;
-        let v14_152 = Self::__fma((-0.000058464), v14_s6, -v14_151);
+        let v14_151 = v14_47 * v14_c6;
+        let v14_152 = Self::__fma((-0.000058464), v14_s4, -v14_151);
         let v14_155 = Self::__fma(0.122815, v14_c2, -v14_94 + 3.79559);
         let v14_156 = Self::__fma(0.00041209, v14_100, 0.00041209 * v14_121);
-        let v14_159 = Self::__fma(v14_75 * v14_s4, v14_s4, v14_c4 * v14_c4 * v14_77);
+        let v14_159 = Self::__fma(v14_75 * v14_s6, v14_s6, v14_c6 * v14_c6 * v14_77);
         let v14_160 = Self::__fma(
             0.0406,
             v14_125,
@@ -8458,15 +8388,15 @@ impl Puma560 {
         );
         let v14_161 = v14_160 * qd[1] * qd[1];
         let v14_162 = qd[5] * qd[5];
-        let v14_163 = qd[2] * v14_40;
+        let v14_163 = qd[2] * v14_39;
         let v14_165 = Self::__fma(
             v14_63,
-            v14_s4,
-            Self::__fma(0.001243584, v14_39, 0.0047376),
+            v14_s6,
+            Self::__fma(0.001243584, v14_38, 0.0047376),
         );
         let v14_166 = Self::__fma((-0.15005), v14_87, -v14_165);
         let v14_168 = Self::__fma((-0.00288), v14_8, 0.025375);
-        let v14_169 = v14_c4 * v14_s4;
+        let v14_169 = v14_c6 * v14_s6;
         let v14_172 = Self::__fma(
             v14_75,
             v14_169,
@@ -8479,15 +8409,15 @@ impl Puma560 {
         );
         let v14_175 = Self::__fma(v14_173, v14_s2, v14_166 * v14_c2);
         let v14_179 = Self::__fma(v14_173, v14_c2, -(v14_166) * v14_s2);
-        let v14_181 = Self::__fma(v14_179, v14_s15, v14_175 * v14_c15);
-        let v14_183 = v14_s4 * v14_137;
+        let v14_181 = Self::__fma(v14_179, v14_s14, v14_175 * v14_c14);
+        let v14_183 = v14_s6 * v14_137;
         let v14_185 = Self::__fma(0.8636, v14_72, v14_159 + 0.344562082);
         let v14_186 = Self::__fma((-0.0203), v14_85, -v14_185);
         let v14_187 = Self::__fma(0.0203, v14_168, -v14_186);
         let v14_188 = qd[2] * qd[2] * v14_187;
-        let v14_189 = v14_s2 * v14_39;
+        let v14_189 = v14_s2 * v14_38;
         let v14_191 = Self::__fma(0.001243584, v14_189, -v14_183);
-        let v14_193 = qd[3] * qd[5] * v14_c6;
+        let v14_193 = qd[3] * qd[5] * v14_c4;
         let v14_196 = Self::__fma(v14_165, v14_c2, v14_172 * v14_s2);
         let v14_197 = v14_107 * v14_s2;
         let v14_198 = Self::__fma(
@@ -8515,20 +8445,20 @@ impl Puma560 {
                 ),
             ),
         );
-        let v14_207 = Self::__fma(v14_s15, v14_205, v14_c15 * v14_198);
+        let v14_207 = Self::__fma(v14_s14, v14_205, v14_c14 * v14_198);
         let v14_210 = Self::__fma(v14_168, v14_c2, -v14_92);
         let v14_211 = Self::__fma(
             0.4318,
             v14_210,
             Self::__fma(0.0203, v14_168, -v14_186),
         );
-        let v14_213 = v14_c4 * v14_12;
-        let v14_214 = v14_s6 * v14_c2;
+        let v14_213 = v14_s2 * v14_42;
+        let v14_214 = v14_s4 * v14_c2;
         let v14_215 = Self::__fma((-0.00288), v14_214, (-0.00288) * v14_213);
         let v14_216 = Self::__fma(
             0.4318,
             v14_215,
-            Self::__fma((-0.000058464), v14_s6, -v14_151),
+            Self::__fma((-0.000058464), v14_s4, -v14_151),
         );
         let v14_218 = Self::__fma(
             v14_216 * qd[4],
@@ -8559,7 +8489,7 @@ impl Puma560 {
                                             qd[4],
                                             Self::__fma(
                                                 qd[5] * qd[0],
-                                                v14_23,
+                                                v14_22,
                                                 Self::__fma(
                                                     0.00004,
                                                     v14_193,
@@ -8581,7 +8511,7 @@ impl Puma560 {
                                                                         Self::__fma(
                                                                             0.5,
                                                                             v14_136,
-                                                                            Self::__fma(0.00004, v14_41, 0.5 * v14_36),
+                                                                            Self::__fma(0.00004, v14_40, 0.5 * v14_35),
                                                                         ),
                                                                     ),
                                                                 ),
@@ -8663,15 +8593,15 @@ impl Puma560 {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v16_s0, v16_c0) = Self::__sin_cos(q[5]);
         let (v16_s2, v16_c2) = Self::__sin_cos(q[0]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[2]);
-        let (v16_s6, v16_c6) = Self::__sin_cos(q[1]);
-        let v16_8 = v16_c4 * v16_s6;
-        let v16_12 = v16_c6 * v16_c2;
-        let v16_14 = Self::__fma(-(v16_s4), v16_12, -(v16_c2) * v16_8);
+        let (v16_s4, v16_c4) = Self::__sin_cos(q[1]);
+        let (v16_s6, v16_c6) = Self::__sin_cos(q[2]);
+        let v16_8 = v16_s4 * v16_c6;
+        let v16_12 = v16_c4 * v16_c2;
+        let v16_14 = Self::__fma(-(v16_s6), v16_12, -(v16_c2) * v16_8);
         let (v16_s15, v16_c15) = Self::__sin_cos(q[4]);
         let (v16_s20, v16_c20) = Self::__sin_cos(q[3]);
         let v16_23 = v16_s4 * v16_s6;
-        let v16_26 = Self::__fma(v16_c4, v16_12, -(v16_c2) * v16_23);
+        let v16_26 = Self::__fma(v16_c6, v16_12, -(v16_c2) * v16_23);
         let v16_29 = Self::__fma(v16_26, v16_c20, -(v16_s2) * v16_s20);
         let v16_31 = Self::__fma(v16_c15, v16_29, v16_14 * v16_s15);
         let v16_35 = Self::__fma(-(v16_26), v16_s20, -(v16_s2) * v16_c20);
@@ -8683,10 +8613,10 @@ impl Puma560 {
             v16_s2,
             Self::__fma(0.0203, v16_26, Self::__fma(0.4318, v16_12, 0.4318 * v16_14)),
         );
-        let v16_47 = v16_c6 * v16_s2;
-        let v16_50 = Self::__fma(-(v16_s2), v16_23, v16_c4 * v16_47);
+        let v16_47 = v16_c4 * v16_s2;
+        let v16_50 = Self::__fma(-(v16_s2), v16_23, v16_c6 * v16_47);
         let v16_53 = Self::__fma(v16_c2, v16_c20, -(v16_50) * v16_s20);
-        let v16_57 = Self::__fma(-(v16_s4), v16_47, -(v16_s2) * v16_8);
+        let v16_57 = Self::__fma(-(v16_s6), v16_47, -(v16_s2) * v16_8);
         let v16_61 = Self::__fma(v16_c2, v16_s20, v16_c20 * v16_50);
         let v16_63 = Self::__fma(v16_c15, v16_61, v16_57 * v16_s15);
         let v16_65 = Self::__fma(v16_c0, v16_63, v16_53 * v16_s0);
@@ -8697,8 +8627,8 @@ impl Puma560 {
             v16_47,
             Self::__fma(0.0203, v16_50, Self::__fma(0.4318, v16_57, (-0.15005) * v16_c2)),
         );
-        let v16_76 = Self::__fma(v16_c6, v16_c4, -v16_23);
-        let v16_80 = Self::__fma(v16_c6, v16_s4, v16_8);
+        let v16_76 = Self::__fma(v16_c4, v16_c6, -v16_23);
+        let v16_80 = Self::__fma(v16_c4, v16_s6, v16_8);
         let v16_81 = v16_c20 * v16_80;
         let v16_83 = Self::__fma(v16_c15, v16_81, v16_s15 * v16_76);
         let v16_85 = v16_s20 * v16_80;
@@ -8707,7 +8637,7 @@ impl Puma560 {
         let v16_93 = Self::__fma(v16_c15, v16_76, -(v16_s15) * v16_81);
         let v16_94 = Self::__fma(
             0.4318,
-            v16_s6,
+            v16_s4,
             Self::__fma(0.4318, v16_76, Self::__fma(0.0203, v16_80, 0.6718299999999999)),
         );
         {
@@ -8740,9 +8670,9 @@ impl Puma560 {
         let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
         let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
         let v17_7 = v17_c4 * v17_s0;
-        let v17_11 = v17_s2 * v17_s4;
+        let v17_11 = v17_s4 * v17_s2;
         let v17_13 = Self::__fma(-(v17_s0), v17_11, v17_c2 * v17_7);
-        let v17_14 = v17_c2 * v17_s4;
+        let v17_14 = v17_s4 * v17_c2;
         let v17_17 = Self::__fma(-(v17_s2), v17_7, -(v17_s0) * v17_14);
         let v17_19 = v17_17 + v17_7;
         let v17_20 = Self::__fma(

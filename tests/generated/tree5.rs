@@ -109,95 +109,76 @@ impl Tree5 {
     }
     /// The inertia matrix B(q), 5 × 5, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 94 multiplications, 58 additions, 3 trigonometric calls.
+    /// Operations: 77 multiplications, 46 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
-        let (v0_s1, v0_c1) = Self::__sin_cos(q[1]);
-        let (v0_s4, v0_c4) = Self::__sin_cos(q[2]);
-        let v0_6 = self.m3 * v0_s1 * v0_s4;
-        let v0_8 = self.m3 * v0_c4;
-        let v0_9 = Self::__fma(0.15, v0_8, (-0.21));
-        let v0_12 = Self::__fma(v0_9, v0_c1, (-0.15) * v0_6);
-        let v0_14 = self.m3 + 1.4;
-        let v0_16 = Self::__fma(0.0001, self.m3, 0.002);
-        let v0_18 = Self::__fma(0.0101, self.m3, 0.008);
-        let v0_20 = self.m3 * v0_s4 * v0_c4;
-        let v0_21 = Self::__fma(
-            -(v0_18 * v0_s4),
-            v0_c4,
-            Self::__fma(v0_s4 * v0_16, v0_c4, (-0.0125) * v0_20),
+        let v0_1 = Self::__fma(0.7, q[4], (-0.044));
+        let (v0_s2, v0_c2) = Self::__sin_cos(q[3]);
+        let (v0_s10, v0_c10) = Self::__sin_cos(q[1]);
+        let (v0_s16, v0_c16) = Self::__sin_cos(q[2]);
+        let v0_18 = self.m3 * v0_c16 * v0_c16;
+        let v0_28 = self.m3 * v0_s16 * v0_c16;
+        let v0_36 = v0_s2 * v0_s2;
+        let v0_37 = Self::__fma(0.09, v0_36, 0.0225);
+        let v0_39 = self.m3 * v0_s16 * v0_s16;
+        let v0_46 = q[4] * q[4];
+        let v0_47 = v0_46 + 0.0025;
+        let v0_52 = self.m3 * v0_s10 * v0_s16;
+        let v0_53 = self.m3 * v0_c16;
+        let v0_62 = self.m3 * v0_c10 * v0_s16;
+        let v0_64 = self.m3 * v0_s10 * v0_c16;
+        let v0_65 = Self::__fma((-0.021), v0_62, (-0.021) * v0_64);
+        let v0_66 = Self::__fma((-0.035), q[4], 0.0039);
+        let v0_67 = Self::__fma((-0.15), v0_1, -v0_66);
+        let v0_69 = Self::__fma(-(v0_67), v0_s2, 0.0522 * v0_c2);
+        let v0_70 = -(0.07 * v0_c2);
+        let v0_81 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_46, 0.3688));
+        let v0_84 = Self::__fma(v0_1, v0_c2, (-0.208) * v0_s2);
+        let v0_85 = v0_84 * v0_s2;
+        let v0_86 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_47, 0.09404));
+        let v0_88 = Self::__fma(v0_86, v0_c2, 0.00364 * v0_s2);
+        let v0_90 = Self::__fma(0.3, self.m3, Self::__fma(0.15, v0_53, 0.21));
+        let v0_92 = Self::__fma(v0_c10, v0_90, (-0.15) * v0_52);
+        let v0_93 = v0_c10 * v0_92;
+        let v0_94 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v0_96 = Self::__fma(v0_94 * v0_s16, v0_c16, (-0.075) * v0_28);
+        let v0_99 = Self::__fma(v0_94 * v0_s16, v0_s16, 0.075 * v0_18);
+        let v0_101 = Self::__fma(v0_99, v0_c10, v0_s10 * v0_96);
+        let v0_105 = Self::__fma(
+            v0_94 * v0_c16,
+            v0_c16,
+            Self::__fma(0.075, v0_39, Self::__fma(0.09, self.m3, 0.0855)),
         );
-        let v0_23 = self.m3 * v0_c4 * v0_c4;
-        let v0_26 = Self::__fma(
-            v0_18 * v0_c4,
-            v0_c4,
-            Self::__fma(v0_s4 * v0_s4, v0_16, Self::__fma(0.0125, v0_23, 0.04364)),
-        );
-        let v0_31 = self.m3 * v0_c1 * v0_s4;
-        let v0_35 = self.m3 * v0_s4 * v0_s4;
-        let v0_38 = Self::__fma(
-            v0_18 * v0_s4,
-            v0_s4,
-            Self::__fma(v0_16 * v0_c4, v0_c4, Self::__fma(0.0125, v0_35, 0.00314)),
-        );
-        let v0_43 = Self::__fma(v0_21, v0_s1, v0_26 * v0_c1);
-        let v0_46 = Self::__fma(v0_s1, v0_38, v0_21 * v0_c1);
-        let (v0_s50, v0_c50) = Self::__sin_cos(q[3]);
-        let v0_53 = Self::__fma(0.00364, v0_c50, 0.03923 * v0_s50);
-        let v0_56 = Self::__fma(0.7, q[4], (-0.044));
-        let v0_63 = Self::__fma(v0_56, v0_c50, 0.182 * v0_s50);
-        let v0_66 = q[4] * q[4];
-        let v0_67 = v0_66 + 0.0025;
-        let v0_68 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_67, 0.01452));
-        let v0_70 = Self::__fma(v0_c50, v0_68, 0.00364 * v0_s50);
-        let v0_85 = self.m3 * v0_s1 * v0_c4;
-        let v0_101 = Self::__fma((-0.01), self.m3, 0.014);
-        let v0_102 = Self::__fma(0.15, v0_8, Self::__fma(0.3, v0_14, (-0.21)));
-        let v0_103 = Self::__fma(
-            (-0.15),
-            v0_102,
-            Self::__fma((-0.3), v0_101, Self::__fma(0.0015, v0_8, 0.0026)),
-        );
-        let v0_117 = Self::__fma((-0.035), q[4], 0.0039);
-        let v0_118 = Self::__fma((-0.15), v0_56, -v0_117);
-        let v0_141 = v0_c4 * v0_c4;
-        let v0_552 = Self::__fma(0.01, self.m3, 0.008);
-        let v0_2162 = v0_63 * v0_s50;
-        let v0_2163 = v0_c1 * v0_c1;
-        let v0_2164 = Self::__fma(0.09, v0_2163, 0.0225);
-        let v0_2168 = v0_s50 * v0_s50;
-        let v0_2169 = Self::__fma(0.09, v0_2168, 0.0225);
-        let v0_2172 = v0_c1 * v0_12;
-        let v0_2173 = Self::__fma(
-            v0_70,
-            v0_c50,
+        let v0_107 = Self::__fma(v0_s10, v0_105, v0_c10 * v0_96);
+        let v0_109 = Self::__fma(0.00364, v0_c2, 0.00175 * v0_s2);
+        let v0_111 = Self::__fma(
+            v0_109,
+            v0_s2,
             Self::__fma(
-                v0_46,
-                v0_s1,
+                v0_107,
+                v0_s10,
                 Self::__fma(
-                    v0_s50,
-                    v0_53,
+                    v0_c10,
+                    v0_101,
                     Self::__fma(
-                        v0_c1,
-                        v0_43,
+                        v0_88,
+                        v0_c2,
                         Self::__fma(
-                            v0_14,
-                            v0_2164,
+                            0.7,
+                            v0_37,
                             Self::__fma(
                                 0.6,
-                                v0_2172,
+                                v0_93,
                                 Self::__fma(
-                                    2.0,
-                                    v0_2169,
-                                    Self::__fma(
-                                        0.3,
-                                        v0_101,
-                                        Self::__fma((-0.6), v0_2162, 0.0295),
-                                    ),
+                                    (-0.6),
+                                    v0_85,
+                                    Self::__fma((-0.1229), self.m3, (-0.05943)),
                                 ),
                             ),
                         ),
@@ -205,49 +186,41 @@ impl Tree5 {
                 ),
             ),
         );
-        let v0_2175 = Self::__fma(v0_103, v0_s1, (-0.021) * v0_31);
-        let v0_2176 = Self::__fma((-0.021), v0_31, (-0.021) * v0_85);
-        let v0_2178 = Self::__fma(-(v0_118), v0_s50, 0.0522 * v0_c50);
-        let v0_2179 = -(0.07 * v0_c50);
-        let v0_2180 = v0_s4 * v0_s4;
-        let v0_2181 = Self::__fma(0.0625, v0_2180, 0.0625 * v0_141);
-        let v0_2183 = Self::__fma(
-            self.m3,
-            v0_2181,
+        let v0_112 = Self::__fma(
+            (-0.15),
+            v0_90,
+            Self::__fma(0.003, self.m3, Self::__fma(0.0015, v0_53, (-0.0016))),
+        );
+        let v0_114 = Self::__fma(v0_112, v0_s10, (-0.021) * v0_62);
+        let v0_115 = Self::__fma(
+            0.6,
+            v0_90,
             Self::__fma(
-                0.3,
-                v0_102,
-                Self::__fma(
-                    (-0.05),
-                    v0_35,
-                    Self::__fma(
-                        (-0.05),
-                        v0_23,
-                        Self::__fma(0.01, self.m3, Self::__fma(0.3, v0_9, 0.0515)),
-                    ),
-                ),
+                0.075,
+                v0_39,
+                Self::__fma(0.075, v0_18, Self::__fma((-0.1425), self.m3, (-0.0745))),
             ),
         );
-        let v0_2184 = Self::__fma(0.025, self.m3, -v0_552);
-        let v0_2185 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_8, -v0_2184));
-        let v0_2186 = Self::__fma(0.0375, self.m3, -v0_2184);
-        let v0_2187 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_66, 0.3688));
+        let v0_116 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v0_117 = Self::__fma((-0.0375), self.m3, -v0_116);
+        let v0_118 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_53, -v0_117));
+        let v0_119 = Self::__fma(0.0375, self.m3, -v0_117);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v0_2173;
-            m[(0, 1)] = v0_2175;
+            m[(0, 0)] = v0_111;
+            m[(0, 1)] = v0_114;
             m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_2176;
+            m[(0, 2)] = v0_65;
             m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_2178;
+            m[(0, 3)] = v0_69;
             m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_2179;
+            m[(0, 4)] = v0_70;
             m[(4, 0)] = m[(0, 4)];
-            m[(1, 1)] = v0_2183;
-            m[(1, 2)] = v0_2185;
+            m[(1, 1)] = v0_115;
+            m[(1, 2)] = v0_118;
             m[(2, 1)] = m[(1, 2)];
-            m[(2, 2)] = v0_2186;
-            m[(3, 3)] = v0_2187;
+            m[(2, 2)] = v0_119;
+            m[(3, 3)] = v0_81;
             m[(3, 4)] = (-0.21);
             m[(4, 3)] = m[(3, 4)];
             m[(4, 4)] = 0.7;
@@ -290,7 +263,7 @@ impl Tree5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 235 multiplications, 151 additions, 3 trigonometric calls.
+    /// Operations: 232 multiplications, 151 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -311,7 +284,7 @@ impl Tree5 {
         let v2_23 = self.m3 * v2_22;
         let v2_24 = Self::__fma(0.15, v2_23, 0.15 * v2_20);
         let v2_26 = qd[0] * qd[0] * v2_1;
-        let v2_27 = v2_s6 * v2_c6;
+        let v2_27 = v2_c6 * v2_s6;
         let v2_29 = self.m3 * v2_15 * v2_15;
         let v2_32 = qd[2] + qd[1];
         let v2_33 = self.m3 * v2_32 * v2_32;
@@ -385,51 +358,50 @@ impl Tree5 {
             ),
         );
         let (v2_s90, v2_c90) = Self::__sin_cos(q[3]);
-        let v2_93 = v2_c90 * v2_s90;
-        let v2_94 = qd[0] * qd[0] * v2_93;
-        let v2_97 = v2_c90 * qd[0];
-        let v2_98 = qd[3] * v2_97;
-        let v2_99 = Self::__fma(-(qdd[0]), v2_s90, -v2_98);
-        let v2_101 = q[4] * qd[0] * qd[0];
+        let v2_93 = v2_s90 * qd[0] * qd[0];
+        let v2_94 = v2_c90 * v2_93;
+        let v2_98 = v2_c90 * qd[0];
+        let v2_99 = qd[3] * v2_98;
+        let v2_100 = Self::__fma(-(qdd[0]), v2_s90, -v2_99);
         let v2_106 = qd[4] * qd[3];
         let v2_107 = qd[0] * qd[0] * v2_s90 * v2_s90;
-        let v2_109 = Self::__fma(0.3, qd[3], 0.15 * v2_97);
+        let v2_109 = Self::__fma(0.3, qd[3], 0.15 * v2_98);
         let v2_113 = Self::__fma(
             self.g,
             v2_c90,
-            Self::__fma(-(v2_109), qd[3], Self::__fma((-0.3), v2_107, (-0.15) * v2_99)),
+            Self::__fma(-(v2_109), qd[3], Self::__fma((-0.3), v2_107, (-0.15) * v2_100)),
         );
         let v2_114 = Self::__fma(
             -(q[4]),
             qdd[3],
             Self::__fma(
-                -(v2_101),
-                v2_93,
+                -(q[4]),
+                v2_94,
                 Self::__fma(
                     (-2.0),
                     v2_106,
-                    Self::__fma((-0.05), v2_98, Self::__fma((-0.05), v2_99, -v2_113)),
+                    Self::__fma((-0.05), v2_99, Self::__fma((-0.05), v2_100, -v2_113)),
                 ),
             ),
         );
         let v2_115 = Self::__fma(0.07, qdd[3], Self::__fma(0.7, v2_114, 0.07 * v2_94));
         let v2_116 = v2_s90 * qd[0];
-        let v2_118 = Self::__fma(0.208, v2_116, (-0.026) * v2_97);
+        let v2_118 = Self::__fma(0.208, v2_116, (-0.026) * v2_98);
         let v2_120 = qd[3] * qd[3];
         let v2_121 = Self::__fma(
             -(v2_118),
             v2_116,
             Self::__fma(0.026, qdd[3], Self::__fma((-0.208), v2_120, -v2_115)),
         );
-        let v2_122 = Self::__fma(0.00364, v2_116, 0.09404 * v2_97);
+        let v2_122 = Self::__fma(0.00364, v2_116, 0.09404 * v2_98);
         let v2_124 = Self::__fma(0.181, qd[3], 0.0004 * v2_116);
-        let v2_126 = v2_109 * v2_97;
-        let v2_127 = Self::__fma(0.15, v2_107, Self::__fma((-0.3), v2_99, v2_126));
+        let v2_126 = v2_109 * v2_98;
+        let v2_127 = Self::__fma(0.15, v2_107, Self::__fma((-0.3), v2_100, v2_126));
         let v2_128 = qd[3] * v2_116;
         let v2_131 = Self::__fma(qdd[0], v2_c90, -v2_128);
         let v2_132 = Self::__fma(
             v2_124,
-            v2_97,
+            v2_98,
             Self::__fma(
                 -(v2_122),
                 qd[3],
@@ -444,9 +416,9 @@ impl Tree5 {
                 ),
             ),
         );
-        let v2_134 = qd[4] * v2_97;
-        let v2_135 = qd[0] * qd[0] * v2_c90 * v2_c90;
-        let v2_137 = Self::__fma(
+        let v2_134 = qd[4] * v2_98;
+        let v2_135 = v2_c90 * v2_c90 * qd[0] * qd[0];
+        let v2_138 = Self::__fma(
             q[4],
             v2_128,
             Self::__fma(
@@ -458,53 +430,49 @@ impl Tree5 {
                     Self::__fma(
                         (-2.0),
                         v2_134,
-                        Self::__fma(0.1, v2_107, Self::__fma((-0.3), v2_99, v2_126)),
+                        Self::__fma(0.1, v2_107, Self::__fma((-0.3), v2_100, v2_126)),
                     ),
                 ),
             ),
         );
-        let v2_138 = v2_128 - v2_131;
-        let v2_139 = Self::__fma(
+        let v2_139 = v2_128 - v2_131;
+        let v2_140 = Self::__fma(
             (-0.044),
-            v2_138,
-            Self::__fma(0.208, v2_98, Self::__fma(0.7, v2_137, (-0.208) * v2_99)),
+            v2_139,
+            Self::__fma(0.208, v2_99, Self::__fma(0.7, v2_138, (-0.208) * v2_100)),
         );
-        let v2_140 = Self::__fma((-0.3), v2_139, Self::__fma((-0.15), v2_121, -v2_132));
-        let v2_142 = Self::__fma((-0.1229), self.m3, (-0.04893));
-        let v2_147 = v2_128 + v2_131;
-        let v2_148 = Self::__fma(
+        let v2_141 = Self::__fma((-0.3), v2_140, Self::__fma((-0.15), v2_121, -v2_132));
+        let v2_143 = Self::__fma((-0.1229), self.m3, (-0.04893));
+        let v2_148 = v2_128 + v2_131;
+        let v2_149 = Self::__fma(
             -(self.g),
             v2_s90,
-            Self::__fma(0.15, v2_147, Self::__fma(0.3, qdd[3], (-0.3) * v2_94)),
+            Self::__fma(0.15, v2_148, Self::__fma(0.3, qdd[3], (-0.3) * v2_94)),
         );
-        let v2_151 = Self::__fma(
+        let v2_152 = Self::__fma(
             -(q[4] * qd[3]),
             qd[3],
-            Self::__fma(
-                -(v2_c90 * v2_c90),
-                v2_101,
-                Self::__fma(0.05, v2_147, qdd[4] - v2_148),
-            ),
+            Self::__fma(-(q[4]), v2_135, Self::__fma(0.05, v2_148, qdd[4] - v2_149)),
         );
-        let v2_152 = Self::__fma(0.07, v2_120, Self::__fma(0.07, v2_135, 0.7 * v2_151));
-        let v2_153 = Self::__fma((-0.07), v2_138, 0.7 * v2_137);
-        let v2_155 = Self::__fma(
-            v2_153,
+        let v2_153 = Self::__fma(0.07, v2_120, Self::__fma(0.07, v2_135, 0.7 * v2_152));
+        let v2_154 = Self::__fma((-0.07), v2_139, 0.7 * v2_138);
+        let v2_156 = Self::__fma(
+            v2_154,
             q[4],
-            Self::__fma((-0.05), v2_152, (-0.07) * v2_137),
+            Self::__fma((-0.05), v2_153, (-0.07) * v2_138),
         );
-        let v2_157 = Self::__fma(
+        let v2_158 = Self::__fma(
             v2_118,
-            v2_97,
+            v2_98,
             Self::__fma(
                 (-0.208),
                 qdd[3],
-                Self::__fma(0.044, v2_120, Self::__fma(0.07, v2_135, 0.7 * v2_151)),
+                Self::__fma(0.044, v2_120, Self::__fma(0.07, v2_135, 0.7 * v2_152)),
             ),
         );
-        let v2_158 = Self::__fma(0.0004, qd[3], 0.00364 * v2_97);
-        let v2_160 = Self::__fma(
-            v2_158,
+        let v2_159 = Self::__fma(0.0004, qd[3], 0.00364 * v2_98);
+        let v2_161 = Self::__fma(
+            v2_159,
             qd[3],
             Self::__fma(
                 -(v2_124),
@@ -514,18 +482,18 @@ impl Tree5 {
                     v2_131,
                     Self::__fma(
                         (-0.15),
-                        v2_157,
+                        v2_158,
                         Self::__fma(
                             (-0.026),
                             v2_127,
-                            Self::__fma((-0.00364), v2_99, -v2_155),
+                            Self::__fma((-0.00364), v2_100, -v2_156),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_164 = Self::__fma(v2_1, v2_47, Self::__fma(-(v2_1), v2_50, -v2_79));
-        let v2_169 = Self::__fma(
+        let v2_165 = Self::__fma(v2_1, v2_47, Self::__fma(-(v2_1), v2_50, -v2_79));
+        let v2_170 = Self::__fma(
             v2_34,
             v2_c4,
             Self::__fma(
@@ -534,9 +502,9 @@ impl Tree5 {
                 Self::__fma(-(v2_s4), v2_24, -(v2_c6 * v2_c6) * v2_26),
             ),
         );
-        let v2_172 = Self::__fma(v2_86, v2_9, v2_58 * qd[1]);
-        let v2_174 = Self::__fma((-0.3), v2_50, Self::__fma((-0.15), v2_74, v2_73));
-        let v2_179 = Self::__fma(
+        let v2_173 = Self::__fma(v2_86, v2_9, v2_58 * qd[1]);
+        let v2_175 = Self::__fma((-0.3), v2_50, Self::__fma((-0.15), v2_74, v2_73));
+        let v2_180 = Self::__fma(
             v2_56,
             v2_s4,
             Self::__fma(
@@ -547,90 +515,90 @@ impl Tree5 {
                     v2_84,
                     Self::__fma(
                         -(v2_1),
-                        v2_174,
+                        v2_175,
                         Self::__fma(
                             qd[1],
-                            v2_172,
-                            Self::__fma(0.15, v2_169, (-0.3) * v2_164),
+                            v2_173,
+                            Self::__fma(0.15, v2_170, (-0.3) * v2_165),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_181 = Self::__fma(
+        let v2_182 = Self::__fma(
             v2_c6,
-            v2_179,
+            v2_180,
             Self::__fma(
-                v2_160,
+                v2_161,
                 v2_c90,
                 Self::__fma(
                     qdd[0],
-                    v2_142,
-                    Self::__fma(-(v2_140), v2_s90, v2_88 * v2_s6),
+                    v2_143,
+                    Self::__fma(-(v2_141), v2_s90, v2_88 * v2_s6),
                 ),
             ),
         );
-        let v2_183 = self.m3 * v2_53;
-        let v2_185 = v2_18 * v2_15;
-        let v2_186 = qd[0] * qd[0] * v2_27;
-        let v2_188 = Self::__fma(
+        let v2_184 = self.m3 * v2_53;
+        let v2_186 = v2_18 * v2_15;
+        let v2_187 = qd[0] * qd[0] * v2_27;
+        let v2_189 = Self::__fma(
             self.g,
             v2_c6,
             Self::__fma(
                 0.3,
                 qdd[1],
-                Self::__fma(0.15, v2_42, Self::__fma(0.3, v2_186, (-0.15) * v2_45)),
+                Self::__fma(0.15, v2_42, Self::__fma(0.3, v2_187, (-0.15) * v2_45)),
             ),
         );
-        let v2_192 = Self::__fma(
+        let v2_193 = Self::__fma(
             self.g,
             v2_s6,
             Self::__fma(-(v2_72), qd[1], Self::__fma(0.15, v2_50, (-0.3) * v2_74)),
         );
-        let v2_194 = Self::__fma(
-            -(v2_192),
+        let v2_195 = Self::__fma(
+            -(v2_193),
             v2_s4,
-            Self::__fma(v2_188, v2_c4, Self::__fma(0.25, v2_22, 0.25 * v2_185)),
+            Self::__fma(v2_189, v2_c4, Self::__fma(0.25, v2_22, 0.25 * v2_186)),
         );
-        let v2_195 = self.m3 * v2_194;
-        let v2_196 = Self::__fma(
+        let v2_196 = self.m3 * v2_195;
+        let v2_197 = Self::__fma(
             v2_82,
             v2_15,
             Self::__fma(
                 -(v2_22),
                 v2_38,
-                Self::__fma((-0.15), v2_195, (-0.0015) * v2_183),
+                Self::__fma((-0.15), v2_196, (-0.0015) * v2_184),
             ),
         );
-        let v2_201 = Self::__fma(
-            -(v2_172),
+        let v2_202 = Self::__fma(
+            -(v2_173),
             v2_13,
             Self::__fma(
                 v2_61,
                 qdd[1],
                 Self::__fma(
-                    v2_188,
+                    v2_189,
                     v2_1,
                     Self::__fma(
                         v2_45,
                         v2_58,
-                        Self::__fma(0.25, v2_24, Self::__fma(0.3, v2_36, -v2_196)),
+                        Self::__fma(0.25, v2_24, Self::__fma(0.3, v2_36, -v2_197)),
                     ),
                 ),
             ),
         );
-        let v2_202 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v2_203 = Self::__fma(
+        let v2_203 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v2_204 = Self::__fma(
             0.05,
-            v2_202,
-            Self::__fma(0.25, v2_24, Self::__fma(0.1, qd[2], -v2_196)),
+            v2_203,
+            Self::__fma(0.25, v2_24, Self::__fma(0.1, qd[2], -v2_197)),
         );
-        let v2_207 = Self::__fma(
+        let v2_208 = Self::__fma(
             v2_122,
             v2_116,
             Self::__fma(
-                -(v2_158),
-                v2_97,
+                -(v2_159),
+                v2_98,
                 Self::__fma(
                     -(v2_115),
                     q[4],
@@ -645,8 +613,8 @@ impl Tree5 {
                                 v2_114,
                                 Self::__fma(
                                     (-0.3),
-                                    v2_157,
-                                    Self::__fma(0.208, v2_148, (-0.0004) * v2_99),
+                                    v2_158,
+                                    Self::__fma(0.208, v2_149, (-0.0004) * v2_100),
                                 ),
                             ),
                         ),
@@ -654,7 +622,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 5>>::from([v2_181, v2_201, v2_203, v2_207, v2_152])
+        <::nalgebra::SVector<f64, 5>>::from([v2_182, v2_202, v2_204, v2_208, v2_153])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 2 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -861,7 +829,7 @@ impl Tree5 {
                 ),
             ),
         );
-        let v3_164 = v3_s67 * v3_c67;
+        let v3_164 = v3_c67 * v3_s67;
         let v3_168 = Self::__fma(
             v3_116,
             qdd[1],
@@ -1038,7 +1006,7 @@ impl Tree5 {
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
     ///
-    /// Operations: 239 multiplications, 174 additions, 3 trigonometric calls.
+    /// Operations: 236 multiplications, 174 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1052,104 +1020,99 @@ impl Tree5 {
         let v4_9 = Self::__fma(-(qdd[0]), v4_s1, -v4_8);
         let v4_10 = qd[0] * qd[0] * v4_s1 * v4_s1;
         let v4_12 = qd[4] * v4_7;
-        let v4_13 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_15 = Self::__fma(0.3, qd[3], 0.15 * v4_7);
-        let v4_16 = v4_15 * v4_7;
-        let v4_18 = v4_s1 * qd[3];
-        let v4_19 = qd[0] * v4_18;
-        let v4_21 = qdd[0] * v4_c1;
-        let v4_22 = -v4_19 + v4_21;
-        let v4_25 = Self::__fma(-(q[4]), v4_19, q[4] * v4_22);
-        let v4_26 = v4_16 - v4_25;
-        let v4_27 = Self::__fma(
+        let v4_13 = v4_c1 * v4_c1 * qd[0] * qd[0];
+        let v4_16 = Self::__fma(0.3, qd[3], 0.15 * v4_7);
+        let v4_17 = v4_16 * v4_7;
+        let v4_19 = v4_s1 * qd[3];
+        let v4_20 = qd[0] * v4_19;
+        let v4_22 = qdd[0] * v4_c1;
+        let v4_23 = -v4_20 + v4_22;
+        let v4_26 = Self::__fma(-(q[4]), v4_20, q[4] * v4_23);
+        let v4_27 = v4_17 - v4_26;
+        let v4_28 = Self::__fma(
             (-0.05),
             v4_13,
             Self::__fma(
                 (-2.0),
                 v4_12,
-                Self::__fma(0.1, v4_10, Self::__fma((-0.3), v4_9, v4_26)),
+                Self::__fma(0.1, v4_10, Self::__fma((-0.3), v4_9, v4_27)),
             ),
         );
-        let v4_28 = qd[4] * qd[3];
-        let v4_29 = v4_8 + v4_9;
-        let v4_30 = q[4] * qd[0] * qd[0];
-        let v4_31 = v4_c1 * v4_s1;
-        let v4_38 = Self::__fma(-(v4_15), qd[3], self.g * v4_c1);
-        let v4_39 = Self::__fma((-0.3), v4_10, Self::__fma((-0.15), v4_9, v4_38));
-        let v4_40 = Self::__fma(q[4], qdd[3], v4_39);
-        let v4_41 = Self::__fma(v4_30, v4_31, v4_40);
-        let v4_42 = Self::__fma((-0.05), v4_29, Self::__fma((-2.0), v4_28, -v4_41));
-        let v4_43 = Self::__fma(0.1, v4_42, (-0.3) * v4_27);
-        let v4_46 = self.g * v4_s1;
-        let v4_47 = qd[0] * qd[0] * v4_31;
-        let v4_48 = v4_47 - qdd[3];
-        let v4_49 = v4_19 + v4_22;
-        let v4_50 = Self::__fma(0.15, v4_49, Self::__fma((-0.3), v4_48, -v4_46));
-        let v4_53 = Self::__fma(
+        let v4_29 = qd[4] * qd[3];
+        let v4_30 = v4_8 + v4_9;
+        let v4_31 = v4_s1 * qd[0] * qd[0];
+        let v4_32 = v4_c1 * v4_31;
+        let v4_39 = Self::__fma(-(v4_16), qd[3], self.g * v4_c1);
+        let v4_40 = Self::__fma((-0.3), v4_10, Self::__fma((-0.15), v4_9, v4_39));
+        let v4_41 = Self::__fma(q[4], qdd[3], v4_40);
+        let v4_42 = Self::__fma(q[4], v4_32, v4_41);
+        let v4_43 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_42));
+        let v4_44 = Self::__fma(0.1, v4_43, (-0.3) * v4_28);
+        let v4_47 = self.g * v4_s1;
+        let v4_49 = v4_32 - qdd[3];
+        let v4_50 = v4_20 + v4_23;
+        let v4_51 = Self::__fma(0.15, v4_50, Self::__fma((-0.3), v4_49, -v4_47));
+        let v4_54 = Self::__fma(
             -(q[4] * qd[3]),
             qd[3],
-            Self::__fma(
-                -(v4_c1 * v4_c1),
-                v4_30,
-                Self::__fma(0.05, v4_49, qdd[4] - v4_50),
-            ),
+            Self::__fma(-(q[4]), v4_13, Self::__fma(0.05, v4_50, qdd[4] - v4_51)),
         );
-        let v4_55 = Self::__fma(v4_27, q[4], (-0.05) * v4_53);
-        let v4_56 = Self::__fma((-0.15), v4_53, -v4_55);
-        let v4_58 = Self::__fma(v4_56, v4_c1, -(v4_43) * v4_s1);
-        let v4_60 = v4_48 * v4_c1;
-        let v4_61 = -v4_9 + v4_8;
-        let v4_62 = qd[3] * qd[3];
-        let v4_63 = -v4_10 - v4_62;
-        let v4_64 = Self::__fma(0.15, v4_10, Self::__fma((-0.3), v4_9, v4_16));
-        let v4_65 = Self::__fma((-0.15), v4_63, Self::__fma((-0.3), v4_61, -v4_64));
-        let v4_67 = Self::__fma(-(v4_s1), v4_65, (-0.15) * v4_60);
-        let v4_69 = Self::__fma((-2.0), v4_19, v4_21);
-        let v4_71 = Self::__fma(v4_69, v4_s1, v4_61 * v4_c1);
-        let (v4_s73, v4_c73) = Self::__sin_cos(q[1]);
-        let v4_75 = v4_c73 * qd[0];
-        let v4_76 = qd[1] * v4_75;
-        let v4_78 = qdd[0] * v4_s73;
-        let v4_79 = v4_76 + v4_78;
-        let (v4_s80, v4_c80) = Self::__sin_cos(q[2]);
-        let v4_84 = v4_s73 * qd[0];
-        let v4_85 = qd[1] * v4_84;
-        let v4_87 = qdd[0] * v4_c73;
-        let v4_88 = -v4_85 + v4_87;
-        let v4_93 = Self::__fma(v4_c80, v4_75, -(v4_s80) * v4_84);
-        let v4_95 = Self::__fma(qd[2], v4_93, v4_s80 * v4_88);
-        let v4_96 = Self::__fma(v4_79, v4_c80, v4_95);
-        let v4_99 = qd[2] + qd[1];
-        let v4_102 = Self::__fma(v4_s80, v4_75, v4_c80 * v4_84);
-        let v4_103 = v4_99 * v4_102;
-        let v4_104 = v4_s80 * v4_103;
-        let v4_105 = Self::__fma(v4_96, v4_c80, -v4_104);
-        let v4_107 = v4_c80 * v4_103;
-        let v4_109 = Self::__fma(v4_96, v4_s80, v4_107);
-        let v4_111 = Self::__fma(v4_109, v4_c73, v4_105 * v4_s73);
-        let v4_112 = v4_99 * v4_93;
-        let v4_114 = Self::__fma(v4_s80, v4_112, -v4_107);
-        let v4_117 = Self::__fma(v4_c80, v4_112, v4_104);
-        let v4_119 = Self::__fma(v4_117, v4_s73, v4_114 * v4_c73);
-        let v4_122 = Self::__fma(v4_79, v4_s73, v4_c73 * v4_85);
-        let v4_123 = qd[1] * qd[1];
-        let v4_125 = Self::__fma(-(qd[0] * qd[0] * v4_s73), v4_s73, v4_123);
-        let v4_127 = qd[0] * qd[0] * v4_c73 * v4_s73;
-        let v4_129 = v4_127 + qdd[1];
-        let v4_131 = v4_129 * v4_s73;
-        let v4_132 = Self::__fma(v4_125, v4_c73, v4_131);
-        let v4_133 = -v4_13 - v4_62;
-        let v4_134 = v4_10 + v4_133;
-        let v4_135 = Self::__fma((-0.15), v4_134, Self::__fma(0.3, v4_9, -v4_16));
-        let v4_137 = Self::__fma(2.0, v4_19, -v4_21);
-        let v4_138 = v4_47 + qdd[3];
-        let v4_140 = Self::__fma((-0.15), v4_138, (-0.3) * v4_137);
-        let v4_142 = Self::__fma(-(v4_140), v4_s1, v4_135 * v4_c1);
-        let v4_143 = -v4_138;
-        let v4_144 = v4_19 - v4_22;
-        let v4_145 = Self::__fma((-0.3), v4_144, 0.1 * v4_143);
-        let v4_148 = Self::__fma(
-            v4_144,
+        let v4_56 = Self::__fma(v4_28, q[4], (-0.05) * v4_54);
+        let v4_57 = Self::__fma((-0.15), v4_54, -v4_56);
+        let v4_59 = Self::__fma(v4_57, v4_c1, -(v4_44) * v4_s1);
+        let v4_61 = v4_49 * v4_c1;
+        let v4_62 = -v4_9 + v4_8;
+        let v4_63 = qd[3] * qd[3];
+        let v4_64 = -v4_10 - v4_63;
+        let v4_65 = Self::__fma(0.15, v4_10, Self::__fma((-0.3), v4_9, v4_17));
+        let v4_66 = Self::__fma((-0.15), v4_64, Self::__fma((-0.3), v4_62, -v4_65));
+        let v4_68 = Self::__fma(-(v4_s1), v4_66, (-0.15) * v4_61);
+        let v4_70 = Self::__fma((-2.0), v4_20, v4_22);
+        let v4_72 = Self::__fma(v4_70, v4_s1, v4_62 * v4_c1);
+        let (v4_s74, v4_c74) = Self::__sin_cos(q[1]);
+        let v4_76 = v4_c74 * qd[0];
+        let v4_77 = qd[1] * v4_76;
+        let v4_79 = qdd[0] * v4_s74;
+        let v4_80 = v4_77 + v4_79;
+        let (v4_s81, v4_c81) = Self::__sin_cos(q[2]);
+        let v4_85 = v4_s74 * qd[0];
+        let v4_86 = qd[1] * v4_85;
+        let v4_88 = qdd[0] * v4_c74;
+        let v4_89 = -v4_86 + v4_88;
+        let v4_94 = Self::__fma(v4_c81, v4_76, -(v4_s81) * v4_85);
+        let v4_96 = Self::__fma(qd[2], v4_94, v4_s81 * v4_89);
+        let v4_97 = Self::__fma(v4_80, v4_c81, v4_96);
+        let v4_100 = qd[2] + qd[1];
+        let v4_103 = Self::__fma(v4_s81, v4_76, v4_c81 * v4_85);
+        let v4_104 = v4_100 * v4_103;
+        let v4_105 = v4_s81 * v4_104;
+        let v4_106 = Self::__fma(v4_97, v4_c81, -v4_105);
+        let v4_108 = v4_c81 * v4_104;
+        let v4_110 = Self::__fma(v4_97, v4_s81, v4_108);
+        let v4_112 = Self::__fma(v4_110, v4_c74, v4_106 * v4_s74);
+        let v4_113 = v4_100 * v4_94;
+        let v4_115 = Self::__fma(v4_s81, v4_113, -v4_108);
+        let v4_118 = Self::__fma(v4_c81, v4_113, v4_105);
+        let v4_120 = Self::__fma(v4_118, v4_s74, v4_115 * v4_c74);
+        let v4_123 = Self::__fma(v4_80, v4_s74, v4_c74 * v4_86);
+        let v4_124 = qd[1] * qd[1];
+        let v4_126 = Self::__fma(-(qd[0] * qd[0] * v4_s74), v4_s74, v4_124);
+        let v4_128 = qd[0] * qd[0] * v4_c74 * v4_s74;
+        let v4_130 = v4_128 + qdd[1];
+        let v4_132 = v4_130 * v4_s74;
+        let v4_133 = Self::__fma(v4_126, v4_c74, v4_132);
+        let v4_134 = -v4_13 - v4_63;
+        let v4_135 = v4_10 + v4_134;
+        let v4_136 = Self::__fma((-0.15), v4_135, Self::__fma(0.3, v4_9, -v4_17));
+        let v4_138 = Self::__fma(2.0, v4_20, -v4_22);
+        let v4_139 = v4_32 + qdd[3];
+        let v4_141 = Self::__fma((-0.15), v4_139, (-0.3) * v4_138);
+        let v4_143 = Self::__fma(-(v4_141), v4_s1, v4_136 * v4_c1);
+        let v4_144 = -v4_139;
+        let v4_145 = v4_20 - v4_23;
+        let v4_146 = Self::__fma((-0.3), v4_145, 0.1 * v4_144);
+        let v4_149 = Self::__fma(
+            v4_145,
             q[4],
             Self::__fma(
                 (-0.05),
@@ -1160,65 +1123,65 @@ impl Tree5 {
                     Self::__fma(
                         0.1,
                         v4_10,
-                        Self::__fma((-0.3), v4_9, Self::__fma((-0.05), v4_133, v4_26)),
+                        Self::__fma((-0.3), v4_9, Self::__fma((-0.05), v4_134, v4_27)),
                     ),
                 ),
             ),
         );
-        let v4_149 = Self::__fma((-0.15), v4_133, -v4_148);
-        let v4_151 = Self::__fma(v4_149, v4_c1, -(v4_s1) * v4_145);
-        let v4_154 = Self::__fma(-(v4_7), v4_18, v4_c1 * v4_22);
-        let v4_155 = -v4_10 + v4_62;
-        let v4_158 = Self::__fma(v4_s1, v4_138, v4_155 * v4_c1);
-        let v4_160 = Self::__fma(0.3, qd[1], (-0.15) * v4_84);
-        let v4_161 = v4_160 * v4_84;
-        let v4_162 = Self::__fma(2.0, v4_85, -v4_87);
-        let v4_163 = qd[0] * qd[0] * v4_c73 * v4_c73;
-        let v4_164 = -v4_123 - v4_163;
-        let v4_165 = Self::__fma(
+        let v4_150 = Self::__fma((-0.15), v4_134, -v4_149);
+        let v4_152 = Self::__fma(v4_150, v4_c1, -(v4_s1) * v4_146);
+        let v4_155 = Self::__fma(-(v4_7), v4_19, v4_c1 * v4_23);
+        let v4_156 = -v4_10 + v4_63;
+        let v4_159 = Self::__fma(v4_s1, v4_139, v4_156 * v4_c1);
+        let v4_161 = Self::__fma(0.3, qd[1], (-0.15) * v4_85);
+        let v4_162 = v4_161 * v4_85;
+        let v4_163 = Self::__fma(2.0, v4_86, -v4_88);
+        let v4_164 = qd[0] * qd[0] * v4_c74 * v4_c74;
+        let v4_165 = -v4_124 - v4_164;
+        let v4_166 = Self::__fma(
             0.3,
-            v4_88,
+            v4_89,
             Self::__fma(
                 0.15,
-                v4_163,
-                Self::__fma(0.15, v4_164, Self::__fma((-0.3), v4_162, -v4_161)),
+                v4_164,
+                Self::__fma(0.15, v4_165, Self::__fma((-0.3), v4_163, -v4_162)),
             ),
         );
-        let v4_167 = Self::__fma(v4_165, v4_c73, (-0.15) * v4_131);
-        let v4_168 = Self::__fma(
+        let v4_168 = Self::__fma(v4_166, v4_c74, (-0.15) * v4_132);
+        let v4_169 = Self::__fma(
             0.21,
-            v4_167,
+            v4_168,
             Self::__fma(
                 0.0004,
-                v4_158,
+                v4_159,
                 Self::__fma(
                     0.09404,
-                    v4_154,
+                    v4_155,
                     Self::__fma(
                         (-0.07),
-                        v4_151,
+                        v4_152,
                         Self::__fma(
                             0.026,
-                            v4_142,
+                            v4_143,
                             Self::__fma(
                                 (-0.0016),
-                                v4_132,
+                                v4_133,
                                 Self::__fma(
                                     0.0855,
-                                    v4_122,
+                                    v4_123,
                                     Self::__fma(
                                         (-0.04893),
                                         qdd[0],
                                         Self::__fma(
                                             0.008,
-                                            v4_119,
+                                            v4_120,
                                             Self::__fma(
                                                 (-0.006),
-                                                v4_111,
+                                                v4_112,
                                                 Self::__fma(
                                                     0.00364,
-                                                    v4_71,
-                                                    Self::__fma(0.208, v4_67, 0.7 * v4_58),
+                                                    v4_72,
+                                                    Self::__fma(0.208, v4_68, 0.7 * v4_59),
                                                 ),
                                             ),
                                         ),
@@ -1230,181 +1193,181 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_169 = v4_102 * v4_93;
-        let v4_171 = qdd[1] + qdd[2];
-        let v4_172 = v4_169 + v4_171;
-        let v4_174 = v4_99 * v4_99;
-        let v4_176 = Self::__fma(-(v4_93), v4_93, -v4_174);
-        let v4_178 = Self::__fma(v4_176, v4_s80, v4_172 * v4_c80);
-        let v4_183 = Self::__fma(-(v4_88), v4_c80, v4_79 * v4_s80);
-        let v4_184 = Self::__fma(v4_102, qd[2], v4_183);
-        let v4_185 = -v4_184;
-        let v4_186 = Self::__fma(
+        let v4_170 = v4_103 * v4_94;
+        let v4_172 = qdd[1] + qdd[2];
+        let v4_173 = v4_170 + v4_172;
+        let v4_175 = v4_100 * v4_100;
+        let v4_177 = Self::__fma(-(v4_94), v4_94, -v4_175);
+        let v4_179 = Self::__fma(v4_177, v4_s81, v4_173 * v4_c81);
+        let v4_184 = Self::__fma(-(v4_89), v4_c81, v4_80 * v4_s81);
+        let v4_185 = Self::__fma(v4_103, qd[2], v4_184);
+        let v4_186 = -v4_185;
+        let v4_187 = Self::__fma(
             (-0.3),
-            v4_88,
+            v4_89,
             Self::__fma(
                 (-0.15),
-                v4_163,
-                Self::__fma((-0.25), v4_185, Self::__fma(0.25, v4_103, v4_161)),
+                v4_164,
+                Self::__fma((-0.25), v4_186, Self::__fma(0.25, v4_104, v4_162)),
             ),
         );
-        let v4_187 = -v4_103 - v4_184;
-        let v4_188 = Self::__fma(0.25, v4_187, -v4_186);
-        let v4_190 = Self::__fma(-(v4_188), v4_s80, (-0.15) * v4_178);
-        let v4_194 = Self::__fma(v4_176, v4_c80, -(v4_172) * v4_s80);
-        let v4_196 = Self::__fma(
-            v4_188,
-            v4_c80,
-            Self::__fma(0.15, v4_194, 0.3 * v4_187),
+        let v4_188 = -v4_104 - v4_185;
+        let v4_189 = Self::__fma(0.25, v4_188, -v4_187);
+        let v4_191 = Self::__fma(-(v4_189), v4_s81, (-0.15) * v4_179);
+        let v4_195 = Self::__fma(v4_177, v4_c81, -(v4_173) * v4_s81);
+        let v4_197 = Self::__fma(
+            v4_189,
+            v4_c81,
+            Self::__fma(0.15, v4_195, 0.3 * v4_188),
         );
-        let v4_198 = Self::__fma(v4_196, v4_c73, v4_190 * v4_s73);
-        let v4_200 = Self::__fma(v4_102, v4_102, -v4_174);
-        let v4_203 = v4_169 + v4_171;
-        let v4_204 = -v4_203;
-        let v4_206 = Self::__fma(v4_s80, v4_204, v4_200 * v4_c80);
-        let v4_210 = Self::__fma(-(v4_200), v4_s80, v4_204 * v4_c80);
-        let v4_212 = Self::__fma(v4_s73, v4_210, v4_c73 * v4_206);
-        let v4_213 = Self::__fma(
+        let v4_199 = Self::__fma(v4_197, v4_c74, v4_191 * v4_s74);
+        let v4_201 = Self::__fma(v4_103, v4_103, -v4_175);
+        let v4_204 = v4_170 + v4_172;
+        let v4_205 = -v4_204;
+        let v4_207 = Self::__fma(v4_s81, v4_205, v4_201 * v4_c81);
+        let v4_211 = Self::__fma(-(v4_201), v4_s81, v4_205 * v4_c81);
+        let v4_213 = Self::__fma(v4_s74, v4_211, v4_c74 * v4_207);
+        let v4_214 = Self::__fma(
             0.3,
-            v4_167,
+            v4_168,
             Self::__fma(
                 (-0.0015),
-                v4_212,
+                v4_213,
                 Self::__fma(
                     0.003,
-                    v4_132,
+                    v4_133,
                     Self::__fma(
                         0.09,
-                        v4_122,
+                        v4_123,
                         Self::__fma(
                             (-0.1229),
                             qdd[0],
                             Self::__fma(
                                 (-0.0525),
-                                v4_119,
-                                Self::__fma(0.0525, v4_111, 0.15 * v4_198),
+                                v4_120,
+                                Self::__fma(0.0525, v4_112, 0.15 * v4_199),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_214 = self.g * v4_c73;
-        let v4_215 = v4_76 - v4_79;
-        let v4_216 = Self::__fma(
-            0.15,
-            v4_215,
-            Self::__fma(0.3, v4_129, Self::__fma(0.3, v4_129, v4_214)),
-        );
+        let v4_215 = self.g * v4_c74;
+        let v4_216 = v4_77 - v4_80;
         let v4_217 = Self::__fma(
+            0.15,
+            v4_216,
+            Self::__fma(0.3, v4_130, Self::__fma(0.3, v4_130, v4_215)),
+        );
+        let v4_218 = Self::__fma(
             (-0.0825),
             qdd[1],
             Self::__fma(
                 (-0.0016),
-                v4_78,
+                v4_79,
                 Self::__fma(
                     0.21,
-                    v4_216,
+                    v4_217,
                     Self::__fma(
                         0.008,
-                        v4_171,
-                        Self::__fma(0.006, v4_169, (-0.0855) * v4_127),
+                        v4_172,
+                        Self::__fma(0.006, v4_170, (-0.0855) * v4_128),
                     ),
                 ),
             ),
         );
-        let v4_218 = Self::__fma(0.15, v4_215, Self::__fma(0.3, v4_129, v4_214));
-        let v4_222 = Self::__fma(
+        let v4_219 = Self::__fma(0.15, v4_216, Self::__fma(0.3, v4_130, v4_215));
+        let v4_223 = Self::__fma(
             self.g,
-            v4_s73,
-            Self::__fma(-(v4_160), qd[1], Self::__fma(0.15, v4_88, (-0.3) * v4_163)),
+            v4_s74,
+            Self::__fma(-(v4_161), qd[1], Self::__fma(0.15, v4_89, (-0.3) * v4_164)),
         );
-        let v4_224 = Self::__fma(
-            v4_222,
-            v4_s80,
-            Self::__fma(-(v4_218), v4_c80, (-0.25) * v4_203),
+        let v4_225 = Self::__fma(
+            v4_223,
+            v4_s81,
+            Self::__fma(-(v4_219), v4_c81, (-0.25) * v4_204),
         );
-        let v4_225 = Self::__fma(0.25, v4_172, Self::__fma(0.3, v4_178, -v4_224));
-        let v4_227 = -v4_112 + v4_96;
-        let v4_228 = Self::__fma(
+        let v4_226 = Self::__fma(0.25, v4_173, Self::__fma(0.3, v4_179, -v4_225));
+        let v4_228 = -v4_113 + v4_97;
+        let v4_229 = Self::__fma(
             (-0.09),
-            v4_129,
+            v4_130,
             Self::__fma(
                 (-0.0525),
-                v4_203,
+                v4_204,
                 Self::__fma(
                     0.003,
-                    v4_78,
-                    Self::__fma(0.3, v4_216, Self::__fma(0.0015, v4_227, 0.15 * v4_225)),
+                    v4_79,
+                    Self::__fma(0.3, v4_217, Self::__fma(0.0015, v4_228, 0.15 * v4_226)),
                 ),
             ),
         );
-        let v4_229 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_230 = Self::__fma(
+        let v4_230 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_231 = Self::__fma(
             0.05,
-            v4_229,
-            Self::__fma(0.008, v4_171, Self::__fma(0.006, v4_169, 0.1 * qd[2])),
+            v4_230,
+            Self::__fma(0.008, v4_172, Self::__fma(0.006, v4_170, 0.1 * qd[2])),
         );
-        let v4_231 = Self::__fma(0.25, v4_172, -v4_224);
-        let v4_232 = Self::__fma(
+        let v4_232 = Self::__fma(0.25, v4_173, -v4_225);
+        let v4_233 = Self::__fma(
             (-0.0525),
-            v4_203,
-            Self::__fma(0.0015, v4_227, 0.15 * v4_231),
+            v4_204,
+            Self::__fma(0.0015, v4_228, 0.15 * v4_232),
         );
-        let v4_233 = Self::__fma((-0.3), v4_134, Self::__fma((-0.15), v4_9, v4_38));
-        let v4_234 = -v4_29;
-        let v4_235 = Self::__fma(
+        let v4_234 = Self::__fma((-0.3), v4_135, Self::__fma((-0.15), v4_9, v4_39));
+        let v4_235 = -v4_30;
+        let v4_236 = Self::__fma(
             0.15,
-            v4_49,
-            Self::__fma((-0.3), v4_48, Self::__fma((-0.3), v4_48, -v4_46)),
+            v4_50,
+            Self::__fma((-0.3), v4_49, Self::__fma((-0.3), v4_49, -v4_47)),
         );
-        let v4_236 = v4_10 - v4_13;
-        let v4_238 = Self::__fma(
-            -(v4_143),
+        let v4_237 = v4_10 - v4_13;
+        let v4_239 = Self::__fma(
+            -(v4_144),
             q[4],
             Self::__fma(
                 0.05,
-                v4_29,
-                Self::__fma(2.0, v4_28, Self::__fma((-0.3), v4_133, v4_41)),
+                v4_30,
+                Self::__fma(2.0, v4_29, Self::__fma((-0.3), v4_134, v4_42)),
             ),
         );
-        let v4_240 = Self::__fma(-(v4_42), q[4], (-0.3) * v4_53);
-        let v4_241 = Self::__fma(
+        let v4_241 = Self::__fma(-(v4_43), q[4], (-0.3) * v4_54);
+        let v4_242 = Self::__fma(
             0.181,
             qdd[3],
             Self::__fma(
                 0.7,
-                v4_240,
+                v4_241,
                 Self::__fma(
                     (-0.07),
-                    v4_238,
+                    v4_239,
                     Self::__fma(
                         0.00364,
-                        v4_236,
+                        v4_237,
                         Self::__fma(
                             0.208,
-                            v4_235,
+                            v4_236,
                             Self::__fma(
                                 0.0004,
-                                v4_234,
-                                Self::__fma(0.026, v4_233, 0.09404 * v4_47),
+                                v4_235,
+                                Self::__fma(0.026, v4_234, 0.09404 * v4_32),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_243 = Self::__fma(0.7, v4_53, (-0.07) * v4_133);
+        let v4_244 = Self::__fma(0.7, v4_54, (-0.07) * v4_134);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v4_168;
-            m[(0, 1)] = v4_213;
-            m[(1, 0)] = v4_217;
-            m[(1, 1)] = v4_228;
-            m[(2, 0)] = v4_230;
-            m[(2, 1)] = v4_232;
-            m[(3, 0)] = v4_241;
-            m[(4, 0)] = v4_243;
+            m[(0, 0)] = v4_169;
+            m[(0, 1)] = v4_214;
+            m[(1, 0)] = v4_218;
+            m[(1, 1)] = v4_229;
+            m[(2, 0)] = v4_231;
+            m[(2, 1)] = v4_233;
+            m[(3, 0)] = v4_242;
+            m[(4, 0)] = v4_244;
             m
         }
     }
@@ -1511,7 +1474,7 @@ impl Tree5 {
         let v8_17 = v8_16 * v8_c1 * v8_s1;
         let v8_18 = v8_c4 * v8_6;
         let v8_19 = Self::__fma(0.0001, self.m3, 0.002);
-        let v8_20 = v8_s4 * v8_c4;
+        let v8_20 = v8_c4 * v8_s4;
         let v8_22 = Self::__fma(0.0101, self.m3, 0.008);
         let v8_24 = Self::__fma(-(v8_22), v8_20, v8_19 * v8_20);
         let v8_25 = Self::__fma((-0.0125), v8_18, v8_24);
@@ -1697,7 +1660,7 @@ impl Tree5 {
         let v9_39 = qd[2] + qd[1];
         let v9_40 = v9_39 * v9_12;
         let v9_41 = self.m3 * v9_40;
-        let v9_42 = v9_s3 * v9_c3;
+        let v9_42 = v9_c3 * v9_s3;
         let v9_43 = qd[0] * qd[0] * v9_42;
         let v9_47 = Self::__fma(0.3, qd[1], (-0.15) * v9_6);
         let v9_48 = v9_47 * v9_10;
@@ -1918,9 +1881,9 @@ impl Tree5 {
         let v9_198 = v9_c193 * qd[0];
         let v9_199 = qd[3] * v9_198;
         let v9_201 = -v9_195 - v9_199;
-        let v9_203 = q[4] * qd[0] * qd[0];
-        let v9_204 = v9_c193 * v9_s193;
-        let v9_205 = v9_203 * v9_204;
+        let v9_202 = v9_c193 * v9_s193;
+        let v9_204 = q[4] * qd[0] * qd[0];
+        let v9_205 = v9_202 * v9_204;
         let v9_209 = qd[4] * qd[3];
         let v9_210 = qd[0] * qd[0] * v9_s193 * v9_s193;
         let v9_212 = Self::__fma(0.3, qd[3], 0.15 * v9_198);
@@ -1943,7 +1906,7 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_218 = qd[0] * qd[0] * v9_204;
+        let v9_218 = qd[0] * qd[0] * v9_202;
         let v9_219 = v9_218 + qdd[3];
         let v9_220 = Self::__fma(0.07, v9_219, 0.7 * v9_217);
         let v9_221 = v9_s193 * qd[0];
@@ -2087,7 +2050,7 @@ impl Tree5 {
             v9_264,
             Self::__fma(0.3, qdd[3], Self::__fma((-0.3), v9_218, -v9_263)),
         );
-        let v9_266 = v9_c193 * v9_c193 * v9_203;
+        let v9_266 = v9_c193 * v9_c193 * v9_204;
         let v9_268 = Self::__fma(
             -(q[4] * qd[3]),
             qd[3],
@@ -2131,7 +2094,7 @@ impl Tree5 {
         );
         let v9_280 = v9_256 * v9_221;
         let v9_281 = Self::__fma((-0.09404), v9_221, 0.00364 * v9_198);
-        let v9_284 = Self::__fma(-(v9_s193 * v9_s193), v9_203, v9_266);
+        let v9_284 = Self::__fma(-(v9_s193 * v9_s193), v9_204, v9_266);
         let v9_285 = v9_263 - v9_284;
         let v9_286 = Self::__fma(
             v9_281,
@@ -2227,7 +2190,7 @@ impl Tree5 {
         let v9_303 = v9_302 * v9_42;
         let v9_304 = v9_c1 * v9_99;
         let v9_305 = Self::__fma(0.0001, self.m3, 0.002);
-        let v9_306 = v9_s1 * v9_c1;
+        let v9_306 = v9_c1 * v9_s1;
         let v9_308 = Self::__fma(0.0101, self.m3, 0.008);
         let v9_310 = Self::__fma(-(v9_308), v9_306, v9_305 * v9_306);
         let v9_311 = Self::__fma((-0.0125), v9_304, v9_310);
@@ -2292,7 +2255,7 @@ impl Tree5 {
                         v9_342,
                         Self::__fma(
                             0.36,
-                            v9_204,
+                            v9_202,
                             Self::__fma((-0.6), v9_352, (-0.6) * v9_347),
                         ),
                     ),
@@ -2317,7 +2280,7 @@ impl Tree5 {
             Self::__fma(v9_369, v9_c3, 0.6 * v9_373),
         );
         let v9_381 = Self::__fma(1.4, q[4], (-0.14));
-        let v9_383 = Self::__fma(v9_381 * v9_c193, v9_c193, (-0.42) * v9_204);
+        let v9_383 = Self::__fma(v9_381 * v9_c193, v9_c193, (-0.42) * v9_202);
         let v9_385 = Self::__fma(
             v9_383,
             qd[4],
@@ -2562,7 +2525,7 @@ impl Tree5 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 226 multiplications, 139 additions, 3 trigonometric calls.
+    /// Operations: 223 multiplications, 139 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -2579,11 +2542,11 @@ impl Tree5 {
         let v10_13 = qd[3] * v10_9;
         let v10_14 = Self::__fma(0.3, v10_13, Self::__fma(0.15, v10_7, v10_12));
         let v10_16 = qd[4] * v10_9;
-        let v10_17 = qd[0] * qd[0] * v10_c1 * v10_c1;
-        let v10_19 = q[4] * v10_5;
-        let v10_20 = Self::__fma(
+        let v10_17 = v10_c1 * v10_c1 * qd[0] * qd[0];
+        let v10_20 = q[4] * v10_5;
+        let v10_21 = Self::__fma(
             2.0,
-            v10_19,
+            v10_20,
             Self::__fma(
                 0.3,
                 v10_13,
@@ -2594,40 +2557,35 @@ impl Tree5 {
                 ),
             ),
         );
-        let v10_21 = Self::__fma(
+        let v10_22 = Self::__fma(
             0.7,
-            v10_20,
+            v10_21,
             Self::__fma((-0.364), v10_13, Self::__fma(1.3, v10_14, (-0.088) * v10_5)),
         );
-        let v10_23 = Self::__fma((-0.182), v10_4, (-0.026) * v10_9);
-        let v10_26 = Self::__fma(
+        let v10_24 = Self::__fma((-0.182), v10_4, (-0.026) * v10_9);
+        let v10_27 = Self::__fma(
             -(v10_11),
             qd[3],
             Self::__fma(0.15, v10_13, (-0.3) * v10_7),
         );
-        let v10_27 = v10_c1 * v10_s1;
-        let v10_28 = qd[0] * qd[0] * v10_27;
-        let v10_29 = q[4] * qd[0] * qd[0];
-        let v10_31 = qd[4] * qd[3];
-        let v10_32 = Self::__fma(
-            -(v10_29),
-            v10_27,
-            Self::__fma((-2.0), v10_31, -v10_26),
-        );
-        let v10_33 = Self::__fma(0.7, v10_32, 0.07 * v10_28);
-        let v10_34 = qd[3] * qd[3];
-        let v10_35 = Self::__fma(
-            -(v10_23),
+        let v10_28 = v10_s1 * qd[0] * qd[0];
+        let v10_29 = v10_c1 * v10_28;
+        let v10_32 = qd[4] * qd[3];
+        let v10_33 = Self::__fma(-(q[4]), v10_29, Self::__fma((-2.0), v10_32, -v10_27));
+        let v10_34 = Self::__fma(0.7, v10_33, 0.07 * v10_29);
+        let v10_35 = qd[3] * qd[3];
+        let v10_36 = Self::__fma(
+            -(v10_24),
             v10_4,
-            Self::__fma(0.182, v10_34, Self::__fma(1.3, v10_26, -v10_33)),
+            Self::__fma(0.182, v10_35, Self::__fma(1.3, v10_27, -v10_34)),
         );
-        let v10_36 = Self::__fma(0.00364, v10_4, 0.00352 * v10_9);
-        let v10_38 = Self::__fma(0.037, qd[3], 0.0004 * v10_4);
-        let v10_40 = Self::__fma(
-            v10_38,
+        let v10_37 = Self::__fma(0.00364, v10_4, 0.00352 * v10_9);
+        let v10_39 = Self::__fma(0.037, qd[3], 0.0004 * v10_4);
+        let v10_41 = Self::__fma(
+            v10_39,
             v10_9,
             Self::__fma(
-                -(v10_36),
+                -(v10_37),
                 qd[3],
                 Self::__fma(
                     0.03748,
@@ -2635,172 +2593,172 @@ impl Tree5 {
                     Self::__fma(
                         (-0.182),
                         v10_14,
-                        Self::__fma(0.05, v10_33, (-0.00364) * v10_5),
+                        Self::__fma(0.05, v10_34, (-0.00364) * v10_5),
                     ),
                 ),
             ),
         );
-        let v10_41 = Self::__fma((-0.15), v10_35, Self::__fma((-0.3), v10_21, -v10_40));
-        let (v10_s43, v10_c43) = Self::__sin_cos(q[1]);
-        let v10_47 = v10_s43 * qd[0];
-        let v10_48 = qd[1] * v10_47;
-        let v10_51 = Self::__fma(0.3, qd[1], (-0.15) * v10_47);
-        let v10_52 = v10_51 * v10_47;
-        let v10_53 = qd[0] * qd[0] * v10_c43 * v10_c43;
-        let v10_54 = Self::__fma((-0.15), v10_53, Self::__fma(0.3, v10_48, v10_52));
-        let v10_55 = Self::__fma((-0.21), qd[1], (-0.014) * v10_47);
-        let (v10_s58, v10_c58) = Self::__sin_cos(q[2]);
-        let v10_62 = v10_c43 * qd[0];
-        let v10_64 = Self::__fma(v10_c58, v10_62, -(v10_s58) * v10_47);
-        let v10_65 = self.m3 * v10_64 * v10_64;
-        let v10_68 = Self::__fma(v10_s58, v10_62, v10_c58 * v10_47);
-        let v10_69 = v10_68 * self.m3;
-        let v10_71 = qd[2] + qd[1];
-        let v10_72 = self.m3 * v10_71;
-        let v10_73 = Self::__fma((-0.1), v10_72, 0.01 * v10_69);
-        let v10_75 = v10_68 * v10_71;
-        let v10_76 = qd[1] * v10_62;
-        let v10_80 = Self::__fma(
-            -(v10_c58),
-            v10_48,
-            Self::__fma(-(v10_68), qd[2], -(v10_s58) * v10_76),
-        );
+        let v10_42 = Self::__fma((-0.15), v10_36, Self::__fma((-0.3), v10_22, -v10_41));
+        let (v10_s44, v10_c44) = Self::__sin_cos(q[1]);
+        let v10_48 = v10_s44 * qd[0];
+        let v10_49 = qd[1] * v10_48;
+        let v10_52 = Self::__fma(0.3, qd[1], (-0.15) * v10_48);
+        let v10_53 = v10_52 * v10_48;
+        let v10_54 = qd[0] * qd[0] * v10_c44 * v10_c44;
+        let v10_55 = Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53));
+        let v10_56 = Self::__fma((-0.21), qd[1], (-0.014) * v10_48);
+        let (v10_s59, v10_c59) = Self::__sin_cos(q[2]);
+        let v10_63 = v10_c44 * qd[0];
+        let v10_65 = Self::__fma(v10_c59, v10_63, -(v10_s59) * v10_48);
+        let v10_66 = self.m3 * v10_65 * v10_65;
+        let v10_69 = Self::__fma(v10_s59, v10_63, v10_c59 * v10_48);
+        let v10_70 = v10_69 * self.m3;
+        let v10_72 = qd[2] + qd[1];
+        let v10_73 = self.m3 * v10_72;
+        let v10_74 = Self::__fma((-0.1), v10_73, 0.01 * v10_70);
+        let v10_76 = v10_69 * v10_72;
+        let v10_77 = qd[1] * v10_63;
         let v10_81 = Self::__fma(
+            -(v10_c59),
+            v10_49,
+            Self::__fma(-(v10_69), qd[2], -(v10_s59) * v10_77),
+        );
+        let v10_82 = Self::__fma(
             (-0.25),
-            v10_80,
+            v10_81,
             Self::__fma(
                 (-0.15),
-                v10_53,
-                Self::__fma(0.3, v10_48, Self::__fma(0.25, v10_75, v10_52)),
+                v10_54,
+                Self::__fma(0.3, v10_49, Self::__fma(0.25, v10_76, v10_53)),
             ),
         );
-        let v10_82 = self.m3 * v10_81;
-        let v10_83 = self.m3 * v10_80;
-        let v10_84 = Self::__fma(
-            -(v10_68),
-            v10_73,
-            Self::__fma((-0.1), v10_83, Self::__fma((-0.01), v10_65, -v10_82)),
-        );
+        let v10_83 = self.m3 * v10_82;
+        let v10_84 = self.m3 * v10_81;
         let v10_85 = Self::__fma(
-            v10_55,
-            v10_47,
+            -(v10_69),
+            v10_74,
+            Self::__fma((-0.1), v10_84, Self::__fma((-0.01), v10_66, -v10_83)),
+        );
+        let v10_86 = Self::__fma(
+            v10_56,
+            v10_48,
             Self::__fma(
                 (-0.014),
-                v10_53,
-                Self::__fma(1.4, v10_54, Self::__fma((-0.21), v10_48, -v10_84)),
+                v10_54,
+                Self::__fma(1.4, v10_55, Self::__fma((-0.21), v10_49, -v10_85)),
             ),
         );
-        let v10_86 = Self::__fma(0.0026, qd[1], 0.00314 * v10_47);
-        let v10_89 = v10_71 * v10_71;
-        let v10_91 = Self::__fma(
-            -(v10_51),
+        let v10_87 = Self::__fma(0.0026, qd[1], 0.00314 * v10_48);
+        let v10_90 = v10_72 * v10_72;
+        let v10_92 = Self::__fma(
+            -(v10_52),
             qd[1],
-            Self::__fma((-0.3), v10_53, (-0.15) * v10_48),
+            Self::__fma((-0.3), v10_54, (-0.15) * v10_49),
         );
-        let v10_93 = v10_64 * v10_64;
-        let v10_94 = v10_c43 * qd[0] * qd[0];
-        let v10_95 = v10_s43 * v10_94;
-        let v10_96 = v10_s58 * v10_95;
-        let v10_97 = Self::__fma(
-            v10_91,
-            v10_c58,
-            Self::__fma(0.3, v10_96, Self::__fma((-0.25), v10_93, (-0.25) * v10_89)),
+        let v10_94 = v10_65 * v10_65;
+        let v10_95 = v10_s44 * qd[0] * qd[0];
+        let v10_96 = v10_c44 * v10_95;
+        let v10_97 = v10_s59 * v10_96;
+        let v10_98 = Self::__fma(
+            v10_92,
+            v10_c59,
+            Self::__fma(0.3, v10_97, Self::__fma((-0.25), v10_94, (-0.25) * v10_90)),
         );
-        let v10_98 = self.m3 * v10_97;
-        let v10_99 = Self::__fma(
-            -(v10_73),
-            v10_71,
-            Self::__fma((-0.01), v10_83, Self::__fma(0.1, v10_65, v10_98)),
+        let v10_99 = self.m3 * v10_98;
+        let v10_100 = Self::__fma(
+            -(v10_74),
+            v10_72,
+            Self::__fma((-0.01), v10_84, Self::__fma(0.1, v10_66, v10_99)),
         );
-        let v10_101 = v10_64 * v10_68;
-        let v10_102 = self.m3 * v10_101;
-        let v10_106 = Self::__fma(
-            v10_c58,
-            v10_76,
-            Self::__fma(qd[2], v10_64, -(v10_s58) * v10_48),
+        let v10_102 = v10_65 * v10_69;
+        let v10_103 = self.m3 * v10_102;
+        let v10_107 = Self::__fma(
+            v10_c59,
+            v10_77,
+            Self::__fma(qd[2], v10_65, -(v10_s59) * v10_49),
         );
-        let v10_107 = self.m3 * v10_106;
-        let v10_110 = v10_c58 * v10_95;
-        let v10_111 = Self::__fma(
-            -(v10_91),
-            v10_s58,
-            Self::__fma(0.3, v10_110, 0.25 * v10_101),
+        let v10_108 = self.m3 * v10_107;
+        let v10_111 = v10_c59 * v10_96;
+        let v10_112 = Self::__fma(
+            -(v10_92),
+            v10_s59,
+            Self::__fma(0.3, v10_111, 0.25 * v10_102),
         );
-        let v10_112 = self.m3 * v10_111;
-        let v10_113 = v10_71 * v10_64;
-        let v10_114 = self.m3 * v10_113;
-        let v10_115 = Self::__fma(
+        let v10_113 = self.m3 * v10_112;
+        let v10_114 = v10_72 * v10_65;
+        let v10_115 = self.m3 * v10_114;
+        let v10_116 = Self::__fma(
             (-0.01),
-            v10_114,
-            Self::__fma(0.01, v10_107, Self::__fma((-0.1), v10_102, v10_112)),
+            v10_115,
+            Self::__fma(0.01, v10_108, Self::__fma((-0.1), v10_103, v10_113)),
         );
-        let v10_118 = Self::__fma(
+        let v10_119 = Self::__fma(
             -(qd[1]),
-            v10_55,
+            v10_56,
             Self::__fma(
-                -(v10_115),
-                v10_s58,
+                -(v10_116),
+                v10_s59,
                 Self::__fma(
-                    v10_99,
-                    v10_c58,
+                    v10_100,
+                    v10_c59,
                     Self::__fma(
                         0.21,
-                        v10_53,
-                        Self::__fma(1.4, v10_91, (-0.014) * v10_48),
+                        v10_54,
+                        Self::__fma(1.4, v10_92, (-0.014) * v10_49),
                     ),
                 ),
             ),
         );
-        let v10_119 = Self::__fma(0.01, self.m3, 0.008);
-        let v10_121 = Self::__fma(-(v10_119), v10_71, 0.001 * v10_69);
-        let v10_123 = Self::__fma(0.0001, self.m3, 0.002);
-        let v10_125 = Self::__fma(0.0101, self.m3, 0.008);
-        let v10_127 = Self::__fma(
-            -(v10_125),
-            v10_113,
+        let v10_120 = Self::__fma(0.01, self.m3, 0.008);
+        let v10_122 = Self::__fma(-(v10_120), v10_72, 0.001 * v10_70);
+        let v10_124 = Self::__fma(0.0001, self.m3, 0.002);
+        let v10_126 = Self::__fma(0.0101, self.m3, 0.008);
+        let v10_128 = Self::__fma(
+            -(v10_126),
+            v10_114,
             Self::__fma(
-                v10_106,
-                v10_123,
-                Self::__fma(-(v10_121), v10_64, 0.01 * v10_112),
+                v10_107,
+                v10_124,
+                Self::__fma(-(v10_122), v10_65, 0.01 * v10_113),
             ),
         );
-        let v10_131 = Self::__fma(v10_68, v10_123, (-0.001) * v10_72);
-        let v10_134 = Self::__fma(
-            v10_68,
-            v10_121,
+        let v10_132 = Self::__fma(v10_69, v10_124, (-0.001) * v10_73);
+        let v10_135 = Self::__fma(
+            v10_69,
+            v10_122,
             Self::__fma(
-                v10_131,
-                v10_71,
+                v10_132,
+                v10_72,
                 Self::__fma(
-                    v10_125,
-                    v10_80,
-                    Self::__fma((-0.01), v10_98, Self::__fma(0.25, v10_84, 0.1 * v10_82)),
+                    v10_126,
+                    v10_81,
+                    Self::__fma((-0.01), v10_99, Self::__fma(0.25, v10_85, 0.1 * v10_83)),
                 ),
             ),
         );
-        let v10_136 = Self::__fma(0.0435, qd[1], 0.0026 * v10_47);
-        let v10_138 = Self::__fma(
-            -(v10_136),
-            v10_47,
+        let v10_137 = Self::__fma(0.0435, qd[1], 0.0026 * v10_48);
+        let v10_139 = Self::__fma(
+            -(v10_137),
+            v10_48,
             Self::__fma(
-                v10_134,
-                v10_c58,
+                v10_135,
+                v10_c59,
                 Self::__fma(
-                    v10_127,
-                    v10_s58,
+                    v10_128,
+                    v10_s59,
                     Self::__fma(
                         qd[1],
-                        v10_86,
+                        v10_87,
                         Self::__fma(
                             0.21,
-                            v10_54,
+                            v10_55,
                             Self::__fma(
                                 0.014,
-                                v10_91,
+                                v10_92,
                                 Self::__fma(
                                     0.15,
-                                    v10_118,
-                                    Self::__fma((-0.04364), v10_48, (-0.3) * v10_85),
+                                    v10_119,
+                                    Self::__fma((-0.04364), v10_49, (-0.3) * v10_86),
                                 ),
                             ),
                         ),
@@ -2808,63 +2766,63 @@ impl Tree5 {
                 ),
             ),
         );
-        let v10_143 = Self::__fma(
-            v10_99,
-            v10_s58,
-            Self::__fma(v10_115, v10_c58, 0.21 * v10_95),
+        let v10_144 = Self::__fma(
+            v10_100,
+            v10_s59,
+            Self::__fma(v10_116, v10_c59, 0.21 * v10_96),
         );
-        let v10_148 = Self::__fma(
-            v10_127,
-            v10_c58,
+        let v10_149 = Self::__fma(
+            v10_128,
+            v10_c59,
             Self::__fma(
-                v10_136,
-                v10_62,
+                v10_137,
+                v10_63,
                 Self::__fma(
-                    -(v10_134),
-                    v10_s58,
+                    -(v10_135),
+                    v10_s59,
                     Self::__fma(
                         (-0.0405),
-                        v10_76,
-                        Self::__fma((-0.15), v10_143, (-0.0042) * v10_95),
+                        v10_77,
+                        Self::__fma((-0.15), v10_144, (-0.0042) * v10_96),
                     ),
                 ),
             ),
         );
-        let v10_150 = Self::__fma(
+        let v10_151 = Self::__fma(
             0.0004,
             qd[3],
             Self::__fma(0.03648, v10_4, 0.00364 * v10_9),
         );
-        let v10_153 = Self::__fma(0.7, v10_20, (-0.14) * v10_5);
-        let v10_157 = Self::__fma(
+        let v10_154 = Self::__fma(0.7, v10_21, (-0.14) * v10_5);
+        let v10_158 = Self::__fma(
             -(q[4] * qd[3]),
             qd[3],
-            Self::__fma(-(v10_c1 * v10_c1), v10_29, 0.3 * v10_28),
-        );
-        let v10_158 = Self::__fma(
-            0.07,
-            v10_34,
-            Self::__fma(0.07, v10_17, 0.7 * v10_157),
+            Self::__fma(-(q[4]), v10_17, 0.3 * v10_29),
         );
         let v10_159 = Self::__fma(
-            v10_153,
-            q[4],
-            Self::__fma((-0.07), v10_20, Self::__fma((-0.05), v10_158, 0.021 * v10_5)),
+            0.07,
+            v10_35,
+            Self::__fma(0.07, v10_17, 0.7 * v10_158),
         );
-        let v10_161 = Self::__fma(
-            v10_23,
+        let v10_160 = Self::__fma(
+            v10_154,
+            q[4],
+            Self::__fma((-0.07), v10_21, Self::__fma((-0.05), v10_159, 0.021 * v10_5)),
+        );
+        let v10_162 = Self::__fma(
+            v10_24,
             v10_9,
             Self::__fma(
                 0.044,
-                v10_34,
-                Self::__fma(0.07, v10_17, Self::__fma(0.39, v10_28, 0.7 * v10_157)),
+                v10_35,
+                Self::__fma(0.07, v10_17, Self::__fma(0.39, v10_29, 0.7 * v10_158)),
             ),
         );
-        let v10_162 = Self::__fma(
-            -(v10_38),
+        let v10_163 = Self::__fma(
+            -(v10_39),
             v10_4,
             Self::__fma(
-                v10_150,
+                v10_151,
                 qd[3],
                 Self::__fma(
                     0.00364,
@@ -2874,60 +2832,60 @@ impl Tree5 {
                         v10_14,
                         Self::__fma(
                             (-0.15),
-                            v10_161,
-                            Self::__fma((-0.00352), v10_5, -v10_159),
+                            v10_162,
+                            Self::__fma((-0.00352), v10_5, -v10_160),
                         ),
                     ),
                 ),
             ),
         );
-        let v10_164 = Self::__fma(
-            v10_162,
+        let v10_165 = Self::__fma(
+            v10_163,
             v10_c1,
             Self::__fma(
-                v10_s43,
-                v10_148,
-                Self::__fma(v10_c43, v10_138, -(v10_41) * v10_s1),
+                v10_s44,
+                v10_149,
+                Self::__fma(v10_c44, v10_139, -(v10_42) * v10_s1),
             ),
         );
-        let v10_168 = Self::__fma(
-            v10_131,
-            v10_64,
-            Self::__fma(-(v10_125), v10_101, Self::__fma(0.1, v10_112, 0.001 * v10_107)),
-        );
         let v10_169 = Self::__fma(
-            -(v10_86),
-            v10_62,
+            v10_132,
+            v10_65,
+            Self::__fma(-(v10_126), v10_102, Self::__fma(0.1, v10_113, 0.001 * v10_108)),
+        );
+        let v10_170 = Self::__fma(
+            -(v10_87),
+            v10_63,
             Self::__fma(
                 0.0026,
-                v10_76,
+                v10_77,
                 Self::__fma(
                     0.3,
-                    v10_143,
-                    Self::__fma(0.25, v10_115, Self::__fma((-0.01936), v10_95, -v10_168)),
+                    v10_144,
+                    Self::__fma(0.25, v10_116, Self::__fma((-0.01936), v10_96, -v10_169)),
                 ),
             ),
         );
-        let v10_170 = Self::__fma(0.25, v10_115, -v10_168);
-        let v10_174 = Self::__fma(
-            -(v10_33),
+        let v10_171 = Self::__fma(0.25, v10_116, -v10_169);
+        let v10_175 = Self::__fma(
+            -(v10_34),
             q[4],
             Self::__fma(
-                -(v10_150),
+                -(v10_151),
                 v10_9,
                 Self::__fma(
-                    v10_36,
+                    v10_37,
                     v10_4,
                     Self::__fma(
                         0.07,
-                        v10_32,
+                        v10_33,
                         Self::__fma(
                             0.0004,
                             v10_13,
                             Self::__fma(
                                 (-0.3),
-                                v10_161,
-                                Self::__fma(0.026, v10_26, 0.0646 * v10_28),
+                                v10_162,
+                                Self::__fma(0.026, v10_27, 0.0646 * v10_29),
                             ),
                         ),
                     ),
@@ -2937,13 +2895,13 @@ impl Tree5 {
         <::nalgebra::SVector<
             f64,
             5,
-        >>::from([v10_164, v10_169, v10_170, v10_174, v10_158])
+        >>::from([v10_165, v10_170, v10_171, v10_175, v10_159])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 5 × 2, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 369 multiplications, 234 additions, 3 trigonometric calls.
+    /// Operations: 367 multiplications, 234 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -3056,12 +3014,11 @@ impl Tree5 {
         );
         let (v11_s103, v11_c103) = Self::__sin_cos(q[1]);
         let v11_106 = v11_s103 * v11_s103 * v11_8;
-        let v11_109 = qd[1] * qd_r[1];
-        let v11_110 = Self::__fma(2.0, v11_109, (-2.0) * v11_106);
-        let v11_111 = v11_c103 * v11_110;
-        let v11_112 = v11_c103 * v11_8;
-        let v11_116 = Self::__fma(qdd_r[1], v11_s103, v11_s103 * v11_s103 * v11_112);
-        let v11_117 = Self::__fma(0.5, v11_111, v11_116);
+        let v11_110 = qd[1] * qd_r[1];
+        let v11_111 = Self::__fma(2.0, v11_110, (-2.0) * v11_106);
+        let v11_112 = v11_c103 * v11_111;
+        let v11_116 = Self::__fma(qdd_r[1], v11_s103, v11_c103 * v11_106);
+        let v11_117 = Self::__fma(0.5, v11_112, v11_116);
         let v11_121 = Self::__fma(
             -(v11_18),
             v11_49,
@@ -3086,7 +3043,7 @@ impl Tree5 {
         let v11_142 = Self::__fma(
             (-0.9),
             v11_134,
-            Self::__fma((-0.3), v11_109, -v11_141),
+            Self::__fma((-0.3), v11_110, -v11_141),
         );
         let v11_143 = v11_142 * v11_c103;
         let v11_144 = Self::__fma(
@@ -3133,7 +3090,7 @@ impl Tree5 {
         );
         let (v11_s161, v11_c161) = Self::__sin_cos(q[2]);
         let v11_164 = qd[2] + qd[1];
-        let v11_166 = v11_c161 * v11_c103;
+        let v11_166 = v11_c103 * v11_c161;
         let v11_167 = qd_r[0] * v11_166;
         let v11_170 = Self::__fma(-(v11_s161), v11_131, v11_167);
         let v11_171 = v11_164 * v11_170;
@@ -3141,7 +3098,7 @@ impl Tree5 {
         let v11_176 = Self::__fma(-(v11_s161), v11_128, v11_174);
         let v11_178 = qd_r[2] + qd_r[1];
         let v11_179 = v11_176 * v11_178;
-        let v11_182 = v11_s161 * v11_c103;
+        let v11_182 = v11_c103 * v11_s161;
         let v11_183 = qd[0] * v11_182;
         let v11_185 = Self::__fma(v11_c161, v11_128, v11_183);
         let v11_186 = v11_185 * v11_178;
@@ -3317,43 +3274,44 @@ impl Tree5 {
                 ),
             ),
         );
-        let v11_302 = v11_s103 * v11_112;
-        let v11_304 = self.g * v11_c103;
-        let v11_305 = qdd_r[1] + v11_302;
-        let v11_306 = Self::__fma(0.6, v11_305, Self::__fma((-0.15), v11_225, v11_304));
-        let v11_309 = v11_270 + v11_272;
-        let v11_310 = (-0.5) * v11_309;
-        let v11_311 = Self::__fma(
+        let v11_302 = v11_s103 * v11_8;
+        let v11_303 = v11_c103 * v11_302;
+        let v11_305 = self.g * v11_c103;
+        let v11_306 = qdd_r[1] + v11_303;
+        let v11_307 = Self::__fma(0.6, v11_306, Self::__fma((-0.15), v11_225, v11_305));
+        let v11_310 = v11_270 + v11_272;
+        let v11_311 = (-0.5) * v11_310;
+        let v11_312 = Self::__fma(
             (-0.006),
-            v11_310,
+            v11_311,
             Self::__fma(
                 0.21,
-                v11_306,
+                v11_307,
                 Self::__fma(
                     0.008,
                     v11_243,
                     Self::__fma(
                         (-0.0825),
                         qdd_r[1],
-                        Self::__fma((-0.0016), v11_225, (-0.0855) * v11_302),
+                        Self::__fma((-0.0016), v11_225, (-0.0855) * v11_303),
                     ),
                 ),
             ),
         );
-        let v11_314 = Self::__fma(
+        let v11_315 = Self::__fma(
             (-0.5),
             v11_219,
             Self::__fma(0.5, v11_179, Self::__fma(0.5, v11_171, -v11_227)),
         );
-        let v11_315 = Self::__fma(0.3, qdd_r[1], Self::__fma((-0.15), v11_225, v11_304));
-        let v11_318 = Self::__fma(self.g, v11_s103, 0.15 * v11_238);
-        let v11_320 = Self::__fma(
+        let v11_316 = Self::__fma(0.3, qdd_r[1], Self::__fma((-0.15), v11_225, v11_305));
+        let v11_319 = Self::__fma(self.g, v11_s103, 0.15 * v11_238);
+        let v11_321 = Self::__fma(
             v11_s161,
-            v11_318,
-            Self::__fma(-(v11_315), v11_c161, (-0.25) * v11_243),
+            v11_319,
+            Self::__fma(-(v11_316), v11_c161, (-0.25) * v11_243),
         );
-        let v11_321 = v11_s103 * v11_8 * v11_166;
-        let v11_324 = Self::__fma(
+        let v11_322 = v11_166 * v11_302;
+        let v11_325 = Self::__fma(
             -(v11_139),
             qd_r[1],
             Self::__fma(
@@ -3362,62 +3320,62 @@ impl Tree5 {
                 Self::__fma((-0.15), v11_134, (-0.6) * v11_248),
             ),
         );
-        let v11_325 = v11_s161 * v11_324;
-        let v11_326 = v11_243 + v11_309;
-        let v11_327 = Self::__fma(
+        let v11_326 = v11_s161 * v11_325;
+        let v11_327 = v11_243 + v11_310;
+        let v11_328 = Self::__fma(
             0.25,
-            v11_326,
+            v11_327,
             Self::__fma(
                 0.15,
                 v11_275,
                 Self::__fma(
                     (-0.5),
-                    v11_325,
-                    Self::__fma(0.3, v11_321, Self::__fma(0.3, v11_244, -v11_320)),
+                    v11_326,
+                    Self::__fma(0.3, v11_322, Self::__fma(0.3, v11_244, -v11_321)),
                 ),
             ),
         );
-        let v11_328 = v11_243 - v11_310;
-        let v11_329 = Self::__fma(
+        let v11_329 = v11_243 - v11_311;
+        let v11_330 = Self::__fma(
             (-0.09),
-            v11_305,
+            v11_306,
             Self::__fma(
                 (-0.0525),
-                v11_328,
+                v11_329,
                 Self::__fma(
                     0.3,
-                    v11_306,
+                    v11_307,
                     Self::__fma(
                         0.15,
-                        v11_327,
-                        Self::__fma(0.003, v11_225, (-0.0015) * v11_314),
+                        v11_328,
+                        Self::__fma(0.003, v11_225, (-0.0015) * v11_315),
                     ),
                 ),
             ),
         );
-        let v11_330 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v11_331 = Self::__fma(
-            (-0.006),
-            v11_310,
-            Self::__fma(0.05, v11_330, Self::__fma(0.008, v11_243, 0.1 * qd[2])),
-        );
+        let v11_331 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
         let v11_332 = Self::__fma(
-            0.25,
-            v11_326,
-            Self::__fma((-0.5), v11_325, Self::__fma(0.3, v11_321, -v11_320)),
+            (-0.006),
+            v11_311,
+            Self::__fma(0.05, v11_331, Self::__fma(0.008, v11_243, 0.1 * qd[2])),
         );
         let v11_333 = Self::__fma(
-            (-0.0525),
-            v11_328,
-            Self::__fma(0.15, v11_332, (-0.0015) * v11_314),
+            0.25,
+            v11_327,
+            Self::__fma((-0.5), v11_326, Self::__fma(0.3, v11_322, -v11_321)),
         );
         let v11_334 = Self::__fma(
+            (-0.0525),
+            v11_329,
+            Self::__fma(0.15, v11_333, (-0.0015) * v11_315),
+        );
+        let v11_335 = Self::__fma(
             0.6,
             qdd_r[3],
             Self::__fma((-0.6), v11_50, Self::__fma(0.15, v11_58, -v11_61)),
         );
-        let v11_335 = v11_79 - v11_9;
-        let v11_336 = Self::__fma(
+        let v11_336 = v11_79 - v11_9;
+        let v11_337 = Self::__fma(
             0.3,
             v11_93,
             Self::__fma(
@@ -3426,13 +3384,13 @@ impl Tree5 {
                 Self::__fma(0.075, v11_20, Self::__fma(0.15, v11_66, v11_74)),
             ),
         );
-        let v11_337 = Self::__fma(
+        let v11_338 = Self::__fma(
             (-2.0),
             v11_55,
             Self::__fma((-0.15), v11_20, Self::__fma(0.6, v11_79, v11_36)),
         );
-        let v11_338 = q[4] * v11_337;
-        let v11_340 = Self::__fma(
+        let v11_339 = q[4] * v11_338;
+        let v11_341 = Self::__fma(
             -(v11_76),
             q[4],
             Self::__fma(
@@ -3441,11 +3399,11 @@ impl Tree5 {
                 Self::__fma(
                     (-0.09),
                     v11_50,
-                    Self::__fma((-0.5), v11_338, (-0.3) * v11_65),
+                    Self::__fma((-0.5), v11_339, (-0.3) * v11_65),
                 ),
             ),
         );
-        let v11_341 = Self::__fma(
+        let v11_342 = Self::__fma(
             0.3,
             v11_93,
             Self::__fma(
@@ -3466,9 +3424,9 @@ impl Tree5 {
                 ),
             ),
         );
-        let v11_342 = Self::__fma(
+        let v11_343 = Self::__fma(
             (-0.07),
-            v11_341,
+            v11_342,
             Self::__fma(
                 0.181,
                 qdd_r[3],
@@ -3477,37 +3435,37 @@ impl Tree5 {
                     v11_50,
                     Self::__fma(
                         0.7,
-                        v11_340,
+                        v11_341,
                         Self::__fma(
                             0.026,
-                            v11_336,
+                            v11_337,
                             Self::__fma(
                                 0.00364,
-                                v11_335,
-                                Self::__fma(0.208, v11_334, 0.0004 * v11_66),
+                                v11_336,
+                                Self::__fma(0.208, v11_335, 0.0004 * v11_66),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_344 = Self::__fma(
+        let v11_345 = Self::__fma(
             0.3,
             v11_50,
             Self::__fma(0.05, v11_58, -v11_86 - v11_64),
         );
-        let v11_345 = -v11_14 - v11_9;
-        let v11_346 = Self::__fma((-0.07), v11_345, 0.7 * v11_344);
+        let v11_346 = -v11_14 - v11_9;
+        let v11_347 = Self::__fma((-0.07), v11_346, 0.7 * v11_345);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
             m[(0, 0)] = v11_234;
             m[(0, 1)] = v11_301;
-            m[(1, 0)] = v11_311;
-            m[(1, 1)] = v11_329;
-            m[(2, 0)] = v11_331;
-            m[(2, 1)] = v11_333;
-            m[(3, 0)] = v11_342;
-            m[(4, 0)] = v11_346;
+            m[(1, 0)] = v11_312;
+            m[(1, 1)] = v11_330;
+            m[(2, 0)] = v11_332;
+            m[(2, 1)] = v11_334;
+            m[(3, 0)] = v11_343;
+            m[(4, 0)] = v11_347;
             m
         }
     }
@@ -3659,23 +3617,23 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v13_s1, v13_c1) = Self::__sin_cos(q[1]);
-        let (v13_s4, v13_c4) = Self::__sin_cos(q[2]);
-        let (v13_s50, v13_c50) = Self::__sin_cos(q[3]);
-        let v13_379 = self.g * v13_s1;
-        let v13_389 = self.g * v13_s50;
-        let v13_391 = self.g * v13_c50;
-        let v13_1100 = Self::__fma(v13_s1, v13_c4, v13_c1 * v13_s4);
-        let v13_2450 = Self::__fma(v13_s50, q[4], Self::__fma(0.3, v13_c50, 0.4));
-        let v13_2725 = self.g * v13_2450;
-        let v13_2726 = Self::__fma(
+        let (v13_s2, v13_c2) = Self::__sin_cos(q[3]);
+        let (v13_s10, v13_c10) = Self::__sin_cos(q[1]);
+        let (v13_s16, v13_c16) = Self::__sin_cos(q[2]);
+        let v13_444 = self.g * v13_s10;
+        let v13_454 = self.g * v13_s2;
+        let v13_456 = self.g * v13_c2;
+        let v13_1162 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
+        let v13_2484 = Self::__fma(v13_s2, q[4], Self::__fma(0.3, v13_c2, 0.4));
+        let v13_2759 = self.g * v13_2484;
+        let v13_2760 = Self::__fma(
             0.208,
-            v13_391,
-            Self::__fma(0.21, v13_379, Self::__fma((-0.044), v13_389, 0.7 * v13_2725)),
+            v13_456,
+            Self::__fma(0.21, v13_444, Self::__fma((-0.044), v13_454, 0.7 * v13_2759)),
         );
-        let v13_2727 = self.g * v13_1100;
-        let v13_2728 = Self::__fma(0.3, v13_379, 0.15 * v13_2727);
-        <::nalgebra::SVector<f64, 2>>::from([v13_2726, v13_2728])
+        let v13_2761 = self.g * v13_1162;
+        let v13_2762 = Self::__fma(0.3, v13_444, 0.15 * v13_2761);
+        <::nalgebra::SVector<f64, 2>>::from([v13_2760, v13_2762])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3686,90 +3644,72 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s1, v14_c1) = Self::__sin_cos(q[1]);
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[2]);
-        let v14_6 = self.m3 * v14_s1 * v14_s4;
-        let v14_8 = self.m3 * v14_c4;
-        let v14_9 = Self::__fma(0.15, v14_8, (-0.21));
-        let v14_12 = Self::__fma(v14_9, v14_c1, (-0.15) * v14_6);
-        let v14_14 = self.m3 + 1.4;
-        let v14_16 = Self::__fma(0.0001, self.m3, 0.002);
-        let v14_18 = Self::__fma(0.0101, self.m3, 0.008);
-        let v14_20 = self.m3 * v14_s4 * v14_c4;
-        let v14_21 = Self::__fma(
-            -(v14_18 * v14_s4),
-            v14_c4,
-            Self::__fma(v14_s4 * v14_16, v14_c4, (-0.0125) * v14_20),
+        let v14_1 = Self::__fma(0.7, q[4], (-0.044));
+        let (v14_s2, v14_c2) = Self::__sin_cos(q[3]);
+        let v14_6 = Self::__fma(v14_1, v14_c2, 0.182 * v14_s2);
+        let v14_7 = v14_6 * v14_s2;
+        let v14_9 = self.m3 + 1.4;
+        let (v14_s10, v14_c10) = Self::__sin_cos(q[1]);
+        let v14_12 = v14_c10 * v14_c10;
+        let v14_13 = Self::__fma(0.09, v14_12, 0.0225);
+        let v14_15 = Self::__fma((-0.01), self.m3, 0.014);
+        let (v14_s16, v14_c16) = Self::__sin_cos(q[2]);
+        let v14_18 = self.m3 * v14_c16 * v14_c16;
+        let v14_20 = Self::__fma(0.0001, self.m3, 0.002);
+        let v14_22 = Self::__fma(0.0101, self.m3, 0.008);
+        let v14_24 = Self::__fma(
+            v14_22 * v14_c16,
+            v14_c16,
+            Self::__fma(v14_s16 * v14_s16, v14_20, Self::__fma(0.0125, v14_18, 0.04364)),
         );
-        let v14_23 = self.m3 * v14_c4 * v14_c4;
-        let v14_26 = Self::__fma(
-            v14_18 * v14_c4,
-            v14_c4,
-            Self::__fma(v14_s4 * v14_s4, v14_16, Self::__fma(0.0125, v14_23, 0.04364)),
+        let v14_28 = self.m3 * v14_s16 * v14_c16;
+        let v14_29 = Self::__fma(
+            -(v14_22 * v14_s16),
+            v14_c16,
+            Self::__fma(v14_s16 * v14_20, v14_c16, (-0.0125) * v14_28),
         );
-        let v14_31 = self.m3 * v14_c1 * v14_s4;
-        let v14_35 = self.m3 * v14_s4 * v14_s4;
-        let v14_38 = Self::__fma(
-            v14_18 * v14_s4,
-            v14_s4,
-            Self::__fma(v14_16 * v14_c4, v14_c4, Self::__fma(0.0125, v14_35, 0.00314)),
+        let v14_32 = Self::__fma(v14_29, v14_s10, v14_24 * v14_c10);
+        let v14_34 = Self::__fma(0.00364, v14_c2, 0.03923 * v14_s2);
+        let v14_36 = v14_s2 * v14_s2;
+        let v14_37 = Self::__fma(0.09, v14_36, 0.0225);
+        let v14_39 = self.m3 * v14_s16 * v14_s16;
+        let v14_42 = Self::__fma(
+            v14_22 * v14_s16,
+            v14_s16,
+            Self::__fma(v14_20 * v14_c16, v14_c16, Self::__fma(0.0125, v14_39, 0.00314)),
         );
-        let v14_43 = Self::__fma(v14_21, v14_s1, v14_26 * v14_c1);
-        let v14_46 = Self::__fma(v14_s1, v14_38, v14_21 * v14_c1);
-        let (v14_s50, v14_c50) = Self::__sin_cos(q[3]);
-        let v14_53 = Self::__fma(0.00364, v14_c50, 0.03923 * v14_s50);
-        let v14_56 = Self::__fma(0.7, q[4], (-0.044));
-        let v14_63 = Self::__fma(v14_56, v14_c50, 0.182 * v14_s50);
-        let v14_66 = q[4] * q[4];
-        let v14_67 = v14_66 + 0.0025;
-        let v14_68 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_67, 0.01452));
-        let v14_70 = Self::__fma(v14_c50, v14_68, 0.00364 * v14_s50);
-        let v14_85 = self.m3 * v14_s1 * v14_c4;
-        let v14_101 = Self::__fma((-0.01), self.m3, 0.014);
-        let v14_102 = Self::__fma(0.15, v14_8, Self::__fma(0.3, v14_14, (-0.21)));
-        let v14_103 = Self::__fma(
-            (-0.15),
-            v14_102,
-            Self::__fma((-0.3), v14_101, Self::__fma(0.0015, v14_8, 0.0026)),
-        );
-        let v14_117 = Self::__fma((-0.035), q[4], 0.0039);
-        let v14_118 = Self::__fma((-0.15), v14_56, -v14_117);
-        let v14_141 = v14_c4 * v14_c4;
-        let v14_460 = qd[0] * qd[4] * v14_c50;
-        let v14_472 = qd[4] * qd[3];
-        let v14_552 = Self::__fma(0.01, self.m3, 0.008);
-        let v14_2162 = v14_63 * v14_s50;
-        let v14_2163 = v14_c1 * v14_c1;
-        let v14_2164 = Self::__fma(0.09, v14_2163, 0.0225);
-        let v14_2168 = v14_s50 * v14_s50;
-        let v14_2169 = Self::__fma(0.09, v14_2168, 0.0225);
-        let v14_2172 = v14_c1 * v14_12;
-        let v14_2173 = Self::__fma(
-            v14_70,
-            v14_c50,
+        let v14_44 = Self::__fma(v14_s10, v14_42, v14_29 * v14_c10);
+        let v14_46 = q[4] * q[4];
+        let v14_47 = v14_46 + 0.0025;
+        let v14_48 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_47, 0.01452));
+        let v14_50 = Self::__fma(v14_c2, v14_48, 0.00364 * v14_s2);
+        let v14_52 = self.m3 * v14_s10 * v14_s16;
+        let v14_53 = self.m3 * v14_c16;
+        let v14_54 = Self::__fma(0.15, v14_53, (-0.21));
+        let v14_56 = Self::__fma(v14_54, v14_c10, (-0.15) * v14_52);
+        let v14_57 = v14_c10 * v14_56;
+        let v14_58 = Self::__fma(
+            v14_50,
+            v14_c2,
             Self::__fma(
-                v14_46,
-                v14_s1,
+                v14_44,
+                v14_s10,
                 Self::__fma(
-                    v14_s50,
-                    v14_53,
+                    v14_s2,
+                    v14_34,
                     Self::__fma(
-                        v14_c1,
-                        v14_43,
+                        v14_c10,
+                        v14_32,
                         Self::__fma(
-                            v14_14,
-                            v14_2164,
+                            v14_9,
+                            v14_13,
                             Self::__fma(
                                 0.6,
-                                v14_2172,
+                                v14_57,
                                 Self::__fma(
                                     2.0,
-                                    v14_2169,
-                                    Self::__fma(
-                                        0.3,
-                                        v14_101,
-                                        Self::__fma((-0.6), v14_2162, 0.0295),
-                                    ),
+                                    v14_37,
+                                    Self::__fma(0.3, v14_15, Self::__fma((-0.6), v14_7, 0.0295)),
                                 ),
                             ),
                         ),
@@ -3777,69 +3717,79 @@ impl Tree5 {
                 ),
             ),
         );
-        let v14_2175 = Self::__fma(v14_103, v14_s1, (-0.021) * v14_31);
-        let v14_2176 = Self::__fma((-0.021), v14_31, (-0.021) * v14_85);
-        let v14_2178 = Self::__fma(-(v14_118), v14_s50, 0.0522 * v14_c50);
-        let v14_2180 = v14_s4 * v14_s4;
-        let v14_2181 = Self::__fma(0.0625, v14_2180, 0.0625 * v14_141);
-        let v14_2183 = Self::__fma(
+        let v14_59 = Self::__fma(0.15, v14_53, Self::__fma(0.3, v14_9, (-0.21)));
+        let v14_60 = Self::__fma(
+            (-0.15),
+            v14_59,
+            Self::__fma((-0.3), v14_15, Self::__fma(0.0015, v14_53, 0.0026)),
+        );
+        let v14_62 = self.m3 * v14_c10 * v14_s16;
+        let v14_63 = Self::__fma(v14_60, v14_s10, (-0.021) * v14_62);
+        let v14_64 = self.m3 * v14_s10 * v14_c16;
+        let v14_65 = Self::__fma((-0.021), v14_62, (-0.021) * v14_64);
+        let v14_66 = Self::__fma((-0.035), q[4], 0.0039);
+        let v14_67 = Self::__fma((-0.15), v14_1, -v14_66);
+        let v14_69 = Self::__fma(-(v14_67), v14_s2, 0.0522 * v14_c2);
+        let v14_71 = v14_c16 * v14_c16;
+        let v14_72 = v14_s16 * v14_s16;
+        let v14_73 = Self::__fma(0.0625, v14_72, 0.0625 * v14_71);
+        let v14_75 = Self::__fma(
             self.m3,
-            v14_2181,
+            v14_73,
             Self::__fma(
                 0.3,
-                v14_102,
+                v14_59,
                 Self::__fma(
                     (-0.05),
-                    v14_35,
+                    v14_39,
                     Self::__fma(
                         (-0.05),
-                        v14_23,
-                        Self::__fma(0.01, self.m3, Self::__fma(0.3, v14_9, 0.0515)),
+                        v14_18,
+                        Self::__fma(0.01, self.m3, Self::__fma(0.3, v14_54, 0.0515)),
                     ),
                 ),
             ),
         );
-        let v14_2184 = Self::__fma(0.025, self.m3, -v14_552);
-        let v14_2185 = Self::__fma(
-            0.0375,
-            self.m3,
-            Self::__fma(0.045, v14_8, -v14_2184),
-        );
-        let v14_2186 = Self::__fma(0.0375, self.m3, -v14_2184);
-        let v14_2187 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_66, 0.3688));
-        let v14_2730 = qd[1] * qd[1] * v14_2183;
-        let v14_2732 = qd[2] * qd[2] * v14_2186;
-        let v14_2735 = qd[4] * qd[4];
-        let v14_2736 = v14_2173 * qd[0] * qd[0];
-        let v14_2737 = v14_2187 * qd[3] * qd[3];
-        let v14_2738 = Self::__fma(
-            qd[0] * v14_2178,
+        let v14_76 = Self::__fma(0.01, self.m3, 0.008);
+        let v14_77 = Self::__fma(0.025, self.m3, -v14_76);
+        let v14_78 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v14_53, -v14_77));
+        let v14_80 = Self::__fma(0.0375, self.m3, -v14_77);
+        let v14_81 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_46, 0.3688));
+        let v14_525 = qd[0] * qd[4] * v14_c2;
+        let v14_537 = qd[4] * qd[3];
+        let v14_2764 = qd[1] * qd[1] * v14_75;
+        let v14_2766 = qd[2] * qd[2] * v14_80;
+        let v14_2769 = qd[4] * qd[4];
+        let v14_2770 = v14_58 * qd[0] * qd[0];
+        let v14_2771 = v14_81 * qd[3] * qd[3];
+        let v14_2772 = Self::__fma(
+            qd[0] * v14_69,
             qd[3],
             Self::__fma(
                 qd[2] * qd[0],
-                v14_2176,
+                v14_65,
                 Self::__fma(
-                    qd[0] * v14_2175,
+                    qd[0] * v14_63,
                     qd[1],
                     Self::__fma(
-                        qd[2] * v14_2185,
+                        qd[2] * v14_78,
                         qd[1],
                         Self::__fma(
                             0.5,
-                            v14_2737,
+                            v14_2771,
                             Self::__fma(
                                 (-0.21),
-                                v14_472,
+                                v14_537,
                                 Self::__fma(
                                     0.5,
-                                    v14_2736,
+                                    v14_2770,
                                     Self::__fma(
                                         0.35,
-                                        v14_2735,
+                                        v14_2769,
                                         Self::__fma(
                                             0.5,
-                                            v14_2732,
-                                            Self::__fma((-0.07), v14_460, 0.5 * v14_2730),
+                                            v14_2766,
+                                            Self::__fma((-0.07), v14_525, 0.5 * v14_2764),
                                         ),
                                     ),
                                 ),
@@ -3849,7 +3799,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_2738])
+        <::nalgebra::SVector<f64, 1>>::from([v14_2772])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3859,31 +3809,31 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s1, v15_c1) = Self::__sin_cos(q[1]);
-        let (v15_s4, v15_c4) = Self::__sin_cos(q[2]);
-        let (v15_s50, v15_c50) = Self::__sin_cos(q[3]);
-        let v15_1100 = Self::__fma(v15_s1, v15_c4, v15_c1 * v15_s4);
-        let v15_2739 = Self::__fma(0.15, v15_1100, Self::__fma(0.3, v15_s1, 0.4));
-        let v15_2741 = Self::__fma(
-            v15_s50,
+        let (v15_s2, v15_c2) = Self::__sin_cos(q[3]);
+        let (v15_s10, v15_c10) = Self::__sin_cos(q[1]);
+        let (v15_s16, v15_c16) = Self::__sin_cos(q[2]);
+        let v15_1162 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
+        let v15_2773 = Self::__fma(0.15, v15_1162, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_2775 = Self::__fma(
+            v15_s2,
             q[4],
-            Self::__fma(0.3, v15_c50, Self::__fma((-0.1), v15_s50, 0.4)),
+            Self::__fma(0.3, v15_c2, Self::__fma((-0.1), v15_s2, 0.4)),
         );
-        let v15_2742 = v15_2741 * self.g;
-        let v15_2743 = Self::__fma(0.15, v15_s1, 0.4);
-        let v15_2744 = self.g * v15_2743;
-        let v15_2745 = Self::__fma(0.16, v15_c50, Self::__fma(0.02, v15_s50, 0.4));
-        let v15_2746 = v15_2745 * self.g;
-        let v15_2747 = Self::__fma(
+        let v15_2776 = v15_2775 * self.g;
+        let v15_2777 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_2778 = self.g * v15_2777;
+        let v15_2779 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_2780 = v15_2779 * self.g;
+        let v15_2781 = Self::__fma(
             self.m3 * self.g,
-            v15_2739,
+            v15_2773,
             Self::__fma(
                 1.3,
-                v15_2746,
-                Self::__fma(1.4, v15_2744, Self::__fma(0.7, v15_2742, 0.9 * self.g)),
+                v15_2780,
+                Self::__fma(1.4, v15_2778, Self::__fma(0.7, v15_2776, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_2747])
+        <::nalgebra::SVector<f64, 1>>::from([v15_2781])
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
@@ -3894,26 +3844,26 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v16_s0, v16_c0) = Self::__sin_cos(q[0]);
-        let (v16_s2, v16_c2) = Self::__sin_cos(q[1]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[2]);
+        let (v16_s2, v16_c2) = Self::__sin_cos(q[2]);
+        let (v16_s4, v16_c4) = Self::__sin_cos(q[1]);
         let v16_6 = v16_s2 * v16_s4;
-        let v16_10 = v16_c2 * v16_c0;
-        let v16_12 = Self::__fma(v16_c4, v16_10, -(v16_c0) * v16_6);
+        let v16_10 = v16_c4 * v16_c0;
+        let v16_12 = Self::__fma(v16_c2, v16_10, -(v16_c0) * v16_6);
         let v16_14 = -(v16_s0);
-        let v16_16 = v16_s2 * v16_c4;
-        let v16_18 = Self::__fma(-(v16_c0), v16_16, -(v16_s4) * v16_10);
+        let v16_16 = v16_c2 * v16_s4;
+        let v16_18 = Self::__fma(-(v16_c0), v16_16, -(v16_s2) * v16_10);
         let v16_20 = Self::__fma(0.25, v16_12, Self::__fma(0.3, v16_10, 0.15 * v16_s0));
-        let v16_21 = v16_c2 * v16_s0;
-        let v16_24 = Self::__fma(-(v16_s0), v16_6, v16_c4 * v16_21);
-        let v16_27 = Self::__fma(-(v16_s4), v16_21, -(v16_s0) * v16_16);
+        let v16_21 = v16_c4 * v16_s0;
+        let v16_24 = Self::__fma(-(v16_s0), v16_6, v16_c2 * v16_21);
+        let v16_27 = Self::__fma(-(v16_s2), v16_21, -(v16_s0) * v16_16);
         let v16_29 = Self::__fma(
             0.3,
             v16_21,
             Self::__fma(0.25, v16_24, (-0.15) * v16_c0),
         );
-        let v16_32 = Self::__fma(v16_c2, v16_s4, v16_16);
-        let v16_36 = Self::__fma(v16_c2, v16_c4, -v16_6);
-        let v16_37 = Self::__fma(0.25, v16_32, Self::__fma(0.3, v16_s2, 0.4));
+        let v16_32 = Self::__fma(v16_c4, v16_s2, v16_16);
+        let v16_36 = Self::__fma(v16_c4, v16_c2, -v16_6);
+        let v16_37 = Self::__fma(0.25, v16_32, Self::__fma(0.3, v16_s4, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
             m[(0, 0)] = v16_12;
@@ -3943,7 +3893,7 @@ impl Tree5 {
         let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
         let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
         let v17_7 = v17_c4 * v17_s0;
-        let v17_11 = v17_s4 * v17_s2;
+        let v17_11 = v17_s2 * v17_s4;
         let v17_13 = Self::__fma(-(v17_s0), v17_11, v17_c2 * v17_7);
         let v17_15 = Self::__fma(
             (-0.3),

@@ -13,6 +13,8 @@ use denavit_codegen::{Function, Output};
 
 /// The costed outputs, each in its cheapest form with the rustdoc of that form.
 pub(super) struct Chosen {
+    /// Whether B is on the base parameters' bodies.
+    mass_matrix_on_base: bool,
     coriolis: Function,
     gravity: Function,
     tau: Function,
@@ -20,14 +22,22 @@ pub(super) struct Chosen {
     dtau: Function,
 }
 
-/// The forms of C, g, τ, C q̇ (three each: the third on the base parameters' bodies) and ∂τ
-/// costed, the cheapest chosen.
+/// The forms of B (two: the second on the base parameters' bodies), C, g, τ, C q̇ (three each:
+/// the third on the base parameters' bodies) and ∂τ costed, the cheapest chosen.
 pub(super) fn choose(
     b: &mut Builder,
     forms: &DynamicsForms,
     [gravity, tau, coriolis_times_qd]: [&[Vec<Expr>]; 3],
     n: usize,
 ) -> Chosen {
+    // B's upper triangle is what is computed.
+    let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
+        (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
+    };
+    let candidates = [&forms.mass_matrix, &forms.mass_matrix_on_base]
+        .map(|m| Candidate::scalar(b, &upper(m)))
+        .into();
+    let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
     let mut candidates: Vec<Candidate> = forms
         .coriolis
         .iter()
@@ -91,6 +101,7 @@ pub(super) fn choose(
         lanes: None,
     };
     Chosen {
+        mass_matrix_on_base,
         coriolis,
         gravity,
         tau,
@@ -113,7 +124,8 @@ fn coriolis_doc(which: usize) -> String {
     }
 }
 
-/// Said of g, τ or C q̇ when the form chosen (the third) is on the base parameters' bodies.
+/// Said of B, g, τ or C q̇ when the form chosen (B's second, the others' third) is on the base
+/// parameters' bodies.
 fn on_base_bodies(which: usize) -> &'static str {
     match which {
         2 => "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed).",
@@ -138,9 +150,9 @@ pub(super) fn table(
     let mut table: Vec<Planned> = vec![
         Spec::rows(
             "mass_matrix",
-            format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6)."),
+            format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).{}", on_base_bodies(if chosen.mass_matrix_on_base { 2 } else { 0 })),
             vec!["q"],
-            &forms.mass_matrix,
+            if chosen.mass_matrix_on_base { &forms.mass_matrix_on_base } else { &forms.mass_matrix },
         ).symmetric().into(),
         chosen.gravity.into(),
         chosen.tau.into(),
