@@ -18,7 +18,7 @@ use denavit::dynamics::rnea_derivatives::{
 use denavit::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use denavit::dynamics::{state_values, Dynamics, Options};
 use denavit::error::ModelErrorKind;
-use denavit::expr::{jacobian, Evaluator, Expr, Normalizer, Symbol};
+use denavit::expr::{free_symbols, jacobian, Evaluator, Expr, Normalizer, Symbol};
 use denavit::model::Robot;
 use denavit::scalar::Trig;
 use proptest::prelude::*;
@@ -175,6 +175,98 @@ proptest! {
         // Symbolic lengths with generic angles group in closed form up to about three joints
         // (beyond, the grouping's degree is out of reach and there is no numeric fallback).
         numeric_checks(&random_tree(seed, if symbolic { 3 } else { 5 }, symbolic), seed);
+    }
+}
+
+/// The recursive ∂τ/∂q is Newton–Euler's τ differentiated, exactly, on the bundled robots: the
+/// mimic gripper (7 joints on 4 coordinates, gathered), the Puma 560 (offsets, rotors), the
+/// branched tree5 and the UR5 (URDF); on the base parameters' bodies to 1e-9 (numeric geometries
+/// group numerically).
+#[test]
+fn recursive_dtau_dq_is_the_derivative_on_the_bundled_robots() {
+    let robots = [
+        Robot::from_file(root().join("tests/data/urdf/mimic_gripper.urdf")).expect("reads"),
+        Robot::from_file(root().join("examples/puma560.toml")).expect("reads"),
+        Robot::from_file(root().join("tests/data/tree5.toml")).expect("reads"),
+        Robot::from_file(root().join("examples/urdf/ur5.urdf")).expect("reads"),
+    ];
+    for robot in &robots {
+        let chain = robot.instance();
+        let (q, qd, qdd) = (
+            symbols(robot.q()),
+            symbols(robot.qd()),
+            symbols(robot.qdd()),
+        );
+        let (jq, jqd, jqdd) = (
+            chain.joint_positions(&q),
+            chain.joint_rates(&qd),
+            chain.joint_rates(&qdd),
+        );
+        let trig = Expr::cos_sin(&jq);
+        let x = State {
+            q: &jq,
+            trig: &trig,
+            qd: &jqd,
+            qdd: &jqdd,
+            base: None,
+        };
+        let want = jacobian(
+            &Dynamics::tau_newton_euler(robot, Options::default()),
+            &robot.q(),
+        );
+        let linear = LinearModel::derive(robot, Options::default(), Parameterisation::File)
+            .expect("base parameters");
+        let (bodies, _, _) =
+            base_parameter_bodies(robot, &linear, &linear.parameters_in_file_values());
+        let same = |e: &Expr| *e;
+        let on_links = tau_position_derivatives(&chain, &x).expect("a fixed base");
+        let on_base = tau_position_derivatives_with(&chain, &bodies, &x, &same).expect("fixed");
+        assert_eq!(on_links.len(), robot.dof(), "{}", robot.name);
+        let mut nf = Normalizer::new();
+        for (i, row) in on_links.iter().enumerate() {
+            for (k, e) in row.iter().enumerate() {
+                assert!(
+                    nf.poly(*e - want[i][k]).is_zero(),
+                    "{}: dtau{}/dq{}",
+                    robot.name,
+                    i + 1,
+                    k + 1
+                );
+            }
+        }
+        // The base parameters of a numeric geometry are grouped numerically (to 1e-12 or so).
+        let n = robot.dof();
+        let (sq, sqd, sqdd) = random_state(7, n);
+        let mut all = state_values(robot, &sq, &sqd, &sqdd);
+        // The file's own symbols (g, masses, lengths) at arbitrary values.
+        let state: Vec<Symbol> = all.iter().map(|(s, _)| *s).collect();
+        let constants = free_symbols(
+            on_base
+                .iter()
+                .flatten()
+                .chain(want.iter().flatten())
+                .copied(),
+        );
+        for (k, s) in constants
+            .into_iter()
+            .filter(|s| !state.contains(s))
+            .enumerate()
+        {
+            all.push((s, 0.7 + 0.1 * k as f64));
+        }
+        let mut ev = Evaluator::new(all);
+        let mut values = |m: &[Vec<Expr>]| -> Vec<f64> {
+            m.iter()
+                .flatten()
+                .map(|e| ev.eval(*e).expect("bound"))
+                .collect()
+        };
+        let (want, got) = (values(&want), values(&on_base));
+        assert!(
+            rel_err(&got, &want, 1e-3) < 1e-9,
+            "{} on the base parameters' bodies: {got:?} against {want:?}",
+            robot.name
+        );
     }
 }
 

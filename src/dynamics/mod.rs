@@ -3,8 +3,9 @@
 //! `lagrange.rs` gives B, C and g by the seed's Jacobian method; `newton_euler.rs` gives τ by the
 //! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle;
 //! `crba.rs` gives B by the composite rigid body algorithm, `coriolis.rs` (and its lane form) C by
-//! a recursion, `floating.rs` the floating base's terms, `energy.rs` and `slotine_li.rs` the
-//! energies and the Slotine–Li regressor. The identification model: the standard regressor
+//! a recursion, `rnea_derivatives.rs` ∂τ/∂q by one on the same wrenches, `floating.rs` the
+//! floating base's terms, `energy.rs` and `slotine_li.rs` the energies and the Slotine–Li
+//! regressor. The identification model: the standard regressor
 //! (`regressor.rs`), the base parameters (`base.rs`, `numeric_grouping.rs`) and τ on them
 //! (`base_newton_euler.rs`). All of them work on `crate::spatial`'s motion, force and inertia.
 
