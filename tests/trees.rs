@@ -28,6 +28,38 @@ fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
     v.into_iter().map(Expr::symbol).collect()
 }
 
+/// A fixed-base robot's joint state in symbols, one entry per joint (a mimic joint's from the
+/// coordinate it follows).
+struct Symbolic {
+    q: Vec<Expr>,
+    qd: Vec<Expr>,
+    qdd: Vec<Expr>,
+    trig: Vec<(Expr, Expr)>,
+}
+
+impl Symbolic {
+    fn new(robot: &Robot) -> Self {
+        let chain = robot.instance();
+        let q = chain.joint_positions(&symbols(robot.q()));
+        Symbolic {
+            trig: Expr::cos_sin(&q),
+            q,
+            qd: chain.joint_rates(&symbols(robot.qd())),
+            qdd: chain.joint_rates(&symbols(robot.qdd())),
+        }
+    }
+
+    fn state(&self) -> State<'_, Expr> {
+        State {
+            q: &self.q,
+            trig: &self.trig,
+            qd: &self.qd,
+            qdd: &self.qdd,
+            base: None,
+        }
+    }
+}
+
 /// Whether joint a is joint b or on its path to the base.
 fn on_path(robot: &Robot, a: usize, b: usize) -> bool {
     std::iter::successors(Some(b), |&k| robot.joints[k].parent).any(|k| k == a)
@@ -36,19 +68,8 @@ fn on_path(robot: &Robot, a: usize, b: usize) -> bool {
 fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
     let n = robot.dof();
     let d = Dynamics::derive(robot, Options::default());
-    let (q, qd, qdd) = (
-        symbols(robot.q()),
-        symbols(robot.qd()),
-        symbols(robot.qdd()),
-    );
-    let trig = Expr::cos_sin(&q);
-    let x = State {
-        q: &q,
-        trig: &trig,
-        qd: &qd,
-        qdd: &qdd,
-        base: None,
-    };
+    let symbolic = Symbolic::new(robot);
+    let x = symbolic.state();
     let chain = robot.instance();
     let b = mass_matrix_crba(&chain, &x);
     let c = coriolis_matrix(&chain, &x);
@@ -124,21 +145,11 @@ fn numeric_checks(robot: &Robot, seed: u64) {
         rel_err(&y_pi, &m.tau, 1e-3) < 1e-9,
         "Y Pi: {y_pi:?} vs {:?}",
         m.tau
-    ); // ∂τ/∂q and C by the recursions on Khalil's bodies of the base parameters are the model's.
-    let (bodies, _, _) = base_parameter_bodies(robot, &linear, &linear.parameters_in_file_values());
-    let (q, qd, qdd) = (
-        symbols(robot.q()),
-        symbols(robot.qd()),
-        symbols(robot.qdd()),
     );
-    let trig = Expr::cos_sin(&q);
-    let x = State {
-        q: &q,
-        trig: &trig,
-        qd: &qd,
-        qdd: &qdd,
-        base: None,
-    };
+    // ∂τ/∂q and C by the recursions on Khalil's bodies of the base parameters are the model's.
+    let (bodies, _, _) = base_parameter_bodies(robot, &linear, &linear.parameters_in_file_values());
+    let symbolic = Symbolic::new(robot);
+    let x = symbolic.state();
     let chain = robot.instance();
     let same = |e: &Expr| *e;
     let on_links = tau_position_derivatives(&chain, &x).expect("a fixed base");
@@ -192,24 +203,8 @@ fn recursive_dtau_dq_is_the_derivative_on_the_bundled_robots() {
     ];
     for robot in &robots {
         let chain = robot.instance();
-        let (q, qd, qdd) = (
-            symbols(robot.q()),
-            symbols(robot.qd()),
-            symbols(robot.qdd()),
-        );
-        let (jq, jqd, jqdd) = (
-            chain.joint_positions(&q),
-            chain.joint_rates(&qd),
-            chain.joint_rates(&qdd),
-        );
-        let trig = Expr::cos_sin(&jq);
-        let x = State {
-            q: &jq,
-            trig: &trig,
-            qd: &jqd,
-            qdd: &jqdd,
-            base: None,
-        };
+        let symbolic = Symbolic::new(robot);
+        let x = symbolic.state();
         let want = jacobian(
             &Dynamics::tau_newton_euler(robot, Options::default()),
             &robot.q(),
