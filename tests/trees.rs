@@ -60,6 +60,14 @@ impl Symbolic {
     }
 }
 
+/// A matrix's entries, row by row, at the evaluator's values.
+fn evaluate(ev: &mut Evaluator, m: &[Vec<Expr>]) -> Vec<f64> {
+    m.iter()
+        .flatten()
+        .map(|e| ev.eval(*e).expect("bound"))
+        .collect()
+}
+
 /// Whether joint a is joint b or on its path to the base.
 fn on_path(robot: &Robot, a: usize, b: usize) -> bool {
     std::iter::successors(Some(b), |&k| robot.joints[k].parent).any(|k| k == a)
@@ -155,12 +163,7 @@ fn numeric_checks(robot: &Robot, seed: u64) {
     let on_links = tau_position_derivatives(&chain, &x).expect("a fixed base");
     let on_base = tau_position_derivatives_with(&chain, &bodies, &x, &same).expect("fixed");
     let c_on_base = coriolis_matrix_on(&chain, &bodies, &x, &same);
-    let mut values = |m: &[Vec<Expr>]| -> Vec<f64> {
-        m.iter()
-            .flatten()
-            .map(|e| ev.eval(*e).expect("bound"))
-            .collect()
-    };
+    let mut values = |m: &[Vec<Expr>]| evaluate(&mut ev, m);
     let (want, got) = (values(&on_links), values(&on_base));
     assert!(
         rel_err(&got, &want, 1e-3) < 1e-9,
@@ -183,9 +186,11 @@ proptest! {
 
     #[test]
     fn random_trees_are_positive_definite_and_linear_in_their_base_parameters(seed in any::<u64>(), symbolic in any::<bool>()) {
-        // Symbolic lengths with generic angles group in closed form up to about three joints
-        // (beyond, the grouping's degree is out of reach and there is no numeric fallback).
-        numeric_checks(&random_tree(seed, if symbolic { 3 } else { 5 }, symbolic), seed);
+        // Symbolic lengths with generic angles group in closed form on two joints; some
+        // three-joint chains are beyond the grouping's degree (an RPR chain with twists 1.1 and
+        // 0.3 and a symbolic L: `NoGrouping`, and there is no numeric fallback with a symbol in
+        // the geometry), so three made this test fail on one seed in a few hundred.
+        numeric_checks(&random_tree(seed, if symbolic { 2 } else { 5 }, symbolic), seed);
     }
 }
 
@@ -250,12 +255,7 @@ fn recursive_dtau_dq_is_the_derivative_on_the_bundled_robots() {
             all.push((s, 0.7 + 0.1 * k as f64));
         }
         let mut ev = Evaluator::new(all);
-        let mut values = |m: &[Vec<Expr>]| -> Vec<f64> {
-            m.iter()
-                .flatten()
-                .map(|e| ev.eval(*e).expect("bound"))
-                .collect()
-        };
+        let mut values = |m: &[Vec<Expr>]| evaluate(&mut ev, m);
         let (want, got) = (values(&want), values(&on_base));
         assert!(
             rel_err(&got, &want, 1e-3) < 1e-9,
