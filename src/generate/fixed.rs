@@ -60,11 +60,11 @@ pub(super) fn robot_code(
     );
     // ∂τ also from τ on the base parameters (fewer products to differentiate).
     let mut forms = forms;
-    let on_base = tau.last().expect("the base parameters' τ");
-    let dq_on_base = crate::expr::jacobian(on_base, &robot.q());
+    let tau_on_base = tau.last().expect("the base parameters' τ");
+    let dq_on_base = crate::expr::jacobian(tau_on_base, &robot.q());
     forms.dtau.push((
         "by differentiation of τ on the base parameters (their values folded in)",
-        outputs::tau_derivatives(robot, on_base),
+        outputs::tau_derivatives(robot, tau_on_base),
     ));
     for c in &forms.coriolis {
         forms.dtau.push((
