@@ -34,6 +34,15 @@ fn scale6<S: Scalar>(k: &S, w: &Spatial<S>) -> Spatial<S> {
     (s(&w.0), s(&w.1))
 }
 
+/// The sum of motions or of forces.
+fn sum6<S: Scalar>(terms: impl IntoIterator<Item = Spatial<S>>) -> Spatial<S> {
+    let zero = || (zero3(), zero3());
+    terms
+        .into_iter()
+        .reduce(|a, b| add6(&a, &b))
+        .unwrap_or_else(zero)
+}
+
 /// mᵀ f of a motion and a force.
 fn dot6<S: Scalar>(m: &Spatial<S>, f: &Spatial<S>) -> S {
     let terms = [dot(&m.0, &f.0), dot(&m.1, &f.1)];
@@ -42,11 +51,10 @@ fn dot6<S: Scalar>(m: &Spatial<S>, f: &Spatial<S>) -> S {
 
 /// ∂τ/∂q (coordinates × coordinates, rigid-body and gravity terms; friction and rotors add
 /// nothing), `bind` naming the carried quantities as in
-/// [`super::coriolis::coriolis_matrix_with`]; `None` for a floating base.
+/// [`super::coriolis::coriolis_matrix_with`]; `None` for a floating base. The links' inertias
+/// (in link frames) are `bodies`: the chain's own, or Khalil's customised bodies on the base
+/// parameters (`base_newton_euler.rs`), whose τ is the same up to the drives, constant in q.
 #[allow(clippy::needless_range_loop)] // dq[i][k] and dq[k][i]
-/// The links' inertias (in link frames) are `bodies`: the chain's own, or Khalil's customised
-/// bodies on the base parameters (`base_newton_euler.rs`), whose τ is the same up to the drives,
-/// constant in q.
 pub fn tau_position_derivatives_with<S: Scalar>(
     chain: &Instance<S>,
     bodies: &[LinkInertia<S>],
@@ -97,26 +105,17 @@ pub fn tau_position_derivatives_with<S: Scalar>(
             // İ^C_j ψ̇_j/2 = (v_j/2) ×* I^C_j ψ̇_j − I^C_j ((v_j/2) × ψ̇_j) + D_j ψ̇_j, the Setup's
             // rate D_j being the one seen from the moving frame j.
             let (sd, v, ic) = (&setup.sdot2[j], &setup.vel[j], &setup.composite[j]);
-            let rate = [
+            let rate = sum6([
                 force_cross(v, &ic.apply(sd)),
                 scale6(&S::from_i64(-1), &ic.apply(&motion_cross(v, sd))),
                 setup.derivative[j].apply(sd),
                 force_cross(sd, &setup.momentum[j]),
-            ]
-            .into_iter()
-            .reduce(|a, b| add6(&a, &b))
-            .expect("four terms");
-            let terms = [
+            ]);
+            bind6(sum6([
                 force_cross(&axis(chain.joints[j].kind), &force[j]),
                 setup.composite[j].apply(&psi_dd[j]),
                 scale6(&two, &rate),
-            ];
-            bind6(
-                terms
-                    .iter()
-                    .skip(1)
-                    .fold(terms[0].clone(), |a, b| add6(&a, b)),
-            )
+            ]))
         })
         .collect();
     // (I^C_i S_i)ᵀ ψ̈_k + 2 f3_iᵀ ψ̇_k, with X_i and f3_i in frame k.
