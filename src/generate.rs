@@ -134,11 +134,27 @@ fn with_base_parameter_forms(
 /// (the first of equals): different algorithms for the same quantity win on different robots
 /// (the recursive Coriolis matrix on long arms, the closed form on short ones).
 fn cheapest(b: &Builder, candidates: Vec<Candidate>) -> (usize, Candidate) {
+    cheapest_within(b, candidates, f64::INFINITY)
+}
+
+/// [`cheapest`] costing exactly only the forms whose graph, before sharing, is within `prune`
+/// times the smallest (vector forms always): lowering a form to count it is most of a
+/// generation's time, and ∂τ has eight large forms.
+fn cheapest_within(b: &Builder, candidates: Vec<Candidate>, prune: f64) -> (usize, Candidate) {
     // The graph alone crosses threads (an expression is bound to its thread's arena).
     let graph = &b.graph;
-    let costs = denavit_codegen::parallel::parallel_map(&candidates, |_, c| c.cost(graph));
+    let sizes: Vec<usize> = candidates
+        .iter()
+        .map(|c| denavit_codegen::graph_size(graph, &c.ids))
+        .collect();
+    let smallest = sizes.iter().copied().min().unwrap_or(0) as f64;
+    let worth = |k: usize| candidates[k].lanes.is_some() || sizes[k] as f64 <= prune * smallest;
+    let costs = denavit_codegen::parallel::parallel_map(&candidates, |k, c| {
+        worth(k).then(|| c.cost(graph))
+    });
     let mut best: Option<(usize, usize, Candidate)> = None;
     for ((k, c), cost) in candidates.into_iter().enumerate().zip(costs) {
+        let Some(cost) = cost else { continue };
         if best.as_ref().is_none_or(|(o, _, _)| cost < *o) {
             best = Some((cost, k, c));
         }

@@ -27,5 +27,5 @@ pub use ir::{Graph, NodeId, Op, Power};
 pub use lanes::{LaneOp, LaneRead, Lanes};
 pub use names::camel_case;
 pub use plain::{arg, generate_plain_file, plain_tokens, PlainCode, PlainFunction};
-pub use share::{operation_count, operation_count_with_lanes};
+pub use share::{graph_size, operation_count, operation_count_with_lanes};
 pub use write::{write_if_changed, WriteOutcome};

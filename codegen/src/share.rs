@@ -292,6 +292,39 @@ pub(crate) fn lower_shared(
     shared
 }
 
+/// A quick bound on what `outputs` cost before any sharing: the terms of every sum and product
+/// they reach, each node once. For choosing which forms are worth costing exactly.
+pub fn graph_size(graph: &Graph, outputs: &[NodeId]) -> usize {
+    let mut seen = vec![false; graph.nodes.len()];
+    let mut stack: Vec<NodeId> = outputs.to_vec();
+    let mut size = 0;
+    while let Some(id) = stack.pop() {
+        if std::mem::replace(&mut seen[id], true) {
+            continue;
+        }
+        size += match &graph.nodes[id] {
+            Op::Add(_, ts) => {
+                stack.extend(ts.iter().map(|t| t.0));
+                ts.len()
+            }
+            Op::Mul(_, fs) => {
+                stack.extend(fs.iter().map(|f| f.0));
+                fs.len()
+            }
+            Op::Sin(a) | Op::Cos(a) | Op::Tan(a) | Op::Atan(a) | Op::Sign(a) => {
+                stack.push(*a);
+                1
+            }
+            Op::Atan2(a, b) => {
+                stack.extend([*a, *b]);
+                1
+            }
+            Op::Const(_) | Op::Input(_) => 0,
+        };
+    }
+    size
+}
+
 /// The operations `outputs` take as emitted (after the sharing, where it pays): for a caller
 /// that has more than one way to compute a function and generates the cheaper.
 pub fn operation_count(graph: &Graph, outputs: &[NodeId]) -> crate::emit::Stats {
@@ -319,6 +352,20 @@ pub fn operation_count_with_lanes(
 mod tests {
     use super::*;
     use crate::emit::Input;
+
+    #[test]
+    fn graph_size_counts_each_reached_node_once() {
+        let mut g = Graph::default();
+        let [a, b, c] = ["a", "b", "c"].map(|n| g.push(Op::Input(Input::Field(n.into()))));
+        let s = g.push(Op::Add(0.0, vec![(a, 1.0), (b, 2.0)]));
+        let p = g.push(Op::Mul(1.0, vec![(s, Power::Int(1)), (c, Power::Int(2))]));
+        let sin = g.push(Op::Sin(s));
+        let unused = g.push(Op::Add(0.0, vec![(a, 1.0), (c, 1.0)]));
+        // s (2 terms) once, p (2 factors), sin (1); the unused sum not at all.
+        assert_eq!(graph_size(&g, &[p, sin, p]), 5);
+        assert_eq!(graph_size(&g, &[unused]), 2);
+        assert_eq!(graph_size(&g, &[a]), 0);
+    }
 
     #[test]
     fn a_shared_sub_sum_is_computed_once() {

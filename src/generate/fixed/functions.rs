@@ -7,7 +7,7 @@ use crate::dynamics::base::LinearModel;
 use crate::dynamics::Options;
 use crate::expr::Expr;
 use crate::generate::spec::{Planned, Spec};
-use crate::generate::{cheapest, flat_rows, Builder, Candidate};
+use crate::generate::{cheapest, cheapest_within, flat_rows, Builder, Candidate};
 use crate::model::Robot;
 use denavit_codegen::{Function, Output};
 
@@ -85,7 +85,7 @@ pub(super) fn choose(
         .iter()
         .map(|(_, d)| Candidate::scalar(b, d))
         .collect();
-    let (which, chosen) = cheapest(b, candidates);
+    let (which, chosen) = cheapest_within(b, candidates, 1.5);
     let how = forms.dtau[which].0;
     let dtau = Function {
         name: "__inverse_dynamics_derivatives".into(),
