@@ -147,8 +147,12 @@ fn cheapest_within(b: &Builder, candidates: Vec<Candidate>, prune: f64) -> (usiz
         .iter()
         .map(|c| denavit_codegen::graph_size(graph, &c.ids))
         .collect();
-    let smallest = sizes.iter().copied().min().unwrap_or(0) as f64;
-    let worth = |k: usize| candidates[k].lanes.is_some() || sizes[k] as f64 <= prune * smallest;
+    let smallest = sizes.iter().copied().min().unwrap_or(0);
+    // (Not prune · 0: with prune infinite, that is NaN.)
+    let bound = prune * smallest.max(1) as f64;
+    let worth = |k: usize| {
+        candidates[k].lanes.is_some() || sizes[k] == smallest || sizes[k] as f64 <= bound
+    };
     let costs = denavit_codegen::parallel::parallel_map(&candidates, |k, c| {
         worth(k).then(|| c.cost(graph))
     });
