@@ -2,7 +2,8 @@
 //! is independent text inside the impl (prettyplease formats an impl's items one by one, with no
 //! blank line between them), so the file is the rest of it formatted once around a placeholder
 //! function, and the placeholder's line replaced by the functions' texts in order. Byte for byte
-//! the file of one `prettyplease::unparse` of the whole (the golden files check it).
+//! the file of one `prettyplease::unparse` of the whole (the golden files check it). Also
+//! [`parallel_map`], the work queue it runs on, which the caller's costing of forms uses too.
 
 use crate::emit::{format_file, function_tokens, impl_tokens_with, prefix, struct_tokens};
 use crate::emit::{RobotCode, Unparsable};
