@@ -73,7 +73,9 @@ fn outputs(code: &RobotCode, name: &str, v: &[f64]) -> Vec<f64> {
         .expect("generated function");
     let mut out: Vec<f64> = match &f.output {
         Output::Vector(ids) => ids.iter().map(|i| v[*i]).collect(),
-        Output::Matrix { entries, .. } => entries.iter().map(|i| v[*i]).collect(),
+        Output::Matrix { entries, .. } | Output::Blocks { entries, .. } => {
+            entries.iter().map(|i| v[*i]).collect()
+        }
     };
     if let Some(lanes) = &f.lanes {
         let mut vec4: Vec<[f64; 4]> = Vec::new();

@@ -1,7 +1,8 @@
 #!/bin/bash
 # A/B of generated code at run time: two generated files of the same robot in one binary, their
 # function timed alternately (64 rotating inputs, opaque calls, 25 loops of 100 000 calls per
-# round, six rounds), the minimum and the median ns per call of each side and b/a per round.
+# round, six rounds; each result is kept whole by black_box, so no entry is optimised away), the
+# minimum and the median ns per call of each side and b/a per round.
 #   benches/scripts/ab_runtime.sh A.rs B.rs FUNCTION     (FUNCTION: tau M g cqd dtau fd Y)
 # Make A from the old binary: git worktree add /tmp/old REV && (cd /tmp/old && cargo build
 # --release --bin denavit) && /tmp/old/target/release/denavit generate ROBOT -o A.rs; B from the
@@ -65,13 +66,13 @@ macro_rules! call {
     (\$r:expr, \$which:expr, \$x:expr) => {{
         let (q, qd, qdd) = \$x;
         match \$which {
-            "tau" => \$r.inverse_dynamics(q, qd, qdd)[1],
-            "M" => \$r.mass_matrix(q)[(1, 1)],
-            "g" => \$r.gravity(q)[1],
-            "cqd" => \$r.coriolis_vector(q, qd)[1],
-            "dtau" => { let (x, y) = \$r.inverse_dynamics_derivatives(q, qd, qdd); x[(1, 1)] + y[(1, 1)] }
-            "fd" => \$r.forward_dynamics(q, qd, qdd)[1],
-            "Y" => \$r.regressor(q, qd, qdd)[(1, 1)],
+            "tau" => black_box(\$r.inverse_dynamics(q, qd, qdd))[1],
+            "M" => black_box(\$r.mass_matrix(q))[(1, 1)],
+            "g" => black_box(\$r.gravity(q))[1],
+            "cqd" => black_box(\$r.coriolis_vector(q, qd))[1],
+            "dtau" => { let (x, y) = black_box(\$r.inverse_dynamics_derivatives(q, qd, qdd)); x[(1, 1)] + y[(1, 1)] }
+            "fd" => black_box(\$r.forward_dynamics(q, qd, qdd))[1],
+            "Y" => black_box(\$r.regressor(q, qd, qdd))[(1, 1)],
             w => panic!("no function {w}"),
         }
     }};

@@ -58,6 +58,15 @@ pub enum Output {
         entries: Vec<NodeId>,
         symmetric: bool,
     },
+    /// Matrices side by side, returned as a tuple: `SMatrix<f64, rows, widths[k]>` for each k,
+    /// the entries row-major over the whole rows × Σ widths. A caller that took the blocks out of
+    /// one returned matrix would copy values just stored, and such a copy's wide loads stall on
+    /// store forwarding (measured: ∂τ of the UR5 a third slower).
+    Blocks {
+        rows: usize,
+        widths: Vec<usize>,
+        entries: Vec<NodeId>,
+    },
 }
 
 /// One generated function computed from the graph.
@@ -155,6 +164,13 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
             .filter(|(i, j)| !symmetric || j >= i)
             .map(|(i, j)| entries[i * cols + j])
             .collect(),
+        Output::Blocks { entries, .. } => {
+            debug_assert!(
+                f.lanes.is_none(),
+                "vector code adds to one matrix's entries"
+            );
+            entries.clone()
+        }
     };
     let mut wanted = nodes.clone();
     if let Some(lanes) = &f.lanes {
@@ -215,6 +231,33 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
                 ty.clone(),
                 quote!({ let mut m = <#ty>::zeros(); #(#sets)* m }),
             )
+        }
+        Output::Blocks {
+            rows,
+            widths,
+            entries,
+        } => {
+            let cols: usize = widths.iter().sum();
+            let (mut types, mut blocks, mut start) = (Vec::new(), Vec::new(), 0);
+            for (k, &w) in widths.iter().enumerate() {
+                let name = format_ident!("m{}", k);
+                let ty = matrix_type(*rows, w);
+                let mut sets = Vec::new();
+                for i in 0..*rows {
+                    for j in 0..w {
+                        let id = entries[i * cols + start + j];
+                        if code.graph.nodes[id] != Op::Const(0.0) {
+                            let (v, a, b) = (&low.values[&id], lit(i), lit(j));
+                            sets.push(quote!(#name[(#a, #b)] = #v;));
+                        }
+                    }
+                }
+                blocks.push(quote!(let mut #name = <#ty>::zeros(); #(#sets)*));
+                types.push(ty);
+                start += w;
+            }
+            let names = (0..widths.len()).map(|k| format_ident!("m{}", k));
+            (quote!((#(#types),*)), quote!({ #(#blocks)* (#(#names),*) }))
         }
     };
     let args = f.args.iter().map(|a| {

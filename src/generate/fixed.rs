@@ -58,9 +58,18 @@ pub(super) fn robot_code(
         ],
         false,
     );
-    // ∂τ also from τ on the base parameters (fewer products to differentiate).
+    // ∂τ also from τ on the base parameters (fewer products to differentiate), and the bias.
     let mut forms = forms;
     let tau_on_base = tau.last().expect("the base parameters' τ");
+    let mut unaccelerated = crate::expr::Substitution::new(
+        robot.qdd().into_iter().map(|s| (s, Expr::zero())).collect(),
+    );
+    forms.bias.push(
+        tau_on_base
+            .iter()
+            .map(|e| unaccelerated.apply(*e))
+            .collect(),
+    );
     let dq_on_base = crate::expr::jacobian(tau_on_base, &robot.q());
     forms.dtau.push((
         "by differentiation of τ on the base parameters (their values folded in)",
@@ -145,6 +154,9 @@ struct DynamicsForms {
     coriolis_times_qd: [Vec<Expr>; 2],
     /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made.
     dtau: Vec<(&'static str, Vec<Expr>)>,
+    /// τ(q, q̇, 0), the bias of forward dynamics, by Newton–Euler on the expressions and on named
+    /// ones (and, once `robot_code` adds it, on the base parameters).
+    bias: Vec<Vec<Expr>>,
     /// The names the named forms use.
     names: FxHashMap<Symbol, Expr>,
 }
@@ -158,6 +170,7 @@ impl DynamicsForms {
             .flatten()
             .chain(self.coriolis.iter().flatten())
             .chain(self.dtau.iter().flat_map(|(_, d)| d))
+            .chain(self.bias.iter().flatten())
     }
 }
 
@@ -265,6 +278,10 @@ fn dynamics_forms(
         inverse_dynamics(chain, q, &qd, &zero, velocity_terms),
         named(&qd, &zero, velocity_terms),
     ];
+    let bias = [
+        inverse_dynamics(chain, q, &qd, &zero, Terms::ALL),
+        named(&qd, &zero, Terms::ALL),
+    ];
     // Names used once are put back where they are used (their sums then cancel exactly).
     let names = intermediates::take_names();
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
@@ -299,8 +316,8 @@ fn dynamics_forms(
     dtau.extend(how.into_iter().zip(recursive));
     let coriolis_lanes =
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
-    let [gravity, tau, coriolis_times_qd] =
-        [gravity, tau, coriolis_times_qd].map(|[a, b]| [a, inline(&b)]);
+    let [gravity, tau, coriolis_times_qd, bias] =
+        [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
     DynamicsForms {
         mass_matrix,
         mass_matrix_on_base,
@@ -310,6 +327,7 @@ fn dynamics_forms(
         tau,
         coriolis_times_qd,
         dtau,
+        bias: bias.into(),
         names,
     }
 }

@@ -290,7 +290,7 @@ fn choose<'f>(
             name: "__inverse_dynamics_derivatives".into(),
             doc: format!("[∂τ/∂q | ∂τ/∂v], {nv} × {}, ∂τ/∂q in the tangent space (q ⊕ δ, δ's translation and rotation in\nbase axes, as Pinocchio's `computeRNEADerivatives`), by differentiating Newton–Euler's expression graph.", 2 * nv),
             args: vec!["q", "qd", "qdd"],
-            output: Output::Matrix { rows: nv, cols: 2 * nv, entries: dtau, symmetric: false },
+            output: Output::Blocks { rows: nv, widths: vec![nv, nv], entries: dtau },
             private: true,
             lanes: None,
         }

@@ -1167,9 +1167,9 @@ impl Panda {
             Self::__fma(-(v2_c32), v2_85, -(v2_48) * qd[4]),
         );
         let v2_98 = qdd[5] - v2_97;
-        let v2_104 = Self::__fma(v2_93, v2_s40, qd[3] * v2_45);
-        let v2_105 = Self::__fma(v2_12, v2_c40, -v2_104);
-        let v2_106 = qdd[4] + v2_105;
+        let v2_104 = Self::__fma(-(v2_93), v2_s40, v2_12 * v2_c40);
+        let v2_105 = Self::__fma(qd[3], v2_45, -v2_104);
+        let v2_106 = qdd[4] - v2_105;
         let v2_111 = Self::__fma(
             v2_51,
             qd[4],
@@ -1214,7 +1214,7 @@ impl Panda {
         );
         let v2_135 = v2_16 * v2_16;
         let v2_136 = v2_s1 * v2_c17;
-        let v2_137 = v2_31 + v2_129;
+        let v2_137 = v2_129 + v2_31;
         let v2_138 = Self::__fma(
             0.316,
             v2_137,
@@ -1240,14 +1240,15 @@ impl Panda {
         let v2_148 = Self::__fma(0.0825, v2_144, Self::__fma(0.0825, v2_143, v2_147));
         let v2_150 = v2_22 * v2_37;
         let v2_151 = v2_s1 * v2_s17;
-        let v2_153 = Self::__fma(-(v2_16), v2_37, v2_93);
+        let v2_153 = Self::__fma(v2_16, v2_37, -v2_93);
         let v2_154 = Self::__fma(
-            (-0.316),
+            0.316,
             v2_153,
             Self::__fma(9.81, v2_151, Self::__fma(0.0825, v2_150, 0.0825 * v2_12)),
         );
-        let v2_157 = Self::__fma(-(v2_38), v2_45, v2_105);
-        let v2_158 = Self::__fma(0.0825, v2_157, -v2_154);
+        let v2_156 = -v2_105;
+        let v2_157 = Self::__fma(v2_38, v2_45, -v2_156);
+        let v2_158 = Self::__fma((-0.0825), v2_157, -v2_154);
         let v2_160 = v2_48 * v2_56;
         let v2_161 = Self::__fma(
             -(v2_158),
@@ -1498,8 +1499,8 @@ impl Panda {
                 ),
             ),
         );
-        let v2_236 = Self::__fma(-(v2_76), v2_73, v2_172);
-        let v2_237 = Self::__fma((-0.088), v2_236, -v2_230);
+        let v2_236 = Self::__fma(v2_76, v2_73, -v2_172);
+        let v2_237 = Self::__fma(0.088, v2_236, -v2_230);
         let v2_239 = v2_67 * v2_67;
         let v2_240 = Self::__fma(
             (-0.088),
@@ -1570,7 +1571,7 @@ impl Panda {
         );
         let v2_258 = v2_76 * v2_67;
         let v2_259 = Self::__fma(
-            (-0.164967552695),
+            0.164967552695,
             v2_236,
             Self::__fma(
                 (-0.068832705569),
@@ -1640,7 +1641,7 @@ impl Panda {
                                 v2_95,
                                 Self::__fma(
                                     0.13876407268546084,
-                                    v2_105,
+                                    v2_156,
                                     0.0039053550262761 * v2_85,
                                 ),
                             ),
@@ -1706,7 +1707,7 @@ impl Panda {
         );
         let v2_283 = v2_38 * v2_55;
         let v2_284 = Self::__fma(
-            0.49008027465,
+            (-0.49008027465),
             v2_157,
             Self::__fma(
                 1.720683553603,
@@ -1714,7 +1715,7 @@ impl Panda {
                 Self::__fma(1.720683553603, v2_283, -v2_273),
             ),
         );
-        let v2_285 = Self::__fma((-0.316), v2_153, 9.81 * v2_151);
+        let v2_285 = Self::__fma(0.316, v2_153, 9.81 * v2_151);
         let v2_286 = Self::__fma(0.316, v2_137, (-9.81) * v2_136);
         let v2_287 = Self::__fma(
             v2_c40,
@@ -1779,13 +1780,13 @@ impl Panda {
         let v2_295 = Self::__fma(0.0007689361029464, qd[1], 0.00398335888393552 * v2_7);
         let v2_297 = Self::__fma(0.49008027465, v2_55, 1.720683553603 * v2_45);
         let v2_301 = Self::__fma(v2_c62, v2_205, v2_213 * v2_s62);
-        let v2_302 = v2_111 + v2_228;
-        let v2_303 = v2_97 - v2_160;
+        let v2_302 = v2_228 + v2_111;
+        let v2_303 = v2_160 - v2_97;
         let v2_304 = Self::__fma(
             -(v2_45),
             v2_297,
             Self::__fma(
-                0.014653732538,
+                (-0.014653732538),
                 v2_303,
                 Self::__fma(
                     0.067870631425,
@@ -1827,7 +1828,7 @@ impl Panda {
         );
         let v2_317 = Self::__fma(v2_c32, v2_216, v2_s32 * v2_262);
         let v2_319 = Self::__fma(
-            0.014653732538,
+            (-0.014653732538),
             v2_303,
             Self::__fma(0.067870631425, v2_302, v2_301),
         );
@@ -1842,7 +1843,7 @@ impl Panda {
                     v2_95,
                     Self::__fma(
                         (-0.00164448757736927),
-                        v2_105,
+                        v2_156,
                         Self::__fma(
                             0.6325240572528139,
                             v2_85,
@@ -2057,19 +2058,20 @@ impl Panda {
             Self::__fma(qd[3], v3_45, v3_28 * v3_s29),
         );
         let v3_58 = qd[3] - v3_50;
-        let v3_64 = Self::__fma(v3_35, v3_s29, v3_43 * v3_c29);
-        let v3_67 = Self::__fma(v3_54, v3_s29, qd[3] * v3_64);
-        let v3_68 = Self::__fma(v3_28, v3_c29, -v3_67);
-        let v3_72 = qdd[4] + v3_68;
+        let v3_63 = Self::__fma(v3_35, v3_s29, v3_43 * v3_c29);
+        let v3_67 = Self::__fma(-(v3_54), v3_s29, v3_28 * v3_c29);
+        let v3_68 = Self::__fma(qd[3], v3_63, -v3_67);
+        let v3_69 = -v3_68;
+        let v3_72 = qdd[4] - v3_68;
         let (v3_s75, v3_c75) = Self::__sin_cos(q[4]);
-        let v3_80 = Self::__fma(v3_64, v3_c75, -(v3_58) * v3_s75);
-        let v3_85 = Self::__fma(-(v3_64), v3_s75, -(v3_58) * v3_c75);
+        let v3_80 = Self::__fma(v3_63, v3_c75, -(v3_58) * v3_s75);
+        let v3_85 = Self::__fma(-(v3_63), v3_s75, -(v3_58) * v3_c75);
         let v3_87 = Self::__fma(-(v3_85), pi[27], v3_80 * pi[28]);
-        let (v3_s90, v3_c90) = Self::__sin_cos(q[5]);
-        let v3_94 = qd[4] + v3_45;
-        let v3_97 = Self::__fma(v3_94, v3_s90, v3_c90 * v3_80);
-        let v3_99 = qd[5] - v3_85;
-        let v3_100 = v3_97 * v3_99;
+        let v3_91 = qd[5] - v3_85;
+        let (v3_s92, v3_c92) = Self::__sin_cos(q[5]);
+        let v3_96 = qd[4] + v3_45;
+        let v3_99 = Self::__fma(v3_96, v3_s92, v3_c92 * v3_80);
+        let v3_100 = v3_91 * v3_99;
         let v3_106 = Self::__fma(
             qdd[1],
             v3_c38,
@@ -2081,22 +2083,22 @@ impl Panda {
             qd[4],
             Self::__fma(v3_c75, v3_56, -(v3_108) * v3_s75),
         );
-        let v3_116 = Self::__fma(-(v3_80), v3_s90, v3_c90 * v3_94);
+        let v3_116 = Self::__fma(-(v3_80), v3_s92, v3_c92 * v3_96);
         let v3_118 = Self::__fma(
             qd[5],
             v3_116,
-            Self::__fma(v3_c90, v3_112, v3_72 * v3_s90),
+            Self::__fma(v3_c92, v3_112, v3_72 * v3_s92),
         );
         let v3_125 = Self::__fma(
             -(v3_112),
-            v3_s90,
-            Self::__fma(-(qd[5]), v3_97, v3_c90 * v3_72),
+            v3_s92,
+            Self::__fma(-(qd[5]), v3_99, v3_c92 * v3_72),
         );
         let (v3_s127, v3_c127) = Self::__sin_cos(q[6]);
         let v3_131 = -v3_125 + qdd[6];
         let v3_134 = qd[6] - v3_116;
-        let v3_140 = Self::__fma(v3_99, v3_c127, -(v3_s127) * v3_97);
-        let v3_144 = Self::__fma(v3_99, v3_s127, v3_c127 * v3_97);
+        let v3_140 = Self::__fma(v3_91, v3_c127, -(v3_s127) * v3_99);
+        let v3_144 = Self::__fma(v3_91, v3_s127, v3_c127 * v3_99);
         let v3_146 = Self::__fma(pi[42], v3_144, -(v3_140) * pi[41]);
         let v3_148 = Self::__fma(
             v3_140,
@@ -2113,14 +2115,14 @@ impl Panda {
             -(pi[34]),
             v3_125,
             Self::__fma(
-                pi[35] * v3_99,
+                pi[35] * v3_91,
                 v3_116,
                 Self::__fma(v3_118, pi[35], Self::__fma(pi[34], v3_100, v3_155)),
             ),
         );
         let v3_158 = Self::__fma(
-            -(pi[28] * v3_94),
-            v3_94,
+            -(pi[28] * v3_96),
+            v3_96,
             Self::__fma(-(v3_87), v3_80, Self::__fma(v3_72, pi[27], -v3_156)),
         );
         let v3_165 = Self::__fma(
@@ -2146,11 +2148,11 @@ impl Panda {
             v3_180,
             Self::__fma(pi[41], v3_178, Self::__fma(-(pi[41]), v3_176, pi[42] * v3_171)),
         );
-        let v3_186 = Self::__fma(pi[35], v3_97, -(pi[34]) * v3_116);
+        let v3_186 = Self::__fma(pi[35], v3_99, -(pi[34]) * v3_116);
         let v3_188 = Self::__fma(
             -(v3_186),
-            v3_97,
-            Self::__fma(-(pi[35] * v3_99), v3_99, Self::__fma(v3_166, pi[34], -v3_182)),
+            v3_99,
+            Self::__fma(-(pi[35] * v3_91), v3_91, Self::__fma(v3_166, pi[34], -v3_182)),
         );
         let v3_197 = Self::__fma(
             -(v3_153),
@@ -2159,52 +2161,52 @@ impl Panda {
                 v3_186,
                 v3_116,
                 Self::__fma(
-                    -(pi[34] * v3_99),
-                    v3_99,
+                    -(pi[34] * v3_91),
+                    v3_91,
                     Self::__fma(v3_c127, v3_148, -(v3_166) * pi[35]),
                 ),
             ),
         );
         let v3_199 = Self::__fma(
-            v3_c90,
+            v3_c92,
             v3_197,
             Self::__fma(
                 -(v3_72),
                 pi[28],
                 Self::__fma(
-                    -(pi[27] * v3_94),
-                    v3_94,
-                    Self::__fma(-(v3_188), v3_s90, v3_87 * v3_85),
+                    -(pi[27] * v3_96),
+                    v3_96,
+                    Self::__fma(-(v3_188), v3_s92, v3_87 * v3_85),
                 ),
             ),
         );
         let v3_201 = Self::__fma(v3_s75, v3_199, v3_158 * v3_c75);
-        let v3_202 = v3_58 * v3_64;
+        let v3_202 = v3_58 * v3_63;
         let v3_204 = Self::__fma(
             pi[20],
             v3_202,
             Self::__fma(
                 -(pi[20]),
-                v3_68,
+                v3_69,
                 Self::__fma(v3_58 * pi[21], v3_45, Self::__fma(pi[21], v3_56, -v3_201)),
             ),
         );
         let v3_206 = v3_s0 * v3_c38;
         let v3_207 = v3_35 * v3_43;
-        let v3_208 = v3_106 + v3_207;
+        let v3_208 = v3_207 + v3_106;
         let v3_209 = Self::__fma(0.316, v3_208, (-9.81) * v3_206);
         let v3_219 = Self::__fma(
             pi[23],
             v3_85,
-            Self::__fma(pi[22], v3_80, pi[24] * v3_94),
+            Self::__fma(pi[22], v3_80, pi[24] * v3_96),
         );
         let v3_225 = Self::__fma(
             v3_85,
             pi[25],
-            Self::__fma(pi[24], v3_80, v3_94 * pi[26]),
+            Self::__fma(pi[24], v3_80, v3_96 * pi[26]),
         );
         let v3_228 = v3_85 * v3_85;
-        let v3_229 = v3_64 * v3_45;
+        let v3_229 = v3_63 * v3_45;
         let v3_230 = v3_80 * v3_80;
         let v3_232 = v3_50 * v3_50;
         let v3_233 = Self::__fma(v3_43, v3_43, v3_232);
@@ -2233,33 +2235,33 @@ impl Panda {
                 Self::__fma((-0.0825), v3_229, Self::__fma((-0.384), v3_228, v3_239)),
             ),
         );
-        let v3_246 = Self::__fma(pi[30], v3_97, pi[32] * v3_99);
+        let v3_246 = Self::__fma(pi[30], v3_99, pi[32] * v3_91);
         let v3_257 = Self::__fma(
-            v3_97,
+            v3_99,
             pi[29],
-            Self::__fma(pi[31], v3_99, pi[30] * v3_116),
+            Self::__fma(pi[31], v3_91, pi[30] * v3_116),
         );
-        let v3_259 = v3_116 * v3_97;
+        let v3_259 = v3_116 * v3_99;
         let v3_260 = v3_58 * v3_58;
         let v3_261 = v3_45 * v3_45;
         let v3_264 = Self::__fma(v3_237, v3_c29, v3_234 * v3_s29);
         let v3_265 = Self::__fma(0.0825, v3_261, Self::__fma(0.0825, v3_260, v3_264));
         let v3_268 = v3_43 * v3_50;
         let v3_269 = v3_s0 * v3_s38;
-        let v3_271 = Self::__fma(-(v3_35), v3_50, v3_54);
+        let v3_271 = Self::__fma(v3_35, v3_50, -v3_54);
         let v3_272 = Self::__fma(
-            (-0.316),
+            0.316,
             v3_271,
             Self::__fma(9.81, v3_269, Self::__fma(0.0825, v3_268, 0.0825 * v3_28)),
         );
-        let v3_273 = Self::__fma((-0.0825), v3_202, Self::__fma(0.0825, v3_68, -v3_272));
-        let v3_275 = v3_80 * v3_94;
+        let v3_273 = Self::__fma((-0.0825), v3_202, Self::__fma(0.0825, v3_69, -v3_272));
+        let v3_275 = v3_80 * v3_96;
         let v3_277 = Self::__fma(
             -(v3_273),
             v3_s75,
             Self::__fma(v3_c75, v3_265, Self::__fma(0.384, v3_275, 0.384 * v3_165)),
         );
-        let v3_280 = Self::__fma(-(v3_c90), v3_240, v3_277 * v3_s90);
+        let v3_280 = Self::__fma(-(v3_c92), v3_240, v3_277 * v3_s92);
         let v3_281 = Self::__fma(0.088, v3_259, Self::__fma(0.088, v3_166, -v3_280));
         let v3_282 = v3_140 * v3_140;
         let v3_283 = v3_144 * v3_144;
@@ -2295,7 +2297,7 @@ impl Panda {
                 ),
             ),
         );
-        let v3_307 = Self::__fma(v3_c90, v3_277, v3_240 * v3_s90);
+        let v3_307 = Self::__fma(v3_c92, v3_277, v3_240 * v3_s92);
         let v3_315 = Self::__fma(
             v3_134,
             pi[38],
@@ -2343,7 +2345,7 @@ impl Panda {
                                     Self::__fma(
                                         v3_118,
                                         pi[31],
-                                        Self::__fma(v3_246, v3_97, (-0.088) * v3_182),
+                                        Self::__fma(v3_246, v3_99, (-0.088) * v3_182),
                                     ),
                                 ),
                             ),
@@ -2363,19 +2365,19 @@ impl Panda {
                     v3_80,
                     Self::__fma(
                         v3_219,
-                        v3_94,
+                        v3_96,
                         Self::__fma(v3_72, pi[25], Self::__fma(0.384, v3_199, -v3_323)),
                     ),
                 ),
             ),
         );
-        let v3_332 = Self::__fma(pi[23], v3_80, pi[25] * v3_94);
+        let v3_332 = Self::__fma(pi[23], v3_80, pi[25] * v3_96);
         let v3_340 = Self::__fma(
-            v3_99,
+            v3_91,
             pi[33],
-            Self::__fma(pi[31], v3_97, pi[32] * v3_116),
+            Self::__fma(pi[31], v3_99, pi[32] * v3_116),
         );
-        let v3_343 = v3_94 * v3_85;
+        let v3_343 = v3_85 * v3_96;
         let v3_346 = Self::__fma(
             -(v3_273),
             v3_c75,
@@ -2399,7 +2401,7 @@ impl Panda {
                             Self::__fma(
                                 -(v3_319),
                                 v3_s127,
-                                Self::__fma(-(v3_99), v3_246, v3_118 * pi[29]),
+                                Self::__fma(-(v3_91), v3_246, v3_118 * pi[29]),
                             ),
                         ),
                     ),
@@ -2407,7 +2409,7 @@ impl Panda {
             ),
         );
         let v3_361 = Self::__fma(0.088, v3_100, Self::__fma((-0.088), v3_125, -v3_346));
-        let v3_363 = v3_99 * v3_99;
+        let v3_363 = v3_91 * v3_91;
         let v3_364 = v3_116 * v3_116;
         let v3_365 = Self::__fma(
             (-0.088),
@@ -2453,10 +2455,10 @@ impl Panda {
                 pi[32],
                 Self::__fma(
                     v3_257,
-                    v3_99,
+                    v3_91,
                     Self::__fma(
                         -(v3_340),
-                        v3_97,
+                        v3_99,
                         Self::__fma(
                             v3_118,
                             pi[30],
@@ -2477,13 +2479,13 @@ impl Panda {
                     v3_72,
                     Self::__fma(
                         -(v3_380),
-                        v3_s90,
+                        v3_s92,
                         Self::__fma(
-                            v3_c90,
+                            v3_c92,
                             v3_351,
                             Self::__fma(
                                 -(v3_332),
-                                v3_94,
+                                v3_96,
                                 Self::__fma(
                                     v3_240,
                                     pi[28],
@@ -2495,11 +2497,11 @@ impl Panda {
                 ),
             ),
         );
-        let v3_391 = Self::__fma(v3_58, pi[18], v3_64 * pi[16]);
+        let v3_391 = Self::__fma(v3_58, pi[18], v3_63 * pi[16]);
         let v3_398 = Self::__fma(
             v3_58,
             pi[19],
-            Self::__fma(pi[17], v3_64, pi[18] * v3_45),
+            Self::__fma(pi[17], v3_63, pi[18] * v3_45),
         );
         let v3_403 = Self::__fma(
             pi[17],
@@ -2519,7 +2521,7 @@ impl Panda {
                             Self::__fma(
                                 v3_c75,
                                 v3_385,
-                                Self::__fma(pi[16], v3_68, -(v3_324) * v3_s75),
+                                Self::__fma(pi[16], v3_69, -(v3_324) * v3_s75),
                             ),
                         ),
                     ),
@@ -2532,23 +2534,23 @@ impl Panda {
             Self::__fma(v3_50, pi[9], v3_43 * pi[8]),
         );
         let v3_419 = Self::__fma(v3_35, pi[11], v3_43 * pi[9]);
-        let v3_422 = Self::__fma((-0.316), v3_271, 9.81 * v3_269);
+        let v3_422 = Self::__fma(0.316, v3_271, 9.81 * v3_269);
         let v3_428 = Self::__fma(
             v3_58,
             pi[17],
-            Self::__fma(pi[16], v3_45, v3_64 * pi[15]),
+            Self::__fma(pi[16], v3_45, v3_63 * pi[15]),
         );
         let v3_442 = Self::__fma(-(v3_80), v3_332, v3_219 * v3_85);
         let v3_443 = Self::__fma(pi[27], v3_346, -v3_442);
         let v3_444 = Self::__fma(v3_277, pi[28], -v3_443);
-        let v3_445 = Self::__fma(v3_351, v3_s90, -v3_444);
-        let v3_446 = Self::__fma(v3_380, v3_c90, v3_445);
+        let v3_445 = Self::__fma(v3_351, v3_s92, -v3_444);
+        let v3_446 = Self::__fma(v3_380, v3_c92, v3_445);
         let v3_447 = Self::__fma(v3_165, pi[25], v3_446);
         let v3_448 = Self::__fma(pi[24], v3_112, v3_447);
         let v3_449 = Self::__fma(v3_72, pi[26], v3_448);
         let v3_450 = Self::__fma(
             -(v3_398),
-            v3_64,
+            v3_63,
             Self::__fma(
                 pi[20],
                 v3_272,
@@ -2619,7 +2621,7 @@ impl Panda {
             pi[10],
             Self::__fma(pi[11], v3_50, v3_35 * pi[12]),
         );
-        let v3_475 = Self::__fma(v3_64, pi[21], -(pi[20]) * v3_45);
+        let v3_475 = Self::__fma(v3_63, pi[21], -(pi[20]) * v3_45);
         let v3_478 = Self::__fma(
             v3_c75,
             v3_199,
@@ -2633,15 +2635,15 @@ impl Panda {
                 ),
             ),
         );
-        let v3_489 = Self::__fma(v3_c90, v3_188, v3_112 * pi[28]);
-        let v3_490 = Self::__fma(v3_197, v3_s90, v3_489);
+        let v3_489 = Self::__fma(v3_c92, v3_188, v3_112 * pi[28]);
+        let v3_490 = Self::__fma(v3_197, v3_s92, v3_489);
         let v3_491 = Self::__fma(pi[28], v3_343, v3_490);
         let v3_492 = Self::__fma(v3_165, pi[27], -v3_491);
         let v3_493 = Self::__fma(pi[27], v3_275, -v3_492);
         let v3_494 = Self::__fma(
             pi[20],
             v3_108,
-            Self::__fma(-(v3_58 * v3_58), pi[21], Self::__fma(-(v3_64), v3_475, v3_493)),
+            Self::__fma(-(v3_58 * v3_58), pi[21], Self::__fma(-(v3_63), v3_475, v3_493)),
         );
         let v3_496 = Self::__fma(v3_494, v3_c29, v3_478 * v3_s29);
         let v3_499 = Self::__fma(v3_s75, v3_385, v3_324 * v3_c75);
@@ -2655,10 +2657,10 @@ impl Panda {
                     -(v3_45),
                     v3_428,
                     Self::__fma(
-                        v3_68,
+                        v3_69,
                         pi[18],
                         Self::__fma(
-                            v3_64,
+                            v3_63,
                             v3_391,
                             Self::__fma(
                                 v3_108,
@@ -2847,25 +2849,25 @@ impl Panda {
         let v4_43 = Self::__fma(v4_41, v4_s1, v4_38 * v4_c1);
         let v4_44 = -(v4_43);
         let (v4_s46, v4_c46) = Self::__sin_cos(q[2]);
-        let v4_51 = Self::__fma(v4_s46, v4_12, v4_c46 * qd[1]);
-        let v4_55 = Self::__fma(-(v4_c46), v4_12, v4_s46 * qd[1]);
-        let v4_56 = v4_51 * v4_55;
+        let v4_51 = Self::__fma(-(v4_c46), v4_12, v4_s46 * qd[1]);
+        let v4_54 = Self::__fma(v4_s46, v4_12, v4_c46 * qd[1]);
+        let v4_56 = v4_51 * v4_54;
         let v4_62 = Self::__fma(qdd[1], v4_s46, v4_10 * v4_c46);
-        let v4_63 = Self::__fma(v4_51, qd[2], v4_62);
-        let v4_67 = qd[2] + v4_6;
-        let v4_69 = v4_55 * v4_67;
+        let v4_63 = Self::__fma(v4_54, qd[2], v4_62);
+        let v4_67 = v4_6 + qd[2];
+        let v4_69 = v4_51 * v4_67;
         let v4_70 = v4_s46 * v4_69;
         let v4_71 = Self::__fma(v4_63, v4_c46, -v4_70);
         let v4_73 = Self::__fma(v4_s1, v4_71, v4_c1 * v4_56);
         let v4_74 = -(v4_73);
-        let v4_75 = v4_51 * v4_67;
+        let v4_75 = v4_54 * v4_67;
         let v4_77 = v4_75 + v4_63;
         let v4_83 = Self::__fma(-(qdd[1]), v4_c46, v4_s46 * v4_10);
-        let v4_84 = Self::__fma(v4_55, qd[2], v4_83);
+        let v4_84 = Self::__fma(v4_51, qd[2], v4_83);
         let v4_85 = -v4_69 - v4_84;
         let v4_87 = Self::__fma(v4_c46, v4_85, -(v4_77) * v4_s46);
-        let v4_89 = v4_55 * v4_55;
-        let v4_90 = v4_51 * v4_51;
+        let v4_89 = v4_51 * v4_51;
+        let v4_90 = v4_54 * v4_54;
         let v4_91 = v4_89 - v4_90;
         let v4_93 = Self::__fma(-(v4_c1), v4_91, v4_s1 * v4_87);
         let v4_94 = -(v4_93);
@@ -2889,20 +2891,20 @@ impl Panda {
         let v4_124 = -v4_98;
         let v4_126 = Self::__fma(-(v4_124), v4_c1, v4_122 * v4_s1);
         let v4_127 = -(v4_126);
-        let v4_128 = -v4_51;
-        let v4_130 = Self::__fma(v4_128, v4_51, -v4_101);
+        let v4_128 = -v4_54;
+        let v4_130 = Self::__fma(v4_128, v4_54, -v4_101);
         let v4_131 = v4_89 + v4_90;
         let v4_132 = Self::__fma(
             0.316,
             v4_131,
             Self::__fma(0.316, v4_130, (-9.81) * v4_c1),
         );
-        let v4_135 = Self::__fma(-(v4_128), v4_55, -v4_98);
+        let v4_135 = Self::__fma(-(v4_128), v4_51, -v4_98);
         let v4_136 = v4_135 * v4_c46;
         let v4_137 = Self::__fma(-(v4_132), v4_s46, (-0.316) * v4_136);
         let v4_139 = v4_s1 * v4_s46;
-        let v4_140 = v4_63 - v4_75;
-        let v4_141 = Self::__fma((-0.316), v4_140, 9.81 * v4_139);
+        let v4_140 = v4_75 - v4_63;
+        let v4_141 = Self::__fma(0.316, v4_140, 9.81 * v4_139);
         let v4_143 = Self::__fma(-(v4_c1), v4_141, v4_s1 * v4_137);
         let v4_144 = -(v4_143);
         let v4_145 = -v4_67;
@@ -2916,40 +2918,41 @@ impl Panda {
         let v4_152 = Self::__fma(v4_148, v4_c46, (-0.316) * v4_151);
         let v4_154 = v4_s1 * v4_c46;
         let v4_155 = -v4_84;
-        let v4_156 = v4_155 + v4_69;
+        let v4_156 = v4_69 + v4_155;
         let v4_157 = Self::__fma((-0.316), v4_156, 9.81 * v4_154);
         let v4_159 = Self::__fma(-(v4_157), v4_c1, v4_s1 * v4_152);
         let v4_160 = -(v4_159);
         let (v4_s161, v4_c161) = Self::__sin_cos(q[3]);
-        let v4_164 = qd[3] - v4_51;
-        let v4_169 = Self::__fma(v4_67, v4_s161, v4_55 * v4_c161);
-        let v4_170 = v4_164 * v4_169;
+        let v4_164 = v4_54 - qd[3];
+        let v4_165 = -v4_164;
+        let v4_169 = Self::__fma(v4_67, v4_s161, v4_51 * v4_c161);
+        let v4_170 = v4_165 * v4_169;
         let v4_171 = v4_c161 * v4_170;
-        let v4_175 = Self::__fma(-(v4_55), v4_s161, v4_67 * v4_c161);
-        let v4_179 = Self::__fma(v4_63, v4_c161, qd[3] * v4_175);
-        let v4_180 = Self::__fma(v4_124, v4_s161, v4_179);
+        let v4_174 = Self::__fma(-(v4_51), v4_s161, v4_67 * v4_c161);
+        let v4_179 = Self::__fma(v4_63, v4_c161, v4_124 * v4_s161);
+        let v4_180 = Self::__fma(qd[3], v4_174, v4_179);
         let v4_183 = Self::__fma(v4_180, v4_s161, v4_171);
         let v4_186 = v4_s161 * v4_170;
         let v4_187 = Self::__fma(v4_c161, v4_180, -v4_186);
-        let v4_189 = v4_169 * v4_175;
+        let v4_189 = v4_174 * v4_169;
         let v4_191 = Self::__fma(-(v4_s46), v4_189, v4_187 * v4_c46);
         let v4_193 = Self::__fma(v4_191, v4_s1, -(v4_183) * v4_c1);
         let v4_194 = -(v4_193);
         let v4_195 = v4_169 * v4_169;
-        let v4_196 = v4_175 * v4_175;
+        let v4_196 = v4_174 * v4_174;
         let v4_197 = v4_195 - v4_196;
-        let v4_203 = Self::__fma(v4_63, v4_s161, qd[3] * v4_169);
-        let v4_204 = Self::__fma(v4_124, v4_c161, -v4_203);
-        let v4_205 = v4_170 - v4_204;
+        let v4_203 = Self::__fma(-(v4_63), v4_s161, v4_124 * v4_c161);
+        let v4_204 = Self::__fma(qd[3], v4_169, -v4_203);
+        let v4_205 = v4_170 + v4_204;
         let v4_206 = -v4_205;
-        let v4_208 = v4_164 * v4_175;
+        let v4_208 = v4_165 * v4_174;
         let v4_210 = v4_208 + v4_180;
         let v4_212 = Self::__fma(-(v4_210), v4_s161, v4_c161 * v4_206);
         let v4_214 = Self::__fma(v4_212, v4_c46, v4_197 * v4_s46);
         let v4_218 = Self::__fma(v4_206, v4_s161, v4_210 * v4_c161);
         let v4_220 = Self::__fma(-(v4_218), v4_c1, v4_214 * v4_s1);
         let v4_221 = -(v4_220);
-        let v4_222 = v4_164 * v4_164;
+        let v4_222 = v4_165 * v4_165;
         let v4_223 = v4_222 - v4_195;
         let v4_227 = v4_155 - qdd[3];
         let v4_228 = v4_189 - v4_227;
@@ -2964,7 +2967,7 @@ impl Panda {
         let v4_245 = -v4_244;
         let v4_247 = Self::__fma(v4_245, v4_c161, v4_242 * v4_s161);
         let v4_251 = Self::__fma(-(v4_245), v4_s161, v4_242 * v4_c161);
-        let v4_253 = v4_170 + v4_204;
+        let v4_253 = v4_170 - v4_204;
         let v4_255 = Self::__fma(v4_253, v4_s46, v4_251 * v4_c46);
         let v4_257 = Self::__fma(v4_255, v4_s1, -(v4_c1) * v4_247);
         let v4_258 = -(v4_257);
@@ -2975,7 +2978,7 @@ impl Panda {
         let v4_269 = Self::__fma(-(v4_c1), v4_267, v4_s1 * v4_264);
         let v4_270 = -(v4_269);
         let v4_272 = Self::__fma(
-            (-0.316),
+            0.316,
             v4_140,
             Self::__fma(9.81, v4_139, Self::__fma(0.0825, v4_56, 0.0825 * v4_124)),
         );
@@ -2998,8 +3001,8 @@ impl Panda {
             ),
         );
         let v4_283 = Self::__fma(-(v4_281), v4_s161, v4_279 * v4_c161);
-        let v4_285 = -v4_175;
-        let v4_287 = Self::__fma(v4_285, v4_175, -v4_222);
+        let v4_285 = -v4_174;
+        let v4_287 = Self::__fma(v4_285, v4_174, -v4_222);
         let v4_290 = Self::__fma(-(v4_285), v4_169, -v4_227);
         let v4_292 = Self::__fma(v4_290, v4_c161, v4_287 * v4_s161);
         let v4_295 = Self::__fma(-(v4_290), v4_s161, v4_c161 * v4_287);
@@ -3007,46 +3010,44 @@ impl Panda {
         let v4_298 = Self::__fma(-(v4_s46), v4_296, v4_277 * v4_c46);
         let v4_300 = Self::__fma(v4_298, v4_s1, -(v4_274) * v4_c1);
         let v4_301 = -(v4_300);
-        let v4_302 = -v4_164;
-        let v4_304 = Self::__fma(v4_164, v4_302, -v4_195);
+        let v4_304 = Self::__fma(v4_165, v4_164, -v4_195);
         let v4_308 = Self::__fma(v4_244, v4_s161, v4_c161 * v4_304);
         let v4_311 = Self::__fma(-(v4_304), v4_s161, v4_244 * v4_c161);
         let v4_314 = Self::__fma(v4_281, v4_c161, v4_279 * v4_s161);
         let v4_315 = -v4_314;
         let v4_316 = Self::__fma(0.316, v4_311, Self::__fma((-0.0825), v4_308, -v4_315));
-        let v4_319 = Self::__fma(-(v4_302), v4_175, v4_180);
+        let v4_319 = Self::__fma(-(v4_164), v4_174, v4_180);
         let v4_320 = Self::__fma(0.316, v4_319, -v4_273);
         let v4_322 = Self::__fma(v4_320, v4_c46, -(v4_s46) * v4_316);
         let v4_324 = Self::__fma((-0.0825), v4_319, -v4_276);
         let v4_326 = Self::__fma(-(v4_324), v4_c1, v4_s1 * v4_322);
         let v4_327 = -(v4_326);
         let (v4_s328, v4_c328) = Self::__sin_cos(q[4]);
-        let v4_333 = Self::__fma(v4_169, v4_c328, -(v4_164) * v4_s328);
-        let v4_335 = qd[4] + v4_175;
+        let v4_333 = Self::__fma(v4_169, v4_c328, -(v4_165) * v4_s328);
+        let v4_335 = qd[4] + v4_174;
         let v4_337 = v4_333 * v4_335;
         let v4_338 = v4_c328 * v4_337;
-        let v4_343 = Self::__fma(v4_169, v4_s328, v4_164 * v4_c328);
-        let v4_344 = -v4_343;
-        let v4_346 = Self::__fma(v4_344, qd[4], v4_c328 * v4_180);
-        let v4_347 = Self::__fma(v4_259, v4_s328, -v4_346);
-        let v4_348 = -v4_347;
-        let v4_350 = Self::__fma(v4_s328, v4_348, v4_338);
-        let v4_352 = v4_333 * v4_344;
+        let v4_341 = Self::__fma(v4_169, v4_s328, v4_165 * v4_c328);
+        let v4_342 = -v4_341;
+        let v4_346 = Self::__fma(-(v4_c328), v4_180, v4_259 * v4_s328);
+        let v4_347 = Self::__fma(v4_342, qd[4], -v4_346);
+        let v4_350 = Self::__fma(v4_s328, v4_347, v4_338);
+        let v4_352 = v4_342 * v4_333;
         let v4_354 = v4_s328 * v4_337;
-        let v4_356 = Self::__fma(v4_c328, v4_348, -v4_354);
+        let v4_356 = Self::__fma(v4_c328, v4_347, -v4_354);
         let v4_358 = Self::__fma(v4_356, v4_c161, v4_s161 * v4_352);
         let v4_360 = Self::__fma(v4_c46, v4_358, -(v4_s46) * v4_350);
         let v4_364 = Self::__fma(-(v4_c161), v4_352, v4_356 * v4_s161);
         let v4_366 = Self::__fma(-(v4_c1), v4_364, v4_360 * v4_s1);
         let v4_367 = -(v4_366);
-        let v4_368 = v4_335 * v4_344;
-        let v4_370 = v4_368 - v4_347;
+        let v4_368 = v4_342 * v4_335;
+        let v4_370 = v4_368 + v4_347;
         let v4_376 = Self::__fma(v4_s328, v4_180, v4_c328 * v4_259);
         let v4_377 = Self::__fma(v4_333, qd[4], v4_376);
         let v4_378 = v4_337 + v4_377;
         let v4_379 = -v4_378;
         let v4_381 = Self::__fma(v4_379, v4_c328, -(v4_s328) * v4_370);
-        let v4_383 = v4_344 * v4_344;
+        let v4_383 = v4_342 * v4_342;
         let v4_384 = v4_333 * v4_333;
         let v4_385 = -v4_383 + v4_384;
         let v4_387 = Self::__fma(v4_c161, v4_385, v4_381 * v4_s161);
@@ -3055,13 +3056,13 @@ impl Panda {
         let v4_397 = Self::__fma(v4_395, v4_c46, -(v4_391) * v4_s46);
         let v4_399 = Self::__fma(v4_397, v4_s1, -(v4_c1) * v4_387);
         let v4_400 = -(v4_399);
-        let v4_403 = qdd[4] + v4_204;
+        let v4_403 = qdd[4] - v4_204;
         let v4_404 = v4_352 + v4_403;
         let v4_406 = v4_335 * v4_335;
         let v4_407 = -v4_384 + v4_406;
         let v4_409 = Self::__fma(v4_c328, v4_407, v4_s328 * v4_404);
         let v4_413 = Self::__fma(-(v4_407), v4_s328, v4_c328 * v4_404);
-        let v4_415 = -v4_368 - v4_347;
+        let v4_415 = -v4_368 + v4_347;
         let v4_417 = Self::__fma(-(v4_415), v4_s161, v4_413 * v4_c161);
         let v4_419 = Self::__fma(v4_c46, v4_417, -(v4_409) * v4_s46);
         let v4_423 = Self::__fma(v4_413, v4_s161, v4_415 * v4_c161);
@@ -3085,31 +3086,28 @@ impl Panda {
         let v4_464 = Self::__fma(-(v4_462), v4_s46, v4_459 * v4_c46);
         let v4_466 = Self::__fma(v4_464, v4_s1, -(v4_455) * v4_c1);
         let v4_467 = -(v4_466);
-        let v4_470 = Self::__fma(-(v4_343), v4_333, v4_403);
+        let v4_470 = Self::__fma(-(v4_341), v4_333, v4_403);
         let v4_471 = v4_470 * v4_c328;
-        let v4_473 = Self::__fma(v4_343, v4_344, -v4_406);
+        let v4_473 = Self::__fma(v4_341, v4_342, -v4_406);
         let v4_475 = Self::__fma(v4_473, v4_s328, v4_471);
-        let v4_476 = v4_383 + v4_384;
-        let v4_477 = v4_259 + v4_189;
+        let v4_476 = v4_189 + v4_259;
+        let v4_477 = v4_383 + v4_384;
         let v4_478 = Self::__fma(
-            0.0825,
+            0.384,
             v4_477,
-            Self::__fma(0.384, v4_476, Self::__fma(0.384, v4_473, -v4_283)),
+            Self::__fma(0.0825, v4_476, Self::__fma(0.384, v4_473, -v4_283)),
         );
         let v4_480 = Self::__fma(-(v4_s328), v4_478, (-0.384) * v4_471);
         let v4_482 = Self::__fma(0.0825, v4_196, Self::__fma(0.0825, v4_222, v4_314));
+        let v4_484 = -v4_204;
         let v4_485 = Self::__fma(
             (-0.0825),
             v4_170,
-            Self::__fma(0.0825, v4_204, -v4_272),
+            Self::__fma(0.0825, v4_484, -v4_272),
         );
         let v4_487 = Self::__fma(v4_485, v4_c328, v4_s328 * v4_482);
-        let v4_488 = v4_348 - v4_368;
-        let v4_489 = Self::__fma(
-            (-0.384),
-            v4_488,
-            Self::__fma((-0.0825), v4_475, -v4_487),
-        );
+        let v4_488 = v4_368 - v4_347;
+        let v4_489 = Self::__fma(0.384, v4_488, Self::__fma((-0.0825), v4_475, -v4_487));
         let v4_491 = Self::__fma(
             v4_489,
             v4_c161,
@@ -3131,12 +3129,12 @@ impl Panda {
         let v4_514 = Self::__fma(v4_512, v4_s1, -(v4_c1) * v4_491);
         let v4_515 = -(v4_514);
         let v4_516 = -v4_335;
-        let v4_518 = Self::__fma(-(v4_516), v4_344, -v4_347);
+        let v4_518 = Self::__fma(-(v4_516), v4_342, v4_347);
         let v4_520 = Self::__fma(v4_516, v4_335, -v4_384);
         let v4_521 = Self::__fma(
-            (-0.0825),
+            (-0.384),
             v4_477,
-            Self::__fma((-0.384), v4_476, Self::__fma((-0.384), v4_520, v4_283)),
+            Self::__fma((-0.0825), v4_476, Self::__fma((-0.384), v4_520, v4_283)),
         );
         let v4_524 = v4_431 * v4_c328;
         let v4_525 = Self::__fma(v4_s328, v4_521, 0.384 * v4_524);
@@ -3150,7 +3148,7 @@ impl Panda {
         let v4_542 = Self::__fma(v4_c328, v4_520, v4_538);
         let v4_545 = Self::__fma(-(v4_485), v4_s328, v4_c328 * v4_482);
         let v4_546 = -v4_377;
-        let v4_547 = v4_546 + v4_337;
+        let v4_547 = v4_337 + v4_546;
         let v4_548 = Self::__fma(
             (-0.384),
             v4_547,
@@ -3170,15 +3168,15 @@ impl Panda {
         let v4_558 = Self::__fma(-(v4_c1), v4_556, v4_552 * v4_s1);
         let v4_559 = -(v4_558);
         let (v4_s560, v4_c560) = Self::__sin_cos(q[5]);
-        let v4_565 = Self::__fma(v4_335, v4_s560, v4_c560 * v4_333);
-        let v4_567 = qd[5] - v4_344;
-        let v4_569 = v4_565 * v4_567;
+        let v4_563 = qd[5] - v4_342;
+        let v4_568 = Self::__fma(v4_335, v4_s560, v4_c560 * v4_333);
+        let v4_569 = v4_563 * v4_568;
         let v4_570 = v4_s560 * v4_569;
-        let v4_575 = Self::__fma(-(v4_333), v4_s560, v4_c560 * v4_335);
-        let v4_578 = Self::__fma(qd[5], v4_575, v4_c560 * v4_348);
-        let v4_579 = Self::__fma(v4_403, v4_s560, v4_578);
+        let v4_573 = Self::__fma(-(v4_333), v4_s560, v4_c560 * v4_335);
+        let v4_578 = Self::__fma(v4_c560, v4_347, v4_403 * v4_s560);
+        let v4_579 = Self::__fma(qd[5], v4_573, v4_578);
         let v4_582 = Self::__fma(v4_c560, v4_579, -v4_570);
-        let v4_584 = v4_575 * v4_565;
+        let v4_584 = v4_568 * v4_573;
         let v4_586 = Self::__fma(-(v4_s328), v4_584, v4_c328 * v4_582);
         let v4_589 = v4_c560 * v4_569;
         let v4_590 = Self::__fma(v4_579, v4_s560, v4_589);
@@ -3188,15 +3186,15 @@ impl Panda {
         let v4_602 = Self::__fma(-(v4_600), v4_s46, v4_596 * v4_c46);
         let v4_604 = Self::__fma(v4_s1, v4_602, -(v4_c1) * v4_592);
         let v4_605 = -(v4_604);
-        let v4_606 = v4_575 * v4_567;
+        let v4_606 = v4_563 * v4_573;
         let v4_608 = v4_606 + v4_579;
-        let v4_614 = Self::__fma(v4_348, v4_s560, qd[5] * v4_565);
-        let v4_615 = Self::__fma(v4_c560, v4_403, -v4_614);
-        let v4_616 = v4_569 - v4_615;
+        let v4_614 = Self::__fma(-(v4_347), v4_s560, v4_c560 * v4_403);
+        let v4_615 = Self::__fma(qd[5], v4_568, -v4_614);
+        let v4_616 = v4_569 + v4_615;
         let v4_617 = -v4_616;
         let v4_619 = Self::__fma(v4_c560, v4_617, -(v4_608) * v4_s560);
-        let v4_621 = v4_575 * v4_575;
-        let v4_622 = v4_565 * v4_565;
+        let v4_621 = v4_573 * v4_573;
+        let v4_622 = v4_568 * v4_568;
         let v4_623 = -v4_621 + v4_622;
         let v4_625 = Self::__fma(v4_s328, v4_623, v4_c328 * v4_619);
         let v4_629 = Self::__fma(v4_c560, v4_608, v4_617 * v4_s560);
@@ -3209,7 +3207,7 @@ impl Panda {
         let v4_645 = -v4_606 + v4_579;
         let v4_649 = v4_546 - qdd[5];
         let v4_650 = v4_584 - v4_649;
-        let v4_652 = v4_567 * v4_567;
+        let v4_652 = v4_563 * v4_563;
         let v4_653 = v4_652 - v4_622;
         let v4_655 = Self::__fma(-(v4_653), v4_s560, v4_c560 * v4_650);
         let v4_657 = Self::__fma(v4_s328, v4_655, -(v4_c328) * v4_645);
@@ -3224,7 +3222,7 @@ impl Panda {
         let v4_678 = -v4_677;
         let v4_680 = -v4_652 + v4_621;
         let v4_682 = Self::__fma(v4_c560, v4_680, -(v4_678) * v4_s560);
-        let v4_684 = v4_569 + v4_615;
+        let v4_684 = v4_569 - v4_615;
         let v4_686 = Self::__fma(v4_684, v4_s328, v4_c328 * v4_682);
         let v4_690 = Self::__fma(v4_680, v4_s560, v4_c560 * v4_678);
         let v4_692 = Self::__fma(-(v4_s161), v4_690, v4_686 * v4_c161);
@@ -3243,22 +3241,22 @@ impl Panda {
         let v4_726 = Self::__fma(-(v4_s46), v4_724, v4_720 * v4_c46);
         let v4_728 = Self::__fma(v4_726, v4_s1, -(v4_716) * v4_c1);
         let v4_729 = -(v4_728);
-        let v4_730 = -v4_575;
-        let v4_732 = Self::__fma(-(v4_730), v4_565, -v4_649);
-        let v4_735 = Self::__fma(v4_730, v4_575, -v4_652);
+        let v4_730 = -v4_573;
+        let v4_732 = Self::__fma(-(v4_730), v4_568, -v4_649);
+        let v4_735 = Self::__fma(v4_730, v4_573, -v4_652);
         let v4_737 = Self::__fma(v4_c560, v4_735, -(v4_732) * v4_s560);
         let v4_741 = Self::__fma(v4_s328, v4_616, v4_737 * v4_c328);
         let v4_745 = Self::__fma(v4_c560, v4_732, v4_735 * v4_s560);
         let v4_747 = Self::__fma(-(v4_745), v4_s161, v4_c161 * v4_741);
         let v4_750 = Self::__fma(v4_s161, v4_741, v4_745 * v4_c161);
-        let v4_751 = Self::__fma((-0.384), v4_488, -v4_487);
+        let v4_751 = Self::__fma(0.384, v4_488, -v4_487);
         let v4_752 = v4_s560 * v4_751;
         let v4_754 = Self::__fma(0.384, v4_616, -v4_752);
         let v4_756 = Self::__fma(0.384, v4_547, v4_545);
         let v4_758 = Self::__fma(
-            (-0.0825),
+            (-0.384),
             v4_477,
-            Self::__fma((-0.384), v4_476, v4_283),
+            Self::__fma((-0.0825), v4_476, v4_283),
         );
         let v4_760 = Self::__fma(-(v4_c560), v4_758, v4_756 * v4_s560);
         let v4_761 = -v4_760;
@@ -3283,10 +3281,10 @@ impl Panda {
         );
         let v4_786 = Self::__fma(-(v4_784), v4_c1, v4_780 * v4_s1);
         let v4_787 = -(v4_786);
-        let v4_788 = -v4_567;
-        let v4_790 = Self::__fma(v4_567, v4_788, -v4_622);
+        let v4_788 = -v4_563;
+        let v4_790 = Self::__fma(v4_563, v4_788, -v4_622);
         let v4_794 = Self::__fma(v4_c560, v4_677, -(v4_790) * v4_s560);
-        let v4_797 = Self::__fma(-(v4_788), v4_575, v4_579);
+        let v4_797 = Self::__fma(-(v4_788), v4_573, v4_579);
         let v4_799 = Self::__fma(-(v4_797), v4_c328, v4_s328 * v4_794);
         let v4_800 = Self::__fma((-0.0825), v4_799, -v4_752);
         let v4_802 = Self::__fma(0.384, v4_797, -v4_771);
@@ -3315,16 +3313,16 @@ impl Panda {
         let v4_838 = Self::__fma(v4_836, v4_s1, -(v4_c1) * v4_812);
         let v4_839 = -(v4_838);
         let (v4_s840, v4_c840) = Self::__sin_cos(q[6]);
-        let v4_845 = Self::__fma(v4_567, v4_s840, v4_c840 * v4_565);
-        let v4_847 = qd[6] - v4_575;
+        let v4_845 = Self::__fma(v4_563, v4_s840, v4_c840 * v4_568);
+        let v4_847 = qd[6] - v4_573;
         let v4_849 = v4_845 * v4_847;
         let v4_850 = v4_c840 * v4_849;
-        let v4_853 = Self::__fma(-(v4_567), v4_c840, v4_s840 * v4_565);
+        let v4_853 = Self::__fma(-(v4_563), v4_c840, v4_s840 * v4_568);
         let v4_854 = -v4_853;
         let v4_858 = Self::__fma(v4_579, v4_c840, v4_709 * v4_s840);
         let v4_859 = Self::__fma(v4_854, qd[6], v4_858);
         let v4_862 = Self::__fma(v4_859, v4_s840, v4_850);
-        let v4_864 = v4_854 * v4_845;
+        let v4_864 = v4_845 * v4_854;
         let v4_866 = v4_s840 * v4_849;
         let v4_868 = Self::__fma(v4_859, v4_c840, -v4_866);
         let v4_870 = Self::__fma(v4_c560, v4_868, -(v4_s560) * v4_864);
@@ -3338,9 +3336,9 @@ impl Panda {
         let v4_891 = -(v4_890);
         let v4_892 = v4_854 * v4_847;
         let v4_894 = v4_892 + v4_859;
-        let v4_900 = Self::__fma(v4_579, v4_s840, qd[6] * v4_845);
-        let v4_901 = Self::__fma(v4_709, v4_c840, -v4_900);
-        let v4_902 = v4_849 - v4_901;
+        let v4_900 = Self::__fma(-(v4_579), v4_s840, v4_709 * v4_c840);
+        let v4_901 = Self::__fma(qd[6], v4_845, -v4_900);
+        let v4_902 = v4_849 + v4_901;
         let v4_903 = -v4_902;
         let v4_905 = Self::__fma(v4_903, v4_c840, -(v4_894) * v4_s840);
         let v4_907 = v4_854 * v4_854;
@@ -3357,7 +3355,8 @@ impl Panda {
         let v4_935 = Self::__fma(-(v4_c1), v4_933, v4_929 * v4_s1);
         let v4_936 = -(v4_935);
         let v4_937 = -v4_892 + v4_859;
-        let v4_942 = v4_615 - qdd[6];
+        let v4_940 = -v4_615;
+        let v4_942 = v4_940 - qdd[6];
         let v4_943 = v4_864 - v4_942;
         let v4_945 = v4_847 * v4_847;
         let v4_946 = v4_945 - v4_908;
@@ -3376,7 +3375,7 @@ impl Panda {
         let v4_977 = -v4_976;
         let v4_979 = -v4_945 + v4_907;
         let v4_981 = Self::__fma(v4_979, v4_c840, -(v4_977) * v4_s840);
-        let v4_983 = v4_849 + v4_901;
+        let v4_983 = v4_849 - v4_901;
         let v4_985 = Self::__fma(-(v4_c560), v4_983, v4_981 * v4_s560);
         let v4_989 = Self::__fma(v4_c560, v4_981, v4_983 * v4_s560);
         let v4_993 = Self::__fma(v4_979, v4_s840, v4_977 * v4_c840);
@@ -3416,7 +3415,7 @@ impl Panda {
         let v4_1060 = v4_c840 * v4_1043;
         let v4_1062 = Self::__fma(v4_1048, v4_s840, v4_1060);
         let v4_1064 = Self::__fma(-(v4_1050), v4_s840, (-0.107) * v4_1060);
-        let v4_1066 = Self::__fma(0.088, v4_569, Self::__fma((-0.088), v4_615, -v4_751));
+        let v4_1066 = Self::__fma(0.088, v4_569, Self::__fma((-0.088), v4_940, -v4_751));
         let v4_1068 = Self::__fma(
             (-0.088),
             v4_621,
@@ -3481,13 +3480,14 @@ impl Panda {
         let v4_1131 = v4_976 * v4_s840;
         let v4_1132 = Self::__fma(v4_c840, v4_1125, (-0.107) * v4_1131);
         let v4_1135 = Self::__fma(v4_1115, v4_c840, v4_1131);
+        let v4_1138 = -v4_901;
         let v4_1139 = Self::__fma(
             -(v4_1068),
             v4_c840,
             Self::__fma(
                 -(v4_1066),
                 v4_s840,
-                Self::__fma((-0.107), v4_849, (-0.107) * v4_901),
+                Self::__fma((-0.107), v4_849, (-0.107) * v4_1138),
             ),
         );
         let v4_1140 = Self::__fma((-0.088), v4_1135, -v4_1139);
@@ -4169,1021 +4169,1021 @@ impl Panda {
         );
         let v8_396 = v8_c0 * v8_s0;
         let v8_420 = v8_c0 * v8_c0;
-        let v8_1856 = v8_31 + 0.164967552695;
-        let v8_1858 = Self::__fma(v8_1856, v8_s8, (-0.068832705569) * v8_c8);
-        let v8_1859 = v8_1858 + 1.346039145598;
-        let v8_1860 = v8_1859 + 0.374644408005;
-        let v8_1861 = qd[3] * v8_1860;
-        let v8_1862 = qd[5] * v8_1856 * v8_s8;
-        let v8_1863 = qd[6] * v8_s0;
-        let v8_1864 = v8_c0 * qd[6];
-        let v8_1865 = Self::__fma(0.001563719772, v8_1864, (-0.003867742437) * v8_1863);
-        let v8_1866 = Self::__fma(0.0344163527845, qd[5], v8_1865);
-        let v8_1868 = Self::__fma(v8_c8, v8_1866, (-0.5) * v8_1862);
-        let v8_1869 = v8_20 + (-0.017527158935);
-        let v8_1870 = -v8_1869 + 0.05034347249;
-        let v8_1871 = v8_1870 * qd[4];
-        let v8_1872 = Self::__fma((-0.5), v8_1871, v8_1868);
-        let v8_1874 = Self::__fma(0.003867742437, v8_1864, 0.001563719772 * v8_1863);
-        let v8_1876 = Self::__fma(v8_c8, v8_1856, 0.068832705569 * v8_s8);
-        let v8_1877 = v8_1876 + (-0.014653732538);
-        let v8_1878 = v8_1877 * qd[4];
-        let v8_1879 = Self::__fma(0.5, v8_1878, -v8_1874);
-        let v8_1881 = Self::__fma(-(v8_1879), v8_s5, v8_1872 * v8_c5);
-        let v8_1882 = Self::__fma((-0.5), v8_1861, v8_1881);
-        let v8_1885 = v8_c8 * qd[5] * v8_1856;
-        let v8_1886 = Self::__fma(v8_1866, v8_s8, 0.5 * v8_1885);
-        let v8_1889 = Self::__fma(v8_c5, v8_1877, -(v8_1870) * v8_s5);
-        let v8_1890 = v8_1889 + (-0.49008027465);
-        let v8_1891 = qd[3] * v8_1890;
-        let v8_1892 = Self::__fma(0.5, v8_1891, v8_1886);
-        let v8_1894 = Self::__fma(-(v8_1892), v8_s17, v8_1882 * v8_c17);
-        let v8_1895 = v8_420 * qd[6];
-        let v8_1896 = v8_396 * qd[6];
-        let v8_1897 = Self::__fma(
+        let v8_652 = v8_s91 * qd[1];
+        let v8_657 = v8_c91 * qd[1];
+        let v8_2729 = v8_31 + 0.164967552695;
+        let v8_2731 = Self::__fma(v8_2729, v8_s8, (-0.068832705569) * v8_c8);
+        let v8_2732 = v8_2731 + 1.346039145598;
+        let v8_2733 = v8_2732 + 0.374644408005;
+        let v8_2734 = qd[3] * v8_2733;
+        let v8_2735 = qd[5] * v8_2729 * v8_s8;
+        let v8_2736 = qd[6] * v8_s0;
+        let v8_2737 = v8_c0 * qd[6];
+        let v8_2738 = Self::__fma(0.001563719772, v8_2737, (-0.003867742437) * v8_2736);
+        let v8_2739 = Self::__fma(0.0344163527845, qd[5], v8_2738);
+        let v8_2741 = Self::__fma(v8_c8, v8_2739, (-0.5) * v8_2735);
+        let v8_2742 = v8_20 + (-0.017527158935);
+        let v8_2743 = -v8_2742 + 0.05034347249;
+        let v8_2744 = v8_2743 * qd[4];
+        let v8_2745 = Self::__fma((-0.5), v8_2744, v8_2741);
+        let v8_2747 = Self::__fma(0.003867742437, v8_2737, 0.001563719772 * v8_2736);
+        let v8_2749 = Self::__fma(v8_c8, v8_2729, 0.068832705569 * v8_s8);
+        let v8_2750 = v8_2749 + (-0.014653732538);
+        let v8_2751 = v8_2750 * qd[4];
+        let v8_2752 = Self::__fma(0.5, v8_2751, -v8_2747);
+        let v8_2754 = Self::__fma(-(v8_2752), v8_s5, v8_2745 * v8_c5);
+        let v8_2755 = Self::__fma((-0.5), v8_2734, v8_2754);
+        let v8_2758 = v8_c8 * qd[5] * v8_2729;
+        let v8_2759 = Self::__fma(v8_2739, v8_s8, 0.5 * v8_2758);
+        let v8_2762 = Self::__fma(v8_c5, v8_2750, -(v8_2743) * v8_s5);
+        let v8_2763 = v8_2762 + (-0.49008027465);
+        let v8_2764 = qd[3] * v8_2763;
+        let v8_2765 = Self::__fma(0.5, v8_2764, v8_2759);
+        let v8_2767 = Self::__fma(-(v8_2765), v8_s17, v8_2755 * v8_c17);
+        let v8_2768 = v8_420 * qd[6];
+        let v8_2769 = v8_396 * qd[6];
+        let v8_2770 = Self::__fma(
             (-0.00242094377852123),
-            v8_1896,
-            0.000790217436631504 * v8_1895,
+            v8_2769,
+            0.000790217436631504 * v8_2768,
         );
-        let v8_1898 = Self::__fma(0.000395108718315752, qd[6], -v8_1897);
-        let v8_1899 = Self::__fma(0.176, v8_1865, v8_1898);
-        let v8_1900 = Self::__fma(0.768, v8_1886, v8_1899);
-        let v8_1901 = Self::__fma(2.0, v8_420, (-1.0));
-        let v8_1902 = Self::__fma(
+        let v8_2771 = Self::__fma(0.000395108718315752, qd[6], -v8_2770);
+        let v8_2772 = Self::__fma(0.176, v8_2738, v8_2771);
+        let v8_2773 = Self::__fma(0.768, v8_2759, v8_2772);
+        let v8_2774 = Self::__fma(2.0, v8_420, (-1.0));
+        let v8_2775 = Self::__fma(
             (-0.000395108718315752),
-            v8_1901,
+            v8_2774,
             0.00242094377852123 * v8_396,
         );
-        let v8_1903 = Self::__fma((-0.088), v8_20, v8_1902 + (-0.000103758917218685));
-        let v8_1905 = -v8_318 + 0.000093569097314605;
-        let v8_1907 = Self::__fma(-(v8_s8), v8_1905, v8_c8 * v8_1903);
-        let v8_1908 = -v8_1907 + (-0.00151524447332703);
-        let v8_1909 = v8_1908 * qd[4];
-        let v8_1910 = Self::__fma(
+        let v8_2776 = Self::__fma((-0.088), v8_20, v8_2775 + (-0.000103758917218685));
+        let v8_2778 = -v8_318 + 0.000093569097314605;
+        let v8_2780 = Self::__fma(-(v8_s8), v8_2778, v8_c8 * v8_2776);
+        let v8_2781 = -v8_2780 + (-0.00151524447332703);
+        let v8_2782 = v8_2781 * qd[4];
+        let v8_2783 = Self::__fma(
             0.00242094377852123,
             v8_420,
             0.000790217436631504 * v8_396,
         );
-        let v8_1911 = -v8_1910 + 0.015320008390949586;
-        let v8_1912 = Self::__fma(0.176, v8_31, v8_1911 + 0.01749044259823895);
-        let v8_1913 = Self::__fma(0.768, v8_1858, v8_1912 + 0.5302446766565244);
-        let v8_1914 = v8_1913 * qd[4];
-        let v8_1915 = v8_1901 * qd[6];
-        let v8_1916 = Self::__fma(
+        let v8_2784 = -v8_2783 + 0.015320008390949586;
+        let v8_2785 = Self::__fma(0.176, v8_31, v8_2784 + 0.01749044259823895);
+        let v8_2786 = Self::__fma(0.768, v8_2731, v8_2785 + 0.5302446766565244);
+        let v8_2787 = v8_2786 * qd[4];
+        let v8_2788 = v8_2774 * qd[6];
+        let v8_2789 = Self::__fma(
             0.000790217436631504,
-            v8_1896,
-            0.001210471889260615 * v8_1915,
+            v8_2769,
+            0.001210471889260615 * v8_2788,
         );
-        let v8_1917 = Self::__fma((-0.088), v8_1874, v8_1916);
-        let v8_1918 = qd[5] * v8_1905;
-        let v8_1919 = Self::__fma((-0.5), v8_1918, v8_1917);
-        let v8_1921 = qd[5] * v8_1903;
-        let v8_1922 = Self::__fma(
+        let v8_2790 = Self::__fma((-0.088), v8_2747, v8_2789);
+        let v8_2791 = qd[5] * v8_2778;
+        let v8_2792 = Self::__fma((-0.5), v8_2791, v8_2790);
+        let v8_2794 = qd[5] * v8_2776;
+        let v8_2795 = Self::__fma(
             (-0.000836241330891889),
-            v8_1864,
-            0.000274179553204116 * v8_1863,
+            v8_2737,
+            0.000274179553204116 * v8_2736,
         );
-        let v8_1923 = Self::__fma(0.5, v8_1921, -v8_1922);
-        let v8_1925 = Self::__fma(-(v8_1923), v8_s8, v8_c8 * v8_1919);
-        let v8_1926 = Self::__fma(0.176, v8_31, 0.021173300468467895);
-        let v8_1927 = v8_c8 * v8_c8;
-        let v8_1928 = v8_1910 + 0.012899064612428356;
-        let v8_1929 = v8_1928 + 0.00248046035817079;
-        let v8_1930 = -v8_1926 + v8_1929;
-        let v8_1932 = v8_c8 * v8_s8;
-        let v8_1933 = -v8_308 + 0.005511034382675315;
-        let v8_1934 = v8_1932 * v8_1933;
-        let v8_1935 = Self::__fma(v8_1927, v8_1930, (-2.0) * v8_1934);
-        let v8_1936 = v8_1926 + v8_1935;
-        let v8_1937 = Self::__fma(0.768, v8_1858, v8_1936 + 0.5382118752892995);
-        let v8_1938 = v8_1937 * qd[4];
-        let v8_1939 = Self::__fma(0.5, v8_1938, Self::__fma((-0.5), v8_1914, -v8_1925));
-        let v8_1940 = v8_c5 * v8_s5;
-        let v8_1941 = v8_1939 * v8_1940;
-        let v8_1942 = v8_c5 * v8_c5;
-        let v8_1943 = qd[5] * v8_1933;
-        let v8_1944 = qd[5] * v8_1929;
-        let v8_1945 = v8_1926 * qd[5];
-        let v8_1946 = Self::__fma(
+        let v8_2796 = Self::__fma(0.5, v8_2794, -v8_2795);
+        let v8_2798 = Self::__fma(-(v8_2796), v8_s8, v8_c8 * v8_2792);
+        let v8_2799 = Self::__fma(0.176, v8_31, 0.021173300468467895);
+        let v8_2800 = v8_c8 * v8_c8;
+        let v8_2801 = v8_2783 + 0.012899064612428356;
+        let v8_2802 = v8_2801 + 0.00248046035817079;
+        let v8_2803 = -v8_2799 + v8_2802;
+        let v8_2805 = v8_c8 * v8_s8;
+        let v8_2806 = -v8_308 + 0.005511034382675315;
+        let v8_2807 = v8_2805 * v8_2806;
+        let v8_2808 = Self::__fma(v8_2800, v8_2803, (-2.0) * v8_2807);
+        let v8_2809 = v8_2799 + v8_2808;
+        let v8_2810 = Self::__fma(0.768, v8_2731, v8_2809 + 0.5382118752892995);
+        let v8_2811 = v8_2810 * qd[4];
+        let v8_2812 = Self::__fma(0.5, v8_2811, Self::__fma((-0.5), v8_2787, -v8_2798));
+        let v8_2813 = v8_c5 * v8_s5;
+        let v8_2814 = v8_2812 * v8_2813;
+        let v8_2815 = v8_c5 * v8_c5;
+        let v8_2816 = qd[5] * v8_2806;
+        let v8_2817 = qd[5] * v8_2802;
+        let v8_2818 = v8_2799 * qd[5];
+        let v8_2819 = Self::__fma(
             0.000274179553204116,
-            v8_1864,
-            0.000836241330891889 * v8_1863,
+            v8_2737,
+            0.000836241330891889 * v8_2736,
         );
-        let v8_1947 = Self::__fma((-0.5), v8_1945, Self::__fma(0.5, v8_1944, -v8_1946));
-        let v8_1948 = v8_1932 * v8_1947;
-        let v8_1949 = Self::__fma((-0.000395108718315752), qd[6], v8_1897);
-        let v8_1950 = Self::__fma(
+        let v8_2820 = Self::__fma((-0.5), v8_2818, Self::__fma(0.5, v8_2817, -v8_2819));
+        let v8_2821 = v8_2805 * v8_2820;
+        let v8_2822 = Self::__fma((-0.000395108718315752), qd[6], v8_2770);
+        let v8_2823 = Self::__fma(
             (-0.176),
-            v8_1865,
-            Self::__fma((-2.0), v8_1943, v8_1949),
+            v8_2738,
+            Self::__fma((-2.0), v8_2816, v8_2822),
         );
-        let v8_1952 = Self::__fma(v8_1927, v8_1950, (-2.0) * v8_1948);
-        let v8_1953 = Self::__fma(0.176, v8_1865, v8_1943 + v8_1952);
-        let v8_1954 = Self::__fma(0.768, v8_1886, v8_1953);
-        let v8_1955 = Self::__fma((-2.0), v8_1909, v8_1954 - v8_1900);
-        let v8_1957 = Self::__fma(v8_1942, v8_1955, (-2.0) * v8_1941);
-        let v8_1958 = v8_1900 + v8_1909 + v8_1957;
-        let v8_1961 = Self::__fma(v8_c8, v8_1905, v8_1903 * v8_s8);
-        let v8_1962 = Self::__fma(0.384, v8_1869, -v8_1961 + (-0.01716784138406187));
-        let v8_1965 = Self::__fma(2.0, v8_1927, (-1.0));
-        let v8_1967 = Self::__fma(v8_1933, v8_1965, v8_1932 * v8_1930);
-        let v8_1968 = Self::__fma((-0.384), v8_1876, v8_1967 + 0.001026787777028894);
-        let v8_1970 = Self::__fma(v8_1968, v8_c5, -(v8_1962) * v8_s5);
-        let v8_1971 = Self::__fma(0.0825, v8_1859, v8_1970 + 0.02771584317362585);
-        let v8_1972 = v8_1971 * qd[3];
-        let v8_1973 = v8_c17 * v8_c17;
-        let v8_1974 = v8_1949 - v8_1943 - v8_1952;
-        let v8_1975 = Self::__fma((-0.165), v8_1881, v8_1974);
-        let v8_1976 = Self::__fma((-2.0), v8_1972, -v8_1975 + v8_1958);
-        let v8_1978 = v8_c17 * v8_s17;
-        let v8_1979 = v8_1908 * v8_1940;
-        let v8_1980 = -v8_1913 + v8_1937;
-        let v8_1982 = Self::__fma(v8_1942, v8_1980, (-2.0) * v8_1979);
-        let v8_1983 = v8_1913 + v8_1982;
-        let v8_1984 = v8_1983 + 0.06767727025085991;
-        let v8_1985 = qd[3] * v8_1984;
-        let v8_1986 = -v8_1935 + v8_1929;
-        let v8_1987 = v8_1986 + 0.010869510762828565;
-        let v8_1988 = Self::__fma((-0.165), v8_1889, v8_1987 + 0.05709266196820132);
-        let v8_1989 = qd[3] * v8_1988;
-        let v8_1992 = Self::__fma(v8_1947, v8_1965, v8_1932 * v8_1950);
-        let v8_1993 = Self::__fma((-0.384), v8_1868, v8_1992);
-        let v8_1994 = v8_1962 * qd[4];
-        let v8_1995 = Self::__fma((-0.5), v8_1994, v8_1993);
-        let v8_1999 = Self::__fma(v8_c8, v8_1923, v8_1919 * v8_s8);
-        let v8_2000 = Self::__fma(0.384, v8_1874, -v8_1999);
-        let v8_2001 = v8_1968 * qd[4];
-        let v8_2002 = Self::__fma(0.5, v8_2001, v8_2000);
-        let v8_2004 = Self::__fma(-(v8_2002), v8_s5, v8_1995 * v8_c5);
-        let v8_2005 = Self::__fma(0.0825, v8_1886, v8_2004);
-        let v8_2006 = Self::__fma((-0.5), v8_1989, Self::__fma(0.5, v8_1985, v8_2005));
-        let v8_2007 = v8_1978 * v8_2006;
-        let v8_2008 = Self::__fma(v8_1973, v8_1976, (-2.0) * v8_2007);
-        let v8_2009 = v8_1958 - v8_1972 - v8_2008;
-        let v8_2010 = Self::__fma(0.165, v8_1894, v8_2009);
-        let v8_2013 = Self::__fma(v8_s5, v8_1877, v8_c5 * v8_1870);
-        let v8_2014 = -v8_2013 + 0.09850206933;
-        let v8_2015 = Self::__fma(2.0, v8_1942, (-1.0));
-        let v8_2018 = Self::__fma(v8_1980, v8_1940, v8_1908 * v8_2015);
-        let v8_2019 = Self::__fma((-0.0825), v8_2013, -v8_2018 + 0.0039053550262761);
-        let v8_2023 = Self::__fma(v8_c5, v8_1962, v8_1968 * v8_s5);
-        let v8_2024 = -v8_2023 + (-0.00164448757736927);
-        let v8_2026 = Self::__fma(-(v8_2024), v8_s17, v8_2019 * v8_c17);
-        let v8_2027 = Self::__fma(0.0825, v8_2014, -v8_2026 + (-0.008248333140675744));
-        let v8_2028 = v8_2027 * qd[2];
-        let v8_2029 = v8_1954 - v8_1909 - v8_1957;
-        let v8_2030 = Self::__fma((-0.165), v8_1881, v8_2029);
-        let v8_2033 = Self::__fma(v8_c17, v8_1892, v8_1882 * v8_s17);
-        let v8_2034 = Self::__fma(0.632, v8_2033, Self::__fma(0.165, v8_1894, v8_2030));
-        let v8_2035 = v8_c91 * v8_c91;
-        let v8_2036 = v8_1975 + v8_1972 + v8_2008;
-        let v8_2037 = Self::__fma(0.632, v8_2033, v8_2036);
-        let v8_2038 = Self::__fma((-2.0), v8_2028, v8_2037 - v8_2034);
-        let v8_2042 = Self::__fma(v8_c5, v8_1879, v8_1872 * v8_s5);
-        let v8_2043 = qd[3] * v8_2019;
-        let v8_2046 = Self::__fma(v8_1995, v8_s5, v8_2002 * v8_c5);
-        let v8_2047 = Self::__fma(0.5, v8_2043, -v8_2046);
-        let v8_2049 = qd[3] * v8_2024;
-        let v8_2052 = Self::__fma(v8_1939, v8_2015, v8_1955 * v8_1940);
-        let v8_2053 = Self::__fma((-0.0825), v8_2042, -v8_2052);
-        let v8_2054 = Self::__fma((-0.5), v8_2049, v8_2053);
-        let v8_2056 = Self::__fma(v8_2054, v8_c17, -(v8_2047) * v8_s17);
-        let v8_2057 = Self::__fma((-0.0825), v8_2042, -v8_2056);
-        let v8_2060 = Self::__fma(v8_1890, v8_s17, v8_c17 * v8_1860);
-        let v8_2061 = v8_1971 * v8_1978;
-        let v8_2062 = v8_1984 - v8_1988;
-        let v8_2064 = Self::__fma(v8_2062, v8_1973, (-2.0) * v8_2061);
-        let v8_2065 = v8_2064 + v8_1988;
-        let v8_2066 = Self::__fma(0.632, v8_2060, v8_2065 + 0.9637472649786147);
-        let v8_2067 = v8_2066 * qd[2];
-        let v8_2070 = Self::__fma(-(v8_1860), v8_s17, v8_1890 * v8_c17);
-        let v8_2071 = v8_1937 - v8_1982;
-        let v8_2072 = Self::__fma((-0.165), v8_1889, v8_2071 + 0.1022793805962896);
-        let v8_2073 = Self::__fma(
+        let v8_2825 = Self::__fma(v8_2800, v8_2823, (-2.0) * v8_2821);
+        let v8_2826 = Self::__fma(0.176, v8_2738, v8_2816 + v8_2825);
+        let v8_2827 = Self::__fma(0.768, v8_2759, v8_2826);
+        let v8_2828 = Self::__fma((-2.0), v8_2782, v8_2827 - v8_2773);
+        let v8_2830 = Self::__fma(v8_2815, v8_2828, (-2.0) * v8_2814);
+        let v8_2831 = v8_2773 + v8_2782 + v8_2830;
+        let v8_2834 = Self::__fma(v8_c8, v8_2778, v8_2776 * v8_s8);
+        let v8_2835 = Self::__fma(0.384, v8_2742, -v8_2834 + (-0.01716784138406187));
+        let v8_2838 = Self::__fma(2.0, v8_2800, (-1.0));
+        let v8_2840 = Self::__fma(v8_2806, v8_2838, v8_2805 * v8_2803);
+        let v8_2841 = Self::__fma((-0.384), v8_2749, v8_2840 + 0.001026787777028894);
+        let v8_2843 = Self::__fma(v8_2841, v8_c5, -(v8_2835) * v8_s5);
+        let v8_2844 = Self::__fma(0.0825, v8_2732, v8_2843 + 0.02771584317362585);
+        let v8_2845 = v8_2844 * qd[3];
+        let v8_2846 = v8_c17 * v8_c17;
+        let v8_2847 = v8_2822 - v8_2816 - v8_2825;
+        let v8_2848 = Self::__fma((-0.165), v8_2754, v8_2847);
+        let v8_2849 = Self::__fma((-2.0), v8_2845, -v8_2848 + v8_2831);
+        let v8_2851 = v8_c17 * v8_s17;
+        let v8_2852 = v8_2781 * v8_2813;
+        let v8_2853 = -v8_2786 + v8_2810;
+        let v8_2855 = Self::__fma(v8_2815, v8_2853, (-2.0) * v8_2852);
+        let v8_2856 = v8_2786 + v8_2855;
+        let v8_2857 = v8_2856 + 0.06767727025085991;
+        let v8_2858 = qd[3] * v8_2857;
+        let v8_2859 = -v8_2808 + v8_2802;
+        let v8_2860 = v8_2859 + 0.010869510762828565;
+        let v8_2861 = Self::__fma((-0.165), v8_2762, v8_2860 + 0.05709266196820132);
+        let v8_2862 = qd[3] * v8_2861;
+        let v8_2865 = Self::__fma(v8_2820, v8_2838, v8_2805 * v8_2823);
+        let v8_2866 = Self::__fma((-0.384), v8_2741, v8_2865);
+        let v8_2867 = v8_2835 * qd[4];
+        let v8_2868 = Self::__fma((-0.5), v8_2867, v8_2866);
+        let v8_2872 = Self::__fma(v8_c8, v8_2796, v8_2792 * v8_s8);
+        let v8_2873 = Self::__fma(0.384, v8_2747, -v8_2872);
+        let v8_2874 = v8_2841 * qd[4];
+        let v8_2875 = Self::__fma(0.5, v8_2874, v8_2873);
+        let v8_2877 = Self::__fma(-(v8_2875), v8_s5, v8_2868 * v8_c5);
+        let v8_2878 = Self::__fma(0.0825, v8_2759, v8_2877);
+        let v8_2879 = Self::__fma((-0.5), v8_2862, Self::__fma(0.5, v8_2858, v8_2878));
+        let v8_2880 = v8_2851 * v8_2879;
+        let v8_2881 = Self::__fma(v8_2846, v8_2849, (-2.0) * v8_2880);
+        let v8_2882 = v8_2831 - v8_2845 - v8_2881;
+        let v8_2883 = Self::__fma(0.165, v8_2767, v8_2882);
+        let v8_2886 = Self::__fma(v8_s5, v8_2750, v8_c5 * v8_2743);
+        let v8_2887 = -v8_2886 + 0.09850206933;
+        let v8_2888 = Self::__fma(2.0, v8_2815, (-1.0));
+        let v8_2891 = Self::__fma(v8_2853, v8_2813, v8_2781 * v8_2888);
+        let v8_2892 = Self::__fma((-0.0825), v8_2886, -v8_2891 + 0.0039053550262761);
+        let v8_2896 = Self::__fma(v8_c5, v8_2835, v8_2841 * v8_s5);
+        let v8_2897 = -v8_2896 + (-0.00164448757736927);
+        let v8_2899 = Self::__fma(-(v8_2897), v8_s17, v8_2892 * v8_c17);
+        let v8_2900 = Self::__fma(0.0825, v8_2887, -v8_2899 + (-0.008248333140675744));
+        let v8_2901 = v8_2900 * qd[2];
+        let v8_2902 = v8_2827 - v8_2782 - v8_2830;
+        let v8_2903 = Self::__fma((-0.165), v8_2754, v8_2902);
+        let v8_2906 = Self::__fma(v8_c17, v8_2765, v8_2755 * v8_s17);
+        let v8_2907 = Self::__fma(0.632, v8_2906, Self::__fma(0.165, v8_2767, v8_2903));
+        let v8_2908 = v8_c91 * v8_c91;
+        let v8_2909 = v8_2848 + v8_2845 + v8_2881;
+        let v8_2910 = Self::__fma(0.632, v8_2906, v8_2909);
+        let v8_2911 = Self::__fma((-2.0), v8_2901, v8_2910 - v8_2907);
+        let v8_2915 = Self::__fma(v8_c5, v8_2752, v8_2745 * v8_s5);
+        let v8_2916 = qd[3] * v8_2892;
+        let v8_2919 = Self::__fma(v8_2868, v8_s5, v8_2875 * v8_c5);
+        let v8_2920 = Self::__fma(0.5, v8_2916, -v8_2919);
+        let v8_2922 = qd[3] * v8_2897;
+        let v8_2925 = Self::__fma(v8_2812, v8_2888, v8_2828 * v8_2813);
+        let v8_2926 = Self::__fma((-0.0825), v8_2915, -v8_2925);
+        let v8_2927 = Self::__fma((-0.5), v8_2922, v8_2926);
+        let v8_2929 = Self::__fma(v8_2927, v8_c17, -(v8_2920) * v8_s17);
+        let v8_2930 = Self::__fma((-0.0825), v8_2915, -v8_2929);
+        let v8_2933 = Self::__fma(v8_2763, v8_s17, v8_c17 * v8_2733);
+        let v8_2934 = v8_2844 * v8_2851;
+        let v8_2935 = v8_2857 - v8_2861;
+        let v8_2937 = Self::__fma(v8_2935, v8_2846, (-2.0) * v8_2934);
+        let v8_2938 = v8_2937 + v8_2861;
+        let v8_2939 = Self::__fma(0.632, v8_2933, v8_2938 + 0.9637472649786147);
+        let v8_2940 = v8_2939 * qd[2];
+        let v8_2943 = Self::__fma(-(v8_2733), v8_s17, v8_2763 * v8_c17);
+        let v8_2944 = v8_2810 - v8_2855;
+        let v8_2945 = Self::__fma((-0.165), v8_2762, v8_2944 + 0.1022793805962896);
+        let v8_2946 = Self::__fma(
             0.165,
-            v8_2070,
-            Self::__fma(0.632, v8_2060, v8_2072 + 1.0092440628516501),
+            v8_2943,
+            Self::__fma(0.632, v8_2933, v8_2945 + 1.0092440628516501),
         );
-        let v8_2074 = v8_2073 * qd[2];
-        let v8_2075 = Self::__fma((-0.5), v8_2074, Self::__fma(0.5, v8_2067, v8_2057));
-        let v8_2076 = v8_s91 * v8_c91;
-        let v8_2077 = v8_2075 * v8_2076;
-        let v8_2078 = Self::__fma(v8_2035, v8_2038, (-2.0) * v8_2077);
-        let v8_2079 = v8_2028 + v8_2034 + v8_2078;
-        let v8_2080 = Self::__fma(2.0, v8_1973, (-1.0));
-        let v8_2083 = Self::__fma(v8_2062, v8_1978, v8_1971 * v8_2080);
-        let v8_2084 = Self::__fma(
+        let v8_2947 = v8_2946 * qd[2];
+        let v8_2948 = Self::__fma((-0.5), v8_2947, Self::__fma(0.5, v8_2940, v8_2930));
+        let v8_2949 = v8_s91 * v8_c91;
+        let v8_2950 = v8_2948 * v8_2949;
+        let v8_2951 = Self::__fma(v8_2908, v8_2911, (-2.0) * v8_2950);
+        let v8_2952 = v8_2901 + v8_2907 + v8_2951;
+        let v8_2953 = Self::__fma(2.0, v8_2846, (-1.0));
+        let v8_2956 = Self::__fma(v8_2935, v8_2851, v8_2844 * v8_2953);
+        let v8_2957 = Self::__fma(
             (-0.316),
-            v8_2070,
-            Self::__fma((-0.0825), v8_2060, v8_2083 + (-0.22168156342611425)),
+            v8_2943,
+            Self::__fma((-0.0825), v8_2933, v8_2956 + (-0.22168156342611425)),
         );
-        let v8_2088 = Self::__fma(v8_2024, v8_c17, v8_2019 * v8_s17);
-        let v8_2089 = Self::__fma(0.316, v8_2014, -v8_2088 + (-0.044423673011567584));
-        let v8_2091 = Self::__fma(-(v8_2089), v8_s91, v8_2084 * v8_c91);
-        let v8_2092 = -v8_2091 + (-0.00398335888393552);
-        let v8_2093 = v8_2092 * qd[1];
-        let v8_2094 = Self::__fma((-2.0), v8_2093, -v8_2010 + v8_2079);
-        let v8_2098 = Self::__fma(v8_1978, v8_1976, v8_2006 * v8_2080);
-        let v8_2099 = Self::__fma(
+        let v8_2961 = Self::__fma(v8_2897, v8_c17, v8_2892 * v8_s17);
+        let v8_2962 = Self::__fma(0.316, v8_2887, -v8_2961 + (-0.044423673011567584));
+        let v8_2964 = Self::__fma(-(v8_2962), v8_s91, v8_2957 * v8_c91);
+        let v8_2965 = -v8_2964 + (-0.00398335888393552);
+        let v8_2966 = v8_2965 * qd[1];
+        let v8_2967 = Self::__fma((-2.0), v8_2966, -v8_2883 + v8_2952);
+        let v8_2971 = Self::__fma(v8_2851, v8_2849, v8_2879 * v8_2953);
+        let v8_2972 = Self::__fma(
             (-0.0825),
-            v8_2033,
-            Self::__fma((-0.316), v8_1894, v8_2098),
+            v8_2906,
+            Self::__fma((-0.316), v8_2767, v8_2971),
         );
-        let v8_2100 = v8_2089 * qd[2];
-        let v8_2101 = Self::__fma((-0.5), v8_2100, v8_2099);
-        let v8_2105 = Self::__fma(v8_2047, v8_c17, v8_2054 * v8_s17);
-        let v8_2106 = Self::__fma((-0.316), v8_2042, -v8_2105);
-        let v8_2107 = v8_2084 * qd[2];
-        let v8_2108 = Self::__fma(0.5, v8_2107, v8_2106);
-        let v8_2110 = -v8_2064 + v8_1984;
-        let v8_2111 = Self::__fma(0.165, v8_2070, v8_2110 + 0.0673625441800201);
-        let v8_2112 = v8_2111 + 0.028124284712194955;
-        let v8_2113 = v8_2112 * qd[1];
-        let v8_2114 = v8_2027 * v8_2076;
-        let v8_2115 = -v8_2073 + v8_2066;
-        let v8_2117 = Self::__fma(v8_2035, v8_2115, (-2.0) * v8_2114);
-        let v8_2118 = v8_2073 + v8_2117;
-        let v8_2119 = v8_2118 + 0.00850351162402155;
-        let v8_2120 = v8_2119 * qd[1];
-        let v8_2121 = Self::__fma(
-            v8_2108,
+        let v8_2973 = v8_2962 * qd[2];
+        let v8_2974 = Self::__fma((-0.5), v8_2973, v8_2972);
+        let v8_2978 = Self::__fma(v8_2920, v8_c17, v8_2927 * v8_s17);
+        let v8_2979 = Self::__fma((-0.316), v8_2915, -v8_2978);
+        let v8_2980 = v8_2957 * qd[2];
+        let v8_2981 = Self::__fma(0.5, v8_2980, v8_2979);
+        let v8_2983 = -v8_2937 + v8_2857;
+        let v8_2984 = Self::__fma(0.165, v8_2943, v8_2983 + 0.0673625441800201);
+        let v8_2985 = v8_2984 + 0.028124284712194955;
+        let v8_2986 = v8_2985 * qd[1];
+        let v8_2987 = v8_2900 * v8_2949;
+        let v8_2988 = -v8_2946 + v8_2939;
+        let v8_2990 = Self::__fma(v8_2908, v8_2988, (-2.0) * v8_2987);
+        let v8_2991 = v8_2946 + v8_2990;
+        let v8_2992 = v8_2991 + 0.00850351162402155;
+        let v8_2993 = v8_2992 * qd[1];
+        let v8_2994 = Self::__fma(
+            v8_2981,
             v8_s91,
-            Self::__fma(-(v8_2101), v8_c91, Self::__fma(0.5, v8_2120, (-0.5) * v8_2113)),
+            Self::__fma(-(v8_2974), v8_c91, Self::__fma(0.5, v8_2993, (-0.5) * v8_2986)),
         );
-        let v8_2122 = v8_c161 * v8_s161 * v8_2121;
-        let v8_2123 = Self::__fma(
-            -(v8_2094 * v8_c161),
+        let v8_2995 = v8_c161 * v8_s161 * v8_2994;
+        let v8_2996 = Self::__fma(
+            -(v8_2967 * v8_c161),
             v8_c161,
-            Self::__fma(2.0, v8_2122, v8_2079 - v8_2093),
+            Self::__fma(2.0, v8_2995, v8_2952 - v8_2966),
         );
-        let v8_2126 = Self::__fma(v8_2108, v8_c91, v8_2101 * v8_s91);
-        let v8_2127 = -(0.5 * v8_s161 * qd[0]);
-        let v8_2128 = v8_2066 - v8_2117;
-        let v8_2129 = v8_2128 + 0.02653499190169021;
-        let v8_2132 = Self::__fma(2.0, v8_2035, (-1.0));
-        let v8_2134 = Self::__fma(v8_2132, v8_2027, v8_2115 * v8_2076);
-        let v8_2135 = v8_2134 + 0.01026110182100817;
-        let v8_2136 = v8_2135 * qd[1];
-        let v8_2137 = Self::__fma(
-            -(v8_2127),
-            v8_2129,
-            Self::__fma(0.5, v8_2136, -v8_2126),
+        let v8_2999 = Self::__fma(v8_2981, v8_c91, v8_2974 * v8_s91);
+        let v8_3000 = -(0.5 * v8_s161 * qd[0]);
+        let v8_3001 = v8_2939 - v8_2990;
+        let v8_3002 = v8_3001 + 0.02653499190169021;
+        let v8_3005 = Self::__fma(2.0, v8_2908, (-1.0));
+        let v8_3007 = Self::__fma(v8_3005, v8_2900, v8_2988 * v8_2949);
+        let v8_3008 = v8_3007 + 0.01026110182100817;
+        let v8_3009 = v8_3008 * qd[1];
+        let v8_3010 = Self::__fma(
+            -(v8_3000),
+            v8_3002,
+            Self::__fma(0.5, v8_3009, -v8_2999),
         );
-        let v8_2139 = -(0.5 * v8_c161 * qd[0]);
-        let v8_2142 = v8_s91 * qd[1];
-        let v8_2143 = Self::__fma(v8_2127, v8_c91, 0.5 * v8_2142);
-        let v8_2144 = v8_c91 * qd[1];
-        let v8_2146 = Self::__fma(-(v8_2127), v8_s91, 0.5 * v8_2144);
-        let v8_2147 = Self::__fma(0.5, qd[2], -v8_2139);
-        let v8_2148 = Self::__fma(0.5, qd[3], -v8_2146);
-        let v8_2149 = v8_2146 * v8_s17;
-        let v8_2150 = v8_2146 * v8_c17;
-        let v8_2151 = Self::__fma((-0.0825), v8_2150, (-0.316) * v8_2149);
-        let v8_2154 = Self::__fma(v8_2147, v8_c17, -(v8_2143) * v8_s17);
-        let v8_2155 = Self::__fma(0.5, qd[4], v8_2154);
-        let v8_2160 = Self::__fma(v8_2143, v8_c17, v8_2147 * v8_s17);
-        let v8_2162 = Self::__fma(v8_c5, v8_2160, -(v8_2148) * v8_s5);
-        let v8_2164 = Self::__fma(-(v8_2162), v8_s8, v8_c8 * v8_2155);
-        let v8_2167 = Self::__fma(-(v8_s5), v8_2160, -(v8_2148) * v8_c5);
-        let v8_2168 = Self::__fma(0.5, qd[5], -v8_2167);
-        let v8_2172 = Self::__fma(v8_c8, v8_2162, v8_2155 * v8_s8);
-        let v8_2174 = Self::__fma(-(v8_2172), v8_s0, v8_2168 * v8_c0);
-        let v8_2175 = Self::__fma(0.316, v8_2150, (-0.0825) * v8_2149);
-        let v8_2177 = Self::__fma(0.0825, v8_2147, (-0.316) * v8_2143);
-        let v8_2178 = -(v8_2177);
-        let v8_2179 = Self::__fma(0.0825, v8_2154, v8_2178);
-        let v8_2180 = -(v8_2179);
-        let v8_2182 = Self::__fma(v8_c5, v8_2180, -(v8_s5) * v8_2175);
-        let v8_2183 = Self::__fma((-0.384), v8_2162, v8_2182);
-        let v8_2184 = -(v8_2183);
-        let v8_2185 = Self::__fma((-0.088), v8_2164, v8_2184);
-        let v8_2187 = Self::__fma((-0.0825), v8_2148, v8_2151);
-        let v8_2191 = Self::__fma(v8_s5, v8_2180, v8_c5 * v8_2175);
-        let v8_2192 = Self::__fma(0.384, v8_2167, v8_2191);
-        let v8_2194 = Self::__fma(v8_c8, v8_2192, v8_2187 * v8_s8);
-        let v8_2196 = Self::__fma(v8_2194, v8_c0, v8_2185 * v8_s0);
-        let v8_2197 = Self::__fma(0.5, qd[6], -v8_2164);
-        let v8_2198 = Self::__fma(
+        let v8_3012 = -(0.5 * v8_c161 * qd[0]);
+        let v8_3015 = Self::__fma(v8_3000, v8_c91, 0.5 * v8_652);
+        let v8_3017 = Self::__fma(-(v8_3000), v8_s91, 0.5 * v8_657);
+        let v8_3018 = Self::__fma(0.5, qd[2], -v8_3012);
+        let v8_3019 = Self::__fma(0.5, qd[3], -v8_3017);
+        let v8_3020 = v8_3017 * v8_s17;
+        let v8_3021 = v8_3017 * v8_c17;
+        let v8_3022 = Self::__fma((-0.0825), v8_3021, (-0.316) * v8_3020);
+        let v8_3025 = Self::__fma(v8_3018, v8_c17, -(v8_3015) * v8_s17);
+        let v8_3026 = Self::__fma(0.5, qd[4], v8_3025);
+        let v8_3031 = Self::__fma(v8_3015, v8_c17, v8_3018 * v8_s17);
+        let v8_3033 = Self::__fma(v8_c5, v8_3031, -(v8_3019) * v8_s5);
+        let v8_3035 = Self::__fma(-(v8_3033), v8_s8, v8_c8 * v8_3026);
+        let v8_3038 = Self::__fma(-(v8_s5), v8_3031, -(v8_3019) * v8_c5);
+        let v8_3039 = Self::__fma(0.5, qd[5], -v8_3038);
+        let v8_3043 = Self::__fma(v8_c8, v8_3033, v8_3026 * v8_s8);
+        let v8_3045 = Self::__fma(-(v8_3043), v8_s0, v8_3039 * v8_c0);
+        let v8_3046 = Self::__fma(0.316, v8_3021, (-0.0825) * v8_3020);
+        let v8_3048 = Self::__fma(0.0825, v8_3018, (-0.316) * v8_3015);
+        let v8_3049 = -(v8_3048);
+        let v8_3050 = Self::__fma(0.0825, v8_3025, v8_3049);
+        let v8_3051 = -(v8_3050);
+        let v8_3053 = Self::__fma(v8_c5, v8_3051, -(v8_s5) * v8_3046);
+        let v8_3054 = Self::__fma((-0.384), v8_3033, v8_3053);
+        let v8_3055 = -(v8_3054);
+        let v8_3056 = Self::__fma((-0.088), v8_3035, v8_3055);
+        let v8_3058 = Self::__fma((-0.0825), v8_3019, v8_3022);
+        let v8_3062 = Self::__fma(v8_s5, v8_3051, v8_c5 * v8_3046);
+        let v8_3063 = Self::__fma(0.384, v8_3038, v8_3062);
+        let v8_3065 = Self::__fma(v8_c8, v8_3063, v8_3058 * v8_s8);
+        let v8_3067 = Self::__fma(v8_3065, v8_c0, v8_3056 * v8_s0);
+        let v8_3068 = Self::__fma(0.5, qd[6], -v8_3035);
+        let v8_3069 = Self::__fma(
             0.003127439544,
-            v8_2197,
-            Self::__fma(0.735522, v8_2196, 0.045305948634 * v8_2174),
+            v8_3068,
+            Self::__fma(0.735522, v8_3067, 0.045305948634 * v8_3045),
         );
-        let v8_2202 = Self::__fma(v8_2168, v8_s0, v8_c0 * v8_2172);
-        let v8_2205 = Self::__fma(v8_c0, v8_2185, -(v8_2194) * v8_s0);
-        let v8_2206 = Self::__fma(
+        let v8_3073 = Self::__fma(v8_3039, v8_s0, v8_c0 * v8_3043);
+        let v8_3076 = Self::__fma(v8_c0, v8_3056, -(v8_3065) * v8_s0);
+        let v8_3077 = Self::__fma(
             0.735522,
-            v8_2205,
-            Self::__fma(0.007735484874, v8_2197, (-0.045305948634) * v8_2202),
+            v8_3076,
+            Self::__fma(0.007735484874, v8_3068, (-0.045305948634) * v8_3073),
         );
-        let v8_2208 = Self::__fma(-(v8_2206), v8_s0, v8_c0 * v8_2198);
-        let v8_2209 = Self::__fma(
+        let v8_3079 = Self::__fma(-(v8_3077), v8_s0, v8_c0 * v8_3069);
+        let v8_3080 = Self::__fma(
             1.666555,
-            v8_2194,
+            v8_3065,
             Self::__fma(
                 0.023526756935,
-                v8_2168,
-                Self::__fma((-0.017527158935), v8_2164, v8_2208),
+                v8_3039,
+                Self::__fma((-0.017527158935), v8_3035, v8_3079),
             ),
         );
-        let v8_2213 = Self::__fma(-(v8_2192), v8_s8, v8_c8 * v8_2187);
-        let v8_2214 = Self::__fma(0.088, v8_2168, v8_2213);
-        let v8_2215 = -(v8_2214);
-        let v8_2216 = Self::__fma(
+        let v8_3084 = Self::__fma(-(v8_3063), v8_s8, v8_c8 * v8_3058);
+        let v8_3085 = Self::__fma(0.088, v8_3039, v8_3084);
+        let v8_3086 = -(v8_3085);
+        let v8_3087 = Self::__fma(
             0.735522,
-            v8_2215,
-            Self::__fma((-0.007735484874), v8_2174, (-0.003127439544) * v8_2202),
+            v8_3086,
+            Self::__fma((-0.007735484874), v8_3045, (-0.003127439544) * v8_3073),
         );
-        let v8_2217 = Self::__fma(
+        let v8_3088 = Self::__fma(
             0.017527158935,
-            v8_2172,
+            v8_3043,
             Self::__fma(
                 0.100241616695,
-                v8_2168,
-                Self::__fma(1.666555, v8_2213, -v8_2216),
+                v8_3039,
+                Self::__fma(1.666555, v8_3084, -v8_3087),
             ),
         );
-        let v8_2219 = Self::__fma(v8_c8, v8_2217, v8_2209 * v8_s8);
-        let v8_2220 = Self::__fma(
+        let v8_3090 = Self::__fma(v8_c8, v8_3088, v8_3080 * v8_s8);
+        let v8_3091 = Self::__fma(
             0.05034347249,
-            v8_2162,
-            Self::__fma(1.225946, v8_2187, Self::__fma(0.014653732538, v8_2167, v8_2219)),
+            v8_3033,
+            Self::__fma(1.225946, v8_3058, Self::__fma(0.014653732538, v8_3038, v8_3090)),
         );
-        let v8_2221 = Self::__fma(
+        let v8_3092 = Self::__fma(
             (-0.09850206933),
-            v8_2160,
+            v8_3031,
             Self::__fma(
                 3.587895,
-                v8_2151,
-                Self::__fma((-0.19076837715), v8_2148, v8_2220),
+                v8_3022,
+                Self::__fma((-0.19076837715), v8_3019, v8_3091),
             ),
         );
-        let v8_2225 = Self::__fma(v8_c8, v8_2209, -(v8_2217) * v8_s8);
-        let v8_2226 = Self::__fma(
+        let v8_3096 = Self::__fma(v8_c8, v8_3080, -(v8_3088) * v8_s8);
+        let v8_3097 = Self::__fma(
             (-0.05034347249),
-            v8_2155,
-            Self::__fma(1.225946, v8_2191, Self::__fma(0.423641577598, v8_2167, v8_2225)),
+            v8_3026,
+            Self::__fma(1.225946, v8_3062, Self::__fma(0.423641577598, v8_3038, v8_3096)),
         );
-        let v8_2230 = Self::__fma(v8_c0, v8_2206, v8_s0 * v8_2198);
-        let v8_2231 = Self::__fma(
+        let v8_3101 = Self::__fma(v8_c0, v8_3077, v8_s0 * v8_3069);
+        let v8_3102 = Self::__fma(
             1.666555,
-            v8_2184,
+            v8_3055,
             Self::__fma(
                 (-0.023526756935),
-                v8_2172,
-                Self::__fma((-0.100241616695), v8_2164, v8_2230),
+                v8_3043,
+                Self::__fma((-0.100241616695), v8_3035, v8_3101),
             ),
         );
-        let v8_2232 = Self::__fma(
+        let v8_3103 = Self::__fma(
             1.225946,
-            v8_2182,
+            v8_3053,
             Self::__fma(
                 (-0.423641577598),
-                v8_2162,
-                Self::__fma((-0.014653732538), v8_2155, -v8_2231),
+                v8_3033,
+                Self::__fma((-0.014653732538), v8_3026, -v8_3102),
             ),
         );
-        let v8_2234 = Self::__fma(-(v8_2232), v8_s5, v8_2226 * v8_c5);
-        let v8_2235 = Self::__fma(
+        let v8_3105 = Self::__fma(-(v8_3103), v8_s5, v8_3097 * v8_c5);
+        let v8_3106 = Self::__fma(
             3.587895,
-            v8_2175,
+            v8_3046,
             Self::__fma(
                 0.09850206933,
-                v8_2154,
-                Self::__fma((-0.374644408005), v8_2148, v8_2234),
+                v8_3025,
+                Self::__fma((-0.374644408005), v8_3019, v8_3105),
             ),
         );
-        let v8_2237 = Self::__fma(v8_2235, v8_s17, v8_c17 * v8_2221);
-        let v8_2238 = Self::__fma(
+        let v8_3108 = Self::__fma(v8_3106, v8_s17, v8_c17 * v8_3092);
+        let v8_3109 = Self::__fma(
             (-0.003127439544),
-            v8_2215,
+            v8_3086,
             Self::__fma(
                 (-0.045305948634),
-                v8_2205,
+                v8_3076,
                 Self::__fma(
                     (-0.001672482661783778),
-                    v8_2197,
+                    v8_3068,
                     Self::__fma(
                         (-0.000395108718315752),
-                        v8_2174,
-                        0.015320008390949586 * v8_2202,
+                        v8_3045,
+                        0.015320008390949586 * v8_3073,
                     ),
                 ),
             ),
         );
-        let v8_2240 = Self::__fma(
+        let v8_3111 = Self::__fma(
             (-0.007735484874),
-            v8_2215,
+            v8_3086,
             Self::__fma(
                 (-0.000548359106408232),
-                v8_2197,
+                v8_3068,
                 Self::__fma(
                     0.045305948634,
-                    v8_2196,
+                    v8_3067,
                     Self::__fma(
                         0.012899064612428356,
-                        v8_2174,
-                        (-0.000395108718315752) * v8_2202,
+                        v8_3045,
+                        (-0.000395108718315752) * v8_3073,
                     ),
                 ),
             ),
         );
-        let v8_2242 = Self::__fma(v8_2240, v8_c0, v8_2238 * v8_s0);
-        let v8_2243 = Self::__fma((-0.088), v8_2216, v8_2242);
-        let v8_2244 = Self::__fma(
+        let v8_3113 = Self::__fma(v8_3111, v8_c0, v8_3109 * v8_s0);
+        let v8_3114 = Self::__fma((-0.088), v8_3087, v8_3113);
+        let v8_3115 = Self::__fma(
             (-0.000103758917218685),
-            v8_2172,
+            v8_3043,
             Self::__fma(
                 0.023526756935,
-                v8_2194,
+                v8_3065,
                 Self::__fma(
                     0.01179456023023895,
-                    v8_2168,
+                    v8_3039,
                     Self::__fma(
                         0.000093569097314605,
-                        v8_2164,
-                        Self::__fma(0.100241616695, v8_2213, v8_2243),
+                        v8_3035,
+                        Self::__fma(0.100241616695, v8_3084, v8_3114),
                     ),
                 ),
             ),
         );
-        let v8_2245 = Self::__fma(0.384, v8_2225, -v8_2244);
-        let v8_2246 = Self::__fma(
+        let v8_3116 = Self::__fma(0.384, v8_3096, -v8_3115);
+        let v8_3117 = Self::__fma(
             (-0.00151524447332703),
-            v8_2162,
+            v8_3033,
             Self::__fma(
                 (-0.01716784138406187),
-                v8_2155,
+                v8_3026,
                 Self::__fma(
                     0.423641577598,
-                    v8_2191,
+                    v8_3062,
                     Self::__fma(
                         0.014653732538,
-                        v8_2187,
-                        Self::__fma(0.17604401054452437, v8_2167, v8_2245),
+                        v8_3058,
+                        Self::__fma(0.17604401054452437, v8_3038, v8_3116),
                     ),
                 ),
             ),
         );
-        let v8_2250 = Self::__fma(v8_2238, v8_c0, -(v8_2240) * v8_s0);
-        let v8_2251 = Self::__fma(
+        let v8_3121 = Self::__fma(v8_3109, v8_c0, -(v8_3111) * v8_s0);
+        let v8_3122 = Self::__fma(
             (-0.023526756935),
-            v8_2184,
+            v8_3055,
             Self::__fma(
                 0.00248046035817079,
-                v8_2172,
+                v8_3043,
                 Self::__fma(
                     (-0.000103758917218685),
-                    v8_2168,
+                    v8_3039,
                     Self::__fma(
                         0.001524110902883315,
-                        v8_2164,
-                        Self::__fma(0.017527158935, v8_2213, v8_2250),
+                        v8_3035,
+                        Self::__fma(0.017527158935, v8_3084, v8_3121),
                     ),
                 ),
             ),
         );
-        let v8_2253 = Self::__fma(
+        let v8_3124 = Self::__fma(
             0.007735484874,
-            v8_2205,
+            v8_3076,
             Self::__fma(
                 0.004909651967360946,
-                v8_2197,
+                v8_3068,
                 Self::__fma(
                     0.003127439544,
-                    v8_2196,
+                    v8_3067,
                     Self::__fma(
                         (-0.000548359106408232),
-                        v8_2174,
-                        (-0.001672482661783778) * v8_2202,
+                        v8_3045,
+                        (-0.001672482661783778) * v8_3073,
                     ),
                 ),
             ),
         );
-        let v8_2254 = Self::__fma((-0.088), v8_2230, -v8_2253);
-        let v8_2255 = Self::__fma(
+        let v8_3125 = Self::__fma((-0.088), v8_3101, -v8_3124);
+        let v8_3126 = Self::__fma(
             (-0.100241616695),
-            v8_2184,
+            v8_3055,
             Self::__fma(
                 0.001524110902883315,
-                v8_2172,
+                v8_3043,
                 Self::__fma(
                     (-0.017527158935),
-                    v8_2194,
+                    v8_3065,
                     Self::__fma(
                         0.000093569097314605,
-                        v8_2168,
-                        Self::__fma(0.01056776613310695, v8_2164, v8_2254),
+                        v8_3039,
+                        Self::__fma(0.01056776613310695, v8_3035, v8_3125),
                     ),
                 ),
             ),
         );
-        let v8_2257 = Self::__fma(-(v8_2255), v8_s8, v8_c8 * v8_2251);
-        let v8_2258 = Self::__fma(0.384, v8_2231, v8_2257);
-        let v8_2259 = Self::__fma(
+        let v8_3128 = Self::__fma(-(v8_3126), v8_s8, v8_c8 * v8_3122);
+        let v8_3129 = Self::__fma(0.384, v8_3102, v8_3128);
+        let v8_3130 = Self::__fma(
             (-0.423641577598),
-            v8_2182,
+            v8_3053,
             Self::__fma(
                 0.18401120917729952,
-                v8_2162,
+                v8_3033,
                 Self::__fma(
                     0.001026787777028894,
-                    v8_2155,
+                    v8_3026,
                     Self::__fma(
                         0.05034347249,
-                        v8_2187,
-                        Self::__fma((-0.00151524447332703), v8_2167, v8_2258),
+                        v8_3058,
+                        Self::__fma((-0.00151524447332703), v8_3038, v8_3129),
                     ),
                 ),
             ),
         );
-        let v8_2261 = Self::__fma(v8_s5, v8_2259, v8_c5 * v8_2246);
-        let v8_2262 = Self::__fma((-0.0825), v8_2220, -v8_2261);
-        let v8_2263 = Self::__fma(
+        let v8_3132 = Self::__fma(v8_s5, v8_3130, v8_c5 * v8_3117);
+        let v8_3133 = Self::__fma((-0.0825), v8_3091, -v8_3132);
+        let v8_3134 = Self::__fma(
             0.0039053550262761,
-            v8_2160,
+            v8_3031,
             Self::__fma(
                 (-0.374644408005),
-                v8_2175,
+                v8_3046,
                 Self::__fma(
                     (-0.19076837715),
-                    v8_2151,
+                    v8_3022,
                     Self::__fma(
                         (-0.00164448757736927),
-                        v8_2154,
-                        Self::__fma(0.0775861490525396, v8_2148, v8_2262),
+                        v8_3025,
+                        Self::__fma(0.0775861490525396, v8_3019, v8_3133),
                     ),
                 ),
             ),
         );
-        let v8_2266 = Self::__fma(v8_2235, v8_c17, -(v8_2221) * v8_s17);
-        let v8_2267 = Self::__fma(
+        let v8_3137 = Self::__fma(v8_3106, v8_c17, -(v8_3092) * v8_s17);
+        let v8_3138 = Self::__fma(
             0.316,
-            v8_2266,
-            Self::__fma((-0.0825), v8_2237, -v8_2263),
+            v8_3137,
+            Self::__fma((-0.0825), v8_3108, -v8_3134),
         );
-        let v8_2268 = Self::__fma(
+        let v8_3139 = Self::__fma(
             (-0.044423673011567584),
-            v8_2147,
+            v8_3018,
             Self::__fma(
                 0.2395780131561501,
-                v8_2146,
-                Self::__fma((-0.008248333140675744), v8_2143, v8_2267),
+                v8_3017,
+                Self::__fma((-0.008248333140675744), v8_3015, v8_3138),
             ),
         );
-        let v8_2272 = Self::__fma(v8_2226, v8_s5, v8_2232 * v8_c5);
-        let v8_2275 = Self::__fma(v8_2251, v8_s8, v8_c8 * v8_2255);
-        let v8_2276 = Self::__fma(
+        let v8_3143 = Self::__fma(v8_3097, v8_s5, v8_3103 * v8_c5);
+        let v8_3146 = Self::__fma(v8_3122, v8_s8, v8_c8 * v8_3126);
+        let v8_3147 = Self::__fma(
             (-0.014653732538),
-            v8_2182,
+            v8_3053,
             Self::__fma(
                 0.001026787777028894,
-                v8_2162,
+                v8_3033,
                 Self::__fma(
                     0.010869510762828565,
-                    v8_2155,
+                    v8_3026,
                     Self::__fma(
                         (-0.05034347249),
-                        v8_2191,
-                        Self::__fma((-0.01716784138406187), v8_2167, v8_2275),
+                        v8_3062,
+                        Self::__fma((-0.01716784138406187), v8_3038, v8_3146),
                     ),
                 ),
             ),
         );
-        let v8_2277 = Self::__fma((-0.0825), v8_2272, v8_2276);
-        let v8_2278 = Self::__fma(
+        let v8_3148 = Self::__fma((-0.0825), v8_3143, v8_3147);
+        let v8_3149 = Self::__fma(
             0.02771584317362585,
-            v8_2160,
+            v8_3031,
             Self::__fma(
                 0.09850206933,
-                v8_2175,
+                v8_3046,
                 Self::__fma(
                     0.19076837715,
-                    v8_2178,
+                    v8_3049,
                     Self::__fma(
                         0.03239943042445132,
-                        v8_2154,
-                        Self::__fma((-0.00164448757736927), v8_2148, v8_2277),
+                        v8_3025,
+                        Self::__fma((-0.00164448757736927), v8_3019, v8_3148),
                     ),
                 ),
             ),
         );
-        let v8_2282 = Self::__fma(-(v8_s5), v8_2246, v8_c5 * v8_2259);
-        let v8_2283 = Self::__fma(
+        let v8_3153 = Self::__fma(-(v8_s5), v8_3117, v8_c5 * v8_3130);
+        let v8_3154 = Self::__fma(
             0.06767727025085991,
-            v8_2160,
+            v8_3031,
             Self::__fma(
                 0.374644408005,
-                v8_2178,
+                v8_3049,
                 Self::__fma(
                     (-0.09850206933),
-                    v8_2151,
+                    v8_3022,
                     Self::__fma(
                         0.02771584317362585,
-                        v8_2154,
-                        Self::__fma(0.0039053550262761, v8_2148, v8_2282),
+                        v8_3025,
+                        Self::__fma(0.0039053550262761, v8_3019, v8_3153),
                     ),
                 ),
             ),
         );
-        let v8_2285 = Self::__fma(v8_2283, v8_c17, -(v8_2278) * v8_s17);
-        let v8_2286 = Self::__fma(
+        let v8_3156 = Self::__fma(v8_3154, v8_c17, -(v8_3149) * v8_s17);
+        let v8_3157 = Self::__fma(
             0.374644408005,
-            v8_2160,
-            Self::__fma(3.587895, v8_2178, Self::__fma(0.19076837715, v8_2154, -v8_2272)),
+            v8_3031,
+            Self::__fma(3.587895, v8_3049, Self::__fma(0.19076837715, v8_3025, -v8_3143)),
         );
-        let v8_2287 = Self::__fma(0.316, v8_2286, v8_2285);
-        let v8_2288 = Self::__fma(
+        let v8_3158 = Self::__fma(0.316, v8_3157, v8_3156);
+        let v8_3159 = Self::__fma(
             (-0.033562581166114255),
-            v8_2147,
+            v8_3018,
             Self::__fma(
                 (-0.008248333140675744),
-                v8_2146,
-                Self::__fma(0.24319455717061486, v8_2143, v8_2287),
+                v8_3017,
+                Self::__fma(0.24319455717061486, v8_3015, v8_3158),
             ),
         );
-        let v8_2290 = Self::__fma(v8_2288, v8_c91, -(v8_2268) * v8_s91);
-        let v8_2291 = Self::__fma(
+        let v8_3161 = Self::__fma(v8_3159, v8_c91, -(v8_3139) * v8_s91);
+        let v8_3162 = Self::__fma(
             0.005130550910504085,
             qd[1],
             Self::__fma(
                 (-0.00398335888393552),
-                v8_2139,
-                Self::__fma(0.00850351162402155, v8_2127, v8_2290),
+                v8_3012,
+                Self::__fma(0.00850351162402155, v8_3000, v8_3161),
             ),
         );
-        let v8_2292 = Self::__fma(
-            v8_2139,
-            v8_2092,
-            Self::__fma(-(v8_2127), v8_2112, v8_2291),
+        let v8_3163 = Self::__fma(
+            v8_3012,
+            v8_2965,
+            Self::__fma(-(v8_3000), v8_2985, v8_3162),
         );
-        let v8_2293 = v8_2137 + v8_2292;
-        let v8_2297 = Self::__fma(v8_2089, v8_c91, v8_2084 * v8_s91);
-        let v8_2298 = -v8_2297 + 0.0007689361029464;
-        let v8_2299 = v8_2298 * qd[1];
-        let v8_2302 = Self::__fma(v8_2038, v8_2076, v8_2075 * v8_2132);
-        let v8_2304 = Self::__fma(
-            v8_2139,
-            v8_2129,
-            Self::__fma((-0.5), v8_2299, v8_2302),
+        let v8_3164 = v8_3010 + v8_3163;
+        let v8_3168 = Self::__fma(v8_2962, v8_c91, v8_2957 * v8_s91);
+        let v8_3169 = -v8_3168 + 0.0007689361029464;
+        let v8_3170 = v8_3169 * qd[1];
+        let v8_3173 = Self::__fma(v8_2911, v8_2949, v8_2948 * v8_3005);
+        let v8_3175 = Self::__fma(
+            v8_3012,
+            v8_3002,
+            Self::__fma((-0.5), v8_3170, v8_3173),
         );
-        let v8_2309 = Self::__fma(v8_c17, v8_2278, v8_2283 * v8_s17);
-        let v8_2310 = Self::__fma((-0.0825), v8_2286, v8_2309);
-        let v8_2311 = Self::__fma(
+        let v8_3180 = Self::__fma(v8_c17, v8_3149, v8_3154 * v8_s17);
+        let v8_3181 = Self::__fma((-0.0825), v8_3157, v8_3180);
+        let v8_3182 = Self::__fma(
             0.01824920229252011,
-            v8_2147,
+            v8_3018,
             Self::__fma(
                 (-0.044423673011567584),
-                v8_2146,
-                Self::__fma((-0.033562581166114255), v8_2143, v8_2310),
+                v8_3017,
+                Self::__fma((-0.033562581166114255), v8_3015, v8_3181),
             ),
         );
-        let v8_2312 = Self::__fma(
+        let v8_3183 = Self::__fma(
             0.0003844680514732,
             qd[1],
             Self::__fma(
                 0.028124284712194955,
-                v8_2139,
-                Self::__fma((-0.00398335888393552), v8_2127, -v8_2311),
+                v8_3012,
+                Self::__fma((-0.00398335888393552), v8_3000, -v8_3182),
             ),
         );
-        let v8_2313 = Self::__fma(
-            v8_2139,
-            v8_2119,
-            Self::__fma(-(v8_2127), v8_2092, -v8_2312),
+        let v8_3184 = Self::__fma(
+            v8_3012,
+            v8_2992,
+            Self::__fma(-(v8_3000), v8_2965, -v8_3183),
         );
-        let v8_2314 = v8_2304 + v8_2313;
-        let v8_2319 = Self::__fma(
-            -(v8_2027),
-            v8_2143,
-            Self::__fma(v8_2066, v8_2146, -v8_2268),
+        let v8_3185 = v8_3175 + v8_3184;
+        let v8_3190 = Self::__fma(
+            -(v8_2900),
+            v8_3015,
+            Self::__fma(v8_2939, v8_3017, -v8_3139),
         );
-        let v8_2322 = Self::__fma(
-            -(v8_2089),
-            v8_2147,
-            Self::__fma(v8_2111, v8_2146, v8_2099),
+        let v8_3193 = Self::__fma(
+            -(v8_2962),
+            v8_3018,
+            Self::__fma(v8_2984, v8_3017, v8_2972),
         );
-        let v8_2323 = v8_2319 + v8_2322;
-        let v8_2327 = Self::__fma(
-            -(v8_2143),
-            v8_2073,
-            Self::__fma(v8_2027, v8_2146, v8_2288),
+        let v8_3194 = v8_3190 + v8_3193;
+        let v8_3198 = Self::__fma(
+            -(v8_3015),
+            v8_2946,
+            Self::__fma(v8_2900, v8_3017, v8_3159),
         );
-        let v8_2330 = Self::__fma(
-            -(v8_2111),
-            v8_2143,
-            Self::__fma(v8_2084, v8_2147, v8_2106),
+        let v8_3201 = Self::__fma(
+            -(v8_2984),
+            v8_3015,
+            Self::__fma(v8_2957, v8_3018, v8_2979),
         );
-        let v8_2331 = v8_2327 + v8_2330;
-        let v8_2335 = v8_2143 * v8_2089;
-        let v8_2336 = v8_2084 * v8_2146;
-        let v8_2337 = -v8_2335 + v8_2336;
-        let v8_2338 = v8_2010 + v8_2335 - v8_2336;
-        let v8_2339 = v8_2337 + v8_2338;
-        let v8_2342 = v8_1890 * v8_2160;
-        let v8_2343 = v8_2154 * v8_1860;
-        let v8_2348 = Self::__fma(
-            -(v8_2160),
-            v8_1988,
-            Self::__fma(v8_2014, v8_2151, Self::__fma(v8_1971, v8_2154, v8_2283)),
+        let v8_3202 = v8_3198 + v8_3201;
+        let v8_3206 = v8_3015 * v8_2962;
+        let v8_3207 = v8_2957 * v8_3017;
+        let v8_3208 = -v8_3206 + v8_3207;
+        let v8_3209 = v8_2883 + v8_3206 - v8_3207;
+        let v8_3210 = v8_3208 + v8_3209;
+        let v8_3213 = v8_2763 * v8_3031;
+        let v8_3214 = v8_3025 * v8_2733;
+        let v8_3219 = Self::__fma(
+            -(v8_3031),
+            v8_2861,
+            Self::__fma(v8_2887, v8_3022, Self::__fma(v8_2844, v8_3025, v8_3154)),
         );
-        let v8_2352 = Self::__fma(
-            v8_2148,
-            v8_2019,
-            Self::__fma(-(v8_2178), v8_1860, Self::__fma(-(v8_2160), v8_2072, -v8_2046)),
+        let v8_3223 = Self::__fma(
+            v8_3019,
+            v8_2892,
+            Self::__fma(-(v8_3049), v8_2733, Self::__fma(-(v8_3031), v8_2945, -v8_2919)),
         );
-        let v8_2353 = v8_2348 + v8_2352;
-        let v8_2358 = Self::__fma(
-            -(v8_1971),
-            v8_2160,
-            Self::__fma(v8_2154, v8_1984, Self::__fma(v8_2014, v8_2175, -v8_2278)),
+        let v8_3224 = v8_3219 + v8_3223;
+        let v8_3229 = Self::__fma(
+            -(v8_2844),
+            v8_3031,
+            Self::__fma(v8_3025, v8_2857, Self::__fma(v8_2887, v8_3046, -v8_3149)),
         );
-        let v8_2362 = Self::__fma(
-            -(v8_2178),
-            v8_1890,
-            Self::__fma(-(v8_2148), v8_2024, Self::__fma(v8_2154, v8_2072, v8_2053)),
+        let v8_3233 = Self::__fma(
+            -(v8_3049),
+            v8_2763,
+            Self::__fma(-(v8_3019), v8_2897, Self::__fma(v8_3025, v8_2945, v8_2926)),
         );
-        let v8_2363 = v8_2358 + v8_2362;
-        let v8_2368 = v8_2151 * v8_1860;
-        let v8_2369 = v8_1890 * v8_2175;
-        let v8_2370 = v8_2024 * v8_2160;
-        let v8_2371 = v8_2154 * v8_2019;
-        let v8_2372 = v8_2368 + v8_2030 + v8_2369 + v8_2370 - v8_2371;
-        let v8_2373 = -v8_2368 - v8_2369 - v8_2370 + v8_2371;
-        let v8_2374 = v8_2372 + v8_2373;
-        let v8_2376 = Self::__fma(
-            -(v8_2014),
-            v8_2154,
-            Self::__fma((-7.215918), v8_2175, v8_2235),
+        let v8_3234 = v8_3229 + v8_3233;
+        let v8_3239 = v8_3022 * v8_2733;
+        let v8_3240 = v8_2763 * v8_3046;
+        let v8_3241 = v8_2897 * v8_3031;
+        let v8_3242 = v8_3025 * v8_2892;
+        let v8_3243 = v8_3239 + v8_2903 + v8_3240 + v8_3241 - v8_3242;
+        let v8_3244 = -v8_3239 - v8_3240 - v8_3241 + v8_3242;
+        let v8_3245 = v8_3243 + v8_3244;
+        let v8_3247 = Self::__fma(
+            -(v8_2887),
+            v8_3025,
+            Self::__fma((-7.215918), v8_3046, v8_3106),
         );
-        let v8_2378 = Self::__fma(-(v8_2148), v8_1860, v8_1881);
-        let v8_2379 = v8_2376 + v8_2378;
-        let v8_2382 = Self::__fma(-(v8_2148), v8_1890, -v8_1886);
-        let v8_2384 = Self::__fma(
-            -(v8_2014),
-            v8_2160,
-            Self::__fma(7.215918, v8_2151, -v8_2221),
+        let v8_3249 = Self::__fma(-(v8_3019), v8_2733, v8_2754);
+        let v8_3250 = v8_3247 + v8_3249;
+        let v8_3253 = Self::__fma(-(v8_3019), v8_2763, -v8_2759);
+        let v8_3255 = Self::__fma(
+            -(v8_2887),
+            v8_3031,
+            Self::__fma(7.215918, v8_3022, -v8_3092),
         );
-        let v8_2385 = v8_2382 + v8_2384;
-        let v8_2402 = Self::__fma(
-            -(v8_1859),
-            v8_2167,
-            Self::__fma((-3.628023), v8_2191, v8_2226),
+        let v8_3256 = v8_3253 + v8_3255;
+        let v8_3273 = Self::__fma(
+            -(v8_2732),
+            v8_3038,
+            Self::__fma((-3.628023), v8_3062, v8_3097),
         );
-        let v8_2404 = Self::__fma(-(v8_1870), v8_2155, v8_1868);
-        let v8_2405 = v8_2402 + v8_2404;
-        let v8_2408 = Self::__fma(-(v8_2155), v8_1877, v8_1874);
-        let v8_2410 = Self::__fma(
-            -(v8_1859),
-            v8_2162,
-            Self::__fma(3.628023, v8_2182, -v8_2232),
+        let v8_3275 = Self::__fma(-(v8_2743), v8_3026, v8_2741);
+        let v8_3276 = v8_3273 + v8_3275;
+        let v8_3279 = Self::__fma(-(v8_3026), v8_2750, v8_2747);
+        let v8_3281 = Self::__fma(
+            -(v8_2732),
+            v8_3033,
+            Self::__fma(3.628023, v8_3053, -v8_3103),
         );
-        let v8_2411 = v8_2408 + v8_2410;
-        let v8_2414 = v8_1962 * v8_2162;
-        let v8_2415 = v8_2167 * v8_1968;
-        let v8_2416 = v8_1870 * v8_2182;
-        let v8_2417 = v8_2191 * v8_1877;
-        let v8_2418 = -v8_2414 + v8_2415 - v8_2416 - v8_2417;
-        let v8_2419 = v8_2414 + v8_1974 - v8_2415 + v8_2416 + v8_2417;
-        let v8_2420 = v8_2418 + v8_2419;
-        let v8_2426 = Self::__fma(
-            v8_1859,
-            v8_2182,
-            Self::__fma(v8_2167, v8_1908, Self::__fma(-(v8_1913), v8_2162, v8_2259)),
+        let v8_3282 = v8_3279 + v8_3281;
+        let v8_3285 = v8_2835 * v8_3033;
+        let v8_3286 = v8_3038 * v8_2841;
+        let v8_3287 = v8_2743 * v8_3053;
+        let v8_3288 = v8_3062 * v8_2750;
+        let v8_3289 = -v8_3285 + v8_3286 - v8_3287 - v8_3288;
+        let v8_3290 = v8_3285 + v8_2847 - v8_3286 + v8_3287 + v8_3288;
+        let v8_3291 = v8_3289 + v8_3290;
+        let v8_3297 = Self::__fma(
+            v8_2732,
+            v8_3053,
+            Self::__fma(v8_3038, v8_2781, Self::__fma(-(v8_2786), v8_3033, v8_3130)),
         );
-        let v8_2430 = Self::__fma(
-            -(v8_1987),
-            v8_2162,
-            Self::__fma(v8_1968, v8_2155, Self::__fma(-(v8_2187), v8_1870, v8_2000)),
+        let v8_3301 = Self::__fma(
+            -(v8_2860),
+            v8_3033,
+            Self::__fma(v8_2841, v8_3026, Self::__fma(-(v8_3058), v8_2743, v8_2873)),
         );
-        let v8_2431 = v8_2426 + v8_2430;
-        let v8_2436 = Self::__fma(
-            -(v8_2187),
-            v8_1877,
-            Self::__fma(v8_2167, v8_1987, Self::__fma(-(v8_1962), v8_2155, v8_1993)),
+        let v8_3302 = v8_3297 + v8_3301;
+        let v8_3307 = Self::__fma(
+            -(v8_3058),
+            v8_2750,
+            Self::__fma(v8_3038, v8_2860, Self::__fma(-(v8_2835), v8_3026, v8_2866)),
         );
-        let v8_2440 = Self::__fma(
-            -(v8_1908),
-            v8_2162,
-            Self::__fma(v8_2167, v8_1937, Self::__fma(v8_1859, v8_2191, -v8_2246)),
+        let v8_3311 = Self::__fma(
+            -(v8_2781),
+            v8_3033,
+            Self::__fma(v8_3038, v8_2810, Self::__fma(v8_2732, v8_3062, -v8_3117)),
         );
-        let v8_2441 = v8_2436 + v8_2440;
-        let v8_2448 = v8_2167 * v8_1870;
-        let v8_2449 = v8_1877 * v8_2162;
-        let v8_2477 = Self::__fma(
-            v8_1869,
-            v8_2213,
-            Self::__fma(-(v8_1926), v8_2172, Self::__fma(v8_2164, v8_1933, v8_2251)),
+        let v8_3312 = v8_3307 + v8_3311;
+        let v8_3319 = v8_3038 * v8_2743;
+        let v8_3320 = v8_2750 * v8_3033;
+        let v8_3348 = Self::__fma(
+            v8_2742,
+            v8_3084,
+            Self::__fma(-(v8_2799), v8_3043, Self::__fma(v8_3035, v8_2806, v8_3122)),
         );
-        let v8_2480 = Self::__fma(
-            -(v8_1912),
-            v8_2172,
-            Self::__fma(v8_2168, v8_1903, Self::__fma(0.068832705569, v8_2184, -v8_1922)),
+        let v8_3351 = Self::__fma(
+            -(v8_2785),
+            v8_3043,
+            Self::__fma(v8_3039, v8_2776, Self::__fma(0.068832705569, v8_3055, -v8_2795)),
         );
-        let v8_2481 = v8_2477 + v8_2480;
-        let v8_2486 = Self::__fma(
-            -(v8_1856),
-            v8_2184,
-            Self::__fma(-(v8_2168), v8_1905, Self::__fma(v8_2164, v8_1912, v8_1917)),
+        let v8_3352 = v8_3348 + v8_3351;
+        let v8_3357 = Self::__fma(
+            -(v8_2729),
+            v8_3055,
+            Self::__fma(-(v8_3039), v8_2778, Self::__fma(v8_3035, v8_2785, v8_2790)),
         );
-        let v8_2490 = Self::__fma(
-            v8_1869,
-            v8_2194,
-            Self::__fma(-(v8_1933), v8_2172, Self::__fma(v8_2164, v8_1929, -v8_2255)),
+        let v8_3361 = Self::__fma(
+            v8_2742,
+            v8_3065,
+            Self::__fma(-(v8_2806), v8_3043, Self::__fma(v8_3035, v8_2802, -v8_3126)),
         );
-        let v8_2491 = v8_2486 + v8_2490;
-        let v8_2494 = -(v8_2168 * v8_1856);
-        let v8_2496 = Self::__fma(
-            -(v8_1869),
-            v8_2172,
-            Self::__fma(2.402077, v8_2213, -v8_2217),
+        let v8_3362 = v8_3357 + v8_3361;
+        let v8_3365 = -(v8_3039 * v8_2729);
+        let v8_3367 = Self::__fma(
+            -(v8_2742),
+            v8_3043,
+            Self::__fma(2.402077, v8_3084, -v8_3088),
         );
-        let v8_2497 = v8_2494 + v8_2496;
-        let v8_2499 = Self::__fma(0.068832705569, v8_2168, v8_1865);
-        let v8_2501 = Self::__fma(
-            -(v8_1869),
-            v8_2164,
-            Self::__fma((-2.402077), v8_2194, v8_2209),
+        let v8_3368 = v8_3365 + v8_3367;
+        let v8_3370 = Self::__fma(0.068832705569, v8_3039, v8_2738);
+        let v8_3372 = Self::__fma(
+            -(v8_2742),
+            v8_3035,
+            Self::__fma((-2.402077), v8_3065, v8_3080),
         );
-        let v8_2502 = v8_2499 + v8_2501;
-        let v8_2506 = v8_2172 * v8_1856;
-        let v8_2517 = v8_2172 * v8_1905;
-        let v8_2518 = v8_2194 * v8_1856;
-        let v8_2519 = v8_2164 * v8_1903;
-        let v8_2520 = Self::__fma(0.068832705569, v8_2213, -v8_2517 - v8_2518 + v8_2519);
-        let v8_2521 = Self::__fma(
+        let v8_3373 = v8_3370 + v8_3372;
+        let v8_3377 = v8_3043 * v8_2729;
+        let v8_3388 = v8_3043 * v8_2778;
+        let v8_3389 = v8_3065 * v8_2729;
+        let v8_3390 = v8_3035 * v8_2776;
+        let v8_3391 = Self::__fma(0.068832705569, v8_3084, -v8_3388 - v8_3389 + v8_3390);
+        let v8_3392 = Self::__fma(
             (-0.068832705569),
-            v8_2213,
-            v8_2517 + v8_2518 + v8_1899 - v8_2519,
+            v8_3084,
+            v8_3388 + v8_3389 + v8_2772 - v8_3390,
         );
-        let v8_2522 = v8_2520 + v8_2521;
-        let v8_2556 = Self::__fma(
+        let v8_3393 = v8_3391 + v8_3392;
+        let v8_3427 = Self::__fma(
             0.735522,
-            v8_2205,
-            Self::__fma((-0.045305948634), v8_2202, -v8_2206),
+            v8_3076,
+            Self::__fma((-0.045305948634), v8_3073, -v8_3077),
         );
-        let v8_2557 = Self::__fma((-0.007735484874), v8_2197, v8_2556);
-        let v8_2559 = Self::__fma(
+        let v8_3428 = Self::__fma((-0.007735484874), v8_3068, v8_3427);
+        let v8_3430 = Self::__fma(
             (-0.735522),
-            v8_2196,
-            Self::__fma((-0.045305948634), v8_2174, v8_2198),
+            v8_3067,
+            Self::__fma((-0.045305948634), v8_3045, v8_3069),
         );
-        let v8_2560 = Self::__fma(0.003127439544, v8_2197, v8_2559);
-        let v8_2573 = Self::__fma(
+        let v8_3431 = Self::__fma(0.003127439544, v8_3068, v8_3430);
+        let v8_3444 = Self::__fma(
             0.003127439544,
-            v8_2205,
+            v8_3076,
             Self::__fma(
                 (-0.007735484874),
-                v8_2196,
+                v8_3067,
                 Self::__fma(
                     (-0.001672482661783778),
-                    v8_2174,
-                    0.000548359106408232 * v8_2202,
+                    v8_3045,
+                    0.000548359106408232 * v8_3073,
                 ),
             ),
         );
-        let v8_2574 = Self::__fma(
+        let v8_3445 = Self::__fma(
             (-0.003127439544),
-            v8_2205,
+            v8_3076,
             Self::__fma(
                 0.007735484874,
-                v8_2196,
+                v8_3067,
                 Self::__fma(
                     0.001672482661783778,
-                    v8_2174,
-                    (-0.000548359106408232) * v8_2202,
+                    v8_3045,
+                    (-0.000548359106408232) * v8_3073,
                 ),
             ),
         );
-        let v8_2575 = v8_2573 + v8_2574;
-        let v8_2578 = Self::__fma(
+        let v8_3446 = v8_3444 + v8_3445;
+        let v8_3449 = Self::__fma(
             0.045305948634,
-            v8_2205,
+            v8_3076,
             Self::__fma(
                 (-0.000395108718315752),
-                v8_2174,
-                Self::__fma((-0.012899064612428356), v8_2202, v8_2238),
+                v8_3045,
+                Self::__fma((-0.012899064612428356), v8_3073, v8_3109),
             ),
         );
-        let v8_2579 = Self::__fma(
+        let v8_3450 = Self::__fma(
             0.003127439544,
-            v8_2215,
+            v8_3086,
             Self::__fma(
                 (-0.001672482661783778),
-                v8_2197,
-                (-0.004909651967360946) * v8_2202,
+                v8_3068,
+                (-0.004909651967360946) * v8_3073,
             ),
         );
-        let v8_2580 = v8_2578 + v8_2579;
-        let v8_2582 = Self::__fma(
+        let v8_3451 = v8_3449 + v8_3450;
+        let v8_3453 = Self::__fma(
             (-0.007735484874),
-            v8_2215,
-            Self::__fma(0.000548359106408232, v8_2197, 0.004909651967360946 * v8_2174),
+            v8_3086,
+            Self::__fma(0.000548359106408232, v8_3068, 0.004909651967360946 * v8_3045),
         );
-        let v8_2583 = Self::__fma(
+        let v8_3454 = Self::__fma(
             0.045305948634,
-            v8_2196,
+            v8_3067,
             Self::__fma(
                 0.015320008390949586,
-                v8_2174,
-                Self::__fma(0.000395108718315752, v8_2202, -v8_2240),
+                v8_3045,
+                Self::__fma(0.000395108718315752, v8_3073, -v8_3111),
             ),
         );
-        let v8_2584 = v8_2582 + v8_2583;
-        let v8_2633 = v8_2137 - v8_2292;
-        let v8_2635 = v8_2304 - v8_2313;
-        let v8_2637 = Self::__fma(-(v8_2635), v8_s161, -(v8_c161) * v8_2633);
-        let v8_2638 = v8_2037 - v8_2028 - v8_2078;
-        let v8_2654 = -v8_2327 + v8_2330;
-        let v8_2656 = -v8_2319 + v8_2322;
-        let v8_2660 = -v8_2337 + v8_2338;
-        let v8_2668 = v8_2372 - v8_2373;
-        let v8_2669 = -v8_2376 + v8_2378;
-        let v8_2671 = v8_2382 - v8_2384;
-        let v8_2679 = -v8_2348 + v8_2352;
-        let v8_2681 = -v8_2358 + v8_2362;
-        let v8_2705 = v8_2408 - v8_2410;
-        let v8_2707 = -v8_2402 + v8_2404;
-        let v8_2710 = -v8_2418 + v8_2419;
-        let v8_2713 = -v8_2426 + v8_2430;
-        let v8_2715 = v8_2436 - v8_2440;
-        let v8_2767 = v8_2499 - v8_2501;
-        let v8_2769 = v8_2494 - v8_2496;
-        let v8_2773 = -v8_2477 + v8_2480;
-        let v8_2775 = v8_2486 - v8_2490;
-        let v8_2784 = -v8_2520 + v8_2521;
-        let v8_2862 = Self::__fma(0.003127439544, v8_2197, -v8_2559);
-        let v8_2864 = Self::__fma((-0.007735484874), v8_2197, -v8_2556);
-        let v8_2878 = -v8_2573 + v8_2574;
-        let v8_2881 = v8_2582 - v8_2583;
-        let v8_2883 = -v8_2578 + v8_2579;
-        let v8_2989 = v8_2139 * v8_2135;
-        let v8_2990 = v8_2127 * v8_2298;
-        let v8_2991 = v8_2989 - v8_2990;
-        let v8_2992 = -v8_2989 + v8_2990 + v8_2638;
-        let v8_2993 = v8_2991 + v8_2992;
-        let v8_2998 = Self::__fma((-0.006254879088), v8_2174, 0.015470969748 * v8_2202);
-        let v8_2999 = -(v8_s0);
-        let v8_3003 = 2.0 * v8_2164;
-        let v8_3004 = -(2.0 * v8_2172);
-        let v8_3005 = 2.0 * v8_2213;
-        let v8_3006 = 2.0 * v8_2194;
-        let v8_3007 = Self::__fma(2.0, v8_2506, (-0.137665411138) * v8_2164);
-        let v8_3008 = -(v8_s8);
-        let v8_3009 = -(v8_c8);
-        let v8_3011 = 2.0 * v8_2167;
-        let v8_3012 = -(2.0 * v8_2162);
-        let v8_3013 = 2.0 * v8_2182;
-        let v8_3014 = 2.0 * v8_2191;
-        let v8_3015 = -(v8_s5);
-        let v8_3016 = -(v8_c5);
-        let v8_3018 = 2.0 * v8_2154;
-        let v8_3019 = -(2.0 * v8_2160);
-        let v8_3020 = 2.0 * v8_2151;
-        let v8_3021 = -(2.0 * v8_2175);
-        let v8_3022 = -(v8_s17);
-        let v8_3026 = 2.0 * v8_2146;
-        let v8_3027 = -(2.0 * v8_2143);
-        let v8_3028 = -(v8_s91);
-        let v8_3029 = 2.0 * v8_2139;
-        let v8_3030 = 2.0 * v8_2127;
-        let v8_3031 = -(v8_c161);
-        let v8_3035 = Self::__fma(2.0, v8_2449, 2.0 * v8_2448);
-        let v8_3036 = -(v8_1870);
-        let v8_3037 = -(v8_1860);
-        let v8_3038 = Self::__fma(2.0, v8_2343, 2.0 * v8_2342);
-        let v8_l0 = Self::__lanes(v8_2584, v8_2881, (-0.001672482661783778), 0.0);
-        let v8_l1 = Self::__lanes(v8_2580, v8_2883, (-0.000548359106408232), 0.0);
-        let v8_l2 = Self::__lanes(v8_2575, v8_2878, 0.004909651967360946, 0.0);
-        let v8_l3 = Self::__lanes(v8_2557, v8_2864, 0.003127439544, 0.0);
-        let v8_l4 = Self::__lanes(v8_2560, v8_2862, 0.007735484874, 0.0);
-        let v8_l5 = Self::__lanes(v8_2998, 0.0, 0.0, 0.0);
-        let v8_l6 = Self::__lfma(v8_l1, v8_2999, Self::__lmul(v8_l0, v8_c0));
+        let v8_3455 = v8_3453 + v8_3454;
+        let v8_3504 = v8_3010 - v8_3163;
+        let v8_3506 = v8_3175 - v8_3184;
+        let v8_3508 = Self::__fma(-(v8_3506), v8_s161, -(v8_c161) * v8_3504);
+        let v8_3509 = v8_2910 - v8_2901 - v8_2951;
+        let v8_3525 = -v8_3198 + v8_3201;
+        let v8_3527 = -v8_3190 + v8_3193;
+        let v8_3531 = -v8_3208 + v8_3209;
+        let v8_3539 = v8_3243 - v8_3244;
+        let v8_3540 = -v8_3247 + v8_3249;
+        let v8_3542 = v8_3253 - v8_3255;
+        let v8_3550 = -v8_3219 + v8_3223;
+        let v8_3552 = -v8_3229 + v8_3233;
+        let v8_3576 = v8_3279 - v8_3281;
+        let v8_3578 = -v8_3273 + v8_3275;
+        let v8_3581 = -v8_3289 + v8_3290;
+        let v8_3584 = -v8_3297 + v8_3301;
+        let v8_3586 = v8_3307 - v8_3311;
+        let v8_3638 = v8_3370 - v8_3372;
+        let v8_3640 = v8_3365 - v8_3367;
+        let v8_3644 = -v8_3348 + v8_3351;
+        let v8_3646 = v8_3357 - v8_3361;
+        let v8_3655 = -v8_3391 + v8_3392;
+        let v8_3733 = Self::__fma(0.003127439544, v8_3068, -v8_3430);
+        let v8_3735 = Self::__fma((-0.007735484874), v8_3068, -v8_3427);
+        let v8_3749 = -v8_3444 + v8_3445;
+        let v8_3752 = v8_3453 - v8_3454;
+        let v8_3754 = -v8_3449 + v8_3450;
+        let v8_3860 = v8_3012 * v8_3008;
+        let v8_3861 = v8_3000 * v8_3169;
+        let v8_3862 = v8_3860 - v8_3861;
+        let v8_3863 = -v8_3860 + v8_3861 + v8_3509;
+        let v8_3864 = v8_3862 + v8_3863;
+        let v8_3869 = Self::__fma((-0.006254879088), v8_3045, 0.015470969748 * v8_3073);
+        let v8_3870 = -(v8_s0);
+        let v8_3874 = 2.0 * v8_3035;
+        let v8_3875 = -(2.0 * v8_3043);
+        let v8_3876 = 2.0 * v8_3084;
+        let v8_3877 = 2.0 * v8_3065;
+        let v8_3878 = Self::__fma(2.0, v8_3377, (-0.137665411138) * v8_3035);
+        let v8_3879 = -(v8_s8);
+        let v8_3880 = -(v8_c8);
+        let v8_3882 = 2.0 * v8_3038;
+        let v8_3883 = -(2.0 * v8_3033);
+        let v8_3884 = 2.0 * v8_3053;
+        let v8_3885 = 2.0 * v8_3062;
+        let v8_3886 = -(v8_s5);
+        let v8_3887 = -(v8_c5);
+        let v8_3889 = 2.0 * v8_3025;
+        let v8_3890 = -(2.0 * v8_3031);
+        let v8_3891 = 2.0 * v8_3022;
+        let v8_3892 = -(2.0 * v8_3046);
+        let v8_3893 = -(v8_s17);
+        let v8_3897 = 2.0 * v8_3017;
+        let v8_3898 = -(2.0 * v8_3015);
+        let v8_3899 = -(v8_s91);
+        let v8_3900 = 2.0 * v8_3012;
+        let v8_3901 = 2.0 * v8_3000;
+        let v8_3902 = -(v8_c161);
+        let v8_3906 = Self::__fma(2.0, v8_3320, 2.0 * v8_3319);
+        let v8_3907 = -(v8_2743);
+        let v8_3908 = -(v8_2733);
+        let v8_3909 = Self::__fma(2.0, v8_3214, 2.0 * v8_3213);
+        let v8_l0 = Self::__lanes(v8_3455, v8_3752, (-0.001672482661783778), 0.0);
+        let v8_l1 = Self::__lanes(v8_3451, v8_3754, (-0.000548359106408232), 0.0);
+        let v8_l2 = Self::__lanes(v8_3446, v8_3749, 0.004909651967360946, 0.0);
+        let v8_l3 = Self::__lanes(v8_3428, v8_3735, 0.003127439544, 0.0);
+        let v8_l4 = Self::__lanes(v8_3431, v8_3733, 0.007735484874, 0.0);
+        let v8_l5 = Self::__lanes(v8_3869, 0.0, 0.0, 0.0);
+        let v8_l6 = Self::__lfma(v8_l1, v8_3870, Self::__lmul(v8_l0, v8_c0));
         let v8_l7 = Self::__lfma(v8_l1, v8_c0, Self::__lmul(v8_l0, v8_s0));
-        let v8_l8 = Self::__lfma(v8_l4, v8_2999, Self::__lmul(v8_l3, v8_c0));
+        let v8_l8 = Self::__lfma(v8_l4, v8_3870, Self::__lmul(v8_l3, v8_c0));
         let v8_l9 = Self::__lfma(v8_l4, v8_c0, Self::__lmul(v8_l3, v8_s0));
         let v8_l10 = Self::__lfma(v8_l9, (-0.088), Self::__lneg(v8_l2));
         let v8_l11 = Self::__lfma(v8_l5, (-0.088), v8_l7);
         let v8_l12 = Self::__lfma(
             v8_l5,
-            v8_3006,
+            v8_3877,
             Self::__lfma(
                 v8_l8,
-                v8_3005,
-                Self::__lfma(v8_l10, v8_3004, Self::__lmul(v8_l6, v8_3003)),
+                v8_3876,
+                Self::__lfma(v8_l10, v8_3875, Self::__lmul(v8_l6, v8_3874)),
             ),
         );
-        let v8_l13 = Self::__lanes(0.0, 0.0, 0.0, v8_2491);
-        let v8_l14 = Self::__lanes(0.0, 0.0, 0.0, v8_2481);
-        let v8_l15 = Self::__lanes(0.0, 0.0, 0.0, v8_2522);
-        let v8_l16 = Self::__lanes(0.0, 0.0, 0.0, v8_2497);
-        let v8_l17 = Self::__lanes(0.0, 0.0, 0.0, v8_2502);
-        let v8_l18 = Self::__lanes(0.0, 0.0, 0.0, v8_3007);
+        let v8_l13 = Self::__lanes(0.0, 0.0, 0.0, v8_3362);
+        let v8_l14 = Self::__lanes(0.0, 0.0, 0.0, v8_3352);
+        let v8_l15 = Self::__lanes(0.0, 0.0, 0.0, v8_3393);
+        let v8_l16 = Self::__lanes(0.0, 0.0, 0.0, v8_3368);
+        let v8_l17 = Self::__lanes(0.0, 0.0, 0.0, v8_3373);
+        let v8_l18 = Self::__lanes(0.0, 0.0, 0.0, v8_3878);
         let v8_l19 = Self::__lfma(
             v8_l14,
-            v8_3008,
+            v8_3879,
             Self::__lfma(
                 v8_l10,
-                v8_3008,
+                v8_3879,
                 Self::__lfma(v8_l13, v8_c8, Self::__lmul(v8_l6, v8_c8)),
             ),
         );
@@ -5199,7 +5199,7 @@ impl Panda {
         let v8_l21 = Self::__ladd(v8_l11, v8_l15);
         let v8_l22 = Self::__lfma(
             v8_l17,
-            v8_3008,
+            v8_3879,
             Self::__lfma(
                 v8_l5,
                 v8_s8,
@@ -5211,7 +5211,7 @@ impl Panda {
             v8_c8,
             Self::__lfma(
                 v8_l5,
-                v8_3009,
+                v8_3880,
                 Self::__lfma(v8_l16, v8_s8, Self::__lmul(v8_l8, v8_s8)),
             ),
         );
@@ -5220,31 +5220,31 @@ impl Panda {
         let v8_l26 = Self::__lfma(v8_l22, 0.384, Self::__lneg(v8_l21));
         let v8_l27 = Self::__lfma(
             v8_l24,
-            v8_3014,
+            v8_3885,
             Self::__lfma(
                 v8_l22,
-                v8_3013,
-                Self::__lfma(v8_l26, v8_3012, Self::__lmul(v8_l25, v8_3011)),
+                v8_3884,
+                Self::__lfma(v8_l26, v8_3883, Self::__lmul(v8_l25, v8_3882)),
             ),
         );
-        let v8_l28 = Self::__lfma(v8_l26, v8_3015, Self::__lmul(v8_l25, v8_c5));
+        let v8_l28 = Self::__lfma(v8_l26, v8_3886, Self::__lmul(v8_l25, v8_c5));
         let v8_l29 = Self::__lfma(v8_l26, v8_c5, Self::__lmul(v8_l25, v8_s5));
         let v8_l30 = Self::__lfma(v8_l24, v8_s5, Self::__lmul(v8_l22, v8_c5));
-        let v8_l31 = Self::__lfma(v8_l24, v8_3016, Self::__lmul(v8_l22, v8_s5));
+        let v8_l31 = Self::__lfma(v8_l24, v8_3887, Self::__lmul(v8_l22, v8_s5));
         let v8_l32 = Self::__lfma(v8_l31, (-0.0825), v8_l20);
         let v8_l33 = Self::__lfma(v8_l23, (-0.0825), Self::__lneg(v8_l29));
         let v8_l34 = Self::__lfma(
             v8_l23,
-            v8_3021,
+            v8_3892,
             Self::__lfma(
                 v8_l30,
-                v8_3020,
-                Self::__lfma(v8_l32, v8_3019, Self::__lmul(v8_l28, v8_3018)),
+                v8_3891,
+                Self::__lfma(v8_l32, v8_3890, Self::__lmul(v8_l28, v8_3889)),
             ),
         );
-        let v8_l35 = Self::__lfma(v8_l32, v8_3022, Self::__lmul(v8_l28, v8_c17));
+        let v8_l35 = Self::__lfma(v8_l32, v8_3893, Self::__lmul(v8_l28, v8_c17));
         let v8_l36 = Self::__lfma(v8_l32, v8_c17, Self::__lmul(v8_l28, v8_s17));
-        let v8_l37 = Self::__lfma(v8_l23, v8_3022, Self::__lmul(v8_l30, v8_c17));
+        let v8_l37 = Self::__lfma(v8_l23, v8_3893, Self::__lmul(v8_l30, v8_c17));
         let v8_l38 = Self::__lfma(v8_l23, v8_c17, Self::__lmul(v8_l30, v8_s17));
         let v8_l39 = Self::__lfma(v8_l31, (-0.316), v8_l35);
         let v8_l40 = Self::__lfma(
@@ -5253,38 +5253,38 @@ impl Panda {
             Self::__lfma(v8_l37, 0.316, Self::__lneg(v8_l33)),
         );
         let v8_l41 = Self::__lfma(v8_l31, 0.0825, v8_l36);
-        let v8_l42 = Self::__lfma(v8_l40, v8_3027, Self::__lmul(v8_l39, v8_3026));
-        let v8_l43 = Self::__lfma(v8_l40, v8_3028, Self::__lmul(v8_l39, v8_c91));
+        let v8_l42 = Self::__lfma(v8_l40, v8_3898, Self::__lmul(v8_l39, v8_3897));
+        let v8_l43 = Self::__lfma(v8_l40, v8_3899, Self::__lmul(v8_l39, v8_c91));
         let v8_l44 = Self::__lfma(v8_l40, v8_c91, Self::__lmul(v8_l39, v8_s91));
-        let v8_l47 = Self::__lfma(v8_l41, v8_3030, Self::__lmul(v8_l43, v8_3029));
-        let v8_l49 = Self::__lfma(v8_l41, v8_3031, Self::__lmul(v8_l43, v8_s161));
-        let v8_l54 = Self::__lanes(v8_2775, v8_1903, 0.0, 0.0);
-        let v8_l55 = Self::__lanes(v8_2773, v8_1905, 0.0, 0.0);
-        let v8_l56 = Self::__lanes(v8_2784, v8_1912, 0.0, 0.0);
-        let v8_l57 = Self::__lanes(v8_2769, 0.068832705569, 0.0, 0.0);
-        let v8_l58 = Self::__lanes(v8_2767, v8_1856, 0.0, 0.0);
-        let v8_l59 = Self::__lfma(v8_l55, v8_3008, Self::__lmul(v8_l54, v8_c8));
+        let v8_l47 = Self::__lfma(v8_l41, v8_3901, Self::__lmul(v8_l43, v8_3900));
+        let v8_l49 = Self::__lfma(v8_l41, v8_3902, Self::__lmul(v8_l43, v8_s161));
+        let v8_l54 = Self::__lanes(v8_3646, v8_2776, 0.0, 0.0);
+        let v8_l55 = Self::__lanes(v8_3644, v8_2778, 0.0, 0.0);
+        let v8_l56 = Self::__lanes(v8_3655, v8_2785, 0.0, 0.0);
+        let v8_l57 = Self::__lanes(v8_3640, 0.068832705569, 0.0, 0.0);
+        let v8_l58 = Self::__lanes(v8_3638, v8_2729, 0.0, 0.0);
+        let v8_l59 = Self::__lfma(v8_l55, v8_3879, Self::__lmul(v8_l54, v8_c8));
         let v8_l60 = Self::__lfma(v8_l55, v8_c8, Self::__lmul(v8_l54, v8_s8));
-        let v8_l61 = Self::__lfma(v8_l58, v8_3008, Self::__lmul(v8_l57, v8_c8));
+        let v8_l61 = Self::__lfma(v8_l58, v8_3879, Self::__lmul(v8_l57, v8_c8));
         let v8_l62 = Self::__lfma(v8_l58, v8_c8, Self::__lmul(v8_l57, v8_s8));
         let v8_l63 = Self::__lfma(v8_l61, 0.384, Self::__lneg(v8_l56));
         let v8_l64 = Self::__lfma(
             v8_l61,
-            v8_3013,
-            Self::__lfma(v8_l63, v8_3012, Self::__lmul(v8_l59, v8_3011)),
+            v8_3884,
+            Self::__lfma(v8_l63, v8_3883, Self::__lmul(v8_l59, v8_3882)),
         );
-        let v8_l65 = Self::__lanes(0.0, 0.0, v8_2441, v8_2715);
-        let v8_l66 = Self::__lanes(0.0, 0.0, v8_2431, v8_2713);
-        let v8_l67 = Self::__lanes(0.0, 0.0, v8_2420, v8_2710);
-        let v8_l68 = Self::__lanes(0.0, 0.0, v8_2411, v8_2705);
-        let v8_l69 = Self::__lanes(0.0, 0.0, v8_2405, v8_2707);
-        let v8_l70 = Self::__lanes(0.0, 0.0, v8_3035, 0.0);
+        let v8_l65 = Self::__lanes(0.0, 0.0, v8_3312, v8_3586);
+        let v8_l66 = Self::__lanes(0.0, 0.0, v8_3302, v8_3584);
+        let v8_l67 = Self::__lanes(0.0, 0.0, v8_3291, v8_3581);
+        let v8_l68 = Self::__lanes(0.0, 0.0, v8_3282, v8_3576);
+        let v8_l69 = Self::__lanes(0.0, 0.0, v8_3276, v8_3578);
+        let v8_l70 = Self::__lanes(0.0, 0.0, v8_3906, 0.0);
         let v8_l71 = Self::__lfma(
             v8_l66,
-            v8_3015,
+            v8_3886,
             Self::__lfma(
                 v8_l63,
-                v8_3015,
+                v8_3886,
                 Self::__lfma(v8_l65, v8_c5, Self::__lmul(v8_l59, v8_c5)),
             ),
         );
@@ -5300,7 +5300,7 @@ impl Panda {
         let v8_l73 = Self::__ladd(v8_l60, v8_l67);
         let v8_l74 = Self::__lfma(
             v8_l69,
-            v8_3015,
+            v8_3886,
             Self::__lfma(v8_l68, v8_c5, Self::__lmul(v8_l61, v8_c5)),
         );
         let v8_l75 = Self::__lfma(
@@ -5313,16 +5313,16 @@ impl Panda {
         let v8_l78 = Self::__lfma(v8_l76, (-0.0825), Self::__lneg(v8_l72));
         let v8_l79 = Self::__lfma(
             v8_l76,
-            v8_3021,
+            v8_3892,
             Self::__lfma(
                 v8_l74,
-                v8_3020,
-                Self::__lfma(v8_l77, v8_3019, Self::__lmul(v8_l71, v8_3018)),
+                v8_3891,
+                Self::__lfma(v8_l77, v8_3890, Self::__lmul(v8_l71, v8_3889)),
             ),
         );
-        let v8_l80 = Self::__lfma(v8_l77, v8_3022, Self::__lmul(v8_l71, v8_c17));
+        let v8_l80 = Self::__lfma(v8_l77, v8_3893, Self::__lmul(v8_l71, v8_c17));
         let v8_l81 = Self::__lfma(v8_l77, v8_c17, Self::__lmul(v8_l71, v8_s17));
-        let v8_l82 = Self::__lfma(v8_l76, v8_3022, Self::__lmul(v8_l74, v8_c17));
+        let v8_l82 = Self::__lfma(v8_l76, v8_3893, Self::__lmul(v8_l74, v8_c17));
         let v8_l83 = Self::__lfma(v8_l76, v8_c17, Self::__lmul(v8_l74, v8_s17));
         let v8_l84 = Self::__lfma(v8_l75, (-0.316), v8_l80);
         let v8_l85 = Self::__lfma(
@@ -5331,38 +5331,38 @@ impl Panda {
             Self::__lfma(v8_l82, 0.316, Self::__lneg(v8_l78)),
         );
         let v8_l86 = Self::__lfma(v8_l75, 0.0825, v8_l81);
-        let v8_l87 = Self::__lfma(v8_l85, v8_3027, Self::__lmul(v8_l84, v8_3026));
-        let v8_l88 = Self::__lfma(v8_l85, v8_3028, Self::__lmul(v8_l84, v8_c91));
+        let v8_l87 = Self::__lfma(v8_l85, v8_3898, Self::__lmul(v8_l84, v8_3897));
+        let v8_l88 = Self::__lfma(v8_l85, v8_3899, Self::__lmul(v8_l84, v8_c91));
         let v8_l89 = Self::__lfma(v8_l85, v8_c91, Self::__lmul(v8_l84, v8_s91));
-        let v8_l92 = Self::__lfma(v8_l86, v8_3030, Self::__lmul(v8_l88, v8_3029));
-        let v8_l94 = Self::__lfma(v8_l86, v8_3031, Self::__lmul(v8_l88, v8_s161));
-        let v8_l99 = Self::__lanes(v8_1968, 0.0, 0.0, 0.0);
-        let v8_l100 = Self::__lanes(v8_1962, 0.0, 0.0, 0.0);
-        let v8_l101 = Self::__lanes(v8_1987, 0.0, 0.0, 0.0);
-        let v8_l102 = Self::__lanes(v8_3036, 0.0, 0.0, 0.0);
-        let v8_l103 = Self::__lanes(v8_1877, 0.0, 0.0, 0.0);
-        let v8_l104 = Self::__lfma(v8_l100, v8_3015, Self::__lmul(v8_l99, v8_c5));
+        let v8_l92 = Self::__lfma(v8_l86, v8_3901, Self::__lmul(v8_l88, v8_3900));
+        let v8_l94 = Self::__lfma(v8_l86, v8_3902, Self::__lmul(v8_l88, v8_s161));
+        let v8_l99 = Self::__lanes(v8_2841, 0.0, 0.0, 0.0);
+        let v8_l100 = Self::__lanes(v8_2835, 0.0, 0.0, 0.0);
+        let v8_l101 = Self::__lanes(v8_2860, 0.0, 0.0, 0.0);
+        let v8_l102 = Self::__lanes(v8_3907, 0.0, 0.0, 0.0);
+        let v8_l103 = Self::__lanes(v8_2750, 0.0, 0.0, 0.0);
+        let v8_l104 = Self::__lfma(v8_l100, v8_3886, Self::__lmul(v8_l99, v8_c5));
         let v8_l105 = Self::__lfma(v8_l100, v8_c5, Self::__lmul(v8_l99, v8_s5));
-        let v8_l106 = Self::__lfma(v8_l103, v8_3015, Self::__lmul(v8_l102, v8_c5));
+        let v8_l106 = Self::__lfma(v8_l103, v8_3886, Self::__lmul(v8_l102, v8_c5));
         let v8_l107 = Self::__lfma(v8_l103, v8_c5, Self::__lmul(v8_l102, v8_s5));
         let v8_l108 = Self::__lfma(v8_l107, (-0.0825), v8_l101);
         let v8_l109 = Self::__lfma(
             v8_l106,
-            v8_3020,
-            Self::__lfma(v8_l108, v8_3019, Self::__lmul(v8_l104, v8_3018)),
+            v8_3891,
+            Self::__lfma(v8_l108, v8_3890, Self::__lmul(v8_l104, v8_3889)),
         );
-        let v8_l110 = Self::__lanes(0.0, v8_2363, v8_2681, v8_2019);
-        let v8_l111 = Self::__lanes(0.0, v8_2353, v8_2679, v8_2024);
-        let v8_l112 = Self::__lanes(0.0, v8_2374, v8_2668, v8_2072);
-        let v8_l113 = Self::__lanes(0.0, v8_2385, v8_2671, v8_3037);
-        let v8_l114 = Self::__lanes(0.0, v8_2379, v8_2669, v8_1890);
-        let v8_l115 = Self::__lanes(0.0, v8_3038, 0.0, 0.0);
+        let v8_l110 = Self::__lanes(0.0, v8_3234, v8_3552, v8_2892);
+        let v8_l111 = Self::__lanes(0.0, v8_3224, v8_3550, v8_2897);
+        let v8_l112 = Self::__lanes(0.0, v8_3245, v8_3539, v8_2945);
+        let v8_l113 = Self::__lanes(0.0, v8_3256, v8_3542, v8_3908);
+        let v8_l114 = Self::__lanes(0.0, v8_3250, v8_3540, v8_2763);
+        let v8_l115 = Self::__lanes(0.0, v8_3909, 0.0, 0.0);
         let v8_l116 = Self::__lfma(
             v8_l111,
-            v8_3022,
+            v8_3893,
             Self::__lfma(
                 v8_l108,
-                v8_3022,
+                v8_3893,
                 Self::__lfma(v8_l110, v8_c17, Self::__lmul(v8_l104, v8_c17)),
             ),
         );
@@ -5378,7 +5378,7 @@ impl Panda {
         let v8_l118 = Self::__lsub(v8_l112, v8_l105);
         let v8_l119 = Self::__lfma(
             v8_l114,
-            v8_3022,
+            v8_3893,
             Self::__lfma(v8_l113, v8_c17, Self::__lmul(v8_l106, v8_c17)),
         );
         let v8_l120 = Self::__lfma(
@@ -5394,39 +5394,39 @@ impl Panda {
             Self::__lfma(v8_l119, 0.316, Self::__lneg(v8_l118)),
         );
         let v8_l124 = Self::__lfma(v8_l121, (-0.0825), v8_l117);
-        let v8_l125 = Self::__lfma(v8_l123, v8_3027, Self::__lmul(v8_l122, v8_3026));
-        let v8_l126 = Self::__lfma(v8_l123, v8_3028, Self::__lmul(v8_l122, v8_c91));
+        let v8_l125 = Self::__lfma(v8_l123, v8_3898, Self::__lmul(v8_l122, v8_3897));
+        let v8_l126 = Self::__lfma(v8_l123, v8_3899, Self::__lmul(v8_l122, v8_c91));
         let v8_l127 = Self::__lfma(v8_l123, v8_c91, Self::__lmul(v8_l122, v8_s91));
-        let v8_l130 = Self::__lfma(v8_l124, v8_3030, Self::__lmul(v8_l126, v8_3029));
-        let v8_l132 = Self::__lfma(v8_l124, v8_3031, Self::__lmul(v8_l126, v8_s161));
-        let v8_l137 = Self::__lanes(v8_2323, v8_2656, v8_2084, 0.0);
-        let v8_l138 = Self::__lanes(v8_2331, v8_2654, v8_2089, 0.0);
-        let v8_l139 = Self::__lanes(v8_2339, v8_2660, v8_2111, 0.0);
-        let v8_l143 = Self::__lfma(v8_l138, v8_3028, Self::__lmul(v8_l137, v8_c91));
+        let v8_l130 = Self::__lfma(v8_l124, v8_3901, Self::__lmul(v8_l126, v8_3900));
+        let v8_l132 = Self::__lfma(v8_l124, v8_3902, Self::__lmul(v8_l126, v8_s161));
+        let v8_l137 = Self::__lanes(v8_3194, v8_3527, v8_2957, 0.0);
+        let v8_l138 = Self::__lanes(v8_3202, v8_3525, v8_2962, 0.0);
+        let v8_l139 = Self::__lanes(v8_3210, v8_3531, v8_2984, 0.0);
+        let v8_l143 = Self::__lfma(v8_l138, v8_3899, Self::__lmul(v8_l137, v8_c91));
         let v8_l144 = Self::__lfma(v8_l138, v8_c91, Self::__lmul(v8_l137, v8_s91));
-        let v8_l147 = Self::__lfma(v8_l139, v8_3030, Self::__lmul(v8_l143, v8_3029));
-        let v8_l148 = Self::__lanes(0.0, 0.0, 0.0, v8_2314);
-        let v8_l149 = Self::__lanes(0.0, 0.0, 0.0, v8_2293);
+        let v8_l147 = Self::__lfma(v8_l139, v8_3901, Self::__lmul(v8_l143, v8_3900));
+        let v8_l148 = Self::__lanes(0.0, 0.0, 0.0, v8_3185);
+        let v8_l149 = Self::__lanes(0.0, 0.0, 0.0, v8_3164);
         let v8_l155 = Self::__lfma(
             v8_l149,
             v8_c161,
             Self::__lfma(
                 v8_l139,
-                v8_3031,
+                v8_3902,
                 Self::__lfma(v8_l148, v8_s161, Self::__lmul(v8_l143, v8_s161)),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
-            m[(0, 0)] = v8_2123;
+            m[(0, 0)] = v8_2996;
             m[(0, 1)] = -Self::__lane::<3>(v8_l155);
             m[(0, 2)] = -Self::__lane::<0>(v8_l155);
             m[(0, 3)] = -Self::__lane::<1>(v8_l132);
             m[(0, 4)] = -Self::__lane::<2>(v8_l94);
             m[(0, 5)] = -Self::__lane::<3>(v8_l49);
             m[(0, 6)] = -Self::__lane::<0>(v8_l49);
-            m[(1, 0)] = v8_2637;
-            m[(1, 1)] = v8_2993;
+            m[(1, 0)] = v8_3508;
+            m[(1, 1)] = v8_3864;
             m[(1, 2)] = Self::__lane::<0>(v8_l144);
             m[(1, 3)] = Self::__lane::<1>(v8_l127);
             m[(1, 4)] = Self::__lane::<2>(v8_l89);
@@ -5434,7 +5434,7 @@ impl Panda {
             m[(1, 6)] = Self::__lane::<0>(v8_l44);
             m[(2, 0)] = -Self::__lane::<1>(v8_l155);
             m[(2, 1)] = Self::__lane::<1>(v8_l144) + Self::__lane::<2>(v8_l147);
-            m[(2, 2)] = v8_2339;
+            m[(2, 2)] = v8_3210;
             m[(2, 3)] = Self::__lane::<1>(v8_l124);
             m[(2, 4)] = Self::__lane::<2>(v8_l86);
             m[(2, 5)] = Self::__lane::<3>(v8_l41);
@@ -5442,7 +5442,7 @@ impl Panda {
             m[(3, 0)] = -Self::__lane::<2>(v8_l132);
             m[(3, 1)] = Self::__lane::<2>(v8_l127) + Self::__lane::<3>(v8_l130);
             m[(3, 2)] = Self::__lane::<2>(v8_l124) + Self::__lane::<3>(v8_l125);
-            m[(3, 3)] = v8_2374;
+            m[(3, 3)] = v8_3245;
             m[(3, 4)] = Self::__lane::<2>(v8_l78);
             m[(3, 5)] = Self::__lane::<3>(v8_l33);
             m[(3, 6)] = Self::__lane::<0>(v8_l33);
@@ -5450,7 +5450,7 @@ impl Panda {
             m[(4, 1)] = Self::__lane::<3>(v8_l89) + Self::__lane::<0>(v8_l130);
             m[(4, 2)] = Self::__lane::<3>(v8_l86) + Self::__lane::<0>(v8_l125);
             m[(4, 3)] = Self::__lane::<3>(v8_l78) + Self::__lane::<0>(v8_l109);
-            m[(4, 4)] = v8_2420;
+            m[(4, 4)] = v8_3291;
             m[(4, 5)] = Self::__lane::<3>(v8_l20);
             m[(4, 6)] = Self::__lane::<0>(v8_l20);
             m[(5, 0)] = -Self::__lane::<0>(v8_l94);
@@ -5458,7 +5458,7 @@ impl Panda {
             m[(5, 2)] = Self::__lane::<0>(v8_l86) + Self::__lane::<1>(v8_l87);
             m[(5, 3)] = Self::__lane::<0>(v8_l78) + Self::__lane::<1>(v8_l79);
             m[(5, 4)] = Self::__lane::<0>(v8_l60) + Self::__lane::<1>(v8_l64);
-            m[(5, 5)] = v8_2522;
+            m[(5, 5)] = v8_3393;
             m[(5, 6)] = Self::__lane::<0>(v8_l11);
             m[(6, 0)] = -Self::__lane::<1>(v8_l49);
             m[(6, 1)] = Self::__lane::<1>(v8_l44) + Self::__lane::<2>(v8_l47);
@@ -5466,11 +5466,11 @@ impl Panda {
             m[(6, 3)] = Self::__lane::<1>(v8_l33) + Self::__lane::<2>(v8_l34);
             m[(6, 4)] = Self::__lane::<1>(v8_l20) + Self::__lane::<2>(v8_l27);
             m[(6, 5)] = Self::__lane::<1>(v8_l11) + Self::__lane::<2>(v8_l12);
-            m[(6, 6)] = v8_2575;
+            m[(6, 6)] = v8_3446;
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 7 × 14, ∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies.
+    /// (∂τ/∂q, ∂τ/∂q̇), each 7 × 7, ∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies.
     ///
     /// Operations: 2617 multiplications, 1673 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
@@ -5479,7 +5479,7 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
-    ) -> ::nalgebra::SMatrix<f64, 7, 14> {
+    ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
         let (v9_s0, v9_c0) = Self::__sin_cos(q[6]);
         let (v9_s5, v9_c5) = Self::__sin_cos(q[4]);
         let (v9_s8, v9_c8) = Self::__sin_cos(q[5]);
@@ -5501,1616 +5501,1616 @@ impl Panda {
         );
         let v9_396 = v9_c0 * v9_s0;
         let v9_420 = v9_c0 * v9_c0;
-        let v9_1856 = v9_31 + 0.164967552695;
-        let v9_1857 = v9_1856 * v9_s8;
-        let v9_1858 = Self::__fma((-0.068832705569), v9_c8, v9_1857);
-        let v9_1862 = qd[5] * v9_1856 * v9_s8;
-        let v9_1863 = qd[6] * v9_s0;
-        let v9_1864 = v9_c0 * qd[6];
-        let v9_1865 = Self::__fma(0.001563719772, v9_1864, (-0.003867742437) * v9_1863);
-        let v9_1866 = Self::__fma(0.0344163527845, qd[5], v9_1865);
-        let v9_1868 = Self::__fma(v9_c8, v9_1866, (-0.5) * v9_1862);
-        let v9_1874 = Self::__fma(0.003867742437, v9_1864, 0.001563719772 * v9_1863);
-        let v9_1876 = Self::__fma(v9_c8, v9_1856, 0.068832705569 * v9_s8);
-        let v9_1877 = v9_1876 + (-0.014653732538);
-        let v9_1878 = v9_1877 * qd[4];
-        let v9_1879 = Self::__fma(0.5, v9_1878, -v9_1874);
-        let v9_1885 = v9_c8 * qd[5] * v9_1856;
-        let v9_1886 = Self::__fma(v9_1866, v9_s8, 0.5 * v9_1885);
-        let v9_1895 = v9_420 * qd[6];
-        let v9_1896 = v9_396 * qd[6];
-        let v9_1897 = Self::__fma(
+        let v9_652 = v9_s91 * qd[1];
+        let v9_657 = v9_c91 * qd[1];
+        let v9_977 = -(9.81 * v9_c161);
+        let v9_988 = -(9.81 * v9_s161);
+        let v9_989 = v9_988 * v9_c91;
+        let v9_1084 = -(v9_988 * v9_s91);
+        let v9_2729 = v9_31 + 0.164967552695;
+        let v9_2730 = v9_2729 * v9_s8;
+        let v9_2731 = Self::__fma((-0.068832705569), v9_c8, v9_2730);
+        let v9_2735 = qd[5] * v9_2729 * v9_s8;
+        let v9_2736 = qd[6] * v9_s0;
+        let v9_2737 = v9_c0 * qd[6];
+        let v9_2738 = Self::__fma(0.001563719772, v9_2737, (-0.003867742437) * v9_2736);
+        let v9_2739 = Self::__fma(0.0344163527845, qd[5], v9_2738);
+        let v9_2741 = Self::__fma(v9_c8, v9_2739, (-0.5) * v9_2735);
+        let v9_2747 = Self::__fma(0.003867742437, v9_2737, 0.001563719772 * v9_2736);
+        let v9_2749 = Self::__fma(v9_c8, v9_2729, 0.068832705569 * v9_s8);
+        let v9_2750 = v9_2749 + (-0.014653732538);
+        let v9_2751 = v9_2750 * qd[4];
+        let v9_2752 = Self::__fma(0.5, v9_2751, -v9_2747);
+        let v9_2758 = v9_c8 * qd[5] * v9_2729;
+        let v9_2759 = Self::__fma(v9_2739, v9_s8, 0.5 * v9_2758);
+        let v9_2768 = v9_420 * qd[6];
+        let v9_2769 = v9_396 * qd[6];
+        let v9_2770 = Self::__fma(
             (-0.00242094377852123),
-            v9_1896,
-            0.000790217436631504 * v9_1895,
+            v9_2769,
+            0.000790217436631504 * v9_2768,
         );
-        let v9_1898 = Self::__fma(0.000395108718315752, qd[6], -v9_1897);
-        let v9_1899 = Self::__fma(0.176, v9_1865, v9_1898);
-        let v9_1900 = Self::__fma(0.768, v9_1886, v9_1899);
-        let v9_1901 = Self::__fma(2.0, v9_420, (-1.0));
-        let v9_1902 = Self::__fma(
+        let v9_2771 = Self::__fma(0.000395108718315752, qd[6], -v9_2770);
+        let v9_2772 = Self::__fma(0.176, v9_2738, v9_2771);
+        let v9_2773 = Self::__fma(0.768, v9_2759, v9_2772);
+        let v9_2774 = Self::__fma(2.0, v9_420, (-1.0));
+        let v9_2775 = Self::__fma(
             (-0.000395108718315752),
-            v9_1901,
+            v9_2774,
             0.00242094377852123 * v9_396,
         );
-        let v9_1903 = Self::__fma((-0.088), v9_20, v9_1902 + (-0.000103758917218685));
-        let v9_1905 = -v9_318 + 0.000093569097314605;
-        let v9_1907 = Self::__fma(-(v9_s8), v9_1905, v9_c8 * v9_1903);
-        let v9_1908 = -v9_1907 + (-0.00151524447332703);
-        let v9_1909 = v9_1908 * qd[4];
-        let v9_1910 = Self::__fma(
+        let v9_2776 = Self::__fma((-0.088), v9_20, v9_2775 + (-0.000103758917218685));
+        let v9_2778 = -v9_318 + 0.000093569097314605;
+        let v9_2780 = Self::__fma(-(v9_s8), v9_2778, v9_c8 * v9_2776);
+        let v9_2781 = -v9_2780 + (-0.00151524447332703);
+        let v9_2782 = v9_2781 * qd[4];
+        let v9_2783 = Self::__fma(
             0.00242094377852123,
             v9_420,
             0.000790217436631504 * v9_396,
         );
-        let v9_1915 = v9_1901 * qd[6];
-        let v9_1916 = Self::__fma(
+        let v9_2788 = v9_2774 * qd[6];
+        let v9_2789 = Self::__fma(
             0.000790217436631504,
-            v9_1896,
-            0.001210471889260615 * v9_1915,
+            v9_2769,
+            0.001210471889260615 * v9_2788,
         );
-        let v9_1917 = Self::__fma((-0.088), v9_1874, v9_1916);
-        let v9_1918 = qd[5] * v9_1905;
-        let v9_1919 = Self::__fma((-0.5), v9_1918, v9_1917);
-        let v9_1921 = qd[5] * v9_1903;
-        let v9_1922 = Self::__fma(
+        let v9_2790 = Self::__fma((-0.088), v9_2747, v9_2789);
+        let v9_2791 = qd[5] * v9_2778;
+        let v9_2792 = Self::__fma((-0.5), v9_2791, v9_2790);
+        let v9_2794 = qd[5] * v9_2776;
+        let v9_2795 = Self::__fma(
             (-0.000836241330891889),
-            v9_1864,
-            0.000274179553204116 * v9_1863,
+            v9_2737,
+            0.000274179553204116 * v9_2736,
         );
-        let v9_1923 = Self::__fma(0.5, v9_1921, -v9_1922);
-        let v9_1925 = Self::__fma(-(v9_1923), v9_s8, v9_c8 * v9_1919);
-        let v9_1927 = v9_c8 * v9_c8;
-        let v9_1932 = v9_c8 * v9_s8;
-        let v9_1933 = -v9_308 + 0.005511034382675315;
-        let v9_1934 = v9_1932 * v9_1933;
-        let v9_1940 = v9_c5 * v9_s5;
-        let v9_1942 = v9_c5 * v9_c5;
-        let v9_1943 = qd[5] * v9_1933;
-        let v9_1946 = Self::__fma(
+        let v9_2796 = Self::__fma(0.5, v9_2794, -v9_2795);
+        let v9_2798 = Self::__fma(-(v9_2796), v9_s8, v9_c8 * v9_2792);
+        let v9_2800 = v9_c8 * v9_c8;
+        let v9_2805 = v9_c8 * v9_s8;
+        let v9_2806 = -v9_308 + 0.005511034382675315;
+        let v9_2807 = v9_2805 * v9_2806;
+        let v9_2813 = v9_c5 * v9_s5;
+        let v9_2815 = v9_c5 * v9_c5;
+        let v9_2816 = qd[5] * v9_2806;
+        let v9_2819 = Self::__fma(
             0.000274179553204116,
-            v9_1864,
-            0.000836241330891889 * v9_1863,
+            v9_2737,
+            0.000836241330891889 * v9_2736,
         );
-        let v9_1949 = Self::__fma((-0.000395108718315752), qd[6], v9_1897);
-        let v9_1950 = Self::__fma(
+        let v9_2822 = Self::__fma((-0.000395108718315752), qd[6], v9_2770);
+        let v9_2823 = Self::__fma(
             (-0.176),
-            v9_1865,
-            Self::__fma((-2.0), v9_1943, v9_1949),
+            v9_2738,
+            Self::__fma((-2.0), v9_2816, v9_2822),
         );
-        let v9_1961 = Self::__fma(v9_c8, v9_1905, v9_1903 * v9_s8);
-        let v9_1965 = Self::__fma(2.0, v9_1927, (-1.0));
-        let v9_1973 = v9_c17 * v9_c17;
-        let v9_1978 = v9_c17 * v9_s17;
-        let v9_1979 = v9_1908 * v9_1940;
-        let v9_1999 = Self::__fma(v9_c8, v9_1923, v9_1919 * v9_s8);
-        let v9_2000 = Self::__fma(0.384, v9_1874, -v9_1999);
-        let v9_2012 = v9_s5 * v9_1877;
-        let v9_2015 = Self::__fma(2.0, v9_1942, (-1.0));
-        let v9_2035 = v9_c91 * v9_c91;
-        let v9_2076 = v9_s91 * v9_c91;
-        let v9_2080 = Self::__fma(2.0, v9_1973, (-1.0));
-        let v9_2127 = -(0.5 * v9_s161 * qd[0]);
-        let v9_2132 = Self::__fma(2.0, v9_2035, (-1.0));
-        let v9_2139 = -(0.5 * v9_c161 * qd[0]);
-        let v9_2142 = v9_s91 * qd[1];
-        let v9_2143 = Self::__fma(v9_2127, v9_c91, 0.5 * v9_2142);
-        let v9_2144 = v9_c91 * qd[1];
-        let v9_2146 = Self::__fma(-(v9_2127), v9_s91, 0.5 * v9_2144);
-        let v9_2147 = Self::__fma(0.5, qd[2], -v9_2139);
-        let v9_2148 = Self::__fma(0.5, qd[3], -v9_2146);
-        let v9_2149 = v9_2146 * v9_s17;
-        let v9_2150 = v9_2146 * v9_c17;
-        let v9_2151 = Self::__fma((-0.0825), v9_2150, (-0.316) * v9_2149);
-        let v9_2154 = Self::__fma(v9_2147, v9_c17, -(v9_2143) * v9_s17);
-        let v9_2155 = Self::__fma(0.5, qd[4], v9_2154);
-        let v9_2160 = Self::__fma(v9_2143, v9_c17, v9_2147 * v9_s17);
-        let v9_2162 = Self::__fma(v9_c5, v9_2160, -(v9_2148) * v9_s5);
-        let v9_2164 = Self::__fma(-(v9_2162), v9_s8, v9_c8 * v9_2155);
-        let v9_2167 = Self::__fma(-(v9_s5), v9_2160, -(v9_2148) * v9_c5);
-        let v9_2168 = Self::__fma(0.5, qd[5], -v9_2167);
-        let v9_2172 = Self::__fma(v9_c8, v9_2162, v9_2155 * v9_s8);
-        let v9_2174 = Self::__fma(-(v9_2172), v9_s0, v9_2168 * v9_c0);
-        let v9_2175 = Self::__fma(0.316, v9_2150, (-0.0825) * v9_2149);
-        let v9_2177 = Self::__fma(0.0825, v9_2147, (-0.316) * v9_2143);
-        let v9_2178 = -(v9_2177);
-        let v9_2179 = Self::__fma(0.0825, v9_2154, v9_2178);
-        let v9_2180 = -(v9_2179);
-        let v9_2182 = Self::__fma(v9_c5, v9_2180, -(v9_s5) * v9_2175);
-        let v9_2183 = Self::__fma((-0.384), v9_2162, v9_2182);
-        let v9_2184 = -(v9_2183);
-        let v9_2185 = Self::__fma((-0.088), v9_2164, v9_2184);
-        let v9_2187 = Self::__fma((-0.0825), v9_2148, v9_2151);
-        let v9_2191 = Self::__fma(v9_s5, v9_2180, v9_c5 * v9_2175);
-        let v9_2192 = Self::__fma(0.384, v9_2167, v9_2191);
-        let v9_2194 = Self::__fma(v9_c8, v9_2192, v9_2187 * v9_s8);
-        let v9_2196 = Self::__fma(v9_2194, v9_c0, v9_2185 * v9_s0);
-        let v9_2197 = Self::__fma(0.5, qd[6], -v9_2164);
-        let v9_2202 = Self::__fma(v9_2168, v9_s0, v9_c0 * v9_2172);
-        let v9_2205 = Self::__fma(v9_c0, v9_2185, -(v9_2194) * v9_s0);
-        let v9_2213 = Self::__fma(-(v9_2192), v9_s8, v9_c8 * v9_2187);
-        let v9_2214 = Self::__fma(0.088, v9_2168, v9_2213);
-        let v9_2215 = -(v9_2214);
-        let v9_2253 = Self::__fma(
+        let v9_2834 = Self::__fma(v9_c8, v9_2778, v9_2776 * v9_s8);
+        let v9_2838 = Self::__fma(2.0, v9_2800, (-1.0));
+        let v9_2846 = v9_c17 * v9_c17;
+        let v9_2851 = v9_c17 * v9_s17;
+        let v9_2852 = v9_2781 * v9_2813;
+        let v9_2872 = Self::__fma(v9_c8, v9_2796, v9_2792 * v9_s8);
+        let v9_2873 = Self::__fma(0.384, v9_2747, -v9_2872);
+        let v9_2885 = v9_s5 * v9_2750;
+        let v9_2888 = Self::__fma(2.0, v9_2815, (-1.0));
+        let v9_2908 = v9_c91 * v9_c91;
+        let v9_2949 = v9_s91 * v9_c91;
+        let v9_2953 = Self::__fma(2.0, v9_2846, (-1.0));
+        let v9_3000 = -(0.5 * v9_s161 * qd[0]);
+        let v9_3005 = Self::__fma(2.0, v9_2908, (-1.0));
+        let v9_3012 = -(0.5 * v9_c161 * qd[0]);
+        let v9_3015 = Self::__fma(v9_3000, v9_c91, 0.5 * v9_652);
+        let v9_3017 = Self::__fma(-(v9_3000), v9_s91, 0.5 * v9_657);
+        let v9_3018 = Self::__fma(0.5, qd[2], -v9_3012);
+        let v9_3019 = Self::__fma(0.5, qd[3], -v9_3017);
+        let v9_3020 = v9_3017 * v9_s17;
+        let v9_3021 = v9_3017 * v9_c17;
+        let v9_3022 = Self::__fma((-0.0825), v9_3021, (-0.316) * v9_3020);
+        let v9_3025 = Self::__fma(v9_3018, v9_c17, -(v9_3015) * v9_s17);
+        let v9_3026 = Self::__fma(0.5, qd[4], v9_3025);
+        let v9_3031 = Self::__fma(v9_3015, v9_c17, v9_3018 * v9_s17);
+        let v9_3033 = Self::__fma(v9_c5, v9_3031, -(v9_3019) * v9_s5);
+        let v9_3035 = Self::__fma(-(v9_3033), v9_s8, v9_c8 * v9_3026);
+        let v9_3038 = Self::__fma(-(v9_s5), v9_3031, -(v9_3019) * v9_c5);
+        let v9_3039 = Self::__fma(0.5, qd[5], -v9_3038);
+        let v9_3043 = Self::__fma(v9_c8, v9_3033, v9_3026 * v9_s8);
+        let v9_3045 = Self::__fma(-(v9_3043), v9_s0, v9_3039 * v9_c0);
+        let v9_3046 = Self::__fma(0.316, v9_3021, (-0.0825) * v9_3020);
+        let v9_3048 = Self::__fma(0.0825, v9_3018, (-0.316) * v9_3015);
+        let v9_3049 = -(v9_3048);
+        let v9_3050 = Self::__fma(0.0825, v9_3025, v9_3049);
+        let v9_3051 = -(v9_3050);
+        let v9_3053 = Self::__fma(v9_c5, v9_3051, -(v9_s5) * v9_3046);
+        let v9_3054 = Self::__fma((-0.384), v9_3033, v9_3053);
+        let v9_3055 = -(v9_3054);
+        let v9_3056 = Self::__fma((-0.088), v9_3035, v9_3055);
+        let v9_3058 = Self::__fma((-0.0825), v9_3019, v9_3022);
+        let v9_3062 = Self::__fma(v9_s5, v9_3051, v9_c5 * v9_3046);
+        let v9_3063 = Self::__fma(0.384, v9_3038, v9_3062);
+        let v9_3065 = Self::__fma(v9_c8, v9_3063, v9_3058 * v9_s8);
+        let v9_3067 = Self::__fma(v9_3065, v9_c0, v9_3056 * v9_s0);
+        let v9_3068 = Self::__fma(0.5, qd[6], -v9_3035);
+        let v9_3073 = Self::__fma(v9_3039, v9_s0, v9_c0 * v9_3043);
+        let v9_3076 = Self::__fma(v9_c0, v9_3056, -(v9_3065) * v9_s0);
+        let v9_3084 = Self::__fma(-(v9_3063), v9_s8, v9_c8 * v9_3058);
+        let v9_3085 = Self::__fma(0.088, v9_3039, v9_3084);
+        let v9_3086 = -(v9_3085);
+        let v9_3124 = Self::__fma(
             0.007735484874,
-            v9_2205,
+            v9_3076,
             Self::__fma(
                 0.004909651967360946,
-                v9_2197,
+                v9_3068,
                 Self::__fma(
                     0.003127439544,
-                    v9_2196,
+                    v9_3067,
                     Self::__fma(
                         (-0.000548359106408232),
-                        v9_2174,
-                        (-0.001672482661783778) * v9_2202,
+                        v9_3045,
+                        (-0.001672482661783778) * v9_3073,
                     ),
                 ),
             ),
         );
-        let v9_2408 = Self::__fma(-(v9_2155), v9_1877, v9_1874);
-        let v9_2417 = v9_2191 * v9_1877;
-        let v9_2424 = v9_2167 * v9_1908;
-        let v9_2439 = v9_1908 * v9_2162;
-        let v9_2449 = v9_1877 * v9_2162;
-        let v9_2474 = v9_2164 * v9_1933;
-        let v9_2488 = v9_1933 * v9_2172;
-        let v9_2494 = -(v9_2168 * v9_1856);
-        let v9_2499 = Self::__fma(0.068832705569, v9_2168, v9_1865);
-        let v9_2506 = v9_2172 * v9_1856;
-        let v9_2507 = Self::__fma((-0.068832705569), v9_2164, v9_2506);
-        let v9_2508 = v9_2507 * v9_c5;
-        let v9_2517 = v9_2172 * v9_1905;
-        let v9_2518 = v9_2194 * v9_1856;
-        let v9_2519 = v9_2164 * v9_1903;
-        let v9_2520 = Self::__fma(0.068832705569, v9_2213, -v9_2517 - v9_2518 + v9_2519);
-        let v9_2521 = Self::__fma(
+        let v9_3279 = Self::__fma(-(v9_3026), v9_2750, v9_2747);
+        let v9_3288 = v9_3062 * v9_2750;
+        let v9_3295 = v9_3038 * v9_2781;
+        let v9_3310 = v9_2781 * v9_3033;
+        let v9_3320 = v9_2750 * v9_3033;
+        let v9_3345 = v9_3035 * v9_2806;
+        let v9_3359 = v9_2806 * v9_3043;
+        let v9_3365 = -(v9_3039 * v9_2729);
+        let v9_3370 = Self::__fma(0.068832705569, v9_3039, v9_2738);
+        let v9_3377 = v9_3043 * v9_2729;
+        let v9_3378 = Self::__fma((-0.068832705569), v9_3035, v9_3377);
+        let v9_3379 = v9_3378 * v9_c5;
+        let v9_3388 = v9_3043 * v9_2778;
+        let v9_3389 = v9_3065 * v9_2729;
+        let v9_3390 = v9_3035 * v9_2776;
+        let v9_3391 = Self::__fma(0.068832705569, v9_3084, -v9_3388 - v9_3389 + v9_3390);
+        let v9_3392 = Self::__fma(
             (-0.068832705569),
-            v9_2213,
-            v9_2517 + v9_2518 + v9_1899 - v9_2519,
+            v9_3084,
+            v9_3388 + v9_3389 + v9_2772 - v9_3390,
         );
-        let v9_2522 = v9_2520 + v9_2521;
-        let v9_2531 = v9_2507 * v9_s5;
-        let v9_2564 = Self::__fma((-0.003127439544), v9_2174, 0.007735484874 * v9_2202);
-        let v9_2565 = v9_s8 * v9_2564;
-        let v9_2573 = Self::__fma(
+        let v9_3393 = v9_3391 + v9_3392;
+        let v9_3402 = v9_3378 * v9_s5;
+        let v9_3435 = Self::__fma((-0.003127439544), v9_3045, 0.007735484874 * v9_3073);
+        let v9_3436 = v9_s8 * v9_3435;
+        let v9_3444 = Self::__fma(
             0.003127439544,
-            v9_2205,
+            v9_3076,
             Self::__fma(
                 (-0.007735484874),
-                v9_2196,
+                v9_3067,
                 Self::__fma(
                     (-0.001672482661783778),
-                    v9_2174,
-                    0.000548359106408232 * v9_2202,
+                    v9_3045,
+                    0.000548359106408232 * v9_3073,
                 ),
             ),
         );
-        let v9_2574 = Self::__fma(
+        let v9_3445 = Self::__fma(
             (-0.003127439544),
-            v9_2205,
+            v9_3076,
             Self::__fma(
                 0.007735484874,
-                v9_2196,
+                v9_3067,
                 Self::__fma(
                     0.001672482661783778,
-                    v9_2174,
-                    (-0.000548359106408232) * v9_2202,
+                    v9_3045,
+                    (-0.000548359106408232) * v9_3073,
                 ),
             ),
         );
-        let v9_2575 = v9_2573 + v9_2574;
-        let v9_2579 = Self::__fma(
+        let v9_3446 = v9_3444 + v9_3445;
+        let v9_3450 = Self::__fma(
             0.003127439544,
-            v9_2215,
+            v9_3086,
             Self::__fma(
                 (-0.001672482661783778),
-                v9_2197,
-                (-0.004909651967360946) * v9_2202,
+                v9_3068,
+                (-0.004909651967360946) * v9_3073,
             ),
         );
-        let v9_2582 = Self::__fma(
+        let v9_3453 = Self::__fma(
             (-0.007735484874),
-            v9_2215,
-            Self::__fma(0.000548359106408232, v9_2197, 0.004909651967360946 * v9_2174),
+            v9_3086,
+            Self::__fma(0.000548359106408232, v9_3068, 0.004909651967360946 * v9_3045),
         );
-        let v9_2608 = v9_c8 * v9_2564;
-        let v9_2784 = -v9_2520 + v9_2521;
-        let v9_2816 = Self::__fma(0.068832705569, v9_c8, -v9_1857);
-        let v9_2817 = v9_s5 * v9_2816;
-        let v9_2818 = Self::__fma((-0.0825), v9_2817, v9_1961);
-        let v9_2833 = v9_c5 * v9_2816;
-        let v9_2835 = Self::__fma(v9_2833, v9_c17, -(v9_1876) * v9_s17);
-        let v9_2838 = Self::__fma(v9_2833, v9_s17, v9_c17 * v9_1876);
-        let v9_2853 = v9_2818 * v9_2160;
-        let v9_2854 = v9_2833 * v9_2151;
-        let v9_2855 = v9_2175 * v9_1876;
-        let v9_2858 = v9_2816 * v9_2182;
-        let v9_2860 = v9_1907 * v9_2167;
-        let v9_2878 = -v9_2573 + v9_2574;
-        let v9_2928 = v9_c8 * v9_310;
-        let v9_2930 = Self::__fma(v9_2928, v9_s5, -(v9_31) * v9_c5);
-        let v9_2932 = Self::__fma((-0.088), v9_31, (-0.004909651967360946));
-        let v9_2934 = Self::__fma(-(v9_2932), v9_s8, v9_c8 * v9_308);
-        let v9_2935 = Self::__fma(0.384, v9_31, v9_2934);
-        let v9_2937 = Self::__fma(0.384, v9_2928, -v9_318);
-        let v9_2939 = Self::__fma(-(v9_2937), v9_s5, v9_c5 * v9_2935);
-        let v9_2943 = Self::__fma(v9_c8, v9_2932, v9_308 * v9_s8);
-        let v9_2944 = Self::__fma((-0.0825), v9_2930, v9_2943);
-        let v9_2946 = Self::__fma(-(v9_2944), v9_s17, v9_c17 * v9_2939);
-        let v9_2947 = Self::__fma((-0.316), v9_2930, v9_2946);
-        let v9_2951 = Self::__fma(v9_31, v9_s5, v9_c5 * v9_2928);
-        let v9_2953 = v9_310 * v9_s8;
-        let v9_2955 = Self::__fma(v9_2953, v9_c17, v9_2951 * v9_s17);
-        let v9_2958 = Self::__fma(v9_2951, v9_c17, -(v9_2953) * v9_s17);
-        let v9_2961 = Self::__fma(v9_2937, v9_c5, v9_s5 * v9_2935);
-        let v9_2962 = Self::__fma((-0.0825), v9_2953, -v9_2961);
-        let v9_2963 = Self::__fma(
+        let v9_3479 = v9_c8 * v9_3435;
+        let v9_3655 = -v9_3391 + v9_3392;
+        let v9_3687 = Self::__fma(0.068832705569, v9_c8, -v9_2730);
+        let v9_3688 = v9_s5 * v9_3687;
+        let v9_3689 = Self::__fma((-0.0825), v9_3688, v9_2834);
+        let v9_3704 = v9_c5 * v9_3687;
+        let v9_3706 = Self::__fma(v9_3704, v9_c17, -(v9_2749) * v9_s17);
+        let v9_3709 = Self::__fma(v9_3704, v9_s17, v9_c17 * v9_2749);
+        let v9_3724 = v9_3689 * v9_3031;
+        let v9_3725 = v9_3704 * v9_3022;
+        let v9_3726 = v9_3046 * v9_2749;
+        let v9_3729 = v9_3687 * v9_3053;
+        let v9_3731 = v9_2780 * v9_3038;
+        let v9_3749 = -v9_3444 + v9_3445;
+        let v9_3799 = v9_c8 * v9_310;
+        let v9_3801 = Self::__fma(v9_3799, v9_s5, -(v9_31) * v9_c5);
+        let v9_3803 = Self::__fma((-0.088), v9_31, (-0.004909651967360946));
+        let v9_3805 = Self::__fma(-(v9_3803), v9_s8, v9_c8 * v9_308);
+        let v9_3806 = Self::__fma(0.384, v9_31, v9_3805);
+        let v9_3808 = Self::__fma(0.384, v9_3799, -v9_318);
+        let v9_3810 = Self::__fma(-(v9_3808), v9_s5, v9_c5 * v9_3806);
+        let v9_3814 = Self::__fma(v9_c8, v9_3803, v9_308 * v9_s8);
+        let v9_3815 = Self::__fma((-0.0825), v9_3801, v9_3814);
+        let v9_3817 = Self::__fma(-(v9_3815), v9_s17, v9_c17 * v9_3810);
+        let v9_3818 = Self::__fma((-0.316), v9_3801, v9_3817);
+        let v9_3822 = Self::__fma(v9_31, v9_s5, v9_c5 * v9_3799);
+        let v9_3824 = v9_310 * v9_s8;
+        let v9_3826 = Self::__fma(v9_3824, v9_c17, v9_3822 * v9_s17);
+        let v9_3829 = Self::__fma(v9_3822, v9_c17, -(v9_3824) * v9_s17);
+        let v9_3832 = Self::__fma(v9_3808, v9_c5, v9_s5 * v9_3806);
+        let v9_3833 = Self::__fma((-0.0825), v9_3824, -v9_3832);
+        let v9_3834 = Self::__fma(
             0.316,
-            v9_2958,
-            Self::__fma((-0.0825), v9_2955, -v9_2962),
+            v9_3829,
+            Self::__fma((-0.0825), v9_3826, -v9_3833),
         );
-        let v9_2965 = Self::__fma(-(v9_2963), v9_s91, v9_2947 * v9_c91);
-        let v9_2972 = v9_2947 * v9_2146;
-        let v9_2973 = v9_2963 * v9_2143;
-        let v9_2975 = v9_2953 * v9_2175;
-        let v9_2976 = v9_2944 * v9_2160;
-        let v9_2977 = v9_2154 * v9_2939;
-        let v9_2978 = v9_2151 * v9_2951;
-        let v9_2980 = v9_2928 * v9_2182;
-        let v9_2981 = v9_2937 * v9_2162;
-        let v9_2982 = v9_2167 * v9_2935;
-        let v9_2983 = v9_31 * v9_2191;
-        let v9_2985 = v9_2172 * v9_2932;
-        let v9_2986 = v9_2213 * v9_310;
-        let v9_2987 = v9_2164 * v9_308;
-        let v9_2998 = Self::__fma((-0.006254879088), v9_2174, 0.015470969748 * v9_2202);
-        let v9_3007 = Self::__fma(2.0, v9_2506, (-0.137665411138) * v9_2164);
-        let v9_3186 = -(9.81 * v9_s161);
-        let v9_3187 = v9_3186 * v9_c91;
-        let v9_3189 = -(9.81 * v9_c161);
-        let v9_3193 = -(v9_3186 * v9_s91);
-        let v9_3669 = -(qdd[0] * v9_s161);
-        let v9_3673 = -(v9_c161 * qdd[0]);
-        let v9_7327 = 2.0 * v9_2522;
-        let v9_7335 = 2.0 * v9_2575;
-        let v9_7342 = v9_2139 * qd[1];
-        let v9_7343 = Self::__fma(2.0, v9_7342, v9_3669);
-        let v9_7346 = Self::__fma(v9_2127 * v9_s161, qd[0], v9_2139 * v9_c161 * qd[0]);
-        let v9_7347 = 2.0 * v9_7346;
-        let v9_7364 = v9_2127 * qd[1];
-        let v9_7365 = Self::__fma((-2.0), v9_7364, v9_3673);
-        let v9_7366 = qdd[2] - v9_7365;
-        let v9_7368 = Self::__fma(qdd[1], v9_c91, -(v9_7343) * v9_s91);
-        let v9_7369 = v9_2143 * qd[2];
-        let v9_7370 = Self::__fma((-2.0), v9_7369, v9_7368);
-        let v9_7371 = v9_2146 * qd[2];
-        let v9_7373 = Self::__fma(v9_7343, v9_c91, qdd[1] * v9_s91);
-        let v9_7374 = Self::__fma(2.0, v9_7371, v9_7373);
-        let v9_7377 = Self::__fma(v9_7366, v9_c17, -(v9_7374) * v9_s17);
-        let v9_7378 = qd[3] * v9_2160;
-        let v9_7379 = Self::__fma((-2.0), v9_7378, v9_7377);
-        let v9_7380 = v9_7379 + qdd[4];
-        let v9_7381 = qd[3] * v9_2151;
-        let v9_7382 = Self::__fma((-0.0825), v9_7370, -v9_3189);
-        let v9_7384 = Self::__fma(0.316, v9_7370, v9_3187);
-        let v9_7386 = Self::__fma(v9_7384, v9_c17, v9_7382 * v9_s17);
-        let v9_7387 = Self::__fma(2.0, v9_7381, v9_7386);
-        let v9_7389 = Self::__fma(
+        let v9_3836 = Self::__fma(-(v9_3834), v9_s91, v9_3818 * v9_c91);
+        let v9_3843 = v9_3818 * v9_3017;
+        let v9_3844 = v9_3834 * v9_3015;
+        let v9_3846 = v9_3824 * v9_3046;
+        let v9_3847 = v9_3815 * v9_3031;
+        let v9_3848 = v9_3025 * v9_3810;
+        let v9_3849 = v9_3022 * v9_3822;
+        let v9_3851 = v9_3799 * v9_3053;
+        let v9_3852 = v9_3808 * v9_3033;
+        let v9_3853 = v9_3038 * v9_3806;
+        let v9_3854 = v9_31 * v9_3062;
+        let v9_3856 = v9_3043 * v9_3803;
+        let v9_3857 = v9_3084 * v9_310;
+        let v9_3858 = v9_3035 * v9_308;
+        let v9_3869 = Self::__fma((-0.006254879088), v9_3045, 0.015470969748 * v9_3073);
+        let v9_3878 = Self::__fma(2.0, v9_3377, (-0.137665411138) * v9_3035);
+        let v9_4363 = -(qdd[0] * v9_s161);
+        let v9_4366 = -(v9_c161 * qdd[0]);
+        let v9_7770 = 2.0 * v9_3393;
+        let v9_7778 = 2.0 * v9_3446;
+        let v9_7785 = v9_3012 * qd[1];
+        let v9_7786 = Self::__fma(2.0, v9_7785, v9_4363);
+        let v9_7789 = Self::__fma(v9_3000 * v9_s161, qd[0], v9_3012 * v9_c161 * qd[0]);
+        let v9_7790 = 2.0 * v9_7789;
+        let v9_7807 = v9_3000 * qd[1];
+        let v9_7808 = Self::__fma((-2.0), v9_7807, v9_4366);
+        let v9_7809 = qdd[2] - v9_7808;
+        let v9_7811 = Self::__fma(qdd[1], v9_c91, -(v9_7786) * v9_s91);
+        let v9_7812 = v9_3015 * qd[2];
+        let v9_7813 = Self::__fma((-2.0), v9_7812, v9_7811);
+        let v9_7814 = v9_3017 * qd[2];
+        let v9_7816 = Self::__fma(v9_7786, v9_c91, qdd[1] * v9_s91);
+        let v9_7817 = Self::__fma(2.0, v9_7814, v9_7816);
+        let v9_7820 = Self::__fma(v9_7809, v9_c17, -(v9_7817) * v9_s17);
+        let v9_7821 = qd[3] * v9_3031;
+        let v9_7822 = Self::__fma((-2.0), v9_7821, v9_7820);
+        let v9_7823 = v9_7822 + qdd[4];
+        let v9_7824 = qd[3] * v9_3022;
+        let v9_7825 = Self::__fma((-0.0825), v9_7813, -v9_977);
+        let v9_7827 = Self::__fma(0.316, v9_7813, v9_989);
+        let v9_7829 = Self::__fma(v9_7827, v9_c17, v9_7825 * v9_s17);
+        let v9_7830 = Self::__fma(2.0, v9_7824, v9_7829);
+        let v9_7832 = Self::__fma(
             (-0.316),
-            v9_7374,
-            Self::__fma(0.0825, v9_7366, v9_3193),
+            v9_7817,
+            Self::__fma(0.0825, v9_7809, v9_1084),
         );
-        let v9_7390 = -(v9_7389);
-        let v9_7391 = Self::__fma(0.0825, v9_7379, v9_7390);
-        let v9_7392 = -(v9_7391);
-        let v9_7394 = Self::__fma(v9_7392, v9_s5, v9_7387 * v9_c5);
-        let v9_7395 = qd[4] * v9_2182;
-        let v9_7396 = Self::__fma(2.0, v9_7395, v9_7394);
-        let v9_7402 = v9_2162 * qd[4];
-        let v9_7403 = -v9_7370 + qdd[3];
-        let v9_7405 = qd[3] * v9_2154;
-        let v9_7408 = Self::__fma(v9_7366, v9_s17, v9_c17 * v9_7374);
-        let v9_7409 = Self::__fma(2.0, v9_7405, v9_7408);
-        let v9_7411 = Self::__fma(-(v9_s5), v9_7409, -(v9_c5) * v9_7403);
-        let v9_7412 = Self::__fma((-2.0), v9_7402, v9_7411);
-        let v9_7413 = qdd[5] - v9_7412;
-        let v9_7414 = qd[5] * v9_2172;
-        let v9_7418 = Self::__fma(-(v9_s5), v9_7403, v9_c5 * v9_7409);
-        let v9_7419 = v9_2167 * qd[4];
-        let v9_7420 = Self::__fma(2.0, v9_7419, v9_7418);
-        let v9_7422 = Self::__fma(-(v9_7420), v9_s8, v9_c8 * v9_7380);
-        let v9_7423 = Self::__fma((-2.0), v9_7414, v9_7422);
-        let v9_7429 = qd[3] * v9_2175;
-        let v9_7432 = Self::__fma(-(v9_7384), v9_s17, v9_7382 * v9_c17);
-        let v9_7433 = Self::__fma((-2.0), v9_7429, v9_7432);
-        let v9_7434 = Self::__fma((-0.0825), v9_7403, v9_7433);
-        let v9_7436 = Self::__fma(0.384, v9_7412, v9_7396);
-        let v9_7438 = Self::__fma(v9_c8, v9_7436, v9_7434 * v9_s8);
-        let v9_7439 = v9_2213 * qd[5];
-        let v9_7440 = Self::__fma(2.0, v9_7439, v9_7438);
-        let v9_7441 = -v9_7423 + qdd[6];
-        let v9_7442 = qd[6] * v9_2205;
-        let v9_7443 = v9_2191 * qd[4];
-        let v9_7446 = Self::__fma(-(v9_7387), v9_s5, v9_7392 * v9_c5);
-        let v9_7447 = Self::__fma((-2.0), v9_7443, v9_7446);
-        let v9_7448 = Self::__fma((-0.384), v9_7420, v9_7447);
-        let v9_7449 = -(v9_7448);
-        let v9_7450 = Self::__fma((-0.088), v9_7423, v9_7449);
-        let v9_7453 = Self::__fma(v9_7440, v9_c0, v9_7450 * v9_s0);
-        let v9_7454 = Self::__fma(2.0, v9_7442, v9_7453);
-        let v9_7458 = Self::__fma(v9_c8, v9_7420, v9_7380 * v9_s8);
-        let v9_7459 = v9_2164 * qd[5];
-        let v9_7460 = Self::__fma(2.0, v9_7459, v9_7458);
-        let v9_7462 = Self::__fma(-(v9_7460), v9_s0, v9_7413 * v9_c0);
-        let v9_7463 = v9_2202 * qd[6];
-        let v9_7464 = Self::__fma((-2.0), v9_7463, v9_7462);
-        let v9_7475 = Self::__fma(v9_7413, v9_s0, v9_c0 * v9_7460);
-        let v9_7476 = v9_2174 * qd[6];
-        let v9_7477 = Self::__fma(2.0, v9_7476, v9_7475);
-        let v9_7480 = Self::__fma(v9_7450, v9_c0, -(v9_7440) * v9_s0);
-        let v9_7481 = v9_2196 * qd[6];
-        let v9_7482 = Self::__fma((-2.0), v9_7481, v9_7480);
-        let v9_7490 = Self::__fma(-(v9_7436), v9_s8, v9_c8 * v9_7434);
-        let v9_7491 = qd[5] * v9_2194;
-        let v9_7492 = Self::__fma((-2.0), v9_7491, v9_7490);
-        let v9_7497 = Self::__fma(0.088, v9_7413, v9_7492);
-        let v9_7498 = -(v9_7497);
-        let v9_7630 = v9_2139 * v9_2139;
-        let v9_7631 = v9_2127 * v9_2127;
-        let v9_7632 = Self::__fma((-2.0), v9_7631, (-2.0) * v9_7630);
-        let v9_7713 = v9_2146 * v9_2146;
-        let v9_7714 = v9_2143 * v9_2143;
-        let v9_7715 = Self::__fma((-2.0), v9_7714, (-2.0) * v9_7713);
-        let v9_7716 = 2.0 * v9_7715;
-        let v9_7718 = v9_2139 * v9_2143;
-        let v9_7719 = Self::__fma((-4.0), v9_7718, v9_7368);
-        let v9_7723 = v9_2146 * v9_2146;
-        let v9_7724 = v9_2143 * v9_2143;
-        let v9_7725 = Self::__fma((-2.0), v9_7724, (-2.0) * v9_7723);
-        let v9_7729 = v9_2139 * v9_2146;
-        let v9_7730 = Self::__fma((-4.0), v9_7729, -v9_7373);
-        let v9_7770 = v9_2148 * v9_2151;
-        let v9_7771 = v9_2154 * v9_2178;
-        let v9_7772 = Self::__fma(2.0, v9_7771, 2.0 * v9_7770);
-        let v9_7773 = v9_2154 * v9_2154;
-        let v9_7774 = v9_2160 * v9_2160;
-        let v9_7775 = Self::__fma((-2.0), v9_7774, (-2.0) * v9_7773);
-        let v9_7785 = v9_2151 * v9_2146;
-        let v9_7786 = Self::__fma(2.0, v9_7771, (-2.0) * v9_7785);
-        let v9_7787 = Self::__fma(2.0, v9_7786, -v9_7386);
-        let v9_7788 = v9_2146 * v9_2160;
-        let v9_7789 = Self::__fma((-4.0), v9_7788, v9_7377);
-        let v9_7791 = v9_2160 * v9_2160;
-        let v9_7792 = v9_2154 * v9_2154;
-        let v9_7793 = Self::__fma((-2.0), v9_7792, (-2.0) * v9_7791);
-        let v9_7794 = 2.0 * v9_7793;
-        let v9_7798 = v9_2146 * v9_2175;
-        let v9_7799 = v9_2178 * v9_2160;
-        let v9_7800 = Self::__fma(2.0, v9_7799, (-2.0) * v9_7798);
-        let v9_7801 = Self::__fma(2.0, v9_7800, v9_7432);
-        let v9_7803 = v9_2154 * v9_2146;
-        let v9_7804 = Self::__fma((-4.0), v9_7803, -v9_7408);
-        let v9_7812 = v9_2148 * v9_2175;
-        let v9_7813 = Self::__fma(2.0, v9_7799, 2.0 * v9_7812);
-        let v9_7826 = v9_1886 * v9_2151;
-        let v9_7857 = v9_2175 * v9_2160;
-        let v9_7858 = v9_2154 * v9_2151;
-        let v9_7859 = Self::__fma((-4.0), v9_7858, (-4.0) * v9_7857);
-        let v9_7874 = v9_2151 * v9_2154;
-        let v9_7875 = v9_2154 * v9_2151;
-        let v9_7876 = v9_2175 * v9_2160;
-        let v9_7877 = v9_2175 * v9_2160;
-        let v9_7878 = Self::__fma(
+        let v9_7833 = -(v9_7832);
+        let v9_7834 = Self::__fma(0.0825, v9_7822, v9_7833);
+        let v9_7835 = -(v9_7834);
+        let v9_7837 = Self::__fma(v9_7835, v9_s5, v9_7830 * v9_c5);
+        let v9_7838 = qd[4] * v9_3053;
+        let v9_7839 = Self::__fma(2.0, v9_7838, v9_7837);
+        let v9_7845 = v9_3033 * qd[4];
+        let v9_7846 = -v9_7813 + qdd[3];
+        let v9_7848 = qd[3] * v9_3025;
+        let v9_7851 = Self::__fma(v9_7809, v9_s17, v9_c17 * v9_7817);
+        let v9_7852 = Self::__fma(2.0, v9_7848, v9_7851);
+        let v9_7854 = Self::__fma(-(v9_s5), v9_7852, -(v9_c5) * v9_7846);
+        let v9_7855 = Self::__fma((-2.0), v9_7845, v9_7854);
+        let v9_7856 = qdd[5] - v9_7855;
+        let v9_7857 = qd[5] * v9_3043;
+        let v9_7861 = Self::__fma(-(v9_s5), v9_7846, v9_c5 * v9_7852);
+        let v9_7862 = v9_3038 * qd[4];
+        let v9_7863 = Self::__fma(2.0, v9_7862, v9_7861);
+        let v9_7865 = Self::__fma(-(v9_7863), v9_s8, v9_c8 * v9_7823);
+        let v9_7866 = Self::__fma((-2.0), v9_7857, v9_7865);
+        let v9_7872 = qd[3] * v9_3046;
+        let v9_7875 = Self::__fma(-(v9_7827), v9_s17, v9_7825 * v9_c17);
+        let v9_7876 = Self::__fma((-2.0), v9_7872, v9_7875);
+        let v9_7877 = Self::__fma((-0.0825), v9_7846, v9_7876);
+        let v9_7879 = Self::__fma(0.384, v9_7855, v9_7839);
+        let v9_7881 = Self::__fma(v9_c8, v9_7879, v9_7877 * v9_s8);
+        let v9_7882 = v9_3084 * qd[5];
+        let v9_7883 = Self::__fma(2.0, v9_7882, v9_7881);
+        let v9_7884 = -v9_7866 + qdd[6];
+        let v9_7885 = qd[6] * v9_3076;
+        let v9_7886 = v9_3062 * qd[4];
+        let v9_7889 = Self::__fma(-(v9_7830), v9_s5, v9_7835 * v9_c5);
+        let v9_7890 = Self::__fma((-2.0), v9_7886, v9_7889);
+        let v9_7891 = Self::__fma((-0.384), v9_7863, v9_7890);
+        let v9_7892 = -(v9_7891);
+        let v9_7893 = Self::__fma((-0.088), v9_7866, v9_7892);
+        let v9_7896 = Self::__fma(v9_7883, v9_c0, v9_7893 * v9_s0);
+        let v9_7897 = Self::__fma(2.0, v9_7885, v9_7896);
+        let v9_7901 = Self::__fma(v9_c8, v9_7863, v9_7823 * v9_s8);
+        let v9_7902 = v9_3035 * qd[5];
+        let v9_7903 = Self::__fma(2.0, v9_7902, v9_7901);
+        let v9_7905 = Self::__fma(-(v9_7903), v9_s0, v9_7856 * v9_c0);
+        let v9_7906 = v9_3073 * qd[6];
+        let v9_7907 = Self::__fma((-2.0), v9_7906, v9_7905);
+        let v9_7918 = Self::__fma(v9_7856, v9_s0, v9_c0 * v9_7903);
+        let v9_7919 = v9_3045 * qd[6];
+        let v9_7920 = Self::__fma(2.0, v9_7919, v9_7918);
+        let v9_7923 = Self::__fma(v9_7893, v9_c0, -(v9_7883) * v9_s0);
+        let v9_7924 = v9_3067 * qd[6];
+        let v9_7925 = Self::__fma((-2.0), v9_7924, v9_7923);
+        let v9_7933 = Self::__fma(-(v9_7879), v9_s8, v9_c8 * v9_7877);
+        let v9_7934 = qd[5] * v9_3065;
+        let v9_7935 = Self::__fma((-2.0), v9_7934, v9_7933);
+        let v9_7940 = Self::__fma(0.088, v9_7856, v9_7935);
+        let v9_7941 = -(v9_7940);
+        let v9_8073 = v9_3012 * v9_3012;
+        let v9_8074 = v9_3000 * v9_3000;
+        let v9_8075 = Self::__fma((-2.0), v9_8074, (-2.0) * v9_8073);
+        let v9_8156 = v9_3017 * v9_3017;
+        let v9_8157 = v9_3015 * v9_3015;
+        let v9_8158 = Self::__fma((-2.0), v9_8157, (-2.0) * v9_8156);
+        let v9_8159 = 2.0 * v9_8158;
+        let v9_8161 = v9_3012 * v9_3015;
+        let v9_8162 = Self::__fma((-4.0), v9_8161, v9_7811);
+        let v9_8166 = v9_3017 * v9_3017;
+        let v9_8167 = v9_3015 * v9_3015;
+        let v9_8168 = Self::__fma((-2.0), v9_8167, (-2.0) * v9_8166);
+        let v9_8172 = v9_3012 * v9_3017;
+        let v9_8173 = Self::__fma((-4.0), v9_8172, -v9_7816);
+        let v9_8213 = v9_3019 * v9_3022;
+        let v9_8214 = v9_3025 * v9_3049;
+        let v9_8215 = Self::__fma(2.0, v9_8214, 2.0 * v9_8213);
+        let v9_8216 = v9_3025 * v9_3025;
+        let v9_8217 = v9_3031 * v9_3031;
+        let v9_8218 = Self::__fma((-2.0), v9_8217, (-2.0) * v9_8216);
+        let v9_8228 = v9_3022 * v9_3017;
+        let v9_8229 = Self::__fma(2.0, v9_8214, (-2.0) * v9_8228);
+        let v9_8230 = Self::__fma(2.0, v9_8229, -v9_7829);
+        let v9_8231 = v9_3017 * v9_3031;
+        let v9_8232 = Self::__fma((-4.0), v9_8231, v9_7820);
+        let v9_8234 = v9_3031 * v9_3031;
+        let v9_8235 = v9_3025 * v9_3025;
+        let v9_8236 = Self::__fma((-2.0), v9_8235, (-2.0) * v9_8234);
+        let v9_8237 = 2.0 * v9_8236;
+        let v9_8241 = v9_3017 * v9_3046;
+        let v9_8242 = v9_3049 * v9_3031;
+        let v9_8243 = Self::__fma(2.0, v9_8242, (-2.0) * v9_8241);
+        let v9_8244 = Self::__fma(2.0, v9_8243, v9_7875);
+        let v9_8246 = v9_3025 * v9_3017;
+        let v9_8247 = Self::__fma((-4.0), v9_8246, -v9_7851);
+        let v9_8255 = v9_3019 * v9_3046;
+        let v9_8256 = Self::__fma(2.0, v9_8242, 2.0 * v9_8255);
+        let v9_8269 = v9_2759 * v9_3022;
+        let v9_8300 = v9_3046 * v9_3031;
+        let v9_8301 = v9_3025 * v9_3022;
+        let v9_8302 = Self::__fma((-4.0), v9_8301, (-4.0) * v9_8300);
+        let v9_8317 = v9_3022 * v9_3025;
+        let v9_8318 = v9_3025 * v9_3022;
+        let v9_8319 = v9_3046 * v9_3031;
+        let v9_8320 = v9_3046 * v9_3031;
+        let v9_8321 = Self::__fma(
             (-2.0),
-            v9_7877,
-            Self::__fma((-2.0), v9_7876, Self::__fma((-2.0), v9_7875, (-2.0) * v9_7874)),
+            v9_8320,
+            Self::__fma((-2.0), v9_8319, Self::__fma((-2.0), v9_8318, (-2.0) * v9_8317)),
         );
-        let v9_7879 = 2.0 * v9_7878;
-        let v9_7918 = v9_1886 * v9_2154;
-        let v9_7932 = v9_2154 * v9_2162;
-        let v9_7933 = Self::__fma(4.0, v9_7932, v9_7411);
-        let v9_7935 = v9_2154 * v9_2191;
-        let v9_7936 = v9_2187 * v9_2162;
-        let v9_7937 = Self::__fma(2.0, v9_7936, 2.0 * v9_7935);
-        let v9_7938 = Self::__fma(2.0, v9_7937, v9_7446);
-        let v9_7940 = v9_2167 * v9_2182;
-        let v9_7941 = v9_2191 * v9_2162;
-        let v9_7942 = v9_2167 * v9_2182;
-        let v9_7943 = v9_2162 * v9_2191;
-        let v9_7944 = Self::__fma(
+        let v9_8322 = 2.0 * v9_8321;
+        let v9_8361 = v9_2759 * v9_3025;
+        let v9_8375 = v9_3025 * v9_3033;
+        let v9_8376 = Self::__fma(4.0, v9_8375, v9_7854);
+        let v9_8378 = v9_3025 * v9_3062;
+        let v9_8379 = v9_3058 * v9_3033;
+        let v9_8380 = Self::__fma(2.0, v9_8379, 2.0 * v9_8378);
+        let v9_8381 = Self::__fma(2.0, v9_8380, v9_7889);
+        let v9_8383 = v9_3038 * v9_3053;
+        let v9_8384 = v9_3062 * v9_3033;
+        let v9_8385 = v9_3038 * v9_3053;
+        let v9_8386 = v9_3033 * v9_3062;
+        let v9_8387 = Self::__fma(
             (-2.0),
-            v9_7943,
-            Self::__fma((-2.0), v9_7942, Self::__fma((-2.0), v9_7941, (-2.0) * v9_7940)),
+            v9_8386,
+            Self::__fma((-2.0), v9_8385, Self::__fma((-2.0), v9_8384, (-2.0) * v9_8383)),
         );
-        let v9_7945 = 2.0 * v9_7944;
-        let v9_7947 = v9_2167 * v9_2167;
-        let v9_7948 = v9_2162 * v9_2162;
-        let v9_7949 = Self::__fma((-2.0), v9_7948, (-2.0) * v9_7947);
-        let v9_7950 = 2.0 * v9_7949;
-        let v9_7953 = v9_2167 * v9_1925;
-        let v9_7954 = v9_1900 * v9_2162;
-        let v9_7963 = v9_2162 * v9_2162;
-        let v9_7964 = v9_2167 * v9_2167;
-        let v9_7965 = Self::__fma((-2.0), v9_7964, (-2.0) * v9_7963);
-        let v9_7967 = v9_2191 * v9_2155;
-        let v9_7968 = Self::__fma(2.0, v9_7967, 2.0 * v9_7936);
-        let v9_7971 = v9_2191 * v9_2162;
-        let v9_7972 = v9_2167 * v9_2182;
-        let v9_7973 = Self::__fma((-4.0), v9_7972, (-4.0) * v9_7971);
-        let v9_7975 = v9_1908 * v9_2155 * v9_2162;
-        let v9_7977 = v9_1886 * v9_2182;
-        let v9_7979 = v9_2167 * v9_2154;
-        let v9_7980 = Self::__fma(4.0, v9_7979, -v9_7418);
-        let v9_7992 = v9_1886 * v9_2191;
-        let v9_7999 = v9_2155 * v9_2182;
-        let v9_8000 = v9_2167 * v9_2187;
-        let v9_8001 = Self::__fma(2.0, v9_8000, 2.0 * v9_7999);
-        let v9_8003 = v9_2167 * v9_1908 * v9_2155;
-        let v9_8005 = v9_1925 * v9_2162;
-        let v9_8008 = v9_2154 * v9_2182;
-        let v9_8009 = Self::__fma(2.0, v9_8000, 2.0 * v9_8008);
-        let v9_8010 = Self::__fma(2.0, v9_8009, -v9_7394);
-        let v9_8024 = v9_1886 * v9_2162;
-        let v9_8036 = v9_1886 * v9_2167;
-        let v9_8056 = v9_2000 * v9_2162;
-        let v9_8058 = v9_1868 * v9_2191;
-        let v9_8060 = v9_1874 * v9_2182;
-        let v9_8064 = v9_8010 * v9_1877;
-        let v9_8074 = v9_2167 * v9_2155 * v9_1877;
-        let v9_8079 = v9_1874 * v9_2167;
-        let v9_8080 = v9_1868 * v9_2162;
-        let v9_8108 = v9_2167 * v9_2172;
-        let v9_8109 = Self::__fma((-4.0), v9_8108, v9_7422);
-        let v9_8111 = v9_2164 * v9_2168 * v9_1856;
-        let v9_8112 = v9_2194 * v9_2172;
-        let v9_8113 = v9_2213 * v9_2164;
-        let v9_8114 = Self::__fma((-4.0), v9_8113, (-4.0) * v9_8112);
-        let v9_8115 = v9_2168 * v9_2172;
-        let v9_8118 = v9_2172 * v9_1865;
-        let v9_8124 = v9_2164 * v9_2213;
-        let v9_8125 = v9_2194 * v9_2172;
-        let v9_8126 = v9_2194 * v9_2172;
-        let v9_8127 = v9_2213 * v9_2164;
-        let v9_8128 = Self::__fma(
+        let v9_8388 = 2.0 * v9_8387;
+        let v9_8390 = v9_3038 * v9_3038;
+        let v9_8391 = v9_3033 * v9_3033;
+        let v9_8392 = Self::__fma((-2.0), v9_8391, (-2.0) * v9_8390);
+        let v9_8393 = 2.0 * v9_8392;
+        let v9_8396 = v9_3038 * v9_2798;
+        let v9_8397 = v9_2773 * v9_3033;
+        let v9_8406 = v9_3033 * v9_3033;
+        let v9_8407 = v9_3038 * v9_3038;
+        let v9_8408 = Self::__fma((-2.0), v9_8407, (-2.0) * v9_8406);
+        let v9_8410 = v9_3062 * v9_3026;
+        let v9_8411 = Self::__fma(2.0, v9_8410, 2.0 * v9_8379);
+        let v9_8414 = v9_3062 * v9_3033;
+        let v9_8415 = v9_3038 * v9_3053;
+        let v9_8416 = Self::__fma((-4.0), v9_8415, (-4.0) * v9_8414);
+        let v9_8418 = v9_2781 * v9_3026 * v9_3033;
+        let v9_8420 = v9_2759 * v9_3053;
+        let v9_8422 = v9_3038 * v9_3025;
+        let v9_8423 = Self::__fma(4.0, v9_8422, -v9_7861);
+        let v9_8435 = v9_2759 * v9_3062;
+        let v9_8442 = v9_3026 * v9_3053;
+        let v9_8443 = v9_3038 * v9_3058;
+        let v9_8444 = Self::__fma(2.0, v9_8443, 2.0 * v9_8442);
+        let v9_8446 = v9_3038 * v9_2781 * v9_3026;
+        let v9_8448 = v9_2798 * v9_3033;
+        let v9_8451 = v9_3025 * v9_3053;
+        let v9_8452 = Self::__fma(2.0, v9_8443, 2.0 * v9_8451);
+        let v9_8453 = Self::__fma(2.0, v9_8452, -v9_7837);
+        let v9_8467 = v9_2759 * v9_3033;
+        let v9_8479 = v9_2759 * v9_3038;
+        let v9_8499 = v9_2873 * v9_3033;
+        let v9_8501 = v9_2741 * v9_3062;
+        let v9_8503 = v9_2747 * v9_3053;
+        let v9_8507 = v9_8453 * v9_2750;
+        let v9_8517 = v9_3038 * v9_3026 * v9_2750;
+        let v9_8522 = v9_2747 * v9_3038;
+        let v9_8523 = v9_2741 * v9_3033;
+        let v9_8551 = v9_3038 * v9_3043;
+        let v9_8552 = Self::__fma((-4.0), v9_8551, v9_7865);
+        let v9_8554 = v9_3035 * v9_3039 * v9_2729;
+        let v9_8555 = v9_3065 * v9_3043;
+        let v9_8556 = v9_3084 * v9_3035;
+        let v9_8557 = Self::__fma((-4.0), v9_8556, (-4.0) * v9_8555);
+        let v9_8558 = v9_3039 * v9_3043;
+        let v9_8561 = v9_3043 * v9_2738;
+        let v9_8567 = v9_3035 * v9_3084;
+        let v9_8568 = v9_3065 * v9_3043;
+        let v9_8569 = v9_3065 * v9_3043;
+        let v9_8570 = v9_3084 * v9_3035;
+        let v9_8571 = Self::__fma(
             (-2.0),
-            v9_8127,
-            Self::__fma((-2.0), v9_8126, Self::__fma((-2.0), v9_8125, (-2.0) * v9_8124)),
+            v9_8570,
+            Self::__fma((-2.0), v9_8569, Self::__fma((-2.0), v9_8568, (-2.0) * v9_8567)),
         );
-        let v9_8129 = 2.0 * v9_8128;
-        let v9_8130 = v9_2164 * v9_2167;
-        let v9_8131 = Self::__fma((-4.0), v9_8130, -v9_7458);
-        let v9_8138 = v9_1874 * v9_2164;
-        let v9_8140 = v9_2164 * v9_2184;
-        let v9_8141 = v9_2213 * v9_2168;
-        let v9_8142 = Self::__fma(2.0, v9_8141, 2.0 * v9_8140);
-        let v9_8144 = v9_2164 * v9_2164;
-        let v9_8145 = v9_2172 * v9_2172;
-        let v9_8146 = Self::__fma((-2.0), v9_8145, (-2.0) * v9_8144);
-        let v9_8150 = v9_2172 * v9_2172;
-        let v9_8151 = v9_2164 * v9_2164;
-        let v9_8152 = Self::__fma((-2.0), v9_8151, (-2.0) * v9_8150);
-        let v9_8153 = 2.0 * v9_8152;
-        let v9_8155 = v9_2213 * v9_2167;
-        let v9_8156 = Self::__fma((-2.0), v9_8155, 2.0 * v9_8140);
-        let v9_8157 = Self::__fma(2.0, v9_8156, -v9_7438);
-        let v9_8161 = v9_2167 * v9_2194;
-        let v9_8162 = v9_2172 * v9_2184;
-        let v9_8163 = Self::__fma(2.0, v9_8162, (-2.0) * v9_8161);
-        let v9_8164 = Self::__fma(2.0, v9_8163, v9_7490);
-        let v9_8166 = v9_2168 * v9_2194;
-        let v9_8167 = Self::__fma(2.0, v9_8162, 2.0 * v9_8166);
-        let v9_8170 = v9_1874 * v9_2172;
-        let v9_8188 = v9_2164 * v9_1946;
-        let v9_8189 = v9_1874 * v9_2213;
-        let v9_8190 = Self::__fma(
+        let v9_8572 = 2.0 * v9_8571;
+        let v9_8573 = v9_3035 * v9_3038;
+        let v9_8574 = Self::__fma((-4.0), v9_8573, -v9_7901);
+        let v9_8581 = v9_2747 * v9_3035;
+        let v9_8583 = v9_3035 * v9_3055;
+        let v9_8584 = v9_3084 * v9_3039;
+        let v9_8585 = Self::__fma(2.0, v9_8584, 2.0 * v9_8583);
+        let v9_8587 = v9_3035 * v9_3035;
+        let v9_8588 = v9_3043 * v9_3043;
+        let v9_8589 = Self::__fma((-2.0), v9_8588, (-2.0) * v9_8587);
+        let v9_8593 = v9_3043 * v9_3043;
+        let v9_8594 = v9_3035 * v9_3035;
+        let v9_8595 = Self::__fma((-2.0), v9_8594, (-2.0) * v9_8593);
+        let v9_8596 = 2.0 * v9_8595;
+        let v9_8598 = v9_3084 * v9_3038;
+        let v9_8599 = Self::__fma((-2.0), v9_8598, 2.0 * v9_8583);
+        let v9_8600 = Self::__fma(2.0, v9_8599, -v9_7881);
+        let v9_8604 = v9_3038 * v9_3065;
+        let v9_8605 = v9_3043 * v9_3055;
+        let v9_8606 = Self::__fma(2.0, v9_8605, (-2.0) * v9_8604);
+        let v9_8607 = Self::__fma(2.0, v9_8606, v9_7933);
+        let v9_8609 = v9_3039 * v9_3065;
+        let v9_8610 = Self::__fma(2.0, v9_8605, 2.0 * v9_8609);
+        let v9_8613 = v9_2747 * v9_3043;
+        let v9_8631 = v9_3035 * v9_2819;
+        let v9_8632 = v9_2747 * v9_3084;
+        let v9_8633 = Self::__fma(
             2.0,
-            v9_2519,
+            v9_3390,
             Self::__fma(
                 (-2.0),
-                v9_2518,
-                Self::__fma(0.137665411138, v9_2213, (-2.0) * v9_2517),
+                v9_3389,
+                Self::__fma(0.137665411138, v9_3084, (-2.0) * v9_3388),
             ),
         );
-        let v9_8197 = v9_2168 * v9_1933 * v9_2172;
-        let v9_8209 = v9_1874 * v9_2194;
-        let v9_8214 = v9_2172 * v9_1946;
-        let v9_8218 = v9_2164 * v9_1949;
-        let v9_8219 = v9_2164 * v9_2168 * v9_1933;
-        let v9_8241 = v9_2172 * v9_1922;
-        let v9_8243 = v9_2194 * v9_1865;
-        let v9_8244 = v9_2164 * v9_2168 * v9_1905;
-        let v9_8246 = v9_2168 * v9_2172 * v9_1903;
-        let v9_8249 = v9_1917 * v9_2164;
-        let v9_8252 = v9_8109 * v9_1903;
-        let v9_8253 = v9_8157 * v9_1856;
-        let v9_8254 = v9_8131 * v9_1905;
-        let v9_8291 = v9_2174 * v9_2197;
-        let v9_8292 = v9_2174 * v9_2174;
-        let v9_8293 = v9_2202 * v9_2202;
-        let v9_8294 = Self::__fma((-2.0), v9_8293, (-2.0) * v9_8292);
-        let v9_8295 = v9_2196 * v9_2197;
-        let v9_8296 = v9_2202 * v9_2215;
-        let v9_8297 = Self::__fma(2.0, v9_8296, 2.0 * v9_8295);
-        let v9_8301 = v9_2174 * v9_2174;
-        let v9_8302 = v9_2202 * v9_2202;
-        let v9_8303 = Self::__fma((-2.0), v9_8302, (-2.0) * v9_8301);
-        let v9_8304 = 2.0 * v9_8303;
-        let v9_8305 = v9_2164 * v9_2196;
-        let v9_8306 = Self::__fma(2.0, v9_8296, (-2.0) * v9_8305);
-        let v9_8307 = Self::__fma(2.0, v9_8306, v9_7480);
-        let v9_8308 = v9_2164 * v9_2174;
-        let v9_8309 = Self::__fma((-4.0), v9_8308, -v9_7475);
-        let v9_8312 = v9_2164 * v9_2205;
-        let v9_8313 = v9_2174 * v9_2215;
-        let v9_8314 = Self::__fma(2.0, v9_8313, (-2.0) * v9_8312);
-        let v9_8315 = Self::__fma(2.0, v9_8314, -v9_7453);
-        let v9_8316 = v9_2202 * v9_2197;
-        let v9_8317 = v9_2197 * v9_2205;
-        let v9_8318 = Self::__fma(2.0, v9_8317, 2.0 * v9_8313);
-        let v9_8325 = v9_2202 * v9_2164;
-        let v9_8326 = Self::__fma((-4.0), v9_8325, v9_7462);
-        let v9_8332 = v9_2174 * v9_2205;
-        let v9_8333 = v9_2202 * v9_2196;
-        let v9_8334 = Self::__fma((-4.0), v9_8333, (-4.0) * v9_8332);
-        let v9_8336 = v9_2202 * v9_2253;
-        let v9_8338 = Self::__fma(
+        let v9_8640 = v9_3039 * v9_2806 * v9_3043;
+        let v9_8652 = v9_2747 * v9_3065;
+        let v9_8657 = v9_3043 * v9_2819;
+        let v9_8661 = v9_3035 * v9_2822;
+        let v9_8662 = v9_3035 * v9_3039 * v9_2806;
+        let v9_8684 = v9_3043 * v9_2795;
+        let v9_8686 = v9_3065 * v9_2738;
+        let v9_8687 = v9_3035 * v9_3039 * v9_2778;
+        let v9_8689 = v9_3039 * v9_3043 * v9_2776;
+        let v9_8692 = v9_2790 * v9_3035;
+        let v9_8695 = v9_8552 * v9_2776;
+        let v9_8696 = v9_8600 * v9_2729;
+        let v9_8697 = v9_8574 * v9_2778;
+        let v9_8734 = v9_3045 * v9_3068;
+        let v9_8735 = v9_3045 * v9_3045;
+        let v9_8736 = v9_3073 * v9_3073;
+        let v9_8737 = Self::__fma((-2.0), v9_8736, (-2.0) * v9_8735);
+        let v9_8738 = v9_3067 * v9_3068;
+        let v9_8739 = v9_3073 * v9_3086;
+        let v9_8740 = Self::__fma(2.0, v9_8739, 2.0 * v9_8738);
+        let v9_8744 = v9_3045 * v9_3045;
+        let v9_8745 = v9_3073 * v9_3073;
+        let v9_8746 = Self::__fma((-2.0), v9_8745, (-2.0) * v9_8744);
+        let v9_8747 = 2.0 * v9_8746;
+        let v9_8748 = v9_3035 * v9_3067;
+        let v9_8749 = Self::__fma(2.0, v9_8739, (-2.0) * v9_8748);
+        let v9_8750 = Self::__fma(2.0, v9_8749, v9_7923);
+        let v9_8751 = v9_3035 * v9_3045;
+        let v9_8752 = Self::__fma((-4.0), v9_8751, -v9_7918);
+        let v9_8755 = v9_3035 * v9_3076;
+        let v9_8756 = v9_3045 * v9_3086;
+        let v9_8757 = Self::__fma(2.0, v9_8756, (-2.0) * v9_8755);
+        let v9_8758 = Self::__fma(2.0, v9_8757, -v9_7896);
+        let v9_8759 = v9_3073 * v9_3068;
+        let v9_8760 = v9_3068 * v9_3076;
+        let v9_8761 = Self::__fma(2.0, v9_8760, 2.0 * v9_8756);
+        let v9_8768 = v9_3073 * v9_3035;
+        let v9_8769 = Self::__fma((-4.0), v9_8768, v9_7905);
+        let v9_8775 = v9_3045 * v9_3076;
+        let v9_8776 = v9_3073 * v9_3067;
+        let v9_8777 = Self::__fma((-4.0), v9_8776, (-4.0) * v9_8775);
+        let v9_8779 = v9_3073 * v9_3124;
+        let v9_8781 = Self::__fma(
             0.006254879088,
-            v9_2205,
+            v9_3076,
             Self::__fma(
                 (-0.015470969748),
-                v9_2196,
+                v9_3067,
                 Self::__fma(
                     (-0.003344965323567556),
-                    v9_2174,
-                    0.001096718212816464 * v9_2202,
+                    v9_3045,
+                    0.001096718212816464 * v9_3073,
                 ),
             ),
         );
-        let v9_8343 = v9_2174 * v9_2205;
-        let v9_8344 = v9_2202 * v9_2196;
-        let v9_8345 = v9_2196 * v9_2202;
-        let v9_8346 = v9_2174 * v9_2205;
-        let v9_8347 = Self::__fma(
+        let v9_8786 = v9_3045 * v9_3076;
+        let v9_8787 = v9_3073 * v9_3067;
+        let v9_8788 = v9_3067 * v9_3073;
+        let v9_8789 = v9_3045 * v9_3076;
+        let v9_8790 = Self::__fma(
             (-2.0),
-            v9_8346,
-            Self::__fma((-2.0), v9_8345, Self::__fma((-2.0), v9_8344, (-2.0) * v9_8343)),
+            v9_8789,
+            Self::__fma((-2.0), v9_8788, Self::__fma((-2.0), v9_8787, (-2.0) * v9_8786)),
         );
-        let v9_8348 = 2.0 * v9_8347;
-        let v9_8351 = v9_2174 * v9_2253;
-        let v9_8372 = Self::__fma(
+        let v9_8791 = 2.0 * v9_8790;
+        let v9_8794 = v9_3045 * v9_3124;
+        let v9_8815 = Self::__fma(
             0.003127439544,
-            v9_8297,
+            v9_8740,
             Self::__fma(
                 0.004909651967360946,
-                v9_8294,
+                v9_8737,
                 Self::__fma(
                     0.007735484874,
-                    v9_8318,
+                    v9_8761,
                     Self::__fma(
                         (-0.001096718212816464),
-                        v9_8291,
-                        (-0.003344965323567556) * v9_8316,
+                        v9_8734,
+                        (-0.003344965323567556) * v9_8759,
                     ),
                 ),
             ),
         );
-        let v9_8554 = Self::__fma(v9_2835, v9_c91, -(v9_2817) * v9_s91);
-        let v9_8610 = Self::__fma(v9_2958, v9_c91, -(v9_2930) * v9_s91);
-        let v9_8612 = Self::__fma(v9_2944, v9_c17, v9_2939 * v9_s17);
-        let v9_8613 = Self::__fma(0.0825, v9_2930, v9_8612);
-        let v9_8619 = Self::__fma(v9_2947, v9_s91, v9_2963 * v9_c91);
-        let v9_8668 = v9_2127 * v9_8613;
-        let v9_8669 = v9_2965 * v9_2139;
-        let v9_8671 = Self::__fma(
+        let v9_8997 = Self::__fma(v9_3706, v9_c91, -(v9_3688) * v9_s91);
+        let v9_9053 = Self::__fma(v9_3829, v9_c91, -(v9_3801) * v9_s91);
+        let v9_9055 = Self::__fma(v9_3815, v9_c17, v9_3810 * v9_s17);
+        let v9_9056 = Self::__fma(0.0825, v9_3801, v9_9055);
+        let v9_9062 = Self::__fma(v9_3818, v9_s91, v9_3834 * v9_c91);
+        let v9_9111 = v9_3000 * v9_9056;
+        let v9_9112 = v9_3836 * v9_3012;
+        let v9_9114 = Self::__fma(
             0.5178895273766702,
             qd[1],
-            Self::__fma(0.0007689361029464, v9_2139, 0.01026110182100817 * v9_2127),
+            Self::__fma(0.0007689361029464, v9_3012, 0.01026110182100817 * v9_3000),
         );
-        let v9_8672 = v9_2139 * v9_8671;
-        let v9_8673 = -v9_20 + 0.067870631425;
-        let v9_8674 = v9_8673 * v9_c5;
-        let v9_8675 = v9_2012 + v9_8674;
-        let v9_8676 = v9_1910 + (-0.000884123530507804);
-        let v9_8677 = Self::__fma(0.176, v9_31, 0.004909651967360946);
-        let v9_8678 = v9_8676 - v9_8677;
-        let v9_8680 = Self::__fma(v9_8678, v9_1932, v9_1933 * v9_1965);
-        let v9_8681 = Self::__fma((-0.384), v9_1876, v9_8680 + 0.001026787777028894);
-        let v9_8683 = Self::__fma(0.384, v9_20, -v9_1961 + (-0.02389827041510187));
-        let v9_8685 = Self::__fma(v9_c5, v9_8683, v9_8681 * v9_s5);
-        let v9_8686 = -v9_8685 + (-0.00164448757736927);
-        let v9_8688 = -v9_1910 + 0.00242094377852123;
-        let v9_8689 = Self::__fma(0.176, v9_31, v9_8688 + 0.030389507210667303);
-        let v9_8690 = Self::__fma(0.768, v9_1858, v9_8689);
-        let v9_8692 = Self::__fma(v9_8678, v9_1927, (-2.0) * v9_1934);
-        let v9_8693 = v9_8677 + v9_8692;
-        let v9_8694 = Self::__fma(0.768, v9_1858, v9_8693 + 0.02423084713388209);
-        let v9_8695 = -v9_8690 + v9_8694;
-        let v9_8697 = Self::__fma(v9_1908, v9_2015, v9_8695 * v9_1940);
-        let v9_8698 = Self::__fma((-0.0825), v9_8675, -v9_8697 + 0.0039053550262761);
-        let v9_8700 = Self::__fma(v9_8698, v9_s17, v9_8686 * v9_c17);
-        let v9_8701 = Self::__fma((-0.316), v9_8675, -v9_8700 + (-0.013297019103287584));
-        let v9_8705 = Self::__fma(-(v9_8683), v9_s5, v9_8681 * v9_c5);
-        let v9_8706 = Self::__fma(0.0825, v9_1858, v9_8705 + 0.13876407268546084);
-        let v9_8708 = v9_8676 - v9_8692;
-        let v9_8709 = v9_8708 + 0.027133159263935513;
-        let v9_8711 = Self::__fma(v9_c5, v9_1877, -(v9_8673) * v9_s5);
-        let v9_8712 = Self::__fma((-0.165), v9_8711, v9_8709);
-        let v9_8714 = Self::__fma(v9_8695, v9_1942, (-2.0) * v9_1979);
-        let v9_8715 = v9_8690 + v9_8714;
-        let v9_8716 = v9_8715 + 0.540829284939183;
-        let v9_8717 = -v9_8712 + v9_8716;
-        let v9_8719 = Self::__fma(v9_1978, v9_8717, v9_8706 * v9_2080);
-        let v9_8720 = v9_1858 + 1.720683553603;
-        let v9_8721 = v9_8720 * v9_c17;
-        let v9_8722 = v9_8711 + (-0.49008027465);
-        let v9_8723 = v9_8722 * v9_s17;
-        let v9_8724 = v9_8721 + v9_8723;
-        let v9_8727 = Self::__fma(v9_8722, v9_c17, -(v9_8720) * v9_s17);
-        let v9_8728 = Self::__fma(
+        let v9_9115 = v9_3012 * v9_9114;
+        let v9_9116 = -v9_20 + 0.067870631425;
+        let v9_9117 = v9_9116 * v9_c5;
+        let v9_9118 = v9_2885 + v9_9117;
+        let v9_9119 = v9_2783 + (-0.000884123530507804);
+        let v9_9120 = Self::__fma(0.176, v9_31, 0.004909651967360946);
+        let v9_9121 = v9_9119 - v9_9120;
+        let v9_9123 = Self::__fma(v9_9121, v9_2805, v9_2806 * v9_2838);
+        let v9_9124 = Self::__fma((-0.384), v9_2749, v9_9123 + 0.001026787777028894);
+        let v9_9126 = Self::__fma(0.384, v9_20, -v9_2834 + (-0.02389827041510187));
+        let v9_9128 = Self::__fma(v9_c5, v9_9126, v9_9124 * v9_s5);
+        let v9_9129 = -v9_9128 + (-0.00164448757736927);
+        let v9_9131 = -v9_2783 + 0.00242094377852123;
+        let v9_9132 = Self::__fma(0.176, v9_31, v9_9131 + 0.030389507210667303);
+        let v9_9133 = Self::__fma(0.768, v9_2731, v9_9132);
+        let v9_9135 = Self::__fma(v9_9121, v9_2800, (-2.0) * v9_2807);
+        let v9_9136 = v9_9120 + v9_9135;
+        let v9_9137 = Self::__fma(0.768, v9_2731, v9_9136 + 0.02423084713388209);
+        let v9_9138 = -v9_9133 + v9_9137;
+        let v9_9140 = Self::__fma(v9_2781, v9_2888, v9_9138 * v9_2813);
+        let v9_9141 = Self::__fma((-0.0825), v9_9118, -v9_9140 + 0.0039053550262761);
+        let v9_9143 = Self::__fma(v9_9141, v9_s17, v9_9129 * v9_c17);
+        let v9_9144 = Self::__fma((-0.316), v9_9118, -v9_9143 + (-0.013297019103287584));
+        let v9_9148 = Self::__fma(-(v9_9126), v9_s5, v9_9124 * v9_c5);
+        let v9_9149 = Self::__fma(0.0825, v9_2731, v9_9148 + 0.13876407268546084);
+        let v9_9151 = v9_9119 - v9_9135;
+        let v9_9152 = v9_9151 + 0.027133159263935513;
+        let v9_9154 = Self::__fma(v9_c5, v9_2750, -(v9_9116) * v9_s5);
+        let v9_9155 = Self::__fma((-0.165), v9_9154, v9_9152);
+        let v9_9157 = Self::__fma(v9_9138, v9_2815, (-2.0) * v9_2852);
+        let v9_9158 = v9_9133 + v9_9157;
+        let v9_9159 = v9_9158 + 0.540829284939183;
+        let v9_9160 = -v9_9155 + v9_9159;
+        let v9_9162 = Self::__fma(v9_2851, v9_9160, v9_9149 * v9_2953);
+        let v9_9163 = v9_2731 + 1.720683553603;
+        let v9_9164 = v9_9163 * v9_c17;
+        let v9_9165 = v9_9154 + (-0.49008027465);
+        let v9_9166 = v9_9165 * v9_s17;
+        let v9_9167 = v9_9164 + v9_9166;
+        let v9_9170 = Self::__fma(v9_9165, v9_c17, -(v9_9163) * v9_s17);
+        let v9_9171 = Self::__fma(
             (-0.316),
-            v9_8727,
-            Self::__fma((-0.0825), v9_8724, v9_8719 + (-0.22168156342611425)),
+            v9_9170,
+            Self::__fma((-0.0825), v9_9167, v9_9162 + (-0.22168156342611425)),
         );
-        let v9_8730 = Self::__fma(v9_8728, v9_c91, -(v9_8701) * v9_s91);
-        let v9_8731 = -v9_8730 + (-0.00398335888393552);
-        let v9_8733 = v9_8722 * qd[3];
-        let v9_8734 = Self::__fma(0.5, v9_8733, v9_1886);
-        let v9_8736 = v9_8673 * qd[4];
-        let v9_8737 = Self::__fma((-0.5), v9_8736, v9_1868);
-        let v9_8739 = Self::__fma(-(v9_1879), v9_s5, v9_c5 * v9_8737);
-        let v9_8740 = v9_8720 * qd[3];
-        let v9_8741 = Self::__fma((-0.5), v9_8740, v9_8739);
-        let v9_8743 = Self::__fma(v9_8741, v9_c17, -(v9_8734) * v9_s17);
-        let v9_8744 = v9_8677 * qd[5];
-        let v9_8745 = v9_8676 * qd[5];
-        let v9_8746 = Self::__fma(0.5, v9_8745, Self::__fma((-0.5), v9_8744, -v9_1946));
-        let v9_8747 = v9_1932 * v9_8746;
-        let v9_8748 = Self::__fma(v9_1927, v9_1950, (-2.0) * v9_8747);
-        let v9_8749 = Self::__fma(0.176, v9_1865, v9_1943 + v9_8748);
-        let v9_8750 = Self::__fma(0.768, v9_1886, v9_8749);
-        let v9_8751 = Self::__fma((-2.0), v9_1909, v9_8750 - v9_1900);
-        let v9_8753 = v9_8690 * qd[4];
-        let v9_8754 = v9_8694 * qd[4];
-        let v9_8755 = Self::__fma(0.5, v9_8754, Self::__fma((-0.5), v9_8753, -v9_1925));
-        let v9_8756 = v9_8755 * v9_1940;
-        let v9_8757 = Self::__fma(v9_1942, v9_8751, (-2.0) * v9_8756);
-        let v9_8758 = v9_1900 + v9_8757 + v9_1909;
-        let v9_8759 = qd[3] * v9_8706;
-        let v9_8760 = v9_1949 - v9_1943 - v9_8748;
-        let v9_8761 = Self::__fma((-0.165), v9_8739, v9_8760);
-        let v9_8762 = Self::__fma((-2.0), v9_8759, v9_8758 - v9_8761);
-        let v9_8764 = qd[3] * v9_8716;
-        let v9_8765 = v9_8681 * qd[4];
-        let v9_8766 = Self::__fma(0.5, v9_8765, v9_2000);
-        let v9_8769 = Self::__fma(v9_1932, v9_1950, v9_8746 * v9_1965);
-        let v9_8770 = Self::__fma((-0.384), v9_1868, v9_8769);
-        let v9_8771 = v9_8683 * qd[4];
-        let v9_8772 = Self::__fma((-0.5), v9_8771, v9_8770);
-        let v9_8774 = Self::__fma(v9_8772, v9_c5, -(v9_s5) * v9_8766);
-        let v9_8775 = Self::__fma(0.0825, v9_1886, v9_8774);
-        let v9_8776 = v9_8712 * qd[3];
-        let v9_8777 = Self::__fma((-0.5), v9_8776, Self::__fma(0.5, v9_8764, v9_8775));
-        let v9_8778 = v9_1978 * v9_8777;
-        let v9_8779 = Self::__fma(v9_1973, v9_8762, (-2.0) * v9_8778);
-        let v9_8780 = v9_8758 - v9_8759 - v9_8779;
-        let v9_8781 = Self::__fma(0.165, v9_8743, v9_8780);
-        let v9_8782 = v9_2127 * v9_8781;
-        let v9_8783 = v9_8727 + 0.684157959872;
-        let v9_8784 = v9_8783 * v9_s91;
-        let v9_8785 = v9_8675 + 0.028227094878;
-        let v9_8786 = v9_8785 * v9_c91;
-        let v9_8787 = v9_8784 + v9_8786;
-        let v9_8789 = v9_2197 * v9_s0;
-        let v9_8790 = v9_2197 * v9_c0;
-        let v9_8791 = Self::__fma(0.007735484874, v9_8790, 0.003127439544 * v9_8789);
-        let v9_8792 = Self::__fma(
+        let v9_9173 = Self::__fma(v9_9171, v9_c91, -(v9_9144) * v9_s91);
+        let v9_9174 = -v9_9173 + (-0.00398335888393552);
+        let v9_9176 = v9_9165 * qd[3];
+        let v9_9177 = Self::__fma(0.5, v9_9176, v9_2759);
+        let v9_9179 = v9_9116 * qd[4];
+        let v9_9180 = Self::__fma((-0.5), v9_9179, v9_2741);
+        let v9_9182 = Self::__fma(-(v9_2752), v9_s5, v9_c5 * v9_9180);
+        let v9_9183 = v9_9163 * qd[3];
+        let v9_9184 = Self::__fma((-0.5), v9_9183, v9_9182);
+        let v9_9186 = Self::__fma(v9_9184, v9_c17, -(v9_9177) * v9_s17);
+        let v9_9187 = v9_9120 * qd[5];
+        let v9_9188 = v9_9119 * qd[5];
+        let v9_9189 = Self::__fma(0.5, v9_9188, Self::__fma((-0.5), v9_9187, -v9_2819));
+        let v9_9190 = v9_2805 * v9_9189;
+        let v9_9191 = Self::__fma(v9_2800, v9_2823, (-2.0) * v9_9190);
+        let v9_9192 = Self::__fma(0.176, v9_2738, v9_2816 + v9_9191);
+        let v9_9193 = Self::__fma(0.768, v9_2759, v9_9192);
+        let v9_9194 = Self::__fma((-2.0), v9_2782, v9_9193 - v9_2773);
+        let v9_9196 = v9_9133 * qd[4];
+        let v9_9197 = v9_9137 * qd[4];
+        let v9_9198 = Self::__fma(0.5, v9_9197, Self::__fma((-0.5), v9_9196, -v9_2798));
+        let v9_9199 = v9_9198 * v9_2813;
+        let v9_9200 = Self::__fma(v9_2815, v9_9194, (-2.0) * v9_9199);
+        let v9_9201 = v9_2773 + v9_9200 + v9_2782;
+        let v9_9202 = qd[3] * v9_9149;
+        let v9_9203 = v9_2822 - v9_2816 - v9_9191;
+        let v9_9204 = Self::__fma((-0.165), v9_9182, v9_9203);
+        let v9_9205 = Self::__fma((-2.0), v9_9202, v9_9201 - v9_9204);
+        let v9_9207 = qd[3] * v9_9159;
+        let v9_9208 = v9_9124 * qd[4];
+        let v9_9209 = Self::__fma(0.5, v9_9208, v9_2873);
+        let v9_9212 = Self::__fma(v9_2805, v9_2823, v9_9189 * v9_2838);
+        let v9_9213 = Self::__fma((-0.384), v9_2741, v9_9212);
+        let v9_9214 = v9_9126 * qd[4];
+        let v9_9215 = Self::__fma((-0.5), v9_9214, v9_9213);
+        let v9_9217 = Self::__fma(v9_9215, v9_c5, -(v9_s5) * v9_9209);
+        let v9_9218 = Self::__fma(0.0825, v9_2759, v9_9217);
+        let v9_9219 = v9_9155 * qd[3];
+        let v9_9220 = Self::__fma((-0.5), v9_9219, Self::__fma(0.5, v9_9207, v9_9218));
+        let v9_9221 = v9_2851 * v9_9220;
+        let v9_9222 = Self::__fma(v9_2846, v9_9205, (-2.0) * v9_9221);
+        let v9_9223 = v9_9201 - v9_9202 - v9_9222;
+        let v9_9224 = Self::__fma(0.165, v9_9186, v9_9223);
+        let v9_9225 = v9_3000 * v9_9224;
+        let v9_9226 = v9_9170 + 0.684157959872;
+        let v9_9227 = v9_9226 * v9_s91;
+        let v9_9228 = v9_9118 + 0.028227094878;
+        let v9_9229 = v9_9228 * v9_c91;
+        let v9_9230 = v9_9227 + v9_9229;
+        let v9_9232 = v9_3068 * v9_s0;
+        let v9_9233 = v9_3068 * v9_c0;
+        let v9_9234 = Self::__fma(0.007735484874, v9_9233, 0.003127439544 * v9_9232);
+        let v9_9235 = Self::__fma(
             (-0.068832705569),
-            v9_2172,
-            Self::__fma((-0.164967552695), v9_2164, v9_8791),
+            v9_3043,
+            Self::__fma((-0.164967552695), v9_3035, v9_9234),
         );
-        let v9_8793 = Self::__fma((-0.014653732538), v9_2155, -v9_8792);
-        let v9_8795 = Self::__fma(
+        let v9_9236 = Self::__fma((-0.014653732538), v9_3026, -v9_9235);
+        let v9_9238 = Self::__fma(
             (-0.007735484874),
-            v9_2174,
-            (-0.003127439544) * v9_2202,
+            v9_3045,
+            (-0.003127439544) * v9_3073,
         );
-        let v9_8796 = Self::__fma(0.164967552695, v9_2168, -v9_8795);
-        let v9_8798 = Self::__fma(0.003127439544, v9_8790, (-0.007735484874) * v9_8789);
-        let v9_8799 = Self::__fma(0.068832705569, v9_2168, v9_8798);
-        let v9_8801 = Self::__fma(v9_c8, v9_8799, -(v9_8796) * v9_s8);
-        let v9_8802 = Self::__fma((-0.067870631425), v9_2155, v9_8801);
-        let v9_8804 = Self::__fma(v9_s5, v9_8802, v9_c5 * v9_8793);
-        let v9_8805 = Self::__fma(
+        let v9_9239 = Self::__fma(0.164967552695, v9_3039, -v9_9238);
+        let v9_9241 = Self::__fma(0.003127439544, v9_9233, (-0.007735484874) * v9_9232);
+        let v9_9242 = Self::__fma(0.068832705569, v9_3039, v9_9241);
+        let v9_9244 = Self::__fma(v9_c8, v9_9242, -(v9_9239) * v9_s8);
+        let v9_9245 = Self::__fma((-0.067870631425), v9_3026, v9_9244);
+        let v9_9247 = Self::__fma(v9_s5, v9_9245, v9_c5 * v9_9236);
+        let v9_9248 = Self::__fma(
             1.720683553603,
-            v9_2160,
-            Self::__fma(0.49008027465, v9_2154, -v9_8804),
+            v9_3031,
+            Self::__fma(0.49008027465, v9_3025, -v9_9247),
         );
-        let v9_8806 = Self::__fma(
+        let v9_9249 = Self::__fma(
             (-0.007735484874),
-            v9_2215,
+            v9_3086,
             Self::__fma(
                 (-0.000548359106408232),
-                v9_2197,
-                (-0.000395108718315752) * v9_2202,
+                v9_3068,
+                (-0.000395108718315752) * v9_3073,
             ),
         );
-        let v9_8808 = Self::__fma(
+        let v9_9251 = Self::__fma(
             (-0.003127439544),
-            v9_2215,
+            v9_3086,
             Self::__fma(
                 (-0.001672482661783778),
-                v9_2197,
+                v9_3068,
                 Self::__fma(
                     (-0.000395108718315752),
-                    v9_2174,
-                    0.00242094377852123 * v9_2202,
+                    v9_3045,
+                    0.00242094377852123 * v9_3073,
                 ),
             ),
         );
-        let v9_8810 = Self::__fma(v9_8808, v9_s0, v9_8806 * v9_c0);
-        let v9_8811 = Self::__fma((-0.088), v9_8795, v9_8810);
-        let v9_8812 = Self::__fma(
+        let v9_9253 = Self::__fma(v9_9251, v9_s0, v9_9249 * v9_c0);
+        let v9_9254 = Self::__fma((-0.088), v9_9238, v9_9253);
+        let v9_9255 = Self::__fma(
             (-0.000103758917218685),
-            v9_2172,
+            v9_3043,
             Self::__fma(
                 0.068832705569,
-                v9_2194,
+                v9_3065,
                 Self::__fma(
                     0.030389507210667303,
-                    v9_2168,
+                    v9_3039,
                     Self::__fma(
                         0.000093569097314605,
-                        v9_2164,
-                        Self::__fma(0.164967552695, v9_2213, v9_8811),
+                        v9_3035,
+                        Self::__fma(0.164967552695, v9_3084, v9_9254),
                     ),
                 ),
             ),
         );
-        let v9_8813 = Self::__fma(0.384, v9_8801, -v9_8812);
-        let v9_8814 = Self::__fma(
+        let v9_9256 = Self::__fma(0.384, v9_9244, -v9_9255);
+        let v9_9257 = Self::__fma(
             (-0.00151524447332703),
-            v9_2162,
+            v9_3033,
             Self::__fma(
                 (-0.02389827041510187),
-                v9_2155,
-                Self::__fma(0.014653732538, v9_2187, v9_8813),
+                v9_3026,
+                Self::__fma(0.014653732538, v9_3058, v9_9256),
             ),
         );
-        let v9_8818 = Self::__fma(v9_8808, v9_c0, -(v9_8806) * v9_s0);
-        let v9_8819 = Self::__fma(
+        let v9_9261 = Self::__fma(v9_9251, v9_c0, -(v9_9249) * v9_s0);
+        let v9_9262 = Self::__fma(
             (-0.068832705569),
-            v9_2184,
+            v9_3055,
             Self::__fma(
                 (-0.000884123530507804),
-                v9_2172,
+                v9_3043,
                 Self::__fma(
                     (-0.000103758917218685),
-                    v9_2168,
-                    Self::__fma(0.005511034382675315, v9_2164, v9_8818),
+                    v9_3039,
+                    Self::__fma(0.005511034382675315, v9_3035, v9_9261),
                 ),
             ),
         );
-        let v9_8821 = Self::__fma((-0.088), v9_8791, -v9_2253);
-        let v9_8822 = Self::__fma(
+        let v9_9264 = Self::__fma((-0.088), v9_9234, -v9_3124);
+        let v9_9265 = Self::__fma(
             (-0.164967552695),
-            v9_2184,
+            v9_3055,
             Self::__fma(
                 0.005511034382675315,
-                v9_2172,
-                Self::__fma(0.000093569097314605, v9_2168, v9_8821),
+                v9_3043,
+                Self::__fma(0.000093569097314605, v9_3039, v9_9264),
             ),
         );
-        let v9_8824 = Self::__fma(-(v9_8822), v9_s8, v9_c8 * v9_8819);
-        let v9_8825 = Self::__fma(0.384, v9_8792, v9_8824);
-        let v9_8826 = Self::__fma(
+        let v9_9267 = Self::__fma(-(v9_9265), v9_s8, v9_c8 * v9_9262);
+        let v9_9268 = Self::__fma(0.384, v9_9235, v9_9267);
+        let v9_9269 = Self::__fma(
             0.02423084713388209,
-            v9_2162,
+            v9_3033,
             Self::__fma(
                 0.001026787777028894,
-                v9_2155,
+                v9_3026,
                 Self::__fma(
                     0.067870631425,
-                    v9_2187,
-                    Self::__fma((-0.00151524447332703), v9_2167, v9_8825),
+                    v9_3058,
+                    Self::__fma((-0.00151524447332703), v9_3038, v9_9268),
                 ),
             ),
         );
-        let v9_8828 = Self::__fma(v9_8826, v9_c5, -(v9_8814) * v9_s5);
-        let v9_8829 = Self::__fma(
+        let v9_9271 = Self::__fma(v9_9269, v9_c5, -(v9_9257) * v9_s5);
+        let v9_9272 = Self::__fma(
             0.540829284939183,
-            v9_2160,
+            v9_3031,
             Self::__fma(
                 1.720683553603,
-                v9_2178,
+                v9_3049,
                 Self::__fma(
                     0.13876407268546084,
-                    v9_2154,
-                    Self::__fma(0.0039053550262761, v9_2148, v9_8828),
+                    v9_3025,
+                    Self::__fma(0.0039053550262761, v9_3019, v9_9271),
                 ),
             ),
         );
-        let v9_8833 = Self::__fma(v9_8819, v9_s8, v9_c8 * v9_8822);
-        let v9_8834 = Self::__fma(
+        let v9_9276 = Self::__fma(v9_9262, v9_s8, v9_c8 * v9_9265);
+        let v9_9277 = Self::__fma(
             (-0.014653732538),
-            v9_2182,
+            v9_3053,
             Self::__fma(
                 0.001026787777028894,
-                v9_2162,
+                v9_3033,
                 Self::__fma(
                     0.027133159263935513,
-                    v9_2155,
+                    v9_3026,
                     Self::__fma(
                         (-0.067870631425),
-                        v9_2191,
-                        Self::__fma((-0.02389827041510187), v9_2167, v9_8833),
+                        v9_3062,
+                        Self::__fma((-0.02389827041510187), v9_3038, v9_9276),
                     ),
                 ),
             ),
         );
-        let v9_8835 = Self::__fma((-0.0825), v9_8804, v9_8834);
-        let v9_8836 = Self::__fma(
+        let v9_9278 = Self::__fma((-0.0825), v9_9247, v9_9277);
+        let v9_9279 = Self::__fma(
             0.13876407268546084,
-            v9_2160,
+            v9_3031,
             Self::__fma(
                 0.49008027465,
-                v9_2178,
-                Self::__fma((-0.00164448757736927), v9_2148, v9_8835),
+                v9_3049,
+                Self::__fma((-0.00164448757736927), v9_3019, v9_9278),
             ),
         );
-        let v9_8838 = Self::__fma(-(v9_8836), v9_s17, v9_8829 * v9_c17);
-        let v9_8839 = Self::__fma(0.316, v9_8805, v9_8838);
-        let v9_8840 = Self::__fma(
+        let v9_9281 = Self::__fma(-(v9_9279), v9_s17, v9_9272 * v9_c17);
+        let v9_9282 = Self::__fma(0.316, v9_9248, v9_9281);
+        let v9_9283 = Self::__fma(
             (-0.22168156342611425),
-            v9_2147,
+            v9_3018,
             Self::__fma(
                 (-0.000121912420950744),
-                v9_2146,
-                Self::__fma(0.01159586409516604, v9_2143, v9_8839),
+                v9_3017,
+                Self::__fma(0.01159586409516604, v9_3015, v9_9282),
             ),
         );
-        let v9_8844 = Self::__fma(v9_c5, v9_8802, -(v9_s5) * v9_8793);
-        let v9_8845 = Self::__fma((-1.720683553603), v9_2148, v9_8844);
-        let v9_8849 = Self::__fma(v9_c8, v9_8796, v9_s8 * v9_8799);
-        let v9_8850 = Self::__fma(
+        let v9_9287 = Self::__fma(v9_c5, v9_9245, -(v9_s5) * v9_9236);
+        let v9_9288 = Self::__fma((-1.720683553603), v9_3019, v9_9287);
+        let v9_9292 = Self::__fma(v9_c8, v9_9239, v9_s8 * v9_9242);
+        let v9_9293 = Self::__fma(
             0.067870631425,
-            v9_2162,
-            Self::__fma(0.014653732538, v9_2167, v9_8849),
+            v9_3033,
+            Self::__fma(0.014653732538, v9_3038, v9_9292),
         );
-        let v9_8851 = Self::__fma((-0.49008027465), v9_2148, v9_8850);
-        let v9_8853 = Self::__fma(v9_8851, v9_c17, v9_8845 * v9_s17);
-        let v9_8856 = Self::__fma(v9_8845, v9_c17, -(v9_8851) * v9_s17);
-        let v9_8859 = Self::__fma(v9_c5, v9_8814, v9_8826 * v9_s5);
-        let v9_8860 = Self::__fma((-0.0825), v9_8850, -v9_8859);
-        let v9_8861 = Self::__fma(
+        let v9_9294 = Self::__fma((-0.49008027465), v9_3019, v9_9293);
+        let v9_9296 = Self::__fma(v9_9294, v9_c17, v9_9288 * v9_s17);
+        let v9_9299 = Self::__fma(v9_9288, v9_c17, -(v9_9294) * v9_s17);
+        let v9_9302 = Self::__fma(v9_c5, v9_9257, v9_9269 * v9_s5);
+        let v9_9303 = Self::__fma((-0.0825), v9_9293, -v9_9302);
+        let v9_9304 = Self::__fma(
             0.0039053550262761,
-            v9_2160,
+            v9_3031,
             Self::__fma(
                 (-1.720683553603),
-                v9_2175,
+                v9_3046,
                 Self::__fma(
                     (-0.49008027465),
-                    v9_2151,
+                    v9_3022,
                     Self::__fma(
                         (-0.00164448757736927),
-                        v9_2154,
-                        Self::__fma(0.6325240572528139, v9_2148, v9_8860),
+                        v9_3025,
+                        Self::__fma(0.6325240572528139, v9_3019, v9_9303),
                     ),
                 ),
             ),
         );
-        let v9_8862 = Self::__fma(
+        let v9_9305 = Self::__fma(
             0.316,
-            v9_8856,
-            Self::__fma((-0.0825), v9_8853, -v9_8861),
+            v9_9299,
+            Self::__fma((-0.0825), v9_9296, -v9_9304),
         );
-        let v9_8863 = Self::__fma(
+        let v9_9306 = Self::__fma(
             (-0.013297019103287584),
-            v9_2147,
-            Self::__fma((-0.000121912420950744), v9_2143, v9_8862),
+            v9_3018,
+            Self::__fma((-0.000121912420950744), v9_3015, v9_9305),
         );
-        let v9_8865 = Self::__fma(v9_8863, v9_c91, v9_8840 * v9_s91);
-        let v9_8866 = Self::__fma(
+        let v9_9308 = Self::__fma(v9_9306, v9_c91, v9_9283 * v9_s91);
+        let v9_9309 = Self::__fma(
             0.5178895273766702,
             qd[1],
             Self::__fma(
                 0.0007689361029464,
-                v9_2139,
-                Self::__fma(0.01026110182100817, v9_2127, v9_8865),
+                v9_3012,
+                Self::__fma(0.01026110182100817, v9_3000, v9_9308),
             ),
         );
-        let v9_8867 = v9_2139 * v9_8866;
-        let v9_8868 = Self::__fma(
+        let v9_9310 = v9_3012 * v9_9309;
+        let v9_9311 = Self::__fma(
             0.0003844680514732,
             qd[1],
-            (-0.00398335888393552) * v9_2127,
+            (-0.00398335888393552) * v9_3000,
         );
-        let v9_8869 = v9_8868 * qd[1];
-        let v9_8872 = Self::__fma(v9_8728, v9_s91, v9_8701 * v9_c91);
-        let v9_8873 = -v9_8872 + 0.0007689361029464;
-        let v9_8874 = v9_2127 * v9_8873;
-        let v9_8875 = -v9_8714 + v9_8694;
-        let v9_8876 = Self::__fma((-0.165), v9_8711, v9_8875 + 0.6325240572528139);
-        let v9_8877 = Self::__fma(0.165, v9_8727, Self::__fma(0.632, v9_8724, v9_8876));
-        let v9_8878 = v9_1978 * v9_8706;
-        let v9_8880 = Self::__fma(v9_1973, v9_8717, (-2.0) * v9_8878);
-        let v9_8881 = v9_8712 + v9_8880;
-        let v9_8882 = Self::__fma(0.632, v9_8724, v9_8881 + 0.01159586409516604);
-        let v9_8883 = -v9_8877 + v9_8882;
-        let v9_8887 = Self::__fma(v9_8698, v9_c17, -(v9_8686) * v9_s17);
-        let v9_8888 = Self::__fma(
+        let v9_9312 = v9_9311 * qd[1];
+        let v9_9315 = Self::__fma(v9_9171, v9_s91, v9_9144 * v9_c91);
+        let v9_9316 = -v9_9315 + 0.0007689361029464;
+        let v9_9317 = v9_3000 * v9_9316;
+        let v9_9318 = -v9_9157 + v9_9137;
+        let v9_9319 = Self::__fma((-0.165), v9_9154, v9_9318 + 0.6325240572528139);
+        let v9_9320 = Self::__fma(0.165, v9_9170, Self::__fma(0.632, v9_9167, v9_9319));
+        let v9_9321 = v9_2851 * v9_9149;
+        let v9_9323 = Self::__fma(v9_2846, v9_9160, (-2.0) * v9_9321);
+        let v9_9324 = v9_9155 + v9_9323;
+        let v9_9325 = Self::__fma(0.632, v9_9167, v9_9324 + 0.01159586409516604);
+        let v9_9326 = -v9_9320 + v9_9325;
+        let v9_9330 = Self::__fma(v9_9141, v9_c17, -(v9_9129) * v9_s17);
+        let v9_9331 = Self::__fma(
             (-0.0825),
-            v9_8675,
-            -v9_8887 + (-0.000121912420950744),
+            v9_9118,
+            -v9_9330 + (-0.000121912420950744),
         );
-        let v9_8890 = Self::__fma(v9_2132, v9_8888, v9_8883 * v9_2076);
-        let v9_8891 = v9_8890 + 0.01026110182100817;
-        let v9_8892 = v9_8891 * v9_2139;
-        let v9_8893 = Self::__fma(2.0, v9_8892, (-2.0) * v9_8874);
-        let v9_8894 = v9_2127 * v9_8893;
-        let v9_8896 = Self::__fma(
+        let v9_9333 = Self::__fma(v9_3005, v9_9331, v9_9326 * v9_2949);
+        let v9_9334 = v9_9333 + 0.01026110182100817;
+        let v9_9335 = v9_9334 * v9_3012;
+        let v9_9336 = Self::__fma(2.0, v9_9335, (-2.0) * v9_9317);
+        let v9_9337 = v9_3000 * v9_9336;
+        let v9_9339 = Self::__fma(
             (-0.013297019103287584),
-            v9_2147,
-            (-0.000121912420950744) * v9_2143,
+            v9_3018,
+            (-0.000121912420950744) * v9_3015,
         );
-        let v9_8898 = Self::__fma(
+        let v9_9341 = Self::__fma(
             0.12445520614822143,
-            v9_2147,
+            v9_3018,
             Self::__fma(
                 (-0.013297019103287584),
-                v9_2146,
-                (-0.22168156342611425) * v9_2143,
+                v9_3017,
+                (-0.22168156342611425) * v9_3015,
             ),
         );
-        let v9_8900 = Self::__fma(v9_8898, v9_2146, -(v9_2147) * v9_8896);
-        let v9_8901 = v9_2155 * v9_2155;
-        let v9_8902 = Self::__fma(0.067870631425, v9_2162, 0.014653732538 * v9_2167);
-        let v9_8904 = Self::__fma(v9_8902, v9_2167, 0.014653732538 * v9_8901);
-        let v9_8905 = v9_2197 * v9_2197;
-        let v9_8907 = Self::__fma(-(v9_2202), v9_8795, 0.003127439544 * v9_8905);
-        let v9_8908 = Self::__fma(4.0, v9_8907, 0.007735484874 * v9_7441);
-        let v9_8911 = Self::__fma(v9_2174, v9_8795, (-0.007735484874) * v9_8905);
-        let v9_8912 = Self::__fma(4.0, v9_8911, 0.003127439544 * v9_7441);
-        let v9_8914 = Self::__fma(v9_8912, v9_c0, -(v9_8908) * v9_s0);
-        let v9_8915 = v9_2168 * v9_2168;
-        let v9_8916 = Self::__fma(
+        let v9_9343 = Self::__fma(v9_9341, v9_3017, -(v9_3018) * v9_9339);
+        let v9_9344 = v9_3026 * v9_3026;
+        let v9_9345 = Self::__fma(0.067870631425, v9_3033, 0.014653732538 * v9_3038);
+        let v9_9347 = Self::__fma(v9_9345, v9_3038, 0.014653732538 * v9_9344);
+        let v9_9348 = v9_3068 * v9_3068;
+        let v9_9350 = Self::__fma(-(v9_3073), v9_9238, 0.003127439544 * v9_9348);
+        let v9_9351 = Self::__fma(4.0, v9_9350, 0.007735484874 * v9_7884);
+        let v9_9354 = Self::__fma(v9_3045, v9_9238, (-0.007735484874) * v9_9348);
+        let v9_9355 = Self::__fma(4.0, v9_9354, 0.003127439544 * v9_7884);
+        let v9_9357 = Self::__fma(v9_9355, v9_c0, -(v9_9351) * v9_s0);
+        let v9_9358 = v9_3039 * v9_3039;
+        let v9_9359 = Self::__fma(
             (-0.068832705569),
-            v9_2172,
-            (-0.164967552695) * v9_2164,
+            v9_3043,
+            (-0.164967552695) * v9_3035,
         );
-        let v9_8918 = Self::__fma(v9_2164, v9_8916, (-0.164967552695) * v9_8915);
-        let v9_8919 = Self::__fma(
+        let v9_9361 = Self::__fma(v9_3035, v9_9359, (-0.164967552695) * v9_9358);
+        let v9_9362 = Self::__fma(
             4.0,
-            v9_8918,
-            Self::__fma(0.068832705569, v9_7413, v9_8914),
+            v9_9361,
+            Self::__fma(0.068832705569, v9_7856, v9_9357),
         );
-        let v9_8922 = Self::__fma(-(v9_8916), v9_2172, 0.068832705569 * v9_8915);
-        let v9_8923 = Self::__fma((-0.003127439544), v9_8291, 0.007735484874 * v9_8316);
-        let v9_8924 = Self::__fma(
+        let v9_9365 = Self::__fma(-(v9_9359), v9_3043, 0.068832705569 * v9_9358);
+        let v9_9366 = Self::__fma((-0.003127439544), v9_8734, 0.007735484874 * v9_8759);
+        let v9_9367 = Self::__fma(
             (-0.003127439544),
-            v9_7477,
-            Self::__fma((-0.007735484874), v9_7464, 4.0 * v9_8923),
+            v9_7920,
+            Self::__fma((-0.007735484874), v9_7907, 4.0 * v9_9366),
         );
-        let v9_8925 = Self::__fma(
+        let v9_9368 = Self::__fma(
             0.164967552695,
-            v9_7413,
-            Self::__fma(4.0, v9_8922, -v9_8924),
+            v9_7856,
+            Self::__fma(4.0, v9_9365, -v9_9367),
         );
-        let v9_8927 = Self::__fma(-(v9_8925), v9_s8, v9_c8 * v9_8919);
-        let v9_8928 = Self::__fma(
+        let v9_9370 = Self::__fma(-(v9_9368), v9_s8, v9_c8 * v9_9362);
+        let v9_9371 = Self::__fma(
             4.0,
-            v9_8904,
-            Self::__fma((-0.067870631425), v9_7380, v9_8927),
+            v9_9347,
+            Self::__fma((-0.067870631425), v9_7823, v9_9370),
         );
-        let v9_8930 = v9_2164 * v9_2168;
-        let v9_8931 = Self::__fma((-0.068832705569), v9_8930, 0.164967552695 * v9_8115);
-        let v9_8934 = Self::__fma(v9_8912, v9_s0, v9_8908 * v9_c0);
-        let v9_8935 = Self::__fma(
+        let v9_9373 = v9_3035 * v9_3039;
+        let v9_9374 = Self::__fma((-0.068832705569), v9_9373, 0.164967552695 * v9_8558);
+        let v9_9377 = Self::__fma(v9_9355, v9_s0, v9_9351 * v9_c0);
+        let v9_9378 = Self::__fma(
             (-0.068832705569),
-            v9_7460,
-            Self::__fma(4.0, v9_8931, Self::__fma((-0.164967552695), v9_7423, v9_8934)),
+            v9_7903,
+            Self::__fma(4.0, v9_9374, Self::__fma((-0.164967552695), v9_7866, v9_9377)),
         );
-        let v9_8937 = Self::__fma(-(v9_8902), v9_2162, (-0.067870631425) * v9_8901);
-        let v9_8938 = Self::__fma(
+        let v9_9380 = Self::__fma(-(v9_9345), v9_3033, (-0.067870631425) * v9_9344);
+        let v9_9381 = Self::__fma(
             4.0,
-            v9_8937,
-            Self::__fma((-0.014653732538), v9_7380, -v9_8935),
+            v9_9380,
+            Self::__fma((-0.014653732538), v9_7823, -v9_9378),
         );
-        let v9_8940 = Self::__fma(v9_8938, v9_c5, v9_s5 * v9_8928);
-        let v9_8941 = v9_2148 * v9_2160;
-        let v9_8942 = v9_2148 * v9_2154;
-        let v9_8943 = Self::__fma(1.720683553603, v9_8942, (-0.49008027465) * v9_8941);
-        let v9_8944 = Self::__fma(
+        let v9_9383 = Self::__fma(v9_9381, v9_c5, v9_s5 * v9_9371);
+        let v9_9384 = v9_3019 * v9_3031;
+        let v9_9385 = v9_3019 * v9_3025;
+        let v9_9386 = Self::__fma(1.720683553603, v9_9385, (-0.49008027465) * v9_9384);
+        let v9_9387 = Self::__fma(
             4.0,
-            v9_8943,
+            v9_9386,
             Self::__fma(
                 1.720683553603,
-                v9_7409,
-                Self::__fma(0.49008027465, v9_7379, -v9_8940),
+                v9_7852,
+                Self::__fma(0.49008027465, v9_7822, -v9_9383),
             ),
         );
-        let v9_8945 = Self::__fma(
+        let v9_9388 = Self::__fma(
             0.540829284939183,
-            v9_2160,
+            v9_3031,
             Self::__fma(
                 1.720683553603,
-                v9_2178,
-                Self::__fma(0.13876407268546084, v9_2154, 0.0039053550262761 * v9_2148),
+                v9_3049,
+                Self::__fma(0.13876407268546084, v9_3025, 0.0039053550262761 * v9_3019),
             ),
         );
-        let v9_8947 = Self::__fma(1.720683553603, v9_2160, 0.49008027465 * v9_2154);
-        let v9_8949 = v9_2148 * v9_2178;
-        let v9_8950 = Self::__fma(
+        let v9_9390 = Self::__fma(1.720683553603, v9_3031, 0.49008027465 * v9_3025);
+        let v9_9392 = v9_3019 * v9_3049;
+        let v9_9393 = Self::__fma(
             0.0039053550262761,
-            v9_2160,
+            v9_3031,
             Self::__fma(
                 (-1.720683553603),
-                v9_2175,
+                v9_3046,
                 Self::__fma(
                     (-0.49008027465),
-                    v9_2151,
+                    v9_3022,
                     Self::__fma(
                         (-0.00164448757736927),
-                        v9_2154,
-                        0.6325240572528139 * v9_2148,
+                        v9_3025,
+                        0.6325240572528139 * v9_3019,
                     ),
                 ),
             ),
         );
-        let v9_8952 = Self::__fma(
-            -(v9_8950),
-            v9_2160,
+        let v9_9395 = Self::__fma(
+            -(v9_9393),
+            v9_3031,
             Self::__fma(
-                -(v9_2175),
-                v9_8947,
-                Self::__fma(v9_2148, v9_8945, (-1.720683553603) * v9_8949),
+                -(v9_3046),
+                v9_9390,
+                Self::__fma(v9_3019, v9_9388, (-1.720683553603) * v9_9392),
             ),
         );
-        let v9_8953 = Self::__fma(
+        let v9_9396 = Self::__fma(
             (-0.00151524447332703),
-            v9_2162,
-            Self::__fma((-0.02389827041510187), v9_2155, 0.014653732538 * v9_2187),
+            v9_3033,
+            Self::__fma((-0.02389827041510187), v9_3026, 0.014653732538 * v9_3058),
         );
-        let v9_8955 = Self::__fma(
+        let v9_9398 = Self::__fma(
             0.02423084713388209,
-            v9_2162,
+            v9_3033,
             Self::__fma(
                 0.001026787777028894,
-                v9_2155,
-                Self::__fma(0.067870631425, v9_2187, (-0.00151524447332703) * v9_2167),
+                v9_3026,
+                Self::__fma(0.067870631425, v9_3058, (-0.00151524447332703) * v9_3038),
             ),
         );
-        let v9_8957 = Self::__fma(
-            -(v9_2167),
-            v9_8955,
+        let v9_9400 = Self::__fma(
+            -(v9_3038),
+            v9_9398,
             Self::__fma(
-                v9_8953,
-                v9_2162,
-                Self::__fma((-0.014653732538), v9_7967, 0.067870631425 * v9_7999),
+                v9_9396,
+                v9_3033,
+                Self::__fma((-0.014653732538), v9_8410, 0.067870631425 * v9_8442),
             ),
         );
-        let v9_8958 = v9_2197 * v9_2215;
-        let v9_8961 = Self::__fma(
-            -(v9_2197),
-            v9_8806,
+        let v9_9401 = v9_3068 * v9_3086;
+        let v9_9404 = Self::__fma(
+            -(v9_3068),
+            v9_9249,
             Self::__fma(
-                v9_8795,
-                v9_2205,
-                Self::__fma(v9_2174, v9_2253, (-0.007735484874) * v9_8958),
+                v9_9238,
+                v9_3076,
+                Self::__fma(v9_3045, v9_3124, (-0.007735484874) * v9_9401),
             ),
         );
-        let v9_8962 = Self::__fma(
+        let v9_9405 = Self::__fma(
             0.00242094377852123,
-            v9_7477,
+            v9_7920,
             Self::__fma(
                 (-0.000395108718315752),
-                v9_7464,
+                v9_7907,
                 Self::__fma(
                     4.0,
-                    v9_8961,
+                    v9_9404,
                     Self::__fma(
                         (-0.001672482661783778),
-                        v9_7441,
-                        (-0.003127439544) * v9_7498,
+                        v9_7884,
+                        (-0.003127439544) * v9_7941,
                     ),
                 ),
             ),
         );
-        let v9_8966 = Self::__fma(
-            -(v9_2202),
-            v9_2253,
+        let v9_9409 = Self::__fma(
+            -(v9_3073),
+            v9_3124,
             Self::__fma(
-                v9_8808,
-                v9_2197,
-                Self::__fma(-(v9_8795), v9_2196, 0.003127439544 * v9_8958),
+                v9_9251,
+                v9_3068,
+                Self::__fma(-(v9_9238), v9_3067, 0.003127439544 * v9_9401),
             ),
         );
-        let v9_8967 = Self::__fma(
+        let v9_9410 = Self::__fma(
             (-0.000395108718315752),
-            v9_7477,
+            v9_7920,
             Self::__fma(
                 4.0,
-                v9_8966,
+                v9_9409,
                 Self::__fma(
                     (-0.000548359106408232),
-                    v9_7441,
-                    (-0.007735484874) * v9_7498,
+                    v9_7884,
+                    (-0.007735484874) * v9_7941,
                 ),
             ),
         );
-        let v9_8969 = Self::__fma(-(v9_8967), v9_s0, v9_8962 * v9_c0);
-        let v9_8971 = Self::__fma(
+        let v9_9412 = Self::__fma(-(v9_9410), v9_s0, v9_9405 * v9_c0);
+        let v9_9414 = Self::__fma(
             (-0.164967552695),
-            v9_2184,
-            Self::__fma(0.005511034382675315, v9_2172, 0.000093569097314605 * v9_2168),
+            v9_3055,
+            Self::__fma(0.005511034382675315, v9_3043, 0.000093569097314605 * v9_3039),
         );
-        let v9_8973 = Self::__fma(
+        let v9_9416 = Self::__fma(
             (-0.000103758917218685),
-            v9_2172,
+            v9_3043,
             Self::__fma(
                 0.068832705569,
-                v9_2194,
+                v9_3065,
                 Self::__fma(
                     0.030389507210667303,
-                    v9_2168,
-                    Self::__fma(0.000093569097314605, v9_2164, 0.164967552695 * v9_2213),
+                    v9_3039,
+                    Self::__fma(0.000093569097314605, v9_3035, 0.164967552695 * v9_3084),
                 ),
             ),
         );
-        let v9_8975 = v9_2168 * v9_2184;
-        let v9_8976 = Self::__fma(
-            v9_2164,
-            v9_8973,
+        let v9_9418 = v9_3039 * v9_3055;
+        let v9_9419 = Self::__fma(
+            v9_3035,
+            v9_9416,
             Self::__fma(
-                -(v9_8971),
-                v9_2168,
-                Self::__fma(v9_2213, v9_8916, (-0.164967552695) * v9_8975),
+                -(v9_9414),
+                v9_3039,
+                Self::__fma(v9_3084, v9_9359, (-0.164967552695) * v9_9418),
             ),
         );
-        let v9_8977 = Self::__fma(
+        let v9_9420 = Self::__fma(
             (-0.000884123530507804),
-            v9_7460,
+            v9_7903,
             Self::__fma(
                 4.0,
-                v9_8976,
+                v9_9419,
                 Self::__fma(
                     (-0.068832705569),
-                    v9_7449,
+                    v9_7892,
                     Self::__fma(
                         0.005511034382675315,
-                        v9_7423,
-                        Self::__fma((-0.000103758917218685), v9_7413, v9_8969),
+                        v9_7866,
+                        Self::__fma((-0.000103758917218685), v9_7856, v9_9412),
                     ),
                 ),
             ),
         );
-        let v9_8979 = Self::__fma(
+        let v9_9422 = Self::__fma(
             (-0.068832705569),
-            v9_2184,
+            v9_3055,
             Self::__fma(
                 (-0.000884123530507804),
-                v9_2172,
+                v9_3043,
                 Self::__fma(
                     (-0.000103758917218685),
-                    v9_2168,
-                    0.005511034382675315 * v9_2164,
+                    v9_3039,
+                    0.005511034382675315 * v9_3035,
                 ),
             ),
         );
-        let v9_8983 = Self::__fma(
-            -(v9_2194),
-            v9_8916,
+        let v9_9426 = Self::__fma(
+            -(v9_3065),
+            v9_9359,
             Self::__fma(
-                -(v9_2172),
-                v9_8973,
-                Self::__fma(v9_2168, v9_8979, 0.068832705569 * v9_8975),
+                -(v9_3043),
+                v9_9416,
+                Self::__fma(v9_3039, v9_9422, 0.068832705569 * v9_9418),
             ),
         );
-        let v9_8986 = Self::__fma(
-            v9_2202,
-            v9_8806,
+        let v9_9429 = Self::__fma(
+            v9_3073,
+            v9_9249,
             Self::__fma(
-                -(v9_2174),
-                v9_8808,
-                Self::__fma((-0.003127439544), v9_8317, 0.007735484874 * v9_8295),
+                -(v9_3045),
+                v9_9251,
+                Self::__fma((-0.003127439544), v9_8760, 0.007735484874 * v9_8738),
             ),
         );
-        let v9_8987 = Self::__fma(
+        let v9_9430 = Self::__fma(
             0.007735484874,
-            v9_7482,
+            v9_7925,
             Self::__fma(
                 4.0,
-                v9_8986,
+                v9_9429,
                 Self::__fma(
                     (-0.001672482661783778),
-                    v9_7477,
+                    v9_7920,
                     Self::__fma(
                         (-0.000548359106408232),
-                        v9_7464,
+                        v9_7907,
                         Self::__fma(
                             0.003127439544,
-                            v9_7454,
-                            0.004909651967360946 * v9_7441,
+                            v9_7897,
+                            0.004909651967360946 * v9_7884,
                         ),
                     ),
                 ),
             ),
         );
-        let v9_8988 = Self::__fma((-0.088), v9_8934, -v9_8987);
-        let v9_8989 = Self::__fma(
+        let v9_9431 = Self::__fma((-0.088), v9_9377, -v9_9430);
+        let v9_9432 = Self::__fma(
             0.005511034382675315,
-            v9_7460,
+            v9_7903,
             Self::__fma(
                 4.0,
-                v9_8983,
+                v9_9426,
                 Self::__fma(
                     (-0.164967552695),
-                    v9_7449,
-                    Self::__fma(0.000093569097314605, v9_7413, v9_8988),
+                    v9_7892,
+                    Self::__fma(0.000093569097314605, v9_7856, v9_9431),
                 ),
             ),
         );
-        let v9_8991 = Self::__fma(v9_c8, v9_8989, v9_8977 * v9_s8);
-        let v9_8992 = Self::__fma(
+        let v9_9434 = Self::__fma(v9_c8, v9_9432, v9_9420 * v9_s8);
+        let v9_9435 = Self::__fma(
             0.001026787777028894,
-            v9_7420,
+            v9_7863,
             Self::__fma(
                 4.0,
-                v9_8957,
+                v9_9400,
                 Self::__fma(
                     (-0.02389827041510187),
-                    v9_7412,
+                    v9_7855,
                     Self::__fma(
                         (-0.014653732538),
-                        v9_7447,
+                        v9_7890,
                         Self::__fma(
                             (-0.067870631425),
-                            v9_7396,
-                            Self::__fma(0.027133159263935513, v9_7380, v9_8991),
+                            v9_7839,
+                            Self::__fma(0.027133159263935513, v9_7823, v9_9434),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_8993 = Self::__fma((-0.0825), v9_8940, v9_8992);
-        let v9_8994 = Self::__fma(
+        let v9_9436 = Self::__fma((-0.0825), v9_9383, v9_9435);
+        let v9_9437 = Self::__fma(
             0.49008027465,
-            v9_7390,
+            v9_7833,
             Self::__fma(
                 0.13876407268546084,
-                v9_7409,
+                v9_7852,
                 Self::__fma(
                     (-0.00164448757736927),
-                    v9_7403,
-                    Self::__fma(4.0, v9_8952, v9_8993),
+                    v9_7846,
+                    Self::__fma(4.0, v9_9395, v9_9436),
                 ),
             ),
         );
-        let v9_8997 = Self::__fma(
+        let v9_9440 = Self::__fma(
             (-0.014653732538),
-            v9_2182,
+            v9_3053,
             Self::__fma(
                 0.001026787777028894,
-                v9_2162,
+                v9_3033,
                 Self::__fma(
                     0.027133159263935513,
-                    v9_2155,
+                    v9_3026,
                     Self::__fma(
                         (-0.067870631425),
-                        v9_2191,
-                        (-0.02389827041510187) * v9_2167,
+                        v9_3062,
+                        (-0.02389827041510187) * v9_3038,
                     ),
                 ),
             ),
         );
-        let v9_8999 = v9_2187 * v9_2155;
-        let v9_9001 = Self::__fma(
-            -(v9_8953),
-            v9_2155,
+        let v9_9442 = v9_3058 * v9_3026;
+        let v9_9444 = Self::__fma(
+            -(v9_9396),
+            v9_3026,
             Self::__fma(
-                v9_2167,
-                v9_8997,
-                Self::__fma(v9_8902, v9_2182, 0.014653732538 * v9_8999),
+                v9_3038,
+                v9_9440,
+                Self::__fma(v9_9345, v9_3053, 0.014653732538 * v9_9442),
             ),
         );
-        let v9_9004 = Self::__fma(v9_c8, v9_8977, -(v9_8989) * v9_s8);
-        let v9_9005 = Self::__fma(0.384, v9_8935, v9_9004);
-        let v9_9006 = Self::__fma(
+        let v9_9447 = Self::__fma(v9_c8, v9_9420, -(v9_9432) * v9_s8);
+        let v9_9448 = Self::__fma(0.384, v9_9378, v9_9447);
+        let v9_9449 = Self::__fma(
             0.02423084713388209,
-            v9_7420,
+            v9_7863,
             Self::__fma(
                 0.067870631425,
-                v9_7434,
+                v9_7877,
                 Self::__fma(
                     (-0.00151524447332703),
-                    v9_7412,
+                    v9_7855,
                     Self::__fma(
                         4.0,
-                        v9_9001,
-                        Self::__fma(0.001026787777028894, v9_7380, v9_9005),
+                        v9_9444,
+                        Self::__fma(0.001026787777028894, v9_7823, v9_9448),
                     ),
                 ),
             ),
         );
-        let v9_9010 = Self::__fma(
-            -(v9_2164),
-            v9_8979,
+        let v9_9453 = Self::__fma(
+            -(v9_3035),
+            v9_9422,
             Self::__fma(
-                v9_8971,
-                v9_2172,
-                Self::__fma((-0.068832705569), v9_8141, 0.164967552695 * v9_8166),
+                v9_9414,
+                v9_3043,
+                Self::__fma((-0.068832705569), v9_8584, 0.164967552695 * v9_8609),
             ),
         );
-        let v9_9013 = Self::__fma(v9_8967, v9_c0, v9_8962 * v9_s0);
-        let v9_9014 = Self::__fma((-0.088), v9_8924, v9_9013);
-        let v9_9015 = Self::__fma(
+        let v9_9456 = Self::__fma(v9_9410, v9_c0, v9_9405 * v9_s0);
+        let v9_9457 = Self::__fma((-0.088), v9_9367, v9_9456);
+        let v9_9458 = Self::__fma(
             (-0.000103758917218685),
-            v9_7460,
+            v9_7903,
             Self::__fma(
                 0.068832705569,
-                v9_7440,
+                v9_7883,
                 Self::__fma(
                     0.164967552695,
-                    v9_7492,
+                    v9_7935,
                     Self::__fma(
                         0.000093569097314605,
-                        v9_7423,
+                        v9_7866,
                         Self::__fma(
                             4.0,
-                            v9_9010,
-                            Self::__fma(0.030389507210667303, v9_7413, v9_9014),
+                            v9_9453,
+                            Self::__fma(0.030389507210667303, v9_7856, v9_9457),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9016 = Self::__fma(0.384, v9_8927, -v9_9015);
-        let v9_9020 = Self::__fma(
-            -(v9_2162),
-            v9_8997,
+        let v9_9459 = Self::__fma(0.384, v9_9370, -v9_9458);
+        let v9_9463 = Self::__fma(
+            -(v9_3033),
+            v9_9440,
             Self::__fma(
-                v9_8955,
-                v9_2155,
-                Self::__fma(-(v9_8902), v9_2191, (-0.067870631425) * v9_8999),
+                v9_9398,
+                v9_3026,
+                Self::__fma(-(v9_9345), v9_3062, (-0.067870631425) * v9_9442),
             ),
         );
-        let v9_9021 = Self::__fma(
+        let v9_9464 = Self::__fma(
             (-0.00151524447332703),
-            v9_7420,
+            v9_7863,
             Self::__fma(
                 0.014653732538,
-                v9_7434,
+                v9_7877,
                 Self::__fma(
                     4.0,
-                    v9_9020,
-                    Self::__fma((-0.02389827041510187), v9_7380, v9_9016),
+                    v9_9463,
+                    Self::__fma((-0.02389827041510187), v9_7823, v9_9459),
                 ),
             ),
         );
-        let v9_9023 = Self::__fma(-(v9_s5), v9_9021, v9_9006 * v9_c5);
-        let v9_9025 = Self::__fma(
+        let v9_9466 = Self::__fma(-(v9_s5), v9_9464, v9_9449 * v9_c5);
+        let v9_9468 = Self::__fma(
             0.13876407268546084,
-            v9_2160,
-            Self::__fma(0.49008027465, v9_2178, (-0.00164448757736927) * v9_2148),
+            v9_3031,
+            Self::__fma(0.49008027465, v9_3049, (-0.00164448757736927) * v9_3019),
         );
-        let v9_9028 = Self::__fma(
-            v9_2154,
-            v9_8950,
+        let v9_9471 = Self::__fma(
+            v9_3025,
+            v9_9393,
             Self::__fma(
-                -(v9_2148),
-                v9_9025,
-                Self::__fma(v9_2151, v9_8947, 0.49008027465 * v9_8949),
+                -(v9_3019),
+                v9_9468,
+                Self::__fma(v9_3022, v9_9390, 0.49008027465 * v9_9392),
             ),
         );
-        let v9_9029 = Self::__fma(
+        let v9_9472 = Self::__fma(
             4.0,
-            v9_9028,
+            v9_9471,
             Self::__fma(
                 1.720683553603,
-                v9_7390,
+                v9_7833,
                 Self::__fma(
                     0.540829284939183,
-                    v9_7409,
+                    v9_7852,
                     Self::__fma(
                         0.0039053550262761,
-                        v9_7403,
-                        Self::__fma(0.13876407268546084, v9_7379, v9_9023),
+                        v9_7846,
+                        Self::__fma(0.13876407268546084, v9_7822, v9_9466),
                     ),
                 ),
             ),
         );
-        let v9_9031 = Self::__fma(v9_9029, v9_c17, -(v9_s17) * v9_8994);
-        let v9_9032 = Self::__fma(0.316, v9_8944, v9_9031);
-        let v9_9033 = Self::__fma(
+        let v9_9474 = Self::__fma(v9_9472, v9_c17, -(v9_s17) * v9_9437);
+        let v9_9475 = Self::__fma(0.316, v9_9387, v9_9474);
+        let v9_9476 = Self::__fma(
             0.01159586409516604,
-            v9_7374,
+            v9_7817,
             Self::__fma(
                 4.0,
-                v9_8900,
+                v9_9343,
                 Self::__fma(
                     (-0.028227094878),
-                    v9_3189,
+                    v9_977,
                     Self::__fma(
                         (-0.000121912420950744),
-                        v9_7370,
-                        Self::__fma((-0.22168156342611425), v9_7366, v9_9032),
+                        v9_7813,
+                        Self::__fma((-0.22168156342611425), v9_7809, v9_9475),
                     ),
                 ),
             ),
         );
-        let v9_9035 = v9_8873 * v9_7632;
-        let v9_9036 = v9_8716 - v9_8880;
-        let v9_9037 = Self::__fma(0.165, v9_8727, v9_9036 + 0.12445520614822143);
-        let v9_9038 = v9_9037 * v9_3669;
-        let v9_9039 = v9_9037 * v9_2139 * qd[1];
-        let v9_9041 = v9_8888 * v9_2076;
-        let v9_9042 = Self::__fma(v9_8883, v9_2035, (-2.0) * v9_9041);
-        let v9_9043 = v9_9042 + v9_8877;
-        let v9_9044 = v9_9043 + 0.9896232897634767;
-        let v9_9045 = v9_2139 * v9_9044;
-        let v9_9046 = v9_2127 * v9_8731;
-        let v9_9047 = Self::__fma((-2.0), v9_9046, 2.0 * v9_9045);
-        let v9_9049 = v9_2127 * v9_8731 * qd[1];
-        let v9_9051 = Self::__fma(
+        let v9_9478 = v9_9316 * v9_8075;
+        let v9_9479 = v9_9159 - v9_9323;
+        let v9_9480 = Self::__fma(0.165, v9_9170, v9_9479 + 0.12445520614822143);
+        let v9_9481 = v9_9480 * v9_4363;
+        let v9_9482 = v9_9480 * v9_3012 * qd[1];
+        let v9_9484 = v9_9331 * v9_2949;
+        let v9_9485 = Self::__fma(v9_9326, v9_2908, (-2.0) * v9_9484);
+        let v9_9486 = v9_9485 + v9_9320;
+        let v9_9487 = v9_9486 + 0.9896232897634767;
+        let v9_9488 = v9_3012 * v9_9487;
+        let v9_9489 = v9_3000 * v9_9174;
+        let v9_9490 = Self::__fma((-2.0), v9_9489, 2.0 * v9_9488);
+        let v9_9492 = v9_3000 * v9_9174 * qd[1];
+        let v9_9494 = Self::__fma(
             (-0.22168156342611425),
-            v9_2147,
-            Self::__fma((-0.000121912420950744), v9_2146, 0.01159586409516604 * v9_2143),
+            v9_3018,
+            Self::__fma((-0.000121912420950744), v9_3017, 0.01159586409516604 * v9_3015),
         );
-        let v9_9053 = Self::__fma(v9_9051, v9_2147, -(v9_8898) * v9_2143);
-        let v9_9056 = Self::__fma(v9_c5, v9_8928, -(v9_8938) * v9_s5);
-        let v9_9058 = v9_2148 * v9_2148;
-        let v9_9059 = Self::__fma(v9_2154, v9_8947, 0.49008027465 * v9_9058);
-        let v9_9060 = Self::__fma(
+        let v9_9496 = Self::__fma(v9_9494, v9_3018, -(v9_9341) * v9_3015);
+        let v9_9499 = Self::__fma(v9_c5, v9_9371, -(v9_9381) * v9_s5);
+        let v9_9501 = v9_3019 * v9_3019;
+        let v9_9502 = Self::__fma(v9_3025, v9_9390, 0.49008027465 * v9_9501);
+        let v9_9503 = Self::__fma(
             (-1.720683553603),
-            v9_7403,
-            Self::__fma(4.0, v9_9059, v9_9056),
+            v9_7846,
+            Self::__fma(4.0, v9_9502, v9_9499),
         );
-        let v9_9064 = Self::__fma(v9_c8, v9_8925, v9_8919 * v9_s8);
-        let v9_9065 = v9_2155 * v9_2162;
-        let v9_9066 = v9_2167 * v9_2155;
-        let v9_9067 = Self::__fma(0.067870631425, v9_9066, (-0.014653732538) * v9_9065);
-        let v9_9068 = Self::__fma(
+        let v9_9507 = Self::__fma(v9_c8, v9_9368, v9_9362 * v9_s8);
+        let v9_9508 = v9_3026 * v9_3033;
+        let v9_9509 = v9_3038 * v9_3026;
+        let v9_9510 = Self::__fma(0.067870631425, v9_9509, (-0.014653732538) * v9_9508);
+        let v9_9511 = Self::__fma(
             4.0,
-            v9_9067,
+            v9_9510,
             Self::__fma(
                 0.067870631425,
-                v9_7420,
-                Self::__fma(0.014653732538, v9_7412, v9_9064),
+                v9_7863,
+                Self::__fma(0.014653732538, v9_7855, v9_9507),
             ),
         );
-        let v9_9070 = Self::__fma(-(v9_2160), v9_8947, (-1.720683553603) * v9_9058);
-        let v9_9071 = Self::__fma(
+        let v9_9513 = Self::__fma(-(v9_3031), v9_9390, (-1.720683553603) * v9_9501);
+        let v9_9514 = Self::__fma(
             4.0,
-            v9_9070,
-            Self::__fma((-0.49008027465), v9_7403, v9_9068),
+            v9_9513,
+            Self::__fma((-0.49008027465), v9_7846, v9_9511),
         );
-        let v9_9073 = Self::__fma(v9_9071, v9_c17, v9_9060 * v9_s17);
-        let v9_9076 = Self::__fma(v9_9006, v9_s5, v9_c5 * v9_9021);
-        let v9_9077 = Self::__fma((-0.0825), v9_9068, -v9_9076);
-        let v9_9080 = Self::__fma(
-            -(v9_2154),
-            v9_8945,
+        let v9_9516 = Self::__fma(v9_9514, v9_c17, v9_9503 * v9_s17);
+        let v9_9519 = Self::__fma(v9_9449, v9_s5, v9_c5 * v9_9464);
+        let v9_9520 = Self::__fma((-0.0825), v9_9511, -v9_9519);
+        let v9_9523 = Self::__fma(
+            -(v9_3025),
+            v9_9388,
             Self::__fma(
-                v9_9025,
-                v9_2160,
-                Self::__fma(1.720683553603, v9_7770, (-0.49008027465) * v9_7812),
+                v9_9468,
+                v9_3031,
+                Self::__fma(1.720683553603, v9_8213, (-0.49008027465) * v9_8255),
             ),
         );
-        let v9_9081 = Self::__fma(
+        let v9_9524 = Self::__fma(
             0.0039053550262761,
-            v9_7409,
+            v9_7852,
             Self::__fma(
                 0.6325240572528139,
-                v9_7403,
+                v9_7846,
                 Self::__fma(
                     (-0.00164448757736927),
-                    v9_7379,
+                    v9_7822,
                     Self::__fma(
                         4.0,
-                        v9_9080,
+                        v9_9523,
                         Self::__fma(
                             (-1.720683553603),
-                            v9_7387,
-                            Self::__fma((-0.49008027465), v9_7433, v9_9077),
+                            v9_7830,
+                            Self::__fma((-0.49008027465), v9_7876, v9_9520),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9084 = Self::__fma(v9_c17, v9_9060, -(v9_9071) * v9_s17);
-        let v9_9085 = Self::__fma(
+        let v9_9527 = Self::__fma(v9_c17, v9_9503, -(v9_9514) * v9_s17);
+        let v9_9528 = Self::__fma(
             0.316,
-            v9_9084,
-            Self::__fma((-0.0825), v9_9073, -v9_9081),
+            v9_9527,
+            Self::__fma((-0.0825), v9_9516, -v9_9524),
         );
-        let v9_9086 = Self::__fma(
+        let v9_9529 = Self::__fma(
             (-0.000121912420950744),
-            v9_7374,
+            v9_7817,
             Self::__fma(
                 0.684157959872,
-                v9_3189,
+                v9_977,
                 Self::__fma(
                     (-0.013297019103287584),
-                    v9_7366,
-                    Self::__fma(4.0, v9_9053, v9_9085),
+                    v9_7809,
+                    Self::__fma(4.0, v9_9496, v9_9528),
                 ),
             ),
         );
-        let v9_9090 = Self::__fma(v9_8777, v9_2080, v9_1978 * v9_8762);
-        let v9_9093 = Self::__fma(v9_8734, v9_c17, v9_8741 * v9_s17);
-        let v9_9094 = Self::__fma(
+        let v9_9533 = Self::__fma(v9_9220, v9_2953, v9_2851 * v9_9205);
+        let v9_9536 = Self::__fma(v9_9177, v9_c17, v9_9184 * v9_s17);
+        let v9_9537 = Self::__fma(
             (-0.0825),
-            v9_9093,
-            Self::__fma((-0.316), v9_8743, v9_9090),
+            v9_9536,
+            Self::__fma((-0.316), v9_9186, v9_9533),
         );
-        let v9_9095 = v9_8701 * qd[2];
-        let v9_9096 = Self::__fma((-0.5), v9_9095, v9_9094);
-        let v9_9098 = v9_8728 * qd[2];
-        let v9_9100 = Self::__fma(v9_c5, v9_1879, v9_s5 * v9_8737);
-        let v9_9101 = v9_8698 * qd[3];
-        let v9_9104 = Self::__fma(v9_c5, v9_8766, v9_8772 * v9_s5);
-        let v9_9105 = Self::__fma(0.5, v9_9101, -v9_9104);
-        let v9_9107 = v9_8686 * qd[3];
-        let v9_9110 = Self::__fma(v9_8751, v9_1940, v9_8755 * v9_2015);
-        let v9_9111 = Self::__fma((-0.0825), v9_9100, -v9_9110);
-        let v9_9112 = Self::__fma((-0.5), v9_9107, v9_9111);
-        let v9_9114 = Self::__fma(v9_9112, v9_s17, v9_9105 * v9_c17);
-        let v9_9115 = Self::__fma((-0.316), v9_9100, -v9_9114);
-        let v9_9116 = Self::__fma(0.5, v9_9098, v9_9115);
-        let v9_9118 = Self::__fma(-(v9_9116), v9_s91, v9_9096 * v9_c91);
-        let v9_9119 = v9_9118 * v9_2139;
-        let v9_9120 = Self::__fma(
+        let v9_9538 = v9_9144 * qd[2];
+        let v9_9539 = Self::__fma((-0.5), v9_9538, v9_9537);
+        let v9_9541 = v9_9171 * qd[2];
+        let v9_9543 = Self::__fma(v9_c5, v9_2752, v9_s5 * v9_9180);
+        let v9_9544 = v9_9141 * qd[3];
+        let v9_9547 = Self::__fma(v9_c5, v9_9209, v9_9215 * v9_s5);
+        let v9_9548 = Self::__fma(0.5, v9_9544, -v9_9547);
+        let v9_9550 = v9_9129 * qd[3];
+        let v9_9553 = Self::__fma(v9_9194, v9_2813, v9_9198 * v9_2888);
+        let v9_9554 = Self::__fma((-0.0825), v9_9543, -v9_9553);
+        let v9_9555 = Self::__fma((-0.5), v9_9550, v9_9554);
+        let v9_9557 = Self::__fma(v9_9555, v9_s17, v9_9548 * v9_c17);
+        let v9_9558 = Self::__fma((-0.316), v9_9543, -v9_9557);
+        let v9_9559 = Self::__fma(0.5, v9_9541, v9_9558);
+        let v9_9561 = Self::__fma(-(v9_9559), v9_s91, v9_9539 * v9_c91);
+        let v9_9562 = v9_9561 * v9_3012;
+        let v9_9563 = Self::__fma(
             -(v9_s91),
-            v9_9086,
+            v9_9529,
             Self::__fma(
-                v9_9047,
+                v9_9490,
                 qd[1],
                 Self::__fma(
-                    v9_9033,
+                    v9_9476,
                     v9_c91,
                     Self::__fma(
-                        v9_8873,
-                        v9_7347,
+                        v9_9316,
+                        v9_7790,
                         Self::__fma(
-                            v9_8787,
-                            v9_3189,
+                            v9_9230,
+                            v9_977,
                             Self::__fma(
-                                v9_3673,
-                                v9_8731,
+                                v9_4366,
+                                v9_9174,
                                 Self::__fma(
                                     (-0.00398335888393552),
-                                    v9_7365,
+                                    v9_7808,
                                     Self::__fma(
                                         (-4.0),
-                                        v9_9119,
+                                        v9_9562,
                                         Self::__fma(
                                             (-2.0),
-                                            v9_9049,
+                                            v9_9492,
                                             Self::__fma(
                                                 (-2.0),
-                                                v9_9039,
+                                                v9_9482,
                                                 Self::__fma(
                                                     (-2.0),
-                                                    v9_9035,
+                                                    v9_9478,
                                                     Self::__fma(
                                                         (-2.0),
-                                                        v9_8894,
+                                                        v9_9337,
                                                         Self::__fma(
                                                             (-2.0),
-                                                            v9_8869,
+                                                            v9_9312,
                                                             Self::__fma(
                                                                 (-4.0),
-                                                                v9_8867,
+                                                                v9_9310,
                                                                 Self::__fma(
                                                                     0.9896232897634767,
-                                                                    v9_7343,
+                                                                    v9_7786,
                                                                     Self::__fma(
                                                                         (-4.0),
-                                                                        v9_8782,
+                                                                        v9_9225,
                                                                         Self::__fma(
                                                                             4.0,
-                                                                            v9_8672,
-                                                                            Self::__fma(0.01026110182100817, qdd[1], -v9_9038),
+                                                                            v9_9115,
+                                                                            Self::__fma(0.01026110182100817, qdd[1], -v9_9481),
                                                                         ),
                                                                     ),
                                                                 ),
@@ -7128,107 +7128,107 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9122 = Self::__fma(
+        let v9_9565 = Self::__fma(
             0.005130550910504085,
             qd[1],
-            Self::__fma((-0.00398335888393552), v9_2139, 0.9896232897634767 * v9_2127),
+            Self::__fma((-0.00398335888393552), v9_3012, 0.9896232897634767 * v9_3000),
         );
-        let v9_9123 = v9_9122 * qd[1];
-        let v9_9124 = v9_2127 * v9_8671;
-        let v9_9125 = v9_2127 * v9_9044 * qd[1];
-        let v9_9127 = v9_8891 * v9_7632;
-        let v9_9128 = v9_2127 * v9_8866;
-        let v9_9129 = v9_2127 * v9_9037;
-        let v9_9130 = v9_2139 * v9_8731;
-        let v9_9131 = Self::__fma(2.0, v9_9130, (-2.0) * v9_9129);
-        let v9_9135 = v9_2139 * v9_8893;
-        let v9_9137 = v9_2127 * v9_9118;
-        let v9_9138 = v9_2139 * v9_8731 * qd[1];
-        let v9_9140 = v9_2143 * v9_8896;
-        let v9_9141 = qd[2] * v9_8882;
-        let v9_9142 = qd[2] * v9_8877;
-        let v9_9145 = Self::__fma(v9_c17, v9_9112, -(v9_9105) * v9_s17);
-        let v9_9146 = Self::__fma((-0.0825), v9_9100, -v9_9145);
-        let v9_9147 = Self::__fma((-0.5), v9_9142, Self::__fma(0.5, v9_9141, v9_9146));
-        let v9_9148 = v9_9147 * v9_2076;
-        let v9_9149 = v9_8750 - v9_8757 - v9_1909;
-        let v9_9150 = Self::__fma((-0.165), v9_8739, v9_9149);
-        let v9_9151 = Self::__fma(0.632, v9_9093, Self::__fma(0.165, v9_8743, v9_9150));
-        let v9_9152 = v9_8761 + v9_8759 + v9_8779;
-        let v9_9153 = Self::__fma(0.632, v9_9093, v9_9152);
-        let v9_9154 = v9_8888 * qd[2];
-        let v9_9155 = Self::__fma((-2.0), v9_9154, -v9_9151 + v9_9153);
-        let v9_9157 = Self::__fma(v9_2035, v9_9155, (-2.0) * v9_9148);
-        let v9_9158 = v9_9157 + v9_9151 + v9_9154;
-        let v9_9159 = v9_2139 * v9_9158;
-        let v9_9160 = v9_9051 * v9_2146;
-        let v9_9162_0 = Self::__fma(
-            v9_9029,
+        let v9_9566 = v9_9565 * qd[1];
+        let v9_9567 = v9_3000 * v9_9114;
+        let v9_9568 = v9_3000 * v9_9487 * qd[1];
+        let v9_9570 = v9_9334 * v9_8075;
+        let v9_9571 = v9_3000 * v9_9309;
+        let v9_9572 = v9_3000 * v9_9480;
+        let v9_9573 = v9_3012 * v9_9174;
+        let v9_9574 = Self::__fma(2.0, v9_9573, (-2.0) * v9_9572);
+        let v9_9578 = v9_3012 * v9_9336;
+        let v9_9580 = v9_3000 * v9_9561;
+        let v9_9581 = v9_3012 * v9_9174 * qd[1];
+        let v9_9583 = v9_3015 * v9_9339;
+        let v9_9584 = qd[2] * v9_9325;
+        let v9_9585 = qd[2] * v9_9320;
+        let v9_9588 = Self::__fma(v9_c17, v9_9555, -(v9_9548) * v9_s17);
+        let v9_9589 = Self::__fma((-0.0825), v9_9543, -v9_9588);
+        let v9_9590 = Self::__fma((-0.5), v9_9585, Self::__fma(0.5, v9_9584, v9_9589));
+        let v9_9591 = v9_9590 * v9_2949;
+        let v9_9592 = v9_9193 - v9_9200 - v9_2782;
+        let v9_9593 = Self::__fma((-0.165), v9_9182, v9_9592);
+        let v9_9594 = Self::__fma(0.632, v9_9536, Self::__fma(0.165, v9_9186, v9_9593));
+        let v9_9595 = v9_9204 + v9_9202 + v9_9222;
+        let v9_9596 = Self::__fma(0.632, v9_9536, v9_9595);
+        let v9_9597 = v9_9331 * qd[2];
+        let v9_9598 = Self::__fma((-2.0), v9_9597, -v9_9594 + v9_9596);
+        let v9_9600 = Self::__fma(v9_2908, v9_9598, (-2.0) * v9_9591);
+        let v9_9601 = v9_9600 + v9_9594 + v9_9597;
+        let v9_9602 = v9_3012 * v9_9601;
+        let v9_9603 = v9_9494 * v9_3017;
+        let v9_9605_0 = Self::__fma(
+            v9_9472,
             v9_s17,
             Self::__fma(
-                v9_9044,
-                v9_3673,
+                v9_9487,
+                v9_4366,
                 Self::__fma(
-                    -(v9_8731),
-                    v9_3669,
+                    -(v9_9174),
+                    v9_4363,
                     Self::__fma(
-                        v9_8891,
-                        v9_7347,
+                        v9_9334,
+                        v9_7790,
                         Self::__fma(
-                            -(v9_9131),
+                            -(v9_9574),
                             qd[1],
                             Self::__fma(
                                 v9_c17,
-                                v9_8994,
+                                v9_9437,
                                 Self::__fma(
                                     (-4.0),
-                                    v9_9160,
+                                    v9_9603,
                                     Self::__fma(
                                         (-0.013297019103287584),
-                                        v9_7370,
+                                        v9_7813,
                                         Self::__fma(
                                             4.0,
-                                            v9_9159,
+                                            v9_9602,
                                             Self::__fma(
                                                 (-0.028227094878),
-                                                v9_3187,
+                                                v9_989,
                                                 Self::__fma(
                                                     4.0,
-                                                    v9_9140,
+                                                    v9_9583,
                                                     Self::__fma(
                                                         0.684157959872,
-                                                        v9_3193,
+                                                        v9_1084,
                                                         Self::__fma(
                                                             (-2.0),
-                                                            v9_9138,
+                                                            v9_9581,
                                                             Self::__fma(
                                                                 4.0,
-                                                                v9_9137,
+                                                                v9_9580,
                                                                 Self::__fma(
                                                                     0.12445520614822143,
-                                                                    v9_7366,
+                                                                    v9_7809,
                                                                     Self::__fma(
                                                                         2.0,
-                                                                        v9_9135,
+                                                                        v9_9578,
                                                                         Self::__fma(
                                                                             (-0.0825),
-                                                                            v9_8944,
+                                                                            v9_9387,
                                                                             Self::__fma(
                                                                                 (-4.0),
-                                                                                v9_9128,
+                                                                                v9_9571,
                                                                                 Self::__fma(
                                                                                     (-2.0),
-                                                                                    v9_9127,
+                                                                                    v9_9570,
                                                                                     Self::__fma(
                                                                                         0.00398335888393552,
-                                                                                        v9_7343,
+                                                                                        v9_7786,
                                                                                         Self::__fma(
                                                                                             (-2.0),
-                                                                                            v9_9125,
+                                                                                            v9_9568,
                                                                                             Self::__fma(
                                                                                                 4.0,
-                                                                                                v9_9124,
-                                                                                                Self::__fma((-0.0007689361029464), qdd[1], (-2.0) * v9_9123),
+                                                                                                v9_9567,
+                                                                                                Self::__fma((-0.0007689361029464), qdd[1], (-2.0) * v9_9566),
                                                                                             ),
                                                                                         ),
                                                                                     ),
@@ -7251,144 +7251,144 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9162_1 = Self::__fma(v9_8787, v9_3186, (-0.22168156342611425) * v9_7374);
-        let v9_9162 = v9_9162_0 + v9_9162_1 + 0.0;
-        let v9_9164 = Self::__fma(-(v9_9162), v9_s161, -(v9_9120) * v9_c161);
-        let v9_9169 = v9_2143 * v9_2147 * v9_8882;
-        let v9_9171 = v9_8888 * v9_2146 * v9_2147;
-        let v9_9172 = Self::__fma(
-            v9_8728,
-            v9_7725,
-            Self::__fma(2.0, v9_9171, 2.0 * v9_9169),
+        let v9_9605_1 = Self::__fma(v9_9230, v9_988, (-0.22168156342611425) * v9_7817);
+        let v9_9605 = v9_9605_0 + v9_9605_1 + 0.0;
+        let v9_9607 = Self::__fma(-(v9_9605), v9_s161, -(v9_9563) * v9_c161);
+        let v9_9612 = v9_3015 * v9_3018 * v9_9325;
+        let v9_9614 = v9_9331 * v9_3017 * v9_3018;
+        let v9_9615 = Self::__fma(
+            v9_9171,
+            v9_8168,
+            Self::__fma(2.0, v9_9614, 2.0 * v9_9612),
         );
-        let v9_9173 = v9_8728 * v9_2146;
-        let v9_9174 = v9_2143 * v9_8701;
-        let v9_9175 = Self::__fma((-2.0), v9_9174, 2.0 * v9_9173);
-        let v9_9177 = v9_2143 * v9_8877;
-        let v9_9178 = v9_8888 * v9_2146;
-        let v9_9179 = Self::__fma(2.0, v9_9178, (-2.0) * v9_9177);
-        let v9_9183 = Self::__fma(v9_8829, v9_s17, v9_8836 * v9_c17);
-        let v9_9184 = Self::__fma((-0.0825), v9_8805, v9_9183);
-        let v9_9185 = Self::__fma(
+        let v9_9616 = v9_9171 * v9_3017;
+        let v9_9617 = v9_3015 * v9_9144;
+        let v9_9618 = Self::__fma((-2.0), v9_9617, 2.0 * v9_9616);
+        let v9_9620 = v9_3015 * v9_9320;
+        let v9_9621 = v9_9331 * v9_3017;
+        let v9_9622 = Self::__fma(2.0, v9_9621, (-2.0) * v9_9620);
+        let v9_9626 = Self::__fma(v9_9272, v9_s17, v9_9279 * v9_c17);
+        let v9_9627 = Self::__fma((-0.0825), v9_9248, v9_9626);
+        let v9_9628 = Self::__fma(
             0.12445520614822143,
-            v9_2147,
+            v9_3018,
             Self::__fma(
                 (-0.013297019103287584),
-                v9_2146,
-                Self::__fma((-0.22168156342611425), v9_2143, v9_9184),
+                v9_3017,
+                Self::__fma((-0.22168156342611425), v9_3015, v9_9627),
             ),
         );
-        let v9_9186 = v9_9185 * v9_2143;
-        let v9_9187 = v9_2143 * v9_9146;
-        let v9_9188 = v9_9153 * v9_2146;
-        let v9_9189 = Self::__fma(
-            -(v9_9179),
-            v9_2147,
+        let v9_9629 = v9_9628 * v9_3015;
+        let v9_9630 = v9_3015 * v9_9589;
+        let v9_9631 = v9_9596 * v9_3017;
+        let v9_9632 = Self::__fma(
+            -(v9_9622),
+            v9_3018,
             Self::__fma(
-                v9_9175,
-                v9_2146,
+                v9_9618,
+                v9_3017,
                 Self::__fma(
                     2.0,
-                    v9_9188,
-                    Self::__fma((-2.0), v9_9187, Self::__fma((-2.0), v9_9186, -v9_9172)),
+                    v9_9631,
+                    Self::__fma((-2.0), v9_9630, Self::__fma((-2.0), v9_9629, -v9_9615)),
                 ),
             ),
         );
-        let v9_9190 = Self::__fma(
-            v9_7719,
-            v9_8882,
+        let v9_9633 = Self::__fma(
+            v9_8162,
+            v9_9325,
             Self::__fma(
-                v9_8728,
-                v9_7716,
+                v9_9171,
+                v9_8159,
                 Self::__fma(
-                    v9_3187,
-                    v9_8724,
-                    Self::__fma(v9_8888, v9_7730, Self::__fma(2.0, v9_9189, -v9_9086)),
+                    v9_989,
+                    v9_9167,
+                    Self::__fma(v9_9331, v9_8173, Self::__fma(2.0, v9_9632, -v9_9529)),
                 ),
             ),
         );
-        let v9_9196 = v9_2146 * v9_8882;
-        let v9_9197 = v9_8888 * v9_2143;
-        let v9_9198 = Self::__fma((-2.0), v9_9197, 2.0 * v9_9196);
-        let v9_9200 = v9_9146 * v9_2146;
-        let v9_9201 = v9_9151 * v9_2143;
-        let v9_9202 = v9_8888 * v9_2143 * v9_2147;
-        let v9_9204 = v9_2146 * v9_2147 * v9_8877;
-        let v9_9205 = Self::__fma(
-            v9_8701,
-            v9_7725,
-            Self::__fma(2.0, v9_9204, 2.0 * v9_9202),
+        let v9_9639 = v9_3017 * v9_9325;
+        let v9_9640 = v9_9331 * v9_3015;
+        let v9_9641 = Self::__fma((-2.0), v9_9640, 2.0 * v9_9639);
+        let v9_9643 = v9_9589 * v9_3017;
+        let v9_9644 = v9_9594 * v9_3015;
+        let v9_9645 = v9_9331 * v9_3015 * v9_3018;
+        let v9_9647 = v9_3017 * v9_3018 * v9_9320;
+        let v9_9648 = Self::__fma(
+            v9_9144,
+            v9_8168,
+            Self::__fma(2.0, v9_9647, 2.0 * v9_9645),
         );
-        let v9_9206 = v9_9185 * v9_2146;
-        let v9_9208 = Self::__fma(
-            -(v9_2143),
-            v9_9175,
+        let v9_9649 = v9_9628 * v9_3017;
+        let v9_9651 = Self::__fma(
+            -(v9_3015),
+            v9_9618,
             Self::__fma(
-                v9_9198,
-                v9_2147,
+                v9_9641,
+                v9_3018,
                 Self::__fma(
                     (-2.0),
-                    v9_9206,
-                    Self::__fma((-2.0), v9_9201, Self::__fma(2.0, v9_9200, -v9_9205)),
+                    v9_9649,
+                    Self::__fma((-2.0), v9_9644, Self::__fma(2.0, v9_9643, -v9_9648)),
                 ),
             ),
         );
-        let v9_9209 = Self::__fma(
-            v9_7730,
-            v9_8877,
+        let v9_9652 = Self::__fma(
+            v9_8173,
+            v9_9320,
             Self::__fma(
-                v9_8888,
-                v9_7719,
+                v9_9331,
+                v9_8162,
                 Self::__fma(
-                    v9_3193,
-                    v9_8724,
-                    Self::__fma(v9_8701, v9_7716, Self::__fma(2.0, v9_9208, v9_9033)),
+                    v9_1084,
+                    v9_9167,
+                    Self::__fma(v9_9144, v9_8159, Self::__fma(2.0, v9_9651, v9_9476)),
                 ),
             ),
         );
-        let v9_9211 = Self::__fma(-(v9_9209), v9_s91, v9_9190 * v9_c91);
-        let v9_9213 = v9_9037 * v9_7725;
-        let v9_9214 = v9_8701 * v9_2146 * v9_2147;
-        let v9_9215 = v9_9198 * v9_2146;
-        let v9_9216 = v9_2146 * v9_9094;
-        let v9_9217 = v9_2143 * v9_9115;
-        let v9_9218 = v9_8701 * v9_7730;
-        let v9_9219 = v9_9179 * v9_2143;
-        let v9_9220 = v9_3193 * v9_8785;
-        let v9_9221 = v9_3187 * v9_8783;
-        let v9_9222 = v9_2143 * v9_8728 * v9_2147;
-        let v9_9223 = v9_2143 * v9_8840;
-        let v9_9224 = v9_8863 * v9_2146;
-        let v9_9225 = v9_9037 * v9_7716;
-        let v9_9226 = v9_7719 * v9_8728;
-        let v9_9227 = Self::__fma(
+        let v9_9654 = Self::__fma(-(v9_9652), v9_s91, v9_9633 * v9_c91);
+        let v9_9656 = v9_9480 * v9_8168;
+        let v9_9657 = v9_9144 * v9_3017 * v9_3018;
+        let v9_9658 = v9_9641 * v9_3017;
+        let v9_9659 = v9_3017 * v9_9537;
+        let v9_9660 = v9_3015 * v9_9558;
+        let v9_9661 = v9_9144 * v9_8173;
+        let v9_9662 = v9_9622 * v9_3015;
+        let v9_9663 = v9_1084 * v9_9228;
+        let v9_9664 = v9_989 * v9_9226;
+        let v9_9665 = v9_3015 * v9_9171 * v9_3018;
+        let v9_9666 = v9_3015 * v9_9283;
+        let v9_9667 = v9_9306 * v9_3017;
+        let v9_9668 = v9_9480 * v9_8159;
+        let v9_9669 = v9_8162 * v9_9171;
+        let v9_9670 = Self::__fma(
             4.0,
-            v9_9224,
+            v9_9667,
             Self::__fma(
                 4.0,
-                v9_9223,
+                v9_9666,
                 Self::__fma(
                     (-4.0),
-                    v9_9222,
+                    v9_9665,
                     Self::__fma(
                         2.0,
-                        v9_9219,
+                        v9_9662,
                         Self::__fma(
                             (-4.0),
-                            v9_9217,
+                            v9_9660,
                             Self::__fma(
                                 4.0,
-                                v9_9216,
+                                v9_9659,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_9215,
+                                    v9_9658,
                                     Self::__fma(
                                         (-4.0),
-                                        v9_9214,
+                                        v9_9657,
                                         Self::__fma(
                                             (-2.0),
-                                            v9_9213,
-                                            v9_9218 - v9_9220 - v9_9221 + v9_9225 + v9_9226,
+                                            v9_9656,
+                                            v9_9661 - v9_9663 - v9_9664 + v9_9668 + v9_9669,
                                         ),
                                     ),
                                 ),
@@ -7398,73 +7398,73 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9229 = Self::__fma(v9_9227, v9_c161, -(v9_9211) * v9_s161);
-        let v9_9231 = v9_2178 * v9_8675 * v9_2160;
-        let v9_9232 = v9_8720 * v9_2154;
-        let v9_9233 = v9_8722 * v9_2160;
-        let v9_9234 = Self::__fma(2.0, v9_9233, 2.0 * v9_9232);
-        let v9_9238 = v9_2148 * v9_8706 * v9_2160;
-        let v9_9240 = v9_8712 * v9_2148 * v9_2154;
-        let v9_9241 = Self::__fma(
-            -(v9_8722),
-            v9_7859,
+        let v9_9672 = Self::__fma(v9_9670, v9_c161, -(v9_9654) * v9_s161);
+        let v9_9674 = v9_3049 * v9_9118 * v9_3031;
+        let v9_9675 = v9_9163 * v9_3025;
+        let v9_9676 = v9_9165 * v9_3031;
+        let v9_9677 = Self::__fma(2.0, v9_9676, 2.0 * v9_9675);
+        let v9_9681 = v9_3019 * v9_9149 * v9_3031;
+        let v9_9683 = v9_9155 * v9_3019 * v9_3025;
+        let v9_9684 = Self::__fma(
+            -(v9_9165),
+            v9_8302,
             Self::__fma(
-                v9_8686,
-                v9_7775,
+                v9_9129,
+                v9_8218,
                 Self::__fma(
-                    -(v9_8675),
-                    v9_7813,
-                    Self::__fma(2.0, v9_9240, 2.0 * v9_9238),
+                    -(v9_9118),
+                    v9_8256,
+                    Self::__fma(2.0, v9_9683, 2.0 * v9_9681),
                 ),
             ),
         );
-        let v9_9242 = v9_9100 * v9_2151;
-        let v9_9243 = v9_8761 * v9_2160;
-        let v9_9244 = v9_2154 * v9_8861;
-        let v9_9245 = v9_8722 * v9_2175;
-        let v9_9246 = v9_8698 * v9_2154;
-        let v9_9247 = v9_8686 * v9_2160;
-        let v9_9248 = v9_8720 * v9_2151;
-        let v9_9249 = Self::__fma(
+        let v9_9685 = v9_9543 * v9_3022;
+        let v9_9686 = v9_9204 * v9_3031;
+        let v9_9687 = v9_3025 * v9_9304;
+        let v9_9688 = v9_9165 * v9_3046;
+        let v9_9689 = v9_9141 * v9_3025;
+        let v9_9690 = v9_9129 * v9_3031;
+        let v9_9691 = v9_9163 * v9_3022;
+        let v9_9692 = Self::__fma(
             (-2.0),
-            v9_9248,
-            Self::__fma((-2.0), v9_9247, Self::__fma(2.0, v9_9246, (-2.0) * v9_9245)),
+            v9_9691,
+            Self::__fma((-2.0), v9_9690, Self::__fma(2.0, v9_9689, (-2.0) * v9_9688)),
         );
-        let v9_9251 = v9_8706 * v9_2160;
-        let v9_9252 = v9_8675 * v9_2175;
-        let v9_9253 = v9_2154 * v9_8716;
-        let v9_9254 = Self::__fma(
+        let v9_9694 = v9_9149 * v9_3031;
+        let v9_9695 = v9_9118 * v9_3046;
+        let v9_9696 = v9_3025 * v9_9159;
+        let v9_9697 = Self::__fma(
             2.0,
-            v9_9253,
-            Self::__fma((-2.0), v9_9252, (-2.0) * v9_9251),
+            v9_9696,
+            Self::__fma((-2.0), v9_9695, (-2.0) * v9_9694),
         );
-        let v9_9256 = v9_8805 * v9_2151;
-        let v9_9257 = v9_2154 * v9_8775;
-        let v9_9258 = Self::__fma(
-            v9_2148,
-            v9_9254,
+        let v9_9699 = v9_9248 * v9_3022;
+        let v9_9700 = v9_3025 * v9_9218;
+        let v9_9701 = Self::__fma(
+            v9_3019,
+            v9_9697,
             Self::__fma(
-                -(v9_9249),
-                v9_2160,
+                -(v9_9692),
+                v9_3031,
                 Self::__fma(
-                    -(v9_9234),
-                    v9_2175,
+                    -(v9_9677),
+                    v9_3046,
                     Self::__fma(
                         2.0,
-                        v9_9257,
+                        v9_9700,
                         Self::__fma(
                             (-2.0),
-                            v9_9256,
+                            v9_9699,
                             Self::__fma(
                                 (-2.0),
-                                v9_9244,
+                                v9_9687,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_9243,
+                                    v9_9686,
                                     Self::__fma(
                                         (-2.0),
-                                        v9_9242,
-                                        Self::__fma(2.0, v9_9231, -v9_9241),
+                                        v9_9685,
+                                        Self::__fma(2.0, v9_9674, -v9_9684),
                                     ),
                                 ),
                             ),
@@ -7473,77 +7473,77 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9263 = Self::__fma(
-            v9_8686,
-            v9_7794,
+        let v9_9706 = Self::__fma(
+            v9_9129,
+            v9_8237,
             Self::__fma(
-                v9_7789,
-                v9_8706,
+                v9_8232,
+                v9_9149,
                 Self::__fma(
-                    -(v9_8722),
-                    v9_7879,
+                    -(v9_9165),
+                    v9_8322,
                     Self::__fma(
-                        v9_8712,
-                        v9_7804,
+                        v9_9155,
+                        v9_8247,
                         Self::__fma(
-                            -(v9_7801),
-                            v9_8675,
-                            Self::__fma(2.0, v9_9258, v9_9029),
+                            -(v9_8244),
+                            v9_9118,
+                            Self::__fma(2.0, v9_9701, v9_9472),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9268 = v9_8805 * v9_2175;
-        let v9_9269 = v9_8758 * v9_2154;
-        let v9_9270 = v9_2154 * v9_2178 * v9_8675;
-        let v9_9271 = v9_2151 * v9_8675;
-        let v9_9272 = v9_2154 * v9_8706;
-        let v9_9273 = v9_8712 * v9_2160;
-        let v9_9274 = Self::__fma(
+        let v9_9711 = v9_9248 * v9_3046;
+        let v9_9712 = v9_9201 * v9_3025;
+        let v9_9713 = v9_3025 * v9_3049 * v9_9118;
+        let v9_9714 = v9_3022 * v9_9118;
+        let v9_9715 = v9_3025 * v9_9149;
+        let v9_9716 = v9_9155 * v9_3031;
+        let v9_9717 = Self::__fma(
             (-2.0),
-            v9_9273,
-            Self::__fma(2.0, v9_9272, (-2.0) * v9_9271),
+            v9_9716,
+            Self::__fma(2.0, v9_9715, (-2.0) * v9_9714),
         );
-        let v9_9276 = v9_9100 * v9_2175;
-        let v9_9277 = v9_8775 * v9_2160;
-        let v9_9280 = v9_2148 * v9_2154 * v9_8706;
-        let v9_9282 = v9_2148 * v9_8716 * v9_2160;
-        let v9_9283 = Self::__fma(
-            v9_8698,
-            v9_7775,
+        let v9_9719 = v9_9543 * v9_3046;
+        let v9_9720 = v9_9218 * v9_3031;
+        let v9_9723 = v9_3019 * v9_3025 * v9_9149;
+        let v9_9725 = v9_3019 * v9_9159 * v9_3031;
+        let v9_9726 = Self::__fma(
+            v9_9141,
+            v9_8218,
             Self::__fma(
-                v9_8720,
-                v9_7859,
-                Self::__fma(v9_7772, v9_8675, Self::__fma(2.0, v9_9282, 2.0 * v9_9280)),
+                v9_9163,
+                v9_8302,
+                Self::__fma(v9_8215, v9_9118, Self::__fma(2.0, v9_9725, 2.0 * v9_9723)),
             ),
         );
-        let v9_9284 = v9_2160 * v9_8861;
-        let v9_9287 = Self::__fma(
-            v9_2154,
-            v9_9249,
+        let v9_9727 = v9_3031 * v9_9304;
+        let v9_9730 = Self::__fma(
+            v9_3025,
+            v9_9692,
             Self::__fma(
-                v9_2151,
-                v9_9234,
+                v9_3022,
+                v9_9677,
                 Self::__fma(
-                    -(v9_2148),
-                    v9_9274,
+                    -(v9_3019),
+                    v9_9717,
                     Self::__fma(
                         (-2.0),
-                        v9_9284,
+                        v9_9727,
                         Self::__fma(
                             (-2.0),
-                            v9_9277,
+                            v9_9720,
                             Self::__fma(
                                 (-2.0),
-                                v9_9276,
+                                v9_9719,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_9270,
+                                    v9_9713,
                                     Self::__fma(
                                         2.0,
-                                        v9_9269,
-                                        Self::__fma((-2.0), v9_9268, -v9_9283),
+                                        v9_9712,
+                                        Self::__fma((-2.0), v9_9711, -v9_9726),
                                     ),
                                 ),
                             ),
@@ -7552,105 +7552,105 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9290 = Self::__fma(
-            v9_8698,
-            v9_7794,
+        let v9_9733 = Self::__fma(
+            v9_9141,
+            v9_8237,
             Self::__fma(
-                v9_8675,
-                v9_7787,
+                v9_9118,
+                v9_8230,
                 Self::__fma(
-                    v9_8720,
-                    v9_7879,
+                    v9_9163,
+                    v9_8322,
                     Self::__fma(
-                        v9_7804,
-                        v9_8706,
+                        v9_8247,
+                        v9_9149,
                         Self::__fma(
-                            v9_8716,
-                            v9_7789,
-                            Self::__fma(2.0, v9_9287, -v9_8994),
+                            v9_9159,
+                            v9_8232,
+                            Self::__fma(2.0, v9_9730, -v9_9437),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9292 = Self::__fma(v9_9290, v9_s17, v9_9263 * v9_c17);
-        let v9_9293 = v9_2148 * v9_8720 * v9_2160;
-        let v9_9294 = v9_2148 * v9_8722 * v9_2154;
-        let v9_9295 = Self::__fma((-2.0), v9_9294, 2.0 * v9_9293);
-        let v9_9296 = v9_8739 * v9_2160;
-        let v9_9297 = v9_2154 * v9_8851;
-        let v9_9298 = v9_8845 * v9_2160;
-        let v9_9299 = Self::__fma(
+        let v9_9735 = Self::__fma(v9_9733, v9_s17, v9_9706 * v9_c17);
+        let v9_9736 = v9_3019 * v9_9163 * v9_3031;
+        let v9_9737 = v9_3019 * v9_9165 * v9_3025;
+        let v9_9738 = Self::__fma((-2.0), v9_9737, 2.0 * v9_9736);
+        let v9_9739 = v9_9182 * v9_3031;
+        let v9_9740 = v9_3025 * v9_9294;
+        let v9_9741 = v9_9288 * v9_3031;
+        let v9_9742 = Self::__fma(
             2.0,
-            v9_7918,
+            v9_8361,
             Self::__fma(
                 2.0,
-                v9_9298,
-                Self::__fma(2.0, v9_9297, Self::__fma(2.0, v9_9296, -v9_9295)),
+                v9_9741,
+                Self::__fma(2.0, v9_9740, Self::__fma(2.0, v9_9739, -v9_9738)),
             ),
         );
-        let v9_9302 = Self::__fma(
-            -(v9_8722),
-            v9_7804,
-            Self::__fma(v9_8720, v9_7789, 2.0 * v9_9299),
+        let v9_9745 = Self::__fma(
+            -(v9_9165),
+            v9_8247,
+            Self::__fma(v9_9163, v9_8232, 2.0 * v9_9742),
         );
-        let v9_9303 = Self::__fma((-0.0825), v9_9302, v9_9292);
-        let v9_9305 = v9_8698 * v9_7789;
-        let v9_9306 = v9_8876 * v9_7794;
-        let v9_9310 = v9_2148 * v9_8698 * v9_2160;
-        let v9_9311 = v9_8686 * v9_2148 * v9_2154;
-        let v9_9312 = Self::__fma(
-            -(v9_8720),
-            v9_7813,
+        let v9_9746 = Self::__fma((-0.0825), v9_9745, v9_9735);
+        let v9_9748 = v9_9141 * v9_8232;
+        let v9_9749 = v9_9319 * v9_8237;
+        let v9_9753 = v9_3019 * v9_9141 * v9_3031;
+        let v9_9754 = v9_9129 * v9_3019 * v9_3025;
+        let v9_9755 = Self::__fma(
+            -(v9_9163),
+            v9_8256,
             Self::__fma(
-                v9_8722,
-                v9_7772,
-                Self::__fma(v9_8876, v9_7775, Self::__fma(2.0, v9_9311, 2.0 * v9_9310)),
+                v9_9165,
+                v9_8215,
+                Self::__fma(v9_9319, v9_8218, Self::__fma(2.0, v9_9754, 2.0 * v9_9753)),
             ),
         );
-        let v9_9313 = v9_2151 * v9_8851;
-        let v9_9314 = v9_8829 * v9_2160;
-        let v9_9315 = v9_2160 * v9_9104;
-        let v9_9317 = v9_8836 * v9_2154;
-        let v9_9318 = v9_8845 * v9_2175;
-        let v9_9319 = v9_2151 * v9_8675 * v9_2160;
-        let v9_9320 = v9_2154 * v9_8675 * v9_2175;
-        let v9_9321 = v9_8739 * v9_2175;
-        let v9_9323 = v9_2154 * v9_9111;
-        let v9_9324 = Self::__fma(
-            -(v9_2154),
-            v9_9254,
+        let v9_9756 = v9_3022 * v9_9294;
+        let v9_9757 = v9_9272 * v9_3031;
+        let v9_9758 = v9_3031 * v9_9547;
+        let v9_9760 = v9_9279 * v9_3025;
+        let v9_9761 = v9_9288 * v9_3046;
+        let v9_9762 = v9_3022 * v9_9118 * v9_3031;
+        let v9_9763 = v9_3025 * v9_9118 * v9_3046;
+        let v9_9764 = v9_9182 * v9_3046;
+        let v9_9766 = v9_3025 * v9_9554;
+        let v9_9767 = Self::__fma(
+            -(v9_3025),
+            v9_9697,
             Self::__fma(
-                v9_9274,
-                v9_2160,
+                v9_9717,
+                v9_3031,
                 Self::__fma(
                     2.0,
-                    v9_9323,
+                    v9_9766,
                     Self::__fma(
                         (-2.0),
-                        v9_9321,
+                        v9_9764,
                         Self::__fma(
                             2.0,
-                            v9_9320,
+                            v9_9763,
                             Self::__fma(
                                 (-2.0),
-                                v9_9319,
+                                v9_9762,
                                 Self::__fma(
                                     2.0,
-                                    v9_9318,
+                                    v9_9761,
                                     Self::__fma(
                                         2.0,
-                                        v9_9317,
+                                        v9_9760,
                                         Self::__fma(
                                             2.0,
-                                            v9_9315,
+                                            v9_9758,
                                             Self::__fma(
                                                 (-2.0),
-                                                v9_7826,
+                                                v9_8269,
                                                 Self::__fma(
                                                     2.0,
-                                                    v9_9314,
-                                                    Self::__fma(2.0, v9_9313, -v9_9312),
+                                                    v9_9757,
+                                                    Self::__fma(2.0, v9_9756, -v9_9755),
                                                 ),
                                             ),
                                         ),
@@ -7662,134 +7662,134 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9325 = v9_7801 * v9_8720;
-        let v9_9326 = v9_8686 * v9_7804;
-        let v9_9327 = v9_8722 * v9_7787;
-        let v9_9328 = Self::__fma(
+        let v9_9768 = v9_8244 * v9_9163;
+        let v9_9769 = v9_9129 * v9_8247;
+        let v9_9770 = v9_9165 * v9_8230;
+        let v9_9771 = Self::__fma(
             2.0,
-            v9_9324,
-            v9_9305 + v9_9306 - v9_9325 + v9_9326 + v9_9327,
+            v9_9767,
+            v9_9748 + v9_9749 - v9_9768 + v9_9769 + v9_9770,
         );
-        let v9_9330 = v9_2148 * v9_8675 * v9_2160;
-        let v9_9332 = Self::__fma(v9_8722, v9_7775, 2.0 * v9_9330);
-        let v9_9334 = v9_9100 * v9_2154;
-        let v9_9335 = v9_8805 * v9_2154;
-        let v9_9336 = Self::__fma(
-            -(v9_9234),
-            v9_2160,
+        let v9_9773 = v9_3019 * v9_9118 * v9_3031;
+        let v9_9775 = Self::__fma(v9_9165, v9_8218, 2.0 * v9_9773);
+        let v9_9777 = v9_9543 * v9_3025;
+        let v9_9778 = v9_9248 * v9_3025;
+        let v9_9779 = Self::__fma(
+            -(v9_9677),
+            v9_3031,
             Self::__fma(
                 (-2.0),
-                v9_9335,
-                Self::__fma(2.0, v9_9334, Self::__fma(2.0, v9_9330, -v9_9332)),
+                v9_9778,
+                Self::__fma(2.0, v9_9777, Self::__fma(2.0, v9_9773, -v9_9775)),
             ),
         );
-        let v9_9338 = Self::__fma(
-            v9_8722,
-            v9_7794,
-            Self::__fma(v9_8675, v9_7789, Self::__fma(2.0, v9_9336, v9_9060)),
+        let v9_9781 = Self::__fma(
+            v9_9165,
+            v9_8237,
+            Self::__fma(v9_9118, v9_8232, Self::__fma(2.0, v9_9779, v9_9503)),
         );
-        let v9_9341 = v9_2148 * v9_2154 * v9_8675;
-        let v9_9343 = Self::__fma(-(v9_8720), v9_7775, (-2.0) * v9_9341);
-        let v9_9344 = v9_9100 * v9_2160;
-        let v9_9346 = v9_8805 * v9_2160;
-        let v9_9347 = Self::__fma(
-            v9_2154,
-            v9_9234,
+        let v9_9784 = v9_3019 * v9_3025 * v9_9118;
+        let v9_9786 = Self::__fma(-(v9_9163), v9_8218, (-2.0) * v9_9784);
+        let v9_9787 = v9_9543 * v9_3031;
+        let v9_9789 = v9_9248 * v9_3031;
+        let v9_9790 = Self::__fma(
+            v9_3025,
+            v9_9677,
             Self::__fma(
                 (-2.0),
-                v9_9346,
-                Self::__fma(2.0, v9_9344, Self::__fma((-2.0), v9_9341, -v9_9343)),
+                v9_9789,
+                Self::__fma(2.0, v9_9787, Self::__fma((-2.0), v9_9784, -v9_9786)),
             ),
         );
-        let v9_9349 = Self::__fma(
-            -(v9_8720),
-            v9_7794,
-            Self::__fma(-(v9_8675), v9_7804, Self::__fma(2.0, v9_9347, -v9_9071)),
+        let v9_9792 = Self::__fma(
+            -(v9_9163),
+            v9_8237,
+            Self::__fma(-(v9_9118), v9_8247, Self::__fma(2.0, v9_9790, -v9_9514)),
         );
-        let v9_9351 = Self::__fma(v9_9349, v9_s17, v9_9338 * v9_c17);
-        let v9_9354 = Self::__fma(v9_9349, v9_c17, -(v9_9338) * v9_s17);
-        let v9_9355 = Self::__fma(
+        let v9_9794 = Self::__fma(v9_9792, v9_s17, v9_9781 * v9_c17);
+        let v9_9797 = Self::__fma(v9_9792, v9_c17, -(v9_9781) * v9_s17);
+        let v9_9798 = Self::__fma(
             0.316,
-            v9_9354,
-            Self::__fma((-0.0825), v9_9351, -v9_9328),
+            v9_9797,
+            Self::__fma((-0.0825), v9_9794, -v9_9771),
         );
-        let v9_9359 = Self::__fma(v9_c17, v9_9290, -(v9_9263) * v9_s17);
-        let v9_9360 = Self::__fma(0.316, v9_9302, v9_9359);
-        let v9_9362 = Self::__fma(v9_9360, v9_c91, -(v9_9355) * v9_s91);
-        let v9_9364 = Self::__fma(-(v9_9362), v9_s161, v9_c161 * v9_9303);
-        let v9_9365 = v9_8681 * v9_7933;
-        let v9_9366 = v9_8683 * v9_7980;
-        let v9_9367 = v9_8709 * v9_7950;
-        let v9_9368 = v9_1858 * v9_2191;
-        let v9_9369 = v9_2167 * v9_8694;
-        let v9_9370 = Self::__fma(
+        let v9_9802 = Self::__fma(v9_c17, v9_9733, -(v9_9706) * v9_s17);
+        let v9_9803 = Self::__fma(0.316, v9_9745, v9_9802);
+        let v9_9805 = Self::__fma(v9_9803, v9_c91, -(v9_9798) * v9_s91);
+        let v9_9807 = Self::__fma(-(v9_9805), v9_s161, v9_c161 * v9_9746);
+        let v9_9808 = v9_9124 * v9_8376;
+        let v9_9809 = v9_9126 * v9_8423;
+        let v9_9810 = v9_9152 * v9_8393;
+        let v9_9811 = v9_2731 * v9_3062;
+        let v9_9812 = v9_3038 * v9_9137;
+        let v9_9813 = Self::__fma(
             (-2.0),
-            v9_2439,
-            Self::__fma(2.0, v9_9369, 2.0 * v9_9368),
+            v9_3310,
+            Self::__fma(2.0, v9_9812, 2.0 * v9_9811),
         );
-        let v9_9372 = v9_8793 * v9_2182;
-        let v9_9373 = v9_2167 * v9_8814;
-        let v9_9374 = v9_2191 * v9_8802;
-        let v9_9376 = v9_8681 * v9_2155 * v9_2162;
-        let v9_9377 = v9_2167 * v9_8683 * v9_2155;
-        let v9_9379 = Self::__fma(
-            v9_7965,
-            v9_8709,
+        let v9_9815 = v9_9236 * v9_3053;
+        let v9_9816 = v9_3038 * v9_9257;
+        let v9_9817 = v9_3062 * v9_9245;
+        let v9_9819 = v9_9124 * v9_3026 * v9_3033;
+        let v9_9820 = v9_3038 * v9_9126 * v9_3026;
+        let v9_9822 = Self::__fma(
+            v9_8408,
+            v9_9152,
             Self::__fma(
-                v9_8001,
-                v9_1877,
+                v9_8444,
+                v9_2750,
                 Self::__fma(
-                    -(v9_8673),
-                    v9_7968,
-                    Self::__fma(2.0, v9_9377, 2.0 * v9_9376),
+                    -(v9_9116),
+                    v9_8411,
+                    Self::__fma(2.0, v9_9820, 2.0 * v9_9819),
                 ),
             ),
         );
-        let v9_9380 = v9_8770 * v9_2167;
-        let v9_9381 = v9_8826 * v9_2162;
-        let v9_9382 = v9_8690 * v9_2162;
-        let v9_9383 = v9_1858 * v9_2182;
-        let v9_9384 = Self::__fma(
+        let v9_9823 = v9_9213 * v9_3038;
+        let v9_9824 = v9_9269 * v9_3033;
+        let v9_9825 = v9_9133 * v9_3033;
+        let v9_9826 = v9_2731 * v9_3053;
+        let v9_9827 = Self::__fma(
             2.0,
-            v9_2424,
-            Self::__fma(2.0, v9_9383, (-2.0) * v9_9382),
+            v9_3295,
+            Self::__fma(2.0, v9_9826, (-2.0) * v9_9825),
         );
-        let v9_9386 = v9_1858 * v9_2167 * v9_2191;
-        let v9_9387 = v9_1858 * v9_2162 * v9_2182;
-        let v9_9388 = Self::__fma(
-            v9_9384,
-            v9_2162,
+        let v9_9829 = v9_2731 * v9_3038 * v9_3062;
+        let v9_9830 = v9_2731 * v9_3033 * v9_3053;
+        let v9_9831 = Self::__fma(
+            v9_9827,
+            v9_3033,
             Self::__fma(
-                -(v9_9370),
-                v9_2167,
+                -(v9_9813),
+                v9_3038,
                 Self::__fma(
                     2.0,
-                    v9_8060,
+                    v9_8503,
                     Self::__fma(
                         (-2.0),
-                        v9_8058,
+                        v9_8501,
                         Self::__fma(
                             (-2.0),
-                            v9_8056,
+                            v9_8499,
                             Self::__fma(
                                 2.0,
-                                v9_9387,
+                                v9_9830,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_9386,
+                                    v9_9829,
                                     Self::__fma(
                                         2.0,
-                                        v9_9381,
+                                        v9_9824,
                                         Self::__fma(
                                             2.0,
-                                            v9_9380,
+                                            v9_9823,
                                             Self::__fma(
                                                 2.0,
-                                                v9_9374,
+                                                v9_9817,
                                                 Self::__fma(
                                                     2.0,
-                                                    v9_9373,
-                                                    Self::__fma(2.0, v9_9372, -v9_9379),
+                                                    v9_9816,
+                                                    Self::__fma(2.0, v9_9815, -v9_9822),
                                                 ),
                                             ),
                                         ),
@@ -7801,96 +7801,96 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9389 = v9_8673 * v9_7938;
-        let v9_9390 = Self::__fma(
+        let v9_9832 = v9_9116 * v9_8381;
+        let v9_9833 = Self::__fma(
             2.0,
-            v9_9388,
-            v9_9365 + v9_9366 + v9_9367 - v9_9389 + v9_8064,
+            v9_9831,
+            v9_9808 + v9_9809 + v9_9810 - v9_9832 + v9_8507,
         );
-        let v9_9393 = v9_1858 * v9_2167 * v9_2155;
-        let v9_9394 = v9_2162 * v9_8850;
-        let v9_9396 = Self::__fma(-(v9_7965), v9_8673, 2.0 * v9_9393);
-        let v9_9397 = v9_2167 * v9_8673;
-        let v9_9398 = Self::__fma(2.0, v9_2449, 2.0 * v9_9397);
-        let v9_9400 = Self::__fma(
-            v9_9398,
-            v9_2167,
+        let v9_9836 = v9_2731 * v9_3038 * v9_3026;
+        let v9_9837 = v9_3033 * v9_9293;
+        let v9_9839 = Self::__fma(-(v9_8408), v9_9116, 2.0 * v9_9836);
+        let v9_9840 = v9_3038 * v9_9116;
+        let v9_9841 = Self::__fma(2.0, v9_3320, 2.0 * v9_9840);
+        let v9_9843 = Self::__fma(
+            v9_9841,
+            v9_3038,
             Self::__fma(
                 (-2.0),
-                v9_8024,
-                Self::__fma((-2.0), v9_9394, Self::__fma(2.0, v9_9393, -v9_9396)),
+                v9_8467,
+                Self::__fma((-2.0), v9_9837, Self::__fma(2.0, v9_9836, -v9_9839)),
             ),
         );
-        let v9_9401 = Self::__fma(
-            -(v9_8673),
-            v9_7950,
-            Self::__fma(v9_1858, v9_7980, Self::__fma(2.0, v9_9400, -v9_8938)),
+        let v9_9844 = Self::__fma(
+            -(v9_9116),
+            v9_8393,
+            Self::__fma(v9_2731, v9_8423, Self::__fma(2.0, v9_9843, -v9_9381)),
         );
-        let v9_9404 = v9_1858 * v9_2155 * v9_2162;
-        let v9_9405 = Self::__fma(v9_7965, v9_1877, (-2.0) * v9_9404);
-        let v9_9406 = v9_2167 * v9_8850;
-        let v9_9408 = Self::__fma(
-            -(v9_9398),
-            v9_2162,
+        let v9_9847 = v9_2731 * v9_3026 * v9_3033;
+        let v9_9848 = Self::__fma(v9_8408, v9_2750, (-2.0) * v9_9847);
+        let v9_9849 = v9_3038 * v9_9293;
+        let v9_9851 = Self::__fma(
+            -(v9_9841),
+            v9_3033,
             Self::__fma(
                 (-2.0),
-                v9_8036,
-                Self::__fma((-2.0), v9_9404, Self::__fma((-2.0), v9_9406, -v9_9405)),
+                v9_8479,
+                Self::__fma((-2.0), v9_9847, Self::__fma((-2.0), v9_9849, -v9_9848)),
             ),
         );
-        let v9_9409 = Self::__fma(
-            -(v9_1858),
-            v9_7933,
-            Self::__fma(v9_7950, v9_1877, Self::__fma(2.0, v9_9408, v9_8928)),
+        let v9_9852 = Self::__fma(
+            -(v9_2731),
+            v9_8376,
+            Self::__fma(v9_8393, v9_2750, Self::__fma(2.0, v9_9851, v9_9371)),
         );
-        let v9_9411 = Self::__fma(v9_c5, v9_9409, v9_9401 * v9_s5);
-        let v9_9412 = Self::__fma((-0.0825), v9_9411, v9_9390);
-        let v9_9416 = v9_8850 * v9_2182;
-        let v9_9418 = v9_2167 * v9_8834;
-        let v9_9420 = v9_2167 * v9_2155 * v9_8690;
-        let v9_9422 = Self::__fma(
-            v9_1858,
-            v9_7968,
+        let v9_9854 = Self::__fma(v9_c5, v9_9852, v9_9844 * v9_s5);
+        let v9_9855 = Self::__fma((-0.0825), v9_9854, v9_9833);
+        let v9_9859 = v9_9293 * v9_3053;
+        let v9_9861 = v9_3038 * v9_9277;
+        let v9_9863 = v9_3038 * v9_3026 * v9_9133;
+        let v9_9865 = Self::__fma(
+            v9_2731,
+            v9_8411,
             Self::__fma(
-                -(v9_7973),
-                v9_1877,
-                Self::__fma(v9_7965, v9_8683, Self::__fma(2.0, v9_7975, 2.0 * v9_9420)),
+                -(v9_8416),
+                v9_2750,
+                Self::__fma(v9_8408, v9_9126, Self::__fma(2.0, v9_8418, 2.0 * v9_9863)),
             ),
         );
-        let v9_9424 = v9_8683 * v9_2162;
-        let v9_9425 = v9_8681 * v9_2167;
-        let v9_9426 = v9_8673 * v9_2182;
-        let v9_9427 = Self::__fma(
+        let v9_9867 = v9_9126 * v9_3033;
+        let v9_9868 = v9_9124 * v9_3038;
+        let v9_9869 = v9_9116 * v9_3053;
+        let v9_9870 = Self::__fma(
             (-2.0),
-            v9_9426,
-            Self::__fma((-2.0), v9_2417, Self::__fma(2.0, v9_9425, (-2.0) * v9_9424)),
+            v9_9869,
+            Self::__fma((-2.0), v9_3288, Self::__fma(2.0, v9_9868, (-2.0) * v9_9867)),
         );
-        let v9_9429 = v9_1858 * v9_2187 * v9_2162;
-        let v9_9430 = Self::__fma(
-            -(v9_9427),
-            v9_2162,
+        let v9_9872 = v9_2731 * v9_3058 * v9_3033;
+        let v9_9873 = Self::__fma(
+            -(v9_9870),
+            v9_3033,
             Self::__fma(
-                -(v9_9398),
-                v9_2191,
+                -(v9_9841),
+                v9_3062,
                 Self::__fma(
-                    v9_9370,
-                    v9_2155,
+                    v9_9813,
+                    v9_3026,
                     Self::__fma(
                         (-2.0),
-                        v9_9429,
+                        v9_9872,
                         Self::__fma(
                             2.0,
-                            v9_7977,
+                            v9_8420,
                             Self::__fma(
                                 (-2.0),
-                                v9_9418,
+                                v9_9861,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_7954,
+                                    v9_8397,
                                     Self::__fma(
                                         (-2.0),
-                                        v9_7953,
-                                        Self::__fma((-2.0), v9_9416, -v9_9422),
+                                        v9_8396,
+                                        Self::__fma((-2.0), v9_9859, -v9_9865),
                                     ),
                                 ),
                             ),
@@ -7899,62 +7899,62 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9432 = Self::__fma(
-            v9_7980,
-            v9_8690,
+        let v9_9875 = Self::__fma(
+            v9_8423,
+            v9_9133,
             Self::__fma(
-                -(v9_7945),
-                v9_1877,
+                -(v9_8388),
+                v9_2750,
                 Self::__fma(
-                    v9_8683,
-                    v9_7950,
+                    v9_9126,
+                    v9_8393,
                     Self::__fma(
-                        v9_7933,
-                        v9_1908,
-                        Self::__fma(v9_1858, v9_7938, Self::__fma(2.0, v9_9430, v9_9006)),
+                        v9_8376,
+                        v9_2781,
+                        Self::__fma(v9_2731, v9_8381, Self::__fma(2.0, v9_9873, v9_9449)),
                     ),
                 ),
             ),
         );
-        let v9_9440 = v9_2155 * v9_2162 * v9_8694;
-        let v9_9443 = Self::__fma(
-            -(v9_1858),
-            v9_8001,
+        let v9_9883 = v9_3026 * v9_3033 * v9_9137;
+        let v9_9886 = Self::__fma(
+            -(v9_2731),
+            v9_8444,
             Self::__fma(
-                v9_8673,
-                v9_7973,
-                Self::__fma(v9_8681, v9_7965, Self::__fma(2.0, v9_8003, 2.0 * v9_9440)),
+                v9_9116,
+                v9_8416,
+                Self::__fma(v9_9124, v9_8408, Self::__fma(2.0, v9_8446, 2.0 * v9_9883)),
             ),
         );
-        let v9_9444 = v9_8750 * v9_2167;
-        let v9_9445 = v9_2191 * v9_8850;
-        let v9_9448 = v9_1858 * v9_2167 * v9_2187;
-        let v9_9449 = v9_8834 * v9_2162;
-        let v9_9450 = Self::__fma(
-            v9_9398,
-            v9_2182,
+        let v9_9887 = v9_9193 * v9_3038;
+        let v9_9888 = v9_3062 * v9_9293;
+        let v9_9891 = v9_2731 * v9_3038 * v9_3058;
+        let v9_9892 = v9_9277 * v9_3033;
+        let v9_9893 = Self::__fma(
+            v9_9841,
+            v9_3053,
             Self::__fma(
-                -(v9_9384),
-                v9_2155,
+                -(v9_9827),
+                v9_3026,
                 Self::__fma(
-                    v9_2167,
-                    v9_9427,
+                    v9_3038,
+                    v9_9870,
                     Self::__fma(
                         2.0,
-                        v9_8005,
+                        v9_8448,
                         Self::__fma(
                             (-2.0),
-                            v9_9449,
+                            v9_9892,
                             Self::__fma(
                                 2.0,
-                                v9_9448,
+                                v9_9891,
                                 Self::__fma(
                                     2.0,
-                                    v9_7992,
+                                    v9_8435,
                                     Self::__fma(
                                         (-2.0),
-                                        v9_9445,
-                                        Self::__fma(2.0, v9_9444, -v9_9443),
+                                        v9_9888,
+                                        Self::__fma(2.0, v9_9887, -v9_9886),
                                     ),
                                 ),
                             ),
@@ -7963,178 +7963,178 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9451 = Self::__fma(
-            v9_8681,
-            v9_7950,
+        let v9_9894 = Self::__fma(
+            v9_9124,
+            v9_8393,
             Self::__fma(
-                -(v9_1858),
-                v9_8010,
+                -(v9_2731),
+                v9_8453,
                 Self::__fma(
-                    v9_7933,
-                    v9_8694,
+                    v9_8376,
+                    v9_9137,
                     Self::__fma(
-                        v9_7945,
-                        v9_8673,
+                        v9_8388,
+                        v9_9116,
                         Self::__fma(
-                            v9_1908,
-                            v9_7980,
-                            Self::__fma(2.0, v9_9450, -v9_9021),
+                            v9_2781,
+                            v9_8423,
+                            Self::__fma(2.0, v9_9893, -v9_9464),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9453 = Self::__fma(v9_9451, v9_c5, -(v9_9432) * v9_s5);
-        let v9_9455 = Self::__fma(v9_9453, v9_c17, -(v9_9412) * v9_s17);
-        let v9_9456 = Self::__fma((-0.316), v9_9411, v9_9455);
-        let v9_9459 = v9_2162 * v9_8802;
-        let v9_9460 = v9_8673 * v9_2155 * v9_2162;
-        let v9_9461 = Self::__fma((-2.0), v9_8074, 2.0 * v9_9460);
-        let v9_9462 = v9_2167 * v9_8793;
-        let v9_9463 = Self::__fma(
+        let v9_9896 = Self::__fma(v9_9894, v9_c5, -(v9_9875) * v9_s5);
+        let v9_9898 = Self::__fma(v9_9896, v9_c17, -(v9_9855) * v9_s17);
+        let v9_9899 = Self::__fma((-0.316), v9_9854, v9_9898);
+        let v9_9902 = v9_3033 * v9_9245;
+        let v9_9903 = v9_9116 * v9_3026 * v9_3033;
+        let v9_9904 = Self::__fma((-2.0), v9_8517, 2.0 * v9_9903);
+        let v9_9905 = v9_3038 * v9_9236;
+        let v9_9906 = Self::__fma(
             2.0,
-            v9_8080,
+            v9_8523,
             Self::__fma(
                 (-2.0),
-                v9_8079,
-                Self::__fma(2.0, v9_9462, Self::__fma(2.0, v9_9459, -v9_9461)),
+                v9_8522,
+                Self::__fma(2.0, v9_9905, Self::__fma(2.0, v9_9902, -v9_9904)),
             ),
         );
-        let v9_9464 = Self::__fma(
-            -(v9_1877),
-            v9_7980,
-            Self::__fma(v9_7933, v9_8673, 2.0 * v9_9463),
+        let v9_9907 = Self::__fma(
+            -(v9_2750),
+            v9_8423,
+            Self::__fma(v9_8376, v9_9116, 2.0 * v9_9906),
         );
-        let v9_9467 = Self::__fma(v9_9451, v9_s5, v9_c5 * v9_9432);
-        let v9_9468 = Self::__fma((-0.0825), v9_9464, -v9_9467);
-        let v9_9471 = Self::__fma(-(v9_s5), v9_9409, v9_9401 * v9_c5);
-        let v9_9474 = Self::__fma(v9_c17, v9_9464, v9_9471 * v9_s17);
-        let v9_9477 = Self::__fma(-(v9_9464), v9_s17, v9_9471 * v9_c17);
-        let v9_9478 = Self::__fma(
+        let v9_9910 = Self::__fma(v9_9894, v9_s5, v9_c5 * v9_9875);
+        let v9_9911 = Self::__fma((-0.0825), v9_9907, -v9_9910);
+        let v9_9914 = Self::__fma(-(v9_s5), v9_9852, v9_9844 * v9_c5);
+        let v9_9917 = Self::__fma(v9_c17, v9_9907, v9_9914 * v9_s17);
+        let v9_9920 = Self::__fma(-(v9_9907), v9_s17, v9_9914 * v9_c17);
+        let v9_9921 = Self::__fma(
             0.316,
-            v9_9477,
-            Self::__fma((-0.0825), v9_9474, -v9_9468),
+            v9_9920,
+            Self::__fma((-0.0825), v9_9917, -v9_9911),
         );
-        let v9_9480 = Self::__fma(-(v9_s91), v9_9478, v9_9456 * v9_c91);
-        let v9_9484 = Self::__fma(v9_9453, v9_s17, v9_9412 * v9_c17);
-        let v9_9485 = Self::__fma(0.0825, v9_9411, v9_9484);
-        let v9_9487 = Self::__fma(v9_9485, v9_c161, -(v9_9480) * v9_s161);
-        let v9_9488 = v9_2164 * v9_2168 * v9_20;
-        let v9_9489 = v9_8792 * v9_2172;
-        let v9_9490 = Self::__fma(0.068832705569, v9_8146, 2.0 * v9_9488);
-        let v9_9491 = Self::__fma(
-            v9_2164,
-            v9_3007,
+        let v9_9923 = Self::__fma(-(v9_s91), v9_9921, v9_9899 * v9_c91);
+        let v9_9927 = Self::__fma(v9_9896, v9_s17, v9_9855 * v9_c17);
+        let v9_9928 = Self::__fma(0.0825, v9_9854, v9_9927);
+        let v9_9930 = Self::__fma(v9_9928, v9_c161, -(v9_9923) * v9_s161);
+        let v9_9931 = v9_3035 * v9_3039 * v9_20;
+        let v9_9932 = v9_9235 * v9_3043;
+        let v9_9933 = Self::__fma(0.068832705569, v9_8589, 2.0 * v9_9931);
+        let v9_9934 = Self::__fma(
+            v9_3035,
+            v9_3878,
             Self::__fma(
                 (-2.0),
-                v9_8170,
-                Self::__fma((-2.0), v9_9489, Self::__fma(2.0, v9_9488, -v9_9490)),
+                v9_8613,
+                Self::__fma((-2.0), v9_9932, Self::__fma(2.0, v9_9931, -v9_9933)),
             ),
         );
-        let v9_9493 = Self::__fma(
+        let v9_9936 = Self::__fma(
             v9_20,
-            v9_8131,
-            Self::__fma(0.068832705569, v9_8153, Self::__fma(2.0, v9_9491, -v9_8925)),
+            v9_8574,
+            Self::__fma(0.068832705569, v9_8596, Self::__fma(2.0, v9_9934, -v9_9368)),
         );
-        let v9_9496 = v9_2168 * v9_20 * v9_2172;
-        let v9_9497 = Self::__fma(v9_1856, v9_8146, (-2.0) * v9_9496);
-        let v9_9498 = v9_2164 * v9_8792;
-        let v9_9499 = Self::__fma(
-            -(v9_3007),
-            v9_2172,
+        let v9_9939 = v9_3039 * v9_20 * v9_3043;
+        let v9_9940 = Self::__fma(v9_2729, v9_8589, (-2.0) * v9_9939);
+        let v9_9941 = v9_3035 * v9_9235;
+        let v9_9942 = Self::__fma(
+            -(v9_3878),
+            v9_3043,
             Self::__fma(
                 (-2.0),
-                v9_9496,
-                Self::__fma((-2.0), v9_8138, Self::__fma((-2.0), v9_9498, -v9_9497)),
+                v9_9939,
+                Self::__fma((-2.0), v9_8581, Self::__fma((-2.0), v9_9941, -v9_9940)),
             ),
         );
-        let v9_9500 = Self::__fma(
-            v9_1856,
-            v9_8153,
-            Self::__fma(-(v9_8109), v9_20, Self::__fma(2.0, v9_9499, v9_8919)),
+        let v9_9943 = Self::__fma(
+            v9_2729,
+            v9_8596,
+            Self::__fma(-(v9_8552), v9_20, Self::__fma(2.0, v9_9942, v9_9362)),
         );
-        let v9_9502 = Self::__fma(v9_c8, v9_9500, v9_9493 * v9_s8);
-        let v9_9504 = v9_2164 * v9_8796;
-        let v9_9505 = Self::__fma((-0.137665411138), v9_8115, (-2.0) * v9_8111);
-        let v9_9506 = v9_2172 * v9_8799;
-        let v9_9507 = Self::__fma(
+        let v9_9945 = Self::__fma(v9_c8, v9_9943, v9_9936 * v9_s8);
+        let v9_9947 = v9_3035 * v9_9239;
+        let v9_9948 = Self::__fma((-0.137665411138), v9_8558, (-2.0) * v9_8554);
+        let v9_9949 = v9_3043 * v9_9242;
+        let v9_9950 = Self::__fma(
             2.0,
-            v9_9506,
-            Self::__fma(2.0, v9_8118, Self::__fma(2.0, v9_9504, -v9_9505)),
+            v9_9949,
+            Self::__fma(2.0, v9_8561, Self::__fma(2.0, v9_9947, -v9_9948)),
         );
-        let v9_9508 = Self::__fma(
-            -(v9_8131),
-            v9_1856,
-            Self::__fma(2.0, v9_9507, (-0.068832705569) * v9_8109),
+        let v9_9951 = Self::__fma(
+            -(v9_8574),
+            v9_2729,
+            Self::__fma(2.0, v9_9950, (-0.068832705569) * v9_8552),
         );
-        let v9_9512 = Self::__fma(v9_c8, v9_9493, -(v9_9500) * v9_s8);
-        let v9_9514 = Self::__fma(v9_9512, v9_c5, v9_9508 * v9_s5);
-        let v9_9516 = Self::__fma(v9_9514, v9_c17, -(v9_9502) * v9_s17);
-        let v9_9517 = v9_8689 * v9_8153;
-        let v9_9518 = v9_20 * v9_2194;
-        let v9_9519 = v9_8676 * v9_2164;
-        let v9_9520 = Self::__fma(
+        let v9_9955 = Self::__fma(v9_c8, v9_9936, -(v9_9943) * v9_s8);
+        let v9_9957 = Self::__fma(v9_9955, v9_c5, v9_9951 * v9_s5);
+        let v9_9959 = Self::__fma(v9_9957, v9_c17, -(v9_9945) * v9_s17);
+        let v9_9960 = v9_9132 * v9_8596;
+        let v9_9961 = v9_20 * v9_3065;
+        let v9_9962 = v9_9119 * v9_3035;
+        let v9_9963 = Self::__fma(
             2.0,
-            v9_9519,
-            Self::__fma(2.0, v9_9518, (-2.0) * v9_2488),
+            v9_9962,
+            Self::__fma(2.0, v9_9961, (-2.0) * v9_3359),
         );
-        let v9_9522 = v9_2194 * v9_8799;
-        let v9_9523 = v9_2164 * v9_8822;
-        let v9_9524 = v9_8677 * v9_2172;
-        let v9_9525 = v9_2213 * v9_20;
-        let v9_9526 = Self::__fma(
+        let v9_9965 = v9_3065 * v9_9242;
+        let v9_9966 = v9_3035 * v9_9265;
+        let v9_9967 = v9_9120 * v9_3043;
+        let v9_9968 = v9_3084 * v9_20;
+        let v9_9969 = Self::__fma(
             2.0,
-            v9_9525,
-            Self::__fma((-2.0), v9_9524, 2.0 * v9_2474),
+            v9_9968,
+            Self::__fma((-2.0), v9_9967, 2.0 * v9_3345),
         );
-        let v9_9528 = v9_8819 * v9_2172;
-        let v9_9530 = Self::__fma(
-            v9_8142,
-            v9_1856,
+        let v9_9971 = v9_9262 * v9_3043;
+        let v9_9973 = Self::__fma(
+            v9_8585,
+            v9_2729,
             Self::__fma(
-                v9_8689,
-                v9_8146,
+                v9_9132,
+                v9_8589,
                 Self::__fma(
                     0.068832705569,
-                    v9_8167,
-                    Self::__fma(2.0, v9_8246, 2.0 * v9_8244),
+                    v9_8610,
+                    Self::__fma(2.0, v9_8689, 2.0 * v9_8687),
                 ),
             ),
         );
-        let v9_9531 = v9_2213 * v9_20 * v9_2172;
-        let v9_9532 = v9_2164 * v9_20 * v9_2194;
-        let v9_9533 = v9_2213 * v9_8796;
-        let v9_9534 = Self::__fma(
-            v9_9526,
-            v9_2172,
+        let v9_9974 = v9_3084 * v9_20 * v9_3043;
+        let v9_9975 = v9_3035 * v9_20 * v9_3065;
+        let v9_9976 = v9_3084 * v9_9239;
+        let v9_9977 = Self::__fma(
+            v9_9969,
+            v9_3043,
             Self::__fma(
-                -(v9_9520),
-                v9_2164,
+                -(v9_9963),
+                v9_3035,
                 Self::__fma(
                     2.0,
-                    v9_9533,
+                    v9_9976,
                     Self::__fma(
                         2.0,
-                        v9_8249,
+                        v9_8692,
                         Self::__fma(
                             (-2.0),
-                            v9_9532,
+                            v9_9975,
                             Self::__fma(
                                 2.0,
-                                v9_9531,
+                                v9_9974,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_8243,
+                                    v9_8686,
                                     Self::__fma(
                                         2.0,
-                                        v9_8241,
+                                        v9_8684,
                                         Self::__fma(
                                             2.0,
-                                            v9_9528,
+                                            v9_9971,
                                             Self::__fma(
                                                 2.0,
-                                                v9_9523,
-                                                Self::__fma(2.0, v9_9522, -v9_9530),
+                                                v9_9966,
+                                                Self::__fma(2.0, v9_9965, -v9_9973),
                                             ),
                                         ),
                                     ),
@@ -8145,54 +8145,54 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9535 = Self::__fma(
+        let v9_9978 = Self::__fma(
             2.0,
-            v9_9534,
-            Self::__fma(0.068832705569, v9_8164, v9_9517 + v9_8252 + v9_8253 + v9_8254),
+            v9_9977,
+            Self::__fma(0.068832705569, v9_8607, v9_9960 + v9_8695 + v9_8696 + v9_8697),
         );
-        let v9_9536 = Self::__fma(0.384, v9_9512, -v9_9535);
-        let v9_9539 = v9_8676 * v9_2168 * v9_2172;
-        let v9_9541 = Self::__fma(
-            -(v9_8142),
+        let v9_9979 = Self::__fma(0.384, v9_9955, -v9_9978);
+        let v9_9982 = v9_9119 * v9_3039 * v9_3043;
+        let v9_9984 = Self::__fma(
+            -(v9_8585),
             v9_20,
             Self::__fma(
-                v9_1903,
-                v9_8146,
+                v9_2776,
+                v9_8589,
                 Self::__fma(
                     2.0,
-                    v9_9539,
-                    Self::__fma((-0.068832705569), v9_8114, 2.0 * v9_8219),
+                    v9_9982,
+                    Self::__fma((-0.068832705569), v9_8557, 2.0 * v9_8662),
                 ),
             ),
         );
-        let v9_9542 = v9_2164 * v9_20 * v9_2184;
-        let v9_9544 = v9_2172 * v9_8812;
-        let v9_9545 = v9_8792 * v9_2194;
-        let v9_9546 = Self::__fma(
-            -(v9_9526),
-            v9_2168,
+        let v9_9985 = v9_3035 * v9_20 * v9_3055;
+        let v9_9987 = v9_3043 * v9_9255;
+        let v9_9988 = v9_9235 * v9_3065;
+        let v9_9989 = Self::__fma(
+            -(v9_9969),
+            v9_3039,
             Self::__fma(
-                v9_8190,
-                v9_2164,
+                v9_8633,
+                v9_3035,
                 Self::__fma(
-                    v9_2213,
-                    v9_3007,
+                    v9_3084,
+                    v9_3878,
                     Self::__fma(
                         2.0,
-                        v9_8218,
+                        v9_8661,
                         Self::__fma(
                             (-2.0),
-                            v9_9545,
+                            v9_9988,
                             Self::__fma(
                                 2.0,
-                                v9_8214,
+                                v9_8657,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_9544,
+                                    v9_9987,
                                     Self::__fma(
                                         2.0,
-                                        v9_9542,
-                                        Self::__fma(2.0, v9_8209, -v9_9541),
+                                        v9_9985,
+                                        Self::__fma(2.0, v9_8652, -v9_9984),
                                     ),
                                 ),
                             ),
@@ -8201,65 +8201,65 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9548 = Self::__fma(
-            v9_8131,
-            v9_1933,
+        let v9_9991 = Self::__fma(
+            v9_8574,
+            v9_2806,
             Self::__fma(
-                v9_8676,
-                v9_8109,
+                v9_9119,
+                v9_8552,
                 Self::__fma(
-                    v9_1903,
-                    v9_8153,
+                    v9_2776,
+                    v9_8596,
                     Self::__fma(
-                        -(v9_8157),
+                        -(v9_8600),
                         v9_20,
                         Self::__fma(
                             (-0.068832705569),
-                            v9_8129,
-                            Self::__fma(2.0, v9_9546, -v9_8989),
+                            v9_8572,
+                            Self::__fma(2.0, v9_9989, -v9_9432),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9550 = v9_20 * v9_2172 * v9_2184;
-        let v9_9551 = v9_2213 * v9_8792;
-        let v9_9553 = v9_2164 * v9_8677 * v9_2168;
-        let v9_9554 = Self::__fma(
-            -(v9_1856),
-            v9_8114,
+        let v9_9993 = v9_20 * v9_3043 * v9_3055;
+        let v9_9994 = v9_3084 * v9_9235;
+        let v9_9996 = v9_3035 * v9_9120 * v9_3039;
+        let v9_9997 = Self::__fma(
+            -(v9_2729),
+            v9_8557,
             Self::__fma(
-                v9_8146,
-                v9_1905,
-                Self::__fma(v9_20, v9_8167, Self::__fma(2.0, v9_9553, 2.0 * v9_8197)),
+                v9_8589,
+                v9_2778,
+                Self::__fma(v9_20, v9_8610, Self::__fma(2.0, v9_9996, 2.0 * v9_8640)),
             ),
         );
-        let v9_9556 = v9_2164 * v9_8812;
-        let v9_9557 = Self::__fma(
-            -(v9_2194),
-            v9_3007,
+        let v9_9999 = v9_3035 * v9_9255;
+        let v9_10000 = Self::__fma(
+            -(v9_3065),
+            v9_3878,
             Self::__fma(
-                -(v9_8190),
-                v9_2172,
+                -(v9_8633),
+                v9_3043,
                 Self::__fma(
-                    v9_9520,
-                    v9_2168,
+                    v9_9963,
+                    v9_3039,
                     Self::__fma(
                         (-2.0),
-                        v9_9556,
+                        v9_9999,
                         Self::__fma(
                             2.0,
-                            v9_8189,
+                            v9_8632,
                             Self::__fma(
                                 (-2.0),
-                                v9_8188,
+                                v9_8631,
                                 Self::__fma(
                                     (-2.0),
-                                    v9_9551,
+                                    v9_9994,
                                     Self::__fma(
                                         (-0.352),
-                                        v9_8118,
-                                        Self::__fma((-2.0), v9_9550, -v9_9554),
+                                        v9_8561,
+                                        Self::__fma((-2.0), v9_9993, -v9_9997),
                                     ),
                                 ),
                             ),
@@ -8268,974 +8268,982 @@ impl Panda {
                 ),
             ),
         );
-        let v9_9560 = Self::__fma(
-            v9_8677,
-            v9_8131,
+        let v9_10003 = Self::__fma(
+            v9_9120,
+            v9_8574,
             Self::__fma(
-                v9_8109,
-                v9_1933,
+                v9_8552,
+                v9_2806,
                 Self::__fma(
-                    v9_8153,
-                    v9_1905,
+                    v9_8596,
+                    v9_2778,
                     Self::__fma(
-                        -(v9_8129),
-                        v9_1856,
-                        Self::__fma(v9_8164, v9_20, Self::__fma(2.0, v9_9557, v9_8977)),
+                        -(v9_8572),
+                        v9_2729,
+                        Self::__fma(v9_8607, v9_20, Self::__fma(2.0, v9_10000, v9_9420)),
                     ),
                 ),
             ),
         );
-        let v9_9562 = Self::__fma(-(v9_9560), v9_s8, v9_9548 * v9_c8);
-        let v9_9563 = Self::__fma(0.384, v9_9508, v9_9562);
-        let v9_9565 = Self::__fma(v9_9563, v9_s5, v9_9536 * v9_c5);
-        let v9_9566 = Self::__fma((-0.0825), v9_9502, -v9_9565);
-        let v9_9569 = Self::__fma(v9_9514, v9_s17, v9_c17 * v9_9502);
-        let v9_9570 = Self::__fma(
+        let v9_10005 = Self::__fma(-(v9_10003), v9_s8, v9_9991 * v9_c8);
+        let v9_10006 = Self::__fma(0.384, v9_9951, v9_10005);
+        let v9_10008 = Self::__fma(v9_10006, v9_s5, v9_9979 * v9_c5);
+        let v9_10009 = Self::__fma((-0.0825), v9_9945, -v9_10008);
+        let v9_10012 = Self::__fma(v9_9957, v9_s17, v9_c17 * v9_9945);
+        let v9_10013 = Self::__fma(
             (-0.0825),
-            v9_9569,
-            Self::__fma(0.316, v9_9516, -v9_9566),
+            v9_10012,
+            Self::__fma(0.316, v9_9959, -v9_10009),
         );
-        let v9_9574 = Self::__fma(-(v9_9508), v9_c5, v9_9512 * v9_s5);
-        let v9_9577 = Self::__fma(v9_9548, v9_s8, v9_c8 * v9_9560);
-        let v9_9578 = Self::__fma((-0.0825), v9_9574, v9_9577);
-        let v9_9582 = Self::__fma(v9_9563, v9_c5, -(v9_9536) * v9_s5);
-        let v9_9584 = Self::__fma(v9_9582, v9_c17, -(v9_9578) * v9_s17);
-        let v9_9585 = Self::__fma((-0.316), v9_9574, v9_9584);
-        let v9_9587 = Self::__fma(v9_9585, v9_c91, -(v9_9570) * v9_s91);
-        let v9_9591 = Self::__fma(v9_9582, v9_s17, v9_9578 * v9_c17);
-        let v9_9592 = Self::__fma(0.0825, v9_9574, v9_9591);
-        let v9_9594 = Self::__fma(v9_c161, v9_9592, -(v9_9587) * v9_s161);
-        let v9_9595 = Self::__fma(
+        let v9_10017 = Self::__fma(-(v9_9951), v9_c5, v9_9955 * v9_s5);
+        let v9_10020 = Self::__fma(v9_9991, v9_s8, v9_c8 * v9_10003);
+        let v9_10021 = Self::__fma((-0.0825), v9_10017, v9_10020);
+        let v9_10025 = Self::__fma(v9_10006, v9_c5, -(v9_9979) * v9_s5);
+        let v9_10027 = Self::__fma(v9_10025, v9_c17, -(v9_10021) * v9_s17);
+        let v9_10028 = Self::__fma((-0.316), v9_10017, v9_10027);
+        let v9_10030 = Self::__fma(v9_10028, v9_c91, -(v9_10013) * v9_s91);
+        let v9_10034 = Self::__fma(v9_10025, v9_s17, v9_10021 * v9_c17);
+        let v9_10035 = Self::__fma(0.0825, v9_10017, v9_10034);
+        let v9_10037 = Self::__fma(v9_c161, v9_10035, -(v9_10030) * v9_s161);
+        let v9_10038 = Self::__fma(
             (-0.015470969748),
-            v9_8291,
-            (-0.006254879088) * v9_8316,
+            v9_8734,
+            (-0.006254879088) * v9_8759,
         );
-        let v9_9596 = Self::__fma(
+        let v9_10039 = Self::__fma(
             0.015470969748,
-            v9_8291,
-            Self::__fma(0.006254879088, v9_8316, -v9_9595),
+            v9_8734,
+            Self::__fma(0.006254879088, v9_8759, -v9_10038),
         );
-        let v9_9597 = Self::__fma(
+        let v9_10040 = Self::__fma(
             (-0.007735484874),
-            v9_8309,
-            Self::__fma((-0.003127439544), v9_8326, 2.0 * v9_9596),
+            v9_8752,
+            Self::__fma((-0.003127439544), v9_8769, 2.0 * v9_10039),
         );
-        let v9_9599 = v9_2202 * v9_8795;
-        let v9_9600 = Self::__fma(
-            v9_2998,
-            v9_2174,
-            Self::__fma((-2.0), v9_9599, (-0.003127439544) * v9_8294),
+        let v9_10042 = v9_3073 * v9_9238;
+        let v9_10043 = Self::__fma(
+            v9_3869,
+            v9_3045,
+            Self::__fma((-2.0), v9_10042, (-0.003127439544) * v9_8737),
         );
-        let v9_9601 = Self::__fma(
+        let v9_10044 = Self::__fma(
             2.0,
-            v9_9600,
-            Self::__fma(0.003127439544, v9_8304, -v9_8908),
+            v9_10043,
+            Self::__fma(0.003127439544, v9_8747, -v9_9351),
         );
-        let v9_9603 = v9_2174 * v9_8795;
-        let v9_9604 = Self::__fma(
-            -(v9_2202),
-            v9_2998,
-            Self::__fma((-2.0), v9_9603, (-0.007735484874) * v9_8294),
+        let v9_10046 = v9_3045 * v9_9238;
+        let v9_10047 = Self::__fma(
+            -(v9_3073),
+            v9_3869,
+            Self::__fma((-2.0), v9_10046, (-0.007735484874) * v9_8737),
         );
-        let v9_9605 = Self::__fma(
+        let v9_10048 = Self::__fma(
             0.007735484874,
-            v9_8304,
-            Self::__fma(2.0, v9_9604, v9_8912),
+            v9_8747,
+            Self::__fma(2.0, v9_10047, v9_9355),
         );
-        let v9_9607 = Self::__fma(-(v9_9605), v9_s0, v9_c0 * v9_9601);
-        let v9_9609 = Self::__fma(v9_c8, v9_9607, v9_s8 * v9_9597);
-        let v9_9613 = Self::__fma(v9_c0, v9_9605, v9_9601 * v9_s0);
-        let v9_9615 = Self::__fma(-(v9_9613), v9_c5, v9_9609 * v9_s5);
-        let v9_9616 = Self::__fma(
+        let v9_10050 = Self::__fma(-(v9_10048), v9_s0, v9_c0 * v9_10044);
+        let v9_10052 = Self::__fma(v9_c8, v9_10050, v9_s8 * v9_10040);
+        let v9_10056 = Self::__fma(v9_c0, v9_10048, v9_10044 * v9_s0);
+        let v9_10058 = Self::__fma(-(v9_10056), v9_c5, v9_10052 * v9_s5);
+        let v9_10059 = Self::__fma(
             0.00484188755704246,
-            v9_2174,
-            0.000790217436631504 * v9_2202,
+            v9_3045,
+            0.000790217436631504 * v9_3073,
         );
-        let v9_9618 = v9_2202 * v9_2174;
-        let v9_9619 = v9_2174 * v9_8806;
-        let v9_9620 = v9_2202 * v9_8808;
-        let v9_9621 = Self::__fma(
-            -(v9_2174),
-            v9_9616,
+        let v9_10061 = v9_3073 * v9_3045;
+        let v9_10062 = v9_3045 * v9_9249;
+        let v9_10063 = v9_3073 * v9_9251;
+        let v9_10064 = Self::__fma(
+            -(v9_3045),
+            v9_10059,
             Self::__fma(
                 2.0,
-                v9_9620,
+                v9_10063,
                 Self::__fma(
                     0.015470969748,
-                    v9_8317,
+                    v9_8760,
                     Self::__fma(
                         2.0,
-                        v9_9619,
+                        v9_10062,
                         Self::__fma(
                             (-0.000790217436631504),
-                            v9_9618,
-                            Self::__fma(0.006254879088, v9_8295, -v9_8372),
+                            v9_10061,
+                            Self::__fma(0.006254879088, v9_8738, -v9_8815),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9622 = Self::__fma(
+        let v9_10065 = Self::__fma(
             (-0.000548359106408232),
-            v9_8309,
+            v9_8752,
             Self::__fma(
                 (-0.001672482661783778),
-                v9_8326,
+                v9_8769,
                 Self::__fma(
                     0.003127439544,
-                    v9_8307,
+                    v9_8750,
                     Self::__fma(
                         0.004909651967360946,
-                        v9_8304,
-                        Self::__fma(2.0, v9_9621, 0.007735484874 * v9_8315),
+                        v9_8747,
+                        Self::__fma(2.0, v9_10064, 0.007735484874 * v9_8758),
                     ),
                 ),
             ),
         );
-        let v9_9623 = Self::__fma((-0.088), v9_9613, -v9_9622);
-        let v9_9625 = v9_8795 * v9_2196;
-        let v9_9626 = Self::__fma(
+        let v9_10066 = Self::__fma((-0.088), v9_10056, -v9_10065);
+        let v9_10068 = v9_9238 * v9_3067;
+        let v9_10069 = Self::__fma(
             (-0.001672482661783778),
-            v9_8294,
+            v9_8737,
             Self::__fma(
                 (-0.000790217436631504),
-                v9_8291,
-                Self::__fma(0.00484188755704246, v9_8316, (-0.003127439544) * v9_8334),
+                v9_8734,
+                Self::__fma(0.00484188755704246, v9_8759, (-0.003127439544) * v9_8777),
             ),
         );
-        let v9_9627 = Self::__fma(
-            v9_8338,
-            v9_2174,
+        let v9_10070 = Self::__fma(
+            v9_8781,
+            v9_3045,
             Self::__fma(
-                v9_2998,
-                v9_2205,
+                v9_3869,
+                v9_3076,
                 Self::__fma(
                     (-2.0),
-                    v9_8336,
+                    v9_8779,
                     Self::__fma(
                         (-2.0),
-                        v9_9625,
-                        Self::__fma(0.000790217436631504, v9_8291, -v9_9626),
+                        v9_10068,
+                        Self::__fma(0.000790217436631504, v9_8734, -v9_10069),
                     ),
                 ),
             ),
         );
-        let v9_9628 = Self::__fma(
+        let v9_10071 = Self::__fma(
             (-0.003127439544),
-            v9_8348,
+            v9_8791,
             Self::__fma(
                 2.0,
-                v9_9627,
+                v9_10070,
                 Self::__fma(
                     (-0.000395108718315752),
-                    v9_8309,
+                    v9_8752,
                     Self::__fma(
                         0.00242094377852123,
-                        v9_8326,
-                        Self::__fma((-0.001672482661783778), v9_8304, -v9_8967),
+                        v9_8769,
+                        Self::__fma((-0.001672482661783778), v9_8747, -v9_9410),
                     ),
                 ),
             ),
         );
-        let v9_9631 = Self::__fma(
+        let v9_10074 = Self::__fma(
             (-0.000548359106408232),
-            v9_8294,
-            Self::__fma((-0.000790217436631504), v9_8316, (-0.007735484874) * v9_8334),
+            v9_8737,
+            Self::__fma((-0.000790217436631504), v9_8759, (-0.007735484874) * v9_8777),
         );
-        let v9_9632 = v9_8795 * v9_2205;
-        let v9_9633 = Self::__fma(
-            -(v9_2202),
-            v9_8338,
+        let v9_10075 = v9_9238 * v9_3076;
+        let v9_10076 = Self::__fma(
+            -(v9_3073),
+            v9_8781,
             Self::__fma(
-                -(v9_2998),
-                v9_2196,
+                -(v9_3869),
+                v9_3067,
                 Self::__fma(
-                    v9_2197,
-                    v9_9616,
-                    Self::__fma((-2.0), v9_9632, Self::__fma((-2.0), v9_8351, -v9_9631)),
+                    v9_3068,
+                    v9_10059,
+                    Self::__fma(
+                        (-2.0),
+                        v9_10075,
+                        Self::__fma((-2.0), v9_8794, -v9_10074),
+                    ),
                 ),
             ),
         );
-        let v9_9634 = Self::__fma(
+        let v9_10077 = Self::__fma(
             (-0.007735484874),
-            v9_8348,
+            v9_8791,
             Self::__fma(
                 (-0.000395108718315752),
-                v9_8326,
+                v9_8769,
                 Self::__fma(
                     (-0.000548359106408232),
-                    v9_8304,
-                    Self::__fma(2.0, v9_9633, v9_8962),
+                    v9_8747,
+                    Self::__fma(2.0, v9_10076, v9_9405),
                 ),
             ),
         );
-        let v9_9636 = Self::__fma(-(v9_9634), v9_s0, v9_9628 * v9_c0);
-        let v9_9638 = Self::__fma(v9_9636, v9_s8, v9_c8 * v9_9623);
-        let v9_9639 = Self::__fma((-0.0825), v9_9615, v9_9638);
-        let v9_9643 = Self::__fma(v9_9628, v9_s0, v9_9634 * v9_c0);
-        let v9_9644 = Self::__fma((-0.088), v9_9597, v9_9643);
-        let v9_9645 = Self::__fma(0.384, v9_9609, -v9_9644);
-        let v9_9649 = Self::__fma(-(v9_9623), v9_s8, v9_c8 * v9_9636);
-        let v9_9650 = Self::__fma(0.384, v9_9613, v9_9649);
-        let v9_9652 = Self::__fma(v9_9650, v9_c5, -(v9_9645) * v9_s5);
-        let v9_9654 = Self::__fma(v9_9652, v9_s17, v9_9639 * v9_c17);
-        let v9_9655 = Self::__fma(0.0825, v9_9615, v9_9654);
-        let v9_9659 = Self::__fma(-(v9_9639), v9_s17, v9_9652 * v9_c17);
-        let v9_9660 = Self::__fma((-0.316), v9_9615, v9_9659);
-        let v9_9664 = Self::__fma(v9_9607, v9_s8, -(v9_c8) * v9_9597);
-        let v9_9667 = Self::__fma(v9_9650, v9_s5, v9_c5 * v9_9645);
-        let v9_9668 = Self::__fma((-0.0825), v9_9664, -v9_9667);
-        let v9_9672 = Self::__fma(v9_c5, v9_9609, v9_9613 * v9_s5);
-        let v9_9674 = Self::__fma(v9_9672, v9_s17, v9_9664 * v9_c17);
-        let v9_9677 = Self::__fma(-(v9_9664), v9_s17, v9_9672 * v9_c17);
-        let v9_9678 = Self::__fma(
+        let v9_10079 = Self::__fma(-(v9_10077), v9_s0, v9_10071 * v9_c0);
+        let v9_10081 = Self::__fma(v9_10079, v9_s8, v9_c8 * v9_10066);
+        let v9_10082 = Self::__fma((-0.0825), v9_10058, v9_10081);
+        let v9_10086 = Self::__fma(v9_10071, v9_s0, v9_10077 * v9_c0);
+        let v9_10087 = Self::__fma((-0.088), v9_10040, v9_10086);
+        let v9_10088 = Self::__fma(0.384, v9_10052, -v9_10087);
+        let v9_10092 = Self::__fma(-(v9_10066), v9_s8, v9_c8 * v9_10079);
+        let v9_10093 = Self::__fma(0.384, v9_10056, v9_10092);
+        let v9_10095 = Self::__fma(v9_10093, v9_c5, -(v9_10088) * v9_s5);
+        let v9_10097 = Self::__fma(v9_10095, v9_s17, v9_10082 * v9_c17);
+        let v9_10098 = Self::__fma(0.0825, v9_10058, v9_10097);
+        let v9_10102 = Self::__fma(-(v9_10082), v9_s17, v9_10095 * v9_c17);
+        let v9_10103 = Self::__fma((-0.316), v9_10058, v9_10102);
+        let v9_10107 = Self::__fma(v9_10050, v9_s8, -(v9_c8) * v9_10040);
+        let v9_10110 = Self::__fma(v9_10093, v9_s5, v9_c5 * v9_10088);
+        let v9_10111 = Self::__fma((-0.0825), v9_10107, -v9_10110);
+        let v9_10115 = Self::__fma(v9_c5, v9_10052, v9_10056 * v9_s5);
+        let v9_10117 = Self::__fma(v9_10115, v9_s17, v9_10107 * v9_c17);
+        let v9_10120 = Self::__fma(-(v9_10107), v9_s17, v9_10115 * v9_c17);
+        let v9_10121 = Self::__fma(
             0.316,
-            v9_9677,
-            Self::__fma((-0.0825), v9_9674, -v9_9668),
+            v9_10120,
+            Self::__fma((-0.0825), v9_10117, -v9_10111),
         );
-        let v9_9680 = Self::__fma(-(v9_9678), v9_s91, v9_9660 * v9_c91);
-        let v9_9682 = Self::__fma(-(v9_9680), v9_s161, v9_c161 * v9_9655);
-        let v9_9683 = v9_8731 * qd[1];
-        let v9_9684 = Self::__fma((-2.0), v9_9683, v9_9158 - v9_8781);
-        let v9_9685 = v9_c161 * v9_c161 * v9_9684;
-        let v9_9686 = v9_9044 * qd[1];
-        let v9_9687 = v9_9037 * qd[1];
-        let v9_9688 = Self::__fma((-0.5), v9_9687, Self::__fma(0.5, v9_9686, -v9_9118));
-        let v9_9689 = v9_9688 * v9_c161 * v9_s161;
-        let v9_9690 = Self::__fma(
+        let v9_10123 = Self::__fma(-(v9_10121), v9_s91, v9_10103 * v9_c91);
+        let v9_10125 = Self::__fma(-(v9_10123), v9_s161, v9_c161 * v9_10098);
+        let v9_10126 = v9_9174 * qd[1];
+        let v9_10127 = Self::__fma((-2.0), v9_10126, v9_9601 - v9_9224);
+        let v9_10128 = v9_c161 * v9_c161 * v9_10127;
+        let v9_10129 = v9_9487 * qd[1];
+        let v9_10130 = v9_9480 * qd[1];
+        let v9_10131 = Self::__fma(
+            (-0.5),
+            v9_10130,
+            Self::__fma(0.5, v9_10129, -v9_9561),
+        );
+        let v9_10132 = v9_10131 * v9_c161 * v9_s161;
+        let v9_10133 = Self::__fma(
             2.0,
-            v9_9158,
-            Self::__fma(4.0, v9_9689, Self::__fma((-2.0), v9_9685, (-2.0) * v9_9683)),
+            v9_9601,
+            Self::__fma(4.0, v9_10132, Self::__fma((-2.0), v9_10128, (-2.0) * v9_10126)),
         );
-        let v9_9691 = Self::__fma(
+        let v9_10134 = Self::__fma(
             0.0003844680514732,
             qd[1],
-            Self::__fma((-0.00398335888393552), v9_2127, -v9_9185),
+            Self::__fma((-0.00398335888393552), v9_3000, -v9_9628),
         );
-        let v9_9692 = v9_9045 - v9_9046 - v9_9691;
-        let v9_9693 = v9_8873 * qd[1];
-        let v9_9696 = Self::__fma(v9_9155, v9_2076, v9_2132 * v9_9147);
-        let v9_9697 = -v9_9042 + v9_8882;
-        let v9_9698 = v9_9697 + 1.0357790547533403;
-        let v9_9700 = Self::__fma(
-            v9_2139,
-            v9_9698,
-            Self::__fma((-0.5), v9_9693, v9_9696),
+        let v9_10135 = v9_9488 - v9_9489 - v9_10134;
+        let v9_10136 = v9_9316 * qd[1];
+        let v9_10139 = Self::__fma(v9_9598, v9_2949, v9_3005 * v9_9590);
+        let v9_10140 = -v9_9485 + v9_9325;
+        let v9_10141 = v9_10140 + 1.0357790547533403;
+        let v9_10143 = Self::__fma(
+            v9_3012,
+            v9_10141,
+            Self::__fma((-0.5), v9_10136, v9_10139),
         );
-        let v9_9701 = v9_9692 + v9_9700;
-        let v9_9702 = v9_9701 * v9_s161;
-        let v9_9705 = Self::__fma(v9_8840, v9_c91, -(v9_8863) * v9_s91);
-        let v9_9706 = Self::__fma(
+        let v9_10144 = v9_10135 + v9_10143;
+        let v9_10145 = v9_10144 * v9_s161;
+        let v9_10148 = Self::__fma(v9_9283, v9_c91, -(v9_9306) * v9_s91);
+        let v9_10149 = Self::__fma(
             0.005130550910504085,
             qd[1],
             Self::__fma(
                 (-0.00398335888393552),
-                v9_2139,
-                Self::__fma(0.9896232897634767, v9_2127, v9_9705),
+                v9_3012,
+                Self::__fma(0.9896232897634767, v9_3000, v9_10148),
             ),
         );
-        let v9_9707 = -v9_9129 + v9_9130 + v9_9706;
-        let v9_9711 = Self::__fma(v9_9096, v9_s91, v9_9116 * v9_c91);
-        let v9_9712 = v9_8891 * qd[1];
-        let v9_9713 = Self::__fma(
-            -(v9_2127),
-            v9_9698,
-            Self::__fma(0.5, v9_9712, -v9_9711),
+        let v9_10150 = -v9_9572 + v9_9573 + v9_10149;
+        let v9_10154 = Self::__fma(v9_9539, v9_s91, v9_9559 * v9_c91);
+        let v9_10155 = v9_9334 * qd[1];
+        let v9_10156 = Self::__fma(
+            -(v9_3000),
+            v9_10141,
+            Self::__fma(0.5, v9_10155, -v9_10154),
         );
-        let v9_9714 = v9_9707 + v9_9713;
-        let v9_9715 = v9_c161 * v9_9714;
-        let v9_9716 = Self::__fma((-2.0), v9_9715, (-2.0) * v9_9702);
-        let v9_9717 = -v9_9177 + v9_8840 + v9_9178;
-        let v9_9720 = Self::__fma(
-            v9_8728,
-            v9_2147,
-            Self::__fma(-(v9_9037), v9_2143, v9_9115),
+        let v9_10157 = v9_10150 + v9_10156;
+        let v9_10158 = v9_c161 * v9_10157;
+        let v9_10159 = Self::__fma((-2.0), v9_10158, (-2.0) * v9_10145);
+        let v9_10160 = -v9_9620 + v9_9283 + v9_9621;
+        let v9_10163 = Self::__fma(
+            v9_9171,
+            v9_3018,
+            Self::__fma(-(v9_9480), v9_3015, v9_9558),
         );
-        let v9_9721 = v9_9717 + v9_9720;
-        let v9_9725 = Self::__fma(
-            v9_9037,
-            v9_2146,
-            Self::__fma(-(v9_8701), v9_2147, v9_9094),
+        let v9_10164 = v9_10160 + v9_10163;
+        let v9_10168 = Self::__fma(
+            v9_9480,
+            v9_3017,
+            Self::__fma(-(v9_9144), v9_3018, v9_9537),
         );
-        let v9_9726 = -v9_8863 + v9_9196 - v9_9197;
-        let v9_9727 = v9_9725 + v9_9726;
-        let v9_9729 = Self::__fma(v9_9727, v9_c91, -(v9_9721) * v9_s91);
-        let v9_9730 = v9_s161 * v9_9729;
-        let v9_9731 = v9_9173 - v9_9174;
-        let v9_9732 = -v9_9173 + v9_8781 + v9_9174;
-        let v9_9733 = v9_9731 + v9_9732;
-        let v9_9734 = v9_c161 * v9_9733;
-        let v9_9735 = Self::__fma(2.0, v9_9734, (-2.0) * v9_9730);
-        let v9_9736 = v9_9232 + v9_9233;
-        let v9_9740 = Self::__fma(
-            v9_2154,
-            v9_8876,
-            Self::__fma(-(v9_8686), v9_2148, Self::__fma(-(v9_8722), v9_2178, v9_9111)),
+        let v9_10169 = -v9_9306 + v9_9639 - v9_9640;
+        let v9_10170 = v9_10168 + v9_10169;
+        let v9_10172 = Self::__fma(v9_10170, v9_c91, -(v9_10164) * v9_s91);
+        let v9_10173 = v9_s161 * v9_10172;
+        let v9_10174 = v9_9616 - v9_9617;
+        let v9_10175 = -v9_9616 + v9_9224 + v9_9617;
+        let v9_10176 = v9_10174 + v9_10175;
+        let v9_10177 = v9_c161 * v9_10176;
+        let v9_10178 = Self::__fma(2.0, v9_10177, (-2.0) * v9_10173);
+        let v9_10179 = v9_9675 + v9_9676;
+        let v9_10183 = Self::__fma(
+            v9_3025,
+            v9_9319,
+            Self::__fma(-(v9_9129), v9_3019, Self::__fma(-(v9_9165), v9_3049, v9_9554)),
         );
-        let v9_9741 = -v9_8836 - v9_9251 - v9_9252 + v9_9253;
-        let v9_9742 = v9_9740 + v9_9741;
-        let v9_9747 = Self::__fma(
-            -(v9_8720),
-            v9_2178,
-            Self::__fma(-(v9_8876), v9_2160, Self::__fma(v9_2148, v9_8698, -v9_9104)),
+        let v9_10184 = -v9_9279 - v9_9694 - v9_9695 + v9_9696;
+        let v9_10185 = v9_10183 + v9_10184;
+        let v9_10190 = Self::__fma(
+            -(v9_9163),
+            v9_3049,
+            Self::__fma(-(v9_9319), v9_3031, Self::__fma(v9_3019, v9_9141, -v9_9547)),
         );
-        let v9_9748 = -v9_9271 + v9_9272 - v9_9273 + v9_8829;
-        let v9_9749 = v9_9747 + v9_9748;
-        let v9_9751 = Self::__fma(v9_9749, v9_c17, v9_9742 * v9_s17);
-        let v9_9752 = Self::__fma((-0.165), v9_9736, v9_9751);
-        let v9_9753 = v9_c161 * v9_9752;
-        let v9_9756 = Self::__fma(-(v9_9749), v9_s17, v9_9742 * v9_c17);
-        let v9_9757 = Self::__fma(0.632, v9_9736, v9_9756);
-        let v9_9760 = Self::__fma(v9_8675, v9_2160, -v9_8851);
-        let v9_9762 = Self::__fma(-(v9_2148), v9_8722, -v9_1886);
-        let v9_9763 = v9_9760 + v9_9762;
-        let v9_9766 = Self::__fma(-(v9_2148), v9_8720, v9_8739);
-        let v9_9768 = Self::__fma(v9_2154, v9_8675, v9_8845);
-        let v9_9769 = v9_9766 + v9_9768;
-        let v9_9771 = Self::__fma(v9_9769, v9_c17, v9_9763 * v9_s17);
-        let v9_9772 = v9_9245 - v9_9246 + v9_9150 + v9_9247 + v9_9248;
-        let v9_9773 = -v9_9245 + v9_9246 - v9_9247 - v9_9248;
-        let v9_9774 = v9_9772 + v9_9773;
-        let v9_9777 = Self::__fma(v9_9763, v9_c17, -(v9_9769) * v9_s17);
-        let v9_9778 = Self::__fma(
+        let v9_10191 = -v9_9714 + v9_9715 - v9_9716 + v9_9272;
+        let v9_10192 = v9_10190 + v9_10191;
+        let v9_10194 = Self::__fma(v9_10192, v9_c17, v9_10185 * v9_s17);
+        let v9_10195 = Self::__fma((-0.165), v9_10179, v9_10194);
+        let v9_10196 = v9_c161 * v9_10195;
+        let v9_10199 = Self::__fma(-(v9_10192), v9_s17, v9_10185 * v9_c17);
+        let v9_10200 = Self::__fma(0.632, v9_10179, v9_10199);
+        let v9_10203 = Self::__fma(v9_9118, v9_3031, -v9_9294);
+        let v9_10205 = Self::__fma(-(v9_3019), v9_9165, -v9_2759);
+        let v9_10206 = v9_10203 + v9_10205;
+        let v9_10209 = Self::__fma(-(v9_3019), v9_9163, v9_9182);
+        let v9_10211 = Self::__fma(v9_3025, v9_9118, v9_9288);
+        let v9_10212 = v9_10209 + v9_10211;
+        let v9_10214 = Self::__fma(v9_10212, v9_c17, v9_10206 * v9_s17);
+        let v9_10215 = v9_9688 - v9_9689 + v9_9593 + v9_9690 + v9_9691;
+        let v9_10216 = -v9_9688 + v9_9689 - v9_9690 - v9_9691;
+        let v9_10217 = v9_10215 + v9_10216;
+        let v9_10220 = Self::__fma(v9_10206, v9_c17, -(v9_10212) * v9_s17);
+        let v9_10221 = Self::__fma(
             0.316,
-            v9_9777,
-            Self::__fma((-0.0825), v9_9771, -v9_9774),
+            v9_10220,
+            Self::__fma((-0.0825), v9_10214, -v9_10217),
         );
-        let v9_9780 = Self::__fma(-(v9_9778), v9_s91, v9_9757 * v9_c91);
-        let v9_9781 = v9_9780 * v9_s161;
-        let v9_9782 = Self::__fma((-2.0), v9_9781, 2.0 * v9_9753);
-        let v9_9784 = Self::__fma(-(v9_1858), v9_2162, -v9_8793);
-        let v9_9785 = v9_2408 + v9_9784;
-        let v9_9788 = Self::__fma(-(v9_8673), v9_2155, v9_1868);
-        let v9_9790 = Self::__fma(-(v9_1858), v9_2167, v9_8802);
-        let v9_9791 = v9_9788 + v9_9790;
-        let v9_9793 = Self::__fma(v9_c5, v9_9791, v9_9785 * v9_s5);
-        let v9_9794 = -v9_9424 + v9_9425 - v9_2417 - v9_9426;
-        let v9_9795 = v9_9424 - v9_9425 + v9_8760 + v9_2417 + v9_9426;
-        let v9_9796 = v9_9794 + v9_9795;
-        let v9_9797 = Self::__fma((-0.0825), v9_9793, v9_9796);
-        let v9_9801 = Self::__fma(
-            v9_2167,
-            v9_8709,
-            Self::__fma(-(v9_2187), v9_1877, Self::__fma(-(v9_8683), v9_2155, v9_8770)),
+        let v9_10223 = Self::__fma(-(v9_10221), v9_s91, v9_10200 * v9_c91);
+        let v9_10224 = v9_10223 * v9_s161;
+        let v9_10225 = Self::__fma((-2.0), v9_10224, 2.0 * v9_10196);
+        let v9_10227 = Self::__fma(-(v9_2731), v9_3033, -v9_9236);
+        let v9_10228 = v9_3279 + v9_10227;
+        let v9_10231 = Self::__fma(-(v9_9116), v9_3026, v9_2741);
+        let v9_10233 = Self::__fma(-(v9_2731), v9_3038, v9_9245);
+        let v9_10234 = v9_10231 + v9_10233;
+        let v9_10236 = Self::__fma(v9_c5, v9_10234, v9_10228 * v9_s5);
+        let v9_10237 = -v9_9867 + v9_9868 - v9_3288 - v9_9869;
+        let v9_10238 = v9_9867 - v9_9868 + v9_9203 + v9_3288 + v9_9869;
+        let v9_10239 = v9_10237 + v9_10238;
+        let v9_10240 = Self::__fma((-0.0825), v9_10236, v9_10239);
+        let v9_10244 = Self::__fma(
+            v9_3038,
+            v9_9152,
+            Self::__fma(-(v9_3058), v9_2750, Self::__fma(-(v9_9126), v9_3026, v9_9213)),
         );
-        let v9_9802 = v9_9368 + v9_9369 - v9_8814 - v9_2439;
-        let v9_9803 = v9_9801 + v9_9802;
-        let v9_9805 = -v9_9382 + v9_8826 + v9_9383 + v9_2424;
-        let v9_9809 = Self::__fma(
-            v9_8681,
-            v9_2155,
-            Self::__fma(-(v9_8673), v9_2187, Self::__fma(-(v9_8709), v9_2162, v9_2000)),
+        let v9_10245 = v9_9811 + v9_9812 - v9_9257 - v9_3310;
+        let v9_10246 = v9_10244 + v9_10245;
+        let v9_10248 = -v9_9825 + v9_9269 + v9_9826 + v9_3295;
+        let v9_10252 = Self::__fma(
+            v9_9124,
+            v9_3026,
+            Self::__fma(-(v9_9116), v9_3058, Self::__fma(-(v9_9152), v9_3033, v9_2873)),
         );
-        let v9_9810 = v9_9805 + v9_9809;
-        let v9_9812 = Self::__fma(-(v9_9810), v9_s5, v9_9803 * v9_c5);
-        let v9_9814 = Self::__fma(v9_c17, v9_9812, -(v9_9797) * v9_s17);
-        let v9_9815 = Self::__fma((-0.316), v9_9793, v9_9814);
-        let v9_9817 = v9_9397 + v9_2449;
-        let v9_9818 = v9_9817 * v9_s17;
-        let v9_9821 = Self::__fma(-(v9_s5), v9_9791, v9_9785 * v9_c5);
-        let v9_9823 = Self::__fma(v9_9821, v9_c17, (-2.0) * v9_9818);
-        let v9_9825 = v9_c17 * v9_9817;
-        let v9_9826 = Self::__fma(v9_9821, v9_s17, 2.0 * v9_9825);
-        let v9_9829 = Self::__fma(v9_c5, v9_9810, v9_9803 * v9_s5);
-        let v9_9830 = Self::__fma((-0.165), v9_9817, -v9_9829);
-        let v9_9831 = Self::__fma(
+        let v9_10253 = v9_10248 + v9_10252;
+        let v9_10255 = Self::__fma(-(v9_10253), v9_s5, v9_10246 * v9_c5);
+        let v9_10257 = Self::__fma(v9_c17, v9_10255, -(v9_10240) * v9_s17);
+        let v9_10258 = Self::__fma((-0.316), v9_10236, v9_10257);
+        let v9_10260 = v9_9840 + v9_3320;
+        let v9_10261 = v9_10260 * v9_s17;
+        let v9_10264 = Self::__fma(-(v9_s5), v9_10234, v9_10228 * v9_c5);
+        let v9_10266 = Self::__fma(v9_10264, v9_c17, (-2.0) * v9_10261);
+        let v9_10268 = v9_c17 * v9_10260;
+        let v9_10269 = Self::__fma(v9_10264, v9_s17, 2.0 * v9_10268);
+        let v9_10272 = Self::__fma(v9_c5, v9_10253, v9_10246 * v9_s5);
+        let v9_10273 = Self::__fma((-0.165), v9_10260, -v9_10272);
+        let v9_10274 = Self::__fma(
             (-0.0825),
-            v9_9826,
-            Self::__fma(0.316, v9_9823, -v9_9830),
+            v9_10269,
+            Self::__fma(0.316, v9_10266, -v9_10273),
         );
-        let v9_9833 = Self::__fma(-(v9_9831), v9_s91, v9_9815 * v9_c91);
-        let v9_9834 = v9_9833 * v9_s161;
-        let v9_9837 = Self::__fma(v9_9797, v9_c17, v9_9812 * v9_s17);
-        let v9_9838 = Self::__fma(0.0825, v9_9793, v9_9837);
-        let v9_9839 = v9_c161 * v9_9838;
-        let v9_9840 = Self::__fma(2.0, v9_9839, (-2.0) * v9_9834);
-        let v9_9842 = Self::__fma(-(v9_20), v9_2172, -v9_8796);
-        let v9_9843 = v9_9842 + v9_2494;
-        let v9_9846 = Self::__fma(-(v9_2164), v9_20, v9_8799);
-        let v9_9847 = v9_2499 + v9_9846;
-        let v9_9849 = Self::__fma(-(v9_s8), v9_9847, v9_c8 * v9_9843);
-        let v9_9851 = Self::__fma(v9_9849, v9_s5, (-2.0) * v9_2508);
-        let v9_9852 = Self::__fma(0.384, v9_9849, -v9_2522);
-        let v9_9855 = Self::__fma(
-            v9_2164,
-            v9_8689,
-            Self::__fma(-(v9_1856), v9_2184, Self::__fma(-(v9_2168), v9_1905, v9_1917)),
+        let v9_10276 = Self::__fma(-(v9_10274), v9_s91, v9_10258 * v9_c91);
+        let v9_10277 = v9_10276 * v9_s161;
+        let v9_10280 = Self::__fma(v9_10240, v9_c17, v9_10255 * v9_s17);
+        let v9_10281 = Self::__fma(0.0825, v9_10236, v9_10280);
+        let v9_10282 = v9_c161 * v9_10281;
+        let v9_10283 = Self::__fma(2.0, v9_10282, (-2.0) * v9_10277);
+        let v9_10285 = Self::__fma(-(v9_20), v9_3043, -v9_9239);
+        let v9_10286 = v9_10285 + v9_3365;
+        let v9_10289 = Self::__fma(-(v9_3035), v9_20, v9_9242);
+        let v9_10290 = v9_3370 + v9_10289;
+        let v9_10292 = Self::__fma(-(v9_s8), v9_10290, v9_c8 * v9_10286);
+        let v9_10294 = Self::__fma(v9_10292, v9_s5, (-2.0) * v9_3379);
+        let v9_10295 = Self::__fma(0.384, v9_10292, -v9_3393);
+        let v9_10298 = Self::__fma(
+            v9_3035,
+            v9_9132,
+            Self::__fma(-(v9_2729), v9_3055, Self::__fma(-(v9_3039), v9_2778, v9_2790)),
         );
-        let v9_9856 = -v9_2488 - v9_8822 + v9_9518 + v9_9519;
-        let v9_9857 = v9_9855 + v9_9856;
-        let v9_9859 = v9_2474 - v9_9524 + v9_8819 + v9_9525;
-        let v9_9861 = Self::__fma(
-            v9_2168,
-            v9_1903,
+        let v9_10299 = -v9_3359 - v9_9265 + v9_9961 + v9_9962;
+        let v9_10300 = v9_10298 + v9_10299;
+        let v9_10302 = v9_3345 - v9_9967 + v9_9262 + v9_9968;
+        let v9_10304 = Self::__fma(
+            v9_3039,
+            v9_2776,
             Self::__fma(
-                -(v9_8689),
-                v9_2172,
-                Self::__fma(0.068832705569, v9_2184, -v9_1922),
+                -(v9_9132),
+                v9_3043,
+                Self::__fma(0.068832705569, v9_3055, -v9_2795),
             ),
         );
-        let v9_9862 = v9_9859 + v9_9861;
-        let v9_9864 = Self::__fma(-(v9_s8), v9_9862, v9_c8 * v9_9857);
-        let v9_9865 = Self::__fma(0.768, v9_2507, v9_9864);
-        let v9_9867 = Self::__fma(v9_c5, v9_9865, -(v9_9852) * v9_s5);
-        let v9_9871 = Self::__fma(v9_c8, v9_9862, v9_9857 * v9_s8);
-        let v9_9872 = Self::__fma((-0.0825), v9_9851, v9_9871);
-        let v9_9874 = Self::__fma(v9_9872, v9_c17, v9_9867 * v9_s17);
-        let v9_9875 = Self::__fma(0.0825, v9_9851, v9_9874);
-        let v9_9876 = v9_c161 * v9_9875;
-        let v9_9879 = Self::__fma(v9_9843, v9_s8, v9_c8 * v9_9847);
-        let v9_9882 = Self::__fma(v9_9849, v9_c5, 2.0 * v9_2531);
-        let v9_9884 = Self::__fma(v9_9882, v9_c17, -(v9_9879) * v9_s17);
-        let v9_9887 = Self::__fma(v9_9882, v9_s17, v9_9879 * v9_c17);
-        let v9_9890 = Self::__fma(v9_9852, v9_c5, v9_s5 * v9_9865);
-        let v9_9891 = Self::__fma((-0.0825), v9_9879, -v9_9890);
-        let v9_9892 = Self::__fma(
+        let v9_10305 = v9_10302 + v9_10304;
+        let v9_10307 = Self::__fma(-(v9_s8), v9_10305, v9_c8 * v9_10300);
+        let v9_10308 = Self::__fma(0.768, v9_3378, v9_10307);
+        let v9_10310 = Self::__fma(v9_c5, v9_10308, -(v9_10295) * v9_s5);
+        let v9_10314 = Self::__fma(v9_c8, v9_10305, v9_10300 * v9_s8);
+        let v9_10315 = Self::__fma((-0.0825), v9_10294, v9_10314);
+        let v9_10317 = Self::__fma(v9_10315, v9_c17, v9_10310 * v9_s17);
+        let v9_10318 = Self::__fma(0.0825, v9_10294, v9_10317);
+        let v9_10319 = v9_c161 * v9_10318;
+        let v9_10322 = Self::__fma(v9_10286, v9_s8, v9_c8 * v9_10290);
+        let v9_10325 = Self::__fma(v9_10292, v9_c5, 2.0 * v9_3402);
+        let v9_10327 = Self::__fma(v9_10325, v9_c17, -(v9_10322) * v9_s17);
+        let v9_10330 = Self::__fma(v9_10325, v9_s17, v9_10322 * v9_c17);
+        let v9_10333 = Self::__fma(v9_10295, v9_c5, v9_s5 * v9_10308);
+        let v9_10334 = Self::__fma((-0.0825), v9_10322, -v9_10333);
+        let v9_10335 = Self::__fma(
             (-0.0825),
-            v9_9887,
-            Self::__fma(0.316, v9_9884, -v9_9891),
+            v9_10330,
+            Self::__fma(0.316, v9_10327, -v9_10334),
         );
-        let v9_9896 = Self::__fma(v9_9867, v9_c17, -(v9_9872) * v9_s17);
-        let v9_9897 = Self::__fma((-0.316), v9_9851, v9_9896);
-        let v9_9899 = Self::__fma(v9_9897, v9_c91, -(v9_9892) * v9_s91);
-        let v9_9900 = v9_9899 * v9_s161;
-        let v9_9901 = Self::__fma((-2.0), v9_9900, 2.0 * v9_9876);
-        let v9_9902 = Self::__fma((-0.000395108718315752), v9_2174, v9_8808);
-        let v9_9903 = v9_9902 + v9_2579;
-        let v9_9905 = Self::__fma(
+        let v9_10339 = Self::__fma(v9_10310, v9_c17, -(v9_10315) * v9_s17);
+        let v9_10340 = Self::__fma((-0.316), v9_10294, v9_10339);
+        let v9_10342 = Self::__fma(v9_10340, v9_c91, -(v9_10335) * v9_s91);
+        let v9_10343 = v9_10342 * v9_s161;
+        let v9_10344 = Self::__fma((-2.0), v9_10343, 2.0 * v9_10319);
+        let v9_10345 = Self::__fma((-0.000395108718315752), v9_3045, v9_9251);
+        let v9_10346 = v9_10345 + v9_3450;
+        let v9_10348 = Self::__fma(
             0.00242094377852123,
-            v9_2174,
-            Self::__fma(0.000395108718315752, v9_2202, -v9_8806),
+            v9_3045,
+            Self::__fma(0.000395108718315752, v9_3073, -v9_9249),
         );
-        let v9_9906 = v9_9905 + v9_2582;
-        let v9_9908 = Self::__fma(v9_9906, v9_s0, v9_9903 * v9_c0);
-        let v9_9909 = Self::__fma((-0.176), v9_2564, v9_9908);
-        let v9_9910 = Self::__fma(
+        let v9_10349 = v9_10348 + v9_3453;
+        let v9_10351 = Self::__fma(v9_10349, v9_s0, v9_10346 * v9_c0);
+        let v9_10352 = Self::__fma((-0.176), v9_3435, v9_10351);
+        let v9_10353 = Self::__fma(
             (-0.015470969748),
-            v9_8790,
-            (-0.006254879088) * v9_8789,
+            v9_9233,
+            (-0.006254879088) * v9_9232,
         );
-        let v9_9912 = Self::__fma(v9_c8, v9_9910, 2.0 * v9_2565);
-        let v9_9913 = Self::__fma(0.384, v9_9912, -v9_9909);
-        let v9_9915 = Self::__fma(0.006254879088, v9_8790, (-0.015470969748) * v9_8789);
-        let v9_9916 = Self::__fma((-0.088), v9_9915, -v9_2575);
-        let v9_9920 = Self::__fma(-(v9_9903), v9_s0, v9_9906 * v9_c0);
-        let v9_9922 = Self::__fma(v9_c8, v9_9920, -(v9_9916) * v9_s8);
-        let v9_9923 = Self::__fma(0.384, v9_9915, v9_9922);
-        let v9_9925 = Self::__fma(v9_c5, v9_9923, -(v9_s5) * v9_9913);
-        let v9_9929 = Self::__fma(v9_9920, v9_s8, v9_c8 * v9_9916);
-        let v9_9932 = Self::__fma(-(v9_c5), v9_9915, v9_s5 * v9_9912);
-        let v9_9933 = Self::__fma((-0.0825), v9_9932, v9_9929);
-        let v9_9935 = Self::__fma(-(v9_s17), v9_9933, v9_9925 * v9_c17);
-        let v9_9936 = Self::__fma((-0.316), v9_9932, v9_9935);
-        let v9_9939 = Self::__fma(v9_9910, v9_s8, (-2.0) * v9_2608);
-        let v9_9942 = Self::__fma(v9_c5, v9_9913, v9_9923 * v9_s5);
-        let v9_9943 = Self::__fma((-0.0825), v9_9939, -v9_9942);
-        let v9_9946 = Self::__fma(v9_c5, v9_9912, v9_s5 * v9_9915);
-        let v9_9949 = Self::__fma(-(v9_9939), v9_s17, v9_9946 * v9_c17);
-        let v9_9952 = Self::__fma(v9_9946, v9_s17, v9_9939 * v9_c17);
-        let v9_9953 = Self::__fma(
+        let v9_10355 = Self::__fma(v9_c8, v9_10353, 2.0 * v9_3436);
+        let v9_10356 = Self::__fma(0.384, v9_10355, -v9_10352);
+        let v9_10358 = Self::__fma(0.006254879088, v9_9233, (-0.015470969748) * v9_9232);
+        let v9_10359 = Self::__fma((-0.088), v9_10358, -v9_3446);
+        let v9_10363 = Self::__fma(-(v9_10346), v9_s0, v9_10349 * v9_c0);
+        let v9_10365 = Self::__fma(v9_c8, v9_10363, -(v9_10359) * v9_s8);
+        let v9_10366 = Self::__fma(0.384, v9_10358, v9_10365);
+        let v9_10368 = Self::__fma(v9_c5, v9_10366, -(v9_s5) * v9_10356);
+        let v9_10372 = Self::__fma(v9_10363, v9_s8, v9_c8 * v9_10359);
+        let v9_10375 = Self::__fma(-(v9_c5), v9_10358, v9_s5 * v9_10355);
+        let v9_10376 = Self::__fma((-0.0825), v9_10375, v9_10372);
+        let v9_10378 = Self::__fma(-(v9_s17), v9_10376, v9_10368 * v9_c17);
+        let v9_10379 = Self::__fma((-0.316), v9_10375, v9_10378);
+        let v9_10382 = Self::__fma(v9_10353, v9_s8, (-2.0) * v9_3479);
+        let v9_10385 = Self::__fma(v9_c5, v9_10356, v9_10366 * v9_s5);
+        let v9_10386 = Self::__fma((-0.0825), v9_10382, -v9_10385);
+        let v9_10389 = Self::__fma(v9_c5, v9_10355, v9_s5 * v9_10358);
+        let v9_10392 = Self::__fma(-(v9_10382), v9_s17, v9_10389 * v9_c17);
+        let v9_10395 = Self::__fma(v9_10389, v9_s17, v9_10382 * v9_c17);
+        let v9_10396 = Self::__fma(
             (-0.0825),
-            v9_9952,
-            Self::__fma(0.316, v9_9949, -v9_9943),
+            v9_10395,
+            Self::__fma(0.316, v9_10392, -v9_10386),
         );
-        let v9_9955 = Self::__fma(-(v9_9953), v9_s91, v9_c91 * v9_9936);
-        let v9_9956 = v9_9955 * v9_s161;
-        let v9_9959 = Self::__fma(v9_9925, v9_s17, v9_c17 * v9_9933);
-        let v9_9960 = Self::__fma(0.0825, v9_9932, v9_9959);
-        let v9_9961 = v9_9960 * v9_c161;
-        let v9_9962 = Self::__fma(2.0, v9_9961, (-2.0) * v9_9956);
-        let v9_9965 = -v9_9692 + v9_9700;
-        let v9_9966 = v9_2139 * v9_9965;
-        let v9_9967 = -v9_9707 + v9_9713;
-        let v9_9968 = v9_2127 * v9_9967;
-        let v9_9971 = Self::__fma(
-            -(v9_8785),
+        let v9_10398 = Self::__fma(-(v9_10396), v9_s91, v9_c91 * v9_10379);
+        let v9_10399 = v9_10398 * v9_s161;
+        let v9_10402 = Self::__fma(v9_10368, v9_s17, v9_c17 * v9_10376);
+        let v9_10403 = Self::__fma(0.0825, v9_10375, v9_10402);
+        let v9_10404 = v9_10403 * v9_c161;
+        let v9_10405 = Self::__fma(2.0, v9_10404, (-2.0) * v9_10399);
+        let v9_10408 = -v9_10135 + v9_10143;
+        let v9_10409 = v9_3012 * v9_10408;
+        let v9_10410 = -v9_10150 + v9_10156;
+        let v9_10411 = v9_3000 * v9_10410;
+        let v9_10414 = Self::__fma(
+            -(v9_9228),
             v9_s91,
-            Self::__fma(v9_8783, v9_c91, (-0.002031994566)),
+            Self::__fma(v9_9226, v9_c91, (-0.002031994566)),
         );
-        let v9_9974 = -v9_8724 + (-3.104340043512);
-        let v9_9976 = Self::__fma(
-            -(v9_3189),
-            v9_9974,
+        let v9_10417 = -v9_9167 + (-3.104340043512);
+        let v9_10419 = Self::__fma(
+            -(v9_977),
+            v9_10417,
             Self::__fma(
-                v9_8891,
-                v9_3673,
+                v9_9334,
+                v9_4366,
                 Self::__fma(
-                    -(v9_9971),
-                    v9_3186,
+                    -(v9_10414),
+                    v9_988,
                     Self::__fma(
-                        v9_9698,
-                        v9_7347,
+                        v9_10141,
+                        v9_7790,
                         Self::__fma(
-                            -(v9_8873),
-                            v9_3669,
-                            Self::__fma((-4.0), v9_9968, 4.0 * v9_9966),
+                            -(v9_9316),
+                            v9_4363,
+                            Self::__fma((-4.0), v9_10411, 4.0 * v9_10409),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_9979 = Self::__fma(v9_9190, v9_s91, v9_9209 * v9_c91);
-        let v9_9982 = Self::__fma(v9_9355, v9_c91, v9_9360 * v9_s91);
-        let v9_9985 = Self::__fma(v9_9456, v9_s91, v9_c91 * v9_9478);
-        let v9_9988 = Self::__fma(v9_9570, v9_c91, v9_9585 * v9_s91);
-        let v9_9991 = Self::__fma(v9_9678, v9_c91, v9_9660 * v9_s91);
-        let v9_9992 = v9_9965 * v9_s161;
-        let v9_9993 = v9_c161 * v9_9967;
-        let v9_9994 = Self::__fma((-2.0), v9_9993, (-2.0) * v9_9992);
-        let v9_9995 = Self::__fma(
+        let v9_10422 = Self::__fma(v9_9633, v9_s91, v9_9652 * v9_c91);
+        let v9_10425 = Self::__fma(v9_9798, v9_c91, v9_9803 * v9_s91);
+        let v9_10428 = Self::__fma(v9_9899, v9_s91, v9_c91 * v9_9921);
+        let v9_10431 = Self::__fma(v9_10013, v9_c91, v9_10028 * v9_s91);
+        let v9_10434 = Self::__fma(v9_10121, v9_c91, v9_10103 * v9_s91);
+        let v9_10435 = v9_10408 * v9_s161;
+        let v9_10436 = v9_c161 * v9_10410;
+        let v9_10437 = Self::__fma((-2.0), v9_10436, (-2.0) * v9_10435);
+        let v9_10438 = Self::__fma(
             (-2.0),
-            v9_9154,
-            Self::__fma(2.0, v9_9153, (-2.0) * v9_9157),
+            v9_9597,
+            Self::__fma(2.0, v9_9596, (-2.0) * v9_9600),
         );
-        let v9_9996 = v9_9721 * v9_c91;
-        let v9_9997 = v9_9727 * v9_s91;
-        let v9_9998 = Self::__fma(2.0, v9_9997, 2.0 * v9_9996);
-        let v9_9999 = v9_9778 * v9_c91;
-        let v9_10000 = v9_9757 * v9_s91;
-        let v9_10001 = Self::__fma(2.0, v9_10000, 2.0 * v9_9999);
-        let v9_10002 = v9_9815 * v9_s91;
-        let v9_10003 = v9_9831 * v9_c91;
-        let v9_10004 = Self::__fma(2.0, v9_10003, 2.0 * v9_10002);
-        let v9_10005 = v9_9892 * v9_c91;
-        let v9_10006 = v9_9897 * v9_s91;
-        let v9_10007 = Self::__fma(2.0, v9_10006, 2.0 * v9_10005);
-        let v9_10008 = v9_s91 * v9_9936;
-        let v9_10009 = v9_9953 * v9_c91;
-        let v9_10010 = Self::__fma(2.0, v9_10009, 2.0 * v9_10008);
-        let v9_10011 = -v9_8784 - v9_8786;
-        let v9_10013 = -v9_9717 + v9_9720;
-        let v9_10015 = v9_9725 - v9_9726;
-        let v9_10017 = Self::__fma(v9_10015, v9_c91, -(v9_s91) * v9_10013);
-        let v9_10018 = v9_2139 * v9_10017;
-        let v9_10020 = -v9_9731 + v9_9732;
-        let v9_10021 = v9_2127 * v9_10020;
-        let v9_10023 = Self::__fma(
-            v9_3673,
-            v9_8730,
+        let v9_10439 = v9_10164 * v9_c91;
+        let v9_10440 = v9_10170 * v9_s91;
+        let v9_10441 = Self::__fma(2.0, v9_10440, 2.0 * v9_10439);
+        let v9_10442 = v9_10221 * v9_c91;
+        let v9_10443 = v9_10200 * v9_s91;
+        let v9_10444 = Self::__fma(2.0, v9_10443, 2.0 * v9_10442);
+        let v9_10445 = v9_10258 * v9_s91;
+        let v9_10446 = v9_10274 * v9_c91;
+        let v9_10447 = Self::__fma(2.0, v9_10446, 2.0 * v9_10445);
+        let v9_10448 = v9_10335 * v9_c91;
+        let v9_10449 = v9_10340 * v9_s91;
+        let v9_10450 = Self::__fma(2.0, v9_10449, 2.0 * v9_10448);
+        let v9_10451 = v9_s91 * v9_10379;
+        let v9_10452 = v9_10396 * v9_c91;
+        let v9_10453 = Self::__fma(2.0, v9_10452, 2.0 * v9_10451);
+        let v9_10454 = -v9_9227 - v9_9229;
+        let v9_10456 = -v9_10160 + v9_10163;
+        let v9_10458 = v9_10168 - v9_10169;
+        let v9_10460 = Self::__fma(v9_10458, v9_c91, -(v9_s91) * v9_10456);
+        let v9_10461 = v9_3012 * v9_10460;
+        let v9_10463 = -v9_10174 + v9_10175;
+        let v9_10464 = v9_3000 * v9_10463;
+        let v9_10466 = Self::__fma(
+            v9_4366,
+            v9_9173,
             Self::__fma(
-                v9_7347,
-                v9_8872,
+                v9_7790,
+                v9_9315,
                 Self::__fma(
-                    v9_3189,
-                    v9_10011,
-                    Self::__fma(4.0, v9_10021, Self::__fma(4.0, v9_10018, v9_9038)),
+                    v9_977,
+                    v9_10454,
+                    Self::__fma(4.0, v9_10464, Self::__fma(4.0, v9_10461, v9_9481)),
                 ),
             ),
         );
-        let v9_10024 = v9_10015 * v9_2146;
-        let v9_10025 = v9_2143 * v9_10013;
-        let v9_10026 = Self::__fma(
+        let v9_10467 = v9_10458 * v9_3017;
+        let v9_10468 = v9_3015 * v9_10456;
+        let v9_10469 = Self::__fma(
             (-4.0),
-            v9_10025,
-            Self::__fma(4.0, v9_10024, v9_9218 - v9_9220 - v9_9221 + v9_9225 + v9_9226),
+            v9_10468,
+            Self::__fma(4.0, v9_10467, v9_9661 - v9_9663 - v9_9664 + v9_9668 + v9_9669),
         );
-        let v9_10027 = v9_10017 * v9_s161;
-        let v9_10028 = v9_c161 * v9_10020;
-        let v9_10029 = Self::__fma(2.0, v9_10028, (-2.0) * v9_10027);
-        let v9_10030 = v9_c91 * v9_10013;
-        let v9_10031 = v9_2139 * v9_8730;
-        let v9_10032 = v9_10015 * v9_s91;
-        let v9_10033 = Self::__fma(
+        let v9_10470 = v9_10460 * v9_s161;
+        let v9_10471 = v9_c161 * v9_10463;
+        let v9_10472 = Self::__fma(2.0, v9_10471, (-2.0) * v9_10470);
+        let v9_10473 = v9_c91 * v9_10456;
+        let v9_10474 = v9_3012 * v9_9173;
+        let v9_10475 = v9_10458 * v9_s91;
+        let v9_10476 = Self::__fma(
             2.0,
-            v9_10032,
-            Self::__fma(4.0, v9_10031, Self::__fma(4.0, v9_9129, 2.0 * v9_10030)),
+            v9_10475,
+            Self::__fma(4.0, v9_10474, Self::__fma(4.0, v9_9572, 2.0 * v9_10473)),
         );
-        let v9_10034 = 2.0 * v9_9733;
-        let v9_10035 = 2.0 * v9_9752;
-        let v9_10036 = 2.0 * v9_9838;
-        let v9_10037 = 2.0 * v9_9875;
-        let v9_10038 = 2.0 * v9_9960;
-        let v9_10041 = -v9_8721 - v9_8723;
-        let v9_10042 = Self::__fma(
+        let v9_10477 = 2.0 * v9_10176;
+        let v9_10478 = 2.0 * v9_10195;
+        let v9_10479 = 2.0 * v9_10281;
+        let v9_10480 = 2.0 * v9_10318;
+        let v9_10481 = 2.0 * v9_10403;
+        let v9_10484 = -v9_9164 - v9_9166;
+        let v9_10485 = Self::__fma(
             (-0.0825),
-            v9_8727,
-            Self::__fma(0.316, v9_10041, -v9_8876),
+            v9_9170,
+            Self::__fma(0.316, v9_10484, -v9_9319),
         );
-        let v9_10044 = Self::__fma(-(v9_s91), v9_10042, v9_8887 * v9_c91);
-        let v9_10047 = v9_9740 - v9_9741;
-        let v9_10049 = v9_9747 - v9_9748;
-        let v9_10051 = Self::__fma(-(v9_10049), v9_s17, v9_c17 * v9_10047);
-        let v9_10053 = v9_9766 - v9_9768;
-        let v9_10055 = -v9_9760 + v9_9762;
-        let v9_10057 = Self::__fma(v9_10055, v9_s17, v9_c17 * v9_10053);
-        let v9_10060 = Self::__fma(v9_10055, v9_c17, -(v9_10053) * v9_s17);
-        let v9_10061 = v9_9772 - v9_9773;
-        let v9_10062 = Self::__fma(
+        let v9_10487 = Self::__fma(-(v9_s91), v9_10485, v9_9330 * v9_c91);
+        let v9_10490 = v9_10183 - v9_10184;
+        let v9_10492 = v9_10190 - v9_10191;
+        let v9_10494 = Self::__fma(-(v9_10492), v9_s17, v9_c17 * v9_10490);
+        let v9_10496 = v9_10209 - v9_10211;
+        let v9_10498 = -v9_10203 + v9_10205;
+        let v9_10500 = Self::__fma(v9_10498, v9_s17, v9_c17 * v9_10496);
+        let v9_10503 = Self::__fma(v9_10498, v9_c17, -(v9_10496) * v9_s17);
+        let v9_10504 = v9_10215 - v9_10216;
+        let v9_10505 = Self::__fma(
             0.316,
-            v9_10060,
-            Self::__fma((-0.0825), v9_10057, -v9_10061),
+            v9_10503,
+            Self::__fma((-0.0825), v9_10500, -v9_10504),
         );
-        let v9_10064 = Self::__fma(-(v9_10062), v9_s91, v9_10051 * v9_c91);
-        let v9_10065 = v9_2139 * v9_10064;
-        let v9_10068 = Self::__fma(v9_10042, v9_c91, v9_8887 * v9_s91);
-        let v9_10072 = Self::__fma(v9_10049, v9_c17, v9_s17 * v9_10047);
-        let v9_10073 = v9_2127 * v9_10072;
-        let v9_10075 = Self::__fma(
-            v9_10041 * v9_3189,
+        let v9_10507 = Self::__fma(-(v9_10505), v9_s91, v9_10494 * v9_c91);
+        let v9_10508 = v9_3012 * v9_10507;
+        let v9_10511 = Self::__fma(v9_10485, v9_c91, v9_9330 * v9_s91);
+        let v9_10515 = Self::__fma(v9_10492, v9_c17, v9_s17 * v9_10490);
+        let v9_10516 = v9_3000 * v9_10515;
+        let v9_10518 = Self::__fma(
+            v9_10484 * v9_977,
             v9_c91,
             Self::__fma(
-                v9_7347,
-                v9_10068,
+                v9_7790,
+                v9_10511,
                 Self::__fma(
-                    v9_3669,
-                    v9_8700,
+                    v9_4363,
+                    v9_9143,
                     Self::__fma(
-                        v9_3673,
-                        v9_10044,
+                        v9_4366,
+                        v9_10487,
                         Self::__fma(
-                            v9_3186,
-                            v9_8727,
-                            Self::__fma(4.0, v9_10073, 4.0 * v9_10065),
+                            v9_988,
+                            v9_9170,
+                            Self::__fma(4.0, v9_10516, 4.0 * v9_10508),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10076 = v9_10051 * v9_2146;
-        let v9_10081 = v9_10062 * v9_2143;
-        let v9_10082 = Self::__fma(
-            v9_7719,
-            v9_8887,
+        let v9_10519 = v9_10494 * v9_3017;
+        let v9_10524 = v9_10505 * v9_3015;
+        let v9_10525 = Self::__fma(
+            v9_8162,
+            v9_9330,
             Self::__fma(
-                v9_10041,
-                v9_3193,
+                v9_10484,
+                v9_1084,
                 Self::__fma(
-                    v9_7730,
-                    v9_10042,
+                    v9_8173,
+                    v9_10485,
                     Self::__fma(
-                        v9_7716,
-                        v9_8700,
-                        Self::__fma((-4.0), v9_10081, 4.0 * v9_10076),
+                        v9_8159,
+                        v9_9143,
+                        Self::__fma((-4.0), v9_10524, 4.0 * v9_10519),
                     ),
                 ),
             ),
         );
-        let v9_10083 = v9_2175 * v9_10053;
-        let v9_10084 = v9_2154 * v9_10047;
-        let v9_10085 = v9_2151 * v9_10055;
-        let v9_10086 = v9_10049 * v9_2160;
-        let v9_10087 = Self::__fma(
+        let v9_10526 = v9_3046 * v9_10496;
+        let v9_10527 = v9_3025 * v9_10490;
+        let v9_10528 = v9_3022 * v9_10498;
+        let v9_10529 = v9_10492 * v9_3031;
+        let v9_10530 = Self::__fma(
             (-4.0),
-            v9_10086,
+            v9_10529,
             Self::__fma(
                 4.0,
-                v9_10085,
+                v9_10528,
                 Self::__fma(
                     4.0,
-                    v9_10084,
+                    v9_10527,
                     Self::__fma(
                         (-4.0),
-                        v9_10083,
-                        v9_9305 + v9_9306 - v9_9325 + v9_9326 + v9_9327,
+                        v9_10526,
+                        v9_9748 + v9_9749 - v9_9768 + v9_9769 + v9_9770,
                     ),
                 ),
             ),
         );
-        let v9_10088 = v9_c161 * v9_10072;
-        let v9_10089 = v9_s161 * v9_10064;
-        let v9_10090 = Self::__fma((-2.0), v9_10089, 2.0 * v9_10088);
-        let v9_10091 = v9_2139 * v9_10044;
-        let v9_10092 = v9_10051 * v9_s91;
-        let v9_10093 = v9_2127 * v9_8700;
-        let v9_10094 = v9_10062 * v9_c91;
-        let v9_10095 = Self::__fma(
+        let v9_10531 = v9_c161 * v9_10515;
+        let v9_10532 = v9_s161 * v9_10507;
+        let v9_10533 = Self::__fma((-2.0), v9_10532, 2.0 * v9_10531);
+        let v9_10534 = v9_3012 * v9_10487;
+        let v9_10535 = v9_10494 * v9_s91;
+        let v9_10536 = v9_3000 * v9_9143;
+        let v9_10537 = v9_10505 * v9_c91;
+        let v9_10538 = Self::__fma(
             2.0,
-            v9_10094,
-            Self::__fma(4.0, v9_10093, Self::__fma(2.0, v9_10092, 4.0 * v9_10091)),
+            v9_10537,
+            Self::__fma(4.0, v9_10536, Self::__fma(2.0, v9_10535, 4.0 * v9_10534)),
         );
-        let v9_10096 = v9_2143 * v9_10042;
-        let v9_10097 = v9_8887 * v9_2146;
-        let v9_10098 = Self::__fma(
+        let v9_10539 = v9_3015 * v9_10485;
+        let v9_10540 = v9_9330 * v9_3017;
+        let v9_10541 = Self::__fma(
             2.0,
-            v9_10072,
-            Self::__fma(4.0, v9_10097, (-4.0) * v9_10096),
+            v9_10515,
+            Self::__fma(4.0, v9_10540, (-4.0) * v9_10539),
         );
-        let v9_10099 = 2.0 * v9_9774;
-        let v9_10100 = 2.0 * v9_9830;
-        let v9_10101 = 2.0 * v9_9891;
-        let v9_10102 = 2.0 * v9_9943;
-        let v9_10103 = -v9_2012 - v9_8674;
-        let v9_10104 = v9_10103 * v9_s17;
-        let v9_10106 = Self::__fma((-0.0825), v9_8711, v9_8709);
-        let v9_10109 = Self::__fma(v9_8705, v9_s17, v9_10106 * v9_c17);
-        let v9_10110 = Self::__fma(0.0825, v9_8711, v9_10109);
-        let v9_10112 = v9_9801 - v9_9802;
-        let v9_10114 = -v9_9805 + v9_9809;
-        let v9_10116 = Self::__fma(-(v9_10114), v9_s5, v9_c5 * v9_10112);
-        let v9_10118 = -v9_9794 + v9_9795;
-        let v9_10119 = v9_9788 - v9_9790;
-        let v9_10121 = v9_2408 - v9_9784;
-        let v9_10123 = Self::__fma(v9_s5, v9_10121, v9_c5 * v9_10119);
-        let v9_10124 = Self::__fma((-0.0825), v9_10123, v9_10118);
-        let v9_10126 = Self::__fma(-(v9_10124), v9_s17, v9_10116 * v9_c17);
-        let v9_10127 = Self::__fma((-0.316), v9_10123, v9_10126);
-        let v9_10131 = Self::__fma(v9_c5, v9_10121, -(v9_10119) * v9_s5);
-        let v9_10132 = v9_c17 * v9_10131;
-        let v9_10135 = Self::__fma(v9_10114, v9_c5, v9_s5 * v9_10112);
-        let v9_10136 = v9_10131 * v9_s17;
-        let v9_10137 = Self::__fma(
+        let v9_10542 = 2.0 * v9_10217;
+        let v9_10543 = 2.0 * v9_10273;
+        let v9_10544 = 2.0 * v9_10334;
+        let v9_10545 = 2.0 * v9_10386;
+        let v9_10546 = -v9_2885 - v9_9117;
+        let v9_10547 = v9_10546 * v9_s17;
+        let v9_10549 = Self::__fma((-0.0825), v9_9154, v9_9152);
+        let v9_10552 = Self::__fma(v9_9148, v9_s17, v9_10549 * v9_c17);
+        let v9_10553 = Self::__fma(0.0825, v9_9154, v9_10552);
+        let v9_10555 = v9_10244 - v9_10245;
+        let v9_10557 = -v9_10248 + v9_10252;
+        let v9_10559 = Self::__fma(-(v9_10557), v9_s5, v9_c5 * v9_10555);
+        let v9_10561 = -v9_10237 + v9_10238;
+        let v9_10562 = v9_10231 - v9_10233;
+        let v9_10564 = v9_3279 - v9_10227;
+        let v9_10566 = Self::__fma(v9_s5, v9_10564, v9_c5 * v9_10562);
+        let v9_10567 = Self::__fma((-0.0825), v9_10566, v9_10561);
+        let v9_10569 = Self::__fma(-(v9_10567), v9_s17, v9_10559 * v9_c17);
+        let v9_10570 = Self::__fma((-0.316), v9_10566, v9_10569);
+        let v9_10574 = Self::__fma(v9_c5, v9_10564, -(v9_10562) * v9_s5);
+        let v9_10575 = v9_c17 * v9_10574;
+        let v9_10578 = Self::__fma(v9_10557, v9_c5, v9_s5 * v9_10555);
+        let v9_10579 = v9_10574 * v9_s17;
+        let v9_10580 = Self::__fma(
             (-0.0825),
-            v9_10136,
-            Self::__fma(0.316, v9_10132, v9_10135),
+            v9_10579,
+            Self::__fma(0.316, v9_10575, v9_10578),
         );
-        let v9_10139 = Self::__fma(-(v9_10137), v9_s91, v9_10127 * v9_c91);
-        let v9_10140 = v9_2139 * v9_10139;
-        let v9_10141 = v9_10103 * v9_c17;
-        let v9_10142 = Self::__fma(
+        let v9_10582 = Self::__fma(-(v9_10580), v9_s91, v9_10570 * v9_c91);
+        let v9_10583 = v9_3012 * v9_10582;
+        let v9_10584 = v9_10546 * v9_c17;
+        let v9_10585 = Self::__fma(
             (-0.0825),
-            v9_10104,
-            Self::__fma(0.316, v9_10141, v9_8685),
+            v9_10547,
+            Self::__fma(0.316, v9_10584, v9_9128),
         );
-        let v9_10146 = Self::__fma(v9_8705, v9_c17, -(v9_10106) * v9_s17);
-        let v9_10147 = Self::__fma((-0.316), v9_8711, v9_10146);
-        let v9_10149 = Self::__fma(v9_10147, v9_s91, v9_10142 * v9_c91);
-        let v9_10153 = Self::__fma(-(v9_10142), v9_s91, v9_10147 * v9_c91);
-        let v9_10157 = Self::__fma(v9_10116, v9_s17, v9_10124 * v9_c17);
-        let v9_10158 = Self::__fma(0.0825, v9_10123, v9_10157);
-        let v9_10159 = v9_2127 * v9_10158;
-        let v9_10162 = Self::__fma(-(v9_8711), v9_s91, v9_10141 * v9_c91);
-        let v9_10164 = Self::__fma(
-            v9_3189,
-            v9_10162,
+        let v9_10589 = Self::__fma(v9_9148, v9_c17, -(v9_10549) * v9_s17);
+        let v9_10590 = Self::__fma((-0.316), v9_9154, v9_10589);
+        let v9_10592 = Self::__fma(v9_10590, v9_s91, v9_10585 * v9_c91);
+        let v9_10596 = Self::__fma(-(v9_10585), v9_s91, v9_10590 * v9_c91);
+        let v9_10600 = Self::__fma(v9_10559, v9_s17, v9_10567 * v9_c17);
+        let v9_10601 = Self::__fma(0.0825, v9_10566, v9_10600);
+        let v9_10602 = v9_3000 * v9_10601;
+        let v9_10605 = Self::__fma(-(v9_9154), v9_s91, v9_10584 * v9_c91);
+        let v9_10607 = Self::__fma(
+            v9_977,
+            v9_10605,
             Self::__fma(
-                v9_10153,
-                v9_3673,
+                v9_10596,
+                v9_4366,
                 Self::__fma(
-                    v9_7347,
-                    v9_10149,
+                    v9_7790,
+                    v9_10592,
                     Self::__fma(
-                        v9_3669,
-                        v9_10110,
+                        v9_4363,
+                        v9_10553,
                         Self::__fma(
-                            v9_3186,
-                            v9_10104,
-                            Self::__fma(4.0, v9_10159, 4.0 * v9_10140),
+                            v9_988,
+                            v9_10547,
+                            Self::__fma(4.0, v9_10602, 4.0 * v9_10583),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10165 = v9_2146 * v9_10127;
-        let v9_10171 = v9_2143 * v9_10137;
-        let v9_10172 = Self::__fma(
-            v9_7719,
-            v9_10147,
+        let v9_10608 = v9_3017 * v9_10570;
+        let v9_10614 = v9_3015 * v9_10580;
+        let v9_10615 = Self::__fma(
+            v9_8162,
+            v9_10590,
             Self::__fma(
-                v9_10141,
-                v9_3193,
+                v9_10584,
+                v9_1084,
                 Self::__fma(
-                    v9_7716,
-                    v9_10110,
+                    v9_8159,
+                    v9_10553,
                     Self::__fma(
-                        v9_10142,
-                        v9_7730,
+                        v9_10585,
+                        v9_8173,
                         Self::__fma(
-                            -(v9_8711),
-                            v9_3187,
-                            Self::__fma((-4.0), v9_10171, 4.0 * v9_10165),
+                            -(v9_9154),
+                            v9_989,
+                            Self::__fma((-4.0), v9_10614, 4.0 * v9_10608),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10173 = v9_2154 * v9_10116;
-        let v9_10175 = v9_10124 * v9_2160;
-        let v9_10179 = v9_2151 * v9_10131;
-        let v9_10181 = Self::__fma(
-            -(v9_8685),
-            v9_7794,
+        let v9_10616 = v9_3025 * v9_10559;
+        let v9_10618 = v9_10567 * v9_3031;
+        let v9_10622 = v9_3022 * v9_10574;
+        let v9_10624 = Self::__fma(
+            -(v9_9128),
+            v9_8237,
             Self::__fma(
-                v9_10106,
-                v9_7804,
+                v9_10549,
+                v9_8247,
                 Self::__fma(
-                    -(v9_7879),
-                    v9_8711,
+                    -(v9_8322),
+                    v9_9154,
                     Self::__fma(
-                        v9_7801,
-                        v9_10103,
+                        v9_8244,
+                        v9_10546,
                         Self::__fma(
-                            v9_8705,
-                            v9_7789,
+                            v9_9148,
+                            v9_8232,
                             Self::__fma(
                                 4.0,
-                                v9_10179,
-                                Self::__fma((-4.0), v9_10175, 4.0 * v9_10173),
+                                v9_10622,
+                                Self::__fma((-4.0), v9_10618, 4.0 * v9_10616),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10182 = v9_2191 * v9_10119;
-        let v9_10183 = v9_2167 * v9_10112;
-        let v9_10184 = v9_10121 * v9_2182;
-        let v9_10185 = v9_10114 * v9_2162;
-        let v9_10186 = Self::__fma(
+        let v9_10625 = v9_3062 * v9_10562;
+        let v9_10626 = v9_3038 * v9_10555;
+        let v9_10627 = v9_10564 * v9_3053;
+        let v9_10628 = v9_10557 * v9_3033;
+        let v9_10629 = Self::__fma(
             (-4.0),
-            v9_10185,
+            v9_10628,
             Self::__fma(
                 4.0,
-                v9_10184,
+                v9_10627,
                 Self::__fma(
                     4.0,
-                    v9_10183,
+                    v9_10626,
                     Self::__fma(
                         (-4.0),
-                        v9_10182,
-                        v9_9365 + v9_9366 + v9_9367 - v9_9389 + v9_8064,
+                        v9_10625,
+                        v9_9808 + v9_9809 + v9_9810 - v9_9832 + v9_8507,
                     ),
                 ),
             ),
         );
-        let v9_10187 = v9_10139 * v9_s161;
-        let v9_10188 = v9_c161 * v9_10158;
-        let v9_10189 = Self::__fma(2.0, v9_10188, (-2.0) * v9_10187);
-        let v9_10190 = v9_10137 * v9_c91;
-        let v9_10191 = v9_2139 * v9_10153;
-        let v9_10192 = v9_2127 * v9_10110;
-        let v9_10193 = v9_s91 * v9_10127;
-        let v9_10194 = Self::__fma(
+        let v9_10630 = v9_10582 * v9_s161;
+        let v9_10631 = v9_c161 * v9_10601;
+        let v9_10632 = Self::__fma(2.0, v9_10631, (-2.0) * v9_10630);
+        let v9_10633 = v9_10580 * v9_c91;
+        let v9_10634 = v9_3012 * v9_10596;
+        let v9_10635 = v9_3000 * v9_10553;
+        let v9_10636 = v9_s91 * v9_10570;
+        let v9_10637 = Self::__fma(
             2.0,
-            v9_10193,
-            Self::__fma(4.0, v9_10192, Self::__fma(4.0, v9_10191, 2.0 * v9_10190)),
+            v9_10636,
+            Self::__fma(4.0, v9_10635, Self::__fma(4.0, v9_10634, 2.0 * v9_10633)),
         );
-        let v9_10195 = v9_2146 * v9_10147;
-        let v9_10196 = v9_2143 * v9_10142;
-        let v9_10197 = Self::__fma(
+        let v9_10638 = v9_3017 * v9_10590;
+        let v9_10639 = v9_3015 * v9_10585;
+        let v9_10640 = Self::__fma(
             (-4.0),
-            v9_10196,
-            Self::__fma(2.0, v9_10158, 4.0 * v9_10195),
+            v9_10639,
+            Self::__fma(2.0, v9_10601, 4.0 * v9_10638),
         );
-        let v9_10198 = v9_10106 * v9_2160;
-        let v9_10199 = v9_2151 * v9_10103;
-        let v9_10200 = v9_8705 * v9_2154;
-        let v9_10201 = Self::__fma(
+        let v9_10641 = v9_10549 * v9_3031;
+        let v9_10642 = v9_3022 * v9_10546;
+        let v9_10643 = v9_9148 * v9_3025;
+        let v9_10644 = Self::__fma(
             (-2.0),
-            v9_10135,
-            Self::__fma(4.0, v9_10200, Self::__fma(4.0, v9_10199, (-4.0) * v9_10198)),
+            v9_10578,
+            Self::__fma(4.0, v9_10643, Self::__fma(4.0, v9_10642, (-4.0) * v9_10641)),
         );
-        let v9_10202 = 2.0 * v9_9796;
-        let v9_10203 = 2.0 * v9_9871;
-        let v9_10204 = 2.0 * v9_9929;
-        let v9_10205 = -v9_9842 + v9_2494;
-        let v9_10207 = v9_2499 - v9_9846;
-        let v9_10209 = Self::__fma(-(v9_10207), v9_s8, v9_c8 * v9_10205);
-        let v9_10210 = v9_10209 * v9_s5;
-        let v9_10211 = Self::__fma(0.384, v9_10209, -v9_2784);
-        let v9_10213 = v9_9855 - v9_9856;
-        let v9_10215 = -v9_9859 + v9_9861;
-        let v9_10217 = Self::__fma(-(v9_10215), v9_s8, v9_c8 * v9_10213);
-        let v9_10219 = Self::__fma(v9_c5, v9_10217, -(v9_10211) * v9_s5);
-        let v9_10223 = Self::__fma(v9_10213, v9_s8, v9_c8 * v9_10215);
-        let v9_10224 = Self::__fma((-0.0825), v9_10210, v9_10223);
-        let v9_10226 = Self::__fma(-(v9_10224), v9_s17, v9_10219 * v9_c17);
-        let v9_10227 = Self::__fma((-0.316), v9_10210, v9_10226);
-        let v9_10231 = Self::__fma(v9_10205, v9_s8, v9_10207 * v9_c8);
-        let v9_10233 = v9_c5 * v9_10209;
-        let v9_10235 = Self::__fma(v9_10233, v9_s17, v9_10231 * v9_c17);
-        let v9_10238 = Self::__fma(v9_c17, v9_10233, -(v9_10231) * v9_s17);
-        let v9_10241 = Self::__fma(v9_c5, v9_10211, v9_s5 * v9_10217);
-        let v9_10242 = Self::__fma((-0.0825), v9_10231, -v9_10241);
-        let v9_10243 = Self::__fma(
+        let v9_10645 = 2.0 * v9_10239;
+        let v9_10646 = 2.0 * v9_10314;
+        let v9_10647 = 2.0 * v9_10372;
+        let v9_10648 = -v9_10285 + v9_3365;
+        let v9_10650 = v9_3370 - v9_10289;
+        let v9_10652 = Self::__fma(-(v9_10650), v9_s8, v9_c8 * v9_10648);
+        let v9_10653 = v9_10652 * v9_s5;
+        let v9_10654 = Self::__fma(0.384, v9_10652, -v9_3655);
+        let v9_10656 = v9_10298 - v9_10299;
+        let v9_10658 = -v9_10302 + v9_10304;
+        let v9_10660 = Self::__fma(-(v9_10658), v9_s8, v9_c8 * v9_10656);
+        let v9_10662 = Self::__fma(v9_c5, v9_10660, -(v9_10654) * v9_s5);
+        let v9_10666 = Self::__fma(v9_10656, v9_s8, v9_c8 * v9_10658);
+        let v9_10667 = Self::__fma((-0.0825), v9_10653, v9_10666);
+        let v9_10669 = Self::__fma(-(v9_10667), v9_s17, v9_10662 * v9_c17);
+        let v9_10670 = Self::__fma((-0.316), v9_10653, v9_10669);
+        let v9_10674 = Self::__fma(v9_10648, v9_s8, v9_10650 * v9_c8);
+        let v9_10676 = v9_c5 * v9_10652;
+        let v9_10678 = Self::__fma(v9_10676, v9_s17, v9_10674 * v9_c17);
+        let v9_10681 = Self::__fma(v9_c17, v9_10676, -(v9_10674) * v9_s17);
+        let v9_10684 = Self::__fma(v9_c5, v9_10654, v9_s5 * v9_10660);
+        let v9_10685 = Self::__fma((-0.0825), v9_10674, -v9_10684);
+        let v9_10686 = Self::__fma(
             0.316,
-            v9_10238,
-            Self::__fma((-0.0825), v9_10235, -v9_10242),
+            v9_10681,
+            Self::__fma((-0.0825), v9_10678, -v9_10685),
         );
-        let v9_10245 = Self::__fma(-(v9_10243), v9_s91, v9_10227 * v9_c91);
-        let v9_10246 = v9_2139 * v9_10245;
-        let v9_10249 = Self::__fma(v9_10224, v9_c17, v9_10219 * v9_s17);
-        let v9_10250 = Self::__fma(0.0825, v9_10210, v9_10249);
-        let v9_10251 = v9_2127 * v9_10250;
-        let v9_10252 = Self::__fma(0.384, v9_2816, -v9_8689);
-        let v9_10254 = Self::__fma(v9_10252, v9_c5, v9_1907 * v9_s5);
-        let v9_10255 = Self::__fma((-0.0825), v9_1876, -v9_10254);
-        let v9_10256 = Self::__fma(
+        let v9_10688 = Self::__fma(-(v9_10686), v9_s91, v9_10670 * v9_c91);
+        let v9_10689 = v9_3012 * v9_10688;
+        let v9_10692 = Self::__fma(v9_10667, v9_c17, v9_10662 * v9_s17);
+        let v9_10693 = Self::__fma(0.0825, v9_10653, v9_10692);
+        let v9_10694 = v9_3000 * v9_10693;
+        let v9_10695 = Self::__fma(0.384, v9_3687, -v9_9132);
+        let v9_10697 = Self::__fma(v9_10695, v9_c5, v9_2780 * v9_s5);
+        let v9_10698 = Self::__fma((-0.0825), v9_2749, -v9_10697);
+        let v9_10699 = Self::__fma(
             (-0.0825),
-            v9_2838,
-            Self::__fma(0.316, v9_2835, -v9_10255),
+            v9_3709,
+            Self::__fma(0.316, v9_3706, -v9_10698),
         );
-        let v9_10259 = Self::__fma(v9_1907, v9_c5, -(v9_10252) * v9_s5);
-        let v9_10261 = Self::__fma(-(v9_2818), v9_s17, v9_c17 * v9_10259);
-        let v9_10262 = Self::__fma((-0.316), v9_2817, v9_10261);
-        let v9_10264 = Self::__fma(v9_10262, v9_s91, v9_10256 * v9_c91);
-        let v9_10267 = Self::__fma(v9_10259, v9_s17, v9_2818 * v9_c17);
-        let v9_10268 = Self::__fma(0.0825, v9_2817, v9_10267);
-        let v9_10272 = Self::__fma(v9_10262, v9_c91, -(v9_s91) * v9_10256);
-        let v9_10274 = Self::__fma(
-            v9_10272,
-            v9_3673,
+        let v9_10702 = Self::__fma(v9_2780, v9_c5, -(v9_10695) * v9_s5);
+        let v9_10704 = Self::__fma(-(v9_3689), v9_s17, v9_c17 * v9_10702);
+        let v9_10705 = Self::__fma((-0.316), v9_3688, v9_10704);
+        let v9_10707 = Self::__fma(v9_10705, v9_s91, v9_10699 * v9_c91);
+        let v9_10710 = Self::__fma(v9_10702, v9_s17, v9_3689 * v9_c17);
+        let v9_10711 = Self::__fma(0.0825, v9_3688, v9_10710);
+        let v9_10715 = Self::__fma(v9_10705, v9_c91, -(v9_s91) * v9_10699);
+        let v9_10717 = Self::__fma(
+            v9_10715,
+            v9_4366,
             Self::__fma(
-                v9_10268,
-                v9_3669,
+                v9_10711,
+                v9_4363,
                 Self::__fma(
-                    v9_10264,
-                    v9_7347,
+                    v9_10707,
+                    v9_7790,
                     Self::__fma(
-                        v9_3186,
-                        v9_2838,
+                        v9_988,
+                        v9_3709,
                         Self::__fma(
-                            v9_8554,
-                            v9_3189,
-                            Self::__fma(4.0, v9_10251, 4.0 * v9_10246),
+                            v9_8997,
+                            v9_977,
+                            Self::__fma(4.0, v9_10694, 4.0 * v9_10689),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10275 = v9_10227 * v9_2146;
-        let v9_10277 = v9_2143 * v9_10243;
-        let v9_10280 = Self::__fma(
-            v9_10268,
-            v9_7716,
+        let v9_10718 = v9_10670 * v9_3017;
+        let v9_10720 = v9_3015 * v9_10686;
+        let v9_10723 = Self::__fma(
+            v9_10711,
+            v9_8159,
             Self::__fma(
-                v9_7730,
-                v9_10256,
+                v9_8173,
+                v9_10699,
                 Self::__fma(
-                    -(v9_3187),
-                    v9_2817,
+                    -(v9_989),
+                    v9_3688,
                     Self::__fma(
-                        v9_7719,
-                        v9_10262,
+                        v9_8162,
+                        v9_10705,
                         Self::__fma(
-                            v9_2835,
-                            v9_3193,
-                            Self::__fma((-4.0), v9_10277, 4.0 * v9_10275),
+                            v9_3706,
+                            v9_1084,
+                            Self::__fma((-4.0), v9_10720, 4.0 * v9_10718),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10282 = v9_10231 * v9_2175;
-        let v9_10284 = v9_2151 * v9_10233;
-        let v9_10285 = v9_10224 * v9_2160;
-        let v9_10286 = v9_10219 * v9_2154;
-        let v9_10287 = Self::__fma(
-            v9_7789,
-            v9_10259,
+        let v9_10725 = v9_10674 * v9_3046;
+        let v9_10727 = v9_3022 * v9_10676;
+        let v9_10728 = v9_10667 * v9_3031;
+        let v9_10729 = v9_10662 * v9_3025;
+        let v9_10730 = Self::__fma(
+            v9_8232,
+            v9_10702,
             Self::__fma(
-                v9_2818,
-                v9_7804,
+                v9_3689,
+                v9_8247,
                 Self::__fma(
-                    -(v9_7879),
-                    v9_2817,
+                    -(v9_8322),
+                    v9_3688,
                     Self::__fma(
-                        v9_2833,
-                        v9_7801,
+                        v9_3704,
+                        v9_8244,
                         Self::__fma(
-                            v9_10255,
-                            v9_7794,
+                            v9_10698,
+                            v9_8237,
                             Self::__fma(
-                                v9_7787,
-                                v9_1876,
+                                v9_8230,
+                                v9_2749,
                                 Self::__fma(
                                     4.0,
-                                    v9_10286,
+                                    v9_10729,
                                     Self::__fma(
                                         (-4.0),
-                                        v9_10285,
-                                        Self::__fma(4.0, v9_10284, (-4.0) * v9_10282),
+                                        v9_10728,
+                                        Self::__fma(4.0, v9_10727, (-4.0) * v9_10725),
                                     ),
                                 ),
                             ),
@@ -9244,380 +9252,381 @@ impl Panda {
                 ),
             ),
         );
-        let v9_10288 = v9_10211 * v9_2162;
-        let v9_10289 = v9_2167 * v9_10217;
-        let v9_10290 = v9_10209 * v9_2182;
-        let v9_10292 = Self::__fma(
-            v9_1961,
-            v9_7950,
+        let v9_10731 = v9_10654 * v9_3033;
+        let v9_10732 = v9_3038 * v9_10660;
+        let v9_10733 = v9_10652 * v9_3053;
+        let v9_10735 = Self::__fma(
+            v9_2834,
+            v9_8393,
             Self::__fma(
-                v9_1907,
-                v9_7933,
+                v9_2780,
+                v9_8376,
                 Self::__fma(
-                    v9_7945,
-                    v9_1876,
+                    v9_8388,
+                    v9_2749,
                     Self::__fma(
-                        v9_10252,
-                        v9_7980,
+                        v9_10695,
+                        v9_8423,
                         Self::__fma(
-                            v9_7938,
-                            v9_2816,
+                            v9_8381,
+                            v9_3687,
                             Self::__fma(
                                 4.0,
-                                v9_10290,
-                                Self::__fma(4.0, v9_10289, (-4.0) * v9_10288),
+                                v9_10733,
+                                Self::__fma(4.0, v9_10732, (-4.0) * v9_10731),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10293 = v9_2164 * v9_10213;
-        let v9_10294 = v9_10207 * v9_2194;
-        let v9_10295 = v9_2213 * v9_10205;
-        let v9_10296 = v9_10215 * v9_2172;
-        let v9_10297 = Self::__fma(
+        let v9_10736 = v9_3035 * v9_10656;
+        let v9_10737 = v9_10650 * v9_3065;
+        let v9_10738 = v9_3084 * v9_10648;
+        let v9_10739 = v9_10658 * v9_3043;
+        let v9_10740 = Self::__fma(
             (-4.0),
-            v9_10296,
+            v9_10739,
             Self::__fma(
                 4.0,
-                v9_10295,
+                v9_10738,
                 Self::__fma(
                     0.068832705569,
-                    v9_8164,
+                    v9_8607,
                     Self::__fma(
                         (-4.0),
-                        v9_10294,
-                        Self::__fma(4.0, v9_10293, v9_9517 + v9_8252 + v9_8253 + v9_8254),
+                        v9_10737,
+                        Self::__fma(4.0, v9_10736, v9_9960 + v9_8695 + v9_8696 + v9_8697),
                     ),
                 ),
             ),
         );
-        let v9_10298 = v9_10250 * v9_c161;
-        let v9_10299 = v9_10245 * v9_s161;
-        let v9_10300 = Self::__fma((-2.0), v9_10299, 2.0 * v9_10298);
-        let v9_10301 = v9_2127 * v9_10268;
-        let v9_10302 = v9_10227 * v9_s91;
-        let v9_10303 = v9_10272 * v9_2139;
-        let v9_10304 = v9_10243 * v9_c91;
-        let v9_10305 = Self::__fma(
+        let v9_10741 = v9_10693 * v9_c161;
+        let v9_10742 = v9_10688 * v9_s161;
+        let v9_10743 = Self::__fma((-2.0), v9_10742, 2.0 * v9_10741);
+        let v9_10744 = v9_3000 * v9_10711;
+        let v9_10745 = v9_10670 * v9_s91;
+        let v9_10746 = v9_10715 * v9_3012;
+        let v9_10747 = v9_10686 * v9_c91;
+        let v9_10748 = Self::__fma(
             2.0,
-            v9_10304,
-            Self::__fma(4.0, v9_10303, Self::__fma(2.0, v9_10302, 4.0 * v9_10301)),
+            v9_10747,
+            Self::__fma(4.0, v9_10746, Self::__fma(2.0, v9_10745, 4.0 * v9_10744)),
         );
-        let v9_10306 = v9_2143 * v9_10256;
-        let v9_10307 = v9_2146 * v9_10262;
-        let v9_10308 = Self::__fma(
+        let v9_10749 = v9_3015 * v9_10699;
+        let v9_10750 = v9_3017 * v9_10705;
+        let v9_10751 = Self::__fma(
             4.0,
-            v9_10307,
-            Self::__fma((-4.0), v9_10306, 2.0 * v9_10250),
+            v9_10750,
+            Self::__fma((-4.0), v9_10749, 2.0 * v9_10693),
         );
-        let v9_10309 = v9_2154 * v9_10259;
-        let v9_10310 = Self::__fma(
+        let v9_10752 = v9_3025 * v9_10702;
+        let v9_10753 = Self::__fma(
             2.0,
-            v9_10242,
+            v9_10685,
             Self::__fma(
                 (-4.0),
-                v9_2855,
-                Self::__fma(4.0, v9_2854, Self::__fma(4.0, v9_10309, (-4.0) * v9_2853)),
+                v9_3726,
+                Self::__fma(4.0, v9_3725, Self::__fma(4.0, v9_10752, (-4.0) * v9_3724)),
             ),
         );
-        let v9_10311 = v9_10252 * v9_2162;
-        let v9_10312 = Self::__fma(
+        let v9_10754 = v9_10695 * v9_3033;
+        let v9_10755 = Self::__fma(
             2.0,
-            v9_10223,
-            Self::__fma((-4.0), v9_10311, Self::__fma(4.0, v9_2860, 4.0 * v9_2858)),
+            v9_10666,
+            Self::__fma((-4.0), v9_10754, Self::__fma(4.0, v9_3731, 4.0 * v9_3729)),
         );
-        let v9_10313 = 2.0 * v9_9909;
-        let v9_10314 = -v9_9905 + v9_2582;
-        let v9_10316 = -v9_9902 + v9_2579;
-        let v9_10318 = Self::__fma(-(v9_10316), v9_s0, v9_10314 * v9_c0);
-        let v9_10321 = Self::__fma(-(v9_c8), v9_2878, v9_10318 * v9_s8);
-        let v9_10325 = Self::__fma(v9_c8, v9_10318, v9_2878 * v9_s8);
-        let v9_10329 = Self::__fma(v9_c0, v9_10316, v9_10314 * v9_s0);
-        let v9_10331 = Self::__fma(v9_10329, v9_s5, v9_c5 * v9_10325);
-        let v9_10333 = Self::__fma(v9_10331, v9_s17, v9_10321 * v9_c17);
-        let v9_10334 = v9_2127 * v9_10333;
-        let v9_10337 = Self::__fma(v9_10331, v9_c17, -(v9_10321) * v9_s17);
-        let v9_10341 = Self::__fma(v9_10325, v9_s5, -(v9_10329) * v9_c5);
-        let v9_10343 = Self::__fma(-(v9_10341), v9_s91, v9_10337 * v9_c91);
-        let v9_10344 = v9_2139 * v9_10343;
-        let v9_10345 = Self::__fma(
-            v9_8619,
-            v9_7347,
+        let v9_10756 = 2.0 * v9_10352;
+        let v9_10757 = -v9_10348 + v9_3453;
+        let v9_10759 = -v9_10345 + v9_3450;
+        let v9_10761 = Self::__fma(-(v9_10759), v9_s0, v9_10757 * v9_c0);
+        let v9_10764 = Self::__fma(-(v9_c8), v9_3749, v9_10761 * v9_s8);
+        let v9_10768 = Self::__fma(v9_c8, v9_10761, v9_3749 * v9_s8);
+        let v9_10772 = Self::__fma(v9_c0, v9_10759, v9_10757 * v9_s0);
+        let v9_10774 = Self::__fma(v9_10772, v9_s5, v9_c5 * v9_10768);
+        let v9_10776 = Self::__fma(v9_10774, v9_s17, v9_10764 * v9_c17);
+        let v9_10777 = v9_3000 * v9_10776;
+        let v9_10780 = Self::__fma(v9_10774, v9_c17, -(v9_10764) * v9_s17);
+        let v9_10784 = Self::__fma(v9_10768, v9_s5, -(v9_10772) * v9_c5);
+        let v9_10786 = Self::__fma(-(v9_10784), v9_s91, v9_10780 * v9_c91);
+        let v9_10787 = v9_3012 * v9_10786;
+        let v9_10788 = Self::__fma(
+            v9_9062,
+            v9_7790,
             Self::__fma(
-                v9_3669,
-                v9_8613,
+                v9_4363,
+                v9_9056,
                 Self::__fma(
-                    v9_8610,
-                    v9_3189,
+                    v9_9053,
+                    v9_977,
                     Self::__fma(
-                        v9_2965,
-                        v9_3673,
+                        v9_3836,
+                        v9_4366,
                         Self::__fma(
-                            v9_3186,
-                            v9_2955,
-                            Self::__fma(4.0, v9_10344, 4.0 * v9_10334),
+                            v9_988,
+                            v9_3826,
+                            Self::__fma(4.0, v9_10787, 4.0 * v9_10777),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10346 = v9_2143 * v9_10341;
-        let v9_10347 = v9_2146 * v9_10337;
-        let v9_10348 = Self::__fma(
-            v9_2947,
-            v9_7719,
+        let v9_10789 = v9_3015 * v9_10784;
+        let v9_10790 = v9_3017 * v9_10780;
+        let v9_10791 = Self::__fma(
+            v9_3818,
+            v9_8162,
             Self::__fma(
-                v9_3193,
-                v9_2958,
+                v9_1084,
+                v9_3829,
                 Self::__fma(
-                    v9_2963,
-                    v9_7730,
+                    v9_3834,
+                    v9_8173,
                     Self::__fma(
-                        v9_7716,
-                        v9_8613,
+                        v9_8159,
+                        v9_9056,
                         Self::__fma(
-                            -(v9_2930),
-                            v9_3187,
-                            Self::__fma(4.0, v9_10347, (-4.0) * v9_10346),
+                            -(v9_3801),
+                            v9_989,
+                            Self::__fma(4.0, v9_10790, (-4.0) * v9_10789),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10349 = v9_10321 * v9_2160;
-        let v9_10350 = v9_10331 * v9_2154;
-        let v9_10351 = Self::__fma(
-            v9_2953,
-            v9_7787,
+        let v9_10792 = v9_10764 * v9_3031;
+        let v9_10793 = v9_10774 * v9_3025;
+        let v9_10794 = Self::__fma(
+            v9_3824,
+            v9_8230,
             Self::__fma(
-                -(v9_2930),
-                v9_7879,
+                -(v9_3801),
+                v9_8322,
                 Self::__fma(
-                    v9_7789,
-                    v9_2939,
+                    v9_8232,
+                    v9_3810,
                     Self::__fma(
-                        v9_7801,
-                        v9_2951,
+                        v9_8244,
+                        v9_3822,
                         Self::__fma(
-                            v9_7794,
-                            v9_2962,
+                            v9_8237,
+                            v9_3833,
                             Self::__fma(
-                                v9_2944,
-                                v9_7804,
-                                Self::__fma(4.0, v9_10350, (-4.0) * v9_10349),
+                                v9_3815,
+                                v9_8247,
+                                Self::__fma(4.0, v9_10793, (-4.0) * v9_10792),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10352 = v9_2167 * v9_10325;
-        let v9_10353 = v9_10329 * v9_2162;
-        let v9_10354 = Self::__fma(
+        let v9_10795 = v9_3038 * v9_10768;
+        let v9_10796 = v9_10772 * v9_3033;
+        let v9_10797 = Self::__fma(
             -(v9_31),
-            v9_8010,
+            v9_8453,
             Self::__fma(
-                v9_7933,
-                v9_2935,
+                v9_8376,
+                v9_3806,
                 Self::__fma(
-                    v9_2937,
-                    v9_7980,
+                    v9_3808,
+                    v9_8423,
                     Self::__fma(
-                        v9_7938,
-                        v9_2928,
+                        v9_8381,
+                        v9_3799,
                         Self::__fma(
-                            v9_7945,
-                            v9_2953,
+                            v9_8388,
+                            v9_3824,
                             Self::__fma(
-                                v9_7950,
-                                v9_2943,
-                                Self::__fma(4.0, v9_10353, 4.0 * v9_10352),
+                                v9_8393,
+                                v9_3814,
+                                Self::__fma(4.0, v9_10796, 4.0 * v9_10795),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10355 = v9_2164 * v9_10318;
-        let v9_10356 = v9_2878 * v9_2172;
-        let v9_10357 = Self::__fma(
+        let v9_10798 = v9_3035 * v9_10761;
+        let v9_10799 = v9_3749 * v9_3043;
+        let v9_10800 = Self::__fma(
             v9_31,
-            v9_8129,
+            v9_8572,
             Self::__fma(
-                v9_8131,
-                v9_2932,
+                v9_8574,
+                v9_3803,
                 Self::__fma(
                     v9_318,
-                    v9_8153,
+                    v9_8596,
                     Self::__fma(
-                        v9_8109,
+                        v9_8552,
                         v9_308,
                         Self::__fma(
                             v9_310,
-                            v9_8164,
-                            Self::__fma(4.0, v9_10356, 4.0 * v9_10355),
+                            v9_8607,
+                            Self::__fma(4.0, v9_10799, 4.0 * v9_10798),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10358 = v9_2174 * v9_10314;
-        let v9_10359 = v9_2202 * v9_10316;
-        let v9_10360 = Self::__fma(
+        let v9_10801 = v9_3045 * v9_10757;
+        let v9_10802 = v9_3073 * v9_10759;
+        let v9_10803 = Self::__fma(
             (-0.000548359106408232),
-            v9_8309,
+            v9_8752,
             Self::__fma(
                 (-0.001672482661783778),
-                v9_8326,
+                v9_8769,
                 Self::__fma(
                     0.003127439544,
-                    v9_8307,
+                    v9_8750,
                     Self::__fma(
                         0.004909651967360946,
-                        v9_8304,
+                        v9_8747,
                         Self::__fma(
                             (-4.0),
-                            v9_10359,
-                            Self::__fma(0.007735484874, v9_8315, 4.0 * v9_10358),
+                            v9_10802,
+                            Self::__fma(0.007735484874, v9_8758, 4.0 * v9_10801),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_10361 = v9_c161 * v9_10333;
-        let v9_10362 = v9_10343 * v9_s161;
-        let v9_10363 = Self::__fma((-2.0), v9_10362, 2.0 * v9_10361);
-        let v9_10364 = v9_10341 * v9_c91;
-        let v9_10365 = v9_s91 * v9_10337;
-        let v9_10366 = Self::__fma(
+        let v9_10804 = v9_c161 * v9_10776;
+        let v9_10805 = v9_10786 * v9_s161;
+        let v9_10806 = Self::__fma((-2.0), v9_10805, 2.0 * v9_10804);
+        let v9_10807 = v9_10784 * v9_c91;
+        let v9_10808 = v9_s91 * v9_10780;
+        let v9_10809 = Self::__fma(
             2.0,
-            v9_10365,
-            Self::__fma(4.0, v9_8669, Self::__fma(4.0, v9_8668, 2.0 * v9_10364)),
+            v9_10808,
+            Self::__fma(4.0, v9_9112, Self::__fma(4.0, v9_9111, 2.0 * v9_10807)),
         );
-        let v9_10367 = Self::__fma(
+        let v9_10810 = Self::__fma(
             2.0,
-            v9_10333,
-            Self::__fma((-4.0), v9_2973, 4.0 * v9_2972),
+            v9_10776,
+            Self::__fma((-4.0), v9_3844, 4.0 * v9_3843),
         );
-        let v9_10368 = Self::__fma(
+        let v9_10811 = Self::__fma(
             4.0,
-            v9_2978,
+            v9_3849,
             Self::__fma(
                 (-2.0),
-                v9_10341,
-                Self::__fma(4.0, v9_2977, Self::__fma((-4.0), v9_2976, (-4.0) * v9_2975)),
+                v9_10784,
+                Self::__fma(4.0, v9_3848, Self::__fma((-4.0), v9_3847, (-4.0) * v9_3846)),
             ),
         );
-        let v9_10369 = Self::__fma(
+        let v9_10812 = Self::__fma(
             4.0,
-            v9_2983,
+            v9_3854,
             Self::__fma(
                 4.0,
-                v9_2982,
-                Self::__fma((-4.0), v9_2981, Self::__fma(2.0, v9_10321, 4.0 * v9_2980)),
+                v9_3853,
+                Self::__fma((-4.0), v9_3852, Self::__fma(2.0, v9_10764, 4.0 * v9_3851)),
             ),
         );
-        let v9_10370 = Self::__fma(
+        let v9_10813 = Self::__fma(
             4.0,
-            v9_2987,
-            Self::__fma(4.0, v9_2986, Self::__fma(2.0, v9_10329, (-4.0) * v9_2985)),
+            v9_3858,
+            Self::__fma(4.0, v9_3857, Self::__fma(2.0, v9_10772, (-4.0) * v9_3856)),
         );
         {
-            let mut m = <::nalgebra::SMatrix<f64, 7, 14>>::zeros();
-            m[(0, 1)] = v9_9164;
-            m[(0, 2)] = v9_9229;
-            m[(0, 3)] = v9_9364;
-            m[(0, 4)] = v9_9487;
-            m[(0, 5)] = v9_9594;
-            m[(0, 6)] = v9_9682;
-            m[(0, 7)] = v9_9690;
-            m[(0, 8)] = v9_9716;
-            m[(0, 9)] = v9_9735;
-            m[(0, 10)] = v9_9782;
-            m[(0, 11)] = v9_9840;
-            m[(0, 12)] = v9_9901;
-            m[(0, 13)] = v9_9962;
-            m[(1, 1)] = v9_9976;
-            m[(1, 2)] = v9_9979;
-            m[(1, 3)] = v9_9982;
-            m[(1, 4)] = v9_9985;
-            m[(1, 5)] = v9_9988;
-            m[(1, 6)] = v9_9991;
-            m[(1, 7)] = v9_9994;
-            m[(1, 8)] = v9_9995;
-            m[(1, 9)] = v9_9998;
-            m[(1, 10)] = v9_10001;
-            m[(1, 11)] = v9_10004;
-            m[(1, 12)] = v9_10007;
-            m[(1, 13)] = v9_10010;
-            m[(2, 1)] = v9_10023;
-            m[(2, 2)] = v9_10026;
-            m[(2, 3)] = v9_9303;
-            m[(2, 4)] = v9_9485;
-            m[(2, 5)] = v9_9592;
-            m[(2, 6)] = v9_9655;
-            m[(2, 7)] = v9_10029;
-            m[(2, 8)] = v9_10033;
-            m[(2, 9)] = v9_10034;
-            m[(2, 10)] = v9_10035;
-            m[(2, 11)] = v9_10036;
-            m[(2, 12)] = v9_10037;
-            m[(2, 13)] = v9_10038;
-            m[(3, 1)] = v9_10075;
-            m[(3, 2)] = v9_10082;
-            m[(3, 3)] = v9_10087;
-            m[(3, 4)] = v9_9468;
-            m[(3, 5)] = v9_9566;
-            m[(3, 6)] = v9_9668;
-            m[(3, 7)] = v9_10090;
-            m[(3, 8)] = v9_10095;
-            m[(3, 9)] = v9_10098;
-            m[(3, 10)] = v9_10099;
-            m[(3, 11)] = v9_10100;
-            m[(3, 12)] = v9_10101;
-            m[(3, 13)] = v9_10102;
-            m[(4, 1)] = v9_10164;
-            m[(4, 2)] = v9_10172;
-            m[(4, 3)] = v9_10181;
-            m[(4, 4)] = v9_10186;
-            m[(4, 5)] = v9_9577;
-            m[(4, 6)] = v9_9638;
-            m[(4, 7)] = v9_10189;
-            m[(4, 8)] = v9_10194;
-            m[(4, 9)] = v9_10197;
-            m[(4, 10)] = v9_10201;
-            m[(4, 11)] = v9_10202;
-            m[(4, 12)] = v9_10203;
-            m[(4, 13)] = v9_10204;
-            m[(5, 1)] = v9_10274;
-            m[(5, 2)] = v9_10280;
-            m[(5, 3)] = v9_10287;
-            m[(5, 4)] = v9_10292;
-            m[(5, 5)] = v9_10297;
-            m[(5, 6)] = v9_9644;
-            m[(5, 7)] = v9_10300;
-            m[(5, 8)] = v9_10305;
-            m[(5, 9)] = v9_10308;
-            m[(5, 10)] = v9_10310;
-            m[(5, 11)] = v9_10312;
-            m[(5, 12)] = v9_7327;
-            m[(5, 13)] = v9_10313;
-            m[(6, 1)] = v9_10345;
-            m[(6, 2)] = v9_10348;
-            m[(6, 3)] = v9_10351;
-            m[(6, 4)] = v9_10354;
-            m[(6, 5)] = v9_10357;
-            m[(6, 6)] = v9_10360;
-            m[(6, 7)] = v9_10363;
-            m[(6, 8)] = v9_10366;
-            m[(6, 9)] = v9_10367;
-            m[(6, 10)] = v9_10368;
-            m[(6, 11)] = v9_10369;
-            m[(6, 12)] = v9_10370;
-            m[(6, 13)] = v9_7335;
-            m
+            let mut m0 = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
+            m0[(0, 1)] = v9_9607;
+            m0[(0, 2)] = v9_9672;
+            m0[(0, 3)] = v9_9807;
+            m0[(0, 4)] = v9_9930;
+            m0[(0, 5)] = v9_10037;
+            m0[(0, 6)] = v9_10125;
+            m0[(1, 1)] = v9_10419;
+            m0[(1, 2)] = v9_10422;
+            m0[(1, 3)] = v9_10425;
+            m0[(1, 4)] = v9_10428;
+            m0[(1, 5)] = v9_10431;
+            m0[(1, 6)] = v9_10434;
+            m0[(2, 1)] = v9_10466;
+            m0[(2, 2)] = v9_10469;
+            m0[(2, 3)] = v9_9746;
+            m0[(2, 4)] = v9_9928;
+            m0[(2, 5)] = v9_10035;
+            m0[(2, 6)] = v9_10098;
+            m0[(3, 1)] = v9_10518;
+            m0[(3, 2)] = v9_10525;
+            m0[(3, 3)] = v9_10530;
+            m0[(3, 4)] = v9_9911;
+            m0[(3, 5)] = v9_10009;
+            m0[(3, 6)] = v9_10111;
+            m0[(4, 1)] = v9_10607;
+            m0[(4, 2)] = v9_10615;
+            m0[(4, 3)] = v9_10624;
+            m0[(4, 4)] = v9_10629;
+            m0[(4, 5)] = v9_10020;
+            m0[(4, 6)] = v9_10081;
+            m0[(5, 1)] = v9_10717;
+            m0[(5, 2)] = v9_10723;
+            m0[(5, 3)] = v9_10730;
+            m0[(5, 4)] = v9_10735;
+            m0[(5, 5)] = v9_10740;
+            m0[(5, 6)] = v9_10087;
+            m0[(6, 1)] = v9_10788;
+            m0[(6, 2)] = v9_10791;
+            m0[(6, 3)] = v9_10794;
+            m0[(6, 4)] = v9_10797;
+            m0[(6, 5)] = v9_10800;
+            m0[(6, 6)] = v9_10803;
+            let mut m1 = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
+            m1[(0, 0)] = v9_10133;
+            m1[(0, 1)] = v9_10159;
+            m1[(0, 2)] = v9_10178;
+            m1[(0, 3)] = v9_10225;
+            m1[(0, 4)] = v9_10283;
+            m1[(0, 5)] = v9_10344;
+            m1[(0, 6)] = v9_10405;
+            m1[(1, 0)] = v9_10437;
+            m1[(1, 1)] = v9_10438;
+            m1[(1, 2)] = v9_10441;
+            m1[(1, 3)] = v9_10444;
+            m1[(1, 4)] = v9_10447;
+            m1[(1, 5)] = v9_10450;
+            m1[(1, 6)] = v9_10453;
+            m1[(2, 0)] = v9_10472;
+            m1[(2, 1)] = v9_10476;
+            m1[(2, 2)] = v9_10477;
+            m1[(2, 3)] = v9_10478;
+            m1[(2, 4)] = v9_10479;
+            m1[(2, 5)] = v9_10480;
+            m1[(2, 6)] = v9_10481;
+            m1[(3, 0)] = v9_10533;
+            m1[(3, 1)] = v9_10538;
+            m1[(3, 2)] = v9_10541;
+            m1[(3, 3)] = v9_10542;
+            m1[(3, 4)] = v9_10543;
+            m1[(3, 5)] = v9_10544;
+            m1[(3, 6)] = v9_10545;
+            m1[(4, 0)] = v9_10632;
+            m1[(4, 1)] = v9_10637;
+            m1[(4, 2)] = v9_10640;
+            m1[(4, 3)] = v9_10644;
+            m1[(4, 4)] = v9_10645;
+            m1[(4, 5)] = v9_10646;
+            m1[(4, 6)] = v9_10647;
+            m1[(5, 0)] = v9_10743;
+            m1[(5, 1)] = v9_10748;
+            m1[(5, 2)] = v9_10751;
+            m1[(5, 3)] = v9_10753;
+            m1[(5, 4)] = v9_10755;
+            m1[(5, 5)] = v9_7770;
+            m1[(5, 6)] = v9_10756;
+            m1[(6, 0)] = v9_10806;
+            m1[(6, 1)] = v9_10809;
+            m1[(6, 2)] = v9_10810;
+            m1[(6, 3)] = v9_10811;
+            m1[(6, 4)] = v9_10812;
+            m1[(6, 5)] = v9_10813;
+            m1[(6, 6)] = v9_7778;
+            (m0, m1)
         }
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
@@ -9636,767 +9645,779 @@ impl Panda {
         let (v10_s17, v10_c17) = Self::__sin_cos(q[3]);
         let (v10_s91, v10_c91) = Self::__sin_cos(q[2]);
         let (v10_s161, v10_c161) = Self::__sin_cos(q[1]);
-        let v10_3665 = -(v10_c161 * qd[0]);
-        let v10_3666 = -(v10_s161 * qd[0]);
-        let v10_3667 = Self::__fma(
+        let v10_969 = -(v10_c161 * qd[0]);
+        let v10_970 = -(v10_s161 * qd[0]);
+        let v10_971 = Self::__fma(
             0.0007689361029464,
             qd[1],
-            Self::__fma(
-                (-0.00398335888393552),
-                v10_3666,
-                0.028124284712194955 * v10_3665,
-            ),
+            Self::__fma((-0.00398335888393552), v10_970, 0.028124284712194955 * v10_969),
         );
-        let v10_3670 = v10_3665 * qd[1];
-        let v10_3676 = Self::__fma(v10_c91, v10_3666, v10_s91 * qd[1]);
-        let v10_3677 = -v10_3665 + qd[2];
-        let v10_3678 = v10_3676 * v10_3677;
-        let v10_3686 = Self::__fma(-(v10_s91), v10_3666, v10_c91 * qd[1]);
-        let v10_3687 = -v10_3686 + qd[3];
-        let v10_3690 = Self::__fma(v10_3677, v10_s17, v10_3676 * v10_c17);
-        let v10_3691 = Self::__fma(
-            (-0.09850206933),
-            v10_3690,
-            (-0.19076837715) * v10_3687,
-        );
-        let v10_3705 = Self::__fma(v10_c5, v10_3690, -(v10_3687) * v10_s5);
-        let v10_3709 = Self::__fma(-(v10_3676), v10_s17, v10_3677 * v10_c17);
-        let v10_3710 = v10_3709 + qd[4];
-        let v10_3712 = Self::__fma(v10_c8, v10_3710, -(v10_3705) * v10_s8);
-        let v10_3713 = -v10_3712 + qd[6];
-        let v10_3716 = Self::__fma(-(v10_s5), v10_3690, -(v10_3687) * v10_c5);
-        let v10_3717 = qd[5] - v10_3716;
-        let v10_3721 = Self::__fma(v10_3705, v10_c8, v10_3710 * v10_s8);
-        let v10_3723 = Self::__fma(-(v10_3721), v10_s0, v10_c0 * v10_3717);
-        let v10_3724 = Self::__fma(
-            (-0.033394905366),
-            v10_3723,
-            0.003127439544 * v10_3713,
-        );
-        let v10_3753 = v10_3712 * v10_3721;
-        let v10_3754 = v10_3710 * v10_3705;
-        let v10_3755 = v10_3709 * v10_3709;
-        let v10_3756 = v10_3687 * v10_3687;
-        let v10_3757 = v10_3686 * v10_3686;
-        let v10_3758 = v10_3677 * v10_3677;
-        let v10_3761 = v10_3676 * v10_3676;
-        let v10_3763 = v10_3677 * v10_3676;
-        let v10_3769 = v10_3686 * v10_3677;
-        let v10_3771 = v10_3686 * v10_3676;
-        let v10_3774 = v10_3687 * v10_3690;
-        let v10_3781 = v10_3705 * v10_3705;
-        let v10_3782 = v10_3716 * v10_3716;
-        let v10_3786 = v10_3709 * v10_3690;
-        let v10_3793 = v10_3723 * v10_3723;
-        let v10_3796 = Self::__fma(v10_s0, v10_3717, v10_3721 * v10_c0);
-        let v10_3797 = v10_3796 * v10_3796;
-        let v10_3804 = Self::__fma(0.033394905366, v10_3796, 0.007735484874 * v10_3713);
-        let v10_3807 = Self::__fma(
-            (-0.023526756935),
-            v10_3721,
-            (-0.100241616695) * v10_3712,
-        );
-        let v10_3809 = Self::__fma(
-            0.023526756935,
-            v10_3717,
-            (-0.017527158935) * v10_3712,
-        );
-        let v10_3818 = Self::__fma(0.100241616695, v10_3717, 0.017527158935 * v10_3721);
-        let v10_3825 = Self::__fma(
-            (-0.007735484874),
-            v10_3723,
-            (-0.003127439544) * v10_3796,
-        );
-        let v10_3827 = v10_3713 * v10_3796;
-        let v10_3828 = v10_3721 * v10_3717;
-        let v10_3829 = v10_3710 * v10_3716;
-        let v10_3836 = v10_3717 * v10_3717;
-        let v10_3837 = v10_3712 * v10_3712;
-        let v10_3845 = v10_3713 * v10_3723;
-        let v10_3858 = Self::__fma(0.014653732538, v10_3716, 0.05034347249 * v10_3705);
-        let v10_3860 = Self::__fma(
-            (-0.014653732538),
-            v10_3710,
-            0.047121686402 * v10_3705,
-        );
-        let v10_3864 = Self::__fma(
-            (-0.047121686402),
-            v10_3716,
-            (-0.05034347249) * v10_3710,
-        );
-        let v10_3876 = Self::__fma(0.374644408005, v10_3690, 0.19076837715 * v10_3709);
-        let v10_3880 = Self::__fma(
-            (-0.374644408005),
-            v10_3687,
-            0.09850206933 * v10_3709,
-        );
-        let v10_3891 = Self::__fma(
-            0.02771584317362585,
-            v10_3690,
-            Self::__fma((-0.00164448757736927), v10_3687, 0.03239943042445132 * v10_3709),
-        );
-        let v10_3893 = Self::__fma(
-            0.06767727025085991,
-            v10_3690,
-            Self::__fma(0.0039053550262761, v10_3687, 0.02771584317362585 * v10_3709),
-        );
-        let v10_3895 = Self::__fma(
-            0.00216405205209813,
-            v10_3716,
-            Self::__fma(
-                0.010869510762828565,
-                v10_3710,
-                (-0.004600245517563106) * v10_3705,
-            ),
-        );
-        let v10_3897 = Self::__fma(
-            (-0.00151524447332703),
-            v10_3716,
-            Self::__fma(
-                (-0.004600245517563106),
-                v10_3710,
-                0.03942757095803552 * v10_3705,
-            ),
-        );
-        let v10_3899 = Self::__fma(
-            (-0.000103758917218685),
-            v10_3717,
-            Self::__fma(0.00248046035817079, v10_3721, 0.001524110902883315 * v10_3712),
-        );
-        let v10_3901 = Self::__fma(
-            (-0.000882995137616232),
-            v10_3723,
-            Self::__fma(
-                (-0.000844785780265778),
-                v10_3796,
-                0.004909651967360946 * v10_3713,
-            ),
-        );
-        let v10_3903 = Self::__fma(
-            (-0.000395108718315752),
-            v10_3723,
-            Self::__fma(
-                0.014045526761273587,
-                v10_3796,
-                (-0.000844785780265778) * v10_3713,
-            ),
-        );
-        let v10_3911 = Self::__fma(
-            0.011624582982752357,
-            v10_3723,
-            Self::__fma(
-                (-0.000395108718315752),
-                v10_3796,
-                (-0.000882995137616232) * v10_3713,
-            ),
-        );
-        let v10_3918 = Self::__fma(
-            0.000093569097314605,
-            v10_3717,
-            Self::__fma(0.001524110902883315, v10_3721, 0.01056776613310695 * v10_3712),
-        );
-        let v10_3928 = Self::__fma(
-            0.01179456023023895,
-            v10_3717,
-            Self::__fma(
-                (-0.000103758917218685),
-                v10_3721,
-                0.000093569097314605 * v10_3712,
-            ),
-        );
-        let v10_3945 = Self::__fma(
-            0.03146037232526039,
-            v10_3716,
-            Self::__fma(0.00216405205209813, v10_3710, (-0.00151524447332703) * v10_3705),
-        );
-        let v10_3955 = Self::__fma(0.214708623208, v10_3676, 0.088844724872 * v10_3677);
-        let v10_3956 = v10_3677 * v10_3955;
-        let v10_3957 = Self::__fma(
-            0.05649492601407083,
-            v10_3676,
-            Self::__fma(
-                (-0.005487648106562256),
-                v10_3677,
-                (-0.008248333140675744) * v10_3686,
-            ),
-        );
-        let v10_3959 = Self::__fma(
-            (-0.005487648106562256),
-            v10_3676,
-            Self::__fma(
-                0.01824920229252011,
-                v10_3677,
-                (-0.004377257121839584) * v10_3686,
-            ),
-        );
-        let v10_3962 = Self::__fma(
-            0.126729164208,
-            v10_3676,
-            (-0.088844724872) * v10_3686,
-        );
-        let v10_3963 = v10_3686 * v10_3962;
-        let v10_3966 = Self::__fma(
+        let v10_973 = -(v10_970 * qd[1]);
+        let v10_974 = Self::__fma(
             0.02653499190169021,
             qd[1],
-            Self::__fma(0.01026110182100817, v10_3666, 0.0007689361029464 * v10_3665),
+            Self::__fma(0.01026110182100817, v10_970, 0.0007689361029464 * v10_969),
         );
-        let v10_3968 = Self::__fma(
-            (-0.126729164208),
-            v10_3677,
-            (-0.214708623208) * v10_3686,
+        let v10_976 = v10_969 * qd[1];
+        let v10_979 = Self::__fma(-(v10_s91), v10_970, v10_c91 * qd[1]);
+        let v10_980 = v10_979 * v10_979;
+        let v10_983 = Self::__fma(v10_c91, v10_970, v10_s91 * qd[1]);
+        let v10_985 = Self::__fma(-(qd[2]), v10_983, -(v10_976) * v10_s91);
+        let v10_986 = -v10_969 + qd[2];
+        let v10_987 = v10_983 * v10_986;
+        let v10_991 = v10_986 * v10_986;
+        let v10_994 = v10_983 * v10_983;
+        let v10_996 = v10_986 * v10_983;
+        let v10_1000 = -v10_979 + qd[3];
+        let v10_1003 = Self::__fma(-(v10_983), v10_s17, v10_986 * v10_c17);
+        let v10_1004 = Self::__fma(
+            (-0.374644408005),
+            v10_1000,
+            0.09850206933 * v10_1003,
         );
-        let v10_3969 = v10_3677 * v10_3968;
-        let v10_3970 = v10_3962 * v10_3676;
-        let v10_3971 = Self::__fma(
-            (-0.008248333140675744),
-            v10_3676,
+        let v10_1008 = Self::__fma(v10_986, v10_s17, v10_983 * v10_c17);
+        let v10_1009 = Self::__fma(0.374644408005, v10_1008, 0.19076837715 * v10_1003);
+        let v10_1014 = Self::__fma(v10_979, qd[2], v10_976 * v10_c91);
+        let v10_1016 = Self::__fma(v10_c17, v10_1014, -(v10_973) * v10_s17);
+        let v10_1018 = Self::__fma(v10_1003, qd[3], v10_1016);
+        let v10_1019 = v10_1003 + qd[4];
+        let v10_1022 = Self::__fma(-(v10_s5), v10_1008, -(v10_1000) * v10_c5);
+        let v10_1023 = Self::__fma(
+            (-0.047121686402),
+            v10_1022,
+            (-0.05034347249) * v10_1019,
+        );
+        let v10_1027 = Self::__fma(v10_c5, v10_1008, -(v10_1000) * v10_s5);
+        let v10_1028 = v10_1027 * v10_1027;
+        let v10_1029 = v10_1003 * v10_1008;
+        let v10_1031 = v10_1022 * v10_1022;
+        let v10_1035 = Self::__fma(-(v10_1018), v10_s5, v10_c5 * v10_985);
+        let v10_1037 = Self::__fma(-(v10_1027), qd[4], v10_1035);
+        let v10_1041 = Self::__fma(v10_1018, v10_c5, v10_s5 * v10_985);
+        let v10_1042 = Self::__fma(qd[4], v10_1022, v10_1041);
+        let v10_1045 = Self::__fma(v10_1027, v10_c8, v10_1019 * v10_s8);
+        let v10_1047 = qd[5] - v10_1022;
+        let v10_1049 = Self::__fma(v10_s0, v10_1047, v10_1045 * v10_c0);
+        let v10_1053 = Self::__fma(v10_c8, v10_1019, -(v10_1027) * v10_s8);
+        let v10_1058 = Self::__fma(-(v10_1014), v10_s17, -(v10_973) * v10_c17);
+        let v10_1060 = Self::__fma(-(qd[3]), v10_1008, v10_1058);
+        let v10_1062 = Self::__fma(v10_1060, v10_s8, v10_c8 * v10_1042);
+        let v10_1063 = Self::__fma(v10_1053, qd[5], v10_1062);
+        let v10_1066 = Self::__fma(-(v10_1037), v10_c0, -(v10_1063) * v10_s0);
+        let v10_1067 = Self::__fma(-(qd[6]), v10_1049, v10_1066);
+        let v10_1070 = Self::__fma(-(v10_1045), v10_s0, v10_c0 * v10_1047);
+        let v10_1071 = v10_1070 * v10_1070;
+        let v10_1072 = v10_1049 * v10_1049;
+        let v10_1073 = v10_1053 * v10_1045;
+        let v10_1074 = v10_1019 * v10_1027;
+        let v10_1075 = v10_1003 * v10_1003;
+        let v10_1076 = v10_1000 * v10_1000;
+        let v10_1082 = v10_1000 * v10_1008;
+        let v10_1083 = v10_979 * v10_986;
+        let v10_1086 = v10_979 * v10_983;
+        let v10_1100 = -v10_1053 + qd[6];
+        let v10_1101 = Self::__fma(
+            (-0.033394905366),
+            v10_1070,
+            0.003127439544 * v10_1100,
+        );
+        let v10_1105 = Self::__fma(v10_1063, v10_c0, -(v10_1037) * v10_s0);
+        let v10_1107 = Self::__fma(qd[6], v10_1070, v10_1105);
+        let v10_1108 = Self::__fma(0.033394905366, v10_1049, 0.007735484874 * v10_1100);
+        let v10_1111 = Self::__fma(
+            (-0.023526756935),
+            v10_1045,
+            (-0.100241616695) * v10_1053,
+        );
+        let v10_1113 = Self::__fma(
+            0.023526756935,
+            v10_1047,
+            (-0.017527158935) * v10_1053,
+        );
+        let v10_1117 = Self::__fma(0.100241616695, v10_1047, 0.017527158935 * v10_1045);
+        let v10_1121 = Self::__fma(-(v10_1042), v10_s8, v10_c8 * v10_1060);
+        let v10_1123 = Self::__fma(-(v10_1045), qd[5], v10_1121);
+        let v10_1124 = v10_1100 * v10_1049;
+        let v10_1125 = v10_1047 * v10_1047;
+        let v10_1129 = v10_1053 * v10_1053;
+        let v10_1132 = v10_1045 * v10_1047;
+        let v10_1136 = v10_1019 * v10_1022;
+        let v10_1142 = Self::__fma(
+            (-0.007735484874),
+            v10_1070,
+            (-0.003127439544) * v10_1049,
+        );
+        let v10_1148 = v10_1100 * v10_1070;
+        let v10_1161 = Self::__fma(
+            (-0.014653732538),
+            v10_1019,
+            0.047121686402 * v10_1027,
+        );
+        let v10_1166 = Self::__fma(
+            (-0.09850206933),
+            v10_1008,
+            (-0.19076837715) * v10_1000,
+        );
+        let v10_1175 = Self::__fma(0.014653732538, v10_1022, 0.05034347249 * v10_1027);
+        let v10_1190 = Self::__fma(0.214708623208, v10_983, 0.088844724872 * v10_986);
+        let v10_1191 = v10_986 * v10_1190;
+        let v10_1192 = Self::__fma(
+            0.05649492601407083,
+            v10_983,
             Self::__fma(
-                (-0.004377257121839584),
-                v10_3677,
-                0.052878381999606115 * v10_3686,
+                (-0.005487648106562256),
+                v10_986,
+                (-0.008248333140675744) * v10_979,
             ),
         );
-        let v10_3973 = Self::__fma(
-            0.0039053550262761,
-            v10_3690,
-            Self::__fma(0.0775861490525396, v10_3687, (-0.00164448757736927) * v10_3709),
+        let v10_1194 = Self::__fma(
+            (-0.005487648106562256),
+            v10_983,
+            Self::__fma(0.01824920229252011, v10_986, (-0.004377257121839584) * v10_979),
         );
-        let v10_4013 = Self::__fma(
-            0.01026110182100817,
-            qd[1],
-            Self::__fma(0.00850351162402155, v10_3666, (-0.00398335888393552) * v10_3665),
-        );
-        let v10_4308 = Self::__fma(-(qd[2]), v10_3676, -(v10_3670) * v10_s91);
-        let v10_4309 = Self::__fma(0.316, v10_3678, 0.316 * v10_4308);
-        let v10_4310 = Self::__fma((-0.316), v10_3757, (-0.316) * v10_3761);
-        let v10_4311 = -(v10_3666 * qd[1]);
-        let v10_4312 = Self::__fma(
-            (-0.0825),
-            v10_4308,
-            Self::__fma(0.0825, v10_3763, v10_4310),
-        );
-        let v10_4314 = Self::__fma(
-            (-0.0825),
-            v10_3758,
-            Self::__fma((-0.0825), v10_3757, v10_4309),
-        );
-        let v10_4316 = Self::__fma(v10_4314, v10_c17, v10_4312 * v10_s17);
-        let v10_4319 = Self::__fma(v10_3686, qd[2], v10_3670 * v10_c91);
-        let v10_4321 = Self::__fma(-(v10_4319), v10_s17, -(v10_4311) * v10_c17);
-        let v10_4322 = Self::__fma(-(qd[3]), v10_3690, v10_4321);
-        let v10_4326 = Self::__fma(v10_c17, v10_4319, -(v10_4311) * v10_s17);
-        let v10_4327 = Self::__fma(v10_3709, qd[3], v10_4326);
-        let v10_4329 = Self::__fma(-(v10_4327), v10_s5, v10_c5 * v10_4308);
-        let v10_4330 = Self::__fma(-(v10_3705), qd[4], v10_4329);
-        let v10_4331 = Self::__fma((-0.316), v10_4319, 0.316 * v10_3769);
-        let v10_4332 = Self::__fma(
-            0.0825,
-            v10_3771,
-            Self::__fma((-0.0825), v10_4311, v10_4331),
-        );
-        let v10_4333 = -(v10_4332);
-        let v10_4334 = Self::__fma(
-            0.0825,
-            v10_4322,
-            Self::__fma((-0.0825), v10_3774, v10_4333),
-        );
-        let v10_4335 = -(v10_4334);
-        let v10_4337 = Self::__fma(
-            0.0825,
-            v10_3756,
-            Self::__fma(0.0825, v10_3755, v10_4316),
-        );
-        let v10_4339 = Self::__fma(v10_c5, v10_4337, v10_s5 * v10_4335);
-        let v10_4340 = Self::__fma(
-            0.384,
-            v10_4330,
-            Self::__fma(0.384, v10_3754, v10_4339),
-        );
-        let v10_4343 = Self::__fma(v10_4312, v10_c17, -(v10_4314) * v10_s17);
-        let v10_4344 = Self::__fma(
-            (-0.0825),
-            v10_3786,
-            Self::__fma(0.0825, v10_4308, v10_4343),
-        );
-        let v10_4345 = Self::__fma(
-            (-0.384),
-            v10_3782,
-            Self::__fma((-0.384), v10_3781, v10_4344),
-        );
-        let v10_4348 = Self::__fma(v10_c8, v10_4340, v10_4345 * v10_s8);
-        let v10_4351 = Self::__fma(v10_4327, v10_c5, v10_s5 * v10_4308);
-        let v10_4352 = Self::__fma(qd[4], v10_3716, v10_4351);
-        let v10_4355 = Self::__fma(v10_4322, v10_s8, v10_c8 * v10_4352);
-        let v10_4356 = Self::__fma(v10_3712, qd[5], v10_4355);
-        let v10_4359 = Self::__fma(-(v10_4330), v10_c0, -(v10_4356) * v10_s0);
-        let v10_4360 = Self::__fma(-(qd[6]), v10_3796, v10_4359);
-        let v10_4361 = Self::__fma(
-            (-0.088),
-            v10_3837,
-            Self::__fma((-0.088), v10_3836, v10_4348),
-        );
-        let v10_4365 = Self::__fma(-(v10_4352), v10_s8, v10_c8 * v10_4322);
-        let v10_4366 = Self::__fma(-(v10_3721), qd[5], v10_4365);
-        let v10_4369 = Self::__fma(v10_c5, v10_4335, -(v10_s5) * v10_4337);
-        let v10_4370 = Self::__fma(
-            0.384,
-            v10_3829,
-            Self::__fma((-0.384), v10_4352, v10_4369),
-        );
-        let v10_4371 = Self::__fma(
-            0.088,
-            v10_3828,
-            Self::__fma((-0.088), v10_4366, -v10_4370),
-        );
-        let v10_4373 = Self::__fma(v10_4371, v10_s0, v10_c0 * v10_4361);
-        let v10_4374 = Self::__fma(
-            0.107,
-            v10_4360,
-            Self::__fma(0.107, v10_3827, v10_4373),
-        );
-        let v10_4375 = Self::__fma(
-            -(v10_3713),
-            v10_3804,
-            Self::__fma(
-                v10_3825,
-                v10_3723,
-                Self::__fma(
-                    (-0.003127439544),
-                    v10_4366,
-                    Self::__fma(0.735522, v10_4374, (-0.033394905366) * v10_4360),
-                ),
-            ),
-        );
-        let v10_4379 = Self::__fma(-(v10_s0), v10_4361, v10_4371 * v10_c0);
-        let v10_4382 = Self::__fma(v10_4356, v10_c0, -(v10_4330) * v10_s0);
-        let v10_4383 = Self::__fma(qd[6], v10_3723, v10_4382);
-        let v10_4384 = Self::__fma(
-            (-0.107),
-            v10_4383,
-            Self::__fma(0.107, v10_3845, v10_4379),
-        );
-        let v10_4385 = Self::__fma(
-            -(v10_3825),
-            v10_3796,
-            Self::__fma(
-                v10_3713,
-                v10_3724,
-                Self::__fma(
-                    0.033394905366,
-                    v10_4383,
-                    Self::__fma((-0.007735484874), v10_4366, 0.735522 * v10_4384),
-                ),
-            ),
-        );
-        let v10_4387 = Self::__fma(-(v10_4385), v10_s0, v10_c0 * v10_4375);
-        let v10_4388 = Self::__fma(
-            v10_3712,
-            v10_3807,
-            Self::__fma(
-                -(v10_3818),
-                v10_3717,
-                Self::__fma(
-                    (-0.017527158935),
-                    v10_4366,
-                    Self::__fma(
-                        (-0.023526756935),
-                        v10_4330,
-                        Self::__fma(1.666555, v10_4348, v10_4387),
-                    ),
-                ),
-            ),
-        );
-        let v10_4392 = Self::__fma(-(v10_4340), v10_s8, v10_c8 * v10_4345);
-        let v10_4393 = Self::__fma(
-            0.088,
-            v10_3753,
-            Self::__fma((-0.088), v10_4330, v10_4392),
-        );
-        let v10_4394 = -(v10_4393);
-        let v10_4395 = Self::__fma(
-            (-0.107),
-            v10_3797,
-            Self::__fma((-0.107), v10_3793, v10_4394),
-        );
-        let v10_4396 = Self::__fma(
-            v10_3804,
-            v10_3796,
-            Self::__fma(
-                -(v10_3724),
-                v10_3723,
-                Self::__fma(
-                    0.735522,
-                    v10_4395,
-                    Self::__fma(
-                        (-0.003127439544),
-                        v10_4383,
-                        (-0.007735484874) * v10_4360,
-                    ),
-                ),
-            ),
-        );
-        let v10_4397 = Self::__fma(
-            v10_3809,
-            v10_3717,
-            Self::__fma(
-                -(v10_3721),
-                v10_3807,
-                Self::__fma(
-                    1.666555,
-                    v10_4392,
-                    Self::__fma(
-                        0.017527158935,
-                        v10_4356,
-                        Self::__fma((-0.100241616695), v10_4330, -v10_4396),
-                    ),
-                ),
-            ),
-        );
-        let v10_4399 = Self::__fma(-(v10_4397), v10_s8, v10_c8 * v10_4388);
-        let v10_4400 = Self::__fma(
-            -(v10_3710),
-            v10_3860,
-            Self::__fma(
-                v10_3858,
-                v10_3716,
-                Self::__fma(
-                    (-0.05034347249),
-                    v10_4322,
-                    Self::__fma(
-                        1.225946,
-                        v10_4340,
-                        Self::__fma((-0.047121686402), v10_4330, v10_4399),
-                    ),
-                ),
-            ),
-        );
-        let v10_4404 = Self::__fma(v10_c0, v10_4385, v10_s0 * v10_4375);
-        let v10_4405 = Self::__fma(
-            v10_3721,
-            v10_3818,
-            Self::__fma(
-                -(v10_3712),
-                v10_3809,
-                Self::__fma(
-                    (-1.666555),
-                    v10_4370,
-                    Self::__fma(
-                        (-0.023526756935),
-                        v10_4356,
-                        Self::__fma((-0.100241616695), v10_4366, v10_4404),
-                    ),
-                ),
-            ),
-        );
-        let v10_4406 = Self::__fma(
-            -(v10_3705),
-            v10_3858,
-            Self::__fma(
-                v10_3864,
-                v10_3710,
-                Self::__fma(
-                    (-0.014653732538),
-                    v10_4322,
-                    Self::__fma(
-                        1.225946,
-                        v10_4370,
-                        Self::__fma(0.047121686402, v10_4352, -v10_4405),
-                    ),
-                ),
-            ),
-        );
-        let v10_4408 = Self::__fma(-(v10_4406), v10_s5, v10_c5 * v10_4400);
-        let v10_4409 = Self::__fma(
-            v10_3709,
-            v10_3876,
-            Self::__fma(
-                -(v10_3687),
-                v10_3691,
-                Self::__fma(
-                    0.09850206933,
-                    v10_4322,
-                    Self::__fma(
-                        3.587895,
-                        v10_4316,
-                        Self::__fma(0.374644408005, v10_4308, v10_4408),
-                    ),
-                ),
-            ),
-        );
-        let v10_4410 = v10_c17 * v10_4409;
-        let v10_4411 = Self::__fma(
+        let v10_1197 = Self::__fma(
             (-0.00164448757736927),
-            v10_4322,
-            Self::__fma((-0.0775861490525396), v10_4308, 0.0039053550262761 * v10_4327),
+            v10_1060,
+            Self::__fma((-0.0775861490525396), v10_985, 0.0039053550262761 * v10_1018),
         );
-        let v10_4414 = Self::__fma(v10_c8, v10_4397, v10_4388 * v10_s8);
-        let v10_4415 = Self::__fma(
-            v10_3705,
-            v10_3860,
-            Self::__fma(
-                -(v10_3864),
-                v10_3716,
-                Self::__fma(
-                    0.05034347249,
-                    v10_4352,
-                    Self::__fma(
-                        1.225946,
-                        v10_4345,
-                        Self::__fma(0.014653732538, v10_4330, v10_4414),
-                    ),
-                ),
-            ),
-        );
-        let v10_4416 = Self::__fma(
-            0.001524110902883315,
-            v10_4356,
-            Self::__fma(
-                0.01056776613310695,
-                v10_4366,
-                (-0.000093569097314605) * v10_4330,
-            ),
-        );
-        let v10_4417 = Self::__fma(
-            (-0.000844785780265778),
-            v10_4383,
-            Self::__fma(
-                (-0.004909651967360946),
-                v10_4366,
-                (-0.000882995137616232) * v10_4360,
-            ),
-        );
-        let v10_4418 = Self::__fma(
-            v10_3911,
-            v10_3796,
-            Self::__fma(
-                -(v10_3903),
-                v10_3723,
-                Self::__fma(
-                    0.003127439544,
-                    v10_4374,
-                    Self::__fma(0.007735484874, v10_4384, v10_4417),
-                ),
-            ),
-        );
-        let v10_4419 = Self::__fma(
-            -(v10_3928),
-            v10_3721,
-            Self::__fma(
-                v10_3899,
-                v10_3717,
-                Self::__fma(
-                    0.100241616695,
-                    v10_4370,
-                    Self::__fma(
-                        (-0.088),
-                        v10_4404,
-                        Self::__fma((-0.017527158935), v10_4348, v10_4416 - v10_4418),
-                    ),
-                ),
-            ),
-        );
-        let v10_4421 = Self::__fma(
-            0.014045526761273587,
-            v10_4383,
-            Self::__fma(
-                0.000844785780265778,
-                v10_4366,
-                (-0.000395108718315752) * v10_4360,
-            ),
-        );
-        let v10_4422 = Self::__fma(
-            -(v10_3911),
-            v10_3713,
-            Self::__fma(
-                v10_3901,
-                v10_3723,
-                Self::__fma(
-                    (-0.003127439544),
-                    v10_4395,
-                    Self::__fma(0.033394905366, v10_4384, v10_4421),
-                ),
-            ),
-        );
-        let v10_4423 = Self::__fma((-0.107), v10_4385, v10_4422);
-        let v10_4425 = Self::__fma(
-            (-0.000395108718315752),
-            v10_4383,
-            Self::__fma(0.000882995137616232, v10_4366, 0.011624582982752357 * v10_4360),
-        );
-        let v10_4426 = Self::__fma(
-            v10_3903,
-            v10_3713,
-            Self::__fma(
-                -(v10_3901),
-                v10_3796,
-                Self::__fma(
-                    (-0.007735484874),
-                    v10_4395,
-                    Self::__fma((-0.033394905366), v10_4374, v10_4425),
-                ),
-            ),
-        );
-        let v10_4427 = Self::__fma(0.107, v10_4375, v10_4426);
-        let v10_4429 = Self::__fma(-(v10_4427), v10_s0, v10_4423 * v10_c0);
-        let v10_4430 = Self::__fma(
-            0.00248046035817079,
-            v10_4356,
-            Self::__fma(0.001524110902883315, v10_4366, 0.000103758917218685 * v10_4330),
-        );
-        let v10_4431 = Self::__fma(
-            -(v10_3918),
-            v10_3717,
-            Self::__fma(
-                v10_3712,
-                v10_3928,
-                Self::__fma(
-                    0.023526756935,
-                    v10_4370,
-                    Self::__fma(0.017527158935, v10_4392, v10_4429 + v10_4430),
-                ),
-            ),
-        );
-        let v10_4433 = Self::__fma(v10_c8, v10_4431, -(v10_4419) * v10_s8);
-        let v10_4434 = Self::__fma(
-            (-0.004600245517563106),
-            v10_4322,
-            Self::__fma(0.03942757095803552, v10_4352, (-0.00151524447332703) * v10_4330),
-        );
-        let v10_4435 = Self::__fma(
-            v10_3895,
-            v10_3716,
-            Self::__fma(
-                -(v10_3710),
-                v10_3945,
-                Self::__fma(
-                    0.047121686402,
-                    v10_4370,
-                    Self::__fma(0.05034347249, v10_4345, v10_4433 + v10_4434),
-                ),
-            ),
-        );
-        let v10_4436 = Self::__fma((-0.384), v10_4406, v10_4435);
-        let v10_4440 = Self::__fma(v10_4427, v10_c0, v10_4423 * v10_s0);
-        let v10_4441 = Self::__fma(
+        let v10_1198 = Self::__fma(
             (-0.000103758917218685),
-            v10_4356,
+            v10_1047,
+            Self::__fma(0.00248046035817079, v10_1045, 0.001524110902883315 * v10_1053),
+        );
+        let v10_1200 = Self::__fma(
+            0.000093569097314605,
+            v10_1047,
+            Self::__fma(0.001524110902883315, v10_1045, 0.01056776613310695 * v10_1053),
+        );
+        let v10_1202 = Self::__fma(
+            (-0.000103758917218685),
+            v10_1063,
             Self::__fma(
                 0.000093569097314605,
-                v10_4366,
-                (-0.01179456023023895) * v10_4330,
+                v10_1123,
+                (-0.01179456023023895) * v10_1037,
             ),
         );
-        let v10_4442 = Self::__fma(
-            v10_3721,
-            v10_3918,
+        let v10_1203 = Self::__fma(
+            (-0.000882995137616232),
+            v10_1070,
             Self::__fma(
-                -(v10_3712),
-                v10_3899,
+                (-0.000844785780265778),
+                v10_1049,
+                0.004909651967360946 * v10_1100,
+            ),
+        );
+        let v10_1205 = Self::__fma(
+            (-0.000395108718315752),
+            v10_1070,
+            Self::__fma(
+                0.014045526761273587,
+                v10_1049,
+                (-0.000844785780265778) * v10_1100,
+            ),
+        );
+        let v10_1207 = Self::__fma(
+            (-0.000395108718315752),
+            v10_1107,
+            Self::__fma(0.000882995137616232, v10_1123, 0.011624582982752357 * v10_1067),
+        );
+        let v10_1212 = Self::__fma(
+            0.011624582982752357,
+            v10_1070,
+            Self::__fma(
+                (-0.000395108718315752),
+                v10_1049,
+                (-0.000882995137616232) * v10_1100,
+            ),
+        );
+        let v10_1214 = Self::__fma(
+            0.014045526761273587,
+            v10_1107,
+            Self::__fma(
+                0.000844785780265778,
+                v10_1123,
+                (-0.000395108718315752) * v10_1067,
+            ),
+        );
+        let v10_1220 = Self::__fma(
+            0.00216405205209813,
+            v10_1022,
+            Self::__fma(
+                0.010869510762828565,
+                v10_1019,
+                (-0.004600245517563106) * v10_1027,
+            ),
+        );
+        let v10_1222 = Self::__fma(
+            (-0.00151524447332703),
+            v10_1022,
+            Self::__fma(
+                (-0.004600245517563106),
+                v10_1019,
+                0.03942757095803552 * v10_1027,
+            ),
+        );
+        let v10_1224 = Self::__fma(
+            0.00216405205209813,
+            v10_1060,
+            Self::__fma((-0.00151524447332703), v10_1042, 0.03146037232526039 * v10_1037),
+        );
+        let v10_1228 = Self::__fma(
+            0.03146037232526039,
+            v10_1022,
+            Self::__fma(0.00216405205209813, v10_1019, (-0.00151524447332703) * v10_1027),
+        );
+        let v10_1230 = Self::__fma(
+            (-0.004600245517563106),
+            v10_1060,
+            Self::__fma(0.03942757095803552, v10_1042, (-0.00151524447332703) * v10_1037),
+        );
+        let v10_1233 = Self::__fma(
+            0.001524110902883315,
+            v10_1063,
+            Self::__fma(
+                0.01056776613310695,
+                v10_1123,
+                (-0.000093569097314605) * v10_1037,
+            ),
+        );
+        let v10_1235 = Self::__fma(
+            (-0.000844785780265778),
+            v10_1107,
+            Self::__fma(
+                (-0.004909651967360946),
+                v10_1123,
+                (-0.000882995137616232) * v10_1067,
+            ),
+        );
+        let v10_1238 = Self::__fma(
+            0.01179456023023895,
+            v10_1047,
+            Self::__fma(
+                (-0.000103758917218685),
+                v10_1045,
+                0.000093569097314605 * v10_1053,
+            ),
+        );
+        let v10_1247 = Self::__fma(
+            0.00248046035817079,
+            v10_1063,
+            Self::__fma(0.001524110902883315, v10_1123, 0.000103758917218685 * v10_1037),
+        );
+        let v10_1255 = Self::__fma(
+            0.02771584317362585,
+            v10_1008,
+            Self::__fma((-0.00164448757736927), v10_1000, 0.03239943042445132 * v10_1003),
+        );
+        let v10_1257 = Self::__fma(
+            0.06767727025085991,
+            v10_1008,
+            Self::__fma(0.0039053550262761, v10_1000, 0.02771584317362585 * v10_1003),
+        );
+        let v10_1260 = Self::__fma(0.126729164208, v10_983, (-0.088844724872) * v10_979);
+        let v10_1261 = v10_979 * v10_1260;
+        let v10_1265 = Self::__fma(
+            (-0.126729164208),
+            v10_986,
+            (-0.214708623208) * v10_979,
+        );
+        let v10_1266 = v10_986 * v10_1265;
+        let v10_1267 = v10_1260 * v10_983;
+        let v10_1274 = Self::__fma(
+            0.0039053550262761,
+            v10_1008,
+            Self::__fma(0.0775861490525396, v10_1000, (-0.00164448757736927) * v10_1003),
+        );
+        let v10_1276 = Self::__fma(
+            0.010869510762828565,
+            v10_1060,
+            Self::__fma(
+                (-0.004600245517563106),
+                v10_1042,
+                0.00216405205209813 * v10_1037,
+            ),
+        );
+        let v10_1284 = Self::__fma(
+            0.03239943042445132,
+            v10_1060,
+            Self::__fma(0.00164448757736927, v10_985, 0.02771584317362585 * v10_1018),
+        );
+        let v10_1287 = Self::__fma(
+            (-0.008248333140675744),
+            v10_983,
+            Self::__fma((-0.004377257121839584), v10_986, 0.052878381999606115 * v10_979),
+        );
+        let v10_1290 = Self::__fma(
+            0.02771584317362585,
+            v10_1060,
+            Self::__fma((-0.0039053550262761), v10_985, 0.06767727025085991 * v10_1018),
+        );
+        let v10_1303 = Self::__fma(
+            0.01026110182100817,
+            qd[1],
+            Self::__fma(0.00850351162402155, v10_970, (-0.00398335888393552) * v10_969),
+        );
+        let v10_1308 = Self::__fma(
+            (-0.005487648106562256),
+            v10_1014,
+            Self::__fma(
+                (-0.004377257121839584),
+                v10_985,
+                (-0.01824920229252011) * v10_973,
+            ),
+        );
+        let v10_4800 = Self::__fma(0.316, v10_987, 0.316 * v10_985);
+        let v10_4801 = Self::__fma((-0.316), v10_980, (-0.316) * v10_994);
+        let v10_4802 = Self::__fma(
+            (-0.0825),
+            v10_985,
+            Self::__fma(0.0825, v10_996, v10_4801),
+        );
+        let v10_4804 = Self::__fma(
+            (-0.0825),
+            v10_991,
+            Self::__fma((-0.0825), v10_980, v10_4800),
+        );
+        let v10_4806 = Self::__fma(v10_4804, v10_c17, v10_4802 * v10_s17);
+        let v10_4807 = Self::__fma((-0.316), v10_1014, 0.316 * v10_1083);
+        let v10_4808 = Self::__fma(
+            0.0825,
+            v10_1086,
+            Self::__fma((-0.0825), v10_973, v10_4807),
+        );
+        let v10_4809 = -(v10_4808);
+        let v10_4810 = Self::__fma(
+            0.0825,
+            v10_1060,
+            Self::__fma((-0.0825), v10_1082, v10_4809),
+        );
+        let v10_4811 = -(v10_4810);
+        let v10_4813 = Self::__fma(
+            0.0825,
+            v10_1076,
+            Self::__fma(0.0825, v10_1075, v10_4806),
+        );
+        let v10_4815 = Self::__fma(v10_c5, v10_4813, v10_s5 * v10_4811);
+        let v10_4816 = Self::__fma(
+            0.384,
+            v10_1037,
+            Self::__fma(0.384, v10_1074, v10_4815),
+        );
+        let v10_4819 = Self::__fma(v10_4802, v10_c17, -(v10_4804) * v10_s17);
+        let v10_4820 = Self::__fma(
+            (-0.0825),
+            v10_1029,
+            Self::__fma(0.0825, v10_985, v10_4819),
+        );
+        let v10_4821 = Self::__fma(
+            (-0.384),
+            v10_1031,
+            Self::__fma((-0.384), v10_1028, v10_4820),
+        );
+        let v10_4824 = Self::__fma(v10_c8, v10_4816, v10_4821 * v10_s8);
+        let v10_4825 = Self::__fma(
+            (-0.088),
+            v10_1129,
+            Self::__fma((-0.088), v10_1125, v10_4824),
+        );
+        let v10_4829 = Self::__fma(v10_c5, v10_4811, -(v10_s5) * v10_4813);
+        let v10_4830 = Self::__fma(
+            0.384,
+            v10_1136,
+            Self::__fma((-0.384), v10_1042, v10_4829),
+        );
+        let v10_4831 = Self::__fma(
+            0.088,
+            v10_1132,
+            Self::__fma((-0.088), v10_1123, -v10_4830),
+        );
+        let v10_4833 = Self::__fma(v10_4831, v10_s0, v10_c0 * v10_4825);
+        let v10_4834 = Self::__fma(
+            0.107,
+            v10_1067,
+            Self::__fma(0.107, v10_1124, v10_4833),
+        );
+        let v10_4835 = Self::__fma(
+            -(v10_1100),
+            v10_1108,
+            Self::__fma(
+                v10_1142,
+                v10_1070,
+                Self::__fma(
+                    (-0.003127439544),
+                    v10_1123,
+                    Self::__fma(0.735522, v10_4834, (-0.033394905366) * v10_1067),
+                ),
+            ),
+        );
+        let v10_4839 = Self::__fma(-(v10_s0), v10_4825, v10_4831 * v10_c0);
+        let v10_4840 = Self::__fma(
+            (-0.107),
+            v10_1107,
+            Self::__fma(0.107, v10_1148, v10_4839),
+        );
+        let v10_4841 = Self::__fma(
+            -(v10_1142),
+            v10_1049,
+            Self::__fma(
+                v10_1100,
+                v10_1101,
+                Self::__fma(
+                    0.033394905366,
+                    v10_1107,
+                    Self::__fma((-0.007735484874), v10_1123, 0.735522 * v10_4840),
+                ),
+            ),
+        );
+        let v10_4843 = Self::__fma(-(v10_4841), v10_s0, v10_c0 * v10_4835);
+        let v10_4844 = Self::__fma(
+            v10_1053,
+            v10_1111,
+            Self::__fma(
+                -(v10_1117),
+                v10_1047,
+                Self::__fma(
+                    (-0.017527158935),
+                    v10_1123,
+                    Self::__fma(
+                        (-0.023526756935),
+                        v10_1037,
+                        Self::__fma(1.666555, v10_4824, v10_4843),
+                    ),
+                ),
+            ),
+        );
+        let v10_4848 = Self::__fma(-(v10_4816), v10_s8, v10_c8 * v10_4821);
+        let v10_4849 = Self::__fma(
+            0.088,
+            v10_1073,
+            Self::__fma((-0.088), v10_1037, v10_4848),
+        );
+        let v10_4850 = -(v10_4849);
+        let v10_4851 = Self::__fma(
+            (-0.107),
+            v10_1072,
+            Self::__fma((-0.107), v10_1071, v10_4850),
+        );
+        let v10_4852 = Self::__fma(
+            v10_1108,
+            v10_1049,
+            Self::__fma(
+                -(v10_1101),
+                v10_1070,
+                Self::__fma(
+                    0.735522,
+                    v10_4851,
+                    Self::__fma(
+                        (-0.003127439544),
+                        v10_1107,
+                        (-0.007735484874) * v10_1067,
+                    ),
+                ),
+            ),
+        );
+        let v10_4853 = Self::__fma(
+            v10_1113,
+            v10_1047,
+            Self::__fma(
+                -(v10_1045),
+                v10_1111,
+                Self::__fma(
+                    1.666555,
+                    v10_4848,
+                    Self::__fma(
+                        0.017527158935,
+                        v10_1063,
+                        Self::__fma((-0.100241616695), v10_1037, -v10_4852),
+                    ),
+                ),
+            ),
+        );
+        let v10_4855 = Self::__fma(-(v10_4853), v10_s8, v10_c8 * v10_4844);
+        let v10_4856 = Self::__fma(
+            -(v10_1019),
+            v10_1161,
+            Self::__fma(
+                v10_1175,
+                v10_1022,
+                Self::__fma(
+                    (-0.05034347249),
+                    v10_1060,
+                    Self::__fma(
+                        1.225946,
+                        v10_4816,
+                        Self::__fma((-0.047121686402), v10_1037, v10_4855),
+                    ),
+                ),
+            ),
+        );
+        let v10_4860 = Self::__fma(v10_c0, v10_4841, v10_s0 * v10_4835);
+        let v10_4861 = Self::__fma(
+            v10_1045,
+            v10_1117,
+            Self::__fma(
+                -(v10_1053),
+                v10_1113,
+                Self::__fma(
+                    (-1.666555),
+                    v10_4830,
+                    Self::__fma(
+                        (-0.023526756935),
+                        v10_1063,
+                        Self::__fma((-0.100241616695), v10_1123, v10_4860),
+                    ),
+                ),
+            ),
+        );
+        let v10_4862 = Self::__fma(
+            -(v10_1027),
+            v10_1175,
+            Self::__fma(
+                v10_1023,
+                v10_1019,
+                Self::__fma(
+                    (-0.014653732538),
+                    v10_1060,
+                    Self::__fma(
+                        1.225946,
+                        v10_4830,
+                        Self::__fma(0.047121686402, v10_1042, -v10_4861),
+                    ),
+                ),
+            ),
+        );
+        let v10_4864 = Self::__fma(-(v10_4862), v10_s5, v10_c5 * v10_4856);
+        let v10_4865 = Self::__fma(
+            v10_1003,
+            v10_1009,
+            Self::__fma(
+                -(v10_1000),
+                v10_1166,
+                Self::__fma(
+                    0.09850206933,
+                    v10_1060,
+                    Self::__fma(
+                        3.587895,
+                        v10_4806,
+                        Self::__fma(0.374644408005, v10_985, v10_4864),
+                    ),
+                ),
+            ),
+        );
+        let v10_4866 = v10_c17 * v10_4865;
+        let v10_4869 = Self::__fma(v10_c8, v10_4853, v10_4844 * v10_s8);
+        let v10_4870 = Self::__fma(
+            v10_1027,
+            v10_1161,
+            Self::__fma(
+                -(v10_1023),
+                v10_1022,
+                Self::__fma(
+                    0.05034347249,
+                    v10_1042,
+                    Self::__fma(
+                        1.225946,
+                        v10_4821,
+                        Self::__fma(0.014653732538, v10_1037, v10_4869),
+                    ),
+                ),
+            ),
+        );
+        let v10_4871 = Self::__fma(
+            v10_1212,
+            v10_1049,
+            Self::__fma(
+                -(v10_1205),
+                v10_1070,
+                Self::__fma(
+                    0.003127439544,
+                    v10_4834,
+                    Self::__fma(0.007735484874, v10_4840, v10_1235),
+                ),
+            ),
+        );
+        let v10_4872 = Self::__fma(
+            -(v10_1238),
+            v10_1045,
+            Self::__fma(
+                v10_1198,
+                v10_1047,
                 Self::__fma(
                     0.100241616695,
-                    v10_4392,
+                    v10_4830,
                     Self::__fma(
                         (-0.088),
-                        v10_4396,
-                        Self::__fma(0.023526756935, v10_4348, v10_4440 + v10_4441),
+                        v10_4860,
+                        Self::__fma((-0.017527158935), v10_4824, v10_1233 - v10_4871),
                     ),
                 ),
             ),
         );
-        let v10_4443 = Self::__fma(
-            0.00216405205209813,
-            v10_4322,
-            Self::__fma((-0.00151524447332703), v10_4352, 0.03146037232526039 * v10_4330),
-        );
-        let v10_4444 = Self::__fma(
-            v10_3897,
-            v10_3710,
+        let v10_4874 = Self::__fma(
+            -(v10_1212),
+            v10_1100,
             Self::__fma(
-                -(v10_3705),
-                v10_3895,
+                v10_1203,
+                v10_1070,
+                Self::__fma(
+                    (-0.003127439544),
+                    v10_4851,
+                    Self::__fma(0.033394905366, v10_4840, v10_1214),
+                ),
+            ),
+        );
+        let v10_4875 = Self::__fma((-0.107), v10_4841, v10_4874);
+        let v10_4877 = Self::__fma(
+            v10_1205,
+            v10_1100,
+            Self::__fma(
+                -(v10_1203),
+                v10_1049,
+                Self::__fma(
+                    (-0.007735484874),
+                    v10_4851,
+                    Self::__fma((-0.033394905366), v10_4834, v10_1207),
+                ),
+            ),
+        );
+        let v10_4878 = Self::__fma(0.107, v10_4835, v10_4877);
+        let v10_4880 = Self::__fma(-(v10_4878), v10_s0, v10_4875 * v10_c0);
+        let v10_4881 = Self::__fma(
+            -(v10_1200),
+            v10_1047,
+            Self::__fma(
+                v10_1053,
+                v10_1238,
+                Self::__fma(
+                    0.023526756935,
+                    v10_4830,
+                    Self::__fma(0.017527158935, v10_4848, v10_4880 + v10_1247),
+                ),
+            ),
+        );
+        let v10_4883 = Self::__fma(v10_c8, v10_4881, -(v10_4872) * v10_s8);
+        let v10_4884 = Self::__fma(
+            v10_1220,
+            v10_1022,
+            Self::__fma(
+                -(v10_1019),
+                v10_1228,
+                Self::__fma(
+                    0.047121686402,
+                    v10_4830,
+                    Self::__fma(0.05034347249, v10_4821, v10_4883 + v10_1230),
+                ),
+            ),
+        );
+        let v10_4885 = Self::__fma((-0.384), v10_4862, v10_4884);
+        let v10_4889 = Self::__fma(v10_4878, v10_c0, v10_4875 * v10_s0);
+        let v10_4890 = Self::__fma(
+            v10_1045,
+            v10_1200,
+            Self::__fma(
+                -(v10_1053),
+                v10_1198,
+                Self::__fma(
+                    0.100241616695,
+                    v10_4848,
+                    Self::__fma(
+                        (-0.088),
+                        v10_4852,
+                        Self::__fma(0.023526756935, v10_4824, v10_4889 + v10_1202),
+                    ),
+                ),
+            ),
+        );
+        let v10_4891 = Self::__fma(
+            v10_1222,
+            v10_1019,
+            Self::__fma(
+                -(v10_1027),
+                v10_1220,
                 Self::__fma(
                     (-0.047121686402),
-                    v10_4340,
-                    Self::__fma(0.014653732538, v10_4345, -v10_4442 + v10_4443),
+                    v10_4816,
+                    Self::__fma(0.014653732538, v10_4821, -v10_4890 + v10_1224),
                 ),
             ),
         );
-        let v10_4445 = Self::__fma(0.384, v10_4400, v10_4444);
-        let v10_4447 = Self::__fma(v10_4445, v10_c5, v10_s5 * v10_4436);
-        let v10_4448 = Self::__fma(
-            -(v10_3709),
-            v10_3893,
+        let v10_4892 = Self::__fma(0.384, v10_4856, v10_4891);
+        let v10_4894 = Self::__fma(v10_4892, v10_c5, v10_s5 * v10_4885);
+        let v10_4895 = Self::__fma(
+            -(v10_1003),
+            v10_1257,
             Self::__fma(
-                v10_3891,
-                v10_3690,
+                v10_1255,
+                v10_1008,
                 Self::__fma(
                     (-0.374644408005),
-                    v10_4316,
+                    v10_4806,
                     Self::__fma(
                         (-0.19076837715),
-                        v10_4343,
-                        Self::__fma((-0.0825), v10_4415, v10_4411 - v10_4447),
+                        v10_4819,
+                        Self::__fma((-0.0825), v10_4870, v10_1197 - v10_4894),
                     ),
                 ),
             ),
         );
-        let v10_4449 = Self::__fma(
-            -(v10_3876),
-            v10_3690,
+        let v10_4896 = Self::__fma(
+            -(v10_1009),
+            v10_1008,
             Self::__fma(
-                v10_3687,
-                v10_3880,
+                v10_1000,
+                v10_1004,
                 Self::__fma(
                     3.587895,
-                    v10_4343,
+                    v10_4819,
                     Self::__fma(
                         0.19076837715,
-                        v10_4308,
-                        Self::__fma((-0.09850206933), v10_4327, v10_4415),
+                        v10_985,
+                        Self::__fma((-0.09850206933), v10_1018, v10_4870),
                     ),
                 ),
             ),
         );
-        let v10_4450 = v10_4449 * v10_s17;
-        let v10_4451 = v10_4409 * v10_s17;
-        let v10_4452 = v10_4449 * v10_c17;
-        let v10_4453 = Self::__fma(
-            -(v10_3959),
-            v10_3676,
+        let v10_4897 = v10_4896 * v10_s17;
+        let v10_4898 = v10_4865 * v10_s17;
+        let v10_4899 = v10_4896 * v10_c17;
+        let v10_4900 = Self::__fma(
+            -(v10_1194),
+            v10_983,
             Self::__fma(
-                v10_3677,
-                v10_3957,
+                v10_986,
+                v10_1192,
                 Self::__fma(
                     (-0.0825),
-                    v10_4452,
+                    v10_4899,
                     Self::__fma(
                         0.316,
-                        v10_3963,
+                        v10_1261,
                         Self::__fma(
                             (-0.008248333140675744),
-                            v10_4319,
+                            v10_1014,
                             Self::__fma(
                                 (-0.0825),
-                                v10_4451,
+                                v10_4898,
                                 Self::__fma(
                                     (-0.316),
-                                    v10_4450,
+                                    v10_4897,
                                     Self::__fma(
                                         (-0.014969542934121888),
-                                        v10_4308,
+                                        v10_985,
                                         Self::__fma(
                                             0.316,
-                                            v10_4410,
+                                            v10_4866,
                                             Self::__fma(
                                                 (-0.316),
-                                                v10_3956,
+                                                v10_1191,
                                                 Self::__fma(
                                                     0.044423673011567584,
-                                                    v10_4311,
+                                                    v10_973,
                                                     Self::__fma(
                                                         (-0.088844724872),
-                                                        v10_4310,
-                                                        Self::__fma(0.805530240792, v10_4309, -v10_4448),
+                                                        v10_4801,
+                                                        Self::__fma(0.805530240792, v10_4800, -v10_4895),
                                                     ),
                                                 ),
                                             ),
@@ -10409,119 +10430,100 @@ impl Panda {
                 ),
             ),
         );
-        let v10_4457 = Self::__fma(v10_c5, v10_4406, v10_s5 * v10_4400);
-        let v10_4458 = Self::__fma(
-            v10_3691,
-            v10_3690,
+        let v10_4904 = Self::__fma(v10_c5, v10_4862, v10_s5 * v10_4856);
+        let v10_4905 = Self::__fma(
+            v10_1166,
+            v10_1008,
             Self::__fma(
-                -(v10_3709),
-                v10_3880,
+                -(v10_1003),
+                v10_1004,
                 Self::__fma(
                     0.19076837715,
-                    v10_4322,
+                    v10_1060,
                     Self::__fma(
                         3.587895,
-                        v10_4333,
-                        Self::__fma(0.374644408005, v10_4327, -v10_4457),
+                        v10_4809,
+                        Self::__fma(0.374644408005, v10_1018, -v10_4904),
                     ),
                 ),
             ),
         );
-        let v10_4459 = Self::__fma(
-            0.03239943042445132,
-            v10_4322,
-            Self::__fma(0.00164448757736927, v10_4308, 0.02771584317362585 * v10_4327),
-        );
-        let v10_4462 = Self::__fma(v10_4431, v10_s8, v10_c8 * v10_4419);
-        let v10_4463 = Self::__fma(
-            0.010869510762828565,
-            v10_4322,
+        let v10_4908 = Self::__fma(v10_4881, v10_s8, v10_c8 * v10_4872);
+        let v10_4909 = Self::__fma(
+            -(v10_1222),
+            v10_1022,
             Self::__fma(
-                (-0.004600245517563106),
-                v10_4352,
-                0.00216405205209813 * v10_4330,
-            ),
-        );
-        let v10_4464 = Self::__fma(
-            -(v10_3897),
-            v10_3716,
-            Self::__fma(
-                v10_3705,
-                v10_3945,
+                v10_1027,
+                v10_1228,
                 Self::__fma(
                     (-0.014653732538),
-                    v10_4370,
-                    Self::__fma((-0.05034347249), v10_4340, v10_4462 + v10_4463),
+                    v10_4830,
+                    Self::__fma((-0.05034347249), v10_4816, v10_4908 + v10_1276),
                 ),
             ),
         );
-        let v10_4465 = Self::__fma(
-            v10_3687,
-            v10_3893,
+        let v10_4910 = Self::__fma(
+            v10_1000,
+            v10_1257,
             Self::__fma(
-                -(v10_3690),
-                v10_3973,
+                -(v10_1008),
+                v10_1274,
                 Self::__fma(
                     0.09850206933,
-                    v10_4316,
+                    v10_4806,
                     Self::__fma(
                         0.19076837715,
-                        v10_4333,
-                        Self::__fma((-0.0825), v10_4457, v10_4459 + v10_4464),
+                        v10_4809,
+                        Self::__fma((-0.0825), v10_4904, v10_1284 + v10_4909),
                     ),
                 ),
             ),
         );
-        let v10_4469 = Self::__fma(v10_c5, v10_4436, -(v10_4445) * v10_s5);
-        let v10_4470 = Self::__fma(
-            0.02771584317362585,
-            v10_4322,
-            Self::__fma((-0.0039053550262761), v10_4308, 0.06767727025085991 * v10_4327),
-        );
-        let v10_4471 = Self::__fma(
-            v10_3709,
-            v10_3973,
+        let v10_4914 = Self::__fma(v10_c5, v10_4885, -(v10_4892) * v10_s5);
+        let v10_4915 = Self::__fma(
+            v10_1003,
+            v10_1274,
             Self::__fma(
-                -(v10_3687),
-                v10_3891,
+                -(v10_1000),
+                v10_1255,
                 Self::__fma(
                     (-0.09850206933),
-                    v10_4343,
-                    Self::__fma(0.374644408005, v10_4333, v10_4469 + v10_4470),
+                    v10_4819,
+                    Self::__fma(0.374644408005, v10_4809, v10_4914 + v10_1290),
                 ),
             ),
         );
-        let v10_4473 = Self::__fma(
-            v10_3686,
-            v10_3959,
+        let v10_4917 = Self::__fma(
+            v10_979,
+            v10_1194,
             Self::__fma(
-                -(v10_3677),
-                v10_3971,
+                -(v10_986),
+                v10_1287,
                 Self::__fma(
-                    v10_4471,
+                    v10_4915,
                     v10_c17,
                     Self::__fma(
-                        -(v10_4465),
+                        -(v10_4910),
                         v10_s17,
                         Self::__fma(
                             (-0.011352998919657168),
-                            v10_4319,
+                            v10_1014,
                             Self::__fma(
                                 (-0.805530240792),
-                                v10_4331,
+                                v10_4807,
                                 Self::__fma(
                                     (-0.008248333140675744),
-                                    v10_4308,
+                                    v10_985,
                                     Self::__fma(
                                         0.033562581166114255,
-                                        v10_4311,
+                                        v10_973,
                                         Self::__fma(
                                             0.316,
-                                            v10_3970,
+                                            v10_1267,
                                             Self::__fma(
                                                 0.316,
-                                                v10_4458,
-                                                Self::__fma(0.126729164208, v10_4310, (-0.316) * v10_3969),
+                                                v10_4905,
+                                                Self::__fma(0.126729164208, v10_4801, (-0.316) * v10_1266),
                                             ),
                                         ),
                                     ),
@@ -10532,84 +10534,75 @@ impl Panda {
                 ),
             ),
         );
-        let v10_4475 = Self::__fma(
-            v10_4473,
+        let v10_4919 = Self::__fma(
+            v10_4917,
             v10_c91,
             Self::__fma(
-                v10_3966,
-                v10_3665,
+                v10_974,
+                v10_969,
                 Self::__fma(
-                    -(v10_4453),
+                    -(v10_4900),
                     v10_s91,
                     Self::__fma(
-                        -(v10_3667),
+                        -(v10_971),
                         qd[1],
                         Self::__fma(
                             0.00850351162402155,
-                            v10_3670,
-                            (-0.00398335888393552) * v10_4311,
+                            v10_976,
+                            (-0.00398335888393552) * v10_973,
                         ),
                     ),
                 ),
             ),
         );
-        let v10_4477 = Self::__fma(
-            (-0.005487648106562256),
-            v10_4319,
+        let v10_4923 = Self::__fma(v10_4910, v10_c17, v10_4915 * v10_s17);
+        let v10_4924 = Self::__fma(
+            -(v10_979),
+            v10_1192,
             Self::__fma(
-                (-0.004377257121839584),
-                v10_4308,
-                (-0.01824920229252011) * v10_4311,
-            ),
-        );
-        let v10_4480 = Self::__fma(v10_4465, v10_c17, v10_4471 * v10_s17);
-        let v10_4481 = Self::__fma(
-            -(v10_3686),
-            v10_3957,
-            Self::__fma(
-                v10_3676,
-                v10_3971,
+                v10_983,
+                v10_1287,
                 Self::__fma(
                     0.088844724872,
-                    v10_4331,
+                    v10_4807,
                     Self::__fma(
                         (-0.0825),
-                        v10_4458,
-                        Self::__fma((-0.126729164208), v10_4309, v10_4477 + v10_4480),
+                        v10_4905,
+                        Self::__fma((-0.126729164208), v10_4800, v10_1308 + v10_4923),
                     ),
                 ),
             ),
         );
-        let v10_4482 = Self::__fma(
-            v10_4013,
+        let v10_4925 = Self::__fma(
+            v10_1303,
             qd[1],
             Self::__fma(
-                -(v10_3966),
-                v10_3666,
+                -(v10_974),
+                v10_970,
                 Self::__fma(
                     (-0.00398335888393552),
-                    v10_3670,
-                    Self::__fma(0.028124284712194955, v10_4311, -v10_4481),
+                    v10_976,
+                    Self::__fma(0.028124284712194955, v10_973, -v10_4924),
                 ),
             ),
         );
-        let v10_4484 = Self::__fma(-(v10_4482), v10_c161, -(v10_4475) * v10_s161);
-        let v10_4487 = Self::__fma(
-            -(v10_3665),
-            v10_4013,
+        let v10_4927 = Self::__fma(-(v10_4925), v10_c161, -(v10_4919) * v10_s161);
+        let v10_4930 = Self::__fma(
+            -(v10_969),
+            v10_1303,
             Self::__fma(
-                v10_3667,
-                v10_3666,
+                v10_971,
+                v10_970,
                 Self::__fma(
-                    v10_4453,
+                    v10_4900,
                     v10_c91,
                     Self::__fma(
-                        v10_4473,
+                        v10_4917,
                         v10_s91,
                         Self::__fma(
                             0.01026110182100817,
-                            v10_3670,
-                            0.0007689361029464 * v10_4311,
+                            v10_976,
+                            0.0007689361029464 * v10_973,
                         ),
                     ),
                 ),
@@ -10618,7 +10611,7 @@ impl Panda {
         <::nalgebra::SVector<
             f64,
             7,
-        >>::from([v10_4484, v10_4487, v10_4481, v10_4448, v10_4464, v10_4442, v10_4418])
+        >>::from([v10_4927, v10_4930, v10_4924, v10_4895, v10_4909, v10_4890, v10_4871])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 7 × 43, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -10817,7 +10810,7 @@ impl Panda {
         let v11_255 = Self::__fma(v11_s224, v11_8, -v11_254);
         let v11_256 = -v11_255;
         let v11_258 = qd[3] - v11_55;
-        let v11_260 = v11_242 * v11_258;
+        let v11_260 = v11_258 * v11_242;
         let v11_262 = qd_r[3] - v11_60;
         let v11_264 = v11_229 * v11_262;
         let v11_266 = Self::__fma(v11_s224, v11_264, v11_s224 * v11_260);
@@ -10854,7 +10847,7 @@ impl Panda {
         let v11_319 = v11_315 + v11_318;
         let v11_320 = -v11_319;
         let v11_322 = v11_238 * v11_262;
-        let v11_324 = v11_232 * v11_258;
+        let v11_324 = v11_258 * v11_232;
         let v11_326 = v11_322 + v11_324;
         let v11_327 = -v11_255 + v11_326;
         let v11_329 = Self::__fma(-(v11_327), v11_s224, v11_320 * v11_c224);
@@ -11025,15 +11018,15 @@ impl Panda {
         let v11_512 = Self::__fma(v11_242, v11_s504, v11_c504 * v11_262);
         let v11_513 = -v11_512;
         let v11_514 = v11_509 * v11_513;
-        let v11_518 = Self::__fma(-(v11_s504), v11_262, v11_242 * v11_c504);
-        let v11_521 = Self::__fma(v11_c504, v11_258, v11_229 * v11_s504);
-        let v11_522 = -v11_521;
-        let v11_523 = v11_518 * v11_522;
-        let v11_531 = Self::__fma(v11_522, qd_r[4], v11_c504 * v11_256);
+        let v11_518 = Self::__fma(v11_c504, v11_258, v11_229 * v11_s504);
+        let v11_519 = -v11_518;
+        let v11_522 = Self::__fma(-(v11_s504), v11_262, v11_242 * v11_c504);
+        let v11_523 = v11_519 * v11_522;
+        let v11_531 = Self::__fma(v11_519, qd_r[4], v11_c504 * v11_256);
         let v11_532 = Self::__fma(v11_400, v11_s504, v11_531);
         let v11_533 = Self::__fma(v11_513, qd[4], v11_532);
         let v11_536 = qd[4] + v11_238;
-        let v11_538 = v11_536 * v11_518;
+        let v11_538 = v11_536 * v11_522;
         let v11_540 = qd_r[4] + v11_232;
         let v11_542 = v11_509 * v11_540;
         let v11_544 = Self::__fma(v11_s504, v11_542, v11_s504 * v11_538);
@@ -11060,17 +11053,17 @@ impl Panda {
         let v11_577 = Self::__fma(v11_c42, v11_575, -(v11_s42) * v11_572);
         let v11_579 = Self::__fma(v11_577, v11_s1, -(v11_c1) * v11_570);
         let v11_580 = Self::__fma(0.5, v11_564, Self::__fma((-0.5), v11_557, -v11_579));
-        let v11_581 = v11_509 * v11_518;
-        let v11_582 = v11_513 * v11_522;
+        let v11_581 = v11_509 * v11_522;
+        let v11_582 = v11_513 * v11_519;
         let v11_583 = v11_581 - v11_582;
         let v11_584 = 2.0 * v11_583;
-        let v11_586 = v11_522 * v11_540;
+        let v11_586 = v11_519 * v11_540;
         let v11_588 = v11_536 * v11_513;
         let v11_590 = v11_586 + v11_588;
         let v11_591 = v11_533 + v11_590;
         let v11_597 = Self::__fma(-(v11_509), qd_r[4], v11_400 * v11_c504);
         let v11_598 = Self::__fma(v11_s504, v11_256, -v11_597);
-        let v11_599 = Self::__fma(v11_518, qd[4], v11_598);
+        let v11_599 = Self::__fma(v11_522, qd[4], v11_598);
         let v11_602 = v11_538 + v11_542;
         let v11_603 = v11_599 + v11_602;
         let v11_604 = -v11_603;
@@ -11178,10 +11171,10 @@ impl Panda {
         let v11_789 = Self::__fma(
             -(v11_509),
             v11_512,
-            Self::__fma(-(v11_521), v11_518, -v11_315),
+            Self::__fma(-(v11_518), v11_522, -v11_315),
         );
         let v11_790 = v11_789 * v11_c504;
-        let v11_793 = Self::__fma(v11_521, v11_513, v11_512 * v11_522);
+        let v11_793 = Self::__fma(v11_518, v11_513, v11_512 * v11_519);
         let v11_794 = Self::__fma((-2.0), v11_662, v11_793);
         let v11_796 = Self::__fma(v11_s504, v11_794, v11_790);
         let v11_797 = Self::__fma(
@@ -11302,7 +11295,7 @@ impl Panda {
         let v11_884 = v11_883 * v11_s224;
         let v11_885 = v11_c224 * v11_883;
         let v11_888 = Self::__fma(v11_864, v11_513, -v11_533);
-        let v11_889 = Self::__fma(v11_522, v11_862, v11_888);
+        let v11_889 = Self::__fma(v11_519, v11_862, v11_888);
         let v11_890 = -v11_889;
         let v11_891 = v11_890 * v11_c224;
         let v11_892 = v11_875 * v11_s504;
@@ -11336,22 +11329,22 @@ impl Panda {
         let v11_903 = Self::__fma(0.5, v11_902, Self::__fma((-0.5), v11_897, -v11_859));
         let (v11_s904, v11_c904) = Self::__sin_cos(q[5]);
         let v11_909 = Self::__fma(-(v11_509), v11_s904, v11_c904 * v11_536);
-        let v11_916 = Self::__fma(-(v11_518), v11_s904, v11_c904 * v11_540);
+        let v11_916 = Self::__fma(-(v11_522), v11_s904, v11_c904 * v11_540);
         let v11_921 = Self::__fma(v11_729, v11_s904, v11_c904 * v11_533);
         let v11_922 = Self::__fma(qd[5], v11_916, v11_921);
         let v11_923 = Self::__fma(v11_909, qd_r[5], v11_922);
-        let v11_928 = Self::__fma(v11_540, v11_s904, v11_c904 * v11_518);
-        let v11_929 = qd[5] + v11_521;
-        let v11_931 = v11_928 * v11_929;
-        let v11_933 = qd_r[5] + v11_512;
-        let v11_937 = Self::__fma(v11_c904, v11_509, v11_536 * v11_s904);
-        let v11_938 = v11_933 * v11_937;
+        let v11_926 = qd[5] + v11_518;
+        let v11_930 = Self::__fma(v11_540, v11_s904, v11_c904 * v11_522);
+        let v11_931 = v11_926 * v11_930;
+        let v11_935 = Self::__fma(v11_c904, v11_509, v11_536 * v11_s904);
+        let v11_936 = qd_r[5] + v11_512;
+        let v11_938 = v11_935 * v11_936;
         let v11_940 = Self::__fma(v11_c904, v11_938, v11_c904 * v11_931);
         let v11_941 = Self::__fma(v11_923, v11_s904, v11_940);
         let v11_947 = Self::__fma(v11_s904, v11_931, v11_s904 * v11_938);
         let v11_948 = Self::__fma(v11_c904, v11_923, -v11_947);
-        let v11_950 = v11_909 * v11_928;
-        let v11_952 = v11_916 * v11_937;
+        let v11_950 = v11_909 * v11_930;
+        let v11_952 = v11_935 * v11_916;
         let v11_954 = Self::__fma(
             -(v11_s504),
             v11_952,
@@ -11375,18 +11368,18 @@ impl Panda {
         let v11_992 = Self::__fma(v11_990, v11_c42, -(v11_s42) * v11_985);
         let v11_993 = v11_s1 * v11_992;
         let v11_994 = Self::__fma((-0.5), v11_993, Self::__fma(0.5, v11_958, -v11_980));
-        let v11_999 = Self::__fma(v11_533, v11_s904, v11_928 * qd[5]);
+        let v11_999 = Self::__fma(v11_533, v11_s904, v11_930 * qd[5]);
         let v11_1000 = Self::__fma(v11_c904, v11_729, -v11_999);
-        let v11_1001 = Self::__fma(qd_r[5], v11_937, -v11_1000);
+        let v11_1001 = Self::__fma(qd_r[5], v11_935, -v11_1000);
         let v11_1004 = v11_931 + v11_938;
         let v11_1005 = v11_1001 + v11_1004;
         let v11_1006 = -v11_1005;
-        let v11_1008 = v11_916 * v11_929;
-        let v11_1010 = v11_909 * v11_933;
+        let v11_1008 = v11_926 * v11_916;
+        let v11_1010 = v11_909 * v11_936;
         let v11_1012 = v11_1008 + v11_1010;
         let v11_1013 = v11_923 + v11_1012;
         let v11_1015 = Self::__fma(-(v11_1013), v11_s904, v11_c904 * v11_1006);
-        let v11_1017 = v11_928 * v11_937;
+        let v11_1017 = v11_930 * v11_935;
         let v11_1018 = v11_909 * v11_916;
         let v11_1019 = v11_1017 - v11_1018;
         let v11_1020 = 2.0 * v11_1019;
@@ -11417,7 +11410,7 @@ impl Panda {
         let v11_1069 = v11_923 - v11_1012;
         let v11_1074 = v11_950 + v11_952;
         let v11_1075 = v11_599 + v11_1074;
-        let v11_1078 = v11_933 * v11_929;
+        let v11_1078 = v11_936 * v11_926;
         let v11_1079 = Self::__fma(2.0, v11_1078, (-2.0) * v11_1017);
         let v11_1081 = Self::__fma(-(v11_1079), v11_s904, v11_c904 * v11_1075);
         let v11_1083 = Self::__fma(v11_c504, v11_1081, v11_1069 * v11_s504);
@@ -11507,8 +11500,8 @@ impl Panda {
         );
         let v11_1227 = Self::__fma(
             -(v11_1221),
-            v11_928,
-            Self::__fma(-(v11_937), v11_1219, v11_599),
+            v11_930,
+            Self::__fma(-(v11_935), v11_1219, v11_599),
         );
         let v11_1229 = Self::__fma(-(v11_1227), v11_s904, v11_1223 * v11_c904);
         let v11_1232 = Self::__fma(-(v11_1229), v11_s504, v11_c504 * v11_1005);
@@ -11625,12 +11618,12 @@ impl Panda {
         let v11_1357 = Self::__fma(v11_1355, v11_c42, -(v11_1351) * v11_s42);
         let v11_1359 = Self::__fma(v11_1357, v11_s1, -(v11_1335) * v11_c1);
         let v11_1360 = -v11_1133;
-        let v11_1362 = -v11_933;
-        let v11_1364 = -v11_929;
+        let v11_1362 = -v11_936;
+        let v11_1364 = -v11_926;
         let v11_1366 = Self::__fma(
             v11_1364,
-            v11_933,
-            Self::__fma(v11_1362, v11_929, (-2.0) * v11_1017),
+            v11_936,
+            Self::__fma(v11_1362, v11_926, (-2.0) * v11_1017),
         );
         let v11_1368 = Self::__fma(-(v11_1366), v11_s904, v11_c904 * v11_1360);
         let v11_1373 = Self::__fma(v11_909, v11_1362, -v11_923);
@@ -11682,23 +11675,23 @@ impl Panda {
             Self::__fma((-0.5), v11_1408, -v11_1359),
         );
         let (v11_s1415, v11_c1415) = Self::__sin_cos(q[6]);
-        let v11_1423 = Self::__fma(-(v11_933), v11_c1415, v11_928 * v11_s1415);
+        let v11_1423 = Self::__fma(-(v11_936), v11_c1415, v11_930 * v11_s1415);
         let v11_1424 = -v11_1423;
-        let v11_1428 = Self::__fma(-(v11_929), v11_c1415, v11_937 * v11_s1415);
+        let v11_1428 = Self::__fma(-(v11_926), v11_c1415, v11_935 * v11_s1415);
         let v11_1429 = -v11_1428;
         let v11_1432 = Self::__fma(v11_1429, qd_r[6], qd[6] * v11_1424);
         let v11_1433 = Self::__fma(v11_923, v11_c1415, v11_1432);
         let v11_1434 = Self::__fma(v11_1181, v11_s1415, -v11_1433);
         let v11_1435 = -v11_1434;
-        let v11_1439 = Self::__fma(v11_929, v11_s1415, v11_c1415 * v11_937);
+        let v11_1439 = Self::__fma(v11_926, v11_s1415, v11_c1415 * v11_935);
         let v11_1440 = qd_r[6] - v11_916;
         let v11_1442 = v11_1439 * v11_1440;
-        let v11_1446 = Self::__fma(v11_933, v11_s1415, v11_928 * v11_c1415);
-        let v11_1447 = qd[6] - v11_909;
-        let v11_1449 = v11_1446 * v11_1447;
+        let v11_1444 = qd[6] - v11_909;
+        let v11_1448 = Self::__fma(v11_936, v11_s1415, v11_930 * v11_c1415);
+        let v11_1449 = v11_1444 * v11_1448;
         let v11_1451 = Self::__fma(v11_c1415, v11_1449, v11_c1415 * v11_1442);
         let v11_1452 = Self::__fma(v11_1435, v11_s1415, v11_1451);
-        let v11_1455 = v11_1429 * v11_1446;
+        let v11_1455 = v11_1429 * v11_1448;
         let v11_1457 = v11_1439 * v11_1424;
         let v11_1462 = Self::__fma(v11_s1415, v11_1449, v11_s1415 * v11_1442);
         let v11_1463 = Self::__fma(v11_c1415, v11_1435, -v11_1462);
@@ -11741,18 +11734,18 @@ impl Panda {
         let v11_1538 = Self::__fma(-(v11_s42), v11_1536, v11_c42 * v11_1532);
         let v11_1542 = Self::__fma(v11_1522, v11_975, v11_1529 * v11_s224);
         let v11_1545 = Self::__fma(-(v11_1542), v11_c1, v11_s1 * v11_1538);
-        let v11_1546 = v11_1439 * v11_1446;
+        let v11_1546 = v11_1439 * v11_1448;
         let v11_1547 = v11_1429 * v11_1424;
         let v11_1548 = v11_1546 - v11_1547;
         let v11_1549 = 2.0 * v11_1548;
         let v11_1553 = v11_1449 + v11_1442;
-        let v11_1558 = Self::__fma(v11_1439, qd_r[6], qd[6] * v11_1446);
+        let v11_1558 = Self::__fma(v11_1439, qd_r[6], qd[6] * v11_1448);
         let v11_1559 = Self::__fma(v11_923, v11_s1415, v11_1558);
         let v11_1560 = Self::__fma(v11_1181, v11_c1415, v11_1559);
         let v11_1561 = v11_1553 + v11_1560;
         let v11_1562 = -v11_1561;
-        let v11_1564 = v11_1424 * v11_1447;
-        let v11_1566 = v11_1440 * v11_1429;
+        let v11_1564 = v11_1444 * v11_1424;
+        let v11_1566 = v11_1429 * v11_1440;
         let v11_1568 = v11_1564 + v11_1566;
         let v11_1569 = -v11_1434 + v11_1568;
         let v11_1571 = Self::__fma(-(v11_1569), v11_s1415, v11_c1415 * v11_1562);
@@ -11776,7 +11769,7 @@ impl Panda {
         let v11_1603 = -v11_1602;
         let v11_1607 = v11_1455 + v11_1457;
         let v11_1608 = v11_1001 + v11_1607;
-        let v11_1610 = v11_1440 * v11_1447;
+        let v11_1610 = v11_1440 * v11_1444;
         let v11_1611 = Self::__fma(2.0, v11_1610, (-2.0) * v11_1546);
         let v11_1613 = Self::__fma(-(v11_1611), v11_s1415, v11_1608 * v11_c1415);
         let v11_1615 = Self::__fma(v11_c904, v11_1613, v11_1603 * v11_s904);
@@ -11877,7 +11870,7 @@ impl Panda {
         let v11_1799 = Self::__fma(
             -(v11_1439),
             v11_1423,
-            Self::__fma(-(v11_1428), v11_1446, v11_1001),
+            Self::__fma(-(v11_1428), v11_1448, v11_1001),
         );
         let v11_1800 = v11_1799 * v11_s1415;
         let v11_1803 = Self::__fma(v11_1429, v11_1423, v11_1428 * v11_1424);
@@ -12054,8 +12047,8 @@ impl Panda {
         let v11_1978 = Self::__fma(v11_1976, v11_c42, -(v11_1972) * v11_s42);
         let v11_1980 = Self::__fma(v11_s1, v11_1978, -(v11_1955) * v11_c1);
         let v11_1981 = -v11_1440;
-        let v11_1983 = -v11_1447;
-        let v11_1985 = Self::__fma(v11_1983, v11_1440, v11_1981 * v11_1447);
+        let v11_1983 = -v11_1444;
+        let v11_1985 = Self::__fma(v11_1983, v11_1440, v11_1981 * v11_1444);
         let v11_1986 = Self::__fma((-2.0), v11_1546, v11_1985);
         let v11_1988 = -v11_1682;
         let v11_1989 = v11_1988 * v11_c1415;
@@ -12822,148 +12815,148 @@ impl Panda {
         let (v12_s17, v12_c17) = Self::__sin_cos(q[3]);
         let (v12_s91, v12_c91) = Self::__sin_cos(q[2]);
         let (v12_s161, v12_c161) = Self::__sin_cos(q[1]);
-        let v12_3350 = Self::__fma(v12_s161 * v12_s91, qd[0], v12_c91 * qd[1]);
-        let v12_3351 = qd[3] - v12_3350;
-        let v12_3353 = Self::__fma(-(v12_s161 * qd[0]), v12_c91, v12_s91 * qd[1]);
-        let v12_3355 = Self::__fma(v12_c161, qd[0], qd[2]);
-        let v12_3357 = Self::__fma(v12_3355, v12_s17, v12_3353 * v12_c17);
-        let v12_3358 = v12_3355 * v12_c17;
-        let v12_3359 = v12_3353 * v12_s17;
-        let v12_3360 = v12_3358 - v12_3359;
-        let v12_3365 = Self::__fma(v12_3357, v12_c5, -(v12_3351) * v12_s5);
-        let v12_3392 = v12_3355 * v12_3353;
-        let v12_3405 = v12_3351 * v12_3357;
-        let v12_3406 = v12_3353 * v12_3350;
-        let v12_3407 = v12_3355 * v12_3350;
-        let v12_3411 = v12_3358 - v12_3359 + qd[4];
-        let v12_3412 = v12_3365 * v12_3411;
-        let v12_3416 = Self::__fma(-(v12_3357), v12_s5, -(v12_3351) * v12_c5);
-        let v12_3436 = Self::__fma(-(v12_3365), v12_s8, v12_c8 * v12_3411);
-        let v12_3441 = Self::__fma(v12_3411, v12_s8, v12_c8 * v12_3365);
-        let v12_3446 = v12_3357 * v12_3360;
-        let v12_3453 = v12_3436 * v12_3441;
-        let v12_3456 = qd[5] - v12_3416;
-        let v12_3458 = Self::__fma(v12_3456, v12_c0, -(v12_s0) * v12_3441);
-        let v12_3462 = Self::__fma(v12_3456, v12_s0, v12_c0 * v12_3441);
-        let v12_3473 = qd[6] - v12_3436;
-        let v12_3499 = v12_3456 * v12_3441;
-        let v12_3501 = v12_3416 * v12_3411;
-        let v12_3510 = v12_3473 * v12_3462;
-        let v12_3515 = v12_3473 * v12_3458;
-        let v12_4085 = v12_3456 * v12_3436;
-        let v12_4107 = v12_3351 * v12_3360;
-        let v12_4842 = v12_3350 * v12_s17;
-        let v12_5033 = v12_3350 * v12_c17;
-        let v12_5385 = v12_3365 * v12_3416;
-        let v12_5713 = v12_3458 * v12_3462;
-        let v12_11778 = v12_c161 * v12_s161 * qd[0] * qd[0];
-        let v12_15408 = 0.5 * qd[0] * qd[0];
-        let v12_15409 = 0.5 * v12_s161 * v12_s161 * qd[0] * qd[0];
-        let v12_15410 = -(v12_s161 * qd[0] * qd[1]);
-        let v12_15411 = -(v12_c161 * qd[0] * qd[1]);
-        let v12_15412 = 0.5 * qd[1] * qd[1];
-        let v12_15413 = 0.5 * v12_3353 * v12_3353;
-        let v12_15414 = 0.5 * v12_3355 * v12_3355;
-        let v12_15415 = -(0.316 * v12_3355 * v12_3353);
-        let v12_15416 = -(0.316 * v12_3355 * v12_3350);
-        let v12_15417 = 0.5 * v12_3357 * v12_3357;
-        let v12_15418 = 0.5 * v12_3351 * v12_3351;
-        let v12_15419 = Self::__fma((-0.0825), v12_5033, (-0.316) * v12_4842);
-        let v12_15421 = Self::__fma((-0.316), v12_3353, 0.0825 * v12_3355);
-        let v12_15423 = Self::__fma(v12_15421, v12_3360, v12_3351 * v12_15419);
-        let v12_15424 = Self::__fma(0.316, v12_5033, (-0.0825) * v12_4842);
-        let v12_15427 = Self::__fma(-(v12_3357), v12_15421, -(v12_3351) * v12_15424);
-        let v12_15428 = 0.5 * v12_3365 * v12_3365;
-        let v12_15429 = 0.5 * v12_3411 * v12_3411;
-        let v12_15431 = Self::__fma(0.0825, v12_3360, -v12_15421);
-        let v12_15433 = Self::__fma(
+        let v12_655 = Self::__fma(-(v12_s161 * qd[0]), v12_c91, v12_s91 * qd[1]);
+        let v12_659 = Self::__fma(v12_s161 * v12_s91, qd[0], v12_c91 * qd[1]);
+        let v12_665 = Self::__fma(v12_c161, qd[0], qd[2]);
+        let v12_669 = v12_665 * v12_655;
+        let v12_675 = qd[3] - v12_659;
+        let v12_676 = v12_665 * v12_c17;
+        let v12_677 = v12_655 * v12_s17;
+        let v12_678 = v12_676 - v12_677;
+        let v12_685 = Self::__fma(v12_665, v12_s17, v12_655 * v12_c17);
+        let v12_687 = Self::__fma(-(v12_685), v12_s5, -(v12_675) * v12_c5);
+        let v12_688 = qd[5] - v12_687;
+        let v12_691 = Self::__fma(v12_685, v12_c5, -(v12_675) * v12_s5);
+        let v12_694 = v12_676 - v12_677 + qd[4];
+        let v12_696 = Self::__fma(v12_694, v12_s8, v12_c8 * v12_691);
+        let v12_714 = Self::__fma(v12_688, v12_s0, v12_c0 * v12_696);
+        let v12_723 = Self::__fma(-(v12_691), v12_s8, v12_c8 * v12_694);
+        let v12_735 = Self::__fma(v12_688, v12_c0, -(v12_s0) * v12_696);
+        let v12_742 = qd[6] - v12_723;
+        let v12_755 = v12_675 * v12_685;
+        let v12_756 = v12_655 * v12_659;
+        let v12_758 = v12_665 * v12_659;
+        let v12_762 = v12_691 * v12_694;
+        let v12_766 = v12_685 * v12_678;
+        let v12_775 = v12_688 * v12_696;
+        let v12_778 = v12_687 * v12_694;
+        let v12_782 = v12_742 * v12_714;
+        let v12_791 = v12_742 * v12_735;
+        let v12_805 = v12_723 * v12_696;
+        let v12_4615 = v12_688 * v12_723;
+        let v12_4637 = v12_675 * v12_678;
+        let v12_5285 = v12_659 * v12_s17;
+        let v12_5476 = v12_659 * v12_c17;
+        let v12_5828 = v12_691 * v12_687;
+        let v12_6156 = v12_735 * v12_714;
+        let v12_12221 = v12_c161 * v12_s161 * qd[0] * qd[0];
+        let v12_15834 = 0.5 * qd[0] * qd[0];
+        let v12_15835 = 0.5 * v12_s161 * v12_s161 * qd[0] * qd[0];
+        let v12_15836 = -(v12_s161 * qd[0] * qd[1]);
+        let v12_15837 = -(v12_c161 * qd[0] * qd[1]);
+        let v12_15838 = 0.5 * qd[1] * qd[1];
+        let v12_15839 = 0.5 * v12_655 * v12_655;
+        let v12_15840 = 0.5 * v12_665 * v12_665;
+        let v12_15841 = -(0.316 * v12_665 * v12_655);
+        let v12_15842 = -(0.316 * v12_665 * v12_659);
+        let v12_15843 = 0.5 * v12_685 * v12_685;
+        let v12_15844 = 0.5 * v12_675 * v12_675;
+        let v12_15845 = Self::__fma((-0.0825), v12_5476, (-0.316) * v12_5285);
+        let v12_15847 = Self::__fma((-0.316), v12_655, 0.0825 * v12_665);
+        let v12_15849 = Self::__fma(v12_15847, v12_678, v12_675 * v12_15845);
+        let v12_15850 = Self::__fma(0.316, v12_5476, (-0.0825) * v12_5285);
+        let v12_15853 = Self::__fma(-(v12_685), v12_15847, -(v12_675) * v12_15850);
+        let v12_15854 = 0.5 * v12_691 * v12_691;
+        let v12_15855 = 0.5 * v12_694 * v12_694;
+        let v12_15857 = Self::__fma(0.0825, v12_678, -v12_15847);
+        let v12_15859 = Self::__fma(
             -(v12_c5),
-            v12_15431,
-            Self::__fma(-(v12_15424), v12_s5, (-0.384) * v12_3365),
+            v12_15857,
+            Self::__fma(-(v12_15850), v12_s5, (-0.384) * v12_691),
         );
-        let v12_15435 = Self::__fma(
+        let v12_15861 = Self::__fma(
             (-0.0825),
-            v12_5033,
-            Self::__fma((-0.316), v12_4842, (-0.0825) * v12_3351),
+            v12_5476,
+            Self::__fma((-0.316), v12_5285, (-0.0825) * v12_675),
         );
-        let v12_15437 = Self::__fma(-(v12_15435), v12_3416, v12_15433 * v12_3411);
-        let v12_15440 = Self::__fma(
+        let v12_15863 = Self::__fma(-(v12_15861), v12_687, v12_15859 * v12_694);
+        let v12_15866 = Self::__fma(
             -(v12_s5),
-            v12_15431,
-            Self::__fma(v12_15424, v12_c5, 0.384 * v12_3416),
+            v12_15857,
+            Self::__fma(v12_15850, v12_c5, 0.384 * v12_687),
         );
-        let v12_15443 = Self::__fma(v12_15435, v12_3365, -(v12_15440) * v12_3411);
-        let v12_15444 = 0.5 * v12_3441 * v12_3441;
-        let v12_15445 = 0.5 * v12_3456 * v12_3456;
-        let v12_15447 = v12_15440 * v12_s8;
-        let v12_15448 = v12_c8 * v12_15435;
-        let v12_15449 = -v12_15447 + v12_15448;
-        let v12_15451 = Self::__fma(v12_3456, v12_15449, v12_15433 * v12_3436);
-        let v12_15454 = Self::__fma(v12_c8, v12_15440, v12_15435 * v12_s8);
-        let v12_15457 = Self::__fma(-(v12_15433), v12_3441, -(v12_15454) * v12_3456);
-        let v12_15458 = 0.5 * v12_3462 * v12_3462;
-        let v12_15459 = 0.5 * v12_3473 * v12_3473;
-        let v12_15460 = Self::__fma(0.088, v12_3456, -v12_15447 + v12_15448);
-        let v12_15462 = Self::__fma((-0.088), v12_3436, -v12_15433);
-        let v12_15465 = Self::__fma(
-            -(v12_15454),
+        let v12_15869 = Self::__fma(v12_15861, v12_691, -(v12_15866) * v12_694);
+        let v12_15870 = 0.5 * v12_696 * v12_696;
+        let v12_15871 = 0.5 * v12_688 * v12_688;
+        let v12_15873 = v12_15866 * v12_s8;
+        let v12_15874 = v12_c8 * v12_15861;
+        let v12_15875 = -v12_15873 + v12_15874;
+        let v12_15877 = Self::__fma(v12_688, v12_15875, v12_15859 * v12_723);
+        let v12_15880 = Self::__fma(v12_c8, v12_15866, v12_15861 * v12_s8);
+        let v12_15883 = Self::__fma(-(v12_15859), v12_696, -(v12_15880) * v12_688);
+        let v12_15884 = 0.5 * v12_714 * v12_714;
+        let v12_15885 = 0.5 * v12_742 * v12_742;
+        let v12_15886 = Self::__fma(0.088, v12_688, -v12_15873 + v12_15874);
+        let v12_15888 = Self::__fma((-0.088), v12_723, -v12_15859);
+        let v12_15891 = Self::__fma(
+            -(v12_15880),
             v12_s0,
-            Self::__fma(v12_15462, v12_c0, (-0.107) * v12_3462),
+            Self::__fma(v12_15888, v12_c0, (-0.107) * v12_714),
         );
-        let v12_15467 = Self::__fma(v12_3473, v12_15465, v12_15460 * v12_3458);
-        let v12_15471 = Self::__fma(
-            v12_15454,
+        let v12_15893 = Self::__fma(v12_742, v12_15891, v12_15886 * v12_735);
+        let v12_15897 = Self::__fma(
+            v12_15880,
             v12_c0,
-            Self::__fma(v12_15462, v12_s0, 0.107 * v12_3458),
+            Self::__fma(v12_15888, v12_s0, 0.107 * v12_735),
         );
-        let v12_15473 = Self::__fma(-(v12_3473), v12_15471, -(v12_15460) * v12_3462);
+        let v12_15899 = Self::__fma(-(v12_742), v12_15897, -(v12_15886) * v12_714);
         <::nalgebra::SVector<
             f64,
             43,
         >>::from([
-            v12_15408,
-            v12_15409,
-            v12_11778,
-            v12_15410,
-            v12_15411,
-            v12_15412,
+            v12_15834,
+            v12_15835,
+            v12_12221,
+            v12_15836,
+            v12_15837,
+            v12_15838,
             0.0,
             0.0,
-            v12_15413,
-            v12_3406,
-            v12_3392,
-            v12_3407,
-            v12_15414,
-            v12_15415,
-            v12_15416,
-            v12_15417,
-            v12_3446,
-            v12_3405,
-            v12_4107,
-            v12_15418,
-            v12_15423,
-            v12_15427,
-            v12_15428,
-            v12_5385,
-            v12_3412,
-            v12_3501,
-            v12_15429,
-            v12_15437,
-            v12_15443,
-            v12_15444,
-            v12_3453,
-            v12_3499,
-            v12_4085,
-            v12_15445,
-            v12_15451,
-            v12_15457,
-            v12_15458,
-            v12_5713,
-            v12_3510,
-            v12_3515,
-            v12_15459,
-            v12_15467,
-            v12_15473,
+            v12_15839,
+            v12_756,
+            v12_669,
+            v12_758,
+            v12_15840,
+            v12_15841,
+            v12_15842,
+            v12_15843,
+            v12_766,
+            v12_755,
+            v12_4637,
+            v12_15844,
+            v12_15849,
+            v12_15853,
+            v12_15854,
+            v12_5828,
+            v12_762,
+            v12_778,
+            v12_15855,
+            v12_15863,
+            v12_15869,
+            v12_15870,
+            v12_805,
+            v12_775,
+            v12_4615,
+            v12_15871,
+            v12_15877,
+            v12_15883,
+            v12_15884,
+            v12_6156,
+            v12_782,
+            v12_791,
+            v12_15885,
+            v12_15893,
+            v12_15899,
         ])
     }
     /// The potential energy's regressor y_U(q) (43 entries): U = y_U·Π + U₀ for the base parameters Π of
@@ -13565,14 +13558,14 @@ impl Panda {
         let v14_378 = v14_259 + v14_264;
         let v14_380 = v14_130 + v14_131 + 0.010869510762828565;
         let v14_381 = v14_309 + v14_315;
-        let v14_15485 = v14_228 * qd[2] * qd[2];
-        let v14_15486 = qd[3] * qd[3] * v14_239;
-        let v14_15488 = qd[5] * qd[5] * v14_283;
-        let v14_15501 = qd[6] * qd[6];
-        let v14_15505 = v14_207 * qd[0] * qd[0];
-        let v14_15508 = v14_362 * qd[1] * qd[1];
-        let v14_15510 = v14_380 * qd[4] * qd[4];
-        let v14_15512_0 = Self::__fma(
+        let v14_15911 = v14_228 * qd[2] * qd[2];
+        let v14_15912 = qd[3] * qd[3] * v14_239;
+        let v14_15914 = qd[5] * qd[5] * v14_283;
+        let v14_15927 = qd[6] * qd[6];
+        let v14_15931 = v14_207 * qd[0] * qd[0];
+        let v14_15934 = v14_362 * qd[1] * qd[1];
+        let v14_15936 = v14_380 * qd[4] * qd[4];
+        let v14_15938_0 = Self::__fma(
             qd[5] * qd[2],
             v14_304,
             Self::__fma(
@@ -13631,14 +13624,14 @@ impl Panda {
                                                                                     qd[0],
                                                                                     Self::__fma(
                                                                                         0.5,
-                                                                                        v14_15505,
+                                                                                        v14_15931,
                                                                                         Self::__fma(
                                                                                             0.002454825983680473,
-                                                                                            v14_15501,
+                                                                                            v14_15927,
                                                                                             Self::__fma(
                                                                                                 0.5,
-                                                                                                v14_15488,
-                                                                                                Self::__fma(0.5, v14_15486, 0.5 * v14_15485),
+                                                                                                v14_15914,
+                                                                                                Self::__fma(0.5, v14_15912, 0.5 * v14_15911),
                                                                                             ),
                                                                                         ),
                                                                                     ),
@@ -13661,17 +13654,17 @@ impl Panda {
                 ),
             ),
         );
-        let v14_15512_1 = Self::__fma(
+        let v14_15938_1 = Self::__fma(
             -(qd[2] * v14_230),
             qd[0],
             Self::__fma(
                 qd[3] * v14_182,
                 qd[2],
-                Self::__fma(0.5, v14_15510, 0.5 * v14_15508),
+                Self::__fma(0.5, v14_15936, 0.5 * v14_15934),
             ),
         );
-        let v14_15512 = v14_15512_0 + v14_15512_1 + 0.0;
-        <::nalgebra::SVector<f64, 1>>::from([v14_15512])
+        let v14_15938 = v14_15938_0 + v14_15938_1 + 0.0;
+        <::nalgebra::SVector<f64, 1>>::from([v14_15938])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -13795,6 +13788,1592 @@ impl Panda {
         );
         <::nalgebra::SVector<f64, 1>>::from([v15_53])
     }
+    /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
+    /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
+    ///
+    /// Operations: 731 multiplications, 579 additions, 6 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __mass_matrix_and_bias(
+        &self,
+        q: &::nalgebra::SVector<f64, 7>,
+        qd: &::nalgebra::SVector<f64, 7>,
+    ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 1>) {
+        let (v16_s0, v16_c0) = Self::__sin_cos(q[5]);
+        let (v16_s2, v16_c2) = Self::__sin_cos(q[6]);
+        let v16_5 = Self::__fma(
+            0.003127439544,
+            v16_s2,
+            Self::__fma(0.007735484874, v16_c2, 0.164967552695),
+        );
+        let v16_7 = v16_5 * v16_s0;
+        let v16_8 = Self::__fma((-0.068832705569), v16_c0, v16_7 + 1.720683553603);
+        let (v16_s9, v16_c9) = Self::__sin_cos(q[3]);
+        let v16_12 = v16_c0 * v16_5;
+        let v16_13 = Self::__fma(0.068832705569, v16_s0, v16_12 + (-0.014653732538));
+        let (v16_s14, v16_c14) = Self::__sin_cos(q[4]);
+        let v16_16 = v16_13 * v16_c14;
+        let v16_17 = Self::__fma(0.007735484874, v16_s2, (-0.003127439544) * v16_c2);
+        let v16_18 = -v16_17 + 0.067870631425;
+        let v16_21 = Self::__fma(-(v16_18), v16_s14, v16_16);
+        let v16_22 = v16_21 + (-0.49008027465);
+        let v16_24 = v16_22 * v16_c9;
+        let v16_25 = Self::__fma(v16_8, v16_s9, -v16_24);
+        let v16_26 = -v16_25 + 0.684157959872;
+        let (v16_s27, v16_c27) = Self::__sin_cos(q[2]);
+        let v16_31 = v16_13 * v16_s14;
+        let v16_32 = Self::__fma(-(v16_18), v16_c14, -v16_31);
+        let v16_33 = -v16_32 + 0.028227094878;
+        let v16_36 = Self::__fma(-(v16_33), v16_s27, v16_26 * v16_c27);
+        let v16_37 = Self::__fma(
+            0.000395108718315752,
+            v16_s2,
+            0.00242094377852123 * v16_c2,
+        );
+        let v16_39 = v16_c2 * v16_s2;
+        let v16_40 = Self::__fma(
+            v16_c2,
+            v16_37,
+            Self::__fma(0.000395108718315752, v16_39, (-0.000884123530507804)),
+        );
+        let v16_42 = Self::__fma(0.003127439544, v16_s2, 0.007735484874 * v16_c2);
+        let v16_43 = Self::__fma(
+            0.107,
+            v16_42,
+            Self::__fma(
+                (-0.000882995137616232),
+                v16_s2,
+                Self::__fma(0.000844785780265778, v16_c2, 0.005511034382675315),
+            ),
+        );
+        let v16_45 = Self::__fma(-(v16_43), v16_s0, v16_c0 * v16_40);
+        let v16_47 = Self::__fma(
+            0.000882995137616232,
+            v16_s2,
+            (-0.000844785780265778) * v16_c2,
+        );
+        let v16_48 = Self::__fma(0.107, v16_42, -v16_47 + 0.005511034382675315);
+        let v16_50 = Self::__fma(0.176, v16_42, 0.004909651967360946);
+        let v16_52 = Self::__fma(-(v16_50), v16_s0, v16_c0 * v16_48);
+        let v16_54 = Self::__fma(v16_c0, v16_52, v16_45 * v16_s0);
+        let v16_55 = v16_54 + (-0.004600245517563106);
+        let v16_57 = Self::__fma(
+            (-0.000844785780265778),
+            v16_s2,
+            (-0.000882995137616232) * v16_c2,
+        );
+        let v16_58 = Self::__fma(0.107, v16_17, -v16_57 + 0.000093569097314605);
+        let v16_60 = v16_s2 * v16_s2;
+        let v16_61 = Self::__fma(
+            0.00242094377852123,
+            v16_s2,
+            (-0.000395108718315752) * v16_c2,
+        );
+        let v16_63 = Self::__fma(
+            v16_c2,
+            v16_61,
+            Self::__fma(
+                0.000395108718315752,
+                v16_60,
+                Self::__fma((-0.088), v16_17, (-0.000103758917218685)),
+            ),
+        );
+        let v16_65 = Self::__fma(v16_63, v16_s0, v16_c0 * v16_58);
+        let v16_66 = -v16_65 + 0.00216405205209813;
+        let v16_68 = Self::__fma(
+            -(v16_c14),
+            v16_66,
+            Self::__fma(
+                -(v16_55),
+                v16_s14,
+                Self::__fma((-0.384), v16_32, (-0.00164448757736927)),
+            ),
+        );
+        let v16_71 = Self::__fma(
+            v16_61,
+            v16_s2,
+            Self::__fma(
+                (-0.000395108718315752),
+                v16_39,
+                Self::__fma(0.176, v16_42, 0.030389507210667303),
+            ),
+        );
+        let v16_74 = v16_c2 * v16_c2;
+        let v16_75 = Self::__fma(
+            v16_37,
+            v16_s2,
+            Self::__fma(
+                (-0.000395108718315752),
+                v16_74,
+                Self::__fma((-0.088), v16_17, (-0.000103758917218685)),
+            ),
+        );
+        let v16_77 = Self::__fma(
+            0.000844785780265778,
+            v16_s2,
+            Self::__fma(
+                0.000882995137616232,
+                v16_c2,
+                Self::__fma(0.107, v16_17, 0.000093569097314605),
+            ),
+        );
+        let v16_79 = Self::__fma(-(v16_77), v16_s0, v16_c0 * v16_75);
+        let v16_80 = -v16_79 + (-0.00151524447332703);
+        let v16_82 = Self::__fma(-(v16_80), v16_s14, -(v16_c14) * v16_71);
+        let v16_86 = Self::__fma(
+            -(v16_c0),
+            v16_63,
+            Self::__fma(v16_58, v16_s0, (-0.00151524447332703)),
+        );
+        let v16_90 = Self::__fma(
+            v16_c0,
+            v16_45,
+            Self::__fma(-(v16_52), v16_s0, 0.02423084713388209),
+        );
+        let v16_92 = Self::__fma(-(v16_90), v16_s14, -(v16_86) * v16_c14);
+        let v16_94 = Self::__fma(
+            v16_c14,
+            v16_92,
+            Self::__fma(
+                -(v16_s14),
+                v16_82,
+                Self::__fma(0.0825, v16_32, 0.0039053550262761),
+            ),
+        );
+        let v16_96 = Self::__fma(v16_94, v16_s9, v16_68 * v16_c9);
+        let v16_97 = -v16_96 + (-0.004377257121839584);
+        let v16_99 = v16_22 * v16_s9;
+        let v16_101 = Self::__fma(v16_8, v16_c9, v16_99);
+        let v16_103 = Self::__fma((-0.068832705569), v16_c0, v16_7);
+        let v16_106 = Self::__fma(
+            v16_55,
+            v16_c14,
+            Self::__fma(
+                -(v16_s14),
+                v16_66,
+                Self::__fma(
+                    0.0825,
+                    v16_103,
+                    Self::__fma((-0.384), v16_21, 0.13876407268546084),
+                ),
+            ),
+        );
+        let v16_110 = Self::__fma(v16_c0, v16_43, v16_40 * v16_s0);
+        let v16_114 = Self::__fma(v16_c0, v16_50, v16_48 * v16_s0);
+        let v16_116 = Self::__fma(v16_c0, v16_114, v16_110 * v16_s0);
+        let v16_117 = Self::__fma((-0.165), v16_21, v16_116 + 0.027133159263935513);
+        let v16_119 = Self::__fma(-(v16_s9), v16_117, v16_106 * v16_c9);
+        let v16_123 = Self::__fma(
+            v16_c0,
+            v16_110,
+            Self::__fma(-(v16_114), v16_s0, (-0.004600245517563106)),
+        );
+        let v16_127 = Self::__fma(v16_75, v16_s0, v16_c0 * v16_77);
+        let v16_129 = -v16_127 + 0.00216405205209813;
+        let v16_131 = Self::__fma(
+            -(v16_129),
+            v16_s14,
+            Self::__fma(
+                v16_c14,
+                v16_123,
+                Self::__fma(
+                    0.0825,
+                    v16_103,
+                    Self::__fma((-0.384), v16_21, 0.13876407268546084),
+                ),
+            ),
+        );
+        let v16_135 = Self::__fma(v16_90, v16_c14, -(v16_86) * v16_s14);
+        let v16_139 = Self::__fma(v16_80, v16_c14, -(v16_71) * v16_s14);
+        let v16_141 = Self::__fma(
+            -(v16_139),
+            v16_s14,
+            Self::__fma(v16_c14, v16_135, Self::__fma(0.768, v16_103, 0.540829284939183)),
+        );
+        let v16_143 = Self::__fma(v16_141, v16_c9, -(v16_131) * v16_s9);
+        let v16_145 = Self::__fma(v16_143, v16_s9, v16_119 * v16_c9);
+        let v16_146 = Self::__fma((-0.0825), v16_101, v16_145 + (-0.005487648106562256));
+        let v16_148 = Self::__fma(v16_146, v16_c27, -(v16_97) * v16_s27);
+        let v16_149 = Self::__fma(0.316, v16_36, -v16_148 + (-0.00398335888393552));
+        let (v16_s150, v16_c150) = Self::__sin_cos(q[1]);
+        let v16_155 = Self::__fma(v16_106, v16_s9, v16_c9 * v16_117);
+        let v16_157 = -v16_25;
+        let v16_160 = Self::__fma(v16_131, v16_c9, v16_141 * v16_s9);
+        let v16_162 = Self::__fma(
+            v16_160,
+            v16_s9,
+            Self::__fma(
+                v16_155,
+                v16_c9,
+                Self::__fma(0.165, v16_157, 0.12445520614822143),
+            ),
+        );
+        let v16_164 = v16_162 * v16_c150;
+        let v16_165 = Self::__fma(-(v16_149), v16_s150, -v16_164);
+        let v16_169 = Self::__fma(
+            -(v16_123),
+            v16_s14,
+            Self::__fma(
+                -(v16_129),
+                v16_c14,
+                Self::__fma((-0.384), v16_32, (-0.00164448757736927)),
+            ),
+        );
+        let v16_173 = Self::__fma(
+            -(v16_s14),
+            v16_135,
+            Self::__fma(
+                -(v16_139),
+                v16_c14,
+                Self::__fma(0.0825, v16_32, 0.0039053550262761),
+            ),
+        );
+        let v16_175 = Self::__fma(v16_173, v16_s9, v16_c9 * v16_169);
+        let v16_176 = -v16_175 + (-0.004377257121839584);
+        let v16_180 = Self::__fma(
+            -(v16_155),
+            v16_s9,
+            Self::__fma(
+                v16_160,
+                v16_c9,
+                Self::__fma((-0.0825), v16_101, (-0.005487648106562256)),
+            ),
+        );
+        let v16_182 = Self::__fma(
+            -(v16_180),
+            v16_c27,
+            Self::__fma(
+                v16_176,
+                v16_s27,
+                Self::__fma(0.316, v16_36, (-0.00398335888393552)),
+            ),
+        );
+        let v16_186 = Self::__fma(v16_c14, v16_82, v16_92 * v16_s14);
+        let v16_187 = Self::__fma(
+            0.165,
+            v16_157,
+            Self::__fma(
+                0.768,
+                v16_103,
+                Self::__fma((-0.165), v16_21, -v16_186 + 0.6325240572528139),
+            ),
+        );
+        let v16_191 = Self::__fma(v16_173, v16_c9, -(v16_169) * v16_s9);
+        let v16_192 = Self::__fma(0.0825, v16_32, -v16_191 + (-0.000121912420950744));
+        let v16_194 = Self::__fma(v16_192, v16_c27, -(v16_187) * v16_s27);
+        let v16_198 = Self::__fma(
+            -(v16_119),
+            v16_s9,
+            Self::__fma(v16_c9, v16_143, 0.01159586409516604),
+        );
+        let v16_202 = Self::__fma(
+            -(v16_94),
+            v16_c9,
+            Self::__fma(
+                v16_68,
+                v16_s9,
+                Self::__fma(0.0825, v16_32, (-0.000121912420950744)),
+            ),
+        );
+        let v16_204 = Self::__fma(-(v16_202), v16_s27, v16_198 * v16_c27);
+        let v16_206 = Self::__fma(
+            v16_204,
+            v16_c27,
+            Self::__fma(
+                -(v16_194),
+                v16_s27,
+                Self::__fma(0.632, v16_101, 0.9896232897634767),
+            ),
+        );
+        let v16_208 = Self::__fma(-(v16_206), v16_s150, -(v16_c150) * v16_182);
+        let v16_210 = Self::__fma(
+            -(v16_208),
+            v16_s150,
+            Self::__fma(-(v16_165), v16_c150, 0.03733744848940618),
+        );
+        let v16_213 = Self::__fma(
+            v16_194,
+            v16_c27,
+            Self::__fma(v16_s27, v16_204, 0.01026110182100817),
+        );
+        let v16_218 = Self::__fma(v16_26, v16_s27, v16_33 * v16_c27);
+        let v16_220 = Self::__fma(
+            -(v16_180),
+            v16_s27,
+            Self::__fma(
+                -(v16_176),
+                v16_c27,
+                Self::__fma(0.316, v16_218, 0.0007689361029464),
+            ),
+        );
+        let v16_222 = Self::__fma(v16_220, v16_c150, v16_213 * v16_s150);
+        let v16_223 = -(v16_222);
+        let v16_224 = v16_32 + (-0.028227094878);
+        let v16_225 = Self::__fma(0.316, v16_224, -v16_96 + (-0.004377257121839584));
+        let v16_227 = Self::__fma(
+            (-0.0825),
+            v16_101,
+            Self::__fma((-0.316), v16_26, v16_145 + (-0.005487648106562256)),
+        );
+        let v16_229 = Self::__fma(v16_227, v16_c27, -(v16_225) * v16_s27);
+        let v16_231 = Self::__fma(v16_229, v16_s150, -v16_164);
+        let v16_232 = -(v16_231);
+        let v16_234 = Self::__fma(0.068832705569, v16_c0, -v16_7 + (-1.720683553603));
+        let v16_236 = Self::__fma(v16_234, v16_s9, v16_24);
+        let v16_237 = Self::__fma(
+            0.768,
+            v16_103,
+            Self::__fma((-0.165), v16_21, -v16_186 + 0.6325240572528139),
+        );
+        let v16_239 = Self::__fma(v16_234, v16_c9, -v16_99);
+        let v16_240 = Self::__fma(
+            0.316,
+            v16_239,
+            Self::__fma((-0.0825), v16_236, -v16_237),
+        );
+        let v16_242 = Self::__fma(-(v16_240), v16_s27, v16_191 * v16_c27);
+        let v16_245 = Self::__fma(-(v16_c150), v16_175, v16_242 * v16_s150);
+        let v16_246 = -(v16_245);
+        let v16_247 = v16_17 + (-0.067870631425);
+        let v16_249 = Self::__fma(v16_s14, v16_247, v16_16);
+        let v16_250 = Self::__fma(0.384, v16_247, -v16_65 + 0.00216405205209813);
+        let v16_252 = Self::__fma((-0.384), v16_13, v16_54 + (-0.004600245517563106));
+        let v16_254 = Self::__fma(v16_252, v16_c14, -(v16_s14) * v16_250);
+        let v16_256 = Self::__fma((-0.0825), v16_249, v16_116 + 0.027133159263935513);
+        let v16_258 = Self::__fma(
+            -(v16_256),
+            v16_s9,
+            Self::__fma(v16_254, v16_c9, (-0.316) * v16_249),
+        );
+        let v16_261 = Self::__fma(v16_c14, v16_247, -v16_31);
+        let v16_262 = v16_261 * v16_s9;
+        let v16_263 = v16_261 * v16_c9;
+        let v16_266 = Self::__fma(v16_252, v16_s14, v16_c14 * v16_250);
+        let v16_267 = Self::__fma(
+            0.316,
+            v16_263,
+            Self::__fma((-0.0825), v16_262, v16_266),
+        );
+        let v16_269 = Self::__fma(-(v16_s27), v16_267, v16_258 * v16_c27);
+        let v16_273 = Self::__fma(
+            v16_256,
+            v16_c9,
+            Self::__fma(v16_254, v16_s9, 0.0825 * v16_249),
+        );
+        let v16_275 = Self::__fma(-(v16_273), v16_c150, v16_269 * v16_s150);
+        let v16_276 = -(v16_275);
+        let v16_277 = Self::__fma(0.068832705569, v16_c0, -v16_7);
+        let v16_278 = v16_277 * v16_s14;
+        let v16_279 = Self::__fma(0.384, v16_277, -v16_71);
+        let v16_282 = Self::__fma(v16_c14, v16_79, -(v16_279) * v16_s14);
+        let v16_284 = Self::__fma((-0.0825), v16_278, v16_127);
+        let v16_286 = Self::__fma(
+            v16_284,
+            v16_c9,
+            Self::__fma(v16_282, v16_s9, 0.0825 * v16_278),
+        );
+        let v16_288 = Self::__fma(0.068832705569, v16_s0, v16_12);
+        let v16_290 = v16_c14 * v16_277;
+        let v16_292 = Self::__fma(v16_s9, v16_290, v16_c9 * v16_288);
+        let v16_295 = Self::__fma(-(v16_s9), v16_288, v16_c9 * v16_290);
+        let v16_298 = Self::__fma(v16_s14, v16_79, v16_c14 * v16_279);
+        let v16_299 = Self::__fma((-0.0825), v16_288, -v16_298);
+        let v16_300 = Self::__fma(
+            0.316,
+            v16_295,
+            Self::__fma((-0.0825), v16_292, -v16_299),
+        );
+        let v16_304 = Self::__fma(
+            v16_282,
+            v16_c9,
+            Self::__fma(-(v16_284), v16_s9, (-0.316) * v16_278),
+        );
+        let v16_306 = Self::__fma(v16_c27, v16_304, -(v16_300) * v16_s27);
+        let v16_308 = Self::__fma(v16_306, v16_s150, -(v16_c150) * v16_286);
+        let v16_309 = -(v16_308);
+        let v16_310 = Self::__fma((-0.007735484874), v16_s2, 0.003127439544 * v16_c2);
+        let v16_311 = v16_c0 * v16_310;
+        let v16_314 = Self::__fma(-(v16_c14), v16_42, v16_s14 * v16_311);
+        let v16_315 = Self::__fma(
+            0.000548359106408232,
+            v16_s2,
+            (-0.001672482661783778) * v16_c2,
+        );
+        let v16_317 = Self::__fma((-0.088), v16_42, (-0.004909651967360946));
+        let v16_319 = Self::__fma(v16_c0, v16_317, v16_315 * v16_s0);
+        let v16_320 = Self::__fma((-0.0825), v16_314, v16_319);
+        let v16_322 = Self::__fma(
+            (-0.001672482661783778),
+            v16_s2,
+            (-0.000548359106408232) * v16_c2,
+        );
+        let v16_324 = Self::__fma(0.384, v16_311, -v16_322);
+        let v16_328 = Self::__fma(
+            v16_c0,
+            v16_315,
+            Self::__fma(-(v16_317), v16_s0, 0.384 * v16_42),
+        );
+        let v16_330 = Self::__fma(v16_c14, v16_328, -(v16_s14) * v16_324);
+        let v16_332 = Self::__fma(
+            v16_330,
+            v16_s9,
+            Self::__fma(v16_320, v16_c9, 0.0825 * v16_314),
+        );
+        let v16_336 = Self::__fma(
+            -(v16_320),
+            v16_s9,
+            Self::__fma(v16_330, v16_c9, (-0.316) * v16_314),
+        );
+        let v16_338 = v16_s0 * v16_310;
+        let v16_342 = Self::__fma(v16_c14, v16_311, v16_s14 * v16_42);
+        let v16_344 = Self::__fma(v16_342, v16_s9, v16_c9 * v16_338);
+        let v16_347 = Self::__fma(-(v16_s9), v16_338, v16_342 * v16_c9);
+        let v16_350 = Self::__fma(v16_c14, v16_324, v16_s14 * v16_328);
+        let v16_352 = Self::__fma((-0.0825), v16_338, -v16_350);
+        let v16_353 = Self::__fma(
+            0.316,
+            v16_347,
+            Self::__fma((-0.0825), v16_344, -v16_352),
+        );
+        let v16_355 = Self::__fma(-(v16_s27), v16_353, v16_336 * v16_c27);
+        let v16_357 = Self::__fma(v16_355, v16_s150, -(v16_c150) * v16_332);
+        let v16_358 = -(v16_357);
+        let v16_361 = v16_s150 * qd[0];
+        let v16_362 = qd[1] * v16_361;
+        let v16_366 = Self::__fma(v16_s27, v16_361, v16_c27 * qd[1]);
+        let v16_369 = Self::__fma(-(v16_c27), v16_361, v16_s27 * qd[1]);
+        let v16_370 = v16_c150 * qd[0];
+        let v16_373 = v16_370 + qd[2];
+        let v16_374 = Self::__fma(
+            0.12445520614822143,
+            v16_373,
+            Self::__fma(
+                (-0.005487648106562256),
+                v16_369,
+                (-0.004377257121839584) * v16_366,
+            ),
+        );
+        let v16_378 = qd[3] - v16_366;
+        let v16_384 = Self::__fma(v16_373, v16_s9, v16_369 * v16_c9);
+        let v16_385 = Self::__fma(
+            (-0.00164448757736927),
+            v16_378,
+            0.13876407268546084 * v16_384,
+        );
+        let v16_390 = Self::__fma(v16_c14, v16_378, v16_384 * v16_s14);
+        let v16_393 = Self::__fma(-(v16_378), v16_s14, v16_384 * v16_c14);
+        let v16_397 = Self::__fma(-(v16_369), v16_s9, v16_373 * v16_c9);
+        let v16_398 = qd[4] + v16_397;
+        let v16_399 = Self::__fma(
+            (-0.004600245517563106),
+            v16_398,
+            Self::__fma(0.02423084713388209, v16_393, 0.00151524447332703 * v16_390),
+        );
+        let v16_403 = Self::__fma(
+            0.027133159263935513,
+            v16_398,
+            Self::__fma(
+                (-0.004600245517563106),
+                v16_393,
+                (-0.00216405205209813) * v16_390,
+            ),
+        );
+        let v16_409 = qd[1] * v16_370;
+        let v16_411 = Self::__fma(-(v16_c27), v16_409, v16_366 * qd[2]);
+        let v16_414 = Self::__fma(v16_c9, v16_411, qd[3] * v16_397);
+        let v16_415 = Self::__fma(v16_s9, v16_362, -v16_414);
+        let v16_416 = -v16_415;
+        let v16_421 = Self::__fma(-(v16_s27), v16_409, v16_369 * qd[2]);
+        let v16_424 = Self::__fma(v16_c14, v16_421, v16_393 * qd[4]);
+        let v16_425 = Self::__fma(v16_416, v16_s14, v16_424);
+        let v16_429 = Self::__fma(v16_s9, v16_411, qd[3] * v16_384);
+        let v16_430 = Self::__fma(v16_c9, v16_362, v16_429);
+        let v16_431 = -v16_430;
+        let v16_436 = Self::__fma(v16_c0, v16_393, v16_398 * v16_s0);
+        let v16_441 = -v16_390;
+        let v16_443 = Self::__fma(-(v16_441), qd[4], v16_s14 * v16_421);
+        let v16_444 = Self::__fma(v16_c14, v16_416, -v16_443);
+        let v16_447 = Self::__fma(v16_444, v16_s0, qd[5] * v16_436);
+        let v16_448 = Self::__fma(v16_c0, v16_431, -v16_447);
+        let v16_452 = Self::__fma(-(v16_393), v16_s0, v16_c0 * v16_398);
+        let v16_456 = Self::__fma(v16_c0, v16_444, v16_452 * qd[5]);
+        let v16_457 = Self::__fma(v16_431, v16_s0, v16_456);
+        let v16_458 = v16_373 * v16_369;
+        let v16_460 = v16_366 * v16_366;
+        let v16_461 = Self::__fma(v16_369, v16_369, v16_460);
+        let v16_462 = Self::__fma(
+            (-0.316),
+            v16_461,
+            Self::__fma(0.0825, v16_421, Self::__fma(0.0825, v16_458, 9.81 * v16_c150)),
+        );
+        let v16_464 = v16_373 * v16_373;
+        let v16_465 = v16_s150 * v16_c27;
+        let v16_466 = Self::__fma(
+            (-0.316),
+            v16_421,
+            Self::__fma(
+                0.316,
+                v16_458,
+                Self::__fma(
+                    (-9.81),
+                    v16_465,
+                    Self::__fma((-0.0825), v16_460, (-0.0825) * v16_464),
+                ),
+            ),
+        );
+        let v16_468 = Self::__fma(-(v16_466), v16_s9, v16_462 * v16_c9);
+        let v16_469 = v16_393 * v16_398;
+        let v16_470 = v16_s150 * v16_s27;
+        let v16_472 = Self::__fma(v16_384, v16_378, v16_430);
+        let v16_473 = v16_373 * v16_366;
+        let v16_474 = v16_473 - v16_411;
+        let v16_476 = Self::__fma(-(v16_369), v16_366, v16_362);
+        let v16_477 = Self::__fma(
+            0.0825,
+            v16_476,
+            Self::__fma(
+                (-0.316),
+                v16_474,
+                Self::__fma((-0.0825), v16_472, (-9.81) * v16_470),
+            ),
+        );
+        let v16_479 = v16_397 * v16_397;
+        let v16_480 = v16_378 * v16_378;
+        let v16_483 = Self::__fma(v16_462, v16_s9, v16_466 * v16_c9);
+        let v16_484 = Self::__fma(
+            0.0825,
+            v16_480,
+            Self::__fma(0.0825, v16_479, v16_483),
+        );
+        let v16_486 = Self::__fma(-(v16_c14), v16_484, v16_s14 * v16_477);
+        let v16_487 = Self::__fma(
+            (-0.384),
+            v16_425,
+            Self::__fma(0.384, v16_469, -v16_486),
+        );
+        let v16_491 = Self::__fma(v16_393, v16_393, v16_441 * v16_441);
+        let v16_493 = Self::__fma(v16_384, v16_397, v16_421);
+        let v16_494 = Self::__fma(
+            (-0.0825),
+            v16_493,
+            Self::__fma((-0.384), v16_491, v16_468),
+        );
+        let v16_496 = Self::__fma(-(v16_c0), v16_494, v16_487 * v16_s0);
+        let v16_499 = Self::__fma(v16_494, v16_s0, v16_c0 * v16_487);
+        let v16_501 = qd[5] + v16_390;
+        let v16_504 = Self::__fma(v16_501, v16_s2, v16_c2 * v16_436);
+        let v16_507 = qd[6] - v16_452;
+        let v16_509 = v16_504 * v16_507;
+        let v16_515 = Self::__fma(-(v16_425), v16_c2, v16_504 * qd[6]);
+        let v16_516 = Self::__fma(v16_s2, v16_457, v16_515);
+        let v16_517 = v16_509 + v16_516;
+        let v16_520 = Self::__fma(-(v16_501), v16_c2, v16_436 * v16_s2);
+        let v16_521 = -v16_520;
+        let v16_522 = v16_521 * v16_507;
+        let v16_526 = Self::__fma(v16_521, qd[6], v16_425 * v16_s2);
+        let v16_527 = Self::__fma(v16_c2, v16_457, v16_526);
+        let v16_528 = v16_522 + v16_527;
+        let v16_529 = v16_398 * v16_398;
+        let v16_530 = v16_529 - v16_491;
+        let v16_531 = v16_507 * v16_507;
+        let v16_532 = Self::__fma(0.007735484874, v16_520, (-0.003127439544) * v16_504);
+        let v16_533 = v16_521 * v16_532;
+        let v16_534 = Self::__fma(
+            (-0.003127439544),
+            v16_448,
+            Self::__fma((-0.007735484874), v16_531, v16_533),
+        );
+        let v16_536 = v16_501 * v16_501;
+        let v16_537 = Self::__fma(
+            (-0.068832705569),
+            v16_436,
+            (-0.164967552695) * v16_452,
+        );
+        let v16_539 = v16_504 * v16_532;
+        let v16_540 = Self::__fma(
+            (-0.007735484874),
+            v16_448,
+            Self::__fma(0.003127439544, v16_531, -v16_539),
+        );
+        let v16_542 = Self::__fma(
+            -(v16_540),
+            v16_s2,
+            Self::__fma(
+                v16_452,
+                v16_537,
+                Self::__fma(
+                    v16_534,
+                    v16_c2,
+                    Self::__fma(0.068832705569, v16_425, (-0.164967552695) * v16_536),
+                ),
+            ),
+        );
+        let v16_545 = Self::__fma(
+            -(v16_537),
+            v16_436,
+            Self::__fma(
+                0.003127439544,
+                v16_528,
+                Self::__fma(
+                    (-0.007735484874),
+                    v16_517,
+                    Self::__fma(0.164967552695, v16_425, 0.068832705569 * v16_536),
+                ),
+            ),
+        );
+        let v16_547 = Self::__fma(0.067870631425, v16_393, (-0.014653732538) * v16_390);
+        let v16_549 = Self::__fma(-(v16_441), v16_547, v16_545 * v16_s0);
+        let v16_550 = Self::__fma(v16_c0, v16_542, -v16_549);
+        let v16_551 = Self::__fma(
+            (-0.000103758917218685),
+            v16_501,
+            Self::__fma((-0.000884123530507804), v16_436, 0.005511034382675315 * v16_452),
+        );
+        let v16_553 = Self::__fma(
+            (-0.000882995137616232),
+            v16_507,
+            (-0.000395108718315752) * v16_504,
+        );
+        let v16_555 = Self::__fma(
+            0.004909651967360946,
+            v16_507,
+            Self::__fma(0.000882995137616232, v16_520, (-0.000844785780265778) * v16_504),
+        );
+        let v16_558 = Self::__fma(v16_452, v16_436, v16_425);
+        let v16_561 = Self::__fma(-(v16_504), v16_504, v16_531);
+        let v16_562 = Self::__fma(v16_521, v16_521, -v16_561);
+        let v16_563 = Self::__fma(
+            v16_521,
+            v16_555,
+            Self::__fma(
+                -(v16_553),
+                v16_507,
+                Self::__fma(
+                    0.000334636031208,
+                    v16_562,
+                    Self::__fma(
+                        0.000275214679872,
+                        v16_558,
+                        Self::__fma(
+                            (-0.003127439544),
+                            v16_496,
+                            Self::__fma(
+                                0.000395108718315752,
+                                v16_516,
+                                Self::__fma(
+                                    0.00242094377852123,
+                                    v16_527,
+                                    Self::__fma(0.001672482661783778, v16_448, 0.107 * v16_539),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_566 = Self::__fma(
+            (-0.000844785780265778),
+            v16_507,
+            Self::__fma(0.000395108718315752, v16_520, 0.00242094377852123 * v16_504),
+        );
+        let v16_568 = Self::__fma(
+            v16_566,
+            v16_507,
+            Self::__fma(
+                -(v16_504),
+                v16_555,
+                Self::__fma(
+                    0.000827696881518,
+                    v16_562,
+                    Self::__fma(
+                        0.000680722668912,
+                        v16_558,
+                        Self::__fma(
+                            (-0.007735484874),
+                            v16_496,
+                            Self::__fma(
+                                (-0.000395108718315752),
+                                v16_527,
+                                Self::__fma(0.000548359106408232, v16_448, 0.107 * v16_533),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_570 = Self::__fma(
+            0.000093569097314605,
+            v16_501,
+            0.005511034382675315 * v16_436,
+        );
+        let v16_572 = Self::__fma(v16_570, v16_436, v16_c2 * v16_568);
+        let v16_573 = Self::__fma(v16_563, v16_s2, v16_572);
+        let v16_574 = Self::__fma(v16_452, v16_551, -v16_573);
+        let v16_575 = Self::__fma(
+            -(v16_393),
+            v16_403,
+            Self::__fma(
+                v16_399,
+                v16_398,
+                Self::__fma(
+                    0.384,
+                    v16_550,
+                    Self::__fma(
+                        0.005627033294592,
+                        v16_530,
+                        Self::__fma(
+                            (-0.001208932934385),
+                            v16_493,
+                            Self::__fma(
+                                (-0.000275214679872),
+                                v16_528,
+                                Self::__fma(
+                                    0.000680722668912,
+                                    v16_517,
+                                    Self::__fma(
+                                        (-0.068832705569),
+                                        v16_499,
+                                        Self::__fma(
+                                            0.164967552695,
+                                            v16_496,
+                                            Self::__fma(
+                                                0.014653732538,
+                                                v16_468,
+                                                Self::__fma(
+                                                    0.000103758917218685,
+                                                    v16_457,
+                                                    Self::__fma(
+                                                        (-0.00151524447332703),
+                                                        v16_444,
+                                                        Self::__fma(
+                                                            (-0.000093569097314605),
+                                                            v16_448,
+                                                            Self::__fma(
+                                                                0.02389827041510187,
+                                                                v16_430,
+                                                                Self::__fma((-0.030389507210667303), v16_425, v16_574),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_580 = Self::__fma(
+            0.030389507210667303,
+            v16_501,
+            Self::__fma((-0.000103758917218685), v16_436, 0.000093569097314605 * v16_452),
+        );
+        let v16_585 = Self::__fma(v16_c14, v16_477, v16_484 * v16_s14);
+        let v16_586 = v16_441 * v16_398;
+        let v16_587 = v16_586 - v16_444;
+        let v16_588 = Self::__fma(
+            -(v16_501),
+            v16_570,
+            Self::__fma(
+                v16_580,
+                v16_452,
+                Self::__fma(
+                    -(v16_568),
+                    v16_s2,
+                    Self::__fma(
+                        v16_563,
+                        v16_c2,
+                        Self::__fma(
+                            0.026431758938496,
+                            v16_587,
+                            Self::__fma(
+                                (-0.068832705569),
+                                v16_585,
+                                Self::__fma(
+                                    (-0.000884123530507804),
+                                    v16_457,
+                                    Self::__fma(
+                                        0.005511034382675315,
+                                        v16_448,
+                                        (-0.000103758917218685) * v16_425,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_594 = Self::__fma(v16_540, v16_c2, v16_534 * v16_s2);
+        let v16_597 = Self::__fma(-(v16_521), v16_566, v16_504 * v16_553);
+        let v16_599 = Self::__fma(v16_501, v16_436, -v16_448);
+        let v16_600 = Self::__fma(
+            0.088,
+            v16_599,
+            Self::__fma((-0.384), v16_587, v16_585),
+        );
+        let v16_602 = v16_452 * v16_452;
+        let v16_603 = Self::__fma(
+            (-0.088),
+            v16_602,
+            Self::__fma((-0.088), v16_536, v16_499),
+        );
+        let v16_605 = Self::__fma(-(v16_s2), v16_603, v16_c2 * v16_600);
+        let v16_608 = Self::__fma(v16_c2, v16_603, v16_600 * v16_s2);
+        let v16_609 = Self::__fma(
+            -(v16_580),
+            v16_436,
+            Self::__fma(
+                v16_501,
+                v16_551,
+                Self::__fma(
+                    (-0.003127439544),
+                    v16_608,
+                    Self::__fma(
+                        (-0.007735484874),
+                        v16_605,
+                        Self::__fma(
+                            0.06334754023488,
+                            v16_587,
+                            Self::__fma(
+                                (-0.088),
+                                v16_594,
+                                Self::__fma(
+                                    (-0.164967552695),
+                                    v16_585,
+                                    Self::__fma(
+                                        (-0.000548359106408232),
+                                        v16_516,
+                                        Self::__fma(
+                                            0.005511034382675315,
+                                            v16_457,
+                                            Self::__fma(
+                                                0.001672482661783778,
+                                                v16_527,
+                                                Self::__fma(
+                                                    0.004909651967360946,
+                                                    v16_448,
+                                                    Self::__fma(
+                                                        0.000093569097314605,
+                                                        v16_425,
+                                                        Self::__fma(
+                                                            (-0.000334636031208),
+                                                            v16_509,
+                                                            Self::__fma((-0.000827696881518), v16_522, -v16_597),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_611 = Self::__fma(
+            0.00216405205209813,
+            v16_398,
+            (-0.00151524447332703) * v16_393,
+        );
+        let v16_614 = Self::__fma(v16_452, v16_501, v16_457);
+        let v16_616 = Self::__fma(v16_393, v16_547, v16_594);
+        let v16_617 = Self::__fma(
+            -(v16_611),
+            v16_398,
+            Self::__fma(
+                -(v16_609),
+                v16_s0,
+                Self::__fma(
+                    v16_c0,
+                    v16_588,
+                    Self::__fma(
+                        v16_403,
+                        v16_441,
+                        Self::__fma(
+                            0.0260623224672,
+                            v16_530,
+                            Self::__fma(
+                                0.384,
+                                v16_616,
+                                Self::__fma(
+                                    (-0.026431758938496),
+                                    v16_614,
+                                    Self::__fma(
+                                        (-0.0055993270925625),
+                                        v16_493,
+                                        Self::__fma(
+                                            0.06334754023488,
+                                            v16_599,
+                                            Self::__fma(
+                                                0.067870631425,
+                                                v16_468,
+                                                Self::__fma(
+                                                    0.02423084713388209,
+                                                    v16_444,
+                                                    Self::__fma(
+                                                        (-0.001026787777028894),
+                                                        v16_430,
+                                                        0.00151524447332703 * v16_425,
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_619 = Self::__fma(
+            0.6325240572528139,
+            v16_378,
+            Self::__fma(0.0039053550262761, v16_384, (-0.00164448757736927) * v16_397),
+        );
+        let v16_621 = Self::__fma(
+            v16_619,
+            v16_397,
+            Self::__fma(
+                v16_617,
+                v16_c14,
+                Self::__fma(
+                    -(v16_s14),
+                    v16_575,
+                    Self::__fma(
+                        -(v16_378),
+                        v16_385,
+                        Self::__fma(
+                            0.1419563931722475,
+                            v16_476,
+                            Self::__fma(
+                                (-0.543736002938548),
+                                v16_474,
+                                Self::__fma(
+                                    (-0.540829284939183),
+                                    v16_415,
+                                    Self::__fma(
+                                        (-0.13876407268546084),
+                                        v16_430,
+                                        Self::__fma(
+                                            0.0039053550262761,
+                                            v16_421,
+                                            (-16.87990566084543) * v16_470,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_623 = Self::__fma(
+            (-0.004377257121839584),
+            v16_373,
+            (-0.000121912420950744) * v16_369,
+        );
+        let v16_625 = Self::__fma(
+            0.0039053550262761,
+            v16_378,
+            Self::__fma(0.540829284939183, v16_384, 0.13876407268546084 * v16_397),
+        );
+        let v16_628 = Self::__fma(
+            0.067870631425,
+            v16_430,
+            Self::__fma(0.014653732538, v16_529, v16_550),
+        );
+        let v16_630 = Self::__fma(
+            0.068832705569,
+            v16_614,
+            Self::__fma(
+                (-0.164967552695),
+                v16_599,
+                Self::__fma(
+                    0.014653732538,
+                    v16_430,
+                    Self::__fma((-0.067870631425), v16_529, -v16_616),
+                ),
+            ),
+        );
+        let v16_632 = Self::__fma(v16_c14, v16_630, v16_628 * v16_s14);
+        let v16_637 = Self::__fma(-(v16_611), v16_393, v16_399 * v16_441);
+        let v16_638 = Self::__fma(v16_c0, v16_609, -v16_637);
+        let v16_639 = Self::__fma(v16_588, v16_s0, v16_638);
+        let v16_640 = Self::__fma(
+            -(v16_384),
+            v16_619,
+            Self::__fma(
+                v16_378,
+                v16_625,
+                Self::__fma(
+                    0.040431622658625,
+                    v16_476,
+                    Self::__fma(
+                        (-0.1548653667894),
+                        v16_474,
+                        Self::__fma(
+                            0.067870631425,
+                            v16_486,
+                            Self::__fma(
+                                (-0.0825),
+                                v16_632,
+                                Self::__fma(
+                                    0.014653732538,
+                                    v16_585,
+                                    Self::__fma(
+                                        (-0.13876407268546084),
+                                        v16_415,
+                                        Self::__fma(
+                                            0.001026787777028894,
+                                            v16_444,
+                                            Self::__fma(
+                                                (-0.027133159263935513),
+                                                v16_430,
+                                                Self::__fma(
+                                                    (-0.00164448757736927),
+                                                    v16_421,
+                                                    Self::__fma(
+                                                        0.02389827041510187,
+                                                        v16_425,
+                                                        Self::__fma(
+                                                            (-4.8076874943165),
+                                                            v16_470,
+                                                            Self::__fma(
+                                                                (-0.005627033294592),
+                                                                v16_586,
+                                                                Self::__fma((-0.0260623224672), v16_469, v16_639),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_642 = Self::__fma(0.028227094878, v16_369, (-0.684157959872) * v16_366);
+        let v16_643 = v16_642 * v16_369;
+        let v16_645 = Self::__fma(v16_378, v16_397, -v16_415);
+        let v16_646 = v16_464 - v16_461;
+        let v16_647 = Self::__fma(
+            -(v16_640),
+            v16_s9,
+            Self::__fma(
+                -(v16_373),
+                v16_623,
+                Self::__fma(
+                    v16_621,
+                    v16_c9,
+                    Self::__fma(
+                        v16_374,
+                        v16_366,
+                        Self::__fma(
+                            0.008919761981448,
+                            v16_646,
+                            Self::__fma(
+                                0.543736002938548,
+                                v16_645,
+                                Self::__fma(
+                                    (-0.1548653667894),
+                                    v16_472,
+                                    Self::__fma(
+                                        (-0.316),
+                                        v16_632,
+                                        Self::__fma(
+                                            0.01159586409516604,
+                                            v16_411,
+                                            Self::__fma(
+                                                0.000121912420950744,
+                                                v16_421,
+                                                Self::__fma(
+                                                    0.316,
+                                                    v16_643,
+                                                    Self::__fma(
+                                                        0.27690780075318,
+                                                        v16_c150,
+                                                        0.22168156342611425 * v16_362,
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_650 = Self::__fma(
+            0.0007689361029464,
+            qd[1],
+            0.00398335888393552 * v16_361,
+        );
+        let v16_652 = Self::__fma(
+            1.0357790547533403,
+            qd[1],
+            Self::__fma((-0.01026110182100817), v16_361, (-0.0007689361029464) * v16_370),
+        );
+        let v16_657 = Self::__fma(1.720683553603, v16_384, 0.49008027465 * v16_397);
+        let v16_659 = Self::__fma(
+            v16_397,
+            v16_657,
+            Self::__fma(
+                -(v16_s14),
+                v16_630,
+                Self::__fma(
+                    v16_628,
+                    v16_c14,
+                    Self::__fma((-1.720683553603), v16_421, 0.49008027465 * v16_480),
+                ),
+            ),
+        );
+        let v16_660 = v16_659 * v16_s9;
+        let v16_661 = v16_659 * v16_c9;
+        let v16_662 = v16_642 * v16_366;
+        let v16_666 = Self::__fma(v16_c0, v16_545, v16_542 * v16_s0);
+        let v16_667 = v16_586 + v16_444;
+        let v16_668 = v16_469 + v16_425;
+        let v16_669 = Self::__fma(
+            -(v16_384),
+            v16_657,
+            Self::__fma(
+                (-0.014653732538),
+                v16_668,
+                Self::__fma(
+                    0.067870631425,
+                    v16_667,
+                    Self::__fma(
+                        (-0.49008027465),
+                        v16_421,
+                        Self::__fma((-1.720683553603), v16_480, v16_666),
+                    ),
+                ),
+            ),
+        );
+        let v16_670 = v16_669 * v16_s9;
+        let v16_671 = Self::__fma(
+            (-0.005487648106562256),
+            v16_373,
+            Self::__fma(0.01159586409516604, v16_369, (-0.000121912420950744) * v16_366),
+        );
+        let v16_674 = v16_c9 * v16_669;
+        let v16_679 = Self::__fma(-(v16_625), v16_397, v16_384 * v16_385);
+        let v16_680 = Self::__fma(v16_617, v16_s14, -v16_679);
+        let v16_681 = Self::__fma(v16_c14, v16_575, v16_680);
+        let v16_682 = Self::__fma(
+            -(v16_374),
+            v16_369,
+            Self::__fma(
+                v16_373,
+                v16_671,
+                Self::__fma(
+                    (-0.216193915319552),
+                    v16_646,
+                    Self::__fma(
+                        (-0.001208932934385),
+                        v16_668,
+                        Self::__fma(
+                            1.720683553603,
+                            v16_483,
+                            Self::__fma(
+                                0.0055993270925625,
+                                v16_667,
+                                Self::__fma(
+                                    0.0825,
+                                    v16_666,
+                                    Self::__fma(
+                                        0.49008027465,
+                                        v16_468,
+                                        Self::__fma(
+                                            0.0039053550262761,
+                                            v16_415,
+                                            Self::__fma(
+                                                (-0.000121912420950744),
+                                                v16_411,
+                                                Self::__fma(
+                                                    (-0.00164448757736927),
+                                                    v16_430,
+                                                    Self::__fma(
+                                                        (-0.6325240572528139),
+                                                        v16_421,
+                                                        Self::__fma(
+                                                            (-0.0825),
+                                                            v16_674,
+                                                            Self::__fma(
+                                                                (-0.316),
+                                                                v16_670,
+                                                                Self::__fma(
+                                                                    (-6.71158958634432),
+                                                                    v16_c150,
+                                                                    Self::__fma(
+                                                                        0.316,
+                                                                        v16_662,
+                                                                        Self::__fma(
+                                                                            0.316,
+                                                                            v16_661,
+                                                                            Self::__fma(
+                                                                                0.013297019103287584,
+                                                                                v16_362,
+                                                                                Self::__fma((-0.0825), v16_660, v16_681),
+                                                                            ),
+                                                                        ),
+                                                                    ),
+                                                                ),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_684 = Self::__fma(
+            -(v16_682),
+            v16_s27,
+            Self::__fma(
+                -(v16_652),
+                v16_370,
+                Self::__fma(
+                    -(v16_650),
+                    qd[1],
+                    Self::__fma(
+                        v16_c27,
+                        v16_647,
+                        Self::__fma(
+                            (-0.9896232897634767),
+                            v16_409,
+                            (-0.00398335888393552) * v16_362,
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_686 = Self::__fma(
+            0.01026110182100817,
+            qd[1],
+            Self::__fma((-0.9896232897634767), v16_361, 0.00398335888393552 * v16_370),
+        );
+        let v16_693 = Self::__fma(-(v16_671), v16_366, v16_623 * v16_369);
+        let v16_694 = Self::__fma(v16_640, v16_c9, v16_693);
+        let v16_695 = Self::__fma(v16_621, v16_s9, v16_694);
+        let v16_696 = Self::__fma(
+            v16_652,
+            v16_361,
+            Self::__fma(
+                v16_686,
+                qd[1],
+                Self::__fma(
+                    0.1419563931722475,
+                    v16_645,
+                    Self::__fma(
+                        (-0.040431622658625),
+                        v16_472,
+                        Self::__fma(
+                            (-0.0825),
+                            v16_632,
+                            Self::__fma(
+                                0.22168156342611425,
+                                v16_411,
+                                Self::__fma(
+                                    (-0.013297019103287584),
+                                    v16_421,
+                                    Self::__fma(
+                                        0.008919761981448,
+                                        v16_458,
+                                        Self::__fma(
+                                            0.00398335888393552,
+                                            v16_409,
+                                            Self::__fma(
+                                                (-0.216193915319552),
+                                                v16_473,
+                                                Self::__fma(
+                                                    (-0.27690780075318),
+                                                    v16_465,
+                                                    Self::__fma(
+                                                        (-6.71158958634432),
+                                                        v16_470,
+                                                        Self::__fma(0.12445520614822143, v16_362, -v16_695),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_698 = Self::__fma(-(v16_c150), v16_696, -(v16_684) * v16_s150);
+        let v16_701 = Self::__fma(v16_202, v16_c27, v16_198 * v16_s27);
+        let v16_705 = Self::__fma(v16_187, v16_c27, v16_192 * v16_s27);
+        let v16_707 = Self::__fma(
+            v16_705,
+            v16_c27,
+            Self::__fma(
+                v16_701,
+                v16_s27,
+                Self::__fma(0.632, v16_101, 1.0357790547533403),
+            ),
+        );
+        let v16_710 = Self::__fma(v16_225, v16_c27, v16_227 * v16_s27);
+        let v16_713 = Self::__fma(v16_240, v16_c27, v16_191 * v16_s27);
+        let v16_716 = Self::__fma(v16_258, v16_s27, v16_c27 * v16_267);
+        let v16_719 = Self::__fma(v16_s27, v16_304, v16_300 * v16_c27);
+        let v16_722 = Self::__fma(v16_s27, v16_336, v16_c27 * v16_353);
+        let v16_727 = Self::__fma(
+            -(v16_650),
+            v16_361,
+            Self::__fma(
+                v16_682,
+                v16_c27,
+                Self::__fma(
+                    v16_s27,
+                    v16_647,
+                    Self::__fma(
+                        v16_686,
+                        v16_370,
+                        Self::__fma(
+                            (-0.01026110182100817),
+                            v16_409,
+                            Self::__fma(
+                                (-30.45357582685272),
+                                v16_s150,
+                                Self::__fma(
+                                    0.01993386669246,
+                                    v16_c150,
+                                    0.0007689361029464 * v16_362,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_728 = Self::__fma(
+            (-0.1419563931722475),
+            v16_645,
+            Self::__fma(
+                0.040431622658625,
+                v16_472,
+                Self::__fma(
+                    0.0825,
+                    v16_632,
+                    Self::__fma(
+                        (-0.22168156342611425),
+                        v16_411,
+                        Self::__fma(
+                            0.013297019103287584,
+                            v16_421,
+                            Self::__fma(
+                                (-0.008919761981448),
+                                v16_458,
+                                Self::__fma(
+                                    0.216193915319552,
+                                    v16_473,
+                                    Self::__fma(
+                                        0.27690780075318,
+                                        v16_465,
+                                        Self::__fma(
+                                            6.71158958634432,
+                                            v16_470,
+                                            Self::__fma((-0.12445520614822143), v16_362, v16_695),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_730 = -(v16_266);
+        let v16_731 = Self::__fma(
+            0.001208932934385,
+            v16_668,
+            Self::__fma(
+                (-1.720683553603),
+                v16_483,
+                Self::__fma(
+                    (-0.0055993270925625),
+                    v16_667,
+                    Self::__fma(
+                        (-0.0825),
+                        v16_666,
+                        Self::__fma(
+                            (-0.49008027465),
+                            v16_468,
+                            Self::__fma(
+                                (-0.0039053550262761),
+                                v16_415,
+                                Self::__fma(
+                                    0.00164448757736927,
+                                    v16_430,
+                                    Self::__fma(0.6325240572528139, v16_421, -v16_681),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_732 = v16_116 + 0.027133159263935513;
+        let v16_734 = Self::__fma(
+            0.067870631425,
+            v16_486,
+            Self::__fma(
+                0.014653732538,
+                v16_585,
+                Self::__fma(
+                    0.001026787777028894,
+                    v16_444,
+                    Self::__fma(
+                        (-0.027133159263935513),
+                        v16_430,
+                        Self::__fma(
+                            0.02389827041510187,
+                            v16_425,
+                            Self::__fma(
+                                (-0.005627033294592),
+                                v16_586,
+                                Self::__fma((-0.0260623224672), v16_469, v16_639),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_735 = Self::__fma(
+            0.000275214679872,
+            v16_528,
+            Self::__fma(
+                (-0.000680722668912),
+                v16_517,
+                Self::__fma(
+                    0.068832705569,
+                    v16_499,
+                    Self::__fma(
+                        (-0.164967552695),
+                        v16_496,
+                        Self::__fma(
+                            (-0.000103758917218685),
+                            v16_457,
+                            Self::__fma(
+                                0.000093569097314605,
+                                v16_448,
+                                Self::__fma(0.030389507210667303, v16_425, -v16_574),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_737 = Self::__fma(
+            0.003127439544,
+            v16_608,
+            Self::__fma(
+                0.007735484874,
+                v16_605,
+                Self::__fma(
+                    0.000548359106408232,
+                    v16_516,
+                    Self::__fma(
+                        (-0.001672482661783778),
+                        v16_527,
+                        Self::__fma(
+                            (-0.004909651967360946),
+                            v16_448,
+                            Self::__fma(
+                                0.000334636031208,
+                                v16_509,
+                                Self::__fma(0.000827696881518, v16_522, v16_597),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        {
+            let mut m0 = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
+            m0[(0, 0)] = v16_210;
+            m0[(0, 1)] = v16_223;
+            m0[(0, 2)] = v16_232;
+            m0[(0, 3)] = v16_246;
+            m0[(0, 4)] = v16_276;
+            m0[(0, 5)] = v16_309;
+            m0[(0, 6)] = v16_358;
+            m0[(1, 0)] = v16_223;
+            m0[(1, 1)] = v16_707;
+            m0[(1, 2)] = v16_710;
+            m0[(1, 3)] = v16_713;
+            m0[(1, 4)] = v16_716;
+            m0[(1, 5)] = v16_719;
+            m0[(1, 6)] = v16_722;
+            m0[(2, 0)] = v16_232;
+            m0[(2, 1)] = v16_710;
+            m0[(2, 2)] = v16_162;
+            m0[(2, 3)] = v16_175;
+            m0[(2, 4)] = v16_273;
+            m0[(2, 5)] = v16_286;
+            m0[(2, 6)] = v16_332;
+            m0[(3, 0)] = v16_246;
+            m0[(3, 1)] = v16_713;
+            m0[(3, 2)] = v16_175;
+            m0[(3, 3)] = v16_237;
+            m0[(3, 4)] = v16_730;
+            m0[(3, 5)] = v16_299;
+            m0[(3, 6)] = v16_352;
+            m0[(4, 0)] = v16_276;
+            m0[(4, 1)] = v16_716;
+            m0[(4, 2)] = v16_273;
+            m0[(4, 3)] = v16_730;
+            m0[(4, 4)] = v16_732;
+            m0[(4, 5)] = v16_127;
+            m0[(4, 6)] = v16_319;
+            m0[(5, 0)] = v16_309;
+            m0[(5, 1)] = v16_719;
+            m0[(5, 2)] = v16_286;
+            m0[(5, 3)] = v16_299;
+            m0[(5, 4)] = v16_127;
+            m0[(5, 5)] = v16_71;
+            m0[(5, 6)] = v16_322;
+            m0[(6, 0)] = v16_358;
+            m0[(6, 1)] = v16_722;
+            m0[(6, 2)] = v16_332;
+            m0[(6, 3)] = v16_352;
+            m0[(6, 4)] = v16_319;
+            m0[(6, 5)] = v16_322;
+            m0[(6, 6)] = 0.004909651967360946;
+            let mut m1 = <::nalgebra::SMatrix<f64, 7, 1>>::zeros();
+            m1[(0, 0)] = v16_698;
+            m1[(1, 0)] = v16_727;
+            m1[(2, 0)] = v16_728;
+            m1[(3, 0)] = v16_731;
+            m1[(4, 0)] = v16_734;
+            m1[(5, 0)] = v16_735;
+            m1[(6, 0)] = v16_737;
+            (m0, m1)
+        }
+    }
     /// The pose of frame `link7` (see `link_pose`).
     ///
     /// Operations: 80 multiplications, 44 additions, 7 trigonometric calls.
@@ -13803,115 +15382,115 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[4]);
-        let (v16_s2, v16_c2) = Self::__sin_cos(q[0]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[2]);
-        let (v16_s8, v16_c8) = Self::__sin_cos(q[1]);
-        let v16_11 = v16_c8 * v16_c2;
-        let v16_13 = Self::__fma(-(v16_s4), v16_11, -(v16_s2) * v16_c4);
-        let (v16_s16, v16_c16) = Self::__sin_cos(q[3]);
-        let v16_19 = v16_s8 * v16_c2;
-        let v16_23 = Self::__fma(v16_c4, v16_11, -(v16_s2) * v16_s4);
-        let v16_26 = Self::__fma(v16_23, v16_c16, v16_s16 * v16_19);
-        let v16_28 = Self::__fma(-(v16_s0), v16_26, v16_c0 * v16_13);
-        let (v16_s29, v16_c29) = Self::__sin_cos(q[6]);
-        let (v16_s32, v16_c32) = Self::__sin_cos(q[5]);
-        let v16_36 = Self::__fma(v16_c0, v16_26, v16_13 * v16_s0);
-        let v16_40 = Self::__fma(v16_c16, v16_19, -(v16_23) * v16_s16);
-        let v16_43 = Self::__fma(v16_40, v16_s32, v16_c32 * v16_36);
-        let v16_46 = Self::__fma(v16_43, v16_c29, -(v16_28) * v16_s29);
-        let v16_49 = Self::__fma(-(v16_43), v16_s29, -(v16_c29) * v16_28);
-        let v16_52 = Self::__fma(-(v16_36), v16_s32, v16_c32 * v16_40);
-        let v16_53 = -(v16_52);
-        let v16_55 = Self::__fma(
+        let (v17_s0, v17_c0) = Self::__sin_cos(q[4]);
+        let (v17_s2, v17_c2) = Self::__sin_cos(q[0]);
+        let (v17_s4, v17_c4) = Self::__sin_cos(q[2]);
+        let (v17_s8, v17_c8) = Self::__sin_cos(q[1]);
+        let v17_11 = v17_c8 * v17_c2;
+        let v17_13 = Self::__fma(-(v17_s4), v17_11, -(v17_s2) * v17_c4);
+        let (v17_s16, v17_c16) = Self::__sin_cos(q[3]);
+        let v17_19 = v17_s8 * v17_c2;
+        let v17_23 = Self::__fma(v17_c4, v17_11, -(v17_s2) * v17_s4);
+        let v17_26 = Self::__fma(v17_23, v17_c16, v17_s16 * v17_19);
+        let v17_28 = Self::__fma(-(v17_s0), v17_26, v17_c0 * v17_13);
+        let (v17_s29, v17_c29) = Self::__sin_cos(q[6]);
+        let (v17_s32, v17_c32) = Self::__sin_cos(q[5]);
+        let v17_36 = Self::__fma(v17_c0, v17_26, v17_13 * v17_s0);
+        let v17_40 = Self::__fma(v17_c16, v17_19, -(v17_23) * v17_s16);
+        let v17_43 = Self::__fma(v17_40, v17_s32, v17_c32 * v17_36);
+        let v17_46 = Self::__fma(v17_43, v17_c29, -(v17_28) * v17_s29);
+        let v17_49 = Self::__fma(-(v17_43), v17_s29, -(v17_c29) * v17_28);
+        let v17_52 = Self::__fma(-(v17_36), v17_s32, v17_c32 * v17_40);
+        let v17_53 = -(v17_52);
+        let v17_55 = Self::__fma(
             (-0.0825),
-            v16_26,
+            v17_26,
             Self::__fma(
                 (-0.107),
-                v16_52,
+                v17_52,
                 Self::__fma(
                     0.0825,
-                    v16_23,
+                    v17_23,
                     Self::__fma(
                         0.384,
-                        v16_40,
-                        Self::__fma(0.088, v16_43, 0.316 * v16_19),
+                        v17_40,
+                        Self::__fma(0.088, v17_43, 0.316 * v17_19),
                     ),
                 ),
             ),
         );
-        let v16_56 = v16_c8 * v16_s2;
-        let v16_59 = Self::__fma(v16_c2, v16_s4, v16_c4 * v16_56);
-        let v16_61 = v16_s8 * v16_s2;
-        let v16_63 = Self::__fma(v16_c16, v16_61, -(v16_59) * v16_s16);
-        let v16_67 = Self::__fma(v16_c2, v16_c4, -(v16_s4) * v16_56);
-        let v16_71 = Self::__fma(v16_59, v16_c16, v16_s16 * v16_61);
-        let v16_73 = Self::__fma(v16_c0, v16_71, v16_s0 * v16_67);
-        let v16_75 = Self::__fma(v16_c32, v16_73, v16_63 * v16_s32);
-        let v16_79 = Self::__fma(v16_c0, v16_67, -(v16_s0) * v16_71);
-        let v16_81 = Self::__fma(-(v16_79), v16_s29, v16_c29 * v16_75);
-        let v16_84 = Self::__fma(-(v16_75), v16_s29, -(v16_c29) * v16_79);
-        let v16_87 = Self::__fma(-(v16_73), v16_s32, v16_c32 * v16_63);
-        let v16_88 = -(v16_87);
-        let v16_90 = Self::__fma(
+        let v17_56 = v17_c8 * v17_s2;
+        let v17_59 = Self::__fma(v17_c2, v17_s4, v17_c4 * v17_56);
+        let v17_61 = v17_s8 * v17_s2;
+        let v17_63 = Self::__fma(v17_c16, v17_61, -(v17_59) * v17_s16);
+        let v17_67 = Self::__fma(v17_c2, v17_c4, -(v17_s4) * v17_56);
+        let v17_71 = Self::__fma(v17_59, v17_c16, v17_s16 * v17_61);
+        let v17_73 = Self::__fma(v17_c0, v17_71, v17_s0 * v17_67);
+        let v17_75 = Self::__fma(v17_c32, v17_73, v17_63 * v17_s32);
+        let v17_79 = Self::__fma(v17_c0, v17_67, -(v17_s0) * v17_71);
+        let v17_81 = Self::__fma(-(v17_79), v17_s29, v17_c29 * v17_75);
+        let v17_84 = Self::__fma(-(v17_75), v17_s29, -(v17_c29) * v17_79);
+        let v17_87 = Self::__fma(-(v17_73), v17_s32, v17_c32 * v17_63);
+        let v17_88 = -(v17_87);
+        let v17_90 = Self::__fma(
             (-0.0825),
-            v16_71,
+            v17_71,
             Self::__fma(
                 0.088,
-                v16_75,
+                v17_75,
                 Self::__fma(
                     (-0.107),
-                    v16_87,
+                    v17_87,
                     Self::__fma(
                         0.384,
-                        v16_63,
-                        Self::__fma(0.0825, v16_59, 0.316 * v16_61),
+                        v17_63,
+                        Self::__fma(0.0825, v17_59, 0.316 * v17_61),
                     ),
                 ),
             ),
         );
-        let v16_91 = v16_s4 * v16_s8;
-        let v16_94 = v16_c4 * v16_s8;
-        let v16_96 = Self::__fma(-(v16_c16), v16_94, v16_c8 * v16_s16);
-        let v16_98 = Self::__fma(v16_c0, v16_96, v16_s0 * v16_91);
-        let v16_102 = Self::__fma(v16_c8, v16_c16, v16_s16 * v16_94);
-        let v16_104 = Self::__fma(v16_102, v16_s32, v16_c32 * v16_98);
-        let v16_108 = Self::__fma(v16_c0, v16_91, -(v16_96) * v16_s0);
-        let v16_110 = Self::__fma(-(v16_108), v16_s29, v16_104 * v16_c29);
-        let v16_113 = Self::__fma(-(v16_108), v16_c29, -(v16_104) * v16_s29);
-        let v16_116 = Self::__fma(-(v16_98), v16_s32, v16_c32 * v16_102);
-        let v16_117 = -(v16_116);
-        let v16_119 = Self::__fma(
+        let v17_91 = v17_s4 * v17_s8;
+        let v17_94 = v17_c4 * v17_s8;
+        let v17_96 = Self::__fma(-(v17_c16), v17_94, v17_c8 * v17_s16);
+        let v17_98 = Self::__fma(v17_c0, v17_96, v17_s0 * v17_91);
+        let v17_102 = Self::__fma(v17_c8, v17_c16, v17_s16 * v17_94);
+        let v17_104 = Self::__fma(v17_102, v17_s32, v17_c32 * v17_98);
+        let v17_108 = Self::__fma(v17_c0, v17_91, -(v17_96) * v17_s0);
+        let v17_110 = Self::__fma(-(v17_108), v17_s29, v17_104 * v17_c29);
+        let v17_113 = Self::__fma(-(v17_108), v17_c29, -(v17_104) * v17_s29);
+        let v17_116 = Self::__fma(-(v17_98), v17_s32, v17_c32 * v17_102);
+        let v17_117 = -(v17_116);
+        let v17_119 = Self::__fma(
             (-0.0825),
-            v16_94,
+            v17_94,
             Self::__fma(
                 (-0.0825),
-                v16_96,
+                v17_96,
                 Self::__fma(
                     0.316,
-                    v16_c8,
+                    v17_c8,
                     Self::__fma(
                         (-0.107),
-                        v16_116,
-                        Self::__fma(0.088, v16_104, Self::__fma(0.384, v16_102, 0.333)),
+                        v17_116,
+                        Self::__fma(0.088, v17_104, Self::__fma(0.384, v17_102, 0.333)),
                     ),
                 ),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v16_46;
-            m[(0, 1)] = v16_49;
-            m[(0, 2)] = v16_53;
-            m[(0, 3)] = v16_55;
-            m[(1, 0)] = v16_81;
-            m[(1, 1)] = v16_84;
-            m[(1, 2)] = v16_88;
-            m[(1, 3)] = v16_90;
-            m[(2, 0)] = v16_110;
-            m[(2, 1)] = v16_113;
-            m[(2, 2)] = v16_117;
-            m[(2, 3)] = v16_119;
+            m[(0, 0)] = v17_46;
+            m[(0, 1)] = v17_49;
+            m[(0, 2)] = v17_53;
+            m[(0, 3)] = v17_55;
+            m[(1, 0)] = v17_81;
+            m[(1, 1)] = v17_84;
+            m[(1, 2)] = v17_88;
+            m[(1, 3)] = v17_90;
+            m[(2, 0)] = v17_110;
+            m[(2, 1)] = v17_113;
+            m[(2, 2)] = v17_117;
+            m[(2, 3)] = v17_119;
             m[(3, 3)] = 1.0;
             m
         }
@@ -13924,302 +15503,310 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[1]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[0]);
-        let v17_4 = v17_s0 * v17_s2;
-        let (v17_s6, v17_c6) = Self::__sin_cos(q[2]);
-        let v17_9 = v17_c0 * v17_s2;
-        let v17_14 = Self::__fma(v17_c2, v17_s6, v17_c6 * v17_9);
-        let (v17_s15, v17_c15) = Self::__sin_cos(q[3]);
-        let v17_20 = Self::__fma(v17_c15, v17_4, -(v17_14) * v17_s15);
-        let (v17_s21, v17_c21) = Self::__sin_cos(q[5]);
-        let (v17_s24, v17_c24) = Self::__sin_cos(q[4]);
-        let v17_28 = Self::__fma(v17_c2, v17_c6, -(v17_s6) * v17_9);
-        let v17_33 = Self::__fma(v17_14, v17_c15, v17_s15 * v17_4);
-        let v17_35 = Self::__fma(v17_c24, v17_33, v17_s24 * v17_28);
-        let v17_38 = Self::__fma(-(v17_35), v17_s21, v17_c21 * v17_20);
-        let v17_41 = Self::__fma(v17_c21, v17_35, v17_20 * v17_s21);
-        let v17_42 = v17_14 - v17_33;
-        let v17_43 = Self::__fma(
+        let (v18_s0, v18_c0) = Self::__sin_cos(q[1]);
+        let (v18_s2, v18_c2) = Self::__sin_cos(q[0]);
+        let v18_4 = v18_s0 * v18_s2;
+        let (v18_s6, v18_c6) = Self::__sin_cos(q[2]);
+        let v18_9 = v18_c0 * v18_s2;
+        let v18_14 = Self::__fma(v18_c2, v18_s6, v18_c6 * v18_9);
+        let (v18_s15, v18_c15) = Self::__sin_cos(q[3]);
+        let v18_20 = Self::__fma(v18_c15, v18_4, -(v18_14) * v18_s15);
+        let (v18_s21, v18_c21) = Self::__sin_cos(q[5]);
+        let (v18_s24, v18_c24) = Self::__sin_cos(q[4]);
+        let v18_28 = Self::__fma(v18_c2, v18_c6, -(v18_s6) * v18_9);
+        let v18_33 = Self::__fma(v18_14, v18_c15, v18_s15 * v18_4);
+        let v18_35 = Self::__fma(v18_c24, v18_33, v18_s24 * v18_28);
+        let v18_38 = Self::__fma(-(v18_35), v18_s21, v18_c21 * v18_20);
+        let v18_41 = Self::__fma(v18_c21, v18_35, v18_20 * v18_s21);
+        let v18_42 = v18_14 - v18_33;
+        let v18_43 = Self::__fma(
             (-0.0825),
-            v17_42,
+            v18_42,
             Self::__fma(
                 (-0.088),
-                v17_41,
+                v18_41,
                 Self::__fma(
                     0.107,
-                    v17_38,
-                    Self::__fma((-0.384), v17_20, (-0.316) * v17_4),
+                    v18_38,
+                    Self::__fma((-0.384), v18_20, (-0.316) * v18_4),
                 ),
             ),
         );
-        let v17_44 = v17_c6 * v17_s0;
-        let v17_47 = Self::__fma(v17_c0, v17_c15, v17_s15 * v17_44);
-        let v17_48 = v17_s6 * v17_s0;
-        let v17_52 = Self::__fma(-(v17_c15), v17_44, v17_c0 * v17_s15);
-        let v17_54 = Self::__fma(v17_c24, v17_52, v17_s24 * v17_48);
-        let v17_57 = Self::__fma(v17_47, v17_s21, v17_c21 * v17_54);
-        let v17_60 = Self::__fma(-(v17_54), v17_s21, v17_c21 * v17_47);
-        let v17_62 = Self::__fma(
+        let v18_44 = v18_c6 * v18_s0;
+        let v18_47 = Self::__fma(v18_c0, v18_c15, v18_s15 * v18_44);
+        let v18_48 = v18_s6 * v18_s0;
+        let v18_52 = Self::__fma(-(v18_c15), v18_44, v18_c0 * v18_s15);
+        let v18_54 = Self::__fma(v18_c24, v18_52, v18_s24 * v18_48);
+        let v18_57 = Self::__fma(v18_47, v18_s21, v18_c21 * v18_54);
+        let v18_60 = Self::__fma(-(v18_54), v18_s21, v18_c21 * v18_47);
+        let v18_62 = Self::__fma(
             (-0.0825),
-            v17_44,
+            v18_44,
             Self::__fma(
                 (-0.0825),
-                v17_52,
+                v18_52,
                 Self::__fma(
                     0.316,
-                    v17_c0,
+                    v18_c0,
                     Self::__fma(
                         (-0.107),
-                        v17_60,
-                        Self::__fma(0.088, v17_57, 0.384 * v17_47),
+                        v18_60,
+                        Self::__fma(0.088, v18_57, 0.384 * v18_47),
                     ),
                 ),
             ),
         );
-        let v17_63 = v17_c2 * v17_62;
-        let v17_65 = Self::__fma(
+        let v18_63 = v18_c2 * v18_62;
+        let v18_65 = Self::__fma(
             0.0825,
-            v17_42,
+            v18_42,
             Self::__fma(
                 0.088,
-                v17_41,
-                Self::__fma((-0.107), v17_38, Self::__fma(0.384, v17_20, 0.316 * v17_4)),
+                v18_41,
+                Self::__fma((-0.107), v18_38, Self::__fma(0.384, v18_20, 0.316 * v18_4)),
             ),
         );
-        let v17_67 = Self::__fma(-(v17_65), v17_c0, v17_62 * v17_4);
-        let v17_68 = Self::__fma(
+        let v18_67 = Self::__fma(-(v18_65), v18_c0, v18_62 * v18_4);
+        let v18_68 = Self::__fma(
             (-0.0825),
-            v17_33,
-            Self::__fma(0.088, v17_41, Self::__fma((-0.107), v17_38, 0.384 * v17_20)),
+            v18_33,
+            Self::__fma(0.088, v18_41, Self::__fma((-0.107), v18_38, 0.384 * v18_20)),
         );
-        let v17_70 = Self::__fma(
+        let v18_70 = Self::__fma(
             (-0.0825),
-            v17_52,
-            Self::__fma((-0.107), v17_60, Self::__fma(0.088, v17_57, 0.384 * v17_47)),
+            v18_52,
+            Self::__fma((-0.107), v18_60, Self::__fma(0.088, v18_57, 0.384 * v18_47)),
         );
-        let v17_72 = Self::__fma(-(v17_28), v17_70, v17_68 * v17_48);
-        let v17_73 = Self::__fma(
+        let v18_72 = Self::__fma(-(v18_28), v18_70, v18_68 * v18_48);
+        let v18_73 = Self::__fma(
             0.088,
-            v17_41,
-            Self::__fma((-0.107), v17_38, 0.384 * v17_20),
+            v18_41,
+            Self::__fma((-0.107), v18_38, 0.384 * v18_20),
         );
-        let v17_75 = Self::__fma(
+        let v18_75 = Self::__fma(
             (-0.107),
-            v17_60,
-            Self::__fma(0.088, v17_57, 0.384 * v17_47),
+            v18_60,
+            Self::__fma(0.088, v18_57, 0.384 * v18_47),
         );
-        let v17_77 = Self::__fma(v17_20, v17_75, -(v17_47) * v17_73);
-        let v17_78 = Self::__fma((-0.107), v17_60, 0.088 * v17_57);
-        let v17_81 = Self::__fma(v17_c24, v17_28, -(v17_s24) * v17_33);
-        let v17_85 = Self::__fma(v17_c24, v17_48, -(v17_52) * v17_s24);
-        let v17_86 = Self::__fma(0.088, v17_41, (-0.107) * v17_38);
-        let v17_88 = Self::__fma(v17_85, v17_86, -(v17_78) * v17_81);
-        let v17_90 = v17_s0 * v17_c2;
-        let v17_93 = v17_c0 * v17_c2;
-        let v17_95 = Self::__fma(-(v17_s6), v17_93, -(v17_s2) * v17_c6);
-        let v17_100 = Self::__fma(v17_c6, v17_93, -(v17_s2) * v17_s6);
-        let v17_102 = Self::__fma(v17_100, v17_c15, v17_s15 * v17_90);
-        let v17_104 = Self::__fma(v17_c24, v17_102, v17_95 * v17_s24);
-        let v17_108 = Self::__fma(v17_c15, v17_90, -(v17_100) * v17_s15);
-        let v17_110 = Self::__fma(v17_108, v17_s21, v17_c21 * v17_104);
-        let v17_113 = Self::__fma(-(v17_104), v17_s21, v17_c21 * v17_108);
-        let v17_114 = Self::__fma(
+        let v18_77 = Self::__fma(v18_20, v18_75, -(v18_47) * v18_73);
+        let v18_78 = Self::__fma((-0.107), v18_60, 0.088 * v18_57);
+        let v18_81 = Self::__fma(v18_c24, v18_28, -(v18_s24) * v18_33);
+        let v18_85 = Self::__fma(v18_c24, v18_48, -(v18_52) * v18_s24);
+        let v18_86 = Self::__fma(0.088, v18_41, (-0.107) * v18_38);
+        let v18_88 = Self::__fma(v18_85, v18_86, -(v18_78) * v18_81);
+        let v18_90 = v18_s0 * v18_c2;
+        let v18_93 = v18_c0 * v18_c2;
+        let v18_95 = Self::__fma(-(v18_s6), v18_93, -(v18_s2) * v18_c6);
+        let v18_100 = Self::__fma(v18_c6, v18_93, -(v18_s2) * v18_s6);
+        let v18_102 = Self::__fma(v18_100, v18_c15, v18_s15 * v18_90);
+        let v18_104 = Self::__fma(v18_c24, v18_102, v18_95 * v18_s24);
+        let v18_108 = Self::__fma(v18_c15, v18_90, -(v18_100) * v18_s15);
+        let v18_110 = Self::__fma(v18_108, v18_s21, v18_c21 * v18_104);
+        let v18_113 = Self::__fma(-(v18_104), v18_s21, v18_c21 * v18_108);
+        let v18_114 = Self::__fma(
             (-0.0825),
-            v17_102,
+            v18_102,
             Self::__fma(
                 (-0.107),
-                v17_113,
+                v18_113,
                 Self::__fma(
                     0.0825,
-                    v17_100,
+                    v18_100,
                     Self::__fma(
                         0.384,
-                        v17_108,
-                        Self::__fma(0.088, v17_110, 0.316 * v17_90),
+                        v18_108,
+                        Self::__fma(0.088, v18_110, 0.316 * v18_90),
                     ),
                 ),
             ),
         );
-        let v17_115 = v17_s2 * v17_62;
-        let v17_118 = Self::__fma(v17_c0, v17_114, -(v17_62) * v17_90);
-        let v17_120 = Self::__fma(
+        let v18_115 = v18_s2 * v18_62;
+        let v18_118 = Self::__fma(v18_c0, v18_114, -(v18_62) * v18_90);
+        let v18_120 = Self::__fma(
             (-0.0825),
-            v17_102,
-            Self::__fma((-0.107), v17_113, Self::__fma(0.384, v17_108, 0.088 * v17_110)),
+            v18_102,
+            Self::__fma((-0.107), v18_113, Self::__fma(0.384, v18_108, 0.088 * v18_110)),
         );
-        let v17_122 = Self::__fma(-(v17_120), v17_48, v17_95 * v17_70);
-        let v17_123 = Self::__fma(
+        let v18_122 = Self::__fma(-(v18_120), v18_48, v18_95 * v18_70);
+        let v18_123 = Self::__fma(
             (-0.107),
-            v17_113,
-            Self::__fma(0.384, v17_108, 0.088 * v17_110),
+            v18_113,
+            Self::__fma(0.384, v18_108, 0.088 * v18_110),
         );
-        let v17_126 = Self::__fma(-(v17_108), v17_75, v17_47 * v17_123);
-        let v17_129 = Self::__fma(-(v17_s24), v17_102, v17_c24 * v17_95);
-        let v17_131 = Self::__fma((-0.107), v17_113, 0.088 * v17_110);
-        let v17_133 = Self::__fma(-(v17_131), v17_85, v17_78 * v17_129);
-        let v17_136 = Self::__fma(-(v17_65), v17_s2, -(v17_c2) * v17_114);
-        let v17_139 = Self::__fma(-(v17_114), v17_4, v17_65 * v17_90);
-        let v17_142 = Self::__fma(v17_28, v17_120, -(v17_95) * v17_68);
-        let v17_145 = Self::__fma(-(v17_20), v17_123, v17_108 * v17_73);
-        let v17_148 = Self::__fma(v17_131, v17_81, -(v17_86) * v17_129);
-        let v17_149 = -(v17_s2);
-        let v17_150 = -(v17_95);
-        let v17_151 = -(v17_129);
-        let v17_152 = -(v17_113);
-        let v17_153 = -(v17_28);
-        let v17_154 = -(v17_81);
-        let v17_155 = -(v17_38);
-        let v17_157 = -(v17_48);
-        let v17_158 = -(v17_85);
-        let v17_159 = -(v17_60);
+        let v18_126 = Self::__fma(-(v18_108), v18_75, v18_47 * v18_123);
+        let v18_129 = Self::__fma(-(v18_s24), v18_102, v18_c24 * v18_95);
+        let v18_131 = Self::__fma((-0.107), v18_113, 0.088 * v18_110);
+        let v18_133 = Self::__fma(-(v18_131), v18_85, v18_78 * v18_129);
+        let v18_136 = Self::__fma(-(v18_65), v18_s2, -(v18_c2) * v18_114);
+        let v18_139 = Self::__fma(-(v18_114), v18_4, v18_65 * v18_90);
+        let v18_142 = Self::__fma(v18_28, v18_120, -(v18_95) * v18_68);
+        let v18_145 = Self::__fma(-(v18_20), v18_123, v18_108 * v18_73);
+        let v18_148 = Self::__fma(v18_131, v18_81, -(v18_86) * v18_129);
+        let v18_149 = -(v18_s2);
+        let v18_150 = -(v18_95);
+        let v18_151 = -(v18_129);
+        let v18_152 = -(v18_113);
+        let v18_153 = -(v18_28);
+        let v18_154 = -(v18_81);
+        let v18_155 = -(v18_38);
+        let v18_157 = -(v18_48);
+        let v18_158 = -(v18_85);
+        let v18_159 = -(v18_60);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 7>>::zeros();
-            m[(0, 0)] = v17_43;
-            m[(0, 1)] = v17_63;
-            m[(0, 2)] = v17_67;
-            m[(0, 3)] = v17_72;
-            m[(0, 4)] = v17_77;
-            m[(0, 5)] = v17_88;
-            m[(1, 0)] = v17_114;
-            m[(1, 1)] = v17_115;
-            m[(1, 2)] = v17_118;
-            m[(1, 3)] = v17_122;
-            m[(1, 4)] = v17_126;
-            m[(1, 5)] = v17_133;
-            m[(2, 1)] = v17_136;
-            m[(2, 2)] = v17_139;
-            m[(2, 3)] = v17_142;
-            m[(2, 4)] = v17_145;
-            m[(2, 5)] = v17_148;
-            m[(3, 1)] = v17_149;
-            m[(3, 2)] = v17_90;
-            m[(3, 3)] = v17_150;
-            m[(3, 4)] = v17_108;
-            m[(3, 5)] = v17_151;
-            m[(3, 6)] = v17_152;
-            m[(4, 1)] = v17_c2;
-            m[(4, 2)] = v17_4;
-            m[(4, 3)] = v17_153;
-            m[(4, 4)] = v17_20;
-            m[(4, 5)] = v17_154;
-            m[(4, 6)] = v17_155;
+            m[(0, 0)] = v18_43;
+            m[(0, 1)] = v18_63;
+            m[(0, 2)] = v18_67;
+            m[(0, 3)] = v18_72;
+            m[(0, 4)] = v18_77;
+            m[(0, 5)] = v18_88;
+            m[(1, 0)] = v18_114;
+            m[(1, 1)] = v18_115;
+            m[(1, 2)] = v18_118;
+            m[(1, 3)] = v18_122;
+            m[(1, 4)] = v18_126;
+            m[(1, 5)] = v18_133;
+            m[(2, 1)] = v18_136;
+            m[(2, 2)] = v18_139;
+            m[(2, 3)] = v18_142;
+            m[(2, 4)] = v18_145;
+            m[(2, 5)] = v18_148;
+            m[(3, 1)] = v18_149;
+            m[(3, 2)] = v18_90;
+            m[(3, 3)] = v18_150;
+            m[(3, 4)] = v18_108;
+            m[(3, 5)] = v18_151;
+            m[(3, 6)] = v18_152;
+            m[(4, 1)] = v18_c2;
+            m[(4, 2)] = v18_4;
+            m[(4, 3)] = v18_153;
+            m[(4, 4)] = v18_20;
+            m[(4, 5)] = v18_154;
+            m[(4, 6)] = v18_155;
             m[(5, 0)] = 1.0;
-            m[(5, 2)] = v17_c0;
-            m[(5, 3)] = v17_157;
-            m[(5, 4)] = v17_47;
-            m[(5, 5)] = v17_158;
-            m[(5, 6)] = v17_159;
+            m[(5, 2)] = v18_c0;
+            m[(5, 3)] = v18_157;
+            m[(5, 4)] = v18_47;
+            m[(5, 5)] = v18_158;
+            m[(5, 6)] = v18_159;
             m
         }
     }
-    /// H = LᵀDL in place, for H with the tree's sparsity.
+    /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 7, 7>) {
         let d = 1.0 / h[(6, 6)];
+        h[(6, 6)] = d;
+        h[(5, 5)] -= h[(6, 5)] * h[(6, 5)] * d;
         let a = h[(6, 5)] * d;
-        h[(5, 5)] -= a * h[(6, 5)];
         h[(5, 4)] -= a * h[(6, 4)];
         h[(5, 3)] -= a * h[(6, 3)];
         h[(5, 2)] -= a * h[(6, 2)];
         h[(5, 1)] -= a * h[(6, 1)];
         h[(5, 0)] -= a * h[(6, 0)];
         h[(6, 5)] = a;
+        h[(4, 4)] -= h[(6, 4)] * h[(6, 4)] * d;
         let a = h[(6, 4)] * d;
-        h[(4, 4)] -= a * h[(6, 4)];
         h[(4, 3)] -= a * h[(6, 3)];
         h[(4, 2)] -= a * h[(6, 2)];
         h[(4, 1)] -= a * h[(6, 1)];
         h[(4, 0)] -= a * h[(6, 0)];
         h[(6, 4)] = a;
+        h[(3, 3)] -= h[(6, 3)] * h[(6, 3)] * d;
         let a = h[(6, 3)] * d;
-        h[(3, 3)] -= a * h[(6, 3)];
         h[(3, 2)] -= a * h[(6, 2)];
         h[(3, 1)] -= a * h[(6, 1)];
         h[(3, 0)] -= a * h[(6, 0)];
         h[(6, 3)] = a;
+        h[(2, 2)] -= h[(6, 2)] * h[(6, 2)] * d;
         let a = h[(6, 2)] * d;
-        h[(2, 2)] -= a * h[(6, 2)];
         h[(2, 1)] -= a * h[(6, 1)];
         h[(2, 0)] -= a * h[(6, 0)];
         h[(6, 2)] = a;
+        h[(1, 1)] -= h[(6, 1)] * h[(6, 1)] * d;
         let a = h[(6, 1)] * d;
-        h[(1, 1)] -= a * h[(6, 1)];
         h[(1, 0)] -= a * h[(6, 0)];
         h[(6, 1)] = a;
+        h[(0, 0)] -= h[(6, 0)] * h[(6, 0)] * d;
         let a = h[(6, 0)] * d;
-        h[(0, 0)] -= a * h[(6, 0)];
         h[(6, 0)] = a;
         let d = 1.0 / h[(5, 5)];
+        h[(5, 5)] = d;
+        h[(4, 4)] -= h[(5, 4)] * h[(5, 4)] * d;
         let a = h[(5, 4)] * d;
-        h[(4, 4)] -= a * h[(5, 4)];
         h[(4, 3)] -= a * h[(5, 3)];
         h[(4, 2)] -= a * h[(5, 2)];
         h[(4, 1)] -= a * h[(5, 1)];
         h[(4, 0)] -= a * h[(5, 0)];
         h[(5, 4)] = a;
+        h[(3, 3)] -= h[(5, 3)] * h[(5, 3)] * d;
         let a = h[(5, 3)] * d;
-        h[(3, 3)] -= a * h[(5, 3)];
         h[(3, 2)] -= a * h[(5, 2)];
         h[(3, 1)] -= a * h[(5, 1)];
         h[(3, 0)] -= a * h[(5, 0)];
         h[(5, 3)] = a;
+        h[(2, 2)] -= h[(5, 2)] * h[(5, 2)] * d;
         let a = h[(5, 2)] * d;
-        h[(2, 2)] -= a * h[(5, 2)];
         h[(2, 1)] -= a * h[(5, 1)];
         h[(2, 0)] -= a * h[(5, 0)];
         h[(5, 2)] = a;
+        h[(1, 1)] -= h[(5, 1)] * h[(5, 1)] * d;
         let a = h[(5, 1)] * d;
-        h[(1, 1)] -= a * h[(5, 1)];
         h[(1, 0)] -= a * h[(5, 0)];
         h[(5, 1)] = a;
+        h[(0, 0)] -= h[(5, 0)] * h[(5, 0)] * d;
         let a = h[(5, 0)] * d;
-        h[(0, 0)] -= a * h[(5, 0)];
         h[(5, 0)] = a;
         let d = 1.0 / h[(4, 4)];
+        h[(4, 4)] = d;
+        h[(3, 3)] -= h[(4, 3)] * h[(4, 3)] * d;
         let a = h[(4, 3)] * d;
-        h[(3, 3)] -= a * h[(4, 3)];
         h[(3, 2)] -= a * h[(4, 2)];
         h[(3, 1)] -= a * h[(4, 1)];
         h[(3, 0)] -= a * h[(4, 0)];
         h[(4, 3)] = a;
+        h[(2, 2)] -= h[(4, 2)] * h[(4, 2)] * d;
         let a = h[(4, 2)] * d;
-        h[(2, 2)] -= a * h[(4, 2)];
         h[(2, 1)] -= a * h[(4, 1)];
         h[(2, 0)] -= a * h[(4, 0)];
         h[(4, 2)] = a;
+        h[(1, 1)] -= h[(4, 1)] * h[(4, 1)] * d;
         let a = h[(4, 1)] * d;
-        h[(1, 1)] -= a * h[(4, 1)];
         h[(1, 0)] -= a * h[(4, 0)];
         h[(4, 1)] = a;
+        h[(0, 0)] -= h[(4, 0)] * h[(4, 0)] * d;
         let a = h[(4, 0)] * d;
-        h[(0, 0)] -= a * h[(4, 0)];
         h[(4, 0)] = a;
         let d = 1.0 / h[(3, 3)];
+        h[(3, 3)] = d;
+        h[(2, 2)] -= h[(3, 2)] * h[(3, 2)] * d;
         let a = h[(3, 2)] * d;
-        h[(2, 2)] -= a * h[(3, 2)];
         h[(2, 1)] -= a * h[(3, 1)];
         h[(2, 0)] -= a * h[(3, 0)];
         h[(3, 2)] = a;
+        h[(1, 1)] -= h[(3, 1)] * h[(3, 1)] * d;
         let a = h[(3, 1)] * d;
-        h[(1, 1)] -= a * h[(3, 1)];
         h[(1, 0)] -= a * h[(3, 0)];
         h[(3, 1)] = a;
+        h[(0, 0)] -= h[(3, 0)] * h[(3, 0)] * d;
         let a = h[(3, 0)] * d;
-        h[(0, 0)] -= a * h[(3, 0)];
         h[(3, 0)] = a;
         let d = 1.0 / h[(2, 2)];
+        h[(2, 2)] = d;
+        h[(1, 1)] -= h[(2, 1)] * h[(2, 1)] * d;
         let a = h[(2, 1)] * d;
-        h[(1, 1)] -= a * h[(2, 1)];
         h[(1, 0)] -= a * h[(2, 0)];
         h[(2, 1)] = a;
+        h[(0, 0)] -= h[(2, 0)] * h[(2, 0)] * d;
         let a = h[(2, 0)] * d;
-        h[(0, 0)] -= a * h[(2, 0)];
         h[(2, 0)] = a;
         let d = 1.0 / h[(1, 1)];
+        h[(1, 1)] = d;
+        h[(0, 0)] -= h[(1, 0)] * h[(1, 0)] * d;
         let a = h[(1, 0)] * d;
-        h[(0, 0)] -= a * h[(1, 0)];
         h[(1, 0)] = a;
+        let d = 1.0 / h[(0, 0)];
+        h[(0, 0)] = d;
     }
     /// x ← H⁻¹x from the factors of `__ltdl`.
     #[inline(always)]
@@ -14248,34 +15835,34 @@ impl Panda {
         x[1] -= h[(2, 1)] * x[2];
         x[0] -= h[(2, 0)] * x[2];
         x[0] -= h[(1, 0)] * x[1];
-        x[0] /= h[(0, 0)];
-        x[1] /= h[(1, 1)];
-        x[2] /= h[(2, 2)];
-        x[3] /= h[(3, 3)];
-        x[4] /= h[(4, 4)];
-        x[5] /= h[(5, 5)];
-        x[6] /= h[(6, 6)];
+        x[0] *= h[(0, 0)];
+        x[1] *= h[(1, 1)];
+        x[2] *= h[(2, 2)];
+        x[3] *= h[(3, 3)];
+        x[4] *= h[(4, 4)];
+        x[5] *= h[(5, 5)];
+        x[6] *= h[(6, 6)];
         x[1] -= h[(1, 0)] * x[0];
-        x[2] -= h[(2, 1)] * x[1];
         x[2] -= h[(2, 0)] * x[0];
-        x[3] -= h[(3, 2)] * x[2];
-        x[3] -= h[(3, 1)] * x[1];
+        x[2] -= h[(2, 1)] * x[1];
         x[3] -= h[(3, 0)] * x[0];
-        x[4] -= h[(4, 3)] * x[3];
-        x[4] -= h[(4, 2)] * x[2];
-        x[4] -= h[(4, 1)] * x[1];
+        x[3] -= h[(3, 1)] * x[1];
+        x[3] -= h[(3, 2)] * x[2];
         x[4] -= h[(4, 0)] * x[0];
-        x[5] -= h[(5, 4)] * x[4];
-        x[5] -= h[(5, 3)] * x[3];
-        x[5] -= h[(5, 2)] * x[2];
-        x[5] -= h[(5, 1)] * x[1];
+        x[4] -= h[(4, 1)] * x[1];
+        x[4] -= h[(4, 2)] * x[2];
+        x[4] -= h[(4, 3)] * x[3];
         x[5] -= h[(5, 0)] * x[0];
-        x[6] -= h[(6, 5)] * x[5];
-        x[6] -= h[(6, 4)] * x[4];
-        x[6] -= h[(6, 3)] * x[3];
-        x[6] -= h[(6, 2)] * x[2];
-        x[6] -= h[(6, 1)] * x[1];
+        x[5] -= h[(5, 1)] * x[1];
+        x[5] -= h[(5, 2)] * x[2];
+        x[5] -= h[(5, 3)] * x[3];
+        x[5] -= h[(5, 4)] * x[4];
         x[6] -= h[(6, 0)] * x[0];
+        x[6] -= h[(6, 1)] * x[1];
+        x[6] -= h[(6, 2)] * x[2];
+        x[6] -= h[(6, 3)] * x[3];
+        x[6] -= h[(6, 4)] * x[4];
+        x[6] -= h[(6, 5)] * x[5];
     }
     /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
     pub fn link_pose(
@@ -14320,8 +15907,7 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
-        let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
-        (d.fixed_columns::<7>(0).into_owned(), d.fixed_columns::<7>(7).into_owned())
+        self.__inverse_dynamics_derivatives(q, qd, qdd)
     }
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
     /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
@@ -14332,9 +15918,8 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         tau: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let mut h = self.mass_matrix(q);
-        let mut x = tau
-            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 7>>::zeros());
+        let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
+        let mut x = tau - bias;
         Self::__ltdl(&mut h);
         Self::__ltdl_solve(&h, &mut x);
         x

@@ -140,8 +140,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s3, v1_c3) = Self::__sin_cos(q[1]);
-        let v1_26 = -(self.m2 * self.g * self.l2 * v1_s3);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_26])
+        let v1_19 = -(self.m2 * self.g * self.l2 * v1_s3);
+        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_19])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -183,14 +183,14 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s3, v3_c3) = Self::__sin_cos(q[1]);
-        let v3_37 = Self::__fma(qdd[0], v3_c3, -(self.g) * v3_s3);
-        let v3_115 = Self::__fma(
+        let v3_44 = Self::__fma(qdd[0], v3_c3, -(self.g) * v3_s3);
+        let v3_120 = Self::__fma(
             pi[0],
             qdd[0],
             Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s3, pi[2] * v3_c3 * qdd[1]),
         );
-        let v3_119 = Self::__fma(pi[2], v3_37, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_115, v3_119])
+        let v3_124 = Self::__fma(pi[2], v3_44, pi[1] * qdd[1]);
+        <::nalgebra::SVector<f64, 2>>::from([v3_120, v3_124])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -204,14 +204,14 @@ impl PrArm {
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s3, v4_c3) = Self::__sin_cos(q[1]);
-        let v4_37 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
-        let v4_122 = Self::__fma(-(qd[1] * qd[1]), v4_s3, v4_c3 * qdd[1]);
+        let v4_44 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
+        let v4_127 = Self::__fma(-(qd[1] * qd[1]), v4_s3, v4_c3 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_122;
+            m[(0, 2)] = v4_127;
             m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_37;
+            m[(1, 2)] = v4_44;
             m
         }
     }
@@ -221,8 +221,8 @@ impl PrArm {
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v5_2 = self.m2 + self.m1;
         let v5_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v5_123 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_9, v5_123])
+        let v5_128 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_9, v5_128])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -273,14 +273,14 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v8_s3, v8_c3) = Self::__sin_cos(q[1]);
-        let v8_13 = -(self.m2 * qd[1] * self.l2 * v8_s3);
+        let v8_26 = -(self.m2 * qd[1] * self.l2 * v8_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 1)] = v8_13;
+            m[(0, 1)] = v8_26;
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 2 × 4, by differentiation of τ on the base parameters (their values folded in).
+    /// (∂τ/∂q, ∂τ/∂q̇), each 2 × 2, by differentiation of τ on the base parameters (their values folded in).
     ///
     /// Operations: 11 multiplications, 2 additions, 1 trigonometric calls.
     #[allow(unused_variables)]
@@ -289,7 +289,7 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
-    ) -> ::nalgebra::SMatrix<f64, 2, 4> {
+    ) -> (::nalgebra::SMatrix<f64, 2, 2>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let (v9_s2, v9_c2) = Self::__sin_cos(q[1]);
         let v9_6 = self.m2 * self.l2;
         let v9_10 = v9_s2 * v9_6;
@@ -298,11 +298,12 @@ impl PrArm {
         let v9_18 = Self::__fma(-(self.g), v9_c2, -(qdd[0]) * v9_s2);
         let v9_19 = v9_18 * v9_6;
         {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 4>>::zeros();
-            m[(0, 1)] = v9_12;
-            m[(0, 3)] = v9_13;
-            m[(1, 1)] = v9_19;
-            m
+            let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            m0[(0, 1)] = v9_12;
+            m0[(1, 1)] = v9_19;
+            let mut m1 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            m1[(0, 1)] = v9_13;
+            (m0, m1)
         }
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
@@ -316,8 +317,8 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v10_s3, v10_c3) = Self::__sin_cos(q[1]);
-        let v10_63 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s3);
-        <::nalgebra::SVector<f64, 2>>::from([v10_63, 0.0])
+        let v10_24 = -(self.m2 * qd[1] * qd[1] * self.l2 * v10_s3);
+        <::nalgebra::SVector<f64, 2>>::from([v10_24, 0.0])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 2 × 3, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -333,14 +334,14 @@ impl PrArm {
         qdd_r: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v11_s3, v11_c3) = Self::__sin_cos(q[1]);
-        let v11_134 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
-        let v11_136 = Self::__fma(v11_c3, qdd_r[0], -(self.g) * v11_s3);
+        let v11_139 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
+        let v11_141 = Self::__fma(v11_c3, qdd_r[0], -(self.g) * v11_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
-            m[(0, 2)] = v11_134;
+            m[(0, 2)] = v11_139;
             m[(1, 1)] = qdd_r[1];
-            m[(1, 2)] = v11_136;
+            m[(1, 2)] = v11_141;
             m
         }
     }
@@ -355,10 +356,10 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v12_s3, v12_c3) = Self::__sin_cos(q[1]);
-        let v12_137 = 0.5 * qd[0] * qd[0];
-        let v12_138 = 0.5 * qd[1] * qd[1];
-        let v12_139 = qd[0] * qd[1] * v12_c3;
-        <::nalgebra::SVector<f64, 3>>::from([v12_137, v12_138, v12_139])
+        let v12_142 = 0.5 * qd[0] * qd[0];
+        let v12_143 = 0.5 * qd[1] * qd[1];
+        let v12_144 = qd[0] * qd[1] * v12_c3;
+        <::nalgebra::SVector<f64, 3>>::from([v12_142, v12_143, v12_144])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -371,9 +372,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v13_s3, v13_c3) = Self::__sin_cos(q[1]);
-        let v13_44 = self.g * v13_c3;
-        let v13_140 = self.a1 * self.g;
-        <::nalgebra::SVector<f64, 3>>::from([v13_140, 0.0, v13_44])
+        let v13_50 = self.g * v13_c3;
+        let v13_145 = self.a1 * self.g;
+        <::nalgebra::SVector<f64, 3>>::from([v13_145, 0.0, v13_50])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -387,14 +388,14 @@ impl PrArm {
         let v14_2 = self.m2 + self.m1;
         let (v14_s3, v14_c3) = Self::__sin_cos(q[1]);
         let v14_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v14_141 = qd[0] * qd[0] * v14_2;
-        let v14_143 = qd[1] * qd[1] * v14_9;
-        let v14_144 = Self::__fma(
+        let v14_146 = qd[0] * qd[0] * v14_2;
+        let v14_148 = qd[1] * qd[1] * v14_9;
+        let v14_149 = Self::__fma(
             qd[0] * self.m2 * qd[1] * v14_c3,
             self.l2,
-            Self::__fma(0.5, v14_143, 0.5 * v14_141),
+            Self::__fma(0.5, v14_148, 0.5 * v14_146),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_144])
+        <::nalgebra::SVector<f64, 1>>::from([v14_149])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -405,9 +406,39 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v15_s3, v15_c3) = Self::__sin_cos(q[1]);
-        let v15_146 = Self::__fma(v15_c3, self.l2, self.a1);
-        let v15_149 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_146);
-        <::nalgebra::SVector<f64, 1>>::from([v15_149])
+        let v15_151 = Self::__fma(v15_c3, self.l2, self.a1);
+        let v15_154 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_151);
+        <::nalgebra::SVector<f64, 1>>::from([v15_154])
+    }
+    /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
+    /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
+    ///
+    /// Operations: 8 multiplications, 2 additions, 1 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __mass_matrix_and_bias(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+    ) -> (::nalgebra::SMatrix<f64, 2, 2>, ::nalgebra::SMatrix<f64, 2, 1>) {
+        let v16_2 = self.m2 + self.m1;
+        let (v16_s3, v16_c3) = Self::__sin_cos(q[1]);
+        let v16_6 = self.m2 * self.l2;
+        let v16_7 = v16_c3 * v16_6;
+        let v16_10 = v16_s3 * v16_6;
+        let v16_11 = -(qd[1] * qd[1] * v16_10);
+        let v16_14 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
+        let v16_16 = -(self.g * v16_10);
+        {
+            let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            m0[(0, 0)] = v16_2;
+            m0[(0, 1)] = v16_7;
+            m0[(1, 0)] = v16_7;
+            m0[(1, 1)] = v16_14;
+            let mut m1 = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
+            m1[(0, 0)] = v16_11;
+            m1[(1, 0)] = v16_16;
+            (m0, m1)
+        }
     }
     /// The pose of frame `link2` (see `link_pose`).
     ///
@@ -417,16 +448,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[1]);
-        let v16_3 = -(v16_s0);
+        let (v17_s0, v17_c0) = Self::__sin_cos(q[1]);
+        let v17_3 = -(v17_s0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v16_c0;
-            m[(0, 1)] = v16_3;
+            m[(0, 0)] = v17_c0;
+            m[(0, 1)] = v17_3;
             m[(0, 3)] = self.a1;
             m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v16_s0;
-            m[(2, 1)] = v16_c0;
+            m[(2, 0)] = v17_s0;
+            m[(2, 1)] = v17_c0;
             m[(2, 3)] = q[0];
             m[(3, 3)] = 1.0;
             m
@@ -447,13 +478,16 @@ impl PrArm {
             m
         }
     }
-    /// H = LᵀDL in place, for H with the tree's sparsity.
+    /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 2, 2>) {
         let d = 1.0 / h[(1, 1)];
+        h[(1, 1)] = d;
+        h[(0, 0)] -= h[(1, 0)] * h[(1, 0)] * d;
         let a = h[(1, 0)] * d;
-        h[(0, 0)] -= a * h[(1, 0)];
         h[(1, 0)] = a;
+        let d = 1.0 / h[(0, 0)];
+        h[(0, 0)] = d;
     }
     /// x ← H⁻¹x from the factors of `__ltdl`.
     #[inline(always)]
@@ -462,8 +496,8 @@ impl PrArm {
         x: &mut ::nalgebra::SVector<f64, 2>,
     ) {
         x[0] -= h[(1, 0)] * x[1];
-        x[0] /= h[(0, 0)];
-        x[1] /= h[(1, 1)];
+        x[0] *= h[(0, 0)];
+        x[1] *= h[(1, 1)];
         x[1] -= h[(1, 0)] * x[0];
     }
     /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
@@ -509,8 +543,7 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         qdd: &::nalgebra::SVector<f64, 2>,
     ) -> (::nalgebra::SMatrix<f64, 2, 2>, ::nalgebra::SMatrix<f64, 2, 2>) {
-        let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
-        (d.fixed_columns::<2>(0).into_owned(), d.fixed_columns::<2>(2).into_owned())
+        self.__inverse_dynamics_derivatives(q, qd, qdd)
     }
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
     /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
@@ -521,9 +554,8 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
         tau: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let mut h = self.mass_matrix(q);
-        let mut x = tau
-            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 2>>::zeros());
+        let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
+        let mut x = tau - bias;
         Self::__ltdl(&mut h);
         Self::__ltdl_solve(&h, &mut x);
         x

@@ -1025,10 +1025,10 @@ impl Tree5 {
         let v4_17 = v4_16 * v4_7;
         let v4_19 = v4_s1 * qd[3];
         let v4_20 = qd[0] * v4_19;
-        let v4_22 = qdd[0] * v4_c1;
-        let v4_23 = -v4_20 + v4_22;
-        let v4_26 = Self::__fma(-(q[4]), v4_20, q[4] * v4_23);
-        let v4_27 = v4_17 - v4_26;
+        let v4_23 = qdd[0] * v4_c1;
+        let v4_24 = -v4_20 + v4_23;
+        let v4_26 = Self::__fma(-(q[4]), v4_24, q[4] * v4_20);
+        let v4_27 = v4_17 + v4_26;
         let v4_28 = Self::__fma(
             (-0.05),
             v4_13,
@@ -1042,15 +1042,15 @@ impl Tree5 {
         let v4_30 = v4_8 + v4_9;
         let v4_31 = v4_s1 * qd[0] * qd[0];
         let v4_32 = v4_c1 * v4_31;
-        let v4_39 = Self::__fma(-(v4_16), qd[3], self.g * v4_c1);
-        let v4_40 = Self::__fma((-0.3), v4_10, Self::__fma((-0.15), v4_9, v4_39));
+        let v4_39 = Self::__fma(-(self.g), v4_c1, v4_16 * qd[3]);
+        let v4_40 = Self::__fma((-0.3), v4_10, Self::__fma((-0.15), v4_9, -v4_39));
         let v4_41 = Self::__fma(q[4], qdd[3], v4_40);
         let v4_42 = Self::__fma(q[4], v4_32, v4_41);
         let v4_43 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_42));
         let v4_44 = Self::__fma(0.1, v4_43, (-0.3) * v4_28);
         let v4_47 = self.g * v4_s1;
         let v4_49 = v4_32 - qdd[3];
-        let v4_50 = v4_20 + v4_23;
+        let v4_50 = v4_20 + v4_24;
         let v4_51 = Self::__fma(0.15, v4_50, Self::__fma((-0.3), v4_49, -v4_47));
         let v4_54 = Self::__fma(
             -(q[4] * qd[3]),
@@ -1067,49 +1067,49 @@ impl Tree5 {
         let v4_65 = Self::__fma(0.15, v4_10, Self::__fma((-0.3), v4_9, v4_17));
         let v4_66 = Self::__fma((-0.15), v4_64, Self::__fma((-0.3), v4_62, -v4_65));
         let v4_68 = Self::__fma(-(v4_s1), v4_66, (-0.15) * v4_61);
-        let v4_70 = Self::__fma((-2.0), v4_20, v4_22);
+        let v4_70 = Self::__fma((-2.0), v4_20, v4_23);
         let v4_72 = Self::__fma(v4_70, v4_s1, v4_62 * v4_c1);
-        let (v4_s74, v4_c74) = Self::__sin_cos(q[1]);
-        let v4_76 = v4_c74 * qd[0];
-        let v4_77 = qd[1] * v4_76;
-        let v4_79 = qdd[0] * v4_s74;
-        let v4_80 = v4_77 + v4_79;
-        let (v4_s81, v4_c81) = Self::__sin_cos(q[2]);
-        let v4_85 = v4_s74 * qd[0];
-        let v4_86 = qd[1] * v4_85;
-        let v4_88 = qdd[0] * v4_c74;
-        let v4_89 = -v4_86 + v4_88;
-        let v4_94 = Self::__fma(v4_c81, v4_76, -(v4_s81) * v4_85);
-        let v4_96 = Self::__fma(qd[2], v4_94, v4_s81 * v4_89);
-        let v4_97 = Self::__fma(v4_80, v4_c81, v4_96);
-        let v4_100 = qd[2] + qd[1];
-        let v4_103 = Self::__fma(v4_s81, v4_76, v4_c81 * v4_85);
-        let v4_104 = v4_100 * v4_103;
-        let v4_105 = v4_s81 * v4_104;
-        let v4_106 = Self::__fma(v4_97, v4_c81, -v4_105);
-        let v4_108 = v4_c81 * v4_104;
-        let v4_110 = Self::__fma(v4_97, v4_s81, v4_108);
-        let v4_112 = Self::__fma(v4_110, v4_c74, v4_106 * v4_s74);
-        let v4_113 = v4_100 * v4_94;
-        let v4_115 = Self::__fma(v4_s81, v4_113, -v4_108);
-        let v4_118 = Self::__fma(v4_c81, v4_113, v4_105);
-        let v4_120 = Self::__fma(v4_118, v4_s74, v4_115 * v4_c74);
-        let v4_123 = Self::__fma(v4_80, v4_s74, v4_c74 * v4_86);
+        let (v4_s74, v4_c74) = Self::__sin_cos(q[2]);
+        let (v4_s76, v4_c76) = Self::__sin_cos(q[1]);
+        let v4_78 = v4_s76 * qd[0];
+        let v4_82 = v4_c76 * qd[0];
+        let v4_84 = Self::__fma(v4_c74, v4_82, -(v4_s74) * v4_78);
+        let v4_87 = qd[1] * v4_82;
+        let v4_88 = qdd[0] * v4_s76;
+        let v4_89 = v4_87 + v4_88;
+        let v4_91 = qd[1] * v4_78;
+        let v4_93 = qdd[0] * v4_c76;
+        let v4_94 = -v4_91 + v4_93;
+        let v4_96 = Self::__fma(v4_s74, v4_94, v4_89 * v4_c74);
+        let v4_97 = Self::__fma(qd[2], v4_84, v4_96);
+        let v4_102 = Self::__fma(v4_s74, v4_82, v4_c74 * v4_78);
+        let v4_103 = qd[2] + qd[1];
+        let v4_104 = v4_102 * v4_103;
+        let v4_105 = v4_s74 * v4_104;
+        let v4_106 = Self::__fma(v4_97, v4_c74, -v4_105);
+        let v4_108 = v4_c74 * v4_104;
+        let v4_110 = Self::__fma(v4_97, v4_s74, v4_108);
+        let v4_112 = Self::__fma(v4_110, v4_c76, v4_106 * v4_s76);
+        let v4_113 = v4_84 * v4_103;
+        let v4_115 = Self::__fma(v4_s74, v4_113, -v4_108);
+        let v4_118 = Self::__fma(v4_c74, v4_113, v4_105);
+        let v4_120 = Self::__fma(v4_118, v4_s76, v4_115 * v4_c76);
+        let v4_123 = Self::__fma(v4_89, v4_s76, v4_c76 * v4_91);
         let v4_124 = qd[1] * qd[1];
-        let v4_126 = Self::__fma(-(qd[0] * qd[0] * v4_s74), v4_s74, v4_124);
-        let v4_128 = qd[0] * qd[0] * v4_c74 * v4_s74;
+        let v4_126 = Self::__fma(-(qd[0] * qd[0] * v4_s76), v4_s76, v4_124);
+        let v4_128 = qd[0] * qd[0] * v4_c76 * v4_s76;
         let v4_130 = v4_128 + qdd[1];
-        let v4_132 = v4_130 * v4_s74;
-        let v4_133 = Self::__fma(v4_126, v4_c74, v4_132);
+        let v4_132 = v4_130 * v4_s76;
+        let v4_133 = Self::__fma(v4_126, v4_c76, v4_132);
         let v4_134 = -v4_13 - v4_63;
         let v4_135 = v4_10 + v4_134;
         let v4_136 = Self::__fma((-0.15), v4_135, Self::__fma(0.3, v4_9, -v4_17));
-        let v4_138 = Self::__fma(2.0, v4_20, -v4_22);
+        let v4_138 = Self::__fma(2.0, v4_20, -v4_23);
         let v4_139 = v4_32 + qdd[3];
         let v4_141 = Self::__fma((-0.15), v4_139, (-0.3) * v4_138);
         let v4_143 = Self::__fma(-(v4_141), v4_s1, v4_136 * v4_c1);
         let v4_144 = -v4_139;
-        let v4_145 = v4_20 - v4_23;
+        let v4_145 = v4_20 - v4_24;
         let v4_146 = Self::__fma((-0.3), v4_145, 0.1 * v4_144);
         let v4_149 = Self::__fma(
             v4_145,
@@ -1130,24 +1130,24 @@ impl Tree5 {
         );
         let v4_150 = Self::__fma((-0.15), v4_134, -v4_149);
         let v4_152 = Self::__fma(v4_150, v4_c1, -(v4_s1) * v4_146);
-        let v4_155 = Self::__fma(-(v4_7), v4_19, v4_c1 * v4_23);
+        let v4_155 = Self::__fma(-(v4_7), v4_19, v4_c1 * v4_24);
         let v4_156 = -v4_10 + v4_63;
         let v4_159 = Self::__fma(v4_s1, v4_139, v4_156 * v4_c1);
-        let v4_161 = Self::__fma(0.3, qd[1], (-0.15) * v4_85);
-        let v4_162 = v4_161 * v4_85;
-        let v4_163 = Self::__fma(2.0, v4_86, -v4_88);
-        let v4_164 = qd[0] * qd[0] * v4_c74 * v4_c74;
+        let v4_161 = Self::__fma(0.3, qd[1], (-0.15) * v4_78);
+        let v4_162 = v4_161 * v4_78;
+        let v4_163 = Self::__fma(2.0, v4_91, -v4_93);
+        let v4_164 = qd[0] * qd[0] * v4_c76 * v4_c76;
         let v4_165 = -v4_124 - v4_164;
         let v4_166 = Self::__fma(
             0.3,
-            v4_89,
+            v4_94,
             Self::__fma(
                 0.15,
                 v4_164,
                 Self::__fma(0.15, v4_165, Self::__fma((-0.3), v4_163, -v4_162)),
             ),
         );
-        let v4_168 = Self::__fma(v4_166, v4_c74, (-0.15) * v4_132);
+        let v4_168 = Self::__fma(v4_166, v4_c76, (-0.15) * v4_132);
         let v4_169 = Self::__fma(
             0.21,
             v4_168,
@@ -1193,18 +1193,18 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_170 = v4_103 * v4_94;
+        let v4_170 = v4_102 * v4_84;
         let v4_172 = qdd[1] + qdd[2];
         let v4_173 = v4_170 + v4_172;
-        let v4_175 = v4_100 * v4_100;
-        let v4_177 = Self::__fma(-(v4_94), v4_94, -v4_175);
-        let v4_179 = Self::__fma(v4_177, v4_s81, v4_173 * v4_c81);
-        let v4_184 = Self::__fma(-(v4_89), v4_c81, v4_80 * v4_s81);
-        let v4_185 = Self::__fma(v4_103, qd[2], v4_184);
+        let v4_175 = v4_103 * v4_103;
+        let v4_177 = Self::__fma(-(v4_84), v4_84, -v4_175);
+        let v4_179 = Self::__fma(v4_177, v4_s74, v4_173 * v4_c74);
+        let v4_184 = Self::__fma(-(v4_94), v4_c74, v4_89 * v4_s74);
+        let v4_185 = Self::__fma(v4_102, qd[2], v4_184);
         let v4_186 = -v4_185;
         let v4_187 = Self::__fma(
             (-0.3),
-            v4_89,
+            v4_94,
             Self::__fma(
                 (-0.15),
                 v4_164,
@@ -1213,20 +1213,20 @@ impl Tree5 {
         );
         let v4_188 = -v4_104 - v4_185;
         let v4_189 = Self::__fma(0.25, v4_188, -v4_187);
-        let v4_191 = Self::__fma(-(v4_189), v4_s81, (-0.15) * v4_179);
-        let v4_195 = Self::__fma(v4_177, v4_c81, -(v4_173) * v4_s81);
+        let v4_191 = Self::__fma(-(v4_189), v4_s74, (-0.15) * v4_179);
+        let v4_195 = Self::__fma(v4_177, v4_c74, -(v4_173) * v4_s74);
         let v4_197 = Self::__fma(
             v4_189,
-            v4_c81,
+            v4_c74,
             Self::__fma(0.15, v4_195, 0.3 * v4_188),
         );
-        let v4_199 = Self::__fma(v4_197, v4_c74, v4_191 * v4_s74);
-        let v4_201 = Self::__fma(v4_103, v4_103, -v4_175);
+        let v4_199 = Self::__fma(v4_197, v4_c76, v4_191 * v4_s76);
+        let v4_201 = Self::__fma(v4_102, v4_102, -v4_175);
         let v4_204 = v4_170 + v4_172;
         let v4_205 = -v4_204;
-        let v4_207 = Self::__fma(v4_s81, v4_205, v4_201 * v4_c81);
-        let v4_211 = Self::__fma(-(v4_201), v4_s81, v4_205 * v4_c81);
-        let v4_213 = Self::__fma(v4_s74, v4_211, v4_c74 * v4_207);
+        let v4_207 = Self::__fma(v4_s74, v4_205, v4_201 * v4_c74);
+        let v4_211 = Self::__fma(-(v4_201), v4_s74, v4_205 * v4_c74);
+        let v4_213 = Self::__fma(v4_s76, v4_211, v4_c76 * v4_207);
         let v4_214 = Self::__fma(
             0.3,
             v4_168,
@@ -1252,8 +1252,8 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_215 = self.g * v4_c74;
-        let v4_216 = v4_77 - v4_80;
+        let v4_215 = self.g * v4_c76;
+        let v4_216 = v4_87 - v4_89;
         let v4_217 = Self::__fma(
             0.15,
             v4_216,
@@ -1264,7 +1264,7 @@ impl Tree5 {
             qdd[1],
             Self::__fma(
                 (-0.0016),
-                v4_79,
+                v4_88,
                 Self::__fma(
                     0.21,
                     v4_217,
@@ -1279,13 +1279,13 @@ impl Tree5 {
         let v4_219 = Self::__fma(0.15, v4_216, Self::__fma(0.3, v4_130, v4_215));
         let v4_223 = Self::__fma(
             self.g,
-            v4_s74,
-            Self::__fma(-(v4_161), qd[1], Self::__fma(0.15, v4_89, (-0.3) * v4_164)),
+            v4_s76,
+            Self::__fma(-(v4_161), qd[1], Self::__fma(0.15, v4_94, (-0.3) * v4_164)),
         );
         let v4_225 = Self::__fma(
             v4_223,
-            v4_s81,
-            Self::__fma(-(v4_219), v4_c81, (-0.25) * v4_204),
+            v4_s74,
+            Self::__fma(-(v4_219), v4_c74, (-0.25) * v4_204),
         );
         let v4_226 = Self::__fma(0.25, v4_173, Self::__fma(0.3, v4_179, -v4_225));
         let v4_228 = -v4_113 + v4_97;
@@ -1297,7 +1297,7 @@ impl Tree5 {
                 v4_204,
                 Self::__fma(
                     0.003,
-                    v4_79,
+                    v4_88,
                     Self::__fma(0.3, v4_217, Self::__fma(0.0015, v4_228, 0.15 * v4_226)),
                 ),
             ),
@@ -1314,7 +1314,7 @@ impl Tree5 {
             v4_204,
             Self::__fma(0.0015, v4_228, 0.15 * v4_232),
         );
-        let v4_234 = Self::__fma((-0.3), v4_135, Self::__fma((-0.15), v4_9, v4_39));
+        let v4_234 = Self::__fma((-0.3), v4_135, Self::__fma((-0.15), v4_9, -v4_39));
         let v4_235 = -v4_30;
         let v4_236 = Self::__fma(
             0.15,
@@ -1583,17 +1583,17 @@ impl Tree5 {
         let v8_113 = v8_c1 * v8_9;
         let v8_114 = Self::__fma(0.021, v8_7, (-0.021) * v8_113);
         let v8_115 = v8_114 * qd[2];
-        let v8_117 = v8_54 * qd[0];
+        let v8_117 = qd[0] * v8_54;
         let v8_119 = Self::__fma(qd[1], v8_111, Self::__fma(0.5, v8_117, v8_115));
-        let v8_121 = v8_99 * qd[0];
+        let v8_121 = qd[0] * v8_99;
         let v8_123 = Self::__fma(v8_114, qd[1], Self::__fma(0.5, v8_121, v8_115));
-        let v8_124 = v8_81 * qd[0];
+        let v8_124 = qd[0] * v8_81;
         let v8_126 = Self::__fma((-0.035), q[4], 0.0039);
         let v8_127 = Self::__fma((-0.15), v8_62, -v8_126);
         let v8_129 = Self::__fma(-(v8_127), v8_c56, (-0.0522) * v8_s56);
         let v8_131 = qd[4] * v8_s56;
         let v8_132 = Self::__fma(v8_129, qd[3], Self::__fma(0.07, v8_131, 0.5 * v8_124));
-        let v8_133 = v8_103 * qd[0];
+        let v8_133 = qd[0] * v8_103;
         let v8_135 = v8_s56 * qd[3];
         let v8_136 = Self::__fma(0.07, v8_135, 0.5 * v8_133);
         let v8_137 = -(0.5 * v8_117);
@@ -1629,7 +1629,7 @@ impl Tree5 {
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 5 × 10, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
+    /// (∂τ/∂q, ∂τ/∂q̇), each 5 × 5, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
     /// Operations: 541 multiplications, 363 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
@@ -1638,7 +1638,7 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
-    ) -> ::nalgebra::SMatrix<f64, 5, 10> {
+    ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 5>) {
         let (v9_s1, v9_c1) = Self::__sin_cos(q[2]);
         let (v9_s3, v9_c3) = Self::__sin_cos(q[1]);
         let v9_6 = v9_s3 * qd[0];
@@ -1651,14 +1651,14 @@ impl Tree5 {
         let v9_24 = qdd[0] * v9_s3;
         let v9_25 = v9_21 + v9_24;
         let v9_26 = -v9_25;
-        let v9_28 = qd[1] * v9_6;
-        let v9_30 = qdd[0] * v9_c3;
-        let v9_31 = -v9_28 + v9_30;
-        let v9_35 = Self::__fma(qd[2], v9_12, v9_s1 * v9_31);
+        let v9_30 = qd[1] * v9_6;
+        let v9_32 = qdd[0] * v9_c3;
+        let v9_33 = -v9_30 + v9_32;
+        let v9_35 = Self::__fma(v9_s1, v9_33, qd[2] * v9_12);
         let v9_36 = Self::__fma(v9_26, v9_c1, -v9_35);
         let v9_38 = self.m3 * v9_36;
         let v9_39 = qd[2] + qd[1];
-        let v9_40 = v9_39 * v9_12;
+        let v9_40 = v9_12 * v9_39;
         let v9_41 = self.m3 * v9_40;
         let v9_42 = v9_c3 * v9_s3;
         let v9_43 = qd[0] * qd[0] * v9_42;
@@ -1692,7 +1692,7 @@ impl Tree5 {
         let v9_63 = Self::__fma(0.3, self.m3, 0.21);
         let v9_64 = v9_63 * v9_43;
         let v9_65 = Self::__fma(0.3, v9_25, Self::__fma(0.15, v9_43, v9_48));
-        let v9_68 = v9_31 * v9_c1;
+        let v9_68 = v9_33 * v9_c1;
         let v9_69 = -v9_16;
         let v9_71 = Self::__fma(qd[2], v9_69, v9_68);
         let v9_72 = Self::__fma(v9_26, v9_s1, v9_71);
@@ -1762,7 +1762,7 @@ impl Tree5 {
             v9_102,
             Self::__fma(
                 v9_84,
-                v9_31,
+                v9_33,
                 Self::__fma(
                     -(v9_59),
                     v9_s1,
@@ -1774,22 +1774,22 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_116 = qdd[2] + qdd[1];
-        let v9_117 = self.m3 * v9_116;
-        let v9_118 = Self::__fma(0.15, v9_117, 0.15 * v9_19);
-        let v9_120 = self.m3 * v9_39 * v9_39;
-        let v9_121 = Self::__fma((-0.15), v9_120, (-0.15) * v9_74);
-        let v9_123 = Self::__fma(v9_121, v9_s1, v9_118 * v9_c1);
+        let v9_115 = self.m3 * v9_39 * v9_39;
+        let v9_116 = Self::__fma((-0.15), v9_115, (-0.15) * v9_74);
+        let v9_119 = qdd[2] + qdd[1];
+        let v9_120 = self.m3 * v9_119;
+        let v9_121 = Self::__fma(0.15, v9_120, 0.15 * v9_19);
+        let v9_123 = Self::__fma(v9_121, v9_c1, v9_116 * v9_s1);
         let v9_124 = Self::__fma(v9_63, qdd[1], v9_64 + v9_123);
         let v9_129 = Self::__fma(v9_25, v9_c1, v9_35);
-        let v9_132 = Self::__fma(v9_129, v9_56, Self::__fma(0.0015, v9_117, -v9_55));
+        let v9_132 = Self::__fma(v9_129, v9_56, Self::__fma(0.0015, v9_120, -v9_55));
         let v9_135 = v9_16 * v9_39;
         let v9_137 = v9_25 * v9_s1;
         let v9_138 = Self::__fma(-(v9_16), qd[2], -v9_137 + v9_68);
         let v9_139 = v9_47 * v9_6;
         let v9_141 = Self::__fma(
             (-0.3),
-            v9_31,
+            v9_33,
             Self::__fma(
                 (-0.15),
                 v9_102,
@@ -1813,11 +1813,11 @@ impl Tree5 {
             v9_84,
             Self::__fma(v9_61, qdd[1], Self::__fma((-0.15), v9_124, v9_83 + v9_152)),
         );
-        let v9_157 = Self::__fma(v9_63, v9_28, Self::__fma(-(v9_63), v9_31, -v9_145));
-        let v9_161 = Self::__fma(-(v9_121), v9_c1, v9_s1 * v9_118);
-        let v9_162 = Self::__fma(-(qd[1] * qd[1]), v9_63, -v9_105 - v9_161);
+        let v9_157 = Self::__fma(v9_63, v9_30, Self::__fma(-(v9_63), v9_33, -v9_145));
+        let v9_161 = Self::__fma(-(v9_s1), v9_121, v9_116 * v9_c1);
+        let v9_162 = Self::__fma(-(qd[1] * qd[1]), v9_63, -v9_105 + v9_161);
         let v9_165 = Self::__fma(v9_84, v9_6, v9_61 * qd[1]);
-        let v9_167 = Self::__fma((-0.3), v9_31, Self::__fma((-0.15), v9_102, v9_139));
+        let v9_167 = Self::__fma((-0.3), v9_33, Self::__fma((-0.15), v9_102, v9_139));
         let v9_171 = Self::__fma(v9_132, v9_s1, v9_c1 * v9_150);
         let v9_172 = Self::__fma(
             -(v9_63),
@@ -1865,7 +1865,7 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_189 = v9_106 - v9_161;
+        let v9_189 = v9_106 + v9_161;
         let v9_190 = Self::__fma(
             v9_177,
             v9_c1,
@@ -1990,7 +1990,7 @@ impl Tree5 {
                 ),
             ),
         );
-        let v9_255 = v9_241 - v9_210;
+        let v9_255 = v9_210 - v9_241;
         let v9_256 = Self::__fma(0.026, v9_221, 0.208 * v9_198);
         let v9_258 = Self::__fma(-(v9_256), v9_198, v9_224);
         let v9_259 = Self::__fma(
@@ -2003,7 +2003,7 @@ impl Tree5 {
                     0.07,
                     v9_252,
                     Self::__fma(
-                        (-0.021),
+                        0.021,
                         v9_255,
                         Self::__fma(
                             (-0.07),
@@ -2298,19 +2298,19 @@ impl Tree5 {
         let v9_392 = v9_c3 * v9_91;
         let v9_393 = Self::__fma(0.021, v9_296, (-0.021) * v9_392);
         let v9_394 = v9_393 * qd[2];
-        let v9_395 = v9_340 * qd[0];
+        let v9_395 = qd[0] * v9_340;
         let v9_397 = Self::__fma(2.0, v9_394, Self::__fma(2.0, v9_391, v9_395));
         let v9_398 = v9_393 * qd[1];
-        let v9_399 = v9_379 * qd[0];
+        let v9_399 = qd[0] * v9_379;
         let v9_401 = Self::__fma(2.0, v9_394, Self::__fma(2.0, v9_398, v9_399));
-        let v9_402 = v9_363 * qd[0];
+        let v9_402 = qd[0] * v9_363;
         let v9_404 = Self::__fma((-0.035), q[4], 0.0039);
         let v9_405 = Self::__fma((-0.15), v9_344, -v9_404);
         let v9_407 = Self::__fma(-(v9_405), v9_c193, (-0.0522) * v9_s193);
         let v9_408 = v9_407 * qd[3];
         let v9_409 = qd[4] * v9_s193;
         let v9_410 = Self::__fma(0.14, v9_409, Self::__fma(2.0, v9_408, v9_402));
-        let v9_411 = v9_383 * qd[0];
+        let v9_411 = qd[0] * v9_383;
         let v9_413 = v9_s193 * qd[3];
         let v9_414 = Self::__fma(0.14, v9_413, v9_411);
         let v9_416 = self.m3 * v9_72;
@@ -2318,7 +2318,7 @@ impl Tree5 {
         let v9_419 = Self::__fma(
             0.3,
             v9_102,
-            Self::__fma((-0.3), v9_107, Self::__fma((-0.15), v9_30, -v9_418)),
+            Self::__fma((-0.3), v9_107, Self::__fma((-0.15), v9_32, -v9_418)),
         );
         let v9_421 = self.g * v9_c3;
         let v9_422 = Self::__fma((-0.15), v9_24, Self::__fma(0.6, v9_43, v9_421));
@@ -2338,7 +2338,7 @@ impl Tree5 {
                 v9_102,
                 Self::__fma(
                     v9_61,
-                    v9_31,
+                    v9_33,
                     Self::__fma(
                         v9_165,
                         v9_6,
@@ -2367,7 +2367,7 @@ impl Tree5 {
         let v9_438 = Self::__fma(
             -(v9_47),
             qd[1],
-            Self::__fma(0.15, v9_31, Self::__fma((-0.3), v9_102, v9_418)),
+            Self::__fma(0.15, v9_33, Self::__fma((-0.3), v9_102, v9_418)),
         );
         let v9_440 = Self::__fma(
             0.3,
@@ -2417,7 +2417,7 @@ impl Tree5 {
         let v9_457 = Self::__fma(
             0.7,
             v9_285,
-            Self::__fma(0.07, v9_255, Self::__fma((-0.07), v9_235, 0.42 * v9_218)),
+            Self::__fma((-0.07), v9_255, Self::__fma((-0.07), v9_235, 0.42 * v9_218)),
         );
         let v9_462 = Self::__fma(
             v9_227,
@@ -2438,7 +2438,7 @@ impl Tree5 {
                                 (-0.07),
                                 v9_284,
                                 Self::__fma(
-                                    (-0.1254),
+                                    0.1254,
                                     v9_255,
                                     Self::__fma(
                                         (-0.418),
@@ -2472,13 +2472,13 @@ impl Tree5 {
         let v9_465 = Self::__fma(
             -(v9_463),
             q[4],
-            Self::__fma((-0.14), v9_219, Self::__fma(0.21, v9_269, (-0.7) * v9_217)),
+            Self::__fma(0.21, v9_269, Self::__fma((-0.14), v9_219, (-0.7) * v9_217)),
         );
         let v9_466 = -(v9_402);
         let v9_467 = qd[4] * v9_381;
         let v9_468 = qd[3] * v9_381;
         let v9_470 = Self::__fma(
-            0.21,
+            (-0.21),
             v9_255,
             Self::__fma(
                 0.7,
@@ -2490,36 +2490,37 @@ impl Tree5 {
         let v9_472 = -(v9_411);
         let v9_473 = -(v9_468);
         {
-            let mut m = <::nalgebra::SMatrix<f64, 5, 10>>::zeros();
-            m[(0, 1)] = v9_174;
-            m[(0, 2)] = v9_192;
-            m[(0, 3)] = v9_288;
-            m[(0, 4)] = v9_295;
-            m[(0, 5)] = v9_385;
-            m[(0, 6)] = v9_397;
-            m[(0, 7)] = v9_401;
-            m[(0, 8)] = v9_410;
-            m[(0, 9)] = v9_414;
-            m[(1, 1)] = v9_435;
-            m[(1, 2)] = v9_444;
-            m[(1, 5)] = v9_445;
-            m[(1, 6)] = v9_447;
-            m[(1, 7)] = v9_451;
-            m[(2, 1)] = v9_452;
-            m[(2, 2)] = v9_453;
-            m[(2, 5)] = v9_454;
-            m[(2, 6)] = v9_455;
-            m[(2, 7)] = 0.1;
-            m[(3, 3)] = v9_462;
-            m[(3, 4)] = v9_465;
-            m[(3, 5)] = v9_466;
-            m[(3, 8)] = v9_467;
-            m[(3, 9)] = v9_468;
-            m[(4, 3)] = v9_470;
-            m[(4, 4)] = v9_471;
-            m[(4, 5)] = v9_472;
-            m[(4, 8)] = v9_473;
-            m
+            let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
+            m0[(0, 1)] = v9_174;
+            m0[(0, 2)] = v9_192;
+            m0[(0, 3)] = v9_288;
+            m0[(0, 4)] = v9_295;
+            m0[(1, 1)] = v9_435;
+            m0[(1, 2)] = v9_444;
+            m0[(2, 1)] = v9_452;
+            m0[(2, 2)] = v9_453;
+            m0[(3, 3)] = v9_462;
+            m0[(3, 4)] = v9_465;
+            m0[(4, 3)] = v9_470;
+            m0[(4, 4)] = v9_471;
+            let mut m1 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
+            m1[(0, 0)] = v9_385;
+            m1[(0, 1)] = v9_397;
+            m1[(0, 2)] = v9_401;
+            m1[(0, 3)] = v9_410;
+            m1[(0, 4)] = v9_414;
+            m1[(1, 0)] = v9_445;
+            m1[(1, 1)] = v9_447;
+            m1[(1, 2)] = v9_451;
+            m1[(2, 0)] = v9_454;
+            m1[(2, 1)] = v9_455;
+            m1[(2, 2)] = 0.1;
+            m1[(3, 0)] = v9_466;
+            m1[(3, 3)] = v9_467;
+            m1[(3, 4)] = v9_468;
+            m1[(4, 0)] = v9_472;
+            m1[(4, 3)] = v9_473;
+            (m0, m1)
         }
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
@@ -2685,7 +2686,7 @@ impl Tree5 {
             Self::__fma(0.3, v10_111, 0.25 * v10_102),
         );
         let v10_113 = self.m3 * v10_112;
-        let v10_114 = v10_72 * v10_65;
+        let v10_114 = v10_65 * v10_72;
         let v10_115 = self.m3 * v10_114;
         let v10_116 = Self::__fma(
             (-0.01),
@@ -3620,20 +3621,20 @@ impl Tree5 {
         let (v13_s2, v13_c2) = Self::__sin_cos(q[3]);
         let (v13_s10, v13_c10) = Self::__sin_cos(q[1]);
         let (v13_s16, v13_c16) = Self::__sin_cos(q[2]);
-        let v13_444 = self.g * v13_s10;
-        let v13_454 = self.g * v13_s2;
-        let v13_456 = self.g * v13_c2;
-        let v13_1162 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
-        let v13_2484 = Self::__fma(v13_s2, q[4], Self::__fma(0.3, v13_c2, 0.4));
-        let v13_2759 = self.g * v13_2484;
-        let v13_2760 = Self::__fma(
+        let v13_144 = self.g * v13_s2;
+        let v13_158 = self.g * v13_c2;
+        let v13_221 = self.g * v13_s10;
+        let v13_1295 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
+        let v13_2616 = Self::__fma(v13_s2, q[4], Self::__fma(0.3, v13_c2, 0.4));
+        let v13_2891 = self.g * v13_2616;
+        let v13_2892 = Self::__fma(
             0.208,
-            v13_456,
-            Self::__fma(0.21, v13_444, Self::__fma((-0.044), v13_454, 0.7 * v13_2759)),
+            v13_158,
+            Self::__fma(0.21, v13_221, Self::__fma((-0.044), v13_144, 0.7 * v13_2891)),
         );
-        let v13_2761 = self.g * v13_1162;
-        let v13_2762 = Self::__fma(0.3, v13_444, 0.15 * v13_2761);
-        <::nalgebra::SVector<f64, 2>>::from([v13_2760, v13_2762])
+        let v13_2893 = self.g * v13_1295;
+        let v13_2894 = Self::__fma(0.3, v13_221, 0.15 * v13_2893);
+        <::nalgebra::SVector<f64, 2>>::from([v13_2892, v13_2894])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3755,14 +3756,14 @@ impl Tree5 {
         let v14_78 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v14_53, -v14_77));
         let v14_80 = Self::__fma(0.0375, self.m3, -v14_77);
         let v14_81 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_46, 0.3688));
-        let v14_525 = qd[0] * qd[4] * v14_c2;
-        let v14_537 = qd[4] * qd[3];
-        let v14_2764 = qd[1] * qd[1] * v14_75;
-        let v14_2766 = qd[2] * qd[2] * v14_80;
-        let v14_2769 = qd[4] * qd[4];
-        let v14_2770 = v14_58 * qd[0] * qd[0];
-        let v14_2771 = v14_81 * qd[3] * qd[3];
-        let v14_2772 = Self::__fma(
+        let v14_131 = qd[0] * qd[4] * v14_c2;
+        let v14_160 = qd[4] * qd[3];
+        let v14_2896 = qd[1] * qd[1] * v14_75;
+        let v14_2898 = qd[2] * qd[2] * v14_80;
+        let v14_2901 = qd[4] * qd[4];
+        let v14_2902 = v14_58 * qd[0] * qd[0];
+        let v14_2903 = v14_81 * qd[3] * qd[3];
+        let v14_2904 = Self::__fma(
             qd[0] * v14_69,
             qd[3],
             Self::__fma(
@@ -3776,20 +3777,20 @@ impl Tree5 {
                         qd[1],
                         Self::__fma(
                             0.5,
-                            v14_2771,
+                            v14_2903,
                             Self::__fma(
                                 (-0.21),
-                                v14_537,
+                                v14_160,
                                 Self::__fma(
                                     0.5,
-                                    v14_2770,
+                                    v14_2902,
                                     Self::__fma(
                                         0.35,
-                                        v14_2769,
+                                        v14_2901,
                                         Self::__fma(
                                             0.5,
-                                            v14_2766,
-                                            Self::__fma((-0.07), v14_525, 0.5 * v14_2764),
+                                            v14_2898,
+                                            Self::__fma((-0.07), v14_131, 0.5 * v14_2896),
                                         ),
                                     ),
                                 ),
@@ -3799,7 +3800,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_2772])
+        <::nalgebra::SVector<f64, 1>>::from([v14_2904])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3812,28 +3813,524 @@ impl Tree5 {
         let (v15_s2, v15_c2) = Self::__sin_cos(q[3]);
         let (v15_s10, v15_c10) = Self::__sin_cos(q[1]);
         let (v15_s16, v15_c16) = Self::__sin_cos(q[2]);
-        let v15_1162 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
-        let v15_2773 = Self::__fma(0.15, v15_1162, Self::__fma(0.3, v15_s10, 0.4));
-        let v15_2775 = Self::__fma(
+        let v15_1295 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
+        let v15_2905 = Self::__fma(0.15, v15_1295, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_2907 = Self::__fma(
             v15_s2,
             q[4],
             Self::__fma(0.3, v15_c2, Self::__fma((-0.1), v15_s2, 0.4)),
         );
-        let v15_2776 = v15_2775 * self.g;
-        let v15_2777 = Self::__fma(0.15, v15_s10, 0.4);
-        let v15_2778 = self.g * v15_2777;
-        let v15_2779 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
-        let v15_2780 = v15_2779 * self.g;
-        let v15_2781 = Self::__fma(
+        let v15_2908 = v15_2907 * self.g;
+        let v15_2909 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_2910 = self.g * v15_2909;
+        let v15_2911 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_2912 = v15_2911 * self.g;
+        let v15_2913 = Self::__fma(
             self.m3 * self.g,
-            v15_2773,
+            v15_2905,
             Self::__fma(
                 1.3,
-                v15_2780,
-                Self::__fma(1.4, v15_2778, Self::__fma(0.7, v15_2776, 0.9 * self.g)),
+                v15_2912,
+                Self::__fma(1.4, v15_2910, Self::__fma(0.7, v15_2908, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_2781])
+        <::nalgebra::SVector<f64, 1>>::from([v15_2913])
+    }
+    /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
+    /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
+    ///
+    /// Operations: 282 multiplications, 169 additions, 3 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __mass_matrix_and_bias(
+        &self,
+        q: &::nalgebra::SVector<f64, 5>,
+        qd: &::nalgebra::SVector<f64, 5>,
+    ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 1>) {
+        let v16_2 = Self::__fma(0.7, q[4], (-0.044));
+        let (v16_s3, v16_c3) = Self::__sin_cos(q[3]);
+        let v16_7 = Self::__fma(v16_2, v16_c3, (-0.208) * v16_s3);
+        let v16_8 = v16_7 * v16_s3;
+        let v16_9 = q[4] * q[4];
+        let v16_10 = v16_9 + 0.0025;
+        let v16_11 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v16_10, 0.09404));
+        let v16_13 = Self::__fma(v16_11, v16_c3, 0.00364 * v16_s3);
+        let (v16_s15, v16_c15) = Self::__sin_cos(q[1]);
+        let (v16_s17, v16_c17) = Self::__sin_cos(q[2]);
+        let v16_19 = self.m3 * v16_c17;
+        let v16_21 = Self::__fma(0.3, self.m3, Self::__fma(0.15, v16_19, 0.21));
+        let v16_25 = self.m3 * v16_s17;
+        let v16_26 = v16_s15 * v16_25;
+        let v16_27 = Self::__fma(v16_c15, v16_21, (-0.15) * v16_26);
+        let v16_28 = v16_c15 * v16_27;
+        let v16_29 = v16_s3 * v16_s3;
+        let v16_30 = Self::__fma(0.09, v16_29, 0.0225);
+        let v16_31 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v16_33 = v16_c17 * v16_25;
+        let v16_34 = Self::__fma(v16_31 * v16_s17, v16_c17, (-0.075) * v16_33);
+        let v16_37 = self.m3 * v16_c17 * v16_c17;
+        let v16_38 = Self::__fma(v16_31 * v16_s17, v16_s17, 0.075 * v16_37);
+        let v16_40 = Self::__fma(v16_38, v16_c15, v16_s15 * v16_34);
+        let v16_43 = self.m3 * v16_s17 * v16_s17;
+        let v16_45 = Self::__fma(
+            v16_31 * v16_c17,
+            v16_c17,
+            Self::__fma(0.075, v16_43, Self::__fma(0.09, self.m3, 0.0855)),
+        );
+        let v16_47 = Self::__fma(v16_s15, v16_45, v16_c15 * v16_34);
+        let v16_49 = Self::__fma(0.00364, v16_c3, 0.00175 * v16_s3);
+        let v16_51 = Self::__fma(
+            v16_49,
+            v16_s3,
+            Self::__fma(
+                v16_47,
+                v16_s15,
+                Self::__fma(
+                    v16_c15,
+                    v16_40,
+                    Self::__fma(
+                        v16_13,
+                        v16_c3,
+                        Self::__fma(
+                            0.7,
+                            v16_30,
+                            Self::__fma(
+                                0.6,
+                                v16_28,
+                                Self::__fma(
+                                    (-0.6),
+                                    v16_8,
+                                    Self::__fma((-0.1229), self.m3, (-0.05943)),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_52 = v16_c15 * v16_25;
+        let v16_53 = Self::__fma(
+            (-0.15),
+            v16_21,
+            Self::__fma(0.003, self.m3, Self::__fma(0.0015, v16_19, (-0.0016))),
+        );
+        let v16_55 = Self::__fma(v16_53, v16_s15, (-0.021) * v16_52);
+        let v16_56 = v16_s15 * v16_19;
+        let v16_57 = Self::__fma((-0.021), v16_52, (-0.021) * v16_56);
+        let v16_58 = Self::__fma((-0.035), q[4], 0.0039);
+        let v16_59 = Self::__fma((-0.15), v16_2, -v16_58);
+        let v16_61 = Self::__fma(-(v16_59), v16_s3, 0.0522 * v16_c3);
+        let v16_62 = -(0.07 * v16_c3);
+        let v16_65 = v16_s3 * qd[0];
+        let v16_66 = qd[3] * v16_65;
+        let v16_68 = v16_c3 * qd[0];
+        let v16_71 = Self::__fma(0.00364, v16_65, 0.09404 * v16_68);
+        let v16_73 = Self::__fma(0.181, qd[3], 0.0004 * v16_65);
+        let v16_75 = v16_s3 * qd[0] * qd[0];
+        let v16_76 = v16_c3 * v16_75;
+        let v16_78 = Self::__fma(0.208, v16_65, (-0.026) * v16_68);
+        let v16_79 = v16_78 * v16_65;
+        let v16_80 = Self::__fma(0.3, qd[3], 0.15 * v16_68);
+        let v16_81 = v16_80 * v16_68;
+        let v16_82 = v16_c3 * v16_c3 * qd[0] * qd[0];
+        let v16_84 = qd[3] * v16_68;
+        let v16_86 = qd[4] * qd[3];
+        let v16_89 = Self::__fma(-(q[4]), v16_66, qd[4] * v16_68);
+        let v16_90 = qd[0] * qd[0] * v16_s3 * v16_s3;
+        let v16_91 = qd[3] * qd[3];
+        let v16_92 = v16_90 - v16_91;
+        let v16_93 = q[4] * v16_76;
+        let v16_97 = Self::__fma(-(self.g), v16_c3, v16_80 * qd[3]);
+        let v16_98 = v16_93 - v16_97;
+        let v16_99 = Self::__fma(
+            -(v16_73),
+            v16_68,
+            Self::__fma(
+                v16_71,
+                qd[3],
+                Self::__fma(
+                    (-0.07),
+                    v16_98,
+                    Self::__fma(
+                        (-0.0312),
+                        v16_92,
+                        Self::__fma(
+                            0.42,
+                            v16_89,
+                            Self::__fma(
+                                (-0.14),
+                                v16_86,
+                                Self::__fma(
+                                    (-0.2607),
+                                    v16_84,
+                                    Self::__fma(
+                                        0.0105,
+                                        v16_82,
+                                        Self::__fma(
+                                            (-0.418),
+                                            v16_81,
+                                            Self::__fma(
+                                                0.15,
+                                                v16_79,
+                                                Self::__fma(0.007, v16_76, 0.03004 * v16_66),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_101 = Self::__fma(0.3, self.m3, 0.21);
+        let v16_102 = qd[0] * qd[0] * v16_101;
+        let v16_103 = v16_c15 * v16_c15 * v16_102;
+        let v16_105 = qd[1] * qd[1] * v16_101;
+        let v16_106 = v16_s15 * qd[0];
+        let v16_107 = qd[1] * v16_106;
+        let v16_110 = Self::__fma(0.3, qd[1], (-0.15) * v16_106);
+        let v16_111 = v16_110 * v16_106;
+        let v16_112 = qd[0] * qd[0] * v16_c15 * v16_c15;
+        let v16_113 = Self::__fma((-0.15), v16_112, Self::__fma(0.3, v16_107, v16_111));
+        let v16_116 = v16_c15 * qd[0];
+        let v16_118 = Self::__fma(v16_s17, v16_116, v16_c17 * v16_106);
+        let v16_119 = self.m3 * v16_118;
+        let v16_121 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v16_123 = qd[2] + qd[1];
+        let v16_125 = Self::__fma(-(v16_121), v16_123, (-0.0015) * v16_119);
+        let v16_127 = self.m3 * v16_123;
+        let v16_129 = Self::__fma(v16_118, v16_31, 0.0015 * v16_127);
+        let v16_131 = v16_118 * v16_123;
+        let v16_132 = qd[1] * v16_116;
+        let v16_136 = Self::__fma(v16_c17, v16_107, v16_118 * qd[2]);
+        let v16_137 = Self::__fma(v16_s17, v16_132, v16_136);
+        let v16_138 = Self::__fma(
+            0.25,
+            v16_137,
+            Self::__fma(
+                (-0.15),
+                v16_112,
+                Self::__fma(0.3, v16_107, Self::__fma(0.25, v16_131, v16_111)),
+            ),
+        );
+        let v16_139 = self.m3 * v16_138;
+        let v16_140 = -v16_137;
+        let v16_143 = Self::__fma(-(v16_123), v16_119, self.m3 * v16_140);
+        let v16_144 = Self::__fma(
+            v16_129,
+            v16_123,
+            Self::__fma(
+                v16_118,
+                v16_125,
+                Self::__fma(0.0375, v16_143, (-0.15) * v16_139),
+            ),
+        );
+        let v16_148 = Self::__fma(v16_c17, v16_116, -(v16_s17) * v16_106);
+        let v16_149 = v16_148 * v16_119;
+        let v16_150 = v16_s17 * v16_149;
+        let v16_151 = Self::__fma(0.003, self.m3, (-0.0016));
+        let v16_153 = Self::__fma(0.09, self.m3, 0.0855);
+        let v16_155 = Self::__fma(v16_153, v16_106, v16_151 * qd[1]);
+        let v16_157 = v16_101 * v16_107;
+        let v16_159 = Self::__fma((-0.09), self.m3, (-0.0825));
+        let v16_161 = Self::__fma(v16_159, qd[1], v16_151 * v16_106);
+        let v16_167 = Self::__fma(
+            v16_c17,
+            v16_132,
+            Self::__fma(qd[2], v16_148, -(v16_s17) * v16_107),
+        );
+        let v16_169 = Self::__fma(v16_31, v16_167, -(v16_125) * v16_148);
+        let v16_171 = self.m3 * v16_148 * v16_148;
+        let v16_172 = self.m3 * v16_123 * v16_123;
+        let v16_173 = Self::__fma((-0.15), v16_172, (-0.15) * v16_171);
+        let v16_174 = v16_173 * v16_c17;
+        let v16_175 = Self::__fma(
+            v16_169,
+            v16_s17,
+            Self::__fma(
+                -(v16_161),
+                v16_106,
+                Self::__fma(
+                    qd[1],
+                    v16_155,
+                    Self::__fma(
+                        v16_144,
+                        v16_c17,
+                        Self::__fma(
+                            -(v16_113),
+                            v16_101,
+                            Self::__fma(
+                                0.045,
+                                v16_143,
+                                Self::__fma(
+                                    0.15,
+                                    v16_174,
+                                    Self::__fma(
+                                        (-0.6),
+                                        v16_157,
+                                        Self::__fma(
+                                            (-0.0225),
+                                            v16_150,
+                                            Self::__fma((-0.15), v16_105, (-0.15) * v16_103),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_178 = Self::__fma(
+            (-1.4),
+            v16_89,
+            Self::__fma(
+                0.21,
+                v16_84,
+                Self::__fma(
+                    (-0.035),
+                    v16_82,
+                    Self::__fma(0.7, v16_81, Self::__fma(0.07, v16_90, (-0.14) * v16_66)),
+                ),
+            ),
+        );
+        let v16_180 = v16_78 * v16_68;
+        let v16_181 = Self::__fma(0.0004, qd[3], 0.00364 * v16_68);
+        let v16_183 = self.g * v16_s3;
+        let v16_186 = Self::__fma(q[4] * qd[3], qd[3], q[4] * v16_82);
+        let v16_187 = v16_183 - v16_186;
+        let v16_188 = Self::__fma(
+            v16_181,
+            qd[3],
+            Self::__fma(
+                -(v16_178),
+                q[4],
+                Self::__fma(
+                    -(v16_73),
+                    v16_65,
+                    Self::__fma(
+                        (-0.07),
+                        v16_187,
+                        Self::__fma(
+                            0.0031,
+                            v16_92,
+                            Self::__fma(
+                                (-0.14),
+                                v16_89,
+                                Self::__fma(
+                                    0.01684,
+                                    v16_84,
+                                    Self::__fma(
+                                        (-0.0105),
+                                        v16_82,
+                                        Self::__fma(
+                                            (-0.15),
+                                            v16_180,
+                                            Self::__fma(
+                                                0.044,
+                                                v16_81,
+                                                Self::__fma((-0.021), v16_76, (-0.09404) * v16_66),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_190 = v16_c17 * v16_149;
+        let v16_195 = v16_c15 * v16_s15;
+        let v16_198 = Self::__fma(v16_173, v16_s17, v16_102 * v16_195);
+        let v16_199 = Self::__fma(
+            v16_153,
+            v16_132,
+            Self::__fma(
+                -(v16_144),
+                v16_s17,
+                Self::__fma(
+                    v16_169,
+                    v16_c17,
+                    Self::__fma(
+                        v16_161,
+                        v16_116,
+                        Self::__fma((-0.15), v16_198, (-0.0225) * v16_190),
+                    ),
+                ),
+            ),
+        );
+        let v16_201 = Self::__fma(
+            v16_s15,
+            v16_199,
+            Self::__fma(
+                v16_188,
+                v16_c3,
+                Self::__fma(v16_175, v16_c15, -(v16_99) * v16_s3),
+            ),
+        );
+        let v16_202 = Self::__fma(
+            0.6,
+            v16_21,
+            Self::__fma(
+                0.075,
+                v16_43,
+                Self::__fma(0.075, v16_37, Self::__fma((-0.1425), self.m3, (-0.0745))),
+            ),
+        );
+        let v16_203 = Self::__fma((-0.0375), self.m3, -v16_121);
+        let v16_204 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v16_19, -v16_203));
+        let v16_207 = self.m3 * v16_167;
+        let v16_208 = qd[0] * qd[0] * v16_195;
+        let v16_210 = Self::__fma(self.g, v16_c15, 0.3 * v16_208);
+        let v16_213 = v16_118 * v16_148;
+        let v16_216 = Self::__fma(
+            self.g,
+            v16_s15,
+            Self::__fma(
+                -(v16_110),
+                qd[1],
+                Self::__fma((-0.3), v16_112, (-0.15) * v16_107),
+            ),
+        );
+        let v16_218 = Self::__fma(
+            -(v16_s17),
+            v16_216,
+            Self::__fma(v16_210, v16_c17, 0.25 * v16_213),
+        );
+        let v16_219 = self.m3 * v16_218;
+        let v16_221 = v16_129 * v16_148;
+        let v16_223 = Self::__fma(
+            -(v16_155),
+            v16_116,
+            Self::__fma(
+                v16_151,
+                v16_132,
+                Self::__fma(
+                    v16_101,
+                    v16_210,
+                    Self::__fma(
+                        0.3,
+                        v16_198,
+                        Self::__fma(
+                            0.15,
+                            v16_219,
+                            Self::__fma(
+                                0.045,
+                                v16_190,
+                                Self::__fma(
+                                    0.0015,
+                                    v16_207,
+                                    Self::__fma(0.0375, v16_149, -v16_221),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_224 = Self::__fma(0.0375, self.m3, -v16_203);
+        let v16_225 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v16_226 = Self::__fma(
+            0.05,
+            v16_225,
+            Self::__fma(
+                0.15,
+                v16_219,
+                Self::__fma(
+                    0.1,
+                    qd[2],
+                    Self::__fma(0.0015, v16_207, Self::__fma(0.0375, v16_149, -v16_221)),
+                ),
+            ),
+        );
+        let v16_227 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v16_9, 0.3688));
+        let v16_230 = Self::__fma(
+            (-0.7),
+            v16_98,
+            Self::__fma(
+                (-1.4),
+                v16_86,
+                Self::__fma((-0.105), v16_84, Self::__fma(0.07, v16_76, 0.21 * v16_90)),
+            ),
+        );
+        let v16_233 = Self::__fma(
+            v16_71,
+            v16_65,
+            Self::__fma(
+                -(v16_230),
+                q[4],
+                Self::__fma(
+                    -(v16_181),
+                    v16_68,
+                    Self::__fma(
+                        0.0132,
+                        v16_92,
+                        Self::__fma(
+                            0.21,
+                            v16_186,
+                            Self::__fma(
+                                0.044,
+                                v16_97,
+                                Self::__fma(
+                                    (-0.14),
+                                    v16_86,
+                                    Self::__fma(
+                                        (-0.0062),
+                                        v16_84,
+                                        Self::__fma(
+                                            (-0.021),
+                                            v16_82,
+                                            Self::__fma(
+                                                (-0.3),
+                                                v16_180,
+                                                Self::__fma(
+                                                    (-0.418),
+                                                    v16_183,
+                                                    Self::__fma((-0.1254), v16_76, (-0.07) * v16_93),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_235 = Self::__fma(
+            0.7,
+            v16_187,
+            Self::__fma(0.07, v16_91, Self::__fma(0.07, v16_82, 0.21 * v16_76)),
+        );
+        {
+            let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
+            m0[(0, 0)] = v16_51;
+            m0[(0, 1)] = v16_55;
+            m0[(0, 2)] = v16_57;
+            m0[(0, 3)] = v16_61;
+            m0[(0, 4)] = v16_62;
+            m0[(1, 0)] = v16_55;
+            m0[(1, 1)] = v16_202;
+            m0[(1, 2)] = v16_204;
+            m0[(2, 0)] = v16_57;
+            m0[(2, 1)] = v16_204;
+            m0[(2, 2)] = v16_224;
+            m0[(3, 0)] = v16_61;
+            m0[(3, 3)] = v16_227;
+            m0[(3, 4)] = (-0.21);
+            m0[(4, 0)] = v16_62;
+            m0[(4, 3)] = (-0.21);
+            m0[(4, 4)] = 0.7;
+            let mut m1 = <::nalgebra::SMatrix<f64, 5, 1>>::zeros();
+            m1[(0, 0)] = v16_201;
+            m1[(1, 0)] = v16_223;
+            m1[(2, 0)] = v16_226;
+            m1[(3, 0)] = v16_233;
+            m1[(4, 0)] = v16_235;
+            (m0, m1)
+        }
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
@@ -3843,40 +4340,40 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[0]);
-        let (v16_s2, v16_c2) = Self::__sin_cos(q[2]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[1]);
-        let v16_6 = v16_s2 * v16_s4;
-        let v16_10 = v16_c4 * v16_c0;
-        let v16_12 = Self::__fma(v16_c2, v16_10, -(v16_c0) * v16_6);
-        let v16_14 = -(v16_s0);
-        let v16_16 = v16_c2 * v16_s4;
-        let v16_18 = Self::__fma(-(v16_c0), v16_16, -(v16_s2) * v16_10);
-        let v16_20 = Self::__fma(0.25, v16_12, Self::__fma(0.3, v16_10, 0.15 * v16_s0));
-        let v16_21 = v16_c4 * v16_s0;
-        let v16_24 = Self::__fma(-(v16_s0), v16_6, v16_c2 * v16_21);
-        let v16_27 = Self::__fma(-(v16_s2), v16_21, -(v16_s0) * v16_16);
-        let v16_29 = Self::__fma(
+        let (v17_s0, v17_c0) = Self::__sin_cos(q[0]);
+        let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
+        let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
+        let v17_6 = v17_s2 * v17_s4;
+        let v17_10 = v17_c4 * v17_c0;
+        let v17_12 = Self::__fma(v17_c2, v17_10, -(v17_c0) * v17_6);
+        let v17_14 = -(v17_s0);
+        let v17_16 = v17_c2 * v17_s4;
+        let v17_18 = Self::__fma(-(v17_c0), v17_16, -(v17_s2) * v17_10);
+        let v17_20 = Self::__fma(0.25, v17_12, Self::__fma(0.3, v17_10, 0.15 * v17_s0));
+        let v17_21 = v17_c4 * v17_s0;
+        let v17_24 = Self::__fma(-(v17_s0), v17_6, v17_c2 * v17_21);
+        let v17_27 = Self::__fma(-(v17_s2), v17_21, -(v17_s0) * v17_16);
+        let v17_29 = Self::__fma(
             0.3,
-            v16_21,
-            Self::__fma(0.25, v16_24, (-0.15) * v16_c0),
+            v17_21,
+            Self::__fma(0.25, v17_24, (-0.15) * v17_c0),
         );
-        let v16_32 = Self::__fma(v16_c4, v16_s2, v16_16);
-        let v16_36 = Self::__fma(v16_c4, v16_c2, -v16_6);
-        let v16_37 = Self::__fma(0.25, v16_32, Self::__fma(0.3, v16_s4, 0.4));
+        let v17_32 = Self::__fma(v17_c4, v17_s2, v17_16);
+        let v17_36 = Self::__fma(v17_c4, v17_c2, -v17_6);
+        let v17_37 = Self::__fma(0.25, v17_32, Self::__fma(0.3, v17_s4, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v16_12;
-            m[(0, 1)] = v16_14;
-            m[(0, 2)] = v16_18;
-            m[(0, 3)] = v16_20;
-            m[(1, 0)] = v16_24;
-            m[(1, 1)] = v16_c0;
-            m[(1, 2)] = v16_27;
-            m[(1, 3)] = v16_29;
-            m[(2, 0)] = v16_32;
-            m[(2, 2)] = v16_36;
-            m[(2, 3)] = v16_37;
+            m[(0, 0)] = v17_12;
+            m[(0, 1)] = v17_14;
+            m[(0, 2)] = v17_18;
+            m[(0, 3)] = v17_20;
+            m[(1, 0)] = v17_24;
+            m[(1, 1)] = v17_c0;
+            m[(1, 2)] = v17_27;
+            m[(1, 3)] = v17_29;
+            m[(2, 0)] = v17_32;
+            m[(2, 2)] = v17_36;
+            m[(2, 3)] = v17_37;
             m[(3, 3)] = 1.0;
             m
         }
@@ -3889,50 +4386,50 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[0]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
-        let v17_7 = v17_c4 * v17_s0;
-        let v17_11 = v17_s2 * v17_s4;
-        let v17_13 = Self::__fma(-(v17_s0), v17_11, v17_c2 * v17_7);
-        let v17_15 = Self::__fma(
+        let (v18_s0, v18_c0) = Self::__sin_cos(q[0]);
+        let (v18_s2, v18_c2) = Self::__sin_cos(q[2]);
+        let (v18_s4, v18_c4) = Self::__sin_cos(q[1]);
+        let v18_7 = v18_c4 * v18_s0;
+        let v18_11 = v18_s2 * v18_s4;
+        let v18_13 = Self::__fma(-(v18_s0), v18_11, v18_c2 * v18_7);
+        let v18_15 = Self::__fma(
             (-0.3),
-            v17_7,
-            Self::__fma((-0.25), v17_13, 0.15 * v17_c0),
+            v18_7,
+            Self::__fma((-0.25), v18_13, 0.15 * v18_c0),
         );
-        let v17_18 = Self::__fma(v17_s4, v17_c2, v17_c4 * v17_s2);
-        let v17_19 = Self::__fma(0.25, v17_18, 0.3 * v17_s4);
-        let v17_20 = -(v17_c0 * v17_19);
-        let v17_21 = -(0.25 * v17_c0 * v17_18);
-        let v17_23 = v17_c4 * v17_c0;
-        let v17_27 = Self::__fma(v17_c2, v17_23, -(v17_c0) * v17_11);
-        let v17_28 = Self::__fma(0.25, v17_27, Self::__fma(0.3, v17_23, 0.15 * v17_s0));
-        let v17_29 = -(v17_s0 * v17_19);
-        let v17_30 = -(0.25 * v17_s0 * v17_18);
-        let v17_31 = Self::__fma(
+        let v18_18 = Self::__fma(v18_s4, v18_c2, v18_c4 * v18_s2);
+        let v18_19 = Self::__fma(0.25, v18_18, 0.3 * v18_s4);
+        let v18_20 = -(v18_c0 * v18_19);
+        let v18_21 = -(0.25 * v18_c0 * v18_18);
+        let v18_23 = v18_c4 * v18_c0;
+        let v18_27 = Self::__fma(v18_c2, v18_23, -(v18_c0) * v18_11);
+        let v18_28 = Self::__fma(0.25, v18_27, Self::__fma(0.3, v18_23, 0.15 * v18_s0));
+        let v18_29 = -(v18_s0 * v18_19);
+        let v18_30 = -(0.25 * v18_s0 * v18_18);
+        let v18_31 = Self::__fma(
             0.3,
-            v17_7,
-            Self::__fma(0.25, v17_13, (-0.15) * v17_c0),
+            v18_7,
+            Self::__fma(0.25, v18_13, (-0.15) * v18_c0),
         );
-        let v17_34 = Self::__fma(v17_c0, v17_28, v17_s0 * v17_31);
-        let v17_35 = v17_13 * v17_s0;
-        let v17_36 = v17_c0 * v17_27;
-        let v17_37 = Self::__fma(0.25, v17_36, 0.25 * v17_35);
-        let v17_38 = -(v17_c0);
+        let v18_34 = Self::__fma(v18_c0, v18_28, v18_s0 * v18_31);
+        let v18_35 = v18_13 * v18_s0;
+        let v18_36 = v18_c0 * v18_27;
+        let v18_37 = Self::__fma(0.25, v18_36, 0.25 * v18_35);
+        let v18_38 = -(v18_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v17_15;
-            m[(0, 1)] = v17_20;
-            m[(0, 2)] = v17_21;
-            m[(1, 0)] = v17_28;
-            m[(1, 1)] = v17_29;
-            m[(1, 2)] = v17_30;
-            m[(2, 1)] = v17_34;
-            m[(2, 2)] = v17_37;
-            m[(3, 1)] = v17_s0;
-            m[(3, 2)] = v17_s0;
-            m[(4, 1)] = v17_38;
-            m[(4, 2)] = v17_38;
+            m[(0, 0)] = v18_15;
+            m[(0, 1)] = v18_20;
+            m[(0, 2)] = v18_21;
+            m[(1, 0)] = v18_28;
+            m[(1, 1)] = v18_29;
+            m[(1, 2)] = v18_30;
+            m[(2, 1)] = v18_34;
+            m[(2, 2)] = v18_37;
+            m[(3, 1)] = v18_s0;
+            m[(3, 2)] = v18_s0;
+            m[(4, 1)] = v18_38;
+            m[(4, 2)] = v18_38;
             m[(5, 0)] = 1.0;
             m
         }
@@ -3945,38 +4442,38 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v18_s0, v18_c0) = Self::__sin_cos(q[0]);
-        let (v18_s3, v18_c3) = Self::__sin_cos(q[3]);
-        let v18_5 = v18_c0 * v18_s3;
-        let v18_7 = v18_c3 * v18_c0;
-        let v18_11 = Self::__fma(
+        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
+        let (v19_s3, v19_c3) = Self::__sin_cos(q[3]);
+        let v19_5 = v19_c0 * v19_s3;
+        let v19_7 = v19_c3 * v19_c0;
+        let v19_11 = Self::__fma(
             q[4],
-            v18_7,
-            Self::__fma((-0.1), v18_s0, (-0.3) * v18_5),
+            v19_7,
+            Self::__fma((-0.1), v19_s0, (-0.3) * v19_5),
         );
-        let v18_12 = -(v18_c0);
-        let v18_13 = v18_s0 * v18_s3;
-        let v18_14 = v18_c3 * v18_s0;
-        let v18_17 = Self::__fma(
+        let v19_12 = -(v19_c0);
+        let v19_13 = v19_s0 * v19_s3;
+        let v19_14 = v19_c3 * v19_s0;
+        let v19_17 = Self::__fma(
             q[4],
-            v18_14,
-            Self::__fma((-0.3), v18_13, 0.1 * v18_c0),
+            v19_14,
+            Self::__fma((-0.3), v19_13, 0.1 * v19_c0),
         );
-        let v18_19 = -(v18_c3);
-        let v18_21 = Self::__fma(v18_s3, q[4], Self::__fma(0.3, v18_c3, 0.4));
+        let v19_19 = -(v19_c3);
+        let v19_21 = Self::__fma(v19_s3, q[4], Self::__fma(0.3, v19_c3, 0.4));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v18_s0;
-            m[(0, 1)] = v18_5;
-            m[(0, 2)] = v18_7;
-            m[(0, 3)] = v18_11;
-            m[(1, 0)] = v18_12;
-            m[(1, 1)] = v18_13;
-            m[(1, 2)] = v18_14;
-            m[(1, 3)] = v18_17;
-            m[(2, 1)] = v18_19;
-            m[(2, 2)] = v18_s3;
-            m[(2, 3)] = v18_21;
+            m[(0, 0)] = v19_s0;
+            m[(0, 1)] = v19_5;
+            m[(0, 2)] = v19_7;
+            m[(0, 3)] = v19_11;
+            m[(1, 0)] = v19_12;
+            m[(1, 1)] = v19_13;
+            m[(1, 2)] = v19_14;
+            m[(1, 3)] = v19_17;
+            m[(2, 1)] = v19_19;
+            m[(2, 2)] = v19_s3;
+            m[(2, 3)] = v19_21;
             m[(3, 3)] = 1.0;
             m
         }
@@ -3989,68 +4486,74 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
-        let (v19_s3, v19_c3) = Self::__sin_cos(q[3]);
-        let v19_5 = v19_s0 * v19_s3;
-        let v19_8 = v19_c3 * v19_s0;
-        let v19_9 = q[4] * v19_8;
-        let v19_10 = Self::__fma(0.3, v19_5, Self::__fma((-0.1), v19_c0, -v19_9));
-        let v19_13 = Self::__fma(v19_s3, q[4], 0.3 * v19_c3);
-        let v19_14 = -(v19_c0 * v19_13);
-        let v19_15 = v19_c3 * v19_c0;
-        let v19_17 = v19_c0 * v19_s3;
-        let v19_19 = Self::__fma(
+        let (v20_s0, v20_c0) = Self::__sin_cos(q[0]);
+        let (v20_s3, v20_c3) = Self::__sin_cos(q[3]);
+        let v20_5 = v20_s0 * v20_s3;
+        let v20_8 = v20_c3 * v20_s0;
+        let v20_9 = q[4] * v20_8;
+        let v20_10 = Self::__fma(0.3, v20_5, Self::__fma((-0.1), v20_c0, -v20_9));
+        let v20_13 = Self::__fma(v20_s3, q[4], 0.3 * v20_c3);
+        let v20_14 = -(v20_c0 * v20_13);
+        let v20_15 = v20_c3 * v20_c0;
+        let v20_17 = v20_c0 * v20_s3;
+        let v20_19 = Self::__fma(
             q[4],
-            v19_15,
-            Self::__fma((-0.1), v19_s0, (-0.3) * v19_17),
+            v20_15,
+            Self::__fma((-0.1), v20_s0, (-0.3) * v20_17),
         );
-        let v19_20 = -(v19_s0 * v19_13);
-        let v19_23 = Self::__fma((-0.3), v19_5, Self::__fma(0.1, v19_c0, v19_9));
-        let v19_25 = Self::__fma(v19_23, v19_s0, v19_c0 * v19_19);
-        let v19_26 = -(v19_c0);
+        let v20_20 = -(v20_s0 * v20_13);
+        let v20_23 = Self::__fma((-0.3), v20_5, Self::__fma(0.1, v20_c0, v20_9));
+        let v20_25 = Self::__fma(v20_23, v20_s0, v20_c0 * v20_19);
+        let v20_26 = -(v20_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v19_10;
-            m[(0, 3)] = v19_14;
-            m[(0, 4)] = v19_15;
-            m[(1, 0)] = v19_19;
-            m[(1, 3)] = v19_20;
-            m[(1, 4)] = v19_8;
-            m[(2, 3)] = v19_25;
-            m[(2, 4)] = v19_s3;
-            m[(3, 3)] = v19_s0;
-            m[(4, 3)] = v19_26;
+            m[(0, 0)] = v20_10;
+            m[(0, 3)] = v20_14;
+            m[(0, 4)] = v20_15;
+            m[(1, 0)] = v20_19;
+            m[(1, 3)] = v20_20;
+            m[(1, 4)] = v20_8;
+            m[(2, 3)] = v20_25;
+            m[(2, 4)] = v20_s3;
+            m[(3, 3)] = v20_s0;
+            m[(4, 3)] = v20_26;
             m[(5, 0)] = 1.0;
             m
         }
     }
-    /// H = LᵀDL in place, for H with the tree's sparsity.
+    /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 5, 5>) {
         let d = 1.0 / h[(4, 4)];
+        h[(4, 4)] = d;
+        h[(3, 3)] -= h[(4, 3)] * h[(4, 3)] * d;
         let a = h[(4, 3)] * d;
-        h[(3, 3)] -= a * h[(4, 3)];
         h[(3, 0)] -= a * h[(4, 0)];
         h[(4, 3)] = a;
+        h[(0, 0)] -= h[(4, 0)] * h[(4, 0)] * d;
         let a = h[(4, 0)] * d;
-        h[(0, 0)] -= a * h[(4, 0)];
         h[(4, 0)] = a;
         let d = 1.0 / h[(3, 3)];
+        h[(3, 3)] = d;
+        h[(0, 0)] -= h[(3, 0)] * h[(3, 0)] * d;
         let a = h[(3, 0)] * d;
-        h[(0, 0)] -= a * h[(3, 0)];
         h[(3, 0)] = a;
         let d = 1.0 / h[(2, 2)];
+        h[(2, 2)] = d;
+        h[(1, 1)] -= h[(2, 1)] * h[(2, 1)] * d;
         let a = h[(2, 1)] * d;
-        h[(1, 1)] -= a * h[(2, 1)];
         h[(1, 0)] -= a * h[(2, 0)];
         h[(2, 1)] = a;
+        h[(0, 0)] -= h[(2, 0)] * h[(2, 0)] * d;
         let a = h[(2, 0)] * d;
-        h[(0, 0)] -= a * h[(2, 0)];
         h[(2, 0)] = a;
         let d = 1.0 / h[(1, 1)];
+        h[(1, 1)] = d;
+        h[(0, 0)] -= h[(1, 0)] * h[(1, 0)] * d;
         let a = h[(1, 0)] * d;
-        h[(0, 0)] -= a * h[(1, 0)];
         h[(1, 0)] = a;
+        let d = 1.0 / h[(0, 0)];
+        h[(0, 0)] = d;
     }
     /// x ← H⁻¹x from the factors of `__ltdl`.
     #[inline(always)]
@@ -4064,17 +4567,17 @@ impl Tree5 {
         x[1] -= h[(2, 1)] * x[2];
         x[0] -= h[(2, 0)] * x[2];
         x[0] -= h[(1, 0)] * x[1];
-        x[0] /= h[(0, 0)];
-        x[1] /= h[(1, 1)];
-        x[2] /= h[(2, 2)];
-        x[3] /= h[(3, 3)];
-        x[4] /= h[(4, 4)];
+        x[0] *= h[(0, 0)];
+        x[1] *= h[(1, 1)];
+        x[2] *= h[(2, 2)];
+        x[3] *= h[(3, 3)];
+        x[4] *= h[(4, 4)];
         x[1] -= h[(1, 0)] * x[0];
-        x[2] -= h[(2, 1)] * x[1];
         x[2] -= h[(2, 0)] * x[0];
+        x[2] -= h[(2, 1)] * x[1];
         x[3] -= h[(3, 0)] * x[0];
-        x[4] -= h[(4, 3)] * x[3];
         x[4] -= h[(4, 0)] * x[0];
+        x[4] -= h[(4, 3)] * x[3];
     }
     /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
     pub fn link_pose(
@@ -4121,8 +4624,7 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 5>) {
-        let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
-        (d.fixed_columns::<5>(0).into_owned(), d.fixed_columns::<5>(5).into_owned())
+        self.__inverse_dynamics_derivatives(q, qd, qdd)
     }
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
     /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
@@ -4133,9 +4635,8 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         tau: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let mut h = self.mass_matrix(q);
-        let mut x = tau
-            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 5>>::zeros());
+        let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
+        let mut x = tau - bias;
         Self::__ltdl(&mut h);
         Self::__ltdl_solve(&h, &mut x);
         x

@@ -377,42 +377,42 @@ impl Ur5 {
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
         let (v2_s0, v2_c0) = Self::__sin_cos(q[2]);
-        let (v2_s3, v2_c3) = Self::__sin_cos(q[1]);
-        let v2_6 = v2_c3 * qd[0];
-        let v2_7 = qd[1] * v2_6;
-        let v2_10 = v2_s3 * qdd[0];
-        let v2_11 = v2_7 + v2_10;
-        let v2_14 = v2_c3 * qdd[0];
-        let v2_15 = v2_s3 * qd[0];
-        let v2_17 = Self::__fma(qd[1], v2_15, -v2_14);
-        let v2_21 = Self::__fma(v2_s0, v2_15, -(v2_c0) * v2_6);
-        let v2_24 = Self::__fma(
-            -(v2_21),
+        let (v2_s2, v2_c2) = Self::__sin_cos(q[1]);
+        let v2_5 = v2_c2 * qd[0];
+        let v2_9 = v2_s2 * qd[0];
+        let v2_11 = Self::__fma(v2_c0, v2_9, v2_s0 * v2_5);
+        let v2_14 = qd[2] + qd[1];
+        let v2_19 = v2_c2 * qdd[0];
+        let v2_21 = Self::__fma(qd[1], v2_9, -v2_19);
+        let v2_23 = qd[1] * v2_5;
+        let v2_24 = v2_s2 * qdd[0];
+        let v2_25 = v2_23 + v2_24;
+        let v2_27 = Self::__fma(v2_s0, v2_25, Self::__fma(v2_c0, v2_21, v2_11 * qd[2]));
+        let v2_28 = Self::__fma(v2_11, v2_14, v2_27);
+        let v2_30 = qd[3] + v2_14;
+        let v2_33 = Self::__fma(v2_s0, v2_9, -(v2_c0) * v2_5);
+        let (v2_s34, v2_c34) = Self::__sin_cos(q[3]);
+        let v2_39 = Self::__fma(-(v2_11), v2_s34, -(v2_33) * v2_c34);
+        let v2_44 = Self::__fma(
+            -(v2_33),
             qd[2],
-            Self::__fma(-(v2_s0), v2_17, v2_c0 * v2_11),
+            Self::__fma(-(v2_s0), v2_21, v2_c0 * v2_25),
         );
-        let (v2_s25, v2_c25) = Self::__sin_cos(q[3]);
-        let v2_30 = Self::__fma(v2_c0, v2_15, v2_s0 * v2_6);
-        let v2_34 = Self::__fma(v2_s0, v2_11, Self::__fma(v2_c0, v2_17, v2_30 * qd[2]));
-        let v2_39 = Self::__fma(-(v2_30), v2_s25, -(v2_21) * v2_c25);
-        let v2_42 = Self::__fma(
+        let v2_48 = Self::__fma(
             v2_39,
             qd[3],
-            Self::__fma(-(v2_34), v2_s25, v2_24 * v2_c25),
+            Self::__fma(-(v2_27), v2_s34, v2_44 * v2_c34),
         );
-        let v2_43 = qd[1] + qd[2];
-        let v2_44 = qd[3] + v2_43;
-        let v2_46 = Self::__fma(v2_44, v2_39, v2_42);
-        let v2_49 = Self::__fma(v2_30, v2_43, v2_34);
-        let v2_50 = Self::__fma((-1.598759275), v2_49, (-0.017784735) * v2_46);
+        let v2_49 = Self::__fma(v2_30, v2_39, v2_48);
+        let v2_50 = Self::__fma((-0.017784735), v2_49, (-1.598759275) * v2_28);
         let v2_53 = qdd[1] + qdd[2];
-        let v2_55 = Self::__fma(0.59565195167475, v2_43, 0.051322656825 * v2_30);
-        let v2_57 = v2_21 * v2_43;
+        let v2_55 = Self::__fma(0.59565195167475, v2_14, 0.051322656825 * v2_11);
+        let v2_57 = v2_33 * v2_14;
         let (v2_s58, v2_c58) = Self::__sin_cos(q[4]);
-        let v2_63 = Self::__fma(v2_30, v2_c25, -(v2_21) * v2_s25);
-        let v2_67 = Self::__fma(-(v2_c58), v2_44, v2_63 * v2_s58);
+        let v2_63 = Self::__fma(v2_11, v2_c34, -(v2_33) * v2_s34);
+        let v2_67 = Self::__fma(-(v2_c58), v2_30, v2_63 * v2_s58);
         let v2_68 = qd[5] - v2_67;
-        let v2_71 = Self::__fma(v2_44, v2_s58, v2_c58 * v2_63);
+        let v2_71 = Self::__fma(v2_30, v2_s58, v2_c58 * v2_63);
         let (v2_s72, v2_c72) = Self::__sin_cos(q[5]);
         let v2_76 = -v2_39 + qd[4];
         let v2_79 = Self::__fma(-(v2_76), v2_c72, -(v2_71) * v2_s72);
@@ -420,14 +420,14 @@ impl Ur5 {
         let v2_84 = Self::__fma(
             -(v2_63),
             qd[3],
-            Self::__fma(-(v2_s25), v2_24, -(v2_34) * v2_c25),
+            Self::__fma(-(v2_s34), v2_44, -(v2_27) * v2_c34),
         );
         let v2_86 = -v2_84 + qdd[4];
         let v2_89 = qdd[3] + v2_53;
         let v2_91 = -v2_67;
         let v2_94 = Self::__fma(
             v2_c58,
-            v2_42,
+            v2_48,
             Self::__fma(v2_91, qd[4], v2_89 * v2_s58),
         );
         let v2_97 = Self::__fma(
@@ -438,7 +438,7 @@ impl Ur5 {
         let v2_98 = Self::__fma((-0.0166855268546), v2_97, 0.0171364731454 * v2_80);
         let v2_100 = v2_76 * v2_91;
         let v2_103 = Self::__fma(-(v2_76), v2_s72, v2_71 * v2_c72);
-        let v2_104 = v2_68 * v2_103;
+        let v2_104 = v2_103 * v2_68;
         let v2_105 = v2_s72 * v2_104;
         let v2_106 = Self::__fma(
             v2_98,
@@ -453,7 +453,7 @@ impl Ur5 {
         let v2_113 = Self::__fma(
             -(v2_71),
             qd[4],
-            Self::__fma(-(v2_s58), v2_42, Self::__fma(v2_89, v2_c58, qdd[5])),
+            Self::__fma(-(v2_s58), v2_48, Self::__fma(v2_89, v2_c58, qdd[5])),
         );
         let v2_114 = v2_76 * v2_71;
         let v2_115 = Self::__fma(
@@ -461,21 +461,21 @@ impl Ur5 {
             v2_114,
             Self::__fma(0.0171364731454, v2_113, 0.0166855268546 * v2_108),
         );
-        let v2_117 = Self::__fma(0.001653980355, v2_39, 0.22402883622975 * v2_44);
-        let v2_120 = Self::__fma((-0.1197), v2_15, 0.425 * qd[1]);
-        let v2_121 = v2_120 * v2_15;
-        let v2_122 = v2_c3 * v2_c3 * qd[0] * qd[0];
+        let v2_117 = Self::__fma(0.001653980355, v2_39, 0.22402883622975 * v2_30);
+        let v2_120 = Self::__fma((-0.1197), v2_9, 0.425 * qd[1]);
+        let v2_121 = v2_120 * v2_9;
+        let v2_122 = v2_c2 * v2_c2 * qd[0] * qd[0];
         let v2_123 = qd[0] * qd[0];
         let v2_124 = Self::__fma(
             (-0.39225),
-            v2_49,
+            v2_28,
             Self::__fma(
                 (-0.13585),
                 v2_123,
-                Self::__fma((-0.425), v2_17, Self::__fma(0.1197, v2_122, -v2_121)),
+                Self::__fma((-0.425), v2_21, Self::__fma(0.1197, v2_122, -v2_121)),
             ),
         );
-        let v2_125 = v2_44 * v2_44;
+        let v2_125 = v2_30 * v2_30;
         let v2_126 = Self::__fma(
             v2_117,
             v2_39,
@@ -488,7 +488,7 @@ impl Ur5 {
                     Self::__fma(
                         (-0.001653980355),
                         v2_125,
-                        Self::__fma((-0.017784735), v2_124, 0.00460883622975 * v2_42),
+                        Self::__fma((-0.017784735), v2_124, 0.00460883622975 * v2_48),
                     ),
                 ),
             ),
@@ -496,7 +496,7 @@ impl Ur5 {
         let v2_128 = v2_91 * v2_71;
         let v2_130 = v2_c72 * v2_104;
         let v2_132 = Self::__fma(v2_98, v2_s72, (-0.033822) * v2_130);
-        let v2_133 = v2_63 * v2_44;
+        let v2_133 = v2_63 * v2_30;
         let v2_134 = Self::__fma(
             v2_117,
             v2_63,
@@ -514,9 +514,9 @@ impl Ur5 {
                 ),
             ),
         );
-        let v2_136 = Self::__fma(v2_s25, v2_134, v2_c25 * v2_126);
+        let v2_136 = Self::__fma(v2_s34, v2_134, v2_c34 * v2_126);
         let v2_137 = Self::__fma(
-            v2_21,
+            v2_33,
             v2_55,
             Self::__fma(
                 (-0.59155695167475),
@@ -528,24 +528,24 @@ impl Ur5 {
         let v2_140 = Self::__fma((-0.017784735), v2_139, 0.017784735 * v2_89);
         let v2_142 = v2_63 * v2_63;
         let v2_143 = Self::__fma((-0.017784735), v2_125, (-0.017784735) * v2_142);
-        let v2_145 = Self::__fma(v2_s25, v2_143, v2_140 * v2_c25);
-        let v2_146 = v2_43 * v2_43;
-        let v2_148 = Self::__fma(v2_21, v2_21, v2_146);
+        let v2_145 = Self::__fma(v2_s34, v2_143, v2_140 * v2_c34);
+        let v2_146 = v2_14 * v2_14;
+        let v2_148 = Self::__fma(v2_33, v2_33, v2_146);
         let v2_149 = Self::__fma((-1.598759275), v2_148, -v2_145);
-        let v2_153 = Self::__fma(-(v2_143), v2_c25, v2_140 * v2_s25);
-        let v2_154 = v2_30 * v2_21;
+        let v2_153 = Self::__fma(-(v2_143), v2_c34, v2_140 * v2_s34);
+        let v2_154 = v2_11 * v2_33;
         let v2_155 = v2_154 - v2_53;
         let v2_156 = Self::__fma((-1.598759275), v2_155, -v2_153);
         let v2_158 = Self::__fma(v2_s0, v2_156, -(v2_149) * v2_c0);
         let v2_159 = Self::__fma(
             (-0.13585),
             v2_123,
-            Self::__fma((-0.425), v2_17, Self::__fma(0.1197, v2_122, -v2_121)),
+            Self::__fma((-0.425), v2_21, Self::__fma(0.1197, v2_122, -v2_121)),
         );
-        let v2_163 = Self::__fma(v2_s25, v2_126, -(v2_134) * v2_c25);
-        let v2_164 = (-0.017784735) * v2_46;
+        let v2_163 = Self::__fma(v2_s34, v2_126, -(v2_134) * v2_c34);
+        let v2_164 = (-0.017784735) * v2_49;
         let v2_165 = Self::__fma(
-            v2_30,
+            v2_11,
             v2_55,
             Self::__fma(
                 (-0.39225),
@@ -556,16 +556,16 @@ impl Ur5 {
                     Self::__fma(
                         (-1.598759275),
                         v2_159,
-                        Self::__fma(0.59155695167475, v2_34, -v2_163),
+                        Self::__fma(0.59155695167475, v2_27, -v2_163),
                     ),
                 ),
             ),
         );
-        let v2_167 = Self::__fma((-0.19371331275), v2_15, 1.77012693841 * qd[1]);
+        let v2_167 = Self::__fma((-0.19371331275), v2_9, 1.77012693841 * qd[1]);
         let v2_169 = qd[1] * qd[1];
         let v2_170 = Self::__fma(
             v2_167,
-            v2_15,
+            v2_9,
             Self::__fma(
                 v2_165,
                 v2_c0,
@@ -580,7 +580,7 @@ impl Ur5 {
                             v2_169,
                             Self::__fma(
                                 1.75501953841,
-                                v2_17,
+                                v2_21,
                                 Self::__fma(0.1197, v2_158, (-0.425) * v2_50),
                             ),
                         ),
@@ -592,54 +592,54 @@ impl Ur5 {
         let v2_178 = Self::__fma(v2_c0, v2_156, v2_s0 * v2_149);
         let v2_180 = Self::__fma(
             -(v2_167),
-            v2_6,
+            v2_5,
             Self::__fma(
                 0.1197,
                 v2_178,
                 Self::__fma(
                     0.19371331275,
                     qdd[1],
-                    Self::__fma(1.75501953841, v2_7, -v2_174),
+                    Self::__fma(1.75501953841, v2_23, -v2_174),
                 ),
             ),
         );
-        let v2_182 = Self::__fma(v2_180, v2_s3, v2_170 * v2_c3);
+        let v2_182 = Self::__fma(v2_180, v2_s2, v2_170 * v2_c2);
         let v2_183 = Self::__fma(
             (-4.4329225),
             v2_169,
             Self::__fma((-4.4329225), v2_122, -v2_158),
         );
-        let v2_185 = v2_c3 * v2_s3 * qd[0] * qd[0];
-        let v2_186 = qdd[1] + v2_185;
+        let v2_185 = v2_c2 * v2_s2 * qd[0] * qd[0];
+        let v2_186 = v2_185 + qdd[1];
         let v2_187 = Self::__fma(4.4329225, v2_186, v2_178);
-        let v2_189 = Self::__fma(v2_s3, v2_187, -(v2_183) * v2_c3);
+        let v2_189 = Self::__fma(v2_s2, v2_187, -(v2_183) * v2_c2);
         let v2_190 = Self::__fma(
             0.41784981244275,
             qdd[0],
             Self::__fma(0.13585, v2_189, -v2_182),
         );
-        let v2_192 = Self::__fma(9.81, v2_s3, 0.13585 * v2_14);
+        let v2_192 = Self::__fma(9.81, v2_s2, 0.13585 * v2_19);
         let v2_193 = Self::__fma(
             -(v2_120),
             qd[1],
-            Self::__fma((-0.1197), v2_17, Self::__fma((-0.425), v2_122, -v2_192)),
+            Self::__fma((-0.1197), v2_21, Self::__fma((-0.425), v2_122, -v2_192)),
         );
-        let v2_195 = v2_7 - v2_11;
+        let v2_195 = v2_23 - v2_25;
         let v2_196 = Self::__fma(
-            0.1197,
-            v2_195,
-            Self::__fma(0.425, v2_186, Self::__fma(0.13585, v2_10, (-9.81) * v2_c3)),
+            0.425,
+            v2_186,
+            Self::__fma(0.1197, v2_195, Self::__fma(0.13585, v2_24, (-9.81) * v2_c2)),
         );
         let v2_198 = Self::__fma(-(v2_196), v2_c0, v2_s0 * v2_193);
         let v2_199 = -v2_198;
         let v2_200 = Self::__fma((-0.39225), v2_155, -v2_198);
         let v2_204 = Self::__fma(-(v2_c0), v2_193, -(v2_196) * v2_s0);
         let v2_205 = Self::__fma((-0.39225), v2_148, -v2_204);
-        let v2_207 = Self::__fma(-(v2_c25), v2_205, -(v2_s25) * v2_200);
-        let v2_208 = Self::__fma(0.13585, v2_10, (-9.81) * v2_c3);
+        let v2_207 = Self::__fma(-(v2_c34), v2_205, -(v2_s34) * v2_200);
+        let v2_208 = Self::__fma(0.13585, v2_24, (-9.81) * v2_c2);
         let v2_211 = Self::__fma(v2_106, v2_s58, v2_c58 * v2_115);
-        let v2_212 = v2_84 + v2_133;
-        let v2_213 = v2_24 + v2_57;
+        let v2_212 = v2_133 + v2_84;
+        let v2_213 = v2_57 + v2_44;
         let v2_214 = Self::__fma(
             0.19371331275,
             v2_195,
@@ -768,7 +768,7 @@ impl Ur5 {
         let v3_11 = v3_c3 * qd[0];
         let v3_13 = Self::__fma(pi[7], v3_11, -(pi[5]) * v3_8);
         let v3_19 = qdd[1] + qdd[2];
-        let v3_25 = qd[1] + qd[2];
+        let v3_25 = qd[2] + qd[1];
         let (v3_s28, v3_c28) = Self::__sin_cos(q[2]);
         let v3_33 = Self::__fma(v3_s28, v3_8, -(v3_c28) * v3_11);
         let v3_36 = Self::__fma(v3_c28, v3_8, v3_s28 * v3_11);
@@ -814,9 +814,9 @@ impl Ur5 {
         let v3_105 = Self::__fma(-(v3_64), v3_s97, v3_101 * v3_c97);
         let v3_109 = Self::__fma(-(v3_64), v3_c97, -(v3_101) * v3_s97);
         let v3_113 = Self::__fma(-(v3_105), pi[35], -(pi[33]) * v3_109);
-        let v3_119 = Self::__fma(v3_101, qd[4], v3_s65 * v3_93);
-        let v3_120 = Self::__fma(v3_60, v3_c65, -v3_119);
-        let v3_121 = qdd[5] + v3_120;
+        let v3_119 = Self::__fma(-(v3_s65), v3_93, v3_60 * v3_c65);
+        let v3_120 = Self::__fma(v3_101, qd[4], -v3_119);
+        let v3_121 = qdd[5] - v3_120;
         let v3_124 = qd[5] - v3_70;
         let v3_126 = Self::__fma(
             -(v3_124 * v3_124),
@@ -829,8 +829,9 @@ impl Ur5 {
             Self::__fma(pi[35], v3_121, -(v3_124 * v3_124) * pi[33]),
         );
         let v3_133 = Self::__fma(v3_131, v3_s97, -(v3_c97) * v3_126);
-        let v3_137 = v3_101 * v3_64;
-        let v3_139 = Self::__fma(-(pi[27]), v3_137, v3_120 * pi[27]);
+        let v3_134 = -v3_120;
+        let v3_137 = v3_64 * v3_101;
+        let v3_139 = Self::__fma(-(pi[27]), v3_137, v3_134 * pi[27]);
         let v3_140 = v3_133 + v3_139;
         let v3_141 = Self::__fma(v3_95, pi[28], -v3_140);
         let v3_142 = Self::__fma(pi[28], v3_72, v3_141);
@@ -902,7 +903,7 @@ impl Ur5 {
         );
         let v3_211 = Self::__fma(v3_s3, v3_209, -(v3_c3) * v3_201);
         let v3_218 = v3_57 * v3_51;
-        let v3_222 = v3_46 * v3_57;
+        let v3_222 = v3_57 * v3_46;
         let v3_224 = Self::__fma(-(pi[19]), v3_222, pi[21] * v3_93);
         let v3_225 = Self::__fma(v3_c65, v3_183, -v3_224);
         let v3_226 = Self::__fma(pi[21], v3_218, -v3_225);
@@ -966,12 +967,12 @@ impl Ur5 {
             Self::__fma((-0.39225), v3_273, -v3_272),
         );
         let v3_277 = Self::__fma(v3_s41, v3_275, -(v3_268) * v3_c41);
-        let v3_279 = v3_93 - v3_218;
-        let v3_280 = Self::__fma(0.093, v3_279, -v3_277);
+        let v3_279 = v3_218 - v3_93;
+        let v3_280 = Self::__fma((-0.093), v3_279, -v3_277);
         let v3_286 = v3_71 * v3_71;
         let v3_287 = v3_101 * v3_101;
         let v3_288 = Self::__fma(
-            0.093,
+            (-0.093),
             v3_279,
             Self::__fma((-0.09465), v3_287, Self::__fma((-0.09465), v3_286, -v3_277)),
         );
@@ -982,7 +983,7 @@ impl Ur5 {
         let v3_299 = v3_51 * v3_51;
         let v3_300 = qd[0] * qd[0];
         let v3_301 = v3_36 * v3_25;
-        let v3_303 = v3_90 + v3_301;
+        let v3_303 = v3_301 + v3_90;
         let v3_304 = Self::__fma(
             (-0.39225),
             v3_303,
@@ -1005,7 +1006,7 @@ impl Ur5 {
             ),
         );
         let v3_306 = Self::__fma(v3_304, v3_s65, v3_295 * v3_c65);
-        let v3_307 = Self::__fma(0.09465, v3_137, Self::__fma(0.09465, v3_120, v3_306));
+        let v3_307 = Self::__fma(0.09465, v3_137, Self::__fma(0.09465, v3_134, v3_306));
         let v3_309 = Self::__fma(-(v3_307), v3_s97, -(v3_288) * v3_c97);
         let v3_314 = Self::__fma(v3_124, pi[32], v3_105 * pi[31]);
         let v3_320 = Self::__fma(v3_307, v3_c97, -(v3_288) * v3_s97);
@@ -1080,7 +1081,7 @@ impl Ur5 {
                 v3_368,
                 Self::__fma(
                     pi[23],
-                    v3_120,
+                    v3_134,
                     Self::__fma(
                         v3_363,
                         v3_c97,
@@ -1153,7 +1154,7 @@ impl Ur5 {
         let v3_406 = Self::__fma(-(v3_353), v3_c97, v3_363 * v3_s97);
         let v3_416 = Self::__fma(-(v3_306), pi[28], v3_158 * pi[26]);
         let v3_417 = Self::__fma(v3_349, pi[27], v3_416);
-        let v3_418 = Self::__fma(v3_120, pi[25], v3_417);
+        let v3_418 = Self::__fma(v3_134, pi[25], v3_417);
         let v3_419 = Self::__fma(v3_71, v3_244, -v3_418);
         let v3_420 = Self::__fma(v3_368, v3_101, -v3_419);
         let v3_421 = Self::__fma(pi[24], v3_95, v3_420);
@@ -1388,10 +1389,11 @@ impl Ur5 {
         let v4_16 = v4_c1 * v4_c1 * qd[0] * qd[0];
         let v4_17 = qd[1] * qd[1];
         let v4_18 = v4_16 - v4_17;
-        let v4_21 = v4_c1 * qd[0] * qd[0];
-        let v4_22 = v4_s1 * v4_21;
-        let v4_23 = qdd[1] - v4_22;
-        let v4_26 = Self::__fma(v4_c1, v4_23, v4_18 * v4_s1);
+        let v4_20 = v4_c1 * qd[0] * qd[0];
+        let v4_21 = v4_s1 * v4_20;
+        let v4_23 = v4_21 - qdd[1];
+        let v4_24 = -v4_23;
+        let v4_26 = Self::__fma(v4_c1, v4_24, v4_18 * v4_s1);
         let v4_27 = -(v4_26);
         let v4_28 = v4_c1 * qd[0];
         let v4_29 = qd[1] * v4_28;
@@ -1403,22 +1405,21 @@ impl Ur5 {
         let v4_37 = -(v4_36);
         let v4_38 = v4_s1 * v4_s1 * qd[0] * qd[0];
         let v4_39 = -v4_38 + v4_17;
-        let v4_41 = qdd[1] + v4_22;
+        let v4_41 = v4_21 + qdd[1];
         let v4_43 = v4_s1 * v4_41;
         let v4_44 = Self::__fma(v4_c1, v4_39, v4_43);
         let v4_45 = -(v4_44);
-        let v4_46 = -v4_23;
         let v4_48 = -v4_38 - v4_17;
-        let v4_50 = Self::__fma(v4_48, v4_s1, -(v4_c1) * v4_46);
+        let v4_50 = Self::__fma(v4_48, v4_s1, -(v4_c1) * v4_23);
         let v4_51 = v4_s1 * qd[0] * qd[0];
         let v4_52 = Self::__fma(0.13585, v4_51, 0.13585 * v4_50);
         let v4_54 = -v4_16 - v4_17;
         let v4_56 = Self::__fma(-(v4_c1), v4_54, v4_43);
-        let v4_58 = Self::__fma((-0.13585), v4_21, 0.13585 * v4_56);
+        let v4_58 = Self::__fma((-0.13585), v4_20, 0.13585 * v4_56);
         let (v4_s59, v4_c59) = Self::__sin_cos(q[2]);
         let v4_64 = Self::__fma(-(v4_s59), v4_6, v4_c59 * v4_28);
         let v4_65 = -v4_64;
-        let v4_67 = qd[1] + qd[2];
+        let v4_67 = qd[2] + qd[1];
         let v4_69 = v4_65 * v4_67;
         let v4_70 = v4_s59 * v4_69;
         let v4_73 = Self::__fma(v4_c59, v4_6, v4_s59 * v4_28);
@@ -1429,7 +1430,7 @@ impl Ur5 {
         let v4_85 = Self::__fma(v4_78, v4_s59, v4_84);
         let v4_87 = Self::__fma(-(v4_85), v4_s1, v4_c1 * v4_81);
         let v4_88 = -(v4_87);
-        let v4_89 = v4_73 * v4_65;
+        let v4_89 = v4_65 * v4_73;
         let v4_92 = qdd[1] + qdd[2];
         let v4_93 = v4_89 + v4_92;
         let v4_96 = v4_67 * v4_67;
@@ -1505,14 +1506,14 @@ impl Ur5 {
         let v4_199 = Self::__fma(v4_c1, v4_197, v4_193 * v4_s1);
         let v4_200 = Self::__fma(0.13585, v4_190, -v4_199);
         let (v4_s201, v4_c201) = Self::__sin_cos(q[3]);
-        let v4_206 = Self::__fma(-(v4_73), v4_c201, v4_65 * v4_s201);
-        let v4_207 = -v4_206;
-        let v4_209 = qd[3] + v4_67;
-        let v4_211 = v4_207 * v4_209;
+        let v4_204 = qd[3] + v4_67;
+        let v4_209 = Self::__fma(-(v4_73), v4_c201, v4_65 * v4_s201);
+        let v4_210 = -v4_209;
+        let v4_211 = v4_204 * v4_210;
         let v4_212 = v4_s201 * v4_211;
-        let v4_217 = Self::__fma(-(v4_73), v4_s201, -(v4_65) * v4_c201);
-        let v4_219 = Self::__fma(-(v4_217), qd[3], v4_78 * v4_s201);
-        let v4_220 = Self::__fma(v4_111, v4_c201, -v4_219);
+        let v4_215 = Self::__fma(-(v4_73), v4_s201, -(v4_65) * v4_c201);
+        let v4_219 = Self::__fma(-(v4_78), v4_s201, v4_111 * v4_c201);
+        let v4_220 = Self::__fma(v4_215, qd[3], v4_219);
         let v4_223 = Self::__fma(v4_c201, v4_220, -v4_212);
         let v4_226 = v4_c201 * v4_211;
         let v4_227 = Self::__fma(v4_s201, v4_220, v4_226);
@@ -1520,10 +1521,10 @@ impl Ur5 {
         let v4_233 = Self::__fma(-(v4_s59), v4_227, v4_223 * v4_c59);
         let v4_235 = Self::__fma(-(v4_s1), v4_233, v4_c1 * v4_229);
         let v4_236 = -(v4_235);
-        let v4_237 = v4_207 * v4_207;
-        let v4_238 = v4_209 * v4_209;
+        let v4_237 = v4_210 * v4_210;
+        let v4_238 = v4_204 * v4_204;
         let v4_239 = v4_237 - v4_238;
-        let v4_241 = v4_207 * v4_217;
+        let v4_241 = v4_215 * v4_210;
         let v4_244 = qdd[3] + v4_92;
         let v4_245 = v4_241 + v4_244;
         let v4_248 = Self::__fma(v4_245, v4_s201, -(v4_c201) * v4_239);
@@ -1533,12 +1534,12 @@ impl Ur5 {
         let v4_260 = Self::__fma(v4_c1, v4_258, -(v4_s1) * v4_254);
         let v4_261 = -(v4_260);
         let v4_265 = Self::__fma(
-            -(v4_207),
+            -(v4_210),
             qd[3],
             Self::__fma(-(v4_s201), v4_111, -(v4_78) * v4_c201),
         );
         let v4_267 = -v4_265 + v4_211;
-        let v4_269 = v4_209 * v4_217;
+        let v4_269 = v4_204 * v4_215;
         let v4_271 = v4_269 + v4_220;
         let v4_274 = Self::__fma(-(v4_c201), v4_271, v4_s201 * v4_267);
         let v4_278 = Self::__fma(v4_c201, v4_267, v4_s201 * v4_271);
@@ -1547,7 +1548,7 @@ impl Ur5 {
         let v4_286 = Self::__fma(-(v4_284), v4_s1, v4_c1 * v4_280);
         let v4_287 = -(v4_286);
         let v4_288 = -v4_241 + v4_244;
-        let v4_290 = v4_217 * v4_217;
+        let v4_290 = v4_215 * v4_215;
         let v4_291 = v4_238 - v4_290;
         let v4_293 = Self::__fma(v4_291, v4_c201, v4_s201 * v4_288);
         let v4_297 = Self::__fma(v4_s201, v4_291, -(v4_c201) * v4_288);
@@ -1555,7 +1556,7 @@ impl Ur5 {
         let v4_303 = Self::__fma(v4_c59, v4_293, -(v4_s59) * v4_297);
         let v4_305 = Self::__fma(-(v4_303), v4_s1, v4_c1 * v4_299);
         let v4_306 = -(v4_305);
-        let v4_307 = v4_78 + v4_115;
+        let v4_307 = v4_115 + v4_78;
         let v4_308 = Self::__fma(
             (-0.39225),
             v4_307,
@@ -1566,12 +1567,12 @@ impl Ur5 {
             ),
         );
         let v4_309 = v4_s201 * v4_308;
-        let v4_312 = -v4_209;
-        let v4_314 = Self::__fma(-(v4_312), v4_207, -v4_265);
+        let v4_312 = -v4_204;
+        let v4_314 = Self::__fma(-(v4_312), v4_210, -v4_265);
         let v4_315 = Self::__fma(v4_c201, v4_308, (-0.39225) * v4_314);
         let v4_317 = Self::__fma(v4_s59, v4_315, v4_c59 * v4_309);
         let v4_318 = -v4_245;
-        let v4_321 = Self::__fma(v4_312, v4_209, -v4_290);
+        let v4_321 = Self::__fma(v4_312, v4_204, -v4_290);
         let v4_323 = Self::__fma(v4_321, v4_s201, -(v4_318) * v4_c201);
         let v4_327 = Self::__fma(v4_321, v4_c201, v4_318 * v4_s201);
         let v4_329 = Self::__fma(-(v4_327), v4_s59, -(v4_c59) * v4_323);
@@ -1591,8 +1592,8 @@ impl Ur5 {
         let v4_354 = Self::__fma(-(v4_s59), v4_348, -(v4_c59) * v4_345);
         let v4_356 = Self::__fma(v4_c1, v4_354, -(v4_s1) * v4_350);
         let v4_357 = -(v4_356);
-        let v4_360 = Self::__fma(v4_206, v4_217, v4_244);
-        let v4_363 = Self::__fma(v4_206, v4_207, -v4_238);
+        let v4_360 = Self::__fma(v4_209, v4_215, v4_244);
+        let v4_363 = Self::__fma(v4_209, v4_210, -v4_238);
         let v4_365 = Self::__fma(-(v4_c201), v4_363, v4_s201 * v4_360);
         let v4_369 = Self::__fma(v4_s201, v4_363, v4_360 * v4_c201);
         let v4_371 = Self::__fma(v4_369, v4_c59, -(v4_s59) * v4_365);
@@ -1624,15 +1625,16 @@ impl Ur5 {
         let v4_392 = Self::__fma(v4_390, v4_s1, v4_c1 * v4_385);
         let v4_393 = Self::__fma(0.13585, v4_377, -v4_392);
         let (v4_s394, v4_c394) = Self::__sin_cos(q[4]);
-        let v4_399 = Self::__fma(v4_209, v4_s394, v4_c394 * v4_207);
-        let v4_402 = Self::__fma(-(v4_c394), v4_209, v4_207 * v4_s394);
+        let v4_399 = Self::__fma(v4_204, v4_s394, v4_c394 * v4_210);
+        let v4_402 = Self::__fma(-(v4_c394), v4_204, v4_210 * v4_s394);
         let v4_403 = -v4_402;
         let v4_404 = v4_399 * v4_403;
-        let v4_407 = qd[4] - v4_217;
-        let v4_409 = v4_399 * v4_407;
+        let v4_407 = v4_215 - qd[4];
+        let v4_408 = -v4_407;
+        let v4_409 = v4_408 * v4_399;
         let v4_410 = v4_s394 * v4_409;
-        let v4_415 = Self::__fma(v4_c394, v4_220, v4_403 * qd[4]);
-        let v4_416 = Self::__fma(v4_244, v4_s394, v4_415);
+        let v4_415 = Self::__fma(v4_c394, v4_220, v4_244 * v4_s394);
+        let v4_416 = Self::__fma(v4_403, qd[4], v4_415);
         let v4_419 = Self::__fma(v4_c394, v4_416, -v4_410);
         let v4_421 = Self::__fma(v4_c201, v4_419, -(v4_s201) * v4_404);
         let v4_425 = Self::__fma(v4_s201, v4_419, v4_c201 * v4_404);
@@ -1640,11 +1642,11 @@ impl Ur5 {
         let v4_431 = Self::__fma(-(v4_s59), v4_425, v4_c59 * v4_421);
         let v4_433 = Self::__fma(-(v4_s1), v4_431, v4_427 * v4_c1);
         let v4_434 = -(v4_433);
-        let v4_435 = v4_407 * v4_403;
+        let v4_435 = v4_408 * v4_403;
         let v4_437 = v4_435 + v4_416;
-        let v4_443 = Self::__fma(v4_399, qd[4], v4_s394 * v4_220);
-        let v4_444 = Self::__fma(v4_244, v4_c394, -v4_443);
-        let v4_445 = v4_409 - v4_444;
+        let v4_443 = Self::__fma(-(v4_s394), v4_220, v4_244 * v4_c394);
+        let v4_444 = Self::__fma(v4_399, qd[4], -v4_443);
+        let v4_445 = v4_409 + v4_444;
         let v4_446 = -v4_445;
         let v4_448 = Self::__fma(v4_c394, v4_446, -(v4_437) * v4_s394);
         let v4_450 = v4_403 * v4_403;
@@ -1657,7 +1659,7 @@ impl Ur5 {
         let v4_466 = Self::__fma(v4_464, v4_c1, -(v4_s1) * v4_460);
         let v4_467 = -(v4_466);
         let v4_468 = -v4_435 + v4_416;
-        let v4_470 = v4_407 * v4_407;
+        let v4_470 = v4_408 * v4_408;
         let v4_471 = v4_470 - v4_451;
         let v4_475 = v4_265 - qdd[4];
         let v4_476 = v4_404 - v4_475;
@@ -1672,7 +1674,7 @@ impl Ur5 {
         let v4_495 = -v4_494;
         let v4_497 = v4_450 - v4_470;
         let v4_499 = Self::__fma(v4_c394, v4_497, -(v4_s394) * v4_495);
-        let v4_501 = v4_409 + v4_444;
+        let v4_501 = v4_409 - v4_444;
         let v4_503 = Self::__fma(v4_s201, v4_501, v4_499 * v4_c201);
         let v4_507 = Self::__fma(v4_s201, v4_499, -(v4_501) * v4_c201);
         let v4_509 = Self::__fma(-(v4_507), v4_c59, -(v4_s59) * v4_503);
@@ -1723,9 +1725,9 @@ impl Ur5 {
         );
         let v4_564 = v4_29 - v4_31;
         let v4_565 = Self::__fma(
-            0.1197,
-            v4_564,
-            Self::__fma(0.425, v4_41, Self::__fma(0.13585, v4_30, (-9.81) * v4_c1)),
+            0.425,
+            v4_41,
+            Self::__fma(0.1197, v4_564, Self::__fma(0.13585, v4_30, (-9.81) * v4_c1)),
         );
         let v4_567 = Self::__fma(-(v4_565), v4_c59, v4_s59 * v4_562);
         let v4_568 = Self::__fma(
@@ -1741,14 +1743,14 @@ impl Ur5 {
             Self::__fma((-0.39225), v4_96, -v4_573),
         );
         let v4_576 = Self::__fma(v4_c201, v4_574, v4_s201 * v4_568);
-        let v4_577 = v4_265 + v4_211;
+        let v4_577 = v4_211 + v4_265;
         let v4_578 = Self::__fma(0.093, v4_577, -v4_576);
         let v4_580 = Self::__fma(-(v4_578), v4_s394, v4_557 * v4_c394);
         let v4_581 = Self::__fma((-0.093), v4_548, v4_580);
         let v4_585 = Self::__fma(-(v4_s201), v4_574, v4_568 * v4_c201);
         let v4_586 = -v4_585;
-        let v4_587 = v4_220 - v4_269;
-        let v4_588 = Self::__fma((-0.093), v4_587, v4_586);
+        let v4_587 = v4_269 - v4_220;
+        let v4_588 = Self::__fma(0.093, v4_587, v4_586);
         let v4_590 = Self::__fma(-(v4_s394), v4_588, 0.093 * v4_445);
         let v4_592 = Self::__fma(v4_c201, v4_590, v4_581 * v4_s201);
         let v4_596 = Self::__fma(v4_s201, v4_590, -(v4_581) * v4_c201);
@@ -1768,11 +1770,10 @@ impl Ur5 {
         let v4_609 = Self::__fma(v4_607, v4_s1, v4_599 * v4_c1);
         let v4_612 = Self::__fma(v4_556, v4_c1, v4_606 * v4_s1);
         let v4_613 = Self::__fma(0.13585, v4_612, -v4_609);
-        let v4_614 = Self::__fma(0.093, v4_587, -v4_586);
-        let v4_616 = -v4_407;
-        let v4_618 = Self::__fma(-(v4_403), v4_616, v4_416);
+        let v4_614 = Self::__fma((-0.093), v4_587, -v4_586);
+        let v4_618 = Self::__fma(-(v4_403), v4_407, v4_416);
         let v4_619 = Self::__fma(v4_614, v4_c394, 0.093 * v4_618);
-        let v4_624 = Self::__fma(v4_407, v4_616, -v4_451);
+        let v4_624 = Self::__fma(v4_408, v4_407, -v4_451);
         let v4_626 = Self::__fma(-(v4_624), v4_s394, v4_c394 * v4_494);
         let v4_629 = Self::__fma(v4_557, v4_s394, v4_578 * v4_c394);
         let v4_630 = Self::__fma((-0.093), v4_626, -v4_629);
@@ -1795,33 +1796,32 @@ impl Ur5 {
         let v4_664 = Self::__fma(v4_s1, v4_651, v4_c1 * v4_656);
         let v4_665 = Self::__fma(0.13585, v4_664, -v4_661);
         let (v4_s666, v4_c666) = Self::__sin_cos(q[5]);
-        let v4_671 = Self::__fma(-(v4_407), v4_c666, -(v4_399) * v4_s666);
-        let v4_674 = Self::__fma(-(v4_407), v4_s666, v4_399 * v4_c666);
-        let v4_676 = v4_671 * v4_674;
+        let v4_671 = Self::__fma(-(v4_408), v4_s666, v4_399 * v4_c666);
+        let v4_675 = Self::__fma(-(v4_408), v4_c666, -(v4_399) * v4_s666);
+        let v4_676 = v4_671 * v4_675;
         let v4_679 = qd[5] - v4_402;
-        let v4_681 = v4_679 * v4_674;
+        let v4_681 = v4_671 * v4_679;
         let v4_682 = v4_s666 * v4_681;
-        let v4_686 = Self::__fma(qd[5], v4_671, v4_416 * v4_c666);
-        let v4_687 = Self::__fma(v4_s666, v4_517, -v4_686);
-        let v4_688 = -v4_687;
-        let v4_690 = Self::__fma(v4_688, v4_c666, -v4_682);
+        let v4_686 = Self::__fma(-(v4_416), v4_c666, v4_s666 * v4_517);
+        let v4_687 = Self::__fma(qd[5], v4_675, -v4_686);
+        let v4_690 = Self::__fma(v4_687, v4_c666, -v4_682);
         let v4_692 = Self::__fma(v4_690, v4_c394, v4_s394 * v4_676);
         let v4_694 = v4_c666 * v4_681;
-        let v4_696 = Self::__fma(v4_s666, v4_688, v4_694);
+        let v4_696 = Self::__fma(v4_s666, v4_687, v4_694);
         let v4_698 = Self::__fma(-(v4_s201), v4_696, v4_692 * v4_c201);
         let v4_702 = Self::__fma(v4_c201, v4_696, v4_692 * v4_s201);
         let v4_704 = Self::__fma(-(v4_c59), v4_702, -(v4_s59) * v4_698);
         let v4_708 = Self::__fma(v4_c59, v4_698, -(v4_s59) * v4_702);
         let v4_710 = Self::__fma(-(v4_708), v4_s1, v4_c1 * v4_704);
         let v4_711 = -(v4_710);
-        let v4_714 = qdd[5] + v4_444;
+        let v4_714 = qdd[5] - v4_444;
         let v4_715 = v4_676 + v4_714;
-        let v4_718 = v4_674 * v4_674;
+        let v4_718 = v4_671 * v4_671;
         let v4_719 = v4_679 * v4_679;
         let v4_720 = v4_718 - v4_719;
         let v4_722 = Self::__fma(-(v4_720), v4_c666, v4_715 * v4_s666);
-        let v4_724 = v4_679 * v4_671;
-        let v4_726 = -v4_724 - v4_687;
+        let v4_724 = v4_679 * v4_675;
+        let v4_726 = -v4_724 + v4_687;
         let v4_730 = Self::__fma(v4_s666, v4_720, v4_715 * v4_c666);
         let v4_732 = Self::__fma(v4_730, v4_c394, -(v4_s394) * v4_726);
         let v4_734 = Self::__fma(v4_732, v4_c201, -(v4_s201) * v4_722);
@@ -1830,15 +1830,15 @@ impl Ur5 {
         let v4_744 = Self::__fma(-(v4_s59), v4_738, v4_c59 * v4_734);
         let v4_746 = Self::__fma(-(v4_744), v4_s1, v4_c1 * v4_740);
         let v4_747 = -(v4_746);
-        let v4_748 = v4_724 - v4_687;
+        let v4_748 = v4_724 + v4_687;
         let v4_754 = Self::__fma(
             -(v4_517),
             v4_c666,
-            Self::__fma(-(v4_416), v4_s666, -(v4_674) * qd[5]),
+            Self::__fma(-(v4_416), v4_s666, -(v4_671) * qd[5]),
         );
         let v4_756 = -v4_754 + v4_681;
         let v4_758 = Self::__fma(v4_756, v4_c666, v4_748 * v4_s666);
-        let v4_760 = v4_671 * v4_671;
+        let v4_760 = v4_675 * v4_675;
         let v4_761 = -v4_718 + v4_760;
         let v4_763 = Self::__fma(-(v4_s394), v4_761, v4_758 * v4_c394);
         let v4_767 = Self::__fma(v4_756, v4_s666, -(v4_748) * v4_c666);
@@ -1865,7 +1865,7 @@ impl Ur5 {
         let v4_815 = Self::__fma(v4_679, v4_813, -v4_760);
         let v4_817 = Self::__fma(v4_815, v4_s666, -(v4_c666) * v4_811);
         let v4_821 = Self::__fma(v4_815, v4_c666, v4_s666 * v4_811);
-        let v4_824 = Self::__fma(-(v4_674), v4_813, -v4_754);
+        let v4_824 = Self::__fma(-(v4_671), v4_813, -v4_754);
         let v4_826 = Self::__fma(-(v4_s394), v4_824, v4_821 * v4_c394);
         let v4_828 = Self::__fma(v4_c201, v4_826, -(v4_s201) * v4_817);
         let v4_832 = Self::__fma(v4_s201, v4_826, v4_c201 * v4_817);
@@ -1874,15 +1874,16 @@ impl Ur5 {
         let v4_840 = Self::__fma(v4_s1, v4_838, v4_834 * v4_c1);
         let v4_843 = Self::__fma(v4_821, v4_s394, v4_c394 * v4_824);
         let v4_844 = Self::__fma(
-            0.093,
+            (-0.093),
             v4_587,
             Self::__fma((-0.09465), v4_451, Self::__fma((-0.09465), v4_450, -v4_586)),
         );
-        let v4_847 = Self::__fma(0.09465, v4_409, Self::__fma(0.09465, v4_444, v4_629));
+        let v4_846 = -v4_444;
+        let v4_847 = Self::__fma(0.09465, v4_409, Self::__fma(0.09465, v4_846, v4_629));
         let v4_849 = Self::__fma(v4_847, v4_s666, v4_844 * v4_c666);
         let v4_850 = Self::__fma(0.09465, v4_821, -v4_849);
-        let v4_852 = v4_416 - v4_435;
-        let v4_853 = Self::__fma((-0.09465), v4_852, v4_580);
+        let v4_852 = v4_435 - v4_416;
+        let v4_853 = Self::__fma(0.09465, v4_852, v4_580);
         let v4_855 = Self::__fma(v4_853, v4_s666, (-0.09465) * v4_824);
         let v4_857 = Self::__fma(
             v4_855,
@@ -1916,9 +1917,9 @@ impl Ur5 {
         let v4_898 = Self::__fma(-(v4_s59), v4_892, v4_c59 * v4_888);
         let v4_900 = Self::__fma(-(v4_898), v4_s1, v4_c1 * v4_894);
         let v4_901 = -(v4_900);
-        let v4_902 = -v4_674;
-        let v4_904 = Self::__fma(v4_674, v4_902, -v4_719);
-        let v4_907 = Self::__fma(v4_902, v4_671, v4_714);
+        let v4_902 = -v4_671;
+        let v4_904 = Self::__fma(v4_671, v4_902, -v4_719);
+        let v4_907 = Self::__fma(v4_902, v4_675, v4_714);
         let v4_909 = Self::__fma(v4_907, v4_s666, -(v4_c666) * v4_904);
         let v4_911 = -v4_748;
         let v4_915 = Self::__fma(v4_907, v4_c666, v4_s666 * v4_904);
@@ -1928,7 +1929,7 @@ impl Ur5 {
         let v4_925 = Self::__fma(v4_c59, v4_923, -(v4_s59) * v4_919);
         let v4_929 = Self::__fma(-(v4_s59), v4_923, -(v4_c59) * v4_919);
         let v4_931 = Self::__fma(v4_929, v4_s1, v4_c1 * v4_925);
-        let v4_932 = Self::__fma(0.09465, v4_852, -v4_580);
+        let v4_932 = Self::__fma((-0.09465), v4_852, -v4_580);
         let v4_933 = v4_s666 * v4_932;
         let v4_935 = Self::__fma((-0.093), v4_917, -v4_933);
         let v4_939 = Self::__fma(-(v4_847), v4_c666, v4_844 * v4_s666);
@@ -2058,7 +2059,7 @@ impl Ur5 {
             m[(0, 33)] = v4_877;
             m[(0, 34)] = v4_901;
             m[(0, 35)] = v4_965;
-            m[(1, 1)] = v4_22;
+            m[(1, 1)] = v4_21;
             m[(1, 2)] = v4_966;
             m[(1, 3)] = v4_967;
             m[(1, 4)] = v4_564;
@@ -3108,16 +3109,16 @@ impl Ur5 {
             m
         }
     }
-    /// [∂τ/∂q | ∂τ/∂q̇], 6 × 12, by differentiation of τ on the base parameters (their values folded in).
+    /// (∂τ/∂q, ∂τ/∂q̇), each 6 × 6, by differentiation of τ on the base parameters (their values folded in).
     ///
-    /// Operations: 1049 multiplications, 714 additions, 5 trigonometric calls.
+    /// Operations: 1049 multiplications, 713 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
-    ) -> ::nalgebra::SMatrix<f64, 6, 12> {
+    ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
         let (v9_s1, v9_c1) = Self::__sin_cos(q[1]);
         let v9_5 = v9_c1 * v9_s1 * qd[0] * qd[0];
         let (v9_s6, v9_c6) = Self::__sin_cos(q[2]);
@@ -3173,175 +3174,175 @@ impl Ur5 {
         let v9_74 = qd[5] * v9_73;
         let v9_77 = v9_s69 * v9_31;
         let v9_78 = qd[4] * v9_77;
-        let v9_80 = v9_c1 * qdd[0];
-        let v9_81 = qd[1] * v9_11;
-        let v9_82 = v9_80 - v9_81;
-        let v9_84 = v9_c6 * v9_82;
+        let v9_79 = qd[1] * v9_11;
+        let v9_81 = v9_c1 * qdd[0];
+        let v9_82 = v9_79 - v9_81;
+        let v9_83 = -v9_82;
         let v9_87 = qd[1] * v9_8;
         let v9_88 = v9_s1 * qdd[0];
         let v9_89 = v9_87 + v9_88;
         let v9_92 = Self::__fma(v9_s6, v9_89, v9_13 * qd[2]);
-        let v9_93 = v9_84 - v9_92;
-        let v9_96 = v9_40 * qd[3];
-        let v9_97 = v9_s6 * v9_82;
-        let v9_98 = v9_c6 * v9_89;
-        let v9_100 = Self::__fma(v9_17, qd[2], v9_98);
-        let v9_101 = v9_97 + v9_100;
-        let v9_104 = Self::__fma(-(v9_s20), v9_101, v9_96);
-        let v9_105 = Self::__fma(v9_c20, v9_93, v9_104);
-        let v9_107 = v9_105 * v9_c69;
-        let v9_108 = -v9_78 + v9_107;
-        let v9_109 = v9_108 * v9_c63;
-        let v9_111 = v9_31 * qd[3];
-        let v9_113 = Self::__fma(v9_s20, v9_93, v9_111);
-        let v9_114 = Self::__fma(v9_c20, v9_101, v9_113);
-        let v9_116 = v9_s63 * v9_114;
-        let v9_118 = qd[1] + qd[2];
-        let v9_119 = qd[3] + v9_118;
-        let v9_122 = Self::__fma(v9_119, v9_s69, v9_c69 * v9_26);
-        let v9_125 = -v9_36 + qd[4];
-        let v9_127 = Self::__fma(v9_125, v9_c63, v9_122 * v9_s63);
-        let v9_128 = -v9_127;
-        let v9_132 = Self::__fma(-(v9_c69), v9_119, v9_26 * v9_s69);
-        let v9_133 = qd[5] - v9_132;
-        let v9_135 = Self::__fma(-(v9_133), v9_73, v9_128 * v9_77);
-        let v9_136 = Self::__fma(
+        let v9_93 = Self::__fma(v9_c6, v9_83, -v9_92);
+        let v9_97 = v9_40 * qd[3];
+        let v9_98 = v9_s6 * v9_83;
+        let v9_99 = v9_c6 * v9_89;
+        let v9_101 = Self::__fma(v9_17, qd[2], v9_99);
+        let v9_102 = v9_98 + v9_101;
+        let v9_105 = Self::__fma(-(v9_s20), v9_102, v9_97);
+        let v9_106 = Self::__fma(v9_c20, v9_93, v9_105);
+        let v9_108 = v9_106 * v9_c69;
+        let v9_109 = -v9_78 + v9_108;
+        let v9_110 = v9_109 * v9_c63;
+        let v9_112 = v9_31 * qd[3];
+        let v9_114 = Self::__fma(v9_s20, v9_93, v9_112);
+        let v9_115 = Self::__fma(v9_c20, v9_102, v9_114);
+        let v9_117 = v9_s63 * v9_115;
+        let v9_119 = qd[2] + qd[1];
+        let v9_120 = qd[3] + v9_119;
+        let v9_123 = Self::__fma(v9_120, v9_s69, v9_c69 * v9_26);
+        let v9_126 = -v9_36 + qd[4];
+        let v9_128 = Self::__fma(v9_126, v9_c63, v9_123 * v9_s63);
+        let v9_129 = -v9_128;
+        let v9_133 = Self::__fma(-(v9_c69), v9_120, v9_26 * v9_s69);
+        let v9_134 = qd[5] - v9_133;
+        let v9_136 = Self::__fma(-(v9_134), v9_73, v9_129 * v9_77);
+        let v9_137 = Self::__fma(
             (-0.0171364731454),
-            v9_135,
-            Self::__fma(
-                0.0166855268546,
-                v9_116,
-                Self::__fma((-0.0166855268546), v9_109, (-0.0166855268546) * v9_74),
-            ),
-        );
-        let v9_138 = -v9_132;
-        let v9_141 = Self::__fma(-(v9_125), v9_77, v9_138 * v9_39);
-        let v9_142 = v9_39 * v9_s63;
-        let v9_144 = Self::__fma(v9_c63, v9_71, -v9_142);
-        let v9_145 = v9_s63 * v9_133;
-        let v9_149 = Self::__fma(-(v9_125), v9_s63, v9_122 * v9_c63);
-        let v9_151 = v9_s63 * v9_149;
-        let v9_153 = Self::__fma(-(v9_151), v9_77, v9_144 * v9_145);
-        let v9_154 = v9_78 - v9_153;
-        let v9_155 = Self::__fma(
-            v9_c63,
             v9_136,
             Self::__fma(
-                (-0.033822),
-                v9_154,
-                Self::__fma(0.253242, v9_141, 0.033822 * v9_107),
+                0.0166855268546,
+                v9_117,
+                Self::__fma((-0.0166855268546), v9_110, (-0.0166855268546) * v9_74),
             ),
         );
-        let v9_159 = Self::__fma(v9_144, v9_128, v9_149 * v9_73);
-        let v9_162 = Self::__fma(v9_122, v9_39, v9_125 * v9_71);
-        let v9_163 = qd[4] * v9_71;
-        let v9_165 = Self::__fma(v9_105, v9_s69, v9_163);
-        let v9_166 = Self::__fma(
-            (-0.0171364731454),
-            v9_165,
-            Self::__fma((-0.21942), v9_162, 0.0166855268546 * v9_159),
-        );
-        let v9_168 = Self::__fma(0.001653980355, v9_36, 0.22402883622975 * v9_119);
-        let v9_170 = (-0.001653980355) * v9_39;
-        let v9_172 = Self::__fma(v9_36, v9_170, v9_168 * v9_40);
-        let v9_175 = Self::__fma(v9_17, v9_118, v9_100);
-        let v9_176 = v9_97 + v9_175;
-        let v9_177 = Self::__fma(
-            -(v9_s69),
-            v9_166,
+        let v9_139 = -v9_133;
+        let v9_142 = Self::__fma(-(v9_126), v9_77, v9_139 * v9_39);
+        let v9_143 = v9_39 * v9_s63;
+        let v9_145 = Self::__fma(v9_c63, v9_71, -v9_143);
+        let v9_146 = v9_s63 * v9_134;
+        let v9_150 = Self::__fma(-(v9_126), v9_s63, v9_123 * v9_c63);
+        let v9_152 = v9_s63 * v9_150;
+        let v9_154 = Self::__fma(-(v9_152), v9_77, v9_145 * v9_146);
+        let v9_155 = v9_78 - v9_154;
+        let v9_156 = Self::__fma(
+            v9_c63,
+            v9_137,
             Self::__fma(
+                (-0.033822),
                 v9_155,
+                Self::__fma(0.253242, v9_142, 0.033822 * v9_108),
+            ),
+        );
+        let v9_160 = Self::__fma(v9_145, v9_129, v9_150 * v9_73);
+        let v9_163 = Self::__fma(v9_123, v9_39, v9_126 * v9_71);
+        let v9_164 = qd[4] * v9_71;
+        let v9_166 = Self::__fma(v9_106, v9_s69, v9_164);
+        let v9_167 = Self::__fma(
+            (-0.0171364731454),
+            v9_166,
+            Self::__fma((-0.21942), v9_163, 0.0166855268546 * v9_160),
+        );
+        let v9_169 = Self::__fma(0.001653980355, v9_36, 0.22402883622975 * v9_120);
+        let v9_171 = (-0.001653980355) * v9_39;
+        let v9_173 = Self::__fma(v9_36, v9_171, v9_169 * v9_40);
+        let v9_176 = Self::__fma(v9_17, v9_119, v9_101);
+        let v9_177 = v9_98 + v9_176;
+        let v9_178 = Self::__fma(
+            -(v9_s69),
+            v9_167,
+            Self::__fma(
+                v9_156,
                 v9_c69,
                 Self::__fma(
                     0.00697606230375,
-                    v9_176,
+                    v9_177,
                     Self::__fma(
                         0.007558512375,
                         v9_89,
                         Self::__fma(
                             0.00460883622975,
-                            v9_105,
+                            v9_106,
                             Self::__fma(
                                 0.017784735,
                                 v9_62,
-                                Self::__fma(0.0021288327795, v9_5, v9_172),
+                                Self::__fma(0.0021288327795, v9_5, v9_173),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_179 = v9_s63 * v9_136;
-        let v9_180 = v9_31 * v9_119;
-        let v9_181 = v9_c63 * v9_149;
-        let v9_185 = v9_c63 * v9_133;
-        let v9_187 = Self::__fma(-(v9_144), v9_185, v9_138 * v9_71);
-        let v9_188 = Self::__fma(v9_122, v9_77, -v9_187);
-        let v9_189 = Self::__fma(v9_77, v9_181, -v9_188);
-        let v9_192 = Self::__fma(v9_26, v9_170, v9_31 * v9_168);
-        let v9_193 = Self::__fma(
+        let v9_180 = v9_s63 * v9_137;
+        let v9_181 = v9_31 * v9_120;
+        let v9_182 = v9_c63 * v9_150;
+        let v9_186 = v9_c63 * v9_134;
+        let v9_188 = Self::__fma(-(v9_145), v9_186, v9_139 * v9_71);
+        let v9_189 = Self::__fma(v9_123, v9_77, -v9_188);
+        let v9_190 = Self::__fma(v9_77, v9_182, -v9_189);
+        let v9_193 = Self::__fma(v9_26, v9_171, v9_31 * v9_169);
+        let v9_194 = Self::__fma(
             (-0.033822),
-            v9_189,
+            v9_190,
             Self::__fma(
                 0.253242,
-                v9_114,
-                Self::__fma((-0.00460883622975), v9_180, -v9_179 + v9_192),
+                v9_115,
+                Self::__fma((-0.00460883622975), v9_181, -v9_180 + v9_193),
             ),
         );
-        let v9_195 = Self::__fma(0.59565195167475, v9_118, 0.051322656825 * v9_13);
-        let v9_197 = 0.051322656825 * v9_17;
-        let v9_199 = Self::__fma(v9_13, v9_197, v9_17 * v9_195);
-        let v9_200 = v9_119 * v9_40;
-        let v9_201 = v9_200 + v9_105;
-        let v9_202 = Self::__fma(
+        let v9_196 = Self::__fma(0.59565195167475, v9_119, 0.051322656825 * v9_13);
+        let v9_198 = 0.051322656825 * v9_17;
+        let v9_200 = Self::__fma(v9_13, v9_198, v9_17 * v9_196);
+        let v9_201 = v9_120 * v9_40;
+        let v9_202 = v9_201 + v9_106;
+        let v9_203 = Self::__fma(
             v9_c20,
-            v9_193,
+            v9_194,
             Self::__fma(
-                -(v9_177),
+                -(v9_178),
                 v9_s20,
                 Self::__fma(
                     0.59155695167475,
-                    v9_101,
+                    v9_102,
                     Self::__fma(
                         0.00697606230375,
-                        v9_201,
+                        v9_202,
                         Self::__fma(
                             0.679472691875,
                             v9_89,
                             Self::__fma(
                                 1.598759275,
                                 v9_62,
-                                Self::__fma(0.1913714852175, v9_5, v9_199),
+                                Self::__fma(0.1913714852175, v9_5, v9_200),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_206 = v9_13 * v9_118;
-        let v9_207 = v9_13 * v9_195;
-        let v9_209 = Self::__fma(v9_18, v9_197, v9_207);
-        let v9_210 = Self::__fma(
-            -(v9_177),
+        let v9_207 = v9_13 * v9_119;
+        let v9_208 = v9_13 * v9_196;
+        let v9_210 = Self::__fma(v9_18, v9_198, v9_208);
+        let v9_211 = Self::__fma(
+            -(v9_178),
             v9_c20,
             Self::__fma(
                 -(v9_s20),
-                v9_193,
-                Self::__fma((-0.59155695167475), v9_206, v9_209),
+                v9_194,
+                Self::__fma((-0.59155695167475), v9_207, v9_210),
             ),
         );
-        let v9_212 = Self::__fma(
+        let v9_213 = Self::__fma(
             v9_s6,
-            v9_210,
+            v9_211,
             Self::__fma(
-                v9_202,
+                v9_203,
                 v9_c6,
                 Self::__fma(
                     0.679472691875,
-                    v9_176,
+                    v9_177,
                     Self::__fma(
                         0.007558512375,
-                        v9_201,
+                        v9_202,
                         Self::__fma(
                             1.75501953841,
                             v9_89,
@@ -3355,706 +3356,705 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_214 = -v9_82;
-        let v9_215 = v9_s6 * v9_214;
-        let v9_217 = Self::__fma(-(v9_18), qd[2], v9_98 - v9_215);
-        let v9_219 = v9_c6 * v9_214;
-        let v9_220 = v9_219 + v9_92;
-        let v9_224 = Self::__fma(-(v9_36), qd[3], v9_220 * v9_s20);
-        let v9_225 = Self::__fma(v9_217, v9_c20, -v9_224);
-        let v9_227 = v9_119 * v9_36;
-        let v9_228 = v9_225 + v9_227;
-        let v9_229 = v9_220 + v9_206;
-        let v9_230 = Self::__fma((-1.598759275), v9_229, (-0.017784735) * v9_228);
-        let v9_234 = qdd[1] + qdd[2];
-        let v9_235 = qdd[3] + v9_234;
-        let v9_236 = v9_26 * v9_36;
-        let v9_238 = Self::__fma((-0.017784735), v9_236, 0.017784735 * v9_235);
-        let v9_240 = v9_26 * v9_26;
-        let v9_241 = v9_119 * v9_119;
-        let v9_242 = Self::__fma((-0.017784735), v9_241, (-0.017784735) * v9_240);
-        let v9_244 = Self::__fma(v9_s20, v9_242, v9_238 * v9_c20);
-        let v9_246 = v9_118 * v9_118;
-        let v9_248 = Self::__fma(v9_18, v9_18, v9_246);
-        let v9_249 = Self::__fma((-1.598759275), v9_248, -v9_244);
-        let v9_253 = Self::__fma(-(v9_242), v9_c20, v9_238 * v9_s20);
-        let v9_256 = v9_19 - v9_234;
-        let v9_257 = Self::__fma((-1.598759275), v9_256, -v9_253);
-        let v9_259 = Self::__fma(-(v9_s6), v9_257, v9_249 * v9_c6);
-        let v9_260 = -v9_259;
-        let v9_261 = v9_59 * v9_11;
-        let v9_262 = qd[1] * qd[1];
-        let v9_263 = qd[0] * qd[0];
-        let v9_265 = v9_18 * v9_118;
-        let v9_266 = v9_168 * v9_36;
-        let v9_267 = v9_61 * v9_11;
-        let v9_268 = v9_c1 * v9_c1 * qd[0] * qd[0];
-        let v9_269 = Self::__fma(
+        let v9_217 = Self::__fma(v9_c6, v9_82, v9_92);
+        let v9_219 = v9_207 + v9_217;
+        let v9_220 = v9_120 * v9_36;
+        let v9_222 = v9_s6 * v9_82;
+        let v9_224 = Self::__fma(-(v9_18), qd[2], v9_99 - v9_222);
+        let v9_227 = Self::__fma(-(v9_217), v9_s20, v9_224 * v9_c20);
+        let v9_228 = Self::__fma(v9_36, qd[3], v9_227);
+        let v9_230 = v9_220 + v9_228;
+        let v9_231 = Self::__fma((-0.017784735), v9_230, (-1.598759275) * v9_219);
+        let v9_232 = v9_26 * v9_26;
+        let v9_233 = v9_120 * v9_120;
+        let v9_234 = Self::__fma((-0.017784735), v9_233, (-0.017784735) * v9_232);
+        let v9_239 = qdd[1] + qdd[2];
+        let v9_240 = qdd[3] + v9_239;
+        let v9_241 = v9_36 * v9_26;
+        let v9_243 = Self::__fma((-0.017784735), v9_241, 0.017784735 * v9_240);
+        let v9_245 = Self::__fma(v9_243, v9_c20, v9_s20 * v9_234);
+        let v9_247 = v9_119 * v9_119;
+        let v9_249 = Self::__fma(v9_18, v9_18, v9_247);
+        let v9_250 = Self::__fma((-1.598759275), v9_249, -v9_245);
+        let v9_254 = Self::__fma(-(v9_243), v9_s20, v9_234 * v9_c20);
+        let v9_255 = -v9_254;
+        let v9_257 = v9_19 - v9_239;
+        let v9_258 = Self::__fma((-1.598759275), v9_257, -v9_255);
+        let v9_260 = Self::__fma(-(v9_s6), v9_258, v9_250 * v9_c6);
+        let v9_261 = -v9_260;
+        let v9_262 = v9_59 * v9_11;
+        let v9_263 = qd[1] * qd[1];
+        let v9_264 = qd[0] * qd[0];
+        let v9_266 = v9_18 * v9_119;
+        let v9_267 = v9_169 * v9_36;
+        let v9_268 = v9_61 * v9_11;
+        let v9_269 = v9_c1 * v9_c1 * qd[0] * qd[0];
+        let v9_270 = Self::__fma(
             (-0.39225),
-            v9_229,
+            v9_219,
             Self::__fma(
                 (-0.13585),
-                v9_263,
-                Self::__fma((-0.425), v9_214, Self::__fma(0.1197, v9_268, -v9_267)),
+                v9_264,
+                Self::__fma((-0.425), v9_82, Self::__fma(0.1197, v9_269, -v9_268)),
             ),
         );
-        let v9_270 = v9_133 * v9_128;
-        let v9_274 = Self::__fma(v9_s20, v9_217, v9_220 * v9_c20);
-        let v9_275 = Self::__fma(-(v9_26), qd[3], -v9_274);
-        let v9_277 = -v9_275 + qdd[4];
-        let v9_282 = Self::__fma(v9_c69, v9_225, v9_138 * qd[4]);
-        let v9_283 = Self::__fma(v9_235, v9_s69, v9_282);
-        let v9_287 = Self::__fma(
+        let v9_271 = v9_134 * v9_129;
+        let v9_275 = Self::__fma(v9_s20, v9_224, v9_217 * v9_c20);
+        let v9_276 = Self::__fma(-(v9_26), qd[3], -v9_275);
+        let v9_278 = -v9_276 + qdd[4];
+        let v9_283 = Self::__fma(v9_c69, v9_228, v9_240 * v9_s69);
+        let v9_284 = Self::__fma(v9_139, qd[4], v9_283);
+        let v9_288 = Self::__fma(
             qd[5],
-            v9_128,
-            Self::__fma(v9_283, v9_c63, -(v9_s63) * v9_277),
+            v9_129,
+            Self::__fma(v9_284, v9_c63, -(v9_s63) * v9_278),
         );
-        let v9_288 = Self::__fma((-0.0166855268546), v9_287, 0.0171364731454 * v9_270);
-        let v9_289 = v9_288 * v9_c63;
-        let v9_290 = v9_125 * v9_138;
-        let v9_291 = v9_149 * v9_145;
-        let v9_292 = Self::__fma(
+        let v9_289 = Self::__fma((-0.0166855268546), v9_288, 0.0171364731454 * v9_271);
+        let v9_290 = v9_289 * v9_c63;
+        let v9_291 = v9_126 * v9_139;
+        let v9_292 = v9_150 * v9_146;
+        let v9_293 = Self::__fma(
             0.033822,
-            v9_291,
-            Self::__fma(0.253242, v9_290, Self::__fma(0.033822, v9_283, v9_289)),
+            v9_292,
+            Self::__fma(0.253242, v9_291, Self::__fma(0.033822, v9_284, v9_290)),
         );
-        let v9_294 = v9_149 * v9_128;
-        let v9_299 = Self::__fma(-(v9_s69), v9_225, v9_235 * v9_c69);
-        let v9_300 = Self::__fma(-(v9_122), qd[4], qdd[5] + v9_299);
-        let v9_301 = v9_125 * v9_122;
-        let v9_302 = Self::__fma(
+        let v9_295 = v9_150 * v9_129;
+        let v9_300 = Self::__fma(-(v9_s69), v9_228, v9_240 * v9_c69);
+        let v9_301 = Self::__fma(-(v9_123), qd[4], qdd[5] + v9_300);
+        let v9_302 = v9_126 * v9_123;
+        let v9_303 = Self::__fma(
             (-0.21942),
-            v9_301,
-            Self::__fma(0.0171364731454, v9_300, 0.0166855268546 * v9_294),
+            v9_302,
+            Self::__fma(0.0171364731454, v9_301, 0.0166855268546 * v9_295),
         );
-        let v9_304 = Self::__fma(-(v9_s69), v9_302, v9_c69 * v9_292);
-        let v9_305 = Self::__fma(
+        let v9_305 = Self::__fma(-(v9_s69), v9_303, v9_c69 * v9_293);
+        let v9_306 = Self::__fma(
             (-0.001653980355),
-            v9_241,
+            v9_233,
             Self::__fma(
                 (-0.017784735),
-                v9_269,
-                Self::__fma(0.00460883622975, v9_225, v9_266 + v9_304),
+                v9_270,
+                Self::__fma(0.00460883622975, v9_228, v9_267 + v9_305),
             ),
         );
-        let v9_307 = v9_138 * v9_122;
-        let v9_309 = v9_133 * v9_181;
-        let v9_310 = v9_288 * v9_s63;
-        let v9_311 = Self::__fma((-0.033822), v9_309, v9_310);
-        let v9_312 = v9_26 * v9_119;
-        let v9_313 = Self::__fma(
-            v9_168,
+        let v9_308 = v9_139 * v9_123;
+        let v9_310 = v9_134 * v9_182;
+        let v9_311 = v9_289 * v9_s63;
+        let v9_312 = Self::__fma((-0.033822), v9_310, v9_311);
+        let v9_313 = v9_26 * v9_120;
+        let v9_314 = Self::__fma(
+            v9_169,
             v9_26,
             Self::__fma(
                 (-0.00460883622975),
-                v9_312,
+                v9_313,
                 Self::__fma(
                     0.253242,
-                    v9_277,
+                    v9_278,
                     Self::__fma(
                         (-0.001653980355),
-                        v9_235,
-                        Self::__fma((-0.033822), v9_307, -v9_311),
+                        v9_240,
+                        Self::__fma((-0.033822), v9_308, -v9_312),
                     ),
                 ),
             ),
         );
-        let v9_315 = Self::__fma(v9_s20, v9_313, v9_c20 * v9_305);
-        let v9_317 = Self::__fma(
+        let v9_316 = Self::__fma(v9_s20, v9_314, v9_c20 * v9_306);
+        let v9_318 = Self::__fma(
             v9_18,
-            v9_195,
+            v9_196,
             Self::__fma(
                 (-0.59155695167475),
-                v9_265,
-                Self::__fma((-0.051322656825), v9_234, -v9_315),
+                v9_266,
+                Self::__fma((-0.051322656825), v9_239, -v9_316),
             ),
         );
-        let v9_319 = Self::__fma(
+        let v9_320 = Self::__fma(
             (-0.13585),
-            v9_263,
-            Self::__fma((-0.425), v9_214, Self::__fma(0.1197, v9_268, -v9_267)),
+            v9_264,
+            Self::__fma((-0.425), v9_82, Self::__fma(0.1197, v9_269, -v9_268)),
         );
-        let v9_322 = Self::__fma(-(v9_s20), v9_305, v9_313 * v9_c20);
-        let v9_323 = -v9_322;
-        let v9_324 = (-0.017784735) * v9_228;
-        let v9_325 = Self::__fma(
+        let v9_323 = Self::__fma(-(v9_s20), v9_306, v9_314 * v9_c20);
+        let v9_324 = -v9_323;
+        let v9_325 = (-0.017784735) * v9_230;
+        let v9_326 = Self::__fma(
             (-0.39225),
-            v9_324,
+            v9_325,
             Self::__fma(
                 (-0.051322656825),
-                v9_246,
+                v9_247,
                 Self::__fma(
                     (-1.598759275),
-                    v9_319,
-                    Self::__fma(0.59155695167475, v9_220, v9_207 - v9_323),
+                    v9_320,
+                    Self::__fma(0.59155695167475, v9_217, v9_208 - v9_324),
                 ),
             ),
         );
-        let v9_327 = Self::__fma(v9_325, v9_c6, v9_s6 * v9_317);
-        let v9_328 = Self::__fma(
+        let v9_328 = Self::__fma(v9_326, v9_c6, v9_s6 * v9_318);
+        let v9_329 = Self::__fma(
             0.602212521625,
-            v9_263,
+            v9_264,
             Self::__fma(
                 0.19371331275,
-                v9_262,
+                v9_263,
                 Self::__fma(
                     1.75501953841,
-                    v9_214,
+                    v9_82,
                     Self::__fma(
                         0.1197,
-                        v9_260,
-                        Self::__fma((-0.425), v9_230, v9_261 + v9_327),
+                        v9_261,
+                        Self::__fma((-0.425), v9_231, v9_262 + v9_328),
                     ),
                 ),
             ),
         );
-        let v9_330 = Self::__fma(
+        let v9_331 = Self::__fma(
             (-4.4329225),
-            v9_262,
-            Self::__fma((-4.4329225), v9_268, -v9_260),
+            v9_263,
+            Self::__fma((-4.4329225), v9_269, -v9_261),
         );
-        let v9_331 = v9_330 * v9_s1;
-        let v9_336 = Self::__fma(v9_s6, v9_45, v9_c6 * v9_52);
-        let v9_337 = Self::__fma(
-            -(v9_202),
+        let v9_332 = v9_331 * v9_s1;
+        let v9_337 = Self::__fma(v9_s6, v9_45, v9_c6 * v9_52);
+        let v9_338 = Self::__fma(
+            -(v9_203),
             v9_s6,
             Self::__fma(
                 v9_c6,
-                v9_210,
+                v9_211,
                 Self::__fma(
                     0.1197,
-                    v9_336,
+                    v9_337,
                     Self::__fma(
                         (-1.75501953841),
-                        v9_81,
-                        Self::__fma(0.19371331275, v9_268, v9_261),
+                        v9_79,
+                        Self::__fma(0.19371331275, v9_269, v9_262),
                     ),
                 ),
             ),
         );
-        let v9_340 = Self::__fma(-(v9_s1 * v9_s1 * qd[0]), qd[0], v9_268);
-        let v9_341 = Self::__fma(4.4329225, v9_340, v9_336);
-        let v9_342 = v9_s1 * v9_341;
-        let v9_345 = Self::__fma(v9_c6, v9_257, v9_s6 * v9_249);
-        let v9_346 = qdd[1] + v9_5;
-        let v9_347 = Self::__fma(4.4329225, v9_346, v9_345);
-        let v9_348 = v9_c1 * v9_347;
-        let v9_351 = Self::__fma(-(v9_c6), v9_317, v9_325 * v9_s6);
-        let v9_354 = Self::__fma(
+        let v9_341 = Self::__fma(-(v9_s1 * v9_s1 * qd[0]), qd[0], v9_269);
+        let v9_342 = Self::__fma(4.4329225, v9_341, v9_337);
+        let v9_343 = v9_s1 * v9_342;
+        let v9_346 = Self::__fma(v9_c6, v9_258, v9_s6 * v9_250);
+        let v9_347 = v9_5 + qdd[1];
+        let v9_348 = Self::__fma(4.4329225, v9_347, v9_346);
+        let v9_349 = v9_c1 * v9_348;
+        let v9_352 = Self::__fma(-(v9_c6), v9_318, v9_326 * v9_s6);
+        let v9_355 = Self::__fma(
             0.1197,
-            v9_345,
+            v9_346,
             Self::__fma(
                 0.19371331275,
                 qdd[1],
-                Self::__fma(1.75501953841, v9_87, -v9_351 - v9_60),
+                Self::__fma(1.75501953841, v9_87, -v9_352 - v9_60),
             ),
         );
-        let v9_356 = Self::__fma(
-            -(v9_354),
+        let v9_357 = Self::__fma(
+            -(v9_355),
             v9_c1,
             Self::__fma(
                 -(v9_s1),
-                v9_337,
+                v9_338,
                 Self::__fma(
-                    v9_328,
+                    v9_329,
                     v9_s1,
                     Self::__fma(
                         -(v9_c1),
-                        v9_212,
+                        v9_213,
                         Self::__fma(
                             0.13585,
-                            v9_348,
+                            v9_349,
                             Self::__fma(
                                 0.13585,
-                                v9_342,
-                                Self::__fma(0.13585, v9_331, (-0.13585) * v9_56),
+                                v9_343,
+                                Self::__fma(0.13585, v9_332, (-0.13585) * v9_56),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_357 = v9_215 - v9_100;
-        let v9_358 = -v9_357;
-        let v9_360 = -v9_220;
-        let v9_362 = Self::__fma(-(v9_360), v9_c20, v9_s20 * v9_358);
-        let v9_363 = v9_96 - v9_362;
-        let v9_365 = v9_c69 * v9_363;
-        let v9_366 = -v9_78 + v9_365;
-        let v9_367 = v9_c63 * v9_366;
-        let v9_370 = Self::__fma(v9_c20, v9_358, v9_360 * v9_s20);
-        let v9_371 = v9_111 + v9_370;
-        let v9_373 = v9_371 * v9_s63;
-        let v9_374 = Self::__fma(
+        let v9_358 = v9_222 - v9_101;
+        let v9_359 = -v9_358;
+        let v9_361 = -v9_217;
+        let v9_363 = Self::__fma(-(v9_361), v9_c20, v9_s20 * v9_359);
+        let v9_364 = v9_97 - v9_363;
+        let v9_366 = v9_c69 * v9_364;
+        let v9_367 = -v9_78 + v9_366;
+        let v9_368 = v9_c63 * v9_367;
+        let v9_371 = Self::__fma(v9_c20, v9_359, v9_361 * v9_s20);
+        let v9_372 = v9_112 + v9_371;
+        let v9_374 = v9_372 * v9_s63;
+        let v9_375 = Self::__fma(
             (-0.0171364731454),
-            v9_135,
+            v9_136,
             Self::__fma(
                 0.0166855268546,
-                v9_373,
-                Self::__fma((-0.0166855268546), v9_367, (-0.0166855268546) * v9_74),
+                v9_374,
+                Self::__fma((-0.0166855268546), v9_368, (-0.0166855268546) * v9_74),
             ),
         );
-        let v9_376 = Self::__fma(
-            v9_374,
+        let v9_377 = Self::__fma(
+            v9_375,
             v9_c63,
             Self::__fma(
                 (-0.033822),
-                v9_154,
-                Self::__fma(0.253242, v9_141, 0.033822 * v9_365),
+                v9_155,
+                Self::__fma(0.253242, v9_142, 0.033822 * v9_366),
             ),
         );
-        let v9_379 = Self::__fma(v9_s69, v9_363, v9_163);
-        let v9_380 = Self::__fma(
+        let v9_380 = Self::__fma(v9_s69, v9_364, v9_164);
+        let v9_381 = Self::__fma(
             (-0.0171364731454),
-            v9_379,
-            Self::__fma((-0.21942), v9_162, 0.0166855268546 * v9_159),
+            v9_380,
+            Self::__fma((-0.21942), v9_163, 0.0166855268546 * v9_160),
         );
-        let v9_382 = v9_215 - v9_175;
-        let v9_383 = Self::__fma(
-            -(v9_380),
+        let v9_383 = v9_222 - v9_176;
+        let v9_384 = Self::__fma(
+            -(v9_381),
             v9_s69,
             Self::__fma(
                 v9_c69,
-                v9_376,
+                v9_377,
                 Self::__fma(
                     (-0.00697606230375),
-                    v9_382,
-                    Self::__fma(0.00460883622975, v9_363, v9_172),
+                    v9_383,
+                    Self::__fma(0.00460883622975, v9_364, v9_173),
                 ),
             ),
         );
-        let v9_385 = v9_374 * v9_s63;
-        let v9_386 = Self::__fma(
+        let v9_386 = v9_375 * v9_s63;
+        let v9_387 = Self::__fma(
             (-0.033822),
-            v9_189,
+            v9_190,
             Self::__fma(
                 0.253242,
-                v9_371,
-                Self::__fma((-0.00460883622975), v9_180, -v9_385 + v9_192),
+                v9_372,
+                Self::__fma((-0.00460883622975), v9_181, -v9_386 + v9_193),
             ),
         );
-        let v9_388 = Self::__fma(
+        let v9_389 = Self::__fma(
             -(v9_s20),
-            v9_386,
+            v9_387,
             Self::__fma(
-                -(v9_383),
+                -(v9_384),
                 v9_c20,
-                Self::__fma((-0.59155695167475), v9_206, v9_209),
+                Self::__fma((-0.59155695167475), v9_207, v9_210),
             ),
         );
-        let v9_392 = v9_200 + v9_363;
-        let v9_393 = Self::__fma(
+        let v9_393 = v9_201 + v9_364;
+        let v9_394 = Self::__fma(
             -(v9_s20),
-            v9_383,
+            v9_384,
             Self::__fma(
                 v9_c20,
-                v9_386,
+                v9_387,
                 Self::__fma(
                     (-0.59155695167475),
-                    v9_357,
-                    Self::__fma(0.00697606230375, v9_392, v9_199),
+                    v9_358,
+                    Self::__fma(0.00697606230375, v9_393, v9_200),
                 ),
             ),
         );
-        let v9_395 = v9_54 - v9_345;
-        let v9_396 = Self::__fma(
+        let v9_396 = v9_54 - v9_346;
+        let v9_397 = Self::__fma(
             v9_c6,
-            v9_393,
+            v9_394,
             Self::__fma(
-                v9_388,
+                v9_389,
                 v9_s6,
                 Self::__fma(
                     (-0.679472691875),
-                    v9_382,
+                    v9_383,
                     Self::__fma(
                         0.007558512375,
-                        v9_392,
-                        Self::__fma((-0.1197), v9_395, -v9_351),
+                        v9_393,
+                        Self::__fma((-0.1197), v9_396, -v9_352),
                     ),
                 ),
             ),
         );
-        let v9_400 = v9_336 + v9_259;
-        let v9_401 = Self::__fma(
+        let v9_401 = v9_337 + v9_260;
+        let v9_402 = Self::__fma(
             -(v9_s6),
-            v9_393,
-            Self::__fma(v9_388, v9_c6, Self::__fma(0.1197, v9_400, -v9_327)),
+            v9_394,
+            Self::__fma(v9_389, v9_c6, Self::__fma(0.1197, v9_401, -v9_328)),
         );
-        let v9_404 = v9_400 * v9_s1;
-        let v9_406 = v9_c1 * v9_395;
-        let v9_407 = Self::__fma(
+        let v9_405 = v9_401 * v9_s1;
+        let v9_407 = v9_c1 * v9_396;
+        let v9_408 = Self::__fma(
             -(v9_s1),
-            v9_401,
+            v9_402,
             Self::__fma(
-                -(v9_396),
+                -(v9_397),
                 v9_c1,
-                Self::__fma((-0.13585), v9_406, 0.13585 * v9_404),
+                Self::__fma((-0.13585), v9_407, 0.13585 * v9_405),
             ),
         );
-        let v9_408 = v9_c20 * v9_236;
-        let v9_412 = Self::__fma(v9_25, v9_26, v9_36 * v9_36);
-        let v9_413 = (-0.017784735) * v9_412;
-        let v9_415 = Self::__fma(v9_413, v9_s20, v9_244);
-        let v9_416 = Self::__fma((-0.03556947), v9_408, -v9_415);
-        let v9_418 = v9_s20 * v9_236;
-        let v9_420 = Self::__fma(
-            -(v9_413),
+        let v9_409 = v9_c20 * v9_241;
+        let v9_413 = Self::__fma(v9_25, v9_26, v9_36 * v9_36);
+        let v9_414 = (-0.017784735) * v9_413;
+        let v9_416 = Self::__fma(v9_414, v9_s20, v9_245);
+        let v9_417 = Self::__fma((-0.03556947), v9_409, -v9_416);
+        let v9_419 = v9_s20 * v9_241;
+        let v9_421 = Self::__fma(
+            -(v9_414),
             v9_c20,
-            Self::__fma(0.03556947, v9_418, v9_253),
+            Self::__fma(0.03556947, v9_419, -v9_254),
         );
-        let v9_422 = Self::__fma(-(v9_c6), v9_420, v9_416 * v9_s6);
-        let v9_423 = -v9_422;
-        let v9_424 = v9_c1 * v9_423;
-        let v9_427 = Self::__fma(v9_416, v9_c6, v9_s6 * v9_420);
-        let v9_429 = v9_s1 * v9_427;
-        let v9_430 = 0.001653980355 * v9_25;
-        let v9_433 = v9_c69 * v9_36;
-        let v9_435 = Self::__fma(-(v9_s63), v9_433, -(v9_26) * v9_c63);
-        let v9_436 = qd[5] * v9_435;
-        let v9_437 = v9_s69 * v9_36;
-        let v9_440 = Self::__fma(v9_25, qd[3], -v9_274);
-        let v9_443 = Self::__fma(-(v9_440), v9_c69, qd[4] * v9_437);
-        let v9_444 = -v9_443;
-        let v9_445 = v9_444 * v9_c63;
-        let v9_446 = v9_128 * v9_437;
-        let v9_447 = v9_133 * v9_435;
-        let v9_448 = v9_s63 * v9_225;
-        let v9_449 = Self::__fma(
+        let v9_423 = Self::__fma(-(v9_c6), v9_421, v9_417 * v9_s6);
+        let v9_424 = -v9_423;
+        let v9_425 = v9_c1 * v9_424;
+        let v9_428 = Self::__fma(v9_417, v9_c6, v9_s6 * v9_421);
+        let v9_430 = v9_s1 * v9_428;
+        let v9_431 = 0.001653980355 * v9_25;
+        let v9_434 = v9_c69 * v9_36;
+        let v9_436 = Self::__fma(-(v9_s63), v9_434, -(v9_26) * v9_c63);
+        let v9_437 = qd[5] * v9_436;
+        let v9_438 = v9_s69 * v9_36;
+        let v9_441 = Self::__fma(v9_25, qd[3], -v9_275);
+        let v9_444 = Self::__fma(-(v9_441), v9_c69, qd[4] * v9_438);
+        let v9_445 = -v9_444;
+        let v9_446 = v9_445 * v9_c63;
+        let v9_447 = v9_129 * v9_438;
+        let v9_448 = v9_134 * v9_436;
+        let v9_449 = v9_s63 * v9_228;
+        let v9_450 = Self::__fma(
             0.0166855268546,
-            v9_448,
+            v9_449,
             Self::__fma(
                 0.0171364731454,
-                v9_447,
+                v9_448,
                 Self::__fma(
                     (-0.0171364731454),
-                    v9_446,
-                    Self::__fma((-0.0166855268546), v9_445, (-0.0166855268546) * v9_436),
+                    v9_447,
+                    Self::__fma((-0.0166855268546), v9_446, (-0.0166855268546) * v9_437),
                 ),
             ),
         );
-        let v9_450 = v9_449 * v9_s63;
-        let v9_455 = v9_26 * v9_s63;
-        let v9_456 = Self::__fma(v9_c63, v9_433, -v9_455);
-        let v9_458 = Self::__fma(v9_456, v9_185, v9_122 * v9_437);
-        let v9_459 = Self::__fma(v9_437, v9_181, -v9_458);
-        let v9_460 = Self::__fma(v9_138, v9_433, v9_459);
-        let v9_461 = Self::__fma(
+        let v9_451 = v9_450 * v9_s63;
+        let v9_456 = v9_26 * v9_s63;
+        let v9_457 = Self::__fma(v9_c63, v9_434, -v9_456);
+        let v9_459 = Self::__fma(v9_457, v9_186, v9_123 * v9_438);
+        let v9_460 = Self::__fma(v9_438, v9_182, -v9_459);
+        let v9_461 = Self::__fma(v9_139, v9_434, v9_460);
+        let v9_462 = Self::__fma(
             v9_26,
-            v9_430,
+            v9_431,
             Self::__fma(
                 (-0.033822),
-                v9_460,
+                v9_461,
                 Self::__fma(
                     0.253242,
-                    v9_225,
-                    Self::__fma((-0.00460883622975), v9_227, -v9_450 + v9_266),
+                    v9_228,
+                    Self::__fma((-0.00460883622975), v9_220, -v9_451 + v9_267),
                 ),
             ),
         );
-        let v9_464 = v9_122 * v9_26;
-        let v9_465 = v9_125 * v9_433;
-        let v9_468 = Self::__fma(v9_149, v9_435, v9_456 * v9_128);
-        let v9_471 = Self::__fma(qd[4], v9_433, v9_440 * v9_s69);
-        let v9_472 = Self::__fma(
+        let v9_465 = v9_123 * v9_26;
+        let v9_466 = v9_126 * v9_434;
+        let v9_469 = Self::__fma(v9_150, v9_436, v9_457 * v9_129);
+        let v9_472 = Self::__fma(qd[4], v9_434, v9_441 * v9_s69);
+        let v9_473 = Self::__fma(
             (-0.0171364731454),
-            v9_471,
+            v9_472,
             Self::__fma(
                 0.0166855268546,
-                v9_468,
-                Self::__fma((-0.21942), v9_465, (-0.21942) * v9_464),
+                v9_469,
+                Self::__fma((-0.21942), v9_466, (-0.21942) * v9_465),
             ),
         );
-        let v9_475 = v9_151 * v9_437;
-        let v9_476 = v9_138 * v9_26;
-        let v9_477 = v9_125 * v9_437;
-        let v9_478 = v9_456 * v9_145;
-        let v9_479 = Self::__fma(
-            v9_449,
+        let v9_476 = v9_152 * v9_438;
+        let v9_477 = v9_139 * v9_26;
+        let v9_478 = v9_126 * v9_438;
+        let v9_479 = v9_457 * v9_146;
+        let v9_480 = Self::__fma(
+            v9_450,
             v9_c63,
             Self::__fma(
                 (-0.033822),
-                v9_443,
+                v9_444,
                 Self::__fma(
                     0.033822,
-                    v9_478,
+                    v9_479,
                     Self::__fma(
                         (-0.253242),
-                        v9_477,
-                        Self::__fma(0.253242, v9_476, (-0.033822) * v9_475),
+                        v9_478,
+                        Self::__fma(0.253242, v9_477, (-0.033822) * v9_476),
                     ),
                 ),
             ),
         );
-        let v9_482 = Self::__fma(
+        let v9_483 = Self::__fma(
             v9_25,
-            v9_168,
+            v9_169,
             Self::__fma(
                 v9_c69,
-                v9_479,
+                v9_480,
                 Self::__fma(
                     -(v9_s69),
-                    v9_472,
-                    Self::__fma(v9_36, v9_430, 0.00460883622975 * v9_440),
+                    v9_473,
+                    Self::__fma(v9_36, v9_431, 0.00460883622975 * v9_441),
                 ),
             ),
         );
-        let v9_484 = Self::__fma(
+        let v9_485 = Self::__fma(
             -(v9_c20),
-            v9_482,
-            Self::__fma(-(v9_461), v9_s20, -v9_322),
+            v9_483,
+            Self::__fma(-(v9_462), v9_s20, -v9_323),
         );
-        let v9_489 = Self::__fma(v9_25, v9_119, v9_440);
-        let v9_490 = Self::__fma(
-            v9_461,
+        let v9_490 = Self::__fma(v9_25, v9_120, v9_441);
+        let v9_491 = Self::__fma(
+            v9_462,
             v9_c20,
             Self::__fma(
                 -(v9_s20),
-                v9_482,
-                Self::__fma(0.00697606230375, v9_489, -v9_315),
+                v9_483,
+                Self::__fma(0.00697606230375, v9_490, -v9_316),
             ),
         );
-        let v9_492 = Self::__fma(
+        let v9_493 = Self::__fma(
             -(v9_s6),
-            v9_490,
-            Self::__fma(v9_484, v9_c6, 0.1197 * v9_427),
+            v9_491,
+            Self::__fma(v9_485, v9_c6, 0.1197 * v9_428),
         );
-        let v9_496 = Self::__fma(
-            v9_484,
+        let v9_497 = Self::__fma(
+            v9_485,
             v9_s6,
             Self::__fma(
                 v9_c6,
-                v9_490,
-                Self::__fma(0.007558512375, v9_489, 0.1197 * v9_422),
+                v9_491,
+                Self::__fma(0.007558512375, v9_490, 0.1197 * v9_423),
             ),
         );
-        let v9_498 = Self::__fma(
+        let v9_499 = Self::__fma(
             -(v9_c1),
-            v9_496,
+            v9_497,
             Self::__fma(
-                -(v9_492),
+                -(v9_493),
                 v9_s1,
-                Self::__fma(0.13585, v9_429, (-0.13585) * v9_424),
+                Self::__fma(0.13585, v9_430, (-0.13585) * v9_425),
             ),
         );
-        let v9_499 = -v9_122;
-        let v9_500 = v9_499 * v9_122;
-        let v9_501 = v9_138 * v9_138;
-        let v9_502 = v9_499 * v9_181;
-        let v9_503 = v9_c63 * v9_c63 * v9_133;
-        let v9_504 = v9_138 * v9_503;
-        let v9_506 = Self::__fma(v9_499, qd[4], v9_299);
-        let v9_508 = v9_506 * v9_c63;
-        let v9_509 = v9_499 * v9_128;
-        let v9_510 = v9_s63 * qd[5];
-        let v9_511 = v9_138 * v9_510;
-        let v9_512 = v9_138 * v9_145;
-        let v9_513 = Self::__fma(
+        let v9_500 = -v9_123;
+        let v9_501 = v9_500 * v9_123;
+        let v9_502 = v9_139 * v9_139;
+        let v9_503 = v9_500 * v9_182;
+        let v9_504 = v9_c63 * v9_c63 * v9_134;
+        let v9_505 = v9_139 * v9_504;
+        let v9_507 = Self::__fma(v9_500, qd[4], v9_300);
+        let v9_509 = v9_507 * v9_c63;
+        let v9_510 = v9_500 * v9_129;
+        let v9_511 = v9_s63 * qd[5];
+        let v9_512 = v9_139 * v9_511;
+        let v9_513 = v9_139 * v9_146;
+        let v9_514 = Self::__fma(
             (-0.0171364731454),
-            v9_512,
+            v9_513,
             Self::__fma(
                 0.0166855268546,
-                v9_511,
-                Self::__fma(0.0171364731454, v9_509, (-0.0166855268546) * v9_508),
+                v9_512,
+                Self::__fma(0.0171364731454, v9_510, (-0.0166855268546) * v9_509),
             ),
         );
-        let v9_515 = Self::__fma(
-            -(v9_513),
+        let v9_516 = Self::__fma(
+            -(v9_514),
             v9_s63,
             Self::__fma(
                 0.033822,
-                v9_504,
+                v9_505,
                 Self::__fma(
                     0.033822,
-                    v9_502,
-                    Self::__fma((-0.033822), v9_501, (-0.033822) * v9_500),
+                    v9_503,
+                    Self::__fma((-0.033822), v9_502, (-0.033822) * v9_501),
                 ),
             ),
         );
-        let v9_518 = v9_499 * v9_151;
-        let v9_519 = v9_499 * v9_125;
-        let v9_520 = v9_c63 * v9_145;
-        let v9_521 = v9_138 * v9_520;
-        let v9_523 = Self::__fma(
-            v9_513,
+        let v9_519 = v9_500 * v9_152;
+        let v9_520 = v9_500 * v9_126;
+        let v9_521 = v9_c63 * v9_146;
+        let v9_522 = v9_139 * v9_521;
+        let v9_524 = Self::__fma(
+            v9_514,
             v9_c63,
             Self::__fma(
                 0.033822,
-                v9_506,
+                v9_507,
                 Self::__fma(
                     0.033822,
-                    v9_521,
-                    Self::__fma(0.253242, v9_519, 0.033822 * v9_518),
+                    v9_522,
+                    Self::__fma(0.253242, v9_520, 0.033822 * v9_519),
                 ),
             ),
         );
-        let v9_525 = v9_c63 * v9_138;
-        let v9_528 = Self::__fma(-(v9_138), v9_151, v9_128 * v9_525);
-        let v9_529 = Self::__fma(
+        let v9_526 = v9_c63 * v9_129;
+        let v9_529 = Self::__fma(-(v9_139), v9_152, v9_139 * v9_526);
+        let v9_530 = Self::__fma(
             0.0166855268546,
-            v9_528,
-            Self::__fma((-0.0171364731454), v9_283, (-0.21942) * v9_290),
+            v9_529,
+            Self::__fma((-0.0171364731454), v9_284, (-0.21942) * v9_291),
         );
-        let v9_532 = Self::__fma(
-            -(v9_292),
+        let v9_533 = Self::__fma(
+            -(v9_293),
             v9_s69,
             Self::__fma(
                 -(v9_s69),
-                v9_529,
-                Self::__fma(v9_c69, v9_523, -(v9_c69) * v9_302),
+                v9_530,
+                Self::__fma(v9_c69, v9_524, -(v9_c69) * v9_303),
             ),
         );
-        let v9_534 = Self::__fma(-(v9_532), v9_s20, v9_c20 * v9_515);
-        let v9_538 = Self::__fma(-(v9_s20), v9_515, -(v9_532) * v9_c20);
-        let v9_540 = Self::__fma(v9_538, v9_c6, -(v9_s6) * v9_534);
-        let v9_544 = Self::__fma(v9_538, v9_s6, v9_c6 * v9_534);
-        let v9_546 = Self::__fma(-(v9_544), v9_c1, -(v9_s1) * v9_540);
-        let v9_547 = -v9_149;
-        let v9_548 = qd[5] * v9_547;
-        let v9_549 = v9_133 * v9_547;
-        let v9_550 = v9_283 * v9_s63;
-        let v9_551 = v9_277 * v9_c63;
-        let v9_552 = Self::__fma(
+        let v9_535 = Self::__fma(-(v9_533), v9_s20, v9_c20 * v9_516);
+        let v9_539 = Self::__fma(-(v9_s20), v9_516, -(v9_533) * v9_c20);
+        let v9_541 = Self::__fma(v9_539, v9_c6, -(v9_s6) * v9_535);
+        let v9_545 = Self::__fma(v9_539, v9_s6, v9_c6 * v9_535);
+        let v9_547 = Self::__fma(-(v9_545), v9_c1, -(v9_s1) * v9_541);
+        let v9_548 = -v9_150;
+        let v9_549 = qd[5] * v9_548;
+        let v9_550 = v9_134 * v9_548;
+        let v9_551 = v9_284 * v9_s63;
+        let v9_552 = v9_278 * v9_c63;
+        let v9_553 = Self::__fma(
             0.0166855268546,
-            v9_551,
+            v9_552,
             Self::__fma(
                 0.0166855268546,
-                v9_550,
-                Self::__fma(0.0171364731454, v9_549, (-0.0166855268546) * v9_548),
+                v9_551,
+                Self::__fma(0.0171364731454, v9_550, (-0.0166855268546) * v9_549),
             ),
         );
-        let v9_554 = v9_128 * v9_185;
-        let v9_555 = Self::__fma(
-            -(v9_552),
+        let v9_555 = v9_129 * v9_186;
+        let v9_556 = Self::__fma(
+            -(v9_553),
             v9_s63,
-            Self::__fma(0.033822, v9_554, Self::__fma((-0.033822), v9_291, -v9_289)),
+            Self::__fma(0.033822, v9_555, Self::__fma((-0.033822), v9_292, -v9_290)),
         );
-        let v9_557 = v9_128 * v9_128;
-        let v9_558 = v9_149 * v9_547;
-        let v9_559 = Self::__fma(0.0166855268546, v9_558, 0.0166855268546 * v9_557);
-        let v9_561 = v9_128 * v9_145;
-        let v9_563 = Self::__fma(
-            v9_552,
+        let v9_558 = v9_129 * v9_129;
+        let v9_559 = v9_150 * v9_548;
+        let v9_560 = Self::__fma(0.0166855268546, v9_559, 0.0166855268546 * v9_558);
+        let v9_562 = v9_129 * v9_146;
+        let v9_564 = Self::__fma(
+            v9_553,
             v9_c63,
-            Self::__fma(0.033822, v9_309, Self::__fma(0.033822, v9_561, -v9_310)),
+            Self::__fma(0.033822, v9_310, Self::__fma(0.033822, v9_562, -v9_311)),
         );
-        let v9_565 = Self::__fma(v9_c69, v9_563, -(v9_559) * v9_s69);
-        let v9_567 = Self::__fma(-(v9_s20), v9_565, v9_555 * v9_c20);
-        let v9_571 = Self::__fma(-(v9_c20), v9_565, -(v9_555) * v9_s20);
-        let v9_573 = Self::__fma(v9_s6, v9_571, v9_c6 * v9_567);
-        let v9_577 = Self::__fma(-(v9_s6), v9_567, v9_c6 * v9_571);
-        let v9_579 = Self::__fma(-(v9_577), v9_s1, -(v9_573) * v9_c1);
-        let v9_580 = v9_s1 * v9_8;
-        let v9_582 = v9_s1 * qd[1];
-        let v9_585 = Self::__fma(-(v9_c6), v9_c1, v9_s6 * v9_s1);
-        let v9_589 = Self::__fma(v9_s6, v9_c1, v9_c6 * v9_s1);
-        let v9_592 = Self::__fma(v9_s20, v9_589, v9_585 * v9_c20);
-        let v9_593 = -v9_592;
-        let v9_597 = Self::__fma(-(v9_585), v9_s20, v9_c20 * v9_589);
-        let v9_598 = v9_s69 * v9_597;
-        let v9_599 = v9_125 * v9_598;
-        let v9_602 = v9_c69 * v9_597;
-        let v9_604 = Self::__fma(v9_c63, v9_602, -(v9_592) * v9_s63);
-        let v9_605 = v9_604 * v9_145;
-        let v9_607 = v9_s6 * qd[1];
-        let v9_609 = v9_c6 * qd[1];
-        let v9_612 = Self::__fma(qd[2], v9_589, v9_s1 * v9_609);
-        let v9_613 = Self::__fma(v9_c1, v9_607, v9_612);
-        let v9_619 = Self::__fma(-(v9_585), qd[2], v9_c1 * v9_609);
-        let v9_620 = Self::__fma(v9_s1, v9_607, -v9_619);
-        let v9_621 = -v9_620;
-        let v9_623 = Self::__fma(v9_621, v9_s20, v9_613 * v9_c20);
-        let v9_624 = Self::__fma(v9_597, qd[3], v9_623);
-        let v9_626 = v9_s63 * v9_624;
-        let v9_630 = Self::__fma(v9_593, qd[3], v9_621 * v9_c20);
-        let v9_631 = Self::__fma(v9_s20, v9_613, -v9_630);
-        let v9_632 = -v9_631;
-        let v9_635 = Self::__fma(-(qd[4]), v9_598, v9_632 * v9_c69);
-        let v9_637 = v9_635 * v9_c63;
-        let v9_640 = Self::__fma(-(v9_s63), v9_602, -(v9_592) * v9_c63);
-        let v9_641 = v9_640 * qd[5];
-        let v9_642 = v9_133 * v9_640;
-        let v9_643 = v9_128 * v9_598;
-        let v9_644 = Self::__fma(
+        let v9_566 = Self::__fma(v9_c69, v9_564, -(v9_560) * v9_s69);
+        let v9_568 = Self::__fma(-(v9_s20), v9_566, v9_556 * v9_c20);
+        let v9_572 = Self::__fma(-(v9_c20), v9_566, -(v9_556) * v9_s20);
+        let v9_574 = Self::__fma(v9_s6, v9_572, v9_c6 * v9_568);
+        let v9_578 = Self::__fma(-(v9_s6), v9_568, v9_c6 * v9_572);
+        let v9_580 = Self::__fma(-(v9_578), v9_s1, -(v9_574) * v9_c1);
+        let v9_581 = v9_s1 * v9_8;
+        let v9_583 = v9_s1 * qd[1];
+        let v9_586 = Self::__fma(-(v9_c6), v9_c1, v9_s6 * v9_s1);
+        let v9_590 = Self::__fma(v9_s6, v9_c1, v9_c6 * v9_s1);
+        let v9_593 = Self::__fma(v9_s20, v9_590, v9_586 * v9_c20);
+        let v9_594 = -v9_593;
+        let v9_598 = Self::__fma(-(v9_586), v9_s20, v9_c20 * v9_590);
+        let v9_599 = v9_s69 * v9_598;
+        let v9_600 = v9_126 * v9_599;
+        let v9_603 = v9_c69 * v9_598;
+        let v9_605 = Self::__fma(v9_c63, v9_603, -(v9_593) * v9_s63);
+        let v9_606 = v9_605 * v9_146;
+        let v9_608 = v9_s6 * qd[1];
+        let v9_610 = v9_c6 * qd[1];
+        let v9_613 = Self::__fma(qd[2], v9_590, v9_s1 * v9_610);
+        let v9_614 = Self::__fma(v9_c1, v9_608, v9_613);
+        let v9_620 = Self::__fma(-(v9_586), qd[2], v9_c1 * v9_610);
+        let v9_621 = Self::__fma(v9_s1, v9_608, -v9_620);
+        let v9_622 = -v9_621;
+        let v9_624 = Self::__fma(v9_622, v9_s20, v9_614 * v9_c20);
+        let v9_625 = Self::__fma(v9_598, qd[3], v9_624);
+        let v9_627 = v9_s63 * v9_625;
+        let v9_631 = Self::__fma(v9_594, qd[3], v9_622 * v9_c20);
+        let v9_632 = Self::__fma(v9_s20, v9_614, -v9_631);
+        let v9_633 = -v9_632;
+        let v9_636 = Self::__fma(-(qd[4]), v9_599, v9_633 * v9_c69);
+        let v9_638 = v9_636 * v9_c63;
+        let v9_641 = Self::__fma(-(v9_s63), v9_603, -(v9_593) * v9_c63);
+        let v9_642 = v9_641 * qd[5];
+        let v9_643 = v9_134 * v9_641;
+        let v9_644 = v9_129 * v9_599;
+        let v9_645 = Self::__fma(
             (-0.0171364731454),
-            v9_643,
+            v9_644,
             Self::__fma(
                 0.0171364731454,
-                v9_642,
+                v9_643,
                 Self::__fma(
                     (-0.0166855268546),
-                    v9_641,
-                    Self::__fma((-0.0166855268546), v9_637, 0.0166855268546 * v9_626),
+                    v9_642,
+                    Self::__fma((-0.0166855268546), v9_638, 0.0166855268546 * v9_627),
                 ),
             ),
         );
-        let v9_646 = v9_151 * v9_598;
-        let v9_647 = v9_592 * v9_138;
-        let v9_648 = Self::__fma(
-            v9_644,
+        let v9_647 = v9_152 * v9_599;
+        let v9_648 = v9_593 * v9_139;
+        let v9_649 = Self::__fma(
+            v9_645,
             v9_c63,
             Self::__fma(
                 0.033822,
-                v9_635,
+                v9_636,
                 Self::__fma(
                     0.253242,
-                    v9_647,
+                    v9_648,
                     Self::__fma(
                         (-0.033822),
-                        v9_646,
-                        Self::__fma(0.033822, v9_605, (-0.253242) * v9_599),
+                        v9_647,
+                        Self::__fma(0.033822, v9_606, (-0.253242) * v9_600),
                     ),
                 ),
             ),
         );
-        let v9_650 = v9_592 * v9_122;
-        let v9_651 = v9_125 * v9_602;
-        let v9_654 = Self::__fma(v9_604, v9_128, v9_149 * v9_640);
-        let v9_657 = Self::__fma(qd[4], v9_602, v9_632 * v9_s69);
-        let v9_658 = Self::__fma(
+        let v9_651 = v9_593 * v9_123;
+        let v9_652 = v9_126 * v9_603;
+        let v9_655 = Self::__fma(v9_605, v9_129, v9_150 * v9_641);
+        let v9_658 = Self::__fma(qd[4], v9_603, v9_633 * v9_s69);
+        let v9_659 = Self::__fma(
             (-0.0171364731454),
-            v9_657,
+            v9_658,
             Self::__fma(
                 0.0166855268546,
-                v9_654,
-                Self::__fma((-0.21942), v9_651, (-0.21942) * v9_650),
+                v9_655,
+                Self::__fma((-0.21942), v9_652, (-0.21942) * v9_651),
             ),
         );
-        let v9_660 = v9_s1 * v9_s1 * qd[0];
-        let v9_661 = v9_c1 * v9_c1 * qd[0];
-        let v9_663 = (-0.001653980355) * v9_592;
-        let v9_665 = v9_61 * v9_s1;
-        let v9_667 = Self::__fma(v9_589, v9_118, v9_613);
-        let v9_668 = Self::__fma(
-            v9_663,
+        let v9_661 = v9_s1 * v9_s1 * qd[0];
+        let v9_662 = v9_c1 * v9_c1 * qd[0];
+        let v9_664 = (-0.001653980355) * v9_593;
+        let v9_666 = v9_61 * v9_s1;
+        let v9_668 = Self::__fma(v9_590, v9_119, v9_614);
+        let v9_669 = Self::__fma(
+            v9_664,
             v9_36,
             Self::__fma(
                 -(v9_s69),
-                v9_658,
+                v9_659,
                 Self::__fma(
                     v9_c69,
-                    v9_648,
+                    v9_649,
                     Self::__fma(
-                        v9_168,
-                        v9_593,
+                        v9_169,
+                        v9_594,
                         Self::__fma(
                             0.00697606230375,
-                            v9_667,
+                            v9_668,
                             Self::__fma(
                                 (-0.00460883622975),
-                                v9_631,
+                                v9_632,
                                 Self::__fma(
                                     0.017784735,
-                                    v9_665,
+                                    v9_666,
                                     Self::__fma(
                                         (-0.004257665559),
-                                        v9_661,
+                                        v9_662,
                                         Self::__fma(
                                             0.0048321124995,
                                             qd[0],
                                             Self::__fma(
                                                 (-0.0021288327795),
-                                                v9_660,
-                                                0.007558512375 * v9_582,
+                                                v9_661,
+                                                0.007558512375 * v9_583,
                                             ),
                                         ),
                                     ),
@@ -4065,75 +4065,75 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_670 = v9_s63 * v9_644;
-        let v9_673 = v9_119 * v9_597;
-        let v9_678 = Self::__fma(-(v9_604), v9_185, v9_138 * v9_602);
-        let v9_679 = Self::__fma(v9_122, v9_598, -v9_678);
-        let v9_680 = Self::__fma(v9_181, v9_598, -v9_679);
-        let v9_681 = Self::__fma(
-            v9_168,
-            v9_597,
+        let v9_671 = v9_s63 * v9_645;
+        let v9_674 = v9_120 * v9_598;
+        let v9_679 = Self::__fma(-(v9_605), v9_186, v9_139 * v9_603);
+        let v9_680 = Self::__fma(v9_123, v9_599, -v9_679);
+        let v9_681 = Self::__fma(v9_182, v9_599, -v9_680);
+        let v9_682 = Self::__fma(
+            v9_169,
+            v9_598,
             Self::__fma(
-                v9_663,
+                v9_664,
                 v9_26,
                 Self::__fma(
                     (-0.033822),
-                    v9_680,
+                    v9_681,
                     Self::__fma(
                         0.253242,
-                        v9_624,
-                        Self::__fma((-0.00460883622975), v9_673, -v9_670),
+                        v9_625,
+                        Self::__fma((-0.00460883622975), v9_674, -v9_671),
                     ),
                 ),
             ),
         );
-        let v9_683 = v9_585 * v9_118;
-        let v9_685 = 0.051322656825 * v9_589;
-        let v9_687 = Self::__fma(
+        let v9_684 = v9_586 * v9_119;
+        let v9_686 = 0.051322656825 * v9_590;
+        let v9_688 = Self::__fma(
             v9_18,
-            v9_685,
+            v9_686,
             Self::__fma(
-                v9_585,
-                v9_195,
+                v9_586,
+                v9_196,
                 Self::__fma(
-                    -(v9_681),
+                    -(v9_682),
                     v9_s20,
-                    Self::__fma(-(v9_668), v9_c20, (-0.59155695167475) * v9_683),
+                    Self::__fma(-(v9_669), v9_c20, (-0.59155695167475) * v9_684),
                 ),
             ),
         );
-        let v9_695 = Self::__fma(v9_119, v9_593, -v9_631);
-        let v9_696 = Self::__fma(
-            v9_681,
+        let v9_696 = Self::__fma(v9_120, v9_594, -v9_632);
+        let v9_697 = Self::__fma(
+            v9_682,
             v9_c20,
             Self::__fma(
                 v9_13,
-                v9_685,
+                v9_686,
                 Self::__fma(
-                    v9_195,
-                    v9_589,
+                    v9_196,
+                    v9_590,
                     Self::__fma(
-                        -(v9_668),
+                        -(v9_669),
                         v9_s20,
                         Self::__fma(
                             0.00697606230375,
-                            v9_695,
+                            v9_696,
                             Self::__fma(
                                 0.59155695167475,
-                                v9_613,
+                                v9_614,
                                 Self::__fma(
                                     1.598759275,
-                                    v9_665,
+                                    v9_666,
                                     Self::__fma(
                                         (-0.382742970435),
-                                        v9_661,
+                                        v9_662,
                                         Self::__fma(
                                             0.4343828950175,
                                             qd[0],
                                             Self::__fma(
                                                 (-0.1913714852175),
-                                                v9_660,
-                                                0.679472691875 * v9_582,
+                                                v9_661,
+                                                0.679472691875 * v9_583,
                                             ),
                                         ),
                                     ),
@@ -4144,69 +4144,69 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_698 = v9_c1 * qd[1];
-        let v9_701 = Self::__fma(v9_597, v9_36, v9_26 * v9_593);
-        let v9_702 = (-0.017784735) * v9_701;
-        let v9_704 = v9_26 * v9_597;
-        let v9_705 = v9_s20 * v9_704;
-        let v9_706 = v9_585 * v9_18;
-        let v9_707 = Self::__fma(
-            -(v9_702),
+        let v9_699 = v9_c1 * qd[1];
+        let v9_702 = Self::__fma(v9_598, v9_36, v9_26 * v9_594);
+        let v9_703 = (-0.017784735) * v9_702;
+        let v9_705 = v9_26 * v9_598;
+        let v9_706 = v9_s20 * v9_705;
+        let v9_707 = v9_586 * v9_18;
+        let v9_708 = Self::__fma(
+            -(v9_703),
             v9_c20,
-            Self::__fma((-3.19751855), v9_706, 0.03556947 * v9_705),
+            Self::__fma((-3.19751855), v9_707, 0.03556947 * v9_706),
         );
-        let v9_709 = v9_702 * v9_s20;
-        let v9_710 = v9_c20 * v9_704;
-        let v9_713 = Self::__fma(v9_18, v9_589, v9_13 * v9_585);
-        let v9_714 = Self::__fma(
+        let v9_710 = v9_703 * v9_s20;
+        let v9_711 = v9_c20 * v9_705;
+        let v9_714 = Self::__fma(v9_18, v9_590, v9_13 * v9_586);
+        let v9_715 = Self::__fma(
             (-1.598759275),
-            v9_713,
-            Self::__fma((-0.03556947), v9_710, -v9_709),
+            v9_714,
+            Self::__fma((-0.03556947), v9_711, -v9_710),
         );
-        let v9_716 = Self::__fma(v9_714, v9_c6, v9_s6 * v9_707);
-        let v9_717 = Self::__fma(
-            -(v9_696),
+        let v9_717 = Self::__fma(v9_715, v9_c6, v9_s6 * v9_708);
+        let v9_718 = Self::__fma(
+            -(v9_697),
             v9_s6,
             Self::__fma(
                 -(v9_59),
                 v9_c1,
                 Self::__fma(
                     v9_c6,
-                    v9_687,
+                    v9_688,
                     Self::__fma(
                         0.1197,
-                        v9_716,
-                        Self::__fma(1.75501953841, v9_698, 0.19371331275 * v9_580),
+                        v9_717,
+                        Self::__fma(1.75501953841, v9_699, 0.19371331275 * v9_581),
                     ),
                 ),
             ),
         );
-        let v9_724 = Self::__fma(-(v9_714), v9_s6, v9_c6 * v9_707);
-        let v9_725 = Self::__fma(
+        let v9_725 = Self::__fma(-(v9_715), v9_s6, v9_c6 * v9_708);
+        let v9_726 = Self::__fma(
             v9_s6,
-            v9_687,
+            v9_688,
             Self::__fma(
-                v9_696,
+                v9_697,
                 v9_c6,
                 Self::__fma(
                     v9_59,
                     v9_s1,
                     Self::__fma(
                         0.007558512375,
-                        v9_695,
+                        v9_696,
                         Self::__fma(
                             0.679472691875,
-                            v9_667,
+                            v9_668,
                             Self::__fma(
                                 (-0.1197),
-                                v9_724,
+                                v9_725,
                                 Self::__fma(
                                     1.20442504325,
                                     qd[0],
                                     Self::__fma(
                                         (-0.19371331275),
-                                        v9_660,
-                                        1.75501953841 * v9_582,
+                                        v9_661,
+                                        1.75501953841 * v9_583,
                                     ),
                                 ),
                             ),
@@ -4215,87 +4215,87 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_727 = Self::__fma(8.865845, v9_580, v9_716);
-        let v9_728 = v9_727 * v9_s1;
-        let v9_729 = Self::__fma((-8.865845), v9_661, v9_724);
-        let v9_730 = v9_c1 * v9_729;
-        let v9_731 = Self::__fma(
-            -(v9_725),
+        let v9_728 = Self::__fma(8.865845, v9_581, v9_717);
+        let v9_729 = v9_728 * v9_s1;
+        let v9_730 = Self::__fma((-8.865845), v9_662, v9_725);
+        let v9_731 = v9_c1 * v9_730;
+        let v9_732 = Self::__fma(
+            -(v9_726),
             v9_c1,
             Self::__fma(
                 -(v9_s1),
-                v9_717,
-                Self::__fma((-0.13585), v9_730, 0.13585 * v9_728),
+                v9_718,
+                Self::__fma((-0.13585), v9_731, 0.13585 * v9_729),
             ),
         );
-        let v9_732 = (-0.03556947) * v9_119;
-        let v9_733 = v9_s20 * v9_732;
-        let v9_735 = Self::__fma((-3.19751855), v9_118, -v9_733);
-        let v9_737 = v9_c20 * v9_732;
-        let v9_738 = v9_s6 * v9_737;
-        let v9_739 = Self::__fma(v9_c6, v9_735, -v9_738);
-        let v9_740 = Self::__fma((-8.865845), qd[1], v9_739);
-        let v9_741 = v9_740 * v9_c1;
-        let v9_742 = v9_s69 * v9_510;
-        let v9_744 = v9_c69 * qd[4];
-        let v9_745 = v9_71 + v9_744;
-        let v9_746 = v9_c63 * v9_745;
-        let v9_749 = Self::__fma(-(v9_c69), v9_128, v9_s69 * v9_145);
-        let v9_750 = Self::__fma(
+        let v9_733 = (-0.03556947) * v9_120;
+        let v9_734 = v9_s20 * v9_733;
+        let v9_736 = Self::__fma((-3.19751855), v9_119, -v9_734);
+        let v9_738 = v9_c20 * v9_733;
+        let v9_739 = v9_s6 * v9_738;
+        let v9_740 = Self::__fma(v9_c6, v9_736, -v9_739);
+        let v9_741 = Self::__fma((-8.865845), qd[1], v9_740);
+        let v9_742 = v9_741 * v9_c1;
+        let v9_743 = v9_s69 * v9_511;
+        let v9_745 = v9_c69 * qd[4];
+        let v9_746 = v9_71 + v9_745;
+        let v9_747 = v9_c63 * v9_746;
+        let v9_750 = Self::__fma(-(v9_c69), v9_129, v9_s69 * v9_146);
+        let v9_751 = Self::__fma(
             (-0.0171364731454),
-            v9_749,
-            Self::__fma(
-                (-0.0166855268546),
-                v9_746,
-                Self::__fma(0.0166855268546, v9_142, 0.0166855268546 * v9_742),
-            ),
-        );
-        let v9_752 = v9_125 * v9_c69;
-        let v9_755 = Self::__fma(v9_s69, v9_520, v9_c69 * v9_151);
-        let v9_756 = v9_744 + v9_755;
-        let v9_757 = Self::__fma(
-            v9_c63,
             v9_750,
             Self::__fma(
-                0.033822,
-                v9_756,
-                Self::__fma(0.253242, v9_752, 0.033822 * v9_71),
+                (-0.0166855268546),
+                v9_747,
+                Self::__fma(0.0166855268546, v9_143, 0.0166855268546 * v9_743),
             ),
         );
-        let v9_759 = v9_125 * v9_s69;
-        let v9_762 = Self::__fma(-(v9_s69 * v9_c63), v9_128, v9_s69 * v9_151);
-        let v9_763 = v9_s69 * qd[4];
-        let v9_765 = v9_763 + v9_77;
-        let v9_766 = Self::__fma(
-            (-0.0171364731454),
-            v9_765,
-            Self::__fma((-0.0166855268546), v9_762, (-0.21942) * v9_759),
+        let v9_753 = v9_126 * v9_c69;
+        let v9_756 = Self::__fma(v9_s69, v9_521, v9_c69 * v9_152);
+        let v9_757 = v9_745 + v9_756;
+        let v9_758 = Self::__fma(
+            v9_c63,
+            v9_751,
+            Self::__fma(
+                0.033822,
+                v9_757,
+                Self::__fma(0.253242, v9_753, 0.033822 * v9_71),
+            ),
         );
-        let v9_768 = Self::__fma(-(v9_s69), v9_766, v9_c69 * v9_757);
-        let v9_769 = Self::__fma(
+        let v9_760 = v9_126 * v9_s69;
+        let v9_763 = Self::__fma(-(v9_s69), v9_526, v9_s69 * v9_152);
+        let v9_764 = v9_s69 * qd[4];
+        let v9_766 = v9_764 + v9_77;
+        let v9_767 = Self::__fma(
+            (-0.0171364731454),
+            v9_766,
+            Self::__fma((-0.0166855268546), v9_763, (-0.21942) * v9_760),
+        );
+        let v9_769 = Self::__fma(-(v9_s69), v9_767, v9_c69 * v9_758);
+        let v9_770 = Self::__fma(
             (-0.00460883622975),
             v9_30,
             Self::__fma(
                 (-0.00330796071),
-                v9_119,
+                v9_120,
                 Self::__fma(
                     0.0139521246075,
                     v9_13,
                     Self::__fma(
                         0.01511702475,
                         v9_11,
-                        Self::__fma(0.22402883622975, v9_36, v9_768),
+                        Self::__fma(0.22402883622975, v9_36, v9_769),
                     ),
                 ),
             ),
         );
-        let v9_771 = v9_s63 * v9_750;
-        let v9_776 = Self::__fma(-(v9_c69), v9_122, v9_c69 * v9_181);
-        let v9_777 = Self::__fma(v9_138, v9_s69, -v9_776);
-        let v9_778 = Self::__fma(v9_s69, v9_503, -v9_777);
-        let v9_779 = Self::__fma(
+        let v9_772 = v9_s63 * v9_751;
+        let v9_777 = Self::__fma(-(v9_c69), v9_123, v9_c69 * v9_182);
+        let v9_778 = Self::__fma(v9_139, v9_s69, -v9_777);
+        let v9_779 = Self::__fma(v9_s69, v9_504, -v9_778);
+        let v9_780 = Self::__fma(
             0.033822,
-            v9_778,
+            v9_779,
             Self::__fma(
                 0.24863316377025,
                 v9_24,
@@ -4305,68 +4305,68 @@ impl Ur5 {
                     Self::__fma(
                         0.00460883622975,
                         v9_22,
-                        Self::__fma(0.22402883622975, v9_26, -v9_771),
+                        Self::__fma(0.22402883622975, v9_26, -v9_772),
                     ),
                 ),
             ),
         );
-        let v9_780 = v9_779 * v9_s20;
-        let v9_781 = Self::__fma(
+        let v9_781 = v9_780 * v9_s20;
+        let v9_782 = Self::__fma(
             -(v9_c20),
-            v9_769,
+            v9_770,
             Self::__fma(
                 0.59155695167475,
                 v9_17,
-                Self::__fma(0.59565195167475, v9_18, -v9_780),
+                Self::__fma(0.59565195167475, v9_18, -v9_781),
             ),
         );
-        let v9_784 = v9_779 * v9_c20;
-        let v9_785 = v9_34 - v9_29;
-        let v9_786 = Self::__fma(
+        let v9_785 = v9_780 * v9_c20;
+        let v9_786 = v9_34 - v9_29;
+        let v9_787 = Self::__fma(
             -(v9_s20),
-            v9_769,
+            v9_770,
             Self::__fma(
                 (-0.00697606230375),
-                v9_785,
+                v9_786,
                 Self::__fma(
                     0.59155695167475,
                     v9_13,
                     Self::__fma(
                         (-0.10264531365),
-                        v9_118,
+                        v9_119,
                         Self::__fma(
                             1.35894538375,
                             v9_11,
                             Self::__fma(
                                 (-0.0139521246075),
                                 v9_27,
-                                Self::__fma(0.59565195167475, v9_13, v9_784),
+                                Self::__fma(0.59565195167475, v9_13, v9_785),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_790 = v9_c6 * v9_737;
-        let v9_791 = Self::__fma(v9_s6, v9_735, v9_790);
-        let v9_792 = Self::__fma(
+        let v9_791 = v9_c6 * v9_738;
+        let v9_792 = Self::__fma(v9_s6, v9_736, v9_791);
+        let v9_793 = Self::__fma(
             -(v9_s6),
-            v9_786,
-            Self::__fma(v9_c6, v9_781, Self::__fma(0.1197, v9_791, (-0.0151074) * v9_8)),
+            v9_787,
+            Self::__fma(v9_c6, v9_782, Self::__fma(0.1197, v9_792, (-0.0151074) * v9_8)),
         );
-        let v9_795 = v9_s1 * v9_791;
-        let v9_798 = Self::__fma(
+        let v9_796 = v9_s1 * v9_792;
+        let v9_799 = Self::__fma(
             v9_c6,
-            v9_786,
+            v9_787,
             Self::__fma(
                 v9_s6,
-                v9_781,
+                v9_782,
                 Self::__fma(
                     (-0.007558512375),
-                    v9_785,
+                    v9_786,
                     Self::__fma(
                         (-0.1197),
-                        v9_739,
+                        v9_740,
                         Self::__fma(
                             1.35894538375,
                             v9_13,
@@ -4380,247 +4380,247 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_800 = Self::__fma(
+        let v9_801 = Self::__fma(
             -(v9_c1),
-            v9_798,
+            v9_799,
             Self::__fma(
-                -(v9_792),
+                -(v9_793),
                 v9_s1,
-                Self::__fma(0.13585, v9_795, (-0.13585) * v9_741),
+                Self::__fma(0.13585, v9_796, (-0.13585) * v9_742),
             ),
         );
-        let v9_801 = Self::__fma(
+        let v9_802 = Self::__fma(
             (-0.00460883622975),
             v9_30,
             Self::__fma(
                 (-0.00330796071),
-                v9_119,
+                v9_120,
                 Self::__fma(
                     0.0139521246075,
                     v9_13,
-                    Self::__fma(0.22402883622975, v9_36, v9_768),
+                    Self::__fma(0.22402883622975, v9_36, v9_769),
                 ),
             ),
         );
-        let v9_803 = Self::__fma(
-            -(v9_801),
+        let v9_804 = Self::__fma(
+            -(v9_802),
             v9_s20,
             Self::__fma(
                 (-0.00697606230375),
-                v9_785,
+                v9_786,
                 Self::__fma(
                     0.59155695167475,
                     v9_13,
                     Self::__fma(
                         (-0.10264531365),
-                        v9_118,
+                        v9_119,
                         Self::__fma(
                             (-0.0139521246075),
                             v9_27,
-                            Self::__fma(0.59565195167475, v9_13, v9_784),
+                            Self::__fma(0.59565195167475, v9_13, v9_785),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_806 = Self::__fma(
-            -(v9_801),
+        let v9_807 = Self::__fma(
+            -(v9_802),
             v9_c20,
             Self::__fma(
                 0.59155695167475,
                 v9_17,
-                Self::__fma(0.59565195167475, v9_18, -v9_780),
+                Self::__fma(0.59565195167475, v9_18, -v9_781),
             ),
         );
-        let v9_808 = Self::__fma(
-            v9_806,
+        let v9_809 = Self::__fma(
+            v9_807,
             v9_c6,
-            Self::__fma(-(v9_s6), v9_803, 0.1197 * v9_791),
+            Self::__fma(-(v9_s6), v9_804, 0.1197 * v9_792),
         );
-        let v9_811 = v9_739 * v9_c1;
-        let v9_814 = Self::__fma(
+        let v9_812 = v9_740 * v9_c1;
+        let v9_815 = Self::__fma(
             v9_c6,
-            v9_803,
+            v9_804,
             Self::__fma(
-                v9_806,
+                v9_807,
                 v9_s6,
                 Self::__fma(
                     (-0.007558512375),
-                    v9_785,
+                    v9_786,
                     Self::__fma(
                         (-0.1197),
-                        v9_739,
+                        v9_740,
                         Self::__fma(1.35894538375, v9_13, (-0.01511702475) * v9_27),
                     ),
                 ),
             ),
         );
-        let v9_816 = Self::__fma(
+        let v9_817 = Self::__fma(
             -(v9_c1),
-            v9_814,
+            v9_815,
             Self::__fma(
-                -(v9_808),
+                -(v9_809),
                 v9_s1,
-                Self::__fma(0.13585, v9_795, (-0.13585) * v9_811),
+                Self::__fma(0.13585, v9_796, (-0.13585) * v9_812),
             ),
         );
-        let v9_818 = v9_433 + v9_744;
-        let v9_819 = v9_818 * v9_c63;
-        let v9_820 = Self::__fma(
+        let v9_819 = v9_434 + v9_745;
+        let v9_820 = v9_819 * v9_c63;
+        let v9_821 = Self::__fma(
             (-0.0171364731454),
-            v9_749,
+            v9_750,
             Self::__fma(
                 (-0.0166855268546),
-                v9_819,
-                Self::__fma(0.0166855268546, v9_455, 0.0166855268546 * v9_742),
+                v9_820,
+                Self::__fma(0.0166855268546, v9_456, 0.0166855268546 * v9_743),
             ),
         );
-        let v9_822 = Self::__fma(
-            v9_820,
+        let v9_823 = Self::__fma(
+            v9_821,
             v9_c63,
             Self::__fma(
                 0.033822,
-                v9_756,
-                Self::__fma(0.253242, v9_752, 0.033822 * v9_433),
+                v9_757,
+                Self::__fma(0.253242, v9_753, 0.033822 * v9_434),
             ),
         );
-        let v9_825 = v9_763 + v9_437;
-        let v9_826 = Self::__fma(
+        let v9_826 = v9_764 + v9_438;
+        let v9_827 = Self::__fma(
             (-0.0171364731454),
-            v9_825,
-            Self::__fma((-0.0166855268546), v9_762, (-0.21942) * v9_759),
+            v9_826,
+            Self::__fma((-0.0166855268546), v9_763, (-0.21942) * v9_760),
         );
-        let v9_828 = Self::__fma(
-            -(v9_826),
+        let v9_829 = Self::__fma(
+            -(v9_827),
             v9_s69,
             Self::__fma(
-                v9_822,
+                v9_823,
                 v9_c69,
                 Self::__fma(
                     (-0.00460883622975),
                     v9_35,
-                    Self::__fma((-0.00330796071), v9_119, 0.22402883622975 * v9_36),
+                    Self::__fma((-0.00330796071), v9_120, 0.22402883622975 * v9_36),
                 ),
             ),
         );
-        let v9_830 = v9_820 * v9_s63;
-        let v9_831 = Self::__fma(
+        let v9_831 = v9_821 * v9_s63;
+        let v9_832 = Self::__fma(
             0.033822,
-            v9_778,
+            v9_779,
             Self::__fma(
                 (-0.24863316377025),
                 v9_25,
-                Self::__fma(0.22402883622975, v9_26, -v9_830),
+                Self::__fma(0.22402883622975, v9_26, -v9_831),
             ),
         );
-        let v9_833 = Self::__fma(
+        let v9_834 = Self::__fma(
             v9_c20,
-            v9_831,
-            Self::__fma(-(v9_s20), v9_828, (-0.0139521246075) * v9_35),
+            v9_832,
+            Self::__fma(-(v9_s20), v9_829, (-0.0139521246075) * v9_35),
         );
-        let v9_837 = Self::__fma(-(v9_828), v9_c20, -(v9_s20) * v9_831);
-        let v9_840 = Self::__fma(-(v9_s6), v9_733, v9_790);
-        let v9_841 = Self::__fma(
+        let v9_838 = Self::__fma(-(v9_829), v9_c20, -(v9_s20) * v9_832);
+        let v9_841 = Self::__fma(-(v9_s6), v9_734, v9_791);
+        let v9_842 = Self::__fma(
             v9_c6,
-            v9_837,
-            Self::__fma(-(v9_s6), v9_833, 0.1197 * v9_840),
+            v9_838,
+            Self::__fma(-(v9_s6), v9_834, 0.1197 * v9_841),
         );
-        let v9_846 = Self::__fma(v9_c6, v9_733, v9_738);
-        let v9_847 = Self::__fma(
+        let v9_847 = Self::__fma(v9_c6, v9_734, v9_739);
+        let v9_848 = Self::__fma(
             v9_s6,
-            v9_837,
+            v9_838,
             Self::__fma(
                 v9_c6,
-                v9_833,
-                Self::__fma(0.1197, v9_846, (-0.01511702475) * v9_35),
+                v9_834,
+                Self::__fma(0.1197, v9_847, (-0.01511702475) * v9_35),
             ),
         );
-        let v9_850 = v9_s1 * v9_840;
-        let v9_851 = -v9_846;
-        let v9_852 = v9_851 * v9_c1;
-        let v9_853 = Self::__fma(
-            -(v9_847),
+        let v9_851 = v9_s1 * v9_841;
+        let v9_852 = -v9_847;
+        let v9_853 = v9_852 * v9_c1;
+        let v9_854 = Self::__fma(
+            -(v9_848),
             v9_c1,
             Self::__fma(
                 -(v9_s1),
-                v9_841,
-                Self::__fma((-0.13585), v9_852, 0.13585 * v9_850),
+                v9_842,
+                Self::__fma((-0.13585), v9_853, 0.13585 * v9_851),
             ),
         );
-        let v9_856 = Self::__fma(v9_s63, v9_128, v9_181);
-        let v9_857 = Self::__fma(
+        let v9_857 = Self::__fma(v9_s63, v9_129, v9_182);
+        let v9_858 = Self::__fma(
             (-0.0166855268546),
-            v9_856,
-            (-0.2365564731454) * v9_122,
+            v9_857,
+            (-0.2365564731454) * v9_123,
         );
-        let v9_859 = v9_133 * v9_s63 * v9_s63;
-        let v9_861 = qd[5] * v9_c63;
-        let v9_863 = Self::__fma(
+        let v9_860 = v9_134 * v9_s63 * v9_s63;
+        let v9_861 = v9_139 * v9_c63;
+        let v9_862 = qd[5] * v9_c63;
+        let v9_864 = Self::__fma(
             (-0.0171364731454),
-            v9_185,
-            Self::__fma(0.0166855268546, v9_861, (-0.0166855268546) * v9_525),
+            v9_186,
+            Self::__fma(0.0166855268546, v9_862, (-0.0166855268546) * v9_861),
         );
-        let v9_865 = Self::__fma(
-            v9_863,
+        let v9_866 = Self::__fma(
+            v9_864,
             v9_c63,
-            Self::__fma((-0.287064), v9_132, (-0.033822) * v9_859),
+            Self::__fma((-0.287064), v9_133, (-0.033822) * v9_860),
         );
-        let v9_867 = Self::__fma(v9_c69, v9_865, -(v9_857) * v9_s69);
-        let v9_871 = Self::__fma(-(v9_863), v9_s63, (-0.033822) * v9_520);
-        let v9_873 = Self::__fma(v9_871, v9_c20, -(v9_s20) * v9_867);
-        let v9_877 = Self::__fma(-(v9_871), v9_s20, -(v9_c20) * v9_867);
-        let v9_879 = Self::__fma(v9_877, v9_s6, v9_c6 * v9_873);
-        let v9_883 = Self::__fma(-(v9_s6), v9_873, v9_877 * v9_c6);
-        let v9_885 = Self::__fma(-(v9_s1), v9_883, -(v9_879) * v9_c1);
-        let v9_886 = (-0.0004509462908) * v9_127;
-        let v9_888 = Self::__fma(-(v9_886), v9_s63, 0.033822 * v9_181);
-        let v9_892 = Self::__fma(v9_886, v9_c63, 0.033822 * v9_151);
-        let v9_893 = v9_c69 * v9_892;
-        let v9_895 = Self::__fma(-(v9_s20), v9_893, v9_888 * v9_c20);
-        let v9_899 = Self::__fma(-(v9_s20), v9_888, -(v9_c20) * v9_893);
-        let v9_901 = Self::__fma(v9_s6, v9_899, v9_c6 * v9_895);
-        let v9_905 = Self::__fma(v9_c6, v9_899, -(v9_s6) * v9_895);
-        let v9_907 = Self::__fma(-(v9_s1), v9_905, -(v9_c1) * v9_901);
-        let v9_910 = Self::__fma(v9_c69, v9_166, v9_155 * v9_s69);
-        let v9_911 = v9_180 - v9_114;
-        let v9_912 = Self::__fma(
+        let v9_868 = Self::__fma(v9_c69, v9_866, -(v9_858) * v9_s69);
+        let v9_872 = Self::__fma(-(v9_864), v9_s63, (-0.033822) * v9_521);
+        let v9_874 = Self::__fma(v9_872, v9_c20, -(v9_s20) * v9_868);
+        let v9_878 = Self::__fma(-(v9_872), v9_s20, -(v9_c20) * v9_868);
+        let v9_880 = Self::__fma(v9_878, v9_s6, v9_c6 * v9_874);
+        let v9_884 = Self::__fma(-(v9_s6), v9_874, v9_878 * v9_c6);
+        let v9_886 = Self::__fma(-(v9_s1), v9_884, -(v9_880) * v9_c1);
+        let v9_887 = (-0.0004509462908) * v9_128;
+        let v9_889 = Self::__fma(-(v9_887), v9_s63, 0.033822 * v9_182);
+        let v9_893 = Self::__fma(v9_887, v9_c63, 0.033822 * v9_152);
+        let v9_894 = v9_c69 * v9_893;
+        let v9_896 = Self::__fma(-(v9_s20), v9_894, v9_889 * v9_c20);
+        let v9_900 = Self::__fma(-(v9_s20), v9_889, -(v9_c20) * v9_894);
+        let v9_902 = Self::__fma(v9_s6, v9_900, v9_c6 * v9_896);
+        let v9_906 = Self::__fma(v9_c6, v9_900, -(v9_s6) * v9_896);
+        let v9_908 = Self::__fma(-(v9_s1), v9_906, -(v9_c1) * v9_902);
+        let v9_911 = Self::__fma(v9_c69, v9_167, v9_156 * v9_s69);
+        let v9_912 = v9_181 - v9_115;
+        let v9_913 = Self::__fma(
             0.425,
-            v9_340,
-            Self::__fma(9.81, v9_s1, 0.01615 * v9_80),
+            v9_341,
+            Self::__fma(9.81, v9_s1, 0.01615 * v9_81),
         );
-        let v9_914 = Self::__fma(
+        let v9_915 = Self::__fma(
             0.01615,
             v9_88,
             Self::__fma((-9.81), v9_c1, 0.85 * v9_5),
         );
-        let v9_916 = Self::__fma(-(v9_s6), v9_914, v9_912 * v9_c6);
-        let v9_919 = Self::__fma(
+        let v9_917 = Self::__fma(-(v9_s6), v9_915, v9_913 * v9_c6);
+        let v9_920 = Self::__fma(
             v9_c6,
-            v9_914,
-            Self::__fma(v9_912, v9_s6, (-0.7845) * v9_19),
+            v9_915,
+            Self::__fma(v9_913, v9_s6, (-0.7845) * v9_19),
         );
-        let v9_921 = Self::__fma((-0.39225), v9_51, v9_916);
-        let v9_923 = Self::__fma(v9_921, v9_s20, v9_c20 * v9_919);
-        let v9_924 = v9_206 - v9_92;
-        let v9_925 = v9_84 + v9_924;
+        let v9_922 = Self::__fma((-0.39225), v9_51, v9_917);
+        let v9_924 = Self::__fma(v9_922, v9_s20, v9_c20 * v9_920);
+        let v9_925 = v9_207 + v9_93;
         let v9_926 = Self::__fma(
             0.051322656825,
             v9_925,
             Self::__fma(
                 1.75501953841,
-                v9_340,
+                v9_341,
                 Self::__fma(
                     (-0.017784735),
-                    v9_923,
+                    v9_924,
                     Self::__fma(
                         1.598759275,
-                        v9_916,
+                        v9_917,
                         Self::__fma(
                             0.001653980355,
-                            v9_911,
+                            v9_912,
                             Self::__fma(
                                 0.425,
-                                v9_336,
+                                v9_337,
                                 Self::__fma(
                                     (-0.59155695167475),
                                     v9_51,
@@ -4636,7 +4636,7 @@ impl Ur5 {
                                                 Self::__fma(
                                                     (-0.39225),
                                                     v9_47,
-                                                    Self::__fma(0.408499208875, v9_80, v9_910),
+                                                    Self::__fma(0.408499208875, v9_81, v9_911),
                                                 ),
                                             ),
                                         ),
@@ -4650,29 +4650,29 @@ impl Ur5 {
         );
         let v9_927 = Self::__fma(
             0.425,
-            v9_346,
+            v9_347,
             Self::__fma(
                 (-0.1197),
                 v9_89,
                 Self::__fma(0.13585, v9_88, Self::__fma((-9.81), v9_c1, 0.1197 * v9_87)),
             ),
         );
-        let v9_930 = Self::__fma(9.81, v9_s1, 0.13585 * v9_80);
+        let v9_930 = Self::__fma(9.81, v9_s1, 0.13585 * v9_81);
         let v9_931 = Self::__fma(
             -(v9_61),
             qd[1],
-            Self::__fma((-0.1197), v9_214, Self::__fma((-0.425), v9_268, -v9_930)),
+            Self::__fma((-0.1197), v9_82, Self::__fma((-0.425), v9_269, -v9_930)),
         );
         let v9_933 = Self::__fma(v9_c6, v9_931, v9_927 * v9_s6);
-        let v9_936 = Self::__fma(v9_376, v9_s69, v9_c69 * v9_380);
+        let v9_936 = Self::__fma(v9_377, v9_s69, v9_c69 * v9_381);
         let v9_937 = Self::__fma((-0.39225), v9_51, -v9_933);
         let v9_941 = Self::__fma(-(v9_927), v9_c6, v9_s6 * v9_931);
         let v9_942 = Self::__fma((-0.7845), v9_19, -v9_941);
         let v9_944 = Self::__fma(v9_942, v9_c20, v9_937 * v9_s20);
-        let v9_945 = v9_180 - v9_371;
-        let v9_946 = v9_219 - v9_924;
+        let v9_945 = v9_181 - v9_372;
+        let v9_946 = v9_207 - v9_217;
         let v9_947 = Self::__fma(
-            (-0.051322656825),
+            0.051322656825,
             v9_946,
             Self::__fma(
                 0.001653980355,
@@ -4682,7 +4682,7 @@ impl Ur5 {
                     v9_944,
                     Self::__fma(
                         0.425,
-                        v9_400,
+                        v9_401,
                         Self::__fma(
                             (-1.598759275),
                             v9_933,
@@ -4704,12 +4704,12 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_950 = Self::__fma(v9_c69, v9_472, v9_479 * v9_s69);
-        let v9_951 = Self::__fma((-0.39225), v9_256, -v9_941);
+        let v9_950 = Self::__fma(v9_c69, v9_473, v9_480 * v9_s69);
+        let v9_951 = Self::__fma((-0.39225), v9_257, -v9_941);
         let v9_953 = -v9_933;
-        let v9_954 = Self::__fma((-0.39225), v9_248, -v9_953);
+        let v9_954 = Self::__fma((-0.39225), v9_249, -v9_953);
         let v9_956 = Self::__fma(-(v9_s20), v9_954, v9_951 * v9_c20);
-        let v9_957 = v9_227 - v9_225;
+        let v9_957 = v9_220 - v9_228;
         let v9_958 = Self::__fma(
             0.001653980355,
             v9_957,
@@ -4718,34 +4718,34 @@ impl Ur5 {
                 v9_956,
                 Self::__fma(
                     (-0.39225),
-                    v9_415,
+                    v9_416,
                     Self::__fma(
                         0.425,
-                        v9_427,
+                        v9_428,
                         Self::__fma(
                             (-0.00460883622975),
-                            v9_412,
-                            Self::__fma((-0.0139521246075), v9_408, v9_950),
+                            v9_413,
+                            Self::__fma((-0.0139521246075), v9_409, v9_950),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_961 = Self::__fma(v9_c69, v9_529, Self::__fma(v9_s69, v9_523, v9_304));
-        let v9_964 = Self::__fma(v9_559, v9_c69, v9_s69 * v9_563);
-        let v9_967 = Self::__fma(v9_c69, v9_658, v9_s69 * v9_648);
-        let v9_968 = v9_673 - v9_624;
-        let v9_971 = Self::__fma(v9_s6, v9_661, v9_c6 * v9_580);
-        let v9_972 = v9_c6 * v9_661;
-        let v9_973 = v9_s6 * v9_580;
+        let v9_961 = Self::__fma(v9_c69, v9_530, Self::__fma(v9_s69, v9_524, v9_305));
+        let v9_964 = Self::__fma(v9_560, v9_c69, v9_s69 * v9_564);
+        let v9_967 = Self::__fma(v9_c69, v9_659, v9_s69 * v9_649);
+        let v9_968 = v9_674 - v9_625;
+        let v9_971 = Self::__fma(v9_s6, v9_662, v9_c6 * v9_581);
+        let v9_972 = v9_c6 * v9_662;
+        let v9_973 = v9_s6 * v9_581;
         let v9_974 = Self::__fma(
             0.85,
             v9_973,
-            Self::__fma((-0.7845), v9_706, (-0.85) * v9_972),
+            Self::__fma((-0.7845), v9_707, (-0.85) * v9_972),
         );
-        let v9_976 = Self::__fma(0.85, v9_971, (-0.39225) * v9_713);
+        let v9_976 = Self::__fma(0.85, v9_971, (-0.39225) * v9_714);
         let v9_978 = Self::__fma(v9_976, v9_s20, v9_c20 * v9_974);
-        let v9_979 = v9_683 - v9_620;
+        let v9_979 = v9_684 - v9_621;
         let v9_980 = Self::__fma(
             0.051322656825,
             v9_979,
@@ -4760,20 +4760,20 @@ impl Ur5 {
                         v9_968,
                         Self::__fma(
                             0.425,
-                            v9_716,
+                            v9_717,
                             Self::__fma(
                                 (-0.59155695167475),
-                                v9_713,
+                                v9_714,
                                 Self::__fma(
                                     (-0.00460883622975),
-                                    v9_701,
+                                    v9_702,
                                     Self::__fma(
                                         3.51003907682,
-                                        v9_580,
+                                        v9_581,
                                         Self::__fma(
                                             (-0.0139521246075),
-                                            v9_710,
-                                            Self::__fma((-0.39225), v9_709, v9_967),
+                                            v9_711,
+                                            Self::__fma((-0.39225), v9_710, v9_967),
                                         ),
                                     ),
                                 ),
@@ -4783,14 +4783,14 @@ impl Ur5 {
                 ),
             ),
         );
-        let v9_982 = Self::__fma((-0.7845), v9_118, (-0.85) * v9_609);
+        let v9_982 = Self::__fma((-0.7845), v9_119, (-0.85) * v9_610);
         let v9_983 = v9_c20 * v9_982;
-        let v9_986 = v9_s20 * v9_607;
-        let v9_989 = Self::__fma(v9_c69, v9_766, v9_s69 * v9_757);
+        let v9_986 = v9_s20 * v9_608;
+        let v9_989 = Self::__fma(v9_c69, v9_767, v9_s69 * v9_758);
         let v9_990 = v9_22 + v9_38;
         let v9_991 = Self::__fma(
             0.425,
-            v9_791,
+            v9_792,
             Self::__fma(
                 (-0.001653980355),
                 v9_990,
@@ -4799,43 +4799,43 @@ impl Ur5 {
                     v9_986,
                     Self::__fma(
                         0.39225,
-                        v9_737,
+                        v9_738,
                         Self::__fma(
                             1.35894538375,
-                            v9_607,
+                            v9_608,
                             Self::__fma((-0.017784735), v9_983, v9_989),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_992 = (-0.7845) * v9_118;
+        let v9_992 = (-0.7845) * v9_119;
         let v9_993 = v9_c20 * v9_992;
         let v9_994 = Self::__fma(
             0.425,
-            v9_791,
+            v9_792,
             Self::__fma(
                 (-0.001653980355),
                 v9_990,
-                Self::__fma((-0.017784735), v9_993, Self::__fma(0.39225, v9_737, v9_989)),
+                Self::__fma((-0.017784735), v9_993, Self::__fma(0.39225, v9_738, v9_989)),
             ),
         );
-        let v9_997 = Self::__fma(v9_822, v9_s69, v9_c69 * v9_826);
-        let v9_998 = Self::__fma(0.425, v9_840, Self::__fma(0.39225, v9_737, v9_997));
-        let v9_1001 = Self::__fma(v9_857, v9_c69, v9_865 * v9_s69);
-        let v9_1002 = v9_892 * v9_s69;
+        let v9_997 = Self::__fma(v9_823, v9_s69, v9_c69 * v9_827);
+        let v9_998 = Self::__fma(0.425, v9_841, Self::__fma(0.39225, v9_738, v9_997));
+        let v9_1001 = Self::__fma(v9_858, v9_c69, v9_866 * v9_s69);
+        let v9_1002 = v9_893 * v9_s69;
         let v9_1003 = Self::__fma(
             0.051322656825,
             v9_925,
             Self::__fma(
                 (-0.017784735),
-                v9_923,
+                v9_924,
                 Self::__fma(
                     1.598759275,
-                    v9_916,
+                    v9_917,
                     Self::__fma(
                         0.001653980355,
-                        v9_911,
+                        v9_912,
                         Self::__fma(
                             (-0.59155695167475),
                             v9_51,
@@ -4845,7 +4845,7 @@ impl Ur5 {
                                 Self::__fma(
                                     (-0.0139521246075),
                                     v9_48,
-                                    Self::__fma((-0.39225), v9_47, v9_910),
+                                    Self::__fma((-0.39225), v9_47, v9_911),
                                 ),
                             ),
                         ),
@@ -4854,7 +4854,7 @@ impl Ur5 {
             ),
         );
         let v9_1004 = Self::__fma(
-            (-0.051322656825),
+            0.051322656825,
             v9_946,
             Self::__fma(
                 0.001653980355,
@@ -4890,11 +4890,11 @@ impl Ur5 {
                 v9_956,
                 Self::__fma(
                     (-0.39225),
-                    v9_415,
+                    v9_416,
                     Self::__fma(
                         (-0.00460883622975),
-                        v9_412,
-                        Self::__fma((-0.0139521246075), v9_408, v9_950),
+                        v9_413,
+                        Self::__fma((-0.0139521246075), v9_409, v9_950),
                     ),
                 ),
             ),
@@ -4913,14 +4913,14 @@ impl Ur5 {
                         v9_968,
                         Self::__fma(
                             (-0.59155695167475),
-                            v9_713,
+                            v9_714,
                             Self::__fma(
                                 (-0.00460883622975),
-                                v9_701,
+                                v9_702,
                                 Self::__fma(
                                     (-0.0139521246075),
-                                    v9_710,
-                                    Self::__fma((-0.39225), v9_709, v9_967),
+                                    v9_711,
+                                    Self::__fma((-0.39225), v9_710, v9_967),
                                 ),
                             ),
                         ),
@@ -4936,10 +4936,10 @@ impl Ur5 {
                 v9_986,
                 Self::__fma(
                     0.39225,
-                    v9_737,
+                    v9_738,
                     Self::__fma(
                         1.35894538375,
-                        v9_607,
+                        v9_608,
                         Self::__fma((-0.017784735), v9_983, v9_989),
                     ),
                 ),
@@ -4948,16 +4948,16 @@ impl Ur5 {
         let v9_1008 = Self::__fma(
             (-0.001653980355),
             v9_990,
-            Self::__fma((-0.017784735), v9_993, Self::__fma(0.39225, v9_737, v9_989)),
+            Self::__fma((-0.017784735), v9_993, Self::__fma(0.39225, v9_738, v9_989)),
         );
-        let v9_1009 = Self::__fma(0.39225, v9_737, v9_997);
+        let v9_1009 = Self::__fma(0.39225, v9_738, v9_997);
         let v9_1010 = Self::__fma(
             (-0.017784735),
-            v9_923,
+            v9_924,
             Self::__fma(
                 0.001653980355,
-                v9_911,
-                Self::__fma((-0.00460883622975), v9_42, v9_910),
+                v9_912,
+                Self::__fma((-0.00460883622975), v9_42, v9_911),
             ),
         );
         let v9_1011 = Self::__fma(
@@ -4975,7 +4975,7 @@ impl Ur5 {
             Self::__fma(
                 (-0.017784735),
                 v9_956,
-                Self::__fma((-0.00460883622975), v9_412, v9_950),
+                Self::__fma((-0.00460883622975), v9_413, v9_950),
             ),
         );
         let v9_1013 = Self::__fma(
@@ -4984,7 +4984,7 @@ impl Ur5 {
             Self::__fma(
                 0.001653980355,
                 v9_968,
-                Self::__fma((-0.00460883622975), v9_701, v9_967),
+                Self::__fma((-0.00460883622975), v9_702, v9_967),
             ),
         );
         let v9_1014 = Self::__fma(
@@ -5003,122 +5003,123 @@ impl Ur5 {
         );
         let v9_1017 = Self::__fma(
             (-0.033822),
-            v9_189,
-            Self::__fma(0.253242, v9_114, -v9_179),
+            v9_190,
+            Self::__fma(0.253242, v9_115, -v9_180),
         );
         let v9_1018 = Self::__fma(
             (-0.033822),
-            v9_189,
-            Self::__fma(0.253242, v9_371, -v9_385),
+            v9_190,
+            Self::__fma(0.253242, v9_372, -v9_386),
         );
         let v9_1019 = Self::__fma(
             (-0.033822),
-            v9_460,
-            Self::__fma(0.253242, v9_225, -v9_450),
+            v9_461,
+            Self::__fma(0.253242, v9_228, -v9_451),
         );
         let v9_1020 = Self::__fma(
             (-0.033822),
-            v9_680,
-            Self::__fma(0.253242, v9_624, -v9_670),
+            v9_681,
+            Self::__fma(0.253242, v9_625, -v9_671),
         );
         let v9_1021 = Self::__fma(
             0.253242,
             v9_39,
-            Self::__fma(0.033822, v9_778, -v9_771),
+            Self::__fma(0.033822, v9_779, -v9_772),
         );
         let v9_1022 = Self::__fma(
             0.033822,
-            v9_778,
-            Self::__fma((-0.253242), v9_25, -v9_830),
+            v9_779,
+            Self::__fma((-0.253242), v9_25, -v9_831),
         );
-        let v9_1023 = Self::__fma((-0.0171364731454), v9_165, 0.0166855268546 * v9_159);
-        let v9_1024 = Self::__fma((-0.0171364731454), v9_379, 0.0166855268546 * v9_159);
-        let v9_1025 = Self::__fma((-0.0171364731454), v9_471, 0.0166855268546 * v9_468);
-        let v9_1026 = Self::__fma(0.0166855268546, v9_528, (-0.0171364731454) * v9_283);
-        let v9_1027 = Self::__fma((-0.0171364731454), v9_657, 0.0166855268546 * v9_654);
+        let v9_1023 = Self::__fma((-0.0171364731454), v9_166, 0.0166855268546 * v9_160);
+        let v9_1024 = Self::__fma((-0.0171364731454), v9_380, 0.0166855268546 * v9_160);
+        let v9_1025 = Self::__fma((-0.0171364731454), v9_472, 0.0166855268546 * v9_469);
+        let v9_1026 = Self::__fma(0.0166855268546, v9_529, (-0.0171364731454) * v9_284);
+        let v9_1027 = Self::__fma((-0.0171364731454), v9_658, 0.0166855268546 * v9_655);
         let v9_1028 = Self::__fma(
             (-0.0171364731454),
-            v9_765,
-            (-0.0166855268546) * v9_762,
+            v9_766,
+            (-0.0166855268546) * v9_763,
         );
         let v9_1029 = Self::__fma(
             (-0.0171364731454),
-            v9_825,
-            (-0.0166855268546) * v9_762,
+            v9_826,
+            (-0.0166855268546) * v9_763,
         );
         let v9_1030 = Self::__fma(
             (-0.0166855268546),
-            v9_856,
-            (-0.0171364731454) * v9_122,
+            v9_857,
+            (-0.0171364731454) * v9_123,
         );
         {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 12>>::zeros();
-            m[(0, 1)] = v9_356;
-            m[(0, 2)] = v9_407;
-            m[(0, 3)] = v9_498;
-            m[(0, 4)] = v9_546;
-            m[(0, 5)] = v9_579;
-            m[(0, 6)] = v9_731;
-            m[(0, 7)] = v9_800;
-            m[(0, 8)] = v9_816;
-            m[(0, 9)] = v9_853;
-            m[(0, 10)] = v9_885;
-            m[(0, 11)] = v9_907;
-            m[(1, 1)] = v9_926;
-            m[(1, 2)] = v9_947;
-            m[(1, 3)] = v9_958;
-            m[(1, 4)] = v9_961;
-            m[(1, 5)] = v9_964;
-            m[(1, 6)] = v9_980;
-            m[(1, 7)] = v9_991;
-            m[(1, 8)] = v9_994;
-            m[(1, 9)] = v9_998;
-            m[(1, 10)] = v9_1001;
-            m[(1, 11)] = v9_1002;
-            m[(2, 1)] = v9_1003;
-            m[(2, 2)] = v9_1004;
-            m[(2, 3)] = v9_1005;
-            m[(2, 4)] = v9_961;
-            m[(2, 5)] = v9_964;
-            m[(2, 6)] = v9_1006;
-            m[(2, 7)] = v9_1007;
-            m[(2, 8)] = v9_1008;
-            m[(2, 9)] = v9_1009;
-            m[(2, 10)] = v9_1001;
-            m[(2, 11)] = v9_1002;
-            m[(3, 1)] = v9_1010;
-            m[(3, 2)] = v9_1011;
-            m[(3, 3)] = v9_1012;
-            m[(3, 4)] = v9_961;
-            m[(3, 5)] = v9_964;
-            m[(3, 6)] = v9_1013;
-            m[(3, 7)] = v9_1014;
-            m[(3, 8)] = v9_1015;
-            m[(3, 9)] = v9_997;
-            m[(3, 10)] = v9_1001;
-            m[(3, 11)] = v9_1002;
-            m[(4, 1)] = v9_1017;
-            m[(4, 2)] = v9_1018;
-            m[(4, 3)] = v9_1019;
-            m[(4, 4)] = v9_515;
-            m[(4, 5)] = v9_555;
-            m[(4, 6)] = v9_1020;
-            m[(4, 7)] = v9_1021;
-            m[(4, 8)] = v9_1021;
-            m[(4, 9)] = v9_1022;
-            m[(4, 10)] = v9_871;
-            m[(4, 11)] = v9_888;
-            m[(5, 1)] = v9_1023;
-            m[(5, 2)] = v9_1024;
-            m[(5, 3)] = v9_1025;
-            m[(5, 4)] = v9_1026;
-            m[(5, 5)] = v9_559;
-            m[(5, 6)] = v9_1027;
-            m[(5, 7)] = v9_1028;
-            m[(5, 8)] = v9_1028;
-            m[(5, 9)] = v9_1029;
-            m[(5, 10)] = v9_1030;
-            m
+            let mut m0 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
+            m0[(0, 1)] = v9_357;
+            m0[(0, 2)] = v9_408;
+            m0[(0, 3)] = v9_499;
+            m0[(0, 4)] = v9_547;
+            m0[(0, 5)] = v9_580;
+            m0[(1, 1)] = v9_926;
+            m0[(1, 2)] = v9_947;
+            m0[(1, 3)] = v9_958;
+            m0[(1, 4)] = v9_961;
+            m0[(1, 5)] = v9_964;
+            m0[(2, 1)] = v9_1003;
+            m0[(2, 2)] = v9_1004;
+            m0[(2, 3)] = v9_1005;
+            m0[(2, 4)] = v9_961;
+            m0[(2, 5)] = v9_964;
+            m0[(3, 1)] = v9_1010;
+            m0[(3, 2)] = v9_1011;
+            m0[(3, 3)] = v9_1012;
+            m0[(3, 4)] = v9_961;
+            m0[(3, 5)] = v9_964;
+            m0[(4, 1)] = v9_1017;
+            m0[(4, 2)] = v9_1018;
+            m0[(4, 3)] = v9_1019;
+            m0[(4, 4)] = v9_516;
+            m0[(4, 5)] = v9_556;
+            m0[(5, 1)] = v9_1023;
+            m0[(5, 2)] = v9_1024;
+            m0[(5, 3)] = v9_1025;
+            m0[(5, 4)] = v9_1026;
+            m0[(5, 5)] = v9_560;
+            let mut m1 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
+            m1[(0, 0)] = v9_732;
+            m1[(0, 1)] = v9_801;
+            m1[(0, 2)] = v9_817;
+            m1[(0, 3)] = v9_854;
+            m1[(0, 4)] = v9_886;
+            m1[(0, 5)] = v9_908;
+            m1[(1, 0)] = v9_980;
+            m1[(1, 1)] = v9_991;
+            m1[(1, 2)] = v9_994;
+            m1[(1, 3)] = v9_998;
+            m1[(1, 4)] = v9_1001;
+            m1[(1, 5)] = v9_1002;
+            m1[(2, 0)] = v9_1006;
+            m1[(2, 1)] = v9_1007;
+            m1[(2, 2)] = v9_1008;
+            m1[(2, 3)] = v9_1009;
+            m1[(2, 4)] = v9_1001;
+            m1[(2, 5)] = v9_1002;
+            m1[(3, 0)] = v9_1013;
+            m1[(3, 1)] = v9_1014;
+            m1[(3, 2)] = v9_1015;
+            m1[(3, 3)] = v9_997;
+            m1[(3, 4)] = v9_1001;
+            m1[(3, 5)] = v9_1002;
+            m1[(4, 0)] = v9_1020;
+            m1[(4, 1)] = v9_1021;
+            m1[(4, 2)] = v9_1021;
+            m1[(4, 3)] = v9_1022;
+            m1[(4, 4)] = v9_872;
+            m1[(4, 5)] = v9_889;
+            m1[(5, 0)] = v9_1027;
+            m1[(5, 1)] = v9_1028;
+            m1[(5, 2)] = v9_1028;
+            m1[(5, 3)] = v9_1029;
+            m1[(5, 4)] = v9_1030;
+            (m0, m1)
         }
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
@@ -5136,251 +5137,243 @@ impl Ur5 {
         let (v10_s4, v10_c4) = Self::__sin_cos(q[3]);
         let (v10_s6, v10_c6) = Self::__sin_cos(q[5]);
         let (v10_s14, v10_c14) = Self::__sin_cos(q[4]);
-        let v10_1684 = v10_s0 * qd[0];
-        let v10_1765 = qd[2] + qd[1];
-        let v10_1869 = qd[1] * qd[1];
-        let v10_1882 = -(v10_c0 * qd[0]);
-        let v10_1883 = v10_1882 * v10_1882;
-        let v10_1884 = v10_1684 * qd[1];
-        let v10_1887 = -(0.13585 * qd[0] * qd[0]);
-        let v10_1888 = Self::__fma(0.425, qd[1], (-0.1197) * v10_1684);
-        let v10_1893 = Self::__fma(-(v10_s2), v10_1882, v10_c2 * v10_1684);
-        let v10_1894 = v10_1893 * v10_1765;
-        let v10_1896 = v10_1882 * qd[1];
-        let v10_1903 = Self::__fma(v10_s2, v10_1684, v10_c2 * v10_1882);
-        let v10_1917 = Self::__fma(-(v10_s4), v10_1893, -(v10_1903) * v10_c4);
-        let v10_1920 = v10_1765 + qd[3];
-        let v10_1921 = v10_1920 * v10_1917;
-        let v10_1922 = v10_1882 * v10_1684;
-        let v10_1930 = v10_1903 * v10_1903;
-        let v10_1931 = v10_1765 * v10_1765;
-        let v10_1938 = v10_1893 * v10_1903;
-        let v10_1949 = Self::__fma(-(v10_s4), v10_1903, v10_1893 * v10_c4);
-        let v10_1950 = v10_1920 * v10_1949;
-        let v10_1959 = v10_1949 * v10_1949;
-        let v10_1961 = v10_1917 * v10_1917;
-        let v10_1967 = Self::__fma(v10_c14, v10_1949, v10_s14 * v10_1920);
-        let v10_1968 = qd[4] - v10_1917;
-        let v10_1969 = v10_1967 * v10_1968;
-        let v10_1980 = Self::__fma(-(v10_s14), v10_1949, v10_c14 * v10_1920);
-        let v10_1981 = v10_1980 * v10_1980;
-        let v10_1982 = v10_1967 * v10_1967;
-        let v10_1999 = v10_1980 * v10_1968;
-        let v10_2002 = Self::__fma(-(v10_1967), v10_s6, -(v10_1968) * v10_c6);
-        let v10_2003 = qd[5] + v10_1980;
-        let v10_2004 = v10_2002 * v10_2003;
-        let v10_2018 = Self::__fma(v10_1967, v10_c6, -(v10_s6) * v10_1968);
-        let v10_2030 = v10_2002 * v10_2018;
-        let v10_2098 = v10_1949 * v10_1917;
-        let v10_2308 = Self::__fma(-(v10_s2), v10_1896, v10_c2 * v10_1884);
-        let v10_2309 = Self::__fma(qd[2], v10_1893, v10_2308);
-        let v10_2310 = Self::__fma(
-            -(v10_1888),
-            v10_1684,
-            Self::__fma((-0.425), v10_1884, Self::__fma(0.1197, v10_1883, v10_1887)),
+        let v10_318 = v10_s0 * qd[0];
+        let v10_328 = qd[2] + qd[1];
+        let v10_409 = qd[1] * qd[1];
+        let v10_485 = -(v10_c0 * qd[0]);
+        let v10_486 = v10_485 * qd[1];
+        let v10_487 = v10_318 * qd[1];
+        let v10_490 = Self::__fma(-(v10_s2), v10_486, v10_c2 * v10_487);
+        let v10_493 = Self::__fma(-(v10_s2), v10_485, v10_c2 * v10_318);
+        let v10_495 = Self::__fma(qd[2], v10_493, v10_490);
+        let v10_496 = v10_493 * v10_328;
+        let v10_497 = v10_485 * v10_485;
+        let v10_498 = -(0.13585 * qd[0] * qd[0]);
+        let v10_499 = Self::__fma(0.425, qd[1], (-0.1197) * v10_318);
+        let v10_501 = Self::__fma(
+            -(v10_499),
+            v10_318,
+            Self::__fma((-0.425), v10_487, Self::__fma(0.1197, v10_497, v10_498)),
         );
-        let v10_2313 = Self::__fma(-(v10_c2), v10_1896, -(v10_s2) * v10_1884);
-        let v10_2314 = Self::__fma(-(qd[2]), v10_1903, v10_2313);
-        let v10_2315 = -(v10_2314);
-        let v10_2318 = Self::__fma(-(v10_2309), v10_c4, v10_2315 * v10_s4);
-        let v10_2319 = Self::__fma(-(v10_1949), qd[3], v10_2318);
-        let v10_2320 = -(v10_2319);
-        let v10_2324 = Self::__fma(-(v10_2309), v10_s4, -(v10_2315) * v10_c4);
-        let v10_2325 = Self::__fma(v10_1917, qd[3], v10_2324);
-        let v10_2327 = Self::__fma(v10_c14, v10_2325, v10_1980 * qd[4]);
-        let v10_2329 = Self::__fma(-(v10_s6), v10_2327, -(v10_2320) * v10_c6);
-        let v10_2330 = Self::__fma(-(qd[5]), v10_2018, v10_2329);
-        let v10_2331 = -(v10_2330);
-        let v10_2332 = v10_2331 * v10_c6;
-        let v10_2335 = Self::__fma(v10_2327, v10_c6, -(v10_2320) * v10_s6);
-        let v10_2336 = Self::__fma(qd[5], v10_2002, v10_2335);
-        let v10_2337 = Self::__fma(
+        let v10_502 = Self::__fma(
+            (-0.39225),
+            v10_496,
+            Self::__fma((-0.39225), v10_495, v10_501),
+        );
+        let v10_506 = Self::__fma(v10_s2, v10_318, v10_c2 * v10_485);
+        let v10_508 = Self::__fma(-(v10_s4), v10_506, v10_493 * v10_c4);
+        let v10_513 = Self::__fma(-(v10_c2), v10_486, -(v10_s2) * v10_487);
+        let v10_514 = Self::__fma(-(qd[2]), v10_506, v10_513);
+        let v10_515 = -(v10_514);
+        let v10_518 = Self::__fma(-(v10_495), v10_c4, v10_515 * v10_s4);
+        let v10_519 = Self::__fma(-(v10_508), qd[3], v10_518);
+        let v10_520 = -(v10_519);
+        let v10_521 = v10_328 + qd[3];
+        let v10_522 = v10_521 * v10_508;
+        let v10_523 = v10_485 * v10_318;
+        let v10_533 = v10_493 * v10_506;
+        let v10_540 = v10_506 * v10_506;
+        let v10_541 = v10_328 * v10_328;
+        let v10_548 = v10_508 * v10_508;
+        let v10_551 = Self::__fma(-(v10_s4), v10_493, -(v10_506) * v10_c4);
+        let v10_552 = v10_551 * v10_551;
+        let v10_553 = Self::__fma(
+            (-0.093),
+            v10_552,
+            Self::__fma((-0.093), v10_548, v10_502),
+        );
+        let v10_558 = Self::__fma(-(v10_s14), v10_508, v10_c14 * v10_521);
+        let v10_559 = qd[4] - v10_551;
+        let v10_560 = v10_558 * v10_559;
+        let v10_564 = Self::__fma(-(v10_495), v10_s4, -(v10_515) * v10_c4);
+        let v10_566 = Self::__fma(v10_551, qd[3], v10_564);
+        let v10_568 = Self::__fma(v10_c14, v10_566, v10_558 * qd[4]);
+        let v10_575 = v10_558 * v10_558;
+        let v10_579 = v10_521 * v10_551;
+        let v10_583 = Self::__fma(v10_c14, v10_508, v10_s14 * v10_521);
+        let v10_584 = v10_583 * v10_583;
+        let v10_588 = v10_583 * v10_559;
+        let v10_591 = Self::__fma(-(v10_s14), v10_566, -(v10_583) * qd[4]);
+        let v10_611 = Self::__fma(-(v10_583), v10_s6, -(v10_559) * v10_c6);
+        let v10_614 = Self::__fma(v10_583, v10_c6, -(v10_s6) * v10_559);
+        let v10_615 = v10_611 * v10_614;
+        let v10_616 = Self::__fma(0.0171364731454, v10_591, 0.0166855268546 * v10_615);
+        let v10_621 = Self::__fma(v10_568, v10_c6, -(v10_520) * v10_s6);
+        let v10_623 = Self::__fma(qd[5], v10_611, v10_621);
+        let v10_624 = qd[5] + v10_558;
+        let v10_625 = v10_611 * v10_624;
+        let v10_626 = Self::__fma(
             (-0.0166855268546),
-            v10_2004,
-            0.0171364731454 * v10_2336,
+            v10_625,
+            0.0171364731454 * v10_623,
         );
-        let v10_2339 = Self::__fma(v10_2337, v10_s6, (-0.033822) * v10_2332);
-        let v10_2340 = Self::__fma(0.21942, v10_2320, -v10_2339);
-        let v10_2341 = Self::__fma(
+        let v10_631 = Self::__fma(-(v10_s6), v10_568, -(v10_520) * v10_c6);
+        let v10_632 = Self::__fma(-(qd[5]), v10_614, v10_631);
+        let v10_633 = -(v10_632);
+        let v10_634 = v10_633 * v10_s6;
+        let v10_635 = Self::__fma(v10_626, v10_c6, 0.033822 * v10_634);
+        let v10_644 = v10_633 * v10_c6;
+        let v10_646 = Self::__fma(v10_626, v10_s6, (-0.033822) * v10_644);
+        let v10_647 = Self::__fma(0.21942, v10_520, -v10_646);
+        let v10_692 = v10_508 * v10_551;
+        let v10_2619 = Self::__fma(
             (-0.1197),
-            v10_1896,
-            Self::__fma((-0.425), v10_1922, 0.1197 * v10_1896),
+            v10_486,
+            Self::__fma((-0.425), v10_523, 0.1197 * v10_486),
         );
-        let v10_2343 = Self::__fma(
-            -(v10_1888),
+        let v10_2621 = Self::__fma(
+            -(v10_499),
             qd[1],
-            Self::__fma((-0.1197), v10_1884, (-0.425) * v10_1883),
+            Self::__fma((-0.1197), v10_487, (-0.425) * v10_497),
         );
-        let v10_2344 = -(v10_2343);
-        let v10_2346 = Self::__fma(v10_s2, v10_2344, v10_c2 * v10_2341);
-        let v10_2347 = Self::__fma((-0.39225), v10_1938, v10_2346);
-        let v10_2348 = -(v10_2347);
-        let v10_2352 = Self::__fma(-(v10_s2), v10_2341, v10_c2 * v10_2344);
-        let v10_2353 = Self::__fma(
+        let v10_2622 = -(v10_2621);
+        let v10_2624 = Self::__fma(v10_s2, v10_2622, v10_c2 * v10_2619);
+        let v10_2625 = Self::__fma((-0.39225), v10_533, v10_2624);
+        let v10_2626 = -(v10_2625);
+        let v10_2630 = Self::__fma(-(v10_s2), v10_2619, v10_c2 * v10_2622);
+        let v10_2631 = Self::__fma(
             (-0.39225),
-            v10_1931,
-            Self::__fma((-0.39225), v10_1930, -v10_2352),
+            v10_541,
+            Self::__fma((-0.39225), v10_540, -v10_2630),
         );
-        let v10_2354 = -(v10_2353);
-        let v10_2356 = Self::__fma(v10_2354, v10_c4, v10_s4 * v10_2348);
-        let v10_2357 = Self::__fma(
+        let v10_2632 = -(v10_2631);
+        let v10_2634 = Self::__fma(v10_2632, v10_c4, v10_s4 * v10_2626);
+        let v10_2635 = Self::__fma(
             0.093,
-            v10_1950,
-            Self::__fma((-0.093), v10_2320, v10_2356),
+            v10_522,
+            Self::__fma((-0.093), v10_520, v10_2634),
         );
-        let v10_2359 = Self::__fma(
-            (-0.39225),
-            v10_1894,
-            Self::__fma((-0.39225), v10_2309, v10_2310),
-        );
-        let v10_2360 = Self::__fma(
-            (-0.093),
-            v10_1961,
-            Self::__fma((-0.093), v10_1959, v10_2359),
-        );
-        let v10_2362 = Self::__fma(v10_2360, v10_s14, v10_c14 * v10_2357);
-        let v10_2364 = Self::__fma(-(v10_s14), v10_2325, -(v10_1967) * qd[4]);
-        let v10_2365 = Self::__fma(
+        let v10_2637 = Self::__fma(v10_553, v10_s14, v10_c14 * v10_2635);
+        let v10_2638 = Self::__fma(
             0.09465,
-            v10_2364,
-            Self::__fma(0.09465, v10_1969, v10_2362),
+            v10_591,
+            Self::__fma(0.09465, v10_588, v10_2637),
         );
-        let v10_2369 = Self::__fma(-(v10_2354), v10_s4, v10_c4 * v10_2348);
-        let v10_2370 = Self::__fma(
+        let v10_2642 = Self::__fma(-(v10_2632), v10_s4, v10_c4 * v10_2626);
+        let v10_2643 = Self::__fma(
             0.093,
-            v10_2325,
-            Self::__fma((-0.093), v10_1921, -v10_2369),
+            v10_566,
+            Self::__fma((-0.093), v10_579, -v10_2642),
         );
-        let v10_2371 = Self::__fma(
+        let v10_2644 = Self::__fma(
             (-0.09465),
-            v10_1982,
-            Self::__fma((-0.09465), v10_1981, v10_2370),
+            v10_584,
+            Self::__fma((-0.09465), v10_575, v10_2643),
         );
-        let v10_2372 = -(v10_2371);
-        let v10_2374 = Self::__fma(v10_2372, v10_s6, v10_2365 * v10_c6);
-        let v10_2375 = v10_2374 * v10_c6;
-        let v10_2378 = Self::__fma(-(v10_2365), v10_s6, v10_2372 * v10_c6);
-        let v10_2379 = v10_2378 * v10_s6;
-        let v10_2380 = Self::__fma((-0.1879), v10_2379, 0.1879 * v10_2375);
-        let v10_2381 = Self::__fma(1.219, v10_2362, v10_2380);
-        let v10_2385 = Self::__fma(v10_2360, v10_c14, -(v10_s14) * v10_2357);
-        let v10_2386 = Self::__fma(
+        let v10_2645 = -(v10_2644);
+        let v10_2647 = Self::__fma(v10_2645, v10_s6, v10_2638 * v10_c6);
+        let v10_2648 = v10_2647 * v10_c6;
+        let v10_2651 = Self::__fma(-(v10_2638), v10_s6, v10_2645 * v10_c6);
+        let v10_2652 = v10_2651 * v10_s6;
+        let v10_2653 = Self::__fma((-0.1879), v10_2652, 0.1879 * v10_2648);
+        let v10_2654 = Self::__fma(1.219, v10_2637, v10_2653);
+        let v10_2657 = Self::__fma(v10_553, v10_c14, -(v10_s14) * v10_2635);
+        let v10_2658 = Self::__fma(
             (-0.09465),
-            v10_2327,
-            Self::__fma(0.09465, v10_1999, v10_2385),
+            v10_568,
+            Self::__fma(0.09465, v10_560, v10_2657),
         );
-        let v10_2387 = Self::__fma(0.1879, v10_2386, 1.219 * v10_2385);
-        let v10_2389 = Self::__fma(-(v10_s14), v10_2387, v10_c14 * v10_2381);
-        let v10_2390 = Self::__fma(
+        let v10_2659 = Self::__fma(0.1879, v10_2658, 1.219 * v10_2657);
+        let v10_2661 = Self::__fma(-(v10_s14), v10_2659, v10_c14 * v10_2654);
+        let v10_2662 = Self::__fma(
             (-0.093),
-            v10_2389,
-            Self::__fma(0.21942, v10_2320, v10_2340),
+            v10_2661,
+            Self::__fma(0.21942, v10_520, v10_647),
         );
-        let v10_2391 = -(v10_2390);
-        let v10_2393 = v10_2378 * v10_c6;
-        let v10_2394 = v10_2374 * v10_s6;
-        let v10_2395 = Self::__fma(0.1879, v10_2394, 0.1879 * v10_2393);
-        let v10_2396 = Self::__fma(1.219, v10_2370, -v10_2395);
-        let v10_2397 = Self::__fma(
-            0.0171364731454,
-            v10_2364,
-            0.0166855268546 * v10_2030,
-        );
-        let v10_2398 = Self::__fma(
+        let v10_2663 = -(v10_2662);
+        let v10_2665 = v10_2651 * v10_c6;
+        let v10_2666 = v10_2647 * v10_s6;
+        let v10_2667 = Self::__fma(0.1879, v10_2666, 0.1879 * v10_2665);
+        let v10_2668 = Self::__fma(1.219, v10_2643, -v10_2667);
+        let v10_2669 = Self::__fma(
             0.111172755531,
-            v10_2364,
+            v10_591,
             Self::__fma(
                 0.09465,
-                v10_2380,
-                Self::__fma((-0.108247244469), v10_1969, v10_2397),
+                v10_2653,
+                Self::__fma((-0.108247244469), v10_588, v10_616),
             ),
         );
-        let v10_2401 = v10_2331 * v10_s6;
-        let v10_2402 = Self::__fma(v10_2337, v10_c6, 0.033822 * v10_2401);
-        let v10_2403 = Self::__fma(
+        let v10_2671 = Self::__fma(
             (-0.017784735),
-            v10_2386,
+            v10_2658,
             Self::__fma(
                 0.111172755531,
-                v10_2327,
-                Self::__fma(0.108247244469, v10_1999, v10_2402),
+                v10_568,
+                Self::__fma(0.108247244469, v10_560, v10_635),
             ),
         );
-        let v10_2405 = Self::__fma(v10_c14, v10_2403, -(v10_2398) * v10_s14);
-        let v10_2406 = Self::__fma(
+        let v10_2673 = Self::__fma(v10_c14, v10_2671, -(v10_2669) * v10_s14);
+        let v10_2674 = Self::__fma(
             0.111172755531,
-            v10_2325,
+            v10_566,
             Self::__fma(
                 (-0.108247244469),
-                v10_1921,
-                Self::__fma(0.093, v10_2396, v10_2405),
+                v10_579,
+                Self::__fma(0.093, v10_2668, v10_2673),
             ),
         );
-        let v10_2408 = Self::__fma(v10_2406, v10_c4, -(v10_s4) * v10_2391);
-        let v10_2409 = Self::__fma(0.004095, v10_2315, -v10_2408);
-        let v10_2410 = -(v10_2409);
-        let v10_2412 = Self::__fma((-1.219), v10_2369, v10_2396);
-        let v10_2413 = -(v10_2412);
-        let v10_2415 = Self::__fma(1.219, v10_2356, v10_2389);
-        let v10_2417 = Self::__fma(v10_c4, v10_2415, -(v10_2413) * v10_s4);
-        let v10_2418 = Self::__fma(
+        let v10_2676 = Self::__fma(v10_2674, v10_c4, -(v10_s4) * v10_2663);
+        let v10_2677 = Self::__fma(0.004095, v10_515, -v10_2676);
+        let v10_2678 = -(v10_2677);
+        let v10_2680 = Self::__fma((-1.219), v10_2642, v10_2668);
+        let v10_2681 = -(v10_2680);
+        let v10_2683 = Self::__fma(1.219, v10_2634, v10_2661);
+        let v10_2685 = Self::__fma(v10_c4, v10_2683, -(v10_2681) * v10_s4);
+        let v10_2686 = Self::__fma(
             (-2.275),
-            v10_2352,
-            Self::__fma(
-                (-0.56875),
-                v10_1931,
-                Self::__fma((-0.56875), v10_1930, -v10_2417),
-            ),
+            v10_2630,
+            Self::__fma((-0.56875), v10_541, Self::__fma((-0.56875), v10_540, -v10_2685)),
         );
-        let v10_2419 = -(v10_2418);
-        let v10_2423 = Self::__fma(v10_2413, v10_c4, v10_s4 * v10_2415);
-        let v10_2424 = Self::__fma(
+        let v10_2687 = -(v10_2686);
+        let v10_2691 = Self::__fma(v10_2681, v10_c4, v10_s4 * v10_2683);
+        let v10_2692 = Self::__fma(
             2.275,
-            v10_2346,
-            Self::__fma((-0.56875), v10_1938, -v10_2423),
+            v10_2624,
+            Self::__fma((-0.56875), v10_533, -v10_2691),
         );
-        let v10_2426 = Self::__fma(v10_s2, v10_2424, v10_2419 * v10_c2);
-        let v10_2429 = Self::__fma(v10_s14, v10_2381, v10_c14 * v10_2387);
-        let v10_2430 = Self::__fma(1.219, v10_2359, v10_2429);
-        let v10_2433 = Self::__fma(v10_c4, v10_2391, v10_2406 * v10_s4);
-        let v10_2434 = Self::__fma(
+        let v10_2694 = Self::__fma(v10_s2, v10_2692, v10_2687 * v10_c2);
+        let v10_2697 = Self::__fma(v10_s14, v10_2654, v10_c14 * v10_2659);
+        let v10_2698 = Self::__fma(1.219, v10_502, v10_2697);
+        let v10_2701 = Self::__fma(v10_c4, v10_2663, v10_2674 * v10_s4);
+        let v10_2702 = Self::__fma(
             (-0.39225),
-            v10_2430,
+            v10_2698,
             Self::__fma(
                 (-0.56875),
-                v10_2310,
+                v10_501,
                 Self::__fma(
                     0.187535813556,
-                    v10_1894,
-                    Self::__fma(0.191630813556, v10_2309, -v10_2433),
+                    v10_496,
+                    Self::__fma(0.191630813556, v10_495, -v10_2701),
                 ),
             ),
         );
-        let v10_2436 = Self::__fma(
+        let v10_2704 = Self::__fma(
             v10_c2,
-            v10_2434,
+            v10_2702,
             Self::__fma(
                 -(v10_s2),
-                v10_2410,
+                v10_2678,
                 Self::__fma(
                     (-0.425),
-                    v10_2430,
+                    v10_2698,
                     Self::__fma(
                         0.88490187591,
-                        v10_1884,
+                        v10_487,
                         Self::__fma(
                             0.1197,
-                            v10_2426,
+                            v10_2694,
                             Self::__fma(
                                 (-2.35004),
-                                v10_1887,
+                                v10_498,
                                 Self::__fma(
                                     0.86979447591,
-                                    v10_1884,
+                                    v10_487,
                                     Self::__fma(
                                         (-0.966875),
-                                        v10_2310,
-                                        Self::__fma(0.24171875, v10_1894, 0.24171875 * v10_2309),
+                                        v10_501,
+                                        Self::__fma(0.24171875, v10_496, 0.24171875 * v10_495),
                                     ),
                                 ),
                             ),
@@ -5389,53 +5382,53 @@ impl Ur5 {
                 ),
             ),
         );
-        let v10_2441 = Self::__fma(-(v10_2419), v10_s2, v10_c2 * v10_2424);
-        let v10_2443 = Self::__fma(
+        let v10_2709 = Self::__fma(-(v10_2687), v10_s2, v10_c2 * v10_2692);
+        let v10_2711 = Self::__fma(
             v10_s2,
-            v10_2434,
+            v10_2702,
             Self::__fma(
                 v10_c2,
-                v10_2410,
-                Self::__fma((-0.1197), v10_2441, (-0.0151074) * v10_1896),
+                v10_2678,
+                Self::__fma((-0.1197), v10_2709, (-0.0151074) * v10_486),
             ),
         );
-        let v10_2445 = Self::__fma((-2.35004), v10_1922, v10_2441);
-        let v10_2446 = v10_2445 * v10_s0;
-        let v10_2447 = Self::__fma(
+        let v10_2713 = Self::__fma((-2.35004), v10_523, v10_2709);
+        let v10_2714 = v10_2713 * v10_s0;
+        let v10_2715 = Self::__fma(
             2.35004,
-            v10_1869,
-            Self::__fma(2.35004, v10_1883, v10_2426),
+            v10_409,
+            Self::__fma(2.35004, v10_497, v10_2694),
         );
-        let v10_2448 = v10_c0 * v10_2447;
-        let v10_2449 = Self::__fma(
+        let v10_2716 = v10_c0 * v10_2715;
+        let v10_2717 = Self::__fma(
             v10_s0,
-            v10_2443,
+            v10_2711,
             Self::__fma(
-                -(v10_2436),
+                -(v10_2704),
                 v10_c0,
-                Self::__fma(0.13585, v10_2448, 0.13585 * v10_2446),
+                Self::__fma(0.13585, v10_2716, 0.13585 * v10_2714),
             ),
         );
-        let v10_2452 = Self::__fma(v10_2403, v10_s14, v10_c14 * v10_2398);
-        let v10_2453 = Self::__fma(0.108247244469, v10_2098, v10_2452);
-        let v10_2454 = Self::__fma(
+        let v10_2720 = Self::__fma(v10_2671, v10_s14, v10_c14 * v10_2669);
+        let v10_2721 = Self::__fma(0.108247244469, v10_692, v10_2720);
+        let v10_2722 = Self::__fma(
             0.56875,
-            v10_2346,
+            v10_2624,
             Self::__fma(
                 (-0.39225),
-                v10_2423,
-                Self::__fma((-0.187535813556), v10_1938, v10_2453),
+                v10_2691,
+                Self::__fma((-0.187535813556), v10_533, v10_2721),
             ),
         );
-        let v10_2455 = Self::__fma(
+        let v10_2723 = Self::__fma(
             (-0.86979447591),
-            v10_1922,
-            Self::__fma(0.425, v10_2441, v10_2454),
+            v10_523,
+            Self::__fma(0.425, v10_2709, v10_2722),
         );
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v10_2449, v10_2455, v10_2454, v10_2453, v10_2340, v10_2397])
+        >>::from([v10_2717, v10_2723, v10_2722, v10_2721, v10_647, v10_616])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 6 × 36, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -5516,7 +5509,7 @@ impl Ur5 {
         let v11_75 = Self::__fma(v11_29, v11_57, v11_74);
         let v11_76 = Self::__fma(v11_c53, v11_8, v11_75);
         let v11_77 = Self::__fma(v11_59, qd[2], v11_76);
-        let v11_80 = qd[1] + qd[2];
+        let v11_80 = qd[2] + qd[1];
         let v11_83 = v11_c53 * v11_c1;
         let v11_85 = Self::__fma(-(qd_r[0]), v11_83, v11_s53 * v11_7);
         let v11_87 = v11_80 * v11_85;
@@ -6003,7 +5996,7 @@ impl Ur5 {
         let v11_689 = v11_685 + v11_688;
         let v11_690 = -v11_689;
         let v11_692 = v11_611 * v11_628;
-        let v11_694 = v11_604 * v11_621;
+        let v11_694 = v11_621 * v11_604;
         let v11_696 = v11_692 + v11_694;
         let v11_697 = v11_618 + v11_696;
         let v11_699 = Self::__fma(-(v11_s596), v11_697, v11_690 * v11_c596);
@@ -6347,7 +6340,7 @@ impl Ur5 {
         let v11_1122 = v11_1118 * v11_1120;
         let v11_1124 = Self::__fma(v11_c1067, v11_1122, v11_c1067 * v11_1114);
         let v11_1125 = Self::__fma(v11_1105, v11_s1067, v11_1124);
-        let v11_1128 = v11_1100 * v11_1118;
+        let v11_1128 = v11_1118 * v11_1100;
         let v11_1130 = v11_1095 * v11_1112;
         let v11_1135 = Self::__fma(v11_s1067, v11_1122, v11_s1067 * v11_1114);
         let v11_1136 = Self::__fma(v11_1105, v11_c1067, -v11_1135);
@@ -7147,7 +7140,7 @@ impl Ur5 {
         let v12_19 = v12_c17 * v12_6;
         let v12_22 = Self::__fma(v12_s17, v12_11, -v12_19);
         let v12_23 = 0.5 * v12_22 * v12_22;
-        let v12_25 = qd[1] + qd[2];
+        let v12_25 = qd[2] + qd[1];
         let v12_27 = v12_22 * v12_25;
         let v12_28 = v12_s17 * v12_6;
         let v12_30 = Self::__fma(v12_c17, v12_11, v12_28);
@@ -7635,39 +7628,642 @@ impl Ur5 {
         let (v15_s0, v15_c0) = Self::__sin_cos(q[1]);
         let (v15_s2, v15_c2) = Self::__sin_cos(q[2]);
         let (v15_s4, v15_c4) = Self::__sin_cos(q[3]);
-        let v15_2909 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
-        let v15_2913 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
-        let v15_2919 = Self::__fma(-(v15_s4), v15_2913, -(v15_2909) * v15_c4);
-        let v15_6839 = Self::__fma(
+        let v15_3177 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
+        let v15_3181 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
+        let v15_3187 = Self::__fma(-(v15_s4), v15_3181, -(v15_3177) * v15_c4);
+        let v15_7105 = Self::__fma(
             (-0.39225),
-            v15_2913,
-            Self::__fma((-0.425), v15_s0, Self::__fma((-0.09465), v15_2919, 0.089159)),
+            v15_3181,
+            Self::__fma((-0.425), v15_s0, Self::__fma((-0.09465), v15_3187, 0.089159)),
         );
-        let v15_8419 = Self::__fma((-0.28), v15_s0, 0.089159);
-        let v15_8420 = Self::__fma(
+        let v15_8680 = Self::__fma((-0.28), v15_s0, 0.089159);
+        let v15_8681 = Self::__fma(
             (-0.39225),
-            v15_2913,
+            v15_3181,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8421 = Self::__fma(
+        let v15_8682 = Self::__fma(
             (-0.25),
-            v15_2913,
+            v15_3181,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8422 = Self::__fma(
+        let v15_8683 = Self::__fma(
             22.31775,
-            v15_8421,
+            v15_8682,
             Self::__fma(
                 23.91678,
-                v15_8420,
+                v15_8681,
                 Self::__fma(
                     1.843299,
-                    v15_6839,
-                    Self::__fma(82.33533, v15_8419, 3.236204223),
+                    v15_7105,
+                    Self::__fma(82.33533, v15_8680, 3.236204223),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_8422])
+        <::nalgebra::SVector<f64, 1>>::from([v15_8683])
+    }
+    /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
+    /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
+    ///
+    /// Operations: 339 multiplications, 217 additions, 5 trigonometric calls.
+    #[allow(unused_variables)]
+    fn __mass_matrix_and_bias(
+        &self,
+        q: &::nalgebra::SVector<f64, 6>,
+        qd: &::nalgebra::SVector<f64, 6>,
+    ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
+        let (v16_s0, v16_c0) = Self::__sin_cos(q[2]);
+        let (v16_s3, v16_c3) = Self::__sin_cos(q[5]);
+        let v16_5 = v16_c3 * v16_c3;
+        let v16_6 = Self::__fma((-0.0166855268546), v16_5, 0.033822);
+        let (v16_s7, v16_c7) = Self::__sin_cos(q[4]);
+        let v16_11 = v16_s7 * v16_s7;
+        let v16_12 = Self::__fma(
+            v16_6 * v16_c7,
+            v16_c7,
+            Self::__fma(0.0171364731454, v16_11, 0.00460883622975),
+        );
+        let (v16_s13, v16_c13) = Self::__sin_cos(q[3]);
+        let v16_18 = v16_s3 * v16_c3;
+        let v16_19 = v16_c7 * v16_18;
+        let v16_20 = v16_s13 * v16_19;
+        let v16_21 = Self::__fma(-(v16_12), v16_c13, (-0.0166855268546) * v16_20);
+        let v16_23 = v16_s3 * v16_s3;
+        let v16_24 = Self::__fma((-0.0166855268546), v16_23, 0.253242);
+        let v16_25 = v16_24 * v16_s13;
+        let v16_26 = v16_c13 * v16_19;
+        let v16_27 = Self::__fma((-0.0166855268546), v16_26, -v16_25);
+        let v16_29 = Self::__fma(-(v16_s13), v16_27, -(v16_21) * v16_c13);
+        let v16_31 = v16_24 * v16_c13;
+        let v16_32 = Self::__fma((-0.0166855268546), v16_20, v16_31);
+        let v16_35 = Self::__fma(-(v16_12), v16_s13, 0.0166855268546 * v16_26);
+        let v16_37 = Self::__fma(
+            -(v16_c13),
+            v16_35,
+            Self::__fma(-(v16_s13), v16_32, (-0.00697606230375) * v16_c13),
+        );
+        let v16_39 = Self::__fma(-(v16_s0), v16_37, v16_c0 * v16_29);
+        let v16_43 = Self::__fma(
+            v16_c13,
+            v16_32,
+            Self::__fma(
+                -(v16_s13),
+                v16_35,
+                Self::__fma((-0.0139521246075), v16_s13, 0.59155695167475),
+            ),
+        );
+        let v16_47 = Self::__fma(
+            -(v16_21),
+            v16_s13,
+            Self::__fma(v16_c13, v16_27, (-0.00697606230375) * v16_c13),
+        );
+        let v16_49 = Self::__fma(v16_c0, v16_47, -(v16_s0) * v16_43);
+        let v16_51 = v16_c0 * v16_c13;
+        let v16_52 = Self::__fma((-0.017784735), v16_s13, 1.598759275);
+        let v16_53 = v16_s0 * v16_52;
+        let v16_54 = Self::__fma(0.017784735, v16_51, v16_53);
+        let v16_55 = Self::__fma(
+            v16_49,
+            v16_c0,
+            Self::__fma(v16_s0, v16_39, (-0.425) * v16_54),
+        );
+        let (v16_s56, v16_c56) = Self::__sin_cos(q[1]);
+        let v16_61 = Self::__fma(v16_c0, v16_43, v16_s0 * v16_47);
+        let v16_63 = v16_s0 * v16_c13;
+        let v16_64 = v16_c0 * v16_52;
+        let v16_65 = Self::__fma((-0.017784735), v16_63, v16_64);
+        let v16_68 = Self::__fma(v16_s0, v16_29, v16_c0 * v16_37);
+        let v16_70 = Self::__fma(
+            v16_s0,
+            v16_68,
+            Self::__fma(v16_61, v16_c0, Self::__fma(0.85, v16_65, 1.75501953841)),
+        );
+        let v16_73 = Self::__fma(-(v16_70), v16_c56, -(v16_55) * v16_s56);
+        let v16_77 = Self::__fma(v16_c0, v16_39, -(v16_49) * v16_s0);
+        let v16_81 = Self::__fma(
+            -(v16_61),
+            v16_s0,
+            Self::__fma(v16_c0, v16_68, (-0.425) * v16_54),
+        );
+        let v16_83 = Self::__fma(-(v16_c56), v16_81, -(v16_77) * v16_s56);
+        let v16_85 = Self::__fma(
+            -(v16_83),
+            v16_s56,
+            Self::__fma(-(v16_73), v16_c56, 0.41784981244275),
+        );
+        let v16_86 = Self::__fma((-0.017784735), v16_51, -v16_53);
+        let v16_88 = Self::__fma((-0.017784735), v16_63, v16_64 + 4.4329225);
+        let v16_90 = Self::__fma(v16_88, v16_s56, -(v16_c56) * v16_86);
+        let v16_91 = v16_s7 * v16_18;
+        let v16_93 = Self::__fma(0.0166855268546, v16_91, (-0.001653980355));
+        let v16_95 = v16_c7 * v16_s7;
+        let v16_98 = Self::__fma(v16_6, v16_95, (-0.0171364731454) * v16_95);
+        let v16_100 = Self::__fma(-(v16_s13), v16_98, v16_93 * v16_c13);
+        let v16_105 = Self::__fma(v16_c13, v16_98, v16_s13 * v16_93);
+        let v16_106 = -v16_105 + (-0.051322656825);
+        let v16_108 = Self::__fma(
+            v16_s0,
+            v16_106,
+            Self::__fma(v16_c0, v16_100, 0.1197 * v16_54),
+        );
+        let v16_109 = v16_c56 * v16_108;
+        let v16_112 = Self::__fma(-(v16_s0), v16_100, v16_c0 * v16_106);
+        let v16_113 = Self::__fma(0.1197, v16_65, v16_112 + 0.19371331275);
+        let v16_115 = Self::__fma(v16_s56, v16_113, v16_109);
+        let v16_116 = Self::__fma(0.13585, v16_90, -v16_115);
+        let v16_119 = Self::__fma(v16_c56, v16_54, v16_s56 * v16_65);
+        let v16_120 = -v16_112;
+        let v16_121 = Self::__fma(0.1197, v16_65, -v16_120);
+        let v16_123 = Self::__fma(v16_121, v16_s56, v16_109);
+        let v16_124 = Self::__fma(0.13585, v16_119, -v16_123);
+        let v16_125 = -v16_100;
+        let v16_129 = Self::__fma(v16_c0, v16_105, -(v16_s0) * v16_125);
+        let v16_130 = v16_c0 * v16_s13;
+        let v16_131 = Self::__fma((-0.017784735), v16_63, (-0.017784735) * v16_130);
+        let v16_132 = Self::__fma(0.1197, v16_131, -v16_129);
+        let v16_135 = v16_s0 * v16_s13;
+        let v16_136 = Self::__fma((-0.017784735), v16_135, 0.017784735 * v16_51);
+        let v16_138 = Self::__fma(
+            -(v16_s0),
+            v16_105,
+            Self::__fma(-(v16_c0), v16_125, 0.1197 * v16_136),
+        );
+        let v16_140 = Self::__fma(v16_138, v16_c56, v16_132 * v16_s56);
+        let v16_143 = Self::__fma(v16_c56, v16_136, v16_s56 * v16_131);
+        let v16_144 = Self::__fma(0.13585, v16_143, -v16_140);
+        let v16_145 = Self::__fma(0.0166855268546, v16_26, v16_25);
+        let v16_147 = Self::__fma(0.0166855268546, v16_20, -v16_31);
+        let v16_149 = Self::__fma(-(v16_s0), v16_147, v16_c0 * v16_145);
+        let v16_153 = Self::__fma(-(v16_s0), v16_145, -(v16_c0) * v16_147);
+        let v16_155 = Self::__fma(v16_c56, v16_153, -(v16_s56) * v16_149);
+        let v16_156 = -(v16_155);
+        let v16_157 = v16_s0 * v16_s7;
+        let v16_158 = v16_c13 * v16_157;
+        let v16_159 = v16_s7 * v16_c0;
+        let v16_160 = v16_s13 * v16_159;
+        let v16_161 = Self::__fma(0.0171364731454, v16_160, 0.0171364731454 * v16_158);
+        let v16_163 = v16_c13 * v16_159;
+        let v16_164 = v16_s13 * v16_157;
+        let v16_165 = Self::__fma(
+            0.0171364731454,
+            v16_164,
+            (-0.0171364731454) * v16_163,
+        );
+        let v16_167 = Self::__fma(-(v16_s56), v16_165, v16_c56 * v16_161);
+        let v16_168 = -(v16_167);
+        let v16_170 = v16_c56 * v16_c56 * qd[0] * qd[0];
+        let v16_172 = qd[1] * qd[1];
+        let v16_173 = v16_c56 * qd[0];
+        let v16_175 = v16_s56 * qd[0];
+        let v16_177 = Self::__fma(v16_c0, v16_175, v16_s0 * v16_173);
+        let v16_181 = Self::__fma(v16_s0, v16_175, -(v16_c0) * v16_173);
+        let v16_182 = v16_177 * v16_181;
+        let v16_185 = Self::__fma(v16_177, v16_s13, v16_181 * v16_c13);
+        let v16_186 = -v16_185;
+        let v16_189 = Self::__fma(v16_177, v16_c13, -(v16_181) * v16_s13);
+        let v16_190 = v16_186 * v16_189;
+        let v16_191 = v16_s13 * v16_190;
+        let v16_192 = v16_189 * v16_189;
+        let v16_195 = qd[2] + qd[1];
+        let v16_196 = qd[3] + v16_195;
+        let v16_198 = v16_196 * v16_196;
+        let v16_199 = Self::__fma((-0.017784735), v16_198, (-0.017784735) * v16_192);
+        let v16_200 = v16_199 * v16_c13;
+        let v16_201 = Self::__fma(
+            0.017784735,
+            v16_191,
+            Self::__fma((-1.598759275), v16_182, v16_200),
+        );
+        let v16_204 = v16_c13 * v16_190;
+        let v16_206 = v16_195 * v16_195;
+        let v16_208 = Self::__fma(v16_181, v16_181, v16_206);
+        let v16_209 = Self::__fma(
+            -(v16_s13),
+            v16_199,
+            Self::__fma((-1.598759275), v16_208, 0.017784735 * v16_204),
+        );
+        let v16_211 = Self::__fma(-(v16_209), v16_c0, v16_s0 * v16_201);
+        let v16_212 = Self::__fma(
+            (-4.4329225),
+            v16_172,
+            Self::__fma((-4.4329225), v16_170, -v16_211),
+        );
+        let v16_213 = v16_c56 * v16_212;
+        let v16_214 = v16_c56 * v16_s56 * qd[0] * qd[0];
+        let v16_217 = Self::__fma(v16_s0, v16_209, v16_c0 * v16_201);
+        let v16_218 = Self::__fma(4.4329225, v16_214, v16_217);
+        let v16_219 = v16_218 * v16_s56;
+        let v16_221 = Self::__fma((-0.1197), v16_175, 0.425 * qd[1]);
+        let v16_222 = v16_221 * v16_175;
+        let v16_224 = qd[1] * v16_175;
+        let v16_227 = qd[1] * v16_173;
+        let v16_229 = Self::__fma(v16_s0, v16_227, v16_177 * qd[2]);
+        let v16_230 = Self::__fma(v16_c0, v16_224, v16_229);
+        let v16_236 = Self::__fma(v16_181, qd[2], v16_s0 * v16_224);
+        let v16_237 = Self::__fma(v16_c0, v16_227, -v16_236);
+        let v16_240 = Self::__fma(-(v16_237), v16_c13, v16_s13 * v16_230);
+        let v16_241 = Self::__fma(v16_186, qd[3], -v16_240);
+        let v16_246 = Self::__fma(-(v16_c7), v16_196, v16_189 * v16_s7);
+        let v16_247 = -v16_246;
+        let v16_250 = Self::__fma(v16_247, qd[4], v16_c7 * v16_241);
+        let v16_252 = v16_250 * v16_c3;
+        let v16_256 = Self::__fma(v16_c13, v16_230, v16_189 * qd[3]);
+        let v16_257 = Self::__fma(v16_237, v16_s13, v16_256);
+        let v16_259 = v16_257 * v16_s3;
+        let v16_263 = Self::__fma(v16_196, v16_s7, v16_c7 * v16_189);
+        let v16_265 = qd[4] + v16_185;
+        let v16_267 = Self::__fma(-(v16_265), v16_c3, -(v16_263) * v16_s3);
+        let v16_268 = qd[5] * v16_267;
+        let v16_269 = qd[5] - v16_246;
+        let v16_270 = v16_269 * v16_267;
+        let v16_271 = Self::__fma(
+            0.0171364731454,
+            v16_270,
+            Self::__fma(
+                (-0.0166855268546),
+                v16_268,
+                Self::__fma(0.0166855268546, v16_259, (-0.0166855268546) * v16_252),
+            ),
+        );
+        let v16_272 = v16_s3 * v16_271;
+        let v16_273 = Self::__fma(
+            0.22402883622975,
+            v16_196,
+            (-0.001653980355) * v16_185,
+        );
+        let v16_275 = v16_189 * v16_196;
+        let v16_279 = Self::__fma(-(v16_265), v16_s3, v16_263 * v16_c3);
+        let v16_280 = v16_269 * v16_279;
+        let v16_282 = Self::__fma(-(v16_c3), v16_280, v16_247 * v16_263);
+        let v16_283 = Self::__fma(
+            v16_273,
+            v16_189,
+            Self::__fma(
+                (-0.033822),
+                v16_282,
+                Self::__fma(
+                    0.253242,
+                    v16_257,
+                    Self::__fma((-0.00460883622975), v16_275, -v16_272),
+                ),
+            ),
+        );
+        let v16_287 = v16_s3 * v16_280;
+        let v16_288 = v16_265 * v16_247;
+        let v16_290 = Self::__fma(
+            v16_271,
+            v16_c3,
+            Self::__fma(
+                0.033822,
+                v16_250,
+                Self::__fma(0.253242, v16_288, 0.033822 * v16_287),
+            ),
+        );
+        let v16_292 = qd[0] * qd[0];
+        let v16_293 = v16_265 * v16_263;
+        let v16_294 = v16_279 * v16_267;
+        let v16_297 = Self::__fma(v16_263, qd[4], v16_s7 * v16_241);
+        let v16_298 = Self::__fma(
+            (-0.0171364731454),
+            v16_297,
+            Self::__fma(0.0166855268546, v16_294, (-0.21942) * v16_293),
+        );
+        let v16_301 = Self::__fma(v16_177, v16_195, v16_230);
+        let v16_302 = Self::__fma(
+            -(v16_s7),
+            v16_298,
+            Self::__fma(
+                v16_290,
+                v16_c7,
+                Self::__fma(
+                    v16_273,
+                    v16_186,
+                    Self::__fma(
+                        0.00697606230375,
+                        v16_301,
+                        Self::__fma(
+                            0.00460883622975,
+                            v16_241,
+                            Self::__fma(
+                                0.00241605624975,
+                                v16_292,
+                                Self::__fma(
+                                    (-0.001653980355),
+                                    v16_198,
+                                    Self::__fma(
+                                        0.007558512375,
+                                        v16_224,
+                                        Self::__fma(
+                                            (-0.0021288327795),
+                                            v16_170,
+                                            0.017784735 * v16_222,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_304 = Self::__fma(0.051322656825, v16_177, 0.59565195167475 * v16_195);
+        let v16_307 = Self::__fma(v16_196, v16_186, v16_241);
+        let v16_308 = Self::__fma(
+            v16_177,
+            v16_304,
+            Self::__fma(
+                -(v16_302),
+                v16_s13,
+                Self::__fma(
+                    v16_c13,
+                    v16_283,
+                    Self::__fma(
+                        0.00697606230375,
+                        v16_307,
+                        Self::__fma(
+                            0.59155695167475,
+                            v16_230,
+                            Self::__fma(
+                                0.21719144750875,
+                                v16_292,
+                                Self::__fma(
+                                    (-0.051322656825),
+                                    v16_206,
+                                    Self::__fma(
+                                        0.679472691875,
+                                        v16_224,
+                                        Self::__fma(
+                                            (-0.1913714852175),
+                                            v16_170,
+                                            1.598759275 * v16_222,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_312 = v16_181 * v16_195;
+        let v16_314 = Self::__fma(
+            -(v16_s13),
+            v16_283,
+            Self::__fma(
+                -(v16_302),
+                v16_c13,
+                Self::__fma(v16_181, v16_304, (-0.59155695167475) * v16_312),
+            ),
+        );
+        let v16_316 = Self::__fma((-0.19371331275), v16_175, 1.77012693841 * qd[1]);
+        let v16_318 = Self::__fma(
+            v16_316,
+            v16_175,
+            Self::__fma(
+                v16_s0,
+                v16_314,
+                Self::__fma(
+                    v16_308,
+                    v16_c0,
+                    Self::__fma(
+                        0.007558512375,
+                        v16_307,
+                        Self::__fma(
+                            0.679472691875,
+                            v16_301,
+                            Self::__fma(
+                                0.1197,
+                                v16_211,
+                                Self::__fma(
+                                    0.602212521625,
+                                    v16_292,
+                                    Self::__fma(0.19371331275, v16_172, 1.75501953841 * v16_224),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_324 = Self::__fma(
+            -(v16_s0),
+            v16_308,
+            Self::__fma(
+                -(v16_316),
+                v16_173,
+                Self::__fma(
+                    v16_314,
+                    v16_c0,
+                    Self::__fma(0.1197, v16_217, 1.75501953841 * v16_227),
+                ),
+            ),
+        );
+        let v16_326 = Self::__fma(
+            -(v16_324),
+            v16_s56,
+            Self::__fma(
+                -(v16_c56),
+                v16_318,
+                Self::__fma(0.13585, v16_219, (-0.13585) * v16_213),
+            ),
+        );
+        let v16_327 = v16_c7 * v16_c7;
+        let v16_328 = v16_6 * v16_s7 * v16_s7;
+        let v16_329 = Self::__fma(
+            0.0171364731454,
+            v16_327,
+            Self::__fma(
+                0.85,
+                v16_65,
+                Self::__fma((-0.0139521246075), v16_s13, v16_328 + 2.5898077263145),
+            ),
+        );
+        let v16_330 = Self::__fma(
+            0.0171364731454,
+            v16_327,
+            Self::__fma(
+                0.425,
+                v16_65,
+                Self::__fma((-0.0139521246075), v16_s13, v16_328 + 0.8196807879045),
+            ),
+        );
+        let v16_331 = Self::__fma(
+            0.0171364731454,
+            v16_327,
+            Self::__fma(
+                0.425,
+                v16_131,
+                Self::__fma((-0.00697606230375), v16_s13, v16_328 + 0.22402883622975),
+            ),
+        );
+        let v16_332 = 0.0166855268546 * v16_91;
+        let v16_333 = 0.0171364731454 * v16_c7;
+        let v16_337 = Self::__fma(v16_c7, v16_298, v16_290 * v16_s7);
+        let v16_338 = v16_275 - v16_257;
+        let v16_339 = Self::__fma((-9.81), v16_c56, 0.425 * v16_214);
+        let v16_342 = Self::__fma(
+            -(v16_221),
+            qd[1],
+            Self::__fma(
+                (-9.81),
+                v16_s56,
+                Self::__fma((-0.1197), v16_224, (-0.425) * v16_170),
+            ),
+        );
+        let v16_344 = Self::__fma(-(v16_s0), v16_342, v16_c0 * v16_339);
+        let v16_345 = Self::__fma((-0.39225), v16_182, v16_344);
+        let v16_349 = Self::__fma(
+            v16_s0,
+            v16_339,
+            Self::__fma(v16_c0, v16_342, (-0.39225) * v16_208),
+        );
+        let v16_351 = Self::__fma(v16_c13, v16_349, v16_s13 * v16_345);
+        let v16_352 = v16_312 + v16_237;
+        let v16_353 = Self::__fma(
+            0.051322656825,
+            v16_352,
+            Self::__fma(
+                1.598759275,
+                v16_344,
+                Self::__fma(
+                    (-0.017784735),
+                    v16_351,
+                    Self::__fma(
+                        0.001653980355,
+                        v16_338,
+                        Self::__fma(
+                            0.425,
+                            v16_217,
+                            Self::__fma(
+                                0.39225,
+                                v16_200,
+                                Self::__fma(
+                                    (-0.00460883622975),
+                                    v16_190,
+                                    Self::__fma(
+                                        0.00697606230375,
+                                        v16_191,
+                                        Self::__fma(
+                                            (-43.486969725),
+                                            v16_c56,
+                                            Self::__fma(
+                                                (-0.59155695167475),
+                                                v16_182,
+                                                Self::__fma(1.75501953841, v16_214, v16_337),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_354 = Self::__fma(
+            0.0171364731454,
+            v16_327,
+            Self::__fma((-0.0139521246075), v16_s13, v16_328 + 0.8196807879045),
+        );
+        let v16_355 = Self::__fma(
+            0.0171364731454,
+            v16_327,
+            Self::__fma((-0.00697606230375), v16_s13, v16_328 + 0.22402883622975),
+        );
+        let v16_356 = Self::__fma(
+            0.051322656825,
+            v16_352,
+            Self::__fma(
+                1.598759275,
+                v16_344,
+                Self::__fma(
+                    (-0.017784735),
+                    v16_351,
+                    Self::__fma(
+                        0.001653980355,
+                        v16_338,
+                        Self::__fma(
+                            0.39225,
+                            v16_200,
+                            Self::__fma(
+                                (-0.00460883622975),
+                                v16_190,
+                                Self::__fma(
+                                    0.00697606230375,
+                                    v16_191,
+                                    Self::__fma((-0.59155695167475), v16_182, v16_337),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_357 = Self::__fma(0.0171364731454, v16_327, v16_328 + 0.22402883622975);
+        let v16_358 = Self::__fma(
+            (-0.017784735),
+            v16_351,
+            Self::__fma(
+                0.001653980355,
+                v16_338,
+                Self::__fma((-0.00460883622975), v16_190, v16_337),
+            ),
+        );
+        let v16_360 = Self::__fma(
+            (-0.033822),
+            v16_282,
+            Self::__fma(0.253242, v16_257, -v16_272),
+        );
+        let v16_362 = Self::__fma(
+            (-0.0171364731454),
+            v16_297,
+            0.0166855268546 * v16_294,
+        );
+        {
+            let mut m0 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
+            m0[(0, 0)] = v16_85;
+            m0[(0, 1)] = v16_116;
+            m0[(0, 2)] = v16_124;
+            m0[(0, 3)] = v16_144;
+            m0[(0, 4)] = v16_156;
+            m0[(0, 5)] = v16_168;
+            m0[(1, 0)] = v16_116;
+            m0[(1, 1)] = v16_329;
+            m0[(1, 2)] = v16_330;
+            m0[(1, 3)] = v16_331;
+            m0[(1, 4)] = v16_332;
+            m0[(1, 5)] = v16_333;
+            m0[(2, 0)] = v16_124;
+            m0[(2, 1)] = v16_330;
+            m0[(2, 2)] = v16_354;
+            m0[(2, 3)] = v16_355;
+            m0[(2, 4)] = v16_332;
+            m0[(2, 5)] = v16_333;
+            m0[(3, 0)] = v16_144;
+            m0[(3, 1)] = v16_331;
+            m0[(3, 2)] = v16_355;
+            m0[(3, 3)] = v16_357;
+            m0[(3, 4)] = v16_332;
+            m0[(3, 5)] = v16_333;
+            m0[(4, 0)] = v16_156;
+            m0[(4, 1)] = v16_332;
+            m0[(4, 2)] = v16_332;
+            m0[(4, 3)] = v16_332;
+            m0[(4, 4)] = v16_24;
+            m0[(5, 0)] = v16_168;
+            m0[(5, 1)] = v16_333;
+            m0[(5, 2)] = v16_333;
+            m0[(5, 3)] = v16_333;
+            m0[(5, 5)] = 0.0171364731454;
+            let mut m1 = <::nalgebra::SMatrix<f64, 6, 1>>::zeros();
+            m1[(0, 0)] = v16_326;
+            m1[(1, 0)] = v16_353;
+            m1[(2, 0)] = v16_356;
+            m1[(3, 0)] = v16_358;
+            m1[(4, 0)] = v16_360;
+            m1[(5, 0)] = v16_362;
+            (m0, m1)
+        }
     }
     /// The pose of frame `wrist_3_link` (see `link_pose`).
     ///
@@ -7677,80 +8273,80 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[2]);
-        let (v16_s2, v16_c2) = Self::__sin_cos(q[1]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[0]);
-        let v16_6 = v16_c2 * v16_c4;
-        let v16_10 = v16_s2 * v16_c0;
-        let v16_12 = Self::__fma(-(v16_c4), v16_10, -(v16_s0) * v16_6);
-        let (v16_s13, v16_c13) = Self::__sin_cos(q[3]);
-        let v16_17 = v16_s2 * v16_s0;
-        let v16_20 = Self::__fma(-(v16_c0), v16_6, v16_c4 * v16_17);
-        let v16_22 = Self::__fma(v16_c13, v16_20, -(v16_12) * v16_s13);
-        let (v16_s23, v16_c23) = Self::__sin_cos(q[4]);
-        let v16_29 = Self::__fma(-(v16_s4), v16_s23, v16_22 * v16_c23);
-        let (v16_s30, v16_c30) = Self::__sin_cos(q[5]);
-        let v16_35 = Self::__fma(-(v16_s13), v16_20, -(v16_12) * v16_c13);
-        let v16_38 = Self::__fma(v16_35, v16_s30, v16_29 * v16_c30);
-        let v16_41 = Self::__fma(-(v16_22), v16_s23, -(v16_s4) * v16_c23);
-        let v16_44 = Self::__fma(-(v16_s30), v16_29, v16_35 * v16_c30);
-        let v16_45 = -(v16_44);
-        let v16_47 = Self::__fma(
+        let (v17_s0, v17_c0) = Self::__sin_cos(q[2]);
+        let (v17_s2, v17_c2) = Self::__sin_cos(q[1]);
+        let (v17_s4, v17_c4) = Self::__sin_cos(q[0]);
+        let v17_6 = v17_c2 * v17_c4;
+        let v17_10 = v17_s2 * v17_c0;
+        let v17_12 = Self::__fma(-(v17_c4), v17_10, -(v17_s0) * v17_6);
+        let (v17_s13, v17_c13) = Self::__sin_cos(q[3]);
+        let v17_17 = v17_s2 * v17_s0;
+        let v17_20 = Self::__fma(-(v17_c0), v17_6, v17_c4 * v17_17);
+        let v17_22 = Self::__fma(v17_c13, v17_20, -(v17_12) * v17_s13);
+        let (v17_s23, v17_c23) = Self::__sin_cos(q[4]);
+        let v17_29 = Self::__fma(-(v17_s4), v17_s23, v17_22 * v17_c23);
+        let (v17_s30, v17_c30) = Self::__sin_cos(q[5]);
+        let v17_35 = Self::__fma(-(v17_s13), v17_20, -(v17_12) * v17_c13);
+        let v17_38 = Self::__fma(v17_35, v17_s30, v17_29 * v17_c30);
+        let v17_41 = Self::__fma(-(v17_22), v17_s23, -(v17_s4) * v17_c23);
+        let v17_44 = Self::__fma(-(v17_s30), v17_29, v17_35 * v17_c30);
+        let v17_45 = -(v17_44);
+        let v17_47 = Self::__fma(
             (-0.39225),
-            v16_20,
+            v17_20,
             Self::__fma(
                 0.425,
-                v16_6,
-                Self::__fma((-0.09465), v16_35, (-0.10915) * v16_s4),
+                v17_6,
+                Self::__fma((-0.09465), v17_35, (-0.10915) * v17_s4),
             ),
         );
-        let v16_50 = v16_c2 * v16_s4;
-        let v16_52 = Self::__fma(-(v16_c0), v16_50, v16_s4 * v16_17);
-        let v16_56 = Self::__fma(-(v16_s4), v16_10, -(v16_s0) * v16_50);
-        let v16_58 = Self::__fma(-(v16_56), v16_s13, v16_52 * v16_c13);
-        let v16_60 = Self::__fma(v16_58, v16_c23, v16_s23 * v16_c4);
-        let v16_64 = Self::__fma(-(v16_56), v16_c13, -(v16_52) * v16_s13);
-        let v16_66 = Self::__fma(v16_64, v16_s30, v16_60 * v16_c30);
-        let v16_69 = Self::__fma(v16_c23, v16_c4, -(v16_58) * v16_s23);
-        let v16_72 = Self::__fma(-(v16_60), v16_s30, v16_64 * v16_c30);
-        let v16_73 = -(v16_72);
-        let v16_75 = Self::__fma(
+        let v17_50 = v17_c2 * v17_s4;
+        let v17_52 = Self::__fma(-(v17_c0), v17_50, v17_s4 * v17_17);
+        let v17_56 = Self::__fma(-(v17_s4), v17_10, -(v17_s0) * v17_50);
+        let v17_58 = Self::__fma(-(v17_56), v17_s13, v17_52 * v17_c13);
+        let v17_60 = Self::__fma(v17_58, v17_c23, v17_s23 * v17_c4);
+        let v17_64 = Self::__fma(-(v17_56), v17_c13, -(v17_52) * v17_s13);
+        let v17_66 = Self::__fma(v17_64, v17_s30, v17_60 * v17_c30);
+        let v17_69 = Self::__fma(v17_c23, v17_c4, -(v17_58) * v17_s23);
+        let v17_72 = Self::__fma(-(v17_60), v17_s30, v17_64 * v17_c30);
+        let v17_73 = -(v17_72);
+        let v17_75 = Self::__fma(
             0.10915,
-            v16_c4,
+            v17_c4,
             Self::__fma(
                 (-0.09465),
-                v16_64,
-                Self::__fma((-0.39225), v16_52, 0.425 * v16_50),
+                v17_64,
+                Self::__fma((-0.39225), v17_52, 0.425 * v17_50),
             ),
         );
-        let v16_78 = Self::__fma(v16_s0, v16_c2, v16_10);
-        let v16_82 = Self::__fma(-(v16_c0), v16_c2, v16_17);
-        let v16_84 = Self::__fma(-(v16_82), v16_s13, v16_c13 * v16_78);
-        let v16_85 = v16_c23 * v16_84;
-        let v16_89 = Self::__fma(-(v16_s13), v16_78, -(v16_82) * v16_c13);
-        let v16_91 = Self::__fma(v16_89, v16_s30, v16_c30 * v16_85);
-        let v16_92 = -(v16_84 * v16_s23);
-        let v16_95 = Self::__fma(-(v16_s30), v16_85, v16_89 * v16_c30);
-        let v16_96 = -(v16_95);
-        let v16_97 = Self::__fma(
+        let v17_78 = Self::__fma(v17_s0, v17_c2, v17_10);
+        let v17_82 = Self::__fma(-(v17_c0), v17_c2, v17_17);
+        let v17_84 = Self::__fma(-(v17_82), v17_s13, v17_c13 * v17_78);
+        let v17_85 = v17_c23 * v17_84;
+        let v17_89 = Self::__fma(-(v17_s13), v17_78, -(v17_82) * v17_c13);
+        let v17_91 = Self::__fma(v17_89, v17_s30, v17_c30 * v17_85);
+        let v17_92 = -(v17_84 * v17_s23);
+        let v17_95 = Self::__fma(-(v17_s30), v17_85, v17_89 * v17_c30);
+        let v17_96 = -(v17_95);
+        let v17_97 = Self::__fma(
             (-0.39225),
-            v16_78,
-            Self::__fma((-0.425), v16_s2, Self::__fma((-0.09465), v16_89, 0.089159)),
+            v17_78,
+            Self::__fma((-0.425), v17_s2, Self::__fma((-0.09465), v17_89, 0.089159)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v16_38;
-            m[(0, 1)] = v16_41;
-            m[(0, 2)] = v16_45;
-            m[(0, 3)] = v16_47;
-            m[(1, 0)] = v16_66;
-            m[(1, 1)] = v16_69;
-            m[(1, 2)] = v16_73;
-            m[(1, 3)] = v16_75;
-            m[(2, 0)] = v16_91;
-            m[(2, 1)] = v16_92;
-            m[(2, 2)] = v16_96;
-            m[(2, 3)] = v16_97;
+            m[(0, 0)] = v17_38;
+            m[(0, 1)] = v17_41;
+            m[(0, 2)] = v17_45;
+            m[(0, 3)] = v17_47;
+            m[(1, 0)] = v17_66;
+            m[(1, 1)] = v17_69;
+            m[(1, 2)] = v17_73;
+            m[(1, 3)] = v17_75;
+            m[(2, 0)] = v17_91;
+            m[(2, 1)] = v17_92;
+            m[(2, 2)] = v17_96;
+            m[(2, 3)] = v17_97;
             m[(3, 3)] = 1.0;
             m
         }
@@ -7763,115 +8359,115 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[1]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[0]);
-        let v17_4 = v17_c0 * v17_s2;
-        let (v17_s7, v17_c7) = Self::__sin_cos(q[2]);
-        let v17_9 = v17_s0 * v17_s7;
-        let v17_13 = Self::__fma(-(v17_c7), v17_4, v17_s2 * v17_9);
-        let (v17_s14, v17_c14) = Self::__sin_cos(q[3]);
-        let v17_18 = v17_s0 * v17_c7;
-        let v17_20 = Self::__fma(-(v17_s2), v17_18, -(v17_s7) * v17_4);
-        let v17_23 = Self::__fma(-(v17_20), v17_c14, -(v17_13) * v17_s14);
-        let v17_25 = Self::__fma(
+        let (v18_s0, v18_c0) = Self::__sin_cos(q[1]);
+        let (v18_s2, v18_c2) = Self::__sin_cos(q[0]);
+        let v18_4 = v18_c0 * v18_s2;
+        let (v18_s7, v18_c7) = Self::__sin_cos(q[2]);
+        let v18_9 = v18_s0 * v18_s7;
+        let v18_13 = Self::__fma(-(v18_c7), v18_4, v18_s2 * v18_9);
+        let (v18_s14, v18_c14) = Self::__sin_cos(q[3]);
+        let v18_18 = v18_s0 * v18_c7;
+        let v18_20 = Self::__fma(-(v18_s2), v18_18, -(v18_s7) * v18_4);
+        let v18_23 = Self::__fma(-(v18_20), v18_c14, -(v18_13) * v18_s14);
+        let v18_25 = Self::__fma(
             (-0.10915),
-            v17_c2,
-            Self::__fma(0.09465, v17_23, Self::__fma(0.39225, v17_13, (-0.425) * v17_4)),
+            v18_c2,
+            Self::__fma(0.09465, v18_23, Self::__fma(0.39225, v18_13, (-0.425) * v18_4)),
         );
-        let v17_28 = Self::__fma(-(v17_c7), v17_c0, v17_9);
-        let v17_32 = Self::__fma(v17_s7, v17_c0, v17_18);
-        let v17_34 = Self::__fma(-(v17_s14), v17_32, -(v17_28) * v17_c14);
-        let v17_35 = Self::__fma(
+        let v18_28 = Self::__fma(-(v18_c7), v18_c0, v18_9);
+        let v18_32 = Self::__fma(v18_s7, v18_c0, v18_18);
+        let v18_34 = Self::__fma(-(v18_s14), v18_32, -(v18_28) * v18_c14);
+        let v18_35 = Self::__fma(
             (-0.39225),
-            v17_32,
-            Self::__fma((-0.425), v17_s0, (-0.09465) * v17_34),
+            v18_32,
+            Self::__fma((-0.425), v18_s0, (-0.09465) * v18_34),
         );
-        let v17_36 = v17_35 * v17_c2;
-        let v17_37 = Self::__fma((-0.39225), v17_32, (-0.09465) * v17_34);
-        let v17_38 = v17_c2 * v17_37;
-        let v17_39 = -(0.09465 * v17_34 * v17_c2);
-        let v17_41 = v17_c0 * v17_c2;
-        let v17_44 = Self::__fma(-(v17_c2), v17_18, -(v17_s7) * v17_41);
-        let v17_48 = Self::__fma(-(v17_c7), v17_41, v17_c2 * v17_9);
-        let v17_50 = Self::__fma(-(v17_s14), v17_48, -(v17_44) * v17_c14);
-        let v17_52 = Self::__fma(
+        let v18_36 = v18_35 * v18_c2;
+        let v18_37 = Self::__fma((-0.39225), v18_32, (-0.09465) * v18_34);
+        let v18_38 = v18_c2 * v18_37;
+        let v18_39 = -(0.09465 * v18_34 * v18_c2);
+        let v18_41 = v18_c0 * v18_c2;
+        let v18_44 = Self::__fma(-(v18_c2), v18_18, -(v18_s7) * v18_41);
+        let v18_48 = Self::__fma(-(v18_c7), v18_41, v18_c2 * v18_9);
+        let v18_50 = Self::__fma(-(v18_s14), v18_48, -(v18_44) * v18_c14);
+        let v18_52 = Self::__fma(
             (-0.39225),
-            v17_48,
+            v18_48,
             Self::__fma(
                 0.425,
-                v17_41,
-                Self::__fma((-0.09465), v17_50, (-0.10915) * v17_s2),
+                v18_41,
+                Self::__fma((-0.09465), v18_50, (-0.10915) * v18_s2),
             ),
         );
-        let v17_53 = v17_s2 * v17_35;
-        let v17_54 = v17_s2 * v17_37;
-        let v17_55 = -(0.09465 * v17_s2 * v17_34);
-        let v17_56 = Self::__fma(
+        let v18_53 = v18_s2 * v18_35;
+        let v18_54 = v18_s2 * v18_37;
+        let v18_55 = -(0.09465 * v18_s2 * v18_34);
+        let v18_56 = Self::__fma(
             (-0.0267),
-            v17_c2,
+            v18_c2,
             Self::__fma(
                 (-0.09465),
-                v17_23,
-                Self::__fma((-0.39225), v17_13, 0.425 * v17_4),
+                v18_23,
+                Self::__fma((-0.39225), v18_13, 0.425 * v18_4),
             ),
         );
-        let v17_58 = Self::__fma(
+        let v18_58 = Self::__fma(
             (-0.39225),
-            v17_48,
-            Self::__fma(0.425, v17_41, Self::__fma((-0.09465), v17_50, 0.0267 * v17_s2)),
+            v18_48,
+            Self::__fma(0.425, v18_41, Self::__fma((-0.09465), v18_50, 0.0267 * v18_s2)),
         );
-        let v17_60 = Self::__fma(-(v17_58), v17_c2, -(v17_s2) * v17_56);
-        let v17_61 = Self::__fma(
+        let v18_60 = Self::__fma(-(v18_58), v18_c2, -(v18_s2) * v18_56);
+        let v18_61 = Self::__fma(
             0.093,
-            v17_c2,
-            Self::__fma((-0.09465), v17_23, (-0.39225) * v17_13),
+            v18_c2,
+            Self::__fma((-0.09465), v18_23, (-0.39225) * v18_13),
         );
-        let v17_63 = Self::__fma(
+        let v18_63 = Self::__fma(
             (-0.39225),
-            v17_48,
-            Self::__fma((-0.09465), v17_50, (-0.093) * v17_s2),
+            v18_48,
+            Self::__fma((-0.09465), v18_50, (-0.093) * v18_s2),
         );
-        let v17_65 = Self::__fma(-(v17_63), v17_c2, -(v17_s2) * v17_61);
-        let v17_66 = Self::__fma((-0.09465), v17_50, (-0.093) * v17_s2);
-        let v17_68 = Self::__fma(0.093, v17_c2, (-0.09465) * v17_23);
-        let v17_70 = Self::__fma(-(v17_s2), v17_68, -(v17_66) * v17_c2);
-        let v17_71 = -(v17_s2);
-        let v17_72 = -(v17_50);
-        let (v17_s73, v17_c73) = Self::__sin_cos(q[4]);
-        let v17_78 = Self::__fma(v17_c14, v17_48, -(v17_44) * v17_s14);
-        let v17_81 = Self::__fma(-(v17_78), v17_s73, -(v17_s2) * v17_c73);
-        let v17_82 = -(v17_23);
-        let v17_85 = Self::__fma(-(v17_20), v17_s14, v17_13 * v17_c14);
-        let v17_88 = Self::__fma(v17_c73, v17_c2, -(v17_85) * v17_s73);
-        let v17_90 = -(v17_34);
-        let v17_93 = Self::__fma(-(v17_28), v17_s14, v17_c14 * v17_32);
-        let v17_94 = -(v17_93 * v17_s73);
+        let v18_65 = Self::__fma(-(v18_63), v18_c2, -(v18_s2) * v18_61);
+        let v18_66 = Self::__fma((-0.09465), v18_50, (-0.093) * v18_s2);
+        let v18_68 = Self::__fma(0.093, v18_c2, (-0.09465) * v18_23);
+        let v18_70 = Self::__fma(-(v18_s2), v18_68, -(v18_66) * v18_c2);
+        let v18_71 = -(v18_s2);
+        let v18_72 = -(v18_50);
+        let (v18_s73, v18_c73) = Self::__sin_cos(q[4]);
+        let v18_78 = Self::__fma(v18_c14, v18_48, -(v18_44) * v18_s14);
+        let v18_81 = Self::__fma(-(v18_78), v18_s73, -(v18_s2) * v18_c73);
+        let v18_82 = -(v18_23);
+        let v18_85 = Self::__fma(-(v18_20), v18_s14, v18_13 * v18_c14);
+        let v18_88 = Self::__fma(v18_c73, v18_c2, -(v18_85) * v18_s73);
+        let v18_90 = -(v18_34);
+        let v18_93 = Self::__fma(-(v18_28), v18_s14, v18_c14 * v18_32);
+        let v18_94 = -(v18_93 * v18_s73);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v17_25;
-            m[(0, 1)] = v17_36;
-            m[(0, 2)] = v17_38;
-            m[(0, 3)] = v17_39;
-            m[(1, 0)] = v17_52;
-            m[(1, 1)] = v17_53;
-            m[(1, 2)] = v17_54;
-            m[(1, 3)] = v17_55;
-            m[(2, 1)] = v17_60;
-            m[(2, 2)] = v17_65;
-            m[(2, 3)] = v17_70;
-            m[(3, 1)] = v17_71;
-            m[(3, 2)] = v17_71;
-            m[(3, 3)] = v17_71;
-            m[(3, 4)] = v17_72;
-            m[(3, 5)] = v17_81;
-            m[(4, 1)] = v17_c2;
-            m[(4, 2)] = v17_c2;
-            m[(4, 3)] = v17_c2;
-            m[(4, 4)] = v17_82;
-            m[(4, 5)] = v17_88;
+            m[(0, 0)] = v18_25;
+            m[(0, 1)] = v18_36;
+            m[(0, 2)] = v18_38;
+            m[(0, 3)] = v18_39;
+            m[(1, 0)] = v18_52;
+            m[(1, 1)] = v18_53;
+            m[(1, 2)] = v18_54;
+            m[(1, 3)] = v18_55;
+            m[(2, 1)] = v18_60;
+            m[(2, 2)] = v18_65;
+            m[(2, 3)] = v18_70;
+            m[(3, 1)] = v18_71;
+            m[(3, 2)] = v18_71;
+            m[(3, 3)] = v18_71;
+            m[(3, 4)] = v18_72;
+            m[(3, 5)] = v18_81;
+            m[(4, 1)] = v18_c2;
+            m[(4, 2)] = v18_c2;
+            m[(4, 3)] = v18_c2;
+            m[(4, 4)] = v18_82;
+            m[(4, 5)] = v18_88;
             m[(5, 0)] = 1.0;
-            m[(5, 4)] = v17_90;
-            m[(5, 5)] = v17_94;
+            m[(5, 4)] = v18_90;
+            m[(5, 5)] = v18_94;
             m
         }
     }
@@ -7883,96 +8479,96 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v18_s0, v18_c0) = Self::__sin_cos(q[0]);
-        let (v18_s2, v18_c2) = Self::__sin_cos(q[4]);
-        let (v18_s5, v18_c5) = Self::__sin_cos(q[2]);
-        let (v18_s7, v18_c7) = Self::__sin_cos(q[1]);
-        let v18_10 = v18_c7 * v18_c0;
-        let v18_14 = v18_s7 * v18_c5;
-        let v18_16 = Self::__fma(-(v18_c0), v18_14, -(v18_s5) * v18_10);
-        let (v18_s17, v18_c17) = Self::__sin_cos(q[3]);
-        let v18_21 = v18_s7 * v18_s5;
-        let v18_24 = Self::__fma(-(v18_c5), v18_10, v18_c0 * v18_21);
-        let v18_26 = Self::__fma(v18_c17, v18_24, -(v18_16) * v18_s17);
-        let v18_29 = Self::__fma(-(v18_26), v18_s2, -(v18_s0) * v18_c2);
-        let v18_32 = Self::__fma(-(v18_s0), v18_s2, v18_26 * v18_c2);
-        let (v18_s33, v18_c33) = Self::__sin_cos(q[5]);
-        let v18_38 = Self::__fma(-(v18_s17), v18_24, -(v18_16) * v18_c17);
-        let v18_41 = Self::__fma(v18_38, v18_s33, v18_32 * v18_c33);
-        let v18_42 = -(v18_41);
-        let v18_45 = Self::__fma(-(v18_s33), v18_32, v18_38 * v18_c33);
-        let v18_46 = -(v18_45);
-        let v18_48 = Self::__fma(
+        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
+        let (v19_s2, v19_c2) = Self::__sin_cos(q[4]);
+        let (v19_s5, v19_c5) = Self::__sin_cos(q[2]);
+        let (v19_s7, v19_c7) = Self::__sin_cos(q[1]);
+        let v19_10 = v19_c7 * v19_c0;
+        let v19_14 = v19_s7 * v19_c5;
+        let v19_16 = Self::__fma(-(v19_c0), v19_14, -(v19_s5) * v19_10);
+        let (v19_s17, v19_c17) = Self::__sin_cos(q[3]);
+        let v19_21 = v19_s7 * v19_s5;
+        let v19_24 = Self::__fma(-(v19_c5), v19_10, v19_c0 * v19_21);
+        let v19_26 = Self::__fma(v19_c17, v19_24, -(v19_16) * v19_s17);
+        let v19_29 = Self::__fma(-(v19_26), v19_s2, -(v19_s0) * v19_c2);
+        let v19_32 = Self::__fma(-(v19_s0), v19_s2, v19_26 * v19_c2);
+        let (v19_s33, v19_c33) = Self::__sin_cos(q[5]);
+        let v19_38 = Self::__fma(-(v19_s17), v19_24, -(v19_16) * v19_c17);
+        let v19_41 = Self::__fma(v19_38, v19_s33, v19_32 * v19_c33);
+        let v19_42 = -(v19_41);
+        let v19_45 = Self::__fma(-(v19_s33), v19_32, v19_38 * v19_c33);
+        let v19_46 = -(v19_45);
+        let v19_48 = Self::__fma(
             (-0.39225),
-            v18_24,
+            v19_24,
             Self::__fma(
                 0.425,
-                v18_10,
+                v19_10,
                 Self::__fma(
                     0.0823,
-                    v18_29,
-                    Self::__fma((-0.09465), v18_38, (-0.10915) * v18_s0),
+                    v19_29,
+                    Self::__fma((-0.09465), v19_38, (-0.10915) * v19_s0),
                 ),
             ),
         );
-        let v18_50 = v18_c7 * v18_s0;
-        let v18_52 = Self::__fma(-(v18_c5), v18_50, v18_s0 * v18_21);
-        let v18_56 = Self::__fma(-(v18_s0), v18_14, -(v18_s5) * v18_50);
-        let v18_58 = Self::__fma(-(v18_56), v18_s17, v18_52 * v18_c17);
-        let v18_61 = Self::__fma(v18_c2, v18_c0, -(v18_58) * v18_s2);
-        let v18_64 = Self::__fma(v18_58, v18_c2, v18_s2 * v18_c0);
-        let v18_68 = Self::__fma(-(v18_56), v18_c17, -(v18_52) * v18_s17);
-        let v18_70 = Self::__fma(v18_68, v18_s33, v18_64 * v18_c33);
-        let v18_71 = -(v18_70);
-        let v18_74 = Self::__fma(-(v18_64), v18_s33, v18_68 * v18_c33);
-        let v18_75 = -(v18_74);
-        let v18_77 = Self::__fma(
+        let v19_50 = v19_c7 * v19_s0;
+        let v19_52 = Self::__fma(-(v19_c5), v19_50, v19_s0 * v19_21);
+        let v19_56 = Self::__fma(-(v19_s0), v19_14, -(v19_s5) * v19_50);
+        let v19_58 = Self::__fma(-(v19_56), v19_s17, v19_52 * v19_c17);
+        let v19_61 = Self::__fma(v19_c2, v19_c0, -(v19_58) * v19_s2);
+        let v19_64 = Self::__fma(v19_58, v19_c2, v19_s2 * v19_c0);
+        let v19_68 = Self::__fma(-(v19_56), v19_c17, -(v19_52) * v19_s17);
+        let v19_70 = Self::__fma(v19_68, v19_s33, v19_64 * v19_c33);
+        let v19_71 = -(v19_70);
+        let v19_74 = Self::__fma(-(v19_64), v19_s33, v19_68 * v19_c33);
+        let v19_75 = -(v19_74);
+        let v19_77 = Self::__fma(
             0.0823,
-            v18_61,
+            v19_61,
             Self::__fma(
                 0.10915,
-                v18_c0,
+                v19_c0,
                 Self::__fma(
                     (-0.09465),
-                    v18_68,
-                    Self::__fma((-0.39225), v18_52, 0.425 * v18_50),
+                    v19_68,
+                    Self::__fma((-0.39225), v19_52, 0.425 * v19_50),
                 ),
             ),
         );
-        let v18_80 = Self::__fma(v18_s5, v18_c7, v18_14);
-        let v18_84 = Self::__fma(-(v18_c5), v18_c7, v18_21);
-        let v18_86 = Self::__fma(-(v18_84), v18_s17, v18_c17 * v18_80);
-        let v18_87 = v18_s2 * v18_86;
-        let v18_88 = -(v18_87);
-        let v18_89 = v18_c2 * v18_86;
-        let v18_93 = Self::__fma(-(v18_s17), v18_80, -(v18_84) * v18_c17);
-        let v18_95 = Self::__fma(v18_93, v18_s33, v18_c33 * v18_89);
-        let v18_96 = -(v18_95);
-        let v18_99 = Self::__fma(-(v18_s33), v18_89, v18_93 * v18_c33);
-        let v18_100 = -(v18_99);
-        let v18_102 = Self::__fma(
+        let v19_80 = Self::__fma(v19_s5, v19_c7, v19_14);
+        let v19_84 = Self::__fma(-(v19_c5), v19_c7, v19_21);
+        let v19_86 = Self::__fma(-(v19_84), v19_s17, v19_c17 * v19_80);
+        let v19_87 = v19_s2 * v19_86;
+        let v19_88 = -(v19_87);
+        let v19_89 = v19_c2 * v19_86;
+        let v19_93 = Self::__fma(-(v19_s17), v19_80, -(v19_84) * v19_c17);
+        let v19_95 = Self::__fma(v19_93, v19_s33, v19_c33 * v19_89);
+        let v19_96 = -(v19_95);
+        let v19_99 = Self::__fma(-(v19_s33), v19_89, v19_93 * v19_c33);
+        let v19_100 = -(v19_99);
+        let v19_102 = Self::__fma(
             (-0.0823),
-            v18_87,
+            v19_87,
             Self::__fma(
                 (-0.39225),
-                v18_80,
-                Self::__fma((-0.425), v18_s7, Self::__fma((-0.09465), v18_93, 0.089159)),
+                v19_80,
+                Self::__fma((-0.425), v19_s7, Self::__fma((-0.09465), v19_93, 0.089159)),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v18_29;
-            m[(0, 1)] = v18_42;
-            m[(0, 2)] = v18_46;
-            m[(0, 3)] = v18_48;
-            m[(1, 0)] = v18_61;
-            m[(1, 1)] = v18_71;
-            m[(1, 2)] = v18_75;
-            m[(1, 3)] = v18_77;
-            m[(2, 0)] = v18_88;
-            m[(2, 1)] = v18_96;
-            m[(2, 2)] = v18_100;
-            m[(2, 3)] = v18_102;
+            m[(0, 0)] = v19_29;
+            m[(0, 1)] = v19_42;
+            m[(0, 2)] = v19_46;
+            m[(0, 3)] = v19_48;
+            m[(1, 0)] = v19_61;
+            m[(1, 1)] = v19_71;
+            m[(1, 2)] = v19_75;
+            m[(1, 3)] = v19_77;
+            m[(2, 0)] = v19_88;
+            m[(2, 1)] = v19_96;
+            m[(2, 2)] = v19_100;
+            m[(2, 3)] = v19_102;
             m[(3, 3)] = 1.0;
             m
         }
@@ -7985,173 +8581,173 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v19_s0, v19_c0) = Self::__sin_cos(q[1]);
-        let (v19_s2, v19_c2) = Self::__sin_cos(q[0]);
-        let v19_4 = v19_c0 * v19_s2;
-        let (v19_s7, v19_c7) = Self::__sin_cos(q[2]);
-        let v19_9 = v19_s0 * v19_s7;
-        let v19_13 = Self::__fma(-(v19_c7), v19_4, v19_s2 * v19_9);
-        let (v19_s14, v19_c14) = Self::__sin_cos(q[3]);
-        let v19_18 = v19_s0 * v19_c7;
-        let v19_20 = Self::__fma(-(v19_s2), v19_18, -(v19_s7) * v19_4);
-        let v19_23 = Self::__fma(-(v19_20), v19_c14, -(v19_13) * v19_s14);
-        let v19_27 = Self::__fma(-(v19_20), v19_s14, v19_13 * v19_c14);
-        let (v19_s28, v19_c28) = Self::__sin_cos(q[4]);
-        let v19_33 = Self::__fma(v19_c28, v19_c2, -(v19_27) * v19_s28);
-        let v19_34 = Self::__fma(
+        let (v20_s0, v20_c0) = Self::__sin_cos(q[1]);
+        let (v20_s2, v20_c2) = Self::__sin_cos(q[0]);
+        let v20_4 = v20_c0 * v20_s2;
+        let (v20_s7, v20_c7) = Self::__sin_cos(q[2]);
+        let v20_9 = v20_s0 * v20_s7;
+        let v20_13 = Self::__fma(-(v20_c7), v20_4, v20_s2 * v20_9);
+        let (v20_s14, v20_c14) = Self::__sin_cos(q[3]);
+        let v20_18 = v20_s0 * v20_c7;
+        let v20_20 = Self::__fma(-(v20_s2), v20_18, -(v20_s7) * v20_4);
+        let v20_23 = Self::__fma(-(v20_20), v20_c14, -(v20_13) * v20_s14);
+        let v20_27 = Self::__fma(-(v20_20), v20_s14, v20_13 * v20_c14);
+        let (v20_s28, v20_c28) = Self::__sin_cos(q[4]);
+        let v20_33 = Self::__fma(v20_c28, v20_c2, -(v20_27) * v20_s28);
+        let v20_34 = Self::__fma(
             (-0.0823),
-            v19_33,
+            v20_33,
             Self::__fma(
                 (-0.10915),
-                v19_c2,
+                v20_c2,
                 Self::__fma(
                     0.09465,
-                    v19_23,
-                    Self::__fma(0.39225, v19_13, (-0.425) * v19_4),
+                    v20_23,
+                    Self::__fma(0.39225, v20_13, (-0.425) * v20_4),
                 ),
             ),
         );
-        let v19_37 = Self::__fma(-(v19_c7), v19_c0, v19_9);
-        let v19_41 = Self::__fma(v19_s7, v19_c0, v19_18);
-        let v19_43 = Self::__fma(-(v19_s14), v19_41, -(v19_37) * v19_c14);
-        let v19_46 = Self::__fma(-(v19_37), v19_s14, v19_c14 * v19_41);
-        let v19_47 = v19_s28 * v19_46;
-        let v19_49 = Self::__fma(
+        let v20_37 = Self::__fma(-(v20_c7), v20_c0, v20_9);
+        let v20_41 = Self::__fma(v20_s7, v20_c0, v20_18);
+        let v20_43 = Self::__fma(-(v20_s14), v20_41, -(v20_37) * v20_c14);
+        let v20_46 = Self::__fma(-(v20_37), v20_s14, v20_c14 * v20_41);
+        let v20_47 = v20_s28 * v20_46;
+        let v20_49 = Self::__fma(
             (-0.0823),
-            v19_47,
+            v20_47,
             Self::__fma(
                 (-0.39225),
-                v19_41,
-                Self::__fma((-0.425), v19_s0, (-0.09465) * v19_43),
+                v20_41,
+                Self::__fma((-0.425), v20_s0, (-0.09465) * v20_43),
             ),
         );
-        let v19_50 = v19_49 * v19_c2;
-        let v19_51 = Self::__fma(
+        let v20_50 = v20_49 * v20_c2;
+        let v20_51 = Self::__fma(
             (-0.0823),
-            v19_47,
-            Self::__fma((-0.39225), v19_41, (-0.09465) * v19_43),
+            v20_47,
+            Self::__fma((-0.39225), v20_41, (-0.09465) * v20_43),
         );
-        let v19_52 = v19_51 * v19_c2;
-        let v19_53 = Self::__fma((-0.0823), v19_47, (-0.09465) * v19_43);
-        let v19_54 = v19_53 * v19_c2;
-        let v19_56 = Self::__fma(0.0823, v19_33, (-0.09465) * v19_23);
-        let v19_58 = Self::__fma(v19_56, v19_43, -(v19_23) * v19_53);
-        let v19_60 = v19_c0 * v19_c2;
-        let v19_63 = Self::__fma(-(v19_c2), v19_18, -(v19_s7) * v19_60);
-        let v19_67 = Self::__fma(-(v19_c7), v19_60, v19_c2 * v19_9);
-        let v19_69 = Self::__fma(-(v19_s14), v19_67, -(v19_63) * v19_c14);
-        let v19_73 = Self::__fma(v19_c14, v19_67, -(v19_63) * v19_s14);
-        let v19_75 = Self::__fma(-(v19_73), v19_s28, -(v19_s2) * v19_c28);
-        let v19_77 = Self::__fma(
+        let v20_52 = v20_51 * v20_c2;
+        let v20_53 = Self::__fma((-0.0823), v20_47, (-0.09465) * v20_43);
+        let v20_54 = v20_53 * v20_c2;
+        let v20_56 = Self::__fma(0.0823, v20_33, (-0.09465) * v20_23);
+        let v20_58 = Self::__fma(v20_56, v20_43, -(v20_23) * v20_53);
+        let v20_60 = v20_c0 * v20_c2;
+        let v20_63 = Self::__fma(-(v20_c2), v20_18, -(v20_s7) * v20_60);
+        let v20_67 = Self::__fma(-(v20_c7), v20_60, v20_c2 * v20_9);
+        let v20_69 = Self::__fma(-(v20_s14), v20_67, -(v20_63) * v20_c14);
+        let v20_73 = Self::__fma(v20_c14, v20_67, -(v20_63) * v20_s14);
+        let v20_75 = Self::__fma(-(v20_73), v20_s28, -(v20_s2) * v20_c28);
+        let v20_77 = Self::__fma(
             (-0.39225),
-            v19_67,
+            v20_67,
             Self::__fma(
                 0.425,
-                v19_60,
+                v20_60,
                 Self::__fma(
                     0.0823,
-                    v19_75,
-                    Self::__fma((-0.09465), v19_69, (-0.10915) * v19_s2),
+                    v20_75,
+                    Self::__fma((-0.09465), v20_69, (-0.10915) * v20_s2),
                 ),
             ),
         );
-        let v19_78 = v19_s2 * v19_49;
-        let v19_79 = v19_s2 * v19_51;
-        let v19_80 = v19_s2 * v19_53;
-        let v19_82 = Self::__fma(0.0823, v19_75, (-0.09465) * v19_69);
-        let v19_84 = Self::__fma(-(v19_43), v19_82, v19_69 * v19_53);
-        let v19_85 = Self::__fma(
+        let v20_78 = v20_s2 * v20_49;
+        let v20_79 = v20_s2 * v20_51;
+        let v20_80 = v20_s2 * v20_53;
+        let v20_82 = Self::__fma(0.0823, v20_75, (-0.09465) * v20_69);
+        let v20_84 = Self::__fma(-(v20_43), v20_82, v20_69 * v20_53);
+        let v20_85 = Self::__fma(
             0.0823,
-            v19_33,
+            v20_33,
             Self::__fma(
                 (-0.0267),
-                v19_c2,
+                v20_c2,
                 Self::__fma(
                     (-0.09465),
-                    v19_23,
-                    Self::__fma((-0.39225), v19_13, 0.425 * v19_4),
+                    v20_23,
+                    Self::__fma((-0.39225), v20_13, 0.425 * v20_4),
                 ),
             ),
         );
-        let v19_87 = Self::__fma(
+        let v20_87 = Self::__fma(
             (-0.39225),
-            v19_67,
+            v20_67,
             Self::__fma(
                 0.425,
-                v19_60,
+                v20_60,
                 Self::__fma(
                     0.0823,
-                    v19_75,
-                    Self::__fma((-0.09465), v19_69, 0.0267 * v19_s2),
+                    v20_75,
+                    Self::__fma((-0.09465), v20_69, 0.0267 * v20_s2),
                 ),
             ),
         );
-        let v19_89 = Self::__fma(-(v19_87), v19_c2, -(v19_s2) * v19_85);
-        let v19_90 = Self::__fma(
+        let v20_89 = Self::__fma(-(v20_87), v20_c2, -(v20_s2) * v20_85);
+        let v20_90 = Self::__fma(
             (-0.39225),
-            v19_67,
+            v20_67,
             Self::__fma(
                 0.0823,
-                v19_75,
-                Self::__fma((-0.09465), v19_69, (-0.093) * v19_s2),
+                v20_75,
+                Self::__fma((-0.09465), v20_69, (-0.093) * v20_s2),
             ),
         );
-        let v19_92 = Self::__fma(
+        let v20_92 = Self::__fma(
             0.0823,
-            v19_33,
+            v20_33,
             Self::__fma(
                 0.093,
-                v19_c2,
-                Self::__fma((-0.09465), v19_23, (-0.39225) * v19_13),
+                v20_c2,
+                Self::__fma((-0.09465), v20_23, (-0.39225) * v20_13),
             ),
         );
-        let v19_94 = Self::__fma(-(v19_s2), v19_92, -(v19_90) * v19_c2);
-        let v19_95 = Self::__fma(
+        let v20_94 = Self::__fma(-(v20_s2), v20_92, -(v20_90) * v20_c2);
+        let v20_95 = Self::__fma(
             0.0823,
-            v19_33,
-            Self::__fma(0.093, v19_c2, (-0.09465) * v19_23),
+            v20_33,
+            Self::__fma(0.093, v20_c2, (-0.09465) * v20_23),
         );
-        let v19_97 = Self::__fma(
+        let v20_97 = Self::__fma(
             0.0823,
-            v19_75,
-            Self::__fma((-0.09465), v19_69, (-0.093) * v19_s2),
+            v20_75,
+            Self::__fma((-0.09465), v20_69, (-0.093) * v20_s2),
         );
-        let v19_99 = Self::__fma(-(v19_c2), v19_97, -(v19_s2) * v19_95);
-        let v19_102 = Self::__fma(v19_23, v19_82, -(v19_56) * v19_69);
-        let v19_103 = -(v19_s2);
-        let v19_104 = -(v19_69);
-        let v19_105 = -(v19_23);
-        let v19_107 = -(v19_43);
-        let v19_108 = -(v19_47);
+        let v20_99 = Self::__fma(-(v20_c2), v20_97, -(v20_s2) * v20_95);
+        let v20_102 = Self::__fma(v20_23, v20_82, -(v20_56) * v20_69);
+        let v20_103 = -(v20_s2);
+        let v20_104 = -(v20_69);
+        let v20_105 = -(v20_23);
+        let v20_107 = -(v20_43);
+        let v20_108 = -(v20_47);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v19_34;
-            m[(0, 1)] = v19_50;
-            m[(0, 2)] = v19_52;
-            m[(0, 3)] = v19_54;
-            m[(0, 4)] = v19_58;
-            m[(1, 0)] = v19_77;
-            m[(1, 1)] = v19_78;
-            m[(1, 2)] = v19_79;
-            m[(1, 3)] = v19_80;
-            m[(1, 4)] = v19_84;
-            m[(2, 1)] = v19_89;
-            m[(2, 2)] = v19_94;
-            m[(2, 3)] = v19_99;
-            m[(2, 4)] = v19_102;
-            m[(3, 1)] = v19_103;
-            m[(3, 2)] = v19_103;
-            m[(3, 3)] = v19_103;
-            m[(3, 4)] = v19_104;
-            m[(3, 5)] = v19_75;
-            m[(4, 1)] = v19_c2;
-            m[(4, 2)] = v19_c2;
-            m[(4, 3)] = v19_c2;
-            m[(4, 4)] = v19_105;
-            m[(4, 5)] = v19_33;
+            m[(0, 0)] = v20_34;
+            m[(0, 1)] = v20_50;
+            m[(0, 2)] = v20_52;
+            m[(0, 3)] = v20_54;
+            m[(0, 4)] = v20_58;
+            m[(1, 0)] = v20_77;
+            m[(1, 1)] = v20_78;
+            m[(1, 2)] = v20_79;
+            m[(1, 3)] = v20_80;
+            m[(1, 4)] = v20_84;
+            m[(2, 1)] = v20_89;
+            m[(2, 2)] = v20_94;
+            m[(2, 3)] = v20_99;
+            m[(2, 4)] = v20_102;
+            m[(3, 1)] = v20_103;
+            m[(3, 2)] = v20_103;
+            m[(3, 3)] = v20_103;
+            m[(3, 4)] = v20_104;
+            m[(3, 5)] = v20_75;
+            m[(4, 1)] = v20_c2;
+            m[(4, 2)] = v20_c2;
+            m[(4, 3)] = v20_c2;
+            m[(4, 4)] = v20_105;
+            m[(4, 5)] = v20_33;
             m[(5, 0)] = 1.0;
-            m[(5, 4)] = v19_107;
-            m[(5, 5)] = v19_108;
+            m[(5, 4)] = v20_107;
+            m[(5, 5)] = v20_108;
             m
         }
     }
@@ -8163,90 +8759,90 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v20_s0, v20_c0) = Self::__sin_cos(q[2]);
-        let (v20_s2, v20_c2) = Self::__sin_cos(q[1]);
-        let (v20_s4, v20_c4) = Self::__sin_cos(q[0]);
-        let v20_6 = v20_c2 * v20_c4;
-        let v20_10 = v20_s2 * v20_c0;
-        let v20_12 = Self::__fma(-(v20_c4), v20_10, -(v20_s0) * v20_6);
-        let (v20_s13, v20_c13) = Self::__sin_cos(q[3]);
-        let v20_17 = v20_s2 * v20_s0;
-        let v20_20 = Self::__fma(-(v20_c0), v20_6, v20_c4 * v20_17);
-        let v20_22 = Self::__fma(v20_c13, v20_20, -(v20_12) * v20_s13);
-        let (v20_s23, v20_c23) = Self::__sin_cos(q[4]);
-        let v20_29 = Self::__fma(-(v20_s4), v20_s23, v20_22 * v20_c23);
-        let (v20_s30, v20_c30) = Self::__sin_cos(q[5]);
-        let v20_35 = Self::__fma(-(v20_s13), v20_20, -(v20_12) * v20_c13);
-        let v20_38 = Self::__fma(v20_35, v20_s30, v20_29 * v20_c30);
-        let v20_41 = Self::__fma(-(v20_s30), v20_29, v20_35 * v20_c30);
-        let v20_44 = Self::__fma(-(v20_22), v20_s23, -(v20_s4) * v20_c23);
-        let v20_46 = Self::__fma(
+        let (v21_s0, v21_c0) = Self::__sin_cos(q[2]);
+        let (v21_s2, v21_c2) = Self::__sin_cos(q[1]);
+        let (v21_s4, v21_c4) = Self::__sin_cos(q[0]);
+        let v21_6 = v21_c2 * v21_c4;
+        let v21_10 = v21_s2 * v21_c0;
+        let v21_12 = Self::__fma(-(v21_c4), v21_10, -(v21_s0) * v21_6);
+        let (v21_s13, v21_c13) = Self::__sin_cos(q[3]);
+        let v21_17 = v21_s2 * v21_s0;
+        let v21_20 = Self::__fma(-(v21_c0), v21_6, v21_c4 * v21_17);
+        let v21_22 = Self::__fma(v21_c13, v21_20, -(v21_12) * v21_s13);
+        let (v21_s23, v21_c23) = Self::__sin_cos(q[4]);
+        let v21_29 = Self::__fma(-(v21_s4), v21_s23, v21_22 * v21_c23);
+        let (v21_s30, v21_c30) = Self::__sin_cos(q[5]);
+        let v21_35 = Self::__fma(-(v21_s13), v21_20, -(v21_12) * v21_c13);
+        let v21_38 = Self::__fma(v21_35, v21_s30, v21_29 * v21_c30);
+        let v21_41 = Self::__fma(-(v21_s30), v21_29, v21_35 * v21_c30);
+        let v21_44 = Self::__fma(-(v21_22), v21_s23, -(v21_s4) * v21_c23);
+        let v21_46 = Self::__fma(
             (-0.39225),
-            v20_20,
+            v21_20,
             Self::__fma(
                 0.425,
-                v20_6,
+                v21_6,
                 Self::__fma(
                     0.0823,
-                    v20_44,
-                    Self::__fma((-0.09465), v20_35, (-0.10915) * v20_s4),
+                    v21_44,
+                    Self::__fma((-0.09465), v21_35, (-0.10915) * v21_s4),
                 ),
             ),
         );
-        let v20_49 = v20_c2 * v20_s4;
-        let v20_51 = Self::__fma(-(v20_c0), v20_49, v20_s4 * v20_17);
-        let v20_55 = Self::__fma(-(v20_s4), v20_10, -(v20_s0) * v20_49);
-        let v20_57 = Self::__fma(-(v20_55), v20_s13, v20_51 * v20_c13);
-        let v20_59 = Self::__fma(v20_57, v20_c23, v20_s23 * v20_c4);
-        let v20_63 = Self::__fma(-(v20_55), v20_c13, -(v20_51) * v20_s13);
-        let v20_65 = Self::__fma(v20_63, v20_s30, v20_59 * v20_c30);
-        let v20_68 = Self::__fma(-(v20_59), v20_s30, v20_63 * v20_c30);
-        let v20_71 = Self::__fma(v20_c23, v20_c4, -(v20_57) * v20_s23);
-        let v20_73 = Self::__fma(
+        let v21_49 = v21_c2 * v21_s4;
+        let v21_51 = Self::__fma(-(v21_c0), v21_49, v21_s4 * v21_17);
+        let v21_55 = Self::__fma(-(v21_s4), v21_10, -(v21_s0) * v21_49);
+        let v21_57 = Self::__fma(-(v21_55), v21_s13, v21_51 * v21_c13);
+        let v21_59 = Self::__fma(v21_57, v21_c23, v21_s23 * v21_c4);
+        let v21_63 = Self::__fma(-(v21_55), v21_c13, -(v21_51) * v21_s13);
+        let v21_65 = Self::__fma(v21_63, v21_s30, v21_59 * v21_c30);
+        let v21_68 = Self::__fma(-(v21_59), v21_s30, v21_63 * v21_c30);
+        let v21_71 = Self::__fma(v21_c23, v21_c4, -(v21_57) * v21_s23);
+        let v21_73 = Self::__fma(
             0.0823,
-            v20_71,
+            v21_71,
             Self::__fma(
                 0.10915,
-                v20_c4,
+                v21_c4,
                 Self::__fma(
                     (-0.09465),
-                    v20_63,
-                    Self::__fma((-0.39225), v20_51, 0.425 * v20_49),
+                    v21_63,
+                    Self::__fma((-0.39225), v21_51, 0.425 * v21_49),
                 ),
             ),
         );
-        let v20_76 = Self::__fma(v20_s0, v20_c2, v20_10);
-        let v20_80 = Self::__fma(-(v20_c0), v20_c2, v20_17);
-        let v20_82 = Self::__fma(-(v20_80), v20_s13, v20_c13 * v20_76);
-        let v20_83 = v20_c23 * v20_82;
-        let v20_87 = Self::__fma(-(v20_s13), v20_76, -(v20_80) * v20_c13);
-        let v20_89 = Self::__fma(v20_87, v20_s30, v20_c30 * v20_83);
-        let v20_92 = Self::__fma(-(v20_s30), v20_83, v20_87 * v20_c30);
-        let v20_93 = v20_s23 * v20_82;
-        let v20_94 = -(v20_93);
-        let v20_96 = Self::__fma(
+        let v21_76 = Self::__fma(v21_s0, v21_c2, v21_10);
+        let v21_80 = Self::__fma(-(v21_c0), v21_c2, v21_17);
+        let v21_82 = Self::__fma(-(v21_80), v21_s13, v21_c13 * v21_76);
+        let v21_83 = v21_c23 * v21_82;
+        let v21_87 = Self::__fma(-(v21_s13), v21_76, -(v21_80) * v21_c13);
+        let v21_89 = Self::__fma(v21_87, v21_s30, v21_c30 * v21_83);
+        let v21_92 = Self::__fma(-(v21_s30), v21_83, v21_87 * v21_c30);
+        let v21_93 = v21_s23 * v21_82;
+        let v21_94 = -(v21_93);
+        let v21_96 = Self::__fma(
             (-0.0823),
-            v20_93,
+            v21_93,
             Self::__fma(
                 (-0.39225),
-                v20_76,
-                Self::__fma((-0.425), v20_s2, Self::__fma((-0.09465), v20_87, 0.089159)),
+                v21_76,
+                Self::__fma((-0.425), v21_s2, Self::__fma((-0.09465), v21_87, 0.089159)),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v20_38;
-            m[(0, 1)] = v20_41;
-            m[(0, 2)] = v20_44;
-            m[(0, 3)] = v20_46;
-            m[(1, 0)] = v20_65;
-            m[(1, 1)] = v20_68;
-            m[(1, 2)] = v20_71;
-            m[(1, 3)] = v20_73;
-            m[(2, 0)] = v20_89;
-            m[(2, 1)] = v20_92;
-            m[(2, 2)] = v20_94;
-            m[(2, 3)] = v20_96;
+            m[(0, 0)] = v21_38;
+            m[(0, 1)] = v21_41;
+            m[(0, 2)] = v21_44;
+            m[(0, 3)] = v21_46;
+            m[(1, 0)] = v21_65;
+            m[(1, 1)] = v21_68;
+            m[(1, 2)] = v21_71;
+            m[(1, 3)] = v21_73;
+            m[(2, 0)] = v21_89;
+            m[(2, 1)] = v21_92;
+            m[(2, 2)] = v21_94;
+            m[(2, 3)] = v21_96;
             m[(3, 3)] = 1.0;
             m
         }
@@ -8259,249 +8855,256 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v21_s0, v21_c0) = Self::__sin_cos(q[1]);
-        let (v21_s2, v21_c2) = Self::__sin_cos(q[0]);
-        let v21_4 = v21_c0 * v21_s2;
-        let (v21_s7, v21_c7) = Self::__sin_cos(q[2]);
-        let v21_9 = v21_s0 * v21_s7;
-        let v21_13 = Self::__fma(-(v21_c7), v21_4, v21_s2 * v21_9);
-        let (v21_s14, v21_c14) = Self::__sin_cos(q[3]);
-        let v21_18 = v21_s0 * v21_c7;
-        let v21_20 = Self::__fma(-(v21_s2), v21_18, -(v21_s7) * v21_4);
-        let v21_23 = Self::__fma(-(v21_20), v21_c14, -(v21_13) * v21_s14);
-        let v21_27 = Self::__fma(-(v21_20), v21_s14, v21_13 * v21_c14);
-        let (v21_s28, v21_c28) = Self::__sin_cos(q[4]);
-        let v21_33 = Self::__fma(v21_c28, v21_c2, -(v21_27) * v21_s28);
-        let v21_34 = Self::__fma(
+        let (v22_s0, v22_c0) = Self::__sin_cos(q[1]);
+        let (v22_s2, v22_c2) = Self::__sin_cos(q[0]);
+        let v22_4 = v22_c0 * v22_s2;
+        let (v22_s7, v22_c7) = Self::__sin_cos(q[2]);
+        let v22_9 = v22_s0 * v22_s7;
+        let v22_13 = Self::__fma(-(v22_c7), v22_4, v22_s2 * v22_9);
+        let (v22_s14, v22_c14) = Self::__sin_cos(q[3]);
+        let v22_18 = v22_s0 * v22_c7;
+        let v22_20 = Self::__fma(-(v22_s2), v22_18, -(v22_s7) * v22_4);
+        let v22_23 = Self::__fma(-(v22_20), v22_c14, -(v22_13) * v22_s14);
+        let v22_27 = Self::__fma(-(v22_20), v22_s14, v22_13 * v22_c14);
+        let (v22_s28, v22_c28) = Self::__sin_cos(q[4]);
+        let v22_33 = Self::__fma(v22_c28, v22_c2, -(v22_27) * v22_s28);
+        let v22_34 = Self::__fma(
             (-0.0823),
-            v21_33,
+            v22_33,
             Self::__fma(
                 (-0.10915),
-                v21_c2,
+                v22_c2,
                 Self::__fma(
                     0.09465,
-                    v21_23,
-                    Self::__fma(0.39225, v21_13, (-0.425) * v21_4),
+                    v22_23,
+                    Self::__fma(0.39225, v22_13, (-0.425) * v22_4),
                 ),
             ),
         );
-        let v21_37 = Self::__fma(-(v21_c7), v21_c0, v21_9);
-        let v21_41 = Self::__fma(v21_s7, v21_c0, v21_18);
-        let v21_43 = Self::__fma(-(v21_s14), v21_41, -(v21_37) * v21_c14);
-        let v21_46 = Self::__fma(-(v21_37), v21_s14, v21_c14 * v21_41);
-        let v21_47 = v21_s28 * v21_46;
-        let v21_49 = Self::__fma(
+        let v22_37 = Self::__fma(-(v22_c7), v22_c0, v22_9);
+        let v22_41 = Self::__fma(v22_s7, v22_c0, v22_18);
+        let v22_43 = Self::__fma(-(v22_s14), v22_41, -(v22_37) * v22_c14);
+        let v22_46 = Self::__fma(-(v22_37), v22_s14, v22_c14 * v22_41);
+        let v22_47 = v22_s28 * v22_46;
+        let v22_49 = Self::__fma(
             (-0.0823),
-            v21_47,
+            v22_47,
             Self::__fma(
                 (-0.39225),
-                v21_41,
-                Self::__fma((-0.425), v21_s0, (-0.09465) * v21_43),
+                v22_41,
+                Self::__fma((-0.425), v22_s0, (-0.09465) * v22_43),
             ),
         );
-        let v21_50 = v21_49 * v21_c2;
-        let v21_51 = Self::__fma(
+        let v22_50 = v22_49 * v22_c2;
+        let v22_51 = Self::__fma(
             (-0.0823),
-            v21_47,
-            Self::__fma((-0.39225), v21_41, (-0.09465) * v21_43),
+            v22_47,
+            Self::__fma((-0.39225), v22_41, (-0.09465) * v22_43),
         );
-        let v21_52 = v21_51 * v21_c2;
-        let v21_53 = Self::__fma((-0.0823), v21_47, (-0.09465) * v21_43);
-        let v21_54 = v21_53 * v21_c2;
-        let v21_56 = Self::__fma(0.0823, v21_33, (-0.09465) * v21_23);
-        let v21_58 = Self::__fma(v21_56, v21_43, -(v21_23) * v21_53);
-        let v21_60 = v21_c0 * v21_c2;
-        let v21_63 = Self::__fma(-(v21_c2), v21_18, -(v21_s7) * v21_60);
-        let v21_67 = Self::__fma(-(v21_c7), v21_60, v21_c2 * v21_9);
-        let v21_69 = Self::__fma(-(v21_s14), v21_67, -(v21_63) * v21_c14);
-        let v21_73 = Self::__fma(v21_c14, v21_67, -(v21_63) * v21_s14);
-        let v21_75 = Self::__fma(-(v21_73), v21_s28, -(v21_s2) * v21_c28);
-        let v21_77 = Self::__fma(
+        let v22_52 = v22_51 * v22_c2;
+        let v22_53 = Self::__fma((-0.0823), v22_47, (-0.09465) * v22_43);
+        let v22_54 = v22_53 * v22_c2;
+        let v22_56 = Self::__fma(0.0823, v22_33, (-0.09465) * v22_23);
+        let v22_58 = Self::__fma(v22_56, v22_43, -(v22_23) * v22_53);
+        let v22_60 = v22_c0 * v22_c2;
+        let v22_63 = Self::__fma(-(v22_c2), v22_18, -(v22_s7) * v22_60);
+        let v22_67 = Self::__fma(-(v22_c7), v22_60, v22_c2 * v22_9);
+        let v22_69 = Self::__fma(-(v22_s14), v22_67, -(v22_63) * v22_c14);
+        let v22_73 = Self::__fma(v22_c14, v22_67, -(v22_63) * v22_s14);
+        let v22_75 = Self::__fma(-(v22_73), v22_s28, -(v22_s2) * v22_c28);
+        let v22_77 = Self::__fma(
             (-0.39225),
-            v21_67,
+            v22_67,
             Self::__fma(
                 0.425,
-                v21_60,
+                v22_60,
                 Self::__fma(
                     0.0823,
-                    v21_75,
-                    Self::__fma((-0.09465), v21_69, (-0.10915) * v21_s2),
+                    v22_75,
+                    Self::__fma((-0.09465), v22_69, (-0.10915) * v22_s2),
                 ),
             ),
         );
-        let v21_78 = v21_s2 * v21_49;
-        let v21_79 = v21_s2 * v21_51;
-        let v21_80 = v21_s2 * v21_53;
-        let v21_82 = Self::__fma(0.0823, v21_75, (-0.09465) * v21_69);
-        let v21_84 = Self::__fma(-(v21_43), v21_82, v21_69 * v21_53);
-        let v21_85 = Self::__fma(
+        let v22_78 = v22_s2 * v22_49;
+        let v22_79 = v22_s2 * v22_51;
+        let v22_80 = v22_s2 * v22_53;
+        let v22_82 = Self::__fma(0.0823, v22_75, (-0.09465) * v22_69);
+        let v22_84 = Self::__fma(-(v22_43), v22_82, v22_69 * v22_53);
+        let v22_85 = Self::__fma(
             0.0823,
-            v21_33,
+            v22_33,
             Self::__fma(
                 (-0.0267),
-                v21_c2,
+                v22_c2,
                 Self::__fma(
                     (-0.09465),
-                    v21_23,
-                    Self::__fma((-0.39225), v21_13, 0.425 * v21_4),
+                    v22_23,
+                    Self::__fma((-0.39225), v22_13, 0.425 * v22_4),
                 ),
             ),
         );
-        let v21_87 = Self::__fma(
+        let v22_87 = Self::__fma(
             (-0.39225),
-            v21_67,
+            v22_67,
             Self::__fma(
                 0.425,
-                v21_60,
+                v22_60,
                 Self::__fma(
                     0.0823,
-                    v21_75,
-                    Self::__fma((-0.09465), v21_69, 0.0267 * v21_s2),
+                    v22_75,
+                    Self::__fma((-0.09465), v22_69, 0.0267 * v22_s2),
                 ),
             ),
         );
-        let v21_89 = Self::__fma(-(v21_87), v21_c2, -(v21_s2) * v21_85);
-        let v21_90 = Self::__fma(
+        let v22_89 = Self::__fma(-(v22_87), v22_c2, -(v22_s2) * v22_85);
+        let v22_90 = Self::__fma(
             (-0.39225),
-            v21_67,
+            v22_67,
             Self::__fma(
                 0.0823,
-                v21_75,
-                Self::__fma((-0.09465), v21_69, (-0.093) * v21_s2),
+                v22_75,
+                Self::__fma((-0.09465), v22_69, (-0.093) * v22_s2),
             ),
         );
-        let v21_92 = Self::__fma(
+        let v22_92 = Self::__fma(
             0.0823,
-            v21_33,
+            v22_33,
             Self::__fma(
                 0.093,
-                v21_c2,
-                Self::__fma((-0.09465), v21_23, (-0.39225) * v21_13),
+                v22_c2,
+                Self::__fma((-0.09465), v22_23, (-0.39225) * v22_13),
             ),
         );
-        let v21_94 = Self::__fma(-(v21_s2), v21_92, -(v21_90) * v21_c2);
-        let v21_95 = Self::__fma(
+        let v22_94 = Self::__fma(-(v22_s2), v22_92, -(v22_90) * v22_c2);
+        let v22_95 = Self::__fma(
             0.0823,
-            v21_33,
-            Self::__fma(0.093, v21_c2, (-0.09465) * v21_23),
+            v22_33,
+            Self::__fma(0.093, v22_c2, (-0.09465) * v22_23),
         );
-        let v21_97 = Self::__fma(
+        let v22_97 = Self::__fma(
             0.0823,
-            v21_75,
-            Self::__fma((-0.09465), v21_69, (-0.093) * v21_s2),
+            v22_75,
+            Self::__fma((-0.09465), v22_69, (-0.093) * v22_s2),
         );
-        let v21_99 = Self::__fma(-(v21_c2), v21_97, -(v21_s2) * v21_95);
-        let v21_102 = Self::__fma(v21_23, v21_82, -(v21_56) * v21_69);
-        let v21_103 = -(v21_s2);
-        let v21_104 = -(v21_69);
-        let v21_105 = -(v21_23);
-        let v21_107 = -(v21_43);
-        let v21_108 = -(v21_47);
+        let v22_99 = Self::__fma(-(v22_c2), v22_97, -(v22_s2) * v22_95);
+        let v22_102 = Self::__fma(v22_23, v22_82, -(v22_56) * v22_69);
+        let v22_103 = -(v22_s2);
+        let v22_104 = -(v22_69);
+        let v22_105 = -(v22_23);
+        let v22_107 = -(v22_43);
+        let v22_108 = -(v22_47);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v21_34;
-            m[(0, 1)] = v21_50;
-            m[(0, 2)] = v21_52;
-            m[(0, 3)] = v21_54;
-            m[(0, 4)] = v21_58;
-            m[(1, 0)] = v21_77;
-            m[(1, 1)] = v21_78;
-            m[(1, 2)] = v21_79;
-            m[(1, 3)] = v21_80;
-            m[(1, 4)] = v21_84;
-            m[(2, 1)] = v21_89;
-            m[(2, 2)] = v21_94;
-            m[(2, 3)] = v21_99;
-            m[(2, 4)] = v21_102;
-            m[(3, 1)] = v21_103;
-            m[(3, 2)] = v21_103;
-            m[(3, 3)] = v21_103;
-            m[(3, 4)] = v21_104;
-            m[(3, 5)] = v21_75;
-            m[(4, 1)] = v21_c2;
-            m[(4, 2)] = v21_c2;
-            m[(4, 3)] = v21_c2;
-            m[(4, 4)] = v21_105;
-            m[(4, 5)] = v21_33;
+            m[(0, 0)] = v22_34;
+            m[(0, 1)] = v22_50;
+            m[(0, 2)] = v22_52;
+            m[(0, 3)] = v22_54;
+            m[(0, 4)] = v22_58;
+            m[(1, 0)] = v22_77;
+            m[(1, 1)] = v22_78;
+            m[(1, 2)] = v22_79;
+            m[(1, 3)] = v22_80;
+            m[(1, 4)] = v22_84;
+            m[(2, 1)] = v22_89;
+            m[(2, 2)] = v22_94;
+            m[(2, 3)] = v22_99;
+            m[(2, 4)] = v22_102;
+            m[(3, 1)] = v22_103;
+            m[(3, 2)] = v22_103;
+            m[(3, 3)] = v22_103;
+            m[(3, 4)] = v22_104;
+            m[(3, 5)] = v22_75;
+            m[(4, 1)] = v22_c2;
+            m[(4, 2)] = v22_c2;
+            m[(4, 3)] = v22_c2;
+            m[(4, 4)] = v22_105;
+            m[(4, 5)] = v22_33;
             m[(5, 0)] = 1.0;
-            m[(5, 4)] = v21_107;
-            m[(5, 5)] = v21_108;
+            m[(5, 4)] = v22_107;
+            m[(5, 5)] = v22_108;
             m
         }
     }
-    /// H = LᵀDL in place, for H with the tree's sparsity.
+    /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 6, 6>) {
         let d = 1.0 / h[(5, 5)];
+        h[(5, 5)] = d;
+        h[(4, 4)] -= h[(5, 4)] * h[(5, 4)] * d;
         let a = h[(5, 4)] * d;
-        h[(4, 4)] -= a * h[(5, 4)];
         h[(4, 3)] -= a * h[(5, 3)];
         h[(4, 2)] -= a * h[(5, 2)];
         h[(4, 1)] -= a * h[(5, 1)];
         h[(4, 0)] -= a * h[(5, 0)];
         h[(5, 4)] = a;
+        h[(3, 3)] -= h[(5, 3)] * h[(5, 3)] * d;
         let a = h[(5, 3)] * d;
-        h[(3, 3)] -= a * h[(5, 3)];
         h[(3, 2)] -= a * h[(5, 2)];
         h[(3, 1)] -= a * h[(5, 1)];
         h[(3, 0)] -= a * h[(5, 0)];
         h[(5, 3)] = a;
+        h[(2, 2)] -= h[(5, 2)] * h[(5, 2)] * d;
         let a = h[(5, 2)] * d;
-        h[(2, 2)] -= a * h[(5, 2)];
         h[(2, 1)] -= a * h[(5, 1)];
         h[(2, 0)] -= a * h[(5, 0)];
         h[(5, 2)] = a;
+        h[(1, 1)] -= h[(5, 1)] * h[(5, 1)] * d;
         let a = h[(5, 1)] * d;
-        h[(1, 1)] -= a * h[(5, 1)];
         h[(1, 0)] -= a * h[(5, 0)];
         h[(5, 1)] = a;
+        h[(0, 0)] -= h[(5, 0)] * h[(5, 0)] * d;
         let a = h[(5, 0)] * d;
-        h[(0, 0)] -= a * h[(5, 0)];
         h[(5, 0)] = a;
         let d = 1.0 / h[(4, 4)];
+        h[(4, 4)] = d;
+        h[(3, 3)] -= h[(4, 3)] * h[(4, 3)] * d;
         let a = h[(4, 3)] * d;
-        h[(3, 3)] -= a * h[(4, 3)];
         h[(3, 2)] -= a * h[(4, 2)];
         h[(3, 1)] -= a * h[(4, 1)];
         h[(3, 0)] -= a * h[(4, 0)];
         h[(4, 3)] = a;
+        h[(2, 2)] -= h[(4, 2)] * h[(4, 2)] * d;
         let a = h[(4, 2)] * d;
-        h[(2, 2)] -= a * h[(4, 2)];
         h[(2, 1)] -= a * h[(4, 1)];
         h[(2, 0)] -= a * h[(4, 0)];
         h[(4, 2)] = a;
+        h[(1, 1)] -= h[(4, 1)] * h[(4, 1)] * d;
         let a = h[(4, 1)] * d;
-        h[(1, 1)] -= a * h[(4, 1)];
         h[(1, 0)] -= a * h[(4, 0)];
         h[(4, 1)] = a;
+        h[(0, 0)] -= h[(4, 0)] * h[(4, 0)] * d;
         let a = h[(4, 0)] * d;
-        h[(0, 0)] -= a * h[(4, 0)];
         h[(4, 0)] = a;
         let d = 1.0 / h[(3, 3)];
+        h[(3, 3)] = d;
+        h[(2, 2)] -= h[(3, 2)] * h[(3, 2)] * d;
         let a = h[(3, 2)] * d;
-        h[(2, 2)] -= a * h[(3, 2)];
         h[(2, 1)] -= a * h[(3, 1)];
         h[(2, 0)] -= a * h[(3, 0)];
         h[(3, 2)] = a;
+        h[(1, 1)] -= h[(3, 1)] * h[(3, 1)] * d;
         let a = h[(3, 1)] * d;
-        h[(1, 1)] -= a * h[(3, 1)];
         h[(1, 0)] -= a * h[(3, 0)];
         h[(3, 1)] = a;
+        h[(0, 0)] -= h[(3, 0)] * h[(3, 0)] * d;
         let a = h[(3, 0)] * d;
-        h[(0, 0)] -= a * h[(3, 0)];
         h[(3, 0)] = a;
         let d = 1.0 / h[(2, 2)];
+        h[(2, 2)] = d;
+        h[(1, 1)] -= h[(2, 1)] * h[(2, 1)] * d;
         let a = h[(2, 1)] * d;
-        h[(1, 1)] -= a * h[(2, 1)];
         h[(1, 0)] -= a * h[(2, 0)];
         h[(2, 1)] = a;
+        h[(0, 0)] -= h[(2, 0)] * h[(2, 0)] * d;
         let a = h[(2, 0)] * d;
-        h[(0, 0)] -= a * h[(2, 0)];
         h[(2, 0)] = a;
         let d = 1.0 / h[(1, 1)];
+        h[(1, 1)] = d;
+        h[(0, 0)] -= h[(1, 0)] * h[(1, 0)] * d;
         let a = h[(1, 0)] * d;
-        h[(0, 0)] -= a * h[(1, 0)];
         h[(1, 0)] = a;
+        let d = 1.0 / h[(0, 0)];
+        h[(0, 0)] = d;
     }
     /// x ← H⁻¹x from the factors of `__ltdl`.
     #[inline(always)]
@@ -8524,27 +9127,27 @@ impl Ur5 {
         x[1] -= h[(2, 1)] * x[2];
         x[0] -= h[(2, 0)] * x[2];
         x[0] -= h[(1, 0)] * x[1];
-        x[0] /= h[(0, 0)];
-        x[1] /= h[(1, 1)];
-        x[2] /= h[(2, 2)];
-        x[3] /= h[(3, 3)];
-        x[4] /= h[(4, 4)];
-        x[5] /= h[(5, 5)];
+        x[0] *= h[(0, 0)];
+        x[1] *= h[(1, 1)];
+        x[2] *= h[(2, 2)];
+        x[3] *= h[(3, 3)];
+        x[4] *= h[(4, 4)];
+        x[5] *= h[(5, 5)];
         x[1] -= h[(1, 0)] * x[0];
-        x[2] -= h[(2, 1)] * x[1];
         x[2] -= h[(2, 0)] * x[0];
-        x[3] -= h[(3, 2)] * x[2];
-        x[3] -= h[(3, 1)] * x[1];
+        x[2] -= h[(2, 1)] * x[1];
         x[3] -= h[(3, 0)] * x[0];
-        x[4] -= h[(4, 3)] * x[3];
-        x[4] -= h[(4, 2)] * x[2];
-        x[4] -= h[(4, 1)] * x[1];
+        x[3] -= h[(3, 1)] * x[1];
+        x[3] -= h[(3, 2)] * x[2];
         x[4] -= h[(4, 0)] * x[0];
-        x[5] -= h[(5, 4)] * x[4];
-        x[5] -= h[(5, 3)] * x[3];
-        x[5] -= h[(5, 2)] * x[2];
-        x[5] -= h[(5, 1)] * x[1];
+        x[4] -= h[(4, 1)] * x[1];
+        x[4] -= h[(4, 2)] * x[2];
+        x[4] -= h[(4, 3)] * x[3];
         x[5] -= h[(5, 0)] * x[0];
+        x[5] -= h[(5, 1)] * x[1];
+        x[5] -= h[(5, 2)] * x[2];
+        x[5] -= h[(5, 3)] * x[3];
+        x[5] -= h[(5, 4)] * x[4];
     }
     /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
     pub fn link_pose(
@@ -8593,8 +9196,7 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
-        let d = self.__inverse_dynamics_derivatives(q, qd, qdd);
-        (d.fixed_columns::<6>(0).into_owned(), d.fixed_columns::<6>(6).into_owned())
+        self.__inverse_dynamics_derivatives(q, qd, qdd)
     }
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
     /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
@@ -8605,9 +9207,8 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         tau: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let mut h = self.mass_matrix(q);
-        let mut x = tau
-            - self.inverse_dynamics(q, qd, &<::nalgebra::SVector<f64, 6>>::zeros());
+        let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
+        let mut x = tau - bias;
         Self::__ltdl(&mut h);
         Self::__ltdl_solve(&h, &mut x);
         x

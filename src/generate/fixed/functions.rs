@@ -20,6 +20,7 @@ pub(super) struct Chosen {
     tau: Function,
     coriolis_vector: Function,
     dtau: Function,
+    mass_matrix_and_bias: Function,
 }
 
 /// The forms of B (two: the second on the base parameters' bodies), C, g, τ, C q̇ (three each:
@@ -38,6 +39,39 @@ pub(super) fn choose(
         .map(|m| Candidate::scalar(b, &upper(m)))
         .into();
     let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
+    // Forward dynamics' B and bias τ(q, q̇, 0) in one function: one pass of the trigonometry and
+    // of what the two share, the bias in its cheapest form beside the B chosen.
+    let m = if mass_matrix_on_base {
+        &forms.mass_matrix_on_base
+    } else {
+        &forms.mass_matrix
+    };
+    let candidates = forms
+        .bias
+        .iter()
+        .map(|bias| {
+            let entries: Vec<Expr> = (0..n)
+                .flat_map(|i| m[i].iter().copied().chain([bias[i]]))
+                .collect();
+            Candidate::scalar(b, &entries)
+        })
+        .collect();
+    let (which, chosen) = cheapest(b, candidates);
+    let mass_matrix_and_bias = Function {
+        name: "__mass_matrix_and_bias".into(),
+        doc: format!(
+            "(B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with q̈ = 0{}, in one pass.",
+            if which == 2 { " on the base parameters' bodies (their values folded in)" } else { "" }
+        ),
+        args: vec!["q", "qd"],
+        output: Output::Blocks {
+            rows: n,
+            widths: vec![n, 1],
+            entries: chosen.ids,
+        },
+        private: true,
+        lanes: None,
+    };
     let mut candidates: Vec<Candidate> = forms
         .coriolis
         .iter()
@@ -89,13 +123,12 @@ pub(super) fn choose(
     let how = forms.dtau[which].0;
     let dtau = Function {
         name: "__inverse_dynamics_derivatives".into(),
-        doc: format!("[∂τ/∂q | ∂τ/∂q̇], {n} × {}, {how}.", 2 * n),
+        doc: format!("(∂τ/∂q, ∂τ/∂q̇), each {n} × {n}, {how}."),
         args: vec!["q", "qd", "qdd"],
-        output: Output::Matrix {
+        output: Output::Blocks {
             rows: n,
-            cols: 2 * n,
+            widths: vec![n, n],
             entries: chosen.ids,
-            symmetric: false,
         },
         private: true,
         lanes: None,
@@ -107,6 +140,7 @@ pub(super) fn choose(
         tau,
         coriolis_vector,
         dtau,
+        mass_matrix_and_bias,
     }
 }
 
@@ -224,6 +258,7 @@ pub(super) fn table(
             vec![k.potential],
         ).private().into(),
     ];
+    table.push(chosen.mass_matrix_and_bias.into());
     for (i, (pose, jac)) in k.leaf_kinematics.iter().enumerate() {
         let frame = &k.leaves[i].name;
         table.push(

@@ -77,9 +77,13 @@ pub(super) fn link_tokens(
     (def, methods)
 }
 
-/// The LᵀDL factorisation of a matrix with the sparsity of a tree (`parents`), in place (D on
+/// The LᵀDL factorisation of a matrix with the sparsity of a tree (`parents`), in place (D⁻¹ on
 /// the diagonal, L below it, the upper triangle left as it was), and the solve of H x = b with
 /// its factors: straight-line code, one statement per non-zero (Featherstone, Tables 6.3, 6.4).
+/// The divisions are a chain down the tree, so the code keeps that chain short: D⁻¹ is kept (the
+/// solve multiplies), a diagonal entry takes H_ki² D_k⁻¹ in one fused step after D_k⁻¹, and the
+/// forward substitution subtracts the ancestors from the root down, so that the newest term
+/// comes last.
 pub(super) fn ltdl_tokens(
     parents: &[Option<usize>],
     v: &TokenStream,
@@ -89,13 +93,13 @@ pub(super) fn ltdl_tokens(
     let mut factor = Vec::new();
     for k in (0..parents.len()).rev() {
         let kk = lit(k);
-        if parents[k].is_some() {
-            factor.push(quote!(let d = 1.0 / h[(#kk, #kk)];));
-        }
+        factor.push(quote!(let d = 1.0 / h[(#kk, #kk)];));
+        factor.push(quote!(h[(#kk, #kk)] = d;));
         for i in ancestors(k) {
             let il = lit(i);
+            factor.push(quote!(h[(#il, #il)] -= h[(#kk, #il)] * h[(#kk, #il)] * d;));
             factor.push(quote!(let a = h[(#kk, #il)] * d;));
-            for j in std::iter::once(i).chain(ancestors(i)) {
+            for j in ancestors(i) {
                 let jl = lit(j);
                 factor.push(quote!(h[(#il, #jl)] -= a * h[(#kk, #jl)];));
             }
@@ -112,17 +116,19 @@ pub(super) fn ltdl_tokens(
     }
     for i in 0..parents.len() {
         let il = lit(i);
-        solve.push(quote!(x[#il] /= h[(#il, #il)];));
+        solve.push(quote!(x[#il] *= h[(#il, #il)];));
     }
     for i in 0..parents.len() {
         let il = lit(i);
-        for j in ancestors(i) {
+        let mut line: Vec<usize> = ancestors(i).collect();
+        line.reverse();
+        for j in line {
             let jl = lit(j);
             solve.push(quote!(x[#il] -= h[(#il, #jl)] * x[#jl];));
         }
     }
     quote! {
-        /// H = LᵀDL in place, for H with the tree's sparsity.
+        /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
         #[inline(always)]
         fn __ltdl(h: &mut #m) {
             #(#factor)*
