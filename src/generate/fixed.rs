@@ -1,6 +1,7 @@
 //! The generated code of a robot on a fixed base: the expressions of each function (B by the
-//! composite rigid body algorithm; C three ways, g, τ, C q̇ and ∂τ several ways each, the cheapest
-//! generated), then the table of functions with their rustdoc (`spec.rs`).
+//! composite rigid body algorithm; C three ways, g, τ, C q̇, ∂τ and forward dynamics' B with the
+//! bias τ(q, q̇, 0) several ways each, the cheapest generated), then the table of functions with
+//! their rustdoc (`spec.rs`).
 
 mod functions;
 

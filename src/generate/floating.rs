@@ -2,8 +2,8 @@
 //! entries (base position, unit quaternion x y z w, joints), the velocities, accelerations and
 //! torques NV (base linear and angular velocity in the base frame, joint rates; the base wrench
 //! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler; each the
-//! cheapest of its forms, one from the base parameters), ∂τ/∂q (tangent space) and ∂τ/∂v (the
-//! derivative of τ's expression graph), Y and Π, the energies and their regressors, and the whole-body quantities a
+//! cheapest of its forms, one from the base parameters), B with the bias τ(q, v, 0) for forward
+//! dynamics, ∂τ/∂q (tangent space) and ∂τ/∂v (the derivative of τ's expression graph), Y and Π, the energies and their regressors, and the whole-body quantities a
 //! legged-robot controller needs: the pose and Jacobian of every leaf body in the world frame, the
 //! centre of mass and its Jacobian, and the centroidal momentum matrix A_G (h_G = A_G v), all three
 //! from B's first six rows; the Slotine–Li regressor (from the regressor's polarisation, without
@@ -106,6 +106,8 @@ struct DynamicsForms {
     gravity: Vec<Vec<Expr>>,
     tau: Vec<Vec<Expr>>,
     coriolis_times_qd: Vec<Vec<Expr>>,
+    /// τ(q, v, 0), the bias of forward dynamics, in the same forms as τ.
+    bias: Vec<Vec<Expr>>,
     /// The names the named forms use.
     names: FxHashMap<Symbol, Expr>,
 }
@@ -143,15 +145,17 @@ fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> Dynamics
     let gravity = two_ways(&zero, &zero, Terms::RIGID);
     let tau = two_ways(&qd, &qdd, Terms::ALL);
     let coriolis_times_qd = two_ways(&qd, &zero, velocity_terms);
+    let bias = two_ways(&qd, &zero, Terms::ALL);
     let names = intermediates::take_names();
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
-    let [gravity, tau, coriolis_times_qd] =
-        [gravity, tau, coriolis_times_qd].map(|[a, b]| vec![a, inline(&b)]);
+    let [gravity, tau, coriolis_times_qd, bias] =
+        [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| vec![a, inline(&b)]);
     DynamicsForms {
         mass_matrix: vec![mass_matrix],
         gravity,
         tau,
         coriolis_times_qd,
+        bias,
         names,
     }
 }
@@ -181,6 +185,7 @@ fn with_base_parameter_forms(
         gravity,
         tau,
         coriolis_times_qd,
+        mut bias,
         names,
     } = forms;
     let two = |v: Vec<Vec<Expr>>| -> [Vec<Expr>; 2] { v.try_into().expect("two forms") };
@@ -190,6 +195,16 @@ fn with_base_parameter_forms(
         pi,
         [two(gravity), two(tau), two(coriolis_times_qd)],
         true,
+    );
+    let mut unaccelerated = crate::expr::Substitution::new(
+        robot.qdd().into_iter().map(|s| (s, Expr::zero())).collect(),
+    );
+    let tau_on_base = tau.last().expect("the base parameters' τ");
+    bias.push(
+        tau_on_base
+            .iter()
+            .map(|e| unaccelerated.apply(*e))
+            .collect(),
     );
     let (links, drives, base) = base_parameter_bodies(robot, linear, pi);
     let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();
@@ -209,6 +224,7 @@ fn with_base_parameter_forms(
         gravity,
         tau,
         coriolis_times_qd,
+        bias,
         names,
     }
 }
@@ -267,6 +283,13 @@ fn choose<'f>(
         .map(|m| Candidate::scalar(b, &upper(m)))
         .collect();
     let mass_matrix = &forms.mass_matrix[cheapest(b, candidates).0];
+    // Forward dynamics' B and bias in one function, the bias in the form of τ chosen (costing
+    // more forms of this large function would cost the humanoid's generation time).
+    let bias = &forms.bias[which];
+    let mass_matrix_and_bias: Vec<NodeId> = (0..nv)
+        .flat_map(|i| mass_matrix[i].iter().copied().chain([bias[i]]))
+        .map(|e| b.node(e))
+        .collect();
     let table: Vec<Planned> = vec![
         Function {
             name: "gravity".into(),
@@ -301,6 +324,15 @@ fn choose<'f>(
             args: vec!["q", "qd"],
             output: Output::Vector(coriolis_times_qd),
             private: false,
+            lanes: None,
+        }
+        .into(),
+        Function {
+            name: "__mass_matrix_and_bias".into(),
+            doc: "(B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with v̇ = 0, in one pass.".into(),
+            args: vec!["q", "qd"],
+            output: Output::Blocks { rows: nv, widths: vec![nv, 1], entries: mass_matrix_and_bias },
+            private: true,
             lanes: None,
         }
         .into(),
