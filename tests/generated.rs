@@ -13,7 +13,7 @@ mod puma560 {
 
     /// The generated one-pass `sin_cos` against the library's sine and cosine: within 3·10⁻¹⁶ on
     /// a million angles up to 10⁵ rad, on and next to multiples of π/2, and through the library
-    /// beyond (and for NaN).
+    /// beyond (and for NaN); the 4-lane `sin_cos4` equal to it bit for bit.
     #[test]
     fn sin_cos_matches_the_library() {
         let mut s = 0x9e3779b97f4a7c15u64;
@@ -50,6 +50,19 @@ mod puma560 {
         assert!(worst.0 <= 3e-16, "error {:e} at x = {}", worst.0, worst.1);
         let (sin, cos) = Puma560::__sin_cos(f64::NAN);
         assert!(sin.is_nan() && cos.is_nan());
+        // Four at a time: each lane bit for bit the scalar helper (a lane beyond the reduction
+        // limit sends all four through it).
+        for four in xs.chunks_exact(4) {
+            let (sines, cosines) = Puma560::__sin_cos4([four[0], four[1], four[2], four[3]]);
+            for (l, &x) in four.iter().enumerate() {
+                let (sin, cos) = Puma560::__sin_cos(x);
+                assert_eq!(
+                    (sines[l].to_bits(), cosines[l].to_bits()),
+                    (sin.to_bits(), cos.to_bits()),
+                    "lane {l}, x = {x}"
+                );
+            }
+        }
     }
 }
 mod panda {
@@ -334,10 +347,12 @@ fn the_hand_skips_the_entries_between_fingers() {
     }
 }
 
-/// Functions of constants are literals (no `sin_cos(0.7)` on every call) and no `let` copies
-/// another: in the goldens and in the code of an arm with five generic twist angles.
+/// Functions of constants are literals (no `sin_cos(0.7)` on every call), no `let` copies
+/// another, and no method copies a block out of a matrix a generated function returned (a copy of
+/// values just stored stalls on store forwarding: such functions return a tuple of matrices): in
+/// the goldens and in the code of an arm with five generic twist angles.
 #[test]
-fn constants_are_folded_and_nothing_is_copied() {
+fn constants_are_folded_and_nothing_is_copied_out() {
     let robot = data_robot("generic6");
     let (generic, _) = denavit::generate::generate_source(
         &robot,
@@ -374,6 +389,10 @@ fn constants_are_folded_and_nothing_is_copied() {
                         && rhs.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
                 });
             assert!(!copy, "{name}: a plain copy: {line}");
+            assert!(
+                !line.contains("fixed_columns") && !line.contains("fixed_view"),
+                "{name}: a block copied out of a returned matrix: {line}"
+            );
         }
     }
     assert!(

@@ -113,6 +113,63 @@ fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
         .collect()
 }
 
+/// The sines and cosines of inputs (the joint angles) first, four angles per call of the 4-lane
+/// `Self::__sin_cos4` (a lone one through `Self::__sin_cos`); angles computed in the function
+/// take the scalar helper where they are first used.
+fn batch_trig(
+    graph: &Graph,
+    trig: &HashMap<NodeId, (Option<NodeId>, Option<NodeId>)>,
+    prefix: &str,
+    (tok, stmts, stats): (
+        &mut [Option<TokenStream>],
+        &mut Vec<TokenStream>,
+        &mut Stats,
+    ),
+) {
+    let mut angles: Vec<NodeId> = trig
+        .keys()
+        .copied()
+        .filter(|a| matches!(graph.nodes[*a], Op::Input(_)))
+        .collect();
+    angles.sort_unstable();
+    for group in angles.chunks(4) {
+        let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
+        for &a in group {
+            let Op::Input(input) = &graph.nodes[a] else {
+                unreachable!("inputs only")
+            };
+            let (s, c) = trig[&a];
+            let (sn, cn) = (
+                format_ident!("{}s{}", prefix, a),
+                format_ident!("{}c{}", prefix, a),
+            );
+            if let Some(s) = s {
+                tok[s] = Some(quote!(#sn));
+            }
+            if let Some(c) = c {
+                tok[c] = Some(quote!(#cn));
+            }
+            stats.trig += 1;
+            sines.push(quote!(#sn));
+            cosines.push(quote!(#cn));
+            args.push(input_tokens(input));
+        }
+        if group.len() == 1 {
+            let (sn, cn, arg) = (&sines[0], &cosines[0], &args[0]);
+            stmts.push(quote!(let (#sn, #cn) = Self::__sin_cos(#arg);));
+            continue;
+        }
+        for _ in group.len()..4 {
+            sines.push(quote!(_));
+            cosines.push(quote!(_));
+            args.push(quote!(0.0));
+        }
+        stmts.push(quote!(
+            let ([#(#sines),*], [#(#cosines),*]) = Self::__sin_cos4([#(#args),*]);
+        ));
+    }
+}
+
 /// A product kept for the sum that uses it: its constant and its factors' tokens (a factor
 /// repeated for its exponent).
 struct Product {
@@ -136,6 +193,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     let mut tok: Vec<Option<TokenStream>> = vec![None; graph.nodes.len()];
     let mut stmts = Vec::new();
     let mut stats = Stats::default();
+    batch_trig(graph, &trig, prefix, (&mut tok, &mut stmts, &mut stats));
     let cf = quote!(<f64 as ::nalgebra::ComplexField>);
     for (i, op) in graph.nodes.iter().enumerate() {
         if !need[i] || tok[i].is_some() {

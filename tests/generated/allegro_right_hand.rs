@@ -125,10 +125,87 @@ impl AllegroHandRight {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The inertia matrix B(q), 16 × 16, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
@@ -141,9 +218,36 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 16> {
-        let (v0_s0, v0_c0) = Self::__sin_cos(q[1]);
-        let (v0_s2, v0_c2) = Self::__sin_cos(q[2]);
-        let (v0_s4, v0_c4) = Self::__sin_cos(q[3]);
+        let ([v0_s0, v0_s2, v0_s4, v0_s104], [v0_c0, v0_c2, v0_c4, v0_c104]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[6],
+        ]);
+        let (
+            [v0_s106,
+            v0_s116,
+            v0_s213,
+            v0_s216,
+            ],
+            [v0_c106,
+            v0_c116,
+            v0_c213,
+            v0_c216,
+            ],
+        ) = Self::__sin_cos4([q[7], q[5], q[11], q[10]]);
+        let (
+            [v0_s248,
+            v0_s315,
+            v0_s317,
+            v0_s320,
+            ],
+            [v0_c248,
+            v0_c315,
+            v0_c317,
+            v0_c320,
+            ],
+        ) = Self::__sin_cos4([q[9], q[13], q[15], q[14]]);
         let v0_32 = Self::__fma(0.00044856, v0_c4, 0.00101376);
         let v0_34 = v0_s4 * v0_c2;
         let v0_35 = Self::__fma(v0_s2, v0_32, 0.00044856 * v0_34);
@@ -196,12 +300,9 @@ impl AllegroHandRight {
         );
         let v0_101 = Self::__fma(0.000034449408, v0_c4, 0.0000704938774427206);
         let v0_102 = Self::__fma(0.000017224704, v0_c4, 0.000016593864);
-        let (v0_s104, v0_c104) = Self::__sin_cos(q[6]);
-        let (v0_s106, v0_c106) = Self::__sin_cos(q[7]);
         let v0_108 = Self::__fma(0.00071064, v0_c106, 0.00285784);
         let v0_112 = v0_s106 * v0_s104;
         let v0_114 = Self::__fma(v0_c104, v0_108, (-0.00071064) * v0_112);
-        let (v0_s116, v0_c116) = Self::__sin_cos(q[5]);
         let v0_120 = Self::__fma(
             0.000008042076,
             v0_c106,
@@ -268,12 +369,9 @@ impl AllegroHandRight {
         let v0_209 = -(v0_208);
         let v0_210 = Self::__fma(0.000073053792, v0_c106, 0.0002092762955259103);
         let v0_211 = Self::__fma(0.000036526896, v0_c106, 0.0000457773746667);
-        let (v0_s213, v0_c213) = Self::__sin_cos(q[11]);
         let v0_215 = Self::__fma(0.00044856, v0_c213, 0.00101376);
-        let (v0_s216, v0_c216) = Self::__sin_cos(q[10]);
         let v0_221 = v0_c216 * v0_s213;
         let v0_222 = Self::__fma(v0_215, v0_s216, 0.00044856 * v0_221);
-        let (v0_s248, v0_c248) = Self::__sin_cos(q[9]);
         let v0_255 = v0_s216 * v0_s213;
         let v0_257 = Self::__fma(v0_215, v0_c216, (-0.00044856) * v0_255);
         let v0_278 = Self::__fma(
@@ -323,10 +421,7 @@ impl AllegroHandRight {
         );
         let v0_313 = Self::__fma(0.000034449408, v0_c213, 0.0000704938774427206);
         let v0_314 = Self::__fma(0.000017224704, v0_c213, 0.000016593864);
-        let (v0_s315, v0_c315) = Self::__sin_cos(q[13]);
-        let (v0_s317, v0_c317) = Self::__sin_cos(q[15]);
         let v0_319 = Self::__fma(0.00044856, v0_c317, 0.00101376);
-        let (v0_s320, v0_c320) = Self::__sin_cos(q[14]);
         let v0_325 = v0_s317 * v0_c320;
         let v0_326 = Self::__fma(v0_319, v0_s320, 0.00044856 * v0_325);
         let v0_366 = v0_s317 * v0_s320;
@@ -756,16 +851,36 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let (v1_s0, v1_c0) = Self::__sin_cos(q[2]);
-        let (v1_s3, v1_c3) = Self::__sin_cos(q[0]);
+        let ([v1_s0, v1_s3, v1_s7, v1_s17], [v1_c0, v1_c3, v1_c7, v1_c17]) = Self::__sin_cos4([
+            q[2],
+            q[0],
+            q[3],
+            q[1],
+        ]);
+        let ([v1_s49, v1_s55, v1_s61, v1_s65], [v1_c49, v1_c55, v1_c61, v1_c65]) = Self::__sin_cos4([
+            q[5],
+            q[4],
+            q[7],
+            q[6],
+        ]);
+        let ([v1_s98, v1_s100, v1_s108, v1_s120], [v1_c98, v1_c100, v1_c108, v1_c120]) = Self::__sin_cos4([
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+        ]);
+        let ([v1_s124, v1_s128, v1_s136, _], [v1_c124, v1_c128, v1_c136, _]) = Self::__sin_cos4([
+            q[15],
+            q[14],
+            q[13],
+            0.0,
+        ]);
         let v1_5 = 0.08715574269813088 * v1_c3;
-        let (v1_s7, v1_c7) = Self::__sin_cos(q[3]);
         let v1_9 = v1_c7 * v1_5;
         let v1_10 = Self::__fma(0.0044003736, v1_9, 0.0099449856 * v1_5);
         let v1_14 = v1_s7 * v1_5;
         let v1_15 = v1_c0 * v1_14;
         let v1_16 = Self::__fma(-(v1_s0), v1_10, (-0.0044003736) * v1_15);
-        let (v1_s17, v1_c17) = Self::__sin_cos(q[1]);
         let v1_21 = v1_s0 * v1_14;
         let v1_23 = Self::__fma(
             v1_10,
@@ -789,14 +904,10 @@ impl AllegroHandRight {
         );
         let v1_47 = Self::__fma(0.00101376, v1_38, 0.00044856 * v1_45);
         let v1_48 = 0.00044856 * v1_45;
-        let (v1_s49, v1_c49) = Self::__sin_cos(q[5]);
-        let (v1_s55, v1_c55) = Self::__sin_cos(q[4]);
         let v1_57 = (-0.08715574180663972) * v1_s55;
         let v1_59 = Self::__fma(v1_c49, v1_57, v1_s49 * 0.996194698174074);
         let v1_60 = 0.0069713784 * v1_59;
-        let (v1_s61, v1_c61) = Self::__sin_cos(q[7]);
         let v1_64 = Self::__fma(v1_60, v1_c61, 0.0280354104 * v1_59);
-        let (v1_s65, v1_c65) = Self::__sin_cos(q[6]);
         let v1_70 = v1_s61 * v1_60;
         let v1_72 = Self::__fma(-(v1_s65), v1_70, v1_64 * v1_c65);
         let v1_75 = v1_c55 * (-0.08715574180663972);
@@ -825,11 +936,8 @@ impl AllegroHandRight {
         );
         let v1_95 = Self::__fma(-(v1_64), v1_s65, -(v1_c65) * v1_70);
         let v1_96 = 0.00071064 * v1_88;
-        let (v1_s98, v1_c98) = Self::__sin_cos(q[9]);
-        let (v1_s100, v1_c100) = Self::__sin_cos(q[10]);
         let v1_106 = Self::__fma(v1_c98, v1_s100, v1_c100 * v1_s98);
         let v1_107 = (-9.81) * v1_106;
-        let (v1_s108, v1_c108) = Self::__sin_cos(q[11]);
         let v1_111 = v1_c98 * v1_c100;
         let v1_112 = v1_s100 * v1_s98;
         let v1_113 = Self::__fma((-9.81), v1_112, 9.81 * v1_111);
@@ -841,16 +949,12 @@ impl AllegroHandRight {
         );
         let v1_118 = Self::__fma((-0.0099449856), v1_106, 0.00044856 * v1_116);
         let v1_119 = 0.00044856 * v1_116;
-        let (v1_s120, v1_c120) = Self::__sin_cos(q[12]);
         let v1_122 = 0.08715574269813088 * v1_c120;
-        let (v1_s124, v1_c124) = Self::__sin_cos(q[15]);
         let v1_126 = v1_c124 * v1_122;
         let v1_127 = Self::__fma((-0.0044003736), v1_126, (-0.0099449856) * v1_122);
-        let (v1_s128, v1_c128) = Self::__sin_cos(q[14]);
         let v1_133 = v1_s124 * v1_122;
         let v1_134 = v1_c128 * v1_133;
         let v1_135 = Self::__fma(-(v1_127), v1_s128, 0.0044003736 * v1_134);
-        let (v1_s136, v1_c136) = Self::__sin_cos(q[13]);
         let v1_140 = v1_s128 * v1_133;
         let v1_141 = Self::__fma(
             v1_127,
@@ -907,26 +1011,48 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let (v2_s0, v2_c0) = Self::__sin_cos(q[1]);
-        let (v2_s2, v2_c2) = Self::__sin_cos(q[2]);
-        let (v2_s4, v2_c4) = Self::__sin_cos(q[3]);
-        let (v2_s104, v2_c104) = Self::__sin_cos(q[6]);
-        let (v2_s106, v2_c106) = Self::__sin_cos(q[7]);
-        let (v2_s116, v2_c116) = Self::__sin_cos(q[5]);
-        let (v2_s213, v2_c213) = Self::__sin_cos(q[11]);
-        let (v2_s216, v2_c216) = Self::__sin_cos(q[10]);
-        let (v2_s248, v2_c248) = Self::__sin_cos(q[9]);
-        let (v2_s315, v2_c315) = Self::__sin_cos(q[13]);
-        let (v2_s317, v2_c317) = Self::__sin_cos(q[15]);
-        let (v2_s320, v2_c320) = Self::__sin_cos(q[14]);
+        let ([v2_s0, v2_s2, v2_s4, v2_s104], [v2_c0, v2_c2, v2_c4, v2_c104]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[6],
+        ]);
+        let (
+            [v2_s106,
+            v2_s116,
+            v2_s213,
+            v2_s216,
+            ],
+            [v2_c106,
+            v2_c116,
+            v2_c213,
+            v2_c216,
+            ],
+        ) = Self::__sin_cos4([q[7], q[5], q[11], q[10]]);
+        let (
+            [v2_s248,
+            v2_s315,
+            v2_s317,
+            v2_s320,
+            ],
+            [v2_c248,
+            v2_c315,
+            v2_c317,
+            v2_c320,
+            ],
+        ) = Self::__sin_cos4([q[9], q[13], q[15], q[14]]);
+        let ([v2_s632, v2_s753, v2_s1082, _], [v2_c632, v2_c753, v2_c1082, _]) = Self::__sin_cos4([
+            q[0],
+            q[4],
+            q[12],
+            0.0,
+        ]);
         let v2_601 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v2_628 = qd[1] + qd[2];
-        let (v2_s632, v2_c632) = Self::__sin_cos(q[0]);
         let v2_693 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
         let v2_708 = qd[1] * qd[1];
         let v2_744 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
         let v2_746 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let (v2_s753, v2_c753) = Self::__sin_cos(q[4]);
         let v2_758 = qd[4] * qd[4];
         let v2_780 = qd[4] * v2_s116;
         let v2_892 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
@@ -941,7 +1067,6 @@ impl AllegroHandRight {
         let v2_1038 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
         let v2_1041 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
         let v2_1080 = qd[14] + qd[13];
-        let (v2_s1082, v2_c1082) = Self::__sin_cos(q[12]);
         let v2_1139 = qd[13] * qd[13];
         let v2_1176 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
         let v2_1181 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
@@ -2323,13 +2448,47 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let (v3_s2, v3_c2) = Self::__sin_cos(q[0]);
+        let ([v3_s2, v3_s21, v3_s56, v3_s88], [v3_c2, v3_c21, v3_c56, v3_c88]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+        ]);
+        let (
+            [v3_s323,
+            v3_s339,
+            v3_s358,
+            v3_s425,
+            ],
+            [v3_c323,
+            v3_c339,
+            v3_c358,
+            v3_c425,
+            ],
+        ) = Self::__sin_cos4([q[5], q[6], q[7], q[4]]);
+        let (
+            [v3_s674,
+            v3_s706,
+            v3_s734,
+            v3_s968,
+            ],
+            [v3_c674,
+            v3_c706,
+            v3_c734,
+            v3_c968,
+            ],
+        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
+        let ([v3_s981, v3_s995, v3_s1008, _], [v3_c981, v3_c995, v3_c1008, _]) = Self::__sin_cos4([
+            q[13],
+            q[14],
+            q[15],
+            0.0,
+        ]);
         let v3_4 = 0.08715574269813088 * v3_s2;
         let v3_5 = pi[2] * v3_4;
         let v3_14 = 0.08715574269813088 * v3_c2;
         let v3_15 = pi[1] * v3_14;
         let v3_16 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let (v3_s21, v3_c21) = Self::__sin_cos(q[1]);
         let v3_23 = v3_c21 * qd[0];
         let v3_29 = v3_s21 * qd[0];
         let v3_31 = Self::__fma(
@@ -2348,7 +2507,6 @@ impl AllegroHandRight {
         let v3_46 = v3_43 - v3_45;
         let v3_47 = Self::__fma(0.054, v3_46, (-9.81) * v3_14);
         let v3_51 = qd[1] + qd[2];
-        let (v3_s56, v3_c56) = Self::__sin_cos(q[2]);
         let v3_61 = Self::__fma(v3_s56, v3_29, -(v3_c56) * v3_23);
         let v3_65 = Self::__fma(-(v3_c56), v3_29, -(v3_s56) * v3_23);
         let v3_68 = Self::__fma(
@@ -2369,7 +2527,6 @@ impl AllegroHandRight {
             v3_46,
             Self::__fma((-0.0384), v3_84, Self::__fma((-9.81), v3_14, (-0.0384) * v3_76)),
         );
-        let (v3_s88, v3_c88) = Self::__sin_cos(q[3]);
         let v3_93 = Self::__fma(v3_61, v3_s88, v3_65 * v3_c88);
         let v3_95 = qd[3] + v3_51;
         let v3_100 = Self::__fma(v3_c88, v3_61, -(v3_65) * v3_s88);
@@ -2672,18 +2829,15 @@ impl AllegroHandRight {
         let v3_314 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
         let v3_316 = Self::__fma(pi[31], v3_314, Self::__fma(pi[30], qd[3], -v3_296));
         let v3_319 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let (v3_s323, v3_c323) = Self::__sin_cos(q[5]);
         let v3_325 = v3_s323 * qd[4];
         let v3_326 = qd[5] * v3_325;
         let v3_330 = v3_c323 * qd[4];
         let v3_331 = qd[5] * v3_330;
         let v3_335 = Self::__fma(v3_s323, qdd[4], v3_331);
-        let (v3_s339, v3_c339) = Self::__sin_cos(q[6]);
         let v3_344 = Self::__fma(-(qd[5]), v3_c339, v3_s339 * v3_330);
         let v3_350 = Self::__fma(-(v3_c339), v3_330, -(qd[5]) * v3_s339);
         let v3_352 = Self::__fma(-(pi[52]), v3_350, -(v3_344) * pi[50]);
         let v3_355 = qdd[6] + v3_335;
-        let (v3_s358, v3_c358) = Self::__sin_cos(q[7]);
         let v3_362 = qdd[7] + v3_355;
         let v3_367 = qd[6] + v3_325;
         let v3_368 = qd[7] + v3_367;
@@ -2729,7 +2883,6 @@ impl AllegroHandRight {
             Self::__fma(pi[39], qd[5], pi[38] * v3_325),
         );
         let v3_422 = Self::__fma(v3_400, v3_c339, v3_392 * v3_s339);
-        let (v3_s425, v3_c425) = Self::__sin_cos(q[4]);
         let v3_428 = v3_c425 * (-0.08715574180663972);
         let v3_430 = qd[4] * qd[4];
         let v3_431 = Self::__fma(
@@ -3070,7 +3223,6 @@ impl AllegroHandRight {
         );
         let v3_662 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
         let v3_666 = Self::__fma(qd[7], pi[62], Self::__fma(pi[63], v3_662, v3_527));
-        let (v3_s674, v3_c674) = Self::__sin_cos(q[9]);
         let v3_676 = v3_s674 * qd[8];
         let v3_683 = v3_c674 * qd[8];
         let v3_685 = Self::__fma(
@@ -3086,7 +3238,6 @@ impl AllegroHandRight {
         let v3_698 = qdd[9] + qdd[10];
         let v3_699 = qdd[11] + v3_698;
         let v3_704 = qd[10] + qd[9];
-        let (v3_s706, v3_c706) = Self::__sin_cos(q[10]);
         let v3_711 = Self::__fma(-(v3_c706), v3_683, v3_s706 * v3_676);
         let v3_712 = v3_704 * v3_711;
         let v3_714 = qd[9] * v3_683;
@@ -3105,7 +3256,6 @@ impl AllegroHandRight {
         );
         let v3_729 = qd[11] + v3_704;
         let v3_733 = Self::__fma(-(v3_c706), v3_676, -(v3_s706) * v3_683);
-        let (v3_s734, v3_c734) = Self::__sin_cos(q[11]);
         let v3_739 = Self::__fma(v3_711, v3_c734, -(v3_733) * v3_s734);
         let v3_743 = Self::__fma(v3_733, v3_c734, v3_711 * v3_s734);
         let v3_746 = Self::__fma(
@@ -3397,21 +3547,17 @@ impl AllegroHandRight {
         let v3_960 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
         let v3_962 = Self::__fma(pi[93], v3_960, Self::__fma(qd[11], pi[92], v3_942));
         let v3_964 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let (v3_s968, v3_c968) = Self::__sin_cos(q[12]);
         let v3_970 = 0.08715574269813088 * v3_c968;
         let v3_971 = pi[95] * v3_970;
         let v3_973 = pi[105] * v3_970;
-        let (v3_s981, v3_c981) = Self::__sin_cos(q[13]);
         let v3_983 = v3_s981 * qd[12];
         let v3_985 = Self::__fma(-(pi[101]), v3_983, pi[102] * qd[13]);
         let v3_988 = v3_c981 * qd[12];
         let v3_989 = qd[13] * v3_988;
         let v3_992 = Self::__fma(-(qdd[12]), v3_s981, -v3_989);
-        let (v3_s995, v3_c995) = Self::__sin_cos(q[14]);
         let v3_999 = qdd[14] + qdd[13];
         let v3_1000 = qdd[15] + v3_999;
         let v3_1007 = Self::__fma(-(v3_s995), v3_988, -(v3_c995) * v3_983);
-        let (v3_s1008, v3_c1008) = Self::__sin_cos(q[15]);
         let v3_1013 = Self::__fma(-(v3_c995), v3_988, v3_s995 * v3_983);
         let v3_1016 = Self::__fma(v3_1013, v3_s1008, v3_1007 * v3_c1008);
         let v3_1020 = Self::__fma(qd[13], v3_983, -(qdd[12]) * v3_c981);
@@ -3801,13 +3947,47 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 126> {
-        let (v4_s2, v4_c2) = Self::__sin_cos(q[0]);
+        let ([v4_s2, v4_s11, v4_s58, v4_s168], [v4_c2, v4_c11, v4_c58, v4_c168]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+        ]);
+        let (
+            [v4_s413,
+            v4_s423,
+            v4_s483,
+            v4_s628,
+            ],
+            [v4_c413,
+            v4_c423,
+            v4_c483,
+            v4_c628,
+            ],
+        ) = Self::__sin_cos4([q[4], q[5], q[6], q[7]]);
+        let (
+            [v4_s880,
+            v4_s923,
+            v4_s1033,
+            v4_s1271,
+            ],
+            [v4_c880,
+            v4_c923,
+            v4_c1033,
+            v4_c1271,
+            ],
+        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
+        let ([v4_s1281, v4_s1326, v4_s1437, _], [v4_c1281, v4_c1326, v4_c1437, _]) = Self::__sin_cos4([
+            q[13],
+            q[14],
+            q[15],
+            0.0,
+        ]);
         let v4_4 = 0.08715574269813088 * v4_c2;
         let v4_5 = -(9.81 * v4_4);
         let v4_7 = 0.08715574269813088 * v4_s2;
         let v4_8 = 9.81 * v4_7;
         let v4_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let (v4_s11, v4_c11) = Self::__sin_cos(q[1]);
         let v4_15 = v4_s11 * qd[0];
         let v4_16 = qd[1] * v4_15;
         let v4_18 = v4_s11 * qdd[0];
@@ -3837,7 +4017,6 @@ impl AllegroHandRight {
         let v4_54 = -(v4_53);
         let v4_55 = -(9.81 * v4_c11 * v4_4);
         let v4_57 = -(9.81 * v4_s11 * v4_4);
-        let (v4_s58, v4_c58) = Self::__sin_cos(q[2]);
         let v4_63 = Self::__fma(v4_c58, v4_15, v4_s58 * v4_20);
         let v4_64 = -v4_63;
         let v4_66 = qd[1] + qd[2];
@@ -3896,7 +4075,6 @@ impl AllegroHandRight {
         let v4_164 = Self::__fma(v4_160, v4_c58, (-0.054) * v4_162);
         let v4_166 = Self::__fma(v4_164, v4_s11, v4_s58 * v4_160 * v4_c11);
         let v4_167 = -(v4_166);
-        let (v4_s168, v4_c168) = Self::__sin_cos(q[3]);
         let v4_171 = qd[3] + v4_66;
         let v4_176 = Self::__fma(v4_72, v4_s168, v4_64 * v4_c168);
         let v4_178 = v4_171 * v4_176;
@@ -4044,13 +4222,11 @@ impl AllegroHandRight {
         let v4_408 = Self::__fma(0.0384, v4_394, v4_403);
         let v4_409 = -v4_384;
         let v4_411 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let (v4_s413, v4_c413) = Self::__sin_cos(q[4]);
         let v4_416 = v4_c413 * (-0.08715574180663972);
         let v4_417 = -(9.81 * v4_416);
         let v4_419 = (-0.08715574180663972) * v4_s413;
         let v4_420 = -(9.81 * v4_419);
         let v4_422 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let (v4_s423, v4_c423) = Self::__sin_cos(q[5]);
         let v4_425 = v4_c423 * qdd[4];
         let v4_429 = v4_s423 * qd[4];
         let v4_430 = qd[5] * v4_429;
@@ -4106,7 +4282,6 @@ impl AllegroHandRight {
             Self::__fma((-0.0399), v4_480, 0.005 * v4_442),
         );
         let v4_482 = -(v4_481);
-        let (v4_s483, v4_c483) = Self::__sin_cos(q[6]);
         let v4_488 = Self::__fma(-(qd[5]), v4_c483, v4_s483 * v4_433);
         let v4_491 = Self::__fma(v4_c483, v4_433, qd[5] * v4_s483);
         let v4_492 = -v4_491;
@@ -4220,7 +4395,6 @@ impl AllegroHandRight {
             ),
         );
         let v4_627 = -(v4_626);
-        let (v4_s628, v4_c628) = Self::__sin_cos(q[7]);
         let v4_633 = Self::__fma(v4_488, v4_s628, v4_c628 * v4_492);
         let v4_637 = Self::__fma(-(v4_s628), v4_492, v4_488 * v4_c628);
         let v4_638 = v4_633 * v4_637;
@@ -4393,7 +4567,6 @@ impl AllegroHandRight {
         let v4_873 = -v4_746;
         let v4_875 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
         let v4_878 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let (v4_s880, v4_c880) = Self::__sin_cos(q[9]);
         let v4_882 = v4_c880 * qd[8];
         let v4_883 = qd[9] * v4_882;
         let v4_885 = v4_s880 * qdd[8];
@@ -4421,7 +4594,6 @@ impl AllegroHandRight {
         let v4_919 = v4_894 - v4_918;
         let v4_921 = Self::__fma(v4_919, v4_s880, -(v4_c880) * v4_916);
         let v4_922 = -(v4_921);
-        let (v4_s923, v4_c923) = Self::__sin_cos(q[10]);
         let v4_926 = qd[10] + qd[9];
         let v4_931 = Self::__fma(v4_c923, v4_889, v4_s923 * v4_882);
         let v4_932 = -v4_931;
@@ -4480,7 +4652,6 @@ impl AllegroHandRight {
         let v4_1028 = Self::__fma(v4_1024, v4_c923, (-0.054) * v4_1026);
         let v4_1030 = Self::__fma(v4_1028, v4_s880, v4_1024 * v4_c880 * v4_s923);
         let v4_1031 = -(v4_1030);
-        let (v4_s1033, v4_c1033) = Self::__sin_cos(q[11]);
         let v4_1038 = Self::__fma(v4_937, v4_c1033, -(v4_932) * v4_s1033);
         let v4_1042 = Self::__fma(v4_975, v4_s1033, v4_942 * v4_c1033);
         let v4_1043 = Self::__fma(qd[11], v4_1038, v4_1042);
@@ -4629,13 +4800,11 @@ impl AllegroHandRight {
         let v4_1266 = Self::__fma(0.0384, v4_1256, v4_1261);
         let v4_1267 = -v4_1242;
         let v4_1269 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let (v4_s1271, v4_c1271) = Self::__sin_cos(q[12]);
         let v4_1273 = 0.08715574269813088 * v4_c1271;
         let v4_1274 = 9.81 * v4_1273;
         let v4_1276 = 0.08715574269813088 * v4_s1271;
         let v4_1277 = -(9.81 * v4_1276);
         let v4_1279 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let (v4_s1281, v4_c1281) = Self::__sin_cos(q[13]);
         let v4_1283 = v4_c1281 * qd[12];
         let v4_1284 = qd[13] * v4_1283;
         let v4_1286 = v4_s1281 * qdd[12];
@@ -4665,7 +4834,6 @@ impl AllegroHandRight {
         let v4_1323 = -(v4_1322);
         let v4_1324 = 9.81 * v4_c1281 * v4_1273;
         let v4_1325 = 9.81 * v4_s1281 * v4_1273;
-        let (v4_s1326, v4_c1326) = Self::__sin_cos(q[14]);
         let v4_1331 = Self::__fma(v4_s1326, v4_1283, v4_c1326 * v4_1290);
         let v4_1332 = -v4_1331;
         let v4_1334 = qd[13] + qd[14];
@@ -4724,7 +4892,6 @@ impl AllegroHandRight {
         let v4_1432 = Self::__fma(v4_c1326, v4_1428, (-0.054) * v4_1430);
         let v4_1434 = Self::__fma(v4_1432, v4_s1281, v4_c1281 * v4_1428 * v4_s1326);
         let v4_1435 = -(v4_1434);
-        let (v4_s1437, v4_c1437) = Self::__sin_cos(q[15]);
         let v4_1442 = Self::__fma(v4_1340, v4_c1437, -(v4_1332) * v4_s1437);
         let v4_1446 = Self::__fma(v4_c1437, v4_1345, v4_1383 * v4_s1437);
         let v4_1447 = Self::__fma(qd[15], v4_1442, v4_1446);
@@ -5321,10 +5488,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::__sin_cos(q[15]);
-        let (v6_s2, v6_c2) = Self::__sin_cos(q[14]);
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[13]);
-        let (v6_s6, v6_c6) = Self::__sin_cos(q[12]);
+        let ([v6_s0, v6_s2, v6_s4, v6_s6], [v6_c0, v6_c2, v6_c4, v6_c6]) = Self::__sin_cos4([
+            q[15],
+            q[14],
+            q[13],
+            q[12],
+        ]);
         let v6_8 = v6_c4 * v6_c6;
         let v6_12 = v6_s4 * v6_c6;
         let v6_14 = Self::__fma(-(v6_s2), v6_12, v6_c2 * v6_8);
@@ -5396,11 +5565,14 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v7_s2, v7_c2) = Self::__sin_cos(q[13]);
-        let (v7_s4, v7_c4) = Self::__sin_cos(q[12]);
+        let ([v7_s2, v7_s4, v7_s12, _], [v7_c2, v7_c4, v7_c12, _]) = Self::__sin_cos4([
+            q[13],
+            q[12],
+            q[14],
+            0.0,
+        ]);
         let v7_6 = 0.9961946980960786 * v7_s4;
         let v7_11 = Self::__fma(0.08715574269813088, v7_s2, v7_c2 * v7_6);
-        let (v7_s12, v7_c12) = Self::__sin_cos(q[14]);
         let v7_17 = Self::__fma(-(v7_s2), v7_6, 0.08715574269813088 * v7_c2);
         let v7_20 = Self::__fma(v7_17, v7_c12, -(v7_11) * v7_s12);
         let v7_21 = Self::__fma(
@@ -5479,9 +5651,36 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 16> {
-        let (v8_s1, v8_c1) = Self::__sin_cos(q[1]);
-        let (v8_s3, v8_c3) = Self::__sin_cos(q[2]);
-        let (v8_s5, v8_c5) = Self::__sin_cos(q[3]);
+        let ([v8_s1, v8_s3, v8_s5, v8_s295], [v8_c1, v8_c3, v8_c5, v8_c295]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (
+            [v8_s297,
+            v8_s301,
+            v8_s589,
+            v8_s591,
+            ],
+            [v8_c297,
+            v8_c301,
+            v8_c589,
+            v8_c591,
+            ],
+        ) = Self::__sin_cos4([q[7], q[6], q[9], q[11]]);
+        let (
+            [v8_s600,
+            v8_s882,
+            v8_s885,
+            v8_s924,
+            ],
+            [v8_c600,
+            v8_c882,
+            v8_c885,
+            v8_c924,
+            ],
+        ) = Self::__sin_cos4([q[10], q[15], q[14], q[13]]);
         let v8_7 = Self::__fma(0.00044856, v8_c5, 0.00101376);
         let v8_8 = v8_s3 * v8_7;
         let v8_11 = v8_s5 * v8_c3;
@@ -5699,14 +5898,11 @@ impl AllegroHandRight {
         let v8_291 = Self::__fma((-0.5), v8_244, (-0.5) * v8_239);
         let v8_292 = Self::__fma((-0.5), v8_275, 0.5 * v8_266);
         let v8_293 = Self::__fma(0.5, v8_289, 0.000017224704 * v8_282);
-        let (v8_s295, v8_c295) = Self::__sin_cos(q[5]);
-        let (v8_s297, v8_c297) = Self::__sin_cos(q[7]);
         let v8_300 = Self::__fma(
             0.000008042076,
             v8_c297,
             Self::__fma(0.000011283525, v8_s297, 0.00000818299639785789),
         );
-        let (v8_s301, v8_c301) = Self::__sin_cos(q[6]);
         let v8_304 = Self::__fma(
             0.000011283525,
             v8_c297,
@@ -6042,8 +6238,6 @@ impl AllegroHandRight {
         let v8_586 = Self::__fma((-0.5), v8_530, (-0.5) * v8_525);
         let v8_587 = Self::__fma(0.5, v8_570, (-0.5) * v8_561);
         let v8_588 = Self::__fma(0.5, v8_584, 0.000036526896 * v8_577);
-        let (v8_s589, v8_c589) = Self::__sin_cos(q[9]);
-        let (v8_s591, v8_c591) = Self::__sin_cos(q[11]);
         let v8_594 = Self::__fma(0.000005669248, v8_c591, (-0.0000012936) * v8_s591);
         let v8_596 = Self::__fma(0.0000012936, v8_c591, (-0.0000176458) * v8_s591);
         let v8_598 = Self::__fma(v8_596, v8_c591, v8_594 * v8_s591);
@@ -6052,7 +6246,6 @@ impl AllegroHandRight {
             v8_s591,
             v8_598 + 0.00000285079817622615,
         );
-        let (v8_s600, v8_c600) = Self::__sin_cos(q[10]);
         let v8_603 = Self::__fma(0.0000012936, v8_c591, 0.000005669248 * v8_s591);
         let v8_605 = Self::__fma(0.0000176458, v8_c591, 0.0000012936 * v8_s591);
         let v8_607 = Self::__fma(v8_605, v8_c591, v8_603 * v8_s591);
@@ -6286,9 +6479,7 @@ impl AllegroHandRight {
         let v8_879 = Self::__fma(0.5, v8_833, (-0.5) * v8_828);
         let v8_880 = Self::__fma(0.5, v8_863, 0.5 * v8_856);
         let v8_881 = Self::__fma(0.5, v8_877, 0.000017224704 * v8_869);
-        let (v8_s882, v8_c882) = Self::__sin_cos(q[15]);
         let v8_884 = Self::__fma(0.00044856, v8_c882, 0.00101376);
-        let (v8_s885, v8_c885) = Self::__sin_cos(q[14]);
         let v8_887 = v8_884 * v8_s885;
         let v8_890 = v8_s882 * v8_c885;
         let v8_891 = Self::__fma(0.00044856, v8_890, v8_887);
@@ -6316,7 +6507,6 @@ impl AllegroHandRight {
         let v8_919 = Self::__fma(v8_917, v8_c885, v8_912 * v8_s885);
         let v8_922 = Self::__fma(-(v8_919), v8_c885, v8_906 * v8_s885);
         let v8_923 = Self::__fma((-0.054), v8_891, -v8_922 + 0.0000042343545689576);
-        let (v8_s924, v8_c924) = Self::__sin_cos(q[13]);
         let v8_929 = Self::__fma(-(v8_904), v8_s885, v8_897 * v8_c885);
         let v8_933 = Self::__fma(v8_912, v8_c885, -(v8_917) * v8_s885);
         let v8_935 = Self::__fma(-(v8_933), v8_c885, v8_929 * v8_s885);
@@ -6605,10 +6795,43 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 16>) {
-        let (v9_s1, v9_c1) = Self::__sin_cos(q[0]);
+        let ([v9_s1, v9_s5, v9_s7, v9_s17], [v9_c1, v9_c5, v9_c7, v9_c17]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[3],
+            q[1],
+        ]);
+        let (
+            [v9_s705,
+            v9_s708,
+            v9_s713,
+            v9_s720,
+            ],
+            [v9_c705,
+            v9_c708,
+            v9_c713,
+            v9_c720,
+            ],
+        ) = Self::__sin_cos4([q[6], q[4], q[5], q[7]]);
+        let (
+            [v9_s1511,
+            v9_s1538,
+            v9_s1545,
+            v9_s2170,
+            ],
+            [v9_c1511,
+            v9_c1538,
+            v9_c1545,
+            v9_c2170,
+            ],
+        ) = Self::__sin_cos4([q[9], q[10], q[11], q[14]]);
+        let ([v9_s2172, v9_s2174, v9_s2186, _], [v9_c2172, v9_c2174, v9_c2186, _]) = Self::__sin_cos4([
+            q[15],
+            q[12],
+            q[13],
+            0.0,
+        ]);
         let v9_3 = 0.08715574269813088 * v9_s1;
-        let (v9_s5, v9_c5) = Self::__sin_cos(q[2]);
-        let (v9_s7, v9_c7) = Self::__sin_cos(q[3]);
         let v9_9 = v9_s7 * v9_3;
         let v9_10 = v9_s5 * v9_9;
         let v9_13 = v9_c7 * v9_3;
@@ -6618,7 +6841,6 @@ impl AllegroHandRight {
             v9_14,
             Self::__fma(0.0044003736, v9_10, (-0.032790906) * v9_3),
         );
-        let (v9_s17, v9_c17) = Self::__sin_cos(q[1]);
         let v9_20 = v9_c5 * v9_9;
         let v9_22 = Self::__fma(-(v9_s5), v9_14, 0.0044003736 * v9_20);
         let v9_25 = Self::__fma(v9_22, v9_c17, -(v9_16) * v9_s17);
@@ -7604,16 +7826,12 @@ impl AllegroHandRight {
         let v9_701 = -v9_508 - v9_513;
         let v9_702 = v9_669 - v9_678;
         let v9_703 = Self::__fma(0.000034449408, v9_688, v9_695);
-        let (v9_s705, v9_c705) = Self::__sin_cos(q[6]);
-        let (v9_s708, v9_c708) = Self::__sin_cos(q[4]);
         let v9_710 = (-0.08715574180663972) * v9_s708;
         let v9_711 = v9_c705 * v9_710;
-        let (v9_s713, v9_c713) = Self::__sin_cos(q[5]);
         let v9_716 = v9_c708 * (-0.08715574180663972);
         let v9_717 = v9_s713 * v9_716;
         let v9_718 = v9_s705 * v9_717;
         let v9_719 = Self::__fma((-9.81), v9_718, (-9.81) * v9_711);
-        let (v9_s720, v9_c720) = Self::__sin_cos(q[7]);
         let v9_726 = Self::__fma(-(v9_c705), v9_717, v9_s705 * v9_710);
         let v9_727 = 9.81 * v9_726;
         let v9_729 = Self::__fma(-(v9_c720), v9_727, v9_719 * v9_s720);
@@ -9048,7 +9266,6 @@ impl AllegroHandRight {
         let v9_1507 = -v9_1424 - v9_1429;
         let v9_1508 = -v9_1476 + v9_1485;
         let v9_1509 = Self::__fma(0.000073053792, v9_1494, v9_1501);
-        let (v9_s1511, v9_c1511) = Self::__sin_cos(q[9]);
         let v9_1514 = v9_s1511 * qd[8];
         let v9_1517 = v9_c1511 * qd[8];
         let v9_1520 = Self::__fma(
@@ -9075,10 +9292,8 @@ impl AllegroHandRight {
         let v9_1533 = -v9_1532;
         let v9_1536 = qd[10] + qd[9];
         let v9_1537 = qd[11] + v9_1536;
-        let (v9_s1538, v9_c1538) = Self::__sin_cos(q[10]);
         let v9_1543 = Self::__fma(v9_c1538, v9_1514, v9_s1538 * v9_1517);
         let v9_1544 = -v9_1543;
-        let (v9_s1545, v9_c1545) = Self::__sin_cos(q[11]);
         let v9_1550 = Self::__fma(-(v9_c1538), v9_1517, v9_s1538 * v9_1514);
         let v9_1553 = v9_1550 * v9_c1545;
         let v9_1554 = Self::__fma(v9_1544, v9_s1545, -v9_1553);
@@ -10081,9 +10296,6 @@ impl AllegroHandRight {
         let v9_2167 = -v9_1998 + v9_2003;
         let v9_2168 = v9_2139 + v9_2146;
         let v9_2169 = Self::__fma(0.000034449408, v9_2155, v9_2162);
-        let (v9_s2170, v9_c2170) = Self::__sin_cos(q[14]);
-        let (v9_s2172, v9_c2172) = Self::__sin_cos(q[15]);
-        let (v9_s2174, v9_c2174) = Self::__sin_cos(q[12]);
         let v9_2176 = 0.08715574269813088 * v9_s2174;
         let v9_2177 = v9_s2172 * v9_2176;
         let v9_2178 = v9_s2170 * v9_2177;
@@ -10094,7 +10306,6 @@ impl AllegroHandRight {
             v9_2183,
             Self::__fma(0.032790906, v9_2176, (-0.0044003736) * v9_2178),
         );
-        let (v9_s2186, v9_c2186) = Self::__sin_cos(q[13]);
         let v9_2190 = v9_c2170 * v9_2177;
         let v9_2191 = Self::__fma(-(v9_2183), v9_s2170, (-0.0044003736) * v9_2190);
         let v9_2194 = Self::__fma(v9_2191, v9_c2186, -(v9_2185) * v9_s2186);
@@ -11287,18 +11498,36 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let (v10_s0, v10_c0) = Self::__sin_cos(q[1]);
-        let (v10_s2, v10_c2) = Self::__sin_cos(q[2]);
-        let (v10_s4, v10_c4) = Self::__sin_cos(q[3]);
-        let (v10_s104, v10_c104) = Self::__sin_cos(q[6]);
-        let (v10_s106, v10_c106) = Self::__sin_cos(q[7]);
-        let (v10_s116, v10_c116) = Self::__sin_cos(q[5]);
-        let (v10_s213, v10_c213) = Self::__sin_cos(q[11]);
-        let (v10_s216, v10_c216) = Self::__sin_cos(q[10]);
-        let (v10_s248, v10_c248) = Self::__sin_cos(q[9]);
-        let (v10_s315, v10_c315) = Self::__sin_cos(q[13]);
-        let (v10_s317, v10_c317) = Self::__sin_cos(q[15]);
-        let (v10_s320, v10_c320) = Self::__sin_cos(q[14]);
+        let ([v10_s0, v10_s2, v10_s4, v10_s104], [v10_c0, v10_c2, v10_c4, v10_c104]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[6],
+        ]);
+        let (
+            [v10_s106,
+            v10_s116,
+            v10_s213,
+            v10_s216,
+            ],
+            [v10_c106,
+            v10_c116,
+            v10_c213,
+            v10_c216,
+            ],
+        ) = Self::__sin_cos4([q[7], q[5], q[11], q[10]]);
+        let (
+            [v10_s248,
+            v10_s315,
+            v10_s317,
+            v10_s320,
+            ],
+            [v10_c248,
+            v10_c315,
+            v10_c317,
+            v10_c320,
+            ],
+        ) = Self::__sin_cos4([q[9], q[13], q[15], q[14]]);
         let v10_628 = qd[1] + qd[2];
         let v10_708 = qd[1] * qd[1];
         let v10_780 = qd[4] * v10_s116;
@@ -12489,13 +12718,59 @@ impl AllegroHandRight {
         qd_r: &::nalgebra::SVector<f64, 16>,
         qdd_r: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 126> {
-        let (v11_s2, v11_c2) = Self::__sin_cos(q[0]);
+        let (
+            [v11_s2,
+            v11_s11,
+            v11_s53,
+            v11_s236,
+            ],
+            [v11_c2,
+            v11_c11,
+            v11_c53,
+            v11_c236,
+            ],
+        ) = Self::__sin_cos4([q[0], q[1], q[2], q[3]]);
+        let (
+            [v11_s600,
+            v11_s610,
+            v11_s672,
+            v11_s896,
+            ],
+            [v11_c600,
+            v11_c610,
+            v11_c672,
+            v11_c896,
+            ],
+        ) = Self::__sin_cos4([q[4], q[5], q[6], q[7]]);
+        let (
+            [v11_s1280,
+            v11_s1320,
+            v11_s1493,
+            v11_s1853,
+            ],
+            [v11_c1280,
+            v11_c1320,
+            v11_c1493,
+            v11_c1853,
+            ],
+        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
+        let (
+            [v11_s1862,
+            v11_s1902,
+            v11_s2085,
+            _,
+            ],
+            [v11_c1862,
+            v11_c1902,
+            v11_c2085,
+            _,
+            ],
+        ) = Self::__sin_cos4([q[13], q[14], q[15], 0.0]);
         let v11_4 = 0.08715574269813088 * v11_c2;
         let v11_5 = -(9.81 * v11_4);
         let v11_7 = 0.08715574269813088 * v11_s2;
         let v11_8 = 9.81 * v11_7;
         let v11_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let (v11_s11, v11_c11) = Self::__sin_cos(q[1]);
         let v11_16 = v11_c11 * qd_r[0];
         let v11_17 = qd[1] * v11_16;
         let v11_21 = v11_s11 * qd[0];
@@ -12542,7 +12817,6 @@ impl AllegroHandRight {
         );
         let v11_49 = -(9.81 * v11_c11 * v11_4);
         let v11_51 = -(9.81 * v11_s11 * v11_4);
-        let (v11_s53, v11_c53) = Self::__sin_cos(q[2]);
         let v11_57 = v11_s53 * v11_s11;
         let v11_59 = Self::__fma(qd_r[0], v11_57, -(v11_c53) * v11_16);
         let v11_64 = v11_c11 * v11_c53;
@@ -12672,7 +12946,6 @@ impl AllegroHandRight {
             v11_226,
             Self::__fma((-0.5), v11_225, -v11_233),
         );
-        let (v11_s236, v11_c236) = Self::__sin_cos(q[3]);
         let v11_241 = Self::__fma(v11_c236, v11_67, -(v11_82) * v11_s236);
         let v11_247 = Self::__fma(-(v11_93), v11_s236, v11_c236 * v11_59);
         let v11_251 = Self::__fma(v11_75, v11_c236, v11_247 * qd[3]);
@@ -13027,13 +13300,11 @@ impl AllegroHandRight {
         let v11_596 = Self::__fma((-0.5), v11_557, v11_562);
         let v11_597 = Self::__fma(0.5, v11_589, v11_586);
         let v11_598 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let (v11_s600, v11_c600) = Self::__sin_cos(q[4]);
         let v11_603 = v11_c600 * (-0.08715574180663972);
         let v11_604 = -(9.81 * v11_603);
         let v11_606 = (-0.08715574180663972) * v11_s600;
         let v11_607 = -(9.81 * v11_606);
         let v11_609 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let (v11_s610, v11_c610) = Self::__sin_cos(q[5]);
         let v11_615 = qd[4] * qd_r[5];
         let v11_616 = v11_s610 * v11_615;
         let v11_620 = qd[5] * qd_r[4];
@@ -13115,7 +13386,6 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let (v11_s672, v11_c672) = Self::__sin_cos(q[6]);
         let v11_674 = v11_s672 * v11_c610;
         let v11_678 = Self::__fma(-(qd[5]), v11_c672, qd[4] * v11_674);
         let v11_684 = Self::__fma(-(qd_r[5]), v11_c672, qd_r[4] * v11_674);
@@ -13340,7 +13610,6 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let (v11_s896, v11_c896) = Self::__sin_cos(q[7]);
         let v11_901 = Self::__fma(-(v11_s896), v11_696, v11_678 * v11_c896);
         let v11_904 = Self::__fma(v11_s896, v11_684, v11_c896 * v11_708);
         let v11_906 = v11_901 * v11_904;
@@ -13767,7 +14036,6 @@ impl AllegroHandRight {
         let v11_1275 = Self::__fma(0.5, v11_1159, v11_1188);
         let v11_1276 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
         let v11_1279 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let (v11_s1280, v11_c1280) = Self::__sin_cos(q[9]);
         let v11_1284 = qd[8] * qd_r[9];
         let v11_1285 = v11_c1280 * v11_1284;
         let v11_1290 = qd[9] * qd_r[8];
@@ -13809,7 +14077,6 @@ impl AllegroHandRight {
             v11_c1280,
             Self::__fma(-(v11_c1280 * v11_c1280), v11_1313, (-0.5) * v11_1317),
         );
-        let (v11_s1320, v11_c1320) = Self::__sin_cos(q[10]);
         let v11_1322 = v11_s1320 * v11_c1280;
         let v11_1325 = v11_c1320 * v11_s1280;
         let v11_1326 = qdd_r[8] * v11_1325;
@@ -13950,7 +14217,6 @@ impl AllegroHandRight {
             v11_1491,
             Self::__fma((-0.5), v11_1490, Self::__fma(0.054, v11_1483, -v11_1488)),
         );
-        let (v11_s1493, v11_c1493) = Self::__sin_cos(q[11]);
         let v11_1498 = Self::__fma(v11_1329, v11_c1493, v11_1409 * v11_s1493);
         let v11_1500 = v11_c1493 * v11_s1320;
         let v11_1502 = v11_c1320 * v11_s1493;
@@ -14347,7 +14613,6 @@ impl AllegroHandRight {
         } else {
             0.0
         };
-        let (v11_s1853, v11_c1853) = Self::__sin_cos(q[12]);
         let v11_1855 = 0.08715574269813088 * v11_c1853;
         let v11_1856 = 9.81 * v11_1855;
         let v11_1858 = 0.08715574269813088 * v11_s1853;
@@ -14359,7 +14624,6 @@ impl AllegroHandRight {
         } else {
             0.0
         };
-        let (v11_s1862, v11_c1862) = Self::__sin_cos(q[13]);
         let v11_1867 = v11_s1862 * qd[12];
         let v11_1868 = qd_r[13] * v11_1867;
         let v11_1872 = v11_c1862 * qd_r[12];
@@ -14406,7 +14670,6 @@ impl AllegroHandRight {
         );
         let v11_1900 = 9.81 * v11_c1862 * v11_1855;
         let v11_1901 = 9.81 * v11_s1862 * v11_1855;
-        let (v11_s1902, v11_c1902) = Self::__sin_cos(q[14]);
         let v11_1906 = v11_s1902 * v11_s1862;
         let v11_1911 = v11_c1862 * v11_c1902;
         let v11_1913 = Self::__fma(-(qd[12]), v11_1911, v11_s1902 * v11_1867);
@@ -14542,7 +14805,6 @@ impl AllegroHandRight {
             v11_2076,
             Self::__fma((-0.5), v11_2073, -v11_2083),
         );
-        let (v11_s2085, v11_c2085) = Self::__sin_cos(q[15]);
         let v11_2094 = Self::__fma(v11_1919, v11_c2085, -(v11_s2085) * v11_1934);
         let v11_2099 = Self::__fma(v11_1913, v11_c2085, -(v11_1941) * v11_s2085);
         let v11_2101 = Self::__fma(qd_r[15], v11_2099, qd[15] * v11_2094);
@@ -15246,8 +15508,37 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 126> {
+        let ([v12_s3, v12_s14, v12_s39, v12_s73], [v12_c3, v12_c14, v12_c39, v12_c73]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (
+            [v12_s91,
+            v12_s121,
+            v12_s154,
+            v12_s165,
+            ],
+            [v12_c91,
+            v12_c121,
+            v12_c154,
+            v12_c165,
+            ],
+        ) = Self::__sin_cos4([q[6], q[7], q[9], q[10]]);
+        let (
+            [v12_s190,
+            v12_s224,
+            v12_s235,
+            v12_s260,
+            ],
+            [v12_c190,
+            v12_c224,
+            v12_c235,
+            v12_c260,
+            ],
+        ) = Self::__sin_cos4([q[11], q[13], q[14], q[15]]);
         let v12_1 = 0.5 * qd[0] * qd[0];
-        let (v12_s3, v12_c3) = Self::__sin_cos(q[1]);
         let v12_5 = 0.5 * qd[0] * qd[0] * v12_s3 * v12_s3;
         let v12_7 = v12_s3 * qd[0];
         let v12_8 = -(qd[1] * v12_7);
@@ -15255,7 +15546,6 @@ impl AllegroHandRight {
         let v12_11 = v12_c3 * qd[0];
         let v12_12 = qd[1] * v12_11;
         let v12_13 = 0.5 * qd[1] * qd[1];
-        let (v12_s14, v12_c14) = Self::__sin_cos(q[2]);
         let v12_19 = Self::__fma(-(v12_c14), v12_7, -(v12_s14) * v12_11);
         let v12_20 = 0.5 * v12_19 * v12_19;
         let v12_22 = qd[1] + qd[2];
@@ -15272,7 +15562,6 @@ impl AllegroHandRight {
         let v12_36 = v12_22 * v12_35;
         let v12_37 = v12_19 * v12_7;
         let v12_38 = Self::__fma((-0.054), v12_37, 0.054 * v12_36);
-        let (v12_s39, v12_c39) = Self::__sin_cos(q[3]);
         let v12_44 = Self::__fma(v12_27, v12_s39, v12_19 * v12_c39);
         let v12_45 = 0.5 * v12_44 * v12_44;
         let v12_47 = qd[3] + v12_22;
@@ -15290,7 +15579,6 @@ impl AllegroHandRight {
         let v12_68 = Self::__fma(v12_58, v12_c39, (-0.054) * v12_66);
         let v12_70 = Self::__fma(v12_47, v12_68, -(v12_44) * v12_55);
         let v12_72 = 0.5 * qd[4] * qd[4];
-        let (v12_s73, v12_c73) = Self::__sin_cos(q[5]);
         let v12_75 = 0.5 * qd[4] * qd[4] * v12_c73 * v12_c73;
         let v12_77 = v12_c73 * qd[4] * qd[4];
         let v12_78 = -(v12_s73 * v12_77);
@@ -15303,7 +15591,6 @@ impl AllegroHandRight {
         let v12_87 = qd[4] * qd[4] * v12_s73;
         let v12_88 = Self::__fma(0.005, v12_87, 0.0399 * v12_81);
         let v12_90 = Self::__fma((-0.0399), v12_84, 0.005 * v12_77);
-        let (v12_s91, v12_c91) = Self::__sin_cos(q[6]);
         let v12_96 = Self::__fma(-(v12_c91), v12_80, -(qd[5]) * v12_s91);
         let v12_97 = 0.5 * v12_96 * v12_96;
         let v12_100 = qd[6] + v12_83;
@@ -15322,7 +15609,6 @@ impl AllegroHandRight {
         let v12_117 = qd[4] * v12_s91;
         let v12_118 = Self::__fma(0.005, v12_117, 0.0576 * v12_116);
         let v12_120 = Self::__fma(v12_118, v12_100, (-0.0576) * v12_115);
-        let (v12_s121, v12_c121) = Self::__sin_cos(q[7]);
         let v12_126 = Self::__fma(v12_105, v12_s121, v12_c121 * v12_96);
         let v12_127 = 0.5 * v12_126 * v12_126;
         let v12_129 = qd[7] + v12_100;
@@ -15342,7 +15628,6 @@ impl AllegroHandRight {
         let v12_148 = Self::__fma(v12_110, v12_s121, v12_c121 * v12_140);
         let v12_151 = Self::__fma(-(v12_137), v12_126, v12_129 * v12_148);
         let v12_153 = 0.5 * qd[8] * qd[8];
-        let (v12_s154, v12_c154) = Self::__sin_cos(q[9]);
         let v12_156 = 0.5 * qd[8] * qd[8] * v12_s154 * v12_s154;
         let v12_158 = v12_s154 * qd[8];
         let v12_159 = -(qd[9] * v12_158);
@@ -15350,7 +15635,6 @@ impl AllegroHandRight {
         let v12_162 = v12_c154 * qd[8];
         let v12_163 = qd[9] * v12_162;
         let v12_164 = 0.5 * qd[9] * qd[9];
-        let (v12_s165, v12_c165) = Self::__sin_cos(q[10]);
         let v12_170 = Self::__fma(-(v12_c165), v12_158, -(v12_s165) * v12_162);
         let v12_171 = 0.5 * v12_170 * v12_170;
         let v12_173 = qd[10] + qd[9];
@@ -15367,7 +15651,6 @@ impl AllegroHandRight {
         let v12_187 = v12_173 * v12_186;
         let v12_188 = v12_170 * v12_158;
         let v12_189 = Self::__fma((-0.054), v12_188, 0.054 * v12_187);
-        let (v12_s190, v12_c190) = Self::__sin_cos(q[11]);
         let v12_195 = Self::__fma(v12_170, v12_c190, v12_178 * v12_s190);
         let v12_196 = 0.5 * v12_195 * v12_195;
         let v12_198 = qd[11] + v12_173;
@@ -15385,7 +15668,6 @@ impl AllegroHandRight {
         let v12_218 = Self::__fma(v12_210, v12_c190, (-0.054) * v12_217);
         let v12_221 = Self::__fma(-(v12_195), v12_206, v12_218 * v12_198);
         let v12_223 = 0.5 * qd[12] * qd[12];
-        let (v12_s224, v12_c224) = Self::__sin_cos(q[13]);
         let v12_226 = 0.5 * qd[12] * qd[12] * v12_s224 * v12_s224;
         let v12_228 = v12_s224 * qd[12];
         let v12_229 = -(qd[13] * v12_228);
@@ -15393,7 +15675,6 @@ impl AllegroHandRight {
         let v12_232 = v12_c224 * qd[12];
         let v12_233 = qd[13] * v12_232;
         let v12_234 = 0.5 * qd[13] * qd[13];
-        let (v12_s235, v12_c235) = Self::__sin_cos(q[14]);
         let v12_240 = Self::__fma(-(v12_s235), v12_232, -(v12_c235) * v12_228);
         let v12_241 = 0.5 * v12_240 * v12_240;
         let v12_243 = qd[13] + qd[14];
@@ -15410,7 +15691,6 @@ impl AllegroHandRight {
         let v12_257 = v12_c235 * qd[13];
         let v12_258 = v12_243 * v12_257;
         let v12_259 = Self::__fma(0.054, v12_258, (-0.054) * v12_256);
-        let (v12_s260, v12_c260) = Self::__sin_cos(q[15]);
         let v12_265 = Self::__fma(v12_248, v12_s260, v12_240 * v12_c260);
         let v12_266 = 0.5 * v12_265 * v12_265;
         let v12_268 = qd[15] + v12_243;
@@ -15569,63 +15849,86 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 126> {
-        let (v13_s2, v13_c2) = Self::__sin_cos(q[0]);
+        let ([v13_s2, v13_s8, v13_s20, v13_s31], [v13_c2, v13_c8, v13_c20, v13_c31]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+        ]);
+        let (
+            [v13_s43,
+            v13_s50,
+            v13_s62,
+            v13_s73,
+            ],
+            [v13_c43,
+            v13_c50,
+            v13_c62,
+            v13_c73,
+            ],
+        ) = Self::__sin_cos4([q[4], q[5], q[6], q[7]]);
+        let (
+            [v13_s84,
+            v13_s89,
+            v13_s100,
+            v13_s111,
+            ],
+            [v13_c84,
+            v13_c89,
+            v13_c100,
+            v13_c111,
+            ],
+        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
+        let ([v13_s117, v13_s128, v13_s139, _], [v13_c117, v13_c128, v13_c139, _]) = Self::__sin_cos4([
+            q[13],
+            q[14],
+            q[15],
+            0.0,
+        ]);
         let v13_4 = 0.08715574269813088 * v13_s2;
         let v13_5 = -(9.81 * v13_4);
         let v13_7 = -(9.81 * 0.08715574269813088 * v13_c2);
-        let (v13_s8, v13_c8) = Self::__sin_cos(q[1]);
         let v13_14 = Self::__fma(-(0.9961946980960786), v13_s8, -(v13_c8) * v13_4);
         let v13_15 = 9.81 * v13_14;
         let v13_18 = Self::__fma(v13_s8, v13_4, -(0.9961946980960786) * v13_c8);
         let v13_19 = -(9.81 * v13_18);
-        let (v13_s20, v13_c20) = Self::__sin_cos(q[2]);
         let v13_25 = Self::__fma(v13_s20, v13_18, v13_14 * v13_c20);
         let v13_26 = 9.81 * v13_25;
         let v13_29 = Self::__fma(v13_18, v13_c20, -(v13_s20) * v13_14);
         let v13_30 = -(9.81 * v13_29);
-        let (v13_s31, v13_c31) = Self::__sin_cos(q[3]);
         let v13_36 = Self::__fma(v13_29, v13_s31, v13_25 * v13_c31);
         let v13_37 = 9.81 * v13_36;
         let v13_40 = Self::__fma(v13_29, v13_c31, -(v13_25) * v13_s31);
         let v13_41 = -(9.81 * v13_40);
-        let (v13_s43, v13_c43) = Self::__sin_cos(q[4]);
         let v13_45 = (-0.08715574180663972) * v13_s43;
         let v13_46 = -(9.81 * v13_45);
         let v13_48 = v13_c43 * (-0.08715574180663972);
         let v13_49 = 9.81 * v13_48;
-        let (v13_s50, v13_c50) = Self::__sin_cos(q[5]);
         let v13_56 = Self::__fma(v13_c50, 0.996194698174074, -(v13_s50) * v13_45);
         let v13_57 = 9.81 * v13_56;
         let v13_60 = Self::__fma(-(v13_s50), 0.996194698174074, -(v13_c50) * v13_45);
         let v13_61 = 9.81 * v13_60;
-        let (v13_s62, v13_c62) = Self::__sin_cos(q[6]);
         let v13_67 = Self::__fma(-(v13_s62), v13_48, v13_c62 * v13_56);
         let v13_68 = 9.81 * v13_67;
         let v13_71 = Self::__fma(-(v13_c62), v13_48, -(v13_s62) * v13_56);
         let v13_72 = -(9.81 * v13_71);
-        let (v13_s73, v13_c73) = Self::__sin_cos(q[7]);
         let v13_78 = Self::__fma(v13_67, v13_c73, v13_71 * v13_s73);
         let v13_79 = 9.81 * v13_78;
         let v13_82 = Self::__fma(v13_71, v13_c73, -(v13_s73) * v13_67);
         let v13_83 = -(9.81 * v13_82);
-        let (v13_s84, v13_c84) = Self::__sin_cos(q[9]);
         let v13_86 = -(9.81 * v13_s84);
         let v13_88 = 9.81 * v13_c84;
-        let (v13_s89, v13_c89) = Self::__sin_cos(q[10]);
         let v13_94 = Self::__fma(-(v13_c84), v13_s89, -(v13_c89) * v13_s84);
         let v13_95 = 9.81 * v13_94;
         let v13_98 = Self::__fma(v13_s89, v13_s84, -(v13_c84) * v13_c89);
         let v13_99 = -(9.81 * v13_98);
-        let (v13_s100, v13_c100) = Self::__sin_cos(q[11]);
         let v13_105 = Self::__fma(v13_94, v13_c100, v13_98 * v13_s100);
         let v13_106 = 9.81 * v13_105;
         let v13_109 = Self::__fma(v13_98, v13_c100, -(v13_94) * v13_s100);
         let v13_110 = -(9.81 * v13_109);
-        let (v13_s111, v13_c111) = Self::__sin_cos(q[12]);
         let v13_113 = 0.08715574269813088 * v13_s111;
         let v13_114 = 9.81 * v13_113;
         let v13_116 = 9.81 * 0.08715574269813088 * v13_c111;
-        let (v13_s117, v13_c117) = Self::__sin_cos(q[13]);
         let v13_122 = Self::__fma(v13_c117, v13_113, -(0.9961946980960786) * v13_s117);
         let v13_123 = 9.81 * v13_122;
         let v13_126 = Self::__fma(
@@ -15634,12 +15937,10 @@ impl AllegroHandRight {
             -(0.9961946980960786) * v13_c117,
         );
         let v13_127 = -(9.81 * v13_126);
-        let (v13_s128, v13_c128) = Self::__sin_cos(q[14]);
         let v13_133 = Self::__fma(v13_126, v13_s128, v13_c128 * v13_122);
         let v13_134 = 9.81 * v13_133;
         let v13_137 = Self::__fma(v13_126, v13_c128, -(v13_s128) * v13_122);
         let v13_138 = -(9.81 * v13_137);
-        let (v13_s139, v13_c139) = Self::__sin_cos(q[15]);
         let v13_144 = Self::__fma(v13_137, v13_s139, v13_c139 * v13_133);
         let v13_145 = 9.81 * v13_144;
         let v13_148 = Self::__fma(-(v13_s139), v13_133, v13_137 * v13_c139);
@@ -15785,9 +16086,36 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s0, v14_c0) = Self::__sin_cos(q[1]);
-        let (v14_s2, v14_c2) = Self::__sin_cos(q[2]);
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[3]);
+        let ([v14_s0, v14_s2, v14_s4, v14_s104], [v14_c0, v14_c2, v14_c4, v14_c104]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[6],
+        ]);
+        let (
+            [v14_s106,
+            v14_s116,
+            v14_s213,
+            v14_s216,
+            ],
+            [v14_c106,
+            v14_c116,
+            v14_c213,
+            v14_c216,
+            ],
+        ) = Self::__sin_cos4([q[7], q[5], q[11], q[10]]);
+        let (
+            [v14_s248,
+            v14_s315,
+            v14_s317,
+            v14_s320,
+            ],
+            [v14_c248,
+            v14_c315,
+            v14_c317,
+            v14_c320,
+            ],
+        ) = Self::__sin_cos4([q[9], q[13], q[15], q[14]]);
         let v14_7 = Self::__fma(0.0000012936, v14_s4, 0.0000176458 * v14_c4);
         let v14_9 = Self::__fma(0.000005669248, v14_s4, 0.0000012936 * v14_c4);
         let v14_11 = Self::__fma(
@@ -15916,8 +16244,6 @@ impl AllegroHandRight {
         );
         let v14_101 = Self::__fma(0.000034449408, v14_c4, 0.0000704938774427206);
         let v14_102 = Self::__fma(0.000017224704, v14_c4, 0.000016593864);
-        let (v14_s104, v14_c104) = Self::__sin_cos(q[6]);
-        let (v14_s106, v14_c106) = Self::__sin_cos(q[7]);
         let v14_108 = Self::__fma(0.00071064, v14_c106, 0.00285784);
         let v14_109 = v14_c104 * v14_108;
         let v14_112 = v14_s106 * v14_s104;
@@ -15928,7 +16254,6 @@ impl AllegroHandRight {
             v14_c106,
             Self::__fma(0.0354, v14_114, 0.00024325446936888988),
         );
-        let (v14_s116, v14_c116) = Self::__sin_cos(q[5]);
         let v14_120 = Self::__fma(
             0.000008042076,
             v14_c106,
@@ -16086,9 +16411,7 @@ impl AllegroHandRight {
         let v14_208 = Self::__fma(v14_187, v14_c104, v14_s104 * v14_189);
         let v14_210 = Self::__fma(0.000073053792, v14_c106, 0.0002092762955259103);
         let v14_211 = Self::__fma(0.000036526896, v14_c106, 0.0000457773746667);
-        let (v14_s213, v14_c213) = Self::__sin_cos(q[11]);
         let v14_215 = Self::__fma(0.00044856, v14_c213, 0.00101376);
-        let (v14_s216, v14_c216) = Self::__sin_cos(q[10]);
         let v14_221 = v14_c216 * v14_s213;
         let v14_222 = Self::__fma(v14_215, v14_s216, 0.00044856 * v14_221);
         let v14_223 = Self::__fma(0.000005669248, v14_c213, (-0.0000012936) * v14_s213);
@@ -16138,7 +16461,6 @@ impl AllegroHandRight {
                 Self::__fma((-0.054), v14_222, 0.0000042343545689576),
             ),
         );
-        let (v14_s248, v14_c248) = Self::__sin_cos(q[9]);
         let v14_253 = Self::__fma(v14_227, v14_s216, v14_233 * v14_c216);
         let v14_255 = v14_s216 * v14_s213;
         let v14_257 = Self::__fma(v14_215, v14_c216, (-0.00044856) * v14_255);
@@ -16217,10 +16539,7 @@ impl AllegroHandRight {
         );
         let v14_313 = Self::__fma(0.000034449408, v14_c213, 0.0000704938774427206);
         let v14_314 = Self::__fma(0.000017224704, v14_c213, 0.000016593864);
-        let (v14_s315, v14_c315) = Self::__sin_cos(q[13]);
-        let (v14_s317, v14_c317) = Self::__sin_cos(q[15]);
         let v14_319 = Self::__fma(0.00044856, v14_c317, 0.00101376);
-        let (v14_s320, v14_c320) = Self::__sin_cos(q[14]);
         let v14_325 = v14_s317 * v14_c320;
         let v14_326 = Self::__fma(v14_319, v14_s320, 0.00044856 * v14_325);
         let v14_327 = Self::__fma((-0.0000012936), v14_s317, 0.000005669248 * v14_c317);
@@ -16521,23 +16840,44 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[1]);
-        let (v15_s2, v15_c2) = Self::__sin_cos(q[2]);
-        let (v15_s4, v15_c4) = Self::__sin_cos(q[3]);
-        let (v15_s104, v15_c104) = Self::__sin_cos(q[6]);
-        let (v15_s106, v15_c106) = Self::__sin_cos(q[7]);
-        let (v15_s116, v15_c116) = Self::__sin_cos(q[5]);
-        let (v15_s213, v15_c213) = Self::__sin_cos(q[11]);
-        let (v15_s216, v15_c216) = Self::__sin_cos(q[10]);
-        let (v15_s248, v15_c248) = Self::__sin_cos(q[9]);
-        let (v15_s315, v15_c315) = Self::__sin_cos(q[13]);
-        let (v15_s317, v15_c317) = Self::__sin_cos(q[15]);
-        let (v15_s320, v15_c320) = Self::__sin_cos(q[14]);
-        let (v15_s632, v15_c632) = Self::__sin_cos(q[0]);
-        let (v15_s753, v15_c753) = Self::__sin_cos(q[4]);
+        let ([v15_s0, v15_s2, v15_s4, v15_s104], [v15_c0, v15_c2, v15_c4, v15_c104]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[6],
+        ]);
+        let (
+            [v15_s106,
+            v15_s116,
+            v15_s213,
+            v15_s216,
+            ],
+            [v15_c106,
+            v15_c116,
+            v15_c213,
+            v15_c216,
+            ],
+        ) = Self::__sin_cos4([q[7], q[5], q[11], q[10]]);
+        let (
+            [v15_s248,
+            v15_s315,
+            v15_s317,
+            v15_s320,
+            ],
+            [v15_c248,
+            v15_c315,
+            v15_c317,
+            v15_c320,
+            ],
+        ) = Self::__sin_cos4([q[9], q[13], q[15], q[14]]);
+        let ([v15_s632, v15_s753, v15_s1082, _], [v15_c632, v15_c753, v15_c1082, _]) = Self::__sin_cos4([
+            q[0],
+            q[4],
+            q[12],
+            0.0,
+        ]);
         let v15_757 = v15_c753 * (-0.08715574180663972);
         let v15_764 = v15_s753 * (-0.08715574180663972);
-        let (v15_s1082, v15_c1082) = Self::__sin_cos(q[12]);
         let v15_6783 = Self::__fma(v15_s216, v15_s248, -(v15_c248) * v15_c216);
         let v15_6789 = Self::__fma(-(v15_c248), v15_s216, -(v15_c216) * v15_s248);
         let v15_6803 = Self::__fma(v15_6783, v15_c213, -(v15_6789) * v15_s213);
@@ -16713,9 +17053,42 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 1>) {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[1]);
-        let (v16_s2, v16_c2) = Self::__sin_cos(q[2]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[3]);
+        let ([v16_s0, v16_s2, v16_s4, v16_s115], [v16_c0, v16_c2, v16_c4, v16_c115]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[0],
+        ]);
+        let (
+            [v16_s258,
+            v16_s260,
+            v16_s269,
+            v16_s424,
+            ],
+            [v16_c258,
+            v16_c260,
+            v16_c269,
+            v16_c424,
+            ],
+        ) = Self::__sin_cos4([q[6], q[7], q[5], q[4]]);
+        let (
+            [v16_s525,
+            v16_s527,
+            v16_s553,
+            v16_s769,
+            ],
+            [v16_c525,
+            v16_c527,
+            v16_c553,
+            v16_c769,
+            ],
+        ) = Self::__sin_cos4([q[10], q[11], q[9], q[15]]);
+        let ([v16_s772, v16_s801, v16_s922, _], [v16_c772, v16_c801, v16_c922, _]) = Self::__sin_cos4([
+            q[14],
+            q[13],
+            q[12],
+            0.0,
+        ]);
         let v16_6 = v16_c4 * v16_c4;
         let v16_8 = Self::__fma(0.0000012936, v16_s4, 0.000011976552 * v16_c4);
         let v16_10 = Self::__fma(
@@ -16839,7 +17212,6 @@ impl AllegroHandRight {
             v16_108,
             0.00000793657186922407 * v16_105,
         );
-        let (v16_s115, v16_c115) = Self::__sin_cos(q[0]);
         let v16_117 = 0.08715574269813088 * v16_c115;
         let v16_118 = -v16_108;
         let v16_121 = Self::__fma(v16_102, v16_s4, v16_118 * v16_c4);
@@ -17207,8 +17579,6 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let (v16_s258, v16_c258) = Self::__sin_cos(q[6]);
-        let (v16_s260, v16_c260) = Self::__sin_cos(q[7]);
         let v16_262 = Self::__fma(0.00071064, v16_c260, 0.00285784);
         let v16_266 = v16_s260 * v16_s258;
         let v16_267 = Self::__fma(v16_c258, v16_262, (-0.00071064) * v16_266);
@@ -17217,7 +17587,6 @@ impl AllegroHandRight {
             v16_c260,
             Self::__fma(0.0354, v16_267, 0.0002092762955259103),
         );
-        let (v16_s269, v16_c269) = Self::__sin_cos(q[5]);
         let v16_273 = Self::__fma(
             0.000008042076,
             v16_c260,
@@ -17407,7 +17776,6 @@ impl AllegroHandRight {
         let v16_421 = Self::__fma(qd[7], v16_360, -v16_420);
         let v16_422 = qd[4] * qd[4] * v16_s269 * v16_s269;
         let v16_423 = qd[4] * qd[4] * v16_c269 * v16_c269;
-        let (v16_s424, v16_c424) = Self::__sin_cos(q[4]);
         let v16_427 = v16_c424 * (-0.08715574180663972);
         let v16_428 = qd[4] * qd[4];
         let v16_429 = Self::__fma(
@@ -17780,8 +18148,6 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let (v16_s525, v16_c525) = Self::__sin_cos(q[10]);
-        let (v16_s527, v16_c527) = Self::__sin_cos(q[11]);
         let v16_530 = Self::__fma(0.000011976552, v16_c527, 0.0000012936 * v16_s527);
         let v16_532 = v16_c527 * v16_c527;
         let v16_533 = Self::__fma(
@@ -17818,7 +18184,6 @@ impl AllegroHandRight {
         );
         let v16_550 = Self::__fma(v16_548, v16_c525, -(v16_544) * v16_s525);
         let v16_552 = Self::__fma(-(v16_s525), v16_550, v16_541 * v16_c525);
-        let (v16_s553, v16_c553) = Self::__sin_cos(q[9]);
         let v16_556 = Self::__fma(0.00044856, v16_c527, 0.00101376);
         let v16_558 = v16_c525 * v16_s527;
         let v16_559 = Self::__fma(v16_556, v16_s525, 0.00044856 * v16_558);
@@ -18255,9 +18620,7 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let (v16_s769, v16_c769) = Self::__sin_cos(q[15]);
         let v16_771 = Self::__fma(0.00044856, v16_c769, 0.00101376);
-        let (v16_s772, v16_c772) = Self::__sin_cos(q[14]);
         let v16_777 = v16_s769 * v16_c772;
         let v16_778 = Self::__fma(v16_771, v16_s772, 0.00044856 * v16_777);
         let v16_779 = v16_c769 * v16_s769;
@@ -18304,7 +18667,6 @@ impl AllegroHandRight {
                 Self::__fma((-0.054), v16_778, 0.0000042343545689576),
             ),
         );
-        let (v16_s801, v16_c801) = Self::__sin_cos(q[13]);
         let v16_806 = Self::__fma(-(v16_793), v16_s772, v16_796 * v16_c772);
         let v16_810 = Self::__fma(v16_787, v16_c772, -(v16_782) * v16_s772);
         let v16_812 = Self::__fma(-(v16_810), v16_s772, v16_806 * v16_c772);
@@ -18404,7 +18766,6 @@ impl AllegroHandRight {
             v16_899,
             Self::__fma(v16_889, v16_896, 0.0000012936 * v16_919),
         );
-        let (v16_s922, v16_c922) = Self::__sin_cos(q[12]);
         let v16_924 = 0.08715574269813088 * v16_c922;
         let v16_925 = Self::__fma(
             (-0.00000793657186922407),
@@ -18853,10 +19214,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[3]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
-        let (v17_s6, v17_c6) = Self::__sin_cos(q[0]);
+        let ([v17_s0, v17_s2, v17_s4, v17_s6], [v17_c0, v17_c2, v17_c4, v17_c6]) = Self::__sin_cos4([
+            q[3],
+            q[2],
+            q[1],
+            q[0],
+        ]);
         let v17_8 = v17_c4 * v17_c6;
         let v17_12 = v17_s4 * v17_c6;
         let v17_14 = Self::__fma(-(v17_c2), v17_12, -(v17_s2) * v17_8);
@@ -18924,9 +19287,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v18_s2, v18_c2) = Self::__sin_cos(q[2]);
-        let (v18_s4, v18_c4) = Self::__sin_cos(q[1]);
-        let (v18_s6, v18_c6) = Self::__sin_cos(q[0]);
+        let ([v18_s2, v18_s4, v18_s6, _], [v18_c2, v18_c4, v18_c6, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[0],
+            0.0,
+        ]);
         let v18_8 = v18_s6 * 0.9961946980960786;
         let v18_12 = Self::__fma(-(0.08715574269813088), v18_c4, -(v18_s4) * v18_8);
         let v18_16 = Self::__fma(-(0.08715574269813088), v18_s4, v18_c4 * v18_8);
@@ -19006,10 +19372,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v19_s0, v19_c0) = Self::__sin_cos(q[3]);
-        let (v19_s2, v19_c2) = Self::__sin_cos(q[2]);
-        let (v19_s4, v19_c4) = Self::__sin_cos(q[1]);
-        let (v19_s6, v19_c6) = Self::__sin_cos(q[0]);
+        let ([v19_s0, v19_s2, v19_s4, v19_s6], [v19_c0, v19_c2, v19_c4, v19_c6]) = Self::__sin_cos4([
+            q[3],
+            q[2],
+            q[1],
+            q[0],
+        ]);
         let v19_8 = v19_c4 * v19_c6;
         let v19_12 = v19_s4 * v19_c6;
         let v19_14 = Self::__fma(-(v19_c2), v19_12, -(v19_s2) * v19_8);
@@ -19093,14 +19461,16 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v20_s0, v20_c0) = Self::__sin_cos(q[1]);
-        let (v20_s3, v20_c3) = Self::__sin_cos(q[0]);
+        let ([v20_s0, v20_s3, v20_s11, v20_s20], [v20_c0, v20_c3, v20_c11, v20_c20]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
         let v20_5 = 0.08715574269813088 * v20_s3;
         let v20_10 = Self::__fma(-(0.9961946980960786), v20_s0, -(v20_c0) * v20_5);
-        let (v20_s11, v20_c11) = Self::__sin_cos(q[2]);
         let v20_17 = Self::__fma(v20_s0, v20_5, -(0.9961946980960786) * v20_c0);
         let v20_19 = Self::__fma(v20_s11, v20_17, v20_10 * v20_c11);
-        let (v20_s20, v20_c20) = Self::__sin_cos(q[3]);
         let v20_25 = Self::__fma(v20_17, v20_c11, -(v20_s11) * v20_10);
         let v20_28 = Self::__fma(v20_25, v20_c20, -(v20_19) * v20_s20);
         let v20_29 = Self::__fma(
@@ -19212,10 +19582,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v21_s0, v21_c0) = Self::__sin_cos(q[7]);
-        let (v21_s2, v21_c2) = Self::__sin_cos(q[4]);
-        let (v21_s4, v21_c4) = Self::__sin_cos(q[6]);
-        let (v21_s8, v21_c8) = Self::__sin_cos(q[5]);
+        let ([v21_s0, v21_s2, v21_s4, v21_s8], [v21_c0, v21_c2, v21_c4, v21_c8]) = Self::__sin_cos4([
+            q[7],
+            q[4],
+            q[6],
+            q[5],
+        ]);
         let v21_11 = v21_s8 * v21_c2;
         let v21_13 = Self::__fma(-(v21_s4), v21_11, -(v21_s2) * v21_c4);
         let v21_17 = Self::__fma(v21_c4, v21_11, -(v21_s2) * v21_s4);
@@ -19294,9 +19666,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v22_s2, v22_c2) = Self::__sin_cos(q[6]);
-        let (v22_s4, v22_c4) = Self::__sin_cos(q[5]);
-        let (v22_s6, v22_c6) = Self::__sin_cos(q[4]);
+        let ([v22_s2, v22_s4, v22_s6, _], [v22_c2, v22_c4, v22_c6, _]) = Self::__sin_cos4([
+            q[6],
+            q[5],
+            q[4],
+            0.0,
+        ]);
         let v22_8 = (-0.08715574180663972) * v22_s6;
         let v22_13 = Self::__fma(v22_c4, 0.996194698174074, -(v22_s4) * v22_8);
         let v22_17 = v22_c6 * (-0.08715574180663972);
@@ -19387,10 +19762,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v23_s0, v23_c0) = Self::__sin_cos(q[7]);
-        let (v23_s2, v23_c2) = Self::__sin_cos(q[4]);
-        let (v23_s4, v23_c4) = Self::__sin_cos(q[6]);
-        let (v23_s8, v23_c8) = Self::__sin_cos(q[5]);
+        let ([v23_s0, v23_s2, v23_s4, v23_s8], [v23_c0, v23_c2, v23_c4, v23_c8]) = Self::__sin_cos4([
+            q[7],
+            q[4],
+            q[6],
+            q[5],
+        ]);
         let v23_11 = v23_s8 * v23_c2;
         let v23_13 = Self::__fma(-(v23_s4), v23_11, -(v23_s2) * v23_c4);
         let v23_17 = Self::__fma(v23_c4, v23_11, -(v23_s2) * v23_s4);
@@ -19485,11 +19862,13 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v24_s1, v24_c1) = Self::__sin_cos(q[7]);
-        let (v24_s3, v24_c3) = Self::__sin_cos(q[6]);
-        let (v24_s5, v24_c5) = Self::__sin_cos(q[4]);
+        let ([v24_s1, v24_s3, v24_s5, v24_s10], [v24_c1, v24_c3, v24_c5, v24_c10]) = Self::__sin_cos4([
+            q[7],
+            q[6],
+            q[4],
+            q[5],
+        ]);
         let v24_8 = v24_c5 * 0.996194698174074;
-        let (v24_s10, v24_c10) = Self::__sin_cos(q[5]);
         let v24_16 = 0.996194698174074 * v24_s5;
         let v24_18 = Self::__fma(
             -(v24_s10),
@@ -19619,13 +19998,15 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v25_s0, v25_c0) = Self::__sin_cos(q[10]);
-        let (v25_s2, v25_c2) = Self::__sin_cos(q[9]);
-        let (v25_s4, v25_c4) = Self::__sin_cos(q[8]);
+        let ([v25_s0, v25_s2, v25_s4, v25_s13], [v25_c0, v25_c2, v25_c4, v25_c13]) = Self::__sin_cos4([
+            q[10],
+            q[9],
+            q[8],
+            q[11],
+        ]);
         let v25_6 = v25_s2 * v25_c4;
         let v25_10 = v25_s0 * v25_c2;
         let v25_12 = Self::__fma(-(v25_c4), v25_10, -(v25_c0) * v25_6);
-        let (v25_s13, v25_c13) = Self::__sin_cos(q[11]);
         let v25_17 = v25_c0 * v25_c2;
         let v25_19 = Self::__fma(v25_c4, v25_17, -(v25_s0) * v25_6);
         let v25_22 = Self::__fma(v25_19, v25_c13, v25_12 * v25_s13);
@@ -19671,10 +20052,13 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v26_s1, v26_c1) = Self::__sin_cos(q[9]);
-        let (v26_s3, v26_c3) = Self::__sin_cos(q[8]);
+        let ([v26_s1, v26_s3, v26_s7, _], [v26_c1, v26_c3, v26_c7, _]) = Self::__sin_cos4([
+            q[9],
+            q[8],
+            q[10],
+            0.0,
+        ]);
         let v26_5 = v26_s1 * v26_s3;
-        let (v26_s7, v26_c7) = Self::__sin_cos(q[10]);
         let v26_10 = v26_s7 * v26_c1;
         let v26_14 = Self::__fma(-(v26_c7), v26_5, -(v26_s3) * v26_10);
         let v26_15 = Self::__fma(0.0384, v26_14, (-0.054) * v26_5);
@@ -19721,13 +20105,15 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v27_s0, v27_c0) = Self::__sin_cos(q[10]);
-        let (v27_s2, v27_c2) = Self::__sin_cos(q[9]);
-        let (v27_s4, v27_c4) = Self::__sin_cos(q[8]);
+        let ([v27_s0, v27_s2, v27_s4, v27_s13], [v27_c0, v27_c2, v27_c4, v27_c13]) = Self::__sin_cos4([
+            q[10],
+            q[9],
+            q[8],
+            q[11],
+        ]);
         let v27_6 = v27_s2 * v27_c4;
         let v27_10 = v27_s0 * v27_c2;
         let v27_12 = Self::__fma(-(v27_c4), v27_10, -(v27_c0) * v27_6);
-        let (v27_s13, v27_c13) = Self::__sin_cos(q[11]);
         let v27_17 = v27_c0 * v27_c2;
         let v27_19 = Self::__fma(v27_c4, v27_17, -(v27_s0) * v27_6);
         let v27_22 = Self::__fma(v27_19, v27_c13, v27_12 * v27_s13);
@@ -19785,13 +20171,15 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v28_s1, v28_c1) = Self::__sin_cos(q[9]);
-        let (v28_s3, v28_c3) = Self::__sin_cos(q[8]);
+        let ([v28_s1, v28_s3, v28_s7, v28_s15], [v28_c1, v28_c3, v28_c7, v28_c15]) = Self::__sin_cos4([
+            q[9],
+            q[8],
+            q[10],
+            q[11],
+        ]);
         let v28_5 = v28_s1 * v28_s3;
-        let (v28_s7, v28_c7) = Self::__sin_cos(q[10]);
         let v28_12 = v28_c7 * v28_c1;
         let v28_14 = Self::__fma(v28_s3, v28_12, -(v28_s7) * v28_5);
-        let (v28_s15, v28_c15) = Self::__sin_cos(q[11]);
         let v28_18 = v28_s7 * v28_c1;
         let v28_21 = Self::__fma(-(v28_c7), v28_5, -(v28_s3) * v28_18);
         let v28_24 = Self::__fma(v28_21, v28_c15, -(v28_14) * v28_s15);
@@ -19868,10 +20256,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v29_s0, v29_c0) = Self::__sin_cos(q[15]);
-        let (v29_s2, v29_c2) = Self::__sin_cos(q[14]);
-        let (v29_s4, v29_c4) = Self::__sin_cos(q[13]);
-        let (v29_s6, v29_c6) = Self::__sin_cos(q[12]);
+        let ([v29_s0, v29_s2, v29_s4, v29_s6], [v29_c0, v29_c2, v29_c4, v29_c6]) = Self::__sin_cos4([
+            q[15],
+            q[14],
+            q[13],
+            q[12],
+        ]);
         let v29_8 = v29_c4 * v29_c6;
         let v29_12 = v29_s4 * v29_c6;
         let v29_14 = Self::__fma(-(v29_s2), v29_12, v29_c2 * v29_8);
@@ -19943,11 +20333,14 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v30_s2, v30_c2) = Self::__sin_cos(q[13]);
-        let (v30_s4, v30_c4) = Self::__sin_cos(q[12]);
+        let ([v30_s2, v30_s4, v30_s12, _], [v30_c2, v30_c4, v30_c12, _]) = Self::__sin_cos4([
+            q[13],
+            q[12],
+            q[14],
+            0.0,
+        ]);
         let v30_6 = 0.9961946980960786 * v30_s4;
         let v30_11 = Self::__fma(0.08715574269813088, v30_s2, v30_c2 * v30_6);
-        let (v30_s12, v30_c12) = Self::__sin_cos(q[14]);
         let v30_17 = Self::__fma(-(v30_s2), v30_6, 0.08715574269813088 * v30_c2);
         let v30_20 = Self::__fma(v30_17, v30_c12, -(v30_11) * v30_s12);
         let v30_21 = Self::__fma(
@@ -20024,10 +20417,12 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v31_s0, v31_c0) = Self::__sin_cos(q[15]);
-        let (v31_s2, v31_c2) = Self::__sin_cos(q[14]);
-        let (v31_s4, v31_c4) = Self::__sin_cos(q[13]);
-        let (v31_s6, v31_c6) = Self::__sin_cos(q[12]);
+        let ([v31_s0, v31_s2, v31_s4, v31_s6], [v31_c0, v31_c2, v31_c4, v31_c6]) = Self::__sin_cos4([
+            q[15],
+            q[14],
+            q[13],
+            q[12],
+        ]);
         let v31_8 = v31_c4 * v31_c6;
         let v31_12 = v31_s4 * v31_c6;
         let v31_14 = Self::__fma(-(v31_s2), v31_12, v31_c2 * v31_8);
@@ -20111,14 +20506,16 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let (v32_s2, v32_c2) = Self::__sin_cos(q[13]);
-        let (v32_s4, v32_c4) = Self::__sin_cos(q[12]);
+        let ([v32_s2, v32_s4, v32_s12, v32_s21], [v32_c2, v32_c4, v32_c12, v32_c21]) = Self::__sin_cos4([
+            q[13],
+            q[12],
+            q[14],
+            q[15],
+        ]);
         let v32_6 = 0.9961946980960786 * v32_s4;
         let v32_11 = Self::__fma(0.08715574269813088, v32_s2, v32_c2 * v32_6);
-        let (v32_s12, v32_c12) = Self::__sin_cos(q[14]);
         let v32_17 = Self::__fma(-(v32_s2), v32_6, 0.08715574269813088 * v32_c2);
         let v32_20 = Self::__fma(v32_17, v32_c12, -(v32_11) * v32_s12);
-        let (v32_s21, v32_c21) = Self::__sin_cos(q[15]);
         let v32_27 = Self::__fma(v32_17, v32_s12, v32_c12 * v32_11);
         let v32_29 = Self::__fma(-(v32_s21), v32_27, v32_20 * v32_c21);
         let v32_30 = Self::__fma(

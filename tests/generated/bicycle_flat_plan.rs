@@ -83,21 +83,102 @@ impl BicycleFlatPlan {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The coefficients [a_0, a_1, a_2, a_3, b_0, b_1, b_2, b_3] in closed form
     /// (a_0 = x_i, a_1 = v_i cos θ_i, and the seed's 4×4 solve for the others).
     ///
     /// Operations: 46 multiplications, 12 additions, 2 trigonometric calls.
     pub fn coefficients(&self) -> ::nalgebra::SVector<f64, 8> {
-        let (v0_s1, v0_c1) = Self::__sin_cos(self.theta_i);
+        let ([v0_s1, v0_s11, _, _], [v0_c1, v0_c11, _, _]) = Self::__sin_cos4([
+            self.theta_i,
+            self.theta_f,
+            0.0,
+            0.0,
+        ]);
         let v0_4 = v0_c1 * self.v_i;
         let v0_7 = self.x_i / (self.t_f * self.t_f);
         let v0_9 = self.x_f / (self.t_f * self.t_f);
-        let (v0_s11, v0_c11) = Self::__sin_cos(self.theta_f);
         let v0_13 = self.v_f * v0_c11;
         let v0_14 = v0_13 / (self.t_f);
         let v0_15 = v0_4 / (self.t_f);
@@ -139,10 +220,14 @@ impl BicycleFlatPlan {
     ///
     /// Operations: 88 multiplications, 30 additions, 6 trigonometric calls.
     pub fn sample(&self, t: f64, s: f64) -> ::nalgebra::SVector<f64, 5> {
-        let (v1_s3, v1_c3) = Self::__sin_cos(self.theta_f);
+        let ([v1_s3, v1_s7, _, _], [v1_c3, v1_c7, _, _]) = Self::__sin_cos4([
+            self.theta_f,
+            self.theta_i,
+            0.0,
+            0.0,
+        ]);
         let v1_5 = self.v_f * v1_c3;
         let v1_6 = v1_5 / (self.t_f);
-        let (v1_s7, v1_c7) = Self::__sin_cos(self.theta_i);
         let v1_10 = v1_c7 * self.v_i;
         let v1_11 = v1_10 / (self.t_f);
         let v1_12 = self.x_i / (self.t_f * self.t_f);

@@ -95,10 +95,87 @@ impl FloatingArm {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold
     /// the robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).
@@ -109,13 +186,17 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SVector<f64, 9> {
+        let ([v0_s7, v0_s20, _, _], [v0_c7, v0_c20, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v0_6 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
-        let (v0_s7, v0_c7) = Self::__sin_cos(q[7]);
         let v0_10 = 19.62 * v0_6;
         let v0_14 = Self::__fma(q[6], q[3], q[5] * q[4]);
         let v0_15 = 19.62 * v0_14;
         let v0_18 = Self::__fma(v0_15, v0_s7, v0_10 * v0_c7);
-        let (v0_s20, v0_c20) = Self::__sin_cos(q[8]);
         let v0_25 = Self::__fma(q[3], q[3], q[4] * q[4]);
         let v0_26 = Self::__fma((-19.62), v0_25, 9.81);
         let v0_29 = Self::__fma(-(v0_26), v0_s20, v0_18 * v0_c20);
@@ -246,9 +327,13 @@ impl FloatingArm {
         qd: &::nalgebra::SVector<f64, 9>,
         qdd: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SVector<f64, 9> {
+        let ([v1_s5, v1_s7, _, _], [v1_c5, v1_c7, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v1_2 = Self::__fma((-0.2), qd[3], 0.08 * qd[5]);
-        let (v1_s5, v1_c5) = Self::__sin_cos(q[7]);
-        let (v1_s7, v1_c7) = Self::__sin_cos(q[8]);
         let v1_14 = Self::__fma(v1_c5, qd[4], -(v1_s5) * qd[3]);
         let v1_20 = Self::__fma(v1_c5, qdd[3], v1_s5 * qdd[4]);
         let v1_21 = Self::__fma(qd[6], v1_14, v1_20);
@@ -721,9 +806,13 @@ impl FloatingArm {
         qd: &::nalgebra::SVector<f64, 9>,
         qdd: &::nalgebra::SVector<f64, 9>,
     ) -> (::nalgebra::SMatrix<f64, 9, 9>, ::nalgebra::SMatrix<f64, 9, 9>) {
-        let (v2_s3, v2_c3) = Self::__sin_cos(q[7]);
+        let ([v2_s3, v2_s9, _, _], [v2_c3, v2_c9, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v2_8 = Self::__fma(q[4], v2_s3, v2_c3 * q[3]);
-        let (v2_s9, v2_c9) = Self::__sin_cos(q[8]);
         let v2_11 = 19.62 * v2_8;
         let v2_12 = v2_c9 * v2_11;
         let v2_14 = v2_c9 * 0.29552020666133955;
@@ -5251,8 +5340,13 @@ impl FloatingArm {
         q: &::nalgebra::SVector<f64, 10>,
         qd: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SVector<f64, 9> {
+        let ([v3_s4, v3_s40, _, _], [v3_c4, v3_c40, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v3_2 = Self::__fma((-0.2), qd[3], 0.08 * qd[5]);
-        let (v3_s4, v3_c4) = Self::__sin_cos(q[7]);
         let v3_8 = qd[4] * qd[3];
         let v3_9 = qd[5] * qd[4];
         let v3_14 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
@@ -5270,7 +5364,6 @@ impl FloatingArm {
         let v3_37 = -(qd[6] * v3_29);
         let v3_38 = v3_36 + v3_37;
         let v3_39 = Self::__fma(0.1, v3_38, Self::__fma(0.03, v3_33, v3_26));
-        let (v3_s40, v3_c40) = Self::__sin_cos(q[8]);
         let v3_43 = qd[6] * v3_32;
         let v3_44 = Self::__fma((-0.03), v3_35, 0.1 * v3_32);
         let v3_49 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
@@ -5616,15 +5709,19 @@ impl FloatingArm {
         q: &::nalgebra::SVector<f64, 10>,
         qd: &::nalgebra::SVector<f64, 9>,
     ) -> (::nalgebra::SMatrix<f64, 9, 9>, ::nalgebra::SMatrix<f64, 9, 1>) {
+        let ([v4_s7, v4_s18, _, _], [v4_c7, v4_c18, _, _]) = Self::__sin_cos4([
+            q[8],
+            q[7],
+            0.0,
+            0.0,
+        ]);
         let v4_5 = Self::__fma(q[9], 0.955336489125606, 0.3);
         let v4_6 = Self::__fma(0.02, 0.955336489125606, Self::__fma(0.4, v4_5, 0.135));
-        let (v4_s7, v4_c7) = Self::__sin_cos(q[8]);
         let v4_12 = 0.29552020666133955 * q[9];
         let v4_14 = Self::__fma((-0.02), 0.29552020666133955, (-0.4) * v4_12);
         let v4_15 = v4_c7 * v4_14;
         let v4_16 = Self::__fma(v4_6, v4_s7, -v4_15);
         let v4_17 = -v4_16 + 0.89;
-        let (v4_s18, v4_c18) = Self::__sin_cos(q[7]);
         let v4_20 = v4_14 * v4_s7;
         let v4_22 = Self::__fma(v4_c7, v4_6, v4_20);
         let v4_23 = v4_s18 * v4_22;
@@ -6275,15 +6372,19 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 9, 9> {
+        let ([v5_s7, v5_s18, _, _], [v5_c7, v5_c18, _, _]) = Self::__sin_cos4([
+            q[8],
+            q[7],
+            0.0,
+            0.0,
+        ]);
         let v5_5 = Self::__fma(q[9], 0.955336489125606, 0.3);
         let v5_6 = Self::__fma(0.02, 0.955336489125606, Self::__fma(0.4, v5_5, 0.135));
-        let (v5_s7, v5_c7) = Self::__sin_cos(q[8]);
         let v5_12 = 0.29552020666133955 * q[9];
         let v5_14 = Self::__fma((-0.02), 0.29552020666133955, (-0.4) * v5_12);
         let v5_15 = v5_c7 * v5_14;
         let v5_16 = Self::__fma(v5_6, v5_s7, -v5_15);
         let v5_17 = -v5_16 + 0.89;
-        let (v5_s18, v5_c18) = Self::__sin_cos(q[7]);
         let v5_20 = v5_14 * v5_s7;
         let v5_22 = Self::__fma(v5_c7, v5_6, v5_20);
         let v5_23 = v5_s18 * v5_22;
@@ -6550,6 +6651,12 @@ impl FloatingArm {
         qd: &::nalgebra::SVector<f64, 9>,
         qdd: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SMatrix<f64, 9, 28> {
+        let ([v6_s31, v6_s66, _, _], [v6_c31, v6_c66, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v6_2 = qd[4] * qd[4];
         let v6_4 = qd[5] * qd[5];
         let v6_5 = -v6_2 - v6_4;
@@ -6563,7 +6670,6 @@ impl FloatingArm {
         let v6_28 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
         let v6_29 = Self::__fma(qd[4], qd[2], v6_28);
         let v6_30 = Self::__fma(9.81, v6_22, v6_29);
-        let (v6_s31, v6_c31) = Self::__sin_cos(q[7]);
         let v6_34 = qd[5] + qd[6];
         let v6_36 = v6_34 * v6_34;
         let v6_40 = Self::__fma(-(v6_c31), qd[4], v6_s31 * qd[3]);
@@ -6579,7 +6685,6 @@ impl FloatingArm {
         let v6_62 = v6_48 * v6_48;
         let v6_63 = Self::__fma(v6_34, v6_60, -v6_62);
         let v6_65 = Self::__fma(-(v6_s31), v6_63, v6_c31 * v6_57);
-        let (v6_s66, v6_c66) = Self::__sin_cos(q[8]);
         let v6_71 = Self::__fma(-(v6_34), v6_s66, v6_48 * v6_c66);
         let v6_81 = Self::__fma(v6_c31, qdd[3], v6_s31 * qdd[4]);
         let v6_82 = Self::__fma(qd[6], v6_41, v6_81);
@@ -7264,6 +7369,12 @@ impl FloatingArm {
         qd_r: &::nalgebra::SVector<f64, 9>,
         qdd_r: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SMatrix<f64, 9, 28> {
+        let ([v8_s37, v8_s101, _, _], [v8_c37, v8_c101, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v8_3 = qd[4] * qd_r[4];
         let v8_6 = qd[5] * qd_r[5];
         let v8_7 = -v8_3 - v8_6;
@@ -7282,7 +7393,6 @@ impl FloatingArm {
         let v8_33 = v8_10 - v8_32;
         let v8_35 = qdd_r[5] + qdd_r[6];
         let v8_36 = Self::__fma((-0.5), v8_33, v8_35);
-        let (v8_s37, v8_c37) = Self::__sin_cos(q[7]);
         let v8_39 = v8_36 * v8_s37;
         let v8_43 = Self::__fma(-(v8_c37), qd[4], v8_s37 * qd[3]);
         let v8_47 = Self::__fma(v8_c37, qd_r[3], v8_s37 * qd_r[4]);
@@ -7316,7 +7426,6 @@ impl FloatingArm {
         let v8_95 = qd[4] * qd_r[5];
         let v8_97 = Self::__fma(0.5, v8_95, Self::__fma((-0.5), v8_94, qdd_r[3]));
         let v8_99 = Self::__fma(v8_c37, v8_97, v8_s37 * v8_92);
-        let (v8_s101, v8_c101) = Self::__sin_cos(q[8]);
         let v8_106 = Self::__fma(-(v8_36), v8_c101, -(v8_99) * v8_s101);
         let v8_107 = v8_s37 * v8_106;
         let v8_111 = Self::__fma(-(v8_s37), v8_97, v8_c37 * v8_92);
@@ -8762,8 +8871,12 @@ impl FloatingArm {
         q: &::nalgebra::SVector<f64, 10>,
         qd: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SVector<f64, 28> {
-        let (v9_s0, v9_c0) = Self::__sin_cos(q[7]);
-        let (v9_s19, v9_c19) = Self::__sin_cos(q[8]);
+        let ([v9_s0, v9_s19, _, _], [v9_c0, v9_c19, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v9_238 = Self::__fma(v9_c0, qd[3], v9_s0 * qd[4]);
         let v9_241 = qd[6] + qd[5];
         let v9_243 = Self::__fma(-(v9_241), v9_c19, -(v9_238) * v9_s19);
@@ -8902,6 +9015,12 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SVector<f64, 28> {
+        let ([v10_s19, v10_s32, _, _], [v10_c19, v10_c32, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v10_3 = q[5] * q[3];
         let v10_6 = q[4] * q[6];
         let v10_7 = Self::__fma((-2.0), v10_6, 2.0 * v10_3);
@@ -8915,14 +9034,12 @@ impl FloatingArm {
         let v10_15 = Self::__fma((-2.0), v10_14, Self::__fma((-2.0), v10_13, 1.0));
         let v10_16 = 9.81 * v10_15;
         let v10_18 = 9.81 * q[2];
-        let (v10_s19, v10_c19) = Self::__sin_cos(q[7]);
         let v10_21 = v10_s19 * v10_11;
         let v10_24 = v10_7 * v10_c19;
         let v10_26 = v10_21 + v10_24;
         let v10_27 = 9.81 * v10_26;
         let v10_30 = Self::__fma(v10_11, v10_c19, -(v10_s19) * v10_7);
         let v10_31 = 9.81 * v10_30;
-        let (v10_s32, v10_c32) = Self::__sin_cos(q[8]);
         let v10_34 = v10_c19 * v10_c32;
         let v10_36 = v10_s19 * v10_c32;
         let v10_40 = Self::__fma(
@@ -9012,14 +9129,18 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 3, 1> {
-        let (v11_s0, v11_c0) = Self::__sin_cos(q[7]);
+        let ([v11_s0, v11_s19, _, _], [v11_c0, v11_c19, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v11_4 = q[5] * q[3];
         let v11_7 = q[4] * q[6];
         let v11_8 = Self::__fma((-2.0), v11_7, 2.0 * v11_4);
         let v11_10 = q[5] * q[4];
         let v11_11 = q[6] * q[3];
         let v11_12 = Self::__fma(2.0, v11_11, 2.0 * v11_10);
-        let (v11_s19, v11_c19) = Self::__sin_cos(q[8]);
         let v11_21 = q[4] * q[4];
         let v11_22 = q[3] * q[3];
         let v11_23 = Self::__fma((-2.0), v11_22, Self::__fma((-2.0), v11_21, 1.0));
@@ -9109,14 +9230,18 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 3, 9> {
-        let (v12_s0, v12_c0) = Self::__sin_cos(q[7]);
+        let ([v12_s0, v12_s19, _, _], [v12_c0, v12_c19, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v12_4 = q[5] * q[3];
         let v12_7 = q[4] * q[6];
         let v12_8 = Self::__fma((-2.0), v12_7, 2.0 * v12_4);
         let v12_10 = q[5] * q[4];
         let v12_11 = q[6] * q[3];
         let v12_12 = Self::__fma(2.0, v12_11, 2.0 * v12_10);
-        let (v12_s19, v12_c19) = Self::__sin_cos(q[8]);
         let v12_21 = q[4] * q[4];
         let v12_22 = q[3] * q[3];
         let v12_23 = Self::__fma((-2.0), v12_22, Self::__fma((-2.0), v12_21, 1.0));
@@ -9265,6 +9390,12 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 6, 9> {
+        let ([v13_s16, v13_s23, _, _], [v13_c16, v13_c23, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v13_1 = q[5] * q[5];
         let v13_3 = q[4] * q[4];
         let v13_4 = Self::__fma((-2.0), v13_3, Self::__fma((-2.0), v13_1, 1.0));
@@ -9277,10 +9408,8 @@ impl FloatingArm {
         let v13_13 = q[4] * q[6];
         let v13_14 = Self::__fma(2.0, v13_13, 2.0 * v13_12);
         let v13_15 = 6.5 * v13_14;
-        let (v13_s16, v13_c16) = Self::__sin_cos(q[7]);
         let v13_20 = 0.29552020666133955 * q[9];
         let v13_22 = Self::__fma((-0.02), 0.29552020666133955, (-0.4) * v13_20);
-        let (v13_s23, v13_c23) = Self::__sin_cos(q[8]);
         let v13_25 = v13_22 * v13_s23;
         let v13_29 = Self::__fma(q[9], 0.955336489125606, 0.3);
         let v13_30 = Self::__fma(
@@ -9896,9 +10025,14 @@ impl FloatingArm {
         q: &::nalgebra::SVector<f64, 10>,
         qd: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
+        let ([v14_s5, v14_s25, _, _], [v14_c5, v14_c25, _, _]) = Self::__sin_cos4([
+            q[8],
+            q[7],
+            0.0,
+            0.0,
+        ]);
         let v14_3 = Self::__fma(q[9], 0.955336489125606, 0.3);
         let v14_4 = Self::__fma(0.02, 0.955336489125606, Self::__fma(0.4, v14_3, 0.135));
-        let (v14_s5, v14_c5) = Self::__sin_cos(q[8]);
         let v14_10 = 0.29552020666133955 * q[9];
         let v14_12 = Self::__fma((-0.02), 0.29552020666133955, (-0.4) * v14_10);
         let v14_13 = v14_c5 * v14_12;
@@ -9910,7 +10044,6 @@ impl FloatingArm {
         let v14_21 = Self::__fma((-0.0002), 0.955336489125606, (-0.004) * v14_3);
         let v14_23 = Self::__fma(v14_c5, v14_21, v14_19 * v14_s5);
         let v14_24 = Self::__fma((-0.03), v14_18, v14_23);
-        let (v14_s25, v14_c25) = Self::__sin_cos(q[7]);
         let v14_27 = v14_24 * v14_s25;
         let v14_30 = v14_3 * 0.29552020666133955;
         let v14_31 = v14_3 * v14_10;
@@ -10300,14 +10433,18 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[7]);
+        let ([v15_s0, v15_s19, _, _], [v15_c0, v15_c19, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v15_4 = q[5] * q[3];
         let v15_7 = q[4] * q[6];
         let v15_8 = Self::__fma((-2.0), v15_7, 2.0 * v15_4);
         let v15_10 = q[5] * q[4];
         let v15_11 = q[6] * q[3];
         let v15_12 = Self::__fma(2.0, v15_11, 2.0 * v15_10);
-        let (v15_s19, v15_c19) = Self::__sin_cos(q[8]);
         let v15_21 = q[4] * q[4];
         let v15_22 = q[3] * q[3];
         let v15_23 = Self::__fma((-2.0), v15_22, Self::__fma((-2.0), v15_21, 1.0));
@@ -10355,8 +10492,12 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[7]);
-        let (v16_s3, v16_c3) = Self::__sin_cos(q[8]);
+        let ([v16_s0, v16_s3, _, _], [v16_c0, v16_c3, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v16_5 = 0.955336489125606 * v16_c3;
         let v16_9 = v16_s3 * 0.29552020666133955;
         let v16_11 = Self::__fma(-(v16_s0), v16_9, v16_s0 * v16_5);
@@ -10468,14 +10609,18 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 6, 9> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[7]);
+        let ([v17_s0, v17_s19, _, _], [v17_c0, v17_c19, _, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            0.0,
+            0.0,
+        ]);
         let v17_4 = q[5] * q[3];
         let v17_7 = q[4] * q[6];
         let v17_8 = Self::__fma((-2.0), v17_7, 2.0 * v17_4);
         let v17_10 = q[5] * q[4];
         let v17_11 = q[6] * q[3];
         let v17_12 = Self::__fma(2.0, v17_11, 2.0 * v17_10);
-        let (v17_s19, v17_c19) = Self::__sin_cos(q[8]);
         let v17_21 = q[4] * q[4];
         let v17_22 = q[3] * q[3];
         let v17_23 = Self::__fma((-2.0), v17_22, Self::__fma((-2.0), v17_21, 1.0));

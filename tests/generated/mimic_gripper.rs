@@ -109,10 +109,87 @@ impl MimicGripper {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The inertia matrix B(q), 4 × 4, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
@@ -125,7 +202,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v0_s0, v0_c0) = Self::__sin_cos(q[1]);
+        let ([v0_s0, v0_s4, _, _], [v0_c0, v0_c4, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v0_2 = Self::__fma(0.64, v0_c0, 0.36);
         let v0_5 = Self::__fma(0.5, q[2], (-0.2));
         let (v0_s5, v0_c5) = Self::__sin_cos(v0_5);
@@ -136,7 +218,6 @@ impl MimicGripper {
             v0_9,
             Self::__fma(0.1, v0_8, Self::__fma(0.003, v0_c5, (-0.0001))),
         );
-        let (v0_s4, v0_c4) = Self::__sin_cos(q[2]);
         let v0_13 = v0_s4 * 0.29552020666133955;
         let v0_16 = Self::__fma((-0.003), v0_s5, 0.012000000000000078);
         let v0_18 = 0.29552020666133955 * v0_c4;
@@ -509,14 +590,18 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let (v1_s0, v1_c0) = Self::__sin_cos(q[1]);
+        let ([v1_s0, v1_s13, _, _], [v1_c0, v1_c13, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v1_4 = v1_s0 * 0.955336489125606;
         let v1_5 = Self::__fma((-4.7088), v1_c0, 4.7088);
         let v1_7 = v1_5 * 0.29552020666133955;
         let v1_8 = Self::__fma((-0.22), v1_7, 1.72656 * v1_4);
         let v1_10 = v1_s0 * 0.29552020666133955;
         let v1_12 = Self::__fma(-(v1_5), 0.955336489125606, (-7.848) * v1_10);
-        let (v1_s13, v1_c13) = Self::__sin_cos(q[2]);
         let v1_16 = Self::__fma(6.2784, v1_c0, 3.5316);
         let v1_19 = Self::__fma(v1_16, v1_s13, v1_12 * v1_c13);
         let v1_20 = (-0.22) * v1_19;
@@ -700,8 +785,13 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
+        let ([v2_s3, v2_s17, _, _], [v2_c3, v2_c17, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v2_2 = Self::__fma(0.6, qd[0], qd[1]);
-        let (v2_s3, v2_c3) = Self::__sin_cos(q[1]);
         let v2_5 = v2_c3 * qd[0];
         let v2_7 = Self::__fma((-0.48), v2_5, 0.8 * v2_2);
         let v2_8 = v2_7 * v2_7;
@@ -709,7 +799,6 @@ impl MimicGripper {
         let v2_14 = v2_s3 * qd[0];
         let v2_15 = 0.955336489125606 * v2_14;
         let v2_16 = Self::__fma(0.8, v2_15, qd[2] - v2_11);
-        let (v2_s17, v2_c17) = Self::__sin_cos(q[2]);
         let v2_20 = 0.29552020666133955 * v2_14;
         let v2_21 = Self::__fma(-(0.955336489125606), v2_7, (-0.8) * v2_20);
         let v2_23 = Self::__fma(0.64, v2_5, 0.6 * v2_2);
@@ -1427,8 +1516,13 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
+        let ([v3_s6, v3_s57, _, _], [v3_c6, v3_c57, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v3_5 = Self::__fma(0.6, qd[0], qd[1]);
-        let (v3_s6, v3_c6) = Self::__sin_cos(q[1]);
         let v3_8 = v3_c6 * qd[0];
         let v3_10 = Self::__fma(0.64, v3_8, 0.6 * v3_5);
         let v3_15 = v3_s6 * qd[0];
@@ -1475,7 +1569,6 @@ impl MimicGripper {
             0.29552020666133955,
             -(0.955336489125606) * v3_48,
         );
-        let (v3_s57, v3_c57) = Self::__sin_cos(q[2]);
         let v3_61 = v3_10 * v3_15;
         let v3_62 = Self::__fma(
             0.6,
@@ -2096,6 +2189,12 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 35> {
+        let ([v4_s47, v4_s157, _, _], [v4_c47, v4_c157, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v4_3 = Self::__fma(2.0, q[0], (-0.1));
         let (v4_s3, v4_c3) = Self::__sin_cos(v4_3);
         let v4_5 = qd[0] * qd[0] * v4_c3;
@@ -2134,7 +2233,6 @@ impl MimicGripper {
         let v4_43 = Self::__fma((-9.81), v4_s3, 0.05 * v4_5);
         let v4_44 = Self::__fma((-0.05), v4_7, Self::__fma(2.0, v4_43, (-0.05) * v4_42));
         let v4_46 = Self::__fma(0.6, qd[0], qd[1]);
-        let (v4_s47, v4_c47) = Self::__sin_cos(q[1]);
         let v4_49 = v4_c47 * qd[0];
         let v4_51 = Self::__fma(0.64, v4_49, 0.6 * v4_46);
         let v4_53 = v4_s47 * qd[0];
@@ -2221,7 +2319,6 @@ impl MimicGripper {
         let v4_152 = Self::__fma(0.8, v4_117, (-0.6) * v4_116);
         let v4_154 = Self::__fma(v4_s47, v4_152, (-0.6) * v4_151);
         let v4_155 = Self::__fma(0.48, v4_150, Self::__fma(0.8, v4_154, 0.05 * v4_147));
-        let (v4_s157, v4_c157) = Self::__sin_cos(q[2]);
         let v4_164 = 0.29552020666133955 * v4_53;
         let v4_165 = Self::__fma(-(0.955336489125606), v4_55, (-0.8) * v4_164);
         let v4_167 = Self::__fma(v4_165, v4_c157, v4_51 * v4_s157);
@@ -3083,10 +3180,14 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[1]);
+        let ([v6_s0, v6_s4, v6_s6, _], [v6_c0, v6_c4, v6_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v6_7 = Self::__fma(0.5, q[2], (-0.2));
         let (v6_s7, v6_c7) = Self::__sin_cos(v6_7);
-        let (v6_s6, v6_c6) = Self::__sin_cos(q[2]);
         let v6_80 = Self::__fma((-0.48), v6_c4, 0.48);
         let v6_98 = Self::__fma(0.64, v6_c4, 0.36);
         let v6_2255 = v6_s4 * 0.29552020666133955;
@@ -3097,7 +3198,6 @@ impl MimicGripper {
         let v6_3593 = Self::__fma(v6_c6, v6_3587, v6_98 * v6_s6);
         let v6_3599 = Self::__fma(v6_3593, v6_c7, -(v6_3589) * v6_s7);
         let v6_3601 = Self::__fma(v6_3593, v6_s7, v6_c7 * v6_3589);
-        let (v6_s0, v6_c0) = Self::__sin_cos(q[0]);
         let v6_7713 = 0.9210609940028851 * v6_s0;
         let v6_7716 = 0.3894183423086505 * v6_c0;
         let v6_7717 = -v6_7713 - v6_7716;
@@ -3188,8 +3288,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let (v7_s4, v7_c4) = Self::__sin_cos(q[1]);
-        let (v7_s6, v7_c6) = Self::__sin_cos(q[2]);
+        let ([v7_s0, v7_s4, v7_s6, _], [v7_c0, v7_c4, v7_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v7_80 = Self::__fma((-0.48), v7_c4, 0.48);
         let v7_98 = Self::__fma(0.64, v7_c4, 0.36);
         let v7_2255 = v7_s4 * 0.29552020666133955;
@@ -3198,7 +3302,6 @@ impl MimicGripper {
         let v7_3583 = Self::__fma(0.8, v7_2268, -v7_3582);
         let v7_3587 = Self::__fma(-(0.955336489125606), v7_80, (-0.8) * v7_2255);
         let v7_3593 = Self::__fma(v7_c6, v7_3587, v7_98 * v7_s6);
-        let (v7_s0, v7_c0) = Self::__sin_cos(q[0]);
         let v7_7713 = 0.9210609940028851 * v7_s0;
         let v7_7716 = 0.3894183423086505 * v7_c0;
         let v7_7717 = -v7_7713 - v7_7716;
@@ -3311,6 +3414,12 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v8_s10, v8_s61, _, _], [v8_c10, v8_c61, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v8_1 = Self::__fma(2.0, q[0], (-0.1));
         let (v8_s1, v8_c1) = Self::__sin_cos(v8_1);
         let v8_4 = v8_s1 * v8_c1;
@@ -3319,7 +3428,6 @@ impl MimicGripper {
         let v8_11 = Self::__fma(0.5, q[2], (-0.2));
         let (v8_s11, v8_c11) = Self::__sin_cos(v8_11);
         let v8_13 = Self::__fma((-0.003), v8_s11, 0.012);
-        let (v8_s10, v8_c10) = Self::__sin_cos(q[2]);
         let v8_16 = 0.29552020666133955 * v8_c10;
         let v8_20 = q[3] + 0.02;
         let v8_21 = -q[3] + (-0.02);
@@ -3362,7 +3470,6 @@ impl MimicGripper {
             v8_s10,
             Self::__fma(v8_42, v8_c10, Self::__fma(0.5, v8_27, 0.11497)),
         );
-        let (v8_s61, v8_c61) = Self::__sin_cos(q[1]);
         let v8_63 = v8_60 * v8_s61;
         let v8_64 = Self::__fma(0.00021, v8_s11, (-0.00084));
         let v8_66 = 0.955336489125606 * v8_c10;
@@ -4438,6 +4545,12 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> (::nalgebra::SMatrix<f64, 4, 4>, ::nalgebra::SMatrix<f64, 4, 4>) {
+        let ([v9_s18, v9_s27, _, _], [v9_c18, v9_c27, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v9_2 = Self::__fma(2.0, q[0], (-0.1));
         let (v9_s2, v9_c2) = Self::__sin_cos(v9_2);
         let v9_4 = qd[0] * qd[0] * v9_s2;
@@ -4472,12 +4585,10 @@ impl MimicGripper {
                 ),
             ),
         );
-        let (v9_s18, v9_c18) = Self::__sin_cos(q[1]);
         let v9_20 = qd[0] * qd[0] * v9_s18 * v9_s18;
         let v9_22 = Self::__fma(0.6, qd[0], qd[1]);
         let v9_24 = v9_c18 * qd[0];
         let v9_26 = Self::__fma(0.64, v9_24, 0.6 * v9_22);
-        let (v9_s27, v9_c27) = Self::__sin_cos(q[2]);
         let v9_31 = Self::__fma((-0.48), v9_24, 0.8 * v9_22);
         let v9_34 = v9_s18 * qd[0];
         let v9_35 = 0.29552020666133955 * v9_34;
@@ -8021,12 +8132,16 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
+        let ([v10_s6, v10_s10, _, _], [v10_c6, v10_c10, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v10_1 = Self::__fma(2.0, q[0], (-0.1));
         let (v10_s1, v10_c1) = Self::__sin_cos(v10_1);
         let v10_4 = v10_s1 * qd[0] * qd[0];
-        let (v10_s6, v10_c6) = Self::__sin_cos(q[2]);
         let v10_9 = Self::__fma(0.6, qd[0], qd[1]);
-        let (v10_s10, v10_c10) = Self::__sin_cos(q[1]);
         let v10_12 = v10_c10 * qd[0];
         let v10_14 = Self::__fma(0.64, v10_12, 0.6 * v10_9);
         let v10_15 = v10_14 * v10_14;
@@ -8747,6 +8862,12 @@ impl MimicGripper {
         qd_r: &::nalgebra::SVector<f64, 4>,
         qdd_r: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 35> {
+        let ([v11_s33, v11_s181, _, _], [v11_c33, v11_c181, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v11_2 = Self::__fma(2.0, q[0], (-0.1));
         let (v11_s2, v11_c2) = Self::__sin_cos(v11_2);
         let v11_7 = qd[0] * qd_r[0];
@@ -8788,7 +8909,6 @@ impl MimicGripper {
             v11_s2,
             Self::__fma((-0.1), v11_31, (-0.1) * v11_12),
         );
-        let (v11_s33, v11_c33) = Self::__sin_cos(q[1]);
         let v11_37 = v11_s33 * qd[0];
         let v11_38 = qd_r[1] * v11_37;
         let v11_39 = v11_c33 * v11_38;
@@ -9095,7 +9215,6 @@ impl MimicGripper {
         let v11_177 = 0.29552020666133955 * v11_175;
         let v11_178 = v11_c33 * v11_177;
         let v11_179 = Self::__fma(v11_175, v11_169, 0.6 * v11_178);
-        let (v11_s181, v11_c181) = Self::__sin_cos(q[2]);
         let v11_184 = 0.29552020666133955 * v11_37;
         let v11_186 = Self::__fma(-(v11_52), 0.955336489125606, (-0.8) * v11_184);
         let v11_189 = Self::__fma(-(v11_186), v11_s181, v11_57 * v11_c181);
@@ -11617,6 +11736,12 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 35> {
+        let ([v12_s14, v12_s46, _, _], [v12_c14, v12_c46, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_3 = Self::__fma(2.0, q[0], (-0.1));
         let (v12_s3, v12_c3) = Self::__sin_cos(v12_3);
@@ -11628,7 +11753,6 @@ impl MimicGripper {
         let v12_11 = 2.0 * v12_10;
         let v12_12 = -(0.05 * v12_10);
         let v12_13 = -(0.05 * v12_6);
-        let (v12_s14, v12_c14) = Self::__sin_cos(q[1]);
         let v12_16 = 0.32 * qd[0] * qd[0] * v12_s14 * v12_s14;
         let v12_18 = Self::__fma(0.6, qd[0], qd[1]);
         let v12_20 = v12_c14 * qd[0];
@@ -11650,7 +11774,6 @@ impl MimicGripper {
         let v12_43 = 0.955336489125606 * v12_22;
         let v12_44 = Self::__fma(0.8, v12_43, qd[2] - v12_41);
         let v12_45 = 0.5 * v12_44 * v12_44;
-        let (v12_s46, v12_c46) = Self::__sin_cos(q[2]);
         let v12_49 = 0.29552020666133955 * v12_22;
         let v12_50 = Self::__fma(-(0.955336489125606), v12_24, (-0.8) * v12_49);
         let v12_54 = Self::__fma(v12_21, v12_c46, -(v12_s46) * v12_50);
@@ -11782,12 +11905,16 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 35> {
+        let ([v13_s4, v13_s6, _, _], [v13_c4, v13_c6, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v13_1 = Self::__fma(2.0, q[0], (-0.1));
         let (v13_s1, v13_c1) = Self::__sin_cos(v13_1);
-        let (v13_s4, v13_c4) = Self::__sin_cos(q[1]);
         let v13_7 = Self::__fma(0.5, q[2], (-0.2));
         let (v13_s7, v13_c7) = Self::__sin_cos(v13_7);
-        let (v13_s6, v13_c6) = Self::__sin_cos(q[2]);
         let v13_80 = Self::__fma((-0.48), v13_c4, 0.48);
         let v13_98 = Self::__fma(0.64, v13_c4, 0.36);
         let v13_2255 = v13_s4 * 0.29552020666133955;
@@ -11870,13 +11997,17 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s1, v14_c1) = Self::__sin_cos(q[2]);
+        let ([v14_s1, v14_s12, _, _], [v14_c1, v14_c12, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v14_4 = v14_s1 * 0.955336489125606;
         let v14_6 = Self::__fma(0.012, v14_s1, 0.03 * v14_4);
         let v14_8 = 0.955336489125606 * v14_c1;
         let v14_10 = Self::__fma((-0.03), v14_c1, (-0.012) * v14_8);
         let v14_11 = Self::__fma(0.8, v14_10, 0.6 * v14_6);
-        let (v14_s12, v14_c12) = Self::__sin_cos(q[1]);
         let v14_15 = 0.29552020666133955 * v14_c1;
         let v14_16 = v14_s12 * v14_15;
         let v14_18 = Self::__fma(0.025, v14_c1, 0.01 * v14_8);
@@ -12272,11 +12403,15 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 1> {
+        let ([v15_s4, v15_s6, _, _], [v15_c4, v15_c6, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v15_1 = Self::__fma(2.0, q[0], (-0.1));
-        let (v15_s4, v15_c4) = Self::__sin_cos(q[1]);
         let v15_7 = Self::__fma(0.5, q[2], (-0.2));
         let (v15_s7, v15_c7) = Self::__sin_cos(v15_7);
-        let (v15_s6, v15_c6) = Self::__sin_cos(q[2]);
         let v15_80 = Self::__fma((-0.48), v15_c4, 0.48);
         let v15_98 = Self::__fma(0.64, v15_c4, 0.36);
         let (v15_s1, v15_c1) = Self::__sin_cos(v15_1);
@@ -12343,7 +12478,12 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> (::nalgebra::SMatrix<f64, 4, 4>, ::nalgebra::SMatrix<f64, 4, 1>) {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[1]);
+        let ([v16_s0, v16_s4, _, _], [v16_c0, v16_c4, _, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            0.0,
+            0.0,
+        ]);
         let v16_2 = Self::__fma(0.64, v16_c0, 0.36);
         let v16_5 = Self::__fma(0.5, q[2], (-0.2));
         let (v16_s5, v16_c5) = Self::__sin_cos(v16_5);
@@ -12354,7 +12494,6 @@ impl MimicGripper {
             v16_9,
             Self::__fma(0.1, v16_8, Self::__fma(0.003, v16_c5, (-0.0001))),
         );
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[2]);
         let v16_13 = v16_s4 * 0.29552020666133955;
         let v16_16 = Self::__fma((-0.003), v16_s5, 0.012000000000000078);
         let v16_18 = 0.29552020666133955 * v16_c4;
@@ -13562,8 +13701,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v19_s4, v19_c4) = Self::__sin_cos(q[1]);
-        let (v19_s6, v19_c6) = Self::__sin_cos(q[2]);
+        let ([v19_s0, v19_s4, v19_s6, _], [v19_c0, v19_c4, v19_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v19_80 = Self::__fma((-0.48), v19_c4, 0.48);
         let v19_98 = Self::__fma(0.64, v19_c4, 0.36);
         let v19_2255 = v19_s4 * 0.29552020666133955;
@@ -13572,7 +13715,6 @@ impl MimicGripper {
         let v19_3587 = Self::__fma(-(0.955336489125606), v19_80, (-0.8) * v19_2255);
         let v19_3589 = Self::__fma(-(v19_s6), v19_3587, v19_98 * v19_c6);
         let v19_3593 = Self::__fma(v19_c6, v19_3587, v19_98 * v19_s6);
-        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
         let v19_7713 = 0.9210609940028851 * v19_s0;
         let v19_7716 = 0.3894183423086505 * v19_c0;
         let v19_7717 = -v19_7713 - v19_7716;
@@ -13674,8 +13816,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let (v20_s4, v20_c4) = Self::__sin_cos(q[1]);
-        let (v20_s6, v20_c6) = Self::__sin_cos(q[2]);
+        let ([v20_s0, v20_s4, v20_s6, _], [v20_c0, v20_c4, v20_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v20_80 = Self::__fma((-0.48), v20_c4, 0.48);
         let v20_98 = Self::__fma(0.64, v20_c4, 0.36);
         let v20_2255 = v20_s4 * 0.29552020666133955;
@@ -13683,7 +13829,6 @@ impl MimicGripper {
         let v20_3583 = Self::__fma(-(v20_80), 0.29552020666133955, 0.8 * v20_2268);
         let v20_3587 = Self::__fma(-(0.955336489125606), v20_80, (-0.8) * v20_2255);
         let v20_3589 = Self::__fma(-(v20_s6), v20_3587, v20_98 * v20_c6);
-        let (v20_s0, v20_c0) = Self::__sin_cos(q[0]);
         let v20_7713 = 0.9210609940028851 * v20_s0;
         let v20_7716 = 0.3894183423086505 * v20_c0;
         let v20_7717 = -v20_7713 - v20_7716;
@@ -13821,8 +13966,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v21_s4, v21_c4) = Self::__sin_cos(q[1]);
-        let (v21_s6, v21_c6) = Self::__sin_cos(q[2]);
+        let ([v21_s0, v21_s4, v21_s6, _], [v21_c0, v21_c4, v21_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v21_80 = Self::__fma((-0.48), v21_c4, 0.48);
         let v21_98 = Self::__fma(0.64, v21_c4, 0.36);
         let v21_2255 = v21_s4 * 0.29552020666133955;
@@ -13831,7 +13980,6 @@ impl MimicGripper {
         let v21_3587 = Self::__fma(-(0.955336489125606), v21_80, (-0.8) * v21_2255);
         let v21_3589 = Self::__fma(-(v21_s6), v21_3587, v21_98 * v21_c6);
         let v21_3593 = Self::__fma(v21_c6, v21_3587, v21_98 * v21_s6);
-        let (v21_s0, v21_c0) = Self::__sin_cos(q[0]);
         let v21_7713 = 0.9210609940028851 * v21_s0;
         let v21_7716 = 0.3894183423086505 * v21_c0;
         let v21_7717 = -v21_7713 - v21_7716;
@@ -13937,8 +14085,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let (v22_s4, v22_c4) = Self::__sin_cos(q[1]);
-        let (v22_s6, v22_c6) = Self::__sin_cos(q[2]);
+        let ([v22_s0, v22_s4, v22_s6, _], [v22_c0, v22_c4, v22_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v22_80 = Self::__fma((-0.48), v22_c4, 0.48);
         let v22_98 = Self::__fma(0.64, v22_c4, 0.36);
         let v22_2255 = v22_s4 * 0.29552020666133955;
@@ -13946,7 +14098,6 @@ impl MimicGripper {
         let v22_3583 = Self::__fma(-(v22_80), 0.29552020666133955, 0.8 * v22_2268);
         let v22_3587 = Self::__fma(-(0.955336489125606), v22_80, (-0.8) * v22_2255);
         let v22_3589 = Self::__fma(-(v22_s6), v22_3587, v22_98 * v22_c6);
-        let (v22_s0, v22_c0) = Self::__sin_cos(q[0]);
         let v22_7713 = 0.9210609940028851 * v22_s0;
         let v22_7716 = 0.3894183423086505 * v22_c0;
         let v22_7717 = -v22_7713 - v22_7716;
@@ -14087,10 +14238,14 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v23_s4, v23_c4) = Self::__sin_cos(q[1]);
+        let ([v23_s0, v23_s4, v23_s6, _], [v23_c0, v23_c4, v23_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v23_7 = Self::__fma(0.5, q[2], (-0.2));
         let (v23_s7, v23_c7) = Self::__sin_cos(v23_7);
-        let (v23_s6, v23_c6) = Self::__sin_cos(q[2]);
         let v23_80 = Self::__fma((-0.48), v23_c4, 0.48);
         let v23_98 = Self::__fma(0.64, v23_c4, 0.36);
         let v23_2255 = v23_s4 * 0.29552020666133955;
@@ -14101,7 +14256,6 @@ impl MimicGripper {
         let v23_3593 = Self::__fma(v23_c6, v23_3587, v23_98 * v23_s6);
         let v23_3599 = Self::__fma(v23_3593, v23_c7, -(v23_3589) * v23_s7);
         let v23_3601 = Self::__fma(v23_3593, v23_s7, v23_c7 * v23_3589);
-        let (v23_s0, v23_c0) = Self::__sin_cos(q[0]);
         let v23_7713 = 0.9210609940028851 * v23_s0;
         let v23_7716 = 0.3894183423086505 * v23_c0;
         let v23_7717 = -v23_7713 - v23_7716;
@@ -14192,8 +14346,12 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let (v24_s4, v24_c4) = Self::__sin_cos(q[1]);
-        let (v24_s6, v24_c6) = Self::__sin_cos(q[2]);
+        let ([v24_s0, v24_s4, v24_s6, _], [v24_c0, v24_c4, v24_c6, _]) = Self::__sin_cos4([
+            q[0],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v24_80 = Self::__fma((-0.48), v24_c4, 0.48);
         let v24_98 = Self::__fma(0.64, v24_c4, 0.36);
         let v24_2255 = v24_s4 * 0.29552020666133955;
@@ -14202,7 +14360,6 @@ impl MimicGripper {
         let v24_3583 = Self::__fma(0.8, v24_2268, -v24_3582);
         let v24_3587 = Self::__fma(-(0.955336489125606), v24_80, (-0.8) * v24_2255);
         let v24_3593 = Self::__fma(v24_c6, v24_3587, v24_98 * v24_s6);
-        let (v24_s0, v24_c0) = Self::__sin_cos(q[0]);
         let v24_7713 = 0.9210609940028851 * v24_s0;
         let v24_7716 = 0.3894183423086505 * v24_c0;
         let v24_7717 = -v24_7713 - v24_7716;

@@ -100,10 +100,87 @@ impl Mixed7 {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
     /// the CPU features (AVX, FMA) their intrinsics need.
@@ -414,8 +491,12 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v0_s1, v0_c1) = Self::__sin_cos(q[5]);
-        let (v0_s4, v0_c4) = Self::__sin_cos(q[6]);
+        let ([v0_s1, v0_s4, v0_s25, v0_s101], [v0_c1, v0_c4, v0_c25, v0_c101]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            q[3],
+            q[2],
+        ]);
         let v0_10 = Self::__fma(0.3894183423086505, v0_s4, 0.9210609940028851 * v0_c4);
         let v0_13 = Self::__fma(
             -(0.3894183423086505),
@@ -429,7 +510,6 @@ impl Mixed7 {
         let v0_21 = Self::__fma(-(v0_18), v0_s1, v0_16);
         let v0_22 = v0_21 + 0.078;
         let v0_23 = -v0_22 + 0.555;
-        let (v0_s25, v0_c25) = Self::__sin_cos(q[3]);
         let v0_28 = v0_15 * v0_s1;
         let v0_30 = Self::__fma(v0_c1, v0_18, v0_28);
         let v0_31 = Self::__fma(1.1, q[4], v0_30 + 0.01);
@@ -526,7 +606,6 @@ impl Mixed7 {
         );
         let v0_98 = Self::__fma(v0_96, v0_s25, v0_90);
         let v0_100 = Self::__fma(v0_c25, v0_98, Self::__fma(-(v0_88), v0_s25, 0.00025));
-        let (v0_s101, v0_c101) = Self::__sin_cos(q[2]);
         let v0_103 = 0.955336489125606 * v0_s101;
         let v0_106 = Self::__fma(v0_96, v0_c25, -v0_87);
         let v0_109 = Self::__fma(-(v0_79), v0_s25, v0_90);
@@ -973,12 +1052,17 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v1_s3, v1_c3) = Self::__sin_cos(q[0]);
+        let ([v1_s3, v1_s15, v1_s33, v1_s43], [v1_c3, v1_c15, v1_c33, v1_c43]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[3],
+            q[6],
+        ]);
+        let (v1_s58, v1_c58) = Self::__sin_cos(q[5]);
         let v1_5 = self.g * v1_c3;
         let v1_9 = self.g * v1_s3;
         let v1_11 = Self::__fma(0.9800665778412416, v1_9, 0.19866933079506122 * v1_5);
         let v1_13 = self.M * v1_11;
-        let (v1_s15, v1_c15) = Self::__sin_cos(q[2]);
         let v1_19 = Self::__fma(-(0.19866933079506122), v1_9, 0.9800665778412416 * v1_5);
         let v1_20 = -v1_19;
         let v1_21 = v1_c15 * v1_20;
@@ -989,10 +1073,8 @@ impl Mixed7 {
         );
         let v1_27 = Self::__fma(2.5, self.L3, (-0.225));
         let v1_31 = v1_s15 * v1_20;
-        let (v1_s33, v1_c33) = Self::__sin_cos(q[3]);
         let v1_38 = Self::__fma(-(v1_c33), v1_31, v1_25 * v1_s33);
         let v1_41 = Self::__fma(v1_25, v1_c33, v1_s33 * v1_31);
-        let (v1_s43, v1_c43) = Self::__sin_cos(q[6]);
         let v1_45 = (-0.008) * v1_38;
         let v1_47 = 0.004 * v1_38;
         let v1_50 = Self::__fma(v1_47, v1_s43, v1_c43 * v1_45);
@@ -1002,7 +1084,6 @@ impl Mixed7 {
             v1_55,
             0.9210609940028851 * v1_50,
         );
-        let (v1_s58, v1_c58) = Self::__sin_cos(q[5]);
         let v1_64 = Self::__fma(
             0.9210609940028851,
             v1_55,
@@ -1162,10 +1243,15 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v2_s1, v2_c1) = Self::__sin_cos(q[2]);
+        let ([v2_s1, v2_s10, v2_s39, v2_s100], [v2_c1, v2_c10, v2_c39, v2_c100]) = Self::__sin_cos4([
+            q[2],
+            q[3],
+            q[0],
+            q[5],
+        ]);
+        let (v2_s103, v2_c103) = Self::__sin_cos(q[6]);
         let v2_4 = v2_s1 * qd[0];
         let v2_9 = Self::__fma(qd[2], 0.29552020666133955, 0.955336489125606 * v2_4);
-        let (v2_s10, v2_c10) = Self::__sin_cos(q[3]);
         let v2_15 = v2_c1 * qd[0];
         let v2_17 = Self::__fma(-(v2_c10), v2_15, v2_9 * v2_s10);
         let v2_19 = v2_17 * v2_17;
@@ -1174,7 +1260,6 @@ impl Mixed7 {
         let v2_29 = qd[2] * v2_4;
         let v2_30 = Self::__fma(-(qdd[0]), v2_c1, v2_29);
         let v2_34 = self.L3 * qd[0] * qd[0];
-        let (v2_s39, v2_c39) = Self::__sin_cos(q[0]);
         let v2_41 = self.g * v2_c39;
         let v2_45 = self.g * v2_s39;
         let v2_47 = Self::__fma(
@@ -1247,8 +1332,6 @@ impl Mixed7 {
             ),
         );
         let v2_99 = v2_24 * v2_24;
-        let (v2_s100, v2_c100) = Self::__sin_cos(q[5]);
-        let (v2_s103, v2_c103) = Self::__sin_cos(q[6]);
         let v2_108 = Self::__fma(v2_c100, v2_85, v2_24 * v2_s100);
         let v2_113 = Self::__fma(v2_85, v2_s100, -(v2_c100) * v2_24);
         let v2_115 = Self::__fma(
@@ -1999,9 +2082,15 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
+        let ([v3_s11, v3_s31, v3_s65, v3_s123], [v3_c11, v3_c31, v3_c65, v3_c123]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v3_s126, v3_c126) = Self::__sin_cos(q[6]);
         let v3_2 = Self::__fma(2.5, pi[0], pi[1]);
         let v3_5 = qd[0] * qd[1];
-        let (v3_s11, v3_c11) = Self::__sin_cos(q[0]);
         let v3_13 = self.g * v3_c11;
         let v3_17 = self.g * v3_s11;
         let v3_19 = Self::__fma(0.9800665778412416, v3_17, 0.19866933079506122 * v3_13);
@@ -2011,7 +2100,6 @@ impl Mixed7 {
         let v3_23 = Self::__fma((-0.1), v3_22, Self::__fma(2.0, v3_5, v3_20));
         let v3_25 = pi[1] * qdd[0];
         let v3_28 = Self::__fma(pi[0], 0.3657528683537597, (-0.2) * pi[1]);
-        let (v3_s31, v3_c31) = Self::__sin_cos(q[2]);
         let v3_33 = v3_s31 * qd[0];
         let v3_38 = Self::__fma(qd[2], 0.29552020666133955, 0.955336489125606 * v3_33);
         let v3_41 = Self::__fma(
@@ -2028,7 +2116,6 @@ impl Mixed7 {
         let v3_54 = Self::__fma(-(qdd[0]), v3_c31, v3_53);
         let v3_60 = Self::__fma(qdd[0], v3_s31, qd[2] * v3_47);
         let v3_62 = Self::__fma(v3_60, 0.955336489125606, qdd[2] * 0.29552020666133955);
-        let (v3_s65, v3_c65) = Self::__sin_cos(q[3]);
         let v3_70 = Self::__fma(v3_38, v3_c65, v3_s65 * v3_47);
         let v3_74 = Self::__fma(v3_s65, v3_62, v3_54 * v3_c65);
         let v3_75 = Self::__fma(qd[3], v3_70, v3_74);
@@ -2097,8 +2184,6 @@ impl Mixed7 {
             Self::__fma(v3_c65, v3_62, -(v3_107) * qd[3]),
         );
         let v3_122 = v3_121 * pi[0];
-        let (v3_s123, v3_c123) = Self::__sin_cos(q[5]);
-        let (v3_s126, v3_c126) = Self::__sin_cos(q[6]);
         let v3_130 = qd[5] + v3_107;
         let v3_131 = qd[6] + v3_130;
         let v3_132 = pi[0] * v3_131 * v3_131;
@@ -2882,21 +2967,25 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 2> {
+        let ([v4_s9, v4_s19, v4_s31, v4_s130], [v4_c9, v4_c19, v4_c31, v4_c130]) = Self::__sin_cos4([
+            q[2],
+            q[3],
+            q[5],
+            q[0],
+        ]);
+        let (v4_s333, v4_c333) = Self::__sin_cos(q[6]);
         let v4_2 = self.L3 * self.L3 / (0.955336489125606 * 0.955336489125606);
         let v4_5 = Self::__fma(
             0.1271,
             1.095688915322547,
             Self::__fma(0.023, 1.0467516015380856, Self::__fma((-2.5), v4_2, 0.54725)),
         );
-        let (v4_s9, v4_c9) = Self::__sin_cos(q[2]);
         let v4_12 = v4_s9 * qd[0];
         let v4_17 = Self::__fma(qd[2], 0.29552020666133955, 0.955336489125606 * v4_12);
-        let (v4_s19, v4_c19) = Self::__sin_cos(q[3]);
         let v4_24 = v4_c9 * qd[0];
         let v4_26 = Self::__fma(-(v4_c19), v4_24, v4_17 * v4_s19);
         let v4_27 = qd[5] + v4_26;
         let v4_29 = -v4_27;
-        let (v4_s31, v4_c31) = Self::__sin_cos(q[5]);
         let v4_36 = Self::__fma(
             -(qd[2]),
             0.955336489125606,
@@ -2946,7 +3035,6 @@ impl Mixed7 {
         let v4_118 = v4_115 - v4_71;
         let v4_123 = self.L3 * qd[0] * qd[0];
         let v4_125 = qd[0] * qd[0];
-        let (v4_s130, v4_c130) = Self::__sin_cos(q[0]);
         let v4_132 = self.g * v4_c130;
         let v4_136 = self.g * v4_s130;
         let v4_138 = Self::__fma(
@@ -3141,7 +3229,6 @@ impl Mixed7 {
         let v4_325 = Self::__fma(0.2, qdd[0], v4_138);
         let v4_327 = qd[6] + v4_27;
         let v4_332 = Self::__fma(0.3894183423086505, v4_45, 0.9210609940028851 * v4_51);
-        let (v4_s333, v4_c333) = Self::__sin_cos(q[6]);
         let v4_338 = Self::__fma(
             0.9210609940028851,
             v4_45,
@@ -4338,19 +4425,22 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s1, v6_c1) = Self::__sin_cos(q[5]);
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[0]);
+        let ([v6_s1, v6_s4, v6_s14, v6_s23], [v6_c1, v6_c4, v6_c14, v6_c23]) = Self::__sin_cos4([
+            q[5],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let (v6_s45, v6_c45) = Self::__sin_cos(q[6]);
         let v6_10 = Self::__fma(
             v6_c4,
             0.9800665778412416,
             -(0.19866933079506122) * v6_s4,
         );
-        let (v6_s14, v6_c14) = Self::__sin_cos(q[2]);
         let v6_18 = Self::__fma(0.9800665778412416, v6_s4, v6_c4 * 0.19866933079506122);
         let v6_19 = -v6_18;
         let v6_20 = v6_c14 * v6_19;
         let v6_22 = Self::__fma(0.955336489125606, v6_20, v6_10 * 0.29552020666133955);
-        let (v6_s23, v6_c23) = Self::__sin_cos(q[3]);
         let v6_28 = v6_s14 * v6_19;
         let v6_30 = Self::__fma(-(v6_s23), v6_28, v6_22 * v6_c23);
         let v6_34 = Self::__fma(
@@ -4361,7 +4451,6 @@ impl Mixed7 {
         let v6_37 = Self::__fma(v6_34, v6_s1, v6_c1 * v6_30);
         let v6_42 = Self::__fma(v6_30, v6_s1, -(v6_c1) * v6_34);
         let v6_44 = Self::__fma(0.3894183423086505, v6_42, 0.9210609940028851 * v6_37);
-        let (v6_s45, v6_c45) = Self::__sin_cos(q[6]);
         let v6_50 = Self::__fma(
             0.9210609940028851,
             v6_42,
@@ -4500,20 +4589,23 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v7_s1, v7_c1) = Self::__sin_cos(q[0]);
+        let ([v7_s1, v7_s9, v7_s20, v7_s28], [v7_c1, v7_c9, v7_c20, v7_c28]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v7_s48, v7_c48) = Self::__sin_cos(q[6]);
         let v7_7 = Self::__fma(
             v7_c1,
             0.9800665778412416,
             -(0.19866933079506122) * v7_s1,
         );
-        let (v7_s9, v7_c9) = Self::__sin_cos(q[2]);
         let v7_11 = v7_c9 * v7_7;
         let v7_15 = Self::__fma(0.9800665778412416, v7_s1, v7_c1 * 0.19866933079506122);
         let v7_19 = Self::__fma(v7_15, 0.29552020666133955, 0.955336489125606 * v7_11);
-        let (v7_s20, v7_c20) = Self::__sin_cos(q[3]);
         let v7_25 = v7_s9 * v7_7;
         let v7_27 = Self::__fma(v7_c20, v7_25, v7_19 * v7_s20);
-        let (v7_s28, v7_c28) = Self::__sin_cos(q[5]);
         let v7_32 = Self::__fma(-(v7_s20), v7_25, v7_19 * v7_c20);
         let v7_36 = Self::__fma(
             -(0.29552020666133955),
@@ -4523,7 +4615,6 @@ impl Mixed7 {
         let v7_39 = Self::__fma(v7_36, v7_s28, v7_c28 * v7_32);
         let v7_45 = Self::__fma(-(v7_c28), v7_36, v7_s28 * v7_32);
         let v7_47 = Self::__fma(0.3894183423086505, v7_45, v7_39 * 0.9210609940028851);
-        let (v7_s48, v7_c48) = Self::__sin_cos(q[6]);
         let v7_53 = Self::__fma(
             0.9210609940028851,
             v7_45,
@@ -4717,10 +4808,12 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v8_s2, v8_c2) = Self::__sin_cos(q[5]);
-        let (v8_s6, v8_c6) = Self::__sin_cos(q[6]);
-        let (v8_s25, v8_c25) = Self::__sin_cos(q[3]);
-        let (v8_s40, v8_c40) = Self::__sin_cos(q[2]);
+        let ([v8_s2, v8_s6, v8_s25, v8_s40], [v8_c2, v8_c6, v8_c25, v8_c40]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            q[3],
+            q[2],
+        ]);
         let v8_92 = q[4] * q[4];
         let v8_131 = self.M + 3.6;
         let v8_186 = self.L3 * 0.955336489125606;
@@ -6284,10 +6377,13 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
-        let (v9_s2, v9_c2) = Self::__sin_cos(q[5]);
-        let (v9_s6, v9_c6) = Self::__sin_cos(q[6]);
-        let (v9_s25, v9_c25) = Self::__sin_cos(q[3]);
-        let (v9_s40, v9_c40) = Self::__sin_cos(q[2]);
+        let ([v9_s2, v9_s6, v9_s25, v9_s40], [v9_c2, v9_c6, v9_c25, v9_c40]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            q[3],
+            q[2],
+        ]);
+        let (v9_s624, v9_c624) = Self::__sin_cos(q[0]);
         let v9_92 = q[4] * q[4];
         let v9_131 = self.M + 3.6;
         let v9_306 = Self::__fma((-0.008), v9_s6, (-0.004) * v9_c6);
@@ -6300,7 +6396,6 @@ impl Mixed7 {
         let v9_506 = self.L3 * self.L3;
         let v9_611 = qd[2] * 0.29552020666133955;
         let v9_617 = qd[2] * 0.955336489125606;
-        let (v9_s624, v9_c624) = Self::__sin_cos(q[0]);
         let v9_636 = self.L3 * qd[2];
         let v9_931 = self.g * 0.9800665778412416;
         let v9_933 = self.g * 0.19866933079506122;
@@ -10519,8 +10614,12 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v10_s0, v10_c0) = Self::__sin_cos(q[3]);
-        let (v10_s4, v10_c4) = Self::__sin_cos(q[2]);
+        let ([v10_s0, v10_s4, v10_s74, v10_s77], [v10_c0, v10_c4, v10_c74, v10_c77]) = Self::__sin_cos4([
+            q[3],
+            q[2],
+            q[5],
+            q[6],
+        ]);
         let v10_7 = v10_c4 * qd[0];
         let v10_8 = qd[2] * v10_7;
         let v10_9 = 0.955336489125606 * v10_8;
@@ -10583,8 +10682,6 @@ impl Mixed7 {
         );
         let v10_70 = Self::__fma((-0.01), v10_40, (-0.05) * v10_21);
         let v10_72 = Self::__fma((-0.03), v10_40, 0.006 * v10_30);
-        let (v10_s74, v10_c74) = Self::__sin_cos(q[5]);
-        let (v10_s77, v10_c77) = Self::__sin_cos(q[6]);
         let v10_82 = Self::__fma(v10_c74, v10_21, v10_40 * v10_s74);
         let v10_87 = Self::__fma(v10_21, v10_s74, -(v10_c74) * v10_40);
         let v10_89 = Self::__fma(
@@ -11433,13 +11530,16 @@ impl Mixed7 {
         qd_r: &::nalgebra::SVector<f64, 7>,
         qdd_r: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 2> {
-        let (v11_s0, v11_c0) = Self::__sin_cos(q[2]);
-        let (v11_s3, v11_c3) = Self::__sin_cos(q[6]);
+        let ([v11_s0, v11_s3, v11_s16, v11_s20], [v11_c0, v11_c3, v11_c16, v11_c20]) = Self::__sin_cos4([
+            q[2],
+            q[6],
+            q[5],
+            q[3],
+        ]);
+        let (v11_s470, v11_c470) = Self::__sin_cos(q[0]);
         let v11_9 = 0.29552020666133955 * v11_s0;
         let v11_14 = Self::__fma(-(qd[2]), 0.955336489125606, qd[0] * v11_9);
         let v11_15 = qd[3] - v11_14;
-        let (v11_s16, v11_c16) = Self::__sin_cos(q[5]);
-        let (v11_s20, v11_c20) = Self::__sin_cos(q[3]);
         let v11_23 = v11_c0 * qd[0];
         let v11_25 = 0.955336489125606 * v11_s0;
         let v11_28 = Self::__fma(qd[2], 0.29552020666133955, qd[0] * v11_25);
@@ -11782,7 +11882,6 @@ impl Mixed7 {
         let v11_464 = v11_s0 * v11_463;
         let v11_465 = v11_s0 * qdd_r[0];
         let v11_467 = q[1] * qdd_r[0];
-        let (v11_s470, v11_c470) = Self::__sin_cos(q[0]);
         let v11_472 = self.g * v11_c470;
         let v11_476 = self.g * v11_s470;
         let v11_478 = Self::__fma(
@@ -14192,7 +14291,12 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v12_s1, v12_c1) = Self::__sin_cos(q[2]);
+        let ([v12_s1, v12_s35, v12_s40, v12_s88], [v12_c1, v12_c35, v12_c40, v12_c88]) = Self::__sin_cos4([
+            q[2],
+            q[5],
+            q[3],
+            q[6],
+        ]);
         let v12_4 = v12_s1 * qd[0];
         let v12_7 = q[1] * qd[0];
         let v12_8 = Self::__fma(-(self.L3), v12_4, Self::__fma(0.1, qd[0], v12_7));
@@ -14216,9 +14320,7 @@ impl Mixed7 {
         );
         let v12_30 = -v12_29;
         let v12_32 = Self::__fma(-(v12_26), v12_30, -(v12_22) * v12_14);
-        let (v12_s35, v12_c35) = Self::__sin_cos(q[5]);
         let v12_38 = qd[3] - v12_29;
-        let (v12_s40, v12_c40) = Self::__sin_cos(q[3]);
         let v12_45 = Self::__fma(qd[2], 0.29552020666133955, 0.955336489125606 * v12_4);
         let v12_48 = Self::__fma(v12_45, v12_c40, v12_s40 * v12_14);
         let v12_51 = Self::__fma(v12_48, v12_s35, -(v12_c35) * v12_38);
@@ -14252,7 +14354,6 @@ impl Mixed7 {
         );
         let v12_86 = v12_85 * qd[0] * qd[0] * v12_c1 * v12_c1;
         let v12_87 = v12_51 * v12_79;
-        let (v12_s88, v12_c88) = Self::__sin_cos(q[6]);
         let v12_94 = Self::__fma(
             0.9210609940028851,
             v12_51,
@@ -14474,10 +14575,12 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v13_s2, v13_c2) = Self::__sin_cos(q[5]);
-        let (v13_s6, v13_c6) = Self::__sin_cos(q[6]);
-        let (v13_s25, v13_c25) = Self::__sin_cos(q[3]);
-        let (v13_s40, v13_c40) = Self::__sin_cos(q[2]);
+        let ([v13_s2, v13_s6, v13_s25, v13_s40], [v13_c2, v13_c6, v13_c25, v13_c40]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            q[3],
+            q[2],
+        ]);
         let (v13_s624, v13_c624) = Self::__sin_cos(q[0]);
         let v13_1305 = Self::__fma(2.5, self.L3, (-0.225));
         let v13_12510 = Self::__fma(
@@ -14614,7 +14717,12 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[6]);
+        let ([v14_s4, v14_s13, v14_s26, v14_s60], [v14_c4, v14_c13, v14_c26, v14_c60]) = Self::__sin_cos4([
+            q[6],
+            q[5],
+            q[3],
+            q[2],
+        ]);
         let v14_7 = Self::__fma((-0.008), v14_s4, (-0.004) * v14_c4);
         let v14_10 = Self::__fma((-0.004), v14_s4, 0.008 * v14_c4);
         let v14_12 = Self::__fma(
@@ -14622,11 +14730,9 @@ impl Mixed7 {
             v14_10,
             -(0.3894183423086505) * v14_7,
         );
-        let (v14_s13, v14_c13) = Self::__sin_cos(q[5]);
         let v14_19 = Self::__fma(0.9210609940028851, v14_7, 0.3894183423086505 * v14_10);
         let v14_21 = Self::__fma(v14_c13, v14_19, -(v14_12) * v14_s13);
         let v14_25 = Self::__fma(v14_c13, v14_12, v14_19 * v14_s13);
-        let (v14_s26, v14_c26) = Self::__sin_cos(q[3]);
         let v14_29 = v14_c26 * 0.29552020666133955;
         let v14_31 = Self::__fma(v14_25, v14_29, -(0.955336489125606) * v14_21);
         let v14_34 = Self::__fma((-0.00069), v14_s4, (-0.00032) * v14_c4);
@@ -14656,7 +14762,6 @@ impl Mixed7 {
                 Self::__fma(-(v14_31), self.L3, (-0.05) * v14_47),
             ),
         );
-        let (v14_s60, v14_c60) = Self::__sin_cos(q[2]);
         let v14_68 = 0.955336489125606 * v14_c26;
         let v14_70 = Self::__fma(v14_25, v14_68, 0.29552020666133955 * v14_21);
         let v14_72 = Self::__fma(
@@ -15259,13 +15364,18 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s1, v15_c1) = Self::__sin_cos(q[0]);
+        let ([v15_s1, v15_s9, v15_s19, v15_s27], [v15_c1, v15_c9, v15_c19, v15_c27]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v15_s47, v15_c47) = Self::__sin_cos(q[6]);
         let v15_7 = Self::__fma(
             v15_c1,
             0.9800665778412416,
             -(0.19866933079506122) * v15_s1,
         );
-        let (v15_s9, v15_c9) = Self::__sin_cos(q[2]);
         let v15_11 = v15_c9 * v15_7;
         let v15_15 = Self::__fma(
             0.9800665778412416,
@@ -15277,10 +15387,8 @@ impl Mixed7 {
             0.29552020666133955,
             0.955336489125606 * v15_11,
         );
-        let (v15_s19, v15_c19) = Self::__sin_cos(q[3]);
         let v15_24 = v15_s9 * v15_7;
         let v15_26 = Self::__fma(v15_c19, v15_24, v15_18 * v15_s19);
-        let (v15_s27, v15_c27) = Self::__sin_cos(q[5]);
         let v15_31 = Self::__fma(-(v15_s19), v15_24, v15_18 * v15_c19);
         let v15_35 = Self::__fma(
             -(0.29552020666133955),
@@ -15294,7 +15402,6 @@ impl Mixed7 {
             v15_44,
             v15_38 * 0.9210609940028851,
         );
-        let (v15_s47, v15_c47) = Self::__sin_cos(q[6]);
         let v15_52 = Self::__fma(
             0.9210609940028851,
             v15_44,
@@ -15402,8 +15509,13 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 1>) {
-        let (v16_s1, v16_c1) = Self::__sin_cos(q[5]);
-        let (v16_s4, v16_c4) = Self::__sin_cos(q[6]);
+        let ([v16_s1, v16_s4, v16_s25, v16_s101], [v16_c1, v16_c4, v16_c25, v16_c101]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            q[3],
+            q[2],
+        ]);
+        let (v16_s422, v16_c422) = Self::__sin_cos(q[0]);
         let v16_10 = Self::__fma(
             0.3894183423086505,
             v16_s4,
@@ -15421,7 +15533,6 @@ impl Mixed7 {
         let v16_21 = Self::__fma(-(v16_18), v16_s1, v16_16);
         let v16_22 = v16_21 + 0.078;
         let v16_23 = -v16_22 + 0.555;
-        let (v16_s25, v16_c25) = Self::__sin_cos(q[3]);
         let v16_28 = v16_15 * v16_s1;
         let v16_30 = Self::__fma(v16_c1, v16_18, v16_28);
         let v16_31 = Self::__fma(1.1, q[4], v16_30 + 0.01);
@@ -15538,7 +15649,6 @@ impl Mixed7 {
             v16_98,
             Self::__fma(-(v16_88), v16_s25, 0.00025),
         );
-        let (v16_s101, v16_c101) = Self::__sin_cos(q[2]);
         let v16_103 = 0.955336489125606 * v16_s101;
         let v16_106 = Self::__fma(v16_96, v16_c25, -v16_87);
         let v16_109 = Self::__fma(-(v16_79), v16_s25, v16_90);
@@ -15937,7 +16047,6 @@ impl Mixed7 {
         let v16_415 = qd[3] - v16_396;
         let v16_416 = v16_408 * v16_415;
         let v16_417 = v16_414 + v16_416;
-        let (v16_s422, v16_c422) = Self::__sin_cos(q[0]);
         let v16_424 = self.g * v16_c422;
         let v16_428 = self.g * v16_s422;
         let v16_430 = Self::__fma(
@@ -16952,14 +17061,18 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s1, v17_c1) = Self::__sin_cos(q[5]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[0]);
+        let ([v17_s1, v17_s4, v17_s14, v17_s23], [v17_c1, v17_c4, v17_c14, v17_c23]) = Self::__sin_cos4([
+            q[5],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let (v17_s45, v17_c45) = Self::__sin_cos(q[6]);
         let v17_10 = Self::__fma(
             v17_c4,
             0.9800665778412416,
             -(0.19866933079506122) * v17_s4,
         );
-        let (v17_s14, v17_c14) = Self::__sin_cos(q[2]);
         let v17_18 = Self::__fma(
             0.9800665778412416,
             v17_s4,
@@ -16972,7 +17085,6 @@ impl Mixed7 {
             v17_20,
             v17_10 * 0.29552020666133955,
         );
-        let (v17_s23, v17_c23) = Self::__sin_cos(q[3]);
         let v17_28 = v17_s14 * v17_19;
         let v17_30 = Self::__fma(-(v17_s23), v17_28, v17_22 * v17_c23);
         let v17_34 = Self::__fma(
@@ -16987,7 +17099,6 @@ impl Mixed7 {
             v17_42,
             0.9210609940028851 * v17_37,
         );
-        let (v17_s45, v17_c45) = Self::__sin_cos(q[6]);
         let v17_50 = Self::__fma(
             0.9210609940028851,
             v17_42,
@@ -17134,13 +17245,18 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v18_s1, v18_c1) = Self::__sin_cos(q[0]);
+        let ([v18_s1, v18_s9, v18_s20, v18_s28], [v18_c1, v18_c9, v18_c20, v18_c28]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v18_s48, v18_c48) = Self::__sin_cos(q[6]);
         let v18_7 = Self::__fma(
             v18_c1,
             0.9800665778412416,
             -(0.19866933079506122) * v18_s1,
         );
-        let (v18_s9, v18_c9) = Self::__sin_cos(q[2]);
         let v18_11 = v18_c9 * v18_7;
         let v18_15 = Self::__fma(
             0.9800665778412416,
@@ -17152,10 +17268,8 @@ impl Mixed7 {
             0.29552020666133955,
             0.955336489125606 * v18_11,
         );
-        let (v18_s20, v18_c20) = Self::__sin_cos(q[3]);
         let v18_25 = v18_s9 * v18_7;
         let v18_27 = Self::__fma(v18_c20, v18_25, v18_19 * v18_s20);
-        let (v18_s28, v18_c28) = Self::__sin_cos(q[5]);
         let v18_32 = Self::__fma(-(v18_s20), v18_25, v18_19 * v18_c20);
         let v18_36 = Self::__fma(
             -(0.29552020666133955),
@@ -17169,7 +17283,6 @@ impl Mixed7 {
             v18_45,
             v18_39 * 0.9210609940028851,
         );
-        let (v18_s48, v18_c48) = Self::__sin_cos(q[6]);
         let v18_53 = Self::__fma(
             0.9210609940028851,
             v18_45,

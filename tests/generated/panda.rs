@@ -95,10 +95,87 @@ impl Panda {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
     /// the CPU features (AVX, FMA) their intrinsics need.
@@ -411,9 +488,18 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v0_s0, v0_c0) = Self::__sin_cos(q[6]);
-        let (v0_s5, v0_c5) = Self::__sin_cos(q[4]);
-        let (v0_s8, v0_c8) = Self::__sin_cos(q[5]);
+        let ([v0_s0, v0_s5, v0_s8, v0_s17], [v0_c0, v0_c5, v0_c8, v0_c17]) = Self::__sin_cos4([
+            q[6],
+            q[4],
+            q[5],
+            q[3],
+        ]);
+        let ([v0_s91, v0_s161, _, _], [v0_c91, v0_c161, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v0_10 = Self::__fma(
             0.003127439544,
             v0_s0,
@@ -422,7 +508,6 @@ impl Panda {
         let v0_11 = v0_c8 * v0_10;
         let v0_13 = Self::__fma(0.068832705569, v0_s8, v0_11 + (-0.014653732538));
         let v0_15 = v0_13 * v0_s5;
-        let (v0_s17, v0_c17) = Self::__sin_cos(q[3]);
         let v0_19 = Self::__fma(
             (-0.000844785780265778),
             v0_s0,
@@ -456,13 +541,11 @@ impl Panda {
             ),
         );
         let v0_81 = v0_c8 * v0_57;
-        let (v0_s91, v0_c91) = Self::__sin_cos(q[2]);
         let v0_99 = v0_13 * v0_c5;
         let v0_101 = v0_10 * v0_s8;
         let v0_105 = Self::__fma((-0.068832705569), v0_c8, v0_101 + 1.720683553603);
         let v0_106 = v0_105 * v0_s17;
         let v0_120 = v0_c8 * v0_21;
-        let (v0_s161, v0_c161) = Self::__sin_cos(q[1]);
         let v0_234 = Self::__fma(0.068832705569, v0_c8, -v0_101 + (-1.720683553603));
         let v0_275 = Self::__fma(0.068832705569, v0_s8, v0_11);
         let v0_277 = Self::__fma(0.068832705569, v0_c8, -v0_101);
@@ -945,25 +1028,31 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v1_s0, v1_c0) = Self::__sin_cos(q[2]);
-        let (v1_s2, v1_c2) = Self::__sin_cos(q[1]);
+        let ([v1_s0, v1_s2, v1_s9, v1_s15], [v1_c0, v1_c2, v1_c9, v1_c15]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[4],
+            q[3],
+        ]);
+        let ([v1_s25, v1_s36, _, _], [v1_c25, v1_c36, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v1_4 = v1_s0 * v1_s2;
         let v1_7 = v1_c0 * v1_s2;
-        let (v1_s9, v1_c9) = Self::__sin_cos(q[4]);
         let v1_11 = v1_s9 * v1_4;
         let v1_13 = v1_c9 * v1_4;
-        let (v1_s15, v1_c15) = Self::__sin_cos(q[3]);
         let v1_20 = Self::__fma(-(v1_c15), v1_7, v1_c2 * v1_s15);
         let v1_21 = 9.81 * v1_20;
         let v1_22 = v1_c9 * v1_21;
         let v1_23 = v1_s9 * v1_21;
         let v1_24 = Self::__fma(9.81, v1_11, v1_22);
-        let (v1_s25, v1_c25) = Self::__sin_cos(q[5]);
         let v1_31 = Self::__fma(v1_c2, v1_c15, v1_s15 * v1_7);
         let v1_32 = 9.81 * v1_31;
         let v1_34 = Self::__fma(-(v1_c25), v1_32, v1_24 * v1_s25);
         let v1_35 = (-0.007735484874) * v1_34;
-        let (v1_s36, v1_c36) = Self::__sin_cos(q[6]);
         let v1_39 = (-0.003127439544) * v1_34;
         let v1_42 = Self::__fma(
             v1_39,
@@ -1104,13 +1193,23 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v2_s1, v2_c1) = Self::__sin_cos(q[1]);
+        let ([v2_s1, v2_s17, v2_s32, v2_s40], [v2_c1, v2_c17, v2_c32, v2_c40]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[4],
+            q[3],
+        ]);
+        let ([v2_s62, v2_s69, _, _], [v2_c62, v2_c69, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v2_7 = v2_s1 * qd[0];
         let v2_10 = Self::__fma(-(v2_c1), qdd[0], qd[1] * v2_7);
         let v2_12 = -v2_10 + qdd[2];
         let v2_13 = v2_c1 * qd[0];
         let v2_16 = v2_13 + qd[2];
-        let (v2_s17, v2_c17) = Self::__sin_cos(q[2]);
         let v2_22 = Self::__fma(-(v2_c17), v2_7, v2_s17 * qd[1]);
         let v2_23 = Self::__fma(
             (-0.000121912420950744),
@@ -1123,10 +1222,8 @@ impl Panda {
             v2_c17,
             Self::__fma(-(v2_s17), v2_28, -(v2_22) * qd[2]),
         );
-        let (v2_s32, v2_c32) = Self::__sin_cos(q[4]);
         let v2_37 = Self::__fma(v2_s17, v2_7, v2_c17 * qd[1]);
         let v2_38 = qd[3] - v2_37;
-        let (v2_s40, v2_c40) = Self::__sin_cos(q[3]);
         let v2_45 = Self::__fma(v2_16, v2_s40, v2_22 * v2_c40);
         let v2_48 = Self::__fma(v2_45, v2_c32, -(v2_38) * v2_s32);
         let v2_51 = Self::__fma(-(v2_45), v2_s32, -(v2_38) * v2_c32);
@@ -1142,10 +1239,8 @@ impl Panda {
             v2_56,
             Self::__fma((-0.00151524447332703), v2_51, 0.02423084713388209 * v2_48),
         );
-        let (v2_s62, v2_c62) = Self::__sin_cos(q[5]);
         let v2_67 = Self::__fma(-(v2_48), v2_s62, v2_c62 * v2_56);
         let v2_68 = qd[6] - v2_67;
-        let (v2_s69, v2_c69) = Self::__sin_cos(q[6]);
         let v2_73 = Self::__fma(v2_56, v2_s62, v2_c62 * v2_48);
         let v2_76 = qd[5] - v2_51;
         let v2_79 = Self::__fma(v2_76, v2_c69, -(v2_s69) * v2_73);
@@ -2030,7 +2125,18 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v3_s0, v3_c0) = Self::__sin_cos(q[1]);
+        let ([v3_s0, v3_s29, v3_s38, v3_s75], [v3_c0, v3_c29, v3_c38, v3_c75]) = Self::__sin_cos4([
+            q[1],
+            q[3],
+            q[2],
+            q[4],
+        ]);
+        let ([v3_s92, v3_s127, _, _], [v3_c92, v3_c127, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v3_4 = v3_c0 * qd[0];
         let v3_8 = v3_s0 * qd[0];
         let v3_13 = Self::__fma(
@@ -2041,9 +2147,7 @@ impl Panda {
         let v3_21 = Self::__fma(-(qdd[0]), v3_s0, -(qd[1]) * v3_4);
         let v3_26 = Self::__fma(-(v3_c0), qdd[0], qd[1] * v3_8);
         let v3_28 = -v3_26 + qdd[2];
-        let (v3_s29, v3_c29) = Self::__sin_cos(q[3]);
         let v3_35 = v3_4 + qd[2];
-        let (v3_s38, v3_c38) = Self::__sin_cos(q[2]);
         let v3_43 = Self::__fma(-(v3_c38), v3_8, v3_s38 * qd[1]);
         let v3_45 = Self::__fma(-(v3_43), v3_s29, v3_35 * v3_c29);
         let v3_50 = Self::__fma(v3_s38, v3_8, v3_c38 * qd[1]);
@@ -2063,12 +2167,10 @@ impl Panda {
         let v3_68 = Self::__fma(qd[3], v3_63, -v3_67);
         let v3_69 = -v3_68;
         let v3_72 = qdd[4] - v3_68;
-        let (v3_s75, v3_c75) = Self::__sin_cos(q[4]);
         let v3_80 = Self::__fma(v3_63, v3_c75, -(v3_58) * v3_s75);
         let v3_85 = Self::__fma(-(v3_63), v3_s75, -(v3_58) * v3_c75);
         let v3_87 = Self::__fma(-(v3_85), pi[27], v3_80 * pi[28]);
         let v3_91 = qd[5] - v3_85;
-        let (v3_s92, v3_c92) = Self::__sin_cos(q[5]);
         let v3_96 = qd[4] + v3_45;
         let v3_99 = Self::__fma(v3_96, v3_s92, v3_c92 * v3_80);
         let v3_100 = v3_91 * v3_99;
@@ -2094,7 +2196,6 @@ impl Panda {
             v3_s92,
             Self::__fma(-(qd[5]), v3_99, v3_c92 * v3_72),
         );
-        let (v3_s127, v3_c127) = Self::__sin_cos(q[6]);
         let v3_131 = -v3_125 + qdd[6];
         let v3_134 = qd[6] - v3_116;
         let v3_140 = Self::__fma(v3_91, v3_c127, -(v3_s127) * v3_99);
@@ -2821,7 +2922,18 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
-        let (v4_s1, v4_c1) = Self::__sin_cos(q[1]);
+        let ([v4_s1, v4_s46, v4_s161, v4_s328], [v4_c1, v4_c46, v4_c161, v4_c328]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let ([v4_s560, v4_s840, _, _], [v4_c560, v4_c840, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v4_6 = v4_c1 * qd[0];
         let v4_7 = qd[1] * v4_6;
         let v4_8 = v4_s1 * qdd[0];
@@ -2848,7 +2960,6 @@ impl Panda {
         let v4_41 = v4_40 - v4_33;
         let v4_43 = Self::__fma(v4_41, v4_s1, v4_38 * v4_c1);
         let v4_44 = -(v4_43);
-        let (v4_s46, v4_c46) = Self::__sin_cos(q[2]);
         let v4_51 = Self::__fma(-(v4_c46), v4_12, v4_s46 * qd[1]);
         let v4_54 = Self::__fma(v4_s46, v4_12, v4_c46 * qd[1]);
         let v4_56 = v4_51 * v4_54;
@@ -2922,7 +3033,6 @@ impl Panda {
         let v4_157 = Self::__fma((-0.316), v4_156, 9.81 * v4_154);
         let v4_159 = Self::__fma(-(v4_157), v4_c1, v4_s1 * v4_152);
         let v4_160 = -(v4_159);
-        let (v4_s161, v4_c161) = Self::__sin_cos(q[3]);
         let v4_164 = v4_54 - qd[3];
         let v4_165 = -v4_164;
         let v4_169 = Self::__fma(v4_67, v4_s161, v4_51 * v4_c161);
@@ -3022,7 +3132,6 @@ impl Panda {
         let v4_324 = Self::__fma((-0.0825), v4_319, -v4_276);
         let v4_326 = Self::__fma(-(v4_324), v4_c1, v4_s1 * v4_322);
         let v4_327 = -(v4_326);
-        let (v4_s328, v4_c328) = Self::__sin_cos(q[4]);
         let v4_333 = Self::__fma(v4_169, v4_c328, -(v4_165) * v4_s328);
         let v4_335 = qd[4] + v4_174;
         let v4_337 = v4_333 * v4_335;
@@ -3167,7 +3276,6 @@ impl Panda {
         );
         let v4_558 = Self::__fma(-(v4_c1), v4_556, v4_552 * v4_s1);
         let v4_559 = -(v4_558);
-        let (v4_s560, v4_c560) = Self::__sin_cos(q[5]);
         let v4_563 = qd[5] - v4_342;
         let v4_568 = Self::__fma(v4_335, v4_s560, v4_c560 * v4_333);
         let v4_569 = v4_563 * v4_568;
@@ -3312,7 +3420,6 @@ impl Panda {
         let v4_836 = Self::__fma(v4_834, v4_c46, -(v4_830) * v4_s46);
         let v4_838 = Self::__fma(v4_836, v4_s1, -(v4_c1) * v4_812);
         let v4_839 = -(v4_838);
-        let (v4_s840, v4_c840) = Self::__sin_cos(q[6]);
         let v4_845 = Self::__fma(v4_563, v4_s840, v4_c840 * v4_568);
         let v4_847 = qd[6] - v4_573;
         let v4_849 = v4_845 * v4_847;
@@ -3843,19 +3950,24 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::__sin_cos(q[4]);
-        let (v6_s2, v6_c2) = Self::__sin_cos(q[0]);
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[2]);
-        let (v6_s8, v6_c8) = Self::__sin_cos(q[1]);
+        let ([v6_s0, v6_s2, v6_s4, v6_s8], [v6_c0, v6_c2, v6_c4, v6_c8]) = Self::__sin_cos4([
+            q[4],
+            q[0],
+            q[2],
+            q[1],
+        ]);
+        let ([v6_s16, v6_s29, v6_s32, _], [v6_c16, v6_c29, v6_c32, _]) = Self::__sin_cos4([
+            q[3],
+            q[6],
+            q[5],
+            0.0,
+        ]);
         let v6_11 = v6_c8 * v6_c2;
         let v6_13 = Self::__fma(-(v6_s4), v6_11, -(v6_s2) * v6_c4);
-        let (v6_s16, v6_c16) = Self::__sin_cos(q[3]);
         let v6_19 = v6_s8 * v6_c2;
         let v6_23 = Self::__fma(v6_c4, v6_11, -(v6_s2) * v6_s4);
         let v6_26 = Self::__fma(v6_23, v6_c16, v6_s16 * v6_19);
         let v6_28 = Self::__fma(-(v6_s0), v6_26, v6_c0 * v6_13);
-        let (v6_s29, v6_c29) = Self::__sin_cos(q[6]);
-        let (v6_s32, v6_c32) = Self::__sin_cos(q[5]);
         let v6_36 = Self::__fma(v6_c0, v6_26, v6_13 * v6_s0);
         let v6_40 = Self::__fma(v6_c16, v6_19, -(v6_23) * v6_s16);
         let v6_43 = Self::__fma(v6_40, v6_s32, v6_c32 * v6_36);
@@ -3956,16 +4068,22 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v7_s0, v7_c0) = Self::__sin_cos(q[1]);
-        let (v7_s2, v7_c2) = Self::__sin_cos(q[0]);
+        let ([v7_s0, v7_s2, v7_s6, v7_s15], [v7_c0, v7_c2, v7_c6, v7_c15]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let ([v7_s21, v7_s24, _, _], [v7_c21, v7_c24, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[4],
+            0.0,
+            0.0,
+        ]);
         let v7_4 = v7_s0 * v7_s2;
-        let (v7_s6, v7_c6) = Self::__sin_cos(q[2]);
         let v7_9 = v7_c0 * v7_s2;
         let v7_14 = Self::__fma(v7_c2, v7_s6, v7_c6 * v7_9);
-        let (v7_s15, v7_c15) = Self::__sin_cos(q[3]);
         let v7_20 = Self::__fma(v7_c15, v7_4, -(v7_14) * v7_s15);
-        let (v7_s21, v7_c21) = Self::__sin_cos(q[5]);
-        let (v7_s24, v7_c24) = Self::__sin_cos(q[4]);
         let v7_28 = Self::__fma(v7_c2, v7_c6, -(v7_s6) * v7_9);
         let v7_33 = Self::__fma(v7_14, v7_c15, v7_s15 * v7_4);
         let v7_35 = Self::__fma(v7_c24, v7_33, v7_s24 * v7_28);
@@ -4149,14 +4267,20 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let (v8_s0, v8_c0) = Self::__sin_cos(q[6]);
-        let (v8_s5, v8_c5) = Self::__sin_cos(q[4]);
-        let (v8_s8, v8_c8) = Self::__sin_cos(q[5]);
-        let (v8_s17, v8_c17) = Self::__sin_cos(q[3]);
+        let ([v8_s0, v8_s5, v8_s8, v8_s17], [v8_c0, v8_c5, v8_c8, v8_c17]) = Self::__sin_cos4([
+            q[6],
+            q[4],
+            q[5],
+            q[3],
+        ]);
+        let ([v8_s91, v8_s161, _, _], [v8_c91, v8_c161, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v8_20 = Self::__fma(0.007735484874, v8_s0, (-0.003127439544) * v8_c0);
         let v8_31 = Self::__fma(0.003127439544, v8_s0, 0.007735484874 * v8_c0);
-        let (v8_s91, v8_c91) = Self::__sin_cos(q[2]);
-        let (v8_s161, v8_c161) = Self::__sin_cos(q[1]);
         let v8_308 = Self::__fma(
             0.000548359106408232,
             v8_s0,
@@ -5480,14 +5604,20 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
-        let (v9_s0, v9_c0) = Self::__sin_cos(q[6]);
-        let (v9_s5, v9_c5) = Self::__sin_cos(q[4]);
-        let (v9_s8, v9_c8) = Self::__sin_cos(q[5]);
-        let (v9_s17, v9_c17) = Self::__sin_cos(q[3]);
+        let ([v9_s0, v9_s5, v9_s8, v9_s17], [v9_c0, v9_c5, v9_c8, v9_c17]) = Self::__sin_cos4([
+            q[6],
+            q[4],
+            q[5],
+            q[3],
+        ]);
+        let ([v9_s91, v9_s161, _, _], [v9_c91, v9_c161, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v9_20 = Self::__fma(0.007735484874, v9_s0, (-0.003127439544) * v9_c0);
         let v9_31 = Self::__fma(0.003127439544, v9_s0, 0.007735484874 * v9_c0);
-        let (v9_s91, v9_c91) = Self::__sin_cos(q[2]);
-        let (v9_s161, v9_c161) = Self::__sin_cos(q[1]);
         let v9_308 = Self::__fma(
             0.000548359106408232,
             v9_s0,
@@ -9639,12 +9769,18 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let (v10_s0, v10_c0) = Self::__sin_cos(q[6]);
-        let (v10_s5, v10_c5) = Self::__sin_cos(q[4]);
-        let (v10_s8, v10_c8) = Self::__sin_cos(q[5]);
-        let (v10_s17, v10_c17) = Self::__sin_cos(q[3]);
-        let (v10_s91, v10_c91) = Self::__sin_cos(q[2]);
-        let (v10_s161, v10_c161) = Self::__sin_cos(q[1]);
+        let ([v10_s0, v10_s5, v10_s8, v10_s17], [v10_c0, v10_c5, v10_c8, v10_c17]) = Self::__sin_cos4([
+            q[6],
+            q[4],
+            q[5],
+            q[3],
+        ]);
+        let ([v10_s91, v10_s161, _, _], [v10_c91, v10_c161, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v10_969 = -(v10_c161 * qd[0]);
         let v10_970 = -(v10_s161 * qd[0]);
         let v10_971 = Self::__fma(
@@ -10626,7 +10762,24 @@ impl Panda {
         qd_r: &::nalgebra::SVector<f64, 7>,
         qdd_r: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
-        let (v11_s1, v11_c1) = Self::__sin_cos(q[1]);
+        let (
+            [v11_s1,
+            v11_s42,
+            v11_s224,
+            v11_s504,
+            ],
+            [v11_c1,
+            v11_c42,
+            v11_c224,
+            v11_c504,
+            ],
+        ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
+        let ([v11_s904, v11_s1415, _, _], [v11_c904, v11_c1415, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v11_7 = qd[1] * qd_r[0];
         let v11_8 = v11_s1 * v11_7;
         let v11_12 = qd[0] * qd_r[1];
@@ -10667,7 +10820,6 @@ impl Panda {
             v11_35,
             Self::__fma(-(v11_c1), qdd_r[1], (-0.5) * v11_39),
         );
-        let (v11_s42, v11_c42) = Self::__sin_cos(q[2]);
         let v11_44 = v11_c42 * v11_s1;
         let v11_48 = Self::__fma(-(qdd_r[1]), v11_s42, qdd_r[0] * v11_44);
         let v11_49 = -v11_48;
@@ -10797,7 +10949,6 @@ impl Panda {
         let v11_221 = Self::__fma(v11_219, v11_c42, (-0.316) * v11_214);
         let v11_222 = v11_221 * v11_s1;
         let v11_223 = Self::__fma((-0.5), v11_222, Self::__fma(0.5, v11_212, -v11_210));
-        let (v11_s224, v11_c224) = Self::__sin_cos(q[3]);
         let v11_229 = Self::__fma(v11_81, v11_s224, v11_74 * v11_c224);
         let v11_232 = Self::__fma(-(v11_85), v11_s224, v11_76 * v11_c224);
         let v11_234 = v11_229 * v11_232;
@@ -11013,7 +11164,6 @@ impl Panda {
         let v11_500 = Self::__fma((-0.0825), v11_280, -v11_452);
         let v11_502 = Self::__fma(-(v11_500), v11_c1, v11_s1 * v11_498);
         let v11_503 = Self::__fma((-0.5), v11_486, Self::__fma(0.5, v11_469, -v11_502));
-        let (v11_s504, v11_c504) = Self::__sin_cos(q[4]);
         let v11_509 = Self::__fma(v11_229, v11_c504, -(v11_258) * v11_s504);
         let v11_512 = Self::__fma(v11_242, v11_s504, v11_c504 * v11_262);
         let v11_513 = -v11_512;
@@ -11327,7 +11477,6 @@ impl Panda {
         let v11_901 = Self::__fma(0.0825, v11_869, v11_900);
         let v11_902 = v11_901 * v11_c1;
         let v11_903 = Self::__fma(0.5, v11_902, Self::__fma((-0.5), v11_897, -v11_859));
-        let (v11_s904, v11_c904) = Self::__sin_cos(q[5]);
         let v11_909 = Self::__fma(-(v11_509), v11_s904, v11_c904 * v11_536);
         let v11_916 = Self::__fma(-(v11_522), v11_s904, v11_c904 * v11_540);
         let v11_921 = Self::__fma(v11_729, v11_s904, v11_c904 * v11_533);
@@ -11674,7 +11823,6 @@ impl Panda {
             v11_1413,
             Self::__fma((-0.5), v11_1408, -v11_1359),
         );
-        let (v11_s1415, v11_c1415) = Self::__sin_cos(q[6]);
         let v11_1423 = Self::__fma(-(v11_936), v11_c1415, v11_930 * v11_s1415);
         let v11_1424 = -v11_1423;
         let v11_1428 = Self::__fma(-(v11_926), v11_c1415, v11_935 * v11_s1415);
@@ -12809,12 +12957,18 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 43> {
-        let (v12_s0, v12_c0) = Self::__sin_cos(q[6]);
-        let (v12_s5, v12_c5) = Self::__sin_cos(q[4]);
-        let (v12_s8, v12_c8) = Self::__sin_cos(q[5]);
-        let (v12_s17, v12_c17) = Self::__sin_cos(q[3]);
-        let (v12_s91, v12_c91) = Self::__sin_cos(q[2]);
-        let (v12_s161, v12_c161) = Self::__sin_cos(q[1]);
+        let ([v12_s0, v12_s5, v12_s8, v12_s17], [v12_c0, v12_c5, v12_c8, v12_c17]) = Self::__sin_cos4([
+            q[6],
+            q[4],
+            q[5],
+            q[3],
+        ]);
+        let ([v12_s91, v12_s161, _, _], [v12_c91, v12_c161, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v12_655 = Self::__fma(-(v12_s161 * qd[0]), v12_c91, v12_s91 * qd[1]);
         let v12_659 = Self::__fma(v12_s161 * v12_s91, qd[0], v12_c91 * qd[1]);
         let v12_665 = Self::__fma(v12_c161, qd[0], qd[2]);
@@ -12969,30 +13123,36 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 43> {
-        let (v13_s1, v13_c1) = Self::__sin_cos(q[1]);
+        let ([v13_s1, v13_s6, v13_s13, v13_s24], [v13_c1, v13_c6, v13_c13, v13_c24]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let ([v13_s35, v13_s46, _, _], [v13_c35, v13_c46, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v13_3 = -(9.81 * v13_s1);
         let v13_5 = -(9.81 * v13_c1);
-        let (v13_s6, v13_c6) = Self::__sin_cos(q[2]);
         let v13_8 = v13_c6 * v13_s1;
         let v13_9 = -(9.81 * v13_8);
         let v13_11 = v13_s6 * v13_s1;
         let v13_12 = 9.81 * v13_11;
-        let (v13_s13, v13_c13) = Self::__sin_cos(q[3]);
         let v13_18 = Self::__fma(-(v13_c13), v13_8, v13_c1 * v13_s13);
         let v13_19 = 9.81 * v13_18;
         let v13_22 = Self::__fma(v13_c1, v13_c13, v13_s13 * v13_8);
         let v13_23 = 9.81 * v13_22;
-        let (v13_s24, v13_c24) = Self::__sin_cos(q[4]);
         let v13_29 = Self::__fma(v13_c24, v13_18, v13_s24 * v13_11);
         let v13_30 = 9.81 * v13_29;
         let v13_33 = Self::__fma(v13_c24, v13_11, -(v13_18) * v13_s24);
         let v13_34 = 9.81 * v13_33;
-        let (v13_s35, v13_c35) = Self::__sin_cos(q[5]);
         let v13_40 = Self::__fma(v13_22, v13_s35, v13_c35 * v13_29);
         let v13_41 = 9.81 * v13_40;
         let v13_44 = Self::__fma(-(v13_29), v13_s35, v13_c35 * v13_22);
         let v13_45 = 9.81 * v13_44;
-        let (v13_s46, v13_c46) = Self::__sin_cos(q[6]);
         let v13_51 = Self::__fma(-(v13_33), v13_s46, v13_40 * v13_c46);
         let v13_52 = 9.81 * v13_51;
         let v13_55 = Self::__fma(-(v13_33), v13_c46, -(v13_40) * v13_s46);
@@ -13055,16 +13215,25 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s0, v14_c0) = Self::__sin_cos(q[6]);
+        let ([v14_s0, v14_s5, v14_s8, v14_s17], [v14_c0, v14_c5, v14_c8, v14_c17]) = Self::__sin_cos4([
+            q[6],
+            q[4],
+            q[5],
+            q[3],
+        ]);
+        let ([v14_s91, v14_s161, _, _], [v14_c91, v14_c161, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v14_3 = Self::__fma(
             0.007735484874,
             v14_s0,
             Self::__fma((-0.003127439544), v14_c0, (-0.017527158935)),
         );
         let v14_4 = -v14_3 + 0.05034347249;
-        let (v14_s5, v14_c5) = Self::__sin_cos(q[4]);
         let v14_7 = v14_4 * v14_c5;
-        let (v14_s8, v14_c8) = Self::__sin_cos(q[5]);
         let v14_10 = Self::__fma(
             0.003127439544,
             v14_s0,
@@ -13074,7 +13243,6 @@ impl Panda {
         let v14_13 = Self::__fma(0.068832705569, v14_s8, v14_11 + (-0.014653732538));
         let v14_15 = v14_13 * v14_s5;
         let v14_16 = -v14_7 - v14_15 + 0.09850206933;
-        let (v14_s17, v14_c17) = Self::__sin_cos(q[3]);
         let v14_19 = Self::__fma(
             (-0.000844785780265778),
             v14_s0,
@@ -13202,7 +13370,6 @@ impl Panda {
         );
         let v14_89 = Self::__fma(-(v14_86), v14_s17, v14_c17 * v14_69);
         let v14_90 = Self::__fma(0.0825, v14_16, -v14_89 + (-0.008248333140675744));
-        let (v14_s91, v14_c91) = Self::__sin_cos(q[2]);
         let v14_96 = Self::__fma(-(v14_c5), v14_55, -(v14_64) * v14_s5);
         let v14_97 = v14_96 * v14_c5;
         let v14_98 = v14_4 * v14_s5;
@@ -13322,7 +13489,6 @@ impl Panda {
                 Self::__fma(0.632, v14_119, 1.0514517004560215),
             ),
         );
-        let (v14_s161, v14_c161) = Self::__sin_cos(q[1]);
         let v14_166 = Self::__fma(v14_138, v14_s17, v14_142 * v14_c17);
         let v14_168 = v14_117 + v14_118;
         let v14_171 = Self::__fma(v14_128, v14_s17, v14_132 * v14_c17);
@@ -13674,13 +13840,21 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[1]);
+        let ([v15_s0, v15_s4, v15_s6, v15_s13], [v15_c0, v15_c4, v15_c6, v15_c13]) = Self::__sin_cos4([
+            q[1],
+            q[3],
+            q[2],
+            q[4],
+        ]);
+        let ([v15_s32, v15_s41, _, _], [v15_c32, v15_c41, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            0.0,
+            0.0,
+        ]);
         let v15_3 = Self::__fma(0.003141, v15_s0, Self::__fma(0.02872, v15_c0, 0.333));
-        let (v15_s4, v15_c4) = Self::__sin_cos(q[3]);
-        let (v15_s6, v15_c6) = Self::__sin_cos(q[2]);
         let v15_8 = v15_c6 * v15_s0;
         let v15_12 = Self::__fma(v15_c0, v15_c4, v15_s4 * v15_8);
-        let (v15_s13, v15_c13) = Self::__sin_cos(q[4]);
         let v15_16 = v15_s6 * v15_s0;
         let v15_21 = Self::__fma(-(v15_c4), v15_8, v15_c0 * v15_s4);
         let v15_23 = Self::__fma(v15_c13, v15_21, v15_s13 * v15_16);
@@ -13708,10 +13882,8 @@ impl Panda {
             v15_8,
             Self::__fma(0.039252, v15_16, Self::__fma(0.249498, v15_c0, 0.333)),
         );
-        let (v15_s32, v15_c32) = Self::__sin_cos(q[5]);
         let v15_37 = Self::__fma(v15_12, v15_s32, v15_c32 * v15_23);
         let v15_40 = Self::__fma(-(v15_23), v15_s32, v15_c32 * v15_12);
-        let (v15_s41, v15_c41) = Self::__sin_cos(q[6]);
         let v15_46 = Self::__fma(-(v15_26), v15_s41, v15_37 * v15_c41);
         let v15_49 = Self::__fma(-(v15_26), v15_c41, -(v15_37) * v15_s41);
         let v15_50 = Self::__fma(
@@ -13798,8 +13970,18 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 1>) {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[5]);
-        let (v16_s2, v16_c2) = Self::__sin_cos(q[6]);
+        let ([v16_s0, v16_s2, v16_s9, v16_s14], [v16_c0, v16_c2, v16_c9, v16_c14]) = Self::__sin_cos4([
+            q[5],
+            q[6],
+            q[3],
+            q[4],
+        ]);
+        let ([v16_s27, v16_s150, _, _], [v16_c27, v16_c150, _, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            0.0,
+            0.0,
+        ]);
         let v16_5 = Self::__fma(
             0.003127439544,
             v16_s2,
@@ -13807,10 +13989,8 @@ impl Panda {
         );
         let v16_7 = v16_5 * v16_s0;
         let v16_8 = Self::__fma((-0.068832705569), v16_c0, v16_7 + 1.720683553603);
-        let (v16_s9, v16_c9) = Self::__sin_cos(q[3]);
         let v16_12 = v16_c0 * v16_5;
         let v16_13 = Self::__fma(0.068832705569, v16_s0, v16_12 + (-0.014653732538));
-        let (v16_s14, v16_c14) = Self::__sin_cos(q[4]);
         let v16_16 = v16_13 * v16_c14;
         let v16_17 = Self::__fma(0.007735484874, v16_s2, (-0.003127439544) * v16_c2);
         let v16_18 = -v16_17 + 0.067870631425;
@@ -13819,7 +13999,6 @@ impl Panda {
         let v16_24 = v16_22 * v16_c9;
         let v16_25 = Self::__fma(v16_8, v16_s9, -v16_24);
         let v16_26 = -v16_25 + 0.684157959872;
-        let (v16_s27, v16_c27) = Self::__sin_cos(q[2]);
         let v16_31 = v16_13 * v16_s14;
         let v16_32 = Self::__fma(-(v16_18), v16_c14, -v16_31);
         let v16_33 = -v16_32 + 0.028227094878;
@@ -13994,7 +14173,6 @@ impl Panda {
         let v16_146 = Self::__fma((-0.0825), v16_101, v16_145 + (-0.005487648106562256));
         let v16_148 = Self::__fma(v16_146, v16_c27, -(v16_97) * v16_s27);
         let v16_149 = Self::__fma(0.316, v16_36, -v16_148 + (-0.00398335888393552));
-        let (v16_s150, v16_c150) = Self::__sin_cos(q[1]);
         let v16_155 = Self::__fma(v16_106, v16_s9, v16_c9 * v16_117);
         let v16_157 = -v16_25;
         let v16_160 = Self::__fma(v16_131, v16_c9, v16_141 * v16_s9);
@@ -15382,19 +15560,24 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[4]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[0]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[2]);
-        let (v17_s8, v17_c8) = Self::__sin_cos(q[1]);
+        let ([v17_s0, v17_s2, v17_s4, v17_s8], [v17_c0, v17_c2, v17_c4, v17_c8]) = Self::__sin_cos4([
+            q[4],
+            q[0],
+            q[2],
+            q[1],
+        ]);
+        let ([v17_s16, v17_s29, v17_s32, _], [v17_c16, v17_c29, v17_c32, _]) = Self::__sin_cos4([
+            q[3],
+            q[6],
+            q[5],
+            0.0,
+        ]);
         let v17_11 = v17_c8 * v17_c2;
         let v17_13 = Self::__fma(-(v17_s4), v17_11, -(v17_s2) * v17_c4);
-        let (v17_s16, v17_c16) = Self::__sin_cos(q[3]);
         let v17_19 = v17_s8 * v17_c2;
         let v17_23 = Self::__fma(v17_c4, v17_11, -(v17_s2) * v17_s4);
         let v17_26 = Self::__fma(v17_23, v17_c16, v17_s16 * v17_19);
         let v17_28 = Self::__fma(-(v17_s0), v17_26, v17_c0 * v17_13);
-        let (v17_s29, v17_c29) = Self::__sin_cos(q[6]);
-        let (v17_s32, v17_c32) = Self::__sin_cos(q[5]);
         let v17_36 = Self::__fma(v17_c0, v17_26, v17_13 * v17_s0);
         let v17_40 = Self::__fma(v17_c16, v17_19, -(v17_23) * v17_s16);
         let v17_43 = Self::__fma(v17_40, v17_s32, v17_c32 * v17_36);
@@ -15503,16 +15686,22 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let (v18_s0, v18_c0) = Self::__sin_cos(q[1]);
-        let (v18_s2, v18_c2) = Self::__sin_cos(q[0]);
+        let ([v18_s0, v18_s2, v18_s6, v18_s15], [v18_c0, v18_c2, v18_c6, v18_c15]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let ([v18_s21, v18_s24, _, _], [v18_c21, v18_c24, _, _]) = Self::__sin_cos4([
+            q[5],
+            q[4],
+            0.0,
+            0.0,
+        ]);
         let v18_4 = v18_s0 * v18_s2;
-        let (v18_s6, v18_c6) = Self::__sin_cos(q[2]);
         let v18_9 = v18_c0 * v18_s2;
         let v18_14 = Self::__fma(v18_c2, v18_s6, v18_c6 * v18_9);
-        let (v18_s15, v18_c15) = Self::__sin_cos(q[3]);
         let v18_20 = Self::__fma(v18_c15, v18_4, -(v18_14) * v18_s15);
-        let (v18_s21, v18_c21) = Self::__sin_cos(q[5]);
-        let (v18_s24, v18_c24) = Self::__sin_cos(q[4]);
         let v18_28 = Self::__fma(v18_c2, v18_c6, -(v18_s6) * v18_9);
         let v18_33 = Self::__fma(v18_14, v18_c15, v18_s15 * v18_4);
         let v18_35 = Self::__fma(v18_c24, v18_33, v18_s24 * v18_28);

@@ -103,10 +103,87 @@ impl PrArm {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The inertia matrix B(q), 2 × 2, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
@@ -117,8 +194,8 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let v0_2 = self.m2 + self.m1;
         let (v0_s3, v0_c3) = Self::__sin_cos(q[1]);
+        let v0_2 = self.m2 + self.m1;
         let v0_6 = self.m2 * v0_c3 * self.l2;
         let v0_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         {
@@ -385,8 +462,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let v14_2 = self.m2 + self.m1;
         let (v14_s3, v14_c3) = Self::__sin_cos(q[1]);
+        let v14_2 = self.m2 + self.m1;
         let v14_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v14_146 = qd[0] * qd[0] * v14_2;
         let v14_148 = qd[1] * qd[1] * v14_9;
@@ -420,8 +497,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> (::nalgebra::SMatrix<f64, 2, 2>, ::nalgebra::SMatrix<f64, 2, 1>) {
-        let v16_2 = self.m2 + self.m1;
         let (v16_s3, v16_c3) = Self::__sin_cos(q[1]);
+        let v16_2 = self.m2 + self.m1;
         let v16_6 = self.m2 * self.l2;
         let v16_7 = v16_c3 * v16_6;
         let v16_10 = v16_s3 * v16_6;

@@ -95,10 +95,87 @@ impl Puma560 {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The inertia matrix B(q), 6 × 6, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
@@ -111,8 +188,12 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v0_s0, v0_c0) = Self::__sin_cos(q[4]);
-        let (v0_s3, v0_c3) = Self::__sin_cos(q[3]);
+        let ([v0_s0, v0_s3, v0_s9, v0_s38], [v0_c0, v0_c3, v0_c9, v0_c38]) = Self::__sin_cos4([
+            q[4],
+            q[3],
+            q[2],
+            q[1],
+        ]);
         let v0_5 = v0_s0 * v0_c3;
         let v0_6 = v0_c0 * v0_5;
         let v0_8 = Self::__fma(
@@ -120,7 +201,6 @@ impl Puma560 {
             v0_5,
             Self::__fma(0.00020216, v0_6, 0.0068208),
         );
-        let (v0_s9, v0_c9) = Self::__sin_cos(q[2]);
         let v0_11 = v0_8 * v0_s9;
         let v0_13 = v0_s3 * v0_s3;
         let v0_14 = v0_s0 * v0_s0;
@@ -149,7 +229,6 @@ impl Puma560 {
                 Self::__fma(0.000864288, v0_35, Self::__fma(0.0406, v0_29, 1.676010322)),
             ),
         );
-        let (v0_s38, v0_c38) = Self::__sin_cos(q[1]);
         let v0_42 = Self::__fma(v0_18, v0_s9, v0_32);
         let v0_45 = Self::__fma(v0_30, v0_c9, v0_11);
         let v0_49 = Self::__fma(-(v0_25), v0_c9, v0_23 * v0_s9);
@@ -346,10 +425,12 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v1_s0, v1_c0) = Self::__sin_cos(q[1]);
-        let (v1_s2, v1_c2) = Self::__sin_cos(q[3]);
-        let (v1_s4, v1_c4) = Self::__sin_cos(q[4]);
-        let (v1_s7, v1_c7) = Self::__sin_cos(q[2]);
+        let ([v1_s0, v1_s2, v1_s4, v1_s7], [v1_c0, v1_c2, v1_c4, v1_c7]) = Self::__sin_cos4([
+            q[1],
+            q[3],
+            q[4],
+            q[2],
+        ]);
         let v1_12 = Self::__fma(v1_c0, v1_s7, v1_s0 * v1_c7);
         let v1_13 = 9.81 * v1_12;
         let v1_14 = v1_c4 * v1_13;
@@ -407,11 +488,16 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v2_s2, v2_c2) = Self::__sin_cos(q[1]);
+        let ([v2_s2, v2_s11, v2_s28, v2_s30], [v2_c2, v2_c11, v2_c28, v2_c30]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v2_s122, v2_c122) = Self::__sin_cos(q[5]);
         let v2_5 = v2_c2 * qd[0];
         let v2_6 = qd[1] * v2_5;
         let v2_10 = Self::__fma(qdd[0], v2_s2, v2_6);
-        let (v2_s11, v2_c11) = Self::__sin_cos(q[2]);
         let v2_15 = v2_s2 * qd[0];
         let v2_17 = Self::__fma(v2_c11, v2_15, v2_s11 * v2_5);
         let v2_20 = qd[1] * v2_15;
@@ -419,8 +505,6 @@ impl Puma560 {
         let v2_25 = Self::__fma(-(v2_10), v2_s11, v2_22 * v2_c11);
         let v2_26 = Self::__fma(v2_17, qd[2], -v2_25);
         let v2_27 = -v2_26;
-        let (v2_s28, v2_c28) = Self::__sin_cos(q[3]);
-        let (v2_s30, v2_c30) = Self::__sin_cos(q[4]);
         let v2_35 = Self::__fma(-(v2_c11), v2_5, v2_s11 * v2_15);
         let v2_36 = qd[3] - v2_35;
         let v2_39 = qd[2] + qd[1];
@@ -527,7 +611,6 @@ impl Puma560 {
         );
         let v2_119 = v2_68 * v2_75;
         let v2_120 = Self::__fma((-0.0004), v2_119, 0.00004 * v2_118);
-        let (v2_s122, v2_c122) = Self::__sin_cos(q[5]);
         let v2_127 = Self::__fma(-(v2_c122), v2_68, -(v2_75) * v2_s122);
         let v2_129 = qd[5] + v2_45;
         let v2_130 = v2_127 * v2_129;
@@ -865,8 +948,13 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v3_s4, v3_c4) = Self::__sin_cos(q[2]);
-        let (v3_s6, v3_c6) = Self::__sin_cos(q[1]);
+        let ([v3_s4, v3_s6, v3_s33, v3_s38], [v3_c4, v3_c6, v3_c33, v3_c38]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[4],
+            q[3],
+        ]);
+        let (v3_s97, v3_c97) = Self::__sin_cos(q[5]);
         let v3_9 = v3_s6 * qd[0];
         let v3_13 = v3_c6 * qd[0];
         let v3_15 = Self::__fma(-(v3_c4), v3_13, v3_s4 * v3_9);
@@ -875,9 +963,7 @@ impl Puma560 {
         let v3_23 = Self::__fma(-(v3_20), pi[14], pi[12] * v3_16);
         let v3_27 = qd[2] + qd[1];
         let v3_31 = qdd[1] + qdd[2];
-        let (v3_s33, v3_c33) = Self::__sin_cos(q[4]);
         let v3_36 = qd[3] - v3_15;
-        let (v3_s38, v3_c38) = Self::__sin_cos(q[3]);
         let v3_43 = Self::__fma(-(v3_27), v3_s38, v3_20 * v3_c38);
         let v3_46 = Self::__fma(-(v3_43), v3_s33, v3_c33 * v3_36);
         let v3_51 = Self::__fma(v3_c33, v3_43, v3_s33 * v3_36);
@@ -900,7 +986,6 @@ impl Puma560 {
         let v3_89 = Self::__fma(v3_51, qd[4], -v3_88);
         let v3_90 = qdd[5] - v3_89;
         let v3_95 = qd[5] + v3_46;
-        let (v3_s97, v3_c97) = Self::__sin_cos(q[5]);
         let v3_101 = -v3_79 + qd[4];
         let v3_103 = Self::__fma(-(v3_c97), v3_101, -(v3_51) * v3_s97);
         let v3_107 = Self::__fma(-(v3_101), v3_s97, v3_c97 * v3_51);
@@ -1551,7 +1636,13 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v4_s2, v4_c2) = Self::__sin_cos(q[1]);
+        let ([v4_s2, v4_s49, v4_s169, v4_s345], [v4_c2, v4_c49, v4_c169, v4_c345]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v4_s554, v4_c554) = Self::__sin_cos(q[5]);
         let v4_5 = v4_c2 * qd[0];
         let v4_6 = qd[1] * v4_5;
         let v4_9 = qdd[0] * v4_s2;
@@ -1582,7 +1673,6 @@ impl Puma560 {
         let v4_45 = v4_c2 * v4_44;
         let v4_46 = 0.4318 * v4_43;
         let v4_48 = Self::__fma(v4_46, v4_s2, (-0.4318) * v4_20);
-        let (v4_s49, v4_c49) = Self::__sin_cos(q[2]);
         let v4_54 = Self::__fma(v4_c49, v4_14, v4_s49 * v4_5);
         let v4_57 = qd[2] + qd[1];
         let v4_58 = v4_54 * v4_57;
@@ -1663,7 +1753,6 @@ impl Puma560 {
         );
         let v4_166 = Self::__fma(-(v4_s49), v4_156, v4_160 * v4_c49);
         let v4_168 = Self::__fma(v4_166, v4_s2, v4_c2 * v4_162);
-        let (v4_s169, v4_c169) = Self::__sin_cos(q[3]);
         let v4_174 = Self::__fma(-(v4_54), v4_s169, -(v4_57) * v4_c169);
         let v4_179 = Self::__fma(-(v4_68), v4_c169, v4_81 * v4_s169);
         let v4_180 = Self::__fma(v4_174, qd[3], -v4_179);
@@ -1799,7 +1888,6 @@ impl Puma560 {
             Self::__fma(v4_326, v4_s49, 0.4318 * v4_329),
         );
         let v4_344 = Self::__fma(v4_c2, v4_342, v4_338 * v4_s2);
-        let (v4_s345, v4_c345) = Self::__sin_cos(q[4]);
         let v4_350 = Self::__fma(v4_c345, v4_185, v4_s345 * v4_187);
         let v4_353 = -v4_174 + qd[4];
         let v4_354 = v4_350 * v4_353;
@@ -1907,7 +1995,6 @@ impl Puma560 {
         );
         let v4_551 = Self::__fma(v4_545, v4_c49, -(v4_532) * v4_s49);
         let v4_553 = Self::__fma(v4_551, v4_s2, v4_547 * v4_c2);
-        let (v4_s554, v4_c554) = Self::__sin_cos(q[5]);
         let v4_560 = Self::__fma(v4_c554, v4_353, v4_350 * v4_s554);
         let v4_561 = -v4_560;
         let v4_565 = Self::__fma(-(v4_395), v4_s554, v4_c554 * v4_364);
@@ -2341,15 +2428,21 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::__sin_cos(q[5]);
-        let (v6_s2, v6_c2) = Self::__sin_cos(q[0]);
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[1]);
-        let (v6_s6, v6_c6) = Self::__sin_cos(q[2]);
+        let ([v6_s0, v6_s2, v6_s4, v6_s6], [v6_c0, v6_c2, v6_c4, v6_c6]) = Self::__sin_cos4([
+            q[5],
+            q[0],
+            q[1],
+            q[2],
+        ]);
+        let ([v6_s15, v6_s20, _, _], [v6_c15, v6_c20, _, _]) = Self::__sin_cos4([
+            q[4],
+            q[3],
+            0.0,
+            0.0,
+        ]);
         let v6_8 = v6_s4 * v6_c6;
         let v6_12 = v6_c4 * v6_c2;
         let v6_14 = Self::__fma(-(v6_s6), v6_12, -(v6_c2) * v6_8);
-        let (v6_s15, v6_c15) = Self::__sin_cos(q[4]);
-        let (v6_s20, v6_c20) = Self::__sin_cos(q[3]);
         let v6_23 = v6_s4 * v6_s6;
         let v6_26 = Self::__fma(v6_c6, v6_12, -(v6_c2) * v6_23);
         let v6_29 = Self::__fma(v6_26, v6_c20, -(v6_s2) * v6_s20);
@@ -2416,9 +2509,13 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v7_s0, v7_c0) = Self::__sin_cos(q[0]);
-        let (v7_s2, v7_c2) = Self::__sin_cos(q[2]);
-        let (v7_s4, v7_c4) = Self::__sin_cos(q[1]);
+        let ([v7_s0, v7_s2, v7_s4, v7_s52], [v7_c0, v7_c2, v7_c4, v7_c52]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[1],
+            q[3],
+        ]);
+        let (v7_s59, v7_c59) = Self::__sin_cos(q[4]);
         let v7_7 = v7_c4 * v7_s0;
         let v7_11 = v7_s4 * v7_s2;
         let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
@@ -2467,10 +2564,8 @@ impl Puma560 {
             Self::__fma(0.4318, v7_17, (-0.15005) * v7_c0),
         );
         let v7_51 = Self::__fma(v7_49, v7_s0, v7_c0 * v7_47);
-        let (v7_s52, v7_c52) = Self::__sin_cos(q[3]);
         let v7_57 = Self::__fma(-(v7_39), v7_s52, -(v7_s0) * v7_c52);
         let v7_58 = -(v7_57);
-        let (v7_s59, v7_c59) = Self::__sin_cos(q[4]);
         let v7_63 = Self::__fma(v7_39, v7_c52, -(v7_s0) * v7_s52);
         let v7_67 = Self::__fma(v7_35, v7_c59, -(v7_s59) * v7_63);
         let v7_68 = -(v7_c0);
@@ -2517,20 +2612,22 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v8_s0, v8_c0) = Self::__sin_cos(q[2]);
-        let (v8_s2, v8_c2) = Self::__sin_cos(q[3]);
-        let (v8_s4, v8_c4) = Self::__sin_cos(q[4]);
+        let ([v8_s0, v8_s2, v8_s4, v8_s13], [v8_c0, v8_c2, v8_c4, v8_c13]) = Self::__sin_cos4([
+            q[2],
+            q[3],
+            q[4],
+            q[1],
+        ]);
+        let (v8_s27, v8_c27) = Self::__sin_cos(q[5]);
         let v8_6 = v8_c2 * v8_c4;
         let v8_11 = Self::__fma(v8_s4, v8_c0, v8_s0 * v8_6);
         let v8_12 = (-0.00288) * v8_11;
-        let (v8_s13, v8_c13) = Self::__sin_cos(q[1]);
         let v8_19 = Self::__fma(-(v8_c0), v8_6, v8_s4 * v8_s0);
         let v8_20 = 0.00288 * v8_19;
         let v8_22 = Self::__fma(v8_c13, v8_20, -(v8_12) * v8_s13);
         let v8_23 = v8_22 * v8_c13;
         let v8_24 = v8_20 * v8_c0;
         let v8_25 = v8_s4 * v8_c4;
-        let (v8_s27, v8_c27) = Self::__sin_cos(q[5]);
         let v8_32 = Self::__fma(v8_s27, v8_s27, v8_c27 * v8_c27);
         let v8_33 = Self::__fma(0.00024216, v8_32, 0.0003);
         let v8_34 = v8_33 * v8_25;
@@ -3299,12 +3396,17 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
-        let (v9_s3, v9_c3) = Self::__sin_cos(q[1]);
+        let ([v9_s3, v9_s13, v9_s46, v9_s48], [v9_c3, v9_c13, v9_c46, v9_c48]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v9_s146, v9_c146) = Self::__sin_cos(q[5]);
         let v9_6 = v9_c3 * qd[0];
         let v9_7 = qd[1] * v9_6;
         let v9_10 = qdd[0] * v9_s3;
         let v9_11 = v9_7 + v9_10;
-        let (v9_s13, v9_c13) = Self::__sin_cos(q[2]);
         let v9_17 = v9_s3 * qd[0];
         let v9_19 = Self::__fma(v9_c13, v9_17, v9_s13 * v9_6);
         let v9_23 = qd[1] * v9_17;
@@ -3323,8 +3425,6 @@ impl Puma560 {
         let v9_39 = v9_32 * v9_19;
         let v9_43 = Self::__fma(v9_26, v9_s13, qd[2] * v9_37);
         let v9_44 = Self::__fma(v9_11, v9_c13, v9_43);
-        let (v9_s46, v9_c46) = Self::__sin_cos(q[3]);
-        let (v9_s48, v9_c48) = Self::__sin_cos(q[4]);
         let v9_51 = qd[3] - v9_36;
         let v9_56 = Self::__fma(-(v9_32), v9_s46, v9_19 * v9_c46);
         let v9_60 = Self::__fma(-(v9_56), v9_s48, v9_c48 * v9_51);
@@ -3405,7 +3505,6 @@ impl Puma560 {
         let v9_142 = Self::__fma(-(v9_90), qd[4], qdd[5] + v9_141);
         let v9_143 = v9_84 * v9_90;
         let v9_144 = Self::__fma((-0.0004), v9_143, 0.00004 * v9_142);
-        let (v9_s146, v9_c146) = Self::__sin_cos(q[5]);
         let v9_151 = Self::__fma(-(v9_c146), v9_84, -(v9_90) * v9_s146);
         let v9_153 = qd[5] + v9_60;
         let v9_154 = v9_c146 * v9_153;
@@ -5709,7 +5808,13 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v10_s0, v10_c0) = Self::__sin_cos(q[1]);
+        let ([v10_s0, v10_s13, v10_s18, v10_s42], [v10_c0, v10_c13, v10_c18, v10_c42]) = Self::__sin_cos4([
+            q[1],
+            q[4],
+            q[2],
+            q[3],
+        ]);
+        let (v10_s81, v10_c81) = Self::__sin_cos(q[5]);
         let v10_3 = v10_c0 * qd[0];
         let v10_6 = v10_s0 * qd[0];
         let v10_9 = Self::__fma(
@@ -5718,11 +5823,9 @@ impl Puma560 {
             Self::__fma(1.4401023, v10_6, (-0.023751) * v10_3),
         );
         let v10_11 = qd[1] * v10_6;
-        let (v10_s13, v10_c13) = Self::__sin_cos(q[4]);
         let v10_15 = v10_c0 * v10_c0 * qd[0] * qd[0];
         let v10_16 = qd[1] * qd[1];
         let v10_17 = Self::__fma((-0.4318), v10_16, (-0.4318) * v10_15);
-        let (v10_s18, v10_c18) = Self::__sin_cos(q[2]);
         let v10_20 = v10_17 * v10_s18;
         let v10_24 = Self::__fma(v10_c18, v10_6, v10_s18 * v10_3);
         let v10_27 = Self::__fma(-(v10_c18), v10_3, v10_s18 * v10_6);
@@ -5739,7 +5842,6 @@ impl Puma560 {
             Self::__fma(-(v10_s18), v10_11, v10_c18 * v10_36),
         );
         let v10_41 = Self::__fma(v10_34, v10_28, -v10_40);
-        let (v10_s42, v10_c42) = Self::__sin_cos(q[3]);
         let v10_47 = Self::__fma(-(v10_34), v10_s42, v10_24 * v10_c42);
         let v10_51 = Self::__fma(-(v10_24), v10_s42, -(v10_34) * v10_c42);
         let v10_53 = Self::__fma(v10_51, v10_51, v10_47 * v10_47);
@@ -5792,7 +5894,6 @@ impl Puma560 {
             Self::__fma(v10_65, v10_c42, 0.4318 * v10_76),
         );
         let v10_80 = Self::__fma(v10_77, v10_c13, v10_s13 * v10_54);
-        let (v10_s81, v10_c81) = Self::__sin_cos(q[5]);
         let v10_86 = Self::__fma(v10_c13, v10_47, v10_s13 * v10_71);
         let v10_89 = -v10_51 + qd[4];
         let v10_92 = Self::__fma(-(v10_89), v10_s81, v10_c81 * v10_86);
@@ -6222,7 +6323,19 @@ impl Puma560 {
         qd_r: &::nalgebra::SVector<f64, 6>,
         qdd_r: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v11_s1, v11_c1) = Self::__sin_cos(q[1]);
+        let (
+            [v11_s1,
+            v11_s51,
+            v11_s257,
+            v11_s553,
+            ],
+            [v11_c1,
+            v11_c51,
+            v11_c257,
+            v11_c553,
+            ],
+        ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
+        let (v11_s923, v11_c923) = Self::__sin_cos(q[5]);
         let v11_7 = v11_c1 * qd_r[0];
         let v11_8 = qd[1] * v11_7;
         let v11_12 = qd[0] * qd_r[1];
@@ -6266,7 +6379,6 @@ impl Puma560 {
             v11_24,
             Self::__fma((-0.8636), v11_21, (-0.2159) * v11_49),
         );
-        let (v11_s51, v11_c51) = Self::__sin_cos(q[2]);
         let v11_54 = v11_s1 * v11_s51;
         let v11_57 = Self::__fma(-(v11_c51), v11_7, qd_r[0] * v11_54);
         let v11_58 = -v11_57;
@@ -6444,7 +6556,6 @@ impl Puma560 {
             v11_s1,
             Self::__fma(v11_231, v11_c1, Self::__fma(0.5, v11_255, 0.5 * v11_251)),
         );
-        let (v11_s257, v11_c257) = Self::__sin_cos(q[3]);
         let v11_262 = Self::__fma(-(v11_125), v11_s257, v11_c257 * v11_108);
         let v11_264 = v11_c257 * v11_262;
         let v11_269 = Self::__fma(v11_93, v11_s257, v11_85 * v11_c257);
@@ -6732,7 +6843,6 @@ impl Puma560 {
             v11_s1,
             Self::__fma(v11_c1, v11_546, Self::__fma(0.5, v11_533, 0.5 * v11_529)),
         );
-        let (v11_s553, v11_c553) = Self::__sin_cos(q[4]);
         let v11_558 = Self::__fma(-(v11_293), v11_s553, v11_c553 * v11_283);
         let v11_562 = Self::__fma(v11_c553, v11_287, v11_s553 * v11_295);
         let v11_564 = v11_558 * v11_562;
@@ -7004,7 +7114,6 @@ impl Puma560 {
             v11_s1,
             Self::__fma(v11_874, v11_c1, Self::__fma(0.5, v11_921, 0.5 * v11_913)),
         );
-        let (v11_s923, v11_c923) = Self::__sin_cos(q[5]);
         let v11_928 = Self::__fma(-(v11_657), v11_s923, v11_c923 * v11_613);
         let v11_930 = v11_s553 * v11_c923;
         let v11_931 = v11_928 * v11_930;
@@ -7966,8 +8075,14 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
+        let ([v12_s2, v12_s19, v12_s48, v12_s76], [v12_c2, v12_c19, v12_c48, v12_c76]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v12_s105, v12_c105) = Self::__sin_cos(q[5]);
         let v12_1 = 0.5 * qd[0] * qd[0];
-        let (v12_s2, v12_c2) = Self::__sin_cos(q[1]);
         let v12_4 = 0.5 * v12_s2 * v12_s2 * qd[0] * qd[0];
         let v12_6 = v12_c2 * qd[0] * qd[0];
         let v12_7 = v12_s2 * v12_6;
@@ -7980,7 +8095,6 @@ impl Puma560 {
         let v12_16 = qd[1] * qd[1];
         let v12_17 = Self::__fma(0.4318, v12_16, 0.4318 * v12_15);
         let v12_18 = -(0.4318 * v12_7);
-        let (v12_s19, v12_c19) = Self::__sin_cos(q[2]);
         let v12_24 = Self::__fma(v12_c19, v12_10, v12_s19 * v12_12);
         let v12_25 = 0.5 * v12_24 * v12_24;
         let v12_27 = qd[2] + qd[1];
@@ -8001,7 +8115,6 @@ impl Puma560 {
         let v12_43 = v12_s19 * qd[1];
         let v12_44 = Self::__fma(0.15005, v12_32, 0.4318 * v12_43);
         let v12_47 = Self::__fma(v12_24, v12_36, -(v12_27) * v12_44);
-        let (v12_s48, v12_c48) = Self::__sin_cos(q[3]);
         let v12_53 = Self::__fma(-(v12_27), v12_s48, v12_24 * v12_c48);
         let v12_54 = 0.5 * v12_53 * v12_53;
         let v12_56 = qd[3] - v12_31;
@@ -8022,7 +8135,6 @@ impl Puma560 {
             Self::__fma(v12_44, v12_c48, 0.4318 * v12_60),
         );
         let v12_75 = Self::__fma(-(v12_53), v12_39, v12_72 * v12_56);
-        let (v12_s76, v12_c76) = Self::__sin_cos(q[4]);
         let v12_81 = Self::__fma(v12_c76, v12_53, v12_s76 * v12_56);
         let v12_82 = 0.5 * v12_81 * v12_81;
         let v12_84 = -v12_60 + qd[4];
@@ -8035,7 +8147,6 @@ impl Puma560 {
         let v12_98 = 0.5 * v12_84 * v12_84;
         let v12_102 = Self::__fma(v12_72, v12_c76, v12_39 * v12_s76);
         let v12_104 = Self::__fma(-(v12_84), v12_102, -(v12_65) * v12_81);
-        let (v12_s105, v12_c105) = Self::__sin_cos(q[5]);
         let v12_110 = Self::__fma(-(v12_84), v12_s105, v12_c105 * v12_81);
         let v12_111 = 0.5 * v12_110 * v12_110;
         let v12_114 = Self::__fma(-(v12_c105), v12_84, -(v12_81) * v12_s105);
@@ -8100,25 +8211,27 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
-        let (v13_s1, v13_c1) = Self::__sin_cos(q[1]);
+        let ([v13_s1, v13_s6, v13_s17, v13_s24], [v13_c1, v13_c6, v13_c17, v13_c24]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v13_s35, v13_c35) = Self::__sin_cos(q[5]);
         let v13_3 = 9.81 * v13_s1;
         let v13_5 = 9.81 * v13_c1;
-        let (v13_s6, v13_c6) = Self::__sin_cos(q[2]);
         let v13_11 = Self::__fma(v13_c1, v13_s6, v13_s1 * v13_c6);
         let v13_12 = 9.81 * v13_11;
         let v13_15 = Self::__fma(-(v13_s1), v13_s6, v13_c1 * v13_c6);
         let v13_16 = 9.81 * v13_15;
-        let (v13_s17, v13_c17) = Self::__sin_cos(q[3]);
         let v13_19 = v13_c17 * v13_11;
         let v13_20 = 9.81 * v13_19;
         let v13_22 = v13_s17 * v13_11;
         let v13_23 = 9.81 * v13_22;
-        let (v13_s24, v13_c24) = Self::__sin_cos(q[4]);
         let v13_29 = Self::__fma(v13_c24, v13_19, v13_s24 * v13_15);
         let v13_30 = 9.81 * v13_29;
         let v13_33 = Self::__fma(v13_c24, v13_15, -(v13_s24) * v13_19);
         let v13_34 = 9.81 * v13_33;
-        let (v13_s35, v13_c35) = Self::__sin_cos(q[5]);
         let v13_40 = Self::__fma(-(v13_s35), v13_22, v13_c35 * v13_29);
         let v13_41 = 9.81 * v13_40;
         let v13_44 = Self::__fma(-(v13_c35), v13_22, -(v13_29) * v13_s35);
@@ -8174,20 +8287,22 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v14_s2, v14_c2) = Self::__sin_cos(q[2]);
-        let (v14_s4, v14_c4) = Self::__sin_cos(q[4]);
-        let (v14_s6, v14_c6) = Self::__sin_cos(q[3]);
+        let ([v14_s2, v14_s4, v14_s6, v14_s14], [v14_c2, v14_c4, v14_c6, v14_c14]) = Self::__sin_cos4([
+            q[2],
+            q[4],
+            q[3],
+            q[1],
+        ]);
+        let (v14_s26, v14_c26) = Self::__sin_cos(q[5]);
         let v14_8 = v14_s4 * v14_c6;
         let v14_9 = v14_c2 * v14_8;
         let v14_12 = v14_c4 * v14_s2;
         let v14_13 = Self::__fma((-0.00004), v14_12, (-0.00004) * v14_9);
-        let (v14_s14, v14_c14) = Self::__sin_cos(q[1]);
         let v14_18 = v14_c4 * v14_c2;
         let v14_19 = v14_s2 * v14_8;
         let v14_20 = Self::__fma((-0.00004), v14_19, 0.00004 * v14_18);
         let v14_22 = Self::__fma(v14_c14, v14_20, v14_13 * v14_s14);
         let v14_25 = v14_c4 * v14_c4;
-        let (v14_s26, v14_c26) = Self::__sin_cos(q[5]);
         let v14_31 = Self::__fma(v14_s26, v14_s26, v14_c26 * v14_c26);
         let v14_32 = Self::__fma(0.00024216, v14_31, 0.0003);
         let v14_33 = v14_32 * v14_s4 * v14_s4;
@@ -8531,8 +8646,12 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[1]);
-        let (v15_s2, v15_c2) = Self::__sin_cos(q[2]);
+        let ([v15_s0, v15_s2, v15_s15, v15_s17], [v15_c0, v15_c2, v15_c15, v15_c17]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[4],
+            q[3],
+        ]);
         let v15_8 = Self::__fma(v15_c0, v15_s2, v15_s0 * v15_c2);
         let v15_11 = Self::__fma(-(v15_s0), v15_s2, v15_c0 * v15_c2);
         let v15_12 = v15_s0 + v15_11;
@@ -8546,8 +8665,6 @@ impl Puma560 {
             v15_s0,
             Self::__fma(0.07, v15_11, 0.6718299999999999),
         );
-        let (v15_s15, v15_c15) = Self::__sin_cos(q[4]);
-        let (v15_s17, v15_c17) = Self::__sin_cos(q[3]);
         let v15_22 = Self::__fma(v15_c15, v15_11, -(v15_8 * v15_s15) * v15_c17);
         let v15_23 = Self::__fma(
             0.4318,
@@ -8585,8 +8702,13 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[4]);
-        let (v16_s3, v16_c3) = Self::__sin_cos(q[3]);
+        let ([v16_s0, v16_s3, v16_s9, v16_s38], [v16_c0, v16_c3, v16_c9, v16_c38]) = Self::__sin_cos4([
+            q[4],
+            q[3],
+            q[2],
+            q[1],
+        ]);
+        let (v16_s236, v16_c236) = Self::__sin_cos(q[5]);
         let v16_5 = v16_s0 * v16_c3;
         let v16_6 = v16_c0 * v16_5;
         let v16_8 = Self::__fma(
@@ -8594,7 +8716,6 @@ impl Puma560 {
             v16_5,
             Self::__fma(0.00020216, v16_6, 0.0068208),
         );
-        let (v16_s9, v16_c9) = Self::__sin_cos(q[2]);
         let v16_11 = v16_8 * v16_s9;
         let v16_13 = v16_s3 * v16_s3;
         let v16_14 = v16_s0 * v16_s0;
@@ -8639,7 +8760,6 @@ impl Puma560 {
                 ),
             ),
         );
-        let (v16_s38, v16_c38) = Self::__sin_cos(q[1]);
         let v16_42 = Self::__fma(v16_18, v16_s9, v16_32);
         let v16_45 = Self::__fma(v16_30, v16_c9, v16_11);
         let v16_49 = Self::__fma(-(v16_25), v16_c9, v16_23 * v16_s9);
@@ -8827,7 +8947,6 @@ impl Puma560 {
             ),
         );
         let v16_235 = Self::__fma(v16_233, v16_s0, v16_c0 * v16_222);
-        let (v16_s236, v16_c236) = Self::__sin_cos(q[5]);
         let v16_239 = qd[5] + v16_169;
         let v16_243 = Self::__fma(v16_c236, v16_173, -(v16_193) * v16_s236);
         let v16_244 = v16_239 * v16_243;
@@ -9278,15 +9397,21 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[5]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[0]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
-        let (v17_s6, v17_c6) = Self::__sin_cos(q[2]);
+        let ([v17_s0, v17_s2, v17_s4, v17_s6], [v17_c0, v17_c2, v17_c4, v17_c6]) = Self::__sin_cos4([
+            q[5],
+            q[0],
+            q[1],
+            q[2],
+        ]);
+        let ([v17_s15, v17_s20, _, _], [v17_c15, v17_c20, _, _]) = Self::__sin_cos4([
+            q[4],
+            q[3],
+            0.0,
+            0.0,
+        ]);
         let v17_8 = v17_s4 * v17_c6;
         let v17_12 = v17_c4 * v17_c2;
         let v17_14 = Self::__fma(-(v17_s6), v17_12, -(v17_c2) * v17_8);
-        let (v17_s15, v17_c15) = Self::__sin_cos(q[4]);
-        let (v17_s20, v17_c20) = Self::__sin_cos(q[3]);
         let v17_23 = v17_s4 * v17_s6;
         let v17_26 = Self::__fma(v17_c6, v17_12, -(v17_c2) * v17_23);
         let v17_29 = Self::__fma(v17_26, v17_c20, -(v17_s2) * v17_s20);
@@ -9353,9 +9478,13 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v18_s0, v18_c0) = Self::__sin_cos(q[0]);
-        let (v18_s2, v18_c2) = Self::__sin_cos(q[2]);
-        let (v18_s4, v18_c4) = Self::__sin_cos(q[1]);
+        let ([v18_s0, v18_s2, v18_s4, v18_s52], [v18_c0, v18_c2, v18_c4, v18_c52]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[1],
+            q[3],
+        ]);
+        let (v18_s59, v18_c59) = Self::__sin_cos(q[4]);
         let v18_7 = v18_c4 * v18_s0;
         let v18_11 = v18_s4 * v18_s2;
         let v18_13 = Self::__fma(-(v18_s0), v18_11, v18_c2 * v18_7);
@@ -9404,10 +9533,8 @@ impl Puma560 {
             Self::__fma(0.4318, v18_17, (-0.15005) * v18_c0),
         );
         let v18_51 = Self::__fma(v18_49, v18_s0, v18_c0 * v18_47);
-        let (v18_s52, v18_c52) = Self::__sin_cos(q[3]);
         let v18_57 = Self::__fma(-(v18_39), v18_s52, -(v18_s0) * v18_c52);
         let v18_58 = -(v18_57);
-        let (v18_s59, v18_c59) = Self::__sin_cos(q[4]);
         let v18_63 = Self::__fma(v18_39, v18_c52, -(v18_s0) * v18_s52);
         let v18_67 = Self::__fma(v18_35, v18_c59, -(v18_s59) * v18_63);
         let v18_68 = -(v18_c0);

@@ -125,10 +125,87 @@ impl Solo {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold
     /// the robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).
@@ -139,6 +216,24 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SVector<f64, 18> {
+        let ([v0_s17, v0_s24, v0_s30, v0_s36], [v0_c17, v0_c24, v0_c30, v0_c36]) = Self::__sin_cos4([
+            q[10],
+            q[16],
+            q[7],
+            q[13],
+        ]);
+        let ([v0_s46, v0_s50, v0_s59, v0_s67], [v0_c46, v0_c50, v0_c59, v0_c67]) = Self::__sin_cos4([
+            q[15],
+            q[14],
+            q[9],
+            q[8],
+        ]);
+        let ([v0_s76, v0_s78, v0_s93, v0_s101], [v0_c76, v0_c78, v0_c93, v0_c101]) = Self::__sin_cos4([
+            q[17],
+            q[18],
+            q[12],
+            q[11],
+        ]);
         let v0_6 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
         let v0_7 = 49.0500547398 * v0_6;
         let v0_10 = Self::__fma(q[6], q[3], q[5] * q[4]);
@@ -146,41 +241,29 @@ impl Solo {
         let v0_14 = Self::__fma(q[3], q[3], q[4] * q[4]);
         let v0_15 = Self::__fma((-49.0500547398), v0_14, 24.5250273699);
         let v0_16 = Self::__fma((-19.62), v0_14, 9.81);
-        let (v0_s17, v0_c17) = Self::__sin_cos(q[10]);
         let v0_20 = 19.62 * v0_10;
         let v0_23 = Self::__fma(-(v0_20), v0_s17, v0_16 * v0_c17);
-        let (v0_s24, v0_c24) = Self::__sin_cos(q[16]);
         let v0_29 = Self::__fma(-(v0_20), v0_s24, v0_16 * v0_c24);
-        let (v0_s30, v0_c30) = Self::__sin_cos(q[7]);
         let v0_35 = Self::__fma(-(v0_c30), v0_16, v0_20 * v0_s30);
-        let (v0_s36, v0_c36) = Self::__sin_cos(q[13]);
         let v0_41 = Self::__fma(-(v0_20), v0_s36, v0_c36 * v0_16);
         let v0_44 = Self::__fma(v0_16, v0_s36, v0_c36 * v0_20);
         let v0_45 = 0.0038482516772413 * v0_44;
-        let (v0_s46, v0_c46) = Self::__sin_cos(q[15]);
         let v0_49 = Self::__fma(v0_45, v0_c46, 0.01771278698415 * v0_44);
-        let (v0_s50, v0_c50) = Self::__sin_cos(q[14]);
         let v0_56 = Self::__fma(-(v0_45), v0_s46, 0.0000020453744565 * v0_44);
         let v0_58 = Self::__fma(v0_s50, v0_56, v0_49 * v0_c50);
-        let (v0_s59, v0_c59) = Self::__sin_cos(q[9]);
         let v0_63 = Self::__fma(v0_16, v0_s30, v0_20 * v0_c30);
         let v0_64 = 0.0038482516772413 * v0_63;
         let v0_66 = Self::__fma(v0_c59, v0_64, 0.01771278698415 * v0_63);
-        let (v0_s67, v0_c67) = Self::__sin_cos(q[8]);
         let v0_72 = Self::__fma(-(v0_s59), v0_64, 0.0000020453744565 * v0_63);
         let v0_75 = Self::__fma(v0_72, v0_s67, v0_66 * v0_c67);
-        let (v0_s76, v0_c76) = Self::__sin_cos(q[17]);
-        let (v0_s78, v0_c78) = Self::__sin_cos(q[18]);
         let v0_82 = Self::__fma(v0_16, v0_s24, v0_20 * v0_c24);
         let v0_83 = 0.0038482516772413 * v0_82;
         let v0_85 = Self::__fma(-(v0_s78), v0_83, (-0.0000020453744565) * v0_82);
         let v0_89 = Self::__fma(v0_c78, v0_83, 0.01771278698415 * v0_82);
         let v0_92 = Self::__fma(v0_89, v0_c76, v0_s76 * v0_85);
-        let (v0_s93, v0_c93) = Self::__sin_cos(q[12]);
         let v0_97 = Self::__fma(v0_20, v0_c17, v0_s17 * v0_16);
         let v0_98 = 0.0038482516772413 * v0_97;
         let v0_100 = Self::__fma(v0_c93, v0_98, 0.01771278698415 * v0_97);
-        let (v0_s101, v0_c101) = Self::__sin_cos(q[11]);
         let v0_106 = Self::__fma(-(v0_98), v0_s93, (-0.0000020453744565) * v0_97);
         let v0_109 = Self::__fma(v0_106, v0_s101, v0_100 * v0_c101);
         let v0_110 = Self::__fma(
@@ -350,13 +433,36 @@ impl Solo {
         qd: &::nalgebra::SVector<f64, 18>,
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 18> {
+        let ([v1_s18, v1_s41, v1_s45, v1_s84], [v1_c18, v1_c41, v1_c45, v1_c84]) = Self::__sin_cos4([
+            q[7],
+            q[9],
+            q[8],
+            q[17],
+        ]);
+        let ([v1_s86, v1_s103, v1_s148, v1_s151], [v1_c86, v1_c103, v1_c148, v1_c151]) = Self::__sin_cos4([
+            q[16],
+            q[18],
+            q[14],
+            q[13],
+        ]);
+        let (
+            [v1_s165,
+            v1_s212,
+            v1_s215,
+            v1_s229,
+            ],
+            [v1_c165,
+            v1_c212,
+            v1_c215,
+            v1_c229,
+            ],
+        ) = Self::__sin_cos4([q[15], q[11], q[10], q[12]]);
         let v1_2 = q[5] * q[3];
         let v1_5 = q[4] * q[6];
         let v1_6 = Self::__fma((-2.0), v1_5, 2.0 * v1_2);
         let v1_14 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
         let v1_15 = Self::__fma(qd[4], qd[2], v1_14);
         let v1_16 = Self::__fma(9.81, v1_6, v1_15);
-        let (v1_s18, v1_c18) = Self::__sin_cos(q[7]);
         let v1_23 = Self::__fma(v1_c18, qd[4], qd[5] * v1_s18);
         let v1_24 = qd[7] + v1_23;
         let v1_26 = v1_24 * v1_24;
@@ -364,9 +470,7 @@ impl Solo {
         let v1_37 = Self::__fma(v1_c18, qdd[4], v1_s18 * qdd[5]);
         let v1_38 = Self::__fma(v1_30, qd[6], -v1_37);
         let v1_39 = qdd[7] - v1_38;
-        let (v1_s41, v1_c41) = Self::__sin_cos(q[9]);
         let v1_44 = qdd[8] + v1_39;
-        let (v1_s45, v1_c45) = Self::__sin_cos(q[8]);
         let v1_50 = qd[3] + qd[6];
         let v1_52 = Self::__fma(v1_c45, v1_50, v1_s45 * v1_30);
         let v1_57 = Self::__fma(-(v1_s45), v1_50, v1_30 * v1_c45);
@@ -404,14 +508,11 @@ impl Solo {
             ),
         );
         let v1_83 = Self::__fma(v1_81, v1_c45, v1_75 * v1_s45);
-        let (v1_s84, v1_c84) = Self::__sin_cos(q[17]);
-        let (v1_s86, v1_c86) = Self::__sin_cos(q[16]);
         let v1_91 = Self::__fma(qd[4], v1_s86, -(qd[5]) * v1_c86);
         let v1_95 = qd[15] + qd[3];
         let v1_97 = Self::__fma(-(v1_s84), v1_95, v1_91 * v1_c84);
         let v1_100 = Self::__fma(v1_91, v1_s84, v1_95 * v1_c84);
         let v1_101 = Self::__fma(0.01771278698415, v1_100, 0.0000020453744565 * v1_97);
-        let (v1_s103, v1_c103) = Self::__sin_cos(q[18]);
         let v1_108 = Self::__fma(v1_c103, v1_97, -(v1_s103) * v1_100);
         let v1_111 = Self::__fma(v1_c103, v1_100, v1_s103 * v1_97);
         let v1_112 = v1_108 * v1_111;
@@ -456,13 +557,10 @@ impl Solo {
             ),
         );
         let v1_147 = Self::__fma(v1_145, v1_c84, v1_s84 * v1_139);
-        let (v1_s148, v1_c148) = Self::__sin_cos(q[14]);
-        let (v1_s151, v1_c151) = Self::__sin_cos(q[13]);
         let v1_158 = Self::__fma(qd[4], v1_s151, -(v1_c151) * qd[5]);
         let v1_161 = Self::__fma(-(qdd[5]), v1_s151, qd[12] * v1_158);
         let v1_162 = Self::__fma(v1_c151, qdd[4], -v1_161);
         let v1_163 = qdd[13] + v1_162;
-        let (v1_s165, v1_c165) = Self::__sin_cos(q[15]);
         let v1_170 = qd[12] + qd[3];
         let v1_172 = Self::__fma(-(v1_s148), v1_170, v1_c148 * v1_158);
         let v1_176 = Self::__fma(v1_c148, v1_170, v1_s148 * v1_158);
@@ -512,13 +610,10 @@ impl Solo {
             ),
         );
         let v1_211 = Self::__fma(v1_c148, v1_209, v1_s148 * v1_203);
-        let (v1_s212, v1_c212) = Self::__sin_cos(q[11]);
-        let (v1_s215, v1_c215) = Self::__sin_cos(q[10]);
         let v1_222 = Self::__fma(-(qd[5]), v1_c215, v1_s215 * qd[4]);
         let v1_225 = Self::__fma(-(qdd[4]), v1_c215, qd[9] * v1_222);
         let v1_226 = Self::__fma(v1_s215, qdd[5], -v1_225);
         let v1_227 = qdd[10] + v1_226;
-        let (v1_s229, v1_c229) = Self::__sin_cos(q[12]);
         let v1_235 = Self::__fma(qd[4], v1_c215, v1_s215 * qd[5]);
         let v1_236 = qd[10] + v1_235;
         let v1_237 = qd[11] + v1_236;
@@ -5446,20 +5541,48 @@ impl Solo {
             v2_5767,
             v2_5768,
         );
+        let ([v2_s17, v2_s39, v2_s72, v2_s189], [v2_c17, v2_c39, v2_c72, v2_c189]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+        ]);
+        let (
+            [v2_s203,
+            v2_s236,
+            v2_s350,
+            v2_s367,
+            ],
+            [v2_c203,
+            v2_c236,
+            v2_c350,
+            v2_c367,
+            ],
+        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        let (
+            [v2_s400,
+            v2_s514,
+            v2_s516,
+            v2_s557,
+            ],
+            [v2_c400,
+            v2_c514,
+            v2_c516,
+            v2_c557,
+            ],
+        ) = Self::__sin_cos4([q[15], q[17], q[16], q[18]]);
         v2_9 = Self::__fma(q[3], q[3], q[4] * q[4]);
         v2_10 = Self::__fma(q[6], q[6], -v2_9);
         v2_11 = Self::__fma(q[5], q[5], v2_10);
         v2_12 = (-24.5250273699) * v2_11;
         v2_15 = Self::__fma(q[6], q[3], q[5] * q[4]);
         v2_16 = 49.0500547398 * v2_15;
-        let (v2_s17, v2_c17) = Self::__sin_cos(q[7]);
         v2_24 = Self::__fma(-(v2_c17), qd[5], v2_s17 * qd[4]);
         v2_25 = -v2_24;
         v2_28 = qd[3] + qd[6];
         v2_36 = Self::__fma(v2_c17, qdd[4], v2_s17 * qdd[5]);
         v2_37 = Self::__fma(v2_25, qd[6], v2_36);
         v2_38 = Self::__fma(v2_25, v2_28, v2_37);
-        let (v2_s39, v2_c39) = Self::__sin_cos(q[8]);
         v2_45 = Self::__fma(v2_c39, v2_28, v2_s39 * v2_24);
         v2_49 = Self::__fma(-(v2_s39), v2_28, v2_24 * v2_c39);
         v2_51 = Self::__fma((-0.0000020453744565), v2_49, 0.01771278698415 * v2_45);
@@ -5471,7 +5594,6 @@ impl Solo {
         v2_66 = v2_64 * v2_25;
         v2_70 = Self::__fma(-(v2_54), qd[6], v2_c17 * qdd[5]);
         v2_71 = Self::__fma(v2_s17, qdd[4], -v2_70);
-        let (v2_s72, v2_c72) = Self::__sin_cos(q[9]);
         v2_75 = v2_45 * v2_s72;
         v2_76 = v2_c72 * v2_49;
         v2_77 = v2_75 - v2_76;
@@ -5582,13 +5704,11 @@ impl Solo {
         v2_182 = Self::__fma(0.0076965033544826, v2_179, -v2_181);
         v2_184 = Self::__fma(v2_s39, v2_182, v2_c39 * v2_177);
         v2_187 = qd[3] + qd[9];
-        let (v2_s189, v2_c189) = Self::__sin_cos(q[10]);
         v2_194 = Self::__fma(-(qd[5]), v2_c189, v2_s189 * qd[4]);
         v2_195 = -v2_194;
         v2_200 = Self::__fma(qdd[4], v2_c189, v2_s189 * qdd[5]);
         v2_201 = Self::__fma(qd[9], v2_195, v2_200);
         v2_202 = Self::__fma(v2_187, v2_195, v2_201);
-        let (v2_s203, v2_c203) = Self::__sin_cos(q[11]);
         v2_209 = Self::__fma(-(v2_194), v2_c203, v2_s203 * v2_187);
         v2_210 = -v2_209;
         v2_213 = Self::__fma(v2_187, v2_c203, v2_s203 * v2_194);
@@ -5601,7 +5721,6 @@ impl Solo {
         v2_229 = Self::__fma(0.01771278698415, v2_220, 0.0000020453744565 * v2_226);
         v2_234 = Self::__fma(-(qd[9]), v2_218, qdd[5] * v2_c189);
         v2_235 = Self::__fma(v2_s189, qdd[4], -v2_234);
-        let (v2_s236, v2_c236) = Self::__sin_cos(q[12]);
         v2_239 = qd[11] + v2_223;
         v2_241 = v2_195 * v2_239;
         v2_242 = v2_c236 * v2_213;
@@ -5717,13 +5836,11 @@ impl Solo {
         v2_345 = Self::__fma(v2_c236, v2_338, v2_324);
         v2_346 = Self::__fma(0.0076965033544826, v2_343, v2_345);
         v2_348 = Self::__fma(v2_346, v2_c203, v2_s203 * v2_341);
-        let (v2_s350, v2_c350) = Self::__sin_cos(q[13]);
         v2_355 = Self::__fma(-(qd[4]), v2_s350, v2_c350 * qd[5]);
         v2_358 = qd[12] + qd[3];
         v2_364 = Self::__fma(qdd[5], v2_s350, v2_c350 * qdd[4]);
         v2_365 = Self::__fma(v2_355, qd[12], v2_364);
         v2_366 = Self::__fma(v2_355, v2_358, v2_365);
-        let (v2_s367, v2_c367) = Self::__sin_cos(q[14]);
         v2_371 = Self::__fma(qd[5], v2_s350, v2_c350 * qd[4]);
         v2_373 = v2_s367 * v2_371;
         v2_376 = v2_c367 * v2_371;
@@ -5736,7 +5853,6 @@ impl Solo {
         v2_394 = v2_355 * v2_392;
         v2_398 = Self::__fma(qd[12], v2_371, qdd[4] * v2_s350);
         v2_399 = Self::__fma(v2_c350, qdd[5], -v2_398);
-        let (v2_s400, v2_c400) = Self::__sin_cos(q[15]);
         v2_403 = v2_s400 * v2_387;
         v2_404 = v2_c400 * v2_382;
         v2_405 = v2_403 + v2_404;
@@ -5846,8 +5962,6 @@ impl Solo {
         v2_509 = Self::__fma(v2_c400, v2_502, v2_482);
         v2_510 = Self::__fma(0.0076965033544826, v2_507, v2_509);
         v2_512 = Self::__fma(v2_c367, v2_510, v2_505 * v2_s367);
-        let (v2_s514, v2_c514) = Self::__sin_cos(q[17]);
-        let (v2_s516, v2_c516) = Self::__sin_cos(q[16]);
         v2_521 = Self::__fma(-(qd[4]), v2_s516, qd[5] * v2_c516);
         v2_522 = -v2_521;
         v2_526 = qd[3] + qd[15];
@@ -5862,7 +5976,6 @@ impl Solo {
         v2_551 = v2_521 * v2_549;
         v2_555 = Self::__fma(-(qdd[5]), v2_c516, qdd[4] * v2_s516);
         v2_556 = Self::__fma(v2_538, qd[15], v2_555);
-        let (v2_s557, v2_c557) = Self::__sin_cos(q[18]);
         v2_559 = v2_s557 * v2_533;
         v2_561 = v2_c557 * v2_529;
         v2_562 = v2_559 - v2_561;
@@ -19868,24 +19981,44 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 18> {
+        let ([v3_s8, v3_s22, v3_s37, v3_s51], [v3_c8, v3_c22, v3_c37, v3_c51]) = Self::__sin_cos4([
+            q[10],
+            q[16],
+            q[7],
+            q[13],
+        ]);
+        let ([v3_s70, v3_s86, v3_s125, v3_s137], [v3_c70, v3_c86, v3_c125, v3_c137]) = Self::__sin_cos4([
+            q[14],
+            q[15],
+            q[8],
+            q[9],
+        ]);
+        let (
+            [v3_s172,
+            v3_s189,
+            v3_s220,
+            v3_s244,
+            ],
+            [v3_c172,
+            v3_c189,
+            v3_c220,
+            v3_c244,
+            ],
+        ) = Self::__sin_cos4([q[17], q[18], q[11], q[12]]);
         let v3_6 = Self::__fma(-(qd[5]), qd[1], qd[4] * qd[2]);
-        let (v3_s8, v3_c8) = Self::__sin_cos(q[10]);
         let v3_13 = Self::__fma(qd[4], v3_c8, v3_s8 * qd[5]);
         let v3_15 = qd[9] * v3_13;
         let v3_18 = qd[3] + qd[9];
         let v3_21 = Self::__fma(v3_18, v3_13, v3_15);
-        let (v3_s22, v3_c22) = Self::__sin_cos(q[16]);
         let v3_27 = Self::__fma(qd[4], v3_c22, qd[5] * v3_s22);
         let v3_30 = v3_27 * qd[15];
         let v3_32 = qd[3] + qd[15];
         let v3_35 = Self::__fma(v3_27, v3_32, v3_30);
         let v3_36 = v3_21 + v3_35;
-        let (v3_s37, v3_c37) = Self::__sin_cos(q[7]);
         let v3_42 = Self::__fma(v3_c37, qd[4], qd[5] * v3_s37);
         let v3_45 = v3_42 * qd[6];
         let v3_47 = qd[3] + qd[6];
         let v3_50 = Self::__fma(v3_47, v3_42, v3_45);
-        let (v3_s51, v3_c51) = Self::__sin_cos(q[13]);
         let v3_56 = Self::__fma(qd[5], v3_s51, v3_c51 * qd[4]);
         let v3_59 = v3_56 * qd[12];
         let v3_61 = qd[12] + qd[3];
@@ -19893,13 +20026,11 @@ impl Solo {
         let v3_65 = v3_50 + v3_64;
         let v3_68 = Self::__fma(qd[4], v3_s51, -(v3_c51) * qd[5]);
         let v3_69 = qd[12] * v3_68;
-        let (v3_s70, v3_c70) = Self::__sin_cos(q[14]);
         let v3_75 = Self::__fma(-(v3_s70), v3_61, v3_c70 * v3_68);
         let v3_78 = Self::__fma(v3_c70, v3_61, v3_s70 * v3_68);
         let v3_79 = Self::__fma(0.01771278698415, v3_78, (-0.0000020453744565) * v3_75);
         let v3_83 = qd[13] + v3_56;
         let v3_85 = v3_83 * v3_83;
-        let (v3_s86, v3_c86) = Self::__sin_cos(q[15]);
         let v3_92 = Self::__fma(v3_c86, v3_78, v3_s86 * v3_75);
         let v3_93 = v3_92 * v3_92;
         let v3_95 = qd[14] + v3_83;
@@ -19933,7 +20064,6 @@ impl Solo {
         let v3_120 = v3_118 * v3_118;
         let v3_123 = Self::__fma(-(v3_c37), qd[5], v3_s37 * qd[4]);
         let v3_124 = v3_123 * qd[6];
-        let (v3_s125, v3_c125) = Self::__sin_cos(q[8]);
         let v3_130 = Self::__fma(v3_c125, v3_47, v3_s125 * v3_123);
         let v3_134 = Self::__fma(-(v3_s125), v3_47, v3_123 * v3_c125);
         let v3_135 = Self::__fma(
@@ -19941,7 +20071,6 @@ impl Solo {
             v3_134,
             0.01771278698415 * v3_130,
         );
-        let (v3_s137, v3_c137) = Self::__sin_cos(q[9]);
         let v3_143 = Self::__fma(v3_130, v3_c137, v3_s137 * v3_134);
         let v3_144 = v3_143 * v3_143;
         let v3_146 = qd[8] + v3_118;
@@ -19982,14 +20111,12 @@ impl Solo {
         let v3_167 = Self::__fma(v3_c125, v3_165, v3_159 * v3_s125);
         let v3_168 = v3_116 + v3_167;
         let v3_171 = Self::__fma(qd[4], v3_s22, -(qd[5]) * v3_c22);
-        let (v3_s172, v3_c172) = Self::__sin_cos(q[17]);
         let v3_177 = Self::__fma(-(v3_s172), v3_32, v3_171 * v3_c172);
         let v3_180 = Self::__fma(v3_171, v3_s172, v3_32 * v3_c172);
         let v3_181 = Self::__fma(0.01771278698415, v3_180, 0.0000020453744565 * v3_177);
         let v3_185 = qd[16] + v3_27;
         let v3_187 = v3_185 * v3_185;
         let v3_188 = v3_171 * qd[15];
-        let (v3_s189, v3_c189) = Self::__sin_cos(q[18]);
         let v3_192 = qd[17] + v3_185;
         let v3_194 = v3_192 * v3_192;
         let v3_199 = Self::__fma(v3_c189, v3_180, v3_s189 * v3_177);
@@ -20028,7 +20155,6 @@ impl Solo {
             ),
         );
         let v3_219 = Self::__fma(v3_s172, v3_217, v3_211 * v3_c172);
-        let (v3_s220, v3_c220) = Self::__sin_cos(q[11]);
         let v3_225 = Self::__fma(-(qd[5]), v3_c8, v3_s8 * qd[4]);
         let v3_228 = Self::__fma(-(v3_225), v3_c220, v3_s220 * v3_18);
         let v3_229 = -v3_228;
@@ -20043,7 +20169,6 @@ impl Solo {
         let v3_239 = v3_237 * v3_237;
         let v3_241 = qd[11] + v3_237;
         let v3_243 = v3_241 * v3_241;
-        let (v3_s244, v3_c244) = Self::__sin_cos(q[12]);
         let v3_250 = Self::__fma(v3_229, v3_s244, v3_c244 * v3_232);
         let v3_251 = v3_250 * v3_250;
         let v3_252 = Self::__fma(
@@ -21713,38 +21838,44 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> (::nalgebra::SMatrix<f64, 18, 18>, ::nalgebra::SMatrix<f64, 18, 1>) {
-        let (v4_s2, v4_c2) = Self::__sin_cos(q[13]);
-        let (v4_s4, v4_c4) = Self::__sin_cos(q[15]);
+        let ([v4_s2, v4_s4, v4_s7, v4_s17], [v4_c2, v4_c4, v4_c7, v4_c17]) = Self::__sin_cos4([
+            q[13],
+            q[15],
+            q[14],
+            q[7],
+        ]);
+        let ([v4_s19, v4_s21, v4_s32, v4_s34], [v4_c19, v4_c21, v4_c32, v4_c34]) = Self::__sin_cos4([
+            q[8],
+            q[9],
+            q[17],
+            q[18],
+        ]);
+        let ([v4_s44, v4_s47, v4_s50, v4_s59], [v4_c44, v4_c47, v4_c50, v4_c59]) = Self::__sin_cos4([
+            q[16],
+            q[12],
+            q[11],
+            q[10],
+        ]);
         let v4_6 = Self::__fma((-0.0038482516772413), v4_c4, (-0.01771278698415));
-        let (v4_s7, v4_c7) = Self::__sin_cos(q[14]);
         let v4_9 = v4_6 * v4_c7;
         let v4_11 = Self::__fma((-0.0038482516772413), v4_s4, 0.0000020453744565);
         let v4_14 = Self::__fma(-(v4_11), v4_s7, v4_9);
         let v4_16 = v4_c2 * v4_14;
-        let (v4_s17, v4_c17) = Self::__sin_cos(q[7]);
-        let (v4_s19, v4_c19) = Self::__sin_cos(q[8]);
-        let (v4_s21, v4_c21) = Self::__sin_cos(q[9]);
         let v4_23 = Self::__fma((-0.0038482516772413), v4_c21, (-0.01771278698415));
         let v4_24 = v4_c19 * v4_23;
         let v4_27 = Self::__fma((-0.0038482516772413), v4_s21, 0.0000020453744565);
         let v4_29 = Self::__fma(-(v4_s19), v4_27, v4_24);
         let v4_31 = v4_c17 * v4_29;
-        let (v4_s32, v4_c32) = Self::__sin_cos(q[17]);
-        let (v4_s34, v4_c34) = Self::__sin_cos(q[18]);
         let v4_36 = Self::__fma((-0.0038482516772413), v4_s34, (-0.0000020453744565));
         let v4_39 = Self::__fma((-0.0038482516772413), v4_c34, (-0.01771278698415));
         let v4_41 = v4_39 * v4_c32;
         let v4_42 = Self::__fma(v4_s32, v4_36, -v4_41);
         let v4_43 = -v4_42;
-        let (v4_s44, v4_c44) = Self::__sin_cos(q[16]);
         let v4_46 = v4_43 * v4_c44;
-        let (v4_s47, v4_c47) = Self::__sin_cos(q[12]);
         let v4_49 = Self::__fma((-0.0038482516772413), v4_c47, (-0.01771278698415));
-        let (v4_s50, v4_c50) = Self::__sin_cos(q[11]);
         let v4_52 = v4_49 * v4_c50;
         let v4_55 = Self::__fma((-0.0038482516772413), v4_s47, (-0.0000020453744565));
         let v4_57 = Self::__fma(-(v4_s50), v4_55, v4_52);
-        let (v4_s59, v4_c59) = Self::__sin_cos(q[10]);
         let v4_61 = v4_57 * v4_c59;
         let v4_62 = v4_46 + v4_61;
         let v4_63 = v4_31 + v4_62;
@@ -24520,38 +24651,44 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 18, 18> {
-        let (v5_s2, v5_c2) = Self::__sin_cos(q[13]);
-        let (v5_s4, v5_c4) = Self::__sin_cos(q[15]);
+        let ([v5_s2, v5_s4, v5_s7, v5_s17], [v5_c2, v5_c4, v5_c7, v5_c17]) = Self::__sin_cos4([
+            q[13],
+            q[15],
+            q[14],
+            q[7],
+        ]);
+        let ([v5_s19, v5_s21, v5_s32, v5_s34], [v5_c19, v5_c21, v5_c32, v5_c34]) = Self::__sin_cos4([
+            q[8],
+            q[9],
+            q[17],
+            q[18],
+        ]);
+        let ([v5_s44, v5_s47, v5_s50, v5_s59], [v5_c44, v5_c47, v5_c50, v5_c59]) = Self::__sin_cos4([
+            q[16],
+            q[12],
+            q[11],
+            q[10],
+        ]);
         let v5_6 = Self::__fma((-0.0038482516772413), v5_c4, (-0.01771278698415));
-        let (v5_s7, v5_c7) = Self::__sin_cos(q[14]);
         let v5_9 = v5_6 * v5_c7;
         let v5_11 = Self::__fma((-0.0038482516772413), v5_s4, 0.0000020453744565);
         let v5_14 = Self::__fma(-(v5_11), v5_s7, v5_9);
         let v5_16 = v5_c2 * v5_14;
-        let (v5_s17, v5_c17) = Self::__sin_cos(q[7]);
-        let (v5_s19, v5_c19) = Self::__sin_cos(q[8]);
-        let (v5_s21, v5_c21) = Self::__sin_cos(q[9]);
         let v5_23 = Self::__fma((-0.0038482516772413), v5_c21, (-0.01771278698415));
         let v5_24 = v5_c19 * v5_23;
         let v5_27 = Self::__fma((-0.0038482516772413), v5_s21, 0.0000020453744565);
         let v5_29 = Self::__fma(-(v5_s19), v5_27, v5_24);
         let v5_31 = v5_c17 * v5_29;
-        let (v5_s32, v5_c32) = Self::__sin_cos(q[17]);
-        let (v5_s34, v5_c34) = Self::__sin_cos(q[18]);
         let v5_36 = Self::__fma((-0.0038482516772413), v5_s34, (-0.0000020453744565));
         let v5_39 = Self::__fma((-0.0038482516772413), v5_c34, (-0.01771278698415));
         let v5_41 = v5_39 * v5_c32;
         let v5_42 = Self::__fma(v5_s32, v5_36, -v5_41);
         let v5_43 = -v5_42;
-        let (v5_s44, v5_c44) = Self::__sin_cos(q[16]);
         let v5_46 = v5_43 * v5_c44;
-        let (v5_s47, v5_c47) = Self::__sin_cos(q[12]);
         let v5_49 = Self::__fma((-0.0038482516772413), v5_c47, (-0.01771278698415));
-        let (v5_s50, v5_c50) = Self::__sin_cos(q[11]);
         let v5_52 = v5_49 * v5_c50;
         let v5_55 = Self::__fma((-0.0038482516772413), v5_s47, (-0.0000020453744565));
         let v5_57 = Self::__fma(-(v5_s50), v5_55, v5_52);
-        let (v5_s59, v5_c59) = Self::__sin_cos(q[10]);
         let v5_61 = v5_57 * v5_c59;
         let v5_62 = v5_46 + v5_61;
         let v5_63 = v5_31 + v5_62;
@@ -25401,6 +25538,36 @@ impl Solo {
         qd: &::nalgebra::SVector<f64, 18>,
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 18, 94> {
+        let ([v6_s31, v6_s65, v6_s95, v6_s145], [v6_c31, v6_c65, v6_c95, v6_c145]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+        ]);
+        let (
+            [v6_s171,
+            v6_s206,
+            v6_s253,
+            v6_s282,
+            ],
+            [v6_c171,
+            v6_c206,
+            v6_c253,
+            v6_c282,
+            ],
+        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        let (
+            [v6_s317,
+            v6_s364,
+            v6_s393,
+            v6_s428,
+            ],
+            [v6_c317,
+            v6_c364,
+            v6_c393,
+            v6_c428,
+            ],
+        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
         let v6_2 = qd[4] * qd[4];
         let v6_4 = qd[5] * qd[5];
         let v6_5 = -v6_2 - v6_4;
@@ -25415,7 +25582,6 @@ impl Solo {
         let v6_28 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
         let v6_29 = Self::__fma(qd[4], qd[2], v6_28);
         let v6_30 = Self::__fma(9.81, v6_22, v6_29);
-        let (v6_s31, v6_c31) = Self::__sin_cos(q[7]);
         let v6_36 = Self::__fma(v6_c31, qd[4], qd[5] * v6_s31);
         let v6_39 = qd[3] + qd[6];
         let v6_41 = v6_36 * v6_39;
@@ -25429,7 +25595,6 @@ impl Solo {
         let v6_59 = Self::__fma(v6_51, v6_52, -v6_58);
         let v6_61 = qd[7] + v6_36;
         let v6_63 = -v6_61;
-        let (v6_s65, v6_c65) = Self::__sin_cos(q[8]);
         let v6_70 = Self::__fma(-(v6_s65), v6_39, v6_51 * v6_c65);
         let v6_71 = v6_70 * v6_70;
         let v6_72 = Self::__fma(v6_61, v6_63, -v6_71);
@@ -25444,7 +25609,6 @@ impl Solo {
         let v6_89 = Self::__fma(v6_76, v6_87, -v6_86);
         let v6_92 = Self::__fma(v6_87, v6_70, v6_81);
         let v6_94 = Self::__fma(v6_c65, v6_92, v6_s65 * v6_89);
-        let (v6_s95, v6_c95) = Self::__sin_cos(q[9]);
         let v6_100 = Self::__fma(v6_c95, v6_70, -(v6_76) * v6_s95);
         let v6_101 = v6_100 * v6_100;
         let v6_103 = qd[8] + v6_61;
@@ -25466,7 +25630,6 @@ impl Solo {
         let v6_139 = Self::__fma(v6_133, v6_c95, v6_s95 * v6_130);
         let v6_141 = Self::__fma(v6_c65, v6_139, -(v6_s65) * v6_135);
         let v6_143 = qd[3] + qd[9];
-        let (v6_s145, v6_c145) = Self::__sin_cos(q[10]);
         let v6_150 = Self::__fma(qd[4], v6_c145, v6_s145 * qd[5]);
         let v6_152 = v6_143 * v6_150;
         let v6_157 = Self::__fma(-(qd[9]), v6_150, qdd[5] * v6_c145);
@@ -25477,7 +25640,6 @@ impl Solo {
         let v6_168 = Self::__fma(-(qdd[4]), v6_c145, qd[9] * v6_163);
         let v6_169 = Self::__fma(v6_s145, qdd[5], -v6_168);
         let v6_170 = Self::__fma(v6_160, v6_163, v6_169);
-        let (v6_s171, v6_c171) = Self::__sin_cos(q[11]);
         let v6_176 = Self::__fma(v6_163, v6_c171, -(v6_s171) * v6_143);
         let v6_179 = Self::__fma(v6_143, v6_c171, v6_s171 * v6_163);
         let v6_181 = v6_176 * v6_179;
@@ -25494,7 +25656,6 @@ impl Solo {
         let v6_201 = v6_190 * v6_190;
         let v6_203 = Self::__fma(v6_197, v6_179, -v6_201);
         let v6_205 = Self::__fma(v6_s171, v6_203, v6_199 * v6_c171);
-        let (v6_s206, v6_c206) = Self::__sin_cos(q[12]);
         let v6_211 = Self::__fma(v6_176, v6_c206, -(v6_179) * v6_s206);
         let v6_214 = Self::__fma(v6_176, v6_s206, v6_c206 * v6_179);
         let v6_216 = v6_211 * v6_214;
@@ -25515,7 +25676,6 @@ impl Solo {
         let v6_246 = Self::__fma(v6_244, v6_s206, v6_c206 * v6_240);
         let v6_250 = Self::__fma(v6_240, v6_s206, -(v6_c206) * v6_244);
         let v6_252 = Self::__fma(-(v6_250), v6_s171, v6_246 * v6_c171);
-        let (v6_s253, v6_c253) = Self::__sin_cos(q[13]);
         let v6_258 = Self::__fma(qd[5], v6_s253, v6_c253 * qd[4]);
         let v6_261 = qd[12] + qd[3];
         let v6_263 = v6_258 * v6_261;
@@ -25527,7 +25687,6 @@ impl Solo {
         let v6_279 = Self::__fma(-(qdd[5]), v6_s253, qd[12] * v6_274);
         let v6_280 = Self::__fma(v6_c253, qdd[4], -v6_279);
         let v6_281 = Self::__fma(v6_271, v6_274, v6_280);
-        let (v6_s282, v6_c282) = Self::__sin_cos(q[14]);
         let v6_285 = qd[13] + v6_258;
         let v6_286 = -v6_285;
         let v6_292 = Self::__fma(-(v6_s282), v6_261, v6_c282 * v6_274);
@@ -25544,7 +25703,6 @@ impl Solo {
         let v6_311 = Self::__fma(v6_298, v6_308, -v6_310);
         let v6_314 = Self::__fma(v6_292, v6_308, v6_303);
         let v6_316 = Self::__fma(v6_c282, v6_314, v6_s282 * v6_311);
-        let (v6_s317, v6_c317) = Self::__sin_cos(q[15]);
         let v6_322 = Self::__fma(v6_c317, v6_298, v6_s317 * v6_292);
         let v6_326 = Self::__fma(-(v6_298), v6_s317, v6_c317 * v6_292);
         let v6_327 = v6_322 * v6_326;
@@ -25565,7 +25723,6 @@ impl Solo {
         let v6_357 = Self::__fma(v6_c317, v6_355, v6_s317 * v6_352);
         let v6_361 = Self::__fma(v6_355, v6_s317, -(v6_c317) * v6_352);
         let v6_363 = Self::__fma(-(v6_s282), v6_361, v6_c282 * v6_357);
-        let (v6_s364, v6_c364) = Self::__sin_cos(q[16]);
         let v6_369 = Self::__fma(qd[4], v6_c364, qd[5] * v6_s364);
         let v6_372 = qd[3] + qd[15];
         let v6_374 = v6_369 * v6_372;
@@ -25577,7 +25734,6 @@ impl Solo {
         let v6_390 = Self::__fma(-(v6_384), qd[15], qdd[5] * v6_s364);
         let v6_391 = Self::__fma(v6_c364, qdd[4], v6_390);
         let v6_392 = Self::__fma(v6_384, v6_385, v6_391);
-        let (v6_s393, v6_c393) = Self::__sin_cos(q[17]);
         let v6_398 = Self::__fma(v6_384, v6_s393, v6_372 * v6_c393);
         let v6_402 = Self::__fma(-(v6_s393), v6_372, v6_384 * v6_c393);
         let v6_403 = v6_398 * v6_402;
@@ -25594,7 +25750,6 @@ impl Solo {
         let v6_424 = v6_412 * v6_412;
         let v6_425 = Self::__fma(v6_419, v6_398, -v6_424);
         let v6_427 = Self::__fma(v6_s393, v6_425, v6_421 * v6_c393);
-        let (v6_s428, v6_c428) = Self::__sin_cos(q[18]);
         let v6_433 = Self::__fma(v6_c428, v6_402, -(v6_s428) * v6_398);
         let v6_436 = Self::__fma(v6_c428, v6_398, v6_s428 * v6_402);
         let v6_438 = v6_433 * v6_436;
@@ -29828,6 +29983,36 @@ impl Solo {
             v8_3789,
             v8_3790,
         );
+        let ([v8_s32, v8_s89, v8_s151, v8_s237], [v8_c32, v8_c89, v8_c151, v8_c237]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+        ]);
+        let (
+            [v8_s287,
+            v8_s349,
+            v8_s432,
+            v8_s488,
+            ],
+            [v8_c287,
+            v8_c349,
+            v8_c432,
+            v8_c488,
+            ],
+        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        let (
+            [v8_s546,
+            v8_s632,
+            v8_s685,
+            v8_s744,
+            ],
+            [v8_c546,
+            v8_c632,
+            v8_c685,
+            v8_c744,
+            ],
+        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
         v8_3 = qd[4] * qd_r[4];
         v8_6 = qd[5] * qd_r[5];
         v8_7 = -v8_3 - v8_6;
@@ -29842,7 +30027,6 @@ impl Solo {
         v8_28 = Self::__fma(-(qd_r[2]), qd[4], qd[5] * qd_r[1]);
         v8_29 = qdd_r[0] - v8_28;
         v8_30 = Self::__fma(9.81, v8_22, v8_29);
-        let (v8_s32, v8_c32) = Self::__sin_cos(q[7]);
         v8_37 = Self::__fma(v8_s32, qd_r[5], v8_c32 * qd_r[4]);
         v8_39 = qd[6] * v8_37;
         v8_43 = Self::__fma(v8_c32, qd[4], qd[5] * v8_s32);
@@ -29871,7 +30055,6 @@ impl Solo {
         v8_86 = Self::__fma(v8_78, v8_79, -v8_85);
         v8_87 = Self::__fma(v8_73, v8_74, v8_86);
         v8_88 = Self::__fma(0.5, v8_87, v8_70);
-        let (v8_s89, v8_c89) = Self::__sin_cos(q[8]);
         v8_92 = qdd_r[7] + v8_70;
         v8_93 = -v8_92;
         v8_94 = v8_s89 * v8_93;
@@ -29908,7 +30091,6 @@ impl Solo {
         );
         v8_149 = Self::__fma(v8_s89, v8_147, v8_142 * v8_c89);
         v8_150 = Self::__fma(0.5, v8_149, v8_136);
-        let (v8_s151, v8_c151) = Self::__sin_cos(q[9]);
         v8_156 = Self::__fma(v8_c151, v8_108, -(v8_98) * v8_s151);
         v8_159 = Self::__fma(v8_103, v8_s151, v8_c151 * v8_112);
         v8_161 = v8_156 * v8_159;
@@ -29954,7 +30136,6 @@ impl Solo {
         v8_232 = Self::__fma(-(v8_s89), v8_229, v8_c89 * v8_224);
         v8_233 = Self::__fma(0.5, v8_232, -v8_212);
         v8_235 = qd[3] + qd[9];
-        let (v8_s237, v8_c237) = Self::__sin_cos(q[10]);
         v8_242 = Self::__fma(v8_s237, qd_r[5], qd_r[4] * v8_c237);
         v8_244 = v8_235 * v8_242;
         v8_248 = Self::__fma(qd[4], v8_c237, v8_s237 * qd[5]);
@@ -29978,7 +30159,6 @@ impl Solo {
         v8_284 = Self::__fma(v8_276, v8_277, -v8_283);
         v8_285 = Self::__fma(v8_269, v8_272, v8_284);
         v8_286 = Self::__fma(0.5, v8_285, v8_268);
-        let (v8_s287, v8_c287) = Self::__sin_cos(q[11]);
         v8_290 = qdd_r[10] + v8_268;
         v8_291 = -v8_290;
         v8_292 = v8_s287 * v8_291;
@@ -30016,7 +30196,6 @@ impl Solo {
         v8_345 = Self::__fma(v8_297, v8_338, Self::__fma(v8_336, v8_311, -v8_283));
         v8_347 = Self::__fma(v8_345, v8_c287, v8_s287 * v8_341);
         v8_348 = Self::__fma(0.5, v8_347, v8_334);
-        let (v8_s349, v8_c349) = Self::__sin_cos(q[12]);
         v8_352 = qd_r[11] + v8_323;
         v8_355 = qd[11] + v8_320;
         v8_356 = -v8_355;
@@ -30060,7 +30239,6 @@ impl Solo {
         v8_427 = Self::__fma(v8_c349, v8_415, v8_420 * v8_s349);
         v8_430 = Self::__fma(-(v8_c287), v8_427, v8_422 * v8_s287);
         v8_431 = Self::__fma((-0.5), v8_430, -v8_410);
-        let (v8_s432, v8_c432) = Self::__sin_cos(q[13]);
         v8_437 = Self::__fma(qd[5], v8_s432, v8_c432 * qd[4]);
         v8_440 = v8_437 * qd_r[12];
         v8_445 = Self::__fma(qd_r[5], v8_s432, v8_c432 * qd_r[4]);
@@ -30087,7 +30265,6 @@ impl Solo {
         v8_484 = Self::__fma(0.5, v8_483, v8_466);
         v8_486 = qdd_r[13] + v8_466;
         v8_487 = -v8_486;
-        let (v8_s488, v8_c488) = Self::__sin_cos(q[14]);
         v8_490 = v8_487 * v8_s488;
         v8_493 = qd_r[13] + v8_445;
         v8_494 = -v8_493;
@@ -30122,7 +30299,6 @@ impl Solo {
         v8_542 = Self::__fma(v8_534, v8_504, Self::__fma(v8_509, v8_536, -v8_481));
         v8_544 = Self::__fma(v8_c488, v8_542, v8_s488 * v8_538);
         v8_545 = Self::__fma(0.5, v8_544, v8_532);
-        let (v8_s546, v8_c546) = Self::__sin_cos(q[15]);
         v8_551 = Self::__fma(v8_c546, v8_521, v8_s546 * v8_504);
         v8_555 = Self::__fma(-(v8_515), v8_s546, v8_c546 * v8_509);
         v8_556 = v8_551 * v8_555;
@@ -30168,7 +30344,6 @@ impl Solo {
         v8_627 = Self::__fma(-(v8_c488), v8_624, v8_s488 * v8_619);
         v8_628 = Self::__fma((-0.5), v8_627, -v8_607);
         v8_630 = qd[3] + qd[15];
-        let (v8_s632, v8_c632) = Self::__sin_cos(q[16]);
         v8_637 = Self::__fma(qd_r[4], v8_c632, qd_r[5] * v8_s632);
         v8_639 = v8_630 * v8_637;
         v8_643 = Self::__fma(qd[4], v8_c632, qd[5] * v8_s632);
@@ -30194,7 +30369,6 @@ impl Solo {
         v8_681 = Self::__fma(0.5, v8_680, v8_663);
         v8_683 = qdd_r[16] + v8_663;
         v8_684 = -v8_683;
-        let (v8_s685, v8_c685) = Self::__sin_cos(q[17]);
         v8_687 = v8_684 * v8_s685;
         v8_691 = Self::__fma(v8_666, v8_s685, v8_630 * v8_c685);
         v8_695 = Self::__fma(-(v8_671), v8_c685, v8_s685 * v8_646);
@@ -30229,7 +30403,6 @@ impl Solo {
         );
         v8_742 = Self::__fma(v8_s685, v8_740, v8_735 * v8_c685);
         v8_743 = Self::__fma(0.5, v8_742, v8_729);
-        let (v8_s744, v8_c744) = Self::__sin_cos(q[18]);
         v8_749 = Self::__fma(v8_c744, v8_701, -(v8_s744) * v8_691);
         v8_752 = Self::__fma(v8_696, v8_s744, v8_705 * v8_c744);
         v8_754 = v8_749 * v8_752;
@@ -34338,18 +34511,24 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 94> {
-        let (v9_s0, v9_c0) = Self::__sin_cos(q[11]);
-        let (v9_s2, v9_c2) = Self::__sin_cos(q[12]);
-        let (v9_s11, v9_c11) = Self::__sin_cos(q[10]);
-        let (v9_s42, v9_c42) = Self::__sin_cos(q[18]);
-        let (v9_s44, v9_c44) = Self::__sin_cos(q[17]);
-        let (v9_s46, v9_c46) = Self::__sin_cos(q[16]);
-        let (v9_s70, v9_c70) = Self::__sin_cos(q[8]);
-        let (v9_s72, v9_c72) = Self::__sin_cos(q[9]);
-        let (v9_s74, v9_c74) = Self::__sin_cos(q[7]);
-        let (v9_s112, v9_c112) = Self::__sin_cos(q[14]);
-        let (v9_s114, v9_c114) = Self::__sin_cos(q[15]);
-        let (v9_s117, v9_c117) = Self::__sin_cos(q[13]);
+        let ([v9_s0, v9_s2, v9_s11, v9_s42], [v9_c0, v9_c2, v9_c11, v9_c42]) = Self::__sin_cos4([
+            q[11],
+            q[12],
+            q[10],
+            q[18],
+        ]);
+        let ([v9_s44, v9_s46, v9_s70, v9_s72], [v9_c44, v9_c46, v9_c70, v9_c72]) = Self::__sin_cos4([
+            q[17],
+            q[16],
+            q[8],
+            q[9],
+        ]);
+        let ([v9_s74, v9_s112, v9_s114, v9_s117], [v9_c74, v9_c112, v9_c114, v9_c117]) = Self::__sin_cos4([
+            q[7],
+            q[14],
+            q[15],
+            q[13],
+        ]);
         let v9_702 = v9_c117 * qd[4];
         let v9_704 = qd[5] * v9_s117;
         let v9_705 = v9_702 + v9_704;
@@ -34693,6 +34872,42 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SVector<f64, 94> {
+        let (
+            [v10_s19,
+            v10_s32,
+            v10_s45,
+            v10_s80,
+            ],
+            [v10_c19,
+            v10_c32,
+            v10_c45,
+            v10_c80,
+            ],
+        ) = Self::__sin_cos4([q[7], q[8], q[9], q[10]]);
+        let (
+            [v10_s93,
+            v10_s106,
+            v10_s141,
+            v10_s154,
+            ],
+            [v10_c93,
+            v10_c106,
+            v10_c141,
+            v10_c154,
+            ],
+        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        let (
+            [v10_s167,
+            v10_s202,
+            v10_s215,
+            v10_s228,
+            ],
+            [v10_c167,
+            v10_c202,
+            v10_c215,
+            v10_c228,
+            ],
+        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
         let v10_3 = q[5] * q[3];
         let v10_6 = q[4] * q[6];
         let v10_7 = Self::__fma((-2.0), v10_6, 2.0 * v10_3);
@@ -34706,14 +34921,12 @@ impl Solo {
         let v10_15 = Self::__fma((-2.0), v10_14, Self::__fma((-2.0), v10_13, 1.0));
         let v10_16 = 9.81 * v10_15;
         let v10_18 = 9.81 * q[2];
-        let (v10_s19, v10_c19) = Self::__sin_cos(q[7]);
         let v10_24 = Self::__fma(v10_s19, v10_15, v10_11 * v10_c19);
         let v10_25 = 9.81 * v10_24;
         let v10_26 = v10_15 * v10_c19;
         let v10_28 = v10_11 * v10_s19;
         let v10_30 = v10_26 - v10_28;
         let v10_31 = 9.81 * v10_30;
-        let (v10_s32, v10_c32) = Self::__sin_cos(q[8]);
         let v10_38 = Self::__fma(
             v10_c32,
             v10_7,
@@ -34726,7 +34939,6 @@ impl Solo {
             Self::__fma(v10_s32, v10_7, v10_c32 * v10_26),
         );
         let v10_44 = 9.81 * v10_43;
-        let (v10_s45, v10_c45) = Self::__sin_cos(q[9]);
         let v10_47 = v10_s32 * v10_s45;
         let v10_50 = v10_c32 * v10_c45;
         let v10_52 = -v10_47 + v10_50;
@@ -34749,14 +34961,12 @@ impl Solo {
             Self::__fma(-(v10_11), v10_72, -(v10_68) * v10_15),
         );
         let v10_79 = 9.81 * v10_78;
-        let (v10_s80, v10_c80) = Self::__sin_cos(q[10]);
         let v10_85 = Self::__fma(v10_s80, v10_15, v10_11 * v10_c80);
         let v10_86 = 9.81 * v10_85;
         let v10_87 = v10_11 * v10_s80;
         let v10_89 = v10_15 * v10_c80;
         let v10_91 = -v10_87 + v10_89;
         let v10_92 = 9.81 * v10_91;
-        let (v10_s93, v10_c93) = Self::__sin_cos(q[11]);
         let v10_99 = Self::__fma(
             v10_s93,
             v10_87,
@@ -34769,7 +34979,6 @@ impl Solo {
             Self::__fma(v10_s93, v10_7, -(v10_c93) * v10_87),
         );
         let v10_105 = 9.81 * v10_104;
-        let (v10_s106, v10_c106) = Self::__sin_cos(q[12]);
         let v10_108 = v10_s93 * v10_s106;
         let v10_111 = v10_c106 * v10_c93;
         let v10_113 = -v10_108 + v10_111;
@@ -34792,14 +35001,12 @@ impl Solo {
             Self::__fma(-(v10_133), v10_7, -(v10_11) * v10_129),
         );
         let v10_140 = 9.81 * v10_139;
-        let (v10_s141, v10_c141) = Self::__sin_cos(q[13]);
         let v10_146 = Self::__fma(v10_c141, v10_11, v10_s141 * v10_15);
         let v10_147 = 9.81 * v10_146;
         let v10_148 = v10_15 * v10_c141;
         let v10_150 = v10_11 * v10_s141;
         let v10_152 = v10_148 - v10_150;
         let v10_153 = 9.81 * v10_152;
-        let (v10_s154, v10_c154) = Self::__sin_cos(q[14]);
         let v10_160 = Self::__fma(
             v10_s154,
             v10_150,
@@ -34812,7 +35019,6 @@ impl Solo {
             Self::__fma(v10_c154, v10_148, -(v10_c154) * v10_150),
         );
         let v10_166 = 9.81 * v10_165;
-        let (v10_s167, v10_c167) = Self::__sin_cos(q[15]);
         let v10_169 = v10_c154 * v10_s167;
         let v10_172 = v10_c167 * v10_s154;
         let v10_174 = Self::__fma(v10_s141, v10_172, v10_s141 * v10_169);
@@ -34835,14 +35041,12 @@ impl Solo {
             Self::__fma(-(v10_194), v10_15, -(v10_11) * v10_190),
         );
         let v10_201 = 9.81 * v10_200;
-        let (v10_s202, v10_c202) = Self::__sin_cos(q[16]);
         let v10_207 = Self::__fma(v10_s202, v10_15, v10_11 * v10_c202);
         let v10_208 = 9.81 * v10_207;
         let v10_209 = v10_15 * v10_c202;
         let v10_211 = v10_11 * v10_s202;
         let v10_213 = v10_209 - v10_211;
         let v10_214 = 9.81 * v10_213;
-        let (v10_s215, v10_c215) = Self::__sin_cos(q[17]);
         let v10_221 = Self::__fma(
             -(v10_s215),
             v10_209,
@@ -34855,7 +35059,6 @@ impl Solo {
             Self::__fma(v10_s215, v10_7, v10_c215 * v10_209),
         );
         let v10_227 = 9.81 * v10_226;
-        let (v10_s228, v10_c228) = Self::__sin_cos(q[18]);
         let v10_230 = v10_c215 * v10_s228;
         let v10_233 = v10_c228 * v10_s215;
         let v10_235 = Self::__fma(-(v10_c202), v10_233, -(v10_c202) * v10_230);
@@ -34986,27 +35189,45 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 3, 1> {
-        let (v11_s0, v11_c0) = Self::__sin_cos(q[11]);
-        let (v11_s2, v11_c2) = Self::__sin_cos(q[12]);
+        let ([v11_s0, v11_s2, v11_s11, v11_s42], [v11_c0, v11_c2, v11_c11, v11_c42]) = Self::__sin_cos4([
+            q[11],
+            q[12],
+            q[10],
+            q[18],
+        ]);
+        let (
+            [v11_s44,
+            v11_s46,
+            v11_s70,
+            v11_s72,
+            ],
+            [v11_c44,
+            v11_c46,
+            v11_c70,
+            v11_c72,
+            ],
+        ) = Self::__sin_cos4([q[17], q[16], q[8], q[9]]);
+        let (
+            [v11_s74,
+            v11_s112,
+            v11_s114,
+            v11_s117,
+            ],
+            [v11_c74,
+            v11_c112,
+            v11_c114,
+            v11_c117,
+            ],
+        ) = Self::__sin_cos4([q[7], q[14], q[15], q[13]]);
         let v11_6 = q[5] * q[4];
         let v11_9 = q[6] * q[3];
         let v11_10 = Self::__fma(2.0, v11_9, 2.0 * v11_6);
-        let (v11_s11, v11_c11) = Self::__sin_cos(q[10]);
         let v11_14 = q[4] * q[4];
         let v11_15 = q[3] * q[3];
         let v11_16 = Self::__fma((-2.0), v11_15, Self::__fma((-2.0), v11_14, 1.0));
         let v11_22 = q[5] * q[3];
         let v11_23 = q[4] * q[6];
         let v11_24 = Self::__fma((-2.0), v11_23, 2.0 * v11_22);
-        let (v11_s42, v11_c42) = Self::__sin_cos(q[18]);
-        let (v11_s44, v11_c44) = Self::__sin_cos(q[17]);
-        let (v11_s46, v11_c46) = Self::__sin_cos(q[16]);
-        let (v11_s70, v11_c70) = Self::__sin_cos(q[8]);
-        let (v11_s72, v11_c72) = Self::__sin_cos(q[9]);
-        let (v11_s74, v11_c74) = Self::__sin_cos(q[7]);
-        let (v11_s112, v11_c112) = Self::__sin_cos(q[14]);
-        let (v11_s114, v11_c114) = Self::__sin_cos(q[15]);
-        let (v11_s117, v11_c117) = Self::__sin_cos(q[13]);
         let v11_2517 = q[5] * q[5];
         let v11_7573 = Self::__fma((-0.0038482516772413), v11_c114, (-0.01771278698415));
         let v11_7575 = Self::__fma((-0.0038482516772413), v11_s114, 0.0000020453744565);
@@ -35168,6 +35389,42 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 3, 18> {
+        let (
+            [v12_s13,
+            v12_s15,
+            v12_s18,
+            v12_s28,
+            ],
+            [v12_c13,
+            v12_c15,
+            v12_c18,
+            v12_c28,
+            ],
+        ) = Self::__sin_cos4([q[13], q[15], q[14], q[7]]);
+        let (
+            [v12_s30,
+            v12_s32,
+            v12_s43,
+            v12_s45,
+            ],
+            [v12_c30,
+            v12_c32,
+            v12_c43,
+            v12_c45,
+            ],
+        ) = Self::__sin_cos4([q[8], q[9], q[17], q[18]]);
+        let (
+            [v12_s55,
+            v12_s58,
+            v12_s61,
+            v12_s70,
+            ],
+            [v12_c55,
+            v12_c58,
+            v12_c61,
+            v12_c70,
+            ],
+        ) = Self::__sin_cos4([q[16], q[12], q[11], q[10]]);
         let v12_1 = q[5] * q[5];
         let v12_3 = q[4] * q[4];
         let v12_4 = Self::__fma((-2.0), v12_3, Self::__fma((-2.0), v12_1, 1.0));
@@ -35177,35 +35434,23 @@ impl Solo {
         let v12_10 = q[5] * q[3];
         let v12_11 = q[4] * q[6];
         let v12_12 = Self::__fma(2.0, v12_11, 2.0 * v12_10);
-        let (v12_s13, v12_c13) = Self::__sin_cos(q[13]);
-        let (v12_s15, v12_c15) = Self::__sin_cos(q[15]);
         let v12_17 = Self::__fma((-0.0038482516772413), v12_c15, (-0.01771278698415));
-        let (v12_s18, v12_c18) = Self::__sin_cos(q[14]);
         let v12_20 = v12_17 * v12_c18;
         let v12_22 = Self::__fma((-0.0038482516772413), v12_s15, 0.0000020453744565);
         let v12_25 = Self::__fma(-(v12_22), v12_s18, v12_20);
-        let (v12_s28, v12_c28) = Self::__sin_cos(q[7]);
-        let (v12_s30, v12_c30) = Self::__sin_cos(q[8]);
-        let (v12_s32, v12_c32) = Self::__sin_cos(q[9]);
         let v12_34 = Self::__fma((-0.0038482516772413), v12_c32, (-0.01771278698415));
         let v12_35 = v12_c30 * v12_34;
         let v12_38 = Self::__fma((-0.0038482516772413), v12_s32, 0.0000020453744565);
         let v12_40 = Self::__fma(-(v12_s30), v12_38, v12_35);
-        let (v12_s43, v12_c43) = Self::__sin_cos(q[17]);
-        let (v12_s45, v12_c45) = Self::__sin_cos(q[18]);
         let v12_47 = Self::__fma((-0.0038482516772413), v12_s45, (-0.0000020453744565));
         let v12_50 = Self::__fma((-0.0038482516772413), v12_c45, (-0.01771278698415));
         let v12_52 = v12_50 * v12_c43;
         let v12_53 = Self::__fma(v12_s43, v12_47, -v12_52);
         let v12_54 = -v12_53;
-        let (v12_s55, v12_c55) = Self::__sin_cos(q[16]);
-        let (v12_s58, v12_c58) = Self::__sin_cos(q[12]);
         let v12_60 = Self::__fma((-0.0038482516772413), v12_c58, (-0.01771278698415));
-        let (v12_s61, v12_c61) = Self::__sin_cos(q[11]);
         let v12_63 = v12_60 * v12_c61;
         let v12_66 = Self::__fma((-0.0038482516772413), v12_s58, (-0.0000020453744565));
         let v12_68 = Self::__fma(-(v12_s61), v12_66, v12_63);
-        let (v12_s70, v12_c70) = Self::__sin_cos(q[10]);
         let v12_73 = Self::__fma(v12_68, v12_c70, v12_54 * v12_c55);
         let v12_74 = Self::__fma(v12_c28, v12_40, v12_73);
         let v12_75 = Self::__fma(v12_c13, v12_25, v12_74);
@@ -35592,6 +35837,42 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let (
+            [v13_s16,
+            v13_s18,
+            v13_s21,
+            v13_s31,
+            ],
+            [v13_c16,
+            v13_c18,
+            v13_c21,
+            v13_c31,
+            ],
+        ) = Self::__sin_cos4([q[13], q[15], q[14], q[7]]);
+        let (
+            [v13_s33,
+            v13_s35,
+            v13_s46,
+            v13_s48,
+            ],
+            [v13_c33,
+            v13_c35,
+            v13_c46,
+            v13_c48,
+            ],
+        ) = Self::__sin_cos4([q[8], q[9], q[17], q[18]]);
+        let (
+            [v13_s58,
+            v13_s61,
+            v13_s64,
+            v13_s73,
+            ],
+            [v13_c58,
+            v13_c61,
+            v13_c64,
+            v13_c73,
+            ],
+        ) = Self::__sin_cos4([q[16], q[12], q[11], q[10]]);
         let v13_1 = q[5] * q[5];
         let v13_3 = q[4] * q[4];
         let v13_4 = Self::__fma((-2.0), v13_3, Self::__fma((-2.0), v13_1, 1.0));
@@ -35604,38 +35885,26 @@ impl Solo {
         let v13_13 = q[4] * q[6];
         let v13_14 = Self::__fma(2.0, v13_13, 2.0 * v13_12);
         let v13_15 = 2.50000279 * v13_14;
-        let (v13_s16, v13_c16) = Self::__sin_cos(q[13]);
-        let (v13_s18, v13_c18) = Self::__sin_cos(q[15]);
         let v13_20 = Self::__fma((-0.0038482516772413), v13_c18, (-0.01771278698415));
-        let (v13_s21, v13_c21) = Self::__sin_cos(q[14]);
         let v13_23 = v13_20 * v13_c21;
         let v13_25 = Self::__fma((-0.0038482516772413), v13_s18, 0.0000020453744565);
         let v13_28 = Self::__fma(-(v13_25), v13_s21, v13_23);
         let v13_30 = v13_c16 * v13_28;
-        let (v13_s31, v13_c31) = Self::__sin_cos(q[7]);
-        let (v13_s33, v13_c33) = Self::__sin_cos(q[8]);
-        let (v13_s35, v13_c35) = Self::__sin_cos(q[9]);
         let v13_37 = Self::__fma((-0.0038482516772413), v13_c35, (-0.01771278698415));
         let v13_38 = v13_c33 * v13_37;
         let v13_41 = Self::__fma((-0.0038482516772413), v13_s35, 0.0000020453744565);
         let v13_43 = Self::__fma(-(v13_s33), v13_41, v13_38);
         let v13_45 = v13_c31 * v13_43;
-        let (v13_s46, v13_c46) = Self::__sin_cos(q[17]);
-        let (v13_s48, v13_c48) = Self::__sin_cos(q[18]);
         let v13_50 = Self::__fma((-0.0038482516772413), v13_s48, (-0.0000020453744565));
         let v13_53 = Self::__fma((-0.0038482516772413), v13_c48, (-0.01771278698415));
         let v13_55 = v13_53 * v13_c46;
         let v13_56 = Self::__fma(v13_s46, v13_50, -v13_55);
         let v13_57 = -v13_56;
-        let (v13_s58, v13_c58) = Self::__sin_cos(q[16]);
         let v13_60 = v13_57 * v13_c58;
-        let (v13_s61, v13_c61) = Self::__sin_cos(q[12]);
         let v13_63 = Self::__fma((-0.0038482516772413), v13_c61, (-0.01771278698415));
-        let (v13_s64, v13_c64) = Self::__sin_cos(q[11]);
         let v13_66 = v13_63 * v13_c64;
         let v13_69 = Self::__fma((-0.0038482516772413), v13_s61, (-0.0000020453744565));
         let v13_71 = Self::__fma(-(v13_s64), v13_69, v13_66);
-        let (v13_s73, v13_c73) = Self::__sin_cos(q[10]);
         let v13_75 = v13_71 * v13_c73;
         let v13_76 = v13_60 + v13_75;
         let v13_77 = v13_45 + v13_76;
@@ -37263,11 +37532,38 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let (v14_s0, v14_c0) = Self::__sin_cos(q[15]);
+        let ([v14_s0, v14_s5, v14_s7, v14_s30], [v14_c0, v14_c5, v14_c7, v14_c30]) = Self::__sin_cos4([
+            q[15],
+            q[17],
+            q[18],
+            q[14],
+        ]);
+        let (
+            [v14_s39,
+            v14_s53,
+            v14_s66,
+            v14_s68,
+            ],
+            [v14_c39,
+            v14_c53,
+            v14_c66,
+            v14_c68,
+            ],
+        ) = Self::__sin_cos4([q[13], q[16], q[7], q[8]]);
+        let (
+            [v14_s70,
+            v14_s88,
+            v14_s91,
+            v14_s100,
+            ],
+            [v14_c70,
+            v14_c88,
+            v14_c91,
+            v14_c100,
+            ],
+        ) = Self::__sin_cos4([q[9], q[12], q[11], q[10]]);
         let v14_2 = Self::__fma(0.001231440536717216, v14_c0, 0.0028381974208050668);
         let v14_4 = v14_2 * qd[13] * qd[13];
-        let (v14_s5, v14_c5) = Self::__sin_cos(q[17]);
-        let (v14_s7, v14_c7) = Self::__sin_cos(q[18]);
         let v14_9 = v14_s7 * v14_s7;
         let v14_11 = v14_c7 * v14_c7;
         let v14_12 = Self::__fma(
@@ -37298,26 +37594,20 @@ impl Solo {
         let v14_26 = v14_25 + 0.0002098871105248012;
         let v14_28 = v14_26 * qd[15] * qd[15];
         let v14_29 = Self::__fma((-0.0038482516772413), v14_c0, (-0.01771278698415));
-        let (v14_s30, v14_c30) = Self::__sin_cos(q[14]);
         let v14_32 = v14_29 * v14_s30;
         let v14_35 = Self::__fma(0.0038482516772413, v14_s0, (-0.0000020453744565));
         let v14_37 = Self::__fma(-(v14_c30), v14_35, v14_32);
         let v14_38 = qd[13] * v14_37;
-        let (v14_s39, v14_c39) = Self::__sin_cos(q[13]);
         let v14_42 = v14_s39 * qd[1];
         let v14_44 = Self::__fma(0.000615720268358608, v14_c0, 0.0005426192213171668);
         let v14_50 = Self::__fma(v14_s5, v14_c7, v14_s7 * v14_c5);
         let v14_51 = (-0.0038482516772413) * v14_50;
         let v14_52 = qd[17] * v14_51;
-        let (v14_s53, v14_c53) = Self::__sin_cos(q[16]);
         let v14_56 = v14_c53 * qd[2];
         let v14_60 = v14_29 * v14_c30;
         let v14_61 = Self::__fma((-0.0038482516772413), v14_s0, 0.0000020453744565);
         let v14_63 = Self::__fma(-(v14_61), v14_s30, v14_60);
         let v14_65 = v14_c39 * v14_63;
-        let (v14_s66, v14_c66) = Self::__sin_cos(q[7]);
-        let (v14_s68, v14_c68) = Self::__sin_cos(q[8]);
-        let (v14_s70, v14_c70) = Self::__sin_cos(q[9]);
         let v14_72 = Self::__fma((-0.0038482516772413), v14_c70, (-0.01771278698415));
         let v14_73 = v14_c68 * v14_72;
         let v14_76 = Self::__fma((-0.0038482516772413), v14_s70, 0.0000020453744565);
@@ -37329,13 +37619,10 @@ impl Solo {
         let v14_85 = Self::__fma(v14_s5, v14_81, -v14_84);
         let v14_86 = -v14_85;
         let v14_87 = v14_86 * v14_c53;
-        let (v14_s88, v14_c88) = Self::__sin_cos(q[12]);
         let v14_90 = Self::__fma((-0.0038482516772413), v14_c88, (-0.01771278698415));
-        let (v14_s91, v14_c91) = Self::__sin_cos(q[11]);
         let v14_93 = v14_90 * v14_c91;
         let v14_96 = Self::__fma((-0.0038482516772413), v14_s88, (-0.0000020453744565));
         let v14_98 = Self::__fma(-(v14_s91), v14_96, v14_93);
-        let (v14_s100, v14_c100) = Self::__sin_cos(q[10]);
         let v14_102 = v14_98 * v14_c100;
         let v14_103 = v14_87 + v14_102;
         let v14_104 = v14_80 + v14_103;
@@ -38474,27 +38761,45 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[11]);
-        let (v15_s2, v15_c2) = Self::__sin_cos(q[12]);
+        let ([v15_s0, v15_s2, v15_s11, v15_s42], [v15_c0, v15_c2, v15_c11, v15_c42]) = Self::__sin_cos4([
+            q[11],
+            q[12],
+            q[10],
+            q[18],
+        ]);
+        let (
+            [v15_s44,
+            v15_s46,
+            v15_s70,
+            v15_s72,
+            ],
+            [v15_c44,
+            v15_c46,
+            v15_c70,
+            v15_c72,
+            ],
+        ) = Self::__sin_cos4([q[17], q[16], q[8], q[9]]);
+        let (
+            [v15_s74,
+            v15_s112,
+            v15_s114,
+            v15_s117,
+            ],
+            [v15_c74,
+            v15_c112,
+            v15_c114,
+            v15_c117,
+            ],
+        ) = Self::__sin_cos4([q[7], q[14], q[15], q[13]]);
         let v15_6 = q[5] * q[4];
         let v15_9 = q[6] * q[3];
         let v15_10 = Self::__fma(2.0, v15_9, 2.0 * v15_6);
-        let (v15_s11, v15_c11) = Self::__sin_cos(q[10]);
         let v15_14 = q[4] * q[4];
         let v15_15 = q[3] * q[3];
         let v15_16 = Self::__fma((-2.0), v15_15, Self::__fma((-2.0), v15_14, 1.0));
         let v15_22 = q[5] * q[3];
         let v15_23 = q[4] * q[6];
         let v15_24 = Self::__fma((-2.0), v15_23, 2.0 * v15_22);
-        let (v15_s42, v15_c42) = Self::__sin_cos(q[18]);
-        let (v15_s44, v15_c44) = Self::__sin_cos(q[17]);
-        let (v15_s46, v15_c46) = Self::__sin_cos(q[16]);
-        let (v15_s70, v15_c70) = Self::__sin_cos(q[8]);
-        let (v15_s72, v15_c72) = Self::__sin_cos(q[9]);
-        let (v15_s74, v15_c74) = Self::__sin_cos(q[7]);
-        let (v15_s112, v15_c112) = Self::__sin_cos(q[14]);
-        let (v15_s114, v15_c114) = Self::__sin_cos(q[15]);
-        let (v15_s117, v15_c117) = Self::__sin_cos(q[13]);
         let v15_7573 = Self::__fma((-0.0038482516772413), v15_c114, (-0.01771278698415));
         let v15_7575 = Self::__fma((-0.0038482516772413), v15_s114, 0.0000020453744565);
         let v15_7577 = Self::__fma(-(v15_7575), v15_s112, v15_7573 * v15_c112);
@@ -38618,12 +38923,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v16_s7, v16_s9, v16_s11, _], [v16_c7, v16_c9, v16_c11, _]) = Self::__sin_cos4([
+            q[7],
+            q[9],
+            q[8],
+            0.0,
+        ]);
         let v16_2 = q[5] * q[3];
         let v16_5 = q[4] * q[6];
         let v16_6 = Self::__fma(2.0, v16_5, 2.0 * v16_2);
-        let (v16_s7, v16_c7) = Self::__sin_cos(q[7]);
-        let (v16_s9, v16_c9) = Self::__sin_cos(q[9]);
-        let (v16_s11, v16_c11) = Self::__sin_cos(q[8]);
         let v16_13 = v16_c9 * v16_s11;
         let v16_17 = v16_c11 * v16_s9;
         let v16_19 = Self::__fma(-(v16_c7), v16_17, -(v16_c7) * v16_13);
@@ -38728,6 +39036,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v17_s70, v17_s74, _, _], [v17_c70, v17_c74, _, _]) = Self::__sin_cos4([
+            q[8],
+            q[7],
+            0.0,
+            0.0,
+        ]);
         let v17_6 = q[5] * q[4];
         let v17_9 = q[6] * q[3];
         let v17_10 = Self::__fma(2.0, v17_9, 2.0 * v17_6);
@@ -38737,8 +39051,6 @@ impl Solo {
         let v17_22 = q[5] * q[3];
         let v17_23 = q[4] * q[6];
         let v17_24 = Self::__fma((-2.0), v17_23, 2.0 * v17_22);
-        let (v17_s70, v17_c70) = Self::__sin_cos(q[8]);
-        let (v17_s74, v17_c74) = Self::__sin_cos(q[7]);
         let v17_2517 = q[5] * q[5];
         let v17_2914 = v17_s74 * v17_c70;
         let v17_3024 = v17_c74 * v17_c70;
@@ -38862,12 +39174,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v18_s7, v18_s9, v18_s11, _], [v18_c7, v18_c9, v18_c11, _]) = Self::__sin_cos4([
+            q[7],
+            q[9],
+            q[8],
+            0.0,
+        ]);
         let v18_2 = q[5] * q[3];
         let v18_5 = q[4] * q[6];
         let v18_6 = Self::__fma(2.0, v18_5, 2.0 * v18_2);
-        let (v18_s7, v18_c7) = Self::__sin_cos(q[7]);
-        let (v18_s9, v18_c9) = Self::__sin_cos(q[9]);
-        let (v18_s11, v18_c11) = Self::__sin_cos(q[8]);
         let v18_13 = v18_c9 * v18_s11;
         let v18_17 = v18_c11 * v18_s9;
         let v18_19 = Self::__fma(-(v18_c7), v18_17, -(v18_c7) * v18_13);
@@ -38980,6 +39295,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v19_s13, v19_s15, v19_s20, _], [v19_c13, v19_c15, v19_c20, _]) = Self::__sin_cos4([
+            q[7],
+            q[8],
+            q[9],
+            0.0,
+        ]);
         let v19_1 = q[5] * q[5];
         let v19_3 = q[4] * q[4];
         let v19_4 = Self::__fma((-2.0), v19_3, Self::__fma((-2.0), v19_1, 1.0));
@@ -38989,10 +39310,7 @@ impl Solo {
         let v19_10 = q[5] * q[3];
         let v19_11 = q[4] * q[6];
         let v19_12 = Self::__fma(2.0, v19_11, 2.0 * v19_10);
-        let (v19_s13, v19_c13) = Self::__sin_cos(q[7]);
-        let (v19_s15, v19_c15) = Self::__sin_cos(q[8]);
         let v19_18 = v19_c15 * v19_c13;
-        let (v19_s20, v19_c20) = Self::__sin_cos(q[9]);
         let v19_25 = v19_s15 * v19_s20;
         let v19_27 = Self::__fma(v19_c13, v19_25, -(v19_c20) * v19_18);
         let v19_28 = v19_18 - v19_27;
@@ -39144,12 +39462,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v20_s7, v20_s9, v20_s11, _], [v20_c7, v20_c9, v20_c11, _]) = Self::__sin_cos4([
+            q[10],
+            q[11],
+            q[12],
+            0.0,
+        ]);
         let v20_2 = q[5] * q[3];
         let v20_5 = q[4] * q[6];
         let v20_6 = Self::__fma(2.0, v20_5, 2.0 * v20_2);
-        let (v20_s7, v20_c7) = Self::__sin_cos(q[10]);
-        let (v20_s9, v20_c9) = Self::__sin_cos(q[11]);
-        let (v20_s11, v20_c11) = Self::__sin_cos(q[12]);
         let v20_13 = v20_c9 * v20_s11;
         let v20_17 = v20_s9 * v20_c11;
         let v20_19 = Self::__fma(-(v20_c7), v20_17, -(v20_c7) * v20_13);
@@ -39258,11 +39579,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let (v21_s0, v21_c0) = Self::__sin_cos(q[11]);
+        let ([v21_s0, v21_s11, _, _], [v21_c0, v21_c11, _, _]) = Self::__sin_cos4([
+            q[11],
+            q[10],
+            0.0,
+            0.0,
+        ]);
         let v21_6 = q[5] * q[4];
         let v21_9 = q[6] * q[3];
         let v21_10 = Self::__fma(2.0, v21_9, 2.0 * v21_6);
-        let (v21_s11, v21_c11) = Self::__sin_cos(q[10]);
         let v21_14 = q[4] * q[4];
         let v21_15 = q[3] * q[3];
         let v21_16 = Self::__fma((-2.0), v21_15, Self::__fma((-2.0), v21_14, 1.0));
@@ -39392,12 +39717,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v22_s7, v22_s9, v22_s11, _], [v22_c7, v22_c9, v22_c11, _]) = Self::__sin_cos4([
+            q[10],
+            q[11],
+            q[12],
+            0.0,
+        ]);
         let v22_2 = q[5] * q[3];
         let v22_5 = q[4] * q[6];
         let v22_6 = Self::__fma(2.0, v22_5, 2.0 * v22_2);
-        let (v22_s7, v22_c7) = Self::__sin_cos(q[10]);
-        let (v22_s9, v22_c9) = Self::__sin_cos(q[11]);
-        let (v22_s11, v22_c11) = Self::__sin_cos(q[12]);
         let v22_13 = v22_c9 * v22_s11;
         let v22_17 = v22_s9 * v22_c11;
         let v22_19 = Self::__fma(-(v22_c7), v22_17, -(v22_c7) * v22_13);
@@ -39510,6 +39838,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v23_s13, v23_s16, v23_s20, _], [v23_c13, v23_c16, v23_c20, _]) = Self::__sin_cos4([
+            q[10],
+            q[11],
+            q[12],
+            0.0,
+        ]);
         let v23_1 = q[5] * q[5];
         let v23_3 = q[4] * q[4];
         let v23_4 = Self::__fma((-2.0), v23_3, Self::__fma((-2.0), v23_1, 1.0));
@@ -39519,10 +39853,7 @@ impl Solo {
         let v23_10 = q[5] * q[3];
         let v23_11 = q[4] * q[6];
         let v23_12 = Self::__fma(2.0, v23_11, 2.0 * v23_10);
-        let (v23_s13, v23_c13) = Self::__sin_cos(q[10]);
-        let (v23_s16, v23_c16) = Self::__sin_cos(q[11]);
         let v23_18 = v23_c13 * v23_c16;
-        let (v23_s20, v23_c20) = Self::__sin_cos(q[12]);
         let v23_25 = v23_s16 * v23_s20;
         let v23_27 = Self::__fma(v23_c13, v23_25, -(v23_c20) * v23_18);
         let v23_28 = v23_18 - v23_27;
@@ -39674,12 +40005,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v24_s7, v24_s9, v24_s11, _], [v24_c7, v24_c9, v24_c11, _]) = Self::__sin_cos4([
+            q[13],
+            q[15],
+            q[14],
+            0.0,
+        ]);
         let v24_2 = q[5] * q[3];
         let v24_5 = q[4] * q[6];
         let v24_6 = Self::__fma(2.0, v24_5, 2.0 * v24_2);
-        let (v24_s7, v24_c7) = Self::__sin_cos(q[13]);
-        let (v24_s9, v24_c9) = Self::__sin_cos(q[15]);
-        let (v24_s11, v24_c11) = Self::__sin_cos(q[14]);
         let v24_13 = v24_c9 * v24_s11;
         let v24_17 = v24_c11 * v24_s9;
         let v24_19 = Self::__fma(-(v24_c7), v24_17, -(v24_c7) * v24_13);
@@ -39784,6 +40118,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v25_s112, v25_s117, _, _], [v25_c112, v25_c117, _, _]) = Self::__sin_cos4([
+            q[14],
+            q[13],
+            0.0,
+            0.0,
+        ]);
         let v25_6 = q[5] * q[4];
         let v25_9 = q[6] * q[3];
         let v25_10 = Self::__fma(2.0, v25_9, 2.0 * v25_6);
@@ -39793,8 +40133,6 @@ impl Solo {
         let v25_22 = q[5] * q[3];
         let v25_23 = q[4] * q[6];
         let v25_24 = Self::__fma((-2.0), v25_23, 2.0 * v25_22);
-        let (v25_s112, v25_c112) = Self::__sin_cos(q[14]);
-        let (v25_s117, v25_c117) = Self::__sin_cos(q[13]);
         let v25_2517 = q[5] * q[5];
         let v25_2947 = v25_c112 * v25_s117;
         let v25_3058 = v25_c117 * v25_c112;
@@ -39918,12 +40256,15 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let ([v26_s7, v26_s9, v26_s11, _], [v26_c7, v26_c9, v26_c11, _]) = Self::__sin_cos4([
+            q[13],
+            q[15],
+            q[14],
+            0.0,
+        ]);
         let v26_2 = q[5] * q[3];
         let v26_5 = q[4] * q[6];
         let v26_6 = Self::__fma(2.0, v26_5, 2.0 * v26_2);
-        let (v26_s7, v26_c7) = Self::__sin_cos(q[13]);
-        let (v26_s9, v26_c9) = Self::__sin_cos(q[15]);
-        let (v26_s11, v26_c11) = Self::__sin_cos(q[14]);
         let v26_13 = v26_c9 * v26_s11;
         let v26_17 = v26_c11 * v26_s9;
         let v26_19 = Self::__fma(-(v26_c7), v26_17, -(v26_c7) * v26_13);
@@ -40036,6 +40377,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v27_s13, v27_s15, v27_s21, _], [v27_c13, v27_c15, v27_c21, _]) = Self::__sin_cos4([
+            q[13],
+            q[14],
+            q[15],
+            0.0,
+        ]);
         let v27_1 = q[5] * q[5];
         let v27_3 = q[4] * q[4];
         let v27_4 = Self::__fma((-2.0), v27_3, Self::__fma((-2.0), v27_1, 1.0));
@@ -40045,10 +40392,7 @@ impl Solo {
         let v27_10 = q[5] * q[3];
         let v27_11 = q[4] * q[6];
         let v27_12 = Self::__fma(2.0, v27_11, 2.0 * v27_10);
-        let (v27_s13, v27_c13) = Self::__sin_cos(q[13]);
-        let (v27_s15, v27_c15) = Self::__sin_cos(q[14]);
         let v27_18 = v27_c15 * v27_s13;
-        let (v27_s21, v27_c21) = Self::__sin_cos(q[15]);
         let v27_23 = v27_s15 * v27_s21;
         let v27_27 = Self::__fma(v27_c21, v27_18, -(v27_s13) * v27_23);
         let v27_28 = v27_18 + v27_27;
@@ -40200,9 +40544,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v28_s0, v28_c0) = Self::__sin_cos(q[16]);
-        let (v28_s2, v28_c2) = Self::__sin_cos(q[17]);
-        let (v28_s4, v28_c4) = Self::__sin_cos(q[18]);
+        let ([v28_s0, v28_s2, v28_s4, _], [v28_c0, v28_c2, v28_c4, _]) = Self::__sin_cos4([
+            q[16],
+            q[17],
+            q[18],
+            0.0,
+        ]);
         let v28_6 = v28_c2 * v28_s4;
         let v28_10 = v28_c4 * v28_s2;
         let v28_12 = Self::__fma(v28_s0, v28_10, v28_s0 * v28_6);
@@ -40314,6 +40661,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v29_s44, v29_s46, _, _], [v29_c44, v29_c46, _, _]) = Self::__sin_cos4([
+            q[17],
+            q[16],
+            0.0,
+            0.0,
+        ]);
         let v29_6 = q[5] * q[4];
         let v29_9 = q[6] * q[3];
         let v29_10 = Self::__fma(2.0, v29_9, 2.0 * v29_6);
@@ -40323,8 +40676,6 @@ impl Solo {
         let v29_22 = q[5] * q[3];
         let v29_23 = q[4] * q[6];
         let v29_24 = Self::__fma((-2.0), v29_23, 2.0 * v29_22);
-        let (v29_s44, v29_c44) = Self::__sin_cos(q[17]);
-        let (v29_s46, v29_c46) = Self::__sin_cos(q[16]);
         let v29_2517 = q[5] * q[5];
         let v29_2884 = v29_s46 * v29_c44;
         let v29_3094 = v29_c46 * v29_c44;
@@ -40448,9 +40799,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v30_s0, v30_c0) = Self::__sin_cos(q[16]);
-        let (v30_s2, v30_c2) = Self::__sin_cos(q[17]);
-        let (v30_s4, v30_c4) = Self::__sin_cos(q[18]);
+        let ([v30_s0, v30_s2, v30_s4, _], [v30_c0, v30_c2, v30_c4, _]) = Self::__sin_cos4([
+            q[16],
+            q[17],
+            q[18],
+            0.0,
+        ]);
         let v30_6 = v30_c2 * v30_s4;
         let v30_10 = v30_c4 * v30_s2;
         let v30_12 = Self::__fma(v30_s0, v30_10, v30_s0 * v30_6);
@@ -40566,6 +40920,12 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let ([v31_s13, v31_s16, v31_s20, _], [v31_c13, v31_c16, v31_c20, _]) = Self::__sin_cos4([
+            q[16],
+            q[17],
+            q[18],
+            0.0,
+        ]);
         let v31_1 = q[5] * q[5];
         let v31_3 = q[4] * q[4];
         let v31_4 = Self::__fma((-2.0), v31_3, Self::__fma((-2.0), v31_1, 1.0));
@@ -40575,10 +40935,7 @@ impl Solo {
         let v31_10 = q[5] * q[3];
         let v31_11 = q[4] * q[6];
         let v31_12 = Self::__fma(2.0, v31_11, 2.0 * v31_10);
-        let (v31_s13, v31_c13) = Self::__sin_cos(q[16]);
-        let (v31_s16, v31_c16) = Self::__sin_cos(q[17]);
         let v31_18 = v31_s13 * v31_c16;
-        let (v31_s20, v31_c20) = Self::__sin_cos(q[18]);
         let v31_25 = v31_s16 * v31_s20;
         let v31_27 = Self::__fma(-(v31_s13), v31_25, v31_c20 * v31_18);
         let v31_28 = v31_18 + v31_27;

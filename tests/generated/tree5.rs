@@ -102,10 +102,87 @@ impl Tree5 {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The inertia matrix B(q), 5 × 5, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
@@ -118,10 +195,13 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
+        let ([v0_s2, v0_s10, v0_s16, _], [v0_c2, v0_c10, v0_c16, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v0_1 = Self::__fma(0.7, q[4], (-0.044));
-        let (v0_s2, v0_c2) = Self::__sin_cos(q[3]);
-        let (v0_s10, v0_c10) = Self::__sin_cos(q[1]);
-        let (v0_s16, v0_c16) = Self::__sin_cos(q[2]);
         let v0_18 = self.m3 * v0_c16 * v0_c16;
         let v0_28 = self.m3 * v0_s16 * v0_c16;
         let v0_36 = v0_s2 * v0_s2;
@@ -238,15 +318,18 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
+        let ([v1_s3, v1_s8, v1_s19, _], [v1_c3, v1_c8, v1_c19, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            0.0,
+        ]);
         let v1_2 = Self::__fma(0.3, self.m3, 0.21);
-        let (v1_s3, v1_c3) = Self::__sin_cos(q[1]);
         let v1_6 = v1_c3 * self.g;
-        let (v1_s8, v1_c8) = Self::__sin_cos(q[2]);
         let v1_14 = Self::__fma(-(self.g * v1_s3), v1_s8, v1_c8 * v1_6);
         let v1_15 = self.m3 * v1_14;
         let v1_17 = Self::__fma(v1_2, v1_6, 0.15 * v1_15);
         let v1_18 = 0.15 * v1_15;
-        let (v1_s19, v1_c19) = Self::__sin_cos(q[3]);
         let v1_21 = v1_s19 * self.g;
         let v1_25 = v1_c19 * self.g;
         let v1_26 = q[4] * v1_25;
@@ -271,9 +354,13 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
+        let ([v2_s4, v2_s6, v2_s90, _], [v2_c4, v2_c6, v2_c90, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[3],
+            0.0,
+        ]);
         let v2_1 = Self::__fma(0.3, self.m3, 0.21);
-        let (v2_s4, v2_c4) = Self::__sin_cos(q[2]);
-        let (v2_s6, v2_c6) = Self::__sin_cos(q[1]);
         let v2_9 = v2_s6 * qd[0];
         let v2_13 = v2_c6 * qd[0];
         let v2_15 = Self::__fma(v2_c4, v2_13, -(v2_s4) * v2_9);
@@ -357,7 +444,6 @@ impl Tree5 {
                 ),
             ),
         );
-        let (v2_s90, v2_c90) = Self::__sin_cos(q[3]);
         let v2_93 = v2_s90 * qd[0] * qd[0];
         let v2_94 = v2_c90 * v2_93;
         let v2_98 = v2_c90 * qd[0];
@@ -637,7 +723,12 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let (v3_s1, v3_c1) = Self::__sin_cos(q[3]);
+        let ([v3_s1, v3_s67, v3_s75, _], [v3_c1, v3_c67, v3_c75, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v3_7 = v3_c1 * qd[0];
         let v3_8 = qd[3] * v3_7;
         let v3_9 = Self::__fma(-(qdd[0]), v3_s1, -v3_8);
@@ -729,10 +820,8 @@ impl Tree5 {
             Self::__fma((-0.208), v3_61, Self::__fma(0.026, v3_37, -v3_57)),
         );
         let v3_65 = Self::__fma((-0.15), v3_64, Self::__fma((-0.3), v3_35, -v3_60));
-        let (v3_s67, v3_c67) = Self::__sin_cos(q[1]);
         let v3_70 = Self::__fma((-0.0525), pi[1], 0.008 * pi[0]);
         let v3_73 = qd[2] + qd[1];
-        let (v3_s75, v3_c75) = Self::__sin_cos(q[2]);
         let v3_78 = v3_s67 * qd[0];
         let v3_81 = v3_c67 * qd[0];
         let v3_83 = Self::__fma(v3_s75, v3_81, v3_c75 * v3_78);
@@ -1014,7 +1103,12 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let (v4_s1, v4_c1) = Self::__sin_cos(q[3]);
+        let ([v4_s1, v4_s74, v4_s76, _], [v4_c1, v4_c74, v4_c76, _]) = Self::__sin_cos4([
+            q[3],
+            q[2],
+            q[1],
+            0.0,
+        ]);
         let v4_7 = v4_c1 * qd[0];
         let v4_8 = qd[3] * v4_7;
         let v4_9 = Self::__fma(-(qdd[0]), v4_s1, -v4_8);
@@ -1069,8 +1163,6 @@ impl Tree5 {
         let v4_68 = Self::__fma(-(v4_s1), v4_66, (-0.15) * v4_61);
         let v4_70 = Self::__fma((-2.0), v4_20, v4_23);
         let v4_72 = Self::__fma(v4_70, v4_s1, v4_62 * v4_c1);
-        let (v4_s74, v4_c74) = Self::__sin_cos(q[2]);
-        let (v4_s76, v4_c76) = Self::__sin_cos(q[1]);
         let v4_78 = v4_s76 * qd[0];
         let v4_82 = v4_c76 * qd[0];
         let v4_84 = Self::__fma(v4_c74, v4_82, -(v4_s74) * v4_78);
@@ -1385,8 +1477,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::__sin_cos(q[0]);
-        let (v6_s3, v6_c3) = Self::__sin_cos(q[3]);
+        let ([v6_s0, v6_s3, _, _], [v6_c0, v6_c3, _, _]) = Self::__sin_cos4([
+            q[0],
+            q[3],
+            0.0,
+            0.0,
+        ]);
         let v6_5 = v6_c0 * v6_s3;
         let v6_7 = v6_c3 * v6_c0;
         let v6_11 = Self::__fma(q[4], v6_7, Self::__fma((-0.1), v6_s0, (-0.3) * v6_5));
@@ -1421,8 +1517,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v7_s0, v7_c0) = Self::__sin_cos(q[0]);
-        let (v7_s3, v7_c3) = Self::__sin_cos(q[3]);
+        let ([v7_s0, v7_s3, _, _], [v7_c0, v7_c3, _, _]) = Self::__sin_cos4([
+            q[0],
+            q[3],
+            0.0,
+            0.0,
+        ]);
         let v7_5 = v7_s0 * v7_s3;
         let v7_8 = v7_c3 * v7_s0;
         let v7_9 = q[4] * v7_8;
@@ -1462,8 +1562,12 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
-        let (v8_s1, v8_c1) = Self::__sin_cos(q[1]);
-        let (v8_s4, v8_c4) = Self::__sin_cos(q[2]);
+        let ([v8_s1, v8_s4, v8_s56, _], [v8_c1, v8_c4, v8_c56, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            0.0,
+        ]);
         let v8_6 = self.m3 * v8_s4;
         let v8_7 = v8_s1 * v8_6;
         let v8_9 = self.m3 * v8_c4;
@@ -1515,7 +1619,6 @@ impl Tree5 {
             ),
         );
         let v8_55 = qd[1] * v8_54;
-        let (v8_s56, v8_c56) = Self::__sin_cos(q[3]);
         let v8_59 = Self::__fma(0.00364, v8_c56, 0.03923 * v8_s56);
         let v8_62 = Self::__fma(0.7, q[4], (-0.044));
         let v8_64 = Self::__fma(-(v8_62), v8_s56, 0.182 * v8_c56);
@@ -1639,8 +1742,12 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 5>) {
-        let (v9_s1, v9_c1) = Self::__sin_cos(q[2]);
-        let (v9_s3, v9_c3) = Self::__sin_cos(q[1]);
+        let ([v9_s1, v9_s3, v9_s193, _], [v9_c1, v9_c3, v9_c193, _]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[3],
+            0.0,
+        ]);
         let v9_6 = v9_s3 * qd[0];
         let v9_10 = v9_c3 * qd[0];
         let v9_12 = Self::__fma(v9_c1, v9_10, -(v9_s1) * v9_6);
@@ -1876,7 +1983,6 @@ impl Tree5 {
             ),
         );
         let v9_192 = Self::__fma(v9_190, v9_s3, v9_185 * v9_c3);
-        let (v9_s193, v9_c193) = Self::__sin_cos(q[3]);
         let v9_195 = qdd[0] * v9_s193;
         let v9_198 = v9_c193 * qd[0];
         let v9_199 = qd[3] * v9_198;
@@ -2533,7 +2639,12 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let (v10_s1, v10_c1) = Self::__sin_cos(q[3]);
+        let ([v10_s1, v10_s44, v10_s59, _], [v10_c1, v10_c44, v10_c59, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v10_4 = v10_s1 * qd[0];
         let v10_5 = qd[3] * v10_4;
         let v10_7 = qd[0] * qd[0] * v10_s1 * v10_s1;
@@ -2600,7 +2711,6 @@ impl Tree5 {
             ),
         );
         let v10_42 = Self::__fma((-0.15), v10_36, Self::__fma((-0.3), v10_22, -v10_41));
-        let (v10_s44, v10_c44) = Self::__sin_cos(q[1]);
         let v10_48 = v10_s44 * qd[0];
         let v10_49 = qd[1] * v10_48;
         let v10_52 = Self::__fma(0.3, qd[1], (-0.15) * v10_48);
@@ -2608,7 +2718,6 @@ impl Tree5 {
         let v10_54 = qd[0] * qd[0] * v10_c44 * v10_c44;
         let v10_55 = Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53));
         let v10_56 = Self::__fma((-0.21), qd[1], (-0.014) * v10_48);
-        let (v10_s59, v10_c59) = Self::__sin_cos(q[2]);
         let v10_63 = v10_c44 * qd[0];
         let v10_65 = Self::__fma(v10_c59, v10_63, -(v10_s59) * v10_48);
         let v10_66 = self.m3 * v10_65 * v10_65;
@@ -2911,7 +3020,12 @@ impl Tree5 {
         qd_r: &::nalgebra::SVector<f64, 5>,
         qdd_r: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let (v11_s1, v11_c1) = Self::__sin_cos(q[3]);
+        let ([v11_s1, v11_s103, v11_s161, _], [v11_c1, v11_c103, v11_c161, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v11_4 = v11_c1 * qdd_r[3];
         let v11_8 = qd[0] * qd_r[0];
         let v11_9 = v11_c1 * v11_c1 * v11_8;
@@ -3013,7 +3127,6 @@ impl Tree5 {
             v11_s1,
             Self::__fma((-0.5), v11_101, Self::__fma((-0.3), v11_96, 0.5 * v11_95)),
         );
-        let (v11_s103, v11_c103) = Self::__sin_cos(q[1]);
         let v11_106 = v11_s103 * v11_s103 * v11_8;
         let v11_110 = qd[1] * qd_r[1];
         let v11_111 = Self::__fma(2.0, v11_110, (-2.0) * v11_106);
@@ -3089,7 +3202,6 @@ impl Tree5 {
                 ),
             ),
         );
-        let (v11_s161, v11_c161) = Self::__sin_cos(q[2]);
         let v11_164 = qd[2] + qd[1];
         let v11_166 = v11_c103 * v11_c161;
         let v11_167 = qd_r[0] * v11_166;
@@ -3480,7 +3592,12 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v12_s1, v12_c1) = Self::__sin_cos(q[3]);
+        let ([v12_s1, v12_s17, v12_s49, _], [v12_c1, v12_c17, v12_c49, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v12_4 = v12_s1 * qd[0];
         let v12_5 = qd[3] * v12_4;
         let v12_6 = qd[0] * qd[0] * v12_s1 * v12_s1;
@@ -3489,7 +3606,6 @@ impl Tree5 {
         let v12_12 = Self::__fma(v12_10, qd[3], 0.3 * v12_6);
         let v12_15 = qd[2] + qd[1];
         let v12_16 = v12_15 * v12_15;
-        let (v12_s17, v12_c17) = Self::__sin_cos(q[1]);
         let v12_19 = v12_s17 * qd[0];
         let v12_20 = qd[1] * v12_19;
         let v12_21 = qd[0] * qd[0] * v12_s1 * v12_c1;
@@ -3510,7 +3626,6 @@ impl Tree5 {
         let v12_46 = Self::__fma(0.05, v12_8, qd[4] - v12_10);
         let v12_47 = v12_46 * v12_46;
         let v12_48 = Self::__fma(0.5, v12_47, Self::__fma(0.5, v12_44, 0.5 * v12_43));
-        let (v12_s49, v12_c49) = Self::__sin_cos(q[2]);
         let v12_53 = v12_c17 * qd[0];
         let v12_54 = v12_s49 * v12_53;
         let v12_55 = Self::__fma(v12_c49, v12_19, v12_54);
@@ -3618,9 +3733,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let (v13_s2, v13_c2) = Self::__sin_cos(q[3]);
-        let (v13_s10, v13_c10) = Self::__sin_cos(q[1]);
-        let (v13_s16, v13_c16) = Self::__sin_cos(q[2]);
+        let ([v13_s2, v13_s10, v13_s16, _], [v13_c2, v13_c10, v13_c16, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v13_144 = self.g * v13_s2;
         let v13_158 = self.g * v13_c2;
         let v13_221 = self.g * v13_s10;
@@ -3645,16 +3763,19 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
+        let ([v14_s2, v14_s10, v14_s16, _], [v14_c2, v14_c10, v14_c16, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v14_1 = Self::__fma(0.7, q[4], (-0.044));
-        let (v14_s2, v14_c2) = Self::__sin_cos(q[3]);
         let v14_6 = Self::__fma(v14_1, v14_c2, 0.182 * v14_s2);
         let v14_7 = v14_6 * v14_s2;
         let v14_9 = self.m3 + 1.4;
-        let (v14_s10, v14_c10) = Self::__sin_cos(q[1]);
         let v14_12 = v14_c10 * v14_c10;
         let v14_13 = Self::__fma(0.09, v14_12, 0.0225);
         let v14_15 = Self::__fma((-0.01), self.m3, 0.014);
-        let (v14_s16, v14_c16) = Self::__sin_cos(q[2]);
         let v14_18 = self.m3 * v14_c16 * v14_c16;
         let v14_20 = Self::__fma(0.0001, self.m3, 0.002);
         let v14_22 = Self::__fma(0.0101, self.m3, 0.008);
@@ -3810,9 +3931,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s2, v15_c2) = Self::__sin_cos(q[3]);
-        let (v15_s10, v15_c10) = Self::__sin_cos(q[1]);
-        let (v15_s16, v15_c16) = Self::__sin_cos(q[2]);
+        let ([v15_s2, v15_s10, v15_s16, _], [v15_c2, v15_c10, v15_c16, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v15_1295 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
         let v15_2905 = Self::__fma(0.15, v15_1295, Self::__fma(0.3, v15_s10, 0.4));
         let v15_2907 = Self::__fma(
@@ -3846,16 +3970,19 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 1>) {
+        let ([v16_s3, v16_s15, v16_s17, _], [v16_c3, v16_c15, v16_c17, _]) = Self::__sin_cos4([
+            q[3],
+            q[1],
+            q[2],
+            0.0,
+        ]);
         let v16_2 = Self::__fma(0.7, q[4], (-0.044));
-        let (v16_s3, v16_c3) = Self::__sin_cos(q[3]);
         let v16_7 = Self::__fma(v16_2, v16_c3, (-0.208) * v16_s3);
         let v16_8 = v16_7 * v16_s3;
         let v16_9 = q[4] * q[4];
         let v16_10 = v16_9 + 0.0025;
         let v16_11 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v16_10, 0.09404));
         let v16_13 = Self::__fma(v16_11, v16_c3, 0.00364 * v16_s3);
-        let (v16_s15, v16_c15) = Self::__sin_cos(q[1]);
-        let (v16_s17, v16_c17) = Self::__sin_cos(q[2]);
         let v16_19 = self.m3 * v16_c17;
         let v16_21 = Self::__fma(0.3, self.m3, Self::__fma(0.15, v16_19, 0.21));
         let v16_25 = self.m3 * v16_s17;
@@ -4340,9 +4467,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[0]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[2]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[1]);
+        let ([v17_s0, v17_s2, v17_s4, _], [v17_c0, v17_c2, v17_c4, _]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[1],
+            0.0,
+        ]);
         let v17_6 = v17_s2 * v17_s4;
         let v17_10 = v17_c4 * v17_c0;
         let v17_12 = Self::__fma(v17_c2, v17_10, -(v17_c0) * v17_6);
@@ -4386,9 +4516,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v18_s0, v18_c0) = Self::__sin_cos(q[0]);
-        let (v18_s2, v18_c2) = Self::__sin_cos(q[2]);
-        let (v18_s4, v18_c4) = Self::__sin_cos(q[1]);
+        let ([v18_s0, v18_s2, v18_s4, _], [v18_c0, v18_c2, v18_c4, _]) = Self::__sin_cos4([
+            q[0],
+            q[2],
+            q[1],
+            0.0,
+        ]);
         let v18_7 = v18_c4 * v18_s0;
         let v18_11 = v18_s2 * v18_s4;
         let v18_13 = Self::__fma(-(v18_s0), v18_11, v18_c2 * v18_7);
@@ -4442,8 +4575,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
-        let (v19_s3, v19_c3) = Self::__sin_cos(q[3]);
+        let ([v19_s0, v19_s3, _, _], [v19_c0, v19_c3, _, _]) = Self::__sin_cos4([
+            q[0],
+            q[3],
+            0.0,
+            0.0,
+        ]);
         let v19_5 = v19_c0 * v19_s3;
         let v19_7 = v19_c3 * v19_c0;
         let v19_11 = Self::__fma(
@@ -4486,8 +4623,12 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let (v20_s0, v20_c0) = Self::__sin_cos(q[0]);
-        let (v20_s3, v20_c3) = Self::__sin_cos(q[3]);
+        let ([v20_s0, v20_s3, _, _], [v20_c0, v20_c3, _, _]) = Self::__sin_cos4([
+            q[0],
+            q[3],
+            0.0,
+            0.0,
+        ]);
         let v20_5 = v20_s0 * v20_s3;
         let v20_8 = v20_c3 * v20_s0;
         let v20_9 = q[4] * v20_8;

@@ -101,10 +101,87 @@ impl Ur5 {
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin = (sb & !odd) | (cb & odd);
         let cos = (cb & !odd) | (sb & odd);
-        (
+        let out = (
             f64::from_bits(sin ^ ((k & 2) << 62)),
             f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-        )
+        );
+        out
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let x = xs[i];
+            let round = 6755399441055744.0;
+            let t = Self::__fma(x, 0.6366197723675814, round);
+            let k = t.to_bits();
+            let kf = t - round;
+            let r = Self::__fma(
+                -kf,
+                0.00000000006077100506506192,
+                Self::__fma(-kf, 1.5707963267341256, x),
+            );
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let sp0_0 = Self::__fma((-0.008333333333333333), z, 0.16666666666666666);
+            let sp0_1 = Self::__fma(
+                (-0.0000027557319223985893),
+                z,
+                0.0001984126984126984,
+            );
+            let sp0_2 = Self::__fma(
+                (-0.00000000016059043836821613),
+                z,
+                0.00000002505210838544172,
+            );
+            let sp0_3 = Self::__fma(
+                (-0.0000000000000028114572543455206),
+                z,
+                0.0000000000007647163731819816,
+            );
+            let sp1_0 = Self::__fma(sp0_1, z2, sp0_0);
+            let sp1_1 = Self::__fma(sp0_3, z2, sp0_2);
+            let sp2_0 = Self::__fma(sp1_1, z4, sp1_0);
+            let sp = sp2_0;
+            let cp0_0 = Self::__fma(0.041666666666666664, z, (-0.5));
+            let cp0_1 = Self::__fma(0.0000248015873015873, z, (-0.001388888888888889));
+            let cp0_2 = Self::__fma(
+                0.00000000208767569878681,
+                z,
+                (-0.0000002755731922398589),
+            );
+            let cp0_3 = Self::__fma(
+                0.00000000000004779477332387385,
+                z,
+                (-0.000000000011470745597729725),
+            );
+            let cp1_0 = Self::__fma(cp0_1, z2, cp0_0);
+            let cp1_1 = Self::__fma(cp0_3, z2, cp0_2);
+            let cp2_0 = Self::__fma(cp1_1, z4, cp1_0);
+            let cp = cp2_0;
+            let s = Self::__fma(-(r * z), sp, r);
+            let c = Self::__fma(z, cp, 1.0);
+            let odd = 0u64.wrapping_sub(k & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let sin = (sb & !odd) | (cb & odd);
+            let cos = (cb & !odd) | (sb & odd);
+            let out = (
+                f64::from_bits(sin ^ ((k & 2) << 62)),
+                f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+            );
+            sines[i] = out.0;
+            cosines[i] = out.1;
+        }
+        (sines, cosines)
     }
     /// The inertia matrix B(q), 6 × 6, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
@@ -117,13 +194,15 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v0_s0, v0_c0) = Self::__sin_cos(q[1]);
-        let (v0_s2, v0_c2) = Self::__sin_cos(q[2]);
-        let (v0_s4, v0_c4) = Self::__sin_cos(q[3]);
-        let (v0_s6, v0_c6) = Self::__sin_cos(q[5]);
+        let ([v0_s0, v0_s2, v0_s4, v0_s6], [v0_c0, v0_c2, v0_c4, v0_c6]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v0_s14, v0_c14) = Self::__sin_cos(q[4]);
         let v0_8 = v0_s6 * v0_s6;
         let v0_10 = v0_c6 * v0_c6;
-        let (v0_s14, v0_c14) = Self::__sin_cos(q[4]);
         let v0_16 = v0_c14 * v0_s4 * v0_s6 * v0_c6;
         let v0_20 = v0_s14 * v0_s14;
         let v0_25 = v0_c14 * v0_c4 * v0_s6 * v0_c6;
@@ -345,11 +424,14 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v1_s1, v1_c1) = Self::__sin_cos(q[1]);
-        let (v1_s3, v1_c3) = Self::__sin_cos(q[2]);
+        let ([v1_s1, v1_s3, v1_s11, _], [v1_c1, v1_c3, v1_c11, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            0.0,
+        ]);
         let v1_9 = Self::__fma(-(v1_c3), v1_c1, v1_s3 * v1_s1);
         let v1_10 = 9.81 * v1_9;
-        let (v1_s11, v1_c11) = Self::__sin_cos(q[3]);
         let v1_14 = v1_c3 * v1_s1;
         let v1_15 = v1_s3 * v1_c1;
         let v1_16 = Self::__fma((-9.81), v1_15, (-9.81) * v1_14);
@@ -376,8 +458,13 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v2_s0, v2_c0) = Self::__sin_cos(q[2]);
-        let (v2_s2, v2_c2) = Self::__sin_cos(q[1]);
+        let ([v2_s0, v2_s2, v2_s34, v2_s58], [v2_c0, v2_c2, v2_c34, v2_c58]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[3],
+            q[4],
+        ]);
+        let (v2_s72, v2_c72) = Self::__sin_cos(q[5]);
         let v2_5 = v2_c2 * qd[0];
         let v2_9 = v2_s2 * qd[0];
         let v2_11 = Self::__fma(v2_c0, v2_9, v2_s0 * v2_5);
@@ -391,7 +478,6 @@ impl Ur5 {
         let v2_28 = Self::__fma(v2_11, v2_14, v2_27);
         let v2_30 = qd[3] + v2_14;
         let v2_33 = Self::__fma(v2_s0, v2_9, -(v2_c0) * v2_5);
-        let (v2_s34, v2_c34) = Self::__sin_cos(q[3]);
         let v2_39 = Self::__fma(-(v2_11), v2_s34, -(v2_33) * v2_c34);
         let v2_44 = Self::__fma(
             -(v2_33),
@@ -408,12 +494,10 @@ impl Ur5 {
         let v2_53 = qdd[1] + qdd[2];
         let v2_55 = Self::__fma(0.59565195167475, v2_14, 0.051322656825 * v2_11);
         let v2_57 = v2_33 * v2_14;
-        let (v2_s58, v2_c58) = Self::__sin_cos(q[4]);
         let v2_63 = Self::__fma(v2_11, v2_c34, -(v2_33) * v2_s34);
         let v2_67 = Self::__fma(-(v2_c58), v2_30, v2_63 * v2_s58);
         let v2_68 = qd[5] - v2_67;
         let v2_71 = Self::__fma(v2_30, v2_s58, v2_c58 * v2_63);
-        let (v2_s72, v2_c72) = Self::__sin_cos(q[5]);
         let v2_76 = -v2_39 + qd[4];
         let v2_79 = Self::__fma(-(v2_76), v2_c72, -(v2_71) * v2_s72);
         let v2_80 = v2_68 * v2_79;
@@ -763,24 +847,27 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v3_s3, v3_c3) = Self::__sin_cos(q[1]);
+        let ([v3_s3, v3_s28, v3_s41, v3_s65], [v3_c3, v3_c28, v3_c41, v3_c65]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v3_s97, v3_c97) = Self::__sin_cos(q[5]);
         let v3_8 = v3_s3 * qd[0];
         let v3_11 = v3_c3 * qd[0];
         let v3_13 = Self::__fma(pi[7], v3_11, -(pi[5]) * v3_8);
         let v3_19 = qdd[1] + qdd[2];
         let v3_25 = qd[2] + qd[1];
-        let (v3_s28, v3_c28) = Self::__sin_cos(q[2]);
         let v3_33 = Self::__fma(v3_s28, v3_8, -(v3_c28) * v3_11);
         let v3_36 = Self::__fma(v3_c28, v3_8, v3_s28 * v3_11);
         let v3_39 = Self::__fma(-(v3_33), pi[14], -(v3_36) * pi[12]);
-        let (v3_s41, v3_c41) = Self::__sin_cos(q[3]);
         let v3_46 = Self::__fma(v3_36, v3_c41, -(v3_33) * v3_s41);
         let v3_51 = Self::__fma(-(v3_36), v3_s41, -(v3_33) * v3_c41);
         let v3_54 = Self::__fma(-(v3_51), pi[19], -(v3_46) * pi[21]);
         let v3_57 = qd[3] + v3_25;
         let v3_60 = qdd[3] + v3_19;
         let v3_64 = -v3_51 + qd[4];
-        let (v3_s65, v3_c65) = Self::__sin_cos(q[4]);
         let v3_70 = Self::__fma(-(v3_c65), v3_57, v3_46 * v3_s65);
         let v3_71 = -v3_70;
         let v3_72 = v3_64 * v3_71;
@@ -809,7 +896,6 @@ impl Ur5 {
             v3_93,
             Self::__fma(v3_71, qd[4], v3_60 * v3_s65),
         );
-        let (v3_s97, v3_c97) = Self::__sin_cos(q[5]);
         let v3_101 = Self::__fma(v3_57, v3_s65, v3_c65 * v3_46);
         let v3_105 = Self::__fma(-(v3_64), v3_s97, v3_101 * v3_c97);
         let v3_109 = Self::__fma(-(v3_64), v3_c97, -(v3_101) * v3_s97);
@@ -1379,7 +1465,13 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v4_s1, v4_c1) = Self::__sin_cos(q[1]);
+        let ([v4_s1, v4_s59, v4_s201, v4_s394], [v4_c1, v4_c59, v4_c201, v4_c394]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v4_s666, v4_c666) = Self::__sin_cos(q[5]);
         let v4_6 = v4_s1 * qd[0];
         let v4_7 = qd[1] * v4_6;
         let v4_9 = v4_c1 * qdd[0];
@@ -1416,7 +1508,6 @@ impl Ur5 {
         let v4_54 = -v4_16 - v4_17;
         let v4_56 = Self::__fma(-(v4_c1), v4_54, v4_43);
         let v4_58 = Self::__fma((-0.13585), v4_20, 0.13585 * v4_56);
-        let (v4_s59, v4_c59) = Self::__sin_cos(q[2]);
         let v4_64 = Self::__fma(-(v4_s59), v4_6, v4_c59 * v4_28);
         let v4_65 = -v4_64;
         let v4_67 = qd[2] + qd[1];
@@ -1505,7 +1596,6 @@ impl Ur5 {
         );
         let v4_199 = Self::__fma(v4_c1, v4_197, v4_193 * v4_s1);
         let v4_200 = Self::__fma(0.13585, v4_190, -v4_199);
-        let (v4_s201, v4_c201) = Self::__sin_cos(q[3]);
         let v4_204 = qd[3] + v4_67;
         let v4_209 = Self::__fma(-(v4_73), v4_c201, v4_65 * v4_s201);
         let v4_210 = -v4_209;
@@ -1624,7 +1714,6 @@ impl Ur5 {
         let v4_390 = Self::__fma(0.1197, v4_375, -v4_389);
         let v4_392 = Self::__fma(v4_390, v4_s1, v4_c1 * v4_385);
         let v4_393 = Self::__fma(0.13585, v4_377, -v4_392);
-        let (v4_s394, v4_c394) = Self::__sin_cos(q[4]);
         let v4_399 = Self::__fma(v4_204, v4_s394, v4_c394 * v4_210);
         let v4_402 = Self::__fma(-(v4_c394), v4_204, v4_210 * v4_s394);
         let v4_403 = -v4_402;
@@ -1795,7 +1884,6 @@ impl Ur5 {
         let v4_661 = Self::__fma(v4_c1, v4_659, v4_s1 * v4_652);
         let v4_664 = Self::__fma(v4_s1, v4_651, v4_c1 * v4_656);
         let v4_665 = Self::__fma(0.13585, v4_664, -v4_661);
-        let (v4_s666, v4_c666) = Self::__sin_cos(q[5]);
         let v4_671 = Self::__fma(-(v4_408), v4_s666, v4_399 * v4_c666);
         let v4_675 = Self::__fma(-(v4_408), v4_c666, -(v4_399) * v4_s666);
         let v4_676 = v4_671 * v4_675;
@@ -2221,19 +2309,25 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v6_s0, v6_c0) = Self::__sin_cos(q[2]);
-        let (v6_s2, v6_c2) = Self::__sin_cos(q[1]);
-        let (v6_s4, v6_c4) = Self::__sin_cos(q[0]);
+        let ([v6_s0, v6_s2, v6_s4, v6_s13], [v6_c0, v6_c2, v6_c4, v6_c13]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[0],
+            q[3],
+        ]);
+        let ([v6_s23, v6_s30, _, _], [v6_c23, v6_c30, _, _]) = Self::__sin_cos4([
+            q[4],
+            q[5],
+            0.0,
+            0.0,
+        ]);
         let v6_6 = v6_c2 * v6_c4;
         let v6_10 = v6_s2 * v6_c0;
         let v6_12 = Self::__fma(-(v6_c4), v6_10, -(v6_s0) * v6_6);
-        let (v6_s13, v6_c13) = Self::__sin_cos(q[3]);
         let v6_17 = v6_s2 * v6_s0;
         let v6_20 = Self::__fma(-(v6_c0), v6_6, v6_c4 * v6_17);
         let v6_22 = Self::__fma(v6_c13, v6_20, -(v6_12) * v6_s13);
-        let (v6_s23, v6_c23) = Self::__sin_cos(q[4]);
         let v6_29 = Self::__fma(-(v6_s4), v6_s23, v6_22 * v6_c23);
-        let (v6_s30, v6_c30) = Self::__sin_cos(q[5]);
         let v6_35 = Self::__fma(-(v6_s13), v6_20, -(v6_12) * v6_c13);
         let v6_38 = Self::__fma(v6_35, v6_s30, v6_29 * v6_c30);
         let v6_41 = Self::__fma(-(v6_22), v6_s23, -(v6_s4) * v6_c23);
@@ -2299,13 +2393,16 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v7_s0, v7_c0) = Self::__sin_cos(q[1]);
-        let (v7_s2, v7_c2) = Self::__sin_cos(q[0]);
+        let ([v7_s0, v7_s2, v7_s7, v7_s14], [v7_c0, v7_c2, v7_c7, v7_c14]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let (v7_s73, v7_c73) = Self::__sin_cos(q[4]);
         let v7_4 = v7_c0 * v7_s2;
-        let (v7_s7, v7_c7) = Self::__sin_cos(q[2]);
         let v7_9 = v7_s0 * v7_s7;
         let v7_13 = Self::__fma(-(v7_c7), v7_4, v7_s2 * v7_9);
-        let (v7_s14, v7_c14) = Self::__sin_cos(q[3]);
         let v7_18 = v7_s0 * v7_c7;
         let v7_20 = Self::__fma(-(v7_s2), v7_18, -(v7_s7) * v7_4);
         let v7_23 = Self::__fma(-(v7_20), v7_c14, -(v7_13) * v7_s14);
@@ -2365,7 +2462,6 @@ impl Ur5 {
         let v7_70 = Self::__fma(-(v7_s2), v7_68, -(v7_66) * v7_c2);
         let v7_71 = -(v7_s2);
         let v7_72 = -(v7_50);
-        let (v7_s73, v7_c73) = Self::__sin_cos(q[4]);
         let v7_78 = Self::__fma(v7_c14, v7_48, -(v7_44) * v7_s14);
         let v7_81 = Self::__fma(-(v7_78), v7_s73, -(v7_s2) * v7_c73);
         let v7_82 = -(v7_23);
@@ -2413,10 +2509,13 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v8_s0, v8_c0) = Self::__sin_cos(q[1]);
-        let (v8_s3, v8_c3) = Self::__sin_cos(q[2]);
-        let (v8_s6, v8_c6) = Self::__sin_cos(q[3]);
-        let (v8_s8, v8_c8) = Self::__sin_cos(q[5]);
+        let ([v8_s0, v8_s3, v8_s6, v8_s8], [v8_c0, v8_c3, v8_c6, v8_c8]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v8_s14, v8_c14) = Self::__sin_cos(q[4]);
         let v8_10 = v8_s8 * v8_s8;
         let v8_12 = v8_c8 * v8_c8;
         let v8_13 = Self::__fma(
@@ -2424,7 +2523,6 @@ impl Ur5 {
             v8_12,
             Self::__fma(0.033822, v8_10, 0.11285608069875),
         );
-        let (v8_s14, v8_c14) = Self::__sin_cos(q[4]);
         let v8_17 = v8_c14 * v8_s14;
         let v8_18 = v8_13 * v8_17;
         let v8_20 = Self::__fma(0.2599851076883, v8_17, (-2.0) * v8_18);
@@ -3119,16 +3217,20 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
-        let (v9_s1, v9_c1) = Self::__sin_cos(q[1]);
+        let ([v9_s1, v9_s6, v9_s20, v9_s63], [v9_c1, v9_c6, v9_c20, v9_c63]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let (v9_s69, v9_c69) = Self::__sin_cos(q[4]);
         let v9_5 = v9_c1 * v9_s1 * qd[0] * qd[0];
-        let (v9_s6, v9_c6) = Self::__sin_cos(q[2]);
         let v9_8 = v9_c1 * qd[0];
         let v9_11 = v9_s1 * qd[0];
         let v9_13 = Self::__fma(v9_c6, v9_11, v9_s6 * v9_8);
         let v9_17 = Self::__fma(-(v9_s6), v9_11, v9_c6 * v9_8);
         let v9_18 = -v9_17;
         let v9_19 = v9_13 * v9_18;
-        let (v9_s20, v9_c20) = Self::__sin_cos(q[3]);
         let v9_22 = v9_18 * v9_s20;
         let v9_24 = v9_13 * v9_c20;
         let v9_25 = v9_22 - v9_24;
@@ -3167,8 +3269,6 @@ impl Ur5 {
         let v9_60 = v9_59 * v9_8;
         let v9_61 = Self::__fma((-0.1197), v9_11, 0.425 * qd[1]);
         let v9_62 = v9_61 * v9_8;
-        let (v9_s63, v9_c63) = Self::__sin_cos(q[5]);
-        let (v9_s69, v9_c69) = Self::__sin_cos(q[4]);
         let v9_71 = v9_c69 * v9_31;
         let v9_73 = Self::__fma(-(v9_s63), v9_71, -(v9_39) * v9_c63);
         let v9_74 = qd[5] * v9_73;
@@ -5132,10 +5232,12 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let (v10_s0, v10_c0) = Self::__sin_cos(q[1]);
-        let (v10_s2, v10_c2) = Self::__sin_cos(q[2]);
-        let (v10_s4, v10_c4) = Self::__sin_cos(q[3]);
-        let (v10_s6, v10_c6) = Self::__sin_cos(q[5]);
+        let ([v10_s0, v10_s2, v10_s4, v10_s6], [v10_c0, v10_c2, v10_c4, v10_c6]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+        ]);
         let (v10_s14, v10_c14) = Self::__sin_cos(q[4]);
         let v10_318 = v10_s0 * qd[0];
         let v10_328 = qd[2] + qd[1];
@@ -5443,7 +5545,19 @@ impl Ur5 {
         qd_r: &::nalgebra::SVector<f64, 6>,
         qdd_r: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let (v11_s1, v11_c1) = Self::__sin_cos(q[1]);
+        let (
+            [v11_s1,
+            v11_s53,
+            v11_s286,
+            v11_s596,
+            ],
+            [v11_c1,
+            v11_c53,
+            v11_c286,
+            v11_c596,
+            ],
+        ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
+        let (v11_s1067, v11_c1067) = Self::__sin_cos(q[5]);
         let v11_7 = v11_s1 * qd_r[0];
         let v11_8 = qd[1] * v11_7;
         let v11_12 = v11_c1 * qd[0];
@@ -5498,7 +5612,6 @@ impl Ur5 {
             v11_42,
             Self::__fma((-0.13585), v11_39, (-0.067925) * v11_50),
         );
-        let (v11_s53, v11_c53) = Self::__sin_cos(q[2]);
         let v11_57 = v11_s53 * v11_c1;
         let v11_59 = Self::__fma(qd_r[0], v11_57, v11_c53 * v11_7);
         let v11_65 = v11_s1 * qd[0];
@@ -5701,7 +5814,6 @@ impl Ur5 {
                 ),
             ),
         );
-        let (v11_s286, v11_c286) = Self::__sin_cos(q[3]);
         let v11_291 = Self::__fma(-(v11_108), v11_s286, v11_167 * v11_c286);
         let v11_293 = v11_c286 * v11_c53;
         let v11_295 = v11_s53 * v11_s286;
@@ -5948,7 +6060,6 @@ impl Ur5 {
                 ),
             ),
         );
-        let (v11_s596, v11_c596) = Self::__sin_cos(q[4]);
         let v11_601 = Self::__fma(v11_334, v11_s596, v11_c596 * v11_329);
         let v11_604 = Self::__fma(-(v11_338), v11_s596, v11_c596 * v11_330);
         let v11_606 = v11_601 * v11_604;
@@ -6318,7 +6429,6 @@ impl Ur5 {
                 ),
             ),
         );
-        let (v11_s1067, v11_c1067) = Self::__sin_cos(q[5]);
         let v11_1072 = Self::__fma(-(v11_s1067), v11_721, v11_652 * v11_c1067);
         let v11_1074 = v11_c1067 * v11_1072;
         let v11_1076 = v11_s1067 * v11_1072;
@@ -7123,8 +7233,14 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
+        let ([v12_s2, v12_s17, v12_s46, v12_s78], [v12_c2, v12_c17, v12_c46, v12_c78]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v12_s111, v12_c111) = Self::__sin_cos(q[5]);
         let v12_1 = 0.5 * qd[0] * qd[0];
-        let (v12_s2, v12_c2) = Self::__sin_cos(q[1]);
         let v12_4 = 0.5 * v12_c2 * v12_c2 * qd[0] * qd[0];
         let v12_6 = v12_c2 * qd[0];
         let v12_7 = qd[1] * v12_6;
@@ -7136,7 +7252,6 @@ impl Ur5 {
         let v12_14 = 0.13585 * v12_7;
         let v12_15 = 0.5 * qd[1] * qd[1];
         let v12_16 = 0.13585 * v12_12;
-        let (v12_s17, v12_c17) = Self::__sin_cos(q[2]);
         let v12_19 = v12_c17 * v12_6;
         let v12_22 = Self::__fma(v12_s17, v12_11, -v12_19);
         let v12_23 = 0.5 * v12_22 * v12_22;
@@ -7155,7 +7270,6 @@ impl Ur5 {
         let v12_42 = v12_34 * v12_c17;
         let v12_43 = Self::__fma(0.01615, v12_28, v12_42);
         let v12_45 = Self::__fma(v12_43, v12_25, (-0.425) * v12_41);
-        let (v12_s46, v12_c46) = Self::__sin_cos(q[3]);
         let v12_51 = Self::__fma(v12_30, v12_c46, -(v12_22) * v12_s46);
         let v12_52 = 0.5 * v12_51 * v12_51;
         let v12_54 = qd[3] + v12_25;
@@ -7171,7 +7285,6 @@ impl Ur5 {
         let v12_73 = Self::__fma(-(v12_36), v12_c46, v12_s46 * v12_62);
         let v12_74 = -v12_73;
         let v12_77 = Self::__fma(-(v12_51), v12_67, v12_54 * v12_74);
-        let (v12_s78, v12_c78) = Self::__sin_cos(q[4]);
         let v12_83 = Self::__fma(v12_54, v12_s78, v12_c78 * v12_51);
         let v12_84 = 0.5 * v12_83 * v12_83;
         let v12_87 = Self::__fma(-(v12_c78), v12_54, v12_51 * v12_s78);
@@ -7188,7 +7301,6 @@ impl Ur5 {
         let v12_103 = Self::__fma(v12_91, v12_101, -(v12_88) * v12_95);
         let v12_107 = Self::__fma(v12_67, v12_s78, v12_c78 * v12_97);
         let v12_110 = Self::__fma(-(v12_91), v12_107, v12_83 * v12_95);
-        let (v12_s111, v12_c111) = Self::__sin_cos(q[5]);
         let v12_116 = Self::__fma(-(v12_91), v12_s111, v12_83 * v12_c111);
         let v12_117 = 0.5 * v12_116 * v12_116;
         let v12_119 = qd[5] - v12_87;
@@ -7255,24 +7367,26 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
-        let (v13_s1, v13_c1) = Self::__sin_cos(q[1]);
+        let ([v13_s1, v13_s6, v13_s17, v13_s28], [v13_c1, v13_c6, v13_c17, v13_c28]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+        ]);
+        let (v13_s34, v13_c34) = Self::__sin_cos(q[5]);
         let v13_3 = -(9.81 * v13_c1);
         let v13_5 = -(9.81 * v13_s1);
-        let (v13_s6, v13_c6) = Self::__sin_cos(q[2]);
         let v13_11 = Self::__fma(-(v13_c6), v13_c1, v13_s6 * v13_s1);
         let v13_12 = 9.81 * v13_11;
         let v13_15 = Self::__fma(v13_s6, v13_c1, v13_c6 * v13_s1);
         let v13_16 = -(9.81 * v13_15);
-        let (v13_s17, v13_c17) = Self::__sin_cos(q[3]);
         let v13_22 = Self::__fma(-(v13_11), v13_s17, v13_c17 * v13_15);
         let v13_23 = 9.81 * v13_22;
         let v13_26 = Self::__fma(-(v13_s17), v13_15, -(v13_11) * v13_c17);
         let v13_27 = -(9.81 * v13_26);
-        let (v13_s28, v13_c28) = Self::__sin_cos(q[4]);
         let v13_30 = v13_c28 * v13_22;
         let v13_31 = 9.81 * v13_30;
         let v13_33 = -(9.81 * v13_22 * v13_s28);
-        let (v13_s34, v13_c34) = Self::__sin_cos(q[5]);
         let v13_39 = Self::__fma(v13_26, v13_s34, v13_c34 * v13_30);
         let v13_40 = 9.81 * v13_39;
         let v13_43 = Self::__fma(-(v13_s34), v13_30, v13_26 * v13_c34);
@@ -7328,11 +7442,14 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
+        let ([v14_s3, v14_s5, v14_s7, v14_s9], [v14_c3, v14_c5, v14_c7, v14_c9]) = Self::__sin_cos4([
+            q[2],
+            q[3],
+            q[4],
+            q[5],
+        ]);
+        let (v14_s43, v14_c43) = Self::__sin_cos(q[1]);
         let v14_1 = qd[5] * qd[5];
-        let (v14_s3, v14_c3) = Self::__sin_cos(q[2]);
-        let (v14_s5, v14_c5) = Self::__sin_cos(q[3]);
-        let (v14_s7, v14_c7) = Self::__sin_cos(q[4]);
-        let (v14_s9, v14_c9) = Self::__sin_cos(q[5]);
         let v14_12 = v14_s9 * v14_c9;
         let v14_13 = v14_s7 * v14_12;
         let v14_15 = Self::__fma(0.0166855268546, v14_13, (-0.001653980355));
@@ -7356,7 +7473,6 @@ impl Ur5 {
         let v14_40 = v14_c3 * v14_39;
         let v14_41 = Self::__fma((-0.017784735), v14_38, v14_40);
         let v14_42 = Self::__fma(0.1197, v14_41, -v14_37);
-        let (v14_s43, v14_c43) = Self::__sin_cos(q[1]);
         let v14_49 = v14_c3 * v14_c5;
         let v14_50 = v14_s3 * v14_39;
         let v14_51 = Self::__fma(0.017784735, v14_49, v14_50);
@@ -7625,9 +7741,12 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let (v15_s0, v15_c0) = Self::__sin_cos(q[1]);
-        let (v15_s2, v15_c2) = Self::__sin_cos(q[2]);
-        let (v15_s4, v15_c4) = Self::__sin_cos(q[3]);
+        let ([v15_s0, v15_s2, v15_s4, _], [v15_c0, v15_c2, v15_c4, _]) = Self::__sin_cos4([
+            q[1],
+            q[2],
+            q[3],
+            0.0,
+        ]);
         let v15_3177 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
         let v15_3181 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
         let v15_3187 = Self::__fma(-(v15_s4), v15_3181, -(v15_3177) * v15_c4);
@@ -7672,18 +7791,21 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let (v16_s0, v16_c0) = Self::__sin_cos(q[2]);
-        let (v16_s3, v16_c3) = Self::__sin_cos(q[5]);
+        let ([v16_s0, v16_s3, v16_s7, v16_s13], [v16_c0, v16_c3, v16_c7, v16_c13]) = Self::__sin_cos4([
+            q[2],
+            q[5],
+            q[4],
+            q[3],
+        ]);
+        let (v16_s56, v16_c56) = Self::__sin_cos(q[1]);
         let v16_5 = v16_c3 * v16_c3;
         let v16_6 = Self::__fma((-0.0166855268546), v16_5, 0.033822);
-        let (v16_s7, v16_c7) = Self::__sin_cos(q[4]);
         let v16_11 = v16_s7 * v16_s7;
         let v16_12 = Self::__fma(
             v16_6 * v16_c7,
             v16_c7,
             Self::__fma(0.0171364731454, v16_11, 0.00460883622975),
         );
-        let (v16_s13, v16_c13) = Self::__sin_cos(q[3]);
         let v16_18 = v16_s3 * v16_c3;
         let v16_19 = v16_c7 * v16_18;
         let v16_20 = v16_s13 * v16_19;
@@ -7727,7 +7849,6 @@ impl Ur5 {
             v16_c0,
             Self::__fma(v16_s0, v16_39, (-0.425) * v16_54),
         );
-        let (v16_s56, v16_c56) = Self::__sin_cos(q[1]);
         let v16_61 = Self::__fma(v16_c0, v16_43, v16_s0 * v16_47);
         let v16_63 = v16_s0 * v16_c13;
         let v16_64 = v16_c0 * v16_52;
@@ -8273,19 +8394,25 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s0, v17_c0) = Self::__sin_cos(q[2]);
-        let (v17_s2, v17_c2) = Self::__sin_cos(q[1]);
-        let (v17_s4, v17_c4) = Self::__sin_cos(q[0]);
+        let ([v17_s0, v17_s2, v17_s4, v17_s13], [v17_c0, v17_c2, v17_c4, v17_c13]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[0],
+            q[3],
+        ]);
+        let ([v17_s23, v17_s30, _, _], [v17_c23, v17_c30, _, _]) = Self::__sin_cos4([
+            q[4],
+            q[5],
+            0.0,
+            0.0,
+        ]);
         let v17_6 = v17_c2 * v17_c4;
         let v17_10 = v17_s2 * v17_c0;
         let v17_12 = Self::__fma(-(v17_c4), v17_10, -(v17_s0) * v17_6);
-        let (v17_s13, v17_c13) = Self::__sin_cos(q[3]);
         let v17_17 = v17_s2 * v17_s0;
         let v17_20 = Self::__fma(-(v17_c0), v17_6, v17_c4 * v17_17);
         let v17_22 = Self::__fma(v17_c13, v17_20, -(v17_12) * v17_s13);
-        let (v17_s23, v17_c23) = Self::__sin_cos(q[4]);
         let v17_29 = Self::__fma(-(v17_s4), v17_s23, v17_22 * v17_c23);
-        let (v17_s30, v17_c30) = Self::__sin_cos(q[5]);
         let v17_35 = Self::__fma(-(v17_s13), v17_20, -(v17_12) * v17_c13);
         let v17_38 = Self::__fma(v17_35, v17_s30, v17_29 * v17_c30);
         let v17_41 = Self::__fma(-(v17_22), v17_s23, -(v17_s4) * v17_c23);
@@ -8359,13 +8486,16 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v18_s0, v18_c0) = Self::__sin_cos(q[1]);
-        let (v18_s2, v18_c2) = Self::__sin_cos(q[0]);
+        let ([v18_s0, v18_s2, v18_s7, v18_s14], [v18_c0, v18_c2, v18_c7, v18_c14]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let (v18_s73, v18_c73) = Self::__sin_cos(q[4]);
         let v18_4 = v18_c0 * v18_s2;
-        let (v18_s7, v18_c7) = Self::__sin_cos(q[2]);
         let v18_9 = v18_s0 * v18_s7;
         let v18_13 = Self::__fma(-(v18_c7), v18_4, v18_s2 * v18_9);
-        let (v18_s14, v18_c14) = Self::__sin_cos(q[3]);
         let v18_18 = v18_s0 * v18_c7;
         let v18_20 = Self::__fma(-(v18_s2), v18_18, -(v18_s7) * v18_4);
         let v18_23 = Self::__fma(-(v18_20), v18_c14, -(v18_13) * v18_s14);
@@ -8433,7 +8563,6 @@ impl Ur5 {
         let v18_70 = Self::__fma(-(v18_s2), v18_68, -(v18_66) * v18_c2);
         let v18_71 = -(v18_s2);
         let v18_72 = -(v18_50);
-        let (v18_s73, v18_c73) = Self::__sin_cos(q[4]);
         let v18_78 = Self::__fma(v18_c14, v18_48, -(v18_44) * v18_s14);
         let v18_81 = Self::__fma(-(v18_78), v18_s73, -(v18_s2) * v18_c73);
         let v18_82 = -(v18_23);
@@ -8479,20 +8608,26 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v19_s0, v19_c0) = Self::__sin_cos(q[0]);
-        let (v19_s2, v19_c2) = Self::__sin_cos(q[4]);
-        let (v19_s5, v19_c5) = Self::__sin_cos(q[2]);
-        let (v19_s7, v19_c7) = Self::__sin_cos(q[1]);
+        let ([v19_s0, v19_s2, v19_s5, v19_s7], [v19_c0, v19_c2, v19_c5, v19_c7]) = Self::__sin_cos4([
+            q[0],
+            q[4],
+            q[2],
+            q[1],
+        ]);
+        let ([v19_s17, v19_s33, _, _], [v19_c17, v19_c33, _, _]) = Self::__sin_cos4([
+            q[3],
+            q[5],
+            0.0,
+            0.0,
+        ]);
         let v19_10 = v19_c7 * v19_c0;
         let v19_14 = v19_s7 * v19_c5;
         let v19_16 = Self::__fma(-(v19_c0), v19_14, -(v19_s5) * v19_10);
-        let (v19_s17, v19_c17) = Self::__sin_cos(q[3]);
         let v19_21 = v19_s7 * v19_s5;
         let v19_24 = Self::__fma(-(v19_c5), v19_10, v19_c0 * v19_21);
         let v19_26 = Self::__fma(v19_c17, v19_24, -(v19_16) * v19_s17);
         let v19_29 = Self::__fma(-(v19_26), v19_s2, -(v19_s0) * v19_c2);
         let v19_32 = Self::__fma(-(v19_s0), v19_s2, v19_26 * v19_c2);
-        let (v19_s33, v19_c33) = Self::__sin_cos(q[5]);
         let v19_38 = Self::__fma(-(v19_s17), v19_24, -(v19_16) * v19_c17);
         let v19_41 = Self::__fma(v19_38, v19_s33, v19_32 * v19_c33);
         let v19_42 = -(v19_41);
@@ -8581,18 +8716,20 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v20_s0, v20_c0) = Self::__sin_cos(q[1]);
-        let (v20_s2, v20_c2) = Self::__sin_cos(q[0]);
+        let ([v20_s0, v20_s2, v20_s7, v20_s14], [v20_c0, v20_c2, v20_c7, v20_c14]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let (v20_s28, v20_c28) = Self::__sin_cos(q[4]);
         let v20_4 = v20_c0 * v20_s2;
-        let (v20_s7, v20_c7) = Self::__sin_cos(q[2]);
         let v20_9 = v20_s0 * v20_s7;
         let v20_13 = Self::__fma(-(v20_c7), v20_4, v20_s2 * v20_9);
-        let (v20_s14, v20_c14) = Self::__sin_cos(q[3]);
         let v20_18 = v20_s0 * v20_c7;
         let v20_20 = Self::__fma(-(v20_s2), v20_18, -(v20_s7) * v20_4);
         let v20_23 = Self::__fma(-(v20_20), v20_c14, -(v20_13) * v20_s14);
         let v20_27 = Self::__fma(-(v20_20), v20_s14, v20_13 * v20_c14);
-        let (v20_s28, v20_c28) = Self::__sin_cos(q[4]);
         let v20_33 = Self::__fma(v20_c28, v20_c2, -(v20_27) * v20_s28);
         let v20_34 = Self::__fma(
             (-0.0823),
@@ -8759,19 +8896,25 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v21_s0, v21_c0) = Self::__sin_cos(q[2]);
-        let (v21_s2, v21_c2) = Self::__sin_cos(q[1]);
-        let (v21_s4, v21_c4) = Self::__sin_cos(q[0]);
+        let ([v21_s0, v21_s2, v21_s4, v21_s13], [v21_c0, v21_c2, v21_c4, v21_c13]) = Self::__sin_cos4([
+            q[2],
+            q[1],
+            q[0],
+            q[3],
+        ]);
+        let ([v21_s23, v21_s30, _, _], [v21_c23, v21_c30, _, _]) = Self::__sin_cos4([
+            q[4],
+            q[5],
+            0.0,
+            0.0,
+        ]);
         let v21_6 = v21_c2 * v21_c4;
         let v21_10 = v21_s2 * v21_c0;
         let v21_12 = Self::__fma(-(v21_c4), v21_10, -(v21_s0) * v21_6);
-        let (v21_s13, v21_c13) = Self::__sin_cos(q[3]);
         let v21_17 = v21_s2 * v21_s0;
         let v21_20 = Self::__fma(-(v21_c0), v21_6, v21_c4 * v21_17);
         let v21_22 = Self::__fma(v21_c13, v21_20, -(v21_12) * v21_s13);
-        let (v21_s23, v21_c23) = Self::__sin_cos(q[4]);
         let v21_29 = Self::__fma(-(v21_s4), v21_s23, v21_22 * v21_c23);
-        let (v21_s30, v21_c30) = Self::__sin_cos(q[5]);
         let v21_35 = Self::__fma(-(v21_s13), v21_20, -(v21_12) * v21_c13);
         let v21_38 = Self::__fma(v21_35, v21_s30, v21_29 * v21_c30);
         let v21_41 = Self::__fma(-(v21_s30), v21_29, v21_35 * v21_c30);
@@ -8855,18 +8998,20 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let (v22_s0, v22_c0) = Self::__sin_cos(q[1]);
-        let (v22_s2, v22_c2) = Self::__sin_cos(q[0]);
+        let ([v22_s0, v22_s2, v22_s7, v22_s14], [v22_c0, v22_c2, v22_c7, v22_c14]) = Self::__sin_cos4([
+            q[1],
+            q[0],
+            q[2],
+            q[3],
+        ]);
+        let (v22_s28, v22_c28) = Self::__sin_cos(q[4]);
         let v22_4 = v22_c0 * v22_s2;
-        let (v22_s7, v22_c7) = Self::__sin_cos(q[2]);
         let v22_9 = v22_s0 * v22_s7;
         let v22_13 = Self::__fma(-(v22_c7), v22_4, v22_s2 * v22_9);
-        let (v22_s14, v22_c14) = Self::__sin_cos(q[3]);
         let v22_18 = v22_s0 * v22_c7;
         let v22_20 = Self::__fma(-(v22_s2), v22_18, -(v22_s7) * v22_4);
         let v22_23 = Self::__fma(-(v22_20), v22_c14, -(v22_13) * v22_s14);
         let v22_27 = Self::__fma(-(v22_20), v22_s14, v22_13 * v22_c14);
-        let (v22_s28, v22_c28) = Self::__sin_cos(q[4]);
         let v22_33 = Self::__fma(v22_c28, v22_c2, -(v22_27) * v22_s28);
         let v22_34 = Self::__fma(
             (-0.0823),
