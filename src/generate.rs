@@ -99,17 +99,17 @@ impl Candidate {
     }
 }
 
-/// g, τ and (with `coriolis_vector`) C q̇, each with a third candidate: the same quantity from
-/// the base parameters Π (numeric values folded in), by Khalil's customised Newton–Euler
-/// algorithm; C q̇ so only for a robot without friction (the customised pass has the drives'
-/// terms in it).
+/// g, τ, forward dynamics' bias τ(q, q̇, 0) and (with `coriolis_vector`) C q̇, each with a third
+/// candidate: the same quantity from the base parameters Π (numeric values folded in), by Khalil's
+/// customised Newton–Euler algorithm; C q̇ so only for a robot without friction (the customised
+/// pass has the drives' terms in it).
 fn with_base_parameter_forms(
     robot: &Robot,
     linear: &LinearModel,
     pi: &[Expr],
-    [gravity, tau, coriolis_times_qd]: [[Vec<Expr>; 2]; 3],
+    [gravity, tau, coriolis_times_qd, bias]: [[Vec<Expr>; 2]; 4],
     coriolis_vector: bool,
-) -> [Vec<Vec<Expr>>; 3] {
+) -> [Vec<Vec<Expr>>; 4] {
     let options = Options::default();
     let tau_base = tau_from_base_parameters(robot, linear, pi, options);
     let zero = |symbols: Vec<Symbol>| symbols.into_iter().map(|s| (s, Expr::zero()));
@@ -124,10 +124,11 @@ fn with_base_parameter_forms(
         let from_base = tau_from_base_parameters(&still, linear, pi, options);
         coriolis_times_qd.push(from_base.iter().map(|e| unaccelerated.apply(*e)).collect());
     }
-    let [mut gravity, mut tau] = [gravity, tau].map(|v| v.to_vec());
+    let [mut gravity, mut tau, mut bias] = [gravity, tau, bias].map(|v| v.to_vec());
     gravity.push(gravity_base);
+    bias.push(tau_base.iter().map(|e| unaccelerated.apply(*e)).collect());
     tau.push(tau_base);
-    [gravity, tau, coriolis_times_qd]
+    [gravity, tau, coriolis_times_qd, bias]
 }
 
 /// Of candidates for one output, the index and the one with the fewest instructions as emitted

@@ -48,7 +48,7 @@ pub(super) fn robot_code(
     // τ and g also from the base parameters with their values folded in (Khalil's customised
     // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
     // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
-    let [gravity, tau, coriolis_times_qd] = with_base_parameter_forms(
+    let [gravity, tau, coriolis_times_qd, bias] = with_base_parameter_forms(
         robot,
         &linear,
         &pi,
@@ -56,21 +56,13 @@ pub(super) fn robot_code(
             forms.gravity.clone(),
             forms.tau.clone(),
             forms.coriolis_times_qd.clone(),
+            forms.bias.clone().try_into().expect("two forms"),
         ],
         false,
     );
-    // ∂τ also from τ on the base parameters (fewer products to differentiate), and the bias.
-    let mut forms = forms;
+    // ∂τ also from τ on the base parameters (fewer products to differentiate).
+    let mut forms = DynamicsForms { bias, ..forms };
     let tau_on_base = tau.last().expect("the base parameters' τ");
-    let mut unaccelerated = crate::expr::Substitution::new(
-        robot.qdd().into_iter().map(|s| (s, Expr::zero())).collect(),
-    );
-    forms.bias.push(
-        tau_on_base
-            .iter()
-            .map(|e| unaccelerated.apply(*e))
-            .collect(),
-    );
     let dq_on_base = crate::expr::jacobian(tau_on_base, &robot.q());
     forms.dtau.push((
         "by differentiation of τ on the base parameters (their values folded in)",
@@ -156,7 +148,7 @@ struct DynamicsForms {
     /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made.
     dtau: Vec<(&'static str, Vec<Expr>)>,
     /// τ(q, q̇, 0), the bias of forward dynamics, by Newton–Euler on the expressions and on named
-    /// ones (and, once `robot_code` adds it, on the base parameters).
+    /// ones (`robot_code` adds the form on the base parameters).
     bias: Vec<Vec<Expr>>,
     /// The names the named forms use.
     names: FxHashMap<Symbol, Expr>,

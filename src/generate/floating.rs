@@ -185,26 +185,16 @@ fn with_base_parameter_forms(
         gravity,
         tau,
         coriolis_times_qd,
-        mut bias,
+        bias,
         names,
     } = forms;
     let two = |v: Vec<Vec<Expr>>| -> [Vec<Expr>; 2] { v.try_into().expect("two forms") };
-    let [gravity, tau, coriolis_times_qd] = super::with_base_parameter_forms(
+    let [gravity, tau, coriolis_times_qd, bias] = super::with_base_parameter_forms(
         robot,
         linear,
         pi,
-        [two(gravity), two(tau), two(coriolis_times_qd)],
+        [two(gravity), two(tau), two(coriolis_times_qd), two(bias)],
         true,
-    );
-    let mut unaccelerated = crate::expr::Substitution::new(
-        robot.qdd().into_iter().map(|s| (s, Expr::zero())).collect(),
-    );
-    let tau_on_base = tau.last().expect("the base parameters' τ");
-    bias.push(
-        tau_on_base
-            .iter()
-            .map(|e| unaccelerated.apply(*e))
-            .collect(),
     );
     let (links, drives, base) = base_parameter_bodies(robot, linear, pi);
     let rotors: Vec<Expr> = drives.iter().map(|d| d.rotor).collect();
