@@ -40,7 +40,8 @@ pub(super) fn choose(
         .into();
     let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
     // Forward dynamics' B and bias τ(q, q̇, 0) in one function: one pass of the trigonometry and
-    // of what the two share, the bias in its cheapest form beside the B chosen.
+    // of what the two share, beside the B chosen the bias in its cheapest form (costed alone:
+    // costing each form with B took a sixth of the Panda's generation).
     let m = if mass_matrix_on_base {
         &forms.mass_matrix_on_base
     } else {
@@ -49,14 +50,14 @@ pub(super) fn choose(
     let candidates = forms
         .bias
         .iter()
-        .map(|bias| {
-            let entries: Vec<Expr> = (0..n)
-                .flat_map(|i| m[i].iter().copied().chain([bias[i]]))
-                .collect();
-            Candidate::scalar(b, &entries)
-        })
+        .map(|bias| Candidate::scalar(b, bias))
         .collect();
-    let (which, chosen) = cheapest(b, candidates);
+    let (which, _) = cheapest(b, candidates);
+    let bias = &forms.bias[which];
+    let entries: Vec<_> = (0..n)
+        .flat_map(|i| m[i].iter().copied().chain([bias[i]]))
+        .map(|e| b.node(e))
+        .collect();
     let mass_matrix_and_bias = Function {
         name: "__mass_matrix_and_bias".into(),
         doc: format!(
@@ -67,7 +68,7 @@ pub(super) fn choose(
         output: Output::Blocks {
             rows: n,
             widths: vec![n, 1],
-            entries: chosen.ids,
+            entries,
         },
         private: true,
         lanes: None,
