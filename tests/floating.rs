@@ -131,19 +131,26 @@ fn a_floating_root_joint_in_the_file_is_the_free_flyer() {
 }
 
 /// Robots on a floating base the references do not cover: a TOML arm (`base = "floating"`, its
-/// body in `[base_link]`, a prismatic joint and a tilted axis) and a 30-joint humanoid URDF read
-/// with `--floating-base`.
+/// body in `[base_link]`, a prismatic joint and a tilted axis), a 30-joint humanoid URDF and an
+/// ANYmal-like quadruped URDF (hips turned by π and tilted, fixed feet and an IMU link, full
+/// inertia tensors; checked against Pinocchio by `../shared/bench/speed_all.sh`) read with
+/// `--floating-base`.
 #[test]
 fn other_floating_robots_pass_the_cross_checks() {
     cross_checks(&support::data_robot("floating_arm"), 3);
-    let text = std::fs::read_to_string(root().join("tests/data/urdf/humanoid30.urdf")).unwrap();
     let options = UrdfOptions {
         floating_base: true,
         ..UrdfOptions::default()
     };
-    let humanoid = parse_urdf(&text, "humanoid30.urdf", &options).expect("reads");
-    assert_eq!((humanoid.nq(), humanoid.dof()), (37, 36));
-    cross_checks(&humanoid, 1);
+    for (file, (nq, nv), states) in [
+        ("humanoid30.urdf", (37, 36), 1),
+        ("quadruped18.urdf", (19, 18), 2),
+    ] {
+        let text = std::fs::read_to_string(root().join("tests/data/urdf").join(file)).unwrap();
+        let robot = parse_urdf(&text, file, &options).expect("reads");
+        assert_eq!((robot.nq(), robot.dof()), (nq, nv), "{file}");
+        cross_checks(&robot, states);
+    }
 }
 
 /// The energies of a floating-base robot: the power balance d(T + U)/dt = vᵀτ (rigid terms), with
