@@ -45,19 +45,6 @@ fn robot_methods(
     let ltdl = ltdl_tokens(parents, &v, &m);
     let (link_enum, link_methods) = link_tokens(code, links, &qv);
     let has = |name: &str| code.functions.iter().any(|f| f.name == name);
-    // B and the bias from one function where the generator made one (they share the
-    // trigonometry and the kinematics), else from `mass_matrix` and `inverse_dynamics`.
-    let fd_terms = if has("__mass_matrix_and_bias") {
-        quote! {
-            let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
-            let mut x = tau - bias;
-        }
-    } else {
-        quote! {
-            let mut h = self.mass_matrix(q);
-            let mut x = tau - self.inverse_dynamics(q, qd, &<#v>::zeros());
-        }
-    };
     let energies = if has("__kinetic_energy") && has("__potential_energy") {
         quote! {
             /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
@@ -128,11 +115,12 @@ fn robot_methods(
 
     #derivatives
 
-    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
-    /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
-    /// between branches) and solved.
+    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): B and the bias (Newton–Euler
+    /// with q̈ = 0) in one pass, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no
+    /// fill-in between branches) and solved.
     pub fn forward_dynamics(&self, q: &#qv, qd: &#v, tau: &#v) -> #v {
-        #fd_terms
+        let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
+        let mut x = tau - bias;
         Self::__ltdl(&mut h);
         Self::__ltdl_solve(&h, &mut x);
         x

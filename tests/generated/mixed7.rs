@@ -17689,9 +17689,9 @@ impl Mixed7 {
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
         self.__inverse_dynamics_derivatives(q, qd, qdd)
     }
-    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): the bias by Newton–Euler
-    /// with q̈ = 0, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no fill-in
-    /// between branches) and solved.
+    /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): B and the bias (Newton–Euler
+    /// with q̈ = 0) in one pass, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no
+    /// fill-in between branches) and solved.
     pub fn forward_dynamics(
         &self,
         q: &::nalgebra::SVector<f64, 7>,
