@@ -126,18 +126,17 @@ fn batch_trig(
         &mut Stats,
     ),
 ) {
-    let mut angles: Vec<NodeId> = trig
+    let mut angles: Vec<(NodeId, &Input)> = trig
         .keys()
-        .copied()
-        .filter(|a| matches!(graph.nodes[*a], Op::Input(_)))
+        .filter_map(|&a| match &graph.nodes[a] {
+            Op::Input(input) => Some((a, input)),
+            _ => None,
+        })
         .collect();
-    angles.sort_unstable();
+    angles.sort_unstable_by_key(|(a, _)| *a);
     for group in angles.chunks(4) {
         let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
-        for &a in group {
-            let Op::Input(input) = &graph.nodes[a] else {
-                unreachable!("inputs only")
-            };
+        for &(a, input) in group {
             let (s, c) = trig[&a];
             let (sn, cn) = (
                 format_ident!("{}s{}", prefix, a),

@@ -62,7 +62,7 @@ pub(super) fn choose(
         name: "__mass_matrix_and_bias".into(),
         doc: format!(
             "(B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with q̈ = 0{}, in one pass.",
-            if which == 2 { " on the base parameters' bodies (their values folded in)" } else { "" }
+            if which == ON_BASE { " on the base parameters' bodies (their values folded in)" } else { "" }
         ),
         args: vec!["q", "qd"],
         output: Output::Blocks {
@@ -159,11 +159,15 @@ fn coriolis_doc(which: usize) -> String {
     }
 }
 
+/// The index of the form on the base parameters' bodies among those of g, τ, C q̇ and the bias
+/// (after Newton–Euler on expressions and on named ones).
+const ON_BASE: usize = 2;
+
 /// Said of B, g, τ or C q̇ when the form chosen (B's second, the others' third) is on the base
 /// parameters' bodies.
 fn on_base_bodies(which: usize) -> &'static str {
     match which {
-        2 => "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed).",
+        ON_BASE => "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed).",
         _ => "",
     }
 }
