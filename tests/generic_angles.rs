@@ -19,16 +19,20 @@ fn reference(robot: &str) -> Vec<Value> {
     v[robot].as_array().expect("samples").clone()
 }
 
-fn check_against_pinocchio(name: &str, grouping: Grouping) {
-    let robot = Robot::from_file(root().join(format!("tests/data/{name}.toml"))).expect("reads");
+/// The model of `tests/data/{file}.toml`, with `values` for its symbols, against the reference
+/// samples of `name`.
+fn check_against_pinocchio(name: &str, file: &str, grouping: Grouping, values: &[(&str, f64)]) {
+    let robot = Robot::from_file(root().join(format!("tests/data/{file}.toml"))).expect("reads");
     let model = robot.dynamics().expect("derives");
-    assert_eq!(model.grouping(), grouping, "{name}");
+    assert_eq!(model.grouping(), grouping, "{file}");
     let samples = reference(name);
     assert!(samples.len() >= 10);
     for (k, s) in samples.iter().enumerate() {
         let (q, qd, qdd) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["qdd"]));
-        let n = model.evaluate(&q, &qd, &qdd, &[]).expect("a numeric robot");
-        let what = format!("{name} sample {k}");
+        let n = model
+            .evaluate(&q, &qd, &qdd, values)
+            .expect("every symbol has a value");
+        let what = format!("{file} sample {k}");
         // B is symmetric: nalgebra's column-major storage reads as the row-major reference.
         assert!(
             rel_err(n.mass_matrix.as_slice(), &numbers(&s["M"]), 1e-3) < 1e-10,
@@ -57,14 +61,52 @@ fn check_against_pinocchio(name: &str, grouping: Grouping) {
 
 #[test]
 fn a_6r_arm_with_generic_twists_is_pinocchios_and_groups_numerically() {
-    check_against_pinocchio("generic6", Grouping::Numeric);
+    check_against_pinocchio("generic6", "generic6", Grouping::Numeric, &[]);
+}
+
+/// Symbolic lengths beside generic twists: the grouping coefficients are polynomials in the
+/// lengths, fitted; at the reference's lengths the model is Pinocchio's, and at any other lengths
+/// Y·Π = τ to rounding, with as many base parameters as the numeric rank.
+#[test]
+fn symbolic_lengths_with_generic_twists_group_as_polynomials_in_the_lengths() {
+    let values = [("L", 0.4), ("L2", 0.25)];
+    check_against_pinocchio("generic6", "generic6_symbolic", Grouping::Numeric, &values);
+    let robot = Robot::from_file(root().join("tests/data/generic6_symbolic.toml")).expect("reads");
+    let model = robot.dynamics().expect("derives");
+    let numeric = Robot::from_file(root().join("tests/data/generic6.toml")).expect("reads");
+    assert_eq!(
+        model.base_parameters().len(),
+        support::standard_rank(&numeric)
+    );
+    let symbols: Vec<String> = denavit::expr::free_symbols(model.base_parameters().iter().copied())
+        .iter()
+        .map(|s| s.name().to_string())
+        .collect();
+    assert!(
+        symbols.iter().any(|s| s == "L"),
+        "Pi holds the length L: {symbols:?}"
+    );
+    for (k, (l, l2)) in [(1.3, 0.05), (0.07, 2.5), (-0.6, 0.9)]
+        .into_iter()
+        .enumerate()
+    {
+        let (q, qd, qdd) = support::random_state(40 + k as u64, robot.dof());
+        let n = model
+            .evaluate(&q, &qd, &qdd, &[("L", l), ("L2", l2)])
+            .expect("evaluates");
+        let y_pi = &n.regressor * &n.base_parameters;
+        assert!(
+            rel_err(y_pi.as_slice(), n.tau.as_slice(), 1e-3) < 1e-9,
+            "Y Pi at L = {l}, L2 = {l2}"
+        );
+    }
 }
 
 #[test]
 fn mdh_prismatic_joints_with_theta_offsets_and_twists_are_pinocchios() {
     let robot = Robot::from_file(root().join("tests/data/generic_mdh5.toml")).expect("reads");
     let grouping = robot.dynamics().expect("derives").grouping();
-    check_against_pinocchio("generic_mdh5", grouping);
+    check_against_pinocchio("generic_mdh5", "generic_mdh5", grouping, &[]);
 }
 
 #[test]

@@ -186,11 +186,10 @@ proptest! {
 
     #[test]
     fn random_trees_are_positive_definite_and_linear_in_their_base_parameters(seed in any::<u64>(), symbolic in any::<bool>()) {
-        // Symbolic lengths with generic angles group in closed form on two joints; some
-        // three-joint chains are beyond the grouping's degree (an RPR chain with twists 1.1 and
-        // 0.3 and a symbolic L: `NoGrouping`, and there is no numeric fallback with a symbol in
-        // the geometry), so three made this test fail on one seed in a few hundred.
-        numeric_checks(&random_tree(seed, if symbolic { 2 } else { 5 }, symbolic), seed);
+        // Symbolic lengths beside generic angles: in closed form when it is cheap, else fitted
+        // as polynomials in L (an RPR chain with twists 1.1 and 0.3 and a symbolic L was beyond
+        // the closed form; it failed this test before the fit).
+        numeric_checks(&random_tree(seed, if symbolic { 4 } else { 5 }, symbolic), seed);
     }
 }
 

@@ -9,6 +9,7 @@
 //!    Π_b expanded over monomials μ of the dynamic parameters, Π_b = Σ_μ M_bμ·μ; the reduced row
 //!    form of M (found the same way) gives the minimal set Π' and Y' = Y_B·M[:, pivots].
 
+use super::grouping_fit::fitted_dependencies;
 use super::newton_euler::Split;
 use super::numeric_grouping::numeric_dependencies;
 pub use super::numeric_grouping::{Grouping, NumericGroupingError, NUMERIC_GROUPING_NOTE};
@@ -17,15 +18,27 @@ use super::Options;
 use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
 use crate::linalg::modular::{Fp, ModError, ModEvaluator, ModPoint};
 use crate::linalg::relations::{
-    find_dependencies, find_dependencies_within, Constants, RelationError, Rng, MAX_POINTS,
+    find_dependencies, find_dependencies_within, Budget, Constants, RelationError, Rng,
 };
 use crate::model::{friction_exprs, inertial_exprs, Robot};
 use crate::scalar::Trig;
 use rustc_hash::FxHashMap;
 
-/// The most sample points of the closed-form grouping of a numeric geometry before the numeric
-/// grouping is used instead.
-const EXACT_GROUPING_POINTS: usize = 120;
+/// How far the closed-form grouping of a numeric geometry goes before the numeric grouping is
+/// used instead.
+const NUMERIC_GEOMETRY_BUDGET: Budget = Budget {
+    points: 120,
+    work: f64::INFINITY,
+};
+
+/// How far the closed-form grouping of a geometry with symbols goes before the fitted grouping is
+/// used instead: all the points, and about ten seconds of fits. Symbolic lengths beside a few
+/// constant angles group in closed form within it (tests/data/mixed7.toml: 8e8); beside five
+/// generic twists the next degree would take 5e10, minutes.
+const SYMBOLIC_GEOMETRY_BUDGET: Budget = Budget {
+    points: Budget::WHOLE.points,
+    work: 2e9,
+};
 
 /// Which symbols are the dynamic parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -156,6 +169,30 @@ fn sample_standard(
     Ok(rows)
 }
 
+/// The numeric grouping: exact decimals for a geometry of numbers, else polynomials in its
+/// symbols (and in the sines and cosines of its angles that hold one) fitted to samples.
+fn numeric_grouping(
+    geometry: &Robot,
+    params: &[Param],
+    options: Options,
+    kinematic: &Constants,
+) -> Result<crate::linalg::relations::Dependencies, NumericGroupingError> {
+    let variables = Constants {
+        symbols: kinematic.symbols.clone(),
+        angles: kinematic
+            .angles
+            .iter()
+            .filter(|a| !free_symbols([**a]).is_empty())
+            .copied()
+            .collect(),
+    };
+    if variables.is_empty() {
+        numeric_dependencies(geometry, params, options)
+    } else {
+        fitted_dependencies(geometry, params, options, &variables)
+    }
+}
+
 /// Why the exact grouping of the standard parameters was not found.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum ExactGroupingError {
@@ -202,12 +239,12 @@ impl LinearModel {
         // 1. Base columns of Y_std and the grouping of the standard parameters.
         let kinematic = constants_of(geometry_exprs(robot));
         let geometry = geometry_of(robot);
-        // A numeric geometry has the numeric grouping to fall back on: the closed form is tried
-        // only while it stays cheap.
+        // The closed form is tried only while it stays cheap: a numeric geometry has the numeric
+        // grouping to fall back on, and one with symbols the fitted grouping.
         let budget = if kinematic.symbols.is_empty() {
-            EXACT_GROUPING_POINTS
+            NUMERIC_GEOMETRY_BUDGET
         } else {
-            MAX_POINTS
+            SYMBOLIC_GEOMETRY_BUDGET
         };
         // The angles drawn are independent; a mimic joint's is a function of another's.
         let exact = if geometry.has_mimic() {
@@ -220,7 +257,7 @@ impl LinearModel {
         };
         let (deps, grouping) = match exact {
             Ok(deps) => (deps, Grouping::Exact),
-            Err(closed_form) => match numeric_dependencies(&geometry, &params, options) {
+            Err(closed_form) => match numeric_grouping(&geometry, &params, options, &kinematic) {
                 Ok(deps) => (deps, Grouping::Numeric),
                 Err(numeric) => {
                     return Err(BaseParameterError::NoGrouping {

@@ -16,6 +16,7 @@ pub mod coriolis_lanes;
 pub mod crba;
 pub mod energy;
 pub mod floating;
+pub mod grouping_fit;
 pub mod lagrange;
 pub mod newton_euler;
 pub mod numeric_grouping;

@@ -15,6 +15,7 @@ use super::regressor::{standard_regressor, Param};
 use super::Options;
 use crate::expr::{Expr, Rational};
 use crate::linalg::relations::Dependencies;
+use crate::model::instance::Instance;
 use crate::model::Robot;
 use crate::scalar::Trig;
 use nalgebra::{DMatrix, DVector};
@@ -48,10 +49,16 @@ pub enum NumericGroupingError {
     Svd { reason: &'static str },
     #[error("the regressor of {robot} is not finite at a random state: a constant of the model is beyond the range of f64")]
     NotFinite { robot: String },
+    /// The base columns changed at most random values of the geometry's symbols.
+    #[error("the base columns change with the values of the geometry's symbols")]
+    SpecialPoints,
+    /// Some grouping coefficient is not a polynomial of at most this degree in the symbols.
+    #[error("the grouping coefficients are not polynomials of degree at most {max_degree} in the geometry's symbols")]
+    NoPolynomialFit { max_degree: u32 },
 }
 
 /// The dependencies among the columns of Y_std for a geometry whose constants are all numbers;
-/// an error when one is a symbol.
+/// an error when one is a symbol (`grouping_fit` covers that case).
 pub fn numeric_dependencies(
     geometry: &Robot,
     params: &[Param],
@@ -62,6 +69,42 @@ pub fn numeric_dependencies(
         .map_err(|u| NumericGroupingError::SymbolicGeometry {
             symbol: u.0.to_string(),
         })?;
+    let sampled = sampled_dependencies(geometry, &chain, params, options)?;
+    let relations = sampled
+        .relations
+        .iter()
+        .map(|(d, lambda)| {
+            let terms = sampled
+                .pivots
+                .iter()
+                .zip(lambda)
+                .filter(|(_, l)| **l != 0.0)
+                .map(|(b, l)| (*b, Expr::num(exact(*l, SNAP))))
+                .collect();
+            (*d, terms)
+        })
+        .collect();
+    Ok(Dependencies {
+        pivots: sampled.pivots,
+        relations,
+    })
+}
+
+/// The base columns of Y_std at one numeric geometry, and every other column's coefficients.
+pub(super) struct Sampled {
+    pub pivots: Vec<usize>,
+    /// (dependent column d, λ_dk for every pivot k), with 0 where the term is below rounding.
+    pub relations: Vec<(usize, Vec<f64>)>,
+}
+
+/// Y_std of `chain` (the numeric instance of `geometry`) sampled in f64 at random states; its base
+/// columns in column order, and every other column as a least-squares combination of them.
+pub(super) fn sampled_dependencies(
+    geometry: &Robot,
+    chain: &Instance<f64>,
+    params: &[Param],
+    options: Options,
+) -> Result<Sampled, NumericGroupingError> {
     let (n, nq) = (geometry.dof(), geometry.nq());
     let ncols = params.len();
     let mut rng = Lcg(0x5DEECE66D);
@@ -77,10 +120,10 @@ pub fn numeric_dependencies(
                 *v = 0.0;
             }
         }
-        let split = Split::new(&chain, &q, &qd, &qdd);
+        let split = Split::new(chain, &q, &qd, &qdd);
         let trig = f64::cos_sin(&split.q);
         let x = split.state(&trig);
-        rows.extend(standard_regressor(&chain, params, &x, options.coriolis));
+        rows.extend(standard_regressor(chain, params, &x, options.coriolis));
     }
     let y = DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]);
     if y.iter().any(|x| !x.is_finite()) {
@@ -93,7 +136,7 @@ pub fn numeric_dependencies(
     if pivots.is_empty() {
         // Every column is zero: no base parameter (a robot that nothing moves).
         let relations = (0..ncols).map(|d| (d, Vec::new())).collect();
-        return Ok(Dependencies { pivots, relations });
+        return Ok(Sampled { pivots, relations });
     }
     let a = DMatrix::from_fn(y.nrows(), pivots.len(), |i, k| y[(i, pivots[k])]);
     let solver = a.svd(true, true);
@@ -101,22 +144,22 @@ pub fn numeric_dependencies(
     for d in (0..ncols).filter(|d| !pivots.contains(d)) {
         let column: DVector<f64> = y.column(d).into_owned();
         let norm = column.norm();
-        let mut terms = Vec::new();
+        let mut lambda = vec![0.0; pivots.len()];
         if norm > ROUNDING * largest && !basis.is_empty() {
-            let lambda = solver
+            let solved = solver
                 .solve(&column, 1e-14)
                 .map_err(|reason| NumericGroupingError::Svd { reason })?;
             for (k, &b) in pivots.iter().enumerate() {
                 // The size of λ's contribution relative to the column it rebuilds.
-                let weight = lambda[k].abs() * y.column(b).norm() / norm;
+                let weight = solved[k].abs() * y.column(b).norm() / norm;
                 if weight > RANK_TOLERANCE {
-                    terms.push((b, Expr::num(exact(lambda[k]))));
+                    lambda[k] = solved[k];
                 }
             }
         }
-        relations.push((d, terms));
+        relations.push((d, lambda));
     }
-    Ok(Dependencies { pivots, relations })
+    Ok(Sampled { pivots, relations })
 }
 
 /// The base columns of `y` in column order, and an orthonormal basis of their span. A column
@@ -150,12 +193,16 @@ fn base_columns(y: &DMatrix<f64>) -> (Vec<usize>, Vec<DVector<f64>>) {
     (pivots, basis)
 }
 
-/// `x` as an exact rational: a fraction with a denominator up to 12 when within rounding of it,
-/// else the shortest decimal that reads back as `x`.
-fn exact(x: f64) -> Rational {
+/// How close, relative to max(|x|, 1), a sampled coefficient x must be to a simple fraction to
+/// become it.
+const SNAP: f64 = 1e-12;
+
+/// `x` as an exact rational: a fraction with a denominator up to 12 when within `tolerance`
+/// (relative to max(|x|, 1)) of it, else the shortest decimal that reads back as `x`.
+pub(super) fn exact(x: f64, tolerance: f64) -> Rational {
     for d in 1..=12_i64 {
         let k = (x * d as f64).round();
-        if (x - k / d as f64).abs() <= 1e-12 * x.abs().max(1.0) && k.abs() < 1e15 {
+        if (x - k / d as f64).abs() <= tolerance * x.abs().max(1.0) && k.abs() < 1e15 {
             return Rational::new(k as i64, d);
         }
     }
@@ -163,7 +210,7 @@ fn exact(x: f64) -> Rational {
 }
 
 /// A small deterministic generator, so that the same robot gives the same grouping.
-struct Lcg(u64);
+pub(super) struct Lcg(pub u64);
 
 impl Grouping {
     /// `"exact"` or `"numeric"`, as JSON says it.
@@ -176,7 +223,7 @@ impl Grouping {
 }
 
 impl Lcg {
-    fn next(&mut self) -> u64 {
+    pub fn next(&mut self) -> u64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
@@ -184,7 +231,7 @@ impl Lcg {
         self.0 >> 11
     }
     /// Uniform in [−scale, scale].
-    fn uniform(&mut self, scale: f64) -> f64 {
+    pub fn uniform(&mut self, scale: f64) -> f64 {
         scale * (2.0 * (self.next() as f64 / (1u64 << 53) as f64) - 1.0)
     }
 }
@@ -195,11 +242,14 @@ mod tests {
 
     #[test]
     fn coefficients_become_simple_fractions_or_shortest_decimals() {
-        assert_eq!(exact(0.5), Rational::new(1, 2));
-        assert_eq!(exact(-2.0 / 3.0 + 1e-15), Rational::new(-2, 3));
-        assert_eq!(exact(0.0), Rational::int(0));
+        assert_eq!(exact(0.5, SNAP), Rational::new(1, 2));
+        assert_eq!(exact(-2.0 / 3.0 + 1e-15, SNAP), Rational::new(-2, 3));
+        assert_eq!(exact(0.0, SNAP), Rational::int(0));
         let x = 1.1_f64.sin();
-        assert_eq!(exact(x), Rational::from_f64_decimal(x).expect("finite"));
+        assert_eq!(
+            exact(x, SNAP),
+            Rational::from_f64_decimal(x).expect("finite")
+        );
     }
 
     #[test]

@@ -123,7 +123,7 @@ fn reduce_at(mut m: Vec<Vec<Fp>>, ncols: usize) -> (Vec<usize>, Vec<Vec<Fp>>) {
 
 /// Monomials in the constants of total degree ≤ `degree`: exponents per symbol, then (cos, sin)
 /// per angle with sin's exponent at most 1 (sin² = 1 − cos²).
-fn monomials(c: &Constants, degree: u32) -> Vec<Vec<u32>> {
+pub(crate) fn monomials(c: &Constants, degree: u32) -> Vec<Vec<u32>> {
     let vars = c.symbols.len() + 2 * c.angles.len();
     let mut out = vec![vec![]];
     for v in 0..vars {
@@ -155,7 +155,7 @@ fn monomial_value(m: &[u32], c: &Constants, p: &ModPoint) -> Fp {
     acc
 }
 
-fn monomial_expr(m: &[u32], c: &Constants) -> Expr {
+pub(crate) fn monomial_expr(m: &[u32], c: &Constants) -> Expr {
     let mut f: Vec<Expr> = c
         .symbols
         .iter()
@@ -218,7 +218,7 @@ fn fraction(
 /// One prime's run.
 fn run_prime(
     ncols: usize,
-    max_points: usize,
+    budget: Budget,
     constants: &Constants,
     rng: &mut Rng,
     sample: &mut impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, ModError>,
@@ -240,10 +240,11 @@ fn run_prime(
     let (mut points, mut coefs) = (vec![first], vec![coef]);
     let mut values = FxHashMap::default();
     let mut open: Vec<(usize, usize)> = Vec::new();
+    let mut work = 0.0;
     for deg in 0..=MAX_DEGREE {
         let monos = monomials(constants, deg);
         let needed = 2 * monos.len() + 2;
-        if needed > max_points {
+        if needed > budget.points {
             break;
         }
         let mut tries = 0;
@@ -265,6 +266,11 @@ fn run_prime(
                 .copied()
                 .filter(|&(d, k)| coefs.iter().any(|cv| cv[d][k].0 != 0))
                 .collect();
+        }
+        // Each open λ's fit reduces a `needed` × 2w matrix.
+        work += (open.len() * needed) as f64 * (2 * monos.len()).pow(2) as f64;
+        if work > budget.work {
+            break;
         }
         open.retain(|&(d, k)| {
             let lambda: Vec<Fp> = coefs[..needed].iter().map(|cv| cv[d][k]).collect();
@@ -311,19 +317,34 @@ pub fn find_dependencies(
     seed: u64,
     sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, ModError>,
 ) -> Result<Dependencies, RelationError> {
-    find_dependencies_within(ncols, constants, seed, MAX_POINTS, sample)
+    find_dependencies_within(ncols, constants, seed, Budget::WHOLE, sample)
 }
 
-/// The most sample points one fit may need (twice its monomials, plus two).
-pub const MAX_POINTS: usize = 800;
+/// How far the search for a closed form goes before it gives up.
+#[derive(Clone, Copy, Debug)]
+pub struct Budget {
+    /// The most sample points one fit may need (twice its monomials, plus two).
+    pub points: usize,
+    /// The most work one prime's fits may take, in entries of the matrices they reduce (about
+    /// 6 ns each): at degree d, the open coefficients × the points × (2 × the monomials)².
+    pub work: f64,
+}
 
-/// As [`find_dependencies`], giving up once a fit would need more than `max_points` samples
-/// (for a caller with another way to go on).
+impl Budget {
+    /// As far as the closed form can go.
+    pub const WHOLE: Budget = Budget {
+        points: 800,
+        work: f64::INFINITY,
+    };
+}
+
+/// As [`find_dependencies`], giving up once the next fit would pass the budget (for a caller
+/// with another way to go on).
 pub fn find_dependencies_within(
     ncols: usize,
     constants: &Constants,
     seed: u64,
-    max_points: usize,
+    budget: Budget,
     mut sample: impl FnMut(&ModPoint, &mut Rng) -> Result<Vec<Vec<Fp>>, ModError>,
 ) -> Result<Dependencies, RelationError> {
     let mut runs: Vec<(u64, Residues)> = Vec::new();
@@ -331,7 +352,7 @@ pub fn find_dependencies_within(
     for (i, p) in primes(PRIMES).into_iter().enumerate() {
         let mut rng = Rng::new(seed.wrapping_add((i as u64).wrapping_mul(0x9E3779B97F4A7C15)));
         let Some(run) = with_prime(p, || {
-            run_prime(ncols, max_points, constants, &mut rng, &mut sample)
+            run_prime(ncols, budget, constants, &mut rng, &mut sample)
         })?
         else {
             continue;

@@ -1,0 +1,208 @@
+//! The grouping of the standard parameters for a geometry with symbols when the closed form is
+//! out of reach (symbolic lengths beside generic twist angles: the closed form's coefficients
+//! are then of high degree in the angles' sines and cosines).
+//!
+//! The numeric angles stay numbers; the coefficients λ are polynomials in the geometry's symbols
+//! (and in the sine and cosine of an angle that holds one). Y_std's numeric grouping
+//! (`numeric_grouping.rs`) is found at random values of the symbols, and each λ fitted by least
+//! squares over the monomials of the lowest total degree that reproduces every sample. Its
+//! coefficients become exact decimals of their f64 values, so that Y·Π = τ holds to rounding at
+//! any value of the symbols, and the model says that its grouping is numeric.
+
+use super::numeric_grouping::{exact, sampled_dependencies, Lcg, NumericGroupingError, Sampled};
+use super::regressor::Param;
+use super::Options;
+use crate::expr::{free_symbols, Evaluator, Expr, Symbol};
+use crate::linalg::relations::{monomial_expr, monomials, Constants, Dependencies};
+use crate::model::Robot;
+use nalgebra::{DMatrix, DVector};
+use rustc_hash::FxHashMap;
+
+/// The largest total degree of a fitted coefficient.
+const MAX_DEGREE: u32 = 6;
+
+/// The most samples of the geometry one fit may use (twice its monomials, plus two).
+const MAX_SAMPLES: usize = 600;
+
+/// A fit is accepted when it reproduces every sample to this, relative to the largest sample.
+const FIT_TOLERANCE: f64 = 1e-8;
+
+/// A fitted coefficient within this (relative) of a simple fraction becomes it.
+const SNAP: f64 = 1e-10;
+
+/// A monomial's term below this, relative to the largest sample of its λ, is rounding.
+const NEGLIGIBLE: f64 = 1e-11;
+
+/// The dependencies among the columns of Y_std with every λ a polynomial in `variables`: the
+/// geometry's symbols, and its constant angles that hold a symbol (numeric angles are numbers
+/// here).
+pub fn fitted_dependencies(
+    geometry: &Robot,
+    params: &[Param],
+    options: Options,
+    variables: &Constants,
+) -> Result<Dependencies, NumericGroupingError> {
+    let symbols = free_symbols(
+        variables
+            .symbols
+            .iter()
+            .map(|s| Expr::symbol(*s))
+            .chain(variables.angles.iter().copied()),
+    );
+    let mut rng = Lcg(0x9E3779B97F4A7C15);
+    let mut draw = || sample(geometry, params, options, variables, &symbols, &mut rng);
+    let first = draw()?;
+    let pivots = first.1.pivots.clone();
+    let mut samples = vec![first];
+    // Every (dependent column, pivot) pair with a non-zero λ somewhere, and its fit once found.
+    let mut open: Vec<(usize, usize)> = Vec::new();
+    let mut fits: FxHashMap<(usize, usize), (u32, Vec<f64>, f64)> = FxHashMap::default();
+    for degree in 0..=MAX_DEGREE {
+        let monos = monomials(variables, degree);
+        let needed = 2 * monos.len() + 2;
+        if needed > MAX_SAMPLES {
+            break;
+        }
+        let mut tries = 0;
+        while samples.len() < needed {
+            tries += 1;
+            if tries > 4 * needed {
+                return Err(NumericGroupingError::SpecialPoints);
+            }
+            let s = draw()?;
+            // A special value of the symbols, where some base column vanishes, is skipped.
+            if s.1.pivots == pivots {
+                samples.push(s);
+            }
+        }
+        let used = &samples[..needed];
+        if degree == 0 {
+            open = (0..pivots.len())
+                .flat_map(|k| first_relations(used).map(move |d| (d, k)))
+                .filter(|&(d, k)| used.iter().any(|s| lambda_of(&s.1, d, k) != 0.0))
+                .collect();
+        }
+        let a = DMatrix::from_fn(needed, monos.len(), |i, m| value(&monos[m], &used[i].0));
+        let solver = a.clone().svd(true, true);
+        open.retain(|&(d, k)| {
+            let b = DVector::from_iterator(needed, used.iter().map(|s| lambda_of(&s.1, d, k)));
+            let scale = b.amax();
+            let Ok(theta) = solver.solve(&b, 1e-14) else {
+                return true;
+            };
+            if (&a * &theta - &b).amax() > FIT_TOLERANCE * scale {
+                return true;
+            }
+            fits.insert((d, k), (degree, theta.iter().copied().collect(), scale));
+            false
+        });
+        if open.is_empty() {
+            return Ok(dependencies(&pivots, &samples, &fits, variables));
+        }
+    }
+    Err(NumericGroupingError::NoPolynomialFit {
+        max_degree: MAX_DEGREE,
+    })
+}
+
+/// The values of the variables' atoms (each symbol, then cos and sin of each angle) at random
+/// values of `symbols`, and the numeric grouping there.
+fn sample(
+    geometry: &Robot,
+    params: &[Param],
+    options: Options,
+    variables: &Constants,
+    symbols: &[Symbol],
+    rng: &mut Lcg,
+) -> Result<(Vec<f64>, Sampled), NumericGroupingError> {
+    // Lengths of a robot's size, away from 0 (where a length's columns vanish).
+    let values: Vec<(Symbol, f64)> = symbols
+        .iter()
+        .map(|s| (*s, 0.8 + rng.uniform(0.5)))
+        .collect();
+    let chain =
+        geometry
+            .instance_f64(&values)
+            .map_err(|u| NumericGroupingError::SymbolicGeometry {
+                symbol: u.0.to_string(),
+            })?;
+    let mut ev = Evaluator::new(values.iter().copied());
+    let mut atoms = Vec::new();
+    for s in &variables.symbols {
+        atoms.push(values.iter().find(|(v, _)| v == s).map_or(0.0, |(_, x)| *x));
+    }
+    for angle in &variables.angles {
+        let unbound = |u: crate::expr::Unbound| NumericGroupingError::SymbolicGeometry {
+            symbol: u.0.to_string(),
+        };
+        atoms.push(ev.eval(angle.cos()).map_err(unbound)?);
+        atoms.push(ev.eval(angle.sin()).map_err(unbound)?);
+    }
+    Ok((
+        atoms,
+        sampled_dependencies(geometry, &chain, params, options)?,
+    ))
+}
+
+fn first_relations(samples: &[(Vec<f64>, Sampled)]) -> impl Iterator<Item = usize> + '_ {
+    samples[0].1.relations.iter().map(|(d, _)| *d)
+}
+
+/// λ_dk at one sample (0 for a column with no relation there).
+fn lambda_of(s: &Sampled, d: usize, k: usize) -> f64 {
+    s.relations
+        .iter()
+        .find(|(c, _)| *c == d)
+        .and_then(|(_, l)| l.get(k).copied())
+        .unwrap_or(0.0)
+}
+
+/// A monomial (exponents over the atoms, as `monomials` orders them) at the atoms' values.
+fn value(m: &[u32], atoms: &[f64]) -> f64 {
+    m.iter()
+        .zip(atoms)
+        .map(|(e, x)| x.powi(*e as i32))
+        .product()
+}
+
+/// The fitted λs as polynomials: each coefficient an exact decimal, negligible terms left out.
+fn dependencies(
+    pivots: &[usize],
+    samples: &[(Vec<f64>, Sampled)],
+    fits: &FxHashMap<(usize, usize), (u32, Vec<f64>, f64)>,
+    variables: &Constants,
+) -> Dependencies {
+    let relations = first_relations(samples)
+        .map(|d| {
+            let mut terms = Vec::new();
+            for (k, &b) in pivots.iter().enumerate() {
+                let Some((degree, theta, scale)) = fits.get(&(d, k)) else {
+                    continue;
+                };
+                let monos = monomials(variables, *degree);
+                let largest = |m: &[u32]| -> f64 {
+                    samples
+                        .iter()
+                        .map(|s| value(m, &s.0).abs())
+                        .fold(0.0, f64::max)
+                };
+                let lambda = Expr::linear(
+                    monos
+                        .iter()
+                        .zip(theta)
+                        .filter(|(m, c)| c.abs() * largest(m) > NEGLIGIBLE * scale)
+                        .map(|(m, c)| (monomial_expr(m, variables), exact(*c, SNAP)))
+                        .collect::<Vec<_>>(),
+                );
+                if !lambda.is_zero() {
+                    terms.push((b, lambda));
+                }
+            }
+            (d, terms)
+        })
+        .collect();
+    Dependencies {
+        pivots: pivots.to_vec(),
+        relations,
+    }
+}
