@@ -263,3 +263,49 @@ fn derive_and_eval_give_the_regressor_and_base_parameters() {
         serde_json::json!(["m1R", "Izz2", "mx2", "my2"])
     );
 }
+
+/// `eval` groups the base parameters on the geometry its values give: generic6 with two symbolic
+/// lengths, at generic6's lengths, has generic6's Y and Π (numerically grouped, at once: the
+/// closed form in the symbols is not searched for).
+#[test]
+fn eval_groups_on_the_geometry_its_values_give() {
+    let state = [
+        "--q",
+        "0.1,0.2,0.3,0.4,0.5,0.6",
+        "--qd",
+        "0.3,-0.2,0.5,0.1,0.7,-0.4",
+        "--qdd",
+        "1,2,3,-1,-2,0.5",
+    ];
+    let run = |args: &[&str]| -> Value {
+        let (ok, out, err) = denavit(&[&["eval"], args, &state[..]].concat());
+        assert!(ok, "{err}");
+        serde_json::from_str(&out).expect("JSON")
+    };
+    let symbolic = run(&[
+        "tests/data/generic6_symbolic.toml",
+        "--set",
+        "L=0.4",
+        "--set",
+        "L2=0.25",
+    ]);
+    let numeric = run(&["tests/data/generic6.toml"]);
+    assert_eq!(symbolic["Pi_grouping"], "numeric");
+    assert_eq!(symbolic["Pi_names"], numeric["Pi_names"]);
+    for key in ["Y", "Pi", "tau"] {
+        let flat = |v: &Value| -> Vec<f64> {
+            let mut out = Vec::new();
+            let mut stack = vec![v.clone()];
+            while let Some(x) = stack.pop() {
+                match x {
+                    Value::Array(a) => stack.extend(a),
+                    x => out.push(x.as_f64().expect("a number")),
+                }
+            }
+            out
+        };
+        let (a, b) = (flat(&symbolic[key]), flat(&numeric[key]));
+        assert_eq!(a.len(), b.len(), "{key}");
+        assert!(rel_err(&a, &b, 1e-3) < 1e-12, "{key}");
+    }
+}

@@ -1,7 +1,7 @@
 //! `denavit eval`: the model at one state (q, q̇, q̈) as numbers, in one JSON object.
 
 use super::{parameterisation, Parameters};
-use crate::dynamics::base::LinearModel;
+use crate::dynamics::base::{with_geometry_values, LinearModel};
 use crate::dynamics::{state_values, Dynamics, Options};
 use crate::expr::{free_symbols, parse, Evaluator, Symbol};
 use crate::output::{json_numeric, NumericLinear};
@@ -88,8 +88,10 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
     };
     let d = Dynamics::derive(&robot, options);
     let m = d.eval(&values).map_err(super::unbound)?;
+    // Y and Π are evaluated at these values: grouped on the geometry they give.
+    let geometry = with_geometry_values(&robot, &values);
     let linear =
-        LinearModel::derive(&robot, options, parameterisation(p)).map_err(|e| e.to_string())?;
+        LinearModel::derive(&geometry, options, parameterisation(p)).map_err(|e| e.to_string())?;
     let mut ev = Evaluator::new(values.iter().copied());
     let regressor = eval_matrix(&mut ev, &linear.regressor)?;
     let parameters = linear.parameter_values(&values).map_err(super::unbound)?;

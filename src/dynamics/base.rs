@@ -15,7 +15,7 @@ use super::numeric_grouping::numeric_dependencies;
 pub use super::numeric_grouping::{Grouping, NumericGroupingError, NUMERIC_GROUPING_NOTE};
 use super::regressor::{standard_parameters, standard_regressor, Param};
 use super::Options;
-use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Substitution, Symbol};
+use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Rational, Substitution, Symbol};
 use crate::linalg::modular::{Fp, ModError, ModEvaluator, ModPoint};
 use crate::linalg::relations::{
     find_dependencies, find_dependencies_within, Budget, Constants, RelationError, Rng,
@@ -117,6 +117,35 @@ fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
         }
     }
     v
+}
+
+/// The robot with the values of its geometry's symbols written in (lengths, angles, gravity), for
+/// a caller that evaluates the model at those values (`eval`): the base parameters of a numeric
+/// geometry are grouped at once, where a geometry with symbols first searches for a closed form
+/// in them. Symbols of the inertial data stay.
+pub fn with_geometry_values(robot: &Robot, values: &[(Symbol, f64)]) -> Robot {
+    let geometric = free_symbols(geometry_exprs(robot));
+    let map = values
+        .iter()
+        .filter(|(s, _)| geometric.contains(s))
+        .filter_map(|(s, x)| Some((*s, Expr::num(Rational::from_f64_decimal(*x)?))))
+        .collect();
+    let mut subst = Substitution::new(map);
+    let mut bound = robot.clone();
+    for g in &mut bound.gravity {
+        *g = subst.apply(*g);
+    }
+    for j in &mut bound.joints {
+        for t in [&mut j.before, &mut j.after] {
+            for x in t.rot.iter_mut().flatten().chain(t.pos.iter_mut()) {
+                *x = subst.apply(*x);
+            }
+        }
+        if let Some(m) = &mut j.mimic {
+            (m.multiplier, m.offset) = (subst.apply(m.multiplier), subst.apply(m.offset));
+        }
+    }
+    bound
 }
 
 /// The robot with its inertial data, friction and rotors removed: the regressor uses unit
