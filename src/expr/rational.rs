@@ -18,6 +18,25 @@ pub enum Rational {
     Big(Box<(BigInt, BigInt)>),
 }
 
+/// gcd(a, b) ≥ 0, at once where one is 0 or ±1 or both fit in 128 bits. num-integer's binary
+/// gcd takes a step per bit even against 1, which made every product of big integers cost
+/// as much as a division of them (the expression fuzzer spent most of its time there).
+fn gcd_big(a: &BigInt, b: &BigInt) -> BigInt {
+    if a.is_zero() {
+        return b.abs();
+    }
+    if b.is_zero() {
+        return a.abs();
+    }
+    if a.magnitude().is_one() || b.magnitude().is_one() {
+        return BigInt::one();
+    }
+    if let (Some(x), Some(y)) = (a.magnitude().to_u128(), b.magnitude().to_u128()) {
+        return BigInt::from(gcd_u128(x, y));
+    }
+    a.gcd(b)
+}
+
 fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
     while b != 0 {
         let t = a % b;
@@ -56,12 +75,17 @@ impl Rational {
     }
 
     fn from_big(n: BigInt, d: BigInt) -> Self {
-        let g = n.gcd(&d);
-        let (mut n, mut d) = if g.is_one() || g.is_zero() {
+        let g = gcd_big(&n, &d);
+        let (n, d) = if g.is_one() || g.is_zero() {
             (n, d)
         } else {
             (n / &g, d / &g)
         };
+        Self::from_reduced(n, d)
+    }
+
+    /// n/d already in lowest terms (d ≠ 0): only the sign is normalised.
+    fn from_reduced(mut n: BigInt, mut d: BigInt) -> Self {
         if d.is_negative() {
             n = -n;
             d = -d;
@@ -207,7 +231,7 @@ impl Rational {
                 Some(m) => Rational::Small(m, *d),
                 None => Self::from_i128(-(*n as i128), *d as i128),
             },
-            Rational::Big(b) => Rational::from_big(-b.0.clone(), b.1.clone()),
+            Rational::Big(b) => Rational::from_reduced(-b.0.clone(), b.1.clone()),
         }
     }
 
@@ -253,8 +277,19 @@ impl Rational {
                 return Self::from_i128(n, den);
             }
         }
+        // a/b and c/d are in lowest terms: cancelling across them leaves the product in lowest
+        // terms, with gcds of the factors instead of one of the product.
         let ((a, b), (c, d)) = (self.parts(), o.parts());
-        Rational::from_big(a * c, b * d)
+        let cancel = |x: BigInt, y: BigInt| {
+            let g = gcd_big(&x, &y);
+            if g.is_one() || g.is_zero() {
+                (x, y)
+            } else {
+                (x / &g, y / &g)
+            }
+        };
+        let ((a, d), (c, b)) = (cancel(a, d), cancel(c, b));
+        Rational::from_reduced(a * c, b * d)
     }
 
     /// None when dividing by zero.
@@ -266,7 +301,7 @@ impl Rational {
         match self {
             Rational::Small(0, _) => None,
             Rational::Small(n, d) => Some(Self::from_i128(*d as i128, *n as i128)),
-            Rational::Big(b) => Some(Rational::from_big(b.1.clone(), b.0.clone())),
+            Rational::Big(b) => Some(Rational::from_reduced(b.1.clone(), b.0.clone())),
         }
     }
 
@@ -294,7 +329,7 @@ impl Rational {
     pub fn floor(&self) -> Self {
         match self {
             Rational::Small(n, d) => Rational::Small(n.div_euclid(*d), 1),
-            Rational::Big(b) => Rational::from_big(b.0.div_floor(&b.1), BigInt::one()),
+            Rational::Big(b) => Rational::from_reduced(b.0.div_floor(&b.1), BigInt::one()),
         }
     }
 
@@ -401,6 +436,37 @@ mod to_f64_tests {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Products, sums, negations and reciprocals of big rationals are in lowest terms and equal
+    /// to the product reduced by one gcd, with numbers sharing factors across the operands.
+    #[test]
+    fn big_arithmetic_is_in_lowest_terms() {
+        let big = |k: u32, m: i64| BigInt::from(m) * BigInt::from(3).pow(k) * BigInt::from(7);
+        let values = [
+            Rational::from_big_parts(big(80, 5), big(60, 11)),
+            Rational::from_big_parts(-big(90, 2), BigInt::from(13)),
+            Rational::from_big_parts(BigInt::from(21), big(70, 1)),
+            Rational::from_big_parts(big(100, -1), BigInt::one()),
+            Rational::new(6, 35),
+        ];
+        let lowest = |r: &Rational| {
+            let (n, d) = r.big_parts();
+            assert!(d.is_positive() && n.gcd(&d).is_one(), "{r:?} is not in lowest terms");
+        };
+        for x in &values {
+            lowest(&x.neg());
+            lowest(&x.recip().expect("non-zero"));
+            for y in &values {
+                let (p, s) = (x.mul(y), x.add(y));
+                lowest(&p);
+                lowest(&s);
+                let ((a, b), (c, d)) = (x.big_parts(), y.big_parts());
+                let g = (&a * &c).gcd(&(&b * &d));
+                assert_eq!(p.big_parts(), (&a * &c / &g, &b * &d / &g), "{x:?} * {y:?}");
+                assert_eq!(p.div(y).expect("non-zero"), *x);
+            }
+        }
+    }
 
     #[test]
     fn small_arithmetic_reduces() {
