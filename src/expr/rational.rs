@@ -257,8 +257,25 @@ impl Rational {
                 }
             }
         }
+        // Knuth's sum of a/b and c/d in lowest terms: with g = gcd(b, d), t = a(d/g) + c(b/g),
+        // the sum is (t/h) / ((b/g)(d/h)) for h = gcd(t, g); gcds of the small parts only (none
+        // when b and d are coprime, as integers are).
         let ((a, b), (c, d)) = (self.parts(), o.parts());
-        Rational::from_big(a * &d + c * &b, b * d)
+        let g = gcd_big(&b, &d);
+        if g.is_one() {
+            return Rational::from_reduced(a * &d + c * &b, b * d);
+        }
+        let (bg, dg) = (&b / &g, &d / &g);
+        let t = a * &dg + c * &bg;
+        if t.is_zero() {
+            return Rational::ZERO;
+        }
+        let h = gcd_big(&t, &g);
+        if h.is_one() {
+            Rational::from_reduced(t, bg * d)
+        } else {
+            Rational::from_reduced(t / &h, bg * (d / &h))
+        }
     }
 
     pub fn sub(&self, o: &Self) -> Self {
@@ -448,10 +465,14 @@ mod tests {
             Rational::from_big_parts(BigInt::from(21), big(70, 1)),
             Rational::from_big_parts(big(100, -1), BigInt::one()),
             Rational::new(6, 35),
+            Rational::from_big_parts(big(80, 2), big(60, 13)),
         ];
         let lowest = |r: &Rational| {
             let (n, d) = r.big_parts();
-            assert!(d.is_positive() && n.gcd(&d).is_one(), "{r:?} is not in lowest terms");
+            assert!(
+                d.is_positive() && n.gcd(&d).is_one(),
+                "{r:?} is not in lowest terms"
+            );
         };
         for x in &values {
             lowest(&x.neg());
@@ -464,6 +485,8 @@ mod tests {
                 let g = (&a * &c).gcd(&(&b * &d));
                 assert_eq!(p.big_parts(), (&a * &c / &g, &b * &d / &g), "{x:?} * {y:?}");
                 assert_eq!(p.div(y).expect("non-zero"), *x);
+                assert_eq!(s.sub(y), *x);
+                assert_eq!(x.sub(x), Rational::ZERO);
             }
         }
     }
