@@ -264,8 +264,8 @@ fn derive_and_eval_give_the_regressor_and_base_parameters() {
     );
 }
 
-/// `eval` groups the base parameters on the geometry its values give: generic6 with two symbolic
-/// lengths, at generic6's lengths, has generic6's Y and Π (numerically grouped, at once: the
+/// `eval` groups the base parameters on the geometry its values give: generic6 with symbolic
+/// lengths and a twist, at generic6's values, has generic6's Y and Π (numerically grouped, at once: the
 /// closed form in the symbols is not searched for).
 #[test]
 fn eval_groups_on_the_geometry_its_values_give() {
@@ -288,6 +288,8 @@ fn eval_groups_on_the_geometry_its_values_give() {
         "L=0.4",
         "--set",
         "L2=0.25",
+        "--set",
+        "al=0.3",
     ]);
     let numeric = run(&["tests/data/generic6.toml"]);
     assert_eq!(symbolic["Pi_grouping"], "numeric");

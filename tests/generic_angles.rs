@@ -54,7 +54,8 @@ fn check_against_pinocchio(name: &str, file: &str, grouping: Grouping, values: &
         let y_pi = &n.regressor * &n.base_parameters;
         assert!(
             rel_err(y_pi.as_slice(), n.tau.as_slice(), 1e-3) < 1e-11,
-            "Y Pi, {what}"
+            "Y Pi, {what}: {}",
+            rel_err(y_pi.as_slice(), n.tau.as_slice(), 1e-3)
         );
     }
 }
@@ -64,12 +65,13 @@ fn a_6r_arm_with_generic_twists_is_pinocchios_and_groups_numerically() {
     check_against_pinocchio("generic6", "generic6", Grouping::Numeric, &[]);
 }
 
-/// Symbolic lengths beside generic twists: the grouping coefficients are polynomials in the
-/// lengths, fitted; at the reference's lengths the model is Pinocchio's, and at any other lengths
-/// Y·Π = τ to rounding, with as many base parameters as the numeric rank.
+/// Symbolic lengths and a symbolic twist beside generic twists: the grouping coefficients are
+/// fitted, polynomials in the lengths and ratios in the twist's cosine and sine; at the
+/// reference's values the model is Pinocchio's, and at any other values Y·Π = τ to rounding, with
+/// as many base parameters as the numeric rank.
 #[test]
-fn symbolic_lengths_with_generic_twists_group_as_polynomials_in_the_lengths() {
-    let values = [("L", 0.4), ("L2", 0.25)];
+fn symbolic_lengths_and_twists_with_generic_twists_group_as_fitted_ratios() {
+    let values = [("L", 0.4), ("L2", 0.25), ("al", 0.3)];
     check_against_pinocchio("generic6", "generic6_symbolic", Grouping::Numeric, &values);
     let robot = Robot::from_file(root().join("tests/data/generic6_symbolic.toml")).expect("reads");
     let model = robot.dynamics().expect("derives");
@@ -86,18 +88,19 @@ fn symbolic_lengths_with_generic_twists_group_as_polynomials_in_the_lengths() {
         symbols.iter().any(|s| s == "L"),
         "Pi holds the length L: {symbols:?}"
     );
-    for (k, (l, l2)) in [(1.3, 0.05), (0.07, 2.5), (-0.6, 0.9)]
+    for (k, (l, l2, al)) in [(1.3, 0.05, -1.0), (0.07, 2.5, 0.6), (-0.6, 0.9, 2.2)]
         .into_iter()
         .enumerate()
     {
         let (q, qd, qdd) = support::random_state(40 + k as u64, robot.dof());
         let n = model
-            .evaluate(&q, &qd, &qdd, &[("L", l), ("L2", l2)])
+            .evaluate(&q, &qd, &qdd, &[("L", l), ("L2", l2), ("al", al)])
             .expect("evaluates");
         let y_pi = &n.regressor * &n.base_parameters;
         assert!(
             rel_err(y_pi.as_slice(), n.tau.as_slice(), 1e-3) < 1e-9,
-            "Y Pi at L = {l}, L2 = {l2}"
+            "Y Pi at L = {l}, L2 = {l2}, al = {al}: {}",
+            rel_err(y_pi.as_slice(), n.tau.as_slice(), 1e-3)
         );
     }
 }

@@ -18,16 +18,23 @@ pub(crate) struct Lowered {
 }
 
 pub(crate) fn literal(x: f64) -> TokenStream {
-    // Not a number a literal can write (the caller refuses such a model before emitting it,
-    // `denavit::generate`; costing a candidate lowers it first).
-    if !x.is_finite() {
-        return quote!(f64::NAN);
-    }
-    let lit = Literal::f64_unsuffixed(x.abs());
+    let lit = magnitude(x);
     if x < 0.0 {
         quote!((-#lit))
     } else {
         quote!(#lit)
+    }
+}
+
+/// |x| as a literal. A number a literal cannot write (beyond f64's range) becomes `f64::NAN`:
+/// the caller refuses such a model before emitting it (`denavit::generate`), but costing a
+/// candidate lowers it first, and `proc_macro2` panics on a non-finite literal.
+fn magnitude(x: f64) -> TokenStream {
+    if x.is_finite() {
+        let lit = Literal::f64_unsuffixed(x.abs());
+        quote!(#lit)
+    } else {
+        quote!(f64::NAN)
     }
 }
 
@@ -371,8 +378,7 @@ fn sum(
         let (last, init) = p.factors.split_last().expect("a product has factors");
         let mut head: Vec<TokenStream> = Vec::new();
         if c.abs() != 1.0 || init.is_empty() {
-            let l = Literal::f64_unsuffixed(c.abs());
-            head.push(quote!(#l));
+            head.push(magnitude(c));
         }
         head.extend(init.iter().cloned());
         stats.mul += head.len();
@@ -433,8 +439,7 @@ fn product(
     }
     let mag = c.abs();
     if mag != 1.0 || num.is_empty() {
-        let l = Literal::f64_unsuffixed(mag);
-        num.insert(0, quote!(#l));
+        num.insert(0, magnitude(mag));
     }
     stats.mul += num.len().saturating_sub(1) + den.len();
     let top = join_product(&num);

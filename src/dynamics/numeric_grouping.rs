@@ -52,9 +52,10 @@ pub enum NumericGroupingError {
     /// The base columns changed at most random values of the geometry's symbols.
     #[error("the base columns change with the values of the geometry's symbols")]
     SpecialPoints,
-    /// Some grouping coefficient is not a polynomial of at most this degree in the symbols.
-    #[error("the grouping coefficients are not polynomials of degree at most {max_degree} in the geometry's symbols")]
-    NoPolynomialFit { max_degree: u32 },
+    /// Some grouping coefficient is not a ratio of polynomials of at most this degree in the
+    /// symbols.
+    #[error("the grouping coefficients are not ratios of polynomials of degree at most {max_degree} in the geometry's symbols")]
+    NoFit { max_degree: u32 },
 }
 
 /// The dependencies among the columns of Y_std for a geometry whose constants are all numbers;

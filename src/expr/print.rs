@@ -49,7 +49,7 @@ fn printed(e: Expr, style: Style) -> (String, u8) {
         Node::Mul(c, fs) => {
             let (neg, body, prec) = product(c, fs, style);
             if neg {
-                (format!("-{body}"), ADD)
+                (negated(&body, style), ADD)
             } else {
                 (body, prec)
             }
@@ -109,7 +109,10 @@ fn sum(c: &Rational, ts: &[(Expr, Rational)], style: Style) -> String {
     let mut out = String::new();
     for (i, (_, neg, body)) in items.iter().enumerate() {
         match (i, neg) {
-            (0, true) => out.push('-'),
+            (0, true) => {
+                out.push_str(&negated(body, style));
+                continue;
+            }
             (0, false) => {}
             (_, true) => out.push_str(" - "),
             (_, false) => out.push_str(" + "),
@@ -117,6 +120,16 @@ fn sum(c: &Rational, ts: &[(Expr, Rational)], style: Style) -> String {
         out.push_str(body);
     }
     out
+}
+
+/// −body at the start of an expression. A leading minus binds to the first factor, so a product
+/// whose first factor is a parenthesised sum is negated whole: `-((q - 1)/sin(x))`, since
+/// `-(q - 1)/sin(x)` reads back as (1 − q)/sin(x), another canonical form of the same value.
+fn negated(body: &str, style: Style) -> String {
+    match style {
+        Style::Text if body.starts_with('(') => format!("-({body})"),
+        _ => format!("-{body}"),
+    }
 }
 
 /// A term k·t of a sum, as (negative, magnitude).

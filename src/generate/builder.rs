@@ -31,13 +31,24 @@ impl Builder {
     /// range, as a product of large literals can be): its literal could not be written.
     pub(crate) fn check_finite(&self, robot: &str) -> Result<(), GenerateError> {
         for op in &self.graph.nodes {
-            if let Op::Const(x) = op {
-                if !x.is_finite() {
-                    return Err(GenerateError::BeyondF64 {
-                        robot: robot.to_string(),
-                        value: *x,
-                    });
-                }
+            // Every number the node writes: a literal, a sum's constant and coefficients, a
+            // product's coefficient and real exponents.
+            let numbers: Vec<f64> = match op {
+                Op::Const(x) => vec![*x],
+                Op::Add(c, ts) => std::iter::once(*c).chain(ts.iter().map(|t| t.1)).collect(),
+                Op::Mul(c, fs) => std::iter::once(*c)
+                    .chain(fs.iter().filter_map(|f| match f.1 {
+                        Power::Real(e) => Some(e),
+                        _ => None,
+                    }))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            if let Some(x) = numbers.into_iter().find(|x| !x.is_finite()) {
+                return Err(GenerateError::BeyondF64 {
+                    robot: robot.to_string(),
+                    value: x,
+                });
             }
         }
         Ok(())
