@@ -346,6 +346,31 @@ fn is_digits(s: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::expr::parse;
+
+    /// A negated product whose first factor is a parenthesised sum reads back as itself, alone
+    /// and as a sum's first term (the fuzzer's `(q-1)/sin(-x)` read back as (1 − q)/sin(x)).
+    #[test]
+    fn negated_products_of_sums_read_back() {
+        for text in [
+            "(q-1)/sin(-x)",
+            "(q-1)/sin(-x) + y",
+            "-(q-1)^2*y",
+            "-(a+b)^3",
+        ] {
+            let e = parse(text).expect("parses");
+            let printed = e.to_string();
+            assert_eq!(
+                parse(&printed).expect("reads back"),
+                e,
+                "{text} printed {printed}"
+            );
+        }
+        assert_eq!(
+            parse("(q-1)/sin(-x)").expect("parses").to_string(),
+            "-((q - 1)/sin(x))"
+        );
+    }
 
     #[test]
     fn text_orders_symbols_before_functions() {
