@@ -32,7 +32,8 @@ const NUMERIC_GEOMETRY_BUDGET: Budget = Budget {
 };
 
 /// How far the closed-form grouping of a geometry with symbols goes before the fitted grouping is
-/// used instead: all the points, and about ten seconds of fits. Symbolic lengths beside a few
+/// used instead: all the points, and about ten seconds of fits per prime (two or three primes
+/// must agree). Symbolic lengths beside a few
 /// constant angles group in closed form within it (tests/data/mixed7.toml: 8e8); beside five
 /// generic twists the next degree would take 5e10, minutes.
 const SYMBOLIC_GEOMETRY_BUDGET: Budget = Budget {
@@ -200,7 +201,7 @@ fn sample_standard(
 
 /// The numeric grouping: exact decimals for a geometry of numbers, else polynomials in its
 /// symbols (and in the sines and cosines of its angles that hold one) fitted to samples.
-fn numeric_grouping(
+fn fallback_grouping(
     geometry: &Robot,
     params: &[Param],
     options: Options,
@@ -270,7 +271,8 @@ impl LinearModel {
         let geometry = geometry_of(robot);
         // The closed form is tried only while it stays cheap: a numeric geometry has the numeric
         // grouping to fall back on, and one with symbols the fitted grouping.
-        let budget = if kinematic.symbols.is_empty() {
+        // (A symbol inside a constant angle counts: `kinematic.symbols` holds only the others.)
+        let budget = if free_symbols(geometry_exprs(robot)).is_empty() {
             NUMERIC_GEOMETRY_BUDGET
         } else {
             SYMBOLIC_GEOMETRY_BUDGET
@@ -286,7 +288,7 @@ impl LinearModel {
         };
         let (deps, grouping) = match exact {
             Ok(deps) => (deps, Grouping::Exact),
-            Err(closed_form) => match numeric_grouping(&geometry, &params, options, &kinematic) {
+            Err(closed_form) => match fallback_grouping(&geometry, &params, options, &kinematic) {
                 Ok(deps) => (deps, Grouping::Numeric),
                 Err(numeric) => {
                     return Err(BaseParameterError::NoGrouping {
@@ -450,17 +452,17 @@ impl LinearModel {
     }
 
     /// A matrix with the base regressor's structure from one column per base column's standard
-    /// parameter (in the order of `base_columns`, each of the same length r): entry (i, k) =
+    /// parameter (in the order of `base_columns`, each of length `rows`): entry (i, k) =
     /// Σ_b c_bk·columns[b][i]. With Y_std's columns it is Y itself; with another quantity linear
     /// in the standard parameters (the Slotine–Li regressor, the energies) it is that quantity's
     /// regressor in the same Π.
-    pub fn combine(&self, columns: &[Vec<Expr>]) -> Vec<Vec<Expr>> {
+    pub fn combine(&self, rows: usize, columns: &[Vec<Expr>]) -> Vec<Vec<Expr>> {
         assert_eq!(
             columns.len(),
             self.base_columns.len(),
             "one column per base column"
         );
-        let rows = columns.first().map_or(0, Vec::len);
+        // `rows` is given: a model with no base parameters (nothing moves) has no column.
         let p = self.parameters.len();
         let mut terms: Vec<Vec<Vec<Expr>>> = vec![vec![Vec::new(); p]; rows];
         for ((_, carried), c) in self.base_columns.iter().zip(columns) {

@@ -82,7 +82,7 @@ pub fn kinetic_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Expr
             }]
         })
         .collect();
-    linear.combine(&columns).remove(0)
+    linear.combine(1, &columns).remove(0)
 }
 
 /// y_U (p entries) in the symbols of q (with a floating base, each body's pose in the world
@@ -119,7 +119,7 @@ pub fn potential_energy_regressor(robot: &Robot, linear: &LinearModel) -> Vec<Ex
             }]
         })
         .collect();
-    linear.combine(&columns).remove(0)
+    linear.combine(1, &columns).remove(0)
 }
 
 /// T = ½ q̇ᵀB(q)q̇ (rotors included, as in B) and U = −Σ m_i g₀ᵀ p_ci (zero with every centre

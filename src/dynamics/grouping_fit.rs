@@ -6,9 +6,9 @@
 //! (and in the sine and cosine of an angle that holds one), or ratios of them. Y_std's numeric
 //! grouping (`numeric_grouping.rs`) is found at random values of the symbols, and each λ fitted
 //! by least squares over the monomials of the lowest total degree that reproduces every sample
-//! (as a polynomial, else as a ratio of two). Its
-//! coefficients become exact decimals of their f64 values, so that Y·Π = τ holds to rounding at
-//! any value of the symbols, and the model says that its grouping is numeric.
+//! (as a polynomial, else as a ratio of two). Its coefficients become exact decimals of their
+//! f64 values, so that Y·Π = τ holds to rounding at any value of the symbols, and the model says
+//! that its grouping is numeric.
 
 use super::numeric_grouping::{exact, sampled_dependencies, Lcg, NumericGroupingError, Sampled};
 use super::regressor::Param;
@@ -25,8 +25,12 @@ const MAX_DEGREE: u32 = 6;
 /// The most samples of the geometry one fit may use (twice its monomials, plus two).
 const MAX_SAMPLES: usize = 600;
 
-/// A fit is accepted when it reproduces every sample to this, relative to the largest sample.
+/// A fit is accepted when it reproduces every sample to this, relative to the sample (or to a
+/// thousandth of the largest, for a sample near a zero of λ).
 const FIT_TOLERANCE: f64 = 1e-8;
+
+/// The samples beyond the unknowns of a ratio fit, that check it.
+const CHECKS: usize = 6;
 
 /// A fitted coefficient within this (relative) of a simple fraction becomes it.
 const SNAP: f64 = 1e-11;
@@ -34,9 +38,9 @@ const SNAP: f64 = 1e-11;
 /// A monomial's term below this, relative to the largest sample of its λ, is rounding.
 const NEGLIGIBLE: f64 = 1e-12;
 
-/// The dependencies among the columns of Y_std with every λ a polynomial in `variables`: the
-/// geometry's symbols, and its constant angles that hold a symbol (numeric angles are numbers
-/// here).
+/// The dependencies among the columns of Y_std with every λ a polynomial, or a ratio of two, in
+/// `variables`: the geometry's symbols, and its constant angles that hold a symbol (numeric
+/// angles are numbers here).
 pub fn fitted_dependencies(
     geometry: &Robot,
     params: &[Param],
@@ -55,12 +59,13 @@ pub fn fitted_dependencies(
     let first = draw()?;
     let pivots = first.1.pivots.clone();
     let mut samples = vec![first];
-    // Every (dependent column, pivot) pair with a non-zero λ somewhere, and its fit once found.
+    // Every (dependent column, pivot) pair with a non-zero λ at a degree-0 sample, and its fit
+    // once found.
     let mut open: Vec<(usize, usize)> = Vec::new();
     let mut fits: FxHashMap<(usize, usize), (u32, Fit, f64)> = FxHashMap::default();
     for degree in 0..=MAX_DEGREE {
         let monos = monomials(variables, degree);
-        let needed = 2 * monos.len() + 2;
+        let needed = 2 * monos.len() + CHECKS;
         if needed > MAX_SAMPLES {
             break;
         }
@@ -116,8 +121,14 @@ enum Fit {
 /// λ = N(κ) at every sample (`a` holds the monomials' values, `b` the samples of λ).
 fn polynomial_fit(a: &DMatrix<f64>, solver: &SVD<f64, Dyn, Dyn>, b: &DVector<f64>) -> Option<Fit> {
     let theta = solver.solve(b, 1e-14).ok()?;
-    let fits = (a * &theta - b).amax() <= FIT_TOLERANCE * b.amax();
+    let fitted = a * &theta;
+    let fits = (0..b.len()).all(|i| reproduces(fitted[i], b, i));
     fits.then(|| Fit::Polynomial(theta.iter().copied().collect()))
+}
+
+/// Whether `value` is sample i of λ to the tolerance (false for NaN).
+fn reproduces(value: f64, b: &DVector<f64>, i: usize) -> bool {
+    (value - b[i]).abs() <= FIT_TOLERANCE * b[i].abs().max(1e-3 * b.amax())
 }
 
 /// λ = N(κ)/D(κ) at every sample: (N, D) spans the null space of [diag(λ)·A | −A] (its columns
@@ -167,10 +178,16 @@ fn ratio_fit(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<Fit> {
         x[w..].iter().map(|c| c / lead).collect(),
     );
     let at = |coef: &[f64], i: usize| -> f64 { (0..w).map(|j| coef[j] * a[(i, j)]).sum() };
-    let scale = b.amax();
+    let largest = (0..rows)
+        .map(|i| at(&denominator, i).abs())
+        .fold(0.0, f64::max);
     for i in 0..rows {
         let den = at(&denominator, i);
-        if den.abs() < 1e-6 || (at(&numerator, i) / den - b[i]).abs() > FIT_TOLERANCE * scale {
+        // A sample at a pole of λ tells nothing; it is too close to check.
+        if den.abs() < 1e-9 * largest {
+            continue;
+        }
+        if !reproduces(at(&numerator, i) / den, b, i) {
             return None;
         }
     }

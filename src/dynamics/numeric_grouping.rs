@@ -28,7 +28,8 @@ pub const NUMERIC_GROUPING_NOTE: &str = "the grouping coefficients of Pi are num
 pub enum Grouping {
     /// In closed form: Y·Π = τ exactly.
     Exact,
-    /// From f64 samples (every constant a number): Y·Π = τ to rounding.
+    /// From f64 samples (of a numeric geometry, or fitted in the symbols of one with symbols):
+    /// Y·Π = τ to rounding.
     Numeric,
 }
 

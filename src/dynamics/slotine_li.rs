@@ -70,7 +70,7 @@ pub fn slotine_li_regressor(
                 .collect()
         })
         .collect();
-    linear.combine(&columns)
+    linear.combine(n, &columns)
 }
 
 /// q̈_r with a floating base's six entries plus ½ v_b × v_r,b (module docs), the motion cross

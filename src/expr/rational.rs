@@ -41,8 +41,8 @@ fn gcd_big(a: &BigInt, b: &BigInt) -> BigInt {
 /// the leading 64 bits while their quotients are certain, and applied to the big numbers at once
 /// as a 2 × 2 matrix of cofactors. The matrix is a product of Euclid's steps, so its determinant
 /// is ±1 and the gcd is kept whatever the estimates; a single division step is taken where no
-/// quotient is certain. About 60 bits of progress per pass over the digits, where the binary gcd
-/// makes one.
+/// quotient is certain. About 30 bits of progress per pass over the digits (the quotients stay
+/// certain until the cofactors reach about 2^32), where the binary gcd makes one.
 fn lehmer_gcd(mut a: BigUint, mut b: BigUint) -> BigUint {
     if a < b {
         std::mem::swap(&mut a, &mut b);
@@ -57,7 +57,7 @@ fn lehmer_gcd(mut a: BigUint, mut b: BigUint) -> BigUint {
         let (mut p, mut q, mut r, mut s) = (1_i128, 0_i128, 0_i128, 1_i128);
         while y + r > 0 && y + s > 0 {
             let k = (x + p).div_euclid(y + r);
-            if k != (x + q).div_euclid(y + s) || k < 0 {
+            if k != (x + q).div_euclid(y + s) {
                 break;
             }
             (p, r) = (r, p - k * r);
@@ -74,16 +74,14 @@ fn lehmer_gcd(mut a: BigUint, mut b: BigUint) -> BigUint {
         let nb = (ai * r + bi * s).magnitude().clone();
         (a, b) = if na >= nb { (na, nb) } else { (nb, na) };
     }
-    match (a.to_u128(), b.to_u128()) {
+    if b.is_zero() {
+        return a;
+    }
+    // b and a mod b fit in 128 bits.
+    let rem = &a % &b;
+    match (b.to_u128(), rem.to_u128()) {
         (Some(x), Some(y)) => BigUint::from(gcd_u128(x, y)),
-        _ if b.is_zero() => a,
-        _ => {
-            let rem = &a % &b;
-            match (b.to_u128(), rem.to_u128()) {
-                (Some(x), Some(y)) => BigUint::from(gcd_u128(x, y)),
-                _ => a.gcd(&b),
-            }
-        }
+        _ => unreachable!("b has at most 128 bits"),
     }
 }
 
@@ -504,8 +502,6 @@ mod to_f64_tests {
 mod tests {
     use super::*;
 
-    /// Products, sums, negations and reciprocals of big rationals are in lowest terms and equal
-    /// to the product reduced by one gcd, with numbers sharing factors across the operands.
     /// Lehmer's gcd is the binary gcd's, on numbers of many sizes, with common factors and
     /// without, and far apart in size.
     #[test]
@@ -539,6 +535,8 @@ mod tests {
         assert_eq!(lehmer_gcd(a.clone() * 6u32, a.clone() * 4u32), a * 2u32);
     }
 
+    /// Products, sums, negations and reciprocals of big rationals are in lowest terms and equal
+    /// to the product reduced by one gcd, with numbers sharing factors across the operands.
     #[test]
     fn big_arithmetic_is_in_lowest_terms() {
         let big = |k: u32, m: i64| BigInt::from(m) * BigInt::from(3).pow(k) * BigInt::from(7);
@@ -567,6 +565,9 @@ mod tests {
                 let ((a, b), (c, d)) = (x.big_parts(), y.big_parts());
                 let g = (&a * &c).gcd(&(&b * &d));
                 assert_eq!(p.big_parts(), (&a * &c / &g, &b * &d / &g), "{x:?} * {y:?}");
+                let (n, m) = (&a * &d + &c * &b, &b * &d);
+                let h = n.gcd(&m);
+                assert_eq!(s.big_parts(), (&n / &h, m / &h), "{x:?} + {y:?}");
                 assert_eq!(p.div(y).expect("non-zero"), *x);
                 assert_eq!(s.sub(y), *x);
                 assert_eq!(x.sub(x), Rational::ZERO);
