@@ -8,6 +8,7 @@ mod build;
 mod diff;
 mod eval;
 mod exact;
+mod gcd;
 mod node;
 mod normalizer;
 mod parse;
