@@ -33,9 +33,9 @@ const NUMERIC_GEOMETRY_BUDGET: Budget = Budget {
 
 /// How far the closed-form grouping of a geometry with symbols goes before the fitted grouping is
 /// used instead: all the points, and about ten seconds of fits per prime (two or three primes
-/// must agree). Symbolic lengths beside a few
-/// constant angles group in closed form within it (tests/data/mixed7.toml: 8e8); beside five
-/// generic twists the next degree would take 5e10, minutes.
+/// must agree). Symbolic lengths beside a few constant angles group in closed form within it
+/// (tests/data/mixed7.toml: 8e8); beside five generic twists the next degree would take 5e10,
+/// minutes.
 const SYMBOLIC_GEOMETRY_BUDGET: Budget = Budget {
     points: Budget::WHOLE.points,
     work: 2e9,
@@ -199,8 +199,9 @@ fn sample_standard(
     Ok(rows)
 }
 
-/// The numeric grouping: exact decimals for a geometry of numbers, else polynomials in its
-/// symbols (and in the sines and cosines of its angles that hold one) fitted to samples.
+/// The numeric grouping: exact decimals for a geometry of numbers, else polynomials or ratios of
+/// polynomials in its symbols (and in the sines and cosines of its angles that hold one) fitted
+/// to samples.
 fn fallback_grouping(
     geometry: &Robot,
     params: &[Param],
