@@ -10,8 +10,8 @@
 set -eu
 a=$(realpath "${1:?the first generated file}"); b=$(realpath "${2:?the second generated file}")
 which=${3:?the function: tau M g cqd dtau fd Y}
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+dir=${AB_DIR:-$(mktemp -d)}  # AB_DIR: keep the harness there
+[ -n "${AB_DIR:-}" ] || trap 'rm -rf "$dir"' EXIT
 name() { grep -m1 -o "pub struct [A-Za-z0-9_]*" "$1" | cut -d' ' -f3; }
 sa=$(name "$a"); sb=$(name "$b")
 mkdir -p "$dir/src"
@@ -63,26 +63,34 @@ fn time(xs: &[X], f: &dyn Fn(&X) -> f64) -> (f64, f64) {
     (t[0], t[12])
 }
 macro_rules! call {
-    (\$r:expr, \$which:expr, \$x:expr) => {{
+    (\$r:expr, \$x:expr) => {{
         let (q, qd, qdd) = \$x;
-        match \$which {
-            "tau" => black_box(\$r.inverse_dynamics(q, qd, qdd))[1],
-            "M" => black_box(\$r.mass_matrix(q))[(1, 1)],
-            "g" => black_box(\$r.gravity(q))[1],
-            "cqd" => black_box(\$r.coriolis_vector(q, qd))[1],
-            "dtau" => { let (x, y) = black_box(\$r.inverse_dynamics_derivatives(q, qd, qdd)); x[(1, 1)] + y[(1, 1)] }
-            "fd" => black_box(\$r.forward_dynamics(q, qd, qdd))[1],
-            "Y" => black_box(\$r.regressor(q, qd, qdd))[(1, 1)],
+        let r = \$r;
+        match "$which" {
+            "tau" => black_box(r.inverse_dynamics(q, qd, qdd))[1],
+            "M" => black_box(r.mass_matrix(q))[(1, 1)],
+            "g" => black_box(r.gravity(q))[1],
+            "cqd" => black_box(r.coriolis_vector(q, qd))[1],
+            "dtau" => { let (x, y) = black_box(r.inverse_dynamics_derivatives(q, qd, qdd)); x[(1, 1)] + y[(1, 1)] }
+            "fd" => black_box(r.forward_dynamics(q, qd, qdd))[1],
+            "Y" => black_box(r.regressor(q, qd, qdd))[(1, 1)],
             w => panic!("no function {w}"),
         }
     }};
 }
+// Each side's function is called through a function of its own that is never inlined into the
+// timing loop: inlined, the two sides' code is laid out and register-allocated inside the loop's
+// closures, and the side written first moved by up to 20 % with the same code.
+#[inline(never)]
+fn side_a(r: &a::$sa, x: &X) -> f64 { call!(r, x) }
+#[inline(never)]
+fn side_b(r: &b::$sb, x: &X) -> f64 { call!(r, x) }
 fn main() {
     let xs = inputs();
     let (ra, rb) = (a::$sa::default(), b::$sb::default());
     let which = "$which";
     for round in 0..6 {
-        let (ta, tb) = (time(&xs, &|x| call!(ra, which, x)), time(&xs, &|x| call!(rb, which, x)));
+        let (ta, tb) = (time(&xs, &|x| side_a(&ra, x)), time(&xs, &|x| side_b(&rb, x)));
         println!(
             "round {round} {which}: a min {:.1} median {:.1} ns, b min {:.1} median {:.1} ns, b/a min {:.3} median {:.3}",
             ta.0, ta.1, tb.0, tb.1, tb.0 / ta.0, tb.1 / ta.1

@@ -185,12 +185,15 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
-    let stmts = &crate::flat_lets::flatten(std::mem::take(&mut low.stmts));
-    let (ret, build) = match &f.output {
+    // The returned value: its type, the declarations of the matrices it is stored in, the stores
+    // (each with the value it writes) and the value returned.
+    let mut stores: Vec<(TokenStream, TokenStream)> = Vec::new();
+    let (ret, decls, build) = match &f.output {
         Output::Vector(v) => {
+            // Built at the end: stored as computed, τ and C q̇ of a quadruped ran at the same speed.
             let vals = v.iter().map(|id| &low.values[id]);
             let ty = vector_type(v.len());
-            (ty.clone(), quote!(<#ty>::from([#(#vals),*])))
+            (ty.clone(), Vec::new(), quote!(<#ty>::from([#(#vals),*])))
         }
         Output::Matrix {
             rows,
@@ -202,7 +205,6 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
                 !symmetric || f.lanes.is_none(),
                 "vector code adds to the entries of a full matrix"
             );
-            let mut sets = Vec::new();
             for i in 0..*rows {
                 for j in 0..*cols {
                     if *symmetric && j < i {
@@ -220,17 +222,16 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
                         }
                     };
                     let (a, b) = (lit(i), lit(j));
-                    sets.push(quote!(m[(#a, #b)] = #v;));
-                    if *symmetric && j > i {
-                        sets.push(quote!(m[(#b, #a)] = m[(#a, #b)];));
-                    }
+                    let store = if *symmetric && j > i {
+                        quote!(m[(#a, #b)] = #v; m[(#b, #a)] = #v;)
+                    } else {
+                        quote!(m[(#a, #b)] = #v;)
+                    };
+                    stores.push((v, store));
                 }
             }
             let ty = matrix_type(*rows, *cols);
-            (
-                ty.clone(),
-                quote!({ let mut m = <#ty>::zeros(); #(#sets)* m }),
-            )
+            (ty.clone(), vec![quote!(let mut m = <#ty>::zeros();)], quote!(m))
         }
         Output::Blocks {
             rows,
@@ -238,28 +239,45 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
             entries,
         } => {
             let cols: usize = widths.iter().sum();
-            let (mut types, mut blocks, mut start) = (Vec::new(), Vec::new(), 0);
+            let (mut types, mut decls, mut start) = (Vec::new(), Vec::new(), 0);
             for (k, &w) in widths.iter().enumerate() {
                 let name = format_ident!("m{}", k);
                 let ty = matrix_type(*rows, w);
-                let mut sets = Vec::new();
                 for i in 0..*rows {
                     for j in 0..w {
                         let id = entries[i * cols + start + j];
                         if code.graph.nodes[id] != Op::Const(0.0) {
-                            let (v, a, b) = (&low.values[&id], lit(i), lit(j));
-                            sets.push(quote!(#name[(#a, #b)] = #v;));
+                            let (v, a, b) = (low.values[&id].clone(), lit(i), lit(j));
+                            stores.push((v.clone(), quote!(#name[(#a, #b)] = #v;)));
                         }
                     }
                 }
-                blocks.push(quote!(let mut #name = <#ty>::zeros(); #(#sets)*));
+                decls.push(quote!(let mut #name = <#ty>::zeros();));
                 types.push(ty);
                 start += w;
             }
             let names = (0..widths.len()).map(|k| format_ident!("m{}", k));
-            (quote!((#(#types),*)), quote!({ #(#blocks)* (#(#names),*) }))
+            (quote!((#(#types),*)), decls, quote!((#(#names),*)))
         }
     };
+    // A symmetric matrix (B) is stored as its entries are computed; the others at the end: stored
+    // as computed, a quadruped's floating-base B ran 2-27 % faster, the UR5's ∂τ (blocks) and
+    // the Panda's regressor 2-5 % slower.
+    let body = std::mem::take(&mut low.stmts);
+    let (body, build) = match &f.output {
+        Output::Matrix {
+            symmetric: true, ..
+        } => (
+            decls.into_iter().chain(crate::stores::interleave(body, stores)).collect(),
+            build,
+        ),
+        _ if stores.is_empty() => (body, build),
+        _ => {
+            let sets = stores.into_iter().map(|(_, set)| set);
+            (body, quote!({ #(#decls)* #(#sets)* #build }))
+        }
+    };
+    let stmts = &crate::flat_lets::flatten(body);
     let args = f.args.iter().map(|a| {
         let id = Ident::new(a, Span::call_site());
         let length = code.argument_lengths.iter().find(|(name, _)| name == a);

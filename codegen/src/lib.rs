@@ -16,6 +16,7 @@ mod names;
 pub mod parallel;
 mod plain;
 mod share;
+mod stores;
 mod trig;
 mod write;
 

@@ -202,6 +202,8 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
+        let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+        m[(3, 3)] = 0.22;
         let ([v0_s0, v0_s4, _, _], [v0_c0, v0_c4, _, _]) = Self::__sin_cos4([
             q[1],
             q[2],
@@ -439,15 +441,19 @@ impl MimicGripper {
                 ),
             ),
         );
+        m[(0, 0)] = v0_149;
         let v0_150 = Self::__fma(0.6, v0_80, 0.8 * v0_139);
         let v0_151 = Self::__fma(0.8, v0_144, 0.6 * v0_47);
         let v0_152 = Self::__fma(0.6, v0_151, 0.8 * v0_150);
+        m[(1, 1)] = v0_152;
         let v0_153 = Self::__fma(0.6, v0_96, (-0.8) * v0_125);
         let v0_155 = Self::__fma(v0_153, v0_s0, v0_129);
         let v0_156 = Self::__fma(0.6, v0_66, 0.8 * v0_134);
         let v0_158 = Self::__fma(0.8, v0_151, (-0.6) * v0_150);
         let v0_160 = Self::__fma(v0_c0, v0_158, v0_s0 * v0_156);
         let v0_161 = Self::__fma(0.8, v0_160, Self::__fma(0.03, v0_155, 0.6 * v0_152));
+        m[(0, 1)] = v0_161;
+        m[(1, 0)] = v0_161;
         let v0_163 = Self::__fma(0.003, v0_s5, (-0.012000000000000078));
         let v0_165 = Self::__fma(v0_163, v0_c4, -(v0_10) * v0_s4);
         let v0_168 = Self::__fma(-(v0_60), v0_c4, -(v0_51) * v0_s4);
@@ -499,6 +505,8 @@ impl MimicGripper {
             v0_218,
             Self::__fma((-0.5), v0_212, Self::__fma(0.8, v0_181, 0.6 * v0_175)),
         );
+        m[(0, 2)] = v0_219;
+        m[(2, 0)] = v0_219;
         let v0_221 = Self::__fma((-0.0076), v0_s4, (-0.025) * v0_71);
         let v0_223 = Self::__fma(0.025, v0_c4, 0.0076 * v0_68);
         let v0_224 = Self::__fma((-0.6), v0_223, 0.8 * v0_221);
@@ -532,12 +540,18 @@ impl MimicGripper {
                 ),
             ),
         );
+        m[(0, 3)] = v0_246;
+        m[(3, 0)] = v0_246;
         let v0_247 = Self::__fma(0.6, v0_174, Self::__fma((-0.5), v0_211, 0.8 * v0_170));
+        m[(1, 2)] = v0_247;
+        m[(2, 1)] = v0_247;
         let v0_248 = Self::__fma(
             0.8,
             v0_230,
             Self::__fma(0.8, v0_223, Self::__fma(0.6, v0_221, 0.6 * v0_229)),
         );
+        m[(1, 3)] = v0_248;
+        m[(3, 1)] = v0_248;
         let v0_249 = Self::__fma((-0.00012), v0_s5, 0.000215);
         let v0_250 = Self::__fma(
             0.12,
@@ -560,24 +574,8 @@ impl MimicGripper {
                 ),
             ),
         );
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v0_149;
-            m[(0, 1)] = v0_161;
-            m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_219;
-            m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_246;
-            m[(3, 0)] = m[(0, 3)];
-            m[(1, 1)] = v0_152;
-            m[(1, 2)] = v0_247;
-            m[(2, 1)] = m[(1, 2)];
-            m[(1, 3)] = v0_248;
-            m[(3, 1)] = m[(1, 3)];
-            m[(2, 2)] = v0_250;
-            m[(3, 3)] = 0.22;
-            m
-        }
+        m[(2, 2)] = v0_250;
+        m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).
@@ -8090,6 +8088,7 @@ impl MimicGripper {
         let v9_1341 = -v9_1334;
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+            let mut m1 = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
             m0[(0, 0)] = v9_17;
             m0[(0, 1)] = v9_548;
             m0[(0, 2)] = v9_704;
@@ -8103,7 +8102,6 @@ impl MimicGripper {
             m0[(3, 1)] = v9_1336;
             m0[(3, 2)] = v9_1337;
             m0[(3, 3)] = v9_1338;
-            let mut m1 = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
             m1[(0, 0)] = v9_1133;
             m1[(0, 1)] = v9_1224;
             m1[(0, 2)] = v9_1277;
@@ -13595,6 +13593,7 @@ impl MimicGripper {
         );
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
+            let mut m1 = <::nalgebra::SMatrix<f64, 4, 1>>::zeros();
             m0[(0, 0)] = v16_149;
             m0[(0, 1)] = v16_161;
             m0[(0, 2)] = v16_219;
@@ -13609,7 +13608,6 @@ impl MimicGripper {
             m0[(3, 0)] = v16_246;
             m0[(3, 1)] = v16_514;
             m0[(3, 3)] = 0.22;
-            let mut m1 = <::nalgebra::SMatrix<f64, 4, 1>>::zeros();
             m1[(0, 0)] = v16_512;
             m1[(1, 0)] = v16_516;
             m1[(2, 0)] = v16_521;

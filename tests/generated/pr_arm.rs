@@ -194,18 +194,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
+        let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
         let (v0_s3, v0_c3) = Self::__sin_cos(q[1]);
         let v0_2 = self.m2 + self.m1;
+        m[(0, 0)] = v0_2;
         let v0_6 = self.m2 * v0_c3 * self.l2;
+        m[(0, 1)] = v0_6;
+        m[(1, 0)] = v0_6;
         let v0_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 0)] = v0_2;
-            m[(0, 1)] = v0_6;
-            m[(1, 0)] = m[(0, 1)];
-            m[(1, 1)] = v0_9;
-            m
-        }
+        m[(1, 1)] = v0_9;
+        m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).
@@ -376,9 +374,9 @@ impl PrArm {
         let v9_19 = v9_18 * v9_6;
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            let mut m1 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             m0[(0, 1)] = v9_12;
             m0[(1, 1)] = v9_19;
-            let mut m1 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             m1[(0, 1)] = v9_13;
             (m0, m1)
         }
@@ -507,11 +505,11 @@ impl PrArm {
         let v16_16 = -(self.g * v16_10);
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            let mut m1 = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
             m0[(0, 0)] = v16_2;
             m0[(0, 1)] = v16_7;
             m0[(1, 0)] = v16_7;
             m0[(1, 1)] = v16_14;
-            let mut m1 = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
             m1[(0, 0)] = v16_11;
             m1[(1, 0)] = v16_16;
             (m0, m1)

@@ -195,6 +195,10 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
+        let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
+        m[(3, 4)] = (-0.21);
+        m[(4, 3)] = (-0.21);
+        m[(4, 4)] = 0.7;
         let ([v0_s2, v0_s10, v0_s16, _], [v0_c2, v0_c10, v0_c16, _]) = Self::__sin_cos4([
             q[3],
             q[1],
@@ -214,11 +218,18 @@ impl Tree5 {
         let v0_62 = self.m3 * v0_c10 * v0_s16;
         let v0_64 = self.m3 * v0_s10 * v0_c16;
         let v0_65 = Self::__fma((-0.021), v0_62, (-0.021) * v0_64);
+        m[(0, 2)] = v0_65;
+        m[(2, 0)] = v0_65;
         let v0_66 = Self::__fma((-0.035), q[4], 0.0039);
         let v0_67 = Self::__fma((-0.15), v0_1, -v0_66);
         let v0_69 = Self::__fma(-(v0_67), v0_s2, 0.0522 * v0_c2);
+        m[(0, 3)] = v0_69;
+        m[(3, 0)] = v0_69;
         let v0_70 = -(0.07 * v0_c2);
+        m[(0, 4)] = v0_70;
+        m[(4, 0)] = v0_70;
         let v0_81 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_46, 0.3688));
+        m[(3, 3)] = v0_81;
         let v0_84 = Self::__fma(v0_1, v0_c2, (-0.208) * v0_s2);
         let v0_85 = v0_84 * v0_s2;
         let v0_86 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v0_47, 0.09404));
@@ -266,12 +277,15 @@ impl Tree5 {
                 ),
             ),
         );
+        m[(0, 0)] = v0_111;
         let v0_112 = Self::__fma(
             (-0.15),
             v0_90,
             Self::__fma(0.003, self.m3, Self::__fma(0.0015, v0_53, (-0.0016))),
         );
         let v0_114 = Self::__fma(v0_112, v0_s10, (-0.021) * v0_62);
+        m[(0, 1)] = v0_114;
+        m[(1, 0)] = v0_114;
         let v0_115 = Self::__fma(
             0.6,
             v0_90,
@@ -281,31 +295,15 @@ impl Tree5 {
                 Self::__fma(0.075, v0_18, Self::__fma((-0.1425), self.m3, (-0.0745))),
             ),
         );
+        m[(1, 1)] = v0_115;
         let v0_116 = Self::__fma((-0.0525), self.m3, 0.008);
         let v0_117 = Self::__fma((-0.0375), self.m3, -v0_116);
         let v0_118 = Self::__fma(0.0375, self.m3, Self::__fma(0.045, v0_53, -v0_117));
+        m[(1, 2)] = v0_118;
+        m[(2, 1)] = v0_118;
         let v0_119 = Self::__fma(0.0375, self.m3, -v0_117);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v0_111;
-            m[(0, 1)] = v0_114;
-            m[(1, 0)] = m[(0, 1)];
-            m[(0, 2)] = v0_65;
-            m[(2, 0)] = m[(0, 2)];
-            m[(0, 3)] = v0_69;
-            m[(3, 0)] = m[(0, 3)];
-            m[(0, 4)] = v0_70;
-            m[(4, 0)] = m[(0, 4)];
-            m[(1, 1)] = v0_115;
-            m[(1, 2)] = v0_118;
-            m[(2, 1)] = m[(1, 2)];
-            m[(2, 2)] = v0_119;
-            m[(3, 3)] = v0_81;
-            m[(3, 4)] = (-0.21);
-            m[(4, 3)] = m[(3, 4)];
-            m[(4, 4)] = 0.7;
-            m
-        }
+        m[(2, 2)] = v0_119;
+        m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).
@@ -2597,6 +2595,7 @@ impl Tree5 {
         let v9_473 = -(v9_468);
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
+            let mut m1 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
             m0[(0, 1)] = v9_174;
             m0[(0, 2)] = v9_192;
             m0[(0, 3)] = v9_288;
@@ -2609,7 +2608,6 @@ impl Tree5 {
             m0[(3, 4)] = v9_465;
             m0[(4, 3)] = v9_470;
             m0[(4, 4)] = v9_471;
-            let mut m1 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
             m1[(0, 0)] = v9_385;
             m1[(0, 1)] = v9_397;
             m1[(0, 2)] = v9_401;
@@ -4433,6 +4431,7 @@ impl Tree5 {
         );
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
+            let mut m1 = <::nalgebra::SMatrix<f64, 5, 1>>::zeros();
             m0[(0, 0)] = v16_51;
             m0[(0, 1)] = v16_55;
             m0[(0, 2)] = v16_57;
@@ -4450,7 +4449,6 @@ impl Tree5 {
             m0[(4, 0)] = v16_62;
             m0[(4, 3)] = (-0.21);
             m0[(4, 4)] = 0.7;
-            let mut m1 = <::nalgebra::SMatrix<f64, 5, 1>>::zeros();
             m1[(0, 0)] = v16_201;
             m1[(1, 0)] = v16_223;
             m1[(2, 0)] = v16_226;
