@@ -1,7 +1,7 @@
 //! The generated file: a parameter struct and an inherent impl of allocation-free functions over
 //! nalgebra's static types, each with its equation and operation count in its rustdoc.
 
-use crate::ir::{Graph, NodeId, Op};
+use crate::ir::{Graph, NodeId};
 use crate::lanes::Lanes;
 use crate::share::lower_shared;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -110,16 +110,16 @@ pub struct RobotCode {
     pub stats: Vec<(String, Stats)>,
 }
 
-fn lit(n: usize) -> Literal {
+pub(crate) fn lit(n: usize) -> Literal {
     Literal::usize_unsuffixed(n)
 }
 
-fn vector_type(n: usize) -> TokenStream {
+pub(crate) fn vector_type(n: usize) -> TokenStream {
     let n = lit(n);
     quote!(::nalgebra::SVector<f64, #n>)
 }
 
-fn matrix_type(r: usize, c: usize) -> TokenStream {
+pub(crate) fn matrix_type(r: usize, c: usize) -> TokenStream {
     let (r, c) = (lit(r), lit(c));
     quote!(::nalgebra::SMatrix<f64, #r, #c>)
 }
@@ -185,98 +185,13 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
-    // The returned value: its type, the declarations of the matrices it is stored in, the stores
-    // (each with the value it writes) and the value returned.
-    let mut stores: Vec<(TokenStream, TokenStream)> = Vec::new();
-    let (ret, decls, build) = match &f.output {
-        Output::Vector(v) => {
-            // Built at the end: stored as computed, τ and C q̇ of a quadruped ran at the same speed.
-            let vals = v.iter().map(|id| &low.values[id]);
-            let ty = vector_type(v.len());
-            (ty.clone(), Vec::new(), quote!(<#ty>::from([#(#vals),*])))
-        }
-        Output::Matrix {
-            rows,
-            cols,
-            entries,
-            symmetric,
-        } => {
-            debug_assert!(
-                !symmetric || f.lanes.is_none(),
-                "vector code adds to the entries of a full matrix"
-            );
-            for i in 0..*rows {
-                for j in 0..*cols {
-                    if *symmetric && j < i {
-                        continue;
-                    }
-                    let id = entries[i * cols + j];
-                    let scalar = code.graph.nodes[id] != Op::Const(0.0);
-                    let v = match (scalar, lane_entries.get(&(i * cols + j))) {
-                        (false, None) => continue, // the matrix starts at zero
-                        (true, None) => low.values[&id].clone(),
-                        (false, Some(l)) => l.clone(),
-                        (true, Some(l)) => {
-                            let s = &low.values[&id];
-                            quote!(#s + #l)
-                        }
-                    };
-                    let (a, b) = (lit(i), lit(j));
-                    let store = if *symmetric && j > i {
-                        quote!(m[(#a, #b)] = #v; m[(#b, #a)] = #v;)
-                    } else {
-                        quote!(m[(#a, #b)] = #v;)
-                    };
-                    stores.push((v, store));
-                }
-            }
-            let ty = matrix_type(*rows, *cols);
-            (ty.clone(), vec![quote!(let mut m = <#ty>::zeros();)], quote!(m))
-        }
-        Output::Blocks {
-            rows,
-            widths,
-            entries,
-        } => {
-            let cols: usize = widths.iter().sum();
-            let (mut types, mut decls, mut start) = (Vec::new(), Vec::new(), 0);
-            for (k, &w) in widths.iter().enumerate() {
-                let name = format_ident!("m{}", k);
-                let ty = matrix_type(*rows, w);
-                for i in 0..*rows {
-                    for j in 0..w {
-                        let id = entries[i * cols + start + j];
-                        if code.graph.nodes[id] != Op::Const(0.0) {
-                            let (v, a, b) = (low.values[&id].clone(), lit(i), lit(j));
-                            stores.push((v.clone(), quote!(#name[(#a, #b)] = #v;)));
-                        }
-                    }
-                }
-                decls.push(quote!(let mut #name = <#ty>::zeros();));
-                types.push(ty);
-                start += w;
-            }
-            let names = (0..widths.len()).map(|k| format_ident!("m{}", k));
-            (quote!((#(#types),*)), decls, quote!((#(#names),*)))
-        }
-    };
-    // A symmetric matrix (B) is stored as its entries are computed; the others at the end: stored
-    // as computed, a quadruped's floating-base B ran 2-27 % faster, the UR5's ∂τ (blocks) and
-    // the Panda's regressor 2-5 % slower.
-    let body = std::mem::take(&mut low.stmts);
-    let (body, build) = match &f.output {
-        Output::Matrix {
-            symmetric: true, ..
-        } => (
-            decls.into_iter().chain(crate::stores::interleave(body, stores)).collect(),
-            build,
-        ),
-        _ if stores.is_empty() => (body, build),
-        _ => {
-            let sets = stores.into_iter().map(|(_, set)| set);
-            (body, quote!({ #(#decls)* #(#sets)* #build }))
-        }
-    };
+    let (ret, body, build) = crate::returned::returned(
+        code.graph,
+        &f.output,
+        std::mem::take(&mut low.stmts),
+        &low.values,
+        &lane_entries,
+    );
     let stmts = &crate::flat_lets::flatten(body);
     let args = f.args.iter().map(|a| {
         let id = Ident::new(a, Span::call_site());

@@ -15,8 +15,8 @@ mod lower;
 mod names;
 pub mod parallel;
 mod plain;
+mod returned;
 mod share;
-mod stores;
 mod trig;
 mod write;
 
