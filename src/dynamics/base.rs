@@ -7,7 +7,10 @@
 //!    coded as rules).
 //! 2. With the file's own parameters, each φ is replaced by its value in the file's symbols and
 //!    Π_b expanded over monomials μ of the dynamic parameters, Π_b = Σ_μ M_bμ·μ; the reduced row
-//!    form of M (found the same way) gives the minimal set Π' and Y' = Y_B·M[:, pivots].
+//!    form of M (found the same way) gives the minimal set Π' and Y' = Y_B·M[:, pivots]
+//!    (`base/regroup.rs`).
+
+mod regroup;
 
 use super::grouping_fit::fitted_dependencies;
 use super::newton_euler::Split;
@@ -18,11 +21,10 @@ use super::Options;
 use crate::expr::{exact_atoms, free_symbols, Expr, Normalizer, Rational, Substitution, Symbol};
 use crate::linalg::modular::{Fp, ModError, ModEvaluator, ModPoint};
 use crate::linalg::relations::{
-    find_dependencies, find_dependencies_within, Budget, Constants, RelationError, Rng,
+    find_dependencies_within, Budget, Constants, Dependencies, RelationError, Rng,
 };
 use crate::model::{friction_exprs, inertial_exprs, Robot};
 use crate::scalar::Trig;
-use rustc_hash::FxHashMap;
 
 /// How far the closed-form grouping of a numeric geometry goes before the numeric grouping is
 /// used instead.
@@ -207,7 +209,7 @@ fn fallback_grouping(
     params: &[Param],
     options: Options,
     kinematic: &Constants,
-) -> Result<crate::linalg::relations::Dependencies, NumericGroupingError> {
+) -> Result<Dependencies, NumericGroupingError> {
     let variables = Constants {
         symbols: kinematic.symbols.clone(),
         angles: kinematic
@@ -247,58 +249,39 @@ pub enum BaseParameterError {
     Regrouping(RelationError),
 }
 
-impl LinearModel {
-    pub fn derive(
-        robot: &Robot,
-        options: Options,
-        parameterisation: Parameterisation,
-    ) -> Result<LinearModel, BaseParameterError> {
+/// Step 1: the base columns of Y_std and the grouping of the standard parameters into them.
+pub(super) struct StandardBase {
+    /// The standard parameters, in the order of elimination (the columns of Y_std).
+    params: Vec<Param>,
+    /// Each with its value from the file.
+    standard: Vec<(Param, Expr)>,
+    /// Y_std's base columns (pivots) and the others as combinations of them.
+    deps: Dependencies,
+    grouping: Grouping,
+    /// Π_b = φ_b + Σ_d λ_db·φ_d over the standard parameters' symbols, and its name.
+    pi: Vec<Expr>,
+    names: Vec<String>,
+    /// The base columns Y_b, each n entries.
+    columns: Vec<Vec<Expr>>,
+    /// n.
+    dof: usize,
+}
+
+impl StandardBase {
+    fn derive(robot: &Robot, options: Options) -> Result<StandardBase, BaseParameterError> {
         let n = robot.dof();
         let chain = robot.instance();
         let mut params = standard_parameters(robot);
         params.sort_by_key(|p| p.elimination_rank());
         let standard: Vec<(Param, Expr)> =
             params.iter().map(|p| (*p, p.value_in(&chain))).collect();
-
         // The symbolic regressor of the standard parameters.
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
         let split = Split::new(&chain, &q, &qd, &qdd);
         let trig = Expr::cos_sin(&split.q);
         let y_std = standard_regressor(&chain, &params, &split.state(&trig), options.coriolis);
-
-        // 1. Base columns of Y_std and the grouping of the standard parameters.
-        let kinematic = constants_of(geometry_exprs(robot));
-        let geometry = geometry_of(robot);
-        // The closed form is tried only while it stays cheap: a numeric geometry has the numeric
-        // grouping to fall back on, and one with symbols the fitted grouping.
-        // (A symbol inside a constant angle counts: `kinematic.symbols` holds only the others.)
-        let budget = if free_symbols(geometry_exprs(robot)).is_empty() {
-            NUMERIC_GEOMETRY_BUDGET
-        } else {
-            SYMBOLIC_GEOMETRY_BUDGET
-        };
-        // The angles drawn are independent; a mimic joint's is a function of another's.
-        let exact = if geometry.has_mimic() {
-            Err(ExactGroupingError::MimicJoints)
-        } else {
-            find_dependencies_within(params.len(), &kinematic, 1, budget, |p, rng| {
-                sample_standard(&geometry, &params, options, p, rng)
-            })
-            .map_err(ExactGroupingError::Relations)
-        };
-        let (deps, grouping) = match exact {
-            Ok(deps) => (deps, Grouping::Exact),
-            Err(closed_form) => match fallback_grouping(&geometry, &params, options, &kinematic) {
-                Ok(deps) => (deps, Grouping::Numeric),
-                Err(numeric) => {
-                    return Err(BaseParameterError::NoGrouping {
-                        exact: closed_form,
-                        numeric,
-                    })
-                }
-            },
-        };
+        let (deps, grouping) = grouping(robot, &params, options)?;
         let mut pi: Vec<Vec<(Expr, Expr)>> = deps
             .pivots
             .iter()
@@ -314,125 +297,101 @@ impl LinearModel {
             .pivots
             .iter()
             .zip(&pi)
-            .map(|(&b, terms)| {
-                if terms.len() > 1 {
-                    format!("{}R", params[b].name())
-                } else {
-                    params[b].name()
-                }
+            .map(|(&b, terms)| match terms.len() {
+                1 => params[b].name(),
+                _ => format!("{}R", params[b].name()),
             })
             .collect();
-        let column = |b: usize| -> Vec<Expr> { (0..n).map(|i| y_std[i][b]).collect() };
-        let pi_std: Vec<Expr> = pi
+        let pi = pi
             .iter()
             .map(|t| Expr::add_all(t.iter().map(|(l, p)| *l * *p).collect::<Vec<_>>()))
             .collect();
-        let base_columns: Vec<Vec<Expr>> = deps.pivots.iter().map(|&b| column(b)).collect();
-
-        let dynamic = dynamic_symbols(robot);
-        if parameterisation == Parameterisation::Standard || dynamic.is_empty() {
-            return Ok(LinearModel {
-                regressor: transpose(&base_columns, n),
-                parameters: pi_std,
-                names,
-                parameterisation: Parameterisation::Standard,
-                grouping,
-                standard,
-                base_columns: deps
-                    .pivots
-                    .iter()
-                    .enumerate()
-                    .map(|(k, &b)| (params[b], vec![(k, Expr::one())]))
-                    .collect(),
-            });
-        }
-
-        // 2. In the file's symbols: Π_b = Σ_μ M_bμ·μ over monomials μ of the dynamic parameters.
-        //    With M's reduced row form R (pivot monomials p_k), Π'_k = Σ_μ R_kμ·μ and
-        //    Y'_k = Σ_b M_b,p_k·Y_b, so that Y_B·Π = Y'·Π' and Y' stays polynomial.
-        let values: FxHashMap<Symbol, Expr> =
-            standard.iter().map(|(p, v)| (p.symbol(), *v)).collect();
-        let mut subst = Substitution::new(values);
-        let mut nf = Normalizer::new();
-        let is_dynamic = |e: Expr| e.as_symbol().is_some_and(|s| dynamic.contains(&s));
-        let grouped: Vec<Vec<(Expr, Expr)>> = pi_std
-            .iter()
-            .map(|e| nf.poly(subst.apply(*e)).group_by(is_dynamic))
-            .collect();
-        // In the order of the base parameters they first appear in, so that Π' follows the links.
-        let mut monomials: Vec<Expr> = grouped.iter().flatten().map(|(m, _)| *m).collect();
-        let first_use = |m: Expr| grouped.iter().position(|g| g.iter().any(|(k, _)| *k == m));
-        monomials.sort_by_key(|m| (first_use(*m), free_symbols([*m]).len(), m.to_string()));
-        monomials.dedup();
-        let entry = |b: usize, m: Expr| {
-            grouped[b]
-                .iter()
-                .find(|(k, _)| *k == m)
-                .map_or(Expr::zero(), |(_, c)| *c)
-        };
-        let matrix: Vec<Vec<Expr>> = (0..pi_std.len())
-            .map(|b| monomials.iter().map(|m| entry(b, *m)).collect())
-            .collect();
-        let constants = constants_of(matrix.iter().flatten().copied());
-        let reduced = find_dependencies(monomials.len(), &constants, 2, |p, _| {
-            let mut ev = ModEvaluator::new(p);
-            matrix
-                .iter()
-                .map(|row| row.iter().map(|e| ev.eval(*e)).collect())
-                .collect()
-        })
-        .map_err(BaseParameterError::Regrouping)?;
-        let mut parameters: Vec<Vec<Expr>> =
-            reduced.pivots.iter().map(|&p| vec![monomials[p]]).collect();
-        for (d, terms) in &reduced.relations {
-            for (p, lambda) in terms {
-                let k = reduced.pivots.iter().position(|x| x == p).expect("a pivot");
-                parameters[k].push(*lambda * monomials[*d]);
-            }
-        }
-        let columns: Vec<Vec<Expr>> = reduced
+        let columns = deps
             .pivots
             .iter()
-            .map(|&p| {
-                (0..n)
-                    .map(|i| {
-                        Expr::add_all(
-                            (0..pi_std.len())
-                                .map(|b| matrix[b][p] * base_columns[b][i])
-                                .collect::<Vec<_>>(),
-                        )
-                    })
-                    .collect()
-            })
+            .map(|&b| (0..n).map(|i| y_std[i][b]).collect())
             .collect();
-        Ok(LinearModel {
-            regressor: transpose(&columns, n),
-            parameters: parameters.into_iter().map(Expr::add_all).collect(),
-            names: reduced
-                .pivots
-                .iter()
-                .map(|&p| monomials[p].to_string())
-                .collect(),
-            parameterisation: Parameterisation::File,
-            grouping,
+        Ok(StandardBase {
+            params,
             standard,
-            // Y'_k = Σ_b M_b,p_k·Y_b: the base column b carries Σ_k M_b,p_k·Π'_k.
-            base_columns: deps
+            deps,
+            grouping,
+            pi,
+            names,
+            columns,
+            dof: n,
+        })
+    }
+
+    /// The model on the standard parameters' base set.
+    fn model(self) -> LinearModel {
+        LinearModel {
+            regressor: transpose(&self.columns, self.dof),
+            parameters: self.pi,
+            names: self.names,
+            parameterisation: Parameterisation::Standard,
+            grouping: self.grouping,
+            base_columns: self
+                .deps
                 .pivots
                 .iter()
                 .enumerate()
-                .map(|(b, &col)| {
-                    let terms = reduced
-                        .pivots
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, &p)| !matrix[b][p].is_zero())
-                        .map(|(k, &p)| (k, matrix[b][p]))
-                        .collect();
-                    (params[col], terms)
-                })
+                .map(|(k, &b)| (self.params[b], vec![(k, Expr::one())]))
                 .collect(),
+            standard: self.standard,
+        }
+    }
+}
+
+/// The grouping of the standard parameters: in closed form while that stays cheap (a numeric
+/// geometry has the numeric grouping to fall back on, and one with symbols the fitted grouping).
+fn grouping(
+    robot: &Robot,
+    params: &[Param],
+    options: Options,
+) -> Result<(Dependencies, Grouping), BaseParameterError> {
+    let kinematic = constants_of(geometry_exprs(robot));
+    let geometry = geometry_of(robot);
+    // (A symbol inside a constant angle counts: `kinematic.symbols` holds only the others.)
+    let budget = if free_symbols(geometry_exprs(robot)).is_empty() {
+        NUMERIC_GEOMETRY_BUDGET
+    } else {
+        SYMBOLIC_GEOMETRY_BUDGET
+    };
+    // The angles drawn are independent; a mimic joint's is a function of another's.
+    let exact = if geometry.has_mimic() {
+        Err(ExactGroupingError::MimicJoints)
+    } else {
+        find_dependencies_within(params.len(), &kinematic, 1, budget, |p, rng| {
+            sample_standard(&geometry, params, options, p, rng)
         })
+        .map_err(ExactGroupingError::Relations)
+    };
+    match exact {
+        Ok(deps) => Ok((deps, Grouping::Exact)),
+        Err(closed_form) => match fallback_grouping(&geometry, params, options, &kinematic) {
+            Ok(deps) => Ok((deps, Grouping::Numeric)),
+            Err(numeric) => Err(BaseParameterError::NoGrouping {
+                exact: closed_form,
+                numeric,
+            }),
+        },
+    }
+}
+
+impl LinearModel {
+    pub fn derive(
+        robot: &Robot,
+        options: Options,
+        parameterisation: Parameterisation,
+    ) -> Result<LinearModel, BaseParameterError> {
+        let standard = StandardBase::derive(robot, options)?;
+        let dynamic = dynamic_symbols(robot);
+        if parameterisation == Parameterisation::Standard || dynamic.is_empty() {
+            Ok(standard.model())
+        } else {
+            regroup::in_file_symbols(standard, &dynamic)
+        }
     }
 
     /// Π with each standard parameter replaced by its value from the file (numbers, or the
