@@ -8,6 +8,7 @@
 //! `limit`, `mimic` and `dynamics` is ignored (visual, collision, gazebo, transmission).
 #![allow(clippy::result_large_err)]
 
+mod mimic;
 mod numbers;
 mod read;
 mod tree;

@@ -2,13 +2,14 @@
 //! child of exactly one joint, no loop; joints visited depth first from the root with the child
 //! joints of a link in byte order of their names (Pinocchio's order); a fixed joint's child link
 //! merged into the moving body it hangs from (its inertia added, its frame kept); a `<mimic>`
-//! joint resolved to the free joint it follows in the end.
+//! joint resolved to the free joint it follows in the end (`mimic.rs`).
 
+use super::mimic::mimics;
 use super::read::{Description, Kind, Reader};
 use crate::expr::{Expr, Rational, Symbol};
 use crate::model::geometry::joint_frames;
 use crate::model::{
-    Convention, Frame, Inertial, Joint, JointType, Mimic, ModelError, ModelErrorKind, Robot,
+    Convention, Frame, Inertial, Joint, JointType, ModelError, ModelErrorKind, Robot,
     RESERVED_NAMES,
 };
 use crate::spatial::{add3, dot, mat_mul, scale3, transpose, Transform, M3, V3};
@@ -117,6 +118,81 @@ fn symbol_name(name: &str) -> String {
 /// The robot of a URDF description; with `floating_base`, a free flyer joins the root link to the
 /// world (as a URDF root joint of type `floating` does).
 pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, ModelError> {
+    let link_index = links_by_name(d, r)?;
+    let Connections {
+        joint_names,
+        parent_joint,
+        mut children,
+    } = connect(d, r, &link_index)?;
+    let root = root_link(d, r, &parent_joint)?;
+    for c in &mut children {
+        c.sort_by(|&a, &b| d.joints[a].name.as_bytes().cmp(d.joints[b].name.as_bytes()));
+    }
+    let free_flyer = floating_root_joint(d, r, root, &children)?;
+    // With a floating root joint the tree starts at its child: the root link is the world.
+    let base_link = free_flyer.map_or(root, |k| link_index[d.joints[k].child.as_str()]);
+    let floating = floating_base || free_flyer.is_some();
+
+    let Walk {
+        bodies,
+        mut joints,
+        frames,
+        visited,
+        base_body,
+        model_joint,
+    } = walk(d, (root, base_link), &children, &link_index, floating);
+    if let Some(link) = (0..d.links.len()).find(|&l| !visited[l]) {
+        let j = &d.joints[parent_joint[link].expect("a non-root link has a parent joint")];
+        return Err(r.error(
+            j.at,
+            &format!("joint[{}]", j.name),
+            format!(
+                "link `{}` is not connected to the root link `{}`: the joints form a loop",
+                d.links[link].name, d.links[root].name
+            ),
+        ));
+    }
+    if joints.is_empty() && !floating {
+        return Err(r.error(
+            d.links[root].at,
+            &format!("link[{}]", d.links[root].name),
+            "the robot has no moving joint (revolute, continuous or prismatic)",
+        ));
+    }
+    for (j, b) in joints.iter_mut().zip(bodies) {
+        j.link = b.inertial();
+    }
+    // A fixed joint's `<mimic>` moves nothing: ignored.
+    for (k, m) in mimics(d, r, &joint_names, &model_joint)?
+        .into_iter()
+        .enumerate()
+    {
+        if let (Some(m), Some(me)) = (m, model_joint[k]) {
+            joints[me].mimic = Some(m);
+        }
+    }
+    Ok(Robot {
+        name: d.name.clone(),
+        gravity: [
+            Expr::zero(),
+            Expr::zero(),
+            -Expr::num(Rational::new(981, 100)),
+        ],
+        joints,
+        convention: Convention::Urdf,
+        frames,
+        floating: floating.then(|| crate::model::FloatingBase {
+            name: d.links[base_link].name.clone(),
+            link: base_body.inertial(),
+        }),
+    })
+}
+
+/// Each link's index by its name; a second link of one name is an error.
+fn links_by_name<'d>(
+    d: &'d Description,
+    r: &Reader,
+) -> Result<HashMap<&'d str, usize>, ModelError> {
     let mut link_index: HashMap<&str, usize> = HashMap::new();
     for (i, l) in d.links.iter().enumerate() {
         if let Some(&first) = link_index.get(l.name.as_str()) {
@@ -132,6 +208,26 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
         }
         link_index.insert(&l.name, i);
     }
+    Ok(link_index)
+}
+
+/// How the joints connect the links.
+struct Connections<'d> {
+    /// Each joint's index by its name.
+    joint_names: HashMap<&'d str, usize>,
+    /// Each link's parent joint (none for the root).
+    parent_joint: Vec<Option<usize>>,
+    /// Each link's child joints.
+    children: Vec<Vec<usize>>,
+}
+
+/// The joints' links found by name: every error of the kind (a second joint of one name, an
+/// unknown link, a link with two parent joints) at once.
+fn connect<'d>(
+    d: &'d Description,
+    r: &Reader,
+    link_index: &HashMap<&str, usize>,
+) -> Result<Connections<'d>, ModelError> {
     let mut joint_names: HashMap<&str, usize> = HashMap::new();
     let mut parent_joint: Vec<Option<usize>> = vec![None; d.links.len()];
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); d.links.len()];
@@ -195,10 +291,23 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
     if let Some(e) = ModelError::combine(errors) {
         return Err(e);
     }
+    Ok(Connections {
+        joint_names,
+        parent_joint,
+        children,
+    })
+}
+
+/// The one link that is no joint's child.
+fn root_link(
+    d: &Description,
+    r: &Reader,
+    parent_joint: &[Option<usize>],
+) -> Result<usize, ModelError> {
     let roots: Vec<usize> = (0..d.links.len())
         .filter(|&l| parent_joint[l].is_none())
         .collect();
-    let root = match roots.as_slice() {
+    match roots.as_slice() {
         [] if d.links.is_empty() => {
             return Err(r.error(0, "", "no `<link>`: the robot is empty"));
         }
@@ -210,7 +319,7 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
                 "every link is the child of a joint: the joints form a loop, and there is no root link",
             ));
         }
-        [root] => *root,
+        [root] => Ok(*root),
         [first, second, ..] => {
             let line = crate::model::file::line_column(r.source, d.links[*first].at).0;
             return Err(r.error(
@@ -222,15 +331,29 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
                 ),
             ));
         }
-    };
-    for c in &mut children {
-        c.sort_by(|&a, &b| d.joints[a].name.as_bytes().cmp(d.joints[b].name.as_bytes()));
     }
-    let free_flyer = floating_root_joint(d, r, root, &children)?;
-    // With a floating root joint the tree starts at its child: the root link is the world.
-    let base_link = free_flyer.map_or(root, |k| link_index[d.joints[k].child.as_str()]);
-    let floating = floating_base || free_flyer.is_some();
+}
 
+/// The tree walked from the base link: the model's joints and bodies, every link's frame.
+struct Walk {
+    bodies: Vec<Body>,
+    joints: Vec<Joint>,
+    frames: Vec<Frame>,
+    /// Which links were reached.
+    visited: Vec<bool>,
+    /// A floating base's body (the links fixed to the base link).
+    base_body: Body,
+    /// Each URDF joint's index among the model's joints (moving joints only).
+    model_joint: Vec<Option<usize>>,
+}
+
+fn walk(
+    d: &Description,
+    (root, base_link): (usize, usize),
+    children: &[Vec<usize>],
+    link_index: &HashMap<&str, usize>,
+    floating: bool,
+) -> Walk {
     // Depth first from the root, iteratively (a hostile file may nest deeply). Each entry: a
     // link, the body it hangs from, its pose in that body's frame (before the joint that leads
     // to it, when that joint moves), and that moving joint.
@@ -278,141 +401,14 @@ pub fn build(d: &Description, r: &Reader, floating_base: bool) -> Result<Robot, 
             pose,
         });
     }
-    if let Some(link) = (0..d.links.len()).find(|&l| !visited[l]) {
-        let j = &d.joints[parent_joint[link].expect("a non-root link has a parent joint")];
-        return Err(r.error(
-            j.at,
-            &format!("joint[{}]", j.name),
-            format!(
-                "link `{}` is not connected to the root link `{}`: the joints form a loop",
-                d.links[link].name, d.links[root].name
-            ),
-        ));
-    }
-    if joints.is_empty() && !floating {
-        return Err(r.error(
-            d.links[root].at,
-            &format!("link[{}]", d.links[root].name),
-            "the robot has no moving joint (revolute, continuous or prismatic)",
-        ));
-    }
-    for (j, b) in joints.iter_mut().zip(bodies) {
-        j.link = b.inertial();
-    }
-    // A fixed joint's `<mimic>` moves nothing: ignored.
-    for (k, m) in mimics(d, r, &joint_names, &model_joint)?
-        .into_iter()
-        .enumerate()
-    {
-        if let (Some(m), Some(me)) = (m, model_joint[k]) {
-            joints[me].mimic = Some(m);
-        }
-    }
-    Ok(Robot {
-        name: d.name.clone(),
-        gravity: [
-            Expr::zero(),
-            Expr::zero(),
-            -Expr::num(Rational::new(981, 100)),
-        ],
+    Walk {
+        bodies,
         joints,
-        convention: Convention::Urdf,
         frames,
-        floating: floating.then(|| crate::model::FloatingBase {
-            name: d.links[base_link].name.clone(),
-            link: base_body.inertial(),
-        }),
-    })
-}
-
-/// What each moving URDF joint's `<mimic>` makes of it (`None` without one): the free joint it
-/// follows in the end (a mimic of a mimic composes the two maps, q = m q' + o) and the composed
-/// multiplier and offset. Each joint is resolved once (a long chain of mimics stays linear), and
-/// the first mistake is the error.
-fn mimics(
-    d: &Description,
-    r: &Reader,
-    joint_names: &HashMap<&str, usize>,
-    model_joint: &[Option<usize>],
-) -> Result<Vec<Option<Mimic>>, ModelError> {
-    // Per URDF joint once resolved: (the free joint it follows, multiplier, offset).
-    let mut done: Vec<Option<(usize, Rational, Rational)>> = vec![None; d.joints.len()];
-    let mut out = vec![None; d.joints.len()];
-    for k in 0..d.joints.len() {
-        if d.joints[k].mimic.is_none() || model_joint[k].is_none() {
-            continue;
-        }
-        // Walk to a free joint or a resolved one, then compose back along the path.
-        let (mut path, mut on_path) = (Vec::new(), std::collections::HashSet::new());
-        let mut at = k;
-        let mut end = loop {
-            if let Some(x) = &done[at] {
-                break x.clone();
-            }
-            let Some(spec) = &d.joints[at].mimic else {
-                break (at, Rational::int(1), Rational::int(0));
-            };
-            path.push(at);
-            on_path.insert(at);
-            let key = format!("joint[{}].mimic.joint", d.joints[at].name);
-            let err = |why: String| r.error(spec.joint_at, &key, why);
-            let Some(&t) = joint_names.get(spec.joint.as_str()) else {
-                let hint = crate::suggest::closest(
-                    &spec.joint,
-                    d.joints
-                        .iter()
-                        .map(|j| j.name.as_str())
-                        .filter(|n| *n != d.joints[at].name),
-                    false,
-                )
-                .map_or(String::new(), |s| format!(", did you mean `{s}`?"));
-                return Err(err(format!("no joint is named `{}`{hint}", spec.joint)));
-            };
-            if on_path.contains(&t) {
-                return Err(err(format!(
-                    "joint `{}` follows `{}`, which follows it back: the mimic joints form a loop",
-                    d.joints[at].name, spec.joint
-                )));
-            }
-            if model_joint[t].is_none() {
-                let what = if d.joints[t].kind == Kind::Fixed {
-                    "fixed"
-                } else {
-                    "the floating base"
-                };
-                return Err(err(format!(
-                    "joint `{}` does not move (it is {what}): a mimic joint follows a revolute, continuous or prismatic joint",
-                    spec.joint
-                )));
-            }
-            at = t;
-        };
-        for &p in path.iter().rev() {
-            let spec = d.joints[p].mimic.as_ref().expect("on the path: a mimic");
-            // q_p = m_p q_t + o_p and q_t = m q_f + o  ⇒  q_p = (m_p m) q_f + (m_p o + o_p).
-            let (f, m, o) = end;
-            end = (
-                f,
-                spec.multiplier.clone() * m,
-                spec.multiplier.clone() * o + spec.offset.clone(),
-            );
-            if !(end.1.to_f64().is_finite() && end.2.to_f64().is_finite()) {
-                return Err(r.error(
-                    spec.joint_at,
-                    &format!("joint[{}].mimic", d.joints[p].name),
-                    "the chain of mimic joints multiplies to a value beyond f64",
-                ));
-            }
-            done[p] = Some(end.clone());
-        }
-        let (f, m, o) = done[k].clone().expect("resolved");
-        out[k] = Some(Mimic {
-            joint: model_joint[f].expect("checked: the followed joint moves"),
-            multiplier: Expr::num(m),
-            offset: Expr::num(o),
-        });
+        visited,
+        base_body,
+        model_joint,
     }
-    Ok(out)
 }
 
 /// The URDF's own free flyer: a joint of type `floating` must be the root link's only joint
