@@ -177,7 +177,6 @@ fn dynamics_forms(
     q: &[Expr],
     (on_base, on_base_drives): (&[LinkInertia<Expr>], &[Drive<Expr>]),
 ) -> DynamicsForms {
-    let n = robot.dof();
     let joint_q = chain.joint_positions(q);
     let trig = Expr::cos_sin(&joint_q);
     let still = vec![Expr::zero(); chain.joints.len()];
@@ -193,18 +192,7 @@ fn dynamics_forms(
     let rotors: Vec<Expr> = on_base_drives.iter().map(|d| d.rotor).collect();
     let mass_matrix_on_base =
         mass_matrix_crba_with(chain, on_base.to_vec(), None, &rotors, &at_rest);
-    let derivatives: Vec<Vec<Vec<Expr>>> = robot
-        .q()
-        .into_iter()
-        .map(|qk| {
-            let mut d = crate::expr::Derivative::new(qk);
-            mass_matrix
-                .iter()
-                .map(|r| r.iter().map(|e| d.of(*e)).collect())
-                .collect()
-        })
-        .collect();
-    let zero = vec![Expr::zero(); n];
+    let derivatives = mass_matrix_derivatives(robot, &mass_matrix);
     let qd = symbols(robot.qd());
     let joint_qd = chain.joint_rates(&qd);
     let moving = State {
@@ -227,7 +215,6 @@ fn dynamics_forms(
     };
     // ∂τ/∂q by the recursion, with the recursive C it shares wrenches with: on the links, and on
     // the base parameters' bodies.
-    type DqAndC = (Vec<Vec<Expr>>, Vec<Vec<Expr>>);
     let recursive: Vec<Option<DqAndC>> = [chain.link_inertias(), on_base.to_vec()]
         .iter()
         .map(|bodies| {
@@ -236,6 +223,58 @@ fn dynamics_forms(
         })
         .collect();
     let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(chain, &moving, &bind);
+    let [gravity, tau, coriolis_times_qd, bias] = newton_euler_forms(robot, chain, q, &qd, &qdd);
+    // Names used once are put back where they are used (their sums then cancel exactly).
+    let names = intermediates::take_names();
+    let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
+    let [c0, c1] = coriolis.map(|c| flat_rows(&c));
+    let (dtau, coriolis) = dtau_forms(robot, &tau[0], recursive, [c0, c1], &inline);
+    let coriolis_lanes =
+        coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
+    let [gravity, tau, coriolis_times_qd, bias] =
+        [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
+    DynamicsForms {
+        mass_matrix,
+        mass_matrix_on_base,
+        coriolis,
+        coriolis_lanes,
+        gravity,
+        tau,
+        coriolis_times_qd,
+        dtau,
+        bias: bias.into(),
+        names,
+    }
+}
+
+/// ∂τ/∂q by the recursion and the recursive C it shares wrenches with.
+type DqAndC = (Vec<Vec<Expr>>, Vec<Vec<Expr>>);
+
+/// ∂B/∂q_k for each joint k (for C of the Christoffel symbols).
+fn mass_matrix_derivatives(robot: &Robot, mass_matrix: &[Vec<Expr>]) -> Vec<Vec<Vec<Expr>>> {
+    robot
+        .q()
+        .into_iter()
+        .map(|qk| {
+            let mut d = crate::expr::Derivative::new(qk);
+            mass_matrix
+                .iter()
+                .map(|r| r.iter().map(|e| d.of(*e)).collect())
+                .collect()
+        })
+        .collect()
+}
+
+/// g, τ, C q̇ and the bias τ(q, q̇, 0) by Newton–Euler: on the expressions, and on named ones
+/// (each force and velocity sum once).
+fn newton_euler_forms(
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    q: &[Expr],
+    qd: &[Expr],
+    qdd: &[Expr],
+) -> [[Vec<Expr>; 2]; 4] {
+    let zero = vec![Expr::zero(); robot.dof()];
     // Newton–Euler on named expressions: each force and velocity sum once.
     let named_chain = Named::instance(robot);
     let (nq, nzero) = (Named::all(q), Named::all(&zero));
@@ -260,7 +299,7 @@ fn dynamics_forms(
     ];
     let tau = [
         Dynamics::tau_newton_euler(robot, Options::default()),
-        named(&qd, &qdd, Terms::ALL),
+        named(qd, qdd, Terms::ALL),
     ];
     // C(q, q̇)q̇ without C: Newton–Euler with q̈ = 0 and no gravity, friction or rotor.
     let velocity_terms = Terms {
@@ -268,20 +307,30 @@ fn dynamics_forms(
         drives: false,
     };
     let coriolis_times_qd = [
-        inverse_dynamics(chain, q, &qd, &zero, velocity_terms),
-        named(&qd, &zero, velocity_terms),
+        inverse_dynamics(chain, q, qd, &zero, velocity_terms),
+        named(qd, &zero, velocity_terms),
     ];
     let bias = [
-        inverse_dynamics(chain, q, &qd, &zero, Terms::ALL),
-        named(&qd, &zero, Terms::ALL),
+        inverse_dynamics(chain, q, qd, &zero, Terms::ALL),
+        named(qd, &zero, Terms::ALL),
     ];
-    // Names used once are put back where they are used (their sums then cancel exactly).
-    let names = intermediates::take_names();
-    let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
-    let [c0, c1] = coriolis.map(|c| flat_rows(&c));
+    [gravity, tau, coriolis_times_qd, bias]
+}
+
+/// The candidates of ∂τ (each with how it is made) and of C: by differentiation of τ's graph,
+/// with C of the Christoffel symbols (both forms of C), and by the analytical recursion on the
+/// links and on the base parameters' bodies. Names used once are put back by `inline`.
+#[allow(clippy::type_complexity)]
+fn dtau_forms(
+    robot: &Robot,
+    tau: &[Expr],
+    recursive: Vec<Option<DqAndC>>,
+    [c0, c1]: [Vec<Expr>; 2],
+    inline: &dyn Fn(&[Expr]) -> Vec<Expr>,
+) -> (Vec<(&'static str, Vec<Expr>)>, [Vec<Expr>; 2]) {
     let mut dtau = vec![(
         "by differentiation of the Newton–Euler expression graph",
-        outputs::tau_derivatives(robot, &tau[0]),
+        outputs::tau_derivatives(robot, tau),
     )];
     let recursive: Vec<Vec<Expr>> = recursive
         .into_iter()
@@ -295,7 +344,7 @@ fn dynamics_forms(
         })
         .collect();
     let coriolis = [c0, inline(&c1)];
-    let dq = crate::expr::jacobian(&tau[0], &robot.q());
+    let dq = crate::expr::jacobian(tau, &robot.q());
     dtau.extend(coriolis.iter().map(|c| {
         (
             "∂τ/∂q by differentiation of the Newton–Euler expression graph, ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
@@ -307,22 +356,7 @@ fn dynamics_forms(
         "∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies",
     ];
     dtau.extend(how.into_iter().zip(recursive));
-    let coriolis_lanes =
-        coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
-    let [gravity, tau, coriolis_times_qd, bias] =
-        [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
-    DynamicsForms {
-        mass_matrix,
-        mass_matrix_on_base,
-        coriolis,
-        coriolis_lanes,
-        gravity,
-        tau,
-        coriolis_times_qd,
-        dtau,
-        bias: bias.into(),
-        names,
-    }
+    (dtau, coriolis)
 }
 
 /// The poses, Jacobians and energies.
