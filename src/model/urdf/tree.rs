@@ -308,28 +308,26 @@ fn root_link(
         .filter(|&l| parent_joint[l].is_none())
         .collect();
     match roots.as_slice() {
-        [] if d.links.is_empty() => {
-            return Err(r.error(0, "", "no `<link>`: the robot is empty"));
-        }
+        [] if d.links.is_empty() => Err(r.error(0, "", "no `<link>`: the robot is empty")),
         [] => {
             let j = &d.joints[0];
-            return Err(r.error(
+            Err(r.error(
                 j.at,
                 &format!("joint[{}]", j.name),
                 "every link is the child of a joint: the joints form a loop, and there is no root link",
-            ));
+            ))
         }
         [root] => Ok(*root),
         [first, second, ..] => {
             let line = crate::model::file::line_column(r.source, d.links[*first].at).0;
-            return Err(r.error(
+            Err(r.error(
                 d.links[*second].at,
                 &format!("link[{}]", d.links[*second].name),
                 format!(
                     "a second root link (no joint has it as its child; the first root is `{}` on line {line}): a robot has one root",
                     d.links[*first].name
                 ),
-            ));
+            ))
         }
     }
 }
