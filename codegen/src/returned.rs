@@ -74,7 +74,7 @@ pub(crate) fn returned(
             decls.into_iter().chain(interleave(body, stores)).collect(),
             build,
         ),
-        _ if stores.is_empty() => (ret, body, build),
+        _ if decls.is_empty() => (ret, body, build),
         _ => {
             let sets = stores.into_iter().map(|(_, set)| set);
             (ret, body, quote!({ #(#decls)* #(#sets)* #build }))
@@ -225,6 +225,25 @@ mod tests {
 
     fn text(v: &[TokenStream]) -> Vec<String> {
         v.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn a_zero_matrix_is_declared_and_returned() {
+        let mut g = Graph::default();
+        let zero = g.push(Op::Const(0.0));
+        for symmetric in [false, true] {
+            let output = Output::Matrix {
+                rows: 2,
+                cols: 2,
+                entries: vec![zero; 4],
+                symmetric,
+            };
+            let (_, body, build) =
+                returned(&g, &output, Vec::new(), &HashMap::new(), &HashMap::new());
+            let code = quote!(#(#body)* #build).to_string();
+            assert!(code.contains("let mut m ="), "{code}");
+            assert!(!code.contains("m ["), "{code}");
+        }
     }
 
     #[test]
