@@ -1,9 +1,13 @@
 #!/bin/bash
 # A/B of generated code at run time: two generated files of the same robot in one binary, their
 # function timed alternately (64 rotating inputs, opaque calls, 25 loops of 100 000 calls per
-# round, six rounds; each result is kept whole by black_box, so no entry is optimised away), the
-# minimum and the median ns per call of each side and b/a per round.
+# round; each result is kept whole by black_box, so no entry is optimised away).
 #   benches/scripts/ab_runtime.sh A.rs B.rs FUNCTION     (FUNCTION: tau M g cqd dtau fd Y)
+# Where a large straight-line function lands in memory moves its time by up to 40 % on its own
+# (the same code ran 282 or 424 ns 256 bytes apart), so the binary is built AB_SHIFTS times
+# (default 8), both sides moved by 0, 448, 896, … bytes of padding ahead of them, AB_ROUNDS
+# rounds each (default 2); a line per placement (the minimum ns per call of each side, b/a), then
+# the median over the placements: the figure to quote.
 # Make A from the old binary: git worktree add /tmp/old REV && (cd /tmp/old && cargo build
 # --release --bin denavit) && /tmp/old/target/release/denavit generate ROBOT -o A.rs; B from the
 # new one. Pinned to the last CPU, built for the native CPU (as ../shared/bench does).
@@ -81,6 +85,9 @@ macro_rules! call {
 // Each side's function is called through a function of its own that is never inlined into the
 // timing loop: inlined, the two sides' code is laid out and register-allocated inside the loop's
 // closures, and the side written first moved by up to 20 % with the same code.
+/// Padding ahead of the two sides: each build moves them by another amount.
+#[inline(never)]
+fn pad() { unsafe { core::arch::asm!(".skip PAD_BYTES, 0x90") } }
 #[inline(never)]
 fn side_a(r: &a::$sa, x: &X) -> f64 { call!(r, x) }
 #[inline(never)]
@@ -89,7 +96,8 @@ fn main() {
     let xs = inputs();
     let (ra, rb) = (a::$sa::default(), b::$sb::default());
     let which = "$which";
-    for round in 0..6 {
+    pad();
+    for round in 0..ROUNDS {
         let (ta, tb) = (time(&xs, &|x| side_a(&ra, x)), time(&xs, &|x| side_b(&rb, x)));
         println!(
             "round {round} {which}: a min {:.1} median {:.1} ns, b min {:.1} median {:.1} ns, b/a min {:.3} median {:.3}",
@@ -98,5 +106,16 @@ fn main() {
     }
 }
 EOF
-(cd "$dir" && RUSTFLAGS="-C target-cpu=native" cargo build --release -q)
-taskset -c "$(($(nproc) - 1))" "$dir/target/release/ab"
+mv "$dir/src/main.rs" "$dir/main.rs.in"
+shifts=${AB_SHIFTS:-8}; rounds=${AB_ROUNDS:-2}
+for ((k = 0; k < shifts; k++)); do
+  pad=$((k * 448))
+  sed "s/PAD_BYTES/$pad/; s/ROUNDS/$rounds/" "$dir/main.rs.in" > "$dir/src/main.rs"
+  (cd "$dir" && RUSTFLAGS="-C target-cpu=native" cargo build --release -q)
+  # The lowest time of each side over the rounds, and their ratio.
+  taskset -c "$(($(nproc) - 1))" "$dir/target/release/ab" |
+    awk -v pad="$pad" '{ a = $6; b = $12; if (NR == 1 || a < ma) ma = a; if (NR == 1 || b < mb) mb = b }
+      END { printf "padding %5d: a %.1f ns, b %.1f ns, b/a %.3f\n", pad, ma, mb, mb / ma }'
+done | tee "$dir/placements.txt"
+awk '{ print $NF }' "$dir/placements.txt" | sort -n |
+  awk '{ r[NR] = $1 } END { printf "over %d placements: b/a median %.3f (from %.3f to %.3f)\n", NR, r[int((NR + 1) / 2)], r[1], r[NR] }'

@@ -4,7 +4,7 @@
 //! two, and apply it to a motion.
 
 use super::motion::Spatial;
-use super::{add3, cross, dot, mat_mul, mat_vec, mul, scale3, transpose, zero3, Transform, M3, V3};
+use super::{add3, cross, dot, mat_mul, mat_vec, mul, scale3, zero3, Transform, M3, V3};
 use crate::scalar::Scalar;
 
 /// A body's standard parameters about a frame's origin, in that frame's axes.
@@ -50,26 +50,29 @@ impl<S: Scalar> LinkInertia<S> {
         let (p, m) = (&t.pos, &self.mass);
         let rh = mat_vec(&t.rot, &self.first_moment);
         let first_moment = add3(&scale3(m, p), &rh);
-        let rot = mat_mul(&mat_mul(&t.rot, &self.inertia), &transpose(&t.rot));
+        // R·I·Rᵀ is symmetric: its upper triangle, (R·I)_i · R_j, mirrored.
+        let ri = mat_mul(&t.rot, &self.inertia);
         // −[a]×[b]× = (a·b)·1 − b aᵀ
         let neg_cross2 = |a: &V3<S>, b: &V3<S>, i: usize, j: usize| -> S {
             let d = if i == j { dot(a, b) } else { S::zero() };
             d - mul(&b[i], &a[j])
         };
+        let entry = |i: usize, j: usize| -> S {
+            S::sum(
+                [
+                    dot(&ri[i], &t.rot[j]),
+                    neg_cross2(p, &rh, i, j),
+                    neg_cross2(&rh, p, i, j),
+                    mul(m, &neg_cross2(p, p, i, j)),
+                ]
+                .into_iter()
+                .filter(|x| !x.is_exact_zero())
+                .collect(),
+            )
+        };
+        let upper = [0, 1, 2].map(|i| [0, 1, 2].map(|j| (j >= i).then(|| entry(i, j))));
         let inertia = [0, 1, 2].map(|i| {
-            [0, 1, 2].map(|j| {
-                S::sum(
-                    [
-                        rot[i][j].clone(),
-                        neg_cross2(p, &rh, i, j),
-                        neg_cross2(&rh, p, i, j),
-                        mul(m, &neg_cross2(p, p, i, j)),
-                    ]
-                    .into_iter()
-                    .filter(|x| !x.is_exact_zero())
-                    .collect(),
-                )
-            })
+            [0, 1, 2].map(|j| upper[i.min(j)][i.max(j)].clone().expect("the upper triangle"))
         });
         LinkInertia {
             mass: m.clone(),

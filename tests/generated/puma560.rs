@@ -182,7 +182,7 @@ impl Puma560 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 149 multiplications, 95 additions, 4 trigonometric calls.
+    /// Operations: 147 multiplications, 92 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -191,225 +191,225 @@ impl Puma560 {
         let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
         m[(4, 4)] = 0.00064216;
         m[(5, 5)] = 0.00004;
-        let ([v0_s0, v0_s3, v0_s9, v0_s38], [v0_c0, v0_c3, v0_c9, v0_c38]) = Self::__sin_cos4([
+        let ([v0_s0, v0_s2, v0_s5, v0_s11], [v0_c0, v0_c2, v0_c5, v0_c11]) = Self::__sin_cos4([
+            q[1],
             q[4],
             q[3],
             q[2],
-            q[1],
         ]);
-        let v0_5 = v0_s0 * v0_c3;
-        let v0_6 = v0_c0 * v0_5;
-        let v0_8 = Self::__fma(
+        let v0_7 = v0_s2 * v0_c5;
+        let v0_8 = v0_c2 * v0_7;
+        let v0_10 = Self::__fma(
             0.001243584,
-            v0_5,
-            Self::__fma(0.00020216, v0_6, 0.0068208),
+            v0_7,
+            Self::__fma(0.00020216, v0_8, 0.0068208),
         );
-        let v0_11 = v0_8 * v0_s9;
-        let v0_13 = v0_s3 * v0_s3;
-        let v0_14 = v0_s0 * v0_s0;
-        let v0_15 = v0_c0 * v0_c0;
-        let v0_16 = Self::__fma(0.00024216, v0_15, Self::__fma(0.00004, v0_14, 0.0003));
-        let v0_18 = Self::__fma(
-            v0_c3 * v0_c3,
-            v0_16,
-            Self::__fma(0.00064216, v0_13, Self::__fma(0.002487168, v0_c0, 0.3261500705)),
+        let v0_13 = v0_10 * v0_s11;
+        let v0_15 = v0_s5 * v0_s5;
+        let v0_16 = v0_s2 * v0_s2;
+        let v0_17 = v0_c2 * v0_c2;
+        let v0_18 = Self::__fma(0.00024216, v0_17, Self::__fma(0.00004, v0_16, 0.0003));
+        let v0_20 = Self::__fma(
+            v0_c5 * v0_c5,
+            v0_18,
+            Self::__fma(0.00064216, v0_15, Self::__fma(0.002487168, v0_c2, 0.3261500705)),
         );
-        let v0_21 = Self::__fma(v0_18, v0_c9, -v0_11);
-        let v0_23 = Self::__fma(0.00288, v0_c0, 0.89133);
-        let v0_25 = Self::__fma((-0.00288), v0_5, 0.025375);
-        let v0_27 = Self::__fma(v0_25, v0_s9, v0_23 * v0_c9);
-        let v0_29 = v0_27 * v0_s9;
-        let v0_30 = Self::__fma(0.00004, v0_15, Self::__fma(0.00024216, v0_14, 0.0016));
-        m[(3, 3)] = v0_30;
-        let v0_32 = v0_8 * v0_c9;
-        let v0_33 = Self::__fma(-(v0_30), v0_s9, v0_32);
-        let v0_35 = v0_s0 * v0_s3;
-        let v0_37 = Self::__fma(
-            -(v0_33),
-            v0_s9,
+        let v0_23 = Self::__fma(v0_20, v0_c11, -v0_13);
+        let v0_25 = Self::__fma(0.00288, v0_c2, 0.89133);
+        let v0_27 = Self::__fma((-0.00288), v0_7, 0.025375);
+        let v0_29 = Self::__fma(-(v0_27), v0_c11, v0_25 * v0_s11);
+        let v0_30 = -v0_29;
+        let v0_31 = v0_30 * v0_s11;
+        let v0_34 = Self::__fma(v0_27, v0_s11, v0_25 * v0_c11);
+        let v0_36 = v0_34 * v0_c11;
+        let v0_37 = Self::__fma(0.00004, v0_17, Self::__fma(0.00024216, v0_16, 0.0016));
+        m[(3, 3)] = v0_37;
+        let v0_39 = v0_10 * v0_c11;
+        let v0_40 = Self::__fma(-(v0_37), v0_s11, v0_39);
+        let v0_42 = Self::__fma(
+            v0_40,
+            v0_c11,
             Self::__fma(
-                v0_21,
-                v0_c9,
-                Self::__fma(0.000864288, v0_35, Self::__fma(0.0406, v0_29, 1.676010322)),
+                v0_23,
+                v0_s11,
+                Self::__fma((-0.0203), v0_36, Self::__fma((-0.0203), v0_31, 0.03798072)),
             ),
         );
-        let v0_42 = Self::__fma(v0_18, v0_s9, v0_32);
-        let v0_45 = Self::__fma(v0_30, v0_c9, v0_11);
-        let v0_49 = Self::__fma(-(v0_25), v0_c9, v0_23 * v0_s9);
-        let v0_50 = -v0_49;
-        let v0_53 = Self::__fma(v0_27, v0_c9, v0_50 * v0_s9);
+        let v0_46 = Self::__fma(v0_20, v0_s11, v0_39);
+        let v0_48 = v0_30 * v0_c11;
+        let v0_50 = Self::__fma(v0_37, v0_c11, v0_13);
+        let v0_52 = v0_s2 * v0_s5;
         let v0_54 = Self::__fma(
-            -(v0_45),
-            v0_s9,
-            Self::__fma(v0_42, v0_c9, Self::__fma((-0.0203), v0_53, 0.03798072)),
-        );
-        let v0_57 = Self::__fma(v0_54, v0_c38, v0_37 * v0_s38);
-        let v0_61 = Self::__fma(
-            v0_33,
-            v0_c9,
-            Self::__fma(v0_21, v0_s9, Self::__fma((-0.0203), v0_53, 0.03798072)),
-        );
-        let v0_64 = v0_50 * v0_c9;
-        let v0_66 = Self::__fma(
-            v0_45,
-            v0_c9,
-            Self::__fma(v0_42, v0_s9, Self::__fma(0.000864288, v0_35, 0.0406 * v0_64)),
-        );
-        let v0_68 = Self::__fma(v0_66, v0_c38, v0_61 * v0_s38);
-        let v0_70 = -v0_49 + 3.79559;
-        let v0_72 = v0_27 + 0.1044;
-        let v0_74 = Self::__fma(-(v0_s38), v0_72, v0_70 * v0_c38);
-        let v0_75 = v0_74 * v0_c38;
-        let v0_76 = Self::__fma(
-            v0_c38,
-            v0_68,
-            Self::__fma(v0_57, v0_s38, Self::__fma(0.8636, v0_75, (-0.125359463375))),
-        );
-        m[(0, 0)] = v0_76;
-        let v0_77 = v0_c3 * v0_s3;
-        let v0_80 = Self::__fma(v0_16, v0_77, (-0.00064216) * v0_77);
-        let v0_82 = v0_c0 * v0_35;
-        let v0_83 = Self::__fma(
-            0.001243584,
-            v0_35,
-            Self::__fma(0.00020216, v0_82, 0.0047376),
-        );
-        let v0_85 = Self::__fma(v0_83, v0_c9, v0_s9 * v0_80);
-        let v0_86 = v0_s9 * v0_35;
-        let v0_87 = Self::__fma(
-            (-0.000058464),
-            v0_86,
-            Self::__fma((-0.15005), v0_27, -v0_85 + (-0.023751)),
-        );
-        let v0_89 = v0_c9 * v0_35;
-        let v0_92 = Self::__fma(v0_80, v0_c9, -(v0_83) * v0_s9);
-        let v0_93 = Self::__fma(
-            (-0.15005),
             v0_50,
+            v0_c11,
+            Self::__fma(v0_46, v0_s11, Self::__fma(0.000864288, v0_52, 0.0406 * v0_48)),
+        );
+        let v0_56 = Self::__fma(v0_54, v0_c0, v0_42 * v0_s0);
+        let v0_58 = -v0_29 + 3.79559;
+        let v0_60 = v0_34 + 0.1044;
+        let v0_62 = Self::__fma(-(v0_s0), v0_60, v0_58 * v0_c0);
+        let v0_63 = v0_62 * v0_c0;
+        let v0_65 = v0_34 * v0_s11;
+        let v0_67 = Self::__fma(
+            -(v0_40),
+            v0_s11,
+            Self::__fma(
+                v0_23,
+                v0_c11,
+                Self::__fma(0.000864288, v0_52, Self::__fma(0.0406, v0_65, 1.676010322)),
+            ),
+        );
+        let v0_70 = Self::__fma(v0_42, v0_c0, v0_67 * v0_s0);
+        let v0_72 = Self::__fma(
+            v0_s0,
+            v0_70,
+            Self::__fma(v0_c0, v0_56, Self::__fma(0.8636, v0_63, (-0.125359463375))),
+        );
+        m[(0, 0)] = v0_72;
+        let v0_73 = v0_c5 * v0_s5;
+        let v0_76 = Self::__fma(v0_18, v0_73, (-0.00064216) * v0_73);
+        let v0_78 = v0_c2 * v0_52;
+        let v0_79 = Self::__fma(
+            0.001243584,
+            v0_52,
+            Self::__fma(0.00020216, v0_78, 0.0047376),
+        );
+        let v0_81 = Self::__fma(v0_79, v0_c11, v0_s11 * v0_76);
+        let v0_82 = v0_s11 * v0_52;
+        let v0_83 = Self::__fma(
+            (-0.000058464),
+            v0_82,
+            Self::__fma((-0.15005), v0_34, -v0_81 + (-0.023751)),
+        );
+        let v0_85 = v0_c11 * v0_52;
+        let v0_88 = Self::__fma(v0_76, v0_c11, -(v0_79) * v0_s11);
+        let v0_89 = Self::__fma(
+            (-0.15005),
+            v0_30,
             Self::__fma(
                 (-0.001243584),
-                v0_35,
-                Self::__fma((-0.000058464), v0_89, -v0_92 + (-0.6903913435)),
+                v0_52,
+                Self::__fma((-0.000058464), v0_85, -v0_88 + (-0.6903913435)),
             ),
         );
-        let v0_95 = Self::__fma(v0_93, v0_s38, v0_87 * v0_c38);
-        m[(0, 1)] = v0_95;
-        m[(1, 0)] = v0_95;
-        let v0_96 = Self::__fma((-0.15005), v0_23, -v0_83);
-        let v0_98 = Self::__fma(
+        let v0_91 = Self::__fma(v0_89, v0_s0, v0_83 * v0_c0);
+        m[(0, 1)] = v0_91;
+        m[(1, 0)] = v0_91;
+        let v0_92 = Self::__fma((-0.15005), v0_25, -v0_79);
+        let v0_94 = Self::__fma(
             (-0.000058464),
-            v0_35,
-            Self::__fma((-0.15005), v0_25, -v0_80),
+            v0_52,
+            Self::__fma((-0.15005), v0_27, -v0_76),
         );
-        let v0_100 = Self::__fma(v0_98, v0_c9, -(v0_s9) * v0_96);
-        let v0_104 = Self::__fma(v0_c9, v0_96, v0_98 * v0_s9);
-        let v0_106 = Self::__fma(v0_104, v0_c38, v0_100 * v0_s38);
-        m[(0, 2)] = v0_106;
-        m[(2, 0)] = v0_106;
-        let v0_107 = Self::__fma(
+        let v0_96 = Self::__fma(v0_94, v0_c11, -(v0_s11) * v0_92);
+        let v0_100 = Self::__fma(v0_c11, v0_92, v0_94 * v0_s11);
+        let v0_102 = Self::__fma(v0_100, v0_c0, v0_96 * v0_s0);
+        m[(0, 2)] = v0_102;
+        m[(2, 0)] = v0_102;
+        let v0_103 = Self::__fma(
             (-0.000058464),
-            v0_5,
+            v0_7,
             Self::__fma(
                 0.000432144,
-                v0_35,
-                Self::__fma(0.00004, v0_15, Self::__fma(0.00024216, v0_14, 0.0016)),
+                v0_52,
+                Self::__fma(0.00004, v0_17, Self::__fma(0.00024216, v0_16, 0.0016)),
             ),
         );
-        let v0_109 = v0_c0 * v0_s0;
-        let v0_110 = Self::__fma(0.001243584, v0_s0, 0.00020216 * v0_109);
-        let v0_111 = v0_c3 * v0_110;
-        let v0_113 = Self::__fma(v0_c9, v0_111, -(v0_107) * v0_s9);
-        let v0_117 = Self::__fma(
-            v0_s9,
-            v0_111,
-            Self::__fma(v0_107, v0_c9, (-0.001243584) * v0_5),
+        let v0_105 = v0_c2 * v0_s2;
+        let v0_106 = Self::__fma(0.001243584, v0_s2, 0.00020216 * v0_105);
+        let v0_107 = v0_c5 * v0_106;
+        let v0_109 = Self::__fma(v0_c11, v0_107, -(v0_103) * v0_s11);
+        let v0_113 = Self::__fma(
+            v0_s11,
+            v0_107,
+            Self::__fma(v0_103, v0_c11, (-0.001243584) * v0_7),
         );
-        let v0_119 = Self::__fma(v0_117, v0_c38, v0_s38 * v0_113);
-        m[(0, 3)] = v0_119;
-        m[(3, 0)] = v0_119;
-        let v0_120 = Self::__fma((-0.001243584), v0_c0, (-0.00064216));
-        let v0_122 = Self::__fma(-(v0_120), v0_s3, 0.000432144 * v0_s0);
-        let v0_124 = v0_c0 * v0_s3;
-        let v0_125 = v0_c3 * v0_c0;
-        let v0_127 = Self::__fma((-0.000432144), v0_125, (-0.000058464) * v0_124);
-        let v0_129 = Self::__fma(
-            v0_127,
-            v0_c9,
-            Self::__fma(v0_122, v0_s9, (-0.001243584) * v0_124),
+        let v0_115 = Self::__fma(v0_113, v0_c0, v0_s0 * v0_109);
+        m[(0, 3)] = v0_115;
+        m[(3, 0)] = v0_115;
+        let v0_116 = Self::__fma((-0.001243584), v0_c2, (-0.00064216));
+        let v0_118 = Self::__fma(-(v0_116), v0_s5, 0.000432144 * v0_s2);
+        let v0_120 = v0_c2 * v0_s5;
+        let v0_121 = v0_c2 * v0_c5;
+        let v0_123 = Self::__fma((-0.000432144), v0_121, (-0.000058464) * v0_120);
+        let v0_125 = Self::__fma(
+            v0_123,
+            v0_c11,
+            Self::__fma(v0_118, v0_s11, (-0.001243584) * v0_120),
         );
-        let v0_133 = Self::__fma(-(v0_127), v0_s9, v0_122 * v0_c9);
-        let v0_135 = Self::__fma(v0_133, v0_s38, v0_c38 * v0_129);
-        m[(0, 4)] = v0_135;
-        m[(4, 0)] = v0_135;
-        let v0_136 = v0_c9 * v0_5;
-        let v0_137 = v0_c0 * v0_s9;
-        let v0_138 = Self::__fma((-0.00004), v0_137, (-0.00004) * v0_136);
-        let v0_140 = v0_c0 * v0_c9;
-        let v0_141 = v0_s9 * v0_5;
-        let v0_142 = Self::__fma((-0.00004), v0_141, 0.00004 * v0_140);
-        let v0_144 = Self::__fma(v0_c38, v0_142, v0_138 * v0_s38);
-        m[(0, 5)] = v0_144;
-        m[(5, 0)] = v0_144;
-        let v0_145 = v0_16 * v0_s3 * v0_s3;
-        let v0_146 = v0_c3 * v0_c3;
-        let v0_147 = Self::__fma(
+        let v0_129 = Self::__fma(-(v0_123), v0_s11, v0_118 * v0_c11);
+        let v0_131 = Self::__fma(v0_129, v0_s0, v0_c0 * v0_125);
+        m[(0, 4)] = v0_131;
+        m[(4, 0)] = v0_131;
+        let v0_132 = v0_c11 * v0_7;
+        let v0_133 = v0_c2 * v0_s11;
+        let v0_134 = Self::__fma((-0.00004), v0_133, (-0.00004) * v0_132);
+        let v0_136 = v0_c2 * v0_c11;
+        let v0_137 = v0_s11 * v0_7;
+        let v0_138 = Self::__fma((-0.00004), v0_137, 0.00004 * v0_136);
+        let v0_140 = Self::__fma(v0_c0, v0_138, v0_134 * v0_s0);
+        m[(0, 5)] = v0_140;
+        m[(5, 0)] = v0_140;
+        let v0_141 = v0_18 * v0_s5 * v0_s5;
+        let v0_142 = v0_c5 * v0_c5;
+        let v0_143 = Self::__fma(
             0.00064216,
-            v0_146,
+            v0_142,
             Self::__fma(
                 0.002487168,
-                v0_c0,
+                v0_c2,
                 Self::__fma(
                     0.0406,
-                    v0_64,
+                    v0_48,
                     Self::__fma(
                         0.0406,
-                        v0_29,
-                        Self::__fma(0.8636, v0_70, v0_145 + (-1.1721376765)),
+                        v0_65,
+                        Self::__fma(0.8636, v0_58, v0_141 + (-1.1721376765)),
                     ),
                 ),
             ),
         );
-        m[(1, 1)] = v0_147;
-        let v0_148 = Self::__fma(
+        m[(1, 1)] = v0_143;
+        let v0_144 = Self::__fma(
             0.00064216,
-            v0_146,
-            Self::__fma(0.002487168, v0_c0, v0_145 + 0.3576198455),
+            v0_142,
+            Self::__fma(0.002487168, v0_c2, v0_141 + 0.3576198455),
         );
-        let v0_149 = Self::__fma((-0.0203), v0_25, -v0_148);
-        let v0_150 = Self::__fma(0.4318, v0_50, Self::__fma(0.0203, v0_25, -v0_149));
-        m[(1, 2)] = v0_150;
-        m[(2, 1)] = v0_150;
-        let v0_151 = v0_s3 * v0_110;
-        let v0_153 = Self::__fma(0.001243584, v0_86, -v0_151);
-        m[(1, 3)] = v0_153;
-        m[(3, 1)] = v0_153;
-        let v0_154 = v0_120 * v0_c3;
-        let v0_155 = v0_s9 * v0_125;
-        let v0_156 = v0_s0 * v0_c9;
-        let v0_157 = Self::__fma((-0.00288), v0_156, (-0.00288) * v0_155);
-        let v0_158 = Self::__fma(
+        let v0_145 = Self::__fma((-0.0203), v0_27, -v0_144);
+        let v0_146 = Self::__fma(0.4318, v0_30, Self::__fma(0.0203, v0_27, -v0_145));
+        m[(1, 2)] = v0_146;
+        m[(2, 1)] = v0_146;
+        let v0_147 = v0_s5 * v0_106;
+        let v0_149 = Self::__fma(0.001243584, v0_82, -v0_147);
+        m[(1, 3)] = v0_149;
+        m[(3, 1)] = v0_149;
+        let v0_150 = v0_116 * v0_c5;
+        let v0_151 = v0_s11 * v0_121;
+        let v0_152 = v0_s2 * v0_c11;
+        let v0_153 = Self::__fma((-0.00288), v0_152, (-0.00288) * v0_151);
+        let v0_154 = Self::__fma(
             0.4318,
-            v0_157,
-            Self::__fma((-0.000058464), v0_s0, -v0_154),
+            v0_153,
+            Self::__fma((-0.000058464), v0_s2, -v0_150),
         );
-        m[(1, 4)] = v0_158;
-        m[(4, 1)] = v0_158;
-        let v0_159 = 0.00004 * v0_35;
-        m[(1, 5)] = v0_159;
-        m[(5, 1)] = v0_159;
-        m[(2, 5)] = v0_159;
-        m[(5, 2)] = v0_159;
-        let v0_160 = Self::__fma(0.0203, v0_25, -v0_149);
-        m[(2, 2)] = v0_160;
-        let v0_161 = -(v0_151);
-        m[(2, 3)] = v0_161;
-        m[(3, 2)] = v0_161;
-        let v0_162 = Self::__fma((-0.000058464), v0_s0, -v0_154);
-        m[(2, 4)] = v0_162;
-        m[(4, 2)] = v0_162;
-        let v0_164 = 0.00004 * v0_c0;
-        m[(3, 5)] = v0_164;
-        m[(5, 3)] = v0_164;
+        m[(1, 4)] = v0_154;
+        m[(4, 1)] = v0_154;
+        let v0_155 = 0.00004 * v0_52;
+        m[(1, 5)] = v0_155;
+        m[(5, 1)] = v0_155;
+        m[(2, 5)] = v0_155;
+        m[(5, 2)] = v0_155;
+        let v0_156 = Self::__fma(0.0203, v0_27, -v0_145);
+        m[(2, 2)] = v0_156;
+        let v0_157 = -(v0_147);
+        m[(2, 3)] = v0_157;
+        m[(3, 2)] = v0_157;
+        let v0_158 = Self::__fma((-0.000058464), v0_s2, -v0_150);
+        m[(2, 4)] = v0_158;
+        m[(4, 2)] = v0_158;
+        let v0_160 = 0.00004 * v0_c2;
+        m[(3, 5)] = v0_160;
+        m[(5, 3)] = v0_160;
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
@@ -1643,18 +1643,18 @@ impl Puma560 {
         let (v4_s554, v4_c554) = Self::__sin_cos(q[5]);
         let v4_5 = v4_c2 * qd[0];
         let v4_6 = qd[1] * v4_5;
-        let v4_9 = qdd[0] * v4_s2;
-        let v4_10 = v4_6 + v4_9;
-        let v4_13 = Self::__fma(v4_s2, v4_6, v4_10 * v4_s2);
-        let v4_14 = v4_s2 * qd[0];
-        let v4_15 = qd[1] * v4_14;
+        let v4_8 = qdd[0] * v4_s2;
+        let v4_9 = v4_6 + v4_8;
+        let v4_11 = v4_s2 * qd[0];
+        let v4_12 = qd[1] * v4_11;
+        let v4_14 = Self::__fma(v4_c2, v4_12, v4_9 * v4_s2);
         let v4_16 = v4_c2 * qdd[0];
-        let v4_17 = Self::__fma((-2.0), v4_15, v4_16);
-        let v4_19 = Self::__fma(2.0, v4_6, v4_9);
+        let v4_17 = Self::__fma((-2.0), v4_12, v4_16);
+        let v4_19 = Self::__fma(2.0, v4_6, v4_8);
         let v4_20 = v4_c2 * v4_19;
         let v4_21 = Self::__fma(v4_17, v4_s2, v4_20);
-        let v4_22 = v4_c2 * qd[0] * qd[0];
-        let v4_23 = v4_s2 * v4_22;
+        let v4_22 = v4_s2 * qd[0] * qd[0];
+        let v4_23 = v4_c2 * v4_22;
         let v4_26 = v4_23 + qdd[1];
         let v4_29 = v4_s2 * v4_s2 * qd[0] * qd[0];
         let v4_30 = qd[1] * qd[1];
@@ -1664,20 +1664,20 @@ impl Puma560 {
         let v4_36 = v4_c2 * v4_c2 * qd[0] * qd[0];
         let v4_37 = v4_36 - v4_30;
         let v4_39 = Self::__fma(v4_37, v4_s2, v4_34 * v4_c2);
-        let v4_41 = Self::__fma(2.0, v4_15, -v4_16);
-        let v4_42 = -v4_15 + v4_16;
-        let v4_43 = v4_15 - v4_42;
+        let v4_41 = Self::__fma(2.0, v4_12, -v4_16);
+        let v4_42 = -v4_12 + v4_16;
+        let v4_43 = v4_12 - v4_42;
         let v4_44 = Self::__fma((-0.4318), v4_43, (-0.4318) * v4_41);
         let v4_45 = v4_c2 * v4_44;
         let v4_46 = 0.4318 * v4_43;
         let v4_48 = Self::__fma(v4_46, v4_s2, (-0.4318) * v4_20);
-        let v4_54 = Self::__fma(v4_c49, v4_14, v4_s49 * v4_5);
+        let v4_54 = Self::__fma(v4_c49, v4_11, v4_s49 * v4_5);
         let v4_57 = qd[2] + qd[1];
         let v4_58 = v4_54 * v4_57;
         let v4_59 = v4_c49 * v4_58;
-        let v4_62 = Self::__fma(-(v4_c49), v4_5, v4_s49 * v4_14);
+        let v4_62 = Self::__fma(-(v4_c49), v4_5, v4_s49 * v4_11);
         let v4_63 = -v4_62;
-        let v4_67 = Self::__fma(v4_42, v4_s49, v4_10 * v4_c49);
+        let v4_67 = Self::__fma(v4_42, v4_s49, v4_9 * v4_c49);
         let v4_68 = Self::__fma(qd[2], v4_63, v4_67);
         let v4_71 = Self::__fma(v4_68, v4_s49, v4_59);
         let v4_74 = v4_s49 * v4_58;
@@ -1695,7 +1695,7 @@ impl Puma560 {
         let v4_96 = Self::__fma(v4_94, v4_c2, v4_90 * v4_s2);
         let v4_97 = v4_57 * v4_63;
         let v4_99 = v4_97 + v4_68;
-        let v4_106 = Self::__fma(-(v4_10), v4_s49, v4_42 * v4_c49);
+        let v4_106 = Self::__fma(-(v4_9), v4_s49, v4_42 * v4_c49);
         let v4_107 = Self::__fma(v4_54, qd[2], -v4_106);
         let v4_108 = -v4_58 - v4_107;
         let v4_110 = Self::__fma(v4_108, v4_s49, v4_99 * v4_c49);
@@ -2230,7 +2230,7 @@ impl Puma560 {
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 1)] = v4_13;
+            m[(0, 1)] = v4_14;
             m[(0, 2)] = v4_21;
             m[(0, 3)] = v4_33;
             m[(0, 4)] = v4_39;
@@ -2266,7 +2266,7 @@ impl Puma560 {
             m[(0, 35)] = v4_821;
             m[(1, 1)] = v4_822;
             m[(1, 2)] = v4_823;
-            m[(1, 3)] = v4_9;
+            m[(1, 3)] = v4_8;
             m[(1, 4)] = v4_16;
             m[(1, 5)] = qdd[1];
             m[(1, 6)] = v4_824;
@@ -2429,8 +2429,8 @@ impl Puma560 {
         let ([v6_s0, v6_s2, v6_s4, v6_s6], [v6_c0, v6_c2, v6_c4, v6_c6]) = Self::__sin_cos4([
             q[5],
             q[0],
-            q[1],
             q[2],
+            q[1],
         ]);
         let ([v6_s15, v6_s20, _, _], [v6_c15, v6_c20, _, _]) = Self::__sin_cos4([
             q[4],
@@ -2438,11 +2438,11 @@ impl Puma560 {
             0.0,
             0.0,
         ]);
-        let v6_8 = v6_s4 * v6_c6;
-        let v6_12 = v6_c4 * v6_c2;
-        let v6_14 = Self::__fma(-(v6_s6), v6_12, -(v6_c2) * v6_8);
+        let v6_8 = v6_c4 * v6_s6;
+        let v6_12 = v6_c6 * v6_c2;
+        let v6_14 = Self::__fma(-(v6_s4), v6_12, -(v6_c2) * v6_8);
         let v6_23 = v6_s4 * v6_s6;
-        let v6_26 = Self::__fma(v6_c6, v6_12, -(v6_c2) * v6_23);
+        let v6_26 = Self::__fma(v6_c4, v6_12, -(v6_c2) * v6_23);
         let v6_29 = Self::__fma(v6_26, v6_c20, -(v6_s2) * v6_s20);
         let v6_31 = Self::__fma(v6_c15, v6_29, v6_14 * v6_s15);
         let v6_35 = Self::__fma(-(v6_26), v6_s20, -(v6_s2) * v6_c20);
@@ -2454,10 +2454,10 @@ impl Puma560 {
             v6_s2,
             Self::__fma(0.0203, v6_26, Self::__fma(0.4318, v6_12, 0.4318 * v6_14)),
         );
-        let v6_47 = v6_c4 * v6_s2;
-        let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c6 * v6_47);
+        let v6_47 = v6_c6 * v6_s2;
+        let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c4 * v6_47);
         let v6_53 = Self::__fma(v6_c2, v6_c20, -(v6_50) * v6_s20);
-        let v6_57 = Self::__fma(-(v6_s6), v6_47, -(v6_s2) * v6_8);
+        let v6_57 = Self::__fma(-(v6_s4), v6_47, -(v6_s2) * v6_8);
         let v6_61 = Self::__fma(v6_c2, v6_s20, v6_c20 * v6_50);
         let v6_63 = Self::__fma(v6_c15, v6_61, v6_57 * v6_s15);
         let v6_65 = Self::__fma(v6_c0, v6_63, v6_53 * v6_s0);
@@ -2468,8 +2468,8 @@ impl Puma560 {
             v6_47,
             Self::__fma(0.0203, v6_50, Self::__fma(0.4318, v6_57, (-0.15005) * v6_c2)),
         );
-        let v6_76 = Self::__fma(v6_c4, v6_c6, -v6_23);
-        let v6_80 = Self::__fma(v6_c4, v6_s6, v6_8);
+        let v6_76 = Self::__fma(v6_c6, v6_c4, -v6_23);
+        let v6_80 = Self::__fma(v6_c6, v6_s4, v6_8);
         let v6_81 = v6_c20 * v6_80;
         let v6_83 = Self::__fma(v6_c15, v6_81, v6_s15 * v6_76);
         let v6_85 = v6_s20 * v6_80;
@@ -2478,7 +2478,7 @@ impl Puma560 {
         let v6_93 = Self::__fma(v6_c15, v6_76, -(v6_s15) * v6_81);
         let v6_94 = Self::__fma(
             0.4318,
-            v6_s4,
+            v6_s6,
             Self::__fma(0.4318, v6_76, Self::__fma(0.0203, v6_80, 0.6718299999999999)),
         );
         {
@@ -2515,9 +2515,9 @@ impl Puma560 {
         ]);
         let (v7_s59, v7_c59) = Self::__sin_cos(q[4]);
         let v7_7 = v7_c4 * v7_s0;
-        let v7_11 = v7_s4 * v7_s2;
+        let v7_11 = v7_s2 * v7_s4;
         let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
-        let v7_14 = v7_s4 * v7_c2;
+        let v7_14 = v7_c2 * v7_s4;
         let v7_17 = Self::__fma(-(v7_s2), v7_7, -(v7_s0) * v7_14);
         let v7_19 = v7_17 + v7_7;
         let v7_20 = Self::__fma(
@@ -2603,784 +2603,796 @@ impl Puma560 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 623 multiplications, 391 additions, 5 trigonometric calls.
+    /// Operations: 612 multiplications, 380 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v8_s0, v8_s2, v8_s4, v8_s13], [v8_c0, v8_c2, v8_c4, v8_c13]) = Self::__sin_cos4([
-            q[2],
-            q[3],
-            q[4],
+        let ([v8_s0, v8_s3, v8_s7, v8_s9], [v8_c0, v8_c3, v8_c7, v8_c9]) = Self::__sin_cos4([
             q[1],
+            q[2],
+            q[4],
+            q[3],
         ]);
         let (v8_s27, v8_c27) = Self::__sin_cos(q[5]);
-        let v8_6 = v8_c2 * v8_c4;
-        let v8_11 = Self::__fma(v8_s4, v8_c0, v8_s0 * v8_6);
-        let v8_12 = (-0.00288) * v8_11;
-        let v8_19 = Self::__fma(-(v8_c0), v8_6, v8_s4 * v8_s0);
-        let v8_20 = 0.00288 * v8_19;
-        let v8_22 = Self::__fma(v8_c13, v8_20, -(v8_12) * v8_s13);
-        let v8_23 = v8_22 * v8_c13;
-        let v8_24 = v8_20 * v8_c0;
-        let v8_25 = v8_s4 * v8_c4;
+        let v8_5 = v8_s3 * v8_s3;
+        let v8_6 = Self::__fma(0.00041209, v8_5, 0.0225150025);
+        let v8_11 = v8_s7 * v8_c9;
+        let v8_13 = Self::__fma((-0.00288), v8_11, (-0.09744));
+        let v8_16 = Self::__fma(0.00288, v8_c7, 0.89133);
+        let v8_18 = v8_16 * v8_c3;
+        let v8_19 = Self::__fma(v8_s3, v8_13, v8_18);
+        let v8_21 = v8_s3 * v8_19;
+        let v8_23 = v8_s7 * v8_s9;
+        let v8_25 = Self::__fma((-0.00288), v8_23, (-0.06768));
+        let v8_26 = v8_c7 * v8_c7;
         let v8_32 = Self::__fma(v8_s27, v8_s27, v8_c27 * v8_c27);
         let v8_33 = Self::__fma(0.00024216, v8_32, 0.0003);
-        let v8_34 = v8_33 * v8_25;
-        let v8_35 = Self::__fma(2.0, v8_34, (-0.00068) * v8_25);
-        let v8_38 = v8_33 * v8_s4 * v8_s4;
-        let v8_39 = v8_33 * v8_c4 * v8_c4;
-        let v8_40 = v8_38 - v8_39;
-        let v8_41 = v8_c4 * v8_c4;
-        let v8_42 = v8_s4 * v8_s4;
-        let v8_43 = v8_41 - v8_42;
-        let v8_44 = Self::__fma((-0.00034), v8_43, -v8_40);
-        let v8_46 = Self::__fma(v8_c2, v8_44, 0.001243584 * v8_6);
-        let v8_47 = v8_46 * v8_s0;
-        let v8_48 = Self::__fma(v8_35, v8_c0, v8_47);
-        let v8_50 = v8_46 * v8_c0;
-        let v8_51 = Self::__fma((-2.0), v8_34, 0.00068 * v8_25);
-        let v8_53 = Self::__fma(v8_51 * v8_c2, v8_c2, (-0.002487168) * v8_s4);
-        let v8_55 = Self::__fma(v8_53, v8_s0, v8_50);
-        let v8_58 = v8_c4 * v8_s2;
+        let v8_34 = v8_33 * v8_s7 * v8_s7;
+        let v8_35 = Self::__fma(0.00034, v8_26, v8_34 + 0.01673232);
+        let v8_37 = v8_c7 * v8_s7;
+        let v8_39 = v8_33 * v8_37;
+        let v8_40 = Self::__fma((-0.00034), v8_37, v8_39);
+        let v8_41 = v8_40 * v8_c9;
+        let v8_42 = Self::__fma(0.001243584, v8_11, v8_41 + 0.0068208);
+        let v8_43 = v8_42 * v8_c3;
+        let v8_44 = Self::__fma(-(v8_35), v8_s3, v8_43);
+        let v8_46 = Self::__fma(0.00288, v8_c7, 0.01558);
+        let v8_47 = v8_s7 * v8_s7;
+        let v8_48 = v8_33 * v8_c7 * v8_c7;
+        let v8_49 = Self::__fma(0.00034, v8_47, v8_48 + 0.00209602);
+        let v8_51 = Self::__fma(0.00024216, v8_32, 0.00249602);
+        let v8_53 = Self::__fma(v8_51 * v8_s9, v8_s9, v8_49 * v8_c9 * v8_c9);
+        let v8_54 = Self::__fma(0.8636, v8_46, v8_53 + 0.323538338);
+        let v8_56 = v8_42 * v8_s3;
+        let v8_57 = Self::__fma(v8_54, v8_c3, -v8_56);
+        let v8_59 = Self::__fma(-(v8_57), v8_c3, v8_44 * v8_s3);
         let v8_60 = Self::__fma(
-            v8_55,
-            v8_s0,
-            Self::__fma(v8_48, v8_c0, Self::__fma(0.000864288, v8_58, 0.0406 * v8_24)),
+            (-0.3001),
+            v8_25,
+            Self::__fma(0.0406, v8_21, Self::__fma(6.05, v8_6, -v8_59 + 1.03118515)),
         );
-        let v8_63 = Self::__fma(v8_53, v8_c0, -v8_47);
-        let v8_66 = Self::__fma(-(v8_35), v8_s0, v8_50);
-        let v8_70 = Self::__fma(v8_12, v8_c0, v8_s0 * v8_20);
-        let v8_71 = Self::__fma(
-            v8_66,
-            v8_c0,
-            Self::__fma(v8_63, v8_s0, (-0.0203) * v8_70),
+        let v8_62 = v8_s3 * v8_c3;
+        let v8_65 = Self::__fma(v8_44, v8_c3, v8_57 * v8_s3);
+        let v8_66 = v8_c3 * v8_19;
+        let v8_69 = Self::__fma(-(v8_13), v8_c3, v8_16 * v8_s3);
+        let v8_70 = -v8_69;
+        let v8_71 = v8_s3 * v8_70;
+        let v8_72 = v8_66 + v8_71;
+        let v8_73 = Self::__fma(
+            (-0.0203),
+            v8_72,
+            Self::__fma((-0.0024931445), v8_62, v8_65 + 0.03798072),
         );
-        let v8_73 = Self::__fma(v8_s13, v8_71, v8_c13 * v8_60);
-        let v8_76 = v8_12 * v8_s0;
-        let v8_78 = Self::__fma(
-            v8_63,
-            v8_c0,
-            Self::__fma(-(v8_66), v8_s0, Self::__fma(0.000864288, v8_58, 0.0406 * v8_76)),
-        );
-        let v8_82 = Self::__fma(
-            -(v8_48),
-            v8_s0,
-            Self::__fma(v8_55, v8_c0, (-0.0203) * v8_70),
-        );
-        let v8_84 = Self::__fma(v8_c13, v8_82, v8_78 * v8_s13);
-        let v8_86 = Self::__fma(
-            v8_84,
-            v8_s13,
-            Self::__fma(v8_73, v8_c13, 0.8636 * v8_23),
-        );
-        let v8_88 = v8_86 * qd[4];
-        let v8_89 = Self::__fma(0.00288, v8_c4, 0.01558);
-        let v8_90 = Self::__fma(0.00034, v8_42, v8_39 + 0.00209602);
-        let v8_92 = Self::__fma(0.00024216, v8_32, 0.00249602);
-        let v8_94 = Self::__fma(v8_92 * v8_s2, v8_s2, v8_90 * v8_c2 * v8_c2);
-        let v8_95 = Self::__fma(0.8636, v8_89, v8_94 + 0.323538338);
-        let v8_97 = Self::__fma((-0.00034), v8_25, v8_34);
-        let v8_98 = v8_97 * v8_c2;
-        let v8_99 = v8_s4 * v8_c2;
-        let v8_101 = Self::__fma(0.001243584, v8_99, v8_98 + 0.0068208);
-        let v8_102 = v8_101 * v8_c0;
-        let v8_103 = Self::__fma(v8_95, v8_s0, v8_102);
-        let v8_104 = -v8_103;
-        let v8_106 = v8_101 * v8_s0;
-        let v8_107 = Self::__fma(0.00034, v8_41, v8_38 + 0.01673232);
-        let v8_109 = Self::__fma(v8_107, v8_c0, v8_106);
-        let v8_110 = -v8_109;
-        let v8_112 = v8_s0 * v8_c0;
-        let v8_114 = Self::__fma(v8_95, v8_c0, -v8_106);
-        let v8_117 = Self::__fma(-(v8_107), v8_s0, v8_102);
-        let v8_119 = Self::__fma(v8_117, v8_c0, v8_114 * v8_s0);
-        let v8_120 = Self::__fma((-0.00288), v8_99, (-0.09744));
-        let v8_122 = Self::__fma(0.00288, v8_c4, 0.89133);
-        let v8_123 = v8_122 * v8_c0;
-        let v8_124 = Self::__fma(v8_s0, v8_120, v8_123);
-        let v8_126 = v8_c0 * v8_124;
-        let v8_129 = Self::__fma(-(v8_120), v8_c0, v8_122 * v8_s0);
-        let v8_130 = -v8_129;
-        let v8_131 = v8_s0 * v8_130;
-        let v8_132 = v8_126 + v8_131;
-        let v8_133 = Self::__fma(
-            -(v8_s0),
-            v8_110,
+        let v8_74 = v8_s0 * v8_73;
+        let v8_75 = Self::__fma(v8_c0, v8_60, -v8_74);
+        let v8_77 = v8_c0 * v8_s0;
+        let v8_78 = v8_c3 * v8_c3;
+        let v8_79 = Self::__fma(0.00041209, v8_78, 0.0225150025);
+        let v8_81 = Self::__fma(v8_54, v8_s3, v8_43);
+        let v8_85 = Self::__fma(v8_35, v8_c3, v8_56);
+        let v8_88 = v8_70 * v8_c3;
+        let v8_89 = Self::__fma(
+            v8_85,
+            v8_c3,
             Self::__fma(
-                v8_104,
-                v8_c0,
-                Self::__fma(0.0406, v8_132, Self::__fma(0.004986289, v8_112, -v8_119)),
-            ),
-        );
-        let v8_135 = v8_130 * v8_c0;
-        let v8_138 = Self::__fma(-(v8_114), v8_c0, v8_117 * v8_s0);
-        let v8_143 = Self::__fma(v8_109, v8_c0, v8_103 * v8_s0);
-        let v8_144 = v8_s0 * v8_124;
-        let v8_145 = -v8_124;
-        let v8_147 = Self::__fma(-(v8_145), v8_s0, v8_144);
-        let v8_148 = v8_s0 * v8_s0;
-        let v8_149 = v8_c0 * v8_c0;
-        let v8_150 = v8_148 - v8_149;
-        let v8_151 = Self::__fma(
-            0.0024931445,
-            v8_150,
-            Self::__fma(0.0203, v8_147, Self::__fma((-0.0406), v8_135, -v8_138 - v8_143)),
-        );
-        let v8_153 = Self::__fma(v8_151, v8_c13, v8_s13 * v8_133);
-        let v8_155 = Self::__fma(0.122815, v8_c0, -v8_129);
-        let v8_157 = Self::__fma((-0.122815), v8_s0, -v8_124);
-        let v8_159 = Self::__fma(v8_c13, v8_157, -(v8_155) * v8_s13);
-        let v8_160 = v8_c13 * v8_159;
-        let v8_161 = v8_145 * v8_c0;
-        let v8_164 = Self::__fma(-(v8_103), v8_c0, v8_109 * v8_s0);
-        let v8_165 = Self::__fma(
-            (-0.004986289),
-            v8_112,
-            Self::__fma((-0.0406), v8_131, Self::__fma(0.0406, v8_161, v8_119 - v8_164)),
-        );
-        let v8_169 = Self::__fma(
-            v8_104,
-            v8_s0,
-            Self::__fma(
-                v8_c0,
-                v8_110,
+                v8_81,
+                v8_s3,
                 Self::__fma(
-                    0.0024931445,
-                    v8_150,
-                    Self::__fma(0.0203, v8_147, Self::__fma((-0.0406), v8_135, -v8_138)),
+                    0.0406,
+                    v8_88,
+                    Self::__fma(6.05, v8_79, Self::__fma((-0.3001), v8_25, 3.727456406)),
                 ),
             ),
         );
-        let v8_171 = Self::__fma(v8_s13, v8_169, v8_c13 * v8_165);
-        let v8_173 = Self::__fma(
-            v8_c13,
-            v8_171,
-            Self::__fma(v8_153, v8_s13, 0.8636 * v8_160),
-        );
-        let v8_175 = v8_173 * qd[2];
-        let v8_176 = Self::__fma(
-            (-0.0203),
-            v8_132,
-            Self::__fma((-0.0024931445), v8_112, -v8_164 + 0.03798072),
-        );
-        let v8_178 = Self::__fma(0.00041209, v8_148, 0.0225150025);
-        let v8_179 = v8_s4 * v8_s2;
-        let v8_181 = Self::__fma((-0.00288), v8_179, (-0.06768));
-        let v8_182 = Self::__fma(
-            (-0.3001),
-            v8_181,
-            Self::__fma(0.0406, v8_144, Self::__fma(6.05, v8_178, -v8_138 + 1.03118515)),
-        );
-        let v8_184 = Self::__fma(v8_182, v8_s13, v8_c13 * v8_176);
-        let v8_186 = v8_c13 * v8_s13;
-        let v8_187 = Self::__fma(0.00041209, v8_149, 0.0225150025);
-        let v8_188 = Self::__fma(
-            0.0406,
-            v8_135,
+        let v8_91 = Self::__fma(v8_c0, v8_89, v8_74);
+        let v8_93 = v8_c0 * v8_73;
+        let v8_95 = Self::__fma(-(v8_s0), v8_89, v8_93);
+        let v8_97 = Self::__fma(0.122815, v8_c3, -v8_69 + (-6.33012));
+        let v8_99 = Self::__fma(0.122815, v8_s3, v8_19 + 0.1044);
+        let v8_101 = Self::__fma(-(v8_99), v8_c0, -(v8_s0) * v8_97);
+        let v8_102 = v8_101 * v8_c0;
+        let v8_105 = Self::__fma(-(v8_99), v8_s0, v8_c0 * v8_97);
+        let v8_106 = v8_105 * v8_s0;
+        let v8_108 = Self::__fma(v8_60, v8_s0, v8_93);
+        let v8_110 = Self::__fma(
+            v8_c0,
+            v8_108,
             Self::__fma(
-                6.05,
-                v8_187,
-                Self::__fma((-0.3001), v8_181, v8_143 + 3.727456406),
-            ),
-        );
-        let v8_190 = Self::__fma(
-            (-0.0203),
-            v8_132,
-            Self::__fma((-0.0024931445), v8_112, v8_119 + 0.03798072),
-        );
-        let v8_192 = Self::__fma(v8_s13, v8_190, v8_c13 * v8_188);
-        let v8_196 = Self::__fma(-(v8_s13), v8_188, v8_c13 * v8_190);
-        let v8_200 = Self::__fma(-(v8_176), v8_s13, v8_c13 * v8_182);
-        let v8_202 = Self::__fma(0.122815, v8_c0, -v8_129 + (-6.33012));
-        let v8_204 = Self::__fma(0.122815, v8_s0, v8_124 + 0.1044);
-        let v8_206 = Self::__fma(-(v8_204), v8_c13, -(v8_s13) * v8_202);
-        let v8_207 = v8_206 * v8_c13;
-        let v8_210 = Self::__fma(-(v8_204), v8_s13, v8_c13 * v8_202);
-        let v8_211 = v8_210 * v8_s13;
-        let v8_212 = Self::__fma(
-            v8_200,
-            v8_s13,
-            Self::__fma(
-                v8_c13,
-                v8_196,
+                v8_c0,
+                v8_95,
                 Self::__fma(
-                    -(v8_192),
-                    v8_s13,
+                    -(v8_91),
+                    v8_s0,
                     Self::__fma(
-                        v8_c13,
-                        v8_184,
+                        v8_s0,
+                        v8_75,
                         Self::__fma(
                             (-0.8636),
-                            v8_211,
-                            Self::__fma(0.8636, v8_207, (-8.744563156) * v8_186),
+                            v8_106,
+                            Self::__fma(0.8636, v8_102, (-8.744563156) * v8_77),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_214 = v8_212 * qd[1];
-        let v8_215 = v8_c0 * v8_179;
-        let v8_216 = v8_c13 * v8_215;
-        let v8_217 = v8_s0 * v8_179;
-        let v8_218 = v8_s13 * v8_217;
-        let v8_219 = Self::__fma((-0.00288), v8_218, 0.00288 * v8_216);
-        let v8_220 = v8_219 * v8_c13;
-        let v8_221 = v8_c2 * v8_s2;
-        let v8_224 = Self::__fma(-(v8_90), v8_221, v8_92 * v8_221);
-        let v8_225 = 2.0 * v8_224;
-        let v8_227 = v8_97 * v8_s2;
-        let v8_228 = Self::__fma((-0.001243584), v8_179, -v8_227);
-        let v8_229 = v8_s0 * v8_228;
-        let v8_231 = Self::__fma(v8_225, v8_c0, -v8_229);
-        let v8_233 = v8_s0 * v8_215;
-        let v8_235 = Self::__fma(
-            v8_228 * v8_c0,
-            v8_c0,
-            Self::__fma(v8_231, v8_s0, (-0.000116928) * v8_233),
+        let v8_112 = v8_110 * qd[1];
+        let v8_114 = v8_c3 * v8_23;
+        let v8_115 = v8_c0 * v8_114;
+        let v8_116 = v8_s3 * v8_23;
+        let v8_117 = v8_s0 * v8_116;
+        let v8_118 = Self::__fma((-0.00288), v8_117, 0.00288 * v8_115);
+        let v8_119 = v8_118 * v8_c0;
+        let v8_120 = v8_c9 * v8_s9;
+        let v8_123 = Self::__fma(-(v8_49), v8_120, v8_51 * v8_120);
+        let v8_124 = 2.0 * v8_123;
+        let v8_126 = v8_40 * v8_s9;
+        let v8_127 = Self::__fma((-0.001243584), v8_23, -v8_126);
+        let v8_129 = Self::__fma(-(v8_127), v8_s3, v8_124 * v8_c3);
+        let v8_131 = v8_s3 * v8_114;
+        let v8_133 = Self::__fma(
+            v8_127 * v8_c3,
+            v8_c3,
+            Self::__fma(v8_129, v8_s3, (-0.000116928) * v8_131),
         );
-        let v8_237 = v8_c0 * v8_c0 * v8_179;
-        let v8_240 = Self::__fma(v8_225, v8_s0, v8_228 * v8_c0);
-        let v8_242 = v8_c0 * v8_229;
-        let v8_243 = Self::__fma(
-            v8_240,
+        let v8_135 = v8_c3 * v8_c3 * v8_23;
+        let v8_136 = v8_c3 * v8_127;
+        let v8_139 = Self::__fma(v8_124, v8_s3, v8_136);
+        let v8_141 = v8_s3 * v8_136;
+        let v8_142 = Self::__fma(
+            v8_139,
+            v8_s3,
+            Self::__fma(0.000864288, v8_11, Self::__fma(0.000116928, v8_135, v8_141)),
+        );
+        let v8_144 = Self::__fma(v8_142, v8_c0, v8_133 * v8_s0);
+        let v8_146 = v8_s3 * v8_s3 * v8_23;
+        let v8_148 = Self::__fma(
+            v8_129,
+            v8_c3,
+            Self::__fma(0.000864288, v8_11, Self::__fma(0.000116928, v8_146, -v8_141)),
+        );
+        let v8_151 = Self::__fma(v8_133, v8_c0, v8_148 * v8_s0);
+        let v8_153 = Self::__fma(
             v8_s0,
-            Self::__fma(0.000864288, v8_99, Self::__fma(0.000116928, v8_237, v8_242)),
+            v8_151,
+            Self::__fma(v8_144, v8_c0, 0.8636 * v8_119),
         );
-        let v8_245 = Self::__fma(v8_243, v8_c13, v8_235 * v8_s13);
-        let v8_249 = Self::__fma(
-            v8_240,
-            v8_c0,
-            Self::__fma(-(v8_228 * v8_s0), v8_s0, (-0.000116928) * v8_233),
+        let v8_154 = qd[3] * v8_153;
+        let v8_156 = Self::__fma(0.122815, v8_c3, -v8_69);
+        let v8_158 = Self::__fma((-0.122815), v8_s3, -v8_19);
+        let v8_160 = Self::__fma(v8_c0, v8_158, -(v8_156) * v8_s0);
+        let v8_161 = v8_c0 * v8_160;
+        let v8_164 = -v8_19;
+        let v8_165 = v8_164 * v8_c3;
+        let v8_166 = Self::__fma(
+            v8_81,
+            v8_c3,
+            Self::__fma(
+                -(v8_85),
+                v8_s3,
+                Self::__fma(
+                    (-0.004986289),
+                    v8_62,
+                    Self::__fma((-0.0406), v8_71, Self::__fma(0.0406, v8_165, v8_65)),
+                ),
+            ),
         );
-        let v8_251 = v8_s0 * v8_s0 * v8_179;
-        let v8_253 = Self::__fma(
-            v8_231,
-            v8_c0,
-            Self::__fma(0.000864288, v8_99, Self::__fma(0.000116928, v8_251, -v8_242)),
+        let v8_168 = -v8_85;
+        let v8_170 = -v8_81;
+        let v8_172 = v8_164 * v8_s3;
+        let v8_173 = Self::__fma(
+            v8_170,
+            v8_s3,
+            Self::__fma(
+                v8_c3,
+                v8_168,
+                Self::__fma(
+                    (-0.0406),
+                    v8_88,
+                    Self::__fma(
+                        (-0.0203),
+                        v8_172,
+                        Self::__fma(
+                            0.0024931445,
+                            v8_5,
+                            Self::__fma(
+                                0.0203,
+                                v8_21,
+                                Self::__fma((-0.0024931445), v8_78, -v8_59),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
         );
-        let v8_255 = Self::__fma(v8_253, v8_s13, v8_249 * v8_c13);
-        let v8_257 = Self::__fma(
-            v8_s13,
-            v8_255,
-            Self::__fma(v8_245, v8_c13, 0.8636 * v8_220),
+        let v8_175 = Self::__fma(v8_s0, v8_173, v8_c0 * v8_166);
+        let v8_180 = Self::__fma(
+            -(v8_s3),
+            v8_168,
+            Self::__fma(
+                v8_170,
+                v8_c3,
+                Self::__fma(0.0406, v8_72, Self::__fma(0.004986289, v8_62, -v8_65)),
+            ),
         );
-        let v8_259 = v8_257 * qd[3];
-        let v8_260 = Self::__fma(
+        let v8_182 = Self::__fma(v8_s0, v8_180, v8_c0 * v8_173);
+        let v8_184 = Self::__fma(
+            v8_s0,
+            v8_182,
+            Self::__fma(v8_c0, v8_175, 0.8636 * v8_161),
+        );
+        let v8_185 = qd[2] * v8_184;
+        let v8_186 = v8_s3 * v8_c9;
+        let v8_189 = Self::__fma(v8_s7, v8_c3, v8_c7 * v8_186);
+        let v8_190 = (-0.00288) * v8_189;
+        let v8_193 = v8_c9 * v8_c3;
+        let v8_195 = Self::__fma(-(v8_c7), v8_193, v8_s7 * v8_s3);
+        let v8_196 = 0.00288 * v8_195;
+        let v8_198 = Self::__fma(v8_c0, v8_196, -(v8_190) * v8_s0);
+        let v8_199 = v8_198 * v8_c0;
+        let v8_200 = v8_196 * v8_c3;
+        let v8_201 = Self::__fma(2.0, v8_39, (-0.00068) * v8_37);
+        let v8_203 = v8_c7 * v8_c9;
+        let v8_204 = v8_48 - v8_34;
+        let v8_205 = v8_47 - v8_26;
+        let v8_206 = Self::__fma(0.00034, v8_205, v8_204);
+        let v8_208 = Self::__fma(v8_c9, v8_206, 0.001243584 * v8_203);
+        let v8_209 = v8_208 * v8_s3;
+        let v8_210 = Self::__fma(v8_201, v8_c3, v8_209);
+        let v8_212 = v8_208 * v8_c3;
+        let v8_213 = Self::__fma((-2.0), v8_39, 0.00068 * v8_37);
+        let v8_215 = Self::__fma(v8_213 * v8_c9, v8_c9, (-0.002487168) * v8_s7);
+        let v8_217 = Self::__fma(v8_215, v8_s3, v8_212);
+        let v8_219 = v8_c7 * v8_s9;
+        let v8_221 = Self::__fma(
+            v8_217,
+            v8_s3,
+            Self::__fma(v8_210, v8_c3, Self::__fma(0.000864288, v8_219, 0.0406 * v8_200)),
+        );
+        let v8_224 = Self::__fma(v8_215, v8_c3, -v8_209);
+        let v8_226 = v8_s3 * v8_196;
+        let v8_227 = v8_190 * v8_c3;
+        let v8_229 = Self::__fma(-(v8_201), v8_s3, v8_212);
+        let v8_231 = Self::__fma(
+            v8_229,
+            v8_c3,
+            Self::__fma(
+                v8_224,
+                v8_s3,
+                Self::__fma((-0.0203), v8_227, (-0.0203) * v8_226),
+            ),
+        );
+        let v8_233 = Self::__fma(v8_s0, v8_231, v8_c0 * v8_221);
+        let v8_236 = v8_190 * v8_s3;
+        let v8_238 = Self::__fma(
+            v8_224,
+            v8_c3,
+            Self::__fma(
+                -(v8_229),
+                v8_s3,
+                Self::__fma(0.000864288, v8_219, 0.0406 * v8_236),
+            ),
+        );
+        let v8_241 = Self::__fma(v8_c0, v8_231, v8_238 * v8_s0);
+        let v8_243 = Self::__fma(
+            v8_241,
+            v8_s0,
+            Self::__fma(v8_233, v8_c0, 0.8636 * v8_199),
+        );
+        let v8_245 = v8_243 * qd[4];
+        let v8_246 = Self::__fma(
             0.5,
-            v8_259,
-            Self::__fma(0.5, v8_214, Self::__fma(0.5, v8_175, 0.5 * v8_88)),
+            v8_245,
+            Self::__fma(0.5, v8_185, Self::__fma(0.5, v8_154, 0.5 * v8_112)),
         );
-        let v8_261 = -v8_224 + (-0.001373904);
-        let v8_263 = Self::__fma(0.001243584, v8_179, v8_227 + 0.0047376);
-        let v8_265 = Self::__fma(v8_263, v8_c0, v8_261 * v8_s0);
-        let v8_267 = v8_181 * v8_s0;
-        let v8_268 = Self::__fma(
+        let v8_247 = -v8_123 + (-0.001373904);
+        let v8_249 = Self::__fma(0.001243584, v8_23, v8_126 + 0.0047376);
+        let v8_251 = Self::__fma(v8_249, v8_c3, v8_247 * v8_s3);
+        let v8_253 = v8_25 * v8_s3;
+        let v8_254 = Self::__fma(
             (-0.15005),
-            v8_124,
+            v8_19,
             Self::__fma(
                 0.0203,
-                v8_267,
-                Self::__fma((-0.01842839075), v8_s0, -v8_265 + (-0.023751)),
+                v8_253,
+                Self::__fma((-0.01842839075), v8_s3, -v8_251 + (-0.023751)),
             ),
         );
-        let v8_270 = v8_181 * v8_c0;
-        let v8_271 = -v8_181 + 4.8663025;
-        let v8_274 = Self::__fma(-(v8_261), v8_c0, v8_263 * v8_s0);
-        let v8_275 = -v8_274;
-        let v8_276 = Self::__fma(
+        let v8_256 = v8_25 * v8_c3;
+        let v8_257 = -v8_25 + 4.8663025;
+        let v8_260 = Self::__fma(-(v8_247), v8_c3, v8_249 * v8_s3);
+        let v8_261 = -v8_260;
+        let v8_262 = Self::__fma(
             (-0.01842839075),
-            v8_c0,
+            v8_c3,
             Self::__fma(
                 (-0.4318),
-                v8_271,
+                v8_257,
                 Self::__fma(
                     (-0.15005),
-                    v8_130,
-                    Self::__fma(0.0203, v8_270, -v8_275 + 1.4401023),
+                    v8_70,
+                    Self::__fma(0.0203, v8_256, -v8_261 + 1.4401023),
                 ),
             ),
         );
-        let v8_278 = Self::__fma(v8_c13, v8_276, -(v8_s13) * v8_268);
-        let v8_280 = v8_c0 * v8_58;
-        let v8_281 = v8_44 * v8_s2;
-        let v8_282 = Self::__fma(0.001243584, v8_58, v8_281);
-        let v8_284 = v8_51 * v8_221;
-        let v8_286 = Self::__fma(
-            -(v8_c0),
-            v8_284,
+        let v8_264 = Self::__fma(v8_c0, v8_262, -(v8_s0) * v8_254);
+        let v8_266 = v8_c3 * v8_219;
+        let v8_267 = v8_206 * v8_s9;
+        let v8_268 = Self::__fma(0.001243584, v8_219, v8_267);
+        let v8_270 = v8_213 * v8_120;
+        let v8_272 = Self::__fma(
+            -(v8_c3),
+            v8_270,
             Self::__fma(
-                v8_282,
-                v8_s0,
+                v8_268,
+                v8_s3,
                 Self::__fma(
                     (-0.000432144),
-                    v8_19,
-                    Self::__fma((-0.001243584), v8_58, (-0.000058464) * v8_280),
+                    v8_195,
+                    Self::__fma((-0.001243584), v8_219, (-0.000058464) * v8_266),
                 ),
             ),
         );
-        let v8_290 = v8_s0 * v8_58;
+        let v8_276 = v8_s3 * v8_219;
+        let v8_277 = Self::__fma(
+            -(v8_s3),
+            v8_270,
+            Self::__fma(
+                -(v8_268),
+                v8_c3,
+                Self::__fma(0.000432144, v8_189, (-0.000058464) * v8_276),
+            ),
+        );
+        let v8_279 = Self::__fma(v8_c0, v8_277, v8_272 * v8_s0);
+        let v8_281 = v8_s3 * v8_11;
+        let v8_285 = Self::__fma(v8_49 * v8_s9, v8_s9, -v8_53);
+        let v8_286 = Self::__fma(v8_c9 * v8_c9, v8_51, v8_285);
+        let v8_287 = -v8_286;
+        let v8_289 = Self::__fma(0.001243584, v8_11, v8_41);
         let v8_291 = Self::__fma(
-            -(v8_s0),
-            v8_284,
+            -(v8_289),
+            v8_c3,
             Self::__fma(
-                -(v8_282),
-                v8_c0,
-                Self::__fma(0.000432144, v8_11, (-0.000058464) * v8_290),
+                -(v8_287),
+                v8_s3,
+                Self::__fma((-0.000432144), v8_116, (-0.000058464) * v8_281),
             ),
         );
-        let v8_293 = Self::__fma(v8_c13, v8_291, v8_286 * v8_s13);
-        let v8_295 = v8_s0 * v8_99;
-        let v8_299 = Self::__fma(v8_90 * v8_s2, v8_s2, -v8_94);
-        let v8_300 = Self::__fma(v8_c2 * v8_c2, v8_92, v8_299);
-        let v8_301 = -v8_300;
-        let v8_303 = Self::__fma(0.001243584, v8_99, v8_98);
-        let v8_305 = Self::__fma(
-            -(v8_303),
-            v8_c0,
+        let v8_293 = v8_c3 * v8_11;
+        let v8_297 = Self::__fma(
+            -(v8_287),
+            v8_c3,
             Self::__fma(
-                -(v8_301),
-                v8_s0,
-                Self::__fma((-0.000432144), v8_217, (-0.000058464) * v8_295),
-            ),
-        );
-        let v8_307 = v8_c0 * v8_99;
-        let v8_311 = Self::__fma(
-            -(v8_301),
-            v8_c0,
-            Self::__fma(
-                v8_303,
-                v8_s0,
+                v8_289,
+                v8_s3,
                 Self::__fma(
                     (-0.001243584),
-                    v8_99,
-                    Self::__fma((-0.000432144), v8_215, (-0.000058464) * v8_307),
+                    v8_11,
+                    Self::__fma((-0.000432144), v8_114, (-0.000058464) * v8_293),
                 ),
             ),
         );
-        let v8_313 = Self::__fma(v8_311, v8_s13, v8_305 * v8_c13);
-        let v8_315 = Self::__fma(
+        let v8_299 = Self::__fma(v8_297, v8_s0, v8_291 * v8_c0);
+        let v8_301 = Self::__fma(
             0.15005,
-            v8_129,
-            Self::__fma((-0.01842839075), v8_c0, Self::__fma(0.0203, v8_270, v8_274)),
+            v8_69,
+            Self::__fma((-0.01842839075), v8_c3, Self::__fma(0.0203, v8_256, v8_260)),
         );
-        let v8_317 = Self::__fma(
+        let v8_303 = Self::__fma(
             0.15005,
-            v8_124,
-            Self::__fma((-0.0203), v8_267, Self::__fma(0.01842839075, v8_s0, v8_265)),
+            v8_19,
+            Self::__fma((-0.0203), v8_253, Self::__fma(0.01842839075, v8_s3, v8_251)),
         );
-        let v8_319 = Self::__fma(v8_317, v8_s13, v8_315 * v8_c13);
-        let v8_321 = Self::__fma(v8_319, qd[2], v8_313 * qd[3]);
-        let v8_322 = Self::__fma(v8_293, qd[4], v8_321);
-        let v8_324 = v8_c4 * v8_s0;
-        let v8_325 = Self::__fma((-0.00004), v8_324, (-0.00004) * v8_307);
-        let v8_326 = v8_325 * v8_c13;
-        let v8_328 = Self::__fma(v8_c4, v8_c0, -v8_295);
-        let v8_329 = 0.00004 * v8_328;
-        let v8_331 = Self::__fma(-(v8_329), v8_s13, v8_326);
-        let v8_333 = Self::__fma((-0.000432144), v8_6, (-0.000058464) * v8_58);
-        let v8_335 = Self::__fma(0.00024216, v8_32, 0.0004);
-        let v8_336 = Self::__fma((-0.001243584), v8_c4, -v8_335);
-        let v8_337 = v8_s2 * v8_336;
-        let v8_339 = Self::__fma(0.000432144, v8_s4, -v8_337);
-        let v8_341 = Self::__fma(v8_339, v8_s0, v8_333 * v8_c0);
-        let v8_342 = Self::__fma((-0.001243584), v8_58, v8_341);
-        let v8_346 = Self::__fma(v8_339, v8_c0, -(v8_333) * v8_s0);
-        let v8_347 = v8_346 * v8_c13;
-        let v8_348 = Self::__fma(-(v8_342), v8_s13, v8_347);
-        let v8_352 = Self::__fma(
+        let v8_305 = Self::__fma(v8_303, v8_s0, v8_301 * v8_c0);
+        let v8_307 = Self::__fma(v8_305, qd[2], v8_299 * qd[3]);
+        let v8_308 = Self::__fma(v8_279, qd[4], v8_307);
+        let v8_312 = v8_c7 * v8_s3;
+        let v8_313 = Self::__fma((-0.00004), v8_312, (-0.00004) * v8_293);
+        let v8_314 = v8_313 * v8_c0;
+        let v8_316 = Self::__fma(v8_c7, v8_c3, -v8_281);
+        let v8_317 = 0.00004 * v8_316;
+        let v8_319 = Self::__fma(-(v8_317), v8_s0, v8_314);
+        let v8_321 = Self::__fma((-0.000432144), v8_203, (-0.000058464) * v8_219);
+        let v8_323 = Self::__fma(0.00024216, v8_32, 0.0004);
+        let v8_324 = Self::__fma((-0.001243584), v8_c7, -v8_323);
+        let v8_325 = v8_s9 * v8_324;
+        let v8_327 = Self::__fma(0.000432144, v8_s7, -v8_325);
+        let v8_329 = Self::__fma(v8_327, v8_s3, v8_321 * v8_c3);
+        let v8_330 = Self::__fma((-0.001243584), v8_219, v8_329);
+        let v8_334 = Self::__fma(v8_327, v8_c3, -(v8_321) * v8_s3);
+        let v8_335 = v8_334 * v8_c0;
+        let v8_336 = Self::__fma(-(v8_330), v8_s0, v8_335);
+        let v8_338 = Self::__fma(
             0.001243584,
-            v8_s4,
-            Self::__fma((-0.00034), v8_25, v8_34),
+            v8_s7,
+            Self::__fma((-0.00034), v8_37, v8_39),
         );
-        let v8_353 = v8_c2 * v8_352;
+        let v8_339 = v8_c9 * v8_338;
+        let v8_341 = Self::__fma(
+            (-0.000058464),
+            v8_11,
+            Self::__fma(0.000432144, v8_23, Self::__fma(0.00034, v8_26, v8_34 + 0.0013)),
+        );
+        let v8_343 = Self::__fma(v8_341, v8_c3, v8_s3 * v8_339);
+        let v8_344 = Self::__fma((-0.001243584), v8_11, v8_343);
+        let v8_348 = Self::__fma(-(v8_341), v8_s3, v8_c3 * v8_339);
+        let v8_349 = v8_348 * v8_c0;
+        let v8_350 = Self::__fma(-(v8_344), v8_s0, v8_349);
+        let v8_352 = Self::__fma((-0.15005), v8_16, -v8_249);
+        let v8_354 = Self::__fma((-0.00288), v8_11, 0.025375);
         let v8_355 = Self::__fma(
-            (-0.000058464),
-            v8_99,
-            Self::__fma(0.000432144, v8_179, Self::__fma(0.00034, v8_41, v8_38 + 0.0013)),
-        );
-        let v8_357 = Self::__fma(v8_355, v8_c0, v8_s0 * v8_353);
-        let v8_358 = Self::__fma((-0.001243584), v8_99, v8_357);
-        let v8_362 = Self::__fma(-(v8_355), v8_s0, v8_c0 * v8_353);
-        let v8_363 = v8_362 * v8_c13;
-        let v8_364 = Self::__fma(-(v8_358), v8_s13, v8_363);
-        let v8_366 = Self::__fma((-0.15005), v8_122, -v8_263);
-        let v8_368 = Self::__fma((-0.00288), v8_99, 0.025375);
-        let v8_369 = Self::__fma(
             0.0203,
-            v8_181,
-            Self::__fma((-0.15005), v8_368, -v8_261),
+            v8_25,
+            Self::__fma((-0.15005), v8_354, -v8_247),
         );
-        let v8_371 = Self::__fma(v8_369, v8_s0, v8_366 * v8_c0);
-        let v8_376 = Self::__fma(v8_369, v8_c0, -(v8_366) * v8_s0);
-        let v8_377 = v8_376 * v8_c13;
-        let v8_378 = Self::__fma(-(v8_371), v8_s13, v8_377);
-        let v8_380 = Self::__fma(qd[2], v8_378, v8_364 * qd[3]);
-        let v8_381 = Self::__fma(v8_212, qd[0], v8_380);
-        let v8_382 = Self::__fma(v8_348, qd[4], v8_381);
-        let v8_383 = Self::__fma(qd[5], v8_331, v8_382);
-        let v8_384 = Self::__fma(v8_278, qd[1], Self::__fma(0.5, v8_383, 0.5 * v8_322));
-        let v8_385 = -v8_371;
-        let v8_387 = Self::__fma(v8_385, v8_s13, v8_377);
-        let v8_389 = (-0.00004) * v8_328;
-        let v8_391 = Self::__fma(v8_s13, v8_389, v8_326);
-        let v8_393 = -v8_341;
-        let v8_395 = Self::__fma(v8_393, v8_s13, v8_347);
-        let v8_399 = -v8_357;
-        let v8_401 = Self::__fma(v8_s13, v8_399, v8_363);
-        let v8_403 = Self::__fma(qd[3], v8_401, v8_173 * qd[0]);
-        let v8_404 = Self::__fma(v8_319, qd[1], v8_403);
-        let v8_405 = Self::__fma(v8_395, qd[4], v8_404);
-        let v8_406 = Self::__fma(qd[5], v8_391, v8_405);
-        let v8_407 = Self::__fma((-0.001243584), v8_99, -v8_98);
-        let v8_409 = Self::__fma(
+        let v8_357 = Self::__fma(v8_355, v8_s3, v8_352 * v8_c3);
+        let v8_362 = Self::__fma(v8_355, v8_c3, -(v8_352) * v8_s3);
+        let v8_363 = v8_362 * v8_c0;
+        let v8_364 = Self::__fma(-(v8_357), v8_s0, v8_363);
+        let v8_366 = Self::__fma(qd[2], v8_364, v8_350 * qd[3]);
+        let v8_367 = Self::__fma(v8_336, qd[4], v8_366);
+        let v8_368 = Self::__fma(qd[5], v8_319, v8_367);
+        let v8_369 = Self::__fma(v8_110, qd[0], v8_368);
+        let v8_370 = Self::__fma(v8_264, qd[1], Self::__fma(0.5, v8_369, 0.5 * v8_308));
+        let v8_371 = -v8_357;
+        let v8_373 = Self::__fma(v8_371, v8_s0, v8_363);
+        let v8_375 = (-0.00004) * v8_316;
+        let v8_377 = Self::__fma(v8_s0, v8_375, v8_314);
+        let v8_380 = -v8_329;
+        let v8_382 = Self::__fma(v8_380, v8_s0, v8_335);
+        let v8_385 = -v8_343;
+        let v8_387 = Self::__fma(v8_s0, v8_385, v8_349);
+        let v8_389 = Self::__fma(qd[3], v8_387, v8_305 * qd[1]);
+        let v8_390 = Self::__fma(v8_382, qd[4], v8_389);
+        let v8_391 = Self::__fma(v8_184, qd[0], v8_390);
+        let v8_392 = Self::__fma(qd[5], v8_377, v8_391);
+        let v8_393 = Self::__fma((-0.001243584), v8_11, -v8_41);
+        let v8_395 = Self::__fma(
             (-0.000058464),
-            v8_99,
-            Self::__fma((-0.000432144), v8_179, v8_300),
+            v8_11,
+            Self::__fma((-0.000432144), v8_23, v8_286),
         );
-        let v8_411 = Self::__fma(v8_409, v8_c0, -(v8_s0) * v8_407);
-        let v8_415 = Self::__fma(v8_407, v8_c0, v8_409 * v8_s0);
-        let v8_417 = Self::__fma(v8_c13, v8_415, v8_s13 * v8_411);
-        let v8_420 = Self::__fma(
+        let v8_397 = Self::__fma(v8_395, v8_c3, -(v8_s3) * v8_393);
+        let v8_401 = Self::__fma(v8_393, v8_c3, v8_395 * v8_s3);
+        let v8_403 = Self::__fma(v8_c0, v8_401, v8_s0 * v8_397);
+        let v8_406 = Self::__fma(
             0.000432144,
-            v8_s4,
-            Self::__fma((-0.001243584), v8_58, -v8_281),
+            v8_s7,
+            Self::__fma((-0.001243584), v8_219, -v8_267),
         );
-        let v8_423 = Self::__fma(
+        let v8_409 = Self::__fma(
             0.000432144,
-            v8_6,
-            Self::__fma((-0.000058464), v8_58, -v8_284),
+            v8_203,
+            Self::__fma((-0.000058464), v8_219, -v8_270),
         );
-        let v8_425 = Self::__fma(v8_423, v8_c0, -(v8_s0) * v8_420);
-        let v8_429 = Self::__fma(v8_423, v8_s0, v8_c0 * v8_420);
-        let v8_431 = Self::__fma(v8_429, v8_c13, v8_425 * v8_s13);
-        let v8_433 = Self::__fma(v8_431, qd[4], v8_378 * qd[1]);
-        let v8_434 = Self::__fma(qd[3], v8_417, v8_433);
-        let v8_435 = Self::__fma(v8_387, qd[2], Self::__fma(0.5, v8_434, 0.5 * v8_406));
-        let v8_436 = v8_s2 * v8_352;
-        let v8_438 = Self::__fma(0.000432144, v8_99, 0.000058464 * v8_179);
-        let v8_439 = v8_438 * v8_c0;
-        let v8_440 = Self::__fma(
-            -(v8_s0),
-            v8_436,
-            Self::__fma(0.001243584, v8_179, v8_439),
+        let v8_411 = Self::__fma(v8_409, v8_c3, -(v8_s3) * v8_406);
+        let v8_415 = Self::__fma(v8_409, v8_s3, v8_c3 * v8_406);
+        let v8_417 = Self::__fma(v8_415, v8_c0, v8_411 * v8_s0);
+        let v8_419 = Self::__fma(v8_417, qd[4], v8_364 * qd[1]);
+        let v8_420 = Self::__fma(qd[3], v8_403, v8_419);
+        let v8_421 = Self::__fma(v8_373, qd[2], Self::__fma(0.5, v8_420, 0.5 * v8_392));
+        let v8_422 = v8_s9 * v8_338;
+        let v8_424 = Self::__fma(0.000432144, v8_11, 0.000058464 * v8_23);
+        let v8_425 = v8_424 * v8_c3;
+        let v8_426 = Self::__fma(
+            -(v8_s3),
+            v8_422,
+            Self::__fma(0.001243584, v8_23, v8_425),
         );
-        let v8_442 = v8_438 * v8_s0;
-        let v8_444 = Self::__fma(-(v8_c0), v8_436, -v8_442);
-        let v8_446 = Self::__fma(v8_444, v8_s13, v8_c13 * v8_440);
-        let v8_449 = v8_c13 * v8_217;
-        let v8_450 = v8_s13 * v8_215;
-        let v8_451 = Self::__fma(0.00004, v8_450, 0.00004 * v8_449);
-        let v8_454 = Self::__fma((-0.000058464), v8_6, 0.000432144 * v8_58);
-        let v8_456 = v8_c2 * v8_336;
-        let v8_458 = Self::__fma(-(v8_c0), v8_456, -(v8_454) * v8_s0);
-        let v8_462 = Self::__fma(
-            v8_454,
-            v8_c0,
-            Self::__fma(-(v8_s0), v8_456, (-0.001243584) * v8_6),
+        let v8_428 = v8_424 * v8_s3;
+        let v8_430 = Self::__fma(-(v8_c3), v8_422, -v8_428);
+        let v8_432 = Self::__fma(v8_430, v8_s0, v8_c0 * v8_426);
+        let v8_435 = v8_c0 * v8_116;
+        let v8_436 = v8_s0 * v8_114;
+        let v8_437 = Self::__fma(0.00004, v8_436, 0.00004 * v8_435);
+        let v8_441 = Self::__fma((-0.000058464), v8_203, 0.000432144 * v8_219);
+        let v8_444 = Self::__fma(-(v8_324), v8_193, -(v8_441) * v8_s3);
+        let v8_448 = Self::__fma(
+            v8_441,
+            v8_c3,
+            Self::__fma(-(v8_324), v8_186, (-0.001243584) * v8_203),
         );
-        let v8_464 = Self::__fma(v8_462, v8_c13, v8_458 * v8_s13);
-        let v8_467 = Self::__fma(v8_257, qd[0], v8_464 * qd[4]);
-        let v8_468 = Self::__fma(v8_313, qd[1], v8_467);
-        let v8_469 = Self::__fma(qd[5], v8_451, v8_468);
-        let v8_470 = Self::__fma(v8_417, qd[2], v8_469);
-        let v8_471 = Self::__fma(
-            (-0.00034),
-            v8_43,
-            Self::__fma(0.001243584, v8_c4, -v8_40),
+        let v8_450 = Self::__fma(v8_448, v8_c0, v8_444 * v8_s0);
+        let v8_452 = Self::__fma(v8_450, qd[4], qd[0] * v8_153);
+        let v8_453 = Self::__fma(v8_299, qd[1], v8_452);
+        let v8_454 = Self::__fma(qd[5], v8_437, v8_453);
+        let v8_455 = Self::__fma(v8_403, qd[2], v8_454);
+        let v8_456 = Self::__fma(
+            0.00034,
+            v8_205,
+            Self::__fma(0.001243584, v8_c7, v8_204),
         );
-        let v8_472 = v8_c2 * v8_471;
-        let v8_474 = Self::__fma(
+        let v8_458 = Self::__fma(
             2.0,
-            v8_34,
+            v8_39,
             Self::__fma(
                 (-0.000058464),
-                v8_6,
-                Self::__fma((-0.00068), v8_25, 0.000432144 * v8_58),
+                v8_203,
+                Self::__fma((-0.00068), v8_37, 0.000432144 * v8_219),
             ),
         );
-        let v8_476 = Self::__fma(
-            v8_474,
-            v8_c0,
-            Self::__fma(v8_s0, v8_472, (-0.001243584) * v8_6),
+        let v8_460 = Self::__fma(
+            v8_458,
+            v8_c3,
+            Self::__fma(v8_456, v8_186, (-0.001243584) * v8_203),
         );
-        let v8_480 = Self::__fma(-(v8_474), v8_s0, v8_c0 * v8_472);
-        let v8_482 = Self::__fma(v8_480, v8_s13, v8_476 * v8_c13);
-        let v8_486 = Self::__fma(v8_401, qd[2], v8_364 * qd[1]);
-        let v8_487 = Self::__fma(qd[4], v8_482, v8_486);
-        let v8_488 = Self::__fma(qd[3], v8_446, Self::__fma(0.5, v8_487, 0.5 * v8_470));
-        let v8_489 = Self::__fma((-0.001243584), v8_179, 0.000432144 * v8_c4);
-        let v8_491 = Self::__fma(
-            v8_489,
-            v8_s0,
-            Self::__fma(0.001243584, v8_179, v8_439),
-        );
-        let v8_494 = Self::__fma(v8_489, v8_c0, -v8_442);
-        let v8_496 = Self::__fma(v8_494, v8_s13, v8_c13 * v8_491);
-        let v8_499 = (-0.00004) * v8_11;
-        let v8_501 = 0.00004 * v8_19;
-        let v8_503 = Self::__fma(v8_s13, v8_501, v8_499 * v8_c13);
-        let v8_508 = Self::__fma(v8_86, qd[0], qd[3] * v8_482);
-        let v8_509 = Self::__fma(v8_431, qd[2], v8_508);
-        let v8_510 = Self::__fma(v8_503, qd[5], v8_509);
-        let v8_511 = Self::__fma(v8_293, qd[1], v8_510);
-        let v8_515 = Self::__fma(v8_395, qd[2], qd[3] * v8_464);
-        let v8_516 = Self::__fma(v8_348, qd[1], v8_515);
-        let v8_517 = Self::__fma(qd[4], v8_496, Self::__fma(0.5, v8_516, 0.5 * v8_511));
-        let v8_518 = qd[2] * v8_391;
-        let v8_519 = v8_503 * qd[4];
-        let v8_520 = v8_331 * qd[1];
-        let v8_521 = qd[3] * v8_451;
-        let v8_522 = Self::__fma(
+        let v8_464 = Self::__fma(-(v8_458), v8_s3, v8_456 * v8_193);
+        let v8_466 = Self::__fma(v8_464, v8_s0, v8_460 * v8_c0);
+        let v8_470 = Self::__fma(v8_387, qd[2], v8_350 * qd[1]);
+        let v8_471 = Self::__fma(qd[4], v8_466, v8_470);
+        let v8_472 = Self::__fma(qd[3], v8_432, Self::__fma(0.5, v8_471, 0.5 * v8_455));
+        let v8_473 = Self::__fma((-0.001243584), v8_23, 0.000432144 * v8_c7);
+        let v8_475 = Self::__fma(v8_473, v8_s3, Self::__fma(0.001243584, v8_23, v8_425));
+        let v8_478 = Self::__fma(v8_473, v8_c3, -v8_428);
+        let v8_480 = Self::__fma(v8_478, v8_s0, v8_c0 * v8_475);
+        let v8_483 = (-0.00004) * v8_189;
+        let v8_485 = 0.00004 * v8_195;
+        let v8_487 = Self::__fma(v8_s0, v8_485, v8_483 * v8_c0);
+        let v8_492 = Self::__fma(v8_243, qd[0], qd[3] * v8_466);
+        let v8_493 = Self::__fma(v8_417, qd[2], v8_492);
+        let v8_494 = Self::__fma(v8_487, qd[5], v8_493);
+        let v8_495 = Self::__fma(v8_279, qd[1], v8_494);
+        let v8_499 = Self::__fma(v8_382, qd[2], qd[3] * v8_450);
+        let v8_500 = Self::__fma(v8_336, qd[1], v8_499);
+        let v8_501 = Self::__fma(qd[4], v8_480, Self::__fma(0.5, v8_500, 0.5 * v8_495));
+        let v8_502 = qd[2] * v8_377;
+        let v8_503 = v8_487 * qd[4];
+        let v8_504 = v8_319 * qd[1];
+        let v8_505 = qd[3] * v8_437;
+        let v8_506 = Self::__fma(
             0.5,
-            v8_521,
-            Self::__fma(0.5, v8_520, Self::__fma(0.5, v8_519, 0.5 * v8_518)),
+            v8_505,
+            Self::__fma(0.5, v8_504, Self::__fma(0.5, v8_503, 0.5 * v8_502)),
         );
-        let v8_523 = Self::__fma((-0.5), v8_383, 0.5 * v8_322);
-        let v8_524 = Self::__fma(
+        let v8_507 = Self::__fma((-0.5), v8_369, 0.5 * v8_308);
+        let v8_508 = Self::__fma(
             (-0.8636),
-            v8_124,
+            v8_19,
             Self::__fma(
                 (-0.106063034),
-                v8_s0,
-                Self::__fma(0.0406, v8_161, 0.0406 * v8_126),
+                v8_s3,
+                Self::__fma(0.0406, v8_165, 0.0406 * v8_66),
             ),
         );
-        let v8_525 = qd[2] * v8_524;
-        let v8_526 = Self::__fma(
+        let v8_509 = qd[2] * v8_508;
+        let v8_510 = Self::__fma(
             (-2.0),
-            v8_224,
+            v8_123,
             Self::__fma(
                 0.000116928,
-                v8_251,
-                Self::__fma(0.000116928, v8_237, 0.002487168 * v8_215),
+                v8_146,
+                Self::__fma(0.000116928, v8_135, 0.002487168 * v8_114),
             ),
         );
-        let v8_527 = qd[3] * v8_526;
-        let v8_528 = v8_51 * v8_s2 * v8_s2;
-        let v8_529 = Self::__fma(
+        let v8_511 = qd[3] * v8_510;
+        let v8_512 = v8_213 * v8_s9 * v8_s9;
+        let v8_513 = Self::__fma(
             0.002487168,
-            v8_19,
+            v8_195,
             Self::__fma(
                 (-0.002487168),
-                v8_s4,
-                Self::__fma(0.0406, v8_76, Self::__fma(0.0406, v8_24, v8_528)),
+                v8_s7,
+                Self::__fma(0.0406, v8_236, Self::__fma(0.0406, v8_200, v8_512)),
             ),
         );
-        let v8_530 = v8_529 * qd[4];
-        let v8_531 = Self::__fma(0.5, v8_530, Self::__fma(0.5, v8_527, 0.5 * v8_525));
-        let v8_532 = v8_368 * v8_s0;
-        let v8_533 = Self::__fma((-0.4318), v8_123, (-0.4318) * v8_532);
-        let v8_535 = qd[3] * v8_215;
-        let v8_536 = 0.001243584 * v8_19;
-        let v8_541 = Self::__fma(-(qd[0]), v8_378, v8_319 * qd[0]);
-        let v8_542 = Self::__fma(v8_524, qd[1], v8_541);
-        let v8_543 = Self::__fma(v8_536, qd[4], v8_542);
-        let v8_544 = Self::__fma(
+        let v8_514 = v8_513 * qd[4];
+        let v8_515 = Self::__fma(0.5, v8_514, Self::__fma(0.5, v8_511, 0.5 * v8_509));
+        let v8_516 = v8_354 * v8_s3;
+        let v8_517 = Self::__fma((-0.4318), v8_18, (-0.4318) * v8_516);
+        let v8_519 = qd[3] * v8_114;
+        let v8_520 = 0.001243584 * v8_195;
+        let v8_525 = Self::__fma(-(qd[0]), v8_364, v8_305 * qd[0]);
+        let v8_526 = Self::__fma(v8_508, qd[1], v8_525);
+        let v8_527 = Self::__fma(v8_520, qd[4], v8_526);
+        let v8_528 = Self::__fma(
             (-2.0),
-            v8_224,
-            Self::__fma(0.000116928, v8_179, 0.001243584 * v8_215),
+            v8_123,
+            Self::__fma(0.000116928, v8_23, 0.001243584 * v8_114),
         );
-        let v8_546 = Self::__fma(
+        let v8_530 = Self::__fma(
             0.001243584,
-            v8_19,
-            Self::__fma((-0.000116928), v8_6, Self::__fma((-0.002487168), v8_s4, v8_528)),
+            v8_195,
+            Self::__fma(
+                (-0.000116928),
+                v8_203,
+                Self::__fma((-0.002487168), v8_s7, v8_512),
+            ),
         );
-        let v8_548 = Self::__fma(v8_546, qd[4], v8_544 * qd[3]);
-        let v8_549 = Self::__fma(
-            v8_533,
+        let v8_532 = Self::__fma(v8_530, qd[4], v8_528 * qd[3]);
+        let v8_533 = Self::__fma(
+            v8_517,
             qd[2],
-            Self::__fma(0.5, v8_548, Self::__fma(0.5, v8_543, 0.000621792 * v8_535)),
+            Self::__fma(0.5, v8_532, Self::__fma(0.5, v8_527, 0.000621792 * v8_519)),
         );
-        let v8_551 = Self::__fma(0.001243584, v8_295, -v8_353);
-        let v8_553 = qd[5] * v8_99;
-        let v8_554 = qd[2] * v8_215;
-        let v8_555 = v8_s2 * v8_471;
-        let v8_557 = Self::__fma(0.001243584, v8_290, -v8_555);
-        let v8_558 = v8_557 * qd[4];
-        let v8_563 = Self::__fma(0.001243584, v8_290, v8_337);
-        let v8_565 = Self::__fma(v8_563, qd[4], v8_544 * qd[2]);
-        let v8_566 = Self::__fma(v8_364, qd[0], -v8_565);
-        let v8_567 = Self::__fma(v8_313, qd[0], -v8_566);
-        let v8_568 = Self::__fma(v8_526, qd[1], v8_567);
-        let v8_569 = Self::__fma(
+        let v8_535 = Self::__fma(0.001243584, v8_281, -v8_339);
+        let v8_537 = qd[5] * v8_11;
+        let v8_538 = qd[2] * v8_114;
+        let v8_539 = v8_s9 * v8_456;
+        let v8_541 = Self::__fma(0.001243584, v8_276, -v8_539);
+        let v8_542 = v8_541 * qd[4];
+        let v8_547 = Self::__fma(0.001243584, v8_276, v8_325);
+        let v8_549 = Self::__fma(v8_547, qd[4], v8_528 * qd[2]);
+        let v8_550 = Self::__fma(v8_350, qd[0], -v8_549);
+        let v8_551 = Self::__fma(v8_299, qd[0], -v8_550);
+        let v8_552 = Self::__fma(v8_510, qd[1], v8_551);
+        let v8_553 = Self::__fma(
             qd[3],
-            v8_551,
+            v8_535,
             Self::__fma(
                 0.5,
-                v8_568,
+                v8_552,
                 Self::__fma(
                     0.5,
-                    v8_558,
-                    Self::__fma(0.000621792, v8_554, 0.00002 * v8_553),
+                    v8_542,
+                    Self::__fma(0.000621792, v8_538, 0.00002 * v8_537),
                 ),
             ),
         );
-        let v8_570 = Self::__fma(
+        let v8_554 = Self::__fma(
             (-0.001243584),
-            v8_328,
-            Self::__fma((-0.001243584), v8_99, (-0.000058464) * v8_c4),
+            v8_316,
+            Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7),
         );
-        let v8_572 = qd[5] * v8_58;
-        let v8_575 = Self::__fma(qd[3], v8_563, v8_536 * qd[2]);
-        let v8_581 = Self::__fma(v8_529, qd[1], v8_557 * qd[3]);
-        let v8_582 = Self::__fma(v8_546, qd[2], v8_581);
-        let v8_583 = Self::__fma(v8_348, qd[0], -v8_582);
-        let v8_584 = Self::__fma(qd[0], v8_293, -v8_583);
-        let v8_585 = Self::__fma(
-            v8_570,
+        let v8_556 = qd[5] * v8_219;
+        let v8_559 = Self::__fma(qd[3], v8_547, v8_520 * qd[2]);
+        let v8_565 = Self::__fma(v8_513, qd[1], v8_541 * qd[3]);
+        let v8_566 = Self::__fma(v8_530, qd[2], v8_565);
+        let v8_567 = Self::__fma(v8_336, qd[0], -v8_566);
+        let v8_568 = Self::__fma(qd[0], v8_279, -v8_567);
+        let v8_569 = Self::__fma(
+            v8_554,
             qd[4],
-            Self::__fma(0.5, v8_584, Self::__fma(0.5, v8_575, 0.00002 * v8_572)),
+            Self::__fma(0.5, v8_568, Self::__fma(0.5, v8_559, 0.00002 * v8_556)),
         );
-        let v8_586 = v8_331 * qd[0];
-        let v8_589 = Self::__fma(qd[3], v8_99, qd[4] * v8_58);
-        let v8_590 = Self::__fma(0.00002, v8_589, (-0.5) * v8_586);
-        let v8_591 = Self::__fma(0.5, v8_434, (-0.5) * v8_406);
-        let v8_592 = Self::__fma(
+        let v8_570 = v8_319 * qd[0];
+        let v8_573 = Self::__fma(qd[3], v8_11, qd[4] * v8_219);
+        let v8_574 = Self::__fma(0.00002, v8_573, (-0.5) * v8_570);
+        let v8_575 = Self::__fma(0.5, v8_420, (-0.5) * v8_392);
+        let v8_576 = Self::__fma(
             0.5,
-            v8_548,
-            Self::__fma((-0.5), v8_543, (-0.000621792) * v8_535),
+            v8_532,
+            Self::__fma((-0.5), v8_527, (-0.000621792) * v8_519),
         );
-        let v8_593 = Self::__fma((-2.0), v8_224, 0.000116928 * v8_179);
-        let v8_594 = qd[3] * v8_593;
-        let v8_595 = Self::__fma(
+        let v8_577 = Self::__fma((-2.0), v8_123, 0.000116928 * v8_23);
+        let v8_578 = qd[3] * v8_577;
+        let v8_579 = Self::__fma(
             (-0.000116928),
-            v8_6,
-            Self::__fma((-0.002487168), v8_s4, v8_528),
+            v8_203,
+            Self::__fma((-0.002487168), v8_s7, v8_512),
         );
-        let v8_596 = v8_595 * qd[4];
-        let v8_597 = Self::__fma(0.5, v8_596, 0.5 * v8_594);
-        let v8_598 = qd[4] * v8_555;
-        let v8_600 = qd[1] * v8_215;
-        let v8_606 = Self::__fma(-(v8_401), qd[0], qd[4] * v8_337);
-        let v8_607 = Self::__fma(v8_544, qd[1], v8_606);
-        let v8_608 = Self::__fma(v8_417, qd[0], v8_607);
-        let v8_609 = Self::__fma(v8_593, qd[2], v8_608);
-        let v8_610 = Self::__fma(
+        let v8_580 = v8_579 * qd[4];
+        let v8_581 = Self::__fma(0.5, v8_580, 0.5 * v8_578);
+        let v8_582 = qd[4] * v8_539;
+        let v8_584 = qd[1] * v8_114;
+        let v8_590 = Self::__fma(-(v8_387), qd[0], qd[4] * v8_325);
+        let v8_591 = Self::__fma(v8_528, qd[1], v8_590);
+        let v8_592 = Self::__fma(v8_403, qd[0], v8_591);
+        let v8_593 = Self::__fma(v8_577, qd[2], v8_592);
+        let v8_594 = Self::__fma(
             -(qd[3]),
-            v8_353,
+            v8_339,
             Self::__fma(
                 0.5,
-                v8_609,
+                v8_593,
                 Self::__fma(
                     (-0.000621792),
-                    v8_600,
-                    Self::__fma(0.00002, v8_553, (-0.5) * v8_598),
+                    v8_584,
+                    Self::__fma(0.00002, v8_537, (-0.5) * v8_582),
                 ),
             ),
         );
-        let v8_611 = qd[3] * v8_337;
-        let v8_612 = Self::__fma((-0.001243584), v8_99, (-0.000058464) * v8_c4);
-        let v8_620 = Self::__fma(qd[2], v8_595, v8_546 * qd[1]);
-        let v8_621 = Self::__fma(qd[3], v8_555, -v8_620);
-        let v8_622 = Self::__fma(v8_536, qd[1], v8_621);
-        let v8_623 = Self::__fma(v8_431, qd[0], -v8_622);
-        let v8_624 = Self::__fma(v8_395, qd[0], -v8_623);
-        let v8_625 = Self::__fma(
-            v8_612,
+        let v8_595 = qd[3] * v8_325;
+        let v8_596 = Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7);
+        let v8_604 = Self::__fma(qd[2], v8_579, v8_530 * qd[1]);
+        let v8_605 = Self::__fma(qd[3], v8_539, -v8_604);
+        let v8_606 = Self::__fma(v8_520, qd[1], v8_605);
+        let v8_607 = Self::__fma(v8_417, qd[0], -v8_606);
+        let v8_608 = Self::__fma(v8_382, qd[0], -v8_607);
+        let v8_609 = Self::__fma(
+            v8_596,
             qd[4],
-            Self::__fma((-0.5), v8_624, Self::__fma(0.00002, v8_572, 0.5 * v8_611)),
+            Self::__fma((-0.5), v8_608, Self::__fma(0.00002, v8_556, 0.5 * v8_595)),
         );
-        let v8_626 = qd[0] * v8_391;
-        let v8_627 = Self::__fma(0.00002, v8_589, (-0.5) * v8_626);
-        let v8_628 = Self::__fma(0.5, v8_487, (-0.5) * v8_470);
-        let v8_629 = Self::__fma(
+        let v8_610 = qd[0] * v8_377;
+        let v8_611 = Self::__fma(0.00002, v8_573, (-0.5) * v8_610);
+        let v8_612 = Self::__fma(0.5, v8_471, (-0.5) * v8_455);
+        let v8_613 = Self::__fma(
             (-0.5),
-            v8_568,
+            v8_552,
             Self::__fma(
                 0.5,
-                v8_558,
-                Self::__fma(0.000621792, v8_554, (-0.00002) * v8_553),
+                v8_542,
+                Self::__fma(0.000621792, v8_538, (-0.00002) * v8_537),
             ),
         );
-        let v8_630 = Self::__fma(
+        let v8_614 = Self::__fma(
             (-0.5),
-            v8_609,
+            v8_593,
             Self::__fma(
                 0.000621792,
-                v8_600,
-                Self::__fma((-0.00002), v8_553, (-0.5) * v8_598),
+                v8_584,
+                Self::__fma((-0.00002), v8_537, (-0.5) * v8_582),
             ),
         );
-        let v8_631 = 0.5 * v8_35 * qd[4];
-        let v8_632 = qd[5] * v8_s4;
-        let v8_640 = Self::__fma(qd[3], v8_35, qd[0] * v8_482);
-        let v8_641 = Self::__fma(qd[2], v8_337, -v8_640);
-        let v8_642 = Self::__fma(v8_563, qd[1], v8_641);
-        let v8_643 = Self::__fma(qd[2], v8_555, v8_642);
-        let v8_644 = Self::__fma(v8_557, qd[1], -v8_643);
-        let v8_645 = Self::__fma(v8_464, qd[0], -v8_644);
-        let v8_646 = Self::__fma((-0.5), v8_645, (-0.00002) * v8_632);
-        let v8_647 = v8_s4 * qd[4];
-        let v8_648 = qd[0] * v8_451;
-        let v8_651 = Self::__fma(qd[1], v8_99, qd[2] * v8_99);
-        let v8_652 = Self::__fma(
+        let v8_615 = 0.5 * v8_201 * qd[4];
+        let v8_616 = qd[5] * v8_s7;
+        let v8_624 = Self::__fma(qd[3], v8_201, qd[0] * v8_466);
+        let v8_625 = Self::__fma(qd[2], v8_325, -v8_624);
+        let v8_626 = Self::__fma(v8_547, qd[1], v8_625);
+        let v8_627 = Self::__fma(qd[2], v8_539, v8_626);
+        let v8_628 = Self::__fma(v8_541, qd[1], -v8_627);
+        let v8_629 = Self::__fma(v8_450, qd[0], -v8_628);
+        let v8_630 = Self::__fma((-0.5), v8_629, (-0.00002) * v8_616);
+        let v8_631 = v8_s7 * qd[4];
+        let v8_632 = qd[0] * v8_437;
+        let v8_635 = Self::__fma(qd[1], v8_11, qd[2] * v8_11);
+        let v8_636 = Self::__fma(
             (-0.00002),
-            v8_651,
-            Self::__fma((-0.5), v8_648, (-0.00002) * v8_647),
+            v8_635,
+            Self::__fma((-0.5), v8_632, (-0.00002) * v8_631),
         );
-        let v8_653 = Self::__fma(0.5, v8_516, (-0.5) * v8_511);
-        let v8_654 = Self::__fma(
+        let v8_637 = Self::__fma(0.5, v8_500, (-0.5) * v8_495);
+        let v8_638 = Self::__fma(
             (-0.5),
-            v8_584,
-            Self::__fma(0.5, v8_575, (-0.00002) * v8_572),
+            v8_568,
+            Self::__fma(0.5, v8_559, (-0.00002) * v8_556),
         );
-        let v8_655 = Self::__fma(
+        let v8_639 = Self::__fma(
             0.5,
-            v8_624,
-            Self::__fma((-0.00002), v8_572, 0.5 * v8_611),
+            v8_608,
+            Self::__fma((-0.00002), v8_556, 0.5 * v8_595),
         );
-        let v8_656 = Self::__fma(0.5, v8_645, 0.00002 * v8_632);
-        let v8_658 = v8_503 * qd[0];
-        let v8_662 = Self::__fma(qd[1], v8_58, qd[2] * v8_58);
-        let v8_663 = Self::__fma(qd[3], v8_s4, -v8_662);
-        let v8_664 = Self::__fma(0.00002, v8_663, (-0.5) * v8_658);
-        let v8_665 = Self::__fma(0.00002, v8_589, 0.5 * v8_586);
-        let v8_666 = Self::__fma(0.00002, v8_589, 0.5 * v8_626);
-        let v8_667 = Self::__fma(
+        let v8_640 = Self::__fma(0.5, v8_629, 0.00002 * v8_616);
+        let v8_642 = v8_487 * qd[0];
+        let v8_646 = Self::__fma(qd[1], v8_219, qd[2] * v8_219);
+        let v8_647 = Self::__fma(qd[3], v8_s7, -v8_646);
+        let v8_648 = Self::__fma(0.00002, v8_647, (-0.5) * v8_642);
+        let v8_649 = Self::__fma(0.00002, v8_573, 0.5 * v8_570);
+        let v8_650 = Self::__fma(0.00002, v8_573, 0.5 * v8_610);
+        let v8_651 = Self::__fma(
             0.00002,
-            v8_651,
-            Self::__fma(0.5, v8_648, (-0.00002) * v8_647),
+            v8_635,
+            Self::__fma(0.5, v8_632, (-0.00002) * v8_631),
         );
-        let v8_668 = Self::__fma((-0.00002), v8_663, 0.5 * v8_658);
+        let v8_652 = Self::__fma((-0.00002), v8_647, 0.5 * v8_642);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v8_260;
-            m[(0, 1)] = v8_384;
-            m[(0, 2)] = v8_435;
-            m[(0, 3)] = v8_488;
-            m[(0, 4)] = v8_517;
-            m[(0, 5)] = v8_522;
-            m[(1, 0)] = v8_523;
-            m[(1, 1)] = v8_531;
-            m[(1, 2)] = v8_549;
-            m[(1, 3)] = v8_569;
-            m[(1, 4)] = v8_585;
-            m[(1, 5)] = v8_590;
-            m[(2, 0)] = v8_591;
-            m[(2, 1)] = v8_592;
-            m[(2, 2)] = v8_597;
-            m[(2, 3)] = v8_610;
-            m[(2, 4)] = v8_625;
-            m[(2, 5)] = v8_627;
-            m[(3, 0)] = v8_628;
-            m[(3, 1)] = v8_629;
-            m[(3, 2)] = v8_630;
-            m[(3, 3)] = v8_631;
-            m[(3, 4)] = v8_646;
-            m[(3, 5)] = v8_652;
-            m[(4, 0)] = v8_653;
-            m[(4, 1)] = v8_654;
-            m[(4, 2)] = v8_655;
-            m[(4, 3)] = v8_656;
-            m[(4, 5)] = v8_664;
-            m[(5, 0)] = v8_522;
-            m[(5, 1)] = v8_665;
-            m[(5, 2)] = v8_666;
-            m[(5, 3)] = v8_667;
-            m[(5, 4)] = v8_668;
+            m[(0, 0)] = v8_246;
+            m[(0, 1)] = v8_370;
+            m[(0, 2)] = v8_421;
+            m[(0, 3)] = v8_472;
+            m[(0, 4)] = v8_501;
+            m[(0, 5)] = v8_506;
+            m[(1, 0)] = v8_507;
+            m[(1, 1)] = v8_515;
+            m[(1, 2)] = v8_533;
+            m[(1, 3)] = v8_553;
+            m[(1, 4)] = v8_569;
+            m[(1, 5)] = v8_574;
+            m[(2, 0)] = v8_575;
+            m[(2, 1)] = v8_576;
+            m[(2, 2)] = v8_581;
+            m[(2, 3)] = v8_594;
+            m[(2, 4)] = v8_609;
+            m[(2, 5)] = v8_611;
+            m[(3, 0)] = v8_612;
+            m[(3, 1)] = v8_613;
+            m[(3, 2)] = v8_614;
+            m[(3, 3)] = v8_615;
+            m[(3, 4)] = v8_630;
+            m[(3, 5)] = v8_636;
+            m[(4, 0)] = v8_637;
+            m[(4, 1)] = v8_638;
+            m[(4, 2)] = v8_639;
+            m[(4, 3)] = v8_640;
+            m[(4, 5)] = v8_648;
+            m[(5, 0)] = v8_506;
+            m[(5, 1)] = v8_649;
+            m[(5, 2)] = v8_650;
+            m[(5, 3)] = v8_651;
+            m[(5, 4)] = v8_652;
             m
         }
     }
@@ -4403,7 +4415,7 @@ impl Puma560 {
         let v9_627 = v9_s48 * v9_626;
         let v9_629 = v9_624 * v9_175;
         let v9_630 = Self::__fma(0.00004, v9_176, 0.00004 * v9_629);
-        let v9_632 = v9_c46 * v9_c48;
+        let v9_632 = v9_c48 * v9_c46;
         let v9_634 = Self::__fma(v9_626, v9_632, -(v9_630) * v9_s46);
         let v9_636 = Self::__fma(v9_c13, v9_634, -(v9_s13) * v9_627);
         let v9_640 = Self::__fma(v9_c13, v9_627, v9_s13 * v9_634);
@@ -4411,19 +4423,18 @@ impl Puma560 {
         let v9_645 = Self::__fma(-(v9_s3), v9_s13, v9_c3 * v9_c13);
         let v9_648 = 0.0047376 * v9_645;
         let v9_650 = v9_s3 * qd[1];
-        let v9_653 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
-        let v9_654 = 0.0068208 * v9_653;
-        let v9_656 = v9_645 * v9_37;
-        let v9_658 = v9_c46 * v9_653;
-        let v9_661 = v9_c13 * qd[1];
-        let v9_663 = v9_s13 * qd[1];
-        let v9_665 = Self::__fma(-(v9_s3), v9_663, v9_c3 * v9_661);
+        let v9_654 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
+        let v9_655 = 0.0068208 * v9_654;
+        let v9_657 = v9_645 * v9_37;
+        let v9_659 = v9_c46 * v9_654;
+        let v9_662 = v9_c3 * qd[1];
+        let v9_665 = Self::__fma(-(v9_s13), v9_650, v9_c13 * v9_662);
         let v9_666 = Self::__fma(qd[2], v9_645, v9_665);
-        let v9_669 = Self::__fma(v9_666, v9_s46, qd[3] * v9_658);
-        let v9_672 = Self::__fma(v9_c48, v9_658, v9_s48 * v9_645);
-        let v9_676 = Self::__fma(v9_c48, v9_645, -(v9_s48) * v9_658);
+        let v9_669 = Self::__fma(v9_666, v9_s46, qd[3] * v9_659);
+        let v9_672 = Self::__fma(v9_c48, v9_659, v9_s48 * v9_645);
+        let v9_676 = Self::__fma(v9_c48, v9_645, -(v9_s48) * v9_659);
         let v9_678 = Self::__fma(v9_676, v9_90, v9_60 * v9_672);
-        let v9_679 = v9_s46 * v9_653;
+        let v9_679 = v9_s46 * v9_654;
         let v9_680 = v9_84 * v9_679;
         let v9_681 = v9_90 * v9_672;
         let v9_682 = Self::__fma((-0.00576), v9_681, (-0.00576) * v9_680);
@@ -4434,14 +4445,14 @@ impl Puma560 {
         let v9_697 = Self::__fma(-(v9_676), v9_357, v9_676 * v9_360);
         let v9_698 = Self::__fma(v9_693, v9_154, -v9_697);
         let v9_699 = Self::__fma(v9_689, v9_175, -v9_698);
-        let v9_703 = Self::__fma(v9_s3, v9_661, v9_c3 * v9_663);
-        let v9_704 = Self::__fma(v9_653, qd[2], v9_703);
-        let v9_705 = (-0.15005) * v9_653;
-        let v9_708 = Self::__fma(v9_653, v9_134, v9_19 * v9_705);
+        let v9_703 = Self::__fma(v9_c13, v9_650, v9_s13 * v9_662);
+        let v9_704 = Self::__fma(v9_654, qd[2], v9_703);
+        let v9_705 = (-0.15005) * v9_654;
+        let v9_708 = Self::__fma(v9_654, v9_134, v9_19 * v9_705);
         let v9_709 = Self::__fma(
             0.0203,
             v9_704,
-            Self::__fma((-0.3001), v9_656, Self::__fma(0.8636, v9_650, v9_708)),
+            Self::__fma((-0.3001), v9_657, Self::__fma(0.8636, v9_650, v9_708)),
         );
         let v9_711 = v9_32 * v9_705;
         let v9_712 = v9_s3 * v9_6;
@@ -4450,9 +4461,9 @@ impl Puma560 {
         let v9_717 = Self::__fma(
             0.8636,
             v9_716,
-            Self::__fma((-0.15005), v9_704, Self::__fma((-0.0406), v9_656, -v9_711)),
+            Self::__fma((-0.15005), v9_704, Self::__fma((-0.0406), v9_657, -v9_711)),
         );
-        let v9_721 = Self::__fma(v9_56, v9_645, v9_51 * v9_658);
+        let v9_721 = Self::__fma(v9_56, v9_645, v9_51 * v9_659);
         let v9_722 = Self::__fma(
             v9_717,
             v9_c46,
@@ -4462,9 +4473,9 @@ impl Puma560 {
                 Self::__fma(0.4318, v9_721, (-0.4318) * v9_669),
             ),
         );
-        let v9_724 = v9_56 * v9_658;
+        let v9_724 = v9_56 * v9_659;
         let v9_725 = v9_70 * v9_679;
-        let v9_728 = Self::__fma(v9_19, v9_645, v9_653 * v9_37);
+        let v9_728 = Self::__fma(v9_19, v9_645, v9_654 * v9_37);
         let v9_731 = Self::__fma(v9_s13, v9_714, v9_c13 * v9_712);
         let v9_732 = v9_32 * v9_645;
         let v9_733 = v9_732 - v9_666;
@@ -4567,8 +4578,8 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_775 = Self::__fma(0.025375, v9_645, (-0.89133) * v9_653);
-        let v9_780 = Self::__fma(v9_c48, v9_682, v9_653 * v9_126);
+        let v9_775 = Self::__fma(0.025375, v9_645, (-0.89133) * v9_654);
+        let v9_780 = Self::__fma(v9_c48, v9_682, v9_654 * v9_126);
         let v9_781 = Self::__fma(v9_684, v9_s48, v9_780);
         let v9_782 = Self::__fma(v9_19, v9_775, v9_781);
         let v9_783 = Self::__fma(
@@ -4579,7 +4590,7 @@ impl Puma560 {
                 v9_s46,
                 Self::__fma(
                     -(v9_32),
-                    v9_654,
+                    v9_655,
                     Self::__fma(
                         -(v9_648),
                         v9_37,
@@ -4598,7 +4609,7 @@ impl Puma560 {
                                         Self::__fma(
                                             0.011273199,
                                             v9_704,
-                                            Self::__fma((-0.267488133), v9_656, 0.769752588 * v9_650),
+                                            Self::__fma((-0.267488133), v9_657, 0.769752588 * v9_650),
                                         ),
                                     ),
                                 ),
@@ -4608,13 +4619,12 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_785 = v9_c3 * qd[1];
-        let v9_786 = v9_32 * v9_653;
-        let v9_789 = Self::__fma(0.0068208, v9_645, 0.3261500705 * v9_653);
+        let v9_786 = v9_32 * v9_654;
+        let v9_789 = Self::__fma(0.0068208, v9_645, 0.3261500705 * v9_654);
         let v9_791 = -v9_686;
         let v9_793 = (-0.00288) * v9_772;
         let v9_795 = Self::__fma(v9_c46, v9_793, v9_791 * v9_s46);
-        let v9_798 = Self::__fma(-(v9_70), v9_658, v9_56 * v9_679);
+        let v9_798 = Self::__fma(-(v9_70), v9_659, v9_56 * v9_679);
         let v9_803 = Self::__fma(v9_126, v9_645, v9_775 * v9_37);
         let v9_804 = Self::__fma(v9_791, v9_c46, -v9_803);
         let v9_805 = Self::__fma(v9_793, v9_s46, -v9_804);
@@ -4623,7 +4633,7 @@ impl Puma560 {
             v9_32,
             v9_789,
             Self::__fma(
-                v9_653,
+                v9_654,
                 v9_121,
                 Self::__fma(
                     v9_648,
@@ -4648,7 +4658,7 @@ impl Puma560 {
                                             v9_704,
                                             Self::__fma(
                                                 0.0076150375,
-                                                v9_656,
+                                                v9_657,
                                                 Self::__fma(
                                                     (-0.02191385),
                                                     v9_650,
@@ -4681,7 +4691,7 @@ impl Puma560 {
                     Self::__fma(
                         v9_783,
                         v9_c13,
-                        Self::__fma(1.676010322, v9_785, 0.0141984 * v9_650),
+                        Self::__fma(1.676010322, v9_662, 0.0141984 * v9_650),
                     ),
                 ),
             ),
@@ -4713,7 +4723,7 @@ impl Puma560 {
                                         v9_704,
                                         Self::__fma(
                                             (-0.05217912),
-                                            v9_785,
+                                            v9_662,
                                             Self::__fma(
                                                 (-6.555743048),
                                                 v9_650,
@@ -4752,11 +4762,12 @@ impl Puma560 {
         let v9_863 = v9_19 + v9_19;
         let v9_864 = Self::__fma(0.0203, v9_863, 0.8636 * v9_17);
         let v9_865 = v9_864 * v9_c46;
+        let v9_866 = v9_c13 * qd[1];
         let v9_867 = v9_19 - v9_19;
         let v9_868 = Self::__fma(
             0.15005,
             v9_867,
-            Self::__fma((-0.8636), v9_661, (-0.0406) * v9_32),
+            Self::__fma((-0.8636), v9_866, (-0.0406) * v9_32),
         );
         let v9_869 = v9_868 * v9_s46;
         let v9_873 = Self::__fma(v9_s146, v9_828, -(v9_c146) * v9_c46);
@@ -4847,8 +4858,9 @@ impl Puma560 {
             v9_c46,
             Self::__fma(-(v9_864), v9_s46, (-0.4318) * v9_912),
         );
+        let v9_915 = v9_s13 * qd[1];
         let v9_918 = Self::__fma(v9_56, v9_s46, v9_70 * v9_c46);
-        let v9_919 = Self::__fma(0.8636, v9_918, 0.8636 * v9_663);
+        let v9_919 = Self::__fma(0.8636, v9_918, 0.8636 * v9_915);
         let v9_921 = Self::__fma(v9_919, v9_s48, v9_913 * v9_c48);
         let v9_922 = Self::__fma(
             0.00288,
@@ -5352,8 +5364,8 @@ impl Puma560 {
         let v9_1137 = -v9_805;
         let v9_1138 = v9_1137 * v9_s13;
         let v9_1147 = Self::__fma(v9_123, v9_645, v9_789 * v9_37);
-        let v9_1148 = Self::__fma(v9_19, v9_654, -v9_1147);
-        let v9_1149 = Self::__fma(v9_653, v9_182, v9_1148);
+        let v9_1148 = Self::__fma(v9_19, v9_655, -v9_1147);
+        let v9_1149 = Self::__fma(v9_654, v9_182, v9_1148);
         let v9_1150 = Self::__fma(v9_737, v9_c46, -v9_1149);
         let v9_1151 = Self::__fma(v9_773, v9_s46, v9_1150);
         let v9_1152 = Self::__fma(
@@ -5394,13 +5406,13 @@ impl Puma560 {
                                                         v9_1136,
                                                         Self::__fma(
                                                             0.036187998,
-                                                            v9_656,
+                                                            v9_657,
                                                             Self::__fma(
                                                                 0.4318,
                                                                 v9_1135,
                                                                 Self::__fma(
                                                                     (-0.6903913435),
-                                                                    v9_785,
+                                                                    v9_662,
                                                                     Self::__fma(
                                                                         0.023751,
                                                                         v9_650,
@@ -5452,8 +5464,8 @@ impl Puma560 {
                         v9_926,
                         Self::__fma(
                             0.02191385,
-                            v9_663,
-                            Self::__fma(0.769752588, v9_661, -v9_1156),
+                            v9_915,
+                            Self::__fma(0.769752588, v9_866, -v9_1156),
                         ),
                     ),
                 ),
@@ -5580,7 +5592,7 @@ impl Puma560 {
                                 v9_704,
                                 Self::__fma(
                                     0.036187998,
-                                    v9_656,
+                                    v9_657,
                                     Self::__fma(0.89133, v9_711, -v9_1151),
                                 ),
                             ),
@@ -5600,8 +5612,8 @@ impl Puma560 {
                     v9_926,
                     Self::__fma(
                         0.02191385,
-                        v9_663,
-                        Self::__fma(0.769752588, v9_661, -v9_1156),
+                        v9_915,
+                        Self::__fma(0.769752588, v9_866, -v9_1156),
                     ),
                 ),
             ),
@@ -5829,8 +5841,8 @@ impl Puma560 {
         let v10_27 = Self::__fma(-(v10_c18), v10_3, v10_s18 * v10_6);
         let v10_28 = -v10_27;
         let v10_29 = v10_24 * v10_28;
-        let v10_30 = v10_c0 * qd[0] * qd[0];
-        let v10_31 = v10_s0 * v10_30;
+        let v10_30 = v10_s0 * qd[0] * qd[0];
+        let v10_31 = v10_c0 * v10_30;
         let v10_32 = v10_c18 * v10_31;
         let v10_34 = qd[2] + qd[1];
         let v10_36 = qd[1] * v10_3;
@@ -6337,12 +6349,12 @@ impl Puma560 {
         let v11_7 = v11_c1 * qd_r[0];
         let v11_8 = qd[1] * v11_7;
         let v11_12 = qd[0] * qd_r[1];
-        let v11_13 = v11_c1 * v11_12;
-        let v11_15 = Self::__fma(v11_s1, v11_13, v11_s1 * v11_8);
+        let v11_13 = v11_s1 * v11_12;
+        let v11_15 = Self::__fma(v11_c1, v11_13, v11_s1 * v11_8);
         let v11_16 = Self::__fma(qdd_r[0] * v11_s1, v11_s1, v11_15);
         let v11_17 = qd[1] * qd_r[0];
-        let v11_20 = v11_c1 * qdd_r[0];
-        let v11_21 = v11_s1 * v11_20;
+        let v11_20 = v11_s1 * qdd_r[0];
+        let v11_21 = v11_c1 * v11_20;
         let v11_24 = Self::__fma(v11_s1 * v11_s1, v11_17, v11_s1 * v11_s1 * v11_12);
         let v11_25 = Self::__fma(
             v11_c1 * v11_c1,
@@ -6370,14 +6382,15 @@ impl Puma560 {
         );
         let v11_44 = qdd_r[0] * v11_c1 * v11_c1;
         let v11_45 = Self::__fma((-0.8636), v11_15, 0.8636 * v11_44);
-        let v11_48 = Self::__fma(2.0, v11_8, 2.0 * v11_13);
+        let v11_46 = v11_c1 * v11_12;
+        let v11_48 = Self::__fma(2.0, v11_8, 2.0 * v11_46);
         let v11_49 = v11_c1 * v11_48;
         let v11_50 = Self::__fma(
             0.4318,
             v11_24,
             Self::__fma((-0.8636), v11_21, (-0.2159) * v11_49),
         );
-        let v11_54 = v11_s1 * v11_s51;
+        let v11_54 = v11_s51 * v11_s1;
         let v11_57 = Self::__fma(-(v11_c51), v11_7, qd_r[0] * v11_54);
         let v11_58 = -v11_57;
         let v11_64 = v11_c1 * v11_c51;
@@ -6389,7 +6402,7 @@ impl Puma560 {
         let v11_75 = Self::__fma(v11_54, v11_17, -v11_74);
         let v11_76 = Self::__fma(v11_58, qd[2], -v11_75);
         let v11_79 = v11_c1 * v11_s51;
-        let v11_81 = v11_s1 * v11_c51;
+        let v11_81 = v11_c51 * v11_s1;
         let v11_83 = Self::__fma(qd[0], v11_81, qd[0] * v11_79);
         let v11_85 = qd_r[1] + qd_r[2];
         let v11_87 = v11_83 * v11_85;
@@ -6462,7 +6475,8 @@ impl Puma560 {
             Self::__fma(-(v11_125), v11_64, Self::__fma(0.5, v11_187, 0.5 * v11_184)),
         );
         let v11_191 = v11_c51 * v11_125;
-        let v11_193 = Self::__fma((-0.4318), v11_20, (-0.0203) * v11_164);
+        let v11_192 = qdd_r[0] * v11_c1;
+        let v11_193 = Self::__fma((-0.4318), v11_192, (-0.0203) * v11_164);
         let v11_194 = Self::__fma(0.0203, v11_164, -v11_193);
         let v11_196 = Self::__fma(-(v11_s51), v11_194, (-0.15005) * v11_191);
         let v11_198 = v11_s51 * v11_125;
@@ -6471,7 +6485,7 @@ impl Puma560 {
             v11_194,
             Self::__fma(0.4318, v11_164, (-0.15005) * v11_198),
         );
-        let v11_204 = Self::__fma(v11_s1, v11_17, v11_s1 * v11_12);
+        let v11_204 = Self::__fma(v11_s1, v11_17, v11_13);
         let v11_205 = Self::__fma(0.0203, v11_89, (-0.15005) * v11_83);
         let v11_207 = Self::__fma(0.0203, v11_85, (-0.15005) * v11_93);
         let v11_209 = Self::__fma(v11_83, v11_207, v11_205 * v11_93);
@@ -6608,7 +6622,7 @@ impl Puma560 {
         let v11_344 = v11_343 * v11_s1;
         let v11_347 = Self::__fma(v11_333, v11_s51, v11_340 * v11_c51);
         let v11_348 = v11_c1 * v11_347;
-        let v11_349 = v11_c51 * v11_c257;
+        let v11_349 = v11_c257 * v11_c51;
         let v11_352 = Self::__fma(-(v11_s51), v11_262, v11_316 * v11_349);
         let v11_354 = Self::__fma(
             v11_s1,
@@ -6870,8 +6884,8 @@ impl Puma560 {
         let v11_613 = Self::__fma(v11_c553, v11_262, v11_s553 * v11_316);
         let v11_615 = v11_c553 * v11_613;
         let v11_617 = v11_s553 * v11_613;
-        let v11_619 = Self::__fma(-(v11_s51), v11_617, v11_615 * v11_349);
-        let v11_623 = Self::__fma(v11_615, v11_318, v11_c51 * v11_617);
+        let v11_619 = Self::__fma(-(v11_s51), v11_617, v11_349 * v11_615);
+        let v11_623 = Self::__fma(v11_318, v11_615, v11_c51 * v11_617);
         let v11_625 = Self::__fma(
             v11_623,
             v11_c1,
@@ -7445,7 +7459,6 @@ impl Puma560 {
         let v11_1414 = v11_s1 * v11_31;
         let v11_1415 = -(v11_1414);
         let v11_1416 = v11_28 - v11_37;
-        let v11_1418 = qdd_r[0] * v11_s1;
         let v11_1420 = Self::__fma(
             0.8636,
             qdd_r[1],
@@ -7957,8 +7970,8 @@ impl Puma560 {
             m[(0, 35)] = v11_1413;
             m[(1, 1)] = v11_1415;
             m[(1, 2)] = v11_1416;
-            m[(1, 3)] = v11_1418;
-            m[(1, 4)] = v11_20;
+            m[(1, 3)] = v11_20;
+            m[(1, 4)] = v11_192;
             m[(1, 5)] = qdd_r[1];
             m[(1, 6)] = v11_1420;
             m[(1, 7)] = v11_1421;
@@ -8082,8 +8095,8 @@ impl Puma560 {
         let (v12_s105, v12_c105) = Self::__sin_cos(q[5]);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_4 = 0.5 * v12_s2 * v12_s2 * qd[0] * qd[0];
-        let v12_6 = v12_c2 * qd[0] * qd[0];
-        let v12_7 = v12_s2 * v12_6;
+        let v12_6 = v12_s2 * qd[0] * qd[0];
+        let v12_7 = v12_c2 * v12_6;
         let v12_10 = v12_s2 * qd[0];
         let v12_11 = qd[1] * v12_10;
         let v12_12 = v12_c2 * qd[0];
@@ -8278,7 +8291,7 @@ impl Puma560 {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 223 multiplications, 143 additions, 5 trigonometric calls.
+    /// Operations: 220 multiplications, 139 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -8310,7 +8323,7 @@ impl Puma560 {
         let v14_39 = qd[5] * v14_38;
         let v14_40 = qd[1] * v14_39;
         let v14_41 = v14_c4 * v14_s6;
-        let v14_42 = v14_c6 * v14_c4;
+        let v14_42 = v14_c4 * v14_c6;
         let v14_44 = Self::__fma((-0.000432144), v14_42, (-0.000058464) * v14_41);
         let v14_46 = Self::__fma(0.00024216, v14_31, 0.0004);
         let v14_47 = Self::__fma((-0.001243584), v14_c4, -v14_46);
@@ -8322,133 +8335,15 @@ impl Puma560 {
         );
         let v14_55 = Self::__fma(v14_49, v14_c2, -(v14_44) * v14_s2);
         let v14_57 = Self::__fma(v14_55, v14_s14, v14_51 * v14_c14);
-        let v14_60 = v14_s4 * v14_c4;
+        let v14_60 = v14_c4 * v14_s4;
         let v14_62 = v14_32 * v14_60;
-        let v14_63 = Self::__fma((-0.00034), v14_60, v14_62);
-        let v14_66 = Self::__fma(
-            v14_63,
-            v14_c6,
-            Self::__fma(0.001243584, v14_8, 0.0068208),
-        );
-        let v14_67 = v14_66 * v14_s2;
-        let v14_68 = Self::__fma(0.00034, v14_25, v14_33 + 0.01673232);
-        let v14_70 = Self::__fma(v14_68, v14_c2, v14_67);
-        let v14_72 = Self::__fma(0.00288, v14_c4, 0.01558);
-        let v14_73 = v14_s4 * v14_s4;
-        let v14_75 = Self::__fma(
-            v14_32 * v14_c4,
-            v14_c4,
-            Self::__fma(0.00034, v14_73, 0.00209602),
-        );
-        let v14_77 = Self::__fma(0.00024216, v14_31, 0.00249602);
-        let v14_79 = Self::__fma(
-            v14_77 * v14_s6,
-            v14_s6,
-            Self::__fma(
-                v14_75 * v14_c6,
-                v14_c6,
-                Self::__fma(0.8636, v14_72, 0.323538338),
-            ),
-        );
-        let v14_81 = v14_66 * v14_c2;
-        let v14_82 = Self::__fma(v14_79, v14_s2, v14_81);
-        let v14_84 = v14_s2 * v14_c2;
-        let v14_85 = Self::__fma((-0.00288), v14_8, (-0.09744));
-        let v14_87 = Self::__fma(0.00288, v14_c4, 0.89133);
-        let v14_89 = Self::__fma(v14_87, v14_c2, v14_s2 * v14_85);
-        let v14_92 = v14_87 * v14_s2;
-        let v14_94 = Self::__fma(-(v14_85), v14_c2, v14_92);
-        let v14_95 = -v14_94;
-        let v14_97 = Self::__fma(v14_s2, v14_95, v14_c2 * v14_89);
-        let v14_98 = Self::__fma(
-            v14_82,
-            v14_c2,
-            Self::__fma(
-                -(v14_70),
-                v14_s2,
-                Self::__fma(
-                    (-0.0203),
-                    v14_97,
-                    Self::__fma((-0.0024931445), v14_84, 0.03798072),
-                ),
-            ),
-        );
-        let v14_100 = v14_s2 * v14_s2;
-        let v14_101 = Self::__fma(0.00041209, v14_100, 0.0225150025);
-        let v14_103 = Self::__fma(-(v14_68), v14_s2, v14_81);
-        let v14_105 = v14_s2 * v14_89;
-        let v14_107 = Self::__fma((-0.00288), v14_38, (-0.06768));
-        let v14_109 = Self::__fma(v14_79, v14_c2, -v14_67);
-        let v14_111 = Self::__fma(
-            v14_109,
-            v14_c2,
-            Self::__fma(
-                -(v14_103),
-                v14_s2,
-                Self::__fma(
-                    (-0.3001),
-                    v14_107,
-                    Self::__fma(0.0406, v14_105, Self::__fma(6.05, v14_101, 1.03118515)),
-                ),
-            ),
-        );
-        let v14_113 = Self::__fma(v14_111, v14_s14, v14_c14 * v14_98);
-        let v14_115 = Self::__fma(0.122815, v14_c2, -v14_94 + (-6.33012));
-        let v14_117 = Self::__fma(0.122815, v14_s2, v14_89 + 0.1044);
-        let v14_119 = Self::__fma(-(v14_117), v14_s14, v14_c14 * v14_115);
-        let v14_120 = v14_119 * v14_c14;
-        let v14_121 = v14_c2 * v14_c2;
-        let v14_122 = Self::__fma(0.00041209, v14_121, 0.0225150025);
-        let v14_125 = v14_95 * v14_c2;
-        let v14_126 = Self::__fma(
-            v14_70,
-            v14_c2,
-            Self::__fma(
-                v14_82,
-                v14_s2,
-                Self::__fma(
-                    0.0406,
-                    v14_125,
-                    Self::__fma(
-                        6.05,
-                        v14_122,
-                        Self::__fma((-0.3001), v14_107, 3.727456406),
-                    ),
-                ),
-            ),
-        );
-        let v14_130 = Self::__fma(
-            v14_103,
-            v14_c2,
-            Self::__fma(
-                v14_109,
-                v14_s2,
-                Self::__fma(
-                    (-0.0203),
-                    v14_97,
-                    Self::__fma((-0.0024931445), v14_84, 0.03798072),
-                ),
-            ),
-        );
-        let v14_132 = Self::__fma(v14_s14, v14_130, v14_c14 * v14_126);
-        let v14_134 = v14_c14 * v14_c14;
-        let v14_135 = Self::__fma(
-            v14_132,
-            v14_c14,
-            Self::__fma(
-                v14_s14,
-                v14_113,
-                Self::__fma(4.372281578, v14_134, Self::__fma(0.8636, v14_120, 0.35)),
-            ),
-        );
-        let v14_136 = v14_135 * qd[0] * qd[0];
-        let v14_137 = Self::__fma(
+        let v14_63 = Self::__fma(
             0.001243584,
             v14_s4,
             Self::__fma((-0.00034), v14_60, v14_62),
         );
-        let v14_138 = v14_c6 * v14_137;
-        let v14_140 = Self::__fma(
+        let v14_64 = v14_c6 * v14_63;
+        let v14_68 = Self::__fma(
             (-0.000058464),
             v14_8,
             Self::__fma(
@@ -8457,137 +8352,247 @@ impl Puma560 {
                 Self::__fma(0.00034, v14_25, v14_33 + 0.0013),
             ),
         );
-        let v14_142 = Self::__fma(-(v14_140), v14_s2, v14_c2 * v14_138);
-        let v14_146 = Self::__fma(
-            v14_140,
+        let v14_70 = Self::__fma(-(v14_68), v14_s2, v14_c2 * v14_64);
+        let v14_74 = Self::__fma(
+            v14_68,
             v14_c2,
-            Self::__fma(v14_s2, v14_138, (-0.001243584) * v14_8),
+            Self::__fma(v14_s2, v14_64, (-0.001243584) * v14_8),
         );
-        let v14_148 = Self::__fma(v14_c14, v14_146, v14_142 * v14_s14);
-        let v14_150 = v14_46 * qd[4] * qd[4];
-        let v14_151 = v14_47 * v14_c6;
-        let v14_152 = Self::__fma((-0.000058464), v14_s4, -v14_151);
-        let v14_155 = Self::__fma(0.122815, v14_c2, -v14_94 + 3.79559);
-        let v14_156 = Self::__fma(0.00041209, v14_100, 0.00041209 * v14_121);
-        let v14_159 = Self::__fma(v14_75 * v14_s6, v14_s6, v14_c6 * v14_c6 * v14_77);
-        let v14_160 = Self::__fma(
+        let v14_76 = Self::__fma(v14_c14, v14_74, v14_70 * v14_s14);
+        let v14_78 = v14_46 * qd[4] * qd[4];
+        let v14_79 = v14_47 * v14_c6;
+        let v14_80 = Self::__fma((-0.000058464), v14_s4, -v14_79);
+        let v14_83 = Self::__fma((-0.00288), v14_8, (-0.09744));
+        let v14_85 = Self::__fma(0.00288, v14_c4, 0.89133);
+        let v14_87 = Self::__fma(v14_85, v14_c2, v14_s2 * v14_83);
+        let v14_89 = v14_s2 * v14_87;
+        let v14_90 = v14_85 * v14_s2;
+        let v14_92 = Self::__fma(-(v14_83), v14_c2, v14_90);
+        let v14_93 = Self::__fma(0.122815, v14_c2, -v14_92 + 3.79559);
+        let v14_94 = Self::__fma(0.00288, v14_c4, 0.01558);
+        let v14_95 = v14_c2 * v14_c2;
+        let v14_96 = v14_s2 * v14_s2;
+        let v14_97 = Self::__fma(0.00041209, v14_96, 0.00041209 * v14_95);
+        let v14_98 = Self::__fma(0.122815, v14_c2, -v14_92 + (-6.33012));
+        let v14_99 = -v14_92;
+        let v14_100 = v14_99 * v14_c2;
+        let v14_101 = Self::__fma(0.00024216, v14_31, 0.00249602);
+        let v14_103 = v14_s4 * v14_s4;
+        let v14_105 = Self::__fma(
+            v14_32 * v14_c4,
+            v14_c4,
+            Self::__fma(0.00034, v14_103, 0.00209602),
+        );
+        let v14_107 = Self::__fma(v14_105 * v14_s6, v14_s6, v14_c6 * v14_c6 * v14_101);
+        let v14_108 = Self::__fma(
             0.0406,
-            v14_125,
+            v14_100,
             Self::__fma(
                 0.4318,
-                v14_115,
+                v14_98,
                 Self::__fma(
                     6.05,
-                    v14_156,
+                    v14_97,
                     Self::__fma(
                         0.8636,
-                        v14_72,
+                        v14_94,
                         Self::__fma(
                             0.4318,
-                            v14_155,
-                            Self::__fma(0.0406, v14_105, v14_159 + 3.187086138),
+                            v14_93,
+                            Self::__fma(0.0406, v14_89, v14_107 + 3.187086138),
                         ),
                     ),
                 ),
             ),
         );
-        let v14_161 = v14_160 * qd[1] * qd[1];
-        let v14_162 = qd[5] * qd[5];
-        let v14_163 = qd[2] * v14_39;
-        let v14_165 = Self::__fma(
-            v14_63,
+        let v14_109 = v14_108 * qd[1] * qd[1];
+        let v14_110 = qd[5] * qd[5];
+        let v14_111 = qd[2] * v14_39;
+        let v14_112 = Self::__fma((-0.00034), v14_60, v14_62);
+        let v14_114 = Self::__fma(
+            v14_112,
             v14_s6,
             Self::__fma(0.001243584, v14_38, 0.0047376),
         );
-        let v14_166 = Self::__fma((-0.15005), v14_87, -v14_165);
-        let v14_168 = Self::__fma((-0.00288), v14_8, 0.025375);
-        let v14_169 = v14_c6 * v14_s6;
-        let v14_172 = Self::__fma(
-            v14_75,
-            v14_169,
-            Self::__fma(-(v14_77), v14_169, (-0.001373904)),
+        let v14_115 = Self::__fma((-0.15005), v14_85, -v14_114);
+        let v14_117 = Self::__fma((-0.00288), v14_8, 0.025375);
+        let v14_118 = v14_c6 * v14_s6;
+        let v14_121 = Self::__fma(
+            v14_105,
+            v14_118,
+            Self::__fma(-(v14_101), v14_118, (-0.001373904)),
         );
-        let v14_173 = Self::__fma(
+        let v14_122 = Self::__fma((-0.00288), v14_38, (-0.06768));
+        let v14_123 = Self::__fma(
             0.0203,
-            v14_107,
-            Self::__fma((-0.15005), v14_168, -v14_172),
+            v14_122,
+            Self::__fma((-0.15005), v14_117, -v14_121),
         );
-        let v14_175 = Self::__fma(v14_173, v14_s2, v14_166 * v14_c2);
-        let v14_179 = Self::__fma(v14_173, v14_c2, -(v14_166) * v14_s2);
-        let v14_181 = Self::__fma(v14_179, v14_s14, v14_175 * v14_c14);
-        let v14_183 = v14_s6 * v14_137;
-        let v14_185 = Self::__fma(0.8636, v14_72, v14_159 + 0.344562082);
-        let v14_186 = Self::__fma((-0.0203), v14_85, -v14_185);
-        let v14_187 = Self::__fma(0.0203, v14_168, -v14_186);
-        let v14_188 = qd[2] * qd[2] * v14_187;
-        let v14_189 = v14_s2 * v14_38;
-        let v14_191 = Self::__fma(0.001243584, v14_189, -v14_183);
-        let v14_193 = qd[3] * qd[5] * v14_c4;
-        let v14_196 = Self::__fma(v14_165, v14_c2, v14_172 * v14_s2);
-        let v14_197 = v14_107 * v14_s2;
-        let v14_198 = Self::__fma(
-            (-0.15005),
-            v14_89,
+        let v14_125 = Self::__fma(v14_123, v14_s2, v14_115 * v14_c2);
+        let v14_129 = Self::__fma(v14_123, v14_c2, -(v14_115) * v14_s2);
+        let v14_131 = Self::__fma(v14_129, v14_s14, v14_125 * v14_c14);
+        let v14_133 = v14_s6 * v14_63;
+        let v14_135 = Self::__fma(0.8636, v14_94, v14_107 + 0.344562082);
+        let v14_136 = Self::__fma((-0.0203), v14_83, -v14_135);
+        let v14_137 = Self::__fma(0.0203, v14_117, -v14_136);
+        let v14_138 = qd[2] * qd[2] * v14_137;
+        let v14_139 = v14_s2 * v14_38;
+        let v14_141 = Self::__fma(0.001243584, v14_139, -v14_133);
+        let v14_144 = Self::__fma(0.122815, v14_s2, v14_87 + 0.1044);
+        let v14_146 = Self::__fma(-(v14_144), v14_s14, v14_c14 * v14_98);
+        let v14_147 = v14_146 * v14_c14;
+        let v14_148 = Self::__fma(0.00041209, v14_95, 0.0225150025);
+        let v14_151 = Self::__fma(
+            v14_101 * v14_s6,
+            v14_s6,
             Self::__fma(
-                0.0203,
-                v14_197,
-                Self::__fma((-0.01842839075), v14_s2, -v14_196 + (-0.023751)),
+                v14_105 * v14_c6,
+                v14_c6,
+                Self::__fma(0.8636, v14_94, 0.323538338),
             ),
         );
-        let v14_200 = v14_107 * v14_c2;
-        let v14_201 = -v14_107 + 4.8663025;
-        let v14_204 = Self::__fma(v14_172, v14_c2, -(v14_165) * v14_s2);
-        let v14_205 = Self::__fma(
+        let v14_154 = Self::__fma(
+            v14_112,
+            v14_c6,
+            Self::__fma(0.001243584, v14_8, 0.0068208),
+        );
+        let v14_155 = v14_154 * v14_c2;
+        let v14_156 = Self::__fma(v14_151, v14_s2, v14_155);
+        let v14_158 = v14_154 * v14_s2;
+        let v14_159 = Self::__fma(0.00034, v14_25, v14_33 + 0.01673232);
+        let v14_161 = Self::__fma(v14_159, v14_c2, v14_158);
+        let v14_163 = Self::__fma(
+            v14_161,
+            v14_c2,
+            Self::__fma(
+                v14_156,
+                v14_s2,
+                Self::__fma(
+                    0.0406,
+                    v14_100,
+                    Self::__fma(
+                        6.05,
+                        v14_148,
+                        Self::__fma((-0.3001), v14_122, 3.727456406),
+                    ),
+                ),
+            ),
+        );
+        let v14_165 = v14_c2 * v14_87;
+        let v14_167 = Self::__fma(v14_151, v14_c2, -v14_158);
+        let v14_169 = v14_s2 * v14_99;
+        let v14_170 = v14_s2 * v14_c2;
+        let v14_172 = Self::__fma(-(v14_159), v14_s2, v14_155);
+        let v14_174 = Self::__fma(
+            v14_172,
+            v14_c2,
+            Self::__fma(
+                v14_167,
+                v14_s2,
+                Self::__fma(
+                    (-0.0024931445),
+                    v14_170,
+                    Self::__fma(
+                        (-0.0203),
+                        v14_169,
+                        Self::__fma((-0.0203), v14_165, 0.03798072),
+                    ),
+                ),
+            ),
+        );
+        let v14_176 = Self::__fma(v14_s14, v14_174, v14_c14 * v14_163);
+        let v14_178 = Self::__fma(0.00041209, v14_96, 0.0225150025);
+        let v14_181 = Self::__fma(
+            v14_167,
+            v14_c2,
+            Self::__fma(
+                -(v14_172),
+                v14_s2,
+                Self::__fma(
+                    (-0.3001),
+                    v14_122,
+                    Self::__fma(0.0406, v14_89, Self::__fma(6.05, v14_178, 1.03118515)),
+                ),
+            ),
+        );
+        let v14_184 = Self::__fma(v14_c14, v14_174, v14_181 * v14_s14);
+        let v14_186 = v14_c14 * v14_c14;
+        let v14_187 = Self::__fma(
+            v14_184,
+            v14_s14,
+            Self::__fma(
+                v14_176,
+                v14_c14,
+                Self::__fma(4.372281578, v14_186, Self::__fma(0.8636, v14_147, 0.35)),
+            ),
+        );
+        let v14_188 = v14_187 * qd[0] * qd[0];
+        let v14_189 = qd[3] * qd[5] * v14_c4;
+        let v14_192 = Self::__fma(v14_114, v14_c2, v14_121 * v14_s2);
+        let v14_193 = v14_122 * v14_s2;
+        let v14_194 = Self::__fma(
+            (-0.15005),
+            v14_87,
+            Self::__fma(
+                0.0203,
+                v14_193,
+                Self::__fma((-0.01842839075), v14_s2, -v14_192 + (-0.023751)),
+            ),
+        );
+        let v14_196 = v14_122 * v14_c2;
+        let v14_197 = -v14_122 + 4.8663025;
+        let v14_200 = Self::__fma(v14_121, v14_c2, -(v14_114) * v14_s2);
+        let v14_201 = Self::__fma(
             (-0.01842839075),
             v14_c2,
             Self::__fma(
                 (-0.4318),
-                v14_201,
+                v14_197,
                 Self::__fma(
                     (-0.15005),
-                    v14_95,
-                    Self::__fma(0.0203, v14_200, -v14_204 + 1.4401023),
+                    v14_99,
+                    Self::__fma(0.0203, v14_196, -v14_200 + 1.4401023),
                 ),
             ),
         );
-        let v14_207 = Self::__fma(v14_s14, v14_205, v14_c14 * v14_198);
-        let v14_210 = Self::__fma(v14_168, v14_c2, -v14_92);
-        let v14_211 = Self::__fma(
+        let v14_203 = Self::__fma(v14_s14, v14_201, v14_c14 * v14_194);
+        let v14_206 = Self::__fma(v14_117, v14_c2, -v14_90);
+        let v14_207 = Self::__fma(
             0.4318,
-            v14_210,
-            Self::__fma(0.0203, v14_168, -v14_186),
+            v14_206,
+            Self::__fma(0.0203, v14_117, -v14_136),
         );
-        let v14_213 = v14_s2 * v14_42;
-        let v14_214 = v14_s4 * v14_c2;
-        let v14_215 = Self::__fma((-0.00288), v14_214, (-0.00288) * v14_213);
-        let v14_216 = Self::__fma(
+        let v14_209 = v14_s2 * v14_42;
+        let v14_210 = v14_s4 * v14_c2;
+        let v14_211 = Self::__fma((-0.00288), v14_210, (-0.00288) * v14_209);
+        let v14_212 = Self::__fma(
             0.4318,
-            v14_215,
-            Self::__fma((-0.000058464), v14_s4, -v14_151),
+            v14_211,
+            Self::__fma((-0.000058464), v14_s4, -v14_79),
         );
-        let v14_218 = Self::__fma(
-            v14_216 * qd[4],
+        let v14_214 = Self::__fma(
+            v14_212 * qd[4],
             qd[1],
             Self::__fma(
-                qd[2] * v14_211,
+                qd[2] * v14_207,
                 qd[1],
                 Self::__fma(
-                    v14_207 * qd[0],
+                    v14_203 * qd[0],
                     qd[1],
                     Self::__fma(
-                        qd[3] * v14_191,
+                        qd[3] * v14_141,
                         qd[1],
                         Self::__fma(
                             -(qd[3] * qd[2]),
-                            v14_183,
+                            v14_133,
                             Self::__fma(
                                 qd[2] * qd[0],
-                                v14_181,
+                                v14_131,
                                 Self::__fma(
-                                    v14_152 * qd[2],
+                                    v14_80 * qd[2],
                                     qd[4],
                                     Self::__fma(
-                                        v14_148 * qd[3],
+                                        v14_76 * qd[3],
                                         qd[0],
                                         Self::__fma(
                                             v14_57 * qd[0],
@@ -8597,25 +8602,25 @@ impl Puma560 {
                                                 v14_22,
                                                 Self::__fma(
                                                     0.00004,
-                                                    v14_193,
+                                                    v14_189,
                                                     Self::__fma(
                                                         0.5,
                                                         v14_188,
                                                         Self::__fma(
-                                                            0.00004,
-                                                            v14_163,
+                                                            0.5,
+                                                            v14_138,
                                                             Self::__fma(
-                                                                0.00002,
-                                                                v14_162,
+                                                                0.00004,
+                                                                v14_111,
                                                                 Self::__fma(
-                                                                    0.5,
-                                                                    v14_161,
+                                                                    0.00002,
+                                                                    v14_110,
                                                                     Self::__fma(
                                                                         0.5,
-                                                                        v14_150,
+                                                                        v14_109,
                                                                         Self::__fma(
                                                                             0.5,
-                                                                            v14_136,
+                                                                            v14_78,
                                                                             Self::__fma(0.00004, v14_40, 0.5 * v14_35),
                                                                         ),
                                                                     ),
@@ -8634,7 +8639,7 @@ impl Puma560 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_218])
+        <::nalgebra::SVector<f64, 1>>::from([v14_214])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -8693,365 +8698,369 @@ impl Puma560 {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 381 multiplications, 249 additions, 5 trigonometric calls.
+    /// Operations: 379 multiplications, 246 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let ([v16_s0, v16_s3, v16_s9, v16_s38], [v16_c0, v16_c3, v16_c9, v16_c38]) = Self::__sin_cos4([
+        let ([v16_s0, v16_s2, v16_s5, v16_s11], [v16_c0, v16_c2, v16_c5, v16_c11]) = Self::__sin_cos4([
+            q[1],
             q[4],
             q[3],
             q[2],
-            q[1],
         ]);
-        let (v16_s236, v16_c236) = Self::__sin_cos(q[5]);
-        let v16_5 = v16_s0 * v16_c3;
-        let v16_6 = v16_c0 * v16_5;
-        let v16_8 = Self::__fma(
+        let (v16_s232, v16_c232) = Self::__sin_cos(q[5]);
+        let v16_7 = v16_s2 * v16_c5;
+        let v16_8 = v16_c2 * v16_7;
+        let v16_10 = Self::__fma(
             0.001243584,
-            v16_5,
-            Self::__fma(0.00020216, v16_6, 0.0068208),
+            v16_7,
+            Self::__fma(0.00020216, v16_8, 0.0068208),
         );
-        let v16_11 = v16_8 * v16_s9;
-        let v16_13 = v16_s3 * v16_s3;
-        let v16_14 = v16_s0 * v16_s0;
-        let v16_15 = v16_c0 * v16_c0;
-        let v16_16 = Self::__fma(
-            0.00024216,
-            v16_15,
-            Self::__fma(0.00004, v16_14, 0.0003),
-        );
+        let v16_13 = v16_10 * v16_s11;
+        let v16_15 = v16_s5 * v16_s5;
+        let v16_16 = v16_s2 * v16_s2;
+        let v16_17 = v16_c2 * v16_c2;
         let v16_18 = Self::__fma(
-            v16_c3 * v16_c3,
-            v16_16,
+            0.00024216,
+            v16_17,
+            Self::__fma(0.00004, v16_16, 0.0003),
+        );
+        let v16_20 = Self::__fma(
+            v16_c5 * v16_c5,
+            v16_18,
             Self::__fma(
                 0.00064216,
-                v16_13,
-                Self::__fma(0.002487168, v16_c0, 0.3261500705),
+                v16_15,
+                Self::__fma(0.002487168, v16_c2, 0.3261500705),
             ),
         );
-        let v16_21 = Self::__fma(v16_18, v16_c9, -v16_11);
-        let v16_23 = Self::__fma(0.00288, v16_c0, 0.89133);
-        let v16_25 = Self::__fma((-0.00288), v16_5, 0.025375);
-        let v16_27 = Self::__fma(v16_25, v16_s9, v16_23 * v16_c9);
-        let v16_29 = v16_27 * v16_s9;
-        let v16_30 = Self::__fma(
-            0.00004,
-            v16_15,
-            Self::__fma(0.00024216, v16_14, 0.0016),
-        );
-        let v16_32 = v16_8 * v16_c9;
-        let v16_33 = Self::__fma(-(v16_30), v16_s9, v16_32);
-        let v16_35 = v16_s0 * v16_s3;
+        let v16_23 = Self::__fma(v16_20, v16_c11, -v16_13);
+        let v16_25 = Self::__fma(0.00288, v16_c2, 0.89133);
+        let v16_27 = Self::__fma((-0.00288), v16_7, 0.025375);
+        let v16_29 = Self::__fma(-(v16_27), v16_c11, v16_25 * v16_s11);
+        let v16_30 = -v16_29;
+        let v16_31 = v16_30 * v16_s11;
+        let v16_34 = Self::__fma(v16_27, v16_s11, v16_25 * v16_c11);
+        let v16_36 = v16_34 * v16_c11;
         let v16_37 = Self::__fma(
-            -(v16_33),
-            v16_s9,
+            0.00004,
+            v16_17,
+            Self::__fma(0.00024216, v16_16, 0.0016),
+        );
+        let v16_39 = v16_10 * v16_c11;
+        let v16_40 = Self::__fma(-(v16_37), v16_s11, v16_39);
+        let v16_42 = Self::__fma(
+            v16_40,
+            v16_c11,
             Self::__fma(
-                v16_21,
-                v16_c9,
+                v16_23,
+                v16_s11,
                 Self::__fma(
-                    0.000864288,
-                    v16_35,
-                    Self::__fma(0.0406, v16_29, 1.676010322),
+                    (-0.0203),
+                    v16_36,
+                    Self::__fma((-0.0203), v16_31, 0.03798072),
                 ),
             ),
         );
-        let v16_42 = Self::__fma(v16_18, v16_s9, v16_32);
-        let v16_45 = Self::__fma(v16_30, v16_c9, v16_11);
-        let v16_49 = Self::__fma(-(v16_25), v16_c9, v16_23 * v16_s9);
-        let v16_50 = -v16_49;
-        let v16_53 = Self::__fma(v16_27, v16_c9, v16_50 * v16_s9);
+        let v16_46 = Self::__fma(v16_20, v16_s11, v16_39);
+        let v16_48 = v16_30 * v16_c11;
+        let v16_50 = Self::__fma(v16_37, v16_c11, v16_13);
+        let v16_52 = v16_s2 * v16_s5;
         let v16_54 = Self::__fma(
-            -(v16_45),
-            v16_s9,
-            Self::__fma(v16_42, v16_c9, Self::__fma((-0.0203), v16_53, 0.03798072)),
-        );
-        let v16_57 = Self::__fma(v16_54, v16_c38, v16_37 * v16_s38);
-        let v16_61 = Self::__fma(
-            v16_33,
-            v16_c9,
-            Self::__fma(v16_21, v16_s9, Self::__fma((-0.0203), v16_53, 0.03798072)),
-        );
-        let v16_64 = v16_50 * v16_c9;
-        let v16_66 = Self::__fma(
-            v16_45,
-            v16_c9,
+            v16_50,
+            v16_c11,
             Self::__fma(
-                v16_42,
-                v16_s9,
-                Self::__fma(0.000864288, v16_35, 0.0406 * v16_64),
+                v16_46,
+                v16_s11,
+                Self::__fma(0.000864288, v16_52, 0.0406 * v16_48),
             ),
         );
-        let v16_68 = Self::__fma(v16_66, v16_c38, v16_61 * v16_s38);
-        let v16_70 = -v16_49 + 3.79559;
-        let v16_72 = v16_27 + 0.1044;
-        let v16_74 = Self::__fma(-(v16_s38), v16_72, v16_70 * v16_c38);
-        let v16_75 = v16_74 * v16_c38;
-        let v16_76 = Self::__fma(
-            v16_c38,
-            v16_68,
-            Self::__fma(v16_57, v16_s38, Self::__fma(0.8636, v16_75, (-0.125359463375))),
+        let v16_56 = Self::__fma(v16_54, v16_c0, v16_42 * v16_s0);
+        let v16_58 = -v16_29 + 3.79559;
+        let v16_60 = v16_34 + 0.1044;
+        let v16_62 = Self::__fma(-(v16_s0), v16_60, v16_58 * v16_c0);
+        let v16_63 = v16_62 * v16_c0;
+        let v16_65 = v16_34 * v16_s11;
+        let v16_67 = Self::__fma(
+            -(v16_40),
+            v16_s11,
+            Self::__fma(
+                v16_23,
+                v16_c11,
+                Self::__fma(
+                    0.000864288,
+                    v16_52,
+                    Self::__fma(0.0406, v16_65, 1.676010322),
+                ),
+            ),
         );
-        let v16_77 = v16_c3 * v16_s3;
-        let v16_80 = Self::__fma(v16_16, v16_77, (-0.00064216) * v16_77);
-        let v16_82 = v16_c0 * v16_35;
-        let v16_83 = Self::__fma(
+        let v16_70 = Self::__fma(v16_42, v16_c0, v16_67 * v16_s0);
+        let v16_72 = Self::__fma(
+            v16_s0,
+            v16_70,
+            Self::__fma(v16_c0, v16_56, Self::__fma(0.8636, v16_63, (-0.125359463375))),
+        );
+        let v16_73 = v16_c5 * v16_s5;
+        let v16_76 = Self::__fma(v16_18, v16_73, (-0.00064216) * v16_73);
+        let v16_78 = v16_c2 * v16_52;
+        let v16_79 = Self::__fma(
             0.001243584,
-            v16_35,
-            Self::__fma(0.00020216, v16_82, 0.0047376),
+            v16_52,
+            Self::__fma(0.00020216, v16_78, 0.0047376),
         );
-        let v16_85 = Self::__fma(v16_83, v16_c9, v16_s9 * v16_80);
-        let v16_86 = v16_s9 * v16_35;
-        let v16_87 = Self::__fma(
+        let v16_81 = Self::__fma(v16_79, v16_c11, v16_s11 * v16_76);
+        let v16_82 = v16_s11 * v16_52;
+        let v16_83 = Self::__fma(
             (-0.000058464),
-            v16_86,
-            Self::__fma((-0.15005), v16_27, -v16_85 + (-0.023751)),
+            v16_82,
+            Self::__fma((-0.15005), v16_34, -v16_81 + (-0.023751)),
         );
-        let v16_89 = v16_c9 * v16_35;
-        let v16_92 = Self::__fma(v16_80, v16_c9, -(v16_83) * v16_s9);
-        let v16_93 = Self::__fma(
+        let v16_85 = v16_c11 * v16_52;
+        let v16_88 = Self::__fma(v16_76, v16_c11, -(v16_79) * v16_s11);
+        let v16_89 = Self::__fma(
             (-0.15005),
-            v16_50,
+            v16_30,
             Self::__fma(
                 (-0.001243584),
-                v16_35,
-                Self::__fma((-0.000058464), v16_89, -v16_92 + (-0.6903913435)),
+                v16_52,
+                Self::__fma((-0.000058464), v16_85, -v16_88 + (-0.6903913435)),
             ),
         );
-        let v16_95 = Self::__fma(v16_93, v16_s38, v16_87 * v16_c38);
-        let v16_96 = Self::__fma((-0.15005), v16_23, -v16_83);
-        let v16_98 = Self::__fma(
+        let v16_91 = Self::__fma(v16_89, v16_s0, v16_83 * v16_c0);
+        let v16_92 = Self::__fma((-0.15005), v16_25, -v16_79);
+        let v16_94 = Self::__fma(
             (-0.000058464),
-            v16_35,
-            Self::__fma((-0.15005), v16_25, -v16_80),
+            v16_52,
+            Self::__fma((-0.15005), v16_27, -v16_76),
         );
-        let v16_100 = Self::__fma(v16_98, v16_c9, -(v16_s9) * v16_96);
-        let v16_104 = Self::__fma(v16_c9, v16_96, v16_98 * v16_s9);
-        let v16_106 = Self::__fma(v16_104, v16_c38, v16_100 * v16_s38);
-        let v16_107 = Self::__fma(
+        let v16_96 = Self::__fma(v16_94, v16_c11, -(v16_s11) * v16_92);
+        let v16_100 = Self::__fma(v16_c11, v16_92, v16_94 * v16_s11);
+        let v16_102 = Self::__fma(v16_100, v16_c0, v16_96 * v16_s0);
+        let v16_103 = Self::__fma(
             (-0.000058464),
-            v16_5,
+            v16_7,
             Self::__fma(
                 0.000432144,
-                v16_35,
-                Self::__fma(0.00004, v16_15, Self::__fma(0.00024216, v16_14, 0.0016)),
+                v16_52,
+                Self::__fma(0.00004, v16_17, Self::__fma(0.00024216, v16_16, 0.0016)),
             ),
         );
-        let v16_109 = v16_c0 * v16_s0;
-        let v16_110 = Self::__fma(0.001243584, v16_s0, 0.00020216 * v16_109);
-        let v16_111 = v16_c3 * v16_110;
-        let v16_113 = Self::__fma(v16_c9, v16_111, -(v16_107) * v16_s9);
-        let v16_117 = Self::__fma(
-            v16_s9,
-            v16_111,
-            Self::__fma(v16_107, v16_c9, (-0.001243584) * v16_5),
+        let v16_105 = v16_c2 * v16_s2;
+        let v16_106 = Self::__fma(0.001243584, v16_s2, 0.00020216 * v16_105);
+        let v16_107 = v16_c5 * v16_106;
+        let v16_109 = Self::__fma(v16_c11, v16_107, -(v16_103) * v16_s11);
+        let v16_113 = Self::__fma(
+            v16_s11,
+            v16_107,
+            Self::__fma(v16_103, v16_c11, (-0.001243584) * v16_7),
         );
-        let v16_119 = Self::__fma(v16_117, v16_c38, v16_s38 * v16_113);
-        let v16_120 = Self::__fma((-0.001243584), v16_c0, (-0.00064216));
-        let v16_122 = Self::__fma(-(v16_120), v16_s3, 0.000432144 * v16_s0);
-        let v16_124 = v16_c0 * v16_s3;
-        let v16_125 = v16_c3 * v16_c0;
-        let v16_127 = Self::__fma((-0.000432144), v16_125, (-0.000058464) * v16_124);
-        let v16_129 = Self::__fma(
-            v16_127,
-            v16_c9,
-            Self::__fma(v16_122, v16_s9, (-0.001243584) * v16_124),
+        let v16_115 = Self::__fma(v16_113, v16_c0, v16_s0 * v16_109);
+        let v16_116 = Self::__fma((-0.001243584), v16_c2, (-0.00064216));
+        let v16_118 = Self::__fma(-(v16_116), v16_s5, 0.000432144 * v16_s2);
+        let v16_120 = v16_c2 * v16_s5;
+        let v16_121 = v16_c2 * v16_c5;
+        let v16_123 = Self::__fma((-0.000432144), v16_121, (-0.000058464) * v16_120);
+        let v16_125 = Self::__fma(
+            v16_123,
+            v16_c11,
+            Self::__fma(v16_118, v16_s11, (-0.001243584) * v16_120),
         );
-        let v16_133 = Self::__fma(-(v16_127), v16_s9, v16_122 * v16_c9);
-        let v16_135 = Self::__fma(v16_133, v16_s38, v16_c38 * v16_129);
-        let v16_136 = v16_c9 * v16_5;
-        let v16_137 = v16_c0 * v16_s9;
-        let v16_138 = Self::__fma((-0.00004), v16_137, (-0.00004) * v16_136);
-        let v16_140 = v16_c0 * v16_c9;
-        let v16_141 = v16_s9 * v16_5;
-        let v16_142 = Self::__fma((-0.00004), v16_141, 0.00004 * v16_140);
-        let v16_144 = Self::__fma(v16_c38, v16_142, v16_138 * v16_s38);
-        let v16_147 = qd[1] + qd[2];
-        let v16_150 = v16_c38 * qd[0];
-        let v16_152 = v16_s38 * qd[0];
-        let v16_154 = Self::__fma(v16_c9, v16_152, v16_s9 * v16_150);
-        let v16_155 = Self::__fma((-0.0047376), v16_147, 0.0068208 * v16_154);
-        let v16_160 = Self::__fma(-(v16_147), v16_s3, v16_154 * v16_c3);
-        let v16_164 = Self::__fma(-(v16_c9), v16_150, v16_s9 * v16_152);
-        let v16_165 = qd[3] - v16_164;
-        let v16_166 = v16_160 * v16_165;
-        let v16_169 = Self::__fma(-(v16_160), v16_s0, v16_c0 * v16_165);
-        let v16_173 = Self::__fma(v16_c0, v16_160, v16_s0 * v16_165);
-        let v16_174 = v16_169 * v16_173;
-        let v16_175 = qd[1] * v16_150;
-        let v16_177 = qd[1] * v16_152;
-        let v16_179 = -v16_164;
-        let v16_181 = Self::__fma(-(qd[2]), v16_179, v16_s9 * v16_177);
-        let v16_182 = Self::__fma(v16_c9, v16_175, -v16_181);
-        let v16_186 = Self::__fma(qd[3], v16_160, v16_s3 * v16_182);
-        let v16_187 = Self::__fma((-0.00288), v16_186, 0.00288 * v16_174);
-        let v16_192 = Self::__fma(v16_154, v16_s3, v16_147 * v16_c3);
-        let v16_193 = qd[4] + v16_192;
-        let v16_194 = v16_193 * v16_193;
-        let v16_195 = v16_173 * v16_173;
-        let v16_196 = Self::__fma((-0.00288), v16_195, (-0.00288) * v16_194);
-        let v16_198 = Self::__fma(-(v16_s0), v16_196, v16_c0 * v16_187);
-        let v16_199 = v16_179 * v16_179;
-        let v16_201 = Self::__fma(0.0203, v16_147, (-0.15005) * v16_154);
-        let v16_202 = v16_154 * v16_201;
-        let v16_206 = Self::__fma(v16_154, qd[2], v16_s9 * v16_175);
-        let v16_207 = Self::__fma(v16_c9, v16_177, v16_206);
-        let v16_208 = Self::__fma(
+        let v16_129 = Self::__fma(-(v16_123), v16_s11, v16_118 * v16_c11);
+        let v16_131 = Self::__fma(v16_129, v16_s0, v16_c0 * v16_125);
+        let v16_132 = v16_c11 * v16_7;
+        let v16_133 = v16_c2 * v16_s11;
+        let v16_134 = Self::__fma((-0.00004), v16_133, (-0.00004) * v16_132);
+        let v16_136 = v16_c2 * v16_c11;
+        let v16_137 = v16_s11 * v16_7;
+        let v16_138 = Self::__fma((-0.00004), v16_137, 0.00004 * v16_136);
+        let v16_140 = Self::__fma(v16_c0, v16_138, v16_134 * v16_s0);
+        let v16_143 = qd[1] + qd[2];
+        let v16_146 = v16_c0 * qd[0];
+        let v16_148 = v16_s0 * qd[0];
+        let v16_150 = Self::__fma(v16_c11, v16_148, v16_s11 * v16_146);
+        let v16_151 = Self::__fma((-0.0047376), v16_143, 0.0068208 * v16_150);
+        let v16_156 = Self::__fma(-(v16_143), v16_s5, v16_150 * v16_c5);
+        let v16_160 = Self::__fma(-(v16_c11), v16_146, v16_s11 * v16_148);
+        let v16_161 = qd[3] - v16_160;
+        let v16_162 = v16_156 * v16_161;
+        let v16_165 = Self::__fma(-(v16_156), v16_s2, v16_c2 * v16_161);
+        let v16_169 = Self::__fma(v16_c2, v16_156, v16_s2 * v16_161);
+        let v16_170 = v16_165 * v16_169;
+        let v16_171 = qd[1] * v16_146;
+        let v16_173 = qd[1] * v16_148;
+        let v16_175 = -v16_160;
+        let v16_177 = Self::__fma(-(qd[2]), v16_175, v16_s11 * v16_173);
+        let v16_178 = Self::__fma(v16_c11, v16_171, -v16_177);
+        let v16_182 = Self::__fma(qd[3], v16_156, v16_s5 * v16_178);
+        let v16_183 = Self::__fma((-0.00288), v16_182, 0.00288 * v16_170);
+        let v16_188 = Self::__fma(v16_150, v16_s5, v16_143 * v16_c5);
+        let v16_189 = qd[4] + v16_188;
+        let v16_190 = v16_189 * v16_189;
+        let v16_191 = v16_169 * v16_169;
+        let v16_192 = Self::__fma((-0.00288), v16_191, (-0.00288) * v16_190);
+        let v16_194 = Self::__fma(-(v16_s2), v16_192, v16_c2 * v16_183);
+        let v16_195 = v16_175 * v16_175;
+        let v16_197 = Self::__fma(0.0203, v16_143, (-0.15005) * v16_150);
+        let v16_198 = v16_150 * v16_197;
+        let v16_202 = Self::__fma(v16_150, qd[2], v16_s11 * v16_171);
+        let v16_203 = Self::__fma(v16_c11, v16_173, v16_202);
+        let v16_204 = Self::__fma(
             0.0203,
-            v16_207,
-            Self::__fma(0.8636, v16_177, Self::__fma((-0.15005), v16_199, v16_202)),
+            v16_203,
+            Self::__fma(0.8636, v16_173, Self::__fma((-0.15005), v16_195, v16_198)),
         );
-        let v16_210 = v16_c38 * v16_s38 * qd[0] * qd[0];
-        let v16_211 = Self::__fma(0.4318, v16_210, 9.81 * v16_c38);
-        let v16_213 = v16_c38 * v16_c38 * qd[0] * qd[0];
-        let v16_214 = qd[1] * qd[1];
-        let v16_215 = Self::__fma(
+        let v16_206 = v16_c0 * v16_s0 * qd[0] * qd[0];
+        let v16_207 = Self::__fma(0.4318, v16_206, 9.81 * v16_c0);
+        let v16_209 = v16_c0 * v16_c0 * qd[0] * qd[0];
+        let v16_210 = qd[1] * qd[1];
+        let v16_211 = Self::__fma(
             9.81,
-            v16_s38,
-            Self::__fma((-0.4318), v16_214, (-0.4318) * v16_213),
+            v16_s0,
+            Self::__fma((-0.4318), v16_210, (-0.4318) * v16_209),
         );
-        let v16_218 = Self::__fma(-(v16_147), v16_201, v16_215 * v16_c9);
-        let v16_219 = Self::__fma(v16_211, v16_s9, v16_218);
-        let v16_220 = Self::__fma(
+        let v16_214 = Self::__fma(-(v16_143), v16_197, v16_211 * v16_c11);
+        let v16_215 = Self::__fma(v16_207, v16_s11, v16_214);
+        let v16_216 = Self::__fma(
             (-0.15005),
-            v16_207,
-            Self::__fma((-0.0203), v16_199, v16_219),
+            v16_203,
+            Self::__fma((-0.0203), v16_195, v16_215),
         );
-        let v16_222 = Self::__fma(
-            v16_220,
-            v16_c3,
+        let v16_218 = Self::__fma(
+            v16_216,
+            v16_c5,
             Self::__fma(
-                -(v16_208),
-                v16_s3,
-                Self::__fma((-0.4318), v16_186, 0.4318 * v16_166),
+                -(v16_204),
+                v16_s5,
+                Self::__fma((-0.4318), v16_182, 0.4318 * v16_162),
             ),
         );
-        let v16_224 = v16_160 * v16_160;
-        let v16_225 = -v16_192;
-        let v16_226 = v16_225 * v16_225;
-        let v16_227 = v16_154 * v16_179;
-        let v16_228 = v16_147 * v16_179;
-        let v16_229 = v16_228 - v16_182;
-        let v16_232 = Self::__fma(-(v16_215), v16_s9, v16_211 * v16_c9);
-        let v16_233 = Self::__fma(
+        let v16_220 = v16_156 * v16_156;
+        let v16_221 = -v16_188;
+        let v16_222 = v16_221 * v16_221;
+        let v16_223 = v16_150 * v16_175;
+        let v16_224 = v16_143 * v16_175;
+        let v16_225 = v16_224 - v16_178;
+        let v16_228 = Self::__fma(-(v16_211), v16_s11, v16_207 * v16_c11);
+        let v16_229 = Self::__fma(
             0.15005,
-            v16_229,
+            v16_225,
             Self::__fma(
                 0.0203,
-                v16_227,
-                Self::__fma((-0.4318), v16_226, Self::__fma((-0.4318), v16_224, v16_232)),
+                v16_223,
+                Self::__fma((-0.4318), v16_222, Self::__fma((-0.4318), v16_220, v16_228)),
             ),
         );
-        let v16_235 = Self::__fma(v16_233, v16_s0, v16_c0 * v16_222);
-        let v16_239 = qd[5] + v16_169;
-        let v16_243 = Self::__fma(v16_c236, v16_173, -(v16_193) * v16_s236);
-        let v16_244 = v16_239 * v16_243;
-        let v16_248 = Self::__fma(-(v16_173), v16_s236, -(v16_c236) * v16_193);
-        let v16_249 = v16_239 * v16_248;
-        let v16_251 = Self::__fma(-(v16_s236), v16_249, v16_c236 * v16_244);
-        let v16_252 = Self::__fma(
+        let v16_231 = Self::__fma(v16_229, v16_s2, v16_c2 * v16_218);
+        let v16_235 = qd[5] + v16_165;
+        let v16_239 = Self::__fma(v16_c232, v16_169, -(v16_189) * v16_s232);
+        let v16_240 = v16_235 * v16_239;
+        let v16_244 = Self::__fma(-(v16_169), v16_s232, -(v16_c232) * v16_189);
+        let v16_245 = v16_235 * v16_244;
+        let v16_247 = Self::__fma(-(v16_s232), v16_245, v16_c232 * v16_240);
+        let v16_248 = Self::__fma(
             (-0.00004),
-            v16_251,
+            v16_247,
             Self::__fma(
                 0.00288,
-                v16_235,
+                v16_231,
                 Self::__fma(
                     0.4318,
-                    v16_198,
+                    v16_194,
                     Self::__fma(
                         (-0.00064216),
-                        v16_186,
-                        Self::__fma(0.00024216, v16_174, (-0.0013) * v16_166),
+                        v16_182,
+                        Self::__fma(0.00024216, v16_170, (-0.0013) * v16_162),
                     ),
                 ),
             ),
         );
-        let v16_254 = v16_173 * v16_193;
-        let v16_257 = Self::__fma(v16_c3, v16_182, v16_225 * qd[3]);
-        let v16_261 = -v16_207;
-        let v16_263 = Self::__fma(-(v16_261), v16_c0, v16_173 * qd[4]);
-        let v16_264 = Self::__fma(v16_257, v16_s0, v16_263);
-        let v16_265 = Self::__fma((-0.00004), v16_264, (-0.0004) * v16_254);
-        let v16_267 = v16_169 * v16_193;
-        let v16_268 = v16_208 * v16_c3;
-        let v16_269 = v16_c236 * v16_249;
-        let v16_270 = v16_220 * v16_s3;
-        let v16_271 = v16_s236 * v16_244;
-        let v16_272 = v16_225 * v16_165;
-        let v16_276 = Self::__fma(v16_261, v16_s0, v16_169 * qd[4]);
-        let v16_277 = Self::__fma(v16_c0, v16_257, v16_276);
-        let v16_278 = Self::__fma(
+        let v16_250 = v16_169 * v16_189;
+        let v16_253 = Self::__fma(v16_c5, v16_178, v16_221 * qd[3]);
+        let v16_257 = -v16_203;
+        let v16_259 = Self::__fma(-(v16_257), v16_c2, v16_169 * qd[4]);
+        let v16_260 = Self::__fma(v16_253, v16_s2, v16_259);
+        let v16_261 = Self::__fma((-0.00004), v16_260, (-0.0004) * v16_250);
+        let v16_263 = v16_165 * v16_189;
+        let v16_264 = v16_204 * v16_c5;
+        let v16_265 = v16_c232 * v16_245;
+        let v16_266 = v16_216 * v16_s5;
+        let v16_267 = v16_s232 * v16_240;
+        let v16_268 = v16_221 * v16_161;
+        let v16_272 = Self::__fma(v16_257, v16_s2, v16_165 * qd[4]);
+        let v16_273 = Self::__fma(v16_c2, v16_253, v16_272);
+        let v16_274 = Self::__fma(
             0.001243584,
-            v16_257,
+            v16_253,
             Self::__fma(
                 0.00024216,
-                v16_277,
+                v16_273,
                 Self::__fma(
                     (-0.001243584),
-                    v16_272,
+                    v16_268,
                     Self::__fma(
                         0.00004,
-                        v16_271,
+                        v16_267,
                         Self::__fma(
                             0.00288,
-                            v16_270,
+                            v16_266,
                             Self::__fma(
                                 0.00004,
-                                v16_269,
-                                Self::__fma(0.00288, v16_268, 0.00064216 * v16_267),
+                                v16_265,
+                                Self::__fma(0.00288, v16_264, 0.00064216 * v16_263),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_280 = v16_267 + v16_277;
-        let v16_281 = Self::__fma(
-            v16_c0,
-            v16_278,
+        let v16_276 = v16_263 + v16_273;
+        let v16_277 = Self::__fma(
+            v16_c2,
+            v16_274,
             Self::__fma(
-                -(v16_265),
-                v16_s0,
+                -(v16_261),
+                v16_s2,
                 Self::__fma(
                     0.001243584,
-                    v16_280,
-                    Self::__fma(0.0003, v16_257, 0.0016 * v16_272),
+                    v16_276,
+                    Self::__fma(0.0003, v16_253, 0.0016 * v16_268),
                 ),
             ),
         );
-        let v16_283 = Self::__fma((-0.3576198455), v16_147, (-0.0047376) * v16_164);
-        let v16_286 = Self::__fma((-0.89133), v16_154, (-0.025375) * v16_164);
-        let v16_289 = Self::__fma(v16_187, v16_s0, v16_154 * v16_286);
-        let v16_290 = Self::__fma(v16_c0, v16_196, v16_289);
-        let v16_291 = v16_147 * v16_147;
-        let v16_292 = v16_199 - v16_291;
-        let v16_293 = Self::__fma(
-            -(v16_283),
-            v16_179,
+        let v16_279 = Self::__fma((-0.3576198455), v16_143, (-0.0047376) * v16_160);
+        let v16_282 = Self::__fma((-0.89133), v16_150, (-0.025375) * v16_160);
+        let v16_285 = Self::__fma(v16_183, v16_s2, v16_150 * v16_282);
+        let v16_286 = Self::__fma(v16_c2, v16_192, v16_285);
+        let v16_287 = v16_143 * v16_143;
+        let v16_288 = v16_195 - v16_287;
+        let v16_289 = Self::__fma(
+            -(v16_279),
+            v16_175,
             Self::__fma(
-                v16_281,
-                v16_c3,
+                v16_277,
+                v16_c5,
                 Self::__fma(
-                    -(v16_252),
-                    v16_s3,
+                    -(v16_248),
+                    v16_s5,
                     Self::__fma(
-                        -(v16_147),
-                        v16_155,
+                        -(v16_143),
+                        v16_151,
                         Self::__fma(
                             (-0.1337440665),
-                            v16_292,
+                            v16_288,
                             Self::__fma(
                                 (-0.15005),
-                                v16_290,
+                                v16_286,
                                 Self::__fma(
                                     0.3261500705,
-                                    v16_182,
+                                    v16_178,
                                     Self::__fma(
                                         0.011273199,
-                                        v16_207,
-                                        Self::__fma(0.89133, v16_202, 0.769752588 * v16_177),
+                                        v16_203,
+                                        Self::__fma(0.89133, v16_198, 0.769752588 * v16_173),
                                     ),
                                 ),
                             ),
@@ -9060,58 +9069,58 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_297 = Self::__fma(
+        let v16_293 = Self::__fma(
             (-1.529757522),
             qd[1],
-            Self::__fma((-0.6903913435), v16_152, (-0.023751) * v16_150),
+            Self::__fma((-0.6903913435), v16_148, (-0.023751) * v16_146),
         );
-        let v16_299 = Self::__fma(
+        let v16_295 = Self::__fma(
             (-0.6903913435),
             qd[1],
-            Self::__fma(1.676010322, v16_152, 0.03798072 * v16_150),
+            Self::__fma(1.676010322, v16_148, 0.03798072 * v16_146),
         );
-        let v16_301 = v16_147 * v16_154;
-        let v16_302 = v16_225 * v16_160;
-        let v16_303 = Self::__fma(0.3261500705, v16_154, (-0.0068208) * v16_164);
-        let v16_308 = Self::__fma(v16_s0, v16_278, v16_265 * v16_c0);
-        let v16_312 = (-0.00288) * v16_280;
-        let v16_314 = Self::__fma(-(v16_312), v16_s3, v16_c3 * v16_198);
-        let v16_315 = Self::__fma(v16_286, v16_179, -v16_314);
-        let v16_318 = Self::__fma(v16_s3, v16_198, v16_312 * v16_c3);
-        let v16_319 = Self::__fma(
-            v16_283,
-            v16_154,
+        let v16_297 = v16_143 * v16_150;
+        let v16_298 = v16_221 * v16_156;
+        let v16_299 = Self::__fma(0.3261500705, v16_150, (-0.0068208) * v16_160);
+        let v16_304 = Self::__fma(v16_s2, v16_274, v16_261 * v16_c2);
+        let v16_308 = (-0.00288) * v16_276;
+        let v16_310 = Self::__fma(-(v16_308), v16_s5, v16_c5 * v16_194);
+        let v16_311 = Self::__fma(v16_282, v16_175, -v16_310);
+        let v16_314 = Self::__fma(v16_s5, v16_194, v16_308 * v16_c5);
+        let v16_315 = Self::__fma(
+            v16_279,
+            v16_150,
             Self::__fma(
-                v16_147,
-                v16_303,
+                v16_143,
+                v16_299,
                 Self::__fma(
                     0.0203,
-                    v16_318,
+                    v16_314,
                     Self::__fma(
                         (-0.15005),
-                        v16_315,
+                        v16_311,
                         Self::__fma(
                             0.00380751875,
-                            v16_292,
+                            v16_288,
                             Self::__fma(
                                 (-0.011273199),
-                                v16_182,
+                                v16_178,
                                 Self::__fma(
                                     (-0.002630225),
-                                    v16_207,
+                                    v16_203,
                                     Self::__fma(
                                         (-0.025375),
-                                        v16_202,
+                                        v16_198,
                                         Self::__fma(
                                             (-0.0005151125),
-                                            v16_301,
+                                            v16_297,
                                             Self::__fma(
                                                 (-0.018093999),
-                                                v16_228,
+                                                v16_224,
                                                 Self::__fma(
                                                     (-0.0003),
-                                                    v16_302,
-                                                    Self::__fma((-0.02191385), v16_177, v16_308),
+                                                    v16_298,
+                                                    Self::__fma((-0.02191385), v16_173, v16_304),
                                                 ),
                                             ),
                                         ),
@@ -9123,37 +9132,37 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_322 = Self::__fma(
-            v16_319,
-            v16_c9,
+        let v16_318 = Self::__fma(
+            v16_315,
+            v16_c11,
             Self::__fma(
-                v16_299,
+                v16_295,
                 qd[1],
                 Self::__fma(
-                    -(v16_297),
-                    v16_152,
+                    -(v16_293),
+                    v16_148,
                     Self::__fma(
-                        v16_293,
-                        v16_s9,
+                        v16_289,
+                        v16_s11,
                         Self::__fma(
                             0.4318,
-                            v16_318,
+                            v16_314,
                             Self::__fma(
                                 (-0.384876294),
-                                v16_182,
+                                v16_178,
                                 Self::__fma(
                                     (-0.010956925),
-                                    v16_207,
+                                    v16_203,
                                     Self::__fma(
                                         (-0.05217912),
-                                        v16_175,
+                                        v16_171,
                                         Self::__fma(
                                             (-0.010956925),
-                                            v16_301,
+                                            v16_297,
                                             Self::__fma(
                                                 (-0.384876294),
-                                                v16_228,
-                                                (-6.555743048) * v16_177,
+                                                v16_224,
+                                                (-6.555743048) * v16_173,
                                             ),
                                         ),
                                     ),
@@ -9164,124 +9173,124 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_324 = Self::__fma((-0.023751), qd[1], 0.03798072 * v16_152);
-        let v16_329 = Self::__fma(
-            -(v16_319),
-            v16_s9,
+        let v16_320 = Self::__fma((-0.023751), qd[1], 0.03798072 * v16_148);
+        let v16_325 = Self::__fma(
+            -(v16_315),
+            v16_s11,
             Self::__fma(
-                v16_293,
-                v16_c9,
+                v16_289,
+                v16_c11,
                 Self::__fma(
-                    v16_297,
-                    v16_150,
+                    v16_293,
+                    v16_146,
                     Self::__fma(
-                        -(v16_324),
+                        -(v16_320),
                         qd[1],
-                        Self::__fma(1.676010322, v16_175, 0.05217912 * v16_177),
+                        Self::__fma(1.676010322, v16_171, 0.05217912 * v16_173),
                     ),
                 ),
             ),
         );
-        let v16_331 = Self::__fma(v16_s38, v16_329, v16_c38 * v16_322);
-        let v16_332 = v16_16 * v16_s3 * v16_s3;
-        let v16_333 = v16_c3 * v16_c3;
-        let v16_334 = Self::__fma(
+        let v16_327 = Self::__fma(v16_s0, v16_325, v16_c0 * v16_318);
+        let v16_328 = v16_18 * v16_s5 * v16_s5;
+        let v16_329 = v16_c5 * v16_c5;
+        let v16_330 = Self::__fma(
             0.00064216,
-            v16_333,
+            v16_329,
             Self::__fma(
                 0.002487168,
-                v16_c0,
+                v16_c2,
                 Self::__fma(
                     0.0406,
-                    v16_64,
+                    v16_48,
                     Self::__fma(
                         0.0406,
-                        v16_29,
-                        Self::__fma(0.8636, v16_70, v16_332 + (-1.1721376765)),
+                        v16_65,
+                        Self::__fma(0.8636, v16_58, v16_328 + (-1.1721376765)),
                     ),
                 ),
             ),
         );
-        let v16_335 = Self::__fma(
+        let v16_331 = Self::__fma(
             0.00064216,
-            v16_333,
-            Self::__fma(0.002487168, v16_c0, v16_332 + 0.3576198455),
+            v16_329,
+            Self::__fma(0.002487168, v16_c2, v16_328 + 0.3576198455),
         );
-        let v16_336 = Self::__fma((-0.0203), v16_25, -v16_335);
-        let v16_337 = Self::__fma(0.4318, v16_50, Self::__fma(0.0203, v16_25, -v16_336));
-        let v16_338 = v16_s3 * v16_110;
-        let v16_340 = Self::__fma(0.001243584, v16_86, -v16_338);
-        let v16_341 = v16_120 * v16_c3;
-        let v16_342 = v16_s9 * v16_125;
-        let v16_343 = v16_s0 * v16_c9;
-        let v16_344 = Self::__fma((-0.00288), v16_343, (-0.00288) * v16_342);
-        let v16_345 = Self::__fma(
+        let v16_332 = Self::__fma((-0.0203), v16_27, -v16_331);
+        let v16_333 = Self::__fma(0.4318, v16_30, Self::__fma(0.0203, v16_27, -v16_332));
+        let v16_334 = v16_s5 * v16_106;
+        let v16_336 = Self::__fma(0.001243584, v16_82, -v16_334);
+        let v16_337 = v16_116 * v16_c5;
+        let v16_338 = v16_s11 * v16_121;
+        let v16_339 = v16_s2 * v16_c11;
+        let v16_340 = Self::__fma((-0.00288), v16_339, (-0.00288) * v16_338);
+        let v16_341 = Self::__fma(
             0.4318,
-            v16_344,
-            Self::__fma((-0.000058464), v16_s0, -v16_341),
+            v16_340,
+            Self::__fma((-0.000058464), v16_s2, -v16_337),
         );
-        let v16_346 = 0.00004 * v16_35;
-        let v16_347 = Self::__fma((-0.025375), v16_291, -v16_315);
-        let v16_348 = v16_347 * v16_s9;
-        let v16_350 = Self::__fma((-0.89133), v16_291, v16_290);
-        let v16_351 = v16_350 * v16_c9;
-        let v16_352 = Self::__fma(0.1044, v16_152, (-3.79559) * v16_150);
-        let v16_353 = v16_352 * v16_152;
-        let v16_359 = Self::__fma(-(v16_154), v16_155, v16_252 * v16_c3);
-        let v16_360 = Self::__fma(v16_303, v16_179, v16_359);
-        let v16_361 = Self::__fma(v16_281, v16_s3, v16_360);
-        let v16_362 = Self::__fma(
-            v16_324,
-            v16_152,
+        let v16_342 = 0.00004 * v16_52;
+        let v16_343 = Self::__fma((-0.025375), v16_287, -v16_311);
+        let v16_344 = v16_343 * v16_s11;
+        let v16_346 = Self::__fma((-0.89133), v16_287, v16_286);
+        let v16_347 = v16_346 * v16_c11;
+        let v16_348 = Self::__fma(0.1044, v16_148, (-3.79559) * v16_146);
+        let v16_349 = v16_348 * v16_148;
+        let v16_355 = Self::__fma(-(v16_150), v16_151, v16_248 * v16_c5);
+        let v16_356 = Self::__fma(v16_299, v16_175, v16_355);
+        let v16_357 = Self::__fma(v16_277, v16_s5, v16_356);
+        let v16_358 = Self::__fma(
+            v16_320,
+            v16_148,
             Self::__fma(
-                -(v16_299),
-                v16_150,
+                -(v16_295),
+                v16_146,
                 Self::__fma(
                     0.025375,
-                    v16_232,
+                    v16_228,
                     Self::__fma(
                         0.00380751875,
-                        v16_229,
+                        v16_225,
                         Self::__fma(
                             (-0.89133),
-                            v16_219,
+                            v16_215,
                             Self::__fma(
                                 0.018093999,
-                                v16_292,
+                                v16_288,
                                 Self::__fma(
                                     0.0203,
-                                    v16_290,
+                                    v16_286,
                                     Self::__fma(
                                         0.1384816665,
-                                        v16_207,
+                                        v16_203,
                                         Self::__fma(
                                             (-0.6903913435),
-                                            v16_175,
+                                            v16_171,
                                             Self::__fma(
                                                 (-0.4318),
-                                                v16_353,
+                                                v16_349,
                                                 Self::__fma(
                                                     1.638935762,
-                                                    v16_210,
+                                                    v16_206,
                                                     Self::__fma(
                                                         (-1.024164),
-                                                        v16_s38,
+                                                        v16_s0,
                                                         Self::__fma(
                                                             0.4318,
-                                                            v16_351,
+                                                            v16_347,
                                                             Self::__fma(
                                                                 0.0005151125,
-                                                                v16_227,
+                                                                v16_223,
                                                                 Self::__fma(
                                                                     37.2347379,
-                                                                    v16_c38,
+                                                                    v16_c0,
                                                                     Self::__fma(
                                                                         0.023751,
-                                                                        v16_177,
+                                                                        v16_173,
                                                                         Self::__fma(
                                                                             0.04507992,
-                                                                            v16_213,
-                                                                            Self::__fma(0.4318, v16_348, -v16_361),
+                                                                            v16_209,
+                                                                            Self::__fma(0.4318, v16_344, -v16_357),
                                                                         ),
                                                                     ),
                                                                 ),
@@ -9299,91 +9308,91 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_363 = Self::__fma(0.0203, v16_25, -v16_336);
-        let v16_364 = -(v16_338);
-        let v16_365 = Self::__fma((-0.000058464), v16_s0, -v16_341);
-        let v16_366 = Self::__fma(
+        let v16_359 = Self::__fma(0.0203, v16_27, -v16_332);
+        let v16_360 = -(v16_334);
+        let v16_361 = Self::__fma((-0.000058464), v16_s2, -v16_337);
+        let v16_362 = Self::__fma(
             0.025375,
-            v16_232,
+            v16_228,
             Self::__fma(
                 0.00380751875,
-                v16_229,
+                v16_225,
                 Self::__fma(
                     (-0.89133),
-                    v16_219,
+                    v16_215,
                     Self::__fma(
                         0.018093999,
-                        v16_292,
+                        v16_288,
                         Self::__fma(
                             0.0203,
-                            v16_290,
+                            v16_286,
                             Self::__fma(
                                 0.1384816665,
-                                v16_207,
-                                Self::__fma(0.0005151125, v16_227, -v16_361),
+                                v16_203,
+                                Self::__fma(0.0005151125, v16_223, -v16_357),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_368 = 0.00004 * v16_c0;
-        let v16_369 = Self::__fma(
+        let v16_364 = 0.00004 * v16_c2;
+        let v16_365 = Self::__fma(
             (-0.0016),
-            v16_207,
-            Self::__fma((-0.0003), v16_302, v16_308),
+            v16_203,
+            Self::__fma((-0.0003), v16_298, v16_304),
         );
-        let v16_371 = Self::__fma(
+        let v16_367 = Self::__fma(
             0.00004,
-            v16_251,
+            v16_247,
             Self::__fma(
                 (-0.00288),
-                v16_235,
-                Self::__fma(0.00064216, v16_186, (-0.00024216) * v16_174),
+                v16_231,
+                Self::__fma(0.00064216, v16_182, (-0.00024216) * v16_170),
             ),
         );
-        let v16_373 = (-0.00004) * v16_264;
+        let v16_369 = (-0.00004) * v16_260;
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 6, 1>>::zeros();
-            m0[(0, 0)] = v16_76;
-            m0[(0, 1)] = v16_95;
-            m0[(0, 2)] = v16_106;
-            m0[(0, 3)] = v16_119;
-            m0[(0, 4)] = v16_135;
-            m0[(0, 5)] = v16_144;
-            m0[(1, 0)] = v16_95;
-            m0[(1, 1)] = v16_334;
-            m0[(1, 2)] = v16_337;
-            m0[(1, 3)] = v16_340;
-            m0[(1, 4)] = v16_345;
-            m0[(1, 5)] = v16_346;
-            m0[(2, 0)] = v16_106;
-            m0[(2, 1)] = v16_337;
-            m0[(2, 2)] = v16_363;
-            m0[(2, 3)] = v16_364;
-            m0[(2, 4)] = v16_365;
-            m0[(2, 5)] = v16_346;
-            m0[(3, 0)] = v16_119;
-            m0[(3, 1)] = v16_340;
-            m0[(3, 2)] = v16_364;
-            m0[(3, 3)] = v16_30;
-            m0[(3, 5)] = v16_368;
-            m0[(4, 0)] = v16_135;
-            m0[(4, 1)] = v16_345;
-            m0[(4, 2)] = v16_365;
+            m0[(0, 0)] = v16_72;
+            m0[(0, 1)] = v16_91;
+            m0[(0, 2)] = v16_102;
+            m0[(0, 3)] = v16_115;
+            m0[(0, 4)] = v16_131;
+            m0[(0, 5)] = v16_140;
+            m0[(1, 0)] = v16_91;
+            m0[(1, 1)] = v16_330;
+            m0[(1, 2)] = v16_333;
+            m0[(1, 3)] = v16_336;
+            m0[(1, 4)] = v16_341;
+            m0[(1, 5)] = v16_342;
+            m0[(2, 0)] = v16_102;
+            m0[(2, 1)] = v16_333;
+            m0[(2, 2)] = v16_359;
+            m0[(2, 3)] = v16_360;
+            m0[(2, 4)] = v16_361;
+            m0[(2, 5)] = v16_342;
+            m0[(3, 0)] = v16_115;
+            m0[(3, 1)] = v16_336;
+            m0[(3, 2)] = v16_360;
+            m0[(3, 3)] = v16_37;
+            m0[(3, 5)] = v16_364;
+            m0[(4, 0)] = v16_131;
+            m0[(4, 1)] = v16_341;
+            m0[(4, 2)] = v16_361;
             m0[(4, 4)] = 0.00064216;
-            m0[(5, 0)] = v16_144;
-            m0[(5, 1)] = v16_346;
-            m0[(5, 2)] = v16_346;
-            m0[(5, 3)] = v16_368;
+            m0[(5, 0)] = v16_140;
+            m0[(5, 1)] = v16_342;
+            m0[(5, 2)] = v16_342;
+            m0[(5, 3)] = v16_364;
             m0[(5, 5)] = 0.00004;
-            m1[(0, 0)] = v16_331;
-            m1[(1, 0)] = v16_362;
-            m1[(2, 0)] = v16_366;
-            m1[(3, 0)] = v16_369;
-            m1[(4, 0)] = v16_371;
-            m1[(5, 0)] = v16_373;
+            m1[(0, 0)] = v16_327;
+            m1[(1, 0)] = v16_358;
+            m1[(2, 0)] = v16_362;
+            m1[(3, 0)] = v16_365;
+            m1[(4, 0)] = v16_367;
+            m1[(5, 0)] = v16_369;
             (m0, m1)
         }
     }
@@ -9398,8 +9407,8 @@ impl Puma560 {
         let ([v17_s0, v17_s2, v17_s4, v17_s6], [v17_c0, v17_c2, v17_c4, v17_c6]) = Self::__sin_cos4([
             q[5],
             q[0],
-            q[1],
             q[2],
+            q[1],
         ]);
         let ([v17_s15, v17_s20, _, _], [v17_c15, v17_c20, _, _]) = Self::__sin_cos4([
             q[4],
@@ -9407,11 +9416,11 @@ impl Puma560 {
             0.0,
             0.0,
         ]);
-        let v17_8 = v17_s4 * v17_c6;
-        let v17_12 = v17_c4 * v17_c2;
-        let v17_14 = Self::__fma(-(v17_s6), v17_12, -(v17_c2) * v17_8);
+        let v17_8 = v17_c4 * v17_s6;
+        let v17_12 = v17_c6 * v17_c2;
+        let v17_14 = Self::__fma(-(v17_s4), v17_12, -(v17_c2) * v17_8);
         let v17_23 = v17_s4 * v17_s6;
-        let v17_26 = Self::__fma(v17_c6, v17_12, -(v17_c2) * v17_23);
+        let v17_26 = Self::__fma(v17_c4, v17_12, -(v17_c2) * v17_23);
         let v17_29 = Self::__fma(v17_26, v17_c20, -(v17_s2) * v17_s20);
         let v17_31 = Self::__fma(v17_c15, v17_29, v17_14 * v17_s15);
         let v17_35 = Self::__fma(-(v17_26), v17_s20, -(v17_s2) * v17_c20);
@@ -9423,10 +9432,10 @@ impl Puma560 {
             v17_s2,
             Self::__fma(0.0203, v17_26, Self::__fma(0.4318, v17_12, 0.4318 * v17_14)),
         );
-        let v17_47 = v17_c4 * v17_s2;
-        let v17_50 = Self::__fma(-(v17_s2), v17_23, v17_c6 * v17_47);
+        let v17_47 = v17_c6 * v17_s2;
+        let v17_50 = Self::__fma(-(v17_s2), v17_23, v17_c4 * v17_47);
         let v17_53 = Self::__fma(v17_c2, v17_c20, -(v17_50) * v17_s20);
-        let v17_57 = Self::__fma(-(v17_s6), v17_47, -(v17_s2) * v17_8);
+        let v17_57 = Self::__fma(-(v17_s4), v17_47, -(v17_s2) * v17_8);
         let v17_61 = Self::__fma(v17_c2, v17_s20, v17_c20 * v17_50);
         let v17_63 = Self::__fma(v17_c15, v17_61, v17_57 * v17_s15);
         let v17_65 = Self::__fma(v17_c0, v17_63, v17_53 * v17_s0);
@@ -9437,8 +9446,8 @@ impl Puma560 {
             v17_47,
             Self::__fma(0.0203, v17_50, Self::__fma(0.4318, v17_57, (-0.15005) * v17_c2)),
         );
-        let v17_76 = Self::__fma(v17_c4, v17_c6, -v17_23);
-        let v17_80 = Self::__fma(v17_c4, v17_s6, v17_8);
+        let v17_76 = Self::__fma(v17_c6, v17_c4, -v17_23);
+        let v17_80 = Self::__fma(v17_c6, v17_s4, v17_8);
         let v17_81 = v17_c20 * v17_80;
         let v17_83 = Self::__fma(v17_c15, v17_81, v17_s15 * v17_76);
         let v17_85 = v17_s20 * v17_80;
@@ -9447,7 +9456,7 @@ impl Puma560 {
         let v17_93 = Self::__fma(v17_c15, v17_76, -(v17_s15) * v17_81);
         let v17_94 = Self::__fma(
             0.4318,
-            v17_s4,
+            v17_s6,
             Self::__fma(0.4318, v17_76, Self::__fma(0.0203, v17_80, 0.6718299999999999)),
         );
         {
@@ -9484,9 +9493,9 @@ impl Puma560 {
         ]);
         let (v18_s59, v18_c59) = Self::__sin_cos(q[4]);
         let v18_7 = v18_c4 * v18_s0;
-        let v18_11 = v18_s4 * v18_s2;
+        let v18_11 = v18_s2 * v18_s4;
         let v18_13 = Self::__fma(-(v18_s0), v18_11, v18_c2 * v18_7);
-        let v18_14 = v18_s4 * v18_c2;
+        let v18_14 = v18_c2 * v18_s4;
         let v18_17 = Self::__fma(-(v18_s2), v18_7, -(v18_s0) * v18_14);
         let v18_19 = v18_17 + v18_7;
         let v18_20 = Self::__fma(
