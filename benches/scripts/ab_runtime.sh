@@ -4,10 +4,12 @@
 # round; each result is kept whole by black_box, so no entry is optimised away).
 #   benches/scripts/ab_runtime.sh A.rs B.rs FUNCTION     (FUNCTION: tau M g cqd dtau fd Y)
 # Where a large straight-line function lands in memory moves its time by up to 40 % on its own
-# (the same code ran 282 or 424 ns 256 bytes apart), so the binary is built AB_SHIFTS times
-# (default 8), both sides moved by 0, 448, 896, … bytes of padding ahead of them, AB_ROUNDS
-# rounds each (default 2); a line per placement (the minimum ns per call of each side, b/a), then
-# the median over the placements: the figure to quote.
+# (the same B ran 282 or 424 ns 256 bytes apart, and one binary's second side ran slower than
+# its first in every placement), so each side gets a binary of its own, the two identical but for
+# the generated file, and both are built AB_SHIFTS times (default 8), the function moved by 0,
+# 448, 896, … bytes of padding; the two binaries run in turn, AB_ROUNDS times each (default 2). A
+# line per placement (the lowest ns per call of each side, b/a), then the median over the
+# placements: the figure to quote.
 # Make A from the old binary: git worktree add /tmp/old REV && (cd /tmp/old && cargo build
 # --release --bin denavit) && /tmp/old/target/release/denavit generate ROBOT -o A.rs; B from the
 # new one. Pinned to the last CPU, built for the native CPU (as ../shared/bench does).
@@ -35,10 +37,9 @@ cat > "$dir/src/main.rs" <<EOF
 use nalgebra::SVector;
 use std::hint::black_box;
 use std::time::Instant;
-mod a { include!("$a"); }
-mod b { include!("$b"); }
-const NQ: usize = a::$sa::NQ;
-const NV: usize = a::$sa::NV;
+mod side { include!("SIDE_FILE"); }
+const NQ: usize = side::SIDE_NAME::NQ;
+const NV: usize = side::SIDE_NAME::NV;
 type X = (SVector<f64, NQ>, SVector<f64, NV>, SVector<f64, NV>);
 fn inputs() -> Vec<X> {
     let mut s = 12345u64;
@@ -82,39 +83,40 @@ macro_rules! call {
         }
     }};
 }
-// Each side's function is called through a function of its own that is never inlined into the
-// timing loop: inlined, the two sides' code is laid out and register-allocated inside the loop's
-// closures, and the side written first moved by up to 20 % with the same code.
-/// Padding ahead of the two sides: each build moves them by another amount.
+// The side's function is called through a function of its own that is never inlined into the
+// timing loop: inlined, it is laid out and register-allocated inside the loop's closure.
+// The function in a section of its own, after a 4 KiB boundary and a padding that each build
+// changes: the same address in both sides' binaries.
+core::arch::global_asm!(
+    ".pushsection .text.ab_side,\"ax\",@progbits",
+    ".p2align 12",
+    ".skip PAD_BYTES, 0x90",
+    ".popsection"
+);
 #[inline(never)]
-fn pad() { unsafe { core::arch::asm!(".skip PAD_BYTES, 0x90") } }
-#[inline(never)]
-fn side_a(r: &a::$sa, x: &X) -> f64 { call!(r, x) }
-#[inline(never)]
-fn side_b(r: &b::$sb, x: &X) -> f64 { call!(r, x) }
+#[link_section = ".text.ab_side"]
+fn side_fn(r: &side::SIDE_NAME, x: &X) -> f64 { call!(r, x) }
 fn main() {
     let xs = inputs();
-    let (ra, rb) = (a::$sa::default(), b::$sb::default());
-    let which = "$which";
-    pad();
-    for round in 0..ROUNDS {
-        let (ta, tb) = (time(&xs, &|x| side_a(&ra, x)), time(&xs, &|x| side_b(&rb, x)));
-        println!(
-            "round {round} {which}: a min {:.1} median {:.1} ns, b min {:.1} median {:.1} ns, b/a min {:.3} median {:.3}",
-            ta.0, ta.1, tb.0, tb.1, tb.0 / ta.0, tb.1 / ta.1
-        );
-    }
+    let r = side::SIDE_NAME::default();
+    let t = time(&xs, &|x| side_fn(&r, x));
+    println!("{:.1} {:.1}", t.0, t.1);
 }
 EOF
 mv "$dir/src/main.rs" "$dir/main.rs.in"
 shifts=${AB_SHIFTS:-8}; rounds=${AB_ROUNDS:-2}
 for ((k = 0; k < shifts; k++)); do
   pad=$((k * 448))
-  sed "s/PAD_BYTES/$pad/; s/ROUNDS/$rounds/" "$dir/main.rs.in" > "$dir/src/main.rs"
-  (cd "$dir" && RUSTFLAGS="-C target-cpu=native" cargo build --release -q)
-  # The lowest time of each side over the rounds, and their ratio.
-  taskset -c "$(($(nproc) - 1))" "$dir/target/release/ab" |
-    awk -v pad="$pad" '{ a = $6; b = $12; if (NR == 1 || a < ma) ma = a; if (NR == 1 || b < mb) mb = b }
+  for side in a b; do
+    if [ $side = a ]; then file=$a; struct=$sa; else file=$b; struct=$sb; fi
+    sed "s|SIDE_FILE|$file|; s/SIDE_NAME/$struct/g; s/PAD_BYTES/$pad/" "$dir/main.rs.in" > "$dir/src/main.rs"
+    (cd "$dir" && RUSTFLAGS="-C target-cpu=native" cargo build --release -q)
+    cp "$dir/target/release/ab" "$dir/side_$side"
+  done
+  # The two binaries in turn; the lowest time of each side over the rounds, and their ratio.
+  for ((r = 0; r < rounds; r++)); do
+    for side in a b; do echo "$side $(taskset -c "$(($(nproc) - 1))" "$dir/side_$side")"; done
+  done | awk -v pad="$pad" '$1 == "a" && (ma == "" || $2 < ma) { ma = $2 } $1 == "b" && (mb == "" || $2 < mb) { mb = $2 }
       END { printf "padding %5d: a %.1f ns, b %.1f ns, b/a %.3f\n", pad, ma, mb, mb / ma }'
 done | tee "$dir/placements.txt"
 awk '{ print $NF }' "$dir/placements.txt" | sort -n |
