@@ -60,6 +60,31 @@ fn symbols(v: Vec<Symbol>) -> Vec<Expr> {
     v.into_iter().map(Expr::symbol).collect()
 }
 
+/// The entries of q of each branch of the tree (each subtree of the root: a leg, a finger), when
+/// it has two or more; codegen computes what B needs of one branch in a helper of its own.
+fn branches(robot: &Robot) -> Vec<Vec<denavit_codegen::Input>> {
+    let parents = robot.coordinate_parents();
+    let offset = robot.nq() - robot.joint_dof();
+    let root = |mut i: usize| {
+        while let Some(p) = parents[i] {
+            i = p;
+        }
+        i
+    };
+    let mut groups: Vec<(usize, Vec<denavit_codegen::Input>)> = Vec::new();
+    for i in 0..parents.len() {
+        let (r, entry) = (root(i), denavit_codegen::Input::Entry("q", offset + i));
+        match groups.iter_mut().find(|(g, _)| *g == r) {
+            Some((_, group)) => group.push(entry),
+            None => groups.push((r, vec![entry])),
+        }
+    }
+    if groups.len() < 2 {
+        return Vec::new();
+    }
+    groups.into_iter().map(|(_, g)| g).collect()
+}
+
 /// The Slotine–Li reference rates as inputs: `qd_r[i]` and `qdd_r[i]`.
 fn insert_reference_rates(
     robot: &Robot,

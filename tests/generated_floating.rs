@@ -2,13 +2,18 @@
 //! like a snapshot) against the engine at random states with unit quaternions: B, C q̇, g, τ,
 //! Y·Π = τ, forward dynamics, the centre of mass, the centroidal momentum (against each body's
 //! momentum summed), the leaf frames' poses and velocities (J v against the forward pass), to
-//! 1e-12; and the golden check that regenerating gives the same bytes.
+//! 1e-12; an 18-dof quadruped's B, whose code is split leg by leg (tests/generated/quadruped18.rs);
+//! and the golden check that regenerating gives the same bytes.
 #![allow(clippy::needless_range_loop)]
 
 mod support;
 
 mod solo12 {
     include!("generated/solo12.rs");
+}
+
+mod quadruped18 {
+    include!("generated/quadruped18.rs");
 }
 
 mod floating_arm {
@@ -30,13 +35,21 @@ const TOL: f64 = 1e-12;
 const FILE: &str = "examples/urdf/solo12.urdf";
 
 fn robot() -> Robot {
-    let text = std::fs::read_to_string(root().join(FILE)).expect("solo12.urdf");
+    floating_urdf(FILE)
+}
+
+/// A URDF file of the project on a floating base.
+fn floating_urdf(path: &str) -> Robot {
+    let text = std::fs::read_to_string(root().join(path)).expect("the URDF file");
     let options = UrdfOptions {
         floating_base: true,
         ..UrdfOptions::default()
     };
-    parse_urdf(&text, "solo12.urdf", &options).expect("reads")
+    let name = path.rsplit('/').next().unwrap_or(path);
+    parse_urdf(&text, name, &options).expect("reads")
 }
+
+const QUADRUPED: &str = "tests/data/urdf/quadruped18.urdf";
 
 /// A random state: base position in (−1, 1), a unit quaternion, angles, velocities and
 /// accelerations.
@@ -130,6 +143,52 @@ fn solo12_agrees_with_the_engine() {
             qdd.clone(),
         );
         whole_body(&robot, &code, &q, &qd, &what);
+    }
+}
+
+/// The quadruped's B is long enough to be computed leg by leg (codegen's `branches.rs`): its
+/// generated code against the composite rigid body algorithm, and τ beside it.
+#[test]
+fn quadruped18_split_mass_matrix_agrees_with_the_engine() {
+    let text =
+        std::fs::read_to_string(root().join("tests/generated/quadruped18.rs")).expect("golden");
+    for k in 0..4 {
+        assert!(
+            text.contains(&format!("fn __mass_matrix_branch{k}(")),
+            "B is no longer split by legs: this test no longer covers the split"
+        );
+    }
+    let robot = floating_urdf(QUADRUPED);
+    let chain = robot.instance_f64(&[]).expect("numeric");
+    let code = quadruped18::Quadruped18;
+    for seed in 0..8 {
+        let (q, qd, qdd) = state(seed);
+        let (gq, gv, ga) = (v::<19>(&q), v::<18>(&qd), v::<18>(&qdd));
+        let trig = f64::cos_sin(&q[7..]);
+        let still = vec![0.0; 12];
+        let x = State {
+            q: &q[7..],
+            trig: &trig,
+            qd: &still,
+            qdd: &still,
+            base: None,
+        };
+        let b = mass_matrix_crba(&chain, &x);
+        let err = rel_err(
+            &entries(&code.mass_matrix(&gq)),
+            &(0..18 * 18).map(|k| b[k % 18][k / 18]).collect::<Vec<_>>(),
+            1.0,
+        );
+        assert!(err < TOL, "quadruped18 state {seed}: B differs by {err:e}");
+        let err = rel_err(
+            &entries(&code.inverse_dynamics(&gq, &gv, &ga)),
+            &inverse_dynamics(&chain, &q, &qd, &qdd, Terms::ALL),
+            1.0,
+        );
+        assert!(
+            err < TOL,
+            "quadruped18 state {seed}: tau differs by {err:e}"
+        );
     }
 }
 
@@ -421,6 +480,21 @@ fn generated_file_is_up_to_date() {
     assert!(
         old == text,
         "tests/generated/solo12.rs is out of date: run `denavit generate solo12.urdf --floating-base -o ../../tests/generated/solo12.rs` from examples/urdf and review the diff"
+    );
+    let robot = floating_urdf(QUADRUPED);
+    let header = "From quadruped18.urdf; regenerate with `denavit generate quadruped18.urdf --floating-base -o FILE.rs`.";
+    let (text, _) = denavit::generate::generate_source(
+        &robot,
+        &denavit::generate::struct_name(&robot.name),
+        denavit::dynamics::base::Parameterisation::File,
+        header,
+    )
+    .expect("generates");
+    let old =
+        std::fs::read_to_string(root().join("tests/generated/quadruped18.rs")).unwrap_or_default();
+    assert!(
+        old == text,
+        "tests/generated/quadruped18.rs is out of date: run `denavit generate quadruped18.urdf --floating-base -o ../../generated/quadruped18.rs` from tests/data/urdf and review the diff"
     );
     let robot = support::data_robot("floating_arm");
     let header =

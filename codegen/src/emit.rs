@@ -99,6 +99,10 @@ pub struct RobotCode {
     /// The length of each vector argument that is not NV long (`q`: NQ; `pi`: the base
     /// parameters), by name.
     pub argument_lengths: Vec<(&'static str, usize)>,
+    /// The inputs of each branch of a tree (the root's subtrees: legs, fingers), when it has two
+    /// or more: a symmetric matrix's statements that read one branch only go into a helper of
+    /// their own (`branches.rs`).
+    pub branches: Vec<Vec<Input>>,
     pub graph: Graph,
     pub functions: Vec<Function>,
     /// Items written before the impl, passed in by the caller (a robot's enum of frames).
@@ -130,6 +134,7 @@ pub(crate) struct Shape<'c> {
     graph: &'c Graph,
     dof: usize,
     argument_lengths: &'c [(&'static str, usize)],
+    branches: &'c [Vec<Input>],
 }
 
 impl RobotCode {
@@ -138,6 +143,7 @@ impl RobotCode {
             graph: &self.graph,
             dof: self.dof,
             argument_lengths: &self.argument_lengths,
+            branches: &self.branches,
         }
     }
 }
@@ -192,13 +198,39 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         &low.values,
         &lane_entries,
     );
+    let args: Vec<TokenStream> = f
+        .args
+        .iter()
+        .map(|a| {
+            let id = Ident::new(a, Span::call_site());
+            let length = code.argument_lengths.iter().find(|(name, _)| name == a);
+            let ty = vector_type(length.map_or(n, |(_, l)| *l));
+            quote!(#id: &#ty)
+        })
+        .collect();
+    let mut helpers = Vec::new();
+    let body = match &f.output {
+        Output::Matrix {
+            symmetric: true, ..
+        } if code.branches.len() >= 2 && low.stats.mul + low.stats.add >= crate::branches::LONG => {
+            let sig = crate::branches::Signature {
+                name: &f.name,
+                args: &args,
+                arg_names: &f.args,
+                ret: &ret,
+                prefix,
+            };
+            match crate::branches::split(body, &build, code.branches, &sig) {
+                Ok(split) => {
+                    helpers = split.helpers;
+                    split.body
+                }
+                Err(body) => body,
+            }
+        }
+        _ => body,
+    };
     let stmts = &crate::flat_lets::flatten(body);
-    let args = f.args.iter().map(|a| {
-        let id = Ident::new(a, Span::call_site());
-        let length = code.argument_lengths.iter().find(|(name, _)| name == a);
-        let ty = vector_type(length.map_or(n, |(_, l)| *l));
-        quote!(#id: &#ty)
-    });
     let name = format_ident!("{}", f.name);
     let s = low.stats;
     let vector = match s.vector {
@@ -224,6 +256,8 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
                 #(#stmts)*
                 #build
             }
+
+            #(#helpers)*
         },
         s,
     )

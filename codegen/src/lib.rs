@@ -7,6 +7,7 @@
 //! function on a worker thread, `parallel.rs`),
 //! and `write.rs` writes a file only when it changed, atomically.
 
+mod branches;
 mod emit;
 mod flat_lets;
 mod ir;

@@ -146,6 +146,7 @@ mod tests {
             nq: 4,
             base_parameters: 0,
             argument_lengths: Vec::new(),
+            branches: Vec::new(),
             graph: g,
             functions,
             items: proc_macro2::TokenStream::new(),

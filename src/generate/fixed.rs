@@ -121,6 +121,7 @@ pub(super) fn robot_code(
         fields,
         dof: n,
         nq: n,
+        branches: super::branches(robot),
         graph: b.graph,
         functions,
         items: TokenStream::new(),

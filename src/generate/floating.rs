@@ -87,6 +87,7 @@ pub fn floating_robot_code(
         fields,
         dof: nv,
         nq,
+        branches: super::branches(robot),
         graph: b.graph,
         functions,
         items: TokenStream::new(),

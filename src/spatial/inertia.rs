@@ -72,7 +72,11 @@ impl<S: Scalar> LinkInertia<S> {
         };
         let upper = [0, 1, 2].map(|i| [0, 1, 2].map(|j| (j >= i).then(|| entry(i, j))));
         let inertia = [0, 1, 2].map(|i| {
-            [0, 1, 2].map(|j| upper[i.min(j)][i.max(j)].clone().expect("the upper triangle"))
+            [0, 1, 2].map(|j| {
+                upper[i.min(j)][i.max(j)]
+                    .clone()
+                    .expect("the upper triangle")
+            })
         });
         LinkInertia {
             mass: m.clone(),
