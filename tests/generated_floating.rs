@@ -467,49 +467,43 @@ fn floating_arm_agrees_with_the_engine() {
 /// Regenerating gives the checked-in bytes.
 #[test]
 fn generated_file_is_up_to_date() {
-    let robot = robot();
-    let header = "From solo12.urdf; regenerate with `denavit generate solo12.urdf --floating-base -o FILE.rs`.";
-    let (text, _) = denavit::generate::generate_source(
-        &robot,
-        &denavit::generate::struct_name(&robot.name),
-        denavit::dynamics::base::Parameterisation::File,
-        header,
-    )
-    .expect("generates");
-    let old = std::fs::read_to_string(root().join("tests/generated/solo12.rs")).unwrap_or_default();
-    assert!(
-        old == text,
-        "tests/generated/solo12.rs is out of date: run `denavit generate solo12.urdf --floating-base -o ../../tests/generated/solo12.rs` from examples/urdf and review the diff"
+    up_to_date(&robot(), "solo12.urdf", "examples/urdf", "solo12.rs");
+    up_to_date(
+        &floating_urdf(QUADRUPED),
+        "quadruped18.urdf",
+        "tests/data/urdf",
+        "quadruped18.rs",
     );
-    let robot = floating_urdf(QUADRUPED);
-    let header = "From quadruped18.urdf; regenerate with `denavit generate quadruped18.urdf --floating-base -o FILE.rs`.";
-    let (text, _) = denavit::generate::generate_source(
-        &robot,
-        &denavit::generate::struct_name(&robot.name),
-        denavit::dynamics::base::Parameterisation::File,
-        header,
-    )
-    .expect("generates");
-    let old =
-        std::fs::read_to_string(root().join("tests/generated/quadruped18.rs")).unwrap_or_default();
-    assert!(
-        old == text,
-        "tests/generated/quadruped18.rs is out of date: run `denavit generate quadruped18.urdf --floating-base -o ../../generated/quadruped18.rs` from tests/data/urdf and review the diff"
+    up_to_date(
+        &support::data_robot("floating_arm"),
+        "floating_arm.toml",
+        "tests/data",
+        "floating_arm.rs",
     );
-    let robot = support::data_robot("floating_arm");
+}
+
+/// tests/generated/`golden` is what `denavit generate` writes for `file` (in folder `dir`; a URDF
+/// on a floating base).
+fn up_to_date(robot: &Robot, file: &str, dir: &str, golden: &str) {
+    let flags = if file.ends_with(".urdf") {
+        " --floating-base"
+    } else {
+        ""
+    };
     let header =
-        "From floating_arm.toml; regenerate with `denavit generate floating_arm.toml -o FILE.rs`.";
+        format!("From {file}; regenerate with `denavit generate {file}{flags} -o FILE.rs`.");
     let (text, _) = denavit::generate::generate_source(
-        &robot,
+        robot,
         &denavit::generate::struct_name(&robot.name),
         denavit::dynamics::base::Parameterisation::File,
-        header,
+        &header,
     )
     .expect("generates");
-    let old =
-        std::fs::read_to_string(root().join("tests/generated/floating_arm.rs")).unwrap_or_default();
+    let path = format!("tests/generated/{golden}");
+    let old = std::fs::read_to_string(root().join(&path)).unwrap_or_default();
+    let up = "../".repeat(dir.split('/').count());
     assert!(
         old == text,
-        "tests/generated/floating_arm.rs is out of date: run `denavit generate floating_arm.toml -o ../generated/floating_arm.rs` from tests/data and review the diff"
+        "{path} is out of date: run `denavit generate {file}{flags} -o {up}{path}` from {dir} and review the diff"
     );
 }
