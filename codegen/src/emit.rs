@@ -191,12 +191,33 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
+    // A long B on a tree is split by branches (its helpers store through `&mut m`); a shorter one
+    // is written in pairs where that saves stores and stores bound it (`returned.rs`).
+    let operations = low.stats.mul + low.stats.add;
+    let (split, packed) = match &f.output {
+        Output::Matrix {
+            rows,
+            symmetric: true,
+            entries,
+            ..
+        } => {
+            let split = code.branches.len() >= 2 && operations >= crate::branches::LONG;
+            let written = entries
+                .iter()
+                .filter(|id| code.graph.nodes[**id] != crate::ir::Op::Const(0.0))
+                .count();
+            let packed = !split && crate::returned::pack(operations, *rows, written);
+            (split, packed)
+        }
+        _ => (false, false),
+    };
     let (ret, body, build) = crate::returned::returned(
         code.graph,
         &f.output,
         std::mem::take(&mut low.stmts),
         &low.values,
         &lane_entries,
+        packed,
     );
     let args: Vec<TokenStream> = f
         .args
@@ -210,9 +231,7 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         .collect();
     let mut helpers = Vec::new();
     let body = match &f.output {
-        Output::Matrix {
-            symmetric: true, ..
-        } if code.branches.len() >= 2 && low.stats.mul + low.stats.add >= crate::branches::LONG => {
+        _ if split => {
             let sig = crate::branches::Signature {
                 name: &f.name,
                 args: &args,

@@ -5,6 +5,14 @@
 //! of the A/B (BENCHMARKS.md, stop 32). The other outputs are stored at the end: stored as
 //! computed, the UR5's ∂τ (blocks) and the Panda's regressor ran 2–5 % slower, τ and C q̇ (vectors)
 //! the same.
+//!
+//! A large symmetric matrix with few operations per entry (a floating base's B) is bound by its
+//! stores: Solo-12's B ran 16 % faster without its mirrored stores. Where it saves stores (`pack`),
+//! such a matrix is written two entries at a time into uninitialised memory, every entry once
+//! (zeros included), instead of zeroed first (four entries a store) and then written entry by
+//! entry: Solo-12's B ran 13 % faster so and the floating arm's 2.5 %; the Panda's (dense, ten
+//! operations per entry) ran 4 % slower and the Allegro hand's (block-diagonal: as many stores
+//! either way) 2–10 % slower, and neither passes the test (BENCHMARKS.md, stop 33).
 
 use crate::emit::Output;
 use crate::emit::{lit, matrix_type, vector_type};
@@ -13,13 +21,23 @@ use proc_macro2::{TokenStream, TokenTree};
 use quote::{format_ident, quote};
 use std::collections::HashMap;
 
-/// The function's return type, its statements with the stores placed, and the value it returns.
+/// Whether a symmetric n × n matrix of `operations` with `written` entries not zero (mirrored
+/// ones counted) is written in pairs: fewer than four operations per entry (its stores bound it),
+/// and pairs (n²/2 stores) at most three quarters of zeroing (n²/4) plus the entries.
+pub(crate) fn pack(operations: usize, n: usize, written: usize) -> bool {
+    let entries = n * n;
+    operations < 4 * entries && 4 * entries.div_ceil(2) <= 3 * (entries.div_ceil(4) + written)
+}
+
+/// The function's return type, its statements with the stores placed, and the value it returns;
+/// with `packed`, a symmetric matrix is written in pairs of entries (see the module's first lines).
 pub(crate) fn returned(
     graph: &Graph,
     output: &Output,
     body: Vec<TokenStream>,
     values: &HashMap<NodeId, TokenStream>,
     lane_entries: &HashMap<usize, TokenStream>,
+    packed: bool,
 ) -> (TokenStream, Vec<TokenStream>, TokenStream) {
     let mut stores: Vec<(TokenStream, TokenStream)> = Vec::new();
     let (ret, decls, build) = match output {
@@ -28,6 +46,27 @@ pub(crate) fn returned(
             let vals = v.iter().map(|id| &values[id]);
             let ty = vector_type(v.len());
             (ty.clone(), Vec::new(), quote!(<#ty>::from([#(#vals),*])))
+        }
+        Output::Matrix {
+            rows,
+            cols,
+            symmetric: true,
+            entries,
+        } if packed => {
+            debug_assert!(lane_entries.is_empty(), "no vector code adds to B");
+            let ty = matrix_type(*rows, *cols);
+            stores = pair_stores(graph, *rows, entries, values);
+            let (r, c) = (lit(*rows), lit(*cols));
+            (
+                ty.clone(),
+                vec![
+                    store2_helper(),
+                    quote!(let mut m = ::core::mem::MaybeUninit::<[[f64; #r]; #c]>::uninit();),
+                    quote!(let m_entries = m.as_mut_ptr() as *mut f64;),
+                ],
+                // SAFETY: the pair stores write every entry of the array once (`pair_stores`).
+                quote!(<#ty>::from_array_storage(::nalgebra::ArrayStorage(unsafe { m.assume_init() }))),
+            )
         }
         Output::Matrix {
             rows,
@@ -80,6 +119,41 @@ pub(crate) fn returned(
             (ret, body, quote!({ #(#decls)* #(#sets)* #build }))
         }
     }
+}
+
+/// A symmetric n × n matrix's stores in column-major pairs of entries, every entry once (the
+/// last alone when n² is odd), each pair after both its values: `__store2`.
+fn pair_stores(
+    graph: &Graph,
+    n: usize,
+    entries: &[NodeId],
+    values: &HashMap<NodeId, TokenStream>,
+) -> Vec<(TokenStream, TokenStream)> {
+    // Entry k of the column-major array: row k % n, column k / n, from the upper triangle.
+    let value = |k: usize| {
+        let (i, j) = (k % n, k / n);
+        let id = entries[i.min(j) * n + i.max(j)];
+        match graph.nodes[id] {
+            Op::Const(c) if c == 0.0 => quote!(0.0),
+            _ => values[&id].clone(),
+        }
+    };
+    (0..n * n)
+        .step_by(2)
+        .map(|k| {
+            let (a, at) = (value(k), lit(k));
+            if k + 1 < n * n {
+                let b = value(k + 1);
+                // SAFETY: entries k and k + 1 are inside the n × n array `m_entries` points to.
+                (
+                    quote!(#a #b),
+                    quote!(unsafe { __store2(m_entries, #at, #a, #b) };),
+                )
+            } else {
+                (a.clone(), quote!(unsafe { m_entries.add(#at).write(#a) };))
+            }
+        })
+        .collect()
 }
 
 /// A matrix's stores, each with the value it writes: the entries that are not zero (the matrix
@@ -218,6 +292,31 @@ pub(crate) fn interleave(
     out
 }
 
+/// `__store2`, declared in the function that writes a matrix in pairs (so that no other impl holds
+/// `unsafe` code): entries k and k + 1 in one 16-byte store where the target has SSE2 (every
+/// x86_64).
+fn store2_helper() -> TokenStream {
+    quote! {
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(p.add(k), ::core::arch::x86_64::_mm_set_pd(b, a))
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -238,12 +337,67 @@ mod tests {
                 entries: vec![zero; 4],
                 symmetric,
             };
-            let (_, body, build) =
-                returned(&g, &output, Vec::new(), &HashMap::new(), &HashMap::new());
+            let (_, body, build) = returned(
+                &g,
+                &output,
+                Vec::new(),
+                &HashMap::new(),
+                &HashMap::new(),
+                false,
+            );
             let code = quote!(#(#body)* #build).to_string();
             assert!(code.contains("let mut m ="), "{code}");
             assert!(!code.contains("m ["), "{code}");
         }
+    }
+
+    /// Packed, a symmetric 3 × 3 matrix writes its nine entries once each, in pairs, after the
+    /// statements of their values, and returns the array it filled.
+    #[test]
+    fn a_packed_matrix_writes_every_entry_once() {
+        let mut g = Graph::default();
+        let zero = g.push(Op::Const(0.0));
+        let (x, y) = (g.push(Op::Const(2.0)), g.push(Op::Const(3.0)));
+        let values: HashMap<NodeId, TokenStream> =
+            [(x, quote!(v1)), (y, quote!(v2))].into_iter().collect();
+        // [[v1, v2, 0], [v2, 0, 0], [0, 0, v1]]: the lower triangle is never read.
+        let output = Output::Matrix {
+            rows: 3,
+            cols: 3,
+            entries: vec![x, y, zero, zero, zero, zero, zero, zero, x],
+            symmetric: true,
+        };
+        let body = vec![quote!(let v1 = q[0];), quote!(let v2 = q[1];)];
+        let (_, body, build) = returned(&g, &output, body, &values, &HashMap::new(), true);
+        let out = text(&body[1..]);
+        assert!(
+            text(&body[..1])[0].contains("fn __store2"),
+            "{:?}",
+            text(&body)
+        );
+        let want = [
+            "let mut m = :: core :: mem :: MaybeUninit :: < [[f64 ; 3] ; 3] > :: uninit () ;",
+            "let m_entries = m . as_mut_ptr () as * mut f64 ;",
+            "unsafe { __store2 (m_entries , 4 , 0.0 , 0.0) } ;",
+            "unsafe { __store2 (m_entries , 6 , 0.0 , 0.0) } ;",
+            "let v1 = q [0] ;",
+            "unsafe { m_entries . add (8) . write (v1) } ;",
+            "let v2 = q [1] ;",
+            "unsafe { __store2 (m_entries , 0 , v1 , v2) } ;",
+            "unsafe { __store2 (m_entries , 2 , 0.0 , v2) } ;",
+        ];
+        assert_eq!(out, want);
+        assert!(build.to_string().contains("assume_init"), "{build}");
+    }
+
+    /// The pair test on the measured matrices: Solo-12's and the floating arm's B are written in
+    /// pairs, the Panda's (compute-bound) and the Allegro hand's (no store saved) are not.
+    #[test]
+    fn pairs_where_they_save_stores_of_a_store_bound_matrix() {
+        assert!(pack(744, 18, 196));
+        assert!(pack(252, 9, 67));
+        assert!(!pack(467, 7, 49));
+        assert!(!pack(531, 16, 64));
     }
 
     #[test]

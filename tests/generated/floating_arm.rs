@@ -6350,13 +6350,33 @@ impl FloatingArm {
         &self,
         q: &::nalgebra::SVector<f64, 10>,
     ) -> ::nalgebra::SMatrix<f64, 9, 9> {
-        let mut m = <::nalgebra::SMatrix<f64, 9, 9>>::zeros();
-        m[(0, 0)] = 6.5;
-        m[(1, 1)] = 6.5;
-        m[(2, 2)] = 6.5;
-        m[(7, 8)] = 0.035462424799360744;
-        m[(8, 7)] = 0.035462424799360744;
-        m[(8, 8)] = 0.4;
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
+        let mut m = ::core::mem::MaybeUninit::<[[f64; 9]; 9]>::uninit();
+        let m_entries = m.as_mut_ptr() as *mut f64;
+        unsafe { __store2(m_entries, 0, 6.5, 0.0) };
+        unsafe { __store2(m_entries, 2, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 10, 6.5, 0.0) };
+        unsafe { __store2(m_entries, 18, 0.0, 0.0) };
+        unsafe { m_entries.add(80).write(0.4) };
         let ([v5_s7, v5_s18, _, _], [v5_c7, v5_c18, _, _]) = Self::__sin_cos4([
             q[8],
             q[7],
@@ -6370,17 +6390,13 @@ impl FloatingArm {
         let v5_15 = v5_c7 * v5_14;
         let v5_16 = Self::__fma(v5_6, v5_s7, -v5_15);
         let v5_17 = -v5_16 + 0.89;
-        m[(0, 4)] = v5_17;
-        m[(4, 0)] = v5_17;
+        unsafe { __store2(m_entries, 36, v5_17, 0.0) };
         let v5_20 = v5_14 * v5_s7;
         let v5_22 = Self::__fma(v5_c7, v5_6, v5_20);
         let v5_23 = v5_s18 * v5_22;
         let v5_25 = Self::__fma((-0.043), v5_c18, -v5_23 + 0.04);
-        m[(0, 5)] = v5_25;
-        m[(5, 0)] = v5_25;
+        unsafe { __store2(m_entries, 4, v5_17, v5_25) };
         let v5_26 = Self::__fma((-0.043), v5_c18, -v5_23);
-        m[(0, 6)] = v5_26;
-        m[(6, 0)] = v5_26;
         let v5_27 = Self::__fma(
             (-0.02),
             0.955336489125606,
@@ -6388,8 +6404,7 @@ impl FloatingArm {
         );
         let v5_29 = Self::__fma(v5_s7, v5_27, v5_15);
         let v5_30 = v5_c18 * v5_29;
-        m[(0, 7)] = v5_30;
-        m[(7, 0)] = v5_30;
+        unsafe { __store2(m_entries, 6, v5_26, v5_30) };
         let v5_33 = Self::__fma(
             -(v5_c7),
             0.955336489125606,
@@ -6397,39 +6412,32 @@ impl FloatingArm {
         );
         let v5_34 = (-0.4) * v5_33;
         let v5_35 = v5_c18 * v5_34;
-        m[(0, 8)] = v5_35;
-        m[(8, 0)] = v5_35;
+        unsafe { __store2(m_entries, 8, v5_35, 0.0) };
         let v5_36 = v5_16 + (-0.89);
-        m[(1, 3)] = v5_36;
-        m[(3, 1)] = v5_36;
+        unsafe { __store2(m_entries, 12, v5_36, 0.0) };
         let v5_37 = v5_c18 * v5_22;
         let v5_38 = Self::__fma((-0.043), v5_s18, v5_37 + 0.33);
-        m[(1, 5)] = v5_38;
-        m[(5, 1)] = v5_38;
+        unsafe { __store2(m_entries, 46, v5_38, 0.0) };
         let v5_39 = Self::__fma((-0.043), v5_s18, v5_37);
-        m[(1, 6)] = v5_39;
-        m[(6, 1)] = v5_39;
+        unsafe { __store2(m_entries, 14, v5_38, v5_39) };
+        unsafe { __store2(m_entries, 54, v5_26, v5_39) };
         let v5_40 = v5_s18 * v5_29;
-        m[(1, 7)] = v5_40;
-        m[(7, 1)] = v5_40;
         let v5_41 = v5_s18 * v5_34;
-        m[(1, 8)] = v5_41;
-        m[(8, 1)] = v5_41;
+        unsafe { __store2(m_entries, 16, v5_40, v5_41) };
+        unsafe { __store2(m_entries, 72, v5_35, v5_41) };
         let v5_42 = Self::__fma(0.043, v5_c18, v5_23 + (-0.04));
-        m[(2, 3)] = v5_42;
-        m[(3, 2)] = v5_42;
+        unsafe { __store2(m_entries, 20, 6.5, v5_42) };
+        unsafe { __store2(m_entries, 28, v5_36, v5_42) };
         let v5_43 = Self::__fma(0.043, v5_s18, -v5_37 + (-0.33));
-        m[(2, 4)] = v5_43;
-        m[(4, 2)] = v5_43;
+        unsafe { __store2(m_entries, 22, v5_43, 0.0) };
         let v5_45 = Self::__fma(-(v5_c7), v5_27, v5_20);
         let v5_46 = -(v5_45);
-        m[(2, 7)] = v5_46;
-        m[(7, 2)] = v5_46;
+        unsafe { __store2(m_entries, 24, 0.0, v5_46) };
+        unsafe { __store2(m_entries, 64, v5_40, v5_46) };
         let v5_49 = Self::__fma(v5_c7, 0.29552020666133955, 0.955336489125606 * v5_s7);
         let v5_50 = 0.4 * v5_49;
         let v5_51 = -(v5_50);
-        m[(2, 8)] = v5_51;
-        m[(8, 2)] = v5_51;
+        unsafe { __store2(m_entries, 26, v5_51, 0.0) };
         let v5_52 = -v5_16 + 0.19;
         let v5_53 = Self::__fma(0.0002, 0.29552020666133955, 0.004 * v5_12);
         let v5_55 = Self::__fma((-0.0002), 0.955336489125606, (-0.004) * v5_5);
@@ -6507,15 +6515,14 @@ impl FloatingArm {
             v5_91,
             Self::__fma(v5_84, v5_c18, Self::__fma(0.4, v5_52, 0.1604)),
         );
-        m[(3, 3)] = v5_93;
         let v5_95 = Self::__fma(0.043, v5_c18, v5_23);
         let v5_97 = Self::__fma(
             v5_c18,
             v5_91,
             Self::__fma(v5_84, v5_s18, Self::__fma((-0.1), v5_95, 0.0028)),
         );
-        m[(3, 4)] = v5_97;
-        m[(4, 3)] = v5_97;
+        unsafe { __store2(m_entries, 30, v5_93, v5_97) };
+        unsafe { __store2(m_entries, 38, v5_43, v5_97) };
         let v5_100 = Self::__fma(-(v5_c7), v5_53, v5_55 * v5_s7);
         let v5_101 = Self::__fma((-0.03), v5_81, -v5_100 + (-0.0043));
         let v5_105 = Self::__fma(
@@ -6529,11 +6536,9 @@ impl FloatingArm {
             v5_39,
             Self::__fma((-0.1), v5_52, -v5_107 + (-0.054)),
         );
-        m[(3, 5)] = v5_108;
-        m[(5, 3)] = v5_108;
         let v5_109 = Self::__fma((-0.2), v5_39, -v5_107);
-        m[(3, 6)] = v5_109;
-        m[(6, 3)] = v5_109;
+        unsafe { __store2(m_entries, 32, v5_108, v5_109) };
+        unsafe { __store2(m_entries, 56, 0.0, v5_109) };
         let v5_110 = Self::__fma((-0.03), v5_45, v5_57);
         let v5_112 = Self::__fma(
             0.04,
@@ -6545,8 +6550,6 @@ impl FloatingArm {
             v5_s18,
             Self::__fma(v5_c18, v5_110, (-0.2) * v5_40),
         );
-        m[(3, 7)] = v5_114;
-        m[(7, 3)] = v5_114;
         let v5_115 = Self::__fma(0.12, 0.29552020666133955, 0.1 * v5_34);
         let v5_117 = Self::__fma((-0.004), v5_49, (-0.03) * v5_50);
         let v5_119 = Self::__fma(
@@ -6554,8 +6557,8 @@ impl FloatingArm {
             v5_117,
             Self::__fma(-(v5_115), v5_s18, (-0.2) * v5_41),
         );
-        m[(3, 8)] = v5_119;
-        m[(8, 3)] = v5_119;
+        unsafe { __store2(m_entries, 34, v5_114, v5_119) };
+        unsafe { __store2(m_entries, 74, v5_51, v5_119) };
         let v5_121 = Self::__fma(v5_88, v5_c18, v5_59);
         let v5_124 = Self::__fma(v5_82, v5_s18, v5_90);
         let v5_126 = Self::__fma(
@@ -6567,54 +6570,50 @@ impl FloatingArm {
                 Self::__fma(0.2, v5_39, Self::__fma(0.4, v5_52, 0.1966)),
             ),
         );
-        m[(4, 4)] = v5_126;
         let v5_129 = Self::__fma(v5_c18, v5_101, v5_s18 * v5_105);
         let v5_130 = Self::__fma((-0.2), v5_95, v5_129 + 0.002);
-        m[(4, 5)] = v5_130;
-        m[(5, 4)] = v5_130;
+        unsafe { __store2(m_entries, 40, v5_126, v5_130) };
+        unsafe { __store2(m_entries, 48, v5_108, v5_130) };
         let v5_131 = Self::__fma(0.2, v5_26, v5_129);
-        m[(4, 6)] = v5_131;
-        m[(6, 4)] = v5_131;
         let v5_134 = Self::__fma(
             v5_s18,
             v5_110,
             Self::__fma(v5_112, v5_c18, Self::__fma(0.2, v5_30, 0.1 * v5_45)),
         );
-        m[(4, 7)] = v5_134;
-        m[(7, 4)] = v5_134;
+        unsafe { __store2(m_entries, 42, v5_131, v5_134) };
+        unsafe { __store2(m_entries, 66, v5_114, v5_134) };
         let v5_137 = Self::__fma(
             v5_c18,
             v5_115,
             Self::__fma(v5_s18, v5_117, Self::__fma(0.1, v5_50, 0.2 * v5_35)),
         );
-        m[(4, 8)] = v5_137;
-        m[(8, 4)] = v5_137;
+        unsafe { __store2(m_entries, 44, v5_137, v5_25) };
         let v5_139 = Self::__fma(-(v5_77), v5_s7, v5_65);
         let v5_142 = Self::__fma(v5_70, v5_c7, -v5_74);
         let v5_144 = Self::__fma(-(v5_142), v5_c7, v5_139 * v5_s7);
         let v5_145 = Self::__fma(0.2, v5_39, -v5_144 + 0.07041);
-        m[(5, 5)] = v5_145;
         let v5_146 = Self::__fma(0.1, v5_39, -v5_144 + 0.00341);
-        m[(5, 6)] = v5_146;
-        m[(6, 5)] = v5_146;
+        unsafe { __store2(m_entries, 50, v5_145, v5_146) };
+        unsafe { __store2(m_entries, 58, v5_131, v5_146) };
         let v5_148 = Self::__fma((-0.03), v5_29, Self::__fma(0.1, v5_40, -v5_100));
-        m[(5, 7)] = v5_148;
-        m[(7, 5)] = v5_148;
         let v5_149 = (-0.004) * v5_33;
         let v5_150 = Self::__fma((-0.03), v5_34, Self::__fma(0.1, v5_41, -v5_149));
-        m[(5, 8)] = v5_150;
-        m[(8, 5)] = v5_150;
+        unsafe { __store2(m_entries, 52, v5_148, v5_150) };
+        unsafe { __store2(m_entries, 76, v5_137, v5_150) };
         let v5_151 = -v5_144 + 0.00341;
-        m[(6, 6)] = v5_151;
         let v5_152 = Self::__fma((-0.03), v5_29, -v5_100);
-        m[(6, 7)] = v5_152;
-        m[(7, 6)] = v5_152;
+        unsafe { __store2(m_entries, 60, v5_151, v5_152) };
+        unsafe { __store2(m_entries, 68, v5_148, v5_152) };
         let v5_153 = Self::__fma((-0.03), v5_34, -v5_149);
-        m[(6, 8)] = v5_153;
-        m[(8, 6)] = v5_153;
+        unsafe { __store2(m_entries, 62, v5_153, v5_30) };
+        unsafe { __store2(m_entries, 78, v5_153, 0.035462424799360744) };
         let v5_154 = Self::__fma(0.04, v5_87, Self::__fma(0.4, v5_86, 0.03025));
-        m[(7, 7)] = v5_154;
-        m
+        unsafe { __store2(m_entries, 70, v5_154, 0.035462424799360744) };
+        <::nalgebra::SMatrix<
+            f64,
+            9,
+            9,
+        >>::from_array_storage(::nalgebra::ArrayStorage(unsafe { m.assume_init() }))
     }
     /// The regressor Y(q, v, v̇), 9 × 28, with τ = Y·Π for the base parameters Π
     /// (Ixx0R, Ixy0, Ixz0R, Iyz0, Izz0R, mx0R, my0, Iyy0R, mz0R, m0R, Ixx1R, Ixy1, Ixz1, Iyz1R, Izz1R, mx1, my1R, Ixx2R, Ixy2R, Ixz2R, Iyz2R, mx2, Iyy2R, mz2, mx3, my3, mz3, m3).

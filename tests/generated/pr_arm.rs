@@ -194,16 +194,39 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
-        let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
+        let mut m = ::core::mem::MaybeUninit::<[[f64; 2]; 2]>::uninit();
+        let m_entries = m.as_mut_ptr() as *mut f64;
         let (v0_s3, v0_c3) = Self::__sin_cos(q[1]);
         let v0_2 = self.m2 + self.m1;
-        m[(0, 0)] = v0_2;
         let v0_6 = self.m2 * v0_c3 * self.l2;
-        m[(0, 1)] = v0_6;
-        m[(1, 0)] = v0_6;
+        unsafe { __store2(m_entries, 0, v0_2, v0_6) };
         let v0_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        m[(1, 1)] = v0_9;
-        m
+        unsafe { __store2(m_entries, 2, v0_6, v0_9) };
+        <::nalgebra::SMatrix<
+            f64,
+            2,
+            2,
+        >>::from_array_storage(::nalgebra::ArrayStorage(unsafe { m.assume_init() }))
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
     /// (computed by Newton–Euler with q̇ = q̈ = 0).

@@ -24576,14 +24576,82 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 18, 18> {
-        let mut m = <::nalgebra::SMatrix<f64, 18, 18>>::zeros();
-        m[(0, 0)] = 2.50000279;
-        m[(1, 1)] = 2.50000279;
-        m[(2, 2)] = 2.50000279;
-        m[(8, 8)] = 0.0005426192213171668;
-        m[(11, 11)] = 0.0005426192213171668;
-        m[(14, 14)] = 0.0005426192213171668;
-        m[(17, 17)] = 0.0005426192213171668;
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
+        let mut m = ::core::mem::MaybeUninit::<[[f64; 18]; 18]>::uninit();
+        let m_entries = m.as_mut_ptr() as *mut f64;
+        unsafe { __store2(m_entries, 0, 2.50000279, 0.0) };
+        unsafe { __store2(m_entries, 2, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 18, 0.0, 2.50000279) };
+        unsafe { __store2(m_entries, 36, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 118, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 120, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 122, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 124, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 136, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 138, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 140, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 142, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 152, 0.0005426192213171668, 0.0) };
+        unsafe { __store2(m_entries, 154, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 156, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 158, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 160, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 168, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 174, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 176, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 178, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 186, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 192, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 194, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 196, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 204, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 210, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 212, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 214, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 222, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 224, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 226, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 232, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 240, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 242, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 244, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 250, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 258, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 260, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 262, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 266, 0.0005426192213171668, 0.0) };
+        unsafe { __store2(m_entries, 268, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 276, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 278, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 280, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 282, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 294, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 296, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 298, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 300, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 312, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 314, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 316, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 318, 0.0, 0.0) };
         let ([v5_s2, v5_s4, v5_s7, v5_s17], [v5_c2, v5_c4, v5_c7, v5_c17]) = Self::__sin_cos4([
             q[13],
             q[15],
@@ -24630,8 +24698,7 @@ impl Solo {
         let v5_70 = v5_s44 - v5_69;
         let v5_71 = v5_s59 + v5_70;
         let v5_72 = Self::__fma((-0.0086740799087429), v5_71, v5_64);
-        m[(0, 4)] = v5_72;
-        m[(4, 0)] = v5_72;
+        unsafe { __store2(m_entries, 72, v5_72, 0.0) };
         let v5_73 = v5_14 * v5_s2;
         let v5_74 = v5_43 * v5_s44;
         let v5_75 = v5_s59 * v5_57;
@@ -24643,43 +24710,32 @@ impl Solo {
         let v5_81 = v5_c44 - v5_80;
         let v5_82 = v5_c59 + v5_81;
         let v5_83 = Self::__fma(0.0086740799087429, v5_82, v5_79);
-        m[(0, 5)] = v5_83;
-        m[(5, 0)] = v5_83;
+        unsafe { __store2(m_entries, 4, v5_72, v5_83) };
         let v5_84 = Self::__fma(0.0038482516772413, v5_s21, (-0.0000020453744565));
         let v5_86 = Self::__fma(v5_s19, v5_84, v5_24);
-        m[(0, 7)] = v5_86;
-        m[(7, 0)] = v5_86;
+        unsafe { __store2(m_entries, 6, 0.0, v5_86) };
         let v5_89 = Self::__fma(-(v5_c19), v5_c21, v5_s19 * v5_s21);
         let v5_90 = 0.0038482516772413 * v5_89;
-        m[(0, 8)] = v5_90;
-        m[(8, 0)] = v5_90;
+        unsafe { __store2(m_entries, 8, v5_90, 0.0) };
         let v5_91 = Self::__fma(0.0038482516772413, v5_s47, 0.0000020453744565);
         let v5_93 = Self::__fma(v5_91, v5_s50, v5_52);
-        m[(0, 10)] = v5_93;
-        m[(10, 0)] = v5_93;
         let v5_96 = Self::__fma(-(v5_c47), v5_c50, v5_s50 * v5_s47);
         let v5_97 = 0.0038482516772413 * v5_96;
-        m[(0, 11)] = v5_97;
-        m[(11, 0)] = v5_97;
+        unsafe { __store2(m_entries, 10, v5_93, v5_97) };
         let v5_98 = Self::__fma(0.0038482516772413, v5_s4, (-0.0000020453744565));
         let v5_100 = Self::__fma(v5_s7, v5_98, v5_9);
-        m[(0, 13)] = v5_100;
-        m[(13, 0)] = v5_100;
+        unsafe { __store2(m_entries, 12, 0.0, v5_100) };
         let v5_103 = Self::__fma(-(v5_c7), v5_c4, v5_s7 * v5_s4);
         let v5_104 = 0.0038482516772413 * v5_103;
-        m[(0, 14)] = v5_104;
-        m[(14, 0)] = v5_104;
+        unsafe { __store2(m_entries, 14, v5_104, 0.0) };
         let v5_105 = Self::__fma(0.0038482516772413, v5_s34, 0.0000020453744565);
         let v5_107 = Self::__fma(v5_s32, v5_105, v5_41);
-        m[(0, 16)] = v5_107;
-        m[(16, 0)] = v5_107;
         let v5_110 = Self::__fma(-(v5_s32), v5_s34, v5_c34 * v5_c32);
         let v5_111 = (-0.0038482516772413) * v5_110;
-        m[(0, 17)] = v5_111;
-        m[(17, 0)] = v5_111;
+        unsafe { __store2(m_entries, 16, v5_107, v5_111) };
         let v5_112 = Self::__fma(0.0086740799087429, v5_71, -v5_64);
-        m[(1, 3)] = v5_112;
-        m[(3, 1)] = v5_112;
+        unsafe { __store2(m_entries, 20, 0.0, v5_112) };
+        unsafe { __store2(m_entries, 54, 0.0, v5_112) };
         let v5_113 = v5_s19 * v5_23;
         let v5_115 = Self::__fma(v5_c19, v5_27, v5_113);
         let v5_116 = v5_s32 * v5_39;
@@ -24691,113 +24747,87 @@ impl Solo {
         let v5_125 = v5_121 + v5_124;
         let v5_126 = v5_118 + v5_125;
         let v5_127 = v5_115 + v5_126;
-        m[(1, 5)] = v5_127;
-        m[(5, 1)] = v5_127;
+        unsafe { __store2(m_entries, 22, 0.0, v5_127) };
+        unsafe { __store2(m_entries, 90, v5_83, v5_127) };
         let v5_129 = -v5_29;
         let v5_131 = Self::__fma(v5_c17, v5_129, (-0.0086740799087429) * v5_s17);
-        m[(1, 6)] = v5_131;
-        m[(6, 1)] = v5_131;
+        unsafe { __store2(m_entries, 108, 0.0, v5_131) };
         let v5_133 = Self::__fma(-(v5_c19), v5_84, v5_113);
         let v5_134 = v5_133 * v5_s17;
-        m[(1, 7)] = v5_134;
-        m[(7, 1)] = v5_134;
+        unsafe { __store2(m_entries, 24, v5_131, v5_134) };
+        unsafe { __store2(m_entries, 126, v5_86, v5_134) };
         let v5_137 = Self::__fma(v5_c19, v5_s21, v5_s19 * v5_c21);
         let v5_138 = (-0.0038482516772413) * v5_137;
         let v5_139 = v5_s17 * v5_138;
-        m[(1, 8)] = v5_139;
-        m[(8, 1)] = v5_139;
+        unsafe { __store2(m_entries, 144, v5_90, v5_139) };
         let v5_140 = -v5_57;
         let v5_142 = Self::__fma(v5_140, v5_c59, 0.0086740799087429 * v5_s59);
-        m[(1, 9)] = v5_142;
-        m[(9, 1)] = v5_142;
+        unsafe { __store2(m_entries, 26, v5_139, v5_142) };
+        unsafe { __store2(m_entries, 162, 0.0, v5_142) };
         let v5_144 = Self::__fma(-(v5_91), v5_c50, v5_119);
         let v5_145 = v5_s59 * v5_144;
-        m[(1, 10)] = v5_145;
-        m[(10, 1)] = v5_145;
+        unsafe { __store2(m_entries, 180, v5_93, v5_145) };
         let v5_148 = Self::__fma(v5_s50, v5_c47, v5_c50 * v5_s47);
         let v5_149 = (-0.0038482516772413) * v5_148;
         let v5_150 = v5_149 * v5_s59;
-        m[(1, 11)] = v5_150;
-        m[(11, 1)] = v5_150;
+        unsafe { __store2(m_entries, 28, v5_145, v5_150) };
+        unsafe { __store2(m_entries, 198, v5_97, v5_150) };
         let v5_151 = -v5_14;
         let v5_153 = Self::__fma(v5_c2, v5_151, (-0.0086740799087429) * v5_s2);
-        m[(1, 12)] = v5_153;
-        m[(12, 1)] = v5_153;
+        unsafe { __store2(m_entries, 216, 0.0, v5_153) };
         let v5_155 = Self::__fma(-(v5_c7), v5_98, v5_123);
         let v5_156 = v5_155 * v5_s2;
-        m[(1, 13)] = v5_156;
-        m[(13, 1)] = v5_156;
+        unsafe { __store2(m_entries, 30, v5_153, v5_156) };
+        unsafe { __store2(m_entries, 234, v5_100, v5_156) };
         let v5_159 = Self::__fma(v5_c7, v5_s4, v5_c4 * v5_s7);
         let v5_160 = (-0.0038482516772413) * v5_159;
         let v5_161 = v5_160 * v5_s2;
-        m[(1, 14)] = v5_161;
-        m[(14, 1)] = v5_161;
+        unsafe { __store2(m_entries, 252, v5_104, v5_161) };
         let v5_164 = Self::__fma(v5_c44, v5_42, 0.0086740799087429 * v5_s44);
-        m[(1, 15)] = v5_164;
-        m[(15, 1)] = v5_164;
+        unsafe { __store2(m_entries, 32, v5_161, v5_164) };
+        unsafe { __store2(m_entries, 270, 0.0, v5_164) };
         let v5_166 = Self::__fma(-(v5_105), v5_c32, v5_116);
         let v5_167 = v5_166 * v5_s44;
-        m[(1, 16)] = v5_167;
-        m[(16, 1)] = v5_167;
+        unsafe { __store2(m_entries, 288, v5_107, v5_167) };
         let v5_170 = Self::__fma(v5_s32, v5_c34, v5_s34 * v5_c32);
         let v5_171 = (-0.0038482516772413) * v5_170;
         let v5_172 = v5_171 * v5_s44;
-        m[(1, 17)] = v5_172;
-        m[(17, 1)] = v5_172;
+        unsafe { __store2(m_entries, 34, v5_167, v5_172) };
+        unsafe { __store2(m_entries, 306, v5_111, v5_172) };
         let v5_173 = Self::__fma((-0.0086740799087429), v5_82, -v5_79);
-        m[(2, 3)] = v5_173;
-        m[(3, 2)] = v5_173;
+        unsafe { __store2(m_entries, 38, 2.50000279, v5_173) };
         let v5_174 = -v5_127;
-        m[(2, 4)] = v5_174;
-        m[(4, 2)] = v5_174;
+        unsafe { __store2(m_entries, 40, v5_174, 0.0) };
         let v5_176 = Self::__fma(-(v5_s17), v5_129, (-0.0086740799087429) * v5_c17);
         let v5_177 = -(v5_176);
-        m[(2, 6)] = v5_177;
-        m[(6, 2)] = v5_177;
         let v5_178 = v5_c17 * v5_133;
         let v5_179 = -(v5_178);
-        m[(2, 7)] = v5_179;
-        m[(7, 2)] = v5_179;
+        unsafe { __store2(m_entries, 42, v5_177, v5_179) };
         let v5_180 = v5_c17 * v5_138;
         let v5_181 = -(v5_180);
-        m[(2, 8)] = v5_181;
-        m[(8, 2)] = v5_181;
         let v5_183 = Self::__fma(-(v5_s59), v5_140, 0.0086740799087429 * v5_c59);
         let v5_184 = -(v5_183);
-        m[(2, 9)] = v5_184;
-        m[(9, 2)] = v5_184;
+        unsafe { __store2(m_entries, 44, v5_181, v5_184) };
         let v5_185 = v5_c59 * v5_144;
         let v5_186 = -(v5_185);
-        m[(2, 10)] = v5_186;
-        m[(10, 2)] = v5_186;
         let v5_187 = v5_c59 * v5_149;
         let v5_188 = -(v5_187);
-        m[(2, 11)] = v5_188;
-        m[(11, 2)] = v5_188;
+        unsafe { __store2(m_entries, 46, v5_186, v5_188) };
         let v5_190 = Self::__fma(-(v5_151), v5_s2, (-0.0086740799087429) * v5_c2);
         let v5_191 = -(v5_190);
-        m[(2, 12)] = v5_191;
-        m[(12, 2)] = v5_191;
         let v5_192 = v5_c2 * v5_155;
         let v5_193 = -(v5_192);
-        m[(2, 13)] = v5_193;
-        m[(13, 2)] = v5_193;
+        unsafe { __store2(m_entries, 48, v5_191, v5_193) };
         let v5_194 = v5_c2 * v5_160;
         let v5_195 = -(v5_194);
-        m[(2, 14)] = v5_195;
-        m[(14, 2)] = v5_195;
         let v5_197 = Self::__fma(-(v5_42), v5_s44, 0.0086740799087429 * v5_c44);
         let v5_198 = -(v5_197);
-        m[(2, 15)] = v5_198;
-        m[(15, 2)] = v5_198;
+        unsafe { __store2(m_entries, 50, v5_195, v5_198) };
         let v5_199 = v5_c44 * v5_166;
         let v5_200 = -(v5_199);
-        m[(2, 16)] = v5_200;
-        m[(16, 2)] = v5_200;
         let v5_201 = v5_c44 * v5_171;
         let v5_202 = -(v5_201);
-        m[(2, 17)] = v5_202;
-        m[(17, 2)] = v5_202;
+        unsafe { __store2(m_entries, 52, v5_200, v5_202) };
         let v5_203 = v5_c34 * v5_c34;
         let v5_204 = Self::__fma(
             0.0005396092213171668,
@@ -24882,7 +24912,7 @@ impl Solo {
             v5_261,
             v5_215 + v5_228 + v5_241 + v5_254 + 0.01753985632105865,
         );
-        m[(3, 3)] = v5_262;
+        unsafe { __store2(m_entries, 56, v5_173, v5_262) };
         let v5_265 = v5_121 - v5_124;
         let v5_268 = v5_118 - v5_115;
         let v5_269 = Self::__fma(
@@ -24946,8 +24976,7 @@ impl Solo {
                 ),
             ),
         );
-        m[(3, 4)] = v5_317;
-        m[(4, 3)] = v5_317;
+        unsafe { __store2(m_entries, 74, v5_174, v5_317) };
         let v5_320 = Self::__fma(v5_302, v5_c59, v5_s59 * v5_298);
         let v5_323 = Self::__fma(v5_c2, v5_290, v5_286 * v5_s2);
         let v5_324 = Self::__fma(0.0086740799087429, v5_s2, v5_16);
@@ -24963,73 +24992,66 @@ impl Solo {
             v5_332,
             Self::__fma(0.1946, v5_326, v5_320 + v5_323 + v5_329 + v5_335),
         );
-        m[(3, 5)] = v5_336;
-        m[(5, 3)] = v5_336;
+        unsafe { __store2(m_entries, 58, v5_317, v5_336) };
+        unsafe { __store2(m_entries, 92, 0.0, v5_336) };
         let v5_337 = Self::__fma((-0.0875), v5_176, v5_254 + 0.0003758829037021629);
-        m[(3, 6)] = v5_337;
-        m[(6, 3)] = v5_337;
+        unsafe { __store2(m_entries, 110, v5_177, v5_337) };
         let v5_339 = Self::__fma(
             (-0.014),
             v5_133,
             Self::__fma((-0.0875), v5_178, v5_273),
         );
-        m[(3, 7)] = v5_339;
-        m[(7, 3)] = v5_339;
+        unsafe { __store2(m_entries, 60, v5_337, v5_339) };
+        unsafe { __store2(m_entries, 128, v5_179, v5_339) };
         let v5_341 = Self::__fma(
             0.00017761436535496228,
             v5_137,
             Self::__fma((-0.0875), v5_180, (-0.014) * v5_138),
         );
-        m[(3, 8)] = v5_341;
-        m[(8, 3)] = v5_341;
+        unsafe { __store2(m_entries, 146, v5_181, v5_341) };
         let v5_342 = Self::__fma(0.0875, v5_183, v5_241 + 0.0003758829037021629);
-        m[(3, 9)] = v5_342;
-        m[(9, 3)] = v5_342;
+        unsafe { __store2(m_entries, 62, v5_341, v5_342) };
+        unsafe { __store2(m_entries, 164, v5_184, v5_342) };
         let v5_344 = Self::__fma(0.0875, v5_185, Self::__fma(0.014, v5_144, v5_297));
-        m[(3, 10)] = v5_344;
-        m[(10, 3)] = v5_344;
+        unsafe { __store2(m_entries, 182, v5_186, v5_344) };
         let v5_346 = Self::__fma(
             (-0.00017761436535496228),
             v5_148,
             Self::__fma(0.0875, v5_187, 0.014 * v5_149),
         );
-        m[(3, 11)] = v5_346;
-        m[(11, 3)] = v5_346;
+        unsafe { __store2(m_entries, 64, v5_344, v5_346) };
+        unsafe { __store2(m_entries, 200, v5_188, v5_346) };
         let v5_347 = Self::__fma((-0.0875), v5_190, v5_228 + 0.0003758829037021629);
-        m[(3, 12)] = v5_347;
-        m[(12, 3)] = v5_347;
+        unsafe { __store2(m_entries, 218, v5_191, v5_347) };
         let v5_349 = Self::__fma(
             (-0.014),
             v5_155,
             Self::__fma((-0.0875), v5_192, v5_285),
         );
-        m[(3, 13)] = v5_349;
-        m[(13, 3)] = v5_349;
+        unsafe { __store2(m_entries, 66, v5_347, v5_349) };
+        unsafe { __store2(m_entries, 236, v5_193, v5_349) };
         let v5_351 = Self::__fma(
             0.00017761436535496228,
             v5_159,
             Self::__fma((-0.014), v5_160, (-0.0875) * v5_194),
         );
-        m[(3, 14)] = v5_351;
-        m[(14, 3)] = v5_351;
+        unsafe { __store2(m_entries, 254, v5_195, v5_351) };
         let v5_352 = Self::__fma(0.0875, v5_197, v5_215 + 0.0003758829037021629);
-        m[(3, 15)] = v5_352;
-        m[(15, 3)] = v5_352;
+        unsafe { __store2(m_entries, 68, v5_351, v5_352) };
+        unsafe { __store2(m_entries, 272, v5_198, v5_352) };
         let v5_354 = Self::__fma(0.014, v5_166, Self::__fma(0.0875, v5_199, v5_309));
-        m[(3, 16)] = v5_354;
-        m[(16, 3)] = v5_354;
+        unsafe { __store2(m_entries, 290, v5_200, v5_354) };
         let v5_356 = Self::__fma(
             (-0.00017761436535496228),
             v5_170,
             Self::__fma(0.014, v5_171, 0.0875 * v5_201),
         );
-        m[(3, 17)] = v5_356;
-        m[(17, 3)] = v5_356;
+        unsafe { __store2(m_entries, 70, v5_354, v5_356) };
+        unsafe { __store2(m_entries, 308, v5_202, v5_356) };
         let v5_359 = Self::__fma(-(v5_s50), v5_295, v5_c50 * v5_293);
         let v5_360 = Self::__fma(0.014, v5_57, v5_359);
         let v5_361 = v5_360 * v5_s59;
         let v5_362 = Self::__fma(0.001231440536717216, v5_c47, 0.0028381974208050668);
-        m[(10, 10)] = v5_362;
         let v5_363 = v5_362 * v5_c59;
         let v5_364 = -v5_361 + v5_363;
         let v5_368 = Self::__fma(-(v5_307), v5_c32, v5_s32 * v5_305);
@@ -25045,7 +25067,6 @@ impl Solo {
         );
         let v5_379 = Self::__fma(-(v5_377), v5_s44, v5_370);
         let v5_381 = Self::__fma(0.001231440536717216, v5_c4, 0.0028381974208050668);
-        m[(13, 13)] = v5_381;
         let v5_382 = v5_381 * v5_c2;
         let v5_385 = Self::__fma(-(v5_s7), v5_283, v5_c7 * v5_281);
         let v5_386 = Self::__fma((-0.014), v5_14, v5_385);
@@ -25065,7 +25086,6 @@ impl Solo {
         let v5_404 = Self::__fma((-0.014), v5_29, v5_403);
         let v5_405 = v5_s17 * v5_404;
         let v5_406 = Self::__fma(0.001231440536717216, v5_c21, 0.0028381974208050668);
-        m[(7, 7)] = v5_406;
         let v5_407 = v5_c17 * v5_406;
         let v5_408 = -v5_405 + v5_407;
         let v5_411 = Self::__fma(-(v5_s50), v5_233, v5_237);
@@ -25080,7 +25100,6 @@ impl Solo {
         let v5_419 = Self::__fma(-(v5_416), v5_s59, v5_418);
         let v5_421 = v5_369 * v5_s44;
         let v5_422 = Self::__fma(0.001231440536717216, v5_c34, 0.0028381974208050668);
-        m[(16, 16)] = v5_422;
         let v5_423 = v5_422 * v5_c44;
         let v5_424 = -v5_421 + v5_423;
         let v5_426 = v5_c17 * v5_404;
@@ -25127,7 +25146,6 @@ impl Solo {
                 ),
             ),
         );
-        m[(4, 4)] = v5_438;
         let v5_447 = Self::__fma(
             v5_c2,
             v5_399,
@@ -25161,51 +25179,38 @@ impl Solo {
                 ),
             ),
         );
-        m[(4, 5)] = v5_447;
-        m[(5, 4)] = v5_447;
+        unsafe { __store2(m_entries, 76, v5_438, v5_447) };
         let v5_448 = Self::__fma(0.1946, v5_176, v5_280);
-        m[(4, 6)] = v5_448;
-        m[(6, 4)] = v5_448;
         let v5_449 = -v5_403;
         let v5_450 = Self::__fma((-0.014), v5_86, -v5_449);
         let v5_452 = Self::__fma(-(v5_s17), v5_450, Self::__fma(0.1946, v5_178, v5_407));
-        m[(4, 7)] = v5_452;
-        m[(7, 4)] = v5_452;
+        unsafe { __store2(m_entries, 78, v5_448, v5_452) };
         let v5_453 = 0.00017761436535496228 * v5_89;
         let v5_454 = Self::__fma((-0.014), v5_90, -v5_453);
         let v5_456 = Self::__fma(0.000615720268358608, v5_c21, 0.0005426192213171668);
-        m[(7, 8)] = v5_456;
-        m[(8, 7)] = v5_456;
+        unsafe { __store2(m_entries, 134, v5_456, 0.0) };
         let v5_458 = Self::__fma(
             v5_c17,
             v5_456,
             Self::__fma(-(v5_454), v5_s17, 0.1946 * v5_180),
         );
-        m[(4, 8)] = v5_458;
-        m[(8, 4)] = v5_458;
         let v5_459 = Self::__fma(0.1946, v5_183, v5_304);
-        m[(4, 9)] = v5_459;
-        m[(9, 4)] = v5_459;
+        unsafe { __store2(m_entries, 80, v5_458, v5_459) };
         let v5_460 = -v5_359;
         let v5_461 = Self::__fma(0.014, v5_93, -v5_460);
         let v5_463 = Self::__fma(-(v5_s59), v5_461, Self::__fma(0.1946, v5_185, v5_363));
-        m[(4, 10)] = v5_463;
-        m[(10, 4)] = v5_463;
         let v5_464 = (-0.00017761436535496228) * v5_96;
         let v5_465 = Self::__fma(0.014, v5_97, -v5_464);
         let v5_467 = Self::__fma(0.000615720268358608, v5_c47, 0.0005426192213171668);
-        m[(10, 11)] = v5_467;
-        m[(11, 10)] = v5_467;
+        unsafe { __store2(m_entries, 190, v5_362, v5_467) };
+        unsafe { __store2(m_entries, 208, v5_467, 0.0005426192213171668) };
         let v5_469 = Self::__fma(
             v5_467,
             v5_c59,
             Self::__fma(-(v5_465), v5_s59, 0.1946 * v5_187),
         );
-        m[(4, 11)] = v5_469;
-        m[(11, 4)] = v5_469;
+        unsafe { __store2(m_entries, 82, v5_463, v5_469) };
         let v5_470 = Self::__fma((-0.1946), v5_190, v5_292);
-        m[(4, 12)] = v5_470;
-        m[(12, 4)] = v5_470;
         let v5_471 = -v5_385;
         let v5_472 = Self::__fma((-0.014), v5_100, -v5_471);
         let v5_474 = Self::__fma(
@@ -25213,43 +25218,35 @@ impl Solo {
             v5_s2,
             Self::__fma((-0.1946), v5_192, v5_382),
         );
-        m[(4, 13)] = v5_474;
-        m[(13, 4)] = v5_474;
+        unsafe { __store2(m_entries, 84, v5_470, v5_474) };
         let v5_475 = 0.00017761436535496228 * v5_103;
         let v5_476 = Self::__fma((-0.014), v5_104, -v5_475);
         let v5_478 = Self::__fma(0.000615720268358608, v5_c4, 0.0005426192213171668);
-        m[(13, 14)] = v5_478;
-        m[(14, 13)] = v5_478;
+        unsafe { __store2(m_entries, 248, v5_478, 0.0) };
         let v5_480 = Self::__fma(
             v5_c2,
             v5_478,
             Self::__fma(-(v5_476), v5_s2, (-0.1946) * v5_194),
         );
-        m[(4, 14)] = v5_480;
-        m[(14, 4)] = v5_480;
         let v5_481 = Self::__fma((-0.1946), v5_197, v5_316);
-        m[(4, 15)] = v5_481;
-        m[(15, 4)] = v5_481;
+        unsafe { __store2(m_entries, 86, v5_480, v5_481) };
         let v5_483 = Self::__fma(0.014, v5_107, -v5_368);
         let v5_485 = Self::__fma(
             -(v5_483),
             v5_s44,
             Self::__fma((-0.1946), v5_199, v5_423),
         );
-        m[(4, 16)] = v5_485;
-        m[(16, 4)] = v5_485;
         let v5_486 = 0.00017761436535496228 * v5_110;
         let v5_487 = Self::__fma(0.014, v5_111, -v5_486);
         let v5_489 = Self::__fma(0.000615720268358608, v5_c34, 0.0005426192213171668);
-        m[(16, 17)] = v5_489;
-        m[(17, 16)] = v5_489;
+        unsafe { __store2(m_entries, 304, v5_422, v5_489) };
+        unsafe { __store2(m_entries, 322, v5_489, 0.0005426192213171668) };
         let v5_491 = Self::__fma(
             v5_489,
             v5_c44,
             Self::__fma(-(v5_s44), v5_487, (-0.1946) * v5_201),
         );
-        m[(4, 17)] = v5_491;
-        m[(17, 4)] = v5_491;
+        unsafe { __store2(m_entries, 88, v5_485, v5_491) };
         let v5_493 = Self::__fma(v5_c2, v5_396, v5_387);
         let v5_495 = v5_406 * v5_s17;
         let v5_496 = v5_426 + v5_495;
@@ -25299,104 +25296,98 @@ impl Solo {
                 ),
             ),
         );
-        m[(5, 5)] = v5_516;
+        unsafe { __store2(m_entries, 94, v5_447, v5_516) };
         let v5_517 = -v5_329;
         let v5_518 = Self::__fma(0.1946, v5_131, -v5_517);
-        m[(5, 6)] = v5_518;
-        m[(6, 5)] = v5_518;
+        unsafe { __store2(m_entries, 112, v5_448, v5_518) };
         let v5_520 = Self::__fma(-(v5_c17), v5_450, -v5_495);
         let v5_521 = Self::__fma((-0.0875), v5_86, Self::__fma(0.1946, v5_134, -v5_520));
-        m[(5, 7)] = v5_521;
-        m[(7, 5)] = v5_521;
+        unsafe { __store2(m_entries, 96, v5_518, v5_521) };
+        unsafe { __store2(m_entries, 130, v5_452, v5_521) };
         let v5_524 = Self::__fma(-(v5_456), v5_s17, -(v5_c17) * v5_454);
         let v5_525 = Self::__fma((-0.0875), v5_90, Self::__fma(0.1946, v5_139, -v5_524));
-        m[(5, 8)] = v5_525;
-        m[(8, 5)] = v5_525;
+        unsafe { __store2(m_entries, 148, v5_458, v5_525) };
         let v5_526 = -v5_320;
         let v5_527 = Self::__fma(0.1946, v5_142, -v5_526);
-        m[(5, 9)] = v5_527;
-        m[(9, 5)] = v5_527;
+        unsafe { __store2(m_entries, 98, v5_525, v5_527) };
+        unsafe { __store2(m_entries, 166, v5_459, v5_527) };
         let v5_529 = Self::__fma(-(v5_461), v5_c59, -v5_501);
         let v5_530 = Self::__fma(0.0875, v5_93, Self::__fma(0.1946, v5_145, -v5_529));
-        m[(5, 10)] = v5_530;
-        m[(10, 5)] = v5_530;
+        unsafe { __store2(m_entries, 184, v5_463, v5_530) };
         let v5_533 = Self::__fma(-(v5_s59), v5_467, -(v5_465) * v5_c59);
         let v5_534 = Self::__fma(0.1946, v5_150, Self::__fma(0.0875, v5_97, -v5_533));
-        m[(5, 11)] = v5_534;
-        m[(11, 5)] = v5_534;
+        unsafe { __store2(m_entries, 100, v5_530, v5_534) };
+        unsafe { __store2(m_entries, 202, v5_469, v5_534) };
         let v5_535 = -v5_323;
         let v5_536 = Self::__fma((-0.1946), v5_153, -v5_535);
-        m[(5, 12)] = v5_536;
-        m[(12, 5)] = v5_536;
+        unsafe { __store2(m_entries, 220, v5_470, v5_536) };
         let v5_538 = Self::__fma(-(v5_c2), v5_472, -v5_513);
         let v5_539 = Self::__fma(
             (-0.0875),
             v5_100,
             Self::__fma((-0.1946), v5_156, -v5_538),
         );
-        m[(5, 13)] = v5_539;
-        m[(13, 5)] = v5_539;
+        unsafe { __store2(m_entries, 102, v5_536, v5_539) };
+        unsafe { __store2(m_entries, 238, v5_474, v5_539) };
         let v5_542 = Self::__fma(-(v5_478), v5_s2, -(v5_c2) * v5_476);
         let v5_543 = Self::__fma(
             (-0.0875),
             v5_104,
             Self::__fma((-0.1946), v5_161, -v5_542),
         );
-        m[(5, 14)] = v5_543;
-        m[(14, 5)] = v5_543;
+        unsafe { __store2(m_entries, 256, v5_480, v5_543) };
         let v5_544 = -v5_335;
         let v5_545 = Self::__fma((-0.1946), v5_164, -v5_544);
-        m[(5, 15)] = v5_545;
-        m[(15, 5)] = v5_545;
+        unsafe { __store2(m_entries, 104, v5_543, v5_545) };
+        unsafe { __store2(m_entries, 274, v5_481, v5_545) };
         let v5_547 = Self::__fma(-(v5_483), v5_c44, -v5_504);
         let v5_548 = Self::__fma(
             0.0875,
             v5_107,
             Self::__fma((-0.1946), v5_167, -v5_547),
         );
-        m[(5, 16)] = v5_548;
-        m[(16, 5)] = v5_548;
+        unsafe { __store2(m_entries, 292, v5_485, v5_548) };
         let v5_551 = Self::__fma(-(v5_489), v5_s44, -(v5_c44) * v5_487);
         let v5_552 = Self::__fma(
             (-0.1946),
             v5_172,
             Self::__fma(0.0875, v5_111, -v5_551),
         );
-        m[(5, 17)] = v5_552;
-        m[(17, 5)] = v5_552;
+        unsafe { __store2(m_entries, 106, v5_548, v5_552) };
+        unsafe { __store2(m_entries, 310, v5_491, v5_552) };
         let v5_553 = v5_254 + 0.0003758829037021629;
-        m[(6, 6)] = v5_553;
         let v5_554 = Self::__fma((-0.014), v5_133, v5_273);
-        m[(6, 7)] = v5_554;
-        m[(7, 6)] = v5_554;
+        unsafe { __store2(m_entries, 114, v5_553, v5_554) };
+        unsafe { __store2(m_entries, 132, v5_554, v5_406) };
         let v5_555 = Self::__fma(0.00017761436535496228, v5_137, (-0.014) * v5_138);
-        m[(6, 8)] = v5_555;
-        m[(8, 6)] = v5_555;
+        unsafe { __store2(m_entries, 116, v5_555, 0.0) };
+        unsafe { __store2(m_entries, 150, v5_555, v5_456) };
         let v5_557 = v5_241 + 0.0003758829037021629;
-        m[(9, 9)] = v5_557;
+        unsafe { __store2(m_entries, 170, 0.0, v5_557) };
         let v5_558 = Self::__fma(0.014, v5_144, v5_297);
-        m[(9, 10)] = v5_558;
-        m[(10, 9)] = v5_558;
+        unsafe { __store2(m_entries, 188, 0.0, v5_558) };
         let v5_559 = Self::__fma((-0.00017761436535496228), v5_148, 0.014 * v5_149);
-        m[(9, 11)] = v5_559;
-        m[(11, 9)] = v5_559;
+        unsafe { __store2(m_entries, 172, v5_558, v5_559) };
+        unsafe { __store2(m_entries, 206, 0.0, v5_559) };
         let v5_560 = v5_228 + 0.0003758829037021629;
-        m[(12, 12)] = v5_560;
         let v5_561 = Self::__fma((-0.014), v5_155, v5_285);
-        m[(12, 13)] = v5_561;
-        m[(13, 12)] = v5_561;
+        unsafe { __store2(m_entries, 228, v5_560, v5_561) };
+        unsafe { __store2(m_entries, 246, v5_561, v5_381) };
         let v5_562 = Self::__fma(0.00017761436535496228, v5_159, (-0.014) * v5_160);
-        m[(12, 14)] = v5_562;
-        m[(14, 12)] = v5_562;
+        unsafe { __store2(m_entries, 230, v5_562, 0.0) };
+        unsafe { __store2(m_entries, 264, v5_562, v5_478) };
         let v5_563 = v5_215 + 0.0003758829037021629;
-        m[(15, 15)] = v5_563;
+        unsafe { __store2(m_entries, 284, 0.0, v5_563) };
         let v5_564 = Self::__fma(0.014, v5_166, v5_309);
-        m[(15, 16)] = v5_564;
-        m[(16, 15)] = v5_564;
+        unsafe { __store2(m_entries, 302, 0.0, v5_564) };
         let v5_565 = Self::__fma((-0.00017761436535496228), v5_170, 0.014 * v5_171);
-        m[(15, 17)] = v5_565;
-        m[(17, 15)] = v5_565;
-        m
+        unsafe { __store2(m_entries, 286, v5_564, v5_565) };
+        unsafe { __store2(m_entries, 320, 0.0, v5_565) };
+        <::nalgebra::SMatrix<
+            f64,
+            18,
+            18,
+        >>::from_array_storage(::nalgebra::ArrayStorage(unsafe { m.assume_init() }))
     }
     /// The regressor Y(q, v, v̇), 18 × 94, with τ = Y·Π for the base parameters Π
     /// (Ixx0R, Ixy0R, Ixz0, Iyz0, Izz0R, mx0R, my0R, Iyy0R, mz0, m0R, Ixx1R, Ixy1, Ixz1, Iyz1, Izz1R, my1R, mz1, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Ixx3R, Ixy3, Ixz3, Iyz3, mx3, Iyy3, mz3, Ixx4R, Ixy4, Ixz4, Iyz4, Izz4R, my4R, mz4, Ixx5R, Ixy5, Ixz5, Iyz5R, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, mx6, Iyy6, mz6, Ixx7R, Ixy7, Ixz7, Iyz7, Izz7R, my7R, mz7, Ixx8R, Ixy8, Ixz8, Iyz8R, mx8, Iyy8R, mz8R, Ixx9R, Ixy9, Ixz9, Iyz9, mx9, Iyy9, mz9, Ixx10R, Ixy10, Ixz10, Iyz10, Izz10R, my10R, mz10, Ixx11R, Ixy11, Ixz11, Iyz11R, mx11, Iyy11R, mz11R, Ixx12R, Ixy12, Ixz12, Iyz12, mx12, Iyy12, mz12).
