@@ -134,7 +134,7 @@ fn pair_stores(
         let (i, j) = (k % n, k / n);
         let id = entries[i.min(j) * n + i.max(j)];
         match graph.nodes[id] {
-            Op::Const(c) if c == 0.0 => quote!(0.0),
+            Op::Const(0.0) => quote!(0.0),
             _ => values[&id].clone(),
         }
     };
