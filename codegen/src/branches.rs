@@ -5,7 +5,9 @@
 //! operations) ran 15 % faster, but Solo-12's (744) and the Allegro hand's (531) 21 % slower, the
 //! calls and the values passed costing more than they save (BENCHMARKS.md, stop 33): only bodies
 //! of `LONG` operations or more are split. The statements are read as tokens: the names they
-//! define and use (the function's prefix) and the input entries they read (`q[7]`).
+//! define and use (the function's prefix) and the input entries they read (`q[7]`). A matrix
+//! written in pairs (`returned.rs`) is written by its helpers through its pointer: they are
+//! `unsafe fn`s, called on that pointer only.
 
 use crate::emit::Input;
 use proc_macro2::{Delimiter, Ident, Span, TokenStream, TokenTree};
@@ -42,6 +44,9 @@ pub(crate) struct Signature<'a> {
     pub arg_names: &'a [&'static str],
     /// The returned matrix's type (the helpers take `m: &mut` it).
     pub ret: &'a TokenStream,
+    /// The matrix is written in pairs into the array `m_entries` points to (`returned.rs`): the
+    /// helpers take that pointer and declare `__store2`.
+    pub packed: bool,
     /// The local names' prefix (`v5_`).
     pub prefix: &'a str,
 }
@@ -174,7 +179,18 @@ fn helper(
         .iter()
         .map(|a| format_ident!("{}", a))
         .collect();
-    let stmts = crate::flat_lets::flatten(stmts);
+    let mut stmts = crate::flat_lets::flatten(stmts);
+    // Packed, the helper writes through the matrix's pointer: an `unsafe fn`, called on it only.
+    let (out, out_arg, unsafety) = if sig.packed {
+        stmts.insert(0, crate::returned::store2_helper());
+        (
+            quote!(m_entries: *mut f64),
+            quote!(m_entries),
+            quote!(unsafe),
+        )
+    } else {
+        (quote!(m: &mut #ret), quote!(&mut m), quote!())
+    };
     let doc = format!(
         " `{}`'s statements that read branch {k} of the tree only.",
         sig.name
@@ -184,12 +200,12 @@ fn helper(
             #[doc = #doc]
             #[inline(never)]
             #[allow(unused_variables)]
-            fn #name(&self, #(#args,)* #(#imports: f64,)* m: &mut #ret) -> [f64; #count] {
+            #unsafety fn #name(&self, #(#args,)* #(#imports: f64,)* #out) -> [f64; #count] {
                 #(#stmts)*
                 [#(#exports),*]
             }
         },
-        quote!(let [#(#exports),*] = self.#name(#(#arg_names,)* #(#imports,)* &mut m);),
+        quote!(let [#(#exports),*] = #unsafety { self.#name(#(#arg_names,)* #(#imports,)* #out_arg) };),
     )
 }
 
@@ -368,6 +384,7 @@ mod tests {
             args,
             arg_names: &["q"],
             ret,
+            packed: false,
             prefix: "v0_",
         }
     }

@@ -191,8 +191,8 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
-    // A long B on a tree is split by branches (its helpers store through `&mut m`); a shorter one
-    // is written in pairs where that saves stores and stores bound it (`returned.rs`).
+    // B is written in pairs where that saves stores and stores bound it (`returned.rs`); a long
+    // one on a tree is split by branches.
     let operations = low.stats.mul + low.stats.add;
     let (split, packed) = match &f.output {
         Output::Matrix {
@@ -206,7 +206,7 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
                 .iter()
                 .filter(|id| code.graph.nodes[**id] != crate::ir::Op::Const(0.0))
                 .count();
-            let packed = !split && crate::returned::pack(operations, *rows, written);
+            let packed = crate::returned::pack(operations, *rows, written);
             (split, packed)
         }
         _ => (false, false),
@@ -237,6 +237,7 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
                 args: &args,
                 arg_names: &f.args,
                 ret: &ret,
+                packed,
                 prefix,
             };
             match crate::branches::split(body, &build, code.branches, &sig) {

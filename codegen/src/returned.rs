@@ -295,7 +295,7 @@ pub(crate) fn interleave(
 /// `__store2`, declared in the function that writes a matrix in pairs (so that no other impl holds
 /// `unsafe` code): entries k and k + 1 in one 16-byte store where the target has SSE2 (every
 /// x86_64).
-fn store2_helper() -> TokenStream {
+pub(crate) fn store2_helper() -> TokenStream {
     quote! {
         /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
         ///

@@ -30594,14 +30594,82 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 18, 18> {
-        let mut m = <::nalgebra::SMatrix<f64, 18, 18>>::zeros();
-        m[(0, 0)] = 36.8;
-        m[(1, 1)] = 36.8;
-        m[(2, 2)] = 36.8;
-        m[(8, 8)] = 0.0168663;
-        m[(11, 11)] = 0.0168663;
-        m[(14, 14)] = 0.0168663;
-        m[(17, 17)] = 0.0168663;
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
+        let mut m = ::core::mem::MaybeUninit::<[[f64; 18]; 18]>::uninit();
+        let m_entries = m.as_mut_ptr() as *mut f64;
+        unsafe { __store2(m_entries, 0, 36.8, 0.0) };
+        unsafe { __store2(m_entries, 2, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 18, 0.0, 36.8) };
+        unsafe { __store2(m_entries, 36, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 118, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 120, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 122, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 124, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 136, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 138, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 140, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 142, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 152, 0.0168663, 0.0) };
+        unsafe { __store2(m_entries, 154, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 156, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 158, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 160, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 168, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 174, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 176, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 178, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 186, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 192, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 194, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 196, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 204, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 210, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 212, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 214, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 222, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 224, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 226, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 232, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 240, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 242, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 244, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 250, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 258, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 260, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 262, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 266, 0.0168663, 0.0) };
+        unsafe { __store2(m_entries, 268, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 276, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 278, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 280, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 282, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 294, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 296, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 298, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 300, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 312, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 314, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 316, 0.0, 0.0) };
+        unsafe { __store2(m_entries, 318, 0.0, 0.0) };
         let ([v5_s2, v5_s6, v5_s14, v5_s17], [v5_c2, v5_c6, v5_c14, v5_c17]) = Self::__sin_cos4([
             q[9],
             q[8],
@@ -30622,9 +30690,10 @@ impl Quadruped18 {
         ]);
         let v5_99 = v5_c29 + v5_c45;
         let v5_100 = v5_c14 + v5_c68;
-        let [v5_16, v5_94, v5_170, v5_390, v5_386, v5_421, v5_439, v5_461, v5_466,
-        v5_595, v5_590, v5_710, v5_697] = self
-            .__mass_matrix_branch0(
+        let [v5_16, v5_94, v5_107, v5_170, v5_189, v5_221, v5_390, v5_386, v5_421,
+        v5_439, v5_461, v5_466, v5_484, v5_595, v5_590, v5_655, v5_710, v5_697, v5_743,
+        ] = unsafe {
+            self.__mass_matrix_branch0(
                 q,
                 v5_s2,
                 v5_c2,
@@ -30632,11 +30701,13 @@ impl Quadruped18 {
                 v5_c6,
                 v5_c14,
                 v5_s14,
-                &mut m,
-            );
-        let [v5_77, v5_88, v5_92, v5_176, v5_162, v5_388, v5_351, v5_313, v5_303, v5_119,
-        v5_424, v5_468, v5_70, v5_614, v5_610, v5_624, v5_723, v5_702, v5_694] = self
-            .__mass_matrix_branch1(
+                m_entries,
+            )
+        };
+        let [v5_77, v5_88, v5_92, v5_112, v5_176, v5_162, v5_191, v5_223, v5_388, v5_351,
+        v5_313, v5_303, v5_119, v5_424, v5_468, v5_70, v5_490, v5_614, v5_610, v5_624,
+        v5_656, v5_723, v5_702, v5_694, v5_746] = unsafe {
+            self.__mass_matrix_branch1(
                 q,
                 v5_c56,
                 v5_s56,
@@ -30644,11 +30715,12 @@ impl Quadruped18 {
                 v5_s60,
                 v5_c68,
                 v5_s68,
-                &mut m,
-            );
-        let [v5_31, v5_95, v5_167, v5_387, v5_415, v5_453, v5_467, v5_472, v5_606,
-        v5_571, v5_731, v5_718] = self
-            .__mass_matrix_branch2(
+                m_entries,
+            )
+        };
+        let [v5_31, v5_95, v5_137, v5_167, v5_205, v5_236, v5_387, v5_415, v5_453,
+        v5_467, v5_472, v5_530, v5_606, v5_571, v5_680, v5_731, v5_718, v5_764] = unsafe {
+            self.__mass_matrix_branch2(
                 q,
                 v5_s19,
                 v5_c19,
@@ -30656,11 +30728,13 @@ impl Quadruped18 {
                 v5_c17,
                 v5_c29,
                 v5_s29,
-                &mut m,
-            );
-        let [v5_55, v5_83, v5_93, v5_173, v5_160, v5_391, v5_363, v5_148, v5_343, v5_261,
-        v5_422, v5_462, v5_47, v5_618, v5_575, v5_637, v5_728, v5_715, v5_707] = self
-            .__mass_matrix_branch3(
+                m_entries,
+            )
+        };
+        let [v5_55, v5_83, v5_93, v5_141, v5_173, v5_160, v5_208, v5_238, v5_391, v5_363,
+        v5_148, v5_343, v5_261, v5_422, v5_462, v5_47, v5_536, v5_618, v5_575, v5_637,
+        v5_682, v5_728, v5_715, v5_707, v5_766] = unsafe {
+            self.__mass_matrix_branch3(
                 q,
                 v5_c34,
                 v5_s34,
@@ -30668,8 +30742,9 @@ impl Quadruped18 {
                 v5_s32,
                 v5_c45,
                 v5_s45,
-                &mut m,
-            );
+                m_entries,
+            )
+        };
         let v5_78 = v5_55 + v5_77;
         let v5_79 = v5_31 + v5_78;
         let v5_80 = v5_16 + v5_79;
@@ -30680,8 +30755,7 @@ impl Quadruped18 {
             v5_90,
             Self::__fma(0.22599, v5_85, v5_80 + 0.8064),
         );
-        m[(0, 4)] = v5_91;
-        m[(4, 0)] = v5_91;
+        unsafe { __store2(m_entries, 72, v5_91, 0.0) };
         let v5_96 = v5_94 - v5_95;
         let v5_97 = v5_93 - v5_96;
         let v5_98 = v5_92 - v5_97;
@@ -30690,15 +30764,16 @@ impl Quadruped18 {
             v5_100,
             Self::__fma(0.22599, v5_99, v5_98 + (-0.0336)),
         );
-        m[(0, 5)] = v5_101;
-        m[(5, 0)] = v5_101;
+        unsafe { __store2(m_entries, 4, v5_91, v5_101) };
+        unsafe { __store2(m_entries, 8, v5_107, v5_112) };
+        unsafe { __store2(m_entries, 14, v5_137, v5_141) };
         let v5_159 = Self::__fma(
             (-0.13703),
             v5_90,
             Self::__fma((-0.22599), v5_85, -v5_80 + (-0.8064)),
         );
-        m[(1, 3)] = v5_159;
-        m[(3, 1)] = v5_159;
+        unsafe { __store2(m_entries, 20, 0.0, v5_159) };
+        unsafe { __store2(m_entries, 54, 0.0, v5_159) };
         let v5_177 = v5_173 - v5_176;
         let v5_178 = v5_170 - v5_177;
         let v5_179 = v5_167 - v5_178;
@@ -30707,22 +30782,24 @@ impl Quadruped18 {
             v5_162,
             Self::__fma((-0.22599), v5_160, -v5_179 + 0.01649),
         );
-        m[(1, 5)] = v5_180;
-        m[(5, 1)] = v5_180;
+        unsafe { __store2(m_entries, 22, 0.0, v5_180) };
+        unsafe { __store2(m_entries, 90, v5_101, v5_180) };
+        unsafe { __store2(m_entries, 26, v5_189, v5_191) };
+        unsafe { __store2(m_entries, 32, v5_205, v5_208) };
         let v5_213 = Self::__fma(
             0.13703,
             v5_100,
             Self::__fma((-0.22599), v5_99, -v5_98 + 0.0336),
         );
-        m[(2, 3)] = v5_213;
-        m[(3, 2)] = v5_213;
+        unsafe { __store2(m_entries, 38, 36.8, v5_213) };
         let v5_214 = Self::__fma(
             (-0.13703),
             v5_162,
             Self::__fma(0.22599, v5_160, v5_179 + (-0.01649)),
         );
-        m[(2, 4)] = v5_214;
-        m[(4, 2)] = v5_214;
+        unsafe { __store2(m_entries, 40, v5_214, 0.0) };
+        unsafe { __store2(m_entries, 44, v5_221, v5_223) };
+        unsafe { __store2(m_entries, 50, v5_236, v5_238) };
         let v5_389 = v5_387 - v5_388;
         let v5_392 = v5_390 - v5_391;
         let v5_393 = v5_389 - v5_392;
@@ -30755,7 +30832,7 @@ impl Quadruped18 {
                 ),
             ),
         );
-        m[(3, 3)] = v5_416;
+        unsafe { __store2(m_entries, 56, v5_213, v5_416) };
         let v5_423 = v5_421 - v5_422;
         let v5_425 = v5_167 + v5_424;
         let v5_454 = Self::__fma(
@@ -30787,8 +30864,7 @@ impl Quadruped18 {
                 ),
             ),
         );
-        m[(3, 4)] = v5_454;
-        m[(4, 3)] = v5_454;
+        unsafe { __store2(m_entries, 74, v5_214, v5_454) };
         let v5_463 = v5_461 - v5_462;
         let v5_469 = v5_467 - v5_468;
         let v5_473 = Self::__fma(
@@ -30820,8 +30896,10 @@ impl Quadruped18 {
                 ),
             ),
         );
-        m[(3, 5)] = v5_473;
-        m[(5, 3)] = v5_473;
+        unsafe { __store2(m_entries, 58, v5_454, v5_473) };
+        unsafe { __store2(m_entries, 92, 0.0, v5_473) };
+        unsafe { __store2(m_entries, 62, v5_484, v5_490) };
+        unsafe { __store2(m_entries, 68, v5_530, v5_536) };
         let v5_620 = v5_423 - v5_425;
         let v5_621 = Self::__fma(
             -(v5_c45),
@@ -30856,7 +30934,6 @@ impl Quadruped18 {
                 ),
             ),
         );
-        m[(4, 4)] = v5_621;
         let v5_640 = Self::__fma(
             -(0.04997916927067833),
             v5_637,
@@ -30902,8 +30979,9 @@ impl Quadruped18 {
                 ),
             ),
         );
-        m[(4, 5)] = v5_640;
-        m[(5, 4)] = v5_640;
+        unsafe { __store2(m_entries, 76, v5_621, v5_640) };
+        unsafe { __store2(m_entries, 80, v5_655, v5_656) };
+        unsafe { __store2(m_entries, 86, v5_680, v5_682) };
         let v5_733 = Self::__fma(
             v5_s29,
             v5_731,
@@ -30949,13 +31027,19 @@ impl Quadruped18 {
                 ),
             ),
         );
-        m[(5, 5)] = v5_733;
-        m
+        unsafe { __store2(m_entries, 94, v5_640, v5_733) };
+        unsafe { __store2(m_entries, 98, v5_743, v5_746) };
+        unsafe { __store2(m_entries, 104, v5_764, v5_766) };
+        <::nalgebra::SMatrix<
+            f64,
+            18,
+            18,
+        >>::from_array_storage(::nalgebra::ArrayStorage(unsafe { m.assume_init() }))
     }
     /// `mass_matrix`'s statements that read branch 0 of the tree only.
     #[inline(never)]
     #[allow(unused_variables)]
-    fn __mass_matrix_branch0(
+    unsafe fn __mass_matrix_branch0(
         &self,
         q: &::nalgebra::SVector<f64, 19>,
         v5_s2: f64,
@@ -30964,8 +31048,28 @@ impl Quadruped18 {
         v5_c6: f64,
         v5_c14: f64,
         v5_s14: f64,
-        m: &mut ::nalgebra::SMatrix<f64, 18, 18>,
-    ) -> [f64; 13] {
+        m_entries: *mut f64,
+    ) -> [f64; 19] {
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
         let v5_5 = Self::__fma((-0.08088), v5_s2, 0.02174 * v5_c2);
         let v5_8 = v5_5 * v5_s6;
         let v5_10 = Self::__fma(
@@ -30980,39 +31084,29 @@ impl Quadruped18 {
         let v5_94 = v5_13 * v5_s14;
         let v5_102 = Self::__fma(0.08088, v5_s2, (-0.02174) * v5_c2);
         let v5_104 = Self::__fma(v5_102, v5_s6, v5_11);
-        m[(0, 7)] = v5_104;
-        m[(7, 0)] = v5_104;
+        unsafe { __store2(m_entries, 6, 0.0, v5_104) };
         let v5_105 = Self::__fma((-0.02174), v5_s2, (-0.08088) * v5_c2);
         let v5_107 = Self::__fma(v5_c6, v5_105, -v5_8);
-        m[(0, 8)] = v5_107;
-        m[(8, 0)] = v5_107;
         let v5_168 = v5_c6 * v5_5;
         let v5_169 = v5_s6 * v5_10;
         let v5_170 = v5_168 + v5_169;
         let v5_181 = v5_12 + (-0.001112);
         let v5_183 = Self::__fma(v5_181, v5_c14, (-0.13703) * v5_s14);
-        m[(1, 6)] = v5_183;
-        m[(6, 1)] = v5_183;
+        unsafe { __store2(m_entries, 108, 0.0, v5_183) };
         let v5_185 = Self::__fma(-(v5_102), v5_c6, v5_169);
         let v5_186 = v5_s14 * v5_185;
-        m[(1, 7)] = v5_186;
-        m[(7, 1)] = v5_186;
+        unsafe { __store2(m_entries, 24, v5_183, v5_186) };
+        unsafe { __store2(m_entries, 126, v5_104, v5_186) };
         let v5_188 = Self::__fma(v5_s6, v5_105, v5_168);
         let v5_189 = v5_s14 * v5_188;
-        m[(1, 8)] = v5_189;
-        m[(8, 1)] = v5_189;
+        unsafe { __store2(m_entries, 144, v5_107, v5_189) };
         let v5_216 = Self::__fma(-(v5_181), v5_s14, (-0.13703) * v5_c14);
         let v5_217 = -(v5_216);
-        m[(2, 6)] = v5_217;
-        m[(6, 2)] = v5_217;
         let v5_218 = v5_c14 * v5_185;
         let v5_219 = -(v5_218);
-        m[(2, 7)] = v5_219;
-        m[(7, 2)] = v5_219;
+        unsafe { __store2(m_entries, 42, v5_217, v5_219) };
         let v5_220 = v5_c14 * v5_188;
         let v5_221 = -(v5_220);
-        m[(2, 8)] = v5_221;
-        m[(8, 2)] = v5_221;
         let v5_365 = Self::__fma(0.00135758, v5_s2, 0.00332228 * v5_c2);
         let v5_367 = Self::__fma(0.00332228, v5_s2, 0.015776 * v5_c2);
         let v5_369 = Self::__fma(
@@ -31065,15 +31159,14 @@ impl Quadruped18 {
         let v5_461 = Self::__fma(0.13703, v5_s14, v5_16);
         let v5_466 = Self::__fma(v5_c14, v5_437, v5_432 * v5_s14);
         let v5_474 = Self::__fma((-0.116), v5_216, v5_386 + 0.0145641248);
-        m[(3, 6)] = v5_474;
-        m[(6, 3)] = v5_474;
+        unsafe { __store2(m_entries, 110, v5_217, v5_474) };
         let v5_476 = Self::__fma(
             (-0.041),
             v5_185,
             Self::__fma((-0.116), v5_218, v5_431),
         );
-        m[(3, 7)] = v5_476;
-        m[(7, 3)] = v5_476;
+        unsafe { __store2(m_entries, 60, v5_474, v5_476) };
+        unsafe { __store2(m_entries, 128, v5_219, v5_476) };
         let v5_478 = Self::__fma(0.00016696, v5_s2, 0.00055352 * v5_c2);
         let v5_479 = Self::__fma((-0.109), v5_105, -v5_478);
         let v5_481 = Self::__fma(
@@ -31087,8 +31180,7 @@ impl Quadruped18 {
             v5_220,
             Self::__fma((-0.041), v5_188, v5_483),
         );
-        m[(3, 8)] = v5_484;
-        m[(8, 3)] = v5_484;
+        unsafe { __store2(m_entries, 146, v5_221, v5_484) };
         let v5_579 = Self::__fma(-(v5_429), v5_s6, v5_427 * v5_c6);
         let v5_580 = Self::__fma((-0.041), v5_436, v5_579 + 0.000037792);
         let v5_581 = v5_580 * v5_c14;
@@ -31108,8 +31200,6 @@ impl Quadruped18 {
         let v5_594 = v5_580 * v5_s14;
         let v5_595 = Self::__fma(v5_c14, v5_592, -v5_594);
         let v5_641 = Self::__fma(0.277, v5_216, v5_439);
-        m[(4, 6)] = v5_641;
-        m[(6, 4)] = v5_641;
         let v5_642 = Self::__fma(
             (-0.5),
             v5_105,
@@ -31122,8 +31212,7 @@ impl Quadruped18 {
             v5_645,
             Self::__fma(v5_642, v5_c14, 0.277 * v5_218),
         );
-        m[(4, 7)] = v5_647;
-        m[(7, 4)] = v5_647;
+        unsafe { __store2(m_entries, 78, v5_641, v5_647) };
         let v5_650 = Self::__fma(-(v5_c6), v5_479, v5_481 * v5_s6);
         let v5_651 = Self::__fma((-0.041), v5_107, -v5_650);
         let v5_653 = Self::__fma(
@@ -31136,55 +31225,54 @@ impl Quadruped18 {
             v5_653,
             Self::__fma(-(v5_s14), v5_651, 0.277 * v5_220),
         );
-        m[(4, 8)] = v5_655;
-        m[(8, 4)] = v5_655;
         let v5_697 = Self::__fma(v5_588, v5_c14, v5_594);
         let v5_710 = Self::__fma(v5_s14, v5_592, v5_581);
         let v5_734 = -v5_466;
         let v5_735 = Self::__fma(0.277, v5_183, -v5_734);
-        m[(5, 6)] = v5_735;
-        m[(6, 5)] = v5_735;
+        unsafe { __store2(m_entries, 112, v5_641, v5_735) };
         let v5_738 = Self::__fma(-(v5_642), v5_s14, -(v5_c14) * v5_645);
         let v5_739 = Self::__fma(0.277, v5_186, Self::__fma((-0.116), v5_104, -v5_738));
-        m[(5, 7)] = v5_739;
-        m[(7, 5)] = v5_739;
+        unsafe { __store2(m_entries, 96, v5_735, v5_739) };
+        unsafe { __store2(m_entries, 130, v5_647, v5_739) };
         let v5_742 = Self::__fma(-(v5_651), v5_c14, -(v5_s14) * v5_653);
         let v5_743 = Self::__fma((-0.116), v5_107, Self::__fma(0.277, v5_189, -v5_742));
-        m[(5, 8)] = v5_743;
-        m[(8, 5)] = v5_743;
+        unsafe { __store2(m_entries, 148, v5_655, v5_743) };
         let v5_775 = v5_386 + 0.0145641248;
-        m[(6, 6)] = v5_775;
         let v5_776 = Self::__fma((-0.041), v5_185, v5_431);
-        m[(6, 7)] = v5_776;
-        m[(7, 6)] = v5_776;
+        unsafe { __store2(m_entries, 114, v5_775, v5_776) };
         let v5_777 = Self::__fma((-0.041), v5_188, v5_483);
-        m[(6, 8)] = v5_777;
-        m[(8, 6)] = v5_777;
+        unsafe { __store2(m_entries, 116, v5_777, 0.0) };
         let v5_778 = Self::__fma((-0.5), v5_105, 0.09774733);
-        m[(7, 7)] = v5_778;
+        unsafe { __store2(m_entries, 132, v5_776, v5_778) };
         let v5_779 = Self::__fma((-0.25), v5_105, 0.0168663);
-        m[(7, 8)] = v5_779;
-        m[(8, 7)] = v5_779;
+        unsafe { __store2(m_entries, 134, v5_779, 0.0) };
+        unsafe { __store2(m_entries, 150, v5_777, v5_779) };
         [
             v5_16,
             v5_94,
+            v5_107,
             v5_170,
+            v5_189,
+            v5_221,
             v5_390,
             v5_386,
             v5_421,
             v5_439,
             v5_461,
             v5_466,
+            v5_484,
             v5_595,
             v5_590,
+            v5_655,
             v5_710,
             v5_697,
+            v5_743,
         ]
     }
     /// `mass_matrix`'s statements that read branch 1 of the tree only.
     #[inline(never)]
     #[allow(unused_variables)]
-    fn __mass_matrix_branch1(
+    unsafe fn __mass_matrix_branch1(
         &self,
         q: &::nalgebra::SVector<f64, 19>,
         v5_c56: f64,
@@ -31193,8 +31281,28 @@ impl Quadruped18 {
         v5_s60: f64,
         v5_c68: f64,
         v5_s68: f64,
-        m: &mut ::nalgebra::SMatrix<f64, 18, 18>,
-    ) -> [f64; 19] {
+        m_entries: *mut f64,
+    ) -> [f64; 25] {
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
         let v5_59 = Self::__fma(
             (-0.08088),
             v5_c56,
@@ -31217,42 +31325,30 @@ impl Quadruped18 {
         let v5_110 = Self::__fma(-(v5_108), v5_s68, (-0.13703) * v5_c68);
         let v5_111 = 0.04997916927067833 * v5_110;
         let v5_112 = -(v5_111);
-        m[(0, 9)] = v5_112;
-        m[(9, 0)] = v5_112;
         let v5_113 = Self::__fma((-0.02174), v5_c56, 0.08088 * v5_s56);
         let v5_115 = Self::__fma(v5_113, v5_s60, v5_62);
         let v5_118 = Self::__fma(-(v5_113), v5_c60, v5_73);
         let v5_119 = 0.04997916927067833 * v5_c68;
         let v5_121 = Self::__fma(-(v5_118), v5_119, v5_115 * 0.9987502603949663);
-        m[(0, 10)] = v5_121;
-        m[(10, 0)] = v5_121;
         let v5_122 = Self::__fma((-0.08088), v5_c56, (-0.02174) * v5_s56);
         let v5_124 = Self::__fma(v5_c60, v5_122, -v5_65);
         let v5_127 = Self::__fma(v5_s60, v5_122, v5_72);
         let v5_129 = Self::__fma(-(v5_127), v5_119, v5_124 * 0.9987502603949663);
-        m[(0, 11)] = v5_129;
-        m[(11, 0)] = v5_129;
+        unsafe { __store2(m_entries, 10, v5_121, v5_129) };
         let v5_162 = 0.04997916927067833 * v5_s68;
         let v5_176 = Self::__fma(0.9987502603949663, v5_75, v5_67 * v5_119);
         let v5_191 = Self::__fma(v5_108, v5_c68, (-0.13703) * v5_s68);
-        m[(1, 9)] = v5_191;
-        m[(9, 1)] = v5_191;
+        unsafe { __store2(m_entries, 162, v5_112, v5_191) };
         let v5_192 = v5_118 * v5_s68;
-        m[(1, 10)] = v5_192;
-        m[(10, 1)] = v5_192;
+        unsafe { __store2(m_entries, 180, v5_121, v5_192) };
         let v5_193 = v5_127 * v5_s68;
-        m[(1, 11)] = v5_193;
-        m[(11, 1)] = v5_193;
+        unsafe { __store2(m_entries, 28, v5_192, v5_193) };
+        unsafe { __store2(m_entries, 198, v5_129, v5_193) };
         let v5_222 = 0.9987502603949663 * v5_110;
         let v5_223 = -(v5_222);
-        m[(2, 9)] = v5_223;
-        m[(9, 2)] = v5_223;
         let v5_226 = Self::__fma(-(v5_118), v5_70, -(v5_115) * 0.04997916927067833);
-        m[(2, 10)] = v5_226;
-        m[(10, 2)] = v5_226;
         let v5_229 = Self::__fma(-(v5_127), v5_70, -(v5_124) * 0.04997916927067833);
-        m[(2, 11)] = v5_229;
-        m[(11, 2)] = v5_229;
+        unsafe { __store2(m_entries, 46, v5_226, v5_229) };
         let v5_263 = Self::__fma(0.00332228, v5_c56, 0.00135758 * v5_s56);
         let v5_265 = Self::__fma(0.015776, v5_c56, 0.00332228 * v5_s56);
         let v5_267 = Self::__fma(
@@ -31322,7 +31418,7 @@ impl Quadruped18 {
             v5_s60,
             Self::__fma(v5_c60, v5_296, 0.0145641248),
         );
-        m[(9, 9)] = v5_349;
+        unsafe { __store2(m_entries, 170, 0.0, v5_349) };
         let v5_350 = 0.9987502603949663 * v5_349;
         let v5_351 = Self::__fma(v5_311, v5_162, Self::__fma(v5_301, v5_119, v5_350));
         let v5_388 = Self::__fma(0.13703, v5_c68, -v5_92);
@@ -31334,11 +31430,9 @@ impl Quadruped18 {
             0.04997916927067833,
             Self::__fma((-0.116), v5_222, v5_350),
         );
-        m[(3, 9)] = v5_490;
-        m[(9, 3)] = v5_490;
+        unsafe { __store2(m_entries, 164, v5_223, v5_490) };
         let v5_491 = Self::__fma((-0.041), v5_118, v5_310);
-        m[(9, 10)] = v5_491;
-        m[(10, 9)] = v5_491;
+        unsafe { __store2(m_entries, 188, 0.0, v5_491) };
         let v5_493 = -v5_292;
         let v5_494 = Self::__fma((-0.041), v5_115, -v5_493);
         let v5_496 = Self::__fma(
@@ -31352,8 +31446,7 @@ impl Quadruped18 {
             0.04997916927067833,
             Self::__fma(v5_491, 0.9987502603949663, 0.116 * v5_226),
         );
-        m[(3, 10)] = v5_500;
-        m[(10, 3)] = v5_500;
+        unsafe { __store2(m_entries, 182, v5_226, v5_500) };
         let v5_501 = Self::__fma(0.00055352, v5_c56, 0.00016696 * v5_s56);
         let v5_502 = Self::__fma((-0.109), v5_122, -v5_501);
         let v5_504 = Self::__fma(
@@ -31374,35 +31467,30 @@ impl Quadruped18 {
             v5_502,
             Self::__fma(v5_c60, v5_504, (-0.041) * v5_127),
         );
-        m[(9, 11)] = v5_515;
-        m[(11, 9)] = v5_515;
+        unsafe { __store2(m_entries, 172, v5_491, v5_515) };
+        unsafe { __store2(m_entries, 206, 0.0, v5_515) };
         let v5_517 = Self::__fma(
             0.9987502603949663,
             v5_515,
             Self::__fma(-(v5_511), 0.04997916927067833, 0.116 * v5_229),
         );
-        m[(3, 11)] = v5_517;
-        m[(11, 3)] = v5_517;
+        unsafe { __store2(m_entries, 64, v5_500, v5_517) };
+        unsafe { __store2(m_entries, 200, v5_229, v5_517) };
         let v5_610 = Self::__fma(v5_c68, v5_306, -(v5_293) * v5_s68);
         let v5_614 = Self::__fma(v5_293, v5_c68, -(v5_285) * v5_s68);
         let v5_624 = Self::__fma(-(v5_301), v5_s68, v5_311 * v5_c68);
         let v5_656 = Self::__fma((-0.277), v5_222, v5_624);
-        m[(4, 9)] = v5_656;
-        m[(9, 4)] = v5_656;
         let v5_659 = Self::__fma(
             -(v5_494),
             v5_s68,
             Self::__fma(v5_c68, v5_496, 0.277 * v5_226),
         );
-        m[(4, 10)] = v5_659;
-        m[(10, 4)] = v5_659;
         let v5_662 = Self::__fma(
             -(v5_507),
             v5_s68,
             Self::__fma(v5_c68, v5_509, 0.277 * v5_229),
         );
-        m[(4, 11)] = v5_662;
-        m[(11, 4)] = v5_662;
+        unsafe { __store2(m_entries, 82, v5_659, v5_662) };
         let v5_694 = Self::__fma(
             -(0.04997916927067833),
             v5_311,
@@ -31420,8 +31508,7 @@ impl Quadruped18 {
             0.9987502603949663,
             Self::__fma(0.116, v5_111, Self::__fma((-0.277), v5_191, -v5_700)),
         );
-        m[(5, 9)] = v5_746;
-        m[(9, 5)] = v5_746;
+        unsafe { __store2(m_entries, 166, v5_656, v5_746) };
         let v5_749 = Self::__fma(
             -(v5_491),
             0.04997916927067833,
@@ -31431,8 +31518,7 @@ impl Quadruped18 {
                 Self::__fma((-0.277), v5_192, (-0.116) * v5_121),
             ),
         );
-        m[(5, 10)] = v5_749;
-        m[(10, 5)] = v5_749;
+        unsafe { __store2(m_entries, 184, v5_659, v5_749) };
         let v5_752 = Self::__fma(
             -(0.9987502603949663),
             v5_511,
@@ -31442,19 +31528,21 @@ impl Quadruped18 {
                 Self::__fma((-0.277), v5_193, (-0.116) * v5_129),
             ),
         );
-        m[(5, 11)] = v5_752;
-        m[(11, 5)] = v5_752;
+        unsafe { __store2(m_entries, 100, v5_749, v5_752) };
+        unsafe { __store2(m_entries, 202, v5_662, v5_752) };
         let v5_781 = Self::__fma((-0.5), v5_122, 0.09774733);
-        m[(10, 10)] = v5_781;
         let v5_782 = Self::__fma((-0.25), v5_122, 0.0168663);
-        m[(10, 11)] = v5_782;
-        m[(11, 10)] = v5_782;
+        unsafe { __store2(m_entries, 190, v5_781, v5_782) };
+        unsafe { __store2(m_entries, 208, v5_782, 0.0168663) };
         [
             v5_77,
             v5_88,
             v5_92,
+            v5_112,
             v5_176,
             v5_162,
+            v5_191,
+            v5_223,
             v5_388,
             v5_351,
             v5_313,
@@ -31463,18 +31551,21 @@ impl Quadruped18 {
             v5_424,
             v5_468,
             v5_70,
+            v5_490,
             v5_614,
             v5_610,
             v5_624,
+            v5_656,
             v5_723,
             v5_702,
             v5_694,
+            v5_746,
         ]
     }
     /// `mass_matrix`'s statements that read branch 2 of the tree only.
     #[inline(never)]
     #[allow(unused_variables)]
-    fn __mass_matrix_branch2(
+    unsafe fn __mass_matrix_branch2(
         &self,
         q: &::nalgebra::SVector<f64, 19>,
         v5_s19: f64,
@@ -31483,8 +31574,28 @@ impl Quadruped18 {
         v5_c17: f64,
         v5_c29: f64,
         v5_s29: f64,
-        m: &mut ::nalgebra::SMatrix<f64, 18, 18>,
-    ) -> [f64; 12] {
+        m_entries: *mut f64,
+    ) -> [f64; 18] {
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
         let v5_22 = Self::__fma((-0.08088), v5_s19, 0.02174 * v5_c19);
         let v5_23 = v5_s17 * v5_22;
         let v5_24 = Self::__fma(
@@ -31500,13 +31611,10 @@ impl Quadruped18 {
         let v5_130 = Self::__fma(0.08088, v5_s19, (-0.02174) * v5_c19);
         let v5_132 = Self::__fma(v5_s17, v5_130, v5_26);
         let v5_133 = -(v5_132);
-        m[(0, 13)] = v5_133;
-        m[(13, 0)] = v5_133;
+        unsafe { __store2(m_entries, 12, 0.0, v5_133) };
         let v5_134 = Self::__fma((-0.02174), v5_s19, (-0.08088) * v5_c19);
         let v5_136 = Self::__fma(v5_134, v5_c17, -v5_23);
         let v5_137 = -(v5_136);
-        m[(0, 14)] = v5_137;
-        m[(14, 0)] = v5_137;
         let v5_164 = v5_s17 * v5_24;
         let v5_165 = v5_22 * v5_c17;
         let v5_166 = v5_164 + v5_165;
@@ -31514,30 +31622,23 @@ impl Quadruped18 {
         let v5_194 = v5_27 + (-0.001112);
         let v5_196 = Self::__fma(v5_c29, v5_194, (-0.22599) * v5_s29);
         let v5_197 = -(v5_196);
-        m[(1, 12)] = v5_197;
-        m[(12, 1)] = v5_197;
+        unsafe { __store2(m_entries, 216, 0.0, v5_197) };
         let v5_199 = Self::__fma(-(v5_130), v5_c17, v5_164);
         let v5_200 = v5_s29 * v5_199;
         let v5_201 = -(v5_200);
-        m[(1, 13)] = v5_201;
-        m[(13, 1)] = v5_201;
+        unsafe { __store2(m_entries, 30, v5_197, v5_201) };
+        unsafe { __store2(m_entries, 234, v5_133, v5_201) };
         let v5_203 = Self::__fma(v5_s17, v5_134, v5_165);
         let v5_204 = v5_s29 * v5_203;
         let v5_205 = -(v5_204);
-        m[(1, 14)] = v5_205;
-        m[(14, 1)] = v5_205;
+        unsafe { __store2(m_entries, 252, v5_137, v5_205) };
         let v5_231 = Self::__fma(-(v5_s29), v5_194, (-0.22599) * v5_c29);
         let v5_232 = -(v5_231);
-        m[(2, 12)] = v5_232;
-        m[(12, 2)] = v5_232;
         let v5_233 = v5_c29 * v5_199;
         let v5_234 = -(v5_233);
-        m[(2, 13)] = v5_234;
-        m[(13, 2)] = v5_234;
+        unsafe { __store2(m_entries, 48, v5_232, v5_234) };
         let v5_235 = v5_c29 * v5_203;
         let v5_236 = -(v5_235);
-        m[(2, 14)] = v5_236;
-        m[(14, 2)] = v5_236;
         let v5_387 = Self::__fma((-0.22599), v5_c29, v5_95);
         let v5_394 = Self::__fma(0.00135758, v5_s19, 0.00332228 * v5_c19);
         let v5_396 = Self::__fma(0.00332228, v5_s19, 0.015776 * v5_c19);
@@ -31585,16 +31686,13 @@ impl Quadruped18 {
         let v5_467 = Self::__fma(0.22599, v5_s29, v5_31);
         let v5_472 = Self::__fma(v5_443, v5_c29, v5_s29 * v5_451);
         let v5_518 = v5_415 + 0.0145641248;
-        m[(12, 12)] = v5_518;
         let v5_519 = Self::__fma(0.116, v5_231, -v5_518);
-        m[(3, 12)] = v5_519;
-        m[(12, 3)] = v5_519;
+        unsafe { __store2(m_entries, 218, v5_232, v5_519) };
         let v5_521 = Self::__fma((-0.041), v5_199, v5_450);
-        m[(12, 13)] = v5_521;
-        m[(13, 12)] = v5_521;
+        unsafe { __store2(m_entries, 228, v5_518, v5_521) };
         let v5_522 = Self::__fma(0.116, v5_233, -v5_521);
-        m[(3, 13)] = v5_522;
-        m[(13, 3)] = v5_522;
+        unsafe { __store2(m_entries, 66, v5_519, v5_522) };
+        unsafe { __store2(m_entries, 236, v5_234, v5_522) };
         let v5_523 = Self::__fma(0.00016696, v5_s19, 0.00055352 * v5_c19);
         let v5_524 = Self::__fma((-0.109), v5_134, -v5_523);
         let v5_526 = Self::__fma(
@@ -31607,11 +31705,9 @@ impl Quadruped18 {
             v5_c17,
             Self::__fma(v5_524, v5_s17, (-0.041) * v5_203),
         );
-        m[(12, 14)] = v5_528;
-        m[(14, 12)] = v5_528;
+        unsafe { __store2(m_entries, 230, v5_528, 0.0) };
         let v5_530 = Self::__fma(0.116, v5_235, -v5_528);
-        m[(3, 14)] = v5_530;
-        m[(14, 3)] = v5_530;
+        unsafe { __store2(m_entries, 254, v5_236, v5_530) };
         let v5_566 = Self::__fma(-(v5_s17), v5_448, v5_c17 * v5_446);
         let v5_567 = Self::__fma((-0.041), v5_442, v5_566 + (-0.000037792));
         let v5_568 = v5_567 * v5_s29;
@@ -31632,8 +31728,6 @@ impl Quadruped18 {
         let v5_606 = Self::__fma(v5_s29, v5_603, -v5_605);
         let v5_663 = -v5_453;
         let v5_664 = Self::__fma(0.277, v5_231, -v5_663);
-        m[(4, 12)] = v5_664;
-        m[(12, 4)] = v5_664;
         let v5_665 = Self::__fma(
             0.0635,
             v5_199,
@@ -31643,8 +31737,7 @@ impl Quadruped18 {
         let v5_668 = Self::__fma((-0.041), v5_132, -v5_667);
         let v5_670 = Self::__fma(-(v5_s29), v5_668, v5_c29 * v5_665);
         let v5_671 = Self::__fma(0.277, v5_233, -v5_670);
-        m[(4, 13)] = v5_671;
-        m[(13, 4)] = v5_671;
+        unsafe { __store2(m_entries, 84, v5_664, v5_671) };
         let v5_672 = Self::__fma(
             (-0.25),
             v5_134,
@@ -31654,54 +31747,56 @@ impl Quadruped18 {
         let v5_677 = Self::__fma((-0.041), v5_136, -v5_676);
         let v5_679 = Self::__fma(-(v5_677), v5_s29, v5_672 * v5_c29);
         let v5_680 = Self::__fma(0.277, v5_235, -v5_679);
-        m[(4, 14)] = v5_680;
-        m[(14, 4)] = v5_680;
         let v5_718 = Self::__fma(v5_c29, v5_603, v5_568);
         let v5_731 = Self::__fma(v5_s29, v5_569, v5_605);
         let v5_753 = -v5_472;
         let v5_754 = Self::__fma((-0.277), v5_196, -v5_753);
-        m[(5, 12)] = v5_754;
-        m[(12, 5)] = v5_754;
+        unsafe { __store2(m_entries, 220, v5_664, v5_754) };
         let v5_757 = Self::__fma(-(v5_c29), v5_668, -(v5_s29) * v5_665);
         let v5_759 = Self::__fma(
             (-0.277),
             v5_200,
             Self::__fma((-0.116), v5_132, -v5_757),
         );
-        m[(5, 13)] = v5_759;
-        m[(13, 5)] = v5_759;
+        unsafe { __store2(m_entries, 102, v5_754, v5_759) };
+        unsafe { __store2(m_entries, 238, v5_671, v5_759) };
         let v5_762 = Self::__fma(-(v5_672), v5_s29, -(v5_677) * v5_c29);
         let v5_764 = Self::__fma(
             (-0.116),
             v5_136,
             Self::__fma((-0.277), v5_204, -v5_762),
         );
-        m[(5, 14)] = v5_764;
-        m[(14, 5)] = v5_764;
+        unsafe { __store2(m_entries, 256, v5_680, v5_764) };
         let v5_783 = Self::__fma((-0.5), v5_134, 0.09774733);
-        m[(13, 13)] = v5_783;
+        unsafe { __store2(m_entries, 246, v5_521, v5_783) };
         let v5_784 = Self::__fma((-0.25), v5_134, 0.0168663);
-        m[(13, 14)] = v5_784;
-        m[(14, 13)] = v5_784;
+        unsafe { __store2(m_entries, 248, v5_784, 0.0) };
+        unsafe { __store2(m_entries, 264, v5_528, v5_784) };
         [
             v5_31,
             v5_95,
+            v5_137,
             v5_167,
+            v5_205,
+            v5_236,
             v5_387,
             v5_415,
             v5_453,
             v5_467,
             v5_472,
+            v5_530,
             v5_606,
             v5_571,
+            v5_680,
             v5_731,
             v5_718,
+            v5_764,
         ]
     }
     /// `mass_matrix`'s statements that read branch 3 of the tree only.
     #[inline(never)]
     #[allow(unused_variables)]
-    fn __mass_matrix_branch3(
+    unsafe fn __mass_matrix_branch3(
         &self,
         q: &::nalgebra::SVector<f64, 19>,
         v5_c34: f64,
@@ -31710,8 +31805,28 @@ impl Quadruped18 {
         v5_s32: f64,
         v5_c45: f64,
         v5_s45: f64,
-        m: &mut ::nalgebra::SMatrix<f64, 18, 18>,
-    ) -> [f64; 19] {
+        m_entries: *mut f64,
+    ) -> [f64; 25] {
+        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
+        ///
+        /// # Safety
+        ///
+        /// `p.add(k + 1)` is inside the array.
+        #[inline(always)]
+        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                ::core::arch::x86_64::_mm_storeu_pd(
+                    p.add(k),
+                    ::core::arch::x86_64::_mm_set_pd(b, a),
+                )
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unsafe {
+                p.add(k).write(a);
+                p.add(k + 1).write(b);
+            }
+        }
         let v5_37 = Self::__fma(
             (-0.08088),
             v5_c34,
@@ -31733,45 +31848,33 @@ impl Quadruped18 {
         let v5_138 = -v5_42 + (-0.001112);
         let v5_140 = Self::__fma(-(v5_s45), v5_138, (-0.22599) * v5_c45);
         let v5_141 = 0.04997916927067833 * v5_140;
-        m[(0, 15)] = v5_141;
-        m[(15, 0)] = v5_141;
         let v5_142 = Self::__fma((-0.02174), v5_c34, 0.08088 * v5_s34);
         let v5_144 = Self::__fma(v5_s32, v5_142, v5_38);
         let v5_147 = Self::__fma(-(v5_142), v5_c32, v5_49);
         let v5_148 = 0.04997916927067833 * v5_c45;
         let v5_150 = Self::__fma(v5_147, v5_148, -(0.9987502603949663) * v5_144);
-        m[(0, 16)] = v5_150;
-        m[(16, 0)] = v5_150;
         let v5_151 = Self::__fma((-0.08088), v5_c34, (-0.02174) * v5_s34);
         let v5_153 = Self::__fma(v5_c32, v5_151, -v5_41);
         let v5_156 = Self::__fma(v5_s32, v5_151, v5_50);
         let v5_158 = Self::__fma(v5_156, v5_148, -(0.9987502603949663) * v5_153);
-        m[(0, 17)] = v5_158;
-        m[(17, 0)] = v5_158;
+        unsafe { __store2(m_entries, 16, v5_150, v5_158) };
         let v5_160 = 0.04997916927067833 * v5_s45;
         let v5_173 = Self::__fma(v5_43, v5_148, 0.9987502603949663 * v5_52);
         let v5_207 = Self::__fma(v5_c45, v5_138, (-0.22599) * v5_s45);
         let v5_208 = -(v5_207);
-        m[(1, 15)] = v5_208;
-        m[(15, 1)] = v5_208;
+        unsafe { __store2(m_entries, 270, v5_141, v5_208) };
         let v5_209 = v5_s45 * v5_147;
         let v5_210 = -(v5_209);
-        m[(1, 16)] = v5_210;
-        m[(16, 1)] = v5_210;
+        unsafe { __store2(m_entries, 288, v5_150, v5_210) };
         let v5_211 = v5_s45 * v5_156;
         let v5_212 = -(v5_211);
-        m[(1, 17)] = v5_212;
-        m[(17, 1)] = v5_212;
+        unsafe { __store2(m_entries, 34, v5_210, v5_212) };
+        unsafe { __store2(m_entries, 306, v5_158, v5_212) };
         let v5_237 = 0.9987502603949663 * v5_140;
         let v5_238 = -(v5_237);
-        m[(2, 15)] = v5_238;
-        m[(15, 2)] = v5_238;
         let v5_241 = Self::__fma(-(v5_147), v5_47, -(0.04997916927067833) * v5_144);
-        m[(2, 16)] = v5_241;
-        m[(16, 2)] = v5_241;
         let v5_244 = Self::__fma(-(v5_156), v5_47, -(0.04997916927067833) * v5_153);
-        m[(2, 17)] = v5_244;
-        m[(17, 2)] = v5_244;
+        unsafe { __store2(m_entries, 52, v5_241, v5_244) };
         let v5_246 = Self::__fma(
             (-0.109),
             v5_40,
@@ -31837,7 +31940,7 @@ impl Quadruped18 {
             v5_327,
             Self::__fma(v5_334, v5_c32, 0.0145641248),
         );
-        m[(15, 15)] = v5_341;
+        unsafe { __store2(m_entries, 284, 0.0, v5_341) };
         let v5_342 = 0.9987502603949663 * v5_341;
         let v5_343 = Self::__fma(
             -(v5_259),
@@ -31865,8 +31968,7 @@ impl Quadruped18 {
             0.04997916927067833,
             Self::__fma(0.116, v5_237, -v5_342),
         );
-        m[(3, 15)] = v5_536;
-        m[(15, 3)] = v5_536;
+        unsafe { __store2(m_entries, 272, v5_238, v5_536) };
         let v5_537 = Self::__fma(
             (-0.5),
             v5_151,
@@ -31875,15 +31977,13 @@ impl Quadruped18 {
         let v5_540 = Self::__fma((-0.041), v5_144, -v5_250);
         let v5_542 = Self::__fma(-(v5_c45), v5_540, -(v5_s45) * v5_537);
         let v5_544 = Self::__fma((-0.041), v5_147, v5_258);
-        m[(15, 16)] = v5_544;
-        m[(16, 15)] = v5_544;
+        unsafe { __store2(m_entries, 302, 0.0, v5_544) };
         let v5_546 = Self::__fma(
             -(v5_544),
             0.9987502603949663,
             Self::__fma(v5_542, 0.04997916927067833, (-0.116) * v5_241),
         );
-        m[(3, 16)] = v5_546;
-        m[(16, 3)] = v5_546;
+        unsafe { __store2(m_entries, 290, v5_241, v5_546) };
         let v5_547 = Self::__fma(0.00055352, v5_c34, 0.00016696 * v5_s34);
         let v5_548 = Self::__fma((-0.109), v5_151, -v5_547);
         let v5_550 = Self::__fma(
@@ -31904,30 +32004,25 @@ impl Quadruped18 {
             v5_548,
             Self::__fma(v5_550, v5_c32, (-0.041) * v5_156),
         );
-        m[(15, 17)] = v5_561;
-        m[(17, 15)] = v5_561;
+        unsafe { __store2(m_entries, 286, v5_544, v5_561) };
+        unsafe { __store2(m_entries, 320, 0.0, v5_561) };
         let v5_563 = Self::__fma(
             -(0.9987502603949663),
             v5_561,
             Self::__fma(0.04997916927067833, v5_557, (-0.116) * v5_244),
         );
-        m[(3, 17)] = v5_563;
-        m[(17, 3)] = v5_563;
+        unsafe { __store2(m_entries, 70, v5_546, v5_563) };
+        unsafe { __store2(m_entries, 308, v5_244, v5_563) };
         let v5_575 = Self::__fma(-(v5_c45), v5_251, v5_s45 * v5_361);
         let v5_618 = Self::__fma(v5_s45, v5_251, -(v5_c45) * v5_254);
         let v5_637 = Self::__fma(-(v5_c45), v5_259, v5_s45 * v5_336);
         let v5_681 = -v5_637;
         let v5_682 = Self::__fma((-0.277), v5_237, -v5_681);
-        m[(4, 15)] = v5_682;
-        m[(15, 4)] = v5_682;
         let v5_685 = Self::__fma(-(v5_540), v5_s45, v5_c45 * v5_537);
         let v5_686 = Self::__fma(0.277, v5_241, -v5_685);
-        m[(4, 16)] = v5_686;
-        m[(16, 4)] = v5_686;
         let v5_689 = Self::__fma(v5_c45, v5_555, -(v5_s45) * v5_553);
         let v5_690 = Self::__fma(0.277, v5_244, -v5_689);
-        m[(4, 17)] = v5_690;
-        m[(17, 4)] = v5_690;
+        unsafe { __store2(m_entries, 88, v5_686, v5_690) };
         let v5_707 = Self::__fma(
             v5_254,
             v5_83,
@@ -31945,8 +32040,7 @@ impl Quadruped18 {
             0.9987502603949663,
             Self::__fma(0.277, v5_207, Self::__fma(0.116, v5_141, -v5_725)),
         );
-        m[(5, 15)] = v5_766;
-        m[(15, 5)] = v5_766;
+        unsafe { __store2(m_entries, 274, v5_682, v5_766) };
         let v5_770 = Self::__fma(
             -(0.9987502603949663),
             v5_542,
@@ -31956,8 +32050,7 @@ impl Quadruped18 {
                 Self::__fma(0.277, v5_209, 0.116 * v5_150),
             ),
         );
-        m[(5, 16)] = v5_770;
-        m[(16, 5)] = v5_770;
+        unsafe { __store2(m_entries, 292, v5_686, v5_770) };
         let v5_774 = Self::__fma(
             -(0.9987502603949663),
             v5_557,
@@ -31967,19 +32060,21 @@ impl Quadruped18 {
                 Self::__fma(0.116, v5_158, 0.277 * v5_211),
             ),
         );
-        m[(5, 17)] = v5_774;
-        m[(17, 5)] = v5_774;
+        unsafe { __store2(m_entries, 106, v5_770, v5_774) };
+        unsafe { __store2(m_entries, 310, v5_690, v5_774) };
         let v5_785 = Self::__fma((-0.5), v5_151, 0.09774733);
-        m[(16, 16)] = v5_785;
         let v5_786 = Self::__fma((-0.25), v5_151, 0.0168663);
-        m[(16, 17)] = v5_786;
-        m[(17, 16)] = v5_786;
+        unsafe { __store2(m_entries, 304, v5_785, v5_786) };
+        unsafe { __store2(m_entries, 322, v5_786, 0.0168663) };
         [
             v5_55,
             v5_83,
             v5_93,
+            v5_141,
             v5_173,
             v5_160,
+            v5_208,
+            v5_238,
             v5_391,
             v5_363,
             v5_148,
@@ -31988,12 +32083,15 @@ impl Quadruped18 {
             v5_422,
             v5_462,
             v5_47,
+            v5_536,
             v5_618,
             v5_575,
             v5_637,
+            v5_682,
             v5_728,
             v5_715,
             v5_707,
+            v5_766,
         ]
     }
     /// The regressor Y(q, v, v̇), 18 × 94, with τ = Y·Π for the base parameters Π
