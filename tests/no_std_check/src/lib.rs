@@ -30,6 +30,10 @@ mod allegro_right_hand {
 mod solo12 {
     include!("../../generated/solo12.rs");
 }
+/// A floating-base quadruped: B split leg by leg, written in pairs.
+mod quadruped18 {
+    include!("../../generated/quadruped18.rs");
+}
 /// A floating base from TOML (origins and axes).
 mod floating_arm {
     include!("../../generated/floating_arm.rs");
@@ -43,6 +47,11 @@ pub fn touch(q: &nalgebra::SVector<f64, 6>) -> f64 {
         + r.base_parameters()[0]
         + r.end_effector_pose(q)[(0, 3)]
         + r.jacobian(q)[(0, 0)]
+}
+
+/// The quadruped's B (its branch helpers and pair stores).
+pub fn touch_quadruped(q: &nalgebra::SVector<f64, 19>) -> f64 {
+    quadruped18::Quadruped18.mass_matrix(q)[(0, 7)]
 }
 
 /// The Panda's C(q, q̇).
