@@ -154,7 +154,6 @@ pub(crate) fn prefix(k: usize) -> String {
 }
 
 pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (TokenStream, Stats) {
-    let n = code.dof;
     let nodes: Vec<NodeId> = match &f.output {
         Output::Vector(v) => {
             debug_assert!(f.lanes.is_none(), "vector code adds to matrix entries only");
@@ -191,26 +190,7 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
-    // B is written in pairs where that saves stores and stores bound it (`returned.rs`); a long
-    // one on a tree is split by branches.
-    let operations = low.stats.mul + low.stats.add;
-    let (split, packed) = match &f.output {
-        Output::Matrix {
-            rows,
-            symmetric: true,
-            entries,
-            ..
-        } => {
-            let split = code.branches.len() >= 2 && operations >= crate::branches::LONG;
-            let written = entries
-                .iter()
-                .filter(|id| code.graph.nodes[**id] != crate::ir::Op::Const(0.0))
-                .count();
-            let packed = crate::returned::pack(operations, *rows, written);
-            (split, packed)
-        }
-        _ => (false, false),
-    };
+    let (split, packed) = matrix_form(code, &f.output, low.stats.mul + low.stats.add);
     let (ret, body, build) = crate::returned::returned(
         code.graph,
         &f.output,
@@ -219,36 +199,22 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         &lane_entries,
         packed,
     );
-    let args: Vec<TokenStream> = f
-        .args
-        .iter()
-        .map(|a| {
-            let id = Ident::new(a, Span::call_site());
-            let length = code.argument_lengths.iter().find(|(name, _)| name == a);
-            let ty = vector_type(length.map_or(n, |(_, l)| *l));
-            quote!(#id: &#ty)
-        })
-        .collect();
-    let mut helpers = Vec::new();
-    let body = match &f.output {
-        _ if split => {
-            let sig = crate::branches::Signature {
-                name: &f.name,
-                args: &args,
-                arg_names: &f.args,
-                ret: &ret,
-                packed,
-                prefix,
-            };
-            match crate::branches::split(body, &build, code.branches, &sig) {
-                Ok(split) => {
-                    helpers = split.helpers;
-                    split.body
-                }
-                Err(body) => body,
-            }
+    let args = arguments(code, f);
+    let (body, helpers) = if split {
+        let sig = crate::branches::Signature {
+            name: &f.name,
+            args: &args,
+            arg_names: &f.args,
+            ret: &ret,
+            packed,
+            prefix,
+        };
+        match crate::branches::split(body, &build, code.branches, &sig) {
+            Ok(parts) => (parts.body, parts.helpers),
+            Err(body) => (body, Vec::new()),
         }
-        _ => body,
+    } else {
+        (body, Vec::new())
     };
     let stmts = &crate::flat_lets::flatten(body);
     let name = format_ident!("{}", f.name);
@@ -281,6 +247,41 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         },
         s,
     )
+}
+
+/// How a symmetric matrix of `operations` is written: (split by the tree's branches, written in
+/// pairs). B is written in pairs where that saves stores and stores bound it (`returned.rs`); a
+/// long one on a tree is split by branches (`branches.rs`).
+fn matrix_form(code: &Shape, output: &Output, operations: usize) -> (bool, bool) {
+    match output {
+        Output::Matrix {
+            rows,
+            symmetric: true,
+            entries,
+            ..
+        } => {
+            let split = code.branches.len() >= 2 && operations >= crate::branches::LONG;
+            let written = entries
+                .iter()
+                .filter(|id| code.graph.nodes[**id] != crate::ir::Op::Const(0.0))
+                .count();
+            (split, crate::returned::pack(operations, *rows, written))
+        }
+        _ => (false, false),
+    }
+}
+
+/// The function's arguments: `q: &SVector<f64, NQ>` and the others NV long unless said.
+fn arguments(code: &Shape, f: &Function) -> Vec<TokenStream> {
+    f.args
+        .iter()
+        .map(|a| {
+            let id = Ident::new(a, Span::call_site());
+            let length = code.argument_lengths.iter().find(|(name, _)| name == a);
+            let ty = vector_type(length.map_or(code.dof, |(_, l)| *l));
+            quote!(#id: &#ty)
+        })
+        .collect()
 }
 
 /// The private helpers every generated impl holds: `Self::__fma` and `Self::__sin_cos` (every
