@@ -79,6 +79,22 @@ fn entries<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> 
     m.iter().copied().collect()
 }
 
+/// B of a floating robot with 12 joints by the engine's composite rigid body algorithm, its
+/// entries column by column (as nalgebra stores them).
+fn engine_mass_matrix(chain: &denavit::model::instance::Instance<f64>, q: &[f64]) -> Vec<f64> {
+    let trig = f64::cos_sin(&q[7..]);
+    let still = vec![0.0; 12];
+    let x = State {
+        q: &q[7..],
+        trig: &trig,
+        qd: &still,
+        qdd: &still,
+        base: None,
+    };
+    let b = mass_matrix_crba(chain, &x);
+    (0..18 * 18).map(|k| b[k % 18][k / 18]).collect()
+}
+
 #[test]
 fn solo12_agrees_with_the_engine() {
     let robot = robot();
@@ -94,21 +110,10 @@ fn solo12_agrees_with_the_engine() {
             assert!(err < TOL, "{what}: {label} differs by {err:e}");
         };
         let zero = vec![0.0; 18];
-        let trig = f64::cos_sin(&q[7..]);
-        let still = vec![0.0; 12];
-        let x = State {
-            q: &q[7..],
-            trig: &trig,
-            qd: &still,
-            qdd: &still,
-            base: None,
-        };
-        let b = mass_matrix_crba(&chain, &x);
-        let b_code = code.mass_matrix(&gq);
         check(
             "B",
-            entries(&b_code),
-            (0..18 * 18).map(|k| b[k % 18][k / 18]).collect(),
+            entries(&code.mass_matrix(&gq)),
+            engine_mass_matrix(&chain, &q),
         );
         check(
             "tau",
@@ -164,19 +169,9 @@ fn quadruped18_split_mass_matrix_agrees_with_the_engine() {
     for seed in 0..8 {
         let (q, qd, qdd) = state(seed);
         let (gq, gv, ga) = (v::<19>(&q), v::<18>(&qd), v::<18>(&qdd));
-        let trig = f64::cos_sin(&q[7..]);
-        let still = vec![0.0; 12];
-        let x = State {
-            q: &q[7..],
-            trig: &trig,
-            qd: &still,
-            qdd: &still,
-            base: None,
-        };
-        let b = mass_matrix_crba(&chain, &x);
         let err = rel_err(
             &entries(&code.mass_matrix(&gq)),
-            &(0..18 * 18).map(|k| b[k % 18][k / 18]).collect::<Vec<_>>(),
+            &engine_mass_matrix(&chain, &q),
             1.0,
         );
         assert!(err < TOL, "quadruped18 state {seed}: B differs by {err:e}");
