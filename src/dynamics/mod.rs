@@ -9,6 +9,7 @@
 //! (`regressor.rs`), the base parameters (`base.rs`, `numeric_grouping.rs`) and τ on them
 //! (`base_newton_euler.rs`). All of them work on `crate::spatial`'s motion, force and inertia.
 
+pub mod alike;
 pub mod base;
 pub mod base_newton_euler;
 pub mod coriolis;
