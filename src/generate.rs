@@ -12,6 +12,7 @@ use denavit_codegen::{
     generate_file, generate_tokens, impl_tokens, Graph, NodeId, RobotCode, Stats,
 };
 
+mod alike;
 mod builder;
 mod fixed;
 mod floating;

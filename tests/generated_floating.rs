@@ -2,7 +2,8 @@
 //! like a snapshot) against the engine at random states with unit quaternions: B, C q̇, g, τ,
 //! Y·Π = τ, forward dynamics, the centre of mass, the centroidal momentum (against each body's
 //! momentum summed), the leaf frames' poses and velocities (J v against the forward pass), to
-//! 1e-12; an 18-dof quadruped's B, whose code is split leg by leg (tests/generated/quadruped18.rs);
+//! 1e-12; an 18-dof quadruped's B, whose code computes the four legs in vector lanes
+//! (tests/generated/quadruped18.rs);
 //! and the golden check that regenerating gives the same bytes.
 #![allow(clippy::needless_range_loop)]
 
@@ -151,18 +152,22 @@ fn solo12_agrees_with_the_engine() {
     }
 }
 
-/// The quadruped's B is long enough to be computed leg by leg (codegen's `branches.rs`): its
-/// generated code against the composite rigid body algorithm, and τ beside it.
+/// The quadruped's legs are alike: its B is computed for the four legs at once, one leg a vector
+/// lane (`generate::alike`): its generated code against the composite rigid body algorithm, and
+/// τ beside it.
 #[test]
-fn quadruped18_split_mass_matrix_agrees_with_the_engine() {
+fn quadruped18_mass_matrix_in_lanes_agrees_with_the_engine() {
     let text =
         std::fs::read_to_string(root().join("tests/generated/quadruped18.rs")).expect("golden");
-    for k in 0..4 {
-        assert!(
-            text.contains(&format!("fn __mass_matrix_branch{k}(")),
-            "B is no longer split by legs: this test no longer covers the split"
-        );
-    }
+    let doc = text
+        .split("pub fn mass_matrix(")
+        .next()
+        .and_then(|before| before.rsplit("/// Operations:").next())
+        .expect("mass_matrix's rustdoc");
+    assert!(
+        doc.contains("4-lane vector operations"),
+        "B is no longer computed in lanes: this test no longer covers them ({doc})"
+    );
     let robot = floating_urdf(QUADRUPED);
     let chain = robot.instance_f64(&[]).expect("numeric");
     let code = quadruped18::Quadruped18;

@@ -88,6 +88,9 @@ fn outputs(code: &RobotCode, name: &str, v: &[f64]) -> Vec<f64> {
                         .map(|(d, c)| v[*c] * d.map_or(1.0, |d| vec4[d][l]))
                         .sum()
                 }),
+                LaneOp::Product(c, factors) => std::array::from_fn(|l| {
+                    v[*c] * factors.iter().map(|d| vec4[*d][l]).product::<f64>()
+                }),
             };
             vec4.push(x);
         }

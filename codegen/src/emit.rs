@@ -190,7 +190,8 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
-    let (split, packed) = matrix_form(code, &f.output, low.stats.mul + low.stats.add);
+    let operations = low.stats.mul + low.stats.add + low.stats.vector;
+    let (split, packed) = matrix_form(code, &f.output, operations, &lane_entries);
     let (ret, body, build) = crate::returned::returned(
         code.graph,
         &f.output,
@@ -251,8 +252,14 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
 
 /// How a symmetric matrix of `operations` is written: (split by the tree's branches, written in
 /// pairs). B is written in pairs where that saves stores and stores bound it (`returned.rs`); a
-/// long one on a tree is split by branches (`branches.rs`).
-fn matrix_form(code: &Shape, output: &Output, operations: usize) -> (bool, bool) {
+/// long one on a tree is split by branches (`branches.rs`). `lanes`: the (row-major) entries
+/// vector code adds to.
+fn matrix_form<T>(
+    code: &Shape,
+    output: &Output,
+    operations: usize,
+    lanes: &std::collections::HashMap<usize, T>,
+) -> (bool, bool) {
     match output {
         Output::Matrix {
             rows,
@@ -261,9 +268,14 @@ fn matrix_form(code: &Shape, output: &Output, operations: usize) -> (bool, bool)
             ..
         } => {
             let split = code.branches.len() >= 2 && operations >= crate::branches::LONG;
-            let written = entries
-                .iter()
-                .filter(|id| code.graph.nodes[**id] != crate::ir::Op::Const(0.0))
+            let n = *rows;
+            // Both places of an upper entry count (`entries` holds the full matrix).
+            let written = (0..n * n)
+                .filter(|&k| {
+                    let upper = (k / n).min(k % n) * n + (k / n).max(k % n);
+                    code.graph.nodes[entries[k]] != crate::ir::Op::Const(0.0)
+                        || lanes.contains_key(&upper)
+                })
                 .count();
             (split, crate::returned::pack(operations, *rows, written))
         }
@@ -364,8 +376,12 @@ pub(crate) fn impl_tokens_with(code: &RobotCode, fns: &[TokenStream]) -> TokenSt
     let nl = lit(n);
     let nql = lit(code.nq);
     let mut helpers = helpers();
-    if code.functions.iter().any(|f| f.lanes.is_some()) {
+    let lanes = || code.functions.iter().filter_map(|f| f.lanes.as_ref());
+    if lanes().next().is_some() {
         helpers.extend(crate::lanes::helpers());
+    }
+    if lanes().any(|l| l.has_products()) {
+        helpers.extend(crate::lanes::product_helpers());
     }
     let (items, methods) = (&code.items, &code.methods);
     quote! {

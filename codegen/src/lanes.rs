@@ -1,6 +1,6 @@
-//! Vector code: 4-lane values, each four scalars or a linear combination of earlier vectors with
-//! scalar coefficients, computed after a function's scalar statements; lanes of them add to (or
-//! subtract from) output entries. The generated impl's `Self::__l*` helpers do the lane arithmetic
+//! Vector code: 4-lane values, each four scalars, a linear combination of earlier vectors with
+//! scalar coefficients, or a product of earlier vectors, computed after a function's scalar
+//! statements; lanes of them add to (or subtract from) output entries. The generated impl's `Self::__l*` helpers do the lane arithmetic
 //! in the target's form: one AVX register, two SSE2 registers, or a `[f64; 4]` (`helpers`).
 
 use crate::ir::{Graph, NodeId, Op};
@@ -16,6 +16,10 @@ pub enum LaneOp {
     /// Σ coefficient · vector: `Some(d)` an earlier vector of the block, `None` the all-ones
     /// vector; each coefficient a scalar node.
     Lin(Vec<(Option<usize>, NodeId)>),
+    /// coefficient · Π earlier vectors of the block (one or more, repeated for a power), the
+    /// coefficient a scalar node. A product of two with coefficient ±1 read once, by a term of
+    /// a `Lin` with coefficient ±1, is fused into that sum (a multiply-add of vectors).
+    Product(NodeId, Vec<usize>),
 }
 
 /// Lane l of vector d, negated or not: (d, l, negated).
@@ -54,8 +58,10 @@ impl Lanes {
             if std::mem::replace(&mut need[d], true) {
                 continue;
             }
-            if let LaneOp::Lin(terms) = &self.ops[d] {
-                stack.extend(terms.iter().filter_map(|(v, _)| *v));
+            match &self.ops[d] {
+                LaneOp::Lin(terms) => stack.extend(terms.iter().filter_map(|(v, _)| *v)),
+                LaneOp::Product(_, factors) => stack.extend(factors),
+                LaneOp::Pack(_) => {}
             }
         }
         need
@@ -69,9 +75,53 @@ impl Lanes {
             match op {
                 LaneOp::Pack(x) => out.extend(x),
                 LaneOp::Lin(terms) => out.extend(terms.iter().map(|(_, c)| *c)),
+                LaneOp::Product(c, _) => out.push(*c),
             }
         }
         out
+    }
+
+    /// Whether a vector multiplies vectors (the impl then needs `Self::__lv*`).
+    pub(crate) fn has_products(&self) -> bool {
+        self.ops.iter().any(|op| matches!(op, LaneOp::Product(..)))
+    }
+
+    /// The products fused into the one sum that reads them: two factors, coefficient ±1, read
+    /// once, by a term of coefficient ±1 (`unit` tells a coefficient's sign when it is ±1).
+    fn fused(&self, need: &[bool], unit: &dyn Fn(NodeId) -> Option<bool>) -> Vec<bool> {
+        let mut uses = vec![0usize; self.ops.len()];
+        let mut unit_terms = vec![0usize; self.ops.len()];
+        for (op, _) in self.ops.iter().zip(need).filter(|(_, n)| **n) {
+            match op {
+                LaneOp::Lin(terms) => {
+                    for (v, c) in terms {
+                        if let Some(v) = v {
+                            uses[*v] += 1;
+                            unit_terms[*v] += usize::from(unit(*c).is_some());
+                        }
+                    }
+                }
+                LaneOp::Product(_, factors) => factors.iter().for_each(|f| uses[*f] += 1),
+                LaneOp::Pack(_) => {}
+            }
+        }
+        for (_, reads) in &self.entries {
+            reads.iter().for_each(|(d, _, _)| uses[*d] += 2);
+        }
+        self.ops
+            .iter()
+            .enumerate()
+            .map(|(d, op)| match op {
+                LaneOp::Product(c, f) => {
+                    need[d]
+                        && f.len() == 2
+                        && unit(*c).is_some()
+                        && uses[d] == 1
+                        && unit_terms[d] == 1
+                }
+                _ => false,
+            })
+            .collect()
     }
 
     /// `let` statements for the needed vectors, given the scalar nodes' values.
@@ -88,10 +138,16 @@ impl Lanes {
             Op::Const(-1.0) => Some(false),
             _ => None,
         };
+        let fused = self.fused(&need, &unit);
         let mut stmts = Vec::new();
         let mut ops = 0;
         let mut moves = 0;
-        for (d, op) in self.ops.iter().enumerate().filter(|(d, _)| need[*d]) {
+        for (d, op) in self
+            .ops
+            .iter()
+            .enumerate()
+            .filter(|(d, _)| need[*d] && !fused[*d])
+        {
             let value = match op {
                 LaneOp::Pack(x) => {
                     moves += x
@@ -102,15 +158,35 @@ impl Lanes {
                     quote!(Self::__lanes(#a, #b, #c, #e))
                 }
                 LaneOp::Lin(terms) => {
-                    // Terms with coefficient ±1 first: they start the sum without a product.
+                    // Terms with coefficient ±1 first: they start the sum without a product;
+                    // then the fused products, each one multiply-add.
+                    let is_fused = |v: &Option<usize>| v.is_some_and(|v| fused[v]);
                     let mut sorted: Vec<&(Option<usize>, NodeId)> = terms.iter().collect();
-                    sorted.sort_by_key(|(_, c)| match unit(*c) {
-                        Some(true) => 0,
-                        Some(false) => 1,
-                        None => 2,
+                    sorted.sort_by_key(|(v, c)| match (is_fused(v), unit(*c)) {
+                        (true, _) => 2,
+                        (false, Some(true)) => 0,
+                        (false, Some(false)) => 1,
+                        (false, None) => 3,
                     });
                     let mut acc: Option<TokenStream> = None;
                     for (v, c) in sorted {
+                        if let Some(LaneOp::Product(k, f)) =
+                            v.filter(|v| fused[*v]).map(|v| &self.ops[v])
+                        {
+                            let positive = unit(*c) == unit(*k);
+                            let (a, b) = (name(f[0]), name(f[1]));
+                            ops += 1;
+                            acc = Some(match (acc, positive) {
+                                (None, true) => quote!(Self::__lvmul(#a, #b)),
+                                (None, false) => {
+                                    ops += 1;
+                                    quote!(Self::__lneg(Self::__lvmul(#a, #b)))
+                                }
+                                (Some(s), true) => quote!(Self::__lvfma(#a, #b, #s)),
+                                (Some(s), false) => quote!(Self::__lvfnma(#a, #b, #s)),
+                            });
+                            continue;
+                        }
                         let (vector, coefficient) = match v {
                             Some(v) => {
                                 let v = name(*v);
@@ -135,6 +211,27 @@ impl Lanes {
                         });
                     }
                     acc.unwrap_or_else(|| quote!(Self::__lsplat(0.0)))
+                }
+                LaneOp::Product(k, factors) => {
+                    let first = name(factors[0]);
+                    let mut acc = quote!(#first);
+                    for f in &factors[1..] {
+                        let f = name(*f);
+                        ops += 1;
+                        acc = quote!(Self::__lvmul(#acc, #f));
+                    }
+                    match unit(*k) {
+                        Some(true) => acc,
+                        Some(false) => {
+                            ops += 1;
+                            quote!(Self::__lneg(#acc))
+                        }
+                        None => {
+                            ops += 1;
+                            let k = &values[k];
+                            quote!(Self::__lmul(#acc, #k))
+                        }
+                    }
                 }
             };
             let v = name(d);
@@ -394,6 +491,107 @@ pub(crate) fn helpers() -> TokenStream {
                 Self::__fma(a[1], k, c[1]),
                 Self::__fma(a[2], k, c[2]),
                 Self::__fma(a[3], k, c[3]),
+            ]
+        }
+    }
+}
+
+/// The helpers that multiply vectors (`LaneOp::Product`), in the three forms of `helpers`.
+pub(crate) fn product_helpers() -> TokenStream {
+    let avx = quote!(all(
+        target_arch = "x86_64",
+        target_feature = "avx",
+        target_feature = "fma"
+    ));
+    let sse2 = quote!(all(
+        target_arch = "x86_64",
+        not(all(target_feature = "avx", target_feature = "fma"))
+    ));
+    let plain = quote!(not(target_arch = "x86_64"));
+    let v = quote!(::core::arch::x86_64::__m256d);
+    let w = quote!([::core::arch::x86_64::__m128d; 2]);
+    let x = quote!(::core::arch::x86_64);
+    quote! {
+        /// a·b, lane by lane.
+        #[cfg(#avx)]
+        #[inline(always)]
+        fn __lvmul(a: #v, b: #v) -> #v {
+            unsafe { #x::_mm256_mul_pd(a, b) }
+        }
+
+        /// a·b + c, lane by lane, fused.
+        #[cfg(#avx)]
+        #[inline(always)]
+        fn __lvfma(a: #v, b: #v, c: #v) -> #v {
+            unsafe { #x::_mm256_fmadd_pd(a, b, c) }
+        }
+
+        /// c − a·b, lane by lane, fused.
+        #[cfg(#avx)]
+        #[inline(always)]
+        fn __lvfnma(a: #v, b: #v, c: #v) -> #v {
+            unsafe { #x::_mm256_fnmadd_pd(a, b, c) }
+        }
+
+        /// a·b, lane by lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn __lvmul(a: #w, b: #w) -> #w {
+            unsafe { [#x::_mm_mul_pd(a[0], b[0]), #x::_mm_mul_pd(a[1], b[1])] }
+        }
+
+        /// a·b + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn __lvfma(a: #w, b: #w, c: #w) -> #w {
+            unsafe {
+                [
+                    #x::_mm_add_pd(#x::_mm_mul_pd(a[0], b[0]), c[0]),
+                    #x::_mm_add_pd(#x::_mm_mul_pd(a[1], b[1]), c[1]),
+                ]
+            }
+        }
+
+        /// c − a·b, lane by lane.
+        #[cfg(#sse2)]
+        #[inline(always)]
+        fn __lvfnma(a: #w, b: #w, c: #w) -> #w {
+            unsafe {
+                [
+                    #x::_mm_sub_pd(c[0], #x::_mm_mul_pd(a[0], b[0])),
+                    #x::_mm_sub_pd(c[1], #x::_mm_mul_pd(a[1], b[1])),
+                ]
+            }
+        }
+
+        /// a·b, lane by lane.
+        #[cfg(#plain)]
+        #[inline(always)]
+        fn __lvmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+            [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+        }
+
+        /// a·b + c, lane by lane, fused where the target has FMA.
+        #[cfg(#plain)]
+        #[inline(always)]
+        fn __lvfma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+            [
+                Self::__fma(a[0], b[0], c[0]),
+                Self::__fma(a[1], b[1], c[1]),
+                Self::__fma(a[2], b[2], c[2]),
+                Self::__fma(a[3], b[3], c[3]),
+            ]
+        }
+
+        /// c − a·b, lane by lane, fused where the target has FMA.
+        #[cfg(#plain)]
+        #[inline(always)]
+        fn __lvfnma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+            [
+                Self::__fma(-a[0], b[0], c[0]),
+                Self::__fma(-a[1], b[1], c[1]),
+                Self::__fma(-a[2], b[2], c[2]),
+                Self::__fma(-a[3], b[3], c[3]),
             ]
         }
     }

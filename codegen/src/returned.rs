@@ -53,9 +53,8 @@ pub(crate) fn returned(
             symmetric: true,
             entries,
         } if packed => {
-            debug_assert!(lane_entries.is_empty(), "no vector code adds to B");
             let ty = matrix_type(*rows, *cols);
-            stores = pair_stores(graph, *rows, entries, values);
+            stores = pair_stores(graph, *rows, entries, values, lane_entries);
             let (r, c) = (lit(*rows), lit(*cols));
             (
                 ty.clone(),
@@ -74,10 +73,6 @@ pub(crate) fn returned(
             symmetric,
             entries,
         } => {
-            debug_assert!(
-                !symmetric || lane_entries.is_empty(),
-                "vector code adds to the entries of a full matrix"
-            );
             stores = matrix_stores(
                 graph,
                 (*rows, *cols, *symmetric),
@@ -121,6 +116,26 @@ pub(crate) fn returned(
     }
 }
 
+/// An entry's value: its scalar node's, its lanes' (`lane_entries`, by row-major index), or the
+/// sum of both; `None` for zero.
+fn entry_value(
+    graph: &Graph,
+    id: NodeId,
+    values: &HashMap<NodeId, TokenStream>,
+    lanes: Option<&TokenStream>,
+) -> Option<TokenStream> {
+    let scalar = graph.nodes[id] != Op::Const(0.0);
+    match (scalar, lanes) {
+        (false, None) => None,
+        (true, None) => Some(values[&id].clone()),
+        (false, Some(l)) => Some(l.clone()),
+        (true, Some(l)) => {
+            let s = &values[&id];
+            Some(quote!(#s + #l))
+        }
+    }
+}
+
 /// A symmetric n × n matrix's stores in column-major pairs of entries, every entry once (the
 /// last alone when n² is odd), each pair after both its values: `__store2`.
 fn pair_stores(
@@ -128,15 +143,14 @@ fn pair_stores(
     n: usize,
     entries: &[NodeId],
     values: &HashMap<NodeId, TokenStream>,
+    lane_entries: &HashMap<usize, TokenStream>,
 ) -> Vec<(TokenStream, TokenStream)> {
     // Entry k of the column-major array: row k % n, column k / n, from the upper triangle.
     let value = |k: usize| {
         let (i, j) = (k % n, k / n);
-        let id = entries[i.min(j) * n + i.max(j)];
-        match graph.nodes[id] {
-            Op::Const(0.0) => quote!(0.0),
-            _ => values[&id].clone(),
-        }
+        let upper = i.min(j) * n + i.max(j);
+        entry_value(graph, entries[upper], values, lane_entries.get(&upper))
+            .unwrap_or_else(|| quote!(0.0))
     };
     (0..n * n)
         .step_by(2)
@@ -171,19 +185,15 @@ fn matrix_stores(
             if symmetric && j < i {
                 continue;
             }
-            let id = entries[i * cols + j];
-            let scalar = graph.nodes[id] != Op::Const(0.0);
-            let v = match (scalar, lane_entries.get(&(i * cols + j))) {
-                (false, None) => continue, // the matrix starts at zero
-                (true, None) => values[&id].clone(),
-                (false, Some(l)) => l.clone(),
-                (true, Some(l)) => {
-                    let s = &values[&id];
-                    quote!(#s + #l)
-                }
+            let k = i * cols + j;
+            // The matrix starts at zero.
+            let Some(v) = entry_value(graph, entries[k], values, lane_entries.get(&k)) else {
+                continue;
             };
             let (a, b) = (lit(i), lit(j));
-            let store = if symmetric && j > i {
+            let store = if symmetric && j > i && lane_entries.contains_key(&k) {
+                quote!({ let e = #v; m[(#a, #b)] = e; m[(#b, #a)] = e; })
+            } else if symmetric && j > i {
                 quote!(m[(#a, #b)] = #v; m[(#b, #a)] = #v;)
             } else {
                 quote!(m[(#a, #b)] = #v;)

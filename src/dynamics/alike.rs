@@ -37,11 +37,8 @@ impl Alike {
     /// The substitution that turns the template's expressions into lane l's: its constants' values
     /// and its joints' variables for lane 0's (`q`: the chain's joint positions, one per joint).
     pub fn lane_substitution(&self, l: usize, q: &[Expr]) -> Substitution {
-        let mut pairs: Vec<(Symbol, Expr)> = self
-            .constants
-            .iter()
-            .map(|(s, v)| (*s, v[l]))
-            .collect();
+        let mut pairs: Vec<(Symbol, Expr)> =
+            self.constants.iter().map(|(s, v)| (*s, v[l])).collect();
         if l > 0 {
             for (&mine, &first) in self.lanes[l].iter().zip(&self.lanes[0]) {
                 let s = q[first].as_symbol().expect("a joint variable");
@@ -150,7 +147,13 @@ fn template(chain: &Instance<Expr>, lanes: Vec<Vec<usize>>, group: usize) -> Opt
         };
         let mut transform = [Transform::<Expr>::identity(), Transform::identity()];
         for (t, which) in transform.iter_mut().zip([false, true]) {
-            let of = |j: &InstanceJoint<Expr>| if which { j.after.clone() } else { j.before.clone() };
+            let of = |j: &InstanceJoint<Expr>| {
+                if which {
+                    j.after.clone()
+                } else {
+                    j.before.clone()
+                }
+            };
             for i in 0..3 {
                 for c in 0..3 {
                     t.rot[i][c] = lane(&|j| of(j).rot[i][c])?;
@@ -294,7 +297,10 @@ mod tests {
                         if ti < o && tj < o {
                             base[ti][tj] += e;
                         } else {
-                            assert!(equivalent(e, full[index(ti)][index(tj)]), "{path} lane {l} ({ti}, {tj})");
+                            assert!(
+                                equivalent(e, full[index(ti)][index(tj)]),
+                                "{path} lane {l} ({ti}, {tj})"
+                            );
                         }
                     }
                 }

@@ -58,7 +58,7 @@ pub fn floating_robot_code(
         inputs: inputs(robot),
         lets: forms.names.clone(),
     };
-    let (mut table, mass_matrix) = choose(&mut b, robot, &forms);
+    let (mut table, mass_matrix, in_lanes) = choose(&mut b, robot, &chain, &forms);
     let specs = specs(robot, &linear, pi, mass_matrix, &whole_body, energies);
     let (leaves, leaf_specs) = leaf_specs(robot, &q);
     let specs: Vec<Spec> = specs.into_iter().chain(leaf_specs).collect();
@@ -72,7 +72,14 @@ pub fn floating_robot_code(
         .filter(|s| !b.inputs.contains_key(s) && !b.lets.contains_key(s))
         .map(|s| s.name().to_string())
         .collect();
-    table.extend(specs.into_iter().map(Planned::from));
+    let mut in_lanes = in_lanes;
+    table.extend(specs.into_iter().map(|s| match in_lanes.take() {
+        Some(f) if s.name == f.name => Planned::Chosen(f),
+        other => {
+            in_lanes = other;
+            Planned::from(s)
+        }
+    }));
     let functions = lower_all(table, &mut b);
     b.check_finite(&robot.name)?;
     let mut code = RobotCode {
@@ -235,13 +242,15 @@ fn inputs(robot: &Robot) -> FxHashMap<Symbol, Input> {
     inputs
 }
 
-/// g, τ, ∂τ and C q̇ in their cheapest forms (the table's first entries), and which B to
-/// generate.
+/// g, τ, ∂τ and C q̇ in their cheapest forms (the table's first entries), the cheapest scalar
+/// B (forward dynamics' too), and `mass_matrix` with its alike subtrees in vector lanes when that
+/// form is cheaper.
 fn choose<'f>(
     b: &mut Builder,
     robot: &Robot,
+    chain: &Instance<Expr>,
     forms: &'f DynamicsForms,
-) -> (Vec<Planned>, &'f [Vec<Expr>]) {
+) -> (Vec<Planned>, &'f [Vec<Expr>], Option<Function>) {
     let nv = robot.dof();
     // Of the candidates, the index and the nodes of the one generated.
     let pick = |b: &mut Builder, v: &[Vec<Expr>]| {
@@ -274,6 +283,7 @@ fn choose<'f>(
         .map(|m| Candidate::scalar(b, &upper(m)))
         .collect();
     let mass_matrix = &forms.mass_matrix[cheapest(b, candidates).0];
+    let in_lanes = mass_matrix_in_lanes(b, robot, chain, mass_matrix);
     // Forward dynamics' B and bias in one function, the bias in the form of τ chosen (costing
     // more forms of this large function would cost the humanoid's generation time).
     let bias = &forms.bias[which];
@@ -328,8 +338,50 @@ fn choose<'f>(
         }
         .into(),
     ];
-    (table, mass_matrix)
+    (table, mass_matrix, in_lanes)
 }
+
+/// `mass_matrix` with the alike subtrees in vector lanes (`generate::alike`), when the tree has
+/// them and that form costs fewer instructions than the scalar B `scalar`.
+fn mass_matrix_in_lanes(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    scalar: &[Vec<Expr>],
+) -> Option<Function> {
+    let nv = robot.dof();
+    let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
+    let (part, lanes) = super::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv)?;
+    let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
+        (0..nv)
+            .flat_map(|i| (i..nv).map(move |j| m[i][j]))
+            .collect()
+    };
+    let candidates = vec![
+        Candidate::scalar(b, &upper(scalar)),
+        Candidate {
+            ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
+            lanes: Some(lanes),
+        },
+    ];
+    let (k, chosen) = cheapest(b, candidates);
+    (k == 1).then(|| Function {
+        name: "mass_matrix".into(),
+        doc: MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
+        args: vec!["q"],
+        output: Output::Matrix {
+            rows: nv,
+            cols: nv,
+            entries: part.iter().flatten().map(|e| b.node(*e)).collect(),
+            symmetric: true,
+        },
+        private: false,
+        lanes: chosen.lanes,
+    })
+}
+
+/// `mass_matrix`'s rustdoc, `{nv}` for NV.
+const MASS_MATRIX_DOC: &str = "The inertia matrix B(q), {nv} × {nv}, symmetric (the base's six velocities first; computed by the\ncomposite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.";
 
 /// The functions of B (the form chosen), Y, Π, the energies and their regressors, and the
 /// whole-body quantities.
@@ -345,7 +397,7 @@ fn specs(
     vec![
         Spec::rows(
             "mass_matrix",
-            format!("The inertia matrix B(q), {nv} × {nv}, symmetric (the base's six velocities first; computed by the\ncomposite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose."),
+            MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
             vec!["q"],
             chosen_mass_matrix,
         )

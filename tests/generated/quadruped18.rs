@@ -207,6 +207,434 @@ impl Quadruped18 {
         }
         (sines, cosines)
     }
+    /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
+    /// the CPU features (AVX, FMA) their intrinsics need.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
+    }
+    /// a in every lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
+    }
+    /// Lane L.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+        const { assert!(L < 4) };
+        unsafe {
+            let half = if L < 2 {
+                ::core::arch::x86_64::_mm256_castpd256_pd128(a)
+            } else {
+                ::core::arch::x86_64::_mm256_extractf128_pd::<1>(a)
+            };
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __ladd(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    /// a − b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lsub(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_sub_pd(a, b) }
+    }
+    /// −a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_sub_pd(
+                ::core::arch::x86_64::_mm256_setzero_pd(),
+                a,
+            )
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lmul(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_mul_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+            )
+        }
+    }
+    /// k·a + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lfma(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_fmadd_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+                c,
+            )
+        }
+    }
+    /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
+    /// x86-64 target.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_set_pd(b, a),
+                ::core::arch::x86_64::_mm_set_pd(d, c),
+            ]
+        }
+    }
+    /// a in every lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        let h = unsafe { ::core::arch::x86_64::_mm_set1_pd(a) };
+        [h, h]
+    }
+    /// Lane L.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+        const { assert!(L < 4) };
+        let half = a[L / 2];
+        unsafe {
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __ladd(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_add_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a − b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lsub(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_sub_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// −a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lneg(
+        a: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let z = ::core::arch::x86_64::_mm_setzero_pd();
+            [
+                ::core::arch::x86_64::_mm_sub_pd(z, a[0]),
+                ::core::arch::x86_64::_mm_sub_pd(z, a[1]),
+            ]
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+            ]
+        }
+    }
+    /// k·a + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// Four lanes.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+        [a, b, c, d]
+    }
+    /// a in every lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> [f64; 4] {
+        [a; 4]
+    }
+    /// Lane L.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
+        const { assert!(L < 4) };
+        a[L]
+    }
+    /// a + b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    /// a − b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+    /// −a, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lneg(a: [f64; 4]) -> [f64; 4] {
+        [-a[0], -a[1], -a[2], -a[3]]
+    }
+    /// k·a, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+        [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
+    }
+    /// k·a + c, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(a[0], k, c[0]),
+            Self::__fma(a[1], k, c[1]),
+            Self::__fma(a[2], k, c[2]),
+            Self::__fma(a[3], k, c[3]),
+        ]
+    }
+    /// a·b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvmul(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_mul_pd(a, b) }
+    }
+    /// a·b + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvfma(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
+    }
+    /// c − a·b, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvfnma(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_fnmadd_pd(a, b, c) }
+    }
+    /// a·b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a·b + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// c − a·b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvfnma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(
+                    c[0],
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                ),
+                ::core::arch::x86_64::_mm_sub_pd(
+                    c[1],
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+                ),
+            ]
+        }
+    }
+    /// a·b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+    }
+    /// a·b + c, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvfma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(a[0], b[0], c[0]),
+            Self::__fma(a[1], b[1], c[1]),
+            Self::__fma(a[2], b[2], c[2]),
+            Self::__fma(a[3], b[3], c[3]),
+        ]
+    }
+    /// c − a·b, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvfnma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(-a[0], b[0], c[0]),
+            Self::__fma(-a[1], b[1], c[1]),
+            Self::__fma(-a[2], b[2], c[2]),
+            Self::__fma(-a[3], b[3], c[3]),
+        ]
+    }
     /// The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold
     /// the robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).
     ///
@@ -30588,7 +31016,7 @@ impl Quadruped18 {
     /// The inertia matrix B(q), 18 × 18, symmetric (the base's six velocities first; computed by the
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
     ///
-    /// Operations: 640 multiplications, 524 additions, 12 trigonometric calls.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 353 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -30670,1429 +31098,1161 @@ impl Quadruped18 {
         unsafe { __store2(m_entries, 314, 0.0, 0.0) };
         unsafe { __store2(m_entries, 316, 0.0, 0.0) };
         unsafe { __store2(m_entries, 318, 0.0, 0.0) };
-        let ([v5_s2, v5_s6, v5_s14, v5_s17], [v5_c2, v5_c6, v5_c14, v5_c17]) = Self::__sin_cos4([
-            q[9],
+        let ([v5_s17, v5_s19, v5_s21, v5_s23], [v5_c17, v5_c19, v5_c21, v5_c23]) = Self::__sin_cos4([
             q[8],
-            q[7],
+            q[11],
             q[14],
-        ]);
-        let ([v5_s19, v5_s29, v5_s32, v5_s34], [v5_c19, v5_c29, v5_c32, v5_c34]) = Self::__sin_cos4([
-            q[15],
-            q[13],
             q[17],
+        ]);
+        let ([v5_s25, v5_s27, v5_s29, v5_s31], [v5_c25, v5_c27, v5_c29, v5_c31]) = Self::__sin_cos4([
+            q[9],
+            q[12],
+            q[15],
             q[18],
         ]);
-        let ([v5_s45, v5_s56, v5_s60, v5_s68], [v5_c45, v5_c56, v5_c60, v5_c68]) = Self::__sin_cos4([
-            q[16],
-            q[12],
-            q[11],
+        let ([v5_s53, v5_s55, v5_s57, v5_s59], [v5_c53, v5_c55, v5_c57, v5_c59]) = Self::__sin_cos4([
+            q[7],
             q[10],
+            q[13],
+            q[16],
         ]);
-        let v5_99 = v5_c29 + v5_c45;
-        let v5_100 = v5_c14 + v5_c68;
-        let [v5_16, v5_94, v5_107, v5_170, v5_189, v5_221, v5_390, v5_386, v5_421,
-        v5_439, v5_461, v5_466, v5_484, v5_595, v5_590, v5_655, v5_710, v5_697, v5_743,
-        ] = unsafe {
-            self.__mass_matrix_branch0(
-                q,
-                v5_s2,
-                v5_c2,
-                v5_s6,
-                v5_c6,
-                v5_c14,
-                v5_s14,
+        let v5_l0 = Self::__lanes(0.064, (-0.064), 0.064, (-0.064));
+        let v5_l1 = Self::__lanes(v5_c17, v5_c19, v5_c21, v5_c23);
+        let v5_l2 = Self::__lanes(v5_c25, v5_c27, v5_c29, v5_c31);
+        let v5_l3 = Self::__lanes(v5_s25, v5_s27, v5_s29, v5_s31);
+        let v5_l4 = Self::__lfma(v5_l3, (-0.08088), Self::__lmul(v5_l2, 0.02174));
+        let v5_l5 = Self::__lvmul(v5_l1, v5_l4);
+        let v5_l6 = Self::__lanes(v5_s17, v5_s19, v5_s21, v5_s23);
+        let v5_l7 = Self::__ladd(
+            Self::__lfma(v5_l3, (-0.02174), Self::__lmul(v5_l2, (-0.08088))),
+            Self::__lsplat((-0.37733)),
+        );
+        let v5_l8 = Self::__lvmul(v5_l6, v5_l7);
+        let v5_l9 = Self::__ladd(
+            Self::__lfma(v5_l0, 2.78, Self::__ladd(v5_l5, v5_l8)),
+            Self::__lsplat(0.14097),
+        );
+        let v5_l10 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
+        let v5_l11 = Self::__lvmul(v5_l9, v5_l10);
+        let v5_l12 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
+        let v5_l13 = Self::__ladd(
+            Self::__lmul(v5_l12, (-2.78)),
+            Self::__lsplat(0.18151),
+        );
+        let v5_l14 = Self::__lanes(v5_s53, v5_s55, v5_s57, v5_s59);
+        let v5_l15 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
+        let v5_l16 = Self::__lvmul(Self::__lvmul(v5_l13, v5_l14), v5_l15);
+        let v5_l17 = Self::__lvmul(v5_l4, v5_l6);
+        let v5_l18 = Self::__lvmul(v5_l1, v5_l7);
+        let v5_l19 = Self::__ladd(
+            Self::__lsub(v5_l18, v5_l17),
+            Self::__lsplat(0.001112),
+        );
+        let v5_l20 = Self::__lanes(v5_c53, v5_c55, v5_c57, v5_c59);
+        let v5_l21 = Self::__lvmul(Self::__lvmul(v5_l19, v5_l20), v5_l15);
+        let v5_l22 = Self::__lsub(Self::__ladd(v5_l16, v5_l21), v5_l11);
+        unsafe {
+            __store2(
                 m_entries,
+                72,
+                0.8064 + Self::__lane::<0>(v5_l22) + Self::__lane::<1>(v5_l22)
+                    + Self::__lane::<2>(v5_l22) + Self::__lane::<3>(v5_l22),
+                0.0,
             )
         };
-        let [v5_77, v5_88, v5_92, v5_112, v5_176, v5_162, v5_191, v5_223, v5_388, v5_351,
-        v5_313, v5_303, v5_119, v5_424, v5_468, v5_70, v5_490, v5_614, v5_610, v5_624,
-        v5_656, v5_723, v5_702, v5_694, v5_746] = unsafe {
-            self.__mass_matrix_branch1(
-                q,
-                v5_c56,
-                v5_s56,
-                v5_c60,
-                v5_s60,
-                v5_c68,
-                v5_s68,
+        let v5_l23 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
+        let v5_l24 = Self::__lvmul(Self::__lvmul(v5_l13, v5_l23), v5_l20);
+        let v5_l25 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
+        let v5_l26 = Self::__lvmul(Self::__lvmul(v5_l19, v5_l23), v5_l14);
+        let v5_l27 = Self::__lfma(v5_l25, (-5.0), Self::__lsub(v5_l26, v5_l24));
+        unsafe {
+            __store2(
                 m_entries,
+                4,
+                0.8064 + Self::__lane::<0>(v5_l22) + Self::__lane::<1>(v5_l22)
+                    + Self::__lane::<2>(v5_l22) + Self::__lane::<3>(v5_l22),
+                (-0.0336) + Self::__lane::<0>(v5_l27) + Self::__lane::<1>(v5_l27)
+                    + Self::__lane::<2>(v5_l27) + Self::__lane::<3>(v5_l27),
             )
         };
-        let [v5_31, v5_95, v5_137, v5_167, v5_205, v5_236, v5_387, v5_415, v5_453,
-        v5_467, v5_472, v5_530, v5_606, v5_571, v5_680, v5_731, v5_718, v5_764] = unsafe {
-            self.__mass_matrix_branch2(
-                q,
-                v5_s19,
-                v5_c19,
-                v5_s17,
-                v5_c17,
-                v5_c29,
-                v5_s29,
+        let v5_l28 = Self::__ladd(
+            Self::__lsub(v5_l17, v5_l18),
+            Self::__lsplat((-0.001112)),
+        );
+        let v5_l31 = Self::__lvfnma(
+            v5_l13,
+            v5_l20,
+            Self::__lneg(Self::__lvmul(v5_l28, v5_l14)),
+        );
+        let v5_l32 = Self::__lanes(
+            0.0,
+            0.04997916927067833,
+            0.0,
+            (-0.04997916927067833),
+        );
+        let v5_l33 = Self::__lneg(Self::__lvmul(v5_l31, v5_l32));
+        let v5_l34 = Self::__lfma(v5_l3, 0.08088, Self::__lmul(v5_l2, (-0.02174)));
+        let v5_l36 = Self::__lvfnma(v5_l34, v5_l1, v5_l8);
+        let v5_l37 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l36);
+        let v5_l39 = Self::__lvfma(v5_l34, v5_l6, v5_l18);
+        let v5_l40 = Self::__lanes(
+            1.0,
+            0.9987502603949663,
+            (-1.0),
+            (-0.9987502603949663),
+        );
+        let v5_l42 = Self::__lvfma(v5_l39, v5_l40, Self::__lneg(v5_l37));
+        unsafe {
+            __store2(m_entries, 6, Self::__lane::<0>(v5_l33), Self::__lane::<0>(v5_l42))
+        };
+        unsafe {
+            __store2(m_entries, 12, Self::__lane::<2>(v5_l33), Self::__lane::<2>(v5_l42))
+        };
+        let v5_l43 = Self::__lfma(v5_l3, (-0.02174), Self::__lmul(v5_l2, (-0.08088)));
+        let v5_l45 = Self::__lvfma(v5_l1, v5_l43, Self::__lneg(v5_l17));
+        let v5_l48 = Self::__lvfma(v5_l6, v5_l43, v5_l5);
+        let v5_l49 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l48);
+        let v5_l50 = Self::__lvfma(v5_l45, v5_l40, Self::__lneg(v5_l49));
+        unsafe {
+            __store2(m_entries, 8, Self::__lane::<0>(v5_l50), Self::__lane::<1>(v5_l33))
+        };
+        unsafe {
+            __store2(m_entries, 10, Self::__lane::<1>(v5_l42), Self::__lane::<1>(v5_l50))
+        };
+        unsafe {
+            __store2(m_entries, 14, Self::__lane::<2>(v5_l50), Self::__lane::<3>(v5_l33))
+        };
+        unsafe {
+            __store2(m_entries, 16, Self::__lane::<3>(v5_l42), Self::__lane::<3>(v5_l50))
+        };
+        let v5_l51 = Self::__lsub(Self::__lsub(v5_l11, v5_l16), v5_l21);
+        unsafe {
+            __store2(
                 m_entries,
+                20,
+                0.0,
+                (-0.8064) + Self::__lane::<0>(v5_l51) + Self::__lane::<1>(v5_l51)
+                    + Self::__lane::<2>(v5_l51) + Self::__lane::<3>(v5_l51),
             )
         };
-        let [v5_55, v5_83, v5_93, v5_141, v5_173, v5_160, v5_208, v5_238, v5_391, v5_363,
-        v5_148, v5_343, v5_261, v5_422, v5_462, v5_47, v5_536, v5_618, v5_575, v5_637,
-        v5_682, v5_728, v5_715, v5_707, v5_766] = unsafe {
-            self.__mass_matrix_branch3(
-                q,
-                v5_c34,
-                v5_s34,
-                v5_c32,
-                v5_s32,
-                v5_c45,
-                v5_s45,
+        unsafe {
+            __store2(
                 m_entries,
+                54,
+                0.0,
+                (-0.8064) + Self::__lane::<0>(v5_l51) + Self::__lane::<1>(v5_l51)
+                    + Self::__lane::<2>(v5_l51) + Self::__lane::<3>(v5_l51),
             )
         };
-        let v5_78 = v5_55 + v5_77;
-        let v5_79 = v5_31 + v5_78;
-        let v5_80 = v5_16 + v5_79;
-        let v5_85 = v5_s29 + v5_83;
-        let v5_90 = v5_s14 + v5_88;
-        let v5_91 = Self::__fma(
-            0.13703,
-            v5_90,
-            Self::__fma(0.22599, v5_85, v5_80 + 0.8064),
+        let v5_l52 = Self::__lvmul(v5_l9, v5_l40);
+        let v5_l53 = Self::__lvmul(Self::__lvmul(v5_l13, v5_l32), v5_l14);
+        let v5_l54 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
+        let v5_l55 = Self::__lvmul(Self::__lvmul(v5_l19, v5_l32), v5_l20);
+        let v5_l56 = Self::__lfma(
+            v5_l54,
+            5.0,
+            Self::__ladd(Self::__ladd(v5_l52, v5_l53), v5_l55),
         );
-        unsafe { __store2(m_entries, 72, v5_91, 0.0) };
-        let v5_96 = v5_94 - v5_95;
-        let v5_97 = v5_93 - v5_96;
-        let v5_98 = v5_92 - v5_97;
-        let v5_101 = Self::__fma(
-            (-0.13703),
-            v5_100,
-            Self::__fma(0.22599, v5_99, v5_98 + (-0.0336)),
+        unsafe {
+            __store2(
+                m_entries,
+                22,
+                0.0,
+                (-0.3024) + Self::__lane::<0>(v5_l56) + Self::__lane::<1>(v5_l56)
+                    + Self::__lane::<2>(v5_l56) + Self::__lane::<3>(v5_l56),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                90,
+                (-0.0336) + Self::__lane::<0>(v5_l27) + Self::__lane::<1>(v5_l27)
+                    + Self::__lane::<2>(v5_l27) + Self::__lane::<3>(v5_l27),
+                (-0.3024) + Self::__lane::<0>(v5_l56) + Self::__lane::<1>(v5_l56)
+                    + Self::__lane::<2>(v5_l56) + Self::__lane::<3>(v5_l56),
+            )
+        };
+        let v5_l59 = Self::__lvfma(
+            v5_l28,
+            v5_l20,
+            Self::__lneg(Self::__lvmul(v5_l13, v5_l14)),
         );
-        unsafe { __store2(m_entries, 4, v5_91, v5_101) };
-        unsafe { __store2(m_entries, 8, v5_107, v5_112) };
-        unsafe { __store2(m_entries, 14, v5_137, v5_141) };
-        let v5_159 = Self::__fma(
-            (-0.13703),
-            v5_90,
-            Self::__fma((-0.22599), v5_85, -v5_80 + (-0.8064)),
+        let v5_l60 = Self::__lvmul(v5_l23, v5_l59);
+        unsafe {
+            __store2(
+                m_entries,
+                108,
+                Self::__lane::<0>(v5_l33),
+                Self::__lane::<0>(v5_l60),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                162,
+                Self::__lane::<1>(v5_l33),
+                Self::__lane::<1>(v5_l60),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                216,
+                Self::__lane::<2>(v5_l33),
+                Self::__lane::<2>(v5_l60),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                270,
+                Self::__lane::<3>(v5_l33),
+                Self::__lane::<3>(v5_l60),
+            )
+        };
+        let v5_l61 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l36);
+        unsafe {
+            __store2(m_entries, 24, Self::__lane::<0>(v5_l60), Self::__lane::<0>(v5_l61))
+        };
+        unsafe {
+            __store2(m_entries, 30, Self::__lane::<2>(v5_l60), Self::__lane::<2>(v5_l61))
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                126,
+                Self::__lane::<0>(v5_l42),
+                Self::__lane::<0>(v5_l61),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                180,
+                Self::__lane::<1>(v5_l42),
+                Self::__lane::<1>(v5_l61),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                234,
+                Self::__lane::<2>(v5_l42),
+                Self::__lane::<2>(v5_l61),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                288,
+                Self::__lane::<3>(v5_l42),
+                Self::__lane::<3>(v5_l61),
+            )
+        };
+        let v5_l62 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l48);
+        unsafe {
+            __store2(m_entries, 26, Self::__lane::<0>(v5_l62), Self::__lane::<1>(v5_l60))
+        };
+        unsafe {
+            __store2(m_entries, 28, Self::__lane::<1>(v5_l61), Self::__lane::<1>(v5_l62))
+        };
+        unsafe {
+            __store2(m_entries, 32, Self::__lane::<2>(v5_l62), Self::__lane::<3>(v5_l60))
+        };
+        unsafe {
+            __store2(m_entries, 34, Self::__lane::<3>(v5_l61), Self::__lane::<3>(v5_l62))
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                144,
+                Self::__lane::<0>(v5_l50),
+                Self::__lane::<0>(v5_l62),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                198,
+                Self::__lane::<1>(v5_l50),
+                Self::__lane::<1>(v5_l62),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                252,
+                Self::__lane::<2>(v5_l50),
+                Self::__lane::<2>(v5_l62),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                306,
+                Self::__lane::<3>(v5_l50),
+                Self::__lane::<3>(v5_l62),
+            )
+        };
+        let v5_l63 = Self::__lfma(v5_l25, 5.0, Self::__lsub(v5_l24, v5_l26));
+        unsafe {
+            __store2(
+                m_entries,
+                38,
+                36.8,
+                0.0336 + Self::__lane::<0>(v5_l63) + Self::__lane::<1>(v5_l63)
+                    + Self::__lane::<2>(v5_l63) + Self::__lane::<3>(v5_l63),
+            )
+        };
+        let v5_l64 = Self::__lfma(
+            v5_l54,
+            (-5.0),
+            Self::__lsub(Self::__lsub(Self::__lneg(v5_l52), v5_l53), v5_l55),
         );
-        unsafe { __store2(m_entries, 20, 0.0, v5_159) };
-        unsafe { __store2(m_entries, 54, 0.0, v5_159) };
-        let v5_177 = v5_173 - v5_176;
-        let v5_178 = v5_170 - v5_177;
-        let v5_179 = v5_167 - v5_178;
-        let v5_180 = Self::__fma(
-            0.13703,
-            v5_162,
-            Self::__fma((-0.22599), v5_160, -v5_179 + 0.01649),
+        unsafe {
+            __store2(
+                m_entries,
+                40,
+                0.3024 + Self::__lane::<0>(v5_l64) + Self::__lane::<1>(v5_l64)
+                    + Self::__lane::<2>(v5_l64) + Self::__lane::<3>(v5_l64),
+                0.0,
+            )
+        };
+        let v5_l65 = Self::__lneg(Self::__lvmul(v5_l31, v5_l15));
+        let v5_l66 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l15), v5_l36);
+        let v5_l68 = Self::__lvfnma(v5_l39, v5_l10, Self::__lneg(v5_l66));
+        unsafe {
+            __store2(m_entries, 42, Self::__lane::<0>(v5_l65), Self::__lane::<0>(v5_l68))
+        };
+        unsafe {
+            __store2(m_entries, 48, Self::__lane::<2>(v5_l65), Self::__lane::<2>(v5_l68))
+        };
+        let v5_l70 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l48), v5_l15);
+        let v5_l71 = Self::__lvfnma(v5_l10, v5_l45, Self::__lneg(v5_l70));
+        unsafe {
+            __store2(m_entries, 44, Self::__lane::<0>(v5_l71), Self::__lane::<1>(v5_l65))
+        };
+        unsafe {
+            __store2(m_entries, 46, Self::__lane::<1>(v5_l68), Self::__lane::<1>(v5_l71))
+        };
+        unsafe {
+            __store2(m_entries, 50, Self::__lane::<2>(v5_l71), Self::__lane::<3>(v5_l65))
+        };
+        unsafe {
+            __store2(m_entries, 52, Self::__lane::<3>(v5_l68), Self::__lane::<3>(v5_l71))
+        };
+        let v5_l72 = Self::__lfma(v5_l3, 0.00135758, Self::__lmul(v5_l2, 0.00332228));
+        let v5_l74 = Self::__lfma(v5_l3, 0.00332228, Self::__lmul(v5_l2, 0.015776));
+        let v5_l76 = Self::__ladd(
+            Self::__lfma(
+                v5_l43,
+                (-0.5),
+                Self::__lvfma(v5_l2, v5_l74, Self::__lvmul(v5_l3, v5_l72)),
+            ),
+            Self::__lsplat(0.08813006),
         );
-        unsafe { __store2(m_entries, 22, 0.0, v5_180) };
-        unsafe { __store2(m_entries, 90, v5_101, v5_180) };
-        unsafe { __store2(m_entries, 26, v5_189, v5_191) };
-        unsafe { __store2(m_entries, 32, v5_205, v5_208) };
-        let v5_213 = Self::__fma(
-            0.13703,
-            v5_100,
-            Self::__fma((-0.22599), v5_99, -v5_98 + 0.0336),
+        let v5_l80 = Self::__ladd(
+            Self::__lfma(
+                v5_l4,
+                0.25,
+                Self::__lvfnma(v5_l3, v5_l74, Self::__lvmul(v5_l2, v5_l72)),
+            ),
+            Self::__lsplat(0.00011),
         );
-        unsafe { __store2(m_entries, 38, 36.8, v5_213) };
-        let v5_214 = Self::__fma(
-            (-0.13703),
-            v5_162,
-            Self::__fma(0.22599, v5_160, v5_179 + (-0.01649)),
+        let v5_l81 = Self::__lvmul(v5_l1, v5_l80);
+        let v5_l82 = Self::__lvfnma(v5_l76, v5_l6, v5_l81);
+        let v5_l84 = Self::__lvmul(v5_l12, v5_l12);
+        let v5_l85 = Self::__lvmul(v5_l0, v5_l0);
+        let v5_l86 = Self::__ladd(v5_l84, v5_l85);
+        let v5_l87 = Self::__lfma(v5_l3, (-0.015776), Self::__lmul(v5_l2, 0.00332228));
+        let v5_l89 = Self::__lfma(v5_l3, (-0.00332228), Self::__lmul(v5_l2, 0.00135758));
+        let v5_l91 = Self::__ladd(
+            Self::__lvfma(v5_l2, v5_l89, Self::__lneg(Self::__lvmul(v5_l3, v5_l87))),
+            Self::__lsplat(0.00874903),
         );
-        unsafe { __store2(m_entries, 40, v5_214, 0.0) };
-        unsafe { __store2(m_entries, 44, v5_221, v5_223) };
-        unsafe { __store2(m_entries, 50, v5_236, v5_238) };
-        let v5_389 = v5_387 - v5_388;
-        let v5_392 = v5_390 - v5_391;
-        let v5_393 = v5_389 - v5_392;
-        let v5_416 = Self::__fma(
-            -(v5_363),
-            v5_148,
-            Self::__fma(
-                0.9987502603949663,
-                v5_351,
-                Self::__fma(
-                    -(0.9987502603949663),
-                    v5_343,
-                    Self::__fma(
-                        v5_313,
-                        v5_162,
-                        Self::__fma(
-                            v5_303,
-                            v5_119,
-                            Self::__fma(
-                                -(v5_261),
-                                v5_160,
-                                Self::__fma(
-                                    (-0.232),
-                                    v5_393,
-                                    v5_386 + v5_415 + 0.6050226496,
-                                ),
-                            ),
-                        ),
+        let v5_l93 = Self::__lvmul(v5_l80, v5_l6);
+        let v5_l94 = Self::__lvfma(v5_l91, v5_l1, Self::__lneg(v5_l93));
+        let v5_l96 = Self::__ladd(v5_l5, v5_l8);
+        let v5_l97 = Self::__ladd(
+            Self::__lfma(
+                v5_l96,
+                0.127,
+                Self::__lfma(
+                    v5_l86,
+                    2.78,
+                    Self::__lvfma(
+                        v5_l94,
+                        v5_l1,
+                        Self::__lneg(Self::__lvmul(v5_l6, v5_l82)),
                     ),
                 ),
             ),
+            Self::__lsplat(0.022603595),
         );
-        unsafe { __store2(m_entries, 56, v5_213, v5_416) };
-        let v5_423 = v5_421 - v5_422;
-        let v5_425 = v5_167 + v5_424;
-        let v5_454 = Self::__fma(
-            -(v5_c45),
-            v5_261,
-            Self::__fma(
-                v5_363,
-                v5_s45,
-                Self::__fma(
-                    -(v5_303),
-                    v5_s68,
-                    Self::__fma(
-                        v5_c68,
-                        v5_313,
-                        Self::__fma(
-                            (-0.116),
-                            v5_425,
-                            Self::__fma(
-                                (-0.277),
-                                v5_392,
-                                Self::__fma(
-                                    (-0.277),
-                                    v5_389,
-                                    Self::__fma((-0.116), v5_423, v5_439 - v5_453 + 0.0018048),
-                                ),
-                            ),
-                        ),
-                    ),
+        let v5_l98 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l97), v5_l20);
+        let v5_l100 = Self::__lvfma(v5_l91, v5_l6, v5_l81);
+        let v5_l103 = Self::__lvfma(v5_l76, v5_l1, v5_l93);
+        let v5_l105 = Self::__lsub(v5_l18, v5_l17);
+        let v5_l106 = Self::__ladd(
+            Self::__lfma(
+                v5_l105,
+                (-0.0635),
+                Self::__lfma(
+                    v5_l0,
+                    (-0.001112),
+                    Self::__lvfnma(v5_l6, v5_l103, Self::__lvmul(v5_l100, v5_l1)),
+                ),
+            ),
+            Self::__lsplat((-0.00003)),
+        );
+        let v5_l108 = Self::__ladd(
+            Self::__lfma(
+                v5_l43,
+                (-0.109),
+                Self::__lfma(v5_l3, (-0.00016696), Self::__lmul(v5_l2, (-0.00055352))),
+            ),
+            Self::__lsplat(0.02010444),
+        );
+        let v5_l109 = Self::__lvmul(v5_l108, v5_l1);
+        let v5_l110 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
+        let v5_l111 = Self::__ladd(
+            Self::__lfma(
+                v5_l4,
+                (-0.109),
+                Self::__lfma(v5_l3, (-0.00055352), Self::__lmul(v5_l2, 0.00016696)),
+            ),
+            Self::__lsplat((-0.00002)),
+        );
+        let v5_l112 = Self::__lvmul(v5_l111, v5_l6);
+        let v5_l113 = Self::__lfma(
+            v5_l105,
+            (-0.041),
+            Self::__lfma(
+                v5_l12,
+                0.001112,
+                Self::__lsub(Self::__ladd(v5_l109, v5_l110), v5_l112),
+            ),
+        );
+        let v5_l114 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l14), v5_l113);
+        let v5_l115 = Self::__lvfma(v5_l106, v5_l40, Self::__ladd(v5_l98, v5_l114));
+        let v5_l116 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l115), v5_l20);
+        let v5_l117 = Self::__lsub(v5_l24, v5_l26);
+        let v5_l118 = Self::__lvmul(v5_l117, v5_l25);
+        let v5_l119 = Self::__lvmul(v5_l25, v5_l25);
+        let v5_l120 = Self::__lvmul(v5_l108, v5_l6);
+        let v5_l121 = Self::__lvmul(v5_l0, v5_l12);
+        let v5_l122 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
+        let v5_l123 = Self::__lvmul(v5_l1, v5_l111);
+        let v5_l124 = Self::__ladd(
+            Self::__lfma(
+                v5_l96,
+                (-0.041),
+                Self::__lfma(
+                    v5_l121,
+                    2.78,
+                    Self::__ladd(Self::__ladd(v5_l120, v5_l122), v5_l123),
+                ),
+            ),
+            Self::__lsplat((-0.011525885)),
+        );
+        let v5_l126 = Self::__ladd(v5_l85, Self::__lsplat(0.00000016));
+        let v5_l127 = Self::__ladd(
+            Self::__lfma(
+                v5_l43,
+                (-0.5),
+                Self::__lfma(v5_l126, 2.78, Self::__lmul(v5_l96, 0.127)),
+            ),
+            Self::__lsplat(0.109798925),
+        );
+        let v5_l128 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l14), v5_l127);
+        let v5_l129 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l113);
+        let v5_l130 = Self::__lvfma(v5_l124, v5_l40, Self::__ladd(v5_l128, v5_l129));
+        let v5_l131 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l14), v5_l130);
+        let v5_l133 = Self::__ladd(v5_l84, Self::__lsplat(0.00000016));
+        let v5_l135 = Self::__ladd(
+            Self::__lfma(
+                v5_l133,
+                2.78,
+                Self::__lvfma(v5_l100, v5_l6, Self::__lvmul(v5_l1, v5_l103)),
+            ),
+            Self::__lsplat(0.013852),
+        );
+        unsafe { __store2(m_entries, 170, 0.0, Self::__lane::<1>(v5_l135)) };
+        unsafe { __store2(m_entries, 284, 0.0, Self::__lane::<3>(v5_l135)) };
+        let v5_l136 = Self::__lvmul(v5_l135, v5_l40);
+        let v5_l137 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l106);
+        let v5_l138 = Self::__lvmul(Self::__lvmul(v5_l124, v5_l32), v5_l14);
+        let v5_l139 = Self::__ladd(Self::__ladd(v5_l136, v5_l137), v5_l138);
+        let v5_l141 = Self::__lfma(
+            v5_l119,
+            5.0,
+            Self::__lfma(
+                v5_l118,
+                2.0,
+                Self::__lvfma(v5_l40, v5_l139, Self::__ladd(v5_l116, v5_l131)),
+            ),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                56,
+                0.0336 + Self::__lane::<0>(v5_l63) + Self::__lane::<1>(v5_l63)
+                    + Self::__lane::<2>(v5_l63) + Self::__lane::<3>(v5_l63),
+                0.3067744 + Self::__lane::<0>(v5_l141) + Self::__lane::<1>(v5_l141)
+                    + Self::__lane::<2>(v5_l141) + Self::__lane::<3>(v5_l141),
+            )
+        };
+        let v5_l142 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l130), v5_l20);
+        let v5_l143 = Self::__ladd(Self::__ladd(v5_l52, v5_l53), v5_l55);
+        let v5_l146 = Self::__lvmul(Self::__lvmul(v5_l115, v5_l23), v5_l14);
+        let v5_l147 = Self::__lvmul(v5_l54, v5_l25);
+        let v5_l148 = Self::__lfma(
+            v5_l147,
+            (-5.0),
+            Self::__lvfnma(
+                v5_l117,
+                v5_l54,
+                Self::__lvfnma(v5_l143, v5_l25, Self::__lsub(v5_l142, v5_l146)),
+            ),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                74,
+                0.3024 + Self::__lane::<0>(v5_l64) + Self::__lane::<1>(v5_l64)
+                    + Self::__lane::<2>(v5_l64) + Self::__lane::<3>(v5_l64),
+                0.0018048 + Self::__lane::<0>(v5_l148) + Self::__lane::<1>(v5_l148)
+                    + Self::__lane::<2>(v5_l148) + Self::__lane::<3>(v5_l148),
+            )
+        };
+        let v5_l150 = Self::__lvmul(Self::__lvmul(v5_l14, v5_l130), v5_l15);
+        let v5_l151 = Self::__lvmul(Self::__lvmul(v5_l115, v5_l20), v5_l15);
+        let v5_l153 = Self::__lvfnma(
+            v5_l54,
+            v5_l22,
+            Self::__lvfnma(v5_l10, v5_l139, Self::__ladd(v5_l150, v5_l151)),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                58,
+                0.0018048 + Self::__lane::<0>(v5_l148) + Self::__lane::<1>(v5_l148)
+                    + Self::__lane::<2>(v5_l148) + Self::__lane::<3>(v5_l148),
+                0.0074152 + Self::__lane::<0>(v5_l153) + Self::__lane::<1>(v5_l153)
+                    + Self::__lane::<2>(v5_l153) + Self::__lane::<3>(v5_l153),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                92,
+                0.0,
+                0.0074152 + Self::__lane::<0>(v5_l153) + Self::__lane::<1>(v5_l153)
+                    + Self::__lane::<2>(v5_l153) + Self::__lane::<3>(v5_l153),
+            )
+        };
+        let v5_l156 = Self::__lvfnma(
+            v5_l20,
+            v5_l106,
+            Self::__lneg(Self::__lvmul(v5_l124, v5_l14)),
+        );
+        let v5_l158 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l25), v5_l15);
+        let v5_l159 = Self::__lvfnma(v5_l32, v5_l156, Self::__lsub(v5_l136, v5_l158));
+        unsafe {
+            __store2(
+                m_entries,
+                110,
+                Self::__lane::<0>(v5_l65),
+                Self::__lane::<0>(v5_l159),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                164,
+                Self::__lane::<1>(v5_l65),
+                Self::__lane::<1>(v5_l159),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                218,
+                Self::__lane::<2>(v5_l65),
+                Self::__lane::<2>(v5_l159),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                272,
+                Self::__lane::<3>(v5_l65),
+                Self::__lane::<3>(v5_l159),
+            )
+        };
+        let v5_l160 = Self::__lsub(v5_l112, v5_l109);
+        let v5_l161 = Self::__lfma(v5_l39, (-0.041), Self::__lneg(v5_l160));
+        let v5_l163 = Self::__ladd(
+            Self::__lfma(v5_l43, (-0.5), Self::__lmul(v5_l36, 0.0635)),
+            Self::__lsplat(0.09774733),
+        );
+        let v5_l165 = Self::__lvfnma(
+            v5_l163,
+            v5_l14,
+            Self::__lneg(Self::__lvmul(v5_l20, v5_l161)),
+        );
+        let v5_l167 = Self::__lfma(v5_l36, (-0.041), Self::__ladd(v5_l120, v5_l123));
+        unsafe {
+            __store2(
+                m_entries,
+                114,
+                Self::__lane::<0>(v5_l135),
+                Self::__lane::<0>(v5_l167),
+            )
+        };
+        unsafe { __store2(m_entries, 188, 0.0, Self::__lane::<1>(v5_l167)) };
+        unsafe {
+            __store2(
+                m_entries,
+                228,
+                Self::__lane::<2>(v5_l135),
+                Self::__lane::<2>(v5_l167),
+            )
+        };
+        unsafe { __store2(m_entries, 302, 0.0, Self::__lane::<3>(v5_l167)) };
+        let v5_l170 = Self::__lvfma(
+            v5_l68,
+            v5_l25,
+            Self::__lvfma(v5_l167, v5_l40, Self::__lneg(Self::__lvmul(v5_l165, v5_l32))),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                60,
+                Self::__lane::<0>(v5_l159),
+                Self::__lane::<0>(v5_l170),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                66,
+                Self::__lane::<2>(v5_l159),
+                Self::__lane::<2>(v5_l170),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                128,
+                Self::__lane::<0>(v5_l68),
+                Self::__lane::<0>(v5_l170),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                182,
+                Self::__lane::<1>(v5_l68),
+                Self::__lane::<1>(v5_l170),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                236,
+                Self::__lane::<2>(v5_l68),
+                Self::__lane::<2>(v5_l170),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                290,
+                Self::__lane::<3>(v5_l68),
+                Self::__lane::<3>(v5_l170),
+            )
+        };
+        let v5_l172 = Self::__ladd(
+            Self::__lfma(v5_l43, (-0.25), Self::__lmul(v5_l48, 0.0635)),
+            Self::__lsplat(0.0168663),
+        );
+        let v5_l174 = Self::__lfma(
+            v5_l4,
+            (-0.109),
+            Self::__lfma(v5_l3, (-0.00055352), Self::__lmul(v5_l2, 0.00016696)),
+        );
+        let v5_l176 = Self::__lfma(v5_l3, 0.00016696, Self::__lmul(v5_l2, 0.00055352));
+        let v5_l177 = Self::__lfma(v5_l43, (-0.109), Self::__lneg(v5_l176));
+        let v5_l179 = Self::__lvfnma(v5_l1, v5_l177, Self::__lvmul(v5_l174, v5_l6));
+        let v5_l180 = Self::__lfma(v5_l45, (-0.041), Self::__lneg(v5_l179));
+        let v5_l182 = Self::__lvfnma(
+            v5_l180,
+            v5_l20,
+            Self::__lneg(Self::__lvmul(v5_l14, v5_l172)),
+        );
+        let v5_l186 = Self::__lfma(
+            v5_l48,
+            (-0.041),
+            Self::__lvfma(v5_l174, v5_l1, Self::__lvmul(v5_l177, v5_l6)),
+        );
+        unsafe { __store2(m_entries, 116, Self::__lane::<0>(v5_l186), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                172,
+                Self::__lane::<1>(v5_l167),
+                Self::__lane::<1>(v5_l186),
+            )
+        };
+        unsafe { __store2(m_entries, 206, 0.0, Self::__lane::<1>(v5_l186)) };
+        unsafe { __store2(m_entries, 230, Self::__lane::<2>(v5_l186), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                286,
+                Self::__lane::<3>(v5_l167),
+                Self::__lane::<3>(v5_l186),
+            )
+        };
+        unsafe { __store2(m_entries, 320, 0.0, Self::__lane::<3>(v5_l186)) };
+        let v5_l188 = Self::__lvfma(
+            v5_l40,
+            v5_l186,
+            Self::__lvfnma(v5_l32, v5_l182, Self::__lvmul(v5_l71, v5_l25)),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                62,
+                Self::__lane::<0>(v5_l188),
+                Self::__lane::<1>(v5_l159),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                64,
+                Self::__lane::<1>(v5_l170),
+                Self::__lane::<1>(v5_l188),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                68,
+                Self::__lane::<2>(v5_l188),
+                Self::__lane::<3>(v5_l159),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                70,
+                Self::__lane::<3>(v5_l170),
+                Self::__lane::<3>(v5_l188),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                146,
+                Self::__lane::<0>(v5_l71),
+                Self::__lane::<0>(v5_l188),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                200,
+                Self::__lane::<1>(v5_l71),
+                Self::__lane::<1>(v5_l188),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                254,
+                Self::__lane::<2>(v5_l71),
+                Self::__lane::<2>(v5_l188),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                308,
+                Self::__lane::<3>(v5_l71),
+                Self::__lane::<3>(v5_l188),
+            )
+        };
+        let v5_l189 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l20), v5_l127);
+        let v5_l190 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l113);
+        let v5_l191 = Self::__lsub(v5_l189, v5_l190);
+        let v5_l192 = Self::__lvmul(Self::__lvmul(v5_l191, v5_l23), v5_l20);
+        let v5_l193 = Self::__lvmul(v5_l54, v5_l54);
+        let v5_l194 = Self::__lvmul(v5_l143, v5_l54);
+        let v5_l195 = Self::__lvmul(Self::__lvmul(v5_l97, v5_l23), v5_l14);
+        let v5_l196 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l20), v5_l113);
+        let v5_l197 = Self::__lsub(v5_l196, v5_l195);
+        let v5_l198 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l197);
+        let v5_l199 = Self::__lfma(
+            v5_l194,
+            2.0,
+            Self::__lfma(v5_l193, 5.0, Self::__lsub(v5_l192, v5_l198)),
+        );
+        let v5_l200 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l197), v5_l15);
+        let v5_l201 = Self::__lvmul(Self::__lvmul(v5_l124, v5_l23), v5_l20);
+        let v5_l202 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l106);
+        let v5_l203 = Self::__lsub(v5_l201, v5_l202);
+        let v5_l206 = Self::__lvmul(Self::__lvmul(v5_l191, v5_l14), v5_l15);
+        let v5_l207 = Self::__lvfnma(
+            v5_l25,
+            v5_l22,
+            Self::__lvfnma(v5_l10, v5_l203, Self::__ladd(v5_l200, v5_l206)),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                76,
+                0.4961504 + Self::__lane::<0>(v5_l199) + Self::__lane::<1>(v5_l199)
+                    + Self::__lane::<2>(v5_l199) + Self::__lane::<3>(v5_l199),
+                (-0.0007128) + Self::__lane::<0>(v5_l207) + Self::__lane::<1>(v5_l207)
+                    + Self::__lane::<2>(v5_l207) + Self::__lane::<3>(v5_l207),
+            )
+        };
+        let v5_l210 = Self::__lvfnma(v5_l14, v5_l106, Self::__lvmul(v5_l124, v5_l20));
+        let v5_l212 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l54), v5_l15);
+        let v5_l213 = Self::__lvfma(v5_l210, v5_l23, v5_l212);
+        let v5_l217 = Self::__lvfnma(v5_l14, v5_l161, Self::__lvmul(v5_l163, v5_l20));
+        let v5_l219 = Self::__lvfma(
+            v5_l217,
+            v5_l23,
+            Self::__lneg(Self::__lvmul(v5_l68, v5_l54)),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                78,
+                Self::__lane::<0>(v5_l213),
+                Self::__lane::<0>(v5_l219),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                84,
+                Self::__lane::<2>(v5_l213),
+                Self::__lane::<2>(v5_l219),
+            )
+        };
+        let v5_l222 = Self::__lvfma(
+            v5_l20,
+            v5_l172,
+            Self::__lneg(Self::__lvmul(v5_l14, v5_l180)),
+        );
+        let v5_l225 = Self::__lvfnma(v5_l71, v5_l54, Self::__lvmul(v5_l222, v5_l23));
+        unsafe {
+            __store2(
+                m_entries,
+                80,
+                Self::__lane::<0>(v5_l225),
+                Self::__lane::<1>(v5_l213),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                82,
+                Self::__lane::<1>(v5_l219),
+                Self::__lane::<1>(v5_l225),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                86,
+                Self::__lane::<2>(v5_l225),
+                Self::__lane::<3>(v5_l213),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                88,
+                Self::__lane::<3>(v5_l219),
+                Self::__lane::<3>(v5_l225),
+            )
+        };
+        let v5_l226 = Self::__ladd(v5_l119, v5_l193);
+        let v5_l227 = Self::__lvmul(Self::__lvmul(v5_l14, v5_l127), v5_l15);
+        let v5_l228 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l113), v5_l15);
+        let v5_l230 = Self::__lvfnma(v5_l124, v5_l10, Self::__ladd(v5_l227, v5_l228));
+        let v5_l231 = Self::__lvmul(Self::__lvmul(v5_l230, v5_l14), v5_l15);
+        let v5_l232 = Self::__lvmul(Self::__lvmul(v5_l124, v5_l14), v5_l15);
+        let v5_l233 = Self::__lvmul(v5_l135, v5_l10);
+        let v5_l234 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l106), v5_l15);
+        let v5_l235 = Self::__lsub(Self::__ladd(v5_l232, v5_l234), v5_l233);
+        let v5_l237 = Self::__lvmul(Self::__lvmul(v5_l14, v5_l113), v5_l15);
+        let v5_l239 = Self::__lvmul(Self::__lvmul(v5_l97, v5_l20), v5_l15);
+        let v5_l240 = Self::__lvfnma(v5_l10, v5_l106, Self::__ladd(v5_l237, v5_l239));
+        let v5_l241 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l15), v5_l240);
+        let v5_l242 = Self::__lfma(
+            v5_l194,
+            2.0,
+            Self::__lfma(
+                v5_l118,
+                2.0,
+                Self::__lfma(
+                    v5_l226,
+                    5.0,
+                    Self::__lvfnma(v5_l10, v5_l235, Self::__ladd(v5_l231, v5_l241)),
                 ),
             ),
         );
-        unsafe { __store2(m_entries, 74, v5_214, v5_454) };
-        let v5_463 = v5_461 - v5_462;
-        let v5_469 = v5_467 - v5_468;
-        let v5_473 = Self::__fma(
-            v5_261,
-            v5_83,
-            Self::__fma(
-                v5_363,
-                v5_47,
-                Self::__fma(
-                    v5_313,
-                    v5_88,
-                    Self::__fma(
-                        -(0.04997916927067833),
-                        v5_343,
-                        Self::__fma(
-                            v5_303,
-                            v5_70,
-                            Self::__fma(
-                                -(0.04997916927067833),
-                                v5_351,
-                                Self::__fma(
-                                    (-0.277),
-                                    v5_469,
-                                    Self::__fma((-0.277), v5_463, v5_466 - v5_472 + 0.0074152),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+        unsafe {
+            __store2(
+                m_entries,
+                94,
+                (-0.0007128) + Self::__lane::<0>(v5_l207) + Self::__lane::<1>(v5_l207)
+                    + Self::__lane::<2>(v5_l207) + Self::__lane::<3>(v5_l207),
+                0.5175104 + Self::__lane::<0>(v5_l242) + Self::__lane::<1>(v5_l242)
+                    + Self::__lane::<2>(v5_l242) + Self::__lane::<3>(v5_l242),
+            )
+        };
+        let v5_l243 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l54), v5_l59);
+        let v5_l245 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l32), v5_l25);
+        let v5_l246 = Self::__lvfnma(
+            v5_l156,
+            v5_l15,
+            Self::__lsub(Self::__ladd(v5_l243, v5_l245), v5_l233),
         );
-        unsafe { __store2(m_entries, 58, v5_454, v5_473) };
-        unsafe { __store2(m_entries, 92, 0.0, v5_473) };
-        unsafe { __store2(m_entries, 62, v5_484, v5_490) };
-        unsafe { __store2(m_entries, 68, v5_530, v5_536) };
-        let v5_620 = v5_423 - v5_425;
-        let v5_621 = Self::__fma(
-            -(v5_c45),
-            v5_618,
-            Self::__fma(
-                -(v5_614),
-                v5_s68,
-                Self::__fma(
-                    v5_610,
-                    v5_c68,
-                    Self::__fma(
-                        v5_s29,
-                        v5_606,
-                        Self::__fma(
-                            v5_595,
-                            v5_c14,
-                            Self::__fma(
-                                -(v5_s14),
-                                v5_590,
-                                Self::__fma(
-                                    v5_s45,
-                                    v5_575,
-                                    Self::__fma(
-                                        -(v5_c29),
-                                        v5_571,
-                                        Self::__fma(0.554, v5_620, 2.0307304),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+        unsafe {
+            __store2(
+                m_entries,
+                112,
+                Self::__lane::<0>(v5_l213),
+                Self::__lane::<0>(v5_l246),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                166,
+                Self::__lane::<1>(v5_l213),
+                Self::__lane::<1>(v5_l246),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                220,
+                Self::__lane::<2>(v5_l213),
+                Self::__lane::<2>(v5_l246),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                274,
+                Self::__lane::<3>(v5_l213),
+                Self::__lane::<3>(v5_l246),
+            )
+        };
+        let v5_l248 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l54),
+            v5_l36,
         );
-        let v5_640 = Self::__fma(
-            -(0.04997916927067833),
-            v5_637,
-            Self::__fma(
-                v5_s29,
-                v5_571,
-                Self::__fma(
-                    v5_575,
-                    v5_47,
-                    Self::__fma(
-                        v5_595,
-                        v5_s14,
-                        Self::__fma(
-                            v5_618,
-                            v5_83,
-                            Self::__fma(
-                                v5_c14,
-                                v5_590,
-                                Self::__fma(
-                                    v5_614,
-                                    v5_70,
-                                    Self::__fma(
-                                        v5_c29,
-                                        v5_606,
-                                        Self::__fma(
-                                            v5_610,
-                                            v5_88,
-                                            Self::__fma(
-                                                -(v5_624),
-                                                0.04997916927067833,
-                                                Self::__fma(
-                                                    0.116,
-                                                    v5_469,
-                                                    Self::__fma((-0.116), v5_463, (-0.0007128)),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+        let v5_l251 = Self::__lvfnma(
+            v5_l165,
+            v5_l15,
+            Self::__lvfnma(v5_l167, v5_l10, Self::__lvfnma(v5_l25, v5_l42, v5_l248)),
         );
-        unsafe { __store2(m_entries, 76, v5_621, v5_640) };
-        unsafe { __store2(m_entries, 80, v5_655, v5_656) };
-        unsafe { __store2(m_entries, 86, v5_680, v5_682) };
-        let v5_733 = Self::__fma(
-            v5_s29,
-            v5_731,
-            Self::__fma(
-                -(0.04997916927067833),
-                v5_728,
-                Self::__fma(
-                    v5_723,
-                    v5_70,
-                    Self::__fma(
-                        v5_c29,
-                        v5_718,
-                        Self::__fma(
-                            v5_715,
-                            v5_47,
-                            Self::__fma(
-                                v5_s14,
-                                v5_710,
-                                Self::__fma(
-                                    v5_707,
-                                    v5_83,
-                                    Self::__fma(
-                                        -(0.04997916927067833),
-                                        v5_702,
-                                        Self::__fma(
-                                            v5_697,
-                                            v5_c14,
-                                            Self::__fma(
-                                                v5_694,
-                                                v5_88,
-                                                Self::__fma(
-                                                    0.554,
-                                                    v5_620,
-                                                    Self::__fma((-0.232), v5_393, 2.3212104),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+        unsafe {
+            __store2(
+                m_entries,
+                96,
+                Self::__lane::<0>(v5_l246),
+                Self::__lane::<0>(v5_l251),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                102,
+                Self::__lane::<2>(v5_l246),
+                Self::__lane::<2>(v5_l251),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                130,
+                Self::__lane::<0>(v5_l219),
+                Self::__lane::<0>(v5_l251),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                184,
+                Self::__lane::<1>(v5_l219),
+                Self::__lane::<1>(v5_l251),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                238,
+                Self::__lane::<2>(v5_l219),
+                Self::__lane::<2>(v5_l251),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                292,
+                Self::__lane::<3>(v5_l219),
+                Self::__lane::<3>(v5_l251),
+            )
+        };
+        let v5_l254 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l54),
+            v5_l48,
         );
-        unsafe { __store2(m_entries, 94, v5_640, v5_733) };
-        unsafe { __store2(m_entries, 98, v5_743, v5_746) };
-        unsafe { __store2(m_entries, 104, v5_764, v5_766) };
+        let v5_l256 = Self::__lvfnma(
+            v5_l15,
+            v5_l182,
+            Self::__lvfnma(v5_l10, v5_l186, Self::__lvfnma(v5_l25, v5_l50, v5_l254)),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                98,
+                Self::__lane::<0>(v5_l256),
+                Self::__lane::<1>(v5_l246),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                100,
+                Self::__lane::<1>(v5_l251),
+                Self::__lane::<1>(v5_l256),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                104,
+                Self::__lane::<2>(v5_l256),
+                Self::__lane::<3>(v5_l246),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                106,
+                Self::__lane::<3>(v5_l251),
+                Self::__lane::<3>(v5_l256),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                148,
+                Self::__lane::<0>(v5_l225),
+                Self::__lane::<0>(v5_l256),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                202,
+                Self::__lane::<1>(v5_l225),
+                Self::__lane::<1>(v5_l256),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                256,
+                Self::__lane::<2>(v5_l225),
+                Self::__lane::<2>(v5_l256),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                310,
+                Self::__lane::<3>(v5_l225),
+                Self::__lane::<3>(v5_l256),
+            )
+        };
+        let v5_l257 = Self::__ladd(
+            Self::__lmul(v5_l43, (-0.5)),
+            Self::__lsplat(0.09774733),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                132,
+                Self::__lane::<0>(v5_l167),
+                Self::__lane::<0>(v5_l257),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                246,
+                Self::__lane::<2>(v5_l167),
+                Self::__lane::<2>(v5_l257),
+            )
+        };
+        let v5_l258 = Self::__ladd(
+            Self::__lmul(v5_l43, (-0.25)),
+            Self::__lsplat(0.0168663),
+        );
+        unsafe { __store2(m_entries, 134, Self::__lane::<0>(v5_l258), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                150,
+                Self::__lane::<0>(v5_l186),
+                Self::__lane::<0>(v5_l258),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                190,
+                Self::__lane::<1>(v5_l257),
+                Self::__lane::<1>(v5_l258),
+            )
+        };
+        unsafe { __store2(m_entries, 208, Self::__lane::<1>(v5_l258), 0.0168663) };
+        unsafe { __store2(m_entries, 248, Self::__lane::<2>(v5_l258), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                264,
+                Self::__lane::<2>(v5_l186),
+                Self::__lane::<2>(v5_l258),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                304,
+                Self::__lane::<3>(v5_l257),
+                Self::__lane::<3>(v5_l258),
+            )
+        };
+        unsafe { __store2(m_entries, 322, Self::__lane::<3>(v5_l258), 0.0168663) };
         <::nalgebra::SMatrix<
             f64,
             18,
             18,
         >>::from_array_storage(::nalgebra::ArrayStorage(unsafe { m.assume_init() }))
-    }
-    /// `mass_matrix`'s statements that read branch 0 of the tree only.
-    #[inline(never)]
-    #[allow(unused_variables)]
-    unsafe fn __mass_matrix_branch0(
-        &self,
-        q: &::nalgebra::SVector<f64, 19>,
-        v5_s2: f64,
-        v5_c2: f64,
-        v5_s6: f64,
-        v5_c6: f64,
-        v5_c14: f64,
-        v5_s14: f64,
-        m_entries: *mut f64,
-    ) -> [f64; 19] {
-        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
-        ///
-        /// # Safety
-        ///
-        /// `p.add(k + 1)` is inside the array.
-        #[inline(always)]
-        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
-            #[cfg(target_arch = "x86_64")]
-            unsafe {
-                ::core::arch::x86_64::_mm_storeu_pd(
-                    p.add(k),
-                    ::core::arch::x86_64::_mm_set_pd(b, a),
-                )
-            }
-            #[cfg(not(target_arch = "x86_64"))]
-            unsafe {
-                p.add(k).write(a);
-                p.add(k + 1).write(b);
-            }
-        }
-        let v5_5 = Self::__fma((-0.08088), v5_s2, 0.02174 * v5_c2);
-        let v5_8 = v5_5 * v5_s6;
-        let v5_10 = Self::__fma(
-            (-0.02174),
-            v5_s2,
-            Self::__fma((-0.08088), v5_c2, (-0.37733)),
-        );
-        let v5_11 = v5_c6 * v5_10;
-        let v5_12 = v5_8 - v5_11;
-        let v5_13 = -v5_12 + 0.001112;
-        let v5_16 = v5_13 * v5_c14;
-        let v5_94 = v5_13 * v5_s14;
-        let v5_102 = Self::__fma(0.08088, v5_s2, (-0.02174) * v5_c2);
-        let v5_104 = Self::__fma(v5_102, v5_s6, v5_11);
-        unsafe { __store2(m_entries, 6, 0.0, v5_104) };
-        let v5_105 = Self::__fma((-0.02174), v5_s2, (-0.08088) * v5_c2);
-        let v5_107 = Self::__fma(v5_c6, v5_105, -v5_8);
-        let v5_168 = v5_c6 * v5_5;
-        let v5_169 = v5_s6 * v5_10;
-        let v5_170 = v5_168 + v5_169;
-        let v5_181 = v5_12 + (-0.001112);
-        let v5_183 = Self::__fma(v5_181, v5_c14, (-0.13703) * v5_s14);
-        unsafe { __store2(m_entries, 108, 0.0, v5_183) };
-        let v5_185 = Self::__fma(-(v5_102), v5_c6, v5_169);
-        let v5_186 = v5_s14 * v5_185;
-        unsafe { __store2(m_entries, 24, v5_183, v5_186) };
-        unsafe { __store2(m_entries, 126, v5_104, v5_186) };
-        let v5_188 = Self::__fma(v5_s6, v5_105, v5_168);
-        let v5_189 = v5_s14 * v5_188;
-        unsafe { __store2(m_entries, 144, v5_107, v5_189) };
-        let v5_216 = Self::__fma(-(v5_181), v5_s14, (-0.13703) * v5_c14);
-        let v5_217 = -(v5_216);
-        let v5_218 = v5_c14 * v5_185;
-        let v5_219 = -(v5_218);
-        unsafe { __store2(m_entries, 42, v5_217, v5_219) };
-        let v5_220 = v5_c14 * v5_188;
-        let v5_221 = -(v5_220);
-        let v5_365 = Self::__fma(0.00135758, v5_s2, 0.00332228 * v5_c2);
-        let v5_367 = Self::__fma(0.00332228, v5_s2, 0.015776 * v5_c2);
-        let v5_369 = Self::__fma(
-            -(v5_s2),
-            v5_367,
-            Self::__fma(v5_c2, v5_365, Self::__fma(0.25, v5_5, 0.00011)),
-        );
-        let v5_370 = v5_369 * v5_s6;
-        let v5_373 = Self::__fma(
-            v5_c2,
-            v5_367,
-            Self::__fma(v5_s2, v5_365, Self::__fma((-0.5), v5_105, 0.08813006)),
-        );
-        let v5_375 = Self::__fma(v5_373, v5_c6, v5_370);
-        let v5_377 = Self::__fma((-0.015776), v5_s2, 0.00332228 * v5_c2);
-        let v5_379 = Self::__fma((-0.00332228), v5_s2, 0.00135758 * v5_c2);
-        let v5_381 = Self::__fma(
-            v5_c2,
-            v5_379,
-            Self::__fma(-(v5_s2), v5_377, 0.00874903),
-        );
-        let v5_383 = v5_c6 * v5_369;
-        let v5_384 = Self::__fma(v5_381, v5_s6, v5_383);
-        let v5_386 = Self::__fma(v5_384, v5_s6, v5_c6 * v5_375);
-        let v5_390 = Self::__fma(0.13703, v5_c14, -v5_94);
-        let v5_421 = v5_170 + 0.31889;
-        let v5_427 = Self::__fma(
-            (-0.109),
-            v5_105,
-            Self::__fma(
-                (-0.00016696),
-                v5_s2,
-                Self::__fma((-0.00055352), v5_c2, 0.02010444),
-            ),
-        );
-        let v5_429 = Self::__fma(
-            (-0.109),
-            v5_5,
-            Self::__fma((-0.00055352), v5_s2, Self::__fma(0.00016696, v5_c2, (-0.00002))),
-        );
-        let v5_431 = Self::__fma(v5_c6, v5_429, v5_427 * v5_s6);
-        let v5_432 = Self::__fma((-0.041), v5_170, v5_431 + (-0.008669165));
-        let v5_436 = -v5_12;
-        let v5_437 = Self::__fma(
-            -(v5_s6),
-            v5_375,
-            Self::__fma(v5_384, v5_c6, Self::__fma((-0.0635), v5_436, (-0.000101168))),
-        );
-        let v5_439 = Self::__fma(-(v5_s14), v5_437, v5_432 * v5_c14);
-        let v5_461 = Self::__fma(0.13703, v5_s14, v5_16);
-        let v5_466 = Self::__fma(v5_c14, v5_437, v5_432 * v5_s14);
-        let v5_474 = Self::__fma((-0.116), v5_216, v5_386 + 0.0145641248);
-        unsafe { __store2(m_entries, 110, v5_217, v5_474) };
-        let v5_476 = Self::__fma(
-            (-0.041),
-            v5_185,
-            Self::__fma((-0.116), v5_218, v5_431),
-        );
-        unsafe { __store2(m_entries, 60, v5_474, v5_476) };
-        unsafe { __store2(m_entries, 128, v5_219, v5_476) };
-        let v5_478 = Self::__fma(0.00016696, v5_s2, 0.00055352 * v5_c2);
-        let v5_479 = Self::__fma((-0.109), v5_105, -v5_478);
-        let v5_481 = Self::__fma(
-            (-0.109),
-            v5_5,
-            Self::__fma((-0.00055352), v5_s2, 0.00016696 * v5_c2),
-        );
-        let v5_483 = Self::__fma(v5_481, v5_c6, v5_479 * v5_s6);
-        let v5_484 = Self::__fma(
-            (-0.116),
-            v5_220,
-            Self::__fma((-0.041), v5_188, v5_483),
-        );
-        unsafe { __store2(m_entries, 146, v5_221, v5_484) };
-        let v5_579 = Self::__fma(-(v5_429), v5_s6, v5_427 * v5_c6);
-        let v5_580 = Self::__fma((-0.041), v5_436, v5_579 + 0.000037792);
-        let v5_581 = v5_580 * v5_c14;
-        let v5_583 = Self::__fma(-(v5_373), v5_s6, v5_383);
-        let v5_586 = Self::__fma(v5_381, v5_c6, -v5_370);
-        let v5_588 = Self::__fma(
-            v5_586,
-            v5_c6,
-            Self::__fma(-(v5_s6), v5_583, Self::__fma(0.127, v5_170, 0.034702155)),
-        );
-        let v5_590 = Self::__fma(-(v5_588), v5_s14, v5_581);
-        let v5_592 = Self::__fma(
-            (-0.5),
-            v5_105,
-            Self::__fma(0.127, v5_170, 0.1211862498),
-        );
-        let v5_594 = v5_580 * v5_s14;
-        let v5_595 = Self::__fma(v5_c14, v5_592, -v5_594);
-        let v5_641 = Self::__fma(0.277, v5_216, v5_439);
-        let v5_642 = Self::__fma(
-            (-0.5),
-            v5_105,
-            Self::__fma(0.0635, v5_185, 0.09774733),
-        );
-        let v5_644 = -v5_579;
-        let v5_645 = Self::__fma((-0.041), v5_104, -v5_644);
-        let v5_647 = Self::__fma(
-            -(v5_s14),
-            v5_645,
-            Self::__fma(v5_642, v5_c14, 0.277 * v5_218),
-        );
-        unsafe { __store2(m_entries, 78, v5_641, v5_647) };
-        let v5_650 = Self::__fma(-(v5_c6), v5_479, v5_481 * v5_s6);
-        let v5_651 = Self::__fma((-0.041), v5_107, -v5_650);
-        let v5_653 = Self::__fma(
-            (-0.25),
-            v5_105,
-            Self::__fma(0.0635, v5_188, 0.0168663),
-        );
-        let v5_655 = Self::__fma(
-            v5_c14,
-            v5_653,
-            Self::__fma(-(v5_s14), v5_651, 0.277 * v5_220),
-        );
-        let v5_697 = Self::__fma(v5_588, v5_c14, v5_594);
-        let v5_710 = Self::__fma(v5_s14, v5_592, v5_581);
-        let v5_734 = -v5_466;
-        let v5_735 = Self::__fma(0.277, v5_183, -v5_734);
-        unsafe { __store2(m_entries, 112, v5_641, v5_735) };
-        let v5_738 = Self::__fma(-(v5_642), v5_s14, -(v5_c14) * v5_645);
-        let v5_739 = Self::__fma(0.277, v5_186, Self::__fma((-0.116), v5_104, -v5_738));
-        unsafe { __store2(m_entries, 96, v5_735, v5_739) };
-        unsafe { __store2(m_entries, 130, v5_647, v5_739) };
-        let v5_742 = Self::__fma(-(v5_651), v5_c14, -(v5_s14) * v5_653);
-        let v5_743 = Self::__fma((-0.116), v5_107, Self::__fma(0.277, v5_189, -v5_742));
-        unsafe { __store2(m_entries, 148, v5_655, v5_743) };
-        let v5_775 = v5_386 + 0.0145641248;
-        let v5_776 = Self::__fma((-0.041), v5_185, v5_431);
-        unsafe { __store2(m_entries, 114, v5_775, v5_776) };
-        let v5_777 = Self::__fma((-0.041), v5_188, v5_483);
-        unsafe { __store2(m_entries, 116, v5_777, 0.0) };
-        let v5_778 = Self::__fma((-0.5), v5_105, 0.09774733);
-        unsafe { __store2(m_entries, 132, v5_776, v5_778) };
-        let v5_779 = Self::__fma((-0.25), v5_105, 0.0168663);
-        unsafe { __store2(m_entries, 134, v5_779, 0.0) };
-        unsafe { __store2(m_entries, 150, v5_777, v5_779) };
-        [
-            v5_16,
-            v5_94,
-            v5_107,
-            v5_170,
-            v5_189,
-            v5_221,
-            v5_390,
-            v5_386,
-            v5_421,
-            v5_439,
-            v5_461,
-            v5_466,
-            v5_484,
-            v5_595,
-            v5_590,
-            v5_655,
-            v5_710,
-            v5_697,
-            v5_743,
-        ]
-    }
-    /// `mass_matrix`'s statements that read branch 1 of the tree only.
-    #[inline(never)]
-    #[allow(unused_variables)]
-    unsafe fn __mass_matrix_branch1(
-        &self,
-        q: &::nalgebra::SVector<f64, 19>,
-        v5_c56: f64,
-        v5_s56: f64,
-        v5_c60: f64,
-        v5_s60: f64,
-        v5_c68: f64,
-        v5_s68: f64,
-        m_entries: *mut f64,
-    ) -> [f64; 25] {
-        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
-        ///
-        /// # Safety
-        ///
-        /// `p.add(k + 1)` is inside the array.
-        #[inline(always)]
-        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
-            #[cfg(target_arch = "x86_64")]
-            unsafe {
-                ::core::arch::x86_64::_mm_storeu_pd(
-                    p.add(k),
-                    ::core::arch::x86_64::_mm_set_pd(b, a),
-                )
-            }
-            #[cfg(not(target_arch = "x86_64"))]
-            unsafe {
-                p.add(k).write(a);
-                p.add(k + 1).write(b);
-            }
-        }
-        let v5_59 = Self::__fma(
-            (-0.08088),
-            v5_c56,
-            Self::__fma((-0.02174), v5_s56, (-0.37733)),
-        );
-        let v5_62 = v5_59 * v5_c60;
-        let v5_63 = Self::__fma(0.02174, v5_c56, (-0.08088) * v5_s56);
-        let v5_65 = v5_63 * v5_s60;
-        let v5_66 = v5_62 - v5_65;
-        let v5_67 = v5_66 + 0.001112;
-        let v5_70 = v5_c68 * 0.9987502603949663;
-        let v5_72 = v5_63 * v5_c60;
-        let v5_73 = v5_s60 * v5_59;
-        let v5_74 = v5_72 + v5_73;
-        let v5_75 = v5_74 + (-0.03695);
-        let v5_77 = Self::__fma(-(0.04997916927067833), v5_75, v5_67 * v5_70);
-        let v5_88 = 0.9987502603949663 * v5_s68;
-        let v5_92 = v5_67 * v5_s68;
-        let v5_108 = -v5_66 + (-0.001112);
-        let v5_110 = Self::__fma(-(v5_108), v5_s68, (-0.13703) * v5_c68);
-        let v5_111 = 0.04997916927067833 * v5_110;
-        let v5_112 = -(v5_111);
-        let v5_113 = Self::__fma((-0.02174), v5_c56, 0.08088 * v5_s56);
-        let v5_115 = Self::__fma(v5_113, v5_s60, v5_62);
-        let v5_118 = Self::__fma(-(v5_113), v5_c60, v5_73);
-        let v5_119 = 0.04997916927067833 * v5_c68;
-        let v5_121 = Self::__fma(-(v5_118), v5_119, v5_115 * 0.9987502603949663);
-        let v5_122 = Self::__fma((-0.08088), v5_c56, (-0.02174) * v5_s56);
-        let v5_124 = Self::__fma(v5_c60, v5_122, -v5_65);
-        let v5_127 = Self::__fma(v5_s60, v5_122, v5_72);
-        let v5_129 = Self::__fma(-(v5_127), v5_119, v5_124 * 0.9987502603949663);
-        unsafe { __store2(m_entries, 10, v5_121, v5_129) };
-        let v5_162 = 0.04997916927067833 * v5_s68;
-        let v5_176 = Self::__fma(0.9987502603949663, v5_75, v5_67 * v5_119);
-        let v5_191 = Self::__fma(v5_108, v5_c68, (-0.13703) * v5_s68);
-        unsafe { __store2(m_entries, 162, v5_112, v5_191) };
-        let v5_192 = v5_118 * v5_s68;
-        unsafe { __store2(m_entries, 180, v5_121, v5_192) };
-        let v5_193 = v5_127 * v5_s68;
-        unsafe { __store2(m_entries, 28, v5_192, v5_193) };
-        unsafe { __store2(m_entries, 198, v5_129, v5_193) };
-        let v5_222 = 0.9987502603949663 * v5_110;
-        let v5_223 = -(v5_222);
-        let v5_226 = Self::__fma(-(v5_118), v5_70, -(v5_115) * 0.04997916927067833);
-        let v5_229 = Self::__fma(-(v5_127), v5_70, -(v5_124) * 0.04997916927067833);
-        unsafe { __store2(m_entries, 46, v5_226, v5_229) };
-        let v5_263 = Self::__fma(0.00332228, v5_c56, 0.00135758 * v5_s56);
-        let v5_265 = Self::__fma(0.015776, v5_c56, 0.00332228 * v5_s56);
-        let v5_267 = Self::__fma(
-            -(v5_s56),
-            v5_265,
-            Self::__fma(v5_263, v5_c56, Self::__fma(0.25, v5_63, 0.00011)),
-        );
-        let v5_268 = v5_s60 * v5_267;
-        let v5_269 = Self::__fma(0.00332228, v5_c56, (-0.015776) * v5_s56);
-        let v5_271 = Self::__fma(0.00135758, v5_c56, (-0.00332228) * v5_s56);
-        let v5_273 = Self::__fma(
-            v5_c56,
-            v5_271,
-            Self::__fma(-(v5_s56), v5_269, 0.00874903),
-        );
-        let v5_275 = Self::__fma(v5_c60, v5_273, -v5_268);
-        let v5_279 = Self::__fma(
-            v5_265,
-            v5_c56,
-            Self::__fma(v5_263, v5_s56, Self::__fma((-0.5), v5_122, 0.08813006)),
-        );
-        let v5_281 = v5_c60 * v5_267;
-        let v5_282 = Self::__fma(-(v5_279), v5_s60, v5_281);
-        let v5_285 = Self::__fma(
-            -(v5_s60),
-            v5_282,
-            Self::__fma(v5_c60, v5_275, Self::__fma(0.127, v5_74, 0.034702155)),
-        );
-        let v5_288 = Self::__fma(
-            (-0.00055352),
-            v5_c56,
-            Self::__fma((-0.109), v5_122, Self::__fma((-0.00016696), v5_s56, 0.02010444)),
-        );
-        let v5_290 = Self::__fma(
-            0.00016696,
-            v5_c56,
-            Self::__fma((-0.00055352), v5_s56, Self::__fma((-0.109), v5_63, (-0.00002))),
-        );
-        let v5_292 = Self::__fma(-(v5_s60), v5_290, v5_288 * v5_c60);
-        let v5_293 = Self::__fma((-0.041), v5_66, v5_292 + 0.000037792);
-        let v5_296 = Self::__fma(v5_279, v5_c60, v5_268);
-        let v5_299 = Self::__fma(v5_s60, v5_273, v5_281);
-        let v5_301 = Self::__fma(
-            v5_299,
-            v5_c60,
-            Self::__fma(-(v5_s60), v5_296, Self::__fma((-0.0635), v5_66, 0.000041168)),
-        );
-        let v5_303 = Self::__fma(
-            0.9987502603949663,
-            v5_301,
-            Self::__fma(v5_293, v5_162, v5_285 * v5_119),
-        );
-        let v5_306 = Self::__fma(
-            0.127,
-            v5_74,
-            Self::__fma((-0.5), v5_122, 0.1211862498),
-        );
-        let v5_310 = Self::__fma(v5_c60, v5_290, v5_288 * v5_s60);
-        let v5_311 = Self::__fma((-0.041), v5_74, v5_310 + (-0.014362605));
-        let v5_313 = Self::__fma(
-            0.9987502603949663,
-            v5_311,
-            Self::__fma(v5_306, v5_162, v5_293 * v5_119),
-        );
-        let v5_349 = Self::__fma(
-            v5_299,
-            v5_s60,
-            Self::__fma(v5_c60, v5_296, 0.0145641248),
-        );
-        unsafe { __store2(m_entries, 170, 0.0, v5_349) };
-        let v5_350 = 0.9987502603949663 * v5_349;
-        let v5_351 = Self::__fma(v5_311, v5_162, Self::__fma(v5_301, v5_119, v5_350));
-        let v5_388 = Self::__fma(0.13703, v5_c68, -v5_92);
-        let v5_424 = Self::__fma(0.13703, v5_162, v5_176);
-        let v5_468 = Self::__fma(0.13703, v5_88, v5_77);
-        let v5_488 = Self::__fma(-(v5_301), v5_c68, -(v5_311) * v5_s68);
-        let v5_490 = Self::__fma(
-            -(v5_488),
-            0.04997916927067833,
-            Self::__fma((-0.116), v5_222, v5_350),
-        );
-        unsafe { __store2(m_entries, 164, v5_223, v5_490) };
-        let v5_491 = Self::__fma((-0.041), v5_118, v5_310);
-        unsafe { __store2(m_entries, 188, 0.0, v5_491) };
-        let v5_493 = -v5_292;
-        let v5_494 = Self::__fma((-0.041), v5_115, -v5_493);
-        let v5_496 = Self::__fma(
-            (-0.5),
-            v5_122,
-            Self::__fma(0.0635, v5_118, 0.09774733),
-        );
-        let v5_498 = Self::__fma(-(v5_496), v5_s68, -(v5_494) * v5_c68);
-        let v5_500 = Self::__fma(
-            -(v5_498),
-            0.04997916927067833,
-            Self::__fma(v5_491, 0.9987502603949663, 0.116 * v5_226),
-        );
-        unsafe { __store2(m_entries, 182, v5_226, v5_500) };
-        let v5_501 = Self::__fma(0.00055352, v5_c56, 0.00016696 * v5_s56);
-        let v5_502 = Self::__fma((-0.109), v5_122, -v5_501);
-        let v5_504 = Self::__fma(
-            0.00016696,
-            v5_c56,
-            Self::__fma((-0.00055352), v5_s56, (-0.109) * v5_63),
-        );
-        let v5_506 = Self::__fma(v5_s60, v5_504, -(v5_c60) * v5_502);
-        let v5_507 = Self::__fma((-0.041), v5_124, -v5_506);
-        let v5_509 = Self::__fma(
-            0.0635,
-            v5_127,
-            Self::__fma((-0.25), v5_122, 0.0168663),
-        );
-        let v5_511 = Self::__fma(-(v5_509), v5_s68, -(v5_507) * v5_c68);
-        let v5_515 = Self::__fma(
-            v5_s60,
-            v5_502,
-            Self::__fma(v5_c60, v5_504, (-0.041) * v5_127),
-        );
-        unsafe { __store2(m_entries, 172, v5_491, v5_515) };
-        unsafe { __store2(m_entries, 206, 0.0, v5_515) };
-        let v5_517 = Self::__fma(
-            0.9987502603949663,
-            v5_515,
-            Self::__fma(-(v5_511), 0.04997916927067833, 0.116 * v5_229),
-        );
-        unsafe { __store2(m_entries, 64, v5_500, v5_517) };
-        unsafe { __store2(m_entries, 200, v5_229, v5_517) };
-        let v5_610 = Self::__fma(v5_c68, v5_306, -(v5_293) * v5_s68);
-        let v5_614 = Self::__fma(v5_293, v5_c68, -(v5_285) * v5_s68);
-        let v5_624 = Self::__fma(-(v5_301), v5_s68, v5_311 * v5_c68);
-        let v5_656 = Self::__fma((-0.277), v5_222, v5_624);
-        let v5_659 = Self::__fma(
-            -(v5_494),
-            v5_s68,
-            Self::__fma(v5_c68, v5_496, 0.277 * v5_226),
-        );
-        let v5_662 = Self::__fma(
-            -(v5_507),
-            v5_s68,
-            Self::__fma(v5_c68, v5_509, 0.277 * v5_229),
-        );
-        unsafe { __store2(m_entries, 82, v5_659, v5_662) };
-        let v5_694 = Self::__fma(
-            -(0.04997916927067833),
-            v5_311,
-            Self::__fma(v5_293, v5_70, v5_306 * v5_88),
-        );
-        let v5_700 = v5_349 * 0.04997916927067833;
-        let v5_702 = Self::__fma(v5_301, v5_70, Self::__fma(v5_311, v5_88, -v5_700));
-        let v5_723 = Self::__fma(
-            -(0.04997916927067833),
-            v5_301,
-            Self::__fma(v5_293, v5_88, v5_285 * v5_70),
-        );
-        let v5_746 = Self::__fma(
-            -(v5_488),
-            0.9987502603949663,
-            Self::__fma(0.116, v5_111, Self::__fma((-0.277), v5_191, -v5_700)),
-        );
-        unsafe { __store2(m_entries, 166, v5_656, v5_746) };
-        let v5_749 = Self::__fma(
-            -(v5_491),
-            0.04997916927067833,
-            Self::__fma(
-                -(v5_498),
-                0.9987502603949663,
-                Self::__fma((-0.277), v5_192, (-0.116) * v5_121),
-            ),
-        );
-        unsafe { __store2(m_entries, 184, v5_659, v5_749) };
-        let v5_752 = Self::__fma(
-            -(0.9987502603949663),
-            v5_511,
-            Self::__fma(
-                -(v5_515),
-                0.04997916927067833,
-                Self::__fma((-0.277), v5_193, (-0.116) * v5_129),
-            ),
-        );
-        unsafe { __store2(m_entries, 100, v5_749, v5_752) };
-        unsafe { __store2(m_entries, 202, v5_662, v5_752) };
-        let v5_781 = Self::__fma((-0.5), v5_122, 0.09774733);
-        let v5_782 = Self::__fma((-0.25), v5_122, 0.0168663);
-        unsafe { __store2(m_entries, 190, v5_781, v5_782) };
-        unsafe { __store2(m_entries, 208, v5_782, 0.0168663) };
-        [
-            v5_77,
-            v5_88,
-            v5_92,
-            v5_112,
-            v5_176,
-            v5_162,
-            v5_191,
-            v5_223,
-            v5_388,
-            v5_351,
-            v5_313,
-            v5_303,
-            v5_119,
-            v5_424,
-            v5_468,
-            v5_70,
-            v5_490,
-            v5_614,
-            v5_610,
-            v5_624,
-            v5_656,
-            v5_723,
-            v5_702,
-            v5_694,
-            v5_746,
-        ]
-    }
-    /// `mass_matrix`'s statements that read branch 2 of the tree only.
-    #[inline(never)]
-    #[allow(unused_variables)]
-    unsafe fn __mass_matrix_branch2(
-        &self,
-        q: &::nalgebra::SVector<f64, 19>,
-        v5_s19: f64,
-        v5_c19: f64,
-        v5_s17: f64,
-        v5_c17: f64,
-        v5_c29: f64,
-        v5_s29: f64,
-        m_entries: *mut f64,
-    ) -> [f64; 18] {
-        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
-        ///
-        /// # Safety
-        ///
-        /// `p.add(k + 1)` is inside the array.
-        #[inline(always)]
-        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
-            #[cfg(target_arch = "x86_64")]
-            unsafe {
-                ::core::arch::x86_64::_mm_storeu_pd(
-                    p.add(k),
-                    ::core::arch::x86_64::_mm_set_pd(b, a),
-                )
-            }
-            #[cfg(not(target_arch = "x86_64"))]
-            unsafe {
-                p.add(k).write(a);
-                p.add(k + 1).write(b);
-            }
-        }
-        let v5_22 = Self::__fma((-0.08088), v5_s19, 0.02174 * v5_c19);
-        let v5_23 = v5_s17 * v5_22;
-        let v5_24 = Self::__fma(
-            (-0.02174),
-            v5_s19,
-            Self::__fma((-0.08088), v5_c19, (-0.37733)),
-        );
-        let v5_26 = v5_24 * v5_c17;
-        let v5_27 = v5_23 - v5_26;
-        let v5_28 = -v5_27 + 0.001112;
-        let v5_31 = v5_28 * v5_c29;
-        let v5_95 = v5_28 * v5_s29;
-        let v5_130 = Self::__fma(0.08088, v5_s19, (-0.02174) * v5_c19);
-        let v5_132 = Self::__fma(v5_s17, v5_130, v5_26);
-        let v5_133 = -(v5_132);
-        unsafe { __store2(m_entries, 12, 0.0, v5_133) };
-        let v5_134 = Self::__fma((-0.02174), v5_s19, (-0.08088) * v5_c19);
-        let v5_136 = Self::__fma(v5_134, v5_c17, -v5_23);
-        let v5_137 = -(v5_136);
-        let v5_164 = v5_s17 * v5_24;
-        let v5_165 = v5_22 * v5_c17;
-        let v5_166 = v5_164 + v5_165;
-        let v5_167 = v5_166 + 0.31889;
-        let v5_194 = v5_27 + (-0.001112);
-        let v5_196 = Self::__fma(v5_c29, v5_194, (-0.22599) * v5_s29);
-        let v5_197 = -(v5_196);
-        unsafe { __store2(m_entries, 216, 0.0, v5_197) };
-        let v5_199 = Self::__fma(-(v5_130), v5_c17, v5_164);
-        let v5_200 = v5_s29 * v5_199;
-        let v5_201 = -(v5_200);
-        unsafe { __store2(m_entries, 30, v5_197, v5_201) };
-        unsafe { __store2(m_entries, 234, v5_133, v5_201) };
-        let v5_203 = Self::__fma(v5_s17, v5_134, v5_165);
-        let v5_204 = v5_s29 * v5_203;
-        let v5_205 = -(v5_204);
-        unsafe { __store2(m_entries, 252, v5_137, v5_205) };
-        let v5_231 = Self::__fma(-(v5_s29), v5_194, (-0.22599) * v5_c29);
-        let v5_232 = -(v5_231);
-        let v5_233 = v5_c29 * v5_199;
-        let v5_234 = -(v5_233);
-        unsafe { __store2(m_entries, 48, v5_232, v5_234) };
-        let v5_235 = v5_c29 * v5_203;
-        let v5_236 = -(v5_235);
-        let v5_387 = Self::__fma((-0.22599), v5_c29, v5_95);
-        let v5_394 = Self::__fma(0.00135758, v5_s19, 0.00332228 * v5_c19);
-        let v5_396 = Self::__fma(0.00332228, v5_s19, 0.015776 * v5_c19);
-        let v5_398 = Self::__fma(
-            -(v5_396),
-            v5_s19,
-            Self::__fma(v5_394, v5_c19, Self::__fma(0.25, v5_22, 0.00011)),
-        );
-        let v5_399 = v5_s17 * v5_398;
-        let v5_402 = Self::__fma(
-            v5_394,
-            v5_s19,
-            Self::__fma(v5_396, v5_c19, Self::__fma((-0.5), v5_134, 0.08813006)),
-        );
-        let v5_404 = Self::__fma(v5_402, v5_c17, v5_399);
-        let v5_406 = v5_398 * v5_c17;
-        let v5_407 = Self::__fma((-0.015776), v5_s19, 0.00332228 * v5_c19);
-        let v5_409 = Self::__fma((-0.00332228), v5_s19, 0.00135758 * v5_c19);
-        let v5_411 = Self::__fma(
-            v5_c19,
-            v5_409,
-            Self::__fma(-(v5_407), v5_s19, 0.00874903),
-        );
-        let v5_413 = Self::__fma(v5_s17, v5_411, v5_406);
-        let v5_415 = Self::__fma(v5_s17, v5_413, v5_404 * v5_c17);
-        let v5_442 = -v5_27;
-        let v5_443 = Self::__fma(
-            -(v5_404),
-            v5_s17,
-            Self::__fma(v5_413, v5_c17, Self::__fma((-0.0635), v5_442, (-0.000101168))),
-        );
-        let v5_446 = Self::__fma(
-            (-0.00016696),
-            v5_s19,
-            Self::__fma((-0.00055352), v5_c19, Self::__fma((-0.109), v5_134, 0.02010444)),
-        );
-        let v5_448 = Self::__fma(
-            (-0.00055352),
-            v5_s19,
-            Self::__fma(0.00016696, v5_c19, Self::__fma((-0.109), v5_22, (-0.00002))),
-        );
-        let v5_450 = Self::__fma(v5_448, v5_c17, v5_s17 * v5_446);
-        let v5_451 = Self::__fma((-0.041), v5_166, v5_450 + (-0.014382605));
-        let v5_453 = Self::__fma(-(v5_451), v5_c29, v5_443 * v5_s29);
-        let v5_467 = Self::__fma(0.22599, v5_s29, v5_31);
-        let v5_472 = Self::__fma(v5_443, v5_c29, v5_s29 * v5_451);
-        let v5_518 = v5_415 + 0.0145641248;
-        let v5_519 = Self::__fma(0.116, v5_231, -v5_518);
-        unsafe { __store2(m_entries, 218, v5_232, v5_519) };
-        let v5_521 = Self::__fma((-0.041), v5_199, v5_450);
-        unsafe { __store2(m_entries, 228, v5_518, v5_521) };
-        let v5_522 = Self::__fma(0.116, v5_233, -v5_521);
-        unsafe { __store2(m_entries, 66, v5_519, v5_522) };
-        unsafe { __store2(m_entries, 236, v5_234, v5_522) };
-        let v5_523 = Self::__fma(0.00016696, v5_s19, 0.00055352 * v5_c19);
-        let v5_524 = Self::__fma((-0.109), v5_134, -v5_523);
-        let v5_526 = Self::__fma(
-            (-0.00055352),
-            v5_s19,
-            Self::__fma(0.00016696, v5_c19, (-0.109) * v5_22),
-        );
-        let v5_528 = Self::__fma(
-            v5_526,
-            v5_c17,
-            Self::__fma(v5_524, v5_s17, (-0.041) * v5_203),
-        );
-        unsafe { __store2(m_entries, 230, v5_528, 0.0) };
-        let v5_530 = Self::__fma(0.116, v5_235, -v5_528);
-        unsafe { __store2(m_entries, 254, v5_236, v5_530) };
-        let v5_566 = Self::__fma(-(v5_s17), v5_448, v5_c17 * v5_446);
-        let v5_567 = Self::__fma((-0.041), v5_442, v5_566 + (-0.000037792));
-        let v5_568 = v5_567 * v5_s29;
-        let v5_569 = Self::__fma(
-            (-0.5),
-            v5_134,
-            Self::__fma(0.127, v5_166, 0.1211862498),
-        );
-        let v5_571 = Self::__fma(-(v5_c29), v5_569, v5_568);
-        let v5_598 = Self::__fma(-(v5_402), v5_s17, v5_406);
-        let v5_601 = Self::__fma(v5_411, v5_c17, -v5_399);
-        let v5_603 = Self::__fma(
-            v5_601,
-            v5_c17,
-            Self::__fma(-(v5_s17), v5_598, Self::__fma(0.127, v5_166, 0.034702155)),
-        );
-        let v5_605 = v5_567 * v5_c29;
-        let v5_606 = Self::__fma(v5_s29, v5_603, -v5_605);
-        let v5_663 = -v5_453;
-        let v5_664 = Self::__fma(0.277, v5_231, -v5_663);
-        let v5_665 = Self::__fma(
-            0.0635,
-            v5_199,
-            Self::__fma((-0.5), v5_134, 0.09774733),
-        );
-        let v5_667 = -v5_566;
-        let v5_668 = Self::__fma((-0.041), v5_132, -v5_667);
-        let v5_670 = Self::__fma(-(v5_s29), v5_668, v5_c29 * v5_665);
-        let v5_671 = Self::__fma(0.277, v5_233, -v5_670);
-        unsafe { __store2(m_entries, 84, v5_664, v5_671) };
-        let v5_672 = Self::__fma(
-            (-0.25),
-            v5_134,
-            Self::__fma(0.0635, v5_203, 0.0168663),
-        );
-        let v5_676 = Self::__fma(v5_s17, v5_526, -(v5_524) * v5_c17);
-        let v5_677 = Self::__fma((-0.041), v5_136, -v5_676);
-        let v5_679 = Self::__fma(-(v5_677), v5_s29, v5_672 * v5_c29);
-        let v5_680 = Self::__fma(0.277, v5_235, -v5_679);
-        let v5_718 = Self::__fma(v5_c29, v5_603, v5_568);
-        let v5_731 = Self::__fma(v5_s29, v5_569, v5_605);
-        let v5_753 = -v5_472;
-        let v5_754 = Self::__fma((-0.277), v5_196, -v5_753);
-        unsafe { __store2(m_entries, 220, v5_664, v5_754) };
-        let v5_757 = Self::__fma(-(v5_c29), v5_668, -(v5_s29) * v5_665);
-        let v5_759 = Self::__fma(
-            (-0.277),
-            v5_200,
-            Self::__fma((-0.116), v5_132, -v5_757),
-        );
-        unsafe { __store2(m_entries, 102, v5_754, v5_759) };
-        unsafe { __store2(m_entries, 238, v5_671, v5_759) };
-        let v5_762 = Self::__fma(-(v5_672), v5_s29, -(v5_677) * v5_c29);
-        let v5_764 = Self::__fma(
-            (-0.116),
-            v5_136,
-            Self::__fma((-0.277), v5_204, -v5_762),
-        );
-        unsafe { __store2(m_entries, 256, v5_680, v5_764) };
-        let v5_783 = Self::__fma((-0.5), v5_134, 0.09774733);
-        unsafe { __store2(m_entries, 246, v5_521, v5_783) };
-        let v5_784 = Self::__fma((-0.25), v5_134, 0.0168663);
-        unsafe { __store2(m_entries, 248, v5_784, 0.0) };
-        unsafe { __store2(m_entries, 264, v5_528, v5_784) };
-        [
-            v5_31,
-            v5_95,
-            v5_137,
-            v5_167,
-            v5_205,
-            v5_236,
-            v5_387,
-            v5_415,
-            v5_453,
-            v5_467,
-            v5_472,
-            v5_530,
-            v5_606,
-            v5_571,
-            v5_680,
-            v5_731,
-            v5_718,
-            v5_764,
-        ]
-    }
-    /// `mass_matrix`'s statements that read branch 3 of the tree only.
-    #[inline(never)]
-    #[allow(unused_variables)]
-    unsafe fn __mass_matrix_branch3(
-        &self,
-        q: &::nalgebra::SVector<f64, 19>,
-        v5_c34: f64,
-        v5_s34: f64,
-        v5_c32: f64,
-        v5_s32: f64,
-        v5_c45: f64,
-        v5_s45: f64,
-        m_entries: *mut f64,
-    ) -> [f64; 25] {
-        /// Entries k and k + 1 of the array `p` points to, a and b, in one store.
-        ///
-        /// # Safety
-        ///
-        /// `p.add(k + 1)` is inside the array.
-        #[inline(always)]
-        unsafe fn __store2(p: *mut f64, k: usize, a: f64, b: f64) {
-            #[cfg(target_arch = "x86_64")]
-            unsafe {
-                ::core::arch::x86_64::_mm_storeu_pd(
-                    p.add(k),
-                    ::core::arch::x86_64::_mm_set_pd(b, a),
-                )
-            }
-            #[cfg(not(target_arch = "x86_64"))]
-            unsafe {
-                p.add(k).write(a);
-                p.add(k + 1).write(b);
-            }
-        }
-        let v5_37 = Self::__fma(
-            (-0.08088),
-            v5_c34,
-            Self::__fma((-0.02174), v5_s34, (-0.37733)),
-        );
-        let v5_38 = v5_c32 * v5_37;
-        let v5_40 = Self::__fma(0.02174, v5_c34, (-0.08088) * v5_s34);
-        let v5_41 = v5_s32 * v5_40;
-        let v5_42 = v5_38 - v5_41;
-        let v5_43 = v5_42 + 0.001112;
-        let v5_47 = 0.9987502603949663 * v5_c45;
-        let v5_49 = v5_s32 * v5_37;
-        let v5_50 = v5_c32 * v5_40;
-        let v5_51 = v5_49 + v5_50;
-        let v5_52 = v5_51 + (-0.03695);
-        let v5_55 = Self::__fma(-(v5_52), 0.04997916927067833, v5_43 * v5_47);
-        let v5_83 = 0.9987502603949663 * v5_s45;
-        let v5_93 = v5_43 * v5_s45;
-        let v5_138 = -v5_42 + (-0.001112);
-        let v5_140 = Self::__fma(-(v5_s45), v5_138, (-0.22599) * v5_c45);
-        let v5_141 = 0.04997916927067833 * v5_140;
-        let v5_142 = Self::__fma((-0.02174), v5_c34, 0.08088 * v5_s34);
-        let v5_144 = Self::__fma(v5_s32, v5_142, v5_38);
-        let v5_147 = Self::__fma(-(v5_142), v5_c32, v5_49);
-        let v5_148 = 0.04997916927067833 * v5_c45;
-        let v5_150 = Self::__fma(v5_147, v5_148, -(0.9987502603949663) * v5_144);
-        let v5_151 = Self::__fma((-0.08088), v5_c34, (-0.02174) * v5_s34);
-        let v5_153 = Self::__fma(v5_c32, v5_151, -v5_41);
-        let v5_156 = Self::__fma(v5_s32, v5_151, v5_50);
-        let v5_158 = Self::__fma(v5_156, v5_148, -(0.9987502603949663) * v5_153);
-        unsafe { __store2(m_entries, 16, v5_150, v5_158) };
-        let v5_160 = 0.04997916927067833 * v5_s45;
-        let v5_173 = Self::__fma(v5_43, v5_148, 0.9987502603949663 * v5_52);
-        let v5_207 = Self::__fma(v5_c45, v5_138, (-0.22599) * v5_s45);
-        let v5_208 = -(v5_207);
-        unsafe { __store2(m_entries, 270, v5_141, v5_208) };
-        let v5_209 = v5_s45 * v5_147;
-        let v5_210 = -(v5_209);
-        unsafe { __store2(m_entries, 288, v5_150, v5_210) };
-        let v5_211 = v5_s45 * v5_156;
-        let v5_212 = -(v5_211);
-        unsafe { __store2(m_entries, 34, v5_210, v5_212) };
-        unsafe { __store2(m_entries, 306, v5_158, v5_212) };
-        let v5_237 = 0.9987502603949663 * v5_140;
-        let v5_238 = -(v5_237);
-        let v5_241 = Self::__fma(-(v5_147), v5_47, -(0.04997916927067833) * v5_144);
-        let v5_244 = Self::__fma(-(v5_156), v5_47, -(0.04997916927067833) * v5_153);
-        unsafe { __store2(m_entries, 52, v5_241, v5_244) };
-        let v5_246 = Self::__fma(
-            (-0.109),
-            v5_40,
-            Self::__fma(
-                0.00016696,
-                v5_c34,
-                Self::__fma((-0.00055352), v5_s34, (-0.00002)),
-            ),
-        );
-        let v5_248 = Self::__fma(
-            (-0.109),
-            v5_151,
-            Self::__fma(
-                (-0.00055352),
-                v5_c34,
-                Self::__fma((-0.00016696), v5_s34, 0.02010444),
-            ),
-        );
-        let v5_250 = Self::__fma(-(v5_248), v5_c32, v5_246 * v5_s32);
-        let v5_251 = Self::__fma((-0.041), v5_42, -v5_250 + (-0.000037792));
-        let v5_254 = Self::__fma(
-            (-0.5),
-            v5_151,
-            Self::__fma(0.127, v5_51, 0.1211862498),
-        );
-        let v5_258 = Self::__fma(v5_s32, v5_248, v5_246 * v5_c32);
-        let v5_259 = Self::__fma((-0.041), v5_51, v5_258 + (-0.008689165));
-        let v5_261 = Self::__fma(
-            -(0.9987502603949663),
-            v5_259,
-            Self::__fma(-(v5_254), v5_160, -(v5_251) * v5_148),
-        );
-        let v5_315 = Self::__fma(0.015776, v5_c34, 0.00332228 * v5_s34);
-        let v5_317 = Self::__fma(0.00332228, v5_c34, 0.00135758 * v5_s34);
-        let v5_319 = Self::__fma(
-            v5_317,
-            v5_c34,
-            Self::__fma(-(v5_315), v5_s34, Self::__fma(0.25, v5_40, 0.00011)),
-        );
-        let v5_320 = v5_319 * v5_c32;
-        let v5_321 = Self::__fma(0.00135758, v5_c34, (-0.00332228) * v5_s34);
-        let v5_323 = Self::__fma(0.00332228, v5_c34, (-0.015776) * v5_s34);
-        let v5_325 = Self::__fma(
-            -(v5_323),
-            v5_s34,
-            Self::__fma(v5_321, v5_c34, 0.00874903),
-        );
-        let v5_327 = Self::__fma(v5_s32, v5_325, v5_320);
-        let v5_329 = v5_s32 * v5_319;
-        let v5_332 = Self::__fma(
-            v5_315,
-            v5_c34,
-            Self::__fma(v5_317, v5_s34, Self::__fma((-0.5), v5_151, 0.08813006)),
-        );
-        let v5_334 = Self::__fma(v5_332, v5_c32, v5_329);
-        let v5_336 = Self::__fma(
-            -(v5_334),
-            v5_s32,
-            Self::__fma(v5_327, v5_c32, Self::__fma((-0.0635), v5_42, 0.000041168)),
-        );
-        let v5_341 = Self::__fma(
-            v5_s32,
-            v5_327,
-            Self::__fma(v5_334, v5_c32, 0.0145641248),
-        );
-        unsafe { __store2(m_entries, 284, 0.0, v5_341) };
-        let v5_342 = 0.9987502603949663 * v5_341;
-        let v5_343 = Self::__fma(
-            -(v5_259),
-            v5_160,
-            Self::__fma(-(v5_336), v5_148, -v5_342),
-        );
-        let v5_356 = Self::__fma(-(v5_s32), v5_332, v5_320);
-        let v5_359 = Self::__fma(v5_325, v5_c32, -v5_329);
-        let v5_361 = Self::__fma(
-            v5_359,
-            v5_c32,
-            Self::__fma(-(v5_s32), v5_356, Self::__fma(0.127, v5_51, 0.034702155)),
-        );
-        let v5_363 = Self::__fma(
-            -(v5_361),
-            v5_148,
-            Self::__fma(-(0.9987502603949663), v5_336, -(v5_251) * v5_160),
-        );
-        let v5_391 = Self::__fma((-0.22599), v5_c45, v5_93);
-        let v5_422 = Self::__fma((-0.22599), v5_160, -v5_173);
-        let v5_462 = Self::__fma(0.22599, v5_83, v5_55);
-        let v5_534 = Self::__fma(-(v5_s45), v5_259, -(v5_c45) * v5_336);
-        let v5_536 = Self::__fma(
-            v5_534,
-            0.04997916927067833,
-            Self::__fma(0.116, v5_237, -v5_342),
-        );
-        unsafe { __store2(m_entries, 272, v5_238, v5_536) };
-        let v5_537 = Self::__fma(
-            (-0.5),
-            v5_151,
-            Self::__fma(0.0635, v5_147, 0.09774733),
-        );
-        let v5_540 = Self::__fma((-0.041), v5_144, -v5_250);
-        let v5_542 = Self::__fma(-(v5_c45), v5_540, -(v5_s45) * v5_537);
-        let v5_544 = Self::__fma((-0.041), v5_147, v5_258);
-        unsafe { __store2(m_entries, 302, 0.0, v5_544) };
-        let v5_546 = Self::__fma(
-            -(v5_544),
-            0.9987502603949663,
-            Self::__fma(v5_542, 0.04997916927067833, (-0.116) * v5_241),
-        );
-        unsafe { __store2(m_entries, 290, v5_241, v5_546) };
-        let v5_547 = Self::__fma(0.00055352, v5_c34, 0.00016696 * v5_s34);
-        let v5_548 = Self::__fma((-0.109), v5_151, -v5_547);
-        let v5_550 = Self::__fma(
-            (-0.109),
-            v5_40,
-            Self::__fma(0.00016696, v5_c34, (-0.00055352) * v5_s34),
-        );
-        let v5_552 = Self::__fma(v5_s32, v5_550, -(v5_548) * v5_c32);
-        let v5_553 = Self::__fma((-0.041), v5_153, -v5_552);
-        let v5_555 = Self::__fma(
-            (-0.25),
-            v5_151,
-            Self::__fma(0.0635, v5_156, 0.0168663),
-        );
-        let v5_557 = Self::__fma(-(v5_s45), v5_555, -(v5_c45) * v5_553);
-        let v5_561 = Self::__fma(
-            v5_s32,
-            v5_548,
-            Self::__fma(v5_550, v5_c32, (-0.041) * v5_156),
-        );
-        unsafe { __store2(m_entries, 286, v5_544, v5_561) };
-        unsafe { __store2(m_entries, 320, 0.0, v5_561) };
-        let v5_563 = Self::__fma(
-            -(0.9987502603949663),
-            v5_561,
-            Self::__fma(0.04997916927067833, v5_557, (-0.116) * v5_244),
-        );
-        unsafe { __store2(m_entries, 70, v5_546, v5_563) };
-        unsafe { __store2(m_entries, 308, v5_244, v5_563) };
-        let v5_575 = Self::__fma(-(v5_c45), v5_251, v5_s45 * v5_361);
-        let v5_618 = Self::__fma(v5_s45, v5_251, -(v5_c45) * v5_254);
-        let v5_637 = Self::__fma(-(v5_c45), v5_259, v5_s45 * v5_336);
-        let v5_681 = -v5_637;
-        let v5_682 = Self::__fma((-0.277), v5_237, -v5_681);
-        let v5_685 = Self::__fma(-(v5_540), v5_s45, v5_c45 * v5_537);
-        let v5_686 = Self::__fma(0.277, v5_241, -v5_685);
-        let v5_689 = Self::__fma(v5_c45, v5_555, -(v5_s45) * v5_553);
-        let v5_690 = Self::__fma(0.277, v5_244, -v5_689);
-        unsafe { __store2(m_entries, 88, v5_686, v5_690) };
-        let v5_707 = Self::__fma(
-            v5_254,
-            v5_83,
-            Self::__fma(v5_251, v5_47, -(v5_259) * 0.04997916927067833),
-        );
-        let v5_715 = Self::__fma(
-            -(0.04997916927067833),
-            v5_336,
-            Self::__fma(v5_251, v5_83, v5_361 * v5_47),
-        );
-        let v5_725 = v5_341 * 0.04997916927067833;
-        let v5_728 = Self::__fma(v5_336, v5_47, Self::__fma(v5_259, v5_83, -v5_725));
-        let v5_766 = Self::__fma(
-            -(v5_534),
-            0.9987502603949663,
-            Self::__fma(0.277, v5_207, Self::__fma(0.116, v5_141, -v5_725)),
-        );
-        unsafe { __store2(m_entries, 274, v5_682, v5_766) };
-        let v5_770 = Self::__fma(
-            -(0.9987502603949663),
-            v5_542,
-            Self::__fma(
-                -(v5_544),
-                0.04997916927067833,
-                Self::__fma(0.277, v5_209, 0.116 * v5_150),
-            ),
-        );
-        unsafe { __store2(m_entries, 292, v5_686, v5_770) };
-        let v5_774 = Self::__fma(
-            -(0.9987502603949663),
-            v5_557,
-            Self::__fma(
-                -(0.04997916927067833),
-                v5_561,
-                Self::__fma(0.116, v5_158, 0.277 * v5_211),
-            ),
-        );
-        unsafe { __store2(m_entries, 106, v5_770, v5_774) };
-        unsafe { __store2(m_entries, 310, v5_690, v5_774) };
-        let v5_785 = Self::__fma((-0.5), v5_151, 0.09774733);
-        let v5_786 = Self::__fma((-0.25), v5_151, 0.0168663);
-        unsafe { __store2(m_entries, 304, v5_785, v5_786) };
-        unsafe { __store2(m_entries, 322, v5_786, 0.0168663) };
-        [
-            v5_55,
-            v5_83,
-            v5_93,
-            v5_141,
-            v5_173,
-            v5_160,
-            v5_208,
-            v5_238,
-            v5_391,
-            v5_363,
-            v5_148,
-            v5_343,
-            v5_261,
-            v5_422,
-            v5_462,
-            v5_47,
-            v5_536,
-            v5_618,
-            v5_575,
-            v5_637,
-            v5_682,
-            v5_728,
-            v5_715,
-            v5_707,
-            v5_766,
-        ]
     }
     /// The regressor Y(q, v, v̇), 18 × 94, with τ = Y·Π for the base parameters Π
     /// (Ixx0R, Ixy0R, Ixz0R, Iyz0R, Izz0R, mx0R, my0R, Iyy0R, mz0R, m0R, Ixx1R, Ixy1R, Ixz1, Iyz1, Izz1R, my1R, mz1, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Ixx3R, Ixy3, Ixz3, Iyz3, mx3, Iyy3, mz3, Ixx4R, Ixy4R, Ixz4, Iyz4, Izz4R, my4R, mz4, Ixx5R, Ixy5, Ixz5, Iyz5R, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, mx6, Iyy6, mz6, Ixx7R, Ixy7R, Ixz7, Iyz7, Izz7R, my7R, mz7, Ixx8R, Ixy8, Ixz8, Iyz8R, mx8, Iyy8R, mz8R, Ixx9R, Ixy9, Ixz9, Iyz9, mx9, Iyy9, mz9, Ixx10R, Ixy10R, Ixz10, Iyz10, Izz10R, my10R, mz10, Ixx11R, Ixy11, Ixz11, Iyz11R, mx11, Iyy11R, mz11R, Ixx12R, Ixy12, Ixz12, Iyz12, mx12, Iyy12, mz12).
@@ -44011,55 +44171,55 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v11_16682 = Self::__fma((-2.0), v11_5, Self::__fma((-2.0), v11_3020, 1.0));
-        let v11_16683 = v11_16682 * v11_9694;
-        let v11_16684 = q[5] * q[6];
-        let v11_16685 = q[4] * q[3];
-        let v11_16686 = Self::__fma(2.0, v11_16685, (-2.0) * v11_16684);
-        let v11_16687 = v11_16686 * v11_9723;
-        let v11_16688 = Self::__fma(2.0, v11_21, 2.0 * v11_20);
-        let v11_16689 = v11_9624 * v11_16688;
-        let v11_16690 = Self::__fma(
+        let v11_16740 = Self::__fma((-2.0), v11_5, Self::__fma((-2.0), v11_3020, 1.0));
+        let v11_16741 = v11_16740 * v11_9694;
+        let v11_16742 = q[5] * q[6];
+        let v11_16743 = q[4] * q[3];
+        let v11_16744 = Self::__fma(2.0, v11_16743, (-2.0) * v11_16742);
+        let v11_16745 = v11_16744 * v11_9723;
+        let v11_16746 = Self::__fma(2.0, v11_21, 2.0 * v11_20);
+        let v11_16747 = v11_9624 * v11_16746;
+        let v11_16748 = Self::__fma(
             0.02717391304347826,
-            v11_16689,
+            v11_16747,
             Self::__fma(
                 0.02717391304347826,
-                v11_16687,
-                Self::__fma(0.02717391304347826, v11_16683, q[0]),
+                v11_16745,
+                Self::__fma(0.02717391304347826, v11_16741, q[0]),
             ),
         );
-        let v11_16691 = Self::__fma((-2.0), v11_13, 2.0 * v11_11);
-        let v11_16692 = v11_9624 * v11_16691;
-        let v11_16694 = Self::__fma(2.0, v11_16685, 2.0 * v11_16684);
-        let v11_16695 = v11_16694 * v11_9694;
-        let v11_16696 = Self::__fma((-2.0), v11_7, Self::__fma((-2.0), v11_3020, 1.0));
-        let v11_16697 = v11_16696 * v11_9723;
-        let v11_16698 = Self::__fma(
+        let v11_16749 = Self::__fma((-2.0), v11_13, 2.0 * v11_11);
+        let v11_16750 = v11_9624 * v11_16749;
+        let v11_16752 = Self::__fma(2.0, v11_16743, 2.0 * v11_16742);
+        let v11_16753 = v11_16752 * v11_9694;
+        let v11_16754 = Self::__fma((-2.0), v11_7, Self::__fma((-2.0), v11_3020, 1.0));
+        let v11_16755 = v11_16754 * v11_9723;
+        let v11_16756 = Self::__fma(
             0.02717391304347826,
-            v11_16697,
+            v11_16755,
             Self::__fma(
                 0.02717391304347826,
-                v11_16695,
-                Self::__fma(0.02717391304347826, v11_16692, q[1]),
+                v11_16753,
+                Self::__fma(0.02717391304347826, v11_16750, q[1]),
             ),
         );
-        let v11_16699 = v11_9624 * v11_8;
-        let v11_16700 = v11_14 * v11_9723;
-        let v11_16701 = v11_9694 * v11_22;
-        let v11_16702 = Self::__fma(
+        let v11_16757 = v11_9624 * v11_8;
+        let v11_16758 = v11_14 * v11_9723;
+        let v11_16759 = v11_9694 * v11_22;
+        let v11_16760 = Self::__fma(
             0.02717391304347826,
-            v11_16701,
+            v11_16759,
             Self::__fma(
                 0.02717391304347826,
-                v11_16700,
-                Self::__fma(0.02717391304347826, v11_16699, q[2]),
+                v11_16758,
+                Self::__fma(0.02717391304347826, v11_16757, q[2]),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 3, 1>>::zeros();
-            m[(0, 0)] = v11_16690;
-            m[(1, 0)] = v11_16698;
-            m[(2, 0)] = v11_16702;
+            m[(0, 0)] = v11_16748;
+            m[(1, 0)] = v11_16756;
+            m[(2, 0)] = v11_16760;
             m
         }
     }
@@ -48255,15 +48415,15 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v15_17346 = Self::__fma(
+        let v15_17404 = Self::__fma(
             v15_9694,
             v15_22,
             Self::__fma(v15_14, v15_9723, Self::__fma(v15_9624, v15_8, 36.8 * q[2])),
         );
-        let v15_17347 = 9.81 * v15_17346;
+        let v15_17405 = 9.81 * v15_17404;
         {
             let mut m = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-            m[(0, 0)] = v15_17347;
+            m[(0, 0)] = v15_17405;
             m
         }
     }
@@ -48406,111 +48566,111 @@ impl Quadruped18 {
         let v17_3020 = q[5] * q[5];
         let v17_6248 = v17_s2 * v17_c0;
         let v17_6626 = v17_c2 * v17_c0;
-        let v17_16581 = Self::__fma(v17_s2, v17_8, v17_14 * v17_c2);
-        let v17_16585 = v17_14 * v17_s2 * v17_s0;
-        let v17_16586 = v17_c2 * v17_s0 * v17_8;
-        let v17_16682 = Self::__fma((-2.0), v17_5, Self::__fma((-2.0), v17_3020, 1.0));
-        let v17_16684 = q[5] * q[6];
-        let v17_16685 = q[4] * q[3];
-        let v17_16686 = Self::__fma(2.0, v17_16685, (-2.0) * v17_16684);
-        let v17_16688 = Self::__fma(2.0, v17_21, 2.0 * v17_20);
-        let v17_16691 = Self::__fma((-2.0), v17_13, 2.0 * v17_11);
-        let v17_16694 = Self::__fma(2.0, v17_16685, 2.0 * v17_16684);
-        let v17_16696 = Self::__fma((-2.0), v17_7, Self::__fma((-2.0), v17_3020, 1.0));
-        let v17_17354 = Self::__fma(v17_16688, v17_s2, v17_16686 * v17_c2);
-        let v17_17359 = Self::__fma((-0.25), v17_s0, 0.3405);
-        let v17_17361 = Self::__fma(0.15, v17_s2, (-0.25) * v17_6626);
-        let v17_17363 = Self::__fma(0.25, v17_6248, Self::__fma(0.15, v17_c2, 0.116));
-        let v17_17372 = Self::__fma(v17_s2, v17_16691, v17_c2 * v17_16696);
-        let v17_17386 = Self::__fma((-0.15), v17_s2, 0.25 * v17_6626);
-        let v17_17387 = v17_17386 * v17_16686;
-        let v17_17389 = Self::__fma(v17_17363, v17_16688, v17_17387);
-        let v17_17391 = Self::__fma(0.25, v17_s0, (-0.3405));
-        let v17_17393 = Self::__fma(v17_16688, v17_17391, v17_17361 * v17_16682);
-        let v17_17394 = Self::__fma(
+        let v17_16639 = Self::__fma(v17_s2, v17_8, v17_14 * v17_c2);
+        let v17_16643 = v17_14 * v17_s2 * v17_s0;
+        let v17_16644 = v17_c2 * v17_s0 * v17_8;
+        let v17_16740 = Self::__fma((-2.0), v17_5, Self::__fma((-2.0), v17_3020, 1.0));
+        let v17_16742 = q[5] * q[6];
+        let v17_16743 = q[4] * q[3];
+        let v17_16744 = Self::__fma(2.0, v17_16743, (-2.0) * v17_16742);
+        let v17_16746 = Self::__fma(2.0, v17_21, 2.0 * v17_20);
+        let v17_16749 = Self::__fma((-2.0), v17_13, 2.0 * v17_11);
+        let v17_16752 = Self::__fma(2.0, v17_16743, 2.0 * v17_16742);
+        let v17_16754 = Self::__fma((-2.0), v17_7, Self::__fma((-2.0), v17_3020, 1.0));
+        let v17_17412 = Self::__fma(v17_16746, v17_s2, v17_16744 * v17_c2);
+        let v17_17417 = Self::__fma((-0.25), v17_s0, 0.3405);
+        let v17_17419 = Self::__fma(0.15, v17_s2, (-0.25) * v17_6626);
+        let v17_17421 = Self::__fma(0.25, v17_6248, Self::__fma(0.15, v17_c2, 0.116));
+        let v17_17430 = Self::__fma(v17_s2, v17_16749, v17_c2 * v17_16754);
+        let v17_17443 = Self::__fma((-0.15), v17_s2, 0.25 * v17_6626);
+        let v17_17444 = v17_17443 * v17_16744;
+        let v17_17446 = Self::__fma(v17_17421, v17_16746, v17_17444);
+        let v17_17448 = Self::__fma(0.25, v17_s0, (-0.3405));
+        let v17_17450 = Self::__fma(v17_16746, v17_17448, v17_17419 * v17_16740);
+        let v17_17451 = Self::__fma(
             (-0.25),
             v17_6248,
             Self::__fma((-0.15), v17_c2, (-0.116)),
         );
-        let v17_17397 = Self::__fma(v17_17359, v17_16686, v17_16682 * v17_17394);
-        let v17_17398 = Self::__fma(0.25, v17_6248, 0.15 * v17_c2);
-        let v17_17400 = Self::__fma(v17_17398, v17_16688, v17_17387);
-        let v17_17401 = v17_s2 * v17_16686 * v17_s0;
-        let v17_17402 = Self::__fma(0.25, v17_6248, 0.109 * v17_c2);
-        let v17_17404 = Self::__fma(0.109, v17_s2, (-0.25) * v17_6626);
-        let v17_17406 = Self::__fma(v17_17404, v17_c2, -(v17_s2) * v17_17402);
-        let v17_17408 = v17_16688 * v17_c2 * v17_s0;
-        let v17_17409 = Self::__fma(
-            v17_16682,
-            v17_17406,
-            Self::__fma(0.25, v17_17408, (-0.25) * v17_17401),
+        let v17_17454 = Self::__fma(v17_17417, v17_16744, v17_16740 * v17_17451);
+        let v17_17455 = Self::__fma(0.25, v17_6248, 0.15 * v17_c2);
+        let v17_17457 = Self::__fma(v17_17455, v17_16746, v17_17444);
+        let v17_17458 = v17_s2 * v17_16744 * v17_s0;
+        let v17_17459 = Self::__fma(0.25, v17_6248, 0.109 * v17_c2);
+        let v17_17461 = Self::__fma(0.109, v17_s2, (-0.25) * v17_6626);
+        let v17_17463 = Self::__fma(v17_17461, v17_c2, -(v17_s2) * v17_17459);
+        let v17_17465 = v17_16746 * v17_c2 * v17_s0;
+        let v17_17466 = Self::__fma(
+            v17_16740,
+            v17_17463,
+            Self::__fma(0.25, v17_17465, (-0.25) * v17_17458),
         );
-        let v17_17411 = v17_17386 * v17_16696;
-        let v17_17412 = Self::__fma(v17_17363, v17_16691, v17_17411);
-        let v17_17415 = Self::__fma(v17_16691, v17_17391, v17_17361 * v17_16694);
-        let v17_17418 = Self::__fma(v17_17359, v17_16696, v17_16694 * v17_17394);
-        let v17_17420 = Self::__fma(v17_17398, v17_16691, v17_17411);
-        let v17_17421 = v17_s2 * v17_16696 * v17_s0;
-        let v17_17423 = v17_16691 * v17_c2 * v17_s0;
-        let v17_17424 = Self::__fma(
-            v17_16694,
-            v17_17406,
-            Self::__fma(0.25, v17_17423, (-0.25) * v17_17421),
+        let v17_17468 = v17_17443 * v17_16754;
+        let v17_17469 = Self::__fma(v17_17421, v17_16749, v17_17468);
+        let v17_17472 = Self::__fma(v17_16749, v17_17448, v17_17419 * v17_16752);
+        let v17_17475 = Self::__fma(v17_17417, v17_16754, v17_16752 * v17_17451);
+        let v17_17477 = Self::__fma(v17_17455, v17_16749, v17_17468);
+        let v17_17478 = v17_s2 * v17_16754 * v17_s0;
+        let v17_17480 = v17_16749 * v17_c2 * v17_s0;
+        let v17_17481 = Self::__fma(
+            v17_16752,
+            v17_17463,
+            Self::__fma(0.25, v17_17480, (-0.25) * v17_17478),
         );
-        let v17_17426 = v17_14 * v17_17386;
-        let v17_17427 = Self::__fma(v17_17363, v17_8, v17_17426);
-        let v17_17430 = Self::__fma(v17_17391, v17_8, v17_17361 * v17_22);
-        let v17_17433 = Self::__fma(v17_17394, v17_22, v17_14 * v17_17359);
-        let v17_17435 = Self::__fma(v17_17398, v17_8, v17_17426);
-        let v17_17437 = Self::__fma(
+        let v17_17483 = v17_14 * v17_17443;
+        let v17_17484 = Self::__fma(v17_17421, v17_8, v17_17483);
+        let v17_17487 = Self::__fma(v17_17448, v17_8, v17_17419 * v17_22);
+        let v17_17490 = Self::__fma(v17_17451, v17_22, v17_14 * v17_17417);
+        let v17_17492 = Self::__fma(v17_17455, v17_8, v17_17483);
+        let v17_17494 = Self::__fma(
             v17_22,
-            v17_17406,
-            Self::__fma(0.25, v17_16586, (-0.25) * v17_16585),
+            v17_17463,
+            Self::__fma(0.25, v17_16644, (-0.25) * v17_16643),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v17_16682;
-            m[(0, 1)] = v17_16686;
-            m[(0, 2)] = v17_16688;
-            m[(0, 3)] = v17_17389;
-            m[(0, 4)] = v17_17393;
-            m[(0, 5)] = v17_17397;
-            m[(0, 6)] = v17_17400;
-            m[(0, 7)] = v17_17409;
-            m[(1, 0)] = v17_16694;
-            m[(1, 1)] = v17_16696;
-            m[(1, 2)] = v17_16691;
-            m[(1, 3)] = v17_17412;
-            m[(1, 4)] = v17_17415;
-            m[(1, 5)] = v17_17418;
-            m[(1, 6)] = v17_17420;
-            m[(1, 7)] = v17_17424;
+            m[(0, 0)] = v17_16740;
+            m[(0, 1)] = v17_16744;
+            m[(0, 2)] = v17_16746;
+            m[(0, 3)] = v17_17446;
+            m[(0, 4)] = v17_17450;
+            m[(0, 5)] = v17_17454;
+            m[(0, 6)] = v17_17457;
+            m[(0, 7)] = v17_17466;
+            m[(1, 0)] = v17_16752;
+            m[(1, 1)] = v17_16754;
+            m[(1, 2)] = v17_16749;
+            m[(1, 3)] = v17_17469;
+            m[(1, 4)] = v17_17472;
+            m[(1, 5)] = v17_17475;
+            m[(1, 6)] = v17_17477;
+            m[(1, 7)] = v17_17481;
             m[(2, 0)] = v17_22;
             m[(2, 1)] = v17_14;
             m[(2, 2)] = v17_8;
-            m[(2, 3)] = v17_17427;
-            m[(2, 4)] = v17_17430;
-            m[(2, 5)] = v17_17433;
-            m[(2, 6)] = v17_17435;
-            m[(2, 7)] = v17_17437;
-            m[(3, 3)] = v17_16682;
-            m[(3, 4)] = v17_16686;
-            m[(3, 5)] = v17_16688;
-            m[(3, 6)] = v17_16682;
-            m[(3, 7)] = v17_17354;
-            m[(3, 8)] = v17_17354;
-            m[(4, 3)] = v17_16694;
-            m[(4, 4)] = v17_16696;
-            m[(4, 5)] = v17_16691;
-            m[(4, 6)] = v17_16694;
-            m[(4, 7)] = v17_17372;
-            m[(4, 8)] = v17_17372;
+            m[(2, 3)] = v17_17484;
+            m[(2, 4)] = v17_17487;
+            m[(2, 5)] = v17_17490;
+            m[(2, 6)] = v17_17492;
+            m[(2, 7)] = v17_17494;
+            m[(3, 3)] = v17_16740;
+            m[(3, 4)] = v17_16744;
+            m[(3, 5)] = v17_16746;
+            m[(3, 6)] = v17_16740;
+            m[(3, 7)] = v17_17412;
+            m[(3, 8)] = v17_17412;
+            m[(4, 3)] = v17_16752;
+            m[(4, 4)] = v17_16754;
+            m[(4, 5)] = v17_16749;
+            m[(4, 6)] = v17_16752;
+            m[(4, 7)] = v17_17430;
+            m[(4, 8)] = v17_17430;
             m[(5, 3)] = v17_22;
             m[(5, 4)] = v17_14;
             m[(5, 5)] = v17_8;
             m[(5, 6)] = v17_22;
-            m[(5, 7)] = v17_16581;
-            m[(5, 8)] = v17_16581;
+            m[(5, 7)] = v17_16639;
+            m[(5, 8)] = v17_16639;
             m
         }
     }
@@ -49843,111 +50003,111 @@ impl Quadruped18 {
         let v25_3020 = q[5] * q[5];
         let v25_6332 = v25_s95 * v25_c101;
         let v25_6662 = v25_c95 * v25_c101;
-        let v25_16631 = Self::__fma(v25_s95, v25_8, -(v25_14) * v25_c95);
-        let v25_16635 = v25_14 * v25_s95 * v25_s101;
-        let v25_16636 = v25_s101 * v25_c95 * v25_8;
-        let v25_16682 = Self::__fma((-2.0), v25_5, Self::__fma((-2.0), v25_3020, 1.0));
-        let v25_16684 = q[5] * q[6];
-        let v25_16685 = q[4] * q[3];
-        let v25_16686 = Self::__fma(2.0, v25_16685, (-2.0) * v25_16684);
-        let v25_16688 = Self::__fma(2.0, v25_21, 2.0 * v25_20);
-        let v25_16691 = Self::__fma((-2.0), v25_13, 2.0 * v25_11);
-        let v25_16694 = Self::__fma(2.0, v25_16685, 2.0 * v25_16684);
-        let v25_16696 = Self::__fma((-2.0), v25_7, Self::__fma((-2.0), v25_3020, 1.0));
-        let v25_17759 = Self::__fma(v25_s95, v25_16688, -(v25_c95) * v25_16686);
-        let v25_17764 = Self::__fma(0.25, v25_s101, 0.2135);
-        let v25_17766 = Self::__fma(
+        let v25_16689 = Self::__fma(v25_s95, v25_8, -(v25_14) * v25_c95);
+        let v25_16693 = v25_14 * v25_s95 * v25_s101;
+        let v25_16694 = v25_s101 * v25_c95 * v25_8;
+        let v25_16740 = Self::__fma((-2.0), v25_5, Self::__fma((-2.0), v25_3020, 1.0));
+        let v25_16742 = q[5] * q[6];
+        let v25_16743 = q[4] * q[3];
+        let v25_16744 = Self::__fma(2.0, v25_16743, (-2.0) * v25_16742);
+        let v25_16746 = Self::__fma(2.0, v25_21, 2.0 * v25_20);
+        let v25_16749 = Self::__fma((-2.0), v25_13, 2.0 * v25_11);
+        let v25_16752 = Self::__fma(2.0, v25_16743, 2.0 * v25_16742);
+        let v25_16754 = Self::__fma((-2.0), v25_7, Self::__fma((-2.0), v25_3020, 1.0));
+        let v25_17816 = Self::__fma(v25_s95, v25_16746, -(v25_c95) * v25_16744);
+        let v25_17821 = Self::__fma(0.25, v25_s101, 0.2135);
+        let v25_17823 = Self::__fma(
             (-0.25),
             v25_6332,
             Self::__fma((-0.15), v25_c95, (-0.116)),
         );
-        let v25_17768 = Self::__fma((-0.25), v25_6662, 0.15 * v25_s95);
-        let v25_17777 = Self::__fma(-(v25_c95), v25_16696, v25_s95 * v25_16691);
-        let v25_17791 = Self::__fma(0.25, v25_6662, (-0.15) * v25_s95);
-        let v25_17793 = Self::__fma(v25_17791, v25_16686, v25_16688 * v25_17766);
-        let v25_17795 = Self::__fma((-0.25), v25_s101, (-0.2135));
-        let v25_17797 = Self::__fma(v25_16688, v25_17795, v25_16682 * v25_17768);
-        let v25_17798 = Self::__fma(0.25, v25_6332, Self::__fma(0.15, v25_c95, 0.116));
-        let v25_17801 = Self::__fma(v25_17764, v25_16686, v25_16682 * v25_17798);
-        let v25_17802 = Self::__fma((-0.25), v25_6332, (-0.15) * v25_c95);
-        let v25_17805 = Self::__fma(v25_16686, v25_17768, -(v25_16688) * v25_17802);
-        let v25_17806 = v25_s95 * v25_s101 * v25_16686;
-        let v25_17807 = Self::__fma((-0.25), v25_6662, 0.109 * v25_s95);
-        let v25_17809 = Self::__fma((-0.25), v25_6332, (-0.109) * v25_c95);
-        let v25_17811 = Self::__fma(-(v25_s95), v25_17809, -(v25_17807) * v25_c95);
-        let v25_17813 = v25_s101 * v25_c95 * v25_16688;
-        let v25_17814 = Self::__fma(
-            v25_16682,
-            v25_17811,
-            Self::__fma(0.25, v25_17813, 0.25 * v25_17806),
+        let v25_17825 = Self::__fma((-0.25), v25_6662, 0.15 * v25_s95);
+        let v25_17834 = Self::__fma(-(v25_c95), v25_16754, v25_s95 * v25_16749);
+        let v25_17848 = Self::__fma(0.25, v25_6662, (-0.15) * v25_s95);
+        let v25_17850 = Self::__fma(v25_17848, v25_16744, v25_16746 * v25_17823);
+        let v25_17852 = Self::__fma((-0.25), v25_s101, (-0.2135));
+        let v25_17854 = Self::__fma(v25_16746, v25_17852, v25_16740 * v25_17825);
+        let v25_17855 = Self::__fma(0.25, v25_6332, Self::__fma(0.15, v25_c95, 0.116));
+        let v25_17858 = Self::__fma(v25_17821, v25_16744, v25_16740 * v25_17855);
+        let v25_17859 = Self::__fma((-0.25), v25_6332, (-0.15) * v25_c95);
+        let v25_17862 = Self::__fma(v25_16744, v25_17825, -(v25_16746) * v25_17859);
+        let v25_17863 = v25_s95 * v25_s101 * v25_16744;
+        let v25_17864 = Self::__fma((-0.25), v25_6662, 0.109 * v25_s95);
+        let v25_17866 = Self::__fma((-0.25), v25_6332, (-0.109) * v25_c95);
+        let v25_17868 = Self::__fma(-(v25_s95), v25_17866, -(v25_17864) * v25_c95);
+        let v25_17870 = v25_s101 * v25_c95 * v25_16746;
+        let v25_17871 = Self::__fma(
+            v25_16740,
+            v25_17868,
+            Self::__fma(0.25, v25_17870, 0.25 * v25_17863),
         );
-        let v25_17817 = Self::__fma(v25_17791, v25_16696, v25_16691 * v25_17766);
-        let v25_17820 = Self::__fma(v25_17795, v25_16691, v25_16694 * v25_17768);
-        let v25_17823 = Self::__fma(v25_17764, v25_16696, v25_16694 * v25_17798);
-        let v25_17826 = Self::__fma(v25_16696, v25_17768, -(v25_16691) * v25_17802);
-        let v25_17827 = v25_s95 * v25_s101 * v25_16696;
-        let v25_17828 = v25_s101 * v25_c95 * v25_16691;
-        let v25_17830 = Self::__fma(
-            v25_16694,
-            v25_17811,
-            Self::__fma(0.25, v25_17828, 0.25 * v25_17827),
+        let v25_17874 = Self::__fma(v25_17848, v25_16754, v25_16749 * v25_17823);
+        let v25_17877 = Self::__fma(v25_17852, v25_16749, v25_16752 * v25_17825);
+        let v25_17880 = Self::__fma(v25_17821, v25_16754, v25_16752 * v25_17855);
+        let v25_17883 = Self::__fma(v25_16754, v25_17825, -(v25_16749) * v25_17859);
+        let v25_17884 = v25_s95 * v25_s101 * v25_16754;
+        let v25_17885 = v25_s101 * v25_c95 * v25_16749;
+        let v25_17887 = Self::__fma(
+            v25_16752,
+            v25_17868,
+            Self::__fma(0.25, v25_17885, 0.25 * v25_17884),
         );
-        let v25_17833 = Self::__fma(v25_14, v25_17791, v25_17766 * v25_8);
-        let v25_17836 = Self::__fma(v25_17768, v25_22, v25_17795 * v25_8);
-        let v25_17839 = Self::__fma(v25_17798, v25_22, v25_14 * v25_17764);
-        let v25_17842 = Self::__fma(-(v25_8), v25_17802, v25_14 * v25_17768);
-        let v25_17844 = Self::__fma(
-            v25_17811,
+        let v25_17890 = Self::__fma(v25_14, v25_17848, v25_17823 * v25_8);
+        let v25_17893 = Self::__fma(v25_17825, v25_22, v25_17852 * v25_8);
+        let v25_17896 = Self::__fma(v25_17855, v25_22, v25_14 * v25_17821);
+        let v25_17899 = Self::__fma(-(v25_8), v25_17859, v25_14 * v25_17825);
+        let v25_17901 = Self::__fma(
+            v25_17868,
             v25_22,
-            Self::__fma(0.25, v25_16636, 0.25 * v25_16635),
+            Self::__fma(0.25, v25_16694, 0.25 * v25_16693),
         );
-        let v25_17845 = -(v25_16682);
-        let v25_17846 = -(v25_16694);
-        let v25_17847 = -(v25_22);
+        let v25_17902 = -(v25_16740);
+        let v25_17903 = -(v25_16752);
+        let v25_17904 = -(v25_22);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v25_16682;
-            m[(0, 1)] = v25_16686;
-            m[(0, 2)] = v25_16688;
-            m[(0, 3)] = v25_17793;
-            m[(0, 4)] = v25_17797;
-            m[(0, 5)] = v25_17801;
-            m[(0, 12)] = v25_17805;
-            m[(0, 13)] = v25_17814;
-            m[(1, 0)] = v25_16694;
-            m[(1, 1)] = v25_16696;
-            m[(1, 2)] = v25_16691;
-            m[(1, 3)] = v25_17817;
-            m[(1, 4)] = v25_17820;
-            m[(1, 5)] = v25_17823;
-            m[(1, 12)] = v25_17826;
-            m[(1, 13)] = v25_17830;
+            m[(0, 0)] = v25_16740;
+            m[(0, 1)] = v25_16744;
+            m[(0, 2)] = v25_16746;
+            m[(0, 3)] = v25_17850;
+            m[(0, 4)] = v25_17854;
+            m[(0, 5)] = v25_17858;
+            m[(0, 12)] = v25_17862;
+            m[(0, 13)] = v25_17871;
+            m[(1, 0)] = v25_16752;
+            m[(1, 1)] = v25_16754;
+            m[(1, 2)] = v25_16749;
+            m[(1, 3)] = v25_17874;
+            m[(1, 4)] = v25_17877;
+            m[(1, 5)] = v25_17880;
+            m[(1, 12)] = v25_17883;
+            m[(1, 13)] = v25_17887;
             m[(2, 0)] = v25_22;
             m[(2, 1)] = v25_14;
             m[(2, 2)] = v25_8;
-            m[(2, 3)] = v25_17833;
-            m[(2, 4)] = v25_17836;
-            m[(2, 5)] = v25_17839;
-            m[(2, 12)] = v25_17842;
-            m[(2, 13)] = v25_17844;
-            m[(3, 3)] = v25_16682;
-            m[(3, 4)] = v25_16686;
-            m[(3, 5)] = v25_16688;
-            m[(3, 12)] = v25_17845;
-            m[(3, 13)] = v25_17759;
-            m[(3, 14)] = v25_17759;
-            m[(4, 3)] = v25_16694;
-            m[(4, 4)] = v25_16696;
-            m[(4, 5)] = v25_16691;
-            m[(4, 12)] = v25_17846;
-            m[(4, 13)] = v25_17777;
-            m[(4, 14)] = v25_17777;
+            m[(2, 3)] = v25_17890;
+            m[(2, 4)] = v25_17893;
+            m[(2, 5)] = v25_17896;
+            m[(2, 12)] = v25_17899;
+            m[(2, 13)] = v25_17901;
+            m[(3, 3)] = v25_16740;
+            m[(3, 4)] = v25_16744;
+            m[(3, 5)] = v25_16746;
+            m[(3, 12)] = v25_17902;
+            m[(3, 13)] = v25_17816;
+            m[(3, 14)] = v25_17816;
+            m[(4, 3)] = v25_16752;
+            m[(4, 4)] = v25_16754;
+            m[(4, 5)] = v25_16749;
+            m[(4, 12)] = v25_17903;
+            m[(4, 13)] = v25_17834;
+            m[(4, 14)] = v25_17834;
             m[(5, 3)] = v25_22;
             m[(5, 4)] = v25_14;
             m[(5, 5)] = v25_8;
-            m[(5, 12)] = v25_17847;
-            m[(5, 13)] = v25_16631;
-            m[(5, 14)] = v25_16631;
+            m[(5, 12)] = v25_17904;
+            m[(5, 13)] = v25_16689;
+            m[(5, 14)] = v25_16689;
             m
         }
     }

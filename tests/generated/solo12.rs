@@ -207,6 +207,434 @@ impl Solo {
         }
         (sines, cosines)
     }
+    /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
+    /// the CPU features (AVX, FMA) their intrinsics need.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
+    }
+    /// a in every lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
+    }
+    /// Lane L.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+        const { assert!(L < 4) };
+        unsafe {
+            let half = if L < 2 {
+                ::core::arch::x86_64::_mm256_castpd256_pd128(a)
+            } else {
+                ::core::arch::x86_64::_mm256_extractf128_pd::<1>(a)
+            };
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __ladd(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    /// a − b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lsub(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_sub_pd(a, b) }
+    }
+    /// −a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_sub_pd(
+                ::core::arch::x86_64::_mm256_setzero_pd(),
+                a,
+            )
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lmul(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_mul_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+            )
+        }
+    }
+    /// k·a + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lfma(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_fmadd_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+                c,
+            )
+        }
+    }
+    /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
+    /// x86-64 target.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_set_pd(b, a),
+                ::core::arch::x86_64::_mm_set_pd(d, c),
+            ]
+        }
+    }
+    /// a in every lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        let h = unsafe { ::core::arch::x86_64::_mm_set1_pd(a) };
+        [h, h]
+    }
+    /// Lane L.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+        const { assert!(L < 4) };
+        let half = a[L / 2];
+        unsafe {
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __ladd(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_add_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a − b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lsub(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_sub_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// −a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lneg(
+        a: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let z = ::core::arch::x86_64::_mm_setzero_pd();
+            [
+                ::core::arch::x86_64::_mm_sub_pd(z, a[0]),
+                ::core::arch::x86_64::_mm_sub_pd(z, a[1]),
+            ]
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+            ]
+        }
+    }
+    /// k·a + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// Four lanes.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+        [a, b, c, d]
+    }
+    /// a in every lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> [f64; 4] {
+        [a; 4]
+    }
+    /// Lane L.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
+        const { assert!(L < 4) };
+        a[L]
+    }
+    /// a + b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    /// a − b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+    /// −a, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lneg(a: [f64; 4]) -> [f64; 4] {
+        [-a[0], -a[1], -a[2], -a[3]]
+    }
+    /// k·a, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+        [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
+    }
+    /// k·a + c, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(a[0], k, c[0]),
+            Self::__fma(a[1], k, c[1]),
+            Self::__fma(a[2], k, c[2]),
+            Self::__fma(a[3], k, c[3]),
+        ]
+    }
+    /// a·b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvmul(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_mul_pd(a, b) }
+    }
+    /// a·b + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvfma(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
+    }
+    /// c − a·b, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvfnma(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_fnmadd_pd(a, b, c) }
+    }
+    /// a·b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a·b + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// c − a·b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvfnma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(
+                    c[0],
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                ),
+                ::core::arch::x86_64::_mm_sub_pd(
+                    c[1],
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+                ),
+            ]
+        }
+    }
+    /// a·b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+    }
+    /// a·b + c, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvfma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(a[0], b[0], c[0]),
+            Self::__fma(a[1], b[1], c[1]),
+            Self::__fma(a[2], b[2], c[2]),
+            Self::__fma(a[3], b[3], c[3]),
+        ]
+    }
+    /// c − a·b, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvfnma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(-a[0], b[0], c[0]),
+            Self::__fma(-a[1], b[1], c[1]),
+            Self::__fma(-a[2], b[2], c[2]),
+            Self::__fma(-a[3], b[3], c[3]),
+        ]
+    }
     /// The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold
     /// the robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).
     ///
@@ -24570,7 +24998,7 @@ impl Solo {
     /// The inertia matrix B(q), 18 × 18, symmetric (the base's six velocities first; computed by the
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
     ///
-    /// Operations: 420 multiplications, 324 additions, 12 trigonometric calls.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 267 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -24652,737 +25080,1126 @@ impl Solo {
         unsafe { __store2(m_entries, 314, 0.0, 0.0) };
         unsafe { __store2(m_entries, 316, 0.0, 0.0) };
         unsafe { __store2(m_entries, 318, 0.0, 0.0) };
-        let ([v5_s2, v5_s4, v5_s7, v5_s17], [v5_c2, v5_c4, v5_c7, v5_c17]) = Self::__sin_cos4([
-            q[13],
-            q[15],
-            q[14],
+        let ([v5_s6, v5_s8, v5_s10, v5_s12], [v5_c6, v5_c8, v5_c10, v5_c12]) = Self::__sin_cos4([
             q[7],
+            q[10],
+            q[13],
+            q[16],
         ]);
-        let ([v5_s19, v5_s21, v5_s32, v5_s34], [v5_c19, v5_c21, v5_c32, v5_c34]) = Self::__sin_cos4([
+        let ([v5_s14, v5_s16, v5_s18, v5_s20], [v5_c14, v5_c16, v5_c18, v5_c20]) = Self::__sin_cos4([
             q[8],
-            q[9],
+            q[11],
+            q[14],
             q[17],
+        ]);
+        let ([v5_s22, v5_s24, v5_s26, v5_s28], [v5_c22, v5_c24, v5_c26, v5_c28]) = Self::__sin_cos4([
+            q[9],
+            q[12],
+            q[15],
             q[18],
         ]);
-        let ([v5_s44, v5_s47, v5_s50, v5_s59], [v5_c44, v5_c47, v5_c50, v5_c59]) = Self::__sin_cos4([
-            q[16],
-            q[12],
-            q[11],
-            q[10],
-        ]);
-        let v5_6 = Self::__fma((-0.0038482516772413), v5_c4, (-0.01771278698415));
-        let v5_9 = v5_6 * v5_c7;
-        let v5_11 = Self::__fma((-0.0038482516772413), v5_s4, 0.0000020453744565);
-        let v5_14 = Self::__fma(-(v5_11), v5_s7, v5_9);
-        let v5_16 = v5_c2 * v5_14;
-        let v5_23 = Self::__fma((-0.0038482516772413), v5_c21, (-0.01771278698415));
-        let v5_24 = v5_c19 * v5_23;
-        let v5_27 = Self::__fma((-0.0038482516772413), v5_s21, 0.0000020453744565);
-        let v5_29 = Self::__fma(-(v5_s19), v5_27, v5_24);
-        let v5_31 = v5_c17 * v5_29;
-        let v5_36 = Self::__fma((-0.0038482516772413), v5_s34, (-0.0000020453744565));
-        let v5_39 = Self::__fma((-0.0038482516772413), v5_c34, (-0.01771278698415));
-        let v5_41 = v5_39 * v5_c32;
-        let v5_42 = Self::__fma(v5_s32, v5_36, -v5_41);
-        let v5_43 = -v5_42;
-        let v5_46 = v5_43 * v5_c44;
-        let v5_49 = Self::__fma((-0.0038482516772413), v5_c47, (-0.01771278698415));
-        let v5_52 = v5_49 * v5_c50;
-        let v5_55 = Self::__fma((-0.0038482516772413), v5_s47, (-0.0000020453744565));
-        let v5_57 = Self::__fma(-(v5_s50), v5_55, v5_52);
-        let v5_61 = v5_57 * v5_c59;
-        let v5_62 = v5_46 + v5_61;
-        let v5_63 = v5_31 + v5_62;
-        let v5_64 = v5_16 + v5_63;
-        let v5_69 = v5_s17 + v5_s2;
-        let v5_70 = v5_s44 - v5_69;
-        let v5_71 = v5_s59 + v5_70;
-        let v5_72 = Self::__fma((-0.0086740799087429), v5_71, v5_64);
-        unsafe { __store2(m_entries, 72, v5_72, 0.0) };
-        let v5_73 = v5_14 * v5_s2;
-        let v5_74 = v5_43 * v5_s44;
-        let v5_75 = v5_s59 * v5_57;
-        let v5_76 = v5_s17 * v5_29;
-        let v5_77 = v5_75 + v5_76;
-        let v5_78 = v5_74 + v5_77;
-        let v5_79 = v5_73 + v5_78;
-        let v5_80 = v5_c17 + v5_c2;
-        let v5_81 = v5_c44 - v5_80;
-        let v5_82 = v5_c59 + v5_81;
-        let v5_83 = Self::__fma(0.0086740799087429, v5_82, v5_79);
-        unsafe { __store2(m_entries, 4, v5_72, v5_83) };
-        let v5_84 = Self::__fma(0.0038482516772413, v5_s21, (-0.0000020453744565));
-        let v5_86 = Self::__fma(v5_s19, v5_84, v5_24);
-        unsafe { __store2(m_entries, 6, 0.0, v5_86) };
-        let v5_89 = Self::__fma(-(v5_c19), v5_c21, v5_s19 * v5_s21);
-        let v5_90 = 0.0038482516772413 * v5_89;
-        unsafe { __store2(m_entries, 8, v5_90, 0.0) };
-        let v5_91 = Self::__fma(0.0038482516772413, v5_s47, 0.0000020453744565);
-        let v5_93 = Self::__fma(v5_91, v5_s50, v5_52);
-        let v5_96 = Self::__fma(-(v5_c47), v5_c50, v5_s50 * v5_s47);
-        let v5_97 = 0.0038482516772413 * v5_96;
-        unsafe { __store2(m_entries, 10, v5_93, v5_97) };
-        let v5_98 = Self::__fma(0.0038482516772413, v5_s4, (-0.0000020453744565));
-        let v5_100 = Self::__fma(v5_s7, v5_98, v5_9);
-        unsafe { __store2(m_entries, 12, 0.0, v5_100) };
-        let v5_103 = Self::__fma(-(v5_c7), v5_c4, v5_s7 * v5_s4);
-        let v5_104 = 0.0038482516772413 * v5_103;
-        unsafe { __store2(m_entries, 14, v5_104, 0.0) };
-        let v5_105 = Self::__fma(0.0038482516772413, v5_s34, 0.0000020453744565);
-        let v5_107 = Self::__fma(v5_s32, v5_105, v5_41);
-        let v5_110 = Self::__fma(-(v5_s32), v5_s34, v5_c34 * v5_c32);
-        let v5_111 = (-0.0038482516772413) * v5_110;
-        unsafe { __store2(m_entries, 16, v5_107, v5_111) };
-        let v5_112 = Self::__fma(0.0086740799087429, v5_71, -v5_64);
-        unsafe { __store2(m_entries, 20, 0.0, v5_112) };
-        unsafe { __store2(m_entries, 54, 0.0, v5_112) };
-        let v5_113 = v5_s19 * v5_23;
-        let v5_115 = Self::__fma(v5_c19, v5_27, v5_113);
-        let v5_116 = v5_s32 * v5_39;
-        let v5_118 = Self::__fma(v5_36, v5_c32, v5_116);
-        let v5_119 = v5_s50 * v5_49;
-        let v5_121 = Self::__fma(v5_55, v5_c50, v5_119);
-        let v5_123 = v5_6 * v5_s7;
-        let v5_124 = Self::__fma(v5_c7, v5_11, v5_123);
-        let v5_125 = v5_121 + v5_124;
-        let v5_126 = v5_118 + v5_125;
-        let v5_127 = v5_115 + v5_126;
-        unsafe { __store2(m_entries, 22, 0.0, v5_127) };
-        unsafe { __store2(m_entries, 90, v5_83, v5_127) };
-        let v5_129 = -v5_29;
-        let v5_131 = Self::__fma(v5_c17, v5_129, (-0.0086740799087429) * v5_s17);
-        unsafe { __store2(m_entries, 108, 0.0, v5_131) };
-        let v5_133 = Self::__fma(-(v5_c19), v5_84, v5_113);
-        let v5_134 = v5_133 * v5_s17;
-        unsafe { __store2(m_entries, 24, v5_131, v5_134) };
-        unsafe { __store2(m_entries, 126, v5_86, v5_134) };
-        let v5_137 = Self::__fma(v5_c19, v5_s21, v5_s19 * v5_c21);
-        let v5_138 = (-0.0038482516772413) * v5_137;
-        let v5_139 = v5_s17 * v5_138;
-        unsafe { __store2(m_entries, 144, v5_90, v5_139) };
-        let v5_140 = -v5_57;
-        let v5_142 = Self::__fma(v5_140, v5_c59, 0.0086740799087429 * v5_s59);
-        unsafe { __store2(m_entries, 26, v5_139, v5_142) };
-        unsafe { __store2(m_entries, 162, 0.0, v5_142) };
-        let v5_144 = Self::__fma(-(v5_91), v5_c50, v5_119);
-        let v5_145 = v5_s59 * v5_144;
-        unsafe { __store2(m_entries, 180, v5_93, v5_145) };
-        let v5_148 = Self::__fma(v5_s50, v5_c47, v5_c50 * v5_s47);
-        let v5_149 = (-0.0038482516772413) * v5_148;
-        let v5_150 = v5_149 * v5_s59;
-        unsafe { __store2(m_entries, 28, v5_145, v5_150) };
-        unsafe { __store2(m_entries, 198, v5_97, v5_150) };
-        let v5_151 = -v5_14;
-        let v5_153 = Self::__fma(v5_c2, v5_151, (-0.0086740799087429) * v5_s2);
-        unsafe { __store2(m_entries, 216, 0.0, v5_153) };
-        let v5_155 = Self::__fma(-(v5_c7), v5_98, v5_123);
-        let v5_156 = v5_155 * v5_s2;
-        unsafe { __store2(m_entries, 30, v5_153, v5_156) };
-        unsafe { __store2(m_entries, 234, v5_100, v5_156) };
-        let v5_159 = Self::__fma(v5_c7, v5_s4, v5_c4 * v5_s7);
-        let v5_160 = (-0.0038482516772413) * v5_159;
-        let v5_161 = v5_160 * v5_s2;
-        unsafe { __store2(m_entries, 252, v5_104, v5_161) };
-        let v5_164 = Self::__fma(v5_c44, v5_42, 0.0086740799087429 * v5_s44);
-        unsafe { __store2(m_entries, 32, v5_161, v5_164) };
-        unsafe { __store2(m_entries, 270, 0.0, v5_164) };
-        let v5_166 = Self::__fma(-(v5_105), v5_c32, v5_116);
-        let v5_167 = v5_166 * v5_s44;
-        unsafe { __store2(m_entries, 288, v5_107, v5_167) };
-        let v5_170 = Self::__fma(v5_s32, v5_c34, v5_s34 * v5_c32);
-        let v5_171 = (-0.0038482516772413) * v5_170;
-        let v5_172 = v5_171 * v5_s44;
-        unsafe { __store2(m_entries, 34, v5_167, v5_172) };
-        unsafe { __store2(m_entries, 306, v5_111, v5_172) };
-        let v5_173 = Self::__fma((-0.0086740799087429), v5_82, -v5_79);
-        unsafe { __store2(m_entries, 38, 2.50000279, v5_173) };
-        let v5_174 = -v5_127;
-        unsafe { __store2(m_entries, 40, v5_174, 0.0) };
-        let v5_176 = Self::__fma(-(v5_s17), v5_129, (-0.0086740799087429) * v5_c17);
-        let v5_177 = -(v5_176);
-        let v5_178 = v5_c17 * v5_133;
-        let v5_179 = -(v5_178);
-        unsafe { __store2(m_entries, 42, v5_177, v5_179) };
-        let v5_180 = v5_c17 * v5_138;
-        let v5_181 = -(v5_180);
-        let v5_183 = Self::__fma(-(v5_s59), v5_140, 0.0086740799087429 * v5_c59);
-        let v5_184 = -(v5_183);
-        unsafe { __store2(m_entries, 44, v5_181, v5_184) };
-        let v5_185 = v5_c59 * v5_144;
-        let v5_186 = -(v5_185);
-        let v5_187 = v5_c59 * v5_149;
-        let v5_188 = -(v5_187);
-        unsafe { __store2(m_entries, 46, v5_186, v5_188) };
-        let v5_190 = Self::__fma(-(v5_151), v5_s2, (-0.0086740799087429) * v5_c2);
-        let v5_191 = -(v5_190);
-        let v5_192 = v5_c2 * v5_155;
-        let v5_193 = -(v5_192);
-        unsafe { __store2(m_entries, 48, v5_191, v5_193) };
-        let v5_194 = v5_c2 * v5_160;
-        let v5_195 = -(v5_194);
-        let v5_197 = Self::__fma(-(v5_42), v5_s44, 0.0086740799087429 * v5_c44);
-        let v5_198 = -(v5_197);
-        unsafe { __store2(m_entries, 50, v5_195, v5_198) };
-        let v5_199 = v5_c44 * v5_166;
-        let v5_200 = -(v5_199);
-        let v5_201 = v5_c44 * v5_171;
-        let v5_202 = -(v5_201);
-        unsafe { __store2(m_entries, 52, v5_200, v5_202) };
-        let v5_203 = v5_c34 * v5_c34;
-        let v5_204 = Self::__fma(
-            0.0005396092213171668,
-            v5_203,
-            Self::__fma(0.001231440536717216, v5_c34, 0.002264478143158288),
+        let v5_l0 = Self::__lanes(v5_c6, v5_c8, v5_c10, v5_c12);
+        let v5_l1 = Self::__lanes(v5_s14, v5_s16, v5_s18, v5_s20);
+        let v5_l2 = Self::__lanes(v5_s22, v5_s24, v5_s26, v5_s28);
+        let v5_l3 = Self::__lanes(0.00001377, (-0.00001377), 0.00001377, (-0.00001377));
+        let v5_l4 = Self::__lfma(
+            v5_l3,
+            0.14853845,
+            Self::__lmul(v5_l2, (-0.0038482516772413)),
         );
-        let v5_206 = v5_c34 * v5_s34;
-        let v5_207 = Self::__fma(
-            (-0.000615720268358608),
-            v5_s34,
-            Self::__fma((-0.0005396092213171668), v5_206, (-0.0000001609852873477455)),
+        let v5_l5 = Self::__lvmul(v5_l1, v5_l4);
+        let v5_l6 = Self::__lanes(v5_c14, v5_c16, v5_c18, v5_c20);
+        let v5_l7 = Self::__lanes(v5_c22, v5_c24, v5_c26, v5_c28);
+        let v5_l8 = Self::__ladd(
+            Self::__lmul(v5_l7, (-0.0038482516772413)),
+            Self::__lsplat((-0.01771278698415)),
         );
-        let v5_208 = v5_s32 * v5_207;
-        let v5_209 = Self::__fma(v5_204, v5_c32, v5_208);
-        let v5_211 = v5_207 * v5_c32;
-        let v5_212 = v5_s32 * v5_s34 * v5_s34;
-        let v5_213 = Self::__fma(0.0005396092213171668, v5_212, v5_211);
-        let v5_215 = Self::__fma(v5_s32, v5_213, v5_209 * v5_c32);
-        let v5_216 = v5_c4 * v5_s4;
-        let v5_217 = Self::__fma(
-            (-0.000615720268358608),
-            v5_s4,
-            Self::__fma((-0.0005396092213171668), v5_216, 0.0000001609852873477455),
+        let v5_l9 = Self::__lvmul(v5_l6, v5_l8);
+        let v5_l10 = Self::__lsub(v5_l9, v5_l5);
+        let v5_l11 = Self::__lvmul(v5_l0, v5_l10);
+        let v5_l12 = Self::__lanes(v5_s6, v5_s8, v5_s10, v5_s12);
+        let v5_l13 = Self::__lanes(0.01935853, (-0.01935853), 0.01935853, (-0.01935853));
+        let v5_l14 = Self::__lanes(
+            0.007899211229132053,
+            (-0.007899211229132053),
+            0.007899211229132053,
+            (-0.007899211229132053),
         );
-        let v5_218 = v5_217 * v5_s7;
-        let v5_219 = v5_c4 * v5_c4;
-        let v5_220 = Self::__fma(
-            0.0005396092213171668,
-            v5_219,
-            Self::__fma(0.001231440536717216, v5_c4, 0.002264478143158288),
-        );
-        let v5_222 = Self::__fma(v5_220, v5_c7, v5_218);
-        let v5_224 = v5_s7 * v5_s4 * v5_s4;
-        let v5_225 = v5_217 * v5_c7;
-        let v5_226 = Self::__fma(0.0005396092213171668, v5_224, v5_225);
-        let v5_228 = Self::__fma(v5_s7, v5_226, v5_c7 * v5_222);
-        let v5_229 = v5_c47 * v5_s47;
-        let v5_230 = Self::__fma(
-            (-0.000615720268358608),
-            v5_s47,
-            Self::__fma((-0.0005396092213171668), v5_229, (-0.0000001609852873477455)),
-        );
-        let v5_231 = v5_s50 * v5_230;
-        let v5_232 = v5_c47 * v5_c47;
-        let v5_233 = Self::__fma(
-            0.0005396092213171668,
-            v5_232,
-            Self::__fma(0.001231440536717216, v5_c47, 0.002264478143158288),
-        );
-        let v5_235 = Self::__fma(v5_233, v5_c50, v5_231);
-        let v5_237 = v5_230 * v5_c50;
-        let v5_238 = v5_s50 * v5_s47 * v5_s47;
-        let v5_239 = Self::__fma(0.0005396092213171668, v5_238, v5_237);
-        let v5_241 = Self::__fma(v5_s50, v5_239, v5_235 * v5_c50);
-        let v5_242 = v5_s19 * v5_s21 * v5_s21;
-        let v5_243 = v5_s21 * v5_c21;
-        let v5_244 = Self::__fma(
-            (-0.0005396092213171668),
-            v5_243,
-            Self::__fma((-0.000615720268358608), v5_s21, 0.0000001609852873477455),
-        );
-        let v5_245 = v5_244 * v5_c19;
-        let v5_246 = Self::__fma(0.0005396092213171668, v5_242, v5_245);
-        let v5_248 = v5_c21 * v5_c21;
-        let v5_249 = Self::__fma(
-            0.0005396092213171668,
-            v5_248,
-            Self::__fma(0.001231440536717216, v5_c21, 0.002264478143158288),
-        );
-        let v5_251 = v5_s19 * v5_244;
-        let v5_252 = Self::__fma(v5_249, v5_c19, v5_251);
-        let v5_254 = Self::__fma(v5_c19, v5_252, v5_s19 * v5_246);
-        let v5_255 = Self::__fma((-0.0086740799087429), v5_c59, -v5_75);
-        let v5_256 = Self::__fma(0.0086740799087429, v5_c2, -v5_73);
-        let v5_257 = v5_255 - v5_256;
-        let v5_258 = Self::__fma(0.0086740799087429, v5_c17, -v5_76);
-        let v5_259 = Self::__fma((-0.0086740799087429), v5_c44, -v5_74);
-        let v5_260 = v5_258 - v5_259;
-        let v5_261 = v5_257 - v5_260;
-        let v5_262 = Self::__fma(
-            (-0.175),
-            v5_261,
-            v5_215 + v5_228 + v5_241 + v5_254 + 0.01753985632105865,
-        );
-        unsafe { __store2(m_entries, 56, v5_173, v5_262) };
-        let v5_265 = v5_121 - v5_124;
-        let v5_268 = v5_118 - v5_115;
-        let v5_269 = Self::__fma(
-            0.00017761436535496228,
-            v5_s21,
-            (-0.000000039595442777388946),
-        );
-        let v5_271 = Self::__fma(0.00017761436535496228, v5_c21, 0.0005461134539102453);
-        let v5_273 = Self::__fma(v5_271, v5_s19, v5_269 * v5_c19);
-        let v5_274 = Self::__fma((-0.014), v5_115, v5_273 + 0.0001636201578415);
-        let v5_278 = Self::__fma(v5_c19, v5_246, -(v5_s19) * v5_252);
-        let v5_280 = Self::__fma(-(v5_s17), v5_278, v5_c17 * v5_274);
-        let v5_281 = Self::__fma(0.00017761436535496228, v5_c4, 0.0005461134539102453);
-        let v5_283 = Self::__fma(
-            0.00017761436535496228,
-            v5_s4,
-            (-0.000000039595442777388946),
-        );
-        let v5_285 = Self::__fma(v5_c7, v5_283, v5_281 * v5_s7);
-        let v5_286 = Self::__fma((-0.014), v5_124, v5_285 + (-0.0000702001578415));
-        let v5_290 = Self::__fma(v5_c7, v5_226, -(v5_s7) * v5_222);
-        let v5_292 = Self::__fma(-(v5_290), v5_s2, v5_286 * v5_c2);
-        let v5_293 = Self::__fma(
-            (-0.00017761436535496228),
-            v5_c47,
-            (-0.0005461134539102453),
-        );
-        let v5_295 = Self::__fma(
-            (-0.00017761436535496228),
-            v5_s47,
-            (-0.000000039595442777388946),
-        );
-        let v5_297 = Self::__fma(v5_295, v5_c50, v5_s50 * v5_293);
-        let v5_298 = Self::__fma(0.014, v5_121, v5_297 + (-0.0001636201578415));
-        let v5_302 = Self::__fma(v5_239, v5_c50, -(v5_s50) * v5_235);
-        let v5_304 = Self::__fma(-(v5_s59), v5_302, v5_298 * v5_c59);
-        let v5_305 = Self::__fma(
-            (-0.00017761436535496228),
-            v5_s34,
-            (-0.000000039595442777388946),
-        );
-        let v5_307 = Self::__fma(
-            (-0.00017761436535496228),
-            v5_c34,
-            (-0.0005461134539102453),
-        );
-        let v5_309 = Self::__fma(v5_s32, v5_307, v5_305 * v5_c32);
-        let v5_310 = Self::__fma(0.014, v5_118, v5_309 + 0.0000702001578415);
-        let v5_314 = Self::__fma(v5_213, v5_c32, -(v5_s32) * v5_209);
-        let v5_316 = Self::__fma(-(v5_314), v5_s44, v5_c44 * v5_310);
-        let v5_317 = Self::__fma(
-            (-0.1946),
-            v5_260,
-            Self::__fma(
-                (-0.1946),
-                v5_257,
-                Self::__fma(
-                    0.0875,
-                    v5_268,
-                    Self::__fma(0.0875, v5_265, v5_280 + v5_292 + v5_304 + v5_316),
+        let v5_l15 = Self::__lanes(0.01, (-0.01), 0.01, (-0.01));
+        let v5_l16 = Self::__lanes(0.03745, (-0.03745), 0.03745, (-0.03745));
+        let v5_l17 = Self::__lanes(0.014, (-0.014), 0.014, (-0.014));
+        let v5_l18 = Self::__lfma(
+            v5_l17,
+            0.18617452,
+            Self::__lfma(
+                v5_l16,
+                0.03763607,
+                Self::__lfma(
+                    v5_l15,
+                    0.14853845,
+                    Self::__lfma(v5_l14, 0.03763607, Self::__lmul(v5_l13, 0.14853845)),
                 ),
             ),
         );
-        unsafe { __store2(m_entries, 74, v5_174, v5_317) };
-        let v5_320 = Self::__fma(v5_302, v5_c59, v5_s59 * v5_298);
-        let v5_323 = Self::__fma(v5_c2, v5_290, v5_286 * v5_s2);
-        let v5_324 = Self::__fma(0.0086740799087429, v5_s2, v5_16);
-        let v5_325 = Self::__fma((-0.0086740799087429), v5_s59, v5_61);
-        let v5_326 = v5_324 - v5_325;
-        let v5_329 = Self::__fma(v5_c17, v5_278, v5_s17 * v5_274);
-        let v5_330 = Self::__fma(0.0086740799087429, v5_s17, v5_31);
-        let v5_331 = Self::__fma((-0.0086740799087429), v5_s44, v5_46);
-        let v5_332 = v5_330 - v5_331;
-        let v5_335 = Self::__fma(v5_c44, v5_314, v5_s44 * v5_310);
-        let v5_336 = Self::__fma(
-            (-0.1946),
-            v5_332,
-            Self::__fma(0.1946, v5_326, v5_320 + v5_323 + v5_329 + v5_335),
+        let v5_l19 = Self::__lvmul(v5_l12, v5_l18);
+        let v5_l20 = Self::__ladd(v5_l11, v5_l19);
+        unsafe {
+            __store2(
+                m_entries,
+                72,
+                Self::__lane::<0>(v5_l20) + Self::__lane::<1>(v5_l20)
+                    + Self::__lane::<2>(v5_l20) + Self::__lane::<3>(v5_l20),
+                0.0,
+            )
+        };
+        let v5_l21 = Self::__lvmul(v5_l10, v5_l12);
+        let v5_l22 = Self::__lanes(0.0875, (-0.0875), 0.0875, (-0.0875));
+        let v5_l23 = Self::__lvmul(v5_l0, v5_l18);
+        let v5_l24 = Self::__lfma(v5_l22, (-0.33471297), Self::__lsub(v5_l21, v5_l23));
+        unsafe {
+            __store2(
+                m_entries,
+                4,
+                Self::__lane::<0>(v5_l20) + Self::__lane::<1>(v5_l20)
+                    + Self::__lane::<2>(v5_l20) + Self::__lane::<3>(v5_l20),
+                Self::__lane::<0>(v5_l24) + Self::__lane::<1>(v5_l24)
+                    + Self::__lane::<2>(v5_l24) + Self::__lane::<3>(v5_l24),
+            )
+        };
+        let v5_l25 = Self::__lfma(
+            v5_l3,
+            (-0.14853845),
+            Self::__lmul(v5_l2, 0.0038482516772413),
         );
-        unsafe { __store2(m_entries, 58, v5_317, v5_336) };
-        unsafe { __store2(m_entries, 92, 0.0, v5_336) };
-        let v5_337 = Self::__fma((-0.0875), v5_176, v5_254 + 0.0003758829037021629);
-        unsafe { __store2(m_entries, 110, v5_177, v5_337) };
-        let v5_339 = Self::__fma(
-            (-0.014),
-            v5_133,
-            Self::__fma((-0.0875), v5_178, v5_273),
+        let v5_l27 = Self::__lvfma(v5_l1, v5_l25, v5_l9);
+        unsafe { __store2(m_entries, 6, 0.0, Self::__lane::<0>(v5_l27)) };
+        unsafe { __store2(m_entries, 12, 0.0, Self::__lane::<2>(v5_l27)) };
+        let v5_l28 = Self::__lvmul(v5_l1, v5_l2);
+        let v5_l29 = Self::__lvmul(v5_l6, v5_l7);
+        let v5_l30 = Self::__lfma(
+            v5_l29,
+            (-0.0038482516772413),
+            Self::__lmul(v5_l28, 0.0038482516772413),
         );
-        unsafe { __store2(m_entries, 60, v5_337, v5_339) };
-        unsafe { __store2(m_entries, 128, v5_179, v5_339) };
-        let v5_341 = Self::__fma(
-            0.00017761436535496228,
-            v5_137,
-            Self::__fma((-0.0875), v5_180, (-0.014) * v5_138),
+        unsafe { __store2(m_entries, 8, Self::__lane::<0>(v5_l30), 0.0) };
+        unsafe {
+            __store2(m_entries, 10, Self::__lane::<1>(v5_l27), Self::__lane::<1>(v5_l30))
+        };
+        unsafe { __store2(m_entries, 14, Self::__lane::<2>(v5_l30), 0.0) };
+        unsafe {
+            __store2(m_entries, 16, Self::__lane::<3>(v5_l27), Self::__lane::<3>(v5_l30))
+        };
+        let v5_l31 = Self::__lsub(Self::__lneg(v5_l11), v5_l19);
+        unsafe {
+            __store2(
+                m_entries,
+                20,
+                0.0,
+                Self::__lane::<0>(v5_l31) + Self::__lane::<1>(v5_l31)
+                    + Self::__lane::<2>(v5_l31) + Self::__lane::<3>(v5_l31),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                54,
+                0.0,
+                Self::__lane::<0>(v5_l31) + Self::__lane::<1>(v5_l31)
+                    + Self::__lane::<2>(v5_l31) + Self::__lane::<3>(v5_l31),
+            )
+        };
+        let v5_l32 = Self::__lanes(0.1946, 0.1946, (-0.1946), (-0.1946));
+        let v5_l33 = Self::__lvmul(v5_l1, v5_l8);
+        let v5_l34 = Self::__lanes(0.078707, 0.078707, (-0.078707), (-0.078707));
+        let v5_l35 = Self::__lvmul(v5_l6, v5_l4);
+        let v5_l36 = Self::__lfma(
+            v5_l34,
+            (-0.14853845),
+            Self::__lfma(v5_l32, 0.33471297, Self::__ladd(v5_l33, v5_l35)),
         );
-        unsafe { __store2(m_entries, 146, v5_181, v5_341) };
-        let v5_342 = Self::__fma(0.0875, v5_183, v5_241 + 0.0003758829037021629);
-        unsafe { __store2(m_entries, 62, v5_341, v5_342) };
-        unsafe { __store2(m_entries, 164, v5_184, v5_342) };
-        let v5_344 = Self::__fma(0.0875, v5_185, Self::__fma(0.014, v5_144, v5_297));
-        unsafe { __store2(m_entries, 182, v5_186, v5_344) };
-        let v5_346 = Self::__fma(
-            (-0.00017761436535496228),
-            v5_148,
-            Self::__fma(0.0875, v5_187, 0.014 * v5_149),
+        unsafe {
+            __store2(
+                m_entries,
+                22,
+                0.0,
+                Self::__lane::<0>(v5_l36) + Self::__lane::<1>(v5_l36)
+                    + Self::__lane::<2>(v5_l36) + Self::__lane::<3>(v5_l36),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                90,
+                Self::__lane::<0>(v5_l24) + Self::__lane::<1>(v5_l24)
+                    + Self::__lane::<2>(v5_l24) + Self::__lane::<3>(v5_l24),
+                Self::__lane::<0>(v5_l36) + Self::__lane::<1>(v5_l36)
+                    + Self::__lane::<2>(v5_l36) + Self::__lane::<3>(v5_l36),
+            )
+        };
+        let v5_l37 = Self::__lsub(v5_l5, v5_l9);
+        let v5_l39 = Self::__lvfma(v5_l0, v5_l37, Self::__lneg(v5_l19));
+        unsafe { __store2(m_entries, 108, 0.0, Self::__lane::<0>(v5_l39)) };
+        unsafe { __store2(m_entries, 162, 0.0, Self::__lane::<1>(v5_l39)) };
+        unsafe { __store2(m_entries, 216, 0.0, Self::__lane::<2>(v5_l39)) };
+        unsafe { __store2(m_entries, 270, 0.0, Self::__lane::<3>(v5_l39)) };
+        let v5_l41 = Self::__lvfnma(v5_l6, v5_l25, v5_l33);
+        let v5_l42 = Self::__lvmul(v5_l12, v5_l41);
+        unsafe {
+            __store2(m_entries, 24, Self::__lane::<0>(v5_l39), Self::__lane::<0>(v5_l42))
+        };
+        unsafe {
+            __store2(m_entries, 30, Self::__lane::<2>(v5_l39), Self::__lane::<2>(v5_l42))
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                126,
+                Self::__lane::<0>(v5_l27),
+                Self::__lane::<0>(v5_l42),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                180,
+                Self::__lane::<1>(v5_l27),
+                Self::__lane::<1>(v5_l42),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                234,
+                Self::__lane::<2>(v5_l27),
+                Self::__lane::<2>(v5_l42),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                288,
+                Self::__lane::<3>(v5_l27),
+                Self::__lane::<3>(v5_l42),
+            )
+        };
+        let v5_l43 = Self::__lvmul(v5_l1, v5_l7);
+        let v5_l44 = Self::__lvmul(v5_l6, v5_l2);
+        let v5_l45 = Self::__lfma(
+            v5_l44,
+            (-0.0038482516772413),
+            Self::__lmul(v5_l43, (-0.0038482516772413)),
         );
-        unsafe { __store2(m_entries, 64, v5_344, v5_346) };
-        unsafe { __store2(m_entries, 200, v5_188, v5_346) };
-        let v5_347 = Self::__fma((-0.0875), v5_190, v5_228 + 0.0003758829037021629);
-        unsafe { __store2(m_entries, 218, v5_191, v5_347) };
-        let v5_349 = Self::__fma(
-            (-0.014),
-            v5_155,
-            Self::__fma((-0.0875), v5_192, v5_285),
+        let v5_l46 = Self::__lvmul(v5_l12, v5_l45);
+        unsafe {
+            __store2(m_entries, 26, Self::__lane::<0>(v5_l46), Self::__lane::<1>(v5_l39))
+        };
+        unsafe {
+            __store2(m_entries, 28, Self::__lane::<1>(v5_l42), Self::__lane::<1>(v5_l46))
+        };
+        unsafe {
+            __store2(m_entries, 32, Self::__lane::<2>(v5_l46), Self::__lane::<3>(v5_l39))
+        };
+        unsafe {
+            __store2(m_entries, 34, Self::__lane::<3>(v5_l42), Self::__lane::<3>(v5_l46))
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                144,
+                Self::__lane::<0>(v5_l30),
+                Self::__lane::<0>(v5_l46),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                198,
+                Self::__lane::<1>(v5_l30),
+                Self::__lane::<1>(v5_l46),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                252,
+                Self::__lane::<2>(v5_l30),
+                Self::__lane::<2>(v5_l46),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                306,
+                Self::__lane::<3>(v5_l30),
+                Self::__lane::<3>(v5_l46),
+            )
+        };
+        let v5_l47 = Self::__lfma(v5_l22, 0.33471297, Self::__lsub(v5_l23, v5_l21));
+        unsafe {
+            __store2(
+                m_entries,
+                38,
+                2.50000279,
+                Self::__lane::<0>(v5_l47) + Self::__lane::<1>(v5_l47)
+                    + Self::__lane::<2>(v5_l47) + Self::__lane::<3>(v5_l47),
+            )
+        };
+        let v5_l48 = Self::__lfma(
+            v5_l34,
+            0.14853845,
+            Self::__lfma(
+                v5_l32,
+                (-0.33471297),
+                Self::__lsub(Self::__lneg(v5_l33), v5_l35),
+            ),
         );
-        unsafe { __store2(m_entries, 66, v5_347, v5_349) };
-        unsafe { __store2(m_entries, 236, v5_193, v5_349) };
-        let v5_351 = Self::__fma(
-            0.00017761436535496228,
-            v5_159,
-            Self::__fma((-0.014), v5_160, (-0.0875) * v5_194),
+        unsafe {
+            __store2(
+                m_entries,
+                40,
+                Self::__lane::<0>(v5_l48) + Self::__lane::<1>(v5_l48)
+                    + Self::__lane::<2>(v5_l48) + Self::__lane::<3>(v5_l48),
+                0.0,
+            )
+        };
+        let v5_l50 = Self::__lvfnma(v5_l12, v5_l37, Self::__lneg(v5_l23));
+        let v5_l51 = Self::__lneg(v5_l50);
+        let v5_l52 = Self::__lneg(Self::__lvmul(v5_l0, v5_l41));
+        unsafe {
+            __store2(m_entries, 42, Self::__lane::<0>(v5_l51), Self::__lane::<0>(v5_l52))
+        };
+        unsafe {
+            __store2(m_entries, 48, Self::__lane::<2>(v5_l51), Self::__lane::<2>(v5_l52))
+        };
+        let v5_l53 = Self::__lneg(Self::__lvmul(v5_l0, v5_l45));
+        unsafe {
+            __store2(m_entries, 44, Self::__lane::<0>(v5_l53), Self::__lane::<1>(v5_l51))
+        };
+        unsafe {
+            __store2(m_entries, 46, Self::__lane::<1>(v5_l52), Self::__lane::<1>(v5_l53))
+        };
+        unsafe {
+            __store2(m_entries, 50, Self::__lane::<2>(v5_l53), Self::__lane::<3>(v5_l51))
+        };
+        unsafe {
+            __store2(m_entries, 52, Self::__lane::<3>(v5_l52), Self::__lane::<3>(v5_l53))
+        };
+        let v5_l54 = Self::__lvmul(v5_l22, v5_l22);
+        let v5_l55 = Self::__lvmul(v5_l14, v5_l14);
+        let v5_l56 = Self::__ladd(v5_l55, Self::__lsplat(0.010454864281175766));
+        let v5_l57 = Self::__ladd(
+            Self::__lmul(v5_l56, 0.03763607),
+            Self::__lsplat(0.0001488193037682854),
         );
-        unsafe { __store2(m_entries, 254, v5_195, v5_351) };
-        let v5_352 = Self::__fma(0.0875, v5_197, v5_215 + 0.0003758829037021629);
-        unsafe { __store2(m_entries, 68, v5_351, v5_352) };
-        unsafe { __store2(m_entries, 272, v5_198, v5_352) };
-        let v5_354 = Self::__fma(0.014, v5_166, Self::__fma(0.0875, v5_199, v5_309));
-        unsafe { __store2(m_entries, 290, v5_200, v5_354) };
-        let v5_356 = Self::__fma(
-            (-0.00017761436535496228),
-            v5_170,
-            Self::__fma(0.014, v5_171, 0.0875 * v5_201),
+        let v5_l58 = Self::__lvmul(Self::__lvmul(v5_l57, v5_l2), v5_l7);
+        let v5_l59 = Self::__ladd(
+            Self::__lmul(v5_l55, 0.03763607),
+            Self::__lsplat(0.000002690086377949433),
         );
-        unsafe { __store2(m_entries, 70, v5_354, v5_356) };
-        unsafe { __store2(m_entries, 308, v5_202, v5_356) };
-        let v5_359 = Self::__fma(-(v5_s50), v5_295, v5_c50 * v5_293);
-        let v5_360 = Self::__fma(0.014, v5_57, v5_359);
-        let v5_361 = v5_360 * v5_s59;
-        let v5_362 = Self::__fma(0.001231440536717216, v5_c47, 0.0028381974208050668);
-        let v5_363 = v5_362 * v5_c59;
-        let v5_364 = -v5_361 + v5_363;
-        let v5_368 = Self::__fma(-(v5_307), v5_c32, v5_s32 * v5_305);
-        let v5_369 = Self::__fma(0.014, v5_43, -v5_368);
-        let v5_370 = v5_369 * v5_c44;
-        let v5_371 = v5_s34 * v5_s34 * v5_c32;
-        let v5_372 = Self::__fma(0.0005396092213171668, v5_371, -v5_208);
-        let v5_375 = Self::__fma(-(v5_s32), v5_204, v5_211);
-        let v5_377 = Self::__fma(
-            -(v5_s32),
-            v5_375,
-            Self::__fma(v5_372, v5_c32, 0.00034478290370216293),
+        let v5_l60 = Self::__lvmul(Self::__lvmul(v5_l2, v5_l7), v5_l59);
+        let v5_l61 = Self::__lfma(
+            v5_l3,
+            0.01169101578415,
+            Self::__lfma(v5_l2, (-0.000615720268358608), Self::__lsub(v5_l60, v5_l58)),
         );
-        let v5_379 = Self::__fma(-(v5_377), v5_s44, v5_370);
-        let v5_381 = Self::__fma(0.001231440536717216, v5_c4, 0.0028381974208050668);
-        let v5_382 = v5_381 * v5_c2;
-        let v5_385 = Self::__fma(-(v5_s7), v5_283, v5_c7 * v5_281);
-        let v5_386 = Self::__fma((-0.014), v5_14, v5_385);
-        let v5_387 = v5_386 * v5_s2;
-        let v5_388 = v5_382 - v5_387;
-        let v5_390 = v5_c7 * v5_s4 * v5_s4;
-        let v5_391 = Self::__fma(0.0005396092213171668, v5_390, -v5_218);
-        let v5_394 = Self::__fma(-(v5_220), v5_s7, v5_225);
-        let v5_396 = Self::__fma(
-            -(v5_s7),
-            v5_394,
-            Self::__fma(v5_c7, v5_391, 0.00034478290370216293),
+        let v5_l62 = Self::__lvmul(v5_l1, v5_l61);
+        let v5_l63 = Self::__lvmul(v5_l13, v5_l13);
+        let v5_l64 = Self::__ladd(v5_l63, Self::__lsplat(0.006194791849));
+        let v5_l65 = Self::__lvmul(v5_l14, v5_l16);
+        let v5_l66 = Self::__lvmul(Self::__lvmul(v5_l2, v5_l2), v5_l59);
+        let v5_l67 = Self::__lvmul(Self::__lvmul(v5_l57, v5_l7), v5_l7);
+        let v5_l68 = Self::__lvmul(v5_l16, v5_l16);
+        let v5_l69 = Self::__ladd(v5_l68, Self::__lsplat(0.0256));
+        let v5_l70 = Self::__ladd(
+            Self::__lfma(
+                v5_l69,
+                0.03763607,
+                Self::__lfma(
+                    v5_l7,
+                    0.001231440536717216,
+                    Self::__lfma(
+                        v5_l65,
+                        0.07527214,
+                        Self::__lfma(v5_l64, 0.14853845, Self::__ladd(v5_l66, v5_l67)),
+                    ),
+                ),
+            ),
+            Self::__lsplat(0.00041107),
         );
-        let v5_398 = v5_c2 * v5_386;
-        let v5_399 = Self::__fma(-(v5_396), v5_s2, v5_398);
-        let v5_403 = Self::__fma(-(v5_269), v5_s19, v5_271 * v5_c19);
-        let v5_404 = Self::__fma((-0.014), v5_29, v5_403);
-        let v5_405 = v5_s17 * v5_404;
-        let v5_406 = Self::__fma(0.001231440536717216, v5_c21, 0.0028381974208050668);
-        let v5_407 = v5_c17 * v5_406;
-        let v5_408 = -v5_405 + v5_407;
-        let v5_411 = Self::__fma(-(v5_s50), v5_233, v5_237);
-        let v5_413 = v5_c50 * v5_s47 * v5_s47;
-        let v5_414 = Self::__fma(0.0005396092213171668, v5_413, -v5_231);
-        let v5_416 = Self::__fma(
-            v5_414,
-            v5_c50,
-            Self::__fma(-(v5_s50), v5_411, 0.00034478290370216293),
+        let v5_l72 = Self::__lvfma(v5_l6, v5_l70, v5_l62);
+        let v5_l73 = Self::__lvmul(v5_l6, v5_l72);
+        let v5_l74 = Self::__lsub(v5_l23, v5_l21);
+        let v5_l75 = Self::__lvmul(v5_l22, v5_l74);
+        let v5_l76 = Self::__lvmul(v5_l15, v5_l15);
+        let v5_l77 = Self::__lvmul(v5_l17, v5_l17);
+        let v5_l78 = Self::__lvmul(v5_l6, v5_l61);
+        let v5_l79 = Self::__lvmul(v5_l3, v5_l3);
+        let v5_l80 = Self::__ladd(v5_l63, v5_l79);
+        let v5_l81 = Self::__lvmul(Self::__lvmul(v5_l57, v5_l2), v5_l2);
+        let v5_l82 = Self::__lvmul(Self::__lvmul(v5_l7, v5_l7), v5_l59);
+        let v5_l83 = Self::__ladd(
+            Self::__lfma(
+                v5_l65,
+                0.07527214,
+                Self::__lfma(
+                    v5_l80,
+                    0.14853845,
+                    Self::__lfma(v5_l68, 0.03763607, Self::__ladd(v5_l81, v5_l82)),
+                ),
+            ),
+            Self::__lsplat(0.00003024),
         );
-        let v5_418 = v5_360 * v5_c59;
-        let v5_419 = Self::__fma(-(v5_416), v5_s59, v5_418);
-        let v5_421 = v5_369 * v5_s44;
-        let v5_422 = Self::__fma(0.001231440536717216, v5_c34, 0.0028381974208050668);
-        let v5_423 = v5_422 * v5_c44;
-        let v5_424 = -v5_421 + v5_423;
-        let v5_426 = v5_c17 * v5_404;
-        let v5_427 = v5_c19 * v5_s21 * v5_s21;
-        let v5_428 = Self::__fma(0.0005396092213171668, v5_427, -v5_251);
-        let v5_431 = Self::__fma(-(v5_249), v5_s19, v5_245);
-        let v5_433 = Self::__fma(
-            -(v5_s19),
-            v5_431,
-            Self::__fma(v5_c19, v5_428, 0.00034478290370216293),
+        let v5_l85 = Self::__lvfma(v5_l1, v5_l83, v5_l78);
+        let v5_l86 = Self::__lvmul(v5_l85, v5_l1);
+        let v5_l87 = Self::__lfma(
+            v5_l16,
+            0.03763607,
+            Self::__lfma(v5_l14, 0.03763607, Self::__lmul(v5_l13, 0.14853845)),
         );
-        let v5_435 = Self::__fma(-(v5_s17), v5_433, v5_426);
-        let v5_437 = v5_265 - v5_268;
-        let v5_438 = Self::__fma(
-            -(v5_435),
-            v5_s17,
-            Self::__fma(
-                v5_c44,
-                v5_424,
-                Self::__fma(
-                    -(v5_s59),
-                    v5_419,
-                    Self::__fma(
-                        v5_c17,
-                        v5_408,
-                        Self::__fma(
-                            -(v5_399),
-                            v5_s2,
-                            Self::__fma(
-                                v5_c2,
-                                v5_388,
-                                Self::__fma(
-                                    -(v5_379),
-                                    v5_s44,
-                                    Self::__fma(
-                                        v5_364,
-                                        v5_c59,
-                                        Self::__fma(0.3892, v5_437, 0.05721008180454845),
-                                    ),
-                                ),
+        let v5_l88 = Self::__lvmul(v5_l87, v5_l17);
+        let v5_l89 = Self::__ladd(
+            Self::__lfma(
+                v5_l88,
+                2.0,
+                Self::__lfma(
+                    v5_l77,
+                    0.18617452,
+                    Self::__lfma(
+                        v5_l76,
+                        0.14853845,
+                        Self::__lfma(
+                            v5_l75,
+                            2.0,
+                            Self::__lfma(
+                                v5_l54,
+                                0.33471297,
+                                Self::__ladd(v5_l73, v5_l86),
                             ),
                         ),
                     ),
                 ),
             ),
+            Self::__lsplat(0.00003024),
         );
-        let v5_447 = Self::__fma(
-            v5_c2,
-            v5_399,
-            Self::__fma(
-                v5_419,
-                v5_c59,
-                Self::__fma(
-                    v5_388,
-                    v5_s2,
-                    Self::__fma(
-                        v5_c17,
-                        v5_435,
-                        Self::__fma(
-                            v5_424,
-                            v5_s44,
-                            Self::__fma(
-                                v5_s59,
-                                v5_364,
-                                Self::__fma(
-                                    v5_379,
-                                    v5_c44,
-                                    Self::__fma(
-                                        v5_s17,
-                                        v5_408,
-                                        Self::__fma((-0.0875), v5_332, (-0.0875) * v5_326),
-                                    ),
-                                ),
-                            ),
-                        ),
+        unsafe {
+            __store2(
+                m_entries,
+                56,
+                Self::__lane::<0>(v5_l47) + Self::__lane::<1>(v5_l47)
+                    + Self::__lane::<2>(v5_l47) + Self::__lane::<3>(v5_l47),
+                0.00578574 + Self::__lane::<0>(v5_l89) + Self::__lane::<1>(v5_l89)
+                    + Self::__lane::<2>(v5_l89) + Self::__lane::<3>(v5_l89),
+            )
+        };
+        let v5_l90 = Self::__lvmul(v5_l13, v5_l3);
+        let v5_l91 = Self::__lanes(
+            0.0000030991871808848407,
+            (-0.0000030991871808848407),
+            0.0000030991871808848407,
+            (-0.0000030991871808848407),
+        );
+        let v5_l92 = Self::__lfma(v5_l14, 0.0038482516772413, v5_l91);
+        let v5_l93 = Self::__lvmul(v5_l92, v5_l2);
+        let v5_l94 = Self::__lvmul(v5_l2, v5_l16);
+        let v5_l95 = Self::__lfma(
+            v5_l94,
+            0.0038482516772413,
+            Self::__lfma(v5_l90, (-0.14853845), v5_l93),
+        );
+        let v5_l96 = Self::__lvmul(v5_l95, v5_l6);
+        let v5_l97 = Self::__lanes(0.00004671, (-0.00004671), 0.00004671, (-0.00004671));
+        let v5_l98 = Self::__ladd(v5_l33, v5_l35);
+        let v5_l100 = Self::__lvmul(v5_l7, v5_l16);
+        let v5_l101 = Self::__lvmul(v5_l92, v5_l7);
+        let v5_l102 = Self::__lfma(
+            v5_l16,
+            0.0060217712,
+            Self::__lfma(
+                v5_l14,
+                0.0060217712,
+                Self::__lfma(
+                    v5_l13,
+                    0.01169101578415,
+                    Self::__lfma(
+                        v5_l100,
+                        0.0038482516772413,
+                        Self::__ladd(v5_l101, v5_l97),
                     ),
                 ),
             ),
         );
-        unsafe { __store2(m_entries, 76, v5_438, v5_447) };
-        let v5_448 = Self::__fma(0.1946, v5_176, v5_280);
-        let v5_449 = -v5_403;
-        let v5_450 = Self::__fma((-0.014), v5_86, -v5_449);
-        let v5_452 = Self::__fma(-(v5_s17), v5_450, Self::__fma(0.1946, v5_178, v5_407));
-        unsafe { __store2(m_entries, 78, v5_448, v5_452) };
-        let v5_453 = 0.00017761436535496228 * v5_89;
-        let v5_454 = Self::__fma((-0.014), v5_90, -v5_453);
-        let v5_456 = Self::__fma(0.000615720268358608, v5_c21, 0.0005426192213171668);
-        unsafe { __store2(m_entries, 134, v5_456, 0.0) };
-        let v5_458 = Self::__fma(
-            v5_c17,
-            v5_456,
-            Self::__fma(-(v5_454), v5_s17, 0.1946 * v5_180),
+        let v5_l103 = Self::__lvmul(v5_l1, v5_l102);
+        let v5_l104 = Self::__lvmul(v5_l34, v5_l15);
+        let v5_l105 = Self::__lfma(
+            v5_l104,
+            0.14853845,
+            Self::__lvfnma(
+                v5_l17,
+                v5_l98,
+                Self::__ladd(Self::__ladd(v5_l96, v5_l97), v5_l103),
+            ),
         );
-        let v5_459 = Self::__fma(0.1946, v5_183, v5_304);
-        unsafe { __store2(m_entries, 80, v5_458, v5_459) };
-        let v5_460 = -v5_359;
-        let v5_461 = Self::__fma(0.014, v5_93, -v5_460);
-        let v5_463 = Self::__fma(-(v5_s59), v5_461, Self::__fma(0.1946, v5_185, v5_363));
-        let v5_464 = (-0.00017761436535496228) * v5_96;
-        let v5_465 = Self::__fma(0.014, v5_97, -v5_464);
-        let v5_467 = Self::__fma(0.000615720268358608, v5_c47, 0.0005426192213171668);
-        unsafe { __store2(m_entries, 190, v5_362, v5_467) };
-        unsafe { __store2(m_entries, 208, v5_467, 0.0005426192213171668) };
-        let v5_469 = Self::__fma(
-            v5_467,
-            v5_c59,
-            Self::__fma(-(v5_465), v5_s59, 0.1946 * v5_187),
+        let v5_l106 = Self::__lvmul(v5_l0, v5_l105);
+        let v5_l109 = Self::__lvfnma(v5_l1, v5_l72, Self::__lvmul(v5_l85, v5_l6));
+        let v5_l110 = Self::__lvmul(v5_l12, v5_l109);
+        let v5_l111 = Self::__lvmul(v5_l32, v5_l22);
+        let v5_l113 = Self::__lfma(v5_l34, (-0.14853845), Self::__ladd(v5_l33, v5_l35));
+        let v5_l115 = Self::__lfma(
+            v5_l111,
+            (-0.33471297),
+            Self::__lvfnma(
+                v5_l113,
+                v5_l22,
+                Self::__lvfnma(v5_l32, v5_l74, Self::__lsub(v5_l106, v5_l110)),
+            ),
         );
-        unsafe { __store2(m_entries, 82, v5_463, v5_469) };
-        let v5_470 = Self::__fma((-0.1946), v5_190, v5_292);
-        let v5_471 = -v5_385;
-        let v5_472 = Self::__fma((-0.014), v5_100, -v5_471);
-        let v5_474 = Self::__fma(
-            -(v5_472),
-            v5_s2,
-            Self::__fma((-0.1946), v5_192, v5_382),
-        );
-        unsafe { __store2(m_entries, 84, v5_470, v5_474) };
-        let v5_475 = 0.00017761436535496228 * v5_103;
-        let v5_476 = Self::__fma((-0.014), v5_104, -v5_475);
-        let v5_478 = Self::__fma(0.000615720268358608, v5_c4, 0.0005426192213171668);
-        unsafe { __store2(m_entries, 248, v5_478, 0.0) };
-        let v5_480 = Self::__fma(
-            v5_c2,
-            v5_478,
-            Self::__fma(-(v5_476), v5_s2, (-0.1946) * v5_194),
-        );
-        let v5_481 = Self::__fma((-0.1946), v5_197, v5_316);
-        unsafe { __store2(m_entries, 86, v5_480, v5_481) };
-        let v5_483 = Self::__fma(0.014, v5_107, -v5_368);
-        let v5_485 = Self::__fma(
-            -(v5_483),
-            v5_s44,
-            Self::__fma((-0.1946), v5_199, v5_423),
-        );
-        let v5_486 = 0.00017761436535496228 * v5_110;
-        let v5_487 = Self::__fma(0.014, v5_111, -v5_486);
-        let v5_489 = Self::__fma(0.000615720268358608, v5_c34, 0.0005426192213171668);
-        unsafe { __store2(m_entries, 304, v5_422, v5_489) };
-        unsafe { __store2(m_entries, 322, v5_489, 0.0005426192213171668) };
-        let v5_491 = Self::__fma(
-            v5_489,
-            v5_c44,
-            Self::__fma(-(v5_s44), v5_487, (-0.1946) * v5_201),
-        );
-        unsafe { __store2(m_entries, 88, v5_485, v5_491) };
-        let v5_493 = Self::__fma(v5_c2, v5_396, v5_387);
-        let v5_495 = v5_406 * v5_s17;
-        let v5_496 = v5_426 + v5_495;
-        let v5_499 = Self::__fma(v5_377, v5_c44, v5_421);
-        let v5_501 = v5_s59 * v5_362;
-        let v5_502 = v5_418 + v5_501;
-        let v5_504 = v5_422 * v5_s44;
-        let v5_505 = v5_370 + v5_504;
-        let v5_508 = Self::__fma(v5_c17, v5_433, v5_405);
-        let v5_511 = Self::__fma(v5_416, v5_c59, v5_361);
-        let v5_513 = v5_381 * v5_s2;
-        let v5_514 = v5_513 + v5_398;
-        let v5_516 = Self::__fma(
-            v5_s2,
-            v5_514,
-            Self::__fma(
-                v5_511,
-                v5_c59,
-                Self::__fma(
-                    v5_508,
-                    v5_c17,
-                    Self::__fma(
-                        v5_505,
-                        v5_s44,
-                        Self::__fma(
-                            v5_s59,
-                            v5_502,
-                            Self::__fma(
-                                v5_499,
-                                v5_c44,
-                                Self::__fma(
-                                    v5_s17,
-                                    v5_496,
-                                    Self::__fma(
-                                        v5_c2,
-                                        v5_493,
-                                        Self::__fma(
-                                            0.3892,
-                                            v5_437,
-                                            Self::__fma((-0.175), v5_261, 0.07284082651079846),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
+        unsafe {
+            __store2(
+                m_entries,
+                74,
+                Self::__lane::<0>(v5_l48) + Self::__lane::<1>(v5_l48)
+                    + Self::__lane::<2>(v5_l48) + Self::__lane::<3>(v5_l48),
+                Self::__lane::<0>(v5_l115) + Self::__lane::<1>(v5_l115)
+                    + Self::__lane::<2>(v5_l115) + Self::__lane::<3>(v5_l115),
+            )
+        };
+        let v5_l116 = Self::__lvmul(v5_l12, v5_l105);
+        let v5_l118 = Self::__lvmul(v5_l0, v5_l109);
+        let v5_l119 = Self::__lvfnma(v5_l32, v5_l20, Self::__ladd(v5_l116, v5_l118));
+        unsafe {
+            __store2(
+                m_entries,
+                58,
+                Self::__lane::<0>(v5_l115) + Self::__lane::<1>(v5_l115)
+                    + Self::__lane::<2>(v5_l115) + Self::__lane::<3>(v5_l115),
+                Self::__lane::<0>(v5_l119) + Self::__lane::<1>(v5_l119)
+                    + Self::__lane::<2>(v5_l119) + Self::__lane::<3>(v5_l119),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                92,
+                0.0,
+                Self::__lane::<0>(v5_l119) + Self::__lane::<1>(v5_l119)
+                    + Self::__lane::<2>(v5_l119) + Self::__lane::<3>(v5_l119),
+            )
+        };
+        let v5_l121 = Self::__ladd(
+            Self::__lfma(
+                v5_l88,
+                2.0,
+                Self::__lfma(
+                    v5_l77,
+                    0.18617452,
+                    Self::__lfma(
+                        v5_l76,
+                        0.14853845,
+                        Self::__lvfnma(v5_l22, v5_l50, Self::__ladd(v5_l73, v5_l86)),
                     ),
                 ),
             ),
+            Self::__lsplat(0.00003024),
         );
-        unsafe { __store2(m_entries, 94, v5_447, v5_516) };
-        let v5_517 = -v5_329;
-        let v5_518 = Self::__fma(0.1946, v5_131, -v5_517);
-        unsafe { __store2(m_entries, 112, v5_448, v5_518) };
-        let v5_520 = Self::__fma(-(v5_c17), v5_450, -v5_495);
-        let v5_521 = Self::__fma((-0.0875), v5_86, Self::__fma(0.1946, v5_134, -v5_520));
-        unsafe { __store2(m_entries, 96, v5_518, v5_521) };
-        unsafe { __store2(m_entries, 130, v5_452, v5_521) };
-        let v5_524 = Self::__fma(-(v5_456), v5_s17, -(v5_c17) * v5_454);
-        let v5_525 = Self::__fma((-0.0875), v5_90, Self::__fma(0.1946, v5_139, -v5_524));
-        unsafe { __store2(m_entries, 148, v5_458, v5_525) };
-        let v5_526 = -v5_320;
-        let v5_527 = Self::__fma(0.1946, v5_142, -v5_526);
-        unsafe { __store2(m_entries, 98, v5_525, v5_527) };
-        unsafe { __store2(m_entries, 166, v5_459, v5_527) };
-        let v5_529 = Self::__fma(-(v5_461), v5_c59, -v5_501);
-        let v5_530 = Self::__fma(0.0875, v5_93, Self::__fma(0.1946, v5_145, -v5_529));
-        unsafe { __store2(m_entries, 184, v5_463, v5_530) };
-        let v5_533 = Self::__fma(-(v5_s59), v5_467, -(v5_465) * v5_c59);
-        let v5_534 = Self::__fma(0.1946, v5_150, Self::__fma(0.0875, v5_97, -v5_533));
-        unsafe { __store2(m_entries, 100, v5_530, v5_534) };
-        unsafe { __store2(m_entries, 202, v5_469, v5_534) };
-        let v5_535 = -v5_323;
-        let v5_536 = Self::__fma((-0.1946), v5_153, -v5_535);
-        unsafe { __store2(m_entries, 220, v5_470, v5_536) };
-        let v5_538 = Self::__fma(-(v5_c2), v5_472, -v5_513);
-        let v5_539 = Self::__fma(
-            (-0.0875),
-            v5_100,
-            Self::__fma((-0.1946), v5_156, -v5_538),
+        unsafe {
+            __store2(
+                m_entries,
+                110,
+                Self::__lane::<0>(v5_l51),
+                Self::__lane::<0>(v5_l121),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                164,
+                Self::__lane::<1>(v5_l51),
+                Self::__lane::<1>(v5_l121),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                218,
+                Self::__lane::<2>(v5_l51),
+                Self::__lane::<2>(v5_l121),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                272,
+                Self::__lane::<3>(v5_l51),
+                Self::__lane::<3>(v5_l121),
+            )
+        };
+        let v5_l122 = Self::__lvmul(v5_l17, v5_l41);
+        let v5_l123 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l22), v5_l41);
+        let v5_l124 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v5_l96, v5_l103), v5_l122),
+            v5_l123,
         );
-        unsafe { __store2(m_entries, 102, v5_536, v5_539) };
-        unsafe { __store2(m_entries, 238, v5_474, v5_539) };
-        let v5_542 = Self::__fma(-(v5_478), v5_s2, -(v5_c2) * v5_476);
-        let v5_543 = Self::__fma(
-            (-0.0875),
-            v5_104,
-            Self::__fma((-0.1946), v5_161, -v5_542),
+        unsafe {
+            __store2(
+                m_entries,
+                60,
+                Self::__lane::<0>(v5_l121),
+                Self::__lane::<0>(v5_l124),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                66,
+                Self::__lane::<2>(v5_l121),
+                Self::__lane::<2>(v5_l124),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                128,
+                Self::__lane::<0>(v5_l52),
+                Self::__lane::<0>(v5_l124),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                182,
+                Self::__lane::<1>(v5_l52),
+                Self::__lane::<1>(v5_l124),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                236,
+                Self::__lane::<2>(v5_l52),
+                Self::__lane::<2>(v5_l124),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                290,
+                Self::__lane::<3>(v5_l52),
+                Self::__lane::<3>(v5_l124),
+            )
+        };
+        let v5_l125 = Self::__lfma(v5_l100, 0.0038482516772413, v5_l101);
+        let v5_l126 = Self::__lvmul(v5_l1, v5_l125);
+        let v5_l127 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l45), v5_l22);
+        let v5_l128 = Self::__lvmul(v5_l45, v5_l17);
+        let v5_l129 = Self::__lfma(v5_l94, 0.0038482516772413, v5_l93);
+        let v5_l130 = Self::__lvmul(v5_l129, v5_l6);
+        let v5_l131 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v5_l126, v5_l130), v5_l127),
+            v5_l128,
         );
-        unsafe { __store2(m_entries, 256, v5_480, v5_543) };
-        let v5_544 = -v5_335;
-        let v5_545 = Self::__fma((-0.1946), v5_164, -v5_544);
-        unsafe { __store2(m_entries, 104, v5_543, v5_545) };
-        unsafe { __store2(m_entries, 274, v5_481, v5_545) };
-        let v5_547 = Self::__fma(-(v5_483), v5_c44, -v5_504);
-        let v5_548 = Self::__fma(
-            0.0875,
-            v5_107,
-            Self::__fma((-0.1946), v5_167, -v5_547),
+        unsafe {
+            __store2(
+                m_entries,
+                62,
+                Self::__lane::<0>(v5_l131),
+                Self::__lane::<1>(v5_l121),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                64,
+                Self::__lane::<1>(v5_l124),
+                Self::__lane::<1>(v5_l131),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                68,
+                Self::__lane::<2>(v5_l131),
+                Self::__lane::<3>(v5_l121),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                70,
+                Self::__lane::<3>(v5_l124),
+                Self::__lane::<3>(v5_l131),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                146,
+                Self::__lane::<0>(v5_l53),
+                Self::__lane::<0>(v5_l131),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                200,
+                Self::__lane::<1>(v5_l53),
+                Self::__lane::<1>(v5_l131),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                254,
+                Self::__lane::<2>(v5_l53),
+                Self::__lane::<2>(v5_l131),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                308,
+                Self::__lane::<3>(v5_l53),
+                Self::__lane::<3>(v5_l131),
+            )
+        };
+        let v5_l132 = Self::__lvmul(v5_l32, v5_l32);
+        let v5_l133 = Self::__lvmul(v5_l34, v5_l34);
+        let v5_l134 = Self::__ladd(v5_l76, v5_l133);
+        let v5_l136 = Self::__lvfma(v5_l6, v5_l83, Self::__lneg(v5_l62));
+        let v5_l139 = Self::__lvfnma(v5_l1, v5_l70, v5_l78);
+        let v5_l141 = Self::__ladd(
+            Self::__lfma(
+                v5_l88,
+                2.0,
+                Self::__lfma(
+                    v5_l77,
+                    0.18617452,
+                    Self::__lfma(
+                        v5_l134,
+                        0.14853845,
+                        Self::__lvfnma(v5_l1, v5_l139, Self::__lvmul(v5_l6, v5_l136)),
+                    ),
+                ),
+            ),
+            Self::__lsplat(0.00041107),
         );
-        unsafe { __store2(m_entries, 292, v5_485, v5_548) };
-        let v5_551 = Self::__fma(-(v5_489), v5_s44, -(v5_c44) * v5_487);
-        let v5_552 = Self::__fma(
-            (-0.1946),
-            v5_172,
-            Self::__fma(0.0875, v5_111, -v5_551),
+        let v5_l143 = Self::__lvmul(v5_l1, v5_l95);
+        let v5_l145 = Self::__lvmul(v5_l6, v5_l102);
+        let v5_l146 = Self::__lvfnma(v5_l10, v5_l17, Self::__lsub(v5_l145, v5_l143));
+        let v5_l147 = Self::__lvmul(v5_l0, v5_l146);
+        let v5_l148 = Self::__lvfnma(v5_l141, v5_l12, v5_l147);
+        let v5_l150 = Self::__lvmul(v5_l12, v5_l146);
+        let v5_l151 = Self::__ladd(v5_l79, Self::__lsplat(0.006194791849));
+        let v5_l152 = Self::__ladd(
+            Self::__lfma(
+                v5_l151,
+                0.14853845,
+                Self::__lfma(
+                    v5_l7,
+                    0.001231440536717216,
+                    Self::__lmul(v5_l133, 0.14853845),
+                ),
+            ),
+            Self::__lsplat(0.0023299626133171667),
         );
-        unsafe { __store2(m_entries, 106, v5_548, v5_552) };
-        unsafe { __store2(m_entries, 310, v5_491, v5_552) };
-        let v5_553 = v5_254 + 0.0003758829037021629;
-        let v5_554 = Self::__fma((-0.014), v5_133, v5_273);
-        unsafe { __store2(m_entries, 114, v5_553, v5_554) };
-        unsafe { __store2(m_entries, 132, v5_554, v5_406) };
-        let v5_555 = Self::__fma(0.00017761436535496228, v5_137, (-0.014) * v5_138);
-        unsafe { __store2(m_entries, 116, v5_555, 0.0) };
-        unsafe { __store2(m_entries, 150, v5_555, v5_456) };
-        let v5_557 = v5_241 + 0.0003758829037021629;
-        unsafe { __store2(m_entries, 170, 0.0, v5_557) };
-        let v5_558 = Self::__fma(0.014, v5_144, v5_297);
-        unsafe { __store2(m_entries, 188, 0.0, v5_558) };
-        let v5_559 = Self::__fma((-0.00017761436535496228), v5_148, 0.014 * v5_149);
-        unsafe { __store2(m_entries, 172, v5_558, v5_559) };
-        unsafe { __store2(m_entries, 206, 0.0, v5_559) };
-        let v5_560 = v5_228 + 0.0003758829037021629;
-        let v5_561 = Self::__fma((-0.014), v5_155, v5_285);
-        unsafe { __store2(m_entries, 228, v5_560, v5_561) };
-        unsafe { __store2(m_entries, 246, v5_561, v5_381) };
-        let v5_562 = Self::__fma(0.00017761436535496228, v5_159, (-0.014) * v5_160);
-        unsafe { __store2(m_entries, 230, v5_562, 0.0) };
-        unsafe { __store2(m_entries, 264, v5_562, v5_478) };
-        let v5_563 = v5_215 + 0.0003758829037021629;
-        unsafe { __store2(m_entries, 284, 0.0, v5_563) };
-        let v5_564 = Self::__fma(0.014, v5_166, v5_309);
-        unsafe { __store2(m_entries, 302, 0.0, v5_564) };
-        let v5_565 = Self::__fma((-0.00017761436535496228), v5_170, 0.014 * v5_171);
-        unsafe { __store2(m_entries, 286, v5_564, v5_565) };
-        unsafe { __store2(m_entries, 320, 0.0, v5_565) };
+        let v5_l154 = Self::__lvfma(v5_l0, v5_l152, Self::__lneg(v5_l150));
+        let v5_l156 = Self::__lvmul(v5_l113, v5_l32);
+        let v5_l157 = Self::__lfma(
+            v5_l156,
+            2.0,
+            Self::__lfma(
+                v5_l132,
+                0.33471297,
+                Self::__lvfma(
+                    v5_l0,
+                    v5_l154,
+                    Self::__lneg(Self::__lvmul(v5_l148, v5_l12)),
+                ),
+            ),
+        );
+        let v5_l161 = Self::__lvfnma(
+            v5_l20,
+            v5_l22,
+            Self::__lvfma(v5_l0, v5_l148, Self::__lvmul(v5_l12, v5_l154)),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                76,
+                0.01938108 + Self::__lane::<0>(v5_l157) + Self::__lane::<1>(v5_l157)
+                    + Self::__lane::<2>(v5_l157) + Self::__lane::<3>(v5_l157),
+                Self::__lane::<0>(v5_l161) + Self::__lane::<1>(v5_l161)
+                    + Self::__lane::<2>(v5_l161) + Self::__lane::<3>(v5_l161),
+            )
+        };
+        let v5_l163 = Self::__lvfma(v5_l32, v5_l50, Self::__lsub(v5_l106, v5_l110));
+        let v5_l164 = Self::__ladd(
+            Self::__lfma(v5_l151, 0.14853845, Self::__lmul(v5_l7, 0.001231440536717216)),
+            Self::__lsplat(0.0019180326133171669),
+        );
+        let v5_l166 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l32), v5_l41);
+        let v5_l167 = Self::__lsub(v5_l143, v5_l145);
+        let v5_l169 = Self::__lvfnma(v5_l17, v5_l27, Self::__lneg(v5_l167));
+        let v5_l171 = Self::__lvfnma(
+            v5_l12,
+            v5_l169,
+            Self::__lvfma(v5_l0, v5_l164, v5_l166),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                78,
+                Self::__lane::<0>(v5_l163),
+                Self::__lane::<0>(v5_l171),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                84,
+                Self::__lane::<2>(v5_l163),
+                Self::__lane::<2>(v5_l171),
+            )
+        };
+        let v5_l172 = Self::__ladd(
+            Self::__lmul(v5_l7, 0.000615720268358608),
+            Self::__lsplat(0.0005426192213171668),
+        );
+        unsafe { __store2(m_entries, 134, Self::__lane::<0>(v5_l172), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                190,
+                Self::__lane::<1>(v5_l164),
+                Self::__lane::<1>(v5_l172),
+            )
+        };
+        unsafe {
+            __store2(m_entries, 208, Self::__lane::<1>(v5_l172), 0.0005426192213171668)
+        };
+        unsafe { __store2(m_entries, 248, Self::__lane::<2>(v5_l172), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                304,
+                Self::__lane::<3>(v5_l164),
+                Self::__lane::<3>(v5_l172),
+            )
+        };
+        unsafe {
+            __store2(m_entries, 322, Self::__lane::<3>(v5_l172), 0.0005426192213171668)
+        };
+        let v5_l176 = Self::__lvfnma(v5_l6, v5_l125, Self::__lvmul(v5_l129, v5_l1));
+        let v5_l178 = Self::__lvfnma(v5_l30, v5_l17, Self::__lneg(v5_l176));
+        let v5_l180 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l32), v5_l45);
+        let v5_l181 = Self::__lvfnma(
+            v5_l178,
+            v5_l12,
+            Self::__lvfma(v5_l0, v5_l172, v5_l180),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                80,
+                Self::__lane::<0>(v5_l181),
+                Self::__lane::<1>(v5_l163),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                82,
+                Self::__lane::<1>(v5_l171),
+                Self::__lane::<1>(v5_l181),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                86,
+                Self::__lane::<2>(v5_l181),
+                Self::__lane::<3>(v5_l163),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                88,
+                Self::__lane::<3>(v5_l171),
+                Self::__lane::<3>(v5_l181),
+            )
+        };
+        let v5_l183 = Self::__lvfma(v5_l0, v5_l141, v5_l150);
+        let v5_l186 = Self::__lvfma(v5_l12, v5_l152, v5_l147);
+        let v5_l188 = Self::__ladd(v5_l132, v5_l54);
+        let v5_l189 = Self::__lfma(
+            v5_l156,
+            2.0,
+            Self::__lfma(
+                v5_l188,
+                0.33471297,
+                Self::__lfma(
+                    v5_l75,
+                    2.0,
+                    Self::__lvfma(v5_l12, v5_l186, Self::__lvmul(v5_l0, v5_l183)),
+                ),
+            ),
+        );
+        unsafe {
+            __store2(
+                m_entries,
+                94,
+                Self::__lane::<0>(v5_l161) + Self::__lane::<1>(v5_l161)
+                    + Self::__lane::<2>(v5_l161) + Self::__lane::<3>(v5_l161),
+                0.02476124 + Self::__lane::<0>(v5_l189) + Self::__lane::<1>(v5_l189)
+                    + Self::__lane::<2>(v5_l189) + Self::__lane::<3>(v5_l189),
+            )
+        };
+        let v5_l190 = Self::__lsub(Self::__lneg(v5_l116), v5_l118);
+        let v5_l192 = Self::__lvfma(v5_l32, v5_l39, Self::__lneg(v5_l190));
+        unsafe {
+            __store2(
+                m_entries,
+                112,
+                Self::__lane::<0>(v5_l163),
+                Self::__lane::<0>(v5_l192),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                166,
+                Self::__lane::<1>(v5_l163),
+                Self::__lane::<1>(v5_l192),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                220,
+                Self::__lane::<2>(v5_l163),
+                Self::__lane::<2>(v5_l192),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                274,
+                Self::__lane::<3>(v5_l163),
+                Self::__lane::<3>(v5_l192),
+            )
+        };
+        let v5_l193 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l12), v5_l41);
+        let v5_l196 = Self::__lvfnma(
+            v5_l164,
+            v5_l12,
+            Self::__lneg(Self::__lvmul(v5_l0, v5_l169)),
+        );
+        let v5_l198 = Self::__lvfnma(v5_l22, v5_l27, Self::__lsub(v5_l193, v5_l196));
+        unsafe {
+            __store2(
+                m_entries,
+                96,
+                Self::__lane::<0>(v5_l192),
+                Self::__lane::<0>(v5_l198),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                102,
+                Self::__lane::<2>(v5_l192),
+                Self::__lane::<2>(v5_l198),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                130,
+                Self::__lane::<0>(v5_l171),
+                Self::__lane::<0>(v5_l198),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                184,
+                Self::__lane::<1>(v5_l171),
+                Self::__lane::<1>(v5_l198),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                238,
+                Self::__lane::<2>(v5_l171),
+                Self::__lane::<2>(v5_l198),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                292,
+                Self::__lane::<3>(v5_l171),
+                Self::__lane::<3>(v5_l198),
+            )
+        };
+        let v5_l199 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l12), v5_l45);
+        let v5_l202 = Self::__lvfnma(
+            v5_l172,
+            v5_l12,
+            Self::__lneg(Self::__lvmul(v5_l178, v5_l0)),
+        );
+        let v5_l204 = Self::__lvfnma(v5_l30, v5_l22, Self::__lsub(v5_l199, v5_l202));
+        unsafe {
+            __store2(
+                m_entries,
+                98,
+                Self::__lane::<0>(v5_l204),
+                Self::__lane::<1>(v5_l192),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                100,
+                Self::__lane::<1>(v5_l198),
+                Self::__lane::<1>(v5_l204),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                104,
+                Self::__lane::<2>(v5_l204),
+                Self::__lane::<3>(v5_l192),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                106,
+                Self::__lane::<3>(v5_l198),
+                Self::__lane::<3>(v5_l204),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                148,
+                Self::__lane::<0>(v5_l181),
+                Self::__lane::<0>(v5_l204),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                202,
+                Self::__lane::<1>(v5_l181),
+                Self::__lane::<1>(v5_l204),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                256,
+                Self::__lane::<2>(v5_l181),
+                Self::__lane::<2>(v5_l204),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                310,
+                Self::__lane::<3>(v5_l181),
+                Self::__lane::<3>(v5_l204),
+            )
+        };
+        let v5_l205 = Self::__ladd(
+            Self::__lfma(
+                v5_l88,
+                2.0,
+                Self::__lfma(
+                    v5_l77,
+                    0.18617452,
+                    Self::__lfma(v5_l76, 0.14853845, Self::__ladd(v5_l73, v5_l86)),
+                ),
+            ),
+            Self::__lsplat(0.00003024),
+        );
+        unsafe { __store2(m_entries, 170, 0.0, Self::__lane::<1>(v5_l205)) };
+        unsafe { __store2(m_entries, 284, 0.0, Self::__lane::<3>(v5_l205)) };
+        let v5_l206 = Self::__lsub(Self::__ladd(v5_l96, v5_l103), v5_l122);
+        unsafe {
+            __store2(
+                m_entries,
+                114,
+                Self::__lane::<0>(v5_l205),
+                Self::__lane::<0>(v5_l206),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                132,
+                Self::__lane::<0>(v5_l206),
+                Self::__lane::<0>(v5_l164),
+            )
+        };
+        unsafe { __store2(m_entries, 188, 0.0, Self::__lane::<1>(v5_l206)) };
+        unsafe {
+            __store2(
+                m_entries,
+                228,
+                Self::__lane::<2>(v5_l205),
+                Self::__lane::<2>(v5_l206),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                246,
+                Self::__lane::<2>(v5_l206),
+                Self::__lane::<2>(v5_l164),
+            )
+        };
+        unsafe { __store2(m_entries, 302, 0.0, Self::__lane::<3>(v5_l206)) };
+        let v5_l207 = Self::__lsub(Self::__ladd(v5_l126, v5_l130), v5_l128);
+        unsafe { __store2(m_entries, 116, Self::__lane::<0>(v5_l207), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                150,
+                Self::__lane::<0>(v5_l207),
+                Self::__lane::<0>(v5_l172),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                172,
+                Self::__lane::<1>(v5_l206),
+                Self::__lane::<1>(v5_l207),
+            )
+        };
+        unsafe { __store2(m_entries, 206, 0.0, Self::__lane::<1>(v5_l207)) };
+        unsafe { __store2(m_entries, 230, Self::__lane::<2>(v5_l207), 0.0) };
+        unsafe {
+            __store2(
+                m_entries,
+                264,
+                Self::__lane::<2>(v5_l207),
+                Self::__lane::<2>(v5_l172),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                286,
+                Self::__lane::<3>(v5_l206),
+                Self::__lane::<3>(v5_l207),
+            )
+        };
+        unsafe { __store2(m_entries, 320, 0.0, Self::__lane::<3>(v5_l207)) };
         <::nalgebra::SMatrix<
             f64,
             18,
@@ -34456,272 +35273,272 @@ impl Solo {
         let v9_4481 = v9_c117 * v9_4414;
         let v9_4492 = v9_4414 * v9_c46;
         let v9_4493 = v9_4384 * v9_c11;
-        let v9_8780 = -(v9_733 * v9_1062);
-        let v9_8875 = -(v9_728 * v9_738);
-        let v9_8970 = -(v9_705 * v9_960);
-        let v9_9065 = -(v9_713 * v9_865);
-        let v9_9939 = -(v9_1102 * v9_1077);
-        let v9_9940 = -(v9_1115 * v9_1111);
-        let v9_9947 = -(v9_745 * v9_748);
-        let v9_9948 = -(v9_777 * v9_754);
-        let v9_9955 = -(v9_973 * v9_976);
-        let v9_9956 = -(v9_994 * v9_998);
-        let v9_9963 = -(v9_871 * v9_867);
-        let v9_9964 = -(v9_873 * v9_925);
-        let v9_12967 = 0.5 * qd[3] * qd[3];
-        let v9_12968 = 0.5 * qd[5] * qd[5];
-        let v9_12969 = Self::__fma(qd[5], qd[1], -(qd[4]) * qd[2]);
-        let v9_12970 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
-        let v9_12971 = 0.5 * qd[4] * qd[4];
-        let v9_12972 = Self::__fma(qd[4], qd[0], -(qd[3]) * qd[1]);
-        let v9_12973 = qd[0] * qd[0];
-        let v9_12974 = qd[1] * qd[1];
-        let v9_12975 = qd[2] * qd[2];
-        let v9_12976 = Self::__fma(
+        let v9_8832 = -(v9_733 * v9_1062);
+        let v9_8927 = -(v9_728 * v9_738);
+        let v9_9022 = -(v9_705 * v9_960);
+        let v9_9117 = -(v9_713 * v9_865);
+        let v9_9991 = -(v9_1102 * v9_1077);
+        let v9_9992 = -(v9_1115 * v9_1111);
+        let v9_9999 = -(v9_745 * v9_748);
+        let v9_10000 = -(v9_777 * v9_754);
+        let v9_10007 = -(v9_973 * v9_976);
+        let v9_10008 = -(v9_994 * v9_998);
+        let v9_10015 = -(v9_871 * v9_867);
+        let v9_10016 = -(v9_873 * v9_925);
+        let v9_13017 = 0.5 * qd[3] * qd[3];
+        let v9_13018 = 0.5 * qd[5] * qd[5];
+        let v9_13019 = Self::__fma(qd[5], qd[1], -(qd[4]) * qd[2]);
+        let v9_13020 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
+        let v9_13021 = 0.5 * qd[4] * qd[4];
+        let v9_13022 = Self::__fma(qd[4], qd[0], -(qd[3]) * qd[1]);
+        let v9_13023 = qd[0] * qd[0];
+        let v9_13024 = qd[1] * qd[1];
+        let v9_13025 = qd[2] * qd[2];
+        let v9_13026 = Self::__fma(
             0.5,
-            v9_12975,
-            Self::__fma(0.5, v9_12974, 0.5 * v9_12973),
+            v9_13025,
+            Self::__fma(0.5, v9_13024, 0.5 * v9_13023),
         );
-        let v9_12977 = 0.5 * v9_1070 * v9_1070;
-        let v9_12978 = -(v9_733 * v9_1070);
-        let v9_12979 = 0.5 * v9_733 * v9_733;
-        let v9_12980 = Self::__fma(0.0875, qd[3], Self::__fma((-0.1946), qd[4], qd[2]));
-        let v9_12982 = Self::__fma(v9_4384, v9_s74, -(v9_c74) * v9_12980);
-        let v9_12984 = Self::__fma((-0.0875), qd[5], qd[0]);
-        let v9_12986 = Self::__fma(v9_733, v9_12984, -(v9_1070) * v9_12982);
-        let v9_12987 = v9_12980 * v9_s74;
-        let v9_12988 = v9_4385 + v9_12987;
-        let v9_12991 = Self::__fma(v9_12984, v9_1062, -(v9_1070) * v9_12988);
-        let v9_12992 = 0.5 * v9_1102 * v9_1102;
-        let v9_12993 = -(v9_1074 * v9_1077);
-        let v9_12994 = Self::__fma(0.014, v9_1070, -v9_12982);
-        let v9_12996 = Self::__fma(0.014, v9_733, Self::__fma((-0.0875), qd[5], qd[0]));
-        let v9_12998 = Self::__fma(-(v9_12996), v9_s70, -(v9_12994) * v9_c70);
-        let v9_13001 = Self::__fma(-(v9_12988), v9_1077, v9_1074 * v9_12998);
-        let v9_13002 = 0.5 * v9_1074 * v9_1074;
-        let v9_13003 = v9_12996 * v9_c70;
-        let v9_13004 = v9_12994 * v9_s70;
-        let v9_13005 = v9_13003 - v9_13004;
-        let v9_13008 = Self::__fma(-(v9_1102), v9_12988, v9_1074 * v9_13005);
-        let v9_13009 = 0.5 * v9_1111 * v9_1111;
-        let v9_13010 = -(v9_1125 * v9_1115);
-        let v9_13011 = Self::__fma(0.16, v9_1102, v9_4385 + v9_12987);
-        let v9_13013 = Self::__fma(0.03745, v9_1102, -v9_12998);
-        let v9_13015 = Self::__fma(
+        let v9_13027 = 0.5 * v9_1070 * v9_1070;
+        let v9_13028 = -(v9_733 * v9_1070);
+        let v9_13029 = 0.5 * v9_733 * v9_733;
+        let v9_13030 = Self::__fma(0.0875, qd[3], Self::__fma((-0.1946), qd[4], qd[2]));
+        let v9_13032 = Self::__fma(v9_4384, v9_s74, -(v9_c74) * v9_13030);
+        let v9_13034 = Self::__fma((-0.0875), qd[5], qd[0]);
+        let v9_13036 = Self::__fma(v9_733, v9_13034, -(v9_1070) * v9_13032);
+        let v9_13037 = v9_13030 * v9_s74;
+        let v9_13038 = v9_4385 + v9_13037;
+        let v9_13041 = Self::__fma(v9_13034, v9_1062, -(v9_1070) * v9_13038);
+        let v9_13042 = 0.5 * v9_1102 * v9_1102;
+        let v9_13043 = -(v9_1074 * v9_1077);
+        let v9_13044 = Self::__fma(0.014, v9_1070, -v9_13032);
+        let v9_13046 = Self::__fma(0.014, v9_733, Self::__fma((-0.0875), qd[5], qd[0]));
+        let v9_13048 = Self::__fma(-(v9_13046), v9_s70, -(v9_13044) * v9_c70);
+        let v9_13051 = Self::__fma(-(v9_13038), v9_1077, v9_1074 * v9_13048);
+        let v9_13052 = 0.5 * v9_1074 * v9_1074;
+        let v9_13053 = v9_13046 * v9_c70;
+        let v9_13054 = v9_13044 * v9_s70;
+        let v9_13055 = v9_13053 - v9_13054;
+        let v9_13058 = Self::__fma(-(v9_1102), v9_13038, v9_1074 * v9_13055);
+        let v9_13059 = 0.5 * v9_1111 * v9_1111;
+        let v9_13060 = -(v9_1125 * v9_1115);
+        let v9_13061 = Self::__fma(0.16, v9_1102, v9_4385 + v9_13037);
+        let v9_13063 = Self::__fma(0.03745, v9_1102, -v9_13048);
+        let v9_13065 = Self::__fma(
             0.03745,
             v9_1077,
-            Self::__fma((-0.16), v9_1074, v9_13003 - v9_13004),
+            Self::__fma((-0.16), v9_1074, v9_13053 - v9_13054),
         );
-        let v9_13017 = Self::__fma(-(v9_13015), v9_s72, -(v9_13013) * v9_c72);
-        let v9_13019 = Self::__fma(v9_1125, v9_13017, -(v9_1115) * v9_13011);
-        let v9_13020 = 0.5 * v9_1125 * v9_1125;
-        let v9_13024 = Self::__fma(-(v9_13013), v9_s72, v9_13015 * v9_c72);
-        let v9_13026 = Self::__fma(v9_1125, v9_13024, -(v9_13011) * v9_1111);
-        let v9_13027 = 0.5 * v9_725 * v9_725;
-        let v9_13028 = -(v9_725 * v9_738);
-        let v9_13029 = 0.5 * v9_738 * v9_738;
-        let v9_13030 = Self::__fma(0.0875, qd[5], qd[0]);
-        let v9_13032 = Self::__fma(
+        let v9_13067 = Self::__fma(-(v9_13065), v9_s72, -(v9_13063) * v9_c72);
+        let v9_13069 = Self::__fma(v9_1125, v9_13067, -(v9_1115) * v9_13061);
+        let v9_13070 = 0.5 * v9_1125 * v9_1125;
+        let v9_13074 = Self::__fma(-(v9_13063), v9_s72, v9_13065 * v9_c72);
+        let v9_13076 = Self::__fma(v9_1125, v9_13074, -(v9_13061) * v9_1111);
+        let v9_13077 = 0.5 * v9_725 * v9_725;
+        let v9_13078 = -(v9_725 * v9_738);
+        let v9_13079 = 0.5 * v9_738 * v9_738;
+        let v9_13080 = Self::__fma(0.0875, qd[5], qd[0]);
+        let v9_13082 = Self::__fma(
             (-0.0875),
             qd[3],
             Self::__fma((-0.1946), qd[4], qd[2]),
         );
-        let v9_13034 = Self::__fma(-(v9_13032), v9_c11, v9_4384 * v9_s11);
-        let v9_13036 = Self::__fma(-(v9_725), v9_13034, v9_738 * v9_13030);
-        let v9_13038 = v9_13032 * v9_s11;
-        let v9_13039 = v9_13038 + v9_4493;
-        let v9_13041 = Self::__fma(-(v9_725), v9_13039, v9_728 * v9_13030);
-        let v9_13042 = 0.5 * v9_748 * v9_748;
-        let v9_13043 = -(v9_791 * v9_745);
-        let v9_13045 = Self::__fma((-0.014), v9_738, Self::__fma(0.0875, qd[5], qd[0]));
-        let v9_13047 = Self::__fma((-0.014), v9_725, -v9_13034);
-        let v9_13049 = Self::__fma(-(v9_13047), v9_c0, -(v9_s0) * v9_13045);
-        let v9_13051 = Self::__fma(v9_791, v9_13049, -(v9_745) * v9_13039);
-        let v9_13052 = 0.5 * v9_791 * v9_791;
-        let v9_13054 = v9_13045 * v9_c0;
-        let v9_13055 = v9_s0 * v9_13047;
-        let v9_13056 = v9_13054 - v9_13055;
-        let v9_13058 = Self::__fma(v9_791, v9_13056, -(v9_13039) * v9_748);
-        let v9_13059 = 0.5 * v9_777 * v9_777;
-        let v9_13060 = -(v9_754 * v9_822);
-        let v9_13061 = Self::__fma((-0.03745), v9_748, -v9_13049);
-        let v9_13063 = Self::__fma(
+        let v9_13084 = Self::__fma(-(v9_13082), v9_c11, v9_4384 * v9_s11);
+        let v9_13086 = Self::__fma(-(v9_725), v9_13084, v9_738 * v9_13080);
+        let v9_13088 = v9_13082 * v9_s11;
+        let v9_13089 = v9_13088 + v9_4493;
+        let v9_13091 = Self::__fma(-(v9_725), v9_13089, v9_728 * v9_13080);
+        let v9_13092 = 0.5 * v9_748 * v9_748;
+        let v9_13093 = -(v9_791 * v9_745);
+        let v9_13095 = Self::__fma((-0.014), v9_738, Self::__fma(0.0875, qd[5], qd[0]));
+        let v9_13097 = Self::__fma((-0.014), v9_725, -v9_13084);
+        let v9_13099 = Self::__fma(-(v9_13097), v9_c0, -(v9_s0) * v9_13095);
+        let v9_13101 = Self::__fma(v9_791, v9_13099, -(v9_745) * v9_13089);
+        let v9_13102 = 0.5 * v9_791 * v9_791;
+        let v9_13104 = v9_13095 * v9_c0;
+        let v9_13105 = v9_s0 * v9_13097;
+        let v9_13106 = v9_13104 - v9_13105;
+        let v9_13108 = Self::__fma(v9_791, v9_13106, -(v9_13089) * v9_748);
+        let v9_13109 = 0.5 * v9_777 * v9_777;
+        let v9_13110 = -(v9_754 * v9_822);
+        let v9_13111 = Self::__fma((-0.03745), v9_748, -v9_13099);
+        let v9_13113 = Self::__fma(
             (-0.03745),
             v9_745,
-            Self::__fma((-0.16), v9_791, v9_13054 - v9_13055),
+            Self::__fma((-0.16), v9_791, v9_13104 - v9_13105),
         );
-        let v9_13065 = Self::__fma(-(v9_13063), v9_s2, -(v9_c2) * v9_13061);
-        let v9_13067 = Self::__fma(0.16, v9_748, v9_13038 + v9_4493);
-        let v9_13069 = Self::__fma(-(v9_754), v9_13067, v9_13065 * v9_822);
-        let v9_13070 = 0.5 * v9_822 * v9_822;
-        let v9_13073 = Self::__fma(-(v9_13061), v9_s2, v9_c2 * v9_13063);
-        let v9_13076 = Self::__fma(-(v9_777), v9_13067, v9_13073 * v9_822);
-        let v9_13077 = 0.5 * v9_708 * v9_708;
-        let v9_13078 = -(v9_708 * v9_960);
-        let v9_13079 = 0.5 * v9_960 * v9_960;
-        let v9_13080 = Self::__fma(0.0875, qd[3], Self::__fma(0.1946, qd[4], qd[2]));
-        let v9_13082 = Self::__fma(v9_4414, v9_s117, -(v9_c117) * v9_13080);
-        let v9_13085 = Self::__fma(v9_12984, v9_960, -(v9_708) * v9_13082);
-        let v9_13086 = v9_13080 * v9_s117;
-        let v9_13087 = v9_4481 + v9_13086;
-        let v9_13090 = Self::__fma(v9_705, v9_12984, -(v9_708) * v9_13087);
-        let v9_13091 = 0.5 * v9_973 * v9_973;
-        let v9_13092 = -(v9_976 * v9_989);
-        let v9_13094 = Self::__fma(0.014, v9_960, Self::__fma((-0.0875), qd[5], qd[0]));
-        let v9_13096 = Self::__fma(0.014, v9_708, -v9_13082);
-        let v9_13098 = Self::__fma(-(v9_c112), v9_13096, -(v9_13094) * v9_s112);
-        let v9_13100 = Self::__fma(v9_13098, v9_989, -(v9_976) * v9_13087);
-        let v9_13101 = 0.5 * v9_989 * v9_989;
-        let v9_13102 = v9_s112 * v9_13096;
-        let v9_13103 = v9_c112 * v9_13094;
-        let v9_13104 = -v9_13102 + v9_13103;
-        let v9_13107 = Self::__fma(-(v9_973), v9_13087, v9_13104 * v9_989);
-        let v9_13108 = 0.5 * v9_994 * v9_994;
-        let v9_13109 = -(v9_998 * v9_1000);
-        let v9_13110 = Self::__fma(0.16, v9_973, v9_4481 + v9_13086);
-        let v9_13112 = Self::__fma(
+        let v9_13115 = Self::__fma(-(v9_13113), v9_s2, -(v9_c2) * v9_13111);
+        let v9_13117 = Self::__fma(0.16, v9_748, v9_13088 + v9_4493);
+        let v9_13119 = Self::__fma(-(v9_754), v9_13117, v9_13115 * v9_822);
+        let v9_13120 = 0.5 * v9_822 * v9_822;
+        let v9_13123 = Self::__fma(-(v9_13111), v9_s2, v9_c2 * v9_13113);
+        let v9_13126 = Self::__fma(-(v9_777), v9_13117, v9_13123 * v9_822);
+        let v9_13127 = 0.5 * v9_708 * v9_708;
+        let v9_13128 = -(v9_708 * v9_960);
+        let v9_13129 = 0.5 * v9_960 * v9_960;
+        let v9_13130 = Self::__fma(0.0875, qd[3], Self::__fma(0.1946, qd[4], qd[2]));
+        let v9_13132 = Self::__fma(v9_4414, v9_s117, -(v9_c117) * v9_13130);
+        let v9_13135 = Self::__fma(v9_13034, v9_960, -(v9_708) * v9_13132);
+        let v9_13136 = v9_13130 * v9_s117;
+        let v9_13137 = v9_4481 + v9_13136;
+        let v9_13140 = Self::__fma(v9_705, v9_13034, -(v9_708) * v9_13137);
+        let v9_13141 = 0.5 * v9_973 * v9_973;
+        let v9_13142 = -(v9_976 * v9_989);
+        let v9_13144 = Self::__fma(0.014, v9_960, Self::__fma((-0.0875), qd[5], qd[0]));
+        let v9_13146 = Self::__fma(0.014, v9_708, -v9_13132);
+        let v9_13148 = Self::__fma(-(v9_c112), v9_13146, -(v9_13144) * v9_s112);
+        let v9_13150 = Self::__fma(v9_13148, v9_989, -(v9_976) * v9_13137);
+        let v9_13151 = 0.5 * v9_989 * v9_989;
+        let v9_13152 = v9_s112 * v9_13146;
+        let v9_13153 = v9_c112 * v9_13144;
+        let v9_13154 = -v9_13152 + v9_13153;
+        let v9_13157 = Self::__fma(-(v9_973), v9_13137, v9_13154 * v9_989);
+        let v9_13158 = 0.5 * v9_994 * v9_994;
+        let v9_13159 = -(v9_998 * v9_1000);
+        let v9_13160 = Self::__fma(0.16, v9_973, v9_4481 + v9_13136);
+        let v9_13162 = Self::__fma(
             (-0.16),
             v9_989,
-            Self::__fma(0.03745, v9_976, -v9_13102 + v9_13103),
+            Self::__fma(0.03745, v9_976, -v9_13152 + v9_13153),
         );
-        let v9_13114 = Self::__fma(0.03745, v9_973, -v9_13098);
-        let v9_13116 = Self::__fma(-(v9_c114), v9_13114, -(v9_s114) * v9_13112);
-        let v9_13118 = Self::__fma(v9_13116, v9_1000, -(v9_13110) * v9_998);
-        let v9_13119 = 0.5 * v9_1000 * v9_1000;
-        let v9_13122 = Self::__fma(-(v9_s114), v9_13114, v9_c114 * v9_13112);
-        let v9_13125 = Self::__fma(-(v9_994), v9_13110, v9_13122 * v9_1000);
-        let v9_13126 = 0.5 * v9_715 * v9_715;
-        let v9_13127 = -(v9_865 * v9_715);
-        let v9_13128 = 0.5 * v9_865 * v9_865;
-        let v9_13130 = Self::__fma((-0.0875), qd[3], Self::__fma(0.1946, qd[4], qd[2]));
-        let v9_13132 = Self::__fma(v9_4414, v9_s46, -(v9_c46) * v9_13130);
-        let v9_13134 = Self::__fma(-(v9_715), v9_13132, v9_865 * v9_13030);
-        let v9_13136 = v9_13130 * v9_s46;
-        let v9_13137 = v9_13136 + v9_4492;
-        let v9_13139 = Self::__fma(-(v9_715), v9_13137, v9_713 * v9_13030);
-        let v9_13140 = 0.5 * v9_867 * v9_867;
-        let v9_13141 = -(v9_910 * v9_871);
-        let v9_13143 = Self::__fma(0.0875, qd[5], Self::__fma((-0.014), v9_865, qd[0]));
-        let v9_13145 = Self::__fma((-0.014), v9_715, -v9_13132);
-        let v9_13147 = Self::__fma(-(v9_13145), v9_c44, -(v9_s44) * v9_13143);
-        let v9_13149 = Self::__fma(v9_910, v9_13147, -(v9_13137) * v9_871);
-        let v9_13150 = 0.5 * v9_910 * v9_910;
-        let v9_13151 = v9_13143 * v9_c44;
-        let v9_13152 = v9_s44 * v9_13145;
-        let v9_13153 = v9_13151 - v9_13152;
-        let v9_13156 = Self::__fma(-(v9_13137), v9_867, v9_910 * v9_13153);
-        let v9_13157 = 0.5 * v9_925 * v9_925;
-        let v9_13158 = -(v9_873 * v9_861);
-        let v9_13159 = Self::__fma(0.16, v9_867, v9_13136 + v9_4492);
-        let v9_13161 = Self::__fma((-0.03745), v9_867, -v9_13147);
-        let v9_13163 = Self::__fma(
+        let v9_13164 = Self::__fma(0.03745, v9_973, -v9_13148);
+        let v9_13166 = Self::__fma(-(v9_c114), v9_13164, -(v9_s114) * v9_13162);
+        let v9_13168 = Self::__fma(v9_13166, v9_1000, -(v9_13160) * v9_998);
+        let v9_13169 = 0.5 * v9_1000 * v9_1000;
+        let v9_13172 = Self::__fma(-(v9_s114), v9_13164, v9_c114 * v9_13162);
+        let v9_13175 = Self::__fma(-(v9_994), v9_13160, v9_13172 * v9_1000);
+        let v9_13176 = 0.5 * v9_715 * v9_715;
+        let v9_13177 = -(v9_865 * v9_715);
+        let v9_13178 = 0.5 * v9_865 * v9_865;
+        let v9_13180 = Self::__fma((-0.0875), qd[3], Self::__fma(0.1946, qd[4], qd[2]));
+        let v9_13182 = Self::__fma(v9_4414, v9_s46, -(v9_c46) * v9_13180);
+        let v9_13184 = Self::__fma(-(v9_715), v9_13182, v9_865 * v9_13080);
+        let v9_13186 = v9_13180 * v9_s46;
+        let v9_13187 = v9_13186 + v9_4492;
+        let v9_13189 = Self::__fma(-(v9_715), v9_13187, v9_713 * v9_13080);
+        let v9_13190 = 0.5 * v9_867 * v9_867;
+        let v9_13191 = -(v9_910 * v9_871);
+        let v9_13193 = Self::__fma(0.0875, qd[5], Self::__fma((-0.014), v9_865, qd[0]));
+        let v9_13195 = Self::__fma((-0.014), v9_715, -v9_13182);
+        let v9_13197 = Self::__fma(-(v9_13195), v9_c44, -(v9_s44) * v9_13193);
+        let v9_13199 = Self::__fma(v9_910, v9_13197, -(v9_13187) * v9_871);
+        let v9_13200 = 0.5 * v9_910 * v9_910;
+        let v9_13201 = v9_13193 * v9_c44;
+        let v9_13202 = v9_s44 * v9_13195;
+        let v9_13203 = v9_13201 - v9_13202;
+        let v9_13206 = Self::__fma(-(v9_13187), v9_867, v9_910 * v9_13203);
+        let v9_13207 = 0.5 * v9_925 * v9_925;
+        let v9_13208 = -(v9_873 * v9_861);
+        let v9_13209 = Self::__fma(0.16, v9_867, v9_13186 + v9_4492);
+        let v9_13211 = Self::__fma((-0.03745), v9_867, -v9_13197);
+        let v9_13213 = Self::__fma(
             (-0.03745),
             v9_871,
-            Self::__fma((-0.16), v9_910, v9_13151 - v9_13152),
+            Self::__fma((-0.16), v9_910, v9_13201 - v9_13202),
         );
-        let v9_13165 = Self::__fma(-(v9_s42), v9_13163, -(v9_c42) * v9_13161);
-        let v9_13167 = Self::__fma(v9_13165, v9_861, -(v9_13159) * v9_873);
-        let v9_13168 = 0.5 * v9_861 * v9_861;
-        let v9_13172 = Self::__fma(v9_c42, v9_13163, -(v9_s42) * v9_13161);
-        let v9_13174 = Self::__fma(v9_861, v9_13172, -(v9_13159) * v9_925);
+        let v9_13215 = Self::__fma(-(v9_s42), v9_13213, -(v9_c42) * v9_13211);
+        let v9_13217 = Self::__fma(v9_13215, v9_861, -(v9_13209) * v9_873);
+        let v9_13218 = 0.5 * v9_861 * v9_861;
+        let v9_13222 = Self::__fma(v9_c42, v9_13213, -(v9_s42) * v9_13211);
+        let v9_13224 = Self::__fma(v9_861, v9_13222, -(v9_13209) * v9_925);
         <::nalgebra::SVector<
             f64,
             94,
         >>::from([
-            v9_12967,
+            v9_13017,
             v9_1434,
             v9_800,
             v9_802,
-            v9_12968,
-            v9_12969,
-            v9_12970,
-            v9_12971,
-            v9_12972,
-            v9_12976,
-            v9_12977,
-            v9_1085,
-            v9_12978,
-            v9_8780,
-            v9_12979,
-            v9_12986,
-            v9_12991,
-            v9_12992,
-            v9_1131,
-            v9_9939,
-            v9_12993,
-            v9_13001,
-            v9_13002,
-            v9_13008,
-            v9_13009,
-            v9_1142,
-            v9_9940,
-            v9_13010,
+            v9_13018,
             v9_13019,
             v9_13020,
+            v9_13021,
+            v9_13022,
             v9_13026,
             v9_13027,
-            v9_781,
+            v9_1085,
             v9_13028,
-            v9_8875,
+            v9_8832,
             v9_13029,
             v9_13036,
             v9_13041,
             v9_13042,
-            v9_792,
-            v9_9947,
+            v9_1131,
+            v9_9991,
             v9_13043,
             v9_13051,
             v9_13052,
             v9_13058,
             v9_13059,
-            v9_837,
-            v9_9948,
+            v9_1142,
+            v9_9992,
             v9_13060,
             v9_13069,
             v9_13070,
             v9_13076,
             v9_13077,
-            v9_953,
+            v9_781,
             v9_13078,
-            v9_8970,
+            v9_8927,
             v9_13079,
-            v9_13085,
-            v9_13090,
+            v9_13086,
             v9_13091,
-            v9_1008,
-            v9_9955,
             v9_13092,
-            v9_13100,
+            v9_792,
+            v9_9999,
+            v9_13093,
             v9_13101,
-            v9_13107,
+            v9_13102,
             v9_13108,
-            v9_1025,
-            v9_9956,
             v9_13109,
-            v9_13118,
+            v9_837,
+            v9_10000,
+            v9_13110,
             v9_13119,
-            v9_13125,
+            v9_13120,
             v9_13126,
-            v9_891,
             v9_13127,
-            v9_9065,
+            v9_953,
             v9_13128,
-            v9_13134,
-            v9_13139,
+            v9_9022,
+            v9_13129,
+            v9_13135,
             v9_13140,
-            v9_911,
-            v9_9963,
             v9_13141,
-            v9_13149,
+            v9_1008,
+            v9_10007,
+            v9_13142,
             v9_13150,
-            v9_13156,
+            v9_13151,
             v9_13157,
-            v9_938,
-            v9_9964,
             v9_13158,
-            v9_13167,
+            v9_1025,
+            v9_10008,
+            v9_13159,
             v9_13168,
-            v9_13174,
+            v9_13169,
+            v9_13175,
+            v9_13176,
+            v9_891,
+            v9_13177,
+            v9_9117,
+            v9_13178,
+            v9_13184,
+            v9_13189,
+            v9_13190,
+            v9_911,
+            v9_10015,
+            v9_13191,
+            v9_13199,
+            v9_13200,
+            v9_13206,
+            v9_13207,
+            v9_938,
+            v9_10016,
+            v9_13208,
+            v9_13217,
+            v9_13218,
+            v9_13224,
         ])
     }
     /// The potential energy's regressor y_U(q) (94 entries): U = y_U·Π + U₀ for the base parameters Π of
@@ -35190,55 +36007,55 @@ impl Solo {
                 ),
             ),
         );
-        let v11_13266 = Self::__fma((-2.0), v11_14, Self::__fma((-2.0), v11_2517, 1.0));
-        let v11_13267 = v11_13266 * v11_7628;
-        let v11_13268 = Self::__fma(2.0, v11_23, 2.0 * v11_22);
-        let v11_13269 = v11_13268 * v11_7597;
-        let v11_13270 = q[5] * q[6];
-        let v11_13271 = q[4] * q[3];
-        let v11_13272 = Self::__fma(2.0, v11_13271, (-2.0) * v11_13270);
-        let v11_13273 = v11_7661 * v11_13272;
-        let v11_13274 = Self::__fma(
+        let v11_13316 = Self::__fma((-2.0), v11_14, Self::__fma((-2.0), v11_2517, 1.0));
+        let v11_13317 = v11_13316 * v11_7628;
+        let v11_13318 = Self::__fma(2.0, v11_23, 2.0 * v11_22);
+        let v11_13319 = v11_13318 * v11_7597;
+        let v11_13320 = q[5] * q[6];
+        let v11_13321 = q[4] * q[3];
+        let v11_13322 = Self::__fma(2.0, v11_13321, (-2.0) * v11_13320);
+        let v11_13323 = v11_7661 * v11_13322;
+        let v11_13324 = Self::__fma(
             0.39999955360049816,
-            v11_13273,
+            v11_13323,
             Self::__fma(
                 0.39999955360049816,
-                v11_13269,
-                Self::__fma(0.39999955360049816, v11_13267, q[0]),
+                v11_13319,
+                Self::__fma(0.39999955360049816, v11_13317, q[0]),
             ),
         );
-        let v11_13275 = Self::__fma((-2.0), v11_15, Self::__fma((-2.0), v11_2517, 1.0));
-        let v11_13276 = v11_7661 * v11_13275;
-        let v11_13277 = Self::__fma((-2.0), v11_9, 2.0 * v11_6);
-        let v11_13278 = v11_7597 * v11_13277;
-        let v11_13279 = Self::__fma(2.0, v11_13271, 2.0 * v11_13270);
-        let v11_13280 = v11_13279 * v11_7628;
-        let v11_13282 = Self::__fma(
+        let v11_13325 = Self::__fma((-2.0), v11_15, Self::__fma((-2.0), v11_2517, 1.0));
+        let v11_13326 = v11_7661 * v11_13325;
+        let v11_13327 = Self::__fma((-2.0), v11_9, 2.0 * v11_6);
+        let v11_13328 = v11_7597 * v11_13327;
+        let v11_13329 = Self::__fma(2.0, v11_13321, 2.0 * v11_13320);
+        let v11_13330 = v11_13329 * v11_7628;
+        let v11_13332 = Self::__fma(
             0.39999955360049816,
-            v11_13280,
+            v11_13330,
             Self::__fma(
                 0.39999955360049816,
-                v11_13278,
-                Self::__fma(0.39999955360049816, v11_13276, q[1]),
+                v11_13328,
+                Self::__fma(0.39999955360049816, v11_13326, q[1]),
             ),
         );
-        let v11_13283 = v11_7628 * v11_24;
-        let v11_13284 = v11_7597 * v11_16;
-        let v11_13285 = v11_10 * v11_7661;
-        let v11_13286 = Self::__fma(
+        let v11_13333 = v11_7628 * v11_24;
+        let v11_13334 = v11_7597 * v11_16;
+        let v11_13335 = v11_10 * v11_7661;
+        let v11_13336 = Self::__fma(
             0.39999955360049816,
-            v11_13285,
+            v11_13335,
             Self::__fma(
                 0.39999955360049816,
-                v11_13284,
-                Self::__fma(0.39999955360049816, v11_13283, q[2]),
+                v11_13334,
+                Self::__fma(0.39999955360049816, v11_13333, q[2]),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 3, 1>>::zeros();
-            m[(0, 0)] = v11_13274;
-            m[(1, 0)] = v11_13282;
-            m[(2, 0)] = v11_13286;
+            m[(0, 0)] = v11_13324;
+            m[(1, 0)] = v11_13332;
+            m[(2, 0)] = v11_13336;
             m
         }
     }
@@ -38554,7 +39371,7 @@ impl Solo {
                 ),
             ),
         );
-        let v15_13918 = Self::__fma(
+        let v15_13968 = Self::__fma(
             v15_10,
             v15_7661,
             Self::__fma(
@@ -38563,10 +39380,10 @@ impl Solo {
                 Self::__fma(v15_7628, v15_24, 2.50000279 * q[2]),
             ),
         );
-        let v15_13919 = 9.81 * v15_13918;
+        let v15_13969 = 9.81 * v15_13968;
         {
             let mut m = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-            m[(0, 0)] = v15_13919;
+            m[(0, 0)] = v15_13969;
             m
         }
     }
@@ -38709,115 +39526,115 @@ impl Solo {
         let v17_2517 = q[5] * q[5];
         let v17_2914 = v17_s74 * v17_c70;
         let v17_3024 = v17_c74 * v17_c70;
-        let v17_13177 = Self::__fma(v17_s74, v17_16, v17_10 * v17_c74);
-        let v17_13181 = v17_10 * v17_s70 * v17_s74;
-        let v17_13182 = v17_c74 * v17_s70 * v17_16;
-        let v17_13266 = Self::__fma((-2.0), v17_14, Self::__fma((-2.0), v17_2517, 1.0));
-        let v17_13268 = Self::__fma(2.0, v17_23, 2.0 * v17_22);
-        let v17_13270 = q[5] * q[6];
-        let v17_13271 = q[4] * q[3];
-        let v17_13272 = Self::__fma(2.0, v17_13271, (-2.0) * v17_13270);
-        let v17_13275 = Self::__fma((-2.0), v17_15, Self::__fma((-2.0), v17_2517, 1.0));
-        let v17_13277 = Self::__fma((-2.0), v17_9, 2.0 * v17_6);
-        let v17_13279 = Self::__fma(2.0, v17_13271, 2.0 * v17_13270);
-        let v17_13926 = Self::__fma(v17_c74, v17_13272, v17_s74 * v17_13268);
-        let v17_13931 = Self::__fma((-0.16), v17_3024, 0.05145 * v17_s74);
-        let v17_13933 = Self::__fma(
+        let v17_13227 = Self::__fma(v17_s74, v17_16, v17_10 * v17_c74);
+        let v17_13231 = v17_10 * v17_s70 * v17_s74;
+        let v17_13232 = v17_c74 * v17_s70 * v17_16;
+        let v17_13316 = Self::__fma((-2.0), v17_14, Self::__fma((-2.0), v17_2517, 1.0));
+        let v17_13318 = Self::__fma(2.0, v17_23, 2.0 * v17_22);
+        let v17_13320 = q[5] * q[6];
+        let v17_13321 = q[4] * q[3];
+        let v17_13322 = Self::__fma(2.0, v17_13321, (-2.0) * v17_13320);
+        let v17_13325 = Self::__fma((-2.0), v17_15, Self::__fma((-2.0), v17_2517, 1.0));
+        let v17_13327 = Self::__fma((-2.0), v17_9, 2.0 * v17_6);
+        let v17_13329 = Self::__fma(2.0, v17_13321, 2.0 * v17_13320);
+        let v17_13976 = Self::__fma(v17_c74, v17_13322, v17_s74 * v17_13318);
+        let v17_13981 = Self::__fma((-0.16), v17_3024, 0.05145 * v17_s74);
+        let v17_13983 = Self::__fma(
             0.16,
             v17_2914,
             Self::__fma(0.05145, v17_c74, 0.0875),
         );
-        let v17_13935 = Self::__fma((-0.16), v17_s70, 0.1946);
-        let v17_13944 = Self::__fma(v17_s74, v17_13277, v17_c74 * v17_13275);
-        let v17_13958 = Self::__fma(0.16, v17_3024, (-0.05145) * v17_s74);
-        let v17_13959 = v17_13958 * v17_13272;
-        let v17_13961 = Self::__fma(v17_13268, v17_13933, v17_13959);
-        let v17_13963 = Self::__fma(0.16, v17_s70, (-0.1946));
-        let v17_13965 = Self::__fma(v17_13268, v17_13963, v17_13266 * v17_13931);
-        let v17_13967 = Self::__fma(
+        let v17_13985 = Self::__fma((-0.16), v17_s70, 0.1946);
+        let v17_13994 = Self::__fma(v17_s74, v17_13327, v17_c74 * v17_13325);
+        let v17_14007 = Self::__fma(0.16, v17_3024, (-0.05145) * v17_s74);
+        let v17_14008 = v17_14007 * v17_13322;
+        let v17_14010 = Self::__fma(v17_13318, v17_13983, v17_14008);
+        let v17_14012 = Self::__fma(0.16, v17_s70, (-0.1946));
+        let v17_14014 = Self::__fma(v17_13318, v17_14012, v17_13316 * v17_13981);
+        let v17_14016 = Self::__fma(
             (-0.16),
             v17_2914,
             Self::__fma((-0.05145), v17_c74, (-0.0875)),
         );
-        let v17_13969 = Self::__fma(v17_13266, v17_13967, v17_13272 * v17_13935);
-        let v17_13970 = Self::__fma(0.16, v17_2914, 0.05145 * v17_c74);
-        let v17_13972 = Self::__fma(v17_13970, v17_13268, v17_13959);
-        let v17_13973 = v17_c74 * v17_s70 * v17_13268;
-        let v17_13974 = v17_s70 * v17_s74 * v17_13272;
-        let v17_13975 = Self::__fma(0.16, v17_2914, 0.03745 * v17_c74);
-        let v17_13977 = Self::__fma((-0.16), v17_3024, 0.03745 * v17_s74);
-        let v17_13979 = Self::__fma(v17_c74, v17_13977, -(v17_s74) * v17_13975);
-        let v17_13981 = Self::__fma(
-            v17_13266,
-            v17_13979,
-            Self::__fma((-0.16), v17_13974, 0.16 * v17_13973),
+        let v17_14018 = Self::__fma(v17_13316, v17_14016, v17_13322 * v17_13985);
+        let v17_14019 = Self::__fma(0.16, v17_2914, 0.05145 * v17_c74);
+        let v17_14021 = Self::__fma(v17_14019, v17_13318, v17_14008);
+        let v17_14022 = v17_c74 * v17_s70 * v17_13318;
+        let v17_14023 = v17_s70 * v17_s74 * v17_13322;
+        let v17_14024 = Self::__fma(0.16, v17_2914, 0.03745 * v17_c74);
+        let v17_14026 = Self::__fma((-0.16), v17_3024, 0.03745 * v17_s74);
+        let v17_14028 = Self::__fma(v17_c74, v17_14026, -(v17_s74) * v17_14024);
+        let v17_14030 = Self::__fma(
+            v17_13316,
+            v17_14028,
+            Self::__fma((-0.16), v17_14023, 0.16 * v17_14022),
         );
-        let v17_13982 = v17_13958 * v17_13275;
-        let v17_13984 = Self::__fma(v17_13277, v17_13933, v17_13982);
-        let v17_13987 = Self::__fma(v17_13279, v17_13931, v17_13277 * v17_13963);
-        let v17_13990 = Self::__fma(v17_13275, v17_13935, v17_13279 * v17_13967);
-        let v17_13992 = Self::__fma(v17_13970, v17_13277, v17_13982);
-        let v17_13994 = v17_s70 * v17_s74 * v17_13275;
-        let v17_13995 = v17_c74 * v17_s70 * v17_13277;
-        let v17_13996 = Self::__fma(
-            v17_13279,
-            v17_13979,
-            Self::__fma(0.16, v17_13995, (-0.16) * v17_13994),
+        let v17_14031 = v17_14007 * v17_13325;
+        let v17_14033 = Self::__fma(v17_13327, v17_13983, v17_14031);
+        let v17_14036 = Self::__fma(v17_13329, v17_13981, v17_13327 * v17_14012);
+        let v17_14039 = Self::__fma(v17_13325, v17_13985, v17_13329 * v17_14016);
+        let v17_14041 = Self::__fma(v17_14019, v17_13327, v17_14031);
+        let v17_14043 = v17_s70 * v17_s74 * v17_13325;
+        let v17_14044 = v17_c74 * v17_s70 * v17_13327;
+        let v17_14045 = Self::__fma(
+            v17_13329,
+            v17_14028,
+            Self::__fma(0.16, v17_14044, (-0.16) * v17_14043),
         );
-        let v17_13998 = v17_10 * v17_13958;
-        let v17_13999 = Self::__fma(v17_13933, v17_16, v17_13998);
-        let v17_14002 = Self::__fma(v17_13931, v17_24, v17_13963 * v17_16);
-        let v17_14005 = Self::__fma(v17_13967, v17_24, v17_10 * v17_13935);
-        let v17_14007 = Self::__fma(v17_13970, v17_16, v17_13998);
-        let v17_14009 = Self::__fma(
-            v17_13979,
+        let v17_14047 = v17_10 * v17_14007;
+        let v17_14048 = Self::__fma(v17_13983, v17_16, v17_14047);
+        let v17_14051 = Self::__fma(v17_13981, v17_24, v17_14012 * v17_16);
+        let v17_14054 = Self::__fma(v17_14016, v17_24, v17_10 * v17_13985);
+        let v17_14056 = Self::__fma(v17_14019, v17_16, v17_14047);
+        let v17_14058 = Self::__fma(
+            v17_14028,
             v17_24,
-            Self::__fma(0.16, v17_13182, (-0.16) * v17_13181),
+            Self::__fma(0.16, v17_13232, (-0.16) * v17_13231),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v17_13266;
-            m[(0, 1)] = v17_13272;
-            m[(0, 2)] = v17_13268;
-            m[(0, 3)] = v17_13961;
-            m[(0, 4)] = v17_13965;
-            m[(0, 5)] = v17_13969;
-            m[(0, 6)] = v17_13972;
-            m[(0, 7)] = v17_13981;
-            m[(1, 0)] = v17_13279;
-            m[(1, 1)] = v17_13275;
-            m[(1, 2)] = v17_13277;
-            m[(1, 3)] = v17_13984;
-            m[(1, 4)] = v17_13987;
-            m[(1, 5)] = v17_13990;
-            m[(1, 6)] = v17_13992;
-            m[(1, 7)] = v17_13996;
+            m[(0, 0)] = v17_13316;
+            m[(0, 1)] = v17_13322;
+            m[(0, 2)] = v17_13318;
+            m[(0, 3)] = v17_14010;
+            m[(0, 4)] = v17_14014;
+            m[(0, 5)] = v17_14018;
+            m[(0, 6)] = v17_14021;
+            m[(0, 7)] = v17_14030;
+            m[(1, 0)] = v17_13329;
+            m[(1, 1)] = v17_13325;
+            m[(1, 2)] = v17_13327;
+            m[(1, 3)] = v17_14033;
+            m[(1, 4)] = v17_14036;
+            m[(1, 5)] = v17_14039;
+            m[(1, 6)] = v17_14041;
+            m[(1, 7)] = v17_14045;
             m[(2, 0)] = v17_24;
             m[(2, 1)] = v17_10;
             m[(2, 2)] = v17_16;
-            m[(2, 3)] = v17_13999;
-            m[(2, 4)] = v17_14002;
-            m[(2, 5)] = v17_14005;
-            m[(2, 6)] = v17_14007;
-            m[(2, 7)] = v17_14009;
-            m[(3, 3)] = v17_13266;
-            m[(3, 4)] = v17_13272;
-            m[(3, 5)] = v17_13268;
-            m[(3, 6)] = v17_13266;
-            m[(3, 7)] = v17_13926;
-            m[(3, 8)] = v17_13926;
-            m[(4, 3)] = v17_13279;
-            m[(4, 4)] = v17_13275;
-            m[(4, 5)] = v17_13277;
-            m[(4, 6)] = v17_13279;
-            m[(4, 7)] = v17_13944;
-            m[(4, 8)] = v17_13944;
+            m[(2, 3)] = v17_14048;
+            m[(2, 4)] = v17_14051;
+            m[(2, 5)] = v17_14054;
+            m[(2, 6)] = v17_14056;
+            m[(2, 7)] = v17_14058;
+            m[(3, 3)] = v17_13316;
+            m[(3, 4)] = v17_13322;
+            m[(3, 5)] = v17_13318;
+            m[(3, 6)] = v17_13316;
+            m[(3, 7)] = v17_13976;
+            m[(3, 8)] = v17_13976;
+            m[(4, 3)] = v17_13329;
+            m[(4, 4)] = v17_13325;
+            m[(4, 5)] = v17_13327;
+            m[(4, 6)] = v17_13329;
+            m[(4, 7)] = v17_13994;
+            m[(4, 8)] = v17_13994;
             m[(5, 3)] = v17_24;
             m[(5, 4)] = v17_10;
             m[(5, 5)] = v17_16;
             m[(5, 6)] = v17_24;
-            m[(5, 7)] = v17_13177;
-            m[(5, 8)] = v17_13177;
+            m[(5, 7)] = v17_13227;
+            m[(5, 8)] = v17_13227;
             m
         }
     }
@@ -39252,115 +40069,115 @@ impl Solo {
         let v21_2517 = q[5] * q[5];
         let v21_2924 = v21_s11 * v21_c0;
         let v21_3001 = v21_c0 * v21_c11;
-        let v21_13199 = Self::__fma(v21_s11, v21_16, v21_10 * v21_c11);
-        let v21_13203 = v21_s0 * v21_16 * v21_c11;
-        let v21_13204 = v21_s0 * v21_10 * v21_s11;
-        let v21_13266 = Self::__fma((-2.0), v21_14, Self::__fma((-2.0), v21_2517, 1.0));
-        let v21_13268 = Self::__fma(2.0, v21_23, 2.0 * v21_22);
-        let v21_13270 = q[5] * q[6];
-        let v21_13271 = q[4] * q[3];
-        let v21_13272 = Self::__fma(2.0, v21_13271, (-2.0) * v21_13270);
-        let v21_13275 = Self::__fma((-2.0), v21_15, Self::__fma((-2.0), v21_2517, 1.0));
-        let v21_13277 = Self::__fma((-2.0), v21_9, 2.0 * v21_6);
-        let v21_13279 = Self::__fma(2.0, v21_13271, 2.0 * v21_13270);
-        let v21_14103 = Self::__fma(v21_s11, v21_13268, v21_13272 * v21_c11);
-        let v21_14108 = Self::__fma((-0.16), v21_s0, 0.1946);
-        let v21_14110 = Self::__fma(
+        let v21_13249 = Self::__fma(v21_s11, v21_16, v21_10 * v21_c11);
+        let v21_13253 = v21_s0 * v21_16 * v21_c11;
+        let v21_13254 = v21_s0 * v21_10 * v21_s11;
+        let v21_13316 = Self::__fma((-2.0), v21_14, Self::__fma((-2.0), v21_2517, 1.0));
+        let v21_13318 = Self::__fma(2.0, v21_23, 2.0 * v21_22);
+        let v21_13320 = q[5] * q[6];
+        let v21_13321 = q[4] * q[3];
+        let v21_13322 = Self::__fma(2.0, v21_13321, (-2.0) * v21_13320);
+        let v21_13325 = Self::__fma((-2.0), v21_15, Self::__fma((-2.0), v21_2517, 1.0));
+        let v21_13327 = Self::__fma((-2.0), v21_9, 2.0 * v21_6);
+        let v21_13329 = Self::__fma(2.0, v21_13321, 2.0 * v21_13320);
+        let v21_14152 = Self::__fma(v21_s11, v21_13318, v21_13322 * v21_c11);
+        let v21_14157 = Self::__fma((-0.16), v21_s0, 0.1946);
+        let v21_14159 = Self::__fma(
             (-0.05145),
             v21_c11,
             Self::__fma(0.16, v21_2924, (-0.0875)),
         );
-        let v21_14112 = Self::__fma((-0.05145), v21_s11, (-0.16) * v21_3001);
-        let v21_14121 = Self::__fma(v21_s11, v21_13277, v21_13275 * v21_c11);
-        let v21_14135 = Self::__fma(0.05145, v21_s11, 0.16 * v21_3001);
-        let v21_14136 = v21_14135 * v21_13272;
-        let v21_14137 = Self::__fma(v21_14110, v21_13268, v21_14136);
-        let v21_14138 = Self::__fma(0.16, v21_s0, (-0.1946));
-        let v21_14141 = Self::__fma(v21_13266, v21_14112, v21_13268 * v21_14138);
-        let v21_14142 = Self::__fma(
+        let v21_14161 = Self::__fma((-0.05145), v21_s11, (-0.16) * v21_3001);
+        let v21_14170 = Self::__fma(v21_s11, v21_13327, v21_13325 * v21_c11);
+        let v21_14184 = Self::__fma(0.05145, v21_s11, 0.16 * v21_3001);
+        let v21_14185 = v21_14184 * v21_13322;
+        let v21_14186 = Self::__fma(v21_14159, v21_13318, v21_14185);
+        let v21_14187 = Self::__fma(0.16, v21_s0, (-0.1946));
+        let v21_14190 = Self::__fma(v21_13316, v21_14161, v21_13318 * v21_14187);
+        let v21_14191 = Self::__fma(
             0.05145,
             v21_c11,
             Self::__fma((-0.16), v21_2924, 0.0875),
         );
-        let v21_14145 = Self::__fma(v21_13272, v21_14108, v21_13266 * v21_14142);
-        let v21_14146 = Self::__fma((-0.05145), v21_c11, 0.16 * v21_2924);
-        let v21_14148 = Self::__fma(v21_13268, v21_14146, v21_14136);
-        let v21_14149 = v21_s0 * v21_s11 * v21_13272;
-        let v21_14150 = Self::__fma((-0.03745), v21_s11, (-0.16) * v21_3001);
-        let v21_14152 = Self::__fma((-0.03745), v21_c11, 0.16 * v21_2924);
-        let v21_14154 = Self::__fma(-(v21_s11), v21_14152, v21_14150 * v21_c11);
-        let v21_14156 = v21_s0 * v21_13268 * v21_c11;
-        let v21_14157 = Self::__fma(
-            v21_13266,
-            v21_14154,
-            Self::__fma(0.16, v21_14156, (-0.16) * v21_14149),
+        let v21_14194 = Self::__fma(v21_13322, v21_14157, v21_13316 * v21_14191);
+        let v21_14195 = Self::__fma((-0.05145), v21_c11, 0.16 * v21_2924);
+        let v21_14197 = Self::__fma(v21_13318, v21_14195, v21_14185);
+        let v21_14198 = v21_s0 * v21_s11 * v21_13322;
+        let v21_14199 = Self::__fma((-0.03745), v21_s11, (-0.16) * v21_3001);
+        let v21_14201 = Self::__fma((-0.03745), v21_c11, 0.16 * v21_2924);
+        let v21_14203 = Self::__fma(-(v21_s11), v21_14201, v21_14199 * v21_c11);
+        let v21_14205 = v21_s0 * v21_13318 * v21_c11;
+        let v21_14206 = Self::__fma(
+            v21_13316,
+            v21_14203,
+            Self::__fma(0.16, v21_14205, (-0.16) * v21_14198),
         );
-        let v21_14159 = v21_14135 * v21_13275;
-        let v21_14160 = Self::__fma(v21_14110, v21_13277, v21_14159);
-        let v21_14163 = Self::__fma(v21_13279, v21_14112, v21_14138 * v21_13277);
-        let v21_14166 = Self::__fma(v21_13279, v21_14142, v21_13275 * v21_14108);
-        let v21_14168 = Self::__fma(v21_13277, v21_14146, v21_14159);
-        let v21_14169 = v21_s0 * v21_13277 * v21_c11;
-        let v21_14171 = v21_s0 * v21_s11 * v21_13275;
-        let v21_14172 = Self::__fma(
-            v21_13279,
-            v21_14154,
-            Self::__fma((-0.16), v21_14171, 0.16 * v21_14169),
+        let v21_14208 = v21_14184 * v21_13325;
+        let v21_14209 = Self::__fma(v21_14159, v21_13327, v21_14208);
+        let v21_14212 = Self::__fma(v21_13329, v21_14161, v21_14187 * v21_13327);
+        let v21_14215 = Self::__fma(v21_13329, v21_14191, v21_13325 * v21_14157);
+        let v21_14217 = Self::__fma(v21_13327, v21_14195, v21_14208);
+        let v21_14218 = v21_s0 * v21_13327 * v21_c11;
+        let v21_14220 = v21_s0 * v21_s11 * v21_13325;
+        let v21_14221 = Self::__fma(
+            v21_13329,
+            v21_14203,
+            Self::__fma((-0.16), v21_14220, 0.16 * v21_14218),
         );
-        let v21_14173 = v21_10 * v21_14135;
-        let v21_14175 = Self::__fma(v21_14110, v21_16, v21_14173);
-        let v21_14178 = Self::__fma(v21_14138, v21_16, v21_14112 * v21_24);
-        let v21_14181 = Self::__fma(v21_10, v21_14108, v21_14142 * v21_24);
-        let v21_14183 = Self::__fma(v21_14146, v21_16, v21_14173);
-        let v21_14185 = Self::__fma(
-            v21_14154,
+        let v21_14222 = v21_10 * v21_14184;
+        let v21_14224 = Self::__fma(v21_14159, v21_16, v21_14222);
+        let v21_14227 = Self::__fma(v21_14187, v21_16, v21_14161 * v21_24);
+        let v21_14230 = Self::__fma(v21_10, v21_14157, v21_14191 * v21_24);
+        let v21_14232 = Self::__fma(v21_14195, v21_16, v21_14222);
+        let v21_14234 = Self::__fma(
+            v21_14203,
             v21_24,
-            Self::__fma((-0.16), v21_13204, 0.16 * v21_13203),
+            Self::__fma((-0.16), v21_13254, 0.16 * v21_13253),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v21_13266;
-            m[(0, 1)] = v21_13272;
-            m[(0, 2)] = v21_13268;
-            m[(0, 3)] = v21_14137;
-            m[(0, 4)] = v21_14141;
-            m[(0, 5)] = v21_14145;
-            m[(0, 9)] = v21_14148;
-            m[(0, 10)] = v21_14157;
-            m[(1, 0)] = v21_13279;
-            m[(1, 1)] = v21_13275;
-            m[(1, 2)] = v21_13277;
-            m[(1, 3)] = v21_14160;
-            m[(1, 4)] = v21_14163;
-            m[(1, 5)] = v21_14166;
-            m[(1, 9)] = v21_14168;
-            m[(1, 10)] = v21_14172;
+            m[(0, 0)] = v21_13316;
+            m[(0, 1)] = v21_13322;
+            m[(0, 2)] = v21_13318;
+            m[(0, 3)] = v21_14186;
+            m[(0, 4)] = v21_14190;
+            m[(0, 5)] = v21_14194;
+            m[(0, 9)] = v21_14197;
+            m[(0, 10)] = v21_14206;
+            m[(1, 0)] = v21_13329;
+            m[(1, 1)] = v21_13325;
+            m[(1, 2)] = v21_13327;
+            m[(1, 3)] = v21_14209;
+            m[(1, 4)] = v21_14212;
+            m[(1, 5)] = v21_14215;
+            m[(1, 9)] = v21_14217;
+            m[(1, 10)] = v21_14221;
             m[(2, 0)] = v21_24;
             m[(2, 1)] = v21_10;
             m[(2, 2)] = v21_16;
-            m[(2, 3)] = v21_14175;
-            m[(2, 4)] = v21_14178;
-            m[(2, 5)] = v21_14181;
-            m[(2, 9)] = v21_14183;
-            m[(2, 10)] = v21_14185;
-            m[(3, 3)] = v21_13266;
-            m[(3, 4)] = v21_13272;
-            m[(3, 5)] = v21_13268;
-            m[(3, 9)] = v21_13266;
-            m[(3, 10)] = v21_14103;
-            m[(3, 11)] = v21_14103;
-            m[(4, 3)] = v21_13279;
-            m[(4, 4)] = v21_13275;
-            m[(4, 5)] = v21_13277;
-            m[(4, 9)] = v21_13279;
-            m[(4, 10)] = v21_14121;
-            m[(4, 11)] = v21_14121;
+            m[(2, 3)] = v21_14224;
+            m[(2, 4)] = v21_14227;
+            m[(2, 5)] = v21_14230;
+            m[(2, 9)] = v21_14232;
+            m[(2, 10)] = v21_14234;
+            m[(3, 3)] = v21_13316;
+            m[(3, 4)] = v21_13322;
+            m[(3, 5)] = v21_13318;
+            m[(3, 9)] = v21_13316;
+            m[(3, 10)] = v21_14152;
+            m[(3, 11)] = v21_14152;
+            m[(4, 3)] = v21_13329;
+            m[(4, 4)] = v21_13325;
+            m[(4, 5)] = v21_13327;
+            m[(4, 9)] = v21_13329;
+            m[(4, 10)] = v21_14170;
+            m[(4, 11)] = v21_14170;
             m[(5, 3)] = v21_24;
             m[(5, 4)] = v21_10;
             m[(5, 5)] = v21_16;
             m[(5, 9)] = v21_24;
-            m[(5, 10)] = v21_13199;
-            m[(5, 11)] = v21_13199;
+            m[(5, 10)] = v21_13249;
+            m[(5, 11)] = v21_13249;
             m
         }
     }
@@ -39791,115 +40608,115 @@ impl Solo {
         let v25_2517 = q[5] * q[5];
         let v25_2947 = v25_c112 * v25_s117;
         let v25_3058 = v25_c117 * v25_c112;
-        let v25_13221 = Self::__fma(v25_c117, v25_10, v25_s117 * v25_16);
-        let v25_13225 = v25_c117 * v25_s112 * v25_16;
-        let v25_13226 = v25_10 * v25_s112 * v25_s117;
-        let v25_13266 = Self::__fma((-2.0), v25_14, Self::__fma((-2.0), v25_2517, 1.0));
-        let v25_13268 = Self::__fma(2.0, v25_23, 2.0 * v25_22);
-        let v25_13270 = q[5] * q[6];
-        let v25_13271 = q[4] * q[3];
-        let v25_13272 = Self::__fma(2.0, v25_13271, (-2.0) * v25_13270);
-        let v25_13275 = Self::__fma((-2.0), v25_15, Self::__fma((-2.0), v25_2517, 1.0));
-        let v25_13277 = Self::__fma((-2.0), v25_9, 2.0 * v25_6);
-        let v25_13279 = Self::__fma(2.0, v25_13271, 2.0 * v25_13270);
-        let v25_14279 = Self::__fma(v25_13268, v25_s117, v25_c117 * v25_13272);
-        let v25_14284 = Self::__fma((-0.16), v25_s112, (-0.1946));
-        let v25_14286 = Self::__fma(
+        let v25_13271 = Self::__fma(v25_c117, v25_10, v25_s117 * v25_16);
+        let v25_13275 = v25_c117 * v25_s112 * v25_16;
+        let v25_13276 = v25_10 * v25_s112 * v25_s117;
+        let v25_13316 = Self::__fma((-2.0), v25_14, Self::__fma((-2.0), v25_2517, 1.0));
+        let v25_13318 = Self::__fma(2.0, v25_23, 2.0 * v25_22);
+        let v25_13320 = q[5] * q[6];
+        let v25_13321 = q[4] * q[3];
+        let v25_13322 = Self::__fma(2.0, v25_13321, (-2.0) * v25_13320);
+        let v25_13325 = Self::__fma((-2.0), v25_15, Self::__fma((-2.0), v25_2517, 1.0));
+        let v25_13327 = Self::__fma((-2.0), v25_9, 2.0 * v25_6);
+        let v25_13329 = Self::__fma(2.0, v25_13321, 2.0 * v25_13320);
+        let v25_14328 = Self::__fma(v25_13318, v25_s117, v25_c117 * v25_13322);
+        let v25_14333 = Self::__fma((-0.16), v25_s112, (-0.1946));
+        let v25_14335 = Self::__fma(
             0.05145,
             v25_c117,
             Self::__fma(0.16, v25_2947, 0.0875),
         );
-        let v25_14288 = Self::__fma(0.05145, v25_s117, (-0.16) * v25_3058);
-        let v25_14297 = Self::__fma(v25_c117, v25_13275, v25_13277 * v25_s117);
-        let v25_14310 = Self::__fma((-0.05145), v25_s117, 0.16 * v25_3058);
-        let v25_14311 = v25_14310 * v25_13272;
-        let v25_14313 = Self::__fma(v25_14286, v25_13268, v25_14311);
-        let v25_14315 = Self::__fma(0.16, v25_s112, 0.1946);
-        let v25_14317 = Self::__fma(v25_13268, v25_14315, v25_13266 * v25_14288);
-        let v25_14318 = Self::__fma(
+        let v25_14337 = Self::__fma(0.05145, v25_s117, (-0.16) * v25_3058);
+        let v25_14346 = Self::__fma(v25_c117, v25_13325, v25_13327 * v25_s117);
+        let v25_14359 = Self::__fma((-0.05145), v25_s117, 0.16 * v25_3058);
+        let v25_14360 = v25_14359 * v25_13322;
+        let v25_14362 = Self::__fma(v25_14335, v25_13318, v25_14360);
+        let v25_14364 = Self::__fma(0.16, v25_s112, 0.1946);
+        let v25_14366 = Self::__fma(v25_13318, v25_14364, v25_13316 * v25_14337);
+        let v25_14367 = Self::__fma(
             (-0.05145),
             v25_c117,
             Self::__fma((-0.16), v25_2947, (-0.0875)),
         );
-        let v25_14321 = Self::__fma(v25_14284, v25_13272, v25_13266 * v25_14318);
-        let v25_14322 = Self::__fma(0.05145, v25_c117, 0.16 * v25_2947);
-        let v25_14324 = Self::__fma(v25_13268, v25_14322, v25_14311);
-        let v25_14325 = Self::__fma(0.03745, v25_s117, (-0.16) * v25_3058);
-        let v25_14327 = Self::__fma(0.03745, v25_c117, 0.16 * v25_2947);
-        let v25_14329 = Self::__fma(-(v25_14327), v25_s117, v25_c117 * v25_14325);
-        let v25_14331 = v25_s112 * v25_13272 * v25_s117;
-        let v25_14332 = v25_c117 * v25_s112 * v25_13268;
-        let v25_14333 = Self::__fma(
-            v25_14329,
-            v25_13266,
-            Self::__fma(0.16, v25_14332, (-0.16) * v25_14331),
+        let v25_14370 = Self::__fma(v25_14333, v25_13322, v25_13316 * v25_14367);
+        let v25_14371 = Self::__fma(0.05145, v25_c117, 0.16 * v25_2947);
+        let v25_14373 = Self::__fma(v25_13318, v25_14371, v25_14360);
+        let v25_14374 = Self::__fma(0.03745, v25_s117, (-0.16) * v25_3058);
+        let v25_14376 = Self::__fma(0.03745, v25_c117, 0.16 * v25_2947);
+        let v25_14378 = Self::__fma(-(v25_14376), v25_s117, v25_c117 * v25_14374);
+        let v25_14380 = v25_s112 * v25_13322 * v25_s117;
+        let v25_14381 = v25_c117 * v25_s112 * v25_13318;
+        let v25_14382 = Self::__fma(
+            v25_14378,
+            v25_13316,
+            Self::__fma(0.16, v25_14381, (-0.16) * v25_14380),
         );
-        let v25_14335 = v25_14310 * v25_13275;
-        let v25_14336 = Self::__fma(v25_14286, v25_13277, v25_14335);
-        let v25_14339 = Self::__fma(v25_13277, v25_14315, v25_13279 * v25_14288);
-        let v25_14342 = Self::__fma(v25_14284, v25_13275, v25_13279 * v25_14318);
-        let v25_14344 = Self::__fma(v25_13277, v25_14322, v25_14335);
-        let v25_14345 = v25_c117 * v25_s112 * v25_13277;
-        let v25_14347 = v25_s112 * v25_13275 * v25_s117;
-        let v25_14348 = Self::__fma(
-            v25_13279,
-            v25_14329,
-            Self::__fma((-0.16), v25_14347, 0.16 * v25_14345),
+        let v25_14384 = v25_14359 * v25_13325;
+        let v25_14385 = Self::__fma(v25_14335, v25_13327, v25_14384);
+        let v25_14388 = Self::__fma(v25_13327, v25_14364, v25_13329 * v25_14337);
+        let v25_14391 = Self::__fma(v25_14333, v25_13325, v25_13329 * v25_14367);
+        let v25_14393 = Self::__fma(v25_13327, v25_14371, v25_14384);
+        let v25_14394 = v25_c117 * v25_s112 * v25_13327;
+        let v25_14396 = v25_s112 * v25_13325 * v25_s117;
+        let v25_14397 = Self::__fma(
+            v25_13329,
+            v25_14378,
+            Self::__fma((-0.16), v25_14396, 0.16 * v25_14394),
         );
-        let v25_14349 = v25_10 * v25_14310;
-        let v25_14351 = Self::__fma(v25_14286, v25_16, v25_14349);
-        let v25_14354 = Self::__fma(v25_14315, v25_16, v25_14288 * v25_24);
-        let v25_14357 = Self::__fma(v25_10, v25_14284, v25_14318 * v25_24);
-        let v25_14359 = Self::__fma(v25_14322, v25_16, v25_14349);
-        let v25_14361 = Self::__fma(
-            v25_14329,
+        let v25_14398 = v25_10 * v25_14359;
+        let v25_14400 = Self::__fma(v25_14335, v25_16, v25_14398);
+        let v25_14403 = Self::__fma(v25_14364, v25_16, v25_14337 * v25_24);
+        let v25_14406 = Self::__fma(v25_10, v25_14333, v25_14367 * v25_24);
+        let v25_14408 = Self::__fma(v25_14371, v25_16, v25_14398);
+        let v25_14410 = Self::__fma(
+            v25_14378,
             v25_24,
-            Self::__fma((-0.16), v25_13226, 0.16 * v25_13225),
+            Self::__fma((-0.16), v25_13276, 0.16 * v25_13275),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v25_13266;
-            m[(0, 1)] = v25_13272;
-            m[(0, 2)] = v25_13268;
-            m[(0, 3)] = v25_14313;
-            m[(0, 4)] = v25_14317;
-            m[(0, 5)] = v25_14321;
-            m[(0, 12)] = v25_14324;
-            m[(0, 13)] = v25_14333;
-            m[(1, 0)] = v25_13279;
-            m[(1, 1)] = v25_13275;
-            m[(1, 2)] = v25_13277;
-            m[(1, 3)] = v25_14336;
-            m[(1, 4)] = v25_14339;
-            m[(1, 5)] = v25_14342;
-            m[(1, 12)] = v25_14344;
-            m[(1, 13)] = v25_14348;
+            m[(0, 0)] = v25_13316;
+            m[(0, 1)] = v25_13322;
+            m[(0, 2)] = v25_13318;
+            m[(0, 3)] = v25_14362;
+            m[(0, 4)] = v25_14366;
+            m[(0, 5)] = v25_14370;
+            m[(0, 12)] = v25_14373;
+            m[(0, 13)] = v25_14382;
+            m[(1, 0)] = v25_13329;
+            m[(1, 1)] = v25_13325;
+            m[(1, 2)] = v25_13327;
+            m[(1, 3)] = v25_14385;
+            m[(1, 4)] = v25_14388;
+            m[(1, 5)] = v25_14391;
+            m[(1, 12)] = v25_14393;
+            m[(1, 13)] = v25_14397;
             m[(2, 0)] = v25_24;
             m[(2, 1)] = v25_10;
             m[(2, 2)] = v25_16;
-            m[(2, 3)] = v25_14351;
-            m[(2, 4)] = v25_14354;
-            m[(2, 5)] = v25_14357;
-            m[(2, 12)] = v25_14359;
-            m[(2, 13)] = v25_14361;
-            m[(3, 3)] = v25_13266;
-            m[(3, 4)] = v25_13272;
-            m[(3, 5)] = v25_13268;
-            m[(3, 12)] = v25_13266;
-            m[(3, 13)] = v25_14279;
-            m[(3, 14)] = v25_14279;
-            m[(4, 3)] = v25_13279;
-            m[(4, 4)] = v25_13275;
-            m[(4, 5)] = v25_13277;
-            m[(4, 12)] = v25_13279;
-            m[(4, 13)] = v25_14297;
-            m[(4, 14)] = v25_14297;
+            m[(2, 3)] = v25_14400;
+            m[(2, 4)] = v25_14403;
+            m[(2, 5)] = v25_14406;
+            m[(2, 12)] = v25_14408;
+            m[(2, 13)] = v25_14410;
+            m[(3, 3)] = v25_13316;
+            m[(3, 4)] = v25_13322;
+            m[(3, 5)] = v25_13318;
+            m[(3, 12)] = v25_13316;
+            m[(3, 13)] = v25_14328;
+            m[(3, 14)] = v25_14328;
+            m[(4, 3)] = v25_13329;
+            m[(4, 4)] = v25_13325;
+            m[(4, 5)] = v25_13327;
+            m[(4, 12)] = v25_13329;
+            m[(4, 13)] = v25_14346;
+            m[(4, 14)] = v25_14346;
             m[(5, 3)] = v25_24;
             m[(5, 4)] = v25_10;
             m[(5, 5)] = v25_16;
             m[(5, 12)] = v25_24;
-            m[(5, 13)] = v25_13221;
-            m[(5, 14)] = v25_13221;
+            m[(5, 13)] = v25_13271;
+            m[(5, 14)] = v25_13271;
             m
         }
     }
@@ -40334,115 +41151,115 @@ impl Solo {
         let v29_2517 = q[5] * q[5];
         let v29_2884 = v29_s46 * v29_c44;
         let v29_3094 = v29_c46 * v29_c44;
-        let v29_13243 = Self::__fma(v29_s46, v29_16, v29_10 * v29_c46);
-        let v29_13247 = v29_10 * v29_s44 * v29_s46;
-        let v29_13248 = v29_s44 * v29_c46 * v29_16;
-        let v29_13266 = Self::__fma((-2.0), v29_14, Self::__fma((-2.0), v29_2517, 1.0));
-        let v29_13268 = Self::__fma(2.0, v29_23, 2.0 * v29_22);
-        let v29_13270 = q[5] * q[6];
-        let v29_13271 = q[4] * q[3];
-        let v29_13272 = Self::__fma(2.0, v29_13271, (-2.0) * v29_13270);
-        let v29_13275 = Self::__fma((-2.0), v29_15, Self::__fma((-2.0), v29_2517, 1.0));
-        let v29_13277 = Self::__fma((-2.0), v29_9, 2.0 * v29_6);
-        let v29_13279 = Self::__fma(2.0, v29_13271, 2.0 * v29_13270);
-        let v29_14455 = Self::__fma(v29_13272, v29_c46, v29_13268 * v29_s46);
-        let v29_14460 = Self::__fma((-0.16), v29_s44, (-0.1946));
-        let v29_14462 = Self::__fma(
+        let v29_13293 = Self::__fma(v29_s46, v29_16, v29_10 * v29_c46);
+        let v29_13297 = v29_10 * v29_s44 * v29_s46;
+        let v29_13298 = v29_s44 * v29_c46 * v29_16;
+        let v29_13316 = Self::__fma((-2.0), v29_14, Self::__fma((-2.0), v29_2517, 1.0));
+        let v29_13318 = Self::__fma(2.0, v29_23, 2.0 * v29_22);
+        let v29_13320 = q[5] * q[6];
+        let v29_13321 = q[4] * q[3];
+        let v29_13322 = Self::__fma(2.0, v29_13321, (-2.0) * v29_13320);
+        let v29_13325 = Self::__fma((-2.0), v29_15, Self::__fma((-2.0), v29_2517, 1.0));
+        let v29_13327 = Self::__fma((-2.0), v29_9, 2.0 * v29_6);
+        let v29_13329 = Self::__fma(2.0, v29_13321, 2.0 * v29_13320);
+        let v29_14504 = Self::__fma(v29_13322, v29_c46, v29_13318 * v29_s46);
+        let v29_14509 = Self::__fma((-0.16), v29_s44, (-0.1946));
+        let v29_14511 = Self::__fma(
             0.16,
             v29_2884,
             Self::__fma((-0.05145), v29_c46, (-0.0875)),
         );
-        let v29_14464 = Self::__fma((-0.16), v29_3094, (-0.05145) * v29_s46);
-        let v29_14473 = Self::__fma(v29_13277, v29_s46, v29_c46 * v29_13275);
-        let v29_14486 = Self::__fma(0.16, v29_3094, 0.05145 * v29_s46);
-        let v29_14487 = v29_14486 * v29_13272;
-        let v29_14489 = Self::__fma(v29_14462, v29_13268, v29_14487);
-        let v29_14490 = Self::__fma(0.16, v29_s44, 0.1946);
-        let v29_14493 = Self::__fma(v29_14464, v29_13266, v29_14490 * v29_13268);
-        let v29_14495 = Self::__fma(
+        let v29_14513 = Self::__fma((-0.16), v29_3094, (-0.05145) * v29_s46);
+        let v29_14522 = Self::__fma(v29_13327, v29_s46, v29_c46 * v29_13325);
+        let v29_14535 = Self::__fma(0.16, v29_3094, 0.05145 * v29_s46);
+        let v29_14536 = v29_14535 * v29_13322;
+        let v29_14538 = Self::__fma(v29_14511, v29_13318, v29_14536);
+        let v29_14539 = Self::__fma(0.16, v29_s44, 0.1946);
+        let v29_14542 = Self::__fma(v29_14513, v29_13316, v29_14539 * v29_13318);
+        let v29_14544 = Self::__fma(
             (-0.16),
             v29_2884,
             Self::__fma(0.05145, v29_c46, 0.0875),
         );
-        let v29_14497 = Self::__fma(v29_13266, v29_14495, v29_13272 * v29_14460);
-        let v29_14498 = Self::__fma(0.16, v29_2884, (-0.05145) * v29_c46);
-        let v29_14500 = Self::__fma(v29_13268, v29_14498, v29_14487);
-        let v29_14501 = v29_s44 * v29_13272 * v29_s46;
-        let v29_14502 = Self::__fma((-0.16), v29_3094, (-0.03745) * v29_s46);
-        let v29_14504 = Self::__fma(0.16, v29_2884, (-0.03745) * v29_c46);
-        let v29_14506 = Self::__fma(-(v29_14504), v29_s46, v29_c46 * v29_14502);
-        let v29_14508 = v29_s44 * v29_13268 * v29_c46;
-        let v29_14509 = Self::__fma(
-            v29_13266,
-            v29_14506,
-            Self::__fma(0.16, v29_14508, (-0.16) * v29_14501),
+        let v29_14546 = Self::__fma(v29_13316, v29_14544, v29_13322 * v29_14509);
+        let v29_14547 = Self::__fma(0.16, v29_2884, (-0.05145) * v29_c46);
+        let v29_14549 = Self::__fma(v29_13318, v29_14547, v29_14536);
+        let v29_14550 = v29_s44 * v29_13322 * v29_s46;
+        let v29_14551 = Self::__fma((-0.16), v29_3094, (-0.03745) * v29_s46);
+        let v29_14553 = Self::__fma(0.16, v29_2884, (-0.03745) * v29_c46);
+        let v29_14555 = Self::__fma(-(v29_14553), v29_s46, v29_c46 * v29_14551);
+        let v29_14557 = v29_s44 * v29_13318 * v29_c46;
+        let v29_14558 = Self::__fma(
+            v29_13316,
+            v29_14555,
+            Self::__fma(0.16, v29_14557, (-0.16) * v29_14550),
         );
-        let v29_14510 = v29_14486 * v29_13275;
-        let v29_14512 = Self::__fma(v29_14462, v29_13277, v29_14510);
-        let v29_14515 = Self::__fma(v29_14490, v29_13277, v29_13279 * v29_14464);
-        let v29_14518 = Self::__fma(v29_13275, v29_14460, v29_13279 * v29_14495);
-        let v29_14520 = Self::__fma(v29_14498, v29_13277, v29_14510);
-        let v29_14522 = v29_s44 * v29_13275 * v29_s46;
-        let v29_14523 = v29_s44 * v29_13277 * v29_c46;
-        let v29_14524 = Self::__fma(
-            v29_13279,
-            v29_14506,
-            Self::__fma(0.16, v29_14523, (-0.16) * v29_14522),
+        let v29_14559 = v29_14535 * v29_13325;
+        let v29_14561 = Self::__fma(v29_14511, v29_13327, v29_14559);
+        let v29_14564 = Self::__fma(v29_14539, v29_13327, v29_13329 * v29_14513);
+        let v29_14567 = Self::__fma(v29_13325, v29_14509, v29_13329 * v29_14544);
+        let v29_14569 = Self::__fma(v29_14547, v29_13327, v29_14559);
+        let v29_14571 = v29_s44 * v29_13325 * v29_s46;
+        let v29_14572 = v29_s44 * v29_13327 * v29_c46;
+        let v29_14573 = Self::__fma(
+            v29_13329,
+            v29_14555,
+            Self::__fma(0.16, v29_14572, (-0.16) * v29_14571),
         );
-        let v29_14525 = v29_10 * v29_14486;
-        let v29_14527 = Self::__fma(v29_14462, v29_16, v29_14525);
-        let v29_14530 = Self::__fma(v29_14490, v29_16, v29_14464 * v29_24);
-        let v29_14533 = Self::__fma(v29_10, v29_14460, v29_14495 * v29_24);
-        let v29_14535 = Self::__fma(v29_14498, v29_16, v29_14525);
-        let v29_14537 = Self::__fma(
-            v29_14506,
+        let v29_14574 = v29_10 * v29_14535;
+        let v29_14576 = Self::__fma(v29_14511, v29_16, v29_14574);
+        let v29_14579 = Self::__fma(v29_14539, v29_16, v29_14513 * v29_24);
+        let v29_14582 = Self::__fma(v29_10, v29_14509, v29_14544 * v29_24);
+        let v29_14584 = Self::__fma(v29_14547, v29_16, v29_14574);
+        let v29_14586 = Self::__fma(
+            v29_14555,
             v29_24,
-            Self::__fma(0.16, v29_13248, (-0.16) * v29_13247),
+            Self::__fma(0.16, v29_13298, (-0.16) * v29_13297),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v29_13266;
-            m[(0, 1)] = v29_13272;
-            m[(0, 2)] = v29_13268;
-            m[(0, 3)] = v29_14489;
-            m[(0, 4)] = v29_14493;
-            m[(0, 5)] = v29_14497;
-            m[(0, 15)] = v29_14500;
-            m[(0, 16)] = v29_14509;
-            m[(1, 0)] = v29_13279;
-            m[(1, 1)] = v29_13275;
-            m[(1, 2)] = v29_13277;
-            m[(1, 3)] = v29_14512;
-            m[(1, 4)] = v29_14515;
-            m[(1, 5)] = v29_14518;
-            m[(1, 15)] = v29_14520;
-            m[(1, 16)] = v29_14524;
+            m[(0, 0)] = v29_13316;
+            m[(0, 1)] = v29_13322;
+            m[(0, 2)] = v29_13318;
+            m[(0, 3)] = v29_14538;
+            m[(0, 4)] = v29_14542;
+            m[(0, 5)] = v29_14546;
+            m[(0, 15)] = v29_14549;
+            m[(0, 16)] = v29_14558;
+            m[(1, 0)] = v29_13329;
+            m[(1, 1)] = v29_13325;
+            m[(1, 2)] = v29_13327;
+            m[(1, 3)] = v29_14561;
+            m[(1, 4)] = v29_14564;
+            m[(1, 5)] = v29_14567;
+            m[(1, 15)] = v29_14569;
+            m[(1, 16)] = v29_14573;
             m[(2, 0)] = v29_24;
             m[(2, 1)] = v29_10;
             m[(2, 2)] = v29_16;
-            m[(2, 3)] = v29_14527;
-            m[(2, 4)] = v29_14530;
-            m[(2, 5)] = v29_14533;
-            m[(2, 15)] = v29_14535;
-            m[(2, 16)] = v29_14537;
-            m[(3, 3)] = v29_13266;
-            m[(3, 4)] = v29_13272;
-            m[(3, 5)] = v29_13268;
-            m[(3, 15)] = v29_13266;
-            m[(3, 16)] = v29_14455;
-            m[(3, 17)] = v29_14455;
-            m[(4, 3)] = v29_13279;
-            m[(4, 4)] = v29_13275;
-            m[(4, 5)] = v29_13277;
-            m[(4, 15)] = v29_13279;
-            m[(4, 16)] = v29_14473;
-            m[(4, 17)] = v29_14473;
+            m[(2, 3)] = v29_14576;
+            m[(2, 4)] = v29_14579;
+            m[(2, 5)] = v29_14582;
+            m[(2, 15)] = v29_14584;
+            m[(2, 16)] = v29_14586;
+            m[(3, 3)] = v29_13316;
+            m[(3, 4)] = v29_13322;
+            m[(3, 5)] = v29_13318;
+            m[(3, 15)] = v29_13316;
+            m[(3, 16)] = v29_14504;
+            m[(3, 17)] = v29_14504;
+            m[(4, 3)] = v29_13329;
+            m[(4, 4)] = v29_13325;
+            m[(4, 5)] = v29_13327;
+            m[(4, 15)] = v29_13329;
+            m[(4, 16)] = v29_14522;
+            m[(4, 17)] = v29_14522;
             m[(5, 3)] = v29_24;
             m[(5, 4)] = v29_10;
             m[(5, 5)] = v29_16;
             m[(5, 15)] = v29_24;
-            m[(5, 16)] = v29_13243;
-            m[(5, 17)] = v29_13243;
+            m[(5, 16)] = v29_13293;
+            m[(5, 17)] = v29_13293;
             m
         }
     }

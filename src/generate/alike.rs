@@ -1,0 +1,248 @@
+//! B of a tree with alike subtrees of the root (`dynamics::alike`: a quadruped's legs) as a
+//! candidate of the generated code: the rest of the tree and the subtrees' entries that do not
+//! depend on the joints in scalar code; the template's entries that do in 4-lane vector code,
+//! each lane one subtree (its joints' sin and cos packed, its constants as lane literals), read
+//! back lane by lane into the subtree's entries and summed into the base's block.
+
+use super::Builder;
+use crate::dynamics::alike::{alike_subtrees, rest, Alike, LANES};
+use crate::dynamics::crba::mass_matrix_crba;
+use crate::dynamics::newton_euler::State;
+use crate::expr::{Expr, Node, Rational, Substitution, Symbol};
+use crate::model::instance::Instance;
+use crate::scalar::Trig;
+use denavit_codegen::{LaneOp, LaneRead, Lanes};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// B (n × n, symmetric) with its alike subtrees in lanes: the scalar part, all n² entries, and
+/// the vector code that adds to its upper entries (row-major indices). `None` when the tree has
+/// no alike subtrees.
+pub(super) fn mass_matrix_in_lanes(
+    b: &mut Builder,
+    chain: &Instance<Expr>,
+    joint_q: &[Expr],
+    n: usize,
+) -> Option<(Vec<Vec<Expr>>, Lanes)> {
+    let groups = alike_subtrees(chain);
+    if groups.is_empty() {
+        return None;
+    }
+    let mut scalar = rest_mass_matrix(chain, &groups, joint_q, n);
+    let mut program = Program {
+        ops: Vec::new(),
+        memo: FxHashMap::default(),
+    };
+    let mut reads: FxHashMap<usize, Vec<LaneRead>> = FxHashMap::default();
+    for group in &groups {
+        let template = group.mass_matrix(joint_q);
+        let o = template.len() - group.lanes[0].len();
+        let place = |l: usize, t: usize| {
+            if t < o {
+                t
+            } else {
+                o + chain.joints[group.lanes[l][t - o]].coordinate
+            }
+        };
+        let mut lanes = LaneValues::new(group, joint_q);
+        for (ti, row) in template.iter().enumerate() {
+            for (tj, &e) in row.iter().enumerate().skip(ti) {
+                if e.is_zero() {
+                    continue;
+                }
+                // An entry of the joints in lanes, any other in each lane's scalar code.
+                let vector = lanes.depends(e).then(|| program.vector(b, &mut lanes, e));
+                for l in 0..group.lanes.len() {
+                    let (i, j) = (place(l, ti), place(l, tj));
+                    let (i, j) = (i.min(j), i.max(j));
+                    match vector {
+                        Some(d) => reads.entry(i * n + j).or_default().push((d, l, false)),
+                        None => scalar[i][j] += lanes.lane(l, e),
+                    }
+                }
+            }
+        }
+        program.memo.clear();
+    }
+    // The lower triangle mirrors the upper.
+    for (i, j) in (0..n).flat_map(|i| (0..i).map(move |j| (i, j))) {
+        scalar[i][j] = scalar[j][i];
+    }
+    let mut entries: Vec<(usize, Vec<LaneRead>)> = reads.into_iter().collect();
+    entries.sort_by_key(|(k, _)| *k);
+    Some((
+        scalar,
+        Lanes {
+            ops: program.ops,
+            entries,
+        },
+    ))
+}
+
+/// The B of the joints in no group (and of the base's body), placed in the n × n matrix.
+fn rest_mass_matrix(
+    chain: &Instance<Expr>,
+    groups: &[Alike],
+    joint_q: &[Expr],
+    n: usize,
+) -> Vec<Vec<Expr>> {
+    let (rest, kept) = rest(chain, groups);
+    let q: Vec<Expr> = kept.iter().map(|&j| joint_q[j]).collect();
+    let trig = Expr::cos_sin(&q);
+    let still = vec![Expr::zero(); q.len()];
+    let state = State {
+        q: &q,
+        trig: &trig,
+        qd: &still,
+        qdd: &still,
+        base: None,
+    };
+    let m = mass_matrix_crba(&rest, &state);
+    let o = m.len() - kept.len();
+    let place = |t: usize| {
+        if t < o {
+            t
+        } else {
+            o + chain.joints[kept[t - o]].coordinate
+        }
+    };
+    let mut out = vec![vec![Expr::zero(); n]; n];
+    for (ti, row) in m.iter().enumerate() {
+        for (tj, e) in row.iter().enumerate() {
+            out[place(ti)][place(tj)] = *e;
+        }
+    }
+    out
+}
+
+/// What varies between a group's lanes: its constants' symbols and lane 0's joint variables, and
+/// each lane's substitution.
+struct LaneValues {
+    varying: FxHashSet<Symbol>,
+    subs: Vec<Substitution>,
+    depends_memo: FxHashMap<Expr, bool>,
+    joints: FxHashSet<Symbol>,
+    joints_memo: FxHashMap<Expr, bool>,
+}
+
+impl LaneValues {
+    fn new(group: &Alike, joint_q: &[Expr]) -> LaneValues {
+        let joints: FxHashSet<Symbol> = group.lanes[0]
+            .iter()
+            .filter_map(|&j| joint_q[j].as_symbol())
+            .collect();
+        let varying = group
+            .constants
+            .iter()
+            .map(|(s, _)| *s)
+            .chain(joints.iter().copied())
+            .collect();
+        LaneValues {
+            varying,
+            subs: (0..group.lanes.len())
+                .map(|l| group.lane_substitution(l, joint_q))
+                .collect(),
+            depends_memo: FxHashMap::default(),
+            joints,
+            joints_memo: FxHashMap::default(),
+        }
+    }
+
+    /// Whether `e` reads the group's joint variables.
+    fn depends(&mut self, e: Expr) -> bool {
+        reads(e, &self.joints, &mut self.joints_memo)
+    }
+
+    /// Whether `e` differs between the lanes.
+    fn varies(&mut self, e: Expr) -> bool {
+        reads(e, &self.varying, &mut self.depends_memo)
+    }
+
+    /// Lane l's value of `e` (lane 0's for a lane past the group's last).
+    fn lane(&mut self, l: usize, e: Expr) -> Expr {
+        let l = if l < self.subs.len() { l } else { 0 };
+        self.subs[l].apply(e)
+    }
+}
+
+/// Whether `e` reads one of `symbols`.
+fn reads(e: Expr, symbols: &FxHashSet<Symbol>, memo: &mut FxHashMap<Expr, bool>) -> bool {
+    if let Some(&r) = memo.get(&e) {
+        return r;
+    }
+    let r = match &*e.node() {
+        Node::Num(_) => false,
+        Node::Sym(s) => symbols.contains(s),
+        Node::Add(_, ts) => ts.iter().any(|(t, _)| reads(*t, symbols, memo)),
+        Node::Mul(_, fs) => fs.iter().any(|(f, _)| reads(*f, symbols, memo)),
+        Node::Fun(_, args) => args.iter().any(|a| reads(*a, symbols, memo)),
+    };
+    memo.insert(e, r);
+    r
+}
+
+/// The vector code under construction, one vector per expression that varies between lanes.
+struct Program {
+    ops: Vec<LaneOp>,
+    memo: FxHashMap<Expr, usize>,
+}
+
+impl Program {
+    fn push(&mut self, e: Expr, op: LaneOp) -> usize {
+        self.ops.push(op);
+        let d = self.ops.len() - 1;
+        self.memo.insert(e, d);
+        d
+    }
+
+    /// The vector of `e`, which varies between the lanes: sums and integer powers of products
+    /// in vector arithmetic, anything else (a joint's sine, a lane constant) packed from its four
+    /// scalar values.
+    fn vector(&mut self, b: &mut Builder, lanes: &mut LaneValues, e: Expr) -> usize {
+        if let Some(&d) = self.memo.get(&e) {
+            return d;
+        }
+        let op = match &*e.node() {
+            Node::Add(c, ts) => {
+                let mut uniform = vec![(Expr::one(), c.clone())];
+                let mut terms = Vec::new();
+                for (t, k) in ts {
+                    if lanes.varies(*t) {
+                        let d = self.vector(b, lanes, *t);
+                        terms.push((Some(d), b.node(Expr::num(k.clone()))));
+                    } else {
+                        uniform.push((*t, k.clone()));
+                    }
+                }
+                let u = Expr::linear(uniform);
+                if !u.is_zero() {
+                    terms.push((None, b.node(u)));
+                }
+                LaneOp::Lin(terms)
+            }
+            Node::Mul(c, fs) if fs.iter().all(|(f, k)| !lanes.varies(*f) || small_power(k)) => {
+                let mut coefficient = vec![Expr::num(c.clone())];
+                let mut factors = Vec::new();
+                for (f, k) in fs {
+                    if lanes.varies(*f) {
+                        let d = self.vector(b, lanes, *f);
+                        let times = k.as_i64().expect("a small power");
+                        factors.extend(std::iter::repeat_n(d, times as usize));
+                    } else {
+                        coefficient.push(f.pow(k.clone()));
+                    }
+                }
+                LaneOp::Product(b.node(Expr::mul_all(coefficient)), factors)
+            }
+            _ => LaneOp::Pack(std::array::from_fn(|l| {
+                let value = lanes.lane(l, e);
+                b.node(value)
+            })),
+        };
+        self.push(e, op)
+    }
+}
+
+/// A power a product of vectors computes by repeated multiplication: 1 to 4.
+fn small_power(k: &Rational) -> bool {
+    k.as_i64().is_some_and(|n| (1..=LANES as i64).contains(&n))
+}
