@@ -11,7 +11,7 @@ use denavit::dynamics::newton_euler::State;
 use denavit::dynamics::{inverse_dynamics, Terms};
 use denavit::expr::Symbol;
 use denavit_codegen::{Input, LaneOp, Op, Output, Power, RobotCode};
-use support::{random_robot, random_state, rel_err};
+use support::{random_robot, random_state, rel_err, Lcg};
 
 /// Every node's value at (q, q̇, q̈) and the fields' values.
 fn evaluate(
@@ -150,5 +150,157 @@ fn generated_graph_matches_the_engine_on_random_robots() {
     assert!(
         with_lanes >= 3,
         "only {with_lanes} of the random robots have vector code"
+    );
+}
+
+/// A floating robot's URDF with 2 to 5 legs of one random shape (`joints` joints and one fewer,
+/// revolute or prismatic, the third on the first or the second), each leg its own placements, axes (±x, ±y,
+/// ±z, the same in every leg), frames turned alike (a mirrored leg's hip by π more) and
+/// inertias, and sometimes a leg of another shape.
+fn legged_urdf(seed: u64, joints: usize) -> String {
+    let mut g = Lcg(seed.wrapping_mul(0x9e3779b97f4a7c15) | 1);
+    let mut x = |g: &mut Lcg, lo: f64, hi: f64| lo + (hi - lo) * (g.next() % 1001) as f64 / 1000.0;
+    let inertial = |g: &mut Lcg, x: &mut dyn FnMut(&mut Lcg, f64, f64) -> f64| {
+        let (a, b) = (x(g, 0.001, 0.01), x(g, 0.001, 0.01));
+        format!(
+            r#"<inertial><origin xyz="{} {} {}" rpy="{} {} 0"/><mass value="{}"/><inertia ixx="{a}" ixy="0" ixz="0" iyy="{b}" iyz="0" izz="{}"/></inertial>"#,
+            x(g, -0.1, 0.1),
+            x(g, -0.1, 0.1),
+            x(g, -0.2, 0.0),
+            x(g, -0.5, 0.5),
+            x(g, -0.5, 0.5),
+            x(g, 0.2, 3.0),
+            a.max(b)
+        )
+    };
+    let mut urdf = format!(
+        r#"<robot name="legged{seed}"><link name="base">{}</link>"#,
+        inertial(&mut g, &mut x)
+    );
+    let shape = |g: &mut Lcg| -> Vec<(&'static str, usize)> {
+        let n = joints - (g.next() % 2) as usize;
+        (0..n)
+            .map(|k| {
+                let kind = if g.chance(75) {
+                    "revolute"
+                } else {
+                    "prismatic"
+                };
+                let parent = if k == 2 {
+                    (g.next() % 2) as usize
+                } else {
+                    k.saturating_sub(1)
+                };
+                (kind, parent)
+            })
+            .collect()
+    };
+    let legs = shape(&mut g);
+    let count = 2 + (g.next() % 4) as usize;
+    let other = shape(&mut g);
+    let axes = ["1 0 0", "0 1 0", "0 0 1", "-1 0 0", "0 -1 0", "0 0 -1"];
+    let leg_axes: Vec<&str> = legs.iter().map(|_| g.pick(&axes)).collect();
+    // Each joint's frame turned alike in every leg, a mirrored leg's hip by π about z more.
+    let leg_rpy: Vec<(f64, f64)> = legs
+        .iter()
+        .map(|_| (g.pick(&[0.0, 0.05, -0.1]), g.pick(&[0.0, 0.3])))
+        .collect();
+    let with_other = g.chance(50);
+    for leg in 0..count + usize::from(with_other) {
+        let joints = if leg < count { &legs } else { &other };
+        let mirrored = leg % 2 == 1 && g.chance(50);
+        for (k, (kind, parent)) in joints.iter().enumerate() {
+            let parent = if k == 0 {
+                "base".to_string()
+            } else {
+                format!("l{leg}_{parent}")
+            };
+            let axis = if leg < count {
+                leg_axes[k]
+            } else {
+                g.pick(&axes)
+            };
+            let y = x(&mut g, 0.05, 0.2);
+            let y = if mirrored { -y } else { y };
+            let (roll, yaw) = match leg_rpy.get(k).filter(|_| leg < count) {
+                Some(&(r, z)) if k == 0 && mirrored => (r, z + std::f64::consts::PI),
+                Some(&rpy) => rpy,
+                None => (
+                    g.pick(&[0.0, 0.05, -0.1]),
+                    g.pick(&[0.0, std::f64::consts::PI, 0.3]),
+                ),
+            };
+            urdf += &format!(
+                r#"<link name="l{leg}_{k}">{}</link><joint name="j{leg}_{k}" type="{kind}"><parent link="{parent}"/><child link="l{leg}_{k}"/><origin xyz="{} {y} {}" rpy="{roll} 0 {yaw}"/><axis xyz="{axis}"/><limit lower="-1" upper="1" effort="10" velocity="5"/></joint>"#,
+                inertial(&mut g, &mut x),
+                x(&mut g, -0.3, 0.3),
+                x(&mut g, -0.3, 0.0),
+            );
+        }
+    }
+    urdf + "</robot>"
+}
+
+/// The floating B with alike legs in vector lanes (`generate::alike`): the graph and its lane
+/// code against the engine's composite rigid body algorithm, on random legged robots.
+#[test]
+fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
+    let options = denavit::model::urdf::UrdfOptions {
+        floating_base: true,
+        ..Default::default()
+    };
+    let mut in_lanes = 0;
+    for seed in 0..10u64 {
+        let text = legged_urdf(seed, if seed < 5 { 2 } else { 3 });
+        let robot = denavit::model::urdf::parse_urdf(&text, "legged.urdf", &options)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}\n{text}"));
+        let code = denavit::generate::robot_code(&robot, "legged", Parameterisation::File)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let b = code
+            .functions
+            .iter()
+            .find(|f| f.name == "mass_matrix")
+            .expect("B");
+        in_lanes += usize::from(b.lanes.is_some());
+        let (nv, joints) = (robot.dof(), robot.joint_dof());
+        let (mut q, qd, qdd) = random_state(seed + 3, robot.nq());
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let v = evaluate(&code, &q, &qd, &qdd, &[]);
+        let chain = robot.instance_f64(&[]).expect("numeric");
+        let joint_q = &q[7..];
+        let trig: Vec<(f64, f64)> = joint_q.iter().map(|x| (x.cos(), x.sin())).collect();
+        let still = vec![0.0; joints];
+        let want = denavit::dynamics::crba::mass_matrix_crba(
+            &chain,
+            &State {
+                q: joint_q,
+                trig: &trig,
+                qd: &still,
+                qdd: &still,
+                base: None,
+            },
+        );
+        // The lanes add to the upper entries: compare the upper triangle.
+        let got = outputs(&code, "mass_matrix", &v);
+        let upper = |m: &dyn Fn(usize, usize) -> f64| -> Vec<f64> {
+            (0..nv)
+                .flat_map(|i| (i..nv).map(move |j| (i, j)))
+                .map(|(i, j)| m(i, j))
+                .collect()
+        };
+        let e = rel_err(
+            &upper(&|i, j| got[i * nv + j]),
+            &upper(&|i, j| want[i][j]),
+            1.0,
+        );
+        assert!(
+            e < 1e-12,
+            "seed {seed} ({nv} velocities): B relative error {e:e}\n{text}"
+        );
+    }
+    assert!(
+        in_lanes >= 6,
+        "only {in_lanes} of 10 legged robots have B in lanes: the test no longer covers them"
     );
 }

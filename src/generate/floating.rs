@@ -341,8 +341,15 @@ fn choose<'f>(
     (table, mass_matrix, in_lanes)
 }
 
+/// How many more instructions (numerator, denominator) B in lanes may count than the scalar B and
+/// still be chosen. The count underrates the lanes: B in lanes of the quadruped (0.79 of the
+/// scalar count) ran in 0.54 of its time, Solo-12's (1.00) in 0.68, two random legged robots'
+/// (1.18 and 1.48) in 0.53 and 0.77 (A/B, BENCHMARKS.md, stop 34): a large scalar B's values
+/// spill, its stores bind it, and a lane read back is often free (lane 0) or one shuffle.
+const LANE_ALLOWANCE: (usize, usize) = (3, 2);
+
 /// `mass_matrix` with the alike subtrees in vector lanes (`generate::alike`), when the tree has
-/// them and that form costs fewer instructions than the scalar B `scalar`.
+/// them and that form costs at most `LANE_ALLOWANCE` times the scalar B `scalar`'s instructions.
 fn mass_matrix_in_lanes(
     b: &mut Builder,
     robot: &Robot,
@@ -357,15 +364,13 @@ fn mass_matrix_in_lanes(
             .flat_map(|i| (i..nv).map(move |j| m[i][j]))
             .collect()
     };
-    let candidates = vec![
-        Candidate::scalar(b, &upper(scalar)),
-        Candidate {
-            ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
-            lanes: Some(lanes),
-        },
-    ];
-    let (k, chosen) = cheapest(b, candidates);
-    (k == 1).then(|| Function {
+    let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
+    let in_lanes = Candidate {
+        ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
+        lanes: Some(lanes),
+    };
+    let cost = in_lanes.cost(&b.graph);
+    (LANE_ALLOWANCE.1 * cost <= LANE_ALLOWANCE.0 * scalar).then(|| Function {
         name: "mass_matrix".into(),
         doc: MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
         args: vec!["q"],
@@ -376,7 +381,7 @@ fn mass_matrix_in_lanes(
             symmetric: true,
         },
         private: false,
-        lanes: chosen.lanes,
+        lanes: in_lanes.lanes,
     })
 }
 
