@@ -1,7 +1,8 @@
 //! Vector code: 4-lane values, each four scalars, a linear combination of earlier vectors with
 //! scalar coefficients, or a product of earlier vectors, computed after a function's scalar
-//! statements; lanes of them add to (or subtract from) output entries. The generated impl's `Self::__l*` helpers do the lane arithmetic
-//! in the target's form: one AVX register, two SSE2 registers, or a `[f64; 4]` (`helpers`).
+//! statements; lanes of them add to (or subtract from) output entries. The generated impl's
+//! `Self::__l*` helpers do the lane arithmetic in the target's form: one AVX register, two SSE2
+//! registers, or a `[f64; 4]` (`helpers`, `product_helpers`).
 
 use crate::ir::{Graph, NodeId, Op};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -594,5 +595,56 @@ pub(crate) fn product_helpers() -> TokenStream {
                 Self::__fma(-a[3], b[3], c[3]),
             ]
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// a·b read once by a sum with coefficient −1 becomes one fused c − a·b; a product an entry
+    /// reads stays a vector of its own.
+    #[test]
+    fn a_product_read_once_by_a_sum_is_fused_into_it() {
+        let mut g = Graph::default();
+        let (one, minus, two) = (
+            g.push(Op::Const(1.0)),
+            g.push(Op::Const(-1.0)),
+            g.push(Op::Const(2.0)),
+        );
+        let x = g.push(Op::Const(0.5));
+        let values: HashMap<NodeId, TokenStream> = [
+            (one, quote!(1.0)),
+            (minus, quote!((-1.0))),
+            (two, quote!(2.0)),
+            (x, quote!(x)),
+        ]
+        .into_iter()
+        .collect();
+        let lanes = Lanes {
+            ops: vec![
+                LaneOp::Pack([x; 4]),
+                LaneOp::Pack([x; 4]),
+                LaneOp::Product(one, vec![0, 1]),
+                LaneOp::Lin(vec![(Some(0), one), (Some(2), minus)]),
+                LaneOp::Product(two, vec![0, 1, 1]),
+            ],
+            entries: vec![(0, vec![(3, 0, false)]), (1, vec![(4, 2, true)])],
+        };
+        let low = lanes.lower(&g, &values, "v");
+        let text: Vec<String> = low.stmts.iter().map(|s| s.to_string()).collect();
+        assert_eq!(text.len(), 4, "{text:?}");
+        assert_eq!(
+            text[2], "let vl3 = Self :: __lvfnma (vl0 , vl1 , vl0) ;",
+            "{text:?}"
+        );
+        assert_eq!(
+            text[3],
+            "let vl4 = Self :: __lmul (Self :: __lvmul (Self :: __lvmul (vl0 , vl1) , vl1) , 2.0) ;",
+            "{text:?}"
+        );
+        // One fused multiply-add; two products and a scaling.
+        assert_eq!(low.ops, 4);
+        assert!(lanes.has_products());
     }
 }
