@@ -267,24 +267,48 @@ impl Lanes {
     }
 }
 
+/// The three forms' `cfg` predicates (AVX and FMA, other x86-64, elsewhere), the AVX and SSE2
+/// vector types, and the intrinsics' path.
+struct Targets {
+    avx: TokenStream,
+    sse2: TokenStream,
+    plain: TokenStream,
+    v: TokenStream,
+    w: TokenStream,
+    x: TokenStream,
+}
+
+fn targets() -> Targets {
+    Targets {
+        avx: quote!(all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            target_feature = "fma"
+        )),
+        sse2: quote!(all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )),
+        plain: quote!(not(target_arch = "x86_64")),
+        v: quote!(::core::arch::x86_64::__m256d),
+        w: quote!([::core::arch::x86_64::__m128d; 2]),
+        x: quote!(::core::arch::x86_64),
+    }
+}
+
 /// The lane helpers, for impls whose functions have vector code, in three forms chosen by the
 /// target: on x86-64 with AVX and FMA a vector is one `__m256d`, on other x86-64 (SSE2) two
 /// `__m128d`, elsewhere a `[f64; 4]`. The `unsafe` blocks call `core::arch` intrinsics whose only
 /// requirement, the CPU features, is checked at compile time by the `cfg`.
 pub(crate) fn helpers() -> TokenStream {
-    let avx = quote!(all(
-        target_arch = "x86_64",
-        target_feature = "avx",
-        target_feature = "fma"
-    ));
-    let sse2 = quote!(all(
-        target_arch = "x86_64",
-        not(all(target_feature = "avx", target_feature = "fma"))
-    ));
-    let plain = quote!(not(target_arch = "x86_64"));
-    let v = quote!(::core::arch::x86_64::__m256d);
-    let w = quote!([::core::arch::x86_64::__m128d; 2]);
-    let x = quote!(::core::arch::x86_64);
+    let Targets {
+        avx,
+        sse2,
+        plain,
+        v,
+        w,
+        x,
+    } = targets();
     quote! {
         /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
         /// the CPU features (AVX, FMA) their intrinsics need.
@@ -499,19 +523,14 @@ pub(crate) fn helpers() -> TokenStream {
 
 /// The helpers that multiply vectors (`LaneOp::Product`), in the three forms of `helpers`.
 pub(crate) fn product_helpers() -> TokenStream {
-    let avx = quote!(all(
-        target_arch = "x86_64",
-        target_feature = "avx",
-        target_feature = "fma"
-    ));
-    let sse2 = quote!(all(
-        target_arch = "x86_64",
-        not(all(target_feature = "avx", target_feature = "fma"))
-    ));
-    let plain = quote!(not(target_arch = "x86_64"));
-    let v = quote!(::core::arch::x86_64::__m256d);
-    let w = quote!([::core::arch::x86_64::__m128d; 2]);
-    let x = quote!(::core::arch::x86_64);
+    let Targets {
+        avx,
+        sse2,
+        plain,
+        v,
+        w,
+        x,
+    } = targets();
     quote! {
         /// a·b, lane by lane.
         #[cfg(#avx)]

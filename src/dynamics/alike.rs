@@ -53,17 +53,22 @@ impl Alike {
     /// variables `q`).
     pub fn mass_matrix(&self, q: &[Expr]) -> Vec<Vec<Expr>> {
         let joint_q: Vec<Expr> = self.lanes[0].iter().map(|&j| q[j]).collect();
-        let trig = Expr::cos_sin(&joint_q);
-        let still = vec![Expr::zero(); joint_q.len()];
-        let state = State {
-            q: &joint_q,
-            trig: &trig,
-            qd: &still,
-            qdd: &still,
-            base: None,
-        };
-        mass_matrix_crba(&self.template, &state)
+        mass_matrix_at(&self.template, &joint_q)
     }
+}
+
+/// A chain's B by the composite rigid body algorithm at the joint positions `q` (one per joint).
+pub fn mass_matrix_at(chain: &Instance<Expr>, q: &[Expr]) -> Vec<Vec<Expr>> {
+    let trig = Expr::cos_sin(q);
+    let still = vec![Expr::zero(); q.len()];
+    let state = State {
+        q,
+        trig: &trig,
+        qd: &still,
+        qdd: &still,
+        base: None,
+    };
+    mass_matrix_crba(chain, &state)
 }
 
 /// The joints of the chain that no [`Alike`] group holds, as a chain of their own (the base's
@@ -270,22 +275,13 @@ mod tests {
             assert_eq!(groups.len(), 1, "{path}");
             assert_eq!(groups[0].lanes.len(), lanes, "{path}");
             let q: Vec<Expr> = robot.joint_q().into_iter().map(Expr::symbol).collect();
-            let trig = Expr::cos_sin(&q);
-            let still = vec![Expr::zero(); q.len()];
-            let state = State {
-                q: &q,
-                trig: &trig,
-                qd: &still,
-                qdd: &still,
-                base: None,
-            };
-            let full = mass_matrix_crba(&chain, &state);
+            let full = mass_matrix_at(&chain, &q);
             let g = &groups[0];
             let template = g.mass_matrix(&q);
             let o = 6;
             let (rest, _) = rest(&chain, &groups);
             assert!(rest.joints.is_empty());
-            let rest_b = mass_matrix_crba(&rest, &state);
+            let rest_b = mass_matrix_at(&rest, &[]);
             let mut base = rest_b.clone();
             for l in 0..g.lanes.len() {
                 let mut s = g.lane_substitution(l, &q);

@@ -5,12 +5,9 @@
 //! back lane by lane into the subtree's entries and summed into the base's block.
 
 use super::Builder;
-use crate::dynamics::alike::{alike_subtrees, rest, Alike, LANES};
-use crate::dynamics::crba::mass_matrix_crba;
-use crate::dynamics::newton_euler::State;
+use crate::dynamics::alike::{alike_subtrees, mass_matrix_at, rest, Alike, LANES};
 use crate::expr::{Expr, Node, Rational, Substitution, Symbol};
 use crate::model::instance::Instance;
-use crate::scalar::Trig;
 use denavit_codegen::{LaneOp, LaneRead, Lanes};
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -87,16 +84,7 @@ fn rest_mass_matrix(
 ) -> Vec<Vec<Expr>> {
     let (rest, kept) = rest(chain, groups);
     let q: Vec<Expr> = kept.iter().map(|&j| joint_q[j]).collect();
-    let trig = Expr::cos_sin(&q);
-    let still = vec![Expr::zero(); q.len()];
-    let state = State {
-        q: &q,
-        trig: &trig,
-        qd: &still,
-        qdd: &still,
-        base: None,
-    };
-    let m = mass_matrix_crba(&rest, &state);
+    let m = mass_matrix_at(&rest, &q);
     let o = m.len() - kept.len();
     let place = |t: usize| {
         if t < o {
