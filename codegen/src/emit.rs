@@ -378,10 +378,10 @@ pub(crate) fn impl_tokens_with(code: &RobotCode, fns: &[TokenStream]) -> TokenSt
     let mut helpers = helpers();
     let lanes = || code.functions.iter().filter_map(|f| f.lanes.as_ref());
     if lanes().next().is_some() {
-        helpers.extend(crate::lanes::helpers());
+        helpers.extend(crate::lane_helpers::helpers());
     }
     if lanes().any(|l| l.has_products()) {
-        helpers.extend(crate::lanes::product_helpers());
+        helpers.extend(crate::lane_helpers::product_helpers());
     }
     let (items, methods) = (&code.items, &code.methods);
     quote! {

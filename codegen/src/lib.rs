@@ -11,6 +11,7 @@ mod branches;
 mod emit;
 mod flat_lets;
 mod ir;
+mod lane_helpers;
 mod lanes;
 mod lower;
 mod names;
