@@ -73,13 +73,12 @@ pub fn floating_robot_code(
         .map(|s| s.name().to_string())
         .collect();
     let mut in_lanes = in_lanes;
-    table.extend(specs.into_iter().map(|s| match in_lanes.take() {
-        Some(f) if s.name == f.name => Planned::Chosen(f),
-        other => {
-            in_lanes = other;
-            Planned::from(s)
-        }
-    }));
+    for s in specs {
+        table.push(match in_lanes.take_if(|f| f.name == s.name) {
+            Some(f) => Planned::Chosen(f),
+            None => Planned::from(s),
+        });
+    }
     let functions = lower_all(table, &mut b);
     b.check_finite(&robot.name)?;
     let mut code = RobotCode {
@@ -271,12 +270,6 @@ fn choose<'f>(
         .map(|e| b.node(*e))
         .collect();
     let (_, coriolis_times_qd) = pick(b, &forms.coriolis_times_qd);
-    // B's upper triangle is what is computed.
-    let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
-        (0..nv)
-            .flat_map(|i| (i..nv).map(move |j| m[i][j]))
-            .collect()
-    };
     let candidates = forms
         .mass_matrix
         .iter()
@@ -341,6 +334,12 @@ fn choose<'f>(
     (table, mass_matrix, in_lanes)
 }
 
+/// A square matrix's upper triangle, row by row: what is computed of B.
+fn upper(m: &[Vec<Expr>]) -> Vec<Expr> {
+    let n = m.len();
+    (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
+}
+
 /// How many more instructions (numerator, denominator) B in lanes may count than the scalar B and
 /// still be chosen. The count underrates the lanes: B in lanes of the quadruped (0.79 of the
 /// scalar count) ran in 0.54 of its time, Solo-12's (1.00) in 0.68, two random legged robots'
@@ -359,11 +358,6 @@ fn mass_matrix_in_lanes(
     let nv = robot.dof();
     let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
     let (part, lanes) = super::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv)?;
-    let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
-        (0..nv)
-            .flat_map(|i| (i..nv).map(move |j| m[i][j]))
-            .collect()
-    };
     let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
     let in_lanes = Candidate {
         ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
