@@ -241,15 +241,16 @@ fn legged_urdf(seed: u64, joints: usize) -> String {
     urdf + "</robot>"
 }
 
-/// The floating B with alike legs in vector lanes (`generate::alike`): the graph and its lane
-/// code against the engine's composite rigid body algorithm, on random legged robots.
+/// The floating B, τ, C q̇ and g with alike legs in vector lanes (`generate::alike`): the graph
+/// and its lane code against the engine's composite rigid body algorithm and Newton–Euler, on
+/// random legged robots.
 #[test]
 fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
     let options = denavit::model::urdf::UrdfOptions {
         floating_base: true,
         ..Default::default()
     };
-    let mut in_lanes = 0;
+    let (mut in_lanes, mut vector_lanes) = (0, 0);
     for seed in 0..10u64 {
         let text = legged_urdf(seed, if seed < 5 { 2 } else { 3 });
         let robot = denavit::model::urdf::parse_urdf(&text, "legged.urdf", &options)
@@ -264,6 +265,7 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
         in_lanes += usize::from(b.lanes.is_some());
         let (nv, joints) = (robot.dof(), robot.joint_dof());
         let (mut q, qd, qdd) = random_state(seed + 3, robot.nq());
+        let (qd, qdd) = (qd[..nv].to_vec(), qdd[..nv].to_vec());
         let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
         q[3..7].iter_mut().for_each(|x| *x /= norm);
         let v = evaluate(&code, &q, &qd, &qdd, &[]);
@@ -298,9 +300,33 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
             e < 1e-12,
             "seed {seed} ({nv} velocities): B relative error {e:e}\n{text}"
         );
+        // τ, C q̇ and g, their legs in lanes where that is cheaper.
+        let zero = vec![0.0; nv];
+        let velocity = Terms {
+            gravity: false,
+            drives: false,
+        };
+        for (name, v_, a_, terms) in [
+            ("inverse_dynamics", &qd, &qdd, Terms::ALL),
+            ("coriolis_vector", &qd, &zero, velocity),
+            ("gravity", &zero, &zero, Terms::RIGID),
+        ] {
+            let f = code.functions.iter().find(|f| f.name == name).expect(name);
+            vector_lanes += usize::from(f.lanes.is_some());
+            let want = inverse_dynamics(&chain, &q, v_, a_, terms);
+            let e = rel_err(&outputs(&code, name, &v), &want, 1.0);
+            assert!(
+                e < 1e-12,
+                "seed {seed}: {name} relative error {e:e}\n{text}"
+            );
+        }
     }
     assert!(
         in_lanes >= 6,
         "only {in_lanes} of 10 legged robots have B in lanes: the test no longer covers them"
+    );
+    assert!(
+        vector_lanes >= 6,
+        "only {vector_lanes} of τ, C q̇ and g of 10 legged robots are in lanes"
     );
 }

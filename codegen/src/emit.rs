@@ -155,10 +155,7 @@ pub(crate) fn prefix(k: usize) -> String {
 
 pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (TokenStream, Stats) {
     let nodes: Vec<NodeId> = match &f.output {
-        Output::Vector(v) => {
-            debug_assert!(f.lanes.is_none(), "vector code adds to matrix entries only");
-            v.clone()
-        }
+        Output::Vector(v) => v.clone(),
         Output::Matrix {
             rows,
             cols,

@@ -43,7 +43,9 @@ pub(crate) fn returned(
     let (ret, decls, build) = match output {
         Output::Vector(v) => {
             // Built at the end: stored as computed, τ and C q̇ of a quadruped ran at the same speed.
-            let vals = v.iter().map(|id| &values[id]);
+            let vals = v.iter().enumerate().map(|(i, id)| {
+                entry_value(graph, *id, values, lane_entries.get(&i)).unwrap_or_else(|| quote!(0.0))
+            });
             let ty = vector_type(v.len());
             (ty.clone(), Vec::new(), quote!(<#ty>::from([#(#vals),*])))
         }

@@ -37,15 +37,42 @@ impl Alike {
     /// The substitution that turns the template's expressions into lane l's: its constants' values
     /// and its joints' variables for lane 0's (`q`: the chain's joint positions, one per joint).
     pub fn lane_substitution(&self, l: usize, q: &[Expr]) -> Substitution {
+        self.lane_substitution_of(l, &[q])
+    }
+
+    /// [`Alike::lane_substitution`] for several per-joint variables (positions, rates,
+    /// accelerations: each one entry per joint of the chain).
+    pub fn lane_substitution_of(&self, l: usize, per_joint: &[&[Expr]]) -> Substitution {
         let mut pairs: Vec<(Symbol, Expr)> =
             self.constants.iter().map(|(s, v)| (*s, v[l])).collect();
         if l > 0 {
-            for (&mine, &first) in self.lanes[l].iter().zip(&self.lanes[0]) {
-                let s = q[first].as_symbol().expect("a joint variable");
-                pairs.push((s, q[mine]));
+            for x in per_joint {
+                // (A rate held at zero is no variable.)
+                for (&mine, &first) in self.lanes[l].iter().zip(&self.lanes[0]) {
+                    if let Some(s) = x[first].as_symbol() {
+                        pairs.push((s, x[mine]));
+                    }
+                }
             }
         }
         Substitution::new(pairs.into_iter().collect())
+    }
+
+    /// The template's τ (Newton–Euler with `terms`) for the base's `base` = (q, v, v̇) entries (7,
+    /// 6, 6 on a floating base, none on a fixed one) and each joint's q, q̇, q̈ (`joints`, one per
+    /// joint of the chain, lane 0's taken): the base's entries are the wrench the subtree's
+    /// bodies put on the base, the others its joints' torques.
+    pub fn inverse_dynamics(
+        &self,
+        base: [&[Expr]; 3],
+        joints: [&[Expr]; 3],
+        terms: super::Terms,
+    ) -> Vec<Expr> {
+        let [q, v, a] = std::array::from_fn(|k| {
+            let mine = self.lanes[0].iter().map(|&j| joints[k][j]);
+            base[k].iter().copied().chain(mine).collect::<Vec<Expr>>()
+        });
+        super::inverse_dynamics(&self.template, &q, &v, &a, terms)
     }
 
     /// The template's B, (o + k) × (o + k) for k joints and a floating base's o = 6 (its base
@@ -177,7 +204,6 @@ fn template(chain: &Instance<Expr>, lanes: Vec<Vec<usize>>, group: usize) -> Opt
             }
         }
         let rotor = lane(&|j| j.rotor)?;
-        let z = Expr::zero();
         let j = &chain.joints[j0];
         joints.push(InstanceJoint {
             kind: j.kind,
@@ -187,9 +213,9 @@ fn template(chain: &Instance<Expr>, lanes: Vec<Vec<usize>>, group: usize) -> Opt
             mass,
             com,
             inertia,
-            fv: z,
-            fc_odd: z,
-            fc_even: z,
+            fv: lane(&|j| j.fv)?,
+            fc_odd: lane(&|j| j.fc_odd)?,
+            fc_even: lane(&|j| j.fc_even)?,
             rotor,
             coordinate: k,
             mimic: None,
@@ -306,6 +332,66 @@ mod tests {
                     assert!(equivalent(base[i][j], full[i][j]), "{path} base ({i}, {j})");
                 }
             }
+        }
+    }
+
+    /// Each lane's template τ, its constants and joints put in, is τ's entries of its subtree,
+    /// and the base's wrench is the rest's plus the lanes' (numerically, at a random state with
+    /// a unit quaternion: the exact forms of τ are large).
+    #[test]
+    fn each_lane_of_the_templates_tau_is_its_legs_torques() {
+        let robot = floating("tests/data/urdf/quadruped18.urdf");
+        let chain = robot.instance();
+        let groups = alike_subtrees(&chain);
+        let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+        let (q, v, a) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
+        let full = super::super::inverse_dynamics(&chain, &q, &v, &a, super::super::Terms::ALL);
+        let g = &groups[0];
+        let joints = [&q[7..], &v[6..], &a[6..]];
+        let base_state = [&q[..7], &v[..6], &a[..6]];
+        let template = g.inverse_dynamics(base_state, joints, super::super::Terms::ALL);
+        let (rest, _) = rest(&chain, &groups);
+        let mut base = super::super::inverse_dynamics(
+            &rest,
+            &q[..7],
+            &v[..6],
+            &a[..6],
+            super::super::Terms::ALL,
+        );
+        let mut values: Vec<(Symbol, f64)> = Vec::new();
+        let all: Vec<Symbol> = robot
+            .q()
+            .into_iter()
+            .chain(robot.qd())
+            .chain(robot.qdd())
+            .collect();
+        for (k, s) in all.iter().enumerate() {
+            values.push((*s, ((k * 7919) % 1000) as f64 / 400.0 - 1.2));
+        }
+        let norm = values[3..7].iter().map(|(_, x)| x * x).sum::<f64>().sqrt();
+        values[3..7].iter_mut().for_each(|(_, x)| *x /= norm);
+        let mut eval = crate::expr::Evaluator::new(values);
+        let mut x = |e: Expr| eval.eval(e).expect("bound");
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+        for l in 0..g.lanes.len() {
+            let mut s = g.lane_substitution_of(l, &joints);
+            for (t, e) in template.iter().enumerate() {
+                let e = s.apply(*e);
+                if t < 6 {
+                    base[t] += e;
+                } else {
+                    let j = 6 + g.lanes[l][t - 6];
+                    let (mine, want) = (x(e), x(full[j]));
+                    assert!(
+                        close(mine, want),
+                        "lane {l} joint {t}: {mine} against {want}"
+                    );
+                }
+            }
+        }
+        for t in 0..6 {
+            let (mine, want) = (x(base[t]), x(full[t]));
+            assert!(close(mine, want), "base {t}: {mine} against {want}");
         }
     }
 }

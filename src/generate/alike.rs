@@ -6,6 +6,7 @@
 
 use super::Builder;
 use crate::dynamics::alike::{alike_subtrees, mass_matrix_at, rest, Alike, LANES};
+use crate::dynamics::Terms;
 use crate::expr::{Expr, Node, Rational, Substitution, Symbol};
 use crate::model::instance::Instance;
 use denavit_codegen::{LaneOp, LaneRead, Lanes};
@@ -40,7 +41,7 @@ pub(super) fn mass_matrix_in_lanes(
                 o + chain.joints[group.lanes[l][t - o]].coordinate
             }
         };
-        let mut lanes = LaneValues::new(group, joint_q);
+        let mut lanes = LaneValues::new(group, &[joint_q]);
         for (ti, row) in template.iter().enumerate() {
             for (tj, &e) in row.iter().enumerate().skip(ti) {
                 if e.is_zero() {
@@ -63,6 +64,75 @@ pub(super) fn mass_matrix_in_lanes(
     // The lower triangle mirrors the upper.
     for (i, j) in (0..n).flat_map(|i| (0..i).map(move |j| (i, j))) {
         scalar[i][j] = scalar[j][i];
+    }
+    let mut entries: Vec<(usize, Vec<LaneRead>)> = reads.into_iter().collect();
+    entries.sort_by_key(|(k, _)| *k);
+    Some((
+        scalar,
+        Lanes {
+            ops: program.ops,
+            entries,
+        },
+    ))
+}
+
+/// τ (n entries, Newton–Euler with `terms`: τ, g, C q̇ and the bias) with its alike subtrees in
+/// lanes: the scalar part and the vector code that adds to its entries. `base`: the base's q, v,
+/// v̇ (7, 6, 6 entries on a floating base); `joints`: each joint's q, q̇, q̈ (zeros where the
+/// quantity has none). `None` when the tree has no alike subtrees.
+pub(super) fn inverse_dynamics_in_lanes(
+    b: &mut Builder,
+    chain: &Instance<Expr>,
+    (base, joints): ([&[Expr]; 3], [&[Expr]; 3]),
+    terms: Terms,
+    n: usize,
+) -> Option<(Vec<Expr>, Lanes)> {
+    let groups = alike_subtrees(chain);
+    if groups.is_empty() {
+        return None;
+    }
+    let (rest, kept) = rest(chain, &groups);
+    let [q, v, a] = std::array::from_fn(|k| {
+        let mine = kept.iter().map(|&j| joints[k][j]);
+        base[k].iter().copied().chain(mine).collect::<Vec<Expr>>()
+    });
+    let rest_tau = crate::dynamics::inverse_dynamics(&rest, &q, &v, &a, terms);
+    let o = base[1].len();
+    let mut scalar = vec![Expr::zero(); n];
+    for (t, e) in rest_tau.into_iter().enumerate() {
+        let i = if t < o {
+            t
+        } else {
+            o + chain.joints[kept[t - o]].coordinate
+        };
+        scalar[i] = e;
+    }
+    let mut program = Program {
+        ops: Vec::new(),
+        memo: FxHashMap::default(),
+    };
+    let mut reads: FxHashMap<usize, Vec<LaneRead>> = FxHashMap::default();
+    for group in &groups {
+        let template = group.inverse_dynamics(base, joints, terms);
+        let mut lanes = LaneValues::new(group, &joints);
+        for (t, &e) in template.iter().enumerate() {
+            if e.is_zero() {
+                continue;
+            }
+            let vector = lanes.depends(e).then(|| program.vector(b, &mut lanes, e));
+            for l in 0..group.lanes.len() {
+                let i = if t < o {
+                    t
+                } else {
+                    o + chain.joints[group.lanes[l][t - o]].coordinate
+                };
+                match vector {
+                    Some(d) => reads.entry(i).or_default().push((d, l, false)),
+                    None => scalar[i] += lanes.lane(l, e),
+                }
+            }
+        }
+        program.memo.clear();
     }
     let mut entries: Vec<(usize, Vec<LaneRead>)> = reads.into_iter().collect();
     entries.sort_by_key(|(k, _)| *k);
@@ -113,10 +183,11 @@ struct LaneValues {
 }
 
 impl LaneValues {
-    fn new(group: &Alike, joint_q: &[Expr]) -> LaneValues {
-        let joints: FxHashSet<Symbol> = group.lanes[0]
+    /// `per_joint`: the variables of each joint of the chain (positions, rates, …).
+    fn new(group: &Alike, per_joint: &[&[Expr]]) -> LaneValues {
+        let joints: FxHashSet<Symbol> = per_joint
             .iter()
-            .filter_map(|&j| joint_q[j].as_symbol())
+            .flat_map(|x| group.lanes[0].iter().filter_map(|&j| x[j].as_symbol()))
             .collect();
         let varying = group
             .constants
@@ -127,7 +198,7 @@ impl LaneValues {
         LaneValues {
             varying,
             subs: (0..group.lanes.len())
-                .map(|l| group.lane_substitution(l, joint_q))
+                .map(|l| group.lane_substitution_of(l, per_joint))
                 .collect(),
             depends_memo: FxHashMap::default(),
             joints,

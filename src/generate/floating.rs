@@ -258,11 +258,23 @@ fn choose<'f>(
         (k, c.ids)
     };
     let (_, gravity) = pick(b, &forms.gravity);
+    let rigid = Reads {
+        velocities: false,
+        accelerations: false,
+        terms: Terms::RIGID,
+    };
+    let (gravity, gravity_lanes) = in_lanes(b, robot, chain, gravity, rigid);
     // ∂τ/∂q (tangent space) and ∂τ/∂v: the derivative of the form of τ that is generated (the
     // plain Newton–Euler one for the named form, whose names a derivative would take for
     // constants). It is not costed against the others' derivatives: lowering a function of
     // thousands of entries to count it takes longer than deriving the whole robot.
     let (which, tau) = pick(b, &forms.tau);
+    let all = Reads {
+        velocities: true,
+        accelerations: true,
+        terms: Terms::ALL,
+    };
+    let (tau, tau_lanes) = in_lanes(b, robot, chain, tau, all);
     const NAMED: usize = 1;
     let differentiated = if which == NAMED { 0 } else { which };
     let dtau: Vec<NodeId> = super::outputs::tau_derivatives(robot, &forms.tau[differentiated])
@@ -270,6 +282,16 @@ fn choose<'f>(
         .map(|e| b.node(*e))
         .collect();
     let (_, coriolis_times_qd) = pick(b, &forms.coriolis_times_qd);
+    let velocity = Reads {
+        velocities: true,
+        accelerations: false,
+        terms: Terms {
+            gravity: false,
+            drives: false,
+        },
+    };
+    let (coriolis_times_qd, coriolis_lanes) =
+        in_lanes(b, robot, chain, coriolis_times_qd, velocity);
     let candidates = forms
         .mass_matrix
         .iter()
@@ -291,7 +313,7 @@ fn choose<'f>(
             args: vec!["q"],
             output: Output::Vector(gravity),
             private: false,
-            lanes: None,
+            lanes: gravity_lanes,
         }
         .into(),
         Function {
@@ -300,7 +322,7 @@ fn choose<'f>(
             args: vec!["q", "qd", "qdd"],
             output: Output::Vector(tau),
             private: false,
-            lanes: None,
+            lanes: tau_lanes,
         }
         .into(),
         Function {
@@ -318,7 +340,7 @@ fn choose<'f>(
             args: vec!["q", "qd"],
             output: Output::Vector(coriolis_times_qd),
             private: false,
-            lanes: None,
+            lanes: coriolis_lanes,
         }
         .into(),
         Function {
@@ -332,6 +354,60 @@ fn choose<'f>(
         .into(),
     ];
     (table, mass_matrix, in_lanes)
+}
+
+/// Which of a state's rates a Newton–Euler quantity reads: τ both, C q̇ and the bias the
+/// velocities, g none.
+#[derive(Clone, Copy)]
+struct Reads {
+    velocities: bool,
+    accelerations: bool,
+    terms: Terms,
+}
+
+/// A Newton–Euler quantity (`reads`) with the alike subtrees in vector lanes
+/// (`generate::alike`) when the tree has them and that form costs at most as many instructions
+/// as the scalar form chosen (`scalar`, its nodes); else `scalar` itself.
+fn in_lanes(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    scalar: Vec<NodeId>,
+    reads: Reads,
+) -> (Vec<NodeId>, Option<denavit_codegen::Lanes>) {
+    let zero = vec![Expr::zero(); robot.dof()];
+    let rates = |on: bool, v: Vec<Symbol>| if on { symbols(v) } else { zero.clone() };
+    let q = symbols(robot.q());
+    let v = rates(reads.velocities, robot.qd());
+    let a = rates(reads.accelerations, robot.qdd());
+    let joints = [
+        chain.joint_positions(&q[7..]),
+        chain.joint_rates(&v[6..]),
+        chain.joint_rates(&a[6..]),
+    ];
+    let state = (
+        [&q[..7], &v[..6], &a[..6]],
+        [&joints[0][..], &joints[1][..], &joints[2][..]],
+    );
+    let Some((part, lanes)) =
+        super::alike::inverse_dynamics_in_lanes(b, chain, state, reads.terms, robot.dof())
+    else {
+        return (scalar, None);
+    };
+    let scalar = Candidate {
+        ids: scalar,
+        lanes: None,
+    };
+    let in_lanes = Candidate {
+        ids: part.iter().map(|e| b.node(*e)).collect(),
+        lanes: Some(lanes),
+    };
+    let chosen = if in_lanes.cost(&b.graph) <= scalar.cost(&b.graph) {
+        in_lanes
+    } else {
+        scalar
+    };
+    (chosen.ids, chosen.lanes)
 }
 
 /// A square matrix's upper triangle, row by row: what is computed of B.
