@@ -1,8 +1,9 @@
-//! B of a tree with alike subtrees of the root (`dynamics::alike`: a quadruped's legs) as a
-//! candidate of the generated code: the rest of the tree and the subtrees' entries that do not
-//! depend on the joints in scalar code; the template's entries that do in 4-lane vector code,
-//! each lane one subtree (its joints' sin and cos packed, its constants as lane literals), read
-//! back lane by lane into the subtree's entries and summed into the base's block.
+//! B and τ (g, C q̇) of a tree with alike subtrees of the root (`dynamics::alike`: a quadruped's
+//! legs) as candidates of the generated code: the rest of the tree and the subtrees' entries that
+//! do not depend on the joints in scalar code; the template's entries that do in 4-lane vector
+//! code, each lane one subtree (its joints' sin and cos packed, its constants as lane literals,
+//! the base's motion as scalar coefficients), read back lane by lane into the subtree's entries
+//! and summed into the base's.
 
 use super::Builder;
 use crate::dynamics::alike::{alike_subtrees, mass_matrix_at, rest, Alike, LANES};
@@ -26,21 +27,12 @@ pub(super) fn mass_matrix_in_lanes(
         return None;
     }
     let mut scalar = rest_mass_matrix(chain, &groups, joint_q, n);
-    let mut program = Program {
-        ops: Vec::new(),
-        memo: FxHashMap::default(),
-    };
+    let mut program = Program::default();
     let mut reads: FxHashMap<usize, Vec<LaneRead>> = FxHashMap::default();
     for group in &groups {
         let template = group.mass_matrix(joint_q);
         let o = template.len() - group.lanes[0].len();
-        let place = |l: usize, t: usize| {
-            if t < o {
-                t
-            } else {
-                o + chain.joints[group.lanes[l][t - o]].coordinate
-            }
-        };
+        let place = |l: usize, t: usize| place(chain, o, &group.lanes[l], t);
         let mut lanes = LaneValues::new(group, &[joint_q]);
         for (ti, row) in template.iter().enumerate() {
             for (tj, &e) in row.iter().enumerate().skip(ti) {
@@ -65,15 +57,7 @@ pub(super) fn mass_matrix_in_lanes(
     for (i, j) in (0..n).flat_map(|i| (0..i).map(move |j| (i, j))) {
         scalar[i][j] = scalar[j][i];
     }
-    let mut entries: Vec<(usize, Vec<LaneRead>)> = reads.into_iter().collect();
-    entries.sort_by_key(|(k, _)| *k);
-    Some((
-        scalar,
-        Lanes {
-            ops: program.ops,
-            entries,
-        },
-    ))
+    Some((scalar, program.finish(reads)))
 }
 
 /// τ (n entries, Newton–Euler with `terms`: τ, g, C q̇ and the bias) with its alike subtrees in
@@ -100,17 +84,9 @@ pub(super) fn inverse_dynamics_in_lanes(
     let o = base[1].len();
     let mut scalar = vec![Expr::zero(); n];
     for (t, e) in rest_tau.into_iter().enumerate() {
-        let i = if t < o {
-            t
-        } else {
-            o + chain.joints[kept[t - o]].coordinate
-        };
-        scalar[i] = e;
+        scalar[place(chain, o, &kept, t)] = e;
     }
-    let mut program = Program {
-        ops: Vec::new(),
-        memo: FxHashMap::default(),
-    };
+    let mut program = Program::default();
     let mut reads: FxHashMap<usize, Vec<LaneRead>> = FxHashMap::default();
     for group in &groups {
         let template = group.inverse_dynamics(base, joints, terms);
@@ -120,12 +96,8 @@ pub(super) fn inverse_dynamics_in_lanes(
                 continue;
             }
             let vector = lanes.depends(e).then(|| program.vector(b, &mut lanes, e));
-            for l in 0..group.lanes.len() {
-                let i = if t < o {
-                    t
-                } else {
-                    o + chain.joints[group.lanes[l][t - o]].coordinate
-                };
+            for (l, members) in group.lanes.iter().enumerate() {
+                let i = place(chain, o, members, t);
                 match vector {
                     Some(d) => reads.entry(i).or_default().push((d, l, false)),
                     None => scalar[i] += lanes.lane(l, e),
@@ -134,15 +106,7 @@ pub(super) fn inverse_dynamics_in_lanes(
         }
         program.memo.clear();
     }
-    let mut entries: Vec<(usize, Vec<LaneRead>)> = reads.into_iter().collect();
-    entries.sort_by_key(|(k, _)| *k);
-    Some((
-        scalar,
-        Lanes {
-            ops: program.ops,
-            entries,
-        },
-    ))
+    Some((scalar, program.finish(reads)))
 }
 
 /// The B of the joints in no group (and of the base's body), placed in the n × n matrix.
@@ -156,20 +120,23 @@ fn rest_mass_matrix(
     let q: Vec<Expr> = kept.iter().map(|&j| joint_q[j]).collect();
     let m = mass_matrix_at(&rest, &q);
     let o = m.len() - kept.len();
-    let place = |t: usize| {
-        if t < o {
-            t
-        } else {
-            o + chain.joints[kept[t - o]].coordinate
-        }
-    };
     let mut out = vec![vec![Expr::zero(); n]; n];
     for (ti, row) in m.iter().enumerate() {
         for (tj, e) in row.iter().enumerate() {
-            out[place(ti)][place(tj)] = *e;
+            out[place(chain, o, &kept, ti)][place(chain, o, &kept, tj)] = *e;
         }
     }
     out
+}
+
+/// Where entry t of a subtree's quantity goes in the robot's: the base's o entries first, then
+/// joint `joints[t − o]`'s coordinate.
+fn place(chain: &Instance<Expr>, o: usize, joints: &[usize], t: usize) -> usize {
+    if t < o {
+        t
+    } else {
+        o + chain.joints[joints[t - o]].coordinate
+    }
 }
 
 /// What varies between a group's lanes: its constants' symbols and lane 0's joint variables, and
@@ -240,12 +207,23 @@ fn reads(e: Expr, symbols: &FxHashSet<Symbol>, memo: &mut FxHashMap<Expr, bool>)
 }
 
 /// The vector code under construction, one vector per expression that varies between lanes.
+#[derive(Default)]
 struct Program {
     ops: Vec<LaneOp>,
     memo: FxHashMap<Expr, usize>,
 }
 
 impl Program {
+    /// The vector code, its entries' reads (`reads`, by output entry) in the entries' order.
+    fn finish(self, reads: FxHashMap<usize, Vec<LaneRead>>) -> Lanes {
+        let mut entries: Vec<(usize, Vec<LaneRead>)> = reads.into_iter().collect();
+        entries.sort_by_key(|(k, _)| *k);
+        Lanes {
+            ops: self.ops,
+            entries,
+        }
+    }
+
     fn push(&mut self, e: Expr, op: LaneOp) -> usize {
         self.ops.push(op);
         let d = self.ops.len() - 1;
