@@ -34,14 +34,9 @@ pub struct Alike {
 }
 
 impl Alike {
-    /// The substitution that turns the template's expressions into lane l's: its constants' values
-    /// and its joints' variables for lane 0's (`q`: the chain's joint positions, one per joint).
-    pub fn lane_substitution(&self, l: usize, q: &[Expr]) -> Substitution {
-        self.lane_substitution_of(l, &[q])
-    }
-
-    /// [`Alike::lane_substitution`] for several per-joint variables (positions, rates,
-    /// accelerations: each one entry per joint of the chain).
+    /// The substitution that turns the template's expressions into lane l's: its constants'
+    /// values and, for each of `per_joint` (positions, rates, accelerations: one entry per joint
+    /// of the chain), its joints' variables for lane 0's.
     pub fn lane_substitution_of(&self, l: usize, per_joint: &[&[Expr]]) -> Substitution {
         let mut pairs: Vec<(Symbol, Expr)> =
             self.constants.iter().map(|(s, v)| (*s, v[l])).collect();
@@ -310,7 +305,7 @@ mod tests {
             let rest_b = mass_matrix_at(&rest, &[]);
             let mut base = rest_b.clone();
             for l in 0..g.lanes.len() {
-                let mut s = g.lane_substitution(l, &q);
+                let mut s = g.lane_substitution_of(l, &[&q]);
                 let index = |t: usize| if t < o { t } else { o + g.lanes[l][t - o] };
                 let n = template.len();
                 for ti in 0..n {
