@@ -174,7 +174,14 @@ fn cheapest_within(b: &Builder, candidates: Vec<Candidate>, prune: f64) -> (usiz
         .iter()
         .map(|c| denavit_codegen::graph_size(graph, &c.ids))
         .collect();
-    let smallest = sizes.iter().copied().min().unwrap_or(0);
+    // The smallest scalar form (a vector form's scalar part is not all of it).
+    let smallest = sizes
+        .iter()
+        .zip(&candidates)
+        .filter(|(_, c)| c.lanes.is_none())
+        .map(|(s, _)| *s)
+        .min()
+        .unwrap_or(0);
     // (Not prune · 0: with prune infinite, that is NaN.)
     let bound = prune * smallest.max(1) as f64;
     let worth = |k: usize| {

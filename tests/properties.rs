@@ -339,6 +339,58 @@ fn check_exact_coriolis(
     Ok(())
 }
 
+fn check_exact_dtau_in_lanes(seed: u64, symbolic: bool) -> Result<(), TestCaseError> {
+    use denavit::dynamics::newton_euler::State;
+    use denavit::dynamics::rnea_derivatives::tau_derivatives_in_lanes;
+    use denavit::intermediates::{bind, take_names};
+    let robot = random_robot(seed, 4, symbolic);
+    let n = robot.dof();
+    let d = Dynamics::derive(&robot, Options::default());
+    let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
+    let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let x = State {
+        q: &q,
+        trig: &trig,
+        qd: &qd,
+        qdd: &qdd,
+        base: None,
+    };
+    let chain = robot.instance();
+    take_names();
+    let lanes = tau_derivatives_in_lanes(&chain, &chain.link_inertias(), &x, &|e: &Expr| bind(*e));
+    let Some((scalar, program)) = lanes else {
+        prop_assert!(n < 2, "no lane program for {} joints", n);
+        return Ok(());
+    };
+    let mut back = denavit::expr::Substitution::recursive(take_names());
+    let got = program.evaluate(&scalar);
+    let dq = denavit::expr::jacobian(
+        &Dynamics::tau_newton_euler(&robot, Options::default()),
+        &robot.q(),
+    );
+    let mut nf = Normalizer::new();
+    for i in 0..n {
+        for k in 0..n {
+            let two_c = d.coriolis_matrix[i][k] + d.coriolis_matrix[i][k];
+            for (what, e, want) in [
+                ("dtau/dq", got[i][k], dq[i][k]),
+                ("2C", got[i][n + k], two_c),
+            ] {
+                let diff = back.apply(e) - want;
+                prop_assert!(
+                    nf.poly(diff).is_zero(),
+                    "{} {}{} in lanes differs",
+                    what,
+                    i,
+                    k
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
@@ -388,6 +440,14 @@ proptest! {
             let mut back = denavit::expr::Substitution::recursive(take_names());
             c.iter().map(|r| r.iter().map(|e| back.apply(*e)).collect()).collect()
         })?;
+    }
+
+    /// ∂τ/∂q and C with their pairs carried in lanes (the generated ∂τ's vector form, names bound
+    /// as there, the program evaluated on the expressions) are Newton–Euler's τ differentiated and
+    /// 2 × the Lagrange C, exactly; with up to four joints (one to three vectors).
+    #[test]
+    fn dtau_in_lanes_is_the_derivative_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
+        check_exact_dtau_in_lanes(seed, symbolic)?;
     }
 
     /// The generated code's C (½(Ḃ + P − Pᵀ) from ∂B/∂q_k of the composite rigid body B) has the

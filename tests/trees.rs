@@ -13,7 +13,7 @@ use denavit::dynamics::base::{LinearModel, Parameterisation};
 use denavit::dynamics::base_newton_euler::base_parameter_bodies;
 use denavit::dynamics::coriolis::{coriolis_matrix, coriolis_matrix_on};
 use denavit::dynamics::rnea_derivatives::{
-    tau_position_derivatives, tau_position_derivatives_with,
+    tau_derivatives_in_lanes, tau_position_derivatives, tau_position_derivatives_with,
 };
 use denavit::dynamics::{crba::mass_matrix_crba, newton_euler::State};
 use denavit::dynamics::{state_values, Dynamics, Options};
@@ -261,6 +261,19 @@ fn recursive_dtau_dq_is_the_derivative_on_the_bundled_robots() {
             "{} on the base parameters' bodies: {got:?} against {want:?}",
             robot.name
         );
+        // The pairs in vector lanes on the same bodies (serial chains only).
+        let lanes = tau_derivatives_in_lanes(&chain, &bodies, &x, &same);
+        assert_eq!(lanes.is_some(), chain.is_serial(), "{}", robot.name);
+        if let Some((scalar, program)) = lanes {
+            let all = program.evaluate(&scalar);
+            let dq: Vec<Vec<Expr>> = all.iter().map(|r| r[..n].to_vec()).collect();
+            let got = values(&dq);
+            assert!(
+                rel_err(&got, &want, 1e-3) < 1e-9,
+                "{} in lanes on the base parameters' bodies: {got:?} against {want:?}",
+                robot.name
+            );
+        }
     }
 }
 

@@ -166,13 +166,7 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
             .filter(|(i, j)| !symmetric || j >= i)
             .map(|(i, j)| entries[i * cols + j])
             .collect(),
-        Output::Blocks { entries, .. } => {
-            debug_assert!(
-                f.lanes.is_none(),
-                "vector code adds to one matrix's entries"
-            );
-            entries.clone()
-        }
+        Output::Blocks { entries, .. } => entries.clone(),
     };
     let mut wanted = nodes.clone();
     if let Some(lanes) = &f.lanes {

@@ -95,7 +95,8 @@ pub(crate) fn returned(
             entries,
         } => {
             let (types, decls);
-            (types, decls, stores) = block_stores(graph, *rows, widths, entries, values);
+            (types, decls, stores) =
+                block_stores(graph, (*rows, widths), entries, values, lane_entries);
             let names = (0..widths.len()).map(|k| format_ident!("m{}", k));
             (quote!((#(#types),*)), decls, quote!((#(#names),*)))
         }
@@ -210,10 +211,10 @@ fn matrix_stores(
 #[allow(clippy::type_complexity)]
 fn block_stores(
     graph: &Graph,
-    rows: usize,
-    widths: &[usize],
+    (rows, widths): (usize, &[usize]),
     entries: &[NodeId],
     values: &HashMap<NodeId, TokenStream>,
+    lane_entries: &HashMap<usize, TokenStream>,
 ) -> (
     Vec<TokenStream>,
     Vec<TokenStream>,
@@ -227,9 +228,9 @@ fn block_stores(
         let ty = matrix_type(rows, w);
         for i in 0..rows {
             for j in 0..w {
-                let id = entries[i * cols + start + j];
-                if graph.nodes[id] != Op::Const(0.0) {
-                    let (v, a, b) = (values[&id].clone(), lit(i), lit(j));
+                let k = i * cols + start + j;
+                if let Some(v) = entry_value(graph, entries[k], values, lane_entries.get(&k)) {
+                    let (a, b) = (lit(i), lit(j));
                     stores.push((v.clone(), quote!(#name[(#a, #b)] = #v;)));
                 }
             }

@@ -2,8 +2,9 @@
 //!
 //! `lagrange.rs` gives B, C and g by the seed's Jacobian method; `newton_euler.rs` gives τ by the
 //! recursive Newton–Euler algorithm, generic over the scalar, and serves as the numeric oracle;
-//! `crba.rs` gives B by the composite rigid body algorithm, `coriolis.rs` (and its lane form) C by
-//! a recursion, `rnea_derivatives.rs` ∂τ/∂q by one on the same wrenches, `floating.rs` the
+//! `crba.rs` gives B by the composite rigid body algorithm, `coriolis.rs` C by a recursion,
+//! `rnea_derivatives.rs` ∂τ/∂q by one on the same wrenches (both also with their wrenches carried
+//! four at a time in vector lanes: `carried_lanes.rs`, on `lanes.rs`'s arithmetic), `floating.rs` the
 //! floating base's terms, `energy.rs` and `slotine_li.rs` the energies and the Slotine–Li
 //! regressor. The identification model: the standard regressor
 //! (`regressor.rs`), the base parameters (`base.rs`, `numeric_grouping.rs`) and τ on them
@@ -12,6 +13,7 @@
 pub mod alike;
 pub mod base;
 pub mod base_newton_euler;
+mod carried_lanes;
 pub mod coriolis;
 pub mod coriolis_lanes;
 pub mod crba;
@@ -19,6 +21,7 @@ pub mod energy;
 pub mod floating;
 pub mod grouping_fit;
 pub mod lagrange;
+pub mod lanes;
 pub mod newton_euler;
 pub mod numeric_grouping;
 pub mod regressor;

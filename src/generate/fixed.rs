@@ -15,8 +15,9 @@ use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
 use crate::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_with};
+use crate::dynamics::lanes::LaneForm;
 use crate::dynamics::newton_euler::State;
-use crate::dynamics::rnea_derivatives::tau_position_derivatives_with;
+use crate::dynamics::rnea_derivatives::{tau_derivatives_in_lanes, tau_position_derivatives_with};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
 use crate::expr::{free_symbols, Expr, Symbol};
 use crate::intermediates::{self, Named};
@@ -146,8 +147,9 @@ struct DynamicsForms {
     gravity: [Vec<Expr>; 2],
     tau: [Vec<Expr>; 2],
     coriolis_times_qd: [Vec<Expr>; 2],
-    /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made.
+    /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made; and in vector lanes.
     dtau: Vec<(&'static str, Vec<Expr>)>,
+    dtau_lanes: Vec<(&'static str, LaneCandidate)>,
     /// τ(q, q̇, 0), the bias of forward dynamics, by Newton–Euler on the expressions and on named
     /// ones (`robot_code` adds the form on the base parameters).
     bias: Vec<Vec<Expr>>,
@@ -156,7 +158,7 @@ struct DynamicsForms {
 }
 
 impl DynamicsForms {
-    /// Every expression of every candidate but the lane form's.
+    /// Every expression of every candidate but the lane forms'.
     fn candidates(&self) -> impl Iterator<Item = &Expr> {
         self.mass_matrix
             .iter()
@@ -225,6 +227,11 @@ fn dynamics_forms(
         .collect();
     let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(chain, &moving, &bind);
     let [gravity, tau, coriolis_times_qd, bias] = newton_euler_forms(robot, chain, q, &qd, &qdd);
+    // ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
+    let dtau_lanes: Vec<_> = [chain.link_inertias(), on_base.to_vec()]
+        .iter()
+        .map(|bodies| tau_derivatives_in_lanes(chain, bodies, &accelerating, &bind))
+        .collect();
     // Names used once are put back where they are used (their sums then cancel exactly).
     let names = intermediates::take_names();
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
@@ -232,6 +239,7 @@ fn dynamics_forms(
     let (dtau, coriolis) = dtau_forms(robot, &tau[0], recursive, [c0, c1], &inline);
     let coriolis_lanes =
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
+    let dtau_lanes = dtau_lane_forms(robot, dtau_lanes, &inline);
     let [gravity, tau, coriolis_times_qd, bias] =
         [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
     DynamicsForms {
@@ -243,6 +251,7 @@ fn dynamics_forms(
         tau,
         coriolis_times_qd,
         dtau,
+        dtau_lanes,
         bias: bias.into(),
         names,
     }
@@ -318,6 +327,13 @@ fn newton_euler_forms(
     [gravity, tau, coriolis_times_qd, bias]
 }
 
+/// How ∂τ is made by the recursion (the start of its rustdoc).
+macro_rules! recursion {
+    () => {
+        "∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches)"
+    };
+}
+
 /// The candidates of ∂τ (each with how it is made) and of C: by differentiation of τ's graph,
 /// with C of the Christoffel symbols (both forms of C), and by the analytical recursion on the
 /// links and on the base parameters' bodies. Names used once are put back by `inline`.
@@ -353,11 +369,32 @@ fn dtau_forms(
         )
     }));
     let how = [
-        "∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches)",
-        "∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies",
+        recursion!(),
+        concat!(recursion!(), ", both on the base parameters' bodies"),
     ];
     dtau.extend(how.into_iter().zip(recursive));
     (dtau, coriolis)
+}
+
+/// ∂τ's vector forms (`tau_derivatives_in_lanes` on the links and on the base parameters'
+/// bodies), F_v added, names used once put back by `inline`.
+fn dtau_lane_forms(
+    robot: &Robot,
+    forms: Vec<Option<LaneForm<Expr>>>,
+    inline: &dyn Fn(&[Expr]) -> Vec<Expr>,
+) -> Vec<(&'static str, LaneCandidate)> {
+    let how = [
+        concat!(recursion!(), ", the wrenches carried from joint to joint four at a time in 4-lane vectors"),
+        concat!(recursion!(), ", both on the base parameters' bodies, the wrenches carried from joint to joint four at a time in 4-lane vectors"),
+    ];
+    how.into_iter()
+        .zip(forms)
+        .filter_map(|(how, form)| {
+            let (scalar, program) = form?;
+            let scalar = outputs::with_viscous(robot, scalar);
+            Some((how, lane_candidate(scalar, program, inline)))
+        })
+        .collect()
 }
 
 /// The poses, Jacobians and energies.

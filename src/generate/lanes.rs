@@ -1,21 +1,24 @@
-//! The Coriolis matrix's vector form as a candidate of the generated code: its scalar part and
-//! its 4-lane program (`dynamics::coriolis_lanes`), with the names used once put back.
+//! A vector form (C's and ∂τ's carried wrenches, `dynamics::carried_lanes`) as a candidate of
+//! the generated code: its scalar part and its 4-lane program, with the names used once put back.
 
 use super::{flat_rows, Builder, Candidate};
+use crate::dynamics::lanes::{LaneDef, LaneProgram};
 use crate::expr::Expr;
 
-/// C's vector form: its scalar part (row-major) and the lane program, names used once put back.
+/// A vector form: its scalar part (row-major, `cols` wide) and the lane program, names used once
+/// put back.
 pub(super) struct LaneCandidate {
     scalar: Vec<Expr>,
-    program: crate::dynamics::coriolis_lanes::LaneProgram<Expr>,
+    cols: usize,
+    program: LaneProgram<Expr>,
 }
 
 pub(super) fn lane_candidate(
     scalar: Vec<Vec<Expr>>,
-    program: crate::dynamics::coriolis_lanes::LaneProgram<Expr>,
+    program: LaneProgram<Expr>,
     inline: &dyn Fn(&[Expr]) -> Vec<Expr>,
 ) -> LaneCandidate {
-    use crate::dynamics::coriolis_lanes::LaneDef;
+    let cols = scalar.first().map_or(0, Vec::len);
     // Every scalar the program reads, in one list, so that a name's uses are counted over all.
     let mut all = flat_rows(&scalar);
     let cells = all.len();
@@ -42,13 +45,16 @@ pub(super) fn lane_candidate(
             }
         }
     }
-    LaneCandidate { scalar, program }
+    LaneCandidate {
+        scalar,
+        cols,
+        program,
+    }
 }
 
 impl LaneCandidate {
     /// The scalar part's nodes and the vector code over the builder's graph.
-    pub(super) fn nodes(&self, b: &mut Builder, n: usize) -> Candidate {
-        use crate::dynamics::coriolis_lanes::LaneDef;
+    pub(super) fn nodes(&self, b: &mut Builder) -> Candidate {
         use denavit_codegen::LaneOp;
         let ids = self.scalar.iter().map(|e| b.node(*e)).collect();
         let ops = self
@@ -64,7 +70,7 @@ impl LaneCandidate {
             .program
             .entries
             .iter()
-            .map(|e| (e.row * n + e.col, e.terms.clone()))
+            .map(|e| (e.row * self.cols + e.col, e.terms.clone()))
             .collect();
         Candidate {
             ids,

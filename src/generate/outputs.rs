@@ -24,23 +24,32 @@ pub fn tau_derivatives_with_coriolis(
     dq: &[Vec<Expr>],
     coriolis: &[Expr],
 ) -> Vec<Expr> {
-    let (n, o) = (robot.dof(), robot.base_dof());
-    let viscous = robot.instance().viscous();
+    let n = robot.dof();
     let two = Rational::int(2);
     let dqd: Vec<Vec<Expr>> = (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|k| {
-                    let c = coriolis[i * n + k].scale(&two);
-                    match i.checked_sub(o).map(|j| viscous[j]) {
-                        Some(f) if i == k && !f.is_zero() => c + f,
-                        _ => c,
-                    }
-                })
-                .collect()
-        })
+        .map(|i| (0..n).map(|k| coriolis[i * n + k].scale(&two)).collect())
         .collect();
-    side_by_side(dq, &dqd)
+    let rows = with_viscous(
+        robot,
+        dq.iter()
+            .zip(dqd)
+            .map(|(l, r)| [l.clone(), r].concat())
+            .collect(),
+    );
+    rows.concat()
+}
+
+/// [∂τ/∂q | ∂τ/∂q̇] of the rigid body (rows, n × 2n) with viscous friction's F_v added to ∂τ/∂q̇.
+pub fn with_viscous(robot: &Robot, mut rows: Vec<Vec<Expr>>) -> Vec<Vec<Expr>> {
+    let (n, o) = (robot.dof(), robot.base_dof());
+    let viscous = robot.instance().viscous();
+    for (i, row) in rows.iter_mut().enumerate().skip(o) {
+        let f = viscous[i - o];
+        if !f.is_zero() {
+            row[n + i] += f;
+        }
+    }
+    rows
 }
 
 /// [left | right], row-major, from two matrices' rows.

@@ -282,13 +282,13 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v3_s3, v3_c3) = Self::__sin_cos(q[1]);
         let v3_44 = Self::__fma(qdd[0], v3_c3, -(self.g) * v3_s3);
-        let v3_120 = Self::__fma(
+        let v3_146 = Self::__fma(
             pi[0],
             qdd[0],
             Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s3, pi[2] * v3_c3 * qdd[1]),
         );
-        let v3_124 = Self::__fma(pi[2], v3_44, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_120, v3_124])
+        let v3_150 = Self::__fma(pi[2], v3_44, pi[1] * qdd[1]);
+        <::nalgebra::SVector<f64, 2>>::from([v3_146, v3_150])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -303,11 +303,11 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s3, v4_c3) = Self::__sin_cos(q[1]);
         let v4_44 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
-        let v4_127 = Self::__fma(-(qd[1] * qd[1]), v4_s3, v4_c3 * qdd[1]);
+        let v4_153 = Self::__fma(-(qd[1] * qd[1]), v4_s3, v4_c3 * qdd[1]);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_127;
+            m[(0, 2)] = v4_153;
             m[(1, 1)] = qdd[1];
             m[(1, 2)] = v4_44;
             m
@@ -319,8 +319,8 @@ impl PrArm {
     pub fn base_parameters(&self) -> ::nalgebra::SVector<f64, 3> {
         let v5_2 = self.m2 + self.m1;
         let v5_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v5_128 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_9, v5_128])
+        let v5_115 = self.m2 * self.l2;
+        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_9, v5_115])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -432,14 +432,14 @@ impl PrArm {
         qdd_r: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v11_s3, v11_c3) = Self::__sin_cos(q[1]);
-        let v11_139 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
-        let v11_141 = Self::__fma(v11_c3, qdd_r[0], -(self.g) * v11_s3);
+        let v11_161 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
+        let v11_163 = Self::__fma(v11_c3, qdd_r[0], -(self.g) * v11_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
-            m[(0, 2)] = v11_139;
+            m[(0, 2)] = v11_161;
             m[(1, 1)] = qdd_r[1];
-            m[(1, 2)] = v11_141;
+            m[(1, 2)] = v11_163;
             m
         }
     }
@@ -454,10 +454,10 @@ impl PrArm {
         qd: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v12_s3, v12_c3) = Self::__sin_cos(q[1]);
-        let v12_142 = 0.5 * qd[0] * qd[0];
-        let v12_143 = 0.5 * qd[1] * qd[1];
-        let v12_144 = qd[0] * qd[1] * v12_c3;
-        <::nalgebra::SVector<f64, 3>>::from([v12_142, v12_143, v12_144])
+        let v12_164 = 0.5 * qd[0] * qd[0];
+        let v12_165 = 0.5 * qd[1] * qd[1];
+        let v12_166 = qd[0] * qd[1] * v12_c3;
+        <::nalgebra::SVector<f64, 3>>::from([v12_164, v12_165, v12_166])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -471,8 +471,8 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 3> {
         let (v13_s3, v13_c3) = Self::__sin_cos(q[1]);
         let v13_50 = self.g * v13_c3;
-        let v13_145 = self.a1 * self.g;
-        <::nalgebra::SVector<f64, 3>>::from([v13_145, 0.0, v13_50])
+        let v13_167 = self.a1 * self.g;
+        <::nalgebra::SVector<f64, 3>>::from([v13_167, 0.0, v13_50])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -486,14 +486,14 @@ impl PrArm {
         let (v14_s3, v14_c3) = Self::__sin_cos(q[1]);
         let v14_2 = self.m2 + self.m1;
         let v14_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v14_146 = qd[0] * qd[0] * v14_2;
-        let v14_148 = qd[1] * qd[1] * v14_9;
-        let v14_149 = Self::__fma(
+        let v14_168 = qd[0] * qd[0] * v14_2;
+        let v14_170 = qd[1] * qd[1] * v14_9;
+        let v14_171 = Self::__fma(
             qd[0] * self.m2 * qd[1] * v14_c3,
             self.l2,
-            Self::__fma(0.5, v14_148, 0.5 * v14_146),
+            Self::__fma(0.5, v14_170, 0.5 * v14_168),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_149])
+        <::nalgebra::SVector<f64, 1>>::from([v14_171])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -504,9 +504,9 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v15_s3, v15_c3) = Self::__sin_cos(q[1]);
-        let v15_151 = Self::__fma(v15_c3, self.l2, self.a1);
-        let v15_154 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_151);
-        <::nalgebra::SVector<f64, 1>>::from([v15_154])
+        let v15_173 = Self::__fma(v15_c3, self.l2, self.a1);
+        let v15_176 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_173);
+        <::nalgebra::SVector<f64, 1>>::from([v15_176])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

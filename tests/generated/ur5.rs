@@ -7696,36 +7696,36 @@ impl Ur5 {
         let v15_3136 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
         let v15_3140 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
         let v15_3146 = Self::__fma(-(v15_s4), v15_3140, -(v15_3136) * v15_c4);
-        let v15_7064 = Self::__fma(
+        let v15_7193 = Self::__fma(
             (-0.39225),
             v15_3140,
             Self::__fma((-0.425), v15_s0, Self::__fma((-0.09465), v15_3146, 0.089159)),
         );
-        let v15_8639 = Self::__fma((-0.28), v15_s0, 0.089159);
-        let v15_8640 = Self::__fma(
+        let v15_8768 = Self::__fma((-0.28), v15_s0, 0.089159);
+        let v15_8769 = Self::__fma(
             (-0.39225),
             v15_3140,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8641 = Self::__fma(
+        let v15_8770 = Self::__fma(
             (-0.25),
             v15_3140,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8642 = Self::__fma(
+        let v15_8771 = Self::__fma(
             22.31775,
-            v15_8641,
+            v15_8770,
             Self::__fma(
                 23.91678,
-                v15_8640,
+                v15_8769,
                 Self::__fma(
                     1.843299,
-                    v15_7064,
-                    Self::__fma(82.33533, v15_8639, 3.236204223),
+                    v15_7193,
+                    Self::__fma(82.33533, v15_8768, 3.236204223),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_8642])
+        <::nalgebra::SVector<f64, 1>>::from([v15_8771])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

@@ -79,7 +79,7 @@ pub(super) fn choose(
         .map(|c| Candidate::scalar(b, c))
         .collect();
     if let Some(l) = &forms.coriolis_lanes {
-        candidates.push(l.nodes(b, n));
+        candidates.push(l.nodes(b));
     }
     let (which, chosen) = cheapest(b, candidates);
     let coriolis = Function {
@@ -115,13 +115,16 @@ pub(super) fn choose(
         CORIOLIS_VECTOR_DOC,
         vec!["q", "qd"],
     );
-    let candidates = forms
+    let mut candidates: Vec<Candidate> = forms
         .dtau
         .iter()
         .map(|(_, d)| Candidate::scalar(b, d))
         .collect();
+    candidates.extend(forms.dtau_lanes.iter().map(|(_, l)| l.nodes(b)));
     let (which, chosen) = cheapest_within(b, candidates, 1.5);
-    let how = forms.dtau[which].0;
+    let scalar_forms = forms.dtau.iter().map(|(how, _)| *how);
+    let mut hows = scalar_forms.chain(forms.dtau_lanes.iter().map(|(how, _)| *how));
+    let how = hows.nth(which).expect("a form");
     let dtau = Function {
         name: "__inverse_dynamics_derivatives".into(),
         doc: format!("(∂τ/∂q, ∂τ/∂q̇), each {n} × {n}, {how}."),
@@ -132,7 +135,7 @@ pub(super) fn choose(
             entries: chosen.ids,
         },
         private: true,
-        lanes: None,
+        lanes: chosen.lanes,
     };
     Chosen {
         mass_matrix_on_base,

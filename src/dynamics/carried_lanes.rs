@@ -1,0 +1,218 @@
+//! Wrenches carried from their joints' frames down a serial chain four at a time, as a 4-lane
+//! program (`lanes.rs`): the engine of the Coriolis matrix's and ∂τ's lane forms
+//! (`coriolis_lanes.rs`, `rnea_derivatives.rs`).
+//!
+//! In the pair recursions (Echeandía–Wensing's C, Singh–Russell–Wensing's ∂τ/∂q) every wrench
+//! that passes from joint frame k to frame k − 1 goes through the same transform, so the wrenches
+//! of all joints i ≥ k can travel together, four to a vector, from the frame of the vector's first
+//! (deepest) joint down to frame 0, each joint's wrenches joining in its own frame. In each frame
+//! the vector is read ([`Reading`]: S_kᵀ w, or a dot product with a vector of the frame), once per
+//! reading, and each lane's readings go to output entries. A vector's components are linear
+//! combinations, with scalar coefficients, of earlier vectors; the generated code computes each
+//! with one vector operation per term, about a quarter of the scalar operations of carrying each
+//! wrench on its own. The transports are the scalar recursion's generic code, run on [`Lane`].
+
+use super::coriolis::Setup;
+use super::lanes::{Lane, LaneDef, LaneEntry, LaneProgram};
+use crate::scalar::Scalar;
+use crate::spatial::{dot, Spatial};
+use std::cell::RefCell;
+
+/// How a wrench w in joint frame k is read.
+pub(crate) enum Reading<S> {
+    /// m · S_kᵀ w, the component along the joint's axis times a whole number.
+    Along(i64),
+    /// cᵀ w with a vector c of frame k.
+    Dot(Spatial<S>),
+}
+
+/// (reading r, row, col): output entry (row, col) += reading r of a carried wrench.
+pub(crate) type Place = (usize, usize, usize);
+
+/// What to carry and what it gives.
+pub(crate) struct Carry<'a, S> {
+    /// (joint, wrench in its joint's frame), in lane order, the joints from the last down: four
+    /// consecutive items share a vector.
+    pub items: Vec<(usize, Spatial<S>)>,
+    /// `readings[r][k]`: reading r in frame k.
+    pub readings: Vec<Vec<Reading<S>>>,
+    /// What item m gives in frame k.
+    pub place: &'a dyn Fn(usize, usize) -> Vec<Place>,
+}
+
+impl<S: Scalar> Carry<'_, S> {
+    /// Reading r of w in frame k, S lifted into T.
+    fn read<T: Scalar>(
+        &self,
+        setup: &Setup<S>,
+        r: usize,
+        k: usize,
+        w: &Spatial<T>,
+        lift: &dyn Fn(&S) -> T,
+    ) -> T {
+        match &self.readings[r][k] {
+            Reading::Along(1) => setup.along(k, w),
+            Reading::Along(m) => T::from_i64(*m) * setup.along(k, w),
+            Reading::Dot(c) => {
+                let lifted = |v: &[S; 3]| v.clone().map(|e| lift(&e));
+                let terms = [dot(&lifted(&c.0), &w.0), dot(&lifted(&c.1), &w.1)];
+                T::sum(terms.into_iter().filter(|e| !e.is_exact_zero()).collect())
+            }
+        }
+    }
+}
+
+fn add_to<S: Scalar>(entry: &mut S, value: S) {
+    *entry = S::sum(
+        [entry.clone(), value]
+            .into_iter()
+            .filter(|e| !e.is_exact_zero())
+            .collect(),
+    );
+}
+
+/// The items carried down a serial chain: the full vectors as a lane program, the items left
+/// over (fewer than four) as scalars added into `scalar`; `None` if there is no full vector or
+/// the carried arithmetic left the linear combinations (it does not for a chain's transforms).
+/// `bind` names the scalar intermediates, as in [`super::coriolis::coriolis_matrix_with`].
+pub(crate) fn carry_in_lanes<S: Scalar>(
+    setup: &Setup<S>,
+    carry: &Carry<S>,
+    scalar: &mut [Vec<S>],
+    bind: &dyn Fn(&S) -> S,
+) -> Option<LaneProgram<S>> {
+    let items = &carry.items;
+    // Only full vectors: a lane that no entry reads may hold anything (the compiler may leave
+    // it undefined), and arithmetic on a garbage subnormal is slow.
+    let bundles_len = items.len() / 4;
+    if bundles_len == 0 {
+        return None;
+    }
+    let same = |e: &S| e.clone();
+    for (m, (i, wrench)) in items.iter().enumerate().skip(4 * bundles_len) {
+        let mut w = wrench.clone();
+        for k in (1..=*i).rev() {
+            w = setup.carry(k, &w, bind);
+            for (r, row, col) in (carry.place)(m, k - 1) {
+                let value = carry.read(setup, r, k - 1, &w, &same);
+                add_to(&mut scalar[row][col], value);
+            }
+        }
+    }
+    let defs: RefCell<Vec<LaneDef<S>>> = RefCell::new(Vec::new());
+    let push = |d: LaneDef<S>| {
+        let mut defs = defs.borrow_mut();
+        defs.push(d);
+        defs.len() - 1
+    };
+    let unit = |c: &S| (c.clone() - S::one()).is_exact_zero();
+    // A vector is named unless it already is one named vector, or its negation.
+    let bind_lane = |l: Lane<S>| match l {
+        Lane::Scalar(s) => Lane::Scalar(bind(&s)),
+        Lane::Vector(t) => match t.as_slice() {
+            [] => Lane::Vector(t),
+            [(Some(_), c)] if unit(c) || unit(&-c.clone()) => Lane::Vector(t),
+            _ => Lane::Vector(vec![(Some(push(LaneDef::Lin(t))), S::one())]),
+        },
+        Lane::Invalid => Lane::Invalid,
+    };
+    let bind6 = |w: Spatial<Lane<S>>| (w.0.map(&bind_lane), w.1.map(&bind_lane));
+    let lift = |s: &S| Lane::Scalar(s.clone());
+    let mut entries: Vec<LaneEntry> = Vec::new();
+    let mut invalid = false;
+    // An entry reads lane `lane` of `v`, which is bound (one named vector, or its negation).
+    let mut extract = |v: &Lane<S>, lane: usize, row: usize, col: usize, scalar: &mut [Vec<S>]| {
+        let (d, negated) = match v {
+            Lane::Scalar(s) => {
+                scalar[row][col] = scalar[row][col].clone() + s.clone();
+                return;
+            }
+            Lane::Vector(t) => match t.as_slice() {
+                [] => return,
+                [(Some(d), c)] => (*d, !unit(c)),
+                _ => {
+                    invalid = true;
+                    return;
+                }
+            },
+            Lane::Invalid => {
+                invalid = true;
+                return;
+            }
+        };
+        match entries.iter_mut().find(|e| e.row == row && e.col == col) {
+            Some(e) => e.terms.push((d, lane, negated)),
+            None => entries.push(LaneEntry {
+                row,
+                col,
+                terms: vec![(d, lane, negated)],
+            }),
+        }
+    };
+    // Bundle by bundle (each one's chain of transports is independent of the others'), from the
+    // frame of its first joint down to frame 0.
+    for b in 0..bundles_len {
+        let lanes = 4 * b..4 * b + 4;
+        let empty = || Lane::Vector(Vec::new());
+        let mut bundle: Spatial<Lane<S>> =
+            ([empty(), empty(), empty()], [empty(), empty(), empty()]);
+        for k in (1..=items[4 * b].0).rev() {
+            // Joint k's wrenches join their lanes, in frame k.
+            let joining: Vec<usize> = lanes.clone().filter(|&m| items[m].0 == k).collect();
+            for comp in 0..6 {
+                if joining.is_empty() {
+                    break;
+                }
+                let value = |w: &Spatial<S>| match comp {
+                    0..3 => w.0[comp].clone(),
+                    _ => w.1[comp - 3].clone(),
+                };
+                let mut pack: [S; 4] = std::array::from_fn(|_| S::zero());
+                for &m in &joining {
+                    pack[m - 4 * b] = value(&items[m].1);
+                }
+                if pack.iter().all(|e| e.is_exact_zero()) {
+                    continue;
+                }
+                let joined = Lane::Vector(vec![(Some(push(LaneDef::Pack(pack))), S::one())]);
+                let slot = match comp {
+                    0..3 => &mut bundle.0[comp],
+                    _ => &mut bundle.1[comp - 3],
+                };
+                *slot = slot.clone() + joined;
+            }
+            // The bundle's wrenches (of joints ≥ k) go to frame k − 1 and are read there.
+            bundle = setup.to_parent(k, &bundle, &bind6, &lift);
+            let places: Vec<(usize, Vec<Place>)> = lanes
+                .clone()
+                .filter(|&m| items[m].0 >= k)
+                .map(|m| (m - 4 * b, (carry.place)(m, k - 1)))
+                .collect();
+            let mut wanted: Vec<usize> = places
+                .iter()
+                .flat_map(|(_, p)| p.iter().map(|&(r, _, _)| r))
+                .collect();
+            wanted.sort_unstable();
+            wanted.dedup();
+            // Each reading bound once per frame: the entries take lanes of the same vectors.
+            let read: Vec<(usize, Lane<S>)> = wanted
+                .into_iter()
+                .map(|r| (r, bind_lane(carry.read(setup, r, k - 1, &bundle, &lift))))
+                .collect();
+            for (lane, place) in places {
+                for (r, row, col) in place {
+                    let v = &read.iter().find(|(q, _)| *q == r).expect("read").1;
+                    extract(v, lane, row, col, scalar);
+                }
+            }
+        }
+    }
+    if invalid {
+        return None;
+    }
+    entries.sort_by_key(|e| (e.row, e.col));
+    Some(LaneProgram {
+        defs: defs.into_inner(),
+        entries,
+    })
+}
