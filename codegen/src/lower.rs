@@ -121,8 +121,11 @@ fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
 }
 
 /// The sines and cosines of inputs (the joint angles) first, four angles per call of the 4-lane
-/// `Self::__sin_cos4` (a lone one through `Self::__sin_cos`); angles computed in the function
-/// take the scalar helper where they are first used.
+/// `Self::__sin_cos4`, a lone last one too: the scalar helper is not inlined, and its call
+/// clobbers the registers holding the other angles' sines and cosines (the UR5's and the Puma's B
+/// ran 4 % faster without it, their g and τ the same). A function's only angle takes the scalar
+/// helper (nothing is live across its call), and so do angles computed in the function, where
+/// they are first used.
 fn batch_trig(
     graph: &Graph,
     trig: &HashMap<NodeId, (Option<NodeId>, Option<NodeId>)>,
@@ -160,7 +163,7 @@ fn batch_trig(
             cosines.push(quote!(#cn));
             args.push(input_tokens(input));
         }
-        if group.len() == 1 {
+        if angles.len() == 1 {
             let (sn, cn, arg) = (&sines[0], &cosines[0], &args[0]);
             stmts.push(quote!(let (#sn, #cn) = Self::__sin_cos(#arg);));
             continue;

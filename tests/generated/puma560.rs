@@ -492,7 +492,12 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let (v2_s122, v2_c122) = Self::__sin_cos(q[5]);
+        let ([v2_s122, _, _, _], [v2_c122, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v2_5 = v2_c2 * qd[0];
         let v2_6 = qd[1] * v2_5;
         let v2_10 = Self::__fma(qdd[0], v2_s2, v2_6);
@@ -952,7 +957,12 @@ impl Puma560 {
             q[4],
             q[3],
         ]);
-        let (v3_s97, v3_c97) = Self::__sin_cos(q[5]);
+        let ([v3_s97, _, _, _], [v3_c97, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v3_9 = v3_s6 * qd[0];
         let v3_13 = v3_c6 * qd[0];
         let v3_15 = Self::__fma(-(v3_c4), v3_13, v3_s4 * v3_9);
@@ -1640,7 +1650,12 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let (v4_s554, v4_c554) = Self::__sin_cos(q[5]);
+        let ([v4_s554, _, _, _], [v4_c554, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v4_5 = v4_c2 * qd[0];
         let v4_6 = qd[1] * v4_5;
         let v4_8 = qdd[0] * v4_s2;
@@ -2513,7 +2528,12 @@ impl Puma560 {
             q[1],
             q[3],
         ]);
-        let (v7_s59, v7_c59) = Self::__sin_cos(q[4]);
+        let ([v7_s59, _, _, _], [v7_c59, _, _, _]) = Self::__sin_cos4([
+            q[4],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v7_7 = v7_c4 * v7_s0;
         let v7_11 = v7_s2 * v7_s4;
         let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
@@ -2616,7 +2636,12 @@ impl Puma560 {
             q[4],
             q[3],
         ]);
-        let (v8_s27, v8_c27) = Self::__sin_cos(q[5]);
+        let ([v8_s27, _, _, _], [v8_c27, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v8_5 = v8_s3 * v8_s3;
         let v8_6 = Self::__fma(0.00041209, v8_5, 0.0225150025);
         let v8_11 = v8_s7 * v8_c9;
@@ -3412,7 +3437,12 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let (v9_s146, v9_c146) = Self::__sin_cos(q[5]);
+        let ([v9_s146, _, _, _], [v9_c146, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v9_6 = v9_c3 * qd[0];
         let v9_7 = qd[1] * v9_6;
         let v9_10 = qdd[0] * v9_s3;
@@ -5824,7 +5854,12 @@ impl Puma560 {
             q[2],
             q[3],
         ]);
-        let (v10_s81, v10_c81) = Self::__sin_cos(q[5]);
+        let ([v10_s81, _, _, _], [v10_c81, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v10_3 = v10_c0 * qd[0];
         let v10_6 = v10_s0 * qd[0];
         let v10_9 = Self::__fma(
@@ -6345,7 +6380,12 @@ impl Puma560 {
             v11_c553,
             ],
         ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
-        let (v11_s923, v11_c923) = Self::__sin_cos(q[5]);
+        let ([v11_s923, _, _, _], [v11_c923, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v11_7 = v11_c1 * qd_r[0];
         let v11_8 = qd[1] * v11_7;
         let v11_12 = qd[0] * qd_r[1];
@@ -8092,7 +8132,12 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let (v12_s105, v12_c105) = Self::__sin_cos(q[5]);
+        let ([v12_s105, _, _, _], [v12_c105, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_4 = 0.5 * v12_s2 * v12_s2 * qd[0] * qd[0];
         let v12_6 = v12_s2 * qd[0] * qd[0];
@@ -8228,7 +8273,12 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let (v13_s35, v13_c35) = Self::__sin_cos(q[5]);
+        let ([v13_s35, _, _, _], [v13_c35, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v13_3 = 9.81 * v13_s1;
         let v13_5 = 9.81 * v13_c1;
         let v13_11 = Self::__fma(v13_c1, v13_s6, v13_s1 * v13_c6);
@@ -8304,7 +8354,12 @@ impl Puma560 {
             q[3],
             q[1],
         ]);
-        let (v14_s26, v14_c26) = Self::__sin_cos(q[5]);
+        let ([v14_s26, _, _, _], [v14_c26, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v14_8 = v14_s4 * v14_c6;
         let v14_9 = v14_c2 * v14_8;
         let v14_12 = v14_c4 * v14_s2;
@@ -8711,7 +8766,12 @@ impl Puma560 {
             q[3],
             q[2],
         ]);
-        let (v16_s232, v16_c232) = Self::__sin_cos(q[5]);
+        let ([v16_s232, _, _, _], [v16_c232, _, _, _]) = Self::__sin_cos4([
+            q[5],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v16_7 = v16_s2 * v16_c5;
         let v16_8 = v16_c2 * v16_7;
         let v16_10 = Self::__fma(
@@ -9491,7 +9551,12 @@ impl Puma560 {
             q[1],
             q[3],
         ]);
-        let (v18_s59, v18_c59) = Self::__sin_cos(q[4]);
+        let ([v18_s59, _, _, _], [v18_c59, _, _, _]) = Self::__sin_cos4([
+            q[4],
+            0.0,
+            0.0,
+            0.0,
+        ]);
         let v18_7 = v18_c4 * v18_s0;
         let v18_11 = v18_s2 * v18_s4;
         let v18_13 = Self::__fma(-(v18_s0), v18_11, v18_c2 * v18_7);
