@@ -241,6 +241,59 @@ fn legged_urdf(seed: u64, joints: usize) -> String {
     urdf + "</robot>"
 }
 
+/// ∂τ of fixed-base trees with alike subtrees of the root (the random legged robots with their
+/// base fixed: a hand's fingers) through the graph and its lane code, against central differences
+/// of the engine's Newton–Euler τ.
+#[test]
+fn fixed_tree_derivatives_in_lanes_match_the_engine_on_random_legged_robots() {
+    let mut in_lanes = 0;
+    for seed in 0..10u64 {
+        let text = legged_urdf(seed, 4);
+        let robot = denavit::model::Robot::from_urdf_str(&text)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let code = denavit::generate::robot_code(&robot, "legged", Parameterisation::File)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let f = code
+            .functions
+            .iter()
+            .find(|f| f.name == "__inverse_dynamics_derivatives")
+            .expect("∂τ");
+        in_lanes += usize::from(f.lanes.is_some());
+        let n = robot.dof();
+        let (q, qd, qdd) = random_state(seed + 5, n);
+        let got = outputs(
+            &code,
+            "__inverse_dynamics_derivatives",
+            &evaluate(&code, &q, &qd, &qdd, &[]),
+        );
+        let chain = robot.instance_f64(&[]).expect("numeric");
+        let h = 1e-6;
+        let mut want = vec![0.0; 2 * n * n];
+        for (rates, x) in [&q, &qd].into_iter().enumerate() {
+            for k in 0..n {
+                let at = |d: f64| {
+                    let mut y = x.clone();
+                    y[k] += d;
+                    let (a, b) = if rates == 0 { (&y, &qd) } else { (&q, &y) };
+                    inverse_dynamics(&chain, a, b, &qdd, Terms::ALL)
+                };
+                let (plus, minus) = (at(h), at(-h));
+                for i in 0..n {
+                    want[i * 2 * n + rates * n + k] = (plus[i] - minus[i]) / (2.0 * h);
+                }
+            }
+        }
+        let e = rel_err(&got, &want, 1.0);
+        assert!(e < 1e-6, "seed {seed}: ∂τ relative error {e:e}\n{text}");
+    }
+    // (The lane form is chosen where its count is lower: 3 of these 10; the Allegro hand's
+    // golden file is another.)
+    assert!(
+        in_lanes >= 2,
+        "only {in_lanes} of 10 fixed legged robots have ∂τ in lanes: the test no longer covers them"
+    );
+}
+
 /// The floating B, τ, C q̇ and g with alike legs in vector lanes (`generate::alike`): the graph
 /// and its lane code against the engine's composite rigid body algorithm and Newton–Euler, on
 /// random legged robots.

@@ -1,7 +1,7 @@
 //! Kinematic trees: every algorithm over parents. On random trees (revolute and prismatic, DH
 //! and MDH, generic angles, symbolic lengths, drives) Newton–Euler, the composite rigid body B and
-//! the recursive C equal the Lagrange (Jacobian) model exactly, the recursive ∂τ/∂q the derivative
-//! of Newton–Euler's τ; B is positive definite and zero
+//! the recursive C equal the Lagrange (Jacobian) model exactly, the recursive ∂τ/∂q (and its
+//! form in vector lanes) the derivative of Newton–Euler's τ; B is positive definite and zero
 //! between branches; Y·Π = τ, and the recursions on the base parameters' bodies give the same
 //! ∂τ/∂q and C. The branched tests/data/tree5.toml against Pinocchio, and the TOML
 //! `parent` key and its errors.
@@ -85,6 +85,36 @@ fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
     let dq = tau_position_derivatives(&chain, &x).expect("a fixed base");
     let dq_exact = jacobian(&ne, &robot.q());
     let mut nf = Normalizer::new();
+    // The same pairs carried four wrenches at a time along each path (the generated ∂τ's vector
+    // form): [∂τ/∂q | 2C].
+    let same = |e: &Expr| *e;
+    if let Some((scalar, program)) =
+        tau_derivatives_in_lanes(&chain, &chain.link_inertias(), &x, &same)
+    {
+        let lanes = program.evaluate(&scalar);
+        for i in 0..n {
+            for j in 0..n {
+                prop_assert!(
+                    nf.poly(lanes[i][j] - dq_exact[i][j]).is_zero(),
+                    "dtau{}/dq{} in lanes",
+                    i + 1,
+                    j + 1
+                );
+                let two_c = d.coriolis_matrix[i][j] + d.coriolis_matrix[i][j];
+                prop_assert!(
+                    nf.poly(lanes[i][n + j] - two_c).is_zero(),
+                    "2c{}{} in lanes",
+                    i,
+                    j
+                );
+            }
+        }
+    } else {
+        prop_assert!(
+            chain.joints.iter().all(|j| j.parent.is_none()),
+            "no lane program"
+        );
+    }
     for i in 0..n {
         prop_assert!(nf.poly(ne[i] - d.tau[i]).is_zero(), "tau{}", i + 1);
         for j in 0..n {
@@ -263,7 +293,7 @@ fn recursive_dtau_dq_is_the_derivative_on_the_bundled_robots() {
         );
         // The pairs in vector lanes on the same bodies (serial chains only).
         let lanes = tau_derivatives_in_lanes(&chain, &bodies, &x, &same);
-        assert_eq!(lanes.is_some(), chain.is_serial(), "{}", robot.name);
+        assert_eq!(lanes.is_some(), !chain.has_mimic(), "{}", robot.name);
         if let Some((scalar, program)) = lanes {
             let all = program.evaluate(&scalar);
             let dq: Vec<Vec<Expr>> = all.iter().map(|r| r[..n].to_vec()).collect();

@@ -1,11 +1,11 @@
-//! Wrenches carried from their joints' frames down a serial chain four at a time, as a 4-lane
-//! program (`lanes.rs`): the engine of the Coriolis matrix's and ∂τ's lane forms
-//! (`coriolis_lanes.rs`, `rnea_derivatives.rs`).
+//! Wrenches carried from their joints' frames to the root four at a time, as a 4-lane program
+//! (`lanes.rs`): the engine of the Coriolis matrix's and ∂τ's lane forms (`coriolis_lanes.rs`,
+//! `rnea_derivatives.rs`).
 //!
 //! In the pair recursions (Echeandía–Wensing's C, Singh–Russell–Wensing's ∂τ/∂q) every wrench
-//! that passes from joint frame k to frame k − 1 goes through the same transform, so the wrenches
-//! of all joints i ≥ k can travel together, four to a vector, from the frame of the vector's first
-//! (deepest) joint down to frame 0, each joint's wrenches joining in its own frame. In each frame
+//! that passes from joint frame k to its parent's goes through the same transform, so the
+//! wrenches of joints on one path can travel together, four to a vector, from the frame of the
+//! vector's first (deepest) joint to the root, each joint's wrenches joining in its own frame. In each frame
 //! the vector is read ([`Reading`]: S_kᵀ w, or a dot product with a vector of the frame), once per
 //! reading, and each lane's readings go to output entries. A vector's components are linear
 //! combinations, with scalar coefficients, of earlier vectors; the generated code computes each
@@ -31,8 +31,11 @@ pub(crate) type Place = (usize, usize, usize);
 
 /// What to carry and what it gives.
 pub(crate) struct Carry<'a, S> {
-    /// (joint, wrench in its joint's frame), in lane order, the joints from the last down: four
-    /// consecutive items share a vector.
+    /// Each joint's parent.
+    pub parents: Vec<Option<usize>>,
+    /// (joint, wrench in its joint's frame), in lane order: four consecutive items share a
+    /// vector, carried from the first one's frame to the root, and the others' joints are on
+    /// that path, each after the ones before it (they join the vector in their frames).
     pub items: Vec<(usize, Spatial<S>)>,
     /// `readings[r][k]`: reading r in frame k.
     pub readings: Vec<Vec<Reading<S>>>,
@@ -71,7 +74,7 @@ fn add_to<S: Scalar>(entry: &mut S, value: S) {
     );
 }
 
-/// The items carried down a serial chain: the full vectors as a lane program, the items left
+/// The items carried to the root: the full vectors as a lane program, the items left
 /// over (fewer than four) as scalars added into `scalar`; `None` if there is no full vector or
 /// the carried arithmetic left the linear combinations (it does not for a chain's transforms).
 /// `bind` names the scalar intermediates, as in [`super::coriolis::coriolis_matrix_with`].
@@ -89,14 +92,16 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
         return None;
     }
     let same = |e: &S| e.clone();
+    let parent = |k: usize| carry.parents[k];
     for (m, (i, wrench)) in items.iter().enumerate().skip(4 * bundles_len) {
-        let mut w = wrench.clone();
-        for k in (1..=*i).rev() {
+        let (mut w, mut k) = (wrench.clone(), *i);
+        while let Some(p) = parent(k) {
             w = setup.carry(k, &w, bind);
-            for (r, row, col) in (carry.place)(m, k - 1) {
-                let value = carry.read(setup, r, k - 1, &w, &same);
+            for (r, row, col) in (carry.place)(m, p) {
+                let value = carry.read(setup, r, p, &w, &same);
                 add_to(&mut scalar[row][col], value);
             }
+            k = p;
         }
     }
     let defs: RefCell<Vec<LaneDef<S>>> = RefCell::new(Vec::new());
@@ -150,15 +155,20 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
         }
     };
     // Bundle by bundle (each one's chain of transports is independent of the others'), from the
-    // frame of its first joint down to frame 0.
+    // frame of its first joint to the root.
     for b in 0..bundles_len {
         let lanes = 4 * b..4 * b + 4;
         let empty = || Lane::Vector(Vec::new());
         let mut bundle: Spatial<Lane<S>> =
             ([empty(), empty(), empty()], [empty(), empty(), empty()]);
-        for k in (1..=items[4 * b].0).rev() {
+        let mut joined = [false; 4];
+        let mut k = items[4 * b].0;
+        while let Some(p) = parent(k) {
             // Joint k's wrenches join their lanes, in frame k.
             let joining: Vec<usize> = lanes.clone().filter(|&m| items[m].0 == k).collect();
+            for &m in &joining {
+                joined[m - 4 * b] = true;
+            }
             for comp in 0..6 {
                 if joining.is_empty() {
                     break;
@@ -181,12 +191,13 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
                 };
                 *slot = slot.clone() + joined;
             }
-            // The bundle's wrenches (of joints ≥ k) go to frame k − 1 and are read there.
+            // The bundle's wrenches (of joint k and those below it) go to the parent's frame p
+            // and are read there.
             bundle = setup.to_parent(k, &bundle, &bind6, &lift);
             let places: Vec<(usize, Vec<Place>)> = lanes
                 .clone()
-                .filter(|&m| items[m].0 >= k)
-                .map(|m| (m - 4 * b, (carry.place)(m, k - 1)))
+                .filter(|&m| joined[m - 4 * b])
+                .map(|m| (m - 4 * b, (carry.place)(m, p)))
                 .collect();
             let mut wanted: Vec<usize> = places
                 .iter()
@@ -197,7 +208,7 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
             // Each reading bound once per frame: the entries take lanes of the same vectors.
             let read: Vec<(usize, Lane<S>)> = wanted
                 .into_iter()
-                .map(|r| (r, bind_lane(carry.read(setup, r, k - 1, &bundle, &lift))))
+                .map(|r| (r, bind_lane(carry.read(setup, r, p, &bundle, &lift))))
                 .collect();
             for (lane, place) in places {
                 for (r, row, col) in place {
@@ -205,6 +216,7 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
                     extract(v, lane, row, col, scalar);
                 }
             }
+            k = p;
         }
     }
     if invalid {

@@ -50,6 +50,7 @@ pub fn coriolis_lanes<S: Scalar>(
         }
     };
     let carry = Carry {
+        parents: chain.joints.iter().map(|j| j.parent).collect(),
         readings: vec![
             (0..n).map(|_| Reading::Along(1)).collect(),
             setup

@@ -173,19 +173,19 @@ pub fn tau_position_derivatives_with<S: Scalar>(
     Some(chain.gather_matrix(dq, 0))
 }
 
-/// ∂τ/∂q and C(q, q̇) of a serial chain (no mimic joint, fixed base) with their pairs in vector
-/// lanes: each joint i ≥ 1's f1_i, f3_i, X_i and G_i are one vector, carried from frame i down to
-/// frame 0 (`carried_lanes.rs`) and read in each frame k into c_ki, c_ik, ∂τ_i/∂q_k and
-/// ∂τ_k/∂q_i. Returns [∂τ/∂q | 2C] (n × 2n, the rigid body's: ∂τ/∂q̇ = 2C + F_v) as its scalar
-/// part (the diagonals) and the program of its other entries; `None` for a tree, a floating base
-/// or a single joint.
+/// ∂τ/∂q and C(q, q̇) of a fixed-base tree without mimic joints, with their pairs in vector
+/// lanes: each joint i with a parent has its f1_i, f3_i, X_i and G_i in one vector, carried from
+/// frame i to the root (`carried_lanes.rs`) and read in each ancestor k's frame into c_ki, c_ik,
+/// ∂τ_i/∂q_k and ∂τ_k/∂q_i (entries between branches stay zero). Returns [∂τ/∂q | 2C] (n × 2n,
+/// the rigid body's: ∂τ/∂q̇ = 2C + F_v) as its scalar part (the diagonals) and the program of its
+/// other entries; `None` for a floating base, mimic joints, or no joint with a parent.
 pub fn tau_derivatives_in_lanes<S: Scalar>(
     chain: &Instance<S>,
     bodies: &[LinkInertia<S>],
     x: &State<S>,
     bind: &dyn Fn(&S) -> S,
 ) -> Option<LaneForm<S>> {
-    if chain.base.is_some() || !chain.is_serial() {
+    if chain.base.is_some() || chain.has_mimic() {
         return None;
     }
     let n = chain.joints.len();
@@ -198,8 +198,10 @@ pub fn tau_derivatives_in_lanes<S: Scalar>(
         row[i] = parts.own(i, x2, f3);
         row[n + i] = S::from_i64(2) * setup.along(i, f1);
     }
-    let items: Vec<(usize, Spatial<S>)> = (1..n)
+    // One vector a joint that has a parent: four wrenches of one joint share its path.
+    let items: Vec<(usize, Spatial<S>)> = (0..n)
         .rev()
+        .filter(|&i| chain.parent(i).is_some())
         .flat_map(|i| {
             let [f1, f3, x2] = setup.wrenches[i].clone();
             [f1, f3, x2, parts.carried[i].clone()].map(|w| (i, w))
@@ -222,6 +224,7 @@ pub fn tau_derivatives_in_lanes<S: Scalar>(
     };
     let two = S::from_i64(2);
     let carry = Carry {
+        parents: chain.joints.iter().map(|j| j.parent).collect(),
         readings: vec![
             (0..n).map(|_| Reading::Along(1)).collect(),
             (0..n).map(|_| Reading::Along(2)).collect(),

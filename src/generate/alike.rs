@@ -1,5 +1,5 @@
 //! B and τ (g, C q̇) of a tree with alike subtrees of the root (`dynamics::alike`: a quadruped's
-//! legs) as candidates of the generated code: the rest of the tree and the subtrees' entries that
+//! legs), and ∂τ of a fixed-base one (a hand's fingers), as candidates of the generated code: the rest of the tree and the subtrees' entries that
 //! do not depend on the joints in scalar code; the template's entries that do in 4-lane vector
 //! code, each lane one subtree (its joints' sin and cos packed, its constants as lane literals,
 //! the base's motion as scalar coefficients), read back lane by lane into the subtree's entries
@@ -101,6 +101,77 @@ pub(super) fn inverse_dynamics_in_lanes(
                 match vector {
                     Some(d) => reads.entry(i).or_default().push((d, l, false)),
                     None => scalar[i] += lanes.lane(l, e),
+                }
+            }
+        }
+        program.memo.clear();
+    }
+    Some((scalar, program.finish(reads)))
+}
+
+/// [∂τ/∂q | ∂τ/∂q̇] (n × 2n, row-major) of a fixed-base tree with alike subtrees of the root (a
+/// hand's fingers) in lanes: each group's template τ (Newton–Euler, every term) differentiated in
+/// its joints' variables, and the rest of the tree's the same way in scalar code (the entries
+/// between subtrees are zero). `joints`: each joint's q, q̇, q̈ symbols. `None` on a floating
+/// base, or when the tree has no alike subtrees.
+pub(super) fn tau_derivatives_in_lanes(
+    b: &mut Builder,
+    chain: &Instance<Expr>,
+    joints: [&[Expr]; 3],
+    n: usize,
+) -> Option<(Vec<Expr>, Lanes)> {
+    let groups = alike_subtrees(chain);
+    if chain.base.is_some() || groups.is_empty() {
+        return None;
+    }
+    // τ's derivatives in the variables of the joints `members` (positions, then rates).
+    let derivatives = |tau: &[Expr], members: &[usize]| -> Option<[Vec<Vec<Expr>>; 2]> {
+        let of = |x: &[Expr]| -> Option<Vec<Symbol>> {
+            members.iter().map(|&j| x[j].as_symbol()).collect()
+        };
+        let (q, qd) = (of(joints[0])?, of(joints[1])?);
+        Some([
+            crate::expr::jacobian(tau, &q),
+            crate::expr::jacobian(tau, &qd),
+        ])
+    };
+    let index = |i: usize, k: usize, rates: usize| i * 2 * n + rates * n + k;
+    let mut scalar = vec![Expr::zero(); 2 * n * n];
+    let (rest, kept) = rest(chain, &groups);
+    if !kept.is_empty() {
+        let [q, qd, qdd] = joints.map(|x| kept.iter().map(|&j| x[j]).collect::<Vec<Expr>>());
+        let tau = crate::dynamics::inverse_dynamics(&rest, &q, &qd, &qdd, Terms::ALL);
+        for (rates, d) in derivatives(&tau, &kept)?.iter().enumerate() {
+            for (ti, row) in d.iter().enumerate() {
+                for (tk, e) in row.iter().enumerate() {
+                    let (i, k) = (place(chain, 0, &kept, ti), place(chain, 0, &kept, tk));
+                    scalar[index(i, k, rates)] = *e;
+                }
+            }
+        }
+    }
+    let mut program = Program::default();
+    let mut reads: FxHashMap<usize, Vec<LaneRead>> = FxHashMap::default();
+    for group in &groups {
+        let tau = group.inverse_dynamics([&[], &[], &[]], joints, Terms::ALL);
+        let mut lanes = LaneValues::new(group, &joints);
+        for (rates, d) in derivatives(&tau, &group.lanes[0])?.iter().enumerate() {
+            for (ti, row) in d.iter().enumerate() {
+                for (tk, &e) in row.iter().enumerate() {
+                    if e.is_zero() {
+                        continue;
+                    }
+                    let vector = lanes.depends(e).then(|| program.vector(b, &mut lanes, e));
+                    for (l, members) in group.lanes.iter().enumerate() {
+                        let (i, k) = (place(chain, 0, members, ti), place(chain, 0, members, tk));
+                        match vector {
+                            Some(v) => reads
+                                .entry(index(i, k, rates))
+                                .or_default()
+                                .push((v, l, false)),
+                            None => scalar[index(i, k, rates)] += lanes.lane(l, e),
+                        }
+                    }
                 }
             }
         }

@@ -85,6 +85,15 @@ pub(super) fn robot_code(
         inputs,
         lets: forms.names.clone(),
     };
+    // ∂τ with the alike subtrees of the root (a hand's fingers) four at a time in lanes.
+    let joints = [symbols(robot.qd()), symbols(robot.qdd())].map(|x| chain.joint_rates(&x));
+    let joint_q = chain.joint_positions(&q);
+    forms.dtau_alike = super::alike::tau_derivatives_in_lanes(
+        &mut b,
+        &chain,
+        [&joint_q, &joints[0], &joints[1]],
+        n,
+    );
     let chosen = choose(&mut b, &forms, [&gravity, &tau, &coriolis_times_qd], n);
     let table = table(robot, &forms, &linear, pi, tau_base, &kinematics, chosen);
     // The struct's fields: every symbol of every candidate that is not an input or a name.
@@ -150,6 +159,8 @@ struct DynamicsForms {
     /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made; and in vector lanes.
     dtau: Vec<(&'static str, Vec<Expr>)>,
     dtau_lanes: Vec<(&'static str, LaneCandidate)>,
+    /// ∂τ with alike subtrees in lanes, on the builder's graph (`robot_code` sets it).
+    dtau_alike: Option<(Vec<Expr>, denavit_codegen::Lanes)>,
     /// τ(q, q̇, 0), the bias of forward dynamics, by Newton–Euler on the expressions and on named
     /// ones (`robot_code` adds the form on the base parameters).
     bias: Vec<Vec<Expr>>,
@@ -252,6 +263,7 @@ fn dynamics_forms(
         coriolis_times_qd,
         dtau,
         dtau_lanes,
+        dtau_alike: None,
         bias: bias.into(),
         names,
     }

@@ -207,6 +207,434 @@ impl AllegroHandRight {
         }
         (sines, cosines)
     }
+    /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
+    /// the CPU features (AVX, FMA) their intrinsics need.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set_pd(d, c, b, a) }
+    }
+    /// a in every lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_set1_pd(a) }
+    }
+    /// Lane L.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: ::core::arch::x86_64::__m256d) -> f64 {
+        const { assert!(L < 4) };
+        unsafe {
+            let half = if L < 2 {
+                ::core::arch::x86_64::_mm256_castpd256_pd128(a)
+            } else {
+                ::core::arch::x86_64::_mm256_extractf128_pd::<1>(a)
+            };
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __ladd(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    /// a − b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lsub(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_sub_pd(a, b) }
+    }
+    /// −a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lneg(a: ::core::arch::x86_64::__m256d) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_sub_pd(
+                ::core::arch::x86_64::_mm256_setzero_pd(),
+                a,
+            )
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lmul(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_mul_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+            )
+        }
+    }
+    /// k·a + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lfma(
+        a: ::core::arch::x86_64::__m256d,
+        k: f64,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe {
+            ::core::arch::x86_64::_mm256_fmadd_pd(
+                a,
+                ::core::arch::x86_64::_mm256_set1_pd(k),
+                c,
+            )
+        }
+    }
+    /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
+    /// x86-64 target.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_set_pd(b, a),
+                ::core::arch::x86_64::_mm_set_pd(d, c),
+            ]
+        }
+    }
+    /// a in every lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> [::core::arch::x86_64::__m128d; 2] {
+        let h = unsafe { ::core::arch::x86_64::_mm_set1_pd(a) };
+        [h, h]
+    }
+    /// Lane L.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: [::core::arch::x86_64::__m128d; 2]) -> f64 {
+        const { assert!(L < 4) };
+        let half = a[L / 2];
+        unsafe {
+            if L % 2 == 0 {
+                ::core::arch::x86_64::_mm_cvtsd_f64(half)
+            } else {
+                ::core::arch::x86_64::_mm_cvtsd_f64(
+                    ::core::arch::x86_64::_mm_unpackhi_pd(half, half),
+                )
+            }
+        }
+    }
+    /// a + b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __ladd(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_add_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a − b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lsub(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_sub_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// −a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lneg(
+        a: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let z = ::core::arch::x86_64::_mm_setzero_pd();
+            [
+                ::core::arch::x86_64::_mm_sub_pd(z, a[0]),
+                ::core::arch::x86_64::_mm_sub_pd(z, a[1]),
+            ]
+        }
+    }
+    /// k·a, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+            ]
+        }
+    }
+    /// k·a + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        k: f64,
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            let k = ::core::arch::x86_64::_mm_set1_pd(k);
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], k),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], k),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// Four lanes.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lanes(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+        [a, b, c, d]
+    }
+    /// a in every lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lsplat(a: f64) -> [f64; 4] {
+        [a; 4]
+    }
+    /// Lane L.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lane<const L: usize>(a: [f64; 4]) -> f64 {
+        const { assert!(L < 4) };
+        a[L]
+    }
+    /// a + b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __ladd(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    /// a − b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lsub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+    /// −a, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lneg(a: [f64; 4]) -> [f64; 4] {
+        [-a[0], -a[1], -a[2], -a[3]]
+    }
+    /// k·a, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lmul(a: [f64; 4], k: f64) -> [f64; 4] {
+        [a[0] * k, a[1] * k, a[2] * k, a[3] * k]
+    }
+    /// k·a + c, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lfma(a: [f64; 4], k: f64, c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(a[0], k, c[0]),
+            Self::__fma(a[1], k, c[1]),
+            Self::__fma(a[2], k, c[2]),
+            Self::__fma(a[3], k, c[3]),
+        ]
+    }
+    /// a·b, lane by lane.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvmul(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_mul_pd(a, b) }
+    }
+    /// a·b + c, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvfma(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
+    }
+    /// c − a·b, lane by lane, fused.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+    #[inline(always)]
+    fn __lvfnma(
+        a: ::core::arch::x86_64::__m256d,
+        b: ::core::arch::x86_64::__m256d,
+        c: ::core::arch::x86_64::__m256d,
+    ) -> ::core::arch::x86_64::__m256d {
+        unsafe { ::core::arch::x86_64::_mm256_fnmadd_pd(a, b, c) }
+    }
+    /// a·b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvmul(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+            ]
+        }
+    }
+    /// a·b + c, lane by lane (a product and a sum: SSE2 has no fused multiply-add).
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvfma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                    c[0],
+                ),
+                ::core::arch::x86_64::_mm_add_pd(
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+                    c[1],
+                ),
+            ]
+        }
+    }
+    /// c − a·b, lane by lane.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            not(all(target_feature = "avx", target_feature = "fma"))
+        )
+    )]
+    #[inline(always)]
+    fn __lvfnma(
+        a: [::core::arch::x86_64::__m128d; 2],
+        b: [::core::arch::x86_64::__m128d; 2],
+        c: [::core::arch::x86_64::__m128d; 2],
+    ) -> [::core::arch::x86_64::__m128d; 2] {
+        unsafe {
+            [
+                ::core::arch::x86_64::_mm_sub_pd(
+                    c[0],
+                    ::core::arch::x86_64::_mm_mul_pd(a[0], b[0]),
+                ),
+                ::core::arch::x86_64::_mm_sub_pd(
+                    c[1],
+                    ::core::arch::x86_64::_mm_mul_pd(a[1], b[1]),
+                ),
+            ]
+        }
+    }
+    /// a·b, lane by lane.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+    }
+    /// a·b + c, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvfma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(a[0], b[0], c[0]),
+            Self::__fma(a[1], b[1], c[1]),
+            Self::__fma(a[2], b[2], c[2]),
+            Self::__fma(a[3], b[3], c[3]),
+        ]
+    }
+    /// c − a·b, lane by lane, fused where the target has FMA.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn __lvfnma(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+        [
+            Self::__fma(-a[0], b[0], c[0]),
+            Self::__fma(-a[1], b[1], c[1]),
+            Self::__fma(-a[2], b[2], c[2]),
+            Self::__fma(-a[3], b[3], c[3]),
+        ]
+    }
     /// The inertia matrix B(q), 16 × 16, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
@@ -223,554 +651,552 @@ impl AllegroHandRight {
         m[(7, 7)] = 0.0000457773746667;
         m[(11, 11)] = 0.000016593864;
         m[(15, 15)] = 0.000016593864;
-        let ([v0_s0, v0_s2, v0_s4, v0_s96], [v0_c0, v0_c2, v0_c4, v0_c96]) = Self::__sin_cos4([
+        let ([v0_s22, v0_s24, v0_s26, v0_s28], [v0_c22, v0_c24, v0_c26, v0_c28]) = Self::__sin_cos4([
             q[1],
-            q[2],
-            q[3],
-            q[6],
-        ]);
-        let ([v0_s98, v0_s108, v0_s200, v0_s202], [v0_c98, v0_c108, v0_c200, v0_c202]) = Self::__sin_cos4([
-            q[7],
             q[5],
             q[9],
-            q[10],
+            q[13],
         ]);
-        let (
-            [v0_s204,
-            v0_s294,
-            v0_s297,
-            v0_s326,
-            ],
-            [v0_c204,
-            v0_c294,
-            v0_c297,
-            v0_c326,
-            ],
-        ) = Self::__sin_cos4([q[11], q[15], q[14], q[13]]);
-        let v0_29 = Self::__fma(0.00044856, v0_c4, 0.00101376);
-        let v0_31 = v0_s2 * v0_s4;
-        let v0_32 = Self::__fma(v0_29, v0_c2, (-0.00044856) * v0_31);
-        let v0_38 = v0_s4 * v0_c2;
-        let v0_39 = Self::__fma(v0_s2, v0_29, 0.00044856 * v0_38);
-        let v0_57 = Self::__fma(
+        let ([v0_s41, v0_s43, v0_s45, v0_s47], [v0_c41, v0_c43, v0_c45, v0_c47]) = Self::__sin_cos4([
+            q[2],
+            q[6],
+            q[10],
+            q[14],
+        ]);
+        let ([v0_s49, v0_s51, v0_s53, v0_s55], [v0_c49, v0_c51, v0_c53, v0_c55]) = Self::__sin_cos4([
+            q[3],
+            q[7],
+            q[11],
+            q[15],
+        ]);
+        let v0_173 = Self::__fma(0.00044856, v0_c49, 0.00101376);
+        let v0_175 = v0_s41 * v0_s49;
+        let v0_176 = Self::__fma(v0_173, v0_c41, (-0.00044856) * v0_175);
+        let v0_182 = v0_s49 * v0_c41;
+        let v0_183 = Self::__fma(v0_s41, v0_173, 0.00044856 * v0_182);
+        let v0_200 = Self::__fma(
             (-0.000001255968),
-            v0_s4,
-            Self::__fma(0.0000017622, v0_c4, 0.00000793657186922407),
+            v0_s49,
+            Self::__fma(0.0000017622, v0_c49, 0.00000793657186922407),
         );
-        let v0_58 = v0_57 * v0_c2;
-        let v0_59 = Self::__fma(
+        let v0_201 = v0_200 * v0_c41;
+        let v0_202 = Self::__fma(
             0.0000017622,
-            v0_s4,
-            Self::__fma(0.000001255968, v0_c4, 0.0000054115225794551),
+            v0_s49,
+            Self::__fma(0.000001255968, v0_c49, 0.0000054115225794551),
         );
-        let v0_60 = v0_s2 * v0_59;
-        let v0_61 = v0_58 - v0_60 + 0.0000214347646011766;
-        let v0_63 = v0_59 * v0_c2;
-        let v0_64 = v0_s2 * v0_57;
-        let v0_65 = v0_63 + v0_64 + 0.0000148386162019941;
-        let v0_67 = Self::__fma(v0_65, v0_s0, -(v0_61) * v0_c0);
-        let v0_68 = -(v0_67);
-        m[(0, 1)] = v0_68;
-        m[(1, 0)] = v0_68;
-        let v0_69 = -v0_58 + v0_60;
-        let v0_71 = v0_63 + v0_64;
-        let v0_73 = Self::__fma(v0_71, v0_s0, v0_69 * v0_c0);
-        let v0_74 = -(v0_73);
-        m[(0, 2)] = v0_74;
-        m[(2, 0)] = v0_74;
-        let v0_75 = Self::__fma(0.0000017622, v0_s4, 0.000001255968 * v0_c4);
-        let v0_77 = Self::__fma(0.000001255968, v0_s4, (-0.0000017622) * v0_c4);
-        let v0_79 = Self::__fma(v0_77, v0_c2, v0_s2 * v0_75);
-        let v0_83 = Self::__fma(v0_75, v0_c2, -(v0_s2) * v0_77);
-        let v0_85 = Self::__fma(v0_83, v0_s0, v0_79 * v0_c0);
-        let v0_86 = -(v0_85);
-        m[(0, 3)] = v0_86;
-        m[(3, 0)] = v0_86;
-        let v0_88 = Self::__fma(
+        let v0_203 = v0_s41 * v0_202;
+        let v0_204 = v0_201 - v0_203 + 0.0000214347646011766;
+        let v0_206 = v0_202 * v0_c41;
+        let v0_207 = v0_s41 * v0_200;
+        let v0_208 = v0_206 + v0_207 + 0.0000148386162019941;
+        let v0_210 = Self::__fma(v0_208, v0_s22, -(v0_204) * v0_c22);
+        let v0_211 = -(v0_210);
+        m[(0, 1)] = v0_211;
+        m[(1, 0)] = v0_211;
+        let v0_212 = -v0_201 + v0_203;
+        let v0_214 = v0_206 + v0_207;
+        let v0_216 = Self::__fma(v0_214, v0_s22, v0_212 * v0_c22);
+        let v0_217 = -(v0_216);
+        m[(0, 2)] = v0_217;
+        m[(2, 0)] = v0_217;
+        let v0_218 = Self::__fma(0.0000017622, v0_s49, 0.000001255968 * v0_c49);
+        let v0_220 = Self::__fma(0.000001255968, v0_s49, (-0.0000017622) * v0_c49);
+        let v0_222 = Self::__fma(v0_220, v0_c41, v0_s41 * v0_218);
+        let v0_226 = Self::__fma(v0_218, v0_c41, -(v0_s41) * v0_220);
+        let v0_228 = Self::__fma(v0_226, v0_s22, v0_222 * v0_c22);
+        let v0_229 = -(v0_228);
+        m[(0, 3)] = v0_229;
+        m[(3, 0)] = v0_229;
+        let v0_230 = Self::__fma(
             0.108,
-            v0_32,
-            Self::__fma(0.000034449408, v0_c4, 0.0002795643264997944),
+            v0_176,
+            Self::__fma(0.000034449408, v0_c49, 0.0002795643264997944),
         );
-        m[(1, 1)] = v0_88;
-        let v0_89 = Self::__fma(
+        m[(1, 1)] = v0_230;
+        let v0_231 = Self::__fma(
             0.054,
-            v0_32,
-            Self::__fma(0.000034449408, v0_c4, 0.0000704938774427206),
+            v0_176,
+            Self::__fma(0.000034449408, v0_c49, 0.0000704938774427206),
         );
-        m[(1, 2)] = v0_89;
-        m[(2, 1)] = v0_89;
-        let v0_90 = v0_c4 * v0_c2;
-        let v0_91 = Self::__fma(0.00044856, v0_90, (-0.00044856) * v0_31);
-        let v0_92 = Self::__fma(
+        m[(1, 2)] = v0_231;
+        m[(2, 1)] = v0_231;
+        let v0_232 = v0_c49 * v0_c41;
+        let v0_233 = Self::__fma(0.00044856, v0_232, (-0.00044856) * v0_175);
+        let v0_234 = Self::__fma(
             0.000017224704,
-            v0_c4,
-            Self::__fma(0.054, v0_91, 0.000016593864),
+            v0_c49,
+            Self::__fma(0.054, v0_233, 0.000016593864),
         );
-        m[(1, 3)] = v0_92;
-        m[(3, 1)] = v0_92;
-        let v0_93 = Self::__fma(0.000034449408, v0_c4, 0.0000704938774427206);
-        m[(2, 2)] = v0_93;
-        let v0_94 = Self::__fma(0.000017224704, v0_c4, 0.000016593864);
-        m[(2, 3)] = v0_94;
-        m[(3, 2)] = v0_94;
-        let v0_100 = Self::__fma(0.00071064, v0_c98, 0.00285784);
-        let v0_104 = v0_s98 * v0_s96;
-        let v0_106 = Self::__fma(v0_c96, v0_100, (-0.00071064) * v0_104);
-        let v0_112 = Self::__fma(
+        m[(1, 3)] = v0_234;
+        m[(3, 1)] = v0_234;
+        let v0_235 = Self::__fma(0.000034449408, v0_c49, 0.0000704938774427206);
+        m[(2, 2)] = v0_235;
+        let v0_236 = Self::__fma(0.000017224704, v0_c49, 0.000016593864);
+        m[(2, 3)] = v0_236;
+        m[(3, 2)] = v0_236;
+        let v0_238 = Self::__fma(0.00071064, v0_c51, 0.00285784);
+        let v0_240 = v0_s51 * v0_s43;
+        let v0_242 = Self::__fma(v0_c43, v0_238, (-0.00071064) * v0_240);
+        let v0_245 = Self::__fma(
             0.000008042076,
-            v0_c98,
-            Self::__fma(0.000011283525, v0_s98, 0.00000818299639785789),
+            v0_c51,
+            Self::__fma(0.000011283525, v0_s51, 0.00000818299639785789),
         );
-        let v0_113 = v0_112 * v0_c96;
-        let v0_114 = Self::__fma(
+        let v0_246 = v0_245 * v0_c43;
+        let v0_247 = Self::__fma(
             0.000011283525,
-            v0_c98,
-            Self::__fma((-0.000008042076), v0_s98, 0.000011844769255572),
+            v0_c51,
+            Self::__fma((-0.000008042076), v0_s51, 0.000011844769255572),
         );
-        let v0_115 = v0_114 * v0_s96;
-        let v0_116 = v0_113 + v0_115 + 0.000000795929506936549;
-        let v0_121 = v0_s98 * v0_c96;
-        let v0_122 = Self::__fma(v0_s96, v0_100, 0.00071064 * v0_121);
-        let v0_123 = v0_122 * v0_s108;
-        let v0_155 = v0_114 * v0_c96;
-        let v0_156 = v0_s96 * v0_112;
-        let v0_157 = v0_155 - v0_156 + 0.00000118904291699917;
-        let v0_159 = v0_c108 * v0_122;
-        let v0_162 = v0_106 * v0_s108;
-        let v0_163 = Self::__fma(
+        let v0_248 = v0_247 * v0_s43;
+        let v0_249 = v0_246 + v0_248 + 0.000000795929506936549;
+        let v0_254 = v0_s51 * v0_c43;
+        let v0_255 = Self::__fma(v0_s43, v0_238, 0.00071064 * v0_254);
+        let v0_256 = v0_255 * v0_s24;
+        let v0_288 = v0_247 * v0_c43;
+        let v0_289 = v0_s43 * v0_245;
+        let v0_290 = v0_288 - v0_289 + 0.00000118904291699917;
+        let v0_292 = v0_c24 * v0_255;
+        let v0_295 = v0_242 * v0_s24;
+        let v0_296 = Self::__fma(
             0.000073053792,
-            v0_c98,
-            Self::__fma(0.0177, v0_106, 0.0002092762955259103),
+            v0_c51,
+            Self::__fma(0.0177, v0_242, 0.0002092762955259103),
         );
-        let v0_165 = v0_113 + v0_115;
-        let v0_167 = Self::__fma(
-            v0_165,
-            v0_c108,
+        let v0_298 = v0_246 + v0_248;
+        let v0_300 = Self::__fma(
+            v0_298,
+            v0_c24,
             Self::__fma(
-                -(v0_163),
-                v0_s108,
-                Self::__fma((-0.005), v0_122, (-0.0399) * v0_162),
+                -(v0_296),
+                v0_s24,
+                Self::__fma((-0.005), v0_255, (-0.0399) * v0_295),
             ),
         );
-        let v0_168 = -(v0_167);
-        m[(4, 6)] = v0_168;
-        m[(6, 4)] = v0_168;
-        let v0_169 = v0_c98 * v0_c96;
-        let v0_170 = Self::__fma((-0.00071064), v0_104, 0.00071064 * v0_169);
-        let v0_171 = Self::__fma(
+        let v0_301 = -(v0_300);
+        m[(4, 6)] = v0_301;
+        m[(6, 4)] = v0_301;
+        let v0_302 = v0_c51 * v0_c43;
+        let v0_303 = Self::__fma((-0.00071064), v0_240, 0.00071064 * v0_302);
+        let v0_304 = Self::__fma(
             0.0177,
-            v0_170,
-            Self::__fma(0.000036526896, v0_c98, 0.0000457773746667),
+            v0_303,
+            Self::__fma(0.000036526896, v0_c51, 0.0000457773746667),
         );
-        let v0_173 = v0_c98 * v0_s96;
-        let v0_174 = Self::__fma(0.00071064, v0_173, 0.00071064 * v0_121);
-        let v0_175 = v0_170 * v0_s108;
-        let v0_176 = Self::__fma((-0.000011283525), v0_c98, 0.000008042076 * v0_s98);
-        let v0_178 = Self::__fma(0.000008042076, v0_c98, 0.000011283525 * v0_s98);
-        let v0_180 = Self::__fma(v0_c96, v0_178, -(v0_176) * v0_s96);
-        let v0_182 = Self::__fma(
-            v0_180,
-            v0_c108,
+        let v0_306 = v0_c51 * v0_s43;
+        let v0_307 = Self::__fma(0.00071064, v0_306, 0.00071064 * v0_254);
+        let v0_308 = v0_303 * v0_s24;
+        let v0_309 = Self::__fma((-0.000011283525), v0_c51, 0.000008042076 * v0_s51);
+        let v0_311 = Self::__fma(0.000008042076, v0_c51, 0.000011283525 * v0_s51);
+        let v0_313 = Self::__fma(v0_c43, v0_311, -(v0_309) * v0_s43);
+        let v0_315 = Self::__fma(
+            v0_313,
+            v0_c24,
             Self::__fma(
-                -(v0_171),
-                v0_s108,
-                Self::__fma((-0.0399), v0_175, (-0.005) * v0_174),
+                -(v0_304),
+                v0_s24,
+                Self::__fma((-0.0399), v0_308, (-0.005) * v0_307),
             ),
         );
-        let v0_183 = -(v0_182);
-        m[(4, 7)] = v0_183;
-        m[(7, 4)] = v0_183;
-        let v0_191 = -v0_155 + v0_156;
-        let v0_192 = -(v0_191);
-        m[(5, 6)] = v0_192;
-        m[(6, 5)] = v0_192;
-        let v0_195 = Self::__fma(v0_176, v0_c96, v0_s96 * v0_178);
-        let v0_196 = -(v0_195);
-        m[(5, 7)] = v0_196;
-        m[(7, 5)] = v0_196;
-        let v0_197 = Self::__fma(0.000073053792, v0_c98, 0.0002092762955259103);
-        m[(6, 6)] = v0_197;
-        let v0_198 = Self::__fma(0.000036526896, v0_c98, 0.0000457773746667);
-        m[(6, 7)] = v0_198;
-        m[(7, 6)] = v0_198;
-        let v0_206 = v0_s202 * v0_s204;
-        let v0_208 = Self::__fma(0.00044856, v0_c204, 0.00101376);
-        let v0_211 = Self::__fma(v0_208, v0_c202, (-0.00044856) * v0_206);
-        let v0_238 = v0_c202 * v0_s204;
-        let v0_239 = Self::__fma(v0_208, v0_s202, 0.00044856 * v0_238);
-        let v0_257 = Self::__fma(
-            0.000001255968,
-            v0_c204,
-            Self::__fma(0.0000017622, v0_s204, 0.0000054115225794551),
-        );
-        let v0_258 = v0_257 * v0_c202;
-        let v0_259 = Self::__fma(
-            0.0000017622,
-            v0_c204,
-            Self::__fma((-0.000001255968), v0_s204, 0.00000793657186922407),
-        );
-        let v0_260 = v0_259 * v0_s202;
-        let v0_261 = v0_258 + v0_260 + 0.0000148386162019941;
-        let v0_263 = v0_257 * v0_s202;
-        let v0_264 = v0_259 * v0_c202;
-        let v0_265 = -v0_263 + v0_264 + 0.0000214347646011766;
-        let v0_267 = Self::__fma(-(v0_265), v0_c200, v0_s200 * v0_261);
-        let v0_268 = -(v0_267);
-        m[(8, 9)] = v0_268;
-        m[(9, 8)] = v0_268;
-        let v0_269 = v0_258 + v0_260;
-        let v0_271 = v0_263 - v0_264;
-        let v0_273 = Self::__fma(v0_271, v0_c200, v0_269 * v0_s200);
-        let v0_274 = -(v0_273);
-        m[(8, 10)] = v0_274;
-        m[(10, 8)] = v0_274;
-        let v0_275 = Self::__fma((-0.0000017622), v0_c204, 0.000001255968 * v0_s204);
-        let v0_277 = Self::__fma(0.000001255968, v0_c204, 0.0000017622 * v0_s204);
-        let v0_279 = Self::__fma(v0_c202, v0_277, -(v0_275) * v0_s202);
-        let v0_283 = Self::__fma(v0_275, v0_c202, v0_s202 * v0_277);
-        let v0_285 = Self::__fma(v0_283, v0_c200, v0_279 * v0_s200);
-        let v0_286 = -(v0_285);
-        m[(8, 11)] = v0_286;
-        m[(11, 8)] = v0_286;
-        let v0_287 = Self::__fma(
-            0.000034449408,
-            v0_c204,
-            Self::__fma(0.108, v0_211, 0.0002795643264997944),
-        );
-        m[(9, 9)] = v0_287;
-        let v0_288 = Self::__fma(
-            0.000034449408,
-            v0_c204,
-            Self::__fma(0.054, v0_211, 0.0000704938774427206),
-        );
-        m[(9, 10)] = v0_288;
-        m[(10, 9)] = v0_288;
-        let v0_289 = v0_c202 * v0_c204;
-        let v0_290 = Self::__fma(0.00044856, v0_289, (-0.00044856) * v0_206);
-        let v0_291 = Self::__fma(
-            0.000017224704,
-            v0_c204,
-            Self::__fma(0.054, v0_290, 0.000016593864),
-        );
-        m[(9, 11)] = v0_291;
-        m[(11, 9)] = v0_291;
-        let v0_292 = Self::__fma(0.000034449408, v0_c204, 0.0000704938774427206);
-        m[(10, 10)] = v0_292;
-        let v0_293 = Self::__fma(0.000017224704, v0_c204, 0.000016593864);
-        m[(10, 11)] = v0_293;
-        m[(11, 10)] = v0_293;
-        let v0_296 = Self::__fma(0.00044856, v0_c294, 0.00101376);
-        let v0_302 = v0_s294 * v0_c297;
-        let v0_303 = Self::__fma(v0_296, v0_s297, 0.00044856 * v0_302);
-        let v0_330 = v0_s294 * v0_s297;
-        let v0_332 = Self::__fma(v0_296, v0_c297, (-0.00044856) * v0_330);
-        let v0_351 = Self::__fma(
-            0.0000017622,
-            v0_s294,
-            Self::__fma(0.000001255968, v0_c294, 0.0000054115225794551),
-        );
-        let v0_352 = v0_351 * v0_c297;
-        let v0_353 = Self::__fma(
-            (-0.000001255968),
-            v0_s294,
-            Self::__fma(0.0000017622, v0_c294, 0.00000793657186922407),
-        );
-        let v0_354 = v0_353 * v0_s297;
-        let v0_355 = v0_352 + v0_354 + 0.0000148386162019941;
-        let v0_357 = v0_351 * v0_s297;
-        let v0_358 = v0_353 * v0_c297;
-        let v0_359 = -v0_357 + v0_358 + 0.0000214347646011766;
-        let v0_361 = Self::__fma(-(v0_359), v0_c326, v0_355 * v0_s326);
-        let v0_362 = -(v0_361);
-        m[(12, 13)] = v0_362;
-        m[(13, 12)] = v0_362;
-        let v0_363 = v0_352 + v0_354;
-        let v0_365 = v0_357 - v0_358;
-        let v0_367 = Self::__fma(v0_365, v0_c326, v0_363 * v0_s326);
-        let v0_368 = -(v0_367);
-        m[(12, 14)] = v0_368;
-        m[(14, 12)] = v0_368;
-        let v0_369 = Self::__fma(0.000001255968, v0_s294, (-0.0000017622) * v0_c294);
-        let v0_371 = Self::__fma(0.0000017622, v0_s294, 0.000001255968 * v0_c294);
-        let v0_373 = Self::__fma(v0_371, v0_c297, -(v0_369) * v0_s297);
-        let v0_377 = Self::__fma(v0_369, v0_c297, v0_371 * v0_s297);
-        let v0_379 = Self::__fma(v0_377, v0_c326, v0_s326 * v0_373);
-        let v0_380 = -(v0_379);
-        m[(12, 15)] = v0_380;
-        m[(15, 12)] = v0_380;
+        let v0_316 = -(v0_315);
+        m[(4, 7)] = v0_316;
+        m[(7, 4)] = v0_316;
+        let v0_324 = -v0_288 + v0_289;
+        let v0_325 = -(v0_324);
+        m[(5, 6)] = v0_325;
+        m[(6, 5)] = v0_325;
+        let v0_328 = Self::__fma(v0_309, v0_c43, v0_s43 * v0_311);
+        let v0_329 = -(v0_328);
+        m[(5, 7)] = v0_329;
+        m[(7, 5)] = v0_329;
+        let v0_330 = Self::__fma(0.000073053792, v0_c51, 0.0002092762955259103);
+        m[(6, 6)] = v0_330;
+        let v0_331 = Self::__fma(0.000036526896, v0_c51, 0.0000457773746667);
+        m[(6, 7)] = v0_331;
+        m[(7, 6)] = v0_331;
+        let v0_333 = v0_s45 * v0_s53;
+        let v0_334 = Self::__fma(0.00044856, v0_c53, 0.00101376);
+        let v0_336 = Self::__fma(v0_334, v0_c45, (-0.00044856) * v0_333);
+        let v0_362 = v0_c45 * v0_s53;
+        let v0_363 = Self::__fma(v0_334, v0_s45, 0.00044856 * v0_362);
         let v0_381 = Self::__fma(
-            0.108,
-            v0_332,
-            Self::__fma(0.000034449408, v0_c294, 0.0002795643264997944),
+            0.000001255968,
+            v0_c53,
+            Self::__fma(0.0000017622, v0_s53, 0.0000054115225794551),
         );
-        m[(13, 13)] = v0_381;
-        let v0_382 = Self::__fma(
-            0.054,
-            v0_332,
-            Self::__fma(0.000034449408, v0_c294, 0.0000704938774427206),
+        let v0_382 = v0_381 * v0_c45;
+        let v0_383 = Self::__fma(
+            0.0000017622,
+            v0_c53,
+            Self::__fma((-0.000001255968), v0_s53, 0.00000793657186922407),
         );
-        m[(13, 14)] = v0_382;
-        m[(14, 13)] = v0_382;
-        let v0_383 = v0_c294 * v0_c297;
-        let v0_384 = Self::__fma(0.00044856, v0_383, (-0.00044856) * v0_330);
-        let v0_385 = Self::__fma(
+        let v0_384 = v0_383 * v0_s45;
+        let v0_385 = v0_382 + v0_384 + 0.0000148386162019941;
+        let v0_387 = v0_381 * v0_s45;
+        let v0_388 = v0_383 * v0_c45;
+        let v0_389 = -v0_387 + v0_388 + 0.0000214347646011766;
+        let v0_391 = Self::__fma(-(v0_389), v0_c26, v0_s26 * v0_385);
+        let v0_392 = -(v0_391);
+        m[(8, 9)] = v0_392;
+        m[(9, 8)] = v0_392;
+        let v0_393 = v0_382 + v0_384;
+        let v0_395 = v0_387 - v0_388;
+        let v0_397 = Self::__fma(v0_395, v0_c26, v0_393 * v0_s26);
+        let v0_398 = -(v0_397);
+        m[(8, 10)] = v0_398;
+        m[(10, 8)] = v0_398;
+        let v0_399 = Self::__fma((-0.0000017622), v0_c53, 0.000001255968 * v0_s53);
+        let v0_401 = Self::__fma(0.000001255968, v0_c53, 0.0000017622 * v0_s53);
+        let v0_403 = Self::__fma(v0_c45, v0_401, -(v0_399) * v0_s45);
+        let v0_407 = Self::__fma(v0_399, v0_c45, v0_s45 * v0_401);
+        let v0_409 = Self::__fma(v0_407, v0_c26, v0_403 * v0_s26);
+        let v0_410 = -(v0_409);
+        m[(8, 11)] = v0_410;
+        m[(11, 8)] = v0_410;
+        let v0_411 = Self::__fma(
+            0.000034449408,
+            v0_c53,
+            Self::__fma(0.108, v0_336, 0.0002795643264997944),
+        );
+        m[(9, 9)] = v0_411;
+        let v0_412 = Self::__fma(
+            0.000034449408,
+            v0_c53,
+            Self::__fma(0.054, v0_336, 0.0000704938774427206),
+        );
+        m[(9, 10)] = v0_412;
+        m[(10, 9)] = v0_412;
+        let v0_413 = v0_c45 * v0_c53;
+        let v0_414 = Self::__fma(0.00044856, v0_413, (-0.00044856) * v0_333);
+        let v0_415 = Self::__fma(
             0.000017224704,
-            v0_c294,
-            Self::__fma(0.054, v0_384, 0.000016593864),
+            v0_c53,
+            Self::__fma(0.054, v0_414, 0.000016593864),
         );
-        m[(13, 15)] = v0_385;
-        m[(15, 13)] = v0_385;
-        let v0_386 = Self::__fma(0.000034449408, v0_c294, 0.0000704938774427206);
-        m[(14, 14)] = v0_386;
-        let v0_387 = Self::__fma(0.000017224704, v0_c294, 0.000016593864);
-        m[(14, 15)] = v0_387;
-        m[(15, 14)] = v0_387;
-        let v0_388 = v0_c4 * v0_s4;
-        let v0_389 = Self::__fma(0.0000012936, v0_s4, 0.000011976552 * v0_c4);
-        let v0_391 = Self::__fma(
-            v0_389,
-            v0_c4,
+        m[(9, 11)] = v0_415;
+        m[(11, 9)] = v0_415;
+        let v0_416 = Self::__fma(0.000034449408, v0_c53, 0.0000704938774427206);
+        m[(10, 10)] = v0_416;
+        let v0_417 = Self::__fma(0.000017224704, v0_c53, 0.000016593864);
+        m[(10, 11)] = v0_417;
+        m[(11, 10)] = v0_417;
+        let v0_418 = Self::__fma(0.00044856, v0_c55, 0.00101376);
+        let v0_420 = v0_s55 * v0_c47;
+        let v0_421 = Self::__fma(v0_418, v0_s47, 0.00044856 * v0_420);
+        let v0_446 = v0_s55 * v0_s47;
+        let v0_448 = Self::__fma(v0_418, v0_c47, (-0.00044856) * v0_446);
+        let v0_466 = Self::__fma(
+            0.0000017622,
+            v0_s55,
+            Self::__fma(0.000001255968, v0_c55, 0.0000054115225794551),
+        );
+        let v0_467 = v0_466 * v0_c47;
+        let v0_468 = Self::__fma(
+            (-0.000001255968),
+            v0_s55,
+            Self::__fma(0.0000017622, v0_c55, 0.00000793657186922407),
+        );
+        let v0_469 = v0_468 * v0_s47;
+        let v0_470 = v0_467 + v0_469 + 0.0000148386162019941;
+        let v0_472 = v0_466 * v0_s47;
+        let v0_473 = v0_468 * v0_c47;
+        let v0_474 = -v0_472 + v0_473 + 0.0000214347646011766;
+        let v0_476 = Self::__fma(-(v0_474), v0_c28, v0_470 * v0_s28);
+        let v0_477 = -(v0_476);
+        m[(12, 13)] = v0_477;
+        m[(13, 12)] = v0_477;
+        let v0_478 = v0_467 + v0_469;
+        let v0_480 = v0_472 - v0_473;
+        let v0_482 = Self::__fma(v0_480, v0_c28, v0_478 * v0_s28);
+        let v0_483 = -(v0_482);
+        m[(12, 14)] = v0_483;
+        m[(14, 12)] = v0_483;
+        let v0_484 = Self::__fma(0.000001255968, v0_s55, (-0.0000017622) * v0_c55);
+        let v0_486 = Self::__fma(0.0000017622, v0_s55, 0.000001255968 * v0_c55);
+        let v0_488 = Self::__fma(v0_486, v0_c47, -(v0_484) * v0_s47);
+        let v0_492 = Self::__fma(v0_484, v0_c47, v0_486 * v0_s47);
+        let v0_494 = Self::__fma(v0_492, v0_c28, v0_s28 * v0_488);
+        let v0_495 = -(v0_494);
+        m[(12, 15)] = v0_495;
+        m[(15, 12)] = v0_495;
+        let v0_496 = Self::__fma(
+            0.108,
+            v0_448,
+            Self::__fma(0.000034449408, v0_c55, 0.0002795643264997944),
+        );
+        m[(13, 13)] = v0_496;
+        let v0_497 = Self::__fma(
+            0.054,
+            v0_448,
+            Self::__fma(0.000034449408, v0_c55, 0.0000704938774427206),
+        );
+        m[(13, 14)] = v0_497;
+        m[(14, 13)] = v0_497;
+        let v0_498 = v0_c55 * v0_c47;
+        let v0_499 = Self::__fma(0.00044856, v0_498, (-0.00044856) * v0_446);
+        let v0_500 = Self::__fma(
+            0.000017224704,
+            v0_c55,
+            Self::__fma(0.054, v0_499, 0.000016593864),
+        );
+        m[(13, 15)] = v0_500;
+        m[(15, 13)] = v0_500;
+        let v0_501 = Self::__fma(0.000034449408, v0_c55, 0.0000704938774427206);
+        m[(14, 14)] = v0_501;
+        let v0_502 = Self::__fma(0.000017224704, v0_c55, 0.000016593864);
+        m[(14, 15)] = v0_502;
+        m[(15, 14)] = v0_502;
+        let v0_503 = v0_c49 * v0_s49;
+        let v0_504 = Self::__fma(0.0000012936, v0_s49, 0.000011976552 * v0_c49);
+        let v0_506 = Self::__fma(
+            v0_504,
+            v0_c49,
             Self::__fma(
                 0.000034449408,
-                v0_c4,
-                Self::__fma(0.0000012936, v0_388, 0.0000394085576692917),
+                v0_c49,
+                Self::__fma(0.0000012936, v0_503, 0.0000394085576692917),
             ),
         );
-        let v0_393 = v0_c4 * v0_c4;
-        let v0_395 = Self::__fma(
-            -(v0_389),
-            v0_s4,
+        let v0_508 = v0_c49 * v0_c49;
+        let v0_510 = Self::__fma(
+            -(v0_504),
+            v0_s49,
             Self::__fma(
                 (-0.000017224704),
-                v0_s4,
-                Self::__fma(0.0000012936, v0_393, 0.00000285079817622615),
+                v0_s49,
+                Self::__fma(0.0000012936, v0_508, 0.00000285079817622615),
             ),
         );
-        let v0_396 = v0_s2 * v0_395;
-        let v0_397 = Self::__fma(v0_391, v0_c2, v0_396);
-        let v0_399 = v0_395 * v0_c2;
-        let v0_400 = Self::__fma((-0.000011976552), v0_s4, 0.0000012936 * v0_c4);
-        let v0_402 = Self::__fma(-(v0_s4), v0_400, (-0.0000012936) * v0_388);
-        let v0_404 = Self::__fma(v0_s2, v0_402, v0_399);
-        let v0_406 = Self::__fma(
-            v0_404,
-            v0_c2,
+        let v0_511 = v0_s41 * v0_510;
+        let v0_512 = Self::__fma(v0_506, v0_c41, v0_511);
+        let v0_514 = v0_510 * v0_c41;
+        let v0_515 = Self::__fma((-0.000011976552), v0_s49, 0.0000012936 * v0_c49);
+        let v0_517 = Self::__fma(-(v0_s49), v0_515, (-0.0000012936) * v0_503);
+        let v0_519 = Self::__fma(v0_s41, v0_517, v0_514);
+        let v0_521 = Self::__fma(
+            v0_519,
+            v0_c41,
             Self::__fma(
-                -(v0_s2),
-                v0_397,
-                Self::__fma((-0.054), v0_39, 0.0000042343545689576),
+                -(v0_s41),
+                v0_512,
+                Self::__fma((-0.054), v0_183, 0.0000042343545689576),
             ),
         );
-        let v0_409 = Self::__fma(-(v0_s2), v0_391, v0_399);
-        let v0_412 = Self::__fma(v0_402, v0_c2, -v0_396);
-        let v0_414 = Self::__fma(v0_412, v0_c2, -(v0_s2) * v0_409);
-        let v0_416 = Self::__fma(v0_414, v0_c0, -(v0_406) * v0_s0);
-        let v0_421 = Self::__fma(
-            v0_397,
-            v0_c2,
-            Self::__fma(v0_s2, v0_404, Self::__fma(0.108, v0_32, 0.0001817085814358518)),
+        let v0_524 = Self::__fma(-(v0_s41), v0_506, v0_514);
+        let v0_527 = Self::__fma(v0_517, v0_c41, -v0_511);
+        let v0_529 = Self::__fma(v0_527, v0_c41, -(v0_s41) * v0_524);
+        let v0_531 = Self::__fma(v0_529, v0_c22, -(v0_521) * v0_s22);
+        let v0_536 = Self::__fma(
+            v0_512,
+            v0_c41,
+            Self::__fma(
+                v0_s41,
+                v0_519,
+                Self::__fma(0.108, v0_176, 0.0001817085814358518),
+            ),
         );
-        let v0_423 = Self::__fma(-(v0_421), v0_s0, v0_406 * v0_c0);
-        let v0_425 = Self::__fma(
-            -(v0_s0),
-            v0_423,
-            Self::__fma(v0_416, v0_c0, 0.0001129793554529484),
+        let v0_538 = Self::__fma(-(v0_536), v0_s22, v0_521 * v0_c22);
+        let v0_540 = Self::__fma(
+            -(v0_s22),
+            v0_538,
+            Self::__fma(v0_531, v0_c22, 0.0001129793554529484),
         );
-        m[(0, 0)] = v0_425;
-        let v0_426 = Self::__fma(
+        m[(0, 0)] = v0_540;
+        let v0_541 = Self::__fma(
             0.000073053792,
-            v0_c98,
-            Self::__fma(0.0354, v0_106, 0.0002092762955259103),
+            v0_c51,
+            Self::__fma(0.0354, v0_242, 0.0002092762955259103),
         );
-        let v0_428 = Self::__fma(v0_c108, v0_116, -(v0_426) * v0_s108);
-        let v0_430 = v0_s98 * v0_c98;
-        let v0_431 = Self::__fma(0.0000052283, v0_c98, (-0.000030060072) * v0_s98);
-        let v0_433 = Self::__fma(-(v0_431), v0_s98, (-0.0000052283) * v0_430);
-        let v0_435 = Self::__fma(0.000030060072, v0_c98, 0.0000052283 * v0_s98);
-        let v0_437 = v0_c98 * v0_c98;
-        let v0_438 = Self::__fma(
-            -(v0_435),
-            v0_s98,
+        let v0_543 = Self::__fma(v0_c24, v0_249, -(v0_541) * v0_s24);
+        let v0_545 = v0_s51 * v0_c51;
+        let v0_546 = Self::__fma(0.0000052283, v0_c51, (-0.000030060072) * v0_s51);
+        let v0_548 = Self::__fma(-(v0_546), v0_s51, (-0.0000052283) * v0_545);
+        let v0_550 = Self::__fma(0.000030060072, v0_c51, 0.0000052283 * v0_s51);
+        let v0_552 = v0_c51 * v0_c51;
+        let v0_553 = Self::__fma(
+            -(v0_550),
+            v0_s51,
             Self::__fma(
                 0.0000052283,
-                v0_437,
-                Self::__fma((-0.000036526896), v0_s98, 0.00000255404234759754),
+                v0_552,
+                Self::__fma((-0.000036526896), v0_s51, 0.00000255404234759754),
             ),
         );
-        let v0_439 = v0_c96 * v0_438;
-        let v0_440 = Self::__fma(v0_433, v0_s96, v0_439);
-        let v0_442 = v0_s96 * v0_438;
-        let v0_444 = Self::__fma(
-            v0_435,
-            v0_c98,
+        let v0_554 = v0_c43 * v0_553;
+        let v0_555 = Self::__fma(v0_548, v0_s43, v0_554);
+        let v0_557 = v0_s43 * v0_553;
+        let v0_559 = Self::__fma(
+            v0_550,
+            v0_c51,
             Self::__fma(
                 0.000073053792,
-                v0_c98,
-                Self::__fma(0.0000052283, v0_430, 0.0001475724359823032),
+                v0_c51,
+                Self::__fma(0.0000052283, v0_545, 0.0001475724359823032),
             ),
         );
-        let v0_446 = Self::__fma(v0_444, v0_c96, v0_442);
-        let v0_448 = Self::__fma(
-            v0_c96,
-            v0_446,
+        let v0_561 = Self::__fma(v0_559, v0_c43, v0_557);
+        let v0_563 = Self::__fma(
+            v0_c43,
+            v0_561,
             Self::__fma(
-                v0_s96,
-                v0_440,
-                Self::__fma(0.0354, v0_106, 0.00007675595589678412),
+                v0_s43,
+                v0_555,
+                Self::__fma(0.0354, v0_242, 0.00007675595589678412),
             ),
         );
-        let v0_450 = Self::__fma(-(v0_s108), v0_116, v0_448 * v0_c108);
-        let v0_452 = Self::__fma(
-            v0_c108,
-            v0_450,
+        let v0_565 = Self::__fma(-(v0_s24), v0_249, v0_563 * v0_c24);
+        let v0_567 = Self::__fma(
+            v0_c24,
+            v0_565,
             Self::__fma(
-                -(v0_428),
-                v0_s108,
+                -(v0_543),
+                v0_s24,
                 Self::__fma(
                     0.01,
-                    v0_123,
-                    Self::__fma(0.0798, v0_106, 0.00035645217869747933),
+                    v0_256,
+                    Self::__fma(0.0798, v0_242, 0.00035645217869747933),
                 ),
             ),
         );
-        m[(4, 4)] = v0_452;
-        let v0_455 = Self::__fma(
-            v0_c96,
-            v0_440,
+        m[(4, 4)] = v0_567;
+        let v0_570 = Self::__fma(
+            v0_c43,
+            v0_555,
             Self::__fma(
-                -(v0_s96),
-                v0_446,
-                Self::__fma((-0.0177), v0_122, 0.00000135226331844583),
+                -(v0_s43),
+                v0_561,
+                Self::__fma((-0.0177), v0_255, 0.00000135226331844583),
             ),
         );
-        let v0_457 = Self::__fma(
-            -(v0_157),
-            v0_s108,
-            Self::__fma(v0_c108, v0_455, (-0.0399) * v0_159),
+        let v0_572 = Self::__fma(
+            -(v0_290),
+            v0_s24,
+            Self::__fma(v0_c24, v0_570, (-0.0399) * v0_292),
         );
-        let v0_458 = -(v0_457);
-        m[(4, 5)] = v0_458;
-        m[(5, 4)] = v0_458;
-        let v0_460 = Self::__fma(v0_433, v0_c96, -v0_442);
-        let v0_463 = Self::__fma(-(v0_444), v0_s96, v0_439);
-        let v0_465 = Self::__fma(
-            -(v0_463),
-            v0_s96,
-            Self::__fma(v0_c96, v0_460, 0.00008136364755560046),
+        let v0_573 = -(v0_572);
+        m[(4, 5)] = v0_573;
+        m[(5, 4)] = v0_573;
+        let v0_575 = Self::__fma(v0_548, v0_c43, -v0_557);
+        let v0_578 = Self::__fma(-(v0_559), v0_s43, v0_554);
+        let v0_580 = Self::__fma(
+            -(v0_578),
+            v0_s43,
+            Self::__fma(v0_c43, v0_575, 0.00008136364755560046),
         );
-        m[(5, 5)] = v0_465;
-        let v0_466 = Self::__fma(0.000011976552, v0_c204, 0.0000012936 * v0_s204);
-        let v0_468 = v0_c204 * v0_c204;
-        let v0_469 = Self::__fma(
-            -(v0_466),
-            v0_s204,
+        m[(5, 5)] = v0_580;
+        let v0_581 = Self::__fma(0.000011976552, v0_c53, 0.0000012936 * v0_s53);
+        let v0_583 = v0_c53 * v0_c53;
+        let v0_584 = Self::__fma(
+            -(v0_581),
+            v0_s53,
             Self::__fma(
                 (-0.000017224704),
-                v0_s204,
-                Self::__fma(0.0000012936, v0_468, 0.00000285079817622615),
+                v0_s53,
+                Self::__fma(0.0000012936, v0_583, 0.00000285079817622615),
             ),
         );
-        let v0_470 = v0_469 * v0_c202;
-        let v0_471 = v0_s204 * v0_c204;
-        let v0_472 = Self::__fma(0.0000012936, v0_c204, (-0.000011976552) * v0_s204);
-        let v0_474 = Self::__fma(-(v0_472), v0_s204, (-0.0000012936) * v0_471);
-        let v0_476 = Self::__fma(v0_474, v0_s202, v0_470);
-        let v0_478 = v0_s202 * v0_469;
-        let v0_480 = Self::__fma(
-            v0_466,
-            v0_c204,
+        let v0_585 = v0_584 * v0_c45;
+        let v0_586 = v0_s53 * v0_c53;
+        let v0_587 = Self::__fma(0.0000012936, v0_c53, (-0.000011976552) * v0_s53);
+        let v0_589 = Self::__fma(-(v0_587), v0_s53, (-0.0000012936) * v0_586);
+        let v0_591 = Self::__fma(v0_589, v0_s45, v0_585);
+        let v0_593 = v0_s45 * v0_584;
+        let v0_595 = Self::__fma(
+            v0_581,
+            v0_c53,
             Self::__fma(
                 0.000034449408,
-                v0_c204,
-                Self::__fma(0.0000012936, v0_471, 0.0000394085576692917),
+                v0_c53,
+                Self::__fma(0.0000012936, v0_586, 0.0000394085576692917),
             ),
         );
-        let v0_482 = Self::__fma(v0_480, v0_c202, v0_478);
-        let v0_484 = Self::__fma(
-            v0_482,
-            v0_c202,
+        let v0_597 = Self::__fma(v0_595, v0_c45, v0_593);
+        let v0_599 = Self::__fma(
+            v0_597,
+            v0_c45,
             Self::__fma(
-                v0_s202,
-                v0_476,
-                Self::__fma(0.108, v0_211, 0.0001817085814358518),
+                v0_s45,
+                v0_591,
+                Self::__fma(0.108, v0_336, 0.0001817085814358518),
             ),
         );
-        let v0_488 = Self::__fma(
-            v0_c202,
-            v0_476,
+        let v0_603 = Self::__fma(
+            v0_c45,
+            v0_591,
             Self::__fma(
-                -(v0_s202),
-                v0_482,
-                Self::__fma((-0.054), v0_239, 0.0000042343545689576),
+                -(v0_s45),
+                v0_597,
+                Self::__fma((-0.054), v0_363, 0.0000042343545689576),
             ),
         );
-        let v0_490 = Self::__fma(v0_c200, v0_488, -(v0_484) * v0_s200);
-        let v0_493 = Self::__fma(-(v0_480), v0_s202, v0_470);
-        let v0_496 = Self::__fma(v0_474, v0_c202, -v0_478);
-        let v0_498 = Self::__fma(v0_496, v0_c202, -(v0_s202) * v0_493);
-        let v0_501 = Self::__fma(-(v0_s200), v0_488, v0_498 * v0_c200);
-        let v0_503 = Self::__fma(
-            v0_c200,
-            v0_501,
-            Self::__fma(-(v0_490), v0_s200, 0.0001129793554529484),
+        let v0_605 = Self::__fma(v0_c26, v0_603, -(v0_599) * v0_s26);
+        let v0_608 = Self::__fma(-(v0_595), v0_s45, v0_585);
+        let v0_611 = Self::__fma(v0_589, v0_c45, -v0_593);
+        let v0_613 = Self::__fma(v0_611, v0_c45, -(v0_s45) * v0_608);
+        let v0_616 = Self::__fma(-(v0_s26), v0_603, v0_613 * v0_c26);
+        let v0_618 = Self::__fma(
+            v0_c26,
+            v0_616,
+            Self::__fma(-(v0_605), v0_s26, 0.0001129793554529484),
         );
-        m[(8, 8)] = v0_503;
-        let v0_504 = v0_c294 * v0_s294;
-        let v0_505 = Self::__fma(0.0000012936, v0_s294, 0.000011976552 * v0_c294);
-        let v0_507 = Self::__fma(
-            v0_c294,
-            v0_505,
+        m[(8, 8)] = v0_618;
+        let v0_619 = v0_c55 * v0_s55;
+        let v0_620 = Self::__fma(0.0000012936, v0_s55, 0.000011976552 * v0_c55);
+        let v0_622 = Self::__fma(
+            v0_c55,
+            v0_620,
             Self::__fma(
                 0.0000012936,
-                v0_504,
-                Self::__fma(0.000034449408, v0_c294, 0.0000394085576692917),
+                v0_619,
+                Self::__fma(0.000034449408, v0_c55, 0.0000394085576692917),
             ),
         );
-        let v0_509 = v0_c294 * v0_c294;
-        let v0_511 = Self::__fma(
-            -(v0_505),
-            v0_s294,
+        let v0_624 = v0_c55 * v0_c55;
+        let v0_626 = Self::__fma(
+            -(v0_620),
+            v0_s55,
             Self::__fma(
                 (-0.000017224704),
-                v0_s294,
-                Self::__fma(0.0000012936, v0_509, 0.00000285079817622615),
+                v0_s55,
+                Self::__fma(0.0000012936, v0_624, 0.00000285079817622615),
             ),
         );
-        let v0_512 = v0_511 * v0_s297;
-        let v0_513 = Self::__fma(v0_507, v0_c297, v0_512);
-        let v0_515 = v0_511 * v0_c297;
-        let v0_516 = Self::__fma((-0.000011976552), v0_s294, 0.0000012936 * v0_c294);
-        let v0_518 = Self::__fma(-(v0_s294), v0_516, (-0.0000012936) * v0_504);
-        let v0_520 = Self::__fma(v0_518, v0_s297, v0_515);
-        let v0_522 = Self::__fma(
-            v0_520,
-            v0_c297,
+        let v0_627 = v0_626 * v0_s47;
+        let v0_628 = Self::__fma(v0_622, v0_c47, v0_627);
+        let v0_630 = v0_626 * v0_c47;
+        let v0_631 = Self::__fma((-0.000011976552), v0_s55, 0.0000012936 * v0_c55);
+        let v0_633 = Self::__fma(-(v0_s55), v0_631, (-0.0000012936) * v0_619);
+        let v0_635 = Self::__fma(v0_633, v0_s47, v0_630);
+        let v0_637 = Self::__fma(
+            v0_635,
+            v0_c47,
             Self::__fma(
-                -(v0_513),
-                v0_s297,
-                Self::__fma((-0.054), v0_303, 0.0000042343545689576),
+                -(v0_628),
+                v0_s47,
+                Self::__fma((-0.054), v0_421, 0.0000042343545689576),
             ),
         );
-        let v0_525 = Self::__fma(v0_518, v0_c297, -v0_512);
-        let v0_528 = Self::__fma(-(v0_507), v0_s297, v0_515);
-        let v0_530 = Self::__fma(-(v0_528), v0_s297, v0_525 * v0_c297);
-        let v0_532 = Self::__fma(v0_c326, v0_530, -(v0_522) * v0_s326);
-        let v0_536 = Self::__fma(
-            v0_520,
-            v0_s297,
+        let v0_640 = Self::__fma(v0_633, v0_c47, -v0_627);
+        let v0_643 = Self::__fma(-(v0_622), v0_s47, v0_630);
+        let v0_645 = Self::__fma(-(v0_643), v0_s47, v0_640 * v0_c47);
+        let v0_647 = Self::__fma(v0_c28, v0_645, -(v0_637) * v0_s28);
+        let v0_651 = Self::__fma(
+            v0_635,
+            v0_s47,
             Self::__fma(
-                v0_513,
-                v0_c297,
-                Self::__fma(0.108, v0_332, 0.0001817085814358518),
+                v0_628,
+                v0_c47,
+                Self::__fma(0.108, v0_448, 0.0001817085814358518),
             ),
         );
-        let v0_539 = Self::__fma(v0_522, v0_c326, -(v0_536) * v0_s326);
-        let v0_541 = Self::__fma(
-            -(v0_539),
-            v0_s326,
-            Self::__fma(v0_532, v0_c326, 0.0001129793554529484),
+        let v0_654 = Self::__fma(v0_637, v0_c28, -(v0_651) * v0_s28);
+        let v0_656 = Self::__fma(
+            -(v0_654),
+            v0_s28,
+            Self::__fma(v0_647, v0_c28, 0.0001129793554529484),
         );
-        m[(12, 12)] = v0_541;
+        m[(12, 12)] = v0_656;
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
@@ -790,7 +1216,7 @@ impl AllegroHandRight {
             q[3],
             q[1],
         ]);
-        let ([v1_s49, v1_s55, v1_s61, v1_s65], [v1_c49, v1_c55, v1_c61, v1_c65]) = Self::__sin_cos4([
+        let ([v1_s49, v1_s54, v1_s61, v1_s65], [v1_c49, v1_c54, v1_c61, v1_c65]) = Self::__sin_cos4([
             q[5],
             q[4],
             q[7],
@@ -821,7 +1247,7 @@ impl AllegroHandRight {
             Self::__fma((-0.0044003736), v1_21, 0.032790906 * v1_5),
         );
         let v1_25 = Self::__fma(-(v1_s17), v1_23, v1_16 * v1_c17);
-        let v1_27 = 0.08715574269813088 * v1_s3;
+        let v1_27 = v1_s3 * 0.08715574269813088;
         let v1_31 = Self::__fma(0.9961946980960786, v1_s17, v1_c17 * v1_27);
         let v1_32 = (-9.81) * v1_31;
         let v1_34 = 0.9961946980960786 * v1_c17;
@@ -837,13 +1263,13 @@ impl AllegroHandRight {
         );
         let v1_47 = Self::__fma(0.00101376, v1_38, 0.00044856 * v1_45);
         let v1_48 = 0.00044856 * v1_45;
-        let v1_57 = (-0.08715574180663972) * v1_s55;
+        let v1_57 = v1_s54 * (-0.08715574180663972);
         let v1_59 = Self::__fma(v1_c49, v1_57, v1_s49 * 0.996194698174074);
         let v1_60 = 0.0069713784 * v1_59;
         let v1_64 = Self::__fma(v1_60, v1_c61, 0.0280354104 * v1_59);
         let v1_70 = v1_s61 * v1_60;
         let v1_72 = Self::__fma(-(v1_s65), v1_70, v1_64 * v1_c65);
-        let v1_75 = v1_c55 * (-0.08715574180663972);
+        let v1_75 = (-0.08715574180663972) * v1_c54;
         let v1_77 = v1_s49 * v1_57;
         let v1_78 = v1_c49 * 0.996194698174074;
         let v1_79 = Self::__fma(9.81, v1_78, (-9.81) * v1_77);
@@ -895,7 +1321,7 @@ impl AllegroHandRight {
             Self::__fma(0.0044003736, v1_140, (-0.032790906) * v1_122),
         );
         let v1_144 = Self::__fma(-(v1_141), v1_s136, v1_135 * v1_c136);
-        let v1_147 = 0.08715574269813088 * v1_s120;
+        let v1_147 = v1_s120 * 0.08715574269813088;
         let v1_149 = Self::__fma(-(v1_c136), v1_147, 0.9961946980960786 * v1_s136);
         let v1_150 = (-9.81) * v1_149;
         let v1_152 = 0.9961946980960786 * v1_c136;
@@ -944,491 +1370,485 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v2_s0, v2_s2, v2_s4, v2_s96], [v2_c0, v2_c2, v2_c4, v2_c96]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[6],
-        ]);
-        let ([v2_s98, v2_s108, v2_s200, v2_s202], [v2_c98, v2_c108, v2_c200, v2_c202]) = Self::__sin_cos4([
-            q[7],
-            q[5],
-            q[9],
-            q[10],
-        ]);
-        let (
-            [v2_s204,
-            v2_s294,
-            v2_s297,
-            v2_s326,
-            ],
-            [v2_c204,
-            v2_c294,
-            v2_c297,
-            v2_c326,
-            ],
-        ) = Self::__sin_cos4([q[11], q[15], q[14], q[13]]);
-        let ([v2_s574, v2_s695, v2_s1024, _], [v2_c574, v2_c695, v2_c1024, _]) = Self::__sin_cos4([
+        let ([v2_s3, v2_s5, v2_s9, v2_s22], [v2_c3, v2_c5, v2_c9, v2_c22]) = Self::__sin_cos4([
             q[0],
             q[4],
             q[12],
+            q[1],
+        ]);
+        let ([v2_s24, v2_s26, v2_s28, v2_s41], [v2_c24, v2_c26, v2_c28, v2_c41]) = Self::__sin_cos4([
+            q[5],
+            q[9],
+            q[13],
+            q[2],
+        ]);
+        let ([v2_s43, v2_s45, v2_s47, v2_s49], [v2_c43, v2_c45, v2_c47, v2_c49]) = Self::__sin_cos4([
+            q[6],
+            q[10],
+            q[14],
+            q[3],
+        ]);
+        let ([v2_s51, v2_s53, v2_s55, _], [v2_c51, v2_c53, v2_c55, _]) = Self::__sin_cos4([
+            q[7],
+            q[11],
+            q[15],
             0.0,
         ]);
-        let v2_543 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let v2_570 = qd[1] + qd[2];
-        let v2_635 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v2_650 = qd[1] * qd[1];
-        let v2_686 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v2_688 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v2_700 = qd[4] * qd[4];
-        let v2_722 = qd[4] * v2_s108;
-        let v2_834 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v2_836 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v2_843 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v2_845 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v2_848 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v2_851 = qd[10] + qd[9];
-        let v2_934 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v2_937 = qd[9] * qd[9];
-        let v2_978 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v2_980 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v2_983 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1022 = qd[14] + qd[13];
-        let v2_1081 = qd[13] * qd[13];
-        let v2_1118 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1123 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1125 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1127 = -(qd[0] * v2_s0);
-        let v2_1129 = -(qd[0] * v2_c0);
-        let v2_1130 = qd[1] * v2_1129;
-        let v2_1136 = Self::__fma(-(v2_s2), v2_1127, v2_1129 * v2_c2);
-        let v2_1139 = Self::__fma(v2_s2, v2_1129, v2_1127 * v2_c2);
-        let v2_1140 = Self::__fma(
+        let v2_657 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        let v2_681 = qd[1] + qd[2];
+        let v2_742 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v2_755 = qd[1] * qd[1];
+        let v2_791 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v2_793 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v2_799 = qd[4] * qd[4];
+        let v2_818 = qd[4] * v2_s24;
+        let v2_929 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v2_931 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v2_938 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v2_940 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v2_942 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v2_943 = qd[10] + qd[9];
+        let v2_1025 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1028 = qd[9] * qd[9];
+        let v2_1069 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1071 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1073 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1109 = qd[14] + qd[13];
+        let v2_1165 = qd[13] * qd[13];
+        let v2_1202 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1207 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1209 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v2_1211 = -(qd[0] * v2_s22);
+        let v2_1213 = -(qd[0] * v2_c22);
+        let v2_1214 = qd[1] * v2_1213;
+        let v2_1220 = Self::__fma(-(v2_s41), v2_1211, v2_1213 * v2_c41);
+        let v2_1223 = Self::__fma(v2_s41, v2_1213, v2_1211 * v2_c41);
+        let v2_1224 = Self::__fma(
             0.000027108908376807,
-            v2_1139,
+            v2_1223,
             Self::__fma(
                 0.0000054115225794551,
-                v2_570,
-                (-0.00000285079817622615) * v2_1136,
+                v2_681,
+                (-0.00000285079817622615) * v2_1220,
             ),
         );
-        let v2_1154 = v2_570 + qd[3];
-        let v2_1157 = Self::__fma(-(v2_s4), v2_1139, v2_1136 * v2_c4);
-        let v2_1160 = Self::__fma(v2_1136, v2_s4, v2_c4 * v2_1139);
-        let v2_1161 = Self::__fma(
+        let v2_1238 = v2_681 + qd[3];
+        let v2_1241 = Self::__fma(-(v2_s49), v2_1223, v2_1220 * v2_c49);
+        let v2_1244 = Self::__fma(v2_1220, v2_s49, v2_c49 * v2_1223);
+        let v2_1245 = Self::__fma(
             0.000001255968,
-            v2_1160,
-            Self::__fma((-0.0000017622), v2_1157, 0.000016593864 * v2_1154),
+            v2_1244,
+            Self::__fma((-0.0000017622), v2_1241, 0.000016593864 * v2_1238),
         );
-        let v2_1163 = v2_1136 * v2_570;
-        let v2_1165 = Self::__fma(
+        let v2_1247 = v2_1220 * v2_681;
+        let v2_1249 = Self::__fma(
             0.0000012936,
-            v2_1160,
-            Self::__fma((-0.000005669248), v2_1157, 0.0000017622 * v2_1154),
+            v2_1244,
+            Self::__fma((-0.000005669248), v2_1241, 0.0000017622 * v2_1238),
         );
-        let v2_1182 = Self::__fma(
+        let v2_1266 = Self::__fma(
             0.0000176458,
-            v2_1160,
-            Self::__fma((-0.0000012936), v2_1157, 0.000001255968 * v2_1154),
+            v2_1244,
+            Self::__fma((-0.0000012936), v2_1241, 0.000001255968 * v2_1238),
         );
-        let v2_1189 = Self::__fma(
+        let v2_1273 = Self::__fma(
             0.0000054115225794551,
-            v2_1139,
+            v2_1223,
             Self::__fma(
                 0.0000149716294427206,
-                v2_570,
-                (-0.00000793657186922407) * v2_1136,
+                v2_681,
+                (-0.00000793657186922407) * v2_1220,
             ),
         );
-        let v2_1194 = Self::__fma(
+        let v2_1278 = Self::__fma(
             (-0.0000796647061621031),
-            v2_1129,
-            Self::__fma(0.0000042343545689576, v2_1127, 0.0000214347646011766 * qd[1]),
+            v2_1213,
+            Self::__fma(0.0000042343545689576, v2_1211, 0.0000214347646011766 * qd[1]),
         );
-        let v2_1196 = Self::__fma(
+        let v2_1280 = Self::__fma(
             (-0.0000214347646011766),
-            v2_1129,
-            Self::__fma(0.0000148386162019941, v2_1127, 0.0000285700490570738 * qd[1]),
+            v2_1213,
+            Self::__fma(0.0000148386162019941, v2_1211, 0.0000285700490570738 * qd[1]),
         );
-        let v2_1198 = v2_1154 * v2_1157;
-        let v2_1200 = Self::__fma(
+        let v2_1282 = v2_1238 * v2_1241;
+        let v2_1284 = Self::__fma(
             0.00000285079817622615,
-            v2_1139,
+            v2_1223,
             Self::__fma(
                 0.00000793657186922407,
-                v2_570,
-                (-0.0000266287347075153) * v2_1136,
+                v2_681,
+                (-0.0000266287347075153) * v2_1220,
             ),
         );
-        let v2_1212 = Self::__fma(
+        let v2_1296 = Self::__fma(
             (-0.0000042343545689576),
-            v2_1129,
-            Self::__fma(0.0000808728875979549, v2_1127, 0.0000148386162019941 * qd[1]),
+            v2_1213,
+            Self::__fma(0.0000808728875979549, v2_1211, 0.0000148386162019941 * qd[1]),
         );
-        let v2_1221 = (-0.854997835868664) * v2_s574;
-        let v2_1223 = Self::__fma(v2_1221, v2_c0, -(9.772669988322532) * v2_s0);
-        let v2_1224 = v2_1127 * v2_1129;
-        let v2_1227 = v2_1127 * v2_1127;
-        let v2_1230 = Self::__fma(-(v2_c0), 9.772669988322532, -(v2_1221) * v2_s0);
-        let v2_1231 = Self::__fma(
+        let v2_1305 = (-0.854997835868664) * v2_s3;
+        let v2_1307 = Self::__fma(v2_1305, v2_c22, -(9.772669988322532) * v2_s22);
+        let v2_1308 = v2_1211 * v2_1213;
+        let v2_1311 = v2_1211 * v2_1211;
+        let v2_1314 = Self::__fma(-(v2_c22), 9.772669988322532, -(v2_1305) * v2_s22);
+        let v2_1315 = Self::__fma(
             (-0.054),
-            v2_650,
-            Self::__fma((-0.054), v2_1227, -v2_1230),
+            v2_755,
+            Self::__fma((-0.054), v2_1311, -v2_1314),
         );
-        let v2_1232 = -(v2_1231);
-        let v2_1235 = v2_1136 * v2_1139;
-        let v2_1238 = v2_570 * v2_570;
-        let v2_1239 = v2_1139 * v2_1139;
-        let v2_1247 = v2_1154 * v2_1154;
-        let v2_1248 = v2_1160 * v2_1160;
-        let v2_1255 = v2_1157 * v2_1160;
-        let v2_1285 = qd[6] + v2_722;
-        let v2_1286 = qd[7] + v2_1285;
-        let v2_1287 = v2_1286 * v2_1286;
-        let v2_1288 = -(qd[4] * v2_c108);
-        let v2_1290 = Self::__fma(v2_c96, v2_1288, -(qd[5]) * v2_s96);
-        let v2_1292 = Self::__fma(-(qd[5]), v2_c96, -(v2_s96) * v2_1288);
-        let v2_1293 = v2_1290 * v2_1292;
-        let v2_1296 = v2_1288 * v2_1288;
-        let v2_1297 = v2_722 * v2_722;
-        let v2_1301 = qd[5] * v2_1288;
-        let v2_1311 = v2_1285 * v2_1285;
-        let v2_1312 = v2_1290 * v2_1290;
-        let v2_1319 = Self::__fma(v2_1290, v2_c98, v2_1292 * v2_s98);
-        let v2_1320 = v2_1319 * v2_1319;
-        let v2_1329 = Self::__fma(v2_1292, v2_c98, -(v2_1290) * v2_s98);
-        let v2_1330 = v2_1319 * v2_1329;
-        let v2_1345 = qd[5] * v2_722;
-        let v2_1362 = v2_1292 * v2_1285;
-        let v2_1364 = v2_1329 * v2_1286;
-        let v2_1370 = Self::__fma(
+        let v2_1316 = -(v2_1315);
+        let v2_1319 = v2_1220 * v2_1223;
+        let v2_1322 = v2_681 * v2_681;
+        let v2_1323 = v2_1223 * v2_1223;
+        let v2_1331 = v2_1238 * v2_1238;
+        let v2_1332 = v2_1244 * v2_1244;
+        let v2_1339 = v2_1241 * v2_1244;
+        let v2_1369 = qd[6] + v2_818;
+        let v2_1370 = qd[7] + v2_1369;
+        let v2_1371 = v2_1370 * v2_1370;
+        let v2_1372 = -(qd[4] * v2_c24);
+        let v2_1374 = Self::__fma(v2_c43, v2_1372, -(qd[5]) * v2_s43);
+        let v2_1376 = Self::__fma(-(qd[5]), v2_c43, -(v2_s43) * v2_1372);
+        let v2_1377 = v2_1374 * v2_1376;
+        let v2_1380 = v2_1372 * v2_1372;
+        let v2_1381 = v2_818 * v2_818;
+        let v2_1385 = qd[5] * v2_1372;
+        let v2_1395 = v2_1369 * v2_1369;
+        let v2_1396 = v2_1374 * v2_1374;
+        let v2_1403 = Self::__fma(v2_1374, v2_c51, v2_1376 * v2_s51);
+        let v2_1404 = v2_1403 * v2_1403;
+        let v2_1413 = Self::__fma(v2_1376, v2_c51, -(v2_1374) * v2_s51);
+        let v2_1414 = v2_1403 * v2_1413;
+        let v2_1429 = qd[5] * v2_818;
+        let v2_1446 = v2_1376 * v2_1369;
+        let v2_1448 = v2_1413 * v2_1370;
+        let v2_1454 = Self::__fma(
             0.000008042076,
-            v2_1286,
-            Self::__fma((-0.0000052283), v2_1329, 0.0000639503893333 * v2_1319),
+            v2_1370,
+            Self::__fma((-0.0000052283), v2_1413, 0.0000639503893333 * v2_1403),
         );
-        let v2_1379 = Self::__fma(
+        let v2_1463 = Self::__fma(
             0.000011283525,
-            v2_1286,
-            Self::__fma((-0.0000338903173333), v2_1329, 0.0000052283 * v2_1319),
+            v2_1370,
+            Self::__fma((-0.0000338903173333), v2_1413, 0.0000052283 * v2_1403),
         );
-        let v2_1382 = Self::__fma(
+        let v2_1466 = Self::__fma(
             0.00000818299639785789,
-            v2_1285,
+            v2_1369,
             Self::__fma(
                 (-0.00000255404234759754),
-                v2_1292,
-                0.000043811817294825 * v2_1290,
+                v2_1376,
+                0.000043811817294825 * v2_1374,
             ),
         );
-        let v2_1384 = Self::__fma(
+        let v2_1468 = Self::__fma(
             0.000011844769255572,
-            v2_1285,
+            v2_1369,
             Self::__fma(
                 (-0.0000431323573125218),
-                v2_1292,
-                0.00000255404234759754 * v2_1290,
+                v2_1376,
+                0.00000255404234759754 * v2_1374,
             ),
         );
-        let v2_1388 = Self::__fma(
+        let v2_1472 = Self::__fma(
             0.00000135226331844583,
-            v2_1288,
-            Self::__fma(0.00000118904291699917, v2_722, 0.00000434097290977866 * qd[5]),
+            v2_1372,
+            Self::__fma(0.00000118904291699917, v2_818, 0.00000434097290977866 * qd[5]),
         );
-        let v2_1390 = Self::__fma(
+        let v2_1474 = Self::__fma(
             0.0000043875110939419,
-            v2_1288,
-            Self::__fma(0.000000795929506936549, v2_722, 0.00000135226331844583 * qd[5]),
+            v2_1372,
+            Self::__fma(0.000000795929506936549, v2_818, 0.00000135226331844583 * qd[5]),
         );
-        let v2_1395 = Self::__fma(
+        let v2_1479 = Self::__fma(
             0.0000166059448592103,
-            v2_1285,
+            v2_1369,
             Self::__fma(
                 (-0.000011844769255572),
-                v2_1292,
-                0.00000818299639785789 * v2_1290,
+                v2_1376,
+                0.00000818299639785789 * v2_1374,
             ),
         );
-        let v2_1398 = Self::__fma(
+        let v2_1482 = Self::__fma(
             0.0000457773746667,
-            v2_1286,
-            Self::__fma((-0.000011283525), v2_1329, 0.000008042076 * v2_1319),
-        );
-        let v2_1414 = Self::__fma(
-            0.000000795929506936549,
-            v2_1288,
-            Self::__fma(0.00000465422984297958, v2_722, 0.00000118904291699917 * qd[5]),
-        );
-        let v2_1436 = -(qd[8] * v2_s200);
-        let v2_1438 = -(qd[8] * v2_c200);
-        let v2_1439 = v2_1438 * qd[9];
-        let v2_1440 = Self::__fma(
-            0.0000148386162019941,
-            v2_1436,
-            Self::__fma(0.0000285700490570738, qd[9], (-0.0000214347646011766) * v2_1438),
-        );
-        let v2_1442 = Self::__fma(
-            0.0000042343545689576,
-            v2_1436,
-            Self::__fma(0.0000214347646011766, qd[9], (-0.0000796647061621031) * v2_1438),
-        );
-        let v2_1446 = Self::__fma(v2_1438, v2_c202, -(v2_s202) * v2_1436);
-        let v2_1447 = v2_1446 * v2_851;
-        let v2_1457 = Self::__fma(v2_c202, v2_1436, v2_1438 * v2_s202);
-        let v2_1460 = Self::__fma(v2_1446, v2_s204, v2_1457 * v2_c204);
-        let v2_1478 = Self::__fma(-(v2_1457), v2_s204, v2_1446 * v2_c204);
-        let v2_1482 = qd[11] + v2_851;
-        let v2_1483 = Self::__fma(
-            0.0000017622,
-            v2_1482,
-            Self::__fma((-0.000005669248), v2_1478, 0.0000012936 * v2_1460),
-        );
-        let v2_1485 = Self::__fma(
-            0.000016593864,
-            v2_1482,
-            Self::__fma((-0.0000017622), v2_1478, 0.000001255968 * v2_1460),
-        );
-        let v2_1491 = Self::__fma(
-            0.000001255968,
-            v2_1482,
-            Self::__fma((-0.0000012936), v2_1478, 0.0000176458 * v2_1460),
+            v2_1370,
+            Self::__fma((-0.000011283525), v2_1413, 0.000008042076 * v2_1403),
         );
         let v2_1498 = Self::__fma(
+            0.000000795929506936549,
+            v2_1372,
+            Self::__fma(0.00000465422984297958, v2_818, 0.00000118904291699917 * qd[5]),
+        );
+        let v2_1520 = -(qd[8] * v2_s26);
+        let v2_1522 = -(qd[8] * v2_c26);
+        let v2_1523 = v2_1522 * qd[9];
+        let v2_1524 = Self::__fma(
+            0.0000148386162019941,
+            v2_1520,
+            Self::__fma(0.0000285700490570738, qd[9], (-0.0000214347646011766) * v2_1522),
+        );
+        let v2_1526 = Self::__fma(
+            0.0000042343545689576,
+            v2_1520,
+            Self::__fma(0.0000214347646011766, qd[9], (-0.0000796647061621031) * v2_1522),
+        );
+        let v2_1530 = Self::__fma(v2_1522, v2_c45, -(v2_s45) * v2_1520);
+        let v2_1531 = v2_1530 * v2_943;
+        let v2_1541 = Self::__fma(v2_c45, v2_1520, v2_1522 * v2_s45);
+        let v2_1544 = Self::__fma(v2_1530, v2_s53, v2_1541 * v2_c53);
+        let v2_1562 = Self::__fma(-(v2_1541), v2_s53, v2_1530 * v2_c53);
+        let v2_1566 = qd[11] + v2_943;
+        let v2_1567 = Self::__fma(
+            0.0000017622,
+            v2_1566,
+            Self::__fma((-0.000005669248), v2_1562, 0.0000012936 * v2_1544),
+        );
+        let v2_1569 = Self::__fma(
+            0.000016593864,
+            v2_1566,
+            Self::__fma((-0.0000017622), v2_1562, 0.000001255968 * v2_1544),
+        );
+        let v2_1575 = Self::__fma(
+            0.000001255968,
+            v2_1566,
+            Self::__fma((-0.0000012936), v2_1562, 0.0000176458 * v2_1544),
+        );
+        let v2_1582 = Self::__fma(
             0.0000054115225794551,
-            v2_1457,
+            v2_1541,
             Self::__fma(
                 0.0000149716294427206,
-                v2_851,
-                (-0.00000793657186922407) * v2_1446,
+                v2_943,
+                (-0.00000793657186922407) * v2_1530,
             ),
         );
-        let v2_1500 = Self::__fma(
+        let v2_1584 = Self::__fma(
             0.00000285079817622615,
-            v2_1457,
+            v2_1541,
             Self::__fma(
                 0.00000793657186922407,
-                v2_851,
-                (-0.0000266287347075153) * v2_1446,
+                v2_943,
+                (-0.0000266287347075153) * v2_1530,
             ),
         );
-        let v2_1502 = v2_1478 * v2_1482;
-        let v2_1511 = Self::__fma(
+        let v2_1586 = v2_1562 * v2_1566;
+        let v2_1595 = Self::__fma(
             0.000027108908376807,
-            v2_1457,
+            v2_1541,
             Self::__fma(
                 0.0000054115225794551,
-                v2_851,
-                (-0.00000285079817622615) * v2_1446,
+                v2_943,
+                (-0.00000285079817622615) * v2_1530,
             ),
         );
-        let v2_1521 = Self::__fma(
+        let v2_1605 = Self::__fma(
             0.0000808728875979549,
-            v2_1436,
-            Self::__fma(0.0000148386162019941, qd[9], (-0.0000042343545689576) * v2_1438),
+            v2_1520,
+            Self::__fma(0.0000148386162019941, qd[9], (-0.0000042343545689576) * v2_1522),
         );
-        let v2_1526 = v2_1460 * v2_1460;
-        let v2_1527 = v2_1457 * v2_1457;
-        let v2_1528 = v2_1436 * v2_1436;
-        let v2_1530 = Self::__fma(
+        let v2_1610 = v2_1544 * v2_1544;
+        let v2_1611 = v2_1541 * v2_1541;
+        let v2_1612 = v2_1520 * v2_1520;
+        let v2_1614 = Self::__fma(
             9.81,
-            v2_c200,
-            Self::__fma((-0.054), v2_1528, (-0.054) * v2_937),
+            v2_c26,
+            Self::__fma((-0.054), v2_1612, (-0.054) * v2_1028),
         );
-        let v2_1531 = -(v2_1530);
-        let v2_1534 = v2_1438 * v2_1436;
-        let v2_1538 = v2_851 * v2_851;
-        let v2_1542 = v2_1446 * v2_1457;
-        let v2_1549 = v2_1482 * v2_1482;
-        let v2_1556 = v2_1460 * v2_1478;
-        let v2_1579 = -(qd[12] * v2_s326);
-        let v2_1581 = -(qd[12] * v2_c326);
-        let v2_1582 = Self::__fma(
+        let v2_1615 = -(v2_1614);
+        let v2_1618 = v2_1522 * v2_1520;
+        let v2_1622 = v2_943 * v2_943;
+        let v2_1626 = v2_1530 * v2_1541;
+        let v2_1633 = v2_1566 * v2_1566;
+        let v2_1640 = v2_1544 * v2_1562;
+        let v2_1663 = -(qd[12] * v2_s28);
+        let v2_1665 = -(qd[12] * v2_c28);
+        let v2_1666 = Self::__fma(
             0.0000042343545689576,
-            v2_1579,
+            v2_1663,
             Self::__fma(
                 0.0000214347646011766,
                 qd[13],
-                (-0.0000796647061621031) * v2_1581,
+                (-0.0000796647061621031) * v2_1665,
             ),
         );
-        let v2_1586 = v2_1581 * qd[13];
-        let v2_1590 = Self::__fma(-(v2_1579), v2_s297, v2_1581 * v2_c297);
-        let v2_1591 = v2_1022 * v2_1590;
-        let v2_1604 = Self::__fma(v2_1579, v2_c297, v2_1581 * v2_s297);
-        let v2_1612 = Self::__fma(v2_c294, v2_1590, -(v2_1604) * v2_s294);
-        let v2_1615 = qd[15] + v2_1022;
-        let v2_1616 = v2_1615 * v2_1612;
-        let v2_1618 = Self::__fma(
+        let v2_1670 = v2_1665 * qd[13];
+        let v2_1674 = Self::__fma(-(v2_1663), v2_s47, v2_1665 * v2_c47);
+        let v2_1675 = v2_1109 * v2_1674;
+        let v2_1688 = Self::__fma(v2_1663, v2_c47, v2_1665 * v2_s47);
+        let v2_1696 = Self::__fma(v2_c55, v2_1674, -(v2_1688) * v2_s55);
+        let v2_1699 = qd[15] + v2_1109;
+        let v2_1700 = v2_1699 * v2_1696;
+        let v2_1702 = Self::__fma(
             (-0.00000285079817622615),
-            v2_1590,
-            Self::__fma(0.000027108908376807, v2_1604, 0.0000054115225794551 * v2_1022),
+            v2_1674,
+            Self::__fma(0.000027108908376807, v2_1688, 0.0000054115225794551 * v2_1109),
         );
-        let v2_1620 = Self::__fma(
+        let v2_1704 = Self::__fma(
             (-0.00000793657186922407),
-            v2_1590,
-            Self::__fma(0.0000054115225794551, v2_1604, 0.0000149716294427206 * v2_1022),
+            v2_1674,
+            Self::__fma(0.0000054115225794551, v2_1688, 0.0000149716294427206 * v2_1109),
         );
-        let v2_1624 = Self::__fma(v2_c294, v2_1604, v2_1590 * v2_s294);
-        let v2_1625 = Self::__fma(
+        let v2_1708 = Self::__fma(v2_c55, v2_1688, v2_1674 * v2_s55);
+        let v2_1709 = Self::__fma(
             (-0.0000017622),
-            v2_1612,
-            Self::__fma(0.000001255968, v2_1624, 0.000016593864 * v2_1615),
+            v2_1696,
+            Self::__fma(0.000001255968, v2_1708, 0.000016593864 * v2_1699),
         );
-        let v2_1634 = Self::__fma(
+        let v2_1718 = Self::__fma(
             (-0.0000012936),
-            v2_1612,
-            Self::__fma(0.0000176458, v2_1624, 0.000001255968 * v2_1615),
+            v2_1696,
+            Self::__fma(0.0000176458, v2_1708, 0.000001255968 * v2_1699),
         );
-        let v2_1639 = Self::__fma(
+        let v2_1723 = Self::__fma(
             (-0.000005669248),
-            v2_1612,
-            Self::__fma(0.0000012936, v2_1624, 0.0000017622 * v2_1615),
+            v2_1696,
+            Self::__fma(0.0000012936, v2_1708, 0.0000017622 * v2_1699),
         );
-        let v2_1650 = Self::__fma(
+        let v2_1734 = Self::__fma(
             0.0000148386162019941,
-            v2_1579,
+            v2_1663,
             Self::__fma(
                 0.0000285700490570738,
                 qd[13],
-                (-0.0000214347646011766) * v2_1581,
+                (-0.0000214347646011766) * v2_1665,
             ),
         );
-        let v2_1653 = Self::__fma(
+        let v2_1737 = Self::__fma(
             (-0.0000266287347075153),
-            v2_1590,
+            v2_1674,
             Self::__fma(
                 0.00000285079817622615,
-                v2_1604,
-                0.00000793657186922407 * v2_1022,
+                v2_1688,
+                0.00000793657186922407 * v2_1109,
             ),
         );
-        let v2_1663 = Self::__fma(
+        let v2_1747 = Self::__fma(
             0.0000808728875979549,
-            v2_1579,
+            v2_1663,
             Self::__fma(
                 0.0000148386162019941,
                 qd[13],
-                (-0.0000042343545689576) * v2_1581,
+                (-0.0000042343545689576) * v2_1665,
             ),
         );
-        let v2_1671 = v2_1022 * v2_1022;
-        let v2_1672 = 0.854997835868664 * v2_s1024;
-        let v2_1675 = Self::__fma(-(v2_c326), 9.772669988322532, -(v2_s326) * v2_1672);
-        let v2_1676 = v2_1579 * v2_1579;
-        let v2_1677 = Self::__fma(
+        let v2_1755 = v2_1109 * v2_1109;
+        let v2_1756 = 0.854997835868664 * v2_s9;
+        let v2_1759 = Self::__fma(-(v2_c28), 9.772669988322532, -(v2_s28) * v2_1756);
+        let v2_1760 = v2_1663 * v2_1663;
+        let v2_1761 = Self::__fma(
             (-0.054),
-            v2_1676,
-            Self::__fma((-0.054), v2_1081, -v2_1675),
+            v2_1760,
+            Self::__fma((-0.054), v2_1165, -v2_1759),
         );
-        let v2_1678 = -(v2_1677);
-        let v2_1682 = Self::__fma(v2_c326, v2_1672, -(v2_s326) * 9.772669988322532);
-        let v2_1683 = v2_1581 * v2_1579;
-        let v2_1687 = v2_1604 * v2_1604;
-        let v2_1694 = v2_1604 * v2_1590;
-        let v2_1698 = v2_1615 * v2_1615;
-        let v2_1699 = v2_1624 * v2_1624;
-        let v2_1706 = v2_1624 * v2_1612;
-        let v2_4301 = qdd[2] + qdd[1];
-        let v2_4459 = qdd[9] + qdd[10];
-        let v2_4531 = qdd[14] + qdd[13];
-        let v2_4597 = Self::__fma(-(v2_s0), qdd[0], v2_1130);
-        let v2_4598 = Self::__fma(
+        let v2_1762 = -(v2_1761);
+        let v2_1766 = Self::__fma(v2_c28, v2_1756, -(v2_s28) * 9.772669988322532);
+        let v2_1767 = v2_1665 * v2_1663;
+        let v2_1771 = v2_1688 * v2_1688;
+        let v2_1778 = v2_1688 * v2_1674;
+        let v2_1782 = v2_1699 * v2_1699;
+        let v2_1783 = v2_1708 * v2_1708;
+        let v2_1790 = v2_1708 * v2_1696;
+        let v2_4381 = qdd[2] + qdd[1];
+        let v2_4532 = qdd[9] + qdd[10];
+        let v2_4600 = qdd[14] + qdd[13];
+        let v2_4665 = Self::__fma(-(v2_s22), qdd[0], v2_1214);
+        let v2_4666 = Self::__fma(
             (-0.854997835868664),
-            v2_c574,
-            Self::__fma((-0.054), v2_4597, (-0.054) * v2_1130),
+            v2_c3,
+            Self::__fma((-0.054), v2_4665, (-0.054) * v2_1214),
         );
-        let v2_4601 = Self::__fma(-(v2_c0), qdd[0], -(qd[1]) * v2_1127);
-        let v2_4602 = -(v2_4601);
-        let v2_4604 = Self::__fma(-(v2_s2), v2_4602, v2_4597 * v2_c2);
-        let v2_4605 = Self::__fma(v2_1136, qd[2], v2_4604);
-        let v2_4606 = Self::__fma(
+        let v2_4669 = Self::__fma(-(v2_c22), qdd[0], -(qd[1]) * v2_1211);
+        let v2_4670 = -(v2_4669);
+        let v2_4672 = Self::__fma(-(v2_s41), v2_4670, v2_4665 * v2_c41);
+        let v2_4673 = Self::__fma(v2_1220, qd[2], v2_4672);
+        let v2_4674 = Self::__fma(
             (-0.0384),
-            v2_4605,
-            Self::__fma((-0.0384), v2_1163, v2_4598),
+            v2_4673,
+            Self::__fma((-0.0384), v2_1247, v2_4666),
         );
-        let v2_4610 = Self::__fma(-(v2_4602), v2_c2, -(v2_s2) * v2_4597);
-        let v2_4611 = Self::__fma(-(qd[2]), v2_1139, v2_4610);
-        let v2_4612 = -(v2_4611);
-        let v2_4614 = Self::__fma(-(v2_s4), v2_4612, v2_c4 * v2_4605);
-        let v2_4615 = Self::__fma(v2_1157, qd[3], v2_4614);
-        let v2_4616 = Self::__fma(
+        let v2_4678 = Self::__fma(-(v2_4670), v2_c41, -(v2_s41) * v2_4665);
+        let v2_4679 = Self::__fma(-(qd[2]), v2_1223, v2_4678);
+        let v2_4680 = -(v2_4679);
+        let v2_4682 = Self::__fma(-(v2_s49), v2_4680, v2_c49 * v2_4673);
+        let v2_4683 = Self::__fma(v2_1241, qd[3], v2_4682);
+        let v2_4684 = Self::__fma(
             (-0.00044856),
-            v2_4615,
-            Self::__fma(0.0264, v2_4606, (-0.00044856) * v2_1198),
+            v2_4683,
+            Self::__fma(0.0264, v2_4674, (-0.00044856) * v2_1282),
         );
-        let v2_4617 = Self::__fma(
+        let v2_4685 = Self::__fma(
             0.00000793657186922407,
-            v2_4301,
-            Self::__fma(0.0000266287347075153, v2_4612, 0.00000285079817622615 * v2_4605),
+            v2_4381,
+            Self::__fma(0.0000266287347075153, v2_4680, 0.00000285079817622615 * v2_4673),
         );
-        let v2_4620 = Self::__fma(-(v2_s4), v2_4605, -(v2_c4) * v2_4612);
-        let v2_4621 = Self::__fma(-(qd[3]), v2_1160, v2_4620);
-        let v2_4622 = -(v2_4621);
-        let v2_4623 = qdd[3] + v2_4301;
-        let v2_4624 = Self::__fma(
+        let v2_4688 = Self::__fma(-(v2_s49), v2_4673, -(v2_c49) * v2_4680);
+        let v2_4689 = Self::__fma(-(qd[3]), v2_1244, v2_4688);
+        let v2_4690 = -(v2_4689);
+        let v2_4691 = qdd[3] + v2_4381;
+        let v2_4692 = Self::__fma(
             0.000001255968,
-            v2_4623,
-            Self::__fma(0.0000176458, v2_4615, 0.0000012936 * v2_4622),
+            v2_4691,
+            Self::__fma(0.0000176458, v2_4683, 0.0000012936 * v2_4690),
         );
-        let v2_4625 = Self::__fma(
-            v2_1154,
-            v2_1165,
-            Self::__fma(v2_1161, v2_1157, Self::__fma((-0.00044856), v2_4606, v2_4624)),
+        let v2_4693 = Self::__fma(
+            v2_1238,
+            v2_1249,
+            Self::__fma(v2_1245, v2_1241, Self::__fma((-0.00044856), v2_4674, v2_4692)),
         );
-        let v2_4627 = Self::__fma(
+        let v2_4695 = Self::__fma(
             0.0000017622,
-            v2_4623,
-            Self::__fma(0.0000012936, v2_4615, 0.000005669248 * v2_4622),
+            v2_4691,
+            Self::__fma(0.0000012936, v2_4683, 0.000005669248 * v2_4690),
         );
-        let v2_4628 = Self::__fma(
-            v2_1161,
-            v2_1160,
-            Self::__fma(-(v2_1154), v2_1182, v2_4627),
+        let v2_4696 = Self::__fma(
+            v2_1245,
+            v2_1244,
+            Self::__fma(-(v2_1238), v2_1266, v2_4695),
         );
-        let v2_4629 = -(v2_4628);
-        let v2_4631 = Self::__fma(v2_c4, v2_4629, v2_4625 * v2_s4);
-        let v2_4632 = Self::__fma(
-            v2_1139,
-            v2_1189,
-            Self::__fma(-(v2_570), v2_1140, v2_4617 - v2_4631),
+        let v2_4697 = -(v2_4696);
+        let v2_4699 = Self::__fma(v2_c49, v2_4697, v2_4693 * v2_s49);
+        let v2_4700 = Self::__fma(
+            v2_1223,
+            v2_1273,
+            Self::__fma(-(v2_681), v2_1224, v2_4685 - v2_4699),
         );
-        let v2_4633 = -(v2_4632);
-        let v2_4637 = Self::__fma(-(v2_s4), v2_4629, v2_4625 * v2_c4);
-        let v2_4638 = Self::__fma(
+        let v2_4701 = -(v2_4700);
+        let v2_4705 = Self::__fma(-(v2_s49), v2_4697, v2_4693 * v2_c49);
+        let v2_4706 = Self::__fma(
             0.0000054115225794551,
-            v2_4301,
-            Self::__fma(0.00000285079817622615, v2_4612, 0.000027108908376807 * v2_4605),
+            v2_4381,
+            Self::__fma(0.00000285079817622615, v2_4680, 0.000027108908376807 * v2_4673),
         );
-        let v2_4639 = Self::__fma(
-            v2_1136,
-            v2_1189,
+        let v2_4707 = Self::__fma(
+            v2_1220,
+            v2_1273,
             Self::__fma(
-                v2_1200,
-                v2_570,
-                Self::__fma((-0.0384), v2_4616, v2_4637 + v2_4638),
+                v2_1284,
+                v2_681,
+                Self::__fma((-0.0384), v2_4684, v2_4705 + v2_4706),
             ),
         );
-        let v2_4641 = Self::__fma(
-            v2_4639,
-            v2_c2,
+        let v2_4709 = Self::__fma(
+            v2_4707,
+            v2_c41,
             Self::__fma(
-                v2_1129,
-                v2_1196,
+                v2_1213,
+                v2_1280,
                 Self::__fma(
                     qd[1],
-                    v2_1194,
+                    v2_1278,
                     Self::__fma(
-                        -(v2_4633),
-                        v2_s2,
+                        -(v2_4701),
+                        v2_s41,
                         Self::__fma(
                             0.0000808728875979549,
-                            v2_4597,
+                            v2_4665,
                             Self::__fma(
                                 0.0000148386162019941,
                                 qdd[1],
                                 Self::__fma(
                                     0.0000042343545689576,
-                                    v2_4602,
-                                    Self::__fma((-0.054), v2_4616, (-0.001917) * v2_4598),
+                                    v2_4670,
+                                    Self::__fma((-0.054), v2_4684, (-0.001917) * v2_4666),
                                 ),
                             ),
                         ),
@@ -1436,130 +1856,130 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4645 = Self::__fma(
-            v2_s2,
-            v2_4639,
+        let v2_4713 = Self::__fma(
+            v2_s41,
+            v2_4707,
             Self::__fma(
-                -(v2_1127),
-                v2_1196,
+                -(v2_1211),
+                v2_1280,
                 Self::__fma(
                     qd[1],
-                    v2_1212,
+                    v2_1296,
                     Self::__fma(
-                        v2_4633,
-                        v2_c2,
+                        v2_4701,
+                        v2_c41,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v2_4597,
+                            v2_4665,
                             Self::__fma(
                                 (-0.0000214347646011766),
                                 qdd[1],
-                                (-0.0000796647061621031) * v2_4602,
+                                (-0.0000796647061621031) * v2_4670,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_4647 = Self::__fma(
-            -(v2_4645),
-            v2_c0,
+        let v2_4715 = Self::__fma(
+            -(v2_4713),
+            v2_c22,
             Self::__fma(
-                -(v2_4641),
-                v2_s0,
+                -(v2_4709),
+                v2_s22,
                 Self::__fma(
                     0.00000101666658333,
                     qdd[0],
-                    Self::__fma(3.0, qd[0], 10.0 * v2_543),
+                    Self::__fma(3.0, qd[0], 10.0 * v2_657),
                 ),
             ),
         );
-        let v2_4648 = Self::__fma(
+        let v2_4716 = Self::__fma(
             (-0.054),
-            v2_1224,
-            Self::__fma(0.054, qdd[1], v2_1223),
+            v2_1308,
+            Self::__fma(0.054, qdd[1], v2_1307),
         );
-        let v2_4650 = Self::__fma(v2_s2, v2_1232, v2_4648 * v2_c2);
-        let v2_4651 = Self::__fma(
+        let v2_4718 = Self::__fma(v2_s41, v2_1316, v2_4716 * v2_c41);
+        let v2_4719 = Self::__fma(
             0.0384,
-            v2_4301,
-            Self::__fma((-0.0384), v2_1235, v2_4650),
+            v2_4381,
+            Self::__fma((-0.0384), v2_1319, v2_4718),
         );
-        let v2_4654 = Self::__fma(v2_1232, v2_c2, -(v2_s2) * v2_4648);
-        let v2_4655 = Self::__fma(
+        let v2_4722 = Self::__fma(v2_1316, v2_c41, -(v2_s41) * v2_4716);
+        let v2_4723 = Self::__fma(
             (-0.0384),
-            v2_1239,
-            Self::__fma((-0.0384), v2_1238, -v2_4654),
+            v2_1323,
+            Self::__fma((-0.0384), v2_1322, -v2_4722),
         );
-        let v2_4656 = -(v2_4655);
-        let v2_4658 = Self::__fma(v2_s4, v2_4656, v2_c4 * v2_4651);
-        let v2_4659 = Self::__fma(
+        let v2_4724 = -(v2_4723);
+        let v2_4726 = Self::__fma(v2_s49, v2_4724, v2_c49 * v2_4719);
+        let v2_4727 = Self::__fma(
             0.00044856,
-            v2_4623,
-            Self::__fma(0.0264, v2_4658, (-0.00044856) * v2_1255),
+            v2_4691,
+            Self::__fma(0.0264, v2_4726, (-0.00044856) * v2_1339),
         );
-        let v2_4663 = Self::__fma(v2_c4, v2_4656, -(v2_s4) * v2_4651);
-        let v2_4664 = Self::__fma(
+        let v2_4731 = Self::__fma(v2_c49, v2_4724, -(v2_s49) * v2_4719);
+        let v2_4732 = Self::__fma(
             (-0.00044856),
-            v2_1248,
-            Self::__fma((-0.00044856), v2_1247, (-0.0264) * v2_4663),
+            v2_1332,
+            Self::__fma((-0.00044856), v2_1331, (-0.0264) * v2_4731),
         );
-        let v2_4665 = -(v2_4664);
-        let v2_4667 = Self::__fma(-(v2_4665), v2_s4, v2_4659 * v2_c4);
-        let v2_4668 = Self::__fma(0.0355, v2_4650, v2_4667);
-        let v2_4669 = v2_4668 * v2_c2;
-        let v2_4672 = Self::__fma(
-            v2_4659,
-            v2_s4,
-            Self::__fma(v2_4665, v2_c4, 0.0355 * v2_4654),
+        let v2_4733 = -(v2_4732);
+        let v2_4735 = Self::__fma(-(v2_4733), v2_s49, v2_4727 * v2_c49);
+        let v2_4736 = Self::__fma(0.0355, v2_4718, v2_4735);
+        let v2_4737 = v2_4736 * v2_c41;
+        let v2_4740 = Self::__fma(
+            v2_4727,
+            v2_s49,
+            Self::__fma(v2_4733, v2_c49, 0.0355 * v2_4722),
         );
-        let v2_4673 = v2_4672 * v2_s2;
-        let v2_4674 = Self::__fma(
+        let v2_4741 = v2_4740 * v2_s41;
+        let v2_4742 = Self::__fma(
             0.000016593864,
-            v2_4623,
-            Self::__fma(0.000001255968, v2_4615, 0.0000017622 * v2_4622),
+            v2_4691,
+            Self::__fma(0.000001255968, v2_4683, 0.0000017622 * v2_4690),
         );
-        let v2_4675 = Self::__fma(
-            -(v2_1165),
-            v2_1160,
-            Self::__fma(-(v2_1182), v2_1157, Self::__fma(0.00044856, v2_4658, v2_4674)),
+        let v2_4743 = Self::__fma(
+            -(v2_1249),
+            v2_1244,
+            Self::__fma(-(v2_1266), v2_1241, Self::__fma(0.00044856, v2_4726, v2_4742)),
         );
-        let v2_4676 = Self::__fma(
+        let v2_4744 = Self::__fma(
             0.0000149716294427206,
-            v2_4301,
-            Self::__fma(0.00000793657186922407, v2_4612, 0.0000054115225794551 * v2_4605),
+            v2_4381,
+            Self::__fma(0.00000793657186922407, v2_4680, 0.0000054115225794551 * v2_4673),
         );
-        let v2_4677 = Self::__fma(
-            -(v2_1136),
-            v2_1140,
+        let v2_4745 = Self::__fma(
+            -(v2_1220),
+            v2_1224,
             Self::__fma(
-                -(v2_1200),
-                v2_1139,
-                Self::__fma(0.0384, v2_4667, v2_4675 + v2_4676),
+                -(v2_1284),
+                v2_1223,
+                Self::__fma(0.0384, v2_4735, v2_4743 + v2_4744),
             ),
         );
-        let v2_4678 = Self::__fma(
-            -(v2_1129),
-            v2_1212,
+        let v2_4746 = Self::__fma(
+            -(v2_1213),
+            v2_1296,
             Self::__fma(
-                -(v2_1127),
-                v2_1194,
+                -(v2_1211),
+                v2_1278,
                 Self::__fma(
                     0.0000148386162019941,
-                    v2_4597,
+                    v2_4665,
                     Self::__fma(
                         0.0000285700490570738,
                         qdd[1],
                         Self::__fma(
                             (-0.054),
-                            v2_4673,
+                            v2_4741,
                             Self::__fma(
                                 0.054,
-                                v2_4669,
+                                v2_4737,
                                 Self::__fma(
                                     0.0000214347646011766,
-                                    v2_4602,
-                                    Self::__fma(5.0, v2_635, Self::__fma(3.0, qd[1], v2_4677)),
+                                    v2_4670,
+                                    Self::__fma(5.0, v2_742, Self::__fma(3.0, qd[1], v2_4745)),
                                 ),
                             ),
                         ),
@@ -1567,217 +1987,217 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4679 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v2_686, v2_4677));
-        let v2_4680 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v2_688, v2_4675));
-        let v2_4682 = Self::__fma(-(v2_c108), qdd[4], v2_1345);
-        let v2_4684 = Self::__fma(-(v2_c96), qdd[5], -(v2_4682) * v2_s96);
-        let v2_4685 = Self::__fma(-(qd[6]), v2_1290, v2_4684);
-        let v2_4686 = -(v2_4685);
-        let v2_4689 = Self::__fma(-(v2_s96), qdd[5], v2_4682 * v2_c96);
-        let v2_4690 = Self::__fma(qd[6], v2_1292, v2_4689);
-        let v2_4692 = Self::__fma(v2_c98, v2_4690, -(v2_s98) * v2_4686);
-        let v2_4693 = Self::__fma(v2_1329, qd[7], v2_4692);
-        let v2_4694 = Self::__fma(
-            -(v2_s695),
+        let v2_4747 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v2_791, v2_4745));
+        let v2_4748 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v2_793, v2_4743));
+        let v2_4750 = Self::__fma(-(v2_c24), qdd[4], v2_1429);
+        let v2_4752 = Self::__fma(-(v2_c43), qdd[5], -(v2_4750) * v2_s43);
+        let v2_4753 = Self::__fma(-(qd[6]), v2_1374, v2_4752);
+        let v2_4754 = -(v2_4753);
+        let v2_4757 = Self::__fma(-(v2_s43), qdd[5], v2_4750 * v2_c43);
+        let v2_4758 = Self::__fma(qd[6], v2_1376, v2_4757);
+        let v2_4760 = Self::__fma(v2_c51, v2_4758, -(v2_s51) * v2_4754);
+        let v2_4761 = Self::__fma(v2_1413, qd[7], v2_4760);
+        let v2_4762 = Self::__fma(
+            -(v2_s5),
             (-0.8549978271231358),
-            Self::__fma(0.0399, qdd[4], (-0.005) * v2_700),
+            Self::__fma(0.0399, qdd[4], (-0.005) * v2_799),
         );
-        let v2_4696 = Self::__fma(v2_4694, v2_c108, (-9.772669989087667) * v2_s108);
-        let v2_4697 = Self::__fma(
+        let v2_4764 = Self::__fma(v2_4762, v2_c24, (-9.772669989087667) * v2_s24);
+        let v2_4765 = Self::__fma(
             0.0177,
-            v2_1345,
-            Self::__fma((-0.0177), v2_4682, v2_4696),
+            v2_1429,
+            Self::__fma((-0.0177), v2_4750, v2_4764),
         );
-        let v2_4698 = Self::__fma(
+        let v2_4766 = Self::__fma(
             (-0.0514),
-            v2_4690,
-            Self::__fma((-0.0514), v2_1362, v2_4697),
+            v2_4758,
+            Self::__fma((-0.0514), v2_1446, v2_4765),
         );
-        let v2_4699 = Self::__fma(
+        let v2_4767 = Self::__fma(
             0.0556,
-            v2_4698,
-            Self::__fma((-0.00071064), v2_4693, (-0.00071064) * v2_1364),
+            v2_4766,
+            Self::__fma((-0.00071064), v2_4761, (-0.00071064) * v2_1448),
         );
-        let v2_4700 = Self::__fma(0.038, v2_4697, v2_4699);
-        let v2_4701 = Self::__fma(0.0119, v2_4696, v2_4700);
-        let v2_4702 = v2_4701 * v2_c108;
-        let v2_4703 = Self::__fma(
-            v2_c695,
+        let v2_4768 = Self::__fma(0.038, v2_4765, v2_4767);
+        let v2_4769 = Self::__fma(0.0119, v2_4764, v2_4768);
+        let v2_4770 = v2_4769 * v2_c24;
+        let v2_4771 = Self::__fma(
+            v2_c5,
             (-0.8549978271231358),
-            Self::__fma((-0.005), qdd[4], (-0.0399) * v2_700),
+            Self::__fma((-0.005), qdd[4], (-0.0399) * v2_799),
         );
-        let v2_4704 = Self::__fma(
+        let v2_4772 = Self::__fma(
             (-0.0177),
-            v2_1297,
-            Self::__fma((-0.0177), v2_1296, v2_4703),
+            v2_1381,
+            Self::__fma((-0.0177), v2_1380, v2_4771),
         );
-        let v2_4705 = -(v2_4704);
-        let v2_4707 = Self::__fma(v2_s108, qdd[4], -v2_1301);
-        let v2_4709 = Self::__fma(-((-9.772669989087667)), v2_c108, v2_4694 * v2_s108);
-        let v2_4710 = Self::__fma(
+        let v2_4773 = -(v2_4772);
+        let v2_4775 = Self::__fma(v2_s24, qdd[4], -v2_1385);
+        let v2_4777 = Self::__fma(-((-9.772669989087667)), v2_c24, v2_4762 * v2_s24);
+        let v2_4778 = Self::__fma(
             0.0177,
-            v2_4707,
-            Self::__fma(0.0177, v2_1301, v2_4709),
+            v2_4775,
+            Self::__fma(0.0177, v2_1385, v2_4777),
         );
-        let v2_4712 = Self::__fma(-(v2_4710), v2_s96, v2_c96 * v2_4705);
-        let v2_4713 = Self::__fma(
+        let v2_4780 = Self::__fma(-(v2_4778), v2_s43, v2_c43 * v2_4773);
+        let v2_4781 = Self::__fma(
             (-0.0514),
-            v2_1312,
-            Self::__fma((-0.0514), v2_1311, -v2_4712),
+            v2_1396,
+            Self::__fma((-0.0514), v2_1395, -v2_4780),
         );
-        let v2_4714 = -(v2_4713);
-        let v2_4716 = v2_4707 + qdd[6];
-        let v2_4719 = Self::__fma(v2_s96, v2_4705, v2_4710 * v2_c96);
-        let v2_4720 = Self::__fma(
+        let v2_4782 = -(v2_4781);
+        let v2_4784 = v2_4775 + qdd[6];
+        let v2_4787 = Self::__fma(v2_s43, v2_4773, v2_4778 * v2_c43);
+        let v2_4788 = Self::__fma(
             0.0514,
-            v2_4716,
-            Self::__fma((-0.0514), v2_1293, v2_4719),
+            v2_4784,
+            Self::__fma((-0.0514), v2_1377, v2_4787),
         );
-        let v2_4722 = Self::__fma(v2_c98, v2_4720, v2_s98 * v2_4714);
-        let v2_4723 = qdd[7] + v2_4716;
-        let v2_4724 = Self::__fma(
+        let v2_4790 = Self::__fma(v2_c51, v2_4788, v2_s51 * v2_4782);
+        let v2_4791 = qdd[7] + v2_4784;
+        let v2_4792 = Self::__fma(
             (-0.00071064),
-            v2_1330,
-            Self::__fma(0.00071064, v2_4723, 0.0556 * v2_4722),
+            v2_1414,
+            Self::__fma(0.00071064, v2_4791, 0.0556 * v2_4790),
         );
-        let v2_4728 = Self::__fma(-(v2_s98), v2_4720, v2_4714 * v2_c98);
-        let v2_4729 = Self::__fma(
+        let v2_4796 = Self::__fma(-(v2_s51), v2_4788, v2_4782 * v2_c51);
+        let v2_4797 = Self::__fma(
             (-0.00071064),
-            v2_1320,
-            Self::__fma((-0.0556), v2_4728, (-0.00071064) * v2_1287),
+            v2_1404,
+            Self::__fma((-0.0556), v2_4796, (-0.00071064) * v2_1371),
         );
-        let v2_4730 = -(v2_4729);
-        let v2_4732 = Self::__fma(-(v2_s98), v2_4730, v2_4724 * v2_c98);
-        let v2_4733 = Self::__fma(0.038, v2_4719, v2_4732);
-        let v2_4734 = v2_4733 * v2_s96;
-        let v2_4738 = Self::__fma(v2_4724, v2_s98, v2_c98 * v2_4730);
-        let v2_4739 = Self::__fma((-0.038), v2_4712, -v2_4738);
-        let v2_4740 = -(v2_4739);
-        let v2_4742 = Self::__fma(-(v2_s96), v2_4740, v2_4733 * v2_c96);
-        let v2_4743 = Self::__fma(0.0119, v2_4709, v2_4742);
-        let v2_4744 = v2_s108 * v2_4743;
-        let v2_4745 = Self::__fma(
+        let v2_4798 = -(v2_4797);
+        let v2_4800 = Self::__fma(-(v2_s51), v2_4798, v2_4792 * v2_c51);
+        let v2_4801 = Self::__fma(0.038, v2_4787, v2_4800);
+        let v2_4802 = v2_4801 * v2_s43;
+        let v2_4806 = Self::__fma(v2_4792, v2_s51, v2_c51 * v2_4798);
+        let v2_4807 = Self::__fma((-0.038), v2_4780, -v2_4806);
+        let v2_4808 = -(v2_4807);
+        let v2_4810 = Self::__fma(-(v2_s43), v2_4808, v2_4801 * v2_c43);
+        let v2_4811 = Self::__fma(0.0119, v2_4777, v2_4810);
+        let v2_4812 = v2_s24 * v2_4811;
+        let v2_4813 = Self::__fma(
             0.00000818299639785789,
-            v2_4690,
-            Self::__fma(0.0000166059448592103, v2_4716, 0.000011844769255572 * v2_4686),
+            v2_4758,
+            Self::__fma(0.0000166059448592103, v2_4784, 0.000011844769255572 * v2_4754),
         );
-        let v2_4748 = Self::__fma(-(v2_s98), v2_4690, -(v2_4686) * v2_c98);
-        let v2_4749 = Self::__fma(-(v2_1319), qd[7], v2_4748);
-        let v2_4750 = -(v2_4749);
-        let v2_4751 = Self::__fma(
+        let v2_4816 = Self::__fma(-(v2_s51), v2_4758, -(v2_4754) * v2_c51);
+        let v2_4817 = Self::__fma(-(v2_1403), qd[7], v2_4816);
+        let v2_4818 = -(v2_4817);
+        let v2_4819 = Self::__fma(
             0.000008042076,
-            v2_4693,
-            Self::__fma(0.0000457773746667, v2_4723, 0.000011283525 * v2_4750),
+            v2_4761,
+            Self::__fma(0.0000457773746667, v2_4791, 0.000011283525 * v2_4818),
         );
-        let v2_4752 = Self::__fma(
-            -(v2_1319),
-            v2_1379,
-            Self::__fma(-(v2_1329), v2_1370, Self::__fma(0.00071064, v2_4722, v2_4751)),
+        let v2_4820 = Self::__fma(
+            -(v2_1403),
+            v2_1463,
+            Self::__fma(-(v2_1413), v2_1454, Self::__fma(0.00071064, v2_4790, v2_4819)),
         );
-        let v2_4753 = Self::__fma(
-            -(v2_1290),
-            v2_1384,
+        let v2_4821 = Self::__fma(
+            -(v2_1374),
+            v2_1468,
             Self::__fma(
-                -(v2_1382),
-                v2_1292,
-                Self::__fma(0.0514, v2_4732, v2_4745 + v2_4752),
+                -(v2_1466),
+                v2_1376,
+                Self::__fma(0.0514, v2_4800, v2_4813 + v2_4820),
             ),
         );
-        let v2_4754 = Self::__fma(
+        let v2_4822 = Self::__fma(
             qd[5],
-            v2_1390,
+            v2_1474,
             Self::__fma(
-                -(v2_1388),
-                v2_1288,
+                -(v2_1472),
+                v2_1372,
                 Self::__fma(
                     0.00000118904291699917,
                     qdd[5],
                     Self::__fma(
                         0.0177,
-                        v2_4742,
+                        v2_4810,
                         Self::__fma(
                             0.000000795929506936549,
-                            v2_4682,
-                            Self::__fma(0.00000465422984297958, v2_4707, v2_4753),
+                            v2_4750,
+                            Self::__fma(0.00000465422984297958, v2_4775, v2_4821),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_4756 = Self::__fma(
+        let v2_4824 = Self::__fma(
             0.0000052283,
-            v2_4693,
-            Self::__fma(0.000011283525, v2_4723, 0.0000338903173333 * v2_4750),
+            v2_4761,
+            Self::__fma(0.000011283525, v2_4791, 0.0000338903173333 * v2_4818),
         );
-        let v2_4757 = Self::__fma(
-            -(v2_1370),
-            v2_1286,
-            Self::__fma(v2_1319, v2_1398, v2_4756),
+        let v2_4825 = Self::__fma(
+            -(v2_1454),
+            v2_1370,
+            Self::__fma(v2_1403, v2_1482, v2_4824),
         );
-        let v2_4758 = -(v2_4757);
-        let v2_4760 = Self::__fma(
+        let v2_4826 = -(v2_4825);
+        let v2_4828 = Self::__fma(
             0.0000639503893333,
-            v2_4693,
-            Self::__fma(0.000008042076, v2_4723, 0.0000052283 * v2_4750),
+            v2_4761,
+            Self::__fma(0.000008042076, v2_4791, 0.0000052283 * v2_4818),
         );
-        let v2_4761 = Self::__fma(
-            v2_1379,
-            v2_1286,
-            Self::__fma(v2_1329, v2_1398, Self::__fma((-0.00071064), v2_4698, v2_4760)),
+        let v2_4829 = Self::__fma(
+            v2_1463,
+            v2_1370,
+            Self::__fma(v2_1413, v2_1482, Self::__fma((-0.00071064), v2_4766, v2_4828)),
         );
-        let v2_4763 = Self::__fma(v2_c98, v2_4761, -(v2_s98) * v2_4758);
-        let v2_4764 = Self::__fma(
+        let v2_4831 = Self::__fma(v2_c51, v2_4829, -(v2_s51) * v2_4826);
+        let v2_4832 = Self::__fma(
             0.000043811817294825,
-            v2_4690,
+            v2_4758,
             Self::__fma(
                 0.00000818299639785789,
-                v2_4716,
-                0.00000255404234759754 * v2_4686,
+                v2_4784,
+                0.00000255404234759754 * v2_4754,
             ),
         );
-        let v2_4765 = Self::__fma(
-            v2_1384,
-            v2_1285,
+        let v2_4833 = Self::__fma(
+            v2_1468,
+            v2_1369,
             Self::__fma(
-                v2_1395,
-                v2_1292,
-                Self::__fma((-0.0514), v2_4699, v2_4763 + v2_4764),
+                v2_1479,
+                v2_1376,
+                Self::__fma((-0.0514), v2_4767, v2_4831 + v2_4832),
             ),
         );
-        let v2_4767 = Self::__fma(
+        let v2_4835 = Self::__fma(
             0.00000255404234759754,
-            v2_4690,
-            Self::__fma(0.000011844769255572, v2_4716, 0.0000431323573125218 * v2_4686),
+            v2_4758,
+            Self::__fma(0.000011844769255572, v2_4784, 0.0000431323573125218 * v2_4754),
         );
-        let v2_4770 = Self::__fma(v2_s98, v2_4761, v2_c98 * v2_4758);
-        let v2_4771 = Self::__fma(
-            -(v2_1382),
-            v2_1285,
-            Self::__fma(v2_1395, v2_1290, v2_4767 - v2_4770),
+        let v2_4838 = Self::__fma(v2_s51, v2_4829, v2_c51 * v2_4826);
+        let v2_4839 = Self::__fma(
+            -(v2_1466),
+            v2_1369,
+            Self::__fma(v2_1479, v2_1374, v2_4835 - v2_4838),
         );
-        let v2_4772 = -(v2_4771);
-        let v2_4774 = Self::__fma(
-            -(v2_s96),
-            v2_4772,
+        let v2_4840 = -(v2_4839);
+        let v2_4842 = Self::__fma(
+            -(v2_s43),
+            v2_4840,
             Self::__fma(
                 -(qd[5]),
-                v2_1414,
+                v2_1498,
                 Self::__fma(
-                    v2_722,
-                    v2_1388,
+                    v2_818,
+                    v2_1472,
                     Self::__fma(
-                        v2_4765,
-                        v2_c96,
+                        v2_4833,
+                        v2_c43,
                         Self::__fma(
                             0.00000135226331844583,
                             qdd[5],
                             Self::__fma(
                                 0.0000043875110939419,
-                                v2_4682,
+                                v2_4750,
                                 Self::__fma(
                                     0.000000795929506936549,
-                                    v2_4707,
-                                    (-0.0177) * v2_4700,
+                                    v2_4775,
+                                    (-0.0177) * v2_4768,
                                 ),
                             ),
                         ),
@@ -1785,32 +2205,32 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4776 = v2_c96 * v2_4740;
-        let v2_4777 = Self::__fma(
-            -(v2_4774),
-            v2_c108,
+        let v2_4844 = v2_c43 * v2_4808;
+        let v2_4845 = Self::__fma(
+            -(v2_4842),
+            v2_c24,
             Self::__fma(
-                v2_s108,
-                v2_4754,
+                v2_s24,
+                v2_4822,
                 Self::__fma(
                     0.0000196731938544998,
                     qdd[4],
                     Self::__fma(
                         0.005,
-                        v2_4776,
+                        v2_4844,
                         Self::__fma(
                             10.0,
-                            v2_834,
+                            v2_929,
                             Self::__fma(
                                 0.0399,
-                                v2_4744,
+                                v2_4812,
                                 Self::__fma(
                                     0.005,
-                                    v2_4734,
+                                    v2_4802,
                                     Self::__fma(
                                         3.0,
                                         qd[4],
-                                        Self::__fma((-0.0000595), v2_4703, 0.0399 * v2_4702),
+                                        Self::__fma((-0.0000595), v2_4771, 0.0399 * v2_4770),
                                     ),
                                 ),
                             ),
@@ -1819,28 +2239,28 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4780 = Self::__fma(
-            -(v2_722),
-            v2_1390,
+        let v2_4848 = Self::__fma(
+            -(v2_818),
+            v2_1474,
             Self::__fma(
-                -(v2_4765),
-                v2_s96,
+                -(v2_4833),
+                v2_s43,
                 Self::__fma(
-                    v2_1414,
-                    v2_1288,
+                    v2_1498,
+                    v2_1372,
                     Self::__fma(
-                        -(v2_c96),
-                        v2_4772,
+                        -(v2_c43),
+                        v2_4840,
                         Self::__fma(
                             0.00000434097290977866,
                             qdd[5],
                             Self::__fma(
                                 0.00000135226331844583,
-                                v2_4682,
+                                v2_4750,
                                 Self::__fma(
                                     0.00000118904291699917,
-                                    v2_4707,
-                                    Self::__fma(3.0, qd[5], 5.0 * v2_836),
+                                    v2_4775,
+                                    Self::__fma(3.0, qd[5], 5.0 * v2_931),
                                 ),
                             ),
                         ),
@@ -1848,99 +2268,99 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4781 = Self::__fma(10.0, v2_843, Self::__fma(3.0, qd[6], v2_4753));
-        let v2_4782 = Self::__fma(12.0, v2_845, Self::__fma(3.0, qd[7], v2_4752));
-        let v2_4784 = Self::__fma(-(qdd[8]), v2_s200, v2_1439);
-        let v2_4787 = Self::__fma(-(qd[9]), v2_1436, -(qdd[8]) * v2_c200);
-        let v2_4788 = -(v2_4787);
-        let v2_4790 = Self::__fma(-(v2_4788), v2_s202, v2_4784 * v2_c202);
-        let v2_4791 = Self::__fma(qd[10], v2_1446, v2_4790);
-        let v2_4795 = Self::__fma(-(v2_s202), v2_4784, -(v2_4788) * v2_c202);
-        let v2_4796 = Self::__fma(-(qd[10]), v2_1457, v2_4795);
-        let v2_4797 = -(v2_4796);
-        let v2_4799 = Self::__fma(-(v2_4797), v2_c204, -(v2_4791) * v2_s204);
-        let v2_4800 = Self::__fma(-(qd[11]), v2_1460, v2_4799);
-        let v2_4801 = -(v2_4800);
-        let v2_4804 = Self::__fma(v2_4791, v2_c204, -(v2_s204) * v2_4797);
-        let v2_4805 = Self::__fma(qd[11], v2_1478, v2_4804);
-        let v2_4806 = qdd[11] + v2_4459;
-        let v2_4807 = Self::__fma(
+        let v2_4849 = Self::__fma(10.0, v2_938, Self::__fma(3.0, qd[6], v2_4821));
+        let v2_4850 = Self::__fma(12.0, v2_940, Self::__fma(3.0, qd[7], v2_4820));
+        let v2_4852 = Self::__fma(-(qdd[8]), v2_s26, v2_1523);
+        let v2_4855 = Self::__fma(-(qd[9]), v2_1520, -(qdd[8]) * v2_c26);
+        let v2_4856 = -(v2_4855);
+        let v2_4858 = Self::__fma(-(v2_4856), v2_s45, v2_4852 * v2_c45);
+        let v2_4859 = Self::__fma(qd[10], v2_1530, v2_4858);
+        let v2_4863 = Self::__fma(-(v2_s45), v2_4852, -(v2_4856) * v2_c45);
+        let v2_4864 = Self::__fma(-(qd[10]), v2_1541, v2_4863);
+        let v2_4865 = -(v2_4864);
+        let v2_4867 = Self::__fma(-(v2_4865), v2_c53, -(v2_4859) * v2_s53);
+        let v2_4868 = Self::__fma(-(qd[11]), v2_1544, v2_4867);
+        let v2_4869 = -(v2_4868);
+        let v2_4872 = Self::__fma(v2_4859, v2_c53, -(v2_s53) * v2_4865);
+        let v2_4873 = Self::__fma(qd[11], v2_1562, v2_4872);
+        let v2_4874 = qdd[11] + v2_4532;
+        let v2_4875 = Self::__fma(
             0.0000017622,
-            v2_4806,
-            Self::__fma(0.0000012936, v2_4805, 0.000005669248 * v2_4801),
+            v2_4874,
+            Self::__fma(0.0000012936, v2_4873, 0.000005669248 * v2_4869),
         );
-        let v2_4808 = Self::__fma(
-            -(v2_1491),
-            v2_1482,
-            Self::__fma(v2_1485, v2_1460, v2_4807),
+        let v2_4876 = Self::__fma(
+            -(v2_1575),
+            v2_1566,
+            Self::__fma(v2_1569, v2_1544, v2_4875),
         );
-        let v2_4809 = -(v2_4808);
-        let v2_4811 = Self::__fma((-0.054), v2_4784, (-0.054) * v2_1439);
-        let v2_4812 = Self::__fma(
+        let v2_4877 = -(v2_4876);
+        let v2_4879 = Self::__fma((-0.054), v2_4852, (-0.054) * v2_1523);
+        let v2_4880 = Self::__fma(
             (-0.0384),
-            v2_1447,
-            Self::__fma((-0.0384), v2_4791, v2_4811),
+            v2_1531,
+            Self::__fma((-0.0384), v2_4859, v2_4879),
         );
-        let v2_4813 = Self::__fma(
+        let v2_4881 = Self::__fma(
             0.000001255968,
-            v2_4806,
-            Self::__fma(0.0000176458, v2_4805, 0.0000012936 * v2_4801),
+            v2_4874,
+            Self::__fma(0.0000176458, v2_4873, 0.0000012936 * v2_4869),
         );
-        let v2_4814 = Self::__fma(
-            v2_1485,
-            v2_1478,
-            Self::__fma(v2_1483, v2_1482, Self::__fma((-0.00044856), v2_4812, v2_4813)),
+        let v2_4882 = Self::__fma(
+            v2_1569,
+            v2_1562,
+            Self::__fma(v2_1567, v2_1566, Self::__fma((-0.00044856), v2_4880, v2_4881)),
         );
-        let v2_4816 = Self::__fma(v2_4814, v2_c204, -(v2_4809) * v2_s204);
-        let v2_4817 = Self::__fma(
+        let v2_4884 = Self::__fma(v2_4882, v2_c53, -(v2_4877) * v2_s53);
+        let v2_4885 = Self::__fma(
             0.0000054115225794551,
-            v2_4459,
-            Self::__fma(0.00000285079817622615, v2_4797, 0.000027108908376807 * v2_4791),
+            v2_4532,
+            Self::__fma(0.00000285079817622615, v2_4865, 0.000027108908376807 * v2_4859),
         );
-        let v2_4818 = Self::__fma(
+        let v2_4886 = Self::__fma(
             (-0.00044856),
-            v2_1502,
-            Self::__fma(0.0264, v2_4812, (-0.00044856) * v2_4805),
+            v2_1586,
+            Self::__fma(0.0264, v2_4880, (-0.00044856) * v2_4873),
         );
-        let v2_4819 = Self::__fma(
-            v2_851,
-            v2_1500,
+        let v2_4887 = Self::__fma(
+            v2_943,
+            v2_1584,
             Self::__fma(
-                v2_1446,
-                v2_1498,
-                Self::__fma((-0.0384), v2_4818, v2_4816 + v2_4817),
+                v2_1530,
+                v2_1582,
+                Self::__fma((-0.0384), v2_4886, v2_4884 + v2_4885),
             ),
         );
-        let v2_4823 = Self::__fma(v2_4809, v2_c204, v2_4814 * v2_s204);
-        let v2_4824 = Self::__fma(
+        let v2_4891 = Self::__fma(v2_4877, v2_c53, v2_4882 * v2_s53);
+        let v2_4892 = Self::__fma(
             0.00000793657186922407,
-            v2_4459,
-            Self::__fma(0.0000266287347075153, v2_4797, 0.00000285079817622615 * v2_4791),
+            v2_4532,
+            Self::__fma(0.0000266287347075153, v2_4865, 0.00000285079817622615 * v2_4859),
         );
-        let v2_4825 = Self::__fma(
-            -(v2_851),
-            v2_1511,
-            Self::__fma(v2_1498, v2_1457, -v2_4823 + v2_4824),
+        let v2_4893 = Self::__fma(
+            -(v2_943),
+            v2_1595,
+            Self::__fma(v2_1582, v2_1541, -v2_4891 + v2_4892),
         );
-        let v2_4826 = -(v2_4825);
-        let v2_4828 = Self::__fma(
-            v2_1521,
+        let v2_4894 = -(v2_4893);
+        let v2_4896 = Self::__fma(
+            v2_1605,
             qd[9],
             Self::__fma(
-                -(v2_1440),
-                v2_1436,
+                -(v2_1524),
+                v2_1520,
                 Self::__fma(
-                    v2_c202,
-                    v2_4826,
+                    v2_c45,
+                    v2_4894,
                     Self::__fma(
-                        v2_4819,
-                        v2_s202,
+                        v2_4887,
+                        v2_s45,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v2_4784,
+                            v2_4852,
                             Self::__fma(
                                 (-0.0000796647061621031),
-                                v2_4788,
+                                v2_4856,
                                 (-0.0000214347646011766) * qdd[9],
                             ),
                         ),
@@ -1948,30 +2368,30 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4832 = Self::__fma(
-            v2_4819,
-            v2_c202,
+        let v2_4900 = Self::__fma(
+            v2_4887,
+            v2_c45,
             Self::__fma(
-                v2_1442,
+                v2_1526,
                 qd[9],
                 Self::__fma(
-                    v2_1438,
-                    v2_1440,
+                    v2_1522,
+                    v2_1524,
                     Self::__fma(
-                        -(v2_s202),
-                        v2_4826,
+                        -(v2_s45),
+                        v2_4894,
                         Self::__fma(
                             (-0.054),
-                            v2_4818,
+                            v2_4886,
                             Self::__fma(
                                 0.0000808728875979549,
-                                v2_4784,
+                                v2_4852,
                                 Self::__fma(
                                     0.0000042343545689576,
-                                    v2_4788,
+                                    v2_4856,
                                     Self::__fma(
                                         (-0.001917),
-                                        v2_4811,
+                                        v2_4879,
                                         0.0000148386162019941 * qdd[9],
                                     ),
                                 ),
@@ -1981,108 +2401,108 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4834 = Self::__fma(
-            -(v2_4832),
-            v2_s200,
+        let v2_4902 = Self::__fma(
+            -(v2_4900),
+            v2_s26,
             Self::__fma(
-                -(v2_4828),
-                v2_c200,
+                -(v2_4896),
+                v2_c26,
                 Self::__fma(
                     0.00000101666658333,
                     qdd[8],
-                    Self::__fma(10.0, v2_848, 3.0 * qd[8]),
+                    Self::__fma(10.0, v2_942, 3.0 * qd[8]),
                 ),
             ),
         );
-        let v2_4835 = Self::__fma(
+        let v2_4903 = Self::__fma(
             -(9.81),
-            v2_s200,
-            Self::__fma((-0.054), v2_1534, 0.054 * qdd[9]),
+            v2_s26,
+            Self::__fma((-0.054), v2_1618, 0.054 * qdd[9]),
         );
-        let v2_4837 = Self::__fma(v2_4835, v2_c202, v2_1531 * v2_s202);
-        let v2_4838 = Self::__fma(
+        let v2_4905 = Self::__fma(v2_4903, v2_c45, v2_1615 * v2_s45);
+        let v2_4906 = Self::__fma(
             0.0384,
-            v2_4459,
-            Self::__fma((-0.0384), v2_1542, v2_4837),
+            v2_4532,
+            Self::__fma((-0.0384), v2_1626, v2_4905),
         );
-        let v2_4841 = Self::__fma(-(v2_4835), v2_s202, v2_1531 * v2_c202);
-        let v2_4842 = Self::__fma(
+        let v2_4909 = Self::__fma(-(v2_4903), v2_s45, v2_1615 * v2_c45);
+        let v2_4910 = Self::__fma(
             (-0.0384),
-            v2_1538,
-            Self::__fma((-0.0384), v2_1527, -v2_4841),
+            v2_1622,
+            Self::__fma((-0.0384), v2_1611, -v2_4909),
         );
-        let v2_4843 = -(v2_4842);
-        let v2_4845 = Self::__fma(v2_4843, v2_c204, -(v2_s204) * v2_4838);
-        let v2_4846 = Self::__fma(
+        let v2_4911 = -(v2_4910);
+        let v2_4913 = Self::__fma(v2_4911, v2_c53, -(v2_s53) * v2_4906);
+        let v2_4914 = Self::__fma(
             (-0.0264),
-            v2_4845,
-            Self::__fma((-0.00044856), v2_1549, (-0.00044856) * v2_1526),
+            v2_4913,
+            Self::__fma((-0.00044856), v2_1633, (-0.00044856) * v2_1610),
         );
-        let v2_4847 = -(v2_4846);
-        let v2_4851 = Self::__fma(v2_s204, v2_4843, v2_c204 * v2_4838);
-        let v2_4852 = Self::__fma(
+        let v2_4915 = -(v2_4914);
+        let v2_4919 = Self::__fma(v2_s53, v2_4911, v2_c53 * v2_4906);
+        let v2_4920 = Self::__fma(
             0.0264,
-            v2_4851,
-            Self::__fma(0.00044856, v2_4806, (-0.00044856) * v2_1556),
+            v2_4919,
+            Self::__fma(0.00044856, v2_4874, (-0.00044856) * v2_1640),
         );
-        let v2_4854 = Self::__fma(
-            v2_4852,
-            v2_s204,
-            Self::__fma(v2_4847, v2_c204, 0.0355 * v2_4841),
+        let v2_4922 = Self::__fma(
+            v2_4920,
+            v2_s53,
+            Self::__fma(v2_4915, v2_c53, 0.0355 * v2_4909),
         );
-        let v2_4855 = v2_4854 * v2_s202;
-        let v2_4858 = Self::__fma(-(v2_4847), v2_s204, v2_4852 * v2_c204);
-        let v2_4859 = Self::__fma(0.0355, v2_4837, v2_4858);
-        let v2_4860 = v2_4859 * v2_c202;
-        let v2_4861 = Self::__fma(
+        let v2_4923 = v2_4922 * v2_s45;
+        let v2_4926 = Self::__fma(-(v2_4915), v2_s53, v2_4920 * v2_c53);
+        let v2_4927 = Self::__fma(0.0355, v2_4905, v2_4926);
+        let v2_4928 = v2_4927 * v2_c45;
+        let v2_4929 = Self::__fma(
             0.0000149716294427206,
-            v2_4459,
-            Self::__fma(0.00000793657186922407, v2_4797, 0.0000054115225794551 * v2_4791),
+            v2_4532,
+            Self::__fma(0.00000793657186922407, v2_4865, 0.0000054115225794551 * v2_4859),
         );
-        let v2_4862 = Self::__fma(
+        let v2_4930 = Self::__fma(
             0.000016593864,
-            v2_4806,
-            Self::__fma(0.000001255968, v2_4805, 0.0000017622 * v2_4801),
+            v2_4874,
+            Self::__fma(0.000001255968, v2_4873, 0.0000017622 * v2_4869),
         );
-        let v2_4863 = Self::__fma(
-            -(v2_1491),
-            v2_1478,
-            Self::__fma(-(v2_1460), v2_1483, Self::__fma(0.00044856, v2_4851, v2_4862)),
+        let v2_4931 = Self::__fma(
+            -(v2_1575),
+            v2_1562,
+            Self::__fma(-(v2_1544), v2_1567, Self::__fma(0.00044856, v2_4919, v2_4930)),
         );
-        let v2_4864 = Self::__fma(
-            -(v2_1446),
-            v2_1511,
+        let v2_4932 = Self::__fma(
+            -(v2_1530),
+            v2_1595,
             Self::__fma(
-                -(v2_1500),
-                v2_1457,
-                Self::__fma(0.0384, v2_4858, v2_4861 + v2_4863),
+                -(v2_1584),
+                v2_1541,
+                Self::__fma(0.0384, v2_4926, v2_4929 + v2_4931),
             ),
         );
-        let v2_4865 = Self::__fma(
-            -(v2_1521),
-            v2_1438,
+        let v2_4933 = Self::__fma(
+            -(v2_1605),
+            v2_1522,
             Self::__fma(
-                -(v2_1442),
-                v2_1436,
+                -(v2_1526),
+                v2_1520,
                 Self::__fma(
                     5.0,
-                    v2_934,
+                    v2_1025,
                     Self::__fma(
                         3.0,
                         qd[9],
                         Self::__fma(
                             0.0000148386162019941,
-                            v2_4784,
+                            v2_4852,
                             Self::__fma(
                                 0.054,
-                                v2_4860,
+                                v2_4928,
                                 Self::__fma(
                                     0.0000214347646011766,
-                                    v2_4788,
+                                    v2_4856,
                                     Self::__fma(
                                         (-0.054),
-                                        v2_4855,
-                                        Self::__fma(0.0000285700490570738, qdd[9], v2_4864),
+                                        v2_4923,
+                                        Self::__fma(0.0000285700490570738, qdd[9], v2_4932),
                                     ),
                                 ),
                             ),
@@ -2091,110 +2511,110 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4866 = Self::__fma(10.0, v2_978, Self::__fma(8.0, qd[10], v2_4864));
-        let v2_4867 = Self::__fma(12.0, v2_980, Self::__fma(10.0, qd[11], v2_4863));
-        let v2_4869 = Self::__fma(-(qdd[12]), v2_s326, v2_1586);
-        let v2_4871 = Self::__fma(-(qd[13]), v2_1579, -(qdd[12]) * v2_c326);
-        let v2_4872 = -(v2_4871);
-        let v2_4875 = Self::__fma(v2_4869, v2_c297, -(v2_4872) * v2_s297);
-        let v2_4876 = Self::__fma(qd[14], v2_1590, v2_4875);
-        let v2_4880 = Self::__fma(-(v2_4869), v2_s297, -(v2_4872) * v2_c297);
-        let v2_4881 = Self::__fma(-(qd[14]), v2_1604, v2_4880);
-        let v2_4882 = -(v2_4881);
-        let v2_4884 = Self::__fma(-(v2_s294), v2_4882, v2_4876 * v2_c294);
-        let v2_4885 = Self::__fma(qd[15], v2_1612, v2_4884);
-        let v2_4886 = Self::__fma(
+        let v2_4934 = Self::__fma(10.0, v2_1069, Self::__fma(8.0, qd[10], v2_4932));
+        let v2_4935 = Self::__fma(12.0, v2_1071, Self::__fma(10.0, qd[11], v2_4931));
+        let v2_4937 = Self::__fma(-(qdd[12]), v2_s28, v2_1670);
+        let v2_4939 = Self::__fma(-(qd[13]), v2_1663, -(qdd[12]) * v2_c28);
+        let v2_4940 = -(v2_4939);
+        let v2_4943 = Self::__fma(v2_4937, v2_c47, -(v2_4940) * v2_s47);
+        let v2_4944 = Self::__fma(qd[14], v2_1674, v2_4943);
+        let v2_4948 = Self::__fma(-(v2_4937), v2_s47, -(v2_4940) * v2_c47);
+        let v2_4949 = Self::__fma(-(qd[14]), v2_1688, v2_4948);
+        let v2_4950 = -(v2_4949);
+        let v2_4952 = Self::__fma(-(v2_s55), v2_4950, v2_4944 * v2_c55);
+        let v2_4953 = Self::__fma(qd[15], v2_1696, v2_4952);
+        let v2_4954 = Self::__fma(
             0.854997835868664,
-            v2_c1024,
-            Self::__fma((-0.054), v2_1586, (-0.054) * v2_4869),
+            v2_c9,
+            Self::__fma((-0.054), v2_1670, (-0.054) * v2_4937),
         );
-        let v2_4887 = Self::__fma(
+        let v2_4955 = Self::__fma(
             (-0.0384),
-            v2_4876,
-            Self::__fma((-0.0384), v2_1591, v2_4886),
+            v2_4944,
+            Self::__fma((-0.0384), v2_1675, v2_4954),
         );
-        let v2_4888 = Self::__fma(
+        let v2_4956 = Self::__fma(
             0.0264,
-            v2_4887,
-            Self::__fma((-0.00044856), v2_1616, (-0.00044856) * v2_4885),
+            v2_4955,
+            Self::__fma((-0.00044856), v2_1700, (-0.00044856) * v2_4953),
         );
-        let v2_4889 = Self::__fma(
+        let v2_4957 = Self::__fma(
             0.0000054115225794551,
-            v2_4531,
-            Self::__fma(0.00000285079817622615, v2_4882, 0.000027108908376807 * v2_4876),
+            v2_4600,
+            Self::__fma(0.00000285079817622615, v2_4950, 0.000027108908376807 * v2_4944),
         );
-        let v2_4892 = Self::__fma(-(v2_4876), v2_s294, -(v2_c294) * v2_4882);
-        let v2_4893 = Self::__fma(-(qd[15]), v2_1624, v2_4892);
-        let v2_4894 = -(v2_4893);
-        let v2_4895 = qdd[15] + v2_4531;
-        let v2_4896 = Self::__fma(
+        let v2_4960 = Self::__fma(-(v2_4944), v2_s55, -(v2_c55) * v2_4950);
+        let v2_4961 = Self::__fma(-(qd[15]), v2_1708, v2_4960);
+        let v2_4962 = -(v2_4961);
+        let v2_4963 = qdd[15] + v2_4600;
+        let v2_4964 = Self::__fma(
             0.0000017622,
-            v2_4895,
-            Self::__fma(0.0000012936, v2_4885, 0.000005669248 * v2_4894),
+            v2_4963,
+            Self::__fma(0.0000012936, v2_4953, 0.000005669248 * v2_4962),
         );
-        let v2_4897 = Self::__fma(
-            -(v2_1634),
-            v2_1615,
-            Self::__fma(v2_1624, v2_1625, v2_4896),
+        let v2_4965 = Self::__fma(
+            -(v2_1718),
+            v2_1699,
+            Self::__fma(v2_1708, v2_1709, v2_4964),
         );
-        let v2_4898 = -(v2_4897);
-        let v2_4900 = Self::__fma(
+        let v2_4966 = -(v2_4965);
+        let v2_4968 = Self::__fma(
             0.000001255968,
-            v2_4895,
-            Self::__fma(0.0000176458, v2_4885, 0.0000012936 * v2_4894),
+            v2_4963,
+            Self::__fma(0.0000176458, v2_4953, 0.0000012936 * v2_4962),
         );
-        let v2_4901 = Self::__fma(
-            v2_1625,
-            v2_1612,
-            Self::__fma(v2_1639, v2_1615, Self::__fma((-0.00044856), v2_4887, v2_4900)),
+        let v2_4969 = Self::__fma(
+            v2_1709,
+            v2_1696,
+            Self::__fma(v2_1723, v2_1699, Self::__fma((-0.00044856), v2_4955, v2_4968)),
         );
-        let v2_4903 = Self::__fma(v2_4901, v2_c294, -(v2_s294) * v2_4898);
-        let v2_4904 = Self::__fma(
-            v2_1022,
-            v2_1653,
+        let v2_4971 = Self::__fma(v2_4969, v2_c55, -(v2_s55) * v2_4966);
+        let v2_4972 = Self::__fma(
+            v2_1109,
+            v2_1737,
             Self::__fma(
-                v2_1590,
-                v2_1620,
-                Self::__fma((-0.0384), v2_4888, v2_4889 + v2_4903),
+                v2_1674,
+                v2_1704,
+                Self::__fma((-0.0384), v2_4956, v2_4957 + v2_4971),
             ),
         );
-        let v2_4908 = Self::__fma(v2_c294, v2_4898, v2_4901 * v2_s294);
-        let v2_4909 = Self::__fma(
+        let v2_4976 = Self::__fma(v2_c55, v2_4966, v2_4969 * v2_s55);
+        let v2_4977 = Self::__fma(
             0.00000793657186922407,
-            v2_4531,
-            Self::__fma(0.0000266287347075153, v2_4882, 0.00000285079817622615 * v2_4876),
+            v2_4600,
+            Self::__fma(0.0000266287347075153, v2_4950, 0.00000285079817622615 * v2_4944),
         );
-        let v2_4910 = Self::__fma(
-            v2_1604,
-            v2_1620,
-            Self::__fma(-(v2_1022), v2_1618, -v2_4908 + v2_4909),
+        let v2_4978 = Self::__fma(
+            v2_1688,
+            v2_1704,
+            Self::__fma(-(v2_1109), v2_1702, -v2_4976 + v2_4977),
         );
-        let v2_4911 = -(v2_4910);
-        let v2_4913 = Self::__fma(
-            v2_1581,
-            v2_1650,
+        let v2_4979 = -(v2_4978);
+        let v2_4981 = Self::__fma(
+            v2_1665,
+            v2_1734,
             Self::__fma(
-                -(v2_s297),
-                v2_4911,
+                -(v2_s47),
+                v2_4979,
                 Self::__fma(
-                    v2_4904,
-                    v2_c297,
+                    v2_4972,
+                    v2_c47,
                     Self::__fma(
-                        v2_1582,
+                        v2_1666,
                         qd[13],
                         Self::__fma(
                             (-0.001917),
-                            v2_4886,
+                            v2_4954,
                             Self::__fma(
                                 (-0.054),
-                                v2_4888,
+                                v2_4956,
                                 Self::__fma(
                                     0.0000148386162019941,
                                     qdd[13],
                                     Self::__fma(
                                         0.0000042343545689576,
-                                        v2_4872,
-                                        0.0000808728875979549 * v2_4869,
+                                        v2_4940,
+                                        0.0000808728875979549 * v2_4937,
                                     ),
                                 ),
                             ),
@@ -2203,120 +2623,120 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4917 = Self::__fma(
-            v2_c297,
-            v2_4911,
+        let v2_4985 = Self::__fma(
+            v2_c47,
+            v2_4979,
             Self::__fma(
-                -(v2_1650),
-                v2_1579,
+                -(v2_1734),
+                v2_1663,
                 Self::__fma(
-                    v2_4904,
-                    v2_s297,
+                    v2_4972,
+                    v2_s47,
                     Self::__fma(
-                        v2_1663,
+                        v2_1747,
                         qd[13],
                         Self::__fma(
                             (-0.0000214347646011766),
                             qdd[13],
                             Self::__fma(
                                 (-0.0000796647061621031),
-                                v2_4872,
-                                (-0.0000042343545689576) * v2_4869,
+                                v2_4940,
+                                (-0.0000042343545689576) * v2_4937,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_4919 = Self::__fma(
-            -(v2_4917),
-            v2_c326,
+        let v2_4987 = Self::__fma(
+            -(v2_4985),
+            v2_c28,
             Self::__fma(
-                -(v2_s326),
-                v2_4913,
+                -(v2_s28),
+                v2_4981,
                 Self::__fma(
                     0.00000101666658333,
                     qdd[12],
-                    Self::__fma(10.0, v2_983, 3.0 * qd[12]),
+                    Self::__fma(10.0, v2_1073, 3.0 * qd[12]),
                 ),
             ),
         );
-        let v2_4920 = Self::__fma(
+        let v2_4988 = Self::__fma(
             0.0000149716294427206,
-            v2_4531,
-            Self::__fma(0.00000793657186922407, v2_4882, 0.0000054115225794551 * v2_4876),
+            v2_4600,
+            Self::__fma(0.00000793657186922407, v2_4950, 0.0000054115225794551 * v2_4944),
         );
-        let v2_4921 = Self::__fma(
+        let v2_4989 = Self::__fma(
             (-0.054),
-            v2_1683,
-            Self::__fma(0.054, qdd[13], v2_1682),
+            v2_1767,
+            Self::__fma(0.054, qdd[13], v2_1766),
         );
-        let v2_4923 = Self::__fma(v2_s297, v2_1678, v2_c297 * v2_4921);
-        let v2_4924 = Self::__fma(
+        let v2_4991 = Self::__fma(v2_s47, v2_1762, v2_c47 * v2_4989);
+        let v2_4992 = Self::__fma(
             0.0384,
-            v2_4531,
-            Self::__fma((-0.0384), v2_1694, v2_4923),
+            v2_4600,
+            Self::__fma((-0.0384), v2_1778, v2_4991),
         );
-        let v2_4927 = Self::__fma(-(v2_4921), v2_s297, v2_c297 * v2_1678);
-        let v2_4928 = Self::__fma(
+        let v2_4995 = Self::__fma(-(v2_4989), v2_s47, v2_c47 * v2_1762);
+        let v2_4996 = Self::__fma(
             (-0.0384),
-            v2_1687,
-            Self::__fma((-0.0384), v2_1671, -v2_4927),
+            v2_1771,
+            Self::__fma((-0.0384), v2_1755, -v2_4995),
         );
-        let v2_4929 = -(v2_4928);
-        let v2_4931 = Self::__fma(v2_c294, v2_4929, -(v2_s294) * v2_4924);
-        let v2_4932 = Self::__fma(
+        let v2_4997 = -(v2_4996);
+        let v2_4999 = Self::__fma(v2_c55, v2_4997, -(v2_s55) * v2_4992);
+        let v2_5000 = Self::__fma(
             (-0.0264),
-            v2_4931,
-            Self::__fma((-0.00044856), v2_1699, (-0.00044856) * v2_1698),
+            v2_4999,
+            Self::__fma((-0.00044856), v2_1783, (-0.00044856) * v2_1782),
         );
-        let v2_4933 = -(v2_4932);
-        let v2_4937 = Self::__fma(v2_s294, v2_4929, v2_c294 * v2_4924);
-        let v2_4938 = Self::__fma(
+        let v2_5001 = -(v2_5000);
+        let v2_5005 = Self::__fma(v2_s55, v2_4997, v2_c55 * v2_4992);
+        let v2_5006 = Self::__fma(
             0.00044856,
-            v2_4895,
-            Self::__fma((-0.00044856), v2_1706, 0.0264 * v2_4937),
+            v2_4963,
+            Self::__fma((-0.00044856), v2_1790, 0.0264 * v2_5005),
         );
-        let v2_4940 = Self::__fma(v2_4938, v2_c294, -(v2_s294) * v2_4933);
-        let v2_4941 = Self::__fma(
+        let v2_5008 = Self::__fma(v2_5006, v2_c55, -(v2_s55) * v2_5001);
+        let v2_5009 = Self::__fma(
             0.000016593864,
-            v2_4895,
-            Self::__fma(0.000001255968, v2_4885, 0.0000017622 * v2_4894),
+            v2_4963,
+            Self::__fma(0.000001255968, v2_4953, 0.0000017622 * v2_4962),
         );
-        let v2_4942 = Self::__fma(
-            -(v2_1634),
-            v2_1612,
-            Self::__fma(-(v2_1639), v2_1624, Self::__fma(0.00044856, v2_4937, v2_4941)),
+        let v2_5010 = Self::__fma(
+            -(v2_1718),
+            v2_1696,
+            Self::__fma(-(v2_1723), v2_1708, Self::__fma(0.00044856, v2_5005, v2_5009)),
         );
-        let v2_4943 = Self::__fma(
-            -(v2_1618),
-            v2_1590,
+        let v2_5011 = Self::__fma(
+            -(v2_1702),
+            v2_1674,
             Self::__fma(
-                -(v2_1653),
-                v2_1604,
-                Self::__fma(0.0384, v2_4940, v2_4920 + v2_4942),
+                -(v2_1737),
+                v2_1688,
+                Self::__fma(0.0384, v2_5008, v2_4988 + v2_5010),
             ),
         );
-        let v2_4944 = Self::__fma(0.0355, v2_4923, v2_4940);
-        let v2_4945 = v2_c297 * v2_4944;
-        let v2_4948 = Self::__fma(
-            v2_4938,
-            v2_s294,
-            Self::__fma(v2_c294, v2_4933, 0.0355 * v2_4927),
+        let v2_5012 = Self::__fma(0.0355, v2_4991, v2_5008);
+        let v2_5013 = v2_c47 * v2_5012;
+        let v2_5016 = Self::__fma(
+            v2_5006,
+            v2_s55,
+            Self::__fma(v2_c55, v2_5001, 0.0355 * v2_4995),
         );
-        let v2_4949 = v2_4948 * v2_s297;
-        let v2_4950 = Self::__fma(
-            -(v2_1582),
-            v2_1579,
+        let v2_5017 = v2_5016 * v2_s47;
+        let v2_5018 = Self::__fma(
+            -(v2_1666),
+            v2_1663,
             Self::__fma(
-                -(v2_1663),
-                v2_1581,
+                -(v2_1747),
+                v2_1665,
                 Self::__fma(
                     (-0.054),
-                    v2_4949,
+                    v2_5017,
                     Self::__fma(
                         5.0,
-                        v2_1118,
+                        v2_1202,
                         Self::__fma(
                             3.0,
                             qd[13],
@@ -2325,11 +2745,11 @@ impl AllegroHandRight {
                                 qdd[13],
                                 Self::__fma(
                                     0.054,
-                                    v2_4945,
+                                    v2_5013,
                                     Self::__fma(
                                         0.0000214347646011766,
-                                        v2_4872,
-                                        Self::__fma(0.0000148386162019941, v2_4869, v2_4943),
+                                        v2_4940,
+                                        Self::__fma(0.0000148386162019941, v2_4937, v2_5011),
                                     ),
                                 ),
                             ),
@@ -2338,28 +2758,28 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_4951 = Self::__fma(10.0, v2_1123, Self::__fma(8.0, qd[14], v2_4943));
-        let v2_4952 = Self::__fma(12.0, v2_1125, Self::__fma(10.0, qd[15], v2_4942));
+        let v2_5019 = Self::__fma(10.0, v2_1207, Self::__fma(8.0, qd[14], v2_5011));
+        let v2_5020 = Self::__fma(12.0, v2_1209, Self::__fma(10.0, qd[15], v2_5010));
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v2_4647,
-            v2_4678,
-            v2_4679,
-            v2_4680,
-            v2_4777,
-            v2_4780,
-            v2_4781,
-            v2_4782,
-            v2_4834,
-            v2_4865,
-            v2_4866,
-            v2_4867,
-            v2_4919,
-            v2_4950,
-            v2_4951,
-            v2_4952,
+            v2_4715,
+            v2_4746,
+            v2_4747,
+            v2_4748,
+            v2_4845,
+            v2_4848,
+            v2_4849,
+            v2_4850,
+            v2_4902,
+            v2_4933,
+            v2_4934,
+            v2_4935,
+            v2_4987,
+            v2_5018,
+            v2_5019,
+            v2_5020,
         ])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 126 of them),
@@ -2375,7 +2795,7 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v3_s2, v3_s21, v3_s56, v3_s88], [v3_c2, v3_c21, v3_c56, v3_c88]) = Self::__sin_cos4([
+        let ([v3_s1, v3_s21, v3_s56, v3_s88], [v3_c1, v3_c21, v3_c56, v3_c88]) = Self::__sin_cos4([
             q[0],
             q[1],
             q[2],
@@ -2385,12 +2805,12 @@ impl AllegroHandRight {
             [v3_s323,
             v3_s339,
             v3_s358,
-            v3_s425,
+            v3_s426,
             ],
             [v3_c323,
             v3_c339,
             v3_c358,
-            v3_c425,
+            v3_c426,
             ],
         ) = Self::__sin_cos4([q[5], q[6], q[7], q[4]]);
         let (
@@ -2411,9 +2831,9 @@ impl AllegroHandRight {
             q[15],
             0.0,
         ]);
-        let v3_4 = 0.08715574269813088 * v3_s2;
+        let v3_4 = v3_s1 * 0.08715574269813088;
         let v3_5 = pi[2] * v3_4;
-        let v3_14 = 0.08715574269813088 * v3_c2;
+        let v3_14 = 0.08715574269813088 * v3_c1;
         let v3_15 = pi[1] * v3_14;
         let v3_16 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v3_23 = v3_c21 * qd[0];
@@ -2810,7 +3230,7 @@ impl AllegroHandRight {
             Self::__fma(pi[39], qd[5], pi[38] * v3_325),
         );
         let v3_422 = Self::__fma(v3_400, v3_c339, v3_392 * v3_s339);
-        let v3_428 = v3_c425 * (-0.08715574180663972);
+        let v3_428 = (-0.08715574180663972) * v3_c426;
         let v3_430 = qd[4] * qd[4];
         let v3_431 = Self::__fma(
             (-0.005),
@@ -2827,7 +3247,7 @@ impl AllegroHandRight {
             v3_s339,
             Self::__fma(-(v3_c339), qdd[5], -(qd[6]) * v3_350),
         );
-        let v3_446 = (-0.08715574180663972) * v3_s425;
+        let v3_446 = v3_s426 * (-0.08715574180663972);
         let v3_448 = Self::__fma(
             (-9.81),
             v3_446,
@@ -3162,9 +3582,9 @@ impl AllegroHandRight {
             v3_683,
             Self::__fma(pi[72], qd[9], -(pi[68]) * v3_676),
         );
-        let v3_698 = qdd[9] + qdd[10];
+        let v3_698 = qdd[10] + qdd[9];
         let v3_699 = qdd[11] + v3_698;
-        let v3_704 = qd[10] + qd[9];
+        let v3_704 = qd[9] + qd[10];
         let v3_711 = Self::__fma(-(v3_c706), v3_683, v3_s706 * v3_676);
         let v3_712 = v3_704 * v3_711;
         let v3_714 = qd[9] * v3_683;
@@ -3694,7 +4114,7 @@ impl AllegroHandRight {
             ),
         );
         let v3_1154 = Self::__fma(-(v3_1152), v3_c981, v3_1137 * v3_s981);
-        let v3_1159 = 0.08715574269813088 * v3_s968;
+        let v3_1159 = v3_s968 * 0.08715574269813088;
         let v3_1160 = pi[96] * v3_1159;
         let v3_1163 = Self::__fma(
             pi[94],
@@ -3881,12 +4301,12 @@ impl AllegroHandRight {
             q[3],
         ]);
         let (
-            [v4_s413,
+            [v4_s414,
             v4_s423,
             v4_s483,
             v4_s628,
             ],
-            [v4_c413,
+            [v4_c414,
             v4_c423,
             v4_c483,
             v4_c628,
@@ -3912,7 +4332,7 @@ impl AllegroHandRight {
         ]);
         let v4_4 = 0.08715574269813088 * v4_c2;
         let v4_5 = -(9.81 * v4_4);
-        let v4_7 = 0.08715574269813088 * v4_s2;
+        let v4_7 = v4_s2 * 0.08715574269813088;
         let v4_8 = 9.81 * v4_7;
         let v4_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v4_15 = v4_c11 * qd[0];
@@ -3938,9 +4358,8 @@ impl AllegroHandRight {
         let v4_46 = -(v4_45);
         let v4_47 = qd[0] * qd[0] * v4_c11 * v4_c11;
         let v4_48 = -v4_47 + v4_32;
-        let v4_50 = v4_27 - qdd[1];
-        let v4_51 = -v4_50;
-        let v4_53 = Self::__fma(-(v4_c11), v4_51, v4_48 * v4_s11);
+        let v4_50 = qdd[1] - v4_27;
+        let v4_53 = Self::__fma(-(v4_c11), v4_50, v4_48 * v4_s11);
         let v4_54 = -(v4_53);
         let v4_55 = -(9.81 * v4_c11 * v4_4);
         let v4_57 = -(9.81 * v4_s11 * v4_4);
@@ -4109,7 +4528,7 @@ impl AllegroHandRight {
         let v4_341 = -v4_92;
         let v4_343 = Self::__fma(v4_s58, v4_341, v4_339 * v4_c58);
         let v4_344 = Self::__fma((-0.054), v4_32, Self::__fma((-0.054), v4_31, -v4_328));
-        let v4_346 = Self::__fma((-9.81), v4_331, (-0.054) * v4_50);
+        let v4_346 = Self::__fma(0.054, v4_50, (-9.81) * v4_331);
         let v4_348 = Self::__fma(v4_s58, v4_346, v4_344 * v4_c58);
         let v4_349 = Self::__fma(0.054, v4_343, -v4_348);
         let v4_353 = Self::__fma(v4_72, v4_63, v4_91);
@@ -4149,9 +4568,9 @@ impl AllegroHandRight {
         let v4_408 = Self::__fma(0.0384, v4_394, v4_403);
         let v4_409 = -v4_384;
         let v4_411 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v4_416 = v4_c413 * (-0.08715574180663972);
+        let v4_416 = (-0.08715574180663972) * v4_c414;
         let v4_417 = -(9.81 * v4_416);
-        let v4_419 = (-0.08715574180663972) * v4_s413;
+        let v4_419 = v4_s414 * (-0.08715574180663972);
         let v4_420 = -(9.81 * v4_419);
         let v4_422 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
         let v4_425 = v4_c423 * qdd[4];
@@ -4515,13 +4934,12 @@ impl AllegroHandRight {
         let v4_911 = -v4_910 - v4_909;
         let v4_913 = Self::__fma(v4_s880, v4_911, -(v4_905) * v4_c880);
         let v4_914 = -(v4_913);
-        let v4_915 = v4_899 - qdd[9];
-        let v4_916 = -v4_915;
+        let v4_915 = qdd[9] - v4_899;
         let v4_918 = qd[8] * qd[8] * v4_c880 * v4_c880;
         let v4_919 = v4_893 - v4_918;
-        let v4_921 = Self::__fma(v4_919, v4_s880, -(v4_c880) * v4_916);
+        let v4_921 = Self::__fma(v4_919, v4_s880, -(v4_c880) * v4_915);
         let v4_922 = -(v4_921);
-        let v4_926 = qd[10] + qd[9];
+        let v4_926 = qd[9] + qd[10];
         let v4_931 = Self::__fma(v4_c923, v4_908, v4_s923 * v4_882);
         let v4_932 = -v4_931;
         let v4_933 = v4_926 * v4_932;
@@ -4535,7 +4953,7 @@ impl AllegroHandRight {
         let v4_951 = Self::__fma(v4_949, v4_c880, v4_s880 * v4_945);
         let v4_952 = -(v4_951);
         let v4_953 = v4_937 * v4_932;
-        let v4_956 = qdd[9] + qdd[10];
+        let v4_956 = qdd[10] + qdd[9];
         let v4_957 = v4_953 + v4_956;
         let v4_960 = v4_932 * v4_932;
         let v4_961 = v4_926 * v4_926;
@@ -4679,7 +5097,7 @@ impl AllegroHandRight {
             v4_894,
             Self::__fma(9.81, v4_c880, (-0.054) * v4_893),
         );
-        let v4_1204 = Self::__fma((-0.054), v4_915, (-9.81) * v4_s880);
+        let v4_1204 = Self::__fma(0.054, v4_915, (-9.81) * v4_s880);
         let v4_1206 = Self::__fma(v4_s923, v4_1204, v4_1202 * v4_c923);
         let v4_1207 = Self::__fma(0.054, v4_1201, -v4_1206);
         let v4_1211 = Self::__fma(v4_931, v4_932, -v4_961);
@@ -4729,45 +5147,44 @@ impl AllegroHandRight {
         let v4_1269 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
         let v4_1273 = 0.08715574269813088 * v4_c1271;
         let v4_1274 = 9.81 * v4_1273;
-        let v4_1276 = 0.08715574269813088 * v4_s1271;
+        let v4_1276 = v4_s1271 * 0.08715574269813088;
         let v4_1277 = -(9.81 * v4_1276);
         let v4_1279 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
         let v4_1283 = v4_c1281 * qd[12];
         let v4_1284 = qd[13] * v4_1283;
-        let v4_1286 = v4_s1281 * qdd[12];
-        let v4_1288 = -v4_1284 - v4_1286;
-        let v4_1290 = v4_s1281 * qd[12];
-        let v4_1291 = qd[13] * v4_1290;
-        let v4_1293 = Self::__fma(-(v4_c1281), v4_1291, v4_1288 * v4_s1281);
-        let v4_1294 = -(v4_1293);
-        let v4_1295 = v4_s1281 * qd[12] * qd[12];
-        let v4_1296 = v4_c1281 * v4_1295;
-        let v4_1299 = v4_1296 + qdd[13];
-        let v4_1301 = qd[13] * qd[13];
-        let v4_1302 = qd[12] * qd[12] * v4_s1281 * v4_s1281;
-        let v4_1303 = -v4_1301 + v4_1302;
-        let v4_1305 = Self::__fma(-(v4_1303), v4_c1281, v4_1299 * v4_s1281);
-        let v4_1306 = -(v4_1305);
-        let v4_1309 = Self::__fma(-(qdd[12]), v4_c1281, v4_1291);
-        let v4_1310 = -v4_1291 - v4_1309;
-        let v4_1312 = Self::__fma((-2.0), v4_1284, -v4_1286);
+        let v4_1287 = v4_s1281 * qdd[12];
+        let v4_1289 = -v4_1284 - v4_1287;
+        let v4_1292 = Self::__fma(-(v4_s1281), v4_1284, v4_1289 * v4_s1281);
+        let v4_1293 = -(v4_1292);
+        let v4_1294 = v4_c1281 * qd[12] * qd[12];
+        let v4_1295 = v4_s1281 * v4_1294;
+        let v4_1298 = v4_1295 + qdd[13];
+        let v4_1300 = qd[13] * qd[13];
+        let v4_1301 = qd[12] * qd[12] * v4_s1281 * v4_s1281;
+        let v4_1302 = -v4_1300 + v4_1301;
+        let v4_1304 = Self::__fma(-(v4_1302), v4_c1281, v4_1298 * v4_s1281);
+        let v4_1305 = -(v4_1304);
+        let v4_1306 = v4_s1281 * qd[12];
+        let v4_1307 = qd[13] * v4_1306;
+        let v4_1309 = Self::__fma(-(qdd[12]), v4_c1281, v4_1307);
+        let v4_1310 = -v4_1307 - v4_1309;
+        let v4_1312 = Self::__fma((-2.0), v4_1284, -v4_1287);
         let v4_1314 = Self::__fma(-(v4_c1281), v4_1312, v4_1310 * v4_s1281);
         let v4_1315 = -(v4_1314);
-        let v4_1316 = v4_1296 - qdd[13];
-        let v4_1317 = -v4_1316;
+        let v4_1316 = qdd[13] - v4_1295;
         let v4_1319 = qd[12] * qd[12] * v4_c1281 * v4_c1281;
-        let v4_1320 = v4_1301 - v4_1319;
-        let v4_1322 = Self::__fma(v4_1320, v4_s1281, -(v4_1317) * v4_c1281);
+        let v4_1320 = v4_1300 - v4_1319;
+        let v4_1322 = Self::__fma(v4_1320, v4_s1281, -(v4_1316) * v4_c1281);
         let v4_1323 = -(v4_1322);
         let v4_1324 = 9.81 * v4_c1281 * v4_1273;
         let v4_1325 = 9.81 * v4_s1281 * v4_1273;
-        let v4_1331 = Self::__fma(v4_s1326, v4_1283, v4_c1326 * v4_1290);
+        let v4_1331 = Self::__fma(v4_s1326, v4_1283, v4_c1326 * v4_1306);
         let v4_1332 = -v4_1331;
         let v4_1334 = qd[13] + qd[14];
         let v4_1336 = v4_1332 * v4_1334;
         let v4_1337 = v4_c1326 * v4_1336;
-        let v4_1340 = Self::__fma(-(v4_c1326), v4_1283, v4_s1326 * v4_1290);
-        let v4_1344 = Self::__fma(v4_1288, v4_c1326, v4_1309 * v4_s1326);
+        let v4_1340 = Self::__fma(-(v4_c1326), v4_1283, v4_s1326 * v4_1306);
+        let v4_1344 = Self::__fma(v4_1289, v4_c1326, v4_1309 * v4_s1326);
         let v4_1345 = Self::__fma(qd[14], v4_1340, v4_1344);
         let v4_1348 = Self::__fma(v4_1345, v4_s1326, v4_1337);
         let v4_1350 = v4_s1326 * v4_1336;
@@ -4787,7 +5204,7 @@ impl AllegroHandRight {
         let v4_1375 = v4_1340 * v4_1334;
         let v4_1377 = v4_1375 + v4_1345;
         let v4_1383 = Self::__fma(
-            -(v4_1288),
+            -(v4_1289),
             v4_s1326,
             Self::__fma(-(qd[14]), v4_1332, v4_c1326 * v4_1309),
         );
@@ -4803,7 +5220,7 @@ impl AllegroHandRight {
         let v4_1404 = Self::__fma(v4_1395, v4_s1326, v4_c1326 * v4_1398);
         let v4_1406 = Self::__fma(v4_1404, v4_s1281, v4_1400 * v4_c1281);
         let v4_1407 = -(v4_1406);
-        let v4_1409 = v4_1284 - v4_1288;
+        let v4_1409 = v4_1284 - v4_1289;
         let v4_1410 = Self::__fma(0.054, v4_1409, 9.81 * v4_1273);
         let v4_1412 = -v4_1334;
         let v4_1414 = Self::__fma(-(v4_1332), v4_1412, -v4_1383);
@@ -4908,10 +5325,10 @@ impl AllegroHandRight {
         );
         let v4_1587 = Self::__fma(v4_s1281, v4_1585, v4_c1281 * v4_1581);
         let v4_1588 = -(v4_1587);
-        let v4_1589 = -(v4_1296);
-        let v4_1590 = -(v4_1286);
-        let v4_1591 = -v4_1302 + v4_1319;
-        let v4_1592 = v4_1291 - v4_1309;
+        let v4_1589 = -(v4_1295);
+        let v4_1590 = -(v4_1287);
+        let v4_1591 = -v4_1301 + v4_1319;
+        let v4_1592 = v4_1307 - v4_1309;
         let v4_1593 = 0.9961946980960786 * v4_c1281;
         let v4_1594 = v4_s1281 * v4_1276;
         let v4_1595 = Self::__fma((-9.81), v4_1594, (-9.81) * v4_1593);
@@ -4927,10 +5344,10 @@ impl AllegroHandRight {
         let v4_1610 = Self::__fma(v4_c1326, v4_1608, v4_1605 * v4_s1326);
         let v4_1611 = Self::__fma(
             (-0.054),
-            v4_1302,
-            Self::__fma((-0.054), v4_1301, -v4_1595),
+            v4_1301,
+            Self::__fma((-0.054), v4_1300, -v4_1595),
         );
-        let v4_1613 = Self::__fma((-0.054), v4_1316, (-9.81) * v4_1598);
+        let v4_1613 = Self::__fma(0.054, v4_1316, (-9.81) * v4_1598);
         let v4_1615 = Self::__fma(v4_1613, v4_s1326, v4_1611 * v4_c1326);
         let v4_1616 = Self::__fma(0.054, v4_1610, -v4_1615);
         let v4_1620 = Self::__fma(v4_1340, v4_1331, v4_1359);
@@ -5200,8 +5617,8 @@ impl AllegroHandRight {
             m[(12, 96)] = v4_1277;
             m[(12, 97)] = qd[12];
             m[(12, 98)] = v4_1279;
-            m[(12, 99)] = v4_1294;
-            m[(12, 100)] = v4_1306;
+            m[(12, 99)] = v4_1293;
+            m[(12, 100)] = v4_1305;
             m[(12, 101)] = v4_1315;
             m[(12, 102)] = v4_1323;
             m[(12, 103)] = v4_1324;
@@ -5409,7 +5826,7 @@ impl AllegroHandRight {
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
-    /// Operations: 46 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 44 multiplications, 23 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn end_effector_pose(
         &self,
@@ -5418,52 +5835,54 @@ impl AllegroHandRight {
         let ([v6_s0, v6_s2, v6_s4, v6_s6], [v6_c0, v6_c2, v6_c4, v6_c6]) = Self::__sin_cos4([
             q[15],
             q[14],
-            q[13],
             q[12],
+            q[13],
         ]);
         let v6_8 = v6_c4 * v6_c6;
-        let v6_12 = v6_s4 * v6_c6;
+        let v6_12 = v6_c4 * v6_s6;
         let v6_14 = Self::__fma(-(v6_s2), v6_12, v6_c2 * v6_8);
         let v6_19 = Self::__fma(-(v6_c2), v6_12, -(v6_s2) * v6_8);
         let v6_21 = Self::__fma(v6_s0, v6_19, v6_c0 * v6_14);
-        let v6_23 = -(v6_s6);
+        let v6_23 = -(v6_s4);
         let v6_26 = Self::__fma(-(v6_14), v6_s0, v6_c0 * v6_19);
         let v6_27 = -(v6_26);
         let v6_29 = Self::__fma((-0.0384), v6_19, 0.054 * v6_12);
-        let v6_31 = 0.9961946980960786 * v6_s6;
-        let v6_35 = Self::__fma(0.08715574269813088, v6_s4, v6_c4 * v6_31);
-        let v6_39 = Self::__fma(-(v6_s4), v6_31, 0.08715574269813088 * v6_c4);
-        let v6_41 = Self::__fma(v6_39, v6_s2, v6_c2 * v6_35);
-        let v6_45 = Self::__fma(v6_39, v6_c2, -(v6_35) * v6_s2);
-        let v6_47 = Self::__fma(v6_45, v6_s0, v6_c0 * v6_41);
-        let v6_48 = 0.9961946980960786 * v6_c6;
-        let v6_51 = Self::__fma(-(v6_s0), v6_41, v6_45 * v6_c0);
-        let v6_52 = -(v6_51);
-        let v6_53 = Self::__fma(
+        let v6_31 = v6_c6 * 0.9961946980960786;
+        let v6_34 = 0.08715574269813088 * v6_s6;
+        let v6_36 = Self::__fma(v6_s4, v6_31, v6_34);
+        let v6_38 = 0.08715574269813088 * v6_c6;
+        let v6_40 = v6_s6 * 0.9961946980960786;
+        let v6_42 = Self::__fma(-(v6_s4), v6_40, v6_38);
+        let v6_44 = Self::__fma(v6_42, v6_s2, v6_c2 * v6_36);
+        let v6_48 = Self::__fma(v6_42, v6_c2, -(v6_36) * v6_s2);
+        let v6_50 = Self::__fma(v6_48, v6_s0, v6_c0 * v6_44);
+        let v6_51 = 0.9961946980960786 * v6_c4;
+        let v6_54 = Self::__fma(-(v6_s0), v6_44, v6_48 * v6_c0);
+        let v6_55 = -(v6_54);
+        let v6_56 = Self::__fma(
             (-0.054),
-            v6_39,
+            v6_42,
             Self::__fma(
                 (-0.0164),
                 0.08715574269813088,
-                Self::__fma((-0.0384), v6_45, (-0.0435)),
+                Self::__fma((-0.0384), v6_48, (-0.0435)),
             ),
         );
-        let v6_55 = 0.08715574269813088 * v6_s6;
-        let v6_57 = Self::__fma(v6_c4, v6_55, -(0.9961946980960786) * v6_s4);
-        let v6_61 = Self::__fma(-(v6_s4), v6_55, -(0.9961946980960786) * v6_c4);
-        let v6_63 = Self::__fma(v6_61, v6_s2, v6_c2 * v6_57);
-        let v6_67 = Self::__fma(v6_61, v6_c2, -(v6_s2) * v6_57);
-        let v6_69 = Self::__fma(v6_67, v6_s0, v6_c0 * v6_63);
-        let v6_70 = 0.08715574269813088 * v6_c6;
-        let v6_73 = Self::__fma(-(v6_s0), v6_63, v6_67 * v6_c0);
-        let v6_74 = -(v6_73);
-        let v6_75 = Self::__fma(
+        let v6_59 = Self::__fma(v6_s4, v6_38, -v6_40);
+        let v6_63 = Self::__fma(-(v6_s4), v6_34, -v6_31);
+        let v6_65 = Self::__fma(v6_63, v6_s2, v6_c2 * v6_59);
+        let v6_69 = Self::__fma(v6_63, v6_c2, -(v6_s2) * v6_59);
+        let v6_71 = Self::__fma(v6_69, v6_s0, v6_c0 * v6_65);
+        let v6_72 = 0.08715574269813088 * v6_c4;
+        let v6_75 = Self::__fma(-(v6_s0), v6_65, v6_69 * v6_c0);
+        let v6_76 = -(v6_75);
+        let v6_77 = Self::__fma(
             (-0.054),
-            v6_61,
+            v6_63,
             Self::__fma(
                 0.0164,
                 0.9961946980960786,
-                Self::__fma((-0.0384), v6_67, (-0.001542)),
+                Self::__fma((-0.0384), v6_69, (-0.001542)),
             ),
         );
         {
@@ -5472,99 +5891,101 @@ impl AllegroHandRight {
             m[(0, 1)] = v6_23;
             m[(0, 2)] = v6_27;
             m[(0, 3)] = v6_29;
-            m[(1, 0)] = v6_47;
-            m[(1, 1)] = v6_48;
-            m[(1, 2)] = v6_52;
-            m[(1, 3)] = v6_53;
-            m[(2, 0)] = v6_69;
-            m[(2, 1)] = v6_70;
-            m[(2, 2)] = v6_74;
-            m[(2, 3)] = v6_75;
+            m[(1, 0)] = v6_50;
+            m[(1, 1)] = v6_51;
+            m[(1, 2)] = v6_55;
+            m[(1, 3)] = v6_56;
+            m[(2, 0)] = v6_71;
+            m[(2, 1)] = v6_72;
+            m[(2, 2)] = v6_76;
+            m[(2, 3)] = v6_77;
             m[(3, 3)] = 1.0;
             m
         }
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 16, rows [linear; angular].
     ///
-    /// Operations: 54 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 52 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v7_s2, v7_s4, v7_s12, _], [v7_c2, v7_c4, v7_c12, _]) = Self::__sin_cos4([
-            q[13],
+        let ([v7_s2, v7_s4, v7_s13, _], [v7_c2, v7_c4, v7_c13, _]) = Self::__sin_cos4([
             q[12],
+            q[13],
             q[14],
             0.0,
         ]);
-        let v7_6 = 0.9961946980960786 * v7_s4;
-        let v7_11 = Self::__fma(0.08715574269813088, v7_s2, v7_c2 * v7_6);
-        let v7_17 = Self::__fma(-(v7_s2), v7_6, 0.08715574269813088 * v7_c2);
-        let v7_20 = Self::__fma(v7_17, v7_c12, -(v7_11) * v7_s12);
-        let v7_21 = Self::__fma(
+        let v7_6 = v7_c4 * 0.9961946980960786;
+        let v7_10 = 0.08715574269813088 * v7_s4;
+        let v7_12 = Self::__fma(v7_s2, v7_6, v7_10);
+        let v7_16 = 0.08715574269813088 * v7_c4;
+        let v7_18 = v7_s4 * 0.9961946980960786;
+        let v7_20 = Self::__fma(-(v7_s2), v7_18, v7_16);
+        let v7_23 = Self::__fma(v7_20, v7_c13, -(v7_12) * v7_s13);
+        let v7_24 = Self::__fma(
             (-0.054),
-            v7_17,
-            Self::__fma((-0.0164), 0.08715574269813088, (-0.0384) * v7_20),
+            v7_20,
+            Self::__fma((-0.0164), 0.08715574269813088, (-0.0384) * v7_23),
         );
-        let v7_24 = 0.08715574269813088 * v7_s4;
-        let v7_26 = Self::__fma(v7_c2, v7_24, -(0.9961946980960786) * v7_s2);
-        let v7_30 = Self::__fma(-(v7_s2), v7_24, -(0.9961946980960786) * v7_c2);
-        let v7_32 = Self::__fma(v7_30, v7_c12, -(v7_s12) * v7_26);
-        let v7_33 = Self::__fma(
-            (-0.054),
-            v7_30,
-            Self::__fma(0.0164, 0.9961946980960786, (-0.0384) * v7_32),
-        );
+        let v7_28 = Self::__fma(v7_s2, v7_16, -v7_18);
+        let v7_32 = Self::__fma(-(v7_s2), v7_10, -v7_6);
+        let v7_34 = Self::__fma(v7_32, v7_c13, -(v7_s13) * v7_28);
         let v7_35 = Self::__fma(
-            -(0.08715574269813088),
-            v7_33,
-            -(0.9961946980960786) * v7_21,
+            (-0.054),
+            v7_32,
+            Self::__fma(0.0164, 0.9961946980960786, (-0.0384) * v7_34),
         );
-        let v7_36 = Self::__fma((-0.054), v7_30, (-0.0384) * v7_32);
-        let v7_38 = 0.9961946980960786 * v7_c4;
-        let v7_40 = Self::__fma((-0.054), v7_17, (-0.0384) * v7_20);
-        let v7_41 = 0.08715574269813088 * v7_c4;
-        let v7_43 = Self::__fma(-(v7_40), v7_41, v7_36 * v7_38);
-        let v7_44 = v7_20 * v7_41;
-        let v7_45 = v7_32 * v7_38;
-        let v7_46 = Self::__fma((-0.0384), v7_45, 0.0384 * v7_44);
-        let v7_47 = v7_s2 * v7_c4;
-        let v7_51 = Self::__fma(-(v7_c12), v7_47, -(v7_c2 * v7_c4) * v7_s12);
-        let v7_52 = Self::__fma((-0.0384), v7_51, 0.054 * v7_47);
-        let v7_53 = v7_52 * 0.9961946980960786;
-        let v7_56 = Self::__fma(v7_36, v7_s4, v7_52 * v7_41);
-        let v7_57 = v7_51 * v7_41;
-        let v7_58 = v7_32 * v7_s4;
-        let v7_59 = Self::__fma((-0.0384), v7_58, (-0.0384) * v7_57);
-        let v7_60 = 0.08715574269813088 * v7_52;
-        let v7_63 = Self::__fma(-(v7_52), v7_38, -(v7_40) * v7_s4);
-        let v7_64 = v7_20 * v7_s4;
-        let v7_65 = v7_51 * v7_38;
-        let v7_66 = Self::__fma(0.0384, v7_65, 0.0384 * v7_64);
-        let v7_67 = -(v7_s4);
+        let v7_37 = Self::__fma(
+            -(0.08715574269813088),
+            v7_35,
+            -(0.9961946980960786) * v7_24,
+        );
+        let v7_38 = Self::__fma((-0.054), v7_32, (-0.0384) * v7_34);
+        let v7_40 = v7_c2 * 0.9961946980960786;
+        let v7_42 = Self::__fma((-0.054), v7_20, (-0.0384) * v7_23);
+        let v7_43 = 0.08715574269813088 * v7_c2;
+        let v7_45 = Self::__fma(-(v7_42), v7_43, v7_38 * v7_40);
+        let v7_46 = v7_23 * v7_43;
+        let v7_47 = v7_34 * v7_40;
+        let v7_48 = Self::__fma((-0.0384), v7_47, 0.0384 * v7_46);
+        let v7_49 = v7_c2 * v7_s4;
+        let v7_53 = Self::__fma(-(v7_c13), v7_49, -(v7_c4 * v7_c2) * v7_s13);
+        let v7_54 = Self::__fma((-0.0384), v7_53, 0.054 * v7_49);
+        let v7_55 = v7_54 * 0.9961946980960786;
+        let v7_58 = Self::__fma(v7_38, v7_s2, v7_54 * v7_43);
+        let v7_59 = v7_53 * v7_43;
+        let v7_60 = v7_34 * v7_s2;
+        let v7_61 = Self::__fma((-0.0384), v7_60, (-0.0384) * v7_59);
+        let v7_62 = 0.08715574269813088 * v7_54;
+        let v7_65 = Self::__fma(-(v7_54), v7_40, -(v7_42) * v7_s2);
+        let v7_66 = v7_23 * v7_s2;
+        let v7_67 = v7_53 * v7_40;
+        let v7_68 = Self::__fma(0.0384, v7_67, 0.0384 * v7_66);
+        let v7_69 = -(v7_s2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 12)] = v7_35;
-            m[(0, 13)] = v7_43;
-            m[(0, 14)] = v7_46;
-            m[(1, 12)] = v7_53;
-            m[(1, 13)] = v7_56;
-            m[(1, 14)] = v7_59;
-            m[(2, 12)] = v7_60;
-            m[(2, 13)] = v7_63;
-            m[(2, 14)] = v7_66;
-            m[(3, 13)] = v7_67;
-            m[(3, 14)] = v7_67;
-            m[(3, 15)] = v7_67;
+            m[(0, 12)] = v7_37;
+            m[(0, 13)] = v7_45;
+            m[(0, 14)] = v7_48;
+            m[(1, 12)] = v7_55;
+            m[(1, 13)] = v7_58;
+            m[(1, 14)] = v7_61;
+            m[(2, 12)] = v7_62;
+            m[(2, 13)] = v7_65;
+            m[(2, 14)] = v7_68;
+            m[(3, 13)] = v7_69;
+            m[(3, 14)] = v7_69;
+            m[(3, 15)] = v7_69;
             m[(4, 12)] = (-0.08715574269813088);
-            m[(4, 13)] = v7_38;
-            m[(4, 14)] = v7_38;
-            m[(4, 15)] = v7_38;
+            m[(4, 13)] = v7_40;
+            m[(4, 14)] = v7_40;
+            m[(4, 15)] = v7_40;
             m[(5, 12)] = 0.9961946980960786;
-            m[(5, 13)] = v7_41;
-            m[(5, 14)] = v7_41;
-            m[(5, 15)] = v7_41;
+            m[(5, 13)] = v7_43;
+            m[(5, 14)] = v7_43;
+            m[(5, 15)] = v7_43;
             m
         }
     }
@@ -6649,9 +7070,10 @@ impl AllegroHandRight {
             m
         }
     }
-    /// (∂τ/∂q, ∂τ/∂q̇), each 16 × 16, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
+    /// (∂τ/∂q, ∂τ/∂q̇), each 16 × 16, by differentiation of the Newton–Euler expression graph, the alike subtrees of the root
+    /// (fingers) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 2586 multiplications, 1879 additions, 15 trigonometric calls.
+    /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 2216 4-lane vector operations.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -6659,1542 +7081,1239 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 16>) {
-        let ([v9_s1, v9_s5, v9_s7, v9_s17], [v9_c1, v9_c5, v9_c7, v9_c17]) = Self::__sin_cos4([
+        let ([v9_s3, v9_s5, v9_s7, v9_s9], [v9_c3, v9_c5, v9_c7, v9_c9]) = Self::__sin_cos4([
             q[0],
-            q[2],
-            q[3],
-            q[1],
-        ]);
-        let (
-            [v9_s687,
-            v9_s690,
-            v9_s695,
-            v9_s702,
-            ],
-            [v9_c687,
-            v9_c690,
-            v9_c695,
-            v9_c702,
-            ],
-        ) = Self::__sin_cos4([q[6], q[4], q[5], q[7]]);
-        let (
-            [v9_s1485,
-            v9_s1512,
-            v9_s1519,
-            v9_s2126,
-            ],
-            [v9_c1485,
-            v9_c1512,
-            v9_c1519,
-            v9_c2126,
-            ],
-        ) = Self::__sin_cos4([q[9], q[10], q[11], q[14]]);
-        let ([v9_s2128, v9_s2130, v9_s2142, _], [v9_c2128, v9_c2130, v9_c2142, _]) = Self::__sin_cos4([
-            q[15],
+            q[4],
+            q[8],
             q[12],
-            q[13],
-            0.0,
         ]);
-        let v9_3 = 0.08715574269813088 * v9_s1;
-        let v9_9 = v9_s7 * v9_3;
-        let v9_10 = v9_s5 * v9_9;
-        let v9_13 = v9_c7 * v9_3;
-        let v9_14 = Self::__fma((-0.0044003736), v9_13, (-0.0099449856) * v9_3);
-        let v9_16 = Self::__fma(
-            v9_c5,
-            v9_14,
-            Self::__fma(0.0044003736, v9_10, (-0.032790906) * v9_3),
+        let ([v9_s20, v9_s22, v9_s24, v9_s26], [v9_c20, v9_c22, v9_c24, v9_c26]) = Self::__sin_cos4([
+            q[1],
+            q[5],
+            q[9],
+            q[13],
+        ]);
+        let ([v9_s39, v9_s41, v9_s43, v9_s45], [v9_c39, v9_c41, v9_c43, v9_c45]) = Self::__sin_cos4([
+            q[2],
+            q[6],
+            q[10],
+            q[14],
+        ]);
+        let ([v9_s47, v9_s49, v9_s51, v9_s53], [v9_c47, v9_c49, v9_c51, v9_c53]) = Self::__sin_cos4([
+            q[3],
+            q[7],
+            q[11],
+            q[15],
+        ]);
+        let v9_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
+        let v9_l1 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v9_l2 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v9_l3 = Self::__lanes(v9_s3, v9_s5, v9_s7, v9_s9);
+        let v9_l4 = Self::__lanes(0.0, (-0.08715574180663972), 0.0, 0.0);
+        let v9_l5 = Self::__lvmul(v9_l3, v9_l4);
+        let v9_l6 = Self::__lanes(0.08715574269813088, 0.0, 0.0, (-0.08715574269813088));
+        let v9_l7 = Self::__lanes(v9_c3, v9_c5, v9_c7, v9_c9);
+        let v9_l8 = Self::__lvmul(v9_l6, v9_l7);
+        let v9_l9 = Self::__lfma(v9_l8, (-9.81), Self::__lmul(v9_l5, (-9.81)));
+        let v9_l10 = Self::__lvmul(Self::__lvmul(v9_l9, v9_l2), v9_l2);
+        let v9_l11 = Self::__lvmul(v9_l4, v9_l7);
+        let v9_l12 = Self::__lvmul(v9_l3, v9_l6);
+        let v9_l13 = Self::__lfma(v9_l12, 9.81, Self::__lmul(v9_l11, (-9.81)));
+        let v9_l15 = Self::__lvfma(v9_l0, v9_l13, v9_l10);
+        let v9_l17 = Self::__lanes(v9_s20, v9_s22, v9_s24, v9_s26);
+        let v9_l18 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l9), v9_l17);
+        let v9_l20 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l9), v9_l2);
+        let v9_l21 = Self::__lvfma(v9_l13, v9_l2, Self::__lneg(v9_l20));
+        let v9_l22 = Self::__lanes(v9_c20, v9_c22, v9_c24, v9_c26);
+        let v9_l24 = Self::__lvfma(v9_l21, v9_l22, Self::__lneg(v9_l18));
+        let v9_l26 = Self::__lvfma(v9_l24, v9_l2, Self::__lvmul(v9_l0, v9_l15));
+        let v9_l27 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v9_l29 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v9_l30 = Self::__lvmul(v9_l26, v9_l29);
+        let v9_l31 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v9_l32 = Self::__lvmul(v9_l26, v9_l31);
+        let v9_l33 = Self::__lvfma(v9_l26, v9_l27, Self::__ladd(v9_l30, v9_l32));
+        let v9_l35 = Self::__lanes(v9_s39, v9_s41, v9_s43, v9_s45);
+        let v9_l36 = Self::__lanes(v9_c47, v9_c49, v9_c51, v9_c53);
+        let v9_l37 = Self::__lanes(v9_s47, v9_s49, v9_s51, v9_s53);
+        let v9_l38 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l9), v9_l22);
+        let v9_l40 = Self::__lvfma(v9_l21, v9_l17, v9_l38);
+        let v9_l41 = Self::__lvmul(v9_l40, v9_l35);
+        let v9_l44 = Self::__lvfma(
+            v9_l15,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l24, v9_l0)),
         );
-        let v9_20 = v9_c5 * v9_9;
-        let v9_22 = Self::__fma(-(v9_s5), v9_14, 0.0044003736 * v9_20);
-        let v9_25 = Self::__fma(v9_22, v9_c17, -(v9_16) * v9_s17);
-        let v9_28 = v9_c17 * qd[0];
-        let v9_29 = qd[1] * v9_28;
-        let v9_31 = v9_s17 * qdd[0];
-        let v9_32 = v9_29 + v9_31;
-        let v9_35 = v9_s17 * qd[0];
-        let v9_36 = qd[1] * v9_35;
-        let v9_37 = v9_c17 * qdd[0];
-        let v9_38 = v9_36 - v9_37;
-        let v9_40 = v9_38 * v9_c5;
-        let v9_44 = Self::__fma(v9_c5, v9_35, v9_s5 * v9_28);
-        let v9_47 = Self::__fma(qd[2], v9_44, v9_40);
-        let v9_48 = Self::__fma(v9_s5, v9_32, v9_47);
-        let v9_54 = Self::__fma(-(v9_s5), v9_35, v9_c5 * v9_28);
-        let v9_55 = -v9_54;
-        let v9_58 = Self::__fma(v9_s5, v9_38, qd[2] * v9_55);
-        let v9_59 = Self::__fma(v9_32, v9_c5, -v9_58);
-        let v9_62 = v9_55 * v9_s7;
-        let v9_64 = Self::__fma(-(v9_c7), v9_44, v9_62);
-        let v9_65 = -v9_64;
-        let v9_67 = v9_65 * qd[3];
-        let v9_68 = Self::__fma(v9_59, v9_s7, v9_67);
-        let v9_69 = Self::__fma(v9_c7, v9_48, v9_68);
-        let v9_70 = v9_c7 * v9_55;
-        let v9_72 = Self::__fma(v9_s7, v9_44, v9_70);
-        let v9_74 = -v9_44;
-        let v9_76 = Self::__fma(v9_74, v9_c7, v9_62);
-        let v9_78 = qd[1] + qd[2];
-        let v9_79 = qd[3] + v9_78;
-        let v9_81 = Self::__fma(v9_74, v9_s7, -v9_70);
-        let v9_82 = -v9_81;
-        let v9_83 = Self::__fma(
-            (-0.0000017622),
-            v9_82,
-            Self::__fma(0.000016593864, v9_79, 0.000001255968 * v9_76),
+        let v9_l45 = Self::__lanes(v9_c39, v9_c41, v9_c43, v9_c45);
+        let v9_l46 = Self::__lvmul(v9_l44, v9_l45);
+        let v9_l47 = Self::__ladd(v9_l41, v9_l46);
+        let v9_l51 = Self::__lvfnma(v9_l35, v9_l44, Self::__lvmul(v9_l40, v9_l45));
+        let v9_l53 = Self::__lvfma(
+            v9_l51,
+            v9_l36,
+            Self::__lneg(Self::__lvmul(v9_l37, v9_l47)),
         );
-        let v9_85 = Self::__fma(0.0000017622, v9_64, 0.000001255968 * v9_72);
-        let v9_87 = Self::__fma(0.0000012936, v9_64, 0.000011976552 * v9_72);
-        let v9_89 = Self::__fma(-(v9_87), v9_79, v9_85 * v9_76);
-        let v9_90 = Self::__fma(v9_72, v9_83, v9_89);
-        let v9_91 = Self::__fma(0.0000012936, v9_69, v9_90);
-        let v9_94 = v9_72 * qd[3];
-        let v9_96 = Self::__fma(-(v9_59), v9_c7, v9_94);
-        let v9_97 = Self::__fma(v9_s7, v9_48, v9_96);
-        let v9_100 = 0.0000012936 * v9_72;
-        let v9_102 = Self::__fma(v9_100, v9_79, v9_85 * v9_82);
-        let v9_103 = Self::__fma(v9_65, v9_83, v9_102);
-        let v9_105 = v9_78 * v9_44;
-        let v9_106 = v9_105 + v9_48;
-        let v9_107 = Self::__fma(
-            0.000017224704,
-            v9_106,
-            Self::__fma(
-                0.0000012936,
-                v9_97,
-                Self::__fma(
-                    0.000011976552,
-                    v9_69,
-                    Self::__fma(
-                        0.00004844448,
-                        v9_36,
-                        Self::__fma((-0.00002422224), v9_37, v9_103),
-                    ),
+        let v9_l54 = Self::__lvmul(Self::__lvmul(v9_l36, v9_l29), v9_l53);
+        let v9_l57 = Self::__lvfnma(
+            v9_l36,
+            v9_l47,
+            Self::__lneg(Self::__lvmul(v9_l51, v9_l37)),
+        );
+        let v9_l58 = Self::__lvmul(Self::__lvmul(v9_l57, v9_l29), v9_l37);
+        let v9_l60 = Self::__lvfma(v9_l51, v9_l31, Self::__lsub(v9_l54, v9_l58));
+        let v9_l62 = Self::__lsub(Self::__lneg(v9_l41), v9_l46);
+        let v9_l64 = Self::__lvmul(Self::__lvmul(v9_l29, v9_l37), v9_l53);
+        let v9_l65 = Self::__lvmul(Self::__lvmul(v9_l57, v9_l36), v9_l29);
+        let v9_l66 = Self::__lvfnma(
+            v9_l62,
+            v9_l31,
+            Self::__lsub(Self::__lneg(v9_l64), v9_l65),
+        );
+        let v9_l69 = Self::__lvfma(
+            v9_l27,
+            v9_l44,
+            Self::__lvfma(v9_l66, v9_l45, Self::__lneg(Self::__lvmul(v9_l35, v9_l60))),
+        );
+        let v9_l71 = Self::__lvfnma(v9_l0, v9_l69, Self::__lvmul(v9_l2, v9_l33));
+        let v9_l73 = Self::__lvmul(v9_l60, v9_l45);
+        let v9_l74 = Self::__lvmul(v9_l35, v9_l66);
+        let v9_l76 = Self::__lvfma(v9_l40, v9_l27, Self::__ladd(v9_l73, v9_l74));
+        let v9_l78 = Self::__lvfma(
+            v9_l76,
+            v9_l22,
+            Self::__lneg(Self::__lvmul(v9_l71, v9_l17)),
+        );
+        let v9_l80 = Self::__lanes(
+            0.01699090909090909,
+            0.012781294964028777,
+            0.01699090909090909,
+            0.01699090909090909,
+        );
+        let v9_l81 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l26, v9_l36), v9_l80),
+            v9_l29,
+        );
+        let v9_l82 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v9_l83 = Self::__lvmul(Self::__lvmul(v9_l26, v9_l29), v9_l82);
+        let v9_l84 = Self::__lsub(Self::__lneg(v9_l81), v9_l83);
+        let v9_l86 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l35, v9_l26), v9_l80), v9_l29),
+            v9_l37,
+        );
+        let v9_l87 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v9_l88 = Self::__ladd(v9_l30, v9_l32);
+        let v9_l90 = Self::__lvfnma(
+            v9_l87,
+            v9_l88,
+            Self::__lvfma(v9_l84, v9_l45, v9_l86),
+        );
+        let v9_l92 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l26, v9_l80), v9_l29), v9_l37),
+            v9_l45,
+        );
+        let v9_l94 = Self::__lvfnma(v9_l35, v9_l84, v9_l92);
+        let v9_l96 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l53);
+        let v9_l97 = Self::__ladd(v9_l73, v9_l74);
+        let v9_l99 = Self::__lsub(v9_l54, v9_l58);
+        let v9_l100 = Self::__lvmul(v9_l99, v9_l82);
+        let v9_l101 = Self::__lvfma(v9_l87, v9_l97, Self::__ladd(v9_l96, v9_l100));
+        let v9_l103 = Self::__lvfma(
+            v9_l101,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l94)),
+        );
+        let v9_l105 = Self::__lvfma(v9_l103, v9_l22, Self::__lvmul(v9_l90, v9_l17));
+        let v9_l109 = Self::__lvfma(v9_l0, v9_l101, Self::__lvmul(v9_l94, v9_l2));
+        let v9_l113 = Self::__lvfma(v9_l22, v9_l71, Self::__lvmul(v9_l76, v9_l17));
+        let v9_l117 = Self::__lvfma(v9_l0, v9_l33, Self::__lvmul(v9_l69, v9_l2));
+        let v9_l119 = Self::__lvfma(v9_l117, v9_l0, Self::__lvmul(v9_l113, v9_l2));
+        let v9_l120 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v9_l122 = Self::__lvfnma(
+            v9_l119,
+            v9_l120,
+            Self::__lvfma(
+                v9_l109,
+                v9_l2,
+                Self::__lvfnma(
+                    v9_l105,
+                    v9_l0,
+                    Self::__lneg(Self::__lvmul(v9_l1, v9_l78)),
                 ),
             ),
         );
-        let v9_109 = Self::__fma(
-            (-0.00000793657186922407),
-            v9_55,
-            Self::__fma(0.0000539000134427206, v9_78, 0.0000054115225794551 * v9_74),
-        );
-        let v9_110 = v9_55 * v9_109;
-        let v9_111 = Self::__fma(
-            (-0.00000793657186922407),
-            v9_44,
-            (-0.0000054115225794551) * v9_54,
-        );
-        let v9_113 = Self::__fma(
-            (-0.00000285079817622615),
-            v9_44,
-            (-0.0000394085576692917) * v9_54,
-        );
-        let v9_115 = Self::__fma(-(v9_113), v9_78, v9_74 * v9_111);
-        let v9_116 = v9_110 + v9_115;
-        let v9_117 = Self::__fma(
-            -(v9_107),
-            v9_s7,
-            Self::__fma(v9_c7, v9_91, Self::__fma(0.00000285079817622615, v9_48, v9_116)),
-        );
-        let v9_123 = (-0.00000285079817622615) * v9_54;
-        let v9_125 = Self::__fma(v9_78, v9_123, v9_44 * v9_109);
-        let v9_126 = Self::__fma(v9_55, v9_111, v9_125);
-        let v9_127 = v9_65 * v9_79;
-        let v9_128 = v9_127 + v9_69;
-        let v9_129 = Self::__fma(
-            v9_s7,
-            v9_91,
-            Self::__fma(
-                v9_107,
-                v9_c7,
-                Self::__fma(
-                    0.000017224704,
-                    v9_128,
-                    Self::__fma(
-                        (-0.00000285079817622615),
-                        v9_59,
-                        Self::__fma(
-                            0.0000394085576692917,
-                            v9_48,
-                            Self::__fma(
-                                0.00010948608,
-                                v9_36,
-                                Self::__fma((-0.00005474304), v9_37, v9_126),
-                            ),
-                        ),
-                    ),
-                ),
+        let v9_l126 = Self::__lvfnma(v9_l113, v9_l0, Self::__lvmul(v9_l117, v9_l2));
+        let v9_l130 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v9_l132 = Self::__lvfnma(
+            v9_l119,
+            v9_l130,
+            Self::__lvfnma(
+                v9_l103,
+                v9_l17,
+                Self::__lvfma(v9_l90, v9_l22, Self::__lvmul(v9_l1, v9_l126)),
             ),
         );
-        let v9_133 = Self::__fma(
-            (-0.0000148386162019941),
-            v9_35,
-            Self::__fma(0.0002090704490570738, qd[1], 0.0000214347646011766 * v9_28),
+        let v9_l134 = Self::__lvfnma(v9_l132, v9_l2, Self::__lvmul(v9_l0, v9_l122));
+        let v9_l135 = Self::__lanes(qdd[2], qdd[6], qdd[10], qdd[14]);
+        let v9_l136 = Self::__lanes(qdd[3], qdd[7], qdd[11], qdd[15]);
+        let v9_l137 = Self::__lanes(qdd[0], qdd[4], qdd[8], qdd[12]);
+        let v9_l138 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l2), v9_l137);
+        let v9_l139 = Self::__lanes(qdd[1], qdd[5], qdd[9], qdd[13]);
+        let v9_l140 = Self::__ladd(v9_l138, v9_l139);
+        let v9_l141 = Self::__lvmul(v9_l0, v9_l140);
+        let v9_l142 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l0, v9_l0), v9_l22),
+            v9_l137,
         );
-        let v9_134 = v9_133 * v9_35;
-        let v9_135 = Self::__fma(
-            (-0.0000214347646011766),
-            v9_35,
-            (-0.0000148386162019941) * v9_28,
+        let v9_l143 = Self::__lvmul(Self::__lvmul(v9_l2, v9_l17), v9_l137);
+        let v9_l144 = Self::__lanes(qd[1], qd[5], qd[9], qd[13]);
+        let v9_l145 = Self::__lanes(qd[0], qd[4], qd[8], qd[12]);
+        let v9_l146 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l0),
+            v9_l17,
         );
-        let v9_137 = Self::__fma(
-            -(v9_135),
-            v9_28,
-            Self::__fma(
-                v9_129,
-                v9_c5,
-                Self::__fma(
-                    v9_s5,
-                    v9_117,
-                    Self::__fma(
-                        0.00005474304,
-                        v9_106,
-                        Self::__fma(
-                            0.00002422224,
-                            v9_128,
-                            Self::__fma(
-                                0.0001817085814358518,
-                                v9_38,
-                                Self::__fma(
-                                    (-0.0000084687091379152),
-                                    v9_29,
-                                    Self::__fma((-0.0000042343545689576), v9_31, v9_134),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+        let v9_l147 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l22), v9_l2);
+        let v9_l148 = Self::__lsub(Self::__lneg(v9_l146), v9_l147);
+        let v9_l150 = Self::__lvfnma(v9_l144, v9_l148, Self::__lsub(v9_l143, v9_l142));
+        let v9_l151 = Self::__lvmul(v9_l2, v9_l150);
+        let v9_l152 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v9_l135, v9_l136), v9_l141),
+            v9_l151,
         );
-        let v9_139 = Self::__fma(
-            (-0.0000042343545689576),
-            v9_35,
-            0.0000214347646011766 * qd[1],
+        let v9_l153 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l152);
+        let v9_l154 = Self::__lanes(qd[2], qd[6], qd[10], qd[14]);
+        let v9_l155 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l0),
+            v9_l22,
         );
-        let v9_142 = 0.08715574269813088 * v9_c1;
-        let v9_144 = v9_133 * v9_28;
-        let v9_145 = -v9_32;
-        let v9_149 = Self::__fma(v9_145, v9_c5, v9_58);
-        let v9_151 = Self::__fma(v9_78, v9_55, v9_149);
-        let v9_155 = v9_s5 * v9_145;
-        let v9_157 = Self::__fma(-(v9_74), qd[2], v9_40 - v9_155);
-        let v9_159 = Self::__fma(v9_157, v9_s7, v9_c7 * v9_149);
-        let v9_160 = Self::__fma(v9_82, qd[3], v9_159);
-        let v9_162 = Self::__fma(v9_79, v9_82, v9_160);
-        let v9_163 = Self::__fma((-0.00044856), v9_162, (-0.00101376) * v9_151);
-        let v9_164 = Self::__fma(0.0000017622, v9_79, 0.0000012936 * v9_76);
-        let v9_166 = v9_29 - v9_145;
-        let v9_167 = Self::__fma(
-            (-0.0384),
-            v9_151,
-            Self::__fma(0.054, v9_166, (-9.81) * v9_142),
+        let v9_l156 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l2), v9_l17);
+        let v9_l157 = Self::__lsub(v9_l156, v9_l155);
+        let v9_l158 = Self::__lvmul(v9_l2, v9_l157);
+        let v9_l159 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l2);
+        let v9_l160 = Self::__ladd(v9_l144, v9_l159);
+        let v9_l161 = Self::__lvmul(v9_l0, v9_l160);
+        let v9_l162 = Self::__ladd(Self::__ladd(v9_l154, v9_l158), v9_l161);
+        let v9_l163 = Self::__lvmul(Self::__lvmul(v9_l162, v9_l162), v9_l82);
+        let v9_l164 = Self::__lfma(v9_l12, (-9.81), Self::__lmul(v9_l11, 9.81));
+        let v9_l166 = Self::__lanes(
+            0.9961946980960786,
+            (-0.996194698174074),
+            1.0,
+            0.9961946980960786,
         );
-        let v9_171 = Self::__fma(-(v9_c7), v9_157, v9_s7 * v9_149);
-        let v9_172 = Self::__fma(-(v9_76), qd[3], -v9_171);
-        let v9_175 = qdd[2] + qdd[1];
-        let v9_176 = qdd[3] + v9_175;
-        let v9_177 = v9_82 * v9_83;
-        let v9_178 = Self::__fma(
-            v9_79,
-            v9_164,
-            Self::__fma(
-                0.000011976552,
-                v9_160,
-                Self::__fma(
-                    0.000001255968,
-                    v9_176,
-                    Self::__fma(
-                        (-0.0000012936),
-                        v9_172,
-                        Self::__fma((-0.00044856), v9_167, v9_177),
-                    ),
-                ),
-            ),
+        let v9_l167 = Self::__lvmul(v9_l0, v9_l166);
+        let v9_l168 = Self::__lvmul(Self::__lvmul(v9_l1, v9_l2), v9_l137);
+        let v9_l169 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l120);
+        let v9_l170 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l130), v9_l2);
+        let v9_l171 = Self::__lsub(v9_l170, v9_l169);
+        let v9_l172 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l171), v9_l2);
+        let v9_l173 = Self::__lfma(
+            v9_l167,
+            9.81,
+            Self::__lvfma(v9_l164, v9_l2, Self::__lsub(Self::__lneg(v9_l168), v9_l172)),
         );
-        let v9_181 = Self::__fma(
-            (-0.0000012936),
-            v9_82,
-            Self::__fma(0.000001255968, v9_79, 0.000011976552 * v9_76),
+        let v9_l175 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l145, v9_l145), v9_l1), v9_l2),
+            v9_l2,
         );
-        let v9_183 = Self::__fma(
-            -(v9_181),
-            v9_79,
-            Self::__fma(
-                v9_76,
-                v9_83,
-                Self::__fma(0.0000012936, v9_160, 0.0000017622 * v9_176),
-            ),
+        let v9_l176 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l145, v9_l145), v9_l0), v9_l0),
+            v9_l1,
         );
-        let v9_185 = Self::__fma(-(v9_c7), v9_183, v9_s7 * v9_178);
-        let v9_189 = Self::__fma(
-            (-0.00000285079817622615),
-            v9_55,
-            Self::__fma(0.0000054115225794551, v9_78, 0.0000394085576692917 * v9_74),
-        );
-        let v9_191 = Self::__fma(
-            -(v9_78),
-            v9_189,
-            Self::__fma(
-                v9_74,
-                v9_109,
-                Self::__fma(
-                    0.00000285079817622615,
-                    v9_149,
-                    Self::__fma(0.00000793657186922407, v9_175, -v9_185),
-                ),
-            ),
-        );
-        let v9_193 = (-0.00044856) * v9_162;
-        let v9_194 = Self::__fma(0.054, v9_166, (-9.81) * v9_142);
-        let v9_195 = Self::__fma(
-            0.00000793657186922407,
-            v9_78,
-            0.00000285079817622615 * v9_74,
-        );
-        let v9_199 = Self::__fma(v9_c7, v9_178, v9_s7 * v9_183);
-        let v9_200 = Self::__fma(
-            v9_195,
-            v9_78,
-            Self::__fma(
-                0.0000394085576692917,
-                v9_149,
-                Self::__fma(
-                    (-0.00101376),
-                    v9_194,
-                    Self::__fma(
-                        (-0.00000285079817622615),
-                        v9_157,
-                        Self::__fma(
-                            0.0000054115225794551,
-                            v9_175,
-                            Self::__fma((-0.0384), v9_193, v9_110 + v9_199),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_202 = Self::__fma(v9_200, v9_c5, v9_s5 * v9_191);
-        let v9_203 = Self::__fma(
-            qd[1],
-            v9_139,
-            Self::__fma(
-                (-0.054),
-                v9_163,
-                Self::__fma(
-                    0.0000148386162019941,
-                    qdd[1],
-                    Self::__fma(
-                        0.0001817085814358518,
-                        v9_145,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v9_38,
-                            Self::__fma(0.032790906, v9_142, -v9_144 + v9_202),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_205 = Self::__fma(
-            (-0.0000042343545689576),
-            v9_35,
-            (-0.0001817085814358518) * v9_28,
-        );
-        let v9_210 = Self::__fma(
-            -(v9_135),
-            v9_35,
-            Self::__fma(
-                v9_117,
-                v9_c5,
-                Self::__fma(
-                    -(v9_s5),
-                    v9_129,
-                    Self::__fma(
-                        -(qd[1]),
-                        v9_205,
-                        Self::__fma(0.0000042343545689576, v9_38, -v9_144),
-                    ),
-                ),
-            ),
-        );
-        let v9_212 = Self::__fma(
-            (-0.0001817085814358518),
-            v9_35,
-            Self::__fma(0.0000148386162019941, qd[1], 0.0000042343545689576 * v9_28),
-        );
-        let v9_216 = Self::__fma(-(v9_s5), v9_200, v9_191 * v9_c5);
-        let v9_217 = -v9_216;
-        let v9_218 = Self::__fma(
-            -(qd[1]),
-            v9_212,
-            Self::__fma(
-                0.0000214347646011766,
-                qdd[1],
-                Self::__fma(0.0000042343545689576, v9_145, -v9_134 - v9_217),
-            ),
-        );
-        let v9_220 = Self::__fma(
-            -(v9_218),
-            v9_s17,
-            Self::__fma(
-                v9_210,
-                v9_c17,
-                Self::__fma(-(v9_203), v9_c17, -(v9_137) * v9_s17),
-            ),
-        );
-        let v9_221 = v9_155 - v9_47;
-        let v9_222 = -v9_221;
-        let v9_224 = -v9_149;
-        let v9_226 = Self::__fma(v9_224, v9_s7, v9_c7 * v9_222);
-        let v9_227 = v9_67 + v9_226;
-        let v9_228 = Self::__fma(0.0000012936, v9_227, v9_90);
-        let v9_232 = Self::__fma(-(v9_224), v9_c7, v9_s7 * v9_222);
-        let v9_233 = v9_94 + v9_232;
-        let v9_234 = v9_105 - v9_221;
-        let v9_235 = Self::__fma(
-            0.000017224704,
-            v9_234,
-            Self::__fma(
-                0.0000012936,
-                v9_233,
-                Self::__fma(0.000011976552, v9_227, v9_103),
-            ),
-        );
-        let v9_237 = v9_127 + v9_227;
-        let v9_238 = Self::__fma(
-            v9_235,
-            v9_c7,
-            Self::__fma(
-                v9_228,
-                v9_s7,
-                Self::__fma(
-                    0.000017224704,
-                    v9_237,
-                    Self::__fma(
-                        0.00000285079817622615,
-                        v9_149,
-                        Self::__fma((-0.0000394085576692917), v9_221, v9_126),
-                    ),
-                ),
-            ),
-        );
-        let v9_242 = Self::__fma(
-            v9_c7,
-            v9_228,
-            Self::__fma(
-                -(v9_235),
-                v9_s7,
-                Self::__fma((-0.00000285079817622615), v9_221, v9_116),
-            ),
-        );
-        let v9_244 = Self::__fma(
-            v9_s5,
-            v9_242,
-            Self::__fma(
-                v9_238,
-                v9_c5,
-                Self::__fma(
-                    0.00005474304,
-                    v9_234,
-                    Self::__fma(0.00002422224, v9_237, v9_216),
-                ),
-            ),
-        );
-        let v9_248 = Self::__fma(-(v9_s5), v9_238, Self::__fma(v9_242, v9_c5, -v9_202));
-        let v9_250 = Self::__fma(v9_c17, v9_248, -(v9_244) * v9_s17);
-        let v9_251 = Self::__fma((-0.000001255968), v9_81, 0.0000017622 * v9_76);
-        let v9_253 = Self::__fma((-0.000011976552), v9_81, 0.0000012936 * v9_76);
-        let v9_255 = -v9_76;
-        let v9_257 = Self::__fma(v9_255, qd[3], -v9_171);
-        let v9_258 = Self::__fma(
-            -(v9_79),
-            v9_253,
-            Self::__fma(v9_76, v9_251, Self::__fma(0.0000012936, v9_257, v9_177)),
-        );
-        let v9_261 = (-0.0000012936) * v9_81;
-        let v9_264 = Self::__fma(
-            v9_255,
-            v9_83,
-            Self::__fma(
-                v9_261,
-                v9_79,
-                Self::__fma(
-                    v9_82,
-                    v9_251,
-                    Self::__fma(0.0000012936, v9_160, 0.000011976552 * v9_257),
-                ),
-            ),
-        );
-        let v9_267 = Self::__fma(v9_255, v9_79, v9_257);
-        let v9_268 = Self::__fma(
-            v9_264,
-            v9_c7,
-            Self::__fma(v9_s7, v9_258, Self::__fma(0.000017224704, v9_267, -v9_185)),
-        );
-        let v9_272 = Self::__fma(-(v9_264), v9_s7, Self::__fma(v9_c7, v9_258, -v9_199));
-        let v9_274 = Self::__fma(v9_272, v9_c5, -(v9_s5) * v9_268);
-        let v9_278 = Self::__fma(
-            v9_c5,
-            v9_268,
-            Self::__fma(v9_272, v9_s5, 0.00002422224 * v9_267),
-        );
-        let v9_280 = Self::__fma(-(v9_278), v9_s17, v9_c17 * v9_274);
-        let v9_282 = Self::__fma((-0.0000176458), v9_s7, 0.0000012936 * v9_c7);
-        let v9_284 = Self::__fma((-0.0000012936), v9_s7, 0.000005669248 * v9_c7);
-        let v9_286 = Self::__fma(v9_284, v9_s7, v9_282 * v9_c7);
-        let v9_287 = Self::__fma(0.000005669248, v9_s7, 0.0000012936 * v9_c7);
-        let v9_289 = Self::__fma(0.0000012936, v9_s7, 0.0000176458 * v9_c7);
-        let v9_291 = Self::__fma(-(v9_s7), v9_289, v9_c7 * v9_287);
-        let v9_292 = Self::__fma((-0.000034449408), v9_s7, v9_286 + v9_291);
-        let v9_296 = Self::__fma(-(v9_284), v9_c7, v9_282 * v9_s7);
-        let v9_299 = Self::__fma(v9_287, v9_s7, v9_c7 * v9_289);
-        let v9_300 = Self::__fma((-0.000017224704), v9_c7, -v9_296 - v9_299);
-        let v9_301 = v9_300 * v9_s5;
-        let v9_302 = Self::__fma(v9_292, v9_c5, v9_301);
-        let v9_304 = v9_300 * v9_c5;
-        let v9_305 = Self::__fma((-0.0000012936), v9_s7, (-0.0000176458) * v9_c7);
-        let v9_307 = Self::__fma((-0.000005669248), v9_s7, (-0.0000012936) * v9_c7);
-        let v9_309 = Self::__fma(v9_c7, v9_307, Self::__fma(-(v9_s7), v9_305, -v9_286));
-        let v9_311 = Self::__fma(v9_s5, v9_309, v9_304);
-        let v9_313 = v9_s7 * v9_c5;
-        let v9_315 = Self::__fma(v9_s5, v9_c7, v9_313);
-        let v9_316 = Self::__fma(
-            v9_s5,
-            v9_311,
-            Self::__fma(v9_302, v9_c5, (-0.00004844448) * v9_315),
-        );
-        let v9_320 = v9_s5 * v9_s7;
-        let v9_321 = v9_c7 * v9_c5;
-        let v9_322 = Self::__fma(
-            v9_311,
-            v9_c5,
-            Self::__fma(
-                -(v9_302),
-                v9_s5,
-                Self::__fma((-0.00002422224), v9_321, 0.00002422224 * v9_320),
-            ),
-        );
-        let v9_324 = Self::__fma(v9_322, v9_c17, -(v9_316) * v9_s17);
-        let v9_327 = Self::__fma(v9_309, v9_c5, -v9_301);
-        let v9_330 = Self::__fma(-(v9_292), v9_s5, v9_304);
-        let v9_332 = Self::__fma(-(v9_s5), v9_330, v9_327 * v9_c5);
-        let v9_335 = Self::__fma(-(v9_322), v9_s17, v9_332 * v9_c17);
-        let v9_337 = Self::__fma(v9_c17, v9_335, -(v9_324) * v9_s17);
-        let v9_339 = Self::__fma(0.00044856, v9_c7, 0.00101376);
-        let v9_340 = v9_s5 * v9_339;
-        let v9_341 = Self::__fma(0.000034449408, v9_c7, v9_299 + 0.000066037292376807);
-        let v9_343 = Self::__fma(
-            (-0.000017224704),
-            v9_s7,
-            v9_291 + 0.00000285079817622615,
-        );
-        let v9_344 = v9_343 * v9_c5;
-        let v9_345 = Self::__fma(-(v9_s5), v9_341, v9_344);
-        let v9_347 = -v9_296 + 0.0000266287347075153;
-        let v9_349 = v9_s5 * v9_343;
-        let v9_350 = Self::__fma(v9_347, v9_c5, -v9_349);
-        let v9_352 = Self::__fma(v9_s5, v9_350, v9_345 * v9_c5);
-        let v9_354 = Self::__fma(v9_341, v9_c5, v9_349);
-        let v9_358 = Self::__fma(v9_s5, v9_347, v9_344);
-        let v9_361 = Self::__fma(-(v9_358), v9_c5, v9_s5 * v9_354);
-        let v9_362 = Self::__fma(
-            (-0.00004844448),
-            v9_313,
-            Self::__fma((-0.108), v9_340, v9_352 - v9_361),
-        );
-        let v9_364 = v9_339 * v9_c5;
-        let v9_367 = Self::__fma(-(v9_s5), v9_345, v9_350 * v9_c5);
-        let v9_370 = Self::__fma(v9_s5, v9_358, v9_354 * v9_c5);
-        let v9_371 = Self::__fma(
-            0.00002422224,
-            v9_320,
-            Self::__fma((-0.054), v9_364, v9_367 - v9_370),
-        );
-        let v9_373 = Self::__fma(v9_371, v9_c17, -(v9_362) * v9_s17);
-        let v9_375 = -v9_358;
-        let v9_377 = -v9_354;
-        let v9_379 = Self::__fma(-(v9_377), v9_s5, Self::__fma(v9_375, v9_c5, -v9_352));
-        let v9_382 = Self::__fma(-(v9_371), v9_s17, v9_379 * v9_c17);
-        let v9_384 = Self::__fma(v9_c17, v9_382, -(v9_373) * v9_s17);
-        let v9_386 = v9_367 + 0.0000796647061621031;
-        let v9_388 = Self::__fma(0.00044856, v9_313, v9_340);
-        let v9_389 = Self::__fma((-0.054), v9_388, -v9_361 + 0.0000042343545689576);
-        let v9_390 = v9_389 * v9_c17;
-        let v9_391 = Self::__fma(-(v9_386), v9_s17, -v9_390);
-        let v9_393 = Self::__fma((-0.00044856), v9_320, v9_364);
-        let v9_394 = Self::__fma(0.108, v9_393, v9_370 + 0.0002613732875979549);
-        let v9_396 = Self::__fma(-(v9_s17), v9_394, v9_390);
-        let v9_399 = v9_389 * v9_s17;
-        let v9_400 = Self::__fma(v9_c17, v9_386, -v9_399);
-        let v9_403 = Self::__fma(-(v9_c17), v9_394, -v9_399);
-        let v9_405 = Self::__fma(
-            -(v9_403),
-            v9_s17,
-            Self::__fma(
-                -(v9_400),
-                v9_s17,
-                Self::__fma(-(v9_396), v9_c17, v9_391 * v9_c17),
-            ),
-        );
-        let v9_407 = Self::__fma(
-            qd[1],
-            v9_405,
-            Self::__fma(v9_384, qd[2], Self::__fma(v9_337, qd[3], 3.0)),
-        );
-        let v9_408 = Self::__fma(
-            0.0000017622,
-            v9_s7,
-            Self::__fma(0.000001255968, v9_c7, 0.0000054115225794551),
-        );
-        let v9_410 = Self::__fma(
-            (-0.000001255968),
-            v9_s7,
-            Self::__fma(0.0000017622, v9_c7, 0.00000793657186922407),
-        );
-        let v9_412 = Self::__fma(v9_s5, v9_410, v9_408 * v9_c5);
-        let v9_413 = v9_412 + 0.0000148386162019941;
-        let v9_417 = Self::__fma(-(v9_s5), v9_408, v9_410 * v9_c5);
-        let v9_418 = v9_417 + 0.0000214347646011766;
-        let v9_420 = Self::__fma(v9_418, v9_s17, v9_413 * v9_c17);
-        let v9_421 = qd[1] * v9_420;
-        let v9_422 = -v9_412;
-        let v9_425 = v9_417 * v9_s17;
-        let v9_426 = Self::__fma(-(v9_422), v9_c17, v9_425);
-        let v9_428 = Self::__fma((-0.000001255968), v9_s7, 0.0000017622 * v9_c7);
-        let v9_429 = v9_s5 * v9_428;
-        let v9_430 = Self::__fma((-0.0000017622), v9_s7, (-0.000001255968) * v9_c7);
-        let v9_432 = Self::__fma(-(v9_430), v9_c5, v9_429);
-        let v9_433 = -v9_432;
-        let v9_435 = v9_428 * v9_c5;
-        let v9_437 = Self::__fma(v9_s5, v9_430, v9_435);
-        let v9_438 = v9_437 * v9_s17;
-        let v9_439 = Self::__fma(-(v9_433), v9_c17, v9_438);
-        let v9_441 = Self::__fma(v9_439, qd[3], qd[2] * v9_426);
-        let v9_442 = Self::__fma(0.000001255968, v9_s7, (-0.0000017622) * v9_c7);
-        let v9_444 = Self::__fma(0.0000017622, v9_s7, 0.000001255968 * v9_c7);
-        let v9_445 = v9_444 * v9_c5;
-        let v9_446 = Self::__fma(-(v9_s5), v9_442, v9_445);
-        let v9_447 = v9_446 * v9_c17;
-        let v9_448 = v9_s5 * v9_444;
-        let v9_450 = Self::__fma(v9_442, v9_c5, v9_448);
-        let v9_453 = Self::__fma(-(v9_450), v9_s17, v9_447);
-        let v9_456 = v9_c17 * v9_412;
-        let v9_457 = -v9_417;
-        let v9_459 = Self::__fma(-(v9_457), v9_s17, v9_456);
-        let v9_462 = Self::__fma(-(qd[0]), v9_405, qd[2] * v9_459);
-        let v9_463 = Self::__fma(v9_453, qd[3], v9_462);
-        let v9_464 = Self::__fma((-2.0), v9_421, -v9_441 - v9_463);
-        let v9_465 = v9_456 + v9_425;
-        let v9_466 = qd[2] * v9_465;
-        let v9_470 = Self::__fma(v9_432, v9_c17, v9_438);
-        let v9_472 = Self::__fma(v9_470, qd[3], qd[1] * v9_459);
-        let v9_474 = -v9_450;
-        let v9_476 = Self::__fma(v9_474, v9_s17, v9_447);
-        let v9_479 = Self::__fma(-(qd[0]), v9_384, qd[3] * v9_476);
-        let v9_480 = Self::__fma(qd[1], v9_426, v9_479);
-        let v9_481 = Self::__fma((-2.0), v9_466, -v9_472 - v9_480);
-        let v9_482 = v9_429 + v9_445;
-        let v9_484 = v9_435 - v9_448;
-        let v9_486 = Self::__fma(v9_484, v9_s17, v9_482 * v9_c17);
-        let v9_487 = v9_486 * qd[3];
-        let v9_491 = Self::__fma(-(qd[2]), v9_470, qd[0] * v9_337);
-        let v9_492 = Self::__fma(qd[1], v9_439, -v9_491);
-        let v9_495 = Self::__fma(qd[1], v9_453, qd[2] * v9_476);
-        let v9_496 = Self::__fma((-2.0), v9_487, -v9_492 - v9_495);
-        let v9_497 = v9_c17 * v9_142;
-        let v9_500 = v9_s17 * v9_142;
-        let v9_502 = Self::__fma(-(v9_s5), v9_500, v9_c5 * v9_497);
-        let v9_503 = v9_c5 * v9_500;
-        let v9_504 = v9_s5 * v9_497;
-        let v9_505 = Self::__fma((-9.81), v9_504, (-9.81) * v9_503);
-        let v9_507 = (-9.81) * v9_502;
-        let v9_509 = Self::__fma(-(v9_507), v9_c7, v9_s7 * v9_505);
-        let v9_510 = Self::__fma(
-            (-0.00044856),
-            v9_509,
-            Self::__fma((-0.0099449856), v9_502, (-0.032790906) * v9_497),
-        );
-        let v9_512 = v9_72 * v9_82;
-        let v9_513 = v9_76 * v9_65;
-        let v9_514 = Self::__fma((-0.00044856), v9_513, (-0.00044856) * v9_512);
-        let v9_515 = v9_514 * v9_c7;
-        let v9_516 = v9_76 * v9_72;
-        let v9_517 = v9_s7 * v9_516;
-        let v9_518 = qd[0] * qd[0] * v9_c17 * v9_s17;
-        let v9_529 = Self::__fma(v9_181, v9_65, v9_76 * v9_100);
-        let v9_530 = Self::__fma(v9_87, v9_82, v9_529);
-        let v9_531 = Self::__fma(v9_72, v9_164, v9_530);
-        let v9_532 = Self::__fma(v9_195, v9_55, v9_531);
-        let v9_533 = Self::__fma(v9_113, v9_55, v9_532);
-        let v9_534 = Self::__fma(v9_189, v9_44, v9_533);
-        let v9_535 = Self::__fma(v9_74, v9_123, v9_534);
-        let v9_536 = qd[0] * qd[0] * v9_s17 * v9_s17;
-        let v9_537 = qd[0] * qd[0] * v9_c17 * v9_c17;
-        let v9_541 = Self::__fma(-(v9_s17), v9_3, 0.9961946980960786 * v9_c17);
-        let v9_542 = Self::__fma(
+        let v9_l177 = Self::__lvmul(Self::__lvmul(v9_l130, v9_l2), v9_l137);
+        let v9_l178 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l120), v9_l137);
+        let v9_l179 = Self::__lfma(
+            v9_l8,
             (-9.81),
-            v9_541,
-            Self::__fma((-0.054), v9_537, 0.054 * v9_536),
-        );
-        let v9_546 = Self::__fma(0.9961946980960786, v9_s17, v9_c17 * v9_3);
-        let v9_547 = Self::__fma((-9.81), v9_546, (-0.108) * v9_518);
-        let v9_549 = v9_74 * v9_55;
-        let v9_550 = Self::__fma(
-            v9_547,
-            v9_c5,
-            Self::__fma(v9_s5, v9_542, (-0.0768) * v9_549),
-        );
-        let v9_554 = Self::__fma(v9_55, v9_55, v9_74 * v9_44);
-        let v9_557 = Self::__fma(-(v9_542), v9_c5, v9_s5 * v9_547);
-        let v9_558 = Self::__fma((-0.0384), v9_554, -v9_557);
-        let v9_560 = Self::__fma(-(v9_c7), v9_558, v9_550 * v9_s7);
-        let v9_561 = Self::__fma(
-            (-0.00101376),
-            v9_554,
-            Self::__fma((-0.00089712), v9_517, v9_515),
-        );
-        let v9_564 = v9_c7 * v9_516;
-        let v9_565 = Self::__fma(
-            -(v9_514),
-            v9_s7,
-            Self::__fma((-0.00089712), v9_564, (-0.00202752) * v9_549),
-        );
-        let v9_567 = Self::__fma(v9_s5, v9_565, v9_561 * v9_c5);
-        let v9_568 = Self::__fma(
-            v9_139,
-            v9_28,
-            Self::__fma(
-                v9_205,
-                v9_28,
-                Self::__fma(
-                    -(v9_212),
-                    v9_35,
-                    Self::__fma(
-                        0.054,
-                        v9_567,
-                        Self::__fma(
-                            (-0.0000214347646011766),
-                            v9_32,
-                            Self::__fma(
-                                (-0.032790906),
-                                v9_541,
-                                Self::__fma(
-                                    (-0.00101376),
-                                    v9_557,
-                                    Self::__fma(
-                                        (-0.00044856),
-                                        v9_560,
-                                        Self::__fma(
-                                            0.0000148386162019941,
-                                            v9_38,
-                                            Self::__fma(
-                                                (-0.00000793657186922407),
-                                                v9_59,
-                                                Self::__fma(
-                                                    0.0000017622,
-                                                    v9_97,
-                                                    Self::__fma(
-                                                        0.0000054115225794551,
-                                                        v9_48,
-                                                        Self::__fma(
-                                                            0.000001255968,
-                                                            v9_69,
-                                                            Self::__fma(
-                                                                (-0.0000042343545689576),
-                                                                v9_518,
-                                                                Self::__fma(
-                                                                    (-0.000034449408),
-                                                                    v9_517,
-                                                                    Self::__fma(0.0384, v9_515, -v9_535),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
+            Self::__lfma(
+                v9_l5,
+                (-9.81),
+                Self::__lsub(
+                    Self::__lsub(Self::__lsub(v9_l177, v9_l175), v9_l176),
+                    v9_l178,
                 ),
             ),
         );
-        let v9_569 = v9_76 * v9_76;
-        let v9_570 = v9_79 * v9_79;
-        let v9_571 = Self::__fma((-0.00044856), v9_570, (-0.00044856) * v9_569);
-        let v9_573 = v9_82 * v9_76;
-        let v9_575 = Self::__fma(0.00044856, v9_176, (-0.00044856) * v9_573);
-        let v9_577 = Self::__fma(v9_575, v9_c7, v9_s7 * v9_571);
-        let v9_578 = v9_549 - v9_175;
-        let v9_579 = Self::__fma((-0.00101376), v9_578, v9_577);
-        let v9_580 = v9_s5 * v9_579;
-        let v9_583 = Self::__fma(-(v9_575), v9_s7, v9_c7 * v9_571);
-        let v9_584 = -v9_583;
-        let v9_587 = Self::__fma(v9_74, v9_74, v9_78 * v9_78);
-        let v9_588 = Self::__fma((-0.00101376), v9_587, -v9_584);
-        let v9_589 = v9_588 * v9_c5;
-        let v9_590 = (-9.81) * v9_541;
-        let v9_591 = qd[1] * qd[1];
-        let v9_592 = Self::__fma(
-            (-0.054),
-            v9_591,
-            Self::__fma((-0.054), v9_536, -v9_590),
+        let v9_l181 = Self::__lvfma(
+            v9_l179,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l173)),
         );
-        let v9_594 = Self::__fma(
+        let v9_l182 = Self::__lvmul(v9_l181, v9_l17);
+        let v9_l184 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l171);
+        let v9_l185 = Self::__lvmul(v9_l166, v9_l2);
+        let v9_l186 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l1), v9_l137);
+        let v9_l187 = Self::__lfma(
+            v9_l185,
             (-9.81),
-            v9_546,
-            Self::__fma((-0.054), v9_518, 0.054 * qdd[1]),
+            Self::__lvfma(v9_l0, v9_l164, Self::__lsub(Self::__lneg(v9_l184), v9_l186)),
         );
-        let v9_596 = Self::__fma(v9_s5, v9_594, v9_592 * v9_c5);
-        let v9_599 = Self::__fma(-(v9_594), v9_c5, v9_s5 * v9_592);
-        let v9_600 = Self::__fma((-0.0768), v9_549, -v9_599);
-        let v9_602 = Self::__fma((-0.0384), v9_554, -v9_596);
-        let v9_604 = Self::__fma(-(v9_c7), v9_602, v9_600 * v9_s7);
-        let v9_605 = Self::__fma(
-            0.054,
-            v9_567,
-            Self::__fma(
-                (-0.00044856),
-                v9_604,
-                Self::__fma(
-                    (-0.00101376),
-                    v9_596,
-                    Self::__fma(
-                        0.0000017622,
-                        v9_233,
-                        Self::__fma(
-                            0.00000793657186922407,
-                            v9_149,
-                            Self::__fma(
-                                (-0.0000054115225794551),
-                                v9_221,
-                                Self::__fma(
-                                    0.000001255968,
-                                    v9_227,
-                                    Self::__fma(
-                                        0.054,
-                                        v9_589,
-                                        Self::__fma(
-                                            (-0.000034449408),
-                                            v9_517,
-                                            Self::__fma(
-                                                0.0384,
-                                                v9_515,
-                                                Self::__fma((-0.054), v9_580, -v9_535),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
+        let v9_l188 = Self::__lvmul(v9_l187, v9_l22);
+        let v9_l191 = Self::__lvfma(
+            v9_l2,
+            v9_l160,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l157)),
+        );
+        let v9_l192 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l191), v9_l148);
+        let v9_l193 = Self::__ladd(v9_l141, v9_l151);
+        let v9_l195 = Self::__lvfma(
+            v9_l87,
+            v9_l193,
+            Self::__ladd(Self::__ladd(v9_l182, v9_l188), v9_l192),
+        );
+        let v9_l196 = Self::__lvmul(v9_l35, v9_l195);
+        let v9_l197 = Self::__lvmul(v9_l181, v9_l22);
+        let v9_l198 = Self::__lvmul(v9_l187, v9_l17);
+        let v9_l199 = Self::__lsub(v9_l197, v9_l198);
+        let v9_l200 = Self::__lvmul(v9_l0, v9_l199);
+        let v9_l201 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l148), v9_l148);
+        let v9_l204 = Self::__lvfma(v9_l0, v9_l179, Self::__lvmul(v9_l173, v9_l2));
+        let v9_l205 = Self::__lvmul(v9_l204, v9_l2);
+        let v9_l206 = Self::__ladd(v9_l158, v9_l161);
+        let v9_l207 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l206), v9_l206);
+        let v9_l208 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v9_l205, v9_l200), v9_l201),
+            v9_l207,
+        );
+        let v9_l209 = Self::__lvmul(v9_l208, v9_l45);
+        let v9_l210 = Self::__lsub(Self::__lneg(v9_l196), v9_l209);
+        let v9_l211 = Self::__lvmul(v9_l35, v9_l191);
+        let v9_l212 = Self::__lvmul(v9_l148, v9_l45);
+        let v9_l213 = Self::__lsub(v9_l212, v9_l211);
+        let v9_l214 = Self::__lvmul(Self::__lvmul(v9_l213, v9_l213), v9_l82);
+        let v9_l215 = Self::__lsub(
+            Self::__lsub(Self::__lneg(v9_l163), v9_l210),
+            v9_l214,
+        );
+        let v9_l216 = Self::__lvmul(v9_l215, v9_l37);
+        let v9_l217 = Self::__ladd(Self::__ladd(v9_l135, v9_l141), v9_l151);
+        let v9_l219 = Self::__lvmul(v9_l35, v9_l208);
+        let v9_l220 = Self::__lvmul(v9_l195, v9_l45);
+        let v9_l223 = Self::__lvfnma(
+            v9_l191,
+            v9_l45,
+            Self::__lneg(Self::__lvmul(v9_l35, v9_l148)),
+        );
+        let v9_l224 = Self::__lvmul(Self::__lvmul(v9_l213, v9_l223), v9_l82);
+        let v9_l225 = Self::__lvfma(
+            v9_l217,
+            v9_l82,
+            Self::__lsub(Self::__lsub(v9_l220, v9_l219), v9_l224),
+        );
+        let v9_l226 = Self::__lvmul(v9_l36, v9_l225);
+        let v9_l227 = Self::__lsub(v9_l226, v9_l216);
+        let v9_l230 = Self::__lvmul(v9_l223, v9_l36);
+        let v9_l231 = Self::__lvfnma(v9_l213, v9_l37, v9_l230);
+        let v9_l232 = Self::__lvmul(v9_l213, v9_l36);
+        let v9_l233 = Self::__lvmul(v9_l223, v9_l37);
+        let v9_l234 = Self::__ladd(v9_l232, v9_l233);
+        let v9_l235 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l29),
+            v9_l234,
+        );
+        let v9_l236 = Self::__lvfma(v9_l29, v9_l227, Self::__lsub(v9_l153, v9_l235));
+        let v9_l237 = Self::__lvmul(v9_l37, v9_l236);
+        let v9_l238 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l234),
+            v9_l234,
+        );
+        let v9_l239 = Self::__lanes(qd[3], qd[7], qd[11], qd[15]);
+        let v9_l240 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v9_l154, v9_l158), v9_l239),
+            v9_l161,
+        );
+        let v9_l241 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l240, v9_l240), v9_l80),
+            v9_l29,
+        );
+        let v9_l244 = Self::__lvfnma(
+            v9_l36,
+            v9_l215,
+            Self::__lneg(Self::__lvmul(v9_l225, v9_l37)),
+        );
+        let v9_l245 = Self::__lvmul(v9_l244, v9_l29);
+        let v9_l246 = Self::__lsub(
+            Self::__lsub(Self::__lneg(v9_l238), v9_l241),
+            v9_l245,
+        );
+        let v9_l247 = Self::__lvmul(v9_l246, v9_l36);
+        let v9_l248 = Self::__lsub(v9_l237, v9_l247);
+        let v9_l249 = Self::__lvmul(v9_l210, v9_l31);
+        let v9_l250 = Self::__lsub(Self::__lneg(v9_l248), v9_l249);
+        let v9_l251 = Self::__lvmul(v9_l35, v9_l250);
+        let v9_l252 = Self::__ladd(v9_l182, v9_l188);
+        let v9_l254 = Self::__lvmul(v9_l36, v9_l236);
+        let v9_l255 = Self::__lvmul(v9_l246, v9_l37);
+        let v9_l256 = Self::__lsub(v9_l220, v9_l219);
+        let v9_l258 = Self::__lvfma(v9_l31, v9_l256, Self::__ladd(v9_l254, v9_l255));
+        let v9_l259 = Self::__lvmul(v9_l258, v9_l45);
+        let v9_l260 = Self::__lvfma(v9_l27, v9_l252, Self::__ladd(v9_l251, v9_l259));
+        let v9_l262 = Self::__lvmul(Self::__lvmul(v9_l22, v9_l2), v9_l137);
+        let v9_l263 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l0, v9_l0), v9_l17),
+            v9_l137,
+        );
+        let v9_l264 = Self::__lvmul(v9_l144, v9_l157);
+        let v9_l265 = Self::__lsub(Self::__lsub(v9_l264, v9_l262), v9_l263);
+        let v9_l266 = Self::__lvmul(v9_l87, v9_l265);
+        let v9_l267 = Self::__lvmul(v9_l199, v9_l2);
+        let v9_l268 = Self::__lvmul(v9_l0, v9_l204);
+        let v9_l269 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l191), v9_l206);
+        let v9_l272 = Self::__lvfma(
+            v9_l140,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l150)),
+        );
+        let v9_l273 = Self::__lvmul(v9_l35, v9_l272);
+        let v9_l274 = Self::__lvmul(v9_l265, v9_l45);
+        let v9_l275 = Self::__lvmul(v9_l223, v9_l154);
+        let v9_l276 = Self::__lsub(Self::__ladd(v9_l274, v9_l275), v9_l273);
+        let v9_l278 = Self::__lvmul(Self::__lvmul(v9_l223, v9_l162), v9_l82);
+        let v9_l279 = Self::__lvfnma(
+            v9_l276,
+            v9_l82,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v9_l267, v9_l268), v9_l269),
+                    v9_l266,
+                ),
+                v9_l278,
+            ),
+        );
+        let v9_l280 = Self::__lvmul(v9_l279, v9_l29);
+        let v9_l281 = Self::__lsub(
+            Self::__ladd(Self::__ladd(v9_l267, v9_l268), v9_l269),
+            v9_l266,
+        );
+        let v9_l282 = Self::__lvmul(v9_l31, v9_l281);
+        let v9_l283 = Self::__ladd(v9_l267, v9_l268);
+        let v9_l285 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l231),
+            v9_l29,
+        );
+        let v9_l286 = Self::__lvmul(v9_l272, v9_l45);
+        let v9_l288 = Self::__lvmul(v9_l35, v9_l265);
+        let v9_l289 = Self::__lvfnma(
+            v9_l213,
+            v9_l154,
+            Self::__lsub(Self::__lneg(v9_l286), v9_l288),
+        );
+        let v9_l290 = Self::__lvmul(v9_l37, v9_l289);
+        let v9_l291 = Self::__lvmul(v9_l276, v9_l36);
+        let v9_l292 = Self::__lvmul(v9_l231, v9_l239);
+        let v9_l293 = Self::__ladd(Self::__ladd(v9_l290, v9_l291), v9_l292);
+        let v9_l294 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l293);
+        let v9_l295 = Self::__lvfma(
+            v9_l283,
+            v9_l27,
+            Self::__lsub(Self::__lsub(Self::__ladd(v9_l280, v9_l282), v9_l285), v9_l294),
+        );
+        let v9_l297 = Self::__lsub(v9_l205, v9_l200);
+        let v9_l299 = Self::__lvmul(v9_l258, v9_l35);
+        let v9_l300 = Self::__lvmul(v9_l250, v9_l45);
+        let v9_l301 = Self::__lsub(v9_l299, v9_l300);
+        let v9_l302 = Self::__lvfma(v9_l297, v9_l27, Self::__lneg(v9_l301));
+        let v9_l304 = Self::__lvfnma(v9_l302, v9_l0, Self::__lvmul(v9_l2, v9_l295));
+        let v9_l307 = Self::__lsub(Self::__ladd(v9_l262, v9_l263), v9_l264);
+        let v9_l308 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l2), v9_l307);
+        let v9_l309 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l191), v9_l157);
+        let v9_l310 = Self::__ladd(v9_l146, v9_l147);
+        let v9_l311 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l310), v9_l0),
+            v9_l148,
+        );
+        let v9_l312 = Self::__lsub(
+            Self::__lsub(Self::__ladd(Self::__ladd(v9_l308, v9_l197), v9_l309), v9_l198),
+            v9_l311,
+        );
+        let v9_l313 = Self::__lvmul(v9_l35, v9_l312);
+        let v9_l314 = Self::__lsub(Self::__lneg(v9_l182), v9_l188);
+        let v9_l316 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l310), v9_l206),
+            v9_l2,
+        );
+        let v9_l317 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l148), v9_l157);
+        let v9_l318 = Self::__lfma(
+            v9_l317,
+            (-2.0),
+            Self::__lfma(v9_l316, (-2.0), Self::__lneg(Self::__lvmul(v9_l314, v9_l0))),
+        );
+        let v9_l319 = Self::__lvmul(v9_l318, v9_l45);
+        let v9_l320 = Self::__lsub(Self::__lneg(v9_l313), v9_l319);
+        let v9_l322 = Self::__lvmul(Self::__lvmul(v9_l82, v9_l2), v9_l307);
+        let v9_l323 = Self::__lvmul(v9_l35, v9_l318);
+        let v9_l324 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l35), v9_l0);
+        let v9_l325 = Self::__lvmul(v9_l157, v9_l45);
+        let v9_l326 = Self::__ladd(v9_l324, v9_l325);
+        let v9_l327 = Self::__lvmul(Self::__lvmul(v9_l326, v9_l223), v9_l82);
+        let v9_l328 = Self::__lvmul(v9_l312, v9_l45);
+        let v9_l329 = Self::__lvmul(v9_l35, v9_l157);
+        let v9_l330 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l0), v9_l45);
+        let v9_l331 = Self::__lsub(v9_l330, v9_l329);
+        let v9_l332 = Self::__lvmul(Self::__lvmul(v9_l213, v9_l331), v9_l82);
+        let v9_l333 = Self::__lsub(
+            Self::__lsub(Self::__lsub(Self::__ladd(v9_l322, v9_l328), v9_l323), v9_l327),
+            v9_l332,
+        );
+        let v9_l335 = Self::__lvmul(Self::__lvmul(v9_l326, v9_l213), v9_l82);
+        let v9_l336 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l310, v9_l162), v9_l82),
+            v9_l2,
+        );
+        let v9_l337 = Self::__lfma(
+            v9_l336,
+            (-2.0),
+            Self::__lfma(v9_l335, (-2.0), Self::__ladd(v9_l313, v9_l319)),
+        );
+        let v9_l339 = Self::__lvfnma(v9_l337, v9_l37, Self::__lvmul(v9_l36, v9_l333));
+        let v9_l343 = Self::__lvfnma(v9_l326, v9_l37, Self::__lvmul(v9_l36, v9_l331));
+        let v9_l344 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l343, v9_l80), v9_l29),
+            v9_l234,
+        );
+        let v9_l345 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l2),
+            v9_l307,
+        );
+        let v9_l348 = Self::__lvfma(v9_l326, v9_l36, Self::__lvmul(v9_l331, v9_l37));
+        let v9_l349 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l348, v9_l80), v9_l231),
+            v9_l29,
+        );
+        let v9_l350 = Self::__lvfma(
+            v9_l339,
+            v9_l29,
+            Self::__lsub(Self::__lsub(v9_l345, v9_l344), v9_l349),
+        );
+        let v9_l352 = Self::__lvmul(
+            Self::__lvmul(
+                Self::__lvmul(Self::__lvmul(v9_l310, v9_l240), v9_l80),
+                v9_l29,
+            ),
+            v9_l2,
+        );
+        let v9_l353 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l348, v9_l80), v9_l29),
+            v9_l234,
+        );
+        let v9_l356 = Self::__lvfnma(
+            v9_l36,
+            v9_l337,
+            Self::__lneg(Self::__lvmul(v9_l37, v9_l333)),
+        );
+        let v9_l358 = Self::__lfma(
+            v9_l353,
+            (-2.0),
+            Self::__lfma(v9_l352, (-2.0), Self::__lneg(Self::__lvmul(v9_l29, v9_l356))),
+        );
+        let v9_l360 = Self::__lvfma(
+            v9_l358,
+            v9_l36,
+            Self::__lvfnma(v9_l350, v9_l37, Self::__lneg(Self::__lvmul(v9_l31, v9_l320))),
+        );
+        let v9_l361 = Self::__lvmul(v9_l35, v9_l360);
+        let v9_l362 = Self::__lsub(v9_l328, v9_l323);
+        let v9_l364 = Self::__lvmul(v9_l358, v9_l37);
+        let v9_l365 = Self::__lvmul(v9_l350, v9_l36);
+        let v9_l366 = Self::__lvfma(v9_l362, v9_l31, Self::__ladd(v9_l364, v9_l365));
+        let v9_l367 = Self::__lvmul(v9_l366, v9_l45);
+        let v9_l368 = Self::__lvfma(v9_l199, v9_l27, Self::__ladd(v9_l361, v9_l367));
+        let v9_l370 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l343, v9_l240), v9_l80),
+            v9_l29,
+        );
+        let v9_l371 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l310), v9_l0),
+            v9_l206,
+        );
+        let v9_l372 = Self::__lvmul(v9_l314, v9_l2);
+        let v9_l374 = Self::__lvfma(v9_l144, v9_l310, Self::__lsub(v9_l143, v9_l142));
+        let v9_l375 = Self::__lvmul(v9_l87, v9_l374);
+        let v9_l376 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l310), v9_l191),
+            v9_l2,
+        );
+        let v9_l378 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l0), v9_l307);
+        let v9_l380 = Self::__lvfma(
+            v9_l154,
+            v9_l331,
+            Self::__lvfma(v9_l45, v9_l374, v9_l378),
+        );
+        let v9_l382 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l310, v9_l223), v9_l82),
+            v9_l2,
+        );
+        let v9_l383 = Self::__lvmul(Self::__lvmul(v9_l162, v9_l331), v9_l82);
+        let v9_l384 = Self::__lvfnma(
+            v9_l380,
+            v9_l82,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(Self::__ladd(v9_l372, v9_l376), v9_l371),
+                        v9_l375,
                     ),
+                    v9_l382,
+                ),
+                v9_l383,
+            ),
+        );
+        let v9_l385 = Self::__lvmul(v9_l384, v9_l29);
+        let v9_l386 = Self::__lvmul(Self::__lvmul(v9_l314, v9_l27), v9_l2);
+        let v9_l387 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v9_l372, v9_l376), v9_l371),
+            v9_l375,
+        );
+        let v9_l388 = Self::__lvmul(v9_l31, v9_l387);
+        let v9_l392 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l307), v9_l45);
+        let v9_l393 = Self::__lvfnma(
+            v9_l326,
+            v9_l154,
+            Self::__lvfnma(v9_l35, v9_l374, v9_l392),
+        );
+        let v9_l396 = Self::__lvfma(
+            v9_l343,
+            v9_l239,
+            Self::__lvfma(v9_l393, v9_l37, Self::__lvmul(v9_l380, v9_l36)),
+        );
+        let v9_l397 = Self::__lvmul(Self::__lvmul(v9_l396, v9_l80), v9_l29);
+        let v9_l398 = Self::__lvmul(
+            Self::__lvmul(
+                Self::__lvmul(Self::__lvmul(v9_l310, v9_l80), v9_l231),
+                v9_l29,
+            ),
+            v9_l2,
+        );
+        let v9_l399 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v9_l385, v9_l386), v9_l388),
+                    v9_l370,
+                ),
+                v9_l397,
+            ),
+            v9_l398,
+        );
+        let v9_l403 = Self::__lvmul(Self::__lvmul(v9_l314, v9_l0), v9_l27);
+        let v9_l404 = Self::__lvfma(
+            v9_l360,
+            v9_l45,
+            Self::__lvfnma(v9_l35, v9_l366, Self::__lneg(v9_l403)),
+        );
+        let v9_l406 = Self::__lvfnma(v9_l0, v9_l404, Self::__lvmul(v9_l399, v9_l2));
+        let v9_l408 = Self::__lvfnma(
+            v9_l406,
+            v9_l17,
+            Self::__lvfma(
+                v9_l368,
+                v9_l22,
+                Self::__lvfnma(
+                    v9_l304,
+                    v9_l22,
+                    Self::__lneg(Self::__lvmul(v9_l260, v9_l17)),
                 ),
             ),
         );
-        let v9_606 = v9_c7 * v9_573;
-        let v9_607 = v9_82 * v9_82;
-        let v9_608 = v9_76 * v9_255;
-        let v9_609 = Self::__fma((-0.00044856), v9_608, (-0.00044856) * v9_607);
-        let v9_611 = Self::__fma(
-            -(v9_609),
-            v9_s7,
-            Self::__fma((-0.00089712), v9_606, -v9_577),
-        );
-        let v9_612 = v9_s5 * v9_611;
-        let v9_613 = v9_s7 * v9_573;
-        let v9_615 = Self::__fma(v9_c7, v9_609, v9_583);
-        let v9_616 = Self::__fma((-0.00089712), v9_613, v9_615);
-        let v9_617 = v9_616 * v9_c5;
-        let v9_622 = Self::__fma(v9_82, v9_253, v9_181 * v9_255);
-        let v9_623 = Self::__fma(v9_82, v9_164, v9_622);
-        let v9_624 = Self::__fma(v9_76, v9_261, v9_623);
-        let v9_625 = -v9_596;
-        let v9_626 = Self::__fma((-0.0384), v9_587, -v9_625);
-        let v9_628 = Self::__fma((-0.0384), v9_578, -v9_599);
-        let v9_630 = Self::__fma(v9_628, v9_s7, v9_626 * v9_c7);
-        let v9_631 = Self::__fma(
-            (-0.00044856),
-            v9_630,
-            Self::__fma(
-                0.0384,
-                v9_615,
-                Self::__fma(
-                    0.0000017622,
-                    v9_160,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_257,
-                        Self::__fma(
-                            (-0.000034449408),
-                            v9_613,
-                            Self::__fma(
-                                0.054,
-                                v9_617,
-                                Self::__fma(0.054, v9_612, -v9_624),
-                            ),
-                        ),
-                    ),
-                ),
+        let v9_l412 = Self::__lvfma(v9_l399, v9_l0, Self::__lvmul(v9_l2, v9_l404));
+        let v9_l418 = Self::__lvfma(
+            v9_l406,
+            v9_l22,
+            Self::__lvfma(
+                v9_l260,
+                v9_l22,
+                Self::__lvfnma(v9_l304, v9_l17, Self::__lvmul(v9_l368, v9_l17)),
             ),
         );
-        let v9_632 = -v9_441 + v9_463;
-        let v9_633 = Self::__fma((-0.00004844448), v9_315, (-0.000034449408) * v9_s7);
-        let v9_635 = Self::__fma((-0.00004844448), v9_313, (-0.108) * v9_340);
-        let v9_637 = Self::__fma(v9_635, qd[2], Self::__fma(v9_633, qd[3], 3.0));
-        let v9_638 = Self::__fma((-0.00002422224), v9_313, (-0.054) * v9_340);
-        let v9_639 = qd[2] * v9_638;
-        let v9_640 = Self::__fma((-0.00002422224), v9_315, (-0.000034449408) * v9_s7);
-        let v9_641 = qd[3] * v9_640;
-        let v9_644 = (-0.00002422224) * v9_315;
-        let v9_647 = Self::__fma(qd[0], v9_459, v9_644 * qd[3]);
-        let v9_648 = Self::__fma(qd[0], v9_426, -v9_647);
-        let v9_649 = Self::__fma(qd[1], v9_635, -v9_648);
-        let v9_650 = Self::__fma(2.0, v9_639, v9_641 + v9_649);
-        let v9_651 = qd[2] * v9_644;
-        let v9_652 = Self::__fma((-0.00002422224), v9_315, (-0.000017224704) * v9_s7);
-        let v9_653 = v9_652 * qd[3];
-        let v9_658 = Self::__fma(-(qd[0]), v9_439, qd[2] * v9_640);
-        let v9_659 = Self::__fma(v9_633, qd[1], v9_658);
-        let v9_660 = Self::__fma(qd[0], v9_453, v9_659);
-        let v9_661 = Self::__fma(2.0, v9_653, v9_651 + v9_660);
-        let v9_662 = Self::__fma((-0.00044856), v9_509, (-0.0099449856) * v9_502);
-        let v9_663 = Self::__fma(
-            (-0.00101376),
-            v9_557,
-            Self::__fma(
-                (-0.00044856),
-                v9_560,
-                Self::__fma(
-                    (-0.00000793657186922407),
-                    v9_59,
-                    Self::__fma(
-                        0.0000017622,
-                        v9_97,
-                        Self::__fma(
-                            0.0000054115225794551,
-                            v9_48,
-                            Self::__fma(
-                                0.000001255968,
-                                v9_69,
-                                Self::__fma(
-                                    (-0.000034449408),
-                                    v9_517,
-                                    Self::__fma(0.0384, v9_515, -v9_535),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_664 = Self::__fma(
-            (-0.00044856),
-            v9_604,
-            Self::__fma(
-                (-0.00101376),
-                v9_596,
-                Self::__fma(
-                    0.0000017622,
-                    v9_233,
-                    Self::__fma(
-                        0.00000793657186922407,
-                        v9_149,
-                        Self::__fma(
-                            (-0.0000054115225794551),
-                            v9_221,
-                            Self::__fma(
-                                0.000001255968,
-                                v9_227,
-                                Self::__fma(
-                                    (-0.000034449408),
-                                    v9_517,
-                                    Self::__fma(0.0384, v9_515, -v9_535),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_665 = Self::__fma(
-            (-0.00044856),
-            v9_630,
-            Self::__fma(
-                0.0384,
-                v9_615,
-                Self::__fma(
-                    0.0000017622,
-                    v9_160,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_257,
-                        Self::__fma((-0.000034449408), v9_613, -v9_624),
-                    ),
-                ),
-            ),
-        );
-        let v9_666 = -v9_472 + v9_480;
-        let v9_667 = v9_641 - v9_649;
-        let v9_668 = v9_s7 * qd[3];
-        let v9_669 = Self::__fma((-0.000034449408), v9_668, 8.0);
-        let v9_670 = qd[2] * v9_s7;
-        let v9_675 = Self::__fma(qd[1], v9_640, qd[0] * v9_476);
-        let v9_676 = Self::__fma(qd[0], v9_470, -v9_675);
-        let v9_677 = Self::__fma(qd[1], v9_644, v9_676);
-        let v9_678 = Self::__fma(
-            (-0.000034449408),
-            v9_670,
-            Self::__fma((-0.000034449408), v9_668, -v9_677),
-        );
-        let v9_679 = (-0.00044856) * v9_509;
-        let v9_680 = Self::__fma(
-            (-0.00044856),
-            v9_560,
-            Self::__fma(0.0000017622, v9_97, Self::__fma(0.000001255968, v9_69, -v9_531)),
-        );
-        let v9_681 = Self::__fma(
-            (-0.00044856),
-            v9_604,
-            Self::__fma(
-                0.0000017622,
-                v9_233,
-                Self::__fma(0.000001255968, v9_227, -v9_531),
-            ),
-        );
-        let v9_682 = Self::__fma(
-            (-0.00044856),
-            v9_630,
-            Self::__fma(
-                0.0000017622,
-                v9_160,
-                Self::__fma(0.000001255968, v9_257, -v9_624),
-            ),
-        );
-        let v9_683 = v9_492 - v9_495;
-        let v9_684 = v9_651 - v9_660;
-        let v9_685 = Self::__fma(0.000034449408, v9_670, v9_677);
-        let v9_692 = (-0.08715574180663972) * v9_s690;
-        let v9_693 = v9_c687 * v9_692;
-        let v9_698 = v9_c690 * (-0.08715574180663972);
-        let v9_699 = v9_s695 * v9_698;
-        let v9_700 = v9_s687 * v9_699;
-        let v9_701 = Self::__fma((-9.81), v9_700, (-9.81) * v9_693);
-        let v9_708 = Self::__fma(-(v9_c687), v9_699, v9_s687 * v9_692);
-        let v9_709 = 9.81 * v9_708;
-        let v9_711 = Self::__fma(-(v9_c702), v9_709, v9_701 * v9_s702);
-        let v9_712 = Self::__fma(0.0280354104, v9_708, (-0.00071064) * v9_711);
-        let v9_716 = v9_c695 * v9_698;
-        let v9_718 = v9_c702 * v9_716;
-        let v9_719 = Self::__fma(0.0069713784, v9_718, 0.0280354104 * v9_716);
-        let v9_721 = v9_s702 * v9_716;
-        let v9_722 = v9_s687 * v9_721;
-        let v9_723 = Self::__fma(v9_719, v9_c687, (-0.0069713784) * v9_722);
-        let v9_726 = Self::__fma(
-            -(v9_723),
-            v9_c695,
-            Self::__fma(
-                v9_712,
-                v9_s695,
-                Self::__fma(0.005174775, v9_692, (-0.0575471277) * v9_698),
-            ),
-        );
-        let v9_729 = v9_c695 * qd[4];
-        let v9_731 = Self::__fma(
-            (-0.000000795929506936549),
-            v9_729,
-            0.00000118904291699917 * qd[5],
-        );
-        let v9_733 = v9_s695 * qd[4];
-        let v9_735 = Self::__fma(
-            0.00000118904291699917,
-            v9_733,
-            Self::__fma(
-                (-0.00000135226331844583),
-                v9_729,
-                0.00008136364755560046 * qd[5],
-            ),
-        );
-        let v9_736 = v9_735 * v9_733;
-        let v9_739 = Self::__fma(-(qd[5]), v9_c687, v9_s687 * v9_729);
-        let v9_742 = qd[6] + v9_733;
-        let v9_746 = qd[5] * v9_733;
-        let v9_748 = v9_c695 * qdd[4];
-        let v9_749 = v9_746 - v9_748;
-        let v9_754 = Self::__fma(-(v9_s687), qdd[5], v9_749 * v9_c687);
-        let v9_755 = Self::__fma(qd[6], v9_739, v9_754);
-        let v9_757 = Self::__fma(v9_739, v9_742, v9_755);
-        let v9_759 = qd[7] + v9_742;
-        let v9_760 = v9_739 * v9_c702;
-        let v9_763 = Self::__fma(v9_c687, v9_729, qd[5] * v9_s687);
-        let v9_764 = -v9_763;
-        let v9_766 = Self::__fma(-(v9_s702), v9_764, v9_760);
-        let v9_774 = Self::__fma(v9_749, v9_s687, v9_c687 * qdd[5]);
-        let v9_775 = Self::__fma(-(qd[6]), v9_764, -v9_774);
-        let v9_777 = Self::__fma(v9_s702, v9_775, v9_c702 * v9_755);
-        let v9_778 = Self::__fma(qd[7], v9_766, v9_777);
-        let v9_780 = Self::__fma(v9_759, v9_766, v9_778);
-        let v9_781 = Self::__fma((-0.00071064), v9_780, (-0.00285784) * v9_757);
-        let v9_782 = qd[5] * v9_729;
-        let v9_783 = v9_s695 * qdd[4];
-        let v9_784 = v9_782 + v9_783;
-        let v9_787 = v9_s695 * 0.996194698174074;
-        let v9_788 = qd[4] * qd[4];
-        let v9_789 = Self::__fma(
-            (-9.81),
-            v9_692,
-            Self::__fma(0.0399, qdd[4], (-0.005) * v9_788),
-        );
-        let v9_790 = v9_c695 * v9_789;
-        let v9_791 = v9_746 - v9_749;
-        let v9_792 = Self::__fma(
-            (-0.0514),
-            v9_757,
-            Self::__fma(0.0177, v9_791, Self::__fma((-9.81), v9_787, v9_790)),
-        );
-        let v9_794 = v9_739 * v9_s702;
-        let v9_795 = Self::__fma(v9_c702, v9_764, v9_794);
-        let v9_797 = Self::__fma(
-            (-0.000011283525),
-            v9_766,
-            Self::__fma(0.000008042076, v9_795, 0.0000457773746667 * v9_759),
-        );
-        let v9_798 = v9_797 * v9_766;
-        let v9_802 = Self::__fma(-(v9_s702), v9_755, v9_775 * v9_c702);
-        let v9_803 = Self::__fma(-(qd[7]), v9_795, v9_802);
-        let v9_806 = qdd[6] + v9_784;
-        let v9_807 = qdd[7] + v9_806;
-        let v9_808 = Self::__fma(0.0000052283, v9_795, 0.000011283525 * v9_759);
-        let v9_810 = Self::__fma(
-            v9_759,
-            v9_808,
-            Self::__fma(
-                0.000008042076,
-                v9_807,
-                Self::__fma(
-                    (-0.0000052283),
-                    v9_803,
-                    Self::__fma(
-                        0.000030060072,
-                        v9_778,
-                        Self::__fma((-0.00071064), v9_792, v9_798),
-                    ),
-                ),
-            ),
-        );
-        let v9_813 = Self::__fma(
-            (-0.0000052283),
-            v9_766,
-            Self::__fma(0.000030060072, v9_795, 0.000008042076 * v9_759),
-        );
-        let v9_815 = Self::__fma(
-            -(v9_813),
-            v9_759,
-            Self::__fma(
-                v9_797,
-                v9_795,
-                Self::__fma(0.000011283525, v9_807, 0.0000052283 * v9_778),
-            ),
-        );
-        let v9_817 = Self::__fma(-(v9_815), v9_c702, v9_810 * v9_s702);
-        let v9_820 = Self::__fma(
-            0.00000818299639785789,
-            v9_764,
-            Self::__fma(0.0001634989208592103, v9_742, (-0.000011844769255572) * v9_739),
-        );
-        let v9_822 = Self::__fma(
-            0.0001475724359823032,
-            v9_764,
-            Self::__fma(
-                0.00000818299639785789,
-                v9_742,
-                (-0.00000255404234759754) * v9_739,
-            ),
-        );
-        let v9_824 = Self::__fma(
-            -(v9_742),
-            v9_822,
-            Self::__fma(
-                v9_820,
-                v9_764,
-                Self::__fma(
-                    0.00000255404234759754,
-                    v9_755,
-                    Self::__fma(0.000011844769255572, v9_806, -v9_817),
-                ),
-            ),
-        );
-        let v9_826 = Self::__fma(0.0177, v9_791, Self::__fma((-9.81), v9_787, v9_790));
-        let v9_827 = (-0.00071064) * v9_780;
-        let v9_828 = v9_739 * v9_820;
-        let v9_829 = Self::__fma(
+        let v9_l420 = Self::__lvfma(v9_l418, v9_l2, Self::__lvmul(v9_l0, v9_l412));
+        let v9_l422 = Self::__lanes(
+            0.00000285079817622615,
             0.00000255404234759754,
-            v9_764,
-            0.000011844769255572 * v9_742,
+            0.00000285079817622615,
+            0.00000285079817622615,
         );
-        let v9_833 = Self::__fma(v9_810, v9_c702, v9_815 * v9_s702);
-        let v9_834 = Self::__fma(
-            v9_742,
-            v9_829,
-            Self::__fma(
-                0.0001475724359823032,
-                v9_755,
-                Self::__fma(
-                    (-0.0514),
-                    v9_827,
-                    Self::__fma(
-                        (-0.00000255404234759754),
-                        v9_775,
-                        Self::__fma(
-                            (-0.00285784),
-                            v9_826,
-                            Self::__fma(0.00000818299639785789, v9_806, v9_828 + v9_833),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_836 = Self::__fma(v9_834, v9_c687, v9_824 * v9_s687);
-        let v9_837 = Self::__fma(
-            -(qd[5]),
-            v9_731,
-            Self::__fma(
-                0.00000135226331844583,
-                qdd[5],
-                Self::__fma(
-                    0.00007675595589678412,
-                    v9_749,
-                    Self::__fma(
-                        0.000000795929506936549,
-                        v9_784,
-                        Self::__fma((-0.0177), v9_781, v9_736 + v9_836),
-                    ),
-                ),
-            ),
-        );
-        let v9_839 = v9_735 * v9_729;
-        let v9_840 = v9_s687 * v9_733;
-        let v9_842 = v9_c687 * v9_733;
-        let v9_844 = Self::__fma(
+        let v9_l423 = Self::__lvmul(v9_l223, v9_l422);
+        let v9_l424 = Self::__lanes(
+            0.0000054115225794551,
             0.00000818299639785789,
-            v9_729,
-            Self::__fma(0.0001475724359823032, v9_842, 0.00000255404234759754 * v9_840),
+            0.0000054115225794551,
+            0.0000054115225794551,
         );
-        let v9_848 = Self::__fma(-(v9_c702), v9_842, v9_s702 * v9_840);
-        let v9_851 = Self::__fma(v9_c702, v9_840, v9_s702 * v9_842);
-        let v9_852 = Self::__fma(
-            0.000011283525,
-            v9_851,
-            Self::__fma((-0.000008042076), v9_848, 0.0000457773746667 * v9_729),
+        let v9_l425 = Self::__lvmul(v9_l424, v9_l162);
+        let v9_l426 = Self::__lanes(
+            0.000027108908376807,
+            0.000043811817294825,
+            0.000027108908376807,
+            0.000027108908376807,
         );
-        let v9_854 = -v9_848;
-        let v9_857 = Self::__fma(
-            0.0000052283,
-            v9_851,
-            Self::__fma((-0.000030060072), v9_848, 0.000008042076 * v9_729),
-        );
-        let v9_859 = -v9_851;
-        let v9_863 = Self::__fma(-(qd[6]), v9_840, v9_784 * v9_c687);
-        let v9_868 = Self::__fma(qd[6], v9_842, v9_784 * v9_s687);
-        let v9_869 = -v9_868;
-        let v9_871 = Self::__fma(v9_869, v9_s702, v9_c702 * v9_863);
-        let v9_872 = Self::__fma(qd[7], v9_859, v9_871);
-        let v9_873 = Self::__fma(
-            -(v9_759),
-            v9_857,
-            Self::__fma(
-                -(v9_813),
-                v9_729,
-                Self::__fma(
-                    v9_854,
-                    v9_797,
-                    Self::__fma(
-                        v9_852,
-                        v9_795,
-                        Self::__fma(0.0000052283, v9_872, (-0.000011283525) * v9_749),
-                    ),
-                ),
-            ),
-        );
-        let v9_875 = v9_s695 * v9_789;
-        let v9_876 = v9_c695 * 0.996194698174074;
-        let v9_877 = Self::__fma((-0.0000052283), v9_848, 0.000011283525 * v9_729);
-        let v9_885 = Self::__fma(-(v9_854), qd[7], v9_869 * v9_c702);
-        let v9_886 = Self::__fma(v9_s702, v9_863, -v9_885);
-        let v9_889 = Self::__fma(v9_739, v9_729, v9_863);
-        let v9_890 = Self::__fma(v9_742, v9_840, -v9_889);
-        let v9_891 = Self::__fma(
-            v9_852,
-            v9_766,
-            Self::__fma(
-                v9_797,
-                v9_859,
-                Self::__fma(
-                    v9_808,
-                    v9_729,
-                    Self::__fma(
-                        v9_759,
-                        v9_877,
-                        Self::__fma(
-                            (-0.000036526896),
-                            v9_890,
-                            Self::__fma(
-                                0.0000052283,
-                                v9_886,
-                                Self::__fma(
-                                    0.000030060072,
-                                    v9_872,
-                                    Self::__fma(
-                                        (-0.000008042076),
-                                        v9_749,
-                                        Self::__fma(
-                                            0.000012578328,
-                                            v9_783,
-                                            Self::__fma(0.0069713784, v9_876, 0.00071064 * v9_875),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_894 = Self::__fma(
-            0.0001634989208592103,
-            v9_729,
-            Self::__fma(0.00000818299639785789, v9_842, 0.000011844769255572 * v9_840),
-        );
-        let v9_897 = Self::__fma(
-            v9_820,
-            v9_842,
-            Self::__fma(
-                v9_894,
-                v9_764,
-                Self::__fma(
-                    -(v9_822),
-                    v9_729,
-                    Self::__fma(
-                        -(v9_s702),
-                        v9_891,
-                        Self::__fma(
-                            v9_873,
-                            v9_c702,
-                            Self::__fma(
-                                -(v9_844),
-                                v9_742,
-                                Self::__fma(
-                                    0.00000255404234759754,
-                                    v9_863,
-                                    (-0.000011844769255572) * v9_749,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_899 = Self::__fma(
-            0.00000135226331844583,
-            v9_733,
-            0.00000118904291699917 * v9_729,
-        );
-        let v9_903 = Self::__fma(
-            0.000011844769255572,
-            v9_729,
-            0.00000255404234759754 * v9_842,
-        );
-        let v9_910 = Self::__fma(v9_859, v9_759, v9_872);
-        let v9_911 = Self::__fma(v9_766, v9_729, v9_910);
-        let v9_912 = Self::__fma(
-            -(v9_820),
-            v9_840,
-            Self::__fma(
-                v9_739,
-                v9_894,
-                Self::__fma(
-                    v9_s702,
-                    v9_873,
-                    Self::__fma(
-                        v9_742,
-                        v9_903,
-                        Self::__fma(
-                            v9_c702,
-                            v9_891,
-                            Self::__fma(
-                                v9_829,
-                                v9_729,
-                                Self::__fma(
-                                    0.000036526896,
-                                    v9_911,
-                                    Self::__fma(
-                                        0.00000255404234759754,
-                                        v9_868,
-                                        Self::__fma(
-                                            0.0001475724359823032,
-                                            v9_863,
-                                            Self::__fma(
-                                                (-0.00000818299639785789),
-                                                v9_749,
-                                                Self::__fma(
-                                                    0.000050583768,
-                                                    v9_783,
-                                                    Self::__fma(0.0280354104, v9_876, 0.00285784 * v9_875),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_914 = Self::__fma(
-            v9_912,
-            v9_c687,
-            Self::__fma(
-                v9_899,
-                v9_733,
-                Self::__fma(
-                    v9_897,
-                    v9_s687,
-                    Self::__fma(
-                        (-0.000050583768),
-                        v9_890,
-                        Self::__fma(
-                            0.000012578328,
-                            v9_911,
-                            Self::__fma(
-                                0.00007675595589678412,
-                                v9_784,
-                                Self::__fma(
-                                    (-0.000001591859013873098),
-                                    v9_746,
-                                    Self::__fma(0.000000795929506936549, v9_748, v9_839),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_916 = v9_854 * v9_766;
-        let v9_917 = v9_859 * v9_795;
-        let v9_918 = Self::__fma(
-            (-0.00071064),
-            v9_749,
-            Self::__fma((-0.00071064), v9_917, (-0.00071064) * v9_916),
-        );
-        let v9_920 = v9_759 * v9_729;
-        let v9_921 = v9_854 * v9_795;
-        let v9_922 = Self::__fma((-0.00142128), v9_921, (-0.00142128) * v9_920);
-        let v9_924 = Self::__fma(v9_s702, v9_922, v9_c702 * v9_918);
-        let v9_927 = Self::__fma(v9_764, v9_840, -v9_749);
-        let v9_928 = Self::__fma(v9_739, v9_842, -v9_927);
-        let v9_929 = Self::__fma((-0.00285784), v9_928, v9_924);
-        let v9_930 = v9_929 * v9_s687;
-        let v9_932 = qd[4] * qd[4] * v9_s695 * v9_s695;
-        let v9_933 = qd[4] * qd[4] * v9_c695 * v9_c695;
-        let v9_934 = Self::__fma(
-            (-0.005),
-            qdd[4],
-            Self::__fma(
-                (-0.0399),
-                v9_788,
-                Self::__fma(
-                    9.81,
-                    v9_698,
-                    Self::__fma((-0.0177), v9_933, (-0.0177) * v9_932),
-                ),
-            ),
-        );
-        let v9_936 = Self::__fma(
-            0.0177,
-            v9_784,
-            Self::__fma(9.81, v9_876, Self::__fma((-0.0177), v9_782, v9_875)),
-        );
-        let v9_938 = Self::__fma(-(v9_c687), v9_936, v9_934 * v9_s687);
-        let v9_939 = v9_739 * v9_764;
-        let v9_940 = v9_939 - v9_806;
-        let v9_941 = Self::__fma((-0.0514), v9_940, -v9_938);
-        let v9_945 = Self::__fma(v9_934, v9_c687, v9_s687 * v9_936);
-        let v9_946 = -v9_945;
-        let v9_949 = Self::__fma(v9_742, v9_742, v9_764 * v9_764);
-        let v9_950 = Self::__fma((-0.0514), v9_949, -v9_946);
-        let v9_952 = Self::__fma(-(v9_s702), v9_950, v9_941 * v9_c702);
-        let v9_953 = Self::__fma(
+        let v9_l427 = Self::__lvmul(v9_l213, v9_l426);
+        let v9_l428 = Self::__lsub(Self::__ladd(v9_l425, v9_l427), v9_l423);
+        let v9_l429 = Self::__lvmul(v9_l428, v9_l331);
+        let v9_l430 = Self::__lanes(
+            0.0000148386162019941,
             0.000000795929506936549,
-            v9_733,
-            Self::__fma(
-                (-0.00007675595589678412),
-                v9_729,
-                0.00000135226331844583 * qd[5],
+            0.0000148386162019941,
+            0.0000148386162019941,
+        );
+        let v9_l432 = Self::__lanes(
+            0.0000042343545689576,
+            0.00000135226331844583,
+            0.0000042343545689576,
+            0.0000042343545689576,
+        );
+        let v9_l434 = Self::__lanes(
+            0.0000808728875979549,
+            0.0000043875110939419,
+            0.0000808728875979549,
+            0.0000808728875979549,
+        );
+        let v9_l436 = Self::__lvfma(
+            v9_l434,
+            v9_l148,
+            Self::__lvfma(v9_l432, v9_l191, Self::__lvmul(v9_l430, v9_l206)),
+        );
+        let v9_l437 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l0), v9_l436);
+        let v9_l439 = Self::__lanes(
+            0.0000017622,
+            0.000011283525,
+            0.0000017622,
+            0.0000017622,
+        );
+        let v9_l443 = Self::__lvfnma(
+            v9_l348,
+            v9_l239,
+            Self::__lvfnma(v9_l380, v9_l37, Self::__lvmul(v9_l393, v9_l36)),
+        );
+        let v9_l444 = Self::__lvmul(v9_l439, v9_l443);
+        let v9_l445 = Self::__ladd(v9_l361, v9_l367);
+        let v9_l448 = Self::__lvmul(Self::__lvmul(v9_l424, v9_l310), v9_l2);
+        let v9_l450 = Self::__lvfnma(
+            v9_l422,
+            v9_l331,
+            Self::__lvfma(v9_l326, v9_l426, v9_l448),
+        );
+        let v9_l451 = Self::__lvmul(v9_l450, v9_l223);
+        let v9_l452 = Self::__lanes(
+            0.0000149716294427206,
+            0.0000166059448592103,
+            0.0000149716294427206,
+            0.0000149716294427206,
+        );
+        let v9_l453 = Self::__lvmul(Self::__lvmul(v9_l452, v9_l2), v9_l307);
+        let v9_l454 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l339), v9_l29);
+        let v9_l455 = Self::__lanes(
+            0.00000793657186922407,
+            0.000011844769255572,
+            0.00000793657186922407,
+            0.00000793657186922407,
+        );
+        let v9_l456 = Self::__lvmul(v9_l393, v9_l455);
+        let v9_l457 = Self::__lanes(
+            0.0000285700490570738,
+            0.00000465422984297958,
+            0.0000285700490570738,
+            0.0000285700490570738,
+        );
+        let v9_l458 = Self::__lvmul(Self::__lvmul(v9_l457, v9_l2), v9_l307);
+        let v9_l459 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l80), v9_l29);
+        let v9_l460 = Self::__lanes(
+            0.000008972421818181819,
+            0.00003669447521346259,
+            0.000008972421818181819,
+            0.000008972421818181819,
+        );
+        let v9_l461 = Self::__ladd(v9_l459, v9_l460);
+        let v9_l462 = Self::__lvmul(Self::__lvmul(v9_l461, v9_l2), v9_l307);
+        let v9_l463 = Self::__lanes(
+            0.0000266287347075153,
+            0.0000431323573125218,
+            0.0000266287347075153,
+            0.0000266287347075153,
+        );
+        let v9_l465 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l455), v9_l2);
+        let v9_l467 = Self::__lvfma(
+            v9_l326,
+            v9_l422,
+            Self::__lvfnma(v9_l331, v9_l463, v9_l465),
+        );
+        let v9_l468 = Self::__lvmul(v9_l213, v9_l467);
+        let v9_l469 = Self::__lvmul(v9_l213, v9_l422);
+        let v9_l470 = Self::__lvmul(v9_l162, v9_l455);
+        let v9_l471 = Self::__lvmul(v9_l223, v9_l463);
+        let v9_l472 = Self::__lsub(Self::__ladd(v9_l469, v9_l470), v9_l471);
+        let v9_l473 = Self::__lvmul(v9_l326, v9_l472);
+        let v9_l474 = Self::__lanes(
+            0.0000214347646011766,
+            0.00000118904291699917,
+            0.0000214347646011766,
+            0.0000214347646011766,
+        );
+        let v9_l477 = Self::__lanes(
+            0.0000796647061621031,
+            0.00000434097290977866,
+            0.0000796647061621031,
+            0.0000796647061621031,
+        );
+        let v9_l479 = Self::__lvfma(
+            v9_l191,
+            v9_l477,
+            Self::__lvfma(v9_l432, v9_l148, Self::__lvmul(v9_l474, v9_l206)),
+        );
+        let v9_l481 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l430), v9_l2);
+        let v9_l482 = Self::__lvmul(Self::__lvmul(v9_l432, v9_l310), v9_l0);
+        let v9_l483 = Self::__lvmul(v9_l434, v9_l157);
+        let v9_l484 = Self::__lsub(Self::__ladd(v9_l481, v9_l483), v9_l482);
+        let v9_l486 = Self::__ladd(v9_l364, v9_l365);
+        let v9_l487 = Self::__lvmul(v9_l486, v9_l82);
+        let v9_l488 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l474), v9_l2);
+        let v9_l489 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l0), v9_l477);
+        let v9_l490 = Self::__lvmul(v9_l432, v9_l157);
+        let v9_l491 = Self::__lsub(Self::__ladd(v9_l488, v9_l490), v9_l489);
+        let v9_l493 = Self::__lanes(
+            0.000005669248,
+            0.0000338903173333,
+            0.000005669248,
+            0.000005669248,
+        );
+        let v9_l495 = Self::__lanes(
+            0.0000012936,
+            0.0000052283,
+            0.0000012936,
+            0.0000012936,
+        );
+        let v9_l497 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l439), v9_l2);
+        let v9_l498 = Self::__lvfma(
+            v9_l495,
+            v9_l348,
+            Self::__lvfnma(v9_l343, v9_l493, v9_l497),
+        );
+        let v9_l499 = Self::__lvmul(v9_l498, v9_l234);
+        let v9_l500 = Self::__lvmul(v9_l495, v9_l234);
+        let v9_l501 = Self::__lvmul(v9_l493, v9_l231);
+        let v9_l502 = Self::__lvmul(v9_l240, v9_l439);
+        let v9_l503 = Self::__lsub(Self::__ladd(v9_l500, v9_l502), v9_l501);
+        let v9_l504 = Self::__lvmul(v9_l348, v9_l503);
+        let v9_l505 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l474), v9_l307);
+        let v9_l506 = Self::__lanes(
+            0.000001255968,
+            0.000008042076,
+            0.000001255968,
+            0.000001255968,
+        );
+        let v9_l507 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l506), v9_l2);
+        let v9_l508 = Self::__lanes(
+            0.000010024357818181818,
+            0.00005486748988006259,
+            0.000010024357818181818,
+            0.000010024357818181818,
+        );
+        let v9_l509 = Self::__ladd(v9_l459, v9_l508);
+        let v9_l512 = Self::__lvfnma(
+            v9_l495,
+            v9_l343,
+            Self::__lvfma(v9_l509, v9_l348, v9_l507),
+        );
+        let v9_l513 = Self::__lvmul(v9_l231, v9_l512);
+        let v9_l514 = Self::__lvmul(v9_l424, v9_l380);
+        let v9_l515 = Self::__lvmul(v9_l495, v9_l231);
+        let v9_l516 = Self::__lvmul(v9_l509, v9_l234);
+        let v9_l517 = Self::__lvmul(v9_l240, v9_l506);
+        let v9_l518 = Self::__lsub(Self::__ladd(v9_l516, v9_l517), v9_l515);
+        let v9_l519 = Self::__lvmul(v9_l518, v9_l343);
+        let v9_l520 = Self::__lvmul(v9_l396, v9_l506);
+        let v9_l521 = Self::__lvfnma(
+            v9_l491,
+            v9_l148,
+            Self::__lvfma(
+                v9_l191,
+                v9_l484,
+                Self::__lvfnma(
+                    v9_l479,
+                    v9_l157,
+                    Self::__lvfma(
+                        v9_l87,
+                        v9_l445,
+                        Self::__lvfma(
+                            v9_l430,
+                            v9_l374,
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__lsub(
+                                                        Self::__lsub(
+                                                            Self::__lsub(
+                                                                Self::__lsub(
+                                                                    Self::__lsub(
+                                                                        Self::__lsub(
+                                                                            Self::__ladd(
+                                                                                Self::__ladd(
+                                                                                    Self::__ladd(
+                                                                                        Self::__ladd(
+                                                                                            Self::__ladd(Self::__ladd(v9_l453, v9_l454), v9_l458),
+                                                                                            v9_l462,
+                                                                                        ),
+                                                                                        v9_l487,
+                                                                                    ),
+                                                                                    v9_l514,
+                                                                                ),
+                                                                                v9_l520,
+                                                                            ),
+                                                                            v9_l429,
+                                                                        ),
+                                                                        v9_l437,
+                                                                    ),
+                                                                    v9_l444,
+                                                                ),
+                                                                v9_l451,
+                                                            ),
+                                                            v9_l456,
+                                                        ),
+                                                        v9_l468,
+                                                    ),
+                                                    v9_l473,
+                                                ),
+                                                v9_l499,
+                                            ),
+                                            v9_l504,
+                                        ),
+                                        v9_l505,
+                                    ),
+                                    v9_l513,
+                                ),
+                                v9_l519,
+                            ),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v9_955 = -v9_938;
-        let v9_956 = v9_795 * v9_795;
-        let v9_957 = v9_759 * v9_759;
-        let v9_958 = Self::__fma((-0.00071064), v9_957, (-0.00071064) * v9_956);
-        let v9_960 = v9_795 * v9_766;
-        let v9_962 = Self::__fma((-0.00071064), v9_960, 0.00071064 * v9_807);
-        let v9_964 = Self::__fma(v9_962, v9_c702, v9_958 * v9_s702);
-        let v9_969 = Self::__fma((-0.00285784), v9_940, v9_964);
-        let v9_973 = Self::__fma(-(v9_s702), v9_962, v9_958 * v9_c702);
-        let v9_974 = -v9_973;
-        let v9_975 = Self::__fma((-0.00285784), v9_949, -v9_974);
-        let v9_977 = Self::__fma(v9_975, v9_s687, v9_969 * v9_c687);
-        let v9_979 = Self::__fma(
-            -(v9_764),
-            v9_829,
-            Self::__fma(
-                -(v9_813),
-                v9_766,
-                Self::__fma(
-                    -(v9_739),
-                    v9_822,
-                    Self::__fma(
-                        qd[5],
-                        v9_953,
-                        Self::__fma(
-                            -(v9_808),
-                            v9_795,
-                            Self::__fma(
-                                0.0177,
-                                v9_977,
-                                Self::__fma(
-                                    0.00000118904291699917,
-                                    qdd[5],
-                                    Self::__fma(
-                                        0.0000457773746667,
-                                        v9_807,
-                                        Self::__fma(
-                                            (-0.000011283525),
-                                            v9_803,
-                                            Self::__fma(
-                                                0.00000818299639785789,
-                                                v9_755,
-                                                Self::__fma(
-                                                    0.0514,
-                                                    v9_964,
-                                                    Self::__fma(
-                                                        (-0.000011844769255572),
-                                                        v9_775,
-                                                        Self::__fma(
-                                                            0.00285784,
-                                                            v9_955,
-                                                            Self::__fma(
-                                                                0.000000795929506936549,
-                                                                v9_749,
-                                                                Self::__fma(
-                                                                    0.000008042076,
-                                                                    v9_778,
-                                                                    Self::__fma(
-                                                                        0.00071064,
-                                                                        v9_952,
-                                                                        Self::__fma(0.0001634989208592103, v9_806, v9_839),
+        let v9_l526 = Self::__lvfnma(
+            v9_l223,
+            v9_l455,
+            Self::__lvfma(v9_l424, v9_l213, Self::__lvmul(v9_l452, v9_l162)),
+        );
+        let v9_l532 = Self::__lvfma(
+            v9_l234,
+            v9_l506,
+            Self::__lvfma(
+                v9_l240,
+                v9_l461,
+                Self::__lneg(Self::__lvmul(v9_l439, v9_l231)),
+            ),
+        );
+        let v9_l534 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l461), v9_l2);
+        let v9_l537 = Self::__lvfma(
+            v9_l348,
+            v9_l506,
+            Self::__lvfnma(v9_l343, v9_l439, v9_l534),
+        );
+        let v9_l541 = Self::__lvmul(Self::__lvmul(v9_l518, v9_l310), v9_l2);
+        let v9_l543 = Self::__lvmul(Self::__lvmul(v9_l439, v9_l2), v9_l307);
+        let v9_l544 = Self::__lvfma(
+            v9_l396,
+            v9_l495,
+            Self::__lvfnma(
+                v9_l240,
+                v9_l512,
+                Self::__lvfnma(
+                    v9_l443,
+                    v9_l493,
+                    Self::__lvfma(
+                        v9_l537,
+                        v9_l234,
+                        Self::__lvfma(v9_l532, v9_l348, Self::__lsub(v9_l543, v9_l541)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l547 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l428), v9_l2);
+        let v9_l550 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l452), v9_l2);
+        let v9_l551 = Self::__lvfnma(
+            v9_l331,
+            v9_l455,
+            Self::__lvfma(v9_l424, v9_l326, v9_l550),
+        );
+        let v9_l553 = Self::__lvmul(Self::__lvmul(v9_l506, v9_l2), v9_l307);
+        let v9_l558 = Self::__lvmul(Self::__lvmul(v9_l384, v9_l80), v9_l29);
+        let v9_l560 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l503), v9_l2);
+        let v9_l561 = Self::__lvfma(
+            v9_l396,
+            v9_l509,
+            Self::__lvfma(
+                v9_l240,
+                v9_l498,
+                Self::__lvfnma(
+                    v9_l495,
+                    v9_l443,
+                    Self::__lvfma(
+                        v9_l532,
+                        v9_l343,
+                        Self::__lvfma(
+                            v9_l537,
+                            v9_l231,
+                            Self::__lsub(Self::__ladd(v9_l553, v9_l560), v9_l558),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l564 = Self::__lvmul(Self::__lvmul(v9_l455, v9_l2), v9_l307);
+        let v9_l565 = Self::__lvfnma(
+            v9_l450,
+            v9_l162,
+            Self::__lvfnma(
+                v9_l561,
+                v9_l37,
+                Self::__lvfma(
+                    v9_l213,
+                    v9_l551,
+                    Self::__lvfma(
+                        v9_l380,
+                        v9_l422,
+                        Self::__lvfma(
+                            v9_l36,
+                            v9_l544,
+                            Self::__lvfnma(
+                                v9_l393,
+                                v9_l463,
+                                Self::__lvfma(
+                                    v9_l526,
+                                    v9_l326,
+                                    Self::__lsub(v9_l564, v9_l547),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l568 = Self::__lvmul(Self::__lvmul(v9_l474, v9_l2), v9_l307);
+        let v9_l572 = Self::__lvfma(
+            v9_l430,
+            v9_l148,
+            Self::__lvfma(v9_l191, v9_l474, Self::__lvmul(v9_l457, v9_l206)),
+        );
+        let v9_l574 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l0), v9_l474);
+        let v9_l575 = Self::__lvmul(v9_l430, v9_l157);
+        let v9_l576 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l457), v9_l2);
+        let v9_l577 = Self::__lsub(Self::__ladd(v9_l575, v9_l576), v9_l574);
+        let v9_l579 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l436), v9_l2);
+        let v9_l585 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l472), v9_l2);
+        let v9_l586 = Self::__lvmul(Self::__lvmul(v9_l424, v9_l2), v9_l307);
+        let v9_l588 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v9_l385, v9_l370), v9_l397),
+            v9_l398,
+        );
+        let v9_l592 = Self::__lvfma(
+            v9_l561,
+            v9_l36,
+            Self::__lvfma(
+                v9_l223,
+                v9_l551,
+                Self::__lvfnma(
+                    v9_l588,
+                    v9_l82,
+                    Self::__lvfma(
+                        v9_l380,
+                        v9_l426,
+                        Self::__lvfma(
+                            v9_l162,
+                            v9_l467,
+                            Self::__lvfnma(
+                                v9_l393,
+                                v9_l422,
+                                Self::__lvfma(
+                                    v9_l526,
+                                    v9_l331,
+                                    Self::__lvfma(
+                                        v9_l37,
+                                        v9_l544,
+                                        Self::__ladd(v9_l585, v9_l586),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l594 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l477), v9_l307);
+        let v9_l595 = Self::__lvfnma(
+            v9_l35,
+            v9_l592,
+            Self::__lvfma(
+                v9_l432,
+                v9_l374,
+                Self::__lvfma(
+                    v9_l148,
+                    v9_l577,
+                    Self::__lvfma(
+                        v9_l572,
+                        v9_l157,
+                        Self::__lvfnma(
+                            v9_l484,
+                            v9_l206,
+                            Self::__lvfma(
+                                v9_l565,
+                                v9_l45,
+                                Self::__lsub(Self::__lsub(v9_l568, v9_l579), v9_l594),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l597 = Self::__lvfma(v9_l2, v9_l595, Self::__lvmul(v9_l0, v9_l521));
+        let v9_l601 = Self::__lvfnma(v9_l0, v9_l595, Self::__lvmul(v9_l521, v9_l2));
+        let v9_l610 = Self::__lvmul(v9_l276, v9_l37);
+        let v9_l611 = Self::__lvmul(v9_l36, v9_l289);
+        let v9_l613 = Self::__lvfnma(v9_l234, v9_l239, Self::__lsub(v9_l611, v9_l610));
+        let v9_l617 = Self::__lvmul(Self::__lvmul(v9_l279, v9_l80), v9_l29);
+        let v9_l619 = Self::__lvmul(v9_l532, v9_l231);
+        let v9_l620 = Self::__lvfma(
+            v9_l506,
+            v9_l152,
+            Self::__lvfma(
+                v9_l509,
+                v9_l293,
+                Self::__lvfma(
+                    v9_l240,
+                    v9_l503,
+                    Self::__lvfnma(v9_l495, v9_l613, Self::__lsub(v9_l619, v9_l617)),
+                ),
+            ),
+        );
+        let v9_l621 = Self::__lvmul(v9_l620, v9_l37);
+        let v9_l627 = Self::__lvfma(
+            v9_l532,
+            v9_l234,
+            Self::__lvfnma(
+                v9_l518,
+                v9_l240,
+                Self::__lvfnma(
+                    v9_l613,
+                    v9_l493,
+                    Self::__lvfma(v9_l439, v9_l152, Self::__lvmul(v9_l495, v9_l293)),
+                ),
+            ),
+        );
+        let v9_l628 = Self::__lvmul(v9_l627, v9_l36);
+        let v9_l629 = Self::__lsub(v9_l621, v9_l628);
+        let v9_l633 = Self::__lvfma(
+            v9_l217,
+            v9_l455,
+            Self::__lvfma(
+                v9_l526,
+                v9_l213,
+                Self::__lvfma(
+                    v9_l276,
+                    v9_l422,
+                    Self::__lvfnma(
+                        v9_l463,
+                        v9_l289,
+                        Self::__lvfnma(v9_l428, v9_l162, Self::__lneg(v9_l629)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l634 = Self::__lvmul(v9_l633, v9_l45);
+        let v9_l635 = Self::__lvmul(v9_l627, v9_l37);
+        let v9_l637 = Self::__lvmul(v9_l526, v9_l223);
+        let v9_l640 = Self::__lvmul(v9_l36, v9_l620);
+        let v9_l641 = Self::__lsub(Self::__lsub(v9_l280, v9_l285), v9_l294);
+        let v9_l644 = Self::__lvfma(
+            v9_l276,
+            v9_l426,
+            Self::__lvfnma(
+                v9_l641,
+                v9_l82,
+                Self::__lvfma(
+                    v9_l472,
+                    v9_l162,
+                    Self::__lvfnma(
+                        v9_l422,
+                        v9_l289,
+                        Self::__lvfma(
+                            v9_l424,
+                            v9_l217,
+                            Self::__ladd(Self::__ladd(v9_l635, v9_l637), v9_l640),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l645 = Self::__lvmul(v9_l35, v9_l644);
+        let v9_l646 = Self::__lsub(v9_l645, v9_l634);
+        let v9_l647 = Self::__lvfma(
+            v9_l193,
+            v9_l474,
+            Self::__lvfnma(
+                v9_l436,
+                v9_l206,
+                Self::__lvfma(
+                    v9_l572,
+                    v9_l148,
+                    Self::__lvfma(
+                        v9_l272,
+                        v9_l477,
+                        Self::__lvfma(v9_l432, v9_l265, Self::__lneg(v9_l646)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l650 = Self::__ladd(v9_l254, v9_l255);
+        let v9_l654 = Self::__ladd(v9_l251, v9_l259);
+        let v9_l662 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l227);
+        let v9_l669 = Self::__lvfnma(
+            v9_l518,
+            v9_l231,
+            Self::__lvfnma(
+                v9_l455,
+                v9_l289,
+                Self::__lvfnma(
+                    v9_l234,
+                    v9_l503,
+                    Self::__lvfma(
+                        v9_l452,
+                        v9_l217,
+                        Self::__lvfma(
+                            v9_l430,
+                            v9_l265,
+                            Self::__lvfma(
+                                v9_l461,
+                                v9_l152,
+                                Self::__lvfma(
+                                    v9_l506,
+                                    v9_l293,
+                                    Self::__lvfnma(
+                                        v9_l213,
+                                        v9_l472,
+                                        Self::__lvfma(
+                                            v9_l424,
+                                            v9_l276,
+                                            Self::__lvfma(
+                                                v9_l457,
+                                                v9_l193,
+                                                Self::__lvfma(
+                                                    v9_l191,
+                                                    v9_l436,
+                                                    Self::__lvfma(
+                                                        v9_l272,
+                                                        v9_l474,
+                                                        Self::__lvfma(
+                                                            v9_l87,
+                                                            v9_l654,
+                                                            Self::__lvfnma(
+                                                                v9_l439,
+                                                                v9_l613,
+                                                                Self::__lvfnma(
+                                                                    v9_l479,
+                                                                    v9_l148,
+                                                                    Self::__lvfma(
+                                                                        v9_l82,
+                                                                        v9_l650,
+                                                                        Self::__lvfnma(v9_l223, v9_l428, v9_l662),
                                                                     ),
                                                                 ),
                                                             ),
@@ -8211,69 +8330,71 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_986 = Self::__fma(v9_764, v9_842, v9_742 * v9_729);
-        let v9_987 = Self::__fma(
-            v9_c702,
-            v9_922,
-            Self::__fma(-(v9_s702), v9_918, (-0.00571568) * v9_986),
+        let v9_l671 = Self::__lvfma(
+            v9_l2,
+            v9_l669,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l647)),
         );
-        let v9_989 = Self::__fma(v9_s687, v9_987, v9_929 * v9_c687);
-        let v9_991 = v9_989 * v9_s695;
-        let v9_992 = Self::__fma(
-            0.00007675595589678412,
-            v9_733,
-            0.000000795929506936549 * v9_729,
+        let v9_l675 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v9_l280, v9_l282), v9_l285),
+            v9_l294,
         );
-        let v9_995 = Self::__fma(0.0177, v9_748, Self::__fma((-9.81), v9_787, v9_790));
-        let v9_996 = v9_c687 * v9_995;
-        let v9_997 = Self::__fma((-0.0514), v9_928, v9_996);
-        let v9_1000 = Self::__fma(v9_s687, v9_995, (-0.1028) * v9_986);
-        let v9_1002 = Self::__fma(-(v9_s702), v9_1000, v9_c702 * v9_997);
-        let v9_1011 = Self::__fma(v9_857, v9_766, v9_859 * v9_813);
-        let v9_1012 = Self::__fma(v9_854, v9_808, v9_1011);
-        let v9_1013 = Self::__fma(v9_877, v9_795, v9_1012);
-        let v9_1014 = Self::__fma(v9_829, v9_842, v9_1013);
-        let v9_1015 = Self::__fma(v9_764, v9_903, v9_1014);
-        let v9_1016 = Self::__fma(v9_844, v9_739, v9_1015);
-        let v9_1017 = Self::__fma(v9_822, v9_840, -v9_1016);
-        let v9_1018 = Self::__fma(
-            v9_899,
-            v9_729,
-            Self::__fma(
-                qd[5],
-                v9_992,
-                Self::__fma(
-                    0.0177,
-                    v9_989,
-                    Self::__fma(
-                        0.00071064,
-                        v9_1002,
-                        Self::__fma(
-                            0.0514,
-                            v9_924,
-                            Self::__fma(
-                                0.000011283525,
-                                v9_886,
-                                Self::__fma(
-                                    0.000011844769255572,
-                                    v9_868,
-                                    Self::__fma(
-                                        0.000000795929506936549,
-                                        v9_784,
-                                        Self::__fma(
-                                            0.00000818299639785789,
-                                            v9_863,
-                                            Self::__fma(
-                                                0.000008042076,
-                                                v9_872,
-                                                Self::__fma(
-                                                    (-0.0002092762955259103),
-                                                    v9_749,
-                                                    Self::__fma(0.00285784, v9_996, -v9_736 + v9_1017),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
+        let v9_l677 = Self::__lvmul(v9_l644, v9_l45);
+        let v9_l678 = Self::__lvmul(v9_l35, v9_l633);
+        let v9_l682 = Self::__lvfma(
+            v9_l434,
+            v9_l265,
+            Self::__lvfma(
+                v9_l432,
+                v9_l272,
+                Self::__lvfma(
+                    v9_l430,
+                    v9_l193,
+                    Self::__lvfnma(
+                        v9_l87,
+                        v9_l675,
+                        Self::__lvfma(
+                            v9_l479,
+                            v9_l206,
+                            Self::__lvfnma(
+                                v9_l191,
+                                v9_l572,
+                                Self::__ladd(v9_l677, v9_l678),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l684 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l479), v9_l2);
+        let v9_l685 = Self::__lsub(
+            Self::__lsub(Self::__lsub(Self::__ladd(v9_l385, v9_l388), v9_l370), v9_l397),
+            v9_l398,
+        );
+        let v9_l688 = Self::__lvmul(Self::__lvmul(v9_l432, v9_l0), v9_l307);
+        let v9_l689 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l0), v9_l572);
+        let v9_l690 = Self::__lvmul(Self::__lvmul(v9_l430, v9_l2), v9_l307);
+        let v9_l695 = Self::__lvfma(
+            v9_l491,
+            v9_l206,
+            Self::__lvfma(
+                v9_l434,
+                v9_l374,
+                Self::__lvfma(
+                    v9_l565,
+                    v9_l35,
+                    Self::__lvfnma(
+                        v9_l191,
+                        v9_l577,
+                        Self::__lvfma(
+                            v9_l592,
+                            v9_l45,
+                            Self::__lvfnma(
+                                v9_l87,
+                                v9_l685,
+                                Self::__lsub(
+                                    Self::__ladd(Self::__ladd(v9_l684, v9_l689), v9_l690),
+                                    v9_l688,
                                 ),
                             ),
                         ),
@@ -8281,37 +8402,184 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_1020 = Self::__fma(0.00285784, v9_890, (-0.00071064) * v9_911);
-        let v9_1021 = v9_1020 * v9_c695;
-        let v9_1022 = v9_781 * v9_s695;
-        let v9_1023 = v9_987 * v9_c687;
-        let v9_1024 = v9_c695 * v9_977;
-        let v9_1025 = Self::__fma(
-            v9_s695,
-            v9_1018,
-            Self::__fma(
-                v9_979,
-                v9_c695,
-                Self::__fma(
-                    -(v9_914),
-                    v9_c695,
-                    Self::__fma(
-                        v9_s695,
-                        v9_837,
-                        Self::__fma(
-                            0.0399,
-                            v9_1024,
-                            Self::__fma(
-                                (-0.005),
-                                v9_1023,
-                                Self::__fma(
-                                    (-0.0399),
-                                    v9_1022,
-                                    Self::__fma(
-                                        0.0399,
-                                        v9_1021,
-                                        Self::__fma(0.0399, v9_991, 0.005 * v9_930),
-                                    ),
+        let v9_l697 = Self::__lvfma(
+            v9_l695,
+            v9_l17,
+            Self::__lvfma(
+                v9_l682,
+                v9_l22,
+                Self::__lvfnma(v9_l671, v9_l17, Self::__lvmul(v9_l601, v9_l22)),
+            ),
+        );
+        let v9_l699 = Self::__lvfnma(
+            v9_l0,
+            v9_l697,
+            Self::__lvfma(
+                v9_l597,
+                v9_l2,
+                Self::__lvfnma(
+                    v9_l120,
+                    v9_l420,
+                    Self::__lneg(Self::__lvmul(v9_l408, v9_l1)),
+                ),
+            ),
+        );
+        let v9_l708 = Self::__lvfma(
+            v9_l412,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l418)),
+        );
+        let v9_l710 = Self::__lvfma(
+            v9_l1,
+            v9_l708,
+            Self::__lvfnma(
+                v9_l601,
+                v9_l17,
+                Self::__lvfnma(
+                    v9_l671,
+                    v9_l22,
+                    Self::__lvfma(
+                        v9_l22,
+                        v9_l695,
+                        Self::__lvfnma(
+                            v9_l130,
+                            v9_l420,
+                            Self::__lneg(Self::__lvmul(v9_l682, v9_l17)),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l712 = Self::__lvfnma(v9_l710, v9_l2, Self::__lvmul(v9_l0, v9_l699));
+        let v9_l713 = Self::__lsub(v9_l211, v9_l212);
+        let v9_l715 = Self::__lvfma(
+            v9_l713,
+            v9_l154,
+            Self::__lsub(Self::__lneg(v9_l286), v9_l288),
+        );
+        let v9_l717 = Self::__lsub(Self::__lsub(v9_l273, v9_l274), v9_l275);
+        let v9_l720 = Self::__lvfma(v9_l713, v9_l37, v9_l230);
+        let v9_l724 = Self::__lvfma(
+            v9_l717,
+            v9_l36,
+            Self::__lvfnma(
+                v9_l715,
+                v9_l37,
+                Self::__lneg(Self::__lvmul(v9_l720, v9_l239)),
+            ),
+        );
+        let v9_l727 = Self::__lvfma(v9_l713, v9_l36, Self::__lneg(v9_l233));
+        let v9_l728 = Self::__lvmul(v9_l495, v9_l727);
+        let v9_l729 = Self::__lvmul(v9_l720, v9_l509);
+        let v9_l730 = Self::__lsub(v9_l729, v9_l728);
+        let v9_l735 = Self::__lvfma(
+            v9_l715,
+            v9_l36,
+            Self::__lvfma(v9_l717, v9_l37, Self::__lvmul(v9_l727, v9_l239)),
+        );
+        let v9_l738 = Self::__lvmul(v9_l439, v9_l727);
+        let v9_l739 = Self::__lvmul(v9_l720, v9_l506);
+        let v9_l740 = Self::__lsub(v9_l739, v9_l738);
+        let v9_l742 = Self::__lvfma(
+            v9_l234,
+            v9_l740,
+            Self::__lvfma(
+                v9_l720,
+                v9_l532,
+                Self::__lvfma(
+                    v9_l495,
+                    v9_l735,
+                    Self::__lvfnma(
+                        v9_l240,
+                        v9_l730,
+                        Self::__lneg(Self::__lvmul(v9_l493, v9_l724)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l744 = Self::__lvmul(v9_l422, v9_l713);
+        let v9_l745 = Self::__lvmul(v9_l223, v9_l426);
+        let v9_l746 = Self::__lsub(v9_l745, v9_l744);
+        let v9_l749 = Self::__lvmul(v9_l713, v9_l455);
+        let v9_l750 = Self::__lvfma(v9_l424, v9_l223, Self::__lneg(v9_l749));
+        let v9_l754 = Self::__lvmul(Self::__lvmul(v9_l713, v9_l162), v9_l82);
+        let v9_l755 = Self::__lvfnma(v9_l715, v9_l82, Self::__lneg(v9_l754));
+        let v9_l756 = Self::__lvmul(Self::__lvmul(v9_l755, v9_l80), v9_l29);
+        let v9_l758 = Self::__lvmul(v9_l493, v9_l727);
+        let v9_l759 = Self::__lvmul(v9_l720, v9_l495);
+        let v9_l760 = Self::__lsub(v9_l759, v9_l758);
+        let v9_l764 = Self::__lvfma(
+            v9_l231,
+            v9_l740,
+            Self::__lvfma(
+                v9_l532,
+                v9_l727,
+                Self::__lvfma(
+                    v9_l240,
+                    v9_l760,
+                    Self::__lvfma(
+                        v9_l509,
+                        v9_l735,
+                        Self::__lvfnma(v9_l495, v9_l724, Self::__lneg(v9_l756)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l766 = Self::__lvfnma(
+            v9_l764,
+            v9_l37,
+            Self::__lvfma(
+                v9_l213,
+                v9_l750,
+                Self::__lvfnma(
+                    v9_l746,
+                    v9_l162,
+                    Self::__lvfma(
+                        v9_l742,
+                        v9_l36,
+                        Self::__lvfnma(
+                            v9_l717,
+                            v9_l463,
+                            Self::__lvfma(v9_l422, v9_l715, v9_l637),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l768 = Self::__lvmul(Self::__lvmul(v9_l735, v9_l80), v9_l29);
+        let v9_l770 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l727),
+            v9_l29,
+        );
+        let v9_l771 = Self::__lvfma(
+            v9_l755,
+            v9_l29,
+            Self::__lsub(Self::__lneg(v9_l768), v9_l770),
+        );
+        let v9_l777 = Self::__lvmul(v9_l713, v9_l463);
+        let v9_l778 = Self::__lsub(v9_l423, v9_l777);
+        let v9_l783 = Self::__lvfma(
+            v9_l526,
+            v9_l713,
+            Self::__lvfma(
+                v9_l223,
+                v9_l750,
+                Self::__lvfma(
+                    v9_l36,
+                    v9_l764,
+                    Self::__lvfma(
+                        v9_l162,
+                        v9_l778,
+                        Self::__lvfnma(
+                            v9_l771,
+                            v9_l82,
+                            Self::__lvfma(
+                                v9_l742,
+                                v9_l37,
+                                Self::__lvfma(
+                                    v9_l715,
+                                    v9_l426,
+                                    Self::__lneg(Self::__lvmul(v9_l717, v9_l422)),
                                 ),
                             ),
                         ),
@@ -8319,2560 +8587,865 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_1028 = Self::__fma(-(v9_763), v9_c702, v9_794);
-        let v9_1029 = -v9_1028;
-        let v9_1031 = -v9_755;
-        let v9_1034 = Self::__fma(qd[6], v9_763, -v9_774);
-        let v9_1038 = Self::__fma(v9_1029, qd[7], v9_1034 * v9_c702);
-        let v9_1039 = Self::__fma(v9_1031, v9_s702, v9_1038);
-        let v9_1040 = Self::__fma(v9_1029, v9_759, v9_1039);
-        let v9_1042 = Self::__fma(v9_742, v9_763, v9_1034);
-        let v9_1043 = Self::__fma((-0.00285784), v9_1042, (-0.00071064) * v9_1040);
-        let v9_1044 = v9_c695 * v9_1043;
-        let v9_1046 = Self::__fma(v9_s702, v9_763, v9_760);
-        let v9_1048 = v9_1046 * v9_766;
-        let v9_1049 = v9_1029 * v9_795;
-        let v9_1050 = Self::__fma((-0.00071064), v9_1049, (-0.00071064) * v9_1048);
-        let v9_1051 = v9_1050 * v9_c702;
-        let v9_1052 = v9_795 * v9_1046;
-        let v9_1053 = v9_s702 * v9_1052;
-        let v9_1056 = Self::__fma(v9_739, v9_739, v9_763 * v9_764);
-        let v9_1057 = Self::__fma(
-            (-0.00285784),
-            v9_1056,
-            Self::__fma((-0.00142128), v9_1053, v9_1051),
-        );
-        let v9_1058 = v9_s687 * v9_1057;
-        let v9_1062 = Self::__fma(qd[7], v9_1046, v9_1034 * v9_s702);
-        let v9_1063 = Self::__fma(v9_1031, v9_c702, -v9_1062);
-        let v9_1064 = Self::__fma((-0.0514), v9_1056, -v9_945);
-        let v9_1066 = Self::__fma((-0.1028), v9_939, -v9_938);
-        let v9_1068 = Self::__fma(-(v9_s702), v9_1066, v9_c702 * v9_1064);
-        let v9_1069 = 0.00000255404234759754 * v9_739;
-        let v9_1071 = Self::__fma(
-            0.0001475724359823032,
-            v9_739,
-            (-0.00000255404234759754) * v9_763,
-        );
-        let v9_1076 = Self::__fma(0.0000052283, v9_1028, 0.000030060072 * v9_1046);
-        let v9_1078 = 0.0000052283 * v9_1046;
-        let v9_1081 = Self::__fma(v9_1029, v9_813, v9_1078 * v9_795);
-        let v9_1082 = Self::__fma(v9_1076, v9_766, v9_1081);
-        let v9_1083 = Self::__fma(v9_1046, v9_808, v9_1082);
-        let v9_1084 = Self::__fma(v9_739, v9_829, v9_1083);
-        let v9_1085 = Self::__fma(v9_763, v9_822, v9_1084);
-        let v9_1086 = Self::__fma(v9_739, v9_1071, v9_1085);
-        let v9_1087 = Self::__fma(v9_1069, v9_764, v9_1086);
-        let v9_1091 = v9_c702 * v9_1052;
-        let v9_1092 = Self::__fma(
-            -(v9_s702),
-            v9_1050,
-            Self::__fma((-0.00571568), v9_939, (-0.00142128) * v9_1091),
-        );
-        let v9_1095 = Self::__fma(v9_c687, v9_1057, v9_s687 * v9_1092);
-        let v9_1096 = Self::__fma(v9_s687, v9_969, -v9_1095);
-        let v9_1097 = Self::__fma(v9_975, v9_c687, -v9_1096);
-        let v9_1098 = Self::__fma(
-            0.0177,
-            v9_1097,
-            Self::__fma(
-                0.00071064,
-                v9_1068,
-                Self::__fma(
-                    (-0.00285784),
-                    v9_945,
-                    Self::__fma(
-                        (-0.000011283525),
-                        v9_1063,
-                        Self::__fma(
-                            0.000011844769255572,
-                            v9_755,
-                            Self::__fma(
-                                0.000008042076,
-                                v9_1039,
-                                Self::__fma(
-                                    0.00000818299639785789,
-                                    v9_1034,
-                                    Self::__fma(
-                                        (-0.000073053792),
-                                        v9_1053,
-                                        Self::__fma(0.0514, v9_1051, -v9_1087),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
+        let v9_l785 = Self::__lvfma(
+            v9_l783,
+            v9_l45,
+            Self::__lvfnma(
+                v9_l87,
+                v9_l771,
+                Self::__lvfma(v9_l35, v9_l766, Self::__lsub(v9_l634, v9_l645)),
             ),
         );
-        let v9_1102 = Self::__fma(0.000011283525, v9_1028, 0.000008042076 * v9_1046);
-        let v9_1105 = Self::__fma(
-            -(v9_1076),
-            v9_759,
-            Self::__fma(
-                v9_1102,
-                v9_795,
-                Self::__fma(v9_797, v9_1046, 0.0000052283 * v9_1039),
-            ),
-        );
-        let v9_1110 = Self::__fma(
-            v9_1078,
-            v9_759,
-            Self::__fma(
-                v9_1102,
-                v9_766,
-                Self::__fma(
-                    v9_1029,
-                    v9_797,
-                    Self::__fma(
-                        0.000036526896,
-                        v9_1042,
-                        Self::__fma((-0.0000052283), v9_1063, 0.000030060072 * v9_1039),
-                    ),
-                ),
-            ),
-        );
-        let v9_1112 = Self::__fma(
-            0.00000818299639785789,
-            v9_739,
-            (-0.000011844769255572) * v9_763,
-        );
-        let v9_1114 = Self::__fma(
-            v9_1112,
-            v9_764,
-            Self::__fma(
-                -(v9_1110),
-                v9_s702,
-                Self::__fma(
-                    v9_c702,
-                    v9_1105,
-                    Self::__fma(
-                        -(v9_742),
-                        v9_1071,
-                        Self::__fma(0.00000255404234759754, v9_1034, v9_828),
-                    ),
-                ),
-            ),
-        );
-        let v9_1123 = Self::__fma(
-            v9_763,
-            v9_820,
-            Self::__fma(
-                v9_1110,
-                v9_c702,
-                Self::__fma(
-                    v9_739,
-                    v9_1112,
-                    Self::__fma(
-                        v9_s702,
-                        v9_1105,
-                        Self::__fma(
-                            v9_1069,
-                            v9_742,
-                            Self::__fma(
-                                0.000036526896,
-                                v9_1040,
-                                Self::__fma(
-                                    0.00000255404234759754,
-                                    v9_755,
-                                    0.0001475724359823032 * v9_1034,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1125 = Self::__fma(
-            v9_c687,
-            v9_1123,
-            Self::__fma(
-                -(v9_834),
-                v9_s687,
-                Self::__fma(
-                    v9_824,
-                    v9_c687,
-                    Self::__fma(
-                        v9_1114,
-                        v9_s687,
-                        Self::__fma(0.000050583768, v9_1042, 0.000012578328 * v9_1040),
-                    ),
-                ),
-            ),
-        );
-        let v9_1128 = v9_1097 * v9_s695;
-        let v9_1129 = v9_1092 * v9_c687;
-        let v9_1130 = Self::__fma(
-            -(v9_c695),
-            v9_1125,
-            Self::__fma(
-                v9_1098,
-                v9_s695,
-                Self::__fma(
-                    0.005,
-                    v9_977,
-                    Self::__fma(
-                        (-0.005),
-                        v9_1129,
-                        Self::__fma(
-                            0.0399,
-                            v9_1128,
-                            Self::__fma(0.005, v9_1058, 0.0399 * v9_1044),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1131 = v9_c702 * v9_960;
-        let v9_1132 = -v9_795;
-        let v9_1133 = v9_1132 * v9_795;
-        let v9_1134 = v9_766 * v9_766;
-        let v9_1135 = Self::__fma((-0.00071064), v9_1134, (-0.00071064) * v9_1133);
-        let v9_1137 = Self::__fma(
-            -(v9_s702),
-            v9_1135,
-            Self::__fma((-0.00142128), v9_1131, -v9_964),
-        );
-        let v9_1139 = v9_s702 * v9_960;
-        let v9_1141 = Self::__fma(v9_c702, v9_1135, v9_973);
-        let v9_1142 = Self::__fma((-0.00142128), v9_1139, v9_1141);
-        let v9_1144 = Self::__fma(v9_1142, v9_c687, v9_1137 * v9_s687);
-        let v9_1146 = v9_1144 * v9_s695;
-        let v9_1147 = v9_1137 * v9_c687;
-        let v9_1149 = Self::__fma(qd[7], v9_1132, v9_802);
-        let v9_1150 = 0.0000052283 * v9_766;
-        let v9_1154 = Self::__fma(0.0000052283, v9_795, 0.000030060072 * v9_766);
-        let v9_1156 = Self::__fma(v9_1154, v9_766, v9_808 * v9_766);
-        let v9_1157 = Self::__fma(v9_1132, v9_813, v9_1156);
-        let v9_1158 = Self::__fma(v9_1150, v9_795, v9_1157);
-        let v9_1161 = Self::__fma(v9_c702, v9_950, v9_s702 * v9_941);
-        let v9_1162 = Self::__fma(
-            0.0177,
-            v9_1144,
-            Self::__fma(
-                (-0.00071064),
-                v9_1161,
-                Self::__fma(
-                    0.0514,
-                    v9_1141,
-                    Self::__fma(
-                        0.000011283525,
-                        v9_778,
-                        Self::__fma(
-                            0.000008042076,
-                            v9_1149,
-                            Self::__fma((-0.000073053792), v9_1139, -v9_1158),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1164 = v9_1142 * v9_s687;
-        let v9_1166 = Self::__fma(0.000011283525, v9_795, 0.000008042076 * v9_766);
-        let v9_1168 = Self::__fma(
-            v9_1166,
-            v9_795,
-            Self::__fma(-(v9_759), v9_1154, Self::__fma(0.0000052283, v9_1149, v9_798)),
-        );
-        let v9_1173 = Self::__fma(
-            v9_1166,
-            v9_766,
-            Self::__fma(
-                v9_1132,
-                v9_797,
-                Self::__fma(
-                    v9_1150,
-                    v9_759,
-                    Self::__fma(0.0000052283, v9_778, 0.000030060072 * v9_1149),
-                ),
-            ),
-        );
-        let v9_1175 = Self::__fma(
-            -(v9_1173),
-            v9_s702,
-            Self::__fma(v9_1168, v9_c702, -v9_833),
-        );
-        let v9_1180 = Self::__fma(v9_1132, v9_759, v9_1149);
-        let v9_1181 = Self::__fma(
-            v9_1168,
-            v9_s702,
-            Self::__fma(v9_1173, v9_c702, Self::__fma(0.000036526896, v9_1180, -v9_817)),
-        );
-        let v9_1183 = Self::__fma(
-            v9_1181,
-            v9_c687,
-            Self::__fma(v9_1175, v9_s687, 0.000012578328 * v9_1180),
-        );
-        let v9_1185 = (-0.00071064) * v9_1180;
-        let v9_1186 = v9_1185 * v9_c695;
-        let v9_1187 = Self::__fma(
-            -(v9_c695),
-            v9_1183,
-            Self::__fma(
-                v9_1162,
-                v9_s695,
-                Self::__fma(
-                    0.0399,
-                    v9_1186,
-                    Self::__fma(
-                        0.005,
-                        v9_1164,
-                        Self::__fma((-0.005), v9_1147, 0.0399 * v9_1146),
-                    ),
-                ),
-            ),
-        );
-        let v9_1188 = Self::__fma(0.00071064, v9_c702, 0.00285784);
-        let v9_1189 = v9_c687 * v9_1188;
-        let v9_1190 = v9_s702 * v9_s687;
-        let v9_1191 = Self::__fma((-0.00071064), v9_1190, v9_1189);
-        let v9_1192 = v9_1191 * v9_s695;
-        let v9_1193 = v9_s687 * v9_1188;
-        let v9_1194 = Self::__fma(
-            0.000011283525,
-            v9_c702,
-            Self::__fma((-0.000008042076), v9_s702, 0.000011844769255572),
-        );
-        let v9_1196 = Self::__fma(
-            0.000008042076,
-            v9_c702,
-            Self::__fma(0.000011283525, v9_s702, 0.00000818299639785789),
-        );
-        let v9_1198 = Self::__fma(-(v9_s687), v9_1196, v9_1194 * v9_c687);
-        let v9_1201 = v9_s702 * v9_c687;
-        let v9_1202 = Self::__fma(
-            0.0000052283,
-            v9_c702,
-            (-0.0000639503893333) * v9_s702,
-        );
-        let v9_1204 = Self::__fma(
-            0.0000338903173333,
-            v9_c702,
-            (-0.0000052283) * v9_s702,
-        );
-        let v9_1206 = Self::__fma(-(v9_1204), v9_c702, v9_s702 * v9_1202);
-        let v9_1207 = -v9_1206 + 0.0000431323573125218;
-        let v9_1209 = Self::__fma(0.0000052283, v9_c702, 0.0000338903173333 * v9_s702);
-        let v9_1211 = Self::__fma(0.0000639503893333, v9_c702, 0.0000052283 * v9_s702);
-        let v9_1213 = Self::__fma(-(v9_1211), v9_s702, v9_c702 * v9_1209);
-        let v9_1214 = Self::__fma(
-            (-0.000036526896),
-            v9_s702,
-            v9_1213 + 0.00000255404234759754,
-        );
-        let v9_1215 = v9_1214 * v9_s687;
-        let v9_1216 = Self::__fma(v9_1207, v9_c687, -v9_1215);
-        let v9_1220 = Self::__fma(v9_1211, v9_c702, v9_s702 * v9_1209);
-        let v9_1221 = Self::__fma(
-            0.000073053792,
-            v9_c702,
-            v9_1220 + 0.000190704793294825,
-        );
-        let v9_1223 = v9_1214 * v9_c687;
-        let v9_1224 = Self::__fma(-(v9_1221), v9_s687, v9_1223);
-        let v9_1226 = Self::__fma(v9_1224, v9_c687, v9_1216 * v9_s687);
-        let v9_1228 = Self::__fma(v9_1221, v9_c687, v9_1215);
-        let v9_1232 = Self::__fma(v9_1207, v9_s687, v9_1223);
-        let v9_1235 = Self::__fma(-(v9_1232), v9_c687, v9_1228 * v9_s687);
-        let v9_1236 = Self::__fma(
-            (-0.000025156656),
-            v9_1201,
-            Self::__fma((-0.0354), v9_1193, v9_1226 - v9_1235),
-        );
-        let v9_1238 = Self::__fma(v9_1236, v9_c695, -(v9_1198) * v9_s695);
-        let v9_1240 = v9_c695 * v9_1198;
-        let v9_1241 = Self::__fma((-0.000025156656), v9_1201, (-0.0354) * v9_1193);
-        let v9_1243 = Self::__fma(-(v9_s695), v9_1241, v9_1240);
-        let v9_1245 = Self::__fma(
-            -(v9_1243),
-            v9_s695,
-            Self::__fma(
-                v9_1238,
-                v9_c695,
-                Self::__fma(
-                    (-0.000056709072),
-                    v9_1201,
-                    Self::__fma((-0.0798), v9_1193, 0.01 * v9_1192),
-                ),
-            ),
-        );
-        let v9_1247 = Self::__fma(0.000011283525, v9_c702, (-0.000008042076) * v9_s702);
-        let v9_1248 = v9_1247 * v9_c687;
-        let v9_1249 = Self::__fma(
-            (-0.000008042076),
-            v9_c702,
-            (-0.000011283525) * v9_s702,
-        );
-        let v9_1251 = Self::__fma(v9_s687, v9_1249, v9_1248);
-        let v9_1252 = v9_1251 * v9_c695;
-        let v9_1254 = Self::__fma(v9_c702, v9_s687, v9_1201);
-        let v9_1255 = Self::__fma(
-            (-0.000025156656),
-            v9_1254,
-            (-0.000073053792) * v9_s702,
-        );
-        let v9_1257 = Self::__fma(-(v9_s695), v9_1255, v9_1252);
-        let v9_1259 = Self::__fma((-0.000036526896), v9_c702, -v9_1220 - v9_1206);
-        let v9_1260 = v9_s687 * v9_1259;
-        let v9_1263 = Self::__fma(v9_1204, v9_s702, v9_c702 * v9_1202);
-        let v9_1264 = Self::__fma((-0.000073053792), v9_s702, v9_1263 + v9_1213);
-        let v9_1266 = Self::__fma(v9_c687, v9_1264, v9_1260);
-        let v9_1268 = v9_c687 * v9_1259;
-        let v9_1269 = Self::__fma(
-            (-0.0000052283),
-            v9_c702,
-            (-0.0000338903173333) * v9_s702,
-        );
-        let v9_1271 = Self::__fma(
-            (-0.0000639503893333),
-            v9_c702,
-            (-0.0000052283) * v9_s702,
-        );
-        let v9_1273 = Self::__fma(
-            -(v9_1271),
-            v9_s702,
-            Self::__fma(v9_1269, v9_c702, -v9_1263),
-        );
-        let v9_1275 = Self::__fma(v9_1273, v9_s687, v9_1268);
-        let v9_1277 = Self::__fma(
-            v9_s687,
-            v9_1275,
-            Self::__fma(v9_1266, v9_c687, (-0.000025156656) * v9_1254),
-        );
-        let v9_1280 = Self::__fma(-(v9_1251), v9_s695, v9_c695 * v9_1277);
-        let v9_1283 = Self::__fma(-(v9_c702), v9_c687, v9_1190);
-        let v9_1284 = (-0.00071064) * v9_1283;
-        let v9_1285 = v9_1284 * v9_s695;
-        let v9_1286 = Self::__fma(
-            v9_c695,
-            v9_1280,
-            Self::__fma(
-                -(v9_1257),
-                v9_s695,
-                Self::__fma((-0.000056709072), v9_1254, 0.01 * v9_1285),
-            ),
-        );
-        let v9_1288 = Self::__fma(
-            0.000073053792,
-            v9_c702,
-            Self::__fma(0.0354, v9_1191, 0.00024325446936888988),
-        );
-        let v9_1292 = Self::__fma(v9_1194, v9_s687, v9_1196 * v9_c687);
-        let v9_1293 = v9_1292 + 0.000000795929506936549;
-        let v9_1294 = v9_c695 * v9_1293;
-        let v9_1295 = Self::__fma(-(v9_1288), v9_s695, v9_1294);
-        let v9_1297 = Self::__fma(0.00071064, v9_1201, v9_1193);
-        let v9_1298 = v9_c695 * v9_1297;
-        let v9_1299 = v9_s695 * v9_1293;
-        let v9_1301 = Self::__fma(-(v9_1288), v9_c695, -v9_1299);
-        let v9_1305 = Self::__fma(v9_1228, v9_c687, v9_1232 * v9_s687);
-        let v9_1306 = Self::__fma(0.0354, v9_1191, v9_1305 + 0.0000337114550939419);
-        let v9_1308 = Self::__fma(-(v9_1306), v9_s695, -v9_1294);
-        let v9_1311 = Self::__fma(v9_1306, v9_c695, -v9_1299);
-        let v9_1313 = Self::__fma(
-            -(v9_s695),
-            v9_1311,
-            Self::__fma(
-                v9_c695,
-                v9_1308,
-                Self::__fma(
-                    -(v9_1301),
-                    v9_s695,
-                    Self::__fma(-(v9_1295), v9_c695, 0.01 * v9_1298),
-                ),
-            ),
-        );
-        let v9_1315 = Self::__fma(
-            v9_1313,
-            qd[5],
-            Self::__fma(qd[7], v9_1286, Self::__fma(qd[6], v9_1245, 3.0)),
-        );
-        let v9_1316 = Self::__fma((-0.0177), v9_1297, -v9_1235 + 0.00000135226331844583);
-        let v9_1318 = v9_1198 + 0.00000118904291699917;
-        let v9_1320 = v9_1297 * v9_s695;
-        let v9_1321 = Self::__fma(
-            -(v9_1318),
-            v9_c695,
-            Self::__fma(-(v9_1316), v9_s695, 0.0399 * v9_1320),
-        );
-        let v9_1322 = qd[5] * v9_1321;
-        let v9_1324 = v9_c695 * v9_1284;
-        let v9_1325 = Self::__fma(
-            0.0177,
-            v9_1284,
-            Self::__fma(0.000036526896, v9_c702, 0.0000457773746667),
-        );
-        let v9_1327 = Self::__fma((-0.000011283525), v9_c702, 0.000008042076 * v9_s702);
-        let v9_1329 = Self::__fma(0.000008042076, v9_c702, 0.000011283525 * v9_s702);
-        let v9_1330 = v9_c687 * v9_1329;
-        let v9_1331 = Self::__fma(-(v9_1327), v9_s687, v9_1330);
-        let v9_1333 = Self::__fma(
-            -(v9_1331),
-            v9_s695,
-            Self::__fma(-(v9_1325), v9_c695, (-0.0399) * v9_1324),
-        );
-        let v9_1335 = v9_1191 * v9_c695;
-        let v9_1338 = Self::__fma(
-            0.000073053792,
-            v9_c702,
-            Self::__fma(0.0177, v9_1191, 0.0002092762955259103),
-        );
-        let v9_1340 = Self::__fma(
-            -(v9_1338),
-            v9_c695,
-            Self::__fma(-(v9_1292), v9_s695, (-0.0399) * v9_1335),
-        );
-        let v9_1342 = Self::__fma(qd[6], v9_1340, v9_1333 * qd[7]);
-        let v9_1343 = Self::__fma(v9_1313, qd[4], -v9_1342);
-        let v9_1346 = Self::__fma(
-            -(v9_1266),
-            v9_s687,
-            Self::__fma(v9_c687, v9_1275, 0.000012578328 * v9_1283),
-        );
-        let v9_1348 = v9_s687 * v9_1247;
-        let v9_1350 = Self::__fma(-(v9_c687), v9_1249, v9_1348);
-        let v9_1351 = -v9_1350;
-        let v9_1353 = Self::__fma(
-            -(v9_1351),
-            v9_s695,
-            Self::__fma(v9_c695, v9_1346, (-0.0399) * v9_1324),
-        );
-        let v9_1357 = Self::__fma(
-            v9_1216,
-            v9_c687,
-            Self::__fma(
-                -(v9_1224),
-                v9_s687,
-                Self::__fma(
-                    0.000012578328,
-                    v9_1190,
-                    Self::__fma((-0.0177), v9_1189, -v9_1305),
-                ),
-            ),
-        );
-        let v9_1359 = -v9_1292;
-        let v9_1361 = Self::__fma(
-            -(v9_1359),
-            v9_s695,
-            Self::__fma(v9_1357, v9_c695, (-0.0399) * v9_1335),
-        );
-        let v9_1363 = Self::__fma(qd[6], v9_1361, qd[7] * v9_1353);
-        let v9_1364 = Self::__fma((-2.0), v9_1322, v9_1343 - v9_1363);
-        let v9_1365 = Self::__fma((-0.000012578328), v9_1201, (-0.0177) * v9_1193);
-        let v9_1367 = Self::__fma((-0.00071064), v9_1201, -v9_1193);
-        let v9_1368 = v9_1367 * v9_s695;
-        let v9_1369 = Self::__fma(
-            -(v9_1365),
-            v9_s695,
-            Self::__fma(
-                0.0000035532,
-                v9_1190,
-                Self::__fma((-0.0399), v9_1368, Self::__fma((-0.005), v9_1189, v9_1240)),
-            ),
-        );
-        let v9_1370 = qd[6] * v9_1369;
-        let v9_1372 = (-0.00071064) * v9_1254;
-        let v9_1373 = v9_1372 * v9_s695;
-        let v9_1374 = Self::__fma(
-            (-0.000012578328),
-            v9_1254,
-            (-0.000073053792) * v9_s702,
-        );
-        let v9_1376 = Self::__fma(
-            -(v9_1374),
-            v9_s695,
-            Self::__fma(0.0000035532, v9_1283, Self::__fma((-0.0399), v9_1373, v9_1252)),
-        );
-        let v9_1378 = Self::__fma(qd[7], v9_1376, qd[5] * v9_1340);
-        let v9_1380 = (-0.000012578328) * v9_1254;
-        let v9_1382 = v9_s687 * v9_1329;
-        let v9_1384 = Self::__fma(-(v9_1327), v9_c687, -v9_1382);
-        let v9_1386 = Self::__fma(
-            v9_c695,
-            v9_1384,
-            Self::__fma(
-                -(v9_s695),
-                v9_1380,
-                Self::__fma(0.0000035532, v9_1283, (-0.0399) * v9_1373),
-            ),
-        );
-        let v9_1389 = Self::__fma(-(qd[4]), v9_1245, qd[7] * v9_1386);
-        let v9_1390 = Self::__fma(qd[5], v9_1361, v9_1389);
-        let v9_1391 = Self::__fma((-2.0), v9_1370, -v9_1378 - v9_1390);
-        let v9_1392 = Self::__fma(
-            (-0.000012578328),
-            v9_1254,
-            (-0.000036526896) * v9_s702,
-        );
-        let v9_1394 = v9_1248 - v9_1382;
-        let v9_1396 = Self::__fma(
-            v9_1394,
-            v9_c695,
-            Self::__fma(
-                -(v9_s695),
-                v9_1392,
-                Self::__fma(0.0000035532, v9_1283, (-0.0399) * v9_1373),
-            ),
-        );
-        let v9_1397 = qd[7] * v9_1396;
-        let v9_1400 = Self::__fma(qd[6], v9_1386, v9_1333 * qd[5]);
-        let v9_1404 = Self::__fma(-(qd[4]), v9_1286, qd[6] * v9_1376);
-        let v9_1405 = Self::__fma(qd[5], v9_1353, v9_1404);
-        let v9_1406 = Self::__fma((-2.0), v9_1397, -v9_1400 - v9_1405);
-        let v9_1407 = v9_c687 * v9_721;
-        let v9_1409 = Self::__fma(-(v9_719), v9_s687, (-0.0069713784) * v9_1407);
-        let v9_1410 = qd[4] * qd[4] * v9_c695 * v9_s695;
-        let v9_1416 = Self::__fma(
-            -(v9_953),
-            v9_729,
-            Self::__fma(
-                -(v9_992),
-                v9_733,
-                Self::__fma(
-                    v9_897,
-                    v9_c687,
-                    Self::__fma(
-                        v9_731,
-                        v9_733,
-                        Self::__fma(
-                            -(v9_s687),
-                            v9_912,
-                            Self::__fma(
-                                0.00000135226331844583,
-                                v9_784,
-                                Self::__fma(
-                                    (-0.00000118904291699917),
-                                    v9_749,
-                                    (-0.000000795929506936549) * v9_1410,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1419 = Self::__fma(
-            v9_1114,
-            v9_c687,
-            Self::__fma(-(v9_s687), v9_1123, -v9_836),
-        );
-        let v9_1422 = Self::__fma(-(v9_1181), v9_s687, v9_1175 * v9_c687);
-        let v9_1423 = -v9_1343 - v9_1363;
-        let v9_1424 = -v9_1228;
-        let v9_1426 = -v9_1232;
-        let v9_1428 = Self::__fma(
-            v9_c687,
-            v9_1426,
-            Self::__fma(-(v9_s687), v9_1424, -v9_1226),
-        );
-        let v9_1431 = Self::__fma(-(v9_s687), v9_1264, v9_1268);
-        let v9_1434 = Self::__fma(v9_1273, v9_c687, -v9_1260);
-        let v9_1436 = Self::__fma(v9_1434, v9_c687, -(v9_1431) * v9_s687);
-        let v9_1438 = Self::__fma(qd[7], v9_1436, Self::__fma(qd[6], v9_1428, 3.0));
-        let v9_1440 = v9_1350 * qd[7];
-        let v9_1441 = qd[6] * v9_1292;
-        let v9_1446 = Self::__fma(-(qd[5]), v9_1428, v9_1361 * qd[4]);
-        let v9_1447 = Self::__fma(v9_1331, qd[7], v9_1446);
-        let v9_1448 = Self::__fma(qd[4], v9_1340, -v9_1447);
-        let v9_1449 = Self::__fma((-2.0), v9_1441, -v9_1440 + v9_1448);
-        let v9_1450 = qd[6] * v9_1331;
-        let v9_1451 = v9_1330 + v9_1348;
-        let v9_1452 = qd[7] * v9_1451;
-        let v9_1457 = Self::__fma(-(qd[4]), v9_1353, v9_1333 * qd[4]);
-        let v9_1458 = Self::__fma(qd[5], v9_1436, v9_1457);
-        let v9_1459 = Self::__fma(qd[6], v9_1350, -v9_1458);
-        let v9_1460 = Self::__fma((-2.0), v9_1452, -v9_1450 - v9_1459);
-        let v9_1461 = Self::__fma(
-            0.00071064,
-            v9_1002,
-            Self::__fma(
-                0.0514,
-                v9_924,
-                Self::__fma(
-                    0.000011283525,
-                    v9_886,
-                    Self::__fma(
-                        0.000011844769255572,
-                        v9_868,
-                        Self::__fma(
-                            0.00000818299639785789,
-                            v9_863,
-                            Self::__fma(
-                                0.000008042076,
-                                v9_872,
-                                Self::__fma(
-                                    (-0.0002092762955259103),
-                                    v9_749,
-                                    Self::__fma(0.00285784, v9_996, v9_1017),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1462 = Self::__fma(
-            0.00071064,
-            v9_1068,
-            Self::__fma(
-                (-0.00285784),
-                v9_945,
-                Self::__fma(
-                    (-0.000011283525),
-                    v9_1063,
-                    Self::__fma(
-                        0.000011844769255572,
-                        v9_755,
-                        Self::__fma(
-                            0.000008042076,
-                            v9_1039,
-                            Self::__fma(
-                                0.00000818299639785789,
-                                v9_1034,
-                                Self::__fma(
-                                    (-0.000073053792),
-                                    v9_1053,
-                                    Self::__fma(0.0514, v9_1051, -v9_1087),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1463 = Self::__fma(
-            (-0.00071064),
-            v9_1161,
-            Self::__fma(
-                0.0514,
-                v9_1141,
-                Self::__fma(
-                    0.000011283525,
-                    v9_778,
-                    Self::__fma(
-                        0.000008042076,
-                        v9_1149,
-                        Self::__fma((-0.000073053792), v9_1139, -v9_1158),
-                    ),
-                ),
-            ),
-        );
-        let v9_1464 = -v9_1378 + v9_1390;
-        let v9_1465 = -v9_1440 - v9_1448;
-        let v9_1466 = qd[7] * v9_s702;
-        let v9_1467 = Self::__fma((-0.000073053792), v9_1466, 3.0);
-        let v9_1468 = qd[6] * v9_s702;
-        let v9_1473 = Self::__fma(v9_1331, qd[5], qd[4] * v9_1386);
-        let v9_1474 = Self::__fma(qd[4], v9_1376, -v9_1473);
-        let v9_1475 = Self::__fma(v9_1350, qd[5], v9_1474);
-        let v9_1476 = Self::__fma(
-            (-0.000073053792),
-            v9_1468,
-            Self::__fma((-0.000073053792), v9_1466, -v9_1475),
-        );
-        let v9_1477 = (-0.00071064) * v9_711;
-        let v9_1478 = Self::__fma(
-            0.00071064,
-            v9_1002,
-            Self::__fma(
-                0.000011283525,
-                v9_886,
-                Self::__fma(
-                    0.000008042076,
-                    v9_872,
-                    Self::__fma((-0.0000457773746667), v9_749, -v9_1013),
-                ),
-            ),
-        );
-        let v9_1479 = Self::__fma(
-            0.00071064,
-            v9_1068,
-            Self::__fma(
-                (-0.000011283525),
-                v9_1063,
-                Self::__fma(0.000008042076, v9_1039, -v9_1083),
-            ),
-        );
-        let v9_1480 = Self::__fma(
-            (-0.00071064),
-            v9_1161,
-            Self::__fma(
-                0.000011283525,
-                v9_778,
-                Self::__fma(0.000008042076, v9_1149, -v9_1158),
-            ),
-        );
-        let v9_1481 = -v9_1400 + v9_1405;
-        let v9_1482 = -v9_1450 + v9_1459;
-        let v9_1483 = Self::__fma(0.000073053792, v9_1468, v9_1475);
-        let v9_1488 = v9_s1485 * qd[8];
-        let v9_1491 = v9_c1485 * qd[8];
-        let v9_1494 = Self::__fma(
-            0.0002090704490570738,
-            qd[9],
-            Self::__fma(
-                0.0000214347646011766,
-                v9_1491,
-                (-0.0000148386162019941) * v9_1488,
-            ),
-        );
-        let v9_1495 = v9_1494 * v9_1491;
-        let v9_1497 = Self::__fma(
-            0.0000214347646011766,
-            qd[9],
-            (-0.0000042343545689576) * v9_1488,
-        );
-        let v9_1499 = qd[9] * v9_1488;
-        let v9_1501 = qdd[8] * v9_c1485;
-        let v9_1502 = v9_1499 - v9_1501;
-        let v9_1504 = qd[9] * v9_1491;
-        let v9_1505 = qdd[8] * v9_s1485;
-        let v9_1506 = v9_1504 + v9_1505;
-        let v9_1507 = -v9_1506;
-        let v9_1510 = qd[10] + qd[9];
-        let v9_1511 = qd[11] + v9_1510;
-        let v9_1517 = Self::__fma(v9_c1512, v9_1488, v9_s1512 * v9_1491);
-        let v9_1518 = -v9_1517;
-        let v9_1524 = Self::__fma(-(v9_c1512), v9_1491, v9_s1512 * v9_1488);
-        let v9_1527 = v9_1524 * v9_c1519;
-        let v9_1528 = Self::__fma(v9_1518, v9_s1519, -v9_1527);
-        let v9_1529 = -v9_1528;
-        let v9_1535 = Self::__fma(v9_1502, v9_s1512, qd[10] * v9_1524);
-        let v9_1536 = Self::__fma(v9_1507, v9_c1512, v9_1535);
-        let v9_1539 = v9_1507 * v9_s1512;
-        let v9_1540 = v9_1502 * v9_c1512;
-        let v9_1542 = Self::__fma(-(qd[10]), v9_1518, -v9_1539 + v9_1540);
-        let v9_1544 = Self::__fma(v9_1542, v9_s1519, v9_1536 * v9_c1519);
-        let v9_1545 = Self::__fma(qd[11], v9_1529, v9_1544);
-        let v9_1547 = Self::__fma(v9_1511, v9_1529, v9_1545);
-        let v9_1550 = Self::__fma(v9_1510, v9_1524, v9_1536);
-        let v9_1551 = Self::__fma((-0.00101376), v9_1550, (-0.00044856) * v9_1547);
-        let v9_1552 = Self::__fma(
-            0.0000054115225794551,
-            v9_1518,
-            Self::__fma(
-                (-0.00000793657186922407),
-                v9_1524,
-                0.0000539000134427206 * v9_1510,
-            ),
-        );
-        let v9_1555 = qdd[9] + qdd[10];
-        let v9_1557 = Self::__fma(
-            0.0000394085576692917,
-            v9_1518,
-            Self::__fma(
-                (-0.00000285079817622615),
-                v9_1524,
-                0.0000054115225794551 * v9_1510,
-            ),
-        );
-        let v9_1559 = v9_1524 * v9_s1519;
-        let v9_1561 = Self::__fma(v9_1518, v9_c1519, v9_1559);
-        let v9_1563 = Self::__fma(0.0000017622, v9_1511, 0.0000012936 * v9_1561);
-        let v9_1565 = Self::__fma(
-            (-0.0000017622),
-            v9_1529,
-            Self::__fma(0.000016593864, v9_1511, 0.000001255968 * v9_1561),
-        );
-        let v9_1566 = v9_1565 * v9_1529;
-        let v9_1568 = qdd[11] + v9_1555;
-        let v9_1572 = Self::__fma(-(v9_1542), v9_c1519, v9_1536 * v9_s1519);
-        let v9_1573 = Self::__fma(-(qd[11]), v9_1561, -v9_1572);
-        let v9_1574 = v9_1504 - v9_1507;
-        let v9_1575 = Self::__fma((-0.0384), v9_1550, 0.054 * v9_1574);
-        let v9_1576 = Self::__fma(
-            v9_1563,
-            v9_1511,
-            Self::__fma(
-                (-0.00044856),
-                v9_1575,
-                Self::__fma(
-                    (-0.0000012936),
-                    v9_1573,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_1568,
-                        Self::__fma(0.000011976552, v9_1545, v9_1566),
-                    ),
-                ),
-            ),
-        );
-        let v9_1578 = Self::__fma(
-            (-0.0000012936),
-            v9_1529,
-            Self::__fma(0.000001255968, v9_1511, 0.000011976552 * v9_1561),
-        );
-        let v9_1581 = Self::__fma(
-            v9_1565,
-            v9_1561,
-            Self::__fma(
-                -(v9_1578),
-                v9_1511,
-                Self::__fma(0.0000017622, v9_1568, 0.0000012936 * v9_1545),
-            ),
-        );
-        let v9_1583 = Self::__fma(-(v9_1581), v9_c1519, v9_1576 * v9_s1519);
-        let v9_1585 = Self::__fma(
-            -(v9_1557),
-            v9_1510,
-            Self::__fma(
-                v9_1552,
-                v9_1518,
-                Self::__fma(
-                    0.00000793657186922407,
-                    v9_1555,
-                    Self::__fma(0.00000285079817622615, v9_1536, -v9_1583),
-                ),
-            ),
-        );
-        let v9_1587 = (-0.00044856) * v9_1547;
-        let v9_1588 = v9_1552 * v9_1524;
-        let v9_1589 = Self::__fma(
-            0.00000285079817622615,
-            v9_1518,
-            0.00000793657186922407 * v9_1510,
-        );
-        let v9_1591 = 0.054 * v9_1574;
-        let v9_1594 = Self::__fma(v9_1581, v9_s1519, v9_1576 * v9_c1519);
-        let v9_1595 = Self::__fma(
-            v9_1589,
-            v9_1510,
-            Self::__fma(
-                (-0.00101376),
-                v9_1591,
-                Self::__fma(
-                    0.0000054115225794551,
-                    v9_1555,
-                    Self::__fma(
-                        (-0.00000285079817622615),
-                        v9_1542,
-                        Self::__fma(
-                            0.0000394085576692917,
-                            v9_1536,
-                            Self::__fma((-0.0384), v9_1587, v9_1588 + v9_1594),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1597 = Self::__fma(v9_1595, v9_c1512, v9_1585 * v9_s1512);
-        let v9_1598 = Self::__fma(
-            v9_1497,
-            qd[9],
-            Self::__fma(
-                (-0.054),
-                v9_1551,
-                Self::__fma(
-                    0.0001817085814358518,
-                    v9_1507,
-                    Self::__fma(
-                        (-0.0000042343545689576),
-                        v9_1502,
-                        Self::__fma(0.0000148386162019941, qdd[9], -v9_1495 + v9_1597),
-                    ),
-                ),
-            ),
-        );
-        let v9_1600 = Self::__fma(
-            (-0.0001817085814358518),
-            v9_1491,
-            (-0.0000042343545689576) * v9_1488,
-        );
-        let v9_1602 = Self::__fma(
-            (-0.0000148386162019941),
-            v9_1491,
-            (-0.0000214347646011766) * v9_1488,
-        );
-        let v9_1606 = Self::__fma(-(v9_1517), v9_c1519, v9_1559);
-        let v9_1607 = -v9_1606;
-        let v9_1608 = qd[11] * v9_1607;
-        let v9_1611 = Self::__fma(v9_c1512, v9_1506, -v9_1535);
-        let v9_1616 = Self::__fma(qd[10], v9_1517, v9_1540);
-        let v9_1617 = Self::__fma(v9_s1512, v9_1506, v9_1616);
-        let v9_1620 = Self::__fma(v9_1617, v9_c1519, v9_1611 * v9_s1519);
-        let v9_1621 = v9_1608 + v9_1620;
-        let v9_1625 = Self::__fma(v9_1517, v9_s1519, v9_1527);
-        let v9_1627 = v9_1625 * qd[11];
-        let v9_1628 = Self::__fma(v9_1617, v9_s1519, v9_1627);
-        let v9_1629 = Self::__fma(v9_1611, v9_c1519, -v9_1628);
-        let v9_1630 = v9_1510 * v9_1517;
-        let v9_1631 = v9_1630 + v9_1617;
-        let v9_1633 = Self::__fma(0.0000017622, v9_1606, 0.000001255968 * v9_1625);
-        let v9_1635 = 0.0000012936 * v9_1625;
-        let v9_1637 = Self::__fma(v9_1511, v9_1635, v9_1633 * v9_1529);
-        let v9_1638 = Self::__fma(v9_1565, v9_1607, v9_1637);
-        let v9_1639 = Self::__fma(
-            0.000017224704,
-            v9_1631,
-            Self::__fma(
-                (-0.0000012936),
-                v9_1629,
-                Self::__fma(
-                    0.000011976552,
-                    v9_1621,
-                    Self::__fma(
-                        0.00004844448,
-                        v9_1499,
-                        Self::__fma((-0.00002422224), v9_1501, v9_1638),
-                    ),
-                ),
-            ),
-        );
-        let v9_1643 = Self::__fma(0.0000012936, v9_1606, 0.000011976552 * v9_1625);
-        let v9_1645 = Self::__fma(-(v9_1643), v9_1511, v9_1625 * v9_1565);
-        let v9_1646 = Self::__fma(v9_1633, v9_1561, v9_1645);
-        let v9_1647 = Self::__fma(0.0000012936, v9_1621, v9_1646);
-        let v9_1649 = Self::__fma(
-            0.0000054115225794551,
-            v9_1524,
-            (-0.00000793657186922407) * v9_1517,
-        );
-        let v9_1651 = Self::__fma(
-            0.0000394085576692917,
-            v9_1524,
-            (-0.00000285079817622615) * v9_1517,
-        );
-        let v9_1653 = Self::__fma(-(v9_1510), v9_1651, v9_1518 * v9_1649);
-        let v9_1654 = v9_1588 + v9_1653;
-        let v9_1655 = Self::__fma(
-            v9_1647,
-            v9_c1519,
-            Self::__fma(
-                -(v9_s1519),
-                v9_1639,
-                Self::__fma(0.00000285079817622615, v9_1617, v9_1654),
-            ),
-        );
-        let v9_1659 = v9_1607 * v9_1511;
-        let v9_1660 = v9_1659 + v9_1621;
-        let v9_1662 = 0.00000285079817622615 * v9_1524;
-        let v9_1665 = Self::__fma(v9_1552, v9_1517, v9_1510 * v9_1662);
-        let v9_1666 = Self::__fma(v9_1524, v9_1649, v9_1665);
-        let v9_1667 = Self::__fma(
-            v9_1647,
-            v9_s1519,
-            Self::__fma(
-                v9_1639,
-                v9_c1519,
-                Self::__fma(
-                    0.000017224704,
-                    v9_1660,
-                    Self::__fma(
-                        (-0.00000285079817622615),
-                        v9_1611,
-                        Self::__fma(
-                            0.0000394085576692917,
-                            v9_1617,
-                            Self::__fma(
-                                0.00010948608,
-                                v9_1499,
-                                Self::__fma((-0.00005474304), v9_1501, v9_1666),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1669 = Self::__fma(
-            -(v9_1667),
-            v9_s1512,
-            Self::__fma(
-                v9_c1512,
-                v9_1655,
-                Self::__fma(
-                    -(v9_1602),
-                    v9_1488,
-                    Self::__fma(
-                        -(qd[9]),
-                        v9_1600,
-                        Self::__fma(0.0000042343545689576, v9_1502, -v9_1495),
-                    ),
-                ),
-            ),
-        );
-        let v9_1671 = Self::__fma(
-            0.0000148386162019941,
-            qd[9],
-            Self::__fma(
-                0.0000042343545689576,
-                v9_1491,
-                (-0.0001817085814358518) * v9_1488,
-            ),
-        );
-        let v9_1675 = Self::__fma(-(v9_1595), v9_s1512, v9_1585 * v9_c1512);
-        let v9_1676 = -v9_1675;
-        let v9_1677 = v9_1494 * v9_1488;
-        let v9_1678 = Self::__fma(
-            -(v9_1671),
-            qd[9],
-            Self::__fma(
-                0.0000042343545689576,
-                v9_1507,
-                Self::__fma(0.0000214347646011766, qdd[9], -v9_1676 - v9_1677),
-            ),
-        );
-        let v9_1683 = Self::__fma(
-            v9_1667,
-            v9_c1512,
-            Self::__fma(
-                -(v9_1602),
-                v9_1491,
-                Self::__fma(
-                    v9_s1512,
-                    v9_1655,
-                    Self::__fma(
-                        0.00002422224,
-                        v9_1660,
-                        Self::__fma(
-                            0.00005474304,
-                            v9_1631,
-                            Self::__fma(
-                                0.0001817085814358518,
-                                v9_1502,
-                                Self::__fma(
-                                    (-0.0000042343545689576),
-                                    v9_1505,
-                                    Self::__fma((-0.0000084687091379152), v9_1504, v9_1677),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1685 = Self::__fma(
-            -(v9_1683),
-            v9_s1485,
-            Self::__fma(
-                -(v9_s1485),
-                v9_1678,
-                Self::__fma(v9_c1485, v9_1669, -(v9_1598) * v9_c1485),
-            ),
-        );
-        let v9_1686 = v9_1539 - v9_1616;
-        let v9_1687 = -v9_1686;
-        let v9_1689 = -v9_1536;
-        let v9_1691 = Self::__fma(v9_1689, v9_s1519, v9_1687 * v9_c1519);
-        let v9_1692 = v9_1608 + v9_1691;
-        let v9_1695 = Self::__fma(-(v9_1687), v9_s1519, v9_1689 * v9_c1519);
-        let v9_1696 = v9_1627 - v9_1695;
-        let v9_1697 = v9_1630 - v9_1686;
-        let v9_1698 = Self::__fma(
-            0.000017224704,
-            v9_1697,
-            Self::__fma(
-                0.0000012936,
-                v9_1696,
-                Self::__fma(0.000011976552, v9_1692, v9_1638),
-            ),
-        );
-        let v9_1700 = Self::__fma(0.0000012936, v9_1692, v9_1646);
-        let v9_1702 = Self::__fma(
-            v9_1700,
-            v9_c1519,
-            Self::__fma(
-                -(v9_1698),
-                v9_s1519,
-                Self::__fma((-0.00000285079817622615), v9_1686, v9_1654),
-            ),
-        );
-        let v9_1706 = v9_1659 + v9_1692;
-        let v9_1707 = Self::__fma(
-            v9_1698,
-            v9_c1519,
-            Self::__fma(
-                v9_1700,
-                v9_s1519,
-                Self::__fma(
-                    0.000017224704,
-                    v9_1706,
-                    Self::__fma(
-                        0.00000285079817622615,
-                        v9_1536,
-                        Self::__fma((-0.0000394085576692917), v9_1686, v9_1666),
-                    ),
-                ),
-            ),
-        );
-        let v9_1709 = Self::__fma(
-            v9_1707,
-            v9_c1512,
-            Self::__fma(
-                v9_1702,
-                v9_s1512,
-                Self::__fma(
-                    0.00002422224,
-                    v9_1706,
-                    Self::__fma(0.00005474304, v9_1697, v9_1675),
-                ),
-            ),
-        );
-        let v9_1713 = Self::__fma(
-            -(v9_1707),
-            v9_s1512,
-            Self::__fma(v9_1702, v9_c1512, -v9_1597),
-        );
-        let v9_1715 = Self::__fma(v9_1713, v9_c1485, -(v9_1709) * v9_s1485);
-        let v9_1716 = Self::__fma(0.0000012936, v9_1561, (-0.000011976552) * v9_1528);
-        let v9_1718 = Self::__fma(0.0000017622, v9_1561, (-0.000001255968) * v9_1528);
-        let v9_1720 = -v9_1561;
-        let v9_1722 = Self::__fma(v9_1720, qd[11], -v9_1572);
-        let v9_1723 = Self::__fma(
-            v9_1561,
-            v9_1718,
-            Self::__fma(-(v9_1716), v9_1511, Self::__fma(0.0000012936, v9_1722, v9_1566)),
-        );
-        let v9_1726 = (-0.0000012936) * v9_1528;
-        let v9_1729 = Self::__fma(
-            v9_1720,
-            v9_1565,
-            Self::__fma(
-                v9_1726,
-                v9_1511,
-                Self::__fma(
-                    v9_1718,
-                    v9_1529,
-                    Self::__fma(0.0000012936, v9_1545, 0.000011976552 * v9_1722),
-                ),
-            ),
-        );
-        let v9_1731 = Self::__fma(
-            -(v9_1729),
-            v9_s1519,
-            Self::__fma(v9_1723, v9_c1519, -v9_1594),
-        );
-        let v9_1736 = Self::__fma(v9_1720, v9_1511, v9_1722);
-        let v9_1737 = Self::__fma(
-            v9_1729,
-            v9_c1519,
-            Self::__fma(
-                v9_1723,
-                v9_s1519,
-                Self::__fma(0.000017224704, v9_1736, -v9_1583),
-            ),
-        );
-        let v9_1739 = Self::__fma(-(v9_s1512), v9_1737, v9_1731 * v9_c1512);
-        let v9_1743 = Self::__fma(
-            v9_c1512,
-            v9_1737,
-            Self::__fma(v9_1731, v9_s1512, 0.00002422224 * v9_1736),
-        );
-        let v9_1745 = Self::__fma(-(v9_1743), v9_s1485, v9_c1485 * v9_1739);
-        let v9_1746 = Self::__fma((-0.0000176458), v9_c1519, (-0.0000012936) * v9_s1519);
-        let v9_1748 = Self::__fma(
-            (-0.0000012936),
-            v9_c1519,
-            (-0.000005669248) * v9_s1519,
-        );
-        let v9_1750 = Self::__fma(0.000005669248, v9_c1519, (-0.0000012936) * v9_s1519);
-        let v9_1752 = Self::__fma(0.0000012936, v9_c1519, (-0.0000176458) * v9_s1519);
-        let v9_1754 = Self::__fma(v9_1752, v9_c1519, v9_1750 * v9_s1519);
-        let v9_1755 = Self::__fma(
-            v9_1748,
-            v9_c1519,
-            Self::__fma(-(v9_1746), v9_s1519, -v9_1754),
-        );
-        let v9_1759 = Self::__fma(-(v9_1750), v9_c1519, v9_1752 * v9_s1519);
-        let v9_1760 = Self::__fma(0.0000012936, v9_c1519, 0.000005669248 * v9_s1519);
-        let v9_1762 = Self::__fma(0.0000176458, v9_c1519, 0.0000012936 * v9_s1519);
-        let v9_1764 = Self::__fma(v9_1762, v9_c1519, v9_1760 * v9_s1519);
-        let v9_1765 = Self::__fma((-0.000017224704), v9_c1519, -v9_1759 - v9_1764);
-        let v9_1766 = v9_c1512 * v9_1765;
-        let v9_1767 = Self::__fma(v9_1755, v9_s1512, v9_1766);
-        let v9_1771 = Self::__fma(-(v9_1760), v9_c1519, v9_1762 * v9_s1519);
-        let v9_1772 = Self::__fma((-0.000034449408), v9_s1519, v9_1754 - v9_1771);
-        let v9_1774 = v9_s1512 * v9_1765;
-        let v9_1775 = Self::__fma(v9_1772, v9_c1512, v9_1774);
-        let v9_1777 = v9_s1512 * v9_s1519;
-        let v9_1778 = v9_c1512 * v9_c1519;
-        let v9_1779 = Self::__fma(
-            -(v9_1775),
-            v9_s1512,
-            Self::__fma(
-                v9_1767,
-                v9_c1512,
-                Self::__fma((-0.00002422224), v9_1778, 0.00002422224 * v9_1777),
-            ),
-        );
-        let v9_1783 = v9_c1512 * v9_s1519;
-        let v9_1785 = Self::__fma(v9_s1512, v9_c1519, v9_1783);
-        let v9_1786 = Self::__fma(
-            v9_s1512,
-            v9_1767,
-            Self::__fma(v9_1775, v9_c1512, (-0.00004844448) * v9_1785),
-        );
-        let v9_1788 = Self::__fma(-(v9_s1485), v9_1786, v9_c1485 * v9_1779);
-        let v9_1791 = Self::__fma(-(v9_1772), v9_s1512, v9_1766);
-        let v9_1794 = Self::__fma(v9_1755, v9_c1512, -v9_1774);
-        let v9_1796 = Self::__fma(v9_1794, v9_c1512, -(v9_1791) * v9_s1512);
-        let v9_1799 = Self::__fma(-(v9_s1485), v9_1779, v9_c1485 * v9_1796);
-        let v9_1801 = Self::__fma(v9_1799, v9_c1485, -(v9_s1485) * v9_1788);
-        let v9_1803 = Self::__fma(0.00044856, v9_c1519, 0.00101376);
-        let v9_1804 = v9_1803 * v9_c1512;
-        let v9_1805 = Self::__fma((-0.00044856), v9_1777, v9_1804);
-        let v9_1806 = Self::__fma(
-            0.000034449408,
-            v9_c1519,
-            v9_1764 + 0.000066037292376807,
-        );
-        let v9_1808 = Self::__fma(
-            (-0.000017224704),
-            v9_s1519,
-            -v9_1771 + 0.00000285079817622615,
-        );
-        let v9_1809 = v9_s1512 * v9_1808;
-        let v9_1810 = Self::__fma(v9_1806, v9_c1512, v9_1809);
-        let v9_1813 = v9_c1512 * v9_1808;
-        let v9_1814 = -v9_1759 + 0.0000266287347075153;
-        let v9_1816 = Self::__fma(v9_1814, v9_s1512, v9_1813);
-        let v9_1819 = Self::__fma(v9_1816, v9_s1512, v9_c1512 * v9_1810);
-        let v9_1820 = Self::__fma(0.108, v9_1805, v9_1819 + 0.0002613732875979549);
-        let v9_1822 = v9_1803 * v9_s1512;
-        let v9_1823 = Self::__fma(0.00044856, v9_1783, v9_1822);
-        let v9_1826 = Self::__fma(-(v9_1816), v9_c1512, v9_s1512 * v9_1810);
-        let v9_1827 = Self::__fma((-0.054), v9_1823, -v9_1826 + 0.0000042343545689576);
-        let v9_1828 = v9_c1485 * v9_1827;
-        let v9_1829 = Self::__fma(-(v9_s1485), v9_1820, v9_1828);
-        let v9_1832 = v9_s1485 * v9_1827;
-        let v9_1833 = Self::__fma(-(v9_c1485), v9_1820, -v9_1832);
-        let v9_1836 = Self::__fma(-(v9_1806), v9_s1512, v9_1813);
-        let v9_1839 = Self::__fma(v9_1814, v9_c1512, -v9_1809);
-        let v9_1841 = Self::__fma(-(v9_1839), v9_c1512, v9_1836 * v9_s1512);
-        let v9_1842 = -v9_1841 + 0.0000796647061621031;
-        let v9_1844 = Self::__fma(v9_c1485, v9_1842, -v9_1832);
-        let v9_1847 = Self::__fma(-(v9_s1485), v9_1842, -v9_1828);
-        let v9_1849 = Self::__fma(
-            v9_c1485,
-            v9_1847,
-            Self::__fma(
-                -(v9_1844),
-                v9_s1485,
-                Self::__fma(-(v9_1833), v9_s1485, -(v9_1829) * v9_c1485),
-            ),
-        );
-        let v9_1853 = Self::__fma(v9_s1512, v9_1839, v9_1836 * v9_c1512);
-        let v9_1854 = Self::__fma(
-            (-0.00004844448),
-            v9_1783,
-            Self::__fma((-0.108), v9_1822, v9_1853 - v9_1826),
-        );
-        let v9_1856 = Self::__fma(
-            (-0.054),
-            v9_1804,
-            Self::__fma(0.00002422224, v9_1777, -v9_1841 - v9_1819),
-        );
-        let v9_1858 = Self::__fma(v9_c1485, v9_1856, -(v9_1854) * v9_s1485);
-        let v9_1860 = -v9_1816;
-        let v9_1862 = -v9_1810;
-        let v9_1864 = Self::__fma(
-            -(v9_s1512),
-            v9_1862,
-            Self::__fma(v9_c1512, v9_1860, -v9_1853),
-        );
-        let v9_1867 = Self::__fma(-(v9_1856), v9_s1485, v9_c1485 * v9_1864);
-        let v9_1869 = Self::__fma(v9_1867, v9_c1485, -(v9_s1485) * v9_1858);
-        let v9_1871 = Self::__fma(
-            v9_1869,
-            qd[10],
-            Self::__fma(v9_1849, qd[9], Self::__fma(qd[11], v9_1801, 3.0)),
-        );
-        let v9_1872 = Self::__fma(
-            0.000001255968,
-            v9_c1519,
-            Self::__fma(0.0000017622, v9_s1519, 0.0000054115225794551),
-        );
-        let v9_1874 = Self::__fma(
-            0.0000017622,
-            v9_c1519,
-            Self::__fma((-0.000001255968), v9_s1519, 0.00000793657186922407),
-        );
-        let v9_1876 = Self::__fma(v9_1874, v9_s1512, v9_1872 * v9_c1512);
-        let v9_1877 = v9_1876 + 0.0000148386162019941;
-        let v9_1881 = Self::__fma(-(v9_1874), v9_c1512, v9_1872 * v9_s1512);
-        let v9_1882 = -v9_1881 + 0.0000214347646011766;
-        let v9_1884 = Self::__fma(v9_1882, v9_s1485, v9_c1485 * v9_1877);
-        let v9_1885 = v9_1884 * qd[9];
-        let v9_1889 = v9_1876 * v9_c1485;
-        let v9_1890 = Self::__fma(-(v9_1881), v9_s1485, v9_1889);
-        let v9_1892 = Self::__fma(0.000001255968, v9_c1519, 0.0000017622 * v9_s1519);
-        let v9_1893 = v9_s1512 * v9_1892;
-        let v9_1894 = Self::__fma((-0.0000017622), v9_c1519, 0.000001255968 * v9_s1519);
-        let v9_1896 = Self::__fma(v9_1894, v9_c1512, v9_1893);
-        let v9_1900 = v9_c1512 * v9_1892;
-        let v9_1901 = Self::__fma(-(v9_1894), v9_s1512, v9_1900);
-        let v9_1902 = v9_1901 * v9_c1485;
-        let v9_1903 = Self::__fma(-(v9_1896), v9_s1485, v9_1902);
-        let v9_1906 = Self::__fma(-(qd[8]), v9_1849, v9_1903 * qd[11]);
-        let v9_1907 = Self::__fma(qd[10], v9_1890, v9_1906);
-        let v9_1908 = -v9_1881;
-        let v9_1909 = v9_1908 * v9_s1485;
-        let v9_1910 = -v9_1876;
-        let v9_1912 = Self::__fma(-(v9_c1485), v9_1910, v9_1909);
-        let v9_1914 = Self::__fma(0.0000017622, v9_c1519, (-0.000001255968) * v9_s1519);
-        let v9_1915 = v9_1914 * v9_c1512;
-        let v9_1916 = Self::__fma(
-            (-0.000001255968),
-            v9_c1519,
-            (-0.0000017622) * v9_s1519,
-        );
-        let v9_1918 = Self::__fma(v9_s1512, v9_1916, v9_1915);
-        let v9_1919 = v9_s1485 * v9_1918;
-        let v9_1921 = v9_s1512 * v9_1914;
-        let v9_1922 = Self::__fma(v9_1916, v9_c1512, -v9_1921);
-        let v9_1925 = Self::__fma(-(v9_c1485), v9_1922, v9_1919);
-        let v9_1927 = Self::__fma(v9_1925, qd[11], qd[10] * v9_1912);
-        let v9_1928 = Self::__fma((-2.0), v9_1885, -v9_1907 - v9_1927);
-        let v9_1929 = v9_1909 + v9_1889;
-        let v9_1930 = qd[10] * v9_1929;
-        let v9_1932 = -v9_1922;
-        let v9_1934 = Self::__fma(v9_c1485, v9_1932, v9_1919);
-        let v9_1936 = Self::__fma(v9_1934, qd[11], v9_1890 * qd[9]);
-        let v9_1938 = -v9_1896;
-        let v9_1940 = Self::__fma(v9_1938, v9_s1485, v9_1902);
-        let v9_1943 = Self::__fma(-(qd[8]), v9_1869, qd[11] * v9_1940);
-        let v9_1944 = Self::__fma(qd[9], v9_1912, v9_1943);
-        let v9_1945 = Self::__fma((-2.0), v9_1930, -v9_1936 - v9_1944);
-        let v9_1946 = v9_1900 + v9_1921;
-        let v9_1948 = v9_1915 - v9_1893;
-        let v9_1950 = Self::__fma(v9_s1485, v9_1948, v9_1946 * v9_c1485);
-        let v9_1951 = v9_1950 * qd[11];
-        let v9_1954 = Self::__fma(v9_1903, qd[9], qd[10] * v9_1940);
-        let v9_1958 = Self::__fma(-(v9_1925), qd[9], qd[8] * v9_1801);
-        let v9_1959 = Self::__fma(qd[10], v9_1934, -v9_1958);
-        let v9_1960 = Self::__fma((-2.0), v9_1951, -v9_1954 - v9_1959);
-        let v9_1961 = v9_1561 * v9_1625;
-        let v9_1962 = v9_s1519 * v9_1961;
-        let v9_1963 = qd[8] * qd[8] * v9_c1485 * v9_s1485;
-        let v9_1965 = v9_1561 * v9_1607;
-        let v9_1966 = v9_1625 * v9_1529;
-        let v9_1967 = Self::__fma((-0.00044856), v9_1966, (-0.00044856) * v9_1965);
-        let v9_1968 = v9_1967 * v9_c1519;
-        let v9_1979 = Self::__fma(v9_1643, v9_1529, v9_1607 * v9_1578);
-        let v9_1980 = Self::__fma(v9_1625, v9_1563, v9_1979);
-        let v9_1981 = Self::__fma(v9_1561, v9_1635, v9_1980);
-        let v9_1982 = Self::__fma(v9_1518, v9_1662, v9_1981);
-        let v9_1983 = Self::__fma(v9_1557, v9_1517, v9_1982);
-        let v9_1984 = Self::__fma(v9_1524, v9_1651, v9_1983);
-        let v9_1985 = Self::__fma(v9_1589, v9_1524, v9_1984);
-        let v9_1986 = v9_1524 * v9_1518;
-        let v9_1987 = Self::__fma((-9.81), v9_s1485, (-0.108) * v9_1963);
-        let v9_1989 = qd[8] * qd[8] * v9_s1485 * v9_s1485;
-        let v9_1990 = qd[8] * qd[8] * v9_c1485 * v9_c1485;
-        let v9_1991 = Self::__fma(
-            (-0.054),
-            v9_1990,
-            Self::__fma(0.054, v9_1989, (-9.81) * v9_c1485),
-        );
-        let v9_1993 = Self::__fma(
-            v9_s1512,
-            v9_1991,
-            Self::__fma(v9_c1512, v9_1987, (-0.0768) * v9_1986),
-        );
-        let v9_1997 = Self::__fma(-(v9_c1512), v9_1991, v9_s1512 * v9_1987);
-        let v9_2000 = Self::__fma(v9_1524, v9_1524, v9_1517 * v9_1518);
-        let v9_2001 = Self::__fma((-0.0384), v9_2000, -v9_1997);
-        let v9_2003 = Self::__fma(-(v9_2001), v9_c1519, v9_1993 * v9_s1519);
-        let v9_2004 = v9_c1519 * v9_1961;
-        let v9_2006 = Self::__fma(
-            -(v9_1967),
-            v9_s1519,
-            Self::__fma((-0.00089712), v9_2004, (-0.00202752) * v9_1986),
-        );
-        let v9_2008 = Self::__fma(
-            (-0.00101376),
-            v9_2000,
-            Self::__fma((-0.00089712), v9_1962, v9_1968),
-        );
-        let v9_2010 = Self::__fma(v9_2008, v9_c1512, v9_s1512 * v9_2006);
-        let v9_2011 = Self::__fma(
-            v9_1497,
-            v9_1491,
-            Self::__fma(
-                -(v9_1671),
-                v9_1488,
-                Self::__fma(
-                    v9_1600,
-                    v9_1491,
-                    Self::__fma(
-                        0.054,
-                        v9_2010,
-                        Self::__fma(
-                            (-0.0000214347646011766),
-                            v9_1506,
-                            Self::__fma(
-                                (-0.00101376),
-                                v9_1997,
-                                Self::__fma(
-                                    (-0.00044856),
-                                    v9_2003,
-                                    Self::__fma(
-                                        0.0000148386162019941,
-                                        v9_1502,
-                                        Self::__fma(
-                                            (-0.00000793657186922407),
-                                            v9_1611,
-                                            Self::__fma(
-                                                (-0.0000017622),
-                                                v9_1629,
-                                                Self::__fma(
-                                                    0.0000054115225794551,
-                                                    v9_1617,
-                                                    Self::__fma(
-                                                        0.000001255968,
-                                                        v9_1621,
-                                                        Self::__fma(
-                                                            0.0384,
-                                                            v9_1968,
-                                                            Self::__fma(
-                                                                (-0.032790906),
-                                                                v9_c1485,
-                                                                Self::__fma(
-                                                                    (-0.0000042343545689576),
-                                                                    v9_1963,
-                                                                    Self::__fma((-0.000034449408), v9_1962, -v9_1985),
-                                                                ),
-                                                            ),
-                                                        ),
+        let v9_l787 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l727), v9_l29),
+            v9_l234,
+        );
+        let v9_l788 = Self::__lfma(v9_l224, (-2.0), Self::__lsub(v9_l220, v9_l219));
+        let v9_l790 = Self::__lvmul(Self::__lvmul(v9_l213, v9_l713), v9_l82);
+        let v9_l791 = Self::__lvmul(Self::__lvmul(v9_l223, v9_l223), v9_l82);
+        let v9_l792 = Self::__lsub(
+            Self::__lsub(Self::__lsub(Self::__lneg(v9_l790), v9_l196), v9_l209),
+            v9_l791,
+        );
+        let v9_l794 = Self::__lvfma(
+            v9_l792,
+            v9_l36,
+            Self::__lneg(Self::__lvmul(v9_l788, v9_l37)),
+        );
+        let v9_l796 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l720, v9_l80), v9_l231),
+            v9_l29,
+        );
+        let v9_l797 = Self::__lvfma(
+            v9_l794,
+            v9_l29,
+            Self::__lsub(Self::__lneg(v9_l787), v9_l796),
+        );
+        let v9_l798 = Self::__lvmul(v9_l797, v9_l36);
+        let v9_l801 = Self::__lvfnma(
+            v9_l792,
+            v9_l37,
+            Self::__lneg(Self::__lvmul(v9_l788, v9_l36)),
+        );
+        let v9_l803 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l720, v9_l80), v9_l29),
+            v9_l234,
+        );
+        let v9_l804 = Self::__lfma(
+            v9_l803,
+            (-2.0),
+            Self::__lneg(Self::__lvmul(v9_l801, v9_l29)),
+        );
+        let v9_l805 = Self::__lvmul(v9_l804, v9_l37);
+        let v9_l806 = Self::__ladd(Self::__ladd(v9_l798, v9_l249), v9_l805);
+        let v9_l809 = Self::__lsub(v9_l219, v9_l220);
+        let v9_l812 = Self::__lvfma(
+            v9_l36,
+            v9_l804,
+            Self::__lvfnma(v9_l809, v9_l31, Self::__lneg(Self::__lvmul(v9_l797, v9_l37))),
+        );
+        let v9_l814 = Self::__lvfma(
+            v9_l35,
+            v9_l812,
+            Self::__lvfma(v9_l806, v9_l45, Self::__lsub(v9_l300, v9_l299)),
+        );
+        let v9_l819 = Self::__lvfnma(
+            v9_l35,
+            v9_l806,
+            Self::__lvfma(v9_l812, v9_l45, Self::__lsub(Self::__lneg(v9_l251), v9_l259)),
+        );
+        let v9_l821 = Self::__lvfnma(v9_l0, v9_l819, Self::__lvmul(v9_l771, v9_l2));
+        let v9_l823 = Self::__lvfma(v9_l821, v9_l22, Self::__lvmul(v9_l814, v9_l17));
+        let v9_l827 = Self::__lvfma(v9_l771, v9_l0, Self::__lvmul(v9_l819, v9_l2));
+        let v9_l829 = Self::__lvfma(v9_l0, v9_l827, Self::__lvmul(v9_l823, v9_l2));
+        let v9_l831 = Self::__lvmul(v9_l223, v9_l746);
+        let v9_l832 = Self::__lvmul(v9_l720, v9_l503);
+        let v9_l834 = Self::__lvmul(v9_l439, v9_l724);
+        let v9_l835 = Self::__lvmul(v9_l735, v9_l506);
+        let v9_l836 = Self::__lvmul(v9_l518, v9_l727);
+        let v9_l837 = Self::__lvmul(v9_l213, v9_l778);
+        let v9_l838 = Self::__lvmul(v9_l713, v9_l428);
+        let v9_l839 = Self::__lvmul(v9_l223, v9_l472);
+        let v9_l840 = Self::__lvmul(v9_l717, v9_l455);
+        let v9_l841 = Self::__lvmul(Self::__lvmul(v9_l794, v9_l80), v9_l29);
+        let v9_l842 = Self::__lvmul(v9_l760, v9_l234);
+        let v9_l843 = Self::__ladd(v9_l798, v9_l805);
+        let v9_l844 = Self::__lvmul(v9_l843, v9_l82);
+        let v9_l845 = Self::__lvmul(v9_l424, v9_l715);
+        let v9_l846 = Self::__lvmul(v9_l231, v9_l730);
+        let v9_l847 = Self::__lvfma(
+            v9_l814,
+            v9_l87,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__ladd(
+                                                        Self::__ladd(Self::__ladd(v9_l835, v9_l841), v9_l844),
+                                                        v9_l845,
                                                     ),
+                                                    v9_l831,
                                                 ),
+                                                v9_l832,
                                             ),
+                                            v9_l834,
                                         ),
+                                        v9_l836,
                                     ),
+                                    v9_l837,
                                 ),
+                                v9_l838,
                             ),
+                            v9_l839,
                         ),
+                        v9_l840,
                     ),
+                    v9_l842,
+                ),
+                v9_l846,
+            ),
+        );
+        let v9_l851 = Self::__lvfnma(
+            v9_l35,
+            v9_l783,
+            Self::__lvfma(v9_l766, v9_l45, Self::__lsub(Self::__lneg(v9_l677), v9_l678)),
+        );
+        let v9_l853 = Self::__lvfnma(v9_l851, v9_l0, Self::__lvmul(v9_l847, v9_l2));
+        let v9_l857 = Self::__lvfma(
+            v9_l827,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l823, v9_l0)),
+        );
+        let v9_l859 = Self::__lvfma(
+            v9_l857,
+            v9_l1,
+            Self::__lvfnma(
+                v9_l853,
+                v9_l17,
+                Self::__lvfnma(v9_l130, v9_l829, Self::__lvmul(v9_l785, v9_l22)),
+            ),
+        );
+        let v9_l863 = Self::__lvfma(v9_l785, v9_l17, Self::__lvmul(v9_l853, v9_l22));
+        let v9_l867 = Self::__lvfma(v9_l851, v9_l2, Self::__lvmul(v9_l0, v9_l847));
+        let v9_l871 = Self::__lvfma(
+            v9_l814,
+            v9_l22,
+            Self::__lneg(Self::__lvmul(v9_l821, v9_l17)),
+        );
+        let v9_l874 = Self::__lvfnma(
+            v9_l120,
+            v9_l829,
+            Self::__lvfnma(
+                v9_l1,
+                v9_l871,
+                Self::__lvfma(
+                    v9_l2,
+                    v9_l867,
+                    Self::__lneg(Self::__lvmul(v9_l0, v9_l863)),
                 ),
             ),
         );
-        let v9_2012 = v9_1511 * v9_1511;
-        let v9_2013 = v9_1561 * v9_1561;
-        let v9_2014 = Self::__fma((-0.00044856), v9_2013, (-0.00044856) * v9_2012);
-        let v9_2016 = v9_1561 * v9_1529;
-        let v9_2018 = Self::__fma((-0.00044856), v9_2016, 0.00044856 * v9_1568);
-        let v9_2020 = Self::__fma(-(v9_2018), v9_s1519, v9_2014 * v9_c1519);
-        let v9_2021 = -v9_2020;
-        let v9_2024 = Self::__fma(v9_1510, v9_1510, v9_1518 * v9_1518);
-        let v9_2025 = Self::__fma((-0.00101376), v9_2024, -v9_2021);
-        let v9_2026 = v9_2025 * v9_c1512;
-        let v9_2029 = Self::__fma(v9_2018, v9_c1519, v9_2014 * v9_s1519);
-        let v9_2030 = v9_1986 - v9_1555;
-        let v9_2031 = Self::__fma((-0.00101376), v9_2030, v9_2029);
-        let v9_2032 = v9_2031 * v9_s1512;
-        let v9_2033 = qd[9] * qd[9];
-        let v9_2034 = Self::__fma(
-            (-0.054),
-            v9_1989,
-            Self::__fma(9.81, v9_c1485, (-0.054) * v9_2033),
+        let v9_l876 = Self::__lvfma(
+            v9_l0,
+            v9_l874,
+            Self::__lneg(Self::__lvmul(v9_l859, v9_l2)),
         );
-        let v9_2036 = Self::__fma(
-            (-9.81),
-            v9_s1485,
-            Self::__fma((-0.054), v9_1963, 0.054 * qdd[9]),
+        let v9_l877 = Self::__lsub(Self::__lneg(v9_l232), v9_l233);
+        let v9_l878 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l877, v9_l240), v9_l80),
+            v9_l29,
         );
-        let v9_2038 = Self::__fma(v9_s1512, v9_2036, v9_2034 * v9_c1512);
-        let v9_2039 = Self::__fma((-0.0384), v9_2000, -v9_2038);
-        let v9_2043 = Self::__fma(-(v9_c1512), v9_2036, v9_s1512 * v9_2034);
-        let v9_2044 = Self::__fma((-0.0768), v9_1986, -v9_2043);
-        let v9_2046 = Self::__fma(-(v9_s1519), v9_2044, v9_c1519 * v9_2039);
-        let v9_2047 = Self::__fma(
-            0.054,
-            v9_2010,
-            Self::__fma(
-                0.00044856,
-                v9_2046,
-                Self::__fma(
-                    (-0.00101376),
-                    v9_2038,
-                    Self::__fma(
-                        0.0000017622,
-                        v9_1696,
-                        Self::__fma(
-                            0.00000793657186922407,
-                            v9_1536,
-                            Self::__fma(
-                                (-0.0000054115225794551),
-                                v9_1686,
-                                Self::__fma(
-                                    0.000001255968,
-                                    v9_1692,
-                                    Self::__fma(
-                                        0.0384,
-                                        v9_1968,
-                                        Self::__fma(
-                                            (-0.054),
-                                            v9_2032,
-                                            Self::__fma(
-                                                0.054,
-                                                v9_2026,
-                                                Self::__fma((-0.000034449408), v9_1962, -v9_1985),
-                                            ),
-                                        ),
-                                    ),
-                                ),
+        let v9_l880 = Self::__lvfma(v9_l877, v9_l239, Self::__lsub(v9_l611, v9_l610));
+        let v9_l881 = Self::__lvmul(Self::__lvmul(v9_l880, v9_l80), v9_l29);
+        let v9_l882 = Self::__lsub(Self::__lneg(v9_l878), v9_l881);
+        let v9_l884 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l231),
+            v9_l29,
+        );
+        let v9_l885 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l877, v9_l80), v9_l29),
+            v9_l234,
+        );
+        let v9_l886 = Self::__lsub(Self::__lsub(v9_l245, v9_l884), v9_l885);
+        let v9_l888 = Self::__lsub(v9_l216, v9_l226);
+        let v9_l890 = Self::__lfma(
+            v9_l235,
+            (-2.0),
+            Self::__lneg(Self::__lvmul(v9_l29, v9_l888)),
+        );
+        let v9_l892 = Self::__lvfma(
+            v9_l890,
+            v9_l37,
+            Self::__lvfma(v9_l886, v9_l36, Self::__lsub(v9_l247, v9_l237)),
+        );
+        let v9_l896 = Self::__lvfma(
+            v9_l890,
+            v9_l36,
+            Self::__lvfnma(v9_l886, v9_l37, Self::__lsub(Self::__lneg(v9_l254), v9_l255)),
+        );
+        let v9_l898 = Self::__lvfma(
+            v9_l896,
+            v9_l45,
+            Self::__lneg(Self::__lvmul(v9_l35, v9_l892)),
+        );
+        let v9_l900 = Self::__lvfnma(v9_l0, v9_l898, Self::__lvmul(v9_l882, v9_l2));
+        let v9_l904 = Self::__lvfma(v9_l896, v9_l35, Self::__lvmul(v9_l45, v9_l892));
+        let v9_l906 = Self::__lvfma(v9_l904, v9_l17, Self::__lvmul(v9_l900, v9_l22));
+        let v9_l910 = Self::__lvfma(v9_l0, v9_l882, Self::__lvmul(v9_l898, v9_l2));
+        let v9_l912 = Self::__lvfma(v9_l0, v9_l910, Self::__lvmul(v9_l906, v9_l2));
+        let v9_l916 = Self::__lvfma(
+            v9_l904,
+            v9_l22,
+            Self::__lneg(Self::__lvmul(v9_l900, v9_l17)),
+        );
+        let v9_l918 = Self::__lvmul(v9_l877, v9_l439);
+        let v9_l919 = Self::__lvmul(v9_l231, v9_l506);
+        let v9_l920 = Self::__lsub(v9_l919, v9_l918);
+        let v9_l922 = Self::__lsub(
+            Self::__lsub(Self::__lneg(v9_l290), v9_l291),
+            v9_l292,
+        );
+        let v9_l924 = Self::__lvmul(v9_l877, v9_l493);
+        let v9_l925 = Self::__lsub(v9_l515, v9_l924);
+        let v9_l929 = Self::__lvfma(
+            v9_l509,
+            v9_l880,
+            Self::__lvfma(
+                v9_l532,
+                v9_l877,
+                Self::__lvfma(
+                    v9_l240,
+                    v9_l925,
+                    Self::__lvfnma(v9_l495, v9_l922, Self::__lvmul(v9_l231, v9_l920)),
+                ),
+            ),
+        );
+        let v9_l931 = Self::__lvmul(v9_l877, v9_l495);
+        let v9_l932 = Self::__lvmul(v9_l509, v9_l231);
+        let v9_l933 = Self::__lsub(v9_l932, v9_l931);
+        let v9_l938 = Self::__lvfma(
+            v9_l495,
+            v9_l880,
+            Self::__lvfma(
+                v9_l234,
+                v9_l920,
+                Self::__lvfnma(
+                    v9_l922,
+                    v9_l493,
+                    Self::__lvfnma(v9_l240, v9_l933, v9_l619),
+                ),
+            ),
+        );
+        let v9_l940 = Self::__lvfma(
+            v9_l938,
+            v9_l36,
+            Self::__lvfnma(v9_l929, v9_l37, Self::__lsub(Self::__lneg(v9_l635), v9_l640)),
+        );
+        let v9_l946 = Self::__lvfnma(
+            v9_l882,
+            v9_l82,
+            Self::__lvfma(
+                v9_l929,
+                v9_l36,
+                Self::__lvfma(v9_l938, v9_l37, Self::__lsub(v9_l628, v9_l621)),
+            ),
+        );
+        let v9_l948 = Self::__lvfma(
+            v9_l946,
+            v9_l45,
+            Self::__lvfnma(v9_l87, v9_l882, Self::__lvmul(v9_l35, v9_l940)),
+        );
+        let v9_l952 = Self::__lvfnma(v9_l35, v9_l946, Self::__lvmul(v9_l940, v9_l45));
+        let v9_l954 = Self::__lvmul(v9_l922, v9_l439);
+        let v9_l955 = Self::__lvmul(v9_l82, v9_l892);
+        let v9_l956 = Self::__lvmul(v9_l231, v9_l933);
+        let v9_l957 = Self::__lvmul(v9_l877, v9_l518);
+        let v9_l958 = Self::__lvmul(Self::__lvmul(v9_l244, v9_l80), v9_l29);
+        let v9_l959 = Self::__lvmul(v9_l234, v9_l925);
+        let v9_l960 = Self::__lvmul(v9_l880, v9_l506);
+        let v9_l961 = Self::__lvmul(v9_l231, v9_l503);
+        let v9_l963 = Self::__lvfma(
+            v9_l87,
+            v9_l904,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__ladd(Self::__ladd(v9_l955, v9_l958), v9_l960),
+                                v9_l954,
                             ),
+                            v9_l956,
                         ),
+                        v9_l957,
                     ),
+                    v9_l959,
+                ),
+                v9_l961,
+            ),
+        );
+        let v9_l965 = Self::__lvfma(
+            v9_l963,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l952)),
+        );
+        let v9_l967 = Self::__lvfma(v9_l965, v9_l22, Self::__lvmul(v9_l948, v9_l17));
+        let v9_l971 = Self::__lvfma(v9_l2, v9_l952, Self::__lvmul(v9_l0, v9_l963));
+        let v9_l973 = Self::__lvfma(
+            v9_l971,
+            v9_l2,
+            Self::__lvfnma(
+                v9_l967,
+                v9_l0,
+                Self::__lvfnma(
+                    v9_l1,
+                    v9_l916,
+                    Self::__lneg(Self::__lvmul(v9_l912, v9_l120)),
                 ),
             ),
         );
-        let v9_2048 = v9_s1519 * v9_2016;
-        let v9_2049 = v9_1529 * v9_1529;
-        let v9_2050 = v9_1720 * v9_1561;
-        let v9_2051 = Self::__fma((-0.00044856), v9_2050, (-0.00044856) * v9_2049);
-        let v9_2053 = Self::__fma(v9_2051, v9_c1519, v9_2020);
-        let v9_2054 = Self::__fma((-0.00089712), v9_2048, v9_2053);
-        let v9_2055 = v9_c1512 * v9_2054;
-        let v9_2057 = v9_c1519 * v9_2016;
-        let v9_2058 = Self::__fma(
-            -(v9_2051),
-            v9_s1519,
-            Self::__fma((-0.00089712), v9_2057, -v9_2029),
-        );
-        let v9_2059 = v9_s1512 * v9_2058;
-        let v9_2064 = Self::__fma(v9_1563, v9_1529, v9_1561 * v9_1726);
-        let v9_2065 = Self::__fma(v9_1716, v9_1529, v9_2064);
-        let v9_2066 = Self::__fma(v9_1720, v9_1578, v9_2065);
-        let v9_2067 = Self::__fma((-0.0384), v9_2030, -v9_2043);
-        let v9_2069 = -v9_2038;
-        let v9_2070 = Self::__fma((-0.0384), v9_2024, -v9_2069);
-        let v9_2072 = Self::__fma(v9_2070, v9_c1519, v9_2067 * v9_s1519);
-        let v9_2073 = Self::__fma(
-            (-0.00044856),
-            v9_2072,
-            Self::__fma(
-                0.0384,
-                v9_2053,
-                Self::__fma(
-                    0.0000017622,
-                    v9_1545,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_1722,
-                        Self::__fma(
-                            0.054,
-                            v9_2059,
-                            Self::__fma(
-                                0.054,
-                                v9_2055,
-                                Self::__fma((-0.000034449408), v9_2048, -v9_2066),
-                            ),
-                        ),
-                    ),
-                ),
+        let v9_l980 = Self::__lvfnma(v9_l906, v9_l0, Self::__lvmul(v9_l910, v9_l2));
+        let v9_l982 = Self::__lvfma(
+            v9_l1,
+            v9_l980,
+            Self::__lvfnma(
+                v9_l912,
+                v9_l130,
+                Self::__lvfnma(v9_l965, v9_l17, Self::__lvmul(v9_l948, v9_l22)),
             ),
         );
-        let v9_2074 = v9_1907 - v9_1927;
-        let v9_2075 = Self::__fma(
-            (-0.00004844448),
-            v9_1785,
-            (-0.000034449408) * v9_s1519,
-        );
-        let v9_2077 = Self::__fma((-0.00004844448), v9_1783, (-0.108) * v9_1822);
-        let v9_2079 = Self::__fma(qd[10], v9_2077, Self::__fma(qd[11], v9_2075, 3.0));
-        let v9_2080 = Self::__fma((-0.00002422224), v9_1783, (-0.054) * v9_1822);
-        let v9_2081 = qd[10] * v9_2080;
-        let v9_2082 = Self::__fma(
-            (-0.00002422224),
-            v9_1785,
-            (-0.000034449408) * v9_s1519,
-        );
-        let v9_2083 = qd[11] * v9_2082;
-        let v9_2084 = (-0.00002422224) * v9_1785;
-        let v9_2089 = Self::__fma(-(qd[8]), v9_1890, qd[8] * v9_1912);
-        let v9_2090 = Self::__fma(qd[9], v9_2077, -v9_2089);
-        let v9_2091 = Self::__fma(qd[11], v9_2084, v9_2090);
-        let v9_2092 = Self::__fma(2.0, v9_2081, v9_2083 + v9_2091);
-        let v9_2093 = Self::__fma(
-            (-0.00002422224),
-            v9_1785,
-            (-0.000017224704) * v9_s1519,
-        );
-        let v9_2094 = v9_2093 * qd[11];
-        let v9_2095 = qd[10] * v9_2084;
-        let v9_2100 = Self::__fma(qd[10], v9_2082, qd[9] * v9_2075);
-        let v9_2101 = Self::__fma(qd[8], v9_1903, v9_2100);
-        let v9_2102 = Self::__fma(v9_1925, qd[8], -v9_2101);
-        let v9_2103 = Self::__fma(2.0, v9_2094, v9_2095 - v9_2102);
-        let v9_2104 = Self::__fma(
-            (-0.00101376),
-            v9_1997,
-            Self::__fma(
-                (-0.00044856),
-                v9_2003,
-                Self::__fma(
-                    (-0.00000793657186922407),
-                    v9_1611,
-                    Self::__fma(
-                        (-0.0000017622),
-                        v9_1629,
-                        Self::__fma(
-                            0.0000054115225794551,
-                            v9_1617,
-                            Self::__fma(
-                                0.000001255968,
-                                v9_1621,
-                                Self::__fma(
-                                    0.0384,
-                                    v9_1968,
-                                    Self::__fma((-0.000034449408), v9_1962, -v9_1985),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_2105 = Self::__fma(
-            0.00044856,
-            v9_2046,
-            Self::__fma(
-                (-0.00101376),
-                v9_2038,
-                Self::__fma(
-                    0.0000017622,
-                    v9_1696,
-                    Self::__fma(
-                        0.00000793657186922407,
-                        v9_1536,
-                        Self::__fma(
-                            (-0.0000054115225794551),
-                            v9_1686,
-                            Self::__fma(
-                                0.000001255968,
-                                v9_1692,
-                                Self::__fma(
-                                    0.0384,
-                                    v9_1968,
-                                    Self::__fma((-0.000034449408), v9_1962, -v9_1985),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_2106 = Self::__fma(
-            (-0.00044856),
-            v9_2072,
-            Self::__fma(
-                0.0384,
-                v9_2053,
-                Self::__fma(
-                    0.0000017622,
-                    v9_1545,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_1722,
-                        Self::__fma((-0.000034449408), v9_2048, -v9_2066),
-                    ),
-                ),
-            ),
-        );
-        let v9_2107 = -v9_1936 + v9_1944;
-        let v9_2108 = v9_2083 - v9_2091;
-        let v9_2109 = qd[11] * v9_s1519;
-        let v9_2110 = Self::__fma((-0.000034449408), v9_2109, 8.0);
-        let v9_2111 = qd[10] * v9_s1519;
-        let v9_2116 = Self::__fma(-(qd[8]), v9_1934, qd[8] * v9_1940);
-        let v9_2117 = Self::__fma(qd[9], v9_2082, v9_2116);
-        let v9_2118 = Self::__fma(qd[9], v9_2084, -v9_2117);
-        let v9_2119 = Self::__fma(
-            (-0.000034449408),
-            v9_2109,
-            Self::__fma((-0.000034449408), v9_2111, -v9_2118),
-        );
-        let v9_2120 = Self::__fma(
-            (-0.00044856),
-            v9_2003,
-            Self::__fma(
-                (-0.0000017622),
-                v9_1629,
-                Self::__fma(0.000001255968, v9_1621, -v9_1981),
-            ),
-        );
-        let v9_2121 = Self::__fma(
-            0.00044856,
-            v9_2046,
-            Self::__fma(
-                0.0000017622,
-                v9_1696,
-                Self::__fma(0.000001255968, v9_1692, -v9_1981),
-            ),
-        );
-        let v9_2122 = Self::__fma(
-            (-0.00044856),
-            v9_2072,
-            Self::__fma(
-                0.0000017622,
-                v9_1545,
-                Self::__fma(0.000001255968, v9_1722, -v9_2066),
-            ),
-        );
-        let v9_2123 = -v9_1954 + v9_1959;
-        let v9_2124 = v9_2095 + v9_2102;
-        let v9_2125 = Self::__fma(0.000034449408, v9_2111, v9_2118);
-        let v9_2132 = 0.08715574269813088 * v9_s2130;
-        let v9_2133 = v9_s2128 * v9_2132;
-        let v9_2134 = v9_s2126 * v9_2133;
-        let v9_2138 = v9_c2128 * v9_2132;
-        let v9_2139 = Self::__fma(0.0044003736, v9_2138, 0.0099449856 * v9_2132);
-        let v9_2141 = Self::__fma(
-            v9_c2126,
-            v9_2139,
-            Self::__fma(0.032790906, v9_2132, (-0.0044003736) * v9_2134),
-        );
-        let v9_2146 = v9_c2126 * v9_2133;
-        let v9_2147 = Self::__fma(-(v9_2139), v9_s2126, (-0.0044003736) * v9_2146);
-        let v9_2150 = Self::__fma(v9_2147, v9_c2142, -(v9_2141) * v9_s2142);
-        let v9_2152 = qdd[12] * v9_c2142;
-        let v9_2155 = v9_s2142 * qd[12];
-        let v9_2156 = qd[13] * v9_2155;
-        let v9_2157 = v9_c2142 * qd[12];
-        let v9_2158 = qd[13] * v9_2157;
-        let v9_2159 = qdd[12] * v9_s2142;
-        let v9_2160 = v9_2158 + v9_2159;
-        let v9_2163 = v9_2156 - v9_2152;
-        let v9_2165 = v9_c2126 * v9_2163;
-        let v9_2169 = Self::__fma(v9_s2126, v9_2157, v9_c2126 * v9_2155);
-        let v9_2172 = Self::__fma(qd[14], v9_2169, v9_2165);
-        let v9_2173 = Self::__fma(v9_2160, v9_s2126, v9_2172);
-        let v9_2179 = Self::__fma(-(v9_c2126), v9_2157, v9_s2126 * v9_2155);
-        let v9_2181 = v9_2179 * v9_s2128;
-        let v9_2183 = Self::__fma(-(v9_c2128), v9_2169, v9_2181);
-        let v9_2184 = -v9_2183;
-        let v9_2185 = qd[15] * v9_2184;
-        let v9_2189 = Self::__fma(v9_2163, v9_s2126, qd[14] * v9_2179);
-        let v9_2190 = Self::__fma(v9_2160, v9_c2126, -v9_2189);
-        let v9_2193 = Self::__fma(v9_2190, v9_s2128, v9_2185);
-        let v9_2194 = Self::__fma(v9_2173, v9_c2128, v9_2193);
-        let v9_2196 = v9_2179 * v9_c2128;
-        let v9_2198 = Self::__fma(v9_s2128, v9_2169, v9_2196);
-        let v9_2200 = qd[15] * v9_2198;
-        let v9_2202 = Self::__fma(v9_2173, v9_s2128, v9_2200);
-        let v9_2203 = Self::__fma(v9_2190, v9_c2128, -v9_2202);
-        let v9_2204 = Self::__fma(0.0000017622, v9_2183, 0.000001255968 * v9_2198);
-        let v9_2205 = -v9_2169;
-        let v9_2207 = Self::__fma(v9_2205, v9_s2128, -v9_2196);
-        let v9_2208 = -v9_2207;
-        let v9_2210 = qd[13] + qd[14];
-        let v9_2211 = qd[15] + v9_2210;
-        let v9_2213 = Self::__fma(v9_2205, v9_c2128, v9_2181);
-        let v9_2215 = Self::__fma(
-            (-0.0000017622),
-            v9_2208,
-            Self::__fma(0.000001255968, v9_2213, 0.000016593864 * v9_2211),
-        );
-        let v9_2217 = 0.0000012936 * v9_2198;
-        let v9_2219 = Self::__fma(v9_2217, v9_2211, v9_2184 * v9_2215);
-        let v9_2220 = Self::__fma(v9_2204, v9_2208, v9_2219);
-        let v9_2222 = v9_2210 * v9_2169;
-        let v9_2223 = v9_2222 + v9_2173;
-        let v9_2224 = Self::__fma(
-            0.000017224704,
-            v9_2223,
-            Self::__fma(
-                (-0.0000012936),
-                v9_2203,
-                Self::__fma(
-                    0.000011976552,
-                    v9_2194,
-                    Self::__fma(
-                        0.00004844448,
-                        v9_2156,
-                        Self::__fma((-0.00002422224), v9_2152, v9_2220),
-                    ),
-                ),
-            ),
-        );
-        let v9_2228 = Self::__fma(0.0000012936, v9_2183, 0.000011976552 * v9_2198);
-        let v9_2230 = Self::__fma(-(v9_2228), v9_2211, v9_2204 * v9_2213);
-        let v9_2231 = Self::__fma(v9_2198, v9_2215, v9_2230);
-        let v9_2232 = Self::__fma(0.0000012936, v9_2194, v9_2231);
-        let v9_2234 = Self::__fma(
-            0.0000539000134427206,
-            v9_2210,
-            Self::__fma(
-                0.0000054115225794551,
-                v9_2205,
-                (-0.00000793657186922407) * v9_2179,
-            ),
-        );
-        let v9_2235 = v9_2179 * v9_2234;
-        let v9_2236 = Self::__fma(
-            (-0.00000793657186922407),
-            v9_2169,
-            0.0000054115225794551 * v9_2179,
-        );
-        let v9_2238 = Self::__fma(
-            (-0.00000285079817622615),
-            v9_2169,
-            0.0000394085576692917 * v9_2179,
-        );
-        let v9_2240 = Self::__fma(-(v9_2238), v9_2210, v9_2205 * v9_2236);
-        let v9_2241 = v9_2235 + v9_2240;
-        let v9_2242 = Self::__fma(
-            v9_2232,
-            v9_c2128,
-            Self::__fma(
-                -(v9_2224),
-                v9_s2128,
-                Self::__fma(0.00000285079817622615, v9_2173, v9_2241),
-            ),
-        );
-        let v9_2246 = Self::__fma(
-            (-0.0000148386162019941),
-            v9_2155,
-            Self::__fma(0.0002090704490570738, qd[13], 0.0000214347646011766 * v9_2157),
-        );
-        let v9_2247 = v9_2246 * v9_2157;
-        let v9_2248 = Self::__fma(
-            (-0.0000214347646011766),
-            v9_2155,
-            (-0.0000148386162019941) * v9_2157,
-        );
-        let v9_2253 = 0.00000285079817622615 * v9_2179;
-        let v9_2256 = Self::__fma(v9_2234, v9_2169, v9_2253 * v9_2210);
-        let v9_2257 = Self::__fma(v9_2179, v9_2236, v9_2256);
-        let v9_2258 = v9_2184 * v9_2211;
-        let v9_2259 = v9_2258 + v9_2194;
-        let v9_2260 = Self::__fma(
-            v9_2224,
-            v9_c2128,
-            Self::__fma(
-                v9_2232,
-                v9_s2128,
-                Self::__fma(
-                    0.000017224704,
-                    v9_2259,
-                    Self::__fma(
-                        (-0.00000285079817622615),
-                        v9_2190,
-                        Self::__fma(
-                            0.0000394085576692917,
-                            v9_2173,
-                            Self::__fma(
-                                0.00010948608,
-                                v9_2156,
-                                Self::__fma((-0.00005474304), v9_2152, v9_2257),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_2262 = Self::__fma(
-            (-0.0000042343545689576),
-            v9_2155,
-            (-0.0001817085814358518) * v9_2157,
-        );
-        let v9_2264 = Self::__fma(
-            -(qd[13]),
-            v9_2262,
-            Self::__fma(
-                -(v9_2260),
-                v9_s2126,
-                Self::__fma(
-                    -(v9_2248),
-                    v9_2155,
-                    Self::__fma(
-                        v9_2242,
-                        v9_c2126,
-                        Self::__fma(0.0000042343545689576, v9_2163, -v9_2247),
-                    ),
-                ),
-            ),
-        );
-        let v9_2266 = v9_2246 * v9_2155;
-        let v9_2268 = 0.08715574269813088 * v9_c2130;
-        let v9_2270 = -v9_2160;
-        let v9_2271 = v9_2158 - v9_2270;
-        let v9_2272 = Self::__fma(0.054, v9_2271, 9.81 * v9_2268);
-        let v9_2273 = Self::__fma(
-            0.00000793657186922407,
-            v9_2210,
-            0.00000285079817622615 * v9_2205,
-        );
-        let v9_2276 = v9_2270 * v9_s2126;
-        let v9_2277 = Self::__fma(-(qd[14]), v9_2205, v9_2165 - v9_2276);
-        let v9_2280 = qdd[14] + qdd[13];
-        let v9_2286 = Self::__fma(v9_2270, v9_c2126, v9_2189);
-        let v9_2289 = Self::__fma(v9_c2128, v9_2286, v9_2277 * v9_s2128);
-        let v9_2290 = Self::__fma(qd[15], v9_2208, v9_2289);
-        let v9_2292 = Self::__fma(v9_2211, v9_2208, v9_2290);
-        let v9_2293 = (-0.00044856) * v9_2292;
-        let v9_2295 = qdd[15] + v9_2280;
-        let v9_2299 = Self::__fma(-(v9_2277), v9_c2128, v9_s2128 * v9_2286);
-        let v9_2300 = Self::__fma(-(qd[15]), v9_2213, -v9_2299);
-        let v9_2302 = Self::__fma(v9_2179, v9_2210, v9_2286);
-        let v9_2303 = Self::__fma(
-            0.054,
-            v9_2271,
-            Self::__fma((-0.0384), v9_2302, 9.81 * v9_2268),
-        );
-        let v9_2304 = v9_2215 * v9_2208;
-        let v9_2305 = Self::__fma(0.0000012936, v9_2213, 0.0000017622 * v9_2211);
-        let v9_2307 = Self::__fma(
-            v9_2211,
-            v9_2305,
-            Self::__fma(
-                (-0.00044856),
-                v9_2303,
-                Self::__fma(
-                    (-0.0000012936),
-                    v9_2300,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_2295,
-                        Self::__fma(0.000011976552, v9_2290, v9_2304),
-                    ),
-                ),
-            ),
-        );
-        let v9_2310 = Self::__fma(
-            (-0.0000012936),
-            v9_2208,
-            Self::__fma(0.000011976552, v9_2213, 0.000001255968 * v9_2211),
-        );
-        let v9_2312 = Self::__fma(
-            -(v9_2211),
-            v9_2310,
-            Self::__fma(
-                v9_2215,
-                v9_2213,
-                Self::__fma(0.0000017622, v9_2295, 0.0000012936 * v9_2290),
-            ),
-        );
-        let v9_2314 = Self::__fma(v9_2312, v9_s2128, v9_2307 * v9_c2128);
-        let v9_2315 = Self::__fma(
-            v9_2273,
-            v9_2210,
-            Self::__fma(
-                0.0000394085576692917,
-                v9_2286,
-                Self::__fma(
-                    (-0.0384),
-                    v9_2293,
-                    Self::__fma(
-                        0.0000054115225794551,
-                        v9_2280,
-                        Self::__fma(
-                            (-0.00000285079817622615),
-                            v9_2277,
-                            Self::__fma((-0.00101376), v9_2272, v9_2235 + v9_2314),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_2317 = Self::__fma(
-            0.0000054115225794551,
-            v9_2210,
-            Self::__fma(
-                0.0000394085576692917,
-                v9_2205,
-                (-0.00000285079817622615) * v9_2179,
-            ),
-        );
-        let v9_2322 = Self::__fma(-(v9_2307), v9_s2128, v9_2312 * v9_c2128);
-        let v9_2323 = -v9_2322;
-        let v9_2324 = Self::__fma(
-            v9_2234,
-            v9_2205,
-            Self::__fma(
-                -(v9_2210),
-                v9_2317,
-                Self::__fma(
-                    0.00000285079817622615,
-                    v9_2286,
-                    Self::__fma(0.00000793657186922407, v9_2280, -v9_2323),
-                ),
-            ),
-        );
-        let v9_2326 = Self::__fma(-(v9_2324), v9_c2126, v9_s2126 * v9_2315);
-        let v9_2328 = Self::__fma(
-            (-0.0001817085814358518),
-            v9_2155,
-            Self::__fma(0.0000148386162019941, qd[13], 0.0000042343545689576 * v9_2157),
-        );
-        let v9_2330 = Self::__fma(
-            -(qd[13]),
-            v9_2328,
-            Self::__fma(
-                0.0000042343545689576,
-                v9_2270,
-                Self::__fma(0.0000214347646011766, qdd[13], -v9_2266 - v9_2326),
-            ),
-        );
-        let v9_2332 = Self::__fma(
-            (-0.0000042343545689576),
-            v9_2155,
-            0.0000214347646011766 * qd[13],
-        );
-        let v9_2334 = Self::__fma((-0.00101376), v9_2302, (-0.00044856) * v9_2292);
-        let v9_2337 = Self::__fma(v9_c2126, v9_2315, v9_2324 * v9_s2126);
-        let v9_2338 = Self::__fma(
-            qd[13],
-            v9_2332,
-            Self::__fma(
-                (-0.054),
-                v9_2334,
-                Self::__fma(
-                    (-0.0000042343545689576),
-                    v9_2163,
-                    Self::__fma(
-                        0.0001817085814358518,
-                        v9_2270,
-                        Self::__fma(
-                            (-0.032790906),
-                            v9_2268,
-                            Self::__fma(
-                                0.0000148386162019941,
-                                qdd[13],
-                                -v9_2247 + v9_2337,
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_2343 = Self::__fma(
-            v9_2242,
-            v9_s2126,
-            Self::__fma(
-                -(v9_2248),
-                v9_2157,
-                Self::__fma(
-                    v9_2260,
-                    v9_c2126,
-                    Self::__fma(
-                        0.00002422224,
-                        v9_2259,
-                        Self::__fma(
-                            0.00005474304,
-                            v9_2223,
-                            Self::__fma(
-                                0.0001817085814358518,
-                                v9_2163,
-                                Self::__fma(
-                                    (-0.0000042343545689576),
-                                    v9_2159,
-                                    Self::__fma((-0.0000084687091379152), v9_2158, v9_2266),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_2345 = Self::__fma(
-            -(v9_2343),
-            v9_s2142,
-            Self::__fma(
-                -(v9_2338),
-                v9_c2142,
-                Self::__fma(-(v9_s2142), v9_2330, v9_c2142 * v9_2264),
-            ),
-        );
-        let v9_2346 = -v9_2286;
-        let v9_2348 = v9_2276 - v9_2172;
-        let v9_2349 = -v9_2348;
-        let v9_2351 = Self::__fma(v9_2349, v9_c2128, v9_2346 * v9_s2128);
-        let v9_2352 = v9_2185 + v9_2351;
-        let v9_2355 = Self::__fma(-(v9_c2128), v9_2346, v9_2349 * v9_s2128);
-        let v9_2356 = v9_2200 + v9_2355;
-        let v9_2357 = v9_2222 - v9_2348;
-        let v9_2358 = Self::__fma(
-            0.000017224704,
-            v9_2357,
-            Self::__fma(
-                0.0000012936,
-                v9_2356,
-                Self::__fma(0.000011976552, v9_2352, v9_2220),
-            ),
-        );
-        let v9_2360 = Self::__fma(0.0000012936, v9_2352, v9_2231);
-        let v9_2362 = v9_2258 + v9_2352;
-        let v9_2363 = Self::__fma(
-            v9_2360,
-            v9_s2128,
-            Self::__fma(
-                v9_c2128,
-                v9_2358,
-                Self::__fma(
-                    0.000017224704,
-                    v9_2362,
-                    Self::__fma(
-                        0.00000285079817622615,
-                        v9_2286,
-                        Self::__fma((-0.0000394085576692917), v9_2348, v9_2257),
-                    ),
-                ),
-            ),
-        );
-        let v9_2367 = Self::__fma(
-            v9_c2128,
-            v9_2360,
-            Self::__fma(
-                -(v9_s2128),
-                v9_2358,
-                Self::__fma((-0.00000285079817622615), v9_2348, v9_2241),
-            ),
-        );
-        let v9_2369 = Self::__fma(
-            v9_2367,
-            v9_s2126,
-            Self::__fma(
-                v9_c2126,
-                v9_2363,
-                Self::__fma(
-                    0.00002422224,
-                    v9_2362,
-                    Self::__fma(0.00005474304, v9_2357, -v9_2326),
-                ),
-            ),
-        );
-        let v9_2373 = Self::__fma(
-            v9_c2126,
-            v9_2367,
-            Self::__fma(-(v9_s2126), v9_2363, -v9_2337),
-        );
-        let v9_2375 = Self::__fma(v9_c2142, v9_2373, -(v9_s2142) * v9_2369);
-        let v9_2376 = (-0.0000012936) * v9_2207;
-        let v9_2378 = Self::__fma((-0.000001255968), v9_2207, 0.0000017622 * v9_2213);
-        let v9_2380 = -v9_2213;
-        let v9_2383 = Self::__fma(v9_2380, qd[15], -v9_2299);
-        let v9_2384 = Self::__fma(
-            v9_2380,
-            v9_2215,
-            Self::__fma(
-                v9_2378,
-                v9_2208,
-                Self::__fma(
-                    v9_2376,
-                    v9_2211,
-                    Self::__fma(0.0000012936, v9_2290, 0.000011976552 * v9_2383),
-                ),
-            ),
-        );
-        let v9_2387 = Self::__fma((-0.000011976552), v9_2207, 0.0000012936 * v9_2213);
-        let v9_2389 = Self::__fma(
-            -(v9_2211),
-            v9_2387,
-            Self::__fma(v9_2378, v9_2213, Self::__fma(0.0000012936, v9_2383, v9_2304)),
-        );
-        let v9_2392 = Self::__fma(v9_2380, v9_2211, v9_2383);
-        let v9_2393 = Self::__fma(
-            v9_2389,
-            v9_s2128,
-            Self::__fma(v9_c2128, v9_2384, Self::__fma(0.000017224704, v9_2392, v9_2322)),
-        );
-        let v9_2397 = Self::__fma(
-            -(v9_s2128),
-            v9_2384,
-            Self::__fma(v9_2389, v9_c2128, -v9_2314),
-        );
-        let v9_2399 = Self::__fma(v9_2397, v9_c2126, -(v9_2393) * v9_s2126);
-        let v9_2403 = Self::__fma(
-            v9_2397,
-            v9_s2126,
-            Self::__fma(v9_2393, v9_c2126, 0.00002422224 * v9_2392),
-        );
-        let v9_2405 = Self::__fma(-(v9_2403), v9_s2142, v9_2399 * v9_c2142);
-        let v9_2406 = Self::__fma((-0.0000012936), v9_s2128, 0.000005669248 * v9_c2128);
-        let v9_2408 = Self::__fma((-0.0000176458), v9_s2128, 0.0000012936 * v9_c2128);
-        let v9_2410 = Self::__fma(-(v9_s2128), v9_2408, v9_2406 * v9_c2128);
-        let v9_2411 = Self::__fma(0.000005669248, v9_s2128, 0.0000012936 * v9_c2128);
-        let v9_2413 = Self::__fma(0.0000012936, v9_s2128, 0.0000176458 * v9_c2128);
-        let v9_2415 = Self::__fma(v9_2413, v9_c2128, v9_2411 * v9_s2128);
-        let v9_2416 = Self::__fma((-0.000017224704), v9_c2128, v9_2410 - v9_2415);
-        let v9_2417 = v9_c2126 * v9_2416;
-        let v9_2418 = Self::__fma(
-            (-0.000005669248),
-            v9_s2128,
-            (-0.0000012936) * v9_c2128,
-        );
-        let v9_2420 = Self::__fma((-0.0000012936), v9_s2128, (-0.0000176458) * v9_c2128);
-        let v9_2424 = Self::__fma(v9_c2128, v9_2408, v9_2406 * v9_s2128);
-        let v9_2425 = Self::__fma(
-            -(v9_2420),
-            v9_s2128,
-            Self::__fma(v9_2418, v9_c2128, -v9_2424),
-        );
-        let v9_2427 = Self::__fma(v9_2425, v9_s2126, v9_2417);
-        let v9_2429 = v9_2416 * v9_s2126;
-        let v9_2432 = Self::__fma(-(v9_2411), v9_c2128, v9_2413 * v9_s2128);
-        let v9_2433 = Self::__fma((-0.000034449408), v9_s2128, v9_2424 - v9_2432);
-        let v9_2435 = Self::__fma(v9_2433, v9_c2126, v9_2429);
-        let v9_2437 = v9_s2128 * v9_c2126;
-        let v9_2439 = Self::__fma(v9_c2128, v9_s2126, v9_2437);
-        let v9_2440 = Self::__fma(
-            v9_c2126,
-            v9_2435,
-            Self::__fma(v9_2427, v9_s2126, (-0.00004844448) * v9_2439),
-        );
-        let v9_2442 = v9_s2128 * v9_s2126;
-        let v9_2444 = v9_c2128 * v9_c2126;
-        let v9_2446 = Self::__fma(
-            -(v9_2435),
-            v9_s2126,
-            Self::__fma(
-                v9_2427,
-                v9_c2126,
-                Self::__fma((-0.00002422224), v9_2444, 0.00002422224 * v9_2442),
-            ),
-        );
-        let v9_2448 = Self::__fma(v9_2446, v9_c2142, -(v9_2440) * v9_s2142);
-        let v9_2452 = Self::__fma(v9_2425, v9_c2126, -v9_2429);
-        let v9_2455 = Self::__fma(-(v9_2433), v9_s2126, v9_2417);
-        let v9_2457 = Self::__fma(-(v9_2455), v9_s2126, v9_2452 * v9_c2126);
-        let v9_2459 = Self::__fma(v9_2457, v9_c2142, -(v9_2446) * v9_s2142);
-        let v9_2461 = Self::__fma(v9_2459, v9_c2142, -(v9_2448) * v9_s2142);
-        let v9_2463 = v9_2410 + 0.0000266287347075153;
-        let v9_2465 = Self::__fma(
-            (-0.000017224704),
-            v9_s2128,
-            -v9_2432 + 0.00000285079817622615,
-        );
-        let v9_2466 = v9_2465 * v9_c2126;
-        let v9_2467 = Self::__fma(v9_2463, v9_s2126, v9_2466);
-        let v9_2468 = -v9_2467;
-        let v9_2470 = v9_2465 * v9_s2126;
-        let v9_2471 = Self::__fma(
-            0.000034449408,
-            v9_c2128,
-            v9_2415 + 0.000066037292376807,
-        );
-        let v9_2473 = Self::__fma(v9_2471, v9_c2126, v9_2470);
-        let v9_2474 = -v9_2473;
-        let v9_2477 = Self::__fma(-(v9_2471), v9_s2126, v9_2466);
-        let v9_2480 = Self::__fma(v9_2463, v9_c2126, -v9_2470);
-        let v9_2482 = Self::__fma(v9_2480, v9_s2126, v9_2477 * v9_c2126);
-        let v9_2483 = Self::__fma(
-            -(v9_2474),
-            v9_s2126,
-            Self::__fma(v9_c2126, v9_2468, -v9_2482),
-        );
-        let v9_2485 = Self::__fma(0.00044856, v9_c2128, 0.00101376);
-        let v9_2486 = v9_2485 * v9_c2126;
-        let v9_2489 = Self::__fma(-(v9_2480), v9_c2126, v9_2477 * v9_s2126);
-        let v9_2494 = Self::__fma(v9_2467, v9_s2126, v9_c2126 * v9_2473);
-        let v9_2495 = Self::__fma(
-            (-0.054),
-            v9_2486,
-            Self::__fma(0.00002422224, v9_2442, -v9_2489 - v9_2494),
-        );
-        let v9_2497 = Self::__fma(-(v9_2495), v9_s2142, v9_2483 * v9_c2142);
-        let v9_2499 = v9_2485 * v9_s2126;
-        let v9_2502 = Self::__fma(-(v9_2467), v9_c2126, v9_2473 * v9_s2126);
-        let v9_2503 = Self::__fma(
-            (-0.00004844448),
-            v9_2437,
-            Self::__fma((-0.108), v9_2499, v9_2482 - v9_2502),
-        );
-        let v9_2506 = Self::__fma(v9_c2142, v9_2495, -(v9_s2142) * v9_2503);
-        let v9_2508 = Self::__fma(-(v9_2506), v9_s2142, v9_2497 * v9_c2142);
-        let v9_2510 = Self::__fma(0.00044856, v9_2437, v9_2499);
-        let v9_2511 = Self::__fma((-0.054), v9_2510, -v9_2502 + 0.0000042343545689576);
-        let v9_2512 = v9_2511 * v9_s2142;
-        let v9_2513 = Self::__fma((-0.00044856), v9_2442, v9_2486);
-        let v9_2514 = Self::__fma(0.108, v9_2513, v9_2494 + 0.0002613732875979549);
-        let v9_2516 = Self::__fma(-(v9_2514), v9_c2142, -v9_2512);
-        let v9_2518 = -v9_2489 + 0.0000796647061621031;
-        let v9_2520 = Self::__fma(v9_2518, v9_c2142, -v9_2512);
-        let v9_2523 = v9_2511 * v9_c2142;
-        let v9_2524 = Self::__fma(-(v9_2518), v9_s2142, -v9_2523);
-        let v9_2527 = Self::__fma(-(v9_2514), v9_s2142, v9_2523);
-        let v9_2529 = Self::__fma(
-            -(v9_c2142),
-            v9_2527,
-            Self::__fma(
-                v9_c2142,
-                v9_2524,
-                Self::__fma(-(v9_2520), v9_s2142, -(v9_2516) * v9_s2142),
-            ),
-        );
-        let v9_2531 = Self::__fma(
-            qd[13],
-            v9_2529,
-            Self::__fma(qd[14], v9_2508, Self::__fma(qd[15], v9_2461, 3.0)),
-        );
-        let v9_2532 = Self::__fma(
-            0.0000017622,
-            v9_s2128,
-            Self::__fma(0.000001255968, v9_c2128, 0.0000054115225794551),
-        );
-        let v9_2534 = Self::__fma(
-            (-0.000001255968),
-            v9_s2128,
-            Self::__fma(0.0000017622, v9_c2128, 0.00000793657186922407),
-        );
-        let v9_2536 = Self::__fma(-(v9_2534), v9_c2126, v9_2532 * v9_s2126);
-        let v9_2537 = -v9_2536 + 0.0000214347646011766;
-        let v9_2541 = Self::__fma(v9_2534, v9_s2126, v9_2532 * v9_c2126);
-        let v9_2542 = v9_2541 + 0.0000148386162019941;
-        let v9_2544 = Self::__fma(v9_2542, v9_c2142, v9_2537 * v9_s2142);
-        let v9_2545 = qd[13] * v9_2544;
-        let v9_2547 = Self::__fma(0.0000017622, v9_s2128, 0.000001255968 * v9_c2128);
-        let v9_2548 = v9_2547 * v9_s2126;
-        let v9_2549 = Self::__fma(0.000001255968, v9_s2128, (-0.0000017622) * v9_c2128);
-        let v9_2551 = Self::__fma(v9_2549, v9_c2126, v9_2548);
-        let v9_2555 = v9_2547 * v9_c2126;
-        let v9_2556 = Self::__fma(-(v9_2549), v9_s2126, v9_2555);
-        let v9_2557 = v9_c2142 * v9_2556;
-        let v9_2558 = Self::__fma(-(v9_2551), v9_s2142, v9_2557);
-        let v9_2563 = v9_2541 * v9_c2142;
-        let v9_2564 = Self::__fma(-(v9_2536), v9_s2142, v9_2563);
-        let v9_2566 = Self::__fma(qd[14], v9_2564, qd[15] * v9_2558);
-        let v9_2567 = Self::__fma(qd[12], v9_2529, -v9_2566);
-        let v9_2568 = -v9_2536;
-        let v9_2569 = v9_2568 * v9_s2142;
-        let v9_2570 = -v9_2541;
-        let v9_2572 = Self::__fma(-(v9_c2142), v9_2570, v9_2569);
-        let v9_2574 = Self::__fma(
-            (-0.0000017622),
-            v9_s2128,
-            (-0.000001255968) * v9_c2128,
-        );
-        let v9_2576 = Self::__fma((-0.000001255968), v9_s2128, 0.0000017622 * v9_c2128);
-        let v9_2577 = v9_2576 * v9_s2126;
-        let v9_2578 = Self::__fma(v9_c2126, v9_2574, -v9_2577);
-        let v9_2582 = v9_2576 * v9_c2126;
-        let v9_2583 = Self::__fma(v9_s2126, v9_2574, v9_2582);
-        let v9_2584 = v9_2583 * v9_s2142;
-        let v9_2585 = Self::__fma(-(v9_2578), v9_c2142, v9_2584);
-        let v9_2587 = Self::__fma(qd[15], v9_2585, qd[14] * v9_2572);
-        let v9_2588 = Self::__fma((-2.0), v9_2545, v9_2567 - v9_2587);
-        let v9_2589 = v9_2569 + v9_2563;
-        let v9_2590 = qd[14] * v9_2589;
-        let v9_2592 = -v9_2551;
-        let v9_2594 = Self::__fma(v9_s2142, v9_2592, v9_2557);
-        let v9_2597 = Self::__fma(-(qd[12]), v9_2508, qd[15] * v9_2594);
-        let v9_2598 = Self::__fma(v9_2572, qd[13], v9_2597);
-        let v9_2600 = -v9_2578;
-        let v9_2602 = Self::__fma(v9_c2142, v9_2600, v9_2584);
-        let v9_2604 = Self::__fma(qd[15], v9_2602, qd[13] * v9_2564);
-        let v9_2605 = Self::__fma((-2.0), v9_2590, -v9_2598 - v9_2604);
-        let v9_2606 = -v9_2548 + v9_2582;
-        let v9_2608 = v9_2555 + v9_2577;
-        let v9_2610 = Self::__fma(v9_2608, v9_c2142, v9_2606 * v9_s2142);
-        let v9_2611 = qd[15] * v9_2610;
-        let v9_2614 = Self::__fma(qd[14], v9_2594, v9_2558 * qd[13]);
-        let v9_2618 = Self::__fma(v9_2585, qd[13], qd[14] * v9_2602);
-        let v9_2619 = Self::__fma(qd[12], v9_2461, -v9_2618);
-        let v9_2620 = Self::__fma((-2.0), v9_2611, -v9_2614 + v9_2619);
-        let v9_2621 = v9_c2142 * v9_2268;
-        let v9_2623 = v9_s2142 * v9_2268;
-        let v9_2626 = Self::__fma(-(v9_c2126), v9_2621, v9_s2126 * v9_2623);
-        let v9_2627 = (-9.81) * v9_2626;
-        let v9_2629 = v9_c2126 * v9_2623;
-        let v9_2630 = v9_s2126 * v9_2621;
-        let v9_2631 = Self::__fma(9.81, v9_2630, 9.81 * v9_2629);
-        let v9_2633 = Self::__fma(-(v9_s2128), v9_2631, v9_2627 * v9_c2128);
-        let v9_2634 = Self::__fma(
-            (-0.0099449856),
-            v9_2626,
-            Self::__fma(0.00044856, v9_2633, 0.032790906 * v9_2621),
-        );
-        let v9_2635 = qd[12] * qd[12] * v9_c2142 * v9_s2142;
-        let v9_2636 = v9_2184 * v9_2213;
-        let v9_2637 = v9_2198 * v9_2208;
-        let v9_2638 = Self::__fma((-0.00044856), v9_2637, (-0.00044856) * v9_2636);
-        let v9_2639 = v9_2638 * v9_c2128;
-        let v9_2640 = v9_2213 * v9_2198;
-        let v9_2641 = v9_s2128 * v9_2640;
-        let v9_2653 = Self::__fma(v9_2184, v9_2310, v9_2228 * v9_2208);
-        let v9_2654 = Self::__fma(v9_2217, v9_2213, v9_2653);
-        let v9_2655 = Self::__fma(v9_2198, v9_2305, v9_2654);
-        let v9_2656 = Self::__fma(v9_2317, v9_2169, v9_2655);
-        let v9_2657 = Self::__fma(v9_2179, v9_2273, v9_2656);
-        let v9_2658 = Self::__fma(v9_2238, v9_2179, v9_2657);
-        let v9_2659 = Self::__fma(v9_2205, v9_2253, v9_2658);
-        let v9_2662 = Self::__fma(-(v9_c2142), v9_2132, 0.9961946980960786 * v9_s2142);
-        let v9_2663 = Self::__fma((-9.81), v9_2662, (-0.108) * v9_2635);
-        let v9_2665 = qd[12] * qd[12] * v9_s2142 * v9_s2142;
-        let v9_2666 = qd[12] * qd[12] * v9_c2142 * v9_c2142;
-        let v9_2669 = Self::__fma(v9_s2142, v9_2132, 0.9961946980960786 * v9_c2142);
-        let v9_2670 = Self::__fma(
-            (-9.81),
-            v9_2669,
-            Self::__fma((-0.054), v9_2666, 0.054 * v9_2665),
-        );
-        let v9_2672 = Self::__fma(-(v9_c2126), v9_2670, v9_2663 * v9_s2126);
-        let v9_2673 = v9_2179 * v9_2205;
-        let v9_2676 = Self::__fma(
-            v9_2670,
-            v9_s2126,
-            Self::__fma(v9_c2126, v9_2663, (-0.0768) * v9_2673),
-        );
-        let v9_2680 = Self::__fma(v9_2205, v9_2169, v9_2179 * v9_2179);
-        let v9_2681 = Self::__fma((-0.0384), v9_2680, -v9_2672);
-        let v9_2683 = Self::__fma(-(v9_2681), v9_c2128, v9_2676 * v9_s2128);
-        let v9_2684 = Self::__fma(
-            (-0.00101376),
-            v9_2680,
-            Self::__fma((-0.00089712), v9_2641, v9_2639),
-        );
-        let v9_2686 = v9_c2128 * v9_2640;
-        let v9_2688 = Self::__fma(
-            -(v9_2638),
-            v9_s2128,
-            Self::__fma((-0.00202752), v9_2673, (-0.00089712) * v9_2686),
-        );
-        let v9_2690 = Self::__fma(v9_2688, v9_s2126, v9_2684 * v9_c2126);
-        let v9_2691 = Self::__fma(
-            -(v9_2328),
-            v9_2155,
-            Self::__fma(
-                v9_2262,
-                v9_2157,
-                Self::__fma(
-                    v9_2332,
-                    v9_2157,
-                    Self::__fma(
-                        0.054,
-                        v9_2690,
-                        Self::__fma(
-                            (-0.0000214347646011766),
-                            v9_2160,
-                            Self::__fma(
-                                (-0.032790906),
-                                v9_2669,
-                                Self::__fma(
-                                    (-0.00044856),
-                                    v9_2683,
-                                    Self::__fma(
-                                        (-0.00101376),
-                                        v9_2672,
-                                        Self::__fma(
-                                            0.0000148386162019941,
-                                            v9_2163,
-                                            Self::__fma(
-                                                (-0.00000793657186922407),
-                                                v9_2190,
-                                                Self::__fma(
-                                                    (-0.0000017622),
-                                                    v9_2203,
-                                                    Self::__fma(
-                                                        0.0000054115225794551,
-                                                        v9_2173,
-                                                        Self::__fma(
-                                                            0.000001255968,
-                                                            v9_2194,
-                                                            Self::__fma(
-                                                                (-0.000034449408),
-                                                                v9_2641,
-                                                                Self::__fma(
-                                                                    0.0384,
-                                                                    v9_2639,
-                                                                    Self::__fma((-0.0000042343545689576), v9_2635, -v9_2659),
-                                                                ),
-                                                            ),
+        let v9_l984 = Self::__lvfnma(v9_l982, v9_l2, Self::__lvmul(v9_l0, v9_l973));
+        let v9_l985 = Self::__ladd(v9_l96, v9_l100);
+        let v9_l986 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__ladd(
+                                                    Self::__ladd(
+                                                        Self::__ladd(
+                                                            Self::__ladd(Self::__ladd(v9_l453, v9_l454), v9_l462),
+                                                            v9_l487,
                                                         ),
+                                                        v9_l514,
                                                     ),
+                                                    v9_l520,
                                                 ),
+                                                v9_l429,
                                             ),
+                                            v9_l444,
                                         ),
+                                        v9_l451,
+                                    ),
+                                    v9_l456,
+                                ),
+                                v9_l468,
+                            ),
+                            v9_l473,
+                        ),
+                        v9_l499,
+                    ),
+                    v9_l504,
+                ),
+                v9_l513,
+            ),
+            v9_l519,
+        );
+        let v9_l987 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__ladd(
+                                                    Self::__ladd(Self::__ladd(v9_l835, v9_l841), v9_l844),
+                                                    v9_l845,
+                                                ),
+                                                v9_l831,
+                                            ),
+                                            v9_l832,
+                                        ),
+                                        v9_l834,
+                                    ),
+                                    v9_l836,
+                                ),
+                                v9_l837,
+                            ),
+                            v9_l838,
+                        ),
+                        v9_l839,
+                    ),
+                    v9_l840,
+                ),
+                v9_l842,
+            ),
+            v9_l846,
+        );
+        let v9_l988 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__ladd(Self::__ladd(v9_l955, v9_l958), v9_l960),
+                            v9_l954,
+                        ),
+                        v9_l956,
+                    ),
+                    v9_l957,
+                ),
+                v9_l959,
+            ),
+            v9_l961,
+        );
+        let v9_l989 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__ladd(Self::__ladd(v9_l454, v9_l462), v9_l520),
+                            v9_l444,
+                        ),
+                        v9_l499,
+                    ),
+                    v9_l504,
+                ),
+                v9_l513,
+            ),
+            v9_l519,
+        );
+        let v9_l990 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(Self::__ladd(v9_l835, v9_l841), v9_l832),
+                        v9_l834,
+                    ),
+                    v9_l836,
+                ),
+                v9_l842,
+            ),
+            v9_l846,
+        );
+        let v9_l991 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(Self::__ladd(v9_l958, v9_l960), v9_l954),
+                        v9_l956,
+                    ),
+                    v9_l957,
+                ),
+                v9_l959,
+            ),
+            v9_l961,
+        );
+        let v9_l992 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l0), v9_l2);
+        let v9_l993 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l0), v9_l22);
+        let v9_l995 = Self::__lvfma(v9_l2, v9_l17, Self::__lneg(v9_l993));
+        let v9_l997 = Self::__lvfma(v9_l995, v9_l2, v9_l992);
+        let v9_l998 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l29),
+            v9_l997,
+        );
+        let v9_l999 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l2), v9_l2);
+        let v9_l1001 = Self::__lvfnma(v9_l995, v9_l0, v9_l999);
+        let v9_l1004 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l0), v9_l17);
+        let v9_l1005 = Self::__lvfnma(v9_l22, v9_l2, Self::__lneg(v9_l1004));
+        let v9_l1007 = Self::__lvfma(
+            v9_l1005,
+            v9_l45,
+            Self::__lneg(Self::__lvmul(v9_l35, v9_l1001)),
+        );
+        let v9_l1011 = Self::__lvfnma(
+            v9_l35,
+            v9_l1005,
+            Self::__lneg(Self::__lvmul(v9_l1001, v9_l45)),
+        );
+        let v9_l1013 = Self::__lvfma(v9_l37, v9_l1011, Self::__lvmul(v9_l1007, v9_l36));
+        let v9_l1014 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l1013, v9_l80), v9_l29),
+            v9_l234,
+        );
+        let v9_l1017 = Self::__lvfma(
+            v9_l130,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l120)),
+        );
+        let v9_l1018 = Self::__lvmul(Self::__lvmul(v9_l1017, v9_l145), v9_l2);
+        let v9_l1020 = Self::__lvfnma(v9_l171, v9_l2, Self::__lneg(v9_l1018));
+        let v9_l1022 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l0),
+            v9_l1,
+        );
+        let v9_l1023 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l145, v9_l1), v9_l2),
+            v9_l2,
+        );
+        let v9_l1024 = Self::__lfma(v9_l1023, (-2.0), Self::__lmul(v9_l1022, (-2.0)));
+        let v9_l1026 = Self::__lvfma(v9_l0, v9_l1024, Self::__lvmul(v9_l1020, v9_l2));
+        let v9_l1027 = Self::__lvmul(v9_l2, v9_l1026);
+        let v9_l1028 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l997), v9_l206);
+        let v9_l1031 = Self::__lvfma(
+            v9_l1024,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1020)),
+        );
+        let v9_l1033 = Self::__lvmul(Self::__lvmul(v9_l1017, v9_l145), v9_l0);
+        let v9_l1035 = Self::__lvfnma(v9_l0, v9_l171, Self::__lneg(v9_l1033));
+        let v9_l1037 = Self::__lvfnma(v9_l1035, v9_l17, Self::__lvmul(v9_l1031, v9_l22));
+        let v9_l1038 = Self::__lvmul(v9_l0, v9_l1037);
+        let v9_l1039 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l148), v9_l1005);
+        let v9_l1040 = Self::__lfma(
+            v9_l1039,
+            (-2.0),
+            Self::__lfma(v9_l1028, (-2.0), Self::__lsub(v9_l1027, v9_l1038)),
+        );
+        let v9_l1041 = Self::__lvmul(v9_l35, v9_l1040);
+        let v9_l1042 = Self::__lvmul(Self::__lvmul(v9_l1007, v9_l223), v9_l82);
+        let v9_l1043 = Self::__lvmul(Self::__lvmul(v9_l213, v9_l1011), v9_l82);
+        let v9_l1044 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l144), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1045 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l191), v9_l1005);
+        let v9_l1046 = Self::__lvmul(v9_l1031, v9_l17);
+        let v9_l1047 = Self::__lvmul(v9_l22, v9_l1035);
+        let v9_l1048 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l1001), v9_l148);
+        let v9_l1049 = Self::__lsub(
+            Self::__ladd(
+                Self::__ladd(Self::__ladd(v9_l1045, v9_l1046), v9_l1047),
+                v9_l1048,
+            ),
+            v9_l1044,
+        );
+        let v9_l1050 = Self::__lvmul(v9_l1049, v9_l45);
+        let v9_l1051 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l82), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1052 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(Self::__lsub(v9_l1050, v9_l1041), v9_l1042),
+                v9_l1043,
+            ),
+            v9_l1051,
+        );
+        let v9_l1054 = Self::__lvmul(Self::__lvmul(v9_l1007, v9_l213), v9_l82);
+        let v9_l1055 = Self::__lvmul(v9_l1040, v9_l45);
+        let v9_l1056 = Self::__lvmul(v9_l35, v9_l1049);
+        let v9_l1057 = Self::__lvmul(Self::__lvmul(v9_l162, v9_l997), v9_l82);
+        let v9_l1058 = Self::__lfma(
+            v9_l1057,
+            (-2.0),
+            Self::__lfma(v9_l1054, (-2.0), Self::__ladd(v9_l1055, v9_l1056)),
+        );
+        let v9_l1060 = Self::__lvfnma(
+            v9_l36,
+            v9_l1058,
+            Self::__lneg(Self::__lvmul(v9_l1052, v9_l37)),
+        );
+        let v9_l1062 = Self::__lfma(
+            v9_l1014,
+            (-2.0),
+            Self::__lfma(v9_l998, (-2.0), Self::__lneg(Self::__lvmul(v9_l29, v9_l1060))),
+        );
+        let v9_l1064 = Self::__lsub(Self::__lneg(v9_l1055), v9_l1056);
+        let v9_l1068 = Self::__lvfma(
+            v9_l36,
+            v9_l1011,
+            Self::__lneg(Self::__lvmul(v9_l1007, v9_l37)),
+        );
+        let v9_l1069 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l1068, v9_l80), v9_l29),
+            v9_l234,
+        );
+        let v9_l1072 = Self::__lvfma(
+            v9_l1052,
+            v9_l36,
+            Self::__lneg(Self::__lvmul(v9_l37, v9_l1058)),
+        );
+        let v9_l1074 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l144, v9_l80), v9_l29), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1075 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l1013, v9_l80), v9_l231),
+            v9_l29,
+        );
+        let v9_l1076 = Self::__lvfma(
+            v9_l1072,
+            v9_l29,
+            Self::__lsub(Self::__lsub(Self::__lneg(v9_l1069), v9_l1074), v9_l1075),
+        );
+        let v9_l1078 = Self::__lvfnma(
+            v9_l1076,
+            v9_l37,
+            Self::__lvfnma(v9_l1064, v9_l31, Self::__lvmul(v9_l36, v9_l1062)),
+        );
+        let v9_l1080 = Self::__lsub(v9_l1027, v9_l1038);
+        let v9_l1082 = Self::__lsub(v9_l1050, v9_l1041);
+        let v9_l1084 = Self::__lvmul(v9_l37, v9_l1062);
+        let v9_l1085 = Self::__lvmul(v9_l36, v9_l1076);
+        let v9_l1086 = Self::__lvfma(v9_l31, v9_l1082, Self::__ladd(v9_l1084, v9_l1085));
+        let v9_l1088 = Self::__lvfnma(
+            v9_l35,
+            v9_l1086,
+            Self::__lvfma(v9_l1080, v9_l27, Self::__lvmul(v9_l1078, v9_l45)),
+        );
+        let v9_l1090 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l0), v9_l1005),
+            v9_l45,
+        );
+        let v9_l1091 = Self::__lvmul(Self::__lvmul(v9_l144, v9_l995), v9_l35);
+        let v9_l1093 = Self::__lvfnma(
+            v9_l1007,
+            v9_l154,
+            Self::__lsub(Self::__lneg(v9_l1090), v9_l1091),
+        );
+        let v9_l1095 = Self::__lvmul(Self::__lvmul(v9_l144, v9_l995), v9_l45);
+        let v9_l1096 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l35), v9_l0),
+            v9_l1005,
+        );
+        let v9_l1098 = Self::__lvfma(
+            v9_l154,
+            v9_l1011,
+            Self::__lsub(v9_l1095, v9_l1096),
+        );
+        let v9_l1101 = Self::__lvfma(
+            v9_l1068,
+            v9_l239,
+            Self::__lvfma(v9_l36, v9_l1098, Self::__lvmul(v9_l1093, v9_l37)),
+        );
+        let v9_l1102 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l1101);
+        let v9_l1103 = Self::__lvmul(v9_l0, v9_l1026);
+        let v9_l1104 = Self::__lvmul(v9_l1037, v9_l2);
+        let v9_l1105 = Self::__ladd(v9_l1103, v9_l1104);
+        let v9_l1108 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l144), v9_l995);
+        let v9_l1109 = Self::__lvmul(Self::__lvmul(v9_l162, v9_l1011), v9_l82);
+        let v9_l1110 = Self::__lvmul(Self::__lvmul(v9_l223, v9_l997), v9_l82);
+        let v9_l1111 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l191), v9_l997);
+        let v9_l1112 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l1001), v9_l206);
+        let v9_l1113 = Self::__lvfnma(
+            v9_l1098,
+            v9_l82,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__ladd(
+                            Self::__ladd(Self::__ladd(v9_l1103, v9_l1111), v9_l1104),
+                            v9_l1112,
+                        ),
+                        v9_l1108,
+                    ),
+                    v9_l1109,
+                ),
+                v9_l1110,
+            ),
+        );
+        let v9_l1114 = Self::__lvmul(v9_l29, v9_l1113);
+        let v9_l1115 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l1068, v9_l240), v9_l80),
+            v9_l29,
+        );
+        let v9_l1116 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l29),
+            v9_l997,
+        );
+        let v9_l1117 = Self::__lsub(
+            Self::__ladd(
+                Self::__ladd(Self::__ladd(v9_l1103, v9_l1111), v9_l1104),
+                v9_l1112,
+            ),
+            v9_l1108,
+        );
+        let v9_l1118 = Self::__lvmul(v9_l31, v9_l1117);
+        let v9_l1119 = Self::__lvfma(
+            v9_l1105,
+            v9_l27,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(Self::__ladd(v9_l1114, v9_l1118), v9_l1102),
+                    v9_l1115,
+                ),
+                v9_l1116,
+            ),
+        );
+        let v9_l1121 = Self::__lvfma(v9_l0, v9_l1119, Self::__lvmul(v9_l2, v9_l1088));
+        let v9_l1123 = Self::__lvmul(v9_l1086, v9_l45);
+        let v9_l1124 = Self::__lvmul(v9_l1078, v9_l35);
+        let v9_l1125 = Self::__ladd(v9_l1046, v9_l1047);
+        let v9_l1127 = Self::__lvfma(v9_l27, v9_l1125, Self::__ladd(v9_l1123, v9_l1124));
+        let v9_l1131 = Self::__lvfnma(v9_l0, v9_l1088, Self::__lvmul(v9_l1119, v9_l2));
+        let v9_l1133 = Self::__lvfma(v9_l22, v9_l1131, Self::__lvmul(v9_l1127, v9_l17));
+        let v9_l1135 = Self::__lvfma(v9_l1133, v9_l2, Self::__lvmul(v9_l1121, v9_l0));
+        let v9_l1137 = Self::__lvmul(Self::__lvmul(v9_l144, v9_l995), v9_l434);
+        let v9_l1138 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l432, v9_l144), v9_l0),
+            v9_l1005,
+        );
+        let v9_l1140 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(Self::__ladd(v9_l1114, v9_l1118), v9_l1102),
+                v9_l1115,
+            ),
+            v9_l1116,
+        );
+        let v9_l1145 = Self::__lvfma(
+            v9_l1001,
+            v9_l474,
+            Self::__lvfma(v9_l457, v9_l997, Self::__lvmul(v9_l430, v9_l1005)),
+        );
+        let v9_l1150 = Self::__lvfma(
+            v9_l432,
+            v9_l1005,
+            Self::__lvfma(v9_l1001, v9_l477, Self::__lvmul(v9_l997, v9_l474)),
+        );
+        let v9_l1152 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l430), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1156 = Self::__lvfma(
+            v9_l1013,
+            v9_l495,
+            Self::__lvfma(
+                v9_l439,
+                v9_l997,
+                Self::__lneg(Self::__lvmul(v9_l1068, v9_l493)),
+            ),
+        );
+        let v9_l1162 = Self::__lvfnma(
+            v9_l1068,
+            v9_l439,
+            Self::__lvfma(v9_l1013, v9_l506, Self::__lvmul(v9_l461, v9_l997)),
+        );
+        let v9_l1168 = Self::__lvfnma(
+            v9_l1098,
+            v9_l37,
+            Self::__lvfma(
+                v9_l1093,
+                v9_l36,
+                Self::__lneg(Self::__lvmul(v9_l1013, v9_l239)),
+            ),
+        );
+        let v9_l1171 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l506), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1172 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l1113);
+        let v9_l1173 = Self::__lvfma(
+            v9_l532,
+            v9_l1068,
+            Self::__lvfnma(
+                v9_l495,
+                v9_l1168,
+                Self::__lvfma(
+                    v9_l509,
+                    v9_l1101,
+                    Self::__lvfma(
+                        v9_l1162,
+                        v9_l231,
+                        Self::__lvfma(
+                            v9_l997,
+                            v9_l503,
+                            Self::__lvfma(
+                                v9_l240,
+                                v9_l1156,
+                                Self::__lsub(Self::__lneg(v9_l1171), v9_l1172),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1176 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l439), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1184 = Self::__lvfma(
+            v9_l1013,
+            v9_l509,
+            Self::__lvfnma(v9_l495, v9_l1068, Self::__lvmul(v9_l997, v9_l506)),
+        );
+        let v9_l1186 = Self::__lvfnma(
+            v9_l240,
+            v9_l1184,
+            Self::__lvfnma(
+                v9_l493,
+                v9_l1168,
+                Self::__lvfma(
+                    v9_l495,
+                    v9_l1101,
+                    Self::__lvfnma(
+                        v9_l518,
+                        v9_l997,
+                        Self::__lvfma(
+                            v9_l1162,
+                            v9_l234,
+                            Self::__lvfma(v9_l532, v9_l1013, Self::__lneg(v9_l1176)),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1191 = Self::__lvfma(
+            v9_l997,
+            v9_l455,
+            Self::__lvfnma(v9_l463, v9_l1011, Self::__lvmul(v9_l1007, v9_l422)),
+        );
+        let v9_l1194 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v9_l1114, v9_l1102), v9_l1115),
+            v9_l1116,
+        );
+        let v9_l1197 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l424, v9_l144), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1203 = Self::__lvfma(
+            v9_l452,
+            v9_l997,
+            Self::__lvfnma(v9_l1011, v9_l455, Self::__lvmul(v9_l424, v9_l1007)),
+        );
+        let v9_l1205 = Self::__lvfma(
+            v9_l223,
+            v9_l1203,
+            Self::__lvfma(
+                v9_l526,
+                v9_l1011,
+                Self::__lvfnma(
+                    v9_l422,
+                    v9_l1093,
+                    Self::__lvfma(
+                        v9_l472,
+                        v9_l997,
+                        Self::__lvfnma(
+                            v9_l82,
+                            v9_l1194,
+                            Self::__lvfma(
+                                v9_l426,
+                                v9_l1098,
+                                Self::__lvfma(
+                                    v9_l162,
+                                    v9_l1191,
+                                    Self::__lvfma(
+                                        v9_l1186,
+                                        v9_l37,
+                                        Self::__lvfma(v9_l1173, v9_l36, Self::__lneg(v9_l1197)),
                                     ),
                                 ),
                             ),
@@ -10881,70 +9454,432 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_2692 = v9_2213 * v9_2213;
-        let v9_2693 = v9_2211 * v9_2211;
-        let v9_2694 = Self::__fma((-0.00044856), v9_2693, (-0.00044856) * v9_2692);
-        let v9_2696 = v9_2208 * v9_2213;
-        let v9_2698 = Self::__fma(0.00044856, v9_2295, (-0.00044856) * v9_2696);
-        let v9_2700 = Self::__fma(-(v9_2698), v9_s2128, v9_c2128 * v9_2694);
-        let v9_2701 = -v9_2700;
-        let v9_2704 = Self::__fma(v9_2210, v9_2210, v9_2205 * v9_2205);
-        let v9_2705 = Self::__fma((-0.00101376), v9_2704, -v9_2701);
-        let v9_2706 = v9_c2126 * v9_2705;
-        let v9_2709 = Self::__fma(v9_2698, v9_c2128, v9_s2128 * v9_2694);
-        let v9_2710 = v9_2673 - v9_2280;
-        let v9_2711 = Self::__fma((-0.00101376), v9_2710, v9_2709);
-        let v9_2712 = v9_2711 * v9_s2126;
-        let v9_2713 = qd[13] * qd[13];
-        let v9_2714 = (-9.81) * v9_2669;
-        let v9_2715 = Self::__fma(
-            (-0.054),
-            v9_2665,
-            Self::__fma((-0.054), v9_2713, -v9_2714),
+        let v9_l1207 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l455), v9_l2),
+            v9_l1005,
         );
-        let v9_2717 = Self::__fma(
-            (-9.81),
-            v9_2662,
-            Self::__fma(0.054, qdd[13], (-0.054) * v9_2635),
+        let v9_l1213 = Self::__lvfma(
+            v9_l1007,
+            v9_l426,
+            Self::__lvfma(
+                v9_l424,
+                v9_l997,
+                Self::__lneg(Self::__lvmul(v9_l422, v9_l1011)),
+            ),
         );
-        let v9_2719 = Self::__fma(v9_2717, v9_s2126, v9_2715 * v9_c2126);
-        let v9_2722 = Self::__fma(-(v9_2717), v9_c2126, v9_2715 * v9_s2126);
-        let v9_2723 = Self::__fma((-0.0768), v9_2673, -v9_2722);
-        let v9_2725 = Self::__fma((-0.0384), v9_2680, -v9_2719);
-        let v9_2727 = Self::__fma(-(v9_2725), v9_c2128, v9_2723 * v9_s2128);
-        let v9_2728 = Self::__fma(
-            0.054,
-            v9_2690,
-            Self::__fma(
-                (-0.00044856),
-                v9_2727,
-                Self::__fma(
-                    (-0.00101376),
-                    v9_2719,
-                    Self::__fma(
-                        0.0000017622,
-                        v9_2356,
-                        Self::__fma(
-                            0.00000793657186922407,
-                            v9_2286,
-                            Self::__fma(
-                                (-0.0000054115225794551),
-                                v9_2348,
-                                Self::__fma(
-                                    0.000001255968,
-                                    v9_2352,
-                                    Self::__fma(
-                                        (-0.054),
-                                        v9_2712,
-                                        Self::__fma(
-                                            0.054,
-                                            v9_2706,
-                                            Self::__fma(
-                                                (-0.000034449408),
-                                                v9_2641,
-                                                Self::__fma(0.0384, v9_2639, -v9_2659),
+        let v9_l1220 = Self::__lvfnma(
+            v9_l1093,
+            v9_l463,
+            Self::__lvfnma(
+                v9_l1173,
+                v9_l37,
+                Self::__lvfma(
+                    v9_l422,
+                    v9_l1098,
+                    Self::__lvfma(
+                        v9_l36,
+                        v9_l1186,
+                        Self::__lvfma(
+                            v9_l213,
+                            v9_l1203,
+                            Self::__lvfnma(
+                                v9_l1213,
+                                v9_l162,
+                                Self::__lvfnma(
+                                    v9_l428,
+                                    v9_l997,
+                                    Self::__lvfma(v9_l526, v9_l1007, Self::__lneg(v9_l1207)),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1223 = Self::__lvfnma(
+            v9_l1001,
+            v9_l572,
+            Self::__lvfma(
+                v9_l35,
+                v9_l1220,
+                Self::__lvfma(
+                    v9_l1205,
+                    v9_l45,
+                    Self::__lvfma(
+                        v9_l206,
+                        v9_l1150,
+                        Self::__lvfnma(
+                            v9_l191,
+                            v9_l1145,
+                            Self::__lvfnma(
+                                v9_l87,
+                                v9_l1140,
+                                Self::__lvfma(
+                                    v9_l479,
+                                    v9_l997,
+                                    Self::__lsub(Self::__ladd(v9_l1137, v9_l1138), v9_l1152),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1227 = Self::__lvfnma(v9_l1133, v9_l0, Self::__lvmul(v9_l1121, v9_l2));
+        let v9_l1229 = Self::__lanes(0.0, 0.00000534714941558415, 0.0, 0.0);
+        let v9_l1231 = Self::__lanes(0.0, 0.0000050204641842028, 0.0, 0.0);
+        let v9_l1233 = Self::__lvfma(
+            v9_l0,
+            v9_l1231,
+            Self::__lneg(Self::__lvmul(v9_l1229, v9_l2)),
+        );
+        let v9_l1234 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l1233);
+        let v9_l1235 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l1229), v9_l2);
+        let v9_l1236 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l0), v9_l1231);
+        let v9_l1237 = Self::__lsub(v9_l1236, v9_l1235);
+        let v9_l1239 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l461), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1240 = Self::__lvmul(v9_l223, v9_l1213);
+        let v9_l1241 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l1072), v9_l29);
+        let v9_l1242 = Self::__ladd(v9_l1123, v9_l1124);
+        let v9_l1247 = Self::__lvfma(
+            v9_l434,
+            v9_l1005,
+            Self::__lvfma(v9_l430, v9_l997, Self::__lvmul(v9_l432, v9_l1001)),
+        );
+        let v9_l1249 = Self::__lvmul(v9_l231, v9_l1184);
+        let v9_l1250 = Self::__lvmul(v9_l213, v9_l1191);
+        let v9_l1251 = Self::__lvmul(v9_l234, v9_l1156);
+        let v9_l1253 = Self::__lvmul(v9_l424, v9_l1098);
+        let v9_l1254 = Self::__lvmul(Self::__lvmul(v9_l144, v9_l995), v9_l430);
+        let v9_l1255 = Self::__lvmul(v9_l1093, v9_l455);
+        let v9_l1257 = Self::__lvmul(v9_l518, v9_l1068);
+        let v9_l1258 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l452), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1259 = Self::__ladd(v9_l1084, v9_l1085);
+        let v9_l1260 = Self::__lvmul(v9_l1259, v9_l82);
+        let v9_l1262 = Self::__lvmul(v9_l1013, v9_l503);
+        let v9_l1263 = Self::__lvmul(v9_l428, v9_l1011);
+        let v9_l1264 = Self::__lvmul(v9_l506, v9_l1101);
+        let v9_l1265 = Self::__lvmul(v9_l1007, v9_l472);
+        let v9_l1266 = Self::__lvmul(v9_l439, v9_l1168);
+        let v9_l1267 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l457), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1268 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l0), v9_l474),
+            v9_l1005,
+        );
+        let v9_l1269 = Self::__lvfnma(
+            v9_l148,
+            v9_l1150,
+            Self::__lvfma(
+                v9_l1001,
+                v9_l436,
+                Self::__lvfnma(
+                    v9_l479,
+                    v9_l1005,
+                    Self::__lvfma(
+                        v9_l1247,
+                        v9_l191,
+                        Self::__lvfma(
+                            v9_l87,
+                            v9_l1242,
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__lsub(
+                                                        Self::__lsub(
+                                                            Self::__lsub(
+                                                                Self::__lsub(
+                                                                    Self::__lsub(
+                                                                        Self::__lsub(
+                                                                            Self::__lsub(
+                                                                                Self::__ladd(
+                                                                                    Self::__ladd(
+                                                                                        Self::__ladd(
+                                                                                            Self::__ladd(Self::__ladd(v9_l1241, v9_l1253), v9_l1254),
+                                                                                            v9_l1260,
+                                                                                        ),
+                                                                                        v9_l1264,
+                                                                                    ),
+                                                                                    v9_l1268,
+                                                                                ),
+                                                                                v9_l1239,
+                                                                            ),
+                                                                            v9_l1240,
+                                                                        ),
+                                                                        v9_l1249,
+                                                                    ),
+                                                                    v9_l1250,
+                                                                ),
+                                                                v9_l1251,
+                                                            ),
+                                                            v9_l1255,
+                                                        ),
+                                                        v9_l1257,
+                                                    ),
+                                                    v9_l1258,
+                                                ),
+                                                v9_l1262,
                                             ),
+                                            v9_l1263,
                                         ),
+                                        v9_l1265,
+                                    ),
+                                    v9_l1266,
+                                ),
+                                v9_l1267,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1271 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l474), v9_l2),
+            v9_l1005,
+        );
+        let v9_l1273 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l144, v9_l0), v9_l477),
+            v9_l1005,
+        );
+        let v9_l1276 = Self::__lvmul(Self::__lvmul(v9_l432, v9_l144), v9_l995);
+        let v9_l1280 = Self::__lvfma(
+            v9_l572,
+            v9_l1005,
+            Self::__lvfnma(
+                v9_l35,
+                v9_l1205,
+                Self::__lvfma(
+                    v9_l1145,
+                    v9_l148,
+                    Self::__lvfnma(
+                        v9_l1247,
+                        v9_l206,
+                        Self::__lvfma(
+                            v9_l1220,
+                            v9_l45,
+                            Self::__lvfnma(
+                                v9_l436,
+                                v9_l997,
+                                Self::__lsub(Self::__ladd(v9_l1273, v9_l1276), v9_l1271),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1282 = Self::__lvfnma(v9_l0, v9_l1280, Self::__lvmul(v9_l1269, v9_l2));
+        let v9_l1284 = Self::__lvfnma(
+            v9_l1282,
+            v9_l17,
+            Self::__lvfnma(
+                v9_l0,
+                v9_l1237,
+                Self::__lvfma(
+                    v9_l1227,
+                    v9_l1,
+                    Self::__lvfma(
+                        v9_l1223,
+                        v9_l22,
+                        Self::__lvfnma(v9_l1135, v9_l130, Self::__lneg(v9_l1234)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1289 = Self::__lvfma(v9_l1280, v9_l2, Self::__lvmul(v9_l0, v9_l1269));
+        let v9_l1292 = Self::__lvmul(Self::__lvmul(v9_l145, v9_l1233), v9_l2);
+        let v9_l1295 = Self::__lvfma(v9_l1282, v9_l22, Self::__lvmul(v9_l1223, v9_l17));
+        let v9_l1299 = Self::__lvfma(
+            v9_l1127,
+            v9_l22,
+            Self::__lneg(Self::__lvmul(v9_l1131, v9_l17)),
+        );
+        let v9_l1301 = Self::__lvfnma(
+            v9_l1,
+            v9_l1299,
+            Self::__lvfnma(
+                v9_l0,
+                v9_l1295,
+                Self::__lvfnma(
+                    v9_l1237,
+                    v9_l2,
+                    Self::__lvfma(
+                        v9_l1289,
+                        v9_l2,
+                        Self::__lvfnma(v9_l1135, v9_l120, Self::__lneg(v9_l1292)),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1303 = Self::__ladd(
+            Self::__lvfma(v9_l1301, v9_l0, Self::__lneg(Self::__lvmul(v9_l1284, v9_l2))),
+            Self::__lsplat(3.0),
+        );
+        let v9_l1305 = Self::__lvmul(Self::__lvmul(v9_l526, v9_l2), v9_l45);
+        let v9_l1307 = Self::__lvmul(Self::__lvmul(v9_l37, v9_l2), v9_l45);
+        let v9_l1308 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l36), v9_l2);
+        let v9_l1309 = Self::__lsub(Self::__lneg(v9_l1307), v9_l1308);
+        let v9_l1312 = Self::__lvmul(Self::__lvmul(v9_l36, v9_l2), v9_l45);
+        let v9_l1313 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l37), v9_l2);
+        let v9_l1314 = Self::__lsub(v9_l1313, v9_l1312);
+        let v9_l1316 = Self::__lvfnma(
+            v9_l439,
+            v9_l1314,
+            Self::__lvfma(v9_l0, v9_l461, Self::__lvmul(v9_l506, v9_l1309)),
+        );
+        let v9_l1321 = Self::__lvfnma(
+            v9_l495,
+            v9_l1314,
+            Self::__lvfma(v9_l509, v9_l1309, Self::__lvmul(v9_l0, v9_l506)),
+        );
+        let v9_l1323 = Self::__lvmul(Self::__lvmul(v9_l154, v9_l2), v9_l45);
+        let v9_l1324 = Self::__lsub(Self::__ladd(v9_l324, v9_l325), v9_l1323);
+        let v9_l1327 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l154), v9_l2);
+        let v9_l1328 = Self::__lsub(Self::__ladd(v9_l330, v9_l1327), v9_l329);
+        let v9_l1330 = Self::__lvfma(
+            v9_l37,
+            v9_l1328,
+            Self::__lvfma(v9_l1314, v9_l239, Self::__lvmul(v9_l1324, v9_l36)),
+        );
+        let v9_l1336 = Self::__lvfma(
+            v9_l36,
+            v9_l1328,
+            Self::__lvfnma(
+                v9_l1324,
+                v9_l37,
+                Self::__lneg(Self::__lvmul(v9_l239, v9_l1309)),
+            ),
+        );
+        let v9_l1338 = Self::__lvfnma(
+            v9_l1336,
+            v9_l493,
+            Self::__lvfma(
+                v9_l532,
+                v9_l1309,
+                Self::__lvfma(
+                    v9_l495,
+                    v9_l1330,
+                    Self::__lvfnma(
+                        v9_l240,
+                        v9_l1321,
+                        Self::__lvfma(
+                            v9_l234,
+                            v9_l1316,
+                            Self::__lvfnma(v9_l518, v9_l0, v9_l497),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1346 = Self::__lvfma(
+            v9_l0,
+            v9_l439,
+            Self::__lvfma(
+                v9_l495,
+                v9_l1309,
+                Self::__lneg(Self::__lvmul(v9_l493, v9_l1314)),
+            ),
+        );
+        let v9_l1349 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l162, v9_l82), v9_l2),
+            v9_l45,
+        );
+        let v9_l1350 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l0), v9_l191);
+        let v9_l1351 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l223), v9_l82);
+        let v9_l1352 = Self::__lvmul(v9_l87, v9_l157);
+        let v9_l1354 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l206), v9_l2);
+        let v9_l1355 = Self::__lvfnma(
+            v9_l1324,
+            v9_l82,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v9_l1349, v9_l1350), v9_l1354),
+                    v9_l1351,
+                ),
+                v9_l1352,
+            ),
+        );
+        let v9_l1356 = Self::__lvmul(Self::__lvmul(v9_l1355, v9_l80), v9_l29);
+        let v9_l1358 = Self::__lvfma(
+            v9_l509,
+            v9_l1330,
+            Self::__lvfnma(
+                v9_l495,
+                v9_l1336,
+                Self::__lvfma(
+                    v9_l1346,
+                    v9_l240,
+                    Self::__lvfma(
+                        v9_l532,
+                        v9_l1314,
+                        Self::__lvfma(
+                            v9_l0,
+                            v9_l503,
+                            Self::__lvfma(
+                                v9_l231,
+                                v9_l1316,
+                                Self::__lsub(v9_l507, v9_l1356),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1361 = Self::__lvmul(Self::__lvmul(v9_l424, v9_l35), v9_l2);
+        let v9_l1362 = Self::__lvmul(Self::__lvmul(v9_l455, v9_l2), v9_l45);
+        let v9_l1363 = Self::__lvfma(v9_l0, v9_l452, Self::__lsub(v9_l1362, v9_l1361));
+        let v9_l1366 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l29),
+            v9_l1314,
+        );
+        let v9_l1367 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l1330);
+        let v9_l1368 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l0, v9_l80), v9_l231),
+            v9_l29,
+        );
+        let v9_l1369 = Self::__lvmul(v9_l1355, v9_l29);
+        let v9_l1370 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v9_l1369, v9_l1366), v9_l1367),
+            v9_l1368,
+        );
+        let v9_l1374 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l422), v9_l2);
+        let v9_l1375 = Self::__lvmul(Self::__lvmul(v9_l463, v9_l2), v9_l45);
+        let v9_l1377 = Self::__lvfma(v9_l0, v9_l455, Self::__lsub(v9_l1375, v9_l1374));
+        let v9_l1379 = Self::__lvfma(
+            v9_l1377,
+            v9_l162,
+            Self::__lvfnma(
+                v9_l422,
+                v9_l1328,
+                Self::__lvfma(
+                    v9_l1324,
+                    v9_l426,
+                    Self::__lvfnma(
+                        v9_l1370,
+                        v9_l82,
+                        Self::__lvfma(
+                            v9_l0,
+                            v9_l472,
+                            Self::__lvfma(
+                                v9_l223,
+                                v9_l1363,
+                                Self::__lvfma(
+                                    v9_l36,
+                                    v9_l1358,
+                                    Self::__lvfma(
+                                        v9_l37,
+                                        v9_l1338,
+                                        Self::__lsub(v9_l448, v9_l1305),
                                     ),
                                 ),
                             ),
@@ -10953,107 +9888,43 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_2729 = v9_s2128 * v9_2696;
-        let v9_2730 = v9_c2128 * v9_2696;
-        let v9_2731 = v9_2380 * v9_2213;
-        let v9_2732 = v9_2208 * v9_2208;
-        let v9_2733 = Self::__fma((-0.00044856), v9_2732, (-0.00044856) * v9_2731);
-        let v9_2735 = Self::__fma(
-            -(v9_s2128),
-            v9_2733,
-            Self::__fma((-0.00089712), v9_2730, -v9_2709),
-        );
-        let v9_2736 = v9_2735 * v9_s2126;
-        let v9_2738 = Self::__fma(v9_c2128, v9_2733, v9_2700);
-        let v9_2739 = Self::__fma((-0.00089712), v9_2729, v9_2738);
-        let v9_2740 = v9_2739 * v9_c2126;
-        let v9_2745 = Self::__fma(v9_2380, v9_2310, v9_2376 * v9_2213);
-        let v9_2746 = Self::__fma(v9_2387, v9_2208, v9_2745);
-        let v9_2747 = Self::__fma(v9_2305, v9_2208, v9_2746);
-        let v9_2748 = -v9_2719;
-        let v9_2749 = Self::__fma((-0.0384), v9_2704, -v9_2748);
-        let v9_2751 = Self::__fma((-0.0384), v9_2710, -v9_2722);
-        let v9_2753 = Self::__fma(v9_s2128, v9_2751, v9_2749 * v9_c2128);
-        let v9_2754 = Self::__fma(
-            (-0.00044856),
-            v9_2753,
-            Self::__fma(
-                0.0384,
-                v9_2738,
-                Self::__fma(
-                    0.0000017622,
-                    v9_2290,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_2383,
-                        Self::__fma(
-                            0.054,
-                            v9_2740,
-                            Self::__fma(
-                                0.054,
-                                v9_2736,
-                                Self::__fma((-0.000034449408), v9_2729, -v9_2747),
-                            ),
-                        ),
-                    ),
-                ),
+        let v9_l1381 = Self::__lsub(Self::__ladd(v9_l1350, v9_l1354), v9_l1352);
+        let v9_l1383 = Self::__lvfma(
+            v9_l31,
+            v9_l1381,
+            Self::__lsub(
+                Self::__lsub(Self::__lsub(v9_l1369, v9_l1366), v9_l1367),
+                v9_l1368,
             ),
         );
-        let v9_2755 = -v9_2567 - v9_2587;
-        let v9_2756 = Self::__fma(
-            (-0.00004844448),
-            v9_2439,
-            (-0.000034449408) * v9_s2128,
-        );
-        let v9_2758 = Self::__fma((-0.00004844448), v9_2437, (-0.108) * v9_2499);
-        let v9_2760 = Self::__fma(qd[14], v9_2758, Self::__fma(qd[15], v9_2756, 3.0));
-        let v9_2761 = Self::__fma(
-            (-0.00002422224),
-            v9_2439,
-            (-0.000034449408) * v9_s2128,
-        );
-        let v9_2762 = qd[15] * v9_2761;
-        let v9_2763 = Self::__fma((-0.00002422224), v9_2437, (-0.054) * v9_2499);
-        let v9_2764 = qd[14] * v9_2763;
-        let v9_2768 = (-0.00002422224) * v9_2439;
-        let v9_2770 = Self::__fma(-(qd[15]), v9_2768, qd[12] * v9_2572);
-        let v9_2771 = Self::__fma(v9_2758, qd[13], -v9_2770);
-        let v9_2772 = Self::__fma(qd[12], v9_2564, v9_2771);
-        let v9_2773 = Self::__fma(2.0, v9_2764, v9_2762 + v9_2772);
-        let v9_2774 = Self::__fma(
-            (-0.00002422224),
-            v9_2439,
-            (-0.000017224704) * v9_s2128,
-        );
-        let v9_2775 = qd[15] * v9_2774;
-        let v9_2776 = qd[14] * v9_2768;
-        let v9_2781 = Self::__fma(qd[12], v9_2558, qd[14] * v9_2761);
-        let v9_2782 = Self::__fma(v9_2585, qd[12], -v9_2781);
-        let v9_2783 = Self::__fma(v9_2756, qd[13], -v9_2782);
-        let v9_2784 = Self::__fma(2.0, v9_2775, v9_2776 + v9_2783);
-        let v9_2785 = Self::__fma((-0.0099449856), v9_2626, 0.00044856 * v9_2633);
-        let v9_2786 = Self::__fma(
-            (-0.00044856),
-            v9_2683,
-            Self::__fma(
-                (-0.00101376),
-                v9_2672,
-                Self::__fma(
-                    (-0.00000793657186922407),
-                    v9_2190,
-                    Self::__fma(
-                        (-0.0000017622),
-                        v9_2203,
-                        Self::__fma(
-                            0.0000054115225794551,
-                            v9_2173,
-                            Self::__fma(
-                                0.000001255968,
-                                v9_2194,
-                                Self::__fma(
-                                    (-0.000034449408),
-                                    v9_2641,
-                                    Self::__fma(0.0384, v9_2639, -v9_2659),
+        let v9_l1387 = Self::__lvfma(v9_l474, v9_l2, Self::__lvmul(v9_l0, v9_l457));
+        let v9_l1391 = Self::__lvfma(v9_l477, v9_l2, Self::__lvmul(v9_l0, v9_l474));
+        let v9_l1396 = Self::__lvmul(Self::__lvmul(v9_l526, v9_l35), v9_l2);
+        let v9_l1400 = Self::__lvmul(Self::__lvmul(v9_l422, v9_l2), v9_l45);
+        let v9_l1401 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l426), v9_l2);
+        let v9_l1403 = Self::__lvfma(v9_l424, v9_l0, Self::__lsub(v9_l1400, v9_l1401));
+        let v9_l1405 = Self::__lvfnma(
+            v9_l1403,
+            v9_l162,
+            Self::__lvfma(
+                v9_l422,
+                v9_l1324,
+                Self::__lvfnma(
+                    v9_l0,
+                    v9_l428,
+                    Self::__lvfnma(
+                        v9_l37,
+                        v9_l1358,
+                        Self::__lvfnma(
+                            v9_l463,
+                            v9_l1328,
+                            Self::__lvfma(
+                                v9_l213,
+                                v9_l1363,
+                                Self::__lvfma(
+                                    v9_l36,
+                                    v9_l1338,
+                                    Self::__lsub(v9_l465, v9_l1396),
                                 ),
                             ),
                         ),
@@ -11061,28 +9932,28 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_2787 = Self::__fma(
-            (-0.00044856),
-            v9_2727,
-            Self::__fma(
-                (-0.00101376),
-                v9_2719,
-                Self::__fma(
-                    0.0000017622,
-                    v9_2356,
-                    Self::__fma(
-                        0.00000793657186922407,
-                        v9_2286,
-                        Self::__fma(
-                            (-0.0000054115225794551),
-                            v9_2348,
-                            Self::__fma(
-                                0.000001255968,
-                                v9_2352,
-                                Self::__fma(
-                                    (-0.000034449408),
-                                    v9_2641,
-                                    Self::__fma(0.0384, v9_2639, -v9_2659),
+        let v9_l1408 = Self::__lvfma(
+            v9_l0,
+            v9_l479,
+            Self::__lvfma(
+                v9_l35,
+                v9_l1405,
+                Self::__lvfma(
+                    v9_l1391,
+                    v9_l206,
+                    Self::__lvfnma(
+                        v9_l191,
+                        v9_l1387,
+                        Self::__lvfnma(
+                            v9_l87,
+                            v9_l1383,
+                            Self::__lvfma(
+                                v9_l1379,
+                                v9_l45,
+                                Self::__lvfnma(
+                                    v9_l572,
+                                    v9_l2,
+                                    Self::__lsub(Self::__ladd(v9_l481, v9_l483), v9_l482),
                                 ),
                             ),
                         ),
@@ -11090,194 +9961,838 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v9_2788 = Self::__fma(
-            (-0.00044856),
-            v9_2753,
-            Self::__fma(
-                0.0384,
-                v9_2738,
-                Self::__fma(
-                    0.0000017622,
-                    v9_2290,
-                    Self::__fma(
-                        0.000001255968,
-                        v9_2383,
-                        Self::__fma((-0.000034449408), v9_2729, -v9_2747),
+        let v9_l1413 = Self::__lvfma(v9_l0, v9_l430, Self::__lvmul(v9_l432, v9_l2));
+        let v9_l1418 = Self::__lvfma(
+            v9_l148,
+            v9_l1387,
+            Self::__lvfma(
+                v9_l1405,
+                v9_l45,
+                Self::__lvfnma(
+                    v9_l0,
+                    v9_l436,
+                    Self::__lvfnma(
+                        v9_l1413,
+                        v9_l206,
+                        Self::__lvfnma(
+                            v9_l1379,
+                            v9_l35,
+                            Self::__lsub(Self::__ladd(v9_l488, v9_l490), v9_l489),
+                        ),
                     ),
                 ),
             ),
         );
-        let v9_2789 = v9_2598 - v9_2604;
-        let v9_2790 = v9_2762 - v9_2772;
-        let v9_2791 = qd[15] * v9_s2128;
-        let v9_2792 = Self::__fma((-0.000034449408), v9_2791, 8.0);
-        let v9_2793 = qd[14] * v9_s2128;
-        let v9_2798 = Self::__fma(-(qd[13]), v9_2761, v9_2602 * qd[12]);
-        let v9_2799 = Self::__fma(qd[13], v9_2768, v9_2798);
-        let v9_2800 = Self::__fma(qd[12], v9_2594, -v9_2799);
-        let v9_2801 = Self::__fma(
-            (-0.000034449408),
-            v9_2791,
-            Self::__fma((-0.000034449408), v9_2793, v9_2800),
+        let v9_l1420 = Self::__lvmul(v9_l1321, v9_l231);
+        let v9_l1421 = Self::__lvmul(v9_l223, v9_l1403);
+        let v9_l1422 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l148), v9_l2);
+        let v9_l1423 = Self::__lvmul(Self::__lvmul(v9_l87, v9_l310), v9_l2);
+        let v9_l1424 = Self::__ladd(v9_l1422, v9_l1423);
+        let v9_l1425 = Self::__lvmul(v9_l35, v9_l1424);
+        let v9_l1426 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l0), v9_l206),
+            v9_l45,
         );
-        let v9_2802 = 0.00044856 * v9_2633;
-        let v9_2803 = Self::__fma(
-            (-0.00044856),
-            v9_2683,
-            Self::__fma(
-                (-0.0000017622),
-                v9_2203,
-                Self::__fma(0.000001255968, v9_2194, -v9_2655),
+        let v9_l1427 = Self::__lfma(v9_l1426, 2.0, Self::__lneg(v9_l1425));
+        let v9_l1429 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l35, v9_l213), v9_l82),
+            v9_l2,
+        );
+        let v9_l1430 = Self::__lvmul(Self::__lvmul(v9_l0, v9_l162), v9_l82);
+        let v9_l1431 = Self::__lfma(
+            v9_l1426,
+            (-2.0),
+            Self::__lfma(v9_l1430, (-2.0), Self::__lfma(v9_l1429, 2.0, v9_l1425)),
+        );
+        let v9_l1433 = Self::__lvmul(v9_l1424, v9_l45);
+        let v9_l1434 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l35), v9_l0),
+            v9_l206,
+        );
+        let v9_l1435 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l213, v9_l82), v9_l2),
+            v9_l45,
+        );
+        let v9_l1436 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l35, v9_l223), v9_l82),
+            v9_l2,
+        );
+        let v9_l1437 = Self::__lvmul(Self::__lvmul(v9_l310, v9_l82), v9_l2);
+        let v9_l1438 = Self::__lfma(
+            v9_l1434,
+            2.0,
+            Self::__ladd(
+                Self::__ladd(Self::__ladd(v9_l1433, v9_l1435), v9_l1436),
+                v9_l1437,
             ),
         );
-        let v9_2804 = Self::__fma(
-            (-0.00044856),
-            v9_2727,
-            Self::__fma(
-                0.0000017622,
-                v9_2356,
-                Self::__fma(0.000001255968, v9_2352, -v9_2655),
+        let v9_l1440 = Self::__lvfma(
+            v9_l1438,
+            v9_l36,
+            Self::__lneg(Self::__lvmul(v9_l1431, v9_l37)),
+        );
+        let v9_l1442 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l310, v9_l80), v9_l29),
+            v9_l2,
+        );
+        let v9_l1443 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l29),
+            v9_l1309,
+        );
+        let v9_l1444 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l234),
+            v9_l1314,
+        );
+        let v9_l1445 = Self::__lvfma(
+            v9_l1440,
+            v9_l29,
+            Self::__lsub(Self::__lsub(v9_l1442, v9_l1443), v9_l1444),
+        );
+        let v9_l1449 = Self::__lvfnma(
+            v9_l1438,
+            v9_l37,
+            Self::__lneg(Self::__lvmul(v9_l1431, v9_l36)),
+        );
+        let v9_l1451 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l0, v9_l240), v9_l80),
+            v9_l29,
+        );
+        let v9_l1452 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l29), v9_l234),
+            v9_l1309,
+        );
+        let v9_l1453 = Self::__lfma(
+            v9_l1452,
+            (-2.0),
+            Self::__lfma(v9_l1451, (-2.0), Self::__lneg(Self::__lvmul(v9_l1449, v9_l29))),
+        );
+        let v9_l1455 = Self::__lvfma(
+            v9_l36,
+            v9_l1453,
+            Self::__lvfnma(
+                v9_l1445,
+                v9_l37,
+                Self::__lneg(Self::__lvmul(v9_l31, v9_l1427)),
             ),
         );
-        let v9_2805 = Self::__fma(
-            (-0.00044856),
-            v9_2753,
-            Self::__fma(
-                0.0000017622,
-                v9_2290,
-                Self::__fma(0.000001255968, v9_2383, -v9_2747),
+        let v9_l1457 = Self::__lfma(v9_l1434, 2.0, v9_l1433);
+        let v9_l1459 = Self::__lvmul(v9_l1445, v9_l36);
+        let v9_l1460 = Self::__lvmul(v9_l1453, v9_l37);
+        let v9_l1461 = Self::__lvfma(v9_l1457, v9_l31, Self::__ladd(v9_l1459, v9_l1460));
+        let v9_l1463 = Self::__lvfma(v9_l1461, v9_l45, Self::__lvmul(v9_l35, v9_l1455));
+        let v9_l1465 = Self::__lvmul(v9_l1328, v9_l455);
+        let v9_l1466 = Self::__lvmul(v9_l1346, v9_l234);
+        let v9_l1467 = Self::__lvmul(Self::__lvmul(v9_l428, v9_l2), v9_l45);
+        let v9_l1468 = Self::__lvmul(v9_l1377, v9_l213);
+        let v9_l1469 = Self::__lvmul(v9_l518, v9_l1314);
+        let v9_l1472 = Self::__lvmul(v9_l1336, v9_l439);
+        let v9_l1473 = Self::__lvmul(v9_l506, v9_l1330);
+        let v9_l1474 = Self::__lvmul(Self::__lvmul(v9_l35, v9_l472), v9_l2);
+        let v9_l1475 = Self::__lvmul(v9_l424, v9_l1324);
+        let v9_l1476 = Self::__lvmul(v9_l503, v9_l1309);
+        let v9_l1477 = Self::__ladd(v9_l1459, v9_l1460);
+        let v9_l1478 = Self::__lvmul(v9_l1477, v9_l82);
+        let v9_l1480 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l1440), v9_l29);
+        let v9_l1481 = Self::__lvfma(
+            v9_l191,
+            v9_l1413,
+            Self::__lvfma(
+                v9_l436,
+                v9_l2,
+                Self::__lvfnma(
+                    v9_l148,
+                    v9_l1391,
+                    Self::__lvfma(
+                        v9_l87,
+                        v9_l1463,
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__lsub(
+                                                        Self::__lsub(
+                                                            Self::__ladd(
+                                                                Self::__ladd(
+                                                                    Self::__ladd(
+                                                                        Self::__ladd(
+                                                                            Self::__ladd(
+                                                                                Self::__ladd(
+                                                                                    Self::__ladd(
+                                                                                        Self::__ladd(Self::__ladd(v9_l534, v9_l575), v9_l1467),
+                                                                                        v9_l576,
+                                                                                    ),
+                                                                                    v9_l1473,
+                                                                                ),
+                                                                                v9_l1474,
+                                                                            ),
+                                                                            v9_l1475,
+                                                                        ),
+                                                                        v9_l1478,
+                                                                    ),
+                                                                    v9_l550,
+                                                                ),
+                                                                v9_l1480,
+                                                            ),
+                                                            v9_l1420,
+                                                        ),
+                                                        v9_l574,
+                                                    ),
+                                                    v9_l1421,
+                                                ),
+                                                v9_l1465,
+                                            ),
+                                            v9_l1466,
+                                        ),
+                                        v9_l1468,
+                                    ),
+                                    v9_l1469,
+                                ),
+                                v9_l1472,
+                            ),
+                            v9_l1476,
+                        ),
+                    ),
+                ),
             ),
         );
-        let v9_2806 = -v9_2614 - v9_2619;
-        let v9_2807 = v9_2776 - v9_2783;
-        let v9_2808 = Self::__fma(0.000034449408, v9_2793, -v9_2800);
+        let v9_l1483 = Self::__lvfma(
+            v9_l1481,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1418)),
+        );
+        let v9_l1485 = Self::__lvfma(v9_l1483, v9_l22, Self::__lvmul(v9_l1408, v9_l17));
+        let v9_l1487 = Self::__lvmul(v9_l0, v9_l1481);
+        let v9_l1488 = Self::__lvmul(v9_l1418, v9_l2);
+        let v9_l1489 = Self::__ladd(v9_l1487, v9_l1488);
+        let v9_l1495 = Self::__lvfnma(v9_l35, v9_l1461, Self::__lvmul(v9_l1455, v9_l45));
+        let v9_l1497 = Self::__lvfnma(v9_l0, v9_l1495, Self::__lvmul(v9_l1383, v9_l2));
+        let v9_l1499 = Self::__lvfnma(v9_l1497, v9_l17, Self::__lvmul(v9_l22, v9_l1463));
+        let v9_l1503 = Self::__lvfma(v9_l22, v9_l1497, Self::__lvmul(v9_l1463, v9_l17));
+        let v9_l1507 = Self::__lvfma(v9_l0, v9_l1383, Self::__lvmul(v9_l1495, v9_l2));
+        let v9_l1509 = Self::__lvfma(v9_l0, v9_l1507, Self::__lvmul(v9_l1503, v9_l2));
+        let v9_l1511 = Self::__lvfnma(
+            v9_l1509,
+            v9_l120,
+            Self::__lvfnma(
+                v9_l1,
+                v9_l1499,
+                Self::__lvfma(
+                    v9_l1489,
+                    v9_l2,
+                    Self::__lneg(Self::__lvmul(v9_l0, v9_l1485)),
+                ),
+            ),
+        );
+        let v9_l1515 = Self::__lvfma(
+            v9_l1507,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1503)),
+        );
+        let v9_l1520 = Self::__lvfma(
+            v9_l1408,
+            v9_l22,
+            Self::__lvfnma(
+                v9_l1483,
+                v9_l17,
+                Self::__lvfnma(v9_l1509, v9_l130, Self::__lvmul(v9_l1, v9_l1515)),
+            ),
+        );
+        let v9_l1522 = Self::__lvfnma(v9_l1520, v9_l2, Self::__lvmul(v9_l1511, v9_l0));
+        let v9_l1523 = Self::__lvmul(v9_l461, v9_l234);
+        let v9_l1524 = Self::__lfma(
+            v9_l517,
+            (-2.0),
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v9_l515, v9_l1523), v9_l759),
+                    v9_l758,
+                ),
+                v9_l516,
+            ),
+        );
+        let v9_l1526 = Self::__lvmul(v9_l461, v9_l231);
+        let v9_l1527 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l223, v9_l80), v9_l29),
+            v9_l82,
+        );
+        let v9_l1528 = Self::__lfma(
+            v9_l1527,
+            2.0,
+            Self::__lfma(
+                v9_l502,
+                2.0,
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__ladd(Self::__ladd(v9_l500, v9_l1526), v9_l729),
+                        v9_l501,
+                    ),
+                    v9_l728,
+                ),
+            ),
+        );
+        let v9_l1531 = Self::__lfma(
+            v9_l425,
+            (-2.0),
+            Self::__lfma(
+                v9_l423,
+                2.0,
+                Self::__lvfma(
+                    v9_l213,
+                    v9_l452,
+                    Self::__lvfnma(
+                        v9_l1528,
+                        v9_l37,
+                        Self::__lvfma(
+                            v9_l1524,
+                            v9_l36,
+                            Self::__lsub(Self::__lneg(v9_l777), v9_l427),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1533 = Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l29);
+        let v9_l1534 = Self::__lvmul(Self::__lvmul(v9_l223, v9_l29), v9_l82);
+        let v9_l1535 = Self::__lvmul(Self::__lvmul(v9_l720, v9_l80), v9_l29);
+        let v9_l1536 = Self::__lfma(
+            v9_l1534,
+            (-2.0),
+            Self::__lsub(Self::__lneg(v9_l1533), v9_l1535),
+        );
+        let v9_l1542 = Self::__lfma(
+            v9_l470,
+            2.0,
+            Self::__lvfma(
+                v9_l1524,
+                v9_l37,
+                Self::__lvfma(
+                    v9_l223,
+                    v9_l452,
+                    Self::__lvfma(
+                        v9_l36,
+                        v9_l1528,
+                        Self::__lvfnma(
+                            v9_l82,
+                            v9_l1536,
+                            Self::__lsub(
+                                Self::__lsub(Self::__ladd(v9_l469, v9_l745), v9_l744),
+                                v9_l471,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_l1544 = Self::__lvfma(
+            v9_l45,
+            v9_l1542,
+            Self::__lvfnma(v9_l87, v9_l1536, Self::__lvmul(v9_l35, v9_l1531)),
+        );
+        let v9_l1548 = Self::__lvfnma(v9_l35, v9_l1542, Self::__lvmul(v9_l1531, v9_l45));
+        let v9_l1550 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l80, v9_l162), v9_l29), v9_l37),
+            v9_l82,
+        );
+        let v9_l1551 = Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l29);
+        let v9_l1552 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l36, v9_l162), v9_l29),
+            v9_l82,
+        );
+        let v9_l1553 = Self::__lfma(v9_l1552, (-2.0), Self::__lmul(v9_l1551, (-2.0)));
+        let v9_l1555 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l162, v9_l29), v9_l37), v9_l37),
+            v9_l82,
+        );
+        let v9_l1556 = Self::__lfma(v9_l1555, (-2.0), Self::__lvmul(v9_l36, v9_l1553));
+        let v9_l1559 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l36, v9_l162), v9_l29), v9_l37),
+            v9_l82,
+        );
+        let v9_l1560 = Self::__lfma(v9_l1559, 2.0, Self::__lvmul(v9_l37, v9_l1553));
+        let v9_l1562 = Self::__lvfma(v9_l1560, v9_l45, Self::__lvmul(v9_l35, v9_l1556));
+        let v9_l1564 = Self::__lvmul(v9_l439, v9_l234);
+        let v9_l1565 = Self::__lvmul(v9_l1560, v9_l82);
+        let v9_l1566 = Self::__lvmul(v9_l213, v9_l455);
+        let v9_l1567 = Self::__lfma(
+            v9_l1550,
+            2.0,
+            Self::__lvfma(
+                v9_l87,
+                v9_l1562,
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(Self::__ladd(v9_l1565, v9_l739), v9_l738),
+                                v9_l1564,
+                            ),
+                            v9_l1566,
+                        ),
+                        v9_l749,
+                    ),
+                    v9_l919,
+                ),
+            ),
+        );
+        let v9_l1569 = Self::__lvfma(
+            v9_l1567,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1548)),
+        );
+        let v9_l1571 = Self::__lvfma(v9_l1569, v9_l22, Self::__lvmul(v9_l1544, v9_l17));
+        let v9_l1575 = Self::__lvfma(
+            v9_l1556,
+            v9_l45,
+            Self::__lneg(Self::__lvmul(v9_l1560, v9_l35)),
+        );
+        let v9_l1578 = Self::__lvfma(
+            v9_l2,
+            v9_l1536,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1575)),
+        );
+        let v9_l1581 = Self::__lvfma(
+            v9_l1562,
+            v9_l22,
+            Self::__lneg(Self::__lvmul(v9_l1578, v9_l17)),
+        );
+        let v9_l1585 = Self::__lvfma(v9_l1578, v9_l22, Self::__lvmul(v9_l1562, v9_l17));
+        let v9_l1589 = Self::__lvfma(v9_l0, v9_l1536, Self::__lvmul(v9_l1575, v9_l2));
+        let v9_l1591 = Self::__lvfma(v9_l1589, v9_l0, Self::__lvmul(v9_l1585, v9_l2));
+        let v9_l1595 = Self::__lvfma(v9_l0, v9_l1567, Self::__lvmul(v9_l1548, v9_l2));
+        let v9_l1597 = Self::__lvfma(
+            v9_l1595,
+            v9_l2,
+            Self::__lvfnma(
+                v9_l120,
+                v9_l1591,
+                Self::__lvfnma(
+                    v9_l1581,
+                    v9_l1,
+                    Self::__lneg(Self::__lvmul(v9_l0, v9_l1571)),
+                ),
+            ),
+        );
+        let v9_l1601 = Self::__lvfnma(v9_l0, v9_l1585, Self::__lvmul(v9_l1589, v9_l2));
+        let v9_l1606 = Self::__lvfnma(
+            v9_l1569,
+            v9_l17,
+            Self::__lvfnma(
+                v9_l130,
+                v9_l1591,
+                Self::__lvfma(v9_l1544, v9_l22, Self::__lvmul(v9_l1, v9_l1601)),
+            ),
+        );
+        let v9_l1608 = Self::__lvfnma(v9_l2, v9_l1606, Self::__lvmul(v9_l0, v9_l1597));
+        let v9_l1609 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l35, v9_l240), v9_l80), v9_l29),
+            v9_l37,
+        );
+        let v9_l1610 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l240, v9_l36), v9_l80), v9_l29),
+            v9_l45,
+        );
+        let v9_l1611 = Self::__lfma(v9_l1610, (-2.0), Self::__lmul(v9_l1609, 2.0));
+        let v9_l1613 = Self::__lfma(v9_l1368, (-2.0), Self::__lvmul(v9_l1611, v9_l2));
+        let v9_l1616 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l29),
+            v9_l2,
+        );
+        let v9_l1617 = Self::__lfma(
+            v9_l1616,
+            (-2.0),
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1611)),
+        );
+        let v9_l1619 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l35, v9_l240), v9_l36), v9_l80),
+            v9_l29,
+        );
+        let v9_l1620 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l29), v9_l37),
+            v9_l45,
+        );
+        let v9_l1621 = Self::__lfma(v9_l1620, (-2.0), Self::__lmul(v9_l1619, (-2.0)));
+        let v9_l1623 = Self::__lvfma(v9_l1621, v9_l17, Self::__lvmul(v9_l1617, v9_l22));
+        let v9_l1625 = Self::__lvfma(v9_l1623, v9_l2, Self::__lvmul(v9_l0, v9_l1613));
+        let v9_l1627 = Self::__lfma(
+            v9_l502,
+            2.0,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v9_l500, v9_l1526), v9_l932),
+                    v9_l501,
+                ),
+                v9_l931,
+            ),
+        );
+        let v9_l1629 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l80, v9_l231), v9_l29),
+            v9_l82,
+        );
+        let v9_l1630 = Self::__lfma(
+            v9_l517,
+            (-2.0),
+            Self::__lfma(
+                v9_l515,
+                2.0,
+                Self::__lsub(Self::__lsub(v9_l1523, v9_l516), v9_l924),
+            ),
+        );
+        let v9_l1632 = Self::__lfma(
+            v9_l1629,
+            2.0,
+            Self::__lvfma(v9_l37, v9_l1630, Self::__lvmul(v9_l36, v9_l1627)),
+        );
+        let v9_l1634 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v9_l87, v9_l80), v9_l231),
+            v9_l29,
+        );
+        let v9_l1637 = Self::__lvfma(
+            v9_l36,
+            v9_l1630,
+            Self::__lneg(Self::__lvmul(v9_l37, v9_l1627)),
+        );
+        let v9_l1639 = Self::__lfma(
+            v9_l1634,
+            2.0,
+            Self::__lvfma(v9_l35, v9_l1637, Self::__lvmul(v9_l1632, v9_l45)),
+        );
+        let v9_l1643 = Self::__lvfnma(v9_l35, v9_l1632, Self::__lvmul(v9_l1637, v9_l45));
+        let v9_l1645 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v9_l240, v9_l80), v9_l29), v9_l37),
+            v9_l82,
+        );
+        let v9_l1647 = Self::__lfma(
+            v9_l1645,
+            (-2.0),
+            Self::__lvfma(
+                v9_l87,
+                v9_l1621,
+                Self::__lsub(Self::__lneg(v9_l1564), v9_l918),
+            ),
+        );
+        let v9_l1649 = Self::__lvfma(
+            v9_l1647,
+            v9_l2,
+            Self::__lneg(Self::__lvmul(v9_l0, v9_l1643)),
+        );
+        let v9_l1653 = Self::__lvfnma(v9_l0, v9_l1623, Self::__lvmul(v9_l2, v9_l1613));
+        let v9_l1655 = Self::__lvfma(
+            v9_l1,
+            v9_l1653,
+            Self::__lvfnma(
+                v9_l1649,
+                v9_l17,
+                Self::__lvfma(
+                    v9_l1639,
+                    v9_l22,
+                    Self::__lneg(Self::__lvmul(v9_l1625, v9_l130)),
+                ),
+            ),
+        );
+        let v9_l1660 = Self::__lvfma(v9_l1649, v9_l22, Self::__lvmul(v9_l1639, v9_l17));
+        let v9_l1664 = Self::__lvfnma(v9_l1617, v9_l17, Self::__lvmul(v9_l1621, v9_l22));
+        let v9_l1668 = Self::__lvfma(v9_l0, v9_l1647, Self::__lvmul(v9_l1643, v9_l2));
+        let v9_l1670 = Self::__lvfma(
+            v9_l1668,
+            v9_l2,
+            Self::__lvfnma(
+                v9_l1,
+                v9_l1664,
+                Self::__lvfnma(
+                    v9_l0,
+                    v9_l1660,
+                    Self::__lneg(Self::__lvmul(v9_l1625, v9_l120)),
+                ),
+            ),
+        );
+        let v9_l1672 = Self::__lvfma(
+            v9_l0,
+            v9_l1670,
+            Self::__lneg(Self::__lvmul(v9_l2, v9_l1655)),
+        );
+        let v9_l1673 = Self::__ladd(
+            Self::__ladd(v9_l1487, v9_l1488),
+            Self::__lsplat(3.0),
+        );
+        let v9_l1674 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__lsub(
+                                                        Self::__ladd(
+                                                            Self::__ladd(Self::__ladd(v9_l1241, v9_l1253), v9_l1260),
+                                                            v9_l1264,
+                                                        ),
+                                                        v9_l1239,
+                                                    ),
+                                                    v9_l1240,
+                                                ),
+                                                v9_l1249,
+                                            ),
+                                            v9_l1250,
+                                        ),
+                                        v9_l1251,
+                                    ),
+                                    v9_l1255,
+                                ),
+                                v9_l1257,
+                            ),
+                            v9_l1258,
+                        ),
+                        v9_l1262,
+                    ),
+                    v9_l1263,
+                ),
+                v9_l1265,
+            ),
+            v9_l1266,
+        );
+        let v9_l1675 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__ladd(
+                                            Self::__ladd(
+                                                Self::__ladd(
+                                                    Self::__ladd(
+                                                        Self::__ladd(
+                                                            Self::__ladd(Self::__ladd(v9_l534, v9_l1467), v9_l1473),
+                                                            v9_l1474,
+                                                        ),
+                                                        v9_l1475,
+                                                    ),
+                                                    v9_l1478,
+                                                ),
+                                                v9_l550,
+                                            ),
+                                            v9_l1480,
+                                        ),
+                                        v9_l1420,
+                                    ),
+                                    v9_l1421,
+                                ),
+                                v9_l1465,
+                            ),
+                            v9_l1466,
+                        ),
+                        v9_l1468,
+                    ),
+                    v9_l1469,
+                ),
+                v9_l1472,
+            ),
+            v9_l1476,
+        );
+        let v9_l1676 = Self::__lanes(8.0, 3.0, 8.0, 8.0);
+        let v9_l1677 = Self::__lfma(
+            v9_l1550,
+            2.0,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__ladd(Self::__ladd(v9_l1676, v9_l1565), v9_l739),
+                                v9_l738,
+                            ),
+                            v9_l1564,
+                        ),
+                        v9_l1566,
+                    ),
+                    v9_l749,
+                ),
+                v9_l919,
+            ),
+        );
+        let v9_l1678 = Self::__lfma(
+            v9_l1645,
+            (-2.0),
+            Self::__lsub(Self::__lneg(v9_l1564), v9_l918),
+        );
+        let v9_l1679 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(Self::__ladd(v9_l1241, v9_l1264), v9_l1239),
+                            v9_l1249,
+                        ),
+                        v9_l1251,
+                    ),
+                    v9_l1257,
+                ),
+                v9_l1262,
+            ),
+            v9_l1266,
+        );
+        let v9_l1680 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__ladd(Self::__ladd(v9_l534, v9_l1473), v9_l1480),
+                            v9_l1420,
+                        ),
+                        v9_l1466,
+                    ),
+                    v9_l1469,
+                ),
+                v9_l1472,
+            ),
+            v9_l1476,
+        );
+        let v9_l1681 = Self::__lfma(
+            v9_l1550,
+            2.0,
+            Self::__lsub(Self::__lsub(Self::__lsub(v9_l739, v9_l738), v9_l1564), v9_l919),
+        );
+        let v9_l1682 = Self::__lanes(10.0, 3.0, 10.0, 10.0);
+        let v9_l1683 = Self::__lsub(Self::__lsub(v9_l1682, v9_l1564), v9_l918);
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 16, 16>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 16, 16>>::zeros();
-            m0[(0, 0)] = v9_25;
-            m0[(0, 1)] = v9_220;
-            m0[(0, 2)] = v9_250;
-            m0[(0, 3)] = v9_280;
-            m0[(1, 0)] = v9_510;
-            m0[(1, 1)] = v9_568;
-            m0[(1, 2)] = v9_605;
-            m0[(1, 3)] = v9_631;
-            m0[(2, 0)] = v9_662;
-            m0[(2, 1)] = v9_663;
-            m0[(2, 2)] = v9_664;
-            m0[(2, 3)] = v9_665;
-            m0[(3, 0)] = v9_679;
-            m0[(3, 1)] = v9_680;
-            m0[(3, 2)] = v9_681;
-            m0[(3, 3)] = v9_682;
-            m0[(4, 4)] = v9_726;
-            m0[(4, 5)] = v9_1025;
-            m0[(4, 6)] = v9_1130;
-            m0[(4, 7)] = v9_1187;
-            m0[(5, 4)] = v9_1409;
-            m0[(5, 5)] = v9_1416;
-            m0[(5, 6)] = v9_1419;
-            m0[(5, 7)] = v9_1422;
-            m0[(6, 4)] = v9_712;
-            m0[(6, 5)] = v9_1461;
-            m0[(6, 6)] = v9_1462;
-            m0[(6, 7)] = v9_1463;
-            m0[(7, 4)] = v9_1477;
-            m0[(7, 5)] = v9_1478;
-            m0[(7, 6)] = v9_1479;
-            m0[(7, 7)] = v9_1480;
-            m0[(8, 9)] = v9_1685;
-            m0[(8, 10)] = v9_1715;
-            m0[(8, 11)] = v9_1745;
-            m0[(9, 9)] = v9_2011;
-            m0[(9, 10)] = v9_2047;
-            m0[(9, 11)] = v9_2073;
-            m0[(10, 9)] = v9_2104;
-            m0[(10, 10)] = v9_2105;
-            m0[(10, 11)] = v9_2106;
-            m0[(11, 9)] = v9_2120;
-            m0[(11, 10)] = v9_2121;
-            m0[(11, 11)] = v9_2122;
-            m0[(12, 12)] = v9_2150;
-            m0[(12, 13)] = v9_2345;
-            m0[(12, 14)] = v9_2375;
-            m0[(12, 15)] = v9_2405;
-            m0[(13, 12)] = v9_2634;
-            m0[(13, 13)] = v9_2691;
-            m0[(13, 14)] = v9_2728;
-            m0[(13, 15)] = v9_2754;
-            m0[(14, 12)] = v9_2785;
-            m0[(14, 13)] = v9_2786;
-            m0[(14, 14)] = v9_2787;
-            m0[(14, 15)] = v9_2788;
-            m0[(15, 12)] = v9_2802;
-            m0[(15, 13)] = v9_2803;
-            m0[(15, 14)] = v9_2804;
-            m0[(15, 15)] = v9_2805;
-            m1[(0, 0)] = v9_407;
-            m1[(0, 1)] = v9_464;
-            m1[(0, 2)] = v9_481;
-            m1[(0, 3)] = v9_496;
-            m1[(1, 0)] = v9_632;
-            m1[(1, 1)] = v9_637;
-            m1[(1, 2)] = v9_650;
-            m1[(1, 3)] = v9_661;
-            m1[(2, 0)] = v9_666;
-            m1[(2, 1)] = v9_667;
-            m1[(2, 2)] = v9_669;
-            m1[(2, 3)] = v9_678;
-            m1[(3, 0)] = v9_683;
-            m1[(3, 1)] = v9_684;
-            m1[(3, 2)] = v9_685;
-            m1[(3, 3)] = 10.0;
-            m1[(4, 4)] = v9_1315;
-            m1[(4, 5)] = v9_1364;
-            m1[(4, 6)] = v9_1391;
-            m1[(4, 7)] = v9_1406;
-            m1[(5, 4)] = v9_1423;
-            m1[(5, 5)] = v9_1438;
-            m1[(5, 6)] = v9_1449;
-            m1[(5, 7)] = v9_1460;
-            m1[(6, 4)] = v9_1464;
-            m1[(6, 5)] = v9_1465;
-            m1[(6, 6)] = v9_1467;
-            m1[(6, 7)] = v9_1476;
-            m1[(7, 4)] = v9_1481;
-            m1[(7, 5)] = v9_1482;
-            m1[(7, 6)] = v9_1483;
-            m1[(7, 7)] = 3.0;
-            m1[(8, 8)] = v9_1871;
-            m1[(8, 9)] = v9_1928;
-            m1[(8, 10)] = v9_1945;
-            m1[(8, 11)] = v9_1960;
-            m1[(9, 8)] = v9_2074;
-            m1[(9, 9)] = v9_2079;
-            m1[(9, 10)] = v9_2092;
-            m1[(9, 11)] = v9_2103;
-            m1[(10, 8)] = v9_2107;
-            m1[(10, 9)] = v9_2108;
-            m1[(10, 10)] = v9_2110;
-            m1[(10, 11)] = v9_2119;
-            m1[(11, 8)] = v9_2123;
-            m1[(11, 9)] = v9_2124;
-            m1[(11, 10)] = v9_2125;
-            m1[(11, 11)] = 10.0;
-            m1[(12, 12)] = v9_2531;
-            m1[(12, 13)] = v9_2588;
-            m1[(12, 14)] = v9_2605;
-            m1[(12, 15)] = v9_2620;
-            m1[(13, 12)] = v9_2755;
-            m1[(13, 13)] = v9_2760;
-            m1[(13, 14)] = v9_2773;
-            m1[(13, 15)] = v9_2784;
-            m1[(14, 12)] = v9_2789;
-            m1[(14, 13)] = v9_2790;
-            m1[(14, 14)] = v9_2792;
-            m1[(14, 15)] = v9_2801;
-            m1[(15, 12)] = v9_2806;
-            m1[(15, 13)] = v9_2807;
-            m1[(15, 14)] = v9_2808;
-            m1[(15, 15)] = 10.0;
+            m0[(0, 0)] = Self::__lane::<0>(v9_l134);
+            m0[(0, 1)] = Self::__lane::<0>(v9_l712);
+            m0[(0, 2)] = Self::__lane::<0>(v9_l876);
+            m0[(0, 3)] = Self::__lane::<0>(v9_l984);
+            m0[(1, 0)] = Self::__lane::<0>(v9_l109);
+            m0[(1, 1)] = Self::__lane::<0>(v9_l597);
+            m0[(1, 2)] = Self::__lane::<0>(v9_l867);
+            m0[(1, 3)] = Self::__lane::<0>(v9_l971);
+            m0[(2, 0)] = Self::__lane::<0>(v9_l985);
+            m0[(2, 1)] = Self::__lane::<0>(v9_l986);
+            m0[(2, 2)] = Self::__lane::<0>(v9_l987);
+            m0[(2, 3)] = Self::__lane::<0>(v9_l988);
+            m0[(3, 0)] = Self::__lane::<0>(v9_l96);
+            m0[(3, 1)] = Self::__lane::<0>(v9_l989);
+            m0[(3, 2)] = Self::__lane::<0>(v9_l990);
+            m0[(3, 3)] = Self::__lane::<0>(v9_l991);
+            m0[(4, 4)] = Self::__lane::<1>(v9_l134);
+            m0[(4, 5)] = Self::__lane::<1>(v9_l712);
+            m0[(4, 6)] = Self::__lane::<1>(v9_l876);
+            m0[(4, 7)] = Self::__lane::<1>(v9_l984);
+            m0[(5, 4)] = Self::__lane::<1>(v9_l109);
+            m0[(5, 5)] = Self::__lane::<1>(v9_l597);
+            m0[(5, 6)] = Self::__lane::<1>(v9_l867);
+            m0[(5, 7)] = Self::__lane::<1>(v9_l971);
+            m0[(6, 4)] = Self::__lane::<1>(v9_l985);
+            m0[(6, 5)] = Self::__lane::<1>(v9_l986);
+            m0[(6, 6)] = Self::__lane::<1>(v9_l987);
+            m0[(6, 7)] = Self::__lane::<1>(v9_l988);
+            m0[(7, 4)] = Self::__lane::<1>(v9_l96);
+            m0[(7, 5)] = Self::__lane::<1>(v9_l989);
+            m0[(7, 6)] = Self::__lane::<1>(v9_l990);
+            m0[(7, 7)] = Self::__lane::<1>(v9_l991);
+            m0[(8, 8)] = Self::__lane::<2>(v9_l134);
+            m0[(8, 9)] = Self::__lane::<2>(v9_l712);
+            m0[(8, 10)] = Self::__lane::<2>(v9_l876);
+            m0[(8, 11)] = Self::__lane::<2>(v9_l984);
+            m0[(9, 8)] = Self::__lane::<2>(v9_l109);
+            m0[(9, 9)] = Self::__lane::<2>(v9_l597);
+            m0[(9, 10)] = Self::__lane::<2>(v9_l867);
+            m0[(9, 11)] = Self::__lane::<2>(v9_l971);
+            m0[(10, 8)] = Self::__lane::<2>(v9_l985);
+            m0[(10, 9)] = Self::__lane::<2>(v9_l986);
+            m0[(10, 10)] = Self::__lane::<2>(v9_l987);
+            m0[(10, 11)] = Self::__lane::<2>(v9_l988);
+            m0[(11, 8)] = Self::__lane::<2>(v9_l96);
+            m0[(11, 9)] = Self::__lane::<2>(v9_l989);
+            m0[(11, 10)] = Self::__lane::<2>(v9_l990);
+            m0[(11, 11)] = Self::__lane::<2>(v9_l991);
+            m0[(12, 12)] = Self::__lane::<3>(v9_l134);
+            m0[(12, 13)] = Self::__lane::<3>(v9_l712);
+            m0[(12, 14)] = Self::__lane::<3>(v9_l876);
+            m0[(12, 15)] = Self::__lane::<3>(v9_l984);
+            m0[(13, 12)] = Self::__lane::<3>(v9_l109);
+            m0[(13, 13)] = Self::__lane::<3>(v9_l597);
+            m0[(13, 14)] = Self::__lane::<3>(v9_l867);
+            m0[(13, 15)] = Self::__lane::<3>(v9_l971);
+            m0[(14, 12)] = Self::__lane::<3>(v9_l985);
+            m0[(14, 13)] = Self::__lane::<3>(v9_l986);
+            m0[(14, 14)] = Self::__lane::<3>(v9_l987);
+            m0[(14, 15)] = Self::__lane::<3>(v9_l988);
+            m0[(15, 12)] = Self::__lane::<3>(v9_l96);
+            m0[(15, 13)] = Self::__lane::<3>(v9_l989);
+            m0[(15, 14)] = Self::__lane::<3>(v9_l990);
+            m0[(15, 15)] = Self::__lane::<3>(v9_l991);
+            m1[(0, 0)] = Self::__lane::<0>(v9_l1303);
+            m1[(0, 1)] = Self::__lane::<0>(v9_l1522);
+            m1[(0, 2)] = Self::__lane::<0>(v9_l1608);
+            m1[(0, 3)] = Self::__lane::<0>(v9_l1672);
+            m1[(1, 0)] = Self::__lane::<0>(v9_l1289);
+            m1[(1, 1)] = Self::__lane::<0>(v9_l1673);
+            m1[(1, 2)] = Self::__lane::<0>(v9_l1595);
+            m1[(1, 3)] = Self::__lane::<0>(v9_l1668);
+            m1[(2, 0)] = Self::__lane::<0>(v9_l1674);
+            m1[(2, 1)] = Self::__lane::<0>(v9_l1675);
+            m1[(2, 2)] = Self::__lane::<0>(v9_l1677);
+            m1[(2, 3)] = Self::__lane::<0>(v9_l1678);
+            m1[(3, 0)] = Self::__lane::<0>(v9_l1679);
+            m1[(3, 1)] = Self::__lane::<0>(v9_l1680);
+            m1[(3, 2)] = Self::__lane::<0>(v9_l1681);
+            m1[(3, 3)] = Self::__lane::<0>(v9_l1683);
+            m1[(4, 4)] = Self::__lane::<1>(v9_l1303);
+            m1[(4, 5)] = Self::__lane::<1>(v9_l1522);
+            m1[(4, 6)] = Self::__lane::<1>(v9_l1608);
+            m1[(4, 7)] = Self::__lane::<1>(v9_l1672);
+            m1[(5, 4)] = Self::__lane::<1>(v9_l1289);
+            m1[(5, 5)] = Self::__lane::<1>(v9_l1673);
+            m1[(5, 6)] = Self::__lane::<1>(v9_l1595);
+            m1[(5, 7)] = Self::__lane::<1>(v9_l1668);
+            m1[(6, 4)] = Self::__lane::<1>(v9_l1674);
+            m1[(6, 5)] = Self::__lane::<1>(v9_l1675);
+            m1[(6, 6)] = Self::__lane::<1>(v9_l1677);
+            m1[(6, 7)] = Self::__lane::<1>(v9_l1678);
+            m1[(7, 4)] = Self::__lane::<1>(v9_l1679);
+            m1[(7, 5)] = Self::__lane::<1>(v9_l1680);
+            m1[(7, 6)] = Self::__lane::<1>(v9_l1681);
+            m1[(7, 7)] = Self::__lane::<1>(v9_l1683);
+            m1[(8, 8)] = Self::__lane::<2>(v9_l1303);
+            m1[(8, 9)] = Self::__lane::<2>(v9_l1522);
+            m1[(8, 10)] = Self::__lane::<2>(v9_l1608);
+            m1[(8, 11)] = Self::__lane::<2>(v9_l1672);
+            m1[(9, 8)] = Self::__lane::<2>(v9_l1289);
+            m1[(9, 9)] = Self::__lane::<2>(v9_l1673);
+            m1[(9, 10)] = Self::__lane::<2>(v9_l1595);
+            m1[(9, 11)] = Self::__lane::<2>(v9_l1668);
+            m1[(10, 8)] = Self::__lane::<2>(v9_l1674);
+            m1[(10, 9)] = Self::__lane::<2>(v9_l1675);
+            m1[(10, 10)] = Self::__lane::<2>(v9_l1677);
+            m1[(10, 11)] = Self::__lane::<2>(v9_l1678);
+            m1[(11, 8)] = Self::__lane::<2>(v9_l1679);
+            m1[(11, 9)] = Self::__lane::<2>(v9_l1680);
+            m1[(11, 10)] = Self::__lane::<2>(v9_l1681);
+            m1[(11, 11)] = Self::__lane::<2>(v9_l1683);
+            m1[(12, 12)] = Self::__lane::<3>(v9_l1303);
+            m1[(12, 13)] = Self::__lane::<3>(v9_l1522);
+            m1[(12, 14)] = Self::__lane::<3>(v9_l1608);
+            m1[(12, 15)] = Self::__lane::<3>(v9_l1672);
+            m1[(13, 12)] = Self::__lane::<3>(v9_l1289);
+            m1[(13, 13)] = Self::__lane::<3>(v9_l1673);
+            m1[(13, 14)] = Self::__lane::<3>(v9_l1595);
+            m1[(13, 15)] = Self::__lane::<3>(v9_l1668);
+            m1[(14, 12)] = Self::__lane::<3>(v9_l1674);
+            m1[(14, 13)] = Self::__lane::<3>(v9_l1675);
+            m1[(14, 14)] = Self::__lane::<3>(v9_l1677);
+            m1[(14, 15)] = Self::__lane::<3>(v9_l1678);
+            m1[(15, 12)] = Self::__lane::<3>(v9_l1679);
+            m1[(15, 13)] = Self::__lane::<3>(v9_l1680);
+            m1[(15, 14)] = Self::__lane::<3>(v9_l1681);
+            m1[(15, 15)] = Self::__lane::<3>(v9_l1683);
             (m0, m1)
         }
     }
@@ -11291,443 +10806,449 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v10_s0, v10_s2, v10_s4, v10_s96], [v10_c0, v10_c2, v10_c4, v10_c96]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[6],
-        ]);
         let (
-            [v10_s98,
-            v10_s108,
-            v10_s200,
-            v10_s202,
+            [v10_s22,
+            v10_s24,
+            v10_s26,
+            v10_s28,
             ],
-            [v10_c98,
-            v10_c108,
-            v10_c200,
-            v10_c202,
+            [v10_c22,
+            v10_c24,
+            v10_c26,
+            v10_c28,
             ],
-        ) = Self::__sin_cos4([q[7], q[5], q[9], q[10]]);
+        ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
         let (
-            [v10_s204,
-            v10_s294,
-            v10_s297,
-            v10_s326,
+            [v10_s41,
+            v10_s43,
+            v10_s45,
+            v10_s47,
             ],
-            [v10_c204,
-            v10_c294,
-            v10_c297,
-            v10_c326,
+            [v10_c41,
+            v10_c43,
+            v10_c45,
+            v10_c47,
             ],
-        ) = Self::__sin_cos4([q[11], q[15], q[14], q[13]]);
-        let v10_570 = qd[1] + qd[2];
-        let v10_650 = qd[1] * qd[1];
-        let v10_722 = qd[4] * v10_s108;
-        let v10_851 = qd[10] + qd[9];
-        let v10_937 = qd[9] * qd[9];
-        let v10_1022 = qd[14] + qd[13];
-        let v10_1081 = qd[13] * qd[13];
-        let v10_1127 = -(qd[0] * v10_s0);
-        let v10_1128 = qd[1] * v10_1127;
-        let v10_1129 = -(qd[0] * v10_c0);
-        let v10_1130 = qd[1] * v10_1129;
-        let v10_1136 = Self::__fma(-(v10_s2), v10_1127, v10_1129 * v10_c2);
-        let v10_1139 = Self::__fma(v10_s2, v10_1129, v10_1127 * v10_c2);
-        let v10_1140 = Self::__fma(
+        ) = Self::__sin_cos4([q[2], q[6], q[10], q[14]]);
+        let (
+            [v10_s49,
+            v10_s51,
+            v10_s53,
+            v10_s55,
+            ],
+            [v10_c49,
+            v10_c51,
+            v10_c53,
+            v10_c55,
+            ],
+        ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
+        let v10_681 = qd[1] + qd[2];
+        let v10_755 = qd[1] * qd[1];
+        let v10_818 = qd[4] * v10_s24;
+        let v10_943 = qd[10] + qd[9];
+        let v10_1028 = qd[9] * qd[9];
+        let v10_1109 = qd[14] + qd[13];
+        let v10_1165 = qd[13] * qd[13];
+        let v10_1211 = -(qd[0] * v10_s22);
+        let v10_1212 = qd[1] * v10_1211;
+        let v10_1213 = -(qd[0] * v10_c22);
+        let v10_1214 = qd[1] * v10_1213;
+        let v10_1220 = Self::__fma(-(v10_s41), v10_1211, v10_1213 * v10_c41);
+        let v10_1223 = Self::__fma(v10_s41, v10_1213, v10_1211 * v10_c41);
+        let v10_1224 = Self::__fma(
             0.000027108908376807,
-            v10_1139,
+            v10_1223,
             Self::__fma(
                 0.0000054115225794551,
-                v10_570,
-                (-0.00000285079817622615) * v10_1136,
+                v10_681,
+                (-0.00000285079817622615) * v10_1220,
             ),
         );
-        let v10_1145 = Self::__fma(-(v10_1128), v10_c2, -(v10_s2) * v10_1130);
-        let v10_1146 = Self::__fma(-(qd[2]), v10_1139, v10_1145);
-        let v10_1147 = -(v10_1146);
-        let v10_1151 = Self::__fma(v10_1130, v10_c2, -(v10_1128) * v10_s2);
-        let v10_1152 = Self::__fma(v10_1136, qd[2], v10_1151);
-        let v10_1153 = Self::__fma(
+        let v10_1229 = Self::__fma(-(v10_1212), v10_c41, -(v10_s41) * v10_1214);
+        let v10_1230 = Self::__fma(-(qd[2]), v10_1223, v10_1229);
+        let v10_1231 = -(v10_1230);
+        let v10_1235 = Self::__fma(v10_1214, v10_c41, -(v10_1212) * v10_s41);
+        let v10_1236 = Self::__fma(v10_1220, qd[2], v10_1235);
+        let v10_1237 = Self::__fma(
             0.00000285079817622615,
-            v10_1152,
-            0.0000266287347075153 * v10_1147,
+            v10_1236,
+            0.0000266287347075153 * v10_1231,
         );
-        let v10_1154 = v10_570 + qd[3];
-        let v10_1157 = Self::__fma(-(v10_s4), v10_1139, v10_1136 * v10_c4);
-        let v10_1160 = Self::__fma(v10_1136, v10_s4, v10_c4 * v10_1139);
-        let v10_1161 = Self::__fma(
+        let v10_1238 = v10_681 + qd[3];
+        let v10_1241 = Self::__fma(-(v10_s49), v10_1223, v10_1220 * v10_c49);
+        let v10_1244 = Self::__fma(v10_1220, v10_s49, v10_c49 * v10_1223);
+        let v10_1245 = Self::__fma(
             0.000001255968,
-            v10_1160,
-            Self::__fma((-0.0000017622), v10_1157, 0.000016593864 * v10_1154),
+            v10_1244,
+            Self::__fma((-0.0000017622), v10_1241, 0.000016593864 * v10_1238),
         );
-        let v10_1163 = v10_1136 * v10_570;
-        let v10_1165 = Self::__fma(
+        let v10_1247 = v10_1220 * v10_681;
+        let v10_1249 = Self::__fma(
             0.0000012936,
-            v10_1160,
-            Self::__fma((-0.000005669248), v10_1157, 0.0000017622 * v10_1154),
+            v10_1244,
+            Self::__fma((-0.000005669248), v10_1241, 0.0000017622 * v10_1238),
         );
-        let v10_1170 = Self::__fma(-(v10_s4), v10_1152, -(v10_c4) * v10_1147);
-        let v10_1171 = Self::__fma(-(qd[3]), v10_1160, v10_1170);
-        let v10_1172 = -(v10_1171);
-        let v10_1175 = Self::__fma(v10_c4, v10_1152, -(v10_1147) * v10_s4);
-        let v10_1177 = Self::__fma(v10_1157, qd[3], v10_1175);
-        let v10_1178 = Self::__fma(0.0000176458, v10_1177, 0.0000012936 * v10_1172);
-        let v10_1181 = Self::__fma(0.0000012936, v10_1177, 0.000005669248 * v10_1172);
-        let v10_1182 = Self::__fma(
+        let v10_1254 = Self::__fma(-(v10_s49), v10_1236, -(v10_c49) * v10_1231);
+        let v10_1255 = Self::__fma(-(qd[3]), v10_1244, v10_1254);
+        let v10_1256 = -(v10_1255);
+        let v10_1259 = Self::__fma(v10_c49, v10_1236, -(v10_1231) * v10_s49);
+        let v10_1261 = Self::__fma(v10_1241, qd[3], v10_1259);
+        let v10_1262 = Self::__fma(0.0000176458, v10_1261, 0.0000012936 * v10_1256);
+        let v10_1265 = Self::__fma(0.0000012936, v10_1261, 0.000005669248 * v10_1256);
+        let v10_1266 = Self::__fma(
             0.0000176458,
-            v10_1160,
-            Self::__fma((-0.0000012936), v10_1157, 0.000001255968 * v10_1154),
+            v10_1244,
+            Self::__fma((-0.0000012936), v10_1241, 0.000001255968 * v10_1238),
         );
-        let v10_1185 = Self::__fma(
-            v10_1161,
-            v10_1160,
-            Self::__fma(-(v10_1154), v10_1182, v10_1181),
+        let v10_1269 = Self::__fma(
+            v10_1245,
+            v10_1244,
+            Self::__fma(-(v10_1238), v10_1266, v10_1265),
         );
-        let v10_1186 = -(v10_1185);
-        let v10_1189 = Self::__fma(
+        let v10_1270 = -(v10_1269);
+        let v10_1273 = Self::__fma(
             0.0000054115225794551,
-            v10_1139,
+            v10_1223,
             Self::__fma(
                 0.0000149716294427206,
-                v10_570,
-                (-0.00000793657186922407) * v10_1136,
+                v10_681,
+                (-0.00000793657186922407) * v10_1220,
             ),
         );
-        let v10_1194 = Self::__fma(
+        let v10_1278 = Self::__fma(
             (-0.0000796647061621031),
-            v10_1129,
-            Self::__fma(0.0000042343545689576, v10_1127, 0.0000214347646011766 * qd[1]),
+            v10_1213,
+            Self::__fma(0.0000042343545689576, v10_1211, 0.0000214347646011766 * qd[1]),
         );
-        let v10_1196 = Self::__fma(
+        let v10_1280 = Self::__fma(
             (-0.0000214347646011766),
-            v10_1129,
-            Self::__fma(0.0000148386162019941, v10_1127, 0.0000285700490570738 * qd[1]),
+            v10_1213,
+            Self::__fma(0.0000148386162019941, v10_1211, 0.0000285700490570738 * qd[1]),
         );
-        let v10_1198 = v10_1154 * v10_1157;
-        let v10_1200 = Self::__fma(
+        let v10_1282 = v10_1238 * v10_1241;
+        let v10_1284 = Self::__fma(
             0.00000285079817622615,
-            v10_1139,
+            v10_1223,
             Self::__fma(
                 0.00000793657186922407,
-                v10_570,
-                (-0.0000266287347075153) * v10_1136,
+                v10_681,
+                (-0.0000266287347075153) * v10_1220,
             ),
         );
-        let v10_1202 = Self::__fma(
+        let v10_1286 = Self::__fma(
             0.000027108908376807,
-            v10_1152,
-            0.00000285079817622615 * v10_1147,
+            v10_1236,
+            0.00000285079817622615 * v10_1231,
         );
-        let v10_1212 = Self::__fma(
+        let v10_1296 = Self::__fma(
             (-0.0000042343545689576),
-            v10_1129,
-            Self::__fma(0.0000808728875979549, v10_1127, 0.0000148386162019941 * qd[1]),
+            v10_1213,
+            Self::__fma(0.0000808728875979549, v10_1211, 0.0000148386162019941 * qd[1]),
         );
-        let v10_1227 = v10_1127 * v10_1127;
-        let v10_1235 = v10_1136 * v10_1139;
-        let v10_1238 = v10_570 * v10_570;
-        let v10_1239 = v10_1139 * v10_1139;
-        let v10_1247 = v10_1154 * v10_1154;
-        let v10_1248 = v10_1160 * v10_1160;
-        let v10_1255 = v10_1157 * v10_1160;
-        let v10_1262 = Self::__fma(
+        let v10_1311 = v10_1211 * v10_1211;
+        let v10_1319 = v10_1220 * v10_1223;
+        let v10_1322 = v10_681 * v10_681;
+        let v10_1323 = v10_1223 * v10_1223;
+        let v10_1331 = v10_1238 * v10_1238;
+        let v10_1332 = v10_1244 * v10_1244;
+        let v10_1339 = v10_1241 * v10_1244;
+        let v10_1346 = Self::__fma(
             0.0000054115225794551,
-            v10_1152,
-            0.00000793657186922407 * v10_1147,
+            v10_1236,
+            0.00000793657186922407 * v10_1231,
         );
-        let v10_1265 = Self::__fma(0.000001255968, v10_1177, 0.0000017622 * v10_1172);
-        let v10_1285 = qd[6] + v10_722;
-        let v10_1286 = qd[7] + v10_1285;
-        let v10_1287 = v10_1286 * v10_1286;
-        let v10_1288 = -(qd[4] * v10_c108);
-        let v10_1290 = Self::__fma(v10_c96, v10_1288, -(qd[5]) * v10_s96);
-        let v10_1292 = Self::__fma(-(qd[5]), v10_c96, -(v10_s96) * v10_1288);
-        let v10_1293 = v10_1290 * v10_1292;
-        let v10_1296 = v10_1288 * v10_1288;
-        let v10_1297 = v10_722 * v10_722;
-        let v10_1301 = qd[5] * v10_1288;
-        let v10_1302 = -(qd[5] * v10_1288);
-        let v10_1311 = v10_1285 * v10_1285;
-        let v10_1312 = v10_1290 * v10_1290;
-        let v10_1319 = Self::__fma(v10_1290, v10_c98, v10_1292 * v10_s98);
-        let v10_1320 = v10_1319 * v10_1319;
-        let v10_1329 = Self::__fma(v10_1292, v10_c98, -(v10_1290) * v10_s98);
-        let v10_1330 = v10_1319 * v10_1329;
-        let v10_1345 = qd[5] * v10_722;
-        let v10_1352 = Self::__fma(-(v10_s96), v10_1345, -(qd[6]) * v10_1290);
-        let v10_1353 = -(v10_1352);
-        let v10_1357 = Self::__fma(v10_c96, v10_1345, qd[6] * v10_1292);
-        let v10_1359 = Self::__fma(v10_1357, v10_c98, -(v10_s98) * v10_1353);
-        let v10_1361 = Self::__fma(v10_1329, qd[7], v10_1359);
-        let v10_1362 = v10_1292 * v10_1285;
-        let v10_1364 = v10_1329 * v10_1286;
-        let v10_1370 = Self::__fma(
+        let v10_1349 = Self::__fma(0.000001255968, v10_1261, 0.0000017622 * v10_1256);
+        let v10_1369 = qd[6] + v10_818;
+        let v10_1370 = qd[7] + v10_1369;
+        let v10_1371 = v10_1370 * v10_1370;
+        let v10_1372 = -(qd[4] * v10_c24);
+        let v10_1374 = Self::__fma(v10_c43, v10_1372, -(qd[5]) * v10_s43);
+        let v10_1376 = Self::__fma(-(qd[5]), v10_c43, -(v10_s43) * v10_1372);
+        let v10_1377 = v10_1374 * v10_1376;
+        let v10_1380 = v10_1372 * v10_1372;
+        let v10_1381 = v10_818 * v10_818;
+        let v10_1385 = qd[5] * v10_1372;
+        let v10_1386 = -(qd[5] * v10_1372);
+        let v10_1395 = v10_1369 * v10_1369;
+        let v10_1396 = v10_1374 * v10_1374;
+        let v10_1403 = Self::__fma(v10_1374, v10_c51, v10_1376 * v10_s51);
+        let v10_1404 = v10_1403 * v10_1403;
+        let v10_1413 = Self::__fma(v10_1376, v10_c51, -(v10_1374) * v10_s51);
+        let v10_1414 = v10_1403 * v10_1413;
+        let v10_1429 = qd[5] * v10_818;
+        let v10_1436 = Self::__fma(-(v10_s43), v10_1429, -(qd[6]) * v10_1374);
+        let v10_1437 = -(v10_1436);
+        let v10_1441 = Self::__fma(v10_c43, v10_1429, qd[6] * v10_1376);
+        let v10_1443 = Self::__fma(v10_1441, v10_c51, -(v10_s51) * v10_1437);
+        let v10_1445 = Self::__fma(v10_1413, qd[7], v10_1443);
+        let v10_1446 = v10_1376 * v10_1369;
+        let v10_1448 = v10_1413 * v10_1370;
+        let v10_1454 = Self::__fma(
             0.000008042076,
-            v10_1286,
-            Self::__fma((-0.0000052283), v10_1329, 0.0000639503893333 * v10_1319),
+            v10_1370,
+            Self::__fma((-0.0000052283), v10_1413, 0.0000639503893333 * v10_1403),
         );
-        let v10_1374 = Self::__fma(-(v10_1357), v10_s98, -(v10_1353) * v10_c98);
-        let v10_1376 = Self::__fma(-(v10_1319), qd[7], v10_1374);
-        let v10_1377 = -(v10_1376);
-        let v10_1378 = Self::__fma(
+        let v10_1458 = Self::__fma(-(v10_1441), v10_s51, -(v10_1437) * v10_c51);
+        let v10_1460 = Self::__fma(-(v10_1403), qd[7], v10_1458);
+        let v10_1461 = -(v10_1460);
+        let v10_1462 = Self::__fma(
             0.0000457773746667,
-            v10_1302,
-            Self::__fma(0.000008042076, v10_1361, 0.000011283525 * v10_1377),
+            v10_1386,
+            Self::__fma(0.000008042076, v10_1445, 0.000011283525 * v10_1461),
         );
-        let v10_1379 = Self::__fma(
+        let v10_1463 = Self::__fma(
             0.000011283525,
-            v10_1286,
-            Self::__fma((-0.0000338903173333), v10_1329, 0.0000052283 * v10_1319),
+            v10_1370,
+            Self::__fma((-0.0000338903173333), v10_1413, 0.0000052283 * v10_1403),
         );
-        let v10_1382 = Self::__fma(
+        let v10_1466 = Self::__fma(
             0.00000818299639785789,
-            v10_1285,
+            v10_1369,
             Self::__fma(
                 (-0.00000255404234759754),
-                v10_1292,
-                0.000043811817294825 * v10_1290,
+                v10_1376,
+                0.000043811817294825 * v10_1374,
             ),
         );
-        let v10_1384 = Self::__fma(
+        let v10_1468 = Self::__fma(
             0.000011844769255572,
-            v10_1285,
+            v10_1369,
             Self::__fma(
                 (-0.0000431323573125218),
-                v10_1292,
-                0.00000255404234759754 * v10_1290,
+                v10_1376,
+                0.00000255404234759754 * v10_1374,
             ),
         );
-        let v10_1386 = Self::__fma(
+        let v10_1470 = Self::__fma(
             0.0000166059448592103,
-            v10_1302,
+            v10_1386,
             Self::__fma(
                 0.000011844769255572,
-                v10_1353,
-                0.00000818299639785789 * v10_1357,
+                v10_1437,
+                0.00000818299639785789 * v10_1441,
             ),
         );
-        let v10_1388 = Self::__fma(
+        let v10_1472 = Self::__fma(
             0.00000135226331844583,
-            v10_1288,
-            Self::__fma(0.00000118904291699917, v10_722, 0.00000434097290977866 * qd[5]),
+            v10_1372,
+            Self::__fma(0.00000118904291699917, v10_818, 0.00000434097290977866 * qd[5]),
         );
-        let v10_1390 = Self::__fma(
+        let v10_1474 = Self::__fma(
             0.0000043875110939419,
-            v10_1288,
-            Self::__fma(0.000000795929506936549, v10_722, 0.00000135226331844583 * qd[5]),
+            v10_1372,
+            Self::__fma(0.000000795929506936549, v10_818, 0.00000135226331844583 * qd[5]),
         );
-        let v10_1395 = Self::__fma(
+        let v10_1479 = Self::__fma(
             0.0000166059448592103,
-            v10_1285,
+            v10_1369,
             Self::__fma(
                 (-0.000011844769255572),
-                v10_1292,
-                0.00000818299639785789 * v10_1290,
+                v10_1376,
+                0.00000818299639785789 * v10_1374,
             ),
         );
-        let v10_1397 = Self::__fma(
+        let v10_1481 = Self::__fma(
             0.000008042076,
-            v10_1302,
-            Self::__fma(0.0000639503893333, v10_1361, 0.0000052283 * v10_1377),
+            v10_1386,
+            Self::__fma(0.0000639503893333, v10_1445, 0.0000052283 * v10_1461),
         );
-        let v10_1398 = Self::__fma(
+        let v10_1482 = Self::__fma(
             0.0000457773746667,
-            v10_1286,
-            Self::__fma((-0.000011283525), v10_1329, 0.000008042076 * v10_1319),
-        );
-        let v10_1403 = Self::__fma(
-            0.000011283525,
-            v10_1302,
-            Self::__fma(0.0000052283, v10_1361, 0.0000338903173333 * v10_1377),
-        );
-        let v10_1406 = Self::__fma(
-            -(v10_1370),
-            v10_1286,
-            Self::__fma(v10_1319, v10_1398, v10_1403),
-        );
-        let v10_1407 = -(v10_1406);
-        let v10_1411 = Self::__fma(
-            0.00000818299639785789,
-            v10_1302,
-            Self::__fma(
-                0.00000255404234759754,
-                v10_1353,
-                0.000043811817294825 * v10_1357,
-            ),
-        );
-        let v10_1414 = Self::__fma(
-            0.000000795929506936549,
-            v10_1288,
-            Self::__fma(0.00000465422984297958, v10_722, 0.00000118904291699917 * qd[5]),
-        );
-        let v10_1416 = Self::__fma(
-            0.000011844769255572,
-            v10_1302,
-            Self::__fma(
-                0.0000431323573125218,
-                v10_1353,
-                0.00000255404234759754 * v10_1357,
-            ),
-        );
-        let v10_1436 = -(qd[8] * v10_s200);
-        let v10_1437 = qd[9] * v10_1436;
-        let v10_1438 = -(qd[8] * v10_c200);
-        let v10_1439 = v10_1438 * qd[9];
-        let v10_1440 = Self::__fma(
-            0.0000148386162019941,
-            v10_1436,
-            Self::__fma(
-                0.0000285700490570738,
-                qd[9],
-                (-0.0000214347646011766) * v10_1438,
-            ),
-        );
-        let v10_1442 = Self::__fma(
-            0.0000042343545689576,
-            v10_1436,
-            Self::__fma(
-                0.0000214347646011766,
-                qd[9],
-                (-0.0000796647061621031) * v10_1438,
-            ),
-        );
-        let v10_1446 = Self::__fma(v10_1438, v10_c202, -(v10_s202) * v10_1436);
-        let v10_1447 = v10_1446 * v10_851;
-        let v10_1448 = Self::__fma((-0.054), v10_1439, (-0.054) * v10_1439);
-        let v10_1451 = Self::__fma(-(v10_1437), v10_s202, v10_1439 * v10_c202);
-        let v10_1453 = Self::__fma(qd[10], v10_1446, v10_1451);
-        let v10_1454 = Self::__fma(
-            (-0.0384),
-            v10_1453,
-            Self::__fma((-0.0384), v10_1447, v10_1448),
-        );
-        let v10_1457 = Self::__fma(v10_c202, v10_1436, v10_1438 * v10_s202);
-        let v10_1460 = Self::__fma(v10_1446, v10_s204, v10_1457 * v10_c204);
-        let v10_1465 = Self::__fma(-(v10_1439), v10_s202, -(v10_1437) * v10_c202);
-        let v10_1466 = Self::__fma(-(qd[10]), v10_1457, v10_1465);
-        let v10_1467 = -(v10_1466);
-        let v10_1470 = Self::__fma(-(v10_s204), v10_1453, -(v10_1467) * v10_c204);
-        let v10_1471 = Self::__fma(-(qd[11]), v10_1460, v10_1470);
-        let v10_1472 = -(v10_1471);
-        let v10_1475 = Self::__fma(-(v10_1467), v10_s204, v10_1453 * v10_c204);
-        let v10_1478 = Self::__fma(-(v10_1457), v10_s204, v10_1446 * v10_c204);
-        let v10_1480 = Self::__fma(qd[11], v10_1478, v10_1475);
-        let v10_1481 = Self::__fma(0.0000176458, v10_1480, 0.0000012936 * v10_1472);
-        let v10_1482 = qd[11] + v10_851;
-        let v10_1483 = Self::__fma(
-            0.0000017622,
-            v10_1482,
-            Self::__fma((-0.000005669248), v10_1478, 0.0000012936 * v10_1460),
-        );
-        let v10_1485 = Self::__fma(
-            0.000016593864,
-            v10_1482,
-            Self::__fma((-0.0000017622), v10_1478, 0.000001255968 * v10_1460),
+            v10_1370,
+            Self::__fma((-0.000011283525), v10_1413, 0.000008042076 * v10_1403),
         );
         let v10_1487 = Self::__fma(
-            v10_1485,
-            v10_1478,
+            0.000011283525,
+            v10_1386,
+            Self::__fma(0.0000052283, v10_1445, 0.0000338903173333 * v10_1461),
+        );
+        let v10_1490 = Self::__fma(
+            -(v10_1454),
+            v10_1370,
+            Self::__fma(v10_1403, v10_1482, v10_1487),
+        );
+        let v10_1491 = -(v10_1490);
+        let v10_1495 = Self::__fma(
+            0.00000818299639785789,
+            v10_1386,
             Self::__fma(
-                v10_1483,
-                v10_1482,
-                Self::__fma((-0.00044856), v10_1454, v10_1481),
+                0.00000255404234759754,
+                v10_1437,
+                0.000043811817294825 * v10_1441,
             ),
-        );
-        let v10_1489 = Self::__fma(0.0000012936, v10_1480, 0.000005669248 * v10_1472);
-        let v10_1491 = Self::__fma(
-            0.000001255968,
-            v10_1482,
-            Self::__fma((-0.0000012936), v10_1478, 0.0000176458 * v10_1460),
-        );
-        let v10_1493 = Self::__fma(
-            -(v10_1491),
-            v10_1482,
-            Self::__fma(v10_1485, v10_1460, v10_1489),
-        );
-        let v10_1494 = -(v10_1493);
-        let v10_1496 = Self::__fma(-(v10_s204), v10_1494, v10_1487 * v10_c204);
-        let v10_1497 = Self::__fma(
-            0.000027108908376807,
-            v10_1453,
-            0.00000285079817622615 * v10_1467,
         );
         let v10_1498 = Self::__fma(
-            0.0000054115225794551,
-            v10_1457,
-            Self::__fma(
-                0.0000149716294427206,
-                v10_851,
-                (-0.00000793657186922407) * v10_1446,
-            ),
+            0.000000795929506936549,
+            v10_1372,
+            Self::__fma(0.00000465422984297958, v10_818, 0.00000118904291699917 * qd[5]),
         );
         let v10_1500 = Self::__fma(
+            0.000011844769255572,
+            v10_1386,
+            Self::__fma(
+                0.0000431323573125218,
+                v10_1437,
+                0.00000255404234759754 * v10_1441,
+            ),
+        );
+        let v10_1520 = -(qd[8] * v10_s26);
+        let v10_1521 = qd[9] * v10_1520;
+        let v10_1522 = -(qd[8] * v10_c26);
+        let v10_1523 = v10_1522 * qd[9];
+        let v10_1524 = Self::__fma(
+            0.0000148386162019941,
+            v10_1520,
+            Self::__fma(
+                0.0000285700490570738,
+                qd[9],
+                (-0.0000214347646011766) * v10_1522,
+            ),
+        );
+        let v10_1526 = Self::__fma(
+            0.0000042343545689576,
+            v10_1520,
+            Self::__fma(
+                0.0000214347646011766,
+                qd[9],
+                (-0.0000796647061621031) * v10_1522,
+            ),
+        );
+        let v10_1530 = Self::__fma(v10_1522, v10_c45, -(v10_s45) * v10_1520);
+        let v10_1531 = v10_1530 * v10_943;
+        let v10_1532 = Self::__fma((-0.054), v10_1523, (-0.054) * v10_1523);
+        let v10_1535 = Self::__fma(-(v10_1521), v10_s45, v10_1523 * v10_c45);
+        let v10_1537 = Self::__fma(qd[10], v10_1530, v10_1535);
+        let v10_1538 = Self::__fma(
+            (-0.0384),
+            v10_1537,
+            Self::__fma((-0.0384), v10_1531, v10_1532),
+        );
+        let v10_1541 = Self::__fma(v10_c45, v10_1520, v10_1522 * v10_s45);
+        let v10_1544 = Self::__fma(v10_1530, v10_s53, v10_1541 * v10_c53);
+        let v10_1549 = Self::__fma(-(v10_1523), v10_s45, -(v10_1521) * v10_c45);
+        let v10_1550 = Self::__fma(-(qd[10]), v10_1541, v10_1549);
+        let v10_1551 = -(v10_1550);
+        let v10_1554 = Self::__fma(-(v10_s53), v10_1537, -(v10_1551) * v10_c53);
+        let v10_1555 = Self::__fma(-(qd[11]), v10_1544, v10_1554);
+        let v10_1556 = -(v10_1555);
+        let v10_1559 = Self::__fma(-(v10_1551), v10_s53, v10_1537 * v10_c53);
+        let v10_1562 = Self::__fma(-(v10_1541), v10_s53, v10_1530 * v10_c53);
+        let v10_1564 = Self::__fma(qd[11], v10_1562, v10_1559);
+        let v10_1565 = Self::__fma(0.0000176458, v10_1564, 0.0000012936 * v10_1556);
+        let v10_1566 = qd[11] + v10_943;
+        let v10_1567 = Self::__fma(
+            0.0000017622,
+            v10_1566,
+            Self::__fma((-0.000005669248), v10_1562, 0.0000012936 * v10_1544),
+        );
+        let v10_1569 = Self::__fma(
+            0.000016593864,
+            v10_1566,
+            Self::__fma((-0.0000017622), v10_1562, 0.000001255968 * v10_1544),
+        );
+        let v10_1571 = Self::__fma(
+            v10_1569,
+            v10_1562,
+            Self::__fma(
+                v10_1567,
+                v10_1566,
+                Self::__fma((-0.00044856), v10_1538, v10_1565),
+            ),
+        );
+        let v10_1573 = Self::__fma(0.0000012936, v10_1564, 0.000005669248 * v10_1556);
+        let v10_1575 = Self::__fma(
+            0.000001255968,
+            v10_1566,
+            Self::__fma((-0.0000012936), v10_1562, 0.0000176458 * v10_1544),
+        );
+        let v10_1577 = Self::__fma(
+            -(v10_1575),
+            v10_1566,
+            Self::__fma(v10_1569, v10_1544, v10_1573),
+        );
+        let v10_1578 = -(v10_1577);
+        let v10_1580 = Self::__fma(-(v10_s53), v10_1578, v10_1571 * v10_c53);
+        let v10_1581 = Self::__fma(
+            0.000027108908376807,
+            v10_1537,
+            0.00000285079817622615 * v10_1551,
+        );
+        let v10_1582 = Self::__fma(
+            0.0000054115225794551,
+            v10_1541,
+            Self::__fma(
+                0.0000149716294427206,
+                v10_943,
+                (-0.00000793657186922407) * v10_1530,
+            ),
+        );
+        let v10_1584 = Self::__fma(
             0.00000285079817622615,
-            v10_1457,
+            v10_1541,
             Self::__fma(
                 0.00000793657186922407,
-                v10_851,
-                (-0.0000266287347075153) * v10_1446,
+                v10_943,
+                (-0.0000266287347075153) * v10_1530,
             ),
         );
-        let v10_1502 = v10_1478 * v10_1482;
-        let v10_1503 = Self::__fma(
+        let v10_1586 = v10_1562 * v10_1566;
+        let v10_1587 = Self::__fma(
             (-0.00044856),
-            v10_1480,
-            Self::__fma((-0.00044856), v10_1502, 0.0264 * v10_1454),
+            v10_1564,
+            Self::__fma((-0.00044856), v10_1586, 0.0264 * v10_1538),
         );
-        let v10_1504 = Self::__fma(
-            v10_851,
-            v10_1500,
+        let v10_1588 = Self::__fma(
+            v10_943,
+            v10_1584,
             Self::__fma(
-                v10_1446,
-                v10_1498,
-                Self::__fma((-0.0384), v10_1503, v10_1496 + v10_1497),
+                v10_1530,
+                v10_1582,
+                Self::__fma((-0.0384), v10_1587, v10_1580 + v10_1581),
             ),
         );
-        let v10_1507 = Self::__fma(
+        let v10_1591 = Self::__fma(
             0.00000285079817622615,
-            v10_1453,
-            0.0000266287347075153 * v10_1467,
+            v10_1537,
+            0.0000266287347075153 * v10_1551,
         );
-        let v10_1510 = Self::__fma(v10_1487, v10_s204, v10_1494 * v10_c204);
-        let v10_1511 = Self::__fma(
+        let v10_1594 = Self::__fma(v10_1571, v10_s53, v10_1578 * v10_c53);
+        let v10_1595 = Self::__fma(
             0.000027108908376807,
-            v10_1457,
+            v10_1541,
             Self::__fma(
                 0.0000054115225794551,
-                v10_851,
-                (-0.00000285079817622615) * v10_1446,
+                v10_943,
+                (-0.00000285079817622615) * v10_1530,
             ),
         );
-        let v10_1513 = Self::__fma(
-            -(v10_851),
-            v10_1511,
-            Self::__fma(v10_1498, v10_1457, v10_1507 - v10_1510),
+        let v10_1597 = Self::__fma(
+            -(v10_943),
+            v10_1595,
+            Self::__fma(v10_1582, v10_1541, v10_1591 - v10_1594),
         );
-        let v10_1514 = -(v10_1513);
-        let v10_1516 = Self::__fma(
-            -(v10_1514),
-            v10_s202,
+        let v10_1598 = -(v10_1597);
+        let v10_1600 = Self::__fma(
+            -(v10_1598),
+            v10_s45,
             Self::__fma(
-                v10_c202,
-                v10_1504,
+                v10_c45,
+                v10_1588,
                 Self::__fma(
-                    v10_1442,
+                    v10_1526,
                     qd[9],
                     Self::__fma(
-                        v10_1438,
-                        v10_1440,
+                        v10_1522,
+                        v10_1524,
                         Self::__fma(
                             (-0.001917),
-                            v10_1448,
+                            v10_1532,
                             Self::__fma(
                                 (-0.054),
-                                v10_1503,
+                                v10_1587,
                                 Self::__fma(
                                     0.0000808728875979549,
-                                    v10_1439,
-                                    0.0000042343545689576 * v10_1437,
+                                    v10_1523,
+                                    0.0000042343545689576 * v10_1521,
                                 ),
                             ),
                         ),
@@ -11735,225 +11256,225 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v10_1521 = Self::__fma(
+        let v10_1605 = Self::__fma(
             0.0000808728875979549,
-            v10_1436,
+            v10_1520,
             Self::__fma(
                 0.0000148386162019941,
                 qd[9],
-                (-0.0000042343545689576) * v10_1438,
+                (-0.0000042343545689576) * v10_1522,
             ),
         );
-        let v10_1523 = Self::__fma(
-            v10_1521,
+        let v10_1607 = Self::__fma(
+            v10_1605,
             qd[9],
             Self::__fma(
-                -(v10_1440),
-                v10_1436,
+                -(v10_1524),
+                v10_1520,
                 Self::__fma(
-                    v10_1514,
-                    v10_c202,
+                    v10_1598,
+                    v10_c45,
                     Self::__fma(
-                        v10_s202,
-                        v10_1504,
+                        v10_s45,
+                        v10_1588,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v10_1439,
-                            (-0.0000796647061621031) * v10_1437,
+                            v10_1523,
+                            (-0.0000796647061621031) * v10_1521,
                         ),
                     ),
                 ),
             ),
         );
-        let v10_1526 = v10_1460 * v10_1460;
-        let v10_1527 = v10_1457 * v10_1457;
-        let v10_1528 = v10_1436 * v10_1436;
-        let v10_1538 = v10_851 * v10_851;
-        let v10_1542 = v10_1446 * v10_1457;
-        let v10_1549 = v10_1482 * v10_1482;
-        let v10_1556 = v10_1460 * v10_1478;
-        let v10_1562 = Self::__fma(
+        let v10_1610 = v10_1544 * v10_1544;
+        let v10_1611 = v10_1541 * v10_1541;
+        let v10_1612 = v10_1520 * v10_1520;
+        let v10_1622 = v10_943 * v10_943;
+        let v10_1626 = v10_1530 * v10_1541;
+        let v10_1633 = v10_1566 * v10_1566;
+        let v10_1640 = v10_1544 * v10_1562;
+        let v10_1646 = Self::__fma(
             0.0000054115225794551,
-            v10_1453,
-            0.00000793657186922407 * v10_1467,
+            v10_1537,
+            0.00000793657186922407 * v10_1551,
         );
-        let v10_1570 = Self::__fma(0.000001255968, v10_1480, 0.0000017622 * v10_1472);
-        let v10_1579 = -(qd[12] * v10_s326);
-        let v10_1580 = qd[13] * v10_1579;
-        let v10_1581 = -(qd[12] * v10_c326);
-        let v10_1582 = Self::__fma(
+        let v10_1654 = Self::__fma(0.000001255968, v10_1564, 0.0000017622 * v10_1556);
+        let v10_1663 = -(qd[12] * v10_s28);
+        let v10_1664 = qd[13] * v10_1663;
+        let v10_1665 = -(qd[12] * v10_c28);
+        let v10_1666 = Self::__fma(
             0.0000042343545689576,
-            v10_1579,
+            v10_1663,
             Self::__fma(
                 0.0000214347646011766,
                 qd[13],
-                (-0.0000796647061621031) * v10_1581,
+                (-0.0000796647061621031) * v10_1665,
             ),
         );
-        let v10_1586 = v10_1581 * qd[13];
-        let v10_1590 = Self::__fma(-(v10_1579), v10_s297, v10_1581 * v10_c297);
-        let v10_1591 = v10_1022 * v10_1590;
-        let v10_1595 = Self::__fma(v10_1586, v10_c297, -(v10_1580) * v10_s297);
-        let v10_1596 = Self::__fma(qd[14], v10_1590, v10_1595);
-        let v10_1601 = Self::__fma(-(v10_1580), v10_c297, -(v10_1586) * v10_s297);
-        let v10_1604 = Self::__fma(v10_1579, v10_c297, v10_1581 * v10_s297);
-        let v10_1606 = Self::__fma(-(qd[14]), v10_1604, v10_1601);
-        let v10_1607 = -(v10_1606);
-        let v10_1609 = Self::__fma(-(v10_s294), v10_1607, v10_1596 * v10_c294);
-        let v10_1612 = Self::__fma(v10_c294, v10_1590, -(v10_1604) * v10_s294);
-        let v10_1614 = Self::__fma(qd[15], v10_1612, v10_1609);
-        let v10_1615 = qd[15] + v10_1022;
-        let v10_1616 = v10_1615 * v10_1612;
-        let v10_1618 = Self::__fma(
+        let v10_1670 = v10_1665 * qd[13];
+        let v10_1674 = Self::__fma(-(v10_1663), v10_s47, v10_1665 * v10_c47);
+        let v10_1675 = v10_1109 * v10_1674;
+        let v10_1679 = Self::__fma(v10_1670, v10_c47, -(v10_1664) * v10_s47);
+        let v10_1680 = Self::__fma(qd[14], v10_1674, v10_1679);
+        let v10_1685 = Self::__fma(-(v10_1664), v10_c47, -(v10_1670) * v10_s47);
+        let v10_1688 = Self::__fma(v10_1663, v10_c47, v10_1665 * v10_s47);
+        let v10_1690 = Self::__fma(-(qd[14]), v10_1688, v10_1685);
+        let v10_1691 = -(v10_1690);
+        let v10_1693 = Self::__fma(-(v10_s55), v10_1691, v10_1680 * v10_c55);
+        let v10_1696 = Self::__fma(v10_c55, v10_1674, -(v10_1688) * v10_s55);
+        let v10_1698 = Self::__fma(qd[15], v10_1696, v10_1693);
+        let v10_1699 = qd[15] + v10_1109;
+        let v10_1700 = v10_1699 * v10_1696;
+        let v10_1702 = Self::__fma(
             (-0.00000285079817622615),
-            v10_1590,
-            Self::__fma(0.000027108908376807, v10_1604, 0.0000054115225794551 * v10_1022),
+            v10_1674,
+            Self::__fma(0.000027108908376807, v10_1688, 0.0000054115225794551 * v10_1109),
         );
-        let v10_1620 = Self::__fma(
+        let v10_1704 = Self::__fma(
             (-0.00000793657186922407),
-            v10_1590,
+            v10_1674,
             Self::__fma(
                 0.0000054115225794551,
-                v10_1604,
-                0.0000149716294427206 * v10_1022,
+                v10_1688,
+                0.0000149716294427206 * v10_1109,
             ),
         );
-        let v10_1624 = Self::__fma(v10_c294, v10_1604, v10_1590 * v10_s294);
-        let v10_1625 = Self::__fma(
+        let v10_1708 = Self::__fma(v10_c55, v10_1688, v10_1674 * v10_s55);
+        let v10_1709 = Self::__fma(
             (-0.0000017622),
-            v10_1612,
-            Self::__fma(0.000001255968, v10_1624, 0.000016593864 * v10_1615),
+            v10_1696,
+            Self::__fma(0.000001255968, v10_1708, 0.000016593864 * v10_1699),
         );
-        let v10_1629 = Self::__fma(-(v10_1596), v10_s294, -(v10_c294) * v10_1607);
-        let v10_1631 = Self::__fma(-(qd[15]), v10_1624, v10_1629);
-        let v10_1632 = -(v10_1631);
-        let v10_1633 = Self::__fma(0.0000012936, v10_1614, 0.000005669248 * v10_1632);
-        let v10_1634 = Self::__fma(
+        let v10_1713 = Self::__fma(-(v10_1680), v10_s55, -(v10_c55) * v10_1691);
+        let v10_1715 = Self::__fma(-(qd[15]), v10_1708, v10_1713);
+        let v10_1716 = -(v10_1715);
+        let v10_1717 = Self::__fma(0.0000012936, v10_1698, 0.000005669248 * v10_1716);
+        let v10_1718 = Self::__fma(
             (-0.0000012936),
-            v10_1612,
-            Self::__fma(0.0000176458, v10_1624, 0.000001255968 * v10_1615),
+            v10_1696,
+            Self::__fma(0.0000176458, v10_1708, 0.000001255968 * v10_1699),
         );
-        let v10_1636 = Self::__fma(
-            -(v10_1634),
-            v10_1615,
-            Self::__fma(v10_1624, v10_1625, v10_1633),
+        let v10_1720 = Self::__fma(
+            -(v10_1718),
+            v10_1699,
+            Self::__fma(v10_1708, v10_1709, v10_1717),
         );
-        let v10_1637 = -(v10_1636);
-        let v10_1639 = Self::__fma(
+        let v10_1721 = -(v10_1720);
+        let v10_1723 = Self::__fma(
             (-0.000005669248),
-            v10_1612,
-            Self::__fma(0.0000012936, v10_1624, 0.0000017622 * v10_1615),
+            v10_1696,
+            Self::__fma(0.0000012936, v10_1708, 0.0000017622 * v10_1699),
         );
-        let v10_1641 = Self::__fma(0.0000176458, v10_1614, 0.0000012936 * v10_1632);
-        let v10_1646 = Self::__fma(
+        let v10_1725 = Self::__fma(0.0000176458, v10_1698, 0.0000012936 * v10_1716);
+        let v10_1730 = Self::__fma(
             0.0000266287347075153,
-            v10_1607,
-            0.00000285079817622615 * v10_1596,
+            v10_1691,
+            0.00000285079817622615 * v10_1680,
         );
-        let v10_1650 = Self::__fma(
+        let v10_1734 = Self::__fma(
             0.0000148386162019941,
-            v10_1579,
+            v10_1663,
             Self::__fma(
                 0.0000285700490570738,
                 qd[13],
-                (-0.0000214347646011766) * v10_1581,
+                (-0.0000214347646011766) * v10_1665,
             ),
         );
-        let v10_1653 = Self::__fma(
+        let v10_1737 = Self::__fma(
             (-0.0000266287347075153),
-            v10_1590,
+            v10_1674,
             Self::__fma(
                 0.00000285079817622615,
-                v10_1604,
-                0.00000793657186922407 * v10_1022,
+                v10_1688,
+                0.00000793657186922407 * v10_1109,
             ),
         );
-        let v10_1655 = Self::__fma(
+        let v10_1739 = Self::__fma(
             0.00000285079817622615,
-            v10_1607,
-            0.000027108908376807 * v10_1596,
+            v10_1691,
+            0.000027108908376807 * v10_1680,
         );
-        let v10_1663 = Self::__fma(
+        let v10_1747 = Self::__fma(
             0.0000808728875979549,
-            v10_1579,
+            v10_1663,
             Self::__fma(
                 0.0000148386162019941,
                 qd[13],
-                (-0.0000042343545689576) * v10_1581,
+                (-0.0000042343545689576) * v10_1665,
             ),
         );
-        let v10_1671 = v10_1022 * v10_1022;
-        let v10_1676 = v10_1579 * v10_1579;
-        let v10_1687 = v10_1604 * v10_1604;
-        let v10_1694 = v10_1604 * v10_1590;
-        let v10_1698 = v10_1615 * v10_1615;
-        let v10_1699 = v10_1624 * v10_1624;
-        let v10_1706 = v10_1624 * v10_1612;
-        let v10_1713 = Self::__fma(0.000001255968, v10_1614, 0.0000017622 * v10_1632);
-        let v10_1718 = Self::__fma(
+        let v10_1755 = v10_1109 * v10_1109;
+        let v10_1760 = v10_1663 * v10_1663;
+        let v10_1771 = v10_1688 * v10_1688;
+        let v10_1778 = v10_1688 * v10_1674;
+        let v10_1782 = v10_1699 * v10_1699;
+        let v10_1783 = v10_1708 * v10_1708;
+        let v10_1790 = v10_1708 * v10_1696;
+        let v10_1797 = Self::__fma(0.000001255968, v10_1698, 0.0000017622 * v10_1716);
+        let v10_1802 = Self::__fma(
             0.00000793657186922407,
-            v10_1607,
-            0.0000054115225794551 * v10_1596,
+            v10_1691,
+            0.0000054115225794551 * v10_1680,
         );
-        let v10_5355 = Self::__fma((-0.054), v10_1130, (-0.054) * v10_1130);
-        let v10_5356 = Self::__fma(
+        let v10_5423 = Self::__fma((-0.054), v10_1214, (-0.054) * v10_1214);
+        let v10_5424 = Self::__fma(
             (-0.0384),
-            v10_1152,
-            Self::__fma((-0.0384), v10_1163, v10_5355),
+            v10_1236,
+            Self::__fma((-0.0384), v10_1247, v10_5423),
         );
-        let v10_5357 = Self::__fma(
-            v10_1154,
-            v10_1165,
+        let v10_5425 = Self::__fma(
+            v10_1238,
+            v10_1249,
             Self::__fma(
-                v10_1161,
-                v10_1157,
-                Self::__fma((-0.00044856), v10_5356, v10_1178),
+                v10_1245,
+                v10_1241,
+                Self::__fma((-0.00044856), v10_5424, v10_1262),
             ),
         );
-        let v10_5359 = Self::__fma(-(v10_1186), v10_s4, v10_5357 * v10_c4);
-        let v10_5360 = Self::__fma(
+        let v10_5427 = Self::__fma(-(v10_1270), v10_s49, v10_5425 * v10_c49);
+        let v10_5428 = Self::__fma(
             0.0264,
-            v10_5356,
-            Self::__fma((-0.00044856), v10_1177, (-0.00044856) * v10_1198),
+            v10_5424,
+            Self::__fma((-0.00044856), v10_1261, (-0.00044856) * v10_1282),
         );
-        let v10_5361 = Self::__fma(
-            v10_1136,
-            v10_1189,
+        let v10_5429 = Self::__fma(
+            v10_1220,
+            v10_1273,
             Self::__fma(
-                v10_1200,
-                v10_570,
-                Self::__fma((-0.0384), v10_5360, v10_1202 + v10_5359),
+                v10_1284,
+                v10_681,
+                Self::__fma((-0.0384), v10_5428, v10_1286 + v10_5427),
             ),
         );
-        let v10_5364 = Self::__fma(v10_c4, v10_1186, v10_5357 * v10_s4);
-        let v10_5365 = Self::__fma(
-            v10_1139,
-            v10_1189,
-            Self::__fma(-(v10_570), v10_1140, v10_1153 - v10_5364),
+        let v10_5432 = Self::__fma(v10_c49, v10_1270, v10_5425 * v10_s49);
+        let v10_5433 = Self::__fma(
+            v10_1223,
+            v10_1273,
+            Self::__fma(-(v10_681), v10_1224, v10_1237 - v10_5432),
         );
-        let v10_5366 = -(v10_5365);
-        let v10_5368 = Self::__fma(
-            v10_1129,
-            v10_1196,
+        let v10_5434 = -(v10_5433);
+        let v10_5436 = Self::__fma(
+            v10_1213,
+            v10_1280,
             Self::__fma(
                 qd[1],
-                v10_1194,
+                v10_1278,
                 Self::__fma(
-                    -(v10_s2),
-                    v10_5366,
+                    -(v10_s41),
+                    v10_5434,
                     Self::__fma(
-                        v10_5361,
-                        v10_c2,
+                        v10_5429,
+                        v10_c41,
                         Self::__fma(
                             (-0.054),
-                            v10_5360,
+                            v10_5428,
                             Self::__fma(
                                 0.0000808728875979549,
-                                v10_1130,
+                                v10_1214,
                                 Self::__fma(
                                     (-0.001917),
-                                    v10_5355,
-                                    0.0000042343545689576 * v10_1128,
+                                    v10_5423,
+                                    0.0000042343545689576 * v10_1212,
                                 ),
                             ),
                         ),
@@ -11961,423 +11482,423 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v10_5372 = Self::__fma(
-            v10_5366,
-            v10_c2,
+        let v10_5440 = Self::__fma(
+            v10_5434,
+            v10_c41,
             Self::__fma(
-                -(v10_1127),
-                v10_1196,
+                -(v10_1211),
+                v10_1280,
                 Self::__fma(
                     qd[1],
-                    v10_1212,
+                    v10_1296,
                     Self::__fma(
-                        v10_s2,
-                        v10_5361,
+                        v10_s41,
+                        v10_5429,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v10_1130,
-                            (-0.0000796647061621031) * v10_1128,
+                            v10_1214,
+                            (-0.0000796647061621031) * v10_1212,
                         ),
                     ),
                 ),
             ),
         );
-        let v10_5374 = Self::__fma(-(v10_5372), v10_c0, -(v10_s0) * v10_5368);
-        let v10_5375 = -(0.054 * v10_1127 * v10_1129);
-        let v10_5377 = Self::__fma((-0.054), v10_650, (-0.054) * v10_1227);
-        let v10_5378 = -(v10_5377);
-        let v10_5380 = Self::__fma(v10_5378, v10_c2, -(v10_s2) * v10_5375);
-        let v10_5381 = Self::__fma(
+        let v10_5442 = Self::__fma(-(v10_5440), v10_c22, -(v10_s22) * v10_5436);
+        let v10_5443 = -(0.054 * v10_1211 * v10_1213);
+        let v10_5445 = Self::__fma((-0.054), v10_755, (-0.054) * v10_1311);
+        let v10_5446 = -(v10_5445);
+        let v10_5448 = Self::__fma(v10_5446, v10_c41, -(v10_s41) * v10_5443);
+        let v10_5449 = Self::__fma(
             (-0.0384),
-            v10_1239,
-            Self::__fma((-0.0384), v10_1238, -v10_5380),
+            v10_1323,
+            Self::__fma((-0.0384), v10_1322, -v10_5448),
         );
-        let v10_5382 = -(v10_5381);
-        let v10_5386 = Self::__fma(v10_s2, v10_5378, v10_5375 * v10_c2);
-        let v10_5387 = Self::__fma((-0.0384), v10_1235, v10_5386);
-        let v10_5389 = Self::__fma(v10_5387, v10_c4, v10_5382 * v10_s4);
-        let v10_5390 = Self::__fma((-0.00044856), v10_1255, 0.0264 * v10_5389);
-        let v10_5394 = Self::__fma(-(v10_5387), v10_s4, v10_5382 * v10_c4);
-        let v10_5395 = Self::__fma(
+        let v10_5450 = -(v10_5449);
+        let v10_5454 = Self::__fma(v10_s41, v10_5446, v10_5443 * v10_c41);
+        let v10_5455 = Self::__fma((-0.0384), v10_1319, v10_5454);
+        let v10_5457 = Self::__fma(v10_5455, v10_c49, v10_5450 * v10_s49);
+        let v10_5458 = Self::__fma((-0.00044856), v10_1339, 0.0264 * v10_5457);
+        let v10_5462 = Self::__fma(-(v10_5455), v10_s49, v10_5450 * v10_c49);
+        let v10_5463 = Self::__fma(
             (-0.00044856),
-            v10_1248,
-            Self::__fma((-0.00044856), v10_1247, (-0.0264) * v10_5394),
+            v10_1332,
+            Self::__fma((-0.00044856), v10_1331, (-0.0264) * v10_5462),
         );
-        let v10_5396 = -(v10_5395);
-        let v10_5398 = Self::__fma(-(v10_5396), v10_s4, v10_c4 * v10_5390);
-        let v10_5399 = Self::__fma(0.0355, v10_5386, v10_5398);
-        let v10_5400 = v10_5399 * v10_c2;
-        let v10_5401 = Self::__fma(
-            -(v10_1165),
-            v10_1160,
+        let v10_5464 = -(v10_5463);
+        let v10_5466 = Self::__fma(-(v10_5464), v10_s49, v10_c49 * v10_5458);
+        let v10_5467 = Self::__fma(0.0355, v10_5454, v10_5466);
+        let v10_5468 = v10_5467 * v10_c41;
+        let v10_5469 = Self::__fma(
+            -(v10_1249),
+            v10_1244,
             Self::__fma(
-                -(v10_1182),
-                v10_1157,
-                Self::__fma(0.00044856, v10_5389, v10_1265),
+                -(v10_1266),
+                v10_1241,
+                Self::__fma(0.00044856, v10_5457, v10_1349),
             ),
         );
-        let v10_5402 = Self::__fma(
-            -(v10_1136),
-            v10_1140,
+        let v10_5470 = Self::__fma(
+            -(v10_1220),
+            v10_1224,
             Self::__fma(
-                -(v10_1200),
-                v10_1139,
-                Self::__fma(0.0384, v10_5398, v10_1262 + v10_5401),
+                -(v10_1284),
+                v10_1223,
+                Self::__fma(0.0384, v10_5466, v10_1346 + v10_5469),
             ),
         );
-        let v10_5405 = Self::__fma(
-            v10_5390,
-            v10_s4,
-            Self::__fma(v10_5396, v10_c4, 0.0355 * v10_5380),
+        let v10_5473 = Self::__fma(
+            v10_5458,
+            v10_s49,
+            Self::__fma(v10_5464, v10_c49, 0.0355 * v10_5448),
         );
-        let v10_5406 = v10_5405 * v10_s2;
-        let v10_5407 = Self::__fma(
-            -(v10_1129),
-            v10_1212,
+        let v10_5474 = v10_5473 * v10_s41;
+        let v10_5475 = Self::__fma(
+            -(v10_1213),
+            v10_1296,
             Self::__fma(
-                -(v10_1127),
-                v10_1194,
+                -(v10_1211),
+                v10_1278,
                 Self::__fma(
                     (-0.054),
-                    v10_5406,
+                    v10_5474,
                     Self::__fma(
                         0.0000148386162019941,
-                        v10_1130,
+                        v10_1214,
                         Self::__fma(
                             0.054,
-                            v10_5400,
-                            Self::__fma(0.0000214347646011766, v10_1128, v10_5402),
+                            v10_5468,
+                            Self::__fma(0.0000214347646011766, v10_1212, v10_5470),
                         ),
                     ),
                 ),
             ),
         );
-        let v10_5408 = -(0.0399 * qd[4] * qd[4]);
-        let v10_5409 = Self::__fma(
+        let v10_5476 = -(0.0399 * qd[4] * qd[4]);
+        let v10_5477 = Self::__fma(
             (-0.0177),
-            v10_1297,
-            Self::__fma((-0.0177), v10_1296, v10_5408),
+            v10_1381,
+            Self::__fma((-0.0177), v10_1380, v10_5476),
         );
-        let v10_5410 = -(v10_5409);
-        let v10_5412 = -(0.005 * qd[4] * qd[4]);
-        let v10_5413 = v10_5412 * v10_s108;
-        let v10_5414 = Self::__fma(
+        let v10_5478 = -(v10_5477);
+        let v10_5480 = -(0.005 * qd[4] * qd[4]);
+        let v10_5481 = v10_5480 * v10_s24;
+        let v10_5482 = Self::__fma(
             0.0177,
-            v10_1302,
-            Self::__fma(0.0177, v10_1301, v10_5413),
+            v10_1386,
+            Self::__fma(0.0177, v10_1385, v10_5481),
         );
-        let v10_5416 = Self::__fma(-(v10_5414), v10_s96, v10_5410 * v10_c96);
-        let v10_5417 = Self::__fma(
+        let v10_5484 = Self::__fma(-(v10_5482), v10_s43, v10_5478 * v10_c43);
+        let v10_5485 = Self::__fma(
             (-0.0514),
-            v10_1312,
-            Self::__fma((-0.0514), v10_1311, -v10_5416),
+            v10_1396,
+            Self::__fma((-0.0514), v10_1395, -v10_5484),
         );
-        let v10_5418 = -(v10_5417);
-        let v10_5422 = Self::__fma(v10_5414, v10_c96, v10_5410 * v10_s96);
-        let v10_5423 = Self::__fma(
-            0.0514,
-            v10_1302,
-            Self::__fma((-0.0514), v10_1293, v10_5422),
-        );
-        let v10_5425 = Self::__fma(v10_5423, v10_c98, v10_5418 * v10_s98);
-        let v10_5426 = Self::__fma(
-            (-0.00071064),
-            v10_1330,
-            Self::__fma(0.0556, v10_5425, 0.00071064 * v10_1302),
-        );
-        let v10_5430 = Self::__fma(-(v10_5423), v10_s98, v10_5418 * v10_c98);
-        let v10_5431 = Self::__fma(
-            (-0.00071064),
-            v10_1320,
-            Self::__fma((-0.00071064), v10_1287, (-0.0556) * v10_5430),
-        );
-        let v10_5432 = -(v10_5431);
-        let v10_5434 = Self::__fma(-(v10_s98), v10_5432, v10_c98 * v10_5426);
-        let v10_5435 = Self::__fma(
-            -(v10_1319),
-            v10_1379,
-            Self::__fma(
-                -(v10_1329),
-                v10_1370,
-                Self::__fma(0.00071064, v10_5425, v10_1378),
-            ),
-        );
-        let v10_5436 = Self::__fma(
-            -(v10_1290),
-            v10_1384,
-            Self::__fma(
-                -(v10_1382),
-                v10_1292,
-                Self::__fma(0.0514, v10_5434, v10_1386 + v10_5435),
-            ),
-        );
-        let v10_5437 = Self::__fma(0.038, v10_5422, v10_5434);
-        let v10_5441 = Self::__fma(v10_c98, v10_5432, v10_s98 * v10_5426);
-        let v10_5442 = Self::__fma((-0.038), v10_5416, -v10_5441);
-        let v10_5443 = -(v10_5442);
-        let v10_5445 = Self::__fma(-(v10_5443), v10_s96, v10_5437 * v10_c96);
-        let v10_5446 = Self::__fma(
-            qd[5],
-            v10_1390,
-            Self::__fma(
-                -(v10_1388),
-                v10_1288,
-                Self::__fma(
-                    0.0177,
-                    v10_5445,
-                    Self::__fma(
-                        0.000000795929506936549,
-                        v10_1345,
-                        Self::__fma(0.00000465422984297958, v10_1302, v10_5436),
-                    ),
-                ),
-            ),
-        );
-        let v10_5448 = Self::__fma(0.0119, v10_5413, v10_5445);
-        let v10_5449 = v10_5448 * v10_s108;
-        let v10_5450 = v10_5412 * v10_c108;
-        let v10_5451 = Self::__fma(
-            (-0.0177),
-            v10_1345,
-            Self::__fma(0.0177, v10_1345, v10_5450),
-        );
-        let v10_5452 = Self::__fma(
-            (-0.0514),
-            v10_1362,
-            Self::__fma((-0.0514), v10_1357, v10_5451),
-        );
-        let v10_5453 = Self::__fma(
-            (-0.00071064),
-            v10_1364,
-            Self::__fma((-0.00071064), v10_1361, 0.0556 * v10_5452),
-        );
-        let v10_5454 = Self::__fma(0.038, v10_5451, v10_5453);
-        let v10_5455 = Self::__fma(0.0119, v10_5450, v10_5454);
-        let v10_5456 = v10_c108 * v10_5455;
-        let v10_5457 = v10_5437 * v10_s96;
-        let v10_5458 = v10_5443 * v10_c96;
-        let v10_5459 = Self::__fma(
-            v10_1379,
-            v10_1286,
-            Self::__fma(
-                v10_1329,
-                v10_1398,
-                Self::__fma((-0.00071064), v10_5452, v10_1397),
-            ),
-        );
-        let v10_5461 = Self::__fma(v10_5459, v10_c98, -(v10_s98) * v10_1407);
-        let v10_5462 = Self::__fma(
-            v10_1384,
-            v10_1285,
-            Self::__fma(
-                v10_1395,
-                v10_1292,
-                Self::__fma((-0.0514), v10_5453, v10_5461 + v10_1411),
-            ),
-        );
-        let v10_5465 = Self::__fma(v10_5459, v10_s98, v10_c98 * v10_1407);
-        let v10_5466 = Self::__fma(
-            -(v10_1382),
-            v10_1285,
-            Self::__fma(v10_1395, v10_1290, -v10_5465 + v10_1416),
-        );
-        let v10_5467 = -(v10_5466);
-        let v10_5469 = Self::__fma(
-            -(v10_s96),
-            v10_5467,
-            Self::__fma(
-                -(qd[5]),
-                v10_1414,
-                Self::__fma(
-                    v10_722,
-                    v10_1388,
-                    Self::__fma(
-                        v10_5462,
-                        v10_c96,
-                        Self::__fma(
-                            0.0000043875110939419,
-                            v10_1345,
-                            Self::__fma(
-                                (-0.0177),
-                                v10_5454,
-                                0.000000795929506936549 * v10_1302,
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5471 = Self::__fma(
-            -(v10_c108),
-            v10_5469,
-            Self::__fma(
-                v10_5446,
-                v10_s108,
-                Self::__fma(
-                    0.005,
-                    v10_5458,
-                    Self::__fma(
-                        0.005,
-                        v10_5457,
-                        Self::__fma(
-                            0.0399,
-                            v10_5456,
-                            Self::__fma(0.0399, v10_5449, (-0.0000595) * v10_5408),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5474 = Self::__fma(
-            -(v10_722),
-            v10_1390,
-            Self::__fma(
-                v10_1414,
-                v10_1288,
-                Self::__fma(
-                    -(v10_5462),
-                    v10_s96,
-                    Self::__fma(
-                        -(v10_c96),
-                        v10_5467,
-                        Self::__fma(
-                            0.00000135226331844583,
-                            v10_1345,
-                            0.00000118904291699917 * v10_1302,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5475 = Self::__fma(-(v10_c200), v10_1523, -(v10_1516) * v10_s200);
-        let v10_5476 = -(0.054 * v10_1438 * v10_1436);
-        let v10_5478 = Self::__fma((-0.054), v10_1528, (-0.054) * v10_937);
-        let v10_5479 = -(v10_5478);
-        let v10_5481 = Self::__fma(v10_5479, v10_s202, v10_c202 * v10_5476);
-        let v10_5482 = Self::__fma((-0.0384), v10_1542, v10_5481);
-        let v10_5486 = Self::__fma(-(v10_s202), v10_5476, v10_5479 * v10_c202);
-        let v10_5487 = Self::__fma(
-            (-0.0384),
-            v10_1538,
-            Self::__fma((-0.0384), v10_1527, -v10_5486),
-        );
-        let v10_5488 = -(v10_5487);
-        let v10_5490 = Self::__fma(v10_5488, v10_s204, v10_c204 * v10_5482);
+        let v10_5486 = -(v10_5485);
+        let v10_5490 = Self::__fma(v10_5482, v10_c43, v10_5478 * v10_s43);
         let v10_5491 = Self::__fma(
-            -(v10_1491),
-            v10_1478,
-            Self::__fma(
-                -(v10_1460),
-                v10_1483,
-                Self::__fma(0.00044856, v10_5490, v10_1570),
-            ),
+            0.0514,
+            v10_1386,
+            Self::__fma((-0.0514), v10_1377, v10_5490),
         );
-        let v10_5494 = Self::__fma(-(v10_s204), v10_5482, v10_5488 * v10_c204);
-        let v10_5495 = Self::__fma(
-            (-0.00044856),
-            v10_1549,
-            Self::__fma((-0.00044856), v10_1526, (-0.0264) * v10_5494),
+        let v10_5493 = Self::__fma(v10_5491, v10_c51, v10_5486 * v10_s51);
+        let v10_5494 = Self::__fma(
+            (-0.00071064),
+            v10_1414,
+            Self::__fma(0.0556, v10_5493, 0.00071064 * v10_1386),
         );
-        let v10_5496 = -(v10_5495);
-        let v10_5498 = Self::__fma((-0.00044856), v10_1556, 0.0264 * v10_5490);
-        let v10_5500 = Self::__fma(v10_5498, v10_c204, -(v10_5496) * v10_s204);
-        let v10_5501 = Self::__fma(
-            -(v10_1446),
-            v10_1511,
+        let v10_5498 = Self::__fma(-(v10_5491), v10_s51, v10_5486 * v10_c51);
+        let v10_5499 = Self::__fma(
+            (-0.00071064),
+            v10_1404,
+            Self::__fma((-0.00071064), v10_1371, (-0.0556) * v10_5498),
+        );
+        let v10_5500 = -(v10_5499);
+        let v10_5502 = Self::__fma(-(v10_s51), v10_5500, v10_c51 * v10_5494);
+        let v10_5503 = Self::__fma(
+            -(v10_1403),
+            v10_1463,
             Self::__fma(
-                -(v10_1500),
-                v10_1457,
-                Self::__fma(0.0384, v10_5500, v10_1562 + v10_5491),
+                -(v10_1413),
+                v10_1454,
+                Self::__fma(0.00071064, v10_5493, v10_1462),
             ),
         );
         let v10_5504 = Self::__fma(
-            v10_5498,
-            v10_s204,
-            Self::__fma(v10_5496, v10_c204, 0.0355 * v10_5486),
-        );
-        let v10_5505 = v10_s202 * v10_5504;
-        let v10_5506 = Self::__fma(0.0355, v10_5481, v10_5500);
-        let v10_5507 = v10_5506 * v10_c202;
-        let v10_5508 = Self::__fma(
-            -(v10_1521),
-            v10_1438,
+            -(v10_1374),
+            v10_1468,
             Self::__fma(
-                -(v10_1442),
-                v10_1436,
+                -(v10_1466),
+                v10_1376,
+                Self::__fma(0.0514, v10_5502, v10_1470 + v10_5503),
+            ),
+        );
+        let v10_5505 = Self::__fma(0.038, v10_5490, v10_5502);
+        let v10_5509 = Self::__fma(v10_c51, v10_5500, v10_s51 * v10_5494);
+        let v10_5510 = Self::__fma((-0.038), v10_5484, -v10_5509);
+        let v10_5511 = -(v10_5510);
+        let v10_5513 = Self::__fma(-(v10_5511), v10_s43, v10_5505 * v10_c43);
+        let v10_5514 = Self::__fma(
+            qd[5],
+            v10_1474,
+            Self::__fma(
+                -(v10_1472),
+                v10_1372,
                 Self::__fma(
-                    0.054,
-                    v10_5507,
+                    0.0177,
+                    v10_5513,
                     Self::__fma(
-                        (-0.054),
-                        v10_5505,
+                        0.000000795929506936549,
+                        v10_1429,
+                        Self::__fma(0.00000465422984297958, v10_1386, v10_5504),
+                    ),
+                ),
+            ),
+        );
+        let v10_5516 = Self::__fma(0.0119, v10_5481, v10_5513);
+        let v10_5517 = v10_5516 * v10_s24;
+        let v10_5518 = v10_5480 * v10_c24;
+        let v10_5519 = Self::__fma(
+            (-0.0177),
+            v10_1429,
+            Self::__fma(0.0177, v10_1429, v10_5518),
+        );
+        let v10_5520 = Self::__fma(
+            (-0.0514),
+            v10_1446,
+            Self::__fma((-0.0514), v10_1441, v10_5519),
+        );
+        let v10_5521 = Self::__fma(
+            (-0.00071064),
+            v10_1448,
+            Self::__fma((-0.00071064), v10_1445, 0.0556 * v10_5520),
+        );
+        let v10_5522 = Self::__fma(0.038, v10_5519, v10_5521);
+        let v10_5523 = Self::__fma(0.0119, v10_5518, v10_5522);
+        let v10_5524 = v10_c24 * v10_5523;
+        let v10_5525 = v10_5505 * v10_s43;
+        let v10_5526 = v10_5511 * v10_c43;
+        let v10_5527 = Self::__fma(
+            v10_1463,
+            v10_1370,
+            Self::__fma(
+                v10_1413,
+                v10_1482,
+                Self::__fma((-0.00071064), v10_5520, v10_1481),
+            ),
+        );
+        let v10_5529 = Self::__fma(v10_5527, v10_c51, -(v10_s51) * v10_1491);
+        let v10_5530 = Self::__fma(
+            v10_1468,
+            v10_1369,
+            Self::__fma(
+                v10_1479,
+                v10_1376,
+                Self::__fma((-0.0514), v10_5521, v10_5529 + v10_1495),
+            ),
+        );
+        let v10_5533 = Self::__fma(v10_5527, v10_s51, v10_c51 * v10_1491);
+        let v10_5534 = Self::__fma(
+            -(v10_1466),
+            v10_1369,
+            Self::__fma(v10_1479, v10_1374, -v10_5533 + v10_1500),
+        );
+        let v10_5535 = -(v10_5534);
+        let v10_5537 = Self::__fma(
+            -(v10_s43),
+            v10_5535,
+            Self::__fma(
+                -(qd[5]),
+                v10_1498,
+                Self::__fma(
+                    v10_818,
+                    v10_1472,
+                    Self::__fma(
+                        v10_5530,
+                        v10_c43,
                         Self::__fma(
-                            0.0000148386162019941,
-                            v10_1439,
-                            Self::__fma(0.0000214347646011766, v10_1437, v10_5501),
+                            0.0000043875110939419,
+                            v10_1429,
+                            Self::__fma(
+                                (-0.0177),
+                                v10_5522,
+                                0.000000795929506936549 * v10_1386,
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v10_5509 = Self::__fma((-0.054), v10_1586, (-0.054) * v10_1586);
-        let v10_5510 = Self::__fma(
-            (-0.0384),
-            v10_1596,
-            Self::__fma((-0.0384), v10_1591, v10_5509),
-        );
-        let v10_5511 = Self::__fma(
-            v10_1625,
-            v10_1612,
+        let v10_5539 = Self::__fma(
+            -(v10_c24),
+            v10_5537,
             Self::__fma(
-                v10_1639,
-                v10_1615,
-                Self::__fma((-0.00044856), v10_5510, v10_1641),
-            ),
-        );
-        let v10_5513 = Self::__fma(v10_c294, v10_5511, -(v10_1637) * v10_s294);
-        let v10_5514 = Self::__fma(
-            (-0.00044856),
-            v10_1616,
-            Self::__fma(0.0264, v10_5510, (-0.00044856) * v10_1614),
-        );
-        let v10_5515 = Self::__fma(
-            v10_1022,
-            v10_1653,
-            Self::__fma(
-                v10_1590,
-                v10_1620,
-                Self::__fma((-0.0384), v10_5514, v10_1655 + v10_5513),
-            ),
-        );
-        let v10_5518 = Self::__fma(v10_1637, v10_c294, v10_s294 * v10_5511);
-        let v10_5519 = Self::__fma(
-            v10_1604,
-            v10_1620,
-            Self::__fma(-(v10_1022), v10_1618, -v10_5518 + v10_1646),
-        );
-        let v10_5520 = -(v10_5519);
-        let v10_5522 = Self::__fma(
-            v10_1581,
-            v10_1650,
-            Self::__fma(
-                -(v10_5520),
-                v10_s297,
+                v10_5514,
+                v10_s24,
                 Self::__fma(
-                    v10_1582,
+                    0.005,
+                    v10_5526,
+                    Self::__fma(
+                        0.005,
+                        v10_5525,
+                        Self::__fma(
+                            0.0399,
+                            v10_5524,
+                            Self::__fma(0.0399, v10_5517, (-0.0000595) * v10_5476),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v10_5542 = Self::__fma(
+            -(v10_818),
+            v10_1474,
+            Self::__fma(
+                v10_1498,
+                v10_1372,
+                Self::__fma(
+                    -(v10_5530),
+                    v10_s43,
+                    Self::__fma(
+                        -(v10_c43),
+                        v10_5535,
+                        Self::__fma(
+                            0.00000135226331844583,
+                            v10_1429,
+                            0.00000118904291699917 * v10_1386,
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v10_5543 = Self::__fma(-(v10_c26), v10_1607, -(v10_1600) * v10_s26);
+        let v10_5544 = -(0.054 * v10_1522 * v10_1520);
+        let v10_5546 = Self::__fma((-0.054), v10_1612, (-0.054) * v10_1028);
+        let v10_5547 = -(v10_5546);
+        let v10_5549 = Self::__fma(v10_5547, v10_s45, v10_c45 * v10_5544);
+        let v10_5550 = Self::__fma((-0.0384), v10_1626, v10_5549);
+        let v10_5554 = Self::__fma(-(v10_s45), v10_5544, v10_5547 * v10_c45);
+        let v10_5555 = Self::__fma(
+            (-0.0384),
+            v10_1622,
+            Self::__fma((-0.0384), v10_1611, -v10_5554),
+        );
+        let v10_5556 = -(v10_5555);
+        let v10_5558 = Self::__fma(v10_5556, v10_s53, v10_c53 * v10_5550);
+        let v10_5559 = Self::__fma(
+            -(v10_1575),
+            v10_1562,
+            Self::__fma(
+                -(v10_1544),
+                v10_1567,
+                Self::__fma(0.00044856, v10_5558, v10_1654),
+            ),
+        );
+        let v10_5562 = Self::__fma(-(v10_s53), v10_5550, v10_5556 * v10_c53);
+        let v10_5563 = Self::__fma(
+            (-0.00044856),
+            v10_1633,
+            Self::__fma((-0.00044856), v10_1610, (-0.0264) * v10_5562),
+        );
+        let v10_5564 = -(v10_5563);
+        let v10_5566 = Self::__fma((-0.00044856), v10_1640, 0.0264 * v10_5558);
+        let v10_5568 = Self::__fma(v10_5566, v10_c53, -(v10_5564) * v10_s53);
+        let v10_5569 = Self::__fma(
+            -(v10_1530),
+            v10_1595,
+            Self::__fma(
+                -(v10_1584),
+                v10_1541,
+                Self::__fma(0.0384, v10_5568, v10_1646 + v10_5559),
+            ),
+        );
+        let v10_5572 = Self::__fma(
+            v10_5566,
+            v10_s53,
+            Self::__fma(v10_5564, v10_c53, 0.0355 * v10_5554),
+        );
+        let v10_5573 = v10_s45 * v10_5572;
+        let v10_5574 = Self::__fma(0.0355, v10_5549, v10_5568);
+        let v10_5575 = v10_5574 * v10_c45;
+        let v10_5576 = Self::__fma(
+            -(v10_1605),
+            v10_1522,
+            Self::__fma(
+                -(v10_1526),
+                v10_1520,
+                Self::__fma(
+                    0.054,
+                    v10_5575,
+                    Self::__fma(
+                        (-0.054),
+                        v10_5573,
+                        Self::__fma(
+                            0.0000148386162019941,
+                            v10_1523,
+                            Self::__fma(0.0000214347646011766, v10_1521, v10_5569),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v10_5577 = Self::__fma((-0.054), v10_1670, (-0.054) * v10_1670);
+        let v10_5578 = Self::__fma(
+            (-0.0384),
+            v10_1680,
+            Self::__fma((-0.0384), v10_1675, v10_5577),
+        );
+        let v10_5579 = Self::__fma(
+            v10_1709,
+            v10_1696,
+            Self::__fma(
+                v10_1723,
+                v10_1699,
+                Self::__fma((-0.00044856), v10_5578, v10_1725),
+            ),
+        );
+        let v10_5581 = Self::__fma(v10_c55, v10_5579, -(v10_1721) * v10_s55);
+        let v10_5582 = Self::__fma(
+            (-0.00044856),
+            v10_1700,
+            Self::__fma(0.0264, v10_5578, (-0.00044856) * v10_1698),
+        );
+        let v10_5583 = Self::__fma(
+            v10_1109,
+            v10_1737,
+            Self::__fma(
+                v10_1674,
+                v10_1704,
+                Self::__fma((-0.0384), v10_5582, v10_1739 + v10_5581),
+            ),
+        );
+        let v10_5586 = Self::__fma(v10_1721, v10_c55, v10_s55 * v10_5579);
+        let v10_5587 = Self::__fma(
+            v10_1688,
+            v10_1704,
+            Self::__fma(-(v10_1109), v10_1702, -v10_5586 + v10_1730),
+        );
+        let v10_5588 = -(v10_5587);
+        let v10_5590 = Self::__fma(
+            v10_1665,
+            v10_1734,
+            Self::__fma(
+                -(v10_5588),
+                v10_s47,
+                Self::__fma(
+                    v10_1666,
                     qd[13],
                     Self::__fma(
-                        v10_c297,
-                        v10_5515,
+                        v10_c47,
+                        v10_5583,
                         Self::__fma(
                             (-0.054),
-                            v10_5514,
+                            v10_5582,
                             Self::__fma(
                                 0.0000808728875979549,
-                                v10_1586,
+                                v10_1670,
                                 Self::__fma(
                                     (-0.001917),
-                                    v10_5509,
-                                    0.0000042343545689576 * v10_1580,
+                                    v10_5577,
+                                    0.0000042343545689576 * v10_1664,
                                 ),
                             ),
                         ),
@@ -12385,92 +11906,92 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v10_5526 = Self::__fma(
-            -(v10_1650),
-            v10_1579,
+        let v10_5594 = Self::__fma(
+            -(v10_1734),
+            v10_1663,
             Self::__fma(
-                v10_5520,
-                v10_c297,
+                v10_5588,
+                v10_c47,
                 Self::__fma(
-                    v10_1663,
+                    v10_1747,
                     qd[13],
                     Self::__fma(
-                        v10_5515,
-                        v10_s297,
+                        v10_5583,
+                        v10_s47,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v10_1586,
-                            (-0.0000796647061621031) * v10_1580,
+                            v10_1670,
+                            (-0.0000796647061621031) * v10_1664,
                         ),
                     ),
                 ),
             ),
         );
-        let v10_5528 = Self::__fma(-(v10_c326), v10_5526, -(v10_5522) * v10_s326);
-        let v10_5529 = -(0.054 * v10_1581 * v10_1579);
-        let v10_5531 = Self::__fma((-0.054), v10_1676, (-0.054) * v10_1081);
-        let v10_5532 = -(v10_5531);
-        let v10_5534 = Self::__fma(v10_5532, v10_c297, -(v10_5529) * v10_s297);
-        let v10_5537 = Self::__fma(v10_c297, v10_5529, v10_5532 * v10_s297);
-        let v10_5538 = Self::__fma((-0.0384), v10_1694, v10_5537);
-        let v10_5540 = Self::__fma(
+        let v10_5596 = Self::__fma(-(v10_c28), v10_5594, -(v10_5590) * v10_s28);
+        let v10_5597 = -(0.054 * v10_1665 * v10_1663);
+        let v10_5599 = Self::__fma((-0.054), v10_1760, (-0.054) * v10_1165);
+        let v10_5600 = -(v10_5599);
+        let v10_5602 = Self::__fma(v10_5600, v10_c47, -(v10_5597) * v10_s47);
+        let v10_5605 = Self::__fma(v10_c47, v10_5597, v10_5600 * v10_s47);
+        let v10_5606 = Self::__fma((-0.0384), v10_1778, v10_5605);
+        let v10_5608 = Self::__fma(
             (-0.0384),
-            v10_1687,
-            Self::__fma((-0.0384), v10_1671, -v10_5534),
+            v10_1771,
+            Self::__fma((-0.0384), v10_1755, -v10_5602),
         );
-        let v10_5541 = -(v10_5540);
-        let v10_5543 = Self::__fma(v10_c294, v10_5541, -(v10_5538) * v10_s294);
-        let v10_5544 = Self::__fma(
+        let v10_5609 = -(v10_5608);
+        let v10_5611 = Self::__fma(v10_c55, v10_5609, -(v10_5606) * v10_s55);
+        let v10_5612 = Self::__fma(
             (-0.00044856),
-            v10_1699,
-            Self::__fma((-0.00044856), v10_1698, (-0.0264) * v10_5543),
+            v10_1783,
+            Self::__fma((-0.00044856), v10_1782, (-0.0264) * v10_5611),
         );
-        let v10_5545 = -(v10_5544);
-        let v10_5549 = Self::__fma(v10_s294, v10_5541, v10_5538 * v10_c294);
-        let v10_5550 = Self::__fma((-0.00044856), v10_1706, 0.0264 * v10_5549);
-        let v10_5552 = Self::__fma(
-            v10_5550,
-            v10_s294,
-            Self::__fma(v10_5545, v10_c294, 0.0355 * v10_5534),
+        let v10_5613 = -(v10_5612);
+        let v10_5617 = Self::__fma(v10_s55, v10_5609, v10_5606 * v10_c55);
+        let v10_5618 = Self::__fma((-0.00044856), v10_1790, 0.0264 * v10_5617);
+        let v10_5620 = Self::__fma(
+            v10_5618,
+            v10_s55,
+            Self::__fma(v10_5613, v10_c55, 0.0355 * v10_5602),
         );
-        let v10_5553 = v10_5552 * v10_s297;
-        let v10_5554 = Self::__fma(
-            -(v10_1634),
-            v10_1612,
+        let v10_5621 = v10_5620 * v10_s47;
+        let v10_5622 = Self::__fma(
+            -(v10_1718),
+            v10_1696,
             Self::__fma(
-                -(v10_1639),
-                v10_1624,
-                Self::__fma(0.00044856, v10_5549, v10_1713),
+                -(v10_1723),
+                v10_1708,
+                Self::__fma(0.00044856, v10_5617, v10_1797),
             ),
         );
-        let v10_5557 = Self::__fma(v10_5550, v10_c294, -(v10_5545) * v10_s294);
-        let v10_5558 = Self::__fma(
-            -(v10_1618),
-            v10_1590,
+        let v10_5625 = Self::__fma(v10_5618, v10_c55, -(v10_5613) * v10_s55);
+        let v10_5626 = Self::__fma(
+            -(v10_1702),
+            v10_1674,
             Self::__fma(
-                -(v10_1653),
-                v10_1604,
-                Self::__fma(0.0384, v10_5557, v10_1718 + v10_5554),
+                -(v10_1737),
+                v10_1688,
+                Self::__fma(0.0384, v10_5625, v10_1802 + v10_5622),
             ),
         );
-        let v10_5559 = Self::__fma(0.0355, v10_5537, v10_5557);
-        let v10_5560 = v10_c297 * v10_5559;
-        let v10_5561 = Self::__fma(
-            -(v10_1582),
-            v10_1579,
+        let v10_5627 = Self::__fma(0.0355, v10_5605, v10_5625);
+        let v10_5628 = v10_c47 * v10_5627;
+        let v10_5629 = Self::__fma(
+            -(v10_1666),
+            v10_1663,
             Self::__fma(
-                -(v10_1663),
-                v10_1581,
+                -(v10_1747),
+                v10_1665,
                 Self::__fma(
                     0.054,
-                    v10_5560,
+                    v10_5628,
                     Self::__fma(
                         0.0000148386162019941,
-                        v10_1586,
+                        v10_1670,
                         Self::__fma(
                             (-0.054),
-                            v10_5553,
-                            Self::__fma(0.0000214347646011766, v10_1580, v10_5558),
+                            v10_5621,
+                            Self::__fma(0.0000214347646011766, v10_1664, v10_5626),
                         ),
                     ),
                 ),
@@ -12480,22 +12001,22 @@ impl AllegroHandRight {
             f64,
             16,
         >>::from([
-            v10_5374,
-            v10_5407,
-            v10_5402,
-            v10_5401,
-            v10_5471,
-            v10_5474,
-            v10_5436,
-            v10_5435,
+            v10_5442,
             v10_5475,
-            v10_5508,
-            v10_5501,
-            v10_5491,
-            v10_5528,
-            v10_5561,
-            v10_5558,
-            v10_5554,
+            v10_5470,
+            v10_5469,
+            v10_5539,
+            v10_5542,
+            v10_5504,
+            v10_5503,
+            v10_5543,
+            v10_5576,
+            v10_5569,
+            v10_5559,
+            v10_5596,
+            v10_5629,
+            v10_5626,
+            v10_5622,
         ])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 16 × 126, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
@@ -12524,12 +12045,12 @@ impl AllegroHandRight {
             ],
         ) = Self::__sin_cos4([q[0], q[1], q[2], q[3]]);
         let (
-            [v11_s600,
+            [v11_s601,
             v11_s610,
             v11_s672,
             v11_s896,
             ],
-            [v11_c600,
+            [v11_c601,
             v11_c610,
             v11_c672,
             v11_c896,
@@ -12561,7 +12082,7 @@ impl AllegroHandRight {
         ) = Self::__sin_cos4([q[13], q[14], q[15], 0.0]);
         let v11_4 = 0.08715574269813088 * v11_c2;
         let v11_5 = -(9.81 * v11_4);
-        let v11_7 = 0.08715574269813088 * v11_s2;
+        let v11_7 = v11_s2 * 0.08715574269813088;
         let v11_8 = 9.81 * v11_7;
         let v11_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v11_16 = v11_c11 * qd_r[0];
@@ -12612,14 +12133,14 @@ impl AllegroHandRight {
         let v11_51 = -(9.81 * v11_s11 * v11_4);
         let v11_57 = v11_s11 * v11_s53;
         let v11_59 = Self::__fma(qd_r[0], v11_57, -(v11_c53) * v11_16);
-        let v11_64 = v11_c53 * v11_c11;
+        let v11_64 = v11_c11 * v11_c53;
         let v11_67 = Self::__fma(v11_s53, v11_21, -(qd[0]) * v11_64);
         let v11_71 = Self::__fma(v11_64, v11_38, v11_c53 * v11_17);
         let v11_72 = Self::__fma(qd_r[2], v11_67, -v11_71);
         let v11_73 = Self::__fma(v11_s53, v11_22, v11_72);
         let v11_74 = Self::__fma(v11_34, v11_57, v11_73);
         let v11_75 = Self::__fma(qd[2], v11_59, v11_74);
-        let v11_78 = v11_s53 * v11_c11;
+        let v11_78 = v11_c11 * v11_s53;
         let v11_81 = Self::__fma(v11_c53, v11_21, qd[0] * v11_78);
         let v11_82 = -v11_81;
         let v11_83 = qd_r[1] + qd_r[2];
@@ -13093,9 +12614,9 @@ impl AllegroHandRight {
         let v11_596 = Self::__fma((-0.5), v11_557, v11_562);
         let v11_597 = Self::__fma(0.5, v11_589, v11_586);
         let v11_598 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v11_603 = v11_c600 * (-0.08715574180663972);
+        let v11_603 = (-0.08715574180663972) * v11_c601;
         let v11_604 = -(9.81 * v11_603);
-        let v11_606 = (-0.08715574180663972) * v11_s600;
+        let v11_606 = v11_s601 * (-0.08715574180663972);
         let v11_607 = -(9.81 * v11_606);
         let v11_609 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
         let v11_615 = qd[4] * qd_r[5];
@@ -13179,13 +12700,13 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v11_674 = v11_s672 * v11_c610;
+        let v11_674 = v11_c610 * v11_s672;
         let v11_678 = Self::__fma(-(qd[5]), v11_c672, qd[4] * v11_674);
         let v11_684 = Self::__fma(-(qd_r[5]), v11_c672, qd_r[4] * v11_674);
         let v11_687 = Self::__fma(v11_c672, v11_616, qd[6] * v11_684);
         let v11_688 = Self::__fma(v11_c672, v11_621, v11_687);
         let v11_689 = Self::__fma(qd_r[6], v11_678, v11_688);
-        let v11_693 = v11_c672 * v11_c610;
+        let v11_693 = v11_c610 * v11_c672;
         let v11_695 = Self::__fma(qd[4], v11_693, qd[5] * v11_s672);
         let v11_696 = -v11_695;
         let v11_698 = Self::__fma(qd_r[4], v11_s610, qd_r[6]);
@@ -13327,40 +12848,43 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v11_848 = v11_s610 * v11_725;
-        let v11_852 = Self::__fma(
+        let v11_851 = Self::__fma(
             v11_c672,
             v11_732,
             Self::__fma(v11_c672, v11_730, v11_711),
         );
-        let v11_853 = v11_852 * v11_c610;
-        let v11_854 = Self::__fma(0.5, v11_623, Self::__fma((-0.5), v11_853, v11_848));
-        let v11_859 = Self::__fma(
+        let v11_852 = v11_851 * v11_c610;
+        let v11_853 = Self::__fma(
+            v11_s610,
+            v11_725,
+            Self::__fma(0.5, v11_623, (-0.5) * v11_852),
+        );
+        let v11_858 = Self::__fma(
             v11_707,
             v11_696,
             Self::__fma(v11_695, v11_708, (-2.0) * v11_738),
         );
-        let v11_860 = v11_859 * v11_c672;
-        let v11_861 = v11_632 * v11_693;
-        let v11_862 = Self::__fma(0.0177, v11_758, 0.01 * v11_861);
-        let v11_863 = v11_862 * v11_c610;
-        let v11_864 = Self::__fma(
+        let v11_859 = v11_858 * v11_c672;
+        let v11_860 = v11_632 * v11_693;
+        let v11_861 = Self::__fma(0.0177, v11_758, 0.01 * v11_860);
+        let v11_862 = v11_861 * v11_c610;
+        let v11_863 = Self::__fma(
             (-0.0177),
             v11_627,
             Self::__fma(9.81, v11_819, -v11_822),
         );
-        let v11_867 = Self::__fma(v11_864, v11_c672, (-0.0177) * v11_718);
-        let v11_871 = Self::__fma(v11_c672, v11_848, v11_718 * v11_c610);
-        let v11_872 = v11_725 * v11_c672;
+        let v11_866 = Self::__fma(v11_863, v11_c672, (-0.0177) * v11_718);
+        let v11_869 = v11_c672 * v11_725;
+        let v11_871 = Self::__fma(v11_s610, v11_869, v11_718 * v11_c610);
         let v11_875 = Self::__fma(-(v11_c672), v11_832, v11_662 * v11_s672);
-        let v11_876 = Self::__fma(0.0177, v11_872, -v11_875);
+        let v11_876 = Self::__fma(0.0177, v11_869, -v11_875);
         let v11_878 = v11_s672 * v11_725;
         let v11_879 = Self::__fma(
             -(v11_876),
             v11_s610,
             Self::__fma(
                 v11_c610,
-                v11_867,
+                v11_866,
                 Self::__fma((-0.005), v11_878, (-0.0399) * v11_871),
             ),
         );
@@ -13371,7 +12895,7 @@ impl AllegroHandRight {
             v11_707,
             Self::__fma(v11_695, v11_684, v11_659),
         );
-        let v11_887 = Self::__fma(v11_859, v11_s672, v11_884 * v11_c672);
+        let v11_887 = Self::__fma(v11_858, v11_s672, v11_884 * v11_c672);
         let v11_888 = Self::__fma(
             0.0177,
             v11_887,
@@ -13396,8 +12920,8 @@ impl AllegroHandRight {
                         v11_889,
                         Self::__fma(
                             (-0.5),
-                            v11_863,
-                            Self::__fma((-0.0025), v11_860, -v11_879),
+                            v11_862,
+                            Self::__fma((-0.0025), v11_859, -v11_879),
                         ),
                     ),
                 ),
@@ -13412,8 +12936,8 @@ impl AllegroHandRight {
         let v11_915 = v11_910 * v11_914;
         let v11_916 = v11_s610 * v11_915;
         let v11_919 = Self::__fma(v11_c896, v11_719, v11_s896 * v11_753);
-        let v11_921 = v11_s896 * v11_s672;
-        let v11_923 = v11_c672 * v11_c896;
+        let v11_921 = v11_s672 * v11_s896;
+        let v11_923 = v11_c896 * v11_c672;
         let v11_925 = Self::__fma(v11_919, v11_923, -(v11_919) * v11_921);
         let v11_932 = -v11_767;
         let v11_934 = Self::__fma(v11_s896, v11_932, v11_689 * v11_c896);
@@ -13475,8 +12999,8 @@ impl AllegroHandRight {
             v11_c610,
             Self::__fma((-0.5), v11_1035, 0.5 * v11_999),
         );
-        let v11_1038 = v11_c672 * v11_s896;
-        let v11_1040 = v11_c896 * v11_s672;
+        let v11_1038 = v11_s896 * v11_c672;
+        let v11_1040 = v11_s672 * v11_c896;
         let v11_1042 = Self::__fma(v11_960, v11_1040, v11_960 * v11_1038);
         let v11_1044 = Self::__fma(v11_1042, v11_c610, v11_1003 * v11_s610);
         let v11_1045 = v11_659 - v11_971;
@@ -13733,9 +13257,9 @@ impl AllegroHandRight {
         let v11_1217 = Self::__fma(
             (-0.5),
             v11_1216,
-            Self::__fma(0.5, v11_1215, v11_872),
+            Self::__fma(0.5, v11_1215, v11_869),
         );
-        let v11_1219 = Self::__fma(v11_c672, v11_823, (-0.005) * v11_861);
+        let v11_1219 = Self::__fma(v11_c672, v11_823, (-0.005) * v11_860);
         let v11_1220 = v11_s672 * v11_732;
         let v11_1221 = v11_s672 * v11_730;
         let v11_1222 = Self::__fma(
@@ -13743,7 +13267,7 @@ impl AllegroHandRight {
             v11_1204,
             Self::__fma((-0.5), v11_1221, (-0.5) * v11_1220),
         );
-        let v11_1224 = Self::__fma(-(v11_s672), v11_864, (-0.005) * v11_806);
+        let v11_1224 = Self::__fma(-(v11_s672), v11_863, (-0.005) * v11_806);
         let v11_1227 = Self::__fma(v11_919, v11_1040, v11_919 * v11_1038);
         let v11_1228 = v11_948 * v11_c672;
         let v11_1229 = v11_s672 * v11_954;
@@ -13870,13 +13394,13 @@ impl AllegroHandRight {
             v11_c1280,
             Self::__fma(-(v11_c1280 * v11_c1280), v11_1313, (-0.5) * v11_1317),
         );
-        let v11_1322 = v11_s1320 * v11_c1280;
+        let v11_1322 = v11_c1280 * v11_s1320;
         let v11_1325 = v11_c1320 * v11_1306;
         let v11_1326 = Self::__fma(qdd_r[8], v11_1322, v11_1325);
         let v11_1327 = -v11_1326;
         let v11_1329 = v11_s1280 * v11_c1320;
         let v11_1331 = Self::__fma(v11_1327, v11_1329, v11_1327 * v11_1322);
-        let v11_1332 = v11_c1320 * v11_c1280;
+        let v11_1332 = v11_c1280 * v11_c1320;
         let v11_1335 = Self::__fma(v11_1284, v11_1332, v11_1290 * v11_1332);
         let v11_1336 = v11_s1280 * v11_s1320;
         let v11_1342 = Self::__fma(-(qd_r[8]), v11_1332, qd_r[8] * v11_1336);
@@ -13886,7 +13410,7 @@ impl AllegroHandRight {
         let v11_1351 = Self::__fma(v11_1290, v11_1336, v11_1350);
         let v11_1352 = v11_1335 - v11_1351;
         let v11_1353 = -v11_1352;
-        let v11_1355 = qd[10] + qd[9];
+        let v11_1355 = qd[9] + qd[10];
         let v11_1359 = Self::__fma(qd_r[8], v11_1329, qd_r[8] * v11_1322);
         let v11_1360 = -v11_1359;
         let v11_1361 = v11_1355 * v11_1360;
@@ -14408,7 +13932,7 @@ impl AllegroHandRight {
         };
         let v11_1854 = 0.08715574269813088 * v11_c1852;
         let v11_1855 = 9.81 * v11_1854;
-        let v11_1857 = 0.08715574269813088 * v11_s1852;
+        let v11_1857 = v11_s1852 * 0.08715574269813088;
         let v11_1858 = -(9.81 * v11_1857);
         let v11_1860 = if qd[12] > 0.0 {
             1.0
@@ -14463,8 +13987,8 @@ impl AllegroHandRight {
         );
         let v11_1899 = 9.81 * v11_c1861 * v11_1854;
         let v11_1900 = 9.81 * v11_s1861 * v11_1854;
-        let v11_1905 = v11_s1901 * v11_s1861;
-        let v11_1910 = v11_c1901 * v11_c1861;
+        let v11_1905 = v11_s1861 * v11_s1901;
+        let v11_1910 = v11_c1861 * v11_c1901;
         let v11_1912 = Self::__fma(-(qd[12]), v11_1910, v11_s1901 * v11_1866);
         let v11_1918 = Self::__fma(qd_r[12], v11_1905, -(v11_c1901) * v11_1871);
         let v11_1920 = Self::__fma(-(qd[14]), v11_1918, v11_1910 * v11_1884);
@@ -14474,11 +13998,11 @@ impl AllegroHandRight {
         let v11_1924 = Self::__fma(v11_c1901, v11_1872, -v11_1923);
         let v11_1925 = -v11_1924;
         let v11_1927 = qd[13] + qd[14];
-        let v11_1930 = v11_c1901 * v11_s1861;
+        let v11_1930 = v11_s1861 * v11_c1901;
         let v11_1932 = Self::__fma(qd_r[12], v11_1930, v11_s1901 * v11_1871);
         let v11_1933 = -v11_1932;
         let v11_1934 = v11_1927 * v11_1933;
-        let v11_1937 = v11_s1901 * v11_c1861;
+        let v11_1937 = v11_c1861 * v11_s1901;
         let v11_1939 = Self::__fma(qd[12], v11_1937, v11_c1901 * v11_1866);
         let v11_1940 = -v11_1939;
         let v11_1941 = qd_r[13] + qd_r[14];
@@ -14622,7 +14146,7 @@ impl AllegroHandRight {
         let v11_2142 = v11_c2084 * v11_c1901;
         let v11_2144 = Self::__fma(v11_2138, v11_2142, -(v11_2138) * v11_2140);
         let v11_2146 = v11_s2084 * v11_c1901;
-        let v11_2148 = v11_c2084 * v11_s1901;
+        let v11_2148 = v11_s1901 * v11_c2084;
         let v11_2150 = Self::__fma(v11_2138, v11_2148, v11_2138 * v11_2146);
         let v11_2152 = Self::__fma(v11_c1861, v11_2150, v11_2144 * v11_s1861);
         let v11_2153 = Self::__fma(
@@ -15089,7 +14613,7 @@ impl AllegroHandRight {
             m[(4, 48)] = v11_779;
             m[(4, 49)] = v11_793;
             m[(4, 50)] = v11_847;
-            m[(4, 51)] = v11_854;
+            m[(4, 51)] = v11_853;
             m[(4, 52)] = v11_895;
             m[(4, 55)] = v11_958;
             m[(4, 56)] = v11_995;
@@ -15430,7 +14954,7 @@ impl AllegroHandRight {
         let v12_164 = 0.5 * qd[9] * qd[9];
         let v12_170 = Self::__fma(-(v12_c165), v12_158, -(v12_s165) * v12_162);
         let v12_171 = 0.5 * v12_170 * v12_170;
-        let v12_173 = qd[10] + qd[9];
+        let v12_173 = qd[9] + qd[10];
         let v12_175 = v12_173 * v12_170;
         let v12_178 = Self::__fma(-(v12_c165), v12_162, v12_s165 * v12_158);
         let v12_179 = -(v12_178 * v12_170);
@@ -15642,19 +15166,19 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 126> {
-        let ([v13_s2, v13_s8, v13_s20, v13_s31], [v13_c2, v13_c8, v13_c20, v13_c31]) = Self::__sin_cos4([
+        let ([v13_s1, v13_s8, v13_s20, v13_s31], [v13_c1, v13_c8, v13_c20, v13_c31]) = Self::__sin_cos4([
             q[0],
             q[1],
             q[2],
             q[3],
         ]);
         let (
-            [v13_s43,
+            [v13_s42,
             v13_s50,
             v13_s62,
             v13_s73,
             ],
-            [v13_c43,
+            [v13_c42,
             v13_c50,
             v13_c62,
             v13_c73,
@@ -15678,9 +15202,9 @@ impl AllegroHandRight {
             q[15],
             0.0,
         ]);
-        let v13_4 = 0.08715574269813088 * v13_s2;
+        let v13_4 = v13_s1 * 0.08715574269813088;
         let v13_5 = -(9.81 * v13_4);
-        let v13_7 = -(9.81 * 0.08715574269813088 * v13_c2);
+        let v13_7 = -(9.81 * 0.08715574269813088 * v13_c1);
         let v13_14 = Self::__fma(-(0.9961946980960786), v13_s8, -(v13_c8) * v13_4);
         let v13_15 = 9.81 * v13_14;
         let v13_18 = Self::__fma(v13_s8, v13_4, -(0.9961946980960786) * v13_c8);
@@ -15693,9 +15217,9 @@ impl AllegroHandRight {
         let v13_37 = 9.81 * v13_36;
         let v13_40 = Self::__fma(v13_29, v13_c31, -(v13_25) * v13_s31);
         let v13_41 = -(9.81 * v13_40);
-        let v13_45 = (-0.08715574180663972) * v13_s43;
+        let v13_45 = v13_s42 * (-0.08715574180663972);
         let v13_46 = -(9.81 * v13_45);
-        let v13_48 = v13_c43 * (-0.08715574180663972);
+        let v13_48 = (-0.08715574180663972) * v13_c42;
         let v13_49 = 9.81 * v13_48;
         let v13_56 = Self::__fma(v13_c50, 0.996194698174074, -(v13_s50) * v13_45);
         let v13_57 = 9.81 * v13_56;
@@ -15719,7 +15243,7 @@ impl AllegroHandRight {
         let v13_106 = 9.81 * v13_105;
         let v13_109 = Self::__fma(v13_98, v13_c100, -(v13_94) * v13_s100);
         let v13_110 = -(9.81 * v13_109);
-        let v13_113 = 0.08715574269813088 * v13_s111;
+        let v13_113 = v13_s111 * 0.08715574269813088;
         let v13_114 = 9.81 * v13_113;
         let v13_116 = 9.81 * 0.08715574269813088 * v13_c111;
         let v13_122 = Self::__fma(v13_c117, v13_113, -(0.9961946980960786) * v13_s117);
@@ -15879,611 +15403,617 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s0, v14_s2, v14_s4, v14_s96], [v14_c0, v14_c2, v14_c4, v14_c96]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[6],
-        ]);
         let (
-            [v14_s98,
-            v14_s108,
-            v14_s200,
-            v14_s202,
+            [v14_s22,
+            v14_s24,
+            v14_s26,
+            v14_s28,
             ],
-            [v14_c98,
-            v14_c108,
-            v14_c200,
-            v14_c202,
+            [v14_c22,
+            v14_c24,
+            v14_c26,
+            v14_c28,
             ],
-        ) = Self::__sin_cos4([q[7], q[5], q[9], q[10]]);
+        ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
         let (
-            [v14_s204,
-            v14_s294,
-            v14_s297,
-            v14_s326,
+            [v14_s41,
+            v14_s43,
+            v14_s45,
+            v14_s47,
             ],
-            [v14_c204,
-            v14_c294,
-            v14_c297,
-            v14_c326,
+            [v14_c41,
+            v14_c43,
+            v14_c45,
+            v14_c47,
             ],
-        ) = Self::__sin_cos4([q[11], q[15], q[14], q[13]]);
-        let v14_7 = Self::__fma(0.000005669248, v14_s4, 0.0000012936 * v14_c4);
-        let v14_9 = Self::__fma(0.0000012936, v14_s4, 0.0000176458 * v14_c4);
-        let v14_11 = Self::__fma(
-            -(v14_s4),
-            v14_9,
+        ) = Self::__sin_cos4([q[2], q[6], q[10], q[14]]);
+        let (
+            [v14_s49,
+            v14_s51,
+            v14_s53,
+            v14_s55,
+            ],
+            [v14_c49,
+            v14_c51,
+            v14_c53,
+            v14_c55,
+            ],
+        ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
+        let v14_152 = Self::__fma(0.000005669248, v14_s49, 0.0000012936 * v14_c49);
+        let v14_154 = Self::__fma(0.0000012936, v14_s49, 0.0000176458 * v14_c49);
+        let v14_156 = Self::__fma(
+            -(v14_s49),
+            v14_154,
             Self::__fma(
-                v14_c4,
-                v14_7,
-                Self::__fma((-0.000017224704), v14_s4, 0.00000285079817622615),
+                v14_c49,
+                v14_152,
+                Self::__fma((-0.000017224704), v14_s49, 0.00000285079817622615),
             ),
         );
-        let v14_12 = v14_s2 * v14_11;
-        let v14_15 = Self::__fma(
-            v14_7,
-            v14_s4,
+        let v14_157 = v14_s41 * v14_156;
+        let v14_160 = Self::__fma(
+            v14_152,
+            v14_s49,
             Self::__fma(
-                v14_c4,
-                v14_9,
-                Self::__fma(0.000034449408, v14_c4, 0.000066037292376807),
+                v14_c49,
+                v14_154,
+                Self::__fma(0.000034449408, v14_c49, 0.000066037292376807),
             ),
         );
-        let v14_18 = Self::__fma(v14_15, v14_c2, v14_12);
-        let v14_20 = Self::__fma((-0.0000176458), v14_s4, 0.0000012936 * v14_c4);
-        let v14_22 = Self::__fma((-0.0000012936), v14_s4, 0.000005669248 * v14_c4);
-        let v14_24 = Self::__fma(
-            v14_22,
-            v14_c4,
-            Self::__fma(-(v14_20), v14_s4, 0.0000266287347075153),
+        let v14_162 = Self::__fma(v14_160, v14_c41, v14_157);
+        let v14_164 = Self::__fma((-0.0000176458), v14_s49, 0.0000012936 * v14_c49);
+        let v14_166 = Self::__fma((-0.0000012936), v14_s49, 0.000005669248 * v14_c49);
+        let v14_168 = Self::__fma(
+            v14_166,
+            v14_c49,
+            Self::__fma(-(v14_164), v14_s49, 0.0000266287347075153),
         );
-        let v14_26 = v14_11 * v14_c2;
-        let v14_27 = Self::__fma(v14_s2, v14_24, v14_26);
-        let v14_29 = Self::__fma(0.00044856, v14_c4, 0.00101376);
-        let v14_31 = v14_s2 * v14_s4;
-        let v14_32 = Self::__fma(v14_29, v14_c2, (-0.00044856) * v14_31);
-        let v14_33 = Self::__fma(
-            v14_s2,
-            v14_27,
+        let v14_170 = v14_156 * v14_c41;
+        let v14_171 = Self::__fma(v14_s41, v14_168, v14_170);
+        let v14_173 = Self::__fma(0.00044856, v14_c49, 0.00101376);
+        let v14_175 = v14_s41 * v14_s49;
+        let v14_176 = Self::__fma(v14_173, v14_c41, (-0.00044856) * v14_175);
+        let v14_177 = Self::__fma(
+            v14_s41,
+            v14_171,
             Self::__fma(
-                v14_18,
-                v14_c2,
-                Self::__fma(0.108, v14_32, 0.0002613732875979549),
+                v14_162,
+                v14_c41,
+                Self::__fma(0.108, v14_176, 0.0002613732875979549),
             ),
         );
-        let v14_38 = v14_s4 * v14_c2;
-        let v14_39 = Self::__fma(v14_s2, v14_29, 0.00044856 * v14_38);
-        let v14_40 = Self::__fma(
-            v14_27,
-            v14_c2,
+        let v14_182 = v14_s49 * v14_c41;
+        let v14_183 = Self::__fma(v14_s41, v14_173, 0.00044856 * v14_182);
+        let v14_184 = Self::__fma(
+            v14_171,
+            v14_c41,
             Self::__fma(
-                -(v14_s2),
-                v14_18,
-                Self::__fma((-0.054), v14_39, 0.0000042343545689576),
+                -(v14_s41),
+                v14_162,
+                Self::__fma((-0.054), v14_183, 0.0000042343545689576),
             ),
         );
-        let v14_43 = Self::__fma(v14_40, v14_c0, -(v14_s0) * v14_33);
-        let v14_46 = Self::__fma(v14_24, v14_c2, -v14_12);
-        let v14_49 = Self::__fma(-(v14_s2), v14_15, v14_26);
-        let v14_51 = Self::__fma(
-            -(v14_s2),
-            v14_49,
-            Self::__fma(v14_46, v14_c2, 0.0000796647061621031),
+        let v14_186 = Self::__fma(v14_184, v14_c22, -(v14_s22) * v14_177);
+        let v14_189 = Self::__fma(v14_168, v14_c41, -v14_157);
+        let v14_192 = Self::__fma(-(v14_s41), v14_160, v14_170);
+        let v14_194 = Self::__fma(
+            -(v14_s41),
+            v14_192,
+            Self::__fma(v14_189, v14_c41, 0.0000796647061621031),
         );
-        let v14_54 = Self::__fma(-(v14_40), v14_s0, v14_c0 * v14_51);
-        let v14_56 = Self::__fma(
-            v14_54,
-            v14_c0,
-            Self::__fma(-(v14_43), v14_s0, 0.00000101666658333),
+        let v14_197 = Self::__fma(-(v14_184), v14_s22, v14_c22 * v14_194);
+        let v14_199 = Self::__fma(
+            v14_197,
+            v14_c22,
+            Self::__fma(-(v14_186), v14_s22, 0.00000101666658333),
         );
-        let v14_57 = Self::__fma(
+        let v14_200 = Self::__fma(
             (-0.000001255968),
-            v14_s4,
-            Self::__fma(0.0000017622, v14_c4, 0.00000793657186922407),
+            v14_s49,
+            Self::__fma(0.0000017622, v14_c49, 0.00000793657186922407),
         );
-        let v14_58 = v14_57 * v14_c2;
-        let v14_59 = Self::__fma(
+        let v14_201 = v14_200 * v14_c41;
+        let v14_202 = Self::__fma(
             0.0000017622,
-            v14_s4,
-            Self::__fma(0.000001255968, v14_c4, 0.0000054115225794551),
+            v14_s49,
+            Self::__fma(0.000001255968, v14_c49, 0.0000054115225794551),
         );
-        let v14_60 = v14_s2 * v14_59;
-        let v14_61 = v14_58 - v14_60 + 0.0000214347646011766;
-        let v14_63 = v14_59 * v14_c2;
-        let v14_64 = v14_s2 * v14_57;
-        let v14_65 = v14_63 + v14_64 + 0.0000148386162019941;
-        let v14_67 = Self::__fma(v14_65, v14_s0, -(v14_61) * v14_c0);
-        let v14_69 = -v14_58 + v14_60;
-        let v14_71 = v14_63 + v14_64;
-        let v14_73 = Self::__fma(v14_71, v14_s0, v14_69 * v14_c0);
-        let v14_75 = Self::__fma(0.0000017622, v14_s4, 0.000001255968 * v14_c4);
-        let v14_77 = Self::__fma(0.000001255968, v14_s4, (-0.0000017622) * v14_c4);
-        let v14_79 = Self::__fma(v14_77, v14_c2, v14_s2 * v14_75);
-        let v14_83 = Self::__fma(v14_75, v14_c2, -(v14_s2) * v14_77);
-        let v14_85 = Self::__fma(v14_83, v14_s0, v14_79 * v14_c0);
-        let v14_88 = Self::__fma(
+        let v14_203 = v14_s41 * v14_202;
+        let v14_204 = v14_201 - v14_203 + 0.0000214347646011766;
+        let v14_206 = v14_202 * v14_c41;
+        let v14_207 = v14_s41 * v14_200;
+        let v14_208 = v14_206 + v14_207 + 0.0000148386162019941;
+        let v14_210 = Self::__fma(v14_208, v14_s22, -(v14_204) * v14_c22);
+        let v14_212 = -v14_201 + v14_203;
+        let v14_214 = v14_206 + v14_207;
+        let v14_216 = Self::__fma(v14_214, v14_s22, v14_212 * v14_c22);
+        let v14_218 = Self::__fma(0.0000017622, v14_s49, 0.000001255968 * v14_c49);
+        let v14_220 = Self::__fma(0.000001255968, v14_s49, (-0.0000017622) * v14_c49);
+        let v14_222 = Self::__fma(v14_220, v14_c41, v14_s41 * v14_218);
+        let v14_226 = Self::__fma(v14_218, v14_c41, -(v14_s41) * v14_220);
+        let v14_228 = Self::__fma(v14_226, v14_s22, v14_222 * v14_c22);
+        let v14_230 = Self::__fma(
             0.108,
-            v14_32,
-            Self::__fma(0.000034449408, v14_c4, 0.0002795643264997944),
+            v14_176,
+            Self::__fma(0.000034449408, v14_c49, 0.0002795643264997944),
         );
-        let v14_89 = Self::__fma(
+        let v14_231 = Self::__fma(
             0.054,
-            v14_32,
-            Self::__fma(0.000034449408, v14_c4, 0.0000704938774427206),
+            v14_176,
+            Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206),
         );
-        let v14_90 = v14_c4 * v14_c2;
-        let v14_91 = Self::__fma(0.00044856, v14_90, (-0.00044856) * v14_31);
-        let v14_92 = Self::__fma(
+        let v14_232 = v14_c49 * v14_c41;
+        let v14_233 = Self::__fma(0.00044856, v14_232, (-0.00044856) * v14_175);
+        let v14_234 = Self::__fma(
             0.000017224704,
-            v14_c4,
-            Self::__fma(0.054, v14_91, 0.000016593864),
+            v14_c49,
+            Self::__fma(0.054, v14_233, 0.000016593864),
         );
-        let v14_93 = Self::__fma(0.000034449408, v14_c4, 0.0000704938774427206);
-        let v14_94 = Self::__fma(0.000017224704, v14_c4, 0.000016593864);
-        let v14_100 = Self::__fma(0.00071064, v14_c98, 0.00285784);
-        let v14_101 = v14_c96 * v14_100;
-        let v14_104 = v14_s98 * v14_s96;
-        let v14_105 = Self::__fma((-0.00071064), v14_104, v14_101 + 0.00165672);
-        let v14_106 = Self::__fma((-0.00071064), v14_104, v14_101);
-        let v14_107 = Self::__fma(
+        let v14_235 = Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206);
+        let v14_236 = Self::__fma(0.000017224704, v14_c49, 0.000016593864);
+        let v14_238 = Self::__fma(0.00071064, v14_c51, 0.00285784);
+        let v14_239 = v14_c43 * v14_238;
+        let v14_240 = v14_s51 * v14_s43;
+        let v14_241 = Self::__fma((-0.00071064), v14_240, v14_239 + 0.00165672);
+        let v14_242 = Self::__fma((-0.00071064), v14_240, v14_239);
+        let v14_243 = Self::__fma(
             0.000073053792,
-            v14_c98,
-            Self::__fma(0.0354, v14_106, 0.00024325446936888988),
+            v14_c51,
+            Self::__fma(0.0354, v14_242, 0.00024325446936888988),
         );
-        let v14_112 = Self::__fma(
+        let v14_245 = Self::__fma(
             0.000008042076,
-            v14_c98,
-            Self::__fma(0.000011283525, v14_s98, 0.00000818299639785789),
+            v14_c51,
+            Self::__fma(0.000011283525, v14_s51, 0.00000818299639785789),
         );
-        let v14_113 = v14_112 * v14_c96;
-        let v14_114 = Self::__fma(
+        let v14_246 = v14_245 * v14_c43;
+        let v14_247 = Self::__fma(
             0.000011283525,
-            v14_c98,
-            Self::__fma((-0.000008042076), v14_s98, 0.000011844769255572),
+            v14_c51,
+            Self::__fma((-0.000008042076), v14_s51, 0.000011844769255572),
         );
-        let v14_115 = v14_114 * v14_s96;
-        let v14_116 = v14_113 + v14_115 + 0.000000795929506936549;
-        let v14_118 = Self::__fma(v14_c108, v14_116, -(v14_107) * v14_s108);
-        let v14_121 = v14_s98 * v14_c96;
-        let v14_122 = Self::__fma(v14_s96, v14_100, 0.00071064 * v14_121);
-        let v14_123 = v14_122 * v14_s108;
-        let v14_125 = Self::__fma(0.0000052283, v14_c98, 0.0000338903173333 * v14_s98);
-        let v14_127 = Self::__fma(0.0000639503893333, v14_c98, 0.0000052283 * v14_s98);
-        let v14_129 = Self::__fma(
-            -(v14_127),
-            v14_s98,
+        let v14_248 = v14_247 * v14_s43;
+        let v14_249 = v14_246 + v14_248 + 0.000000795929506936549;
+        let v14_251 = Self::__fma(v14_c24, v14_249, -(v14_243) * v14_s24);
+        let v14_254 = v14_s51 * v14_c43;
+        let v14_255 = Self::__fma(v14_s43, v14_238, 0.00071064 * v14_254);
+        let v14_256 = v14_255 * v14_s24;
+        let v14_258 = Self::__fma(0.0000052283, v14_c51, 0.0000338903173333 * v14_s51);
+        let v14_260 = Self::__fma(0.0000639503893333, v14_c51, 0.0000052283 * v14_s51);
+        let v14_262 = Self::__fma(
+            -(v14_260),
+            v14_s51,
             Self::__fma(
-                v14_c98,
-                v14_125,
-                Self::__fma((-0.000036526896), v14_s98, 0.00000255404234759754),
+                v14_c51,
+                v14_258,
+                Self::__fma((-0.000036526896), v14_s51, 0.00000255404234759754),
             ),
         );
-        let v14_130 = v14_129 * v14_c96;
-        let v14_131 = Self::__fma(
+        let v14_263 = v14_262 * v14_c43;
+        let v14_264 = Self::__fma(
             0.0000052283,
-            v14_c98,
-            (-0.0000639503893333) * v14_s98,
+            v14_c51,
+            (-0.0000639503893333) * v14_s51,
         );
-        let v14_133 = Self::__fma(
+        let v14_266 = Self::__fma(
             0.0000338903173333,
-            v14_c98,
-            (-0.0000052283) * v14_s98,
+            v14_c51,
+            (-0.0000052283) * v14_s51,
         );
-        let v14_135 = Self::__fma(
-            v14_133,
-            v14_c98,
-            Self::__fma(-(v14_s98), v14_131, 0.0000431323573125218),
+        let v14_268 = Self::__fma(
+            v14_266,
+            v14_c51,
+            Self::__fma(-(v14_s51), v14_264, 0.0000431323573125218),
         );
-        let v14_137 = Self::__fma(v14_135, v14_s96, v14_130);
-        let v14_139 = v14_129 * v14_s96;
-        let v14_142 = Self::__fma(
-            v14_127,
-            v14_c98,
+        let v14_270 = Self::__fma(v14_268, v14_s43, v14_263);
+        let v14_272 = v14_262 * v14_s43;
+        let v14_275 = Self::__fma(
+            v14_260,
+            v14_c51,
             Self::__fma(
-                v14_s98,
-                v14_125,
-                Self::__fma(0.000073053792, v14_c98, 0.000190704793294825),
+                v14_s51,
+                v14_258,
+                Self::__fma(0.000073053792, v14_c51, 0.000190704793294825),
             ),
         );
-        let v14_144 = Self::__fma(v14_142, v14_c96, v14_139);
-        let v14_146 = Self::__fma(
-            v14_144,
-            v14_c96,
+        let v14_277 = Self::__fma(v14_275, v14_c43, v14_272);
+        let v14_279 = Self::__fma(
+            v14_277,
+            v14_c43,
             Self::__fma(
-                v14_137,
-                v14_s96,
-                Self::__fma(0.0354, v14_106, 0.0000337114550939419),
+                v14_270,
+                v14_s43,
+                Self::__fma(0.0354, v14_242, 0.0000337114550939419),
             ),
         );
-        let v14_148 = Self::__fma(v14_146, v14_c108, -(v14_s108) * v14_116);
-        let v14_150 = Self::__fma(
-            v14_c108,
-            v14_148,
+        let v14_281 = Self::__fma(v14_279, v14_c24, -(v14_s24) * v14_249);
+        let v14_283 = Self::__fma(
+            v14_c24,
+            v14_281,
             Self::__fma(
-                -(v14_118),
-                v14_s108,
+                -(v14_251),
+                v14_s24,
                 Self::__fma(
                     0.01,
-                    v14_123,
-                    Self::__fma(0.0798, v14_105, 0.0001902677488544998),
+                    v14_256,
+                    Self::__fma(0.0798, v14_241, 0.0001902677488544998),
                 ),
             ),
         );
-        let v14_153 = Self::__fma(
-            v14_137,
-            v14_c96,
+        let v14_286 = Self::__fma(
+            v14_270,
+            v14_c43,
             Self::__fma(
-                -(v14_144),
-                v14_s96,
-                Self::__fma((-0.0177), v14_122, 0.00000135226331844583),
+                -(v14_277),
+                v14_s43,
+                Self::__fma((-0.0177), v14_255, 0.00000135226331844583),
             ),
         );
-        let v14_155 = v14_114 * v14_c96;
-        let v14_156 = v14_s96 * v14_112;
-        let v14_157 = v14_155 - v14_156 + 0.00000118904291699917;
-        let v14_159 = v14_c108 * v14_122;
-        let v14_160 = Self::__fma(
-            -(v14_157),
-            v14_s108,
-            Self::__fma(v14_153, v14_c108, (-0.0399) * v14_159),
+        let v14_288 = v14_247 * v14_c43;
+        let v14_289 = v14_s43 * v14_245;
+        let v14_290 = v14_288 - v14_289 + 0.00000118904291699917;
+        let v14_292 = v14_c24 * v14_255;
+        let v14_293 = Self::__fma(
+            -(v14_290),
+            v14_s24,
+            Self::__fma(v14_286, v14_c24, (-0.0399) * v14_292),
         );
-        let v14_162 = v14_106 * v14_s108;
-        let v14_163 = Self::__fma(
+        let v14_295 = v14_242 * v14_s24;
+        let v14_296 = Self::__fma(
             0.000073053792,
-            v14_c98,
-            Self::__fma(0.0177, v14_106, 0.0002092762955259103),
+            v14_c51,
+            Self::__fma(0.0177, v14_242, 0.0002092762955259103),
         );
-        let v14_165 = v14_113 + v14_115;
-        let v14_167 = Self::__fma(
-            v14_165,
-            v14_c108,
+        let v14_298 = v14_246 + v14_248;
+        let v14_300 = Self::__fma(
+            v14_298,
+            v14_c24,
             Self::__fma(
-                -(v14_163),
-                v14_s108,
-                Self::__fma((-0.005), v14_122, (-0.0399) * v14_162),
+                -(v14_296),
+                v14_s24,
+                Self::__fma((-0.005), v14_255, (-0.0399) * v14_295),
             ),
         );
-        let v14_169 = v14_c98 * v14_c96;
-        let v14_170 = Self::__fma((-0.00071064), v14_104, 0.00071064 * v14_169);
-        let v14_171 = Self::__fma(
+        let v14_302 = v14_c51 * v14_c43;
+        let v14_303 = Self::__fma((-0.00071064), v14_240, 0.00071064 * v14_302);
+        let v14_304 = Self::__fma(
             0.0177,
-            v14_170,
-            Self::__fma(0.000036526896, v14_c98, 0.0000457773746667),
+            v14_303,
+            Self::__fma(0.000036526896, v14_c51, 0.0000457773746667),
         );
-        let v14_173 = v14_c98 * v14_s96;
-        let v14_174 = Self::__fma(0.00071064, v14_173, 0.00071064 * v14_121);
-        let v14_175 = v14_170 * v14_s108;
-        let v14_176 = Self::__fma((-0.000011283525), v14_c98, 0.000008042076 * v14_s98);
-        let v14_178 = Self::__fma(0.000008042076, v14_c98, 0.000011283525 * v14_s98);
-        let v14_180 = Self::__fma(v14_c96, v14_178, -(v14_176) * v14_s96);
-        let v14_182 = Self::__fma(
-            v14_180,
-            v14_c108,
-            Self::__fma(
-                -(v14_171),
-                v14_s108,
-                Self::__fma((-0.0399), v14_175, (-0.005) * v14_174),
-            ),
-        );
-        let v14_185 = Self::__fma(-(v14_142), v14_s96, v14_130);
-        let v14_188 = Self::__fma(v14_135, v14_c96, -v14_139);
-        let v14_190 = Self::__fma(
-            v14_188,
-            v14_c96,
-            Self::__fma(-(v14_185), v14_s96, 0.00000434097290977866),
-        );
-        let v14_191 = -v14_155 + v14_156;
-        let v14_195 = Self::__fma(v14_176, v14_c96, v14_s96 * v14_178);
-        let v14_197 = Self::__fma(0.000073053792, v14_c98, 0.0002092762955259103);
-        let v14_198 = Self::__fma(0.000036526896, v14_c98, 0.0000457773746667);
-        let v14_206 = v14_s202 * v14_s204;
-        let v14_208 = Self::__fma(0.00044856, v14_c204, 0.00101376);
-        let v14_211 = Self::__fma(v14_208, v14_c202, (-0.00044856) * v14_206);
-        let v14_212 = Self::__fma(0.0000012936, v14_c204, 0.000005669248 * v14_s204);
-        let v14_214 = Self::__fma(0.0000176458, v14_c204, 0.0000012936 * v14_s204);
-        let v14_216 = Self::__fma(
-            v14_214,
-            v14_c204,
-            Self::__fma(
-                v14_212,
-                v14_s204,
-                Self::__fma(0.000034449408, v14_c204, 0.000066037292376807),
-            ),
-        );
-        let v14_220 = Self::__fma(
-            v14_212,
-            v14_c204,
-            Self::__fma(
-                -(v14_214),
-                v14_s204,
-                Self::__fma((-0.000017224704), v14_s204, 0.00000285079817622615),
-            ),
-        );
-        let v14_221 = v14_s202 * v14_220;
-        let v14_222 = Self::__fma(v14_216, v14_c202, v14_221);
-        let v14_224 = v14_c202 * v14_220;
-        let v14_225 = Self::__fma(0.0000012936, v14_c204, (-0.0000176458) * v14_s204);
-        let v14_227 = Self::__fma(0.000005669248, v14_c204, (-0.0000012936) * v14_s204);
-        let v14_229 = Self::__fma(
-            v14_227,
-            v14_c204,
-            Self::__fma(-(v14_225), v14_s204, 0.0000266287347075153),
-        );
-        let v14_231 = Self::__fma(v14_229, v14_s202, v14_224);
-        let v14_233 = Self::__fma(
-            v14_231,
-            v14_s202,
-            Self::__fma(
-                v14_c202,
-                v14_222,
-                Self::__fma(0.108, v14_211, 0.0002613732875979549),
-            ),
-        );
-        let v14_238 = v14_c202 * v14_s204;
-        let v14_239 = Self::__fma(v14_208, v14_s202, 0.00044856 * v14_238);
-        let v14_241 = Self::__fma(
-            v14_231,
-            v14_c202,
-            Self::__fma(
-                -(v14_s202),
-                v14_222,
-                Self::__fma((-0.054), v14_239, 0.0000042343545689576),
-            ),
-        );
-        let v14_243 = Self::__fma(v14_c200, v14_241, -(v14_s200) * v14_233);
-        let v14_246 = Self::__fma(-(v14_216), v14_s202, v14_224);
-        let v14_249 = Self::__fma(v14_229, v14_c202, -v14_221);
-        let v14_251 = Self::__fma(
-            v14_249,
-            v14_c202,
-            Self::__fma(-(v14_246), v14_s202, 0.0000796647061621031),
-        );
-        let v14_254 = Self::__fma(-(v14_s200), v14_241, v14_c200 * v14_251);
-        let v14_256 = Self::__fma(
-            v14_254,
-            v14_c200,
-            Self::__fma(-(v14_243), v14_s200, 0.00000101666658333),
-        );
-        let v14_257 = Self::__fma(
-            0.000001255968,
-            v14_c204,
-            Self::__fma(0.0000017622, v14_s204, 0.0000054115225794551),
-        );
-        let v14_258 = v14_257 * v14_c202;
-        let v14_259 = Self::__fma(
-            0.0000017622,
-            v14_c204,
-            Self::__fma((-0.000001255968), v14_s204, 0.00000793657186922407),
-        );
-        let v14_260 = v14_259 * v14_s202;
-        let v14_261 = v14_258 + v14_260 + 0.0000148386162019941;
-        let v14_263 = v14_257 * v14_s202;
-        let v14_264 = v14_259 * v14_c202;
-        let v14_265 = -v14_263 + v14_264 + 0.0000214347646011766;
-        let v14_267 = Self::__fma(-(v14_265), v14_c200, v14_s200 * v14_261);
-        let v14_269 = v14_258 + v14_260;
-        let v14_271 = v14_263 - v14_264;
-        let v14_273 = Self::__fma(v14_271, v14_c200, v14_269 * v14_s200);
-        let v14_275 = Self::__fma((-0.0000017622), v14_c204, 0.000001255968 * v14_s204);
-        let v14_277 = Self::__fma(0.000001255968, v14_c204, 0.0000017622 * v14_s204);
-        let v14_279 = Self::__fma(v14_c202, v14_277, -(v14_275) * v14_s202);
-        let v14_283 = Self::__fma(v14_275, v14_c202, v14_s202 * v14_277);
-        let v14_285 = Self::__fma(v14_283, v14_c200, v14_279 * v14_s200);
-        let v14_287 = Self::__fma(
-            0.000034449408,
-            v14_c204,
-            Self::__fma(0.108, v14_211, 0.0002795643264997944),
-        );
-        let v14_288 = Self::__fma(
-            0.000034449408,
-            v14_c204,
-            Self::__fma(0.054, v14_211, 0.0000704938774427206),
-        );
-        let v14_289 = v14_c202 * v14_c204;
-        let v14_290 = Self::__fma(0.00044856, v14_289, (-0.00044856) * v14_206);
-        let v14_291 = Self::__fma(
-            0.000017224704,
-            v14_c204,
-            Self::__fma(0.054, v14_290, 0.000016593864),
-        );
-        let v14_292 = Self::__fma(0.000034449408, v14_c204, 0.0000704938774427206);
-        let v14_293 = Self::__fma(0.000017224704, v14_c204, 0.000016593864);
-        let v14_296 = Self::__fma(0.00044856, v14_c294, 0.00101376);
-        let v14_302 = v14_s294 * v14_c297;
-        let v14_303 = Self::__fma(v14_296, v14_s297, 0.00044856 * v14_302);
-        let v14_304 = Self::__fma(0.0000012936, v14_s294, 0.0000176458 * v14_c294);
-        let v14_306 = Self::__fma(0.000005669248, v14_s294, 0.0000012936 * v14_c294);
-        let v14_308 = Self::__fma(
-            v14_306,
-            v14_c294,
+        let v14_306 = v14_c51 * v14_s43;
+        let v14_307 = Self::__fma(0.00071064, v14_306, 0.00071064 * v14_254);
+        let v14_308 = v14_303 * v14_s24;
+        let v14_309 = Self::__fma((-0.000011283525), v14_c51, 0.000008042076 * v14_s51);
+        let v14_311 = Self::__fma(0.000008042076, v14_c51, 0.000011283525 * v14_s51);
+        let v14_313 = Self::__fma(v14_c43, v14_311, -(v14_309) * v14_s43);
+        let v14_315 = Self::__fma(
+            v14_313,
+            v14_c24,
             Self::__fma(
                 -(v14_304),
-                v14_s294,
-                Self::__fma((-0.000017224704), v14_s294, 0.00000285079817622615),
+                v14_s24,
+                Self::__fma((-0.0399), v14_308, (-0.005) * v14_307),
             ),
         );
-        let v14_309 = v14_308 * v14_s297;
-        let v14_312 = Self::__fma(
-            v14_304,
-            v14_c294,
+        let v14_318 = Self::__fma(-(v14_275), v14_s43, v14_263);
+        let v14_321 = Self::__fma(v14_268, v14_c43, -v14_272);
+        let v14_323 = Self::__fma(
+            v14_321,
+            v14_c43,
+            Self::__fma(-(v14_318), v14_s43, 0.00000434097290977866),
+        );
+        let v14_324 = -v14_288 + v14_289;
+        let v14_328 = Self::__fma(v14_309, v14_c43, v14_s43 * v14_311);
+        let v14_330 = Self::__fma(0.000073053792, v14_c51, 0.0002092762955259103);
+        let v14_331 = Self::__fma(0.000036526896, v14_c51, 0.0000457773746667);
+        let v14_333 = v14_s45 * v14_s53;
+        let v14_334 = Self::__fma(0.00044856, v14_c53, 0.00101376);
+        let v14_336 = Self::__fma(v14_334, v14_c45, (-0.00044856) * v14_333);
+        let v14_337 = Self::__fma(0.0000012936, v14_c53, 0.000005669248 * v14_s53);
+        let v14_339 = Self::__fma(0.0000176458, v14_c53, 0.0000012936 * v14_s53);
+        let v14_341 = Self::__fma(
+            v14_339,
+            v14_c53,
             Self::__fma(
-                v14_306,
-                v14_s294,
-                Self::__fma(0.000034449408, v14_c294, 0.000066037292376807),
+                v14_337,
+                v14_s53,
+                Self::__fma(0.000034449408, v14_c53, 0.000066037292376807),
             ),
         );
-        let v14_314 = Self::__fma(v14_312, v14_c297, v14_309);
-        let v14_316 = Self::__fma((-0.0000012936), v14_s294, 0.000005669248 * v14_c294);
-        let v14_318 = Self::__fma((-0.0000176458), v14_s294, 0.0000012936 * v14_c294);
-        let v14_320 = Self::__fma(
-            -(v14_s294),
-            v14_318,
-            Self::__fma(v14_316, v14_c294, 0.0000266287347075153),
-        );
-        let v14_322 = v14_308 * v14_c297;
-        let v14_323 = Self::__fma(v14_320, v14_s297, v14_322);
-        let v14_325 = Self::__fma(
-            v14_323,
-            v14_c297,
+        let v14_345 = Self::__fma(
+            v14_337,
+            v14_c53,
             Self::__fma(
-                -(v14_314),
-                v14_s297,
-                Self::__fma((-0.054), v14_303, 0.0000042343545689576),
+                -(v14_339),
+                v14_s53,
+                Self::__fma((-0.000017224704), v14_s53, 0.00000285079817622615),
             ),
         );
-        let v14_330 = v14_s294 * v14_s297;
-        let v14_332 = Self::__fma(v14_296, v14_c297, (-0.00044856) * v14_330);
-        let v14_334 = Self::__fma(
-            v14_323,
-            v14_s297,
+        let v14_346 = v14_s45 * v14_345;
+        let v14_347 = Self::__fma(v14_341, v14_c45, v14_346);
+        let v14_349 = v14_c45 * v14_345;
+        let v14_350 = Self::__fma(0.0000012936, v14_c53, (-0.0000176458) * v14_s53);
+        let v14_352 = Self::__fma(0.000005669248, v14_c53, (-0.0000012936) * v14_s53);
+        let v14_354 = Self::__fma(
+            v14_352,
+            v14_c53,
+            Self::__fma(-(v14_350), v14_s53, 0.0000266287347075153),
+        );
+        let v14_356 = Self::__fma(v14_354, v14_s45, v14_349);
+        let v14_358 = Self::__fma(
+            v14_356,
+            v14_s45,
             Self::__fma(
-                v14_c297,
-                v14_314,
-                Self::__fma(0.108, v14_332, 0.0002613732875979549),
+                v14_c45,
+                v14_347,
+                Self::__fma(0.108, v14_336, 0.0002613732875979549),
             ),
         );
-        let v14_337 = Self::__fma(-(v14_334), v14_s326, v14_325 * v14_c326);
-        let v14_341 = Self::__fma(-(v14_312), v14_s297, v14_322);
-        let v14_344 = Self::__fma(v14_320, v14_c297, -v14_309);
-        let v14_346 = Self::__fma(
-            v14_344,
-            v14_c297,
-            Self::__fma(-(v14_341), v14_s297, 0.0000796647061621031),
+        let v14_362 = v14_c45 * v14_s53;
+        let v14_363 = Self::__fma(v14_334, v14_s45, 0.00044856 * v14_362);
+        let v14_365 = Self::__fma(
+            v14_356,
+            v14_c45,
+            Self::__fma(
+                -(v14_s45),
+                v14_347,
+                Self::__fma((-0.054), v14_363, 0.0000042343545689576),
+            ),
         );
-        let v14_348 = Self::__fma(v14_346, v14_c326, -(v14_325) * v14_s326);
-        let v14_350 = Self::__fma(
-            v14_348,
-            v14_c326,
-            Self::__fma(-(v14_337), v14_s326, 0.00000101666658333),
+        let v14_367 = Self::__fma(v14_c26, v14_365, -(v14_s26) * v14_358);
+        let v14_370 = Self::__fma(-(v14_341), v14_s45, v14_349);
+        let v14_373 = Self::__fma(v14_354, v14_c45, -v14_346);
+        let v14_375 = Self::__fma(
+            v14_373,
+            v14_c45,
+            Self::__fma(-(v14_370), v14_s45, 0.0000796647061621031),
         );
-        let v14_351 = Self::__fma(
-            0.0000017622,
-            v14_s294,
-            Self::__fma(0.000001255968, v14_c294, 0.0000054115225794551),
+        let v14_378 = Self::__fma(-(v14_s26), v14_365, v14_c26 * v14_375);
+        let v14_380 = Self::__fma(
+            v14_378,
+            v14_c26,
+            Self::__fma(-(v14_367), v14_s26, 0.00000101666658333),
         );
-        let v14_352 = v14_351 * v14_c297;
-        let v14_353 = Self::__fma(
-            (-0.000001255968),
-            v14_s294,
-            Self::__fma(0.0000017622, v14_c294, 0.00000793657186922407),
-        );
-        let v14_354 = v14_353 * v14_s297;
-        let v14_355 = v14_352 + v14_354 + 0.0000148386162019941;
-        let v14_357 = v14_351 * v14_s297;
-        let v14_358 = v14_353 * v14_c297;
-        let v14_359 = -v14_357 + v14_358 + 0.0000214347646011766;
-        let v14_361 = Self::__fma(-(v14_359), v14_c326, v14_355 * v14_s326);
-        let v14_363 = v14_352 + v14_354;
-        let v14_365 = v14_357 - v14_358;
-        let v14_367 = Self::__fma(v14_365, v14_c326, v14_363 * v14_s326);
-        let v14_369 = Self::__fma(0.000001255968, v14_s294, (-0.0000017622) * v14_c294);
-        let v14_371 = Self::__fma(0.0000017622, v14_s294, 0.000001255968 * v14_c294);
-        let v14_373 = Self::__fma(v14_371, v14_c297, -(v14_369) * v14_s297);
-        let v14_377 = Self::__fma(v14_369, v14_c297, v14_371 * v14_s297);
-        let v14_379 = Self::__fma(v14_377, v14_c326, v14_s326 * v14_373);
         let v14_381 = Self::__fma(
-            0.108,
-            v14_332,
-            Self::__fma(0.000034449408, v14_c294, 0.0002795643264997944),
+            0.000001255968,
+            v14_c53,
+            Self::__fma(0.0000017622, v14_s53, 0.0000054115225794551),
         );
-        let v14_382 = Self::__fma(
-            0.054,
-            v14_332,
-            Self::__fma(0.000034449408, v14_c294, 0.0000704938774427206),
+        let v14_382 = v14_381 * v14_c45;
+        let v14_383 = Self::__fma(
+            0.0000017622,
+            v14_c53,
+            Self::__fma((-0.000001255968), v14_s53, 0.00000793657186922407),
         );
-        let v14_383 = v14_c294 * v14_c297;
-        let v14_384 = Self::__fma(0.00044856, v14_383, (-0.00044856) * v14_330);
-        let v14_385 = Self::__fma(
+        let v14_384 = v14_383 * v14_s45;
+        let v14_385 = v14_382 + v14_384 + 0.0000148386162019941;
+        let v14_387 = v14_381 * v14_s45;
+        let v14_388 = v14_383 * v14_c45;
+        let v14_389 = -v14_387 + v14_388 + 0.0000214347646011766;
+        let v14_391 = Self::__fma(-(v14_389), v14_c26, v14_s26 * v14_385);
+        let v14_393 = v14_382 + v14_384;
+        let v14_395 = v14_387 - v14_388;
+        let v14_397 = Self::__fma(v14_395, v14_c26, v14_393 * v14_s26);
+        let v14_399 = Self::__fma((-0.0000017622), v14_c53, 0.000001255968 * v14_s53);
+        let v14_401 = Self::__fma(0.000001255968, v14_c53, 0.0000017622 * v14_s53);
+        let v14_403 = Self::__fma(v14_c45, v14_401, -(v14_399) * v14_s45);
+        let v14_407 = Self::__fma(v14_399, v14_c45, v14_s45 * v14_401);
+        let v14_409 = Self::__fma(v14_407, v14_c26, v14_403 * v14_s26);
+        let v14_411 = Self::__fma(
+            0.000034449408,
+            v14_c53,
+            Self::__fma(0.108, v14_336, 0.0002795643264997944),
+        );
+        let v14_412 = Self::__fma(
+            0.000034449408,
+            v14_c53,
+            Self::__fma(0.054, v14_336, 0.0000704938774427206),
+        );
+        let v14_413 = v14_c45 * v14_c53;
+        let v14_414 = Self::__fma(0.00044856, v14_413, (-0.00044856) * v14_333);
+        let v14_415 = Self::__fma(
             0.000017224704,
-            v14_c294,
-            Self::__fma(0.054, v14_384, 0.000016593864),
+            v14_c53,
+            Self::__fma(0.054, v14_414, 0.000016593864),
         );
-        let v14_386 = Self::__fma(0.000034449408, v14_c294, 0.0000704938774427206);
-        let v14_387 = Self::__fma(0.000017224704, v14_c294, 0.000016593864);
-        let v14_16019 = qd[2] * qd[2] * v14_93;
-        let v14_16020 = v14_381 * qd[13] * qd[13];
-        let v14_16030 = qd[7] * qd[7];
-        let v14_16032 = qd[0] * qd[0] * v14_56;
-        let v14_16033 = qd[8] * qd[8] * v14_256;
-        let v14_16039 = v14_287 * qd[9] * qd[9];
-        let v14_16040 = qd[1] * qd[1] * v14_88;
-        let v14_16041 = qd[12] * qd[12] * v14_350;
-        let v14_16042 = qd[6] * qd[6] * v14_197;
-        let v14_16044 = qd[5] * qd[5] * v14_190;
-        let v14_16046 = qd[4] * qd[4] * v14_150;
-        let v14_16051 = qd[11] * qd[11];
-        let v14_16052 = qd[14] * qd[14] * v14_386;
-        let v14_16053 = qd[3] * qd[3];
-        let v14_16055 = qd[15] * qd[15];
-        let v14_16058 = qd[10] * qd[10] * v14_292;
-        let v14_16059_0 = Self::__fma(
+        let v14_416 = Self::__fma(0.000034449408, v14_c53, 0.0000704938774427206);
+        let v14_417 = Self::__fma(0.000017224704, v14_c53, 0.000016593864);
+        let v14_418 = Self::__fma(0.00044856, v14_c55, 0.00101376);
+        let v14_420 = v14_s55 * v14_c47;
+        let v14_421 = Self::__fma(v14_418, v14_s47, 0.00044856 * v14_420);
+        let v14_422 = Self::__fma(0.0000012936, v14_s55, 0.0000176458 * v14_c55);
+        let v14_424 = Self::__fma(0.000005669248, v14_s55, 0.0000012936 * v14_c55);
+        let v14_426 = Self::__fma(
+            v14_424,
+            v14_c55,
+            Self::__fma(
+                -(v14_422),
+                v14_s55,
+                Self::__fma((-0.000017224704), v14_s55, 0.00000285079817622615),
+            ),
+        );
+        let v14_427 = v14_426 * v14_s47;
+        let v14_430 = Self::__fma(
+            v14_422,
+            v14_c55,
+            Self::__fma(
+                v14_424,
+                v14_s55,
+                Self::__fma(0.000034449408, v14_c55, 0.000066037292376807),
+            ),
+        );
+        let v14_432 = Self::__fma(v14_430, v14_c47, v14_427);
+        let v14_434 = Self::__fma((-0.0000012936), v14_s55, 0.000005669248 * v14_c55);
+        let v14_436 = Self::__fma((-0.0000176458), v14_s55, 0.0000012936 * v14_c55);
+        let v14_438 = Self::__fma(
+            -(v14_s55),
+            v14_436,
+            Self::__fma(v14_434, v14_c55, 0.0000266287347075153),
+        );
+        let v14_440 = v14_426 * v14_c47;
+        let v14_441 = Self::__fma(v14_438, v14_s47, v14_440);
+        let v14_443 = Self::__fma(
+            v14_441,
+            v14_c47,
+            Self::__fma(
+                -(v14_432),
+                v14_s47,
+                Self::__fma((-0.054), v14_421, 0.0000042343545689576),
+            ),
+        );
+        let v14_446 = v14_s55 * v14_s47;
+        let v14_448 = Self::__fma(v14_418, v14_c47, (-0.00044856) * v14_446);
+        let v14_450 = Self::__fma(
+            v14_441,
+            v14_s47,
+            Self::__fma(
+                v14_c47,
+                v14_432,
+                Self::__fma(0.108, v14_448, 0.0002613732875979549),
+            ),
+        );
+        let v14_452 = Self::__fma(-(v14_450), v14_s28, v14_443 * v14_c28);
+        let v14_456 = Self::__fma(-(v14_430), v14_s47, v14_440);
+        let v14_459 = Self::__fma(v14_438, v14_c47, -v14_427);
+        let v14_461 = Self::__fma(
+            v14_459,
+            v14_c47,
+            Self::__fma(-(v14_456), v14_s47, 0.0000796647061621031),
+        );
+        let v14_463 = Self::__fma(v14_461, v14_c28, -(v14_443) * v14_s28);
+        let v14_465 = Self::__fma(
+            v14_463,
+            v14_c28,
+            Self::__fma(-(v14_452), v14_s28, 0.00000101666658333),
+        );
+        let v14_466 = Self::__fma(
+            0.0000017622,
+            v14_s55,
+            Self::__fma(0.000001255968, v14_c55, 0.0000054115225794551),
+        );
+        let v14_467 = v14_466 * v14_c47;
+        let v14_468 = Self::__fma(
+            (-0.000001255968),
+            v14_s55,
+            Self::__fma(0.0000017622, v14_c55, 0.00000793657186922407),
+        );
+        let v14_469 = v14_468 * v14_s47;
+        let v14_470 = v14_467 + v14_469 + 0.0000148386162019941;
+        let v14_472 = v14_466 * v14_s47;
+        let v14_473 = v14_468 * v14_c47;
+        let v14_474 = -v14_472 + v14_473 + 0.0000214347646011766;
+        let v14_476 = Self::__fma(-(v14_474), v14_c28, v14_470 * v14_s28);
+        let v14_478 = v14_467 + v14_469;
+        let v14_480 = v14_472 - v14_473;
+        let v14_482 = Self::__fma(v14_480, v14_c28, v14_478 * v14_s28);
+        let v14_484 = Self::__fma(0.000001255968, v14_s55, (-0.0000017622) * v14_c55);
+        let v14_486 = Self::__fma(0.0000017622, v14_s55, 0.000001255968 * v14_c55);
+        let v14_488 = Self::__fma(v14_486, v14_c47, -(v14_484) * v14_s47);
+        let v14_492 = Self::__fma(v14_484, v14_c47, v14_486 * v14_s47);
+        let v14_494 = Self::__fma(v14_492, v14_c28, v14_s28 * v14_488);
+        let v14_496 = Self::__fma(
+            0.108,
+            v14_448,
+            Self::__fma(0.000034449408, v14_c55, 0.0002795643264997944),
+        );
+        let v14_497 = Self::__fma(
+            0.054,
+            v14_448,
+            Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206),
+        );
+        let v14_498 = v14_c55 * v14_c47;
+        let v14_499 = Self::__fma(0.00044856, v14_498, (-0.00044856) * v14_446);
+        let v14_500 = Self::__fma(
+            0.000017224704,
+            v14_c55,
+            Self::__fma(0.054, v14_499, 0.000016593864),
+        );
+        let v14_501 = Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206);
+        let v14_502 = Self::__fma(0.000017224704, v14_c55, 0.000016593864);
+        let v14_16546 = qd[2] * qd[2] * v14_235;
+        let v14_16547 = v14_496 * qd[13] * qd[13];
+        let v14_16557 = qd[7] * qd[7];
+        let v14_16559 = qd[0] * qd[0] * v14_199;
+        let v14_16560 = qd[8] * qd[8] * v14_380;
+        let v14_16566 = v14_411 * qd[9] * qd[9];
+        let v14_16567 = qd[1] * qd[1] * v14_230;
+        let v14_16568 = qd[12] * qd[12] * v14_465;
+        let v14_16569 = qd[6] * qd[6] * v14_330;
+        let v14_16571 = qd[5] * qd[5] * v14_323;
+        let v14_16573 = qd[4] * qd[4] * v14_283;
+        let v14_16578 = qd[11] * qd[11];
+        let v14_16579 = qd[14] * qd[14] * v14_501;
+        let v14_16580 = qd[3] * qd[3];
+        let v14_16582 = qd[15] * qd[15];
+        let v14_16585 = qd[10] * qd[10] * v14_416;
+        let v14_16586_0 = Self::__fma(
             -(qd[14] * qd[12]),
-            v14_367,
+            v14_482,
             Self::__fma(
                 -(qd[5] * qd[4]),
-                v14_160,
+                v14_293,
                 Self::__fma(
-                    qd[1] * v14_92,
+                    qd[1] * v14_234,
                     qd[3],
                     Self::__fma(
-                        -(qd[8] * v14_273),
+                        -(qd[8] * v14_397),
                         qd[10],
                         Self::__fma(
                             qd[2] * qd[3],
-                            v14_94,
+                            v14_236,
                             Self::__fma(
-                                -(qd[12] * v14_361),
+                                -(qd[12] * v14_476),
                                 qd[13],
                                 Self::__fma(
                                     qd[15] * qd[13],
-                                    v14_385,
+                                    v14_500,
                                     Self::__fma(
                                         qd[11] * qd[9],
-                                        v14_291,
+                                        v14_415,
                                         Self::__fma(
-                                            -(qd[0] * v14_85),
+                                            -(qd[0] * v14_228),
                                             qd[3],
                                             Self::__fma(
                                                 -(qd[0] * qd[2]),
-                                                v14_73,
+                                                v14_216,
                                                 Self::__fma(
                                                     qd[6] * qd[7],
-                                                    v14_198,
+                                                    v14_331,
                                                     Self::__fma(
                                                         -(qd[7] * qd[4]),
-                                                        v14_182,
+                                                        v14_315,
                                                         Self::__fma(
                                                             qd[14] * qd[15],
-                                                            v14_387,
+                                                            v14_502,
                                                             Self::__fma(
-                                                                qd[14] * v14_382,
+                                                                qd[14] * v14_497,
                                                                 qd[13],
                                                                 Self::__fma(
                                                                     -(qd[0] * qd[1]),
-                                                                    v14_67,
+                                                                    v14_210,
                                                                     Self::__fma(
                                                                         0.5,
-                                                                        v14_16042,
+                                                                        v14_16569,
                                                                         Self::__fma(
                                                                             0.5,
-                                                                            v14_16041,
+                                                                            v14_16568,
                                                                             Self::__fma(
                                                                                 0.5,
-                                                                                v14_16040,
+                                                                                v14_16567,
                                                                                 Self::__fma(
                                                                                     0.5,
-                                                                                    v14_16039,
+                                                                                    v14_16566,
                                                                                     Self::__fma(
                                                                                         0.5,
-                                                                                        v14_16033,
+                                                                                        v14_16560,
                                                                                         Self::__fma(
                                                                                             0.5,
-                                                                                            v14_16032,
+                                                                                            v14_16559,
                                                                                             Self::__fma(
                                                                                                 0.00002288868733335,
-                                                                                                v14_16030,
-                                                                                                Self::__fma(0.5, v14_16020, 0.5 * v14_16019),
+                                                                                                v14_16557,
+                                                                                                Self::__fma(0.5, v14_16547, 0.5 * v14_16546),
                                                                                             ),
                                                                                         ),
                                                                                     ),
@@ -16506,49 +16036,49 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16059_1 = Self::__fma(
+        let v14_16586_1 = Self::__fma(
             qd[10] * qd[11],
-            v14_293,
+            v14_417,
             Self::__fma(
                 qd[10] * qd[9],
-                v14_288,
+                v14_412,
                 Self::__fma(
                     -(qd[6] * qd[4]),
-                    v14_167,
+                    v14_300,
                     Self::__fma(
                         -(qd[6] * qd[5]),
-                        v14_191,
+                        v14_324,
                         Self::__fma(
                             -(qd[7] * qd[5]),
-                            v14_195,
+                            v14_328,
                             Self::__fma(
                                 qd[1] * qd[2],
-                                v14_89,
+                                v14_231,
                                 Self::__fma(
                                     -(qd[8] * qd[11]),
-                                    v14_285,
+                                    v14_409,
                                     Self::__fma(
-                                        -(qd[8] * v14_267),
+                                        -(qd[8] * v14_391),
                                         qd[9],
                                         Self::__fma(
                                             -(qd[15] * qd[12]),
-                                            v14_379,
+                                            v14_494,
                                             Self::__fma(
                                                 0.5,
-                                                v14_16058,
+                                                v14_16585,
                                                 Self::__fma(
                                                     0.000008296932,
-                                                    v14_16055,
+                                                    v14_16582,
                                                     Self::__fma(
                                                         0.000008296932,
-                                                        v14_16053,
+                                                        v14_16580,
                                                         Self::__fma(
                                                             0.5,
-                                                            v14_16052,
+                                                            v14_16579,
                                                             Self::__fma(
                                                                 0.000008296932,
-                                                                v14_16051,
-                                                                Self::__fma(0.5, v14_16046, 0.5 * v14_16044),
+                                                                v14_16578,
+                                                                Self::__fma(0.5, v14_16573, 0.5 * v14_16571),
                                                             ),
                                                         ),
                                                     ),
@@ -16563,8 +16093,8 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16059 = v14_16059_0 + v14_16059_1 + 0.0;
-        <::nalgebra::SVector<f64, 1>>::from([v14_16059])
+        let v14_16586 = v14_16586_0 + v14_16586_1 + 0.0;
+        <::nalgebra::SVector<f64, 1>>::from([v14_16586])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -16574,198 +16104,198 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s2, v15_s4, v15_s96], [v15_c0, v15_c2, v15_c4, v15_c96]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[6],
-        ]);
-        let (
-            [v15_s98,
-            v15_s108,
-            v15_s200,
-            v15_s202,
-            ],
-            [v15_c98,
-            v15_c108,
-            v15_c200,
-            v15_c202,
-            ],
-        ) = Self::__sin_cos4([q[7], q[5], q[9], q[10]]);
-        let (
-            [v15_s204,
-            v15_s294,
-            v15_s297,
-            v15_s326,
-            ],
-            [v15_c204,
-            v15_c294,
-            v15_c297,
-            v15_c326,
-            ],
-        ) = Self::__sin_cos4([q[11], q[15], q[14], q[13]]);
-        let ([v15_s574, v15_s695, v15_s1024, _], [v15_c574, v15_c695, v15_c1024, _]) = Self::__sin_cos4([
+        let ([v15_s3, v15_s5, v15_s9, v15_s22], [v15_c3, v15_c5, v15_c9, v15_c22]) = Self::__sin_cos4([
             q[0],
             q[4],
             q[12],
+            q[1],
+        ]);
+        let (
+            [v15_s24,
+            v15_s26,
+            v15_s28,
+            v15_s41,
+            ],
+            [v15_c24,
+            v15_c26,
+            v15_c28,
+            v15_c41,
+            ],
+        ) = Self::__sin_cos4([q[5], q[9], q[13], q[2]]);
+        let (
+            [v15_s43,
+            v15_s45,
+            v15_s47,
+            v15_s49,
+            ],
+            [v15_c43,
+            v15_c45,
+            v15_c47,
+            v15_c49,
+            ],
+        ) = Self::__sin_cos4([q[6], q[10], q[14], q[3]]);
+        let ([v15_s51, v15_s53, v15_s55, _], [v15_c51, v15_c53, v15_c55, _]) = Self::__sin_cos4([
+            q[7],
+            q[11],
+            q[15],
             0.0,
         ]);
-        let v15_699 = v15_c695 * (-0.08715574180663972);
-        let v15_706 = v15_s695 * (-0.08715574180663972);
-        let v15_6695 = Self::__fma(v15_s202, v15_s200, -(v15_c200) * v15_c202);
-        let v15_6701 = Self::__fma(-(v15_c200), v15_s202, -(v15_c202) * v15_s200);
-        let v15_6715 = Self::__fma(v15_6695, v15_c204, -(v15_6701) * v15_s204);
-        let v15_13908 = Self::__fma(
-            0.08715574269813088 * v15_c326,
-            v15_s1024,
-            -(0.9961946980960786) * v15_s326,
+        let v15_798 = v15_c5 * (-0.08715574180663972);
+        let v15_803 = v15_s5 * (-0.08715574180663972);
+        let v15_6763 = Self::__fma(v15_s45, v15_s26, -(v15_c26) * v15_c45);
+        let v15_6769 = Self::__fma(-(v15_c26), v15_s45, -(v15_c45) * v15_s26);
+        let v15_6783 = Self::__fma(v15_6763, v15_c53, -(v15_6769) * v15_s53);
+        let v15_14437 = Self::__fma(
+            0.08715574269813088 * v15_c28,
+            v15_s9,
+            -(0.9961946980960786) * v15_s28,
         );
-        let v15_13910 = Self::__fma(
-            -(0.08715574269813088 * v15_s326),
-            v15_s1024,
-            -(0.9961946980960786) * v15_c326,
+        let v15_14439 = Self::__fma(
+            -(0.08715574269813088 * v15_s28),
+            v15_s9,
+            -(0.9961946980960786) * v15_c28,
         );
-        let v15_13912 = Self::__fma(v15_13910, v15_s297, v15_c297 * v15_13908);
-        let v15_13916 = Self::__fma(v15_13910, v15_c297, -(v15_s297) * v15_13908);
-        let v15_13921 = Self::__fma(-(v15_s294), v15_13912, v15_13916 * v15_c294);
-        let v15_15968 = Self::__fma(
+        let v15_14441 = Self::__fma(v15_14439, v15_s47, v15_c47 * v15_14437);
+        let v15_14445 = Self::__fma(v15_14439, v15_c47, -(v15_s47) * v15_14437);
+        let v15_14450 = Self::__fma(-(v15_s55), v15_14441, v15_14445 * v15_c55);
+        let v15_16495 = Self::__fma(
             -(0.9961946980960786),
-            v15_s0,
-            -(v15_s574 * 0.08715574269813088) * v15_c0,
+            v15_s22,
+            -(v15_s3 * 0.08715574269813088) * v15_c22,
         );
-        let v15_15970 = Self::__fma(
-            v15_s574 * 0.08715574269813088,
-            v15_s0,
-            -(0.9961946980960786) * v15_c0,
+        let v15_16497 = Self::__fma(
+            v15_s3 * 0.08715574269813088,
+            v15_s22,
+            -(0.9961946980960786) * v15_c22,
         );
-        let v15_15974 = Self::__fma(v15_s2, v15_15970, v15_15968 * v15_c2);
-        let v15_15978 = Self::__fma(v15_15970, v15_c2, -(v15_s2) * v15_15968);
-        let v15_15986 = Self::__fma(v15_15978, v15_c4, -(v15_15974) * v15_s4);
-        let v15_15989 = Self::__fma(
-            v15_c108,
+        let v15_16501 = Self::__fma(v15_s41, v15_16497, v15_16495 * v15_c41);
+        let v15_16505 = Self::__fma(v15_16497, v15_c41, -(v15_s41) * v15_16495);
+        let v15_16513 = Self::__fma(v15_16505, v15_c49, -(v15_16501) * v15_s49);
+        let v15_16516 = Self::__fma(
+            v15_c24,
             0.996194698174074,
-            -(v15_s695 * (-0.08715574180663972)) * v15_s108,
+            -(v15_s5 * (-0.08715574180663972)) * v15_s24,
         );
-        let v15_15994 = Self::__fma(
-            -(v15_c695 * (-0.08715574180663972)),
-            v15_s96,
-            v15_c96 * v15_15989,
+        let v15_16521 = Self::__fma(
+            -(v15_c5 * (-0.08715574180663972)),
+            v15_s43,
+            v15_c43 * v15_16516,
         );
-        let v15_15997 = Self::__fma(
-            -(v15_c695 * (-0.08715574180663972)),
-            v15_c96,
-            -(v15_s96) * v15_15989,
+        let v15_16524 = Self::__fma(
+            -(v15_c5 * (-0.08715574180663972)),
+            v15_c43,
+            -(v15_s43) * v15_16516,
         );
-        let v15_16005 = Self::__fma(v15_15997, v15_c98, -(v15_s98) * v15_15994);
-        let v15_16060 = Self::__fma(
+        let v15_16532 = Self::__fma(v15_16524, v15_c51, -(v15_s51) * v15_16521);
+        let v15_16587 = Self::__fma(
             0.0164,
             0.9961946980960786,
-            Self::__fma((-0.054), v15_15970, (-0.001542)),
+            Self::__fma((-0.054), v15_16497, (-0.001542)),
         );
-        let v15_16061 = Self::__fma(
+        let v15_16588 = Self::__fma(
             (-0.054),
-            v15_13910,
+            v15_14439,
             Self::__fma(
                 0.0164,
                 0.9961946980960786,
                 Self::__fma(
                     (-0.0384),
-                    v15_13916,
-                    Self::__fma((-0.01699090909090909), v15_13921, (-0.001542)),
+                    v15_14445,
+                    Self::__fma((-0.01699090909090909), v15_14450, (-0.001542)),
                 ),
             ),
         );
-        let v15_16062 = Self::__fma(0.054, v15_c200, 0.0171);
-        let v15_16063 = Self::__fma(
+        let v15_16589 = Self::__fma(0.054, v15_c26, 0.0171);
+        let v15_16590 = Self::__fma(
             (-0.005),
-            v15_706,
+            v15_803,
             Self::__fma(
                 (-0.027),
                 0.996194698174074,
                 Self::__fma(
                     (-0.012781294964028777),
-                    v15_16005,
+                    v15_16532,
                     Self::__fma(
                         0.0576,
-                        v15_699,
-                        Self::__fma((-0.0514), v15_15997, (-0.045987)),
+                        v15_798,
+                        Self::__fma((-0.0514), v15_16524, (-0.045987)),
                     ),
                 ),
             ),
         );
-        let v15_16064 = Self::__fma(
+        let v15_16591 = Self::__fma(
             (-0.005),
-            v15_706,
+            v15_803,
             Self::__fma(
                 (-0.027),
                 0.996194698174074,
-                Self::__fma(0.0399, v15_699, (-0.045987)),
+                Self::__fma(0.0399, v15_798, (-0.045987)),
             ),
         );
-        let v15_16065 = Self::__fma(
+        let v15_16592 = Self::__fma(
             (-0.054),
-            v15_13910,
+            v15_14439,
             Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
         );
-        let v15_16066 = Self::__fma(
+        let v15_16593 = Self::__fma(
             (-0.005),
-            v15_706,
+            v15_803,
             Self::__fma(
                 (-0.027),
                 0.996194698174074,
-                Self::__fma(0.0576, v15_699, (-0.045987)),
+                Self::__fma(0.0576, v15_798, (-0.045987)),
             ),
         );
-        let v15_16068 = Self::__fma(
+        let v15_16595 = Self::__fma(
             (-0.0384),
-            v15_6695,
+            v15_6763,
             Self::__fma(
                 0.054,
-                v15_c200,
-                Self::__fma((-0.01699090909090909), v15_6715, 0.0171),
+                v15_c26,
+                Self::__fma((-0.01699090909090909), v15_6783, 0.0171),
             ),
         );
-        let v15_16069 = Self::__fma(
+        let v15_16596 = Self::__fma(
             0.0164,
             0.9961946980960786,
             Self::__fma(
                 (-0.0384),
-                v15_15978,
+                v15_16505,
                 Self::__fma(
                     (-0.054),
-                    v15_15970,
-                    Self::__fma((-0.01699090909090909), v15_15986, (-0.001542)),
+                    v15_16497,
+                    Self::__fma((-0.01699090909090909), v15_16513, (-0.001542)),
                 ),
             ),
         );
-        let v15_16070 = Self::__fma(
+        let v15_16597 = Self::__fma(
             0.258984,
-            v15_16069,
+            v15_16596,
             Self::__fma(
                 0.258984,
-                v15_16068,
+                v15_16595,
                 Self::__fma(
                     1.2753,
                     0.01479559304877569,
                     Self::__fma(
                         0.37278,
-                        v15_16066,
+                        v15_16593,
                         Self::__fma(
                             0.348255,
-                            v15_16065,
+                            v15_16592,
                             Self::__fma(
                                 0.116739,
-                                v15_16064,
+                                v15_16591,
                                 Self::__fma(
                                     0.545436,
-                                    v15_16063,
+                                    v15_16590,
                                     Self::__fma(
                                         0.348255,
-                                        v15_16062,
+                                        v15_16589,
                                         Self::__fma(
                                             0.258984,
-                                            v15_16061,
-                                            Self::__fma(0.348255, v15_16060, 0.002685577752),
+                                            v15_16588,
+                                            Self::__fma(0.348255, v15_16587, 0.002685577752),
                                         ),
                                     ),
                                 ),
@@ -16775,7 +16305,7 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_16070])
+        <::nalgebra::SVector<f64, 1>>::from([v15_16597])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, in one pass.
@@ -16787,1162 +16317,1172 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 1>) {
-        let ([v16_s0, v16_s2, v16_s4, v16_s96], [v16_c0, v16_c2, v16_c4, v16_c96]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[6],
-        ]);
-        let (
-            [v16_s98,
-            v16_s108,
-            v16_s200,
-            v16_s202,
-            ],
-            [v16_c98,
-            v16_c108,
-            v16_c200,
-            v16_c202,
-            ],
-        ) = Self::__sin_cos4([q[7], q[5], q[9], q[10]]);
-        let (
-            [v16_s204,
-            v16_s294,
-            v16_s297,
-            v16_s326,
-            ],
-            [v16_c204,
-            v16_c294,
-            v16_c297,
-            v16_c326,
-            ],
-        ) = Self::__sin_cos4([q[11], q[15], q[14], q[13]]);
-        let ([v16_s574, v16_s695, v16_s1024, _], [v16_c574, v16_c695, v16_c1024, _]) = Self::__sin_cos4([
+        let ([v16_s3, v16_s5, v16_s9, v16_s22], [v16_c3, v16_c5, v16_c9, v16_c22]) = Self::__sin_cos4([
             q[0],
             q[4],
             q[12],
+            q[1],
+        ]);
+        let (
+            [v16_s24,
+            v16_s26,
+            v16_s28,
+            v16_s41,
+            ],
+            [v16_c24,
+            v16_c26,
+            v16_c28,
+            v16_c41,
+            ],
+        ) = Self::__sin_cos4([q[5], q[9], q[13], q[2]]);
+        let (
+            [v16_s43,
+            v16_s45,
+            v16_s47,
+            v16_s49,
+            ],
+            [v16_c43,
+            v16_c45,
+            v16_c47,
+            v16_c49,
+            ],
+        ) = Self::__sin_cos4([q[6], q[10], q[14], q[3]]);
+        let ([v16_s51, v16_s53, v16_s55, _], [v16_c51, v16_c53, v16_c55, _]) = Self::__sin_cos4([
+            q[7],
+            q[11],
+            q[15],
             0.0,
         ]);
-        let v16_29 = Self::__fma(0.00044856, v16_c4, 0.00101376);
-        let v16_31 = v16_s2 * v16_s4;
-        let v16_32 = Self::__fma(v16_29, v16_c2, (-0.00044856) * v16_31);
-        let v16_38 = v16_s4 * v16_c2;
-        let v16_39 = Self::__fma(v16_s2, v16_29, 0.00044856 * v16_38);
-        let v16_57 = Self::__fma(
+        let v16_173 = Self::__fma(0.00044856, v16_c49, 0.00101376);
+        let v16_175 = v16_s41 * v16_s49;
+        let v16_176 = Self::__fma(v16_173, v16_c41, (-0.00044856) * v16_175);
+        let v16_182 = v16_s49 * v16_c41;
+        let v16_183 = Self::__fma(v16_s41, v16_173, 0.00044856 * v16_182);
+        let v16_200 = Self::__fma(
             (-0.000001255968),
-            v16_s4,
-            Self::__fma(0.0000017622, v16_c4, 0.00000793657186922407),
+            v16_s49,
+            Self::__fma(0.0000017622, v16_c49, 0.00000793657186922407),
         );
-        let v16_58 = v16_57 * v16_c2;
-        let v16_59 = Self::__fma(
+        let v16_201 = v16_200 * v16_c41;
+        let v16_202 = Self::__fma(
             0.0000017622,
-            v16_s4,
-            Self::__fma(0.000001255968, v16_c4, 0.0000054115225794551),
+            v16_s49,
+            Self::__fma(0.000001255968, v16_c49, 0.0000054115225794551),
         );
-        let v16_60 = v16_s2 * v16_59;
-        let v16_61 = v16_58 - v16_60 + 0.0000214347646011766;
-        let v16_63 = v16_59 * v16_c2;
-        let v16_64 = v16_s2 * v16_57;
-        let v16_65 = v16_63 + v16_64 + 0.0000148386162019941;
-        let v16_67 = Self::__fma(v16_65, v16_s0, -(v16_61) * v16_c0);
-        let v16_68 = -(v16_67);
-        let v16_69 = -v16_58 + v16_60;
-        let v16_71 = v16_63 + v16_64;
-        let v16_73 = Self::__fma(v16_71, v16_s0, v16_69 * v16_c0);
-        let v16_74 = -(v16_73);
-        let v16_75 = Self::__fma(0.0000017622, v16_s4, 0.000001255968 * v16_c4);
-        let v16_77 = Self::__fma(0.000001255968, v16_s4, (-0.0000017622) * v16_c4);
-        let v16_79 = Self::__fma(v16_77, v16_c2, v16_s2 * v16_75);
-        let v16_83 = Self::__fma(v16_75, v16_c2, -(v16_s2) * v16_77);
-        let v16_85 = Self::__fma(v16_83, v16_s0, v16_79 * v16_c0);
-        let v16_86 = -(v16_85);
-        let v16_88 = Self::__fma(
+        let v16_203 = v16_s41 * v16_202;
+        let v16_204 = v16_201 - v16_203 + 0.0000214347646011766;
+        let v16_206 = v16_202 * v16_c41;
+        let v16_207 = v16_s41 * v16_200;
+        let v16_208 = v16_206 + v16_207 + 0.0000148386162019941;
+        let v16_210 = Self::__fma(v16_208, v16_s22, -(v16_204) * v16_c22);
+        let v16_211 = -(v16_210);
+        let v16_212 = -v16_201 + v16_203;
+        let v16_214 = v16_206 + v16_207;
+        let v16_216 = Self::__fma(v16_214, v16_s22, v16_212 * v16_c22);
+        let v16_217 = -(v16_216);
+        let v16_218 = Self::__fma(0.0000017622, v16_s49, 0.000001255968 * v16_c49);
+        let v16_220 = Self::__fma(0.000001255968, v16_s49, (-0.0000017622) * v16_c49);
+        let v16_222 = Self::__fma(v16_220, v16_c41, v16_s41 * v16_218);
+        let v16_226 = Self::__fma(v16_218, v16_c41, -(v16_s41) * v16_220);
+        let v16_228 = Self::__fma(v16_226, v16_s22, v16_222 * v16_c22);
+        let v16_229 = -(v16_228);
+        let v16_230 = Self::__fma(
             0.108,
-            v16_32,
-            Self::__fma(0.000034449408, v16_c4, 0.0002795643264997944),
+            v16_176,
+            Self::__fma(0.000034449408, v16_c49, 0.0002795643264997944),
         );
-        let v16_89 = Self::__fma(
+        let v16_231 = Self::__fma(
             0.054,
-            v16_32,
-            Self::__fma(0.000034449408, v16_c4, 0.0000704938774427206),
+            v16_176,
+            Self::__fma(0.000034449408, v16_c49, 0.0000704938774427206),
         );
-        let v16_90 = v16_c4 * v16_c2;
-        let v16_91 = Self::__fma(0.00044856, v16_90, (-0.00044856) * v16_31);
-        let v16_92 = Self::__fma(
+        let v16_232 = v16_c49 * v16_c41;
+        let v16_233 = Self::__fma(0.00044856, v16_232, (-0.00044856) * v16_175);
+        let v16_234 = Self::__fma(
             0.000017224704,
-            v16_c4,
-            Self::__fma(0.054, v16_91, 0.000016593864),
+            v16_c49,
+            Self::__fma(0.054, v16_233, 0.000016593864),
         );
-        let v16_93 = Self::__fma(0.000034449408, v16_c4, 0.0000704938774427206);
-        let v16_94 = Self::__fma(0.000017224704, v16_c4, 0.000016593864);
-        let v16_100 = Self::__fma(0.00071064, v16_c98, 0.00285784);
-        let v16_104 = v16_s98 * v16_s96;
-        let v16_106 = Self::__fma(v16_c96, v16_100, (-0.00071064) * v16_104);
-        let v16_112 = Self::__fma(
+        let v16_235 = Self::__fma(0.000034449408, v16_c49, 0.0000704938774427206);
+        let v16_236 = Self::__fma(0.000017224704, v16_c49, 0.000016593864);
+        let v16_238 = Self::__fma(0.00071064, v16_c51, 0.00285784);
+        let v16_240 = v16_s51 * v16_s43;
+        let v16_242 = Self::__fma(v16_c43, v16_238, (-0.00071064) * v16_240);
+        let v16_245 = Self::__fma(
             0.000008042076,
-            v16_c98,
-            Self::__fma(0.000011283525, v16_s98, 0.00000818299639785789),
+            v16_c51,
+            Self::__fma(0.000011283525, v16_s51, 0.00000818299639785789),
         );
-        let v16_113 = v16_112 * v16_c96;
-        let v16_114 = Self::__fma(
+        let v16_246 = v16_245 * v16_c43;
+        let v16_247 = Self::__fma(
             0.000011283525,
-            v16_c98,
-            Self::__fma((-0.000008042076), v16_s98, 0.000011844769255572),
+            v16_c51,
+            Self::__fma((-0.000008042076), v16_s51, 0.000011844769255572),
         );
-        let v16_115 = v16_114 * v16_s96;
-        let v16_116 = v16_113 + v16_115 + 0.000000795929506936549;
-        let v16_121 = v16_s98 * v16_c96;
-        let v16_122 = Self::__fma(v16_s96, v16_100, 0.00071064 * v16_121);
-        let v16_123 = v16_122 * v16_s108;
-        let v16_155 = v16_114 * v16_c96;
-        let v16_156 = v16_s96 * v16_112;
-        let v16_157 = v16_155 - v16_156 + 0.00000118904291699917;
-        let v16_159 = v16_c108 * v16_122;
-        let v16_162 = v16_106 * v16_s108;
-        let v16_163 = Self::__fma(
+        let v16_248 = v16_247 * v16_s43;
+        let v16_249 = v16_246 + v16_248 + 0.000000795929506936549;
+        let v16_254 = v16_s51 * v16_c43;
+        let v16_255 = Self::__fma(v16_s43, v16_238, 0.00071064 * v16_254);
+        let v16_256 = v16_255 * v16_s24;
+        let v16_288 = v16_247 * v16_c43;
+        let v16_289 = v16_s43 * v16_245;
+        let v16_290 = v16_288 - v16_289 + 0.00000118904291699917;
+        let v16_292 = v16_c24 * v16_255;
+        let v16_295 = v16_242 * v16_s24;
+        let v16_296 = Self::__fma(
             0.000073053792,
-            v16_c98,
-            Self::__fma(0.0177, v16_106, 0.0002092762955259103),
+            v16_c51,
+            Self::__fma(0.0177, v16_242, 0.0002092762955259103),
         );
-        let v16_165 = v16_113 + v16_115;
-        let v16_167 = Self::__fma(
-            v16_165,
-            v16_c108,
+        let v16_298 = v16_246 + v16_248;
+        let v16_300 = Self::__fma(
+            v16_298,
+            v16_c24,
             Self::__fma(
-                -(v16_163),
-                v16_s108,
-                Self::__fma((-0.005), v16_122, (-0.0399) * v16_162),
+                -(v16_296),
+                v16_s24,
+                Self::__fma((-0.005), v16_255, (-0.0399) * v16_295),
             ),
         );
-        let v16_168 = -(v16_167);
-        let v16_169 = v16_c98 * v16_c96;
-        let v16_170 = Self::__fma((-0.00071064), v16_104, 0.00071064 * v16_169);
-        let v16_171 = Self::__fma(
+        let v16_301 = -(v16_300);
+        let v16_302 = v16_c51 * v16_c43;
+        let v16_303 = Self::__fma((-0.00071064), v16_240, 0.00071064 * v16_302);
+        let v16_304 = Self::__fma(
             0.0177,
-            v16_170,
-            Self::__fma(0.000036526896, v16_c98, 0.0000457773746667),
+            v16_303,
+            Self::__fma(0.000036526896, v16_c51, 0.0000457773746667),
         );
-        let v16_173 = v16_c98 * v16_s96;
-        let v16_174 = Self::__fma(0.00071064, v16_173, 0.00071064 * v16_121);
-        let v16_175 = v16_170 * v16_s108;
-        let v16_176 = Self::__fma((-0.000011283525), v16_c98, 0.000008042076 * v16_s98);
-        let v16_178 = Self::__fma(0.000008042076, v16_c98, 0.000011283525 * v16_s98);
-        let v16_180 = Self::__fma(v16_c96, v16_178, -(v16_176) * v16_s96);
-        let v16_182 = Self::__fma(
-            v16_180,
-            v16_c108,
+        let v16_306 = v16_c51 * v16_s43;
+        let v16_307 = Self::__fma(0.00071064, v16_306, 0.00071064 * v16_254);
+        let v16_308 = v16_303 * v16_s24;
+        let v16_309 = Self::__fma((-0.000011283525), v16_c51, 0.000008042076 * v16_s51);
+        let v16_311 = Self::__fma(0.000008042076, v16_c51, 0.000011283525 * v16_s51);
+        let v16_313 = Self::__fma(v16_c43, v16_311, -(v16_309) * v16_s43);
+        let v16_315 = Self::__fma(
+            v16_313,
+            v16_c24,
             Self::__fma(
-                -(v16_171),
-                v16_s108,
-                Self::__fma((-0.0399), v16_175, (-0.005) * v16_174),
+                -(v16_304),
+                v16_s24,
+                Self::__fma((-0.0399), v16_308, (-0.005) * v16_307),
             ),
         );
-        let v16_183 = -(v16_182);
-        let v16_191 = -v16_155 + v16_156;
-        let v16_192 = -(v16_191);
-        let v16_195 = Self::__fma(v16_176, v16_c96, v16_s96 * v16_178);
-        let v16_196 = -(v16_195);
-        let v16_197 = Self::__fma(0.000073053792, v16_c98, 0.0002092762955259103);
-        let v16_198 = Self::__fma(0.000036526896, v16_c98, 0.0000457773746667);
-        let v16_206 = v16_s202 * v16_s204;
-        let v16_208 = Self::__fma(0.00044856, v16_c204, 0.00101376);
-        let v16_211 = Self::__fma(v16_208, v16_c202, (-0.00044856) * v16_206);
-        let v16_238 = v16_c202 * v16_s204;
-        let v16_239 = Self::__fma(v16_208, v16_s202, 0.00044856 * v16_238);
-        let v16_257 = Self::__fma(
-            0.000001255968,
-            v16_c204,
-            Self::__fma(0.0000017622, v16_s204, 0.0000054115225794551),
-        );
-        let v16_258 = v16_257 * v16_c202;
-        let v16_259 = Self::__fma(
-            0.0000017622,
-            v16_c204,
-            Self::__fma((-0.000001255968), v16_s204, 0.00000793657186922407),
-        );
-        let v16_260 = v16_259 * v16_s202;
-        let v16_261 = v16_258 + v16_260 + 0.0000148386162019941;
-        let v16_263 = v16_257 * v16_s202;
-        let v16_264 = v16_259 * v16_c202;
-        let v16_265 = -v16_263 + v16_264 + 0.0000214347646011766;
-        let v16_267 = Self::__fma(-(v16_265), v16_c200, v16_s200 * v16_261);
-        let v16_268 = -(v16_267);
-        let v16_269 = v16_258 + v16_260;
-        let v16_271 = v16_263 - v16_264;
-        let v16_273 = Self::__fma(v16_271, v16_c200, v16_269 * v16_s200);
-        let v16_274 = -(v16_273);
-        let v16_275 = Self::__fma((-0.0000017622), v16_c204, 0.000001255968 * v16_s204);
-        let v16_277 = Self::__fma(0.000001255968, v16_c204, 0.0000017622 * v16_s204);
-        let v16_279 = Self::__fma(v16_c202, v16_277, -(v16_275) * v16_s202);
-        let v16_283 = Self::__fma(v16_275, v16_c202, v16_s202 * v16_277);
-        let v16_285 = Self::__fma(v16_283, v16_c200, v16_279 * v16_s200);
-        let v16_286 = -(v16_285);
-        let v16_287 = Self::__fma(
-            0.000034449408,
-            v16_c204,
-            Self::__fma(0.108, v16_211, 0.0002795643264997944),
-        );
-        let v16_288 = Self::__fma(
-            0.000034449408,
-            v16_c204,
-            Self::__fma(0.054, v16_211, 0.0000704938774427206),
-        );
-        let v16_289 = v16_c202 * v16_c204;
-        let v16_290 = Self::__fma(0.00044856, v16_289, (-0.00044856) * v16_206);
-        let v16_291 = Self::__fma(
-            0.000017224704,
-            v16_c204,
-            Self::__fma(0.054, v16_290, 0.000016593864),
-        );
-        let v16_292 = Self::__fma(0.000034449408, v16_c204, 0.0000704938774427206);
-        let v16_293 = Self::__fma(0.000017224704, v16_c204, 0.000016593864);
-        let v16_296 = Self::__fma(0.00044856, v16_c294, 0.00101376);
-        let v16_302 = v16_s294 * v16_c297;
-        let v16_303 = Self::__fma(v16_296, v16_s297, 0.00044856 * v16_302);
-        let v16_330 = v16_s294 * v16_s297;
-        let v16_332 = Self::__fma(v16_296, v16_c297, (-0.00044856) * v16_330);
-        let v16_351 = Self::__fma(
-            0.0000017622,
-            v16_s294,
-            Self::__fma(0.000001255968, v16_c294, 0.0000054115225794551),
-        );
-        let v16_352 = v16_351 * v16_c297;
-        let v16_353 = Self::__fma(
-            (-0.000001255968),
-            v16_s294,
-            Self::__fma(0.0000017622, v16_c294, 0.00000793657186922407),
-        );
-        let v16_354 = v16_353 * v16_s297;
-        let v16_355 = v16_352 + v16_354 + 0.0000148386162019941;
-        let v16_357 = v16_351 * v16_s297;
-        let v16_358 = v16_353 * v16_c297;
-        let v16_359 = -v16_357 + v16_358 + 0.0000214347646011766;
-        let v16_361 = Self::__fma(-(v16_359), v16_c326, v16_355 * v16_s326);
-        let v16_362 = -(v16_361);
-        let v16_363 = v16_352 + v16_354;
-        let v16_365 = v16_357 - v16_358;
-        let v16_367 = Self::__fma(v16_365, v16_c326, v16_363 * v16_s326);
-        let v16_368 = -(v16_367);
-        let v16_369 = Self::__fma(0.000001255968, v16_s294, (-0.0000017622) * v16_c294);
-        let v16_371 = Self::__fma(0.0000017622, v16_s294, 0.000001255968 * v16_c294);
-        let v16_373 = Self::__fma(v16_371, v16_c297, -(v16_369) * v16_s297);
-        let v16_377 = Self::__fma(v16_369, v16_c297, v16_371 * v16_s297);
-        let v16_379 = Self::__fma(v16_377, v16_c326, v16_s326 * v16_373);
-        let v16_380 = -(v16_379);
+        let v16_316 = -(v16_315);
+        let v16_324 = -v16_288 + v16_289;
+        let v16_325 = -(v16_324);
+        let v16_328 = Self::__fma(v16_309, v16_c43, v16_s43 * v16_311);
+        let v16_329 = -(v16_328);
+        let v16_330 = Self::__fma(0.000073053792, v16_c51, 0.0002092762955259103);
+        let v16_331 = Self::__fma(0.000036526896, v16_c51, 0.0000457773746667);
+        let v16_333 = v16_s45 * v16_s53;
+        let v16_334 = Self::__fma(0.00044856, v16_c53, 0.00101376);
+        let v16_336 = Self::__fma(v16_334, v16_c45, (-0.00044856) * v16_333);
+        let v16_362 = v16_c45 * v16_s53;
+        let v16_363 = Self::__fma(v16_334, v16_s45, 0.00044856 * v16_362);
         let v16_381 = Self::__fma(
-            0.108,
-            v16_332,
-            Self::__fma(0.000034449408, v16_c294, 0.0002795643264997944),
+            0.000001255968,
+            v16_c53,
+            Self::__fma(0.0000017622, v16_s53, 0.0000054115225794551),
         );
-        let v16_382 = Self::__fma(
-            0.054,
-            v16_332,
-            Self::__fma(0.000034449408, v16_c294, 0.0000704938774427206),
+        let v16_382 = v16_381 * v16_c45;
+        let v16_383 = Self::__fma(
+            0.0000017622,
+            v16_c53,
+            Self::__fma((-0.000001255968), v16_s53, 0.00000793657186922407),
         );
-        let v16_383 = v16_c294 * v16_c297;
-        let v16_384 = Self::__fma(0.00044856, v16_383, (-0.00044856) * v16_330);
-        let v16_385 = Self::__fma(
+        let v16_384 = v16_383 * v16_s45;
+        let v16_385 = v16_382 + v16_384 + 0.0000148386162019941;
+        let v16_387 = v16_381 * v16_s45;
+        let v16_388 = v16_383 * v16_c45;
+        let v16_389 = -v16_387 + v16_388 + 0.0000214347646011766;
+        let v16_391 = Self::__fma(-(v16_389), v16_c26, v16_s26 * v16_385);
+        let v16_392 = -(v16_391);
+        let v16_393 = v16_382 + v16_384;
+        let v16_395 = v16_387 - v16_388;
+        let v16_397 = Self::__fma(v16_395, v16_c26, v16_393 * v16_s26);
+        let v16_398 = -(v16_397);
+        let v16_399 = Self::__fma((-0.0000017622), v16_c53, 0.000001255968 * v16_s53);
+        let v16_401 = Self::__fma(0.000001255968, v16_c53, 0.0000017622 * v16_s53);
+        let v16_403 = Self::__fma(v16_c45, v16_401, -(v16_399) * v16_s45);
+        let v16_407 = Self::__fma(v16_399, v16_c45, v16_s45 * v16_401);
+        let v16_409 = Self::__fma(v16_407, v16_c26, v16_403 * v16_s26);
+        let v16_410 = -(v16_409);
+        let v16_411 = Self::__fma(
+            0.000034449408,
+            v16_c53,
+            Self::__fma(0.108, v16_336, 0.0002795643264997944),
+        );
+        let v16_412 = Self::__fma(
+            0.000034449408,
+            v16_c53,
+            Self::__fma(0.054, v16_336, 0.0000704938774427206),
+        );
+        let v16_413 = v16_c45 * v16_c53;
+        let v16_414 = Self::__fma(0.00044856, v16_413, (-0.00044856) * v16_333);
+        let v16_415 = Self::__fma(
             0.000017224704,
-            v16_c294,
-            Self::__fma(0.054, v16_384, 0.000016593864),
+            v16_c53,
+            Self::__fma(0.054, v16_414, 0.000016593864),
         );
-        let v16_386 = Self::__fma(0.000034449408, v16_c294, 0.0000704938774427206);
-        let v16_387 = Self::__fma(0.000017224704, v16_c294, 0.000016593864);
-        let v16_388 = v16_c4 * v16_s4;
-        let v16_389 = Self::__fma(0.0000012936, v16_s4, 0.000011976552 * v16_c4);
-        let v16_391 = Self::__fma(
-            v16_389,
-            v16_c4,
+        let v16_416 = Self::__fma(0.000034449408, v16_c53, 0.0000704938774427206);
+        let v16_417 = Self::__fma(0.000017224704, v16_c53, 0.000016593864);
+        let v16_418 = Self::__fma(0.00044856, v16_c55, 0.00101376);
+        let v16_420 = v16_s55 * v16_c47;
+        let v16_421 = Self::__fma(v16_418, v16_s47, 0.00044856 * v16_420);
+        let v16_446 = v16_s55 * v16_s47;
+        let v16_448 = Self::__fma(v16_418, v16_c47, (-0.00044856) * v16_446);
+        let v16_466 = Self::__fma(
+            0.0000017622,
+            v16_s55,
+            Self::__fma(0.000001255968, v16_c55, 0.0000054115225794551),
+        );
+        let v16_467 = v16_466 * v16_c47;
+        let v16_468 = Self::__fma(
+            (-0.000001255968),
+            v16_s55,
+            Self::__fma(0.0000017622, v16_c55, 0.00000793657186922407),
+        );
+        let v16_469 = v16_468 * v16_s47;
+        let v16_470 = v16_467 + v16_469 + 0.0000148386162019941;
+        let v16_472 = v16_466 * v16_s47;
+        let v16_473 = v16_468 * v16_c47;
+        let v16_474 = -v16_472 + v16_473 + 0.0000214347646011766;
+        let v16_476 = Self::__fma(-(v16_474), v16_c28, v16_470 * v16_s28);
+        let v16_477 = -(v16_476);
+        let v16_478 = v16_467 + v16_469;
+        let v16_480 = v16_472 - v16_473;
+        let v16_482 = Self::__fma(v16_480, v16_c28, v16_478 * v16_s28);
+        let v16_483 = -(v16_482);
+        let v16_484 = Self::__fma(0.000001255968, v16_s55, (-0.0000017622) * v16_c55);
+        let v16_486 = Self::__fma(0.0000017622, v16_s55, 0.000001255968 * v16_c55);
+        let v16_488 = Self::__fma(v16_486, v16_c47, -(v16_484) * v16_s47);
+        let v16_492 = Self::__fma(v16_484, v16_c47, v16_486 * v16_s47);
+        let v16_494 = Self::__fma(v16_492, v16_c28, v16_s28 * v16_488);
+        let v16_495 = -(v16_494);
+        let v16_496 = Self::__fma(
+            0.108,
+            v16_448,
+            Self::__fma(0.000034449408, v16_c55, 0.0002795643264997944),
+        );
+        let v16_497 = Self::__fma(
+            0.054,
+            v16_448,
+            Self::__fma(0.000034449408, v16_c55, 0.0000704938774427206),
+        );
+        let v16_498 = v16_c55 * v16_c47;
+        let v16_499 = Self::__fma(0.00044856, v16_498, (-0.00044856) * v16_446);
+        let v16_500 = Self::__fma(
+            0.000017224704,
+            v16_c55,
+            Self::__fma(0.054, v16_499, 0.000016593864),
+        );
+        let v16_501 = Self::__fma(0.000034449408, v16_c55, 0.0000704938774427206);
+        let v16_502 = Self::__fma(0.000017224704, v16_c55, 0.000016593864);
+        let v16_503 = v16_c49 * v16_s49;
+        let v16_504 = Self::__fma(0.0000012936, v16_s49, 0.000011976552 * v16_c49);
+        let v16_506 = Self::__fma(
+            v16_504,
+            v16_c49,
             Self::__fma(
                 0.000034449408,
-                v16_c4,
-                Self::__fma(0.0000012936, v16_388, 0.0000394085576692917),
+                v16_c49,
+                Self::__fma(0.0000012936, v16_503, 0.0000394085576692917),
             ),
         );
-        let v16_393 = v16_c4 * v16_c4;
-        let v16_395 = Self::__fma(
-            -(v16_389),
-            v16_s4,
+        let v16_508 = v16_c49 * v16_c49;
+        let v16_510 = Self::__fma(
+            -(v16_504),
+            v16_s49,
             Self::__fma(
                 (-0.000017224704),
-                v16_s4,
-                Self::__fma(0.0000012936, v16_393, 0.00000285079817622615),
+                v16_s49,
+                Self::__fma(0.0000012936, v16_508, 0.00000285079817622615),
             ),
         );
-        let v16_396 = v16_s2 * v16_395;
-        let v16_397 = Self::__fma(v16_391, v16_c2, v16_396);
-        let v16_399 = v16_395 * v16_c2;
-        let v16_400 = Self::__fma((-0.000011976552), v16_s4, 0.0000012936 * v16_c4);
-        let v16_402 = Self::__fma(-(v16_s4), v16_400, (-0.0000012936) * v16_388);
-        let v16_404 = Self::__fma(v16_s2, v16_402, v16_399);
-        let v16_406 = Self::__fma(
-            v16_404,
-            v16_c2,
+        let v16_511 = v16_s41 * v16_510;
+        let v16_512 = Self::__fma(v16_506, v16_c41, v16_511);
+        let v16_514 = v16_510 * v16_c41;
+        let v16_515 = Self::__fma((-0.000011976552), v16_s49, 0.0000012936 * v16_c49);
+        let v16_517 = Self::__fma(-(v16_s49), v16_515, (-0.0000012936) * v16_503);
+        let v16_519 = Self::__fma(v16_s41, v16_517, v16_514);
+        let v16_521 = Self::__fma(
+            v16_519,
+            v16_c41,
             Self::__fma(
-                -(v16_s2),
-                v16_397,
-                Self::__fma((-0.054), v16_39, 0.0000042343545689576),
+                -(v16_s41),
+                v16_512,
+                Self::__fma((-0.054), v16_183, 0.0000042343545689576),
             ),
         );
-        let v16_409 = Self::__fma(-(v16_s2), v16_391, v16_399);
-        let v16_412 = Self::__fma(v16_402, v16_c2, -v16_396);
-        let v16_414 = Self::__fma(v16_412, v16_c2, -(v16_s2) * v16_409);
-        let v16_416 = Self::__fma(v16_414, v16_c0, -(v16_406) * v16_s0);
-        let v16_421 = Self::__fma(
-            v16_397,
-            v16_c2,
+        let v16_524 = Self::__fma(-(v16_s41), v16_506, v16_514);
+        let v16_527 = Self::__fma(v16_517, v16_c41, -v16_511);
+        let v16_529 = Self::__fma(v16_527, v16_c41, -(v16_s41) * v16_524);
+        let v16_531 = Self::__fma(v16_529, v16_c22, -(v16_521) * v16_s22);
+        let v16_536 = Self::__fma(
+            v16_512,
+            v16_c41,
             Self::__fma(
-                v16_s2,
-                v16_404,
-                Self::__fma(0.108, v16_32, 0.0001817085814358518),
+                v16_s41,
+                v16_519,
+                Self::__fma(0.108, v16_176, 0.0001817085814358518),
             ),
         );
-        let v16_423 = Self::__fma(-(v16_421), v16_s0, v16_406 * v16_c0);
-        let v16_425 = Self::__fma(
-            -(v16_s0),
-            v16_423,
-            Self::__fma(v16_416, v16_c0, 0.0001129793554529484),
+        let v16_538 = Self::__fma(-(v16_536), v16_s22, v16_521 * v16_c22);
+        let v16_540 = Self::__fma(
+            -(v16_s22),
+            v16_538,
+            Self::__fma(v16_531, v16_c22, 0.0001129793554529484),
         );
-        let v16_426 = Self::__fma(
+        let v16_541 = Self::__fma(
             0.000073053792,
-            v16_c98,
-            Self::__fma(0.0354, v16_106, 0.0002092762955259103),
+            v16_c51,
+            Self::__fma(0.0354, v16_242, 0.0002092762955259103),
         );
-        let v16_428 = Self::__fma(v16_c108, v16_116, -(v16_426) * v16_s108);
-        let v16_430 = v16_s98 * v16_c98;
-        let v16_431 = Self::__fma(0.0000052283, v16_c98, (-0.000030060072) * v16_s98);
-        let v16_433 = Self::__fma(-(v16_431), v16_s98, (-0.0000052283) * v16_430);
-        let v16_435 = Self::__fma(0.000030060072, v16_c98, 0.0000052283 * v16_s98);
-        let v16_437 = v16_c98 * v16_c98;
-        let v16_438 = Self::__fma(
-            -(v16_435),
-            v16_s98,
+        let v16_543 = Self::__fma(v16_c24, v16_249, -(v16_541) * v16_s24);
+        let v16_545 = v16_s51 * v16_c51;
+        let v16_546 = Self::__fma(0.0000052283, v16_c51, (-0.000030060072) * v16_s51);
+        let v16_548 = Self::__fma(-(v16_546), v16_s51, (-0.0000052283) * v16_545);
+        let v16_550 = Self::__fma(0.000030060072, v16_c51, 0.0000052283 * v16_s51);
+        let v16_552 = v16_c51 * v16_c51;
+        let v16_553 = Self::__fma(
+            -(v16_550),
+            v16_s51,
             Self::__fma(
                 0.0000052283,
-                v16_437,
-                Self::__fma((-0.000036526896), v16_s98, 0.00000255404234759754),
+                v16_552,
+                Self::__fma((-0.000036526896), v16_s51, 0.00000255404234759754),
             ),
         );
-        let v16_439 = v16_c96 * v16_438;
-        let v16_440 = Self::__fma(v16_433, v16_s96, v16_439);
-        let v16_442 = v16_s96 * v16_438;
-        let v16_444 = Self::__fma(
-            v16_435,
-            v16_c98,
+        let v16_554 = v16_c43 * v16_553;
+        let v16_555 = Self::__fma(v16_548, v16_s43, v16_554);
+        let v16_557 = v16_s43 * v16_553;
+        let v16_559 = Self::__fma(
+            v16_550,
+            v16_c51,
             Self::__fma(
                 0.000073053792,
-                v16_c98,
-                Self::__fma(0.0000052283, v16_430, 0.0001475724359823032),
+                v16_c51,
+                Self::__fma(0.0000052283, v16_545, 0.0001475724359823032),
             ),
         );
-        let v16_446 = Self::__fma(v16_444, v16_c96, v16_442);
-        let v16_448 = Self::__fma(
-            v16_c96,
-            v16_446,
+        let v16_561 = Self::__fma(v16_559, v16_c43, v16_557);
+        let v16_563 = Self::__fma(
+            v16_c43,
+            v16_561,
             Self::__fma(
-                v16_s96,
-                v16_440,
-                Self::__fma(0.0354, v16_106, 0.00007675595589678412),
+                v16_s43,
+                v16_555,
+                Self::__fma(0.0354, v16_242, 0.00007675595589678412),
             ),
         );
-        let v16_450 = Self::__fma(-(v16_s108), v16_116, v16_448 * v16_c108);
-        let v16_452 = Self::__fma(
-            v16_c108,
-            v16_450,
+        let v16_565 = Self::__fma(-(v16_s24), v16_249, v16_563 * v16_c24);
+        let v16_567 = Self::__fma(
+            v16_c24,
+            v16_565,
             Self::__fma(
-                -(v16_428),
-                v16_s108,
+                -(v16_543),
+                v16_s24,
                 Self::__fma(
                     0.01,
-                    v16_123,
-                    Self::__fma(0.0798, v16_106, 0.00035645217869747933),
+                    v16_256,
+                    Self::__fma(0.0798, v16_242, 0.00035645217869747933),
                 ),
             ),
         );
-        let v16_455 = Self::__fma(
-            v16_c96,
-            v16_440,
+        let v16_570 = Self::__fma(
+            v16_c43,
+            v16_555,
             Self::__fma(
-                -(v16_s96),
-                v16_446,
-                Self::__fma((-0.0177), v16_122, 0.00000135226331844583),
+                -(v16_s43),
+                v16_561,
+                Self::__fma((-0.0177), v16_255, 0.00000135226331844583),
             ),
         );
-        let v16_457 = Self::__fma(
-            -(v16_157),
-            v16_s108,
-            Self::__fma(v16_c108, v16_455, (-0.0399) * v16_159),
+        let v16_572 = Self::__fma(
+            -(v16_290),
+            v16_s24,
+            Self::__fma(v16_c24, v16_570, (-0.0399) * v16_292),
         );
-        let v16_458 = -(v16_457);
-        let v16_460 = Self::__fma(v16_433, v16_c96, -v16_442);
-        let v16_463 = Self::__fma(-(v16_444), v16_s96, v16_439);
-        let v16_465 = Self::__fma(
-            -(v16_463),
-            v16_s96,
-            Self::__fma(v16_c96, v16_460, 0.00008136364755560046),
+        let v16_573 = -(v16_572);
+        let v16_575 = Self::__fma(v16_548, v16_c43, -v16_557);
+        let v16_578 = Self::__fma(-(v16_559), v16_s43, v16_554);
+        let v16_580 = Self::__fma(
+            -(v16_578),
+            v16_s43,
+            Self::__fma(v16_c43, v16_575, 0.00008136364755560046),
         );
-        let v16_466 = Self::__fma(0.000011976552, v16_c204, 0.0000012936 * v16_s204);
-        let v16_468 = v16_c204 * v16_c204;
-        let v16_469 = Self::__fma(
-            -(v16_466),
-            v16_s204,
+        let v16_581 = Self::__fma(0.000011976552, v16_c53, 0.0000012936 * v16_s53);
+        let v16_583 = v16_c53 * v16_c53;
+        let v16_584 = Self::__fma(
+            -(v16_581),
+            v16_s53,
             Self::__fma(
                 (-0.000017224704),
-                v16_s204,
-                Self::__fma(0.0000012936, v16_468, 0.00000285079817622615),
+                v16_s53,
+                Self::__fma(0.0000012936, v16_583, 0.00000285079817622615),
             ),
         );
-        let v16_470 = v16_469 * v16_c202;
-        let v16_471 = v16_s204 * v16_c204;
-        let v16_472 = Self::__fma(0.0000012936, v16_c204, (-0.000011976552) * v16_s204);
-        let v16_474 = Self::__fma(-(v16_472), v16_s204, (-0.0000012936) * v16_471);
-        let v16_476 = Self::__fma(v16_474, v16_s202, v16_470);
-        let v16_478 = v16_s202 * v16_469;
-        let v16_480 = Self::__fma(
-            v16_466,
-            v16_c204,
+        let v16_585 = v16_584 * v16_c45;
+        let v16_586 = v16_s53 * v16_c53;
+        let v16_587 = Self::__fma(0.0000012936, v16_c53, (-0.000011976552) * v16_s53);
+        let v16_589 = Self::__fma(-(v16_587), v16_s53, (-0.0000012936) * v16_586);
+        let v16_591 = Self::__fma(v16_589, v16_s45, v16_585);
+        let v16_593 = v16_s45 * v16_584;
+        let v16_595 = Self::__fma(
+            v16_581,
+            v16_c53,
             Self::__fma(
                 0.000034449408,
-                v16_c204,
-                Self::__fma(0.0000012936, v16_471, 0.0000394085576692917),
+                v16_c53,
+                Self::__fma(0.0000012936, v16_586, 0.0000394085576692917),
             ),
         );
-        let v16_482 = Self::__fma(v16_480, v16_c202, v16_478);
-        let v16_484 = Self::__fma(
-            v16_482,
-            v16_c202,
+        let v16_597 = Self::__fma(v16_595, v16_c45, v16_593);
+        let v16_599 = Self::__fma(
+            v16_597,
+            v16_c45,
             Self::__fma(
-                v16_s202,
-                v16_476,
-                Self::__fma(0.108, v16_211, 0.0001817085814358518),
+                v16_s45,
+                v16_591,
+                Self::__fma(0.108, v16_336, 0.0001817085814358518),
             ),
         );
-        let v16_488 = Self::__fma(
-            v16_c202,
-            v16_476,
+        let v16_603 = Self::__fma(
+            v16_c45,
+            v16_591,
             Self::__fma(
-                -(v16_s202),
-                v16_482,
-                Self::__fma((-0.054), v16_239, 0.0000042343545689576),
+                -(v16_s45),
+                v16_597,
+                Self::__fma((-0.054), v16_363, 0.0000042343545689576),
             ),
         );
-        let v16_490 = Self::__fma(v16_c200, v16_488, -(v16_484) * v16_s200);
-        let v16_493 = Self::__fma(-(v16_480), v16_s202, v16_470);
-        let v16_496 = Self::__fma(v16_474, v16_c202, -v16_478);
-        let v16_498 = Self::__fma(v16_496, v16_c202, -(v16_s202) * v16_493);
-        let v16_501 = Self::__fma(-(v16_s200), v16_488, v16_498 * v16_c200);
-        let v16_503 = Self::__fma(
-            v16_c200,
-            v16_501,
-            Self::__fma(-(v16_490), v16_s200, 0.0001129793554529484),
+        let v16_605 = Self::__fma(v16_c26, v16_603, -(v16_599) * v16_s26);
+        let v16_608 = Self::__fma(-(v16_595), v16_s45, v16_585);
+        let v16_611 = Self::__fma(v16_589, v16_c45, -v16_593);
+        let v16_613 = Self::__fma(v16_611, v16_c45, -(v16_s45) * v16_608);
+        let v16_616 = Self::__fma(-(v16_s26), v16_603, v16_613 * v16_c26);
+        let v16_618 = Self::__fma(
+            v16_c26,
+            v16_616,
+            Self::__fma(-(v16_605), v16_s26, 0.0001129793554529484),
         );
-        let v16_504 = v16_c294 * v16_s294;
-        let v16_505 = Self::__fma(0.0000012936, v16_s294, 0.000011976552 * v16_c294);
-        let v16_507 = Self::__fma(
-            v16_c294,
-            v16_505,
+        let v16_619 = v16_c55 * v16_s55;
+        let v16_620 = Self::__fma(0.0000012936, v16_s55, 0.000011976552 * v16_c55);
+        let v16_622 = Self::__fma(
+            v16_c55,
+            v16_620,
             Self::__fma(
                 0.0000012936,
-                v16_504,
-                Self::__fma(0.000034449408, v16_c294, 0.0000394085576692917),
+                v16_619,
+                Self::__fma(0.000034449408, v16_c55, 0.0000394085576692917),
             ),
         );
-        let v16_509 = v16_c294 * v16_c294;
-        let v16_511 = Self::__fma(
-            -(v16_505),
-            v16_s294,
+        let v16_624 = v16_c55 * v16_c55;
+        let v16_626 = Self::__fma(
+            -(v16_620),
+            v16_s55,
             Self::__fma(
                 (-0.000017224704),
-                v16_s294,
-                Self::__fma(0.0000012936, v16_509, 0.00000285079817622615),
+                v16_s55,
+                Self::__fma(0.0000012936, v16_624, 0.00000285079817622615),
             ),
         );
-        let v16_512 = v16_511 * v16_s297;
-        let v16_513 = Self::__fma(v16_507, v16_c297, v16_512);
-        let v16_515 = v16_511 * v16_c297;
-        let v16_516 = Self::__fma((-0.000011976552), v16_s294, 0.0000012936 * v16_c294);
-        let v16_518 = Self::__fma(-(v16_s294), v16_516, (-0.0000012936) * v16_504);
-        let v16_520 = Self::__fma(v16_518, v16_s297, v16_515);
-        let v16_522 = Self::__fma(
-            v16_520,
-            v16_c297,
+        let v16_627 = v16_626 * v16_s47;
+        let v16_628 = Self::__fma(v16_622, v16_c47, v16_627);
+        let v16_630 = v16_626 * v16_c47;
+        let v16_631 = Self::__fma((-0.000011976552), v16_s55, 0.0000012936 * v16_c55);
+        let v16_633 = Self::__fma(-(v16_s55), v16_631, (-0.0000012936) * v16_619);
+        let v16_635 = Self::__fma(v16_633, v16_s47, v16_630);
+        let v16_637 = Self::__fma(
+            v16_635,
+            v16_c47,
             Self::__fma(
-                -(v16_513),
-                v16_s297,
-                Self::__fma((-0.054), v16_303, 0.0000042343545689576),
+                -(v16_628),
+                v16_s47,
+                Self::__fma((-0.054), v16_421, 0.0000042343545689576),
             ),
         );
-        let v16_525 = Self::__fma(v16_518, v16_c297, -v16_512);
-        let v16_528 = Self::__fma(-(v16_507), v16_s297, v16_515);
-        let v16_530 = Self::__fma(-(v16_528), v16_s297, v16_525 * v16_c297);
-        let v16_532 = Self::__fma(v16_c326, v16_530, -(v16_522) * v16_s326);
-        let v16_536 = Self::__fma(
-            v16_520,
-            v16_s297,
+        let v16_640 = Self::__fma(v16_633, v16_c47, -v16_627);
+        let v16_643 = Self::__fma(-(v16_622), v16_s47, v16_630);
+        let v16_645 = Self::__fma(-(v16_643), v16_s47, v16_640 * v16_c47);
+        let v16_647 = Self::__fma(v16_c28, v16_645, -(v16_637) * v16_s28);
+        let v16_651 = Self::__fma(
+            v16_635,
+            v16_s47,
             Self::__fma(
-                v16_513,
-                v16_c297,
-                Self::__fma(0.108, v16_332, 0.0001817085814358518),
+                v16_628,
+                v16_c47,
+                Self::__fma(0.108, v16_448, 0.0001817085814358518),
             ),
         );
-        let v16_539 = Self::__fma(v16_522, v16_c326, -(v16_536) * v16_s326);
-        let v16_541 = Self::__fma(
-            -(v16_539),
-            v16_s326,
-            Self::__fma(v16_532, v16_c326, 0.0001129793554529484),
+        let v16_654 = Self::__fma(v16_637, v16_c28, -(v16_651) * v16_s28);
+        let v16_656 = Self::__fma(
+            -(v16_654),
+            v16_s28,
+            Self::__fma(v16_647, v16_c28, 0.0001129793554529484),
         );
-        let v16_543 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let v16_570 = qd[1] + qd[2];
-        let v16_635 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v16_650 = qd[1] * qd[1];
-        let v16_686 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v16_688 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v16_700 = qd[4] * qd[4];
-        let v16_722 = qd[4] * v16_s108;
-        let v16_834 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v16_836 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v16_843 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v16_845 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v16_848 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v16_851 = qd[10] + qd[9];
-        let v16_934 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v16_937 = qd[9] * qd[9];
-        let v16_978 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v16_980 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v16_983 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v16_1022 = qd[14] + qd[13];
-        let v16_1081 = qd[13] * qd[13];
-        let v16_1118 = if qd[13] > 0.0 {
+        let v16_657 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        let v16_681 = qd[1] + qd[2];
+        let v16_742 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v16_755 = qd[1] * qd[1];
+        let v16_791 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v16_793 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v16_799 = qd[4] * qd[4];
+        let v16_818 = qd[4] * v16_s24;
+        let v16_929 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v16_931 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v16_938 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v16_940 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v16_942 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v16_943 = qd[10] + qd[9];
+        let v16_1025 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v16_1028 = qd[9] * qd[9];
+        let v16_1069 = if qd[10] > 0.0 {
+            1.0
+        } else if qd[10] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let v16_1071 = if qd[11] > 0.0 {
+            1.0
+        } else if qd[11] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let v16_1073 = if qd[12] > 0.0 {
+            1.0
+        } else if qd[12] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let v16_1109 = qd[14] + qd[13];
+        let v16_1165 = qd[13] * qd[13];
+        let v16_1202 = if qd[13] > 0.0 {
             1.0
         } else if qd[13] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v16_1123 = if qd[14] > 0.0 {
+        let v16_1207 = if qd[14] > 0.0 {
             1.0
         } else if qd[14] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v16_1125 = if qd[15] > 0.0 {
+        let v16_1209 = if qd[15] > 0.0 {
             1.0
         } else if qd[15] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v16_1127 = -(qd[0] * v16_s0);
-        let v16_1128 = qd[1] * v16_1127;
-        let v16_1129 = -(qd[0] * v16_c0);
-        let v16_1130 = qd[1] * v16_1129;
-        let v16_1133 = Self::__fma(
+        let v16_1211 = -(qd[0] * v16_s22);
+        let v16_1212 = qd[1] * v16_1211;
+        let v16_1213 = -(qd[0] * v16_c22);
+        let v16_1214 = qd[1] * v16_1213;
+        let v16_1217 = Self::__fma(
             (-0.854997835868664),
-            v16_c574,
-            Self::__fma((-0.054), v16_1130, (-0.054) * v16_1130),
+            v16_c3,
+            Self::__fma((-0.054), v16_1214, (-0.054) * v16_1214),
         );
-        let v16_1136 = Self::__fma(-(v16_s2), v16_1127, v16_1129 * v16_c2);
-        let v16_1139 = Self::__fma(v16_s2, v16_1129, v16_1127 * v16_c2);
-        let v16_1140 = Self::__fma(
+        let v16_1220 = Self::__fma(-(v16_s41), v16_1211, v16_1213 * v16_c41);
+        let v16_1223 = Self::__fma(v16_s41, v16_1213, v16_1211 * v16_c41);
+        let v16_1224 = Self::__fma(
             0.000027108908376807,
-            v16_1139,
+            v16_1223,
             Self::__fma(
                 0.0000054115225794551,
-                v16_570,
-                (-0.00000285079817622615) * v16_1136,
+                v16_681,
+                (-0.00000285079817622615) * v16_1220,
             ),
         );
-        let v16_1145 = Self::__fma(-(v16_1128), v16_c2, -(v16_s2) * v16_1130);
-        let v16_1146 = Self::__fma(-(qd[2]), v16_1139, v16_1145);
-        let v16_1147 = -(v16_1146);
-        let v16_1151 = Self::__fma(v16_1130, v16_c2, -(v16_1128) * v16_s2);
-        let v16_1152 = Self::__fma(v16_1136, qd[2], v16_1151);
-        let v16_1153 = Self::__fma(
+        let v16_1229 = Self::__fma(-(v16_1212), v16_c41, -(v16_s41) * v16_1214);
+        let v16_1230 = Self::__fma(-(qd[2]), v16_1223, v16_1229);
+        let v16_1231 = -(v16_1230);
+        let v16_1235 = Self::__fma(v16_1214, v16_c41, -(v16_1212) * v16_s41);
+        let v16_1236 = Self::__fma(v16_1220, qd[2], v16_1235);
+        let v16_1237 = Self::__fma(
             0.00000285079817622615,
-            v16_1152,
-            0.0000266287347075153 * v16_1147,
+            v16_1236,
+            0.0000266287347075153 * v16_1231,
         );
-        let v16_1154 = v16_570 + qd[3];
-        let v16_1157 = Self::__fma(-(v16_s4), v16_1139, v16_1136 * v16_c4);
-        let v16_1160 = Self::__fma(v16_1136, v16_s4, v16_c4 * v16_1139);
-        let v16_1161 = Self::__fma(
+        let v16_1238 = v16_681 + qd[3];
+        let v16_1241 = Self::__fma(-(v16_s49), v16_1223, v16_1220 * v16_c49);
+        let v16_1244 = Self::__fma(v16_1220, v16_s49, v16_c49 * v16_1223);
+        let v16_1245 = Self::__fma(
             0.000001255968,
-            v16_1160,
-            Self::__fma((-0.0000017622), v16_1157, 0.000016593864 * v16_1154),
+            v16_1244,
+            Self::__fma((-0.0000017622), v16_1241, 0.000016593864 * v16_1238),
         );
-        let v16_1163 = v16_1136 * v16_570;
-        let v16_1164 = Self::__fma(
+        let v16_1247 = v16_1220 * v16_681;
+        let v16_1248 = Self::__fma(
             (-0.0384),
-            v16_1152,
-            Self::__fma((-0.0384), v16_1163, v16_1133),
+            v16_1236,
+            Self::__fma((-0.0384), v16_1247, v16_1217),
         );
-        let v16_1165 = Self::__fma(
+        let v16_1249 = Self::__fma(
             0.0000012936,
-            v16_1160,
-            Self::__fma((-0.000005669248), v16_1157, 0.0000017622 * v16_1154),
+            v16_1244,
+            Self::__fma((-0.000005669248), v16_1241, 0.0000017622 * v16_1238),
         );
-        let v16_1170 = Self::__fma(-(v16_s4), v16_1152, -(v16_c4) * v16_1147);
-        let v16_1171 = Self::__fma(-(qd[3]), v16_1160, v16_1170);
-        let v16_1172 = -(v16_1171);
-        let v16_1175 = Self::__fma(v16_c4, v16_1152, -(v16_1147) * v16_s4);
-        let v16_1177 = Self::__fma(v16_1157, qd[3], v16_1175);
-        let v16_1178 = Self::__fma(0.0000176458, v16_1177, 0.0000012936 * v16_1172);
-        let v16_1179 = Self::__fma(
-            v16_1154,
-            v16_1165,
+        let v16_1254 = Self::__fma(-(v16_s49), v16_1236, -(v16_c49) * v16_1231);
+        let v16_1255 = Self::__fma(-(qd[3]), v16_1244, v16_1254);
+        let v16_1256 = -(v16_1255);
+        let v16_1259 = Self::__fma(v16_c49, v16_1236, -(v16_1231) * v16_s49);
+        let v16_1261 = Self::__fma(v16_1241, qd[3], v16_1259);
+        let v16_1262 = Self::__fma(0.0000176458, v16_1261, 0.0000012936 * v16_1256);
+        let v16_1263 = Self::__fma(
+            v16_1238,
+            v16_1249,
             Self::__fma(
-                v16_1161,
-                v16_1157,
-                Self::__fma((-0.00044856), v16_1164, v16_1178),
+                v16_1245,
+                v16_1241,
+                Self::__fma((-0.00044856), v16_1248, v16_1262),
             ),
         );
-        let v16_1181 = Self::__fma(0.0000012936, v16_1177, 0.000005669248 * v16_1172);
-        let v16_1182 = Self::__fma(
+        let v16_1265 = Self::__fma(0.0000012936, v16_1261, 0.000005669248 * v16_1256);
+        let v16_1266 = Self::__fma(
             0.0000176458,
-            v16_1160,
-            Self::__fma((-0.0000012936), v16_1157, 0.000001255968 * v16_1154),
+            v16_1244,
+            Self::__fma((-0.0000012936), v16_1241, 0.000001255968 * v16_1238),
         );
-        let v16_1185 = Self::__fma(
-            v16_1161,
-            v16_1160,
-            Self::__fma(-(v16_1154), v16_1182, v16_1181),
+        let v16_1269 = Self::__fma(
+            v16_1245,
+            v16_1244,
+            Self::__fma(-(v16_1238), v16_1266, v16_1265),
         );
-        let v16_1186 = -(v16_1185);
-        let v16_1188 = Self::__fma(v16_c4, v16_1186, v16_1179 * v16_s4);
-        let v16_1189 = Self::__fma(
+        let v16_1270 = -(v16_1269);
+        let v16_1272 = Self::__fma(v16_c49, v16_1270, v16_1263 * v16_s49);
+        let v16_1273 = Self::__fma(
             0.0000054115225794551,
-            v16_1139,
+            v16_1223,
             Self::__fma(
                 0.0000149716294427206,
-                v16_570,
-                (-0.00000793657186922407) * v16_1136,
+                v16_681,
+                (-0.00000793657186922407) * v16_1220,
             ),
         );
-        let v16_1191 = Self::__fma(
-            v16_1139,
-            v16_1189,
-            Self::__fma(-(v16_570), v16_1140, v16_1153 - v16_1188),
-        );
-        let v16_1192 = -(v16_1191);
-        let v16_1194 = Self::__fma(
-            (-0.0000796647061621031),
-            v16_1129,
-            Self::__fma(0.0000042343545689576, v16_1127, 0.0000214347646011766 * qd[1]),
-        );
-        let v16_1196 = Self::__fma(
-            (-0.0000214347646011766),
-            v16_1129,
-            Self::__fma(0.0000148386162019941, v16_1127, 0.0000285700490570738 * qd[1]),
-        );
-        let v16_1198 = v16_1154 * v16_1157;
-        let v16_1199 = Self::__fma(
-            (-0.00044856),
-            v16_1177,
-            Self::__fma(0.0264, v16_1164, (-0.00044856) * v16_1198),
-        );
-        let v16_1200 = Self::__fma(
-            0.00000285079817622615,
-            v16_1139,
-            Self::__fma(
-                0.00000793657186922407,
-                v16_570,
-                (-0.0000266287347075153) * v16_1136,
-            ),
-        );
-        let v16_1202 = Self::__fma(
-            0.000027108908376807,
-            v16_1152,
-            0.00000285079817622615 * v16_1147,
-        );
-        let v16_1205 = Self::__fma(v16_c4, v16_1179, -(v16_1186) * v16_s4);
-        let v16_1207 = Self::__fma(
-            v16_1136,
-            v16_1189,
-            Self::__fma(
-                v16_1200,
-                v16_570,
-                Self::__fma((-0.0384), v16_1199, v16_1202 + v16_1205),
-            ),
-        );
-        let v16_1209 = Self::__fma(
-            v16_c2,
-            v16_1207,
-            Self::__fma(
-                v16_1129,
-                v16_1196,
-                Self::__fma(
-                    qd[1],
-                    v16_1194,
-                    Self::__fma(
-                        -(v16_s2),
-                        v16_1192,
-                        Self::__fma(
-                            0.0000808728875979549,
-                            v16_1130,
-                            Self::__fma(
-                                (-0.054),
-                                v16_1199,
-                                Self::__fma(
-                                    (-0.001917),
-                                    v16_1133,
-                                    0.0000042343545689576 * v16_1128,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_1212 = Self::__fma(
-            (-0.0000042343545689576),
-            v16_1129,
-            Self::__fma(0.0000808728875979549, v16_1127, 0.0000148386162019941 * qd[1]),
-        );
-        let v16_1216 = Self::__fma(
-            v16_s2,
-            v16_1207,
-            Self::__fma(
-                -(v16_1127),
-                v16_1196,
-                Self::__fma(
-                    qd[1],
-                    v16_1212,
-                    Self::__fma(
-                        v16_c2,
-                        v16_1192,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v16_1130,
-                            (-0.0000796647061621031) * v16_1128,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_1218 = Self::__fma(
-            -(v16_1216),
-            v16_c0,
-            Self::__fma(-(v16_1209), v16_s0, Self::__fma(3.0, qd[0], 10.0 * v16_543)),
-        );
-        let v16_1221 = (-0.854997835868664) * v16_s574;
-        let v16_1223 = Self::__fma(v16_1221, v16_c0, -(9.772669988322532) * v16_s0);
-        let v16_1224 = v16_1127 * v16_1129;
-        let v16_1225 = Self::__fma((-0.054), v16_1224, v16_1223);
-        let v16_1227 = v16_1127 * v16_1127;
-        let v16_1230 = Self::__fma(-(v16_c0), 9.772669988322532, -(v16_1221) * v16_s0);
-        let v16_1231 = Self::__fma(
-            (-0.054),
-            v16_650,
-            Self::__fma((-0.054), v16_1227, -v16_1230),
-        );
-        let v16_1232 = -(v16_1231);
-        let v16_1234 = Self::__fma(v16_s2, v16_1232, v16_1225 * v16_c2);
-        let v16_1235 = v16_1136 * v16_1139;
-        let v16_1236 = Self::__fma((-0.0384), v16_1235, v16_1234);
-        let v16_1238 = v16_570 * v16_570;
-        let v16_1239 = v16_1139 * v16_1139;
-        let v16_1242 = Self::__fma(v16_1232, v16_c2, -(v16_s2) * v16_1225);
-        let v16_1243 = Self::__fma(
-            (-0.0384),
-            v16_1239,
-            Self::__fma((-0.0384), v16_1238, -v16_1242),
-        );
-        let v16_1244 = -(v16_1243);
-        let v16_1246 = Self::__fma(v16_c4, v16_1244, -(v16_1236) * v16_s4);
-        let v16_1247 = v16_1154 * v16_1154;
-        let v16_1248 = v16_1160 * v16_1160;
-        let v16_1249 = Self::__fma(
-            (-0.00044856),
-            v16_1248,
-            Self::__fma((-0.00044856), v16_1247, (-0.0264) * v16_1246),
-        );
-        let v16_1250 = -(v16_1249);
-        let v16_1254 = Self::__fma(v16_1236, v16_c4, v16_s4 * v16_1244);
-        let v16_1255 = v16_1157 * v16_1160;
-        let v16_1256 = Self::__fma((-0.00044856), v16_1255, 0.0264 * v16_1254);
-        let v16_1258 = Self::__fma(
-            v16_s4,
-            v16_1256,
-            Self::__fma(v16_1250, v16_c4, 0.0355 * v16_1242),
-        );
-        let v16_1259 = v16_1258 * v16_s2;
-        let v16_1262 = Self::__fma(
-            0.0000054115225794551,
-            v16_1152,
-            0.00000793657186922407 * v16_1147,
-        );
-        let v16_1265 = Self::__fma(0.000001255968, v16_1177, 0.0000017622 * v16_1172);
-        let v16_1266 = Self::__fma(
-            -(v16_1165),
-            v16_1160,
-            Self::__fma(
-                -(v16_1182),
-                v16_1157,
-                Self::__fma(0.00044856, v16_1254, v16_1265),
-            ),
-        );
-        let v16_1271 = Self::__fma(-(v16_1250), v16_s4, v16_c4 * v16_1256);
-        let v16_1272 = Self::__fma(
-            -(v16_1136),
-            v16_1140,
-            Self::__fma(
-                -(v16_1200),
-                v16_1139,
-                Self::__fma(0.0384, v16_1271, v16_1262 + v16_1266),
-            ),
-        );
-        let v16_1273 = Self::__fma(0.0355, v16_1234, v16_1271);
-        let v16_1274 = v16_1273 * v16_c2;
         let v16_1275 = Self::__fma(
-            -(v16_1129),
-            v16_1212,
-            Self::__fma(
-                -(v16_1127),
-                v16_1194,
-                Self::__fma(
-                    0.054,
-                    v16_1274,
-                    Self::__fma(
-                        0.0000148386162019941,
-                        v16_1130,
-                        Self::__fma(
-                            5.0,
-                            v16_635,
-                            Self::__fma(
-                                (-0.054),
-                                v16_1259,
-                                Self::__fma(
-                                    0.0000214347646011766,
-                                    v16_1128,
-                                    Self::__fma(3.0, qd[1], v16_1272),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v16_1223,
+            v16_1273,
+            Self::__fma(-(v16_681), v16_1224, v16_1237 - v16_1272),
         );
-        let v16_1276 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v16_686, v16_1272));
-        let v16_1277 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v16_688, v16_1266));
-        let v16_1282 = Self::__fma(
-            -(v16_s695),
-            (-0.8549978271231358),
-            (-0.005) * v16_700,
+        let v16_1276 = -(v16_1275);
+        let v16_1278 = Self::__fma(
+            (-0.0000796647061621031),
+            v16_1213,
+            Self::__fma(0.0000042343545689576, v16_1211, 0.0000214347646011766 * qd[1]),
+        );
+        let v16_1280 = Self::__fma(
+            (-0.0000214347646011766),
+            v16_1213,
+            Self::__fma(0.0000148386162019941, v16_1211, 0.0000285700490570738 * qd[1]),
+        );
+        let v16_1282 = v16_1238 * v16_1241;
+        let v16_1283 = Self::__fma(
+            (-0.00044856),
+            v16_1261,
+            Self::__fma(0.0264, v16_1248, (-0.00044856) * v16_1282),
         );
         let v16_1284 = Self::__fma(
-            v16_1282,
-            v16_s108,
-            -((-9.772669989087667)) * v16_c108,
-        );
-        let v16_1285 = qd[6] + v16_722;
-        let v16_1286 = qd[7] + v16_1285;
-        let v16_1287 = v16_1286 * v16_1286;
-        let v16_1288 = -(qd[4] * v16_c108);
-        let v16_1290 = Self::__fma(v16_c96, v16_1288, -(qd[5]) * v16_s96);
-        let v16_1292 = Self::__fma(-(qd[5]), v16_c96, -(v16_s96) * v16_1288);
-        let v16_1293 = v16_1290 * v16_1292;
-        let v16_1295 = Self::__fma(v16_c695, (-0.8549978271231358), (-0.0399) * v16_700);
-        let v16_1296 = v16_1288 * v16_1288;
-        let v16_1297 = v16_722 * v16_722;
-        let v16_1298 = Self::__fma(
-            (-0.0177),
-            v16_1297,
-            Self::__fma((-0.0177), v16_1296, v16_1295),
-        );
-        let v16_1299 = -(v16_1298);
-        let v16_1301 = qd[5] * v16_1288;
-        let v16_1302 = -(qd[5] * v16_1288);
-        let v16_1303 = Self::__fma(
-            0.0177,
-            v16_1302,
-            Self::__fma(0.0177, v16_1301, v16_1284),
-        );
-        let v16_1305 = Self::__fma(v16_1303, v16_c96, v16_1299 * v16_s96);
-        let v16_1306 = Self::__fma(
-            0.0514,
-            v16_1302,
-            Self::__fma((-0.0514), v16_1293, v16_1305),
-        );
-        let v16_1310 = Self::__fma(-(v16_1303), v16_s96, v16_1299 * v16_c96);
-        let v16_1311 = v16_1285 * v16_1285;
-        let v16_1312 = v16_1290 * v16_1290;
-        let v16_1313 = Self::__fma(
-            (-0.0514),
-            v16_1312,
-            Self::__fma((-0.0514), v16_1311, -v16_1310),
-        );
-        let v16_1314 = -(v16_1313);
-        let v16_1316 = Self::__fma(v16_1314, v16_c98, -(v16_s98) * v16_1306);
-        let v16_1319 = Self::__fma(v16_1290, v16_c98, v16_1292 * v16_s98);
-        let v16_1320 = v16_1319 * v16_1319;
-        let v16_1321 = Self::__fma(
-            (-0.00071064),
-            v16_1320,
-            Self::__fma((-0.0556), v16_1316, (-0.00071064) * v16_1287),
-        );
-        let v16_1322 = -(v16_1321);
-        let v16_1326 = Self::__fma(v16_c98, v16_1306, v16_1314 * v16_s98);
-        let v16_1329 = Self::__fma(v16_1292, v16_c98, -(v16_1290) * v16_s98);
-        let v16_1330 = v16_1319 * v16_1329;
-        let v16_1331 = Self::__fma(
-            (-0.00071064),
-            v16_1330,
-            Self::__fma(0.0556, v16_1326, 0.00071064 * v16_1302),
-        );
-        let v16_1333 = Self::__fma(v16_1331, v16_s98, v16_c98 * v16_1322);
-        let v16_1334 = Self::__fma((-0.038), v16_1310, -v16_1333);
-        let v16_1335 = -(v16_1334);
-        let v16_1339 = Self::__fma(-(v16_s98), v16_1322, v16_1331 * v16_c98);
-        let v16_1340 = Self::__fma(0.038, v16_1305, v16_1339);
-        let v16_1342 = Self::__fma(v16_1340, v16_c96, -(v16_1335) * v16_s96);
-        let v16_1343 = Self::__fma(0.0119, v16_1284, v16_1342);
-        let v16_1344 = v16_s108 * v16_1343;
-        let v16_1345 = qd[5] * v16_722;
-        let v16_1348 = Self::__fma(v16_1282, v16_c108, (-9.772669989087667) * v16_s108);
-        let v16_1349 = Self::__fma(
-            (-0.0177),
-            v16_1345,
-            Self::__fma(0.0177, v16_1345, v16_1348),
-        );
-        let v16_1352 = Self::__fma(-(v16_s96), v16_1345, -(qd[6]) * v16_1290);
-        let v16_1353 = -(v16_1352);
-        let v16_1357 = Self::__fma(v16_c96, v16_1345, qd[6] * v16_1292);
-        let v16_1359 = Self::__fma(v16_1357, v16_c98, -(v16_s98) * v16_1353);
-        let v16_1361 = Self::__fma(v16_1329, qd[7], v16_1359);
-        let v16_1362 = v16_1292 * v16_1285;
-        let v16_1363 = Self::__fma(
-            (-0.0514),
-            v16_1362,
-            Self::__fma((-0.0514), v16_1357, v16_1349),
-        );
-        let v16_1364 = v16_1329 * v16_1286;
-        let v16_1365 = Self::__fma(
-            (-0.00071064),
-            v16_1364,
-            Self::__fma(0.0556, v16_1363, (-0.00071064) * v16_1361),
-        );
-        let v16_1366 = Self::__fma(0.038, v16_1349, v16_1365);
-        let v16_1367 = Self::__fma(0.0119, v16_1348, v16_1366);
-        let v16_1368 = v16_c108 * v16_1367;
-        let v16_1369 = v16_1340 * v16_s96;
-        let v16_1370 = Self::__fma(
-            0.000008042076,
-            v16_1286,
-            Self::__fma((-0.0000052283), v16_1329, 0.0000639503893333 * v16_1319),
-        );
-        let v16_1374 = Self::__fma(-(v16_1357), v16_s98, -(v16_1353) * v16_c98);
-        let v16_1376 = Self::__fma(-(v16_1319), qd[7], v16_1374);
-        let v16_1377 = -(v16_1376);
-        let v16_1378 = Self::__fma(
-            0.0000457773746667,
-            v16_1302,
-            Self::__fma(0.000008042076, v16_1361, 0.000011283525 * v16_1377),
-        );
-        let v16_1379 = Self::__fma(
-            0.000011283525,
-            v16_1286,
-            Self::__fma((-0.0000338903173333), v16_1329, 0.0000052283 * v16_1319),
-        );
-        let v16_1381 = Self::__fma(
-            -(v16_1319),
-            v16_1379,
+            0.00000285079817622615,
+            v16_1223,
             Self::__fma(
-                -(v16_1329),
-                v16_1370,
-                Self::__fma(0.00071064, v16_1326, v16_1378),
+                0.00000793657186922407,
+                v16_681,
+                (-0.0000266287347075153) * v16_1220,
             ),
         );
-        let v16_1382 = Self::__fma(
-            0.00000818299639785789,
-            v16_1285,
+        let v16_1286 = Self::__fma(
+            0.000027108908376807,
+            v16_1236,
+            0.00000285079817622615 * v16_1231,
+        );
+        let v16_1289 = Self::__fma(v16_c49, v16_1263, -(v16_1270) * v16_s49);
+        let v16_1291 = Self::__fma(
+            v16_1220,
+            v16_1273,
             Self::__fma(
-                (-0.00000255404234759754),
-                v16_1292,
-                0.000043811817294825 * v16_1290,
+                v16_1284,
+                v16_681,
+                Self::__fma((-0.0384), v16_1283, v16_1286 + v16_1289),
             ),
         );
-        let v16_1384 = Self::__fma(
-            0.000011844769255572,
-            v16_1285,
+        let v16_1293 = Self::__fma(
+            v16_c41,
+            v16_1291,
             Self::__fma(
-                (-0.0000431323573125218),
-                v16_1292,
-                0.00000255404234759754 * v16_1290,
-            ),
-        );
-        let v16_1386 = Self::__fma(
-            0.0000166059448592103,
-            v16_1302,
-            Self::__fma(
-                0.000011844769255572,
-                v16_1353,
-                0.00000818299639785789 * v16_1357,
-            ),
-        );
-        let v16_1387 = Self::__fma(
-            -(v16_1290),
-            v16_1384,
-            Self::__fma(
-                -(v16_1382),
-                v16_1292,
-                Self::__fma(0.0514, v16_1339, v16_1381 + v16_1386),
-            ),
-        );
-        let v16_1388 = Self::__fma(
-            0.00000135226331844583,
-            v16_1288,
-            Self::__fma(0.00000118904291699917, v16_722, 0.00000434097290977866 * qd[5]),
-        );
-        let v16_1390 = Self::__fma(
-            0.0000043875110939419,
-            v16_1288,
-            Self::__fma(0.000000795929506936549, v16_722, 0.00000135226331844583 * qd[5]),
-        );
-        let v16_1392 = Self::__fma(
-            qd[5],
-            v16_1390,
-            Self::__fma(
-                -(v16_1388),
-                v16_1288,
+                v16_1213,
+                v16_1280,
                 Self::__fma(
-                    0.0177,
-                    v16_1342,
+                    qd[1],
+                    v16_1278,
                     Self::__fma(
-                        0.000000795929506936549,
-                        v16_1345,
-                        Self::__fma(0.00000465422984297958, v16_1302, v16_1387),
-                    ),
-                ),
-            ),
-        );
-        let v16_1395 = Self::__fma(
-            0.0000166059448592103,
-            v16_1285,
-            Self::__fma(
-                (-0.000011844769255572),
-                v16_1292,
-                0.00000818299639785789 * v16_1290,
-            ),
-        );
-        let v16_1397 = Self::__fma(
-            0.000008042076,
-            v16_1302,
-            Self::__fma(0.0000639503893333, v16_1361, 0.0000052283 * v16_1377),
-        );
-        let v16_1398 = Self::__fma(
-            0.0000457773746667,
-            v16_1286,
-            Self::__fma((-0.000011283525), v16_1329, 0.000008042076 * v16_1319),
-        );
-        let v16_1401 = Self::__fma(
-            v16_1379,
-            v16_1286,
-            Self::__fma(
-                v16_1329,
-                v16_1398,
-                Self::__fma((-0.00071064), v16_1363, v16_1397),
-            ),
-        );
-        let v16_1403 = Self::__fma(
-            0.000011283525,
-            v16_1302,
-            Self::__fma(0.0000052283, v16_1361, 0.0000338903173333 * v16_1377),
-        );
-        let v16_1406 = Self::__fma(
-            -(v16_1370),
-            v16_1286,
-            Self::__fma(v16_1319, v16_1398, v16_1403),
-        );
-        let v16_1407 = -(v16_1406);
-        let v16_1409 = Self::__fma(-(v16_s98), v16_1407, v16_c98 * v16_1401);
-        let v16_1411 = Self::__fma(
-            0.00000818299639785789,
-            v16_1302,
-            Self::__fma(
-                0.00000255404234759754,
-                v16_1353,
-                0.000043811817294825 * v16_1357,
-            ),
-        );
-        let v16_1412 = Self::__fma(
-            v16_1384,
-            v16_1285,
-            Self::__fma(
-                v16_1395,
-                v16_1292,
-                Self::__fma((-0.0514), v16_1365, v16_1409 + v16_1411),
-            ),
-        );
-        let v16_1414 = Self::__fma(
-            0.000000795929506936549,
-            v16_1288,
-            Self::__fma(0.00000465422984297958, v16_722, 0.00000118904291699917 * qd[5]),
-        );
-        let v16_1416 = Self::__fma(
-            0.000011844769255572,
-            v16_1302,
-            Self::__fma(
-                0.0000431323573125218,
-                v16_1353,
-                0.00000255404234759754 * v16_1357,
-            ),
-        );
-        let v16_1421 = Self::__fma(v16_c98, v16_1407, v16_s98 * v16_1401);
-        let v16_1422 = Self::__fma(
-            -(v16_1382),
-            v16_1285,
-            Self::__fma(v16_1395, v16_1290, v16_1416 - v16_1421),
-        );
-        let v16_1423 = -(v16_1422);
-        let v16_1425 = Self::__fma(
-            -(v16_1423),
-            v16_s96,
-            Self::__fma(
-                -(qd[5]),
-                v16_1414,
-                Self::__fma(
-                    v16_1412,
-                    v16_c96,
-                    Self::__fma(
-                        v16_722,
-                        v16_1388,
+                        -(v16_s41),
+                        v16_1276,
                         Self::__fma(
-                            0.0000043875110939419,
-                            v16_1345,
+                            0.0000808728875979549,
+                            v16_1214,
                             Self::__fma(
-                                0.000000795929506936549,
-                                v16_1302,
-                                (-0.0177) * v16_1366,
+                                (-0.054),
+                                v16_1283,
+                                Self::__fma(
+                                    (-0.001917),
+                                    v16_1217,
+                                    0.0000042343545689576 * v16_1212,
+                                ),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1427 = v16_1335 * v16_c96;
-        let v16_1428 = Self::__fma(
-            -(v16_1425),
-            v16_c108,
+        let v16_1296 = Self::__fma(
+            (-0.0000042343545689576),
+            v16_1213,
+            Self::__fma(0.0000808728875979549, v16_1211, 0.0000148386162019941 * qd[1]),
+        );
+        let v16_1300 = Self::__fma(
+            v16_s41,
+            v16_1291,
             Self::__fma(
-                v16_1392,
-                v16_s108,
+                -(v16_1211),
+                v16_1280,
+                Self::__fma(
+                    qd[1],
+                    v16_1296,
+                    Self::__fma(
+                        v16_c41,
+                        v16_1276,
+                        Self::__fma(
+                            (-0.0000042343545689576),
+                            v16_1214,
+                            (-0.0000796647061621031) * v16_1212,
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_1302 = Self::__fma(
+            -(v16_1300),
+            v16_c22,
+            Self::__fma(-(v16_1293), v16_s22, Self::__fma(3.0, qd[0], 10.0 * v16_657)),
+        );
+        let v16_1305 = (-0.854997835868664) * v16_s3;
+        let v16_1307 = Self::__fma(v16_1305, v16_c22, -(9.772669988322532) * v16_s22);
+        let v16_1308 = v16_1211 * v16_1213;
+        let v16_1309 = Self::__fma((-0.054), v16_1308, v16_1307);
+        let v16_1311 = v16_1211 * v16_1211;
+        let v16_1314 = Self::__fma(-(v16_c22), 9.772669988322532, -(v16_1305) * v16_s22);
+        let v16_1315 = Self::__fma(
+            (-0.054),
+            v16_755,
+            Self::__fma((-0.054), v16_1311, -v16_1314),
+        );
+        let v16_1316 = -(v16_1315);
+        let v16_1318 = Self::__fma(v16_s41, v16_1316, v16_1309 * v16_c41);
+        let v16_1319 = v16_1220 * v16_1223;
+        let v16_1320 = Self::__fma((-0.0384), v16_1319, v16_1318);
+        let v16_1322 = v16_681 * v16_681;
+        let v16_1323 = v16_1223 * v16_1223;
+        let v16_1326 = Self::__fma(v16_1316, v16_c41, -(v16_s41) * v16_1309);
+        let v16_1327 = Self::__fma(
+            (-0.0384),
+            v16_1323,
+            Self::__fma((-0.0384), v16_1322, -v16_1326),
+        );
+        let v16_1328 = -(v16_1327);
+        let v16_1330 = Self::__fma(v16_c49, v16_1328, -(v16_1320) * v16_s49);
+        let v16_1331 = v16_1238 * v16_1238;
+        let v16_1332 = v16_1244 * v16_1244;
+        let v16_1333 = Self::__fma(
+            (-0.00044856),
+            v16_1332,
+            Self::__fma((-0.00044856), v16_1331, (-0.0264) * v16_1330),
+        );
+        let v16_1334 = -(v16_1333);
+        let v16_1338 = Self::__fma(v16_1320, v16_c49, v16_s49 * v16_1328);
+        let v16_1339 = v16_1241 * v16_1244;
+        let v16_1340 = Self::__fma((-0.00044856), v16_1339, 0.0264 * v16_1338);
+        let v16_1342 = Self::__fma(
+            v16_s49,
+            v16_1340,
+            Self::__fma(v16_1334, v16_c49, 0.0355 * v16_1326),
+        );
+        let v16_1343 = v16_1342 * v16_s41;
+        let v16_1346 = Self::__fma(
+            0.0000054115225794551,
+            v16_1236,
+            0.00000793657186922407 * v16_1231,
+        );
+        let v16_1349 = Self::__fma(0.000001255968, v16_1261, 0.0000017622 * v16_1256);
+        let v16_1350 = Self::__fma(
+            -(v16_1249),
+            v16_1244,
+            Self::__fma(
+                -(v16_1266),
+                v16_1241,
+                Self::__fma(0.00044856, v16_1338, v16_1349),
+            ),
+        );
+        let v16_1355 = Self::__fma(-(v16_1334), v16_s49, v16_c49 * v16_1340);
+        let v16_1356 = Self::__fma(
+            -(v16_1220),
+            v16_1224,
+            Self::__fma(
+                -(v16_1284),
+                v16_1223,
+                Self::__fma(0.0384, v16_1355, v16_1346 + v16_1350),
+            ),
+        );
+        let v16_1357 = Self::__fma(0.0355, v16_1318, v16_1355);
+        let v16_1358 = v16_1357 * v16_c41;
+        let v16_1359 = Self::__fma(
+            -(v16_1213),
+            v16_1296,
+            Self::__fma(
+                -(v16_1211),
+                v16_1278,
+                Self::__fma(
+                    0.054,
+                    v16_1358,
+                    Self::__fma(
+                        0.0000148386162019941,
+                        v16_1214,
+                        Self::__fma(
+                            5.0,
+                            v16_742,
+                            Self::__fma(
+                                (-0.054),
+                                v16_1343,
+                                Self::__fma(
+                                    0.0000214347646011766,
+                                    v16_1212,
+                                    Self::__fma(3.0, qd[1], v16_1356),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_1360 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v16_791, v16_1356));
+        let v16_1361 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v16_793, v16_1350));
+        let v16_1366 = Self::__fma(-(v16_s5), (-0.8549978271231358), (-0.005) * v16_799);
+        let v16_1368 = Self::__fma(v16_1366, v16_s24, -((-9.772669989087667)) * v16_c24);
+        let v16_1369 = qd[6] + v16_818;
+        let v16_1370 = qd[7] + v16_1369;
+        let v16_1371 = v16_1370 * v16_1370;
+        let v16_1372 = -(qd[4] * v16_c24);
+        let v16_1374 = Self::__fma(v16_c43, v16_1372, -(qd[5]) * v16_s43);
+        let v16_1376 = Self::__fma(-(qd[5]), v16_c43, -(v16_s43) * v16_1372);
+        let v16_1377 = v16_1374 * v16_1376;
+        let v16_1379 = Self::__fma(v16_c5, (-0.8549978271231358), (-0.0399) * v16_799);
+        let v16_1380 = v16_1372 * v16_1372;
+        let v16_1381 = v16_818 * v16_818;
+        let v16_1382 = Self::__fma(
+            (-0.0177),
+            v16_1381,
+            Self::__fma((-0.0177), v16_1380, v16_1379),
+        );
+        let v16_1383 = -(v16_1382);
+        let v16_1385 = qd[5] * v16_1372;
+        let v16_1386 = -(qd[5] * v16_1372);
+        let v16_1387 = Self::__fma(
+            0.0177,
+            v16_1386,
+            Self::__fma(0.0177, v16_1385, v16_1368),
+        );
+        let v16_1389 = Self::__fma(v16_1387, v16_c43, v16_1383 * v16_s43);
+        let v16_1390 = Self::__fma(
+            0.0514,
+            v16_1386,
+            Self::__fma((-0.0514), v16_1377, v16_1389),
+        );
+        let v16_1394 = Self::__fma(-(v16_1387), v16_s43, v16_1383 * v16_c43);
+        let v16_1395 = v16_1369 * v16_1369;
+        let v16_1396 = v16_1374 * v16_1374;
+        let v16_1397 = Self::__fma(
+            (-0.0514),
+            v16_1396,
+            Self::__fma((-0.0514), v16_1395, -v16_1394),
+        );
+        let v16_1398 = -(v16_1397);
+        let v16_1400 = Self::__fma(v16_1398, v16_c51, -(v16_s51) * v16_1390);
+        let v16_1403 = Self::__fma(v16_1374, v16_c51, v16_1376 * v16_s51);
+        let v16_1404 = v16_1403 * v16_1403;
+        let v16_1405 = Self::__fma(
+            (-0.00071064),
+            v16_1404,
+            Self::__fma((-0.0556), v16_1400, (-0.00071064) * v16_1371),
+        );
+        let v16_1406 = -(v16_1405);
+        let v16_1410 = Self::__fma(v16_c51, v16_1390, v16_1398 * v16_s51);
+        let v16_1413 = Self::__fma(v16_1376, v16_c51, -(v16_1374) * v16_s51);
+        let v16_1414 = v16_1403 * v16_1413;
+        let v16_1415 = Self::__fma(
+            (-0.00071064),
+            v16_1414,
+            Self::__fma(0.0556, v16_1410, 0.00071064 * v16_1386),
+        );
+        let v16_1417 = Self::__fma(v16_1415, v16_s51, v16_c51 * v16_1406);
+        let v16_1418 = Self::__fma((-0.038), v16_1394, -v16_1417);
+        let v16_1419 = -(v16_1418);
+        let v16_1423 = Self::__fma(-(v16_s51), v16_1406, v16_1415 * v16_c51);
+        let v16_1424 = Self::__fma(0.038, v16_1389, v16_1423);
+        let v16_1426 = Self::__fma(v16_1424, v16_c43, -(v16_1419) * v16_s43);
+        let v16_1427 = Self::__fma(0.0119, v16_1368, v16_1426);
+        let v16_1428 = v16_s24 * v16_1427;
+        let v16_1429 = qd[5] * v16_818;
+        let v16_1432 = Self::__fma(v16_1366, v16_c24, (-9.772669989087667) * v16_s24);
+        let v16_1433 = Self::__fma(
+            (-0.0177),
+            v16_1429,
+            Self::__fma(0.0177, v16_1429, v16_1432),
+        );
+        let v16_1436 = Self::__fma(-(v16_s43), v16_1429, -(qd[6]) * v16_1374);
+        let v16_1437 = -(v16_1436);
+        let v16_1441 = Self::__fma(v16_c43, v16_1429, qd[6] * v16_1376);
+        let v16_1443 = Self::__fma(v16_1441, v16_c51, -(v16_s51) * v16_1437);
+        let v16_1445 = Self::__fma(v16_1413, qd[7], v16_1443);
+        let v16_1446 = v16_1376 * v16_1369;
+        let v16_1447 = Self::__fma(
+            (-0.0514),
+            v16_1446,
+            Self::__fma((-0.0514), v16_1441, v16_1433),
+        );
+        let v16_1448 = v16_1413 * v16_1370;
+        let v16_1449 = Self::__fma(
+            (-0.00071064),
+            v16_1448,
+            Self::__fma(0.0556, v16_1447, (-0.00071064) * v16_1445),
+        );
+        let v16_1450 = Self::__fma(0.038, v16_1433, v16_1449);
+        let v16_1451 = Self::__fma(0.0119, v16_1432, v16_1450);
+        let v16_1452 = v16_c24 * v16_1451;
+        let v16_1453 = v16_1424 * v16_s43;
+        let v16_1454 = Self::__fma(
+            0.000008042076,
+            v16_1370,
+            Self::__fma((-0.0000052283), v16_1413, 0.0000639503893333 * v16_1403),
+        );
+        let v16_1458 = Self::__fma(-(v16_1441), v16_s51, -(v16_1437) * v16_c51);
+        let v16_1460 = Self::__fma(-(v16_1403), qd[7], v16_1458);
+        let v16_1461 = -(v16_1460);
+        let v16_1462 = Self::__fma(
+            0.0000457773746667,
+            v16_1386,
+            Self::__fma(0.000008042076, v16_1445, 0.000011283525 * v16_1461),
+        );
+        let v16_1463 = Self::__fma(
+            0.000011283525,
+            v16_1370,
+            Self::__fma((-0.0000338903173333), v16_1413, 0.0000052283 * v16_1403),
+        );
+        let v16_1465 = Self::__fma(
+            -(v16_1403),
+            v16_1463,
+            Self::__fma(
+                -(v16_1413),
+                v16_1454,
+                Self::__fma(0.00071064, v16_1410, v16_1462),
+            ),
+        );
+        let v16_1466 = Self::__fma(
+            0.00000818299639785789,
+            v16_1369,
+            Self::__fma(
+                (-0.00000255404234759754),
+                v16_1376,
+                0.000043811817294825 * v16_1374,
+            ),
+        );
+        let v16_1468 = Self::__fma(
+            0.000011844769255572,
+            v16_1369,
+            Self::__fma(
+                (-0.0000431323573125218),
+                v16_1376,
+                0.00000255404234759754 * v16_1374,
+            ),
+        );
+        let v16_1470 = Self::__fma(
+            0.0000166059448592103,
+            v16_1386,
+            Self::__fma(
+                0.000011844769255572,
+                v16_1437,
+                0.00000818299639785789 * v16_1441,
+            ),
+        );
+        let v16_1471 = Self::__fma(
+            -(v16_1374),
+            v16_1468,
+            Self::__fma(
+                -(v16_1466),
+                v16_1376,
+                Self::__fma(0.0514, v16_1423, v16_1465 + v16_1470),
+            ),
+        );
+        let v16_1472 = Self::__fma(
+            0.00000135226331844583,
+            v16_1372,
+            Self::__fma(0.00000118904291699917, v16_818, 0.00000434097290977866 * qd[5]),
+        );
+        let v16_1474 = Self::__fma(
+            0.0000043875110939419,
+            v16_1372,
+            Self::__fma(0.000000795929506936549, v16_818, 0.00000135226331844583 * qd[5]),
+        );
+        let v16_1476 = Self::__fma(
+            qd[5],
+            v16_1474,
+            Self::__fma(
+                -(v16_1472),
+                v16_1372,
+                Self::__fma(
+                    0.0177,
+                    v16_1426,
+                    Self::__fma(
+                        0.000000795929506936549,
+                        v16_1429,
+                        Self::__fma(0.00000465422984297958, v16_1386, v16_1471),
+                    ),
+                ),
+            ),
+        );
+        let v16_1479 = Self::__fma(
+            0.0000166059448592103,
+            v16_1369,
+            Self::__fma(
+                (-0.000011844769255572),
+                v16_1376,
+                0.00000818299639785789 * v16_1374,
+            ),
+        );
+        let v16_1481 = Self::__fma(
+            0.000008042076,
+            v16_1386,
+            Self::__fma(0.0000639503893333, v16_1445, 0.0000052283 * v16_1461),
+        );
+        let v16_1482 = Self::__fma(
+            0.0000457773746667,
+            v16_1370,
+            Self::__fma((-0.000011283525), v16_1413, 0.000008042076 * v16_1403),
+        );
+        let v16_1485 = Self::__fma(
+            v16_1463,
+            v16_1370,
+            Self::__fma(
+                v16_1413,
+                v16_1482,
+                Self::__fma((-0.00071064), v16_1447, v16_1481),
+            ),
+        );
+        let v16_1487 = Self::__fma(
+            0.000011283525,
+            v16_1386,
+            Self::__fma(0.0000052283, v16_1445, 0.0000338903173333 * v16_1461),
+        );
+        let v16_1490 = Self::__fma(
+            -(v16_1454),
+            v16_1370,
+            Self::__fma(v16_1403, v16_1482, v16_1487),
+        );
+        let v16_1491 = -(v16_1490);
+        let v16_1493 = Self::__fma(-(v16_s51), v16_1491, v16_c51 * v16_1485);
+        let v16_1495 = Self::__fma(
+            0.00000818299639785789,
+            v16_1386,
+            Self::__fma(
+                0.00000255404234759754,
+                v16_1437,
+                0.000043811817294825 * v16_1441,
+            ),
+        );
+        let v16_1496 = Self::__fma(
+            v16_1468,
+            v16_1369,
+            Self::__fma(
+                v16_1479,
+                v16_1376,
+                Self::__fma((-0.0514), v16_1449, v16_1493 + v16_1495),
+            ),
+        );
+        let v16_1498 = Self::__fma(
+            0.000000795929506936549,
+            v16_1372,
+            Self::__fma(0.00000465422984297958, v16_818, 0.00000118904291699917 * qd[5]),
+        );
+        let v16_1500 = Self::__fma(
+            0.000011844769255572,
+            v16_1386,
+            Self::__fma(
+                0.0000431323573125218,
+                v16_1437,
+                0.00000255404234759754 * v16_1441,
+            ),
+        );
+        let v16_1505 = Self::__fma(v16_c51, v16_1491, v16_s51 * v16_1485);
+        let v16_1506 = Self::__fma(
+            -(v16_1466),
+            v16_1369,
+            Self::__fma(v16_1479, v16_1374, v16_1500 - v16_1505),
+        );
+        let v16_1507 = -(v16_1506);
+        let v16_1509 = Self::__fma(
+            -(v16_1507),
+            v16_s43,
+            Self::__fma(
+                -(qd[5]),
+                v16_1498,
+                Self::__fma(
+                    v16_1496,
+                    v16_c43,
+                    Self::__fma(
+                        v16_818,
+                        v16_1472,
+                        Self::__fma(
+                            0.0000043875110939419,
+                            v16_1429,
+                            Self::__fma(
+                                0.000000795929506936549,
+                                v16_1386,
+                                (-0.0177) * v16_1450,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_1511 = v16_1419 * v16_c43;
+        let v16_1512 = Self::__fma(
+            -(v16_1509),
+            v16_c24,
+            Self::__fma(
+                v16_1476,
+                v16_s24,
                 Self::__fma(
                     0.005,
-                    v16_1427,
+                    v16_1511,
                     Self::__fma(
                         10.0,
-                        v16_834,
+                        v16_929,
                         Self::__fma(
                             0.005,
-                            v16_1369,
+                            v16_1453,
                             Self::__fma(
                                 3.0,
                                 qd[4],
                                 Self::__fma(
                                     (-0.0000595),
-                                    v16_1295,
-                                    Self::__fma(0.0399, v16_1368, 0.0399 * v16_1344),
+                                    v16_1379,
+                                    Self::__fma(0.0399, v16_1452, 0.0399 * v16_1428),
                                 ),
                             ),
                         ),
@@ -17950,191 +17490,191 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1433 = Self::__fma(
-            -(v16_722),
-            v16_1390,
+        let v16_1517 = Self::__fma(
+            -(v16_818),
+            v16_1474,
             Self::__fma(
-                -(v16_1423),
-                v16_c96,
+                -(v16_1507),
+                v16_c43,
                 Self::__fma(
-                    -(v16_1412),
-                    v16_s96,
+                    -(v16_1496),
+                    v16_s43,
                     Self::__fma(
-                        v16_1414,
-                        v16_1288,
+                        v16_1498,
+                        v16_1372,
                         Self::__fma(
                             0.00000135226331844583,
-                            v16_1345,
+                            v16_1429,
                             Self::__fma(
                                 0.00000118904291699917,
-                                v16_1302,
-                                Self::__fma(3.0, qd[5], 5.0 * v16_836),
+                                v16_1386,
+                                Self::__fma(3.0, qd[5], 5.0 * v16_931),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1434 = Self::__fma(10.0, v16_843, Self::__fma(3.0, qd[6], v16_1387));
-        let v16_1435 = Self::__fma(12.0, v16_845, Self::__fma(3.0, qd[7], v16_1381));
-        let v16_1436 = -(qd[8] * v16_s200);
-        let v16_1437 = qd[9] * v16_1436;
-        let v16_1438 = -(qd[8] * v16_c200);
-        let v16_1439 = v16_1438 * qd[9];
-        let v16_1440 = Self::__fma(
+        let v16_1518 = Self::__fma(10.0, v16_938, Self::__fma(3.0, qd[6], v16_1471));
+        let v16_1519 = Self::__fma(12.0, v16_940, Self::__fma(3.0, qd[7], v16_1465));
+        let v16_1520 = -(qd[8] * v16_s26);
+        let v16_1521 = qd[9] * v16_1520;
+        let v16_1522 = -(qd[8] * v16_c26);
+        let v16_1523 = v16_1522 * qd[9];
+        let v16_1524 = Self::__fma(
             0.0000148386162019941,
-            v16_1436,
+            v16_1520,
             Self::__fma(
                 0.0000285700490570738,
                 qd[9],
-                (-0.0000214347646011766) * v16_1438,
+                (-0.0000214347646011766) * v16_1522,
             ),
         );
-        let v16_1442 = Self::__fma(
+        let v16_1526 = Self::__fma(
             0.0000042343545689576,
-            v16_1436,
+            v16_1520,
             Self::__fma(
                 0.0000214347646011766,
                 qd[9],
-                (-0.0000796647061621031) * v16_1438,
+                (-0.0000796647061621031) * v16_1522,
             ),
         );
-        let v16_1446 = Self::__fma(v16_1438, v16_c202, -(v16_s202) * v16_1436);
-        let v16_1447 = v16_1446 * v16_851;
-        let v16_1448 = Self::__fma((-0.054), v16_1439, (-0.054) * v16_1439);
-        let v16_1451 = Self::__fma(-(v16_1437), v16_s202, v16_1439 * v16_c202);
-        let v16_1453 = Self::__fma(qd[10], v16_1446, v16_1451);
-        let v16_1454 = Self::__fma(
+        let v16_1530 = Self::__fma(v16_1522, v16_c45, -(v16_s45) * v16_1520);
+        let v16_1531 = v16_1530 * v16_943;
+        let v16_1532 = Self::__fma((-0.054), v16_1523, (-0.054) * v16_1523);
+        let v16_1535 = Self::__fma(-(v16_1521), v16_s45, v16_1523 * v16_c45);
+        let v16_1537 = Self::__fma(qd[10], v16_1530, v16_1535);
+        let v16_1538 = Self::__fma(
             (-0.0384),
-            v16_1453,
-            Self::__fma((-0.0384), v16_1447, v16_1448),
+            v16_1537,
+            Self::__fma((-0.0384), v16_1531, v16_1532),
         );
-        let v16_1457 = Self::__fma(v16_c202, v16_1436, v16_1438 * v16_s202);
-        let v16_1460 = Self::__fma(v16_1446, v16_s204, v16_1457 * v16_c204);
-        let v16_1465 = Self::__fma(-(v16_1439), v16_s202, -(v16_1437) * v16_c202);
-        let v16_1466 = Self::__fma(-(qd[10]), v16_1457, v16_1465);
-        let v16_1467 = -(v16_1466);
-        let v16_1470 = Self::__fma(-(v16_s204), v16_1453, -(v16_1467) * v16_c204);
-        let v16_1471 = Self::__fma(-(qd[11]), v16_1460, v16_1470);
-        let v16_1472 = -(v16_1471);
-        let v16_1475 = Self::__fma(-(v16_1467), v16_s204, v16_1453 * v16_c204);
-        let v16_1478 = Self::__fma(-(v16_1457), v16_s204, v16_1446 * v16_c204);
-        let v16_1480 = Self::__fma(qd[11], v16_1478, v16_1475);
-        let v16_1481 = Self::__fma(0.0000176458, v16_1480, 0.0000012936 * v16_1472);
-        let v16_1482 = qd[11] + v16_851;
-        let v16_1483 = Self::__fma(
+        let v16_1541 = Self::__fma(v16_c45, v16_1520, v16_1522 * v16_s45);
+        let v16_1544 = Self::__fma(v16_1530, v16_s53, v16_1541 * v16_c53);
+        let v16_1549 = Self::__fma(-(v16_1523), v16_s45, -(v16_1521) * v16_c45);
+        let v16_1550 = Self::__fma(-(qd[10]), v16_1541, v16_1549);
+        let v16_1551 = -(v16_1550);
+        let v16_1554 = Self::__fma(-(v16_s53), v16_1537, -(v16_1551) * v16_c53);
+        let v16_1555 = Self::__fma(-(qd[11]), v16_1544, v16_1554);
+        let v16_1556 = -(v16_1555);
+        let v16_1559 = Self::__fma(-(v16_1551), v16_s53, v16_1537 * v16_c53);
+        let v16_1562 = Self::__fma(-(v16_1541), v16_s53, v16_1530 * v16_c53);
+        let v16_1564 = Self::__fma(qd[11], v16_1562, v16_1559);
+        let v16_1565 = Self::__fma(0.0000176458, v16_1564, 0.0000012936 * v16_1556);
+        let v16_1566 = qd[11] + v16_943;
+        let v16_1567 = Self::__fma(
             0.0000017622,
-            v16_1482,
-            Self::__fma((-0.000005669248), v16_1478, 0.0000012936 * v16_1460),
+            v16_1566,
+            Self::__fma((-0.000005669248), v16_1562, 0.0000012936 * v16_1544),
         );
-        let v16_1485 = Self::__fma(
+        let v16_1569 = Self::__fma(
             0.000016593864,
-            v16_1482,
-            Self::__fma((-0.0000017622), v16_1478, 0.000001255968 * v16_1460),
+            v16_1566,
+            Self::__fma((-0.0000017622), v16_1562, 0.000001255968 * v16_1544),
         );
-        let v16_1487 = Self::__fma(
-            v16_1485,
-            v16_1478,
+        let v16_1571 = Self::__fma(
+            v16_1569,
+            v16_1562,
             Self::__fma(
-                v16_1483,
-                v16_1482,
-                Self::__fma((-0.00044856), v16_1454, v16_1481),
+                v16_1567,
+                v16_1566,
+                Self::__fma((-0.00044856), v16_1538, v16_1565),
             ),
         );
-        let v16_1489 = Self::__fma(0.0000012936, v16_1480, 0.000005669248 * v16_1472);
-        let v16_1491 = Self::__fma(
+        let v16_1573 = Self::__fma(0.0000012936, v16_1564, 0.000005669248 * v16_1556);
+        let v16_1575 = Self::__fma(
             0.000001255968,
-            v16_1482,
-            Self::__fma((-0.0000012936), v16_1478, 0.0000176458 * v16_1460),
+            v16_1566,
+            Self::__fma((-0.0000012936), v16_1562, 0.0000176458 * v16_1544),
         );
-        let v16_1493 = Self::__fma(
-            -(v16_1491),
-            v16_1482,
-            Self::__fma(v16_1485, v16_1460, v16_1489),
+        let v16_1577 = Self::__fma(
+            -(v16_1575),
+            v16_1566,
+            Self::__fma(v16_1569, v16_1544, v16_1573),
         );
-        let v16_1494 = -(v16_1493);
-        let v16_1496 = Self::__fma(-(v16_s204), v16_1494, v16_1487 * v16_c204);
-        let v16_1497 = Self::__fma(
+        let v16_1578 = -(v16_1577);
+        let v16_1580 = Self::__fma(-(v16_s53), v16_1578, v16_1571 * v16_c53);
+        let v16_1581 = Self::__fma(
             0.000027108908376807,
-            v16_1453,
-            0.00000285079817622615 * v16_1467,
+            v16_1537,
+            0.00000285079817622615 * v16_1551,
         );
-        let v16_1498 = Self::__fma(
+        let v16_1582 = Self::__fma(
             0.0000054115225794551,
-            v16_1457,
+            v16_1541,
             Self::__fma(
                 0.0000149716294427206,
-                v16_851,
-                (-0.00000793657186922407) * v16_1446,
+                v16_943,
+                (-0.00000793657186922407) * v16_1530,
             ),
         );
-        let v16_1500 = Self::__fma(
+        let v16_1584 = Self::__fma(
             0.00000285079817622615,
-            v16_1457,
+            v16_1541,
             Self::__fma(
                 0.00000793657186922407,
-                v16_851,
-                (-0.0000266287347075153) * v16_1446,
+                v16_943,
+                (-0.0000266287347075153) * v16_1530,
             ),
         );
-        let v16_1502 = v16_1478 * v16_1482;
-        let v16_1503 = Self::__fma(
+        let v16_1586 = v16_1562 * v16_1566;
+        let v16_1587 = Self::__fma(
             (-0.00044856),
-            v16_1480,
-            Self::__fma((-0.00044856), v16_1502, 0.0264 * v16_1454),
+            v16_1564,
+            Self::__fma((-0.00044856), v16_1586, 0.0264 * v16_1538),
         );
-        let v16_1504 = Self::__fma(
-            v16_851,
-            v16_1500,
+        let v16_1588 = Self::__fma(
+            v16_943,
+            v16_1584,
             Self::__fma(
-                v16_1446,
-                v16_1498,
-                Self::__fma((-0.0384), v16_1503, v16_1496 + v16_1497),
+                v16_1530,
+                v16_1582,
+                Self::__fma((-0.0384), v16_1587, v16_1580 + v16_1581),
             ),
         );
-        let v16_1507 = Self::__fma(
+        let v16_1591 = Self::__fma(
             0.00000285079817622615,
-            v16_1453,
-            0.0000266287347075153 * v16_1467,
+            v16_1537,
+            0.0000266287347075153 * v16_1551,
         );
-        let v16_1510 = Self::__fma(v16_1487, v16_s204, v16_1494 * v16_c204);
-        let v16_1511 = Self::__fma(
+        let v16_1594 = Self::__fma(v16_1571, v16_s53, v16_1578 * v16_c53);
+        let v16_1595 = Self::__fma(
             0.000027108908376807,
-            v16_1457,
+            v16_1541,
             Self::__fma(
                 0.0000054115225794551,
-                v16_851,
-                (-0.00000285079817622615) * v16_1446,
+                v16_943,
+                (-0.00000285079817622615) * v16_1530,
             ),
         );
-        let v16_1513 = Self::__fma(
-            -(v16_851),
-            v16_1511,
-            Self::__fma(v16_1498, v16_1457, v16_1507 - v16_1510),
+        let v16_1597 = Self::__fma(
+            -(v16_943),
+            v16_1595,
+            Self::__fma(v16_1582, v16_1541, v16_1591 - v16_1594),
         );
-        let v16_1514 = -(v16_1513);
-        let v16_1516 = Self::__fma(
-            -(v16_1514),
-            v16_s202,
+        let v16_1598 = -(v16_1597);
+        let v16_1600 = Self::__fma(
+            -(v16_1598),
+            v16_s45,
             Self::__fma(
-                v16_c202,
-                v16_1504,
+                v16_c45,
+                v16_1588,
                 Self::__fma(
-                    v16_1442,
+                    v16_1526,
                     qd[9],
                     Self::__fma(
-                        v16_1438,
-                        v16_1440,
+                        v16_1522,
+                        v16_1524,
                         Self::__fma(
                             (-0.001917),
-                            v16_1448,
+                            v16_1532,
                             Self::__fma(
                                 (-0.054),
-                                v16_1503,
+                                v16_1587,
                                 Self::__fma(
                                     0.0000808728875979549,
-                                    v16_1439,
-                                    0.0000042343545689576 * v16_1437,
+                                    v16_1523,
+                                    0.0000042343545689576 * v16_1521,
                                 ),
                             ),
                         ),
@@ -18142,129 +17682,129 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1521 = Self::__fma(
+        let v16_1605 = Self::__fma(
             0.0000808728875979549,
-            v16_1436,
+            v16_1520,
             Self::__fma(
                 0.0000148386162019941,
                 qd[9],
-                (-0.0000042343545689576) * v16_1438,
+                (-0.0000042343545689576) * v16_1522,
             ),
         );
-        let v16_1523 = Self::__fma(
-            v16_1521,
+        let v16_1607 = Self::__fma(
+            v16_1605,
             qd[9],
             Self::__fma(
-                -(v16_1440),
-                v16_1436,
+                -(v16_1524),
+                v16_1520,
                 Self::__fma(
-                    v16_1514,
-                    v16_c202,
+                    v16_1598,
+                    v16_c45,
                     Self::__fma(
-                        v16_s202,
-                        v16_1504,
+                        v16_s45,
+                        v16_1588,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v16_1439,
-                            (-0.0000796647061621031) * v16_1437,
+                            v16_1523,
+                            (-0.0000796647061621031) * v16_1521,
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1525 = Self::__fma(
-            -(v16_c200),
-            v16_1523,
-            Self::__fma(-(v16_1516), v16_s200, Self::__fma(10.0, v16_848, 3.0 * qd[8])),
+        let v16_1609 = Self::__fma(
+            -(v16_c26),
+            v16_1607,
+            Self::__fma(-(v16_1600), v16_s26, Self::__fma(10.0, v16_942, 3.0 * qd[8])),
         );
-        let v16_1526 = v16_1460 * v16_1460;
-        let v16_1527 = v16_1457 * v16_1457;
-        let v16_1528 = v16_1436 * v16_1436;
-        let v16_1530 = Self::__fma(
+        let v16_1610 = v16_1544 * v16_1544;
+        let v16_1611 = v16_1541 * v16_1541;
+        let v16_1612 = v16_1520 * v16_1520;
+        let v16_1614 = Self::__fma(
             9.81,
-            v16_c200,
-            Self::__fma((-0.054), v16_1528, (-0.054) * v16_937),
+            v16_c26,
+            Self::__fma((-0.054), v16_1612, (-0.054) * v16_1028),
         );
-        let v16_1531 = -(v16_1530);
-        let v16_1534 = v16_1438 * v16_1436;
-        let v16_1535 = Self::__fma(-(9.81), v16_s200, (-0.054) * v16_1534);
-        let v16_1537 = Self::__fma(-(v16_1535), v16_s202, v16_1531 * v16_c202);
-        let v16_1538 = v16_851 * v16_851;
-        let v16_1539 = Self::__fma(
+        let v16_1615 = -(v16_1614);
+        let v16_1618 = v16_1522 * v16_1520;
+        let v16_1619 = Self::__fma(-(9.81), v16_s26, (-0.054) * v16_1618);
+        let v16_1621 = Self::__fma(-(v16_1619), v16_s45, v16_1615 * v16_c45);
+        let v16_1622 = v16_943 * v16_943;
+        let v16_1623 = Self::__fma(
             (-0.0384),
-            v16_1538,
-            Self::__fma((-0.0384), v16_1527, -v16_1537),
+            v16_1622,
+            Self::__fma((-0.0384), v16_1611, -v16_1621),
         );
-        let v16_1540 = -(v16_1539);
-        let v16_1542 = v16_1446 * v16_1457;
-        let v16_1545 = Self::__fma(v16_1535, v16_c202, v16_1531 * v16_s202);
-        let v16_1546 = Self::__fma((-0.0384), v16_1542, v16_1545);
-        let v16_1548 = Self::__fma(-(v16_1546), v16_s204, v16_1540 * v16_c204);
-        let v16_1549 = v16_1482 * v16_1482;
-        let v16_1550 = Self::__fma(
+        let v16_1624 = -(v16_1623);
+        let v16_1626 = v16_1530 * v16_1541;
+        let v16_1629 = Self::__fma(v16_1619, v16_c45, v16_1615 * v16_s45);
+        let v16_1630 = Self::__fma((-0.0384), v16_1626, v16_1629);
+        let v16_1632 = Self::__fma(-(v16_1630), v16_s53, v16_1624 * v16_c53);
+        let v16_1633 = v16_1566 * v16_1566;
+        let v16_1634 = Self::__fma(
             (-0.00044856),
-            v16_1549,
-            Self::__fma((-0.0264), v16_1548, (-0.00044856) * v16_1526),
+            v16_1633,
+            Self::__fma((-0.0264), v16_1632, (-0.00044856) * v16_1610),
         );
-        let v16_1551 = -(v16_1550);
-        let v16_1555 = Self::__fma(v16_1540, v16_s204, v16_1546 * v16_c204);
-        let v16_1556 = v16_1460 * v16_1478;
-        let v16_1557 = Self::__fma((-0.00044856), v16_1556, 0.0264 * v16_1555);
-        let v16_1559 = Self::__fma(
-            v16_s204,
-            v16_1557,
-            Self::__fma(v16_1551, v16_c204, 0.0355 * v16_1537),
+        let v16_1635 = -(v16_1634);
+        let v16_1639 = Self::__fma(v16_1624, v16_s53, v16_1630 * v16_c53);
+        let v16_1640 = v16_1544 * v16_1562;
+        let v16_1641 = Self::__fma((-0.00044856), v16_1640, 0.0264 * v16_1639);
+        let v16_1643 = Self::__fma(
+            v16_s53,
+            v16_1641,
+            Self::__fma(v16_1635, v16_c53, 0.0355 * v16_1621),
         );
-        let v16_1560 = v16_1559 * v16_s202;
-        let v16_1562 = Self::__fma(
+        let v16_1644 = v16_1643 * v16_s45;
+        let v16_1646 = Self::__fma(
             0.0000054115225794551,
-            v16_1453,
-            0.00000793657186922407 * v16_1467,
+            v16_1537,
+            0.00000793657186922407 * v16_1551,
         );
-        let v16_1566 = Self::__fma(v16_1557, v16_c204, -(v16_s204) * v16_1551);
-        let v16_1570 = Self::__fma(0.000001255968, v16_1480, 0.0000017622 * v16_1472);
-        let v16_1571 = Self::__fma(
-            -(v16_1491),
-            v16_1478,
+        let v16_1650 = Self::__fma(v16_1641, v16_c53, -(v16_s53) * v16_1635);
+        let v16_1654 = Self::__fma(0.000001255968, v16_1564, 0.0000017622 * v16_1556);
+        let v16_1655 = Self::__fma(
+            -(v16_1575),
+            v16_1562,
             Self::__fma(
-                -(v16_1460),
-                v16_1483,
-                Self::__fma(0.00044856, v16_1555, v16_1570),
+                -(v16_1544),
+                v16_1567,
+                Self::__fma(0.00044856, v16_1639, v16_1654),
             ),
         );
-        let v16_1572 = Self::__fma(
-            -(v16_1446),
-            v16_1511,
+        let v16_1656 = Self::__fma(
+            -(v16_1530),
+            v16_1595,
             Self::__fma(
-                -(v16_1500),
-                v16_1457,
-                Self::__fma(0.0384, v16_1566, v16_1562 + v16_1571),
+                -(v16_1584),
+                v16_1541,
+                Self::__fma(0.0384, v16_1650, v16_1646 + v16_1655),
             ),
         );
-        let v16_1574 = Self::__fma(0.0355, v16_1545, v16_1566);
-        let v16_1575 = v16_1574 * v16_c202;
-        let v16_1576 = Self::__fma(
-            -(v16_1521),
-            v16_1438,
+        let v16_1658 = Self::__fma(0.0355, v16_1629, v16_1650);
+        let v16_1659 = v16_1658 * v16_c45;
+        let v16_1660 = Self::__fma(
+            -(v16_1605),
+            v16_1522,
             Self::__fma(
-                -(v16_1442),
-                v16_1436,
+                -(v16_1526),
+                v16_1520,
                 Self::__fma(
                     0.054,
-                    v16_1575,
+                    v16_1659,
                     Self::__fma(
                         5.0,
-                        v16_934,
+                        v16_1025,
                         Self::__fma(
                             3.0,
                             qd[9],
                             Self::__fma(
                                 0.0000148386162019941,
-                                v16_1439,
+                                v16_1523,
                                 Self::__fma(
                                     (-0.054),
-                                    v16_1560,
-                                    Self::__fma(0.0000214347646011766, v16_1437, v16_1572),
+                                    v16_1644,
+                                    Self::__fma(0.0000214347646011766, v16_1521, v16_1656),
                                 ),
                             ),
                         ),
@@ -18272,166 +17812,166 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1577 = Self::__fma(10.0, v16_978, Self::__fma(8.0, qd[10], v16_1572));
-        let v16_1578 = Self::__fma(12.0, v16_980, Self::__fma(10.0, qd[11], v16_1571));
-        let v16_1579 = -(qd[12] * v16_s326);
-        let v16_1580 = qd[13] * v16_1579;
-        let v16_1581 = -(qd[12] * v16_c326);
-        let v16_1582 = Self::__fma(
+        let v16_1661 = Self::__fma(10.0, v16_1069, Self::__fma(8.0, qd[10], v16_1656));
+        let v16_1662 = Self::__fma(12.0, v16_1071, Self::__fma(10.0, qd[11], v16_1655));
+        let v16_1663 = -(qd[12] * v16_s28);
+        let v16_1664 = qd[13] * v16_1663;
+        let v16_1665 = -(qd[12] * v16_c28);
+        let v16_1666 = Self::__fma(
             0.0000042343545689576,
-            v16_1579,
+            v16_1663,
             Self::__fma(
                 0.0000214347646011766,
                 qd[13],
-                (-0.0000796647061621031) * v16_1581,
+                (-0.0000796647061621031) * v16_1665,
             ),
         );
-        let v16_1586 = v16_1581 * qd[13];
-        let v16_1587 = Self::__fma(
+        let v16_1670 = v16_1665 * qd[13];
+        let v16_1671 = Self::__fma(
             0.854997835868664,
-            v16_c1024,
-            Self::__fma((-0.054), v16_1586, (-0.054) * v16_1586),
+            v16_c9,
+            Self::__fma((-0.054), v16_1670, (-0.054) * v16_1670),
         );
-        let v16_1590 = Self::__fma(-(v16_1579), v16_s297, v16_1581 * v16_c297);
-        let v16_1591 = v16_1022 * v16_1590;
-        let v16_1595 = Self::__fma(v16_1586, v16_c297, -(v16_1580) * v16_s297);
-        let v16_1596 = Self::__fma(qd[14], v16_1590, v16_1595);
-        let v16_1597 = Self::__fma(
+        let v16_1674 = Self::__fma(-(v16_1663), v16_s47, v16_1665 * v16_c47);
+        let v16_1675 = v16_1109 * v16_1674;
+        let v16_1679 = Self::__fma(v16_1670, v16_c47, -(v16_1664) * v16_s47);
+        let v16_1680 = Self::__fma(qd[14], v16_1674, v16_1679);
+        let v16_1681 = Self::__fma(
             (-0.0384),
-            v16_1596,
-            Self::__fma((-0.0384), v16_1591, v16_1587),
+            v16_1680,
+            Self::__fma((-0.0384), v16_1675, v16_1671),
         );
-        let v16_1601 = Self::__fma(-(v16_1580), v16_c297, -(v16_1586) * v16_s297);
-        let v16_1604 = Self::__fma(v16_1579, v16_c297, v16_1581 * v16_s297);
-        let v16_1606 = Self::__fma(-(qd[14]), v16_1604, v16_1601);
-        let v16_1607 = -(v16_1606);
-        let v16_1609 = Self::__fma(-(v16_s294), v16_1607, v16_1596 * v16_c294);
-        let v16_1612 = Self::__fma(v16_c294, v16_1590, -(v16_1604) * v16_s294);
-        let v16_1614 = Self::__fma(qd[15], v16_1612, v16_1609);
-        let v16_1615 = qd[15] + v16_1022;
-        let v16_1616 = v16_1615 * v16_1612;
-        let v16_1617 = Self::__fma(
+        let v16_1685 = Self::__fma(-(v16_1664), v16_c47, -(v16_1670) * v16_s47);
+        let v16_1688 = Self::__fma(v16_1663, v16_c47, v16_1665 * v16_s47);
+        let v16_1690 = Self::__fma(-(qd[14]), v16_1688, v16_1685);
+        let v16_1691 = -(v16_1690);
+        let v16_1693 = Self::__fma(-(v16_s55), v16_1691, v16_1680 * v16_c55);
+        let v16_1696 = Self::__fma(v16_c55, v16_1674, -(v16_1688) * v16_s55);
+        let v16_1698 = Self::__fma(qd[15], v16_1696, v16_1693);
+        let v16_1699 = qd[15] + v16_1109;
+        let v16_1700 = v16_1699 * v16_1696;
+        let v16_1701 = Self::__fma(
             (-0.00044856),
-            v16_1616,
-            Self::__fma((-0.00044856), v16_1614, 0.0264 * v16_1597),
+            v16_1700,
+            Self::__fma((-0.00044856), v16_1698, 0.0264 * v16_1681),
         );
-        let v16_1618 = Self::__fma(
+        let v16_1702 = Self::__fma(
             (-0.00000285079817622615),
-            v16_1590,
-            Self::__fma(0.000027108908376807, v16_1604, 0.0000054115225794551 * v16_1022),
+            v16_1674,
+            Self::__fma(0.000027108908376807, v16_1688, 0.0000054115225794551 * v16_1109),
         );
-        let v16_1620 = Self::__fma(
+        let v16_1704 = Self::__fma(
             (-0.00000793657186922407),
-            v16_1590,
+            v16_1674,
             Self::__fma(
                 0.0000054115225794551,
-                v16_1604,
-                0.0000149716294427206 * v16_1022,
+                v16_1688,
+                0.0000149716294427206 * v16_1109,
             ),
         );
-        let v16_1624 = Self::__fma(v16_c294, v16_1604, v16_1590 * v16_s294);
-        let v16_1625 = Self::__fma(
+        let v16_1708 = Self::__fma(v16_c55, v16_1688, v16_1674 * v16_s55);
+        let v16_1709 = Self::__fma(
             (-0.0000017622),
-            v16_1612,
-            Self::__fma(0.000001255968, v16_1624, 0.000016593864 * v16_1615),
+            v16_1696,
+            Self::__fma(0.000001255968, v16_1708, 0.000016593864 * v16_1699),
         );
-        let v16_1629 = Self::__fma(-(v16_1596), v16_s294, -(v16_c294) * v16_1607);
-        let v16_1631 = Self::__fma(-(qd[15]), v16_1624, v16_1629);
-        let v16_1632 = -(v16_1631);
-        let v16_1633 = Self::__fma(0.0000012936, v16_1614, 0.000005669248 * v16_1632);
-        let v16_1634 = Self::__fma(
+        let v16_1713 = Self::__fma(-(v16_1680), v16_s55, -(v16_c55) * v16_1691);
+        let v16_1715 = Self::__fma(-(qd[15]), v16_1708, v16_1713);
+        let v16_1716 = -(v16_1715);
+        let v16_1717 = Self::__fma(0.0000012936, v16_1698, 0.000005669248 * v16_1716);
+        let v16_1718 = Self::__fma(
             (-0.0000012936),
-            v16_1612,
-            Self::__fma(0.0000176458, v16_1624, 0.000001255968 * v16_1615),
+            v16_1696,
+            Self::__fma(0.0000176458, v16_1708, 0.000001255968 * v16_1699),
         );
-        let v16_1636 = Self::__fma(
-            -(v16_1634),
-            v16_1615,
-            Self::__fma(v16_1624, v16_1625, v16_1633),
+        let v16_1720 = Self::__fma(
+            -(v16_1718),
+            v16_1699,
+            Self::__fma(v16_1708, v16_1709, v16_1717),
         );
-        let v16_1637 = -(v16_1636);
-        let v16_1639 = Self::__fma(
+        let v16_1721 = -(v16_1720);
+        let v16_1723 = Self::__fma(
             (-0.000005669248),
-            v16_1612,
-            Self::__fma(0.0000012936, v16_1624, 0.0000017622 * v16_1615),
+            v16_1696,
+            Self::__fma(0.0000012936, v16_1708, 0.0000017622 * v16_1699),
         );
-        let v16_1641 = Self::__fma(0.0000176458, v16_1614, 0.0000012936 * v16_1632);
-        let v16_1643 = Self::__fma(
-            v16_1625,
-            v16_1612,
+        let v16_1725 = Self::__fma(0.0000176458, v16_1698, 0.0000012936 * v16_1716);
+        let v16_1727 = Self::__fma(
+            v16_1709,
+            v16_1696,
             Self::__fma(
-                v16_1639,
-                v16_1615,
-                Self::__fma((-0.00044856), v16_1597, v16_1641),
+                v16_1723,
+                v16_1699,
+                Self::__fma((-0.00044856), v16_1681, v16_1725),
             ),
         );
-        let v16_1645 = Self::__fma(v16_s294, v16_1643, v16_1637 * v16_c294);
-        let v16_1646 = Self::__fma(
+        let v16_1729 = Self::__fma(v16_s55, v16_1727, v16_1721 * v16_c55);
+        let v16_1730 = Self::__fma(
             0.0000266287347075153,
-            v16_1607,
-            0.00000285079817622615 * v16_1596,
+            v16_1691,
+            0.00000285079817622615 * v16_1680,
         );
-        let v16_1647 = Self::__fma(
-            v16_1604,
-            v16_1620,
-            Self::__fma(-(v16_1022), v16_1618, -v16_1645 + v16_1646),
+        let v16_1731 = Self::__fma(
+            v16_1688,
+            v16_1704,
+            Self::__fma(-(v16_1109), v16_1702, -v16_1729 + v16_1730),
         );
-        let v16_1648 = -(v16_1647);
-        let v16_1650 = Self::__fma(
+        let v16_1732 = -(v16_1731);
+        let v16_1734 = Self::__fma(
             0.0000148386162019941,
-            v16_1579,
+            v16_1663,
             Self::__fma(
                 0.0000285700490570738,
                 qd[13],
-                (-0.0000214347646011766) * v16_1581,
+                (-0.0000214347646011766) * v16_1665,
             ),
         );
-        let v16_1653 = Self::__fma(
+        let v16_1737 = Self::__fma(
             (-0.0000266287347075153),
-            v16_1590,
+            v16_1674,
             Self::__fma(
                 0.00000285079817622615,
-                v16_1604,
-                0.00000793657186922407 * v16_1022,
+                v16_1688,
+                0.00000793657186922407 * v16_1109,
             ),
         );
-        let v16_1655 = Self::__fma(
+        let v16_1739 = Self::__fma(
             0.00000285079817622615,
-            v16_1607,
-            0.000027108908376807 * v16_1596,
+            v16_1691,
+            0.000027108908376807 * v16_1680,
         );
-        let v16_1658 = Self::__fma(v16_c294, v16_1643, -(v16_1637) * v16_s294);
-        let v16_1659 = Self::__fma(
-            v16_1022,
-            v16_1653,
+        let v16_1742 = Self::__fma(v16_c55, v16_1727, -(v16_1721) * v16_s55);
+        let v16_1743 = Self::__fma(
+            v16_1109,
+            v16_1737,
             Self::__fma(
-                v16_1590,
-                v16_1620,
-                Self::__fma((-0.0384), v16_1617, v16_1655 + v16_1658),
+                v16_1674,
+                v16_1704,
+                Self::__fma((-0.0384), v16_1701, v16_1739 + v16_1742),
             ),
         );
-        let v16_1661 = Self::__fma(
-            v16_c297,
-            v16_1659,
+        let v16_1745 = Self::__fma(
+            v16_c47,
+            v16_1743,
             Self::__fma(
-                v16_1581,
-                v16_1650,
+                v16_1665,
+                v16_1734,
                 Self::__fma(
-                    -(v16_1648),
-                    v16_s297,
+                    -(v16_1732),
+                    v16_s47,
                     Self::__fma(
-                        v16_1582,
+                        v16_1666,
                         qd[13],
                         Self::__fma(
                             (-0.054),
-                            v16_1617,
+                            v16_1701,
                             Self::__fma(
                                 0.0000808728875979549,
-                                v16_1586,
+                                v16_1670,
                                 Self::__fma(
                                     (-0.001917),
-                                    v16_1587,
-                                    0.0000042343545689576 * v16_1580,
+                                    v16_1671,
+                                    0.0000042343545689576 * v16_1664,
                                 ),
                             ),
                         ),
@@ -18439,136 +17979,132 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1663 = Self::__fma(
+        let v16_1747 = Self::__fma(
             0.0000808728875979549,
-            v16_1579,
+            v16_1663,
             Self::__fma(
                 0.0000148386162019941,
                 qd[13],
-                (-0.0000042343545689576) * v16_1581,
+                (-0.0000042343545689576) * v16_1665,
             ),
         );
-        let v16_1668 = Self::__fma(
-            v16_1659,
-            v16_s297,
+        let v16_1752 = Self::__fma(
+            v16_1743,
+            v16_s47,
             Self::__fma(
-                -(v16_1650),
-                v16_1579,
+                -(v16_1734),
+                v16_1663,
                 Self::__fma(
-                    v16_c297,
-                    v16_1648,
+                    v16_c47,
+                    v16_1732,
                     Self::__fma(
-                        v16_1663,
+                        v16_1747,
                         qd[13],
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v16_1586,
-                            (-0.0000796647061621031) * v16_1580,
+                            v16_1670,
+                            (-0.0000796647061621031) * v16_1664,
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1670 = Self::__fma(
-            -(v16_1668),
-            v16_c326,
-            Self::__fma(-(v16_1661), v16_s326, Self::__fma(10.0, v16_983, 3.0 * qd[12])),
+        let v16_1754 = Self::__fma(
+            -(v16_1752),
+            v16_c28,
+            Self::__fma(-(v16_1745), v16_s28, Self::__fma(10.0, v16_1073, 3.0 * qd[12])),
         );
-        let v16_1671 = v16_1022 * v16_1022;
-        let v16_1672 = 0.854997835868664 * v16_s1024;
-        let v16_1675 = Self::__fma(
-            -(v16_c326),
-            9.772669988322532,
-            -(v16_s326) * v16_1672,
-        );
-        let v16_1676 = v16_1579 * v16_1579;
-        let v16_1677 = Self::__fma(
+        let v16_1755 = v16_1109 * v16_1109;
+        let v16_1756 = 0.854997835868664 * v16_s9;
+        let v16_1759 = Self::__fma(-(v16_c28), 9.772669988322532, -(v16_s28) * v16_1756);
+        let v16_1760 = v16_1663 * v16_1663;
+        let v16_1761 = Self::__fma(
             (-0.054),
-            v16_1676,
-            Self::__fma((-0.054), v16_1081, -v16_1675),
+            v16_1760,
+            Self::__fma((-0.054), v16_1165, -v16_1759),
         );
-        let v16_1678 = -(v16_1677);
-        let v16_1682 = Self::__fma(v16_c326, v16_1672, -(v16_s326) * 9.772669988322532);
-        let v16_1683 = v16_1581 * v16_1579;
-        let v16_1684 = Self::__fma((-0.054), v16_1683, v16_1682);
-        let v16_1686 = Self::__fma(-(v16_1684), v16_s297, v16_c297 * v16_1678);
-        let v16_1687 = v16_1604 * v16_1604;
-        let v16_1688 = Self::__fma(
+        let v16_1762 = -(v16_1761);
+        let v16_1766 = Self::__fma(v16_c28, v16_1756, -(v16_s28) * 9.772669988322532);
+        let v16_1767 = v16_1665 * v16_1663;
+        let v16_1768 = Self::__fma((-0.054), v16_1767, v16_1766);
+        let v16_1770 = Self::__fma(-(v16_1768), v16_s47, v16_c47 * v16_1762);
+        let v16_1771 = v16_1688 * v16_1688;
+        let v16_1772 = Self::__fma(
             (-0.0384),
-            v16_1687,
-            Self::__fma((-0.0384), v16_1671, -v16_1686),
+            v16_1771,
+            Self::__fma((-0.0384), v16_1755, -v16_1770),
         );
-        let v16_1689 = -(v16_1688);
-        let v16_1693 = Self::__fma(v16_1684, v16_c297, v16_s297 * v16_1678);
-        let v16_1694 = v16_1604 * v16_1590;
-        let v16_1695 = Self::__fma((-0.0384), v16_1694, v16_1693);
-        let v16_1697 = Self::__fma(-(v16_1695), v16_s294, v16_c294 * v16_1689);
-        let v16_1698 = v16_1615 * v16_1615;
-        let v16_1699 = v16_1624 * v16_1624;
-        let v16_1700 = Self::__fma(
+        let v16_1773 = -(v16_1772);
+        let v16_1777 = Self::__fma(v16_1768, v16_c47, v16_s47 * v16_1762);
+        let v16_1778 = v16_1688 * v16_1674;
+        let v16_1779 = Self::__fma((-0.0384), v16_1778, v16_1777);
+        let v16_1781 = Self::__fma(-(v16_1779), v16_s55, v16_c55 * v16_1773);
+        let v16_1782 = v16_1699 * v16_1699;
+        let v16_1783 = v16_1708 * v16_1708;
+        let v16_1784 = Self::__fma(
             (-0.00044856),
-            v16_1699,
-            Self::__fma((-0.00044856), v16_1698, (-0.0264) * v16_1697),
+            v16_1783,
+            Self::__fma((-0.00044856), v16_1782, (-0.0264) * v16_1781),
         );
-        let v16_1701 = -(v16_1700);
-        let v16_1705 = Self::__fma(v16_c294, v16_1695, v16_1689 * v16_s294);
-        let v16_1706 = v16_1624 * v16_1612;
-        let v16_1707 = Self::__fma((-0.00044856), v16_1706, 0.0264 * v16_1705);
-        let v16_1709 = Self::__fma(
-            v16_1707,
-            v16_s294,
-            Self::__fma(v16_c294, v16_1701, 0.0355 * v16_1686),
+        let v16_1785 = -(v16_1784);
+        let v16_1789 = Self::__fma(v16_c55, v16_1779, v16_1773 * v16_s55);
+        let v16_1790 = v16_1708 * v16_1696;
+        let v16_1791 = Self::__fma((-0.00044856), v16_1790, 0.0264 * v16_1789);
+        let v16_1793 = Self::__fma(
+            v16_1791,
+            v16_s55,
+            Self::__fma(v16_c55, v16_1785, 0.0355 * v16_1770),
         );
-        let v16_1710 = v16_1709 * v16_s297;
-        let v16_1713 = Self::__fma(0.000001255968, v16_1614, 0.0000017622 * v16_1632);
-        let v16_1716 = Self::__fma(
-            -(v16_1634),
-            v16_1612,
+        let v16_1794 = v16_1793 * v16_s47;
+        let v16_1797 = Self::__fma(0.000001255968, v16_1698, 0.0000017622 * v16_1716);
+        let v16_1800 = Self::__fma(
+            -(v16_1718),
+            v16_1696,
             Self::__fma(
-                -(v16_1639),
-                v16_1624,
-                Self::__fma(0.00044856, v16_1705, v16_1713),
+                -(v16_1723),
+                v16_1708,
+                Self::__fma(0.00044856, v16_1789, v16_1797),
             ),
         );
-        let v16_1718 = Self::__fma(
+        let v16_1802 = Self::__fma(
             0.00000793657186922407,
-            v16_1607,
-            0.0000054115225794551 * v16_1596,
+            v16_1691,
+            0.0000054115225794551 * v16_1680,
         );
-        let v16_1721 = Self::__fma(v16_1707, v16_c294, -(v16_s294) * v16_1701);
-        let v16_1723 = Self::__fma(
-            -(v16_1618),
-            v16_1590,
+        let v16_1805 = Self::__fma(v16_1791, v16_c55, -(v16_s55) * v16_1785);
+        let v16_1807 = Self::__fma(
+            -(v16_1702),
+            v16_1674,
             Self::__fma(
-                -(v16_1653),
-                v16_1604,
-                Self::__fma(0.0384, v16_1721, v16_1716 + v16_1718),
+                -(v16_1737),
+                v16_1688,
+                Self::__fma(0.0384, v16_1805, v16_1800 + v16_1802),
             ),
         );
-        let v16_1724 = Self::__fma(0.0355, v16_1693, v16_1721);
-        let v16_1725 = v16_c297 * v16_1724;
-        let v16_1726 = Self::__fma(
-            -(v16_1582),
-            v16_1579,
+        let v16_1808 = Self::__fma(0.0355, v16_1777, v16_1805);
+        let v16_1809 = v16_c47 * v16_1808;
+        let v16_1810 = Self::__fma(
+            -(v16_1666),
+            v16_1663,
             Self::__fma(
-                -(v16_1663),
-                v16_1581,
+                -(v16_1747),
+                v16_1665,
                 Self::__fma(
                     0.054,
-                    v16_1725,
+                    v16_1809,
                     Self::__fma(
                         5.0,
-                        v16_1118,
+                        v16_1202,
                         Self::__fma(
                             3.0,
                             qd[13],
                             Self::__fma(
                                 0.0000148386162019941,
-                                v16_1586,
+                                v16_1670,
                                 Self::__fma(
                                     0.0000214347646011766,
-                                    v16_1580,
-                                    Self::__fma((-0.054), v16_1710, v16_1723),
+                                    v16_1664,
+                                    Self::__fma((-0.054), v16_1794, v16_1807),
                                 ),
                             ),
                         ),
@@ -18576,97 +18112,97 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1727 = Self::__fma(10.0, v16_1123, Self::__fma(8.0, qd[14], v16_1723));
-        let v16_1728 = Self::__fma(12.0, v16_1125, Self::__fma(10.0, qd[15], v16_1716));
+        let v16_1811 = Self::__fma(10.0, v16_1207, Self::__fma(8.0, qd[14], v16_1807));
+        let v16_1812 = Self::__fma(12.0, v16_1209, Self::__fma(10.0, qd[15], v16_1800));
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 16, 16>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 16, 1>>::zeros();
-            m0[(0, 0)] = v16_425;
-            m0[(0, 1)] = v16_68;
-            m0[(0, 2)] = v16_74;
-            m0[(0, 3)] = v16_86;
-            m0[(1, 0)] = v16_68;
-            m0[(1, 1)] = v16_88;
-            m0[(1, 2)] = v16_89;
-            m0[(1, 3)] = v16_92;
-            m0[(2, 0)] = v16_74;
-            m0[(2, 1)] = v16_89;
-            m0[(2, 2)] = v16_93;
-            m0[(2, 3)] = v16_94;
-            m0[(3, 0)] = v16_86;
-            m0[(3, 1)] = v16_92;
-            m0[(3, 2)] = v16_94;
+            m0[(0, 0)] = v16_540;
+            m0[(0, 1)] = v16_211;
+            m0[(0, 2)] = v16_217;
+            m0[(0, 3)] = v16_229;
+            m0[(1, 0)] = v16_211;
+            m0[(1, 1)] = v16_230;
+            m0[(1, 2)] = v16_231;
+            m0[(1, 3)] = v16_234;
+            m0[(2, 0)] = v16_217;
+            m0[(2, 1)] = v16_231;
+            m0[(2, 2)] = v16_235;
+            m0[(2, 3)] = v16_236;
+            m0[(3, 0)] = v16_229;
+            m0[(3, 1)] = v16_234;
+            m0[(3, 2)] = v16_236;
             m0[(3, 3)] = 0.000016593864;
-            m0[(4, 4)] = v16_452;
-            m0[(4, 5)] = v16_458;
-            m0[(4, 6)] = v16_168;
-            m0[(4, 7)] = v16_183;
-            m0[(5, 4)] = v16_458;
-            m0[(5, 5)] = v16_465;
-            m0[(5, 6)] = v16_192;
-            m0[(5, 7)] = v16_196;
-            m0[(6, 4)] = v16_168;
-            m0[(6, 5)] = v16_192;
-            m0[(6, 6)] = v16_197;
-            m0[(6, 7)] = v16_198;
-            m0[(7, 4)] = v16_183;
-            m0[(7, 5)] = v16_196;
-            m0[(7, 6)] = v16_198;
+            m0[(4, 4)] = v16_567;
+            m0[(4, 5)] = v16_573;
+            m0[(4, 6)] = v16_301;
+            m0[(4, 7)] = v16_316;
+            m0[(5, 4)] = v16_573;
+            m0[(5, 5)] = v16_580;
+            m0[(5, 6)] = v16_325;
+            m0[(5, 7)] = v16_329;
+            m0[(6, 4)] = v16_301;
+            m0[(6, 5)] = v16_325;
+            m0[(6, 6)] = v16_330;
+            m0[(6, 7)] = v16_331;
+            m0[(7, 4)] = v16_316;
+            m0[(7, 5)] = v16_329;
+            m0[(7, 6)] = v16_331;
             m0[(7, 7)] = 0.0000457773746667;
-            m0[(8, 8)] = v16_503;
-            m0[(8, 9)] = v16_268;
-            m0[(8, 10)] = v16_274;
-            m0[(8, 11)] = v16_286;
-            m0[(9, 8)] = v16_268;
-            m0[(9, 9)] = v16_287;
-            m0[(9, 10)] = v16_288;
-            m0[(9, 11)] = v16_291;
-            m0[(10, 8)] = v16_274;
-            m0[(10, 9)] = v16_288;
-            m0[(10, 10)] = v16_292;
-            m0[(10, 11)] = v16_293;
-            m0[(11, 8)] = v16_286;
-            m0[(11, 9)] = v16_291;
-            m0[(11, 10)] = v16_293;
+            m0[(8, 8)] = v16_618;
+            m0[(8, 9)] = v16_392;
+            m0[(8, 10)] = v16_398;
+            m0[(8, 11)] = v16_410;
+            m0[(9, 8)] = v16_392;
+            m0[(9, 9)] = v16_411;
+            m0[(9, 10)] = v16_412;
+            m0[(9, 11)] = v16_415;
+            m0[(10, 8)] = v16_398;
+            m0[(10, 9)] = v16_412;
+            m0[(10, 10)] = v16_416;
+            m0[(10, 11)] = v16_417;
+            m0[(11, 8)] = v16_410;
+            m0[(11, 9)] = v16_415;
+            m0[(11, 10)] = v16_417;
             m0[(11, 11)] = 0.000016593864;
-            m0[(12, 12)] = v16_541;
-            m0[(12, 13)] = v16_362;
-            m0[(12, 14)] = v16_368;
-            m0[(12, 15)] = v16_380;
-            m0[(13, 12)] = v16_362;
-            m0[(13, 13)] = v16_381;
-            m0[(13, 14)] = v16_382;
-            m0[(13, 15)] = v16_385;
-            m0[(14, 12)] = v16_368;
-            m0[(14, 13)] = v16_382;
-            m0[(14, 14)] = v16_386;
-            m0[(14, 15)] = v16_387;
-            m0[(15, 12)] = v16_380;
-            m0[(15, 13)] = v16_385;
-            m0[(15, 14)] = v16_387;
+            m0[(12, 12)] = v16_656;
+            m0[(12, 13)] = v16_477;
+            m0[(12, 14)] = v16_483;
+            m0[(12, 15)] = v16_495;
+            m0[(13, 12)] = v16_477;
+            m0[(13, 13)] = v16_496;
+            m0[(13, 14)] = v16_497;
+            m0[(13, 15)] = v16_500;
+            m0[(14, 12)] = v16_483;
+            m0[(14, 13)] = v16_497;
+            m0[(14, 14)] = v16_501;
+            m0[(14, 15)] = v16_502;
+            m0[(15, 12)] = v16_495;
+            m0[(15, 13)] = v16_500;
+            m0[(15, 14)] = v16_502;
             m0[(15, 15)] = 0.000016593864;
-            m1[(0, 0)] = v16_1218;
-            m1[(1, 0)] = v16_1275;
-            m1[(2, 0)] = v16_1276;
-            m1[(3, 0)] = v16_1277;
-            m1[(4, 0)] = v16_1428;
-            m1[(5, 0)] = v16_1433;
-            m1[(6, 0)] = v16_1434;
-            m1[(7, 0)] = v16_1435;
-            m1[(8, 0)] = v16_1525;
-            m1[(9, 0)] = v16_1576;
-            m1[(10, 0)] = v16_1577;
-            m1[(11, 0)] = v16_1578;
-            m1[(12, 0)] = v16_1670;
-            m1[(13, 0)] = v16_1726;
-            m1[(14, 0)] = v16_1727;
-            m1[(15, 0)] = v16_1728;
+            m1[(0, 0)] = v16_1302;
+            m1[(1, 0)] = v16_1359;
+            m1[(2, 0)] = v16_1360;
+            m1[(3, 0)] = v16_1361;
+            m1[(4, 0)] = v16_1512;
+            m1[(5, 0)] = v16_1517;
+            m1[(6, 0)] = v16_1518;
+            m1[(7, 0)] = v16_1519;
+            m1[(8, 0)] = v16_1609;
+            m1[(9, 0)] = v16_1660;
+            m1[(10, 0)] = v16_1661;
+            m1[(11, 0)] = v16_1662;
+            m1[(12, 0)] = v16_1754;
+            m1[(13, 0)] = v16_1810;
+            m1[(14, 0)] = v16_1811;
+            m1[(15, 0)] = v16_1812;
             (m0, m1)
         }
     }
     /// The pose of frame `link_3.0` (see `link_pose`).
     ///
-    /// Operations: 46 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 44 multiplications, 23 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_0(
         &self,
@@ -18675,49 +18211,51 @@ impl AllegroHandRight {
         let ([v17_s0, v17_s2, v17_s4, v17_s6], [v17_c0, v17_c2, v17_c4, v17_c6]) = Self::__sin_cos4([
             q[3],
             q[2],
-            q[1],
             q[0],
+            q[1],
         ]);
         let v17_8 = v17_c4 * v17_c6;
-        let v17_12 = v17_s4 * v17_c6;
+        let v17_12 = v17_c4 * v17_s6;
         let v17_14 = Self::__fma(-(v17_c2), v17_12, -(v17_s2) * v17_8);
         let v17_19 = Self::__fma(v17_c2, v17_8, -(v17_s2) * v17_12);
         let v17_21 = Self::__fma(v17_c0, v17_19, v17_s0 * v17_14);
-        let v17_23 = -(v17_s6);
+        let v17_23 = -(v17_s4);
         let v17_26 = Self::__fma(-(v17_s0), v17_19, v17_c0 * v17_14);
         let v17_27 = -(v17_26);
         let v17_29 = Self::__fma((-0.0384), v17_14, 0.054 * v17_12);
         let v17_31 = v17_s6 * 0.9961946980960786;
-        let v17_35 = Self::__fma(-(0.08715574269813088), v17_c4, -(v17_s4) * v17_31);
-        let v17_39 = Self::__fma(-(0.08715574269813088), v17_s4, v17_c4 * v17_31);
-        let v17_41 = Self::__fma(-(v17_39), v17_s2, v17_c2 * v17_35);
-        let v17_45 = Self::__fma(v17_s2, v17_35, v17_39 * v17_c2);
-        let v17_47 = Self::__fma(v17_45, v17_c0, v17_s0 * v17_41);
-        let v17_48 = 0.9961946980960786 * v17_c6;
-        let v17_51 = Self::__fma(-(v17_45), v17_s0, v17_c0 * v17_41);
-        let v17_52 = -(v17_51);
-        let v17_53 = Self::__fma(
+        let v17_34 = 0.08715574269813088 * v17_c6;
+        let v17_36 = Self::__fma(-(v17_s4), v17_31, -v17_34);
+        let v17_38 = v17_c6 * 0.9961946980960786;
+        let v17_40 = 0.08715574269813088 * v17_s6;
+        let v17_42 = Self::__fma(v17_s4, v17_38, -v17_40);
+        let v17_44 = Self::__fma(-(v17_42), v17_s2, v17_c2 * v17_36);
+        let v17_48 = Self::__fma(v17_s2, v17_36, v17_42 * v17_c2);
+        let v17_50 = Self::__fma(v17_48, v17_c0, v17_s0 * v17_44);
+        let v17_51 = 0.9961946980960786 * v17_c4;
+        let v17_54 = Self::__fma(-(v17_48), v17_s0, v17_c0 * v17_44);
+        let v17_55 = -(v17_54);
+        let v17_56 = Self::__fma(
             (-0.054),
-            v17_35,
+            v17_36,
             Self::__fma(
                 (-0.0384),
-                v17_41,
+                v17_44,
                 Self::__fma(0.0164, 0.08715574269813088, 0.0435),
             ),
         );
-        let v17_54 = 0.08715574269813088 * v17_s6;
-        let v17_57 = Self::__fma(-(0.9961946980960786), v17_s4, -(v17_c4) * v17_54);
-        let v17_61 = Self::__fma(v17_s4, v17_54, -(0.9961946980960786) * v17_c4);
-        let v17_63 = Self::__fma(v17_s2, v17_61, v17_57 * v17_c2);
-        let v17_67 = Self::__fma(v17_61, v17_c2, -(v17_s2) * v17_57);
-        let v17_69 = Self::__fma(v17_67, v17_s0, v17_63 * v17_c0);
-        let v17_70 = -(0.08715574269813088 * v17_c6);
-        let v17_73 = Self::__fma(v17_67, v17_c0, -(v17_63) * v17_s0);
-        let v17_74 = -(v17_73);
-        let v17_75 = Self::__fma(
+        let v17_59 = Self::__fma(-(v17_s4), v17_34, -v17_31);
+        let v17_63 = Self::__fma(v17_s4, v17_40, -v17_38);
+        let v17_65 = Self::__fma(v17_s2, v17_63, v17_59 * v17_c2);
+        let v17_69 = Self::__fma(v17_63, v17_c2, -(v17_s2) * v17_59);
+        let v17_71 = Self::__fma(v17_69, v17_s0, v17_65 * v17_c0);
+        let v17_72 = -(0.08715574269813088 * v17_c4);
+        let v17_75 = Self::__fma(v17_69, v17_c0, -(v17_65) * v17_s0);
+        let v17_76 = -(v17_75);
+        let v17_77 = Self::__fma(
             0.0164,
             0.9961946980960786,
-            Self::__fma((-0.0384), v17_67, Self::__fma((-0.054), v17_61, (-0.001542))),
+            Self::__fma((-0.0384), v17_69, Self::__fma((-0.054), v17_63, (-0.001542))),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -18725,21 +18263,21 @@ impl AllegroHandRight {
             m[(0, 1)] = v17_23;
             m[(0, 2)] = v17_27;
             m[(0, 3)] = v17_29;
-            m[(1, 0)] = v17_47;
-            m[(1, 1)] = v17_48;
-            m[(1, 2)] = v17_52;
-            m[(1, 3)] = v17_53;
-            m[(2, 0)] = v17_69;
-            m[(2, 1)] = v17_70;
-            m[(2, 2)] = v17_74;
-            m[(2, 3)] = v17_75;
+            m[(1, 0)] = v17_50;
+            m[(1, 1)] = v17_51;
+            m[(1, 2)] = v17_55;
+            m[(1, 3)] = v17_56;
+            m[(2, 0)] = v17_71;
+            m[(2, 1)] = v17_72;
+            m[(2, 2)] = v17_76;
+            m[(2, 3)] = v17_77;
             m[(3, 3)] = 1.0;
             m
         }
     }
     /// The Jacobian of frame `link_3.0` (see `link_jacobian`).
     ///
-    /// Operations: 54 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 52 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -18747,84 +18285,86 @@ impl AllegroHandRight {
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
         let ([v18_s2, v18_s4, v18_s6, _], [v18_c2, v18_c4, v18_c6, _]) = Self::__sin_cos4([
             q[2],
-            q[1],
             q[0],
+            q[1],
             0.0,
         ]);
         let v18_8 = v18_s6 * 0.9961946980960786;
-        let v18_12 = Self::__fma(-(0.08715574269813088), v18_c4, -(v18_s4) * v18_8);
-        let v18_16 = Self::__fma(-(0.08715574269813088), v18_s4, v18_c4 * v18_8);
-        let v18_19 = Self::__fma(-(v18_16), v18_s2, v18_c2 * v18_12);
-        let v18_20 = Self::__fma(
+        let v18_11 = 0.08715574269813088 * v18_c6;
+        let v18_13 = Self::__fma(-(v18_s4), v18_8, -v18_11);
+        let v18_15 = v18_c6 * 0.9961946980960786;
+        let v18_17 = 0.08715574269813088 * v18_s6;
+        let v18_19 = Self::__fma(v18_s4, v18_15, -v18_17);
+        let v18_22 = Self::__fma(-(v18_19), v18_s2, v18_c2 * v18_13);
+        let v18_23 = Self::__fma(
             (-0.054),
-            v18_12,
-            Self::__fma((-0.0384), v18_19, 0.0164 * 0.08715574269813088),
+            v18_13,
+            Self::__fma((-0.0384), v18_22, 0.0164 * 0.08715574269813088),
         );
-        let v18_23 = 0.08715574269813088 * v18_s6;
-        let v18_25 = Self::__fma(v18_s4, v18_23, -(0.9961946980960786) * v18_c4);
-        let v18_28 = Self::__fma(-(0.9961946980960786), v18_s4, -(v18_c4) * v18_23);
-        let v18_31 = Self::__fma(v18_25, v18_c2, -(v18_s2) * v18_28);
-        let v18_32 = Self::__fma(
+        let v18_27 = Self::__fma(v18_s4, v18_17, -v18_15);
+        let v18_30 = Self::__fma(-(v18_s4), v18_11, -v18_8);
+        let v18_33 = Self::__fma(v18_27, v18_c2, -(v18_s2) * v18_30);
+        let v18_34 = Self::__fma(
             0.0164,
             0.9961946980960786,
-            Self::__fma((-0.0384), v18_31, (-0.054) * v18_25),
+            Self::__fma((-0.0384), v18_33, (-0.054) * v18_27),
         );
-        let v18_34 = Self::__fma(
-            v18_32,
+        let v18_36 = Self::__fma(
+            v18_34,
             0.08715574269813088,
-            -(0.9961946980960786) * v18_20,
+            -(0.9961946980960786) * v18_23,
         );
-        let v18_35 = Self::__fma((-0.0384), v18_31, (-0.054) * v18_25);
-        let v18_37 = v18_c6 * 0.9961946980960786;
-        let v18_39 = Self::__fma((-0.054), v18_12, (-0.0384) * v18_19);
-        let v18_40 = 0.08715574269813088 * v18_c6;
-        let v18_42 = Self::__fma(v18_39, v18_40, v18_35 * v18_37);
-        let v18_43 = v18_19 * v18_40;
-        let v18_44 = v18_31 * v18_37;
-        let v18_45 = Self::__fma((-0.0384), v18_44, (-0.0384) * v18_43);
-        let v18_47 = v18_s4 * v18_c6;
-        let v18_51 = Self::__fma(-(v18_c2), v18_47, -(v18_s2 * v18_c4) * v18_c6);
-        let v18_52 = Self::__fma((-0.0384), v18_51, 0.054 * v18_47);
-        let v18_53 = v18_52 * 0.9961946980960786;
-        let v18_56 = Self::__fma(-(v18_52), v18_40, v18_s6 * v18_35);
-        let v18_57 = v18_s6 * v18_31;
-        let v18_58 = v18_51 * v18_40;
-        let v18_59 = Self::__fma(0.0384, v18_58, (-0.0384) * v18_57);
-        let v18_60 = -(0.08715574269813088 * v18_52);
-        let v18_63 = Self::__fma(-(v18_s6), v18_39, -(v18_52) * v18_37);
-        let v18_64 = v18_s6 * v18_19;
-        let v18_65 = v18_51 * v18_37;
-        let v18_66 = Self::__fma(0.0384, v18_65, 0.0384 * v18_64);
-        let v18_67 = -(v18_s6);
-        let v18_69 = -(v18_40);
+        let v18_37 = Self::__fma((-0.0384), v18_33, (-0.054) * v18_27);
+        let v18_39 = v18_c4 * 0.9961946980960786;
+        let v18_41 = Self::__fma((-0.054), v18_13, (-0.0384) * v18_22);
+        let v18_42 = 0.08715574269813088 * v18_c4;
+        let v18_44 = Self::__fma(v18_41, v18_42, v18_37 * v18_39);
+        let v18_45 = v18_22 * v18_42;
+        let v18_46 = v18_33 * v18_39;
+        let v18_47 = Self::__fma((-0.0384), v18_46, (-0.0384) * v18_45);
+        let v18_49 = v18_c4 * v18_s6;
+        let v18_53 = Self::__fma(-(v18_c2), v18_49, -(v18_s2 * v18_c6) * v18_c4);
+        let v18_54 = Self::__fma((-0.0384), v18_53, 0.054 * v18_49);
+        let v18_55 = v18_54 * 0.9961946980960786;
+        let v18_58 = Self::__fma(-(v18_54), v18_42, v18_s4 * v18_37);
+        let v18_59 = v18_s4 * v18_33;
+        let v18_60 = v18_53 * v18_42;
+        let v18_61 = Self::__fma(0.0384, v18_60, (-0.0384) * v18_59);
+        let v18_62 = -(0.08715574269813088 * v18_54);
+        let v18_65 = Self::__fma(-(v18_s4), v18_41, -(v18_54) * v18_39);
+        let v18_66 = v18_s4 * v18_22;
+        let v18_67 = v18_53 * v18_39;
+        let v18_68 = Self::__fma(0.0384, v18_67, 0.0384 * v18_66);
+        let v18_69 = -(v18_s4);
+        let v18_71 = -(v18_42);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 0)] = v18_34;
-            m[(0, 1)] = v18_42;
-            m[(0, 2)] = v18_45;
-            m[(1, 0)] = v18_53;
-            m[(1, 1)] = v18_56;
-            m[(1, 2)] = v18_59;
-            m[(2, 0)] = v18_60;
-            m[(2, 1)] = v18_63;
-            m[(2, 2)] = v18_66;
-            m[(3, 1)] = v18_67;
-            m[(3, 2)] = v18_67;
-            m[(3, 3)] = v18_67;
+            m[(0, 0)] = v18_36;
+            m[(0, 1)] = v18_44;
+            m[(0, 2)] = v18_47;
+            m[(1, 0)] = v18_55;
+            m[(1, 1)] = v18_58;
+            m[(1, 2)] = v18_61;
+            m[(2, 0)] = v18_62;
+            m[(2, 1)] = v18_65;
+            m[(2, 2)] = v18_68;
+            m[(3, 1)] = v18_69;
+            m[(3, 2)] = v18_69;
+            m[(3, 3)] = v18_69;
             m[(4, 0)] = 0.08715574269813088;
-            m[(4, 1)] = v18_37;
-            m[(4, 2)] = v18_37;
-            m[(4, 3)] = v18_37;
+            m[(4, 1)] = v18_39;
+            m[(4, 2)] = v18_39;
+            m[(4, 3)] = v18_39;
             m[(5, 0)] = 0.9961946980960786;
-            m[(5, 1)] = v18_69;
-            m[(5, 2)] = v18_69;
-            m[(5, 3)] = v18_69;
+            m[(5, 1)] = v18_71;
+            m[(5, 2)] = v18_71;
+            m[(5, 3)] = v18_71;
             m
         }
     }
     /// The pose of frame `link_3.0_tip` (see `link_pose`).
     ///
-    /// Operations: 49 multiplications, 26 additions, 4 trigonometric calls.
+    /// Operations: 47 multiplications, 26 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_1(
         &self,
@@ -18833,15 +18373,15 @@ impl AllegroHandRight {
         let ([v19_s0, v19_s2, v19_s4, v19_s6], [v19_c0, v19_c2, v19_c4, v19_c6]) = Self::__sin_cos4([
             q[3],
             q[2],
-            q[1],
             q[0],
+            q[1],
         ]);
         let v19_8 = v19_c4 * v19_c6;
-        let v19_12 = v19_s4 * v19_c6;
+        let v19_12 = v19_c4 * v19_s6;
         let v19_14 = Self::__fma(-(v19_c2), v19_12, -(v19_s2) * v19_8);
         let v19_19 = Self::__fma(v19_c2, v19_8, -(v19_s2) * v19_12);
         let v19_21 = Self::__fma(v19_c0, v19_19, v19_s0 * v19_14);
-        let v19_23 = -(v19_s6);
+        let v19_23 = -(v19_s4);
         let v19_26 = Self::__fma(-(v19_s0), v19_19, v19_c0 * v19_14);
         let v19_27 = -(v19_26);
         let v19_29 = Self::__fma(
@@ -18850,46 +18390,48 @@ impl AllegroHandRight {
             Self::__fma(0.054, v19_12, (-0.0267) * v19_26),
         );
         let v19_31 = v19_s6 * 0.9961946980960786;
-        let v19_35 = Self::__fma(-(0.08715574269813088), v19_c4, -(v19_s4) * v19_31);
-        let v19_39 = Self::__fma(-(0.08715574269813088), v19_s4, v19_c4 * v19_31);
-        let v19_41 = Self::__fma(-(v19_39), v19_s2, v19_c2 * v19_35);
-        let v19_45 = Self::__fma(v19_s2, v19_35, v19_39 * v19_c2);
-        let v19_47 = Self::__fma(v19_45, v19_c0, v19_s0 * v19_41);
-        let v19_48 = 0.9961946980960786 * v19_c6;
-        let v19_51 = Self::__fma(-(v19_45), v19_s0, v19_c0 * v19_41);
-        let v19_52 = -(v19_51);
-        let v19_53 = Self::__fma(
+        let v19_34 = 0.08715574269813088 * v19_c6;
+        let v19_36 = Self::__fma(-(v19_s4), v19_31, -v19_34);
+        let v19_38 = v19_c6 * 0.9961946980960786;
+        let v19_40 = 0.08715574269813088 * v19_s6;
+        let v19_42 = Self::__fma(v19_s4, v19_38, -v19_40);
+        let v19_44 = Self::__fma(-(v19_42), v19_s2, v19_c2 * v19_36);
+        let v19_48 = Self::__fma(v19_s2, v19_36, v19_42 * v19_c2);
+        let v19_50 = Self::__fma(v19_48, v19_c0, v19_s0 * v19_44);
+        let v19_51 = 0.9961946980960786 * v19_c4;
+        let v19_54 = Self::__fma(-(v19_48), v19_s0, v19_c0 * v19_44);
+        let v19_55 = -(v19_54);
+        let v19_56 = Self::__fma(
             (-0.054),
-            v19_35,
+            v19_36,
             Self::__fma(
                 (-0.0384),
-                v19_41,
+                v19_44,
                 Self::__fma(
                     (-0.0267),
-                    v19_51,
+                    v19_54,
                     Self::__fma(0.0164, 0.08715574269813088, 0.0435),
                 ),
             ),
         );
-        let v19_54 = 0.08715574269813088 * v19_s6;
-        let v19_57 = Self::__fma(-(0.9961946980960786), v19_s4, -(v19_c4) * v19_54);
-        let v19_61 = Self::__fma(v19_s4, v19_54, -(0.9961946980960786) * v19_c4);
-        let v19_63 = Self::__fma(v19_s2, v19_61, v19_57 * v19_c2);
-        let v19_67 = Self::__fma(v19_61, v19_c2, -(v19_s2) * v19_57);
-        let v19_69 = Self::__fma(v19_67, v19_s0, v19_63 * v19_c0);
-        let v19_70 = -(0.08715574269813088 * v19_c6);
-        let v19_73 = Self::__fma(v19_67, v19_c0, -(v19_63) * v19_s0);
-        let v19_74 = -(v19_73);
-        let v19_75 = Self::__fma(
+        let v19_59 = Self::__fma(-(v19_s4), v19_34, -v19_31);
+        let v19_63 = Self::__fma(v19_s4, v19_40, -v19_38);
+        let v19_65 = Self::__fma(v19_s2, v19_63, v19_59 * v19_c2);
+        let v19_69 = Self::__fma(v19_63, v19_c2, -(v19_s2) * v19_59);
+        let v19_71 = Self::__fma(v19_69, v19_s0, v19_65 * v19_c0);
+        let v19_72 = -(0.08715574269813088 * v19_c4);
+        let v19_75 = Self::__fma(v19_69, v19_c0, -(v19_65) * v19_s0);
+        let v19_76 = -(v19_75);
+        let v19_77 = Self::__fma(
             0.0164,
             0.9961946980960786,
             Self::__fma(
                 (-0.0384),
-                v19_67,
+                v19_69,
                 Self::__fma(
                     (-0.054),
-                    v19_61,
-                    Self::__fma((-0.0267), v19_73, (-0.001542)),
+                    v19_63,
+                    Self::__fma((-0.0267), v19_75, (-0.001542)),
                 ),
             ),
         );
@@ -18899,136 +18441,138 @@ impl AllegroHandRight {
             m[(0, 1)] = v19_23;
             m[(0, 2)] = v19_27;
             m[(0, 3)] = v19_29;
-            m[(1, 0)] = v19_47;
-            m[(1, 1)] = v19_48;
-            m[(1, 2)] = v19_52;
-            m[(1, 3)] = v19_53;
-            m[(2, 0)] = v19_69;
-            m[(2, 1)] = v19_70;
-            m[(2, 2)] = v19_74;
-            m[(2, 3)] = v19_75;
+            m[(1, 0)] = v19_50;
+            m[(1, 1)] = v19_51;
+            m[(1, 2)] = v19_55;
+            m[(1, 3)] = v19_56;
+            m[(2, 0)] = v19_71;
+            m[(2, 1)] = v19_72;
+            m[(2, 2)] = v19_76;
+            m[(2, 3)] = v19_77;
             m[(3, 3)] = 1.0;
             m
         }
     }
     /// The Jacobian of frame `link_3.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 83 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 81 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_1(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v20_s0, v20_s3, v20_s11, v20_s20], [v20_c0, v20_c3, v20_c11, v20_c20]) = Self::__sin_cos4([
-            q[1],
+        let ([v20_s0, v20_s3, v20_s12, v20_s23], [v20_c0, v20_c3, v20_c12, v20_c23]) = Self::__sin_cos4([
             q[0],
+            q[1],
             q[2],
             q[3],
         ]);
-        let v20_5 = 0.08715574269813088 * v20_s3;
-        let v20_10 = Self::__fma(-(0.9961946980960786), v20_s0, -(v20_c0) * v20_5);
-        let v20_17 = Self::__fma(v20_s0, v20_5, -(0.9961946980960786) * v20_c0);
-        let v20_19 = Self::__fma(v20_s11, v20_17, v20_10 * v20_c11);
-        let v20_25 = Self::__fma(v20_17, v20_c11, -(v20_s11) * v20_10);
-        let v20_28 = Self::__fma(v20_25, v20_c20, -(v20_19) * v20_s20);
-        let v20_29 = Self::__fma(
+        let v20_5 = 0.08715574269813088 * v20_c3;
+        let v20_9 = v20_s3 * 0.9961946980960786;
+        let v20_11 = Self::__fma(-(v20_s0), v20_5, -v20_9);
+        let v20_16 = v20_c3 * 0.9961946980960786;
+        let v20_18 = 0.08715574269813088 * v20_s3;
+        let v20_20 = Self::__fma(v20_s0, v20_18, -v20_16);
+        let v20_22 = Self::__fma(v20_s12, v20_20, v20_11 * v20_c12);
+        let v20_28 = Self::__fma(v20_20, v20_c12, -(v20_s12) * v20_11);
+        let v20_31 = Self::__fma(v20_28, v20_c23, -(v20_22) * v20_s23);
+        let v20_32 = Self::__fma(
             0.0164,
             0.9961946980960786,
             Self::__fma(
                 (-0.0384),
-                v20_25,
-                Self::__fma((-0.054), v20_17, (-0.0267) * v20_28),
+                v20_28,
+                Self::__fma((-0.054), v20_20, (-0.0267) * v20_31),
             ),
         );
-        let v20_31 = v20_s3 * 0.9961946980960786;
-        let v20_34 = Self::__fma(-(0.08715574269813088), v20_c0, -(v20_s0) * v20_31);
-        let v20_38 = Self::__fma(-(0.08715574269813088), v20_s0, v20_c0 * v20_31);
-        let v20_40 = Self::__fma(-(v20_38), v20_s11, v20_c11 * v20_34);
-        let v20_44 = Self::__fma(v20_s11, v20_34, v20_38 * v20_c11);
-        let v20_46 = Self::__fma(-(v20_44), v20_s20, v20_c20 * v20_40);
-        let v20_47 = Self::__fma(
+        let v20_36 = Self::__fma(-(v20_s0), v20_9, -v20_5);
+        let v20_40 = Self::__fma(v20_s0, v20_16, -v20_18);
+        let v20_42 = Self::__fma(-(v20_40), v20_s12, v20_c12 * v20_36);
+        let v20_46 = Self::__fma(v20_s12, v20_36, v20_40 * v20_c12);
+        let v20_48 = Self::__fma(-(v20_46), v20_s23, v20_c23 * v20_42);
+        let v20_49 = Self::__fma(
             (-0.054),
-            v20_34,
+            v20_36,
             Self::__fma(
                 (-0.0384),
-                v20_40,
-                Self::__fma((-0.0267), v20_46, 0.0164 * 0.08715574269813088),
+                v20_42,
+                Self::__fma((-0.0267), v20_48, 0.0164 * 0.08715574269813088),
             ),
         );
-        let v20_49 = Self::__fma(
-            -(v20_47),
+        let v20_51 = Self::__fma(
+            -(v20_49),
             0.9961946980960786,
-            v20_29 * 0.08715574269813088,
+            v20_32 * 0.08715574269813088,
         );
-        let v20_50 = Self::__fma(
+        let v20_52 = Self::__fma(
             (-0.054),
-            v20_34,
-            Self::__fma((-0.0384), v20_40, (-0.0267) * v20_46),
+            v20_36,
+            Self::__fma((-0.0384), v20_42, (-0.0267) * v20_48),
         );
-        let v20_52 = 0.08715574269813088 * v20_c3;
-        let v20_54 = Self::__fma(
+        let v20_54 = 0.08715574269813088 * v20_c0;
+        let v20_56 = Self::__fma(
             (-0.0384),
-            v20_25,
-            Self::__fma((-0.054), v20_17, (-0.0267) * v20_28),
+            v20_28,
+            Self::__fma((-0.054), v20_20, (-0.0267) * v20_31),
         );
-        let v20_55 = v20_c3 * 0.9961946980960786;
-        let v20_57 = Self::__fma(v20_54, v20_55, v20_50 * v20_52);
-        let v20_58 = Self::__fma((-0.0384), v20_40, (-0.0267) * v20_46);
-        let v20_60 = Self::__fma((-0.0384), v20_25, (-0.0267) * v20_28);
-        let v20_62 = Self::__fma(v20_60, v20_55, v20_58 * v20_52);
-        let v20_63 = v20_46 * v20_52;
-        let v20_64 = v20_28 * v20_55;
-        let v20_65 = Self::__fma((-0.0267), v20_64, (-0.0267) * v20_63);
-        let v20_67 = v20_c0 * v20_c3;
-        let v20_69 = v20_s0 * v20_c3;
-        let v20_71 = Self::__fma(-(v20_c11), v20_69, -(v20_s11) * v20_67);
-        let v20_75 = Self::__fma(v20_c11, v20_67, -(v20_s11) * v20_69);
-        let v20_77 = Self::__fma(-(v20_s20), v20_75, v20_c20 * v20_71);
-        let v20_79 = Self::__fma(
+        let v20_57 = v20_c0 * 0.9961946980960786;
+        let v20_59 = Self::__fma(v20_56, v20_57, v20_52 * v20_54);
+        let v20_60 = Self::__fma((-0.0384), v20_42, (-0.0267) * v20_48);
+        let v20_62 = Self::__fma((-0.0384), v20_28, (-0.0267) * v20_31);
+        let v20_64 = Self::__fma(v20_62, v20_57, v20_60 * v20_54);
+        let v20_65 = v20_48 * v20_54;
+        let v20_66 = v20_31 * v20_57;
+        let v20_67 = Self::__fma((-0.0267), v20_66, (-0.0267) * v20_65);
+        let v20_69 = v20_c0 * v20_c3;
+        let v20_71 = v20_c0 * v20_s3;
+        let v20_73 = Self::__fma(-(v20_c12), v20_71, -(v20_s12) * v20_69);
+        let v20_77 = Self::__fma(v20_c12, v20_69, -(v20_s12) * v20_71);
+        let v20_79 = Self::__fma(-(v20_s23), v20_77, v20_c23 * v20_73);
+        let v20_81 = Self::__fma(
             (-0.0384),
-            v20_71,
-            Self::__fma(0.054, v20_69, (-0.0267) * v20_77),
+            v20_73,
+            Self::__fma(0.054, v20_71, (-0.0267) * v20_79),
         );
-        let v20_80 = 0.9961946980960786 * v20_79;
-        let v20_83 = Self::__fma(v20_s3, v20_54, -(v20_79) * v20_52);
-        let v20_85 = Self::__fma((-0.0384), v20_71, (-0.0267) * v20_77);
-        let v20_87 = Self::__fma(-(v20_85), v20_52, v20_60 * v20_s3);
-        let v20_88 = v20_77 * v20_52;
-        let v20_89 = v20_28 * v20_s3;
-        let v20_90 = Self::__fma((-0.0267), v20_89, 0.0267 * v20_88);
-        let v20_91 = -(0.08715574269813088 * v20_79);
-        let v20_94 = Self::__fma(-(v20_50), v20_s3, -(v20_79) * v20_55);
-        let v20_97 = Self::__fma(-(v20_85), v20_55, -(v20_58) * v20_s3);
-        let v20_98 = v20_s3 * v20_46;
-        let v20_99 = v20_77 * v20_55;
-        let v20_100 = Self::__fma(0.0267, v20_99, 0.0267 * v20_98);
-        let v20_101 = -(v20_s3);
-        let v20_103 = -(v20_52);
+        let v20_82 = 0.9961946980960786 * v20_81;
+        let v20_85 = Self::__fma(v20_s0, v20_56, -(v20_81) * v20_54);
+        let v20_87 = Self::__fma((-0.0384), v20_73, (-0.0267) * v20_79);
+        let v20_89 = Self::__fma(-(v20_87), v20_54, v20_62 * v20_s0);
+        let v20_90 = v20_79 * v20_54;
+        let v20_91 = v20_31 * v20_s0;
+        let v20_92 = Self::__fma((-0.0267), v20_91, 0.0267 * v20_90);
+        let v20_93 = -(0.08715574269813088 * v20_81);
+        let v20_96 = Self::__fma(-(v20_52), v20_s0, -(v20_81) * v20_57);
+        let v20_99 = Self::__fma(-(v20_87), v20_57, -(v20_60) * v20_s0);
+        let v20_100 = v20_s0 * v20_48;
+        let v20_101 = v20_79 * v20_57;
+        let v20_102 = Self::__fma(0.0267, v20_101, 0.0267 * v20_100);
+        let v20_103 = -(v20_s0);
+        let v20_105 = -(v20_54);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 0)] = v20_49;
-            m[(0, 1)] = v20_57;
-            m[(0, 2)] = v20_62;
-            m[(0, 3)] = v20_65;
-            m[(1, 0)] = v20_80;
-            m[(1, 1)] = v20_83;
-            m[(1, 2)] = v20_87;
-            m[(1, 3)] = v20_90;
-            m[(2, 0)] = v20_91;
-            m[(2, 1)] = v20_94;
-            m[(2, 2)] = v20_97;
-            m[(2, 3)] = v20_100;
-            m[(3, 1)] = v20_101;
-            m[(3, 2)] = v20_101;
-            m[(3, 3)] = v20_101;
+            m[(0, 0)] = v20_51;
+            m[(0, 1)] = v20_59;
+            m[(0, 2)] = v20_64;
+            m[(0, 3)] = v20_67;
+            m[(1, 0)] = v20_82;
+            m[(1, 1)] = v20_85;
+            m[(1, 2)] = v20_89;
+            m[(1, 3)] = v20_92;
+            m[(2, 0)] = v20_93;
+            m[(2, 1)] = v20_96;
+            m[(2, 2)] = v20_99;
+            m[(2, 3)] = v20_102;
+            m[(3, 1)] = v20_103;
+            m[(3, 2)] = v20_103;
+            m[(3, 3)] = v20_103;
             m[(4, 0)] = 0.08715574269813088;
-            m[(4, 1)] = v20_55;
-            m[(4, 2)] = v20_55;
-            m[(4, 3)] = v20_55;
+            m[(4, 1)] = v20_57;
+            m[(4, 2)] = v20_57;
+            m[(4, 3)] = v20_57;
             m[(5, 0)] = 0.9961946980960786;
-            m[(5, 1)] = v20_103;
-            m[(5, 2)] = v20_103;
-            m[(5, 3)] = v20_103;
+            m[(5, 1)] = v20_105;
+            m[(5, 2)] = v20_105;
+            m[(5, 3)] = v20_105;
             m
         }
     }
@@ -19040,17 +18584,17 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v21_s0, v21_s2, v21_s4, v21_s8], [v21_c0, v21_c2, v21_c4, v21_c8]) = Self::__sin_cos4([
+        let ([v21_s0, v21_s2, v21_s4, v21_s9], [v21_c0, v21_c2, v21_c4, v21_c9]) = Self::__sin_cos4([
             q[7],
             q[4],
             q[6],
             q[5],
         ]);
-        let v21_11 = v21_s8 * v21_c2;
+        let v21_11 = v21_c2 * v21_s9;
         let v21_13 = Self::__fma(-(v21_s4), v21_11, -(v21_s2) * v21_c4);
         let v21_17 = Self::__fma(v21_c4, v21_11, -(v21_s2) * v21_s4);
         let v21_20 = Self::__fma(v21_17, v21_c0, v21_s0 * v21_13);
-        let v21_22 = v21_c2 * v21_c8;
+        let v21_22 = v21_c2 * v21_c9;
         let v21_25 = Self::__fma(v21_13, v21_c0, -(v21_17) * v21_s0);
         let v21_26 = -(v21_25);
         let v21_27 = Self::__fma(
@@ -19059,12 +18603,12 @@ impl AllegroHandRight {
             Self::__fma(0.005, v21_c2, Self::__fma(0.0576, v21_s2, (-0.0182))),
         );
         let v21_29 = v21_c2 * 0.996194698174074;
-        let v21_33 = 0.996194698174074 * v21_s2;
-        let v21_35 = Self::__fma(-(v21_s8), v21_33, -(v21_c8) * (-0.08715574180663972));
+        let v21_33 = v21_s2 * 0.996194698174074;
+        let v21_35 = Self::__fma(-(v21_s9), v21_33, -(v21_c9) * (-0.08715574180663972));
         let v21_37 = Self::__fma(v21_35, v21_c4, -(v21_s4) * v21_29);
         let v21_41 = Self::__fma(-(v21_35), v21_s4, -(v21_c4) * v21_29);
         let v21_43 = Self::__fma(v21_s0, v21_41, v21_c0 * v21_37);
-        let v21_46 = Self::__fma(-(v21_c8), v21_33, (-0.08715574180663972) * v21_s8);
+        let v21_46 = Self::__fma(-(v21_c9), v21_33, (-0.08715574180663972) * v21_s9);
         let v21_49 = Self::__fma(v21_c0, v21_41, -(v21_s0) * v21_37);
         let v21_50 = -(v21_49);
         let v21_53 = Self::__fma(
@@ -19080,13 +18624,13 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v21_54 = (-0.08715574180663972) * v21_s2;
-        let v21_57 = Self::__fma(v21_c8, 0.996194698174074, -(v21_s8) * v21_54);
-        let v21_59 = v21_c2 * (-0.08715574180663972);
+        let v21_54 = v21_s2 * (-0.08715574180663972);
+        let v21_57 = Self::__fma(v21_c9, 0.996194698174074, -(v21_s9) * v21_54);
+        let v21_59 = (-0.08715574180663972) * v21_c2;
         let v21_61 = Self::__fma(-(v21_c4), v21_59, -(v21_s4) * v21_57);
         let v21_65 = Self::__fma(-(v21_s4), v21_59, v21_c4 * v21_57);
         let v21_67 = Self::__fma(v21_65, v21_c0, v21_61 * v21_s0);
-        let v21_70 = Self::__fma(-(v21_s8), 0.996194698174074, -(v21_c8) * v21_54);
+        let v21_70 = Self::__fma(-(v21_s9), 0.996194698174074, -(v21_c9) * v21_54);
         let v21_73 = Self::__fma(v21_61, v21_c0, -(v21_s0) * v21_65);
         let v21_74 = -(v21_73);
         let v21_77 = Self::__fma(
@@ -19130,9 +18674,9 @@ impl AllegroHandRight {
             q[4],
             0.0,
         ]);
-        let v22_8 = (-0.08715574180663972) * v22_s6;
+        let v22_8 = v22_s6 * (-0.08715574180663972);
         let v22_13 = Self::__fma(v22_c4, 0.996194698174074, -(v22_s4) * v22_8);
-        let v22_17 = v22_c6 * (-0.08715574180663972);
+        let v22_17 = (-0.08715574180663972) * v22_c6;
         let v22_19 = Self::__fma(-(v22_c2), v22_17, -(v22_s2) * v22_13);
         let v22_22 = Self::__fma(
             (-0.005),
@@ -19144,7 +18688,7 @@ impl AllegroHandRight {
             ),
         );
         let v22_24 = v22_c6 * 0.996194698174074;
-        let v22_27 = 0.996194698174074 * v22_s6;
+        let v22_27 = v22_s6 * 0.996194698174074;
         let v22_29 = Self::__fma(-(v22_s4), v22_27, -(v22_c4) * (-0.08715574180663972));
         let v22_31 = Self::__fma(-(v22_29), v22_s2, -(v22_c2) * v22_24);
         let v22_34 = Self::__fma(
@@ -19178,7 +18722,7 @@ impl AllegroHandRight {
         let v22_55 = -(v22_54 * 0.996194698174074);
         let v22_56 = Self::__fma((-0.0514), v22_53, 0.0177 * v22_s6);
         let v22_59 = Self::__fma(-(v22_s6), v22_39, v22_56 * v22_17);
-        let v22_60 = v22_c4 * v22_c6;
+        let v22_60 = v22_c6 * v22_c4;
         let v22_61 = v22_19 * v22_60;
         let v22_62 = v22_53 * v22_44;
         let v22_63 = Self::__fma((-0.0514), v22_62, 0.0514 * v22_61);
@@ -19220,17 +18764,17 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v23_s0, v23_s2, v23_s4, v23_s8], [v23_c0, v23_c2, v23_c4, v23_c8]) = Self::__sin_cos4([
+        let ([v23_s0, v23_s2, v23_s4, v23_s9], [v23_c0, v23_c2, v23_c4, v23_c9]) = Self::__sin_cos4([
             q[7],
             q[4],
             q[6],
             q[5],
         ]);
-        let v23_11 = v23_s8 * v23_c2;
+        let v23_11 = v23_c2 * v23_s9;
         let v23_13 = Self::__fma(-(v23_s4), v23_11, -(v23_s2) * v23_c4);
         let v23_17 = Self::__fma(v23_c4, v23_11, -(v23_s2) * v23_s4);
         let v23_20 = Self::__fma(v23_17, v23_c0, v23_s0 * v23_13);
-        let v23_22 = v23_c2 * v23_c8;
+        let v23_22 = v23_c2 * v23_c9;
         let v23_25 = Self::__fma(v23_13, v23_c0, -(v23_17) * v23_s0);
         let v23_26 = -(v23_25);
         let v23_27 = Self::__fma(
@@ -19243,12 +18787,12 @@ impl AllegroHandRight {
             ),
         );
         let v23_29 = v23_c2 * 0.996194698174074;
-        let v23_33 = 0.996194698174074 * v23_s2;
-        let v23_35 = Self::__fma(-(v23_s8), v23_33, -(v23_c8) * (-0.08715574180663972));
+        let v23_33 = v23_s2 * 0.996194698174074;
+        let v23_35 = Self::__fma(-(v23_s9), v23_33, -(v23_c9) * (-0.08715574180663972));
         let v23_37 = Self::__fma(v23_35, v23_c4, -(v23_s4) * v23_29);
         let v23_41 = Self::__fma(-(v23_35), v23_s4, -(v23_c4) * v23_29);
         let v23_43 = Self::__fma(v23_s0, v23_41, v23_c0 * v23_37);
-        let v23_46 = Self::__fma(-(v23_c8), v23_33, (-0.08715574180663972) * v23_s8);
+        let v23_46 = Self::__fma(-(v23_c9), v23_33, (-0.08715574180663972) * v23_s9);
         let v23_49 = Self::__fma(v23_c0, v23_41, -(v23_s0) * v23_37);
         let v23_50 = -(v23_49);
         let v23_53 = Self::__fma(
@@ -19268,13 +18812,13 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v23_54 = (-0.08715574180663972) * v23_s2;
-        let v23_57 = Self::__fma(v23_c8, 0.996194698174074, -(v23_s8) * v23_54);
-        let v23_59 = v23_c2 * (-0.08715574180663972);
+        let v23_54 = v23_s2 * (-0.08715574180663972);
+        let v23_57 = Self::__fma(v23_c9, 0.996194698174074, -(v23_s9) * v23_54);
+        let v23_59 = (-0.08715574180663972) * v23_c2;
         let v23_61 = Self::__fma(-(v23_c4), v23_59, -(v23_s4) * v23_57);
         let v23_65 = Self::__fma(-(v23_s4), v23_59, v23_c4 * v23_57);
         let v23_67 = Self::__fma(v23_65, v23_c0, v23_61 * v23_s0);
-        let v23_70 = Self::__fma(-(v23_s8), 0.996194698174074, -(v23_c8) * v23_54);
+        let v23_70 = Self::__fma(-(v23_s9), 0.996194698174074, -(v23_c9) * v23_54);
         let v23_73 = Self::__fma(v23_61, v23_c0, -(v23_s0) * v23_65);
         let v23_74 = -(v23_73);
         let v23_77 = Self::__fma(
@@ -19327,7 +18871,7 @@ impl AllegroHandRight {
             q[5],
         ]);
         let v24_8 = v24_c5 * 0.996194698174074;
-        let v24_16 = 0.996194698174074 * v24_s5;
+        let v24_16 = v24_s5 * 0.996194698174074;
         let v24_18 = Self::__fma(
             -(v24_s10),
             v24_16,
@@ -19349,9 +18893,9 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v24_33 = (-0.08715574180663972) * v24_s5;
+        let v24_33 = v24_s5 * (-0.08715574180663972);
         let v24_36 = Self::__fma(v24_c10, 0.996194698174074, -(v24_s10) * v24_33);
-        let v24_38 = v24_c5 * (-0.08715574180663972);
+        let v24_38 = (-0.08715574180663972) * v24_c5;
         let v24_40 = Self::__fma(-(v24_c3), v24_38, -(v24_s3) * v24_36);
         let v24_44 = Self::__fma(-(v24_s3), v24_38, v24_c3 * v24_36);
         let v24_47 = Self::__fma(v24_40, v24_c1, -(v24_s1) * v24_44);
@@ -19392,7 +18936,7 @@ impl AllegroHandRight {
         let v24_68 = v24_28 * v24_65;
         let v24_69 = v24_47 * v24_60;
         let v24_70 = Self::__fma((-0.0423), v24_69, 0.0423 * v24_68);
-        let v24_72 = v24_s10 * v24_c5;
+        let v24_72 = v24_c5 * v24_s10;
         let v24_74 = Self::__fma(-(v24_s3), v24_72, -(v24_s5) * v24_c3);
         let v24_77 = Self::__fma(v24_c3, v24_72, -(v24_s5) * v24_s3);
         let v24_80 = Self::__fma(v24_74, v24_c1, -(v24_77) * v24_s1);
@@ -19409,7 +18953,7 @@ impl AllegroHandRight {
         );
         let v24_86 = Self::__fma(-(v24_s5), v24_54, v24_83 * v24_38);
         let v24_87 = Self::__fma((-0.0423), v24_80, (-0.0514) * v24_74);
-        let v24_89 = v24_c10 * v24_c5;
+        let v24_89 = v24_c5 * v24_c10;
         let v24_91 = Self::__fma(-(v24_57), v24_89, v24_87 * v24_65);
         let v24_92 = v24_47 * v24_89;
         let v24_93 = v24_80 * v24_65;
@@ -19457,42 +19001,44 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let ([v25_s0, v25_s2, v25_s4, v25_s13], [v25_c0, v25_c2, v25_c4, v25_c13]) = Self::__sin_cos4([
-            q[10],
-            q[9],
             q[8],
+            q[9],
+            q[10],
             q[11],
         ]);
         let v25_6 = v25_s2 * v25_c4;
-        let v25_10 = v25_s0 * v25_c2;
-        let v25_12 = Self::__fma(-(v25_c4), v25_10, -(v25_c0) * v25_6);
-        let v25_17 = v25_c0 * v25_c2;
-        let v25_19 = Self::__fma(v25_c4, v25_17, -(v25_s0) * v25_6);
-        let v25_22 = Self::__fma(v25_19, v25_c13, v25_12 * v25_s13);
-        let v25_24 = -(v25_s4);
-        let v25_27 = Self::__fma(-(v25_19), v25_s13, v25_12 * v25_c13);
-        let v25_28 = -(v25_27);
-        let v25_30 = Self::__fma(0.054, v25_6, (-0.0384) * v25_12);
-        let v25_32 = v25_s2 * v25_s4;
-        let v25_34 = Self::__fma(-(v25_c0), v25_32, -(v25_s4) * v25_10);
-        let v25_38 = Self::__fma(v25_s4, v25_17, -(v25_s0) * v25_32);
+        let v25_10 = v25_c2 * v25_s4;
+        let v25_12 = Self::__fma(-(v25_c0), v25_10, -(v25_c0) * v25_6);
+        let v25_16 = v25_s2 * v25_s4;
+        let v25_18 = v25_c2 * v25_c4;
+        let v25_20 = Self::__fma(v25_c0, v25_18, -(v25_c0) * v25_16);
+        let v25_23 = Self::__fma(v25_20, v25_c13, v25_12 * v25_s13);
+        let v25_25 = -(v25_s0);
+        let v25_28 = Self::__fma(-(v25_20), v25_s13, v25_12 * v25_c13);
+        let v25_29 = -(v25_28);
+        let v25_30 = v25_c0 * v25_s2;
+        let v25_31 = Self::__fma(0.054, v25_30, (-0.0384) * v25_12);
+        let v25_34 = Self::__fma(-(v25_s0), v25_6, -(v25_s0) * v25_10);
+        let v25_38 = Self::__fma(v25_s0, v25_18, -(v25_s0) * v25_16);
         let v25_40 = Self::__fma(v25_38, v25_c13, v25_34 * v25_s13);
         let v25_43 = Self::__fma(v25_34, v25_c13, -(v25_38) * v25_s13);
         let v25_44 = -(v25_43);
-        let v25_46 = Self::__fma((-0.0384), v25_34, 0.054 * v25_32);
-        let v25_49 = Self::__fma(v25_s0, v25_s2, -v25_17);
-        let v25_53 = Self::__fma(-(v25_c0), v25_s2, -v25_10);
+        let v25_45 = v25_s0 * v25_s2;
+        let v25_46 = Self::__fma((-0.0384), v25_34, 0.054 * v25_45);
+        let v25_49 = -v25_18 + v25_16;
+        let v25_53 = -v25_6 - v25_10;
         let v25_55 = Self::__fma(v25_53, v25_c13, v25_49 * v25_s13);
         let v25_59 = Self::__fma(v25_49, v25_c13, -(v25_53) * v25_s13);
         let v25_60 = -(v25_59);
         let v25_61 = Self::__fma((-0.0384), v25_49, Self::__fma(0.054, v25_c2, 0.0171));
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v25_22;
-            m[(0, 1)] = v25_24;
-            m[(0, 2)] = v25_28;
-            m[(0, 3)] = v25_30;
+            m[(0, 0)] = v25_23;
+            m[(0, 1)] = v25_25;
+            m[(0, 2)] = v25_29;
+            m[(0, 3)] = v25_31;
             m[(1, 0)] = v25_40;
-            m[(1, 1)] = v25_c4;
+            m[(1, 1)] = v25_c0;
             m[(1, 2)] = v25_44;
             m[(1, 3)] = v25_46;
             m[(2, 0)] = v25_55;
@@ -19504,53 +19050,60 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_7.0` (see `link_jacobian`).
     ///
-    /// Operations: 29 multiplications, 9 additions, 3 trigonometric calls.
+    /// Operations: 32 multiplications, 9 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_4(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v26_s1, v26_s3, v26_s7, _], [v26_c1, v26_c3, v26_c7, _]) = Self::__sin_cos4([
-            q[9],
+        let ([v26_s7, v26_s26, v26_s45, _], [v26_c7, v26_c26, v26_c45, _]) = Self::__sin_cos4([
             q[8],
+            q[9],
             q[10],
             0.0,
         ]);
-        let v26_5 = v26_s1 * v26_s3;
-        let v26_10 = v26_s7 * v26_c1;
-        let v26_14 = Self::__fma(-(v26_c7), v26_5, -(v26_s3) * v26_10);
-        let v26_15 = Self::__fma(0.0384, v26_14, (-0.054) * v26_5);
-        let v26_19 = Self::__fma(v26_s7, v26_s1, -(v26_c1) * v26_c7);
-        let v26_20 = Self::__fma((-0.0384), v26_19, 0.054 * v26_c1);
-        let v26_21 = v26_c3 * v26_20;
-        let v26_22 = -(0.0384 * v26_c3 * v26_19);
-        let v26_23 = v26_s1 * v26_c3;
-        let v26_26 = Self::__fma(-(v26_c3), v26_10, -(v26_c7) * v26_23);
-        let v26_28 = Self::__fma(0.054, v26_23, (-0.0384) * v26_26);
-        let v26_29 = v26_s3 * v26_20;
-        let v26_30 = -(0.0384 * v26_s3 * v26_19);
-        let v26_31 = Self::__fma((-0.0384), v26_14, 0.054 * v26_5);
-        let v26_34 = Self::__fma(-(v26_c3), v26_28, -(v26_s3) * v26_31);
-        let v26_35 = v26_c3 * v26_26;
-        let v26_36 = v26_s3 * v26_14;
-        let v26_37 = Self::__fma(0.0384, v26_36, 0.0384 * v26_35);
-        let v26_38 = -(v26_s3);
+        let v26_6763 = Self::__fma(v26_s45, v26_s26, -(v26_c26) * v26_c45);
+        let v26_16821 = Self::__fma(
+            -(v26_c7 * v26_c26),
+            v26_s45,
+            -(v26_c7 * v26_c45) * v26_s26,
+        );
+        let v26_16828 = -(v26_s7);
+        let v26_16833 = v26_c7 * v26_s26;
+        let v26_16834 = Self::__fma(0.054, v26_16833, (-0.0384) * v26_16821);
+        let v26_16837 = Self::__fma(
+            -(v26_s7 * v26_c45),
+            v26_s26,
+            -(v26_c26 * v26_s7) * v26_s45,
+        );
+        let v26_16848 = v26_s7 * v26_s26;
+        let v26_16849 = Self::__fma((-0.0384), v26_16837, 0.054 * v26_16848);
+        let v26_16852 = Self::__fma(0.0384, v26_16837, (-0.054) * v26_16848);
+        let v26_16853 = Self::__fma((-0.0384), v26_6763, 0.054 * v26_c26);
+        let v26_16854 = v26_c7 * v26_16853;
+        let v26_16855 = -(0.0384 * v26_c7 * v26_6763);
+        let v26_16856 = v26_s7 * v26_16853;
+        let v26_16857 = -(0.0384 * v26_s7 * v26_6763);
+        let v26_16860 = Self::__fma(-(v26_c7), v26_16834, -(v26_s7) * v26_16849);
+        let v26_16861 = v26_c7 * v26_16821;
+        let v26_16862 = v26_s7 * v26_16837;
+        let v26_16863 = Self::__fma(0.0384, v26_16862, 0.0384 * v26_16861);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 8)] = v26_15;
-            m[(0, 9)] = v26_21;
-            m[(0, 10)] = v26_22;
-            m[(1, 8)] = v26_28;
-            m[(1, 9)] = v26_29;
-            m[(1, 10)] = v26_30;
-            m[(2, 9)] = v26_34;
-            m[(2, 10)] = v26_37;
-            m[(3, 9)] = v26_38;
-            m[(3, 10)] = v26_38;
-            m[(3, 11)] = v26_38;
-            m[(4, 9)] = v26_c3;
-            m[(4, 10)] = v26_c3;
-            m[(4, 11)] = v26_c3;
+            m[(0, 8)] = v26_16852;
+            m[(0, 9)] = v26_16854;
+            m[(0, 10)] = v26_16855;
+            m[(1, 8)] = v26_16834;
+            m[(1, 9)] = v26_16856;
+            m[(1, 10)] = v26_16857;
+            m[(2, 9)] = v26_16860;
+            m[(2, 10)] = v26_16863;
+            m[(3, 9)] = v26_16828;
+            m[(3, 10)] = v26_16828;
+            m[(3, 11)] = v26_16828;
+            m[(4, 9)] = v26_c7;
+            m[(4, 10)] = v26_c7;
+            m[(4, 11)] = v26_c7;
             m[(5, 8)] = 1.0;
             m
         }
@@ -19564,38 +19117,40 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let ([v27_s0, v27_s2, v27_s4, v27_s13], [v27_c0, v27_c2, v27_c4, v27_c13]) = Self::__sin_cos4([
-            q[10],
-            q[9],
             q[8],
+            q[9],
+            q[10],
             q[11],
         ]);
         let v27_6 = v27_s2 * v27_c4;
-        let v27_10 = v27_s0 * v27_c2;
-        let v27_12 = Self::__fma(-(v27_c4), v27_10, -(v27_c0) * v27_6);
-        let v27_17 = v27_c0 * v27_c2;
-        let v27_19 = Self::__fma(v27_c4, v27_17, -(v27_s0) * v27_6);
-        let v27_22 = Self::__fma(v27_19, v27_c13, v27_12 * v27_s13);
-        let v27_24 = -(v27_s4);
-        let v27_27 = Self::__fma(-(v27_19), v27_s13, v27_12 * v27_c13);
-        let v27_28 = -(v27_27);
-        let v27_30 = Self::__fma(
+        let v27_10 = v27_c2 * v27_s4;
+        let v27_12 = Self::__fma(-(v27_c0), v27_10, -(v27_c0) * v27_6);
+        let v27_16 = v27_s2 * v27_s4;
+        let v27_18 = v27_c2 * v27_c4;
+        let v27_20 = Self::__fma(v27_c0, v27_18, -(v27_c0) * v27_16);
+        let v27_23 = Self::__fma(v27_20, v27_c13, v27_12 * v27_s13);
+        let v27_25 = -(v27_s0);
+        let v27_28 = Self::__fma(-(v27_20), v27_s13, v27_12 * v27_c13);
+        let v27_29 = -(v27_28);
+        let v27_30 = v27_c0 * v27_s2;
+        let v27_31 = Self::__fma(
             0.054,
-            v27_6,
-            Self::__fma((-0.0384), v27_12, (-0.0267) * v27_27),
+            v27_30,
+            Self::__fma((-0.0384), v27_12, (-0.0267) * v27_28),
         );
-        let v27_32 = v27_s2 * v27_s4;
-        let v27_34 = Self::__fma(-(v27_c0), v27_32, -(v27_s4) * v27_10);
-        let v27_38 = Self::__fma(v27_s4, v27_17, -(v27_s0) * v27_32);
+        let v27_34 = Self::__fma(-(v27_s0), v27_6, -(v27_s0) * v27_10);
+        let v27_38 = Self::__fma(v27_s0, v27_18, -(v27_s0) * v27_16);
         let v27_40 = Self::__fma(v27_38, v27_c13, v27_34 * v27_s13);
         let v27_43 = Self::__fma(v27_34, v27_c13, -(v27_38) * v27_s13);
         let v27_44 = -(v27_43);
+        let v27_45 = v27_s0 * v27_s2;
         let v27_46 = Self::__fma(
             (-0.0384),
             v27_34,
-            Self::__fma((-0.0267), v27_43, 0.054 * v27_32),
+            Self::__fma((-0.0267), v27_43, 0.054 * v27_45),
         );
-        let v27_49 = Self::__fma(v27_s0, v27_s2, -v27_17);
-        let v27_53 = Self::__fma(-(v27_c0), v27_s2, -v27_10);
+        let v27_49 = -v27_18 + v27_16;
+        let v27_53 = -v27_6 - v27_10;
         let v27_55 = Self::__fma(v27_53, v27_c13, v27_49 * v27_s13);
         let v27_59 = Self::__fma(v27_49, v27_c13, -(v27_53) * v27_s13);
         let v27_60 = -(v27_59);
@@ -19606,12 +19161,12 @@ impl AllegroHandRight {
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v27_22;
-            m[(0, 1)] = v27_24;
-            m[(0, 2)] = v27_28;
-            m[(0, 3)] = v27_30;
+            m[(0, 0)] = v27_23;
+            m[(0, 1)] = v27_25;
+            m[(0, 2)] = v27_29;
+            m[(0, 3)] = v27_31;
             m[(1, 0)] = v27_40;
-            m[(1, 1)] = v27_c4;
+            m[(1, 1)] = v27_c0;
             m[(1, 2)] = v27_44;
             m[(1, 3)] = v27_46;
             m[(2, 0)] = v27_55;
@@ -19629,66 +19184,68 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v28_s1, v28_s3, v28_s7, v28_s15], [v28_c1, v28_c3, v28_c7, v28_c15]) = Self::__sin_cos4([
-            q[9],
+        let ([v28_s1, v28_s3, v28_s6, v28_s15], [v28_c1, v28_c3, v28_c6, v28_c15]) = Self::__sin_cos4([
             q[8],
+            q[9],
             q[10],
             q[11],
         ]);
         let v28_5 = v28_s1 * v28_s3;
-        let v28_12 = v28_c7 * v28_c1;
-        let v28_14 = Self::__fma(v28_s3, v28_12, -(v28_s7) * v28_5);
-        let v28_18 = v28_s7 * v28_c1;
-        let v28_21 = Self::__fma(-(v28_c7), v28_5, -(v28_s3) * v28_18);
-        let v28_24 = Self::__fma(v28_21, v28_c15, -(v28_14) * v28_s15);
-        let v28_25 = Self::__fma(
+        let v28_8 = v28_s3 * v28_s6;
+        let v28_12 = v28_c3 * v28_c6;
+        let v28_14 = Self::__fma(v28_s1, v28_12, -(v28_s1) * v28_8);
+        let v28_18 = v28_c3 * v28_s6;
+        let v28_20 = v28_s3 * v28_c6;
+        let v28_22 = Self::__fma(-(v28_s1), v28_20, -(v28_s1) * v28_18);
+        let v28_25 = Self::__fma(v28_22, v28_c15, -(v28_14) * v28_s15);
+        let v28_26 = Self::__fma(
             0.0384,
-            v28_21,
-            Self::__fma(0.0267, v28_24, (-0.054) * v28_5),
+            v28_22,
+            Self::__fma(0.0267, v28_25, (-0.054) * v28_5),
         );
-        let v28_29 = Self::__fma(-(v28_c7), v28_s1, -v28_18);
-        let v28_33 = Self::__fma(v28_s7, v28_s1, -v28_12);
-        let v28_35 = Self::__fma(v28_33, v28_c15, -(v28_29) * v28_s15);
-        let v28_36 = Self::__fma(
+        let v28_30 = -v28_20 - v28_18;
+        let v28_34 = -v28_12 + v28_8;
+        let v28_36 = Self::__fma(v28_34, v28_c15, -(v28_30) * v28_s15);
+        let v28_37 = Self::__fma(
             (-0.0384),
-            v28_33,
-            Self::__fma(0.054, v28_c1, (-0.0267) * v28_35),
+            v28_34,
+            Self::__fma(0.054, v28_c3, (-0.0267) * v28_36),
         );
-        let v28_37 = v28_c3 * v28_36;
-        let v28_38 = Self::__fma((-0.0384), v28_33, (-0.0267) * v28_35);
-        let v28_39 = v28_c3 * v28_38;
-        let v28_40 = -(0.0267 * v28_c3 * v28_35);
-        let v28_41 = v28_s1 * v28_c3;
-        let v28_44 = Self::__fma(-(v28_c3), v28_18, -(v28_c7) * v28_41);
-        let v28_48 = Self::__fma(v28_c3, v28_12, -(v28_s7) * v28_41);
+        let v28_38 = v28_c1 * v28_37;
+        let v28_39 = Self::__fma((-0.0384), v28_34, (-0.0267) * v28_36);
+        let v28_40 = v28_c1 * v28_39;
+        let v28_41 = -(0.0267 * v28_c1 * v28_36);
+        let v28_44 = Self::__fma(-(v28_c1), v28_18, -(v28_c1) * v28_20);
+        let v28_48 = Self::__fma(v28_c1, v28_12, -(v28_c1) * v28_8);
         let v28_50 = Self::__fma(-(v28_48), v28_s15, v28_44 * v28_c15);
+        let v28_51 = v28_c1 * v28_s3;
         let v28_52 = Self::__fma(
             0.054,
-            v28_41,
+            v28_51,
             Self::__fma((-0.0384), v28_44, (-0.0267) * v28_50),
         );
-        let v28_53 = v28_36 * v28_s3;
-        let v28_54 = v28_s3 * v28_38;
-        let v28_55 = -(0.0267 * v28_35 * v28_s3);
+        let v28_53 = v28_37 * v28_s1;
+        let v28_54 = v28_s1 * v28_39;
+        let v28_55 = -(0.0267 * v28_36 * v28_s1);
         let v28_57 = Self::__fma(
             (-0.0384),
-            v28_21,
-            Self::__fma((-0.0267), v28_24, 0.054 * v28_5),
+            v28_22,
+            Self::__fma((-0.0267), v28_25, 0.054 * v28_5),
         );
-        let v28_59 = Self::__fma(-(v28_57), v28_s3, -(v28_c3) * v28_52);
-        let v28_60 = Self::__fma((-0.0384), v28_21, (-0.0267) * v28_24);
+        let v28_59 = Self::__fma(-(v28_57), v28_s1, -(v28_c1) * v28_52);
+        let v28_60 = Self::__fma((-0.0384), v28_22, (-0.0267) * v28_25);
         let v28_62 = Self::__fma((-0.0384), v28_44, (-0.0267) * v28_50);
-        let v28_64 = Self::__fma(-(v28_c3), v28_62, -(v28_60) * v28_s3);
-        let v28_65 = v28_c3 * v28_50;
-        let v28_66 = v28_s3 * v28_24;
+        let v28_64 = Self::__fma(-(v28_c1), v28_62, -(v28_60) * v28_s1);
+        let v28_65 = v28_c1 * v28_50;
+        let v28_66 = v28_s1 * v28_25;
         let v28_67 = Self::__fma(0.0267, v28_66, 0.0267 * v28_65);
-        let v28_68 = -(v28_s3);
+        let v28_68 = -(v28_s1);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 8)] = v28_25;
-            m[(0, 9)] = v28_37;
-            m[(0, 10)] = v28_39;
-            m[(0, 11)] = v28_40;
+            m[(0, 8)] = v28_26;
+            m[(0, 9)] = v28_38;
+            m[(0, 10)] = v28_40;
+            m[(0, 11)] = v28_41;
             m[(1, 8)] = v28_52;
             m[(1, 9)] = v28_53;
             m[(1, 10)] = v28_54;
@@ -19699,16 +19256,16 @@ impl AllegroHandRight {
             m[(3, 9)] = v28_68;
             m[(3, 10)] = v28_68;
             m[(3, 11)] = v28_68;
-            m[(4, 9)] = v28_c3;
-            m[(4, 10)] = v28_c3;
-            m[(4, 11)] = v28_c3;
+            m[(4, 9)] = v28_c1;
+            m[(4, 10)] = v28_c1;
+            m[(4, 11)] = v28_c1;
             m[(5, 8)] = 1.0;
             m
         }
     }
     /// The pose of frame `link_11.0` (see `link_pose`).
     ///
-    /// Operations: 46 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 44 multiplications, 23 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_6(
         &self,
@@ -19717,52 +19274,54 @@ impl AllegroHandRight {
         let ([v29_s0, v29_s2, v29_s4, v29_s6], [v29_c0, v29_c2, v29_c4, v29_c6]) = Self::__sin_cos4([
             q[15],
             q[14],
-            q[13],
             q[12],
+            q[13],
         ]);
         let v29_8 = v29_c4 * v29_c6;
-        let v29_12 = v29_s4 * v29_c6;
+        let v29_12 = v29_c4 * v29_s6;
         let v29_14 = Self::__fma(-(v29_s2), v29_12, v29_c2 * v29_8);
         let v29_19 = Self::__fma(-(v29_c2), v29_12, -(v29_s2) * v29_8);
         let v29_21 = Self::__fma(v29_s0, v29_19, v29_c0 * v29_14);
-        let v29_23 = -(v29_s6);
+        let v29_23 = -(v29_s4);
         let v29_26 = Self::__fma(-(v29_14), v29_s0, v29_c0 * v29_19);
         let v29_27 = -(v29_26);
         let v29_29 = Self::__fma((-0.0384), v29_19, 0.054 * v29_12);
-        let v29_31 = 0.9961946980960786 * v29_s6;
-        let v29_35 = Self::__fma(0.08715574269813088, v29_s4, v29_c4 * v29_31);
-        let v29_39 = Self::__fma(-(v29_s4), v29_31, 0.08715574269813088 * v29_c4);
-        let v29_41 = Self::__fma(v29_39, v29_s2, v29_c2 * v29_35);
-        let v29_45 = Self::__fma(v29_39, v29_c2, -(v29_35) * v29_s2);
-        let v29_47 = Self::__fma(v29_45, v29_s0, v29_c0 * v29_41);
-        let v29_48 = 0.9961946980960786 * v29_c6;
-        let v29_51 = Self::__fma(-(v29_s0), v29_41, v29_45 * v29_c0);
-        let v29_52 = -(v29_51);
-        let v29_53 = Self::__fma(
+        let v29_31 = v29_c6 * 0.9961946980960786;
+        let v29_34 = 0.08715574269813088 * v29_s6;
+        let v29_36 = Self::__fma(v29_s4, v29_31, v29_34);
+        let v29_38 = 0.08715574269813088 * v29_c6;
+        let v29_40 = v29_s6 * 0.9961946980960786;
+        let v29_42 = Self::__fma(-(v29_s4), v29_40, v29_38);
+        let v29_44 = Self::__fma(v29_42, v29_s2, v29_c2 * v29_36);
+        let v29_48 = Self::__fma(v29_42, v29_c2, -(v29_36) * v29_s2);
+        let v29_50 = Self::__fma(v29_48, v29_s0, v29_c0 * v29_44);
+        let v29_51 = 0.9961946980960786 * v29_c4;
+        let v29_54 = Self::__fma(-(v29_s0), v29_44, v29_48 * v29_c0);
+        let v29_55 = -(v29_54);
+        let v29_56 = Self::__fma(
             (-0.054),
-            v29_39,
+            v29_42,
             Self::__fma(
                 (-0.0164),
                 0.08715574269813088,
-                Self::__fma((-0.0384), v29_45, (-0.0435)),
+                Self::__fma((-0.0384), v29_48, (-0.0435)),
             ),
         );
-        let v29_55 = 0.08715574269813088 * v29_s6;
-        let v29_57 = Self::__fma(v29_c4, v29_55, -(0.9961946980960786) * v29_s4);
-        let v29_61 = Self::__fma(-(v29_s4), v29_55, -(0.9961946980960786) * v29_c4);
-        let v29_63 = Self::__fma(v29_61, v29_s2, v29_c2 * v29_57);
-        let v29_67 = Self::__fma(v29_61, v29_c2, -(v29_s2) * v29_57);
-        let v29_69 = Self::__fma(v29_67, v29_s0, v29_c0 * v29_63);
-        let v29_70 = 0.08715574269813088 * v29_c6;
-        let v29_73 = Self::__fma(-(v29_s0), v29_63, v29_67 * v29_c0);
-        let v29_74 = -(v29_73);
-        let v29_75 = Self::__fma(
+        let v29_59 = Self::__fma(v29_s4, v29_38, -v29_40);
+        let v29_63 = Self::__fma(-(v29_s4), v29_34, -v29_31);
+        let v29_65 = Self::__fma(v29_63, v29_s2, v29_c2 * v29_59);
+        let v29_69 = Self::__fma(v29_63, v29_c2, -(v29_s2) * v29_59);
+        let v29_71 = Self::__fma(v29_69, v29_s0, v29_c0 * v29_65);
+        let v29_72 = 0.08715574269813088 * v29_c4;
+        let v29_75 = Self::__fma(-(v29_s0), v29_65, v29_69 * v29_c0);
+        let v29_76 = -(v29_75);
+        let v29_77 = Self::__fma(
             (-0.054),
-            v29_61,
+            v29_63,
             Self::__fma(
                 0.0164,
                 0.9961946980960786,
-                Self::__fma((-0.0384), v29_67, (-0.001542)),
+                Self::__fma((-0.0384), v29_69, (-0.001542)),
             ),
         );
         {
@@ -19771,105 +19330,107 @@ impl AllegroHandRight {
             m[(0, 1)] = v29_23;
             m[(0, 2)] = v29_27;
             m[(0, 3)] = v29_29;
-            m[(1, 0)] = v29_47;
-            m[(1, 1)] = v29_48;
-            m[(1, 2)] = v29_52;
-            m[(1, 3)] = v29_53;
-            m[(2, 0)] = v29_69;
-            m[(2, 1)] = v29_70;
-            m[(2, 2)] = v29_74;
-            m[(2, 3)] = v29_75;
+            m[(1, 0)] = v29_50;
+            m[(1, 1)] = v29_51;
+            m[(1, 2)] = v29_55;
+            m[(1, 3)] = v29_56;
+            m[(2, 0)] = v29_71;
+            m[(2, 1)] = v29_72;
+            m[(2, 2)] = v29_76;
+            m[(2, 3)] = v29_77;
             m[(3, 3)] = 1.0;
             m
         }
     }
     /// The Jacobian of frame `link_11.0` (see `link_jacobian`).
     ///
-    /// Operations: 54 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 52 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_6(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v30_s2, v30_s4, v30_s12, _], [v30_c2, v30_c4, v30_c12, _]) = Self::__sin_cos4([
-            q[13],
+        let ([v30_s2, v30_s4, v30_s13, _], [v30_c2, v30_c4, v30_c13, _]) = Self::__sin_cos4([
             q[12],
+            q[13],
             q[14],
             0.0,
         ]);
-        let v30_6 = 0.9961946980960786 * v30_s4;
-        let v30_11 = Self::__fma(0.08715574269813088, v30_s2, v30_c2 * v30_6);
-        let v30_17 = Self::__fma(-(v30_s2), v30_6, 0.08715574269813088 * v30_c2);
-        let v30_20 = Self::__fma(v30_17, v30_c12, -(v30_11) * v30_s12);
-        let v30_21 = Self::__fma(
+        let v30_6 = v30_c4 * 0.9961946980960786;
+        let v30_10 = 0.08715574269813088 * v30_s4;
+        let v30_12 = Self::__fma(v30_s2, v30_6, v30_10);
+        let v30_16 = 0.08715574269813088 * v30_c4;
+        let v30_18 = v30_s4 * 0.9961946980960786;
+        let v30_20 = Self::__fma(-(v30_s2), v30_18, v30_16);
+        let v30_23 = Self::__fma(v30_20, v30_c13, -(v30_12) * v30_s13);
+        let v30_24 = Self::__fma(
             (-0.054),
-            v30_17,
-            Self::__fma((-0.0164), 0.08715574269813088, (-0.0384) * v30_20),
+            v30_20,
+            Self::__fma((-0.0164), 0.08715574269813088, (-0.0384) * v30_23),
         );
-        let v30_24 = 0.08715574269813088 * v30_s4;
-        let v30_26 = Self::__fma(v30_c2, v30_24, -(0.9961946980960786) * v30_s2);
-        let v30_30 = Self::__fma(-(v30_s2), v30_24, -(0.9961946980960786) * v30_c2);
-        let v30_32 = Self::__fma(v30_30, v30_c12, -(v30_s12) * v30_26);
-        let v30_33 = Self::__fma(
-            (-0.054),
-            v30_30,
-            Self::__fma(0.0164, 0.9961946980960786, (-0.0384) * v30_32),
-        );
+        let v30_28 = Self::__fma(v30_s2, v30_16, -v30_18);
+        let v30_32 = Self::__fma(-(v30_s2), v30_10, -v30_6);
+        let v30_34 = Self::__fma(v30_32, v30_c13, -(v30_s13) * v30_28);
         let v30_35 = Self::__fma(
-            -(0.08715574269813088),
-            v30_33,
-            -(0.9961946980960786) * v30_21,
+            (-0.054),
+            v30_32,
+            Self::__fma(0.0164, 0.9961946980960786, (-0.0384) * v30_34),
         );
-        let v30_36 = Self::__fma((-0.054), v30_30, (-0.0384) * v30_32);
-        let v30_38 = 0.9961946980960786 * v30_c4;
-        let v30_40 = Self::__fma((-0.054), v30_17, (-0.0384) * v30_20);
-        let v30_41 = 0.08715574269813088 * v30_c4;
-        let v30_43 = Self::__fma(-(v30_40), v30_41, v30_36 * v30_38);
-        let v30_44 = v30_20 * v30_41;
-        let v30_45 = v30_32 * v30_38;
-        let v30_46 = Self::__fma((-0.0384), v30_45, 0.0384 * v30_44);
-        let v30_47 = v30_s2 * v30_c4;
-        let v30_51 = Self::__fma(-(v30_c12), v30_47, -(v30_c2 * v30_c4) * v30_s12);
-        let v30_52 = Self::__fma((-0.0384), v30_51, 0.054 * v30_47);
-        let v30_53 = v30_52 * 0.9961946980960786;
-        let v30_56 = Self::__fma(v30_36, v30_s4, v30_52 * v30_41);
-        let v30_57 = v30_51 * v30_41;
-        let v30_58 = v30_32 * v30_s4;
-        let v30_59 = Self::__fma((-0.0384), v30_58, (-0.0384) * v30_57);
-        let v30_60 = 0.08715574269813088 * v30_52;
-        let v30_63 = Self::__fma(-(v30_52), v30_38, -(v30_40) * v30_s4);
-        let v30_64 = v30_20 * v30_s4;
-        let v30_65 = v30_51 * v30_38;
-        let v30_66 = Self::__fma(0.0384, v30_65, 0.0384 * v30_64);
-        let v30_67 = -(v30_s4);
+        let v30_37 = Self::__fma(
+            -(0.08715574269813088),
+            v30_35,
+            -(0.9961946980960786) * v30_24,
+        );
+        let v30_38 = Self::__fma((-0.054), v30_32, (-0.0384) * v30_34);
+        let v30_40 = v30_c2 * 0.9961946980960786;
+        let v30_42 = Self::__fma((-0.054), v30_20, (-0.0384) * v30_23);
+        let v30_43 = 0.08715574269813088 * v30_c2;
+        let v30_45 = Self::__fma(-(v30_42), v30_43, v30_38 * v30_40);
+        let v30_46 = v30_23 * v30_43;
+        let v30_47 = v30_34 * v30_40;
+        let v30_48 = Self::__fma((-0.0384), v30_47, 0.0384 * v30_46);
+        let v30_49 = v30_c2 * v30_s4;
+        let v30_53 = Self::__fma(-(v30_c13), v30_49, -(v30_c4 * v30_c2) * v30_s13);
+        let v30_54 = Self::__fma((-0.0384), v30_53, 0.054 * v30_49);
+        let v30_55 = v30_54 * 0.9961946980960786;
+        let v30_58 = Self::__fma(v30_38, v30_s2, v30_54 * v30_43);
+        let v30_59 = v30_53 * v30_43;
+        let v30_60 = v30_34 * v30_s2;
+        let v30_61 = Self::__fma((-0.0384), v30_60, (-0.0384) * v30_59);
+        let v30_62 = 0.08715574269813088 * v30_54;
+        let v30_65 = Self::__fma(-(v30_54), v30_40, -(v30_42) * v30_s2);
+        let v30_66 = v30_23 * v30_s2;
+        let v30_67 = v30_53 * v30_40;
+        let v30_68 = Self::__fma(0.0384, v30_67, 0.0384 * v30_66);
+        let v30_69 = -(v30_s2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 12)] = v30_35;
-            m[(0, 13)] = v30_43;
-            m[(0, 14)] = v30_46;
-            m[(1, 12)] = v30_53;
-            m[(1, 13)] = v30_56;
-            m[(1, 14)] = v30_59;
-            m[(2, 12)] = v30_60;
-            m[(2, 13)] = v30_63;
-            m[(2, 14)] = v30_66;
-            m[(3, 13)] = v30_67;
-            m[(3, 14)] = v30_67;
-            m[(3, 15)] = v30_67;
+            m[(0, 12)] = v30_37;
+            m[(0, 13)] = v30_45;
+            m[(0, 14)] = v30_48;
+            m[(1, 12)] = v30_55;
+            m[(1, 13)] = v30_58;
+            m[(1, 14)] = v30_61;
+            m[(2, 12)] = v30_62;
+            m[(2, 13)] = v30_65;
+            m[(2, 14)] = v30_68;
+            m[(3, 13)] = v30_69;
+            m[(3, 14)] = v30_69;
+            m[(3, 15)] = v30_69;
             m[(4, 12)] = (-0.08715574269813088);
-            m[(4, 13)] = v30_38;
-            m[(4, 14)] = v30_38;
-            m[(4, 15)] = v30_38;
+            m[(4, 13)] = v30_40;
+            m[(4, 14)] = v30_40;
+            m[(4, 15)] = v30_40;
             m[(5, 12)] = 0.9961946980960786;
-            m[(5, 13)] = v30_41;
-            m[(5, 14)] = v30_41;
-            m[(5, 15)] = v30_41;
+            m[(5, 13)] = v30_43;
+            m[(5, 14)] = v30_43;
+            m[(5, 15)] = v30_43;
             m
         }
     }
     /// The pose of frame `link_11.0_tip` (see `link_pose`).
     ///
-    /// Operations: 49 multiplications, 26 additions, 4 trigonometric calls.
+    /// Operations: 47 multiplications, 26 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_7(
         &self,
@@ -19878,15 +19439,15 @@ impl AllegroHandRight {
         let ([v31_s0, v31_s2, v31_s4, v31_s6], [v31_c0, v31_c2, v31_c4, v31_c6]) = Self::__sin_cos4([
             q[15],
             q[14],
-            q[13],
             q[12],
+            q[13],
         ]);
         let v31_8 = v31_c4 * v31_c6;
-        let v31_12 = v31_s4 * v31_c6;
+        let v31_12 = v31_c4 * v31_s6;
         let v31_14 = Self::__fma(-(v31_s2), v31_12, v31_c2 * v31_8);
         let v31_19 = Self::__fma(-(v31_c2), v31_12, -(v31_s2) * v31_8);
         let v31_21 = Self::__fma(v31_s0, v31_19, v31_c0 * v31_14);
-        let v31_23 = -(v31_s6);
+        let v31_23 = -(v31_s4);
         let v31_26 = Self::__fma(-(v31_14), v31_s0, v31_c0 * v31_19);
         let v31_27 = -(v31_26);
         let v31_29 = Self::__fma(
@@ -19894,47 +19455,49 @@ impl AllegroHandRight {
             v31_19,
             Self::__fma(0.054, v31_12, (-0.0267) * v31_26),
         );
-        let v31_31 = 0.9961946980960786 * v31_s6;
-        let v31_35 = Self::__fma(0.08715574269813088, v31_s4, v31_c4 * v31_31);
-        let v31_39 = Self::__fma(-(v31_s4), v31_31, 0.08715574269813088 * v31_c4);
-        let v31_41 = Self::__fma(v31_39, v31_s2, v31_c2 * v31_35);
-        let v31_45 = Self::__fma(v31_39, v31_c2, -(v31_35) * v31_s2);
-        let v31_47 = Self::__fma(v31_45, v31_s0, v31_c0 * v31_41);
-        let v31_48 = 0.9961946980960786 * v31_c6;
-        let v31_51 = Self::__fma(-(v31_s0), v31_41, v31_45 * v31_c0);
-        let v31_52 = -(v31_51);
-        let v31_53 = Self::__fma(
+        let v31_31 = v31_c6 * 0.9961946980960786;
+        let v31_34 = 0.08715574269813088 * v31_s6;
+        let v31_36 = Self::__fma(v31_s4, v31_31, v31_34);
+        let v31_38 = 0.08715574269813088 * v31_c6;
+        let v31_40 = v31_s6 * 0.9961946980960786;
+        let v31_42 = Self::__fma(-(v31_s4), v31_40, v31_38);
+        let v31_44 = Self::__fma(v31_42, v31_s2, v31_c2 * v31_36);
+        let v31_48 = Self::__fma(v31_42, v31_c2, -(v31_36) * v31_s2);
+        let v31_50 = Self::__fma(v31_48, v31_s0, v31_c0 * v31_44);
+        let v31_51 = 0.9961946980960786 * v31_c4;
+        let v31_54 = Self::__fma(-(v31_s0), v31_44, v31_48 * v31_c0);
+        let v31_55 = -(v31_54);
+        let v31_56 = Self::__fma(
             (-0.0267),
-            v31_51,
+            v31_54,
             Self::__fma(
                 (-0.054),
-                v31_39,
+                v31_42,
                 Self::__fma(
                     (-0.0164),
                     0.08715574269813088,
-                    Self::__fma((-0.0384), v31_45, (-0.0435)),
+                    Self::__fma((-0.0384), v31_48, (-0.0435)),
                 ),
             ),
         );
-        let v31_55 = 0.08715574269813088 * v31_s6;
-        let v31_57 = Self::__fma(v31_c4, v31_55, -(0.9961946980960786) * v31_s4);
-        let v31_61 = Self::__fma(-(v31_s4), v31_55, -(0.9961946980960786) * v31_c4);
-        let v31_63 = Self::__fma(v31_61, v31_s2, v31_c2 * v31_57);
-        let v31_67 = Self::__fma(v31_61, v31_c2, -(v31_s2) * v31_57);
-        let v31_69 = Self::__fma(v31_67, v31_s0, v31_c0 * v31_63);
-        let v31_70 = 0.08715574269813088 * v31_c6;
-        let v31_73 = Self::__fma(-(v31_s0), v31_63, v31_67 * v31_c0);
-        let v31_74 = -(v31_73);
-        let v31_75 = Self::__fma(
+        let v31_59 = Self::__fma(v31_s4, v31_38, -v31_40);
+        let v31_63 = Self::__fma(-(v31_s4), v31_34, -v31_31);
+        let v31_65 = Self::__fma(v31_63, v31_s2, v31_c2 * v31_59);
+        let v31_69 = Self::__fma(v31_63, v31_c2, -(v31_s2) * v31_59);
+        let v31_71 = Self::__fma(v31_69, v31_s0, v31_c0 * v31_65);
+        let v31_72 = 0.08715574269813088 * v31_c4;
+        let v31_75 = Self::__fma(-(v31_s0), v31_65, v31_69 * v31_c0);
+        let v31_76 = -(v31_75);
+        let v31_77 = Self::__fma(
             (-0.054),
-            v31_61,
+            v31_63,
             Self::__fma(
                 0.0164,
                 0.9961946980960786,
                 Self::__fma(
                     (-0.0384),
-                    v31_67,
-                    Self::__fma((-0.0267), v31_73, (-0.001542)),
+                    v31_69,
+                    Self::__fma((-0.0267), v31_75, (-0.001542)),
                 ),
             ),
         );
@@ -19944,135 +19507,137 @@ impl AllegroHandRight {
             m[(0, 1)] = v31_23;
             m[(0, 2)] = v31_27;
             m[(0, 3)] = v31_29;
-            m[(1, 0)] = v31_47;
-            m[(1, 1)] = v31_48;
-            m[(1, 2)] = v31_52;
-            m[(1, 3)] = v31_53;
-            m[(2, 0)] = v31_69;
-            m[(2, 1)] = v31_70;
-            m[(2, 2)] = v31_74;
-            m[(2, 3)] = v31_75;
+            m[(1, 0)] = v31_50;
+            m[(1, 1)] = v31_51;
+            m[(1, 2)] = v31_55;
+            m[(1, 3)] = v31_56;
+            m[(2, 0)] = v31_71;
+            m[(2, 1)] = v31_72;
+            m[(2, 2)] = v31_76;
+            m[(2, 3)] = v31_77;
             m[(3, 3)] = 1.0;
             m
         }
     }
     /// The Jacobian of frame `link_11.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 83 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 81 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_7(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v32_s2, v32_s4, v32_s12, v32_s21], [v32_c2, v32_c4, v32_c12, v32_c21]) = Self::__sin_cos4([
-            q[13],
+        let ([v32_s2, v32_s4, v32_s13, v32_s24], [v32_c2, v32_c4, v32_c13, v32_c24]) = Self::__sin_cos4([
             q[12],
+            q[13],
             q[14],
             q[15],
         ]);
-        let v32_6 = 0.9961946980960786 * v32_s4;
-        let v32_11 = Self::__fma(0.08715574269813088, v32_s2, v32_c2 * v32_6);
-        let v32_17 = Self::__fma(-(v32_s2), v32_6, 0.08715574269813088 * v32_c2);
-        let v32_20 = Self::__fma(v32_17, v32_c12, -(v32_11) * v32_s12);
-        let v32_27 = Self::__fma(v32_17, v32_s12, v32_c12 * v32_11);
-        let v32_29 = Self::__fma(-(v32_s21), v32_27, v32_20 * v32_c21);
-        let v32_30 = Self::__fma(
+        let v32_6 = v32_c4 * 0.9961946980960786;
+        let v32_10 = 0.08715574269813088 * v32_s4;
+        let v32_12 = Self::__fma(v32_s2, v32_6, v32_10);
+        let v32_16 = 0.08715574269813088 * v32_c4;
+        let v32_18 = v32_s4 * 0.9961946980960786;
+        let v32_20 = Self::__fma(-(v32_s2), v32_18, v32_16);
+        let v32_23 = Self::__fma(v32_20, v32_c13, -(v32_12) * v32_s13);
+        let v32_30 = Self::__fma(v32_20, v32_s13, v32_c13 * v32_12);
+        let v32_32 = Self::__fma(-(v32_s24), v32_30, v32_23 * v32_c24);
+        let v32_33 = Self::__fma(
             (-0.0267),
-            v32_29,
+            v32_32,
             Self::__fma(
                 (-0.054),
-                v32_17,
-                Self::__fma((-0.0164), 0.08715574269813088, (-0.0384) * v32_20),
+                v32_20,
+                Self::__fma((-0.0164), 0.08715574269813088, (-0.0384) * v32_23),
             ),
         );
-        let v32_33 = 0.08715574269813088 * v32_s4;
-        let v32_35 = Self::__fma(v32_c2, v32_33, -(0.9961946980960786) * v32_s2);
-        let v32_39 = Self::__fma(-(v32_s2), v32_33, -(0.9961946980960786) * v32_c2);
-        let v32_41 = Self::__fma(v32_39, v32_c12, -(v32_s12) * v32_35);
-        let v32_45 = Self::__fma(v32_39, v32_s12, v32_c12 * v32_35);
-        let v32_47 = Self::__fma(-(v32_s21), v32_45, v32_41 * v32_c21);
-        let v32_48 = Self::__fma(
+        let v32_37 = Self::__fma(v32_s2, v32_16, -v32_18);
+        let v32_41 = Self::__fma(-(v32_s2), v32_10, -v32_6);
+        let v32_43 = Self::__fma(v32_41, v32_c13, -(v32_s13) * v32_37);
+        let v32_47 = Self::__fma(v32_41, v32_s13, v32_c13 * v32_37);
+        let v32_49 = Self::__fma(-(v32_s24), v32_47, v32_43 * v32_c24);
+        let v32_50 = Self::__fma(
             (-0.054),
-            v32_39,
+            v32_41,
             Self::__fma(
                 0.0164,
                 0.9961946980960786,
-                Self::__fma((-0.0384), v32_41, (-0.0267) * v32_47),
+                Self::__fma((-0.0384), v32_43, (-0.0267) * v32_49),
             ),
         );
-        let v32_50 = Self::__fma(
+        let v32_52 = Self::__fma(
             -(0.08715574269813088),
-            v32_48,
-            -(0.9961946980960786) * v32_30,
+            v32_50,
+            -(0.9961946980960786) * v32_33,
         );
-        let v32_51 = Self::__fma(
+        let v32_53 = Self::__fma(
             (-0.0267),
-            v32_29,
-            Self::__fma((-0.054), v32_17, (-0.0384) * v32_20),
+            v32_32,
+            Self::__fma((-0.054), v32_20, (-0.0384) * v32_23),
         );
-        let v32_53 = 0.08715574269813088 * v32_c4;
-        let v32_55 = Self::__fma(
+        let v32_55 = 0.08715574269813088 * v32_c2;
+        let v32_57 = Self::__fma(
             (-0.054),
-            v32_39,
-            Self::__fma((-0.0384), v32_41, (-0.0267) * v32_47),
+            v32_41,
+            Self::__fma((-0.0384), v32_43, (-0.0267) * v32_49),
         );
-        let v32_56 = 0.9961946980960786 * v32_c4;
-        let v32_58 = Self::__fma(v32_55, v32_56, -(v32_51) * v32_53);
-        let v32_59 = Self::__fma((-0.0384), v32_41, (-0.0267) * v32_47);
-        let v32_61 = Self::__fma((-0.0267), v32_29, (-0.0384) * v32_20);
-        let v32_63 = Self::__fma(-(v32_61), v32_53, v32_59 * v32_56);
-        let v32_64 = v32_29 * v32_53;
-        let v32_65 = v32_47 * v32_56;
-        let v32_66 = Self::__fma((-0.0267), v32_65, 0.0267 * v32_64);
-        let v32_67 = v32_c2 * v32_c4;
-        let v32_69 = v32_s2 * v32_c4;
-        let v32_71 = Self::__fma(-(v32_c12), v32_69, -(v32_s12) * v32_67);
-        let v32_75 = Self::__fma(-(v32_s12), v32_69, v32_c12 * v32_67);
-        let v32_77 = Self::__fma(-(v32_75), v32_s21, v32_c21 * v32_71);
-        let v32_79 = Self::__fma(
+        let v32_58 = v32_c2 * 0.9961946980960786;
+        let v32_60 = Self::__fma(v32_57, v32_58, -(v32_53) * v32_55);
+        let v32_61 = Self::__fma((-0.0384), v32_43, (-0.0267) * v32_49);
+        let v32_63 = Self::__fma((-0.0267), v32_32, (-0.0384) * v32_23);
+        let v32_65 = Self::__fma(-(v32_63), v32_55, v32_61 * v32_58);
+        let v32_66 = v32_32 * v32_55;
+        let v32_67 = v32_49 * v32_58;
+        let v32_68 = Self::__fma((-0.0267), v32_67, 0.0267 * v32_66);
+        let v32_69 = v32_c2 * v32_c4;
+        let v32_71 = v32_c2 * v32_s4;
+        let v32_73 = Self::__fma(-(v32_c13), v32_71, -(v32_s13) * v32_69);
+        let v32_77 = Self::__fma(-(v32_s13), v32_71, v32_c13 * v32_69);
+        let v32_79 = Self::__fma(-(v32_77), v32_s24, v32_c24 * v32_73);
+        let v32_81 = Self::__fma(
             (-0.0384),
-            v32_71,
-            Self::__fma(0.054, v32_69, (-0.0267) * v32_77),
+            v32_73,
+            Self::__fma(0.054, v32_71, (-0.0267) * v32_79),
         );
-        let v32_80 = 0.9961946980960786 * v32_79;
-        let v32_83 = Self::__fma(v32_s4, v32_55, v32_79 * v32_53);
-        let v32_84 = Self::__fma((-0.0384), v32_71, (-0.0267) * v32_77);
-        let v32_87 = Self::__fma(v32_59, v32_s4, v32_84 * v32_53);
-        let v32_88 = v32_47 * v32_s4;
-        let v32_89 = v32_77 * v32_53;
-        let v32_90 = Self::__fma((-0.0267), v32_89, (-0.0267) * v32_88);
-        let v32_91 = 0.08715574269813088 * v32_79;
-        let v32_94 = Self::__fma(-(v32_79), v32_56, -(v32_51) * v32_s4);
-        let v32_97 = Self::__fma(-(v32_61), v32_s4, -(v32_84) * v32_56);
-        let v32_98 = v32_77 * v32_56;
-        let v32_99 = v32_29 * v32_s4;
-        let v32_100 = Self::__fma(0.0267, v32_99, 0.0267 * v32_98);
-        let v32_101 = -(v32_s4);
+        let v32_82 = 0.9961946980960786 * v32_81;
+        let v32_85 = Self::__fma(v32_s2, v32_57, v32_81 * v32_55);
+        let v32_86 = Self::__fma((-0.0384), v32_73, (-0.0267) * v32_79);
+        let v32_89 = Self::__fma(v32_61, v32_s2, v32_86 * v32_55);
+        let v32_90 = v32_49 * v32_s2;
+        let v32_91 = v32_79 * v32_55;
+        let v32_92 = Self::__fma((-0.0267), v32_91, (-0.0267) * v32_90);
+        let v32_93 = 0.08715574269813088 * v32_81;
+        let v32_96 = Self::__fma(-(v32_81), v32_58, -(v32_53) * v32_s2);
+        let v32_99 = Self::__fma(-(v32_63), v32_s2, -(v32_86) * v32_58);
+        let v32_100 = v32_79 * v32_58;
+        let v32_101 = v32_32 * v32_s2;
+        let v32_102 = Self::__fma(0.0267, v32_101, 0.0267 * v32_100);
+        let v32_103 = -(v32_s2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
-            m[(0, 12)] = v32_50;
-            m[(0, 13)] = v32_58;
-            m[(0, 14)] = v32_63;
-            m[(0, 15)] = v32_66;
-            m[(1, 12)] = v32_80;
-            m[(1, 13)] = v32_83;
-            m[(1, 14)] = v32_87;
-            m[(1, 15)] = v32_90;
-            m[(2, 12)] = v32_91;
-            m[(2, 13)] = v32_94;
-            m[(2, 14)] = v32_97;
-            m[(2, 15)] = v32_100;
-            m[(3, 13)] = v32_101;
-            m[(3, 14)] = v32_101;
-            m[(3, 15)] = v32_101;
+            m[(0, 12)] = v32_52;
+            m[(0, 13)] = v32_60;
+            m[(0, 14)] = v32_65;
+            m[(0, 15)] = v32_68;
+            m[(1, 12)] = v32_82;
+            m[(1, 13)] = v32_85;
+            m[(1, 14)] = v32_89;
+            m[(1, 15)] = v32_92;
+            m[(2, 12)] = v32_93;
+            m[(2, 13)] = v32_96;
+            m[(2, 14)] = v32_99;
+            m[(2, 15)] = v32_102;
+            m[(3, 13)] = v32_103;
+            m[(3, 14)] = v32_103;
+            m[(3, 15)] = v32_103;
             m[(4, 12)] = (-0.08715574269813088);
-            m[(4, 13)] = v32_56;
-            m[(4, 14)] = v32_56;
-            m[(4, 15)] = v32_56;
+            m[(4, 13)] = v32_58;
+            m[(4, 14)] = v32_58;
+            m[(4, 15)] = v32_58;
             m[(5, 12)] = 0.9961946980960786;
-            m[(5, 13)] = v32_53;
-            m[(5, 14)] = v32_53;
-            m[(5, 15)] = v32_53;
+            m[(5, 13)] = v32_55;
+            m[(5, 14)] = v32_55;
+            m[(5, 15)] = v32_55;
             m
         }
     }

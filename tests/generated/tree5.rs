@@ -3741,16 +3741,16 @@ impl Tree5 {
         let v13_158 = self.g * v13_c2;
         let v13_221 = self.g * v13_s10;
         let v13_1295 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
-        let v13_2616 = Self::__fma(v13_s2, q[4], Self::__fma(0.3, v13_c2, 0.4));
-        let v13_2891 = self.g * v13_2616;
-        let v13_2892 = Self::__fma(
+        let v13_2839 = Self::__fma(v13_s2, q[4], Self::__fma(0.3, v13_c2, 0.4));
+        let v13_3114 = self.g * v13_2839;
+        let v13_3115 = Self::__fma(
             0.208,
             v13_158,
-            Self::__fma(0.21, v13_221, Self::__fma((-0.044), v13_144, 0.7 * v13_2891)),
+            Self::__fma(0.21, v13_221, Self::__fma((-0.044), v13_144, 0.7 * v13_3114)),
         );
-        let v13_2893 = self.g * v13_1295;
-        let v13_2894 = Self::__fma(0.3, v13_221, 0.15 * v13_2893);
-        <::nalgebra::SVector<f64, 2>>::from([v13_2892, v13_2894])
+        let v13_3116 = self.g * v13_1295;
+        let v13_3117 = Self::__fma(0.3, v13_221, 0.15 * v13_3116);
+        <::nalgebra::SVector<f64, 2>>::from([v13_3115, v13_3117])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3877,12 +3877,12 @@ impl Tree5 {
         let v14_81 = Self::__fma((-0.14), q[4], Self::__fma(0.7, v14_46, 0.3688));
         let v14_131 = qd[0] * qd[4] * v14_c2;
         let v14_160 = qd[4] * qd[3];
-        let v14_2896 = qd[1] * qd[1] * v14_75;
-        let v14_2898 = qd[2] * qd[2] * v14_80;
-        let v14_2901 = qd[4] * qd[4];
-        let v14_2902 = v14_58 * qd[0] * qd[0];
-        let v14_2903 = v14_81 * qd[3] * qd[3];
-        let v14_2904 = Self::__fma(
+        let v14_3119 = qd[1] * qd[1] * v14_75;
+        let v14_3121 = qd[2] * qd[2] * v14_80;
+        let v14_3124 = qd[4] * qd[4];
+        let v14_3125 = v14_58 * qd[0] * qd[0];
+        let v14_3126 = v14_81 * qd[3] * qd[3];
+        let v14_3127 = Self::__fma(
             qd[0] * v14_69,
             qd[3],
             Self::__fma(
@@ -3896,20 +3896,20 @@ impl Tree5 {
                         qd[1],
                         Self::__fma(
                             0.5,
-                            v14_2903,
+                            v14_3126,
                             Self::__fma(
                                 (-0.21),
                                 v14_160,
                                 Self::__fma(
                                     0.5,
-                                    v14_2902,
+                                    v14_3125,
                                     Self::__fma(
                                         0.35,
-                                        v14_2901,
+                                        v14_3124,
                                         Self::__fma(
                                             0.5,
-                                            v14_2898,
-                                            Self::__fma((-0.07), v14_131, 0.5 * v14_2896),
+                                            v14_3121,
+                                            Self::__fma((-0.07), v14_131, 0.5 * v14_3119),
                                         ),
                                     ),
                                 ),
@@ -3919,7 +3919,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_2904])
+        <::nalgebra::SVector<f64, 1>>::from([v14_3127])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3936,27 +3936,27 @@ impl Tree5 {
             0.0,
         ]);
         let v15_1295 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
-        let v15_2905 = Self::__fma(0.15, v15_1295, Self::__fma(0.3, v15_s10, 0.4));
-        let v15_2907 = Self::__fma(
+        let v15_3128 = Self::__fma(0.15, v15_1295, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_3130 = Self::__fma(
             v15_s2,
             q[4],
             Self::__fma(0.3, v15_c2, Self::__fma((-0.1), v15_s2, 0.4)),
         );
-        let v15_2908 = v15_2907 * self.g;
-        let v15_2909 = Self::__fma(0.15, v15_s10, 0.4);
-        let v15_2910 = self.g * v15_2909;
-        let v15_2911 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
-        let v15_2912 = v15_2911 * self.g;
-        let v15_2913 = Self::__fma(
+        let v15_3131 = v15_3130 * self.g;
+        let v15_3132 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_3133 = self.g * v15_3132;
+        let v15_3134 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_3135 = v15_3134 * self.g;
+        let v15_3136 = Self::__fma(
             self.m3 * self.g,
-            v15_2905,
+            v15_3128,
             Self::__fma(
                 1.3,
-                v15_2912,
-                Self::__fma(1.4, v15_2910, Self::__fma(0.7, v15_2908, 0.9 * self.g)),
+                v15_3135,
+                Self::__fma(1.4, v15_3133, Self::__fma(0.7, v15_3131, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_2913])
+        <::nalgebra::SVector<f64, 1>>::from([v15_3136])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

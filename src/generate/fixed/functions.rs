@@ -121,9 +121,17 @@ pub(super) fn choose(
         .map(|(_, d)| Candidate::scalar(b, d))
         .collect();
     candidates.extend(forms.dtau_lanes.iter().map(|(_, l)| l.nodes(b)));
+    if let Some((scalar, lanes)) = &forms.dtau_alike {
+        candidates.push(Candidate {
+            ids: scalar.iter().map(|e| b.node(*e)).collect(),
+            lanes: Some(lanes.clone()),
+        });
+    }
     let (which, chosen) = cheapest_within(b, candidates, 1.5);
     let scalar_forms = forms.dtau.iter().map(|(how, _)| *how);
-    let mut hows = scalar_forms.chain(forms.dtau_lanes.iter().map(|(how, _)| *how));
+    let mut hows = scalar_forms
+        .chain(forms.dtau_lanes.iter().map(|(how, _)| *how))
+        .chain([ALIKE_DTAU_DOC]);
     let how = hows.nth(which).expect("a form");
     let dtau = Function {
         name: "__inverse_dynamics_derivatives".into(),
@@ -148,6 +156,7 @@ pub(super) fn choose(
     }
 }
 
+const ALIKE_DTAU_DOC: &str = "by differentiation of the Newton–Euler expression graph, the alike subtrees of the root\n(fingers) four at a time in 4-lane vectors, one subtree a lane";
 const GRAVITY_DOC: &str = "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).";
 const TAU_DOC: &str = "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).";
 const CORIOLIS_VECTOR_DOC: &str = "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).";
