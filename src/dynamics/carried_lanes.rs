@@ -84,18 +84,48 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
     scalar: &mut [Vec<S>],
     bind: &dyn Fn(&S) -> S,
 ) -> Option<LaneProgram<S>> {
-    let items = &carry.items;
     // Only full vectors: a lane that no entry reads may hold anything (the compiler may leave
     // it undefined), and arithmetic on a garbage subnormal is slow.
-    let bundles_len = items.len() / 4;
+    let bundles_len = carry.items.len() / 4;
     if bundles_len == 0 {
         return None;
     }
+    carry_left_over(setup, carry, 4 * bundles_len, scalar, bind);
+    let mut recorder = Recorder {
+        defs: RefCell::new(Vec::new()),
+        entries: Vec::new(),
+        invalid: false,
+        bind,
+    };
+    // Bundle by bundle (each one's chain of transports is independent of the others'), from the
+    // frame of its first joint to the root.
+    for b in 0..bundles_len {
+        recorder.bundle(setup, carry, b, scalar);
+    }
+    if recorder.invalid {
+        return None;
+    }
+    let mut entries = recorder.entries;
+    entries.sort_by_key(|e| (e.row, e.col));
+    Some(LaneProgram {
+        defs: recorder.defs.into_inner(),
+        entries,
+    })
+}
+
+/// The items from `first` on, each carried on its own in scalars, their readings added into
+/// `scalar`.
+fn carry_left_over<S: Scalar>(
+    setup: &Setup<S>,
+    carry: &Carry<S>,
+    first: usize,
+    scalar: &mut [Vec<S>],
+    bind: &dyn Fn(&S) -> S,
+) {
     let same = |e: &S| e.clone();
-    let parent = |k: usize| carry.parents[k];
-    for (m, (i, wrench)) in items.iter().enumerate().skip(4 * bundles_len) {
+    for (m, (i, wrench)) in carry.items.iter().enumerate().skip(first) {
         let (mut w, mut k) = (wrench.clone(), *i);
-        while let Some(p) = parent(k) {
+        while let Some(p) = carry.parents[k] {
             w = setup.carry(k, &w, bind);
             for (r, row, col) in (carry.place)(m, p) {
                 let value = carry.read(setup, r, p, &w, &same);
@@ -104,95 +134,65 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
             k = p;
         }
     }
-    let defs: RefCell<Vec<LaneDef<S>>> = RefCell::new(Vec::new());
-    let push = |d: LaneDef<S>| {
-        let mut defs = defs.borrow_mut();
+}
+
+/// The program under construction: its vectors and the entries that read their lanes.
+struct Recorder<'b, S> {
+    defs: RefCell<Vec<LaneDef<S>>>,
+    entries: Vec<LaneEntry>,
+    /// Set when the carried arithmetic left the linear combinations.
+    invalid: bool,
+    bind: &'b dyn Fn(&S) -> S,
+}
+
+fn unit<S: Scalar>(c: &S) -> bool {
+    (c.clone() - S::one()).is_exact_zero()
+}
+
+impl<S: Scalar> Recorder<'_, S> {
+    fn push(&self, d: LaneDef<S>) -> usize {
+        let mut defs = self.defs.borrow_mut();
         defs.push(d);
         defs.len() - 1
-    };
-    let unit = |c: &S| (c.clone() - S::one()).is_exact_zero();
-    // A vector is named unless it already is one named vector, or its negation.
-    let bind_lane = |l: Lane<S>| match l {
-        Lane::Scalar(s) => Lane::Scalar(bind(&s)),
-        Lane::Vector(t) => match t.as_slice() {
-            [] => Lane::Vector(t),
-            [(Some(_), c)] if unit(c) || unit(&-c.clone()) => Lane::Vector(t),
-            _ => Lane::Vector(vec![(Some(push(LaneDef::Lin(t))), S::one())]),
-        },
-        Lane::Invalid => Lane::Invalid,
-    };
-    let bind6 = |w: Spatial<Lane<S>>| (w.0.map(&bind_lane), w.1.map(&bind_lane));
-    let lift = |s: &S| Lane::Scalar(s.clone());
-    let mut entries: Vec<LaneEntry> = Vec::new();
-    let mut invalid = false;
-    // An entry reads lane `lane` of `v`, which is bound (one named vector, or its negation).
-    let mut extract = |v: &Lane<S>, lane: usize, row: usize, col: usize, scalar: &mut [Vec<S>]| {
-        let (d, negated) = match v {
-            Lane::Scalar(s) => {
-                scalar[row][col] = scalar[row][col].clone() + s.clone();
-                return;
-            }
+    }
+
+    /// A vector named, unless it already is one named vector, or its negation.
+    fn bind_lane(&self, l: Lane<S>) -> Lane<S> {
+        match l {
+            Lane::Scalar(s) => Lane::Scalar((self.bind)(&s)),
             Lane::Vector(t) => match t.as_slice() {
-                [] => return,
-                [(Some(d), c)] => (*d, !unit(c)),
-                _ => {
-                    invalid = true;
-                    return;
-                }
+                [] => Lane::Vector(t),
+                [(Some(_), c)] if unit(c) || unit(&-c.clone()) => Lane::Vector(t),
+                _ => Lane::Vector(vec![(Some(self.push(LaneDef::Lin(t))), S::one())]),
             },
-            Lane::Invalid => {
-                invalid = true;
-                return;
-            }
-        };
-        match entries.iter_mut().find(|e| e.row == row && e.col == col) {
-            Some(e) => e.terms.push((d, lane, negated)),
-            None => entries.push(LaneEntry {
-                row,
-                col,
-                terms: vec![(d, lane, negated)],
-            }),
+            Lane::Invalid => Lane::Invalid,
         }
-    };
-    // Bundle by bundle (each one's chain of transports is independent of the others'), from the
-    // frame of its first joint to the root.
-    for b in 0..bundles_len {
+    }
+
+    /// Bundle b (items 4b to 4b + 3) carried from its first joint's frame to the root.
+    fn bundle(&mut self, setup: &Setup<S>, carry: &Carry<S>, b: usize, scalar: &mut [Vec<S>]) {
         let lanes = 4 * b..4 * b + 4;
         let empty = || Lane::Vector(Vec::new());
         let mut bundle: Spatial<Lane<S>> =
             ([empty(), empty(), empty()], [empty(), empty(), empty()]);
+        let lift = |s: &S| Lane::Scalar(s.clone());
         let mut joined = [false; 4];
-        let mut k = items[4 * b].0;
-        while let Some(p) = parent(k) {
+        let mut k = carry.items[4 * b].0;
+        while let Some(p) = carry.parents[k] {
             // Joint k's wrenches join their lanes, in frame k.
-            let joining: Vec<usize> = lanes.clone().filter(|&m| items[m].0 == k).collect();
+            let joining: Vec<usize> = lanes.clone().filter(|&m| carry.items[m].0 == k).collect();
             for &m in &joining {
                 joined[m - 4 * b] = true;
             }
-            for comp in 0..6 {
-                if joining.is_empty() {
-                    break;
-                }
-                let value = |w: &Spatial<S>| match comp {
-                    0..3 => w.0[comp].clone(),
-                    _ => w.1[comp - 3].clone(),
-                };
-                let mut pack: [S; 4] = std::array::from_fn(|_| S::zero());
-                for &m in &joining {
-                    pack[m - 4 * b] = value(&items[m].1);
-                }
-                if pack.iter().all(|e| e.is_exact_zero()) {
-                    continue;
-                }
-                let joined = Lane::Vector(vec![(Some(push(LaneDef::Pack(pack))), S::one())]);
-                let slot = match comp {
-                    0..3 => &mut bundle.0[comp],
-                    _ => &mut bundle.1[comp - 3],
-                };
-                *slot = slot.clone() + joined;
-            }
+            self.join(&mut bundle, carry, b, &joining);
             // The bundle's wrenches (of joint k and those below it) go to the parent's frame p
             // and are read there.
+            let bind6 = |w: Spatial<Lane<S>>| {
+                (
+                    w.0.map(|e| self.bind_lane(e)),
+                    w.1.map(|e| self.bind_lane(e)),
+                )
+            };
             bundle = setup.to_parent(k, &bundle, &bind6, &lift);
             let places: Vec<(usize, Vec<Place>)> = lanes
                 .clone()
@@ -208,23 +208,82 @@ pub(crate) fn carry_in_lanes<S: Scalar>(
             // Each reading bound once per frame: the entries take lanes of the same vectors.
             let read: Vec<(usize, Lane<S>)> = wanted
                 .into_iter()
-                .map(|r| (r, bind_lane(carry.read(setup, r, p, &bundle, &lift))))
+                .map(|r| (r, self.bind_lane(carry.read(setup, r, p, &bundle, &lift))))
                 .collect();
             for (lane, place) in places {
                 for (r, row, col) in place {
                     let v = &read.iter().find(|(q, _)| *q == r).expect("read").1;
-                    extract(v, lane, row, col, scalar);
+                    self.extract(v, lane, (row, col), scalar);
                 }
             }
             k = p;
         }
     }
-    if invalid {
-        return None;
+
+    /// The wrenches of items `joining` (of bundle b) packed into the bundle's components.
+    fn join(&self, bundle: &mut Spatial<Lane<S>>, carry: &Carry<S>, b: usize, joining: &[usize]) {
+        if joining.is_empty() {
+            return;
+        }
+        for comp in 0..6 {
+            let value = |w: &Spatial<S>| match comp {
+                0..3 => w.0[comp].clone(),
+                _ => w.1[comp - 3].clone(),
+            };
+            let mut pack: [S; 4] = std::array::from_fn(|_| S::zero());
+            for &m in joining {
+                pack[m - 4 * b] = value(&carry.items[m].1);
+            }
+            if pack.iter().all(|e| e.is_exact_zero()) {
+                continue;
+            }
+            let joined = Lane::Vector(vec![(Some(self.push(LaneDef::Pack(pack))), S::one())]);
+            let slot = match comp {
+                0..3 => &mut bundle.0[comp],
+                _ => &mut bundle.1[comp - 3],
+            };
+            *slot = slot.clone() + joined;
+        }
     }
-    entries.sort_by_key(|e| (e.row, e.col));
-    Some(LaneProgram {
-        defs: defs.into_inner(),
-        entries,
-    })
+
+    /// Entry (row, col) reads lane `lane` of `v`, which is bound (one named vector, or its
+    /// negation); a scalar is added into `scalar`.
+    fn extract(
+        &mut self,
+        v: &Lane<S>,
+        lane: usize,
+        (row, col): (usize, usize),
+        scalar: &mut [Vec<S>],
+    ) {
+        let (d, negated) = match v {
+            Lane::Scalar(s) => {
+                scalar[row][col] = scalar[row][col].clone() + s.clone();
+                return;
+            }
+            Lane::Vector(t) => match t.as_slice() {
+                [] => return,
+                [(Some(d), c)] => (*d, !unit(c)),
+                _ => {
+                    self.invalid = true;
+                    return;
+                }
+            },
+            Lane::Invalid => {
+                self.invalid = true;
+                return;
+            }
+        };
+        match self
+            .entries
+            .iter_mut()
+            .find(|e| e.row == row && e.col == col)
+        {
+            Some(e) => e.terms.push((d, lane, negated)),
+            None => self.entries.push(LaneEntry {
+                row,
+                col,
+                terms: vec![(d, lane, negated)],
+            }),
+        }
+    }
 }
