@@ -5,12 +5,13 @@
 //! In the pair recursions (Echeandía–Wensing's C, Singh–Russell–Wensing's ∂τ/∂q) every wrench
 //! that passes from joint frame k to its parent's goes through the same transform, so the
 //! wrenches of joints on one path can travel together, four to a vector, from the frame of the
-//! vector's first (deepest) joint to the root, each joint's wrenches joining in its own frame. In each frame
-//! the vector is read ([`Reading`]: S_kᵀ w, or a dot product with a vector of the frame), once per
-//! reading, and each lane's readings go to output entries. A vector's components are linear
-//! combinations, with scalar coefficients, of earlier vectors; the generated code computes each
-//! with one vector operation per term, about a quarter of the scalar operations of carrying each
-//! wrench on its own. The transports are the scalar recursion's generic code, run on [`Lane`].
+//! vector's first (deepest) joint to the root, each joint's wrenches joining in its own frame. In
+//! each frame the vector is read ([`Reading`]: S_kᵀ w, or a dot product with a vector of the
+//! frame), once per reading, and each lane's readings go to output entries. A vector's components
+//! are linear combinations, with scalar coefficients, of earlier vectors; the generated code
+//! computes each with one vector operation per term, about a quarter of the scalar operations of
+//! carrying each wrench on its own. The transports are the scalar recursion's generic code, run
+//! on [`Lane`].
 
 use super::coriolis::Setup;
 use super::lanes::{Lane, LaneDef, LaneEntry, LaneProgram};

@@ -1,9 +1,9 @@
 //! B and τ (g, C q̇) of a tree with alike subtrees of the root (`dynamics::alike`: a quadruped's
-//! legs), and ∂τ of a fixed-base one (a hand's fingers), as candidates of the generated code: the rest of the tree and the subtrees' entries that
-//! do not depend on the joints in scalar code; the template's entries that do in 4-lane vector
-//! code, each lane one subtree (its joints' sin and cos packed, its constants as lane literals,
-//! the base's motion as scalar coefficients), read back lane by lane into the subtree's entries
-//! and summed into the base's.
+//! legs), and ∂τ of a fixed-base one (a hand's fingers), as candidates of the generated code:
+//! the rest of the tree and the subtrees' entries that do not depend on the joints in scalar
+//! code; the template's entries that do in 4-lane vector code, each lane one subtree (its joints'
+//! sin and cos packed, its constants as lane literals, the base's motion as scalar
+//! coefficients), read back lane by lane into the subtree's entries and summed into the base's.
 
 use super::Builder;
 use crate::dynamics::alike::{alike_subtrees, mass_matrix_at, rest, Alike, LANES};
