@@ -88,12 +88,22 @@ fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
     // The same pairs carried four wrenches at a time along each path (the generated ∂τ's vector
     // form): [∂τ/∂q | 2C].
     let same = |e: &Expr| *e;
-    if let Some((scalar, program)) =
-        tau_derivatives_in_lanes(&chain, &chain.link_inertias(), &x, &same)
-    {
-        let lanes = program.evaluate(&scalar);
-        for i in 0..n {
-            for j in 0..n {
+    let lanes = tau_derivatives_in_lanes(&chain, &chain.link_inertias(), &x, &same)
+        .map(|(scalar, program)| program.evaluate(&scalar));
+    prop_assert!(
+        lanes.is_some() || chain.joints.iter().all(|j| j.parent.is_none()),
+        "no lane program"
+    );
+    for i in 0..n {
+        prop_assert!(nf.poly(ne[i] - d.tau[i]).is_zero(), "tau{}", i + 1);
+        for j in 0..n {
+            prop_assert!(
+                nf.poly(dq[i][j] - dq_exact[i][j]).is_zero(),
+                "dtau{}/dq{}",
+                i + 1,
+                j + 1
+            );
+            if let Some(lanes) = &lanes {
                 prop_assert!(
                     nf.poly(lanes[i][j] - dq_exact[i][j]).is_zero(),
                     "dtau{}/dq{} in lanes",
@@ -108,22 +118,6 @@ fn exact_checks(robot: &Robot) -> Result<(), TestCaseError> {
                     j
                 );
             }
-        }
-    } else {
-        prop_assert!(
-            chain.joints.iter().all(|j| j.parent.is_none()),
-            "no lane program"
-        );
-    }
-    for i in 0..n {
-        prop_assert!(nf.poly(ne[i] - d.tau[i]).is_zero(), "tau{}", i + 1);
-        for j in 0..n {
-            prop_assert!(
-                nf.poly(dq[i][j] - dq_exact[i][j]).is_zero(),
-                "dtau{}/dq{}",
-                i + 1,
-                j + 1
-            );
             prop_assert!(
                 nf.poly(b[i][j] - d.mass_matrix[i][j]).is_zero(),
                 "b{}{}",
