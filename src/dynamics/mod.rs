@@ -16,6 +16,7 @@ pub mod base_newton_euler;
 mod carried_lanes;
 pub mod coriolis;
 pub mod coriolis_lanes;
+mod coriolis_setup;
 pub mod crba;
 pub mod energy;
 pub mod floating;
