@@ -264,13 +264,16 @@ fn reorder(nodes: &[Op], outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
     (out, outs)
 }
 
-/// The smallest saving, as a fraction of a function's operations, for which the shared graph
-/// is used. Sharing breaks the regular shape of the expressions that LLVM's vectoriser packs;
-/// measured on the Panda, a 2–4 % saving (its B and τ) ran 2–10 % slower, while the 25 % of C·q̇
-/// ran 13–20 % faster.
+/// The smallest saving, as a fraction of a function's instructions (`Stats::instructions`: a
+/// fused multiply-add counted once, what the machine executes and what the choice of forms
+/// counts), for which the shared graph is used. Sharing breaks the regular shape of the
+/// expressions that LLVM's vectoriser packs; measured on the Panda, a 2–4 % saving (its B and τ)
+/// ran 2–10 % slower, while the 25 % of C·q̇ ran 13–20 % faster. Counted without the fusion, the
+/// UR5's and the Panda's B saved 4.6 % and 4 % and kept their plain form; their instructions drop
+/// by 8.7 % and 9.5 %, and shared they ran 0.962 and 0.985 × the time (A/B, BENCHMARKS.md, stop 36).
 const WORTH: f64 = 0.05;
 
-/// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the operations;
+/// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the instructions;
 /// the values are keyed by the original node ids.
 pub(crate) fn lower_shared(
     graph: &Graph,
@@ -280,7 +283,7 @@ pub(crate) fn lower_shared(
     let plain = crate::lower::lower(graph, outputs, prefix);
     let (g, outs) = share_pairs(graph, outputs);
     let mut shared = crate::lower::lower(&g, &outs, prefix);
-    let ops = |s: &crate::emit::Stats| (s.mul + s.add) as f64;
+    let ops = |s: &crate::emit::Stats| s.instructions() as f64;
     if ops(&shared.stats) > ops(&plain.stats) * (1.0 - WORTH) {
         return plain;
     }

@@ -14122,132 +14122,118 @@ impl Mixed7 {
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
     /// model does not see (a link's height on a vertical first axis), so only differences of U are given.
     ///
-    /// Operations: 67 multiplications, 34 additions, 5 trigonometric calls.
+    /// Operations: 62 multiplications, 34 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn potential_energy_regressor(
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let ([v13_s2, v13_s6, v13_s25, v13_s37], [v13_c2, v13_c6, v13_c25, v13_c37]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            q[3],
-            q[2],
-        ]);
-        let ([v13_s594, _, _, _], [v13_c594, _, _, _]) = Self::__sin_cos4([
+        let ([v13_s1, v13_s20, v13_s36, v13_s46], [v13_c1, v13_c20, v13_c36, v13_c46]) = Self::__sin_cos4([
             q[0],
+            q[2],
+            q[3],
+            q[5],
+        ]);
+        let ([v13_s61, _, _, _], [v13_c61, _, _, _]) = Self::__sin_cos4([
+            q[6],
             0.0,
             0.0,
             0.0,
         ]);
-        let v13_1275 = Self::__fma(2.5, self.L3, (-0.225));
-        let v13_12583 = Self::__fma(
-            v13_c594,
+        let v13_8 = Self::__fma(
             0.9800665778412416,
-            -(0.19866933079506122) * v13_s594,
+            v13_s1,
+            v13_c1 * 0.19866933079506122,
         );
-        let v13_12623 = Self::__fma(
+        let v13_9 = self.g * v13_8;
+        let v13_13 = Self::__fma(
+            v13_c1,
             0.9800665778412416,
-            v13_s594,
-            v13_c594 * 0.19866933079506122,
+            -(0.19866933079506122) * v13_s1,
         );
-        let v13_12625 = Self::__fma(
-            v13_12623,
-            0.29552020666133955,
-            v13_12583 * 0.955336489125606 * v13_c37,
+        let v13_15 = q[1] * v13_13;
+        let v13_16 = Self::__fma(0.1, v13_8, Self::__fma((-0.1), v13_13, -v13_15));
+        let v13_17 = self.g * v13_16;
+        let v13_19 = Self::__fma(2.5, self.L3, (-0.225));
+        let v13_22 = v13_s20 * v13_13;
+        let v13_29 = v13_c20 * v13_13;
+        let v13_31 = Self::__fma(
+            -(0.29552020666133955),
+            v13_29,
+            0.955336489125606 * v13_8,
         );
-        let v13_12628 = Self::__fma(
-            -(v13_12583 * v13_s37),
-            v13_s25,
-            v13_12625 * v13_c25,
-        );
-        let v13_12632 = Self::__fma(
-            -(v13_12583 * v13_c37),
-            0.29552020666133955,
-            0.955336489125606 * v13_12623,
-        );
-        let v13_12634 = Self::__fma(v13_12632, v13_s2, v13_c2 * v13_12628);
-        let v13_12638 = Self::__fma(-(v13_c2), v13_12632, v13_s2 * v13_12628);
-        let v13_12640 = Self::__fma(
-            0.3894183423086505,
-            v13_12638,
-            v13_12634 * 0.9210609940028851,
-        );
-        let v13_12644 = Self::__fma(
-            0.9210609940028851,
-            v13_12638,
-            -(0.3894183423086505) * v13_12634,
-        );
-        let v13_12646 = Self::__fma(v13_12644, v13_c6, v13_12640 * v13_s6);
-        let v13_12649 = Self::__fma(v13_12583 * v13_c25, v13_s37, v13_12625 * v13_s25);
-        let v13_12653 = Self::__fma(v13_12640, v13_c6, -(v13_12644) * v13_s6);
-        let v13_12656 = q[1] * v13_12583;
-        let v13_14400 = self.g * v13_12623;
-        let v13_14401 = Self::__fma(
-            0.1,
-            v13_12623,
-            Self::__fma((-0.1), v13_12583, -v13_12656),
-        );
-        let v13_14402 = self.g * v13_14401;
-        let v13_14404 = Self::__fma(
+        let v13_35 = Self::__fma(v13_8, 0.29552020666133955, 0.955336489125606 * v13_29);
+        let v13_41 = Self::__fma(-(v13_s36), v13_22, v13_35 * v13_c36);
+        let v13_43 = Self::__fma(
             q[4],
-            v13_12628,
+            v13_41,
             Self::__fma(
-                v13_12583 * self.L3,
-                v13_s37,
+                self.L3,
+                v13_22,
                 Self::__fma(
                     0.15,
-                    v13_12623,
-                    Self::__fma(
-                        0.23,
-                        v13_12632,
-                        Self::__fma((-0.1), v13_12583, -v13_12656),
-                    ),
+                    v13_8,
+                    Self::__fma(0.23, v13_31, Self::__fma((-0.1), v13_13, -v13_15)),
                 ),
             ),
         );
-        let v13_14405 = self.g * v13_14404;
-        let v13_14406 = v13_12583 * self.g;
-        let v13_14407 = v13_12634 * self.g;
-        let v13_14408 = self.g * v13_12653;
-        let v13_14409 = v13_12649 * self.g;
-        let v13_14411 = v13_12646 * self.g;
-        let v13_14412 = self.g * v13_12632;
-        let v13_14413 = self.g * v13_12628;
-        let v13_14415 = Self::__fma(
-            self.g * 0.3657528683537597,
-            v13_12623,
+        let v13_44 = self.g * v13_43;
+        let v13_45 = v13_13 * self.g;
+        let v13_51 = Self::__fma(v13_31, v13_s46, v13_c46 * v13_41);
+        let v13_52 = v13_51 * self.g;
+        let v13_58 = Self::__fma(-(v13_c46), v13_31, v13_s46 * v13_41);
+        let v13_60 = Self::__fma(
+            0.9210609940028851,
+            v13_58,
+            -(0.3894183423086505) * v13_51,
+        );
+        let v13_66 = Self::__fma(
+            0.3894183423086505,
+            v13_58,
+            v13_51 * 0.9210609940028851,
+        );
+        let v13_69 = Self::__fma(v13_66, v13_c61, -(v13_60) * v13_s61);
+        let v13_70 = self.g * v13_69;
+        let v13_73 = Self::__fma(v13_c36, v13_22, v13_35 * v13_s36);
+        let v13_74 = v13_73 * self.g;
+        let v13_79 = Self::__fma(v13_60, v13_c61, v13_66 * v13_s61);
+        let v13_80 = v13_79 * self.g;
+        let v13_81 = self.g * v13_31;
+        let v13_82 = self.g * v13_41;
+        let v13_85 = Self::__fma(
+            0.3657528683537597,
+            v13_9,
             Self::__fma(
                 self.g * (-0.05614733741021334),
-                v13_12625,
+                v13_35,
                 Self::__fma(
-                    v13_12583 * self.g * v13_1275,
-                    v13_s37,
+                    self.g * v13_19,
+                    v13_22,
                     Self::__fma(
                         0.01,
-                        v13_14413,
+                        v13_82,
                         Self::__fma(
                             (-0.006),
-                            v13_14412,
+                            v13_81,
                             Self::__fma(
                                 0.008,
-                                v13_14411,
+                                v13_80,
                                 Self::__fma(
                                     0.045,
-                                    v13_14409,
+                                    v13_74,
                                     Self::__fma(
                                         0.004,
-                                        v13_14408,
+                                        v13_70,
                                         Self::__fma(
                                             0.003,
-                                            v13_14407,
+                                            v13_52,
                                             Self::__fma(
                                                 (-0.02),
-                                                v13_14406,
+                                                v13_45,
                                                 Self::__fma(
                                                     1.1,
-                                                    v13_14405,
-                                                    Self::__fma(2.5, v13_14402, 0.24 * v13_14400),
+                                                    v13_44,
+                                                    Self::__fma(2.5, v13_17, 0.24 * v13_9),
                                                 ),
                                             ),
                                         ),
@@ -14259,12 +14245,8 @@ impl Mixed7 {
                 ),
             ),
         );
-        let v13_14416 = Self::__fma(
-            0.03,
-            v13_14406,
-            Self::__fma((-0.2), v13_14400, v13_14402),
-        );
-        <::nalgebra::SVector<f64, 2>>::from([v13_14415, v13_14416])
+        let v13_86 = Self::__fma(0.03, v13_45, Self::__fma((-0.2), v13_9, v13_17));
+        <::nalgebra::SVector<f64, 2>>::from([v13_85, v13_86])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///

@@ -8698,57 +8698,76 @@ impl Puma560 {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 24 multiplications, 20 additions, 4 trigonometric calls.
+    /// Operations: 26 multiplications, 21 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s2, v15_s15, v15_s17], [v15_c0, v15_c2, v15_c15, v15_c17]) = Self::__sin_cos4([
+        let ([v15_s0, v15_s2, v15_s5, v15_s9], [v15_c0, v15_c2, v15_c5, v15_c9]) = Self::__sin_cos4([
             q[1],
-            q[2],
             q[4],
+            q[2],
             q[3],
         ]);
-        let v15_8 = Self::__fma(v15_c0, v15_s2, v15_s0 * v15_c2);
-        let v15_11 = Self::__fma(-(v15_s0), v15_s2, v15_c0 * v15_c2);
-        let v15_12 = v15_s0 + v15_11;
-        let v15_13 = Self::__fma(
-            0.4318,
-            v15_12,
-            Self::__fma(0.0203, v15_8, 0.6718299999999999),
-        );
-        let v15_14 = Self::__fma(
+        let v15_3074 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
+        let v15_3079 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
+        let v15_3141 = Self::__fma(v15_c2, v15_3074, -(v15_3079 * v15_s2) * v15_c9);
+        let v15_7436 = Self::__fma(
             0.4318,
             v15_s0,
-            Self::__fma(0.07, v15_11, 0.6718299999999999),
+            Self::__fma(
+                0.4318,
+                v15_3074,
+                Self::__fma(0.0203, v15_3079, 0.6718299999999999),
+            ),
         );
-        let v15_22 = Self::__fma(v15_c15, v15_11, -(v15_8 * v15_s15) * v15_c17);
-        let v15_23 = Self::__fma(
+        let v15_8881 = Self::__fma(
             0.4318,
-            v15_12,
-            Self::__fma(0.032, v15_22, Self::__fma(0.0203, v15_8, 0.6718299999999999)),
+            v15_s0,
+            Self::__fma(0.07, v15_3074, 0.6718299999999999),
         );
-        let v15_24 = Self::__fma(
+        let v15_8882 = Self::__fma(
+            0.4318,
+            v15_s0,
+            Self::__fma(
+                0.4318,
+                v15_3074,
+                Self::__fma(
+                    0.032,
+                    v15_3141,
+                    Self::__fma(0.0203, v15_3079, 0.6718299999999999),
+                ),
+            ),
+        );
+        let v15_8883 = Self::__fma(
             0.068,
             v15_s0,
             Self::__fma(0.006, v15_c0, 0.6718299999999999),
         );
-        let v15_25 = Self::__fma(
+        let v15_8884 = Self::__fma(
             0.4318,
             v15_s0,
-            Self::__fma(0.4508, v15_11, Self::__fma(0.0203, v15_8, 0.6718299999999999)),
-        );
-        let v15_26 = Self::__fma(
-            8.0442,
-            v15_25,
             Self::__fma(
-                170.694,
-                v15_24,
-                Self::__fma(0.8829, v15_23, Self::__fma(47.088, v15_14, 3.3354 * v15_13)),
+                0.4508,
+                v15_3074,
+                Self::__fma(0.0203, v15_3079, 0.6718299999999999),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_26])
+        let v15_8885 = Self::__fma(
+            8.0442,
+            v15_8884,
+            Self::__fma(
+                170.694,
+                v15_8883,
+                Self::__fma(
+                    0.8829,
+                    v15_8882,
+                    Self::__fma(47.088, v15_8881, 3.3354 * v15_7436),
+                ),
+            ),
+        );
+        <::nalgebra::SVector<f64, 1>>::from([v15_8885])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
