@@ -38,14 +38,18 @@ fn targets() -> Targets {
 /// `__m128d`, elsewhere a `[f64; 4]`. The `unsafe` blocks call `core::arch` intrinsics whose only
 /// requirement, the CPU features, is checked at compile time by the `cfg`.
 pub(crate) fn helpers() -> TokenStream {
-    let Targets {
-        avx,
-        sse2,
-        plain,
-        v,
-        w,
-        x,
-    } = targets();
+    let t = targets();
+    let (avx, sse2, plain) = (avx_helpers(&t), sse2_helpers(&t), plain_helpers(&t));
+    quote! {
+        #avx
+        #sse2
+        #plain
+    }
+}
+
+/// The AVX form: one `__m256d`.
+fn avx_helpers(t: &Targets) -> TokenStream {
+    let Targets { avx, v, x, .. } = t;
     quote! {
         /// Four lanes. The `unsafe` blocks of the AVX helpers are sound: the `cfg` guarantees
         /// the CPU features (AVX, FMA) their intrinsics need.
@@ -115,7 +119,13 @@ pub(crate) fn helpers() -> TokenStream {
         fn __lfma(a: #v, k: f64, c: #v) -> #v {
             unsafe { #x::_mm256_fmadd_pd(a, #x::_mm256_set1_pd(k), c) }
         }
+    }
+}
 
+/// The SSE2 form: two `__m128d`.
+fn sse2_helpers(t: &Targets) -> TokenStream {
+    let Targets { sse2, w, x, .. } = t;
+    quote! {
         /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
         /// x86-64 target.
         #[cfg(#sse2)]
@@ -193,7 +203,13 @@ pub(crate) fn helpers() -> TokenStream {
                 ]
             }
         }
+    }
+}
 
+/// The portable form: a `[f64; 4]`.
+fn plain_helpers(t: &Targets) -> TokenStream {
+    let Targets { plain, .. } = t;
+    quote! {
         /// Four lanes.
         #[cfg(#plain)]
         #[inline(always)]
@@ -260,14 +276,22 @@ pub(crate) fn helpers() -> TokenStream {
 
 /// The helpers that multiply vectors (`LaneOp::Product`), in the three forms of `helpers`.
 pub(crate) fn product_helpers() -> TokenStream {
-    let Targets {
-        avx,
-        sse2,
-        plain,
-        v,
-        w,
-        x,
-    } = targets();
+    let t = targets();
+    let (avx, sse2, plain) = (
+        avx_product_helpers(&t),
+        sse2_product_helpers(&t),
+        plain_product_helpers(&t),
+    );
+    quote! {
+        #avx
+        #sse2
+        #plain
+    }
+}
+
+/// `product_helpers` in the AVX form.
+fn avx_product_helpers(t: &Targets) -> TokenStream {
+    let Targets { avx, v, x, .. } = t;
     quote! {
         /// a·b, lane by lane.
         #[cfg(#avx)]
@@ -289,7 +313,13 @@ pub(crate) fn product_helpers() -> TokenStream {
         fn __lvfnma(a: #v, b: #v, c: #v) -> #v {
             unsafe { #x::_mm256_fnmadd_pd(a, b, c) }
         }
+    }
+}
 
+/// `product_helpers` in the SSE2 form.
+fn sse2_product_helpers(t: &Targets) -> TokenStream {
+    let Targets { sse2, w, x, .. } = t;
+    quote! {
         /// a·b, lane by lane.
         #[cfg(#sse2)]
         #[inline(always)]
@@ -320,7 +350,13 @@ pub(crate) fn product_helpers() -> TokenStream {
                 ]
             }
         }
+    }
+}
 
+/// `product_helpers` in the portable form.
+fn plain_product_helpers(t: &Targets) -> TokenStream {
+    let Targets { plain, .. } = t;
+    quote! {
         /// a·b, lane by lane.
         #[cfg(#plain)]
         #[inline(always)]

@@ -133,137 +133,186 @@ impl Lanes {
         prefix: &str,
     ) -> LoweredLanes {
         let need = self.needed();
-        let name = |d: usize| Ident::new(&format!("{prefix}l{d}"), Span::call_site());
-        let unit = |c: NodeId| match graph.nodes[c] {
-            Op::Const(1.0) => Some(true),
-            Op::Const(-1.0) => Some(false),
-            _ => None,
-        };
+        let unit = |c: NodeId| unit(graph, c);
         let fused = self.fused(&need, &unit);
+        let mut low = Lowering {
+            lanes: self,
+            graph,
+            values,
+            prefix,
+            fused,
+            ops: 0,
+            moves: 0,
+        };
         let mut stmts = Vec::new();
-        let mut ops = 0;
-        let mut moves = 0;
-        for (d, op) in self
-            .ops
-            .iter()
-            .enumerate()
-            .filter(|(d, _)| need[*d] && !fused[*d])
-        {
+        for (d, op) in self.ops.iter().enumerate() {
+            if !need[d] || low.fused[d] {
+                continue;
+            }
             let value = match op {
-                LaneOp::Pack(x) => {
-                    moves += x
-                        .iter()
-                        .filter(|id| graph.nodes[**id] != Op::Const(0.0))
-                        .count();
-                    let [a, b, c, e] = x.map(|id| &values[&id]);
-                    quote!(Self::__lanes(#a, #b, #c, #e))
-                }
-                LaneOp::Lin(terms) => {
-                    // Terms with coefficient ±1 first: they start the sum without a product;
-                    // then the fused products, each one multiply-add.
-                    let is_fused = |v: &Option<usize>| v.is_some_and(|v| fused[v]);
-                    let mut sorted: Vec<&(Option<usize>, NodeId)> = terms.iter().collect();
-                    sorted.sort_by_key(|(v, c)| match (is_fused(v), unit(*c)) {
-                        (true, _) => 2,
-                        (false, Some(true)) => 0,
-                        (false, Some(false)) => 1,
-                        (false, None) => 3,
-                    });
-                    let mut acc: Option<TokenStream> = None;
-                    for (v, c) in sorted {
-                        if let Some(LaneOp::Product(k, f)) =
-                            v.filter(|v| fused[*v]).map(|v| &self.ops[v])
-                        {
-                            let positive = unit(*c) == unit(*k);
-                            let (a, b) = (name(f[0]), name(f[1]));
-                            ops += 1;
-                            acc = Some(match (acc, positive) {
-                                (None, true) => quote!(Self::__lvmul(#a, #b)),
-                                (None, false) => {
-                                    ops += 1;
-                                    quote!(Self::__lneg(Self::__lvmul(#a, #b)))
-                                }
-                                (Some(s), true) => quote!(Self::__lvfma(#a, #b, #s)),
-                                (Some(s), false) => quote!(Self::__lvfnma(#a, #b, #s)),
-                            });
-                            continue;
-                        }
-                        let (vector, coefficient) = match v {
-                            Some(v) => {
-                                let v = name(*v);
-                                (quote!(#v), unit(*c))
-                            }
-                            None => {
-                                let k = &values[c];
-                                (quote!(Self::__lsplat(#k)), Some(true))
-                            }
-                        };
-                        let k = &values[c];
-                        if !matches!((&acc, coefficient), (None, Some(true))) {
-                            ops += 1;
-                        }
-                        acc = Some(match (acc, coefficient) {
-                            (None, Some(true)) => vector,
-                            (None, Some(false)) => quote!(Self::__lneg(#vector)),
-                            (None, None) => quote!(Self::__lmul(#vector, #k)),
-                            (Some(a), Some(true)) => quote!(Self::__ladd(#a, #vector)),
-                            (Some(a), Some(false)) => quote!(Self::__lsub(#a, #vector)),
-                            (Some(a), None) => quote!(Self::__lfma(#vector, #k, #a)),
-                        });
-                    }
-                    acc.unwrap_or_else(|| quote!(Self::__lsplat(0.0)))
-                }
-                LaneOp::Product(k, factors) => {
-                    let first = name(factors[0]);
-                    let mut acc = quote!(#first);
-                    for f in &factors[1..] {
-                        let f = name(*f);
-                        ops += 1;
-                        acc = quote!(Self::__lvmul(#acc, #f));
-                    }
-                    match unit(*k) {
-                        Some(true) => acc,
-                        Some(false) => {
-                            ops += 1;
-                            quote!(Self::__lneg(#acc))
-                        }
-                        None => {
-                            ops += 1;
-                            let k = &values[k];
-                            quote!(Self::__lmul(#acc, #k))
-                        }
-                    }
-                }
+                LaneOp::Pack(x) => low.pack(x),
+                LaneOp::Lin(terms) => low.lin(terms),
+                LaneOp::Product(k, factors) => low.product(*k, factors),
             };
-            let v = name(d);
+            let v = low.name(d);
             stmts.push(quote!(let #v = #value;));
         }
         let entries = self
             .entries
             .iter()
-            .map(|(e, terms)| {
-                moves += terms.len();
-                let mut sum = TokenStream::new();
-                for (k, (d, l, negated)) in terms.iter().enumerate() {
-                    let v = name(*d);
-                    let l = Literal::usize_unsuffixed(*l);
-                    let read = quote!(Self::__lane::<#l>(#v));
-                    sum.extend(match (k, negated) {
-                        (0, false) => read,
-                        (0, true) => quote!(-#read),
-                        (_, false) => quote!(+ #read),
-                        (_, true) => quote!(- #read),
-                    });
-                }
-                (*e, sum)
-            })
+            .map(|(e, terms)| (*e, low.entry(terms)))
             .collect();
         LoweredLanes {
             stmts,
             entries,
-            ops,
-            moves,
+            ops: low.ops,
+            moves: low.moves,
         }
+    }
+}
+
+/// A coefficient's sign when it is ±1.
+fn unit(graph: &Graph, c: NodeId) -> Option<bool> {
+    match graph.nodes[c] {
+        Op::Const(1.0) => Some(true),
+        Op::Const(-1.0) => Some(false),
+        _ => None,
+    }
+}
+
+/// What lowering a block's vectors reads, and the operations and lane moves counted so far.
+struct Lowering<'a> {
+    lanes: &'a Lanes,
+    graph: &'a Graph,
+    values: &'a HashMap<NodeId, TokenStream>,
+    prefix: &'a str,
+    fused: Vec<bool>,
+    ops: usize,
+    moves: usize,
+}
+
+impl Lowering<'_> {
+    fn name(&self, d: usize) -> Ident {
+        Ident::new(&format!("{}l{d}", self.prefix), Span::call_site())
+    }
+
+    fn unit(&self, c: NodeId) -> Option<bool> {
+        unit(self.graph, c)
+    }
+
+    fn pack(&mut self, x: &[NodeId; 4]) -> TokenStream {
+        self.moves += x
+            .iter()
+            .filter(|id| self.graph.nodes[**id] != Op::Const(0.0))
+            .count();
+        let [a, b, c, e] = x.map(|id| &self.values[&id]);
+        quote!(Self::__lanes(#a, #b, #c, #e))
+    }
+
+    /// Terms with coefficient ±1 first: they start the sum without a product; then the fused
+    /// products, each one multiply-add.
+    fn lin(&mut self, terms: &[(Option<usize>, NodeId)]) -> TokenStream {
+        let is_fused = |v: &Option<usize>| v.is_some_and(|v| self.fused[v]);
+        let mut sorted: Vec<&(Option<usize>, NodeId)> = terms.iter().collect();
+        sorted.sort_by_key(|(v, c)| match (is_fused(v), self.unit(*c)) {
+            (true, _) => 2,
+            (false, Some(true)) => 0,
+            (false, Some(false)) => 1,
+            (false, None) => 3,
+        });
+        let mut acc: Option<TokenStream> = None;
+        for (v, c) in sorted {
+            acc = Some(match v.filter(|v| self.fused[*v]) {
+                Some(p) => self.fused_term(acc, p, *c),
+                None => self.term(acc, *v, *c),
+            });
+        }
+        acc.unwrap_or_else(|| quote!(Self::__lsplat(0.0)))
+    }
+
+    /// acc ± a·b for the fused product `p` = k·a·b and the term's coefficient c.
+    fn fused_term(&mut self, acc: Option<TokenStream>, p: usize, c: NodeId) -> TokenStream {
+        let LaneOp::Product(k, f) = &self.lanes.ops[p] else {
+            unreachable!("only products are fused")
+        };
+        let positive = self.unit(c) == self.unit(*k);
+        let (a, b) = (self.name(f[0]), self.name(f[1]));
+        self.ops += 1;
+        match (acc, positive) {
+            (None, true) => quote!(Self::__lvmul(#a, #b)),
+            (None, false) => {
+                self.ops += 1;
+                quote!(Self::__lneg(Self::__lvmul(#a, #b)))
+            }
+            (Some(s), true) => quote!(Self::__lvfma(#a, #b, #s)),
+            (Some(s), false) => quote!(Self::__lvfnma(#a, #b, #s)),
+        }
+    }
+
+    /// acc + c·v (v an earlier vector, or all ones for `None`).
+    fn term(&mut self, acc: Option<TokenStream>, v: Option<usize>, c: NodeId) -> TokenStream {
+        let (vector, coefficient) = match v {
+            Some(v) => {
+                let v = self.name(v);
+                (quote!(#v), self.unit(c))
+            }
+            None => {
+                let k = &self.values[&c];
+                (quote!(Self::__lsplat(#k)), Some(true))
+            }
+        };
+        let k = &self.values[&c];
+        if !matches!((&acc, coefficient), (None, Some(true))) {
+            self.ops += 1;
+        }
+        match (acc, coefficient) {
+            (None, Some(true)) => vector,
+            (None, Some(false)) => quote!(Self::__lneg(#vector)),
+            (None, None) => quote!(Self::__lmul(#vector, #k)),
+            (Some(a), Some(true)) => quote!(Self::__ladd(#a, #vector)),
+            (Some(a), Some(false)) => quote!(Self::__lsub(#a, #vector)),
+            (Some(a), None) => quote!(Self::__lfma(#vector, #k, #a)),
+        }
+    }
+
+    fn product(&mut self, k: NodeId, factors: &[usize]) -> TokenStream {
+        let first = self.name(factors[0]);
+        let mut acc = quote!(#first);
+        for f in &factors[1..] {
+            let f = self.name(*f);
+            self.ops += 1;
+            acc = quote!(Self::__lvmul(#acc, #f));
+        }
+        match self.unit(k) {
+            Some(true) => acc,
+            Some(false) => {
+                self.ops += 1;
+                quote!(Self::__lneg(#acc))
+            }
+            None => {
+                self.ops += 1;
+                let k = &self.values[&k];
+                quote!(Self::__lmul(#acc, #k))
+            }
+        }
+    }
+
+    /// What an entry adds: Σ ± its lanes.
+    fn entry(&mut self, terms: &[LaneRead]) -> TokenStream {
+        self.moves += terms.len();
+        let mut sum = TokenStream::new();
+        for (k, (d, l, negated)) in terms.iter().enumerate() {
+            let v = self.name(*d);
+            let l = Literal::usize_unsuffixed(*l);
+            let read = quote!(Self::__lane::<#l>(#v));
+            sum.extend(match (k, negated) {
+                (0, false) => read,
+                (0, true) => quote!(-#read),
+                (_, false) => quote!(+ #read),
+                (_, true) => quote!(- #read),
+            });
+        }
+        sum
     }
 }
 

@@ -190,15 +190,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     let need = needed(graph, outputs);
     let fuse = fusable(graph, outputs, &need);
     let mut kept: HashMap<NodeId, Product> = HashMap::new();
-    // Sine and cosine nodes of the same argument.
-    let mut trig: HashMap<NodeId, (Option<NodeId>, Option<NodeId>)> = HashMap::new();
-    for (i, op) in graph.nodes.iter().enumerate() {
-        match op {
-            Op::Sin(a) if need[i] => trig.entry(*a).or_default().0 = Some(i),
-            Op::Cos(a) if need[i] => trig.entry(*a).or_default().1 = Some(i),
-            _ => {}
-        }
-    }
+    let trig = sin_cos_pairs(graph, &need);
     let mut tok: Vec<Option<TokenStream>> = vec![None; graph.nodes.len()];
     let mut stmts = Vec::new();
     let mut stats = Stats::default();
@@ -222,20 +214,8 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                 continue;
             }
             Op::Sin(a) | Op::Cos(a) => {
-                let (s, c) = trig[a];
-                let arg = get(&tok, *a);
-                let (sn, cn) = (
-                    format_ident!("{}s{}", prefix, a),
-                    format_ident!("{}c{}", prefix, a),
-                );
-                stmts.push(quote!(let (#sn, #cn) = Self::__sin_cos(#arg);));
+                stmts.push(sin_cos(*a, trig[a], prefix, &mut tok));
                 stats.trig += 1;
-                if let Some(s) = s {
-                    tok[s] = Some(quote!(#sn));
-                }
-                if let Some(c) = c {
-                    tok[c] = Some(quote!(#cn));
-                }
                 continue;
             }
             Op::Tan(a) => {
@@ -258,35 +238,13 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                 quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 })
             }
             Op::Add(c, terms) if terms.len() > CHUNK => {
-                // Long sums in chunks: a flat chain of thousands of `+` overflows rustc's stack.
-                let mut parts = Vec::new();
-                for (k, chunk) in terms.chunks(CHUNK).enumerate() {
-                    let part = format_ident!("{}{}_{}", prefix, i, k);
-                    let body = sum(0.0, chunk, &tok, &kept, &mut stats);
-                    stmts.push(quote!(let #part = #body;));
-                    parts.push(quote!(#part));
-                }
-                stats.add += parts.len() - 1;
-                let tail = if *c != 0.0 {
-                    stats.add += 1;
-                    literal(*c)
-                } else {
-                    quote!(0.0)
-                };
-                quote!(#(#parts)+* + #tail)
+                let part = |k: usize| format_ident!("{}{}_{}", prefix, i, k);
+                let parts = (&tok[..], &kept, &mut stmts, &mut stats);
+                chunked_sum(*c, terms, &part, parts)
             }
             Op::Add(c, terms) => sum(*c, terms, &tok, &kept, &mut stats),
             Op::Mul(c, factors) if fuse[i] => {
-                let mut fs = Vec::new();
-                for (f, p) in factors {
-                    let Power::Int(k) = p else {
-                        unreachable!("fusable")
-                    };
-                    for _ in 0..*k {
-                        fs.push(get(&tok, *f));
-                    }
-                }
-                kept.insert(i, Product { c: *c, factors: fs });
+                kept.insert(i, kept_product(*c, factors, &tok));
                 continue;
             }
             Op::Mul(c, factors) => product(*c, factors, &tok, &mut stats, &cf),
@@ -308,6 +266,88 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
         values,
         stats,
     }
+}
+
+/// Sine and cosine nodes of the same argument: argument → (sine, cosine).
+fn sin_cos_pairs(
+    graph: &Graph,
+    need: &[bool],
+) -> HashMap<NodeId, (Option<NodeId>, Option<NodeId>)> {
+    let mut trig: HashMap<NodeId, (Option<NodeId>, Option<NodeId>)> = HashMap::new();
+    for (i, op) in graph.nodes.iter().enumerate() {
+        match op {
+            Op::Sin(a) if need[i] => trig.entry(*a).or_default().0 = Some(i),
+            Op::Cos(a) if need[i] => trig.entry(*a).or_default().1 = Some(i),
+            _ => {}
+        }
+    }
+    trig
+}
+
+/// `let (s, c) = Self::__sin_cos(arg);` for an angle that `batch_trig` left, its sine and
+/// cosine nodes named.
+fn sin_cos(
+    a: NodeId,
+    (s, c): (Option<NodeId>, Option<NodeId>),
+    prefix: &str,
+    tok: &mut [Option<TokenStream>],
+) -> TokenStream {
+    let arg = tok[a].clone().expect("children come first");
+    let (sn, cn) = (
+        format_ident!("{}s{}", prefix, a),
+        format_ident!("{}c{}", prefix, a),
+    );
+    if let Some(s) = s {
+        tok[s] = Some(quote!(#sn));
+    }
+    if let Some(c) = c {
+        tok[c] = Some(quote!(#cn));
+    }
+    quote!(let (#sn, #cn) = Self::__sin_cos(#arg);)
+}
+
+/// A long sum in chunks, each a `let` of its own: a flat chain of thousands of `+` overflows
+/// rustc's stack.
+fn chunked_sum(
+    c: f64,
+    terms: &[(NodeId, f64)],
+    part: &dyn Fn(usize) -> proc_macro2::Ident,
+    (tok, kept, stmts, stats): (
+        &[Option<TokenStream>],
+        &HashMap<NodeId, Product>,
+        &mut Vec<TokenStream>,
+        &mut Stats,
+    ),
+) -> TokenStream {
+    let mut parts = Vec::new();
+    for (k, chunk) in terms.chunks(CHUNK).enumerate() {
+        let part = part(k);
+        let body = sum(0.0, chunk, tok, kept, stats);
+        stmts.push(quote!(let #part = #body;));
+        parts.push(quote!(#part));
+    }
+    stats.add += parts.len() - 1;
+    let tail = if c != 0.0 {
+        stats.add += 1;
+        literal(c)
+    } else {
+        quote!(0.0)
+    };
+    quote!(#(#parts)+* + #tail)
+}
+
+/// A product kept for the one sum that fuses it: each factor repeated for its exponent.
+fn kept_product(c: f64, factors: &[(NodeId, Power)], tok: &[Option<TokenStream>]) -> Product {
+    let mut fs = Vec::new();
+    for (f, p) in factors {
+        let Power::Int(k) = p else {
+            unreachable!("fusable")
+        };
+        for _ in 0..*k {
+            fs.push(tok[*f].clone().expect("children come first"));
+        }
+    }
+    Product { c, factors: fs }
 }
 
 /// Whether `value` is one identifier.
