@@ -239,8 +239,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
             }
             Op::Add(c, terms) if terms.len() > CHUNK => {
                 let part = |k: usize| format_ident!("{}{}_{}", prefix, i, k);
-                let parts = (&tok[..], &kept, &mut stmts, &mut stats);
-                chunked_sum(*c, terms, &part, parts)
+                chunked_sum(*c, terms, &part, (&tok, &kept), &mut stmts, &mut stats)
             }
             Op::Add(c, terms) => sum(*c, terms, &tok, &kept, &mut stats),
             Op::Mul(c, factors) if fuse[i] => {
@@ -312,12 +311,9 @@ fn chunked_sum(
     c: f64,
     terms: &[(NodeId, f64)],
     part: &dyn Fn(usize) -> proc_macro2::Ident,
-    (tok, kept, stmts, stats): (
-        &[Option<TokenStream>],
-        &HashMap<NodeId, Product>,
-        &mut Vec<TokenStream>,
-        &mut Stats,
-    ),
+    (tok, kept): (&[Option<TokenStream>], &HashMap<NodeId, Product>),
+    stmts: &mut Vec<TokenStream>,
+    stats: &mut Stats,
 ) -> TokenStream {
     let mut parts = Vec::new();
     for (k, chunk) in terms.chunks(CHUNK).enumerate() {
