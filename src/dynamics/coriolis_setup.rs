@@ -290,7 +290,16 @@ impl<S: Scalar> Setup<S> {
             })
             .collect();
         let wrenches = (0..pass.n())
-            .map(|i| pass.wrenches(i, &vel[i], &composite[i], &derivative[i], &sdot[i], &momentum[i]))
+            .map(|i| {
+                pass.wrenches(
+                    i,
+                    &vel[i],
+                    &composite[i],
+                    &derivative[i],
+                    &sdot[i],
+                    &momentum[i],
+                )
+            })
             .collect();
         Setup {
             kinds: chain.joints.iter().map(|j| j.kind).collect(),
@@ -421,7 +430,9 @@ impl<'a, S: Scalar> Pass<'a, S> {
         let mut composite = links.to_vec();
         let mut derivative: Vec<LinkInertia<S>> = (0..n).map(|_| LinkInertia::zero()).collect();
         for j in (0..n).rev() {
-            let Some(p) = self.chain.parent(j) else { continue };
+            let Some(p) = self.chain.parent(j) else {
+                continue;
+            };
             let rate = joint_rate(self.chain.joints[j].kind, &composite[j], &hqd[j]);
             let dj = derivative[j].add(&rate);
             let moved = self.inertia_up(j, &composite[j]);

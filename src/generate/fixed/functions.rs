@@ -31,6 +31,34 @@ pub(super) fn choose(
     [gravity, tau, coriolis_times_qd]: [&[Vec<Expr>]; 3],
     n: usize,
 ) -> Chosen {
+    let (mass_matrix_on_base, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
+    let coriolis = coriolis(b, forms, n);
+    let gravity = vector(b, gravity, "gravity", GRAVITY_DOC, vec!["q"]);
+    let tau = vector(b, tau, "inverse_dynamics", TAU_DOC, vec!["q", "qd", "qdd"]);
+    let coriolis_vector = vector(
+        b,
+        coriolis_times_qd,
+        "coriolis_vector",
+        CORIOLIS_VECTOR_DOC,
+        vec!["q", "qd"],
+    );
+    let dtau = dtau(b, forms, n);
+    Chosen {
+        mass_matrix_on_base,
+        coriolis,
+        gravity,
+        tau,
+        coriolis_vector,
+        dtau,
+        mass_matrix_and_bias,
+    }
+}
+
+/// Whether B is cheaper on the base parameters' bodies, and forward dynamics' B and bias
+/// τ(q, q̇, 0) in one function: one pass of the trigonometry and of what the two share, beside
+/// the B chosen the bias in its cheapest form (costed alone: costing each form with B took a
+/// sixth of the Panda's generation).
+fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bool, Function) {
     // B's upper triangle is what is computed.
     let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
         (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
@@ -39,9 +67,6 @@ pub(super) fn choose(
         .map(|m| Candidate::scalar(b, &upper(m)))
         .into();
     let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
-    // Forward dynamics' B and bias τ(q, q̇, 0) in one function: one pass of the trigonometry and
-    // of what the two share, beside the B chosen the bias in its cheapest form (costed alone:
-    // costing each form with B took a sixth of the Panda's generation).
     let m = if mass_matrix_on_base {
         &forms.mass_matrix_on_base
     } else {
@@ -58,7 +83,7 @@ pub(super) fn choose(
         .flat_map(|i| m[i].iter().copied().chain([bias[i]]))
         .map(|e| b.node(e))
         .collect();
-    let mass_matrix_and_bias = Function {
+    let function = Function {
         name: "__mass_matrix_and_bias".into(),
         doc: format!(
             "(B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with q̈ = 0{}, in one pass.",
@@ -73,6 +98,11 @@ pub(super) fn choose(
         private: true,
         lanes: None,
     };
+    (mass_matrix_on_base, function)
+}
+
+/// C in its cheapest form (closed, recursive, recursive in lanes).
+fn coriolis(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     let mut candidates: Vec<Candidate> = forms
         .coriolis
         .iter()
@@ -82,7 +112,7 @@ pub(super) fn choose(
         candidates.push(l.nodes(b));
     }
     let (which, chosen) = cheapest(b, candidates);
-    let coriolis = Function {
+    Function {
         name: "coriolis_matrix".into(),
         doc: coriolis_doc(which),
         args: vec!["q", "qd"],
@@ -94,27 +124,31 @@ pub(super) fn choose(
         },
         private: false,
         lanes: chosen.lanes,
-    };
-    let mut pick = |v: &[Vec<Expr>], name: &str, doc: &str, args: Vec<&'static str>| {
-        let candidates = v.iter().map(|c| Candidate::scalar(b, c)).collect();
-        let (which, chosen) = cheapest(b, candidates);
-        Function {
-            name: name.into(),
-            doc: format!("{doc}{}", on_base_bodies(which)),
-            args,
-            output: Output::Vector(chosen.ids),
-            private: false,
-            lanes: None,
-        }
-    };
-    let gravity = pick(gravity, "gravity", GRAVITY_DOC, vec!["q"]);
-    let tau = pick(tau, "inverse_dynamics", TAU_DOC, vec!["q", "qd", "qdd"]);
-    let coriolis_vector = pick(
-        coriolis_times_qd,
-        "coriolis_vector",
-        CORIOLIS_VECTOR_DOC,
-        vec!["q", "qd"],
-    );
+    }
+}
+
+/// A vector function (g, τ, C q̇) in the cheapest of its scalar forms.
+fn vector(
+    b: &mut Builder,
+    forms: &[Vec<Expr>],
+    name: &str,
+    doc: &str,
+    args: Vec<&'static str>,
+) -> Function {
+    let candidates = forms.iter().map(|c| Candidate::scalar(b, c)).collect();
+    let (which, chosen) = cheapest(b, candidates);
+    Function {
+        name: name.into(),
+        doc: format!("{doc}{}", on_base_bodies(which)),
+        args,
+        output: Output::Vector(chosen.ids),
+        private: false,
+        lanes: None,
+    }
+}
+
+/// (∂τ/∂q, ∂τ/∂q̇) in the cheapest of its scalar and vector forms.
+fn dtau(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     let mut candidates: Vec<Candidate> = forms
         .dtau
         .iter()
@@ -133,7 +167,7 @@ pub(super) fn choose(
         .chain(forms.dtau_lanes.iter().map(|(how, _)| *how))
         .chain([ALIKE_DTAU_DOC]);
     let how = hows.nth(which).expect("a form");
-    let dtau = Function {
+    Function {
         name: "__inverse_dynamics_derivatives".into(),
         doc: format!("(∂τ/∂q, ∂τ/∂q̇), each {n} × {n}, {how}."),
         args: vec!["q", "qd", "qdd"],
@@ -144,15 +178,6 @@ pub(super) fn choose(
         },
         private: true,
         lanes: chosen.lanes,
-    };
-    Chosen {
-        mass_matrix_on_base,
-        coriolis,
-        gravity,
-        tau,
-        coriolis_vector,
-        dtau,
-        mass_matrix_and_bias,
     }
 }
 
@@ -250,6 +275,16 @@ pub(super) fn table(
             (n, p),
             flat_rows(&slotine_li),
         ).into(),
+    ];
+    table.extend(energy(robot, linear, k, p));
+    table.push(chosen.mass_matrix_and_bias.into());
+    table.extend(leaves(k, n));
+    table
+}
+
+/// The energies and their regressors (for `p` base parameters).
+fn energy(robot: &Robot, linear: &LinearModel, k: &Kinematics, p: usize) -> Vec<Planned> {
+    vec![
         Spec::vector(
             "kinetic_energy_regressor",
             format!("The kinetic energy's regressor y_T(q, q̇) ({p} entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of\n`regressor` (energy-based identification: the power balance needs no accelerations)."),
@@ -274,11 +309,15 @@ pub(super) fn table(
             vec!["q"],
             vec![k.potential],
         ).private().into(),
-    ];
-    table.push(chosen.mass_matrix_and_bias.into());
+    ]
+}
+
+/// Each leaf frame's pose and Jacobian (behind `link_pose` and `link_jacobian`).
+fn leaves(k: &Kinematics, n: usize) -> Vec<Planned> {
+    let mut out = Vec::new();
     for (i, (pose, jac)) in k.leaf_kinematics.iter().enumerate() {
         let frame = &k.leaves[i].name;
-        table.push(
+        out.push(
             Spec::matrix(
                 &format!("__link_pose_{i}"),
                 format!("The pose of frame `{frame}` (see `link_pose`)."),
@@ -289,7 +328,7 @@ pub(super) fn table(
             .private()
             .into(),
         );
-        table.push(
+        out.push(
             Spec::matrix(
                 &format!("__link_jacobian_{i}"),
                 format!("The Jacobian of frame `{frame}` (see `link_jacobian`)."),
@@ -301,5 +340,5 @@ pub(super) fn table(
             .into(),
         );
     }
-    table
+    out
 }
