@@ -41,28 +41,63 @@ fn robot_methods(
         let nl = lit(n);
         quote!(::nalgebra::SMatrix<f64, #nl, #nl>)
     };
-    let nl = lit(n);
     let ltdl = ltdl_tokens(parents, &v, &m);
     let (link_enum, link_methods) = link_tokens(code, links, &qv);
-    let has = |name: &str| code.functions.iter().any(|f| f.name == name);
-    let energies = if has("__kinetic_energy") && has("__potential_energy") {
-        quote! {
-            /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
-            pub fn kinetic_energy(&self, q: &#qv, qd: &#v) -> f64 {
-                self.__kinetic_energy(q, qd)[0]
-            }
+    let energies = energies(code, &qv, &v);
+    let derivatives = derivatives(code, &qv, &v, &m);
+    let forward = forward_dynamics(n, &qv, &v, &m);
+    let control = control_laws(code, &v);
+    let methods = quote! {
+    #ltdl
 
-            /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
-            /// at the base frame's origin), so that g(q) = ∂U/∂q.
-            pub fn potential_energy(&self, q: &#qv) -> f64 {
-                self.__potential_energy(q)[0]
-            }
-        }
-    } else {
-        quote!()
+    #link_methods
+
+    #energies
+
+    #derivatives
+
+    #forward
+
+    #control
     };
+    (link_enum, methods)
+}
+
+fn has(code: &RobotCode, name: &str) -> bool {
+    code.functions.iter().any(|f| f.name == name)
+}
+
+/// `kinetic_energy` and `potential_energy`, where the private energies are generated.
+fn energies(code: &RobotCode, qv: &TokenStream, v: &TokenStream) -> TokenStream {
+    if !(has(code, "__kinetic_energy") && has(code, "__potential_energy")) {
+        return quote!();
+    }
+    quote! {
+        /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
+        pub fn kinetic_energy(&self, q: &#qv, qd: &#v) -> f64 {
+            self.__kinetic_energy(q, qd)[0]
+        }
+
+        /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
+        /// at the base frame's origin), so that g(q) = ∂U/∂q.
+        pub fn potential_energy(&self, q: &#qv) -> f64 {
+            self.__potential_energy(q)[0]
+        }
+    }
+}
+
+/// `inverse_dynamics_derivatives`, where the private one is generated.
+fn derivatives(
+    code: &RobotCode,
+    qv: &TokenStream,
+    v: &TokenStream,
+    m: &TokenStream,
+) -> TokenStream {
+    if !has(code, "__inverse_dynamics_derivatives") {
+        return quote!();
+    }
     // With more coordinates than velocities (a floating base), ∂τ/∂q is taken in the tangent space.
-    let tangent = if code.nq == n {
+    let tangent = if code.nq == code.dof {
         quote!()
     } else {
         quote! {
@@ -73,48 +108,21 @@ fn robot_methods(
             /// τ does not depend on the base's position, so its three columns are zero.
         }
     };
-    let derivatives = if has("__inverse_dynamics_derivatives") {
-        quote! {
-            /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
-            /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
-            /// sgn(q̇) counts as constant.
-            #tangent
-            pub fn inverse_dynamics_derivatives(&self, q: &#qv, qd: &#v, qdd: &#v) -> (#m, #m) {
-                self.__inverse_dynamics_derivatives(q, qd, qdd)
-            }
+    quote! {
+        /// The derivatives of the inverse dynamics at (q, q̇, q̈): (∂τ/∂q, ∂τ/∂q̇), each n × n, entry
+        /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
+        /// sgn(q̇) counts as constant.
+        #tangent
+        pub fn inverse_dynamics_derivatives(&self, q: &#qv, qd: &#v, qdd: &#v) -> (#m, #m) {
+            self.__inverse_dynamics_derivatives(q, qd, qdd)
         }
-    } else {
-        quote!()
-    };
-    // The control laws subtract q from q_des: for robots whose q and q̇ have the same length.
-    let control = if code.nq == n {
-        quote! {
-            /// The PD control law with gravity compensation (the seed's Exercise 1.4):
-            /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
-            pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
-                kp.component_mul(&(q_des - q)) - kd.component_mul(qd) + self.gravity(q)
-            }
+    }
+}
 
-            /// Computed torque (inverse dynamics control): τ = B(q)v + C(q, q̇)q̇ + g(q) (+ friction)
-            /// with v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q).
-            #[allow(clippy::too_many_arguments)]
-            pub fn computed_torque(&self, q: &#v, qd: &#v, q_des: &#v, qd_des: &#v, qdd_des: &#v, kp: &#v, kd: &#v) -> #v {
-                let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
-                self.inverse_dynamics(q, qd, &v)
-            }
-        }
-    } else {
-        quote!()
-    };
-    let methods = quote! {
-    #ltdl
-
-    #link_methods
-
-    #energies
-
-    #derivatives
-
+/// `forward_dynamics` and `mass_matrix_inverse` by the tree's LᵀDL (`n` velocities).
+fn forward_dynamics(n: usize, qv: &TokenStream, v: &TokenStream, m: &TokenStream) -> TokenStream {
+    let nl = lit(n);
+    quote! {
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): B and the bias (Newton–Euler
     /// with q̈ = 0) in one pass, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no
     /// fill-in between branches) and solved.
@@ -138,8 +146,28 @@ fn robot_methods(
         }
         inv
     }
+    }
+}
 
-    #control
-    };
-    (link_enum, methods)
+/// The control laws `pd_gravity` and `computed_torque`; they subtract q from q_des, so only for
+/// robots whose q and q̇ have the same length.
+fn control_laws(code: &RobotCode, v: &TokenStream) -> TokenStream {
+    if code.nq != code.dof {
+        return quote!();
+    }
+    quote! {
+        /// The PD control law with gravity compensation (the seed's Exercise 1.4):
+        /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
+        pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
+            kp.component_mul(&(q_des - q)) - kd.component_mul(qd) + self.gravity(q)
+        }
+
+        /// Computed torque (inverse dynamics control): τ = B(q)v + C(q, q̇)q̇ + g(q) (+ friction)
+        /// with v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q).
+        #[allow(clippy::too_many_arguments)]
+        pub fn computed_torque(&self, q: &#v, qd: &#v, q_des: &#v, qd_des: &#v, qdd_des: &#v, kp: &#v, kd: &#v) -> #v {
+            let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
+            self.inverse_dynamics(q, qd, &v)
+        }
+    }
 }
