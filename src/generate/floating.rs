@@ -308,7 +308,29 @@ fn choose<'f>(
         .flat_map(|i| mass_matrix[i].iter().copied().chain([bias[i]]))
         .map(|e| b.node(e))
         .collect();
-    let table: Vec<Planned> = vec![
+    let table = table(
+        nv,
+        [(gravity, gravity_lanes), (tau, tau_lanes)],
+        dtau,
+        (coriolis_times_qd, coriolis_lanes),
+        mass_matrix_and_bias,
+    );
+    (table, mass_matrix, in_lanes)
+}
+
+/// A vector function's scalar entries and its vector code.
+type Entries = (Vec<NodeId>, Option<denavit_codegen::Lanes>);
+
+/// The floating robot's dynamics functions, the first of its table: g, τ, ∂τ, C q̇ and forward
+/// dynamics' B and bias, for `nv` velocities.
+fn table(
+    nv: usize,
+    [(gravity, gravity_lanes), (tau, tau_lanes)]: [Entries; 2],
+    dtau: Vec<NodeId>,
+    (coriolis_times_qd, coriolis_lanes): Entries,
+    mass_matrix_and_bias: Vec<NodeId>,
+) -> Vec<Planned> {
+    vec![
         Function {
             name: "gravity".into(),
             doc: "The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold\nthe robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).".into(),
@@ -354,8 +376,7 @@ fn choose<'f>(
             lanes: None,
         }
         .into(),
-    ];
-    (table, mass_matrix, in_lanes)
+    ]
 }
 
 /// Which of a state's rates a Newton–Euler quantity reads: τ both, C q̇ and the bias the
