@@ -44,37 +44,8 @@ pub(super) fn robot_code(
     let options = Options::default();
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
-    let (on_base, drives, _) = base_parameter_bodies(robot, &linear, &pi);
-    let forms = dynamics_forms(robot, &chain, &q, (&on_base, &drives));
-    // τ and g also from the base parameters with their values folded in (Khalil's customised
-    // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
-    // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
-    let [gravity, tau, coriolis_times_qd, bias] = with_base_parameter_forms(
-        robot,
-        &linear,
-        &pi,
-        [
-            forms.gravity.clone(),
-            forms.tau.clone(),
-            forms.coriolis_times_qd.clone(),
-            forms.bias.clone().try_into().expect("two forms"),
-        ],
-        false,
-    );
-    // ∂τ also from τ on the base parameters (fewer products to differentiate).
-    let mut forms = DynamicsForms { bias, ..forms };
-    let tau_on_base = tau.last().expect("the base parameters' τ");
-    let dq_on_base = crate::expr::jacobian(tau_on_base, &robot.q());
-    forms.dtau.push((
-        "by differentiation of τ on the base parameters (their values folded in)",
-        outputs::tau_derivatives(robot, tau_on_base),
-    ));
-    for c in &forms.coriolis {
-        forms.dtau.push((
-            "∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
-            outputs::tau_derivatives_with_coriolis(robot, &dq_on_base, c),
-        ));
-    }
+    let (mut forms, [gravity, tau, coriolis_times_qd]) =
+        forms_with_base_parameters(robot, &chain, &q, &linear, &pi);
     let kinematics = kinematics(robot, &chain, &q, &forms.mass_matrix);
     let (inputs, base_symbols) = inputs(robot, &linear);
     // τ from the base parameters, an argument: the customised Newton–Euler algorithm.
@@ -96,27 +67,7 @@ pub(super) fn robot_code(
     );
     let chosen = choose(&mut b, &forms, [&gravity, &tau, &coriolis_times_qd], n);
     let table = table(robot, &forms, &linear, pi, tau_base, &kinematics, chosen);
-    // The struct's fields: every symbol of every candidate that is not an input or a name.
-    let all: Vec<Expr> = forms
-        .candidates()
-        .chain(
-            [&gravity, &tau, &coriolis_times_qd]
-                .into_iter()
-                .flatten()
-                .flatten(),
-        )
-        .chain(forms.names.values())
-        .chain(table.iter().flat_map(|p| match p {
-            Planned::Spec(s) => s.exprs.as_slice(),
-            Planned::Chosen(_) => &[],
-        }))
-        .copied()
-        .collect();
-    let fields: Vec<String> = free_symbols(all)
-        .into_iter()
-        .filter(|s| !b.inputs.contains_key(s) && !b.lets.contains_key(s))
-        .map(|s| s.name().to_string())
-        .collect();
+    let fields = fields(&forms, [&gravity, &tau, &coriolis_times_qd], &table, &b);
     let functions = lower_all(table, &mut b);
     b.check_finite(&robot.name)?;
     let mut code = RobotCode {
@@ -143,6 +94,77 @@ pub(super) fn robot_code(
     Ok(code)
 }
 
+/// The candidate forms of the dynamics, with g, τ, C q̇ and the bias also on the base
+/// parameters' bodies, and ∂τ also from τ on them; g, τ and C q̇ returned beside the forms.
+fn forms_with_base_parameters(
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    q: &[Expr],
+    linear: &LinearModel,
+    pi: &[Expr],
+) -> (DynamicsForms, [Vec<Vec<Expr>>; 3]) {
+    let (on_base, drives, _) = base_parameter_bodies(robot, linear, pi);
+    let forms = dynamics_forms(robot, chain, q, (&on_base, &drives));
+    // τ and g also from the base parameters with their values folded in (Khalil's customised
+    // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
+    // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
+    let [gravity, tau, coriolis_times_qd, bias] = with_base_parameter_forms(
+        robot,
+        linear,
+        pi,
+        [
+            forms.gravity.clone(),
+            forms.tau.clone(),
+            forms.coriolis_times_qd.clone(),
+            forms.bias.clone().try_into().expect("two forms"),
+        ],
+        false,
+    );
+    // ∂τ also from τ on the base parameters (fewer products to differentiate).
+    let mut forms = DynamicsForms { bias, ..forms };
+    let tau_on_base = tau.last().expect("the base parameters' τ");
+    let dq_on_base = crate::expr::jacobian(tau_on_base, &robot.q());
+    forms.dtau.push((
+        "by differentiation of τ on the base parameters (their values folded in)",
+        outputs::tau_derivatives(robot, tau_on_base),
+    ));
+    for c in &forms.coriolis {
+        forms.dtau.push((
+            "∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols)",
+            outputs::tau_derivatives_with_coriolis(robot, &dq_on_base, c),
+        ));
+    }
+    (forms, [gravity, tau, coriolis_times_qd])
+}
+
+/// The struct's fields: every symbol of every candidate that is not an input or a name.
+fn fields(
+    forms: &DynamicsForms,
+    [gravity, tau, coriolis_times_qd]: [&[Vec<Expr>]; 3],
+    table: &[Planned],
+    b: &Builder,
+) -> Vec<String> {
+    let all: Vec<Expr> = forms
+        .candidates()
+        .chain(
+            [gravity, tau, coriolis_times_qd]
+                .into_iter()
+                .flatten()
+                .flatten(),
+        )
+        .chain(forms.names.values())
+        .chain(table.iter().flat_map(|p| match p {
+            Planned::Spec(s) => s.exprs.as_slice(),
+            Planned::Chosen(_) => &[],
+        }))
+        .copied()
+        .collect();
+    free_symbols(all)
+        .into_iter()
+        .filter(|s| !b.inputs.contains_key(s) && !b.lets.contains_key(s))
+        .map(|s| s.name().to_string())
+        .collect()
+}
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 struct DynamicsForms {
     /// B by the composite rigid body algorithm, on the links and on the base parameters' bodies.
