@@ -109,62 +109,11 @@ fn further(
             .map(|r| r.into_iter().map(|e| nf.normalize(e)).collect())
             .collect()
     };
-    let qd: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
-    let n = robot.dof();
     let mut out = Vec::new();
     for quantity in only.iter().filter(|q| !q.is_seed()) {
         match quantity {
-            Quantity::CoriolisVector => {
-                let cqd = (0..n)
-                    .map(|i| {
-                        Expr::add_all(
-                            (0..n)
-                                .map(|j| d.coriolis_matrix[i][j] * qd[j])
-                                .collect::<Vec<_>>(),
-                        )
-                    })
-                    .collect();
-                out.push(Extra {
-                    key: "Cqd",
-                    title: "C(q, qd) qd",
-                    text: "cqd",
-                    latex: "(C\\dot{q})",
-                    shape: Shape::Vector,
-                    rows: nf_rows(vec![cqd]),
-                });
-            }
-            Quantity::Derivatives => {
-                for (key, title, text, latex, vars) in [
-                    (
-                        "dtau_dq",
-                        "dtau/dq",
-                        "dtau_dq",
-                        "\\left(\\partial\\tau/\\partial q\\right)",
-                        robot.q(),
-                    ),
-                    (
-                        "dtau_dqd",
-                        "dtau/dqd",
-                        "dtau_dqd",
-                        "\\left(\\partial\\tau/\\partial\\dot{q}\\right)",
-                        robot.qd(),
-                    ),
-                ] {
-                    // ∂τ/∂q in the tangent space with a floating base.
-                    let rows = match key {
-                        "dtau_dq" => crate::dynamics::floating::tangent_jacobian(robot, &d.tau),
-                        _ => crate::expr::jacobian(&d.tau, &vars),
-                    };
-                    out.push(Extra {
-                        key,
-                        title,
-                        text,
-                        latex,
-                        shape: Shape::Matrix,
-                        rows: nf_rows(rows),
-                    });
-                }
-            }
+            Quantity::CoriolisVector => out.push(coriolis_vector(robot, d, &mut nf_rows)),
+            Quantity::Derivatives => out.extend(derivatives(robot, d, &mut nf_rows)),
             Quantity::SlotineLi => {
                 let Some(m) = linear else { continue };
                 let rows =
@@ -178,47 +127,108 @@ fn further(
                     rows: nf_rows(rows),
                 });
             }
-            Quantity::Energy => {
-                use crate::dynamics::energy as e;
-                let (t, u) = e::robot_energies(robot, &d.mass_matrix);
-                out.push(Extra {
-                    key: "T",
-                    title: "kinetic energy T(q, qd)",
-                    text: "T",
-                    latex: "T",
-                    shape: Shape::Scalar,
-                    rows: nf_rows(vec![vec![t]]),
-                });
-                out.push(Extra {
-                    key: "U",
-                    title: "potential energy U(q)",
-                    text: "U",
-                    latex: "U",
-                    shape: Shape::Scalar,
-                    rows: nf_rows(vec![vec![u]]),
-                });
-                let Some(m) = linear else { continue };
-                let yt = e::kinetic_energy_regressor(file_robot, m);
-                let yu = e::potential_energy_regressor(file_robot, m);
-                out.push(Extra {
-                    key: "Y_T",
-                    title: "kinetic energy regressor: T = Y_T*Pi",
-                    text: "y_T",
-                    latex: "y^{T}",
-                    shape: Shape::Vector,
-                    rows: nf_rows(vec![yt]),
-                });
-                out.push(Extra {
-                    key: "Y_U",
-                    title: "potential energy regressor: U = Y_U*Pi + U0 (U0 constant)",
-                    text: "y_U",
-                    latex: "y^{U}",
-                    shape: Shape::Vector,
-                    rows: nf_rows(vec![yu]),
-                });
-            }
+            Quantity::Energy => out.extend(energies(file_robot, robot, d, linear, &mut nf_rows)),
             _ => {}
         }
     }
+    out
+}
+
+/// Rows of expressions in normal form.
+type NormalRows<'a> = &'a mut dyn FnMut(Vec<Vec<Expr>>) -> Vec<Vec<Expr>>;
+
+/// C q̇ from the model's C.
+fn coriolis_vector(robot: &Robot, d: &Dynamics, nf_rows: NormalRows) -> Extra {
+    let qd: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
+    let n = robot.dof();
+    let cqd = (0..n)
+        .map(|i| {
+            Expr::add_all(
+                (0..n)
+                    .map(|j| d.coriolis_matrix[i][j] * qd[j])
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect();
+    Extra {
+        key: "Cqd",
+        title: "C(q, qd) qd",
+        text: "cqd",
+        latex: "(C\\dot{q})",
+        shape: Shape::Vector,
+        rows: nf_rows(vec![cqd]),
+    }
+}
+
+/// ∂τ/∂q (in the tangent space with a floating base) and ∂τ/∂q̇.
+fn derivatives(robot: &Robot, d: &Dynamics, nf_rows: NormalRows) -> Vec<Extra> {
+    let dq = crate::dynamics::floating::tangent_jacobian(robot, &d.tau);
+    let dq = Extra {
+        key: "dtau_dq",
+        title: "dtau/dq",
+        text: "dtau_dq",
+        latex: "\\left(\\partial\\tau/\\partial q\\right)",
+        shape: Shape::Matrix,
+        rows: nf_rows(dq),
+    };
+    let dqd = crate::expr::jacobian(&d.tau, &robot.qd());
+    let dqd = Extra {
+        key: "dtau_dqd",
+        title: "dtau/dqd",
+        text: "dtau_dqd",
+        latex: "\\left(\\partial\\tau/\\partial\\dot{q}\\right)",
+        shape: Shape::Matrix,
+        rows: nf_rows(dqd),
+    };
+    vec![dq, dqd]
+}
+
+/// T and U, and with Π their regressors.
+fn energies(
+    file_robot: &Robot,
+    robot: &Robot,
+    d: &Dynamics,
+    linear: Option<&LinearModel>,
+    nf_rows: NormalRows,
+) -> Vec<Extra> {
+    use crate::dynamics::energy as e;
+    let (t, u) = e::robot_energies(robot, &d.mass_matrix);
+    let mut out = vec![
+        Extra {
+            key: "T",
+            title: "kinetic energy T(q, qd)",
+            text: "T",
+            latex: "T",
+            shape: Shape::Scalar,
+            rows: nf_rows(vec![vec![t]]),
+        },
+        Extra {
+            key: "U",
+            title: "potential energy U(q)",
+            text: "U",
+            latex: "U",
+            shape: Shape::Scalar,
+            rows: nf_rows(vec![vec![u]]),
+        },
+    ];
+    let Some(m) = linear else { return out };
+    let yt = e::kinetic_energy_regressor(file_robot, m);
+    let yu = e::potential_energy_regressor(file_robot, m);
+    out.push(Extra {
+        key: "Y_T",
+        title: "kinetic energy regressor: T = Y_T*Pi",
+        text: "y_T",
+        latex: "y^{T}",
+        shape: Shape::Vector,
+        rows: nf_rows(vec![yt]),
+    });
+    out.push(Extra {
+        key: "Y_U",
+        title: "potential energy regressor: U = Y_U*Pi + U0 (U0 constant)",
+        text: "y_U",
+        latex: "y^{U}",
+        shape: Shape::Vector,
+        rows: nf_rows(vec![yu]),
+    });
     out
 }
