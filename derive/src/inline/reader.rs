@@ -179,6 +179,68 @@ impl Reader<'_, '_> {
             }
             _ => Punctuated::new(),
         };
+        let (kind, rest) = self.joint_kind(metas, &joint_keys);
+        if kind.is_none() && self.errors.len() == before {
+            self.error(
+                attr,
+                "missing joint type: `#[joint(revolute, ...)]` or `#[joint(prismatic, ...)]`",
+            );
+        }
+        let keys = self.keyed(rest, &joint_keys, "#[joint(...)]");
+        if let Some(k) = kind {
+            let (variable, own) = validate::own_variable(k);
+            if let Some(m) = keys.get(variable) {
+                self.error(m.path(), own);
+            }
+        }
+        let name = keys.get("name").and_then(|m| self.joint_name(m));
+        let theta = self.optional(&keys, "theta", Expr::zero());
+        let d = self.optional(&keys, "d", Expr::zero());
+        let a = self.optional(&keys, "a", Expr::zero());
+        let alpha = self.optional(&keys, "alpha", Expr::zero());
+        let offset = self.optional(&keys, "offset", Expr::zero());
+        let mass = self.link_mass(&keys, attr);
+        let com = match keys.get("com") {
+            Some(m) => self
+                .value("com", m, "[x, y, z]")
+                .and_then(|v| self.vec3("com", v)),
+            None => Some([Expr::zero(); 3]),
+        };
+        let inertia = match keys.get("inertia") {
+            // As the file reader: numbers that no body can have are an error.
+            Some(m) => self.inertia(m),
+            None => Some([[Expr::zero(); 3]; 3]),
+        };
+        let friction = keys.get("friction").map(|m| self.friction(m));
+        let rotor = keys.get("rotor").map(|m| self.rotor(m));
+        if self.errors.len() > before {
+            return None;
+        }
+        let row = DhRow {
+            kind: kind?,
+            name: name.as_ref().map(LitStr::value),
+            theta: theta?,
+            d: d?,
+            a: a?,
+            alpha: alpha?,
+            offset: offset?,
+            link: Inertial {
+                mass: mass?,
+                com: com?,
+                inertia: inertia?,
+            },
+            friction: friction.flatten(),
+            rotor: rotor.flatten(),
+        };
+        Some((row, name))
+    }
+
+    /// The joint type among a `#[joint(...)]`'s words (`revolute`, `prismatic`), and the rest.
+    fn joint_kind(
+        &mut self,
+        metas: Punctuated<Meta, Token![,]>,
+        joint_keys: &[&str],
+    ) -> (Option<JointType>, Punctuated<Meta, Token![,]>) {
         let mut kind: Option<JointType> = None;
         let mut rest = Punctuated::<Meta, Token![,]>::new();
         for meta in metas {
@@ -214,26 +276,12 @@ impl Reader<'_, '_> {
             }
             kind = Some(this);
         }
-        if kind.is_none() && self.errors.len() == before {
-            self.error(
-                attr,
-                "missing joint type: `#[joint(revolute, ...)]` or `#[joint(prismatic, ...)]`",
-            );
-        }
-        let keys = self.keyed(rest, &joint_keys, "#[joint(...)]");
-        if let Some(k) = kind {
-            let (variable, own) = validate::own_variable(k);
-            if let Some(m) = keys.get(variable) {
-                self.error(m.path(), own);
-            }
-        }
-        let name = keys.get("name").and_then(|m| self.joint_name(m));
-        let theta = self.optional(&keys, "theta", Expr::zero());
-        let d = self.optional(&keys, "d", Expr::zero());
-        let a = self.optional(&keys, "a", Expr::zero());
-        let alpha = self.optional(&keys, "alpha", Expr::zero());
-        let offset = self.optional(&keys, "offset", Expr::zero());
-        let mass = match keys.get("mass") {
+        (kind, rest)
+    }
+
+    /// The link's `mass`, required and not negative.
+    fn link_mass(&mut self, keys: &BTreeMap<String, Meta>, attr: &Attribute) -> Option<Expr> {
+        match keys.get("mass") {
             Some(m) => {
                 let mass = self.scalar("mass", m);
                 if let Some(Err(kind)) = mass.map(|x| validate::not_negative(x, "mass")) {
@@ -250,40 +298,7 @@ impl Reader<'_, '_> {
                 }
                 None
             }
-        };
-        let com = match keys.get("com") {
-            Some(m) => self
-                .value("com", m, "[x, y, z]")
-                .and_then(|v| self.vec3("com", v)),
-            None => Some([Expr::zero(); 3]),
-        };
-        let inertia = match keys.get("inertia") {
-            // As the file reader: numbers that no body can have are an error.
-            Some(m) => self.inertia(m),
-            None => Some([[Expr::zero(); 3]; 3]),
-        };
-        let friction = keys.get("friction").map(|m| self.friction(m));
-        let rotor = keys.get("rotor").map(|m| self.rotor(m));
-        if self.errors.len() > before {
-            return None;
         }
-        let row = DhRow {
-            kind: kind?,
-            name: name.as_ref().map(LitStr::value),
-            theta: theta?,
-            d: d?,
-            a: a?,
-            alpha: alpha?,
-            offset: offset?,
-            link: Inertial {
-                mass: mass?,
-                com: com?,
-                inertia: inertia?,
-            },
-            friction: friction.flatten(),
-            rotor: rotor.flatten(),
-        };
-        Some((row, name))
     }
 
     fn joint_name(&mut self, m: &Meta) -> Option<LitStr> {
