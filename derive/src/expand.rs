@@ -81,76 +81,100 @@ fn parse_args(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Args {
         if key == "gravity" || key == "convention" {
             args.inline_keys.push(meta.path().clone());
         }
-        if key == "floating_base" {
-            match &meta {
-                Meta::NameValue(nv) => match &nv.value {
-                    Expr::Lit(ExprLit {
-                        lit: Lit::Bool(b), ..
-                    }) => args.floating_base = b.value,
-                    other => errors.push(syn::Error::new_spanned(
-                        other,
-                        "`floating_base` takes `true` or `false`",
-                    )),
-                },
-                _ => errors.push(syn::Error::new_spanned(
-                    &meta,
-                    "`floating_base` takes a value: `floating_base = true`",
-                )),
+        match key.as_str() {
+            "floating_base" => {
+                if let Some(b) = bool_value(&meta, errors) {
+                    args.floating_base = b;
+                }
             }
-            continue;
-        }
-        if key == "gravity" {
-            match &meta {
+            "gravity" => match &meta {
                 Meta::NameValue(nv) => args.gravity = Some(nv.value.clone()),
                 _ => errors.push(syn::Error::new_spanned(
                     &meta,
                     "`gravity` takes a value: `gravity = [gx, gy, gz]`",
                 )),
-            }
-            continue;
-        }
-        let value = match &meta {
-            Meta::NameValue(nv) => match &nv.value {
-                Expr::Lit(ExprLit {
-                    lit: Lit::Str(s), ..
-                }) => s.clone(),
-                other => {
-                    errors.push(syn::Error::new_spanned(
-                        other,
-                        format!("`{key}` takes a string: `{key} = \"...\"`"),
-                    ));
-                    continue;
-                }
             },
             _ => {
-                errors.push(syn::Error::new_spanned(
-                    &meta,
-                    format!("`{key}` takes a value: `{key} = \"...\"`"),
-                ));
-                continue;
+                if let Some(value) = string_value(&meta, &key, errors) {
+                    set_string(&mut args, &key, &value, errors);
+                }
             }
-        };
-        match key.as_str() {
-            "file" => args.file = Some(value),
-            "convention" => match value.value().as_str() {
-                "dh" => args.convention = Convention::Dh,
-                "mdh" => args.convention = Convention::Mdh,
-                other => errors.push(syn::Error::new(
-                    value.span(),
-                    format!("unknown convention `{other}`: expected `dh` (standard Denavit–Hartenberg) or `mdh` (modified){}", did_you_mean(other, ["dh", "mdh"])),
-                )),
-            },
-            _ => match value.value().as_str() {
-                "file" => args.parameters = Parameterisation::File,
-                "standard" => args.parameters = Parameterisation::Standard,
-                other => errors.push(syn::Error::new(
-                    value.span(),
-                    format!("unknown parameterisation `{other}`: expected `file` or `standard`"),
-                )),
-            },
         }
     }
     args
+}
+
+/// `floating_base = true` or `false`.
+fn bool_value(meta: &Meta, errors: &mut Vec<syn::Error>) -> Option<bool> {
+    match meta {
+        Meta::NameValue(nv) => match &nv.value {
+            Expr::Lit(ExprLit {
+                lit: Lit::Bool(b), ..
+            }) => Some(b.value),
+            other => {
+                errors.push(syn::Error::new_spanned(
+                    other,
+                    "`floating_base` takes `true` or `false`",
+                ));
+                None
+            }
+        },
+        _ => {
+            errors.push(syn::Error::new_spanned(
+                meta,
+                "`floating_base` takes a value: `floating_base = true`",
+            ));
+            None
+        }
+    }
+}
+
+/// `key = "..."`.
+fn string_value(meta: &Meta, key: &str, errors: &mut Vec<syn::Error>) -> Option<LitStr> {
+    match meta {
+        Meta::NameValue(nv) => match &nv.value {
+            Expr::Lit(ExprLit {
+                lit: Lit::Str(s), ..
+            }) => Some(s.clone()),
+            other => {
+                errors.push(syn::Error::new_spanned(
+                    other,
+                    format!("`{key}` takes a string: `{key} = \"...\"`"),
+                ));
+                None
+            }
+        },
+        _ => {
+            errors.push(syn::Error::new_spanned(
+                meta,
+                format!("`{key}` takes a value: `{key} = \"...\"`"),
+            ));
+            None
+        }
+    }
+}
+
+/// `file`, `convention` or `parameters` from its string.
+fn set_string(args: &mut Args, key: &str, value: &LitStr, errors: &mut Vec<syn::Error>) {
+    match key {
+        "file" => args.file = Some(value.clone()),
+        "convention" => match value.value().as_str() {
+            "dh" => args.convention = Convention::Dh,
+            "mdh" => args.convention = Convention::Mdh,
+            other => errors.push(syn::Error::new(
+                value.span(),
+                format!("unknown convention `{other}`: expected `dh` (standard Denavit–Hartenberg) or `mdh` (modified){}", did_you_mean(other, ["dh", "mdh"])),
+            )),
+        },
+        _ => match value.value().as_str() {
+            "file" => args.parameters = Parameterisation::File,
+            "standard" => args.parameters = Parameterisation::Standard,
+            other => errors.push(syn::Error::new(
+                value.span(),
+                format!("unknown parameterisation `{other}`: expected `file` or `standard`"),
+            )),
+        },
+    }
 }
 
 fn generate(args: &Args, item: &ItemStruct) -> Result<TokenStream, syn::Error> {
