@@ -97,6 +97,26 @@ impl Reader<'_> {
                 .to_string(),
             None => "constraints".to_string(),
         };
+        let coordinates = self.coordinates(top)?;
+        let inputs = match top.get("inputs") {
+            Some(item) => self
+                .strings(item, "inputs")?
+                .into_iter()
+                .map(|(s, _)| s)
+                .collect(),
+            None => Vec::new(),
+        };
+        let rows = self.rows(top, coordinates.len())?;
+        Ok(Pfaffian {
+            name,
+            coordinates,
+            rows,
+            inputs,
+        })
+    }
+
+    /// `coordinates = ["x", ...]`: distinct symbol names, at least one.
+    fn coordinates(&self, top: &dyn TableLike) -> Result<Vec<Symbol>> {
         let Some(coords) = top.get("coordinates") else {
             return Err(self.error(
                 0,
@@ -126,14 +146,11 @@ impl Reader<'_> {
                 "no coordinates",
             ));
         }
-        let inputs = match top.get("inputs") {
-            Some(item) => self
-                .strings(item, "inputs")?
-                .into_iter()
-                .map(|(s, _)| s)
-                .collect(),
-            None => Vec::new(),
-        };
+        Ok(coordinates)
+    }
+
+    /// The `[[constraint]]` tables' rows, each of `n` entries.
+    fn rows(&self, top: &dyn TableLike, n: usize) -> Result<Vec<Vec<Expr>>> {
         let Some(constraints) = top.get("constraint") else {
             return Err(self.error(
                 0,
@@ -151,46 +168,40 @@ impl Reader<'_> {
                 ))
             }
         };
-        let mut rows = Vec::new();
-        for (i, t) in tables.into_iter().enumerate() {
-            let path = format!("constraint[{}]", i + 1);
-            self.check_keys(t, CONSTRAINT_KEYS, &path)?;
-            let key = format!("{path}.row");
-            let Some(item) = t.get("row") else {
-                let at = t
-                    .iter()
-                    .next()
-                    .and_then(|(_, it)| it.span())
-                    .map_or(0, |s| s.start);
-                return Err(self.error(at, &path, "missing `row = [...]`"));
-            };
-            let at = item.span().map_or(0, |s| s.start);
-            let Some(array) = item.as_array() else {
-                return Err(self.error(at, &key, "wrong type: expected an array"));
-            };
-            if array.len() != coordinates.len() {
-                return Err(self.error(
-                    at,
-                    &key,
-                    format!(
-                        "{} entries for {} coordinates",
-                        array.len(),
-                        coordinates.len()
-                    ),
-                ));
-            }
-            let row = array
+        tables
+            .into_iter()
+            .enumerate()
+            .map(|(i, t)| self.row(t, &format!("constraint[{}]", i + 1), n))
+            .collect()
+    }
+
+    /// One constraint's `row = [...]`, `path` naming the table.
+    fn row(&self, t: &dyn TableLike, path: &str, n: usize) -> Result<Vec<Expr>> {
+        self.check_keys(t, CONSTRAINT_KEYS, path)?;
+        let key = format!("{path}.row");
+        let Some(item) = t.get("row") else {
+            let at = t
                 .iter()
-                .map(|v| self.value(v, &key, at))
-                .collect::<Result<Vec<_>>>()?;
-            rows.push(row);
+                .next()
+                .and_then(|(_, it)| it.span())
+                .map_or(0, |s| s.start);
+            return Err(self.error(at, path, "missing `row = [...]`"));
+        };
+        let at = item.span().map_or(0, |s| s.start);
+        let Some(array) = item.as_array() else {
+            return Err(self.error(at, &key, "wrong type: expected an array"));
+        };
+        if array.len() != n {
+            return Err(self.error(
+                at,
+                &key,
+                format!("{} entries for {} coordinates", array.len(), n),
+            ));
         }
-        Ok(Pfaffian {
-            name,
-            coordinates,
-            rows,
-            inputs,
-        })
+        array
+            .iter()
+            .map(|v| self.value(v, &key, at))
+            .collect::<Result<Vec<_>>>()
     }
 }
 
