@@ -211,16 +211,6 @@ pub fn bode_svg(d: &Design) -> Result<String, String> {
             .map_err(|e| e.to_string())?;
         rows.push((w, 20.0 * m.log10(), ph.to_degrees()));
     }
-    let range = |f: fn(&(f64, f64, f64)) -> f64, extra: f64| {
-        let (a, b) = rows
-            .iter()
-            .map(f)
-            .fold((extra, extra), |(a, b), v| (a.min(v), b.max(v)));
-        let pad = 0.08 * (b - a).max(1.0);
-        (a - pad)..(b + pad)
-    };
-    let mag_range = range(|r| r.1, 0.0);
-    let phase_range = range(|r| r.2, -180.0);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (820, 640)).into_drawing_area();
@@ -239,71 +229,108 @@ pub fn bode_svg(d: &Design) -> Result<String, String> {
             )
             .map_err(err)?;
         let (top, bottom) = root.split_vertically(300);
-        let mut mag = ChartBuilder::on(&top)
-            .margin(10)
-            .x_label_area_size(30)
-            .y_label_area_size(50)
-            .build_cartesian_2d((lo..hi).log_scale(), mag_range)
-            .map_err(err)?;
-        mag.configure_mesh()
-            .y_desc("|L_f| (dB)")
-            .draw()
-            .map_err(err)?;
-        mag.draw_series(LineSeries::new(
-            rows.iter().map(|r| (r.0, r.1)),
-            PATH.stroke_width(2),
-        ))
-        .map_err(err)?
-        .label("|L_f(jω)|");
-        mag.draw_series(LineSeries::new([(lo, 0.0), (hi, 0.0)], BLACK.mix(0.5)))
-            .map_err(err)?;
-        mag.draw_series([Circle::new((wc, 0.0), 5, HEADING.filled())])
-            .map_err(err)?;
-        mag.draw_series([Text::new(
-            format!("ω_c = {wc:.3} rad/s"),
-            (wc * 1.15, 0.0),
-            ("sans-serif", 14),
-        )])
-        .map_err(err)?;
-        let mut phase = ChartBuilder::on(&bottom)
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(50)
-            .build_cartesian_2d((lo..hi).log_scale(), phase_range)
-            .map_err(err)?;
-        phase
-            .configure_mesh()
-            .x_desc("ω (rad/s)")
-            .y_desc("∠L_f (deg)")
-            .draw()
-            .map_err(err)?;
-        phase
-            .draw_series(LineSeries::new(
-                rows.iter().map(|r| (r.0, r.2)),
-                PATH.stroke_width(2),
-            ))
-            .map_err(err)?;
-        phase
-            .draw_series(LineSeries::new(
-                [(lo, -180.0), (hi, -180.0)],
-                BLACK.mix(0.5),
-            ))
-            .map_err(err)?;
-        let at = d.phase_margin - 180.0;
-        phase
-            .draw_series(LineSeries::new(
-                [(wc, -180.0), (wc, at)],
-                HEADING.stroke_width(3),
-            ))
-            .map_err(err)?;
-        phase
-            .draw_series([Text::new(
-                format!("phase margin {:.1}°", d.phase_margin),
-                (wc * 1.15, 0.5 * (at - 180.0)),
-                ("sans-serif", 14),
-            )])
-            .map_err(err)?;
+        magnitude_chart(&top, &rows, (lo, hi), wc)?;
+        phase_chart(&bottom, &rows, (lo, hi), wc, d.phase_margin)?;
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// Rows (ω, |L| in dB, ∠L in degrees) of a Bode plot.
+type BodeRow = (f64, f64, f64);
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// The range of one column of the rows, holding `extra`, padded by 8 %.
+fn bode_range(rows: &[BodeRow], f: fn(&BodeRow) -> f64, extra: f64) -> std::ops::Range<f64> {
+    let (a, b) = rows
+        .iter()
+        .map(f)
+        .fold((extra, extra), |(a, b), v| (a.min(v), b.max(v)));
+    let pad = 0.08 * (b - a).max(1.0);
+    (a - pad)..(b + pad)
+}
+
+/// |L_f| in dB over [lo, hi], the 0 dB line and the crossover ω_c.
+fn magnitude_chart(
+    area: &Area,
+    rows: &[BodeRow],
+    (lo, hi): (f64, f64),
+    wc: f64,
+) -> Result<(), String> {
+    let mut mag = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(50)
+        .build_cartesian_2d((lo..hi).log_scale(), bode_range(rows, |r| r.1, 0.0))
+        .map_err(err)?;
+    mag.configure_mesh()
+        .y_desc("|L_f| (dB)")
+        .draw()
+        .map_err(err)?;
+    mag.draw_series(LineSeries::new(
+        rows.iter().map(|r| (r.0, r.1)),
+        PATH.stroke_width(2),
+    ))
+    .map_err(err)?
+    .label("|L_f(jω)|");
+    mag.draw_series(LineSeries::new([(lo, 0.0), (hi, 0.0)], BLACK.mix(0.5)))
+        .map_err(err)?;
+    mag.draw_series([Circle::new((wc, 0.0), 5, HEADING.filled())])
+        .map_err(err)?;
+    mag.draw_series([Text::new(
+        format!("ω_c = {wc:.3} rad/s"),
+        (wc * 1.15, 0.0),
+        ("sans-serif", 14),
+    )])
+    .map_err(err)?;
+    Ok(())
+}
+
+/// ∠L_f in degrees over [lo, hi], the −180° line and the phase margin at the crossover ω_c.
+fn phase_chart(
+    area: &Area,
+    rows: &[BodeRow],
+    (lo, hi): (f64, f64),
+    wc: f64,
+    margin: f64,
+) -> Result<(), String> {
+    let mut phase = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d((lo..hi).log_scale(), bode_range(rows, |r| r.2, -180.0))
+        .map_err(err)?;
+    phase
+        .configure_mesh()
+        .x_desc("ω (rad/s)")
+        .y_desc("∠L_f (deg)")
+        .draw()
+        .map_err(err)?;
+    phase
+        .draw_series(LineSeries::new(
+            rows.iter().map(|r| (r.0, r.2)),
+            PATH.stroke_width(2),
+        ))
+        .map_err(err)?;
+    phase
+        .draw_series(LineSeries::new(
+            [(lo, -180.0), (hi, -180.0)],
+            BLACK.mix(0.5),
+        ))
+        .map_err(err)?;
+    let at = margin - 180.0;
+    phase
+        .draw_series(LineSeries::new(
+            [(wc, -180.0), (wc, at)],
+            HEADING.stroke_width(3),
+        ))
+        .map_err(err)?;
+    phase
+        .draw_series([Text::new(
+            format!("phase margin {margin:.1}°"),
+            (wc * 1.15, 0.5 * (at - 180.0)),
+            ("sans-serif", 14),
+        )])
+        .map_err(err)?;
+    Ok(())
 }
