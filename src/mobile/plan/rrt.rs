@@ -93,6 +93,16 @@ impl Tree<'_> {
         dx * dx + dy * dy + dt * dt + dv * dv
     }
 
+    /// The node nearest to a (scaled) state.
+    fn nearest(&self, scaled: &[f64; 4]) -> usize {
+        (0..self.nodes.len())
+            .min_by(|&i, &j| {
+                Tree::distance2(&self.scaled[i], scaled)
+                    .total_cmp(&Tree::distance2(&self.scaled[j], scaled))
+            })
+            .unwrap_or(0)
+    }
+
     fn add(&mut self, state: State, parent: usize, edge: Option<Edge>) -> usize {
         let cost = edge.map_or(0.0, |e| self.nodes[parent].cost + e.cost);
         let id = self.nodes.len();
@@ -257,7 +267,6 @@ pub fn search(p: &Problem) -> Search {
     };
     tree.add(p.start, NONE, None);
     let goal_scaled = tree.scale(&p.goal);
-    let b = p.world.bounds;
     let sign = p.start[3].signum();
     let (v_lo, v_hi) = (p.limits.v_min.max(0.1 * p.limits.v_max), p.limits.v_max);
     tree.try_goal(0);
@@ -271,34 +280,10 @@ pub fn search(p: &Problem) -> Search {
             }
             continue;
         }
-        let mut state = [
-            b[0] + draw[0] * (b[1] - b[0]),
-            b[2] + draw[1] * (b[3] - b[2]),
-            PI * (2.0 * draw[2] - 1.0),
-            sign * (v_lo + draw[3] * (v_hi - v_lo)),
-        ];
-        if draw[4] < 2.0 * GOAL_BIAS {
-            // A state on the goal's approach: behind the goal along its heading (a twentieth to
-            // a fifth of the workspace), the heading and speed near the goal's.
-            let g = p.goal;
-            let back = APPROACH * (b[1] - b[0]).max(b[3] - b[2]) * (0.25 + 0.75 * draw[0]);
-            let side = 0.3 * back * (2.0 * draw[1] - 1.0);
-            let (sn, cs) = g[2].sin_cos();
-            state = [
-                g[0] - sign * back * cs - side * sn,
-                g[1] - sign * back * sn + side * cs,
-                g[2] + 0.5 * HEADING_SPREAD * (2.0 * draw[2] - 1.0),
-                (g[3] * (0.7 + 0.6 * draw[3])).clamp(-v_hi, v_hi),
-            ];
-        }
+        let mut state = sample(p, &draw, sign, (v_lo, v_hi));
         let mut scaled = tree.scale(&state);
         // Steps no longer than STEP in the plane from the nearest node.
-        let nearest = (0..tree.nodes.len())
-            .min_by(|&i, &j| {
-                Tree::distance2(&tree.scaled[i], &scaled)
-                    .total_cmp(&Tree::distance2(&tree.scaled[j], &scaled))
-            })
-            .unwrap_or(0);
+        let nearest = tree.nearest(&scaled);
         let from = tree.scaled[nearest];
         let at = tree.nodes[nearest].state;
         let planar = (scaled[0] - from[0]).hypot(scaled[1] - from[1]);
@@ -307,25 +292,9 @@ pub fn search(p: &Problem) -> Search {
             state[0] = at[0] + k * (state[0] - at[0]);
             state[1] = at[1] + k * (state[1] - at[1]);
         }
-        // Half of the samples are moved into the nearest node's reachable cone: the point at
-        // the same distance along a circular arc of at most 0.6 times the largest curvature,
-        // turned toward the sample, with the arc's heading there (± a quarter of
-        // HEADING_SPREAD).
+        // Half of the uniform samples are moved into the nearest node's reachable cone.
         if draw[5] < 0.5 && draw[4] >= 2.0 * GOAL_BIAS {
-            let (dx, dy) = (state[0] - at[0], state[1] - at[1]);
-            let d = dx.hypot(dy);
-            let kappa = match p.vehicle {
-                Vehicle::Bicycle { l } => p.limits.turn_max.tan() / l,
-                Vehicle::Unicycle => p.limits.turn_max / at[3].abs().max(1e-9),
-            };
-            let cone = (0.3 * d * kappa).min(0.6);
-            let toward = (sign * dy).atan2(sign * dx) - at[2];
-            let delta = ((toward + PI).rem_euclid(2.0 * PI) - PI).clamp(-cone, cone);
-            let (sn, cs) = (at[2] + delta).sin_cos();
-            state[0] = at[0] + sign * d * cs;
-            state[1] = at[1] + sign * d * sn;
-            state[2] = at[2] + 2.0 * delta + HEADING_SPREAD * 0.25 * (2.0 * draw[2] - 1.0);
-            state[2] = (state[2] + PI).rem_euclid(2.0 * PI) - PI;
+            into_cone(p, &mut state, &at, sign, draw[2]);
         }
         scaled = tree.scale(&state);
         if !p.world.free(state[0], state[1]) {
@@ -344,4 +313,50 @@ pub fn search(p: &Problem) -> Search {
         iterations: p.iterations,
         steered: tree.steered,
     }
+}
+
+/// A random state from the draws: uniform in the bounds, headings and speeds (|v| in
+/// [v_lo, v_hi], the start's sign), or, for a draw below twice the goal bias, on the goal's
+/// approach: behind the goal along its heading (a twentieth to a fifth of the workspace), the
+/// heading and speed near the goal's.
+fn sample(p: &Problem, draw: &[f64; 6], sign: f64, (v_lo, v_hi): (f64, f64)) -> State {
+    let b = p.world.bounds;
+    if draw[4] < 2.0 * GOAL_BIAS {
+        let g = p.goal;
+        let back = APPROACH * (b[1] - b[0]).max(b[3] - b[2]) * (0.25 + 0.75 * draw[0]);
+        let side = 0.3 * back * (2.0 * draw[1] - 1.0);
+        let (sn, cs) = g[2].sin_cos();
+        return [
+            g[0] - sign * back * cs - side * sn,
+            g[1] - sign * back * sn + side * cs,
+            g[2] + 0.5 * HEADING_SPREAD * (2.0 * draw[2] - 1.0),
+            (g[3] * (0.7 + 0.6 * draw[3])).clamp(-v_hi, v_hi),
+        ];
+    }
+    [
+        b[0] + draw[0] * (b[1] - b[0]),
+        b[2] + draw[1] * (b[3] - b[2]),
+        PI * (2.0 * draw[2] - 1.0),
+        sign * (v_lo + draw[3] * (v_hi - v_lo)),
+    ]
+}
+
+/// Moves a sample into the reachable cone of the node at state `at`: the point at the same
+/// distance along a circular arc of at most 0.6 times the largest curvature, turned toward the
+/// sample, with the arc's heading there (± a quarter of HEADING_SPREAD, from the draw `spread`).
+fn into_cone(p: &Problem, state: &mut State, at: &State, sign: f64, spread: f64) {
+    let (dx, dy) = (state[0] - at[0], state[1] - at[1]);
+    let d = dx.hypot(dy);
+    let kappa = match p.vehicle {
+        Vehicle::Bicycle { l } => p.limits.turn_max.tan() / l,
+        Vehicle::Unicycle => p.limits.turn_max / at[3].abs().max(1e-9),
+    };
+    let cone = (0.3 * d * kappa).min(0.6);
+    let toward = (sign * dy).atan2(sign * dx) - at[2];
+    let delta = ((toward + PI).rem_euclid(2.0 * PI) - PI).clamp(-cone, cone);
+    let (sn, cs) = (at[2] + delta).sin_cos();
+    state[0] = at[0] + sign * d * cs;
+    state[1] = at[1] + sign * d * sn;
+    state[2] = at[2] + 2.0 * delta + HEADING_SPREAD * 0.25 * (2.0 * spread - 1.0);
+    state[2] = (state[2] + PI).rem_euclid(2.0 * PI) - PI;
 }
