@@ -152,57 +152,7 @@ impl Dynamics {
         let qd: Vec<Rc<Poly>> = robot.qd().into_iter().map(|s| var(s, &mut nf)).collect();
         let qdd: Vec<Rc<Poly>> = robot.qdd().into_iter().map(|s| var(s, &mut nf)).collect();
         let c: Vec<Vec<Poly>> = if self.options.coriolis {
-            // d[k][i][j] = ∂b_ij/∂q_k, symmetric in i, j (zero for a floating base's velocities).
-            let d: Vec<Vec<Vec<Poly>>> = robot
-                .velocity_coordinates()
-                .into_iter()
-                .map(|qk| {
-                    (0..n)
-                        .map(|i| {
-                            (0..n)
-                                .map(|j| match qk {
-                                    Some(qk) => nf.diff(&b[i.min(j)][i.max(j)], qk),
-                                    None => Poly::zero(),
-                                })
-                                .collect()
-                        })
-                        .collect()
-                })
-                .collect();
-            // A floating base's Euler terms (`floating.rs`).
-            let euler: Option<Vec<Vec<Rc<Poly>>>> = robot.floating.as_ref().map(|_| {
-                let be: Vec<Vec<Expr>> = b
-                    .iter()
-                    .map(|r| r.iter().map(|p| p.to_expr()).collect())
-                    .collect();
-                let v: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
-                floating::base_euler_terms(&be, &v)
-                    .into_iter()
-                    .map(|r| r.into_iter().map(|e| nf.poly(e)).collect())
-                    .collect()
-            });
-            let half = Rational::new(1, 2);
-            (0..n)
-                .map(|i| {
-                    (0..n)
-                        .map(|j| {
-                            let mut acc = match &euler {
-                                Some(e) => (*e[i][j]).clone(),
-                                None => Poly::zero(),
-                            };
-                            for k in 0..n {
-                                let work = d[k][i][j].len() + d[j][i][k].len() + d[i][j][k].len();
-                                if !nf.charge(work as u64) {
-                                    break;
-                                }
-                                let gamma = d[k][i][j].add(&d[j][i][k]).sub(&d[i][j][k]);
-                                acc = acc.add(&gamma.mul(&qd[k]).scale(&half));
-                            }
-                            acc
-                        })
-                        .collect()
-                })
-                .collect()
+            christoffel(robot, &b, &qd, &mut nf)
         } else {
             vec![vec![Poly::zero(); n]; n]
         };
@@ -236,6 +186,68 @@ impl Dynamics {
             options: self.options,
         })
     }
+}
+
+/// C in normal form from B's: c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k, plus a
+/// floating base's Euler terms; each Christoffel symbol charged to the normalizer's budget.
+fn christoffel(
+    robot: &Robot,
+    b: &[Vec<Rc<Poly>>],
+    qd: &[Rc<Poly>],
+    nf: &mut Normalizer,
+) -> Vec<Vec<Poly>> {
+    let n = b.len();
+    // d[k][i][j] = ∂b_ij/∂q_k, symmetric in i, j (zero for a floating base's velocities).
+    let d: Vec<Vec<Vec<Poly>>> = robot
+        .velocity_coordinates()
+        .into_iter()
+        .map(|qk| {
+            (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| match qk {
+                            Some(qk) => nf.diff(&b[i.min(j)][i.max(j)], qk),
+                            None => Poly::zero(),
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
+    // A floating base's Euler terms (`floating.rs`).
+    let euler: Option<Vec<Vec<Rc<Poly>>>> = robot.floating.as_ref().map(|_| {
+        let be: Vec<Vec<Expr>> = b
+            .iter()
+            .map(|r| r.iter().map(|p| p.to_expr()).collect())
+            .collect();
+        let v: Vec<Expr> = robot.qd().into_iter().map(Expr::symbol).collect();
+        floating::base_euler_terms(&be, &v)
+            .into_iter()
+            .map(|r| r.into_iter().map(|e| nf.poly(e)).collect())
+            .collect()
+    });
+    let half = Rational::new(1, 2);
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let mut acc = match &euler {
+                        Some(e) => (*e[i][j]).clone(),
+                        None => Poly::zero(),
+                    };
+                    for k in 0..n {
+                        let work = d[k][i][j].len() + d[j][i][k].len() + d[i][j][k].len();
+                        if !nf.charge(work as u64) {
+                            break;
+                        }
+                        let gamma = d[k][i][j].add(&d[j][i][k]).sub(&d[i][j][k]);
+                        acc = acc.add(&gamma.mul(&qd[k]).scale(&half));
+                    }
+                    acc
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// An expansion into normal form that passed its budget.
