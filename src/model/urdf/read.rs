@@ -364,36 +364,7 @@ impl<'s> Reader<'s> {
         let at = node.range().start;
         let name = self.required(node, "name", "joint")?.to_string();
         let key = format!("joint[{name}]");
-        let type_attr = node.attribute_node("type");
-        let written = self.required(node, "type", &key)?;
-        let type_at = type_attr.map_or(at, |a| a.range_value().start);
-        let kind = match written {
-            "revolute" => Kind::Revolute,
-            "continuous" => Kind::Continuous,
-            "prismatic" => Kind::Prismatic,
-            "fixed" => Kind::Fixed,
-            "floating" => Kind::Floating,
-            "planar" => {
-                return Err(self.error(
-                    type_at,
-                    &format!("{key}.type"),
-                    ModelErrorKind::Unsupported {
-                        what: format!("a `{written}` joint"),
-                    },
-                ))
-            }
-            other => {
-                return Err(self.error(
-                    type_at,
-                    &format!("{key}.type"),
-                    ModelErrorKind::UnknownChoice {
-                        what: "joint type",
-                        found: other.to_string(),
-                        expected: JOINT_TYPES,
-                    },
-                ))
-            }
-        };
+        let kind = self.joint_kind(node, &key, at)?;
         let link_of = |tag: &str| -> Result<(String, usize), ModelError> {
             let n = Self::child(node, tag).ok_or_else(|| {
                 self.error(
@@ -410,22 +381,7 @@ impl<'s> Reader<'s> {
         let (parent, parent_at) = link_of("parent")?;
         let (child, child_at) = link_of("child")?;
         let origin = self.origin(Self::child(node, "origin"), &format!("{key}.origin"))?;
-        let axis_key = format!("{key}.axis.xyz");
-        let axis_node = Self::child(node, "axis");
-        let raw = match axis_node {
-            Some(n) => {
-                self.numbers::<3>(n, "xyz", &axis_key, Some([1, 0, 0].map(Rational::int)))?
-            }
-            None => [1, 0, 0].map(Rational::int),
-        };
-        let axis_frame = match unit(&raw.map(Expr::num)) {
-            Some(a) => z_to_axis(&a),
-            None if matches!(kind, Kind::Fixed | Kind::Floating) => crate::spatial::identity3(),
-            None => {
-                let at = axis_node.map_or(at, |n| n.range().start);
-                return Err(self.error(at, &axis_key, "the joint axis is the zero vector"));
-            }
-        };
+        let axis_frame = self.axis_frame(node, &key, kind, at)?;
         let friction = match Self::child(node, "dynamics") {
             Some(d) if matches!(kind, Kind::Revolute | Kind::Continuous | Kind::Prismatic) => {
                 self.friction(d, &format!("{key}.dynamics"))?
@@ -456,6 +412,67 @@ impl<'s> Reader<'s> {
             friction,
             mimic,
         })
+    }
+
+    /// The joint's `type` (a planar joint is not supported).
+    fn joint_kind(&self, node: Node, key: &str, at: usize) -> Result<Kind, ModelError> {
+        let type_attr = node.attribute_node("type");
+        let written = self.required(node, "type", key)?;
+        let type_at = type_attr.map_or(at, |a| a.range_value().start);
+        Ok(match written {
+            "revolute" => Kind::Revolute,
+            "continuous" => Kind::Continuous,
+            "prismatic" => Kind::Prismatic,
+            "fixed" => Kind::Fixed,
+            "floating" => Kind::Floating,
+            "planar" => {
+                return Err(self.error(
+                    type_at,
+                    &format!("{key}.type"),
+                    ModelErrorKind::Unsupported {
+                        what: format!("a `{written}` joint"),
+                    },
+                ))
+            }
+            other => {
+                return Err(self.error(
+                    type_at,
+                    &format!("{key}.type"),
+                    ModelErrorKind::UnknownChoice {
+                        what: "joint type",
+                        found: other.to_string(),
+                        expected: JOINT_TYPES,
+                    },
+                ))
+            }
+        })
+    }
+
+    /// The rotation that takes z to the joint's unit `<axis xyz>` (default x); any for a fixed
+    /// or floating joint without an axis.
+    fn axis_frame(
+        &self,
+        node: Node,
+        key: &str,
+        kind: Kind,
+        at: usize,
+    ) -> Result<M3<Expr>, ModelError> {
+        let axis_key = format!("{key}.axis.xyz");
+        let axis_node = Self::child(node, "axis");
+        let raw = match axis_node {
+            Some(n) => {
+                self.numbers::<3>(n, "xyz", &axis_key, Some([1, 0, 0].map(Rational::int)))?
+            }
+            None => [1, 0, 0].map(Rational::int),
+        };
+        match unit(&raw.map(Expr::num)) {
+            Some(a) => Ok(z_to_axis(&a)),
+            None if matches!(kind, Kind::Fixed | Kind::Floating) => Ok(crate::spatial::identity3()),
+            None => {
+                let at = axis_node.map_or(at, |n| n.range().start);
+                Err(self.error(at, &axis_key, "the joint axis is the zero vector"))
+            }
+        }
     }
 
     /// `<mimic>`: the followed joint's name, the multiplier (default 1) and the offset (default 0).
