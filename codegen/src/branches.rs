@@ -60,64 +60,18 @@ pub(crate) fn split(
     branches: &[Vec<Input>],
     sig: &Signature,
 ) -> Result<Split, Vec<TokenStream>> {
-    let branch_of: HashMap<(&str, usize), usize> = branches
-        .iter()
-        .enumerate()
-        .flat_map(|(k, b)| {
-            b.iter().filter_map(move |i| match i {
-                Input::Entry(name, e) => Some(((*name, *e), k)),
-                _ => None,
-            })
-        })
-        .collect();
-    let mut parts_of: HashMap<String, Parts> = HashMap::new();
-    let mut owner: Vec<Option<usize>> = Vec::with_capacity(body.len());
-    let mut defined_by: Vec<Vec<String>> = Vec::with_capacity(body.len());
-    for s in &body {
-        let scanned = scan(s, sig, &branch_of, &parts_of);
-        // A binding of lanes stays in the calling body; its names carry their own parts.
-        let lanes = scanned.defined.len() > 1;
-        owner.push(match scanned.parts.iter().collect::<Vec<_>>()[..] {
-            [&k] if k != SHARED && !lanes => Some(k),
-            _ => None,
-        });
-        defined_by.push(scanned.defined.iter().map(|(n, _)| n.clone()).collect());
-        parts_of.extend(scanned.defined);
-    }
+    let (owner, defined_by) = owners(&body, branches, sig);
     if owner.iter().all(Option::is_none) {
         return Err(body);
     }
-    let defining: HashMap<&str, usize> = defined_by
-        .iter()
-        .enumerate()
-        .flat_map(|(i, names)| names.iter().map(move |n| (n.as_str(), i)))
-        .collect();
-    // Names a helper defines that the calling body reads (in order of definition), and names the
-    // calling body defines that a helper reads.
-    let mut exports: Vec<Vec<String>> = vec![Vec::new(); branches.len()];
-    let mut imports: Vec<Vec<String>> = vec![Vec::new(); branches.len()];
-    let mut uses_export = vec![false; body.len()];
-    for (i, s) in body.iter().enumerate() {
-        for n in names_used(s, sig.prefix) {
-            let Some(&d) = defining.get(n.as_str()) else {
-                continue;
-            };
-            match (owner[d], owner[i]) {
-                (Some(k), None) => {
-                    push_once(&mut exports[k], n);
-                    uses_export[i] = true;
-                }
-                (None, Some(k)) => push_once(&mut imports[k], n),
-                (None, None) => uses_export[i] |= uses_export[d],
-                (Some(_), Some(_)) => {}
-            }
-        }
-    }
-    for n in names_used(build, sig.prefix) {
-        if let Some(k) = defining.get(n.as_str()).and_then(|&d| owner[d]) {
-            push_once(&mut exports[k], n);
-        }
-    }
+    let (exports, imports, uses_export) = crossings(
+        &body,
+        build,
+        &owner,
+        &defined_by,
+        branches.len(),
+        sig.prefix,
+    );
     let mut helpers = Vec::new();
     let mut calls = Vec::new();
     for (k, (exports, imports)) in exports.iter().zip(&imports).enumerate() {
@@ -150,6 +104,83 @@ pub(crate) fn split(
         body: before,
         helpers,
     })
+}
+
+/// Each statement's branch (`None`: the calling body's) and the names it defines.
+fn owners(
+    body: &[TokenStream],
+    branches: &[Vec<Input>],
+    sig: &Signature,
+) -> (Vec<Option<usize>>, Vec<Vec<String>>) {
+    let branch_of: HashMap<(&str, usize), usize> = branches
+        .iter()
+        .enumerate()
+        .flat_map(|(k, b)| {
+            b.iter().filter_map(move |i| match i {
+                Input::Entry(name, e) => Some(((*name, *e), k)),
+                _ => None,
+            })
+        })
+        .collect();
+    let mut parts_of: HashMap<String, Parts> = HashMap::new();
+    let mut owner: Vec<Option<usize>> = Vec::with_capacity(body.len());
+    let mut defined_by: Vec<Vec<String>> = Vec::with_capacity(body.len());
+    for s in body {
+        let scanned = scan(s, sig, &branch_of, &parts_of);
+        // A binding of lanes stays in the calling body; its names carry their own parts.
+        let lanes = scanned.defined.len() > 1;
+        owner.push(match scanned.parts.iter().collect::<Vec<_>>()[..] {
+            [&k] if k != SHARED && !lanes => Some(k),
+            _ => None,
+        });
+        defined_by.push(scanned.defined.iter().map(|(n, _)| n.clone()).collect());
+        parts_of.extend(scanned.defined);
+    }
+    (owner, defined_by)
+}
+
+/// The names that cross between the helpers and the calling body: per branch the names its
+/// helper defines that the calling body (or `build`) reads, in order of definition, and the
+/// names the calling body defines that it reads; per statement whether it reads a helper's
+/// value, directly or through another statement (it then goes after the calls).
+fn crossings(
+    body: &[TokenStream],
+    build: &TokenStream,
+    owner: &[Option<usize>],
+    defined_by: &[Vec<String>],
+    branches: usize,
+    prefix: &str,
+) -> (Vec<Vec<String>>, Vec<Vec<String>>, Vec<bool>) {
+    let defining: HashMap<&str, usize> = defined_by
+        .iter()
+        .enumerate()
+        .flat_map(|(i, names)| names.iter().map(move |n| (n.as_str(), i)))
+        .collect();
+    let mut exports: Vec<Vec<String>> = vec![Vec::new(); branches];
+    let mut imports: Vec<Vec<String>> = vec![Vec::new(); branches];
+    let mut uses_export = vec![false; body.len()];
+    for (i, s) in body.iter().enumerate() {
+        for n in names_used(s, prefix) {
+            let Some(&d) = defining.get(n.as_str()) else {
+                continue;
+            };
+            match (owner[d], owner[i]) {
+                (Some(k), None) => {
+                    push_once(&mut exports[k], n);
+                    uses_export[i] = true;
+                }
+                (None, Some(k)) => push_once(&mut imports[k], n),
+                (None, None) => uses_export[i] |= uses_export[d],
+                (Some(_), Some(_)) => {}
+            }
+        }
+    }
+    for n in names_used(build, prefix) {
+        if let Some(k) = defining.get(n.as_str()).and_then(|&d| owner[d]) {
+            push_once(&mut exports[k], n);
+        }
+    }
+    (exports, imports, uses_export)
 }
 
 fn push_once(v: &mut Vec<String>, n: String) {

@@ -138,81 +138,107 @@ pub(crate) fn share_pairs(graph: &Graph, outputs: &[NodeId]) -> (Graph, Vec<Node
         .collect();
     // Products first: their pairs are factors, untouched by the sums' rewriting.
     for products in [true, false] {
-        let is_kind = |op: &Op| {
-            matches!(op, Op::Mul(..)) == products && matches!(op, Op::Mul(..) | Op::Add(..))
-        };
-        let mut count: HashMap<Key, usize> = HashMap::default();
-        let mut holders: HashMap<Key, HashSet<NodeId>> = HashMap::default();
-        for (i, op) in nodes.iter().enumerate() {
-            if need[i] && is_kind(op) {
-                for k in pairs(op) {
-                    *count.entry(k).or_default() += 1;
-                    holders.entry(k).or_default().insert(i);
-                }
-            }
-        }
-        // Candidates by count, ties broken by the key, so the output is deterministic.
-        let mut queue: BTreeMap<(usize, Key), ()> = count
-            .iter()
-            .filter(|(_, c)| **c >= 2)
-            .map(|(k, c)| ((*c, *k), ()))
-            .collect();
-        while let Some(((c, key), ())) = queue.pop_last() {
-            if count.get(&key).copied() != Some(c) || c < 2 {
-                continue;
-            }
-            let (a, b, x, y) = key;
-            let new = nodes.len();
-            nodes.push(if products {
-                Op::Mul(1.0, vec![(a, Power::Int(x)), (b, Power::Int(y))])
-            } else {
-                Op::Add(0.0, vec![(a, 1.0), (b, if x == 1 { -1.0 } else { 1.0 })])
-            });
-            need.push(true);
-            let users: Vec<NodeId> = holders
-                .remove(&key)
-                .unwrap_or_default()
-                .into_iter()
-                .collect();
-            for i in users {
-                // A rewrite replaces a and b by the new node: only the pairs with a, b or the
-                // new node change.
-                let mut before = pairs_with(&nodes[i], Some(a));
-                before.extend(
-                    pairs_with(&nodes[i], Some(b))
-                        .into_iter()
-                        .filter(|k| (k.0, k.1) != (a.min(b), a.max(b))),
-                );
-                if !rewrite(&mut nodes[i], key, new) {
-                    continue;
-                }
-                let after = pairs_with(&nodes[i], Some(new));
-                for k in before {
-                    if let Some(n) = count.get_mut(&k) {
-                        queue.remove(&(*n, k));
-                        *n -= 1;
-                        if let Some(h) = holders.get_mut(&k) {
-                            h.remove(&i);
-                        }
-                        if *n >= 2 {
-                            queue.insert((*n, k), ());
-                        }
-                    }
-                }
-                for k in after {
-                    let n = count.entry(k).or_default();
-                    queue.remove(&(*n, k));
-                    *n += 1;
-                    holders.entry(k).or_default().insert(i);
-                    if *n >= 2 {
-                        queue.insert((*n, k), ());
-                    }
-                }
-            }
-            count.remove(&key);
-        }
+        share_kind(&mut nodes, &mut need, products);
     }
     reorder(&nodes, outputs)
+}
+
+/// One kind of pair (products' factors or sums' terms) shared, most used first, while a pair
+/// occurs in two nodes or more.
+fn share_kind(nodes: &mut Vec<Op>, need: &mut Vec<bool>, products: bool) {
+    let is_kind =
+        |op: &Op| matches!(op, Op::Mul(..)) == products && matches!(op, Op::Mul(..) | Op::Add(..));
+    let mut count: HashMap<Key, usize> = HashMap::default();
+    let mut holders: HashMap<Key, HashSet<NodeId>> = HashMap::default();
+    for (i, op) in nodes.iter().enumerate() {
+        if need[i] && is_kind(op) {
+            for k in pairs(op) {
+                *count.entry(k).or_default() += 1;
+                holders.entry(k).or_default().insert(i);
+            }
+        }
+    }
+    // Candidates by count, ties broken by the key, so the output is deterministic.
+    let mut queue: BTreeMap<(usize, Key), ()> = count
+        .iter()
+        .filter(|(_, c)| **c >= 2)
+        .map(|(k, c)| ((*c, *k), ()))
+        .collect();
+    while let Some(((c, key), ())) = queue.pop_last() {
+        if count.get(&key).copied() != Some(c) || c < 2 {
+            continue;
+        }
+        let (a, b, x, y) = key;
+        let new = nodes.len();
+        nodes.push(if products {
+            Op::Mul(1.0, vec![(a, Power::Int(x)), (b, Power::Int(y))])
+        } else {
+            Op::Add(0.0, vec![(a, 1.0), (b, if x == 1 { -1.0 } else { 1.0 })])
+        });
+        need.push(true);
+        let users: Vec<NodeId> = holders
+            .remove(&key)
+            .unwrap_or_default()
+            .into_iter()
+            .collect();
+        for i in users {
+            recount(
+                &mut nodes[i],
+                i,
+                (key, new),
+                &mut count,
+                &mut holders,
+                &mut queue,
+            );
+        }
+        count.remove(&key);
+    }
+}
+
+/// Node `i` rewritten with the new node `new` for the pair `key`, and the counts, holders and
+/// queue of the pairs it changes updated.
+fn recount(
+    node: &mut Op,
+    i: NodeId,
+    (key, new): (Key, NodeId),
+    count: &mut HashMap<Key, usize>,
+    holders: &mut HashMap<Key, HashSet<NodeId>>,
+    queue: &mut BTreeMap<(usize, Key), ()>,
+) {
+    let (a, b, _, _) = key;
+    // A rewrite replaces a and b by the new node: only the pairs with a, b or the
+    // new node change.
+    let mut before = pairs_with(node, Some(a));
+    before.extend(
+        pairs_with(node, Some(b))
+            .into_iter()
+            .filter(|k| (k.0, k.1) != (a.min(b), a.max(b))),
+    );
+    if !rewrite(node, key, new) {
+        return;
+    }
+    let after = pairs_with(node, Some(new));
+    for k in before {
+        if let Some(n) = count.get_mut(&k) {
+            queue.remove(&(*n, k));
+            *n -= 1;
+            if let Some(h) = holders.get_mut(&k) {
+                h.remove(&i);
+            }
+            if *n >= 2 {
+                queue.insert((*n, k), ());
+            }
+        }
+    }
+    for k in after {
+        let n = count.entry(k).or_default();
+        queue.remove(&(*n, k));
+        *n += 1;
+        holders.entry(k).or_default().insert(i);
+        if *n >= 2 {
+            queue.insert((*n, k), ());
+        }
+    }
 }
 
 fn children(op: &Op) -> Vec<NodeId> {
