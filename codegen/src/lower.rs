@@ -147,17 +147,7 @@ fn batch_trig(
     for group in angles.chunks(4) {
         let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
         for &(a, input) in group {
-            let (s, c) = trig[&a];
-            let (sn, cn) = (
-                format_ident!("{}s{}", prefix, a),
-                format_ident!("{}c{}", prefix, a),
-            );
-            if let Some(s) = s {
-                tok[s] = Some(quote!(#sn));
-            }
-            if let Some(c) = c {
-                tok[c] = Some(quote!(#cn));
-            }
+            let (sn, cn) = sin_cos_names(a, trig[&a], prefix, tok);
             stats.trig += 1;
             sines.push(quote!(#sn));
             cosines.push(quote!(#cn));
@@ -292,6 +282,17 @@ fn sin_cos(
     tok: &mut [Option<TokenStream>],
 ) -> TokenStream {
     let arg = tok[a].clone().expect("children come first");
+    let (sn, cn) = sin_cos_names(a, (s, c), prefix, tok);
+    quote!(let (#sn, #cn) = Self::__sin_cos(#arg);)
+}
+
+/// The names of the sine and cosine of angle node `a`, given to its sine and cosine nodes.
+fn sin_cos_names(
+    a: NodeId,
+    (s, c): (Option<NodeId>, Option<NodeId>),
+    prefix: &str,
+    tok: &mut [Option<TokenStream>],
+) -> (proc_macro2::Ident, proc_macro2::Ident) {
     let (sn, cn) = (
         format_ident!("{}s{}", prefix, a),
         format_ident!("{}c{}", prefix, a),
@@ -302,7 +303,7 @@ fn sin_cos(
     if let Some(c) = c {
         tok[c] = Some(quote!(#cn));
     }
-    quote!(let (#sn, #cn) = Self::__sin_cos(#arg);)
+    (sn, cn)
 }
 
 /// A long sum in chunks, each a `let` of its own: a flat chain of thousands of `+` overflows
