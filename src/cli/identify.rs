@@ -58,30 +58,7 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
         .map_err(super::identify_error)?;
     let estimate =
         least_squares(&y, &samples.tau, args.weighted).map_err(|e| format!("{name}: {e}"))?;
-    let mut obj = Map::new();
-    obj.insert("dof".into(), json!(robot.dof()));
-    obj.insert("joints".into(), json!(robot.joint_names()));
-    obj.insert("samples".into(), json!(samples.t.len()));
-    obj.insert(
-        "method".into(),
-        json!(if args.weighted {
-            "weighted least squares"
-        } else {
-            "ordinary least squares"
-        }),
-    );
-    obj.insert(
-        "rates".into(),
-        json!(samples.estimated.unwrap_or("read from the file")),
-    );
-    obj.insert("Pi".into(), json!(estimate.pi));
-    obj.insert("Pi_names".into(), json!(linear.names));
-    obj.insert("Pi_std".into(), json!(estimate.pi_std));
-    obj.insert("residual_rms".into(), json!(estimate.residual_rms));
-    obj.insert("condition_number".into(), json!(estimate.condition_number));
-    if let Some(w) = &estimate.weights {
-        obj.insert("weights".into(), json!(w));
-    }
+    let mut obj = estimate_json(&robot, &samples, &linear, &estimate, args.weighted);
     let mut written = None;
     if args.consistent || args.output.is_some() {
         let fit = crate::identify::consistent_fit(
@@ -126,6 +103,42 @@ pub fn run(args: &IdentifyArgs) -> Result<String, String> {
             .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
     }
     Ok(text)
+}
+
+/// The least-squares estimate as JSON: the robot's size, the samples, the method, Π with its
+/// names and standard deviations, the residual and the condition number.
+fn estimate_json(
+    robot: &crate::model::Robot,
+    samples: &crate::identify::data::Samples,
+    linear: &LinearModel,
+    estimate: &crate::identify::Estimate,
+    weighted: bool,
+) -> Map<String, Value> {
+    let mut obj = Map::new();
+    obj.insert("dof".into(), json!(robot.dof()));
+    obj.insert("joints".into(), json!(robot.joint_names()));
+    obj.insert("samples".into(), json!(samples.t.len()));
+    obj.insert(
+        "method".into(),
+        json!(if weighted {
+            "weighted least squares"
+        } else {
+            "ordinary least squares"
+        }),
+    );
+    obj.insert(
+        "rates".into(),
+        json!(samples.estimated.unwrap_or("read from the file")),
+    );
+    obj.insert("Pi".into(), json!(estimate.pi));
+    obj.insert("Pi_names".into(), json!(linear.names));
+    obj.insert("Pi_std".into(), json!(estimate.pi_std));
+    obj.insert("residual_rms".into(), json!(estimate.residual_rms));
+    obj.insert("condition_number".into(), json!(estimate.condition_number));
+    if let Some(w) = &estimate.weights {
+        obj.insert("weights".into(), json!(w));
+    }
+    obj
 }
 
 /// The robot file `path` with the bodies' values written in (TOML only).

@@ -131,6 +131,24 @@ impl From<&str> for ModelErrorKind {
     }
 }
 
+/// `, did you mean `s`?` for a suggestion, nothing without one.
+fn did_you_mean(suggestion: &Option<String>) -> String {
+    suggestion
+        .as_ref()
+        .map_or(String::new(), |s| format!(", did you mean `{s}`?"))
+}
+
+/// `a`, `` `a` or `b` ``, `` `a`, `b` or `c` ``.
+fn one_of(words: &[&str]) -> String {
+    let words: Vec<String> = words.iter().map(|w| format!("`{w}`")).collect();
+    let (last, rest) = words.split_last().expect("a choice");
+    if rest.is_empty() {
+        last.clone()
+    } else {
+        format!("{} or {last}", rest.join(", "))
+    }
+}
+
 impl fmt::Display for ModelErrorKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use ModelErrorKind::*;
@@ -138,23 +156,13 @@ impl fmt::Display for ModelErrorKind {
             Unreadable { reason } => write!(f, "cannot read the file: {reason}"),
             NotToml { reason } => write!(f, "not a valid TOML file: {reason}"),
             NotXml { reason } => write!(f, "not a valid XML file: {reason}"),
-            UnknownLink {
-                name,
-                suggestion: None,
-            } => write!(f, "no link is named `{name}`"),
-            UnknownLink {
-                name,
-                suggestion: Some(s),
-            } => write!(f, "no link is named `{name}`, did you mean `{s}`?"),
+            UnknownLink { name, suggestion } => {
+                write!(f, "no link is named `{name}`{}", did_you_mean(suggestion))
+            }
             Unsupported { what } => write!(f, "{what} is not supported"),
-            UnknownKey {
-                key,
-                suggestion: None,
-            } => write!(f, "unknown key `{key}`"),
-            UnknownKey {
-                key,
-                suggestion: Some(s),
-            } => write!(f, "unknown key `{key}`, did you mean `{s}`?"),
+            UnknownKey { key, suggestion } => {
+                write!(f, "unknown key `{key}`{}", did_you_mean(suggestion))
+            }
             MissingKey { key } => write!(f, "missing required key `{key}`"),
             WrongType { expected, found } => {
                 write!(f, "wrong type: expected {expected}, found {found}")
@@ -165,20 +173,12 @@ impl fmt::Display for ModelErrorKind {
                 what,
                 found,
                 expected,
-            } => {
-                let words: Vec<String> = expected.iter().map(|w| format!("`{w}`")).collect();
-                let (last, rest) = words.split_last().expect("a choice");
-                let expected = if rest.is_empty() {
-                    last.clone()
-                } else {
-                    format!("{} or {last}", rest.join(", "))
-                };
-                write!(
-                    f,
-                    "unknown {what} `{}`; expected {expected}",
-                    excerpt(found)
-                )
-            }
+            } => write!(
+                f,
+                "unknown {what} `{}`; expected {}",
+                excerpt(found),
+                one_of(expected)
+            ),
             Negative { what } => write!(f, "negative {what}"),
             InertiaNotSemidefinite => f.write_str("inertia is not positive semidefinite"),
             InertiaNotSymmetric {
@@ -190,14 +190,11 @@ impl fmt::Display for ModelErrorKind {
                 f,
                 "inertia is not symmetric: [{row}][{column}] = {upper} but [{column}][{row}] = {lower}"
             ),
-            UnknownJoint {
-                name,
-                suggestion: None,
-            } => write!(f, "no earlier joint is named `{name}`"),
-            UnknownJoint {
-                name,
-                suggestion: Some(s),
-            } => write!(f, "no earlier joint is named `{name}`, did you mean `{s}`?"),
+            UnknownJoint { name, suggestion } => write!(
+                f,
+                "no earlier joint is named `{name}`{}",
+                did_you_mean(suggestion)
+            ),
             ParentNotBefore { name, joint } => write!(
                 f,
                 "`{name}` is joint[{joint}], not before this one: a parent comes before its children"
