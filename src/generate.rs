@@ -19,9 +19,11 @@ mod floating;
 mod lanes;
 mod methods;
 mod outputs;
+mod signatures;
 mod spec;
 
 pub(crate) use builder::Builder;
+pub use signatures::stand_in;
 
 /// `pr_arm` → `PrArm` (`Robot` first when the name does not start with a letter).
 pub fn struct_name(robot_name: &str) -> String {

@@ -16,6 +16,7 @@
 mod whole_body;
 
 use super::methods;
+use super::signatures::args;
 use super::spec::{lower_all, Planned, Spec};
 use super::{cheapest, symbols, Builder, Candidate, GenerateError, PI};
 use crate::dynamics::base::{LinearModel, Parameterisation};
@@ -334,7 +335,7 @@ fn table(
         Function {
             name: "gravity".into(),
             doc: "The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold\nthe robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).".into(),
-            args: vec!["q"],
+            args: args("gravity"),
             output: Output::Vector(gravity),
             private: false,
             lanes: gravity_lanes,
@@ -343,7 +344,7 @@ fn table(
         Function {
             name: "inverse_dynamics".into(),
             doc: "τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)\nthen the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).".into(),
-            args: vec!["q", "qd", "qdd"],
+            args: args("inverse_dynamics"),
             output: Output::Vector(tau),
             private: false,
             lanes: tau_lanes,
@@ -361,7 +362,7 @@ fn table(
         Function {
             name: "coriolis_vector".into(),
             doc: "The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no\ngravity or friction).".into(),
-            args: vec!["q", "qd"],
+            args: args("coriolis_vector"),
             output: Output::Vector(coriolis_times_qd),
             private: false,
             lanes: coriolis_lanes,
@@ -466,7 +467,7 @@ fn mass_matrix_in_lanes(
     (LANE_ALLOWANCE.1 * cost <= LANE_ALLOWANCE.0 * scalar).then(|| Function {
         name: "mass_matrix".into(),
         doc: MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
-        args: vec!["q"],
+        args: args("mass_matrix"),
         output: Output::Matrix {
             rows: nv,
             cols: nv,
@@ -496,56 +497,56 @@ fn specs(
         Spec::rows(
             "mass_matrix",
             MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
-            vec!["q"],
+            args("mass_matrix"),
             chosen_mass_matrix,
         )
         .symmetric(),
         Spec::rows(
             "regressor",
             format!("The regressor Y(q, v, v̇), {nv} × {p}, with τ = Y·Π for the base parameters Π\n({}).", linear.names.join(", ")),
-            vec!["q", "qd", "qdd"],
+            args("regressor"),
             &linear.regressor,
         ),
         Spec::vector(
             "base_parameters",
             format!("The {p} base parameters Π, so that regressor(q, v, v̇)·Π = inverse_dynamics(q, v, v̇)."),
-            vec![],
+            args("base_parameters"),
             pi,
         ),
         Spec::rows(
             "regressor_slotine_li",
             format!("The Slotine–Li regressor Y_r(q, v, v_r, v̇_r), {nv} × {p}, with Y_r·Π = B(q)v̇_r + C(q, v)v_r + g(q) + friction(v)\nfor the base parameters Π of `regressor`, C = C_J + C_B the one with Ḃ − 2C skew (the joints' Christoffel\nsymbols and the base's Euler terms, `dynamics::floating`), so that the adaptive law τ = Y_r·Π̂ − K_D s,\ndΠ̂/dt = −Γ Y_rᵀ s with s = v − v_r is stable. Y_r(q, v, v, v̇) = Y(q, v, v̇)."),
-            vec!["q", "qd", "qd_r", "qdd_r"],
+            args("regressor_slotine_li"),
             &crate::dynamics::slotine_li::slotine_li_regressor(robot, linear, Options::default()),
         ),
         Spec::vector(
             "kinetic_energy_regressor",
             format!("The kinetic energy's regressor y_T(q, v) ({p} entries): T = y_T·Π = ½ vᵀB(q)v for the base parameters Π of\n`regressor` (energy-based identification: the power balance needs no accelerations)."),
-            vec!["q", "qd"],
+            args("kinetic_energy_regressor"),
             kinetic_energy_regressor(robot, linear),
         ),
         Spec::vector(
             "potential_energy_regressor",
             format!("The potential energy's regressor y_U(q) ({p} entries): U = y_U·Π + U₀ for the base parameters Π of\n`regressor`; the constant U₀ holds the standard parameters that the model does not see, so only\ndifferences of U are given."),
-            vec!["q"],
+            args("potential_energy_regressor"),
             potential_energy_regressor(robot, linear),
         ),
         Spec::rows(
             "center_of_mass",
             "The centre of mass of the whole robot in the world frame (3 × 1).".into(),
-            vec!["q"],
+            args("center_of_mass"),
             &whole_body.com,
         ),
         Spec::rows(
             "center_of_mass_jacobian",
             format!("The Jacobian of the centre of mass in the world frame, 3 × {nv}: ċ = J_c v (from the linear\nmomentum, B's first three rows, over the total mass)."),
-            vec!["q"],
+            args("center_of_mass_jacobian"),
             &whole_body.com_jacobian,
         ),
         Spec::rows(
             "centroidal_momentum_matrix",
             format!("The centroidal momentum matrix A_G(q), 6 × {nv}: h_G = A_G v, the linear and angular momentum about\nthe centre of mass in world-aligned axes (Orin and Goswami; Pinocchio's `ccrba`), from B's first six rows."),
-            vec!["q"],
+            args("centroidal_momentum_matrix"),
             &whole_body.centroidal,
         ),
         Spec::rows(

@@ -6,6 +6,7 @@
 
 mod frames;
 
+use super::signatures::signature;
 use denavit_codegen::RobotCode;
 use frames::{link_tokens, ltdl_tokens};
 use proc_macro2::{Literal, TokenStream};
@@ -43,10 +44,10 @@ fn robot_methods(
     };
     let ltdl = ltdl_tokens(parents, &v, &m);
     let (link_enum, link_methods) = link_tokens(code, links, &qv);
-    let energies = energies(code, &qv, &v);
-    let derivatives = derivatives(code, &qv, &v, &m);
-    let forward = forward_dynamics(n, &qv, &v, &m);
-    let control = control_laws(code, &v);
+    let energies = energies(code);
+    let derivatives = derivatives(code);
+    let forward = forward_dynamics(code, &m);
+    let control = control_laws(code);
     let methods = quote! {
     #ltdl
 
@@ -68,34 +69,32 @@ fn has(code: &RobotCode, name: &str) -> bool {
 }
 
 /// `kinetic_energy` and `potential_energy`, where the private energies are generated.
-fn energies(code: &RobotCode, qv: &TokenStream, v: &TokenStream) -> TokenStream {
+fn energies(code: &RobotCode) -> TokenStream {
     if !(has(code, "__kinetic_energy") && has(code, "__potential_energy")) {
         return quote!();
     }
+    let kinetic = signature("kinetic_energy", code.dof, code.nq);
+    let potential = signature("potential_energy", code.dof, code.nq);
     quote! {
         /// The kinetic energy T(q, q̇) = ½ q̇ᵀB(q)q̇ (the rotors' reflected inertia included, as in B).
-        pub fn kinetic_energy(&self, q: &#qv, qd: &#v) -> f64 {
+        #kinetic {
             self.__kinetic_energy(q, qd)[0]
         }
 
         /// The potential energy U(q) = −Σ_i m_i g₀ᵀ p_ci of gravity (zero with every centre of mass
         /// at the base frame's origin), so that g(q) = ∂U/∂q.
-        pub fn potential_energy(&self, q: &#qv) -> f64 {
+        #potential {
             self.__potential_energy(q)[0]
         }
     }
 }
 
 /// `inverse_dynamics_derivatives`, where the private one is generated.
-fn derivatives(
-    code: &RobotCode,
-    qv: &TokenStream,
-    v: &TokenStream,
-    m: &TokenStream,
-) -> TokenStream {
+fn derivatives(code: &RobotCode) -> TokenStream {
     if !has(code, "__inverse_dynamics_derivatives") {
         return quote!();
     }
+    let sig = signature("inverse_dynamics_derivatives", code.dof, code.nq);
     // With more coordinates than velocities (a floating base), ∂τ/∂q is taken in the tangent space.
     let tangent = if code.nq == code.dof {
         quote!()
@@ -113,20 +112,22 @@ fn derivatives(
         /// (i, k) = ∂τ_i/∂q_k (the derivative with respect to q̈ is B(q)); Coulomb friction's
         /// sgn(q̇) counts as constant.
         #tangent
-        pub fn inverse_dynamics_derivatives(&self, q: &#qv, qd: &#v, qdd: &#v) -> (#m, #m) {
+        #sig {
             self.__inverse_dynamics_derivatives(q, qd, qdd)
         }
     }
 }
 
 /// `forward_dynamics` and `mass_matrix_inverse` by the tree's LᵀDL (`n` velocities).
-fn forward_dynamics(n: usize, qv: &TokenStream, v: &TokenStream, m: &TokenStream) -> TokenStream {
-    let nl = lit(n);
+fn forward_dynamics(code: &RobotCode, m: &TokenStream) -> TokenStream {
+    let nl = lit(code.dof);
+    let forward = signature("forward_dynamics", code.dof, code.nq);
+    let inverse = signature("mass_matrix_inverse", code.dof, code.nq);
     quote! {
     /// The forward dynamics q̈ = B(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction): B and the bias (Newton–Euler
     /// with q̈ = 0) in one pass, then B factorised as LᵀDL along the tree (Featherstone, ch. 6: no
     /// fill-in between branches) and solved.
-    pub fn forward_dynamics(&self, q: &#qv, qd: &#v, tau: &#v) -> #v {
+    #forward {
         let (mut h, bias) = self.__mass_matrix_and_bias(q, qd);
         let mut x = tau - bias;
         Self::__ltdl(&mut h);
@@ -135,7 +136,7 @@ fn forward_dynamics(n: usize, qv: &TokenStream, v: &TokenStream, m: &TokenStream
     }
 
     /// The inverse of the inertia matrix, B(q)⁻¹ (from its LᵀDL factors).
-    pub fn mass_matrix_inverse(&self, q: &#qv) -> #m {
+    #inverse {
         let mut h = self.mass_matrix(q);
         Self::__ltdl(&mut h);
         let mut inv = <#m>::identity();
@@ -151,21 +152,23 @@ fn forward_dynamics(n: usize, qv: &TokenStream, v: &TokenStream, m: &TokenStream
 
 /// The control laws `pd_gravity` and `computed_torque`; they subtract q from q_des, so only for
 /// robots whose q and q̇ have the same length.
-fn control_laws(code: &RobotCode, v: &TokenStream) -> TokenStream {
+fn control_laws(code: &RobotCode) -> TokenStream {
     if code.nq != code.dof {
         return quote!();
     }
+    let pd = signature("pd_gravity", code.dof, code.nq);
+    let computed = signature("computed_torque", code.dof, code.nq);
     quote! {
         /// The PD control law with gravity compensation (the seed's Exercise 1.4):
         /// τ = K_P(q_d − q) − K_D q̇ + g(q), with diagonal gains kp and kd.
-        pub fn pd_gravity(&self, q: &#v, qd: &#v, q_des: &#v, kp: &#v, kd: &#v) -> #v {
+        #pd {
             kp.component_mul(&(q_des - q)) - kd.component_mul(qd) + self.gravity(q)
         }
 
         /// Computed torque (inverse dynamics control): τ = B(q)v + C(q, q̇)q̇ + g(q) (+ friction)
         /// with v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q).
         #[allow(clippy::too_many_arguments)]
-        pub fn computed_torque(&self, q: &#v, qd: &#v, q_des: &#v, qd_des: &#v, qdd_des: &#v, kp: &#v, kd: &#v) -> #v {
+        #computed {
             let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
             self.inverse_dynamics(q, qd, &v)
         }

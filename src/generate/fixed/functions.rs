@@ -6,6 +6,7 @@ use super::{DynamicsForms, Kinematics};
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::Options;
 use crate::expr::Expr;
+use crate::generate::signatures::args;
 use crate::generate::spec::{Planned, Spec};
 use crate::generate::{cheapest, cheapest_within, flat_rows, Builder, Candidate};
 use crate::model::Robot;
@@ -33,15 +34,9 @@ pub(super) fn choose(
 ) -> Chosen {
     let (mass_matrix_on_base, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
     let coriolis = coriolis(b, forms, n);
-    let gravity = vector(b, gravity, "gravity", GRAVITY_DOC, vec!["q"]);
-    let tau = vector(b, tau, "inverse_dynamics", TAU_DOC, vec!["q", "qd", "qdd"]);
-    let coriolis_vector = vector(
-        b,
-        coriolis_times_qd,
-        "coriolis_vector",
-        CORIOLIS_VECTOR_DOC,
-        vec!["q", "qd"],
-    );
+    let gravity = vector(b, gravity, "gravity", GRAVITY_DOC);
+    let tau = vector(b, tau, "inverse_dynamics", TAU_DOC);
+    let coriolis_vector = vector(b, coriolis_times_qd, "coriolis_vector", CORIOLIS_VECTOR_DOC);
     let dtau = dtau(b, forms, n);
     Chosen {
         mass_matrix_on_base,
@@ -115,7 +110,7 @@ fn coriolis(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     Function {
         name: "coriolis_matrix".into(),
         doc: coriolis_doc(which),
-        args: vec!["q", "qd"],
+        args: args("coriolis_matrix"),
         output: Output::Matrix {
             rows: n,
             cols: n,
@@ -128,19 +123,13 @@ fn coriolis(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
 }
 
 /// A vector function (g, τ, C q̇) in the cheapest of its scalar forms.
-fn vector(
-    b: &mut Builder,
-    forms: &[Vec<Expr>],
-    name: &str,
-    doc: &str,
-    args: Vec<&'static str>,
-) -> Function {
+fn vector(b: &mut Builder, forms: &[Vec<Expr>], name: &str, doc: &str) -> Function {
     let candidates = forms.iter().map(|c| Candidate::scalar(b, c)).collect();
     let (which, chosen) = cheapest(b, candidates);
     Function {
         name: name.into(),
         doc: format!("{doc}{}", on_base_bodies(which)),
-        args,
+        args: args(name),
         output: Output::Vector(chosen.ids),
         private: false,
         lanes: None,
@@ -227,7 +216,7 @@ pub(super) fn table(
         Spec::rows(
             "mass_matrix",
             format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).{}", on_base_bodies(if chosen.mass_matrix_on_base { 2 } else { 0 })),
-            vec!["q"],
+            args("mass_matrix"),
             if chosen.mass_matrix_on_base { &forms.mass_matrix_on_base } else { &forms.mass_matrix },
         ).symmetric().into(),
         chosen.gravity.into(),
@@ -235,33 +224,33 @@ pub(super) fn table(
         Spec::vector(
             "inverse_dynamics_base",
             format!("The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, {p} of them),\nby the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard\nparameter carries its base parameters and the regrouped ones are zero."),
-            vec!["pi", "q", "qd", "qdd"],
+            args("inverse_dynamics_base"),
             tau_base,
         ).into(),
         Spec::matrix(
             "regressor",
             format!("The regressor Y(q, q̇, q̈), {n} × {p}, with τ = Y·Π for the base parameters Π\n({}).", linear.names.join(", ")),
-            vec!["q", "qd", "qdd"],
+            args("regressor"),
             (n, p),
             flat_rows(&linear.regressor),
         ).into(),
         Spec::vector(
             "base_parameters",
             format!("The {p} base parameters Π, so that regressor(q, q̇, q̈)·Π = inverse_dynamics(q, q̇, q̈)."),
-            vec![],
+            args("base_parameters"),
             pi,
         ).into(),
         Spec::matrix(
             "end_effector_pose",
             "The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).".into(),
-            vec!["q"],
+            args("end_effector_pose"),
             (4, 4),
             k.pose.clone(),
         ).into(),
         Spec::matrix(
             "jacobian",
             format!("The end-effector geometric Jacobian in the base frame, 6 × {n}, rows [linear; angular]."),
-            vec!["q"],
+            args("jacobian"),
             (6, n),
             k.jacobian.clone(),
         ).into(),
@@ -271,7 +260,7 @@ pub(super) fn table(
         Spec::matrix(
             "regressor_slotine_li",
             format!("The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), {n} × {p}, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)\nfor the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:\nthe adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈)."),
-            vec!["q", "qd", "qd_r", "qdd_r"],
+            args("regressor_slotine_li"),
             (n, p),
             flat_rows(&slotine_li),
         ).into(),
@@ -288,13 +277,13 @@ fn energy(robot: &Robot, linear: &LinearModel, k: &Kinematics, p: usize) -> Vec<
         Spec::vector(
             "kinetic_energy_regressor",
             format!("The kinetic energy's regressor y_T(q, q̇) ({p} entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of\n`regressor` (energy-based identification: the power balance needs no accelerations)."),
-            vec!["q", "qd"],
+            args("kinetic_energy_regressor"),
             crate::dynamics::energy::kinetic_energy_regressor(robot, linear),
         ).into(),
         Spec::vector(
             "potential_energy_regressor",
             format!("The potential energy's regressor y_U(q) ({p} entries): U = y_U·Π + U₀ for the base parameters Π of\n`regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the\nmodel does not see (a link's height on a vertical first axis), so only differences of U are given."),
-            vec!["q"],
+            args("potential_energy_regressor"),
             crate::dynamics::energy::potential_energy_regressor(robot, linear),
         ).into(),
         Spec::vector(
