@@ -19,7 +19,7 @@ struct Table {
 }
 
 thread_local! {
-    /// The names given on this thread since the last [`take_names`].
+    /// The names given on this thread since the last [`take_names`] (inside [`naming`]).
     static TABLE: RefCell<Table> = RefCell::new(Table::default());
 }
 
@@ -49,8 +49,26 @@ pub fn bind(e: Expr) -> Expr {
 }
 
 /// The names given on this thread so far, with their definitions; the table starts afresh.
-pub fn take_names() -> FxHashMap<Symbol, Expr> {
+fn take_names() -> FxHashMap<Symbol, Expr> {
     TABLE.with(|t| std::mem::take(&mut *t.borrow_mut()).definitions)
+}
+
+/// `f()` with a table of names of its own: its value, and the names [`bind`] gave while it ran,
+/// with their definitions. The table is empty before and after, also when `f` panics, so no name
+/// leaks from one derivation into the next.
+pub fn naming<T>(f: impl FnOnce() -> T) -> (T, FxHashMap<Symbol, Expr>) {
+    struct Clear;
+    impl Drop for Clear {
+        fn drop(&mut self) {
+            TABLE.with(|t| *t.borrow_mut() = Table::default());
+        }
+    }
+    take_names();
+    let clear = Clear;
+    let value = f();
+    let names = take_names();
+    drop(clear);
+    (value, names)
 }
 
 /// `exprs` with each name that they (and the names they use) use only once replaced by its
@@ -207,6 +225,27 @@ mod tests {
         };
         assert_eq!(names[name], x + y);
         assert!(take_names().is_empty());
+    }
+
+    /// `naming` sees only the names given inside it, and leaves none behind, also after a panic.
+    #[test]
+    fn naming_starts_and_ends_with_an_empty_table_even_after_a_panic() {
+        let [x, y] = ["x", "y"].map(|n| Expr::symbol(Symbol::new(n)));
+        bind(x + y); // given outside any `naming`
+        let (inside, names) = naming(|| bind(x * y + x));
+        assert_eq!(names.len(), 1, "only the name given inside");
+        let Node::Sym(s) = &*inside.node() else {
+            unreachable!("a sum is named")
+        };
+        assert_eq!(names[s], x * y + x);
+        let caught = std::panic::catch_unwind(|| {
+            naming(|| {
+                bind(x - y);
+                panic!("inside");
+            })
+        });
+        assert!(caught.is_err());
+        assert!(take_names().is_empty(), "the panic left no name behind");
     }
 
     #[test]

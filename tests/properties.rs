@@ -342,7 +342,7 @@ fn check_exact_coriolis(
 fn check_exact_dtau_in_lanes(seed: u64, symbolic: bool) -> Result<(), TestCaseError> {
     use denavit::dynamics::newton_euler::State;
     use denavit::dynamics::rnea_derivatives::tau_derivatives_in_lanes;
-    use denavit::intermediates::{bind, take_names};
+    use denavit::intermediates::{bind, naming};
     let robot = random_robot(seed, 4, symbolic);
     let n = robot.dof();
     let d = Dynamics::derive(&robot, Options::default());
@@ -357,13 +357,14 @@ fn check_exact_dtau_in_lanes(seed: u64, symbolic: bool) -> Result<(), TestCaseEr
         base: None,
     };
     let chain = robot.instance();
-    take_names();
-    let lanes = tau_derivatives_in_lanes(&chain, &chain.link_inertias(), &x, &|e: &Expr| bind(*e));
+    let (lanes, names) = naming(|| {
+        tau_derivatives_in_lanes(&chain, &chain.link_inertias(), &x, &|e: &Expr| bind(*e))
+    });
     let Some((scalar, program)) = lanes else {
         prop_assert!(n < 2, "no lane program for {} joints", n);
         return Ok(());
     };
-    let mut back = denavit::expr::Substitution::recursive(take_names());
+    let mut back = denavit::expr::Substitution::recursive(names);
     let got = program.evaluate(&scalar);
     let dq = denavit::expr::jacobian(
         &Dynamics::tau_newton_euler(&robot, Options::default()),
@@ -406,11 +407,11 @@ proptest! {
     /// generated code has it (the remaining names replaced by their definitions to compare).
     #[test]
     fn named_recursive_coriolis_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::intermediates::{bind, inline_single_use, take_names};
+        use denavit::intermediates::{bind, inline_single_use, naming};
         check_exact_coriolis(seed, symbolic, |robot, x| {
-            take_names();
-            let c = denavit::dynamics::coriolis::coriolis_matrix_with(&robot.instance(), x, &|e: &Expr| bind(*e));
-            let names = take_names();
+            let (c, names) = naming(|| {
+                denavit::dynamics::coriolis::coriolis_matrix_with(&robot.instance(), x, &|e: &Expr| bind(*e))
+            });
             let flat: Vec<Expr> = c.iter().flatten().copied().collect();
             let inlined = inline_single_use(&flat, &names);
             let mut back = denavit::expr::Substitution::recursive(names);
@@ -422,14 +423,11 @@ proptest! {
     /// program evaluated on the expressions.
     #[test]
     fn coriolis_in_lanes_equals_christoffel_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::intermediates::{bind, take_names};
+        use denavit::intermediates::{bind, naming};
         check_exact_coriolis(seed, symbolic, |robot, x| {
-            take_names();
-            let lanes = denavit::dynamics::coriolis_lanes::coriolis_lanes(
-                &robot.instance(),
-                x,
-                &|e: &Expr| bind(*e),
-            );
+            let (lanes, names) = naming(|| {
+                denavit::dynamics::coriolis_lanes::coriolis_lanes(&robot.instance(), x, &|e: &Expr| bind(*e))
+            });
             let c = match lanes {
                 Some((scalar, program)) => program.evaluate(&scalar),
                 None => {
@@ -437,7 +435,7 @@ proptest! {
                     denavit::dynamics::coriolis::coriolis_matrix(&robot.instance(), x)
                 }
             };
-            let mut back = denavit::expr::Substitution::recursive(take_names());
+            let mut back = denavit::expr::Substitution::recursive(names);
             c.iter().map(|r| r.iter().map(|e| back.apply(*e)).collect()).collect()
         })?;
     }

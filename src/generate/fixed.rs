@@ -38,7 +38,6 @@ pub(super) fn robot_code(
     parameterisation: Parameterisation,
 ) -> Result<RobotCode, GenerateError> {
     let n = robot.dof();
-    intermediates::take_names();
     let q = symbols(robot.q());
     let chain = robot.instance();
     let options = Options::default();
@@ -238,35 +237,17 @@ fn dynamics_forms(
         qdd: &still,
         base: None,
     };
-    let bind = |e: &Expr| intermediates::bind(*e);
-    let coriolis = [
-        crate::dynamics::lagrange::coriolis_from_derivatives(&derivatives, &qd),
-        coriolis_matrix_with(chain, &moving, &bind),
-    ];
-    let qdd = symbols(robot.qdd());
-    let joint_qdd = chain.joint_rates(&qdd);
-    let accelerating = State {
-        qdd: &joint_qdd,
-        ..moving
-    };
-    // ∂τ/∂q by the recursion, with the recursive C it shares wrenches with: on the links, and on
-    // the base parameters' bodies.
-    let recursive: Vec<Option<DqAndC>> = [chain.link_inertias(), on_base.to_vec()]
-        .iter()
-        .map(|bodies| {
-            let dq = tau_position_derivatives_with(chain, bodies, &accelerating, &bind)?;
-            Some((dq, coriolis_matrix_on(chain, bodies, &moving, &bind)))
-        })
-        .collect();
-    let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(chain, &moving, &bind);
-    let [gravity, tau, coriolis_times_qd, bias] = newton_euler_forms(robot, chain, q, &qd, &qdd);
-    // ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
-    let dtau_lanes: Vec<_> = [chain.link_inertias(), on_base.to_vec()]
-        .iter()
-        .map(|bodies| tau_derivatives_in_lanes(chain, bodies, &accelerating, &bind))
-        .collect();
+    // The recursive forms with their carried quantities named (`intermediates`).
+    let (named, names) =
+        intermediates::naming(|| recursive_forms(robot, chain, q, on_base, &derivatives, &moving));
+    let Recursive {
+        coriolis,
+        recursive,
+        coriolis_lanes,
+        newton_euler: [gravity, tau, coriolis_times_qd, bias],
+        dtau_lanes,
+    } = named;
     // Names used once are put back where they are used (their sums then cancel exactly).
-    let names = intermediates::take_names();
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
     let [c0, c1] = coriolis.map(|c| flat_rows(&c));
     let (dtau, coriolis) = dtau_forms(robot, &tau[0], recursive, [c0, c1], &inline);
@@ -293,6 +274,67 @@ fn dynamics_forms(
 
 /// ∂τ/∂q by the recursion and the recursive C it shares wrenches with.
 type DqAndC = (Vec<Vec<Expr>>, Vec<Vec<Expr>>);
+
+/// The forms the recursions give, their carried quantities named by `bind`.
+struct Recursive {
+    /// C in closed form (from ∂B/∂q) and by the recursion.
+    coriolis: [Vec<Vec<Expr>>; 2],
+    /// ∂τ/∂q by the recursion with the recursive C, on the links and on the base parameters'
+    /// bodies.
+    recursive: Vec<Option<DqAndC>>,
+    coriolis_lanes: Option<LaneForm<Expr>>,
+    /// g, τ, C q̇ and the bias, each by Newton–Euler on expressions and on named ones.
+    newton_euler: [[Vec<Expr>; 2]; 4],
+    /// ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
+    dtau_lanes: Vec<Option<LaneForm<Expr>>>,
+}
+
+/// The recursive forms, for the robot moving at `moving` (q̇ its joints' symbols), with ∂B/∂q
+/// `derivatives` for the closed-form C.
+fn recursive_forms(
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    q: &[Expr],
+    on_base: &[LinkInertia<Expr>],
+    derivatives: &[Vec<Vec<Expr>>],
+    moving: &State<Expr>,
+) -> Recursive {
+    let qd = symbols(robot.qd());
+    let bind = |e: &Expr| intermediates::bind(*e);
+    let coriolis = [
+        crate::dynamics::lagrange::coriolis_from_derivatives(derivatives, &qd),
+        coriolis_matrix_with(chain, moving, &bind),
+    ];
+    let qdd = symbols(robot.qdd());
+    let joint_qdd = chain.joint_rates(&qdd);
+    let accelerating = State {
+        qdd: &joint_qdd,
+        ..*moving
+    };
+    // ∂τ/∂q by the recursion, with the recursive C it shares wrenches with: on the links, and on
+    // the base parameters' bodies.
+    let recursive: Vec<Option<DqAndC>> = [chain.link_inertias(), on_base.to_vec()]
+        .iter()
+        .map(|bodies| {
+            let dq = tau_position_derivatives_with(chain, bodies, &accelerating, &bind)?;
+            Some((dq, coriolis_matrix_on(chain, bodies, moving, &bind)))
+        })
+        .collect();
+    let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(chain, moving, &bind);
+    let newton_euler = newton_euler_forms(robot, chain, q, &qd, &qdd);
+    // ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
+    let dtau_lanes: Vec<_> = [chain.link_inertias(), on_base.to_vec()]
+        .iter()
+        .map(|bodies| tau_derivatives_in_lanes(chain, bodies, &accelerating, &bind))
+        .collect();
+    Recursive {
+        coriolis,
+        recursive,
+        coriolis_lanes,
+        newton_euler,
+        dtau_lanes,
+    }
+}
 
 /// ∂B/∂q_k for each joint k (for C of the Christoffel symbols).
 fn mass_matrix_derivatives(robot: &Robot, mass_matrix: &[Vec<Expr>]) -> Vec<Vec<Vec<Expr>>> {

@@ -44,7 +44,6 @@ pub fn floating_robot_code(
     parameterisation: Parameterisation,
 ) -> Result<RobotCode, GenerateError> {
     let (nv, nq) = (robot.dof(), robot.nq());
-    intermediates::take_names();
     let q = symbols(robot.q());
     let chain = robot.instance();
     let forms = dynamics_forms(robot, &chain, &q);
@@ -134,29 +133,32 @@ fn dynamics_forms(robot: &Robot, chain: &Instance<Expr>, q: &[Expr]) -> Dynamics
     // B depends on the joints only: the state at rest.
     let mass_matrix = mass_matrix_crba(chain, &at_rest(&joint_q, &trig, &still_joints));
     let zero = vec![Expr::zero(); nv];
-    let named_chain = Named::instance(robot);
-    let nqs = Named::all(q);
-    let velocity_terms = Terms {
-        gravity: false,
-        drives: false,
-    };
-    let two_ways = |v: &[Expr], a: &[Expr], terms: Terms| -> [Vec<Expr>; 2] {
-        [
-            inverse_dynamics(chain, q, v, a, terms),
-            Named::exprs(inverse_dynamics(
-                &named_chain,
-                &nqs,
-                &Named::all(v),
-                &Named::all(a),
-                terms,
-            )),
-        ]
-    };
-    let gravity = two_ways(&zero, &zero, Terms::RIGID);
-    let tau = two_ways(&qd, &qdd, Terms::ALL);
-    let coriolis_times_qd = two_ways(&qd, &zero, velocity_terms);
-    let bias = two_ways(&qd, &zero, Terms::ALL);
-    let names = intermediates::take_names();
+    // Newton–Euler on the expressions and on named ones (`intermediates`).
+    let ([gravity, tau, coriolis_times_qd, bias], names) = intermediates::naming(|| {
+        let named_chain = Named::instance(robot);
+        let nqs = Named::all(q);
+        let velocity_terms = Terms {
+            gravity: false,
+            drives: false,
+        };
+        let two_ways = |v: &[Expr], a: &[Expr], terms: Terms| -> [Vec<Expr>; 2] {
+            [
+                inverse_dynamics(chain, q, v, a, terms),
+                Named::exprs(inverse_dynamics(
+                    &named_chain,
+                    &nqs,
+                    &Named::all(v),
+                    &Named::all(a),
+                    terms,
+                )),
+            ]
+        };
+        let gravity = two_ways(&zero, &zero, Terms::RIGID);
+        let tau = two_ways(&qd, &qdd, Terms::ALL);
+        let coriolis_times_qd = two_ways(&qd, &zero, velocity_terms);
+        let bias = two_ways(&qd, &zero, Terms::ALL);
+        [gravity, tau, coriolis_times_qd, bias]
+    });
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
     let [gravity, tau, coriolis_times_qd, bias] =
         [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| vec![a, inline(&b)]);
