@@ -14,8 +14,20 @@ use crate::mobile::plan::{Obstacle, Plan};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-fn err(e: impl std::fmt::Display) -> String {
-    format!("cannot draw the picture: {e}")
+/// Why a picture was not drawn.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// The drawing backend failed (its message).
+    #[error("cannot draw the picture: {0}")]
+    Draw(String),
+    /// The loop's frequency response could not be evaluated.
+    #[error(transparent)]
+    Response(#[from] crate::force::ForceError),
+}
+
+fn err(e: impl std::fmt::Display) -> PlotError {
+    PlotError::Draw(e.to_string())
 }
 
 const PATH: RGBColor = RGBColor(31, 119, 180);
@@ -37,7 +49,7 @@ fn plane_size(b: [f64; 4]) -> (u32, u32) {
 }
 
 /// Arrows of the heading θ at the points (x, y, θ), of length `len`.
-fn headings(chart: &mut Plane, points: &[(f64, f64, f64)], len: f64) -> Result<(), String> {
+fn headings(chart: &mut Plane, points: &[(f64, f64, f64)], len: f64) -> Result<(), PlotError> {
     chart
         .draw_series(points.iter().map(|&(x, y, th)| {
             let (s, c) = th.sin_cos();
@@ -56,7 +68,7 @@ fn plane<'a, 'b>(
     root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
     caption: &str,
     b: [f64; 4],
-) -> Result<Plane<'a, 'b>, String> {
+) -> Result<Plane<'a, 'b>, PlotError> {
     let mut chart = ChartBuilder::on(root)
         .caption(caption, ("sans-serif", 18))
         .margin(12)
@@ -76,7 +88,7 @@ fn plane<'a, 'b>(
 
 /// The plan: obstacles (grey), the tree (light grey), the path (blue) with heading arrows (red),
 /// the start (green) and the goal (orange).
-pub fn plan_svg(p: &Plan) -> Result<String, String> {
+pub fn plan_svg(p: &Plan) -> Result<String, PlotError> {
     let b = p.problem.world.bounds;
     let mut svg = String::new();
     {
@@ -150,7 +162,7 @@ pub fn plan_svg(p: &Plan) -> Result<String, String> {
 }
 
 /// The flat trajectory: the path (blue) with heading arrows (red), the start and the end.
-pub fn flat_svg(p: &FlatPlan) -> Result<String, String> {
+pub fn flat_svg(p: &FlatPlan) -> Result<String, PlotError> {
     let n = 200;
     let samples: Vec<_> = (0..=n)
         .map(|k| p.sample(p.tf * k as f64 / n as f64))
@@ -198,17 +210,14 @@ pub fn flat_svg(p: &FlatPlan) -> Result<String, String> {
 
 /// The Bode plot of the designed loop over four decades around the crossover: |L_f| in dB
 /// above, ∠L_f in degrees below; the crossover ω_c (|L_f| = 0 dB) and the phase margin marked.
-pub fn bode_svg(d: &Design) -> Result<String, String> {
+pub fn bode_svg(d: &Design) -> Result<String, PlotError> {
     let wc = d.crossover;
     let (lo, hi) = (wc * 1e-2, wc * 1e2);
     let n = 400;
     let mut rows = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let w = lo * (hi / lo).powf(k as f64 / n as f64);
-        let (m, ph) = d
-            .designed_loop
-            .frequency_response(w)
-            .map_err(|e| e.to_string())?;
+        let (m, ph) = d.designed_loop.frequency_response(w)?;
         rows.push((w, 20.0 * m.log10(), ph.to_degrees()));
     }
     let mut svg = String::new();
@@ -256,7 +265,7 @@ fn magnitude_chart(
     rows: &[BodeRow],
     (lo, hi): (f64, f64),
     wc: f64,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut mag = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(30)
@@ -293,7 +302,7 @@ fn phase_chart(
     (lo, hi): (f64, f64),
     wc: f64,
     margin: f64,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut phase = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(35)

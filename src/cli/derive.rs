@@ -16,7 +16,8 @@ pub fn selection(only: Option<&[String]>) -> Result<Vec<Quantity>, String> {
             let mut qs = list
                 .iter()
                 .map(|s| Quantity::parse(s))
-                .collect::<Result<Vec<_>, _>>()?;
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| e.to_string())?;
             qs.sort();
             qs.dedup();
             Ok(qs)

@@ -121,7 +121,7 @@ pub fn run(cmd: ForceCommand) -> Result<String, String> {
                 Format::Json => out::design_json(&d),
             };
             if let Some(path) = plot {
-                let svg = crate::plot::bode_svg(&d)?;
+                let svg = crate::plot::bode_svg(&d).map_err(|e| e.to_string())?;
                 denavit_codegen::write_if_changed(&path, &svg)
                     .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
             }

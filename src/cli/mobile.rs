@@ -213,7 +213,8 @@ fn flat(args: FlatArgs) -> Result<String, String> {
     let picture = plot
         .as_ref()
         .map(|_| crate::plot::flat_svg(&plan))
-        .transpose()?;
+        .transpose()
+        .map_err(|e| e.to_string())?;
     for (path, content) in [(emit_rust, source), (plot, picture)] {
         if let (Some(path), Some(content)) = (path, content) {
             write_if_changed(&path, &content)
@@ -277,7 +278,8 @@ fn plan_command(args: PlanArgs) -> Result<String, String> {
     let picture = plot
         .as_ref()
         .map(|_| crate::plot::plan_svg(&p))
-        .transpose()?;
+        .transpose()
+        .map_err(|e| e.to_string())?;
     let source = emit_rust.as_ref().and_then(|_| plan_source(&p));
     if let (Some(path), Some(svg)) = (&plot, picture) {
         write_if_changed(path, &svg)

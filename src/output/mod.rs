@@ -43,6 +43,13 @@ pub enum Quantity {
     Energy,
 }
 
+/// A name in `--only` that is not a quantity.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown quantity `{found}`: expected B, C, g, tau, Y, Cqd, dtau, Y_ref or energy")]
+pub struct UnknownQuantity {
+    pub found: String,
+}
+
 impl Quantity {
     /// What `derive` prints without `--only`: the seed's model.
     pub const ALL: [Quantity; 5] = [
@@ -53,7 +60,7 @@ impl Quantity {
         Quantity::Y,
     ];
 
-    pub fn parse(s: &str) -> Result<Quantity, String> {
+    pub fn parse(s: &str) -> Result<Quantity, UnknownQuantity> {
         match s.trim() {
             "B" => Ok(Quantity::B),
             "C" => Ok(Quantity::C),
@@ -64,9 +71,9 @@ impl Quantity {
             "dtau" | "dtau_dq" | "dtau_dqd" => Ok(Quantity::Derivatives),
             "Y_ref" => Ok(Quantity::SlotineLi),
             "energy" | "T" | "U" => Ok(Quantity::Energy),
-            other => Err(format!(
-                "unknown quantity `{other}`: expected B, C, g, tau, Y, Cqd, dtau, Y_ref or energy"
-            )),
+            other => Err(UnknownQuantity {
+                found: other.to_string(),
+            }),
         }
     }
 
@@ -157,4 +164,23 @@ pub(crate) fn product_text(
         return format!("{}{}{}{join}{var}", wrap.0, print(c), wrap.1);
     }
     format!("{}{join}{var}", print(c))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Quantity, UnknownQuantity};
+
+    /// A name that is no quantity comes back as data, the names accepted listed in its message.
+    #[test]
+    fn an_unknown_quantity_is_an_error_with_the_name() {
+        assert_eq!(Quantity::parse(" Cqd "), Ok(Quantity::CoriolisVector));
+        let e = Quantity::parse("qdd").unwrap_err();
+        assert_eq!(
+            e,
+            UnknownQuantity {
+                found: "qdd".into()
+            }
+        );
+        assert!(e.to_string().contains("Y_ref or energy"), "{e}");
+    }
 }
