@@ -16,6 +16,9 @@ use std::ops::{Add, Mul, Neg, Sub};
 struct Table {
     names: FxHashMap<Expr, Expr>,
     definitions: FxHashMap<Symbol, Expr>,
+    /// Inside a [`naming`]: the names are numbered from the table's start, so a second scope
+    /// inside the first would give the outer scope's names again.
+    scoped: bool,
 }
 
 thread_local! {
@@ -56,6 +59,7 @@ fn take_names() -> FxHashMap<Symbol, Expr> {
 /// `f()` with a table of names of its own: its value, and the names [`bind`] gave while it ran,
 /// with their definitions. The table is empty before and after, also when `f` panics, so no name
 /// leaks from one derivation into the next.
+/// Not reentrant: a `naming` inside another panics (its names would clash with the outer ones).
 pub fn naming<T>(f: impl FnOnce() -> T) -> (T, FxHashMap<Symbol, Expr>) {
     struct Clear;
     impl Drop for Clear {
@@ -63,7 +67,14 @@ pub fn naming<T>(f: impl FnOnce() -> T) -> (T, FxHashMap<Symbol, Expr>) {
             TABLE.with(|t| *t.borrow_mut() = Table::default());
         }
     }
-    take_names();
+    TABLE.with(|t| {
+        let mut t = t.borrow_mut();
+        assert!(!t.scoped, "intermediates::naming inside another naming");
+        *t = Table {
+            scoped: true,
+            ..Table::default()
+        };
+    });
     let clear = Clear;
     let value = f();
     let names = take_names();
@@ -246,6 +257,18 @@ mod tests {
         });
         assert!(caught.is_err());
         assert!(take_names().is_empty(), "the panic left no name behind");
+    }
+
+    /// A `naming` inside another is refused (the inner names would be the outer ones again).
+    #[test]
+    fn naming_is_not_reentrant() {
+        let caught = std::panic::catch_unwind(|| naming(|| naming(|| ())));
+        assert!(caught.is_err());
+        assert!(take_names().is_empty());
+        // And the table is usable again afterwards.
+        let x = Expr::symbol(Symbol::new("x"));
+        let (_, names) = naming(|| bind(x + x * x));
+        assert_eq!(names.len(), 1);
     }
 
     #[test]

@@ -292,11 +292,12 @@ fn reorder(nodes: &[Op], outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
 
 /// The smallest saving, as a fraction of a function's instructions (`Stats::instructions`: a
 /// fused multiply-add counted once, what the machine executes and what the choice of forms
-/// counts), for which the shared graph is used. Sharing breaks the regular shape of the
-/// expressions that LLVM's vectoriser packs; measured on the Panda, a 2–4 % saving (its B and τ)
-/// ran 2–10 % slower, while the 25 % of C·q̇ ran 13–20 % faster. Counted without the fusion, the
-/// UR5's and the Panda's B saved 4.6 % and 4 % and kept their plain form; their instructions drop
-/// by 8.7 % and 9.5 %, and shared they ran 0.962 and 0.985 × the time (A/B, BENCHMARKS.md, stop 36).
+/// counts), for which the shared graph is used: sharing breaks the regular shape of the
+/// expressions that LLVM's vectoriser packs. Set when the saving was counted in operations: on
+/// the Panda then, a 2–4 % saving (its B and τ) ran 2–10 % slower, while the 25 % of C·q̇ ran
+/// 13–20 % faster. Counted in instructions (stop 36), the UR5's and the Panda's B, 4.6 % and 4 %
+/// of their operations but 8.7 % and 9.5 % of their instructions, crossed it and ran 0.962 and
+/// 0.985 × the time shared (A/B, BENCHMARKS.md); the bar itself was not measured again.
 const WORTH: f64 = 0.05;
 
 /// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the instructions;
@@ -309,8 +310,8 @@ pub(crate) fn lower_shared(
     let plain = crate::lower::lower(graph, outputs, prefix);
     let (g, outs) = share_pairs(graph, outputs);
     let mut shared = crate::lower::lower(&g, &outs, prefix);
-    let ops = |s: &crate::emit::Stats| s.instructions() as f64;
-    if ops(&shared.stats) > ops(&plain.stats) * (1.0 - WORTH) {
+    let instructions = |s: &crate::emit::Stats| s.instructions() as f64;
+    if instructions(&shared.stats) > instructions(&plain.stats) * (1.0 - WORTH) {
         return plain;
     }
     shared.values = outputs

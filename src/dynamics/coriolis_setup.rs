@@ -174,6 +174,7 @@ fn joint_rate<S: Scalar>(kind: JointType, y: &LinkInertia<S>, qd: &S) -> LinkIne
         inertia: m.inertia.map(|r| r.map(|c| c.du)),
     }
 }
+
 /// What the pairs (k, i) of the recursion start from: per joint i, the wrenches f1_i, f3_i and
 /// X_i in joint frame i (the O(n) part: velocities, composite inertias, their rates, momenta),
 /// Ṡ_k at the full q̇, and the transforms that carry a wrench from frame k to its parent's.

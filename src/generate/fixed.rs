@@ -93,8 +93,9 @@ pub(super) fn robot_code(
     Ok(code)
 }
 
-/// The candidate forms of the dynamics, with g, τ, C q̇ and the bias also on the base
-/// parameters' bodies, and ∂τ also from τ on them; g, τ and C q̇ returned beside the forms.
+/// The candidate forms of the dynamics, with g, τ and the bias also from the base parameters Π
+/// (Khalil's customised Newton–Euler, their values folded in; C q̇ not), and ∂τ also from that τ;
+/// g, τ and C q̇ returned beside the forms.
 fn forms_with_base_parameters(
     robot: &Robot,
     chain: &Instance<Expr>,
@@ -164,6 +165,7 @@ fn fields(
         .map(|s| s.name().to_string())
         .collect()
 }
+
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 struct DynamicsForms {
     /// B by the composite rigid body algorithm, on the links and on the base parameters' bodies.

@@ -167,7 +167,6 @@ fn control_laws(code: &RobotCode) -> TokenStream {
 
         /// Computed torque (inverse dynamics control): τ = B(q)v + C(q, q̇)q̇ + g(q) (+ friction)
         /// with v = q̈_d + K_D(q̇_d − q̇) + K_P(q_d − q).
-        #[allow(clippy::too_many_arguments)]
         #computed {
             let v = qdd_des + kd.component_mul(&(qd_des - qd)) + kp.component_mul(&(q_des - q));
             self.inverse_dynamics(q, qd, &v)

@@ -82,12 +82,20 @@ pub(crate) const METHODS: &[Method] = &[
     method("inverse_dynamics_base", &["pi", "q", "qd", "qdd"], Vector),
 ];
 
-/// The public methods of a floating-base robot's impl that a fixed one does not have.
+/// The public methods of a floating-base robot's impl that a fixed one does not have (their
+/// arguments are what the table reads; what they return is the generated file's).
 pub(crate) const FLOATING: &[Method] = &[
     method("center_of_mass", &["q"], Point),
     method("center_of_mass_jacobian", &["q"], PointJacobian),
     method("centroidal_momentum_matrix", &["q"], Jacobian),
 ];
+
+impl Method {
+    /// Whether its types need the number of base parameters.
+    fn uses_base_parameters(&self) -> bool {
+        self.args.contains(&"pi") || matches!(self.returns, BaseVector | BaseMatrix)
+    }
+}
 
 fn declared(name: &str) -> &'static Method {
     METHODS
@@ -142,12 +150,14 @@ impl Sizes {
         }
     }
 
-    /// `pub fn name(&self, …) -> …`, with `generics` after the name.
+    /// `pub fn name(&self, …) -> …`, with `generics` after the name, and clippy's
+    /// `too_many_arguments` allowed where `&self` and the arguments are more than its 7.
     fn signature(&self, m: &Method, generics: TokenStream) -> TokenStream {
         let name = Ident::new(m.name, Span::call_site());
         let args = m.args.iter().map(|a| self.argument(a));
         let output = self.output(m.returns);
-        quote!(pub fn #name #generics(&self, #(#args),*) -> #output)
+        let allow = (m.args.len() + 1 > 7).then(|| quote!(#[allow(clippy::too_many_arguments)]));
+        quote!(#allow pub fn #name #generics(&self, #(#args),*) -> #output)
     }
 }
 
@@ -162,7 +172,7 @@ pub(crate) fn signature(name: &str, nv: usize, nq: usize) -> TokenStream {
         p: quote!(P),
     };
     assert!(
-        !m.args.contains(&"pi") && !matches!(m.returns, BaseVector | BaseMatrix),
+        !m.uses_base_parameters(),
         "`{name}` needs the number of base parameters"
     );
     sizes.signature(m, TokenStream::new())
@@ -179,15 +189,13 @@ pub fn stand_in(dof: usize, body: &TokenStream) -> TokenStream {
         p: quote!(P),
     };
     let methods = METHODS.iter().map(|m| {
-        let base = m.args.contains(&"pi") || matches!(m.returns, BaseVector | BaseMatrix);
-        let generics = if base {
+        let generics = if m.uses_base_parameters() {
             quote!(<const P: usize>)
         } else {
             TokenStream::new()
         };
         let sig = sizes.signature(m, generics);
-        let allow = (m.args.len() > 6).then(|| quote!(#[allow(clippy::too_many_arguments)]));
-        quote!(#allow #sig { #body })
+        quote!(#sig { #body })
     });
     quote!(#(#methods)*)
 }

@@ -5,8 +5,8 @@ use quote::quote;
 use syn::ItemStruct;
 
 /// The stand-in impl of a robot with errors: the generated functions' signatures (declared once,
-/// in `denavit::generate::stand_in`), so that the user's code that calls them compiles and only
-/// the robot's own errors are shown.
+/// in denavit's `generate/signatures.rs`, written out by `denavit::generate::stand_in`), so that
+/// the user's code that calls them compiles and only the robot's own errors are shown.
 pub fn stub(item: &ItemStruct, dof: usize) -> TokenStream {
     if dof == 0 || !item.generics.params.is_empty() {
         return TokenStream::new();

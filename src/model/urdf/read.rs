@@ -448,8 +448,9 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// The rotation that takes z to the joint's unit `<axis xyz>` (default x); any for a fixed
-    /// or floating joint without an axis.
+    /// The rotation that takes z to the joint's unit `<axis xyz>` (x when no `<axis>` is
+    /// written); the identity for a fixed or floating joint whose axis is the zero vector, an
+    /// error for any other joint.
     fn axis_frame(
         &self,
         node: Node,
