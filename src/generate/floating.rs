@@ -13,6 +13,7 @@
 //! it is n² sums of n terms, 20 000 multiplications for a 30-joint humanoid, where controllers
 //! use C q̇ (and adaptive ones Y_r).
 
+mod functions;
 mod whole_body;
 
 use super::methods;
@@ -33,6 +34,7 @@ use crate::model::instance::Instance;
 use crate::model::Robot;
 use crate::scalar::Trig;
 use denavit_codegen::{Function, Graph, Input, NodeId, Output, RobotCode};
+use functions::table;
 use proc_macro2::TokenStream;
 use rustc_hash::FxHashMap;
 use whole_body::{leaf_kinematics, whole_body, WholeBody};
@@ -319,67 +321,6 @@ fn choose<'f>(
         mass_matrix_and_bias,
     );
     (table, mass_matrix, in_lanes)
-}
-
-/// A vector function's scalar entries and its vector code.
-type Entries = (Vec<NodeId>, Option<denavit_codegen::Lanes>);
-
-/// The floating robot's dynamics functions, the first of its table: g, τ, ∂τ, C q̇ and forward
-/// dynamics' B and bias, for `nv` velocities.
-fn table(
-    nv: usize,
-    [(gravity, gravity_lanes), (tau, tau_lanes)]: [Entries; 2],
-    dtau: Vec<NodeId>,
-    (coriolis_times_qd, coriolis_lanes): Entries,
-    mass_matrix_and_bias: Vec<NodeId>,
-) -> Vec<Planned> {
-    vec![
-        Function {
-            name: "gravity".into(),
-            doc: "The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold\nthe robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).".into(),
-            args: args("gravity"),
-            output: Output::Vector(gravity),
-            private: false,
-            lanes: gravity_lanes,
-        }
-        .into(),
-        Function {
-            name: "inverse_dynamics".into(),
-            doc: "τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)\nthen the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).".into(),
-            args: args("inverse_dynamics"),
-            output: Output::Vector(tau),
-            private: false,
-            lanes: tau_lanes,
-        }
-        .into(),
-        Function {
-            name: "__inverse_dynamics_derivatives".into(),
-            doc: format!("[∂τ/∂q | ∂τ/∂v], {nv} × {}, ∂τ/∂q in the tangent space (q ⊕ δ, δ's translation and rotation in\nbase axes, as Pinocchio's `computeRNEADerivatives`), by differentiating Newton–Euler's expression graph.", 2 * nv),
-            args: vec!["q", "qd", "qdd"],
-            output: Output::Blocks { rows: nv, widths: vec![nv, nv], entries: dtau },
-            private: true,
-            lanes: None,
-        }
-        .into(),
-        Function {
-            name: "coriolis_vector".into(),
-            doc: "The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no\ngravity or friction).".into(),
-            args: args("coriolis_vector"),
-            output: Output::Vector(coriolis_times_qd),
-            private: false,
-            lanes: coriolis_lanes,
-        }
-        .into(),
-        Function {
-            name: "__mass_matrix_and_bias".into(),
-            doc: "(B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with v̇ = 0, in one pass.".into(),
-            args: vec!["q", "qd"],
-            output: Output::Blocks { rows: nv, widths: vec![nv, 1], entries: mass_matrix_and_bias },
-            private: true,
-            lanes: None,
-        }
-        .into(),
-    ]
 }
 
 /// Which of a state's rates a Newton–Euler quantity reads: τ both, C q̇ and the bias the
