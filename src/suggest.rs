@@ -25,6 +25,11 @@ pub fn closest<'a>(
         .map(|(_, c)| c)
 }
 
+/// `, did you mean `x`?` for a suggestion, nothing without one: the one place that words it.
+pub fn hint(suggestion: Option<&str>) -> String {
+    suggestion.map_or(String::new(), |s| format!(", did you mean `{s}`?"))
+}
+
 fn same_letters(a: &str, b: &str) -> bool {
     let sorted = |s: &str| {
         let mut c: Vec<char> = s.chars().collect();

@@ -5,10 +5,7 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     denavit::suggest::closest(word, candidates, true)
 }
 
-/// `, did you mean `x`?` for a suggestion; empty for none.
-pub fn hint(suggestion: Option<&str>) -> String {
-    suggestion.map_or(String::new(), |c| format!(", did you mean `{c}`?"))
-}
+pub use denavit::suggest::hint;
 
 /// `, did you mean `x`?` for the closest candidate; empty when none is close.
 pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {

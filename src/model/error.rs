@@ -131,11 +131,8 @@ impl From<&str> for ModelErrorKind {
     }
 }
 
-/// `, did you mean `s`?` for a suggestion, nothing without one.
 fn did_you_mean(suggestion: &Option<String>) -> String {
-    suggestion
-        .as_ref()
-        .map_or(String::new(), |s| format!(", did you mean `{s}`?"))
+    crate::suggest::hint(suggestion.as_deref())
 }
 
 /// `a`, `` `a` or `b` ``, `` `a`, `b` or `c` ``.

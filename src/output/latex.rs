@@ -27,6 +27,22 @@ pub fn latex_names(robot: &Robot) -> LatexNames {
     names
 }
 
+/// `(name, entry)` for each entry (the upper triangle only with `upper`), 1-based indices.
+fn entries(
+    m: &[Vec<Expr>],
+    upper: bool,
+    name: impl Fn(usize, usize) -> String,
+    tex: &impl Fn(Expr) -> String,
+) -> Vec<(String, String)> {
+    let mut rows = Vec::new();
+    for (i, row) in m.iter().enumerate() {
+        for (j, e) in row.iter().enumerate().skip(if upper { i } else { 0 }) {
+            rows.push((name(i + 1, j + 1), tex(*e)));
+        }
+    }
+    rows
+}
+
 pub fn latex(
     robot: &Robot,
     d: &Dynamics,
@@ -41,30 +57,19 @@ pub fn latex(
     for q in only.iter().filter(|q| q.is_seed()) {
         match q {
             Quantity::B => {
-                let rows: Vec<_> = (0..n)
-                    .flat_map(|i| (i..n).map(move |j| (i, j)))
-                    .map(|(i, j)| {
-                        (
-                            format!("b_{{{}{}}}", i + 1, j + 1),
-                            tex(d.mass_matrix[i][j]),
-                        )
-                    })
-                    .collect();
+                let rows = entries(&d.mass_matrix, true, |i, j| format!("b_{{{i}{j}}}"), &tex);
                 block(&mut out, "inertia matrix B(q), symmetric", &rows);
             }
             Quantity::C if !d.options.coriolis => {
                 let _ = writeln!(out, "% Coriolis and centrifugal terms neglected");
             }
             Quantity::C => {
-                let rows: Vec<_> = (0..n)
-                    .flat_map(|i| (0..n).map(move |j| (i, j)))
-                    .map(|(i, j)| {
-                        (
-                            format!("c_{{{}{}}}", i + 1, j + 1),
-                            tex(d.coriolis_matrix[i][j]),
-                        )
-                    })
-                    .collect();
+                let rows = entries(
+                    &d.coriolis_matrix,
+                    false,
+                    |i, j| format!("c_{{{i}{j}}}"),
+                    &tex,
+                );
                 block(&mut out, "Coriolis and centrifugal matrix C(q, qd)", &rows);
             }
             Quantity::G => {
@@ -75,13 +80,9 @@ pub fn latex(
             }
             Quantity::Y => {
                 let Some(m) = linear else { continue };
-                let p = m.parameters.len();
-                let rows: Vec<_> = (0..n)
-                    .flat_map(|i| (0..p).map(move |k| (i, k)))
-                    .map(|(i, k)| (format!("y_{{{},{}}}", i + 1, k + 1), tex(m.regressor[i][k])))
-                    .collect();
+                let rows = entries(&m.regressor, false, |i, k| format!("y_{{{i},{k}}}"), &tex);
                 block(&mut out, "regressor Y(q, qd, qdd), tau = Y Pi", &rows);
-                let rows: Vec<_> = (0..p)
+                let rows: Vec<_> = (0..m.parameters.len())
                     .map(|k| (format!("\\Pi_{{{}}}", k + 1), tex(m.parameters[k])))
                     .collect();
                 let names: Vec<&str> = m.names.iter().map(String::as_str).collect();

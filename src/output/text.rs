@@ -62,47 +62,56 @@ pub fn text(
                 }
             }
             Quantity::Y => {
-                let Some(m) = linear else { continue };
-                let p = m.parameters.len();
-                let _ = writeln!(out, "Y(q, qd, qdd), {n} x {p}, with tau = Y*Pi:");
-                if m.grouping == Grouping::Numeric {
-                    let _ = writeln!(out, "  ({NUMERIC_GROUPING_NOTE})");
-                }
-                entries(&mut out, &m.regressor, false, |i, k| format!("y{i}_{k}"));
-                let _ = writeln!(out, "\nPi, {p} base parameters:");
-                for k in 0..p {
-                    let _ = writeln!(
-                        out,
-                        "  Pi{} = {}    ({})",
-                        k + 1,
-                        to_text(m.parameters[k]),
-                        m.names[k]
-                    );
+                if let Some(m) = linear {
+                    regressor(&mut out, m, n);
                 }
             }
-            Quantity::Tau => {
-                let _ = writeln!(out, "tau:");
-                for i in 0..n {
-                    let _ = writeln!(out, "  tau{} = {}", i + 1, to_text(d.tau[i]));
-                }
-                let _ = writeln!(out, "\nmodel equations:");
-                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {
-                    v.into_iter().map(Expr::symbol).collect()
-                };
-                let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
-                for i in 0..n {
-                    let eq = equation(d, i, &qd, &qdd);
-                    let mut pieces: Vec<String> = eq
-                        .products
-                        .iter()
-                        .map(|(c, v)| product_text(*c, *v, to_text, ("(", ")"), "*"))
-                        .collect();
-                    pieces.extend(eq.rest.iter().map(|e| to_text(*e)));
-                    let _ = writeln!(out, "  {} = tau{}", join_signed(&pieces), i + 1);
-                }
-            }
+            Quantity::Tau => torques(&mut out, robot, d),
             _ => {}
         }
     }
     out
+}
+
+/// Y with its size and how it was grouped, then Π with each parameter's name.
+fn regressor(out: &mut String, m: &LinearModel, n: usize) {
+    let p = m.parameters.len();
+    let _ = writeln!(out, "Y(q, qd, qdd), {n} x {p}, with tau = Y*Pi:");
+    if m.grouping == Grouping::Numeric {
+        let _ = writeln!(out, "  ({NUMERIC_GROUPING_NOTE})");
+    }
+    entries(out, &m.regressor, false, |i, k| format!("y{i}_{k}"));
+    let _ = writeln!(out, "\nPi, {p} base parameters:");
+    for k in 0..p {
+        let _ = writeln!(
+            out,
+            "  Pi{} = {}    ({})",
+            k + 1,
+            to_text(m.parameters[k]),
+            m.names[k]
+        );
+    }
+}
+
+/// τ, then the model equations grouped by accelerations and velocity products.
+fn torques(out: &mut String, robot: &Robot, d: &Dynamics) {
+    let n = d.dof;
+    let _ = writeln!(out, "tau:");
+    for i in 0..n {
+        let _ = writeln!(out, "  tau{} = {}", i + 1, to_text(d.tau[i]));
+    }
+    let _ = writeln!(out, "\nmodel equations:");
+    let sym =
+        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
+    for i in 0..n {
+        let eq = equation(d, i, &qd, &qdd);
+        let mut pieces: Vec<String> = eq
+            .products
+            .iter()
+            .map(|(c, v)| product_text(*c, *v, to_text, ("(", ")"), "*"))
+            .collect();
+        pieces.extend(eq.rest.iter().map(|e| to_text(*e)));
+        let _ = writeln!(out, "  {} = tau{}", join_signed(&pieces), i + 1);
+    }
 }

@@ -257,7 +257,7 @@ impl Reader<'_, '_> {
                 "prismatic" => JointType::Prismatic,
                 _ => {
                     let hint = match closest(&word, keys::JOINT_TYPES.iter().copied()) {
-                        Some(t) => format!(", did you mean `{t}`?"),
+                        Some(t) => hint(Some(t)),
                         None => closest(&word, joint_keys.iter().copied())
                             .map_or(String::new(), |k| {
                                 format!(", or did you mean the key `{k}`?")

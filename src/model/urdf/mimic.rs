@@ -38,15 +38,14 @@ pub(super) fn mimics(
             let key = format!("joint[{}].mimic.joint", d.joints[at].name);
             let err = |why: String| r.error(spec.joint_at, &key, why);
             let Some(&t) = joint_names.get(spec.joint.as_str()) else {
-                let hint = crate::suggest::closest(
+                let hint = crate::suggest::hint(crate::suggest::closest(
                     &spec.joint,
                     d.joints
                         .iter()
                         .map(|j| j.name.as_str())
                         .filter(|n| *n != d.joints[at].name),
                     false,
-                )
-                .map_or(String::new(), |s| format!(", did you mean `{s}`?"));
+                ));
                 return Err(err(format!("no joint is named `{}`{hint}", spec.joint)));
             };
             if on_path.contains(&t) {
