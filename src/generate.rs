@@ -127,6 +127,16 @@ impl Candidate {
     }
 }
 
+/// Whether B in lanes (`lanes` instructions) is chosen over the scalar B (`scalar`): B in lanes may
+/// count up to 3/2 of the scalar's instructions. The count underrates the lanes: B in lanes of the
+/// quadruped (0.79 of the scalar count) ran in 0.54 of its time, Solo-12's (1.00) in 0.68, two
+/// random legged robots' (1.18 and 1.48) in 0.53 and 0.77, the Allegro hand's (1.14) in 0.73 (A/B,
+/// BENCHMARKS.md, stops 34 and 37): a large scalar B's values spill, its stores bind it, and a lane
+/// read back is often free (lane 0) or one shuffle.
+fn within_lane_allowance(lanes: usize, scalar: usize) -> bool {
+    2 * lanes <= 3 * scalar
+}
+
 /// g, τ, forward dynamics' bias τ(q, q̇, 0) and (with `coriolis_vector`) C q̇, each with a third
 /// candidate: the same quantity from the base parameters Π (numeric values folded in), by Khalil's
 /// customised Newton–Euler algorithm; C q̇ so only for a robot without friction (the customised

@@ -294,6 +294,103 @@ fn fixed_tree_derivatives_in_lanes_match_the_engine_on_random_legged_robots() {
     );
 }
 
+/// B (against the composite rigid body algorithm), τ, C q̇ and g (against Newton–Euler) through
+/// the graph and its lane code at the state `[q, qd, qdd]` (the joints' positions from `q[at..]`);
+/// whether B is in lanes, and how many of τ, C q̇ and g are.
+fn dynamics_match(
+    seed: u64,
+    text: &str,
+    robot: &denavit::model::Robot,
+    code: &RobotCode,
+    [q, qd, qdd]: [&[f64]; 3],
+    at: usize,
+) -> (usize, usize) {
+    let nv = robot.dof();
+    let b = code
+        .functions
+        .iter()
+        .find(|f| f.name == "mass_matrix")
+        .expect("B");
+    let in_lanes = usize::from(b.lanes.is_some());
+    let v = evaluate(code, q, qd, qdd, &[]);
+    let chain = robot.instance_f64(&[]).expect("numeric");
+    let joint_q = &q[at..];
+    let trig: Vec<(f64, f64)> = joint_q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let still = vec![0.0; robot.joint_dof()];
+    let want = denavit::dynamics::crba::mass_matrix_crba(
+        &chain,
+        &State {
+            q: joint_q,
+            trig: &trig,
+            qd: &still,
+            qdd: &still,
+            base: None,
+        },
+    );
+    // The lanes add to the upper entries: compare the upper triangle.
+    let got = outputs(code, "mass_matrix", &v);
+    let upper = |m: &dyn Fn(usize, usize) -> f64| -> Vec<f64> {
+        (0..nv)
+            .flat_map(|i| (i..nv).map(move |j| (i, j)))
+            .map(|(i, j)| m(i, j))
+            .collect()
+    };
+    let e = rel_err(
+        &upper(&|i, j| got[i * nv + j]),
+        &upper(&|i, j| want[i][j]),
+        1.0,
+    );
+    assert!(
+        e < 1e-12,
+        "seed {seed} ({nv} velocities): B relative error {e:e}\n{text}"
+    );
+    // τ, C q̇ and g, their legs in lanes where that is cheaper.
+    let zero = vec![0.0; nv];
+    let velocity = Terms {
+        gravity: false,
+        drives: false,
+    };
+    let mut vector_lanes = 0;
+    for (name, v_, a_, terms) in [
+        ("inverse_dynamics", qd, qdd, Terms::ALL),
+        ("coriolis_vector", qd, &zero[..], velocity),
+        ("gravity", &zero[..], &zero[..], Terms::RIGID),
+    ] {
+        let f = code.functions.iter().find(|f| f.name == name).expect(name);
+        vector_lanes += usize::from(f.lanes.is_some());
+        let want = inverse_dynamics(&chain, q, v_, a_, terms);
+        let e = rel_err(&outputs(code, name, &v), &want, 1.0);
+        assert!(
+            e < 1e-12,
+            "seed {seed}: {name} relative error {e:e}\n{text}"
+        );
+    }
+    (in_lanes, vector_lanes)
+}
+
+/// B, τ, C q̇ and g of fixed-base trees with alike subtrees of the root (the random legged robots
+/// with their base fixed: a hand's fingers), in lanes where that is cheaper, against the engine.
+#[test]
+fn fixed_tree_dynamics_in_lanes_match_the_engine_on_random_legged_robots() {
+    let (mut in_lanes, mut vector_lanes) = (0, 0);
+    for seed in 0..10u64 {
+        let text = legged_urdf(seed, if seed < 5 { 3 } else { 4 });
+        let robot = denavit::model::Robot::from_urdf_str(&text)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let code = denavit::generate::robot_code(&robot, "legged", Parameterisation::File)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let (q, qd, qdd) = random_state(seed + 7, robot.dof());
+        let found = dynamics_match(seed, &text, &robot, &code, [&q, &qd, &qdd], 0);
+        in_lanes += found.0;
+        vector_lanes += found.1;
+    }
+    // (5 of the B and 4 of the 30 vectors are in lanes today.)
+    assert!(
+        in_lanes >= 3 && vector_lanes >= 3,
+        "only {in_lanes} of 10 fixed legged robots have B in lanes, {vector_lanes} of their τ, C q̇ and g: the test no longer covers them"
+    );
+}
+
 /// The floating B, τ, C q̇ and g with alike legs in vector lanes (`generate::alike`): the graph
 /// and its lane code against the engine's composite rigid body algorithm and Newton–Euler, on
 /// random legged robots.
@@ -310,69 +407,14 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
             .unwrap_or_else(|e| panic!("seed {seed}: {e}\n{text}"));
         let code = denavit::generate::robot_code(&robot, "legged", Parameterisation::File)
             .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-        let b = code
-            .functions
-            .iter()
-            .find(|f| f.name == "mass_matrix")
-            .expect("B");
-        in_lanes += usize::from(b.lanes.is_some());
-        let (nv, joints) = (robot.dof(), robot.joint_dof());
+        let nv = robot.dof();
         let (mut q, qd, qdd) = random_state(seed + 3, robot.nq());
         let (qd, qdd) = (qd[..nv].to_vec(), qdd[..nv].to_vec());
         let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
         q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let v = evaluate(&code, &q, &qd, &qdd, &[]);
-        let chain = robot.instance_f64(&[]).expect("numeric");
-        let joint_q = &q[7..];
-        let trig: Vec<(f64, f64)> = joint_q.iter().map(|x| (x.cos(), x.sin())).collect();
-        let still = vec![0.0; joints];
-        let want = denavit::dynamics::crba::mass_matrix_crba(
-            &chain,
-            &State {
-                q: joint_q,
-                trig: &trig,
-                qd: &still,
-                qdd: &still,
-                base: None,
-            },
-        );
-        // The lanes add to the upper entries: compare the upper triangle.
-        let got = outputs(&code, "mass_matrix", &v);
-        let upper = |m: &dyn Fn(usize, usize) -> f64| -> Vec<f64> {
-            (0..nv)
-                .flat_map(|i| (i..nv).map(move |j| (i, j)))
-                .map(|(i, j)| m(i, j))
-                .collect()
-        };
-        let e = rel_err(
-            &upper(&|i, j| got[i * nv + j]),
-            &upper(&|i, j| want[i][j]),
-            1.0,
-        );
-        assert!(
-            e < 1e-12,
-            "seed {seed} ({nv} velocities): B relative error {e:e}\n{text}"
-        );
-        // τ, C q̇ and g, their legs in lanes where that is cheaper.
-        let zero = vec![0.0; nv];
-        let velocity = Terms {
-            gravity: false,
-            drives: false,
-        };
-        for (name, v_, a_, terms) in [
-            ("inverse_dynamics", &qd, &qdd, Terms::ALL),
-            ("coriolis_vector", &qd, &zero, velocity),
-            ("gravity", &zero, &zero, Terms::RIGID),
-        ] {
-            let f = code.functions.iter().find(|f| f.name == name).expect(name);
-            vector_lanes += usize::from(f.lanes.is_some());
-            let want = inverse_dynamics(&chain, &q, v_, a_, terms);
-            let e = rel_err(&outputs(&code, name, &v), &want, 1.0);
-            assert!(
-                e < 1e-12,
-                "seed {seed}: {name} relative error {e:e}\n{text}"
-            );
-        }
+        let found = dynamics_match(seed, &text, &robot, &code, [&q, &qd, &qdd], 7);
+        in_lanes += found.0;
+        vector_lanes += found.1;
     }
     assert!(
         in_lanes >= 6,

@@ -109,6 +109,45 @@ pub(super) fn inverse_dynamics_in_lanes(
     Some((scalar, program.finish(reads)))
 }
 
+/// A fixed-base tree's B, g, τ and C q̇ with its alike subtrees in lanes (a hand's fingers), each
+/// its scalar part and its lane code: candidates beside the scalar forms.
+pub(super) struct FixedInLanes {
+    pub mass_matrix: (Vec<Vec<Expr>>, Lanes),
+    /// g, τ and C q̇, the order of `generate::fixed`'s vector functions.
+    pub vectors: [(Vec<Expr>, Lanes); 3],
+}
+
+/// [`FixedInLanes`] for a fixed-base tree: `joints` each joint's q, q̇, q̈ symbols. `None` on a
+/// floating base, or when the tree has no alike subtrees.
+pub(super) fn fixed_base_in_lanes(
+    b: &mut Builder,
+    chain: &Instance<Expr>,
+    [q, qd, qdd]: [&[Expr]; 3],
+    n: usize,
+) -> Option<FixedInLanes> {
+    if chain.base.is_some() {
+        return None;
+    }
+    let mass_matrix = mass_matrix_in_lanes(b, chain, q, n)?;
+    let zero = vec![Expr::zero(); q.len()];
+    let velocity = Terms {
+        gravity: false,
+        drives: false,
+    };
+    let mut vector = |joints: [&[Expr]; 3], terms: Terms| {
+        inverse_dynamics_in_lanes(b, chain, ([&[], &[], &[]], joints), terms, n)
+    };
+    let vectors = [
+        vector([q, &zero, &zero], Terms::RIGID)?,
+        vector([q, qd, qdd], Terms::ALL)?,
+        vector([q, qd, &zero], velocity)?,
+    ];
+    Some(FixedInLanes {
+        mass_matrix,
+        vectors,
+    })
+}
+
 /// [∂τ/∂q | ∂τ/∂q̇] (n × 2n, row-major) of a fixed-base tree with alike subtrees of the root (a
 /// hand's fingers) in lanes: each group's template τ (Newton–Euler, every term) differentiated in
 /// its joints' variables, and the rest of the tree's the same way in scalar code (the entries

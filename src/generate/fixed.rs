@@ -64,6 +64,9 @@ pub(super) fn robot_code(
         [&joint_q, &joints[0], &joints[1]],
         n,
     );
+    // B, g, τ and C q̇ so too, costed beside their scalar forms.
+    forms.alike =
+        super::alike::fixed_base_in_lanes(&mut b, &chain, [&joint_q, &joints[0], &joints[1]], n);
     let chosen = choose(&mut b, &forms, [&gravity, &tau, &coriolis_times_qd], n);
     let table = table(robot, &forms, &linear, pi, tau_base, &kinematics, chosen);
     let fields = fields(&forms, [&gravity, &tau, &coriolis_times_qd], &table, &b);
@@ -184,6 +187,9 @@ struct DynamicsForms {
     dtau_lanes: Vec<(&'static str, LaneCandidate)>,
     /// ∂τ with alike subtrees in lanes, on the builder's graph (`robot_code` sets it).
     dtau_alike: Option<(Vec<Expr>, denavit_codegen::Lanes)>,
+    /// B, g, τ and C q̇ with alike subtrees in lanes, on the builder's graph (`robot_code` sets
+    /// them).
+    alike: Option<super::alike::FixedInLanes>,
     /// τ(q, q̇, 0), the bias of forward dynamics, by Newton–Euler on the expressions and on named
     /// ones (`robot_code` adds the form on the base parameters).
     bias: Vec<Vec<Expr>>,
@@ -269,6 +275,7 @@ fn dynamics_forms(
         dtau,
         dtau_lanes,
         dtau_alike: None,
+        alike: None,
         bias: bias.into(),
         names,
     }

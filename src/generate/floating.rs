@@ -19,7 +19,7 @@ mod whole_body;
 use super::methods;
 use super::signatures::args;
 use super::spec::{lower_all, Planned, Spec};
-use super::{cheapest, symbols, Builder, Candidate, GenerateError, PI};
+use super::{cheapest, symbols, within_lane_allowance, Builder, Candidate, GenerateError, PI};
 use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
@@ -383,15 +383,8 @@ fn upper(m: &[Vec<Expr>]) -> Vec<Expr> {
     (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
 }
 
-/// How many more instructions (numerator, denominator) B in lanes may count than the scalar B and
-/// still be chosen. The count underrates the lanes: B in lanes of the quadruped (0.79 of the
-/// scalar count) ran in 0.54 of its time, Solo-12's (1.00) in 0.68, two random legged robots'
-/// (1.18 and 1.48) in 0.53 and 0.77 (A/B, BENCHMARKS.md, stop 34): a large scalar B's values
-/// spill, its stores bind it, and a lane read back is often free (lane 0) or one shuffle.
-const LANE_ALLOWANCE: (usize, usize) = (3, 2);
-
 /// `mass_matrix` with the alike subtrees in vector lanes (`generate::alike`), when the tree has
-/// them and that form costs at most `LANE_ALLOWANCE` times the scalar B `scalar`'s instructions.
+/// them and that form's instructions are `within_lane_allowance` of the scalar B `scalar`'s.
 fn mass_matrix_in_lanes(
     b: &mut Builder,
     robot: &Robot,
@@ -406,8 +399,7 @@ fn mass_matrix_in_lanes(
         ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
         lanes: Some(lanes),
     };
-    let cost = in_lanes.cost(&b.graph);
-    (LANE_ALLOWANCE.1 * cost <= LANE_ALLOWANCE.0 * scalar).then(|| Function {
+    within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| Function {
         name: "mass_matrix".into(),
         doc: MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
         args: args("mass_matrix"),

@@ -637,10 +637,9 @@ impl AllegroHandRight {
     }
     /// The inertia matrix B(q), 16 × 16, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
-    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
-    /// algorithm: the regrouped parameters are zero, so their products are never formed).
+    /// Here with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 310 multiplications, 221 additions, 12 trigonometric calls.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 307 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -651,552 +650,663 @@ impl AllegroHandRight {
         m[(7, 7)] = 0.0000457773746667;
         m[(11, 11)] = 0.000016593864;
         m[(15, 15)] = 0.000016593864;
-        let ([v0_s22, v0_s24, v0_s26, v0_s28], [v0_c22, v0_c24, v0_c26, v0_c28]) = Self::__sin_cos4([
-            q[1],
-            q[5],
-            q[9],
-            q[13],
-        ]);
-        let ([v0_s41, v0_s43, v0_s45, v0_s47], [v0_c41, v0_c43, v0_c45, v0_c47]) = Self::__sin_cos4([
+        let ([v0_s6, v0_s8, v0_s10, v0_s12], [v0_c6, v0_c8, v0_c10, v0_c12]) = Self::__sin_cos4([
             q[2],
             q[6],
             q[10],
             q[14],
         ]);
-        let ([v0_s49, v0_s51, v0_s53, v0_s55], [v0_c49, v0_c51, v0_c53, v0_c55]) = Self::__sin_cos4([
+        let ([v0_s18, v0_s20, v0_s22, v0_s24], [v0_c18, v0_c20, v0_c22, v0_c24]) = Self::__sin_cos4([
             q[3],
             q[7],
             q[11],
             q[15],
         ]);
-        let v0_173 = Self::__fma(0.00044856, v0_c49, 0.00101376);
-        let v0_175 = v0_s41 * v0_s49;
-        let v0_176 = Self::__fma(v0_173, v0_c41, (-0.00044856) * v0_175);
-        let v0_182 = v0_s49 * v0_c41;
-        let v0_183 = Self::__fma(v0_s41, v0_173, 0.00044856 * v0_182);
-        let v0_200 = Self::__fma(
-            (-0.000001255968),
-            v0_s49,
-            Self::__fma(0.0000017622, v0_c49, 0.00000793657186922407),
+        let ([v0_s41, v0_s43, v0_s45, v0_s47], [v0_c41, v0_c43, v0_c45, v0_c47]) = Self::__sin_cos4([
+            q[1],
+            q[5],
+            q[9],
+            q[13],
+        ]);
+        let v0_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
+        let v0_l1 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v0_l2 = Self::__lanes(v0_s6, v0_s8, v0_s10, v0_s12);
+        let v0_l3 = Self::__lanes(
+            0.01699090909090909,
+            0.012781294964028777,
+            0.01699090909090909,
+            0.01699090909090909,
         );
-        let v0_201 = v0_200 * v0_c41;
-        let v0_202 = Self::__fma(
+        let v0_l4 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v0_l5 = Self::__lanes(v0_s18, v0_s20, v0_s22, v0_s24);
+        let v0_l6 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l2, v0_l3), v0_l4),
+            v0_l5,
+        );
+        let v0_l7 = Self::__lanes(v0_c18, v0_c20, v0_c22, v0_c24);
+        let v0_l8 = Self::__lvmul(Self::__lvmul(v0_l7, v0_l3), v0_l4);
+        let v0_l9 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v0_l11 = Self::__lvfma(v0_l4, v0_l9, v0_l8);
+        let v0_l12 = Self::__lanes(v0_c6, v0_c8, v0_c10, v0_c12);
+        let v0_l13 = Self::__lvmul(v0_l11, v0_l12);
+        let v0_l14 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v0_l15 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v0_l16 = Self::__ladd(v0_l15, v0_l4);
+        let v0_l18 = Self::__lvfma(v0_l14, v0_l16, Self::__lsub(v0_l13, v0_l6));
+        let v0_l19 = Self::__lanes(v0_s41, v0_s43, v0_s45, v0_s47);
+        let v0_l20 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l18), v0_l19);
+        let v0_l21 = Self::__lanes(v0_c41, v0_c43, v0_c45, v0_c47);
+        let v0_l23 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l3, v0_l4), v0_l5),
+            v0_l12,
+        );
+        let v0_l24 = Self::__lvfma(v0_l2, v0_l11, v0_l23);
+        let v0_l26 = Self::__lvfma(v0_l21, v0_l24, v0_l20);
+        let v0_l28 = Self::__lanes(
+            0.0000054115225794551,
+            0.00000818299639785789,
+            0.0000054115225794551,
+            0.0000054115225794551,
+        );
+        let v0_l29 = Self::__lanes(
             0.0000017622,
-            v0_s49,
-            Self::__fma(0.000001255968, v0_c49, 0.0000054115225794551),
-        );
-        let v0_203 = v0_s41 * v0_202;
-        let v0_204 = v0_201 - v0_203 + 0.0000214347646011766;
-        let v0_206 = v0_202 * v0_c41;
-        let v0_207 = v0_s41 * v0_200;
-        let v0_208 = v0_206 + v0_207 + 0.0000148386162019941;
-        let v0_210 = Self::__fma(v0_208, v0_s22, -(v0_204) * v0_c22);
-        let v0_211 = -(v0_210);
-        m[(0, 1)] = v0_211;
-        m[(1, 0)] = v0_211;
-        let v0_212 = -v0_201 + v0_203;
-        let v0_214 = v0_206 + v0_207;
-        let v0_216 = Self::__fma(v0_214, v0_s22, v0_212 * v0_c22);
-        let v0_217 = -(v0_216);
-        m[(0, 2)] = v0_217;
-        m[(2, 0)] = v0_217;
-        let v0_218 = Self::__fma(0.0000017622, v0_s49, 0.000001255968 * v0_c49);
-        let v0_220 = Self::__fma(0.000001255968, v0_s49, (-0.0000017622) * v0_c49);
-        let v0_222 = Self::__fma(v0_220, v0_c41, v0_s41 * v0_218);
-        let v0_226 = Self::__fma(v0_218, v0_c41, -(v0_s41) * v0_220);
-        let v0_228 = Self::__fma(v0_226, v0_s22, v0_222 * v0_c22);
-        let v0_229 = -(v0_228);
-        m[(0, 3)] = v0_229;
-        m[(3, 0)] = v0_229;
-        let v0_230 = Self::__fma(
-            0.108,
-            v0_176,
-            Self::__fma(0.000034449408, v0_c49, 0.0002795643264997944),
-        );
-        m[(1, 1)] = v0_230;
-        let v0_231 = Self::__fma(
-            0.054,
-            v0_176,
-            Self::__fma(0.000034449408, v0_c49, 0.0000704938774427206),
-        );
-        m[(1, 2)] = v0_231;
-        m[(2, 1)] = v0_231;
-        let v0_232 = v0_c49 * v0_c41;
-        let v0_233 = Self::__fma(0.00044856, v0_232, (-0.00044856) * v0_175);
-        let v0_234 = Self::__fma(
-            0.000017224704,
-            v0_c49,
-            Self::__fma(0.054, v0_233, 0.000016593864),
-        );
-        m[(1, 3)] = v0_234;
-        m[(3, 1)] = v0_234;
-        let v0_235 = Self::__fma(0.000034449408, v0_c49, 0.0000704938774427206);
-        m[(2, 2)] = v0_235;
-        let v0_236 = Self::__fma(0.000017224704, v0_c49, 0.000016593864);
-        m[(2, 3)] = v0_236;
-        m[(3, 2)] = v0_236;
-        let v0_238 = Self::__fma(0.00071064, v0_c51, 0.00285784);
-        let v0_240 = v0_s51 * v0_s43;
-        let v0_242 = Self::__fma(v0_c43, v0_238, (-0.00071064) * v0_240);
-        let v0_245 = Self::__fma(
-            0.000008042076,
-            v0_c51,
-            Self::__fma(0.000011283525, v0_s51, 0.00000818299639785789),
-        );
-        let v0_246 = v0_245 * v0_c43;
-        let v0_247 = Self::__fma(
             0.000011283525,
-            v0_c51,
-            Self::__fma((-0.000008042076), v0_s51, 0.000011844769255572),
+            0.0000017622,
+            0.0000017622,
         );
-        let v0_248 = v0_247 * v0_s43;
-        let v0_249 = v0_246 + v0_248 + 0.000000795929506936549;
-        let v0_254 = v0_s51 * v0_c43;
-        let v0_255 = Self::__fma(v0_s43, v0_238, 0.00071064 * v0_254);
-        let v0_256 = v0_255 * v0_s24;
-        let v0_288 = v0_247 * v0_c43;
-        let v0_289 = v0_s43 * v0_245;
-        let v0_290 = v0_288 - v0_289 + 0.00000118904291699917;
-        let v0_292 = v0_c24 * v0_255;
-        let v0_295 = v0_242 * v0_s24;
-        let v0_296 = Self::__fma(
-            0.000073053792,
-            v0_c51,
-            Self::__fma(0.0177, v0_242, 0.0002092762955259103),
-        );
-        let v0_298 = v0_246 + v0_248;
-        let v0_300 = Self::__fma(
-            v0_298,
-            v0_c24,
-            Self::__fma(
-                -(v0_296),
-                v0_s24,
-                Self::__fma((-0.005), v0_255, (-0.0399) * v0_295),
-            ),
-        );
-        let v0_301 = -(v0_300);
-        m[(4, 6)] = v0_301;
-        m[(6, 4)] = v0_301;
-        let v0_302 = v0_c51 * v0_c43;
-        let v0_303 = Self::__fma((-0.00071064), v0_240, 0.00071064 * v0_302);
-        let v0_304 = Self::__fma(
-            0.0177,
-            v0_303,
-            Self::__fma(0.000036526896, v0_c51, 0.0000457773746667),
-        );
-        let v0_306 = v0_c51 * v0_s43;
-        let v0_307 = Self::__fma(0.00071064, v0_306, 0.00071064 * v0_254);
-        let v0_308 = v0_303 * v0_s24;
-        let v0_309 = Self::__fma((-0.000011283525), v0_c51, 0.000008042076 * v0_s51);
-        let v0_311 = Self::__fma(0.000008042076, v0_c51, 0.000011283525 * v0_s51);
-        let v0_313 = Self::__fma(v0_c43, v0_311, -(v0_309) * v0_s43);
-        let v0_315 = Self::__fma(
-            v0_313,
-            v0_c24,
-            Self::__fma(
-                -(v0_304),
-                v0_s24,
-                Self::__fma((-0.0399), v0_308, (-0.005) * v0_307),
-            ),
-        );
-        let v0_316 = -(v0_315);
-        m[(4, 7)] = v0_316;
-        m[(7, 4)] = v0_316;
-        let v0_324 = -v0_288 + v0_289;
-        let v0_325 = -(v0_324);
-        m[(5, 6)] = v0_325;
-        m[(6, 5)] = v0_325;
-        let v0_328 = Self::__fma(v0_309, v0_c43, v0_s43 * v0_311);
-        let v0_329 = -(v0_328);
-        m[(5, 7)] = v0_329;
-        m[(7, 5)] = v0_329;
-        let v0_330 = Self::__fma(0.000073053792, v0_c51, 0.0002092762955259103);
-        m[(6, 6)] = v0_330;
-        let v0_331 = Self::__fma(0.000036526896, v0_c51, 0.0000457773746667);
-        m[(6, 7)] = v0_331;
-        m[(7, 6)] = v0_331;
-        let v0_333 = v0_s45 * v0_s53;
-        let v0_334 = Self::__fma(0.00044856, v0_c53, 0.00101376);
-        let v0_336 = Self::__fma(v0_334, v0_c45, (-0.00044856) * v0_333);
-        let v0_362 = v0_c45 * v0_s53;
-        let v0_363 = Self::__fma(v0_334, v0_s45, 0.00044856 * v0_362);
-        let v0_381 = Self::__fma(
+        let v0_l30 = Self::__lvmul(v0_l29, v0_l5);
+        let v0_l31 = Self::__lanes(
             0.000001255968,
-            v0_c53,
-            Self::__fma(0.0000017622, v0_s53, 0.0000054115225794551),
+            0.000008042076,
+            0.000001255968,
+            0.000001255968,
         );
-        let v0_382 = v0_381 * v0_c45;
-        let v0_383 = Self::__fma(
-            0.0000017622,
-            v0_c53,
-            Self::__fma((-0.000001255968), v0_s53, 0.00000793657186922407),
+        let v0_l32 = Self::__lvmul(v0_l7, v0_l31);
+        let v0_l33 = Self::__ladd(Self::__ladd(v0_l28, v0_l30), v0_l32);
+        let v0_l34 = Self::__lvmul(v0_l2, v0_l33);
+        let v0_l35 = Self::__lvmul(v0_l29, v0_l7);
+        let v0_l36 = Self::__lvmul(v0_l5, v0_l31);
+        let v0_l37 = Self::__lanes(
+            0.00000793657186922407,
+            0.000011844769255572,
+            0.00000793657186922407,
+            0.00000793657186922407,
         );
-        let v0_384 = v0_383 * v0_s45;
-        let v0_385 = v0_382 + v0_384 + 0.0000148386162019941;
-        let v0_387 = v0_381 * v0_s45;
-        let v0_388 = v0_383 * v0_c45;
-        let v0_389 = -v0_387 + v0_388 + 0.0000214347646011766;
-        let v0_391 = Self::__fma(-(v0_389), v0_c26, v0_s26 * v0_385);
-        let v0_392 = -(v0_391);
-        m[(8, 9)] = v0_392;
-        m[(9, 8)] = v0_392;
-        let v0_393 = v0_382 + v0_384;
-        let v0_395 = v0_387 - v0_388;
-        let v0_397 = Self::__fma(v0_395, v0_c26, v0_393 * v0_s26);
-        let v0_398 = -(v0_397);
-        m[(8, 10)] = v0_398;
-        m[(10, 8)] = v0_398;
-        let v0_399 = Self::__fma((-0.0000017622), v0_c53, 0.000001255968 * v0_s53);
-        let v0_401 = Self::__fma(0.000001255968, v0_c53, 0.0000017622 * v0_s53);
-        let v0_403 = Self::__fma(v0_c45, v0_401, -(v0_399) * v0_s45);
-        let v0_407 = Self::__fma(v0_399, v0_c45, v0_s45 * v0_401);
-        let v0_409 = Self::__fma(v0_407, v0_c26, v0_403 * v0_s26);
-        let v0_410 = -(v0_409);
-        m[(8, 11)] = v0_410;
-        m[(11, 8)] = v0_410;
-        let v0_411 = Self::__fma(
-            0.000034449408,
-            v0_c53,
-            Self::__fma(0.108, v0_336, 0.0002795643264997944),
+        let v0_l38 = Self::__lsub(Self::__ladd(v0_l35, v0_l37), v0_l36);
+        let v0_l39 = Self::__lvmul(v0_l38, v0_l12);
+        let v0_l40 = Self::__lanes(
+            0.0000214347646011766,
+            0.00000118904291699917,
+            0.0000214347646011766,
+            0.0000214347646011766,
         );
-        m[(9, 9)] = v0_411;
-        let v0_412 = Self::__fma(
-            0.000034449408,
-            v0_c53,
-            Self::__fma(0.054, v0_336, 0.0000704938774427206),
+        let v0_l41 = Self::__lsub(Self::__ladd(v0_l39, v0_l40), v0_l34);
+        let v0_l42 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v0_l43 = Self::__lvmul(Self::__lvmul(v0_l41, v0_l42), v0_l19);
+        let v0_l44 = Self::__lanes(
+            0.00000285079817622615,
+            0.00000255404234759754,
+            0.00000285079817622615,
+            0.00000285079817622615,
         );
-        m[(9, 10)] = v0_412;
-        m[(10, 9)] = v0_412;
-        let v0_413 = v0_c45 * v0_c53;
-        let v0_414 = Self::__fma(0.00044856, v0_413, (-0.00044856) * v0_333);
-        let v0_415 = Self::__fma(
-            0.000017224704,
-            v0_c53,
-            Self::__fma(0.054, v0_414, 0.000016593864),
+        let v0_l45 = Self::__lvmul(Self::__lvmul(v0_l3, v0_l3), v0_l4);
+        let v0_l46 = Self::__lanes(
+            0.000010024357818181818,
+            0.00005486748988006259,
+            0.000010024357818181818,
+            0.000010024357818181818,
         );
-        m[(9, 11)] = v0_415;
-        m[(11, 9)] = v0_415;
-        let v0_416 = Self::__fma(0.000034449408, v0_c53, 0.0000704938774427206);
-        m[(10, 10)] = v0_416;
-        let v0_417 = Self::__fma(0.000017224704, v0_c53, 0.000016593864);
-        m[(10, 11)] = v0_417;
-        m[(11, 10)] = v0_417;
-        let v0_418 = Self::__fma(0.00044856, v0_c55, 0.00101376);
-        let v0_420 = v0_s55 * v0_c47;
-        let v0_421 = Self::__fma(v0_418, v0_s47, 0.00044856 * v0_420);
-        let v0_446 = v0_s55 * v0_s47;
-        let v0_448 = Self::__fma(v0_418, v0_c47, (-0.00044856) * v0_446);
-        let v0_466 = Self::__fma(
-            0.0000017622,
-            v0_s55,
-            Self::__fma(0.000001255968, v0_c55, 0.0000054115225794551),
+        let v0_l47 = Self::__ladd(v0_l45, v0_l46);
+        let v0_l49 = Self::__lanes(
+            0.0000012936,
+            0.0000052283,
+            0.0000012936,
+            0.0000012936,
         );
-        let v0_467 = v0_466 * v0_c47;
-        let v0_468 = Self::__fma(
-            (-0.000001255968),
-            v0_s55,
-            Self::__fma(0.0000017622, v0_c55, 0.00000793657186922407),
+        let v0_l50 = Self::__lvmul(v0_l49, v0_l5);
+        let v0_l51 = Self::__lvfma(v0_l47, v0_l7, v0_l50);
+        let v0_l53 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l3, v0_l4), v0_l5),
+            v0_l9,
         );
-        let v0_469 = v0_468 * v0_s47;
-        let v0_470 = v0_467 + v0_469 + 0.0000148386162019941;
-        let v0_472 = v0_466 * v0_s47;
-        let v0_473 = v0_468 * v0_c47;
-        let v0_474 = -v0_472 + v0_473 + 0.0000214347646011766;
-        let v0_476 = Self::__fma(-(v0_474), v0_c28, v0_470 * v0_s28);
-        let v0_477 = -(v0_476);
-        m[(12, 13)] = v0_477;
-        m[(13, 12)] = v0_477;
-        let v0_478 = v0_467 + v0_469;
-        let v0_480 = v0_472 - v0_473;
-        let v0_482 = Self::__fma(v0_480, v0_c28, v0_478 * v0_s28);
-        let v0_483 = -(v0_482);
-        m[(12, 14)] = v0_483;
-        m[(14, 12)] = v0_483;
-        let v0_484 = Self::__fma(0.000001255968, v0_s55, (-0.0000017622) * v0_c55);
-        let v0_486 = Self::__fma(0.0000017622, v0_s55, 0.000001255968 * v0_c55);
-        let v0_488 = Self::__fma(v0_486, v0_c47, -(v0_484) * v0_s47);
-        let v0_492 = Self::__fma(v0_484, v0_c47, v0_486 * v0_s47);
-        let v0_494 = Self::__fma(v0_492, v0_c28, v0_s28 * v0_488);
-        let v0_495 = -(v0_494);
-        m[(12, 15)] = v0_495;
-        m[(15, 12)] = v0_495;
-        let v0_496 = Self::__fma(
-            0.108,
-            v0_448,
-            Self::__fma(0.000034449408, v0_c55, 0.0002795643264997944),
+        let v0_l54 = Self::__lanes(
+            0.000005669248,
+            0.0000338903173333,
+            0.000005669248,
+            0.000005669248,
         );
-        m[(13, 13)] = v0_496;
-        let v0_497 = Self::__fma(
-            0.054,
-            v0_448,
-            Self::__fma(0.000034449408, v0_c55, 0.0000704938774427206),
+        let v0_l56 = Self::__lvmul(v0_l49, v0_l7);
+        let v0_l57 = Self::__lvfma(v0_l54, v0_l5, v0_l56);
+        let v0_l59 = Self::__lvfma(
+            v0_l7,
+            v0_l57,
+            Self::__lvfnma(v0_l5, v0_l51, Self::__lsub(v0_l44, v0_l53)),
         );
-        m[(13, 14)] = v0_497;
-        m[(14, 13)] = v0_497;
-        let v0_498 = v0_c55 * v0_c47;
-        let v0_499 = Self::__fma(0.00044856, v0_498, (-0.00044856) * v0_446);
-        let v0_500 = Self::__fma(
-            0.000017224704,
-            v0_c55,
-            Self::__fma(0.054, v0_499, 0.000016593864),
+        let v0_l60 = Self::__lvmul(v0_l59, v0_l12);
+        let v0_l63 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l7, v0_l3), v0_l4),
+            v0_l9,
         );
-        m[(13, 15)] = v0_500;
-        m[(15, 13)] = v0_500;
-        let v0_501 = Self::__fma(0.000034449408, v0_c55, 0.0000704938774427206);
-        m[(14, 14)] = v0_501;
-        let v0_502 = Self::__fma(0.000017224704, v0_c55, 0.000016593864);
-        m[(14, 15)] = v0_502;
-        m[(15, 14)] = v0_502;
-        let v0_503 = v0_c49 * v0_s49;
-        let v0_504 = Self::__fma(0.0000012936, v0_s49, 0.000011976552 * v0_c49);
-        let v0_506 = Self::__fma(
-            v0_504,
-            v0_c49,
-            Self::__fma(
-                0.000034449408,
-                v0_c49,
-                Self::__fma(0.0000012936, v0_503, 0.0000394085576692917),
+        let v0_l64 = Self::__lanes(
+            0.000027108908376807,
+            0.000043811817294825,
+            0.000027108908376807,
+            0.000027108908376807,
+        );
+        let v0_l65 = Self::__lvmul(Self::__lvmul(v0_l4, v0_l9), v0_l9);
+        let v0_l66 = Self::__lfma(
+            v0_l63,
+            2.0,
+            Self::__lvfma(
+                v0_l7,
+                v0_l51,
+                Self::__lvfma(v0_l5, v0_l57, Self::__ladd(v0_l64, v0_l65)),
             ),
         );
-        let v0_508 = v0_c49 * v0_c49;
-        let v0_510 = Self::__fma(
-            -(v0_504),
-            v0_s49,
-            Self::__fma(
-                (-0.000017224704),
-                v0_s49,
-                Self::__fma(0.0000012936, v0_508, 0.00000285079817622615),
-            ),
+        let v0_l68 = Self::__lvfnma(v0_l2, v0_l66, v0_l60);
+        let v0_l70 = Self::__lanes(
+            0.0000796647061621031,
+            0.00000434097290977866,
+            0.0000796647061621031,
+            0.0000796647061621031,
         );
-        let v0_511 = v0_s41 * v0_510;
-        let v0_512 = Self::__fma(v0_506, v0_c41, v0_511);
-        let v0_514 = v0_510 * v0_c41;
-        let v0_515 = Self::__fma((-0.000011976552), v0_s49, 0.0000012936 * v0_c49);
-        let v0_517 = Self::__fma(-(v0_s49), v0_515, (-0.0000012936) * v0_503);
-        let v0_519 = Self::__fma(v0_s41, v0_517, v0_514);
-        let v0_521 = Self::__fma(
-            v0_519,
-            v0_c41,
-            Self::__fma(
-                -(v0_s41),
-                v0_512,
-                Self::__fma((-0.054), v0_183, 0.0000042343545689576),
-            ),
+        let v0_l72 = Self::__lvfnma(v0_l47, v0_l5, v0_l56);
+        let v0_l74 = Self::__lanes(
+            0.0000266287347075153,
+            0.0000431323573125218,
+            0.0000266287347075153,
+            0.0000266287347075153,
         );
-        let v0_524 = Self::__fma(-(v0_s41), v0_506, v0_514);
-        let v0_527 = Self::__fma(v0_517, v0_c41, -v0_511);
-        let v0_529 = Self::__fma(v0_527, v0_c41, -(v0_s41) * v0_524);
-        let v0_531 = Self::__fma(v0_529, v0_c22, -(v0_521) * v0_s22);
-        let v0_536 = Self::__fma(
-            v0_512,
-            v0_c41,
-            Self::__fma(
-                v0_s41,
-                v0_519,
-                Self::__fma(0.108, v0_176, 0.0001817085814358518),
-            ),
+        let v0_l76 = Self::__lvfma(v0_l7, v0_l54, Self::__lneg(v0_l50));
+        let v0_l78 = Self::__lvfma(v0_l7, v0_l76, Self::__lvfnma(v0_l72, v0_l5, v0_l74));
+        let v0_l80 = Self::__lvmul(v0_l2, v0_l59);
+        let v0_l81 = Self::__lvfma(v0_l78, v0_l12, Self::__lneg(v0_l80));
+        let v0_l83 = Self::__lvfma(
+            v0_l81,
+            v0_l12,
+            Self::__lvfnma(v0_l2, v0_l68, v0_l70),
         );
-        let v0_538 = Self::__fma(-(v0_536), v0_s22, v0_521 * v0_c22);
-        let v0_540 = Self::__fma(
-            -(v0_s22),
-            v0_538,
-            Self::__fma(v0_531, v0_c22, 0.0001129793554529484),
+        let v0_l84 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l83), v0_l19);
+        let v0_l85 = Self::__lanes(
+            0.0000042343545689576,
+            0.00000135226331844583,
+            0.0000042343545689576,
+            0.0000042343545689576,
         );
-        m[(0, 0)] = v0_540;
-        let v0_541 = Self::__fma(
-            0.000073053792,
-            v0_c51,
-            Self::__fma(0.0354, v0_242, 0.0002092762955259103),
+        let v0_l88 = Self::__lvfma(v0_l2, v0_l78, v0_l60);
+        let v0_l91 = Self::__lvfma(v0_l66, v0_l12, v0_l80);
+        let v0_l93 = Self::__lvfnma(
+            v0_l91,
+            v0_l2,
+            Self::__lvfma(v0_l12, v0_l88, Self::__lvfnma(v0_l14, v0_l24, v0_l85)),
         );
-        let v0_543 = Self::__fma(v0_c24, v0_249, -(v0_541) * v0_s24);
-        let v0_545 = v0_s51 * v0_c51;
-        let v0_546 = Self::__fma(0.0000052283, v0_c51, (-0.000030060072) * v0_s51);
-        let v0_548 = Self::__fma(-(v0_546), v0_s51, (-0.0000052283) * v0_545);
-        let v0_550 = Self::__fma(0.000030060072, v0_c51, 0.0000052283 * v0_s51);
-        let v0_552 = v0_c51 * v0_c51;
-        let v0_553 = Self::__fma(
-            -(v0_550),
-            v0_s51,
-            Self::__fma(
-                0.0000052283,
-                v0_552,
-                Self::__fma((-0.000036526896), v0_s51, 0.00000255404234759754),
-            ),
+        let v0_l95 = Self::__lvfma(v0_l21, v0_l93, Self::__lsub(v0_l84, v0_l43));
+        let v0_l97 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l0), v0_l21);
+        let v0_l98 = Self::__lvfma(v0_l42, v0_l42, v0_l97);
+        let v0_l100 = Self::__lanes(0.0, 0.00000328371818678657, 0.0, 0.0);
+        let v0_l101 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v0_l102 = Self::__ladd(Self::__ladd(v0_l15, v0_l4), v0_l101);
+        let v0_l103 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v0_l104 = Self::__lvmul(Self::__lvmul(v0_l102, v0_l1), v0_l103);
+        let v0_l105 = Self::__lvmul(Self::__lvmul(v0_l14, v0_l14), v0_l16);
+        let v0_l106 = Self::__lsub(v0_l13, v0_l6);
+        let v0_l107 = Self::__lvmul(v0_l14, v0_l106);
+        let v0_l108 = Self::__lanes(
+            0.0000285700490570738,
+            0.00000465422984297958,
+            0.0000285700490570738,
+            0.0000285700490570738,
         );
-        let v0_554 = v0_c43 * v0_553;
-        let v0_555 = Self::__fma(v0_548, v0_s43, v0_554);
-        let v0_557 = v0_s43 * v0_553;
-        let v0_559 = Self::__fma(
-            v0_550,
-            v0_c51,
-            Self::__fma(
-                0.000073053792,
-                v0_c51,
-                Self::__fma(0.0000052283, v0_545, 0.0001475724359823032),
-            ),
+        let v0_l109 = Self::__lanes(
+            0.0000149716294427206,
+            0.0000166059448592103,
+            0.0000149716294427206,
+            0.0000149716294427206,
         );
-        let v0_561 = Self::__fma(v0_559, v0_c43, v0_557);
-        let v0_563 = Self::__fma(
-            v0_c43,
-            v0_561,
-            Self::__fma(
-                v0_s43,
-                v0_555,
-                Self::__fma(0.0354, v0_242, 0.00007675595589678412),
-            ),
+        let v0_l110 = Self::__lanes(
+            0.000008972421818181819,
+            0.00003669447521346259,
+            0.000008972421818181819,
+            0.000008972421818181819,
         );
-        let v0_565 = Self::__fma(-(v0_s24), v0_249, v0_563 * v0_c24);
-        let v0_567 = Self::__fma(
-            v0_c24,
-            v0_565,
-            Self::__fma(
-                -(v0_543),
-                v0_s24,
-                Self::__fma(
-                    0.01,
-                    v0_256,
-                    Self::__fma(0.0798, v0_242, 0.00035645217869747933),
+        let v0_l111 = Self::__lfma(
+            v0_l63,
+            2.0,
+            Self::__lfma(
+                v0_l107,
+                2.0,
+                Self::__ladd(
+                    Self::__ladd(
+                        Self::__ladd(
+                            Self::__ladd(Self::__ladd(v0_l105, v0_l108), v0_l45),
+                            v0_l109,
+                        ),
+                        v0_l110,
+                    ),
+                    v0_l65,
                 ),
             ),
         );
-        m[(4, 4)] = v0_567;
-        let v0_570 = Self::__fma(
-            v0_c43,
-            v0_555,
-            Self::__fma(
-                -(v0_s43),
-                v0_561,
-                Self::__fma((-0.0177), v0_255, 0.00000135226331844583),
+        let v0_l112 = Self::__lvmul(Self::__lvmul(v0_l42, v0_l111), v0_l19);
+        let v0_l113 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l41), v0_l19);
+        let v0_l114 = Self::__lanes(
+            0.0000148386162019941,
+            0.000000795929506936549,
+            0.0000148386162019941,
+            0.0000148386162019941,
+        );
+        let v0_l115 = Self::__lvmul(v0_l2, v0_l38);
+        let v0_l116 = Self::__lvmul(v0_l33, v0_l12);
+        let v0_l117 = Self::__ladd(Self::__ladd(v0_l114, v0_l115), v0_l116);
+        let v0_l119 = Self::__lvfma(v0_l117, v0_l21, Self::__lsub(v0_l113, v0_l112));
+        let v0_l120 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l21), v0_l42);
+        let v0_l122 = Self::__lvfma(v0_l0, v0_l42, Self::__lneg(v0_l120));
+        let v0_l125 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l24), v0_l19);
+        let v0_l126 = Self::__lvfma(v0_l18, v0_l98, Self::__lneg(v0_l125));
+        let v0_l129 = Self::__lanes(
+            0.0000808728875979549,
+            0.0000043875110939419,
+            0.0000808728875979549,
+            0.0000808728875979549,
+        );
+        let v0_l131 = Self::__lfma(
+            v0_l107,
+            2.0,
+            Self::__lvfma(
+                v0_l2,
+                v0_l88,
+                Self::__lvfma(v0_l91, v0_l12, Self::__ladd(v0_l105, v0_l129)),
             ),
         );
-        let v0_572 = Self::__fma(
-            -(v0_290),
-            v0_s24,
-            Self::__fma(v0_c24, v0_570, (-0.0399) * v0_292),
-        );
-        let v0_573 = -(v0_572);
-        m[(4, 5)] = v0_573;
-        m[(5, 4)] = v0_573;
-        let v0_575 = Self::__fma(v0_548, v0_c43, -v0_557);
-        let v0_578 = Self::__fma(-(v0_559), v0_s43, v0_554);
-        let v0_580 = Self::__fma(
-            -(v0_578),
-            v0_s43,
-            Self::__fma(v0_c43, v0_575, 0.00008136364755560046),
-        );
-        m[(5, 5)] = v0_580;
-        let v0_581 = Self::__fma(0.000011976552, v0_c53, 0.0000012936 * v0_s53);
-        let v0_583 = v0_c53 * v0_c53;
-        let v0_584 = Self::__fma(
-            -(v0_581),
-            v0_s53,
-            Self::__fma(
-                (-0.000017224704),
-                v0_s53,
-                Self::__fma(0.0000012936, v0_583, 0.00000285079817622615),
+        let v0_l133 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l19), v0_l93);
+        let v0_l134 = Self::__lvmul(Self::__lvmul(v0_l117, v0_l42), v0_l19);
+        let v0_l135 = Self::__lvfma(v0_l131, v0_l21, Self::__lsub(v0_l133, v0_l134));
+        let v0_l136 = Self::__lvmul(Self::__lvmul(v0_l135, v0_l0), v0_l19);
+        let v0_l137 = Self::__lvfma(
+            v0_l126,
+            v0_l103,
+            Self::__lvfma(
+                v0_l119,
+                v0_l122,
+                Self::__lvfma(
+                    v0_l95,
+                    v0_l98,
+                    Self::__lvfnma(
+                        v0_l1,
+                        v0_l26,
+                        Self::__lsub(Self::__ladd(v0_l100, v0_l104), v0_l136),
+                    ),
+                ),
             ),
         );
-        let v0_585 = v0_584 * v0_c45;
-        let v0_586 = v0_s53 * v0_c53;
-        let v0_587 = Self::__fma(0.0000012936, v0_c53, (-0.000011976552) * v0_s53);
-        let v0_589 = Self::__fma(-(v0_587), v0_s53, (-0.0000012936) * v0_586);
-        let v0_591 = Self::__fma(v0_589, v0_s45, v0_585);
-        let v0_593 = v0_s45 * v0_584;
-        let v0_595 = Self::__fma(
-            v0_581,
-            v0_c53,
-            Self::__fma(
-                0.000034449408,
-                v0_c53,
-                Self::__fma(0.0000012936, v0_586, 0.0000394085576692917),
+        let v0_l139 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l117), v0_l19);
+        let v0_l142 = Self::__lvfma(
+            v0_l41,
+            v0_l98,
+            Self::__lvfma(v0_l122, v0_l111, Self::__lneg(v0_l139)),
+        );
+        let v0_l144 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l131), v0_l19);
+        let v0_l147 = Self::__lvfma(
+            v0_l98,
+            v0_l93,
+            Self::__lvfma(v0_l122, v0_l117, Self::__lneg(v0_l144)),
+        );
+        let v0_l148 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l147), v0_l19);
+        let v0_l149 = Self::__lanes(
+            0.00000101666658333,
+            0.0000197505895464656,
+            0.00000101666658333,
+            0.00000101666658333,
+        );
+        let v0_l150 = Self::__lvmul(v0_l26, v0_l103);
+        let v0_l153 = Self::__lvfma(
+            v0_l83,
+            v0_l98,
+            Self::__lvfma(v0_l122, v0_l41, Self::__lneg(v0_l133)),
+        );
+        let v0_l155 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v0_l156 = Self::__lvmul(v0_l155, v0_l155);
+        let v0_l158 = Self::__lvfma(v0_l103, v0_l103, v0_l156);
+        let v0_l161 = Self::__lvmul(Self::__lvmul(v0_l24, v0_l42), v0_l19);
+        let v0_l162 = Self::__lvfma(v0_l18, v0_l122, v0_l161);
+        let v0_l163 = Self::__lvmul(v0_l155, v0_l162);
+        let v0_l164 = Self::__lfma(
+            v0_l163,
+            2.0,
+            Self::__lfma(
+                v0_l150,
+                (-2.0),
+                Self::__lvfma(
+                    v0_l102,
+                    v0_l158,
+                    Self::__lvfma(
+                        v0_l153,
+                        v0_l98,
+                        Self::__lvfma(v0_l142, v0_l122, Self::__lsub(v0_l149, v0_l148)),
+                    ),
+                ),
             ),
         );
-        let v0_597 = Self::__fma(v0_595, v0_c45, v0_593);
-        let v0_599 = Self::__fma(
-            v0_597,
-            v0_c45,
-            Self::__fma(
-                v0_s45,
-                v0_591,
-                Self::__fma(0.108, v0_336, 0.0001817085814358518),
+        let v0_l166 = Self::__lvfma(
+            v0_l164,
+            v0_l0,
+            Self::__lneg(Self::__lvmul(v0_l137, v0_l42)),
+        );
+        let v0_l170 = Self::__lvmul(Self::__lvmul(v0_l95, v0_l0), v0_l19);
+        let v0_l171 = Self::__lvmul(Self::__lvmul(v0_l119, v0_l42), v0_l19);
+        let v0_l172 = Self::__lvmul(v0_l126, v0_l1);
+        let v0_l174 = Self::__lvfma(v0_l1, v0_l1, v0_l156);
+        let v0_l176 = Self::__lanes(
+            0.00000101666658333,
+            0.0000196731938544998,
+            0.00000101666658333,
+            0.00000101666658333,
+        );
+        let v0_l177 = Self::__lfma(
+            v0_l163,
+            2.0,
+            Self::__lfma(
+                v0_l172,
+                2.0,
+                Self::__lvfma(
+                    v0_l102,
+                    v0_l174,
+                    Self::__lvfma(
+                        v0_l135,
+                        v0_l21,
+                        Self::__lsub(Self::__ladd(v0_l170, v0_l176), v0_l171),
+                    ),
+                ),
             ),
         );
-        let v0_603 = Self::__fma(
-            v0_c45,
-            v0_591,
-            Self::__fma(
-                -(v0_s45),
-                v0_597,
-                Self::__fma((-0.054), v0_363, 0.0000042343545689576),
+        let v0_l179 = Self::__lvfnma(v0_l177, v0_l42, Self::__lvmul(v0_l0, v0_l137));
+        let v0_l181 = Self::__lvfnma(v0_l179, v0_l42, Self::__lvmul(v0_l0, v0_l166));
+        m[(0, 0)] = Self::__lane::<0>(v0_l181);
+        m[(4, 4)] = Self::__lane::<1>(v0_l181);
+        m[(8, 8)] = Self::__lane::<2>(v0_l181);
+        m[(12, 12)] = Self::__lane::<3>(v0_l181);
+        let v0_l182 = Self::__lvmul(Self::__lvmul(v0_l24, v0_l42), v0_l42);
+        let v0_l183 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l0), v0_l24);
+        let v0_l184 = Self::__ladd(v0_l182, v0_l183);
+        let v0_l186 = Self::__lvfma(v0_l184, v0_l21, v0_l20);
+        let v0_l187 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l155), v0_l186);
+        let v0_l190 = Self::__lvfma(v0_l41, v0_l42, Self::__lvmul(v0_l0, v0_l111));
+        let v0_l194 = Self::__lvfma(v0_l0, v0_l41, Self::__lvmul(v0_l83, v0_l42));
+        let v0_l196 = Self::__lvfnma(v0_l0, v0_l194, Self::__lvmul(v0_l190, v0_l42));
+        let v0_l200 = Self::__lvfma(v0_l0, v0_l117, Self::__lvmul(v0_l42, v0_l93));
+        let v0_l202 = Self::__lvmul(Self::__lvmul(v0_l186, v0_l1), v0_l42);
+        let v0_l203 = Self::__lvfma(
+            v0_l21,
+            v0_l200,
+            Self::__lvfnma(v0_l196, v0_l19, Self::__lsub(Self::__lneg(v0_l187), v0_l202)),
+        );
+        let v0_l205 = Self::__lvmul(Self::__lvmul(v0_l186, v0_l42), v0_l103);
+        let v0_l208 = Self::__lvfma(v0_l42, v0_l194, Self::__lvmul(v0_l190, v0_l0));
+        m[(1, 1)] = Self::__lane::<0>(v0_l208);
+        m[(5, 5)] = Self::__lane::<1>(v0_l208);
+        m[(9, 9)] = Self::__lane::<2>(v0_l208);
+        m[(13, 13)] = Self::__lane::<3>(v0_l208);
+        let v0_l212 = Self::__lvfma(v0_l200, v0_l19, Self::__lvmul(v0_l196, v0_l21));
+        let v0_l215 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l18), v0_l21);
+        let v0_l216 = Self::__lvfnma(v0_l184, v0_l19, v0_l215);
+        let v0_l218 = Self::__lvfnma(
+            v0_l155,
+            v0_l216,
+            Self::__lvfnma(
+                v0_l0,
+                v0_l212,
+                Self::__lvfma(v0_l42, v0_l208, Self::__lneg(v0_l205)),
             ),
         );
-        let v0_605 = Self::__fma(v0_c26, v0_603, -(v0_599) * v0_s26);
-        let v0_608 = Self::__fma(-(v0_595), v0_s45, v0_585);
-        let v0_611 = Self::__fma(v0_589, v0_c45, -v0_593);
-        let v0_613 = Self::__fma(v0_611, v0_c45, -(v0_s45) * v0_608);
-        let v0_616 = Self::__fma(-(v0_s26), v0_603, v0_613 * v0_c26);
-        let v0_618 = Self::__fma(
-            v0_c26,
-            v0_616,
-            Self::__fma(-(v0_605), v0_s26, 0.0001129793554529484),
+        let v0_l220 = Self::__lvfma(
+            v0_l0,
+            v0_l218,
+            Self::__lneg(Self::__lvmul(v0_l203, v0_l42)),
         );
-        m[(8, 8)] = v0_618;
-        let v0_619 = v0_c55 * v0_s55;
-        let v0_620 = Self::__fma(0.0000012936, v0_s55, 0.000011976552 * v0_c55);
-        let v0_622 = Self::__fma(
-            v0_c55,
-            v0_620,
-            Self::__fma(
-                0.0000012936,
-                v0_619,
-                Self::__fma(0.000034449408, v0_c55, 0.0000394085576692917),
+        {
+            let e = Self::__lane::<0>(v0_l220);
+            m[(0, 1)] = e;
+            m[(1, 0)] = e;
+        }
+        {
+            let e = Self::__lane::<1>(v0_l220);
+            m[(4, 5)] = e;
+            m[(5, 4)] = e;
+        }
+        {
+            let e = Self::__lane::<2>(v0_l220);
+            m[(8, 9)] = e;
+            m[(9, 8)] = e;
+        }
+        {
+            let e = Self::__lane::<3>(v0_l220);
+            m[(12, 13)] = e;
+            m[(13, 12)] = e;
+        }
+        let v0_l221 = Self::__ladd(v0_l115, v0_l116);
+        let v0_l223 = Self::__lsub(v0_l34, v0_l39);
+        let v0_l225 = Self::__lfma(
+            v0_l63,
+            2.0,
+            Self::__ladd(
+                Self::__ladd(
+                    Self::__ladd(Self::__ladd(v0_l107, v0_l45), v0_l109),
+                    v0_l110,
+                ),
+                v0_l65,
             ),
         );
-        let v0_624 = v0_c55 * v0_c55;
-        let v0_626 = Self::__fma(
-            -(v0_620),
-            v0_s55,
-            Self::__fma(
-                (-0.000017224704),
-                v0_s55,
-                Self::__fma(0.0000012936, v0_624, 0.00000285079817622615),
+        let v0_l227 = Self::__lvfma(v0_l42, v0_l225, Self::__lvmul(v0_l0, v0_l223));
+        let v0_l229 = Self::__lvfma(v0_l227, v0_l21, Self::__lvmul(v0_l221, v0_l19));
+        let v0_l231 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l24), v0_l42);
+        let v0_l232 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l21), v0_l24);
+        let v0_l234 = Self::__lvfma(v0_l106, v0_l19, v0_l232);
+        let v0_l236 = Self::__lvfma(v0_l234, v0_l42, Self::__lneg(v0_l231));
+        let v0_l239 = Self::__lvfma(v0_l106, v0_l21, Self::__lneg(v0_l125));
+        let v0_l243 = Self::__lvfma(
+            v0_l0,
+            v0_l225,
+            Self::__lneg(Self::__lvmul(v0_l223, v0_l42)),
+        );
+        {
+            let e = Self::__lane::<0>(v0_l243);
+            m[(1, 2)] = e;
+            m[(2, 1)] = e;
+        }
+        {
+            let e = Self::__lane::<1>(v0_l243);
+            m[(5, 6)] = e;
+            m[(6, 5)] = e;
+        }
+        {
+            let e = Self::__lane::<2>(v0_l243);
+            m[(9, 10)] = e;
+            m[(10, 9)] = e;
+        }
+        {
+            let e = Self::__lane::<3>(v0_l243);
+            m[(13, 14)] = e;
+            m[(14, 13)] = e;
+        }
+        let v0_l245 = Self::__lvfma(
+            v0_l243,
+            v0_l42,
+            Self::__lvfnma(
+                v0_l239,
+                v0_l155,
+                Self::__lvfnma(
+                    v0_l236,
+                    v0_l103,
+                    Self::__lneg(Self::__lvmul(v0_l0, v0_l229)),
+                ),
             ),
         );
-        let v0_627 = v0_626 * v0_s47;
-        let v0_628 = Self::__fma(v0_622, v0_c47, v0_627);
-        let v0_630 = v0_626 * v0_c47;
-        let v0_631 = Self::__fma((-0.000011976552), v0_s55, 0.0000012936 * v0_c55);
-        let v0_633 = Self::__fma(-(v0_s55), v0_631, (-0.0000012936) * v0_619);
-        let v0_635 = Self::__fma(v0_633, v0_s47, v0_630);
-        let v0_637 = Self::__fma(
-            v0_635,
-            v0_c47,
-            Self::__fma(
-                -(v0_628),
-                v0_s47,
-                Self::__fma((-0.054), v0_421, 0.0000042343545689576),
+        let v0_l250 = Self::__lvfnma(v0_l0, v0_l234, Self::__lneg(v0_l182));
+        let v0_l253 = Self::__lvfnma(
+            v0_l236,
+            v0_l1,
+            Self::__lvfma(
+                v0_l155,
+                v0_l250,
+                Self::__lvfnma(v0_l227, v0_l19, Self::__lvmul(v0_l221, v0_l21)),
             ),
         );
-        let v0_640 = Self::__fma(v0_633, v0_c47, -v0_627);
-        let v0_643 = Self::__fma(-(v0_622), v0_s47, v0_630);
-        let v0_645 = Self::__fma(-(v0_643), v0_s47, v0_640 * v0_c47);
-        let v0_647 = Self::__fma(v0_c28, v0_645, -(v0_637) * v0_s28);
-        let v0_651 = Self::__fma(
-            v0_635,
-            v0_s47,
-            Self::__fma(
-                v0_628,
-                v0_c47,
-                Self::__fma(0.108, v0_448, 0.0001817085814358518),
+        let v0_l255 = Self::__lvfnma(v0_l253, v0_l42, Self::__lvmul(v0_l245, v0_l0));
+        {
+            let e = Self::__lane::<0>(v0_l255);
+            m[(0, 2)] = e;
+            m[(2, 0)] = e;
+        }
+        {
+            let e = Self::__lane::<1>(v0_l255);
+            m[(4, 6)] = e;
+            m[(6, 4)] = e;
+        }
+        {
+            let e = Self::__lane::<2>(v0_l255);
+            m[(8, 10)] = e;
+            m[(10, 8)] = e;
+        }
+        {
+            let e = Self::__lane::<3>(v0_l255);
+            m[(12, 14)] = e;
+            m[(14, 12)] = e;
+        }
+        let v0_l256 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l2, v0_l7), v0_l3),
+            v0_l4,
+        );
+        let v0_l257 = Self::__ladd(v0_l256, v0_l23);
+        let v0_l258 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l21), v0_l257);
+        let v0_l259 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l7, v0_l3), v0_l4),
+            v0_l12,
+        );
+        let v0_l260 = Self::__lsub(v0_l259, v0_l6);
+        let v0_l262 = Self::__lvfma(v0_l19, v0_l260, v0_l258);
+        let v0_l264 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l257), v0_l42);
+        let v0_l265 = Self::__lvfma(v0_l42, v0_l262, Self::__lneg(v0_l264));
+        let v0_l267 = Self::__lsub(v0_l36, v0_l35);
+        let v0_l269 = Self::__ladd(v0_l30, v0_l32);
+        let v0_l271 = Self::__lvfma(
+            v0_l269,
+            v0_l12,
+            Self::__lneg(Self::__lvmul(v0_l2, v0_l267)),
+        );
+        let v0_l275 = Self::__lvfma(v0_l267, v0_l12, Self::__lvmul(v0_l2, v0_l269));
+        let v0_l278 = Self::__lvfma(
+            v0_l14,
+            v0_l260,
+            Self::__ladd(Self::__ladd(v0_l63, v0_l45), v0_l110),
+        );
+        let v0_l280 = Self::__lvfma(v0_l278, v0_l42, Self::__lvmul(v0_l275, v0_l0));
+        let v0_l282 = Self::__lvfma(v0_l280, v0_l21, Self::__lvmul(v0_l271, v0_l19));
+        let v0_l286 = Self::__lvfma(
+            v0_l278,
+            v0_l0,
+            Self::__lneg(Self::__lvmul(v0_l275, v0_l42)),
+        );
+        {
+            let e = Self::__lane::<0>(v0_l286);
+            m[(1, 3)] = e;
+            m[(3, 1)] = e;
+        }
+        {
+            let e = Self::__lane::<1>(v0_l286);
+            m[(5, 7)] = e;
+            m[(7, 5)] = e;
+        }
+        {
+            let e = Self::__lane::<2>(v0_l286);
+            m[(9, 11)] = e;
+            m[(11, 9)] = e;
+        }
+        {
+            let e = Self::__lane::<3>(v0_l286);
+            m[(13, 15)] = e;
+            m[(15, 13)] = e;
+        }
+        let v0_l288 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l257), v0_l19);
+        let v0_l290 = Self::__lvfma(v0_l21, v0_l260, Self::__lneg(v0_l288));
+        let v0_l292 = Self::__lvfnma(
+            v0_l155,
+            v0_l290,
+            Self::__lvfma(
+                v0_l286,
+                v0_l42,
+                Self::__lvfnma(
+                    v0_l0,
+                    v0_l282,
+                    Self::__lneg(Self::__lvmul(v0_l265, v0_l103)),
+                ),
             ),
         );
-        let v0_654 = Self::__fma(v0_637, v0_c28, -(v0_651) * v0_s28);
-        let v0_656 = Self::__fma(
-            -(v0_654),
-            v0_s28,
-            Self::__fma(v0_647, v0_c28, 0.0001129793554529484),
+        let v0_l296 = Self::__lvmul(Self::__lvmul(v0_l257, v0_l42), v0_l42);
+        let v0_l297 = Self::__lvfnma(v0_l0, v0_l262, Self::__lneg(v0_l296));
+        let v0_l301 = Self::__lvfma(
+            v0_l271,
+            v0_l21,
+            Self::__lvfnma(
+                v0_l280,
+                v0_l19,
+                Self::__lvfma(
+                    v0_l155,
+                    v0_l297,
+                    Self::__lneg(Self::__lvmul(v0_l265, v0_l1)),
+                ),
+            ),
         );
-        m[(12, 12)] = v0_656;
+        let v0_l303 = Self::__lvfnma(v0_l42, v0_l301, Self::__lvmul(v0_l0, v0_l292));
+        {
+            let e = Self::__lane::<0>(v0_l303);
+            m[(0, 3)] = e;
+            m[(3, 0)] = e;
+        }
+        {
+            let e = Self::__lane::<1>(v0_l303);
+            m[(4, 7)] = e;
+            m[(7, 4)] = e;
+        }
+        {
+            let e = Self::__lane::<2>(v0_l303);
+            m[(8, 11)] = e;
+            m[(11, 8)] = e;
+        }
+        {
+            let e = Self::__lane::<3>(v0_l303);
+            m[(12, 15)] = e;
+            m[(15, 12)] = e;
+        }
+        let v0_l304 = Self::__lfma(
+            v0_l63,
+            2.0,
+            Self::__ladd(Self::__ladd(Self::__ladd(v0_l45, v0_l109), v0_l110), v0_l65),
+        );
+        m[(2, 2)] = Self::__lane::<0>(v0_l304);
+        m[(6, 6)] = Self::__lane::<1>(v0_l304);
+        m[(10, 10)] = Self::__lane::<2>(v0_l304);
+        m[(14, 14)] = Self::__lane::<3>(v0_l304);
+        let v0_l305 = Self::__ladd(Self::__ladd(v0_l63, v0_l45), v0_l110);
+        {
+            let e = Self::__lane::<0>(v0_l305);
+            m[(2, 3)] = e;
+            m[(3, 2)] = e;
+        }
+        {
+            let e = Self::__lane::<1>(v0_l305);
+            m[(6, 7)] = e;
+            m[(7, 6)] = e;
+        }
+        {
+            let e = Self::__lane::<2>(v0_l305);
+            m[(10, 11)] = e;
+            m[(11, 10)] = e;
+        }
+        {
+            let e = Self::__lane::<3>(v0_l305);
+            m[(14, 15)] = e;
+            m[(15, 14)] = e;
+        }
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
@@ -1361,8 +1471,9 @@ impl AllegroHandRight {
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
+    /// Here with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 726 multiplications, 520 additions, 15 trigonometric calls.
+    /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 432 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -1370,1387 +1481,494 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v2_s3, v2_s5, v2_s9, v2_s22], [v2_c3, v2_c5, v2_c9, v2_c22]) = Self::__sin_cos4([
-            q[0],
-            q[4],
-            q[12],
+        let ([v2_s17, v2_s19, v2_s21, v2_s23], [v2_c17, v2_c19, v2_c21, v2_c23]) = Self::__sin_cos4([
             q[1],
-        ]);
-        let ([v2_s24, v2_s26, v2_s28, v2_s41], [v2_c24, v2_c26, v2_c28, v2_c41]) = Self::__sin_cos4([
             q[5],
             q[9],
             q[13],
-            q[2],
         ]);
-        let ([v2_s43, v2_s45, v2_s47, v2_s49], [v2_c43, v2_c45, v2_c47, v2_c49]) = Self::__sin_cos4([
+        let ([v2_s48, v2_s50, v2_s52, v2_s54], [v2_c48, v2_c50, v2_c52, v2_c54]) = Self::__sin_cos4([
+            q[2],
             q[6],
             q[10],
             q[14],
-            q[3],
         ]);
-        let ([v2_s51, v2_s53, v2_s55, _], [v2_c51, v2_c53, v2_c55, _]) = Self::__sin_cos4([
+        let ([v2_s74, v2_s76, v2_s78, v2_s80], [v2_c74, v2_c76, v2_c78, v2_c80]) = Self::__sin_cos4([
+            q[3],
             q[7],
             q[11],
             q[15],
-            0.0,
         ]);
-        let v2_657 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let v2_681 = qd[1] + qd[2];
-        let v2_742 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v2_755 = qd[1] * qd[1];
-        let v2_791 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v2_793 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v2_799 = qd[4] * qd[4];
-        let v2_818 = qd[4] * v2_s24;
-        let v2_929 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v2_931 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v2_938 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v2_940 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v2_942 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v2_943 = qd[10] + qd[9];
-        let v2_1025 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1028 = qd[9] * qd[9];
-        let v2_1069 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1071 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1073 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1109 = qd[14] + qd[13];
-        let v2_1165 = qd[13] * qd[13];
-        let v2_1202 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1207 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1209 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
-        let v2_1211 = -(qd[0] * v2_s22);
-        let v2_1213 = -(qd[0] * v2_c22);
-        let v2_1214 = qd[1] * v2_1213;
-        let v2_1220 = Self::__fma(-(v2_s41), v2_1211, v2_1213 * v2_c41);
-        let v2_1223 = Self::__fma(v2_s41, v2_1213, v2_1211 * v2_c41);
-        let v2_1224 = Self::__fma(
-            0.000027108908376807,
-            v2_1223,
-            Self::__fma(
-                0.0000054115225794551,
-                v2_681,
-                (-0.00000285079817622615) * v2_1220,
-            ),
-        );
-        let v2_1238 = v2_681 + qd[3];
-        let v2_1241 = Self::__fma(-(v2_s49), v2_1223, v2_1220 * v2_c49);
-        let v2_1244 = Self::__fma(v2_1220, v2_s49, v2_c49 * v2_1223);
-        let v2_1245 = Self::__fma(
-            0.000001255968,
-            v2_1244,
-            Self::__fma((-0.0000017622), v2_1241, 0.000016593864 * v2_1238),
-        );
-        let v2_1247 = v2_1220 * v2_681;
-        let v2_1249 = Self::__fma(
-            0.0000012936,
-            v2_1244,
-            Self::__fma((-0.000005669248), v2_1241, 0.0000017622 * v2_1238),
-        );
-        let v2_1266 = Self::__fma(
-            0.0000176458,
-            v2_1244,
-            Self::__fma((-0.0000012936), v2_1241, 0.000001255968 * v2_1238),
-        );
-        let v2_1273 = Self::__fma(
-            0.0000054115225794551,
-            v2_1223,
-            Self::__fma(
-                0.0000149716294427206,
-                v2_681,
-                (-0.00000793657186922407) * v2_1220,
-            ),
-        );
-        let v2_1278 = Self::__fma(
-            (-0.0000796647061621031),
-            v2_1213,
-            Self::__fma(0.0000042343545689576, v2_1211, 0.0000214347646011766 * qd[1]),
-        );
-        let v2_1280 = Self::__fma(
-            (-0.0000214347646011766),
-            v2_1213,
-            Self::__fma(0.0000148386162019941, v2_1211, 0.0000285700490570738 * qd[1]),
-        );
-        let v2_1282 = v2_1238 * v2_1241;
-        let v2_1284 = Self::__fma(
-            0.00000285079817622615,
-            v2_1223,
-            Self::__fma(
-                0.00000793657186922407,
-                v2_681,
-                (-0.0000266287347075153) * v2_1220,
-            ),
-        );
-        let v2_1296 = Self::__fma(
-            (-0.0000042343545689576),
-            v2_1213,
-            Self::__fma(0.0000808728875979549, v2_1211, 0.0000148386162019941 * qd[1]),
-        );
-        let v2_1305 = (-0.854997835868664) * v2_s3;
-        let v2_1307 = Self::__fma(v2_1305, v2_c22, -(9.772669988322532) * v2_s22);
-        let v2_1308 = v2_1211 * v2_1213;
-        let v2_1311 = v2_1211 * v2_1211;
-        let v2_1314 = Self::__fma(-(v2_c22), 9.772669988322532, -(v2_1305) * v2_s22);
-        let v2_1315 = Self::__fma(
-            (-0.054),
-            v2_755,
-            Self::__fma((-0.054), v2_1311, -v2_1314),
-        );
-        let v2_1316 = -(v2_1315);
-        let v2_1319 = v2_1220 * v2_1223;
-        let v2_1322 = v2_681 * v2_681;
-        let v2_1323 = v2_1223 * v2_1223;
-        let v2_1331 = v2_1238 * v2_1238;
-        let v2_1332 = v2_1244 * v2_1244;
-        let v2_1339 = v2_1241 * v2_1244;
-        let v2_1369 = qd[6] + v2_818;
-        let v2_1370 = qd[7] + v2_1369;
-        let v2_1371 = v2_1370 * v2_1370;
-        let v2_1372 = -(qd[4] * v2_c24);
-        let v2_1374 = Self::__fma(v2_c43, v2_1372, -(qd[5]) * v2_s43);
-        let v2_1376 = Self::__fma(-(qd[5]), v2_c43, -(v2_s43) * v2_1372);
-        let v2_1377 = v2_1374 * v2_1376;
-        let v2_1380 = v2_1372 * v2_1372;
-        let v2_1381 = v2_818 * v2_818;
-        let v2_1385 = qd[5] * v2_1372;
-        let v2_1395 = v2_1369 * v2_1369;
-        let v2_1396 = v2_1374 * v2_1374;
-        let v2_1403 = Self::__fma(v2_1374, v2_c51, v2_1376 * v2_s51);
-        let v2_1404 = v2_1403 * v2_1403;
-        let v2_1413 = Self::__fma(v2_1376, v2_c51, -(v2_1374) * v2_s51);
-        let v2_1414 = v2_1403 * v2_1413;
-        let v2_1429 = qd[5] * v2_818;
-        let v2_1446 = v2_1376 * v2_1369;
-        let v2_1448 = v2_1413 * v2_1370;
-        let v2_1454 = Self::__fma(
-            0.000008042076,
-            v2_1370,
-            Self::__fma((-0.0000052283), v2_1413, 0.0000639503893333 * v2_1403),
-        );
-        let v2_1463 = Self::__fma(
-            0.000011283525,
-            v2_1370,
-            Self::__fma((-0.0000338903173333), v2_1413, 0.0000052283 * v2_1403),
-        );
-        let v2_1466 = Self::__fma(
-            0.00000818299639785789,
-            v2_1369,
-            Self::__fma(
-                (-0.00000255404234759754),
-                v2_1376,
-                0.000043811817294825 * v2_1374,
-            ),
-        );
-        let v2_1468 = Self::__fma(
-            0.000011844769255572,
-            v2_1369,
-            Self::__fma(
-                (-0.0000431323573125218),
-                v2_1376,
-                0.00000255404234759754 * v2_1374,
-            ),
-        );
-        let v2_1472 = Self::__fma(
+        let (
+            [v2_s103,
+            v2_s105,
+            v2_s107,
+            v2_s109,
+            ],
+            [v2_c103,
+            v2_c105,
+            v2_c107,
+            v2_c109,
+            ],
+        ) = Self::__sin_cos4([q[0], q[4], q[8], q[12]]);
+        let v2_2 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        let v2_4 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v2_6 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v2_8 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v2_154 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v2_155 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v2_156 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v2_157 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v2_159 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v2_160 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v2_161 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v2_162 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v2_164 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v2_165 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v2_166 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v2_167 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v2_l0 = Self::__lanes(v2_2, v2_4, v2_6, v2_8);
+        let v2_l1 = Self::__lanes(qd[0], qd[4], qd[8], qd[12]);
+        let v2_l2 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
+        let v2_l3 = Self::__lanes(0.0, 0.00000328371818678657, 0.0, 0.0);
+        let v2_l4 = Self::__lanes(qdd[0], qdd[4], qdd[8], qdd[12]);
+        let v2_l5 = Self::__lvmul(Self::__lvmul(v2_l2, v2_l3), v2_l4);
+        let v2_l6 = Self::__lanes(
+            0.0000042343545689576,
             0.00000135226331844583,
-            v2_1372,
-            Self::__fma(0.00000118904291699917, v2_818, 0.00000434097290977866 * qd[5]),
+            0.0000042343545689576,
+            0.0000042343545689576,
         );
-        let v2_1474 = Self::__fma(
-            0.0000043875110939419,
-            v2_1372,
-            Self::__fma(0.000000795929506936549, v2_818, 0.00000135226331844583 * qd[5]),
+        let v2_l7 = Self::__lanes(v2_c17, v2_c19, v2_c21, v2_c23);
+        let v2_l8 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v2_l9 = Self::__lvmul(Self::__lvmul(v2_l7, v2_l8), v2_l4);
+        let v2_l10 = Self::__lanes(v2_s17, v2_s19, v2_s21, v2_s23);
+        let v2_l11 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l2, v2_l2), v2_l10),
+            v2_l4,
         );
-        let v2_1479 = Self::__fma(
-            0.0000166059448592103,
-            v2_1369,
-            Self::__fma(
-                (-0.000011844769255572),
-                v2_1376,
-                0.00000818299639785789 * v2_1374,
-            ),
+        let v2_l12 = Self::__lanes(qd[1], qd[5], qd[9], qd[13]);
+        let v2_l13 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l2),
+            v2_l7,
         );
-        let v2_1482 = Self::__fma(
-            0.0000457773746667,
-            v2_1370,
-            Self::__fma((-0.000011283525), v2_1413, 0.000008042076 * v2_1403),
+        let v2_l14 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l8), v2_l10);
+        let v2_l15 = Self::__lsub(v2_l14, v2_l13);
+        let v2_l17 = Self::__lvfma(
+            v2_l12,
+            v2_l15,
+            Self::__lsub(Self::__lneg(v2_l9), v2_l11),
         );
-        let v2_1498 = Self::__fma(
+        let v2_l19 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l2, v2_l2), v2_l7),
+            v2_l4,
+        );
+        let v2_l20 = Self::__lvmul(Self::__lvmul(v2_l8, v2_l10), v2_l4);
+        let v2_l21 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l2),
+            v2_l10,
+        );
+        let v2_l22 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l7), v2_l8);
+        let v2_l23 = Self::__lsub(Self::__lneg(v2_l21), v2_l22);
+        let v2_l25 = Self::__lvfnma(v2_l12, v2_l23, Self::__lsub(v2_l20, v2_l19));
+        let v2_l27 = Self::__lvmul(Self::__lvmul(v2_l2, v2_l8), v2_l4);
+        let v2_l28 = Self::__lanes(qdd[1], qdd[5], qdd[9], qdd[13]);
+        let v2_l29 = Self::__ladd(v2_l27, v2_l28);
+        let v2_l31 = Self::__lvfma(
+            v2_l29,
+            v2_l8,
+            Self::__lneg(Self::__lvmul(v2_l2, v2_l25)),
+        );
+        let v2_l32 = Self::__lanes(
+            0.0000796647061621031,
+            0.00000434097290977866,
+            0.0000796647061621031,
+            0.0000796647061621031,
+        );
+        let v2_l34 = Self::__lanes(
+            0.0000285700490570738,
+            0.00000465422984297958,
+            0.0000285700490570738,
+            0.0000285700490570738,
+        );
+        let v2_l35 = Self::__lvmul(v2_l8, v2_l15);
+        let v2_l36 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l8);
+        let v2_l37 = Self::__ladd(v2_l12, v2_l36);
+        let v2_l38 = Self::__lvmul(v2_l2, v2_l37);
+        let v2_l39 = Self::__ladd(v2_l35, v2_l38);
+        let v2_l43 = Self::__lvfma(
+            v2_l8,
+            v2_l37,
+            Self::__lneg(Self::__lvmul(v2_l2, v2_l15)),
+        );
+        let v2_l44 = Self::__lanes(
+            0.0000214347646011766,
+            0.00000118904291699917,
+            0.0000214347646011766,
+            0.0000214347646011766,
+        );
+        let v2_l46 = Self::__lanes(
+            0.0000148386162019941,
             0.000000795929506936549,
-            v2_1372,
-            Self::__fma(0.00000465422984297958, v2_818, 0.00000118904291699917 * qd[5]),
-        );
-        let v2_1520 = -(qd[8] * v2_s26);
-        let v2_1522 = -(qd[8] * v2_c26);
-        let v2_1523 = v2_1522 * qd[9];
-        let v2_1524 = Self::__fma(
             0.0000148386162019941,
-            v2_1520,
-            Self::__fma(0.0000285700490570738, qd[9], (-0.0000214347646011766) * v2_1522),
+            0.0000148386162019941,
         );
-        let v2_1526 = Self::__fma(
-            0.0000042343545689576,
-            v2_1520,
-            Self::__fma(0.0000214347646011766, qd[9], (-0.0000796647061621031) * v2_1522),
+        let v2_l48 = Self::__lvfma(
+            v2_l46,
+            v2_l23,
+            Self::__lvfma(v2_l43, v2_l44, Self::__lvmul(v2_l34, v2_l39)),
         );
-        let v2_1530 = Self::__fma(v2_1522, v2_c45, -(v2_s45) * v2_1520);
-        let v2_1531 = v2_1530 * v2_943;
-        let v2_1541 = Self::__fma(v2_c45, v2_1520, v2_1522 * v2_s45);
-        let v2_1544 = Self::__fma(v2_1530, v2_s53, v2_1541 * v2_c53);
-        let v2_1562 = Self::__fma(-(v2_1541), v2_s53, v2_1530 * v2_c53);
-        let v2_1566 = qd[11] + v2_943;
-        let v2_1567 = Self::__fma(
-            0.0000017622,
-            v2_1566,
-            Self::__fma((-0.000005669248), v2_1562, 0.0000012936 * v2_1544),
+        let v2_l52 = Self::__lanes(
+            0.0000808728875979549,
+            0.0000043875110939419,
+            0.0000808728875979549,
+            0.0000808728875979549,
         );
-        let v2_1569 = Self::__fma(
-            0.000016593864,
-            v2_1566,
-            Self::__fma((-0.0000017622), v2_1562, 0.000001255968 * v2_1544),
+        let v2_l54 = Self::__lvfma(
+            v2_l52,
+            v2_l23,
+            Self::__lvfma(v2_l6, v2_l43, Self::__lvmul(v2_l46, v2_l39)),
         );
-        let v2_1575 = Self::__fma(
-            0.000001255968,
-            v2_1566,
-            Self::__fma((-0.0000012936), v2_1562, 0.0000176458 * v2_1544),
+        let v2_l56 = Self::__lvmul(v2_l2, v2_l29);
+        let v2_l57 = Self::__lvmul(v2_l8, v2_l25);
+        let v2_l58 = Self::__ladd(v2_l56, v2_l57);
+        let v2_l60 = Self::__lanes(v2_s48, v2_s50, v2_s52, v2_s54);
+        let v2_l62 = Self::__lanes(v2_c48, v2_c50, v2_c52, v2_c54);
+        let v2_l64 = Self::__lvfnma(
+            v2_l43,
+            v2_l62,
+            Self::__lneg(Self::__lvmul(v2_l60, v2_l23)),
         );
-        let v2_1582 = Self::__fma(
-            0.0000054115225794551,
-            v2_1541,
-            Self::__fma(
-                0.0000149716294427206,
-                v2_943,
-                (-0.00000793657186922407) * v2_1530,
-            ),
-        );
-        let v2_1584 = Self::__fma(
+        let v2_l65 = Self::__lanes(
             0.00000285079817622615,
-            v2_1541,
-            Self::__fma(
-                0.00000793657186922407,
-                v2_943,
-                (-0.0000266287347075153) * v2_1530,
-            ),
-        );
-        let v2_1586 = v2_1562 * v2_1566;
-        let v2_1595 = Self::__fma(
-            0.000027108908376807,
-            v2_1541,
-            Self::__fma(
-                0.0000054115225794551,
-                v2_943,
-                (-0.00000285079817622615) * v2_1530,
-            ),
-        );
-        let v2_1605 = Self::__fma(
-            0.0000808728875979549,
-            v2_1520,
-            Self::__fma(0.0000148386162019941, qd[9], (-0.0000042343545689576) * v2_1522),
-        );
-        let v2_1610 = v2_1544 * v2_1544;
-        let v2_1611 = v2_1541 * v2_1541;
-        let v2_1612 = v2_1520 * v2_1520;
-        let v2_1614 = Self::__fma(
-            9.81,
-            v2_c26,
-            Self::__fma((-0.054), v2_1612, (-0.054) * v2_1028),
-        );
-        let v2_1615 = -(v2_1614);
-        let v2_1618 = v2_1522 * v2_1520;
-        let v2_1622 = v2_943 * v2_943;
-        let v2_1626 = v2_1530 * v2_1541;
-        let v2_1633 = v2_1566 * v2_1566;
-        let v2_1640 = v2_1544 * v2_1562;
-        let v2_1663 = -(qd[12] * v2_s28);
-        let v2_1665 = -(qd[12] * v2_c28);
-        let v2_1666 = Self::__fma(
-            0.0000042343545689576,
-            v2_1663,
-            Self::__fma(
-                0.0000214347646011766,
-                qd[13],
-                (-0.0000796647061621031) * v2_1665,
-            ),
-        );
-        let v2_1670 = v2_1665 * qd[13];
-        let v2_1674 = Self::__fma(-(v2_1663), v2_s47, v2_1665 * v2_c47);
-        let v2_1675 = v2_1109 * v2_1674;
-        let v2_1688 = Self::__fma(v2_1663, v2_c47, v2_1665 * v2_s47);
-        let v2_1696 = Self::__fma(v2_c55, v2_1674, -(v2_1688) * v2_s55);
-        let v2_1699 = qd[15] + v2_1109;
-        let v2_1700 = v2_1699 * v2_1696;
-        let v2_1702 = Self::__fma(
-            (-0.00000285079817622615),
-            v2_1674,
-            Self::__fma(0.000027108908376807, v2_1688, 0.0000054115225794551 * v2_1109),
-        );
-        let v2_1704 = Self::__fma(
-            (-0.00000793657186922407),
-            v2_1674,
-            Self::__fma(0.0000054115225794551, v2_1688, 0.0000149716294427206 * v2_1109),
-        );
-        let v2_1708 = Self::__fma(v2_c55, v2_1688, v2_1674 * v2_s55);
-        let v2_1709 = Self::__fma(
-            (-0.0000017622),
-            v2_1696,
-            Self::__fma(0.000001255968, v2_1708, 0.000016593864 * v2_1699),
-        );
-        let v2_1718 = Self::__fma(
-            (-0.0000012936),
-            v2_1696,
-            Self::__fma(0.0000176458, v2_1708, 0.000001255968 * v2_1699),
-        );
-        let v2_1723 = Self::__fma(
-            (-0.000005669248),
-            v2_1696,
-            Self::__fma(0.0000012936, v2_1708, 0.0000017622 * v2_1699),
-        );
-        let v2_1734 = Self::__fma(
-            0.0000148386162019941,
-            v2_1663,
-            Self::__fma(
-                0.0000285700490570738,
-                qd[13],
-                (-0.0000214347646011766) * v2_1665,
-            ),
-        );
-        let v2_1737 = Self::__fma(
-            (-0.0000266287347075153),
-            v2_1674,
-            Self::__fma(
-                0.00000285079817622615,
-                v2_1688,
-                0.00000793657186922407 * v2_1109,
-            ),
-        );
-        let v2_1747 = Self::__fma(
-            0.0000808728875979549,
-            v2_1663,
-            Self::__fma(
-                0.0000148386162019941,
-                qd[13],
-                (-0.0000042343545689576) * v2_1665,
-            ),
-        );
-        let v2_1755 = v2_1109 * v2_1109;
-        let v2_1756 = 0.854997835868664 * v2_s9;
-        let v2_1759 = Self::__fma(-(v2_c28), 9.772669988322532, -(v2_s28) * v2_1756);
-        let v2_1760 = v2_1663 * v2_1663;
-        let v2_1761 = Self::__fma(
-            (-0.054),
-            v2_1760,
-            Self::__fma((-0.054), v2_1165, -v2_1759),
-        );
-        let v2_1762 = -(v2_1761);
-        let v2_1766 = Self::__fma(v2_c28, v2_1756, -(v2_s28) * 9.772669988322532);
-        let v2_1767 = v2_1665 * v2_1663;
-        let v2_1771 = v2_1688 * v2_1688;
-        let v2_1778 = v2_1688 * v2_1674;
-        let v2_1782 = v2_1699 * v2_1699;
-        let v2_1783 = v2_1708 * v2_1708;
-        let v2_1790 = v2_1708 * v2_1696;
-        let v2_4381 = qdd[2] + qdd[1];
-        let v2_4532 = qdd[9] + qdd[10];
-        let v2_4600 = qdd[14] + qdd[13];
-        let v2_4665 = Self::__fma(-(v2_s22), qdd[0], v2_1214);
-        let v2_4666 = Self::__fma(
-            (-0.854997835868664),
-            v2_c3,
-            Self::__fma((-0.054), v2_4665, (-0.054) * v2_1214),
-        );
-        let v2_4669 = Self::__fma(-(v2_c22), qdd[0], -(qd[1]) * v2_1211);
-        let v2_4670 = -(v2_4669);
-        let v2_4672 = Self::__fma(-(v2_s41), v2_4670, v2_4665 * v2_c41);
-        let v2_4673 = Self::__fma(v2_1220, qd[2], v2_4672);
-        let v2_4674 = Self::__fma(
-            (-0.0384),
-            v2_4673,
-            Self::__fma((-0.0384), v2_1247, v2_4666),
-        );
-        let v2_4678 = Self::__fma(-(v2_4670), v2_c41, -(v2_s41) * v2_4665);
-        let v2_4679 = Self::__fma(-(qd[2]), v2_1223, v2_4678);
-        let v2_4680 = -(v2_4679);
-        let v2_4682 = Self::__fma(-(v2_s49), v2_4680, v2_c49 * v2_4673);
-        let v2_4683 = Self::__fma(v2_1241, qd[3], v2_4682);
-        let v2_4684 = Self::__fma(
-            (-0.00044856),
-            v2_4683,
-            Self::__fma(0.0264, v2_4674, (-0.00044856) * v2_1282),
-        );
-        let v2_4685 = Self::__fma(
-            0.00000793657186922407,
-            v2_4381,
-            Self::__fma(0.0000266287347075153, v2_4680, 0.00000285079817622615 * v2_4673),
-        );
-        let v2_4688 = Self::__fma(-(v2_s49), v2_4673, -(v2_c49) * v2_4680);
-        let v2_4689 = Self::__fma(-(qd[3]), v2_1244, v2_4688);
-        let v2_4690 = -(v2_4689);
-        let v2_4691 = qdd[3] + v2_4381;
-        let v2_4692 = Self::__fma(
-            0.000001255968,
-            v2_4691,
-            Self::__fma(0.0000176458, v2_4683, 0.0000012936 * v2_4690),
-        );
-        let v2_4693 = Self::__fma(
-            v2_1238,
-            v2_1249,
-            Self::__fma(v2_1245, v2_1241, Self::__fma((-0.00044856), v2_4674, v2_4692)),
-        );
-        let v2_4695 = Self::__fma(
-            0.0000017622,
-            v2_4691,
-            Self::__fma(0.0000012936, v2_4683, 0.000005669248 * v2_4690),
-        );
-        let v2_4696 = Self::__fma(
-            v2_1245,
-            v2_1244,
-            Self::__fma(-(v2_1238), v2_1266, v2_4695),
-        );
-        let v2_4697 = -(v2_4696);
-        let v2_4699 = Self::__fma(v2_c49, v2_4697, v2_4693 * v2_s49);
-        let v2_4700 = Self::__fma(
-            v2_1223,
-            v2_1273,
-            Self::__fma(-(v2_681), v2_1224, v2_4685 - v2_4699),
-        );
-        let v2_4701 = -(v2_4700);
-        let v2_4705 = Self::__fma(-(v2_s49), v2_4697, v2_4693 * v2_c49);
-        let v2_4706 = Self::__fma(
-            0.0000054115225794551,
-            v2_4381,
-            Self::__fma(0.00000285079817622615, v2_4680, 0.000027108908376807 * v2_4673),
-        );
-        let v2_4707 = Self::__fma(
-            v2_1220,
-            v2_1273,
-            Self::__fma(
-                v2_1284,
-                v2_681,
-                Self::__fma((-0.0384), v2_4684, v2_4705 + v2_4706),
-            ),
-        );
-        let v2_4709 = Self::__fma(
-            v2_4707,
-            v2_c41,
-            Self::__fma(
-                v2_1213,
-                v2_1280,
-                Self::__fma(
-                    qd[1],
-                    v2_1278,
-                    Self::__fma(
-                        -(v2_4701),
-                        v2_s41,
-                        Self::__fma(
-                            0.0000808728875979549,
-                            v2_4665,
-                            Self::__fma(
-                                0.0000148386162019941,
-                                qdd[1],
-                                Self::__fma(
-                                    0.0000042343545689576,
-                                    v2_4670,
-                                    Self::__fma((-0.054), v2_4684, (-0.001917) * v2_4666),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4713 = Self::__fma(
-            v2_s41,
-            v2_4707,
-            Self::__fma(
-                -(v2_1211),
-                v2_1280,
-                Self::__fma(
-                    qd[1],
-                    v2_1296,
-                    Self::__fma(
-                        v2_4701,
-                        v2_c41,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v2_4665,
-                            Self::__fma(
-                                (-0.0000214347646011766),
-                                qdd[1],
-                                (-0.0000796647061621031) * v2_4670,
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4715 = Self::__fma(
-            -(v2_4713),
-            v2_c22,
-            Self::__fma(
-                -(v2_4709),
-                v2_s22,
-                Self::__fma(
-                    0.00000101666658333,
-                    qdd[0],
-                    Self::__fma(3.0, qd[0], 10.0 * v2_657),
-                ),
-            ),
-        );
-        let v2_4716 = Self::__fma(
-            (-0.054),
-            v2_1308,
-            Self::__fma(0.054, qdd[1], v2_1307),
-        );
-        let v2_4718 = Self::__fma(v2_s41, v2_1316, v2_4716 * v2_c41);
-        let v2_4719 = Self::__fma(
-            0.0384,
-            v2_4381,
-            Self::__fma((-0.0384), v2_1319, v2_4718),
-        );
-        let v2_4722 = Self::__fma(v2_1316, v2_c41, -(v2_s41) * v2_4716);
-        let v2_4723 = Self::__fma(
-            (-0.0384),
-            v2_1323,
-            Self::__fma((-0.0384), v2_1322, -v2_4722),
-        );
-        let v2_4724 = -(v2_4723);
-        let v2_4726 = Self::__fma(v2_s49, v2_4724, v2_c49 * v2_4719);
-        let v2_4727 = Self::__fma(
-            0.00044856,
-            v2_4691,
-            Self::__fma(0.0264, v2_4726, (-0.00044856) * v2_1339),
-        );
-        let v2_4731 = Self::__fma(v2_c49, v2_4724, -(v2_s49) * v2_4719);
-        let v2_4732 = Self::__fma(
-            (-0.00044856),
-            v2_1332,
-            Self::__fma((-0.00044856), v2_1331, (-0.0264) * v2_4731),
-        );
-        let v2_4733 = -(v2_4732);
-        let v2_4735 = Self::__fma(-(v2_4733), v2_s49, v2_4727 * v2_c49);
-        let v2_4736 = Self::__fma(0.0355, v2_4718, v2_4735);
-        let v2_4737 = v2_4736 * v2_c41;
-        let v2_4740 = Self::__fma(
-            v2_4727,
-            v2_s49,
-            Self::__fma(v2_4733, v2_c49, 0.0355 * v2_4722),
-        );
-        let v2_4741 = v2_4740 * v2_s41;
-        let v2_4742 = Self::__fma(
-            0.000016593864,
-            v2_4691,
-            Self::__fma(0.000001255968, v2_4683, 0.0000017622 * v2_4690),
-        );
-        let v2_4743 = Self::__fma(
-            -(v2_1249),
-            v2_1244,
-            Self::__fma(-(v2_1266), v2_1241, Self::__fma(0.00044856, v2_4726, v2_4742)),
-        );
-        let v2_4744 = Self::__fma(
-            0.0000149716294427206,
-            v2_4381,
-            Self::__fma(0.00000793657186922407, v2_4680, 0.0000054115225794551 * v2_4673),
-        );
-        let v2_4745 = Self::__fma(
-            -(v2_1220),
-            v2_1224,
-            Self::__fma(
-                -(v2_1284),
-                v2_1223,
-                Self::__fma(0.0384, v2_4735, v2_4743 + v2_4744),
-            ),
-        );
-        let v2_4746 = Self::__fma(
-            -(v2_1213),
-            v2_1296,
-            Self::__fma(
-                -(v2_1211),
-                v2_1278,
-                Self::__fma(
-                    0.0000148386162019941,
-                    v2_4665,
-                    Self::__fma(
-                        0.0000285700490570738,
-                        qdd[1],
-                        Self::__fma(
-                            (-0.054),
-                            v2_4741,
-                            Self::__fma(
-                                0.054,
-                                v2_4737,
-                                Self::__fma(
-                                    0.0000214347646011766,
-                                    v2_4670,
-                                    Self::__fma(5.0, v2_742, Self::__fma(3.0, qd[1], v2_4745)),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4747 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v2_791, v2_4745));
-        let v2_4748 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v2_793, v2_4743));
-        let v2_4750 = Self::__fma(-(v2_c24), qdd[4], v2_1429);
-        let v2_4752 = Self::__fma(-(v2_c43), qdd[5], -(v2_4750) * v2_s43);
-        let v2_4753 = Self::__fma(-(qd[6]), v2_1374, v2_4752);
-        let v2_4754 = -(v2_4753);
-        let v2_4757 = Self::__fma(-(v2_s43), qdd[5], v2_4750 * v2_c43);
-        let v2_4758 = Self::__fma(qd[6], v2_1376, v2_4757);
-        let v2_4760 = Self::__fma(v2_c51, v2_4758, -(v2_s51) * v2_4754);
-        let v2_4761 = Self::__fma(v2_1413, qd[7], v2_4760);
-        let v2_4762 = Self::__fma(
-            -(v2_s5),
-            (-0.8549978271231358),
-            Self::__fma(0.0399, qdd[4], (-0.005) * v2_799),
-        );
-        let v2_4764 = Self::__fma(v2_4762, v2_c24, (-9.772669989087667) * v2_s24);
-        let v2_4765 = Self::__fma(
-            0.0177,
-            v2_1429,
-            Self::__fma((-0.0177), v2_4750, v2_4764),
-        );
-        let v2_4766 = Self::__fma(
-            (-0.0514),
-            v2_4758,
-            Self::__fma((-0.0514), v2_1446, v2_4765),
-        );
-        let v2_4767 = Self::__fma(
-            0.0556,
-            v2_4766,
-            Self::__fma((-0.00071064), v2_4761, (-0.00071064) * v2_1448),
-        );
-        let v2_4768 = Self::__fma(0.038, v2_4765, v2_4767);
-        let v2_4769 = Self::__fma(0.0119, v2_4764, v2_4768);
-        let v2_4770 = v2_4769 * v2_c24;
-        let v2_4771 = Self::__fma(
-            v2_c5,
-            (-0.8549978271231358),
-            Self::__fma((-0.005), qdd[4], (-0.0399) * v2_799),
-        );
-        let v2_4772 = Self::__fma(
-            (-0.0177),
-            v2_1381,
-            Self::__fma((-0.0177), v2_1380, v2_4771),
-        );
-        let v2_4773 = -(v2_4772);
-        let v2_4775 = Self::__fma(v2_s24, qdd[4], -v2_1385);
-        let v2_4777 = Self::__fma(-((-9.772669989087667)), v2_c24, v2_4762 * v2_s24);
-        let v2_4778 = Self::__fma(
-            0.0177,
-            v2_4775,
-            Self::__fma(0.0177, v2_1385, v2_4777),
-        );
-        let v2_4780 = Self::__fma(-(v2_4778), v2_s43, v2_c43 * v2_4773);
-        let v2_4781 = Self::__fma(
-            (-0.0514),
-            v2_1396,
-            Self::__fma((-0.0514), v2_1395, -v2_4780),
-        );
-        let v2_4782 = -(v2_4781);
-        let v2_4784 = v2_4775 + qdd[6];
-        let v2_4787 = Self::__fma(v2_s43, v2_4773, v2_4778 * v2_c43);
-        let v2_4788 = Self::__fma(
-            0.0514,
-            v2_4784,
-            Self::__fma((-0.0514), v2_1377, v2_4787),
-        );
-        let v2_4790 = Self::__fma(v2_c51, v2_4788, v2_s51 * v2_4782);
-        let v2_4791 = qdd[7] + v2_4784;
-        let v2_4792 = Self::__fma(
-            (-0.00071064),
-            v2_1414,
-            Self::__fma(0.00071064, v2_4791, 0.0556 * v2_4790),
-        );
-        let v2_4796 = Self::__fma(-(v2_s51), v2_4788, v2_4782 * v2_c51);
-        let v2_4797 = Self::__fma(
-            (-0.00071064),
-            v2_1404,
-            Self::__fma((-0.0556), v2_4796, (-0.00071064) * v2_1371),
-        );
-        let v2_4798 = -(v2_4797);
-        let v2_4800 = Self::__fma(-(v2_s51), v2_4798, v2_4792 * v2_c51);
-        let v2_4801 = Self::__fma(0.038, v2_4787, v2_4800);
-        let v2_4802 = v2_4801 * v2_s43;
-        let v2_4806 = Self::__fma(v2_4792, v2_s51, v2_c51 * v2_4798);
-        let v2_4807 = Self::__fma((-0.038), v2_4780, -v2_4806);
-        let v2_4808 = -(v2_4807);
-        let v2_4810 = Self::__fma(-(v2_s43), v2_4808, v2_4801 * v2_c43);
-        let v2_4811 = Self::__fma(0.0119, v2_4777, v2_4810);
-        let v2_4812 = v2_s24 * v2_4811;
-        let v2_4813 = Self::__fma(
-            0.00000818299639785789,
-            v2_4758,
-            Self::__fma(0.0000166059448592103, v2_4784, 0.000011844769255572 * v2_4754),
-        );
-        let v2_4816 = Self::__fma(-(v2_s51), v2_4758, -(v2_4754) * v2_c51);
-        let v2_4817 = Self::__fma(-(v2_1403), qd[7], v2_4816);
-        let v2_4818 = -(v2_4817);
-        let v2_4819 = Self::__fma(
-            0.000008042076,
-            v2_4761,
-            Self::__fma(0.0000457773746667, v2_4791, 0.000011283525 * v2_4818),
-        );
-        let v2_4820 = Self::__fma(
-            -(v2_1403),
-            v2_1463,
-            Self::__fma(-(v2_1413), v2_1454, Self::__fma(0.00071064, v2_4790, v2_4819)),
-        );
-        let v2_4821 = Self::__fma(
-            -(v2_1374),
-            v2_1468,
-            Self::__fma(
-                -(v2_1466),
-                v2_1376,
-                Self::__fma(0.0514, v2_4800, v2_4813 + v2_4820),
-            ),
-        );
-        let v2_4822 = Self::__fma(
-            qd[5],
-            v2_1474,
-            Self::__fma(
-                -(v2_1472),
-                v2_1372,
-                Self::__fma(
-                    0.00000118904291699917,
-                    qdd[5],
-                    Self::__fma(
-                        0.0177,
-                        v2_4810,
-                        Self::__fma(
-                            0.000000795929506936549,
-                            v2_4750,
-                            Self::__fma(0.00000465422984297958, v2_4775, v2_4821),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4824 = Self::__fma(
-            0.0000052283,
-            v2_4761,
-            Self::__fma(0.000011283525, v2_4791, 0.0000338903173333 * v2_4818),
-        );
-        let v2_4825 = Self::__fma(
-            -(v2_1454),
-            v2_1370,
-            Self::__fma(v2_1403, v2_1482, v2_4824),
-        );
-        let v2_4826 = -(v2_4825);
-        let v2_4828 = Self::__fma(
-            0.0000639503893333,
-            v2_4761,
-            Self::__fma(0.000008042076, v2_4791, 0.0000052283 * v2_4818),
-        );
-        let v2_4829 = Self::__fma(
-            v2_1463,
-            v2_1370,
-            Self::__fma(v2_1413, v2_1482, Self::__fma((-0.00071064), v2_4766, v2_4828)),
-        );
-        let v2_4831 = Self::__fma(v2_c51, v2_4829, -(v2_s51) * v2_4826);
-        let v2_4832 = Self::__fma(
-            0.000043811817294825,
-            v2_4758,
-            Self::__fma(
-                0.00000818299639785789,
-                v2_4784,
-                0.00000255404234759754 * v2_4754,
-            ),
-        );
-        let v2_4833 = Self::__fma(
-            v2_1468,
-            v2_1369,
-            Self::__fma(
-                v2_1479,
-                v2_1376,
-                Self::__fma((-0.0514), v2_4767, v2_4831 + v2_4832),
-            ),
-        );
-        let v2_4835 = Self::__fma(
             0.00000255404234759754,
-            v2_4758,
-            Self::__fma(0.000011844769255572, v2_4784, 0.0000431323573125218 * v2_4754),
+            0.00000285079817622615,
+            0.00000285079817622615,
         );
-        let v2_4838 = Self::__fma(v2_s51, v2_4829, v2_c51 * v2_4826);
-        let v2_4839 = Self::__fma(
-            -(v2_1466),
-            v2_1369,
-            Self::__fma(v2_1479, v2_1374, v2_4835 - v2_4838),
-        );
-        let v2_4840 = -(v2_4839);
-        let v2_4842 = Self::__fma(
-            -(v2_s43),
-            v2_4840,
-            Self::__fma(
-                -(qd[5]),
-                v2_1498,
-                Self::__fma(
-                    v2_818,
-                    v2_1472,
-                    Self::__fma(
-                        v2_4833,
-                        v2_c43,
-                        Self::__fma(
-                            0.00000135226331844583,
-                            qdd[5],
-                            Self::__fma(
-                                0.0000043875110939419,
-                                v2_4750,
-                                Self::__fma(
-                                    0.000000795929506936549,
-                                    v2_4775,
-                                    (-0.0177) * v2_4768,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4844 = v2_c43 * v2_4808;
-        let v2_4845 = Self::__fma(
-            -(v2_4842),
-            v2_c24,
-            Self::__fma(
-                v2_s24,
-                v2_4822,
-                Self::__fma(
-                    0.0000196731938544998,
-                    qdd[4],
-                    Self::__fma(
-                        0.005,
-                        v2_4844,
-                        Self::__fma(
-                            10.0,
-                            v2_929,
-                            Self::__fma(
-                                0.0399,
-                                v2_4812,
-                                Self::__fma(
-                                    0.005,
-                                    v2_4802,
-                                    Self::__fma(
-                                        3.0,
-                                        qd[4],
-                                        Self::__fma((-0.0000595), v2_4771, 0.0399 * v2_4770),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4848 = Self::__fma(
-            -(v2_818),
-            v2_1474,
-            Self::__fma(
-                -(v2_4833),
-                v2_s43,
-                Self::__fma(
-                    v2_1498,
-                    v2_1372,
-                    Self::__fma(
-                        -(v2_c43),
-                        v2_4840,
-                        Self::__fma(
-                            0.00000434097290977866,
-                            qdd[5],
-                            Self::__fma(
-                                0.00000135226331844583,
-                                v2_4750,
-                                Self::__fma(
-                                    0.00000118904291699917,
-                                    v2_4775,
-                                    Self::__fma(3.0, qd[5], 5.0 * v2_931),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4849 = Self::__fma(10.0, v2_938, Self::__fma(3.0, qd[6], v2_4821));
-        let v2_4850 = Self::__fma(12.0, v2_940, Self::__fma(3.0, qd[7], v2_4820));
-        let v2_4852 = Self::__fma(-(qdd[8]), v2_s26, v2_1523);
-        let v2_4855 = Self::__fma(-(qd[9]), v2_1520, -(qdd[8]) * v2_c26);
-        let v2_4856 = -(v2_4855);
-        let v2_4858 = Self::__fma(-(v2_4856), v2_s45, v2_4852 * v2_c45);
-        let v2_4859 = Self::__fma(qd[10], v2_1530, v2_4858);
-        let v2_4863 = Self::__fma(-(v2_s45), v2_4852, -(v2_4856) * v2_c45);
-        let v2_4864 = Self::__fma(-(qd[10]), v2_1541, v2_4863);
-        let v2_4865 = -(v2_4864);
-        let v2_4867 = Self::__fma(-(v2_4865), v2_c53, -(v2_4859) * v2_s53);
-        let v2_4868 = Self::__fma(-(qd[11]), v2_1544, v2_4867);
-        let v2_4869 = -(v2_4868);
-        let v2_4872 = Self::__fma(v2_4859, v2_c53, -(v2_s53) * v2_4865);
-        let v2_4873 = Self::__fma(qd[11], v2_1562, v2_4872);
-        let v2_4874 = qdd[11] + v2_4532;
-        let v2_4875 = Self::__fma(
-            0.0000017622,
-            v2_4874,
-            Self::__fma(0.0000012936, v2_4873, 0.000005669248 * v2_4869),
-        );
-        let v2_4876 = Self::__fma(
-            -(v2_1575),
-            v2_1566,
-            Self::__fma(v2_1569, v2_1544, v2_4875),
-        );
-        let v2_4877 = -(v2_4876);
-        let v2_4879 = Self::__fma((-0.054), v2_4852, (-0.054) * v2_1523);
-        let v2_4880 = Self::__fma(
-            (-0.0384),
-            v2_1531,
-            Self::__fma((-0.0384), v2_4859, v2_4879),
-        );
-        let v2_4881 = Self::__fma(
-            0.000001255968,
-            v2_4874,
-            Self::__fma(0.0000176458, v2_4873, 0.0000012936 * v2_4869),
-        );
-        let v2_4882 = Self::__fma(
-            v2_1569,
-            v2_1562,
-            Self::__fma(v2_1567, v2_1566, Self::__fma((-0.00044856), v2_4880, v2_4881)),
-        );
-        let v2_4884 = Self::__fma(v2_4882, v2_c53, -(v2_4877) * v2_s53);
-        let v2_4885 = Self::__fma(
+        let v2_l67 = Self::__lanes(
             0.0000054115225794551,
-            v2_4532,
-            Self::__fma(0.00000285079817622615, v2_4865, 0.000027108908376807 * v2_4859),
-        );
-        let v2_4886 = Self::__fma(
-            (-0.00044856),
-            v2_1586,
-            Self::__fma(0.0264, v2_4880, (-0.00044856) * v2_4873),
-        );
-        let v2_4887 = Self::__fma(
-            v2_943,
-            v2_1584,
-            Self::__fma(
-                v2_1530,
-                v2_1582,
-                Self::__fma((-0.0384), v2_4886, v2_4884 + v2_4885),
-            ),
-        );
-        let v2_4891 = Self::__fma(v2_4877, v2_c53, v2_4882 * v2_s53);
-        let v2_4892 = Self::__fma(
-            0.00000793657186922407,
-            v2_4532,
-            Self::__fma(0.0000266287347075153, v2_4865, 0.00000285079817622615 * v2_4859),
-        );
-        let v2_4893 = Self::__fma(
-            -(v2_943),
-            v2_1595,
-            Self::__fma(v2_1582, v2_1541, -v2_4891 + v2_4892),
-        );
-        let v2_4894 = -(v2_4893);
-        let v2_4896 = Self::__fma(
-            v2_1605,
-            qd[9],
-            Self::__fma(
-                -(v2_1524),
-                v2_1520,
-                Self::__fma(
-                    v2_c45,
-                    v2_4894,
-                    Self::__fma(
-                        v2_4887,
-                        v2_s45,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v2_4852,
-                            Self::__fma(
-                                (-0.0000796647061621031),
-                                v2_4856,
-                                (-0.0000214347646011766) * qdd[9],
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4900 = Self::__fma(
-            v2_4887,
-            v2_c45,
-            Self::__fma(
-                v2_1526,
-                qd[9],
-                Self::__fma(
-                    v2_1522,
-                    v2_1524,
-                    Self::__fma(
-                        -(v2_s45),
-                        v2_4894,
-                        Self::__fma(
-                            (-0.054),
-                            v2_4886,
-                            Self::__fma(
-                                0.0000808728875979549,
-                                v2_4852,
-                                Self::__fma(
-                                    0.0000042343545689576,
-                                    v2_4856,
-                                    Self::__fma(
-                                        (-0.001917),
-                                        v2_4879,
-                                        0.0000148386162019941 * qdd[9],
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4902 = Self::__fma(
-            -(v2_4900),
-            v2_s26,
-            Self::__fma(
-                -(v2_4896),
-                v2_c26,
-                Self::__fma(
-                    0.00000101666658333,
-                    qdd[8],
-                    Self::__fma(10.0, v2_942, 3.0 * qd[8]),
-                ),
-            ),
-        );
-        let v2_4903 = Self::__fma(
-            -(9.81),
-            v2_s26,
-            Self::__fma((-0.054), v2_1618, 0.054 * qdd[9]),
-        );
-        let v2_4905 = Self::__fma(v2_4903, v2_c45, v2_1615 * v2_s45);
-        let v2_4906 = Self::__fma(
-            0.0384,
-            v2_4532,
-            Self::__fma((-0.0384), v2_1626, v2_4905),
-        );
-        let v2_4909 = Self::__fma(-(v2_4903), v2_s45, v2_1615 * v2_c45);
-        let v2_4910 = Self::__fma(
-            (-0.0384),
-            v2_1622,
-            Self::__fma((-0.0384), v2_1611, -v2_4909),
-        );
-        let v2_4911 = -(v2_4910);
-        let v2_4913 = Self::__fma(v2_4911, v2_c53, -(v2_s53) * v2_4906);
-        let v2_4914 = Self::__fma(
-            (-0.0264),
-            v2_4913,
-            Self::__fma((-0.00044856), v2_1633, (-0.00044856) * v2_1610),
-        );
-        let v2_4915 = -(v2_4914);
-        let v2_4919 = Self::__fma(v2_s53, v2_4911, v2_c53 * v2_4906);
-        let v2_4920 = Self::__fma(
-            0.0264,
-            v2_4919,
-            Self::__fma(0.00044856, v2_4874, (-0.00044856) * v2_1640),
-        );
-        let v2_4922 = Self::__fma(
-            v2_4920,
-            v2_s53,
-            Self::__fma(v2_4915, v2_c53, 0.0355 * v2_4909),
-        );
-        let v2_4923 = v2_4922 * v2_s45;
-        let v2_4926 = Self::__fma(-(v2_4915), v2_s53, v2_4920 * v2_c53);
-        let v2_4927 = Self::__fma(0.0355, v2_4905, v2_4926);
-        let v2_4928 = v2_4927 * v2_c45;
-        let v2_4929 = Self::__fma(
-            0.0000149716294427206,
-            v2_4532,
-            Self::__fma(0.00000793657186922407, v2_4865, 0.0000054115225794551 * v2_4859),
-        );
-        let v2_4930 = Self::__fma(
-            0.000016593864,
-            v2_4874,
-            Self::__fma(0.000001255968, v2_4873, 0.0000017622 * v2_4869),
-        );
-        let v2_4931 = Self::__fma(
-            -(v2_1575),
-            v2_1562,
-            Self::__fma(-(v2_1544), v2_1567, Self::__fma(0.00044856, v2_4919, v2_4930)),
-        );
-        let v2_4932 = Self::__fma(
-            -(v2_1530),
-            v2_1595,
-            Self::__fma(
-                -(v2_1584),
-                v2_1541,
-                Self::__fma(0.0384, v2_4926, v2_4929 + v2_4931),
-            ),
-        );
-        let v2_4933 = Self::__fma(
-            -(v2_1605),
-            v2_1522,
-            Self::__fma(
-                -(v2_1526),
-                v2_1520,
-                Self::__fma(
-                    5.0,
-                    v2_1025,
-                    Self::__fma(
-                        3.0,
-                        qd[9],
-                        Self::__fma(
-                            0.0000148386162019941,
-                            v2_4852,
-                            Self::__fma(
-                                0.054,
-                                v2_4928,
-                                Self::__fma(
-                                    0.0000214347646011766,
-                                    v2_4856,
-                                    Self::__fma(
-                                        (-0.054),
-                                        v2_4923,
-                                        Self::__fma(0.0000285700490570738, qdd[9], v2_4932),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_4934 = Self::__fma(10.0, v2_1069, Self::__fma(8.0, qd[10], v2_4932));
-        let v2_4935 = Self::__fma(12.0, v2_1071, Self::__fma(10.0, qd[11], v2_4931));
-        let v2_4937 = Self::__fma(-(qdd[12]), v2_s28, v2_1670);
-        let v2_4939 = Self::__fma(-(qd[13]), v2_1663, -(qdd[12]) * v2_c28);
-        let v2_4940 = -(v2_4939);
-        let v2_4943 = Self::__fma(v2_4937, v2_c47, -(v2_4940) * v2_s47);
-        let v2_4944 = Self::__fma(qd[14], v2_1674, v2_4943);
-        let v2_4948 = Self::__fma(-(v2_4937), v2_s47, -(v2_4940) * v2_c47);
-        let v2_4949 = Self::__fma(-(qd[14]), v2_1688, v2_4948);
-        let v2_4950 = -(v2_4949);
-        let v2_4952 = Self::__fma(-(v2_s55), v2_4950, v2_4944 * v2_c55);
-        let v2_4953 = Self::__fma(qd[15], v2_1696, v2_4952);
-        let v2_4954 = Self::__fma(
-            0.854997835868664,
-            v2_c9,
-            Self::__fma((-0.054), v2_1670, (-0.054) * v2_4937),
-        );
-        let v2_4955 = Self::__fma(
-            (-0.0384),
-            v2_4944,
-            Self::__fma((-0.0384), v2_1675, v2_4954),
-        );
-        let v2_4956 = Self::__fma(
-            0.0264,
-            v2_4955,
-            Self::__fma((-0.00044856), v2_1700, (-0.00044856) * v2_4953),
-        );
-        let v2_4957 = Self::__fma(
+            0.00000818299639785789,
             0.0000054115225794551,
-            v2_4600,
-            Self::__fma(0.00000285079817622615, v2_4950, 0.000027108908376807 * v2_4944),
+            0.0000054115225794551,
         );
-        let v2_4960 = Self::__fma(-(v2_4944), v2_s55, -(v2_c55) * v2_4950);
-        let v2_4961 = Self::__fma(-(qd[15]), v2_1708, v2_4960);
-        let v2_4962 = -(v2_4961);
-        let v2_4963 = qdd[15] + v2_4600;
-        let v2_4964 = Self::__fma(
+        let v2_l68 = Self::__lanes(qd[2], qd[6], qd[10], qd[14]);
+        let v2_l69 = Self::__ladd(Self::__ladd(v2_l68, v2_l35), v2_l38);
+        let v2_l73 = Self::__lvfma(
+            v2_l23,
+            v2_l62,
+            Self::__lneg(Self::__lvmul(v2_l60, v2_l43)),
+        );
+        let v2_l74 = Self::__lanes(
+            0.000027108908376807,
+            0.000043811817294825,
+            0.000027108908376807,
+            0.000027108908376807,
+        );
+        let v2_l76 = Self::__lvfma(
+            v2_l73,
+            v2_l74,
+            Self::__lvfma(v2_l67, v2_l69, Self::__lneg(Self::__lvmul(v2_l64, v2_l65))),
+        );
+        let v2_l78 = Self::__lanes(
+            0.0000266287347075153,
+            0.0000431323573125218,
+            0.0000266287347075153,
+            0.0000266287347075153,
+        );
+        let v2_l82 = Self::__lvfnma(
+            v2_l60,
+            v2_l17,
+            Self::__lvfnma(v2_l73, v2_l68, Self::__lneg(Self::__lvmul(v2_l31, v2_l62))),
+        );
+        let v2_l84 = Self::__lanes(
+            0.0000012936,
+            0.0000052283,
+            0.0000012936,
+            0.0000012936,
+        );
+        let v2_l88 = Self::__lvfma(
+            v2_l64,
+            v2_l68,
+            Self::__lvfma(v2_l17, v2_l62, Self::__lneg(Self::__lvmul(v2_l60, v2_l31))),
+        );
+        let v2_l89 = Self::__lanes(v2_s74, v2_s76, v2_s78, v2_s80);
+        let v2_l91 = Self::__lanes(v2_c74, v2_c76, v2_c78, v2_c80);
+        let v2_l95 = Self::__lvfma(v2_l64, v2_l89, Self::__lvmul(v2_l73, v2_l91));
+        let v2_l96 = Self::__lanes(qd[3], qd[7], qd[11], qd[15]);
+        let v2_l98 = Self::__lvfnma(
+            v2_l95,
+            v2_l96,
+            Self::__lvfma(v2_l91, v2_l82, Self::__lneg(Self::__lvmul(v2_l88, v2_l89))),
+        );
+        let v2_l100 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v2_l68, v2_l35), v2_l96),
+            v2_l38,
+        );
+        let v2_l102 = Self::__lanes(
+            0.000005669248,
+            0.0000338903173333,
+            0.000005669248,
+            0.000005669248,
+        );
+        let v2_l105 = Self::__lvfma(
+            v2_l64,
+            v2_l91,
+            Self::__lneg(Self::__lvmul(v2_l73, v2_l89)),
+        );
+        let v2_l107 = Self::__lanes(
             0.0000017622,
-            v2_4963,
-            Self::__fma(0.0000012936, v2_4953, 0.000005669248 * v2_4962),
+            0.000011283525,
+            0.0000017622,
+            0.0000017622,
         );
-        let v2_4965 = Self::__fma(
-            -(v2_1718),
-            v2_1699,
-            Self::__fma(v2_1708, v2_1709, v2_4964),
+        let v2_l109 = Self::__lvfma(
+            v2_l100,
+            v2_l107,
+            Self::__lvfnma(v2_l102, v2_l105, Self::__lvmul(v2_l84, v2_l95)),
         );
-        let v2_4966 = -(v2_4965);
-        let v2_4968 = Self::__fma(
+        let v2_l111 = Self::__lanes(
+            0.01699090909090909,
+            0.012781294964028777,
+            0.01699090909090909,
+            0.01699090909090909,
+        );
+        let v2_l112 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v2_l113 = Self::__lvmul(Self::__lvmul(v2_l111, v2_l111), v2_l112);
+        let v2_l114 = Self::__lanes(
+            0.000010024357818181818,
+            0.00005486748988006259,
+            0.000010024357818181818,
+            0.000010024357818181818,
+        );
+        let v2_l115 = Self::__ladd(v2_l113, v2_l114);
+        let v2_l119 = Self::__lvfma(
+            v2_l105,
+            v2_l96,
+            Self::__lvfma(v2_l88, v2_l91, Self::__lvmul(v2_l89, v2_l82)),
+        );
+        let v2_l121 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v2_l122 = Self::__lvmul(v2_l121, v2_l17);
+        let v2_l123 = Self::__lanes(0.0, (-0.08715574180663972), 0.0, 0.0);
+        let v2_l124 = Self::__lanes(v2_c103, v2_c105, v2_c107, v2_c109);
+        let v2_l125 = Self::__lvmul(v2_l123, v2_l124);
+        let v2_l126 = Self::__lanes(v2_s103, v2_s105, v2_s107, v2_s109);
+        let v2_l127 = Self::__lanes(
+            0.08715574269813088,
+            0.0,
+            0.0,
+            (-0.08715574269813088),
+        );
+        let v2_l128 = Self::__lvmul(v2_l126, v2_l127);
+        let v2_l129 = Self::__lfma(v2_l128, (-9.81), Self::__lmul(v2_l125, 9.81));
+        let v2_l131 = Self::__lanes(
+            0.9961946980960786,
+            (-0.996194698174074),
+            1.0,
+            0.9961946980960786,
+        );
+        let v2_l132 = Self::__lvmul(v2_l2, v2_l131);
+        let v2_l133 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v2_l134 = Self::__lvmul(Self::__lvmul(v2_l133, v2_l8), v2_l4);
+        let v2_l135 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v2_l136 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l135);
+        let v2_l137 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v2_l138 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l137), v2_l8);
+        let v2_l139 = Self::__lsub(v2_l138, v2_l136);
+        let v2_l140 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l139), v2_l8);
+        let v2_l141 = Self::__lfma(
+            v2_l132,
+            9.81,
+            Self::__lvfma(v2_l129, v2_l8, Self::__lsub(Self::__lneg(v2_l134), v2_l140)),
+        );
+        let v2_l143 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v2_l1, v2_l1), v2_l133), v2_l8),
+            v2_l8,
+        );
+        let v2_l144 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v2_l1, v2_l1), v2_l2), v2_l2),
+            v2_l133,
+        );
+        let v2_l145 = Self::__lvmul(Self::__lvmul(v2_l137, v2_l8), v2_l4);
+        let v2_l146 = Self::__lvmul(v2_l126, v2_l123);
+        let v2_l147 = Self::__lvmul(Self::__lvmul(v2_l2, v2_l135), v2_l4);
+        let v2_l148 = Self::__lvmul(v2_l127, v2_l124);
+        let v2_l149 = Self::__lfma(
+            v2_l148,
+            (-9.81),
+            Self::__lfma(
+                v2_l146,
+                (-9.81),
+                Self::__lsub(
+                    Self::__lsub(Self::__lsub(v2_l145, v2_l143), v2_l144),
+                    v2_l147,
+                ),
+            ),
+        );
+        let v2_l151 = Self::__lvfma(
+            v2_l149,
+            v2_l8,
+            Self::__lneg(Self::__lvmul(v2_l2, v2_l141)),
+        );
+        let v2_l154 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l139);
+        let v2_l155 = Self::__lvmul(v2_l131, v2_l8);
+        let v2_l156 = Self::__lvmul(Self::__lvmul(v2_l2, v2_l133), v2_l4);
+        let v2_l157 = Self::__lfma(
+            v2_l155,
+            (-9.81),
+            Self::__lvfma(v2_l2, v2_l129, Self::__lsub(Self::__lneg(v2_l154), v2_l156)),
+        );
+        let v2_l159 = Self::__lvfnma(v2_l157, v2_l10, Self::__lvmul(v2_l151, v2_l7));
+        let v2_l160 = Self::__lvmul(v2_l159, v2_l8);
+        let v2_l163 = Self::__lvfma(v2_l2, v2_l149, Self::__lvmul(v2_l141, v2_l8));
+        let v2_l164 = Self::__lvmul(v2_l2, v2_l163);
+        let v2_l165 = Self::__lvmul(Self::__lvmul(v2_l121, v2_l43), v2_l39);
+        let v2_l166 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v2_l168 = Self::__lvmul(Self::__lvmul(v2_l64, v2_l69), v2_l166);
+        let v2_l169 = Self::__lvfnma(
+            v2_l88,
+            v2_l166,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v2_l160, v2_l164), v2_l165),
+                    v2_l122,
+                ),
+                v2_l168,
+            ),
+        );
+        let v2_l170 = Self::__lvmul(Self::__lvmul(v2_l169, v2_l111), v2_l112);
+        let v2_l171 = Self::__lanes(
             0.000001255968,
-            v2_4963,
-            Self::__fma(0.0000176458, v2_4953, 0.0000012936 * v2_4962),
+            0.000008042076,
+            0.000001255968,
+            0.000001255968,
         );
-        let v2_4969 = Self::__fma(
-            v2_1709,
-            v2_1696,
-            Self::__fma(v2_1723, v2_1699, Self::__fma((-0.00044856), v2_4955, v2_4968)),
+        let v2_l172 = Self::__lanes(qdd[2], qdd[6], qdd[10], qdd[14]);
+        let v2_l173 = Self::__lanes(qdd[3], qdd[7], qdd[11], qdd[15]);
+        let v2_l174 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v2_l172, v2_l173), v2_l56),
+            v2_l57,
         );
-        let v2_4971 = Self::__fma(v2_4969, v2_c55, -(v2_s55) * v2_4966);
-        let v2_4972 = Self::__fma(
-            v2_1109,
-            v2_1737,
-            Self::__fma(
-                v2_1674,
-                v2_1704,
-                Self::__fma((-0.0384), v2_4956, v2_4957 + v2_4971),
+        let v2_l177 = Self::__lanes(
+            0.000008972421818181819,
+            0.00003669447521346259,
+            0.000008972421818181819,
+            0.000008972421818181819,
+        );
+        let v2_l178 = Self::__ladd(v2_l113, v2_l177);
+        let v2_l181 = Self::__lvfma(
+            v2_l95,
+            v2_l171,
+            Self::__lvfma(
+                v2_l100,
+                v2_l178,
+                Self::__lneg(Self::__lvmul(v2_l107, v2_l105)),
             ),
         );
-        let v2_4976 = Self::__fma(v2_c55, v2_4966, v2_4969 * v2_s55);
-        let v2_4977 = Self::__fma(
-            0.00000793657186922407,
-            v2_4600,
-            Self::__fma(0.0000266287347075153, v2_4950, 0.00000285079817622615 * v2_4944),
-        );
-        let v2_4978 = Self::__fma(
-            v2_1688,
-            v2_1704,
-            Self::__fma(-(v2_1109), v2_1702, -v2_4976 + v2_4977),
-        );
-        let v2_4979 = -(v2_4978);
-        let v2_4981 = Self::__fma(
-            v2_1665,
-            v2_1734,
-            Self::__fma(
-                -(v2_s47),
-                v2_4979,
-                Self::__fma(
-                    v2_4972,
-                    v2_c47,
-                    Self::__fma(
-                        v2_1666,
-                        qd[13],
-                        Self::__fma(
-                            (-0.001917),
-                            v2_4954,
-                            Self::__fma(
-                                (-0.054),
-                                v2_4956,
-                                Self::__fma(
-                                    0.0000148386162019941,
-                                    qdd[13],
-                                    Self::__fma(
-                                        0.0000042343545689576,
-                                        v2_4940,
-                                        0.0000808728875979549 * v2_4937,
-                                    ),
-                                ),
-                            ),
-                        ),
+        let v2_l183 = Self::__lvfma(
+            v2_l181,
+            v2_l105,
+            Self::__lvfma(
+                v2_l171,
+                v2_l174,
+                Self::__lvfma(
+                    v2_l115,
+                    v2_l119,
+                    Self::__lvfma(
+                        v2_l100,
+                        v2_l109,
+                        Self::__lvfnma(v2_l84, v2_l98, Self::__lneg(v2_l170)),
                     ),
                 ),
             ),
         );
-        let v2_4985 = Self::__fma(
-            v2_c47,
-            v2_4979,
-            Self::__fma(
-                -(v2_1734),
-                v2_1663,
-                Self::__fma(
-                    v2_4972,
-                    v2_s47,
-                    Self::__fma(
-                        v2_1747,
-                        qd[13],
-                        Self::__fma(
-                            (-0.0000214347646011766),
-                            qdd[13],
-                            Self::__fma(
-                                (-0.0000796647061621031),
-                                v2_4940,
-                                (-0.0000042343545689576) * v2_4937,
-                            ),
-                        ),
-                    ),
+        let v2_l191 = Self::__lvfma(
+            v2_l100,
+            v2_l171,
+            Self::__lvfma(v2_l115, v2_l95, Self::__lneg(Self::__lvmul(v2_l84, v2_l105))),
+        );
+        let v2_l194 = Self::__lvfma(
+            v2_l181,
+            v2_l95,
+            Self::__lvfnma(
+                v2_l191,
+                v2_l100,
+                Self::__lvfnma(
+                    v2_l98,
+                    v2_l102,
+                    Self::__lvfma(v2_l107, v2_l174, Self::__lvmul(v2_l84, v2_l119)),
                 ),
             ),
         );
-        let v2_4987 = Self::__fma(
-            -(v2_4985),
-            v2_c28,
-            Self::__fma(
-                -(v2_s28),
-                v2_4981,
-                Self::__fma(
-                    0.00000101666658333,
-                    qdd[12],
-                    Self::__fma(10.0, v2_1073, 3.0 * qd[12]),
-                ),
-            ),
-        );
-        let v2_4988 = Self::__fma(
+        let v2_l196 = Self::__lvfnma(v2_l194, v2_l91, Self::__lvmul(v2_l183, v2_l89));
+        let v2_l198 = Self::__lanes(
             0.0000149716294427206,
-            v2_4600,
-            Self::__fma(0.00000793657186922407, v2_4950, 0.0000054115225794551 * v2_4944),
+            0.0000166059448592103,
+            0.0000149716294427206,
+            0.0000149716294427206,
         );
-        let v2_4989 = Self::__fma(
-            (-0.054),
-            v2_1767,
-            Self::__fma(0.054, qdd[13], v2_1766),
+        let v2_l201 = Self::__lanes(
+            0.00000793657186922407,
+            0.000011844769255572,
+            0.00000793657186922407,
+            0.00000793657186922407,
         );
-        let v2_4991 = Self::__fma(v2_s47, v2_1762, v2_c47 * v2_4989);
-        let v2_4992 = Self::__fma(
-            0.0384,
-            v2_4600,
-            Self::__fma((-0.0384), v2_1778, v2_4991),
+        let v2_l203 = Self::__lvfnma(
+            v2_l64,
+            v2_l201,
+            Self::__lvfma(v2_l67, v2_l73, Self::__lvmul(v2_l198, v2_l69)),
         );
-        let v2_4995 = Self::__fma(-(v2_4989), v2_s47, v2_c47 * v2_1762);
-        let v2_4996 = Self::__fma(
-            (-0.0384),
-            v2_1771,
-            Self::__fma((-0.0384), v2_1755, -v2_4995),
-        );
-        let v2_4997 = -(v2_4996);
-        let v2_4999 = Self::__fma(v2_c55, v2_4997, -(v2_s55) * v2_4992);
-        let v2_5000 = Self::__fma(
-            (-0.0264),
-            v2_4999,
-            Self::__fma((-0.00044856), v2_1783, (-0.00044856) * v2_1782),
-        );
-        let v2_5001 = -(v2_5000);
-        let v2_5005 = Self::__fma(v2_s55, v2_4997, v2_c55 * v2_4992);
-        let v2_5006 = Self::__fma(
-            0.00044856,
-            v2_4963,
-            Self::__fma((-0.00044856), v2_1790, 0.0264 * v2_5005),
-        );
-        let v2_5008 = Self::__fma(v2_5006, v2_c55, -(v2_s55) * v2_5001);
-        let v2_5009 = Self::__fma(
-            0.000016593864,
-            v2_4963,
-            Self::__fma(0.000001255968, v2_4953, 0.0000017622 * v2_4962),
-        );
-        let v2_5010 = Self::__fma(
-            -(v2_1718),
-            v2_1696,
-            Self::__fma(-(v2_1723), v2_1708, Self::__fma(0.00044856, v2_5005, v2_5009)),
-        );
-        let v2_5011 = Self::__fma(
-            -(v2_1702),
-            v2_1674,
-            Self::__fma(
-                -(v2_1737),
-                v2_1688,
-                Self::__fma(0.0384, v2_5008, v2_4988 + v2_5010),
+        let v2_l205 = Self::__ladd(Self::__ladd(v2_l172, v2_l56), v2_l57);
+        let v2_l207 = Self::__lvfma(
+            v2_l205,
+            v2_l201,
+            Self::__lvfma(
+                v2_l203,
+                v2_l73,
+                Self::__lvfma(
+                    v2_l88,
+                    v2_l65,
+                    Self::__lvfnma(
+                        v2_l78,
+                        v2_l82,
+                        Self::__lvfnma(v2_l76, v2_l69, Self::__lneg(v2_l196)),
+                    ),
+                ),
             ),
         );
-        let v2_5012 = Self::__fma(0.0355, v2_4991, v2_5008);
-        let v2_5013 = v2_c47 * v2_5012;
-        let v2_5016 = Self::__fma(
-            v2_5006,
-            v2_s55,
-            Self::__fma(v2_c55, v2_5001, 0.0355 * v2_4995),
+        let v2_l216 = Self::__lvfnma(
+            v2_l64,
+            v2_l78,
+            Self::__lvfma(v2_l69, v2_l201, Self::__lvmul(v2_l73, v2_l65)),
         );
-        let v2_5017 = v2_5016 * v2_s47;
-        let v2_5018 = Self::__fma(
-            -(v2_1666),
-            v2_1663,
-            Self::__fma(
-                -(v2_1747),
-                v2_1665,
-                Self::__fma(
-                    (-0.054),
-                    v2_5017,
-                    Self::__fma(
-                        5.0,
-                        v2_1202,
-                        Self::__fma(
-                            3.0,
-                            qd[13],
-                            Self::__fma(
-                                0.0000285700490570738,
-                                qdd[13],
-                                Self::__fma(
-                                    0.054,
-                                    v2_5013,
-                                    Self::__fma(
-                                        0.0000214347646011766,
-                                        v2_4940,
-                                        Self::__fma(0.0000148386162019941, v2_4937, v2_5011),
-                                    ),
+        let v2_l219 = Self::__lvmul(v2_l169, v2_l112);
+        let v2_l220 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l100, v2_l111), v2_l105),
+            v2_l112,
+        );
+        let v2_l221 = Self::__lvmul(Self::__lvmul(v2_l111, v2_l112), v2_l119);
+        let v2_l222 = Self::__lsub(Self::__lsub(v2_l219, v2_l220), v2_l221);
+        let v2_l225 = Self::__lvfma(
+            v2_l88,
+            v2_l74,
+            Self::__lvfnma(
+                v2_l222,
+                v2_l166,
+                Self::__lvfma(
+                    v2_l91,
+                    v2_l183,
+                    Self::__lvfma(
+                        v2_l216,
+                        v2_l69,
+                        Self::__lvfnma(
+                            v2_l65,
+                            v2_l82,
+                            Self::__lvfma(
+                                v2_l203,
+                                v2_l64,
+                                Self::__lvfma(
+                                    v2_l67,
+                                    v2_l205,
+                                    Self::__lvmul(v2_l194, v2_l89),
                                 ),
                             ),
                         ),
@@ -2758,28 +1976,394 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v2_5019 = Self::__fma(10.0, v2_1207, Self::__fma(8.0, qd[14], v2_5011));
-        let v2_5020 = Self::__fma(12.0, v2_1209, Self::__fma(10.0, qd[15], v2_5010));
+        let v2_l227 = Self::__lvfma(
+            v2_l60,
+            v2_l225,
+            Self::__lneg(Self::__lvmul(v2_l207, v2_l62)),
+        );
+        let v2_l228 = Self::__lvfma(
+            v2_l58,
+            v2_l44,
+            Self::__lvfnma(
+                v2_l54,
+                v2_l39,
+                Self::__lvfma(
+                    v2_l48,
+                    v2_l23,
+                    Self::__lvfma(
+                        v2_l31,
+                        v2_l32,
+                        Self::__lvfma(v2_l6, v2_l17, Self::__lneg(v2_l227)),
+                    ),
+                ),
+            ),
+        );
+        let v2_l230 = Self::__lvmul(v2_l64, v2_l76);
+        let v2_l231 = Self::__lvmul(Self::__lvmul(v2_l111, v2_l112), v2_l174);
+        let v2_l232 = Self::__lvmul(Self::__lvmul(v2_l69, v2_l69), v2_l166);
+        let v2_l233 = Self::__lvmul(v2_l151, v2_l10);
+        let v2_l234 = Self::__lvmul(v2_l157, v2_l7);
+        let v2_l235 = Self::__lvmul(Self::__lvmul(v2_l121, v2_l43), v2_l23);
+        let v2_l237 = Self::__lvfma(
+            v2_l121,
+            v2_l58,
+            Self::__ladd(Self::__ladd(v2_l233, v2_l234), v2_l235),
+        );
+        let v2_l239 = Self::__lvmul(v2_l2, v2_l159);
+        let v2_l240 = Self::__lvmul(Self::__lvmul(v2_l121, v2_l23), v2_l23);
+        let v2_l241 = Self::__lvmul(v2_l163, v2_l8);
+        let v2_l242 = Self::__lvmul(Self::__lvmul(v2_l121, v2_l39), v2_l39);
+        let v2_l243 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v2_l241, v2_l239), v2_l240),
+            v2_l242,
+        );
+        let v2_l245 = Self::__lvfnma(
+            v2_l243,
+            v2_l62,
+            Self::__lneg(Self::__lvmul(v2_l60, v2_l237)),
+        );
+        let v2_l246 = Self::__lvmul(Self::__lvmul(v2_l73, v2_l73), v2_l166);
+        let v2_l247 = Self::__lsub(
+            Self::__lsub(Self::__lneg(v2_l232), v2_l245),
+            v2_l246,
+        );
+        let v2_l250 = Self::__lvmul(v2_l60, v2_l243);
+        let v2_l251 = Self::__lvmul(v2_l237, v2_l62);
+        let v2_l252 = Self::__lvmul(Self::__lvmul(v2_l73, v2_l64), v2_l166);
+        let v2_l253 = Self::__lvfma(
+            v2_l205,
+            v2_l166,
+            Self::__lsub(Self::__lsub(v2_l251, v2_l250), v2_l252),
+        );
+        let v2_l255 = Self::__lvfma(
+            v2_l91,
+            v2_l253,
+            Self::__lneg(Self::__lvmul(v2_l247, v2_l89)),
+        );
+        let v2_l257 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l111, v2_l105), v2_l112),
+            v2_l95,
+        );
+        let v2_l258 = Self::__lvfma(v2_l112, v2_l255, Self::__lsub(v2_l231, v2_l257));
+        let v2_l259 = Self::__lvmul(v2_l91, v2_l258);
+        let v2_l260 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l111, v2_l112), v2_l95),
+            v2_l95,
+        );
+        let v2_l261 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v2_l100, v2_l100), v2_l111),
+            v2_l112,
+        );
+        let v2_l264 = Self::__lvfnma(
+            v2_l91,
+            v2_l247,
+            Self::__lneg(Self::__lvmul(v2_l253, v2_l89)),
+        );
+        let v2_l266 = Self::__lvfnma(
+            v2_l264,
+            v2_l112,
+            Self::__lsub(Self::__lneg(v2_l260), v2_l261),
+        );
+        let v2_l267 = Self::__lvmul(v2_l266, v2_l89);
+        let v2_l268 = Self::__ladd(v2_l259, v2_l267);
+        let v2_l269 = Self::__lvmul(v2_l166, v2_l268);
+        let v2_l273 = Self::__lvfma(
+            v2_l43,
+            v2_l32,
+            Self::__lvfma(v2_l6, v2_l23, Self::__lvmul(v2_l44, v2_l39)),
+        );
+        let v2_l275 = Self::__lvmul(v2_l107, v2_l98);
+        let v2_l278 = Self::__lvfnma(v2_l266, v2_l91, Self::__lvmul(v2_l89, v2_l258));
+        let v2_l279 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v2_l281 = Self::__lvfnma(v2_l245, v2_l279, Self::__lneg(v2_l278));
+        let v2_l282 = Self::__lvmul(v2_l60, v2_l281);
+        let v2_l283 = Self::__lsub(v2_l251, v2_l250);
+        let v2_l285 = Self::__lvfma(v2_l279, v2_l283, Self::__ladd(v2_l259, v2_l267));
+        let v2_l286 = Self::__lvmul(v2_l285, v2_l62);
+        let v2_l287 = Self::__ladd(v2_l282, v2_l286);
+        let v2_l292 = Self::__lvmul(v2_l67, v2_l88);
+        let v2_l293 = Self::__lvmul(v2_l73, v2_l216);
+        let v2_l294 = Self::__lvmul(v2_l171, v2_l119);
+        let v2_l295 = Self::__lvmul(Self::__lvmul(v2_l111, v2_l112), v2_l255);
+        let v2_l296 = Self::__lvmul(v2_l178, v2_l174);
+        let v2_l298 = Self::__lvmul(v2_l198, v2_l205);
+        let v2_l299 = Self::__lvmul(v2_l95, v2_l109);
+        let v2_l300 = Self::__lvmul(v2_l201, v2_l82);
+        let v2_l301 = Self::__lvmul(v2_l191, v2_l105);
+        let v2_l302 = Self::__lvfma(
+            v2_l46,
+            v2_l17,
+            Self::__lvfma(
+                v2_l34,
+                v2_l58,
+                Self::__lvfma(
+                    v2_l43,
+                    v2_l54,
+                    Self::__lvfma(
+                        v2_l31,
+                        v2_l44,
+                        Self::__lvfma(
+                            v2_l121,
+                            v2_l287,
+                            Self::__lvfnma(
+                                v2_l273,
+                                v2_l23,
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__lsub(
+                                                        Self::__ladd(
+                                                            Self::__ladd(
+                                                                Self::__ladd(
+                                                                    Self::__ladd(Self::__ladd(v2_l269, v2_l292), v2_l294),
+                                                                    v2_l295,
+                                                                ),
+                                                                v2_l296,
+                                                            ),
+                                                            v2_l298,
+                                                        ),
+                                                        v2_l230,
+                                                    ),
+                                                    v2_l275,
+                                                ),
+                                                v2_l293,
+                                            ),
+                                            v2_l299,
+                                        ),
+                                        v2_l300,
+                                    ),
+                                    v2_l301,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_l304 = Self::__lvfma(
+            v2_l8,
+            v2_l302,
+            Self::__lneg(Self::__lvmul(v2_l2, v2_l228)),
+        );
+        let v2_l306 = Self::__lsub(
+            Self::__ladd(Self::__ladd(v2_l160, v2_l164), v2_l165),
+            v2_l122,
+        );
+        let v2_l307 = Self::__lvmul(v2_l279, v2_l306);
+        let v2_l308 = Self::__ladd(v2_l160, v2_l164);
+        let v2_l309 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v2_l311 = Self::__lvfma(
+            v2_l308,
+            v2_l309,
+            Self::__lsub(Self::__lsub(Self::__ladd(v2_l219, v2_l307), v2_l220), v2_l221),
+        );
+        let v2_l313 = Self::__lsub(v2_l241, v2_l239);
+        let v2_l317 = Self::__lvfnma(v2_l281, v2_l62, Self::__lvmul(v2_l285, v2_l60));
+        let v2_l318 = Self::__lvfma(v2_l313, v2_l309, Self::__lneg(v2_l317));
+        let v2_l320 = Self::__lvfma(v2_l318, v2_l8, Self::__lvmul(v2_l2, v2_l311));
+        let v2_l322 = Self::__ladd(v2_l233, v2_l234);
+        let v2_l324 = Self::__lvfma(v2_l309, v2_l322, Self::__ladd(v2_l282, v2_l286));
+        let v2_l328 = Self::__lvfnma(v2_l318, v2_l2, Self::__lvmul(v2_l8, v2_l311));
+        let v2_l330 = Self::__lvfma(v2_l328, v2_l7, Self::__lvmul(v2_l324, v2_l10));
+        let v2_l332 = Self::__lvfnma(v2_l2, v2_l330, Self::__lvmul(v2_l320, v2_l8));
+        let v2_l336 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v2_l219, v2_l307), v2_l220),
+            v2_l221,
+        );
+        let v2_l343 = Self::__lvfma(
+            v2_l52,
+            v2_l17,
+            Self::__lvfma(
+                v2_l6,
+                v2_l31,
+                Self::__lvfma(
+                    v2_l46,
+                    v2_l58,
+                    Self::__lvfma(
+                        v2_l60,
+                        v2_l207,
+                        Self::__lvfma(
+                            v2_l225,
+                            v2_l62,
+                            Self::__lvfnma(
+                                v2_l121,
+                                v2_l336,
+                                Self::__lvfma(
+                                    v2_l273,
+                                    v2_l39,
+                                    Self::__lneg(Self::__lvmul(v2_l43, v2_l48)),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_l345 = Self::__lanes(
+            0.00000101666658333,
+            0.0000196731938544998,
+            0.00000101666658333,
+            0.00000101666658333,
+        );
+        let v2_l346 = Self::__lvmul(Self::__lvmul(v2_l8, v2_l345), v2_l4);
+        let v2_l349 = Self::__lvfma(v2_l330, v2_l8, Self::__lvmul(v2_l2, v2_l320));
+        let v2_l351 = Self::__lanes(0.0, 0.00000534714941558415, 0.0, 0.0);
+        let v2_l352 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l351), v2_l8);
+        let v2_l353 = Self::__lanes(0.0, 0.0000050204641842028, 0.0, 0.0);
+        let v2_l354 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l353);
+        let v2_l355 = Self::__lsub(v2_l354, v2_l352);
+        let v2_l356 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l2), v2_l355);
+        let v2_l357 = Self::__lvfnma(
+            v2_l349,
+            v2_l137,
+            Self::__lvfma(
+                v2_l343,
+                v2_l7,
+                Self::__lvfma(
+                    v2_l133,
+                    v2_l332,
+                    Self::__lvfnma(
+                        v2_l304,
+                        v2_l10,
+                        Self::__lsub(Self::__lsub(v2_l5, v2_l346), v2_l356),
+                    ),
+                ),
+            ),
+        );
+        let v2_l360 = Self::__lanes(
+            0.00000101666658333,
+            0.0000197505895464656,
+            0.00000101666658333,
+            0.00000101666658333,
+        );
+        let v2_l361 = Self::__lvmul(Self::__lvmul(v2_l2, v2_l360), v2_l4);
+        let v2_l364 = Self::__lvfma(v2_l304, v2_l7, Self::__lvmul(v2_l343, v2_l10));
+        let v2_l366 = Self::__lvmul(Self::__lvmul(v2_l1, v2_l355), v2_l8);
+        let v2_l369 = Self::__lvfma(
+            v2_l324,
+            v2_l7,
+            Self::__lneg(Self::__lvmul(v2_l328, v2_l10)),
+        );
+        let v2_l371 = Self::__lvmul(Self::__lvmul(v2_l3, v2_l8), v2_l4);
+        let v2_l372 = Self::__lvmul(v2_l2, v2_l302);
+        let v2_l373 = Self::__lvmul(v2_l228, v2_l8);
+        let v2_l374 = Self::__ladd(v2_l372, v2_l373);
+        let v2_l376 = Self::__lvfma(
+            v2_l374,
+            v2_l8,
+            Self::__lvfnma(
+                v2_l369,
+                v2_l133,
+                Self::__lvfnma(
+                    v2_l2,
+                    v2_l364,
+                    Self::__lvfnma(
+                        v2_l349,
+                        v2_l135,
+                        Self::__lsub(Self::__lsub(v2_l361, v2_l366), v2_l371),
+                    ),
+                ),
+            ),
+        );
+        let v2_l378 = Self::__lfma(
+            v2_l1,
+            3.0,
+            Self::__lfma(
+                v2_l0,
+                10.0,
+                Self::__lvfma(
+                    v2_l2,
+                    v2_l376,
+                    Self::__lneg(Self::__lvmul(v2_l357, v2_l8)),
+                ),
+            ),
+        );
+        let v2_l379 = Self::__lanes(v2_154, v2_155, v2_156, v2_157);
+        let v2_l380 = Self::__lfma(
+            v2_l379,
+            5.0,
+            Self::__lfma(v2_l12, 3.0, Self::__ladd(v2_l372, v2_l373)),
+        );
+        let v2_l381 = Self::__lanes(v2_159, v2_160, v2_161, v2_162);
+        let v2_l382 = Self::__lanes(8.0, 3.0, 8.0, 8.0);
+        let v2_l384 = Self::__lfma(
+            v2_l381,
+            10.0,
+            Self::__lvfma(
+                v2_l382,
+                v2_l68,
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__ladd(
+                                            Self::__ladd(
+                                                Self::__ladd(
+                                                    Self::__ladd(Self::__ladd(v2_l269, v2_l292), v2_l294),
+                                                    v2_l295,
+                                                ),
+                                                v2_l296,
+                                            ),
+                                            v2_l298,
+                                        ),
+                                        v2_l230,
+                                    ),
+                                    v2_l275,
+                                ),
+                                v2_l293,
+                            ),
+                            v2_l299,
+                        ),
+                        v2_l300,
+                    ),
+                    v2_l301,
+                ),
+            ),
+        );
+        let v2_l385 = Self::__lanes(10.0, 3.0, 10.0, 10.0);
+        let v2_l387 = Self::__lanes(v2_164, v2_165, v2_166, v2_167);
+        let v2_l388 = Self::__lfma(
+            v2_l387,
+            12.0,
+            Self::__lvfma(
+                v2_l385,
+                v2_l96,
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__ladd(Self::__ladd(v2_l294, v2_l295), v2_l296),
+                            v2_l275,
+                        ),
+                        v2_l299,
+                    ),
+                    v2_l301,
+                ),
+            ),
+        );
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v2_4715,
-            v2_4746,
-            v2_4747,
-            v2_4748,
-            v2_4845,
-            v2_4848,
-            v2_4849,
-            v2_4850,
-            v2_4902,
-            v2_4933,
-            v2_4934,
-            v2_4935,
-            v2_4987,
-            v2_5018,
-            v2_5019,
-            v2_5020,
+            Self::__lane::<0>(v2_l378),
+            Self::__lane::<0>(v2_l380),
+            Self::__lane::<0>(v2_l384),
+            Self::__lane::<0>(v2_l388),
+            Self::__lane::<1>(v2_l378),
+            Self::__lane::<1>(v2_l380),
+            Self::__lane::<1>(v2_l384),
+            Self::__lane::<1>(v2_l388),
+            Self::__lane::<2>(v2_l378),
+            Self::__lane::<2>(v2_l380),
+            Self::__lane::<2>(v2_l384),
+            Self::__lane::<2>(v2_l388),
+            Self::__lane::<3>(v2_l378),
+            Self::__lane::<3>(v2_l380),
+            Self::__lane::<3>(v2_l384),
+            Self::__lane::<3>(v2_l388),
         ])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 126 of them),
@@ -10798,8 +10382,9 @@ impl AllegroHandRight {
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
+    /// Here with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 623 multiplications, 409 additions, 12 trigonometric calls.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 410 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -10807,17 +10392,29 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
         let (
-            [v10_s22,
-            v10_s24,
-            v10_s26,
-            v10_s28,
+            [v10_s12,
+            v10_s14,
+            v10_s16,
+            v10_s18,
             ],
-            [v10_c22,
-            v10_c24,
-            v10_c26,
-            v10_c28,
+            [v10_c12,
+            v10_c14,
+            v10_c16,
+            v10_c18,
             ],
         ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
+        let (
+            [v10_s25,
+            v10_s27,
+            v10_s29,
+            v10_s31,
+            ],
+            [v10_c25,
+            v10_c27,
+            v10_c29,
+            v10_c31,
+            ],
+        ) = Self::__sin_cos4([q[2], q[6], q[10], q[14]]);
         let (
             [v10_s41,
             v10_s43,
@@ -10829,1194 +10426,779 @@ impl AllegroHandRight {
             v10_c45,
             v10_c47,
             ],
-        ) = Self::__sin_cos4([q[2], q[6], q[10], q[14]]);
-        let (
-            [v10_s49,
-            v10_s51,
-            v10_s53,
-            v10_s55,
-            ],
-            [v10_c49,
-            v10_c51,
-            v10_c53,
-            v10_c55,
-            ],
         ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
-        let v10_681 = qd[1] + qd[2];
-        let v10_755 = qd[1] * qd[1];
-        let v10_818 = qd[4] * v10_s24;
-        let v10_943 = qd[10] + qd[9];
-        let v10_1028 = qd[9] * qd[9];
-        let v10_1109 = qd[14] + qd[13];
-        let v10_1165 = qd[13] * qd[13];
-        let v10_1211 = -(qd[0] * v10_s22);
-        let v10_1212 = qd[1] * v10_1211;
-        let v10_1213 = -(qd[0] * v10_c22);
-        let v10_1214 = qd[1] * v10_1213;
-        let v10_1220 = Self::__fma(-(v10_s41), v10_1211, v10_1213 * v10_c41);
-        let v10_1223 = Self::__fma(v10_s41, v10_1213, v10_1211 * v10_c41);
-        let v10_1224 = Self::__fma(
-            0.000027108908376807,
-            v10_1223,
-            Self::__fma(
-                0.0000054115225794551,
-                v10_681,
-                (-0.00000285079817622615) * v10_1220,
-            ),
-        );
-        let v10_1229 = Self::__fma(-(v10_1212), v10_c41, -(v10_s41) * v10_1214);
-        let v10_1230 = Self::__fma(-(qd[2]), v10_1223, v10_1229);
-        let v10_1231 = -(v10_1230);
-        let v10_1235 = Self::__fma(v10_1214, v10_c41, -(v10_1212) * v10_s41);
-        let v10_1236 = Self::__fma(v10_1220, qd[2], v10_1235);
-        let v10_1237 = Self::__fma(
-            0.00000285079817622615,
-            v10_1236,
-            0.0000266287347075153 * v10_1231,
-        );
-        let v10_1238 = v10_681 + qd[3];
-        let v10_1241 = Self::__fma(-(v10_s49), v10_1223, v10_1220 * v10_c49);
-        let v10_1244 = Self::__fma(v10_1220, v10_s49, v10_c49 * v10_1223);
-        let v10_1245 = Self::__fma(
-            0.000001255968,
-            v10_1244,
-            Self::__fma((-0.0000017622), v10_1241, 0.000016593864 * v10_1238),
-        );
-        let v10_1247 = v10_1220 * v10_681;
-        let v10_1249 = Self::__fma(
-            0.0000012936,
-            v10_1244,
-            Self::__fma((-0.000005669248), v10_1241, 0.0000017622 * v10_1238),
-        );
-        let v10_1254 = Self::__fma(-(v10_s49), v10_1236, -(v10_c49) * v10_1231);
-        let v10_1255 = Self::__fma(-(qd[3]), v10_1244, v10_1254);
-        let v10_1256 = -(v10_1255);
-        let v10_1259 = Self::__fma(v10_c49, v10_1236, -(v10_1231) * v10_s49);
-        let v10_1261 = Self::__fma(v10_1241, qd[3], v10_1259);
-        let v10_1262 = Self::__fma(0.0000176458, v10_1261, 0.0000012936 * v10_1256);
-        let v10_1265 = Self::__fma(0.0000012936, v10_1261, 0.000005669248 * v10_1256);
-        let v10_1266 = Self::__fma(
-            0.0000176458,
-            v10_1244,
-            Self::__fma((-0.0000012936), v10_1241, 0.000001255968 * v10_1238),
-        );
-        let v10_1269 = Self::__fma(
-            v10_1245,
-            v10_1244,
-            Self::__fma(-(v10_1238), v10_1266, v10_1265),
-        );
-        let v10_1270 = -(v10_1269);
-        let v10_1273 = Self::__fma(
-            0.0000054115225794551,
-            v10_1223,
-            Self::__fma(
-                0.0000149716294427206,
-                v10_681,
-                (-0.00000793657186922407) * v10_1220,
-            ),
-        );
-        let v10_1278 = Self::__fma(
-            (-0.0000796647061621031),
-            v10_1213,
-            Self::__fma(0.0000042343545689576, v10_1211, 0.0000214347646011766 * qd[1]),
-        );
-        let v10_1280 = Self::__fma(
-            (-0.0000214347646011766),
-            v10_1213,
-            Self::__fma(0.0000148386162019941, v10_1211, 0.0000285700490570738 * qd[1]),
-        );
-        let v10_1282 = v10_1238 * v10_1241;
-        let v10_1284 = Self::__fma(
-            0.00000285079817622615,
-            v10_1223,
-            Self::__fma(
-                0.00000793657186922407,
-                v10_681,
-                (-0.0000266287347075153) * v10_1220,
-            ),
-        );
-        let v10_1286 = Self::__fma(
-            0.000027108908376807,
-            v10_1236,
-            0.00000285079817622615 * v10_1231,
-        );
-        let v10_1296 = Self::__fma(
-            (-0.0000042343545689576),
-            v10_1213,
-            Self::__fma(0.0000808728875979549, v10_1211, 0.0000148386162019941 * qd[1]),
-        );
-        let v10_1311 = v10_1211 * v10_1211;
-        let v10_1319 = v10_1220 * v10_1223;
-        let v10_1322 = v10_681 * v10_681;
-        let v10_1323 = v10_1223 * v10_1223;
-        let v10_1331 = v10_1238 * v10_1238;
-        let v10_1332 = v10_1244 * v10_1244;
-        let v10_1339 = v10_1241 * v10_1244;
-        let v10_1346 = Self::__fma(
-            0.0000054115225794551,
-            v10_1236,
-            0.00000793657186922407 * v10_1231,
-        );
-        let v10_1349 = Self::__fma(0.000001255968, v10_1261, 0.0000017622 * v10_1256);
-        let v10_1369 = qd[6] + v10_818;
-        let v10_1370 = qd[7] + v10_1369;
-        let v10_1371 = v10_1370 * v10_1370;
-        let v10_1372 = -(qd[4] * v10_c24);
-        let v10_1374 = Self::__fma(v10_c43, v10_1372, -(qd[5]) * v10_s43);
-        let v10_1376 = Self::__fma(-(qd[5]), v10_c43, -(v10_s43) * v10_1372);
-        let v10_1377 = v10_1374 * v10_1376;
-        let v10_1380 = v10_1372 * v10_1372;
-        let v10_1381 = v10_818 * v10_818;
-        let v10_1385 = qd[5] * v10_1372;
-        let v10_1386 = -(qd[5] * v10_1372);
-        let v10_1395 = v10_1369 * v10_1369;
-        let v10_1396 = v10_1374 * v10_1374;
-        let v10_1403 = Self::__fma(v10_1374, v10_c51, v10_1376 * v10_s51);
-        let v10_1404 = v10_1403 * v10_1403;
-        let v10_1413 = Self::__fma(v10_1376, v10_c51, -(v10_1374) * v10_s51);
-        let v10_1414 = v10_1403 * v10_1413;
-        let v10_1429 = qd[5] * v10_818;
-        let v10_1436 = Self::__fma(-(v10_s43), v10_1429, -(qd[6]) * v10_1374);
-        let v10_1437 = -(v10_1436);
-        let v10_1441 = Self::__fma(v10_c43, v10_1429, qd[6] * v10_1376);
-        let v10_1443 = Self::__fma(v10_1441, v10_c51, -(v10_s51) * v10_1437);
-        let v10_1445 = Self::__fma(v10_1413, qd[7], v10_1443);
-        let v10_1446 = v10_1376 * v10_1369;
-        let v10_1448 = v10_1413 * v10_1370;
-        let v10_1454 = Self::__fma(
-            0.000008042076,
-            v10_1370,
-            Self::__fma((-0.0000052283), v10_1413, 0.0000639503893333 * v10_1403),
-        );
-        let v10_1458 = Self::__fma(-(v10_1441), v10_s51, -(v10_1437) * v10_c51);
-        let v10_1460 = Self::__fma(-(v10_1403), qd[7], v10_1458);
-        let v10_1461 = -(v10_1460);
-        let v10_1462 = Self::__fma(
-            0.0000457773746667,
-            v10_1386,
-            Self::__fma(0.000008042076, v10_1445, 0.000011283525 * v10_1461),
-        );
-        let v10_1463 = Self::__fma(
-            0.000011283525,
-            v10_1370,
-            Self::__fma((-0.0000338903173333), v10_1413, 0.0000052283 * v10_1403),
-        );
-        let v10_1466 = Self::__fma(
-            0.00000818299639785789,
-            v10_1369,
-            Self::__fma(
-                (-0.00000255404234759754),
-                v10_1376,
-                0.000043811817294825 * v10_1374,
-            ),
-        );
-        let v10_1468 = Self::__fma(
-            0.000011844769255572,
-            v10_1369,
-            Self::__fma(
-                (-0.0000431323573125218),
-                v10_1376,
-                0.00000255404234759754 * v10_1374,
-            ),
-        );
-        let v10_1470 = Self::__fma(
-            0.0000166059448592103,
-            v10_1386,
-            Self::__fma(
-                0.000011844769255572,
-                v10_1437,
-                0.00000818299639785789 * v10_1441,
-            ),
-        );
-        let v10_1472 = Self::__fma(
-            0.00000135226331844583,
-            v10_1372,
-            Self::__fma(0.00000118904291699917, v10_818, 0.00000434097290977866 * qd[5]),
-        );
-        let v10_1474 = Self::__fma(
-            0.0000043875110939419,
-            v10_1372,
-            Self::__fma(0.000000795929506936549, v10_818, 0.00000135226331844583 * qd[5]),
-        );
-        let v10_1479 = Self::__fma(
-            0.0000166059448592103,
-            v10_1369,
-            Self::__fma(
-                (-0.000011844769255572),
-                v10_1376,
-                0.00000818299639785789 * v10_1374,
-            ),
-        );
-        let v10_1481 = Self::__fma(
-            0.000008042076,
-            v10_1386,
-            Self::__fma(0.0000639503893333, v10_1445, 0.0000052283 * v10_1461),
-        );
-        let v10_1482 = Self::__fma(
-            0.0000457773746667,
-            v10_1370,
-            Self::__fma((-0.000011283525), v10_1413, 0.000008042076 * v10_1403),
-        );
-        let v10_1487 = Self::__fma(
-            0.000011283525,
-            v10_1386,
-            Self::__fma(0.0000052283, v10_1445, 0.0000338903173333 * v10_1461),
-        );
-        let v10_1490 = Self::__fma(
-            -(v10_1454),
-            v10_1370,
-            Self::__fma(v10_1403, v10_1482, v10_1487),
-        );
-        let v10_1491 = -(v10_1490);
-        let v10_1495 = Self::__fma(
-            0.00000818299639785789,
-            v10_1386,
-            Self::__fma(
-                0.00000255404234759754,
-                v10_1437,
-                0.000043811817294825 * v10_1441,
-            ),
-        );
-        let v10_1498 = Self::__fma(
-            0.000000795929506936549,
-            v10_1372,
-            Self::__fma(0.00000465422984297958, v10_818, 0.00000118904291699917 * qd[5]),
-        );
-        let v10_1500 = Self::__fma(
-            0.000011844769255572,
-            v10_1386,
-            Self::__fma(
-                0.0000431323573125218,
-                v10_1437,
-                0.00000255404234759754 * v10_1441,
-            ),
-        );
-        let v10_1520 = -(qd[8] * v10_s26);
-        let v10_1521 = qd[9] * v10_1520;
-        let v10_1522 = -(qd[8] * v10_c26);
-        let v10_1523 = v10_1522 * qd[9];
-        let v10_1524 = Self::__fma(
-            0.0000148386162019941,
-            v10_1520,
-            Self::__fma(
-                0.0000285700490570738,
-                qd[9],
-                (-0.0000214347646011766) * v10_1522,
-            ),
-        );
-        let v10_1526 = Self::__fma(
-            0.0000042343545689576,
-            v10_1520,
-            Self::__fma(
-                0.0000214347646011766,
-                qd[9],
-                (-0.0000796647061621031) * v10_1522,
-            ),
-        );
-        let v10_1530 = Self::__fma(v10_1522, v10_c45, -(v10_s45) * v10_1520);
-        let v10_1531 = v10_1530 * v10_943;
-        let v10_1532 = Self::__fma((-0.054), v10_1523, (-0.054) * v10_1523);
-        let v10_1535 = Self::__fma(-(v10_1521), v10_s45, v10_1523 * v10_c45);
-        let v10_1537 = Self::__fma(qd[10], v10_1530, v10_1535);
-        let v10_1538 = Self::__fma(
-            (-0.0384),
-            v10_1537,
-            Self::__fma((-0.0384), v10_1531, v10_1532),
-        );
-        let v10_1541 = Self::__fma(v10_c45, v10_1520, v10_1522 * v10_s45);
-        let v10_1544 = Self::__fma(v10_1530, v10_s53, v10_1541 * v10_c53);
-        let v10_1549 = Self::__fma(-(v10_1523), v10_s45, -(v10_1521) * v10_c45);
-        let v10_1550 = Self::__fma(-(qd[10]), v10_1541, v10_1549);
-        let v10_1551 = -(v10_1550);
-        let v10_1554 = Self::__fma(-(v10_s53), v10_1537, -(v10_1551) * v10_c53);
-        let v10_1555 = Self::__fma(-(qd[11]), v10_1544, v10_1554);
-        let v10_1556 = -(v10_1555);
-        let v10_1559 = Self::__fma(-(v10_1551), v10_s53, v10_1537 * v10_c53);
-        let v10_1562 = Self::__fma(-(v10_1541), v10_s53, v10_1530 * v10_c53);
-        let v10_1564 = Self::__fma(qd[11], v10_1562, v10_1559);
-        let v10_1565 = Self::__fma(0.0000176458, v10_1564, 0.0000012936 * v10_1556);
-        let v10_1566 = qd[11] + v10_943;
-        let v10_1567 = Self::__fma(
+        let v10_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
+        let v10_l1 = Self::__lanes(
             0.0000017622,
-            v10_1566,
-            Self::__fma((-0.000005669248), v10_1562, 0.0000012936 * v10_1544),
+            0.000011283525,
+            0.0000017622,
+            0.0000017622,
         );
-        let v10_1569 = Self::__fma(
-            0.000016593864,
-            v10_1566,
-            Self::__fma((-0.0000017622), v10_1562, 0.000001255968 * v10_1544),
+        let v10_l2 = Self::__lanes(qd[1], qd[5], qd[9], qd[13]);
+        let v10_l3 = Self::__lanes(qd[0], qd[4], qd[8], qd[12]);
+        let v10_l4 = Self::__lanes(v10_s12, v10_s14, v10_s16, v10_s18);
+        let v10_l5 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l0),
+            v10_l4,
         );
-        let v10_1571 = Self::__fma(
-            v10_1569,
-            v10_1562,
-            Self::__fma(
-                v10_1567,
-                v10_1566,
-                Self::__fma((-0.00044856), v10_1538, v10_1565),
-            ),
+        let v10_l6 = Self::__lanes(v10_c12, v10_c14, v10_c16, v10_c18);
+        let v10_l7 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v10_l8 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l6), v10_l7);
+        let v10_l9 = Self::__lsub(Self::__lneg(v10_l5), v10_l8);
+        let v10_l10 = Self::__lanes(v10_c25, v10_c27, v10_c29, v10_c31);
+        let v10_l11 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l0), v10_l9),
+            v10_l10,
         );
-        let v10_1573 = Self::__fma(0.0000012936, v10_1564, 0.000005669248 * v10_1556);
-        let v10_1575 = Self::__fma(
-            0.000001255968,
-            v10_1566,
-            Self::__fma((-0.0000012936), v10_1562, 0.0000176458 * v10_1544),
+        let v10_l12 = Self::__lanes(v10_s25, v10_s27, v10_s29, v10_s31);
+        let v10_l13 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l0),
+            v10_l6,
         );
-        let v10_1577 = Self::__fma(
-            -(v10_1575),
-            v10_1566,
-            Self::__fma(v10_1569, v10_1544, v10_1573),
+        let v10_l14 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l7), v10_l4);
+        let v10_l15 = Self::__lsub(v10_l14, v10_l13);
+        let v10_l17 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l7);
+        let v10_l18 = Self::__ladd(v10_l2, v10_l17);
+        let v10_l20 = Self::__lvfma(
+            v10_l7,
+            v10_l18,
+            Self::__lneg(Self::__lvmul(v10_l0, v10_l15)),
         );
-        let v10_1578 = -(v10_1577);
-        let v10_1580 = Self::__fma(-(v10_s53), v10_1578, v10_1571 * v10_c53);
-        let v10_1581 = Self::__fma(
-            0.000027108908376807,
-            v10_1537,
-            0.00000285079817622615 * v10_1551,
+        let v10_l23 = Self::__lvfma(
+            v10_l9,
+            v10_l10,
+            Self::__lneg(Self::__lvmul(v10_l12, v10_l20)),
         );
-        let v10_1582 = Self::__fma(
-            0.0000054115225794551,
-            v10_1541,
-            Self::__fma(
-                0.0000149716294427206,
-                v10_943,
-                (-0.00000793657186922407) * v10_1530,
-            ),
+        let v10_l24 = Self::__lanes(qd[2], qd[6], qd[10], qd[14]);
+        let v10_l26 = Self::__lvmul(Self::__lvmul(v10_l2, v10_l12), v10_l15);
+        let v10_l27 = Self::__lvfnma(
+            v10_l23,
+            v10_l24,
+            Self::__lsub(Self::__lneg(v10_l11), v10_l26),
         );
-        let v10_1584 = Self::__fma(
+        let v10_l28 = Self::__lanes(v10_c41, v10_c43, v10_c45, v10_c47);
+        let v10_l30 = Self::__lanes(v10_s41, v10_s43, v10_s45, v10_s47);
+        let v10_l31 = Self::__lvmul(Self::__lvmul(v10_l2, v10_l15), v10_l10);
+        let v10_l32 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l12), v10_l0),
+            v10_l9,
+        );
+        let v10_l35 = Self::__lvfnma(
+            v10_l20,
+            v10_l10,
+            Self::__lneg(Self::__lvmul(v10_l12, v10_l9)),
+        );
+        let v10_l37 = Self::__lvfma(v10_l35, v10_l24, Self::__lsub(v10_l31, v10_l32));
+        let v10_l41 = Self::__lvfma(v10_l35, v10_l30, Self::__lvmul(v10_l23, v10_l28));
+        let v10_l42 = Self::__lanes(qd[3], qd[7], qd[11], qd[15]);
+        let v10_l44 = Self::__lvfnma(
+            v10_l41,
+            v10_l42,
+            Self::__lvfnma(v10_l30, v10_l37, Self::__lvmul(v10_l27, v10_l28)),
+        );
+        let v10_l45 = Self::__lvmul(v10_l1, v10_l44);
+        let v10_l46 = Self::__lanes(
             0.00000285079817622615,
-            v10_1541,
-            Self::__fma(
-                0.00000793657186922407,
-                v10_943,
-                (-0.0000266287347075153) * v10_1530,
-            ),
-        );
-        let v10_1586 = v10_1562 * v10_1566;
-        let v10_1587 = Self::__fma(
-            (-0.00044856),
-            v10_1564,
-            Self::__fma((-0.00044856), v10_1586, 0.0264 * v10_1538),
-        );
-        let v10_1588 = Self::__fma(
-            v10_943,
-            v10_1584,
-            Self::__fma(
-                v10_1530,
-                v10_1582,
-                Self::__fma((-0.0384), v10_1587, v10_1580 + v10_1581),
-            ),
-        );
-        let v10_1591 = Self::__fma(
+            0.00000255404234759754,
             0.00000285079817622615,
-            v10_1537,
-            0.0000266287347075153 * v10_1551,
+            0.00000285079817622615,
         );
-        let v10_1594 = Self::__fma(v10_1571, v10_s53, v10_1578 * v10_c53);
-        let v10_1595 = Self::__fma(
-            0.000027108908376807,
-            v10_1541,
-            Self::__fma(
-                0.0000054115225794551,
-                v10_943,
-                (-0.00000285079817622615) * v10_1530,
-            ),
-        );
-        let v10_1597 = Self::__fma(
-            -(v10_943),
-            v10_1595,
-            Self::__fma(v10_1582, v10_1541, v10_1591 - v10_1594),
-        );
-        let v10_1598 = -(v10_1597);
-        let v10_1600 = Self::__fma(
-            -(v10_1598),
-            v10_s45,
-            Self::__fma(
-                v10_c45,
-                v10_1588,
-                Self::__fma(
-                    v10_1526,
-                    qd[9],
-                    Self::__fma(
-                        v10_1522,
-                        v10_1524,
-                        Self::__fma(
-                            (-0.001917),
-                            v10_1532,
-                            Self::__fma(
-                                (-0.054),
-                                v10_1587,
-                                Self::__fma(
-                                    0.0000808728875979549,
-                                    v10_1523,
-                                    0.0000042343545689576 * v10_1521,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_1605 = Self::__fma(
-            0.0000808728875979549,
-            v10_1520,
-            Self::__fma(
-                0.0000148386162019941,
-                qd[9],
-                (-0.0000042343545689576) * v10_1522,
-            ),
-        );
-        let v10_1607 = Self::__fma(
-            v10_1605,
-            qd[9],
-            Self::__fma(
-                -(v10_1524),
-                v10_1520,
-                Self::__fma(
-                    v10_1598,
-                    v10_c45,
-                    Self::__fma(
-                        v10_s45,
-                        v10_1588,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v10_1523,
-                            (-0.0000796647061621031) * v10_1521,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_1610 = v10_1544 * v10_1544;
-        let v10_1611 = v10_1541 * v10_1541;
-        let v10_1612 = v10_1520 * v10_1520;
-        let v10_1622 = v10_943 * v10_943;
-        let v10_1626 = v10_1530 * v10_1541;
-        let v10_1633 = v10_1566 * v10_1566;
-        let v10_1640 = v10_1544 * v10_1562;
-        let v10_1646 = Self::__fma(
+        let v10_l48 = Self::__lanes(
             0.0000054115225794551,
-            v10_1537,
-            0.00000793657186922407 * v10_1551,
+            0.00000818299639785789,
+            0.0000054115225794551,
+            0.0000054115225794551,
         );
-        let v10_1654 = Self::__fma(0.000001255968, v10_1564, 0.0000017622 * v10_1556);
-        let v10_1663 = -(qd[12] * v10_s28);
-        let v10_1664 = qd[13] * v10_1663;
-        let v10_1665 = -(qd[12] * v10_c28);
-        let v10_1666 = Self::__fma(
+        let v10_l49 = Self::__lvmul(v10_l7, v10_l15);
+        let v10_l50 = Self::__lvmul(v10_l0, v10_l18);
+        let v10_l51 = Self::__ladd(Self::__ladd(v10_l24, v10_l49), v10_l50);
+        let v10_l53 = Self::__lanes(
+            0.000027108908376807,
+            0.000043811817294825,
+            0.000027108908376807,
+            0.000027108908376807,
+        );
+        let v10_l55 = Self::__lvfma(
+            v10_l23,
+            v10_l53,
+            Self::__lvfma(
+                v10_l48,
+                v10_l51,
+                Self::__lneg(Self::__lvmul(v10_l35, v10_l46)),
+            ),
+        );
+        let v10_l56 = Self::__lvmul(v10_l35, v10_l55);
+        let v10_l57 = Self::__lanes(
+            0.01699090909090909,
+            0.012781294964028777,
+            0.01699090909090909,
+            0.01699090909090909,
+        );
+        let v10_l58 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v10_l59 = Self::__lvmul(Self::__lvmul(v10_l57, v10_l57), v10_l58);
+        let v10_l60 = Self::__lanes(
+            0.000008972421818181819,
+            0.00003669447521346259,
+            0.000008972421818181819,
+            0.000008972421818181819,
+        );
+        let v10_l61 = Self::__ladd(v10_l59, v10_l60);
+        let v10_l62 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l61), v10_l9),
+            v10_l7,
+        );
+        let v10_l63 = Self::__lanes(
+            0.0000214347646011766,
+            0.00000118904291699917,
+            0.0000214347646011766,
+            0.0000214347646011766,
+        );
+        let v10_l64 = Self::__ladd(v10_l49, v10_l50);
+        let v10_l66 = Self::__lanes(
             0.0000042343545689576,
-            v10_1663,
-            Self::__fma(
-                0.0000214347646011766,
-                qd[13],
-                (-0.0000796647061621031) * v10_1665,
-            ),
+            0.00000135226331844583,
+            0.0000042343545689576,
+            0.0000042343545689576,
         );
-        let v10_1670 = v10_1665 * qd[13];
-        let v10_1674 = Self::__fma(-(v10_1663), v10_s47, v10_1665 * v10_c47);
-        let v10_1675 = v10_1109 * v10_1674;
-        let v10_1679 = Self::__fma(v10_1670, v10_c47, -(v10_1664) * v10_s47);
-        let v10_1680 = Self::__fma(qd[14], v10_1674, v10_1679);
-        let v10_1685 = Self::__fma(-(v10_1664), v10_c47, -(v10_1670) * v10_s47);
-        let v10_1688 = Self::__fma(v10_1663, v10_c47, v10_1665 * v10_s47);
-        let v10_1690 = Self::__fma(-(qd[14]), v10_1688, v10_1685);
-        let v10_1691 = -(v10_1690);
-        let v10_1693 = Self::__fma(-(v10_s55), v10_1691, v10_1680 * v10_c55);
-        let v10_1696 = Self::__fma(v10_c55, v10_1674, -(v10_1688) * v10_s55);
-        let v10_1698 = Self::__fma(qd[15], v10_1696, v10_1693);
-        let v10_1699 = qd[15] + v10_1109;
-        let v10_1700 = v10_1699 * v10_1696;
-        let v10_1702 = Self::__fma(
-            (-0.00000285079817622615),
-            v10_1674,
-            Self::__fma(0.000027108908376807, v10_1688, 0.0000054115225794551 * v10_1109),
+        let v10_l68 = Self::__lanes(
+            0.0000796647061621031,
+            0.00000434097290977866,
+            0.0000796647061621031,
+            0.0000796647061621031,
         );
-        let v10_1704 = Self::__fma(
-            (-0.00000793657186922407),
-            v10_1674,
-            Self::__fma(
-                0.0000054115225794551,
-                v10_1688,
-                0.0000149716294427206 * v10_1109,
-            ),
+        let v10_l70 = Self::__lvfma(
+            v10_l20,
+            v10_l68,
+            Self::__lvfma(v10_l66, v10_l9, Self::__lvmul(v10_l63, v10_l64)),
         );
-        let v10_1708 = Self::__fma(v10_c55, v10_1688, v10_1674 * v10_s55);
-        let v10_1709 = Self::__fma(
-            (-0.0000017622),
-            v10_1696,
-            Self::__fma(0.000001255968, v10_1708, 0.000016593864 * v10_1699),
-        );
-        let v10_1713 = Self::__fma(-(v10_1680), v10_s55, -(v10_c55) * v10_1691);
-        let v10_1715 = Self::__fma(-(qd[15]), v10_1708, v10_1713);
-        let v10_1716 = -(v10_1715);
-        let v10_1717 = Self::__fma(0.0000012936, v10_1698, 0.000005669248 * v10_1716);
-        let v10_1718 = Self::__fma(
-            (-0.0000012936),
-            v10_1696,
-            Self::__fma(0.0000176458, v10_1708, 0.000001255968 * v10_1699),
-        );
-        let v10_1720 = Self::__fma(
-            -(v10_1718),
-            v10_1699,
-            Self::__fma(v10_1708, v10_1709, v10_1717),
-        );
-        let v10_1721 = -(v10_1720);
-        let v10_1723 = Self::__fma(
-            (-0.000005669248),
-            v10_1696,
-            Self::__fma(0.0000012936, v10_1708, 0.0000017622 * v10_1699),
-        );
-        let v10_1725 = Self::__fma(0.0000176458, v10_1698, 0.0000012936 * v10_1716);
-        let v10_1730 = Self::__fma(
-            0.0000266287347075153,
-            v10_1691,
-            0.00000285079817622615 * v10_1680,
-        );
-        let v10_1734 = Self::__fma(
+        let v10_l72 = Self::__lanes(
             0.0000148386162019941,
-            v10_1663,
-            Self::__fma(
-                0.0000285700490570738,
-                qd[13],
-                (-0.0000214347646011766) * v10_1665,
-            ),
+            0.000000795929506936549,
+            0.0000148386162019941,
+            0.0000148386162019941,
         );
-        let v10_1737 = Self::__fma(
-            (-0.0000266287347075153),
-            v10_1674,
-            Self::__fma(
-                0.00000285079817622615,
-                v10_1688,
-                0.00000793657186922407 * v10_1109,
-            ),
-        );
-        let v10_1739 = Self::__fma(
-            0.00000285079817622615,
-            v10_1691,
-            0.000027108908376807 * v10_1680,
-        );
-        let v10_1747 = Self::__fma(
+        let v10_l75 = Self::__lanes(
             0.0000808728875979549,
-            v10_1663,
-            Self::__fma(
-                0.0000148386162019941,
-                qd[13],
-                (-0.0000042343545689576) * v10_1665,
-            ),
+            0.0000043875110939419,
+            0.0000808728875979549,
+            0.0000808728875979549,
         );
-        let v10_1755 = v10_1109 * v10_1109;
-        let v10_1760 = v10_1663 * v10_1663;
-        let v10_1771 = v10_1688 * v10_1688;
-        let v10_1778 = v10_1688 * v10_1674;
-        let v10_1782 = v10_1699 * v10_1699;
-        let v10_1783 = v10_1708 * v10_1708;
-        let v10_1790 = v10_1708 * v10_1696;
-        let v10_1797 = Self::__fma(0.000001255968, v10_1698, 0.0000017622 * v10_1716);
-        let v10_1802 = Self::__fma(
+        let v10_l77 = Self::__lvfma(
+            v10_l75,
+            v10_l9,
+            Self::__lvfma(v10_l66, v10_l20, Self::__lvmul(v10_l72, v10_l64)),
+        );
+        let v10_l79 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v10_l80 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l9), v10_l79),
+            v10_l7,
+        );
+        let v10_l81 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v10_l82 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l81);
+        let v10_l83 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v10_l84 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l83), v10_l7);
+        let v10_l85 = Self::__lsub(v10_l84, v10_l82);
+        let v10_l86 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l85),
+            v10_l4,
+        );
+        let v10_l87 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l85),
+            v10_l7,
+        );
+        let v10_l88 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v10_l89 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v10_l3, v10_l3), v10_l88), v10_l7),
+            v10_l7,
+        );
+        let v10_l90 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(Self::__lvmul(v10_l3, v10_l3), v10_l0), v10_l0),
+            v10_l88,
+        );
+        let v10_l91 = Self::__lsub(Self::__lneg(v10_l89), v10_l90);
+        let v10_l93 = Self::__lvfma(v10_l91, v10_l7, v10_l87);
+        let v10_l95 = Self::__lvfma(v10_l93, v10_l6, v10_l86);
+        let v10_l96 = Self::__lvmul(v10_l0, v10_l95);
+        let v10_l97 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l3, v10_l85), v10_l7),
+            v10_l7,
+        );
+        let v10_l99 = Self::__lvfma(v10_l0, v10_l91, Self::__lneg(v10_l97));
+        let v10_l100 = Self::__lvmul(v10_l99, v10_l7);
+        let v10_l101 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v10_l102 = Self::__lvmul(Self::__lvmul(v10_l101, v10_l9), v10_l9);
+        let v10_l103 = Self::__lvmul(Self::__lvmul(v10_l101, v10_l64), v10_l64);
+        let v10_l104 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v10_l100, v10_l96), v10_l102),
+            v10_l103,
+        );
+        let v10_l105 = Self::__lvmul(v10_l12, v10_l104);
+        let v10_l106 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l101, v10_l2), v10_l9),
+            v10_l7,
+        );
+        let v10_l107 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l85),
+            v10_l6,
+        );
+        let v10_l108 = Self::__lvmul(v10_l93, v10_l4);
+        let v10_l109 = Self::__lvmul(Self::__lvmul(v10_l101, v10_l20), v10_l9);
+        let v10_l110 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v10_l108, v10_l109), v10_l106),
+            v10_l107,
+        );
+        let v10_l111 = Self::__lvmul(v10_l10, v10_l110);
+        let v10_l112 = Self::__lvmul(Self::__lvmul(v10_l23, v10_l35), v10_l79);
+        let v10_l113 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v10_l111, v10_l80), v10_l105),
+            v10_l112,
+        );
+        let v10_l117 = Self::__lvfnma(
+            v10_l12,
+            v10_l110,
+            Self::__lneg(Self::__lvmul(v10_l104, v10_l10)),
+        );
+        let v10_l118 = Self::__lvmul(Self::__lvmul(v10_l51, v10_l51), v10_l79);
+        let v10_l119 = Self::__lvmul(Self::__lvmul(v10_l23, v10_l23), v10_l79);
+        let v10_l120 = Self::__lsub(
+            Self::__lsub(Self::__lneg(v10_l117), v10_l118),
+            v10_l119,
+        );
+        let v10_l122 = Self::__lvfnma(
+            v10_l120,
+            v10_l30,
+            Self::__lvmul(v10_l28, v10_l113),
+        );
+        let v10_l123 = Self::__lvmul(Self::__lvmul(v10_l57, v10_l122), v10_l58);
+        let v10_l125 = Self::__lanes(
             0.00000793657186922407,
-            v10_1691,
-            0.0000054115225794551 * v10_1680,
+            0.000011844769255572,
+            0.00000793657186922407,
+            0.00000793657186922407,
         );
-        let v10_5423 = Self::__fma((-0.054), v10_1214, (-0.054) * v10_1214);
-        let v10_5424 = Self::__fma(
-            (-0.0384),
-            v10_1236,
-            Self::__fma((-0.0384), v10_1247, v10_5423),
+        let v10_l127 = Self::__lanes(
+            0.0000266287347075153,
+            0.0000431323573125218,
+            0.0000266287347075153,
+            0.0000266287347075153,
         );
-        let v10_5425 = Self::__fma(
-            v10_1238,
-            v10_1249,
-            Self::__fma(
-                v10_1245,
-                v10_1241,
-                Self::__fma((-0.00044856), v10_5424, v10_1262),
+        let v10_l129 = Self::__lvfnma(
+            v10_l35,
+            v10_l127,
+            Self::__lvfma(v10_l51, v10_l125, Self::__lvmul(v10_l23, v10_l46)),
+        );
+        let v10_l130 = Self::__lvmul(v10_l23, v10_l129);
+        let v10_l131 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l57, v10_l58), v10_l41),
+            v10_l41,
+        );
+        let v10_l134 = Self::__lvfnma(
+            v10_l113,
+            v10_l30,
+            Self::__lneg(Self::__lvmul(v10_l28, v10_l120)),
+        );
+        let v10_l136 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v10_l24, v10_l49), v10_l42),
+            v10_l50,
+        );
+        let v10_l137 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l136, v10_l136), v10_l57),
+            v10_l58,
+        );
+        let v10_l138 = Self::__lvfnma(
+            v10_l134,
+            v10_l58,
+            Self::__lsub(Self::__lneg(v10_l131), v10_l137),
+        );
+        let v10_l139 = Self::__lvmul(v10_l138, v10_l30);
+        let v10_l141 = Self::__lvmul(
+            Self::__lvmul(
+                Self::__lvmul(Self::__lvmul(v10_l2, v10_l57), v10_l9),
+                v10_l58,
+            ),
+            v10_l7,
+        );
+        let v10_l144 = Self::__lvfma(
+            v10_l35,
+            v10_l28,
+            Self::__lneg(Self::__lvmul(v10_l23, v10_l30)),
+        );
+        let v10_l145 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l57, v10_l144), v10_l58),
+            v10_l41,
+        );
+        let v10_l146 = Self::__lvfma(
+            v10_l122,
+            v10_l58,
+            Self::__lsub(Self::__lneg(v10_l141), v10_l145),
+        );
+        let v10_l147 = Self::__lvmul(v10_l146, v10_l28);
+        let v10_l148 = Self::__ladd(v10_l139, v10_l147);
+        let v10_l149 = Self::__lvmul(v10_l148, v10_l79);
+        let v10_l150 = Self::__lvmul(v10_l27, v10_l125);
+        let v10_l151 = Self::__lvmul(Self::__lvmul(v10_l2, v10_l72), v10_l15);
+        let v10_l152 = Self::__lanes(
+            0.0000149716294427206,
+            0.0000166059448592103,
+            0.0000149716294427206,
+            0.0000149716294427206,
+        );
+        let v10_l153 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l152), v10_l9),
+            v10_l7,
+        );
+        let v10_l156 = Self::__lvfnma(
+            v10_l138,
+            v10_l28,
+            Self::__lvmul(v10_l146, v10_l30),
+        );
+        let v10_l157 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v10_l159 = Self::__lvfnma(v10_l117, v10_l157, Self::__lneg(v10_l156));
+        let v10_l160 = Self::__lvmul(v10_l12, v10_l159);
+        let v10_l161 = Self::__lsub(v10_l111, v10_l105);
+        let v10_l163 = Self::__lvfma(
+            v10_l157,
+            v10_l161,
+            Self::__ladd(v10_l139, v10_l147),
+        );
+        let v10_l164 = Self::__lvmul(v10_l163, v10_l10);
+        let v10_l165 = Self::__ladd(v10_l160, v10_l164);
+        let v10_l167 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l0), v10_l9),
+            v10_l63,
+        );
+        let v10_l168 = Self::__lanes(
+            0.0000012936,
+            0.0000052283,
+            0.0000012936,
+            0.0000012936,
+        );
+        let v10_l170 = Self::__lanes(
+            0.000005669248,
+            0.0000338903173333,
+            0.000005669248,
+            0.000005669248,
+        );
+        let v10_l173 = Self::__lvfma(
+            v10_l136,
+            v10_l1,
+            Self::__lvfnma(v10_l170, v10_l144, Self::__lvmul(v10_l168, v10_l41)),
+        );
+        let v10_l174 = Self::__lvmul(v10_l41, v10_l173);
+        let v10_l175 = Self::__lvmul(v10_l48, v10_l37);
+        let v10_l177 = Self::__lanes(
+            0.000010024357818181818,
+            0.00005486748988006259,
+            0.000010024357818181818,
+            0.000010024357818181818,
+        );
+        let v10_l178 = Self::__ladd(v10_l59, v10_l177);
+        let v10_l180 = Self::__lanes(
+            0.000001255968,
+            0.000008042076,
+            0.000001255968,
+            0.000001255968,
+        );
+        let v10_l182 = Self::__lvfma(
+            v10_l136,
+            v10_l180,
+            Self::__lvfma(
+                v10_l178,
+                v10_l41,
+                Self::__lneg(Self::__lvmul(v10_l168, v10_l144)),
             ),
         );
-        let v10_5427 = Self::__fma(-(v10_1270), v10_s49, v10_5425 * v10_c49);
-        let v10_5428 = Self::__fma(
-            0.0264,
-            v10_5424,
-            Self::__fma((-0.00044856), v10_1261, (-0.00044856) * v10_1282),
+        let v10_l183 = Self::__lvmul(v10_l182, v10_l144);
+        let v10_l184 = Self::__lanes(
+            0.0000285700490570738,
+            0.00000465422984297958,
+            0.0000285700490570738,
+            0.0000285700490570738,
         );
-        let v10_5429 = Self::__fma(
-            v10_1220,
-            v10_1273,
-            Self::__fma(
-                v10_1284,
-                v10_681,
-                Self::__fma((-0.0384), v10_5428, v10_1286 + v10_5427),
-            ),
+        let v10_l185 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l184), v10_l9),
+            v10_l7,
         );
-        let v10_5432 = Self::__fma(v10_c49, v10_1270, v10_5425 * v10_s49);
-        let v10_5433 = Self::__fma(
-            v10_1223,
-            v10_1273,
-            Self::__fma(-(v10_681), v10_1224, v10_1237 - v10_5432),
+        let v10_l189 = Self::__lvfma(
+            v10_l144,
+            v10_l42,
+            Self::__lvfma(v10_l28, v10_l37, Self::__lvmul(v10_l27, v10_l30)),
         );
-        let v10_5434 = -(v10_5433);
-        let v10_5436 = Self::__fma(
-            v10_1213,
-            v10_1280,
-            Self::__fma(
-                qd[1],
-                v10_1278,
-                Self::__fma(
-                    -(v10_s41),
-                    v10_5434,
-                    Self::__fma(
-                        v10_5429,
-                        v10_c41,
-                        Self::__fma(
-                            (-0.054),
-                            v10_5428,
-                            Self::__fma(
-                                0.0000808728875979549,
-                                v10_1214,
-                                Self::__fma(
-                                    (-0.001917),
-                                    v10_5423,
-                                    0.0000042343545689576 * v10_1212,
+        let v10_l190 = Self::__lvmul(v10_l189, v10_l180);
+        let v10_l191 = Self::__lvfma(
+            v10_l101,
+            v10_l165,
+            Self::__lvfma(
+                v10_l20,
+                v10_l77,
+                Self::__lvfnma(
+                    v10_l70,
+                    v10_l9,
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__lsub(
+                                            Self::__lsub(
+                                                Self::__lsub(
+                                                    Self::__lsub(
+                                                        Self::__ladd(
+                                                            Self::__ladd(
+                                                                Self::__ladd(
+                                                                    Self::__ladd(Self::__ladd(v10_l123, v10_l149), v10_l151),
+                                                                    v10_l167,
+                                                                ),
+                                                                v10_l175,
+                                                            ),
+                                                            v10_l190,
+                                                        ),
+                                                        v10_l45,
+                                                    ),
+                                                    v10_l56,
+                                                ),
+                                                v10_l62,
+                                            ),
+                                            v10_l130,
+                                        ),
+                                        v10_l150,
+                                    ),
+                                    v10_l153,
                                 ),
+                                v10_l174,
+                            ),
+                            v10_l183,
+                        ),
+                        v10_l185,
+                    ),
+                ),
+            ),
+        );
+        let v10_l193 = Self::__lvmul(Self::__lvmul(v10_l66, v10_l2), v10_l15);
+        let v10_l194 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l9), v10_l63),
+            v10_l7,
+        );
+        let v10_l198 = Self::__lvfma(
+            v10_l72,
+            v10_l9,
+            Self::__lvfma(v10_l20, v10_l63, Self::__lvmul(v10_l184, v10_l64)),
+        );
+        let v10_l201 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l0), v10_l9),
+            v10_l68,
+        );
+        let v10_l207 = Self::__lvfnma(
+            v10_l35,
+            v10_l125,
+            Self::__lvfma(v10_l48, v10_l23, Self::__lvmul(v10_l152, v10_l51)),
+        );
+        let v10_l210 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l1), v10_l9),
+            v10_l7,
+        );
+        let v10_l216 = Self::__lvfma(
+            v10_l41,
+            v10_l180,
+            Self::__lvfma(
+                v10_l136,
+                v10_l61,
+                Self::__lneg(Self::__lvmul(v10_l1, v10_l144)),
+            ),
+        );
+        let v10_l218 = Self::__lvfma(
+            v10_l216,
+            v10_l41,
+            Self::__lvfnma(
+                v10_l182,
+                v10_l136,
+                Self::__lvfnma(
+                    v10_l44,
+                    v10_l170,
+                    Self::__lvfma(v10_l168, v10_l189, Self::__lneg(v10_l210)),
+                ),
+            ),
+        );
+        let v10_l222 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l9), v10_l180),
+            v10_l7,
+        );
+        let v10_l224 = Self::__lvmul(v10_l99, v10_l0);
+        let v10_l225 = Self::__lvmul(Self::__lvmul(v10_l101, v10_l20), v10_l64);
+        let v10_l226 = Self::__lvmul(v10_l7, v10_l95);
+        let v10_l227 = Self::__lvmul(Self::__lvmul(v10_l101, v10_l2), v10_l15);
+        let v10_l228 = Self::__lvmul(Self::__lvmul(v10_l35, v10_l51), v10_l79);
+        let v10_l229 = Self::__lvfnma(
+            v10_l37,
+            v10_l79,
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__ladd(Self::__ladd(v10_l224, v10_l225), v10_l226),
+                    v10_l227,
+                ),
+                v10_l228,
+            ),
+        );
+        let v10_l230 = Self::__lvmul(Self::__lvmul(v10_l229, v10_l57), v10_l58);
+        let v10_l233 = Self::__lvfnma(
+            v10_l168,
+            v10_l44,
+            Self::__lvfma(
+                v10_l216,
+                v10_l144,
+                Self::__lvfma(
+                    v10_l178,
+                    v10_l189,
+                    Self::__lvfma(
+                        v10_l136,
+                        v10_l173,
+                        Self::__lsub(Self::__lneg(v10_l222), v10_l230),
+                    ),
+                ),
+            ),
+        );
+        let v10_l235 = Self::__lvfma(
+            v10_l233,
+            v10_l30,
+            Self::__lneg(Self::__lvmul(v10_l28, v10_l218)),
+        );
+        let v10_l237 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l9), v10_l125),
+            v10_l7,
+        );
+        let v10_l238 = Self::__lvfnma(
+            v10_l27,
+            v10_l127,
+            Self::__lvfma(
+                v10_l207,
+                v10_l23,
+                Self::__lvfnma(
+                    v10_l55,
+                    v10_l51,
+                    Self::__lvfma(
+                        v10_l46,
+                        v10_l37,
+                        Self::__lsub(Self::__lneg(v10_l235), v10_l237),
+                    ),
+                ),
+            ),
+        );
+        let v10_l241 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l48, v10_l2), v10_l9),
+            v10_l7,
+        );
+        let v10_l242 = Self::__lvmul(Self::__lvmul(v10_l57, v10_l58), v10_l189);
+        let v10_l243 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l136, v10_l57), v10_l144),
+            v10_l58,
+        );
+        let v10_l244 = Self::__lvmul(v10_l229, v10_l58);
+        let v10_l245 = Self::__lsub(Self::__lsub(v10_l244, v10_l242), v10_l243);
+        let v10_l252 = Self::__lvfma(
+            v10_l233,
+            v10_l28,
+            Self::__lvfma(
+                v10_l53,
+                v10_l37,
+                Self::__lvfma(
+                    v10_l129,
+                    v10_l51,
+                    Self::__lvfnma(
+                        v10_l27,
+                        v10_l46,
+                        Self::__lvfma(
+                            v10_l207,
+                            v10_l35,
+                            Self::__lvfnma(
+                                v10_l245,
+                                v10_l79,
+                                Self::__lvfma(v10_l218, v10_l30, Self::__lneg(v10_l241)),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v10_5440 = Self::__fma(
-            v10_5434,
-            v10_c41,
-            Self::__fma(
-                -(v10_1211),
-                v10_1280,
-                Self::__fma(
-                    qd[1],
-                    v10_1296,
-                    Self::__fma(
-                        v10_s41,
-                        v10_5429,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v10_1214,
-                            (-0.0000796647061621031) * v10_1212,
+        let v10_l254 = Self::__lvfma(
+            v10_l12,
+            v10_l252,
+            Self::__lneg(Self::__lvmul(v10_l238, v10_l10)),
+        );
+        let v10_l255 = Self::__lvfnma(
+            v10_l77,
+            v10_l64,
+            Self::__lvfma(
+                v10_l198,
+                v10_l9,
+                Self::__lsub(
+                    Self::__lsub(Self::__ladd(v10_l193, v10_l201), v10_l194),
+                    v10_l254,
+                ),
+            ),
+        );
+        let v10_l257 = Self::__lvfma(v10_l255, v10_l7, Self::__lvmul(v10_l0, v10_l191));
+        let v10_l259 = Self::__lanes(0.0, 0.00000534714941558415, 0.0, 0.0);
+        let v10_l260 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l259), v10_l7);
+        let v10_l261 = Self::__lanes(0.0, 0.0000050204641842028, 0.0, 0.0);
+        let v10_l262 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l261);
+        let v10_l263 = Self::__lsub(v10_l262, v10_l260);
+        let v10_l264 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l263), v10_l7);
+        let v10_l265 = Self::__ladd(v10_l224, v10_l226);
+        let v10_l266 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v10_l268 = Self::__lsub(
+            Self::__ladd(Self::__ladd(v10_l224, v10_l225), v10_l226),
+            v10_l227,
+        );
+        let v10_l269 = Self::__lvmul(v10_l268, v10_l157);
+        let v10_l270 = Self::__lvfma(
+            v10_l265,
+            v10_l266,
+            Self::__lsub(
+                Self::__lsub(Self::__ladd(v10_l269, v10_l244), v10_l242),
+                v10_l243,
+            ),
+        );
+        let v10_l274 = Self::__lvfnma(
+            v10_l159,
+            v10_l10,
+            Self::__lvmul(v10_l163, v10_l12),
+        );
+        let v10_l275 = Self::__lsub(v10_l100, v10_l96);
+        let v10_l277 = Self::__lvfma(v10_l275, v10_l266, Self::__lneg(v10_l274));
+        let v10_l279 = Self::__lvfma(v10_l277, v10_l7, Self::__lvmul(v10_l0, v10_l270));
+        let v10_l283 = Self::__lvfnma(v10_l277, v10_l0, Self::__lvmul(v10_l270, v10_l7));
+        let v10_l285 = Self::__lsub(v10_l108, v10_l107);
+        let v10_l287 = Self::__lvfma(
+            v10_l285,
+            v10_l266,
+            Self::__ladd(v10_l160, v10_l164),
+        );
+        let v10_l289 = Self::__lvfma(v10_l287, v10_l4, Self::__lvmul(v10_l283, v10_l6));
+        let v10_l291 = Self::__lvfma(v10_l289, v10_l7, Self::__lvmul(v10_l0, v10_l279));
+        let v10_l295 = Self::__lvfnma(v10_l283, v10_l4, Self::__lvmul(v10_l287, v10_l6));
+        let v10_l299 = Self::__lvfnma(v10_l0, v10_l255, Self::__lvmul(v10_l191, v10_l7));
+        let v10_l302 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l66, v10_l2), v10_l0),
+            v10_l9,
+        );
+        let v10_l303 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v10_l269, v10_l244), v10_l242),
+            v10_l243,
+        );
+        let v10_l307 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v10_l2, v10_l72), v10_l9),
+            v10_l7,
+        );
+        let v10_l309 = Self::__lvmul(Self::__lvmul(v10_l2, v10_l75), v10_l15);
+        let v10_l310 = Self::__lvfma(
+            v10_l238,
+            v10_l12,
+            Self::__lvfma(
+                v10_l70,
+                v10_l64,
+                Self::__lvfma(
+                    v10_l252,
+                    v10_l10,
+                    Self::__lvfnma(
+                        v10_l101,
+                        v10_l303,
+                        Self::__lvfnma(
+                            v10_l20,
+                            v10_l198,
+                            Self::__lsub(Self::__ladd(v10_l302, v10_l309), v10_l307),
                         ),
                     ),
                 ),
             ),
         );
-        let v10_5442 = Self::__fma(-(v10_5440), v10_c22, -(v10_s22) * v10_5436);
-        let v10_5443 = -(0.054 * v10_1211 * v10_1213);
-        let v10_5445 = Self::__fma((-0.054), v10_755, (-0.054) * v10_1311);
-        let v10_5446 = -(v10_5445);
-        let v10_5448 = Self::__fma(v10_5446, v10_c41, -(v10_s41) * v10_5443);
-        let v10_5449 = Self::__fma(
-            (-0.0384),
-            v10_1323,
-            Self::__fma((-0.0384), v10_1322, -v10_5448),
-        );
-        let v10_5450 = -(v10_5449);
-        let v10_5454 = Self::__fma(v10_s41, v10_5446, v10_5443 * v10_c41);
-        let v10_5455 = Self::__fma((-0.0384), v10_1319, v10_5454);
-        let v10_5457 = Self::__fma(v10_5455, v10_c49, v10_5450 * v10_s49);
-        let v10_5458 = Self::__fma((-0.00044856), v10_1339, 0.0264 * v10_5457);
-        let v10_5462 = Self::__fma(-(v10_5455), v10_s49, v10_5450 * v10_c49);
-        let v10_5463 = Self::__fma(
-            (-0.00044856),
-            v10_1332,
-            Self::__fma((-0.00044856), v10_1331, (-0.0264) * v10_5462),
-        );
-        let v10_5464 = -(v10_5463);
-        let v10_5466 = Self::__fma(-(v10_5464), v10_s49, v10_c49 * v10_5458);
-        let v10_5467 = Self::__fma(0.0355, v10_5454, v10_5466);
-        let v10_5468 = v10_5467 * v10_c41;
-        let v10_5469 = Self::__fma(
-            -(v10_1249),
-            v10_1244,
-            Self::__fma(
-                -(v10_1266),
-                v10_1241,
-                Self::__fma(0.00044856, v10_5457, v10_1349),
-            ),
-        );
-        let v10_5470 = Self::__fma(
-            -(v10_1220),
-            v10_1224,
-            Self::__fma(
-                -(v10_1284),
-                v10_1223,
-                Self::__fma(0.0384, v10_5466, v10_1346 + v10_5469),
-            ),
-        );
-        let v10_5473 = Self::__fma(
-            v10_5458,
-            v10_s49,
-            Self::__fma(v10_5464, v10_c49, 0.0355 * v10_5448),
-        );
-        let v10_5474 = v10_5473 * v10_s41;
-        let v10_5475 = Self::__fma(
-            -(v10_1213),
-            v10_1296,
-            Self::__fma(
-                -(v10_1211),
-                v10_1278,
-                Self::__fma(
-                    (-0.054),
-                    v10_5474,
-                    Self::__fma(
-                        0.0000148386162019941,
-                        v10_1214,
-                        Self::__fma(
-                            0.054,
-                            v10_5468,
-                            Self::__fma(0.0000214347646011766, v10_1212, v10_5470),
-                        ),
-                    ),
+        let v10_l312 = Self::__lvfma(v10_l310, v10_l4, Self::__lvmul(v10_l299, v10_l6));
+        let v10_l314 = Self::__lvfnma(
+            v10_l0,
+            v10_l312,
+            Self::__lvfnma(
+                v10_l295,
+                v10_l88,
+                Self::__lvfnma(
+                    v10_l291,
+                    v10_l81,
+                    Self::__lvfma(v10_l257, v10_l7, Self::__lneg(v10_l264)),
                 ),
             ),
         );
-        let v10_5476 = -(0.0399 * qd[4] * qd[4]);
-        let v10_5477 = Self::__fma(
-            (-0.0177),
-            v10_1381,
-            Self::__fma((-0.0177), v10_1380, v10_5476),
-        );
-        let v10_5478 = -(v10_5477);
-        let v10_5480 = -(0.005 * qd[4] * qd[4]);
-        let v10_5481 = v10_5480 * v10_s24;
-        let v10_5482 = Self::__fma(
-            0.0177,
-            v10_1386,
-            Self::__fma(0.0177, v10_1385, v10_5481),
-        );
-        let v10_5484 = Self::__fma(-(v10_5482), v10_s43, v10_5478 * v10_c43);
-        let v10_5485 = Self::__fma(
-            (-0.0514),
-            v10_1396,
-            Self::__fma((-0.0514), v10_1395, -v10_5484),
-        );
-        let v10_5486 = -(v10_5485);
-        let v10_5490 = Self::__fma(v10_5482, v10_c43, v10_5478 * v10_s43);
-        let v10_5491 = Self::__fma(
-            0.0514,
-            v10_1386,
-            Self::__fma((-0.0514), v10_1377, v10_5490),
-        );
-        let v10_5493 = Self::__fma(v10_5491, v10_c51, v10_5486 * v10_s51);
-        let v10_5494 = Self::__fma(
-            (-0.00071064),
-            v10_1414,
-            Self::__fma(0.0556, v10_5493, 0.00071064 * v10_1386),
-        );
-        let v10_5498 = Self::__fma(-(v10_5491), v10_s51, v10_5486 * v10_c51);
-        let v10_5499 = Self::__fma(
-            (-0.00071064),
-            v10_1404,
-            Self::__fma((-0.00071064), v10_1371, (-0.0556) * v10_5498),
-        );
-        let v10_5500 = -(v10_5499);
-        let v10_5502 = Self::__fma(-(v10_s51), v10_5500, v10_c51 * v10_5494);
-        let v10_5503 = Self::__fma(
-            -(v10_1403),
-            v10_1463,
-            Self::__fma(
-                -(v10_1413),
-                v10_1454,
-                Self::__fma(0.00071064, v10_5493, v10_1462),
-            ),
-        );
-        let v10_5504 = Self::__fma(
-            -(v10_1374),
-            v10_1468,
-            Self::__fma(
-                -(v10_1466),
-                v10_1376,
-                Self::__fma(0.0514, v10_5502, v10_1470 + v10_5503),
-            ),
-        );
-        let v10_5505 = Self::__fma(0.038, v10_5490, v10_5502);
-        let v10_5509 = Self::__fma(v10_c51, v10_5500, v10_s51 * v10_5494);
-        let v10_5510 = Self::__fma((-0.038), v10_5484, -v10_5509);
-        let v10_5511 = -(v10_5510);
-        let v10_5513 = Self::__fma(-(v10_5511), v10_s43, v10_5505 * v10_c43);
-        let v10_5514 = Self::__fma(
-            qd[5],
-            v10_1474,
-            Self::__fma(
-                -(v10_1472),
-                v10_1372,
-                Self::__fma(
-                    0.0177,
-                    v10_5513,
-                    Self::__fma(
-                        0.000000795929506936549,
-                        v10_1429,
-                        Self::__fma(0.00000465422984297958, v10_1386, v10_5504),
-                    ),
+        let v10_l319 = Self::__lvmul(Self::__lvmul(v10_l3, v10_l0), v10_l263);
+        let v10_l322 = Self::__lvfnma(v10_l0, v10_l289, Self::__lvmul(v10_l279, v10_l7));
+        let v10_l324 = Self::__lvfma(
+            v10_l88,
+            v10_l322,
+            Self::__lvfma(
+                v10_l6,
+                v10_l310,
+                Self::__lvfnma(
+                    v10_l291,
+                    v10_l83,
+                    Self::__lvfnma(v10_l299, v10_l4, Self::__lneg(v10_l319)),
                 ),
             ),
         );
-        let v10_5516 = Self::__fma(0.0119, v10_5481, v10_5513);
-        let v10_5517 = v10_5516 * v10_s24;
-        let v10_5518 = v10_5480 * v10_c24;
-        let v10_5519 = Self::__fma(
-            (-0.0177),
-            v10_1429,
-            Self::__fma(0.0177, v10_1429, v10_5518),
-        );
-        let v10_5520 = Self::__fma(
-            (-0.0514),
-            v10_1446,
-            Self::__fma((-0.0514), v10_1441, v10_5519),
-        );
-        let v10_5521 = Self::__fma(
-            (-0.00071064),
-            v10_1448,
-            Self::__fma((-0.00071064), v10_1445, 0.0556 * v10_5520),
-        );
-        let v10_5522 = Self::__fma(0.038, v10_5519, v10_5521);
-        let v10_5523 = Self::__fma(0.0119, v10_5518, v10_5522);
-        let v10_5524 = v10_c24 * v10_5523;
-        let v10_5525 = v10_5505 * v10_s43;
-        let v10_5526 = v10_5511 * v10_c43;
-        let v10_5527 = Self::__fma(
-            v10_1463,
-            v10_1370,
-            Self::__fma(
-                v10_1413,
-                v10_1482,
-                Self::__fma((-0.00071064), v10_5520, v10_1481),
-            ),
-        );
-        let v10_5529 = Self::__fma(v10_5527, v10_c51, -(v10_s51) * v10_1491);
-        let v10_5530 = Self::__fma(
-            v10_1468,
-            v10_1369,
-            Self::__fma(
-                v10_1479,
-                v10_1376,
-                Self::__fma((-0.0514), v10_5521, v10_5529 + v10_1495),
-            ),
-        );
-        let v10_5533 = Self::__fma(v10_5527, v10_s51, v10_c51 * v10_1491);
-        let v10_5534 = Self::__fma(
-            -(v10_1466),
-            v10_1369,
-            Self::__fma(v10_1479, v10_1374, -v10_5533 + v10_1500),
-        );
-        let v10_5535 = -(v10_5534);
-        let v10_5537 = Self::__fma(
-            -(v10_s43),
-            v10_5535,
-            Self::__fma(
-                -(qd[5]),
-                v10_1498,
-                Self::__fma(
-                    v10_818,
-                    v10_1472,
-                    Self::__fma(
-                        v10_5530,
-                        v10_c43,
-                        Self::__fma(
-                            0.0000043875110939419,
-                            v10_1429,
-                            Self::__fma(
-                                (-0.0177),
-                                v10_5522,
-                                0.000000795929506936549 * v10_1386,
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5539 = Self::__fma(
-            -(v10_c24),
-            v10_5537,
-            Self::__fma(
-                v10_5514,
-                v10_s24,
-                Self::__fma(
-                    0.005,
-                    v10_5526,
-                    Self::__fma(
-                        0.005,
-                        v10_5525,
-                        Self::__fma(
-                            0.0399,
-                            v10_5524,
-                            Self::__fma(0.0399, v10_5517, (-0.0000595) * v10_5476),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5542 = Self::__fma(
-            -(v10_818),
-            v10_1474,
-            Self::__fma(
-                v10_1498,
-                v10_1372,
-                Self::__fma(
-                    -(v10_5530),
-                    v10_s43,
-                    Self::__fma(
-                        -(v10_c43),
-                        v10_5535,
-                        Self::__fma(
-                            0.00000135226331844583,
-                            v10_1429,
-                            0.00000118904291699917 * v10_1386,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5543 = Self::__fma(-(v10_c26), v10_1607, -(v10_1600) * v10_s26);
-        let v10_5544 = -(0.054 * v10_1522 * v10_1520);
-        let v10_5546 = Self::__fma((-0.054), v10_1612, (-0.054) * v10_1028);
-        let v10_5547 = -(v10_5546);
-        let v10_5549 = Self::__fma(v10_5547, v10_s45, v10_c45 * v10_5544);
-        let v10_5550 = Self::__fma((-0.0384), v10_1626, v10_5549);
-        let v10_5554 = Self::__fma(-(v10_s45), v10_5544, v10_5547 * v10_c45);
-        let v10_5555 = Self::__fma(
-            (-0.0384),
-            v10_1622,
-            Self::__fma((-0.0384), v10_1611, -v10_5554),
-        );
-        let v10_5556 = -(v10_5555);
-        let v10_5558 = Self::__fma(v10_5556, v10_s53, v10_c53 * v10_5550);
-        let v10_5559 = Self::__fma(
-            -(v10_1575),
-            v10_1562,
-            Self::__fma(
-                -(v10_1544),
-                v10_1567,
-                Self::__fma(0.00044856, v10_5558, v10_1654),
-            ),
-        );
-        let v10_5562 = Self::__fma(-(v10_s53), v10_5550, v10_5556 * v10_c53);
-        let v10_5563 = Self::__fma(
-            (-0.00044856),
-            v10_1633,
-            Self::__fma((-0.00044856), v10_1610, (-0.0264) * v10_5562),
-        );
-        let v10_5564 = -(v10_5563);
-        let v10_5566 = Self::__fma((-0.00044856), v10_1640, 0.0264 * v10_5558);
-        let v10_5568 = Self::__fma(v10_5566, v10_c53, -(v10_5564) * v10_s53);
-        let v10_5569 = Self::__fma(
-            -(v10_1530),
-            v10_1595,
-            Self::__fma(
-                -(v10_1584),
-                v10_1541,
-                Self::__fma(0.0384, v10_5568, v10_1646 + v10_5559),
-            ),
-        );
-        let v10_5572 = Self::__fma(
-            v10_5566,
-            v10_s53,
-            Self::__fma(v10_5564, v10_c53, 0.0355 * v10_5554),
-        );
-        let v10_5573 = v10_s45 * v10_5572;
-        let v10_5574 = Self::__fma(0.0355, v10_5549, v10_5568);
-        let v10_5575 = v10_5574 * v10_c45;
-        let v10_5576 = Self::__fma(
-            -(v10_1605),
-            v10_1522,
-            Self::__fma(
-                -(v10_1526),
-                v10_1520,
-                Self::__fma(
-                    0.054,
-                    v10_5575,
-                    Self::__fma(
-                        (-0.054),
-                        v10_5573,
-                        Self::__fma(
-                            0.0000148386162019941,
-                            v10_1523,
-                            Self::__fma(0.0000214347646011766, v10_1521, v10_5569),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_5577 = Self::__fma((-0.054), v10_1670, (-0.054) * v10_1670);
-        let v10_5578 = Self::__fma(
-            (-0.0384),
-            v10_1680,
-            Self::__fma((-0.0384), v10_1675, v10_5577),
-        );
-        let v10_5579 = Self::__fma(
-            v10_1709,
-            v10_1696,
-            Self::__fma(
-                v10_1723,
-                v10_1699,
-                Self::__fma((-0.00044856), v10_5578, v10_1725),
-            ),
-        );
-        let v10_5581 = Self::__fma(v10_c55, v10_5579, -(v10_1721) * v10_s55);
-        let v10_5582 = Self::__fma(
-            (-0.00044856),
-            v10_1700,
-            Self::__fma(0.0264, v10_5578, (-0.00044856) * v10_1698),
-        );
-        let v10_5583 = Self::__fma(
-            v10_1109,
-            v10_1737,
-            Self::__fma(
-                v10_1674,
-                v10_1704,
-                Self::__fma((-0.0384), v10_5582, v10_1739 + v10_5581),
-            ),
-        );
-        let v10_5586 = Self::__fma(v10_1721, v10_c55, v10_s55 * v10_5579);
-        let v10_5587 = Self::__fma(
-            v10_1688,
-            v10_1704,
-            Self::__fma(-(v10_1109), v10_1702, -v10_5586 + v10_1730),
-        );
-        let v10_5588 = -(v10_5587);
-        let v10_5590 = Self::__fma(
-            v10_1665,
-            v10_1734,
-            Self::__fma(
-                -(v10_5588),
-                v10_s47,
-                Self::__fma(
-                    v10_1666,
-                    qd[13],
-                    Self::__fma(
-                        v10_c47,
-                        v10_5583,
-                        Self::__fma(
-                            (-0.054),
-                            v10_5582,
-                            Self::__fma(
-                                0.0000808728875979549,
-                                v10_1670,
-                                Self::__fma(
-                                    (-0.001917),
-                                    v10_5577,
-                                    0.0000042343545689576 * v10_1664,
+        let v10_l326 = Self::__lvfnma(v10_l324, v10_l7, Self::__lvmul(v10_l0, v10_l314));
+        let v10_l327 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(
+                        Self::__lsub(
+                            Self::__lsub(
+                                Self::__lsub(
+                                    Self::__lsub(
+                                        Self::__ladd(
+                                            Self::__ladd(Self::__ladd(v10_l123, v10_l149), v10_l175),
+                                            v10_l190,
+                                        ),
+                                        v10_l45,
+                                    ),
+                                    v10_l56,
                                 ),
+                                v10_l62,
                             ),
+                            v10_l130,
                         ),
+                        v10_l150,
                     ),
+                    v10_l153,
                 ),
+                v10_l174,
             ),
+            v10_l183,
         );
-        let v10_5594 = Self::__fma(
-            -(v10_1734),
-            v10_1663,
-            Self::__fma(
-                v10_5588,
-                v10_c47,
-                Self::__fma(
-                    v10_1747,
-                    qd[13],
-                    Self::__fma(
-                        v10_5583,
-                        v10_s47,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v10_1670,
-                            (-0.0000796647061621031) * v10_1664,
-                        ),
-                    ),
+        let v10_l328 = Self::__lsub(
+            Self::__lsub(
+                Self::__lsub(
+                    Self::__lsub(Self::__ladd(v10_l123, v10_l190), v10_l45),
+                    v10_l62,
                 ),
+                v10_l174,
             ),
-        );
-        let v10_5596 = Self::__fma(-(v10_c28), v10_5594, -(v10_5590) * v10_s28);
-        let v10_5597 = -(0.054 * v10_1665 * v10_1663);
-        let v10_5599 = Self::__fma((-0.054), v10_1760, (-0.054) * v10_1165);
-        let v10_5600 = -(v10_5599);
-        let v10_5602 = Self::__fma(v10_5600, v10_c47, -(v10_5597) * v10_s47);
-        let v10_5605 = Self::__fma(v10_c47, v10_5597, v10_5600 * v10_s47);
-        let v10_5606 = Self::__fma((-0.0384), v10_1778, v10_5605);
-        let v10_5608 = Self::__fma(
-            (-0.0384),
-            v10_1771,
-            Self::__fma((-0.0384), v10_1755, -v10_5602),
-        );
-        let v10_5609 = -(v10_5608);
-        let v10_5611 = Self::__fma(v10_c55, v10_5609, -(v10_5606) * v10_s55);
-        let v10_5612 = Self::__fma(
-            (-0.00044856),
-            v10_1783,
-            Self::__fma((-0.00044856), v10_1782, (-0.0264) * v10_5611),
-        );
-        let v10_5613 = -(v10_5612);
-        let v10_5617 = Self::__fma(v10_s55, v10_5609, v10_5606 * v10_c55);
-        let v10_5618 = Self::__fma((-0.00044856), v10_1790, 0.0264 * v10_5617);
-        let v10_5620 = Self::__fma(
-            v10_5618,
-            v10_s55,
-            Self::__fma(v10_5613, v10_c55, 0.0355 * v10_5602),
-        );
-        let v10_5621 = v10_5620 * v10_s47;
-        let v10_5622 = Self::__fma(
-            -(v10_1718),
-            v10_1696,
-            Self::__fma(
-                -(v10_1723),
-                v10_1708,
-                Self::__fma(0.00044856, v10_5617, v10_1797),
-            ),
-        );
-        let v10_5625 = Self::__fma(v10_5618, v10_c55, -(v10_5613) * v10_s55);
-        let v10_5626 = Self::__fma(
-            -(v10_1702),
-            v10_1674,
-            Self::__fma(
-                -(v10_1737),
-                v10_1688,
-                Self::__fma(0.0384, v10_5625, v10_1802 + v10_5622),
-            ),
-        );
-        let v10_5627 = Self::__fma(0.0355, v10_5605, v10_5625);
-        let v10_5628 = v10_c47 * v10_5627;
-        let v10_5629 = Self::__fma(
-            -(v10_1666),
-            v10_1663,
-            Self::__fma(
-                -(v10_1747),
-                v10_1665,
-                Self::__fma(
-                    0.054,
-                    v10_5628,
-                    Self::__fma(
-                        0.0000148386162019941,
-                        v10_1670,
-                        Self::__fma(
-                            (-0.054),
-                            v10_5621,
-                            Self::__fma(0.0000214347646011766, v10_1664, v10_5626),
-                        ),
-                    ),
-                ),
-            ),
+            v10_l183,
         );
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v10_5442,
-            v10_5475,
-            v10_5470,
-            v10_5469,
-            v10_5539,
-            v10_5542,
-            v10_5504,
-            v10_5503,
-            v10_5543,
-            v10_5576,
-            v10_5569,
-            v10_5559,
-            v10_5596,
-            v10_5629,
-            v10_5626,
-            v10_5622,
+            Self::__lane::<0>(v10_l326),
+            Self::__lane::<0>(v10_l257),
+            Self::__lane::<0>(v10_l327),
+            Self::__lane::<0>(v10_l328),
+            Self::__lane::<1>(v10_l326),
+            Self::__lane::<1>(v10_l257),
+            Self::__lane::<1>(v10_l327),
+            Self::__lane::<1>(v10_l328),
+            Self::__lane::<2>(v10_l326),
+            Self::__lane::<2>(v10_l257),
+            Self::__lane::<2>(v10_l327),
+            Self::__lane::<2>(v10_l328),
+            Self::__lane::<3>(v10_l326),
+            Self::__lane::<3>(v10_l257),
+            Self::__lane::<3>(v10_l327),
+            Self::__lane::<3>(v10_l328),
         ])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 16 × 126, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
@@ -15439,581 +14621,581 @@ impl AllegroHandRight {
             v14_c55,
             ],
         ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
-        let v14_152 = Self::__fma(0.000005669248, v14_s49, 0.0000012936 * v14_c49);
-        let v14_154 = Self::__fma(0.0000012936, v14_s49, 0.0000176458 * v14_c49);
-        let v14_156 = Self::__fma(
+        let v14_174 = Self::__fma(0.000005669248, v14_s49, 0.0000012936 * v14_c49);
+        let v14_176 = Self::__fma(0.0000012936, v14_s49, 0.0000176458 * v14_c49);
+        let v14_178 = Self::__fma(
             -(v14_s49),
-            v14_154,
+            v14_176,
             Self::__fma(
                 v14_c49,
-                v14_152,
+                v14_174,
                 Self::__fma((-0.000017224704), v14_s49, 0.00000285079817622615),
             ),
         );
-        let v14_157 = v14_s41 * v14_156;
-        let v14_160 = Self::__fma(
-            v14_152,
+        let v14_179 = v14_s41 * v14_178;
+        let v14_182 = Self::__fma(
+            v14_174,
             v14_s49,
             Self::__fma(
                 v14_c49,
-                v14_154,
+                v14_176,
                 Self::__fma(0.000034449408, v14_c49, 0.000066037292376807),
             ),
         );
-        let v14_162 = Self::__fma(v14_160, v14_c41, v14_157);
-        let v14_164 = Self::__fma((-0.0000176458), v14_s49, 0.0000012936 * v14_c49);
-        let v14_166 = Self::__fma((-0.0000012936), v14_s49, 0.000005669248 * v14_c49);
-        let v14_168 = Self::__fma(
-            v14_166,
+        let v14_184 = Self::__fma(v14_182, v14_c41, v14_179);
+        let v14_186 = Self::__fma((-0.0000176458), v14_s49, 0.0000012936 * v14_c49);
+        let v14_188 = Self::__fma((-0.0000012936), v14_s49, 0.000005669248 * v14_c49);
+        let v14_190 = Self::__fma(
+            v14_188,
             v14_c49,
-            Self::__fma(-(v14_164), v14_s49, 0.0000266287347075153),
+            Self::__fma(-(v14_186), v14_s49, 0.0000266287347075153),
         );
-        let v14_170 = v14_156 * v14_c41;
-        let v14_171 = Self::__fma(v14_s41, v14_168, v14_170);
-        let v14_173 = Self::__fma(0.00044856, v14_c49, 0.00101376);
-        let v14_175 = v14_s41 * v14_s49;
-        let v14_176 = Self::__fma(v14_173, v14_c41, (-0.00044856) * v14_175);
-        let v14_177 = Self::__fma(
+        let v14_192 = v14_178 * v14_c41;
+        let v14_193 = Self::__fma(v14_s41, v14_190, v14_192);
+        let v14_195 = Self::__fma(0.00044856, v14_c49, 0.00101376);
+        let v14_197 = v14_s41 * v14_s49;
+        let v14_198 = Self::__fma(v14_195, v14_c41, (-0.00044856) * v14_197);
+        let v14_199 = Self::__fma(
             v14_s41,
-            v14_171,
+            v14_193,
             Self::__fma(
-                v14_162,
+                v14_184,
                 v14_c41,
-                Self::__fma(0.108, v14_176, 0.0002613732875979549),
+                Self::__fma(0.108, v14_198, 0.0002613732875979549),
             ),
         );
-        let v14_182 = v14_s49 * v14_c41;
-        let v14_183 = Self::__fma(v14_s41, v14_173, 0.00044856 * v14_182);
-        let v14_184 = Self::__fma(
-            v14_171,
+        let v14_204 = v14_s49 * v14_c41;
+        let v14_205 = Self::__fma(v14_s41, v14_195, 0.00044856 * v14_204);
+        let v14_206 = Self::__fma(
+            v14_193,
             v14_c41,
             Self::__fma(
                 -(v14_s41),
-                v14_162,
-                Self::__fma((-0.054), v14_183, 0.0000042343545689576),
+                v14_184,
+                Self::__fma((-0.054), v14_205, 0.0000042343545689576),
             ),
         );
-        let v14_186 = Self::__fma(v14_184, v14_c22, -(v14_s22) * v14_177);
-        let v14_189 = Self::__fma(v14_168, v14_c41, -v14_157);
-        let v14_192 = Self::__fma(-(v14_s41), v14_160, v14_170);
-        let v14_194 = Self::__fma(
+        let v14_208 = Self::__fma(v14_206, v14_c22, -(v14_s22) * v14_199);
+        let v14_211 = Self::__fma(v14_190, v14_c41, -v14_179);
+        let v14_214 = Self::__fma(-(v14_s41), v14_182, v14_192);
+        let v14_216 = Self::__fma(
             -(v14_s41),
-            v14_192,
-            Self::__fma(v14_189, v14_c41, 0.0000796647061621031),
+            v14_214,
+            Self::__fma(v14_211, v14_c41, 0.0000796647061621031),
         );
-        let v14_197 = Self::__fma(-(v14_184), v14_s22, v14_c22 * v14_194);
-        let v14_199 = Self::__fma(
-            v14_197,
+        let v14_219 = Self::__fma(-(v14_206), v14_s22, v14_c22 * v14_216);
+        let v14_221 = Self::__fma(
+            v14_219,
             v14_c22,
-            Self::__fma(-(v14_186), v14_s22, 0.00000101666658333),
+            Self::__fma(-(v14_208), v14_s22, 0.00000101666658333),
         );
-        let v14_200 = Self::__fma(
+        let v14_222 = Self::__fma(
             (-0.000001255968),
             v14_s49,
             Self::__fma(0.0000017622, v14_c49, 0.00000793657186922407),
         );
-        let v14_201 = v14_200 * v14_c41;
-        let v14_202 = Self::__fma(
+        let v14_223 = v14_222 * v14_c41;
+        let v14_224 = Self::__fma(
             0.0000017622,
             v14_s49,
             Self::__fma(0.000001255968, v14_c49, 0.0000054115225794551),
         );
-        let v14_203 = v14_s41 * v14_202;
-        let v14_204 = v14_201 - v14_203 + 0.0000214347646011766;
-        let v14_206 = v14_202 * v14_c41;
-        let v14_207 = v14_s41 * v14_200;
-        let v14_208 = v14_206 + v14_207 + 0.0000148386162019941;
-        let v14_210 = Self::__fma(v14_208, v14_s22, -(v14_204) * v14_c22);
-        let v14_212 = -v14_201 + v14_203;
-        let v14_214 = v14_206 + v14_207;
-        let v14_216 = Self::__fma(v14_214, v14_s22, v14_212 * v14_c22);
-        let v14_218 = Self::__fma(0.0000017622, v14_s49, 0.000001255968 * v14_c49);
-        let v14_220 = Self::__fma(0.000001255968, v14_s49, (-0.0000017622) * v14_c49);
-        let v14_222 = Self::__fma(v14_220, v14_c41, v14_s41 * v14_218);
-        let v14_226 = Self::__fma(v14_218, v14_c41, -(v14_s41) * v14_220);
-        let v14_228 = Self::__fma(v14_226, v14_s22, v14_222 * v14_c22);
-        let v14_230 = Self::__fma(
+        let v14_225 = v14_s41 * v14_224;
+        let v14_226 = v14_223 - v14_225 + 0.0000214347646011766;
+        let v14_228 = v14_224 * v14_c41;
+        let v14_229 = v14_s41 * v14_222;
+        let v14_230 = v14_228 + v14_229 + 0.0000148386162019941;
+        let v14_232 = Self::__fma(v14_230, v14_s22, -(v14_226) * v14_c22);
+        let v14_234 = -v14_223 + v14_225;
+        let v14_236 = v14_228 + v14_229;
+        let v14_238 = Self::__fma(v14_236, v14_s22, v14_234 * v14_c22);
+        let v14_240 = Self::__fma(0.0000017622, v14_s49, 0.000001255968 * v14_c49);
+        let v14_242 = Self::__fma(0.000001255968, v14_s49, (-0.0000017622) * v14_c49);
+        let v14_244 = Self::__fma(v14_242, v14_c41, v14_s41 * v14_240);
+        let v14_248 = Self::__fma(v14_240, v14_c41, -(v14_s41) * v14_242);
+        let v14_250 = Self::__fma(v14_248, v14_s22, v14_244 * v14_c22);
+        let v14_252 = Self::__fma(
             0.108,
-            v14_176,
+            v14_198,
             Self::__fma(0.000034449408, v14_c49, 0.0002795643264997944),
         );
-        let v14_231 = Self::__fma(
+        let v14_253 = Self::__fma(
             0.054,
-            v14_176,
+            v14_198,
             Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206),
         );
-        let v14_232 = v14_c49 * v14_c41;
-        let v14_233 = Self::__fma(0.00044856, v14_232, (-0.00044856) * v14_175);
-        let v14_234 = Self::__fma(
+        let v14_254 = v14_c49 * v14_c41;
+        let v14_255 = Self::__fma(0.00044856, v14_254, (-0.00044856) * v14_197);
+        let v14_256 = Self::__fma(
             0.000017224704,
             v14_c49,
-            Self::__fma(0.054, v14_233, 0.000016593864),
+            Self::__fma(0.054, v14_255, 0.000016593864),
         );
-        let v14_235 = Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206);
-        let v14_236 = Self::__fma(0.000017224704, v14_c49, 0.000016593864);
-        let v14_238 = Self::__fma(0.00071064, v14_c51, 0.00285784);
-        let v14_239 = v14_c43 * v14_238;
-        let v14_240 = v14_s51 * v14_s43;
-        let v14_241 = Self::__fma((-0.00071064), v14_240, v14_239 + 0.00165672);
-        let v14_242 = Self::__fma((-0.00071064), v14_240, v14_239);
-        let v14_243 = Self::__fma(
+        let v14_257 = Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206);
+        let v14_258 = Self::__fma(0.000017224704, v14_c49, 0.000016593864);
+        let v14_260 = Self::__fma(0.00071064, v14_c51, 0.00285784);
+        let v14_261 = v14_c43 * v14_260;
+        let v14_262 = v14_s51 * v14_s43;
+        let v14_263 = Self::__fma((-0.00071064), v14_262, v14_261 + 0.00165672);
+        let v14_264 = Self::__fma((-0.00071064), v14_262, v14_261);
+        let v14_265 = Self::__fma(
             0.000073053792,
             v14_c51,
-            Self::__fma(0.0354, v14_242, 0.00024325446936888988),
+            Self::__fma(0.0354, v14_264, 0.00024325446936888988),
         );
-        let v14_245 = Self::__fma(
+        let v14_267 = Self::__fma(
             0.000008042076,
             v14_c51,
             Self::__fma(0.000011283525, v14_s51, 0.00000818299639785789),
         );
-        let v14_246 = v14_245 * v14_c43;
-        let v14_247 = Self::__fma(
+        let v14_268 = v14_267 * v14_c43;
+        let v14_269 = Self::__fma(
             0.000011283525,
             v14_c51,
             Self::__fma((-0.000008042076), v14_s51, 0.000011844769255572),
         );
-        let v14_248 = v14_247 * v14_s43;
-        let v14_249 = v14_246 + v14_248 + 0.000000795929506936549;
-        let v14_251 = Self::__fma(v14_c24, v14_249, -(v14_243) * v14_s24);
-        let v14_254 = v14_s51 * v14_c43;
-        let v14_255 = Self::__fma(v14_s43, v14_238, 0.00071064 * v14_254);
-        let v14_256 = v14_255 * v14_s24;
-        let v14_258 = Self::__fma(0.0000052283, v14_c51, 0.0000338903173333 * v14_s51);
-        let v14_260 = Self::__fma(0.0000639503893333, v14_c51, 0.0000052283 * v14_s51);
-        let v14_262 = Self::__fma(
-            -(v14_260),
+        let v14_270 = v14_269 * v14_s43;
+        let v14_271 = v14_268 + v14_270 + 0.000000795929506936549;
+        let v14_273 = Self::__fma(v14_c24, v14_271, -(v14_265) * v14_s24);
+        let v14_276 = v14_s51 * v14_c43;
+        let v14_277 = Self::__fma(v14_s43, v14_260, 0.00071064 * v14_276);
+        let v14_278 = v14_277 * v14_s24;
+        let v14_280 = Self::__fma(0.0000052283, v14_c51, 0.0000338903173333 * v14_s51);
+        let v14_282 = Self::__fma(0.0000639503893333, v14_c51, 0.0000052283 * v14_s51);
+        let v14_284 = Self::__fma(
+            -(v14_282),
             v14_s51,
             Self::__fma(
                 v14_c51,
-                v14_258,
+                v14_280,
                 Self::__fma((-0.000036526896), v14_s51, 0.00000255404234759754),
             ),
         );
-        let v14_263 = v14_262 * v14_c43;
-        let v14_264 = Self::__fma(
+        let v14_285 = v14_284 * v14_c43;
+        let v14_286 = Self::__fma(
             0.0000052283,
             v14_c51,
             (-0.0000639503893333) * v14_s51,
         );
-        let v14_266 = Self::__fma(
+        let v14_288 = Self::__fma(
             0.0000338903173333,
             v14_c51,
             (-0.0000052283) * v14_s51,
         );
-        let v14_268 = Self::__fma(
-            v14_266,
+        let v14_290 = Self::__fma(
+            v14_288,
             v14_c51,
-            Self::__fma(-(v14_s51), v14_264, 0.0000431323573125218),
+            Self::__fma(-(v14_s51), v14_286, 0.0000431323573125218),
         );
-        let v14_270 = Self::__fma(v14_268, v14_s43, v14_263);
-        let v14_272 = v14_262 * v14_s43;
-        let v14_275 = Self::__fma(
-            v14_260,
+        let v14_292 = Self::__fma(v14_290, v14_s43, v14_285);
+        let v14_294 = v14_284 * v14_s43;
+        let v14_297 = Self::__fma(
+            v14_282,
             v14_c51,
             Self::__fma(
                 v14_s51,
-                v14_258,
+                v14_280,
                 Self::__fma(0.000073053792, v14_c51, 0.000190704793294825),
             ),
         );
-        let v14_277 = Self::__fma(v14_275, v14_c43, v14_272);
-        let v14_279 = Self::__fma(
-            v14_277,
+        let v14_299 = Self::__fma(v14_297, v14_c43, v14_294);
+        let v14_301 = Self::__fma(
+            v14_299,
             v14_c43,
             Self::__fma(
-                v14_270,
+                v14_292,
                 v14_s43,
-                Self::__fma(0.0354, v14_242, 0.0000337114550939419),
+                Self::__fma(0.0354, v14_264, 0.0000337114550939419),
             ),
         );
-        let v14_281 = Self::__fma(v14_279, v14_c24, -(v14_s24) * v14_249);
-        let v14_283 = Self::__fma(
+        let v14_303 = Self::__fma(v14_301, v14_c24, -(v14_s24) * v14_271);
+        let v14_305 = Self::__fma(
             v14_c24,
-            v14_281,
+            v14_303,
             Self::__fma(
-                -(v14_251),
+                -(v14_273),
                 v14_s24,
                 Self::__fma(
                     0.01,
-                    v14_256,
-                    Self::__fma(0.0798, v14_241, 0.0001902677488544998),
+                    v14_278,
+                    Self::__fma(0.0798, v14_263, 0.0001902677488544998),
                 ),
             ),
         );
-        let v14_286 = Self::__fma(
-            v14_270,
+        let v14_308 = Self::__fma(
+            v14_292,
             v14_c43,
             Self::__fma(
-                -(v14_277),
+                -(v14_299),
                 v14_s43,
-                Self::__fma((-0.0177), v14_255, 0.00000135226331844583),
+                Self::__fma((-0.0177), v14_277, 0.00000135226331844583),
             ),
         );
-        let v14_288 = v14_247 * v14_c43;
-        let v14_289 = v14_s43 * v14_245;
-        let v14_290 = v14_288 - v14_289 + 0.00000118904291699917;
-        let v14_292 = v14_c24 * v14_255;
-        let v14_293 = Self::__fma(
-            -(v14_290),
+        let v14_310 = v14_269 * v14_c43;
+        let v14_311 = v14_s43 * v14_267;
+        let v14_312 = v14_310 - v14_311 + 0.00000118904291699917;
+        let v14_314 = v14_c24 * v14_277;
+        let v14_315 = Self::__fma(
+            -(v14_312),
             v14_s24,
-            Self::__fma(v14_286, v14_c24, (-0.0399) * v14_292),
+            Self::__fma(v14_308, v14_c24, (-0.0399) * v14_314),
         );
-        let v14_295 = v14_242 * v14_s24;
-        let v14_296 = Self::__fma(
+        let v14_317 = v14_264 * v14_s24;
+        let v14_318 = Self::__fma(
             0.000073053792,
             v14_c51,
-            Self::__fma(0.0177, v14_242, 0.0002092762955259103),
+            Self::__fma(0.0177, v14_264, 0.0002092762955259103),
         );
-        let v14_298 = v14_246 + v14_248;
-        let v14_300 = Self::__fma(
-            v14_298,
+        let v14_320 = v14_268 + v14_270;
+        let v14_322 = Self::__fma(
+            v14_320,
             v14_c24,
             Self::__fma(
-                -(v14_296),
+                -(v14_318),
                 v14_s24,
-                Self::__fma((-0.005), v14_255, (-0.0399) * v14_295),
+                Self::__fma((-0.005), v14_277, (-0.0399) * v14_317),
             ),
         );
-        let v14_302 = v14_c51 * v14_c43;
-        let v14_303 = Self::__fma((-0.00071064), v14_240, 0.00071064 * v14_302);
-        let v14_304 = Self::__fma(
+        let v14_324 = v14_c51 * v14_c43;
+        let v14_325 = Self::__fma((-0.00071064), v14_262, 0.00071064 * v14_324);
+        let v14_326 = Self::__fma(
             0.0177,
-            v14_303,
+            v14_325,
             Self::__fma(0.000036526896, v14_c51, 0.0000457773746667),
         );
-        let v14_306 = v14_c51 * v14_s43;
-        let v14_307 = Self::__fma(0.00071064, v14_306, 0.00071064 * v14_254);
-        let v14_308 = v14_303 * v14_s24;
-        let v14_309 = Self::__fma((-0.000011283525), v14_c51, 0.000008042076 * v14_s51);
-        let v14_311 = Self::__fma(0.000008042076, v14_c51, 0.000011283525 * v14_s51);
-        let v14_313 = Self::__fma(v14_c43, v14_311, -(v14_309) * v14_s43);
-        let v14_315 = Self::__fma(
-            v14_313,
+        let v14_328 = v14_c51 * v14_s43;
+        let v14_329 = Self::__fma(0.00071064, v14_328, 0.00071064 * v14_276);
+        let v14_330 = v14_325 * v14_s24;
+        let v14_331 = Self::__fma((-0.000011283525), v14_c51, 0.000008042076 * v14_s51);
+        let v14_333 = Self::__fma(0.000008042076, v14_c51, 0.000011283525 * v14_s51);
+        let v14_335 = Self::__fma(v14_c43, v14_333, -(v14_331) * v14_s43);
+        let v14_337 = Self::__fma(
+            v14_335,
             v14_c24,
             Self::__fma(
-                -(v14_304),
+                -(v14_326),
                 v14_s24,
-                Self::__fma((-0.0399), v14_308, (-0.005) * v14_307),
+                Self::__fma((-0.0399), v14_330, (-0.005) * v14_329),
             ),
         );
-        let v14_318 = Self::__fma(-(v14_275), v14_s43, v14_263);
-        let v14_321 = Self::__fma(v14_268, v14_c43, -v14_272);
-        let v14_323 = Self::__fma(
-            v14_321,
+        let v14_340 = Self::__fma(-(v14_297), v14_s43, v14_285);
+        let v14_343 = Self::__fma(v14_290, v14_c43, -v14_294);
+        let v14_345 = Self::__fma(
+            v14_343,
             v14_c43,
-            Self::__fma(-(v14_318), v14_s43, 0.00000434097290977866),
+            Self::__fma(-(v14_340), v14_s43, 0.00000434097290977866),
         );
-        let v14_324 = -v14_288 + v14_289;
-        let v14_328 = Self::__fma(v14_309, v14_c43, v14_s43 * v14_311);
-        let v14_330 = Self::__fma(0.000073053792, v14_c51, 0.0002092762955259103);
-        let v14_331 = Self::__fma(0.000036526896, v14_c51, 0.0000457773746667);
-        let v14_333 = v14_s45 * v14_s53;
-        let v14_334 = Self::__fma(0.00044856, v14_c53, 0.00101376);
-        let v14_336 = Self::__fma(v14_334, v14_c45, (-0.00044856) * v14_333);
-        let v14_337 = Self::__fma(0.0000012936, v14_c53, 0.000005669248 * v14_s53);
-        let v14_339 = Self::__fma(0.0000176458, v14_c53, 0.0000012936 * v14_s53);
-        let v14_341 = Self::__fma(
-            v14_339,
+        let v14_346 = -v14_310 + v14_311;
+        let v14_350 = Self::__fma(v14_331, v14_c43, v14_s43 * v14_333);
+        let v14_352 = Self::__fma(0.000073053792, v14_c51, 0.0002092762955259103);
+        let v14_353 = Self::__fma(0.000036526896, v14_c51, 0.0000457773746667);
+        let v14_355 = v14_s45 * v14_s53;
+        let v14_356 = Self::__fma(0.00044856, v14_c53, 0.00101376);
+        let v14_358 = Self::__fma(v14_356, v14_c45, (-0.00044856) * v14_355);
+        let v14_359 = Self::__fma(0.0000012936, v14_c53, 0.000005669248 * v14_s53);
+        let v14_361 = Self::__fma(0.0000176458, v14_c53, 0.0000012936 * v14_s53);
+        let v14_363 = Self::__fma(
+            v14_361,
             v14_c53,
             Self::__fma(
-                v14_337,
+                v14_359,
                 v14_s53,
                 Self::__fma(0.000034449408, v14_c53, 0.000066037292376807),
             ),
         );
-        let v14_345 = Self::__fma(
-            v14_337,
+        let v14_367 = Self::__fma(
+            v14_359,
             v14_c53,
             Self::__fma(
-                -(v14_339),
+                -(v14_361),
                 v14_s53,
                 Self::__fma((-0.000017224704), v14_s53, 0.00000285079817622615),
             ),
         );
-        let v14_346 = v14_s45 * v14_345;
-        let v14_347 = Self::__fma(v14_341, v14_c45, v14_346);
-        let v14_349 = v14_c45 * v14_345;
-        let v14_350 = Self::__fma(0.0000012936, v14_c53, (-0.0000176458) * v14_s53);
-        let v14_352 = Self::__fma(0.000005669248, v14_c53, (-0.0000012936) * v14_s53);
-        let v14_354 = Self::__fma(
-            v14_352,
+        let v14_368 = v14_s45 * v14_367;
+        let v14_369 = Self::__fma(v14_363, v14_c45, v14_368);
+        let v14_371 = v14_c45 * v14_367;
+        let v14_372 = Self::__fma(0.0000012936, v14_c53, (-0.0000176458) * v14_s53);
+        let v14_374 = Self::__fma(0.000005669248, v14_c53, (-0.0000012936) * v14_s53);
+        let v14_376 = Self::__fma(
+            v14_374,
             v14_c53,
-            Self::__fma(-(v14_350), v14_s53, 0.0000266287347075153),
+            Self::__fma(-(v14_372), v14_s53, 0.0000266287347075153),
         );
-        let v14_356 = Self::__fma(v14_354, v14_s45, v14_349);
-        let v14_358 = Self::__fma(
-            v14_356,
+        let v14_378 = Self::__fma(v14_376, v14_s45, v14_371);
+        let v14_380 = Self::__fma(
+            v14_378,
             v14_s45,
             Self::__fma(
                 v14_c45,
-                v14_347,
-                Self::__fma(0.108, v14_336, 0.0002613732875979549),
+                v14_369,
+                Self::__fma(0.108, v14_358, 0.0002613732875979549),
             ),
         );
-        let v14_362 = v14_c45 * v14_s53;
-        let v14_363 = Self::__fma(v14_334, v14_s45, 0.00044856 * v14_362);
-        let v14_365 = Self::__fma(
-            v14_356,
+        let v14_384 = v14_c45 * v14_s53;
+        let v14_385 = Self::__fma(v14_356, v14_s45, 0.00044856 * v14_384);
+        let v14_387 = Self::__fma(
+            v14_378,
             v14_c45,
             Self::__fma(
                 -(v14_s45),
-                v14_347,
-                Self::__fma((-0.054), v14_363, 0.0000042343545689576),
+                v14_369,
+                Self::__fma((-0.054), v14_385, 0.0000042343545689576),
             ),
         );
-        let v14_367 = Self::__fma(v14_c26, v14_365, -(v14_s26) * v14_358);
-        let v14_370 = Self::__fma(-(v14_341), v14_s45, v14_349);
-        let v14_373 = Self::__fma(v14_354, v14_c45, -v14_346);
-        let v14_375 = Self::__fma(
-            v14_373,
+        let v14_389 = Self::__fma(v14_c26, v14_387, -(v14_s26) * v14_380);
+        let v14_392 = Self::__fma(-(v14_363), v14_s45, v14_371);
+        let v14_395 = Self::__fma(v14_376, v14_c45, -v14_368);
+        let v14_397 = Self::__fma(
+            v14_395,
             v14_c45,
-            Self::__fma(-(v14_370), v14_s45, 0.0000796647061621031),
+            Self::__fma(-(v14_392), v14_s45, 0.0000796647061621031),
         );
-        let v14_378 = Self::__fma(-(v14_s26), v14_365, v14_c26 * v14_375);
-        let v14_380 = Self::__fma(
-            v14_378,
+        let v14_400 = Self::__fma(-(v14_s26), v14_387, v14_c26 * v14_397);
+        let v14_402 = Self::__fma(
+            v14_400,
             v14_c26,
-            Self::__fma(-(v14_367), v14_s26, 0.00000101666658333),
+            Self::__fma(-(v14_389), v14_s26, 0.00000101666658333),
         );
-        let v14_381 = Self::__fma(
+        let v14_403 = Self::__fma(
             0.000001255968,
             v14_c53,
             Self::__fma(0.0000017622, v14_s53, 0.0000054115225794551),
         );
-        let v14_382 = v14_381 * v14_c45;
-        let v14_383 = Self::__fma(
+        let v14_404 = v14_403 * v14_c45;
+        let v14_405 = Self::__fma(
             0.0000017622,
             v14_c53,
             Self::__fma((-0.000001255968), v14_s53, 0.00000793657186922407),
         );
-        let v14_384 = v14_383 * v14_s45;
-        let v14_385 = v14_382 + v14_384 + 0.0000148386162019941;
-        let v14_387 = v14_381 * v14_s45;
-        let v14_388 = v14_383 * v14_c45;
-        let v14_389 = -v14_387 + v14_388 + 0.0000214347646011766;
-        let v14_391 = Self::__fma(-(v14_389), v14_c26, v14_s26 * v14_385);
-        let v14_393 = v14_382 + v14_384;
-        let v14_395 = v14_387 - v14_388;
-        let v14_397 = Self::__fma(v14_395, v14_c26, v14_393 * v14_s26);
-        let v14_399 = Self::__fma((-0.0000017622), v14_c53, 0.000001255968 * v14_s53);
-        let v14_401 = Self::__fma(0.000001255968, v14_c53, 0.0000017622 * v14_s53);
-        let v14_403 = Self::__fma(v14_c45, v14_401, -(v14_399) * v14_s45);
-        let v14_407 = Self::__fma(v14_399, v14_c45, v14_s45 * v14_401);
-        let v14_409 = Self::__fma(v14_407, v14_c26, v14_403 * v14_s26);
-        let v14_411 = Self::__fma(
+        let v14_406 = v14_405 * v14_s45;
+        let v14_407 = v14_404 + v14_406 + 0.0000148386162019941;
+        let v14_409 = v14_403 * v14_s45;
+        let v14_410 = v14_405 * v14_c45;
+        let v14_411 = -v14_409 + v14_410 + 0.0000214347646011766;
+        let v14_413 = Self::__fma(-(v14_411), v14_c26, v14_s26 * v14_407);
+        let v14_415 = v14_404 + v14_406;
+        let v14_417 = v14_409 - v14_410;
+        let v14_419 = Self::__fma(v14_417, v14_c26, v14_415 * v14_s26);
+        let v14_421 = Self::__fma((-0.0000017622), v14_c53, 0.000001255968 * v14_s53);
+        let v14_423 = Self::__fma(0.000001255968, v14_c53, 0.0000017622 * v14_s53);
+        let v14_425 = Self::__fma(v14_c45, v14_423, -(v14_421) * v14_s45);
+        let v14_429 = Self::__fma(v14_421, v14_c45, v14_s45 * v14_423);
+        let v14_431 = Self::__fma(v14_429, v14_c26, v14_425 * v14_s26);
+        let v14_433 = Self::__fma(
             0.000034449408,
             v14_c53,
-            Self::__fma(0.108, v14_336, 0.0002795643264997944),
+            Self::__fma(0.108, v14_358, 0.0002795643264997944),
         );
-        let v14_412 = Self::__fma(
+        let v14_434 = Self::__fma(
             0.000034449408,
             v14_c53,
-            Self::__fma(0.054, v14_336, 0.0000704938774427206),
+            Self::__fma(0.054, v14_358, 0.0000704938774427206),
         );
-        let v14_413 = v14_c45 * v14_c53;
-        let v14_414 = Self::__fma(0.00044856, v14_413, (-0.00044856) * v14_333);
-        let v14_415 = Self::__fma(
+        let v14_435 = v14_c45 * v14_c53;
+        let v14_436 = Self::__fma(0.00044856, v14_435, (-0.00044856) * v14_355);
+        let v14_437 = Self::__fma(
             0.000017224704,
             v14_c53,
-            Self::__fma(0.054, v14_414, 0.000016593864),
+            Self::__fma(0.054, v14_436, 0.000016593864),
         );
-        let v14_416 = Self::__fma(0.000034449408, v14_c53, 0.0000704938774427206);
-        let v14_417 = Self::__fma(0.000017224704, v14_c53, 0.000016593864);
-        let v14_418 = Self::__fma(0.00044856, v14_c55, 0.00101376);
-        let v14_420 = v14_s55 * v14_c47;
-        let v14_421 = Self::__fma(v14_418, v14_s47, 0.00044856 * v14_420);
-        let v14_422 = Self::__fma(0.0000012936, v14_s55, 0.0000176458 * v14_c55);
-        let v14_424 = Self::__fma(0.000005669248, v14_s55, 0.0000012936 * v14_c55);
-        let v14_426 = Self::__fma(
-            v14_424,
+        let v14_438 = Self::__fma(0.000034449408, v14_c53, 0.0000704938774427206);
+        let v14_439 = Self::__fma(0.000017224704, v14_c53, 0.000016593864);
+        let v14_440 = Self::__fma(0.00044856, v14_c55, 0.00101376);
+        let v14_442 = v14_s55 * v14_c47;
+        let v14_443 = Self::__fma(v14_440, v14_s47, 0.00044856 * v14_442);
+        let v14_444 = Self::__fma(0.0000012936, v14_s55, 0.0000176458 * v14_c55);
+        let v14_446 = Self::__fma(0.000005669248, v14_s55, 0.0000012936 * v14_c55);
+        let v14_448 = Self::__fma(
+            v14_446,
             v14_c55,
             Self::__fma(
-                -(v14_422),
+                -(v14_444),
                 v14_s55,
                 Self::__fma((-0.000017224704), v14_s55, 0.00000285079817622615),
             ),
         );
-        let v14_427 = v14_426 * v14_s47;
-        let v14_430 = Self::__fma(
-            v14_422,
+        let v14_449 = v14_448 * v14_s47;
+        let v14_452 = Self::__fma(
+            v14_444,
             v14_c55,
             Self::__fma(
-                v14_424,
+                v14_446,
                 v14_s55,
                 Self::__fma(0.000034449408, v14_c55, 0.000066037292376807),
             ),
         );
-        let v14_432 = Self::__fma(v14_430, v14_c47, v14_427);
-        let v14_434 = Self::__fma((-0.0000012936), v14_s55, 0.000005669248 * v14_c55);
-        let v14_436 = Self::__fma((-0.0000176458), v14_s55, 0.0000012936 * v14_c55);
-        let v14_438 = Self::__fma(
+        let v14_454 = Self::__fma(v14_452, v14_c47, v14_449);
+        let v14_456 = Self::__fma((-0.0000012936), v14_s55, 0.000005669248 * v14_c55);
+        let v14_458 = Self::__fma((-0.0000176458), v14_s55, 0.0000012936 * v14_c55);
+        let v14_460 = Self::__fma(
             -(v14_s55),
-            v14_436,
-            Self::__fma(v14_434, v14_c55, 0.0000266287347075153),
+            v14_458,
+            Self::__fma(v14_456, v14_c55, 0.0000266287347075153),
         );
-        let v14_440 = v14_426 * v14_c47;
-        let v14_441 = Self::__fma(v14_438, v14_s47, v14_440);
-        let v14_443 = Self::__fma(
-            v14_441,
+        let v14_462 = v14_448 * v14_c47;
+        let v14_463 = Self::__fma(v14_460, v14_s47, v14_462);
+        let v14_465 = Self::__fma(
+            v14_463,
             v14_c47,
             Self::__fma(
-                -(v14_432),
+                -(v14_454),
                 v14_s47,
-                Self::__fma((-0.054), v14_421, 0.0000042343545689576),
+                Self::__fma((-0.054), v14_443, 0.0000042343545689576),
             ),
         );
-        let v14_446 = v14_s55 * v14_s47;
-        let v14_448 = Self::__fma(v14_418, v14_c47, (-0.00044856) * v14_446);
-        let v14_450 = Self::__fma(
-            v14_441,
+        let v14_468 = v14_s55 * v14_s47;
+        let v14_470 = Self::__fma(v14_440, v14_c47, (-0.00044856) * v14_468);
+        let v14_472 = Self::__fma(
+            v14_463,
             v14_s47,
             Self::__fma(
                 v14_c47,
-                v14_432,
-                Self::__fma(0.108, v14_448, 0.0002613732875979549),
+                v14_454,
+                Self::__fma(0.108, v14_470, 0.0002613732875979549),
             ),
         );
-        let v14_452 = Self::__fma(-(v14_450), v14_s28, v14_443 * v14_c28);
-        let v14_456 = Self::__fma(-(v14_430), v14_s47, v14_440);
-        let v14_459 = Self::__fma(v14_438, v14_c47, -v14_427);
-        let v14_461 = Self::__fma(
-            v14_459,
+        let v14_474 = Self::__fma(-(v14_472), v14_s28, v14_465 * v14_c28);
+        let v14_478 = Self::__fma(-(v14_452), v14_s47, v14_462);
+        let v14_481 = Self::__fma(v14_460, v14_c47, -v14_449);
+        let v14_483 = Self::__fma(
+            v14_481,
             v14_c47,
-            Self::__fma(-(v14_456), v14_s47, 0.0000796647061621031),
+            Self::__fma(-(v14_478), v14_s47, 0.0000796647061621031),
         );
-        let v14_463 = Self::__fma(v14_461, v14_c28, -(v14_443) * v14_s28);
-        let v14_465 = Self::__fma(
-            v14_463,
+        let v14_485 = Self::__fma(v14_483, v14_c28, -(v14_465) * v14_s28);
+        let v14_487 = Self::__fma(
+            v14_485,
             v14_c28,
-            Self::__fma(-(v14_452), v14_s28, 0.00000101666658333),
+            Self::__fma(-(v14_474), v14_s28, 0.00000101666658333),
         );
-        let v14_466 = Self::__fma(
+        let v14_488 = Self::__fma(
             0.0000017622,
             v14_s55,
             Self::__fma(0.000001255968, v14_c55, 0.0000054115225794551),
         );
-        let v14_467 = v14_466 * v14_c47;
-        let v14_468 = Self::__fma(
+        let v14_489 = v14_488 * v14_c47;
+        let v14_490 = Self::__fma(
             (-0.000001255968),
             v14_s55,
             Self::__fma(0.0000017622, v14_c55, 0.00000793657186922407),
         );
-        let v14_469 = v14_468 * v14_s47;
-        let v14_470 = v14_467 + v14_469 + 0.0000148386162019941;
-        let v14_472 = v14_466 * v14_s47;
-        let v14_473 = v14_468 * v14_c47;
-        let v14_474 = -v14_472 + v14_473 + 0.0000214347646011766;
-        let v14_476 = Self::__fma(-(v14_474), v14_c28, v14_470 * v14_s28);
-        let v14_478 = v14_467 + v14_469;
-        let v14_480 = v14_472 - v14_473;
-        let v14_482 = Self::__fma(v14_480, v14_c28, v14_478 * v14_s28);
-        let v14_484 = Self::__fma(0.000001255968, v14_s55, (-0.0000017622) * v14_c55);
-        let v14_486 = Self::__fma(0.0000017622, v14_s55, 0.000001255968 * v14_c55);
-        let v14_488 = Self::__fma(v14_486, v14_c47, -(v14_484) * v14_s47);
-        let v14_492 = Self::__fma(v14_484, v14_c47, v14_486 * v14_s47);
-        let v14_494 = Self::__fma(v14_492, v14_c28, v14_s28 * v14_488);
-        let v14_496 = Self::__fma(
+        let v14_491 = v14_490 * v14_s47;
+        let v14_492 = v14_489 + v14_491 + 0.0000148386162019941;
+        let v14_494 = v14_488 * v14_s47;
+        let v14_495 = v14_490 * v14_c47;
+        let v14_496 = -v14_494 + v14_495 + 0.0000214347646011766;
+        let v14_498 = Self::__fma(-(v14_496), v14_c28, v14_492 * v14_s28);
+        let v14_500 = v14_489 + v14_491;
+        let v14_502 = v14_494 - v14_495;
+        let v14_504 = Self::__fma(v14_502, v14_c28, v14_500 * v14_s28);
+        let v14_506 = Self::__fma(0.000001255968, v14_s55, (-0.0000017622) * v14_c55);
+        let v14_508 = Self::__fma(0.0000017622, v14_s55, 0.000001255968 * v14_c55);
+        let v14_510 = Self::__fma(v14_508, v14_c47, -(v14_506) * v14_s47);
+        let v14_514 = Self::__fma(v14_506, v14_c47, v14_508 * v14_s47);
+        let v14_516 = Self::__fma(v14_514, v14_c28, v14_s28 * v14_510);
+        let v14_518 = Self::__fma(
             0.108,
-            v14_448,
+            v14_470,
             Self::__fma(0.000034449408, v14_c55, 0.0002795643264997944),
         );
-        let v14_497 = Self::__fma(
+        let v14_519 = Self::__fma(
             0.054,
-            v14_448,
+            v14_470,
             Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206),
         );
-        let v14_498 = v14_c55 * v14_c47;
-        let v14_499 = Self::__fma(0.00044856, v14_498, (-0.00044856) * v14_446);
-        let v14_500 = Self::__fma(
+        let v14_520 = v14_c55 * v14_c47;
+        let v14_521 = Self::__fma(0.00044856, v14_520, (-0.00044856) * v14_468);
+        let v14_522 = Self::__fma(
             0.000017224704,
             v14_c55,
-            Self::__fma(0.054, v14_499, 0.000016593864),
+            Self::__fma(0.054, v14_521, 0.000016593864),
         );
-        let v14_501 = Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206);
-        let v14_502 = Self::__fma(0.000017224704, v14_c55, 0.000016593864);
-        let v14_16546 = qd[2] * qd[2] * v14_235;
-        let v14_16547 = v14_496 * qd[13] * qd[13];
-        let v14_16557 = qd[7] * qd[7];
-        let v14_16559 = qd[0] * qd[0] * v14_199;
-        let v14_16560 = qd[8] * qd[8] * v14_380;
-        let v14_16566 = v14_411 * qd[9] * qd[9];
-        let v14_16567 = qd[1] * qd[1] * v14_230;
-        let v14_16568 = qd[12] * qd[12] * v14_465;
-        let v14_16569 = qd[6] * qd[6] * v14_330;
-        let v14_16571 = qd[5] * qd[5] * v14_323;
-        let v14_16573 = qd[4] * qd[4] * v14_283;
-        let v14_16578 = qd[11] * qd[11];
-        let v14_16579 = qd[14] * qd[14] * v14_501;
-        let v14_16580 = qd[3] * qd[3];
-        let v14_16582 = qd[15] * qd[15];
-        let v14_16585 = qd[10] * qd[10] * v14_416;
-        let v14_16586_0 = Self::__fma(
+        let v14_523 = Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206);
+        let v14_524 = Self::__fma(0.000017224704, v14_c55, 0.000016593864);
+        let v14_16550 = qd[2] * qd[2] * v14_257;
+        let v14_16551 = v14_518 * qd[13] * qd[13];
+        let v14_16561 = qd[7] * qd[7];
+        let v14_16563 = qd[0] * qd[0] * v14_221;
+        let v14_16564 = qd[8] * qd[8] * v14_402;
+        let v14_16570 = v14_433 * qd[9] * qd[9];
+        let v14_16571 = qd[1] * qd[1] * v14_252;
+        let v14_16572 = qd[12] * qd[12] * v14_487;
+        let v14_16573 = qd[6] * qd[6] * v14_352;
+        let v14_16575 = qd[5] * qd[5] * v14_345;
+        let v14_16577 = qd[4] * qd[4] * v14_305;
+        let v14_16582 = qd[11] * qd[11];
+        let v14_16583 = qd[14] * qd[14] * v14_523;
+        let v14_16584 = qd[3] * qd[3];
+        let v14_16586 = qd[15] * qd[15];
+        let v14_16589 = qd[10] * qd[10] * v14_438;
+        let v14_16590_0 = Self::__fma(
             -(qd[14] * qd[12]),
-            v14_482,
+            v14_504,
             Self::__fma(
                 -(qd[5] * qd[4]),
-                v14_293,
+                v14_315,
                 Self::__fma(
-                    qd[1] * v14_234,
+                    qd[1] * v14_256,
                     qd[3],
                     Self::__fma(
-                        -(qd[8] * v14_397),
+                        -(qd[8] * v14_419),
                         qd[10],
                         Self::__fma(
                             qd[2] * qd[3],
-                            v14_236,
+                            v14_258,
                             Self::__fma(
-                                -(qd[12] * v14_476),
+                                -(qd[12] * v14_498),
                                 qd[13],
                                 Self::__fma(
                                     qd[15] * qd[13],
-                                    v14_500,
+                                    v14_522,
                                     Self::__fma(
                                         qd[11] * qd[9],
-                                        v14_415,
+                                        v14_437,
                                         Self::__fma(
-                                            -(qd[0] * v14_228),
+                                            -(qd[0] * v14_250),
                                             qd[3],
                                             Self::__fma(
                                                 -(qd[0] * qd[2]),
-                                                v14_216,
+                                                v14_238,
                                                 Self::__fma(
                                                     qd[6] * qd[7],
-                                                    v14_331,
+                                                    v14_353,
                                                     Self::__fma(
                                                         -(qd[7] * qd[4]),
-                                                        v14_315,
+                                                        v14_337,
                                                         Self::__fma(
                                                             qd[14] * qd[15],
-                                                            v14_502,
+                                                            v14_524,
                                                             Self::__fma(
-                                                                qd[14] * v14_497,
+                                                                qd[14] * v14_519,
                                                                 qd[13],
                                                                 Self::__fma(
                                                                     -(qd[0] * qd[1]),
-                                                                    v14_210,
+                                                                    v14_232,
                                                                     Self::__fma(
                                                                         0.5,
-                                                                        v14_16569,
+                                                                        v14_16573,
                                                                         Self::__fma(
                                                                             0.5,
-                                                                            v14_16568,
+                                                                            v14_16572,
                                                                             Self::__fma(
                                                                                 0.5,
-                                                                                v14_16567,
+                                                                                v14_16571,
                                                                                 Self::__fma(
                                                                                     0.5,
-                                                                                    v14_16566,
+                                                                                    v14_16570,
                                                                                     Self::__fma(
                                                                                         0.5,
-                                                                                        v14_16560,
+                                                                                        v14_16564,
                                                                                         Self::__fma(
                                                                                             0.5,
-                                                                                            v14_16559,
+                                                                                            v14_16563,
                                                                                             Self::__fma(
                                                                                                 0.00002288868733335,
-                                                                                                v14_16557,
-                                                                                                Self::__fma(0.5, v14_16547, 0.5 * v14_16546),
+                                                                                                v14_16561,
+                                                                                                Self::__fma(0.5, v14_16551, 0.5 * v14_16550),
                                                                                             ),
                                                                                         ),
                                                                                     ),
@@ -16036,49 +15218,49 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16586_1 = Self::__fma(
+        let v14_16590_1 = Self::__fma(
             qd[10] * qd[11],
-            v14_417,
+            v14_439,
             Self::__fma(
                 qd[10] * qd[9],
-                v14_412,
+                v14_434,
                 Self::__fma(
                     -(qd[6] * qd[4]),
-                    v14_300,
+                    v14_322,
                     Self::__fma(
                         -(qd[6] * qd[5]),
-                        v14_324,
+                        v14_346,
                         Self::__fma(
                             -(qd[7] * qd[5]),
-                            v14_328,
+                            v14_350,
                             Self::__fma(
                                 qd[1] * qd[2],
-                                v14_231,
+                                v14_253,
                                 Self::__fma(
                                     -(qd[8] * qd[11]),
-                                    v14_409,
+                                    v14_431,
                                     Self::__fma(
-                                        -(qd[8] * v14_391),
+                                        -(qd[8] * v14_413),
                                         qd[9],
                                         Self::__fma(
                                             -(qd[15] * qd[12]),
-                                            v14_494,
+                                            v14_516,
                                             Self::__fma(
                                                 0.5,
-                                                v14_16585,
+                                                v14_16589,
                                                 Self::__fma(
                                                     0.000008296932,
-                                                    v14_16582,
+                                                    v14_16586,
                                                     Self::__fma(
                                                         0.000008296932,
-                                                        v14_16580,
+                                                        v14_16584,
                                                         Self::__fma(
                                                             0.5,
-                                                            v14_16579,
+                                                            v14_16583,
                                                             Self::__fma(
                                                                 0.000008296932,
-                                                                v14_16578,
-                                                                Self::__fma(0.5, v14_16573, 0.5 * v14_16571),
+                                                                v14_16582,
+                                                                Self::__fma(0.5, v14_16577, 0.5 * v14_16575),
                                                             ),
                                                         ),
                                                     ),
@@ -16093,8 +15275,8 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16586 = v14_16586_0 + v14_16586_1 + 0.0;
-        <::nalgebra::SVector<f64, 1>>::from([v14_16586])
+        let v14_16590 = v14_16590_0 + v14_16590_1 + 0.0;
+        <::nalgebra::SVector<f64, 1>>::from([v14_16590])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -16327,817 +15509,781 @@ impl AllegroHandRight {
             q[15],
             0.0,
         ]);
-        let v16_173 = Self::__fma(0.00044856, v16_c49, 0.00101376);
-        let v16_175 = v16_s41 * v16_s49;
-        let v16_176 = Self::__fma(v16_173, v16_c41, (-0.00044856) * v16_175);
-        let v16_182 = v16_s49 * v16_c41;
-        let v16_183 = Self::__fma(v16_s41, v16_173, 0.00044856 * v16_182);
-        let v16_200 = Self::__fma(
+        let v16_156 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        let v16_157 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v16_158 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v16_159 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v16_160 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v16_161 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v16_162 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v16_163 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v16_165 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v16_166 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v16_167 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v16_168 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v16_169 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v16_170 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v16_171 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v16_172 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v16_195 = Self::__fma(0.00044856, v16_c49, 0.00101376);
+        let v16_197 = v16_s41 * v16_s49;
+        let v16_198 = Self::__fma(v16_195, v16_c41, (-0.00044856) * v16_197);
+        let v16_204 = v16_s49 * v16_c41;
+        let v16_205 = Self::__fma(v16_s41, v16_195, 0.00044856 * v16_204);
+        let v16_222 = Self::__fma(
             (-0.000001255968),
             v16_s49,
             Self::__fma(0.0000017622, v16_c49, 0.00000793657186922407),
         );
-        let v16_201 = v16_200 * v16_c41;
-        let v16_202 = Self::__fma(
+        let v16_223 = v16_222 * v16_c41;
+        let v16_224 = Self::__fma(
             0.0000017622,
             v16_s49,
             Self::__fma(0.000001255968, v16_c49, 0.0000054115225794551),
         );
-        let v16_203 = v16_s41 * v16_202;
-        let v16_204 = v16_201 - v16_203 + 0.0000214347646011766;
-        let v16_206 = v16_202 * v16_c41;
-        let v16_207 = v16_s41 * v16_200;
-        let v16_208 = v16_206 + v16_207 + 0.0000148386162019941;
-        let v16_210 = Self::__fma(v16_208, v16_s22, -(v16_204) * v16_c22);
-        let v16_211 = -(v16_210);
-        let v16_212 = -v16_201 + v16_203;
-        let v16_214 = v16_206 + v16_207;
-        let v16_216 = Self::__fma(v16_214, v16_s22, v16_212 * v16_c22);
-        let v16_217 = -(v16_216);
-        let v16_218 = Self::__fma(0.0000017622, v16_s49, 0.000001255968 * v16_c49);
-        let v16_220 = Self::__fma(0.000001255968, v16_s49, (-0.0000017622) * v16_c49);
-        let v16_222 = Self::__fma(v16_220, v16_c41, v16_s41 * v16_218);
-        let v16_226 = Self::__fma(v16_218, v16_c41, -(v16_s41) * v16_220);
-        let v16_228 = Self::__fma(v16_226, v16_s22, v16_222 * v16_c22);
-        let v16_229 = -(v16_228);
-        let v16_230 = Self::__fma(
+        let v16_225 = v16_s41 * v16_224;
+        let v16_226 = v16_223 - v16_225 + 0.0000214347646011766;
+        let v16_228 = v16_224 * v16_c41;
+        let v16_229 = v16_s41 * v16_222;
+        let v16_230 = v16_228 + v16_229 + 0.0000148386162019941;
+        let v16_232 = Self::__fma(v16_230, v16_s22, -(v16_226) * v16_c22);
+        let v16_233 = -(v16_232);
+        let v16_234 = -v16_223 + v16_225;
+        let v16_236 = v16_228 + v16_229;
+        let v16_238 = Self::__fma(v16_236, v16_s22, v16_234 * v16_c22);
+        let v16_239 = -(v16_238);
+        let v16_240 = Self::__fma(0.0000017622, v16_s49, 0.000001255968 * v16_c49);
+        let v16_242 = Self::__fma(0.000001255968, v16_s49, (-0.0000017622) * v16_c49);
+        let v16_244 = Self::__fma(v16_242, v16_c41, v16_s41 * v16_240);
+        let v16_248 = Self::__fma(v16_240, v16_c41, -(v16_s41) * v16_242);
+        let v16_250 = Self::__fma(v16_248, v16_s22, v16_244 * v16_c22);
+        let v16_251 = -(v16_250);
+        let v16_252 = Self::__fma(
             0.108,
-            v16_176,
+            v16_198,
             Self::__fma(0.000034449408, v16_c49, 0.0002795643264997944),
         );
-        let v16_231 = Self::__fma(
+        let v16_253 = Self::__fma(
             0.054,
-            v16_176,
+            v16_198,
             Self::__fma(0.000034449408, v16_c49, 0.0000704938774427206),
         );
-        let v16_232 = v16_c49 * v16_c41;
-        let v16_233 = Self::__fma(0.00044856, v16_232, (-0.00044856) * v16_175);
-        let v16_234 = Self::__fma(
+        let v16_254 = v16_c49 * v16_c41;
+        let v16_255 = Self::__fma(0.00044856, v16_254, (-0.00044856) * v16_197);
+        let v16_256 = Self::__fma(
             0.000017224704,
             v16_c49,
-            Self::__fma(0.054, v16_233, 0.000016593864),
+            Self::__fma(0.054, v16_255, 0.000016593864),
         );
-        let v16_235 = Self::__fma(0.000034449408, v16_c49, 0.0000704938774427206);
-        let v16_236 = Self::__fma(0.000017224704, v16_c49, 0.000016593864);
-        let v16_238 = Self::__fma(0.00071064, v16_c51, 0.00285784);
-        let v16_240 = v16_s51 * v16_s43;
-        let v16_242 = Self::__fma(v16_c43, v16_238, (-0.00071064) * v16_240);
-        let v16_245 = Self::__fma(
+        let v16_257 = Self::__fma(0.000034449408, v16_c49, 0.0000704938774427206);
+        let v16_258 = Self::__fma(0.000017224704, v16_c49, 0.000016593864);
+        let v16_260 = Self::__fma(0.00071064, v16_c51, 0.00285784);
+        let v16_262 = v16_s51 * v16_s43;
+        let v16_264 = Self::__fma(v16_c43, v16_260, (-0.00071064) * v16_262);
+        let v16_267 = Self::__fma(
             0.000008042076,
             v16_c51,
             Self::__fma(0.000011283525, v16_s51, 0.00000818299639785789),
         );
-        let v16_246 = v16_245 * v16_c43;
-        let v16_247 = Self::__fma(
+        let v16_268 = v16_267 * v16_c43;
+        let v16_269 = Self::__fma(
             0.000011283525,
             v16_c51,
             Self::__fma((-0.000008042076), v16_s51, 0.000011844769255572),
         );
-        let v16_248 = v16_247 * v16_s43;
-        let v16_249 = v16_246 + v16_248 + 0.000000795929506936549;
-        let v16_254 = v16_s51 * v16_c43;
-        let v16_255 = Self::__fma(v16_s43, v16_238, 0.00071064 * v16_254);
-        let v16_256 = v16_255 * v16_s24;
-        let v16_288 = v16_247 * v16_c43;
-        let v16_289 = v16_s43 * v16_245;
-        let v16_290 = v16_288 - v16_289 + 0.00000118904291699917;
-        let v16_292 = v16_c24 * v16_255;
-        let v16_295 = v16_242 * v16_s24;
-        let v16_296 = Self::__fma(
+        let v16_270 = v16_269 * v16_s43;
+        let v16_271 = v16_268 + v16_270 + 0.000000795929506936549;
+        let v16_276 = v16_s51 * v16_c43;
+        let v16_277 = Self::__fma(v16_s43, v16_260, 0.00071064 * v16_276);
+        let v16_278 = v16_277 * v16_s24;
+        let v16_310 = v16_269 * v16_c43;
+        let v16_311 = v16_s43 * v16_267;
+        let v16_312 = v16_310 - v16_311 + 0.00000118904291699917;
+        let v16_314 = v16_c24 * v16_277;
+        let v16_317 = v16_264 * v16_s24;
+        let v16_318 = Self::__fma(
             0.000073053792,
             v16_c51,
-            Self::__fma(0.0177, v16_242, 0.0002092762955259103),
+            Self::__fma(0.0177, v16_264, 0.0002092762955259103),
         );
-        let v16_298 = v16_246 + v16_248;
-        let v16_300 = Self::__fma(
-            v16_298,
+        let v16_320 = v16_268 + v16_270;
+        let v16_322 = Self::__fma(
+            v16_320,
             v16_c24,
             Self::__fma(
-                -(v16_296),
+                -(v16_318),
                 v16_s24,
-                Self::__fma((-0.005), v16_255, (-0.0399) * v16_295),
+                Self::__fma((-0.005), v16_277, (-0.0399) * v16_317),
             ),
         );
-        let v16_301 = -(v16_300);
-        let v16_302 = v16_c51 * v16_c43;
-        let v16_303 = Self::__fma((-0.00071064), v16_240, 0.00071064 * v16_302);
-        let v16_304 = Self::__fma(
+        let v16_323 = -(v16_322);
+        let v16_324 = v16_c51 * v16_c43;
+        let v16_325 = Self::__fma((-0.00071064), v16_262, 0.00071064 * v16_324);
+        let v16_326 = Self::__fma(
             0.0177,
-            v16_303,
+            v16_325,
             Self::__fma(0.000036526896, v16_c51, 0.0000457773746667),
         );
-        let v16_306 = v16_c51 * v16_s43;
-        let v16_307 = Self::__fma(0.00071064, v16_306, 0.00071064 * v16_254);
-        let v16_308 = v16_303 * v16_s24;
-        let v16_309 = Self::__fma((-0.000011283525), v16_c51, 0.000008042076 * v16_s51);
-        let v16_311 = Self::__fma(0.000008042076, v16_c51, 0.000011283525 * v16_s51);
-        let v16_313 = Self::__fma(v16_c43, v16_311, -(v16_309) * v16_s43);
-        let v16_315 = Self::__fma(
-            v16_313,
+        let v16_328 = v16_c51 * v16_s43;
+        let v16_329 = Self::__fma(0.00071064, v16_328, 0.00071064 * v16_276);
+        let v16_330 = v16_325 * v16_s24;
+        let v16_331 = Self::__fma((-0.000011283525), v16_c51, 0.000008042076 * v16_s51);
+        let v16_333 = Self::__fma(0.000008042076, v16_c51, 0.000011283525 * v16_s51);
+        let v16_335 = Self::__fma(v16_c43, v16_333, -(v16_331) * v16_s43);
+        let v16_337 = Self::__fma(
+            v16_335,
             v16_c24,
             Self::__fma(
-                -(v16_304),
+                -(v16_326),
                 v16_s24,
-                Self::__fma((-0.0399), v16_308, (-0.005) * v16_307),
+                Self::__fma((-0.0399), v16_330, (-0.005) * v16_329),
             ),
         );
-        let v16_316 = -(v16_315);
-        let v16_324 = -v16_288 + v16_289;
-        let v16_325 = -(v16_324);
-        let v16_328 = Self::__fma(v16_309, v16_c43, v16_s43 * v16_311);
-        let v16_329 = -(v16_328);
-        let v16_330 = Self::__fma(0.000073053792, v16_c51, 0.0002092762955259103);
-        let v16_331 = Self::__fma(0.000036526896, v16_c51, 0.0000457773746667);
-        let v16_333 = v16_s45 * v16_s53;
-        let v16_334 = Self::__fma(0.00044856, v16_c53, 0.00101376);
-        let v16_336 = Self::__fma(v16_334, v16_c45, (-0.00044856) * v16_333);
-        let v16_362 = v16_c45 * v16_s53;
-        let v16_363 = Self::__fma(v16_334, v16_s45, 0.00044856 * v16_362);
-        let v16_381 = Self::__fma(
+        let v16_338 = -(v16_337);
+        let v16_346 = -v16_310 + v16_311;
+        let v16_347 = -(v16_346);
+        let v16_350 = Self::__fma(v16_331, v16_c43, v16_s43 * v16_333);
+        let v16_351 = -(v16_350);
+        let v16_352 = Self::__fma(0.000073053792, v16_c51, 0.0002092762955259103);
+        let v16_353 = Self::__fma(0.000036526896, v16_c51, 0.0000457773746667);
+        let v16_355 = v16_s45 * v16_s53;
+        let v16_356 = Self::__fma(0.00044856, v16_c53, 0.00101376);
+        let v16_358 = Self::__fma(v16_356, v16_c45, (-0.00044856) * v16_355);
+        let v16_384 = v16_c45 * v16_s53;
+        let v16_385 = Self::__fma(v16_356, v16_s45, 0.00044856 * v16_384);
+        let v16_403 = Self::__fma(
             0.000001255968,
             v16_c53,
             Self::__fma(0.0000017622, v16_s53, 0.0000054115225794551),
         );
-        let v16_382 = v16_381 * v16_c45;
-        let v16_383 = Self::__fma(
+        let v16_404 = v16_403 * v16_c45;
+        let v16_405 = Self::__fma(
             0.0000017622,
             v16_c53,
             Self::__fma((-0.000001255968), v16_s53, 0.00000793657186922407),
         );
-        let v16_384 = v16_383 * v16_s45;
-        let v16_385 = v16_382 + v16_384 + 0.0000148386162019941;
-        let v16_387 = v16_381 * v16_s45;
-        let v16_388 = v16_383 * v16_c45;
-        let v16_389 = -v16_387 + v16_388 + 0.0000214347646011766;
-        let v16_391 = Self::__fma(-(v16_389), v16_c26, v16_s26 * v16_385);
-        let v16_392 = -(v16_391);
-        let v16_393 = v16_382 + v16_384;
-        let v16_395 = v16_387 - v16_388;
-        let v16_397 = Self::__fma(v16_395, v16_c26, v16_393 * v16_s26);
-        let v16_398 = -(v16_397);
-        let v16_399 = Self::__fma((-0.0000017622), v16_c53, 0.000001255968 * v16_s53);
-        let v16_401 = Self::__fma(0.000001255968, v16_c53, 0.0000017622 * v16_s53);
-        let v16_403 = Self::__fma(v16_c45, v16_401, -(v16_399) * v16_s45);
-        let v16_407 = Self::__fma(v16_399, v16_c45, v16_s45 * v16_401);
-        let v16_409 = Self::__fma(v16_407, v16_c26, v16_403 * v16_s26);
-        let v16_410 = -(v16_409);
-        let v16_411 = Self::__fma(
+        let v16_406 = v16_405 * v16_s45;
+        let v16_407 = v16_404 + v16_406 + 0.0000148386162019941;
+        let v16_409 = v16_403 * v16_s45;
+        let v16_410 = v16_405 * v16_c45;
+        let v16_411 = -v16_409 + v16_410 + 0.0000214347646011766;
+        let v16_413 = Self::__fma(-(v16_411), v16_c26, v16_s26 * v16_407);
+        let v16_414 = -(v16_413);
+        let v16_415 = v16_404 + v16_406;
+        let v16_417 = v16_409 - v16_410;
+        let v16_419 = Self::__fma(v16_417, v16_c26, v16_415 * v16_s26);
+        let v16_420 = -(v16_419);
+        let v16_421 = Self::__fma((-0.0000017622), v16_c53, 0.000001255968 * v16_s53);
+        let v16_423 = Self::__fma(0.000001255968, v16_c53, 0.0000017622 * v16_s53);
+        let v16_425 = Self::__fma(v16_c45, v16_423, -(v16_421) * v16_s45);
+        let v16_429 = Self::__fma(v16_421, v16_c45, v16_s45 * v16_423);
+        let v16_431 = Self::__fma(v16_429, v16_c26, v16_425 * v16_s26);
+        let v16_432 = -(v16_431);
+        let v16_433 = Self::__fma(
             0.000034449408,
             v16_c53,
-            Self::__fma(0.108, v16_336, 0.0002795643264997944),
+            Self::__fma(0.108, v16_358, 0.0002795643264997944),
         );
-        let v16_412 = Self::__fma(
+        let v16_434 = Self::__fma(
             0.000034449408,
             v16_c53,
-            Self::__fma(0.054, v16_336, 0.0000704938774427206),
+            Self::__fma(0.054, v16_358, 0.0000704938774427206),
         );
-        let v16_413 = v16_c45 * v16_c53;
-        let v16_414 = Self::__fma(0.00044856, v16_413, (-0.00044856) * v16_333);
-        let v16_415 = Self::__fma(
+        let v16_435 = v16_c45 * v16_c53;
+        let v16_436 = Self::__fma(0.00044856, v16_435, (-0.00044856) * v16_355);
+        let v16_437 = Self::__fma(
             0.000017224704,
             v16_c53,
-            Self::__fma(0.054, v16_414, 0.000016593864),
+            Self::__fma(0.054, v16_436, 0.000016593864),
         );
-        let v16_416 = Self::__fma(0.000034449408, v16_c53, 0.0000704938774427206);
-        let v16_417 = Self::__fma(0.000017224704, v16_c53, 0.000016593864);
-        let v16_418 = Self::__fma(0.00044856, v16_c55, 0.00101376);
-        let v16_420 = v16_s55 * v16_c47;
-        let v16_421 = Self::__fma(v16_418, v16_s47, 0.00044856 * v16_420);
-        let v16_446 = v16_s55 * v16_s47;
-        let v16_448 = Self::__fma(v16_418, v16_c47, (-0.00044856) * v16_446);
-        let v16_466 = Self::__fma(
+        let v16_438 = Self::__fma(0.000034449408, v16_c53, 0.0000704938774427206);
+        let v16_439 = Self::__fma(0.000017224704, v16_c53, 0.000016593864);
+        let v16_440 = Self::__fma(0.00044856, v16_c55, 0.00101376);
+        let v16_442 = v16_s55 * v16_c47;
+        let v16_443 = Self::__fma(v16_440, v16_s47, 0.00044856 * v16_442);
+        let v16_468 = v16_s55 * v16_s47;
+        let v16_470 = Self::__fma(v16_440, v16_c47, (-0.00044856) * v16_468);
+        let v16_488 = Self::__fma(
             0.0000017622,
             v16_s55,
             Self::__fma(0.000001255968, v16_c55, 0.0000054115225794551),
         );
-        let v16_467 = v16_466 * v16_c47;
-        let v16_468 = Self::__fma(
+        let v16_489 = v16_488 * v16_c47;
+        let v16_490 = Self::__fma(
             (-0.000001255968),
             v16_s55,
             Self::__fma(0.0000017622, v16_c55, 0.00000793657186922407),
         );
-        let v16_469 = v16_468 * v16_s47;
-        let v16_470 = v16_467 + v16_469 + 0.0000148386162019941;
-        let v16_472 = v16_466 * v16_s47;
-        let v16_473 = v16_468 * v16_c47;
-        let v16_474 = -v16_472 + v16_473 + 0.0000214347646011766;
-        let v16_476 = Self::__fma(-(v16_474), v16_c28, v16_470 * v16_s28);
-        let v16_477 = -(v16_476);
-        let v16_478 = v16_467 + v16_469;
-        let v16_480 = v16_472 - v16_473;
-        let v16_482 = Self::__fma(v16_480, v16_c28, v16_478 * v16_s28);
-        let v16_483 = -(v16_482);
-        let v16_484 = Self::__fma(0.000001255968, v16_s55, (-0.0000017622) * v16_c55);
-        let v16_486 = Self::__fma(0.0000017622, v16_s55, 0.000001255968 * v16_c55);
-        let v16_488 = Self::__fma(v16_486, v16_c47, -(v16_484) * v16_s47);
-        let v16_492 = Self::__fma(v16_484, v16_c47, v16_486 * v16_s47);
-        let v16_494 = Self::__fma(v16_492, v16_c28, v16_s28 * v16_488);
-        let v16_495 = -(v16_494);
-        let v16_496 = Self::__fma(
+        let v16_491 = v16_490 * v16_s47;
+        let v16_492 = v16_489 + v16_491 + 0.0000148386162019941;
+        let v16_494 = v16_488 * v16_s47;
+        let v16_495 = v16_490 * v16_c47;
+        let v16_496 = -v16_494 + v16_495 + 0.0000214347646011766;
+        let v16_498 = Self::__fma(-(v16_496), v16_c28, v16_492 * v16_s28);
+        let v16_499 = -(v16_498);
+        let v16_500 = v16_489 + v16_491;
+        let v16_502 = v16_494 - v16_495;
+        let v16_504 = Self::__fma(v16_502, v16_c28, v16_500 * v16_s28);
+        let v16_505 = -(v16_504);
+        let v16_506 = Self::__fma(0.000001255968, v16_s55, (-0.0000017622) * v16_c55);
+        let v16_508 = Self::__fma(0.0000017622, v16_s55, 0.000001255968 * v16_c55);
+        let v16_510 = Self::__fma(v16_508, v16_c47, -(v16_506) * v16_s47);
+        let v16_514 = Self::__fma(v16_506, v16_c47, v16_508 * v16_s47);
+        let v16_516 = Self::__fma(v16_514, v16_c28, v16_s28 * v16_510);
+        let v16_517 = -(v16_516);
+        let v16_518 = Self::__fma(
             0.108,
-            v16_448,
+            v16_470,
             Self::__fma(0.000034449408, v16_c55, 0.0002795643264997944),
         );
-        let v16_497 = Self::__fma(
+        let v16_519 = Self::__fma(
             0.054,
-            v16_448,
+            v16_470,
             Self::__fma(0.000034449408, v16_c55, 0.0000704938774427206),
         );
-        let v16_498 = v16_c55 * v16_c47;
-        let v16_499 = Self::__fma(0.00044856, v16_498, (-0.00044856) * v16_446);
-        let v16_500 = Self::__fma(
+        let v16_520 = v16_c55 * v16_c47;
+        let v16_521 = Self::__fma(0.00044856, v16_520, (-0.00044856) * v16_468);
+        let v16_522 = Self::__fma(
             0.000017224704,
             v16_c55,
-            Self::__fma(0.054, v16_499, 0.000016593864),
+            Self::__fma(0.054, v16_521, 0.000016593864),
         );
-        let v16_501 = Self::__fma(0.000034449408, v16_c55, 0.0000704938774427206);
-        let v16_502 = Self::__fma(0.000017224704, v16_c55, 0.000016593864);
-        let v16_503 = v16_c49 * v16_s49;
-        let v16_504 = Self::__fma(0.0000012936, v16_s49, 0.000011976552 * v16_c49);
-        let v16_506 = Self::__fma(
-            v16_504,
+        let v16_523 = Self::__fma(0.000034449408, v16_c55, 0.0000704938774427206);
+        let v16_524 = Self::__fma(0.000017224704, v16_c55, 0.000016593864);
+        let v16_525 = v16_c49 * v16_s49;
+        let v16_526 = Self::__fma(0.0000012936, v16_s49, 0.000011976552 * v16_c49);
+        let v16_528 = Self::__fma(
+            v16_526,
             v16_c49,
             Self::__fma(
                 0.000034449408,
                 v16_c49,
-                Self::__fma(0.0000012936, v16_503, 0.0000394085576692917),
+                Self::__fma(0.0000012936, v16_525, 0.0000394085576692917),
             ),
         );
-        let v16_508 = v16_c49 * v16_c49;
-        let v16_510 = Self::__fma(
-            -(v16_504),
+        let v16_530 = v16_c49 * v16_c49;
+        let v16_532 = Self::__fma(
+            -(v16_526),
             v16_s49,
             Self::__fma(
                 (-0.000017224704),
                 v16_s49,
-                Self::__fma(0.0000012936, v16_508, 0.00000285079817622615),
+                Self::__fma(0.0000012936, v16_530, 0.00000285079817622615),
             ),
         );
-        let v16_511 = v16_s41 * v16_510;
-        let v16_512 = Self::__fma(v16_506, v16_c41, v16_511);
-        let v16_514 = v16_510 * v16_c41;
-        let v16_515 = Self::__fma((-0.000011976552), v16_s49, 0.0000012936 * v16_c49);
-        let v16_517 = Self::__fma(-(v16_s49), v16_515, (-0.0000012936) * v16_503);
-        let v16_519 = Self::__fma(v16_s41, v16_517, v16_514);
-        let v16_521 = Self::__fma(
-            v16_519,
+        let v16_533 = v16_s41 * v16_532;
+        let v16_534 = Self::__fma(v16_528, v16_c41, v16_533);
+        let v16_536 = v16_532 * v16_c41;
+        let v16_537 = Self::__fma((-0.000011976552), v16_s49, 0.0000012936 * v16_c49);
+        let v16_539 = Self::__fma(-(v16_s49), v16_537, (-0.0000012936) * v16_525);
+        let v16_541 = Self::__fma(v16_s41, v16_539, v16_536);
+        let v16_543 = Self::__fma(
+            v16_541,
             v16_c41,
             Self::__fma(
                 -(v16_s41),
-                v16_512,
-                Self::__fma((-0.054), v16_183, 0.0000042343545689576),
+                v16_534,
+                Self::__fma((-0.054), v16_205, 0.0000042343545689576),
             ),
         );
-        let v16_524 = Self::__fma(-(v16_s41), v16_506, v16_514);
-        let v16_527 = Self::__fma(v16_517, v16_c41, -v16_511);
-        let v16_529 = Self::__fma(v16_527, v16_c41, -(v16_s41) * v16_524);
-        let v16_531 = Self::__fma(v16_529, v16_c22, -(v16_521) * v16_s22);
-        let v16_536 = Self::__fma(
-            v16_512,
+        let v16_546 = Self::__fma(-(v16_s41), v16_528, v16_536);
+        let v16_549 = Self::__fma(v16_539, v16_c41, -v16_533);
+        let v16_551 = Self::__fma(v16_549, v16_c41, -(v16_s41) * v16_546);
+        let v16_553 = Self::__fma(v16_551, v16_c22, -(v16_543) * v16_s22);
+        let v16_558 = Self::__fma(
+            v16_534,
             v16_c41,
             Self::__fma(
                 v16_s41,
-                v16_519,
-                Self::__fma(0.108, v16_176, 0.0001817085814358518),
+                v16_541,
+                Self::__fma(0.108, v16_198, 0.0001817085814358518),
             ),
         );
-        let v16_538 = Self::__fma(-(v16_536), v16_s22, v16_521 * v16_c22);
-        let v16_540 = Self::__fma(
+        let v16_560 = Self::__fma(-(v16_558), v16_s22, v16_543 * v16_c22);
+        let v16_562 = Self::__fma(
             -(v16_s22),
-            v16_538,
-            Self::__fma(v16_531, v16_c22, 0.0001129793554529484),
+            v16_560,
+            Self::__fma(v16_553, v16_c22, 0.0001129793554529484),
         );
-        let v16_541 = Self::__fma(
+        let v16_563 = Self::__fma(
             0.000073053792,
             v16_c51,
-            Self::__fma(0.0354, v16_242, 0.0002092762955259103),
+            Self::__fma(0.0354, v16_264, 0.0002092762955259103),
         );
-        let v16_543 = Self::__fma(v16_c24, v16_249, -(v16_541) * v16_s24);
-        let v16_545 = v16_s51 * v16_c51;
-        let v16_546 = Self::__fma(0.0000052283, v16_c51, (-0.000030060072) * v16_s51);
-        let v16_548 = Self::__fma(-(v16_546), v16_s51, (-0.0000052283) * v16_545);
-        let v16_550 = Self::__fma(0.000030060072, v16_c51, 0.0000052283 * v16_s51);
-        let v16_552 = v16_c51 * v16_c51;
-        let v16_553 = Self::__fma(
-            -(v16_550),
+        let v16_565 = Self::__fma(v16_c24, v16_271, -(v16_563) * v16_s24);
+        let v16_567 = v16_s51 * v16_c51;
+        let v16_568 = Self::__fma(0.0000052283, v16_c51, (-0.000030060072) * v16_s51);
+        let v16_570 = Self::__fma(-(v16_568), v16_s51, (-0.0000052283) * v16_567);
+        let v16_572 = Self::__fma(0.000030060072, v16_c51, 0.0000052283 * v16_s51);
+        let v16_574 = v16_c51 * v16_c51;
+        let v16_575 = Self::__fma(
+            -(v16_572),
             v16_s51,
             Self::__fma(
                 0.0000052283,
-                v16_552,
+                v16_574,
                 Self::__fma((-0.000036526896), v16_s51, 0.00000255404234759754),
             ),
         );
-        let v16_554 = v16_c43 * v16_553;
-        let v16_555 = Self::__fma(v16_548, v16_s43, v16_554);
-        let v16_557 = v16_s43 * v16_553;
-        let v16_559 = Self::__fma(
-            v16_550,
+        let v16_576 = v16_c43 * v16_575;
+        let v16_577 = Self::__fma(v16_570, v16_s43, v16_576);
+        let v16_579 = v16_s43 * v16_575;
+        let v16_581 = Self::__fma(
+            v16_572,
             v16_c51,
             Self::__fma(
                 0.000073053792,
                 v16_c51,
-                Self::__fma(0.0000052283, v16_545, 0.0001475724359823032),
+                Self::__fma(0.0000052283, v16_567, 0.0001475724359823032),
             ),
         );
-        let v16_561 = Self::__fma(v16_559, v16_c43, v16_557);
-        let v16_563 = Self::__fma(
+        let v16_583 = Self::__fma(v16_581, v16_c43, v16_579);
+        let v16_585 = Self::__fma(
             v16_c43,
-            v16_561,
+            v16_583,
             Self::__fma(
                 v16_s43,
-                v16_555,
-                Self::__fma(0.0354, v16_242, 0.00007675595589678412),
+                v16_577,
+                Self::__fma(0.0354, v16_264, 0.00007675595589678412),
             ),
         );
-        let v16_565 = Self::__fma(-(v16_s24), v16_249, v16_563 * v16_c24);
-        let v16_567 = Self::__fma(
+        let v16_587 = Self::__fma(-(v16_s24), v16_271, v16_585 * v16_c24);
+        let v16_589 = Self::__fma(
             v16_c24,
-            v16_565,
+            v16_587,
             Self::__fma(
-                -(v16_543),
+                -(v16_565),
                 v16_s24,
                 Self::__fma(
                     0.01,
-                    v16_256,
-                    Self::__fma(0.0798, v16_242, 0.00035645217869747933),
+                    v16_278,
+                    Self::__fma(0.0798, v16_264, 0.00035645217869747933),
                 ),
             ),
         );
-        let v16_570 = Self::__fma(
+        let v16_592 = Self::__fma(
             v16_c43,
-            v16_555,
+            v16_577,
             Self::__fma(
                 -(v16_s43),
-                v16_561,
-                Self::__fma((-0.0177), v16_255, 0.00000135226331844583),
+                v16_583,
+                Self::__fma((-0.0177), v16_277, 0.00000135226331844583),
             ),
         );
-        let v16_572 = Self::__fma(
-            -(v16_290),
+        let v16_594 = Self::__fma(
+            -(v16_312),
             v16_s24,
-            Self::__fma(v16_c24, v16_570, (-0.0399) * v16_292),
+            Self::__fma(v16_c24, v16_592, (-0.0399) * v16_314),
         );
-        let v16_573 = -(v16_572);
-        let v16_575 = Self::__fma(v16_548, v16_c43, -v16_557);
-        let v16_578 = Self::__fma(-(v16_559), v16_s43, v16_554);
-        let v16_580 = Self::__fma(
-            -(v16_578),
+        let v16_595 = -(v16_594);
+        let v16_597 = Self::__fma(v16_570, v16_c43, -v16_579);
+        let v16_600 = Self::__fma(-(v16_581), v16_s43, v16_576);
+        let v16_602 = Self::__fma(
+            -(v16_600),
             v16_s43,
-            Self::__fma(v16_c43, v16_575, 0.00008136364755560046),
+            Self::__fma(v16_c43, v16_597, 0.00008136364755560046),
         );
-        let v16_581 = Self::__fma(0.000011976552, v16_c53, 0.0000012936 * v16_s53);
-        let v16_583 = v16_c53 * v16_c53;
-        let v16_584 = Self::__fma(
-            -(v16_581),
+        let v16_603 = Self::__fma(0.000011976552, v16_c53, 0.0000012936 * v16_s53);
+        let v16_605 = v16_c53 * v16_c53;
+        let v16_606 = Self::__fma(
+            -(v16_603),
             v16_s53,
             Self::__fma(
                 (-0.000017224704),
                 v16_s53,
-                Self::__fma(0.0000012936, v16_583, 0.00000285079817622615),
+                Self::__fma(0.0000012936, v16_605, 0.00000285079817622615),
             ),
         );
-        let v16_585 = v16_584 * v16_c45;
-        let v16_586 = v16_s53 * v16_c53;
-        let v16_587 = Self::__fma(0.0000012936, v16_c53, (-0.000011976552) * v16_s53);
-        let v16_589 = Self::__fma(-(v16_587), v16_s53, (-0.0000012936) * v16_586);
-        let v16_591 = Self::__fma(v16_589, v16_s45, v16_585);
-        let v16_593 = v16_s45 * v16_584;
-        let v16_595 = Self::__fma(
-            v16_581,
+        let v16_607 = v16_606 * v16_c45;
+        let v16_608 = v16_s53 * v16_c53;
+        let v16_609 = Self::__fma(0.0000012936, v16_c53, (-0.000011976552) * v16_s53);
+        let v16_611 = Self::__fma(-(v16_609), v16_s53, (-0.0000012936) * v16_608);
+        let v16_613 = Self::__fma(v16_611, v16_s45, v16_607);
+        let v16_615 = v16_s45 * v16_606;
+        let v16_617 = Self::__fma(
+            v16_603,
             v16_c53,
             Self::__fma(
                 0.000034449408,
                 v16_c53,
-                Self::__fma(0.0000012936, v16_586, 0.0000394085576692917),
+                Self::__fma(0.0000012936, v16_608, 0.0000394085576692917),
             ),
         );
-        let v16_597 = Self::__fma(v16_595, v16_c45, v16_593);
-        let v16_599 = Self::__fma(
-            v16_597,
+        let v16_619 = Self::__fma(v16_617, v16_c45, v16_615);
+        let v16_621 = Self::__fma(
+            v16_619,
             v16_c45,
             Self::__fma(
                 v16_s45,
-                v16_591,
-                Self::__fma(0.108, v16_336, 0.0001817085814358518),
+                v16_613,
+                Self::__fma(0.108, v16_358, 0.0001817085814358518),
             ),
         );
-        let v16_603 = Self::__fma(
+        let v16_625 = Self::__fma(
             v16_c45,
-            v16_591,
+            v16_613,
             Self::__fma(
                 -(v16_s45),
-                v16_597,
-                Self::__fma((-0.054), v16_363, 0.0000042343545689576),
+                v16_619,
+                Self::__fma((-0.054), v16_385, 0.0000042343545689576),
             ),
         );
-        let v16_605 = Self::__fma(v16_c26, v16_603, -(v16_599) * v16_s26);
-        let v16_608 = Self::__fma(-(v16_595), v16_s45, v16_585);
-        let v16_611 = Self::__fma(v16_589, v16_c45, -v16_593);
-        let v16_613 = Self::__fma(v16_611, v16_c45, -(v16_s45) * v16_608);
-        let v16_616 = Self::__fma(-(v16_s26), v16_603, v16_613 * v16_c26);
-        let v16_618 = Self::__fma(
+        let v16_627 = Self::__fma(v16_c26, v16_625, -(v16_621) * v16_s26);
+        let v16_630 = Self::__fma(-(v16_617), v16_s45, v16_607);
+        let v16_633 = Self::__fma(v16_611, v16_c45, -v16_615);
+        let v16_635 = Self::__fma(v16_633, v16_c45, -(v16_s45) * v16_630);
+        let v16_638 = Self::__fma(-(v16_s26), v16_625, v16_635 * v16_c26);
+        let v16_640 = Self::__fma(
             v16_c26,
-            v16_616,
-            Self::__fma(-(v16_605), v16_s26, 0.0001129793554529484),
+            v16_638,
+            Self::__fma(-(v16_627), v16_s26, 0.0001129793554529484),
         );
-        let v16_619 = v16_c55 * v16_s55;
-        let v16_620 = Self::__fma(0.0000012936, v16_s55, 0.000011976552 * v16_c55);
-        let v16_622 = Self::__fma(
+        let v16_641 = v16_c55 * v16_s55;
+        let v16_642 = Self::__fma(0.0000012936, v16_s55, 0.000011976552 * v16_c55);
+        let v16_644 = Self::__fma(
             v16_c55,
-            v16_620,
+            v16_642,
             Self::__fma(
                 0.0000012936,
-                v16_619,
+                v16_641,
                 Self::__fma(0.000034449408, v16_c55, 0.0000394085576692917),
             ),
         );
-        let v16_624 = v16_c55 * v16_c55;
-        let v16_626 = Self::__fma(
-            -(v16_620),
+        let v16_646 = v16_c55 * v16_c55;
+        let v16_648 = Self::__fma(
+            -(v16_642),
             v16_s55,
             Self::__fma(
                 (-0.000017224704),
                 v16_s55,
-                Self::__fma(0.0000012936, v16_624, 0.00000285079817622615),
+                Self::__fma(0.0000012936, v16_646, 0.00000285079817622615),
             ),
         );
-        let v16_627 = v16_626 * v16_s47;
-        let v16_628 = Self::__fma(v16_622, v16_c47, v16_627);
-        let v16_630 = v16_626 * v16_c47;
-        let v16_631 = Self::__fma((-0.000011976552), v16_s55, 0.0000012936 * v16_c55);
-        let v16_633 = Self::__fma(-(v16_s55), v16_631, (-0.0000012936) * v16_619);
-        let v16_635 = Self::__fma(v16_633, v16_s47, v16_630);
-        let v16_637 = Self::__fma(
-            v16_635,
+        let v16_649 = v16_648 * v16_s47;
+        let v16_650 = Self::__fma(v16_644, v16_c47, v16_649);
+        let v16_652 = v16_648 * v16_c47;
+        let v16_653 = Self::__fma((-0.000011976552), v16_s55, 0.0000012936 * v16_c55);
+        let v16_655 = Self::__fma(-(v16_s55), v16_653, (-0.0000012936) * v16_641);
+        let v16_657 = Self::__fma(v16_655, v16_s47, v16_652);
+        let v16_659 = Self::__fma(
+            v16_657,
             v16_c47,
             Self::__fma(
-                -(v16_628),
+                -(v16_650),
                 v16_s47,
-                Self::__fma((-0.054), v16_421, 0.0000042343545689576),
+                Self::__fma((-0.054), v16_443, 0.0000042343545689576),
             ),
         );
-        let v16_640 = Self::__fma(v16_633, v16_c47, -v16_627);
-        let v16_643 = Self::__fma(-(v16_622), v16_s47, v16_630);
-        let v16_645 = Self::__fma(-(v16_643), v16_s47, v16_640 * v16_c47);
-        let v16_647 = Self::__fma(v16_c28, v16_645, -(v16_637) * v16_s28);
-        let v16_651 = Self::__fma(
-            v16_635,
+        let v16_662 = Self::__fma(v16_655, v16_c47, -v16_649);
+        let v16_665 = Self::__fma(-(v16_644), v16_s47, v16_652);
+        let v16_667 = Self::__fma(-(v16_665), v16_s47, v16_662 * v16_c47);
+        let v16_669 = Self::__fma(v16_c28, v16_667, -(v16_659) * v16_s28);
+        let v16_673 = Self::__fma(
+            v16_657,
             v16_s47,
             Self::__fma(
-                v16_628,
+                v16_650,
                 v16_c47,
-                Self::__fma(0.108, v16_448, 0.0001817085814358518),
+                Self::__fma(0.108, v16_470, 0.0001817085814358518),
             ),
         );
-        let v16_654 = Self::__fma(v16_637, v16_c28, -(v16_651) * v16_s28);
-        let v16_656 = Self::__fma(
-            -(v16_654),
+        let v16_676 = Self::__fma(v16_659, v16_c28, -(v16_673) * v16_s28);
+        let v16_678 = Self::__fma(
+            -(v16_676),
             v16_s28,
-            Self::__fma(v16_647, v16_c28, 0.0001129793554529484),
+            Self::__fma(v16_669, v16_c28, 0.0001129793554529484),
         );
-        let v16_657 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let v16_681 = qd[1] + qd[2];
-        let v16_742 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v16_755 = qd[1] * qd[1];
-        let v16_791 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v16_793 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v16_799 = qd[4] * qd[4];
-        let v16_818 = qd[4] * v16_s24;
-        let v16_929 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v16_931 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v16_938 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v16_940 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v16_942 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v16_943 = qd[10] + qd[9];
-        let v16_1025 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v16_1028 = qd[9] * qd[9];
-        let v16_1069 = if qd[10] > 0.0 {
-            1.0
-        } else if qd[10] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let v16_1071 = if qd[11] > 0.0 {
-            1.0
-        } else if qd[11] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let v16_1073 = if qd[12] > 0.0 {
-            1.0
-        } else if qd[12] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let v16_1109 = qd[14] + qd[13];
-        let v16_1165 = qd[13] * qd[13];
-        let v16_1202 = if qd[13] > 0.0 {
-            1.0
-        } else if qd[13] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let v16_1207 = if qd[14] > 0.0 {
-            1.0
-        } else if qd[14] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let v16_1209 = if qd[15] > 0.0 {
-            1.0
-        } else if qd[15] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let v16_1211 = -(qd[0] * v16_s22);
-        let v16_1212 = qd[1] * v16_1211;
-        let v16_1213 = -(qd[0] * v16_c22);
-        let v16_1214 = qd[1] * v16_1213;
-        let v16_1217 = Self::__fma(
+        let v16_702 = qd[1] + qd[2];
+        let v16_775 = qd[1] * qd[1];
+        let v16_817 = qd[4] * qd[4];
+        let v16_836 = qd[4] * v16_s24;
+        let v16_956 = qd[10] + qd[9];
+        let v16_1040 = qd[9] * qd[9];
+        let v16_1118 = qd[14] + qd[13];
+        let v16_1174 = qd[13] * qd[13];
+        let v16_1217 = -(qd[0] * v16_s22);
+        let v16_1218 = qd[1] * v16_1217;
+        let v16_1219 = -(qd[0] * v16_c22);
+        let v16_1220 = qd[1] * v16_1219;
+        let v16_1223 = Self::__fma(
             (-0.854997835868664),
             v16_c3,
-            Self::__fma((-0.054), v16_1214, (-0.054) * v16_1214),
+            Self::__fma((-0.054), v16_1220, (-0.054) * v16_1220),
         );
-        let v16_1220 = Self::__fma(-(v16_s41), v16_1211, v16_1213 * v16_c41);
-        let v16_1223 = Self::__fma(v16_s41, v16_1213, v16_1211 * v16_c41);
-        let v16_1224 = Self::__fma(
+        let v16_1226 = Self::__fma(-(v16_s41), v16_1217, v16_1219 * v16_c41);
+        let v16_1229 = Self::__fma(v16_s41, v16_1219, v16_1217 * v16_c41);
+        let v16_1230 = Self::__fma(
             0.000027108908376807,
-            v16_1223,
+            v16_1229,
             Self::__fma(
                 0.0000054115225794551,
-                v16_681,
-                (-0.00000285079817622615) * v16_1220,
+                v16_702,
+                (-0.00000285079817622615) * v16_1226,
             ),
         );
-        let v16_1229 = Self::__fma(-(v16_1212), v16_c41, -(v16_s41) * v16_1214);
-        let v16_1230 = Self::__fma(-(qd[2]), v16_1223, v16_1229);
-        let v16_1231 = -(v16_1230);
-        let v16_1235 = Self::__fma(v16_1214, v16_c41, -(v16_1212) * v16_s41);
-        let v16_1236 = Self::__fma(v16_1220, qd[2], v16_1235);
-        let v16_1237 = Self::__fma(
+        let v16_1235 = Self::__fma(-(v16_1218), v16_c41, -(v16_s41) * v16_1220);
+        let v16_1236 = Self::__fma(-(qd[2]), v16_1229, v16_1235);
+        let v16_1237 = -(v16_1236);
+        let v16_1241 = Self::__fma(v16_1220, v16_c41, -(v16_1218) * v16_s41);
+        let v16_1242 = Self::__fma(v16_1226, qd[2], v16_1241);
+        let v16_1243 = Self::__fma(
             0.00000285079817622615,
-            v16_1236,
-            0.0000266287347075153 * v16_1231,
+            v16_1242,
+            0.0000266287347075153 * v16_1237,
         );
-        let v16_1238 = v16_681 + qd[3];
-        let v16_1241 = Self::__fma(-(v16_s49), v16_1223, v16_1220 * v16_c49);
-        let v16_1244 = Self::__fma(v16_1220, v16_s49, v16_c49 * v16_1223);
-        let v16_1245 = Self::__fma(
+        let v16_1244 = v16_702 + qd[3];
+        let v16_1247 = Self::__fma(-(v16_s49), v16_1229, v16_1226 * v16_c49);
+        let v16_1250 = Self::__fma(v16_1226, v16_s49, v16_c49 * v16_1229);
+        let v16_1251 = Self::__fma(
             0.000001255968,
-            v16_1244,
-            Self::__fma((-0.0000017622), v16_1241, 0.000016593864 * v16_1238),
+            v16_1250,
+            Self::__fma((-0.0000017622), v16_1247, 0.000016593864 * v16_1244),
         );
-        let v16_1247 = v16_1220 * v16_681;
-        let v16_1248 = Self::__fma(
+        let v16_1253 = v16_1226 * v16_702;
+        let v16_1254 = Self::__fma(
             (-0.0384),
-            v16_1236,
-            Self::__fma((-0.0384), v16_1247, v16_1217),
+            v16_1242,
+            Self::__fma((-0.0384), v16_1253, v16_1223),
         );
-        let v16_1249 = Self::__fma(
+        let v16_1255 = Self::__fma(
             0.0000012936,
-            v16_1244,
-            Self::__fma((-0.000005669248), v16_1241, 0.0000017622 * v16_1238),
+            v16_1250,
+            Self::__fma((-0.000005669248), v16_1247, 0.0000017622 * v16_1244),
         );
-        let v16_1254 = Self::__fma(-(v16_s49), v16_1236, -(v16_c49) * v16_1231);
-        let v16_1255 = Self::__fma(-(qd[3]), v16_1244, v16_1254);
-        let v16_1256 = -(v16_1255);
-        let v16_1259 = Self::__fma(v16_c49, v16_1236, -(v16_1231) * v16_s49);
-        let v16_1261 = Self::__fma(v16_1241, qd[3], v16_1259);
-        let v16_1262 = Self::__fma(0.0000176458, v16_1261, 0.0000012936 * v16_1256);
-        let v16_1263 = Self::__fma(
-            v16_1238,
-            v16_1249,
-            Self::__fma(
-                v16_1245,
-                v16_1241,
-                Self::__fma((-0.00044856), v16_1248, v16_1262),
-            ),
-        );
-        let v16_1265 = Self::__fma(0.0000012936, v16_1261, 0.000005669248 * v16_1256);
-        let v16_1266 = Self::__fma(
-            0.0000176458,
-            v16_1244,
-            Self::__fma((-0.0000012936), v16_1241, 0.000001255968 * v16_1238),
-        );
+        let v16_1260 = Self::__fma(-(v16_s49), v16_1242, -(v16_c49) * v16_1237);
+        let v16_1261 = Self::__fma(-(qd[3]), v16_1250, v16_1260);
+        let v16_1262 = -(v16_1261);
+        let v16_1265 = Self::__fma(v16_c49, v16_1242, -(v16_1237) * v16_s49);
+        let v16_1267 = Self::__fma(v16_1247, qd[3], v16_1265);
+        let v16_1268 = Self::__fma(0.0000176458, v16_1267, 0.0000012936 * v16_1262);
         let v16_1269 = Self::__fma(
-            v16_1245,
             v16_1244,
-            Self::__fma(-(v16_1238), v16_1266, v16_1265),
-        );
-        let v16_1270 = -(v16_1269);
-        let v16_1272 = Self::__fma(v16_c49, v16_1270, v16_1263 * v16_s49);
-        let v16_1273 = Self::__fma(
-            0.0000054115225794551,
-            v16_1223,
+            v16_1255,
             Self::__fma(
-                0.0000149716294427206,
-                v16_681,
-                (-0.00000793657186922407) * v16_1220,
+                v16_1251,
+                v16_1247,
+                Self::__fma((-0.00044856), v16_1254, v16_1268),
             ),
+        );
+        let v16_1271 = Self::__fma(0.0000012936, v16_1267, 0.000005669248 * v16_1262);
+        let v16_1272 = Self::__fma(
+            0.0000176458,
+            v16_1250,
+            Self::__fma((-0.0000012936), v16_1247, 0.000001255968 * v16_1244),
         );
         let v16_1275 = Self::__fma(
-            v16_1223,
-            v16_1273,
-            Self::__fma(-(v16_681), v16_1224, v16_1237 - v16_1272),
+            v16_1251,
+            v16_1250,
+            Self::__fma(-(v16_1244), v16_1272, v16_1271),
         );
         let v16_1276 = -(v16_1275);
-        let v16_1278 = Self::__fma(
-            (-0.0000796647061621031),
-            v16_1213,
-            Self::__fma(0.0000042343545689576, v16_1211, 0.0000214347646011766 * qd[1]),
-        );
-        let v16_1280 = Self::__fma(
-            (-0.0000214347646011766),
-            v16_1213,
-            Self::__fma(0.0000148386162019941, v16_1211, 0.0000285700490570738 * qd[1]),
-        );
-        let v16_1282 = v16_1238 * v16_1241;
-        let v16_1283 = Self::__fma(
-            (-0.00044856),
-            v16_1261,
-            Self::__fma(0.0264, v16_1248, (-0.00044856) * v16_1282),
-        );
-        let v16_1284 = Self::__fma(
-            0.00000285079817622615,
-            v16_1223,
+        let v16_1278 = Self::__fma(v16_c49, v16_1276, v16_1269 * v16_s49);
+        let v16_1279 = Self::__fma(
+            0.0000054115225794551,
+            v16_1229,
             Self::__fma(
-                0.00000793657186922407,
-                v16_681,
-                (-0.0000266287347075153) * v16_1220,
+                0.0000149716294427206,
+                v16_702,
+                (-0.00000793657186922407) * v16_1226,
             ),
+        );
+        let v16_1281 = Self::__fma(
+            v16_1229,
+            v16_1279,
+            Self::__fma(-(v16_702), v16_1230, v16_1243 - v16_1278),
+        );
+        let v16_1282 = -(v16_1281);
+        let v16_1284 = Self::__fma(
+            (-0.0000796647061621031),
+            v16_1219,
+            Self::__fma(0.0000042343545689576, v16_1217, 0.0000214347646011766 * qd[1]),
         );
         let v16_1286 = Self::__fma(
-            0.000027108908376807,
-            v16_1236,
-            0.00000285079817622615 * v16_1231,
+            (-0.0000214347646011766),
+            v16_1219,
+            Self::__fma(0.0000148386162019941, v16_1217, 0.0000285700490570738 * qd[1]),
         );
-        let v16_1289 = Self::__fma(v16_c49, v16_1263, -(v16_1270) * v16_s49);
-        let v16_1291 = Self::__fma(
-            v16_1220,
-            v16_1273,
+        let v16_1288 = v16_1244 * v16_1247;
+        let v16_1289 = Self::__fma(
+            (-0.00044856),
+            v16_1267,
+            Self::__fma(0.0264, v16_1254, (-0.00044856) * v16_1288),
+        );
+        let v16_1290 = Self::__fma(
+            0.00000285079817622615,
+            v16_1229,
             Self::__fma(
-                v16_1284,
-                v16_681,
-                Self::__fma((-0.0384), v16_1283, v16_1286 + v16_1289),
+                0.00000793657186922407,
+                v16_702,
+                (-0.0000266287347075153) * v16_1226,
             ),
         );
-        let v16_1293 = Self::__fma(
-            v16_c41,
-            v16_1291,
+        let v16_1292 = Self::__fma(
+            0.000027108908376807,
+            v16_1242,
+            0.00000285079817622615 * v16_1237,
+        );
+        let v16_1295 = Self::__fma(v16_c49, v16_1269, -(v16_1276) * v16_s49);
+        let v16_1297 = Self::__fma(
+            v16_1226,
+            v16_1279,
             Self::__fma(
-                v16_1213,
-                v16_1280,
+                v16_1290,
+                v16_702,
+                Self::__fma((-0.0384), v16_1289, v16_1292 + v16_1295),
+            ),
+        );
+        let v16_1299 = Self::__fma(
+            v16_c41,
+            v16_1297,
+            Self::__fma(
+                v16_1219,
+                v16_1286,
                 Self::__fma(
                     qd[1],
-                    v16_1278,
+                    v16_1284,
                     Self::__fma(
                         -(v16_s41),
-                        v16_1276,
+                        v16_1282,
                         Self::__fma(
                             0.0000808728875979549,
-                            v16_1214,
+                            v16_1220,
                             Self::__fma(
                                 (-0.054),
-                                v16_1283,
+                                v16_1289,
                                 Self::__fma(
                                     (-0.001917),
-                                    v16_1217,
-                                    0.0000042343545689576 * v16_1212,
+                                    v16_1223,
+                                    0.0000042343545689576 * v16_1218,
                                 ),
                             ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_1296 = Self::__fma(
-            (-0.0000042343545689576),
-            v16_1213,
-            Self::__fma(0.0000808728875979549, v16_1211, 0.0000148386162019941 * qd[1]),
-        );
-        let v16_1300 = Self::__fma(
-            v16_s41,
-            v16_1291,
-            Self::__fma(
-                -(v16_1211),
-                v16_1280,
-                Self::__fma(
-                    qd[1],
-                    v16_1296,
-                    Self::__fma(
-                        v16_c41,
-                        v16_1276,
-                        Self::__fma(
-                            (-0.0000042343545689576),
-                            v16_1214,
-                            (-0.0000796647061621031) * v16_1212,
                         ),
                     ),
                 ),
             ),
         );
         let v16_1302 = Self::__fma(
-            -(v16_1300),
+            (-0.0000042343545689576),
+            v16_1219,
+            Self::__fma(0.0000808728875979549, v16_1217, 0.0000148386162019941 * qd[1]),
+        );
+        let v16_1306 = Self::__fma(
+            v16_s41,
+            v16_1297,
+            Self::__fma(
+                -(v16_1217),
+                v16_1286,
+                Self::__fma(
+                    qd[1],
+                    v16_1302,
+                    Self::__fma(
+                        v16_c41,
+                        v16_1282,
+                        Self::__fma(
+                            (-0.0000042343545689576),
+                            v16_1220,
+                            (-0.0000796647061621031) * v16_1218,
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_1308 = Self::__fma(
+            -(v16_1306),
             v16_c22,
-            Self::__fma(-(v16_1293), v16_s22, Self::__fma(3.0, qd[0], 10.0 * v16_657)),
+            Self::__fma(-(v16_1299), v16_s22, Self::__fma(3.0, qd[0], 10.0 * v16_156)),
         );
-        let v16_1305 = (-0.854997835868664) * v16_s3;
-        let v16_1307 = Self::__fma(v16_1305, v16_c22, -(9.772669988322532) * v16_s22);
-        let v16_1308 = v16_1211 * v16_1213;
-        let v16_1309 = Self::__fma((-0.054), v16_1308, v16_1307);
-        let v16_1311 = v16_1211 * v16_1211;
-        let v16_1314 = Self::__fma(-(v16_c22), 9.772669988322532, -(v16_1305) * v16_s22);
-        let v16_1315 = Self::__fma(
+        let v16_1311 = (-0.854997835868664) * v16_s3;
+        let v16_1313 = Self::__fma(v16_1311, v16_c22, -(9.772669988322532) * v16_s22);
+        let v16_1314 = v16_1217 * v16_1219;
+        let v16_1315 = Self::__fma((-0.054), v16_1314, v16_1313);
+        let v16_1317 = v16_1217 * v16_1217;
+        let v16_1320 = Self::__fma(-(v16_c22), 9.772669988322532, -(v16_1311) * v16_s22);
+        let v16_1321 = Self::__fma(
             (-0.054),
-            v16_755,
-            Self::__fma((-0.054), v16_1311, -v16_1314),
+            v16_775,
+            Self::__fma((-0.054), v16_1317, -v16_1320),
         );
-        let v16_1316 = -(v16_1315);
-        let v16_1318 = Self::__fma(v16_s41, v16_1316, v16_1309 * v16_c41);
-        let v16_1319 = v16_1220 * v16_1223;
-        let v16_1320 = Self::__fma((-0.0384), v16_1319, v16_1318);
-        let v16_1322 = v16_681 * v16_681;
-        let v16_1323 = v16_1223 * v16_1223;
-        let v16_1326 = Self::__fma(v16_1316, v16_c41, -(v16_s41) * v16_1309);
-        let v16_1327 = Self::__fma(
-            (-0.0384),
-            v16_1323,
-            Self::__fma((-0.0384), v16_1322, -v16_1326),
-        );
-        let v16_1328 = -(v16_1327);
-        let v16_1330 = Self::__fma(v16_c49, v16_1328, -(v16_1320) * v16_s49);
-        let v16_1331 = v16_1238 * v16_1238;
-        let v16_1332 = v16_1244 * v16_1244;
+        let v16_1322 = -(v16_1321);
+        let v16_1324 = Self::__fma(v16_s41, v16_1322, v16_1315 * v16_c41);
+        let v16_1325 = v16_1226 * v16_1229;
+        let v16_1326 = Self::__fma((-0.0384), v16_1325, v16_1324);
+        let v16_1328 = v16_702 * v16_702;
+        let v16_1329 = v16_1229 * v16_1229;
+        let v16_1332 = Self::__fma(v16_1322, v16_c41, -(v16_s41) * v16_1315);
         let v16_1333 = Self::__fma(
-            (-0.00044856),
-            v16_1332,
-            Self::__fma((-0.00044856), v16_1331, (-0.0264) * v16_1330),
+            (-0.0384),
+            v16_1329,
+            Self::__fma((-0.0384), v16_1328, -v16_1332),
         );
         let v16_1334 = -(v16_1333);
-        let v16_1338 = Self::__fma(v16_1320, v16_c49, v16_s49 * v16_1328);
-        let v16_1339 = v16_1241 * v16_1244;
-        let v16_1340 = Self::__fma((-0.00044856), v16_1339, 0.0264 * v16_1338);
-        let v16_1342 = Self::__fma(
+        let v16_1336 = Self::__fma(v16_c49, v16_1334, -(v16_1326) * v16_s49);
+        let v16_1337 = v16_1244 * v16_1244;
+        let v16_1338 = v16_1250 * v16_1250;
+        let v16_1339 = Self::__fma(
+            (-0.00044856),
+            v16_1338,
+            Self::__fma((-0.00044856), v16_1337, (-0.0264) * v16_1336),
+        );
+        let v16_1340 = -(v16_1339);
+        let v16_1344 = Self::__fma(v16_1326, v16_c49, v16_s49 * v16_1334);
+        let v16_1345 = v16_1247 * v16_1250;
+        let v16_1346 = Self::__fma((-0.00044856), v16_1345, 0.0264 * v16_1344);
+        let v16_1348 = Self::__fma(
             v16_s49,
-            v16_1340,
-            Self::__fma(v16_1334, v16_c49, 0.0355 * v16_1326),
+            v16_1346,
+            Self::__fma(v16_1340, v16_c49, 0.0355 * v16_1332),
         );
-        let v16_1343 = v16_1342 * v16_s41;
-        let v16_1346 = Self::__fma(
+        let v16_1349 = v16_1348 * v16_s41;
+        let v16_1352 = Self::__fma(
             0.0000054115225794551,
-            v16_1236,
-            0.00000793657186922407 * v16_1231,
+            v16_1242,
+            0.00000793657186922407 * v16_1237,
         );
-        let v16_1349 = Self::__fma(0.000001255968, v16_1261, 0.0000017622 * v16_1256);
-        let v16_1350 = Self::__fma(
-            -(v16_1249),
-            v16_1244,
-            Self::__fma(
-                -(v16_1266),
-                v16_1241,
-                Self::__fma(0.00044856, v16_1338, v16_1349),
-            ),
-        );
-        let v16_1355 = Self::__fma(-(v16_1334), v16_s49, v16_c49 * v16_1340);
+        let v16_1355 = Self::__fma(0.000001255968, v16_1267, 0.0000017622 * v16_1262);
         let v16_1356 = Self::__fma(
-            -(v16_1220),
-            v16_1224,
+            -(v16_1255),
+            v16_1250,
             Self::__fma(
-                -(v16_1284),
-                v16_1223,
-                Self::__fma(0.0384, v16_1355, v16_1346 + v16_1350),
+                -(v16_1272),
+                v16_1247,
+                Self::__fma(0.00044856, v16_1344, v16_1355),
             ),
         );
-        let v16_1357 = Self::__fma(0.0355, v16_1318, v16_1355);
-        let v16_1358 = v16_1357 * v16_c41;
-        let v16_1359 = Self::__fma(
-            -(v16_1213),
-            v16_1296,
+        let v16_1361 = Self::__fma(-(v16_1340), v16_s49, v16_c49 * v16_1346);
+        let v16_1362 = Self::__fma(
+            -(v16_1226),
+            v16_1230,
             Self::__fma(
-                -(v16_1211),
-                v16_1278,
+                -(v16_1290),
+                v16_1229,
+                Self::__fma(0.0384, v16_1361, v16_1352 + v16_1356),
+            ),
+        );
+        let v16_1363 = Self::__fma(0.0355, v16_1324, v16_1361);
+        let v16_1364 = v16_1363 * v16_c41;
+        let v16_1365 = Self::__fma(
+            -(v16_1219),
+            v16_1302,
+            Self::__fma(
+                -(v16_1217),
+                v16_1284,
                 Self::__fma(
                     0.054,
-                    v16_1358,
+                    v16_1364,
                     Self::__fma(
                         0.0000148386162019941,
-                        v16_1214,
+                        v16_1220,
                         Self::__fma(
                             5.0,
-                            v16_742,
+                            v16_160,
                             Self::__fma(
                                 (-0.054),
-                                v16_1343,
+                                v16_1349,
                                 Self::__fma(
                                     0.0000214347646011766,
-                                    v16_1212,
-                                    Self::__fma(3.0, qd[1], v16_1356),
+                                    v16_1218,
+                                    Self::__fma(3.0, qd[1], v16_1362),
                                 ),
                             ),
                         ),
@@ -17145,318 +16291,318 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1360 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v16_791, v16_1356));
-        let v16_1361 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v16_793, v16_1350));
-        let v16_1366 = Self::__fma(-(v16_s5), (-0.8549978271231358), (-0.005) * v16_799);
-        let v16_1368 = Self::__fma(v16_1366, v16_s24, -((-9.772669989087667)) * v16_c24);
-        let v16_1369 = qd[6] + v16_818;
-        let v16_1370 = qd[7] + v16_1369;
-        let v16_1371 = v16_1370 * v16_1370;
-        let v16_1372 = -(qd[4] * v16_c24);
-        let v16_1374 = Self::__fma(v16_c43, v16_1372, -(qd[5]) * v16_s43);
-        let v16_1376 = Self::__fma(-(qd[5]), v16_c43, -(v16_s43) * v16_1372);
-        let v16_1377 = v16_1374 * v16_1376;
-        let v16_1379 = Self::__fma(v16_c5, (-0.8549978271231358), (-0.0399) * v16_799);
-        let v16_1380 = v16_1372 * v16_1372;
-        let v16_1381 = v16_818 * v16_818;
-        let v16_1382 = Self::__fma(
+        let v16_1366 = Self::__fma(8.0, qd[2], Self::__fma(10.0, v16_165, v16_1362));
+        let v16_1367 = Self::__fma(10.0, qd[3], Self::__fma(12.0, v16_169, v16_1356));
+        let v16_1372 = Self::__fma(-(v16_s5), (-0.8549978271231358), (-0.005) * v16_817);
+        let v16_1374 = Self::__fma(v16_1372, v16_s24, -((-9.772669989087667)) * v16_c24);
+        let v16_1375 = qd[6] + v16_836;
+        let v16_1376 = qd[7] + v16_1375;
+        let v16_1377 = v16_1376 * v16_1376;
+        let v16_1378 = -(qd[4] * v16_c24);
+        let v16_1380 = Self::__fma(v16_c43, v16_1378, -(qd[5]) * v16_s43);
+        let v16_1382 = Self::__fma(-(qd[5]), v16_c43, -(v16_s43) * v16_1378);
+        let v16_1383 = v16_1380 * v16_1382;
+        let v16_1385 = Self::__fma(v16_c5, (-0.8549978271231358), (-0.0399) * v16_817);
+        let v16_1386 = v16_1378 * v16_1378;
+        let v16_1387 = v16_836 * v16_836;
+        let v16_1388 = Self::__fma(
             (-0.0177),
-            v16_1381,
-            Self::__fma((-0.0177), v16_1380, v16_1379),
+            v16_1387,
+            Self::__fma((-0.0177), v16_1386, v16_1385),
         );
-        let v16_1383 = -(v16_1382);
-        let v16_1385 = qd[5] * v16_1372;
-        let v16_1386 = -(qd[5] * v16_1372);
-        let v16_1387 = Self::__fma(
+        let v16_1389 = -(v16_1388);
+        let v16_1391 = qd[5] * v16_1378;
+        let v16_1392 = -(qd[5] * v16_1378);
+        let v16_1393 = Self::__fma(
             0.0177,
-            v16_1386,
-            Self::__fma(0.0177, v16_1385, v16_1368),
+            v16_1392,
+            Self::__fma(0.0177, v16_1391, v16_1374),
         );
-        let v16_1389 = Self::__fma(v16_1387, v16_c43, v16_1383 * v16_s43);
-        let v16_1390 = Self::__fma(
+        let v16_1395 = Self::__fma(v16_1393, v16_c43, v16_1389 * v16_s43);
+        let v16_1396 = Self::__fma(
             0.0514,
-            v16_1386,
-            Self::__fma((-0.0514), v16_1377, v16_1389),
+            v16_1392,
+            Self::__fma((-0.0514), v16_1383, v16_1395),
         );
-        let v16_1394 = Self::__fma(-(v16_1387), v16_s43, v16_1383 * v16_c43);
-        let v16_1395 = v16_1369 * v16_1369;
-        let v16_1396 = v16_1374 * v16_1374;
-        let v16_1397 = Self::__fma(
+        let v16_1400 = Self::__fma(-(v16_1393), v16_s43, v16_1389 * v16_c43);
+        let v16_1401 = v16_1375 * v16_1375;
+        let v16_1402 = v16_1380 * v16_1380;
+        let v16_1403 = Self::__fma(
             (-0.0514),
-            v16_1396,
-            Self::__fma((-0.0514), v16_1395, -v16_1394),
+            v16_1402,
+            Self::__fma((-0.0514), v16_1401, -v16_1400),
         );
-        let v16_1398 = -(v16_1397);
-        let v16_1400 = Self::__fma(v16_1398, v16_c51, -(v16_s51) * v16_1390);
-        let v16_1403 = Self::__fma(v16_1374, v16_c51, v16_1376 * v16_s51);
-        let v16_1404 = v16_1403 * v16_1403;
-        let v16_1405 = Self::__fma(
+        let v16_1404 = -(v16_1403);
+        let v16_1406 = Self::__fma(v16_1404, v16_c51, -(v16_s51) * v16_1396);
+        let v16_1409 = Self::__fma(v16_1380, v16_c51, v16_1382 * v16_s51);
+        let v16_1410 = v16_1409 * v16_1409;
+        let v16_1411 = Self::__fma(
             (-0.00071064),
-            v16_1404,
-            Self::__fma((-0.0556), v16_1400, (-0.00071064) * v16_1371),
+            v16_1410,
+            Self::__fma((-0.0556), v16_1406, (-0.00071064) * v16_1377),
         );
-        let v16_1406 = -(v16_1405);
-        let v16_1410 = Self::__fma(v16_c51, v16_1390, v16_1398 * v16_s51);
-        let v16_1413 = Self::__fma(v16_1376, v16_c51, -(v16_1374) * v16_s51);
-        let v16_1414 = v16_1403 * v16_1413;
-        let v16_1415 = Self::__fma(
+        let v16_1412 = -(v16_1411);
+        let v16_1416 = Self::__fma(v16_c51, v16_1396, v16_1404 * v16_s51);
+        let v16_1419 = Self::__fma(v16_1382, v16_c51, -(v16_1380) * v16_s51);
+        let v16_1420 = v16_1409 * v16_1419;
+        let v16_1421 = Self::__fma(
             (-0.00071064),
-            v16_1414,
-            Self::__fma(0.0556, v16_1410, 0.00071064 * v16_1386),
+            v16_1420,
+            Self::__fma(0.0556, v16_1416, 0.00071064 * v16_1392),
         );
-        let v16_1417 = Self::__fma(v16_1415, v16_s51, v16_c51 * v16_1406);
-        let v16_1418 = Self::__fma((-0.038), v16_1394, -v16_1417);
-        let v16_1419 = -(v16_1418);
-        let v16_1423 = Self::__fma(-(v16_s51), v16_1406, v16_1415 * v16_c51);
-        let v16_1424 = Self::__fma(0.038, v16_1389, v16_1423);
-        let v16_1426 = Self::__fma(v16_1424, v16_c43, -(v16_1419) * v16_s43);
-        let v16_1427 = Self::__fma(0.0119, v16_1368, v16_1426);
-        let v16_1428 = v16_s24 * v16_1427;
-        let v16_1429 = qd[5] * v16_818;
-        let v16_1432 = Self::__fma(v16_1366, v16_c24, (-9.772669989087667) * v16_s24);
-        let v16_1433 = Self::__fma(
+        let v16_1423 = Self::__fma(v16_1421, v16_s51, v16_c51 * v16_1412);
+        let v16_1424 = Self::__fma((-0.038), v16_1400, -v16_1423);
+        let v16_1425 = -(v16_1424);
+        let v16_1429 = Self::__fma(-(v16_s51), v16_1412, v16_1421 * v16_c51);
+        let v16_1430 = Self::__fma(0.038, v16_1395, v16_1429);
+        let v16_1432 = Self::__fma(v16_1430, v16_c43, -(v16_1425) * v16_s43);
+        let v16_1433 = Self::__fma(0.0119, v16_1374, v16_1432);
+        let v16_1434 = v16_s24 * v16_1433;
+        let v16_1435 = qd[5] * v16_836;
+        let v16_1438 = Self::__fma(v16_1372, v16_c24, (-9.772669989087667) * v16_s24);
+        let v16_1439 = Self::__fma(
             (-0.0177),
-            v16_1429,
-            Self::__fma(0.0177, v16_1429, v16_1432),
+            v16_1435,
+            Self::__fma(0.0177, v16_1435, v16_1438),
         );
-        let v16_1436 = Self::__fma(-(v16_s43), v16_1429, -(qd[6]) * v16_1374);
-        let v16_1437 = -(v16_1436);
-        let v16_1441 = Self::__fma(v16_c43, v16_1429, qd[6] * v16_1376);
-        let v16_1443 = Self::__fma(v16_1441, v16_c51, -(v16_s51) * v16_1437);
-        let v16_1445 = Self::__fma(v16_1413, qd[7], v16_1443);
-        let v16_1446 = v16_1376 * v16_1369;
-        let v16_1447 = Self::__fma(
+        let v16_1442 = Self::__fma(-(v16_s43), v16_1435, -(qd[6]) * v16_1380);
+        let v16_1443 = -(v16_1442);
+        let v16_1447 = Self::__fma(v16_c43, v16_1435, qd[6] * v16_1382);
+        let v16_1449 = Self::__fma(v16_1447, v16_c51, -(v16_s51) * v16_1443);
+        let v16_1451 = Self::__fma(v16_1419, qd[7], v16_1449);
+        let v16_1452 = v16_1382 * v16_1375;
+        let v16_1453 = Self::__fma(
             (-0.0514),
-            v16_1446,
-            Self::__fma((-0.0514), v16_1441, v16_1433),
+            v16_1452,
+            Self::__fma((-0.0514), v16_1447, v16_1439),
         );
-        let v16_1448 = v16_1413 * v16_1370;
-        let v16_1449 = Self::__fma(
+        let v16_1454 = v16_1419 * v16_1376;
+        let v16_1455 = Self::__fma(
             (-0.00071064),
-            v16_1448,
-            Self::__fma(0.0556, v16_1447, (-0.00071064) * v16_1445),
+            v16_1454,
+            Self::__fma(0.0556, v16_1453, (-0.00071064) * v16_1451),
         );
-        let v16_1450 = Self::__fma(0.038, v16_1433, v16_1449);
-        let v16_1451 = Self::__fma(0.0119, v16_1432, v16_1450);
-        let v16_1452 = v16_c24 * v16_1451;
-        let v16_1453 = v16_1424 * v16_s43;
-        let v16_1454 = Self::__fma(
+        let v16_1456 = Self::__fma(0.038, v16_1439, v16_1455);
+        let v16_1457 = Self::__fma(0.0119, v16_1438, v16_1456);
+        let v16_1458 = v16_c24 * v16_1457;
+        let v16_1459 = v16_1430 * v16_s43;
+        let v16_1460 = Self::__fma(
             0.000008042076,
-            v16_1370,
-            Self::__fma((-0.0000052283), v16_1413, 0.0000639503893333 * v16_1403),
+            v16_1376,
+            Self::__fma((-0.0000052283), v16_1419, 0.0000639503893333 * v16_1409),
         );
-        let v16_1458 = Self::__fma(-(v16_1441), v16_s51, -(v16_1437) * v16_c51);
-        let v16_1460 = Self::__fma(-(v16_1403), qd[7], v16_1458);
-        let v16_1461 = -(v16_1460);
-        let v16_1462 = Self::__fma(
-            0.0000457773746667,
-            v16_1386,
-            Self::__fma(0.000008042076, v16_1445, 0.000011283525 * v16_1461),
-        );
-        let v16_1463 = Self::__fma(
-            0.000011283525,
-            v16_1370,
-            Self::__fma((-0.0000338903173333), v16_1413, 0.0000052283 * v16_1403),
-        );
-        let v16_1465 = Self::__fma(
-            -(v16_1403),
-            v16_1463,
-            Self::__fma(
-                -(v16_1413),
-                v16_1454,
-                Self::__fma(0.00071064, v16_1410, v16_1462),
-            ),
-        );
-        let v16_1466 = Self::__fma(
-            0.00000818299639785789,
-            v16_1369,
-            Self::__fma(
-                (-0.00000255404234759754),
-                v16_1376,
-                0.000043811817294825 * v16_1374,
-            ),
-        );
+        let v16_1464 = Self::__fma(-(v16_1447), v16_s51, -(v16_1443) * v16_c51);
+        let v16_1466 = Self::__fma(-(v16_1409), qd[7], v16_1464);
+        let v16_1467 = -(v16_1466);
         let v16_1468 = Self::__fma(
-            0.000011844769255572,
-            v16_1369,
-            Self::__fma(
-                (-0.0000431323573125218),
-                v16_1376,
-                0.00000255404234759754 * v16_1374,
-            ),
+            0.0000457773746667,
+            v16_1392,
+            Self::__fma(0.000008042076, v16_1451, 0.000011283525 * v16_1467),
         );
-        let v16_1470 = Self::__fma(
-            0.0000166059448592103,
-            v16_1386,
-            Self::__fma(
-                0.000011844769255572,
-                v16_1437,
-                0.00000818299639785789 * v16_1441,
-            ),
+        let v16_1469 = Self::__fma(
+            0.000011283525,
+            v16_1376,
+            Self::__fma((-0.0000338903173333), v16_1419, 0.0000052283 * v16_1409),
         );
         let v16_1471 = Self::__fma(
-            -(v16_1374),
-            v16_1468,
+            -(v16_1409),
+            v16_1469,
             Self::__fma(
-                -(v16_1466),
-                v16_1376,
-                Self::__fma(0.0514, v16_1423, v16_1465 + v16_1470),
+                -(v16_1419),
+                v16_1460,
+                Self::__fma(0.00071064, v16_1416, v16_1468),
             ),
         );
         let v16_1472 = Self::__fma(
-            0.00000135226331844583,
-            v16_1372,
-            Self::__fma(0.00000118904291699917, v16_818, 0.00000434097290977866 * qd[5]),
+            0.00000818299639785789,
+            v16_1375,
+            Self::__fma(
+                (-0.00000255404234759754),
+                v16_1382,
+                0.000043811817294825 * v16_1380,
+            ),
         );
         let v16_1474 = Self::__fma(
-            0.0000043875110939419,
-            v16_1372,
-            Self::__fma(0.000000795929506936549, v16_818, 0.00000135226331844583 * qd[5]),
+            0.000011844769255572,
+            v16_1375,
+            Self::__fma(
+                (-0.0000431323573125218),
+                v16_1382,
+                0.00000255404234759754 * v16_1380,
+            ),
         );
         let v16_1476 = Self::__fma(
-            qd[5],
+            0.0000166059448592103,
+            v16_1392,
+            Self::__fma(
+                0.000011844769255572,
+                v16_1443,
+                0.00000818299639785789 * v16_1447,
+            ),
+        );
+        let v16_1477 = Self::__fma(
+            -(v16_1380),
             v16_1474,
             Self::__fma(
                 -(v16_1472),
-                v16_1372,
+                v16_1382,
+                Self::__fma(0.0514, v16_1429, v16_1471 + v16_1476),
+            ),
+        );
+        let v16_1478 = Self::__fma(
+            0.00000135226331844583,
+            v16_1378,
+            Self::__fma(0.00000118904291699917, v16_836, 0.00000434097290977866 * qd[5]),
+        );
+        let v16_1480 = Self::__fma(
+            0.0000043875110939419,
+            v16_1378,
+            Self::__fma(0.000000795929506936549, v16_836, 0.00000135226331844583 * qd[5]),
+        );
+        let v16_1482 = Self::__fma(
+            qd[5],
+            v16_1480,
+            Self::__fma(
+                -(v16_1478),
+                v16_1378,
                 Self::__fma(
                     0.0177,
-                    v16_1426,
+                    v16_1432,
                     Self::__fma(
                         0.000000795929506936549,
-                        v16_1429,
-                        Self::__fma(0.00000465422984297958, v16_1386, v16_1471),
+                        v16_1435,
+                        Self::__fma(0.00000465422984297958, v16_1392, v16_1477),
                     ),
                 ),
             ),
         );
-        let v16_1479 = Self::__fma(
+        let v16_1485 = Self::__fma(
             0.0000166059448592103,
-            v16_1369,
+            v16_1375,
             Self::__fma(
                 (-0.000011844769255572),
-                v16_1376,
-                0.00000818299639785789 * v16_1374,
-            ),
-        );
-        let v16_1481 = Self::__fma(
-            0.000008042076,
-            v16_1386,
-            Self::__fma(0.0000639503893333, v16_1445, 0.0000052283 * v16_1461),
-        );
-        let v16_1482 = Self::__fma(
-            0.0000457773746667,
-            v16_1370,
-            Self::__fma((-0.000011283525), v16_1413, 0.000008042076 * v16_1403),
-        );
-        let v16_1485 = Self::__fma(
-            v16_1463,
-            v16_1370,
-            Self::__fma(
-                v16_1413,
-                v16_1482,
-                Self::__fma((-0.00071064), v16_1447, v16_1481),
+                v16_1382,
+                0.00000818299639785789 * v16_1380,
             ),
         );
         let v16_1487 = Self::__fma(
-            0.000011283525,
-            v16_1386,
-            Self::__fma(0.0000052283, v16_1445, 0.0000338903173333 * v16_1461),
+            0.000008042076,
+            v16_1392,
+            Self::__fma(0.0000639503893333, v16_1451, 0.0000052283 * v16_1467),
         );
-        let v16_1490 = Self::__fma(
-            -(v16_1454),
-            v16_1370,
-            Self::__fma(v16_1403, v16_1482, v16_1487),
+        let v16_1488 = Self::__fma(
+            0.0000457773746667,
+            v16_1376,
+            Self::__fma((-0.000011283525), v16_1419, 0.000008042076 * v16_1409),
         );
-        let v16_1491 = -(v16_1490);
-        let v16_1493 = Self::__fma(-(v16_s51), v16_1491, v16_c51 * v16_1485);
-        let v16_1495 = Self::__fma(
-            0.00000818299639785789,
-            v16_1386,
+        let v16_1491 = Self::__fma(
+            v16_1469,
+            v16_1376,
             Self::__fma(
-                0.00000255404234759754,
-                v16_1437,
-                0.000043811817294825 * v16_1441,
+                v16_1419,
+                v16_1488,
+                Self::__fma((-0.00071064), v16_1453, v16_1487),
             ),
+        );
+        let v16_1493 = Self::__fma(
+            0.000011283525,
+            v16_1392,
+            Self::__fma(0.0000052283, v16_1451, 0.0000338903173333 * v16_1467),
         );
         let v16_1496 = Self::__fma(
-            v16_1468,
-            v16_1369,
+            -(v16_1460),
+            v16_1376,
+            Self::__fma(v16_1409, v16_1488, v16_1493),
+        );
+        let v16_1497 = -(v16_1496);
+        let v16_1499 = Self::__fma(-(v16_s51), v16_1497, v16_c51 * v16_1491);
+        let v16_1501 = Self::__fma(
+            0.00000818299639785789,
+            v16_1392,
             Self::__fma(
-                v16_1479,
-                v16_1376,
-                Self::__fma((-0.0514), v16_1449, v16_1493 + v16_1495),
+                0.00000255404234759754,
+                v16_1443,
+                0.000043811817294825 * v16_1447,
             ),
         );
-        let v16_1498 = Self::__fma(
-            0.000000795929506936549,
-            v16_1372,
-            Self::__fma(0.00000465422984297958, v16_818, 0.00000118904291699917 * qd[5]),
+        let v16_1502 = Self::__fma(
+            v16_1474,
+            v16_1375,
+            Self::__fma(
+                v16_1485,
+                v16_1382,
+                Self::__fma((-0.0514), v16_1455, v16_1499 + v16_1501),
+            ),
         );
-        let v16_1500 = Self::__fma(
+        let v16_1504 = Self::__fma(
+            0.000000795929506936549,
+            v16_1378,
+            Self::__fma(0.00000465422984297958, v16_836, 0.00000118904291699917 * qd[5]),
+        );
+        let v16_1506 = Self::__fma(
             0.000011844769255572,
-            v16_1386,
+            v16_1392,
             Self::__fma(
                 0.0000431323573125218,
-                v16_1437,
-                0.00000255404234759754 * v16_1441,
+                v16_1443,
+                0.00000255404234759754 * v16_1447,
             ),
         );
-        let v16_1505 = Self::__fma(v16_c51, v16_1491, v16_s51 * v16_1485);
-        let v16_1506 = Self::__fma(
-            -(v16_1466),
-            v16_1369,
-            Self::__fma(v16_1479, v16_1374, v16_1500 - v16_1505),
+        let v16_1511 = Self::__fma(v16_c51, v16_1497, v16_s51 * v16_1491);
+        let v16_1512 = Self::__fma(
+            -(v16_1472),
+            v16_1375,
+            Self::__fma(v16_1485, v16_1380, v16_1506 - v16_1511),
         );
-        let v16_1507 = -(v16_1506);
-        let v16_1509 = Self::__fma(
-            -(v16_1507),
+        let v16_1513 = -(v16_1512);
+        let v16_1515 = Self::__fma(
+            -(v16_1513),
             v16_s43,
             Self::__fma(
                 -(qd[5]),
-                v16_1498,
+                v16_1504,
                 Self::__fma(
-                    v16_1496,
+                    v16_1502,
                     v16_c43,
                     Self::__fma(
-                        v16_818,
-                        v16_1472,
+                        v16_836,
+                        v16_1478,
                         Self::__fma(
                             0.0000043875110939419,
-                            v16_1429,
+                            v16_1435,
                             Self::__fma(
                                 0.000000795929506936549,
-                                v16_1386,
-                                (-0.0177) * v16_1450,
+                                v16_1392,
+                                (-0.0177) * v16_1456,
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1511 = v16_1419 * v16_c43;
-        let v16_1512 = Self::__fma(
-            -(v16_1509),
+        let v16_1517 = v16_1425 * v16_c43;
+        let v16_1518 = Self::__fma(
+            -(v16_1515),
             v16_c24,
             Self::__fma(
-                v16_1476,
+                v16_1482,
                 v16_s24,
                 Self::__fma(
                     0.005,
-                    v16_1511,
+                    v16_1517,
                     Self::__fma(
                         10.0,
-                        v16_929,
+                        v16_157,
                         Self::__fma(
                             0.005,
-                            v16_1453,
+                            v16_1459,
                             Self::__fma(
                                 3.0,
                                 qd[4],
                                 Self::__fma(
                                     (-0.0000595),
-                                    v16_1379,
-                                    Self::__fma(0.0399, v16_1452, 0.0399 * v16_1428),
+                                    v16_1385,
+                                    Self::__fma(0.0399, v16_1458, 0.0399 * v16_1434),
                                 ),
                             ),
                         ),
@@ -17464,191 +16610,191 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1517 = Self::__fma(
-            -(v16_818),
-            v16_1474,
+        let v16_1523 = Self::__fma(
+            -(v16_836),
+            v16_1480,
             Self::__fma(
-                -(v16_1507),
+                -(v16_1513),
                 v16_c43,
                 Self::__fma(
-                    -(v16_1496),
+                    -(v16_1502),
                     v16_s43,
                     Self::__fma(
-                        v16_1498,
-                        v16_1372,
+                        v16_1504,
+                        v16_1378,
                         Self::__fma(
                             0.00000135226331844583,
-                            v16_1429,
+                            v16_1435,
                             Self::__fma(
                                 0.00000118904291699917,
-                                v16_1386,
-                                Self::__fma(3.0, qd[5], 5.0 * v16_931),
+                                v16_1392,
+                                Self::__fma(3.0, qd[5], 5.0 * v16_161),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1518 = Self::__fma(10.0, v16_938, Self::__fma(3.0, qd[6], v16_1471));
-        let v16_1519 = Self::__fma(12.0, v16_940, Self::__fma(3.0, qd[7], v16_1465));
-        let v16_1520 = -(qd[8] * v16_s26);
-        let v16_1521 = qd[9] * v16_1520;
-        let v16_1522 = -(qd[8] * v16_c26);
-        let v16_1523 = v16_1522 * qd[9];
-        let v16_1524 = Self::__fma(
+        let v16_1524 = Self::__fma(10.0, v16_166, Self::__fma(3.0, qd[6], v16_1477));
+        let v16_1525 = Self::__fma(12.0, v16_170, Self::__fma(3.0, qd[7], v16_1471));
+        let v16_1526 = -(qd[8] * v16_s26);
+        let v16_1527 = qd[9] * v16_1526;
+        let v16_1528 = -(qd[8] * v16_c26);
+        let v16_1529 = v16_1528 * qd[9];
+        let v16_1530 = Self::__fma(
             0.0000148386162019941,
-            v16_1520,
+            v16_1526,
             Self::__fma(
                 0.0000285700490570738,
                 qd[9],
-                (-0.0000214347646011766) * v16_1522,
+                (-0.0000214347646011766) * v16_1528,
             ),
         );
-        let v16_1526 = Self::__fma(
+        let v16_1532 = Self::__fma(
             0.0000042343545689576,
-            v16_1520,
+            v16_1526,
             Self::__fma(
                 0.0000214347646011766,
                 qd[9],
-                (-0.0000796647061621031) * v16_1522,
+                (-0.0000796647061621031) * v16_1528,
             ),
         );
-        let v16_1530 = Self::__fma(v16_1522, v16_c45, -(v16_s45) * v16_1520);
-        let v16_1531 = v16_1530 * v16_943;
-        let v16_1532 = Self::__fma((-0.054), v16_1523, (-0.054) * v16_1523);
-        let v16_1535 = Self::__fma(-(v16_1521), v16_s45, v16_1523 * v16_c45);
-        let v16_1537 = Self::__fma(qd[10], v16_1530, v16_1535);
-        let v16_1538 = Self::__fma(
+        let v16_1536 = Self::__fma(v16_1528, v16_c45, -(v16_s45) * v16_1526);
+        let v16_1537 = v16_1536 * v16_956;
+        let v16_1538 = Self::__fma((-0.054), v16_1529, (-0.054) * v16_1529);
+        let v16_1541 = Self::__fma(-(v16_1527), v16_s45, v16_1529 * v16_c45);
+        let v16_1543 = Self::__fma(qd[10], v16_1536, v16_1541);
+        let v16_1544 = Self::__fma(
             (-0.0384),
-            v16_1537,
-            Self::__fma((-0.0384), v16_1531, v16_1532),
+            v16_1543,
+            Self::__fma((-0.0384), v16_1537, v16_1538),
         );
-        let v16_1541 = Self::__fma(v16_c45, v16_1520, v16_1522 * v16_s45);
-        let v16_1544 = Self::__fma(v16_1530, v16_s53, v16_1541 * v16_c53);
-        let v16_1549 = Self::__fma(-(v16_1523), v16_s45, -(v16_1521) * v16_c45);
-        let v16_1550 = Self::__fma(-(qd[10]), v16_1541, v16_1549);
-        let v16_1551 = -(v16_1550);
-        let v16_1554 = Self::__fma(-(v16_s53), v16_1537, -(v16_1551) * v16_c53);
-        let v16_1555 = Self::__fma(-(qd[11]), v16_1544, v16_1554);
-        let v16_1556 = -(v16_1555);
-        let v16_1559 = Self::__fma(-(v16_1551), v16_s53, v16_1537 * v16_c53);
-        let v16_1562 = Self::__fma(-(v16_1541), v16_s53, v16_1530 * v16_c53);
-        let v16_1564 = Self::__fma(qd[11], v16_1562, v16_1559);
-        let v16_1565 = Self::__fma(0.0000176458, v16_1564, 0.0000012936 * v16_1556);
-        let v16_1566 = qd[11] + v16_943;
-        let v16_1567 = Self::__fma(
+        let v16_1547 = Self::__fma(v16_c45, v16_1526, v16_1528 * v16_s45);
+        let v16_1550 = Self::__fma(v16_1536, v16_s53, v16_1547 * v16_c53);
+        let v16_1555 = Self::__fma(-(v16_1529), v16_s45, -(v16_1527) * v16_c45);
+        let v16_1556 = Self::__fma(-(qd[10]), v16_1547, v16_1555);
+        let v16_1557 = -(v16_1556);
+        let v16_1560 = Self::__fma(-(v16_s53), v16_1543, -(v16_1557) * v16_c53);
+        let v16_1561 = Self::__fma(-(qd[11]), v16_1550, v16_1560);
+        let v16_1562 = -(v16_1561);
+        let v16_1565 = Self::__fma(-(v16_1557), v16_s53, v16_1543 * v16_c53);
+        let v16_1568 = Self::__fma(-(v16_1547), v16_s53, v16_1536 * v16_c53);
+        let v16_1570 = Self::__fma(qd[11], v16_1568, v16_1565);
+        let v16_1571 = Self::__fma(0.0000176458, v16_1570, 0.0000012936 * v16_1562);
+        let v16_1572 = qd[11] + v16_956;
+        let v16_1573 = Self::__fma(
             0.0000017622,
-            v16_1566,
-            Self::__fma((-0.000005669248), v16_1562, 0.0000012936 * v16_1544),
+            v16_1572,
+            Self::__fma((-0.000005669248), v16_1568, 0.0000012936 * v16_1550),
         );
-        let v16_1569 = Self::__fma(
-            0.000016593864,
-            v16_1566,
-            Self::__fma((-0.0000017622), v16_1562, 0.000001255968 * v16_1544),
-        );
-        let v16_1571 = Self::__fma(
-            v16_1569,
-            v16_1562,
-            Self::__fma(
-                v16_1567,
-                v16_1566,
-                Self::__fma((-0.00044856), v16_1538, v16_1565),
-            ),
-        );
-        let v16_1573 = Self::__fma(0.0000012936, v16_1564, 0.000005669248 * v16_1556);
         let v16_1575 = Self::__fma(
-            0.000001255968,
-            v16_1566,
-            Self::__fma((-0.0000012936), v16_1562, 0.0000176458 * v16_1544),
+            0.000016593864,
+            v16_1572,
+            Self::__fma((-0.0000017622), v16_1568, 0.000001255968 * v16_1550),
         );
         let v16_1577 = Self::__fma(
-            -(v16_1575),
-            v16_1566,
-            Self::__fma(v16_1569, v16_1544, v16_1573),
+            v16_1575,
+            v16_1568,
+            Self::__fma(
+                v16_1573,
+                v16_1572,
+                Self::__fma((-0.00044856), v16_1544, v16_1571),
+            ),
         );
-        let v16_1578 = -(v16_1577);
-        let v16_1580 = Self::__fma(-(v16_s53), v16_1578, v16_1571 * v16_c53);
+        let v16_1579 = Self::__fma(0.0000012936, v16_1570, 0.000005669248 * v16_1562);
         let v16_1581 = Self::__fma(
-            0.000027108908376807,
-            v16_1537,
-            0.00000285079817622615 * v16_1551,
+            0.000001255968,
+            v16_1572,
+            Self::__fma((-0.0000012936), v16_1568, 0.0000176458 * v16_1550),
         );
-        let v16_1582 = Self::__fma(
-            0.0000054115225794551,
-            v16_1541,
-            Self::__fma(
-                0.0000149716294427206,
-                v16_943,
-                (-0.00000793657186922407) * v16_1530,
-            ),
+        let v16_1583 = Self::__fma(
+            -(v16_1581),
+            v16_1572,
+            Self::__fma(v16_1575, v16_1550, v16_1579),
         );
-        let v16_1584 = Self::__fma(
-            0.00000285079817622615,
-            v16_1541,
-            Self::__fma(
-                0.00000793657186922407,
-                v16_943,
-                (-0.0000266287347075153) * v16_1530,
-            ),
-        );
-        let v16_1586 = v16_1562 * v16_1566;
+        let v16_1584 = -(v16_1583);
+        let v16_1586 = Self::__fma(-(v16_s53), v16_1584, v16_1577 * v16_c53);
         let v16_1587 = Self::__fma(
-            (-0.00044856),
-            v16_1564,
-            Self::__fma((-0.00044856), v16_1586, 0.0264 * v16_1538),
+            0.000027108908376807,
+            v16_1543,
+            0.00000285079817622615 * v16_1557,
         );
         let v16_1588 = Self::__fma(
-            v16_943,
-            v16_1584,
+            0.0000054115225794551,
+            v16_1547,
             Self::__fma(
-                v16_1530,
-                v16_1582,
-                Self::__fma((-0.0384), v16_1587, v16_1580 + v16_1581),
+                0.0000149716294427206,
+                v16_956,
+                (-0.00000793657186922407) * v16_1536,
             ),
         );
-        let v16_1591 = Self::__fma(
+        let v16_1590 = Self::__fma(
             0.00000285079817622615,
-            v16_1537,
-            0.0000266287347075153 * v16_1551,
-        );
-        let v16_1594 = Self::__fma(v16_1571, v16_s53, v16_1578 * v16_c53);
-        let v16_1595 = Self::__fma(
-            0.000027108908376807,
-            v16_1541,
+            v16_1547,
             Self::__fma(
-                0.0000054115225794551,
-                v16_943,
-                (-0.00000285079817622615) * v16_1530,
+                0.00000793657186922407,
+                v16_956,
+                (-0.0000266287347075153) * v16_1536,
+            ),
+        );
+        let v16_1592 = v16_1568 * v16_1572;
+        let v16_1593 = Self::__fma(
+            (-0.00044856),
+            v16_1570,
+            Self::__fma((-0.00044856), v16_1592, 0.0264 * v16_1544),
+        );
+        let v16_1594 = Self::__fma(
+            v16_956,
+            v16_1590,
+            Self::__fma(
+                v16_1536,
+                v16_1588,
+                Self::__fma((-0.0384), v16_1593, v16_1586 + v16_1587),
             ),
         );
         let v16_1597 = Self::__fma(
-            -(v16_943),
-            v16_1595,
-            Self::__fma(v16_1582, v16_1541, v16_1591 - v16_1594),
+            0.00000285079817622615,
+            v16_1543,
+            0.0000266287347075153 * v16_1557,
         );
-        let v16_1598 = -(v16_1597);
-        let v16_1600 = Self::__fma(
-            -(v16_1598),
+        let v16_1600 = Self::__fma(v16_1577, v16_s53, v16_1584 * v16_c53);
+        let v16_1601 = Self::__fma(
+            0.000027108908376807,
+            v16_1547,
+            Self::__fma(
+                0.0000054115225794551,
+                v16_956,
+                (-0.00000285079817622615) * v16_1536,
+            ),
+        );
+        let v16_1603 = Self::__fma(
+            -(v16_956),
+            v16_1601,
+            Self::__fma(v16_1588, v16_1547, v16_1597 - v16_1600),
+        );
+        let v16_1604 = -(v16_1603);
+        let v16_1606 = Self::__fma(
+            -(v16_1604),
             v16_s45,
             Self::__fma(
                 v16_c45,
-                v16_1588,
+                v16_1594,
                 Self::__fma(
-                    v16_1526,
+                    v16_1532,
                     qd[9],
                     Self::__fma(
-                        v16_1522,
-                        v16_1524,
+                        v16_1528,
+                        v16_1530,
                         Self::__fma(
                             (-0.001917),
-                            v16_1532,
+                            v16_1538,
                             Self::__fma(
                                 (-0.054),
-                                v16_1587,
+                                v16_1593,
                                 Self::__fma(
                                     0.0000808728875979549,
-                                    v16_1523,
-                                    0.0000042343545689576 * v16_1521,
+                                    v16_1529,
+                                    0.0000042343545689576 * v16_1527,
                                 ),
                             ),
                         ),
@@ -17656,129 +16802,129 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1605 = Self::__fma(
+        let v16_1611 = Self::__fma(
             0.0000808728875979549,
-            v16_1520,
+            v16_1526,
             Self::__fma(
                 0.0000148386162019941,
                 qd[9],
-                (-0.0000042343545689576) * v16_1522,
+                (-0.0000042343545689576) * v16_1528,
             ),
         );
-        let v16_1607 = Self::__fma(
-            v16_1605,
+        let v16_1613 = Self::__fma(
+            v16_1611,
             qd[9],
             Self::__fma(
-                -(v16_1524),
-                v16_1520,
+                -(v16_1530),
+                v16_1526,
                 Self::__fma(
-                    v16_1598,
+                    v16_1604,
                     v16_c45,
                     Self::__fma(
                         v16_s45,
-                        v16_1588,
+                        v16_1594,
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v16_1523,
-                            (-0.0000796647061621031) * v16_1521,
+                            v16_1529,
+                            (-0.0000796647061621031) * v16_1527,
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1609 = Self::__fma(
+        let v16_1615 = Self::__fma(
             -(v16_c26),
-            v16_1607,
-            Self::__fma(-(v16_1600), v16_s26, Self::__fma(10.0, v16_942, 3.0 * qd[8])),
+            v16_1613,
+            Self::__fma(-(v16_1606), v16_s26, Self::__fma(10.0, v16_158, 3.0 * qd[8])),
         );
-        let v16_1610 = v16_1544 * v16_1544;
-        let v16_1611 = v16_1541 * v16_1541;
-        let v16_1612 = v16_1520 * v16_1520;
-        let v16_1614 = Self::__fma(
+        let v16_1616 = v16_1550 * v16_1550;
+        let v16_1617 = v16_1547 * v16_1547;
+        let v16_1618 = v16_1526 * v16_1526;
+        let v16_1620 = Self::__fma(
             9.81,
             v16_c26,
-            Self::__fma((-0.054), v16_1612, (-0.054) * v16_1028),
+            Self::__fma((-0.054), v16_1618, (-0.054) * v16_1040),
         );
-        let v16_1615 = -(v16_1614);
-        let v16_1618 = v16_1522 * v16_1520;
-        let v16_1619 = Self::__fma(-(9.81), v16_s26, (-0.054) * v16_1618);
-        let v16_1621 = Self::__fma(-(v16_1619), v16_s45, v16_1615 * v16_c45);
-        let v16_1622 = v16_943 * v16_943;
-        let v16_1623 = Self::__fma(
+        let v16_1621 = -(v16_1620);
+        let v16_1624 = v16_1528 * v16_1526;
+        let v16_1625 = Self::__fma(-(9.81), v16_s26, (-0.054) * v16_1624);
+        let v16_1627 = Self::__fma(-(v16_1625), v16_s45, v16_1621 * v16_c45);
+        let v16_1628 = v16_956 * v16_956;
+        let v16_1629 = Self::__fma(
             (-0.0384),
-            v16_1622,
-            Self::__fma((-0.0384), v16_1611, -v16_1621),
+            v16_1628,
+            Self::__fma((-0.0384), v16_1617, -v16_1627),
         );
-        let v16_1624 = -(v16_1623);
-        let v16_1626 = v16_1530 * v16_1541;
-        let v16_1629 = Self::__fma(v16_1619, v16_c45, v16_1615 * v16_s45);
-        let v16_1630 = Self::__fma((-0.0384), v16_1626, v16_1629);
-        let v16_1632 = Self::__fma(-(v16_1630), v16_s53, v16_1624 * v16_c53);
-        let v16_1633 = v16_1566 * v16_1566;
-        let v16_1634 = Self::__fma(
+        let v16_1630 = -(v16_1629);
+        let v16_1632 = v16_1536 * v16_1547;
+        let v16_1635 = Self::__fma(v16_1625, v16_c45, v16_1621 * v16_s45);
+        let v16_1636 = Self::__fma((-0.0384), v16_1632, v16_1635);
+        let v16_1638 = Self::__fma(-(v16_1636), v16_s53, v16_1630 * v16_c53);
+        let v16_1639 = v16_1572 * v16_1572;
+        let v16_1640 = Self::__fma(
             (-0.00044856),
-            v16_1633,
-            Self::__fma((-0.0264), v16_1632, (-0.00044856) * v16_1610),
+            v16_1639,
+            Self::__fma((-0.0264), v16_1638, (-0.00044856) * v16_1616),
         );
-        let v16_1635 = -(v16_1634);
-        let v16_1639 = Self::__fma(v16_1624, v16_s53, v16_1630 * v16_c53);
-        let v16_1640 = v16_1544 * v16_1562;
-        let v16_1641 = Self::__fma((-0.00044856), v16_1640, 0.0264 * v16_1639);
-        let v16_1643 = Self::__fma(
+        let v16_1641 = -(v16_1640);
+        let v16_1645 = Self::__fma(v16_1630, v16_s53, v16_1636 * v16_c53);
+        let v16_1646 = v16_1550 * v16_1568;
+        let v16_1647 = Self::__fma((-0.00044856), v16_1646, 0.0264 * v16_1645);
+        let v16_1649 = Self::__fma(
             v16_s53,
-            v16_1641,
-            Self::__fma(v16_1635, v16_c53, 0.0355 * v16_1621),
+            v16_1647,
+            Self::__fma(v16_1641, v16_c53, 0.0355 * v16_1627),
         );
-        let v16_1644 = v16_1643 * v16_s45;
-        let v16_1646 = Self::__fma(
+        let v16_1650 = v16_1649 * v16_s45;
+        let v16_1652 = Self::__fma(
             0.0000054115225794551,
-            v16_1537,
-            0.00000793657186922407 * v16_1551,
+            v16_1543,
+            0.00000793657186922407 * v16_1557,
         );
-        let v16_1650 = Self::__fma(v16_1641, v16_c53, -(v16_s53) * v16_1635);
-        let v16_1654 = Self::__fma(0.000001255968, v16_1564, 0.0000017622 * v16_1556);
-        let v16_1655 = Self::__fma(
-            -(v16_1575),
-            v16_1562,
+        let v16_1656 = Self::__fma(v16_1647, v16_c53, -(v16_s53) * v16_1641);
+        let v16_1660 = Self::__fma(0.000001255968, v16_1570, 0.0000017622 * v16_1562);
+        let v16_1661 = Self::__fma(
+            -(v16_1581),
+            v16_1568,
             Self::__fma(
-                -(v16_1544),
-                v16_1567,
-                Self::__fma(0.00044856, v16_1639, v16_1654),
+                -(v16_1550),
+                v16_1573,
+                Self::__fma(0.00044856, v16_1645, v16_1660),
             ),
         );
-        let v16_1656 = Self::__fma(
-            -(v16_1530),
-            v16_1595,
+        let v16_1662 = Self::__fma(
+            -(v16_1536),
+            v16_1601,
             Self::__fma(
-                -(v16_1584),
-                v16_1541,
-                Self::__fma(0.0384, v16_1650, v16_1646 + v16_1655),
+                -(v16_1590),
+                v16_1547,
+                Self::__fma(0.0384, v16_1656, v16_1652 + v16_1661),
             ),
         );
-        let v16_1658 = Self::__fma(0.0355, v16_1629, v16_1650);
-        let v16_1659 = v16_1658 * v16_c45;
-        let v16_1660 = Self::__fma(
-            -(v16_1605),
-            v16_1522,
+        let v16_1664 = Self::__fma(0.0355, v16_1635, v16_1656);
+        let v16_1665 = v16_1664 * v16_c45;
+        let v16_1666 = Self::__fma(
+            -(v16_1611),
+            v16_1528,
             Self::__fma(
-                -(v16_1526),
-                v16_1520,
+                -(v16_1532),
+                v16_1526,
                 Self::__fma(
                     0.054,
-                    v16_1659,
+                    v16_1665,
                     Self::__fma(
                         5.0,
-                        v16_1025,
+                        v16_162,
                         Self::__fma(
                             3.0,
                             qd[9],
                             Self::__fma(
                                 0.0000148386162019941,
-                                v16_1523,
+                                v16_1529,
                                 Self::__fma(
                                     (-0.054),
-                                    v16_1644,
-                                    Self::__fma(0.0000214347646011766, v16_1521, v16_1656),
+                                    v16_1650,
+                                    Self::__fma(0.0000214347646011766, v16_1527, v16_1662),
                                 ),
                             ),
                         ),
@@ -17786,166 +16932,166 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1661 = Self::__fma(10.0, v16_1069, Self::__fma(8.0, qd[10], v16_1656));
-        let v16_1662 = Self::__fma(12.0, v16_1071, Self::__fma(10.0, qd[11], v16_1655));
-        let v16_1663 = -(qd[12] * v16_s28);
-        let v16_1664 = qd[13] * v16_1663;
-        let v16_1665 = -(qd[12] * v16_c28);
-        let v16_1666 = Self::__fma(
+        let v16_1667 = Self::__fma(10.0, v16_167, Self::__fma(8.0, qd[10], v16_1662));
+        let v16_1668 = Self::__fma(12.0, v16_171, Self::__fma(10.0, qd[11], v16_1661));
+        let v16_1669 = -(qd[12] * v16_s28);
+        let v16_1670 = qd[13] * v16_1669;
+        let v16_1671 = -(qd[12] * v16_c28);
+        let v16_1672 = Self::__fma(
             0.0000042343545689576,
-            v16_1663,
+            v16_1669,
             Self::__fma(
                 0.0000214347646011766,
                 qd[13],
-                (-0.0000796647061621031) * v16_1665,
+                (-0.0000796647061621031) * v16_1671,
             ),
         );
-        let v16_1670 = v16_1665 * qd[13];
-        let v16_1671 = Self::__fma(
+        let v16_1676 = v16_1671 * qd[13];
+        let v16_1677 = Self::__fma(
             0.854997835868664,
             v16_c9,
-            Self::__fma((-0.054), v16_1670, (-0.054) * v16_1670),
+            Self::__fma((-0.054), v16_1676, (-0.054) * v16_1676),
         );
-        let v16_1674 = Self::__fma(-(v16_1663), v16_s47, v16_1665 * v16_c47);
-        let v16_1675 = v16_1109 * v16_1674;
-        let v16_1679 = Self::__fma(v16_1670, v16_c47, -(v16_1664) * v16_s47);
-        let v16_1680 = Self::__fma(qd[14], v16_1674, v16_1679);
-        let v16_1681 = Self::__fma(
+        let v16_1680 = Self::__fma(-(v16_1669), v16_s47, v16_1671 * v16_c47);
+        let v16_1681 = v16_1118 * v16_1680;
+        let v16_1685 = Self::__fma(v16_1676, v16_c47, -(v16_1670) * v16_s47);
+        let v16_1686 = Self::__fma(qd[14], v16_1680, v16_1685);
+        let v16_1687 = Self::__fma(
             (-0.0384),
-            v16_1680,
-            Self::__fma((-0.0384), v16_1675, v16_1671),
+            v16_1686,
+            Self::__fma((-0.0384), v16_1681, v16_1677),
         );
-        let v16_1685 = Self::__fma(-(v16_1664), v16_c47, -(v16_1670) * v16_s47);
-        let v16_1688 = Self::__fma(v16_1663, v16_c47, v16_1665 * v16_s47);
-        let v16_1690 = Self::__fma(-(qd[14]), v16_1688, v16_1685);
-        let v16_1691 = -(v16_1690);
-        let v16_1693 = Self::__fma(-(v16_s55), v16_1691, v16_1680 * v16_c55);
-        let v16_1696 = Self::__fma(v16_c55, v16_1674, -(v16_1688) * v16_s55);
-        let v16_1698 = Self::__fma(qd[15], v16_1696, v16_1693);
-        let v16_1699 = qd[15] + v16_1109;
-        let v16_1700 = v16_1699 * v16_1696;
-        let v16_1701 = Self::__fma(
+        let v16_1691 = Self::__fma(-(v16_1670), v16_c47, -(v16_1676) * v16_s47);
+        let v16_1694 = Self::__fma(v16_1669, v16_c47, v16_1671 * v16_s47);
+        let v16_1696 = Self::__fma(-(qd[14]), v16_1694, v16_1691);
+        let v16_1697 = -(v16_1696);
+        let v16_1699 = Self::__fma(-(v16_s55), v16_1697, v16_1686 * v16_c55);
+        let v16_1702 = Self::__fma(v16_c55, v16_1680, -(v16_1694) * v16_s55);
+        let v16_1704 = Self::__fma(qd[15], v16_1702, v16_1699);
+        let v16_1705 = qd[15] + v16_1118;
+        let v16_1706 = v16_1705 * v16_1702;
+        let v16_1707 = Self::__fma(
             (-0.00044856),
-            v16_1700,
-            Self::__fma((-0.00044856), v16_1698, 0.0264 * v16_1681),
+            v16_1706,
+            Self::__fma((-0.00044856), v16_1704, 0.0264 * v16_1687),
         );
-        let v16_1702 = Self::__fma(
+        let v16_1708 = Self::__fma(
             (-0.00000285079817622615),
-            v16_1674,
-            Self::__fma(0.000027108908376807, v16_1688, 0.0000054115225794551 * v16_1109),
+            v16_1680,
+            Self::__fma(0.000027108908376807, v16_1694, 0.0000054115225794551 * v16_1118),
         );
-        let v16_1704 = Self::__fma(
+        let v16_1710 = Self::__fma(
             (-0.00000793657186922407),
-            v16_1674,
+            v16_1680,
             Self::__fma(
                 0.0000054115225794551,
-                v16_1688,
-                0.0000149716294427206 * v16_1109,
+                v16_1694,
+                0.0000149716294427206 * v16_1118,
             ),
         );
-        let v16_1708 = Self::__fma(v16_c55, v16_1688, v16_1674 * v16_s55);
-        let v16_1709 = Self::__fma(
+        let v16_1714 = Self::__fma(v16_c55, v16_1694, v16_1680 * v16_s55);
+        let v16_1715 = Self::__fma(
             (-0.0000017622),
-            v16_1696,
-            Self::__fma(0.000001255968, v16_1708, 0.000016593864 * v16_1699),
+            v16_1702,
+            Self::__fma(0.000001255968, v16_1714, 0.000016593864 * v16_1705),
         );
-        let v16_1713 = Self::__fma(-(v16_1680), v16_s55, -(v16_c55) * v16_1691);
-        let v16_1715 = Self::__fma(-(qd[15]), v16_1708, v16_1713);
-        let v16_1716 = -(v16_1715);
-        let v16_1717 = Self::__fma(0.0000012936, v16_1698, 0.000005669248 * v16_1716);
-        let v16_1718 = Self::__fma(
+        let v16_1719 = Self::__fma(-(v16_1686), v16_s55, -(v16_c55) * v16_1697);
+        let v16_1721 = Self::__fma(-(qd[15]), v16_1714, v16_1719);
+        let v16_1722 = -(v16_1721);
+        let v16_1723 = Self::__fma(0.0000012936, v16_1704, 0.000005669248 * v16_1722);
+        let v16_1724 = Self::__fma(
             (-0.0000012936),
-            v16_1696,
-            Self::__fma(0.0000176458, v16_1708, 0.000001255968 * v16_1699),
+            v16_1702,
+            Self::__fma(0.0000176458, v16_1714, 0.000001255968 * v16_1705),
         );
-        let v16_1720 = Self::__fma(
-            -(v16_1718),
-            v16_1699,
-            Self::__fma(v16_1708, v16_1709, v16_1717),
+        let v16_1726 = Self::__fma(
+            -(v16_1724),
+            v16_1705,
+            Self::__fma(v16_1714, v16_1715, v16_1723),
         );
-        let v16_1721 = -(v16_1720);
-        let v16_1723 = Self::__fma(
+        let v16_1727 = -(v16_1726);
+        let v16_1729 = Self::__fma(
             (-0.000005669248),
-            v16_1696,
-            Self::__fma(0.0000012936, v16_1708, 0.0000017622 * v16_1699),
+            v16_1702,
+            Self::__fma(0.0000012936, v16_1714, 0.0000017622 * v16_1705),
         );
-        let v16_1725 = Self::__fma(0.0000176458, v16_1698, 0.0000012936 * v16_1716);
-        let v16_1727 = Self::__fma(
-            v16_1709,
-            v16_1696,
+        let v16_1731 = Self::__fma(0.0000176458, v16_1704, 0.0000012936 * v16_1722);
+        let v16_1733 = Self::__fma(
+            v16_1715,
+            v16_1702,
             Self::__fma(
-                v16_1723,
-                v16_1699,
-                Self::__fma((-0.00044856), v16_1681, v16_1725),
+                v16_1729,
+                v16_1705,
+                Self::__fma((-0.00044856), v16_1687, v16_1731),
             ),
         );
-        let v16_1729 = Self::__fma(v16_s55, v16_1727, v16_1721 * v16_c55);
-        let v16_1730 = Self::__fma(
+        let v16_1735 = Self::__fma(v16_s55, v16_1733, v16_1727 * v16_c55);
+        let v16_1736 = Self::__fma(
             0.0000266287347075153,
-            v16_1691,
-            0.00000285079817622615 * v16_1680,
+            v16_1697,
+            0.00000285079817622615 * v16_1686,
         );
-        let v16_1731 = Self::__fma(
-            v16_1688,
-            v16_1704,
-            Self::__fma(-(v16_1109), v16_1702, -v16_1729 + v16_1730),
+        let v16_1737 = Self::__fma(
+            v16_1694,
+            v16_1710,
+            Self::__fma(-(v16_1118), v16_1708, -v16_1735 + v16_1736),
         );
-        let v16_1732 = -(v16_1731);
-        let v16_1734 = Self::__fma(
+        let v16_1738 = -(v16_1737);
+        let v16_1740 = Self::__fma(
             0.0000148386162019941,
-            v16_1663,
+            v16_1669,
             Self::__fma(
                 0.0000285700490570738,
                 qd[13],
-                (-0.0000214347646011766) * v16_1665,
+                (-0.0000214347646011766) * v16_1671,
             ),
         );
-        let v16_1737 = Self::__fma(
+        let v16_1743 = Self::__fma(
             (-0.0000266287347075153),
-            v16_1674,
+            v16_1680,
             Self::__fma(
                 0.00000285079817622615,
-                v16_1688,
-                0.00000793657186922407 * v16_1109,
-            ),
-        );
-        let v16_1739 = Self::__fma(
-            0.00000285079817622615,
-            v16_1691,
-            0.000027108908376807 * v16_1680,
-        );
-        let v16_1742 = Self::__fma(v16_c55, v16_1727, -(v16_1721) * v16_s55);
-        let v16_1743 = Self::__fma(
-            v16_1109,
-            v16_1737,
-            Self::__fma(
-                v16_1674,
-                v16_1704,
-                Self::__fma((-0.0384), v16_1701, v16_1739 + v16_1742),
+                v16_1694,
+                0.00000793657186922407 * v16_1118,
             ),
         );
         let v16_1745 = Self::__fma(
-            v16_c47,
+            0.00000285079817622615,
+            v16_1697,
+            0.000027108908376807 * v16_1686,
+        );
+        let v16_1748 = Self::__fma(v16_c55, v16_1733, -(v16_1727) * v16_s55);
+        let v16_1749 = Self::__fma(
+            v16_1118,
             v16_1743,
             Self::__fma(
-                v16_1665,
-                v16_1734,
+                v16_1680,
+                v16_1710,
+                Self::__fma((-0.0384), v16_1707, v16_1745 + v16_1748),
+            ),
+        );
+        let v16_1751 = Self::__fma(
+            v16_c47,
+            v16_1749,
+            Self::__fma(
+                v16_1671,
+                v16_1740,
                 Self::__fma(
-                    -(v16_1732),
+                    -(v16_1738),
                     v16_s47,
                     Self::__fma(
-                        v16_1666,
+                        v16_1672,
                         qd[13],
                         Self::__fma(
                             (-0.054),
-                            v16_1701,
+                            v16_1707,
                             Self::__fma(
                                 0.0000808728875979549,
-                                v16_1670,
+                                v16_1676,
                                 Self::__fma(
                                     (-0.001917),
-                                    v16_1671,
-                                    0.0000042343545689576 * v16_1664,
+                                    v16_1677,
+                                    0.0000042343545689576 * v16_1670,
                                 ),
                             ),
                         ),
@@ -17953,132 +17099,132 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1747 = Self::__fma(
+        let v16_1753 = Self::__fma(
             0.0000808728875979549,
-            v16_1663,
+            v16_1669,
             Self::__fma(
                 0.0000148386162019941,
                 qd[13],
-                (-0.0000042343545689576) * v16_1665,
+                (-0.0000042343545689576) * v16_1671,
             ),
         );
-        let v16_1752 = Self::__fma(
-            v16_1743,
+        let v16_1758 = Self::__fma(
+            v16_1749,
             v16_s47,
             Self::__fma(
-                -(v16_1734),
-                v16_1663,
+                -(v16_1740),
+                v16_1669,
                 Self::__fma(
                     v16_c47,
-                    v16_1732,
+                    v16_1738,
                     Self::__fma(
-                        v16_1747,
+                        v16_1753,
                         qd[13],
                         Self::__fma(
                             (-0.0000042343545689576),
-                            v16_1670,
-                            (-0.0000796647061621031) * v16_1664,
+                            v16_1676,
+                            (-0.0000796647061621031) * v16_1670,
                         ),
                     ),
                 ),
             ),
         );
-        let v16_1754 = Self::__fma(
-            -(v16_1752),
+        let v16_1760 = Self::__fma(
+            -(v16_1758),
             v16_c28,
-            Self::__fma(-(v16_1745), v16_s28, Self::__fma(10.0, v16_1073, 3.0 * qd[12])),
+            Self::__fma(-(v16_1751), v16_s28, Self::__fma(10.0, v16_159, 3.0 * qd[12])),
         );
-        let v16_1755 = v16_1109 * v16_1109;
-        let v16_1756 = 0.854997835868664 * v16_s9;
-        let v16_1759 = Self::__fma(-(v16_c28), 9.772669988322532, -(v16_s28) * v16_1756);
-        let v16_1760 = v16_1663 * v16_1663;
-        let v16_1761 = Self::__fma(
+        let v16_1761 = v16_1118 * v16_1118;
+        let v16_1762 = 0.854997835868664 * v16_s9;
+        let v16_1765 = Self::__fma(-(v16_c28), 9.772669988322532, -(v16_s28) * v16_1762);
+        let v16_1766 = v16_1669 * v16_1669;
+        let v16_1767 = Self::__fma(
             (-0.054),
-            v16_1760,
-            Self::__fma((-0.054), v16_1165, -v16_1759),
+            v16_1766,
+            Self::__fma((-0.054), v16_1174, -v16_1765),
         );
-        let v16_1762 = -(v16_1761);
-        let v16_1766 = Self::__fma(v16_c28, v16_1756, -(v16_s28) * 9.772669988322532);
-        let v16_1767 = v16_1665 * v16_1663;
-        let v16_1768 = Self::__fma((-0.054), v16_1767, v16_1766);
-        let v16_1770 = Self::__fma(-(v16_1768), v16_s47, v16_c47 * v16_1762);
-        let v16_1771 = v16_1688 * v16_1688;
-        let v16_1772 = Self::__fma(
+        let v16_1768 = -(v16_1767);
+        let v16_1772 = Self::__fma(v16_c28, v16_1762, -(v16_s28) * 9.772669988322532);
+        let v16_1773 = v16_1671 * v16_1669;
+        let v16_1774 = Self::__fma((-0.054), v16_1773, v16_1772);
+        let v16_1776 = Self::__fma(-(v16_1774), v16_s47, v16_c47 * v16_1768);
+        let v16_1777 = v16_1694 * v16_1694;
+        let v16_1778 = Self::__fma(
             (-0.0384),
-            v16_1771,
-            Self::__fma((-0.0384), v16_1755, -v16_1770),
+            v16_1777,
+            Self::__fma((-0.0384), v16_1761, -v16_1776),
         );
-        let v16_1773 = -(v16_1772);
-        let v16_1777 = Self::__fma(v16_1768, v16_c47, v16_s47 * v16_1762);
-        let v16_1778 = v16_1688 * v16_1674;
-        let v16_1779 = Self::__fma((-0.0384), v16_1778, v16_1777);
-        let v16_1781 = Self::__fma(-(v16_1779), v16_s55, v16_c55 * v16_1773);
-        let v16_1782 = v16_1699 * v16_1699;
-        let v16_1783 = v16_1708 * v16_1708;
-        let v16_1784 = Self::__fma(
+        let v16_1779 = -(v16_1778);
+        let v16_1783 = Self::__fma(v16_1774, v16_c47, v16_s47 * v16_1768);
+        let v16_1784 = v16_1694 * v16_1680;
+        let v16_1785 = Self::__fma((-0.0384), v16_1784, v16_1783);
+        let v16_1787 = Self::__fma(-(v16_1785), v16_s55, v16_c55 * v16_1779);
+        let v16_1788 = v16_1705 * v16_1705;
+        let v16_1789 = v16_1714 * v16_1714;
+        let v16_1790 = Self::__fma(
             (-0.00044856),
-            v16_1783,
-            Self::__fma((-0.00044856), v16_1782, (-0.0264) * v16_1781),
+            v16_1789,
+            Self::__fma((-0.00044856), v16_1788, (-0.0264) * v16_1787),
         );
-        let v16_1785 = -(v16_1784);
-        let v16_1789 = Self::__fma(v16_c55, v16_1779, v16_1773 * v16_s55);
-        let v16_1790 = v16_1708 * v16_1696;
-        let v16_1791 = Self::__fma((-0.00044856), v16_1790, 0.0264 * v16_1789);
-        let v16_1793 = Self::__fma(
-            v16_1791,
+        let v16_1791 = -(v16_1790);
+        let v16_1795 = Self::__fma(v16_c55, v16_1785, v16_1779 * v16_s55);
+        let v16_1796 = v16_1714 * v16_1702;
+        let v16_1797 = Self::__fma((-0.00044856), v16_1796, 0.0264 * v16_1795);
+        let v16_1799 = Self::__fma(
+            v16_1797,
             v16_s55,
-            Self::__fma(v16_c55, v16_1785, 0.0355 * v16_1770),
+            Self::__fma(v16_c55, v16_1791, 0.0355 * v16_1776),
         );
-        let v16_1794 = v16_1793 * v16_s47;
-        let v16_1797 = Self::__fma(0.000001255968, v16_1698, 0.0000017622 * v16_1716);
-        let v16_1800 = Self::__fma(
-            -(v16_1718),
-            v16_1696,
+        let v16_1800 = v16_1799 * v16_s47;
+        let v16_1803 = Self::__fma(0.000001255968, v16_1704, 0.0000017622 * v16_1722);
+        let v16_1806 = Self::__fma(
+            -(v16_1724),
+            v16_1702,
             Self::__fma(
-                -(v16_1723),
-                v16_1708,
-                Self::__fma(0.00044856, v16_1789, v16_1797),
+                -(v16_1729),
+                v16_1714,
+                Self::__fma(0.00044856, v16_1795, v16_1803),
             ),
         );
-        let v16_1802 = Self::__fma(
+        let v16_1808 = Self::__fma(
             0.00000793657186922407,
-            v16_1691,
-            0.0000054115225794551 * v16_1680,
+            v16_1697,
+            0.0000054115225794551 * v16_1686,
         );
-        let v16_1805 = Self::__fma(v16_1791, v16_c55, -(v16_s55) * v16_1785);
-        let v16_1807 = Self::__fma(
-            -(v16_1702),
-            v16_1674,
+        let v16_1811 = Self::__fma(v16_1797, v16_c55, -(v16_s55) * v16_1791);
+        let v16_1813 = Self::__fma(
+            -(v16_1708),
+            v16_1680,
             Self::__fma(
-                -(v16_1737),
-                v16_1688,
-                Self::__fma(0.0384, v16_1805, v16_1800 + v16_1802),
+                -(v16_1743),
+                v16_1694,
+                Self::__fma(0.0384, v16_1811, v16_1806 + v16_1808),
             ),
         );
-        let v16_1808 = Self::__fma(0.0355, v16_1777, v16_1805);
-        let v16_1809 = v16_c47 * v16_1808;
-        let v16_1810 = Self::__fma(
-            -(v16_1666),
-            v16_1663,
+        let v16_1814 = Self::__fma(0.0355, v16_1783, v16_1811);
+        let v16_1815 = v16_c47 * v16_1814;
+        let v16_1816 = Self::__fma(
+            -(v16_1672),
+            v16_1669,
             Self::__fma(
-                -(v16_1747),
-                v16_1665,
+                -(v16_1753),
+                v16_1671,
                 Self::__fma(
                     0.054,
-                    v16_1809,
+                    v16_1815,
                     Self::__fma(
                         5.0,
-                        v16_1202,
+                        v16_163,
                         Self::__fma(
                             3.0,
                             qd[13],
                             Self::__fma(
                                 0.0000148386162019941,
-                                v16_1670,
+                                v16_1676,
                                 Self::__fma(
                                     0.0000214347646011766,
-                                    v16_1664,
-                                    Self::__fma((-0.054), v16_1794, v16_1807),
+                                    v16_1670,
+                                    Self::__fma((-0.054), v16_1800, v16_1813),
                                 ),
                             ),
                         ),
@@ -18086,91 +17232,91 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v16_1811 = Self::__fma(10.0, v16_1207, Self::__fma(8.0, qd[14], v16_1807));
-        let v16_1812 = Self::__fma(12.0, v16_1209, Self::__fma(10.0, qd[15], v16_1800));
+        let v16_1817 = Self::__fma(10.0, v16_168, Self::__fma(8.0, qd[14], v16_1813));
+        let v16_1818 = Self::__fma(12.0, v16_172, Self::__fma(10.0, qd[15], v16_1806));
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 16, 16>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 16, 1>>::zeros();
-            m0[(0, 0)] = v16_540;
-            m0[(0, 1)] = v16_211;
-            m0[(0, 2)] = v16_217;
-            m0[(0, 3)] = v16_229;
-            m0[(1, 0)] = v16_211;
-            m0[(1, 1)] = v16_230;
-            m0[(1, 2)] = v16_231;
-            m0[(1, 3)] = v16_234;
-            m0[(2, 0)] = v16_217;
-            m0[(2, 1)] = v16_231;
-            m0[(2, 2)] = v16_235;
-            m0[(2, 3)] = v16_236;
-            m0[(3, 0)] = v16_229;
-            m0[(3, 1)] = v16_234;
-            m0[(3, 2)] = v16_236;
+            m0[(0, 0)] = v16_562;
+            m0[(0, 1)] = v16_233;
+            m0[(0, 2)] = v16_239;
+            m0[(0, 3)] = v16_251;
+            m0[(1, 0)] = v16_233;
+            m0[(1, 1)] = v16_252;
+            m0[(1, 2)] = v16_253;
+            m0[(1, 3)] = v16_256;
+            m0[(2, 0)] = v16_239;
+            m0[(2, 1)] = v16_253;
+            m0[(2, 2)] = v16_257;
+            m0[(2, 3)] = v16_258;
+            m0[(3, 0)] = v16_251;
+            m0[(3, 1)] = v16_256;
+            m0[(3, 2)] = v16_258;
             m0[(3, 3)] = 0.000016593864;
-            m0[(4, 4)] = v16_567;
-            m0[(4, 5)] = v16_573;
-            m0[(4, 6)] = v16_301;
-            m0[(4, 7)] = v16_316;
-            m0[(5, 4)] = v16_573;
-            m0[(5, 5)] = v16_580;
-            m0[(5, 6)] = v16_325;
-            m0[(5, 7)] = v16_329;
-            m0[(6, 4)] = v16_301;
-            m0[(6, 5)] = v16_325;
-            m0[(6, 6)] = v16_330;
-            m0[(6, 7)] = v16_331;
-            m0[(7, 4)] = v16_316;
-            m0[(7, 5)] = v16_329;
-            m0[(7, 6)] = v16_331;
+            m0[(4, 4)] = v16_589;
+            m0[(4, 5)] = v16_595;
+            m0[(4, 6)] = v16_323;
+            m0[(4, 7)] = v16_338;
+            m0[(5, 4)] = v16_595;
+            m0[(5, 5)] = v16_602;
+            m0[(5, 6)] = v16_347;
+            m0[(5, 7)] = v16_351;
+            m0[(6, 4)] = v16_323;
+            m0[(6, 5)] = v16_347;
+            m0[(6, 6)] = v16_352;
+            m0[(6, 7)] = v16_353;
+            m0[(7, 4)] = v16_338;
+            m0[(7, 5)] = v16_351;
+            m0[(7, 6)] = v16_353;
             m0[(7, 7)] = 0.0000457773746667;
-            m0[(8, 8)] = v16_618;
-            m0[(8, 9)] = v16_392;
-            m0[(8, 10)] = v16_398;
-            m0[(8, 11)] = v16_410;
-            m0[(9, 8)] = v16_392;
-            m0[(9, 9)] = v16_411;
-            m0[(9, 10)] = v16_412;
-            m0[(9, 11)] = v16_415;
-            m0[(10, 8)] = v16_398;
-            m0[(10, 9)] = v16_412;
-            m0[(10, 10)] = v16_416;
-            m0[(10, 11)] = v16_417;
-            m0[(11, 8)] = v16_410;
-            m0[(11, 9)] = v16_415;
-            m0[(11, 10)] = v16_417;
+            m0[(8, 8)] = v16_640;
+            m0[(8, 9)] = v16_414;
+            m0[(8, 10)] = v16_420;
+            m0[(8, 11)] = v16_432;
+            m0[(9, 8)] = v16_414;
+            m0[(9, 9)] = v16_433;
+            m0[(9, 10)] = v16_434;
+            m0[(9, 11)] = v16_437;
+            m0[(10, 8)] = v16_420;
+            m0[(10, 9)] = v16_434;
+            m0[(10, 10)] = v16_438;
+            m0[(10, 11)] = v16_439;
+            m0[(11, 8)] = v16_432;
+            m0[(11, 9)] = v16_437;
+            m0[(11, 10)] = v16_439;
             m0[(11, 11)] = 0.000016593864;
-            m0[(12, 12)] = v16_656;
-            m0[(12, 13)] = v16_477;
-            m0[(12, 14)] = v16_483;
-            m0[(12, 15)] = v16_495;
-            m0[(13, 12)] = v16_477;
-            m0[(13, 13)] = v16_496;
-            m0[(13, 14)] = v16_497;
-            m0[(13, 15)] = v16_500;
-            m0[(14, 12)] = v16_483;
-            m0[(14, 13)] = v16_497;
-            m0[(14, 14)] = v16_501;
-            m0[(14, 15)] = v16_502;
-            m0[(15, 12)] = v16_495;
-            m0[(15, 13)] = v16_500;
-            m0[(15, 14)] = v16_502;
+            m0[(12, 12)] = v16_678;
+            m0[(12, 13)] = v16_499;
+            m0[(12, 14)] = v16_505;
+            m0[(12, 15)] = v16_517;
+            m0[(13, 12)] = v16_499;
+            m0[(13, 13)] = v16_518;
+            m0[(13, 14)] = v16_519;
+            m0[(13, 15)] = v16_522;
+            m0[(14, 12)] = v16_505;
+            m0[(14, 13)] = v16_519;
+            m0[(14, 14)] = v16_523;
+            m0[(14, 15)] = v16_524;
+            m0[(15, 12)] = v16_517;
+            m0[(15, 13)] = v16_522;
+            m0[(15, 14)] = v16_524;
             m0[(15, 15)] = 0.000016593864;
-            m1[(0, 0)] = v16_1302;
-            m1[(1, 0)] = v16_1359;
-            m1[(2, 0)] = v16_1360;
-            m1[(3, 0)] = v16_1361;
-            m1[(4, 0)] = v16_1512;
-            m1[(5, 0)] = v16_1517;
-            m1[(6, 0)] = v16_1518;
-            m1[(7, 0)] = v16_1519;
-            m1[(8, 0)] = v16_1609;
-            m1[(9, 0)] = v16_1660;
-            m1[(10, 0)] = v16_1661;
-            m1[(11, 0)] = v16_1662;
-            m1[(12, 0)] = v16_1754;
-            m1[(13, 0)] = v16_1810;
-            m1[(14, 0)] = v16_1811;
-            m1[(15, 0)] = v16_1812;
+            m1[(0, 0)] = v16_1308;
+            m1[(1, 0)] = v16_1365;
+            m1[(2, 0)] = v16_1366;
+            m1[(3, 0)] = v16_1367;
+            m1[(4, 0)] = v16_1518;
+            m1[(5, 0)] = v16_1523;
+            m1[(6, 0)] = v16_1524;
+            m1[(7, 0)] = v16_1525;
+            m1[(8, 0)] = v16_1615;
+            m1[(9, 0)] = v16_1666;
+            m1[(10, 0)] = v16_1667;
+            m1[(11, 0)] = v16_1668;
+            m1[(12, 0)] = v16_1760;
+            m1[(13, 0)] = v16_1816;
+            m1[(14, 0)] = v16_1817;
+            m1[(15, 0)] = v16_1818;
             (m0, m1)
         }
     }

@@ -8,14 +8,18 @@ use crate::dynamics::Options;
 use crate::expr::Expr;
 use crate::generate::signatures::args;
 use crate::generate::spec::{Planned, Spec};
-use crate::generate::{cheapest, cheapest_within, flat_rows, Builder, Candidate};
+use crate::generate::{
+    cheapest, cheapest_within, flat_rows, within_lane_allowance, Builder, Candidate,
+};
 use crate::model::Robot;
-use denavit_codegen::{Function, Output};
+use denavit_codegen::{Function, Lanes, Output};
 
 /// The costed outputs, each in its cheapest form with the rustdoc of that form.
 pub(super) struct Chosen {
     /// Whether B is on the base parameters' bodies.
     mass_matrix_on_base: bool,
+    /// B with the alike subtrees in lanes, when that form is chosen.
+    mass_matrix_in_lanes: Option<Function>,
     coriolis: Function,
     gravity: Function,
     tau: Function,
@@ -33,13 +37,23 @@ pub(super) fn choose(
     n: usize,
 ) -> Chosen {
     let (mass_matrix_on_base, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
+    let mass_matrix_in_lanes = mass_matrix_in_lanes(b, forms, mass_matrix_on_base, n);
     let coriolis = coriolis(b, forms, n);
-    let gravity = vector(b, gravity, "gravity", GRAVITY_DOC);
-    let tau = vector(b, tau, "inverse_dynamics", TAU_DOC);
-    let coriolis_vector = vector(b, coriolis_times_qd, "coriolis_vector", CORIOLIS_VECTOR_DOC);
+    let [gravity, tau, coriolis_vector] = [
+        (gravity, "gravity", GRAVITY_DOC),
+        (tau, "inverse_dynamics", TAU_DOC),
+        (coriolis_times_qd, "coriolis_vector", CORIOLIS_VECTOR_DOC),
+    ]
+    .into_iter()
+    .zip(lane_vectors(forms))
+    .map(|((forms, name, doc), lanes)| vector(b, forms, lanes, name, doc))
+    .collect::<Vec<_>>()
+    .try_into()
+    .unwrap_or_else(|_| unreachable!("three functions"));
     let dtau = dtau(b, forms, n);
     Chosen {
         mass_matrix_on_base,
+        mass_matrix_in_lanes,
         coriolis,
         gravity,
         tau,
@@ -55,11 +69,8 @@ pub(super) fn choose(
 /// sixth of the Panda's generation).
 fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bool, Function) {
     // B's upper triangle is what is computed.
-    let upper = |m: &[Vec<Expr>]| -> Vec<Expr> {
-        (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
-    };
     let candidates = [&forms.mass_matrix, &forms.mass_matrix_on_base]
-        .map(|m| Candidate::scalar(b, &upper(m)))
+        .map(|m| Candidate::scalar(b, &upper(m, n)))
         .into();
     let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
     let m = if mass_matrix_on_base {
@@ -96,6 +107,50 @@ fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bo
     (mass_matrix_on_base, function)
 }
 
+/// B with the alike subtrees in lanes, when the tree has them and that form costs at most
+/// `within_lane_allowance` of the scalar B chosen (`on_base`: the form on the base parameters' bodies).
+fn mass_matrix_in_lanes(
+    b: &mut Builder,
+    forms: &DynamicsForms,
+    on_base: bool,
+    n: usize,
+) -> Option<Function> {
+    let (part, lanes) = &forms.alike.as_ref()?.mass_matrix;
+    let scalar = if on_base {
+        &forms.mass_matrix_on_base
+    } else {
+        &forms.mass_matrix
+    };
+    let scalar = Candidate::scalar(b, &upper(scalar, n)).cost(&b.graph);
+    let in_lanes = Candidate {
+        ids: upper(part, n).iter().map(|e| b.node(*e)).collect(),
+        lanes: Some(lanes.clone()),
+    };
+    within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| Function {
+        name: "mass_matrix".into(),
+        doc: format!("{}{ALIKE_DOC}", mass_matrix_doc(n)),
+        args: args("mass_matrix"),
+        output: Output::Matrix {
+            rows: n,
+            cols: n,
+            entries: part.iter().flatten().map(|e| b.node(*e)).collect(),
+            symmetric: true,
+        },
+        private: false,
+        lanes: in_lanes.lanes,
+    })
+}
+
+/// A square matrix's upper triangle, row by row: what is computed of B.
+fn upper(m: &[Vec<Expr>], n: usize) -> Vec<Expr> {
+    (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
+}
+
+/// `mass_matrix`'s rustdoc, before how its form is made.
+fn mass_matrix_doc(n: usize) -> String {
+    format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).")
+}
+
 /// C in its cheapest form (closed, recursive, recursive in lanes).
 fn coriolis(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     let mut candidates: Vec<Candidate> = forms
@@ -122,17 +177,43 @@ fn coriolis(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     }
 }
 
-/// A vector function (g, τ, C q̇) in the cheapest of its scalar forms.
-fn vector(b: &mut Builder, forms: &[Vec<Expr>], name: &str, doc: &str) -> Function {
-    let candidates = forms.iter().map(|c| Candidate::scalar(b, c)).collect();
+/// g, τ and C q̇ with the alike subtrees in lanes, when the tree has them.
+fn lane_vectors(forms: &DynamicsForms) -> [Option<&(Vec<Expr>, Lanes)>; 3] {
+    match &forms.alike {
+        Some(a) => a.vectors.each_ref().map(Some),
+        None => [None; 3],
+    }
+}
+
+/// A vector function (g, τ, C q̇) in the cheapest of its scalar forms and its form with the alike
+/// subtrees in lanes (`in_lanes`, the last candidate).
+fn vector(
+    b: &mut Builder,
+    forms: &[Vec<Expr>],
+    in_lanes: Option<&(Vec<Expr>, Lanes)>,
+    name: &str,
+    doc: &str,
+) -> Function {
+    let mut candidates: Vec<Candidate> = forms.iter().map(|c| Candidate::scalar(b, c)).collect();
+    if let Some((scalar, lanes)) = in_lanes {
+        candidates.push(Candidate {
+            ids: scalar.iter().map(|e| b.node(*e)).collect(),
+            lanes: Some(lanes.clone()),
+        });
+    }
     let (which, chosen) = cheapest(b, candidates);
+    let how = if which == forms.len() {
+        ALIKE_DOC
+    } else {
+        on_base_bodies(which)
+    };
     Function {
         name: name.into(),
-        doc: format!("{doc}{}", on_base_bodies(which)),
+        doc: format!("{doc}{how}"),
         args: args(name),
         output: Output::Vector(chosen.ids),
         private: false,
-        lanes: None,
+        lanes: chosen.lanes,
     }
 }
 
@@ -170,6 +251,7 @@ fn dtau(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     }
 }
 
+const ALIKE_DOC: &str = "\nHere with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.";
 const ALIKE_DTAU_DOC: &str = "by differentiation of the Newton–Euler expression graph, the alike subtrees of the root\n(fingers) four at a time in 4-lane vectors, one subtree a lane";
 const GRAVITY_DOC: &str = "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).";
 const TAU_DOC: &str = "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).";
@@ -212,13 +294,27 @@ pub(super) fn table(
     let p = pi.len();
     let slotine_li =
         crate::dynamics::slotine_li::slotine_li_regressor(robot, linear, Options::default());
-    let mut table: Vec<Planned> = vec![
-        Spec::rows(
+    let mass_matrix = match chosen.mass_matrix_in_lanes {
+        Some(f) => f.into(),
+        None => Spec::rows(
             "mass_matrix",
-            format!("The inertia matrix B(q), {n} × {n}, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),\nplus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).{}", on_base_bodies(if chosen.mass_matrix_on_base { 2 } else { 0 })),
+            format!(
+                "{}{}",
+                mass_matrix_doc(n),
+                on_base_bodies(if chosen.mass_matrix_on_base { 2 } else { 0 })
+            ),
             args("mass_matrix"),
-            if chosen.mass_matrix_on_base { &forms.mass_matrix_on_base } else { &forms.mass_matrix },
-        ).symmetric().into(),
+            if chosen.mass_matrix_on_base {
+                &forms.mass_matrix_on_base
+            } else {
+                &forms.mass_matrix
+            },
+        )
+        .symmetric()
+        .into(),
+    };
+    let mut table: Vec<Planned> = vec![
+        mass_matrix,
         chosen.gravity.into(),
         chosen.tau.into(),
         Spec::vector(
