@@ -153,7 +153,16 @@ pub(crate) fn prefix(k: usize) -> String {
     format!("v{k}_")
 }
 
-pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (TokenStream, Stats) {
+/// The function's scalar code (its outputs' nodes and what its lanes read, names shared) and
+/// its lane code after it; the lane code's value of each entry it adds to (row-major).
+fn lowered(
+    code: &Shape,
+    f: &Function,
+    prefix: &str,
+) -> (
+    crate::lower::Lowered,
+    std::collections::HashMap<usize, TokenStream>,
+) {
     let nodes: Vec<NodeId> = match &f.output {
         Output::Vector(v) => v.clone(),
         Output::Matrix {
@@ -181,6 +190,11 @@ pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (Toke
         low.stats.lane_moves = l.moves;
         lane_entries = l.entries;
     }
+    (low, lane_entries)
+}
+
+pub(crate) fn function_tokens(code: &Shape, f: &Function, prefix: &str) -> (TokenStream, Stats) {
+    let (mut low, lane_entries) = lowered(code, f, prefix);
     let operations = low.stats.mul + low.stats.add + low.stats.vector;
     let (split, packed) = matrix_form(code, &f.output, operations, &lane_entries);
     let (ret, body, build) = crate::returned::returned(

@@ -124,6 +124,12 @@ fn avx_helpers(t: &Targets) -> TokenStream {
 
 /// The SSE2 form: two `__m128d`.
 fn sse2_helpers(t: &Targets) -> TokenStream {
+    let (made, arithmetic) = (sse2_lanes(t), sse2_arithmetic(t));
+    quote! { #made #arithmetic }
+}
+
+/// The SSE2 form's lanes made and read.
+fn sse2_lanes(t: &Targets) -> TokenStream {
     let Targets { sse2, w, x, .. } = t;
     quote! {
         /// Four lanes. The `unsafe` blocks of the SSE2 helpers are sound: SSE2 is part of every
@@ -157,6 +163,13 @@ fn sse2_helpers(t: &Targets) -> TokenStream {
             }
         }
 
+    }
+}
+
+/// The SSE2 form's arithmetic, lane by lane.
+fn sse2_arithmetic(t: &Targets) -> TokenStream {
+    let Targets { sse2, w, x, .. } = t;
+    quote! {
         /// a + b, lane by lane.
         #[cfg(#sse2)]
         #[inline(always)]

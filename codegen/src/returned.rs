@@ -39,6 +39,46 @@ pub(crate) fn returned(
     lane_entries: &HashMap<usize, TokenStream>,
     packed: bool,
 ) -> (TokenStream, Vec<TokenStream>, TokenStream) {
+    let Layout {
+        ret,
+        decls,
+        build,
+        stores,
+    } = layout(graph, output, values, lane_entries, packed);
+    // A symmetric matrix (B) is stored as its entries are computed, the others at the end (see
+    // the module's first lines).
+    match output {
+        Output::Matrix {
+            symmetric: true, ..
+        } => (
+            ret,
+            decls.into_iter().chain(interleave(body, stores)).collect(),
+            build,
+        ),
+        _ if decls.is_empty() => (ret, body, build),
+        _ => {
+            let sets = stores.into_iter().map(|(_, set)| set);
+            (ret, body, quote!({ #(#decls)* #(#sets)* #build }))
+        }
+    }
+}
+
+/// A function's returned value laid out: its type, the declarations before the body (the matrices
+/// and helpers), the value built at the end, and each entry's store (its value, the statement).
+struct Layout {
+    ret: TokenStream,
+    decls: Vec<TokenStream>,
+    build: TokenStream,
+    stores: Vec<(TokenStream, TokenStream)>,
+}
+
+fn layout(
+    graph: &Graph,
+    output: &Output,
+    values: &HashMap<NodeId, TokenStream>,
+    lane_entries: &HashMap<usize, TokenStream>,
+    packed: bool,
+) -> Layout {
     let mut stores: Vec<(TokenStream, TokenStream)> = Vec::new();
     let (ret, decls, build) = match output {
         Output::Vector(v) => {
@@ -101,21 +141,11 @@ pub(crate) fn returned(
             (quote!((#(#types),*)), decls, quote!((#(#names),*)))
         }
     };
-    // A symmetric matrix (B) is stored as its entries are computed, the others at the end (see
-    // the module's first lines).
-    match output {
-        Output::Matrix {
-            symmetric: true, ..
-        } => (
-            ret,
-            decls.into_iter().chain(interleave(body, stores)).collect(),
-            build,
-        ),
-        _ if decls.is_empty() => (ret, body, build),
-        _ => {
-            let sets = stores.into_iter().map(|(_, set)| set);
-            (ret, body, quote!({ #(#decls)* #(#sets)* #build }))
-        }
+    Layout {
+        ret,
+        decls,
+        build,
+        stores,
     }
 }
 

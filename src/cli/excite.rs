@@ -4,7 +4,9 @@
 use super::{parameterisation, Parameters};
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::{inverse_dynamics, Options, Terms};
+use crate::identify::data::Samples;
 use crate::identify::excite::{excite, Limits};
+use crate::model::instance::Instance;
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -95,6 +97,42 @@ fn read_limits(path: &std::path::Path, n: usize) -> Result<Limits, String> {
     Ok(limits)
 }
 
+/// The samples as CSV: `t`, then q, q̇, q̈ of each joint and, with a numeric `chain`, τ.
+fn samples_csv(samples: &Samples, chain: Option<&Instance<f64>>, n: usize, m: usize) -> String {
+    let mut csv = String::from("t");
+    let prefixes: &[&str] = if chain.is_some() {
+        &["q", "qd", "qdd", "tau"]
+    } else {
+        &["q", "qd", "qdd"]
+    };
+    for prefix in prefixes {
+        for j in 1..=n {
+            let _ = write!(csv, ",{prefix}{j}");
+        }
+    }
+    csv.push('\n');
+    for i in 0..m {
+        let tau = chain.map(|c| {
+            inverse_dynamics(
+                c,
+                &samples.q[i],
+                &samples.qd[i],
+                &samples.qdd[i],
+                Terms::ALL,
+            )
+        });
+        let _ = write!(csv, "{}", samples.t[i]);
+        let rows = [&samples.q[i], &samples.qd[i], &samples.qdd[i]];
+        for row in rows.into_iter().chain(tau.as_ref()) {
+            for x in row.iter() {
+                let _ = write!(csv, ",{x:.12e}");
+            }
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
 pub fn run(args: &ExciteArgs) -> Result<String, String> {
     let robot = super::load_robot(&args.robot)?;
     robot
@@ -133,38 +171,7 @@ pub fn run(args: &ExciteArgs) -> Result<String, String> {
     // The CSV: one period at the given rate, with the model's torques (friction included).
     // Without values for the inertial symbols there are no torques to write.
     let chain = robot.instance_f64(&values).ok();
-    let samples = f.samples(m);
-    let mut csv = String::from("t");
-    let prefixes: &[&str] = if chain.is_some() {
-        &["q", "qd", "qdd", "tau"]
-    } else {
-        &["q", "qd", "qdd"]
-    };
-    for prefix in prefixes {
-        for j in 1..=n {
-            let _ = write!(csv, ",{prefix}{j}");
-        }
-    }
-    csv.push('\n');
-    for i in 0..m {
-        let tau = chain.as_ref().map(|c| {
-            inverse_dynamics(
-                c,
-                &samples.q[i],
-                &samples.qd[i],
-                &samples.qdd[i],
-                Terms::ALL,
-            )
-        });
-        let _ = write!(csv, "{}", samples.t[i]);
-        let rows = [&samples.q[i], &samples.qd[i], &samples.qdd[i]];
-        for row in rows.into_iter().chain(tau.as_ref()) {
-            for x in row.iter() {
-                let _ = write!(csv, ",{x:.12e}");
-            }
-        }
-        csv.push('\n');
-    }
+    let csv = samples_csv(&f.samples(m), chain.as_ref(), n, m);
     let out = json!({
         "condition_number": found.condition_number,
         "random_condition_number": found.random_condition_number,

@@ -30,37 +30,10 @@ pub fn mass_matrix_crba_with<S: Scalar>(
 ) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let o = chain.base_dof();
-    let mut composite = links;
-    let mut base = (o > 0).then(|| base.unwrap_or_else(LinkInertia::zero));
-    for j in (0..n).rev() {
-        let jj = &chain.joints[j];
-        let parent_from_link = || {
-            jj.before
-                .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
-                .then(&jj.after)
-        };
-        match (jj.parent, &mut base) {
-            (Some(parent), _) => {
-                let moved = composite[j].to_parent(&parent_from_link());
-                composite[parent] = composite[parent].add(&moved);
-            }
-            (None, Some(b)) => *b = b.add(&composite[j].to_parent(&parent_from_link())),
-            (None, None) => {}
-        }
-    }
+    let (composite, base) = composites(chain, links, base, x);
     let mut b = vec![vec![S::zero(); n + o]; n + o];
     if let Some(c) = &base {
-        // The whole robot's spatial inertia at the base origin, rows (f, n), columns (v̇, ω̇):
-        // f = m·v̇ − h × ω̇, n = h × v̇ + I_O·ω̇.
-        let hx = crate::spatial::skew(&c.first_moment);
-        for i in 0..3 {
-            b[i][i] = c.mass.clone();
-            for k in 0..3 {
-                b[i][3 + k] = -hx[i][k].clone();
-                b[3 + i][k] = hx[i][k].clone();
-                b[3 + i][3 + k] = c.inertia[i][k].clone();
-            }
-        }
+        base_block(&mut b, c);
     }
     for j in 0..n {
         let jj = &chain.joints[j];
@@ -102,4 +75,47 @@ pub fn mass_matrix_crba_with<S: Scalar>(
         }
     }
     chain.gather_matrix(b, o)
+}
+
+/// Each link's composite inertia (its subtree's, in its frame) and, on a floating base, the whole
+/// robot's at the base.
+fn composites<S: Scalar>(
+    chain: &Instance<S>,
+    links: Vec<LinkInertia<S>>,
+    base: Option<LinkInertia<S>>,
+    x: &State<S>,
+) -> (Vec<LinkInertia<S>>, Option<LinkInertia<S>>) {
+    let mut composite = links;
+    let mut base = (chain.base_dof() > 0).then(|| base.unwrap_or_else(LinkInertia::zero));
+    for j in (0..chain.joints.len()).rev() {
+        let jj = &chain.joints[j];
+        let parent_from_link = || {
+            jj.before
+                .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
+                .then(&jj.after)
+        };
+        match (jj.parent, &mut base) {
+            (Some(parent), _) => {
+                let moved = composite[j].to_parent(&parent_from_link());
+                composite[parent] = composite[parent].add(&moved);
+            }
+            (None, Some(b)) => *b = b.add(&composite[j].to_parent(&parent_from_link())),
+            (None, None) => {}
+        }
+    }
+    (composite, base)
+}
+
+/// The whole robot's spatial inertia `c` at the base origin as B's first 6 × 6 block, rows
+/// (f, n), columns (v̇, ω̇): f = m·v̇ − h × ω̇, n = h × v̇ + I_O·ω̇.
+fn base_block<S: Scalar>(b: &mut [Vec<S>], c: &LinkInertia<S>) {
+    let hx = crate::spatial::skew(&c.first_moment);
+    for i in 0..3 {
+        b[i][i] = c.mass.clone();
+        for k in 0..3 {
+            b[i][3 + k] = -hx[i][k].clone();
+            b[3 + i][k] = hx[i][k].clone();
+            b[3 + i][3 + k] = c.inertia[i][k].clone();
+        }
+    }
 }

@@ -182,8 +182,28 @@ pub fn excite(
         }
     }
     let best_random_condition_number = best_c;
-    // Pattern search: each coefficient up and down by the step; the step halves when no move
-    // helps.
+    let (best, best_c, searched) =
+        pattern_search(best, best_c, &score, budget.saturating_sub(evaluations));
+    Ok(Excitation {
+        trajectory: best,
+        condition_number: best_c,
+        random_condition_number,
+        best_random_condition_number,
+        evaluations: evaluations + searched,
+    })
+}
+
+/// Pattern search from `best` (condition number `best_c`): each coefficient up and down by the
+/// step, the step halving when no move helps, for at most `budget` evaluations of `score`. The
+/// best trajectory, its condition number and the evaluations made.
+fn pattern_search(
+    mut best: Fourier,
+    mut best_c: f64,
+    score: &dyn Fn(&Fourier) -> (f64, Fourier),
+    budget: usize,
+) -> (Fourier, f64, usize) {
+    let (n, harmonics) = (best.a.len(), best.a.first().map_or(0, Vec::len));
+    let mut evaluations = 0;
     let mut step = 0.5;
     'search: while evaluations < budget && step > 1e-3 {
         let mut moved = false;
@@ -215,11 +235,5 @@ pub fn excite(
             step /= 2.0;
         }
     }
-    Ok(Excitation {
-        trajectory: best,
-        condition_number: best_c,
-        random_condition_number,
-        best_random_condition_number,
-        evaluations,
-    })
+    (best, best_c, evaluations)
 }

@@ -135,6 +135,30 @@ impl Stacker {
     }
 }
 
+/// x from R x = Qᵀb (through R's SVD, for the rank's tolerance and the covariance), `(r, qtb)`
+/// the QR reduction of `a x = b`; x and each entry's standard deviation.
+fn solve(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    (r, qtb): (DMatrix<f64>, DVector<f64>),
+) -> Result<(DVector<f64>, Vec<f64>), IdentifyError> {
+    let svd = r.svd(true, true);
+    let tolerance = 1e-14 * svd.singular_values.max();
+    let x = svd.solve(&qtb, tolerance).map_err(IdentifyError::Solve)?;
+    let residual = b - a * &x;
+    let sigma2 = residual.norm_squared() / (a.nrows() - a.ncols()) as f64;
+    let v = svd.v_t.as_ref().expect("V computed").transpose();
+    let std = (0..a.ncols())
+        .map(|k| {
+            let s: f64 = (0..svd.singular_values.len())
+                .map(|l| (v[(k, l)] / svd.singular_values[l]).powi(2))
+                .sum();
+            (sigma2 * s).sqrt()
+        })
+        .collect();
+    Ok((x, std))
+}
+
 /// Least squares on the stacked regressor `y` (rows joint by joint, n per sample) and the
 /// measured torques; `weighted` re-solves with each joint's rows scaled by 1/σ_j, σ_j² its
 /// residual variance from the ordinary solution.
@@ -164,27 +188,6 @@ pub fn least_squares(
     if bottom.is_nan() || bottom <= 1e-12 * top {
         return Err(IdentifyError::NotExcited { condition_number });
     }
-    // x from R x = Qᵀb (through R's SVD, for the rank's tolerance and the covariance).
-    let solve = |a: &DMatrix<f64>,
-                 b: &DVector<f64>,
-                 (r, qtb): (DMatrix<f64>, DVector<f64>)|
-     -> Result<(DVector<f64>, Vec<f64>), IdentifyError> {
-        let svd = r.svd(true, true);
-        let tolerance = 1e-14 * svd.singular_values.max();
-        let x = svd.solve(&qtb, tolerance).map_err(IdentifyError::Solve)?;
-        let residual = b - a * &x;
-        let sigma2 = residual.norm_squared() / (a.nrows() - a.ncols()) as f64;
-        let v = svd.v_t.as_ref().expect("V computed").transpose();
-        let std = (0..a.ncols())
-            .map(|k| {
-                let s: f64 = (0..svd.singular_values.len())
-                    .map(|l| (v[(k, l)] / svd.singular_values[l]).powi(2))
-                    .sum();
-                (sigma2 * s).sqrt()
-            })
-            .collect();
-        Ok((x, std))
-    };
     let per_joint_rms = |x: &DVector<f64>| per_joint_rms(&(&t - y * x), n);
     let (mut pi, mut pi_std) = solve(y, &t, (r0, qtb0))?;
     let mut weights = None;

@@ -392,38 +392,50 @@ pub fn find_dependencies_within(
             continue;
         }
         let first = &runs[0].1;
-        let mut relations = Vec::new();
-        for d in (0..ncols).filter(|d| !first.pivots.contains(d)) {
-            let mut terms = Vec::new();
-            for (k, &b) in first.pivots.iter().enumerate() {
-                let Some((deg, _)) = first.values.get(&(d, k)) else {
-                    continue;
-                };
-                let monos = monomials(constants, *deg);
-                let c = &now[&(d, k)];
-                let poly = |part: &[Rational]| -> Expr {
-                    Expr::linear(
-                        monos
-                            .iter()
-                            .zip(part)
-                            .map(|(m, c)| (monomial_expr(m, constants), c.clone()))
-                            .collect::<Vec<_>>(),
-                    )
-                };
-                let (den, num) = (poly(&c[..monos.len()]), poly(&c[monos.len()..]));
-                let lambda = if den.is_one() { num } else { num / den };
-                if !lambda.is_zero() {
-                    terms.push((b, lambda));
-                }
-            }
-            relations.push((d, terms));
-        }
         return Ok(Dependencies {
             pivots: first.pivots.clone(),
-            relations,
+            relations: relations(ncols, constants, first, &now),
         });
     }
     Err(RelationError::Unsettled { primes: PRIMES })
+}
+
+/// Each non-pivot column's relation to the pivot columns: λ = numerator / denominator, the
+/// polynomials in the constants whose coefficients `now` holds (per (column, pivot)), `first`'s
+/// degrees.
+fn relations(
+    ncols: usize,
+    constants: &Constants,
+    first: &Residues,
+    now: &FxHashMap<(usize, usize), Vec<Rational>>,
+) -> Vec<(usize, Vec<(usize, Expr)>)> {
+    let mut relations = Vec::new();
+    for d in (0..ncols).filter(|d| !first.pivots.contains(d)) {
+        let mut terms = Vec::new();
+        for (k, &b) in first.pivots.iter().enumerate() {
+            let Some((deg, _)) = first.values.get(&(d, k)) else {
+                continue;
+            };
+            let monos = monomials(constants, *deg);
+            let c = &now[&(d, k)];
+            let poly = |part: &[Rational]| -> Expr {
+                Expr::linear(
+                    monos
+                        .iter()
+                        .zip(part)
+                        .map(|(m, c)| (monomial_expr(m, constants), c.clone()))
+                        .collect::<Vec<_>>(),
+                )
+            };
+            let (den, num) = (poly(&c[..monos.len()]), poly(&c[monos.len()..]));
+            let lambda = if den.is_one() { num } else { num / den };
+            if !lambda.is_zero() {
+                terms.push((b, lambda));
+            }
+        }
+        relations.push((d, terms));
+    }
+    relations
 }
 
 #[cfg(test)]

@@ -250,21 +250,7 @@ impl Reader<'_> {
                 errors.extend(convention.err());
                 errors.extend(gravity.err());
                 errors.extend(tables.err());
-                // A misspelt key already says what is missing.
-                let suggested: Vec<String> = errors
-                    .iter()
-                    .filter_map(|e| match &e.kind {
-                        ModelErrorKind::UnknownKey {
-                            suggestion: Some(s),
-                            ..
-                        } => Some(s.clone()),
-                        _ => None,
-                    })
-                    .collect();
-                errors.retain(|e| {
-                    !matches!(&e.kind, ModelErrorKind::MissingKey { key } if suggested.contains(key))
-                });
-                Err(ModelError::combine(errors).expect("at least one error"))
+                Err(combined(errors))
             }
         }
     }
@@ -362,4 +348,22 @@ pub(crate) fn line_column(source: &str, offset: usize) -> (usize, usize) {
         .filter(|&&b| b & 0xC0 != 0x80)
         .count();
     (line, column)
+}
+
+/// The errors of a file as one, without a missing key's that a misspelt key already explains.
+fn combined(mut errors: Vec<ModelError>) -> ModelError {
+    let suggested: Vec<String> = errors
+        .iter()
+        .filter_map(|e| match &e.kind {
+            ModelErrorKind::UnknownKey {
+                suggestion: Some(s),
+                ..
+            } => Some(s.clone()),
+            _ => None,
+        })
+        .collect();
+    errors.retain(
+        |e| !matches!(&e.kind, ModelErrorKind::MissingKey { key } if suggested.contains(key)),
+    );
+    ModelError::combine(errors).expect("at least one error")
 }

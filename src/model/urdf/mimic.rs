@@ -1,10 +1,10 @@
 //! A URDF's `<mimic>` joints: each moving joint that follows another, resolved to the free joint
 //! it follows in the end.
 
-use super::read::{Description, Kind, Reader};
+use super::read::{Description, Kind, MimicSpec, Reader};
 use crate::expr::{Expr, Rational};
 use crate::model::{Mimic, ModelError};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// What each moving URDF joint's `<mimic>` makes of it (`None` without one): the free joint it
 /// follows in the end (a mimic of a mimic composes the two maps, q = m q' + o) and the composed
@@ -24,7 +24,7 @@ pub(super) fn mimics(
             continue;
         }
         // Walk to a free joint or a resolved one, then compose back along the path.
-        let (mut path, mut on_path) = (Vec::new(), std::collections::HashSet::new());
+        let (mut path, mut on_path) = (Vec::new(), HashSet::new());
         let mut at = k;
         let mut end = loop {
             if let Some(x) = &done[at] {
@@ -35,37 +35,7 @@ pub(super) fn mimics(
             };
             path.push(at);
             on_path.insert(at);
-            let key = format!("joint[{}].mimic.joint", d.joints[at].name);
-            let err = |why: String| r.error(spec.joint_at, &key, why);
-            let Some(&t) = joint_names.get(spec.joint.as_str()) else {
-                let hint = crate::suggest::hint(crate::suggest::closest(
-                    &spec.joint,
-                    d.joints
-                        .iter()
-                        .map(|j| j.name.as_str())
-                        .filter(|n| *n != d.joints[at].name),
-                    false,
-                ));
-                return Err(err(format!("no joint is named `{}`{hint}", spec.joint)));
-            };
-            if on_path.contains(&t) {
-                return Err(err(format!(
-                    "joint `{}` follows `{}`, which follows it back: the mimic joints form a loop",
-                    d.joints[at].name, spec.joint
-                )));
-            }
-            if model_joint[t].is_none() {
-                let what = if d.joints[t].kind == Kind::Fixed {
-                    "fixed"
-                } else {
-                    "the floating base"
-                };
-                return Err(err(format!(
-                    "joint `{}` does not move (it is {what}): a mimic joint follows a revolute, continuous or prismatic joint",
-                    spec.joint
-                )));
-            }
-            at = t;
+            at = followed(d, r, joint_names, model_joint, (at, spec), &on_path)?;
         };
         for &p in path.iter().rev() {
             let spec = d.joints[p].mimic.as_ref().expect("on the path: a mimic");
@@ -93,4 +63,47 @@ pub(super) fn mimics(
         });
     }
     Ok(out)
+}
+
+/// The joint that joint `at` (with `<mimic>` `spec`) follows, checked: named, not on the path
+/// walked so far (`on_path`: a loop), and moving.
+fn followed(
+    d: &Description,
+    r: &Reader,
+    joint_names: &HashMap<&str, usize>,
+    model_joint: &[Option<usize>],
+    (at, spec): (usize, &MimicSpec),
+    on_path: &HashSet<usize>,
+) -> Result<usize, ModelError> {
+    let key = format!("joint[{}].mimic.joint", d.joints[at].name);
+    let err = |why: String| r.error(spec.joint_at, &key, why);
+    let Some(&t) = joint_names.get(spec.joint.as_str()) else {
+        let hint = crate::suggest::hint(crate::suggest::closest(
+            &spec.joint,
+            d.joints
+                .iter()
+                .map(|j| j.name.as_str())
+                .filter(|n| *n != d.joints[at].name),
+            false,
+        ));
+        return Err(err(format!("no joint is named `{}`{hint}", spec.joint)));
+    };
+    if on_path.contains(&t) {
+        return Err(err(format!(
+            "joint `{}` follows `{}`, which follows it back: the mimic joints form a loop",
+            d.joints[at].name, spec.joint
+        )));
+    }
+    if model_joint[t].is_none() {
+        let what = if d.joints[t].kind == Kind::Fixed {
+            "fixed"
+        } else {
+            "the floating base"
+        };
+        return Err(err(format!(
+            "joint `{}` does not move (it is {what}): a mimic joint follows a revolute, continuous or prismatic joint",
+            spec.joint
+        )));
+    }
+    Ok(t)
 }
