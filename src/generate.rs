@@ -127,6 +127,12 @@ impl Candidate {
     }
 }
 
+/// A square matrix's upper triangle, row by row: what is computed of B.
+fn upper(m: &[Vec<Expr>]) -> Vec<Expr> {
+    let n = m.len();
+    (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
+}
+
 /// Whether B in lanes (`lanes` instructions) is chosen over the scalar B (`scalar`): B in lanes may
 /// count up to 3/2 of the scalar's instructions. The count underrates the lanes: B in lanes of the
 /// quadruped (0.79 of the scalar count) ran in 0.54 of its time, Solo-12's (1.00) in 0.68, two

@@ -9,17 +9,15 @@ use crate::expr::Expr;
 use crate::generate::signatures::args;
 use crate::generate::spec::{Planned, Spec};
 use crate::generate::{
-    cheapest, cheapest_within, flat_rows, within_lane_allowance, Builder, Candidate,
+    cheapest, cheapest_within, flat_rows, upper, within_lane_allowance, Builder, Candidate,
 };
 use crate::model::Robot;
 use denavit_codegen::{Function, Lanes, Output};
 
 /// The costed outputs, each in its cheapest form with the rustdoc of that form.
 pub(super) struct Chosen {
-    /// Whether B is on the base parameters' bodies.
-    mass_matrix_on_base: bool,
-    /// B with the alike subtrees in lanes, when that form is chosen.
-    mass_matrix_in_lanes: Option<Function>,
+    /// B: on the links, on the base parameters' bodies or with the alike subtrees in lanes.
+    mass_matrix: Planned,
     coriolis: Function,
     gravity: Function,
     tau: Function,
@@ -37,7 +35,10 @@ pub(super) fn choose(
     n: usize,
 ) -> Chosen {
     let (mass_matrix_on_base, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
-    let mass_matrix_in_lanes = mass_matrix_in_lanes(b, forms, mass_matrix_on_base, n);
+    let mass_matrix = match mass_matrix_in_lanes(b, forms, mass_matrix_on_base, n) {
+        Some(f) => f.into(),
+        None => scalar_mass_matrix(forms, mass_matrix_on_base, n),
+    };
     let coriolis = coriolis(b, forms, n);
     let [gravity, tau, coriolis_vector] = [
         (gravity, "gravity", GRAVITY_DOC),
@@ -52,8 +53,7 @@ pub(super) fn choose(
     .unwrap_or_else(|_| unreachable!("three functions"));
     let dtau = dtau(b, forms, n);
     Chosen {
-        mass_matrix_on_base,
-        mass_matrix_in_lanes,
+        mass_matrix,
         coriolis,
         gravity,
         tau,
@@ -70,7 +70,7 @@ pub(super) fn choose(
 fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bool, Function) {
     // B's upper triangle is what is computed.
     let candidates = [&forms.mass_matrix, &forms.mass_matrix_on_base]
-        .map(|m| Candidate::scalar(b, &upper(m, n)))
+        .map(|m| Candidate::scalar(b, &upper(m)))
         .into();
     let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
     let m = if mass_matrix_on_base {
@@ -121,9 +121,9 @@ fn mass_matrix_in_lanes(
     } else {
         &forms.mass_matrix
     };
-    let scalar = Candidate::scalar(b, &upper(scalar, n)).cost(&b.graph);
+    let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
     let in_lanes = Candidate {
-        ids: upper(part, n).iter().map(|e| b.node(*e)).collect(),
+        ids: upper(part).iter().map(|e| b.node(*e)).collect(),
         lanes: Some(lanes.clone()),
     };
     within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| Function {
@@ -141,9 +141,21 @@ fn mass_matrix_in_lanes(
     })
 }
 
-/// A square matrix's upper triangle, row by row: what is computed of B.
-fn upper(m: &[Vec<Expr>], n: usize) -> Vec<Expr> {
-    (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
+/// The scalar B, on the links or (`on_base`) on the base parameters' bodies.
+fn scalar_mass_matrix(forms: &DynamicsForms, on_base: bool, n: usize) -> Planned {
+    let (m, how) = if on_base {
+        (&forms.mass_matrix_on_base, on_base_bodies(ON_BASE))
+    } else {
+        (&forms.mass_matrix, "")
+    };
+    Spec::rows(
+        "mass_matrix",
+        format!("{}{how}", mass_matrix_doc(n)),
+        args("mass_matrix"),
+        m,
+    )
+    .symmetric()
+    .into()
 }
 
 /// `mass_matrix`'s rustdoc, before how its form is made.
@@ -283,7 +295,6 @@ fn on_base_bodies(which: usize) -> &'static str {
 /// The generated functions in the file's order.
 pub(super) fn table(
     robot: &Robot,
-    forms: &DynamicsForms,
     linear: &LinearModel,
     pi: Vec<Expr>,
     tau_base: Vec<Expr>,
@@ -294,27 +305,8 @@ pub(super) fn table(
     let p = pi.len();
     let slotine_li =
         crate::dynamics::slotine_li::slotine_li_regressor(robot, linear, Options::default());
-    let mass_matrix = match chosen.mass_matrix_in_lanes {
-        Some(f) => f.into(),
-        None => Spec::rows(
-            "mass_matrix",
-            format!(
-                "{}{}",
-                mass_matrix_doc(n),
-                on_base_bodies(if chosen.mass_matrix_on_base { 2 } else { 0 })
-            ),
-            args("mass_matrix"),
-            if chosen.mass_matrix_on_base {
-                &forms.mass_matrix_on_base
-            } else {
-                &forms.mass_matrix
-            },
-        )
-        .symmetric()
-        .into(),
-    };
     let mut table: Vec<Planned> = vec![
-        mass_matrix,
+        chosen.mass_matrix,
         chosen.gravity.into(),
         chosen.tau.into(),
         Spec::vector(

@@ -1,0 +1,178 @@
+//! A floating-base robot's costed functions: g, τ, ∂τ and C q̇ in their cheapest forms (with
+//! alike legs in vector lanes where that is cheaper), and B, scalar or in lanes.
+
+use super::functions::table;
+use super::{symbols, DynamicsForms};
+use crate::dynamics::Terms;
+use crate::expr::{Expr, Symbol};
+use crate::generate::signatures::args;
+use crate::generate::spec::Planned;
+use crate::generate::{cheapest, upper, within_lane_allowance, Builder, Candidate};
+use crate::model::instance::Instance;
+use crate::model::Robot;
+use denavit_codegen::{Function, NodeId, Output};
+
+/// g, τ, ∂τ and C q̇ in their cheapest forms (the table's first entries), the cheapest scalar
+/// B (forward dynamics' too), and `mass_matrix` with its alike subtrees in vector lanes when that
+/// form is cheaper.
+pub(super) fn choose<'f>(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    forms: &'f DynamicsForms,
+) -> (Vec<Planned>, &'f [Vec<Expr>], Option<Function>) {
+    let nv = robot.dof();
+    // Of the candidates, the index and the nodes of the one generated.
+    let pick = |b: &mut Builder, v: &[Vec<Expr>]| {
+        let candidates = v.iter().map(|c| Candidate::scalar(b, c)).collect();
+        let (k, c) = cheapest(b, candidates);
+        (k, c.ids)
+    };
+    let (_, gravity) = pick(b, &forms.gravity);
+    let rigid = Reads {
+        velocities: false,
+        accelerations: false,
+        terms: Terms::RIGID,
+    };
+    let (gravity, gravity_lanes) = in_lanes(b, robot, chain, gravity, rigid);
+    // ∂τ/∂q (tangent space) and ∂τ/∂v: the derivative of the form of τ that is generated (the
+    // plain Newton–Euler one for the named form, whose names a derivative would take for
+    // constants). It is not costed against the others' derivatives: lowering a function of
+    // thousands of entries to count it takes longer than deriving the whole robot.
+    let (which, tau) = pick(b, &forms.tau);
+    let all = Reads {
+        velocities: true,
+        accelerations: true,
+        terms: Terms::ALL,
+    };
+    let (tau, tau_lanes) = in_lanes(b, robot, chain, tau, all);
+    const NAMED: usize = 1;
+    let differentiated = if which == NAMED { 0 } else { which };
+    let dtau: Vec<NodeId> =
+        crate::generate::outputs::tau_derivatives(robot, &forms.tau[differentiated])
+            .iter()
+            .map(|e| b.node(*e))
+            .collect();
+    let (_, coriolis_times_qd) = pick(b, &forms.coriolis_times_qd);
+    let velocity = Reads {
+        velocities: true,
+        accelerations: false,
+        terms: Terms {
+            gravity: false,
+            drives: false,
+        },
+    };
+    let (coriolis_times_qd, coriolis_lanes) =
+        in_lanes(b, robot, chain, coriolis_times_qd, velocity);
+    let candidates = forms
+        .mass_matrix
+        .iter()
+        .map(|m| Candidate::scalar(b, &upper(m)))
+        .collect();
+    let mass_matrix = &forms.mass_matrix[cheapest(b, candidates).0];
+    let in_lanes = mass_matrix_in_lanes(b, robot, chain, mass_matrix);
+    // Forward dynamics' B and bias in one function, the bias in the form of τ chosen (costing
+    // more forms of this large function would cost the humanoid's generation time).
+    let bias = &forms.bias[which];
+    let mass_matrix_and_bias: Vec<NodeId> = (0..nv)
+        .flat_map(|i| mass_matrix[i].iter().copied().chain([bias[i]]))
+        .map(|e| b.node(e))
+        .collect();
+    let table = table(
+        nv,
+        [(gravity, gravity_lanes), (tau, tau_lanes)],
+        dtau,
+        (coriolis_times_qd, coriolis_lanes),
+        mass_matrix_and_bias,
+    );
+    (table, mass_matrix, in_lanes)
+}
+
+/// Which of a state's rates a Newton–Euler quantity reads: τ both, C q̇ and the bias the
+/// velocities, g none.
+#[derive(Clone, Copy)]
+struct Reads {
+    velocities: bool,
+    accelerations: bool,
+    terms: Terms,
+}
+
+/// A Newton–Euler quantity (`reads`) with the alike subtrees in vector lanes
+/// (`generate::alike`) when the tree has them and that form costs at most as many instructions
+/// as the scalar form chosen (`scalar`, its nodes); else `scalar` itself.
+fn in_lanes(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    scalar: Vec<NodeId>,
+    reads: Reads,
+) -> (Vec<NodeId>, Option<denavit_codegen::Lanes>) {
+    let zero = vec![Expr::zero(); robot.dof()];
+    let rates = |on: bool, v: Vec<Symbol>| if on { symbols(v) } else { zero.clone() };
+    let q = symbols(robot.q());
+    let v = rates(reads.velocities, robot.qd());
+    let a = rates(reads.accelerations, robot.qdd());
+    let joints = [
+        chain.joint_positions(&q[7..]),
+        chain.joint_rates(&v[6..]),
+        chain.joint_rates(&a[6..]),
+    ];
+    let state = (
+        [&q[..7], &v[..6], &a[..6]],
+        [&joints[0][..], &joints[1][..], &joints[2][..]],
+    );
+    let Some((part, lanes)) = crate::generate::alike::inverse_dynamics_in_lanes(
+        b,
+        chain,
+        state,
+        reads.terms,
+        robot.dof(),
+    ) else {
+        return (scalar, None);
+    };
+    let scalar = Candidate {
+        ids: scalar,
+        lanes: None,
+    };
+    let in_lanes = Candidate {
+        ids: part.iter().map(|e| b.node(*e)).collect(),
+        lanes: Some(lanes),
+    };
+    let chosen = if in_lanes.cost(&b.graph) <= scalar.cost(&b.graph) {
+        in_lanes
+    } else {
+        scalar
+    };
+    (chosen.ids, chosen.lanes)
+}
+
+/// `mass_matrix` with the alike subtrees in vector lanes (`generate::alike`), when the tree has
+/// them and that form's instructions are `within_lane_allowance` of the scalar B `scalar`'s.
+fn mass_matrix_in_lanes(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    scalar: &[Vec<Expr>],
+) -> Option<Function> {
+    let nv = robot.dof();
+    let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
+    let (part, lanes) = crate::generate::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv)?;
+    let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
+    let in_lanes = Candidate {
+        ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
+        lanes: Some(lanes),
+    };
+    within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| Function {
+        name: "mass_matrix".into(),
+        doc: super::MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
+        args: args("mass_matrix"),
+        output: Output::Matrix {
+            rows: nv,
+            cols: nv,
+            entries: part.iter().flatten().map(|e| b.node(*e)).collect(),
+            symmetric: true,
+        },
+        private: false,
+        lanes: in_lanes.lanes,
+    })
+}
