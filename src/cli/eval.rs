@@ -142,6 +142,7 @@ pub fn run(args: &EvalArgs) -> Result<String, String> {
         &frame_poses(&robot, &values)?,
     )
     .map(|s| s + "\n")
+    .map_err(|e| format!("{e}: check the values given with --set"))
 }
 
 /// The values `--set SYMBOL=VALUE` gives the robot's symbols: every symbol needs one, and each

@@ -217,8 +217,8 @@ impl<S: Scalar> Setup<S> {
             rot: t.rot.clone().map(|r| r.map(|e| lift(&e))),
             pos: t.pos.clone().map(|e| lift(&e)),
         };
-        let moved = bind6(force_to_parent(&lift_t(&self.motions[k]), w));
-        bind6(force_to_parent(&lift_t(&self.fixed[k]), &moved))
+        let (motion, fixed) = (lift_t(&self.motions[k]), lift_t(&self.fixed[k]));
+        wrench_up((&motion, &fixed), w, bind6)
     }
 
     /// A scalar wrench from joint frame k to its parent's, each component bound after each
@@ -318,6 +318,17 @@ impl<S: Scalar> Setup<S> {
     }
 }
 
+/// A wrench from a joint frame to its parent's: through the joint's motion, then the fixed
+/// transform, bound after each.
+fn wrench_up<T: Scalar>(
+    (motion, fixed): (&Transform<T>, &Transform<T>),
+    w: &Spatial<T>,
+    bind6: &dyn Fn(Spatial<T>) -> Spatial<T>,
+) -> Spatial<T> {
+    let moved = bind6(force_to_parent(motion, w));
+    bind6(force_to_parent(fixed, &moved))
+}
+
 /// The setup's passes over the tree, with what they share: each joint's motion and fixed
 /// transform, and per revolute joint c², cs and 2c² − 1 for the inertia's rotation.
 struct Pass<'a, S> {
@@ -386,8 +397,7 @@ impl<'a, S: Scalar> Pass<'a, S> {
 
     /// A wrench from joint frame k to its parent's.
     fn to_parent(&self, k: usize, w: &Spatial<S>) -> Spatial<S> {
-        let moved = self.bind6(force_to_parent(&self.motions[k], w));
-        self.bind6(force_to_parent(&self.fixed[k], &moved))
+        wrench_up((&self.motions[k], &self.fixed[k]), w, &|w| self.bind6(w))
     }
 
     /// An inertia from joint frame k to its parent's.

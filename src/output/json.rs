@@ -74,6 +74,15 @@ pub struct NumericLinear {
     pub grouping: Grouping,
 }
 
+/// A value of the numeric model that is not finite (a division by a zero length, say).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("`{key}` has a non-finite value ({value})")]
+pub struct NonFinite {
+    /// The JSON key of the quantity: `B`, `tau`, `Pi`, …
+    pub key: String,
+    pub value: f64,
+}
+
 /// One JSON object with numbers; a non-finite value is an error naming its key.
 pub fn json_numeric(
     robot: &Robot,
@@ -81,7 +90,7 @@ pub fn json_numeric(
     linear: &NumericLinear,
     extras: &[(&str, Vec<Vec<f64>>)],
     poses: &[(String, Vec<Vec<f64>>)],
-) -> Result<String, String> {
+) -> Result<String, NonFinite> {
     let num = |x: &f64| json!(x);
     let all = n
         .mass_matrix
@@ -100,9 +109,10 @@ pub fn json_numeric(
         );
     for (k, x) in all {
         if !x.is_finite() {
-            return Err(format!(
-                "`{k}` has a non-finite value ({x}): check the values given with --set"
-            ));
+            return Err(NonFinite {
+                key: k.to_string(),
+                value: *x,
+            });
         }
     }
     let mut obj = Map::new();

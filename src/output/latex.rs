@@ -1,7 +1,7 @@
 //! The LaTeX report in the seed's notation: b_{ij}, c_{ij}, g_i, and the model equations with
 //! c_2, s_2, \dot{d}_1, \ddot{\vartheta}_2.
 
-use super::{equation, join_signed, product_text, Quantity};
+use super::{equations, Quantity};
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::Dynamics;
 use crate::expr::{latex_symbol, to_latex, Expr, LatexNames};
@@ -93,21 +93,11 @@ pub fn latex(
                 );
             }
             Quantity::Tau => {
-                let sym = |v: Vec<crate::expr::Symbol>| -> Vec<Expr> {
-                    v.into_iter().map(Expr::symbol).collect()
-                };
-                let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
-                let rows: Vec<_> = (0..n)
-                    .map(|i| {
-                        let eq = equation(d, i, &qd, &qdd);
-                        let mut pieces: Vec<String> = eq
-                            .products
-                            .iter()
-                            .map(|(c, v)| product_text(*c, *v, tex, ("\\left(", "\\right)"), " "))
-                            .collect();
-                        pieces.extend(eq.rest.iter().map(|e| tex(*e)));
-                        (join_signed(&pieces), latex_symbol(&format!("tau{}", i + 1)))
-                    })
+                let lhs = equations(robot, d, tex, ("\\left(", "\\right)"), " ");
+                let rows: Vec<_> = lhs
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, lhs)| (lhs, latex_symbol(&format!("tau{}", i + 1))))
                     .collect();
                 block(&mut out, "model equations", &rows);
             }

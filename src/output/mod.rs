@@ -17,12 +17,13 @@ pub mod plan;
 mod text;
 
 #[cfg(feature = "cli")]
-pub use json::{json_numeric, json_symbolic, NumericLinear};
+pub use json::{json_numeric, json_symbolic, NonFinite, NumericLinear};
 pub use latex::{latex, latex_names};
 pub use text::text;
 
 use crate::dynamics::Dynamics;
 use crate::expr::Expr;
+use crate::model::Robot;
 
 /// A quantity that `--only` can select.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -118,6 +119,32 @@ pub(crate) fn equation(d: &Dynamics, i: usize, qd: &[Expr], qdd: &[Expr]) -> Equ
         .filter(|e| !e.is_zero())
         .collect();
     Equation { products, rest }
+}
+
+/// Each joint's model equation's left-hand side, Σ b_ij q̈_j + Σ c_ij q̇_j + g_i + friction, printed
+/// by `print`, a coefficient in `wrap` and joined to its variable by `join`.
+pub(crate) fn equations(
+    robot: &Robot,
+    d: &Dynamics,
+    print: impl Fn(Expr) -> String,
+    wrap: (&str, &str),
+    join: &str,
+) -> Vec<String> {
+    let sym =
+        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
+    let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
+    (0..d.dof)
+        .map(|i| {
+            let eq = equation(d, i, &qd, &qdd);
+            let mut pieces: Vec<String> = eq
+                .products
+                .iter()
+                .map(|(c, v)| product_text(*c, *v, &print, wrap, join))
+                .collect();
+            pieces.extend(eq.rest.iter().map(|e| print(*e)));
+            join_signed(&pieces)
+        })
+        .collect()
 }
 
 /// Joins signed pieces as `a + b - c`.

@@ -1,7 +1,7 @@
 //! The plain text report: entries in the text grammar, then the model equations grouped by
 //! accelerations as the seed writes them.
 
-use super::{equation, join_signed, product_text, Quantity};
+use super::{equations, Quantity};
 use crate::dynamics::base::{Grouping, LinearModel, NUMERIC_GROUPING_NOTE};
 use crate::dynamics::Dynamics;
 use crate::expr::{to_text, Expr};
@@ -101,17 +101,8 @@ fn torques(out: &mut String, robot: &Robot, d: &Dynamics) {
         let _ = writeln!(out, "  tau{} = {}", i + 1, to_text(d.tau[i]));
     }
     let _ = writeln!(out, "\nmodel equations:");
-    let sym =
-        |v: Vec<crate::expr::Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
-    let (qd, qdd) = (sym(robot.qd()), sym(robot.qdd()));
-    for i in 0..n {
-        let eq = equation(d, i, &qd, &qdd);
-        let mut pieces: Vec<String> = eq
-            .products
-            .iter()
-            .map(|(c, v)| product_text(*c, *v, to_text, ("(", ")"), "*"))
-            .collect();
-        pieces.extend(eq.rest.iter().map(|e| to_text(*e)));
-        let _ = writeln!(out, "  {} = tau{}", join_signed(&pieces), i + 1);
+    let lhs = equations(robot, d, to_text, ("(", ")"), "*");
+    for (i, lhs) in lhs.iter().enumerate() {
+        let _ = writeln!(out, "  {lhs} = tau{}", i + 1);
     }
 }
