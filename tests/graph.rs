@@ -296,7 +296,8 @@ fn fixed_tree_derivatives_in_lanes_match_the_engine_on_random_legged_robots() {
 
 /// B (against the composite rigid body algorithm), τ, C q̇ and g (against Newton–Euler) through
 /// the graph and its lane code at the state `[q, qd, qdd]` (the joints' positions from `q[at..]`);
-/// whether B is in lanes, and how many of τ, C q̇ and g are.
+/// with forward dynamics' B and bias where the robot has them in one function; whether B is in
+/// lanes, and how many of τ, C q̇, g and that function are.
 fn dynamics_match(
     seed: u64,
     text: &str,
@@ -344,13 +345,30 @@ fn dynamics_match(
         e < 1e-12,
         "seed {seed} ({nv} velocities): B relative error {e:e}\n{text}"
     );
-    // τ, C q̇ and g, their legs in lanes where that is cheaper.
+    // Forward dynamics' B and bias τ(q, q̇, 0) in one block (row i: B's row, then the bias).
     let zero = vec![0.0; nv];
+    let mut vector_lanes = 0;
+    let f = code
+        .functions
+        .iter()
+        .find(|f| f.name == "__mass_matrix_and_bias");
+    if let Some(f) = f {
+        vector_lanes += usize::from(f.lanes.is_some());
+        let bias = inverse_dynamics(&chain, q, qd, &zero, Terms::ALL);
+        let want: Vec<f64> = (0..nv)
+            .flat_map(|i| want[i].iter().copied().chain([bias[i]]))
+            .collect();
+        let e = rel_err(&outputs(code, "__mass_matrix_and_bias", &v), &want, 1.0);
+        assert!(
+            e < 1e-12,
+            "seed {seed}: B and bias relative error {e:e}\n{text}"
+        );
+    }
+    // τ, C q̇ and g, their legs in lanes where that is cheaper.
     let velocity = Terms {
         gravity: false,
         drives: false,
     };
-    let mut vector_lanes = 0;
     for (name, v_, a_, terms) in [
         ("inverse_dynamics", qd, qdd, Terms::ALL),
         ("coriolis_vector", qd, &zero[..], velocity),
@@ -384,7 +402,7 @@ fn fixed_tree_dynamics_in_lanes_match_the_engine_on_random_legged_robots() {
         in_lanes += found.0;
         vector_lanes += found.1;
     }
-    // (5 of the B and 4 of the 30 vectors are in lanes today.)
+    // (5 of the B, and some of τ, C q̇, g and forward dynamics' B and bias, are in lanes today.)
     assert!(
         in_lanes >= 3 && vector_lanes >= 3,
         "only {in_lanes} of 10 fixed legged robots have B in lanes, {vector_lanes} of their τ, C q̇ and g: the test no longer covers them"

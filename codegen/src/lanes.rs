@@ -47,6 +47,46 @@ pub(crate) struct LoweredLanes {
 }
 
 impl Lanes {
+    /// Two functions' vector code as one output's: `a`'s vectors, then `b`'s; each entry's reads
+    /// go to the entries its function's `place` gives (none, one, or more: a symmetric matrix's
+    /// mirror), reads of one entry concatenated.
+    pub fn combine(
+        (a, place_a): (Lanes, &dyn Fn(usize) -> Vec<usize>),
+        (b, place_b): (Lanes, &dyn Fn(usize) -> Vec<usize>),
+    ) -> Lanes {
+        let shift = a.ops.len();
+        let mut ops = a.ops;
+        ops.extend(b.ops.into_iter().map(|op| {
+            match op {
+                LaneOp::Pack(x) => LaneOp::Pack(x),
+                LaneOp::Lin(terms) => LaneOp::Lin(
+                    terms
+                        .into_iter()
+                        .map(|(v, c)| (v.map(|v| v + shift), c))
+                        .collect(),
+                ),
+                LaneOp::Product(c, f) => {
+                    LaneOp::Product(c, f.into_iter().map(|f| f + shift).collect())
+                }
+            }
+        }));
+        let mut entries: std::collections::BTreeMap<usize, Vec<LaneRead>> = Default::default();
+        let mut add = |e: Vec<(usize, Vec<LaneRead>)>, place: &dyn Fn(usize) -> Vec<usize>, by| {
+            for (k, reads) in e {
+                let reads: Vec<LaneRead> = reads.iter().map(|&(d, l, n)| (d + by, l, n)).collect();
+                for at in place(k) {
+                    entries.entry(at).or_default().extend(reads.iter().copied());
+                }
+            }
+        };
+        add(a.entries, place_a, 0);
+        add(b.entries, place_b, shift);
+        Lanes {
+            ops,
+            entries: entries.into_iter().collect(),
+        }
+    }
+
     /// The vectors the entries need, directly or through others.
     fn needed(&self) -> Vec<bool> {
         let mut need = vec![false; self.ops.len()];

@@ -115,6 +115,9 @@ pub(super) struct FixedInLanes {
     pub mass_matrix: (Vec<Vec<Expr>>, Lanes),
     /// g, τ and C q̇, the order of `generate::fixed`'s vector functions.
     pub vectors: [(Vec<Expr>, Lanes); 3],
+    /// Forward dynamics' B and bias τ(q, q̇, 0) in one output, row i B's row i then the bias's
+    /// entry i (row-major, n × (n + 1)).
+    pub mass_matrix_and_bias: (Vec<Expr>, Lanes),
 }
 
 /// [`FixedInLanes`] for a fixed-base tree: `joints` each joint's q, q̇, q̈ symbols. `None` on a
@@ -142,10 +145,37 @@ pub(super) fn fixed_base_in_lanes(
         vector([q, qd, qdd], Terms::ALL)?,
         vector([q, qd, &zero], velocity)?,
     ];
+    let bias = vector([q, qd, &zero], Terms::ALL)?;
+    let mass_matrix_and_bias = with_bias(mass_matrix.clone(), bias, n);
     Some(FixedInLanes {
         mass_matrix,
         vectors,
+        mass_matrix_and_bias,
     })
+}
+
+/// B (its lanes adding to the upper entries) and the bias as one n × (n + 1) output, row i B's
+/// row i then the bias's entry i; B's lanes add to both an entry and its mirror.
+fn with_bias(
+    (b, b_lanes): (Vec<Vec<Expr>>, Lanes),
+    (bias, bias_lanes): (Vec<Expr>, Lanes),
+    n: usize,
+) -> (Vec<Expr>, Lanes) {
+    let scalar = (0..n)
+        .flat_map(|i| b[i].iter().copied().chain([bias[i]]))
+        .collect();
+    let mirrored = |k: usize| {
+        let (i, j) = (k / n, k % n);
+        let at = |i: usize, j: usize| i * (n + 1) + j;
+        if i == j {
+            vec![at(i, j)]
+        } else {
+            vec![at(i, j), at(j, i)]
+        }
+    };
+    let bias_entry = |i: usize| vec![i * (n + 1) + n];
+    let lanes = Lanes::combine((b_lanes, &mirrored), (bias_lanes, &bias_entry));
+    (scalar, lanes)
 }
 
 /// [∂τ/∂q | ∂τ/∂q̇] (n × 2n, row-major) of a fixed-base tree with alike subtrees of the root (a

@@ -87,22 +87,39 @@ fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bo
     let bias = &forms.bias[which];
     let entries: Vec<_> = (0..n)
         .flat_map(|i| m[i].iter().copied().chain([bias[i]]))
-        .map(|e| b.node(e))
         .collect();
+    let mut chosen = Candidate::scalar(b, &entries);
+    let mut how = if which == ON_BASE {
+        " on the base parameters' bodies (their values folded in)"
+    } else {
+        ""
+    };
+    // B and the bias with the alike subtrees in lanes, within the lane allowance (B dominates).
+    if let Some((scalar, lanes)) = forms.alike.as_ref().map(|a| &a.mass_matrix_and_bias) {
+        let in_lanes = Candidate {
+            ids: scalar.iter().map(|e| b.node(*e)).collect(),
+            lanes: Some(lanes.clone()),
+        };
+        if within_lane_allowance(in_lanes.cost(&b.graph), chosen.cost(&b.graph)) {
+            (chosen, how) = (
+                in_lanes,
+                ", the alike subtrees of the root four at a time in 4-lane vectors",
+            );
+        }
+    }
     let function = Function {
         name: "__mass_matrix_and_bias".into(),
         doc: format!(
-            "(B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with q̈ = 0{}, in one pass.",
-            if which == ON_BASE { " on the base parameters' bodies (their values folded in)" } else { "" }
+            "(B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with q̈ = 0{how}, in one pass.",
         ),
         args: vec!["q", "qd"],
         output: Output::Blocks {
             rows: n,
             widths: vec![n, 1],
-            entries,
+            entries: chosen.ids,
         },
         private: true,
-        lanes: None,
+        lanes: chosen.lanes,
     };
     (mass_matrix_on_base, function)
 }
