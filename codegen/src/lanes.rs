@@ -360,6 +360,39 @@ impl Lowering<'_> {
 mod tests {
     use super::*;
 
+    /// The second function's vectors follow the first's, its references and reads shifted; each
+    /// entry's reads go where `place` says, reads of one entry together.
+    #[test]
+    fn combined_lanes_shift_the_second_and_place_both() {
+        let a = Lanes {
+            ops: vec![LaneOp::Pack([0, 1, 2, 3])],
+            entries: vec![(0, vec![(0, 0, false)]), (1, vec![(0, 1, false)])],
+        };
+        let b = Lanes {
+            ops: vec![
+                LaneOp::Pack([4, 5, 6, 7]),
+                LaneOp::Lin(vec![(Some(0), 8), (None, 9)]),
+                LaneOp::Product(10, vec![0, 1]),
+            ],
+            entries: vec![(1, vec![(2, 3, true)])],
+        };
+        let c = Lanes::combine(
+            (a, &|k| if k == 0 { vec![0] } else { vec![1, 4] }),
+            (b, &|k| vec![k + 3]),
+        );
+        assert_eq!(c.ops.len(), 4);
+        assert_eq!(c.ops[2], LaneOp::Lin(vec![(Some(1), 8), (None, 9)]));
+        assert_eq!(c.ops[3], LaneOp::Product(10, vec![1, 2]));
+        assert_eq!(
+            c.entries,
+            vec![
+                (0, vec![(0, 0, false)]),
+                (1, vec![(0, 1, false)]),
+                (4, vec![(0, 1, false), (3, 3, true)]),
+            ]
+        );
+    }
+
     /// a·b read once by a sum with coefficient −1 becomes one fused c − a·b; a product an entry
     /// reads stays a vector of its own.
     #[test]
