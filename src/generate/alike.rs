@@ -156,7 +156,7 @@ pub(super) fn fixed_base_in_lanes(
 
 /// B (its lanes adding to the upper entries) and the bias as one n × (n + 1) output, row i B's
 /// row i then the bias's entry i; B's lanes add to both an entry and its mirror.
-fn with_bias(
+pub(super) fn with_bias(
     (b, b_lanes): (Vec<Vec<Expr>>, Lanes),
     (bias, bias_lanes): (Vec<Expr>, Lanes),
     n: usize,

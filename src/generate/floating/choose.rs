@@ -10,7 +10,7 @@ use crate::generate::spec::Planned;
 use crate::generate::{cheapest, upper, within_lane_allowance, Builder, Candidate};
 use crate::model::instance::Instance;
 use crate::model::Robot;
-use denavit_codegen::{Function, NodeId, Output};
+use denavit_codegen::{Function, Lanes, NodeId, Output};
 
 /// g, τ, ∂τ and C q̇ in their cheapest forms (the table's first entries), the cheapest scalar
 /// B (forward dynamics' too), and `mass_matrix` with its alike subtrees in vector lanes when that
@@ -74,16 +74,23 @@ pub(super) fn choose<'f>(
     // Forward dynamics' B and bias in one function, the bias in the form of τ chosen (costing
     // more forms of this large function would cost the humanoid's generation time).
     let bias = &forms.bias[which];
-    let mass_matrix_and_bias: Vec<NodeId> = (0..nv)
+    let entries: Vec<Expr> = (0..nv)
         .flat_map(|i| mass_matrix[i].iter().copied().chain([bias[i]]))
-        .map(|e| b.node(e))
         .collect();
+    let mass_matrix_and_bias = mass_matrix_and_bias_in_lanes(b, robot, chain)
+        .filter(|l| {
+            within_lane_allowance(
+                l.cost(&b.graph),
+                Candidate::scalar(b, &entries).cost(&b.graph),
+            )
+        })
+        .unwrap_or_else(|| Candidate::scalar(b, &entries));
     let table = table(
         nv,
         [(gravity, gravity_lanes), (tau, tau_lanes)],
         dtau,
         (coriolis_times_qd, coriolis_lanes),
-        mass_matrix_and_bias,
+        (mass_matrix_and_bias.ids, mass_matrix_and_bias.lanes),
     );
     (table, mass_matrix, in_lanes)
 }
@@ -107,27 +114,7 @@ fn in_lanes(
     scalar: Vec<NodeId>,
     reads: Reads,
 ) -> (Vec<NodeId>, Option<denavit_codegen::Lanes>) {
-    let zero = vec![Expr::zero(); robot.dof()];
-    let rates = |on: bool, v: Vec<Symbol>| if on { symbols(v) } else { zero.clone() };
-    let q = symbols(robot.q());
-    let v = rates(reads.velocities, robot.qd());
-    let a = rates(reads.accelerations, robot.qdd());
-    let joints = [
-        chain.joint_positions(&q[7..]),
-        chain.joint_rates(&v[6..]),
-        chain.joint_rates(&a[6..]),
-    ];
-    let state = (
-        [&q[..7], &v[..6], &a[..6]],
-        [&joints[0][..], &joints[1][..], &joints[2][..]],
-    );
-    let Some((part, lanes)) = crate::generate::alike::inverse_dynamics_in_lanes(
-        b,
-        chain,
-        state,
-        reads.terms,
-        robot.dof(),
-    ) else {
+    let Some((part, lanes)) = newton_euler_in_lanes(b, robot, chain, reads) else {
         return (scalar, None);
     };
     let scalar = Candidate {
@@ -144,6 +131,54 @@ fn in_lanes(
         scalar
     };
     (chosen.ids, chosen.lanes)
+}
+
+/// A Newton–Euler quantity (`reads`) with the alike subtrees in vector lanes: its scalar part and
+/// its vector code; `None` when the tree has no alike subtrees.
+fn newton_euler_in_lanes(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    reads: Reads,
+) -> Option<(Vec<Expr>, Lanes)> {
+    let zero = vec![Expr::zero(); robot.dof()];
+    let rates = |on: bool, v: Vec<Symbol>| if on { symbols(v) } else { zero.clone() };
+    let q = symbols(robot.q());
+    let v = rates(reads.velocities, robot.qd());
+    let a = rates(reads.accelerations, robot.qdd());
+    let joints = [
+        chain.joint_positions(&q[7..]),
+        chain.joint_rates(&v[6..]),
+        chain.joint_rates(&a[6..]),
+    ];
+    let state = (
+        [&q[..7], &v[..6], &a[..6]],
+        [&joints[0][..], &joints[1][..], &joints[2][..]],
+    );
+    crate::generate::alike::inverse_dynamics_in_lanes(b, chain, state, reads.terms, robot.dof())
+}
+
+/// Forward dynamics' B and bias τ(q, v, 0) in one block with the alike subtrees in lanes; `None`
+/// when the tree has none.
+fn mass_matrix_and_bias_in_lanes(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+) -> Option<Candidate> {
+    let nv = robot.dof();
+    let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
+    let mass_matrix = crate::generate::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv)?;
+    let reads = Reads {
+        velocities: true,
+        accelerations: false,
+        terms: Terms::ALL,
+    };
+    let bias = newton_euler_in_lanes(b, robot, chain, reads)?;
+    let (scalar, lanes) = crate::generate::alike::with_bias(mass_matrix, bias, nv);
+    Some(Candidate {
+        ids: scalar.iter().map(|e| b.node(*e)).collect(),
+        lanes: Some(lanes),
+    })
 }
 
 /// `mass_matrix` with the alike subtrees in vector lanes (`generate::alike`), when the tree has

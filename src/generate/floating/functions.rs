@@ -15,7 +15,7 @@ pub(super) fn table(
     [(gravity, gravity_lanes), (tau, tau_lanes)]: [Entries; 2],
     dtau: Vec<NodeId>,
     (coriolis_times_qd, coriolis_lanes): Entries,
-    mass_matrix_and_bias: Vec<NodeId>,
+    (mass_matrix_and_bias, fd_lanes): Entries,
 ) -> Vec<Planned> {
     vec![
         Function {
@@ -56,11 +56,14 @@ pub(super) fn table(
         .into(),
         Function {
             name: "__mass_matrix_and_bias".into(),
-            doc: "(B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with v̇ = 0, in one pass.".into(),
+            doc: format!(
+                "(B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with v̇ = 0{}, in one pass.",
+                if fd_lanes.is_some() { ", the alike legs four at a time in 4-lane vectors" } else { "" }
+            ),
             args: vec!["q", "qd"],
             output: Output::Blocks { rows: nv, widths: vec![nv, 1], entries: mass_matrix_and_bias },
             private: true,
-            lanes: None,
+            lanes: fd_lanes,
         }
         .into(),
     ]
