@@ -117,6 +117,14 @@ impl Candidate {
         }
     }
 
+    /// A form with vector code: its scalar part's nodes and its lanes.
+    fn in_lanes(b: &mut Builder, scalar: &[Expr], lanes: denavit_codegen::Lanes) -> Candidate {
+        Candidate {
+            ids: scalar.iter().map(|e| b.node(*e)).collect(),
+            lanes: Some(lanes),
+        }
+    }
+
     /// Roughly its instructions as emitted (`Stats::instructions`).
     fn cost(&self, graph: &Graph) -> usize {
         match &self.lanes {
@@ -131,6 +139,33 @@ impl Candidate {
 fn upper(m: &[Vec<Expr>]) -> Vec<Expr> {
     let n = m.len();
     (0..n).flat_map(|i| (i..n).map(move |j| m[i][j])).collect()
+}
+
+/// `mass_matrix` with the alike subtrees in lanes (`in_lanes`: its scalar part, all n² entries, and
+/// the vector code that adds to the upper ones), when its instructions are `within_lane_allowance`
+/// of the scalar B `scalar`'s; `doc` its rustdoc.
+fn mass_matrix_in_lanes(
+    b: &mut Builder,
+    (part, lanes): &(Vec<Vec<Expr>>, denavit_codegen::Lanes),
+    scalar: &[Vec<Expr>],
+    doc: String,
+) -> Option<denavit_codegen::Function> {
+    let n = part.len();
+    let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
+    let in_lanes = Candidate::in_lanes(b, &upper(part), lanes.clone());
+    within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| denavit_codegen::Function {
+        name: "mass_matrix".into(),
+        doc,
+        args: signatures::args("mass_matrix"),
+        output: denavit_codegen::Output::Matrix {
+            rows: n,
+            cols: n,
+            entries: part.iter().flatten().map(|e| b.node(*e)).collect(),
+            symmetric: true,
+        },
+        private: false,
+        lanes: in_lanes.lanes,
+    })
 }
 
 /// Whether B in lanes (`lanes` instructions) is chosen over the scalar B (`scalar`): B in lanes may

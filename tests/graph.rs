@@ -156,7 +156,7 @@ fn generated_graph_matches_the_engine_on_random_robots() {
 /// A floating robot's URDF with 2 to 5 legs of one random shape (`joints` joints and one fewer,
 /// revolute or prismatic, the third on the first or the second), each leg its own placements, axes (±x, ±y,
 /// ±z, the same in every leg), frames turned alike (a mirrored leg's hip by π more) and
-/// inertias, and sometimes a leg of another shape.
+/// inertias, and sometimes a leg of another shape; viscous and Coulomb friction on even seeds.
 fn legged_urdf(seed: u64, joints: usize) -> String {
     let mut g = Lcg(seed.wrapping_mul(0x9e3779b97f4a7c15) | 1);
     let mut x = |g: &mut Lcg, lo: f64, hi: f64| lo + (hi - lo) * (g.next() % 1001) as f64 / 1000.0;
@@ -230,8 +230,19 @@ fn legged_urdf(seed: u64, joints: usize) -> String {
                     g.pick(&[0.0, std::f64::consts::PI, 0.3]),
                 ),
             };
+            // Friction on every other robot, the same on a joint of every leg (drawn from no
+            // random number, so that the robots are those of the seed without it).
+            let dynamics = if seed.is_multiple_of(2) {
+                format!(
+                    r#"<dynamics damping="{}" friction="{}"/>"#,
+                    0.02 * (k + 1) as f64,
+                    0.01 * (k + 1) as f64
+                )
+            } else {
+                String::new()
+            };
             urdf += &format!(
-                r#"<link name="l{leg}_{k}">{}</link><joint name="j{leg}_{k}" type="{kind}"><parent link="{parent}"/><child link="l{leg}_{k}"/><origin xyz="{} {y} {}" rpy="{roll} 0 {yaw}"/><axis xyz="{axis}"/><limit lower="-1" upper="1" effort="10" velocity="5"/></joint>"#,
+                r#"<link name="l{leg}_{k}">{}</link><joint name="j{leg}_{k}" type="{kind}"><parent link="{parent}"/><child link="l{leg}_{k}"/><origin xyz="{} {y} {}" rpy="{roll} 0 {yaw}"/><axis xyz="{axis}"/><limit lower="-1" upper="1" effort="10" velocity="5"/>{dynamics}</joint>"#,
                 inertial(&mut g, &mut x),
                 x(&mut g, -0.3, 0.3),
                 x(&mut g, -0.3, 0.0),
@@ -296,8 +307,8 @@ fn fixed_tree_derivatives_in_lanes_match_the_engine_on_random_legged_robots() {
 
 /// B (against the composite rigid body algorithm), τ, C q̇ and g (against Newton–Euler) through
 /// the graph and its lane code at the state `[q, qd, qdd]` (the joints' positions from `q[at..]`);
-/// with forward dynamics' B and bias where the robot has them in one function; whether B is in
-/// lanes, and how many of τ, C q̇, g and that function are.
+/// with forward dynamics' B and bias (one block); whether B is in lanes, how many of τ, C q̇ and g
+/// are, and whether the block is.
 fn dynamics_match(
     seed: u64,
     text: &str,
@@ -305,7 +316,7 @@ fn dynamics_match(
     code: &RobotCode,
     [q, qd, qdd]: [&[f64]; 3],
     at: usize,
-) -> (usize, usize) {
+) -> (usize, usize, usize) {
     let nv = robot.dof();
     let b = code
         .functions
@@ -347,13 +358,13 @@ fn dynamics_match(
     );
     // Forward dynamics' B and bias τ(q, q̇, 0) in one block (row i: B's row, then the bias).
     let zero = vec![0.0; nv];
-    let mut vector_lanes = 0;
     let f = code
         .functions
         .iter()
-        .find(|f| f.name == "__mass_matrix_and_bias");
-    if let Some(f) = f {
-        vector_lanes += usize::from(f.lanes.is_some());
+        .find(|f| f.name == "__mass_matrix_and_bias")
+        .expect("forward dynamics' block");
+    let block_lanes = usize::from(f.lanes.is_some());
+    {
         let bias = inverse_dynamics(&chain, q, qd, &zero, Terms::ALL);
         let want: Vec<f64> = (0..nv)
             .flat_map(|i| want[i].iter().copied().chain([bias[i]]))
@@ -369,6 +380,7 @@ fn dynamics_match(
         gravity: false,
         drives: false,
     };
+    let mut vector_lanes = 0;
     for (name, v_, a_, terms) in [
         ("inverse_dynamics", qd, qdd, Terms::ALL),
         ("coriolis_vector", qd, &zero[..], velocity),
@@ -383,14 +395,15 @@ fn dynamics_match(
             "seed {seed}: {name} relative error {e:e}\n{text}"
         );
     }
-    (in_lanes, vector_lanes)
+    (in_lanes, vector_lanes, block_lanes)
 }
 
-/// B, τ, C q̇ and g of fixed-base trees with alike subtrees of the root (the random legged robots
-/// with their base fixed: a hand's fingers), in lanes where that is cheaper, against the engine.
+/// B, τ, C q̇, g and forward dynamics' block of fixed-base trees with alike subtrees of the root
+/// (the random legged robots with their base fixed: a hand's fingers), in lanes where that is
+/// cheaper, against the engine.
 #[test]
 fn fixed_tree_dynamics_in_lanes_match_the_engine_on_random_legged_robots() {
-    let (mut in_lanes, mut vector_lanes) = (0, 0);
+    let (mut in_lanes, mut vector_lanes, mut block_lanes) = (0, 0, 0);
     for seed in 0..10u64 {
         let text = legged_urdf(seed, if seed < 5 { 3 } else { 4 });
         let robot = denavit::model::Robot::from_urdf_str(&text)
@@ -401,15 +414,15 @@ fn fixed_tree_dynamics_in_lanes_match_the_engine_on_random_legged_robots() {
         let found = dynamics_match(seed, &text, &robot, &code, [&q, &qd, &qdd], 0);
         in_lanes += found.0;
         vector_lanes += found.1;
+        block_lanes += found.2;
     }
-    // (5 of the B, and some of τ, C q̇, g and forward dynamics' B and bias, are in lanes today.)
     assert!(
-        in_lanes >= 3 && vector_lanes >= 3,
-        "only {in_lanes} of 10 fixed legged robots have B in lanes, {vector_lanes} of their τ, C q̇ and g: the test no longer covers them"
+        in_lanes >= 3 && vector_lanes >= 3 && block_lanes >= 3,
+        "of 10 fixed legged robots only {in_lanes} have B in lanes, {vector_lanes} of their τ, C q̇ and g, {block_lanes} forward dynamics' block: the test no longer covers them"
     );
 }
 
-/// The floating B, τ, C q̇ and g with alike legs in vector lanes (`generate::alike`): the graph
+/// The floating B, τ, C q̇, g and forward dynamics' block with alike legs in vector lanes (`generate::alike`): the graph
 /// and its lane code against the engine's composite rigid body algorithm and Newton–Euler, on
 /// random legged robots.
 #[test]
@@ -418,7 +431,7 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
         floating_base: true,
         ..Default::default()
     };
-    let (mut in_lanes, mut vector_lanes) = (0, 0);
+    let (mut in_lanes, mut vector_lanes, mut block_lanes) = (0, 0, 0);
     for seed in 0..10u64 {
         let text = legged_urdf(seed, if seed < 5 { 2 } else { 3 });
         let robot = denavit::model::urdf::parse_urdf(&text, "legged.urdf", &options)
@@ -433,13 +446,14 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
         let found = dynamics_match(seed, &text, &robot, &code, [&q, &qd, &qdd], 7);
         in_lanes += found.0;
         vector_lanes += found.1;
+        block_lanes += found.2;
     }
     assert!(
         in_lanes >= 6,
         "only {in_lanes} of 10 legged robots have B in lanes: the test no longer covers them"
     );
     assert!(
-        vector_lanes >= 6,
-        "only {vector_lanes} of τ, C q̇ and g of 10 legged robots are in lanes"
+        vector_lanes >= 6 && block_lanes >= 3,
+        "only {vector_lanes} of τ, C q̇ and g of 10 legged robots are in lanes, {block_lanes} forward dynamics' blocks"
     );
 }

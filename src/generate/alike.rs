@@ -1,5 +1,6 @@
-//! B and τ (g, C q̇) of a tree with alike subtrees of the root (`dynamics::alike`: a quadruped's
-//! legs), and ∂τ of a fixed-base one (a hand's fingers), as candidates of the generated code:
+//! B and τ (g, C q̇, forward dynamics' B with the bias) of a tree with alike subtrees of the root
+//! (`dynamics::alike`: a quadruped's legs, a hand's fingers), and ∂τ of a fixed-base one, as
+//! candidates of the generated code:
 //! the rest of the tree and the subtrees' entries that do not depend on the joints in scalar
 //! code; the template's entries that do in 4-lane vector code, each lane one subtree (its joints'
 //! sin and cos packed, its constants as lane literals, the base's motion as scalar
@@ -109,8 +110,9 @@ pub(super) fn inverse_dynamics_in_lanes(
     Some((scalar, program.finish(reads)))
 }
 
-/// A fixed-base tree's B, g, τ and C q̇ with its alike subtrees in lanes (a hand's fingers), each
-/// its scalar part and its lane code: candidates beside the scalar forms.
+/// A fixed-base tree's B, g, τ, C q̇ and forward dynamics' B with the bias, with its alike subtrees
+/// in lanes (a hand's fingers), each its scalar part and its lane code: candidates beside the
+/// scalar forms.
 pub(super) struct FixedInLanes {
     pub mass_matrix: (Vec<Vec<Expr>>, Lanes),
     /// g, τ and C q̇, the order of `generate::fixed`'s vector functions.
@@ -155,7 +157,8 @@ pub(super) fn fixed_base_in_lanes(
 }
 
 /// B (its lanes adding to the upper entries) and the bias as one n × (n + 1) output, row i B's
-/// row i then the bias's entry i; B's lanes add to both an entry and its mirror.
+/// row i then the bias's entry i; B's lanes add to both an entry and its mirror (the same lane
+/// sums twice in the code, which the compiler merges; the instruction count counts them twice).
 pub(super) fn with_bias(
     (b, b_lanes): (Vec<Vec<Expr>>, Lanes),
     (bias, bias_lanes): (Vec<Expr>, Lanes),

@@ -4,7 +4,7 @@
 //! first). Functions: B (composite rigid body algorithm), g, τ and C q̇ (Newton–Euler; each the
 //! cheapest of its forms, one from the base parameters, and all four with alike legs in vector
 //! lanes where that is cheaper: `generate::alike`), B with the bias τ(q, v, 0) for forward
-//! dynamics, ∂τ/∂q (tangent space) and ∂τ/∂v (the derivative of τ's expression graph), Y and Π,
+//! dynamics (in lanes too), ∂τ/∂q (tangent space) and ∂τ/∂v (the derivative of τ's expression graph), Y and Π,
 //! the energies and their regressors, and the whole-body quantities a legged-robot controller
 //! needs: the pose and Jacobian of every leaf body in the world frame, the
 //! centre of mass and its Jacobian, and the centroidal momentum matrix A_G (h_G = A_G v), all three

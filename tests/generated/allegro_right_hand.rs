@@ -637,7 +637,7 @@ impl AllegroHandRight {
     }
     /// The inertia matrix B(q), 16 × 16, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
-    /// Here with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.
+    /// Here with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 307 4-lane vector operations.
     #[allow(unused_variables)]
@@ -1471,7 +1471,7 @@ impl AllegroHandRight {
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
-    /// Here with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.
+    /// Here with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 432 4-lane vector operations.
     #[allow(unused_variables)]
@@ -6655,7 +6655,7 @@ impl AllegroHandRight {
         }
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 16 × 16, by differentiation of the Newton–Euler expression graph, the alike subtrees of the root
-    /// (fingers) four at a time in 4-lane vectors, one subtree a lane.
+    /// (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 2216 4-lane vector operations.
     #[allow(unused_variables)]
@@ -10382,7 +10382,7 @@ impl AllegroHandRight {
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
-    /// Here with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.
+    /// Here with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 410 4-lane vector operations.
     #[allow(unused_variables)]
@@ -15464,7 +15464,7 @@ impl AllegroHandRight {
         <::nalgebra::SVector<f64, 1>>::from([v15_114])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
-    /// Newton–Euler with q̈ = 0, the alike subtrees of the root four at a time in 4-lane vectors, in one pass.
+    /// Newton–Euler with q̈ = 0, both with the alike subtrees of the root four at a time in 4-lane vectors, in one pass.
     ///
     /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 743 4-lane vector operations.
     #[allow(unused_variables)]

@@ -979,6 +979,7 @@ impl Quadruped18 {
     }
     /// τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)
     /// then the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 75 multiplications, 56 additions, 12 trigonometric calls, 434 4-lane vector operations.
     #[allow(unused_variables)]
@@ -24088,6 +24089,7 @@ impl Quadruped18 {
     }
     /// The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no
     /// gravity or friction).
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 45 multiplications, 27 additions, 12 trigonometric calls, 412 4-lane vector operations.
     #[allow(unused_variables)]
@@ -25048,7 +25050,8 @@ impl Quadruped18 {
         ])
     }
     /// (B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
-    /// Newton–Euler with v̇ = 0, the alike legs four at a time in 4-lane vectors, in one pass.
+    /// Newton–Euler with v̇ = 0, in one pass.
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 60 multiplications, 38 additions, 12 trigonometric calls, 764 4-lane vector operations.
     #[allow(unused_variables)]
@@ -26678,6 +26681,7 @@ impl Quadruped18 {
     }
     /// The inertia matrix B(q), 18 × 18, symmetric (the base's six velocities first; computed by the
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 353 4-lane vector operations.
     #[allow(unused_variables)]

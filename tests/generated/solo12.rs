@@ -852,6 +852,7 @@ impl Solo {
     }
     /// τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)
     /// then the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 34 multiplications, 20 additions, 12 trigonometric calls, 431 4-lane vector operations.
     #[allow(unused_variables)]
@@ -19311,6 +19312,7 @@ impl Solo {
     }
     /// The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no
     /// gravity or friction).
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 16 multiplications, 3 additions, 12 trigonometric calls, 419 4-lane vector operations.
     #[allow(unused_variables)]
@@ -20133,7 +20135,8 @@ impl Solo {
         ])
     }
     /// (B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
-    /// Newton–Euler with v̇ = 0, the alike legs four at a time in 4-lane vectors, in one pass.
+    /// Newton–Euler with v̇ = 0, in one pass.
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 31 multiplications, 14 additions, 12 trigonometric calls, 685 4-lane vector operations.
     #[allow(unused_variables)]
@@ -21636,6 +21639,7 @@ impl Solo {
     }
     /// The inertia matrix B(q), 18 × 18, symmetric (the base's six velocities first; computed by the
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
+    /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
     /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 267 4-lane vector operations.
     #[allow(unused_variables)]

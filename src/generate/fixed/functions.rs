@@ -26,8 +26,10 @@ pub(super) struct Chosen {
     mass_matrix_and_bias: Function,
 }
 
-/// The forms of B (two: the second on the base parameters' bodies), C, g, τ, C q̇ (three each:
-/// the third on the base parameters' bodies) and ∂τ costed, the cheapest chosen.
+/// The forms of B (on the links, on the base parameters' bodies, with the alike subtrees in lanes),
+/// C (closed, recursive, recursive in lanes), g, τ and C q̇ (Newton–Euler on expressions, on named
+/// ones, on the base parameters' bodies, with the alike subtrees in lanes), ∂τ and forward
+/// dynamics' B with the bias costed, the cheapest chosen.
 pub(super) fn choose(
     b: &mut Builder,
     forms: &DynamicsForms,
@@ -47,7 +49,7 @@ pub(super) fn choose(
     ]
     .into_iter()
     .zip(lane_vectors(forms))
-    .map(|((forms, name, doc), lanes)| vector(b, forms, lanes, name, doc))
+    .map(|((scalar, name, doc), lanes)| vector(b, scalar, lanes, name, doc))
     .collect::<Vec<_>>()
     .try_into()
     .unwrap_or_else(|_| unreachable!("three functions"));
@@ -66,7 +68,8 @@ pub(super) fn choose(
 /// Whether B is cheaper on the base parameters' bodies, and forward dynamics' B and bias
 /// τ(q, q̇, 0) in one function: one pass of the trigonometry and of what the two share, beside
 /// the B chosen the bias in its cheapest form (costed alone: costing each form with B took a
-/// sixth of the Panda's generation).
+/// sixth of the Panda's generation), or both with the alike subtrees in lanes within the lane
+/// allowance.
 fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bool, Function) {
     // B's upper triangle is what is computed.
     let candidates = [&forms.mass_matrix, &forms.mass_matrix_on_base]
@@ -96,15 +99,9 @@ fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bo
     };
     // B and the bias with the alike subtrees in lanes, within the lane allowance (B dominates).
     if let Some((scalar, lanes)) = forms.alike.as_ref().map(|a| &a.mass_matrix_and_bias) {
-        let in_lanes = Candidate {
-            ids: scalar.iter().map(|e| b.node(*e)).collect(),
-            lanes: Some(lanes.clone()),
-        };
+        let in_lanes = Candidate::in_lanes(b, scalar, lanes.clone());
         if within_lane_allowance(in_lanes.cost(&b.graph), chosen.cost(&b.graph)) {
-            (chosen, how) = (
-                in_lanes,
-                ", the alike subtrees of the root four at a time in 4-lane vectors",
-            );
+            (chosen, how) = (in_lanes, BLOCK_IN_LANES);
         }
     }
     let function = Function {
@@ -124,44 +121,29 @@ fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bo
     (mass_matrix_on_base, function)
 }
 
-/// B with the alike subtrees in lanes, when the tree has them and that form costs at most
-/// `within_lane_allowance` of the scalar B chosen (`on_base`: the form on the base parameters' bodies).
+/// B with the alike subtrees in lanes, when the tree has them and that form's instructions are
+/// `within_lane_allowance` of the scalar B chosen (`on_base`: the form on the base parameters'
+/// bodies).
 fn mass_matrix_in_lanes(
     b: &mut Builder,
     forms: &DynamicsForms,
     on_base: bool,
     n: usize,
 ) -> Option<Function> {
-    let (part, lanes) = &forms.alike.as_ref()?.mass_matrix;
+    let in_lanes = &forms.alike.as_ref()?.mass_matrix;
     let scalar = if on_base {
         &forms.mass_matrix_on_base
     } else {
         &forms.mass_matrix
     };
-    let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
-    let in_lanes = Candidate {
-        ids: upper(part).iter().map(|e| b.node(*e)).collect(),
-        lanes: Some(lanes.clone()),
-    };
-    within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| Function {
-        name: "mass_matrix".into(),
-        doc: format!("{}{ALIKE_DOC}", mass_matrix_doc(n)),
-        args: args("mass_matrix"),
-        output: Output::Matrix {
-            rows: n,
-            cols: n,
-            entries: part.iter().flatten().map(|e| b.node(*e)).collect(),
-            symmetric: true,
-        },
-        private: false,
-        lanes: in_lanes.lanes,
-    })
+    let doc = format!("{}{ALIKE_DOC}", mass_matrix_doc(n));
+    crate::generate::mass_matrix_in_lanes(b, in_lanes, scalar, doc)
 }
 
 /// The scalar B, on the links or (`on_base`) on the base parameters' bodies.
 fn scalar_mass_matrix(forms: &DynamicsForms, on_base: bool, n: usize) -> Planned {
     let (m, how) = if on_base {
-        (&forms.mass_matrix_on_base, on_base_bodies(ON_BASE))
+        (&forms.mass_matrix_on_base, on_base_bodies(true))
     } else {
         (&forms.mass_matrix, "")
     };
@@ -225,16 +207,13 @@ fn vector(
 ) -> Function {
     let mut candidates: Vec<Candidate> = forms.iter().map(|c| Candidate::scalar(b, c)).collect();
     if let Some((scalar, lanes)) = in_lanes {
-        candidates.push(Candidate {
-            ids: scalar.iter().map(|e| b.node(*e)).collect(),
-            lanes: Some(lanes.clone()),
-        });
+        candidates.push(Candidate::in_lanes(b, scalar, lanes.clone()));
     }
     let (which, chosen) = cheapest(b, candidates);
     let how = if which == forms.len() {
         ALIKE_DOC
     } else {
-        on_base_bodies(which)
+        on_base_bodies(which == ON_BASE)
     };
     Function {
         name: name.into(),
@@ -255,10 +234,7 @@ fn dtau(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
         .collect();
     candidates.extend(forms.dtau_lanes.iter().map(|(_, l)| l.nodes(b)));
     if let Some((scalar, lanes)) = &forms.dtau_alike {
-        candidates.push(Candidate {
-            ids: scalar.iter().map(|e| b.node(*e)).collect(),
-            lanes: Some(lanes.clone()),
-        });
+        candidates.push(Candidate::in_lanes(b, scalar, lanes.clone()));
     }
     let (which, chosen) = cheapest_within(b, candidates, 1.5);
     let scalar_forms = forms.dtau.iter().map(|(how, _)| *how);
@@ -280,8 +256,11 @@ fn dtau(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     }
 }
 
-const ALIKE_DOC: &str = "\nHere with the alike subtrees of the root (fingers) four at a time in 4-lane vectors, one subtree a lane.";
-const ALIKE_DTAU_DOC: &str = "by differentiation of the Newton–Euler expression graph, the alike subtrees of the root\n(fingers) four at a time in 4-lane vectors, one subtree a lane";
+const ALIKE_DOC: &str = "\nHere with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.";
+const ALIKE_DTAU_DOC: &str = "by differentiation of the Newton–Euler expression graph, the alike subtrees of the root\n(a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane";
+/// Said of forward dynamics' block when B and the bias are in lanes.
+const BLOCK_IN_LANES: &str =
+    ", both with the alike subtrees of the root four at a time in 4-lane vectors";
 const GRAVITY_DOC: &str = "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)\n(computed by Newton–Euler with q̇ = q̈ = 0).";
 const TAU_DOC: &str = "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).";
 const CORIOLIS_VECTOR_DOC: &str = "The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0\nand no gravity, friction or rotor).";
@@ -296,16 +275,16 @@ fn coriolis_doc(which: usize) -> String {
     }
 }
 
-/// The index of the form on the base parameters' bodies among those of g, τ, C q̇ and the bias
-/// (after Newton–Euler on expressions and on named ones).
+/// The index of the form on the base parameters' bodies among the scalar forms of g, τ, C q̇ (where
+/// it has one) and the bias, after Newton–Euler on expressions and on named ones.
 const ON_BASE: usize = 2;
 
-/// Said of B, g, τ or C q̇ when the form chosen (B's second, the others' third) is on the base
-/// parameters' bodies.
-fn on_base_bodies(which: usize) -> &'static str {
-    match which {
-        ON_BASE => "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed).",
-        _ => "",
+/// Said of B, g, τ or C q̇ when the form chosen is on the base parameters' bodies.
+fn on_base_bodies(on_base: bool) -> &'static str {
+    if on_base {
+        "\nHere on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler\nalgorithm: the regrouped parameters are zero, so their products are never formed)."
+    } else {
+        ""
     }
 }
 

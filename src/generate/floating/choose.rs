@@ -5,16 +5,15 @@ use super::functions::table;
 use super::{symbols, DynamicsForms};
 use crate::dynamics::Terms;
 use crate::expr::{Expr, Symbol};
-use crate::generate::signatures::args;
 use crate::generate::spec::Planned;
 use crate::generate::{cheapest, upper, within_lane_allowance, Builder, Candidate};
 use crate::model::instance::Instance;
 use crate::model::Robot;
-use denavit_codegen::{Function, Lanes, NodeId, Output};
+use denavit_codegen::{Function, Lanes, NodeId};
 
 /// g, τ, ∂τ and C q̇ in their cheapest forms (the table's first entries), the cheapest scalar
-/// B (forward dynamics' too), and `mass_matrix` with its alike subtrees in vector lanes when that
-/// form is cheaper.
+/// B, `mass_matrix` with its alike subtrees in vector lanes when that form is cheaper, and forward
+/// dynamics' B with the bias, scalar or in lanes.
 pub(super) fn choose<'f>(
     b: &mut Builder,
     robot: &Robot,
@@ -70,21 +69,29 @@ pub(super) fn choose<'f>(
         .map(|m| Candidate::scalar(b, &upper(m)))
         .collect();
     let mass_matrix = &forms.mass_matrix[cheapest(b, candidates).0];
-    let in_lanes = mass_matrix_in_lanes(b, robot, chain, mass_matrix);
+    // B with the alike subtrees in lanes, derived once for `mass_matrix` and forward dynamics.
+    let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
+    let b_lanes = crate::generate::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv);
+    let doc = format!(
+        "{}{LANES_NOTE}",
+        super::MASS_MATRIX_DOC.replace("{nv}", &nv.to_string())
+    );
+    let in_lanes = b_lanes
+        .as_ref()
+        .and_then(|l| crate::generate::mass_matrix_in_lanes(b, l, mass_matrix, doc));
     // Forward dynamics' B and bias in one function, the bias in the form of τ chosen (costing
-    // more forms of this large function would cost the humanoid's generation time).
+    // more scalar forms of this large function would cost the humanoid's generation time), or
+    // both in lanes within the lane allowance.
     let bias = &forms.bias[which];
     let entries: Vec<Expr> = (0..nv)
         .flat_map(|i| mass_matrix[i].iter().copied().chain([bias[i]]))
         .collect();
-    let mass_matrix_and_bias = mass_matrix_and_bias_in_lanes(b, robot, chain)
-        .filter(|l| {
-            within_lane_allowance(
-                l.cost(&b.graph),
-                Candidate::scalar(b, &entries).cost(&b.graph),
-            )
-        })
-        .unwrap_or_else(|| Candidate::scalar(b, &entries));
+    let scalar = Candidate::scalar(b, &entries);
+    let block = b_lanes.and_then(|l| mass_matrix_and_bias_in_lanes(b, robot, chain, l));
+    let mass_matrix_and_bias = match block {
+        Some(l) if within_lane_allowance(l.cost(&b.graph), scalar.cost(&b.graph)) => l,
+        _ => scalar,
+    };
     let table = table(
         nv,
         [(gravity, gravity_lanes), (tau, tau_lanes)],
@@ -121,10 +128,7 @@ fn in_lanes(
         ids: scalar,
         lanes: None,
     };
-    let in_lanes = Candidate {
-        ids: part.iter().map(|e| b.node(*e)).collect(),
-        lanes: Some(lanes),
-    };
+    let in_lanes = Candidate::in_lanes(b, &part, lanes);
     let chosen = if in_lanes.cost(&b.graph) <= scalar.cost(&b.graph) {
         in_lanes
     } else {
@@ -158,56 +162,23 @@ fn newton_euler_in_lanes(
     crate::generate::alike::inverse_dynamics_in_lanes(b, chain, state, reads.terms, robot.dof())
 }
 
-/// Forward dynamics' B and bias τ(q, v, 0) in one block with the alike subtrees in lanes; `None`
-/// when the tree has none.
+/// Forward dynamics' B (`mass_matrix`, in lanes) and bias τ(q, v, 0) in one block with the alike
+/// subtrees in lanes.
 fn mass_matrix_and_bias_in_lanes(
     b: &mut Builder,
     robot: &Robot,
     chain: &Instance<Expr>,
+    mass_matrix: (Vec<Vec<Expr>>, Lanes),
 ) -> Option<Candidate> {
-    let nv = robot.dof();
-    let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
-    let mass_matrix = crate::generate::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv)?;
     let reads = Reads {
         velocities: true,
         accelerations: false,
         terms: Terms::ALL,
     };
     let bias = newton_euler_in_lanes(b, robot, chain, reads)?;
-    let (scalar, lanes) = crate::generate::alike::with_bias(mass_matrix, bias, nv);
-    Some(Candidate {
-        ids: scalar.iter().map(|e| b.node(*e)).collect(),
-        lanes: Some(lanes),
-    })
+    let (scalar, lanes) = crate::generate::alike::with_bias(mass_matrix, bias, robot.dof());
+    Some(Candidate::in_lanes(b, &scalar, lanes))
 }
 
-/// `mass_matrix` with the alike subtrees in vector lanes (`generate::alike`), when the tree has
-/// them and that form's instructions are `within_lane_allowance` of the scalar B `scalar`'s.
-fn mass_matrix_in_lanes(
-    b: &mut Builder,
-    robot: &Robot,
-    chain: &Instance<Expr>,
-    scalar: &[Vec<Expr>],
-) -> Option<Function> {
-    let nv = robot.dof();
-    let joint_q = chain.joint_positions(&symbols(robot.q())[robot.nq() - robot.joint_dof()..]);
-    let (part, lanes) = crate::generate::alike::mass_matrix_in_lanes(b, chain, &joint_q, nv)?;
-    let scalar = Candidate::scalar(b, &upper(scalar)).cost(&b.graph);
-    let in_lanes = Candidate {
-        ids: upper(&part).iter().map(|e| b.node(*e)).collect(),
-        lanes: Some(lanes),
-    };
-    within_lane_allowance(in_lanes.cost(&b.graph), scalar).then(|| Function {
-        name: "mass_matrix".into(),
-        doc: super::MASS_MATRIX_DOC.replace("{nv}", &nv.to_string()),
-        args: args("mass_matrix"),
-        output: Output::Matrix {
-            rows: nv,
-            cols: nv,
-            entries: part.iter().flatten().map(|e| b.node(*e)).collect(),
-            symmetric: true,
-        },
-        private: false,
-        lanes: in_lanes.lanes,
-    })
-}
+/// Said of a floating robot's function whose alike legs are in lanes.
+pub(super) const LANES_NOTE: &str = "\nHere with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.";

@@ -5,8 +5,17 @@ use crate::generate::signatures::args;
 use crate::generate::spec::Planned;
 use denavit_codegen::{Function, NodeId, Output};
 
-/// A vector function's scalar entries and its vector code.
+/// A function's scalar entries and its vector code.
 type Entries = (Vec<NodeId>, Option<denavit_codegen::Lanes>);
+
+/// What a function's rustdoc says of its vector code.
+fn note(lanes: &Option<denavit_codegen::Lanes>) -> &'static str {
+    if lanes.is_some() {
+        super::choose::LANES_NOTE
+    } else {
+        ""
+    }
+}
 
 /// The floating robot's dynamics functions, the first of its table: g, τ, ∂τ, C q̇ and forward
 /// dynamics' B and bias, for `nv` velocities.
@@ -20,7 +29,7 @@ pub(super) fn table(
     vec![
         Function {
             name: "gravity".into(),
-            doc: "The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold\nthe robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).".into(),
+            doc: format!("The gravity term g(q) on the left-hand side of the model: the base wrench and joint torques that hold\nthe robot still (Newton–Euler with v = v̇ = 0; gravity's direction in the base frame from the quaternion).{}", note(&gravity_lanes)),
             args: args("gravity"),
             output: Output::Vector(gravity),
             private: false,
@@ -29,7 +38,7 @@ pub(super) fn table(
         .into(),
         Function {
             name: "inverse_dynamics".into(),
-            doc: "τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)\nthen the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).".into(),
+            doc: format!("τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)\nthen the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).{}", note(&tau_lanes)),
             args: args("inverse_dynamics"),
             output: Output::Vector(tau),
             private: false,
@@ -47,7 +56,7 @@ pub(super) fn table(
         .into(),
         Function {
             name: "coriolis_vector".into(),
-            doc: "The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no\ngravity or friction).".into(),
+            doc: format!("The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no\ngravity or friction).{}", note(&coriolis_lanes)),
             args: args("coriolis_vector"),
             output: Output::Vector(coriolis_times_qd),
             private: false,
@@ -57,8 +66,8 @@ pub(super) fn table(
         Function {
             name: "__mass_matrix_and_bias".into(),
             doc: format!(
-                "(B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with v̇ = 0{}, in one pass.",
-                if fd_lanes.is_some() { ", the alike legs four at a time in 4-lane vectors" } else { "" }
+                "(B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by\nNewton–Euler with v̇ = 0, in one pass.{}",
+                note(&fd_lanes)
             ),
             args: vec!["q", "qd"],
             output: Output::Blocks { rows: nv, widths: vec![nv, 1], entries: mass_matrix_and_bias },
