@@ -63,6 +63,29 @@ pub(super) fn choose<'f>(
     };
     let (coriolis_times_qd, coriolis_lanes) =
         in_lanes(b, robot, chain, coriolis_times_qd, velocity);
+    let (mass_matrix, in_lanes, mass_matrix_and_bias) =
+        mass_matrices(b, robot, chain, (forms, &forms.bias[which]));
+    let table = table(
+        nv,
+        [(gravity, gravity_lanes), (tau, tau_lanes)],
+        dtau,
+        (coriolis_times_qd, coriolis_lanes),
+        (mass_matrix_and_bias.ids, mass_matrix_and_bias.lanes),
+    );
+    (table, mass_matrix, in_lanes)
+}
+
+/// The cheapest scalar B, `mass_matrix` with the alike subtrees in lanes when within the lane
+/// allowance, and forward dynamics' B with the bias (`bias`, in the form of τ chosen: costing more
+/// scalar forms of this large function would cost the humanoid's generation time), scalar or both
+/// in lanes within the lane allowance.
+fn mass_matrices<'f>(
+    b: &mut Builder,
+    robot: &Robot,
+    chain: &Instance<Expr>,
+    (forms, bias): (&'f DynamicsForms, &[Expr]),
+) -> (&'f [Vec<Expr>], Option<Function>, Candidate) {
+    let nv = robot.dof();
     let candidates = forms
         .mass_matrix
         .iter()
@@ -79,10 +102,6 @@ pub(super) fn choose<'f>(
     let in_lanes = b_lanes
         .as_ref()
         .and_then(|l| crate::generate::mass_matrix_in_lanes(b, l, mass_matrix, doc));
-    // Forward dynamics' B and bias in one function, the bias in the form of τ chosen (costing
-    // more scalar forms of this large function would cost the humanoid's generation time), or
-    // both in lanes within the lane allowance.
-    let bias = &forms.bias[which];
     let entries: Vec<Expr> = (0..nv)
         .flat_map(|i| mass_matrix[i].iter().copied().chain([bias[i]]))
         .collect();
@@ -92,14 +111,7 @@ pub(super) fn choose<'f>(
         Some(l) if within_lane_allowance(l.cost(&b.graph), scalar.cost(&b.graph)) => l,
         _ => scalar,
     };
-    let table = table(
-        nv,
-        [(gravity, gravity_lanes), (tau, tau_lanes)],
-        dtau,
-        (coriolis_times_qd, coriolis_lanes),
-        (mass_matrix_and_bias.ids, mass_matrix_and_bias.lanes),
-    );
-    (table, mass_matrix, in_lanes)
+    (mass_matrix, in_lanes, mass_matrix_and_bias)
 }
 
 /// Which of a state's rates a Newton–Euler quantity reads: τ both, C q̇ and the bias the
