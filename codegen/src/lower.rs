@@ -10,6 +10,20 @@ use std::collections::HashMap;
 /// The longest sum emitted as one expression.
 const CHUNK: usize = 24;
 
+/// Latencies in cycles (a Zen 3 or 4 core, as `benches/scripts/roofline.py` counts them), to
+/// estimate when each value is ready and order a sum's terms and a product's factors by it.
+mod latency {
+    pub(super) const FMA: u32 = 4;
+    pub(super) const MUL: u32 = 3;
+    pub(super) const ADD: u32 = 3;
+    pub(super) const NEG: u32 = 1;
+    pub(super) const DIV: u32 = 13;
+    /// A sine and cosine from `__sin_cos` or `__sin_cos4`.
+    pub(super) const SIN_COS: u32 = 40;
+    /// A library call: tan, atan, atan2, sqrt, powf.
+    pub(super) const CALL: u32 = 20;
+}
+
 pub(crate) struct Lowered {
     pub stmts: Vec<TokenStream>,
     /// The value of each requested output node.
@@ -170,10 +184,11 @@ fn batch_trig(
 }
 
 /// A product kept for the sum that uses it: its constant and its factors' tokens (a factor
-/// repeated for its exponent).
+/// repeated for its exponent), the latest-ready factor last (it is the one the fused multiply-add
+/// reads; the others' product is formed off the path), and the cycle each factor is ready.
 struct Product {
     c: f64,
-    factors: Vec<TokenStream>,
+    factors: Vec<(TokenStream, u32)>,
 }
 
 pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered {
@@ -185,6 +200,13 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     let mut stmts = Vec::new();
     let mut stats = Stats::default();
     batch_trig(graph, &trig, prefix, (&mut tok, &mut stmts, &mut stats));
+    // The cycle each node's value is ready (inputs and constants at 0).
+    let mut ready = vec![0u32; graph.nodes.len()];
+    for (i, t) in tok.iter().enumerate() {
+        if t.is_some() {
+            ready[i] = latency::SIN_COS; // the inputs' sines and cosines
+        }
+    }
     let cf = quote!(<f64 as ::nalgebra::ComplexField>);
     for (i, op) in graph.nodes.iter().enumerate() {
         if !need[i] || tok[i].is_some() {
@@ -205,39 +227,48 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
             }
             Op::Sin(a) | Op::Cos(a) => {
                 stmts.push(sin_cos(*a, trig[a], prefix, &mut tok));
+                for node in [trig[a].0, trig[a].1].into_iter().flatten() {
+                    ready[node] = ready[*a] + latency::SIN_COS;
+                }
                 stats.trig += 1;
                 continue;
             }
             Op::Tan(a) => {
                 stats.trig += 1;
+                let r = ready[*a] + latency::CALL;
                 let a = get(&tok, *a);
-                quote!(#cf::tan(#a))
+                (quote!(#cf::tan(#a)), r)
             }
             Op::Atan(a) => {
                 stats.trig += 1;
+                let r = ready[*a] + latency::CALL;
                 let a = get(&tok, *a);
-                quote!(#cf::atan(#a))
+                (quote!(#cf::atan(#a)), r)
             }
             Op::Atan2(y, x) => {
                 stats.trig += 1;
+                let r = ready[*y].max(ready[*x]) + latency::CALL;
                 let (y, x) = (get(&tok, *y), get(&tok, *x));
-                quote!(<f64 as ::nalgebra::RealField>::atan2(#y, #x))
+                (quote!(<f64 as ::nalgebra::RealField>::atan2(#y, #x)), r)
             }
             Op::Sign(a) => {
+                let r = ready[*a] + latency::ADD;
                 let a = get(&tok, *a);
-                quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 })
+                (quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 }), r)
             }
             Op::Add(c, terms) if terms.len() > CHUNK => {
                 let part = |k: usize| format_ident!("{}{}_{}", prefix, i, k);
-                chunked_sum(*c, terms, &part, (&tok, &kept), &mut stmts, &mut stats)
+                chunked_sum(*c, terms, &part, (&tok, &ready, &kept), &mut stmts, &mut stats)
             }
-            Op::Add(c, terms) => sum(*c, terms, &tok, &kept, &mut stats),
+            Op::Add(c, terms) => sum(*c, terms, (&tok, &ready), &kept, &mut stats),
             Op::Mul(c, factors) if fuse[i] => {
-                kept.insert(i, kept_product(*c, factors, &tok));
+                kept.insert(i, kept_product(*c, factors, &tok, &ready));
                 continue;
             }
-            Op::Mul(c, factors) => product(*c, factors, &tok, &mut stats, &cf),
+            Op::Mul(c, factors) => product(*c, factors, (&tok, &ready), &mut stats, &cf),
         };
+        let (value, r) = value;
+        ready[i] = r;
         if is_plain_name(&value) {
             // A copy (`let v0_7 = v0_6;`): the node is the same value, not a new `let`.
             tok[i] = Some(value);
@@ -312,16 +343,18 @@ fn chunked_sum(
     c: f64,
     terms: &[(NodeId, f64)],
     part: &dyn Fn(usize) -> proc_macro2::Ident,
-    (tok, kept): (&[Option<TokenStream>], &HashMap<NodeId, Product>),
+    (tok, ready, kept): (&[Option<TokenStream>], &[u32], &HashMap<NodeId, Product>),
     stmts: &mut Vec<TokenStream>,
     stats: &mut Stats,
-) -> TokenStream {
+) -> (TokenStream, u32) {
     let mut parts = Vec::new();
+    let mut at = Vec::new();
     for (k, chunk) in terms.chunks(CHUNK).enumerate() {
         let part = part(k);
-        let body = sum(0.0, chunk, tok, kept, stats);
+        let (body, r) = sum(0.0, chunk, (tok, ready), kept, stats);
         stmts.push(quote!(let #part = #body;));
         parts.push(quote!(#part));
+        at.push(r);
     }
     stats.add += parts.len() - 1;
     let tail = if c != 0.0 {
@@ -330,20 +363,27 @@ fn chunked_sum(
     } else {
         quote!(0.0)
     };
-    quote!(#(#parts)+* + #tail)
+    (quote!(#(#parts)+* + #tail), chained(at, latency::ADD) + latency::ADD)
 }
 
-/// A product kept for the one sum that fuses it: each factor repeated for its exponent.
-fn kept_product(c: f64, factors: &[(NodeId, Power)], tok: &[Option<TokenStream>]) -> Product {
+/// A product kept for the one sum that fuses it: each factor repeated for its exponent, in the
+/// order they are ready.
+fn kept_product(
+    c: f64,
+    factors: &[(NodeId, Power)],
+    tok: &[Option<TokenStream>],
+    ready: &[u32],
+) -> Product {
     let mut fs = Vec::new();
     for (f, p) in factors {
         let Power::Int(k) = p else {
             unreachable!("fusable")
         };
         for _ in 0..*k {
-            fs.push(tok[*f].clone().expect("children come first"));
+            fs.push((tok[*f].clone().expect("children come first"), ready[*f]));
         }
     }
+    fs.sort_by_key(|(_, r)| *r);
     Product { c, factors: fs }
 }
 
@@ -356,84 +396,95 @@ fn is_plain_name(value: &TokenStream) -> bool {
     )
 }
 
+/// One term of a sum as its chain adds it, with the cycle its inputs are ready.
+enum Term {
+    /// ±t: an addition (negative: a subtraction).
+    Plain(TokenStream, bool),
+    /// The sum's constant.
+    Constant(TokenStream),
+    /// k·t or head·last: a fused multiply-add of the two.
+    Product(TokenStream, TokenStream),
+}
+
 /// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::__fma(k, t, acc)`, and the
 /// products kept for this sum through `Self::__fma(rest, last, acc)`: one fused multiply-add each
-/// where the target has FMA (rustc does not contract `a * b + c` itself).
+/// where the target has FMA (rustc does not contract `a * b + c` itself). The terms join the chain
+/// in the order they are ready (estimated by `latency`), the latest last: the chain then waits for
+/// a late term once, not once per term after it. Returns the sum and the cycle it is ready.
 fn sum(
     c: f64,
     terms: &[(NodeId, f64)],
-    tok: &[Option<TokenStream>],
+    (tok, ready): (&[Option<TokenStream>], &[u32]),
     kept: &HashMap<NodeId, Product>,
     stats: &mut Stats,
-) -> TokenStream {
-    let (fused, rest): (Vec<(NodeId, f64)>, Vec<_>) = terms
-        .iter()
-        .copied()
-        .partition(|(t, _)| kept.contains_key(t));
-    let (plain, scaled): (Vec<(NodeId, f64)>, Vec<_>) =
-        rest.into_iter().partition(|(_, k)| k.abs() == 1.0);
-    let mut acc: Option<TokenStream> = None;
-    for (t, k) in plain {
-        let v = tok[t].clone().expect("children come first");
-        acc = Some(match (acc, k < 0.0) {
-            (None, false) => v,
-            (None, true) => quote!(-#v),
-            (Some(a), false) => {
-                stats.add += 1;
-                quote!(#a + #v)
-            }
-            (Some(a), true) => {
-                stats.add += 1;
-                quote!(#a - #v)
-            }
-        });
-    }
+) -> (TokenStream, u32) {
+    let mut chain: Vec<(u32, Term)> = Vec::new();
     if c != 0.0 {
-        let l = literal(c);
-        acc = Some(match acc {
-            None => l,
-            Some(a) => {
-                stats.add += 1;
-                quote!(#a + #l)
-            }
-        });
+        chain.push((0, Term::Constant(literal(c))));
     }
-    for (t, k) in scaled {
-        let v = tok[t].clone().expect("children come first");
-        let l = literal(k);
-        stats.mul += 1;
-        acc = Some(match acc {
-            None => quote!(#l * #v),
-            Some(a) => {
-                stats.add += 1;
-                stats.fused += 1;
-                quote!(Self::__fma(#l, #v, #a))
+    for &(t, k) in terms {
+        let value = || tok[t].clone().expect("children come first");
+        if let Some(p) = kept.get(&t) {
+            // ±c·f₁⋯f_{m−1} (k is ±1, so the sign is exact), then · f_m.
+            let c = p.c * k;
+            let ((last, last_ready), init) = p.factors.split_last().expect("a product has factors");
+            let mut head: Vec<(TokenStream, u32)> = Vec::new();
+            if c.abs() != 1.0 || init.is_empty() {
+                head.push((magnitude(c), 0));
             }
-        });
-    }
-    for (t, k) in fused {
-        let p = &kept[&t];
-        // ±c·f₁⋯f_{m−1} (k is ±1, so the sign is exact), then · f_m.
-        let c = p.c * k;
-        let (last, init) = p.factors.split_last().expect("a product has factors");
-        let mut head: Vec<TokenStream> = Vec::new();
-        if c.abs() != 1.0 || init.is_empty() {
-            head.push(magnitude(c));
+            head.extend(init.iter().cloned());
+            stats.mul += head.len();
+            let head_ready = chained(head.iter().map(|(_, r)| *r), latency::MUL);
+            let head: Vec<TokenStream> = head.into_iter().map(|(h, _)| h).collect();
+            let head = join_product(&head);
+            let head = if c < 0.0 { quote!(-(#head)) } else { head };
+            chain.push((head_ready.max(*last_ready), Term::Product(head, last.clone())));
+        } else if k.abs() == 1.0 {
+            chain.push((ready[t], Term::Plain(value(), k < 0.0)));
+        } else {
+            stats.mul += 1;
+            chain.push((ready[t], Term::Product(literal(k), value())));
         }
-        head.extend(init.iter().cloned());
-        stats.mul += head.len();
-        let head = join_product(&head);
-        let head = if c < 0.0 { quote!(-(#head)) } else { head };
-        acc = Some(match acc {
-            None => quote!(#head * #last),
-            Some(a) => {
+    }
+    chain.sort_by_key(|(r, _)| *r);
+    // A chain that starts with a product pays for it with a multiplication of its own; one that
+    // starts with a plain term or the constant fuses every product. The earliest such term goes
+    // first even when it is late: one instruction more costs more than the wait (measured: a
+    // chain started early where that saves 6 cycles or more ran the Puma's τ 8 % and the Panda's
+    // C q̇ 4 % slower).
+    if let Some(k) = chain.iter().position(|(_, t)| !matches!(t, Term::Product(..))) {
+        let first = chain.remove(k);
+        chain.insert(0, first);
+    }
+    let mut acc: Option<(TokenStream, u32)> = None;
+    for (r, term) in chain {
+        acc = Some(match (acc, term) {
+            (None, Term::Plain(v, false) | Term::Constant(v)) => (v, r),
+            (None, Term::Plain(v, true)) => (quote!(-#v), r + latency::NEG),
+            (None, Term::Product(h, l)) => (quote!(#h * #l), r + latency::MUL),
+            (Some((a, t)), term) => {
                 stats.add += 1;
-                stats.fused += 1;
-                quote!(Self::__fma(#head, #last, #a))
+                let at = t.max(r);
+                match term {
+                    Term::Plain(v, false) | Term::Constant(v) => (quote!(#a + #v), at + latency::ADD),
+                    Term::Plain(v, true) => (quote!(#a - #v), at + latency::ADD),
+                    Term::Product(h, l) => {
+                        stats.fused += 1;
+                        (quote!(Self::__fma(#h, #l, #a)), at + latency::FMA)
+                    }
+                }
             }
         });
     }
-    acc.unwrap_or_else(|| quote!(0.0))
+    acc.unwrap_or_else(|| (quote!(0.0), 0))
+}
+
+/// The cycle a left-to-right chain of operations of latency `step` over values ready at `inputs`
+/// is done (0 for no input; one input is its own value).
+fn chained(inputs: impl IntoIterator<Item = u32>, step: u32) -> u32 {
+    let mut it = inputs.into_iter();
+    let Some(first) = it.next() else { return 0 };
+    it.fold(first, |t, r| t.max(r) + step)
 }
 
 /// a * b * c
@@ -451,47 +502,53 @@ fn join_product(items: &[TokenStream]) -> TokenStream {
 fn product(
     c: f64,
     factors: &[(NodeId, Power)],
-    tok: &[Option<TokenStream>],
+    (tok, ready): (&[Option<TokenStream>], &[u32]),
     stats: &mut Stats,
     cf: &TokenStream,
-) -> TokenStream {
-    let mut num: Vec<TokenStream> = Vec::new();
-    let mut den: Vec<TokenStream> = Vec::new();
+) -> (TokenStream, u32) {
+    let mut num: Vec<(TokenStream, u32)> = Vec::new();
+    let mut den: Vec<(TokenStream, u32)> = Vec::new();
     for (f, p) in factors {
         let v = tok[*f].clone().expect("children come first");
+        let r = ready[*f];
         match p {
             Power::Int(n) => {
                 let target = if *n > 0 { &mut num } else { &mut den };
                 for _ in 0..n.unsigned_abs() {
-                    target.push(v.clone());
+                    target.push((v.clone(), r));
                 }
             }
             Power::Sqrt => {
                 stats.trig += 1;
-                num.push(quote!(#cf::sqrt(#v)));
+                num.push((quote!(#cf::sqrt(#v)), r + latency::CALL));
             }
             Power::Real(e) => {
                 stats.trig += 1;
                 let l = literal(*e);
-                num.push(quote!(#cf::powf(#v, #l)));
+                num.push((quote!(#cf::powf(#v, #l)), r + latency::CALL));
             }
         }
     }
+    // Left to right, the latest-ready factor last.
+    num.sort_by_key(|(_, r)| *r);
+    den.sort_by_key(|(_, r)| *r);
     let mag = c.abs();
     if mag != 1.0 || num.is_empty() {
-        num.insert(0, magnitude(mag));
+        num.insert(0, (magnitude(mag), 0));
     }
     stats.mul += num.len().saturating_sub(1) + den.len();
-    let top = join_product(&num);
-    let body = if den.is_empty() {
-        top
+    let top_ready = chained(num.iter().map(|(_, r)| *r), latency::MUL);
+    let top = join_product(&num.into_iter().map(|(t, _)| t).collect::<Vec<_>>());
+    let (body, r) = if den.is_empty() {
+        (top, top_ready)
     } else {
-        let d = join_product(&den);
-        quote!(#top / (#d))
+        let d_ready = chained(den.iter().map(|(_, r)| *r), latency::MUL);
+        let d = join_product(&den.into_iter().map(|(t, _)| t).collect::<Vec<_>>());
+        (quote!(#top / (#d)), top_ready.max(d_ready) + latency::DIV)
     };
     if c < 0.0 {
-        quote!(-(#body))
+        (quote!(-(#body)), r + latency::NEG)
     } else {
-        body
+        (body, r)
     }
 }

@@ -176,7 +176,7 @@ impl BicycleFlatPlan {
             0.0,
             0.0,
         ]);
-        let v0_4 = v0_c1 * self.v_i;
+        let v0_4 = self.v_i * v0_c1;
         let v0_7 = self.x_i / (self.t_f * self.t_f);
         let v0_9 = self.x_f / (self.t_f * self.t_f);
         let v0_13 = self.v_f * v0_c11;
@@ -191,7 +191,7 @@ impl BicycleFlatPlan {
         let v0_18 = v0_13 / (self.t_f * self.t_f);
         let v0_19 = v0_4 / (self.t_f * self.t_f);
         let v0_20 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v0_21 = Self::__fma(2.0, v0_20, Self::__fma((-2.0), v0_17, v0_18 + v0_19));
+        let v0_21 = Self::__fma(2.0, v0_20, Self::__fma((-2.0), v0_17, v0_18)) + v0_19;
         let v0_24 = self.v_i * v0_s1;
         let v0_27 = self.v_f * v0_s11;
         let v0_28 = v0_27 / (self.t_f);
@@ -207,7 +207,7 @@ impl BicycleFlatPlan {
         let v0_35 = self.y_i / (self.t_f * self.t_f * self.t_f);
         let v0_36 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v0_37 = v0_24 / (self.t_f * self.t_f);
-        let v0_38 = Self::__fma((-2.0), v0_36, Self::__fma(2.0, v0_35, v0_34 + v0_37));
+        let v0_38 = Self::__fma((-2.0), v0_36, Self::__fma(2.0, v0_35, v0_34)) + v0_37;
         <::nalgebra::SVector<
             f64,
             8,
@@ -228,21 +228,21 @@ impl BicycleFlatPlan {
         ]);
         let v1_5 = self.v_f * v1_c3;
         let v1_6 = v1_5 / (self.t_f);
-        let v1_10 = v1_c7 * self.v_i;
+        let v1_10 = self.v_i * v1_c7;
         let v1_11 = v1_10 / (self.t_f);
         let v1_12 = self.x_i / (self.t_f * self.t_f);
         let v1_14 = self.x_f / (self.t_f * self.t_f);
         let v1_15 = v1_12 - v1_14;
-        let v1_16 = Self::__fma((-3.0), v1_15, Self::__fma((-2.0), v1_11, -v1_6));
+        let v1_16 = Self::__fma((-2.0), v1_11, Self::__fma((-3.0), v1_15, -v1_6));
         let v1_20 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v1_21 = v1_5 / (self.t_f * self.t_f);
         let v1_22 = v1_10 / (self.t_f * self.t_f);
         let v1_23 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v1_24 = Self::__fma(2.0, v1_23, Self::__fma((-2.0), v1_20, v1_21 + v1_22));
+        let v1_24 = Self::__fma(2.0, v1_23, Self::__fma((-2.0), v1_20, v1_21)) + v1_22;
         let v1_26 = Self::__fma(
-            v1_24 * t * t,
-            t,
-            Self::__fma(t, v1_10, Self::__fma(v1_16 * t, t, self.x_i)),
+            t * t * t,
+            v1_24,
+            Self::__fma(t * t, v1_16, Self::__fma(t, v1_10, self.x_i)),
         );
         let v1_28 = self.v_f * v1_s3;
         let v1_29 = v1_28 / (self.t_f * self.t_f);
@@ -250,43 +250,43 @@ impl BicycleFlatPlan {
         let v1_33 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v1_35 = self.v_i * v1_s7;
         let v1_36 = v1_35 / (self.t_f * self.t_f);
-        let v1_37 = Self::__fma((-2.0), v1_33, Self::__fma(2.0, v1_31, v1_29 + v1_36));
+        let v1_37 = Self::__fma((-2.0), v1_33, Self::__fma(2.0, v1_31, v1_29)) + v1_36;
         let v1_40 = v1_28 / (self.t_f);
         let v1_41 = v1_35 / (self.t_f);
         let v1_42 = self.y_i / (self.t_f * self.t_f);
         let v1_43 = self.y_f / (self.t_f * self.t_f);
         let v1_44 = v1_42 - v1_43;
-        let v1_45 = Self::__fma((-3.0), v1_44, Self::__fma((-2.0), v1_41, -v1_40));
+        let v1_45 = Self::__fma((-2.0), v1_41, Self::__fma((-3.0), v1_44, -v1_40));
         let v1_47 = Self::__fma(
-            v1_45 * t,
-            t,
-            Self::__fma(t, v1_35, Self::__fma(v1_37 * t * t, t, self.y_i)),
+            t * t * t,
+            v1_37,
+            Self::__fma(t * t, v1_45, Self::__fma(t, v1_35, self.y_i)),
         );
-        let v1_48 = v1_45 * t;
-        let v1_49 = v1_37 * t * t;
+        let v1_48 = t * v1_45;
+        let v1_49 = t * t * v1_37;
         let v1_51 = Self::__fma(3.0, v1_49, Self::__fma(2.0, v1_48, v1_35));
-        let v1_53 = v1_51 * s;
-        let v1_54 = v1_24 * t * t;
-        let v1_56 = v1_16 * t;
-        let v1_57 = Self::__fma(2.0, v1_56, Self::__fma(3.0, v1_54, v1_10));
-        let v1_58 = v1_57 * s;
+        let v1_53 = s * v1_51;
+        let v1_54 = t * t * v1_24;
+        let v1_56 = t * v1_16;
+        let v1_57 = Self::__fma(3.0, v1_54, Self::__fma(2.0, v1_56, v1_10));
+        let v1_58 = s * v1_57;
         let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
         let v1_62 = Self::__fma(v1_57, v1_57, v1_51 * v1_51);
         let v1_63 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_62);
-        let v1_64 = v1_37 * t;
+        let v1_64 = t * v1_37;
         let v1_65 = Self::__fma(
-            (-6.0),
-            v1_44,
-            Self::__fma((-4.0), v1_41, Self::__fma(6.0, v1_64, (-2.0) * v1_40)),
+            6.0,
+            v1_64,
+            Self::__fma((-4.0), v1_41, Self::__fma((-2.0), v1_40, (-6.0) * v1_44)),
         );
-        let v1_67 = v1_24 * t;
+        let v1_67 = t * v1_24;
         let v1_68 = Self::__fma(
-            (-6.0),
-            v1_15,
-            Self::__fma((-4.0), v1_11, Self::__fma((-2.0), v1_6, 6.0 * v1_67)),
+            6.0,
+            v1_67,
+            Self::__fma((-4.0), v1_11, Self::__fma((-2.0), v1_6, (-6.0) * v1_15)),
         );
-        let v1_70 = Self::__fma(-(v1_68), v1_51, v1_57 * v1_65);
-        let v1_72 = v1_70 * self.l
+        let v1_70 = Self::__fma(-(v1_68), v1_51, v1_65 * v1_57);
+        let v1_72 = self.l * v1_70
             * <f64 as ::nalgebra::ComplexField>::powf(v1_62, (-1.5)) / (s * s * s);
         let v1_73 = <f64 as ::nalgebra::ComplexField>::atan(v1_72);
         <::nalgebra::SVector<f64, 5>>::from([v1_26, v1_47, v1_59, v1_63, v1_73])

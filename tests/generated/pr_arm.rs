@@ -218,7 +218,7 @@ impl PrArm {
         let m_entries = m.as_mut_ptr() as *mut f64;
         let (v0_s3, v0_c3) = Self::__sin_cos(q[1]);
         let v0_2 = self.m2 + self.m1;
-        let v0_6 = self.m2 * v0_c3 * self.l2;
+        let v0_6 = self.m2 * self.l2 * v0_c3;
         unsafe { __store2(m_entries, 0, v0_2, v0_6) };
         let v0_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         unsafe { __store2(m_entries, 2, v0_6, v0_9) };
@@ -258,13 +258,13 @@ impl PrArm {
         let v2_5 = self.m2 * self.l2;
         let v2_12 = self.m2 + self.m1;
         let v2_14 = Self::__fma(
-            qdd[0],
-            v2_12,
-            Self::__fma(v2_c1 * qdd[1], v2_5, -(qd[1] * qd[1] * v2_s1) * v2_5),
+            qdd[1] * v2_5,
+            v2_c1,
+            Self::__fma(-(qd[1] * qd[1] * v2_5), v2_s1, qdd[0] * v2_12),
         );
         let v2_18 = Self::__fma(qdd[0], v2_c1, -(self.g) * v2_s1);
         let v2_22 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
-        let v2_24 = Self::__fma(v2_22, qdd[1], v2_18 * v2_5);
+        let v2_24 = Self::__fma(v2_5, v2_18, qdd[1] * v2_22);
         <::nalgebra::SVector<f64, 2>>::from([v2_14, v2_24])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
@@ -283,9 +283,9 @@ impl PrArm {
         let (v3_s3, v3_c3) = Self::__sin_cos(q[1]);
         let v3_44 = Self::__fma(qdd[0], v3_c3, -(self.g) * v3_s3);
         let v3_146 = Self::__fma(
-            pi[0],
-            qdd[0],
-            Self::__fma(-(qd[1] * qd[1] * pi[2]), v3_s3, pi[2] * v3_c3 * qdd[1]),
+            -(qd[1] * qd[1] * pi[2]),
+            v3_s3,
+            Self::__fma(pi[2] * qdd[1], v3_c3, pi[0] * qdd[0]),
         );
         let v3_150 = Self::__fma(pi[2], v3_44, pi[1] * qdd[1]);
         <::nalgebra::SVector<f64, 2>>::from([v3_146, v3_150])
@@ -303,7 +303,7 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v4_s3, v4_c3) = Self::__sin_cos(q[1]);
         let v4_44 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
-        let v4_153 = Self::__fma(-(qd[1] * qd[1]), v4_s3, v4_c3 * qdd[1]);
+        let v4_153 = Self::__fma(-(qd[1] * qd[1]), v4_s3, qdd[1] * v4_c3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd[0];
@@ -390,11 +390,11 @@ impl PrArm {
     ) -> (::nalgebra::SMatrix<f64, 2, 2>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let (v9_s2, v9_c2) = Self::__sin_cos(q[1]);
         let v9_6 = self.m2 * self.l2;
-        let v9_10 = v9_s2 * v9_6;
-        let v9_12 = Self::__fma(-(qdd[1]), v9_10, -(qd[1] * qd[1] * v9_c2) * v9_6);
+        let v9_10 = v9_6 * v9_s2;
+        let v9_12 = Self::__fma(-(qdd[1]), v9_10, -(qd[1] * qd[1] * v9_6) * v9_c2);
         let v9_13 = -(2.0 * qd[1] * v9_10);
         let v9_18 = Self::__fma(-(self.g), v9_c2, -(qdd[0]) * v9_s2);
-        let v9_19 = v9_18 * v9_6;
+        let v9_19 = v9_6 * v9_18;
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
@@ -433,7 +433,7 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 3> {
         let (v11_s3, v11_c3) = Self::__sin_cos(q[1]);
         let v11_161 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
-        let v11_163 = Self::__fma(v11_c3, qdd_r[0], -(self.g) * v11_s3);
+        let v11_163 = Self::__fma(qdd_r[0], v11_c3, -(self.g) * v11_s3);
         {
             let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
             m[(0, 0)] = qdd_r[0];
@@ -489,8 +489,8 @@ impl PrArm {
         let v14_168 = qd[0] * qd[0] * v14_2;
         let v14_170 = qd[1] * qd[1] * v14_9;
         let v14_171 = Self::__fma(
-            qd[0] * self.m2 * qd[1] * v14_c3,
-            self.l2,
+            qd[0] * self.m2 * qd[1] * self.l2,
+            v14_c3,
             Self::__fma(0.5, v14_170, 0.5 * v14_168),
         );
         <::nalgebra::SVector<f64, 1>>::from([v14_171])
@@ -504,8 +504,8 @@ impl PrArm {
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SVector<f64, 1> {
         let (v15_s3, v15_c3) = Self::__sin_cos(q[1]);
-        let v15_173 = Self::__fma(v15_c3, self.l2, self.a1);
-        let v15_176 = Self::__fma(self.a1 * self.m1, self.g, self.m2 * self.g * v15_173);
+        let v15_173 = Self::__fma(self.l2, v15_c3, self.a1);
+        let v15_176 = Self::__fma(self.m2 * self.g, v15_173, self.a1 * self.m1 * self.g);
         <::nalgebra::SVector<f64, 1>>::from([v15_176])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
@@ -521,8 +521,8 @@ impl PrArm {
         let (v16_s3, v16_c3) = Self::__sin_cos(q[1]);
         let v16_2 = self.m2 + self.m1;
         let v16_6 = self.m2 * self.l2;
-        let v16_7 = v16_c3 * v16_6;
-        let v16_10 = v16_s3 * v16_6;
+        let v16_7 = v16_6 * v16_c3;
+        let v16_10 = v16_6 * v16_s3;
         let v16_11 = -(qd[1] * qd[1] * v16_10);
         let v16_14 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v16_16 = -(self.g * v16_10);
@@ -581,7 +581,7 @@ impl PrArm {
     fn __ltdl(h: &mut ::nalgebra::SMatrix<f64, 2, 2>) {
         let d = 1.0 / h[(1, 1)];
         h[(1, 1)] = d;
-        h[(0, 0)] -= h[(1, 0)] * h[(1, 0)] * d;
+        h[(0, 0)] = Self::__fma(-(h[(1, 0)] * h[(1, 0)]), d, h[(0, 0)]);
         let a = h[(1, 0)] * d;
         h[(1, 0)] = a;
         let d = 1.0 / h[(0, 0)];
@@ -593,10 +593,10 @@ impl PrArm {
         h: &::nalgebra::SMatrix<f64, 2, 2>,
         x: &mut ::nalgebra::SVector<f64, 2>,
     ) {
-        x[0] -= h[(1, 0)] * x[1];
+        x[0] = Self::__fma(-h[(1, 0)], x[1], x[0]);
         x[0] *= h[(0, 0)];
         x[1] *= h[(1, 1)];
-        x[1] -= h[(1, 0)] * x[0];
+        x[1] = Self::__fma(-h[(1, 0)], x[0], x[1]);
     }
     /// The pose of a leaf body's frame: the homogeneous transform base_from_frame (4 × 4).
     pub fn link_pose(

@@ -81,9 +81,10 @@ pub(super) fn link_tokens(
 /// the diagonal, L below it, the upper triangle left as it was), and the solve of H x = b with
 /// its factors: straight-line code, one statement per non-zero (Featherstone, Tables 6.3, 6.4).
 /// The divisions are a chain down the tree, so the code keeps that chain short: D⁻¹ is kept (the
-/// solve multiplies), a diagonal entry takes H_ki² D_k⁻¹ in one fused step after D_k⁻¹, and the
-/// forward substitution subtracts the ancestors from the root down, so that the newest term
-/// comes last.
+/// solve multiplies), a diagonal entry takes H_ki² D_k⁻¹ in one fused multiply-add after D_k⁻¹
+/// (H_ki² formed before it), and the forward substitution subtracts the ancestors from the root
+/// down, so that the newest term comes last. Every update is one `Self::__fma` (rustc does not
+/// fuse `h -= a * b` itself: two instructions and 6 cycles instead of one and 4).
 pub(super) fn ltdl_tokens(
     parents: &[Option<usize>],
     v: &TokenStream,
@@ -97,11 +98,11 @@ pub(super) fn ltdl_tokens(
         factor.push(quote!(h[(#kk, #kk)] = d;));
         for i in ancestors(k) {
             let il = lit(i);
-            factor.push(quote!(h[(#il, #il)] -= h[(#kk, #il)] * h[(#kk, #il)] * d;));
+            factor.push(quote!(h[(#il, #il)] = Self::__fma(-(h[(#kk, #il)] * h[(#kk, #il)]), d, h[(#il, #il)]);));
             factor.push(quote!(let a = h[(#kk, #il)] * d;));
             for j in ancestors(i) {
                 let jl = lit(j);
-                factor.push(quote!(h[(#il, #jl)] -= a * h[(#kk, #jl)];));
+                factor.push(quote!(h[(#il, #jl)] = Self::__fma(-a, h[(#kk, #jl)], h[(#il, #jl)]);));
             }
             factor.push(quote!(h[(#kk, #il)] = a;));
         }
@@ -111,7 +112,7 @@ pub(super) fn ltdl_tokens(
         let il = lit(i);
         for j in ancestors(i) {
             let jl = lit(j);
-            solve.push(quote!(x[#jl] -= h[(#il, #jl)] * x[#il];));
+            solve.push(quote!(x[#jl] = Self::__fma(-h[(#il, #jl)], x[#il], x[#jl]);));
         }
     }
     for i in 0..parents.len() {
@@ -124,7 +125,7 @@ pub(super) fn ltdl_tokens(
         line.reverse();
         for j in line {
             let jl = lit(j);
-            solve.push(quote!(x[#il] -= h[(#il, #jl)] * x[#jl];));
+            solve.push(quote!(x[#il] = Self::__fma(-h[(#il, #jl)], x[#jl], x[#il]);));
         }
     }
     quote! {
