@@ -1,5 +1,7 @@
 //! Lowering: the nodes a function needs, in order, as `let` statements; sine and cosine of one
-//! argument come from one `sin_cos`; constants and inputs are inlined.
+//! argument come from one `sin_cos`; constants and inputs are inlined; a sum's terms and a
+//! product's factors in the order their values are ready (estimated latencies), so that a late
+//! value waits at the end of a chain, not at its start.
 
 use crate::emit::{Input, Stats};
 use crate::ir::{Graph, NodeId, Op, Power};
@@ -254,11 +256,21 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
             Op::Sign(a) => {
                 let r = ready[*a] + latency::ADD;
                 let a = get(&tok, *a);
-                (quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 }), r)
+                (
+                    quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 }),
+                    r,
+                )
             }
             Op::Add(c, terms) if terms.len() > CHUNK => {
                 let part = |k: usize| format_ident!("{}{}_{}", prefix, i, k);
-                chunked_sum(*c, terms, &part, (&tok, &ready, &kept), &mut stmts, &mut stats)
+                chunked_sum(
+                    *c,
+                    terms,
+                    &part,
+                    (&tok, &ready, &kept),
+                    &mut stmts,
+                    &mut stats,
+                )
             }
             Op::Add(c, terms) => sum(*c, terms, (&tok, &ready), &kept, &mut stats),
             Op::Mul(c, factors) if fuse[i] => {
@@ -363,7 +375,10 @@ fn chunked_sum(
     } else {
         quote!(0.0)
     };
-    (quote!(#(#parts)+* + #tail), chained(at, latency::ADD) + latency::ADD)
+    (
+        quote!(#(#parts)+* + #tail),
+        chained(at, latency::ADD) + latency::ADD,
+    )
 }
 
 /// A product kept for the one sum that fuses it: each factor repeated for its exponent, in the
@@ -396,7 +411,7 @@ fn is_plain_name(value: &TokenStream) -> bool {
     )
 }
 
-/// One term of a sum as its chain adds it, with the cycle its inputs are ready.
+/// One term of a sum as its chain adds it (`sum` pairs it with the cycle its inputs are ready).
 enum Term {
     /// ±t: an addition (negative: a subtraction).
     Plain(TokenStream, bool),
@@ -438,7 +453,10 @@ fn sum(
             let head: Vec<TokenStream> = head.into_iter().map(|(h, _)| h).collect();
             let head = join_product(&head);
             let head = if c < 0.0 { quote!(-(#head)) } else { head };
-            chain.push((head_ready.max(*last_ready), Term::Product(head, last.clone())));
+            chain.push((
+                head_ready.max(*last_ready),
+                Term::Product(head, last.clone()),
+            ));
         } else if k.abs() == 1.0 {
             chain.push((ready[t], Term::Plain(value(), k < 0.0)));
         } else {
@@ -452,7 +470,10 @@ fn sum(
     // first even when it is late: one instruction more costs more than the wait (measured: a
     // chain started early where that saves 6 cycles or more ran the Puma's τ 8 % and the Panda's
     // C q̇ 4 % slower).
-    if let Some(k) = chain.iter().position(|(_, t)| !matches!(t, Term::Product(..))) {
+    if let Some(k) = chain
+        .iter()
+        .position(|(_, t)| !matches!(t, Term::Product(..)))
+    {
         let first = chain.remove(k);
         chain.insert(0, first);
     }
@@ -466,7 +487,9 @@ fn sum(
                 stats.add += 1;
                 let at = t.max(r);
                 match term {
-                    Term::Plain(v, false) | Term::Constant(v) => (quote!(#a + #v), at + latency::ADD),
+                    Term::Plain(v, false) | Term::Constant(v) => {
+                        (quote!(#a + #v), at + latency::ADD)
+                    }
                     Term::Plain(v, true) => (quote!(#a - #v), at + latency::ADD),
                     Term::Product(h, l) => {
                         stats.fused += 1;
