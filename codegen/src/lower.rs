@@ -218,6 +218,8 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
             tok[j].clone().expect("children come first")
         };
         let name = format_ident!("{}{}", prefix, i);
+        let folded = fold_literals(graph, op);
+        let op = folded.as_ref().unwrap_or(op);
         let value = match op {
             Op::Const(x) => {
                 tok[i] = Some(literal(*x));
@@ -297,6 +299,55 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
         stmts,
         values,
         stats,
+    }
+}
+
+/// A product with literal factors (cos α² of a generic twist α) or a sum with literal terms, the
+/// literals multiplied into its coefficient or added to its constant: computed once here, not on
+/// every call (a pair of literals the sharing pass made is one literal). After the sharing pass, so
+/// that a sub-product with a literal that several nodes use is still shared. `None` for any other
+/// operation, or where the number would not be finite.
+fn fold_literals(graph: &Graph, op: &Op) -> Option<Op> {
+    let value = |id: NodeId| match graph.nodes[id] {
+        Op::Const(x) => Some(x),
+        _ => None,
+    };
+    match op {
+        Op::Mul(c, factors) if factors.iter().any(|(f, _)| value(*f).is_some()) => {
+            let mut coefficient = *c;
+            let mut rest = Vec::new();
+            for &(f, p) in factors {
+                match value(f) {
+                    Some(v) => {
+                        coefficient *= match p {
+                            Power::Int(n) => v.powi(n),
+                            Power::Sqrt => v.sqrt(),
+                            Power::Real(r) => v.powf(r),
+                        }
+                    }
+                    None => rest.push((f, p)),
+                }
+            }
+            coefficient.is_finite().then(|| match rest.is_empty() {
+                true => Op::Const(coefficient),
+                false => Op::Mul(coefficient, rest),
+            })
+        }
+        Op::Add(c, terms) if terms.iter().any(|(t, _)| value(*t).is_some()) => {
+            let mut constant = *c;
+            let mut rest = Vec::new();
+            for &(t, k) in terms {
+                match value(t) {
+                    Some(v) => constant += k * v,
+                    None => rest.push((t, k)),
+                }
+            }
+            constant.is_finite().then(|| match rest.is_empty() {
+                true => Op::Const(constant),
+                false => Op::Add(constant, rest),
+            })
+        }
+        _ => None,
     }
 }
 

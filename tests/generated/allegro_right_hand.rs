@@ -1373,13 +1373,13 @@ impl AllegroHandRight {
         );
         let v1_47 = Self::__fma(0.00044856, v1_45, 0.00101376 * v1_38);
         let v1_48 = 0.00044856 * v1_45;
-        let v1_57 = (-0.08715574180663972) * v1_s54;
+        let v1_57 = -(0.08715574180663972 * v1_s54);
         let v1_59 = Self::__fma(v1_c49, v1_57, 0.996194698174074 * v1_s49);
         let v1_60 = 0.0069713784 * v1_59;
         let v1_64 = Self::__fma(v1_c61, v1_60, 0.0280354104 * v1_59);
         let v1_70 = v1_s61 * v1_60;
         let v1_72 = Self::__fma(v1_c65, v1_64, -(v1_s65) * v1_70);
-        let v1_75 = (-0.08715574180663972) * v1_c54;
+        let v1_75 = -(0.08715574180663972 * v1_c54);
         let v1_77 = v1_s49 * v1_57;
         let v1_78 = 0.996194698174074 * v1_c49;
         let v1_79 = Self::__fma((-9.81), v1_77, 9.81 * v1_78);
@@ -2818,7 +2818,7 @@ impl AllegroHandRight {
             Self::__fma(pi[38], v3_325, pi[39] * qd[5]),
         );
         let v3_422 = Self::__fma(v3_s339, v3_392, v3_c339 * v3_400);
-        let v3_428 = (-0.08715574180663972) * v3_c426;
+        let v3_428 = -(0.08715574180663972 * v3_c426);
         let v3_430 = qd[4] * qd[4];
         let v3_431 = Self::__fma(
             9.81,
@@ -2835,7 +2835,7 @@ impl AllegroHandRight {
             v3_405,
             Self::__fma(-(qd[6]), v3_350, -(qdd[5]) * v3_c339),
         );
-        let v3_446 = (-0.08715574180663972) * v3_s426;
+        let v3_446 = -(0.08715574180663972 * v3_s426);
         let v3_448 = Self::__fma(
             (-9.81),
             v3_446,
@@ -4160,9 +4160,9 @@ impl AllegroHandRight {
         let v4_408 = Self::__fma(0.0384, v4_394, v4_403);
         let v4_409 = -v4_384;
         let v4_411 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v4_416 = (-0.08715574180663972) * v4_c414;
+        let v4_416 = -(0.08715574180663972 * v4_c414);
         let v4_417 = -(9.81 * v4_416);
-        let v4_419 = (-0.08715574180663972) * v4_s414;
+        let v4_419 = -(0.08715574180663972 * v4_s414);
         let v4_420 = -(9.81 * v4_419);
         let v4_422 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
         let v4_425 = qdd[4] * v4_c423;
@@ -5418,7 +5418,7 @@ impl AllegroHandRight {
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
-    /// Operations: 44 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 42 multiplications, 21 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn end_effector_pose(
         &self,
@@ -5454,11 +5454,7 @@ impl AllegroHandRight {
         let v6_56 = Self::__fma(
             (-0.0384),
             v6_48,
-            Self::__fma(
-                (-0.054),
-                v6_42,
-                Self::__fma((-0.0164), 0.08715574269813088, (-0.0435)),
-            ),
+            Self::__fma((-0.054), v6_42, (-0.04492935418024934)),
         );
         let v6_59 = Self::__fma(v6_s4, v6_38, -v6_40);
         let v6_63 = Self::__fma(-(v6_s4), v6_34, -v6_31);
@@ -5471,11 +5467,7 @@ impl AllegroHandRight {
         let v6_77 = Self::__fma(
             (-0.0384),
             v6_69,
-            Self::__fma(
-                (-0.054),
-                v6_63,
-                Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-            ),
+            Self::__fma((-0.054), v6_63, 0.01479559304877569),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -5497,7 +5489,7 @@ impl AllegroHandRight {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 16, rows [linear; angular].
     ///
-    /// Operations: 52 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 50 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -5519,7 +5511,7 @@ impl AllegroHandRight {
         let v7_24 = Self::__fma(
             (-0.0384),
             v7_23,
-            Self::__fma((-0.054), v7_20, (-0.0164) * 0.08715574269813088),
+            Self::__fma((-0.054), v7_20, (-0.0014293541802493466)),
         );
         let v7_28 = Self::__fma(v7_s2, v7_16, -v7_18);
         let v7_32 = Self::__fma(-(v7_s2), v7_10, -v7_6);
@@ -5527,7 +5519,7 @@ impl AllegroHandRight {
         let v7_35 = Self::__fma(
             (-0.0384),
             v7_34,
-            Self::__fma((-0.054), v7_32, 0.0164 * 0.9961946980960786),
+            Self::__fma((-0.054), v7_32, 0.01633759304877569),
         );
         let v7_37 = Self::__fma(
             -(0.08715574269813088),
@@ -11804,9 +11796,9 @@ impl AllegroHandRight {
         let v11_596 = Self::__fma((-0.5), v11_557, v11_562);
         let v11_597 = Self::__fma(0.5, v11_589, v11_586);
         let v11_598 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v11_603 = (-0.08715574180663972) * v11_c601;
+        let v11_603 = -(0.08715574180663972 * v11_c601);
         let v11_604 = -(9.81 * v11_603);
-        let v11_606 = (-0.08715574180663972) * v11_s601;
+        let v11_606 = -(0.08715574180663972 * v11_s601);
         let v11_607 = -(9.81 * v11_606);
         let v11_609 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
         let v11_615 = qd[4] * qd_r[5];
@@ -14378,147 +14370,171 @@ impl AllegroHandRight {
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
     /// model does not see (a link's height on a vertical first axis), so only differences of U are given.
     ///
-    /// Operations: 80 multiplications, 22 additions, 15 trigonometric calls.
+    /// Operations: 82 multiplications, 22 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn potential_energy_regressor(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 126> {
-        let ([v13_s1, v13_s8, v13_s20, v13_s31], [v13_c1, v13_c8, v13_c20, v13_c31]) = Self::__sin_cos4([
+        let ([v13_s3, v13_s5, v13_s9, v13_s22], [v13_c3, v13_c5, v13_c9, v13_c22]) = Self::__sin_cos4([
             q[0],
+            q[4],
+            q[12],
             q[1],
-            q[2],
-            q[3],
         ]);
         let (
-            [v13_s42,
-            v13_s50,
-            v13_s62,
-            v13_s73,
+            [v13_s24,
+            v13_s26,
+            v13_s28,
+            v13_s41,
             ],
-            [v13_c42,
-            v13_c50,
-            v13_c62,
-            v13_c73,
+            [v13_c24,
+            v13_c26,
+            v13_c28,
+            v13_c41,
             ],
-        ) = Self::__sin_cos4([q[4], q[5], q[6], q[7]]);
+        ) = Self::__sin_cos4([q[5], q[9], q[13], q[2]]);
         let (
-            [v13_s84,
-            v13_s89,
-            v13_s100,
-            v13_s111,
+            [v13_s43,
+            v13_s45,
+            v13_s47,
+            v13_s49,
             ],
-            [v13_c84,
-            v13_c89,
-            v13_c100,
-            v13_c111,
+            [v13_c43,
+            v13_c45,
+            v13_c47,
+            v13_c49,
             ],
-        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
-        let ([v13_s117, v13_s128, v13_s139, _], [v13_c117, v13_c128, v13_c139, _]) = Self::__sin_cos4([
-            q[13],
-            q[14],
+        ) = Self::__sin_cos4([q[6], q[10], q[14], q[3]]);
+        let ([v13_s51, v13_s53, v13_s55, _], [v13_c51, v13_c53, v13_c55, _]) = Self::__sin_cos4([
+            q[7],
+            q[11],
             q[15],
             0.0,
         ]);
-        let v13_4 = 0.08715574269813088 * v13_s1;
-        let v13_5 = -(9.81 * v13_4);
-        let v13_7 = -(9.81 * 0.08715574269813088 * v13_c1);
-        let v13_14 = Self::__fma(-(v13_c8), v13_4, -(0.9961946980960786) * v13_s8);
-        let v13_15 = 9.81 * v13_14;
-        let v13_18 = Self::__fma(v13_s8, v13_4, -(0.9961946980960786) * v13_c8);
-        let v13_19 = -(9.81 * v13_18);
-        let v13_25 = Self::__fma(v13_s20, v13_18, v13_c20 * v13_14);
-        let v13_26 = 9.81 * v13_25;
-        let v13_29 = Self::__fma(v13_c20, v13_18, -(v13_s20) * v13_14);
-        let v13_30 = -(9.81 * v13_29);
-        let v13_36 = Self::__fma(v13_s31, v13_29, v13_c31 * v13_25);
-        let v13_37 = 9.81 * v13_36;
-        let v13_40 = Self::__fma(v13_c31, v13_29, -(v13_s31) * v13_25);
-        let v13_41 = -(9.81 * v13_40);
-        let v13_45 = (-0.08715574180663972) * v13_s42;
-        let v13_46 = -(9.81 * v13_45);
-        let v13_48 = (-0.08715574180663972) * v13_c42;
-        let v13_49 = 9.81 * v13_48;
-        let v13_56 = Self::__fma(-(v13_s50), v13_45, 0.996194698174074 * v13_c50);
-        let v13_57 = 9.81 * v13_56;
-        let v13_60 = Self::__fma(-(v13_c50), v13_45, -(0.996194698174074) * v13_s50);
-        let v13_61 = 9.81 * v13_60;
-        let v13_67 = Self::__fma(v13_c62, v13_56, -(v13_s62) * v13_48);
-        let v13_68 = 9.81 * v13_67;
-        let v13_71 = Self::__fma(-(v13_s62), v13_56, -(v13_c62) * v13_48);
-        let v13_72 = -(9.81 * v13_71);
-        let v13_78 = Self::__fma(v13_c73, v13_67, v13_s73 * v13_71);
-        let v13_79 = 9.81 * v13_78;
-        let v13_82 = Self::__fma(v13_c73, v13_71, -(v13_s73) * v13_67);
-        let v13_83 = -(9.81 * v13_82);
-        let v13_86 = -(9.81 * v13_s84);
-        let v13_88 = 9.81 * v13_c84;
-        let v13_94 = Self::__fma(-(v13_c84), v13_s89, -(v13_c89) * v13_s84);
-        let v13_95 = 9.81 * v13_94;
-        let v13_98 = Self::__fma(v13_s89, v13_s84, -(v13_c84) * v13_c89);
-        let v13_99 = -(9.81 * v13_98);
-        let v13_105 = Self::__fma(v13_c100, v13_94, v13_s100 * v13_98);
-        let v13_106 = 9.81 * v13_105;
-        let v13_109 = Self::__fma(v13_c100, v13_98, -(v13_s100) * v13_94);
-        let v13_110 = -(9.81 * v13_109);
-        let v13_113 = 0.08715574269813088 * v13_s111;
-        let v13_114 = 9.81 * v13_113;
-        let v13_116 = 9.81 * 0.08715574269813088 * v13_c111;
-        let v13_122 = Self::__fma(v13_c117, v13_113, -(0.9961946980960786) * v13_s117);
-        let v13_123 = 9.81 * v13_122;
-        let v13_126 = Self::__fma(
-            -(v13_s117),
-            v13_113,
-            -(0.9961946980960786) * v13_c117,
+        let v13_1623 = -(9.81 * v13_s26);
+        let v13_6769 = Self::__fma(v13_s45, v13_s26, -(v13_c26) * v13_c45);
+        let v13_6775 = Self::__fma(-(v13_c26), v13_s45, -(v13_c45) * v13_s26);
+        let v13_6789 = Self::__fma(v13_c53, v13_6769, -(v13_s53) * v13_6775);
+        let v13_6795 = Self::__fma(v13_c53, v13_6775, v13_s53 * v13_6769);
+        let v13_13279 = -(0.854997835868664 * v13_c3);
+        let v13_13545 = 0.8549978271231358 * v13_s5;
+        let v13_14122 = 0.854997835868664 * v13_c9;
+        let v13_14441 = Self::__fma(
+            0.08715574269813088 * v13_c28,
+            v13_s9,
+            -(0.9961946980960786) * v13_s28,
         );
-        let v13_127 = -(9.81 * v13_126);
-        let v13_133 = Self::__fma(v13_s128, v13_126, v13_c128 * v13_122);
-        let v13_134 = 9.81 * v13_133;
-        let v13_137 = Self::__fma(v13_c128, v13_126, -(v13_s128) * v13_122);
-        let v13_138 = -(9.81 * v13_137);
-        let v13_144 = Self::__fma(v13_s139, v13_137, v13_c139 * v13_133);
-        let v13_145 = 9.81 * v13_144;
-        let v13_148 = Self::__fma(-(v13_s139), v13_133, v13_c139 * v13_137);
-        let v13_149 = -(9.81 * v13_148);
+        let v13_14443 = Self::__fma(
+            -(0.08715574269813088 * v13_s28),
+            v13_s9,
+            -(0.9961946980960786) * v13_c28,
+        );
+        let v13_14445 = Self::__fma(v13_s47, v13_14443, v13_c47 * v13_14441);
+        let v13_14449 = Self::__fma(v13_c47, v13_14443, -(v13_s47) * v13_14441);
+        let v13_14451 = Self::__fma(v13_s55, v13_14449, v13_c55 * v13_14445);
+        let v13_14454 = Self::__fma(-(v13_s55), v13_14445, v13_c55 * v13_14449);
+        let v13_16498 = -(0.854997835868664 * v13_s3);
+        let v13_16499 = Self::__fma(
+            -(0.08715574269813088 * v13_s3),
+            v13_c22,
+            -(0.9961946980960786) * v13_s22,
+        );
+        let v13_16500 = 9.81 * v13_16499;
+        let v13_16501 = Self::__fma(
+            0.08715574269813088 * v13_s3,
+            v13_s22,
+            -(0.9961946980960786) * v13_c22,
+        );
+        let v13_16502 = -(9.81 * v13_16501);
+        let v13_16505 = Self::__fma(v13_s41, v13_16501, v13_c41 * v13_16499);
+        let v13_16506 = 9.81 * v13_16505;
+        let v13_16509 = Self::__fma(v13_c41, v13_16501, -(v13_s41) * v13_16499);
+        let v13_16510 = -(9.81 * v13_16509);
+        let v13_16513 = Self::__fma(v13_s49, v13_16509, v13_c49 * v13_16505);
+        let v13_16514 = 9.81 * v13_16513;
+        let v13_16517 = Self::__fma(v13_c49, v13_16509, -(v13_s49) * v13_16505);
+        let v13_16518 = -(9.81 * v13_16517);
+        let v13_16519 = -(0.8549978271231358 * v13_c5);
+        let v13_16520 = Self::__fma(
+            0.08715574180663972 * v13_s5,
+            v13_s24,
+            0.996194698174074 * v13_c24,
+        );
+        let v13_16521 = 9.81 * v13_16520;
+        let v13_16522 = Self::__fma(
+            0.08715574180663972 * v13_s5,
+            v13_c24,
+            -(0.996194698174074) * v13_s24,
+        );
+        let v13_16523 = 9.81 * v13_16522;
+        let v13_16525 = Self::__fma(
+            v13_c43,
+            v13_16520,
+            0.08715574180663972 * v13_c5 * v13_s43,
+        );
+        let v13_16526 = 9.81 * v13_16525;
+        let v13_16528 = Self::__fma(
+            -(v13_s43),
+            v13_16520,
+            0.08715574180663972 * v13_c5 * v13_c43,
+        );
+        let v13_16529 = -(9.81 * v13_16528);
+        let v13_16532 = Self::__fma(v13_c51, v13_16525, v13_s51 * v13_16528);
+        let v13_16533 = 9.81 * v13_16532;
+        let v13_16536 = Self::__fma(v13_c51, v13_16528, -(v13_s51) * v13_16525);
+        let v13_16537 = -(9.81 * v13_16536);
+        let v13_16538 = 9.81 * v13_c26;
+        let v13_16539 = 9.81 * v13_6775;
+        let v13_16540 = -(9.81 * v13_6769);
+        let v13_16541 = 9.81 * v13_6795;
+        let v13_16542 = -(9.81 * v13_6789);
+        let v13_16543 = 0.854997835868664 * v13_s9;
+        let v13_16544 = 9.81 * v13_14441;
+        let v13_16545 = -(9.81 * v13_14443);
+        let v13_16546 = 9.81 * v13_14445;
+        let v13_16547 = -(9.81 * v13_14449);
+        let v13_16548 = 9.81 * v13_14451;
+        let v13_16549 = -(9.81 * v13_14454);
         <::nalgebra::SVector<
             f64,
             126,
         >>::from([
             0.0,
-            v13_5,
-            v13_7,
+            v13_16498,
+            v13_13279,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_15,
+            v13_16500,
             0.0,
-            v13_19,
+            v13_16502,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_26,
+            v13_16506,
             0.0,
-            v13_30,
+            v13_16510,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_37,
+            v13_16514,
             0.0,
-            v13_41,
+            v13_16518,
             0.0,
             0.0,
             0.0,
-            v13_46,
-            v13_49,
+            v13_13545,
+            v13_16519,
             0.0,
             0.0,
             0.0,
@@ -14526,26 +14542,26 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_57,
-            v13_61,
+            v13_16521,
+            v13_16523,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_68,
+            v13_16526,
             0.0,
-            v13_72,
+            v13_16529,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_79,
+            v13_16533,
             0.0,
-            v13_83,
+            v13_16537,
             0.0,
             0.0,
             0.0,
@@ -14555,59 +14571,59 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_86,
+            v13_1623,
             0.0,
-            v13_88,
+            v13_16538,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_95,
+            v13_16539,
             0.0,
-            v13_99,
+            v13_16540,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_106,
+            v13_16541,
             0.0,
-            v13_110,
+            v13_16542,
             0.0,
             0.0,
             0.0,
-            v13_114,
-            v13_116,
+            v13_16543,
+            v13_14122,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_123,
+            v13_16544,
             0.0,
-            v13_127,
+            v13_16545,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_134,
+            v13_16546,
             0.0,
-            v13_138,
+            v13_16547,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_145,
+            v13_16548,
             0.0,
-            v13_149,
+            v13_16549,
             0.0,
             0.0,
         ])
@@ -15324,7 +15340,7 @@ impl AllegroHandRight {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 75 multiplications, 54 additions, 15 trigonometric calls.
+    /// Operations: 67 multiplications, 46 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -15368,11 +15384,7 @@ impl AllegroHandRight {
         ]);
         let v15_8 = 0.08715574269813088 * v15_s5;
         let v15_10 = Self::__fma(v15_s1, v15_8, -(0.9961946980960786) * v15_c1);
-        let v15_11 = Self::__fma(
-            (-0.054),
-            v15_10,
-            Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-        );
+        let v15_11 = Self::__fma((-0.054), v15_10, 0.01479559304877569);
         let v15_20 = 0.08715574269813088 * v15_s18;
         let v15_22 = Self::__fma(v15_c14, v15_20, -(0.9961946980960786) * v15_s14);
         let v15_26 = Self::__fma(-(v15_s14), v15_20, -(0.9961946980960786) * v15_c14);
@@ -15385,17 +15397,13 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v15_29,
-                Self::__fma(
-                    (-0.054),
-                    v15_26,
-                    Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-                ),
+                Self::__fma((-0.054), v15_26, 0.01479559304877569),
             ),
         );
         let v15_42 = Self::__fma(0.054, v15_c40, 0.0171);
-        let v15_50 = (-0.08715574180663972) * v15_s47;
+        let v15_50 = -(0.08715574180663972 * v15_s47);
         let v15_55 = Self::__fma(-(v15_s45), v15_50, 0.996194698174074 * v15_c45);
-        let v15_59 = (-0.08715574180663972) * v15_c47;
+        let v15_59 = -(0.08715574180663972 * v15_c47);
         let v15_61 = Self::__fma(-(v15_s43), v15_55, -(v15_c43) * v15_59);
         let v15_67 = Self::__fma(v15_c43, v15_55, -(v15_s43) * v15_59);
         let v15_71 = Self::__fma(v15_c63, v15_61, -(v15_s63) * v15_67);
@@ -15408,36 +15416,20 @@ impl AllegroHandRight {
                 Self::__fma(
                     (-0.005),
                     v15_50,
-                    Self::__fma(
-                        0.0576,
-                        v15_59,
-                        Self::__fma((-0.027), 0.996194698174074, (-0.045987)),
-                    ),
+                    Self::__fma(0.0576, v15_59, (-0.07288425685069999)),
                 ),
             ),
         );
         let v15_74 = Self::__fma(
             (-0.005),
             v15_50,
-            Self::__fma(
-                0.0399,
-                v15_59,
-                Self::__fma((-0.027), 0.996194698174074, (-0.045987)),
-            ),
+            Self::__fma(0.0399, v15_59, (-0.07288425685069999)),
         );
-        let v15_75 = Self::__fma(
-            (-0.054),
-            v15_26,
-            Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-        );
+        let v15_75 = Self::__fma((-0.054), v15_26, 0.01479559304877569);
         let v15_76 = Self::__fma(
             (-0.005),
             v15_50,
-            Self::__fma(
-                0.0576,
-                v15_59,
-                Self::__fma((-0.027), 0.996194698174074, (-0.045987)),
-            ),
+            Self::__fma(0.0576, v15_59, (-0.07288425685069999)),
         );
         let v15_84 = Self::__fma(-(v15_c40), v15_s78, -(v15_c78) * v15_s40);
         let v15_90 = Self::__fma(v15_s78, v15_s40, -(v15_c40) * v15_c78);
@@ -15457,11 +15449,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v15_109,
-                Self::__fma(
-                    (-0.054),
-                    v15_10,
-                    Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-                ),
+                Self::__fma((-0.054), v15_10, 0.01479559304877569),
             ),
         );
         let v15_114 = Self::__fma(
@@ -15480,19 +15468,15 @@ impl AllegroHandRight {
                             0.37278,
                             v15_76,
                             Self::__fma(
-                                0.348255,
-                                v15_75,
+                                0.116739,
+                                v15_74,
                                 Self::__fma(
-                                    0.116739,
-                                    v15_74,
+                                    0.348255,
+                                    v15_75,
                                     Self::__fma(
                                         0.348255,
                                         v15_11,
-                                        Self::__fma(
-                                            0.348255,
-                                            v15_42,
-                                            Self::__fma(1.2753, 0.01479559304877569, 0.002685577752),
-                                        ),
+                                        Self::__fma(0.348255, v15_42, 0.021554397567103638),
                                     ),
                                 ),
                             ),
@@ -17095,7 +17079,7 @@ impl AllegroHandRight {
     }
     /// The pose of frame `link_3.0` (see `link_pose`).
     ///
-    /// Operations: 44 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 42 multiplications, 21 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_0(
         &self,
@@ -17131,11 +17115,7 @@ impl AllegroHandRight {
         let v17_56 = Self::__fma(
             (-0.0384),
             v17_44,
-            Self::__fma(
-                (-0.054),
-                v17_36,
-                Self::__fma(0.0164, 0.08715574269813088, 0.0435),
-            ),
+            Self::__fma((-0.054), v17_36, 0.04492935418024934),
         );
         let v17_59 = Self::__fma(-(v17_s4), v17_34, -v17_31);
         let v17_63 = Self::__fma(v17_s4, v17_40, -v17_38);
@@ -17148,11 +17128,7 @@ impl AllegroHandRight {
         let v17_77 = Self::__fma(
             (-0.0384),
             v17_69,
-            Self::__fma(
-                (-0.054),
-                v17_63,
-                Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-            ),
+            Self::__fma((-0.054), v17_63, 0.01479559304877569),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -17174,7 +17150,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_3.0` (see `link_jacobian`).
     ///
-    /// Operations: 52 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 50 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -17196,7 +17172,7 @@ impl AllegroHandRight {
         let v18_23 = Self::__fma(
             (-0.0384),
             v18_22,
-            Self::__fma((-0.054), v18_13, 0.0164 * 0.08715574269813088),
+            Self::__fma((-0.054), v18_13, 0.0014293541802493466),
         );
         let v18_27 = Self::__fma(v18_s4, v18_17, -v18_15);
         let v18_30 = Self::__fma(-(v18_s4), v18_11, -v18_8);
@@ -17204,7 +17180,7 @@ impl AllegroHandRight {
         let v18_34 = Self::__fma(
             (-0.0384),
             v18_33,
-            Self::__fma((-0.054), v18_27, 0.0164 * 0.9961946980960786),
+            Self::__fma((-0.054), v18_27, 0.01633759304877569),
         );
         let v18_36 = Self::__fma(
             0.08715574269813088,
@@ -17261,7 +17237,7 @@ impl AllegroHandRight {
     }
     /// The pose of frame `link_3.0_tip` (see `link_pose`).
     ///
-    /// Operations: 47 multiplications, 26 additions, 4 trigonometric calls.
+    /// Operations: 45 multiplications, 24 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_1(
         &self,
@@ -17304,11 +17280,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v19_44,
-                Self::__fma(
-                    (-0.054),
-                    v19_36,
-                    Self::__fma(0.0164, 0.08715574269813088, 0.0435),
-                ),
+                Self::__fma((-0.054), v19_36, 0.04492935418024934),
             ),
         );
         let v19_59 = Self::__fma(-(v19_s4), v19_34, -v19_31);
@@ -17325,11 +17297,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v19_69,
-                Self::__fma(
-                    (-0.054),
-                    v19_63,
-                    Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-                ),
+                Self::__fma((-0.054), v19_63, 0.01479559304877569),
             ),
         );
         {
@@ -17352,7 +17320,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_3.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 81 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 79 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_1(
         &self,
@@ -17379,7 +17347,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v20_28,
-                Self::__fma((-0.054), v20_20, 0.0164 * 0.9961946980960786),
+                Self::__fma((-0.054), v20_20, 0.01633759304877569),
             ),
         );
         let v20_36 = Self::__fma(-(v20_s0), v20_9, -v20_5);
@@ -17393,7 +17361,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v20_42,
-                Self::__fma((-0.054), v20_36, 0.0164 * 0.08715574269813088),
+                Self::__fma((-0.054), v20_36, 0.0014293541802493466),
             ),
         );
         let v20_51 = Self::__fma(
@@ -17475,7 +17443,7 @@ impl AllegroHandRight {
     }
     /// The pose of frame `link_15.0` (see `link_pose`).
     ///
-    /// Operations: 49 multiplications, 27 additions, 4 trigonometric calls.
+    /// Operations: 47 multiplications, 25 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_2(
         &self,
@@ -17501,11 +17469,11 @@ impl AllegroHandRight {
         );
         let v21_29 = 0.996194698174074 * v21_c2;
         let v21_33 = 0.996194698174074 * v21_s2;
-        let v21_35 = Self::__fma(-(v21_s9), v21_33, -((-0.08715574180663972)) * v21_c9);
+        let v21_35 = Self::__fma(-(v21_s9), v21_33, 0.08715574180663972 * v21_c9);
         let v21_37 = Self::__fma(v21_c4, v21_35, -(v21_s4) * v21_29);
         let v21_41 = Self::__fma(-(v21_s4), v21_35, -(v21_c4) * v21_29);
         let v21_43 = Self::__fma(v21_s0, v21_41, v21_c0 * v21_37);
-        let v21_46 = Self::__fma(-(v21_c9), v21_33, (-0.08715574180663972) * v21_s9);
+        let v21_46 = Self::__fma(-(v21_c9), v21_33, -(0.08715574180663972) * v21_s9);
         let v21_49 = Self::__fma(v21_c0, v21_41, -(v21_s0) * v21_37);
         let v21_50 = -(v21_49);
         let v21_53 = Self::__fma(
@@ -17514,16 +17482,12 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.005),
                 v21_33,
-                Self::__fma(
-                    0.0576,
-                    v21_29,
-                    Self::__fma(0.027, (-0.08715574180663972), 0.019333),
-                ),
+                Self::__fma(0.0576, v21_29, 0.01697979497122073),
             ),
         );
-        let v21_54 = (-0.08715574180663972) * v21_s2;
+        let v21_54 = -(0.08715574180663972 * v21_s2);
         let v21_57 = Self::__fma(-(v21_s9), v21_54, 0.996194698174074 * v21_c9);
-        let v21_59 = (-0.08715574180663972) * v21_c2;
+        let v21_59 = -(0.08715574180663972 * v21_c2);
         let v21_61 = Self::__fma(-(v21_s4), v21_57, -(v21_c4) * v21_59);
         let v21_65 = Self::__fma(v21_c4, v21_57, -(v21_s4) * v21_59);
         let v21_67 = Self::__fma(v21_c0, v21_65, v21_s0 * v21_61);
@@ -17536,11 +17500,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.005),
                 v21_54,
-                Self::__fma(
-                    0.0576,
-                    v21_59,
-                    Self::__fma((-0.027), 0.996194698174074, (-0.045987)),
-                ),
+                Self::__fma(0.0576, v21_59, (-0.07288425685069999)),
             ),
         );
         {
@@ -17563,7 +17523,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_15.0` (see `link_jacobian`).
     ///
-    /// Operations: 59 multiplications, 25 additions, 3 trigonometric calls.
+    /// Operations: 57 multiplications, 25 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_2(
         &self,
@@ -17575,9 +17535,9 @@ impl AllegroHandRight {
             q[4],
             0.0,
         ]);
-        let v22_8 = (-0.08715574180663972) * v22_s6;
+        let v22_8 = -(0.08715574180663972 * v22_s6);
         let v22_13 = Self::__fma(-(v22_s4), v22_8, 0.996194698174074 * v22_c4);
-        let v22_17 = (-0.08715574180663972) * v22_c6;
+        let v22_17 = -(0.08715574180663972 * v22_c6);
         let v22_19 = Self::__fma(-(v22_s2), v22_13, -(v22_c2) * v22_17);
         let v22_22 = Self::__fma(
             (-0.0514),
@@ -17585,12 +17545,12 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.005),
                 v22_8,
-                Self::__fma(0.0576, v22_17, (-0.027) * 0.996194698174074),
+                Self::__fma(0.0576, v22_17, (-0.026897256850699998)),
             ),
         );
         let v22_24 = 0.996194698174074 * v22_c6;
         let v22_27 = 0.996194698174074 * v22_s6;
-        let v22_29 = Self::__fma(-(v22_s4), v22_27, -((-0.08715574180663972)) * v22_c4);
+        let v22_29 = Self::__fma(-(v22_s4), v22_27, 0.08715574180663972 * v22_c4);
         let v22_31 = Self::__fma(-(v22_s2), v22_29, -(v22_c2) * v22_24);
         let v22_34 = Self::__fma(
             (-0.0514),
@@ -17598,20 +17558,20 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.005),
                 v22_27,
-                Self::__fma(0.0576, v22_24, 0.027 * (-0.08715574180663972)),
+                Self::__fma(0.0576, v22_24, (-0.0023532050287792725)),
             ),
         );
         let v22_36 = Self::__fma(
-            0.996194698174074,
-            v22_34,
-            (-0.08715574180663972) * v22_22,
+            -(0.08715574180663972),
+            v22_22,
+            0.996194698174074 * v22_34,
         );
         let v22_37 = Self::__fma((-0.0514), v22_31, 0.0177 * v22_24);
         let v22_39 = Self::__fma((-0.0514), v22_19, 0.0177 * v22_17);
         let v22_41 = Self::__fma(v22_24, v22_39, -(v22_17) * v22_37);
         let v22_44 = Self::__fma(-(v22_c4), v22_8, -(0.996194698174074) * v22_s4);
         let v22_45 = v22_44 * v22_31;
-        let v22_48 = Self::__fma(-(v22_c4), v22_27, (-0.08715574180663972) * v22_s4);
+        let v22_48 = Self::__fma(-(v22_c4), v22_27, -(0.08715574180663972) * v22_s4);
         let v22_49 = v22_48 * v22_19;
         let v22_50 = Self::__fma((-0.0514), v22_49, 0.0514 * v22_45);
         let v22_53 = Self::__fma(-(v22_c6 * v22_s2), v22_s4, -(v22_s6) * v22_c2);
@@ -17627,7 +17587,7 @@ impl AllegroHandRight {
         let v22_61 = v22_60 * v22_19;
         let v22_62 = v22_53 * v22_44;
         let v22_63 = Self::__fma(0.0514, v22_61, (-0.0514) * v22_62);
-        let v22_64 = -((-0.08715574180663972) * v22_54);
+        let v22_64 = 0.08715574180663972 * v22_54;
         let v22_67 = Self::__fma(v22_s6, v22_37, -(v22_24) * v22_56);
         let v22_68 = v22_60 * v22_31;
         let v22_69 = v22_53 * v22_48;
@@ -17659,7 +17619,7 @@ impl AllegroHandRight {
     }
     /// The pose of frame `link_15.0_tip` (see `link_pose`).
     ///
-    /// Operations: 52 multiplications, 30 additions, 4 trigonometric calls.
+    /// Operations: 50 multiplications, 28 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_3(
         &self,
@@ -17689,11 +17649,11 @@ impl AllegroHandRight {
         );
         let v23_29 = 0.996194698174074 * v23_c2;
         let v23_33 = 0.996194698174074 * v23_s2;
-        let v23_35 = Self::__fma(-(v23_s9), v23_33, -((-0.08715574180663972)) * v23_c9);
+        let v23_35 = Self::__fma(-(v23_s9), v23_33, 0.08715574180663972 * v23_c9);
         let v23_37 = Self::__fma(v23_c4, v23_35, -(v23_s4) * v23_29);
         let v23_41 = Self::__fma(-(v23_s4), v23_35, -(v23_c4) * v23_29);
         let v23_43 = Self::__fma(v23_s0, v23_41, v23_c0 * v23_37);
-        let v23_46 = Self::__fma(-(v23_c9), v23_33, (-0.08715574180663972) * v23_s9);
+        let v23_46 = Self::__fma(-(v23_c9), v23_33, -(0.08715574180663972) * v23_s9);
         let v23_49 = Self::__fma(v23_c0, v23_41, -(v23_s0) * v23_37);
         let v23_50 = -(v23_49);
         let v23_53 = Self::__fma(
@@ -17705,17 +17665,13 @@ impl AllegroHandRight {
                 Self::__fma(
                     (-0.005),
                     v23_33,
-                    Self::__fma(
-                        0.0576,
-                        v23_29,
-                        Self::__fma(0.027, (-0.08715574180663972), 0.019333),
-                    ),
+                    Self::__fma(0.0576, v23_29, 0.01697979497122073),
                 ),
             ),
         );
-        let v23_54 = (-0.08715574180663972) * v23_s2;
+        let v23_54 = -(0.08715574180663972 * v23_s2);
         let v23_57 = Self::__fma(-(v23_s9), v23_54, 0.996194698174074 * v23_c9);
-        let v23_59 = (-0.08715574180663972) * v23_c2;
+        let v23_59 = -(0.08715574180663972 * v23_c2);
         let v23_61 = Self::__fma(-(v23_s4), v23_57, -(v23_c4) * v23_59);
         let v23_65 = Self::__fma(v23_c4, v23_57, -(v23_s4) * v23_59);
         let v23_67 = Self::__fma(v23_c0, v23_65, v23_s0 * v23_61);
@@ -17731,11 +17687,7 @@ impl AllegroHandRight {
                 Self::__fma(
                     (-0.005),
                     v23_54,
-                    Self::__fma(
-                        0.0576,
-                        v23_59,
-                        Self::__fma((-0.027), 0.996194698174074, (-0.045987)),
-                    ),
+                    Self::__fma(0.0576, v23_59, (-0.07288425685069999)),
                 ),
             ),
         );
@@ -17759,7 +17711,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_15.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 89 multiplications, 43 additions, 4 trigonometric calls.
+    /// Operations: 87 multiplications, 43 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_3(
         &self,
@@ -17773,11 +17725,7 @@ impl AllegroHandRight {
         ]);
         let v24_8 = 0.996194698174074 * v24_c5;
         let v24_16 = 0.996194698174074 * v24_s5;
-        let v24_18 = Self::__fma(
-            -(v24_s10),
-            v24_16,
-            -((-0.08715574180663972)) * v24_c10,
-        );
+        let v24_18 = Self::__fma(-(v24_s10), v24_16, 0.08715574180663972 * v24_c10);
         let v24_21 = Self::__fma(v24_c3, v24_18, -(v24_s3) * v24_8);
         let v24_26 = Self::__fma(-(v24_s3), v24_18, -(v24_c3) * v24_8);
         let v24_28 = Self::__fma(v24_c1, v24_26, -(v24_s1) * v24_21);
@@ -17790,13 +17738,13 @@ impl AllegroHandRight {
                 Self::__fma(
                     (-0.005),
                     v24_16,
-                    Self::__fma(0.0576, v24_8, 0.027 * (-0.08715574180663972)),
+                    Self::__fma(0.0576, v24_8, (-0.0023532050287792725)),
                 ),
             ),
         );
-        let v24_33 = (-0.08715574180663972) * v24_s5;
+        let v24_33 = -(0.08715574180663972 * v24_s5);
         let v24_36 = Self::__fma(-(v24_s10), v24_33, 0.996194698174074 * v24_c10);
-        let v24_38 = (-0.08715574180663972) * v24_c5;
+        let v24_38 = -(0.08715574180663972 * v24_c5);
         let v24_40 = Self::__fma(-(v24_s3), v24_36, -(v24_c3) * v24_38);
         let v24_44 = Self::__fma(v24_c3, v24_36, -(v24_s3) * v24_38);
         let v24_47 = Self::__fma(v24_c1, v24_40, -(v24_s1) * v24_44);
@@ -17809,12 +17757,12 @@ impl AllegroHandRight {
                 Self::__fma(
                     (-0.005),
                     v24_33,
-                    Self::__fma(0.0576, v24_38, (-0.027) * 0.996194698174074),
+                    Self::__fma(0.0576, v24_38, (-0.026897256850699998)),
                 ),
             ),
         );
         let v24_51 = Self::__fma(
-            (-0.08715574180663972),
+            -(0.08715574180663972),
             v24_49,
             0.996194698174074 * v24_31,
         );
@@ -17830,10 +17778,10 @@ impl AllegroHandRight {
         );
         let v24_56 = Self::__fma(v24_8, v24_54, -(v24_38) * v24_52);
         let v24_57 = Self::__fma((-0.0423), v24_47, (-0.0514) * v24_40);
-        let v24_60 = Self::__fma(-(v24_c10), v24_16, (-0.08715574180663972) * v24_s10);
+        let v24_60 = Self::__fma(-(v24_c10), v24_16, -(0.08715574180663972) * v24_s10);
         let v24_62 = Self::__fma((-0.0423), v24_28, (-0.0514) * v24_26);
         let v24_65 = Self::__fma(-(v24_c10), v24_33, -(0.996194698174074) * v24_s10);
-        let v24_67 = Self::__fma(-(v24_65), v24_62, v24_60 * v24_57);
+        let v24_67 = Self::__fma(v24_60, v24_57, -(v24_65) * v24_62);
         let v24_68 = v24_65 * v24_28;
         let v24_69 = v24_60 * v24_47;
         let v24_70 = Self::__fma((-0.0423), v24_69, 0.0423 * v24_68);
@@ -17859,7 +17807,7 @@ impl AllegroHandRight {
         let v24_92 = v24_89 * v24_47;
         let v24_93 = v24_65 * v24_80;
         let v24_94 = Self::__fma(0.0423, v24_92, (-0.0423) * v24_93);
-        let v24_95 = -((-0.08715574180663972) * v24_81);
+        let v24_95 = 0.08715574180663972 * v24_81;
         let v24_98 = Self::__fma(v24_s5, v24_52, -(v24_8) * v24_83);
         let v24_101 = Self::__fma(v24_89, v24_62, -(v24_60) * v24_87);
         let v24_102 = v24_60 * v24_80;
@@ -18160,7 +18108,7 @@ impl AllegroHandRight {
     }
     /// The pose of frame `link_11.0` (see `link_pose`).
     ///
-    /// Operations: 44 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 42 multiplications, 21 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_6(
         &self,
@@ -18196,11 +18144,7 @@ impl AllegroHandRight {
         let v29_56 = Self::__fma(
             (-0.0384),
             v29_48,
-            Self::__fma(
-                (-0.054),
-                v29_42,
-                Self::__fma((-0.0164), 0.08715574269813088, (-0.0435)),
-            ),
+            Self::__fma((-0.054), v29_42, (-0.04492935418024934)),
         );
         let v29_59 = Self::__fma(v29_s4, v29_38, -v29_40);
         let v29_63 = Self::__fma(-(v29_s4), v29_34, -v29_31);
@@ -18213,11 +18157,7 @@ impl AllegroHandRight {
         let v29_77 = Self::__fma(
             (-0.0384),
             v29_69,
-            Self::__fma(
-                (-0.054),
-                v29_63,
-                Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-            ),
+            Self::__fma((-0.054), v29_63, 0.01479559304877569),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -18239,7 +18179,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_11.0` (see `link_jacobian`).
     ///
-    /// Operations: 52 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 50 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_6(
         &self,
@@ -18261,7 +18201,7 @@ impl AllegroHandRight {
         let v30_24 = Self::__fma(
             (-0.0384),
             v30_23,
-            Self::__fma((-0.054), v30_20, (-0.0164) * 0.08715574269813088),
+            Self::__fma((-0.054), v30_20, (-0.0014293541802493466)),
         );
         let v30_28 = Self::__fma(v30_s2, v30_16, -v30_18);
         let v30_32 = Self::__fma(-(v30_s2), v30_10, -v30_6);
@@ -18269,7 +18209,7 @@ impl AllegroHandRight {
         let v30_35 = Self::__fma(
             (-0.0384),
             v30_34,
-            Self::__fma((-0.054), v30_32, 0.0164 * 0.9961946980960786),
+            Self::__fma((-0.054), v30_32, 0.01633759304877569),
         );
         let v30_37 = Self::__fma(
             -(0.08715574269813088),
@@ -18325,7 +18265,7 @@ impl AllegroHandRight {
     }
     /// The pose of frame `link_11.0_tip` (see `link_pose`).
     ///
-    /// Operations: 47 multiplications, 26 additions, 4 trigonometric calls.
+    /// Operations: 45 multiplications, 24 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_7(
         &self,
@@ -18368,11 +18308,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v31_48,
-                Self::__fma(
-                    (-0.054),
-                    v31_42,
-                    Self::__fma((-0.0164), 0.08715574269813088, (-0.0435)),
-                ),
+                Self::__fma((-0.054), v31_42, (-0.04492935418024934)),
             ),
         );
         let v31_59 = Self::__fma(v31_s4, v31_38, -v31_40);
@@ -18389,11 +18325,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v31_69,
-                Self::__fma(
-                    (-0.054),
-                    v31_63,
-                    Self::__fma(0.0164, 0.9961946980960786, (-0.001542)),
-                ),
+                Self::__fma((-0.054), v31_63, 0.01479559304877569),
             ),
         );
         {
@@ -18416,7 +18348,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_11.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 81 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 79 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_7(
         &self,
@@ -18443,7 +18375,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v32_23,
-                Self::__fma((-0.054), v32_20, (-0.0164) * 0.08715574269813088),
+                Self::__fma((-0.054), v32_20, (-0.0014293541802493466)),
             ),
         );
         let v32_37 = Self::__fma(v32_s2, v32_16, -v32_18);
@@ -18457,7 +18389,7 @@ impl AllegroHandRight {
             Self::__fma(
                 (-0.0384),
                 v32_43,
-                Self::__fma((-0.054), v32_41, 0.0164 * 0.9961946980960786),
+                Self::__fma((-0.054), v32_41, 0.01633759304877569),
             ),
         );
         let v32_52 = Self::__fma(

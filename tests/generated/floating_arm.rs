@@ -5696,7 +5696,7 @@ impl FloatingArm {
     /// (B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with v̇ = 0, in one pass.
     ///
-    /// Operations: 388 multiplications, 285 additions, 2 trigonometric calls.
+    /// Operations: 375 multiplications, 278 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -5709,10 +5709,10 @@ impl FloatingArm {
             0.0,
             0.0,
         ]);
-        let v4_5 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v4_6 = Self::__fma(0.4, v4_5, Self::__fma(0.02, 0.955336489125606, 0.135));
+        let v4_5 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v4_6 = Self::__fma(0.4, v4_5, 0.15410672978251214);
         let v4_12 = 0.29552020666133955 * q[9];
-        let v4_14 = Self::__fma((-0.4), v4_12, (-0.02) * 0.29552020666133955);
+        let v4_14 = Self::__fma((-0.4), v4_12, (-0.005910404133226791));
         let v4_15 = v4_14 * v4_c7;
         let v4_16 = Self::__fma(v4_6, v4_s7, -v4_15);
         let v4_17 = 0.89 - v4_16;
@@ -5721,11 +5721,7 @@ impl FloatingArm {
         let v4_23 = v4_s18 * v4_22;
         let v4_25 = Self::__fma((-0.043), v4_c18, 0.04) - v4_23;
         let v4_26 = Self::__fma((-0.043), v4_c18, -v4_23);
-        let v4_27 = Self::__fma(
-            (-0.4),
-            v4_5,
-            Self::__fma((-0.02), 0.955336489125606, (-0.135)),
-        );
+        let v4_27 = Self::__fma((-0.4), v4_5, (-0.15410672978251214));
         let v4_29 = Self::__fma(v4_27, v4_s7, v4_15);
         let v4_30 = v4_c18 * v4_29;
         let v4_33 = Self::__fma(
@@ -5935,8 +5931,8 @@ impl FloatingArm {
             Self::__fma(qd[3], v4_38, Self::__fma(-(qd[4]), v4_209, v4_232)),
         );
         let v4_234 = 0.19 - v4_16;
-        let v4_235 = Self::__fma(0.004, v4_12, 0.0002 * 0.29552020666133955);
-        let v4_237 = Self::__fma((-0.004), v4_5, (-0.0002) * 0.955336489125606);
+        let v4_235 = Self::__fma(0.004, v4_12, 0.00005910404133226791);
+        let v4_237 = Self::__fma((-0.004), v4_5, (-0.0001910672978251212));
         let v4_239 = Self::__fma(v4_237, v4_c7, v4_235 * v4_s7);
         let v4_240 = Self::__fma((-0.03), v4_22, v4_239);
         let v4_241 = v4_s18 * v4_240;
@@ -5946,15 +5942,7 @@ impl FloatingArm {
         let v4_246 = Self::__fma(
             0.4,
             v4_244,
-            Self::__fma(
-                0.02,
-                v4_243,
-                Self::__fma(
-                    0.02,
-                    v4_245,
-                    Self::__fma(0.0016, 0.28232123669751763, 0.0005),
-                ),
-            ),
+            Self::__fma(0.02, v4_243, Self::__fma(0.02, v4_245, 0.0009517139787160282)),
         );
         let v4_247 = v4_246 * v4_c7;
         let v4_249 = v4_5 * v4_5;
@@ -5962,32 +5950,16 @@ impl FloatingArm {
         let v4_252 = Self::__fma(
             0.04,
             v4_251,
-            Self::__fma(
-                0.4,
-                v4_249,
-                Self::__fma(
-                    0.00204,
-                    0.9126678074548391,
-                    Self::__fma(0.00044, 0.08733219254516084, 0.02825),
-                ),
-            ),
+            Self::__fma(0.4, v4_249, 0.030150268491927742),
         );
         let v4_254 = Self::__fma(v4_252, v4_s7, v4_247);
         let v4_256 = v4_246 * v4_s7;
-        let v4_257 = q[9] * 0.29552020666133955 * 0.29552020666133955;
-        let v4_258 = q[9] * q[9] * 0.29552020666133955 * 0.29552020666133955;
+        let v4_257 = 0.08733219254516084 * q[9];
+        let v4_258 = 0.08733219254516084 * q[9] * q[9];
         let v4_259 = Self::__fma(
             0.4,
             v4_258,
-            Self::__fma(
-                0.04,
-                v4_257,
-                Self::__fma(
-                    0.00044,
-                    0.9126678074548391,
-                    Self::__fma(0.00204, 0.08733219254516084, 0.001),
-                ),
-            ),
+            Self::__fma(0.04, v4_257, 0.0015797315080722575),
         );
         let v4_261 = Self::__fma(v4_259, v4_c7, v4_256);
         let v4_263 = -v4_16;
@@ -5997,12 +5969,12 @@ impl FloatingArm {
             Self::__fma(v4_c7, v4_261, Self::__fma(v4_s7, v4_254, 0.02141)),
         );
         let v4_266 = Self::__fma(v4_c18, v4_264, -v4_241);
-        let v4_268 = v4_249 + v4_258;
+        let v4_268 = v4_258 + v4_249;
         let v4_269 = v4_257 + v4_251;
         let v4_270 = Self::__fma(
             0.2,
             v4_263,
-            Self::__fma(0.4, v4_268, Self::__fma(0.04, v4_269, 0.05025)),
+            Self::__fma(0.04, v4_269, Self::__fma(0.4, v4_268, 0.05025)),
         );
         let v4_272 = v4_c18 * v4_240;
         let v4_273 = Self::__fma(-(v4_s18), v4_270, v4_272);
@@ -6032,14 +6004,14 @@ impl FloatingArm {
         let v4_294 = Self::__fma(
             0.1,
             v4_29,
-            Self::__fma(0.4, v4_268, Self::__fma(0.04, v4_269, 0.03025)),
+            Self::__fma(0.04, v4_269, Self::__fma(0.4, v4_268, 0.03025)),
         );
         let v4_296 = Self::__fma(
             -(v4_s18),
             v4_294,
             Self::__fma(v4_c18, v4_292, (-0.2) * v4_207),
         );
-        let v4_297 = Self::__fma(0.1, v4_34, 0.12 * 0.29552020666133955);
+        let v4_297 = Self::__fma(0.1, v4_34, 0.035462424799360744);
         let v4_299 = Self::__fma((-0.03), v4_224, (-0.004) * v4_223);
         let v4_301 = Self::__fma(
             v4_c18,
@@ -6250,7 +6222,7 @@ impl FloatingArm {
         let v4_393 = 0.00341 - v4_379;
         let v4_394 = Self::__fma((-0.03), v4_29, -v4_282);
         let v4_395 = Self::__fma((-0.03), v4_34, -v4_384);
-        let v4_396 = Self::__fma(0.4, v4_268, Self::__fma(0.04, v4_269, 0.03025));
+        let v4_396 = Self::__fma(0.04, v4_269, Self::__fma(0.4, v4_268, 0.03025));
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 9, 9>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 9, 1>>::zeros();
@@ -6336,7 +6308,7 @@ impl FloatingArm {
     /// The inertia matrix B(q), 9 × 9, symmetric (the base's six velocities first; computed by the
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
     ///
-    /// Operations: 140 multiplications, 112 additions, 2 trigonometric calls.
+    /// Operations: 127 multiplications, 105 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -6375,10 +6347,10 @@ impl FloatingArm {
             0.0,
             0.0,
         ]);
-        let v5_5 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v5_6 = Self::__fma(0.4, v5_5, Self::__fma(0.02, 0.955336489125606, 0.135));
+        let v5_5 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v5_6 = Self::__fma(0.4, v5_5, 0.15410672978251214);
         let v5_12 = 0.29552020666133955 * q[9];
-        let v5_14 = Self::__fma((-0.4), v5_12, (-0.02) * 0.29552020666133955);
+        let v5_14 = Self::__fma((-0.4), v5_12, (-0.005910404133226791));
         let v5_15 = v5_14 * v5_c7;
         let v5_16 = Self::__fma(v5_6, v5_s7, -v5_15);
         let v5_17 = 0.89 - v5_16;
@@ -6389,11 +6361,7 @@ impl FloatingArm {
         let v5_25 = Self::__fma((-0.043), v5_c18, 0.04) - v5_23;
         unsafe { __store2(m_entries, 4, v5_17, v5_25) };
         let v5_26 = Self::__fma((-0.043), v5_c18, -v5_23);
-        let v5_27 = Self::__fma(
-            (-0.4),
-            v5_5,
-            Self::__fma((-0.02), 0.955336489125606, (-0.135)),
-        );
+        let v5_27 = Self::__fma((-0.4), v5_5, (-0.15410672978251214));
         let v5_29 = Self::__fma(v5_27, v5_s7, v5_15);
         let v5_30 = v5_c18 * v5_29;
         unsafe { __store2(m_entries, 6, v5_26, v5_30) };
@@ -6431,8 +6399,8 @@ impl FloatingArm {
         let v5_51 = -(v5_50);
         unsafe { __store2(m_entries, 26, v5_51, 0.0) };
         let v5_52 = 0.19 - v5_16;
-        let v5_53 = Self::__fma(0.004, v5_12, 0.0002 * 0.29552020666133955);
-        let v5_55 = Self::__fma((-0.004), v5_5, (-0.0002) * 0.955336489125606);
+        let v5_53 = Self::__fma(0.004, v5_12, 0.00005910404133226791);
+        let v5_55 = Self::__fma((-0.004), v5_5, (-0.0001910672978251212));
         let v5_57 = Self::__fma(v5_55, v5_c7, v5_53 * v5_s7);
         let v5_58 = Self::__fma((-0.03), v5_22, v5_57);
         let v5_59 = v5_s18 * v5_58;
@@ -6442,15 +6410,7 @@ impl FloatingArm {
         let v5_64 = Self::__fma(
             0.4,
             v5_62,
-            Self::__fma(
-                0.02,
-                v5_61,
-                Self::__fma(
-                    0.02,
-                    v5_63,
-                    Self::__fma(0.0016, 0.28232123669751763, 0.0005),
-                ),
-            ),
+            Self::__fma(0.02, v5_61, Self::__fma(0.02, v5_63, 0.0009517139787160282)),
         );
         let v5_65 = v5_64 * v5_c7;
         let v5_67 = v5_5 * v5_5;
@@ -6458,32 +6418,16 @@ impl FloatingArm {
         let v5_70 = Self::__fma(
             0.04,
             v5_69,
-            Self::__fma(
-                0.4,
-                v5_67,
-                Self::__fma(
-                    0.00204,
-                    0.9126678074548391,
-                    Self::__fma(0.00044, 0.08733219254516084, 0.02825),
-                ),
-            ),
+            Self::__fma(0.4, v5_67, 0.030150268491927742),
         );
         let v5_72 = Self::__fma(v5_70, v5_s7, v5_65);
         let v5_74 = v5_64 * v5_s7;
-        let v5_75 = q[9] * 0.29552020666133955 * 0.29552020666133955;
-        let v5_76 = q[9] * q[9] * 0.29552020666133955 * 0.29552020666133955;
+        let v5_75 = 0.08733219254516084 * q[9];
+        let v5_76 = 0.08733219254516084 * q[9] * q[9];
         let v5_77 = Self::__fma(
             0.4,
             v5_76,
-            Self::__fma(
-                0.04,
-                v5_75,
-                Self::__fma(
-                    0.00044,
-                    0.9126678074548391,
-                    Self::__fma(0.00204, 0.08733219254516084, 0.001),
-                ),
-            ),
+            Self::__fma(0.04, v5_75, 0.0015797315080722575),
         );
         let v5_79 = Self::__fma(v5_77, v5_c7, v5_74);
         let v5_81 = -v5_16;
@@ -6493,12 +6437,12 @@ impl FloatingArm {
             Self::__fma(v5_c7, v5_79, Self::__fma(v5_s7, v5_72, 0.02141)),
         );
         let v5_84 = Self::__fma(v5_c18, v5_82, -v5_59);
-        let v5_86 = v5_67 + v5_76;
+        let v5_86 = v5_76 + v5_67;
         let v5_87 = v5_75 + v5_69;
         let v5_88 = Self::__fma(
             0.2,
             v5_81,
-            Self::__fma(0.4, v5_86, Self::__fma(0.04, v5_87, 0.05025)),
+            Self::__fma(0.04, v5_87, Self::__fma(0.4, v5_86, 0.05025)),
         );
         let v5_90 = v5_c18 * v5_58;
         let v5_91 = Self::__fma(-(v5_s18), v5_88, v5_90);
@@ -6532,14 +6476,14 @@ impl FloatingArm {
         let v5_112 = Self::__fma(
             0.1,
             v5_29,
-            Self::__fma(0.4, v5_86, Self::__fma(0.04, v5_87, 0.03025)),
+            Self::__fma(0.04, v5_87, Self::__fma(0.4, v5_86, 0.03025)),
         );
         let v5_114 = Self::__fma(
             -(v5_s18),
             v5_112,
             Self::__fma(v5_c18, v5_110, (-0.2) * v5_40),
         );
-        let v5_115 = Self::__fma(0.1, v5_34, 0.12 * 0.29552020666133955);
+        let v5_115 = Self::__fma(0.1, v5_34, 0.035462424799360744);
         let v5_117 = Self::__fma((-0.03), v5_50, (-0.004) * v5_49);
         let v5_119 = Self::__fma(
             v5_c18,
@@ -6596,7 +6540,7 @@ impl FloatingArm {
         let v5_153 = Self::__fma((-0.03), v5_34, -v5_149);
         unsafe { __store2(m_entries, 62, v5_153, v5_30) };
         unsafe { __store2(m_entries, 78, v5_153, 0.035462424799360744) };
-        let v5_154 = Self::__fma(0.4, v5_86, Self::__fma(0.04, v5_87, 0.03025));
+        let v5_154 = Self::__fma(0.04, v5_87, Self::__fma(0.4, v5_86, 0.03025));
         unsafe { __store2(m_entries, 70, v5_154, 0.035462424799360744) };
         <::nalgebra::SMatrix<
             f64,
@@ -9064,7 +9008,7 @@ impl FloatingArm {
     }
     /// The centre of mass of the whole robot in the world frame (3 × 1).
     ///
-    /// Operations: 59 multiplications, 32 additions, 2 trigonometric calls.
+    /// Operations: 57 multiplications, 31 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn center_of_mass(
         &self,
@@ -9085,14 +9029,10 @@ impl FloatingArm {
         let v11_21 = q[4] * q[4];
         let v11_22 = q[3] * q[3];
         let v11_23 = Self::__fma((-2.0), v11_22, Self::__fma((-2.0), v11_21, 1.0));
-        let v11_2382 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v11_2383 = Self::__fma(
-            0.4,
-            v11_2382,
-            Self::__fma(0.02, 0.955336489125606, 0.135),
-        );
-        let v11_2385 = q[9] * 0.29552020666133955;
-        let v11_2386 = Self::__fma((-0.4), v11_2385, (-0.02) * 0.29552020666133955);
+        let v11_2382 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v11_2383 = Self::__fma(0.4, v11_2382, 0.15410672978251214);
+        let v11_2385 = 0.29552020666133955 * q[9];
+        let v11_2386 = Self::__fma((-0.4), v11_2385, (-0.005910404133226791));
         let v11_2388 = Self::__fma(
             v11_2386,
             v11_c19,
@@ -9165,7 +9105,7 @@ impl FloatingArm {
     /// The Jacobian of the centre of mass in the world frame, 3 × 9: ċ = J_c v (from the linear
     /// momentum, B's first three rows, over the total mass).
     ///
-    /// Operations: 121 multiplications, 60 additions, 2 trigonometric calls.
+    /// Operations: 118 multiplications, 58 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn center_of_mass_jacobian(
         &self,
@@ -9186,15 +9126,11 @@ impl FloatingArm {
         let v12_10 = q[5] * q[3];
         let v12_11 = q[4] * q[6];
         let v12_12 = Self::__fma(2.0, v12_11, 2.0 * v12_10);
-        let v12_17 = q[9] * 0.29552020666133955;
-        let v12_18 = Self::__fma((-0.4), v12_17, (-0.02) * 0.29552020666133955);
+        let v12_17 = 0.29552020666133955 * q[9];
+        let v12_18 = Self::__fma((-0.4), v12_17, (-0.005910404133226791));
         let v12_21 = v12_18 * v12_s19;
-        let v12_25 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v12_26 = Self::__fma(
-            0.4,
-            v12_25,
-            Self::__fma(0.02, 0.955336489125606, 0.135),
-        );
+        let v12_25 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v12_26 = Self::__fma(0.4, v12_25, 0.15410672978251214);
         let v12_28 = Self::__fma(v12_26, v12_c19, v12_21);
         let v12_29 = v12_s13 * v12_28;
         let v12_31 = Self::__fma(0.043, v12_c13, (-0.04)) + v12_29;
@@ -9216,11 +9152,7 @@ impl FloatingArm {
         let v12_55 = Self::__fma((-0.043), v12_s13, v12_42);
         let v12_57 = Self::__fma(v12_4, v12_53, v12_9 * v12_55);
         let v12_58 = 0.15384615384615385 * v12_57;
-        let v12_59 = Self::__fma(
-            (-0.4),
-            v12_25,
-            Self::__fma((-0.02), 0.955336489125606, (-0.135)),
-        );
+        let v12_59 = Self::__fma((-0.4), v12_25, (-0.15410672978251214));
         let v12_61 = Self::__fma(-(v12_59), v12_c19, v12_21);
         let v12_64 = Self::__fma(v12_59, v12_s19, v12_34);
         let v12_65 = v12_s13 * v12_64;
@@ -9329,7 +9261,7 @@ impl FloatingArm {
     /// The centroidal momentum matrix A_G(q), 6 × 9: h_G = A_G v, the linear and angular momentum about
     /// the centre of mass in world-aligned axes (Orin and Goswami; Pinocchio's `ccrba`), from B's first six rows.
     ///
-    /// Operations: 339 multiplications, 222 additions, 2 trigonometric calls.
+    /// Operations: 326 multiplications, 215 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn centroidal_momentum_matrix(
         &self,
@@ -9354,14 +9286,10 @@ impl FloatingArm {
         let v13_14 = Self::__fma(2.0, v13_13, 2.0 * v13_12);
         let v13_15 = 6.5 * v13_14;
         let v13_20 = 0.29552020666133955 * q[9];
-        let v13_22 = Self::__fma((-0.4), v13_20, (-0.02) * 0.29552020666133955);
+        let v13_22 = Self::__fma((-0.4), v13_20, (-0.005910404133226791));
         let v13_25 = v13_22 * v13_s23;
-        let v13_29 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v13_30 = Self::__fma(
-            0.4,
-            v13_29,
-            Self::__fma(0.02, 0.955336489125606, 0.135),
-        );
+        let v13_29 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v13_30 = Self::__fma(0.4, v13_29, 0.15410672978251214);
         let v13_32 = Self::__fma(v13_30, v13_c23, v13_25);
         let v13_33 = v13_s16 * v13_32;
         let v13_35 = Self::__fma(0.043, v13_c16, (-0.04)) + v13_33;
@@ -9379,11 +9307,7 @@ impl FloatingArm {
         let v13_54 = Self::__fma((-0.043), v13_c16, -v13_33);
         let v13_56 = Self::__fma((-0.043), v13_s16, v13_45);
         let v13_58 = Self::__fma(v13_4, v13_54, v13_10 * v13_56);
-        let v13_59 = Self::__fma(
-            (-0.4),
-            v13_29,
-            Self::__fma((-0.02), 0.955336489125606, (-0.135)),
-        );
+        let v13_59 = Self::__fma((-0.4), v13_29, (-0.15410672978251214));
         let v13_61 = Self::__fma(-(v13_59), v13_c23, v13_25);
         let v13_64 = Self::__fma(v13_59, v13_s23, v13_38);
         let v13_65 = v13_s16 * v13_64;
@@ -9463,8 +9387,8 @@ impl FloatingArm {
         let v13_144 = v13_10 * v13_143;
         let v13_145 = 0.19 - v13_39;
         let v13_146 = v13_40 * v13_43;
-        let v13_147 = Self::__fma(0.004, v13_20, 0.0002 * 0.29552020666133955);
-        let v13_149 = Self::__fma((-0.004), v13_29, (-0.0002) * 0.955336489125606);
+        let v13_147 = Self::__fma(0.004, v13_20, 0.00005910404133226791);
+        let v13_149 = Self::__fma((-0.004), v13_29, (-0.0001910672978251212));
         let v13_151 = Self::__fma(v13_149, v13_c23, v13_147 * v13_s23);
         let v13_152 = Self::__fma((-0.03), v13_32, v13_151);
         let v13_153 = v13_s16 * v13_152;
@@ -9474,15 +9398,7 @@ impl FloatingArm {
         let v13_158 = Self::__fma(
             0.4,
             v13_156,
-            Self::__fma(
-                0.02,
-                v13_155,
-                Self::__fma(
-                    0.02,
-                    v13_157,
-                    Self::__fma(0.0016, 0.28232123669751763, 0.0005),
-                ),
-            ),
+            Self::__fma(0.02, v13_155, Self::__fma(0.02, v13_157, 0.0009517139787160282)),
         );
         let v13_159 = v13_158 * v13_c23;
         let v13_161 = v13_29 * v13_29;
@@ -9490,32 +9406,16 @@ impl FloatingArm {
         let v13_164 = Self::__fma(
             0.04,
             v13_163,
-            Self::__fma(
-                0.4,
-                v13_161,
-                Self::__fma(
-                    0.00204,
-                    0.9126678074548391,
-                    Self::__fma(0.00044, 0.08733219254516084, 0.02825),
-                ),
-            ),
+            Self::__fma(0.4, v13_161, 0.030150268491927742),
         );
         let v13_166 = Self::__fma(v13_164, v13_s23, v13_159);
         let v13_168 = v13_158 * v13_s23;
-        let v13_169 = q[9] * 0.29552020666133955 * 0.29552020666133955;
-        let v13_170 = q[9] * q[9] * 0.29552020666133955 * 0.29552020666133955;
+        let v13_169 = 0.08733219254516084 * q[9];
+        let v13_170 = 0.08733219254516084 * q[9] * q[9];
         let v13_171 = Self::__fma(
             0.4,
             v13_170,
-            Self::__fma(
-                0.04,
-                v13_169,
-                Self::__fma(
-                    0.00044,
-                    0.9126678074548391,
-                    Self::__fma(0.00204, 0.08733219254516084, 0.001),
-                ),
-            ),
+            Self::__fma(0.04, v13_169, 0.0015797315080722575),
         );
         let v13_173 = Self::__fma(v13_171, v13_c23, v13_168);
         let v13_175 = -v13_39;
@@ -9525,12 +9425,12 @@ impl FloatingArm {
             Self::__fma(v13_c23, v13_173, Self::__fma(v13_s23, v13_166, 0.02141)),
         );
         let v13_178 = Self::__fma(v13_c16, v13_176, -v13_153);
-        let v13_180 = v13_161 + v13_170;
+        let v13_180 = v13_170 + v13_161;
         let v13_181 = v13_169 + v13_163;
         let v13_182 = Self::__fma(
             0.2,
             v13_175,
-            Self::__fma(0.4, v13_180, Self::__fma(0.04, v13_181, 0.05025)),
+            Self::__fma(0.04, v13_181, Self::__fma(0.4, v13_180, 0.05025)),
         );
         let v13_184 = v13_c16 * v13_152;
         let v13_185 = Self::__fma(-(v13_s16), v13_182, v13_184);
@@ -9684,7 +9584,7 @@ impl FloatingArm {
         let v13_260 = Self::__fma(
             0.1,
             v13_64,
-            Self::__fma(0.4, v13_180, Self::__fma(0.04, v13_181, 0.03025)),
+            Self::__fma(0.04, v13_181, Self::__fma(0.4, v13_180, 0.03025)),
         );
         let v13_262 = v13_61 * v13_51;
         let v13_263 = Self::__fma((-0.03), v13_61, v13_151);
@@ -9746,7 +9646,7 @@ impl FloatingArm {
             ),
         );
         let v13_288 = v13_73 * v13_35;
-        let v13_289 = Self::__fma(0.1, v13_78, 0.12 * 0.29552020666133955);
+        let v13_289 = Self::__fma(0.1, v13_78, 0.035462424799360744);
         let v13_291 = Self::__fma((-0.03), v13_73, (-0.004) * v13_72);
         let v13_293 = v13_43 * v13_79;
         let v13_294 = Self::__fma(
@@ -9909,7 +9809,7 @@ impl FloatingArm {
     }
     /// T = ½ vᵀB(q)v.
     ///
-    /// Operations: 222 multiplications, 149 additions, 2 trigonometric calls.
+    /// Operations: 209 multiplications, 142 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -9922,17 +9822,17 @@ impl FloatingArm {
             0.0,
             0.0,
         ]);
-        let v14_3 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v14_4 = Self::__fma(0.4, v14_3, Self::__fma(0.02, 0.955336489125606, 0.135));
+        let v14_3 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v14_4 = Self::__fma(0.4, v14_3, 0.15410672978251214);
         let v14_10 = 0.29552020666133955 * q[9];
-        let v14_12 = Self::__fma((-0.4), v14_10, (-0.02) * 0.29552020666133955);
+        let v14_12 = Self::__fma((-0.4), v14_10, (-0.005910404133226791));
         let v14_13 = v14_12 * v14_c5;
         let v14_14 = Self::__fma(v14_4, v14_s5, -v14_13);
         let v14_15 = 0.19 - v14_14;
         let v14_16 = v14_12 * v14_s5;
         let v14_18 = Self::__fma(v14_4, v14_c5, v14_16);
-        let v14_19 = Self::__fma(0.004, v14_10, 0.0002 * 0.29552020666133955);
-        let v14_21 = Self::__fma((-0.004), v14_3, (-0.0002) * 0.955336489125606);
+        let v14_19 = Self::__fma(0.004, v14_10, 0.00005910404133226791);
+        let v14_21 = Self::__fma((-0.004), v14_3, (-0.0001910672978251212));
         let v14_23 = Self::__fma(v14_21, v14_c5, v14_19 * v14_s5);
         let v14_24 = Self::__fma((-0.03), v14_18, v14_23);
         let v14_27 = v14_s25 * v14_24;
@@ -9942,15 +9842,7 @@ impl FloatingArm {
         let v14_33 = Self::__fma(
             0.4,
             v14_31,
-            Self::__fma(
-                0.02,
-                v14_30,
-                Self::__fma(
-                    0.02,
-                    v14_32,
-                    Self::__fma(0.0016, 0.28232123669751763, 0.0005),
-                ),
-            ),
+            Self::__fma(0.02, v14_30, Self::__fma(0.02, v14_32, 0.0009517139787160282)),
         );
         let v14_34 = v14_33 * v14_c5;
         let v14_36 = v14_3 * v14_3;
@@ -9958,32 +9850,16 @@ impl FloatingArm {
         let v14_39 = Self::__fma(
             0.04,
             v14_38,
-            Self::__fma(
-                0.4,
-                v14_36,
-                Self::__fma(
-                    0.00204,
-                    0.9126678074548391,
-                    Self::__fma(0.00044, 0.08733219254516084, 0.02825),
-                ),
-            ),
+            Self::__fma(0.4, v14_36, 0.030150268491927742),
         );
         let v14_41 = Self::__fma(v14_39, v14_s5, v14_34);
         let v14_43 = v14_33 * v14_s5;
-        let v14_44 = q[9] * 0.29552020666133955 * 0.29552020666133955;
-        let v14_45 = q[9] * q[9] * 0.29552020666133955 * 0.29552020666133955;
+        let v14_44 = 0.08733219254516084 * q[9];
+        let v14_45 = 0.08733219254516084 * q[9] * q[9];
         let v14_46 = Self::__fma(
             0.4,
             v14_45,
-            Self::__fma(
-                0.04,
-                v14_44,
-                Self::__fma(
-                    0.00044,
-                    0.9126678074548391,
-                    Self::__fma(0.00204, 0.08733219254516084, 0.001),
-                ),
-            ),
+            Self::__fma(0.04, v14_44, 0.0015797315080722575),
         );
         let v14_48 = Self::__fma(v14_46, v14_c5, v14_43);
         let v14_50 = -v14_14;
@@ -9993,12 +9869,12 @@ impl FloatingArm {
             Self::__fma(v14_c5, v14_48, Self::__fma(v14_s5, v14_41, 0.02141)),
         );
         let v14_53 = Self::__fma(v14_c25, v14_51, -v14_27);
-        let v14_55 = v14_36 + v14_45;
+        let v14_55 = v14_45 + v14_36;
         let v14_56 = v14_44 + v14_38;
         let v14_57 = Self::__fma(
             0.2,
             v14_50,
-            Self::__fma(0.4, v14_55, Self::__fma(0.04, v14_56, 0.05025)),
+            Self::__fma(0.04, v14_56, Self::__fma(0.4, v14_55, 0.05025)),
         );
         let v14_59 = v14_c25 * v14_24;
         let v14_60 = Self::__fma(-(v14_s25), v14_57, v14_59);
@@ -10022,11 +9898,7 @@ impl FloatingArm {
             ),
         );
         let v14_75 = qd[4] * qd[4] * v14_73;
-        let v14_76 = Self::__fma(
-            (-0.4),
-            v14_3,
-            Self::__fma((-0.02), 0.955336489125606, (-0.135)),
-        );
+        let v14_76 = Self::__fma((-0.4), v14_3, (-0.15410672978251214));
         let v14_78 = Self::__fma(-(v14_76), v14_c5, v14_16);
         let v14_85 = Self::__fma(-(v14_19), v14_c5, v14_21 * v14_s5);
         let v14_88 = Self::__fma(v14_76, v14_s5, v14_13);
@@ -10071,7 +9943,7 @@ impl FloatingArm {
         let v14_145 = Self::__fma(
             0.1,
             v14_88,
-            Self::__fma(0.4, v14_55, Self::__fma(0.04, v14_56, 0.03025)),
+            Self::__fma(0.04, v14_56, Self::__fma(0.4, v14_55, 0.03025)),
         );
         let v14_147 = Self::__fma(
             -(v14_s25),
@@ -10085,7 +9957,7 @@ impl FloatingArm {
             v14_53,
             Self::__fma(v14_c25, v14_60, Self::__fma((-0.1), v14_153, 0.0028)),
         );
-        let v14_157 = Self::__fma(0.1, v14_115, 0.12 * 0.29552020666133955);
+        let v14_157 = Self::__fma(0.1, v14_115, 0.035462424799360744);
         let v14_161 = Self::__fma(
             0.29552020666133955,
             v14_c5,
@@ -10110,10 +9982,10 @@ impl FloatingArm {
         let v14_177 = Self::__fma((-0.2), v14_69, -v14_98);
         let v14_179 = qd[7] * v14_88;
         let v14_180 = qd[1] * v14_s25;
-        let v14_182 = Self::__fma(0.4, v14_55, Self::__fma(0.04, v14_56, 0.03025));
+        let v14_182 = Self::__fma(0.04, v14_56, Self::__fma(0.4, v14_55, 0.03025));
         let v14_183 = qd[7] * qd[7] * v14_182;
         let v14_184 = Self::__fma((-0.03), v14_115, -v14_124);
-        let v14_187 = qd[8] * qd[7] * 0.29552020666133955;
+        let v14_187 = 0.29552020666133955 * qd[8] * qd[7];
         let v14_188 = Self::__fma(0.043, v14_s25, (-0.33)) - v14_68;
         let v14_190 = qd[8] * qd[8];
         let v14_191 = Self::__fma((-0.2), v14_153, 0.002) + v14_137;
@@ -10272,7 +10144,7 @@ impl FloatingArm {
     }
     /// U = −g₀ᵀ(m p_base + R h_base).
     ///
-    /// Operations: 31 multiplications, 18 additions, 2 trigonometric calls.
+    /// Operations: 29 multiplications, 17 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -10293,14 +10165,10 @@ impl FloatingArm {
         let v15_21 = q[4] * q[4];
         let v15_22 = q[3] * q[3];
         let v15_23 = Self::__fma((-2.0), v15_22, Self::__fma((-2.0), v15_21, 1.0));
-        let v15_2382 = Self::__fma(q[9], 0.955336489125606, 0.3);
-        let v15_2383 = Self::__fma(
-            0.4,
-            v15_2382,
-            Self::__fma(0.02, 0.955336489125606, 0.135),
-        );
-        let v15_2385 = q[9] * 0.29552020666133955;
-        let v15_2386 = Self::__fma((-0.4), v15_2385, (-0.02) * 0.29552020666133955);
+        let v15_2382 = Self::__fma(0.955336489125606, q[9], 0.3);
+        let v15_2383 = Self::__fma(0.4, v15_2382, 0.15410672978251214);
+        let v15_2385 = 0.29552020666133955 * q[9];
+        let v15_2386 = Self::__fma((-0.4), v15_2385, (-0.005910404133226791));
         let v15_2388 = Self::__fma(
             v15_2386,
             v15_c19,

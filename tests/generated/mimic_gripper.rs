@@ -196,7 +196,7 @@ impl MimicGripper {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 256 multiplications, 171 additions, 4 trigonometric calls.
+    /// Operations: 253 multiplications, 167 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -300,7 +300,7 @@ impl MimicGripper {
         let v0_58 = Self::__fma(
             v0_46,
             v0_56,
-            Self::__fma(v0_37, v0_54, (-0.0172) * 0.29552020666133955),
+            Self::__fma(v0_37, v0_54, (-0.00508294755457504)),
         );
         let v0_59 = Self::__fma(
             v0_46,
@@ -331,7 +331,7 @@ impl MimicGripper {
         let v0_76 = Self::__fma(0.64, v0_c5, 0.36);
         let v0_78 = Self::__fma((-0.48), v0_c5, 0.48);
         let v0_81 = Self::__fma(v0_27, v0_54, v0_34 * v0_56);
-        let v0_82 = Self::__fma(0.0172, 0.955336489125606, v0_81);
+        let v0_82 = 0.016431787612960422 + v0_81;
         let v0_83 = 0.29552020666133955 * v0_50;
         let v0_86 = Self::__fma(v0_37, v0_11, Self::__fma(v0_46, v0_42, -v0_83));
         let v0_91 = Self::__fma(
@@ -357,7 +357,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v0_100 = Self::__fma(v0_78, v0_98, Self::__fma(0.8, v0_60, v0_76 * v0_74));
+        let v0_100 = Self::__fma(0.8, v0_60, Self::__fma(v0_78, v0_98, v0_76 * v0_74));
         let v0_106 = Self::__fma(
             v0_34,
             v0_45,
@@ -380,7 +380,7 @@ impl MimicGripper {
         let v0_120 = (-0.01662724074618694) + v0_110;
         let v0_121 = v0_s5 * v0_120;
         let v0_122 = v0_s5 * v0_58;
-        let v0_123 = Self::__fma(0.0172, 0.955336489125606, 0.5297097476910784) + v0_81;
+        let v0_123 = 0.5461415353040387 + v0_81;
         let v0_124 = v0_c5 * v0_123;
         let v0_125 = Self::__fma((-0.8), v0_121, Self::__fma(0.6, v0_122, v0_124));
         let v0_127 = v0_s5 * v0_114;
@@ -405,12 +405,7 @@ impl MimicGripper {
                         Self::__fma(
                             (-0.01),
                             v0_4,
-                            Self::__fma(
-                                0.009,
-                                v0_c2,
-                                0.19726087384553948 + 0.001431142804596333
-                                    + 0.02804291967822151 + 0.0005172241370032137,
-                            ),
+                            Self::__fma(0.009, v0_c2, 0.22725216046536054),
                         ),
                     ),
                 ),
@@ -418,7 +413,7 @@ impl MimicGripper {
         );
         m[(0, 0)] = v0_135;
         let v0_136 = Self::__fma(0.8, v0_98, 0.6 * v0_74);
-        let v0_137 = Self::__fma(0.6, v0_130, 0.8 * v0_74);
+        let v0_137 = Self::__fma(0.8, v0_74, 0.6 * v0_130);
         let v0_138 = Self::__fma(0.8, v0_136, 0.6 * v0_137);
         m[(1, 1)] = v0_138;
         let v0_139 = Self::__fma((-0.8), v0_120, 0.6 * v0_58);
@@ -1411,7 +1406,7 @@ impl MimicGripper {
                         Self::__fma(
                             (-0.05),
                             v2_289,
-                            Self::__fma(qdd[0], 0.22670216046536054, -v2_194),
+                            Self::__fma(0.22670216046536054, qdd[0], -v2_194),
                         ),
                     ),
                 ),
@@ -3363,7 +3358,7 @@ impl MimicGripper {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 675 multiplications, 426 additions, 4 trigonometric calls.
+    /// Operations: 667 multiplications, 424 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -3457,7 +3452,7 @@ impl MimicGripper {
         );
         let v8_71 = v8_s1 * v8_70;
         let v8_74 = Self::__fma(v8_22, v8_32, v8_28 * v8_34);
-        let v8_75 = Self::__fma(0.064, 0.955336489125606, v8_74);
+        let v8_75 = 0.061141535304038784 + v8_74;
         let v8_78 = Self::__fma(
             v8_c3,
             v8_67,
@@ -3467,9 +3462,9 @@ impl MimicGripper {
         let v8_80 = Self::__fma(0.8, v8_53, Self::__fma((-0.64), v8_79, 0.48 * v8_71));
         let v8_81 = Self::__fma(0.64, v8_c1, 0.36);
         let v8_85 = Self::__fma(v8_68, v8_32, v8_63 * v8_34);
-        let v8_86 = Self::__fma((-0.064), 0.29552020666133955, 0.036) + v8_85;
+        let v8_86 = 0.017086706773674267 + v8_85;
         let v8_87 = v8_c1 * v8_86;
-        let v8_88 = Self::__fma(0.064, 0.955336489125606, 0.485) + v8_74;
+        let v8_88 = 0.5461415353040387 + v8_74;
         let v8_89 = v8_s1 * v8_88;
         let v8_90 = Self::__fma((-0.48), v8_c1, 0.48);
         let v8_92 = v8_63 * v8_27;
@@ -3512,7 +3507,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v8_110 = Self::__fma((-0.064), 0.29552020666133955, v8_85);
+        let v8_110 = (-0.01891329322632573) + v8_85;
         let v8_112 = 0.955336489125606 * v8_102;
         let v8_115 = Self::__fma(v8_22, v8_10, Self::__fma(v8_28, v8_38, v8_112));
         let v8_117 = Self::__fma(
@@ -3609,13 +3604,13 @@ impl MimicGripper {
             v8_167,
             Self::__fma(v8_90, v8_162, v8_81 * v8_170),
         );
-        let v8_174 = 0.955336489125606 * 0.955336489125606 * v8_s3;
+        let v8_174 = 0.9126678074548391 * v8_s3;
         let v8_176 = v8_158 * v8_c3 * v8_c3;
         let v8_179 = Self::__fma(0.002, v8_22, 0.955336489125606 * v8_158);
         let v8_181 = Self::__fma(
             -(0.29552020666133955),
             v8_179,
-            0.955336489125606 * 0.29552020666133955 * v8_176,
+            0.28232123669751763 * v8_176,
         );
         let v8_182 = Self::__fma(0.005, v8_68, Self::__fma(0.002, v8_174, v8_181));
         let v8_183 = v8_s1 * v8_182;
@@ -3625,7 +3620,7 @@ impl MimicGripper {
         let v8_189 = Self::__fma(
             -(0.29552020666133955),
             v8_187,
-            0.955336489125606 * 0.955336489125606 * v8_176,
+            0.9126678074548391 * v8_176,
         );
         let v8_190 = Self::__fma((-0.002), v8_184, Self::__fma((-0.01), v8_22, v8_189));
         let v8_193 = Self::__fma(
@@ -3636,11 +3631,7 @@ impl MimicGripper {
         let v8_197 = Self::__fma(
             0.955336489125606,
             v8_179,
-            Self::__fma(
-                0.002,
-                v8_184,
-                0.29552020666133955 * 0.29552020666133955 * v8_176,
-            ),
+            Self::__fma(0.002, v8_184, 0.08733219254516084 * v8_176),
         );
         let v8_198 = v8_s1 * v8_197;
         let v8_201 = Self::__fma(
@@ -4425,7 +4416,7 @@ impl MimicGripper {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 4 × 4, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 1729 multiplications, 1231 additions, 4 trigonometric calls.
+    /// Operations: 1721 multiplications, 1229 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -6733,7 +6724,7 @@ impl MimicGripper {
         );
         let v9_810 = v9_s18 * v9_809;
         let v9_813 = Self::__fma(v9_762, v9_772, v9_768 * v9_774);
-        let v9_814 = Self::__fma(0.064, 0.955336489125606, v9_813);
+        let v9_814 = 0.061141535304038784 + v9_813;
         let v9_817 = Self::__fma(
             v9_c27,
             v9_806,
@@ -6747,9 +6738,9 @@ impl MimicGripper {
         );
         let v9_820 = Self::__fma(0.64, v9_c18, 0.36);
         let v9_824 = Self::__fma(v9_807, v9_772, v9_802 * v9_774);
-        let v9_825 = Self::__fma((-0.064), 0.29552020666133955, 0.036) + v9_824;
+        let v9_825 = 0.017086706773674267 + v9_824;
         let v9_826 = v9_c18 * v9_825;
-        let v9_827 = Self::__fma(0.064, 0.955336489125606, 0.485) + v9_813;
+        let v9_827 = 0.5461415353040387 + v9_813;
         let v9_828 = v9_s18 * v9_827;
         let v9_829 = Self::__fma((-0.48), v9_c18, 0.48);
         let v9_831 = v9_802 * v9_767;
@@ -6792,7 +6783,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v9_849 = Self::__fma((-0.064), 0.29552020666133955, v9_824);
+        let v9_849 = (-0.01891329322632573) + v9_824;
         let v9_851 = 0.955336489125606 * v9_841;
         let v9_854 = Self::__fma(v9_762, v9_754, Self::__fma(v9_768, v9_778, v9_851));
         let v9_856 = Self::__fma(
@@ -6897,13 +6888,13 @@ impl MimicGripper {
             v9_900,
             Self::__fma(v9_829, v9_895, v9_820 * v9_903),
         );
-        let v9_907 = 0.955336489125606 * 0.955336489125606 * v9_s27;
+        let v9_907 = 0.9126678074548391 * v9_s27;
         let v9_909 = v9_891 * v9_c27 * v9_c27;
         let v9_912 = Self::__fma(0.002, v9_762, 0.955336489125606 * v9_891);
         let v9_914 = Self::__fma(
             -(0.29552020666133955),
             v9_912,
-            0.955336489125606 * 0.29552020666133955 * v9_909,
+            0.28232123669751763 * v9_909,
         );
         let v9_915 = Self::__fma(0.005, v9_807, Self::__fma(0.002, v9_907, v9_914));
         let v9_916 = v9_s18 * v9_915;
@@ -6913,7 +6904,7 @@ impl MimicGripper {
         let v9_922 = Self::__fma(
             -(0.29552020666133955),
             v9_920,
-            0.955336489125606 * 0.955336489125606 * v9_909,
+            0.9126678074548391 * v9_909,
         );
         let v9_923 = Self::__fma((-0.002), v9_917, Self::__fma((-0.01), v9_762, v9_922));
         let v9_926 = Self::__fma(
@@ -6924,11 +6915,7 @@ impl MimicGripper {
         let v9_930 = Self::__fma(
             0.955336489125606,
             v9_912,
-            Self::__fma(
-                0.002,
-                v9_917,
-                0.29552020666133955 * 0.29552020666133955 * v9_909,
-            ),
+            Self::__fma(0.002, v9_917, 0.08733219254516084 * v9_909),
         );
         let v9_931 = v9_s18 * v9_930;
         let v9_934 = Self::__fma(
@@ -11806,7 +11793,7 @@ impl MimicGripper {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 285 multiplications, 185 additions, 4 trigonometric calls.
+    /// Operations: 281 multiplications, 180 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -11896,7 +11883,7 @@ impl MimicGripper {
         let v14_52 = 0.955336489125606 * v14_s4;
         let v14_54 = 0.955336489125606 * v14_c4;
         let v14_57 = Self::__fma(v14_52, v14_31, v14_54 * v14_33);
-        let v14_58 = Self::__fma((-0.064), 0.29552020666133955, v14_57);
+        let v14_58 = (-0.01891329322632573) + v14_57;
         let v14_60 = Self::__fma(
             (-0.00024),
             v14_s6,
@@ -11940,7 +11927,7 @@ impl MimicGripper {
             Self::__fma(v14_52, v14_19, -(0.29552020666133955) * v14_11),
         );
         let v14_91 = Self::__fma(v14_22, v14_31, v14_27 * v14_33);
-        let v14_92 = Self::__fma(0.064, 0.955336489125606, v14_91);
+        let v14_92 = 0.061141535304038784 + v14_91;
         let v14_96 = Self::__fma(
             v14_52,
             v14_26,
@@ -11970,9 +11957,9 @@ impl MimicGripper {
         let v14_108 = Self::__fma(0.6, v14_107, 0.8 * v14_83);
         let v14_109 = Self::__fma(0.8, v14_108, (-0.6) * v14_104);
         let v14_111 = Self::__fma(v14_c2, v14_109, v14_s2 * v14_67);
-        let v14_112 = Self::__fma(0.064, 0.955336489125606, 0.485) + v14_91;
+        let v14_112 = 0.5461415353040387 + v14_91;
         let v14_113 = v14_c2 * v14_112;
-        let v14_114 = Self::__fma((-0.064), 0.29552020666133955, 0.036) + v14_57;
+        let v14_114 = 0.017086706773674267 + v14_57;
         let v14_115 = Self::__fma(0.6, v14_114, (-0.8) * v14_35);
         let v14_117 = Self::__fma(v14_s2, v14_115, v14_113);
         let v14_118 = Self::__fma(0.6, v14_108, 0.8 * v14_104);
@@ -12126,12 +12113,7 @@ impl MimicGripper {
                             Self::__fma(
                                 0.011,
                                 v14_216,
-                                Self::__fma(
-                                    0.009,
-                                    v14_c214,
-                                    0.05555 + 0.001431142804596333 + 0.02804291967822151
-                                        + 0.0005172241370032137,
-                                ),
+                                Self::__fma(0.009, v14_c214, 0.08554128661982105),
                             ),
                         ),
                     ),
@@ -12279,7 +12261,7 @@ impl MimicGripper {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, in one pass.
     ///
-    /// Operations: 649 multiplications, 460 additions, 4 trigonometric calls.
+    /// Operations: 646 multiplications, 456 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -12382,7 +12364,7 @@ impl MimicGripper {
         let v16_58 = Self::__fma(
             v16_46,
             v16_56,
-            Self::__fma(v16_37, v16_54, (-0.0172) * 0.29552020666133955),
+            Self::__fma(v16_37, v16_54, (-0.00508294755457504)),
         );
         let v16_59 = Self::__fma(
             v16_46,
@@ -12413,7 +12395,7 @@ impl MimicGripper {
         let v16_76 = Self::__fma(0.64, v16_c5, 0.36);
         let v16_78 = Self::__fma((-0.48), v16_c5, 0.48);
         let v16_81 = Self::__fma(v16_27, v16_54, v16_34 * v16_56);
-        let v16_82 = Self::__fma(0.0172, 0.955336489125606, v16_81);
+        let v16_82 = 0.016431787612960422 + v16_81;
         let v16_83 = 0.29552020666133955 * v16_50;
         let v16_86 = Self::__fma(v16_37, v16_11, Self::__fma(v16_46, v16_42, -v16_83));
         let v16_91 = Self::__fma(
@@ -12440,9 +12422,9 @@ impl MimicGripper {
             ),
         );
         let v16_100 = Self::__fma(
-            v16_78,
-            v16_98,
-            Self::__fma(0.8, v16_60, v16_76 * v16_74),
+            0.8,
+            v16_60,
+            Self::__fma(v16_78, v16_98, v16_76 * v16_74),
         );
         let v16_106 = Self::__fma(
             v16_34,
@@ -12470,8 +12452,7 @@ impl MimicGripper {
         let v16_120 = (-0.01662724074618694) + v16_110;
         let v16_121 = v16_s5 * v16_120;
         let v16_122 = v16_s5 * v16_58;
-        let v16_123 = Self::__fma(0.0172, 0.955336489125606, 0.5297097476910784)
-            + v16_81;
+        let v16_123 = 0.5461415353040387 + v16_81;
         let v16_124 = v16_c5 * v16_123;
         let v16_125 = Self::__fma((-0.8), v16_121, Self::__fma(0.6, v16_122, v16_124));
         let v16_127 = v16_s5 * v16_114;
@@ -12500,19 +12481,14 @@ impl MimicGripper {
                         Self::__fma(
                             (-0.01),
                             v16_4,
-                            Self::__fma(
-                                0.009,
-                                v16_c2,
-                                0.19726087384553948 + 0.001431142804596333
-                                    + 0.02804291967822151 + 0.0005172241370032137,
-                            ),
+                            Self::__fma(0.009, v16_c2, 0.22725216046536054),
                         ),
                     ),
                 ),
             ),
         );
         let v16_136 = Self::__fma(0.8, v16_98, 0.6 * v16_74);
-        let v16_137 = Self::__fma(0.6, v16_130, 0.8 * v16_74);
+        let v16_137 = Self::__fma(0.8, v16_74, 0.6 * v16_130);
         let v16_138 = Self::__fma(0.8, v16_136, 0.6 * v16_137);
         let v16_139 = Self::__fma((-0.8), v16_120, 0.6 * v16_58);
         let v16_141 = Self::__fma(v16_s5, v16_139, v16_124);
