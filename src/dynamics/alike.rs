@@ -6,7 +6,7 @@
 //! entries of B depend on its joints only, and the base's block of a floating base is a sum over
 //! the bodies.
 
-use super::crba::mass_matrix_crba;
+use super::crba::{mass_matrix_crba_with, Transport};
 use super::newton_euler::State;
 use crate::expr::{free_symbols, Expr, Substitution, Symbol};
 use crate::model::instance::{Instance, InstanceJoint};
@@ -79,7 +79,10 @@ impl Alike {
     }
 }
 
-/// A chain's B by the composite rigid body algorithm at the joint positions `q` (one per joint).
+/// A chain's B by the composite rigid body algorithm at the joint positions `q` (one per joint),
+/// the composite inertias moved stepwise (`crba::Transport`: for the subtrees of the robots
+/// measured no more operations, and fewer for most: the quadruped18's legs' B in lanes 391 → 340
+/// vector instructions, the Allegro hand's fingers' 381 → 365).
 pub fn mass_matrix_at(chain: &Instance<Expr>, q: &[Expr]) -> Vec<Vec<Expr>> {
     let trig = Expr::cos_sin(q);
     let still = vec![Expr::zero(); q.len()];
@@ -90,7 +93,16 @@ pub fn mass_matrix_at(chain: &Instance<Expr>, q: &[Expr]) -> Vec<Vec<Expr>> {
         qdd: &still,
         base: None,
     };
-    mass_matrix_crba(chain, &state)
+    let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
+    mass_matrix_crba_with(
+        chain,
+        links,
+        chain.base.clone(),
+        &rotors,
+        Transport::Stepwise,
+        &state,
+    )
 }
 
 /// The joints of the chain that no [`Alike`] group holds, as a chain of their own (the base's

@@ -16,21 +16,44 @@ use crate::spatial::{cross, mat_vec, zero3, LinkInertia};
 pub fn mass_matrix_crba<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<S>> {
     let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
     let rotors: Vec<S> = chain.joints.iter().map(|j| j.rotor.clone()).collect();
-    mass_matrix_crba_with(chain, links, chain.base.clone(), &rotors, x)
+    mass_matrix_crba_with(
+        chain,
+        links,
+        chain.base.clone(),
+        &rotors,
+        Transport::Whole,
+        x,
+    )
+}
+
+/// How a composite inertia is moved into its parent's frame. The same value either way; as
+/// expressions, `Stepwise` moves it through the joint's fixed transform after the motion, the
+/// joint's motion and the fixed transform before it one at a time, so that a generic twist's
+/// constant rotation is applied to the inertia's entries on its own instead of multiplied into
+/// the joint's rotation (the generic 6R arm's B 438 → 362 instructions, the Puma's 153 → 130; a
+/// few more for others: the generated code costs both).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transport {
+    /// Through the joint's whole transform at once.
+    Whole,
+    /// Through its three parts one by one.
+    Stepwise,
 }
 
 /// [`mass_matrix_crba`] with the bodies' parameters (`links`, a floating base's `base`) and the
-/// reflected rotor inertias given (the customised algorithm's base parameters).
+/// reflected rotor inertias given (the customised algorithm's base parameters), the composite
+/// inertias moved by `transport`.
 pub fn mass_matrix_crba_with<S: Scalar>(
     chain: &Instance<S>,
     links: Vec<LinkInertia<S>>,
     base: Option<LinkInertia<S>>,
     rotors: &[S],
+    transport: Transport,
     x: &State<S>,
 ) -> Vec<Vec<S>> {
     let n = chain.joints.len();
     let o = chain.base_dof();
-    let (composite, base) = composites(chain, links, base, x);
+    let (composite, base) = composites(chain, links, base, transport, x);
     let mut b = vec![vec![S::zero(); n + o]; n + o];
     if let Some(c) = &base {
         base_block(&mut b, c);
@@ -83,23 +106,24 @@ fn composites<S: Scalar>(
     chain: &Instance<S>,
     links: Vec<LinkInertia<S>>,
     base: Option<LinkInertia<S>>,
+    transport: Transport,
     x: &State<S>,
 ) -> (Vec<LinkInertia<S>>, Option<LinkInertia<S>>) {
     let mut composite = links;
     let mut base = (chain.base_dof() > 0).then(|| base.unwrap_or_else(LinkInertia::zero));
     for j in (0..chain.joints.len()).rev() {
         let jj = &chain.joints[j];
-        let parent_from_link = || {
-            jj.before
-                .then(&joint_motion(jj.kind, &x.q[j], &x.trig[j]))
-                .then(&jj.after)
+        let motion = joint_motion(jj.kind, &x.q[j], &x.trig[j]);
+        let moved = || match transport {
+            Transport::Whole => composite[j].to_parent(&jj.before.then(&motion).then(&jj.after)),
+            Transport::Stepwise => composite[j]
+                .to_parent(&jj.after)
+                .to_parent(&motion)
+                .to_parent(&jj.before),
         };
         match (jj.parent, &mut base) {
-            (Some(parent), _) => {
-                let moved = composite[j].to_parent(&parent_from_link());
-                composite[parent] = composite[parent].add(&moved);
-            }
-            (None, Some(b)) => *b = b.add(&composite[j].to_parent(&parent_from_link())),
+            (Some(parent), _) => composite[parent] = composite[parent].add(&moved()),
+            (None, Some(b)) => *b = b.add(&moved()),
             (None, None) => {}
         }
     }

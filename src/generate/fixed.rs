@@ -6,7 +6,7 @@
 mod forms;
 mod functions;
 
-use forms::{dynamics_forms, DynamicsForms};
+use forms::{dynamics_forms, DynamicsForms, MassMatrixForm};
 
 use super::methods;
 use super::outputs::{self, FrameKinematics};

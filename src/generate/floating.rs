@@ -25,7 +25,7 @@ use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
 use crate::dynamics::{
-    crba::{mass_matrix_crba, mass_matrix_crba_with},
+    crba::{mass_matrix_crba, mass_matrix_crba_with, Transport},
     newton_euler::State,
 };
 use crate::dynamics::{inverse_dynamics, Options, Terms};
@@ -217,13 +217,29 @@ fn with_base_parameter_forms(
     let trig = Expr::cos_sin(&joint_q);
     let still_joints = vec![Expr::zero(); chain.joints.len()];
     let rest = at_rest(&joint_q, &trig, &still_joints);
+    // B on the links moved stepwise, and on the base parameters' bodies both ways
+    // (`crba::Transport`).
+    let link_bodies = chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let link_rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
+    let on_links = chain.base.clone();
     mass_matrix.push(mass_matrix_crba_with(
         chain,
-        links,
-        Some(base),
-        &rotors,
+        link_bodies,
+        on_links,
+        &link_rotors,
+        Transport::Stepwise,
         &rest,
     ));
+    for transport in [Transport::Whole, Transport::Stepwise] {
+        mass_matrix.push(mass_matrix_crba_with(
+            chain,
+            links.clone(),
+            Some(base.clone()),
+            &rotors,
+            transport,
+            &rest,
+        ));
+    }
     DynamicsForms {
         mass_matrix,
         gravity,

@@ -639,7 +639,7 @@ impl AllegroHandRight {
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     /// Here with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 307 4-lane vector operations.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 291 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -650,660 +650,638 @@ impl AllegroHandRight {
         m[(7, 7)] = 0.0000457773746667;
         m[(11, 11)] = 0.000016593864;
         m[(15, 15)] = 0.000016593864;
-        let ([v0_s6, v0_s8, v0_s10, v0_s12], [v0_c6, v0_c8, v0_c10, v0_c12]) = Self::__sin_cos4([
+        let ([v0_s4, v0_s6, v0_s8, v0_s10], [v0_c4, v0_c6, v0_c8, v0_c10]) = Self::__sin_cos4([
             q[2],
             q[6],
             q[10],
             q[14],
         ]);
-        let ([v0_s18, v0_s20, v0_s22, v0_s24], [v0_c18, v0_c20, v0_c22, v0_c24]) = Self::__sin_cos4([
+        let ([v0_s14, v0_s16, v0_s18, v0_s20], [v0_c14, v0_c16, v0_c18, v0_c20]) = Self::__sin_cos4([
             q[3],
             q[7],
             q[11],
             q[15],
         ]);
-        let ([v0_s41, v0_s43, v0_s45, v0_s47], [v0_c41, v0_c43, v0_c45, v0_c47]) = Self::__sin_cos4([
+        let ([v0_s62, v0_s64, v0_s66, v0_s68], [v0_c62, v0_c64, v0_c66, v0_c68]) = Self::__sin_cos4([
             q[1],
             q[5],
             q[9],
             q[13],
         ]);
         let v0_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
-        let v0_l1 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
-        let v0_l2 = Self::__lanes(v0_s6, v0_s8, v0_s10, v0_s12);
-        let v0_l3 = Self::__lanes(
-            0.01699090909090909,
-            0.012781294964028777,
-            0.01699090909090909,
-            0.01699090909090909,
-        );
-        let v0_l4 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
-        let v0_l5 = Self::__lanes(v0_s18, v0_s20, v0_s22, v0_s24);
-        let v0_l6 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v0_l2, v0_l3), v0_l4),
-            v0_l5,
-        );
-        let v0_l7 = Self::__lanes(v0_c18, v0_c20, v0_c22, v0_c24);
-        let v0_l8 = Self::__lvmul(Self::__lvmul(v0_l7, v0_l3), v0_l4);
-        let v0_l9 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
-        let v0_l11 = Self::__lvfma(v0_l4, v0_l9, v0_l8);
-        let v0_l12 = Self::__lanes(v0_c6, v0_c8, v0_c10, v0_c12);
-        let v0_l13 = Self::__lvmul(v0_l11, v0_l12);
-        let v0_l14 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
-        let v0_l15 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
-        let v0_l16 = Self::__ladd(v0_l15, v0_l4);
-        let v0_l18 = Self::__lvfma(v0_l14, v0_l16, Self::__lsub(v0_l13, v0_l6));
-        let v0_l19 = Self::__lanes(v0_s41, v0_s43, v0_s45, v0_s47);
-        let v0_l20 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l18), v0_l19);
-        let v0_l21 = Self::__lanes(v0_c41, v0_c43, v0_c45, v0_c47);
-        let v0_l23 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v0_l3, v0_l4), v0_l5),
-            v0_l12,
-        );
-        let v0_l24 = Self::__lvfma(v0_l2, v0_l11, v0_l23);
-        let v0_l26 = Self::__lvfma(v0_l21, v0_l24, v0_l20);
-        let v0_l28 = Self::__lanes(
-            0.0000054115225794551,
-            0.00000818299639785789,
-            0.0000054115225794551,
-            0.0000054115225794551,
-        );
-        let v0_l29 = Self::__lanes(
+        let v0_l1 = Self::__lanes(v0_s4, v0_s6, v0_s8, v0_s10);
+        let v0_l2 = Self::__lanes(
             0.0000017622,
             0.000011283525,
             0.0000017622,
             0.0000017622,
         );
-        let v0_l30 = Self::__lvmul(v0_l29, v0_l5);
-        let v0_l31 = Self::__lanes(
+        let v0_l3 = Self::__lanes(v0_c14, v0_c16, v0_c18, v0_c20);
+        let v0_l5 = Self::__lanes(v0_s14, v0_s16, v0_s18, v0_s20);
+        let v0_l6 = Self::__lanes(
             0.000001255968,
             0.000008042076,
             0.000001255968,
             0.000001255968,
         );
-        let v0_l32 = Self::__lvmul(v0_l7, v0_l31);
-        let v0_l33 = Self::__ladd(Self::__ladd(v0_l28, v0_l30), v0_l32);
-        let v0_l34 = Self::__lvmul(v0_l2, v0_l33);
-        let v0_l35 = Self::__lvmul(v0_l29, v0_l7);
-        let v0_l36 = Self::__lvmul(v0_l5, v0_l31);
-        let v0_l37 = Self::__lanes(
+        let v0_l8 = Self::__lvfma(
+            v0_l5,
+            v0_l6,
+            Self::__lneg(Self::__lvmul(v0_l2, v0_l3)),
+        );
+        let v0_l9 = Self::__lanes(
             0.00000793657186922407,
             0.000011844769255572,
             0.00000793657186922407,
             0.00000793657186922407,
         );
-        let v0_l38 = Self::__lsub(Self::__ladd(v0_l35, v0_l37), v0_l36);
-        let v0_l39 = Self::__lvmul(v0_l38, v0_l12);
-        let v0_l40 = Self::__lanes(
-            0.0000214347646011766,
-            0.00000118904291699917,
-            0.0000214347646011766,
-            0.0000214347646011766,
-        );
-        let v0_l41 = Self::__lsub(Self::__ladd(v0_l39, v0_l40), v0_l34);
-        let v0_l42 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
-        let v0_l43 = Self::__lvmul(Self::__lvmul(v0_l41, v0_l42), v0_l19);
-        let v0_l44 = Self::__lanes(
-            0.00000285079817622615,
-            0.00000255404234759754,
-            0.00000285079817622615,
-            0.00000285079817622615,
-        );
-        let v0_l45 = Self::__lvmul(Self::__lvmul(v0_l3, v0_l3), v0_l4);
-        let v0_l46 = Self::__lanes(
-            0.000010024357818181818,
-            0.00005486748988006259,
-            0.000010024357818181818,
-            0.000010024357818181818,
-        );
-        let v0_l47 = Self::__ladd(v0_l45, v0_l46);
-        let v0_l49 = Self::__lanes(
-            0.0000012936,
-            0.0000052283,
-            0.0000012936,
-            0.0000012936,
-        );
-        let v0_l50 = Self::__lvmul(v0_l49, v0_l5);
-        let v0_l51 = Self::__lvfma(v0_l47, v0_l7, v0_l50);
-        let v0_l53 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v0_l3, v0_l4), v0_l5),
-            v0_l9,
-        );
-        let v0_l54 = Self::__lanes(
-            0.000005669248,
-            0.0000338903173333,
-            0.000005669248,
-            0.000005669248,
-        );
-        let v0_l56 = Self::__lvmul(v0_l49, v0_l7);
-        let v0_l57 = Self::__lvfma(v0_l54, v0_l5, v0_l56);
-        let v0_l59 = Self::__lvfma(
-            v0_l7,
-            v0_l57,
-            Self::__lvfnma(v0_l5, v0_l51, Self::__lsub(v0_l44, v0_l53)),
-        );
-        let v0_l60 = Self::__lvmul(v0_l59, v0_l12);
-        let v0_l63 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v0_l7, v0_l3), v0_l4),
-            v0_l9,
-        );
-        let v0_l64 = Self::__lanes(
-            0.000027108908376807,
-            0.000043811817294825,
-            0.000027108908376807,
-            0.000027108908376807,
-        );
-        let v0_l65 = Self::__lvmul(Self::__lvmul(v0_l4, v0_l9), v0_l9);
-        let v0_l66 = Self::__lfma(
-            v0_l63,
-            2.0,
-            Self::__lvfma(
-                v0_l7,
-                v0_l51,
-                Self::__lvfma(v0_l5, v0_l57, Self::__ladd(v0_l64, v0_l65)),
-            ),
-        );
-        let v0_l68 = Self::__lvfnma(v0_l2, v0_l66, v0_l60);
-        let v0_l70 = Self::__lanes(
-            0.0000796647061621031,
-            0.00000434097290977866,
-            0.0000796647061621031,
-            0.0000796647061621031,
-        );
-        let v0_l72 = Self::__lvfnma(v0_l47, v0_l5, v0_l56);
-        let v0_l74 = Self::__lanes(
-            0.0000266287347075153,
-            0.0000431323573125218,
-            0.0000266287347075153,
-            0.0000266287347075153,
-        );
-        let v0_l76 = Self::__lvfma(v0_l7, v0_l54, Self::__lneg(v0_l50));
-        let v0_l78 = Self::__lvfma(v0_l7, v0_l76, Self::__lvfnma(v0_l72, v0_l5, v0_l74));
-        let v0_l80 = Self::__lvmul(v0_l2, v0_l59);
-        let v0_l81 = Self::__lvfma(v0_l78, v0_l12, Self::__lneg(v0_l80));
-        let v0_l83 = Self::__lvfma(
-            v0_l81,
-            v0_l12,
-            Self::__lvfnma(v0_l2, v0_l68, v0_l70),
-        );
-        let v0_l84 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l83), v0_l19);
-        let v0_l85 = Self::__lanes(
-            0.0000042343545689576,
-            0.00000135226331844583,
-            0.0000042343545689576,
-            0.0000042343545689576,
-        );
-        let v0_l88 = Self::__lvfma(v0_l2, v0_l78, v0_l60);
-        let v0_l91 = Self::__lvfma(v0_l66, v0_l12, v0_l80);
-        let v0_l93 = Self::__lvfnma(
-            v0_l91,
-            v0_l2,
-            Self::__lvfma(v0_l12, v0_l88, Self::__lvfnma(v0_l14, v0_l24, v0_l85)),
-        );
-        let v0_l95 = Self::__lvfma(v0_l21, v0_l93, Self::__lsub(v0_l84, v0_l43));
-        let v0_l97 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l0), v0_l21);
-        let v0_l98 = Self::__lvfma(v0_l42, v0_l42, v0_l97);
-        let v0_l100 = Self::__lanes(0.0, 0.00000328371818678657, 0.0, 0.0);
-        let v0_l101 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
-        let v0_l102 = Self::__ladd(Self::__ladd(v0_l15, v0_l4), v0_l101);
-        let v0_l103 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
-        let v0_l104 = Self::__lvmul(Self::__lvmul(v0_l102, v0_l1), v0_l103);
-        let v0_l105 = Self::__lvmul(Self::__lvmul(v0_l14, v0_l14), v0_l16);
-        let v0_l106 = Self::__lsub(v0_l13, v0_l6);
-        let v0_l107 = Self::__lvmul(v0_l14, v0_l106);
-        let v0_l108 = Self::__lanes(
-            0.0000285700490570738,
-            0.00000465422984297958,
-            0.0000285700490570738,
-            0.0000285700490570738,
-        );
-        let v0_l109 = Self::__lanes(
-            0.0000149716294427206,
-            0.0000166059448592103,
-            0.0000149716294427206,
-            0.0000149716294427206,
-        );
-        let v0_l110 = Self::__lanes(
-            0.000008972421818181819,
-            0.00003669447521346259,
-            0.000008972421818181819,
-            0.000008972421818181819,
-        );
-        let v0_l111 = Self::__lfma(
-            v0_l63,
-            2.0,
-            Self::__lfma(
-                v0_l107,
-                2.0,
-                Self::__ladd(
-                    Self::__ladd(
-                        Self::__ladd(
-                            Self::__ladd(Self::__ladd(v0_l105, v0_l108), v0_l45),
-                            v0_l109,
-                        ),
-                        v0_l110,
-                    ),
-                    v0_l65,
-                ),
-            ),
-        );
-        let v0_l112 = Self::__lvmul(Self::__lvmul(v0_l42, v0_l111), v0_l19);
-        let v0_l113 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l41), v0_l19);
-        let v0_l114 = Self::__lanes(
+        let v0_l10 = Self::__lsub(v0_l9, v0_l8);
+        let v0_l11 = Self::__lvmul(v0_l1, v0_l10);
+        let v0_l12 = Self::__lanes(
             0.0000148386162019941,
             0.000000795929506936549,
             0.0000148386162019941,
             0.0000148386162019941,
         );
-        let v0_l115 = Self::__lvmul(v0_l2, v0_l38);
-        let v0_l116 = Self::__lvmul(v0_l33, v0_l12);
-        let v0_l117 = Self::__ladd(Self::__ladd(v0_l114, v0_l115), v0_l116);
-        let v0_l119 = Self::__lvfma(v0_l117, v0_l21, Self::__lsub(v0_l113, v0_l112));
-        let v0_l120 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l21), v0_l42);
-        let v0_l122 = Self::__lvfma(v0_l0, v0_l42, Self::__lneg(v0_l120));
-        let v0_l125 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l24), v0_l19);
-        let v0_l126 = Self::__lvfma(v0_l18, v0_l98, Self::__lneg(v0_l125));
-        let v0_l129 = Self::__lanes(
+        let v0_l13 = Self::__lanes(
+            0.0000054115225794551,
+            0.00000818299639785789,
+            0.0000054115225794551,
+            0.0000054115225794551,
+        );
+        let v0_l14 = Self::__lvmul(v0_l2, v0_l5);
+        let v0_l15 = Self::__lvmul(v0_l3, v0_l6);
+        let v0_l16 = Self::__ladd(Self::__ladd(v0_l13, v0_l14), v0_l15);
+        let v0_l17 = Self::__lanes(v0_c4, v0_c6, v0_c8, v0_c10);
+        let v0_l18 = Self::__lvmul(v0_l16, v0_l17);
+        let v0_l19 = Self::__ladd(Self::__ladd(v0_l11, v0_l12), v0_l18);
+        let v0_l20 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v0_l22 = Self::__lanes(
+            0.0000042343545689576,
+            0.00000135226331844583,
+            0.0000042343545689576,
+            0.0000042343545689576,
+        );
+        let v0_l23 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v0_l24 = Self::__lanes(
+            0.01699090909090909,
+            0.012781294964028777,
+            0.01699090909090909,
+            0.01699090909090909,
+        );
+        let v0_l25 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v0_l26 = Self::__lvmul(Self::__lvmul(v0_l3, v0_l24), v0_l25);
+        let v0_l27 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v0_l29 = Self::__lvfma(v0_l25, v0_l27, v0_l26);
+        let v0_l31 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l24, v0_l25), v0_l5),
+            v0_l17,
+        );
+        let v0_l32 = Self::__lvfma(v0_l1, v0_l29, v0_l31);
+        let v0_l34 = Self::__lanes(
+            0.0000266287347075153,
+            0.0000431323573125218,
+            0.0000266287347075153,
+            0.0000266287347075153,
+        );
+        let v0_l35 = Self::__lanes(
+            0.0000012936,
+            0.0000052283,
+            0.0000012936,
+            0.0000012936,
+        );
+        let v0_l36 = Self::__lvmul(v0_l35, v0_l3);
+        let v0_l37 = Self::__lvmul(Self::__lvmul(v0_l24, v0_l24), v0_l25);
+        let v0_l38 = Self::__lanes(
+            0.000010024357818181818,
+            0.00005486748988006259,
+            0.000010024357818181818,
+            0.000010024357818181818,
+        );
+        let v0_l39 = Self::__ladd(v0_l37, v0_l38);
+        let v0_l41 = Self::__lvfma(v0_l39, v0_l5, Self::__lneg(v0_l36));
+        let v0_l43 = Self::__lvmul(v0_l35, v0_l5);
+        let v0_l44 = Self::__lanes(
+            0.000005669248,
+            0.0000338903173333,
+            0.000005669248,
+            0.000005669248,
+        );
+        let v0_l46 = Self::__lvfma(v0_l3, v0_l44, Self::__lneg(v0_l43));
+        let v0_l48 = Self::__lvfma(v0_l3, v0_l46, Self::__lvfma(v0_l41, v0_l5, v0_l34));
+        let v0_l50 = Self::__lanes(
+            0.00000285079817622615,
+            0.00000255404234759754,
+            0.00000285079817622615,
+            0.00000285079817622615,
+        );
+        let v0_l51 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l24, v0_l25), v0_l5),
+            v0_l27,
+        );
+        let v0_l53 = Self::__lvfma(v0_l39, v0_l3, v0_l43);
+        let v0_l56 = Self::__lvfnma(v0_l44, v0_l5, Self::__lneg(v0_l36));
+        let v0_l58 = Self::__lvfma(v0_l56, v0_l3, Self::__lvmul(v0_l5, v0_l53));
+        let v0_l59 = Self::__lsub(Self::__lsub(v0_l50, v0_l51), v0_l58);
+        let v0_l60 = Self::__lvmul(v0_l17, v0_l59);
+        let v0_l61 = Self::__lvfnma(v0_l1, v0_l48, Self::__lneg(v0_l60));
+        let v0_l63 = Self::__lvmul(v0_l1, v0_l59);
+        let v0_l65 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l3, v0_l24), v0_l25),
+            v0_l27,
+        );
+        let v0_l66 = Self::__lanes(
+            0.000027108908376807,
+            0.000043811817294825,
+            0.000027108908376807,
+            0.000027108908376807,
+        );
+        let v0_l67 = Self::__lvmul(Self::__lvmul(v0_l25, v0_l27), v0_l27);
+        let v0_l69 = Self::__lfma(
+            v0_l65,
+            2.0,
+            Self::__lvfnma(
+                v0_l56,
+                v0_l5,
+                Self::__lvfma(v0_l3, v0_l53, Self::__ladd(v0_l66, v0_l67)),
+            ),
+        );
+        let v0_l71 = Self::__lvfma(v0_l69, v0_l17, v0_l63);
+        let v0_l73 = Self::__lvfma(v0_l1, v0_l71, Self::__lvmul(v0_l17, v0_l61));
+        let v0_l74 = Self::__lvfnma(v0_l23, v0_l32, Self::__lsub(v0_l22, v0_l73));
+        let v0_l76 = Self::__lvfnma(v0_l74, v0_l0, Self::__lvmul(v0_l19, v0_l20));
+        let v0_l77 = Self::__lanes(v0_c62, v0_c64, v0_c66, v0_c68);
+        let v0_l78 = Self::__lvmul(v0_l76, v0_l77);
+        let v0_l80 = Self::__lvfma(v0_l69, v0_l1, Self::__lneg(v0_l60));
+        let v0_l82 = Self::__lanes(
+            0.0000796647061621031,
+            0.00000434097290977866,
+            0.0000796647061621031,
+            0.0000796647061621031,
+        );
+        let v0_l84 = Self::__lvfma(v0_l48, v0_l17, Self::__lneg(v0_l63));
+        let v0_l86 = Self::__lvfma(v0_l84, v0_l17, Self::__lvfma(v0_l1, v0_l80, v0_l82));
+        let v0_l90 = Self::__lvfnma(v0_l10, v0_l17, Self::__lvmul(v0_l1, v0_l16));
+        let v0_l91 = Self::__lanes(
+            0.0000214347646011766,
+            0.00000118904291699917,
+            0.0000214347646011766,
+            0.0000214347646011766,
+        );
+        let v0_l92 = Self::__lsub(v0_l91, v0_l90);
+        let v0_l93 = Self::__lvmul(v0_l92, v0_l20);
+        let v0_l94 = Self::__lvfnma(v0_l0, v0_l86, v0_l93);
+        let v0_l96 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v0_l97 = Self::__ladd(v0_l96, v0_l25);
+        let v0_l98 = Self::__lvmul(Self::__lvmul(v0_l23, v0_l23), v0_l97);
+        let v0_l99 = Self::__lanes(
+            0.0000285700490570738,
+            0.00000465422984297958,
+            0.0000285700490570738,
+            0.0000285700490570738,
+        );
+        let v0_l100 = Self::__lanes(
+            0.0000149716294427206,
+            0.0000166059448592103,
+            0.0000149716294427206,
+            0.0000149716294427206,
+        );
+        let v0_l101 = Self::__lanes(
+            0.000008972421818181819,
+            0.00003669447521346259,
+            0.000008972421818181819,
+            0.000008972421818181819,
+        );
+        let v0_l102 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l1, v0_l24), v0_l25),
+            v0_l5,
+        );
+        let v0_l103 = Self::__lvmul(v0_l29, v0_l17);
+        let v0_l104 = Self::__lsub(v0_l102, v0_l103);
+        let v0_l105 = Self::__lvmul(v0_l23, v0_l104);
+        let v0_l106 = Self::__lfma(
+            v0_l105,
+            (-2.0),
+            Self::__lfma(
+                v0_l65,
+                2.0,
+                Self::__ladd(
+                    Self::__ladd(
+                        Self::__ladd(
+                            Self::__ladd(Self::__ladd(v0_l98, v0_l99), v0_l37),
+                            v0_l100,
+                        ),
+                        v0_l101,
+                    ),
+                    v0_l67,
+                ),
+            ),
+        );
+        let v0_l108 = Self::__lvmul(v0_l0, v0_l92);
+        let v0_l109 = Self::__lvfma(v0_l106, v0_l20, Self::__lneg(v0_l108));
+        let v0_l111 = Self::__lvfma(
+            v0_l109,
+            v0_l20,
+            Self::__lneg(Self::__lvmul(v0_l0, v0_l94)),
+        );
+        let v0_l112 = Self::__lanes(v0_s62, v0_s64, v0_s66, v0_s68);
+        let v0_l114 = Self::__lvfnma(v0_l111, v0_l112, v0_l78);
+        let v0_l116 = Self::__lvmul(v0_l76, v0_l112);
+        let v0_l118 = Self::__lanes(
             0.0000808728875979549,
             0.0000043875110939419,
             0.0000808728875979549,
             0.0000808728875979549,
         );
-        let v0_l131 = Self::__lfma(
-            v0_l107,
-            2.0,
+        let v0_l120 = Self::__lfma(
+            v0_l105,
+            (-2.0),
             Self::__lvfma(
-                v0_l2,
-                v0_l88,
-                Self::__lvfma(v0_l91, v0_l12, Self::__ladd(v0_l105, v0_l129)),
+                v0_l71,
+                v0_l17,
+                Self::__lvfnma(v0_l1, v0_l61, Self::__ladd(v0_l98, v0_l118)),
             ),
         );
-        let v0_l133 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l19), v0_l93);
-        let v0_l134 = Self::__lvmul(Self::__lvmul(v0_l117, v0_l42), v0_l19);
-        let v0_l135 = Self::__lvfma(v0_l131, v0_l21, Self::__lsub(v0_l133, v0_l134));
-        let v0_l136 = Self::__lvmul(Self::__lvmul(v0_l135, v0_l0), v0_l19);
-        let v0_l137 = Self::__lvfma(
-            v0_l126,
-            v0_l103,
+        let v0_l122 = Self::__lvfma(v0_l120, v0_l77, Self::__lneg(v0_l116));
+        let v0_l124 = Self::__lvfma(v0_l122, v0_l112, Self::__lvmul(v0_l114, v0_l77));
+        let v0_l126 = Self::__lanes(0.0, 0.00000328371818678657, 0.0, 0.0);
+        let v0_l127 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v0_l128 = Self::__ladd(Self::__ladd(v0_l96, v0_l25), v0_l127);
+        let v0_l129 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v0_l130 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v0_l131 = Self::__lvmul(Self::__lvmul(v0_l128, v0_l129), v0_l130);
+        let v0_l133 = Self::__lvfma(v0_l23, v0_l97, Self::__lneg(v0_l104));
+        let v0_l134 = Self::__lvmul(Self::__lvmul(v0_l133, v0_l20), v0_l20);
+        let v0_l136 = Self::__lvmul(Self::__lvmul(v0_l133, v0_l0), v0_l77);
+        let v0_l137 = Self::__lvfma(v0_l32, v0_l112, Self::__lneg(v0_l136));
+        let v0_l139 = Self::__lvfnma(v0_l0, v0_l137, v0_l134);
+        let v0_l143 = Self::__lvfma(v0_l0, v0_l19, Self::__lvmul(v0_l74, v0_l20));
+        let v0_l144 = Self::__lvmul(v0_l77, v0_l143);
+        let v0_l147 = Self::__lvfma(v0_l20, v0_l94, Self::__lvmul(v0_l109, v0_l0));
+        let v0_l149 = Self::__lvfnma(v0_l147, v0_l112, v0_l144);
+        let v0_l151 = Self::__lvmul(Self::__lvmul(v0_l133, v0_l0), v0_l112);
+        let v0_l153 = Self::__lvfma(v0_l77, v0_l32, v0_l151);
+        let v0_l155 = Self::__lvfnma(
+            v0_l153,
+            v0_l129,
             Self::__lvfma(
-                v0_l119,
-                v0_l122,
+                v0_l20,
+                v0_l149,
                 Self::__lvfma(
-                    v0_l95,
-                    v0_l98,
-                    Self::__lvfnma(
-                        v0_l1,
-                        v0_l26,
-                        Self::__lsub(Self::__ladd(v0_l100, v0_l104), v0_l136),
-                    ),
+                    v0_l139,
+                    v0_l130,
+                    Self::__lvfnma(v0_l0, v0_l124, Self::__ladd(v0_l126, v0_l131)),
                 ),
             ),
         );
-        let v0_l139 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l117), v0_l19);
-        let v0_l142 = Self::__lvfma(
-            v0_l41,
-            v0_l98,
-            Self::__lvfma(v0_l122, v0_l111, Self::__lneg(v0_l139)),
-        );
-        let v0_l144 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l131), v0_l19);
-        let v0_l147 = Self::__lvfma(
-            v0_l98,
-            v0_l93,
-            Self::__lvfma(v0_l122, v0_l117, Self::__lneg(v0_l144)),
-        );
-        let v0_l148 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l147), v0_l19);
-        let v0_l149 = Self::__lanes(
+        let v0_l158 = Self::__lvfma(v0_l86, v0_l20, v0_l108);
+        let v0_l161 = Self::__lvfma(v0_l0, v0_l106, v0_l93);
+        let v0_l163 = Self::__lvfma(v0_l161, v0_l0, Self::__lvmul(v0_l158, v0_l20));
+        m[(1, 1)] = Self::__lane::<0>(v0_l163);
+        m[(5, 5)] = Self::__lane::<1>(v0_l163);
+        m[(9, 9)] = Self::__lane::<2>(v0_l163);
+        m[(13, 13)] = Self::__lane::<3>(v0_l163);
+        let v0_l164 = Self::__lvmul(v0_l20, v0_l163);
+        let v0_l166 = Self::__lvmul(v0_l143, v0_l112);
+        let v0_l167 = Self::__lvfma(v0_l147, v0_l77, v0_l166);
+        let v0_l169 = Self::__lvfnma(v0_l0, v0_l167, v0_l164);
+        let v0_l171 = Self::__lanes(
             0.00000101666658333,
             0.0000197505895464656,
             0.00000101666658333,
             0.00000101666658333,
         );
-        let v0_l150 = Self::__lvmul(v0_l26, v0_l103);
-        let v0_l153 = Self::__lvfma(
-            v0_l83,
-            v0_l98,
-            Self::__lvfma(v0_l122, v0_l41, Self::__lneg(v0_l133)),
+        let v0_l173 = Self::__lvfma(v0_l77, v0_l111, v0_l116);
+        let v0_l176 = Self::__lvfma(v0_l120, v0_l112, v0_l78);
+        let v0_l178 = Self::__lvfma(v0_l176, v0_l112, Self::__lvmul(v0_l173, v0_l77));
+        let v0_l181 = Self::__lvfma(
+            v0_l167,
+            v0_l20,
+            Self::__lneg(Self::__lvmul(v0_l0, v0_l178)),
         );
-        let v0_l155 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
-        let v0_l156 = Self::__lvmul(v0_l155, v0_l155);
-        let v0_l158 = Self::__lvfma(v0_l103, v0_l103, v0_l156);
-        let v0_l161 = Self::__lvmul(Self::__lvmul(v0_l24, v0_l42), v0_l19);
-        let v0_l162 = Self::__lvfma(v0_l18, v0_l122, v0_l161);
-        let v0_l163 = Self::__lvmul(v0_l155, v0_l162);
-        let v0_l164 = Self::__lfma(
-            v0_l163,
-            2.0,
+        let v0_l183 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v0_l184 = Self::__lvmul(v0_l183, v0_l183);
+        let v0_l186 = Self::__lvfma(v0_l130, v0_l130, v0_l184);
+        let v0_l188 = Self::__lvmul(Self::__lvmul(v0_l133, v0_l0), v0_l20);
+        let v0_l190 = Self::__lvfma(v0_l137, v0_l20, v0_l188);
+        let v0_l191 = Self::__lvmul(v0_l190, v0_l183);
+        let v0_l192 = Self::__lvmul(v0_l153, v0_l130);
+        let v0_l193 = Self::__lfma(
+            v0_l192,
+            (-2.0),
             Self::__lfma(
-                v0_l150,
-                (-2.0),
+                v0_l191,
+                2.0,
                 Self::__lvfma(
-                    v0_l102,
-                    v0_l158,
-                    Self::__lvfma(
-                        v0_l153,
-                        v0_l98,
-                        Self::__lvfma(v0_l142, v0_l122, Self::__lsub(v0_l149, v0_l148)),
+                    v0_l128,
+                    v0_l186,
+                    Self::__lvfnma(
+                        v0_l0,
+                        v0_l181,
+                        Self::__lvfma(v0_l169, v0_l20, v0_l171),
                     ),
                 ),
             ),
         );
-        let v0_l166 = Self::__lvfma(
-            v0_l164,
+        let v0_l195 = Self::__lvfma(
             v0_l0,
-            Self::__lneg(Self::__lvmul(v0_l137, v0_l42)),
+            v0_l193,
+            Self::__lneg(Self::__lvmul(v0_l155, v0_l20)),
         );
-        let v0_l170 = Self::__lvmul(Self::__lvmul(v0_l95, v0_l0), v0_l19);
-        let v0_l171 = Self::__lvmul(Self::__lvmul(v0_l119, v0_l42), v0_l19);
-        let v0_l172 = Self::__lvmul(v0_l126, v0_l1);
-        let v0_l174 = Self::__lvfma(v0_l1, v0_l1, v0_l156);
-        let v0_l176 = Self::__lanes(
+        let v0_l198 = Self::__lvmul(v0_l139, v0_l129);
+        let v0_l201 = Self::__lvfma(v0_l129, v0_l129, v0_l184);
+        let v0_l203 = Self::__lanes(
             0.00000101666658333,
             0.0000196731938544998,
             0.00000101666658333,
             0.00000101666658333,
         );
-        let v0_l177 = Self::__lfma(
-            v0_l163,
+        let v0_l204 = Self::__lfma(
+            v0_l191,
             2.0,
             Self::__lfma(
-                v0_l172,
+                v0_l198,
                 2.0,
                 Self::__lvfma(
-                    v0_l102,
-                    v0_l174,
-                    Self::__lvfma(
-                        v0_l135,
-                        v0_l21,
-                        Self::__lsub(Self::__ladd(v0_l170, v0_l176), v0_l171),
+                    v0_l128,
+                    v0_l201,
+                    Self::__lvfnma(
+                        v0_l114,
+                        v0_l112,
+                        Self::__lvfma(v0_l122, v0_l77, v0_l203),
                     ),
                 ),
             ),
         );
-        let v0_l179 = Self::__lvfnma(v0_l177, v0_l42, Self::__lvmul(v0_l0, v0_l137));
-        let v0_l181 = Self::__lvfnma(v0_l179, v0_l42, Self::__lvmul(v0_l0, v0_l166));
-        m[(0, 0)] = Self::__lane::<0>(v0_l181);
-        m[(4, 4)] = Self::__lane::<1>(v0_l181);
-        m[(8, 8)] = Self::__lane::<2>(v0_l181);
-        m[(12, 12)] = Self::__lane::<3>(v0_l181);
-        let v0_l182 = Self::__lvmul(Self::__lvmul(v0_l24, v0_l42), v0_l42);
-        let v0_l183 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l0), v0_l24);
-        let v0_l184 = Self::__ladd(v0_l182, v0_l183);
-        let v0_l186 = Self::__lvfma(v0_l184, v0_l21, v0_l20);
-        let v0_l187 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l155), v0_l186);
-        let v0_l190 = Self::__lvfma(v0_l41, v0_l42, Self::__lvmul(v0_l0, v0_l111));
-        let v0_l194 = Self::__lvfma(v0_l0, v0_l41, Self::__lvmul(v0_l83, v0_l42));
-        let v0_l196 = Self::__lvfnma(v0_l0, v0_l194, Self::__lvmul(v0_l190, v0_l42));
-        let v0_l200 = Self::__lvfma(v0_l0, v0_l117, Self::__lvmul(v0_l42, v0_l93));
-        let v0_l202 = Self::__lvmul(Self::__lvmul(v0_l186, v0_l1), v0_l42);
-        let v0_l203 = Self::__lvfma(
-            v0_l21,
-            v0_l200,
-            Self::__lvfnma(v0_l196, v0_l19, Self::__lsub(Self::__lneg(v0_l187), v0_l202)),
-        );
-        let v0_l205 = Self::__lvmul(Self::__lvmul(v0_l186, v0_l42), v0_l103);
-        let v0_l208 = Self::__lvfma(v0_l42, v0_l194, Self::__lvmul(v0_l190, v0_l0));
-        m[(1, 1)] = Self::__lane::<0>(v0_l208);
-        m[(5, 5)] = Self::__lane::<1>(v0_l208);
-        m[(9, 9)] = Self::__lane::<2>(v0_l208);
-        m[(13, 13)] = Self::__lane::<3>(v0_l208);
-        let v0_l212 = Self::__lvfma(v0_l200, v0_l19, Self::__lvmul(v0_l196, v0_l21));
-        let v0_l215 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l18), v0_l21);
-        let v0_l216 = Self::__lvfnma(v0_l184, v0_l19, v0_l215);
-        let v0_l218 = Self::__lvfnma(
+        let v0_l207 = Self::__lvfma(
             v0_l155,
-            v0_l216,
-            Self::__lvfnma(
-                v0_l0,
-                v0_l212,
-                Self::__lvfma(v0_l42, v0_l208, Self::__lneg(v0_l205)),
-            ),
-        );
-        let v0_l220 = Self::__lvfma(
             v0_l0,
+            Self::__lneg(Self::__lvmul(v0_l204, v0_l20)),
+        );
+        let v0_l209 = Self::__lvfnma(v0_l207, v0_l20, Self::__lvmul(v0_l0, v0_l195));
+        m[(0, 0)] = Self::__lane::<0>(v0_l209);
+        m[(4, 4)] = Self::__lane::<1>(v0_l209);
+        m[(8, 8)] = Self::__lane::<2>(v0_l209);
+        m[(12, 12)] = Self::__lane::<3>(v0_l209);
+        let v0_l210 = Self::__lvmul(Self::__lvmul(v0_l32, v0_l20), v0_l20);
+        let v0_l211 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l0), v0_l32);
+        let v0_l212 = Self::__ladd(v0_l210, v0_l211);
+        let v0_l214 = Self::__lvfma(v0_l212, v0_l77, v0_l151);
+        let v0_l215 = Self::__lvmul(Self::__lvmul(v0_l214, v0_l0), v0_l183);
+        let v0_l218 = Self::__lvfnma(v0_l0, v0_l158, Self::__lvmul(v0_l161, v0_l20));
+        let v0_l220 = Self::__lvmul(Self::__lvmul(v0_l214, v0_l129), v0_l20);
+        let v0_l221 = Self::__lvfnma(
             v0_l218,
-            Self::__lneg(Self::__lvmul(v0_l203, v0_l42)),
+            v0_l112,
+            Self::__lsub(Self::__lsub(v0_l144, v0_l215), v0_l220),
+        );
+        let v0_l223 = Self::__lvmul(Self::__lvmul(v0_l214, v0_l20), v0_l130);
+        let v0_l225 = Self::__lvfma(v0_l77, v0_l218, v0_l166);
+        let v0_l228 = Self::__lvfnma(v0_l212, v0_l112, v0_l136);
+        let v0_l230 = Self::__lvfnma(
+            v0_l228,
+            v0_l183,
+            Self::__lvfnma(v0_l0, v0_l225, Self::__lsub(v0_l164, v0_l223)),
+        );
+        let v0_l232 = Self::__lvfma(
+            v0_l0,
+            v0_l230,
+            Self::__lneg(Self::__lvmul(v0_l20, v0_l221)),
         );
         {
-            let e = Self::__lane::<0>(v0_l220);
+            let e = Self::__lane::<0>(v0_l232);
             m[(0, 1)] = e;
             m[(1, 0)] = e;
         }
         {
-            let e = Self::__lane::<1>(v0_l220);
+            let e = Self::__lane::<1>(v0_l232);
             m[(4, 5)] = e;
             m[(5, 4)] = e;
         }
         {
-            let e = Self::__lane::<2>(v0_l220);
+            let e = Self::__lane::<2>(v0_l232);
             m[(8, 9)] = e;
             m[(9, 8)] = e;
         }
         {
-            let e = Self::__lane::<3>(v0_l220);
+            let e = Self::__lane::<3>(v0_l232);
             m[(12, 13)] = e;
             m[(13, 12)] = e;
         }
-        let v0_l221 = Self::__ladd(v0_l115, v0_l116);
-        let v0_l223 = Self::__lsub(v0_l34, v0_l39);
-        let v0_l225 = Self::__lfma(
-            v0_l63,
+        let v0_l233 = Self::__lsub(v0_l103, v0_l102);
+        let v0_l235 = Self::__lfma(
+            v0_l65,
             2.0,
-            Self::__ladd(
+            Self::__lvfma(
+                v0_l23,
+                v0_l233,
                 Self::__ladd(
-                    Self::__ladd(Self::__ladd(v0_l107, v0_l45), v0_l109),
-                    v0_l110,
+                    Self::__ladd(Self::__ladd(v0_l37, v0_l100), v0_l101),
+                    v0_l67,
                 ),
-                v0_l65,
             ),
         );
-        let v0_l227 = Self::__lvfma(v0_l42, v0_l225, Self::__lvmul(v0_l0, v0_l223));
-        let v0_l229 = Self::__lvfma(v0_l227, v0_l21, Self::__lvmul(v0_l221, v0_l19));
-        let v0_l231 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l24), v0_l42);
-        let v0_l232 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l21), v0_l24);
-        let v0_l234 = Self::__lvfma(v0_l106, v0_l19, v0_l232);
-        let v0_l236 = Self::__lvfma(v0_l234, v0_l42, Self::__lneg(v0_l231));
-        let v0_l239 = Self::__lvfma(v0_l106, v0_l21, Self::__lneg(v0_l125));
-        let v0_l243 = Self::__lvfma(
-            v0_l0,
-            v0_l225,
-            Self::__lneg(Self::__lvmul(v0_l223, v0_l42)),
-        );
+        let v0_l238 = Self::__lvfnma(v0_l90, v0_l20, Self::__lvmul(v0_l0, v0_l235));
         {
-            let e = Self::__lane::<0>(v0_l243);
+            let e = Self::__lane::<0>(v0_l238);
             m[(1, 2)] = e;
             m[(2, 1)] = e;
         }
         {
-            let e = Self::__lane::<1>(v0_l243);
+            let e = Self::__lane::<1>(v0_l238);
             m[(5, 6)] = e;
             m[(6, 5)] = e;
         }
         {
-            let e = Self::__lane::<2>(v0_l243);
+            let e = Self::__lane::<2>(v0_l238);
             m[(9, 10)] = e;
             m[(10, 9)] = e;
         }
         {
-            let e = Self::__lane::<3>(v0_l243);
+            let e = Self::__lane::<3>(v0_l238);
             m[(13, 14)] = e;
             m[(14, 13)] = e;
         }
-        let v0_l245 = Self::__lvfma(
-            v0_l243,
-            v0_l42,
+        let v0_l240 = Self::__ladd(v0_l11, v0_l18);
+        let v0_l244 = Self::__lvfma(v0_l20, v0_l235, Self::__lvmul(v0_l90, v0_l0));
+        let v0_l246 = Self::__lvfma(v0_l244, v0_l77, Self::__lvmul(v0_l240, v0_l112));
+        let v0_l248 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l32), v0_l20);
+        let v0_l249 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l77), v0_l32);
+        let v0_l251 = Self::__lvfma(v0_l233, v0_l112, v0_l249);
+        let v0_l253 = Self::__lvfma(v0_l251, v0_l20, Self::__lneg(v0_l248));
+        let v0_l256 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l32), v0_l112);
+        let v0_l257 = Self::__lvfma(v0_l233, v0_l77, Self::__lneg(v0_l256));
+        let v0_l259 = Self::__lvfnma(
+            v0_l257,
+            v0_l183,
             Self::__lvfnma(
-                v0_l239,
-                v0_l155,
-                Self::__lvfnma(
-                    v0_l236,
-                    v0_l103,
-                    Self::__lneg(Self::__lvmul(v0_l0, v0_l229)),
-                ),
+                v0_l253,
+                v0_l130,
+                Self::__lvfnma(v0_l0, v0_l246, Self::__lvmul(v0_l238, v0_l20)),
             ),
         );
-        let v0_l250 = Self::__lvfnma(v0_l0, v0_l234, Self::__lneg(v0_l182));
-        let v0_l253 = Self::__lvfnma(
-            v0_l236,
-            v0_l1,
+        let v0_l264 = Self::__lvfnma(v0_l0, v0_l251, Self::__lneg(v0_l210));
+        let v0_l267 = Self::__lvfnma(
+            v0_l253,
+            v0_l129,
             Self::__lvfma(
-                v0_l155,
-                v0_l250,
-                Self::__lvfnma(v0_l227, v0_l19, Self::__lvmul(v0_l221, v0_l21)),
+                v0_l183,
+                v0_l264,
+                Self::__lvfnma(v0_l244, v0_l112, Self::__lvmul(v0_l240, v0_l77)),
             ),
         );
-        let v0_l255 = Self::__lvfnma(v0_l253, v0_l42, Self::__lvmul(v0_l245, v0_l0));
+        let v0_l269 = Self::__lvfnma(v0_l20, v0_l267, Self::__lvmul(v0_l0, v0_l259));
         {
-            let e = Self::__lane::<0>(v0_l255);
+            let e = Self::__lane::<0>(v0_l269);
             m[(0, 2)] = e;
             m[(2, 0)] = e;
         }
         {
-            let e = Self::__lane::<1>(v0_l255);
+            let e = Self::__lane::<1>(v0_l269);
             m[(4, 6)] = e;
             m[(6, 4)] = e;
         }
         {
-            let e = Self::__lane::<2>(v0_l255);
+            let e = Self::__lane::<2>(v0_l269);
             m[(8, 10)] = e;
             m[(10, 8)] = e;
         }
         {
-            let e = Self::__lane::<3>(v0_l255);
+            let e = Self::__lane::<3>(v0_l269);
             m[(12, 14)] = e;
             m[(14, 12)] = e;
         }
-        let v0_l256 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v0_l2, v0_l7), v0_l3),
-            v0_l4,
+        let v0_l270 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l1, v0_l3), v0_l24),
+            v0_l25,
         );
-        let v0_l257 = Self::__ladd(v0_l256, v0_l23);
-        let v0_l258 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l21), v0_l257);
-        let v0_l259 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v0_l7, v0_l3), v0_l4),
-            v0_l12,
+        let v0_l271 = Self::__ladd(v0_l270, v0_l31);
+        let v0_l272 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l77), v0_l271);
+        let v0_l273 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v0_l3, v0_l24), v0_l25),
+            v0_l17,
         );
-        let v0_l260 = Self::__lsub(v0_l259, v0_l6);
-        let v0_l262 = Self::__lvfma(v0_l19, v0_l260, v0_l258);
-        let v0_l264 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l257), v0_l42);
-        let v0_l265 = Self::__lvfma(v0_l42, v0_l262, Self::__lneg(v0_l264));
-        let v0_l267 = Self::__lsub(v0_l36, v0_l35);
-        let v0_l269 = Self::__ladd(v0_l30, v0_l32);
-        let v0_l271 = Self::__lvfma(
-            v0_l269,
-            v0_l12,
-            Self::__lneg(Self::__lvmul(v0_l2, v0_l267)),
+        let v0_l274 = Self::__lsub(v0_l273, v0_l102);
+        let v0_l276 = Self::__lvfma(v0_l112, v0_l274, v0_l272);
+        let v0_l278 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l271), v0_l20);
+        let v0_l279 = Self::__lvfma(v0_l20, v0_l276, Self::__lneg(v0_l278));
+        let v0_l282 = Self::__ladd(v0_l14, v0_l15);
+        let v0_l284 = Self::__lvfma(
+            v0_l282,
+            v0_l17,
+            Self::__lneg(Self::__lvmul(v0_l1, v0_l8)),
         );
-        let v0_l275 = Self::__lvfma(v0_l267, v0_l12, Self::__lvmul(v0_l2, v0_l269));
-        let v0_l278 = Self::__lvfma(
-            v0_l14,
-            v0_l260,
-            Self::__ladd(Self::__ladd(v0_l63, v0_l45), v0_l110),
+        let v0_l288 = Self::__lvfma(v0_l8, v0_l17, Self::__lvmul(v0_l1, v0_l282));
+        let v0_l291 = Self::__lvfma(
+            v0_l23,
+            v0_l274,
+            Self::__ladd(Self::__ladd(v0_l65, v0_l37), v0_l101),
         );
-        let v0_l280 = Self::__lvfma(v0_l278, v0_l42, Self::__lvmul(v0_l275, v0_l0));
-        let v0_l282 = Self::__lvfma(v0_l280, v0_l21, Self::__lvmul(v0_l271, v0_l19));
-        let v0_l286 = Self::__lvfma(
-            v0_l278,
+        let v0_l293 = Self::__lvfma(v0_l291, v0_l20, Self::__lvmul(v0_l288, v0_l0));
+        let v0_l295 = Self::__lvfma(v0_l293, v0_l77, Self::__lvmul(v0_l284, v0_l112));
+        let v0_l299 = Self::__lvfma(
+            v0_l291,
             v0_l0,
-            Self::__lneg(Self::__lvmul(v0_l275, v0_l42)),
+            Self::__lneg(Self::__lvmul(v0_l288, v0_l20)),
         );
         {
-            let e = Self::__lane::<0>(v0_l286);
+            let e = Self::__lane::<0>(v0_l299);
             m[(1, 3)] = e;
             m[(3, 1)] = e;
         }
         {
-            let e = Self::__lane::<1>(v0_l286);
+            let e = Self::__lane::<1>(v0_l299);
             m[(5, 7)] = e;
             m[(7, 5)] = e;
         }
         {
-            let e = Self::__lane::<2>(v0_l286);
+            let e = Self::__lane::<2>(v0_l299);
             m[(9, 11)] = e;
             m[(11, 9)] = e;
         }
         {
-            let e = Self::__lane::<3>(v0_l286);
+            let e = Self::__lane::<3>(v0_l299);
             m[(13, 15)] = e;
             m[(15, 13)] = e;
         }
-        let v0_l288 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l257), v0_l19);
-        let v0_l290 = Self::__lvfma(v0_l21, v0_l260, Self::__lneg(v0_l288));
-        let v0_l292 = Self::__lvfnma(
-            v0_l155,
-            v0_l290,
+        let v0_l301 = Self::__lvmul(Self::__lvmul(v0_l0, v0_l271), v0_l112);
+        let v0_l303 = Self::__lvfma(v0_l77, v0_l274, Self::__lneg(v0_l301));
+        let v0_l305 = Self::__lvfnma(
+            v0_l183,
+            v0_l303,
             Self::__lvfma(
-                v0_l286,
-                v0_l42,
+                v0_l299,
+                v0_l20,
                 Self::__lvfnma(
                     v0_l0,
-                    v0_l282,
-                    Self::__lneg(Self::__lvmul(v0_l265, v0_l103)),
+                    v0_l295,
+                    Self::__lneg(Self::__lvmul(v0_l279, v0_l130)),
                 ),
             ),
         );
-        let v0_l296 = Self::__lvmul(Self::__lvmul(v0_l257, v0_l42), v0_l42);
-        let v0_l297 = Self::__lvfnma(v0_l0, v0_l262, Self::__lneg(v0_l296));
-        let v0_l301 = Self::__lvfma(
-            v0_l271,
-            v0_l21,
+        let v0_l309 = Self::__lvmul(Self::__lvmul(v0_l271, v0_l20), v0_l20);
+        let v0_l310 = Self::__lvfnma(v0_l0, v0_l276, Self::__lneg(v0_l309));
+        let v0_l314 = Self::__lvfma(
+            v0_l284,
+            v0_l77,
             Self::__lvfnma(
-                v0_l280,
-                v0_l19,
+                v0_l293,
+                v0_l112,
                 Self::__lvfma(
-                    v0_l155,
-                    v0_l297,
-                    Self::__lneg(Self::__lvmul(v0_l265, v0_l1)),
+                    v0_l183,
+                    v0_l310,
+                    Self::__lneg(Self::__lvmul(v0_l279, v0_l129)),
                 ),
             ),
         );
-        let v0_l303 = Self::__lvfnma(v0_l42, v0_l301, Self::__lvmul(v0_l0, v0_l292));
+        let v0_l316 = Self::__lvfnma(v0_l20, v0_l314, Self::__lvmul(v0_l0, v0_l305));
         {
-            let e = Self::__lane::<0>(v0_l303);
+            let e = Self::__lane::<0>(v0_l316);
             m[(0, 3)] = e;
             m[(3, 0)] = e;
         }
         {
-            let e = Self::__lane::<1>(v0_l303);
+            let e = Self::__lane::<1>(v0_l316);
             m[(4, 7)] = e;
             m[(7, 4)] = e;
         }
         {
-            let e = Self::__lane::<2>(v0_l303);
+            let e = Self::__lane::<2>(v0_l316);
             m[(8, 11)] = e;
             m[(11, 8)] = e;
         }
         {
-            let e = Self::__lane::<3>(v0_l303);
+            let e = Self::__lane::<3>(v0_l316);
             m[(12, 15)] = e;
             m[(15, 12)] = e;
         }
-        let v0_l304 = Self::__lfma(
-            v0_l63,
+        let v0_l317 = Self::__lfma(
+            v0_l65,
             2.0,
-            Self::__ladd(Self::__ladd(Self::__ladd(v0_l45, v0_l109), v0_l110), v0_l65),
+            Self::__ladd(Self::__ladd(Self::__ladd(v0_l37, v0_l100), v0_l101), v0_l67),
         );
-        m[(2, 2)] = Self::__lane::<0>(v0_l304);
-        m[(6, 6)] = Self::__lane::<1>(v0_l304);
-        m[(10, 10)] = Self::__lane::<2>(v0_l304);
-        m[(14, 14)] = Self::__lane::<3>(v0_l304);
-        let v0_l305 = Self::__ladd(Self::__ladd(v0_l63, v0_l45), v0_l110);
+        m[(2, 2)] = Self::__lane::<0>(v0_l317);
+        m[(6, 6)] = Self::__lane::<1>(v0_l317);
+        m[(10, 10)] = Self::__lane::<2>(v0_l317);
+        m[(14, 14)] = Self::__lane::<3>(v0_l317);
+        let v0_l318 = Self::__ladd(Self::__ladd(v0_l65, v0_l37), v0_l101);
         {
-            let e = Self::__lane::<0>(v0_l305);
+            let e = Self::__lane::<0>(v0_l318);
             m[(2, 3)] = e;
             m[(3, 2)] = e;
         }
         {
-            let e = Self::__lane::<1>(v0_l305);
+            let e = Self::__lane::<1>(v0_l318);
             m[(6, 7)] = e;
             m[(7, 6)] = e;
         }
         {
-            let e = Self::__lane::<2>(v0_l305);
+            let e = Self::__lane::<2>(v0_l318);
             m[(10, 11)] = e;
             m[(11, 10)] = e;
         }
         {
-            let e = Self::__lane::<3>(v0_l305);
+            let e = Self::__lane::<3>(v0_l318);
             m[(14, 15)] = e;
             m[(15, 14)] = e;
         }
@@ -14412,129 +14390,129 @@ impl AllegroHandRight {
             q[15],
             0.0,
         ]);
-        let v13_1623 = -(9.81 * v13_s26);
-        let v13_6769 = Self::__fma(v13_s45, v13_s26, -(v13_c26) * v13_c45);
-        let v13_6775 = Self::__fma(-(v13_c26), v13_s45, -(v13_c45) * v13_s26);
-        let v13_6789 = Self::__fma(v13_c53, v13_6769, -(v13_s53) * v13_6775);
-        let v13_6795 = Self::__fma(v13_c53, v13_6775, v13_s53 * v13_6769);
-        let v13_13279 = -(0.854997835868664 * v13_c3);
-        let v13_13545 = 0.8549978271231358 * v13_s5;
-        let v13_14122 = 0.854997835868664 * v13_c9;
-        let v13_14441 = Self::__fma(
+        let v13_1974 = -(9.81 * v13_s26);
+        let v13_7112 = Self::__fma(v13_s45, v13_s26, -(v13_c26) * v13_c45);
+        let v13_7118 = Self::__fma(-(v13_c26), v13_s45, -(v13_c45) * v13_s26);
+        let v13_7132 = Self::__fma(v13_c53, v13_7112, -(v13_s53) * v13_7118);
+        let v13_7138 = Self::__fma(v13_c53, v13_7118, v13_s53 * v13_7112);
+        let v13_13622 = -(0.854997835868664 * v13_c3);
+        let v13_13888 = 0.8549978271231358 * v13_s5;
+        let v13_14465 = 0.854997835868664 * v13_c9;
+        let v13_14784 = Self::__fma(
             0.08715574269813088 * v13_c28,
             v13_s9,
             -(0.9961946980960786) * v13_s28,
         );
-        let v13_14443 = Self::__fma(
+        let v13_14786 = Self::__fma(
             -(0.08715574269813088 * v13_s28),
             v13_s9,
             -(0.9961946980960786) * v13_c28,
         );
-        let v13_14445 = Self::__fma(v13_s47, v13_14443, v13_c47 * v13_14441);
-        let v13_14449 = Self::__fma(v13_c47, v13_14443, -(v13_s47) * v13_14441);
-        let v13_14451 = Self::__fma(v13_s55, v13_14449, v13_c55 * v13_14445);
-        let v13_14454 = Self::__fma(-(v13_s55), v13_14445, v13_c55 * v13_14449);
-        let v13_16498 = -(0.854997835868664 * v13_s3);
-        let v13_16499 = Self::__fma(
+        let v13_14788 = Self::__fma(v13_s47, v13_14786, v13_c47 * v13_14784);
+        let v13_14792 = Self::__fma(v13_c47, v13_14786, -(v13_s47) * v13_14784);
+        let v13_14794 = Self::__fma(v13_s55, v13_14792, v13_c55 * v13_14788);
+        let v13_14797 = Self::__fma(-(v13_s55), v13_14788, v13_c55 * v13_14792);
+        let v13_16841 = -(0.854997835868664 * v13_s3);
+        let v13_16842 = Self::__fma(
             -(0.08715574269813088 * v13_s3),
             v13_c22,
             -(0.9961946980960786) * v13_s22,
         );
-        let v13_16500 = 9.81 * v13_16499;
-        let v13_16501 = Self::__fma(
+        let v13_16843 = 9.81 * v13_16842;
+        let v13_16844 = Self::__fma(
             0.08715574269813088 * v13_s3,
             v13_s22,
             -(0.9961946980960786) * v13_c22,
         );
-        let v13_16502 = -(9.81 * v13_16501);
-        let v13_16505 = Self::__fma(v13_s41, v13_16501, v13_c41 * v13_16499);
-        let v13_16506 = 9.81 * v13_16505;
-        let v13_16509 = Self::__fma(v13_c41, v13_16501, -(v13_s41) * v13_16499);
-        let v13_16510 = -(9.81 * v13_16509);
-        let v13_16513 = Self::__fma(v13_s49, v13_16509, v13_c49 * v13_16505);
-        let v13_16514 = 9.81 * v13_16513;
-        let v13_16517 = Self::__fma(v13_c49, v13_16509, -(v13_s49) * v13_16505);
-        let v13_16518 = -(9.81 * v13_16517);
-        let v13_16519 = -(0.8549978271231358 * v13_c5);
-        let v13_16520 = Self::__fma(
+        let v13_16845 = -(9.81 * v13_16844);
+        let v13_16848 = Self::__fma(v13_s41, v13_16844, v13_c41 * v13_16842);
+        let v13_16849 = 9.81 * v13_16848;
+        let v13_16852 = Self::__fma(v13_c41, v13_16844, -(v13_s41) * v13_16842);
+        let v13_16853 = -(9.81 * v13_16852);
+        let v13_16856 = Self::__fma(v13_s49, v13_16852, v13_c49 * v13_16848);
+        let v13_16857 = 9.81 * v13_16856;
+        let v13_16860 = Self::__fma(v13_c49, v13_16852, -(v13_s49) * v13_16848);
+        let v13_16861 = -(9.81 * v13_16860);
+        let v13_16862 = -(0.8549978271231358 * v13_c5);
+        let v13_16863 = Self::__fma(
             0.08715574180663972 * v13_s5,
             v13_s24,
             0.996194698174074 * v13_c24,
         );
-        let v13_16521 = 9.81 * v13_16520;
-        let v13_16522 = Self::__fma(
+        let v13_16864 = 9.81 * v13_16863;
+        let v13_16865 = Self::__fma(
             0.08715574180663972 * v13_s5,
             v13_c24,
             -(0.996194698174074) * v13_s24,
         );
-        let v13_16523 = 9.81 * v13_16522;
-        let v13_16525 = Self::__fma(
+        let v13_16866 = 9.81 * v13_16865;
+        let v13_16868 = Self::__fma(
             v13_c43,
-            v13_16520,
+            v13_16863,
             0.08715574180663972 * v13_c5 * v13_s43,
         );
-        let v13_16526 = 9.81 * v13_16525;
-        let v13_16528 = Self::__fma(
+        let v13_16869 = 9.81 * v13_16868;
+        let v13_16871 = Self::__fma(
             -(v13_s43),
-            v13_16520,
+            v13_16863,
             0.08715574180663972 * v13_c5 * v13_c43,
         );
-        let v13_16529 = -(9.81 * v13_16528);
-        let v13_16532 = Self::__fma(v13_c51, v13_16525, v13_s51 * v13_16528);
-        let v13_16533 = 9.81 * v13_16532;
-        let v13_16536 = Self::__fma(v13_c51, v13_16528, -(v13_s51) * v13_16525);
-        let v13_16537 = -(9.81 * v13_16536);
-        let v13_16538 = 9.81 * v13_c26;
-        let v13_16539 = 9.81 * v13_6775;
-        let v13_16540 = -(9.81 * v13_6769);
-        let v13_16541 = 9.81 * v13_6795;
-        let v13_16542 = -(9.81 * v13_6789);
-        let v13_16543 = 0.854997835868664 * v13_s9;
-        let v13_16544 = 9.81 * v13_14441;
-        let v13_16545 = -(9.81 * v13_14443);
-        let v13_16546 = 9.81 * v13_14445;
-        let v13_16547 = -(9.81 * v13_14449);
-        let v13_16548 = 9.81 * v13_14451;
-        let v13_16549 = -(9.81 * v13_14454);
+        let v13_16872 = -(9.81 * v13_16871);
+        let v13_16875 = Self::__fma(v13_c51, v13_16868, v13_s51 * v13_16871);
+        let v13_16876 = 9.81 * v13_16875;
+        let v13_16879 = Self::__fma(v13_c51, v13_16871, -(v13_s51) * v13_16868);
+        let v13_16880 = -(9.81 * v13_16879);
+        let v13_16881 = 9.81 * v13_c26;
+        let v13_16882 = 9.81 * v13_7118;
+        let v13_16883 = -(9.81 * v13_7112);
+        let v13_16884 = 9.81 * v13_7138;
+        let v13_16885 = -(9.81 * v13_7132);
+        let v13_16886 = 0.854997835868664 * v13_s9;
+        let v13_16887 = 9.81 * v13_14784;
+        let v13_16888 = -(9.81 * v13_14786);
+        let v13_16889 = 9.81 * v13_14788;
+        let v13_16890 = -(9.81 * v13_14792);
+        let v13_16891 = 9.81 * v13_14794;
+        let v13_16892 = -(9.81 * v13_14797);
         <::nalgebra::SVector<
             f64,
             126,
         >>::from([
             0.0,
-            v13_16498,
-            v13_13279,
+            v13_16841,
+            v13_13622,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16500,
+            v13_16843,
             0.0,
-            v13_16502,
+            v13_16845,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16506,
+            v13_16849,
             0.0,
-            v13_16510,
+            v13_16853,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16514,
+            v13_16857,
             0.0,
-            v13_16518,
+            v13_16861,
             0.0,
             0.0,
             0.0,
-            v13_13545,
-            v13_16519,
+            v13_13888,
+            v13_16862,
             0.0,
             0.0,
             0.0,
@@ -14542,26 +14520,26 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16521,
-            v13_16523,
+            v13_16864,
+            v13_16866,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16526,
+            v13_16869,
             0.0,
-            v13_16529,
+            v13_16872,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16533,
+            v13_16876,
             0.0,
-            v13_16537,
+            v13_16880,
             0.0,
             0.0,
             0.0,
@@ -14571,59 +14549,59 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_1623,
+            v13_1974,
             0.0,
-            v13_16538,
+            v13_16881,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16539,
+            v13_16882,
             0.0,
-            v13_16540,
+            v13_16883,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16541,
+            v13_16884,
             0.0,
-            v13_16542,
+            v13_16885,
             0.0,
             0.0,
             0.0,
-            v13_16543,
-            v13_14122,
+            v13_16886,
+            v13_14465,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16544,
+            v13_16887,
             0.0,
-            v13_16545,
+            v13_16888,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16546,
+            v13_16889,
             0.0,
-            v13_16547,
+            v13_16890,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16548,
+            v13_16891,
             0.0,
-            v13_16549,
+            v13_16892,
             0.0,
             0.0,
         ])
@@ -15165,31 +15143,31 @@ impl AllegroHandRight {
         );
         let v14_523 = Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206);
         let v14_524 = Self::__fma(0.000017224704, v14_c55, 0.000016593864);
-        let v14_16550 = qd[2] * qd[2] * v14_257;
-        let v14_16551 = qd[13] * qd[13] * v14_518;
-        let v14_16561 = qd[7] * qd[7];
-        let v14_16563 = qd[0] * qd[0] * v14_221;
-        let v14_16564 = qd[8] * qd[8] * v14_402;
-        let v14_16570 = qd[9] * qd[9] * v14_433;
-        let v14_16571 = qd[1] * qd[1] * v14_252;
-        let v14_16572 = qd[12] * qd[12] * v14_487;
-        let v14_16573 = qd[6] * qd[6] * v14_352;
-        let v14_16575 = qd[5] * qd[5] * v14_345;
-        let v14_16577 = qd[4] * qd[4] * v14_305;
-        let v14_16582 = qd[11] * qd[11];
-        let v14_16583 = qd[14] * qd[14] * v14_523;
-        let v14_16584 = qd[3] * qd[3];
-        let v14_16586 = qd[15] * qd[15];
-        let v14_16589 = qd[10] * qd[10] * v14_438;
-        let v14_16590_0 = Self::__fma(
+        let v14_16893 = qd[2] * qd[2] * v14_257;
+        let v14_16894 = qd[13] * qd[13] * v14_518;
+        let v14_16904 = qd[7] * qd[7];
+        let v14_16906 = qd[0] * qd[0] * v14_221;
+        let v14_16907 = qd[8] * qd[8] * v14_402;
+        let v14_16913 = qd[9] * qd[9] * v14_433;
+        let v14_16914 = qd[1] * qd[1] * v14_252;
+        let v14_16915 = qd[12] * qd[12] * v14_487;
+        let v14_16916 = qd[6] * qd[6] * v14_352;
+        let v14_16918 = qd[5] * qd[5] * v14_345;
+        let v14_16920 = qd[4] * qd[4] * v14_305;
+        let v14_16925 = qd[11] * qd[11];
+        let v14_16926 = qd[14] * qd[14] * v14_523;
+        let v14_16927 = qd[3] * qd[3];
+        let v14_16929 = qd[15] * qd[15];
+        let v14_16932 = qd[10] * qd[10] * v14_438;
+        let v14_16933_0 = Self::__fma(
             0.5,
-            v14_16572,
+            v14_16915,
             Self::__fma(
                 0.5,
-                v14_16564,
+                v14_16907,
                 Self::__fma(
                     0.5,
-                    v14_16563,
+                    v14_16906,
                     Self::__fma(
                         -(qd[5] * qd[4]),
                         v14_315,
@@ -15216,13 +15194,13 @@ impl AllegroHandRight {
                                                     v14_238,
                                                     Self::__fma(
                                                         0.5,
-                                                        v14_16571,
+                                                        v14_16914,
                                                         Self::__fma(
                                                             0.5,
-                                                            v14_16570,
+                                                            v14_16913,
                                                             Self::__fma(
                                                                 0.5,
-                                                                v14_16551,
+                                                                v14_16894,
                                                                 Self::__fma(
                                                                     qd[1] * qd[3],
                                                                     v14_256,
@@ -15237,10 +15215,10 @@ impl AllegroHandRight {
                                                                                 v14_519,
                                                                                 Self::__fma(
                                                                                     0.5,
-                                                                                    v14_16573,
+                                                                                    v14_16916,
                                                                                     Self::__fma(
                                                                                         0.5,
-                                                                                        v14_16550,
+                                                                                        v14_16893,
                                                                                         Self::__fma(
                                                                                             qd[2] * qd[3],
                                                                                             v14_258,
@@ -15250,7 +15228,7 @@ impl AllegroHandRight {
                                                                                                 Self::__fma(
                                                                                                     qd[14] * qd[15],
                                                                                                     v14_524,
-                                                                                                    0.00002288868733335 * v14_16561,
+                                                                                                    0.00002288868733335 * v14_16904,
                                                                                                 ),
                                                                                             ),
                                                                                         ),
@@ -15274,12 +15252,12 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16590_1 = Self::__fma(
+        let v14_16933_1 = Self::__fma(
             0.5,
-            v14_16577,
+            v14_16920,
             Self::__fma(
                 0.5,
-                v14_16575,
+                v14_16918,
                 Self::__fma(
                     -(qd[6] * qd[4]),
                     v14_322,
@@ -15306,20 +15284,20 @@ impl AllegroHandRight {
                                                 v14_253,
                                                 Self::__fma(
                                                     0.5,
-                                                    v14_16589,
+                                                    v14_16932,
                                                     Self::__fma(
                                                         0.5,
-                                                        v14_16583,
+                                                        v14_16926,
                                                         Self::__fma(
                                                             qd[10] * qd[11],
                                                             v14_439,
                                                             Self::__fma(
                                                                 0.000008296932,
-                                                                v14_16586,
+                                                                v14_16929,
                                                                 Self::__fma(
                                                                     0.000008296932,
-                                                                    v14_16584,
-                                                                    0.000008296932 * v14_16582,
+                                                                    v14_16927,
+                                                                    0.000008296932 * v14_16925,
                                                                 ),
                                                             ),
                                                         ),
@@ -15335,8 +15313,8 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16590 = v14_16590_0 + v14_16590_1 + 0.0;
-        <::nalgebra::SVector<f64, 1>>::from([v14_16590])
+        let v14_16933 = v14_16933_0 + v14_16933_1 + 0.0;
+        <::nalgebra::SVector<f64, 1>>::from([v14_16933])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -15490,41 +15468,41 @@ impl AllegroHandRight {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, both with the alike subtrees of the root four at a time in 4-lane vectors, in one pass.
     ///
-    /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 743 4-lane vector operations.
+    /// Operations: 0 multiplications, 0 additions, 16 trigonometric calls, 727 4-lane vector operations.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 1>) {
-        let ([v16_s6, v16_s8, v16_s10, v16_s12], [v16_c6, v16_c8, v16_c10, v16_c12]) = Self::__sin_cos4([
+        let ([v16_s4, v16_s6, v16_s8, v16_s10], [v16_c4, v16_c6, v16_c8, v16_c10]) = Self::__sin_cos4([
             q[2],
             q[6],
             q[10],
             q[14],
         ]);
         let (
-            [v16_s18,
+            [v16_s14,
+            v16_s16,
+            v16_s18,
             v16_s20,
-            v16_s22,
-            v16_s24,
             ],
-            [v16_c18,
+            [v16_c14,
+            v16_c16,
+            v16_c18,
             v16_c20,
-            v16_c22,
-            v16_c24,
             ],
         ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
         let (
-            [v16_s41,
-            v16_s43,
-            v16_s45,
-            v16_s47,
+            [v16_s62,
+            v16_s64,
+            v16_s66,
+            v16_s68,
             ],
-            [v16_c41,
-            v16_c43,
-            v16_c45,
-            v16_c47,
+            [v16_c62,
+            v16_c64,
+            v16_c66,
+            v16_c68,
             ],
         ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
         let (
@@ -15556,1034 +15534,1000 @@ impl AllegroHandRight {
         let v16_154 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
         let v16_155 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
         let v16_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
-        let v16_l1 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
-        let v16_l2 = Self::__lanes(v16_s6, v16_s8, v16_s10, v16_s12);
-        let v16_l3 = Self::__lanes(
-            0.01699090909090909,
-            0.012781294964028777,
-            0.01699090909090909,
-            0.01699090909090909,
-        );
-        let v16_l4 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
-        let v16_l5 = Self::__lanes(v16_s18, v16_s20, v16_s22, v16_s24);
-        let v16_l6 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l2, v16_l3), v16_l4),
-            v16_l5,
-        );
-        let v16_l7 = Self::__lanes(v16_c18, v16_c20, v16_c22, v16_c24);
-        let v16_l8 = Self::__lvmul(Self::__lvmul(v16_l7, v16_l3), v16_l4);
-        let v16_l9 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
-        let v16_l11 = Self::__lvfma(v16_l4, v16_l9, v16_l8);
-        let v16_l12 = Self::__lanes(v16_c6, v16_c8, v16_c10, v16_c12);
-        let v16_l13 = Self::__lvmul(v16_l11, v16_l12);
-        let v16_l14 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
-        let v16_l15 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
-        let v16_l16 = Self::__ladd(v16_l15, v16_l4);
-        let v16_l18 = Self::__lvfma(v16_l14, v16_l16, Self::__lsub(v16_l13, v16_l6));
-        let v16_l19 = Self::__lanes(v16_s41, v16_s43, v16_s45, v16_s47);
-        let v16_l20 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l18), v16_l19);
-        let v16_l21 = Self::__lanes(v16_c41, v16_c43, v16_c45, v16_c47);
-        let v16_l23 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l3, v16_l4), v16_l5),
-            v16_l12,
-        );
-        let v16_l24 = Self::__lvfma(v16_l2, v16_l11, v16_l23);
-        let v16_l26 = Self::__lvfma(v16_l21, v16_l24, v16_l20);
-        let v16_l28 = Self::__lanes(
-            0.0000054115225794551,
-            0.00000818299639785789,
-            0.0000054115225794551,
-            0.0000054115225794551,
-        );
-        let v16_l29 = Self::__lanes(
+        let v16_l1 = Self::__lanes(v16_s4, v16_s6, v16_s8, v16_s10);
+        let v16_l2 = Self::__lanes(
             0.0000017622,
             0.000011283525,
             0.0000017622,
             0.0000017622,
         );
-        let v16_l30 = Self::__lvmul(v16_l29, v16_l5);
-        let v16_l31 = Self::__lanes(
+        let v16_l3 = Self::__lanes(v16_c14, v16_c16, v16_c18, v16_c20);
+        let v16_l5 = Self::__lanes(v16_s14, v16_s16, v16_s18, v16_s20);
+        let v16_l6 = Self::__lanes(
             0.000001255968,
             0.000008042076,
             0.000001255968,
             0.000001255968,
         );
-        let v16_l32 = Self::__lvmul(v16_l7, v16_l31);
-        let v16_l33 = Self::__ladd(Self::__ladd(v16_l28, v16_l30), v16_l32);
-        let v16_l34 = Self::__lvmul(v16_l2, v16_l33);
-        let v16_l35 = Self::__lvmul(v16_l29, v16_l7);
-        let v16_l36 = Self::__lvmul(v16_l5, v16_l31);
-        let v16_l37 = Self::__lanes(
+        let v16_l8 = Self::__lvfma(
+            v16_l5,
+            v16_l6,
+            Self::__lneg(Self::__lvmul(v16_l2, v16_l3)),
+        );
+        let v16_l9 = Self::__lanes(
             0.00000793657186922407,
             0.000011844769255572,
             0.00000793657186922407,
             0.00000793657186922407,
         );
-        let v16_l38 = Self::__lsub(Self::__ladd(v16_l35, v16_l37), v16_l36);
-        let v16_l39 = Self::__lvmul(v16_l38, v16_l12);
-        let v16_l40 = Self::__lanes(
-            0.0000214347646011766,
-            0.00000118904291699917,
-            0.0000214347646011766,
-            0.0000214347646011766,
-        );
-        let v16_l41 = Self::__lsub(Self::__ladd(v16_l39, v16_l40), v16_l34);
-        let v16_l42 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
-        let v16_l43 = Self::__lvmul(Self::__lvmul(v16_l41, v16_l42), v16_l19);
-        let v16_l44 = Self::__lanes(
-            0.00000285079817622615,
-            0.00000255404234759754,
-            0.00000285079817622615,
-            0.00000285079817622615,
-        );
-        let v16_l45 = Self::__lvmul(Self::__lvmul(v16_l3, v16_l3), v16_l4);
-        let v16_l46 = Self::__lanes(
-            0.000010024357818181818,
-            0.00005486748988006259,
-            0.000010024357818181818,
-            0.000010024357818181818,
-        );
-        let v16_l47 = Self::__ladd(v16_l45, v16_l46);
-        let v16_l49 = Self::__lanes(
-            0.0000012936,
-            0.0000052283,
-            0.0000012936,
-            0.0000012936,
-        );
-        let v16_l50 = Self::__lvmul(v16_l49, v16_l5);
-        let v16_l51 = Self::__lvfma(v16_l47, v16_l7, v16_l50);
-        let v16_l53 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l3, v16_l4), v16_l5),
-            v16_l9,
-        );
-        let v16_l54 = Self::__lanes(
-            0.000005669248,
-            0.0000338903173333,
-            0.000005669248,
-            0.000005669248,
-        );
-        let v16_l56 = Self::__lvmul(v16_l49, v16_l7);
-        let v16_l57 = Self::__lvfma(v16_l54, v16_l5, v16_l56);
-        let v16_l59 = Self::__lvfma(
-            v16_l7,
-            v16_l57,
-            Self::__lvfnma(v16_l5, v16_l51, Self::__lsub(v16_l44, v16_l53)),
-        );
-        let v16_l60 = Self::__lvmul(v16_l59, v16_l12);
-        let v16_l63 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l7, v16_l3), v16_l4),
-            v16_l9,
-        );
-        let v16_l64 = Self::__lanes(
-            0.000027108908376807,
-            0.000043811817294825,
-            0.000027108908376807,
-            0.000027108908376807,
-        );
-        let v16_l65 = Self::__lvmul(Self::__lvmul(v16_l4, v16_l9), v16_l9);
-        let v16_l66 = Self::__lfma(
-            v16_l63,
-            2.0,
-            Self::__lvfma(
-                v16_l7,
-                v16_l51,
-                Self::__lvfma(v16_l5, v16_l57, Self::__ladd(v16_l64, v16_l65)),
-            ),
-        );
-        let v16_l68 = Self::__lvfnma(v16_l2, v16_l66, v16_l60);
-        let v16_l70 = Self::__lanes(
-            0.0000796647061621031,
-            0.00000434097290977866,
-            0.0000796647061621031,
-            0.0000796647061621031,
-        );
-        let v16_l72 = Self::__lvfnma(v16_l47, v16_l5, v16_l56);
-        let v16_l74 = Self::__lanes(
-            0.0000266287347075153,
-            0.0000431323573125218,
-            0.0000266287347075153,
-            0.0000266287347075153,
-        );
-        let v16_l76 = Self::__lvfma(v16_l7, v16_l54, Self::__lneg(v16_l50));
-        let v16_l78 = Self::__lvfma(
-            v16_l7,
-            v16_l76,
-            Self::__lvfnma(v16_l72, v16_l5, v16_l74),
-        );
-        let v16_l80 = Self::__lvmul(v16_l2, v16_l59);
-        let v16_l81 = Self::__lvfma(v16_l78, v16_l12, Self::__lneg(v16_l80));
-        let v16_l83 = Self::__lvfma(
-            v16_l81,
-            v16_l12,
-            Self::__lvfnma(v16_l2, v16_l68, v16_l70),
-        );
-        let v16_l84 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l83), v16_l19);
-        let v16_l85 = Self::__lanes(
-            0.0000042343545689576,
-            0.00000135226331844583,
-            0.0000042343545689576,
-            0.0000042343545689576,
-        );
-        let v16_l88 = Self::__lvfma(v16_l2, v16_l78, v16_l60);
-        let v16_l91 = Self::__lvfma(v16_l66, v16_l12, v16_l80);
-        let v16_l93 = Self::__lvfnma(
-            v16_l91,
-            v16_l2,
-            Self::__lvfma(v16_l12, v16_l88, Self::__lvfnma(v16_l14, v16_l24, v16_l85)),
-        );
-        let v16_l95 = Self::__lvfma(v16_l21, v16_l93, Self::__lsub(v16_l84, v16_l43));
-        let v16_l97 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l0), v16_l21);
-        let v16_l98 = Self::__lvfma(v16_l42, v16_l42, v16_l97);
-        let v16_l100 = Self::__lanes(0.0, 0.00000328371818678657, 0.0, 0.0);
-        let v16_l101 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
-        let v16_l102 = Self::__ladd(Self::__ladd(v16_l15, v16_l4), v16_l101);
-        let v16_l103 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
-        let v16_l104 = Self::__lvmul(Self::__lvmul(v16_l102, v16_l1), v16_l103);
-        let v16_l105 = Self::__lvmul(Self::__lvmul(v16_l14, v16_l14), v16_l16);
-        let v16_l106 = Self::__lsub(v16_l13, v16_l6);
-        let v16_l107 = Self::__lvmul(v16_l14, v16_l106);
-        let v16_l108 = Self::__lanes(
-            0.0000285700490570738,
-            0.00000465422984297958,
-            0.0000285700490570738,
-            0.0000285700490570738,
-        );
-        let v16_l109 = Self::__lanes(
-            0.0000149716294427206,
-            0.0000166059448592103,
-            0.0000149716294427206,
-            0.0000149716294427206,
-        );
-        let v16_l110 = Self::__lanes(
-            0.000008972421818181819,
-            0.00003669447521346259,
-            0.000008972421818181819,
-            0.000008972421818181819,
-        );
-        let v16_l111 = Self::__lfma(
-            v16_l63,
-            2.0,
-            Self::__lfma(
-                v16_l107,
-                2.0,
-                Self::__ladd(
-                    Self::__ladd(
-                        Self::__ladd(
-                            Self::__ladd(Self::__ladd(v16_l105, v16_l108), v16_l45),
-                            v16_l109,
-                        ),
-                        v16_l110,
-                    ),
-                    v16_l65,
-                ),
-            ),
-        );
-        let v16_l112 = Self::__lvmul(Self::__lvmul(v16_l42, v16_l111), v16_l19);
-        let v16_l113 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l41), v16_l19);
-        let v16_l114 = Self::__lanes(
+        let v16_l10 = Self::__lsub(v16_l9, v16_l8);
+        let v16_l11 = Self::__lvmul(v16_l1, v16_l10);
+        let v16_l12 = Self::__lanes(
             0.0000148386162019941,
             0.000000795929506936549,
             0.0000148386162019941,
             0.0000148386162019941,
         );
-        let v16_l115 = Self::__lvmul(v16_l2, v16_l38);
-        let v16_l116 = Self::__lvmul(v16_l33, v16_l12);
-        let v16_l117 = Self::__ladd(Self::__ladd(v16_l114, v16_l115), v16_l116);
-        let v16_l119 = Self::__lvfma(
-            v16_l117,
-            v16_l21,
-            Self::__lsub(v16_l113, v16_l112),
+        let v16_l13 = Self::__lanes(
+            0.0000054115225794551,
+            0.00000818299639785789,
+            0.0000054115225794551,
+            0.0000054115225794551,
         );
-        let v16_l120 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l21), v16_l42);
-        let v16_l122 = Self::__lvfma(v16_l0, v16_l42, Self::__lneg(v16_l120));
-        let v16_l125 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l24), v16_l19);
-        let v16_l126 = Self::__lvfma(v16_l18, v16_l98, Self::__lneg(v16_l125));
-        let v16_l129 = Self::__lanes(
+        let v16_l14 = Self::__lvmul(v16_l2, v16_l5);
+        let v16_l15 = Self::__lvmul(v16_l3, v16_l6);
+        let v16_l16 = Self::__ladd(Self::__ladd(v16_l13, v16_l14), v16_l15);
+        let v16_l17 = Self::__lanes(v16_c4, v16_c6, v16_c8, v16_c10);
+        let v16_l18 = Self::__lvmul(v16_l16, v16_l17);
+        let v16_l19 = Self::__ladd(Self::__ladd(v16_l11, v16_l12), v16_l18);
+        let v16_l20 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v16_l22 = Self::__lanes(
+            0.0000042343545689576,
+            0.00000135226331844583,
+            0.0000042343545689576,
+            0.0000042343545689576,
+        );
+        let v16_l23 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v16_l24 = Self::__lanes(
+            0.01699090909090909,
+            0.012781294964028777,
+            0.01699090909090909,
+            0.01699090909090909,
+        );
+        let v16_l25 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v16_l26 = Self::__lvmul(Self::__lvmul(v16_l3, v16_l24), v16_l25);
+        let v16_l27 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v16_l29 = Self::__lvfma(v16_l25, v16_l27, v16_l26);
+        let v16_l31 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l24, v16_l25), v16_l5),
+            v16_l17,
+        );
+        let v16_l32 = Self::__lvfma(v16_l1, v16_l29, v16_l31);
+        let v16_l34 = Self::__lanes(
+            0.0000266287347075153,
+            0.0000431323573125218,
+            0.0000266287347075153,
+            0.0000266287347075153,
+        );
+        let v16_l35 = Self::__lanes(
+            0.0000012936,
+            0.0000052283,
+            0.0000012936,
+            0.0000012936,
+        );
+        let v16_l36 = Self::__lvmul(v16_l35, v16_l3);
+        let v16_l37 = Self::__lvmul(Self::__lvmul(v16_l24, v16_l24), v16_l25);
+        let v16_l38 = Self::__lanes(
+            0.000010024357818181818,
+            0.00005486748988006259,
+            0.000010024357818181818,
+            0.000010024357818181818,
+        );
+        let v16_l39 = Self::__ladd(v16_l37, v16_l38);
+        let v16_l41 = Self::__lvfma(v16_l39, v16_l5, Self::__lneg(v16_l36));
+        let v16_l43 = Self::__lvmul(v16_l35, v16_l5);
+        let v16_l44 = Self::__lanes(
+            0.000005669248,
+            0.0000338903173333,
+            0.000005669248,
+            0.000005669248,
+        );
+        let v16_l46 = Self::__lvfma(v16_l3, v16_l44, Self::__lneg(v16_l43));
+        let v16_l48 = Self::__lvfma(
+            v16_l3,
+            v16_l46,
+            Self::__lvfma(v16_l41, v16_l5, v16_l34),
+        );
+        let v16_l50 = Self::__lanes(
+            0.00000285079817622615,
+            0.00000255404234759754,
+            0.00000285079817622615,
+            0.00000285079817622615,
+        );
+        let v16_l51 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l24, v16_l25), v16_l5),
+            v16_l27,
+        );
+        let v16_l53 = Self::__lvfma(v16_l39, v16_l3, v16_l43);
+        let v16_l56 = Self::__lvfnma(v16_l44, v16_l5, Self::__lneg(v16_l36));
+        let v16_l58 = Self::__lvfma(v16_l56, v16_l3, Self::__lvmul(v16_l5, v16_l53));
+        let v16_l59 = Self::__lsub(Self::__lsub(v16_l50, v16_l51), v16_l58);
+        let v16_l60 = Self::__lvmul(v16_l17, v16_l59);
+        let v16_l61 = Self::__lvfnma(v16_l1, v16_l48, Self::__lneg(v16_l60));
+        let v16_l63 = Self::__lvmul(v16_l1, v16_l59);
+        let v16_l65 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l3, v16_l24), v16_l25),
+            v16_l27,
+        );
+        let v16_l66 = Self::__lanes(
+            0.000027108908376807,
+            0.000043811817294825,
+            0.000027108908376807,
+            0.000027108908376807,
+        );
+        let v16_l67 = Self::__lvmul(Self::__lvmul(v16_l25, v16_l27), v16_l27);
+        let v16_l69 = Self::__lfma(
+            v16_l65,
+            2.0,
+            Self::__lvfnma(
+                v16_l56,
+                v16_l5,
+                Self::__lvfma(v16_l3, v16_l53, Self::__ladd(v16_l66, v16_l67)),
+            ),
+        );
+        let v16_l71 = Self::__lvfma(v16_l69, v16_l17, v16_l63);
+        let v16_l73 = Self::__lvfma(v16_l1, v16_l71, Self::__lvmul(v16_l17, v16_l61));
+        let v16_l74 = Self::__lvfnma(v16_l23, v16_l32, Self::__lsub(v16_l22, v16_l73));
+        let v16_l76 = Self::__lvfnma(v16_l74, v16_l0, Self::__lvmul(v16_l19, v16_l20));
+        let v16_l77 = Self::__lanes(v16_c62, v16_c64, v16_c66, v16_c68);
+        let v16_l78 = Self::__lvmul(v16_l76, v16_l77);
+        let v16_l80 = Self::__lvfma(v16_l69, v16_l1, Self::__lneg(v16_l60));
+        let v16_l82 = Self::__lanes(
+            0.0000796647061621031,
+            0.00000434097290977866,
+            0.0000796647061621031,
+            0.0000796647061621031,
+        );
+        let v16_l84 = Self::__lvfma(v16_l48, v16_l17, Self::__lneg(v16_l63));
+        let v16_l86 = Self::__lvfma(
+            v16_l84,
+            v16_l17,
+            Self::__lvfma(v16_l1, v16_l80, v16_l82),
+        );
+        let v16_l90 = Self::__lvfnma(v16_l10, v16_l17, Self::__lvmul(v16_l1, v16_l16));
+        let v16_l91 = Self::__lanes(
+            0.0000214347646011766,
+            0.00000118904291699917,
+            0.0000214347646011766,
+            0.0000214347646011766,
+        );
+        let v16_l92 = Self::__lsub(v16_l91, v16_l90);
+        let v16_l93 = Self::__lvmul(v16_l92, v16_l20);
+        let v16_l94 = Self::__lvfnma(v16_l0, v16_l86, v16_l93);
+        let v16_l96 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v16_l97 = Self::__ladd(v16_l96, v16_l25);
+        let v16_l98 = Self::__lvmul(Self::__lvmul(v16_l23, v16_l23), v16_l97);
+        let v16_l99 = Self::__lanes(
+            0.0000285700490570738,
+            0.00000465422984297958,
+            0.0000285700490570738,
+            0.0000285700490570738,
+        );
+        let v16_l100 = Self::__lanes(
+            0.0000149716294427206,
+            0.0000166059448592103,
+            0.0000149716294427206,
+            0.0000149716294427206,
+        );
+        let v16_l101 = Self::__lanes(
+            0.000008972421818181819,
+            0.00003669447521346259,
+            0.000008972421818181819,
+            0.000008972421818181819,
+        );
+        let v16_l102 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l1, v16_l24), v16_l25),
+            v16_l5,
+        );
+        let v16_l103 = Self::__lvmul(v16_l29, v16_l17);
+        let v16_l104 = Self::__lsub(v16_l102, v16_l103);
+        let v16_l105 = Self::__lvmul(v16_l23, v16_l104);
+        let v16_l106 = Self::__lfma(
+            v16_l105,
+            (-2.0),
+            Self::__lfma(
+                v16_l65,
+                2.0,
+                Self::__ladd(
+                    Self::__ladd(
+                        Self::__ladd(
+                            Self::__ladd(Self::__ladd(v16_l98, v16_l99), v16_l37),
+                            v16_l100,
+                        ),
+                        v16_l101,
+                    ),
+                    v16_l67,
+                ),
+            ),
+        );
+        let v16_l108 = Self::__lvmul(v16_l0, v16_l92);
+        let v16_l109 = Self::__lvfma(v16_l106, v16_l20, Self::__lneg(v16_l108));
+        let v16_l111 = Self::__lvfma(
+            v16_l109,
+            v16_l20,
+            Self::__lneg(Self::__lvmul(v16_l0, v16_l94)),
+        );
+        let v16_l112 = Self::__lanes(v16_s62, v16_s64, v16_s66, v16_s68);
+        let v16_l114 = Self::__lvfnma(v16_l111, v16_l112, v16_l78);
+        let v16_l116 = Self::__lvmul(v16_l76, v16_l112);
+        let v16_l118 = Self::__lanes(
             0.0000808728875979549,
             0.0000043875110939419,
             0.0000808728875979549,
             0.0000808728875979549,
         );
-        let v16_l131 = Self::__lfma(
-            v16_l107,
-            2.0,
+        let v16_l120 = Self::__lfma(
+            v16_l105,
+            (-2.0),
             Self::__lvfma(
-                v16_l2,
-                v16_l88,
-                Self::__lvfma(v16_l91, v16_l12, Self::__ladd(v16_l105, v16_l129)),
+                v16_l71,
+                v16_l17,
+                Self::__lvfnma(v16_l1, v16_l61, Self::__ladd(v16_l98, v16_l118)),
             ),
         );
-        let v16_l133 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l19), v16_l93);
-        let v16_l134 = Self::__lvmul(Self::__lvmul(v16_l117, v16_l42), v16_l19);
-        let v16_l135 = Self::__lvfma(
-            v16_l131,
-            v16_l21,
-            Self::__lsub(v16_l133, v16_l134),
+        let v16_l122 = Self::__lvfma(v16_l120, v16_l77, Self::__lneg(v16_l116));
+        let v16_l124 = Self::__lvfma(
+            v16_l122,
+            v16_l112,
+            Self::__lvmul(v16_l114, v16_l77),
         );
-        let v16_l136 = Self::__lvmul(Self::__lvmul(v16_l135, v16_l0), v16_l19);
-        let v16_l137 = Self::__lvfma(
-            v16_l126,
-            v16_l103,
+        let v16_l126 = Self::__lanes(0.0, 0.00000328371818678657, 0.0, 0.0);
+        let v16_l127 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v16_l128 = Self::__ladd(Self::__ladd(v16_l96, v16_l25), v16_l127);
+        let v16_l129 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v16_l130 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v16_l131 = Self::__lvmul(Self::__lvmul(v16_l128, v16_l129), v16_l130);
+        let v16_l133 = Self::__lvfma(v16_l23, v16_l97, Self::__lneg(v16_l104));
+        let v16_l134 = Self::__lvmul(Self::__lvmul(v16_l133, v16_l20), v16_l20);
+        let v16_l136 = Self::__lvmul(Self::__lvmul(v16_l133, v16_l0), v16_l77);
+        let v16_l137 = Self::__lvfma(v16_l32, v16_l112, Self::__lneg(v16_l136));
+        let v16_l139 = Self::__lvfnma(v16_l0, v16_l137, v16_l134);
+        let v16_l143 = Self::__lvfma(v16_l0, v16_l19, Self::__lvmul(v16_l74, v16_l20));
+        let v16_l144 = Self::__lvmul(v16_l77, v16_l143);
+        let v16_l147 = Self::__lvfma(v16_l20, v16_l94, Self::__lvmul(v16_l109, v16_l0));
+        let v16_l149 = Self::__lvfnma(v16_l147, v16_l112, v16_l144);
+        let v16_l151 = Self::__lvmul(Self::__lvmul(v16_l133, v16_l0), v16_l112);
+        let v16_l153 = Self::__lvfma(v16_l77, v16_l32, v16_l151);
+        let v16_l155 = Self::__lvfnma(
+            v16_l153,
+            v16_l129,
             Self::__lvfma(
-                v16_l119,
-                v16_l122,
+                v16_l20,
+                v16_l149,
                 Self::__lvfma(
-                    v16_l95,
-                    v16_l98,
-                    Self::__lvfnma(
-                        v16_l1,
-                        v16_l26,
-                        Self::__lsub(Self::__ladd(v16_l100, v16_l104), v16_l136),
-                    ),
+                    v16_l139,
+                    v16_l130,
+                    Self::__lvfnma(v16_l0, v16_l124, Self::__ladd(v16_l126, v16_l131)),
                 ),
             ),
         );
-        let v16_l139 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l117), v16_l19);
-        let v16_l142 = Self::__lvfma(
-            v16_l41,
-            v16_l98,
-            Self::__lvfma(v16_l122, v16_l111, Self::__lneg(v16_l139)),
-        );
-        let v16_l144 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l131), v16_l19);
-        let v16_l147 = Self::__lvfma(
-            v16_l98,
-            v16_l93,
-            Self::__lvfma(v16_l122, v16_l117, Self::__lneg(v16_l144)),
-        );
-        let v16_l148 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l147), v16_l19);
-        let v16_l149 = Self::__lanes(
+        let v16_l158 = Self::__lvfma(v16_l86, v16_l20, v16_l108);
+        let v16_l161 = Self::__lvfma(v16_l0, v16_l106, v16_l93);
+        let v16_l163 = Self::__lvfma(v16_l161, v16_l0, Self::__lvmul(v16_l158, v16_l20));
+        let v16_l164 = Self::__lvmul(v16_l20, v16_l163);
+        let v16_l166 = Self::__lvmul(v16_l143, v16_l112);
+        let v16_l167 = Self::__lvfma(v16_l147, v16_l77, v16_l166);
+        let v16_l169 = Self::__lvfnma(v16_l0, v16_l167, v16_l164);
+        let v16_l171 = Self::__lanes(
             0.00000101666658333,
             0.0000197505895464656,
             0.00000101666658333,
             0.00000101666658333,
         );
-        let v16_l150 = Self::__lvmul(v16_l26, v16_l103);
-        let v16_l153 = Self::__lvfma(
-            v16_l83,
-            v16_l98,
-            Self::__lvfma(v16_l122, v16_l41, Self::__lneg(v16_l133)),
+        let v16_l173 = Self::__lvfma(v16_l77, v16_l111, v16_l116);
+        let v16_l176 = Self::__lvfma(v16_l120, v16_l112, v16_l78);
+        let v16_l178 = Self::__lvfma(
+            v16_l176,
+            v16_l112,
+            Self::__lvmul(v16_l173, v16_l77),
         );
-        let v16_l155 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
-        let v16_l156 = Self::__lvmul(v16_l155, v16_l155);
-        let v16_l158 = Self::__lvfma(v16_l103, v16_l103, v16_l156);
-        let v16_l161 = Self::__lvmul(Self::__lvmul(v16_l24, v16_l42), v16_l19);
-        let v16_l162 = Self::__lvfma(v16_l18, v16_l122, v16_l161);
-        let v16_l163 = Self::__lvmul(v16_l155, v16_l162);
-        let v16_l164 = Self::__lfma(
-            v16_l163,
-            2.0,
+        let v16_l181 = Self::__lvfma(
+            v16_l167,
+            v16_l20,
+            Self::__lneg(Self::__lvmul(v16_l0, v16_l178)),
+        );
+        let v16_l183 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v16_l184 = Self::__lvmul(v16_l183, v16_l183);
+        let v16_l186 = Self::__lvfma(v16_l130, v16_l130, v16_l184);
+        let v16_l188 = Self::__lvmul(Self::__lvmul(v16_l133, v16_l0), v16_l20);
+        let v16_l190 = Self::__lvfma(v16_l137, v16_l20, v16_l188);
+        let v16_l191 = Self::__lvmul(v16_l190, v16_l183);
+        let v16_l192 = Self::__lvmul(v16_l153, v16_l130);
+        let v16_l193 = Self::__lfma(
+            v16_l192,
+            (-2.0),
             Self::__lfma(
-                v16_l150,
-                (-2.0),
+                v16_l191,
+                2.0,
                 Self::__lvfma(
-                    v16_l102,
-                    v16_l158,
-                    Self::__lvfma(
-                        v16_l153,
-                        v16_l98,
-                        Self::__lvfma(
-                            v16_l142,
-                            v16_l122,
-                            Self::__lsub(v16_l149, v16_l148),
-                        ),
+                    v16_l128,
+                    v16_l186,
+                    Self::__lvfnma(
+                        v16_l0,
+                        v16_l181,
+                        Self::__lvfma(v16_l169, v16_l20, v16_l171),
                     ),
                 ),
             ),
         );
-        let v16_l166 = Self::__lvfma(
-            v16_l164,
+        let v16_l195 = Self::__lvfma(
             v16_l0,
-            Self::__lneg(Self::__lvmul(v16_l137, v16_l42)),
+            v16_l193,
+            Self::__lneg(Self::__lvmul(v16_l155, v16_l20)),
         );
-        let v16_l170 = Self::__lvmul(Self::__lvmul(v16_l95, v16_l0), v16_l19);
-        let v16_l171 = Self::__lvmul(Self::__lvmul(v16_l119, v16_l42), v16_l19);
-        let v16_l172 = Self::__lvmul(v16_l126, v16_l1);
-        let v16_l174 = Self::__lvfma(v16_l1, v16_l1, v16_l156);
-        let v16_l176 = Self::__lanes(
+        let v16_l198 = Self::__lvmul(v16_l139, v16_l129);
+        let v16_l201 = Self::__lvfma(v16_l129, v16_l129, v16_l184);
+        let v16_l203 = Self::__lanes(
             0.00000101666658333,
             0.0000196731938544998,
             0.00000101666658333,
             0.00000101666658333,
         );
-        let v16_l177 = Self::__lfma(
-            v16_l163,
+        let v16_l204 = Self::__lfma(
+            v16_l191,
             2.0,
             Self::__lfma(
-                v16_l172,
+                v16_l198,
                 2.0,
                 Self::__lvfma(
-                    v16_l102,
-                    v16_l174,
-                    Self::__lvfma(
-                        v16_l135,
-                        v16_l21,
-                        Self::__lsub(Self::__ladd(v16_l170, v16_l176), v16_l171),
+                    v16_l128,
+                    v16_l201,
+                    Self::__lvfnma(
+                        v16_l114,
+                        v16_l112,
+                        Self::__lvfma(v16_l122, v16_l77, v16_l203),
                     ),
                 ),
             ),
         );
-        let v16_l179 = Self::__lvfnma(
-            v16_l177,
-            v16_l42,
-            Self::__lvmul(v16_l0, v16_l137),
-        );
-        let v16_l181 = Self::__lvfnma(
-            v16_l179,
-            v16_l42,
-            Self::__lvmul(v16_l0, v16_l166),
-        );
-        let v16_l182 = Self::__lvmul(Self::__lvmul(v16_l24, v16_l42), v16_l42);
-        let v16_l183 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l0), v16_l24);
-        let v16_l184 = Self::__ladd(v16_l182, v16_l183);
-        let v16_l186 = Self::__lvfma(v16_l184, v16_l21, v16_l20);
-        let v16_l187 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l155), v16_l186);
-        let v16_l190 = Self::__lvfma(v16_l41, v16_l42, Self::__lvmul(v16_l0, v16_l111));
-        let v16_l194 = Self::__lvfma(v16_l0, v16_l41, Self::__lvmul(v16_l83, v16_l42));
-        let v16_l196 = Self::__lvfnma(
+        let v16_l207 = Self::__lvfma(
+            v16_l155,
             v16_l0,
-            v16_l194,
-            Self::__lvmul(v16_l190, v16_l42),
+            Self::__lneg(Self::__lvmul(v16_l204, v16_l20)),
         );
-        let v16_l200 = Self::__lvfma(v16_l0, v16_l117, Self::__lvmul(v16_l42, v16_l93));
-        let v16_l202 = Self::__lvmul(Self::__lvmul(v16_l186, v16_l1), v16_l42);
-        let v16_l203 = Self::__lvfma(
-            v16_l21,
-            v16_l200,
-            Self::__lvfnma(
-                v16_l196,
-                v16_l19,
-                Self::__lsub(Self::__lneg(v16_l187), v16_l202),
-            ),
+        let v16_l209 = Self::__lvfnma(
+            v16_l207,
+            v16_l20,
+            Self::__lvmul(v16_l0, v16_l195),
         );
-        let v16_l205 = Self::__lvmul(Self::__lvmul(v16_l186, v16_l42), v16_l103);
-        let v16_l208 = Self::__lvfma(v16_l42, v16_l194, Self::__lvmul(v16_l190, v16_l0));
-        let v16_l212 = Self::__lvfma(
-            v16_l200,
-            v16_l19,
-            Self::__lvmul(v16_l196, v16_l21),
-        );
-        let v16_l215 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l18), v16_l21);
-        let v16_l216 = Self::__lvfnma(v16_l184, v16_l19, v16_l215);
+        let v16_l210 = Self::__lvmul(Self::__lvmul(v16_l32, v16_l20), v16_l20);
+        let v16_l211 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l0), v16_l32);
+        let v16_l212 = Self::__ladd(v16_l210, v16_l211);
+        let v16_l214 = Self::__lvfma(v16_l212, v16_l77, v16_l151);
+        let v16_l215 = Self::__lvmul(Self::__lvmul(v16_l214, v16_l0), v16_l183);
         let v16_l218 = Self::__lvfnma(
-            v16_l155,
-            v16_l216,
-            Self::__lvfnma(
-                v16_l0,
-                v16_l212,
-                Self::__lvfma(v16_l42, v16_l208, Self::__lneg(v16_l205)),
-            ),
-        );
-        let v16_l220 = Self::__lvfma(
             v16_l0,
+            v16_l158,
+            Self::__lvmul(v16_l161, v16_l20),
+        );
+        let v16_l220 = Self::__lvmul(Self::__lvmul(v16_l214, v16_l129), v16_l20);
+        let v16_l221 = Self::__lvfnma(
             v16_l218,
-            Self::__lneg(Self::__lvmul(v16_l203, v16_l42)),
+            v16_l112,
+            Self::__lsub(Self::__lsub(v16_l144, v16_l215), v16_l220),
         );
-        let v16_l221 = Self::__ladd(v16_l115, v16_l116);
-        let v16_l223 = Self::__lsub(v16_l34, v16_l39);
-        let v16_l225 = Self::__lfma(
-            v16_l63,
+        let v16_l223 = Self::__lvmul(Self::__lvmul(v16_l214, v16_l20), v16_l130);
+        let v16_l225 = Self::__lvfma(v16_l77, v16_l218, v16_l166);
+        let v16_l228 = Self::__lvfnma(v16_l212, v16_l112, v16_l136);
+        let v16_l230 = Self::__lvfnma(
+            v16_l228,
+            v16_l183,
+            Self::__lvfnma(v16_l0, v16_l225, Self::__lsub(v16_l164, v16_l223)),
+        );
+        let v16_l232 = Self::__lvfma(
+            v16_l0,
+            v16_l230,
+            Self::__lneg(Self::__lvmul(v16_l20, v16_l221)),
+        );
+        let v16_l233 = Self::__lsub(v16_l103, v16_l102);
+        let v16_l235 = Self::__lfma(
+            v16_l65,
             2.0,
-            Self::__ladd(
+            Self::__lvfma(
+                v16_l23,
+                v16_l233,
                 Self::__ladd(
-                    Self::__ladd(Self::__ladd(v16_l107, v16_l45), v16_l109),
-                    v16_l110,
+                    Self::__ladd(Self::__ladd(v16_l37, v16_l100), v16_l101),
+                    v16_l67,
                 ),
-                v16_l65,
             ),
         );
-        let v16_l227 = Self::__lvfma(v16_l42, v16_l225, Self::__lvmul(v16_l0, v16_l223));
-        let v16_l229 = Self::__lvfma(
-            v16_l227,
-            v16_l21,
-            Self::__lvmul(v16_l221, v16_l19),
+        let v16_l238 = Self::__lvfnma(v16_l90, v16_l20, Self::__lvmul(v16_l0, v16_l235));
+        let v16_l240 = Self::__ladd(v16_l11, v16_l18);
+        let v16_l244 = Self::__lvfma(v16_l20, v16_l235, Self::__lvmul(v16_l90, v16_l0));
+        let v16_l246 = Self::__lvfma(
+            v16_l244,
+            v16_l77,
+            Self::__lvmul(v16_l240, v16_l112),
         );
-        let v16_l231 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l24), v16_l42);
-        let v16_l232 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l21), v16_l24);
-        let v16_l234 = Self::__lvfma(v16_l106, v16_l19, v16_l232);
-        let v16_l236 = Self::__lvfma(v16_l234, v16_l42, Self::__lneg(v16_l231));
-        let v16_l239 = Self::__lvfma(v16_l106, v16_l21, Self::__lneg(v16_l125));
-        let v16_l243 = Self::__lvfma(
-            v16_l0,
-            v16_l225,
-            Self::__lneg(Self::__lvmul(v16_l223, v16_l42)),
-        );
-        let v16_l245 = Self::__lvfma(
-            v16_l243,
-            v16_l42,
+        let v16_l248 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l32), v16_l20);
+        let v16_l249 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l77), v16_l32);
+        let v16_l251 = Self::__lvfma(v16_l233, v16_l112, v16_l249);
+        let v16_l253 = Self::__lvfma(v16_l251, v16_l20, Self::__lneg(v16_l248));
+        let v16_l256 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l32), v16_l112);
+        let v16_l257 = Self::__lvfma(v16_l233, v16_l77, Self::__lneg(v16_l256));
+        let v16_l259 = Self::__lvfnma(
+            v16_l257,
+            v16_l183,
             Self::__lvfnma(
-                v16_l239,
-                v16_l155,
-                Self::__lvfnma(
-                    v16_l236,
-                    v16_l103,
-                    Self::__lneg(Self::__lvmul(v16_l0, v16_l229)),
-                ),
+                v16_l253,
+                v16_l130,
+                Self::__lvfnma(v16_l0, v16_l246, Self::__lvmul(v16_l238, v16_l20)),
             ),
         );
-        let v16_l250 = Self::__lvfnma(v16_l0, v16_l234, Self::__lneg(v16_l182));
-        let v16_l253 = Self::__lvfnma(
-            v16_l236,
-            v16_l1,
-            Self::__lvfma(
-                v16_l155,
-                v16_l250,
-                Self::__lvfnma(v16_l227, v16_l19, Self::__lvmul(v16_l221, v16_l21)),
-            ),
-        );
-        let v16_l255 = Self::__lvfnma(
+        let v16_l264 = Self::__lvfnma(v16_l0, v16_l251, Self::__lneg(v16_l210));
+        let v16_l267 = Self::__lvfnma(
             v16_l253,
-            v16_l42,
-            Self::__lvmul(v16_l245, v16_l0),
-        );
-        let v16_l256 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l2, v16_l7), v16_l3),
-            v16_l4,
-        );
-        let v16_l257 = Self::__ladd(v16_l256, v16_l23);
-        let v16_l258 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l21), v16_l257);
-        let v16_l259 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l7, v16_l3), v16_l4),
-            v16_l12,
-        );
-        let v16_l260 = Self::__lsub(v16_l259, v16_l6);
-        let v16_l262 = Self::__lvfma(v16_l19, v16_l260, v16_l258);
-        let v16_l264 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l257), v16_l42);
-        let v16_l265 = Self::__lvfma(v16_l42, v16_l262, Self::__lneg(v16_l264));
-        let v16_l267 = Self::__lsub(v16_l36, v16_l35);
-        let v16_l269 = Self::__ladd(v16_l30, v16_l32);
-        let v16_l271 = Self::__lvfma(
-            v16_l269,
-            v16_l12,
-            Self::__lneg(Self::__lvmul(v16_l2, v16_l267)),
-        );
-        let v16_l275 = Self::__lvfma(v16_l267, v16_l12, Self::__lvmul(v16_l2, v16_l269));
-        let v16_l278 = Self::__lvfma(
-            v16_l14,
-            v16_l260,
-            Self::__ladd(Self::__ladd(v16_l63, v16_l45), v16_l110),
-        );
-        let v16_l280 = Self::__lvfma(v16_l278, v16_l42, Self::__lvmul(v16_l275, v16_l0));
-        let v16_l282 = Self::__lvfma(
-            v16_l280,
-            v16_l21,
-            Self::__lvmul(v16_l271, v16_l19),
-        );
-        let v16_l286 = Self::__lvfma(
-            v16_l278,
-            v16_l0,
-            Self::__lneg(Self::__lvmul(v16_l275, v16_l42)),
-        );
-        let v16_l288 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l257), v16_l19);
-        let v16_l290 = Self::__lvfma(v16_l21, v16_l260, Self::__lneg(v16_l288));
-        let v16_l292 = Self::__lvfnma(
-            v16_l155,
-            v16_l290,
+            v16_l129,
             Self::__lvfma(
-                v16_l286,
-                v16_l42,
+                v16_l183,
+                v16_l264,
+                Self::__lvfnma(v16_l244, v16_l112, Self::__lvmul(v16_l240, v16_l77)),
+            ),
+        );
+        let v16_l269 = Self::__lvfnma(
+            v16_l20,
+            v16_l267,
+            Self::__lvmul(v16_l0, v16_l259),
+        );
+        let v16_l270 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l1, v16_l3), v16_l24),
+            v16_l25,
+        );
+        let v16_l271 = Self::__ladd(v16_l270, v16_l31);
+        let v16_l272 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l77), v16_l271);
+        let v16_l273 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l3, v16_l24), v16_l25),
+            v16_l17,
+        );
+        let v16_l274 = Self::__lsub(v16_l273, v16_l102);
+        let v16_l276 = Self::__lvfma(v16_l112, v16_l274, v16_l272);
+        let v16_l278 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l271), v16_l20);
+        let v16_l279 = Self::__lvfma(v16_l20, v16_l276, Self::__lneg(v16_l278));
+        let v16_l282 = Self::__ladd(v16_l14, v16_l15);
+        let v16_l284 = Self::__lvfma(
+            v16_l282,
+            v16_l17,
+            Self::__lneg(Self::__lvmul(v16_l1, v16_l8)),
+        );
+        let v16_l288 = Self::__lvfma(v16_l8, v16_l17, Self::__lvmul(v16_l1, v16_l282));
+        let v16_l291 = Self::__lvfma(
+            v16_l23,
+            v16_l274,
+            Self::__ladd(Self::__ladd(v16_l65, v16_l37), v16_l101),
+        );
+        let v16_l293 = Self::__lvfma(v16_l291, v16_l20, Self::__lvmul(v16_l288, v16_l0));
+        let v16_l295 = Self::__lvfma(
+            v16_l293,
+            v16_l77,
+            Self::__lvmul(v16_l284, v16_l112),
+        );
+        let v16_l299 = Self::__lvfma(
+            v16_l291,
+            v16_l0,
+            Self::__lneg(Self::__lvmul(v16_l288, v16_l20)),
+        );
+        let v16_l301 = Self::__lvmul(Self::__lvmul(v16_l0, v16_l271), v16_l112);
+        let v16_l303 = Self::__lvfma(v16_l77, v16_l274, Self::__lneg(v16_l301));
+        let v16_l305 = Self::__lvfnma(
+            v16_l183,
+            v16_l303,
+            Self::__lvfma(
+                v16_l299,
+                v16_l20,
                 Self::__lvfnma(
                     v16_l0,
-                    v16_l282,
-                    Self::__lneg(Self::__lvmul(v16_l265, v16_l103)),
+                    v16_l295,
+                    Self::__lneg(Self::__lvmul(v16_l279, v16_l130)),
                 ),
             ),
         );
-        let v16_l296 = Self::__lvmul(Self::__lvmul(v16_l257, v16_l42), v16_l42);
-        let v16_l297 = Self::__lvfnma(v16_l0, v16_l262, Self::__lneg(v16_l296));
-        let v16_l301 = Self::__lvfma(
-            v16_l271,
-            v16_l21,
+        let v16_l309 = Self::__lvmul(Self::__lvmul(v16_l271, v16_l20), v16_l20);
+        let v16_l310 = Self::__lvfnma(v16_l0, v16_l276, Self::__lneg(v16_l309));
+        let v16_l314 = Self::__lvfma(
+            v16_l284,
+            v16_l77,
             Self::__lvfnma(
-                v16_l280,
-                v16_l19,
+                v16_l293,
+                v16_l112,
                 Self::__lvfma(
-                    v16_l155,
-                    v16_l297,
-                    Self::__lneg(Self::__lvmul(v16_l265, v16_l1)),
+                    v16_l183,
+                    v16_l310,
+                    Self::__lneg(Self::__lvmul(v16_l279, v16_l129)),
                 ),
             ),
         );
-        let v16_l303 = Self::__lvfnma(
-            v16_l42,
-            v16_l301,
-            Self::__lvmul(v16_l0, v16_l292),
+        let v16_l316 = Self::__lvfnma(
+            v16_l20,
+            v16_l314,
+            Self::__lvmul(v16_l0, v16_l305),
         );
-        let v16_l304 = Self::__lfma(
-            v16_l63,
+        let v16_l317 = Self::__lfma(
+            v16_l65,
             2.0,
             Self::__ladd(
-                Self::__ladd(Self::__ladd(v16_l45, v16_l109), v16_l110),
-                v16_l65,
+                Self::__ladd(Self::__ladd(v16_l37, v16_l100), v16_l101),
+                v16_l67,
             ),
         );
-        let v16_l305 = Self::__ladd(Self::__ladd(v16_l63, v16_l45), v16_l110);
-        let v16_l306 = Self::__lanes(v16_100, v16_102, v16_104, v16_106);
-        let v16_l307 = Self::__lanes(qd[0], qd[4], qd[8], qd[12]);
-        let v16_l308 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
-        let v16_l309 = Self::__lanes(0.0, 0.00000534714941558415, 0.0, 0.0);
-        let v16_l310 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
-        let v16_l311 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l309), v16_l310);
-        let v16_l312 = Self::__lanes(0.0, 0.0000050204641842028, 0.0, 0.0);
-        let v16_l313 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l312);
-        let v16_l314 = Self::__lsub(v16_l313, v16_l311);
-        let v16_l315 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l314), v16_l310);
-        let v16_l316 = Self::__lanes(
+        let v16_l318 = Self::__ladd(Self::__ladd(v16_l65, v16_l37), v16_l101);
+        let v16_l319 = Self::__lanes(v16_100, v16_102, v16_104, v16_106);
+        let v16_l320 = Self::__lanes(qd[0], qd[4], qd[8], qd[12]);
+        let v16_l321 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
+        let v16_l322 = Self::__lanes(0.0, 0.00000534714941558415, 0.0, 0.0);
+        let v16_l323 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
+        let v16_l324 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l322), v16_l323);
+        let v16_l325 = Self::__lanes(0.0, 0.0000050204641842028, 0.0, 0.0);
+        let v16_l326 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l325);
+        let v16_l327 = Self::__lsub(v16_l326, v16_l324);
+        let v16_l328 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l327), v16_l323);
+        let v16_l329 = Self::__lanes(
             0.0000017622,
             0.000011283525,
             0.0000017622,
             0.0000017622,
         );
-        let v16_l317 = Self::__lanes(qd[1], qd[5], qd[9], qd[13]);
-        let v16_l318 = Self::__lanes(v16_s41, v16_s43, v16_s45, v16_s47);
-        let v16_l319 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l308),
-            v16_l318,
-        );
-        let v16_l320 = Self::__lanes(v16_c41, v16_c43, v16_c45, v16_c47);
-        let v16_l321 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l320), v16_l310);
-        let v16_l322 = Self::__lsub(Self::__lneg(v16_l319), v16_l321);
-        let v16_l323 = Self::__lanes(v16_c6, v16_c8, v16_c10, v16_c12);
-        let v16_l324 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l308), v16_l322),
-            v16_l323,
-        );
-        let v16_l325 = Self::__lanes(v16_s6, v16_s8, v16_s10, v16_s12);
-        let v16_l326 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l308),
-            v16_l320,
-        );
-        let v16_l327 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l310), v16_l318);
-        let v16_l328 = Self::__lsub(v16_l327, v16_l326);
-        let v16_l330 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l310);
-        let v16_l331 = Self::__ladd(v16_l317, v16_l330);
-        let v16_l333 = Self::__lvfma(
-            v16_l310,
+        let v16_l330 = Self::__lanes(qd[1], qd[5], qd[9], qd[13]);
+        let v16_l331 = Self::__lanes(v16_s62, v16_s64, v16_s66, v16_s68);
+        let v16_l332 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l321),
             v16_l331,
-            Self::__lneg(Self::__lvmul(v16_l308, v16_l328)),
         );
-        let v16_l336 = Self::__lvfma(
-            v16_l322,
-            v16_l323,
-            Self::__lneg(Self::__lvmul(v16_l325, v16_l333)),
-        );
-        let v16_l337 = Self::__lanes(qd[2], qd[6], qd[10], qd[14]);
-        let v16_l339 = Self::__lvmul(Self::__lvmul(v16_l317, v16_l325), v16_l328);
-        let v16_l340 = Self::__lvfnma(
+        let v16_l333 = Self::__lanes(v16_c62, v16_c64, v16_c66, v16_c68);
+        let v16_l334 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l333), v16_l323);
+        let v16_l335 = Self::__lsub(Self::__lneg(v16_l332), v16_l334);
+        let v16_l336 = Self::__lanes(v16_c4, v16_c6, v16_c8, v16_c10);
+        let v16_l337 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l321), v16_l335),
             v16_l336,
-            v16_l337,
-            Self::__lsub(Self::__lneg(v16_l324), v16_l339),
         );
-        let v16_l341 = Self::__lanes(v16_c18, v16_c20, v16_c22, v16_c24);
-        let v16_l343 = Self::__lanes(v16_s18, v16_s20, v16_s22, v16_s24);
-        let v16_l344 = Self::__lvmul(Self::__lvmul(v16_l317, v16_l328), v16_l323);
-        let v16_l345 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l325), v16_l308),
-            v16_l322,
-        );
-        let v16_l348 = Self::__lvfnma(
+        let v16_l338 = Self::__lanes(v16_s4, v16_s6, v16_s8, v16_s10);
+        let v16_l339 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l321),
             v16_l333,
+        );
+        let v16_l340 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l323), v16_l331);
+        let v16_l341 = Self::__lsub(v16_l340, v16_l339);
+        let v16_l343 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l323);
+        let v16_l344 = Self::__ladd(v16_l330, v16_l343);
+        let v16_l346 = Self::__lvfma(
             v16_l323,
-            Self::__lneg(Self::__lvmul(v16_l325, v16_l322)),
+            v16_l344,
+            Self::__lneg(Self::__lvmul(v16_l321, v16_l341)),
         );
-        let v16_l350 = Self::__lvfma(
-            v16_l348,
-            v16_l337,
-            Self::__lsub(v16_l344, v16_l345),
+        let v16_l349 = Self::__lvfma(
+            v16_l335,
+            v16_l336,
+            Self::__lneg(Self::__lvmul(v16_l338, v16_l346)),
         );
-        let v16_l354 = Self::__lvfma(
-            v16_l348,
-            v16_l343,
-            Self::__lvmul(v16_l336, v16_l341),
+        let v16_l350 = Self::__lanes(qd[2], qd[6], qd[10], qd[14]);
+        let v16_l352 = Self::__lvmul(Self::__lvmul(v16_l330, v16_l338), v16_l341);
+        let v16_l353 = Self::__lvfnma(
+            v16_l349,
+            v16_l350,
+            Self::__lsub(Self::__lneg(v16_l337), v16_l352),
         );
-        let v16_l355 = Self::__lanes(qd[3], qd[7], qd[11], qd[15]);
-        let v16_l357 = Self::__lvfnma(
-            v16_l354,
-            v16_l355,
-            Self::__lvfnma(v16_l343, v16_l350, Self::__lvmul(v16_l340, v16_l341)),
+        let v16_l354 = Self::__lanes(v16_c14, v16_c16, v16_c18, v16_c20);
+        let v16_l356 = Self::__lanes(v16_s14, v16_s16, v16_s18, v16_s20);
+        let v16_l357 = Self::__lvmul(Self::__lvmul(v16_l330, v16_l341), v16_l336);
+        let v16_l358 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l338), v16_l321),
+            v16_l335,
         );
-        let v16_l358 = Self::__lvmul(v16_l316, v16_l357);
-        let v16_l359 = Self::__lanes(
+        let v16_l361 = Self::__lvfnma(
+            v16_l346,
+            v16_l336,
+            Self::__lneg(Self::__lvmul(v16_l338, v16_l335)),
+        );
+        let v16_l363 = Self::__lvfma(
+            v16_l361,
+            v16_l350,
+            Self::__lsub(v16_l357, v16_l358),
+        );
+        let v16_l367 = Self::__lvfma(
+            v16_l361,
+            v16_l356,
+            Self::__lvmul(v16_l349, v16_l354),
+        );
+        let v16_l368 = Self::__lanes(qd[3], qd[7], qd[11], qd[15]);
+        let v16_l370 = Self::__lvfnma(
+            v16_l367,
+            v16_l368,
+            Self::__lvfnma(v16_l356, v16_l363, Self::__lvmul(v16_l353, v16_l354)),
+        );
+        let v16_l371 = Self::__lvmul(v16_l329, v16_l370);
+        let v16_l372 = Self::__lanes(
             0.00000285079817622615,
             0.00000255404234759754,
             0.00000285079817622615,
             0.00000285079817622615,
         );
-        let v16_l361 = Self::__lanes(
+        let v16_l374 = Self::__lanes(
             0.0000054115225794551,
             0.00000818299639785789,
             0.0000054115225794551,
             0.0000054115225794551,
         );
-        let v16_l362 = Self::__lvmul(v16_l310, v16_l328);
-        let v16_l363 = Self::__lvmul(v16_l308, v16_l331);
-        let v16_l364 = Self::__ladd(Self::__ladd(v16_l337, v16_l362), v16_l363);
-        let v16_l366 = Self::__lanes(
+        let v16_l375 = Self::__lvmul(v16_l323, v16_l341);
+        let v16_l376 = Self::__lvmul(v16_l321, v16_l344);
+        let v16_l377 = Self::__ladd(Self::__ladd(v16_l350, v16_l375), v16_l376);
+        let v16_l379 = Self::__lanes(
             0.000027108908376807,
             0.000043811817294825,
             0.000027108908376807,
             0.000027108908376807,
         );
-        let v16_l368 = Self::__lvfma(
-            v16_l336,
-            v16_l366,
+        let v16_l381 = Self::__lvfma(
+            v16_l349,
+            v16_l379,
             Self::__lvfma(
-                v16_l361,
-                v16_l364,
-                Self::__lneg(Self::__lvmul(v16_l348, v16_l359)),
+                v16_l374,
+                v16_l377,
+                Self::__lneg(Self::__lvmul(v16_l361, v16_l372)),
             ),
         );
-        let v16_l369 = Self::__lvmul(v16_l348, v16_l368);
-        let v16_l370 = Self::__lanes(
+        let v16_l382 = Self::__lvmul(v16_l361, v16_l381);
+        let v16_l383 = Self::__lanes(
             0.01699090909090909,
             0.012781294964028777,
             0.01699090909090909,
             0.01699090909090909,
         );
-        let v16_l371 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
-        let v16_l372 = Self::__lvmul(Self::__lvmul(v16_l370, v16_l370), v16_l371);
-        let v16_l373 = Self::__lanes(
+        let v16_l384 = Self::__lanes(0.0264, 0.0556, 0.0264, 0.0264);
+        let v16_l385 = Self::__lvmul(Self::__lvmul(v16_l383, v16_l383), v16_l384);
+        let v16_l386 = Self::__lanes(
             0.000008972421818181819,
             0.00003669447521346259,
             0.000008972421818181819,
             0.000008972421818181819,
         );
-        let v16_l374 = Self::__ladd(v16_l372, v16_l373);
-        let v16_l375 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l374), v16_l322),
-            v16_l310,
+        let v16_l387 = Self::__ladd(v16_l385, v16_l386);
+        let v16_l388 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l387), v16_l335),
+            v16_l323,
         );
-        let v16_l376 = Self::__lanes(
+        let v16_l389 = Self::__lanes(
             0.0000214347646011766,
             0.00000118904291699917,
             0.0000214347646011766,
             0.0000214347646011766,
         );
-        let v16_l377 = Self::__ladd(v16_l362, v16_l363);
-        let v16_l379 = Self::__lanes(
+        let v16_l390 = Self::__ladd(v16_l375, v16_l376);
+        let v16_l392 = Self::__lanes(
             0.0000042343545689576,
             0.00000135226331844583,
             0.0000042343545689576,
             0.0000042343545689576,
         );
-        let v16_l381 = Self::__lanes(
+        let v16_l394 = Self::__lanes(
             0.0000796647061621031,
             0.00000434097290977866,
             0.0000796647061621031,
             0.0000796647061621031,
         );
-        let v16_l383 = Self::__lvfma(
-            v16_l333,
-            v16_l381,
-            Self::__lvfma(v16_l379, v16_l322, Self::__lvmul(v16_l376, v16_l377)),
+        let v16_l396 = Self::__lvfma(
+            v16_l346,
+            v16_l394,
+            Self::__lvfma(v16_l392, v16_l335, Self::__lvmul(v16_l389, v16_l390)),
         );
-        let v16_l385 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
-        let v16_l386 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
-        let v16_l387 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
-        let v16_l388 = Self::__lvmul(
+        let v16_l398 = Self::__lanes(0.054, 0.0177, 0.054, 0.054);
+        let v16_l399 = Self::__lanes(0.0355, 0.038, 0.0355, 0.0355);
+        let v16_l400 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
+        let v16_l401 = Self::__lvmul(
             Self::__lvmul(
-                Self::__lvmul(Self::__lvmul(v16_l307, v16_l307), v16_l387),
-                v16_l310,
+                Self::__lvmul(Self::__lvmul(v16_l320, v16_l320), v16_l400),
+                v16_l323,
             ),
-            v16_l310,
+            v16_l323,
         );
-        let v16_l389 = Self::__lvmul(
+        let v16_l402 = Self::__lvmul(
             Self::__lvmul(
-                Self::__lvmul(Self::__lvmul(v16_l307, v16_l307), v16_l308),
-                v16_l308,
+                Self::__lvmul(Self::__lvmul(v16_l320, v16_l320), v16_l321),
+                v16_l321,
             ),
-            v16_l387,
+            v16_l400,
         );
-        let v16_l390 = Self::__lanes(v16_s121, v16_s123, v16_s125, v16_s127);
-        let v16_l391 = Self::__lanes(0.0, (-0.08715574180663972), 0.0, 0.0);
-        let v16_l392 = Self::__lvmul(v16_l390, v16_l391);
-        let v16_l393 = Self::__lanes(
+        let v16_l403 = Self::__lanes(v16_s121, v16_s123, v16_s125, v16_s127);
+        let v16_l404 = Self::__lanes(0.0, (-0.08715574180663972), 0.0, 0.0);
+        let v16_l405 = Self::__lvmul(v16_l403, v16_l404);
+        let v16_l406 = Self::__lanes(
             0.08715574269813088,
             0.0,
             0.0,
             (-0.08715574269813088),
         );
-        let v16_l394 = Self::__lanes(v16_c121, v16_c123, v16_c125, v16_c127);
-        let v16_l395 = Self::__lvmul(v16_l393, v16_l394);
-        let v16_l396 = Self::__lfma(
-            v16_l395,
+        let v16_l407 = Self::__lanes(v16_c121, v16_c123, v16_c125, v16_c127);
+        let v16_l408 = Self::__lvmul(v16_l406, v16_l407);
+        let v16_l409 = Self::__lfma(
+            v16_l408,
             (-9.81),
             Self::__lfma(
-                v16_l392,
+                v16_l405,
                 (-9.81),
-                Self::__lsub(Self::__lneg(v16_l388), v16_l389),
+                Self::__lsub(Self::__lneg(v16_l401), v16_l402),
             ),
         );
-        let v16_l398 = Self::__lvmul(v16_l391, v16_l394);
-        let v16_l399 = Self::__lvmul(v16_l390, v16_l393);
-        let v16_l400 = Self::__lfma(v16_l399, (-9.81), Self::__lmul(v16_l398, 9.81));
-        let v16_l402 = Self::__lanes(
+        let v16_l411 = Self::__lvmul(v16_l404, v16_l407);
+        let v16_l412 = Self::__lvmul(v16_l403, v16_l406);
+        let v16_l413 = Self::__lfma(v16_l412, (-9.81), Self::__lmul(v16_l411, 9.81));
+        let v16_l415 = Self::__lanes(
             0.9961946980960786,
             (-0.996194698174074),
             1.0,
             0.9961946980960786,
         );
-        let v16_l403 = Self::__lvmul(v16_l308, v16_l402);
-        let v16_l404 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
-        let v16_l405 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l404);
-        let v16_l406 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
-        let v16_l407 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l406), v16_l310);
-        let v16_l408 = Self::__lsub(v16_l407, v16_l405);
-        let v16_l409 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l408), v16_l310);
-        let v16_l410 = Self::__lfma(
-            v16_l403,
+        let v16_l416 = Self::__lvmul(v16_l321, v16_l415);
+        let v16_l417 = Self::__lanes(0.0, 0.027, 0.0, 0.0);
+        let v16_l418 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l417);
+        let v16_l419 = Self::__lanes(0.0164, 0.0399, 0.0164, 0.0164);
+        let v16_l420 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l419), v16_l323);
+        let v16_l421 = Self::__lsub(v16_l420, v16_l418);
+        let v16_l422 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l421), v16_l323);
+        let v16_l423 = Self::__lfma(
+            v16_l416,
             9.81,
-            Self::__lvfma(v16_l400, v16_l310, Self::__lneg(v16_l409)),
+            Self::__lvfma(v16_l413, v16_l323, Self::__lneg(v16_l422)),
         );
-        let v16_l412 = Self::__lvfma(
-            v16_l410,
-            v16_l310,
-            Self::__lvmul(v16_l396, v16_l308),
+        let v16_l425 = Self::__lvfma(
+            v16_l423,
+            v16_l323,
+            Self::__lvmul(v16_l409, v16_l321),
         );
-        let v16_l413 = Self::__lvmul(v16_l310, v16_l412);
-        let v16_l414 = Self::__lvmul(Self::__lvmul(v16_l385, v16_l322), v16_l322);
-        let v16_l416 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l408);
-        let v16_l417 = Self::__lvmul(v16_l402, v16_l310);
-        let v16_l418 = Self::__lfma(
-            v16_l417,
+        let v16_l426 = Self::__lvmul(v16_l323, v16_l425);
+        let v16_l427 = Self::__lvmul(Self::__lvmul(v16_l398, v16_l335), v16_l335);
+        let v16_l429 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l421);
+        let v16_l430 = Self::__lvmul(v16_l415, v16_l323);
+        let v16_l431 = Self::__lfma(
+            v16_l430,
             (-9.81),
-            Self::__lvfma(v16_l308, v16_l400, Self::__lneg(v16_l416)),
-        );
-        let v16_l422 = Self::__lvfnma(
-            v16_l308,
-            v16_l410,
-            Self::__lvmul(v16_l396, v16_l310),
-        );
-        let v16_l424 = Self::__lvfma(
-            v16_l320,
-            v16_l422,
-            Self::__lneg(Self::__lvmul(v16_l418, v16_l318)),
-        );
-        let v16_l425 = Self::__lvmul(v16_l308, v16_l424);
-        let v16_l426 = Self::__lvmul(Self::__lvmul(v16_l385, v16_l377), v16_l377);
-        let v16_l427 = Self::__lsub(
-            Self::__lsub(Self::__lsub(v16_l413, v16_l414), v16_l425),
-            v16_l426,
-        );
-        let v16_l429 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l385, v16_l317), v16_l322),
-            v16_l310,
-        );
-        let v16_l430 = Self::__lvmul(v16_l422, v16_l318);
-        let v16_l431 = Self::__lvmul(v16_l418, v16_l320);
-        let v16_l432 = Self::__lvmul(Self::__lvmul(v16_l385, v16_l333), v16_l322);
-        let v16_l433 = Self::__lsub(
-            Self::__ladd(Self::__ladd(v16_l430, v16_l431), v16_l432),
-            v16_l429,
+            Self::__lvfma(v16_l321, v16_l413, Self::__lneg(v16_l429)),
         );
         let v16_l435 = Self::__lvfnma(
-            v16_l325,
-            v16_l433,
-            Self::__lneg(Self::__lvmul(v16_l427, v16_l323)),
+            v16_l321,
+            v16_l423,
+            Self::__lvmul(v16_l409, v16_l323),
         );
-        let v16_l437 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
-        let v16_l438 = Self::__lvmul(Self::__lvmul(v16_l364, v16_l364), v16_l437);
-        let v16_l439 = Self::__lvmul(Self::__lvmul(v16_l336, v16_l336), v16_l437);
+        let v16_l437 = Self::__lvfma(
+            v16_l333,
+            v16_l435,
+            Self::__lneg(Self::__lvmul(v16_l431, v16_l331)),
+        );
+        let v16_l438 = Self::__lvmul(v16_l321, v16_l437);
+        let v16_l439 = Self::__lvmul(Self::__lvmul(v16_l398, v16_l390), v16_l390);
         let v16_l440 = Self::__lsub(
-            Self::__lsub(Self::__lneg(v16_l438), v16_l435),
+            Self::__lsub(Self::__lsub(v16_l426, v16_l427), v16_l438),
             v16_l439,
         );
         let v16_l442 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l322), v16_l437),
-            v16_l310,
+            Self::__lvmul(Self::__lvmul(v16_l398, v16_l330), v16_l335),
+            v16_l323,
         );
-        let v16_l443 = Self::__lvmul(v16_l325, v16_l427);
-        let v16_l444 = Self::__lvmul(v16_l433, v16_l323);
-        let v16_l445 = Self::__lvmul(Self::__lvmul(v16_l336, v16_l348), v16_l437);
+        let v16_l443 = Self::__lvmul(v16_l435, v16_l331);
+        let v16_l444 = Self::__lvmul(v16_l431, v16_l333);
+        let v16_l445 = Self::__lvmul(Self::__lvmul(v16_l398, v16_l346), v16_l335);
         let v16_l446 = Self::__lsub(
-            Self::__lsub(Self::__lsub(v16_l444, v16_l442), v16_l443),
-            v16_l445,
+            Self::__ladd(Self::__ladd(v16_l443, v16_l444), v16_l445),
+            v16_l442,
         );
-        let v16_l448 = Self::__lvfma(
-            v16_l341,
+        let v16_l448 = Self::__lvfnma(
+            v16_l338,
             v16_l446,
-            Self::__lneg(Self::__lvmul(v16_l440, v16_l343)),
+            Self::__lneg(Self::__lvmul(v16_l440, v16_l336)),
         );
-        let v16_l450 = Self::__lvmul(
-            Self::__lvmul(
-                Self::__lvmul(Self::__lvmul(v16_l317, v16_l370), v16_l322),
-                v16_l371,
-            ),
-            v16_l310,
+        let v16_l450 = Self::__lanes(0.0384, 0.0514, 0.0384, 0.0384);
+        let v16_l451 = Self::__lvmul(Self::__lvmul(v16_l377, v16_l377), v16_l450);
+        let v16_l452 = Self::__lvmul(Self::__lvmul(v16_l349, v16_l349), v16_l450);
+        let v16_l453 = Self::__lsub(
+            Self::__lsub(Self::__lneg(v16_l451), v16_l448),
+            v16_l452,
         );
-        let v16_l453 = Self::__lvfma(
-            v16_l348,
-            v16_l341,
-            Self::__lneg(Self::__lvmul(v16_l336, v16_l343)),
+        let v16_l455 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l335), v16_l450),
+            v16_l323,
         );
-        let v16_l454 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l370, v16_l453), v16_l371),
+        let v16_l456 = Self::__lvmul(v16_l338, v16_l440);
+        let v16_l457 = Self::__lvmul(v16_l446, v16_l336);
+        let v16_l458 = Self::__lvmul(Self::__lvmul(v16_l349, v16_l361), v16_l450);
+        let v16_l459 = Self::__lsub(
+            Self::__lsub(Self::__lsub(v16_l457, v16_l455), v16_l456),
+            v16_l458,
+        );
+        let v16_l461 = Self::__lvfma(
             v16_l354,
-        );
-        let v16_l455 = Self::__lvfma(
-            v16_l448,
-            v16_l371,
-            Self::__lsub(Self::__lneg(v16_l450), v16_l454),
-        );
-        let v16_l457 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l370, v16_l371), v16_l354),
-            v16_l354,
-        );
-        let v16_l460 = Self::__lvfnma(
-            v16_l343,
-            v16_l446,
-            Self::__lneg(Self::__lvmul(v16_l440, v16_l341)),
-        );
-        let v16_l462 = Self::__ladd(
-            Self::__ladd(Self::__ladd(v16_l337, v16_l362), v16_l355),
-            v16_l363,
+            v16_l459,
+            Self::__lneg(Self::__lvmul(v16_l453, v16_l356)),
         );
         let v16_l463 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l462, v16_l462), v16_l370),
-            v16_l371,
+            Self::__lvmul(
+                Self::__lvmul(Self::__lvmul(v16_l330, v16_l383), v16_l335),
+                v16_l384,
+            ),
+            v16_l323,
         );
-        let v16_l464 = Self::__lvfnma(
-            v16_l371,
-            v16_l460,
-            Self::__lsub(Self::__lneg(v16_l457), v16_l463),
+        let v16_l466 = Self::__lvfma(
+            v16_l361,
+            v16_l354,
+            Self::__lneg(Self::__lvmul(v16_l349, v16_l356)),
         );
-        let v16_l466 = Self::__lvfnma(
-            v16_l464,
-            v16_l341,
-            Self::__lvmul(v16_l343, v16_l455),
+        let v16_l467 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l383, v16_l466), v16_l384),
+            v16_l367,
         );
-        let v16_l467 = Self::__lvfnma(v16_l386, v16_l435, Self::__lneg(v16_l466));
-        let v16_l468 = Self::__lvmul(v16_l325, v16_l467);
-        let v16_l469 = Self::__lvmul(v16_l341, v16_l455);
-        let v16_l470 = Self::__lvmul(v16_l464, v16_l343);
-        let v16_l471 = Self::__lsub(v16_l444, v16_l443);
-        let v16_l473 = Self::__lvfma(
-            v16_l386,
-            v16_l471,
-            Self::__ladd(v16_l469, v16_l470),
+        let v16_l468 = Self::__lvfma(
+            v16_l461,
+            v16_l384,
+            Self::__lsub(Self::__lneg(v16_l463), v16_l467),
         );
-        let v16_l474 = Self::__lvmul(v16_l473, v16_l323);
-        let v16_l475 = Self::__ladd(v16_l468, v16_l474);
-        let v16_l477 = Self::__lanes(
+        let v16_l470 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l383, v16_l384), v16_l367),
+            v16_l367,
+        );
+        let v16_l473 = Self::__lvfnma(
+            v16_l356,
+            v16_l459,
+            Self::__lneg(Self::__lvmul(v16_l453, v16_l354)),
+        );
+        let v16_l475 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v16_l350, v16_l375), v16_l368),
+            v16_l376,
+        );
+        let v16_l476 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l475, v16_l475), v16_l383),
+            v16_l384,
+        );
+        let v16_l477 = Self::__lvfnma(
+            v16_l384,
+            v16_l473,
+            Self::__lsub(Self::__lneg(v16_l470), v16_l476),
+        );
+        let v16_l479 = Self::__lvfnma(
+            v16_l477,
+            v16_l354,
+            Self::__lvmul(v16_l356, v16_l468),
+        );
+        let v16_l480 = Self::__lvfnma(v16_l399, v16_l448, Self::__lneg(v16_l479));
+        let v16_l481 = Self::__lvmul(v16_l338, v16_l480);
+        let v16_l482 = Self::__lvmul(v16_l354, v16_l468);
+        let v16_l483 = Self::__lvmul(v16_l477, v16_l356);
+        let v16_l484 = Self::__lsub(v16_l457, v16_l456);
+        let v16_l486 = Self::__lvfma(
+            v16_l399,
+            v16_l484,
+            Self::__ladd(v16_l482, v16_l483),
+        );
+        let v16_l487 = Self::__lvmul(v16_l486, v16_l336);
+        let v16_l488 = Self::__ladd(v16_l481, v16_l487);
+        let v16_l490 = Self::__lanes(
             0.0000148386162019941,
             0.000000795929506936549,
             0.0000148386162019941,
             0.0000148386162019941,
         );
-        let v16_l480 = Self::__lanes(
+        let v16_l493 = Self::__lanes(
             0.0000808728875979549,
             0.0000043875110939419,
             0.0000808728875979549,
             0.0000808728875979549,
         );
-        let v16_l482 = Self::__lvfma(
-            v16_l480,
-            v16_l322,
-            Self::__lvfma(v16_l379, v16_l333, Self::__lvmul(v16_l477, v16_l377)),
+        let v16_l495 = Self::__lvfma(
+            v16_l493,
+            v16_l335,
+            Self::__lvfma(v16_l392, v16_l346, Self::__lvmul(v16_l490, v16_l390)),
         );
-        let v16_l485 = Self::__lanes(
+        let v16_l498 = Self::__lanes(
             0.00000793657186922407,
             0.000011844769255572,
             0.00000793657186922407,
             0.00000793657186922407,
         );
-        let v16_l487 = Self::__lanes(
+        let v16_l500 = Self::__lanes(
             0.0000266287347075153,
             0.0000431323573125218,
             0.0000266287347075153,
             0.0000266287347075153,
         );
-        let v16_l489 = Self::__lvfnma(
-            v16_l348,
-            v16_l487,
-            Self::__lvfma(v16_l364, v16_l485, Self::__lvmul(v16_l336, v16_l359)),
+        let v16_l502 = Self::__lvfnma(
+            v16_l361,
+            v16_l500,
+            Self::__lvfma(v16_l377, v16_l498, Self::__lvmul(v16_l349, v16_l372)),
         );
-        let v16_l490 = Self::__lvmul(v16_l336, v16_l489);
-        let v16_l491 = Self::__ladd(v16_l469, v16_l470);
-        let v16_l492 = Self::__lvmul(v16_l491, v16_l437);
-        let v16_l493 = Self::__lvmul(v16_l340, v16_l485);
-        let v16_l494 = Self::__lvmul(Self::__lvmul(v16_l317, v16_l477), v16_l328);
-        let v16_l495 = Self::__lvmul(Self::__lvmul(v16_l448, v16_l370), v16_l371);
-        let v16_l496 = Self::__lanes(
+        let v16_l503 = Self::__lvmul(v16_l349, v16_l502);
+        let v16_l504 = Self::__ladd(v16_l482, v16_l483);
+        let v16_l505 = Self::__lvmul(v16_l504, v16_l450);
+        let v16_l506 = Self::__lvmul(v16_l353, v16_l498);
+        let v16_l507 = Self::__lvmul(Self::__lvmul(v16_l330, v16_l490), v16_l341);
+        let v16_l508 = Self::__lvmul(Self::__lvmul(v16_l461, v16_l383), v16_l384);
+        let v16_l509 = Self::__lanes(
             0.0000149716294427206,
             0.0000166059448592103,
             0.0000149716294427206,
             0.0000149716294427206,
         );
-        let v16_l497 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l496), v16_l322),
-            v16_l310,
+        let v16_l510 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l509), v16_l335),
+            v16_l323,
         );
-        let v16_l498 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l308), v16_l322),
-            v16_l376,
+        let v16_l511 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l321), v16_l335),
+            v16_l389,
         );
-        let v16_l499 = Self::__lanes(
+        let v16_l512 = Self::__lanes(
             0.0000012936,
             0.0000052283,
             0.0000012936,
             0.0000012936,
         );
-        let v16_l501 = Self::__lanes(
+        let v16_l514 = Self::__lanes(
             0.000005669248,
             0.0000338903173333,
             0.000005669248,
             0.000005669248,
         );
-        let v16_l504 = Self::__lvfma(
-            v16_l462,
-            v16_l316,
-            Self::__lvfnma(v16_l501, v16_l453, Self::__lvmul(v16_l499, v16_l354)),
+        let v16_l517 = Self::__lvfma(
+            v16_l475,
+            v16_l329,
+            Self::__lvfnma(v16_l514, v16_l466, Self::__lvmul(v16_l512, v16_l367)),
         );
-        let v16_l505 = Self::__lvmul(v16_l354, v16_l504);
-        let v16_l506 = Self::__lvmul(v16_l361, v16_l350);
-        let v16_l508 = Self::__lanes(
+        let v16_l518 = Self::__lvmul(v16_l367, v16_l517);
+        let v16_l519 = Self::__lvmul(v16_l374, v16_l363);
+        let v16_l521 = Self::__lanes(
             0.000010024357818181818,
             0.00005486748988006259,
             0.000010024357818181818,
             0.000010024357818181818,
         );
-        let v16_l509 = Self::__ladd(v16_l372, v16_l508);
-        let v16_l511 = Self::__lanes(
+        let v16_l522 = Self::__ladd(v16_l385, v16_l521);
+        let v16_l524 = Self::__lanes(
             0.000001255968,
             0.000008042076,
             0.000001255968,
             0.000001255968,
         );
-        let v16_l513 = Self::__lvfma(
-            v16_l462,
-            v16_l511,
+        let v16_l526 = Self::__lvfma(
+            v16_l475,
+            v16_l524,
             Self::__lvfma(
-                v16_l509,
-                v16_l354,
-                Self::__lneg(Self::__lvmul(v16_l499, v16_l453)),
+                v16_l522,
+                v16_l367,
+                Self::__lneg(Self::__lvmul(v16_l512, v16_l466)),
             ),
         );
-        let v16_l514 = Self::__lvmul(v16_l513, v16_l453);
-        let v16_l515 = Self::__lanes(
+        let v16_l527 = Self::__lvmul(v16_l526, v16_l466);
+        let v16_l528 = Self::__lanes(
             0.0000285700490570738,
             0.00000465422984297958,
             0.0000285700490570738,
             0.0000285700490570738,
         );
-        let v16_l516 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l515), v16_l322),
-            v16_l310,
+        let v16_l529 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l528), v16_l335),
+            v16_l323,
         );
-        let v16_l520 = Self::__lvfma(
-            v16_l453,
-            v16_l355,
-            Self::__lvfma(v16_l341, v16_l350, Self::__lvmul(v16_l340, v16_l343)),
+        let v16_l533 = Self::__lvfma(
+            v16_l466,
+            v16_l368,
+            Self::__lvfma(v16_l354, v16_l363, Self::__lvmul(v16_l353, v16_l356)),
         );
-        let v16_l521 = Self::__lvmul(v16_l520, v16_l511);
-        let v16_l522 = Self::__lvfma(
-            v16_l333,
-            v16_l482,
+        let v16_l534 = Self::__lvmul(v16_l533, v16_l524);
+        let v16_l535 = Self::__lvfma(
+            v16_l346,
+            v16_l495,
             Self::__lvfma(
-                v16_l385,
-                v16_l475,
+                v16_l398,
+                v16_l488,
                 Self::__lvfnma(
-                    v16_l383,
-                    v16_l322,
+                    v16_l396,
+                    v16_l335,
                     Self::__lsub(
                         Self::__lsub(
                             Self::__lsub(
@@ -16596,351 +16540,351 @@ impl AllegroHandRight {
                                                         Self::__ladd(
                                                             Self::__ladd(
                                                                 Self::__ladd(
-                                                                    Self::__ladd(Self::__ladd(v16_l492, v16_l494), v16_l495),
-                                                                    v16_l498,
+                                                                    Self::__ladd(Self::__ladd(v16_l505, v16_l507), v16_l508),
+                                                                    v16_l511,
                                                                 ),
-                                                                v16_l506,
+                                                                v16_l519,
                                                             ),
-                                                            v16_l521,
+                                                            v16_l534,
                                                         ),
-                                                        v16_l358,
+                                                        v16_l371,
                                                     ),
-                                                    v16_l369,
+                                                    v16_l382,
                                                 ),
-                                                v16_l375,
+                                                v16_l388,
                                             ),
-                                            v16_l490,
+                                            v16_l503,
                                         ),
-                                        v16_l493,
+                                        v16_l506,
                                     ),
-                                    v16_l497,
+                                    v16_l510,
                                 ),
-                                v16_l505,
+                                v16_l518,
                             ),
-                            v16_l514,
+                            v16_l527,
                         ),
-                        v16_l516,
+                        v16_l529,
                     ),
                 ),
             ),
         );
-        let v16_l527 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l316), v16_l322),
-            v16_l310,
+        let v16_l540 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l329), v16_l335),
+            v16_l323,
         );
-        let v16_l533 = Self::__lvfma(
-            v16_l354,
-            v16_l511,
+        let v16_l546 = Self::__lvfma(
+            v16_l367,
+            v16_l524,
             Self::__lvfma(
-                v16_l462,
-                v16_l374,
-                Self::__lneg(Self::__lvmul(v16_l316, v16_l453)),
+                v16_l475,
+                v16_l387,
+                Self::__lneg(Self::__lvmul(v16_l329, v16_l466)),
             ),
         );
-        let v16_l535 = Self::__lvfma(
-            v16_l533,
-            v16_l354,
+        let v16_l548 = Self::__lvfma(
+            v16_l546,
+            v16_l367,
             Self::__lvfnma(
-                v16_l513,
-                v16_l462,
+                v16_l526,
+                v16_l475,
                 Self::__lvfnma(
-                    v16_l357,
-                    v16_l501,
-                    Self::__lvfma(v16_l499, v16_l520, Self::__lneg(v16_l527)),
+                    v16_l370,
+                    v16_l514,
+                    Self::__lvfma(v16_l512, v16_l533, Self::__lneg(v16_l540)),
                 ),
             ),
         );
-        let v16_l539 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l322), v16_l511),
-            v16_l310,
+        let v16_l552 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l335), v16_l524),
+            v16_l323,
         );
-        let v16_l543 = Self::__lvmul(v16_l310, v16_l424);
-        let v16_l544 = Self::__lvmul(Self::__lvmul(v16_l385, v16_l333), v16_l377);
-        let v16_l545 = Self::__lvmul(v16_l308, v16_l412);
-        let v16_l546 = Self::__lvmul(Self::__lvmul(v16_l385, v16_l317), v16_l328);
-        let v16_l547 = Self::__lvmul(Self::__lvmul(v16_l348, v16_l364), v16_l437);
-        let v16_l548 = Self::__lvfnma(
-            v16_l350,
-            v16_l437,
+        let v16_l556 = Self::__lvmul(v16_l323, v16_l437);
+        let v16_l557 = Self::__lvmul(Self::__lvmul(v16_l398, v16_l346), v16_l390);
+        let v16_l558 = Self::__lvmul(v16_l321, v16_l425);
+        let v16_l559 = Self::__lvmul(Self::__lvmul(v16_l398, v16_l330), v16_l341);
+        let v16_l560 = Self::__lvmul(Self::__lvmul(v16_l361, v16_l377), v16_l450);
+        let v16_l561 = Self::__lvfnma(
+            v16_l363,
+            v16_l450,
             Self::__lsub(
                 Self::__lsub(
-                    Self::__ladd(Self::__ladd(v16_l543, v16_l544), v16_l545),
-                    v16_l546,
+                    Self::__ladd(Self::__ladd(v16_l556, v16_l557), v16_l558),
+                    v16_l559,
                 ),
-                v16_l547,
-            ),
-        );
-        let v16_l549 = Self::__lvmul(Self::__lvmul(v16_l370, v16_l371), v16_l548);
-        let v16_l550 = Self::__lvfnma(
-            v16_l499,
-            v16_l357,
-            Self::__lvfma(
-                v16_l533,
-                v16_l453,
-                Self::__lvfma(
-                    v16_l509,
-                    v16_l520,
-                    Self::__lvfma(
-                        v16_l462,
-                        v16_l504,
-                        Self::__lsub(Self::__lneg(v16_l539), v16_l549),
-                    ),
-                ),
-            ),
-        );
-        let v16_l552 = Self::__lvfma(
-            v16_l343,
-            v16_l550,
-            Self::__lneg(Self::__lvmul(v16_l341, v16_l535)),
-        );
-        let v16_l556 = Self::__lvfnma(
-            v16_l348,
-            v16_l485,
-            Self::__lvfma(v16_l361, v16_l336, Self::__lvmul(v16_l496, v16_l364)),
-        );
-        let v16_l559 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l322), v16_l485),
-            v16_l310,
-        );
-        let v16_l560 = Self::__lvfnma(
-            v16_l340,
-            v16_l487,
-            Self::__lvfma(
-                v16_l556,
-                v16_l336,
-                Self::__lvfnma(
-                    v16_l368,
-                    v16_l364,
-                    Self::__lvfma(
-                        v16_l359,
-                        v16_l350,
-                        Self::__lsub(Self::__lneg(v16_l552), v16_l559),
-                    ),
-                ),
-            ),
-        );
-        let v16_l563 = Self::__lvmul(Self::__lvmul(v16_l370, v16_l371), v16_l520);
-        let v16_l564 = Self::__lvmul(v16_l371, v16_l548);
-        let v16_l565 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l462, v16_l370), v16_l453),
-            v16_l371,
-        );
-        let v16_l566 = Self::__lsub(Self::__lsub(v16_l564, v16_l563), v16_l565);
-        let v16_l568 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l361, v16_l317), v16_l322),
-            v16_l310,
-        );
-        let v16_l574 = Self::__lvfma(
-            v16_l341,
-            v16_l550,
-            Self::__lvfma(
-                v16_l366,
-                v16_l350,
-                Self::__lvfma(
-                    v16_l489,
-                    v16_l364,
-                    Self::__lvfnma(
-                        v16_l340,
-                        v16_l359,
-                        Self::__lvfma(
-                            v16_l556,
-                            v16_l348,
-                            Self::__lvfnma(
-                                v16_l566,
-                                v16_l437,
-                                Self::__lvfma(v16_l535, v16_l343, Self::__lneg(v16_l568)),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_l576 = Self::__lvfma(
-            v16_l325,
-            v16_l574,
-            Self::__lneg(Self::__lvmul(v16_l560, v16_l323)),
-        );
-        let v16_l577 = Self::__lvmul(Self::__lvmul(v16_l379, v16_l317), v16_l328);
-        let v16_l578 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l322), v16_l376),
-            v16_l310,
-        );
-        let v16_l582 = Self::__lvfma(
-            v16_l477,
-            v16_l322,
-            Self::__lvfma(v16_l333, v16_l376, Self::__lvmul(v16_l515, v16_l377)),
-        );
-        let v16_l585 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l308), v16_l322),
-            v16_l381,
-        );
-        let v16_l586 = Self::__lvfnma(
-            v16_l482,
-            v16_l377,
-            Self::__lvfma(
-                v16_l582,
-                v16_l322,
-                Self::__lsub(
-                    Self::__lsub(Self::__ladd(v16_l577, v16_l585), v16_l576),
-                    v16_l578,
-                ),
-            ),
-        );
-        let v16_l588 = Self::__lvfnma(
-            v16_l308,
-            v16_l586,
-            Self::__lvmul(v16_l522, v16_l310),
-        );
-        let v16_l592 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l379, v16_l317), v16_l308),
-            v16_l322,
-        );
-        let v16_l594 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v16_l317, v16_l477), v16_l322),
-            v16_l310,
-        );
-        let v16_l596 = Self::__lsub(
-            Self::__ladd(Self::__ladd(v16_l543, v16_l544), v16_l545),
-            v16_l546,
-        );
-        let v16_l597 = Self::__lvmul(v16_l596, v16_l386);
-        let v16_l598 = Self::__lsub(
-            Self::__lsub(Self::__ladd(v16_l597, v16_l564), v16_l563),
-            v16_l565,
-        );
-        let v16_l600 = Self::__lvmul(Self::__lvmul(v16_l317, v16_l480), v16_l328);
-        let v16_l601 = Self::__lvfnma(
-            v16_l385,
-            v16_l598,
-            Self::__lvfma(
-                v16_l325,
                 v16_l560,
+            ),
+        );
+        let v16_l562 = Self::__lvmul(Self::__lvmul(v16_l383, v16_l384), v16_l561);
+        let v16_l563 = Self::__lvfnma(
+            v16_l512,
+            v16_l370,
+            Self::__lvfma(
+                v16_l546,
+                v16_l466,
                 Self::__lvfma(
-                    v16_l383,
+                    v16_l522,
+                    v16_l533,
+                    Self::__lvfma(
+                        v16_l475,
+                        v16_l517,
+                        Self::__lsub(Self::__lneg(v16_l552), v16_l562),
+                    ),
+                ),
+            ),
+        );
+        let v16_l565 = Self::__lvfma(
+            v16_l356,
+            v16_l563,
+            Self::__lneg(Self::__lvmul(v16_l354, v16_l548)),
+        );
+        let v16_l569 = Self::__lvfnma(
+            v16_l361,
+            v16_l498,
+            Self::__lvfma(v16_l374, v16_l349, Self::__lvmul(v16_l509, v16_l377)),
+        );
+        let v16_l572 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l335), v16_l498),
+            v16_l323,
+        );
+        let v16_l573 = Self::__lvfnma(
+            v16_l353,
+            v16_l500,
+            Self::__lvfma(
+                v16_l569,
+                v16_l349,
+                Self::__lvfnma(
+                    v16_l381,
                     v16_l377,
                     Self::__lvfma(
-                        v16_l574,
-                        v16_l323,
-                        Self::__lvfnma(
-                            v16_l333,
-                            v16_l582,
-                            Self::__lsub(Self::__ladd(v16_l592, v16_l600), v16_l594),
+                        v16_l372,
+                        v16_l363,
+                        Self::__lsub(Self::__lneg(v16_l565), v16_l572),
+                    ),
+                ),
+            ),
+        );
+        let v16_l576 = Self::__lvmul(Self::__lvmul(v16_l383, v16_l384), v16_l533);
+        let v16_l577 = Self::__lvmul(v16_l384, v16_l561);
+        let v16_l578 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l475, v16_l383), v16_l466),
+            v16_l384,
+        );
+        let v16_l579 = Self::__lsub(Self::__lsub(v16_l577, v16_l576), v16_l578);
+        let v16_l581 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l374, v16_l330), v16_l335),
+            v16_l323,
+        );
+        let v16_l587 = Self::__lvfma(
+            v16_l354,
+            v16_l563,
+            Self::__lvfma(
+                v16_l379,
+                v16_l363,
+                Self::__lvfma(
+                    v16_l502,
+                    v16_l377,
+                    Self::__lvfnma(
+                        v16_l353,
+                        v16_l372,
+                        Self::__lvfma(
+                            v16_l569,
+                            v16_l361,
+                            Self::__lvfnma(
+                                v16_l579,
+                                v16_l450,
+                                Self::__lvfma(v16_l548, v16_l356, Self::__lneg(v16_l581)),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_l603 = Self::__lvfma(
-            v16_l601,
-            v16_l318,
-            Self::__lvmul(v16_l588, v16_l320),
+        let v16_l589 = Self::__lvfma(
+            v16_l338,
+            v16_l587,
+            Self::__lneg(Self::__lvmul(v16_l573, v16_l336)),
         );
-        let v16_l605 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
-        let v16_l606 = Self::__ladd(v16_l430, v16_l431);
-        let v16_l608 = Self::__lvfma(
-            v16_l605,
-            v16_l606,
-            Self::__ladd(v16_l468, v16_l474),
+        let v16_l590 = Self::__lvmul(Self::__lvmul(v16_l392, v16_l330), v16_l341);
+        let v16_l591 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l335), v16_l389),
+            v16_l323,
         );
-        let v16_l610 = Self::__lsub(v16_l413, v16_l425);
-        let v16_l614 = Self::__lvfma(
-            v16_l325,
-            v16_l473,
-            Self::__lneg(Self::__lvmul(v16_l467, v16_l323)),
+        let v16_l595 = Self::__lvfma(
+            v16_l490,
+            v16_l335,
+            Self::__lvfma(v16_l346, v16_l389, Self::__lvmul(v16_l528, v16_l390)),
         );
-        let v16_l615 = Self::__lvfma(v16_l610, v16_l605, Self::__lneg(v16_l614));
-        let v16_l617 = Self::__ladd(v16_l543, v16_l545);
-        let v16_l619 = Self::__lvfma(
-            v16_l605,
-            v16_l617,
-            Self::__lsub(
-                Self::__lsub(Self::__ladd(v16_l597, v16_l564), v16_l563),
-                v16_l565,
-            ),
+        let v16_l598 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l321), v16_l335),
+            v16_l394,
         );
-        let v16_l621 = Self::__lvfma(
-            v16_l619,
-            v16_l310,
-            Self::__lneg(Self::__lvmul(v16_l308, v16_l615)),
-        );
-        let v16_l623 = Self::__lvfnma(
-            v16_l621,
-            v16_l318,
-            Self::__lvmul(v16_l608, v16_l320),
-        );
-        let v16_l625 = Self::__lvmul(v16_l308, v16_l522);
-        let v16_l626 = Self::__lvmul(v16_l586, v16_l310);
-        let v16_l627 = Self::__ladd(v16_l625, v16_l626);
-        let v16_l631 = Self::__lvfma(
-            v16_l615,
-            v16_l310,
-            Self::__lvmul(v16_l308, v16_l619),
-        );
-        let v16_l635 = Self::__lvfma(
-            v16_l608,
-            v16_l318,
-            Self::__lvmul(v16_l320, v16_l621),
-        );
-        let v16_l637 = Self::__lvfma(
-            v16_l635,
-            v16_l310,
-            Self::__lvmul(v16_l308, v16_l631),
-        );
-        let v16_l639 = Self::__lvfnma(
-            v16_l637,
-            v16_l404,
+        let v16_l599 = Self::__lvfnma(
+            v16_l495,
+            v16_l390,
             Self::__lvfma(
-                v16_l627,
-                v16_l310,
-                Self::__lvfnma(
-                    v16_l387,
-                    v16_l623,
-                    Self::__lvfnma(v16_l308, v16_l603, Self::__lneg(v16_l315)),
+                v16_l595,
+                v16_l335,
+                Self::__lsub(
+                    Self::__lsub(Self::__ladd(v16_l590, v16_l598), v16_l589),
+                    v16_l591,
                 ),
             ),
         );
-        let v16_l646 = Self::__lvfma(
-            v16_l631,
-            v16_l310,
-            Self::__lneg(Self::__lvmul(v16_l635, v16_l308)),
+        let v16_l601 = Self::__lvfnma(
+            v16_l321,
+            v16_l599,
+            Self::__lvmul(v16_l535, v16_l323),
         );
-        let v16_l648 = Self::__lvmul(Self::__lvmul(v16_l307, v16_l308), v16_l314);
-        let v16_l649 = Self::__lvfma(
-            v16_l646,
-            v16_l387,
+        let v16_l605 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l392, v16_l330), v16_l321),
+            v16_l335,
+        );
+        let v16_l607 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v16_l330, v16_l490), v16_l335),
+            v16_l323,
+        );
+        let v16_l609 = Self::__lsub(
+            Self::__ladd(Self::__ladd(v16_l556, v16_l557), v16_l558),
+            v16_l559,
+        );
+        let v16_l610 = Self::__lvmul(v16_l609, v16_l399);
+        let v16_l611 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v16_l610, v16_l577), v16_l576),
+            v16_l578,
+        );
+        let v16_l613 = Self::__lvmul(Self::__lvmul(v16_l330, v16_l493), v16_l341);
+        let v16_l614 = Self::__lvfnma(
+            v16_l398,
+            v16_l611,
+            Self::__lvfma(
+                v16_l338,
+                v16_l573,
+                Self::__lvfma(
+                    v16_l396,
+                    v16_l390,
+                    Self::__lvfma(
+                        v16_l587,
+                        v16_l336,
+                        Self::__lvfnma(
+                            v16_l346,
+                            v16_l595,
+                            Self::__lsub(Self::__ladd(v16_l605, v16_l613), v16_l607),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_l616 = Self::__lvfma(
+            v16_l614,
+            v16_l331,
+            Self::__lvmul(v16_l601, v16_l333),
+        );
+        let v16_l618 = Self::__lanes(0.065, 0.0119, 0.065, 0.065);
+        let v16_l619 = Self::__ladd(v16_l443, v16_l444);
+        let v16_l621 = Self::__lvfma(
+            v16_l618,
+            v16_l619,
+            Self::__ladd(v16_l481, v16_l487),
+        );
+        let v16_l623 = Self::__lsub(v16_l426, v16_l438);
+        let v16_l627 = Self::__lvfma(
+            v16_l338,
+            v16_l486,
+            Self::__lneg(Self::__lvmul(v16_l480, v16_l336)),
+        );
+        let v16_l628 = Self::__lvfma(v16_l623, v16_l618, Self::__lneg(v16_l627));
+        let v16_l630 = Self::__ladd(v16_l556, v16_l558);
+        let v16_l632 = Self::__lvfma(
+            v16_l618,
+            v16_l630,
+            Self::__lsub(
+                Self::__lsub(Self::__ladd(v16_l610, v16_l577), v16_l576),
+                v16_l578,
+            ),
+        );
+        let v16_l634 = Self::__lvfma(
+            v16_l632,
+            v16_l323,
+            Self::__lneg(Self::__lvmul(v16_l321, v16_l628)),
+        );
+        let v16_l636 = Self::__lvfnma(
+            v16_l634,
+            v16_l331,
+            Self::__lvmul(v16_l621, v16_l333),
+        );
+        let v16_l638 = Self::__lvmul(v16_l321, v16_l535);
+        let v16_l639 = Self::__lvmul(v16_l599, v16_l323);
+        let v16_l640 = Self::__ladd(v16_l638, v16_l639);
+        let v16_l644 = Self::__lvfma(
+            v16_l628,
+            v16_l323,
+            Self::__lvmul(v16_l321, v16_l632),
+        );
+        let v16_l648 = Self::__lvfma(
+            v16_l621,
+            v16_l331,
+            Self::__lvmul(v16_l333, v16_l634),
+        );
+        let v16_l650 = Self::__lvfma(
+            v16_l648,
+            v16_l323,
+            Self::__lvmul(v16_l321, v16_l644),
+        );
+        let v16_l652 = Self::__lvfnma(
+            v16_l650,
+            v16_l417,
+            Self::__lvfma(
+                v16_l640,
+                v16_l323,
+                Self::__lvfnma(
+                    v16_l400,
+                    v16_l636,
+                    Self::__lvfnma(v16_l321, v16_l616, Self::__lneg(v16_l328)),
+                ),
+            ),
+        );
+        let v16_l659 = Self::__lvfma(
+            v16_l644,
+            v16_l323,
+            Self::__lneg(Self::__lvmul(v16_l648, v16_l321)),
+        );
+        let v16_l661 = Self::__lvmul(Self::__lvmul(v16_l320, v16_l321), v16_l327);
+        let v16_l662 = Self::__lvfma(
+            v16_l659,
+            v16_l400,
             Self::__lvfnma(
-                v16_l588,
-                v16_l318,
+                v16_l601,
+                v16_l331,
                 Self::__lvfnma(
-                    v16_l637,
-                    v16_l406,
-                    Self::__lvfma(v16_l320, v16_l601, Self::__lneg(v16_l648)),
+                    v16_l650,
+                    v16_l419,
+                    Self::__lvfma(v16_l333, v16_l614, Self::__lneg(v16_l661)),
                 ),
             ),
         );
-        let v16_l651 = Self::__lfma(
-            v16_l307,
+        let v16_l664 = Self::__lfma(
+            v16_l320,
             3.0,
             Self::__lfma(
-                v16_l306,
+                v16_l319,
                 10.0,
-                Self::__lvfnma(v16_l649, v16_l310, Self::__lvmul(v16_l308, v16_l639)),
+                Self::__lvfnma(v16_l662, v16_l323, Self::__lvmul(v16_l321, v16_l652)),
             ),
         );
-        let v16_l652 = Self::__lanes(v16_142, v16_143, v16_144, v16_145);
-        let v16_l653 = Self::__lfma(
-            v16_l652,
+        let v16_l665 = Self::__lanes(v16_142, v16_143, v16_144, v16_145);
+        let v16_l666 = Self::__lfma(
+            v16_l665,
             5.0,
-            Self::__lfma(v16_l317, 3.0, Self::__ladd(v16_l625, v16_l626)),
+            Self::__lfma(v16_l330, 3.0, Self::__ladd(v16_l638, v16_l639)),
         );
-        let v16_l654 = Self::__lanes(v16_147, v16_148, v16_149, v16_150);
-        let v16_l655 = Self::__lanes(8.0, 3.0, 8.0, 8.0);
-        let v16_l657 = Self::__lfma(
-            v16_l654,
+        let v16_l667 = Self::__lanes(v16_147, v16_148, v16_149, v16_150);
+        let v16_l668 = Self::__lanes(8.0, 3.0, 8.0, 8.0);
+        let v16_l670 = Self::__lfma(
+            v16_l667,
             10.0,
             Self::__lvfma(
-                v16_l655,
-                v16_l337,
+                v16_l668,
+                v16_l350,
                 Self::__lsub(
                     Self::__lsub(
                         Self::__lsub(
@@ -16950,130 +16894,130 @@ impl AllegroHandRight {
                                         Self::__lsub(
                                             Self::__lsub(
                                                 Self::__ladd(
-                                                    Self::__ladd(Self::__ladd(v16_l492, v16_l495), v16_l506),
-                                                    v16_l521,
+                                                    Self::__ladd(Self::__ladd(v16_l505, v16_l508), v16_l519),
+                                                    v16_l534,
                                                 ),
-                                                v16_l358,
+                                                v16_l371,
                                             ),
-                                            v16_l369,
+                                            v16_l382,
                                         ),
-                                        v16_l375,
+                                        v16_l388,
                                     ),
-                                    v16_l490,
+                                    v16_l503,
                                 ),
-                                v16_l493,
+                                v16_l506,
                             ),
-                            v16_l497,
+                            v16_l510,
                         ),
-                        v16_l505,
+                        v16_l518,
                     ),
-                    v16_l514,
+                    v16_l527,
                 ),
             ),
         );
-        let v16_l658 = Self::__lanes(10.0, 3.0, 10.0, 10.0);
-        let v16_l660 = Self::__lanes(v16_152, v16_153, v16_154, v16_155);
-        let v16_l661 = Self::__lfma(
-            v16_l660,
+        let v16_l671 = Self::__lanes(10.0, 3.0, 10.0, 10.0);
+        let v16_l673 = Self::__lanes(v16_152, v16_153, v16_154, v16_155);
+        let v16_l674 = Self::__lfma(
+            v16_l673,
             12.0,
             Self::__lvfma(
-                v16_l658,
-                v16_l355,
+                v16_l671,
+                v16_l368,
                 Self::__lsub(
                     Self::__lsub(
                         Self::__lsub(
-                            Self::__lsub(Self::__ladd(v16_l495, v16_l521), v16_l358),
-                            v16_l375,
+                            Self::__lsub(Self::__ladd(v16_l508, v16_l534), v16_l371),
+                            v16_l388,
                         ),
-                        v16_l505,
+                        v16_l518,
                     ),
-                    v16_l514,
+                    v16_l527,
                 ),
             ),
         );
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 16, 16>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 16, 1>>::zeros();
-            m0[(0, 0)] = Self::__lane::<0>(v16_l181);
-            m0[(0, 1)] = Self::__lane::<0>(v16_l220);
-            m0[(0, 2)] = Self::__lane::<0>(v16_l255);
-            m0[(0, 3)] = Self::__lane::<0>(v16_l303);
-            m0[(1, 0)] = Self::__lane::<0>(v16_l220);
-            m0[(1, 1)] = Self::__lane::<0>(v16_l208);
-            m0[(1, 2)] = Self::__lane::<0>(v16_l243);
-            m0[(1, 3)] = Self::__lane::<0>(v16_l286);
-            m0[(2, 0)] = Self::__lane::<0>(v16_l255);
-            m0[(2, 1)] = Self::__lane::<0>(v16_l243);
-            m0[(2, 2)] = Self::__lane::<0>(v16_l304);
-            m0[(2, 3)] = Self::__lane::<0>(v16_l305);
-            m0[(3, 0)] = Self::__lane::<0>(v16_l303);
-            m0[(3, 1)] = Self::__lane::<0>(v16_l286);
-            m0[(3, 2)] = Self::__lane::<0>(v16_l305);
+            m0[(0, 0)] = Self::__lane::<0>(v16_l209);
+            m0[(0, 1)] = Self::__lane::<0>(v16_l232);
+            m0[(0, 2)] = Self::__lane::<0>(v16_l269);
+            m0[(0, 3)] = Self::__lane::<0>(v16_l316);
+            m0[(1, 0)] = Self::__lane::<0>(v16_l232);
+            m0[(1, 1)] = Self::__lane::<0>(v16_l163);
+            m0[(1, 2)] = Self::__lane::<0>(v16_l238);
+            m0[(1, 3)] = Self::__lane::<0>(v16_l299);
+            m0[(2, 0)] = Self::__lane::<0>(v16_l269);
+            m0[(2, 1)] = Self::__lane::<0>(v16_l238);
+            m0[(2, 2)] = Self::__lane::<0>(v16_l317);
+            m0[(2, 3)] = Self::__lane::<0>(v16_l318);
+            m0[(3, 0)] = Self::__lane::<0>(v16_l316);
+            m0[(3, 1)] = Self::__lane::<0>(v16_l299);
+            m0[(3, 2)] = Self::__lane::<0>(v16_l318);
             m0[(3, 3)] = 0.000016593864;
-            m0[(4, 4)] = Self::__lane::<1>(v16_l181);
-            m0[(4, 5)] = Self::__lane::<1>(v16_l220);
-            m0[(4, 6)] = Self::__lane::<1>(v16_l255);
-            m0[(4, 7)] = Self::__lane::<1>(v16_l303);
-            m0[(5, 4)] = Self::__lane::<1>(v16_l220);
-            m0[(5, 5)] = Self::__lane::<1>(v16_l208);
-            m0[(5, 6)] = Self::__lane::<1>(v16_l243);
-            m0[(5, 7)] = Self::__lane::<1>(v16_l286);
-            m0[(6, 4)] = Self::__lane::<1>(v16_l255);
-            m0[(6, 5)] = Self::__lane::<1>(v16_l243);
-            m0[(6, 6)] = Self::__lane::<1>(v16_l304);
-            m0[(6, 7)] = Self::__lane::<1>(v16_l305);
-            m0[(7, 4)] = Self::__lane::<1>(v16_l303);
-            m0[(7, 5)] = Self::__lane::<1>(v16_l286);
-            m0[(7, 6)] = Self::__lane::<1>(v16_l305);
+            m0[(4, 4)] = Self::__lane::<1>(v16_l209);
+            m0[(4, 5)] = Self::__lane::<1>(v16_l232);
+            m0[(4, 6)] = Self::__lane::<1>(v16_l269);
+            m0[(4, 7)] = Self::__lane::<1>(v16_l316);
+            m0[(5, 4)] = Self::__lane::<1>(v16_l232);
+            m0[(5, 5)] = Self::__lane::<1>(v16_l163);
+            m0[(5, 6)] = Self::__lane::<1>(v16_l238);
+            m0[(5, 7)] = Self::__lane::<1>(v16_l299);
+            m0[(6, 4)] = Self::__lane::<1>(v16_l269);
+            m0[(6, 5)] = Self::__lane::<1>(v16_l238);
+            m0[(6, 6)] = Self::__lane::<1>(v16_l317);
+            m0[(6, 7)] = Self::__lane::<1>(v16_l318);
+            m0[(7, 4)] = Self::__lane::<1>(v16_l316);
+            m0[(7, 5)] = Self::__lane::<1>(v16_l299);
+            m0[(7, 6)] = Self::__lane::<1>(v16_l318);
             m0[(7, 7)] = 0.0000457773746667;
-            m0[(8, 8)] = Self::__lane::<2>(v16_l181);
-            m0[(8, 9)] = Self::__lane::<2>(v16_l220);
-            m0[(8, 10)] = Self::__lane::<2>(v16_l255);
-            m0[(8, 11)] = Self::__lane::<2>(v16_l303);
-            m0[(9, 8)] = Self::__lane::<2>(v16_l220);
-            m0[(9, 9)] = Self::__lane::<2>(v16_l208);
-            m0[(9, 10)] = Self::__lane::<2>(v16_l243);
-            m0[(9, 11)] = Self::__lane::<2>(v16_l286);
-            m0[(10, 8)] = Self::__lane::<2>(v16_l255);
-            m0[(10, 9)] = Self::__lane::<2>(v16_l243);
-            m0[(10, 10)] = Self::__lane::<2>(v16_l304);
-            m0[(10, 11)] = Self::__lane::<2>(v16_l305);
-            m0[(11, 8)] = Self::__lane::<2>(v16_l303);
-            m0[(11, 9)] = Self::__lane::<2>(v16_l286);
-            m0[(11, 10)] = Self::__lane::<2>(v16_l305);
+            m0[(8, 8)] = Self::__lane::<2>(v16_l209);
+            m0[(8, 9)] = Self::__lane::<2>(v16_l232);
+            m0[(8, 10)] = Self::__lane::<2>(v16_l269);
+            m0[(8, 11)] = Self::__lane::<2>(v16_l316);
+            m0[(9, 8)] = Self::__lane::<2>(v16_l232);
+            m0[(9, 9)] = Self::__lane::<2>(v16_l163);
+            m0[(9, 10)] = Self::__lane::<2>(v16_l238);
+            m0[(9, 11)] = Self::__lane::<2>(v16_l299);
+            m0[(10, 8)] = Self::__lane::<2>(v16_l269);
+            m0[(10, 9)] = Self::__lane::<2>(v16_l238);
+            m0[(10, 10)] = Self::__lane::<2>(v16_l317);
+            m0[(10, 11)] = Self::__lane::<2>(v16_l318);
+            m0[(11, 8)] = Self::__lane::<2>(v16_l316);
+            m0[(11, 9)] = Self::__lane::<2>(v16_l299);
+            m0[(11, 10)] = Self::__lane::<2>(v16_l318);
             m0[(11, 11)] = 0.000016593864;
-            m0[(12, 12)] = Self::__lane::<3>(v16_l181);
-            m0[(12, 13)] = Self::__lane::<3>(v16_l220);
-            m0[(12, 14)] = Self::__lane::<3>(v16_l255);
-            m0[(12, 15)] = Self::__lane::<3>(v16_l303);
-            m0[(13, 12)] = Self::__lane::<3>(v16_l220);
-            m0[(13, 13)] = Self::__lane::<3>(v16_l208);
-            m0[(13, 14)] = Self::__lane::<3>(v16_l243);
-            m0[(13, 15)] = Self::__lane::<3>(v16_l286);
-            m0[(14, 12)] = Self::__lane::<3>(v16_l255);
-            m0[(14, 13)] = Self::__lane::<3>(v16_l243);
-            m0[(14, 14)] = Self::__lane::<3>(v16_l304);
-            m0[(14, 15)] = Self::__lane::<3>(v16_l305);
-            m0[(15, 12)] = Self::__lane::<3>(v16_l303);
-            m0[(15, 13)] = Self::__lane::<3>(v16_l286);
-            m0[(15, 14)] = Self::__lane::<3>(v16_l305);
+            m0[(12, 12)] = Self::__lane::<3>(v16_l209);
+            m0[(12, 13)] = Self::__lane::<3>(v16_l232);
+            m0[(12, 14)] = Self::__lane::<3>(v16_l269);
+            m0[(12, 15)] = Self::__lane::<3>(v16_l316);
+            m0[(13, 12)] = Self::__lane::<3>(v16_l232);
+            m0[(13, 13)] = Self::__lane::<3>(v16_l163);
+            m0[(13, 14)] = Self::__lane::<3>(v16_l238);
+            m0[(13, 15)] = Self::__lane::<3>(v16_l299);
+            m0[(14, 12)] = Self::__lane::<3>(v16_l269);
+            m0[(14, 13)] = Self::__lane::<3>(v16_l238);
+            m0[(14, 14)] = Self::__lane::<3>(v16_l317);
+            m0[(14, 15)] = Self::__lane::<3>(v16_l318);
+            m0[(15, 12)] = Self::__lane::<3>(v16_l316);
+            m0[(15, 13)] = Self::__lane::<3>(v16_l299);
+            m0[(15, 14)] = Self::__lane::<3>(v16_l318);
             m0[(15, 15)] = 0.000016593864;
-            m1[(0, 0)] = Self::__lane::<0>(v16_l651);
-            m1[(1, 0)] = Self::__lane::<0>(v16_l653);
-            m1[(2, 0)] = Self::__lane::<0>(v16_l657);
-            m1[(3, 0)] = Self::__lane::<0>(v16_l661);
-            m1[(4, 0)] = Self::__lane::<1>(v16_l651);
-            m1[(5, 0)] = Self::__lane::<1>(v16_l653);
-            m1[(6, 0)] = Self::__lane::<1>(v16_l657);
-            m1[(7, 0)] = Self::__lane::<1>(v16_l661);
-            m1[(8, 0)] = Self::__lane::<2>(v16_l651);
-            m1[(9, 0)] = Self::__lane::<2>(v16_l653);
-            m1[(10, 0)] = Self::__lane::<2>(v16_l657);
-            m1[(11, 0)] = Self::__lane::<2>(v16_l661);
-            m1[(12, 0)] = Self::__lane::<3>(v16_l651);
-            m1[(13, 0)] = Self::__lane::<3>(v16_l653);
-            m1[(14, 0)] = Self::__lane::<3>(v16_l657);
-            m1[(15, 0)] = Self::__lane::<3>(v16_l661);
+            m1[(0, 0)] = Self::__lane::<0>(v16_l664);
+            m1[(1, 0)] = Self::__lane::<0>(v16_l666);
+            m1[(2, 0)] = Self::__lane::<0>(v16_l670);
+            m1[(3, 0)] = Self::__lane::<0>(v16_l674);
+            m1[(4, 0)] = Self::__lane::<1>(v16_l664);
+            m1[(5, 0)] = Self::__lane::<1>(v16_l666);
+            m1[(6, 0)] = Self::__lane::<1>(v16_l670);
+            m1[(7, 0)] = Self::__lane::<1>(v16_l674);
+            m1[(8, 0)] = Self::__lane::<2>(v16_l664);
+            m1[(9, 0)] = Self::__lane::<2>(v16_l666);
+            m1[(10, 0)] = Self::__lane::<2>(v16_l670);
+            m1[(11, 0)] = Self::__lane::<2>(v16_l674);
+            m1[(12, 0)] = Self::__lane::<3>(v16_l664);
+            m1[(13, 0)] = Self::__lane::<3>(v16_l666);
+            m1[(14, 0)] = Self::__lane::<3>(v16_l670);
+            m1[(15, 0)] = Self::__lane::<3>(v16_l674);
             (m0, m1)
         }
     }

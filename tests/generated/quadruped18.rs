@@ -25034,7 +25034,7 @@ impl Quadruped18 {
     /// Newton–Euler with v̇ = 0, in one pass.
     /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 60 multiplications, 38 additions, 12 trigonometric calls, 764 4-lane vector operations.
+    /// Operations: 60 multiplications, 38 additions, 12 trigonometric calls, 713 4-lane vector operations.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -25054,15 +25054,15 @@ impl Quadruped18 {
             q[18],
         ]);
         let (
-            [v4_s111,
-            v4_s113,
-            v4_s115,
-            v4_s117,
+            [v4_s112,
+            v4_s114,
+            v4_s116,
+            v4_s118,
             ],
-            [v4_c111,
-            v4_c113,
-            v4_c115,
-            v4_c117,
+            [v4_c112,
+            v4_c114,
+            v4_c116,
+            v4_c118,
             ],
         ) = Self::__sin_cos4([q[7], q[10], q[13], q[16]]);
         let v4_6 = Self::__fma((-0.8064), qd[3], (-0.3024) * qd[5]);
@@ -25122,183 +25122,134 @@ impl Quadruped18 {
         let v4_186 = qd[5] * qd[4];
         let v4_187 = qd[5] * qd[3];
         let v4_188 = Self::__fma((-19.62), v4_47, 9.81 + v4_51);
-        let v4_190 = Self::__fma(19.62, v4_30, -v4_35);
+        let v4_189 = Self::__fma(19.62, v4_30, -v4_35);
         let v4_l0 = Self::__lanes(0.064, (-0.064), 0.064, (-0.064));
         let v4_l1 = Self::__lanes(v4_c75, v4_c77, v4_c79, v4_c81);
         let v4_l2 = Self::__lanes(v4_c83, v4_c85, v4_c87, v4_c89);
         let v4_l3 = Self::__lanes(v4_s83, v4_s85, v4_s87, v4_s89);
         let v4_l4 = Self::__lfma(v4_l3, (-0.08088), Self::__lmul(v4_l2, 0.02174));
         let v4_l5 = Self::__lvmul(v4_l1, v4_l4);
-        let v4_l6 = Self::__lanes(v4_s75, v4_s77, v4_s79, v4_s81);
-        let v4_l7 = Self::__ladd(
-            Self::__lfma(v4_l3, (-0.02174), Self::__lmul(v4_l2, (-0.08088))),
-            Self::__lsplat((-0.37733)),
-        );
-        let v4_l8 = Self::__lvmul(v4_l6, v4_l7);
-        let v4_l9 = Self::__ladd(
-            Self::__lfma(v4_l0, 2.78, Self::__ladd(v4_l5, v4_l8)),
+        let v4_l6 = Self::__lfma(v4_l3, 0.02174, Self::__lmul(v4_l2, 0.08088));
+        let v4_l7 = Self::__ladd(Self::__lneg(v4_l6), Self::__lsplat((-0.37733)));
+        let v4_l8 = Self::__lanes(v4_s75, v4_s77, v4_s79, v4_s81);
+        let v4_l9 = Self::__lvmul(v4_l7, v4_l8);
+        let v4_l10 = Self::__ladd(
+            Self::__lfma(v4_l0, 2.78, Self::__ladd(v4_l5, v4_l9)),
             Self::__lsplat(0.14097),
         );
-        let v4_l10 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
-        let v4_l11 = Self::__lvmul(v4_l9, v4_l10);
-        let v4_l12 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
-        let v4_l13 = Self::__ladd(
-            Self::__lmul(v4_l12, (-2.78)),
+        let v4_l11 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
+        let v4_l12 = Self::__lvmul(v4_l10, v4_l11);
+        let v4_l13 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
+        let v4_l14 = Self::__ladd(
+            Self::__lmul(v4_l13, (-2.78)),
             Self::__lsplat(0.18151),
         );
-        let v4_l14 = Self::__lanes(v4_s111, v4_s113, v4_s115, v4_s117);
-        let v4_l15 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
-        let v4_l16 = Self::__lvmul(Self::__lvmul(v4_l13, v4_l14), v4_l15);
-        let v4_l17 = Self::__lvmul(v4_l4, v4_l6);
-        let v4_l18 = Self::__lvmul(v4_l1, v4_l7);
-        let v4_l19 = Self::__ladd(
-            Self::__lsub(v4_l18, v4_l17),
-            Self::__lsplat(0.001112),
-        );
-        let v4_l20 = Self::__lanes(v4_c111, v4_c113, v4_c115, v4_c117);
-        let v4_l21 = Self::__lvmul(Self::__lvmul(v4_l19, v4_l20), v4_l15);
-        let v4_l22 = Self::__lsub(Self::__ladd(v4_l16, v4_l21), v4_l11);
-        let v4_l23 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
-        let v4_l24 = Self::__lvmul(Self::__lvmul(v4_l13, v4_l23), v4_l20);
-        let v4_l25 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
-        let v4_l26 = Self::__lvmul(Self::__lvmul(v4_l19, v4_l23), v4_l14);
-        let v4_l27 = Self::__lfma(v4_l25, (-5.0), Self::__lsub(v4_l26, v4_l24));
-        let v4_l28 = Self::__ladd(
-            Self::__lsub(v4_l17, v4_l18),
-            Self::__lsplat((-0.001112)),
-        );
-        let v4_l31 = Self::__lvfnma(
-            v4_l13,
-            v4_l20,
-            Self::__lneg(Self::__lvmul(v4_l28, v4_l14)),
-        );
-        let v4_l32 = Self::__lanes(
+        let v4_l15 = Self::__lanes(v4_s112, v4_s114, v4_s116, v4_s118);
+        let v4_l16 = Self::__lvmul(v4_l14, v4_l15);
+        let v4_l17 = Self::__lanes(v4_c112, v4_c114, v4_c116, v4_c118);
+        let v4_l18 = Self::__lvmul(v4_l7, v4_l1);
+        let v4_l19 = Self::__lvmul(v4_l4, v4_l8);
+        let v4_l20 = Self::__lsub(v4_l19, v4_l18);
+        let v4_l21 = Self::__ladd(Self::__lneg(v4_l20), Self::__lsplat(0.001112));
+        let v4_l23 = Self::__lvfnma(v4_l17, v4_l21, Self::__lneg(v4_l16));
+        let v4_l24 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
+        let v4_l25 = Self::__lvmul(v4_l23, v4_l24);
+        let v4_l26 = Self::__lsub(Self::__lneg(v4_l12), v4_l25);
+        let v4_l27 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
+        let v4_l29 = Self::__lvmul(v4_l14, v4_l17);
+        let v4_l30 = Self::__lvfnma(v4_l15, v4_l21, v4_l29);
+        let v4_l31 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
+        let v4_l32 = Self::__lvmul(v4_l30, v4_l31);
+        let v4_l33 = Self::__lfma(v4_l27, (-5.0), Self::__lneg(v4_l32));
+        let v4_l34 = Self::__lanes(
             0.0,
             0.04997916927067833,
             0.0,
             (-0.04997916927067833),
         );
-        let v4_l33 = Self::__lneg(Self::__lvmul(v4_l31, v4_l32));
-        let v4_l34 = Self::__lfma(v4_l3, 0.08088, Self::__lmul(v4_l2, (-0.02174)));
-        let v4_l36 = Self::__lvfnma(v4_l34, v4_l1, v4_l8);
-        let v4_l37 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l20), v4_l36);
-        let v4_l39 = Self::__lvfma(v4_l34, v4_l6, v4_l18);
-        let v4_l40 = Self::__lanes(
+        let v4_l35 = Self::__ladd(v4_l20, Self::__lsplat((-0.001112)));
+        let v4_l37 = Self::__lvfnma(v4_l15, v4_l35, Self::__lneg(v4_l29));
+        let v4_l38 = Self::__lneg(Self::__lvmul(v4_l34, v4_l37));
+        let v4_l39 = Self::__lfma(v4_l3, 0.08088, Self::__lmul(v4_l2, (-0.02174)));
+        let v4_l41 = Self::__lvfnma(v4_l39, v4_l1, v4_l9);
+        let v4_l42 = Self::__lvmul(Self::__lvmul(v4_l34, v4_l17), v4_l41);
+        let v4_l44 = Self::__lvfma(v4_l39, v4_l8, v4_l18);
+        let v4_l45 = Self::__lanes(
             1.0,
             0.9987502603949663,
             (-1.0),
             (-0.9987502603949663),
         );
-        let v4_l42 = Self::__lvfma(v4_l39, v4_l40, Self::__lneg(v4_l37));
-        let v4_l43 = Self::__lfma(v4_l3, (-0.02174), Self::__lmul(v4_l2, (-0.08088)));
-        let v4_l45 = Self::__lvfma(v4_l1, v4_l43, Self::__lneg(v4_l17));
-        let v4_l48 = Self::__lvfma(v4_l6, v4_l43, v4_l5);
-        let v4_l49 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l20), v4_l48);
-        let v4_l50 = Self::__lvfma(v4_l45, v4_l40, Self::__lneg(v4_l49));
-        let v4_l51 = Self::__lsub(Self::__lsub(v4_l11, v4_l16), v4_l21);
-        let v4_l52 = Self::__lvmul(v4_l9, v4_l40);
-        let v4_l53 = Self::__lvmul(Self::__lvmul(v4_l13, v4_l32), v4_l14);
-        let v4_l54 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
-        let v4_l55 = Self::__lvmul(Self::__lvmul(v4_l19, v4_l32), v4_l20);
-        let v4_l56 = Self::__lfma(
-            v4_l54,
-            5.0,
-            Self::__ladd(Self::__ladd(v4_l52, v4_l53), v4_l55),
+        let v4_l47 = Self::__lvfma(v4_l44, v4_l45, Self::__lneg(v4_l42));
+        let v4_l48 = Self::__lfma(v4_l3, (-0.02174), Self::__lmul(v4_l2, (-0.08088)));
+        let v4_l50 = Self::__lvfma(v4_l1, v4_l48, Self::__lneg(v4_l19));
+        let v4_l53 = Self::__lvfma(v4_l8, v4_l48, v4_l5);
+        let v4_l54 = Self::__lvmul(Self::__lvmul(v4_l34, v4_l17), v4_l53);
+        let v4_l55 = Self::__lvfma(v4_l50, v4_l45, Self::__lneg(v4_l54));
+        let v4_l56 = Self::__ladd(v4_l12, v4_l25);
+        let v4_l57 = Self::__lvmul(v4_l10, v4_l45);
+        let v4_l58 = Self::__lvmul(v4_l34, v4_l23);
+        let v4_l59 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
+        let v4_l60 = Self::__lfma(v4_l59, 5.0, Self::__lsub(v4_l57, v4_l58));
+        let v4_l62 = Self::__lvfma(v4_l17, v4_l35, Self::__lneg(v4_l16));
+        let v4_l63 = Self::__lvmul(v4_l62, v4_l31);
+        let v4_l64 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l15), v4_l41);
+        let v4_l65 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l15), v4_l53);
+        let v4_l66 = Self::__lfma(v4_l27, 5.0, v4_l32);
+        let v4_l67 = Self::__lfma(v4_l59, (-5.0), Self::__lsub(v4_l58, v4_l57));
+        let v4_l68 = Self::__lneg(Self::__lvmul(v4_l24, v4_l37));
+        let v4_l69 = Self::__lvmul(Self::__lvmul(v4_l17, v4_l24), v4_l41);
+        let v4_l71 = Self::__lvfnma(v4_l44, v4_l11, Self::__lneg(v4_l69));
+        let v4_l73 = Self::__lvmul(Self::__lvmul(v4_l17, v4_l53), v4_l24);
+        let v4_l74 = Self::__lvfnma(v4_l11, v4_l50, Self::__lneg(v4_l73));
+        let v4_l75 = Self::__lfma(v4_l3, (-0.00332228), Self::__lmul(v4_l2, 0.00135758));
+        let v4_l77 = Self::__lfma(v4_l3, 0.015776, Self::__lmul(v4_l2, (-0.00332228)));
+        let v4_l79 = Self::__ladd(
+            Self::__lvfma(v4_l3, v4_l77, Self::__lvmul(v4_l2, v4_l75)),
+            Self::__lsplat(0.00874903),
         );
-        let v4_l59 = Self::__lvfma(
-            v4_l28,
-            v4_l20,
-            Self::__lneg(Self::__lvmul(v4_l13, v4_l14)),
+        let v4_l81 = Self::__lfma(
+            v4_l3,
+            (-0.00135758),
+            Self::__lmul(v4_l2, (-0.00332228)),
         );
-        let v4_l60 = Self::__lvmul(v4_l23, v4_l59);
-        let v4_l61 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l36);
-        let v4_l62 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l48);
-        let v4_l63 = Self::__lfma(v4_l25, 5.0, Self::__lsub(v4_l24, v4_l26));
-        let v4_l64 = Self::__lfma(
-            v4_l54,
-            (-5.0),
-            Self::__lsub(Self::__lsub(Self::__lneg(v4_l52), v4_l53), v4_l55),
+        let v4_l83 = Self::__lfma(v4_l3, 0.00332228, Self::__lmul(v4_l2, 0.015776));
+        let v4_l85 = Self::__lvfma(v4_l3, v4_l83, Self::__lvmul(v4_l2, v4_l81));
+        let v4_l86 = Self::__ladd(
+            Self::__lfma(v4_l4, 0.25, Self::__lneg(v4_l85)),
+            Self::__lsplat(0.00011),
         );
-        let v4_l65 = Self::__lneg(Self::__lvmul(v4_l31, v4_l15));
-        let v4_l66 = Self::__lvmul(Self::__lvmul(v4_l20, v4_l15), v4_l36);
-        let v4_l68 = Self::__lvfnma(v4_l39, v4_l10, Self::__lneg(v4_l66));
-        let v4_l70 = Self::__lvmul(Self::__lvmul(v4_l20, v4_l48), v4_l15);
-        let v4_l71 = Self::__lvfnma(v4_l10, v4_l45, Self::__lneg(v4_l70));
-        let v4_l72 = Self::__lfma(v4_l3, 0.00135758, Self::__lmul(v4_l2, 0.00332228));
-        let v4_l74 = Self::__lfma(v4_l3, 0.00332228, Self::__lmul(v4_l2, 0.015776));
-        let v4_l76 = Self::__ladd(
+        let v4_l87 = Self::__lvmul(v4_l86, v4_l1);
+        let v4_l88 = Self::__lvfnma(v4_l79, v4_l8, Self::__lneg(v4_l87));
+        let v4_l90 = Self::__lvmul(v4_l86, v4_l8);
+        let v4_l93 = Self::__ladd(
             Self::__lfma(
-                v4_l43,
-                (-0.5),
-                Self::__lvfma(v4_l2, v4_l74, Self::__lvmul(v4_l3, v4_l72)),
+                v4_l6,
+                0.5,
+                Self::__lvfnma(v4_l81, v4_l3, Self::__lvmul(v4_l2, v4_l83)),
             ),
             Self::__lsplat(0.08813006),
         );
-        let v4_l80 = Self::__ladd(
+        let v4_l95 = Self::__lvfma(v4_l93, v4_l1, v4_l90);
+        let v4_l97 = Self::__lvfma(v4_l95, v4_l8, Self::__lvmul(v4_l88, v4_l1));
+        let v4_l98 = Self::__ladd(
             Self::__lfma(
-                v4_l4,
-                0.25,
-                Self::__lvfnma(v4_l3, v4_l74, Self::__lvmul(v4_l2, v4_l72)),
-            ),
-            Self::__lsplat(0.00011),
-        );
-        let v4_l81 = Self::__lvmul(v4_l1, v4_l80);
-        let v4_l82 = Self::__lvfnma(v4_l76, v4_l6, v4_l81);
-        let v4_l84 = Self::__lvmul(v4_l12, v4_l12);
-        let v4_l85 = Self::__lvmul(v4_l0, v4_l0);
-        let v4_l86 = Self::__ladd(v4_l84, v4_l85);
-        let v4_l87 = Self::__lfma(v4_l3, (-0.015776), Self::__lmul(v4_l2, 0.00332228));
-        let v4_l89 = Self::__lfma(v4_l3, (-0.00332228), Self::__lmul(v4_l2, 0.00135758));
-        let v4_l91 = Self::__ladd(
-            Self::__lvfma(v4_l2, v4_l89, Self::__lneg(Self::__lvmul(v4_l3, v4_l87))),
-            Self::__lsplat(0.00874903),
-        );
-        let v4_l93 = Self::__lvmul(v4_l80, v4_l6);
-        let v4_l94 = Self::__lvfma(v4_l91, v4_l1, Self::__lneg(v4_l93));
-        let v4_l96 = Self::__ladd(v4_l5, v4_l8);
-        let v4_l97 = Self::__ladd(
-            Self::__lfma(
-                v4_l96,
-                0.127,
-                Self::__lfma(
-                    v4_l86,
-                    2.78,
-                    Self::__lvfma(
-                        v4_l94,
-                        v4_l1,
-                        Self::__lneg(Self::__lvmul(v4_l6, v4_l82)),
-                    ),
-                ),
-            ),
-            Self::__lsplat(0.022603595),
-        );
-        let v4_l98 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l97), v4_l20);
-        let v4_l100 = Self::__lvfma(v4_l91, v4_l6, v4_l81);
-        let v4_l103 = Self::__lvfma(v4_l76, v4_l1, v4_l93);
-        let v4_l105 = Self::__lsub(v4_l18, v4_l17);
-        let v4_l106 = Self::__ladd(
-            Self::__lfma(
-                v4_l105,
-                (-0.0635),
-                Self::__lfma(
-                    v4_l0,
-                    (-0.001112),
-                    Self::__lvfnma(v4_l6, v4_l103, Self::__lvmul(v4_l100, v4_l1)),
-                ),
+                v4_l20,
+                0.0635,
+                Self::__lfma(v4_l0, (-0.001112), Self::__lneg(v4_l97)),
             ),
             Self::__lsplat((-0.00003)),
         );
-        let v4_l108 = Self::__ladd(
-            Self::__lfma(
-                v4_l43,
-                (-0.109),
-                Self::__lfma(v4_l3, (-0.00016696), Self::__lmul(v4_l2, (-0.00055352))),
-            ),
+        let v4_l100 = Self::__lvmul(v4_l0, v4_l13);
+        let v4_l101 = Self::__ladd(v4_l5, v4_l9);
+        let v4_l102 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
+        let v4_l103 = Self::__lfma(v4_l3, 0.00016696, Self::__lmul(v4_l2, 0.00055352));
+        let v4_l104 = Self::__ladd(
+            Self::__lfma(v4_l6, 0.109, Self::__lneg(v4_l103)),
             Self::__lsplat(0.02010444),
         );
-        let v4_l109 = Self::__lvmul(v4_l108, v4_l1);
-        let v4_l110 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
-        let v4_l111 = Self::__ladd(
+        let v4_l105 = Self::__lvmul(v4_l104, v4_l8);
+        let v4_l106 = Self::__ladd(
             Self::__lfma(
                 v4_l4,
                 (-0.109),
@@ -25306,432 +25257,430 @@ impl Quadruped18 {
             ),
             Self::__lsplat((-0.00002)),
         );
-        let v4_l112 = Self::__lvmul(v4_l111, v4_l6);
-        let v4_l113 = Self::__lfma(
-            v4_l105,
-            (-0.041),
+        let v4_l107 = Self::__lvmul(v4_l1, v4_l106);
+        let v4_l108 = Self::__ladd(
             Self::__lfma(
-                v4_l12,
-                0.001112,
-                Self::__lsub(Self::__ladd(v4_l109, v4_l110), v4_l112),
-            ),
-        );
-        let v4_l114 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l14), v4_l113);
-        let v4_l115 = Self::__lvfma(v4_l106, v4_l40, Self::__ladd(v4_l98, v4_l114));
-        let v4_l116 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l115), v4_l20);
-        let v4_l117 = Self::__lsub(v4_l24, v4_l26);
-        let v4_l118 = Self::__lvmul(v4_l117, v4_l25);
-        let v4_l119 = Self::__lvmul(v4_l25, v4_l25);
-        let v4_l120 = Self::__lvmul(v4_l108, v4_l6);
-        let v4_l121 = Self::__lvmul(v4_l0, v4_l12);
-        let v4_l122 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
-        let v4_l123 = Self::__lvmul(v4_l1, v4_l111);
-        let v4_l124 = Self::__ladd(
-            Self::__lfma(
-                v4_l96,
+                v4_l101,
                 (-0.041),
                 Self::__lfma(
-                    v4_l121,
+                    v4_l100,
                     2.78,
-                    Self::__ladd(Self::__ladd(v4_l120, v4_l122), v4_l123),
+                    Self::__ladd(Self::__ladd(v4_l102, v4_l105), v4_l107),
                 ),
             ),
             Self::__lsplat((-0.011525885)),
         );
-        let v4_l126 = Self::__ladd(v4_l85, Self::__lsplat(0.00000016));
-        let v4_l127 = Self::__ladd(
-            Self::__lfma(
-                v4_l43,
-                (-0.5),
-                Self::__lfma(v4_l126, 2.78, Self::__lmul(v4_l96, 0.127)),
-            ),
-            Self::__lsplat(0.109798925),
+        let v4_l110 = Self::__lvfnma(
+            v4_l108,
+            v4_l15,
+            Self::__lneg(Self::__lvmul(v4_l17, v4_l98)),
         );
-        let v4_l128 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l14), v4_l127);
-        let v4_l129 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l20), v4_l113);
-        let v4_l130 = Self::__lvfma(v4_l124, v4_l40, Self::__ladd(v4_l128, v4_l129));
-        let v4_l131 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l14), v4_l130);
-        let v4_l133 = Self::__ladd(v4_l84, Self::__lsplat(0.00000016));
-        let v4_l135 = Self::__ladd(
+        let v4_l111 = Self::__lvmul(v4_l34, v4_l110);
+        let v4_l113 = Self::__lvmul(v4_l13, v4_l13);
+        let v4_l114 = Self::__ladd(v4_l113, Self::__lsplat(0.00000016));
+        let v4_l116 = Self::__ladd(
             Self::__lfma(
-                v4_l133,
+                v4_l114,
                 2.78,
-                Self::__lvfma(v4_l100, v4_l6, Self::__lvmul(v4_l1, v4_l103)),
+                Self::__lvfnma(v4_l88, v4_l8, Self::__lvmul(v4_l95, v4_l1)),
             ),
             Self::__lsplat(0.013852),
         );
-        let v4_l136 = Self::__lvmul(v4_l135, v4_l40);
-        let v4_l137 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l20), v4_l106);
-        let v4_l138 = Self::__lvmul(Self::__lvmul(v4_l124, v4_l32), v4_l14);
-        let v4_l139 = Self::__ladd(Self::__ladd(v4_l136, v4_l137), v4_l138);
-        let v4_l141 = Self::__lfma(
-            v4_l119,
-            5.0,
+        let v4_l117 = Self::__lvmul(v4_l45, v4_l116);
+        let v4_l118 = Self::__lsub(v4_l117, v4_l111);
+        let v4_l120 = Self::__lvmul(v4_l27, v4_l27);
+        let v4_l121 = Self::__lvmul(v4_l0, v4_l0);
+        let v4_l122 = Self::__ladd(v4_l113, v4_l121);
+        let v4_l124 = Self::__lvfma(v4_l79, v4_l1, Self::__lneg(v4_l90));
+        let v4_l127 = Self::__lvfma(v4_l93, v4_l8, Self::__lneg(v4_l87));
+        let v4_l129 = Self::__ladd(
             Self::__lfma(
-                v4_l118,
-                2.0,
-                Self::__lvfma(v4_l40, v4_l139, Self::__ladd(v4_l116, v4_l131)),
+                v4_l101,
+                0.127,
+                Self::__lfma(
+                    v4_l122,
+                    2.78,
+                    Self::__lvfma(v4_l8, v4_l127, Self::__lvmul(v4_l124, v4_l1)),
+                ),
+            ),
+            Self::__lsplat(0.022603595),
+        );
+        let v4_l131 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
+        let v4_l134 = Self::__lvfma(
+            v4_l106,
+            v4_l8,
+            Self::__lneg(Self::__lvmul(v4_l104, v4_l1)),
+        );
+        let v4_l135 = Self::__lfma(
+            v4_l20,
+            0.041,
+            Self::__lfma(v4_l13, 0.001112, Self::__lsub(v4_l131, v4_l134)),
+        );
+        let v4_l136 = Self::__lvmul(v4_l135, v4_l15);
+        let v4_l137 = Self::__lvfma(v4_l129, v4_l17, v4_l136);
+        let v4_l139 = Self::__lvmul(v4_l135, v4_l17);
+        let v4_l140 = Self::__ladd(v4_l121, Self::__lsplat(0.00000016));
+        let v4_l141 = Self::__ladd(
+            Self::__lfma(
+                v4_l140,
+                2.78,
+                Self::__lfma(v4_l101, 0.127, Self::__lmul(v4_l6, 0.5)),
+            ),
+            Self::__lsplat(0.109798925),
+        );
+        let v4_l143 = Self::__lvfnma(v4_l15, v4_l141, Self::__lneg(v4_l139));
+        let v4_l145 = Self::__lvfnma(v4_l15, v4_l143, Self::__lvmul(v4_l137, v4_l17));
+        let v4_l148 = Self::__lvfma(
+            v4_l110,
+            v4_l45,
+            Self::__lneg(Self::__lvmul(v4_l34, v4_l145)),
+        );
+        let v4_l150 = Self::__lvmul(Self::__lvmul(v4_l30, v4_l31), v4_l27);
+        let v4_l151 = Self::__lfma(
+            v4_l150,
+            2.0,
+            Self::__lfma(
+                v4_l120,
+                5.0,
+                Self::__lvfnma(v4_l34, v4_l148, Self::__lvmul(v4_l118, v4_l45)),
             ),
         );
-        let v4_l142 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l130), v4_l20);
-        let v4_l143 = Self::__ladd(Self::__ladd(v4_l52, v4_l53), v4_l55);
-        let v4_l146 = Self::__lvmul(Self::__lvmul(v4_l115, v4_l23), v4_l14);
-        let v4_l147 = Self::__lvmul(v4_l54, v4_l25);
-        let v4_l148 = Self::__lfma(
-            v4_l147,
+        let v4_l154 = Self::__lvfma(v4_l137, v4_l15, Self::__lvmul(v4_l17, v4_l143));
+        let v4_l158 = Self::__lvfnma(v4_l15, v4_l98, Self::__lvmul(v4_l108, v4_l17));
+        let v4_l160 = Self::__lvfma(
+            v4_l158,
+            v4_l45,
+            Self::__lneg(Self::__lvmul(v4_l34, v4_l154)),
+        );
+        let v4_l162 = Self::__lvmul(Self::__lvmul(v4_l30, v4_l31), v4_l59);
+        let v4_l163 = Self::__lsub(v4_l57, v4_l58);
+        let v4_l165 = Self::__lvmul(v4_l59, v4_l27);
+        let v4_l166 = Self::__lfma(
+            v4_l165,
             (-5.0),
             Self::__lvfnma(
-                v4_l117,
-                v4_l54,
-                Self::__lvfnma(v4_l143, v4_l25, Self::__lsub(v4_l142, v4_l146)),
+                v4_l27,
+                v4_l163,
+                Self::__lvfma(v4_l31, v4_l160, Self::__lneg(v4_l162)),
             ),
         );
-        let v4_l150 = Self::__lvmul(Self::__lvmul(v4_l14, v4_l130), v4_l15);
-        let v4_l151 = Self::__lvmul(Self::__lvmul(v4_l115, v4_l20), v4_l15);
-        let v4_l153 = Self::__lvfnma(
-            v4_l54,
-            v4_l22,
-            Self::__lvfnma(v4_l10, v4_l139, Self::__ladd(v4_l150, v4_l151)),
+        let v4_l170 = Self::__lvfnma(
+            v4_l148,
+            v4_l24,
+            Self::__lvfnma(v4_l118, v4_l11, Self::__lneg(Self::__lvmul(v4_l26, v4_l59))),
         );
-        let v4_l156 = Self::__lvfnma(
-            v4_l20,
-            v4_l106,
-            Self::__lneg(Self::__lvmul(v4_l124, v4_l14)),
-        );
-        let v4_l158 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l25), v4_l15);
-        let v4_l159 = Self::__lvfnma(v4_l32, v4_l156, Self::__lsub(v4_l136, v4_l158));
-        let v4_l160 = Self::__lsub(v4_l112, v4_l109);
-        let v4_l161 = Self::__lfma(v4_l39, (-0.041), Self::__lneg(v4_l160));
-        let v4_l163 = Self::__ladd(
-            Self::__lfma(v4_l43, (-0.5), Self::__lmul(v4_l36, 0.0635)),
+        let v4_l171 = Self::__lvmul(Self::__lvmul(v4_l27, v4_l24), v4_l37);
+        let v4_l172 = Self::__lsub(Self::__lsub(v4_l117, v4_l111), v4_l171);
+        let v4_l173 = Self::__lfma(v4_l41, (-0.041), Self::__ladd(v4_l105, v4_l107));
+        let v4_l175 = Self::__lfma(v4_l44, (-0.041), Self::__lneg(v4_l134));
+        let v4_l177 = Self::__ladd(
+            Self::__lfma(v4_l41, 0.0635, Self::__lmul(v4_l6, 0.5)),
             Self::__lsplat(0.09774733),
         );
-        let v4_l165 = Self::__lvfnma(
-            v4_l163,
-            v4_l14,
-            Self::__lneg(Self::__lvmul(v4_l20, v4_l161)),
+        let v4_l179 = Self::__lvfnma(
+            v4_l15,
+            v4_l177,
+            Self::__lneg(Self::__lvmul(v4_l175, v4_l17)),
         );
-        let v4_l167 = Self::__lfma(v4_l36, (-0.041), Self::__ladd(v4_l120, v4_l123));
-        let v4_l170 = Self::__lvfma(
-            v4_l68,
-            v4_l25,
-            Self::__lvfma(v4_l167, v4_l40, Self::__lneg(Self::__lvmul(v4_l165, v4_l32))),
+        let v4_l182 = Self::__lvfma(
+            v4_l27,
+            v4_l71,
+            Self::__lvfnma(v4_l34, v4_l179, Self::__lvmul(v4_l45, v4_l173)),
         );
-        let v4_l172 = Self::__ladd(
-            Self::__lfma(v4_l43, (-0.25), Self::__lmul(v4_l48, 0.0635)),
+        let v4_l184 = Self::__ladd(
+            Self::__lfma(v4_l48, (-0.25), Self::__lmul(v4_l53, 0.0635)),
             Self::__lsplat(0.0168663),
         );
-        let v4_l174 = Self::__lfma(
+        let v4_l186 = Self::__lfma(
             v4_l4,
             (-0.109),
             Self::__lfma(v4_l3, (-0.00055352), Self::__lmul(v4_l2, 0.00016696)),
         );
-        let v4_l176 = Self::__lfma(v4_l3, 0.00016696, Self::__lmul(v4_l2, 0.00055352));
-        let v4_l177 = Self::__lfma(v4_l43, (-0.109), Self::__lneg(v4_l176));
-        let v4_l179 = Self::__lvfnma(v4_l1, v4_l177, Self::__lvmul(v4_l174, v4_l6));
-        let v4_l180 = Self::__lfma(v4_l45, (-0.041), Self::__lneg(v4_l179));
-        let v4_l182 = Self::__lvfnma(
-            v4_l180,
-            v4_l20,
-            Self::__lneg(Self::__lvmul(v4_l14, v4_l172)),
+        let v4_l188 = Self::__lfma(v4_l48, (-0.109), Self::__lneg(v4_l103));
+        let v4_l190 = Self::__lvfnma(v4_l1, v4_l188, Self::__lvmul(v4_l186, v4_l8));
+        let v4_l191 = Self::__lfma(v4_l50, (-0.041), Self::__lneg(v4_l190));
+        let v4_l193 = Self::__lvfnma(
+            v4_l191,
+            v4_l17,
+            Self::__lneg(Self::__lvmul(v4_l15, v4_l184)),
         );
-        let v4_l186 = Self::__lfma(
-            v4_l48,
+        let v4_l197 = Self::__lfma(
+            v4_l53,
             (-0.041),
-            Self::__lvfma(v4_l174, v4_l1, Self::__lvmul(v4_l177, v4_l6)),
+            Self::__lvfma(v4_l186, v4_l1, Self::__lvmul(v4_l188, v4_l8)),
         );
-        let v4_l188 = Self::__lvfma(
-            v4_l40,
-            v4_l186,
-            Self::__lvfnma(v4_l32, v4_l182, Self::__lvmul(v4_l71, v4_l25)),
+        let v4_l199 = Self::__lvfma(
+            v4_l45,
+            v4_l197,
+            Self::__lvfnma(v4_l34, v4_l193, Self::__lvmul(v4_l74, v4_l27)),
         );
-        let v4_l189 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l20), v4_l127);
-        let v4_l190 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l113);
-        let v4_l191 = Self::__lsub(v4_l189, v4_l190);
-        let v4_l192 = Self::__lvmul(Self::__lvmul(v4_l191, v4_l23), v4_l20);
-        let v4_l193 = Self::__lvmul(v4_l54, v4_l54);
-        let v4_l194 = Self::__lvmul(v4_l143, v4_l54);
-        let v4_l195 = Self::__lvmul(Self::__lvmul(v4_l97, v4_l23), v4_l14);
-        let v4_l196 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l20), v4_l113);
-        let v4_l197 = Self::__lsub(v4_l196, v4_l195);
-        let v4_l198 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l197);
-        let v4_l199 = Self::__lfma(
-            v4_l194,
-            2.0,
-            Self::__lfma(v4_l193, 5.0, Self::__lsub(v4_l192, v4_l198)),
+        let v4_l200 = Self::__lvmul(v4_l59, v4_l59);
+        let v4_l201 = Self::__lvmul(v4_l59, v4_l163);
+        let v4_l203 = Self::__lvfma(v4_l141, v4_l17, Self::__lneg(v4_l136));
+        let v4_l206 = Self::__lvfma(v4_l15, v4_l129, Self::__lneg(v4_l139));
+        let v4_l208 = Self::__lvfma(v4_l15, v4_l206, Self::__lvmul(v4_l203, v4_l17));
+        let v4_l209 = Self::__lvmul(Self::__lvmul(v4_l208, v4_l31), v4_l31);
+        let v4_l210 = Self::__lfma(v4_l201, 2.0, Self::__lfma(v4_l200, 5.0, v4_l209));
+        let v4_l211 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l158), v4_l11);
+        let v4_l212 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l154), v4_l24);
+        let v4_l214 = Self::__lvfnma(
+            v4_l26,
+            v4_l27,
+            Self::__lsub(Self::__lneg(v4_l211), v4_l212),
         );
-        let v4_l200 = Self::__lvmul(Self::__lvmul(v4_l20, v4_l197), v4_l15);
-        let v4_l201 = Self::__lvmul(Self::__lvmul(v4_l124, v4_l23), v4_l20);
-        let v4_l202 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l106);
-        let v4_l203 = Self::__lsub(v4_l201, v4_l202);
-        let v4_l206 = Self::__lvmul(Self::__lvmul(v4_l191, v4_l14), v4_l15);
-        let v4_l207 = Self::__lvfnma(
-            v4_l25,
-            v4_l22,
-            Self::__lvfnma(v4_l10, v4_l203, Self::__ladd(v4_l200, v4_l206)),
+        let v4_l215 = Self::__lvmul(Self::__lvmul(v4_l59, v4_l24), v4_l37);
+        let v4_l217 = Self::__lvfma(v4_l31, v4_l158, v4_l215);
+        let v4_l220 = Self::__lvfnma(v4_l175, v4_l15, Self::__lvmul(v4_l177, v4_l17));
+        let v4_l223 = Self::__lvfnma(v4_l59, v4_l71, Self::__lvmul(v4_l220, v4_l31));
+        let v4_l226 = Self::__lvfma(
+            v4_l17,
+            v4_l184,
+            Self::__lneg(Self::__lvmul(v4_l15, v4_l191)),
         );
-        let v4_l210 = Self::__lvfnma(v4_l14, v4_l106, Self::__lvmul(v4_l124, v4_l20));
-        let v4_l212 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l54), v4_l15);
-        let v4_l213 = Self::__lvfma(v4_l210, v4_l23, v4_l212);
-        let v4_l217 = Self::__lvfnma(v4_l14, v4_l161, Self::__lvmul(v4_l163, v4_l20));
-        let v4_l219 = Self::__lvfma(
-            v4_l217,
-            v4_l23,
-            Self::__lneg(Self::__lvmul(v4_l68, v4_l54)),
+        let v4_l229 = Self::__lvfnma(v4_l74, v4_l59, Self::__lvmul(v4_l226, v4_l31));
+        let v4_l230 = Self::__ladd(v4_l120, v4_l200);
+        let v4_l231 = Self::__lvmul(v4_l11, v4_l116);
+        let v4_l232 = Self::__lvmul(v4_l110, v4_l24);
+        let v4_l233 = Self::__lsub(Self::__lneg(v4_l231), v4_l232);
+        let v4_l237 = Self::__lvfnma(
+            v4_l145,
+            v4_l24,
+            Self::__lneg(Self::__lvmul(v4_l110, v4_l11)),
         );
-        let v4_l222 = Self::__lvfma(
-            v4_l20,
-            v4_l172,
-            Self::__lneg(Self::__lvmul(v4_l14, v4_l180)),
-        );
-        let v4_l225 = Self::__lvfnma(v4_l71, v4_l54, Self::__lvmul(v4_l222, v4_l23));
-        let v4_l226 = Self::__ladd(v4_l119, v4_l193);
-        let v4_l227 = Self::__lvmul(Self::__lvmul(v4_l14, v4_l127), v4_l15);
-        let v4_l228 = Self::__lvmul(Self::__lvmul(v4_l20, v4_l113), v4_l15);
-        let v4_l230 = Self::__lvfnma(v4_l124, v4_l10, Self::__ladd(v4_l227, v4_l228));
-        let v4_l231 = Self::__lvmul(Self::__lvmul(v4_l230, v4_l14), v4_l15);
-        let v4_l232 = Self::__lvmul(Self::__lvmul(v4_l124, v4_l14), v4_l15);
-        let v4_l233 = Self::__lvmul(v4_l135, v4_l10);
-        let v4_l234 = Self::__lvmul(Self::__lvmul(v4_l20, v4_l106), v4_l15);
-        let v4_l235 = Self::__lsub(Self::__ladd(v4_l232, v4_l234), v4_l233);
-        let v4_l237 = Self::__lvmul(Self::__lvmul(v4_l14, v4_l113), v4_l15);
-        let v4_l239 = Self::__lvmul(Self::__lvmul(v4_l97, v4_l20), v4_l15);
-        let v4_l240 = Self::__lvfnma(v4_l10, v4_l106, Self::__ladd(v4_l237, v4_l239));
-        let v4_l241 = Self::__lvmul(Self::__lvmul(v4_l20, v4_l15), v4_l240);
-        let v4_l242 = Self::__lfma(
-            v4_l194,
+        let v4_l239 = Self::__lfma(
+            v4_l150,
             2.0,
             Self::__lfma(
-                v4_l118,
+                v4_l201,
                 2.0,
                 Self::__lfma(
-                    v4_l226,
+                    v4_l230,
                     5.0,
-                    Self::__lvfnma(v4_l10, v4_l235, Self::__ladd(v4_l231, v4_l241)),
+                    Self::__lvfnma(
+                        v4_l237,
+                        v4_l24,
+                        Self::__lneg(Self::__lvmul(v4_l233, v4_l11)),
+                    ),
                 ),
             ),
         );
-        let v4_l243 = Self::__lvmul(Self::__lvmul(v4_l23, v4_l54), v4_l59);
-        let v4_l245 = Self::__lvmul(Self::__lvmul(v4_l31, v4_l32), v4_l25);
-        let v4_l246 = Self::__lvfnma(
-            v4_l156,
-            v4_l15,
-            Self::__lsub(Self::__ladd(v4_l243, v4_l245), v4_l233),
+        let v4_l240 = Self::__lvmul(Self::__lvmul(v4_l34, v4_l27), v4_l37);
+        let v4_l241 = Self::__lvmul(Self::__lvmul(v4_l62, v4_l31), v4_l59);
+        let v4_l242 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v4_l240, v4_l241), v4_l231),
+            v4_l232,
         );
-        let v4_l248 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l54),
-            v4_l36,
+        let v4_l246 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v4_l31, v4_l15), v4_l59),
+            v4_l41,
         );
-        let v4_l251 = Self::__lvfnma(
-            v4_l165,
-            v4_l15,
-            Self::__lvfnma(v4_l167, v4_l10, Self::__lvfnma(v4_l25, v4_l42, v4_l248)),
+        let v4_l247 = Self::__lvfnma(
+            v4_l11,
+            v4_l173,
+            Self::__lvfnma(v4_l179, v4_l24, Self::__lvfnma(v4_l27, v4_l47, v4_l246)),
         );
-        let v4_l254 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v4_l23, v4_l14), v4_l54),
-            v4_l48,
+        let v4_l250 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v4_l31, v4_l15), v4_l59),
+            v4_l53,
         );
-        let v4_l256 = Self::__lvfnma(
-            v4_l15,
-            v4_l182,
-            Self::__lvfnma(v4_l10, v4_l186, Self::__lvfnma(v4_l25, v4_l50, v4_l254)),
+        let v4_l252 = Self::__lvfnma(
+            v4_l24,
+            v4_l193,
+            Self::__lvfnma(v4_l11, v4_l197, Self::__lvfnma(v4_l27, v4_l55, v4_l250)),
         );
-        let v4_l257 = Self::__ladd(
-            Self::__lmul(v4_l43, (-0.5)),
-            Self::__lsplat(0.09774733),
-        );
-        let v4_l258 = Self::__ladd(
-            Self::__lmul(v4_l43, (-0.25)),
+        let v4_l253 = Self::__ladd(Self::__lmul(v4_l6, 0.5), Self::__lsplat(0.09774733));
+        let v4_l254 = Self::__ladd(
+            Self::__lmul(v4_l48, (-0.25)),
             Self::__lsplat(0.0168663),
         );
-        let v4_l259 = Self::__lanes(
+        let v4_l255 = Self::__lanes(
             0.0,
             0.04997916927067833,
             0.0,
             (-0.04997916927067833),
         );
-        let v4_l260 = Self::__lanes(v4_s111, v4_s113, v4_s115, v4_s117);
-        let v4_l261 = Self::__lanes(
+        let v4_l256 = Self::__lanes(v4_s112, v4_s114, v4_s116, v4_s118);
+        let v4_l257 = Self::__lanes(
             1.0,
             0.9987502603949663,
             (-1.0),
             (-0.9987502603949663),
         );
-        let v4_l262 = Self::__lmul(v4_l261, qd[3]);
-        let v4_l263 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
-        let v4_l264 = Self::__lmul(v4_l263, qd[5]);
-        let v4_l265 = Self::__lanes(qd[6], qd[9], qd[12], qd[15]);
-        let v4_l266 = Self::__lsub(Self::__ladd(v4_l262, v4_l265), v4_l264);
-        let v4_l267 = Self::__lanes(0.064, (-0.064), 0.064, (-0.064));
-        let v4_l268 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
-        let v4_l269 = Self::__lanes(v4_c111, v4_c113, v4_c115, v4_c117);
-        let v4_l270 = Self::__lmul(Self::__lvmul(v4_l268, v4_l269), qd[4]);
-        let v4_l271 = Self::__lmul(v4_l259, qd[3]);
-        let v4_l272 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
-        let v4_l273 = Self::__lmul(v4_l272, qd[5]);
-        let v4_l274 = Self::__lsub(Self::__lneg(v4_l271), v4_l273);
-        let v4_l275 = Self::__lvmul(v4_l260, v4_l274);
-        let v4_l276 = Self::__lsub(v4_l270, v4_l275);
-        let v4_l277 = Self::__lvmul(v4_l267, v4_l276);
-        let v4_l278 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
-        let v4_l279 = Self::__lvmul(v4_l266, v4_l278);
-        let v4_l280 = Self::__lfma(v4_l279, (-2.78), Self::__lmul(v4_l277, (-2.78)));
-        let v4_l282 = Self::__lanes(qd[7], qd[10], qd[13], qd[16]);
-        let v4_l283 = Self::__lanes(v4_s75, v4_s77, v4_s79, v4_s81);
-        let v4_l285 = Self::__lmul(Self::__lvmul(v4_l268, v4_l260), qd[4]);
-        let v4_l287 = Self::__lvfma(v4_l274, v4_l269, v4_l285);
-        let v4_l288 = Self::__lanes(v4_c75, v4_c77, v4_c79, v4_c81);
-        let v4_l290 = Self::__lvfma(
-            v4_l287,
-            v4_l288,
-            Self::__lneg(Self::__lvmul(v4_l266, v4_l283)),
+        let v4_l258 = Self::__lmul(v4_l257, qd[3]);
+        let v4_l259 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
+        let v4_l260 = Self::__lmul(v4_l259, qd[5]);
+        let v4_l261 = Self::__lanes(qd[6], qd[9], qd[12], qd[15]);
+        let v4_l262 = Self::__lsub(Self::__ladd(v4_l258, v4_l261), v4_l260);
+        let v4_l263 = Self::__lanes(0.064, (-0.064), 0.064, (-0.064));
+        let v4_l264 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
+        let v4_l265 = Self::__lanes(v4_c112, v4_c114, v4_c116, v4_c118);
+        let v4_l266 = Self::__lmul(Self::__lvmul(v4_l264, v4_l265), qd[4]);
+        let v4_l267 = Self::__lmul(v4_l255, qd[3]);
+        let v4_l268 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
+        let v4_l269 = Self::__lmul(v4_l268, qd[5]);
+        let v4_l270 = Self::__lsub(Self::__lneg(v4_l267), v4_l269);
+        let v4_l271 = Self::__lvmul(v4_l256, v4_l270);
+        let v4_l272 = Self::__lsub(v4_l266, v4_l271);
+        let v4_l273 = Self::__lvmul(v4_l263, v4_l272);
+        let v4_l274 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
+        let v4_l275 = Self::__lvmul(v4_l262, v4_l274);
+        let v4_l276 = Self::__lfma(v4_l275, (-2.78), Self::__lmul(v4_l273, (-2.78)));
+        let v4_l278 = Self::__lanes(qd[7], qd[10], qd[13], qd[16]);
+        let v4_l279 = Self::__lanes(v4_s75, v4_s77, v4_s79, v4_s81);
+        let v4_l281 = Self::__lmul(Self::__lvmul(v4_l264, v4_l256), qd[4]);
+        let v4_l283 = Self::__lvfma(v4_l270, v4_l265, v4_l281);
+        let v4_l284 = Self::__lanes(v4_c75, v4_c77, v4_c79, v4_c81);
+        let v4_l286 = Self::__lvfma(
+            v4_l283,
+            v4_l284,
+            Self::__lneg(Self::__lvmul(v4_l262, v4_l279)),
         );
-        let v4_l292 = Self::__lvmul(Self::__lvmul(v4_l276, v4_l265), v4_l283);
-        let v4_l293 = Self::__lvfma(v4_l282, v4_l290, v4_l292);
-        let v4_l294 = Self::__lanes(v4_s83, v4_s85, v4_s87, v4_s89);
-        let v4_l297 = Self::__lvfma(v4_l266, v4_l288, Self::__lvmul(v4_l287, v4_l283));
-        let v4_l299 = Self::__lvmul(Self::__lvmul(v4_l288, v4_l276), v4_l265);
-        let v4_l300 = Self::__lvfnma(v4_l297, v4_l282, v4_l299);
-        let v4_l302 = Self::__lanes(v4_c83, v4_c85, v4_c87, v4_c89);
-        let v4_l304 = Self::__lanes(qd[8], qd[11], qd[14], qd[17]);
-        let v4_l307 = Self::__lvfnma(v4_l294, v4_l297, Self::__lvmul(v4_l302, v4_l290));
-        let v4_l309 = Self::__lvfma(
-            v4_l304,
-            v4_l307,
-            Self::__lvfma(v4_l302, v4_l293, Self::__lvmul(v4_l294, v4_l300)),
+        let v4_l288 = Self::__lvmul(Self::__lvmul(v4_l272, v4_l261), v4_l279);
+        let v4_l289 = Self::__lvfma(v4_l278, v4_l286, v4_l288);
+        let v4_l290 = Self::__lanes(v4_s83, v4_s85, v4_s87, v4_s89);
+        let v4_l293 = Self::__lvfma(v4_l262, v4_l284, Self::__lvmul(v4_l283, v4_l279));
+        let v4_l295 = Self::__lvmul(Self::__lvmul(v4_l284, v4_l272), v4_l261);
+        let v4_l296 = Self::__lvfnma(v4_l293, v4_l278, v4_l295);
+        let v4_l298 = Self::__lanes(v4_c83, v4_c85, v4_c87, v4_c89);
+        let v4_l300 = Self::__lanes(qd[8], qd[11], qd[14], qd[17]);
+        let v4_l303 = Self::__lvfnma(v4_l290, v4_l293, Self::__lvmul(v4_l298, v4_l286));
+        let v4_l305 = Self::__lvfma(
+            v4_l300,
+            v4_l303,
+            Self::__lvfma(v4_l298, v4_l289, Self::__lvmul(v4_l290, v4_l296)),
         );
-        let v4_l310 = Self::__lsub(Self::__ladd(v4_l270, v4_l282), v4_l275);
-        let v4_l311 = Self::__lfma(v4_l290, 0.02934, Self::__lmul(v4_l310, (-0.22983)));
-        let v4_l312 = Self::__lvmul(v4_l311, v4_l290);
-        let v4_l313 = Self::__lvmul(Self::__lvmul(v4_l267, v4_l276), v4_l265);
-        let v4_l316 = Self::__lvfma(v4_l294, v4_l290, Self::__lvmul(v4_l302, v4_l297));
-        let v4_l320 = Self::__lvfnma(
-            v4_l293,
-            v4_l294,
+        let v4_l306 = Self::__lsub(Self::__ladd(v4_l266, v4_l278), v4_l271);
+        let v4_l307 = Self::__lfma(v4_l286, 0.02934, Self::__lmul(v4_l306, (-0.22983)));
+        let v4_l308 = Self::__lvmul(v4_l307, v4_l286);
+        let v4_l309 = Self::__lvmul(Self::__lvmul(v4_l263, v4_l272), v4_l261);
+        let v4_l312 = Self::__lvfma(v4_l290, v4_l286, Self::__lvmul(v4_l298, v4_l293));
+        let v4_l316 = Self::__lvfnma(
+            v4_l289,
+            v4_l290,
             Self::__lvfma(
-                v4_l302,
-                v4_l300,
-                Self::__lneg(Self::__lvmul(v4_l304, v4_l316)),
+                v4_l298,
+                v4_l296,
+                Self::__lneg(Self::__lvmul(v4_l300, v4_l312)),
             ),
         );
-        let v4_l321 = Self::__lvmul(v4_l287, v4_l278);
-        let v4_l322 = Self::__lfma(v4_l276, 0.001112, Self::__lmul(v4_l321, (-2.78)));
-        let v4_l324 = Self::__lsub(
-            Self::__ladd(Self::__ladd(v4_l304, v4_l270), v4_l282),
-            v4_l275,
+        let v4_l317 = Self::__lvmul(v4_l283, v4_l274);
+        let v4_l318 = Self::__lfma(v4_l272, 0.001112, Self::__lmul(v4_l317, (-2.78)));
+        let v4_l320 = Self::__lsub(
+            Self::__ladd(Self::__ladd(v4_l300, v4_l266), v4_l278),
+            v4_l271,
         );
-        let v4_l325 = Self::__lfma(
-            v4_l324,
+        let v4_l321 = Self::__lfma(
+            v4_l320,
             (-0.02174),
-            Self::__lmul(v4_l316, (-0.00316)),
+            Self::__lmul(v4_l312, (-0.00316)),
         );
-        let v4_l326 = Self::__lvmul(v4_l316, v4_l325);
-        let v4_l327 = Self::__lvmul(v4_l297, v4_l297);
-        let v4_l328 = Self::__lfma(
-            v4_l324,
+        let v4_l322 = Self::__lvmul(v4_l312, v4_l321);
+        let v4_l323 = Self::__lvmul(v4_l293, v4_l293);
+        let v4_l324 = Self::__lfma(
+            v4_l320,
             (-0.08088),
-            Self::__lmul(v4_l307, (-0.00316)),
+            Self::__lmul(v4_l303, (-0.00316)),
         );
-        let v4_l329 = Self::__lvmul(v4_l307, v4_l328);
-        let v4_l330 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
-        let v4_l331 = Self::__lmul(v4_l330, v4_184);
-        let v4_l332 = Self::__lmul(v4_l330, qd[4]);
-        let v4_l333 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
-        let v4_l334 = Self::__lmul(v4_l333, qd[3]);
-        let v4_l335 = Self::__lsub(v4_l334, v4_l332);
-        let v4_l336 = Self::__lmul(v4_l335, qd[4]);
-        let v4_l337 = Self::__ladd(
-            Self::__lsub(v4_l336, v4_l331),
+        let v4_l325 = Self::__lvmul(v4_l303, v4_l324);
+        let v4_l326 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
+        let v4_l327 = Self::__lmul(v4_l326, v4_184);
+        let v4_l328 = Self::__lmul(v4_l326, qd[4]);
+        let v4_l329 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
+        let v4_l330 = Self::__lmul(v4_l329, qd[3]);
+        let v4_l331 = Self::__lsub(v4_l330, v4_l328);
+        let v4_l332 = Self::__lmul(v4_l331, qd[4]);
+        let v4_l333 = Self::__ladd(
+            Self::__lsub(v4_l332, v4_l327),
             Self::__lsplat(v4_185),
         );
-        let v4_l339 = Self::__lmul(v4_l333, v4_186);
-        let v4_l340 = Self::__lmul(v4_l330, v4_187);
-        let v4_l341 = Self::__ladd(
-            Self::__ladd(v4_l339, v4_l340),
+        let v4_l335 = Self::__lmul(v4_l329, v4_186);
+        let v4_l336 = Self::__lmul(v4_l326, v4_187);
+        let v4_l337 = Self::__ladd(
+            Self::__ladd(v4_l335, v4_l336),
             Self::__lsplat(v4_188),
         );
-        let v4_l343 = Self::__lvfnma(
-            v4_l341,
-            v4_l272,
-            Self::__lneg(Self::__lvmul(v4_l337, v4_l259)),
+        let v4_l339 = Self::__lvfnma(
+            v4_l337,
+            v4_l268,
+            Self::__lneg(Self::__lvmul(v4_l333, v4_l255)),
         );
-        let v4_l344 = Self::__lvmul(v4_l260, v4_l343);
-        let v4_l345 = Self::__lvmul(v4_l287, v4_l287);
-        let v4_l346 = Self::__lfma(v4_l290, 0.109, Self::__lmul(v4_l310, (-0.25)));
-        let v4_l348 = Self::__lmul(v4_l333, v4_184);
-        let v4_l349 = Self::__lmul(v4_l335, qd[3]);
-        let v4_l350 = Self::__ladd(
-            Self::__lsub(Self::__lneg(v4_l348), v4_l349),
-            Self::__lsplat(v4_190),
+        let v4_l340 = Self::__lvmul(v4_l256, v4_l339);
+        let v4_l341 = Self::__lvmul(v4_l283, v4_l283);
+        let v4_l342 = Self::__lfma(v4_l286, 0.109, Self::__lmul(v4_l306, (-0.25)));
+        let v4_l344 = Self::__lmul(v4_l329, v4_184);
+        let v4_l345 = Self::__lmul(v4_l331, qd[3]);
+        let v4_l346 = Self::__ladd(
+            Self::__lsub(Self::__lneg(v4_l344), v4_l345),
+            Self::__lsplat(v4_189),
         );
-        let v4_l351 = Self::__lvmul(Self::__lvmul(v4_l268, v4_l350), v4_l269);
-        let v4_l352 = Self::__lfma(v4_l276, (-0.0635), Self::__lmul(v4_l266, 0.041));
-        let v4_l353 = Self::__lvmul(v4_l266, v4_l352);
-        let v4_l354 = Self::__lvmul(v4_l276, v4_l265);
-        let v4_l355 = Self::__lfma(
-            v4_l354,
+        let v4_l347 = Self::__lvmul(Self::__lvmul(v4_l264, v4_l346), v4_l265);
+        let v4_l348 = Self::__lfma(v4_l272, (-0.0635), Self::__lmul(v4_l262, 0.041));
+        let v4_l349 = Self::__lvmul(v4_l262, v4_l348);
+        let v4_l350 = Self::__lvmul(v4_l272, v4_l261);
+        let v4_l351 = Self::__lfma(
+            v4_l350,
             (-0.0635),
             Self::__lfma(
-                v4_l327,
+                v4_l323,
                 (-0.109),
                 Self::__lfma(
-                    v4_l345,
+                    v4_l341,
                     (-0.041),
                     Self::__lfma(
-                        v4_l293,
+                        v4_l289,
                         0.25,
                         Self::__lvfnma(
-                            v4_l346,
-                            v4_l290,
-                            Self::__lsub(Self::__lsub(v4_l351, v4_l344), v4_l353),
+                            v4_l342,
+                            v4_l286,
+                            Self::__lsub(Self::__lsub(v4_l347, v4_l340), v4_l349),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_l356 = Self::__lfma(
-            v4_l354,
+        let v4_l352 = Self::__lfma(
+            v4_l350,
             (-0.0635),
             Self::__lfma(
-                v4_l345,
+                v4_l341,
                 (-0.041),
-                Self::__lsub(Self::__lsub(v4_l351, v4_l344), v4_l353),
+                Self::__lsub(Self::__lsub(v4_l347, v4_l340), v4_l349),
             ),
         );
-        let v4_l357 = Self::__lsub(v4_l351, v4_l344);
-        let v4_l358 = Self::__lfma(
-            v4_l357,
+        let v4_l353 = Self::__lsub(v4_l347, v4_l340);
+        let v4_l354 = Self::__lfma(
+            v4_l353,
             2.78,
             Self::__lfma(
-                v4_l356,
+                v4_l352,
                 1.63,
                 Self::__lfma(
-                    v4_l355,
+                    v4_l351,
                     0.59,
                     Self::__lfma(
-                        v4_l327,
+                        v4_l323,
                         (-0.02934),
                         Self::__lfma(
-                            v4_l320,
+                            v4_l316,
                             (-0.02174),
                             Self::__lfma(
-                                v4_l313,
+                                v4_l309,
                                 (-2.78),
                                 Self::__lfma(
-                                    v4_l309,
+                                    v4_l305,
                                     0.08088,
                                     Self::__lfma(
-                                        v4_l293,
+                                        v4_l289,
                                         0.22983,
                                         Self::__lvfnma(
-                                            v4_l287,
-                                            v4_l322,
+                                            v4_l283,
+                                            v4_l318,
                                             Self::__lvfnma(
-                                                v4_l266,
-                                                v4_l280,
+                                                v4_l262,
+                                                v4_l276,
                                                 Self::__lsub(
-                                                    Self::__lsub(Self::__lneg(v4_l312), v4_l326),
-                                                    v4_l329,
+                                                    Self::__lsub(Self::__lneg(v4_l308), v4_l322),
+                                                    v4_l325,
                                                 ),
                                             ),
                                         ),
@@ -25743,309 +25692,309 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l361 = Self::__lvmul(v4_l287, v4_l267);
-        let v4_l362 = Self::__lfma(v4_l361, (-2.78), Self::__lmul(v4_l266, (-0.001112)));
-        let v4_l364 = Self::__lvmul(Self::__lvmul(v4_l287, v4_l267), v4_l265);
-        let v4_l365 = Self::__lvmul(Self::__lvmul(v4_l268, v4_l260), v4_l350);
-        let v4_l367 = Self::__lvfma(v4_l343, v4_l269, v4_l365);
-        let v4_l368 = Self::__lvmul(v4_l266, v4_l287);
-        let v4_l369 = Self::__lvmul(v4_l287, v4_l265);
-        let v4_l370 = Self::__lvmul(v4_l287, v4_l276);
-        let v4_l371 = Self::__lfma(
-            v4_l370,
+        let v4_l357 = Self::__lvmul(v4_l283, v4_l263);
+        let v4_l358 = Self::__lfma(v4_l357, (-2.78), Self::__lmul(v4_l262, (-0.001112)));
+        let v4_l360 = Self::__lvmul(Self::__lvmul(v4_l283, v4_l263), v4_l261);
+        let v4_l361 = Self::__lvmul(Self::__lvmul(v4_l264, v4_l256), v4_l346);
+        let v4_l363 = Self::__lvfma(v4_l339, v4_l265, v4_l361);
+        let v4_l364 = Self::__lvmul(v4_l262, v4_l283);
+        let v4_l365 = Self::__lvmul(v4_l283, v4_l261);
+        let v4_l366 = Self::__lvmul(v4_l283, v4_l272);
+        let v4_l367 = Self::__lfma(
+            v4_l366,
             (-0.041),
             Self::__lfma(
-                v4_l369,
+                v4_l365,
                 0.0635,
-                Self::__lfma(v4_l368, (-0.0635), Self::__lneg(v4_l367)),
+                Self::__lfma(v4_l364, (-0.0635), Self::__lneg(v4_l363)),
             ),
         );
-        let v4_l373 = Self::__lvmul(v4_l337, v4_l261);
-        let v4_l374 = Self::__lvmul(v4_l341, v4_l263);
-        let v4_l376 = Self::__lfma(
-            v4_l354,
+        let v4_l369 = Self::__lvmul(v4_l333, v4_l257);
+        let v4_l370 = Self::__lvmul(v4_l337, v4_l259);
+        let v4_l372 = Self::__lfma(
+            v4_l350,
             0.041,
             Self::__lfma(
-                v4_l345,
+                v4_l341,
                 (-0.0635),
-                Self::__lvfma(v4_l352, v4_l276, Self::__lsub(v4_l373, v4_l374)),
+                Self::__lvfma(v4_l348, v4_l272, Self::__lsub(v4_l369, v4_l370)),
             ),
         );
-        let v4_l378 = Self::__lvfnma(
-            v4_l376,
-            v4_l283,
-            Self::__lneg(Self::__lvmul(v4_l288, v4_l371)),
+        let v4_l374 = Self::__lvfnma(
+            v4_l372,
+            v4_l279,
+            Self::__lneg(Self::__lvmul(v4_l284, v4_l367)),
         );
-        let v4_l379 = Self::__lfma(v4_l316, 0.08088, Self::__lmul(v4_l307, (-0.02174)));
-        let v4_l381 = Self::__lvmul(v4_l371, v4_l283);
-        let v4_l382 = Self::__lvmul(v4_l297, v4_l290);
-        let v4_l383 = Self::__lvmul(v4_l376, v4_l288);
-        let v4_l384 = Self::__lvmul(v4_l297, v4_l310);
-        let v4_l385 = Self::__lfma(
-            v4_l384,
+        let v4_l375 = Self::__lfma(v4_l312, 0.08088, Self::__lmul(v4_l303, (-0.02174)));
+        let v4_l377 = Self::__lvmul(v4_l367, v4_l279);
+        let v4_l378 = Self::__lvmul(v4_l293, v4_l286);
+        let v4_l379 = Self::__lvmul(v4_l372, v4_l284);
+        let v4_l380 = Self::__lvmul(v4_l293, v4_l306);
+        let v4_l381 = Self::__lfma(
+            v4_l380,
             0.109,
             Self::__lfma(
-                v4_l300,
+                v4_l296,
                 0.109,
                 Self::__lfma(
-                    v4_l382,
+                    v4_l378,
                     0.25,
-                    Self::__lfma(v4_l369, 0.25, Self::__lsub(v4_l383, v4_l381)),
+                    Self::__lfma(v4_l365, 0.25, Self::__lsub(v4_l379, v4_l377)),
                 ),
             ),
         );
-        let v4_l388 = Self::__lfma(
-            v4_l327,
+        let v4_l384 = Self::__lfma(
+            v4_l323,
             0.25,
             Self::__lfma(
-                v4_l293,
+                v4_l289,
                 0.109,
-                Self::__lvfnma(v4_l346, v4_l310, Self::__lneg(v4_l378)),
+                Self::__lvfnma(v4_l342, v4_l306, Self::__lneg(v4_l374)),
             ),
         );
-        let v4_l390 = Self::__lvfnma(
-            v4_l302,
-            v4_l388,
-            Self::__lneg(Self::__lvmul(v4_l294, v4_l385)),
+        let v4_l386 = Self::__lvfnma(
+            v4_l298,
+            v4_l384,
+            Self::__lneg(Self::__lvmul(v4_l290, v4_l381)),
         );
-        let v4_l392 = Self::__lfma(
-            v4_l390,
+        let v4_l388 = Self::__lfma(
+            v4_l386,
             (-0.59),
             Self::__lfma(
-                v4_l369,
+                v4_l365,
                 0.02174,
                 Self::__lfma(
-                    v4_l309,
+                    v4_l305,
                     (-0.00316),
-                    Self::__lvfnma(v4_l328, v4_l324, Self::__lvmul(v4_l316, v4_l379)),
+                    Self::__lvfnma(v4_l324, v4_l320, Self::__lvmul(v4_l312, v4_l375)),
+                ),
+            ),
+        );
+        let v4_l393 = Self::__lvfma(
+            v4_l298,
+            v4_l381,
+            Self::__lneg(Self::__lvmul(v4_l290, v4_l384)),
+        );
+        let v4_l395 = Self::__lfma(
+            v4_l393,
+            0.59,
+            Self::__lfma(
+                v4_l316,
+                (-0.00316),
+                Self::__lfma(
+                    v4_l365,
+                    0.08088,
+                    Self::__lvfma(v4_l303, v4_l375, Self::__lvmul(v4_l321, v4_l320)),
                 ),
             ),
         );
         let v4_l397 = Self::__lvfma(
-            v4_l302,
-            v4_l385,
-            Self::__lneg(Self::__lvmul(v4_l294, v4_l388)),
+            v4_l290,
+            v4_l395,
+            Self::__lneg(Self::__lvmul(v4_l298, v4_l388)),
         );
         let v4_l399 = Self::__lfma(
-            v4_l397,
-            0.59,
-            Self::__lfma(
-                v4_l320,
-                (-0.00316),
-                Self::__lfma(
-                    v4_l369,
-                    0.08088,
-                    Self::__lvfma(v4_l307, v4_l379, Self::__lvmul(v4_l325, v4_l324)),
-                ),
-            ),
-        );
-        let v4_l401 = Self::__lvfma(
-            v4_l294,
-            v4_l399,
-            Self::__lneg(Self::__lvmul(v4_l302, v4_l392)),
-        );
-        let v4_l403 = Self::__lfma(
-            v4_l327,
+            v4_l323,
             0.22983,
             Self::__lfma(
-                v4_l378,
+                v4_l374,
                 (-1.63),
                 Self::__lfma(
-                    v4_l293,
+                    v4_l289,
                     0.02934,
-                    Self::__lvfnma(v4_l311, v4_l310, Self::__lneg(v4_l401)),
+                    Self::__lvfnma(v4_l307, v4_l306, Self::__lneg(v4_l397)),
                 ),
             ),
         );
-        let v4_l405 = Self::__lvmul(v4_l302, v4_l399);
-        let v4_l406 = Self::__lsub(v4_l383, v4_l381);
-        let v4_l407 = Self::__lvmul(v4_l294, v4_l392);
-        let v4_l408 = Self::__lfma(
-            v4_l384,
+        let v4_l401 = Self::__lvmul(v4_l298, v4_l395);
+        let v4_l402 = Self::__lsub(v4_l379, v4_l377);
+        let v4_l403 = Self::__lvmul(v4_l290, v4_l388);
+        let v4_l404 = Self::__lfma(
+            v4_l380,
             0.02934,
             Self::__lfma(
-                v4_l300,
+                v4_l296,
                 0.02934,
                 Self::__lfma(
-                    v4_l382,
+                    v4_l378,
                     0.22983,
                     Self::__lfma(
-                        v4_l369,
+                        v4_l365,
                         0.22983,
-                        Self::__lfma(v4_l406, 1.63, Self::__ladd(v4_l405, v4_l407)),
+                        Self::__lfma(v4_l402, 1.63, Self::__ladd(v4_l401, v4_l403)),
                     ),
                 ),
             ),
         );
-        let v4_l410 = Self::__lvfma(
-            v4_l283,
-            v4_l408,
-            Self::__lneg(Self::__lvmul(v4_l403, v4_l288)),
+        let v4_l406 = Self::__lvfma(
+            v4_l279,
+            v4_l404,
+            Self::__lneg(Self::__lvmul(v4_l399, v4_l284)),
         );
-        let v4_l411 = Self::__lfma(
-            v4_l367,
+        let v4_l407 = Self::__lfma(
+            v4_l363,
             (-2.78),
             Self::__lfma(
-                v4_l364,
+                v4_l360,
                 2.78,
                 Self::__lvfma(
-                    v4_l266,
-                    v4_l362,
-                    Self::__lvfnma(v4_l322, v4_l276, Self::__lneg(v4_l410)),
+                    v4_l262,
+                    v4_l358,
+                    Self::__lvfnma(v4_l318, v4_l272, Self::__lneg(v4_l406)),
                 ),
             ),
         );
-        let v4_l413 = Self::__lvfnma(
-            v4_l411,
-            v4_l269,
-            Self::__lneg(Self::__lvmul(v4_l260, v4_l358)),
+        let v4_l409 = Self::__lvfnma(
+            v4_l407,
+            v4_l265,
+            Self::__lneg(Self::__lvmul(v4_l256, v4_l354)),
         );
-        let v4_l415 = Self::__lvmul(v4_l403, v4_l283);
-        let v4_l416 = Self::__lvmul(Self::__lvmul(v4_l278, v4_l276), v4_l265);
-        let v4_l417 = Self::__lvmul(v4_l288, v4_l408);
-        let v4_l419 = Self::__lsub(v4_l373, v4_l374);
-        let v4_l421 = Self::__lfma(
-            v4_l419,
+        let v4_l411 = Self::__lvmul(v4_l399, v4_l279);
+        let v4_l412 = Self::__lvmul(Self::__lvmul(v4_l274, v4_l272), v4_l261);
+        let v4_l413 = Self::__lvmul(v4_l284, v4_l404);
+        let v4_l415 = Self::__lsub(v4_l369, v4_l370);
+        let v4_l417 = Self::__lfma(
+            v4_l415,
             2.78,
             Self::__lfma(
-                v4_l416,
+                v4_l412,
                 (-2.78),
                 Self::__lfma(
-                    v4_l369,
+                    v4_l365,
                     (-0.001112),
                     Self::__lvfma(
-                        v4_l287,
-                        v4_l362,
-                        Self::__lvfma(v4_l280, v4_l276, Self::__ladd(v4_l415, v4_l417)),
+                        v4_l283,
+                        v4_l358,
+                        Self::__lvfma(v4_l276, v4_l272, Self::__ladd(v4_l411, v4_l413)),
                     ),
                 ),
             ),
         );
-        let v4_l423 = Self::__lvfma(
-            v4_l421,
-            v4_l261,
-            Self::__lneg(Self::__lvmul(v4_l259, v4_l413)),
+        let v4_l419 = Self::__lvfma(
+            v4_l417,
+            v4_l257,
+            Self::__lneg(Self::__lvmul(v4_l255, v4_l409)),
         );
-        let v4_l426 = Self::__lvfma(
-            v4_l269,
-            v4_l358,
-            Self::__lneg(Self::__lvmul(v4_l411, v4_l260)),
+        let v4_l422 = Self::__lvfma(
+            v4_l265,
+            v4_l354,
+            Self::__lneg(Self::__lvmul(v4_l407, v4_l256)),
         );
-        let v4_l427 = Self::__lvmul(v4_l268, v4_l426);
-        let v4_l430 = Self::__lvfnma(
-            v4_l263,
-            v4_l421,
-            Self::__lneg(Self::__lvmul(v4_l272, v4_l413)),
+        let v4_l423 = Self::__lvmul(v4_l264, v4_l422);
+        let v4_l426 = Self::__lvfnma(
+            v4_l259,
+            v4_l417,
+            Self::__lneg(Self::__lvmul(v4_l268, v4_l409)),
         );
-        let v4_l431 = Self::__ladd(v4_l405, v4_l407);
-        let v4_l432 = Self::__lvmul(v4_l267, v4_l267);
-        let v4_l433 = Self::__ladd(v4_l432, Self::__lsplat(0.00000016));
-        let v4_l434 = Self::__ladd(Self::__lmul(v4_l433, 2.78), Self::__lsplat(0.0031));
-        let v4_l435 = Self::__lvmul(Self::__lvmul(v4_l287, v4_l434), v4_l265);
-        let v4_l436 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
-        let v4_l437 = Self::__lfma(v4_l278, 0.001112, v4_l436);
-        let v4_l438 = Self::__lvmul(Self::__lvmul(v4_l437, v4_l276), v4_l265);
-        let v4_l439 = Self::__lfma(
-            v4_l290,
+        let v4_l427 = Self::__ladd(v4_l401, v4_l403);
+        let v4_l428 = Self::__lvmul(v4_l263, v4_l263);
+        let v4_l429 = Self::__ladd(v4_l428, Self::__lsplat(0.00000016));
+        let v4_l430 = Self::__ladd(Self::__lmul(v4_l429, 2.78), Self::__lsplat(0.0031));
+        let v4_l431 = Self::__lvmul(Self::__lvmul(v4_l283, v4_l430), v4_l261);
+        let v4_l432 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
+        let v4_l433 = Self::__lfma(v4_l274, 0.001112, v4_l432);
+        let v4_l434 = Self::__lvmul(Self::__lvmul(v4_l433, v4_l272), v4_l261);
+        let v4_l435 = Self::__lfma(
+            v4_l286,
             (-0.00011),
-            Self::__lfma(v4_l310, (-0.00002), Self::__lmul(v4_l297, 0.04493415)),
+            Self::__lfma(v4_l306, (-0.00002), Self::__lmul(v4_l293, 0.04493415)),
         );
-        let v4_l440 = Self::__lvmul(v4_l439, v4_l290);
-        let v4_l441 = Self::__lvmul(v4_l267, v4_l367);
-        let v4_l442 = Self::__lfma(
-            v4_l324,
+        let v4_l436 = Self::__lvmul(v4_l435, v4_l286);
+        let v4_l437 = Self::__lvmul(v4_l263, v4_l363);
+        let v4_l438 = Self::__lfma(
+            v4_l320,
             (-0.00055352),
-            Self::__lfma(v4_l316, 0.00332228, Self::__lmul(v4_l307, (-0.00135758))),
+            Self::__lfma(v4_l312, 0.00332228, Self::__lmul(v4_l303, (-0.00135758))),
         );
-        let v4_l443 = Self::__lvmul(v4_l316, v4_l442);
-        let v4_l444 = Self::__lvmul(v4_l267, v4_l278);
-        let v4_l445 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
-        let v4_l446 = Self::__lfma(v4_l444, 2.78, v4_l445);
-        let v4_l448 = Self::__lvmul(v4_l278, v4_l278);
-        let v4_l449 = Self::__ladd(v4_l448, Self::__lsplat(0.00000016));
-        let v4_l450 = Self::__ladd(Self::__lmul(v4_l449, 2.78), Self::__lsplat(0.0027));
-        let v4_l452 = Self::__ladd(
-            Self::__lmul(v4_l267, (-0.001112)),
+        let v4_l439 = Self::__lvmul(v4_l312, v4_l438);
+        let v4_l440 = Self::__lvmul(v4_l263, v4_l274);
+        let v4_l441 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
+        let v4_l442 = Self::__lfma(v4_l440, 2.78, v4_l441);
+        let v4_l444 = Self::__lvmul(v4_l274, v4_l274);
+        let v4_l445 = Self::__ladd(v4_l444, Self::__lsplat(0.00000016));
+        let v4_l446 = Self::__ladd(Self::__lmul(v4_l445, 2.78), Self::__lsplat(0.0027));
+        let v4_l448 = Self::__ladd(
+            Self::__lmul(v4_l263, (-0.001112)),
             Self::__lsplat((-0.00003)),
         );
-        let v4_l454 = Self::__lvfnma(
-            v4_l452,
-            v4_l287,
-            Self::__lvfma(v4_l266, v4_l450, Self::__lvmul(v4_l446, v4_l276)),
+        let v4_l450 = Self::__lvfnma(
+            v4_l448,
+            v4_l283,
+            Self::__lvfma(v4_l262, v4_l446, Self::__lvmul(v4_l442, v4_l272)),
         );
-        let v4_l456 = Self::__lfma(
-            v4_l324,
+        let v4_l452 = Self::__lfma(
+            v4_l320,
             0.00016696,
-            Self::__lfma(v4_l316, 0.015776, Self::__lmul(v4_l307, (-0.00332228))),
+            Self::__lfma(v4_l312, 0.015776, Self::__lmul(v4_l303, (-0.00332228))),
         );
-        let v4_l457 = Self::__lvmul(v4_l456, v4_l307);
-        let v4_l460 = Self::__ladd(v4_l448, v4_l432);
-        let v4_l461 = Self::__ladd(Self::__lmul(v4_l460, 2.78), Self::__lsplat(0.0025));
-        let v4_l463 = Self::__lvfnma(
-            v4_l461,
-            v4_l287,
-            Self::__lvfma(v4_l266, v4_l452, Self::__lvmul(v4_l437, v4_l276)),
+        let v4_l453 = Self::__lvmul(v4_l452, v4_l303);
+        let v4_l456 = Self::__ladd(v4_l444, v4_l428);
+        let v4_l457 = Self::__ladd(Self::__lmul(v4_l456, 2.78), Self::__lsplat(0.0025));
+        let v4_l459 = Self::__lvfnma(
+            v4_l457,
+            v4_l283,
+            Self::__lvfma(v4_l262, v4_l448, Self::__lvmul(v4_l433, v4_l272)),
         );
-        let v4_l465 = Self::__lfma(
-            v4_l290,
+        let v4_l461 = Self::__lfma(
+            v4_l286,
             (-0.00242812),
-            Self::__lfma(v4_l310, 0.00481694, Self::__lmul(v4_l297, 0.00011)),
+            Self::__lfma(v4_l306, 0.00481694, Self::__lmul(v4_l293, 0.00011)),
         );
-        let v4_l466 = Self::__lvmul(v4_l297, v4_l465);
-        let v4_l467 = Self::__lfma(
-            v4_l419,
+        let v4_l462 = Self::__lvmul(v4_l293, v4_l461);
+        let v4_l463 = Self::__lfma(
+            v4_l415,
             0.001112,
             Self::__lfma(
-                v4_l390,
+                v4_l386,
                 0.02174,
                 Self::__lfma(
-                    v4_l397,
+                    v4_l393,
                     (-0.08088),
                     Self::__lfma(
-                        v4_l410,
+                        v4_l406,
                         0.0635,
                         Self::__lfma(
-                            v4_l300,
+                            v4_l296,
                             (-0.00481694),
                             Self::__lfma(
-                                v4_l320,
+                                v4_l316,
                                 0.00055352,
                                 Self::__lfma(
-                                    v4_l441,
+                                    v4_l437,
                                     2.78,
                                     Self::__lfma(
-                                        v4_l369,
+                                        v4_l365,
                                         (-0.06087233),
                                         Self::__lfma(
-                                            v4_l406,
+                                            v4_l402,
                                             (-0.22983),
                                             Self::__lfma(
-                                                v4_l309,
+                                                v4_l305,
                                                 0.00016696,
                                                 Self::__lfma(
-                                                    v4_l293,
+                                                    v4_l289,
                                                     (-0.00002),
                                                     Self::__lfma(
-                                                        v4_l431,
+                                                        v4_l427,
                                                         (-0.25),
                                                         Self::__lvfnma(
-                                                            v4_l266,
-                                                            v4_l463,
+                                                            v4_l262,
+                                                            v4_l459,
                                                             Self::__lvfnma(
-                                                                v4_l287,
-                                                                v4_l454,
+                                                                v4_l283,
+                                                                v4_l450,
                                                                 Self::__lsub(
                                                                     Self::__lsub(
                                                                         Self::__lsub(
                                                                             Self::__lsub(
-                                                                                Self::__lsub(Self::__lneg(v4_l435), v4_l438),
-                                                                                v4_l440,
+                                                                                Self::__lsub(Self::__lneg(v4_l431), v4_l434),
+                                                                                v4_l436,
                                                                             ),
-                                                                            v4_l443,
+                                                                            v4_l439,
                                                                         ),
-                                                                        v4_l457,
+                                                                        v4_l453,
                                                                     ),
-                                                                    v4_l466,
+                                                                    v4_l462,
                                                                 ),
                                                             ),
                                                         ),
@@ -26061,116 +26010,116 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l472 = Self::__lvfma(
-            v4_l434,
-            v4_l276,
-            Self::__lvfnma(v4_l287, v4_l437, Self::__lvmul(v4_l266, v4_l446)),
+        let v4_l468 = Self::__lvfma(
+            v4_l430,
+            v4_l272,
+            Self::__lvfnma(v4_l283, v4_l433, Self::__lvmul(v4_l262, v4_l442)),
         );
-        let v4_l474 = Self::__lvmul(Self::__lvmul(v4_l461, v4_l276), v4_l265);
-        let v4_l475 = Self::__lfma(
-            v4_l290,
+        let v4_l470 = Self::__lvmul(Self::__lvmul(v4_l457, v4_l272), v4_l261);
+        let v4_l471 = Self::__lfma(
+            v4_l286,
             (-0.00481694),
-            Self::__lfma(v4_l310, 0.04400603, Self::__lmul(v4_l297, (-0.00002))),
+            Self::__lfma(v4_l306, 0.04400603, Self::__lmul(v4_l293, (-0.00002))),
         );
-        let v4_l478 = Self::__lfma(
-            v4_l324,
+        let v4_l474 = Self::__lfma(
+            v4_l320,
             0.0168663,
-            Self::__lfma(v4_l316, 0.00016696, Self::__lmul(v4_l307, 0.00055352)),
+            Self::__lfma(v4_l312, 0.00016696, Self::__lmul(v4_l303, 0.00055352)),
         );
-        let v4_l480 = Self::__lfma(
-            v4_l355,
+        let v4_l476 = Self::__lfma(
+            v4_l351,
             0.02174,
             Self::__lfma(
-                v4_l397,
+                v4_l393,
                 0.00316,
                 Self::__lfma(
-                    v4_l320,
+                    v4_l316,
                     (-0.00135758),
                     Self::__lfma(
-                        v4_l369,
+                        v4_l365,
                         0.00055352,
                         Self::__lfma(
-                            v4_l309,
+                            v4_l305,
                             0.00332228,
                             Self::__lvfma(
-                                v4_l316,
-                                v4_l478,
-                                Self::__lneg(Self::__lvmul(v4_l456, v4_l324)),
+                                v4_l312,
+                                v4_l474,
+                                Self::__lneg(Self::__lvmul(v4_l452, v4_l320)),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_l482 = Self::__lfma(
-            v4_l355,
+        let v4_l478 = Self::__lfma(
+            v4_l351,
             0.59,
             Self::__lfma(
-                v4_l320,
+                v4_l316,
                 (-0.02174),
                 Self::__lfma(
-                    v4_l309,
+                    v4_l305,
                     0.08088,
-                    Self::__lsub(Self::__lneg(v4_l326), v4_l329),
+                    Self::__lsub(Self::__lneg(v4_l322), v4_l325),
                 ),
             ),
         );
-        let v4_l485 = Self::__lfma(
-            v4_l355,
+        let v4_l481 = Self::__lfma(
+            v4_l351,
             0.08088,
             Self::__lfma(
-                v4_l390,
+                v4_l386,
                 0.00316,
                 Self::__lfma(
-                    v4_l320,
+                    v4_l316,
                     (-0.00332228),
                     Self::__lfma(
-                        v4_l369,
+                        v4_l365,
                         (-0.00016696),
                         Self::__lfma(
-                            v4_l309,
+                            v4_l305,
                             0.015776,
                             Self::__lvfma(
-                                v4_l324,
-                                v4_l442,
-                                Self::__lvmul(v4_l307, v4_l478),
+                                v4_l320,
+                                v4_l438,
+                                Self::__lvmul(v4_l303, v4_l474),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_l488 = Self::__lfma(
-            v4_l356,
+        let v4_l484 = Self::__lfma(
+            v4_l352,
             0.22983,
             Self::__lfma(
-                v4_l401,
+                v4_l397,
                 (-0.109),
                 Self::__lfma(
-                    v4_l378,
+                    v4_l374,
                     (-0.02934),
                     Self::__lfma(
-                        v4_l300,
+                        v4_l296,
                         (-0.00011),
                         Self::__lfma(
-                            v4_l369,
+                            v4_l365,
                             0.00002,
                             Self::__lfma(
-                                v4_l293,
+                                v4_l289,
                                 0.04493415,
                                 Self::__lfma(
-                                    v4_l482,
+                                    v4_l478,
                                     0.25,
                                     Self::__lvfma(
-                                        v4_l465,
-                                        v4_l310,
+                                        v4_l461,
+                                        v4_l306,
                                         Self::__lvfma(
-                                            v4_l302,
-                                            v4_l485,
+                                            v4_l298,
+                                            v4_l481,
                                             Self::__lvfma(
-                                                v4_l294,
-                                                v4_l480,
-                                                Self::__lvmul(v4_l475, v4_l290),
+                                                v4_l290,
+                                                v4_l476,
+                                                Self::__lvmul(v4_l471, v4_l286),
                                             ),
                                         ),
                                     ),
@@ -26181,55 +26130,55 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l492 = Self::__lvfnma(v4_l302, v4_l480, Self::__lvmul(v4_l294, v4_l485));
-        let v4_l495 = Self::__lfma(
-            v4_l300,
+        let v4_l488 = Self::__lvfnma(v4_l298, v4_l476, Self::__lvmul(v4_l290, v4_l481));
+        let v4_l491 = Self::__lfma(
+            v4_l296,
             (-0.00242812),
             Self::__lfma(
-                v4_l369,
+                v4_l365,
                 (-0.00481694),
                 Self::__lfma(
-                    v4_l406,
+                    v4_l402,
                     (-0.02934),
                     Self::__lfma(
-                        v4_l293,
+                        v4_l289,
                         0.00011,
                         Self::__lfma(
-                            v4_l431,
+                            v4_l427,
                             (-0.109),
                             Self::__lvfnma(
-                                v4_l439,
-                                v4_l310,
-                                Self::__lvfma(v4_l475, v4_l297, Self::__lneg(v4_l492)),
+                                v4_l435,
+                                v4_l306,
+                                Self::__lvfma(v4_l471, v4_l293, Self::__lneg(v4_l488)),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_l497 = Self::__lvfnma(v4_l495, v4_l288, Self::__lvmul(v4_l488, v4_l283));
-        let v4_l498 = Self::__lvmul(Self::__lvmul(v4_l287, v4_l437), v4_l265);
-        let v4_l500 = Self::__lfma(
-            v4_l356,
+        let v4_l493 = Self::__lvfnma(v4_l491, v4_l284, Self::__lvmul(v4_l484, v4_l279));
+        let v4_l494 = Self::__lvmul(Self::__lvmul(v4_l283, v4_l433), v4_l261);
+        let v4_l496 = Self::__lfma(
+            v4_l352,
             1.63,
             Self::__lfma(
-                v4_l355,
+                v4_l351,
                 0.59,
                 Self::__lfma(
-                    v4_l327,
+                    v4_l323,
                     (-0.02934),
                     Self::__lfma(
-                        v4_l320,
+                        v4_l316,
                         (-0.02174),
                         Self::__lfma(
-                            v4_l309,
+                            v4_l305,
                             0.08088,
                             Self::__lfma(
-                                v4_l293,
+                                v4_l289,
                                 0.22983,
                                 Self::__lsub(
-                                    Self::__lsub(Self::__lneg(v4_l312), v4_l326),
-                                    v4_l329,
+                                    Self::__lsub(Self::__lneg(v4_l308), v4_l322),
+                                    v4_l325,
                                 ),
                             ),
                         ),
@@ -26237,30 +26186,30 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l501 = Self::__ladd(v4_l415, v4_l417);
-        let v4_l502 = Self::__lvmul(v4_l278, v4_l419);
-        let v4_l503 = Self::__lvmul(v4_l267, v4_l357);
-        let v4_l504 = Self::__lfma(
-            v4_l503,
+        let v4_l497 = Self::__ladd(v4_l411, v4_l413);
+        let v4_l498 = Self::__lvmul(v4_l274, v4_l415);
+        let v4_l499 = Self::__lvmul(v4_l263, v4_l353);
+        let v4_l500 = Self::__lfma(
+            v4_l499,
             2.78,
             Self::__lfma(
-                v4_l502,
+                v4_l498,
                 2.78,
                 Self::__lfma(
-                    v4_l501,
+                    v4_l497,
                     (-0.041),
                     Self::__lfma(
-                        v4_l500,
+                        v4_l496,
                         0.0635,
                         Self::__lvfnma(
-                            v4_l276,
-                            v4_l454,
+                            v4_l272,
+                            v4_l450,
                             Self::__lvfma(
-                                v4_l266,
-                                v4_l472,
+                                v4_l262,
+                                v4_l468,
                                 Self::__lsub(
-                                    Self::__lsub(Self::__lneg(v4_l474), v4_l497),
-                                    v4_l498,
+                                    Self::__lsub(Self::__lneg(v4_l470), v4_l493),
+                                    v4_l494,
                                 ),
                             ),
                         ),
@@ -26268,36 +26217,36 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l506 = Self::__lvfnma(
-            v4_l504,
-            v4_l269,
-            Self::__lneg(Self::__lvmul(v4_l467, v4_l260)),
+        let v4_l502 = Self::__lvfnma(
+            v4_l500,
+            v4_l265,
+            Self::__lneg(Self::__lvmul(v4_l463, v4_l256)),
         );
-        let v4_l508 = Self::__lvmul(Self::__lvmul(v4_l287, v4_l446), v4_l265);
-        let v4_l512 = Self::__lvmul(v4_l367, v4_l278);
-        let v4_l513 = Self::__lvmul(Self::__lvmul(v4_l452, v4_l276), v4_l265);
-        let v4_l515 = Self::__lfma(
-            v4_l512,
+        let v4_l504 = Self::__lvmul(Self::__lvmul(v4_l283, v4_l442), v4_l261);
+        let v4_l508 = Self::__lvmul(v4_l363, v4_l274);
+        let v4_l509 = Self::__lvmul(Self::__lvmul(v4_l448, v4_l272), v4_l261);
+        let v4_l511 = Self::__lfma(
+            v4_l508,
             2.78,
             Self::__lfma(
-                v4_l357,
+                v4_l353,
                 (-0.001112),
                 Self::__lfma(
-                    v4_l410,
+                    v4_l406,
                     (-0.041),
                     Self::__lvfma(
-                        v4_l288,
-                        v4_l488,
+                        v4_l284,
+                        v4_l484,
                         Self::__lvfma(
-                            v4_l495,
-                            v4_l283,
+                            v4_l491,
+                            v4_l279,
                             Self::__lvfma(
-                                v4_l463,
-                                v4_l276,
+                                v4_l459,
+                                v4_l272,
                                 Self::__lvfma(
-                                    v4_l287,
-                                    v4_l472,
-                                    Self::__lsub(Self::__lneg(v4_l508), v4_l513),
+                                    v4_l283,
+                                    v4_l468,
+                                    Self::__lsub(Self::__lneg(v4_l504), v4_l509),
                                 ),
                             ),
                         ),
@@ -26305,60 +26254,60 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l518 = Self::__lvfma(
-            v4_l430,
-            v4_l333,
+        let v4_l514 = Self::__lvfma(
+            v4_l426,
+            v4_l329,
             Self::__lvfma(
-                v4_l515,
-                v4_l261,
-                Self::__lneg(Self::__lvmul(v4_l259, v4_l506)),
+                v4_l511,
+                v4_l257,
+                Self::__lneg(Self::__lvmul(v4_l255, v4_l502)),
             ),
         );
-        let v4_l522 = Self::__lvfnma(v4_l504, v4_l260, Self::__lvmul(v4_l467, v4_l269));
-        let v4_l524 = Self::__lvfma(
+        let v4_l518 = Self::__lvfnma(v4_l500, v4_l256, Self::__lvmul(v4_l463, v4_l265));
+        let v4_l520 = Self::__lvfma(
+            v4_l264,
+            v4_l518,
+            Self::__lneg(Self::__lvmul(v4_l426, v4_l326)),
+        );
+        let v4_l524 = Self::__lvmul(Self::__lvmul(v4_l264, v4_l422), v4_l326);
+        let v4_l525 = Self::__lvfnma(
+            v4_l502,
             v4_l268,
-            v4_l522,
-            Self::__lneg(Self::__lvmul(v4_l430, v4_l330)),
+            Self::__lvfnma(v4_l511, v4_l259, Self::__lvfnma(v4_l329, v4_l419, v4_l524)),
         );
-        let v4_l528 = Self::__lvmul(Self::__lvmul(v4_l268, v4_l426), v4_l330);
-        let v4_l529 = Self::__lvfnma(
-            v4_l506,
-            v4_l272,
-            Self::__lvfnma(v4_l515, v4_l263, Self::__lvfnma(v4_l333, v4_l423, v4_l528)),
-        );
-        let v4_l530 = Self::__lfma(
-            v4_l390,
+        let v4_l526 = Self::__lfma(
+            v4_l386,
             0.02174,
             Self::__lfma(
-                v4_l397,
+                v4_l393,
                 (-0.08088),
                 Self::__lfma(
-                    v4_l300,
+                    v4_l296,
                     (-0.00481694),
                     Self::__lfma(
-                        v4_l320,
+                        v4_l316,
                         0.00055352,
                         Self::__lfma(
-                            v4_l369,
+                            v4_l365,
                             (-0.06087233),
                             Self::__lfma(
-                                v4_l406,
+                                v4_l402,
                                 (-0.22983),
                                 Self::__lfma(
-                                    v4_l309,
+                                    v4_l305,
                                     0.00016696,
                                     Self::__lfma(
-                                        v4_l293,
+                                        v4_l289,
                                         (-0.00002),
                                         Self::__lfma(
-                                            v4_l431,
+                                            v4_l427,
                                             (-0.25),
                                             Self::__lsub(
                                                 Self::__lsub(
-                                                    Self::__lsub(Self::__lneg(v4_l440), v4_l443),
-                                                    v4_l457,
+                                                    Self::__lsub(Self::__lneg(v4_l436), v4_l439),
+                                                    v4_l453,
                                                 ),
-                                                v4_l466,
+                                                v4_l462,
                                             ),
                                         ),
                                     ),
@@ -26369,22 +26318,22 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v4_l531 = Self::__lfma(
-            v4_l390,
+        let v4_l527 = Self::__lfma(
+            v4_l386,
             0.02174,
             Self::__lfma(
-                v4_l397,
+                v4_l393,
                 (-0.08088),
                 Self::__lfma(
-                    v4_l320,
+                    v4_l316,
                     0.00055352,
                     Self::__lfma(
-                        v4_l369,
+                        v4_l365,
                         (-0.0168663),
                         Self::__lfma(
-                            v4_l309,
+                            v4_l305,
                             0.00016696,
-                            Self::__lsub(Self::__lneg(v4_l443), v4_l457),
+                            Self::__lsub(Self::__lneg(v4_l439), v4_l453),
                         ),
                     ),
                 ),
@@ -26394,269 +26343,269 @@ impl Quadruped18 {
             let mut m0 = <::nalgebra::SMatrix<f64, 18, 18>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 18, 1>>::zeros();
             m0[(0, 0)] = 36.8;
-            m0[(0, 4)] = 0.8064 + Self::__lane::<0>(v4_l22) + Self::__lane::<1>(v4_l22)
-                + Self::__lane::<2>(v4_l22) + Self::__lane::<3>(v4_l22);
-            m0[(0, 5)] = (-0.0336) + Self::__lane::<0>(v4_l27)
-                + Self::__lane::<1>(v4_l27) + Self::__lane::<2>(v4_l27)
-                + Self::__lane::<3>(v4_l27);
-            m0[(0, 6)] = Self::__lane::<0>(v4_l33);
-            m0[(0, 7)] = Self::__lane::<0>(v4_l42);
-            m0[(0, 8)] = Self::__lane::<0>(v4_l50);
-            m0[(0, 9)] = Self::__lane::<1>(v4_l33);
-            m0[(0, 10)] = Self::__lane::<1>(v4_l42);
-            m0[(0, 11)] = Self::__lane::<1>(v4_l50);
-            m0[(0, 12)] = Self::__lane::<2>(v4_l33);
-            m0[(0, 13)] = Self::__lane::<2>(v4_l42);
-            m0[(0, 14)] = Self::__lane::<2>(v4_l50);
-            m0[(0, 15)] = Self::__lane::<3>(v4_l33);
-            m0[(0, 16)] = Self::__lane::<3>(v4_l42);
-            m0[(0, 17)] = Self::__lane::<3>(v4_l50);
+            m0[(0, 4)] = 0.8064 + Self::__lane::<0>(v4_l26) + Self::__lane::<1>(v4_l26)
+                + Self::__lane::<2>(v4_l26) + Self::__lane::<3>(v4_l26);
+            m0[(0, 5)] = (-0.0336) + Self::__lane::<0>(v4_l33)
+                + Self::__lane::<1>(v4_l33) + Self::__lane::<2>(v4_l33)
+                + Self::__lane::<3>(v4_l33);
+            m0[(0, 6)] = Self::__lane::<0>(v4_l38);
+            m0[(0, 7)] = Self::__lane::<0>(v4_l47);
+            m0[(0, 8)] = Self::__lane::<0>(v4_l55);
+            m0[(0, 9)] = Self::__lane::<1>(v4_l38);
+            m0[(0, 10)] = Self::__lane::<1>(v4_l47);
+            m0[(0, 11)] = Self::__lane::<1>(v4_l55);
+            m0[(0, 12)] = Self::__lane::<2>(v4_l38);
+            m0[(0, 13)] = Self::__lane::<2>(v4_l47);
+            m0[(0, 14)] = Self::__lane::<2>(v4_l55);
+            m0[(0, 15)] = Self::__lane::<3>(v4_l38);
+            m0[(0, 16)] = Self::__lane::<3>(v4_l47);
+            m0[(0, 17)] = Self::__lane::<3>(v4_l55);
             m0[(1, 1)] = 36.8;
-            m0[(1, 3)] = (-0.8064) + Self::__lane::<0>(v4_l51)
-                + Self::__lane::<1>(v4_l51) + Self::__lane::<2>(v4_l51)
-                + Self::__lane::<3>(v4_l51);
-            m0[(1, 5)] = (-0.3024) + Self::__lane::<0>(v4_l56)
+            m0[(1, 3)] = (-0.8064) + Self::__lane::<0>(v4_l56)
                 + Self::__lane::<1>(v4_l56) + Self::__lane::<2>(v4_l56)
                 + Self::__lane::<3>(v4_l56);
-            m0[(1, 6)] = Self::__lane::<0>(v4_l60);
-            m0[(1, 7)] = Self::__lane::<0>(v4_l61);
-            m0[(1, 8)] = Self::__lane::<0>(v4_l62);
-            m0[(1, 9)] = Self::__lane::<1>(v4_l60);
-            m0[(1, 10)] = Self::__lane::<1>(v4_l61);
-            m0[(1, 11)] = Self::__lane::<1>(v4_l62);
-            m0[(1, 12)] = Self::__lane::<2>(v4_l60);
-            m0[(1, 13)] = Self::__lane::<2>(v4_l61);
-            m0[(1, 14)] = Self::__lane::<2>(v4_l62);
-            m0[(1, 15)] = Self::__lane::<3>(v4_l60);
-            m0[(1, 16)] = Self::__lane::<3>(v4_l61);
-            m0[(1, 17)] = Self::__lane::<3>(v4_l62);
+            m0[(1, 5)] = (-0.3024) + Self::__lane::<0>(v4_l60)
+                + Self::__lane::<1>(v4_l60) + Self::__lane::<2>(v4_l60)
+                + Self::__lane::<3>(v4_l60);
+            m0[(1, 6)] = Self::__lane::<0>(v4_l63);
+            m0[(1, 7)] = Self::__lane::<0>(v4_l64);
+            m0[(1, 8)] = Self::__lane::<0>(v4_l65);
+            m0[(1, 9)] = Self::__lane::<1>(v4_l63);
+            m0[(1, 10)] = Self::__lane::<1>(v4_l64);
+            m0[(1, 11)] = Self::__lane::<1>(v4_l65);
+            m0[(1, 12)] = Self::__lane::<2>(v4_l63);
+            m0[(1, 13)] = Self::__lane::<2>(v4_l64);
+            m0[(1, 14)] = Self::__lane::<2>(v4_l65);
+            m0[(1, 15)] = Self::__lane::<3>(v4_l63);
+            m0[(1, 16)] = Self::__lane::<3>(v4_l64);
+            m0[(1, 17)] = Self::__lane::<3>(v4_l65);
             m0[(2, 2)] = 36.8;
-            m0[(2, 3)] = 0.0336 + Self::__lane::<0>(v4_l63) + Self::__lane::<1>(v4_l63)
-                + Self::__lane::<2>(v4_l63) + Self::__lane::<3>(v4_l63);
-            m0[(2, 4)] = 0.3024 + Self::__lane::<0>(v4_l64) + Self::__lane::<1>(v4_l64)
-                + Self::__lane::<2>(v4_l64) + Self::__lane::<3>(v4_l64);
-            m0[(2, 6)] = Self::__lane::<0>(v4_l65);
-            m0[(2, 7)] = Self::__lane::<0>(v4_l68);
-            m0[(2, 8)] = Self::__lane::<0>(v4_l71);
-            m0[(2, 9)] = Self::__lane::<1>(v4_l65);
-            m0[(2, 10)] = Self::__lane::<1>(v4_l68);
-            m0[(2, 11)] = Self::__lane::<1>(v4_l71);
-            m0[(2, 12)] = Self::__lane::<2>(v4_l65);
-            m0[(2, 13)] = Self::__lane::<2>(v4_l68);
-            m0[(2, 14)] = Self::__lane::<2>(v4_l71);
-            m0[(2, 15)] = Self::__lane::<3>(v4_l65);
-            m0[(2, 16)] = Self::__lane::<3>(v4_l68);
-            m0[(2, 17)] = Self::__lane::<3>(v4_l71);
-            m0[(3, 1)] = (-0.8064) + Self::__lane::<0>(v4_l51)
-                + Self::__lane::<1>(v4_l51) + Self::__lane::<2>(v4_l51)
-                + Self::__lane::<3>(v4_l51);
-            m0[(3, 2)] = 0.0336 + Self::__lane::<0>(v4_l63) + Self::__lane::<1>(v4_l63)
-                + Self::__lane::<2>(v4_l63) + Self::__lane::<3>(v4_l63);
-            m0[(3, 3)] = 0.3067744 + Self::__lane::<0>(v4_l141)
-                + Self::__lane::<1>(v4_l141) + Self::__lane::<2>(v4_l141)
-                + Self::__lane::<3>(v4_l141);
-            m0[(3, 4)] = 0.0018048 + Self::__lane::<0>(v4_l148)
-                + Self::__lane::<1>(v4_l148) + Self::__lane::<2>(v4_l148)
-                + Self::__lane::<3>(v4_l148);
-            m0[(3, 5)] = 0.0074152 + Self::__lane::<0>(v4_l153)
-                + Self::__lane::<1>(v4_l153) + Self::__lane::<2>(v4_l153)
-                + Self::__lane::<3>(v4_l153);
-            m0[(3, 6)] = Self::__lane::<0>(v4_l159);
-            m0[(3, 7)] = Self::__lane::<0>(v4_l170);
-            m0[(3, 8)] = Self::__lane::<0>(v4_l188);
-            m0[(3, 9)] = Self::__lane::<1>(v4_l159);
-            m0[(3, 10)] = Self::__lane::<1>(v4_l170);
-            m0[(3, 11)] = Self::__lane::<1>(v4_l188);
-            m0[(3, 12)] = Self::__lane::<2>(v4_l159);
-            m0[(3, 13)] = Self::__lane::<2>(v4_l170);
-            m0[(3, 14)] = Self::__lane::<2>(v4_l188);
-            m0[(3, 15)] = Self::__lane::<3>(v4_l159);
-            m0[(3, 16)] = Self::__lane::<3>(v4_l170);
-            m0[(3, 17)] = Self::__lane::<3>(v4_l188);
-            m0[(4, 0)] = 0.8064 + Self::__lane::<0>(v4_l22) + Self::__lane::<1>(v4_l22)
-                + Self::__lane::<2>(v4_l22) + Self::__lane::<3>(v4_l22);
-            m0[(4, 2)] = 0.3024 + Self::__lane::<0>(v4_l64) + Self::__lane::<1>(v4_l64)
-                + Self::__lane::<2>(v4_l64) + Self::__lane::<3>(v4_l64);
-            m0[(4, 3)] = 0.0018048 + Self::__lane::<0>(v4_l148)
-                + Self::__lane::<1>(v4_l148) + Self::__lane::<2>(v4_l148)
-                + Self::__lane::<3>(v4_l148);
-            m0[(4, 4)] = 0.4961504 + Self::__lane::<0>(v4_l199)
-                + Self::__lane::<1>(v4_l199) + Self::__lane::<2>(v4_l199)
-                + Self::__lane::<3>(v4_l199);
-            m0[(4, 5)] = (-0.0007128) + Self::__lane::<0>(v4_l207)
-                + Self::__lane::<1>(v4_l207) + Self::__lane::<2>(v4_l207)
-                + Self::__lane::<3>(v4_l207);
-            m0[(4, 6)] = Self::__lane::<0>(v4_l213);
-            m0[(4, 7)] = Self::__lane::<0>(v4_l219);
-            m0[(4, 8)] = Self::__lane::<0>(v4_l225);
-            m0[(4, 9)] = Self::__lane::<1>(v4_l213);
-            m0[(4, 10)] = Self::__lane::<1>(v4_l219);
-            m0[(4, 11)] = Self::__lane::<1>(v4_l225);
-            m0[(4, 12)] = Self::__lane::<2>(v4_l213);
-            m0[(4, 13)] = Self::__lane::<2>(v4_l219);
-            m0[(4, 14)] = Self::__lane::<2>(v4_l225);
-            m0[(4, 15)] = Self::__lane::<3>(v4_l213);
-            m0[(4, 16)] = Self::__lane::<3>(v4_l219);
-            m0[(4, 17)] = Self::__lane::<3>(v4_l225);
-            m0[(5, 0)] = (-0.0336) + Self::__lane::<0>(v4_l27)
-                + Self::__lane::<1>(v4_l27) + Self::__lane::<2>(v4_l27)
-                + Self::__lane::<3>(v4_l27);
-            m0[(5, 1)] = (-0.3024) + Self::__lane::<0>(v4_l56)
+            m0[(2, 3)] = 0.0336 + Self::__lane::<0>(v4_l66) + Self::__lane::<1>(v4_l66)
+                + Self::__lane::<2>(v4_l66) + Self::__lane::<3>(v4_l66);
+            m0[(2, 4)] = 0.3024 + Self::__lane::<0>(v4_l67) + Self::__lane::<1>(v4_l67)
+                + Self::__lane::<2>(v4_l67) + Self::__lane::<3>(v4_l67);
+            m0[(2, 6)] = Self::__lane::<0>(v4_l68);
+            m0[(2, 7)] = Self::__lane::<0>(v4_l71);
+            m0[(2, 8)] = Self::__lane::<0>(v4_l74);
+            m0[(2, 9)] = Self::__lane::<1>(v4_l68);
+            m0[(2, 10)] = Self::__lane::<1>(v4_l71);
+            m0[(2, 11)] = Self::__lane::<1>(v4_l74);
+            m0[(2, 12)] = Self::__lane::<2>(v4_l68);
+            m0[(2, 13)] = Self::__lane::<2>(v4_l71);
+            m0[(2, 14)] = Self::__lane::<2>(v4_l74);
+            m0[(2, 15)] = Self::__lane::<3>(v4_l68);
+            m0[(2, 16)] = Self::__lane::<3>(v4_l71);
+            m0[(2, 17)] = Self::__lane::<3>(v4_l74);
+            m0[(3, 1)] = (-0.8064) + Self::__lane::<0>(v4_l56)
                 + Self::__lane::<1>(v4_l56) + Self::__lane::<2>(v4_l56)
                 + Self::__lane::<3>(v4_l56);
-            m0[(5, 3)] = 0.0074152 + Self::__lane::<0>(v4_l153)
-                + Self::__lane::<1>(v4_l153) + Self::__lane::<2>(v4_l153)
-                + Self::__lane::<3>(v4_l153);
-            m0[(5, 4)] = (-0.0007128) + Self::__lane::<0>(v4_l207)
-                + Self::__lane::<1>(v4_l207) + Self::__lane::<2>(v4_l207)
-                + Self::__lane::<3>(v4_l207);
-            m0[(5, 5)] = 0.5175104 + Self::__lane::<0>(v4_l242)
-                + Self::__lane::<1>(v4_l242) + Self::__lane::<2>(v4_l242)
-                + Self::__lane::<3>(v4_l242);
-            m0[(5, 6)] = Self::__lane::<0>(v4_l246);
-            m0[(5, 7)] = Self::__lane::<0>(v4_l251);
-            m0[(5, 8)] = Self::__lane::<0>(v4_l256);
-            m0[(5, 9)] = Self::__lane::<1>(v4_l246);
-            m0[(5, 10)] = Self::__lane::<1>(v4_l251);
-            m0[(5, 11)] = Self::__lane::<1>(v4_l256);
-            m0[(5, 12)] = Self::__lane::<2>(v4_l246);
-            m0[(5, 13)] = Self::__lane::<2>(v4_l251);
-            m0[(5, 14)] = Self::__lane::<2>(v4_l256);
-            m0[(5, 15)] = Self::__lane::<3>(v4_l246);
-            m0[(5, 16)] = Self::__lane::<3>(v4_l251);
-            m0[(5, 17)] = Self::__lane::<3>(v4_l256);
-            m0[(6, 0)] = Self::__lane::<0>(v4_l33);
-            m0[(6, 1)] = Self::__lane::<0>(v4_l60);
-            m0[(6, 2)] = Self::__lane::<0>(v4_l65);
-            m0[(6, 3)] = Self::__lane::<0>(v4_l159);
-            m0[(6, 4)] = Self::__lane::<0>(v4_l213);
-            m0[(6, 5)] = Self::__lane::<0>(v4_l246);
-            m0[(6, 6)] = Self::__lane::<0>(v4_l135);
-            m0[(6, 7)] = Self::__lane::<0>(v4_l167);
-            m0[(6, 8)] = Self::__lane::<0>(v4_l186);
-            m0[(7, 0)] = Self::__lane::<0>(v4_l42);
-            m0[(7, 1)] = Self::__lane::<0>(v4_l61);
-            m0[(7, 2)] = Self::__lane::<0>(v4_l68);
-            m0[(7, 3)] = Self::__lane::<0>(v4_l170);
-            m0[(7, 4)] = Self::__lane::<0>(v4_l219);
-            m0[(7, 5)] = Self::__lane::<0>(v4_l251);
-            m0[(7, 6)] = Self::__lane::<0>(v4_l167);
-            m0[(7, 7)] = Self::__lane::<0>(v4_l257);
-            m0[(7, 8)] = Self::__lane::<0>(v4_l258);
-            m0[(8, 0)] = Self::__lane::<0>(v4_l50);
-            m0[(8, 1)] = Self::__lane::<0>(v4_l62);
-            m0[(8, 2)] = Self::__lane::<0>(v4_l71);
-            m0[(8, 3)] = Self::__lane::<0>(v4_l188);
-            m0[(8, 4)] = Self::__lane::<0>(v4_l225);
-            m0[(8, 5)] = Self::__lane::<0>(v4_l256);
-            m0[(8, 6)] = Self::__lane::<0>(v4_l186);
-            m0[(8, 7)] = Self::__lane::<0>(v4_l258);
+            m0[(3, 2)] = 0.0336 + Self::__lane::<0>(v4_l66) + Self::__lane::<1>(v4_l66)
+                + Self::__lane::<2>(v4_l66) + Self::__lane::<3>(v4_l66);
+            m0[(3, 3)] = 0.3067744 + Self::__lane::<0>(v4_l151)
+                + Self::__lane::<1>(v4_l151) + Self::__lane::<2>(v4_l151)
+                + Self::__lane::<3>(v4_l151);
+            m0[(3, 4)] = 0.0018048 + Self::__lane::<0>(v4_l166)
+                + Self::__lane::<1>(v4_l166) + Self::__lane::<2>(v4_l166)
+                + Self::__lane::<3>(v4_l166);
+            m0[(3, 5)] = 0.0074152 + Self::__lane::<0>(v4_l170)
+                + Self::__lane::<1>(v4_l170) + Self::__lane::<2>(v4_l170)
+                + Self::__lane::<3>(v4_l170);
+            m0[(3, 6)] = Self::__lane::<0>(v4_l172);
+            m0[(3, 7)] = Self::__lane::<0>(v4_l182);
+            m0[(3, 8)] = Self::__lane::<0>(v4_l199);
+            m0[(3, 9)] = Self::__lane::<1>(v4_l172);
+            m0[(3, 10)] = Self::__lane::<1>(v4_l182);
+            m0[(3, 11)] = Self::__lane::<1>(v4_l199);
+            m0[(3, 12)] = Self::__lane::<2>(v4_l172);
+            m0[(3, 13)] = Self::__lane::<2>(v4_l182);
+            m0[(3, 14)] = Self::__lane::<2>(v4_l199);
+            m0[(3, 15)] = Self::__lane::<3>(v4_l172);
+            m0[(3, 16)] = Self::__lane::<3>(v4_l182);
+            m0[(3, 17)] = Self::__lane::<3>(v4_l199);
+            m0[(4, 0)] = 0.8064 + Self::__lane::<0>(v4_l26) + Self::__lane::<1>(v4_l26)
+                + Self::__lane::<2>(v4_l26) + Self::__lane::<3>(v4_l26);
+            m0[(4, 2)] = 0.3024 + Self::__lane::<0>(v4_l67) + Self::__lane::<1>(v4_l67)
+                + Self::__lane::<2>(v4_l67) + Self::__lane::<3>(v4_l67);
+            m0[(4, 3)] = 0.0018048 + Self::__lane::<0>(v4_l166)
+                + Self::__lane::<1>(v4_l166) + Self::__lane::<2>(v4_l166)
+                + Self::__lane::<3>(v4_l166);
+            m0[(4, 4)] = 0.4961504 + Self::__lane::<0>(v4_l210)
+                + Self::__lane::<1>(v4_l210) + Self::__lane::<2>(v4_l210)
+                + Self::__lane::<3>(v4_l210);
+            m0[(4, 5)] = (-0.0007128) + Self::__lane::<0>(v4_l214)
+                + Self::__lane::<1>(v4_l214) + Self::__lane::<2>(v4_l214)
+                + Self::__lane::<3>(v4_l214);
+            m0[(4, 6)] = Self::__lane::<0>(v4_l217);
+            m0[(4, 7)] = Self::__lane::<0>(v4_l223);
+            m0[(4, 8)] = Self::__lane::<0>(v4_l229);
+            m0[(4, 9)] = Self::__lane::<1>(v4_l217);
+            m0[(4, 10)] = Self::__lane::<1>(v4_l223);
+            m0[(4, 11)] = Self::__lane::<1>(v4_l229);
+            m0[(4, 12)] = Self::__lane::<2>(v4_l217);
+            m0[(4, 13)] = Self::__lane::<2>(v4_l223);
+            m0[(4, 14)] = Self::__lane::<2>(v4_l229);
+            m0[(4, 15)] = Self::__lane::<3>(v4_l217);
+            m0[(4, 16)] = Self::__lane::<3>(v4_l223);
+            m0[(4, 17)] = Self::__lane::<3>(v4_l229);
+            m0[(5, 0)] = (-0.0336) + Self::__lane::<0>(v4_l33)
+                + Self::__lane::<1>(v4_l33) + Self::__lane::<2>(v4_l33)
+                + Self::__lane::<3>(v4_l33);
+            m0[(5, 1)] = (-0.3024) + Self::__lane::<0>(v4_l60)
+                + Self::__lane::<1>(v4_l60) + Self::__lane::<2>(v4_l60)
+                + Self::__lane::<3>(v4_l60);
+            m0[(5, 3)] = 0.0074152 + Self::__lane::<0>(v4_l170)
+                + Self::__lane::<1>(v4_l170) + Self::__lane::<2>(v4_l170)
+                + Self::__lane::<3>(v4_l170);
+            m0[(5, 4)] = (-0.0007128) + Self::__lane::<0>(v4_l214)
+                + Self::__lane::<1>(v4_l214) + Self::__lane::<2>(v4_l214)
+                + Self::__lane::<3>(v4_l214);
+            m0[(5, 5)] = 0.5175104 + Self::__lane::<0>(v4_l239)
+                + Self::__lane::<1>(v4_l239) + Self::__lane::<2>(v4_l239)
+                + Self::__lane::<3>(v4_l239);
+            m0[(5, 6)] = Self::__lane::<0>(v4_l242);
+            m0[(5, 7)] = Self::__lane::<0>(v4_l247);
+            m0[(5, 8)] = Self::__lane::<0>(v4_l252);
+            m0[(5, 9)] = Self::__lane::<1>(v4_l242);
+            m0[(5, 10)] = Self::__lane::<1>(v4_l247);
+            m0[(5, 11)] = Self::__lane::<1>(v4_l252);
+            m0[(5, 12)] = Self::__lane::<2>(v4_l242);
+            m0[(5, 13)] = Self::__lane::<2>(v4_l247);
+            m0[(5, 14)] = Self::__lane::<2>(v4_l252);
+            m0[(5, 15)] = Self::__lane::<3>(v4_l242);
+            m0[(5, 16)] = Self::__lane::<3>(v4_l247);
+            m0[(5, 17)] = Self::__lane::<3>(v4_l252);
+            m0[(6, 0)] = Self::__lane::<0>(v4_l38);
+            m0[(6, 1)] = Self::__lane::<0>(v4_l63);
+            m0[(6, 2)] = Self::__lane::<0>(v4_l68);
+            m0[(6, 3)] = Self::__lane::<0>(v4_l172);
+            m0[(6, 4)] = Self::__lane::<0>(v4_l217);
+            m0[(6, 5)] = Self::__lane::<0>(v4_l242);
+            m0[(6, 6)] = Self::__lane::<0>(v4_l116);
+            m0[(6, 7)] = Self::__lane::<0>(v4_l173);
+            m0[(6, 8)] = Self::__lane::<0>(v4_l197);
+            m0[(7, 0)] = Self::__lane::<0>(v4_l47);
+            m0[(7, 1)] = Self::__lane::<0>(v4_l64);
+            m0[(7, 2)] = Self::__lane::<0>(v4_l71);
+            m0[(7, 3)] = Self::__lane::<0>(v4_l182);
+            m0[(7, 4)] = Self::__lane::<0>(v4_l223);
+            m0[(7, 5)] = Self::__lane::<0>(v4_l247);
+            m0[(7, 6)] = Self::__lane::<0>(v4_l173);
+            m0[(7, 7)] = Self::__lane::<0>(v4_l253);
+            m0[(7, 8)] = Self::__lane::<0>(v4_l254);
+            m0[(8, 0)] = Self::__lane::<0>(v4_l55);
+            m0[(8, 1)] = Self::__lane::<0>(v4_l65);
+            m0[(8, 2)] = Self::__lane::<0>(v4_l74);
+            m0[(8, 3)] = Self::__lane::<0>(v4_l199);
+            m0[(8, 4)] = Self::__lane::<0>(v4_l229);
+            m0[(8, 5)] = Self::__lane::<0>(v4_l252);
+            m0[(8, 6)] = Self::__lane::<0>(v4_l197);
+            m0[(8, 7)] = Self::__lane::<0>(v4_l254);
             m0[(8, 8)] = 0.0168663;
-            m0[(9, 0)] = Self::__lane::<1>(v4_l33);
-            m0[(9, 1)] = Self::__lane::<1>(v4_l60);
-            m0[(9, 2)] = Self::__lane::<1>(v4_l65);
-            m0[(9, 3)] = Self::__lane::<1>(v4_l159);
-            m0[(9, 4)] = Self::__lane::<1>(v4_l213);
-            m0[(9, 5)] = Self::__lane::<1>(v4_l246);
-            m0[(9, 9)] = Self::__lane::<1>(v4_l135);
-            m0[(9, 10)] = Self::__lane::<1>(v4_l167);
-            m0[(9, 11)] = Self::__lane::<1>(v4_l186);
-            m0[(10, 0)] = Self::__lane::<1>(v4_l42);
-            m0[(10, 1)] = Self::__lane::<1>(v4_l61);
-            m0[(10, 2)] = Self::__lane::<1>(v4_l68);
-            m0[(10, 3)] = Self::__lane::<1>(v4_l170);
-            m0[(10, 4)] = Self::__lane::<1>(v4_l219);
-            m0[(10, 5)] = Self::__lane::<1>(v4_l251);
-            m0[(10, 9)] = Self::__lane::<1>(v4_l167);
-            m0[(10, 10)] = Self::__lane::<1>(v4_l257);
-            m0[(10, 11)] = Self::__lane::<1>(v4_l258);
-            m0[(11, 0)] = Self::__lane::<1>(v4_l50);
-            m0[(11, 1)] = Self::__lane::<1>(v4_l62);
-            m0[(11, 2)] = Self::__lane::<1>(v4_l71);
-            m0[(11, 3)] = Self::__lane::<1>(v4_l188);
-            m0[(11, 4)] = Self::__lane::<1>(v4_l225);
-            m0[(11, 5)] = Self::__lane::<1>(v4_l256);
-            m0[(11, 9)] = Self::__lane::<1>(v4_l186);
-            m0[(11, 10)] = Self::__lane::<1>(v4_l258);
+            m0[(9, 0)] = Self::__lane::<1>(v4_l38);
+            m0[(9, 1)] = Self::__lane::<1>(v4_l63);
+            m0[(9, 2)] = Self::__lane::<1>(v4_l68);
+            m0[(9, 3)] = Self::__lane::<1>(v4_l172);
+            m0[(9, 4)] = Self::__lane::<1>(v4_l217);
+            m0[(9, 5)] = Self::__lane::<1>(v4_l242);
+            m0[(9, 9)] = Self::__lane::<1>(v4_l116);
+            m0[(9, 10)] = Self::__lane::<1>(v4_l173);
+            m0[(9, 11)] = Self::__lane::<1>(v4_l197);
+            m0[(10, 0)] = Self::__lane::<1>(v4_l47);
+            m0[(10, 1)] = Self::__lane::<1>(v4_l64);
+            m0[(10, 2)] = Self::__lane::<1>(v4_l71);
+            m0[(10, 3)] = Self::__lane::<1>(v4_l182);
+            m0[(10, 4)] = Self::__lane::<1>(v4_l223);
+            m0[(10, 5)] = Self::__lane::<1>(v4_l247);
+            m0[(10, 9)] = Self::__lane::<1>(v4_l173);
+            m0[(10, 10)] = Self::__lane::<1>(v4_l253);
+            m0[(10, 11)] = Self::__lane::<1>(v4_l254);
+            m0[(11, 0)] = Self::__lane::<1>(v4_l55);
+            m0[(11, 1)] = Self::__lane::<1>(v4_l65);
+            m0[(11, 2)] = Self::__lane::<1>(v4_l74);
+            m0[(11, 3)] = Self::__lane::<1>(v4_l199);
+            m0[(11, 4)] = Self::__lane::<1>(v4_l229);
+            m0[(11, 5)] = Self::__lane::<1>(v4_l252);
+            m0[(11, 9)] = Self::__lane::<1>(v4_l197);
+            m0[(11, 10)] = Self::__lane::<1>(v4_l254);
             m0[(11, 11)] = 0.0168663;
-            m0[(12, 0)] = Self::__lane::<2>(v4_l33);
-            m0[(12, 1)] = Self::__lane::<2>(v4_l60);
-            m0[(12, 2)] = Self::__lane::<2>(v4_l65);
-            m0[(12, 3)] = Self::__lane::<2>(v4_l159);
-            m0[(12, 4)] = Self::__lane::<2>(v4_l213);
-            m0[(12, 5)] = Self::__lane::<2>(v4_l246);
-            m0[(12, 12)] = Self::__lane::<2>(v4_l135);
-            m0[(12, 13)] = Self::__lane::<2>(v4_l167);
-            m0[(12, 14)] = Self::__lane::<2>(v4_l186);
-            m0[(13, 0)] = Self::__lane::<2>(v4_l42);
-            m0[(13, 1)] = Self::__lane::<2>(v4_l61);
-            m0[(13, 2)] = Self::__lane::<2>(v4_l68);
-            m0[(13, 3)] = Self::__lane::<2>(v4_l170);
-            m0[(13, 4)] = Self::__lane::<2>(v4_l219);
-            m0[(13, 5)] = Self::__lane::<2>(v4_l251);
-            m0[(13, 12)] = Self::__lane::<2>(v4_l167);
-            m0[(13, 13)] = Self::__lane::<2>(v4_l257);
-            m0[(13, 14)] = Self::__lane::<2>(v4_l258);
-            m0[(14, 0)] = Self::__lane::<2>(v4_l50);
-            m0[(14, 1)] = Self::__lane::<2>(v4_l62);
-            m0[(14, 2)] = Self::__lane::<2>(v4_l71);
-            m0[(14, 3)] = Self::__lane::<2>(v4_l188);
-            m0[(14, 4)] = Self::__lane::<2>(v4_l225);
-            m0[(14, 5)] = Self::__lane::<2>(v4_l256);
-            m0[(14, 12)] = Self::__lane::<2>(v4_l186);
-            m0[(14, 13)] = Self::__lane::<2>(v4_l258);
+            m0[(12, 0)] = Self::__lane::<2>(v4_l38);
+            m0[(12, 1)] = Self::__lane::<2>(v4_l63);
+            m0[(12, 2)] = Self::__lane::<2>(v4_l68);
+            m0[(12, 3)] = Self::__lane::<2>(v4_l172);
+            m0[(12, 4)] = Self::__lane::<2>(v4_l217);
+            m0[(12, 5)] = Self::__lane::<2>(v4_l242);
+            m0[(12, 12)] = Self::__lane::<2>(v4_l116);
+            m0[(12, 13)] = Self::__lane::<2>(v4_l173);
+            m0[(12, 14)] = Self::__lane::<2>(v4_l197);
+            m0[(13, 0)] = Self::__lane::<2>(v4_l47);
+            m0[(13, 1)] = Self::__lane::<2>(v4_l64);
+            m0[(13, 2)] = Self::__lane::<2>(v4_l71);
+            m0[(13, 3)] = Self::__lane::<2>(v4_l182);
+            m0[(13, 4)] = Self::__lane::<2>(v4_l223);
+            m0[(13, 5)] = Self::__lane::<2>(v4_l247);
+            m0[(13, 12)] = Self::__lane::<2>(v4_l173);
+            m0[(13, 13)] = Self::__lane::<2>(v4_l253);
+            m0[(13, 14)] = Self::__lane::<2>(v4_l254);
+            m0[(14, 0)] = Self::__lane::<2>(v4_l55);
+            m0[(14, 1)] = Self::__lane::<2>(v4_l65);
+            m0[(14, 2)] = Self::__lane::<2>(v4_l74);
+            m0[(14, 3)] = Self::__lane::<2>(v4_l199);
+            m0[(14, 4)] = Self::__lane::<2>(v4_l229);
+            m0[(14, 5)] = Self::__lane::<2>(v4_l252);
+            m0[(14, 12)] = Self::__lane::<2>(v4_l197);
+            m0[(14, 13)] = Self::__lane::<2>(v4_l254);
             m0[(14, 14)] = 0.0168663;
-            m0[(15, 0)] = Self::__lane::<3>(v4_l33);
-            m0[(15, 1)] = Self::__lane::<3>(v4_l60);
-            m0[(15, 2)] = Self::__lane::<3>(v4_l65);
-            m0[(15, 3)] = Self::__lane::<3>(v4_l159);
-            m0[(15, 4)] = Self::__lane::<3>(v4_l213);
-            m0[(15, 5)] = Self::__lane::<3>(v4_l246);
-            m0[(15, 15)] = Self::__lane::<3>(v4_l135);
-            m0[(15, 16)] = Self::__lane::<3>(v4_l167);
-            m0[(15, 17)] = Self::__lane::<3>(v4_l186);
-            m0[(16, 0)] = Self::__lane::<3>(v4_l42);
-            m0[(16, 1)] = Self::__lane::<3>(v4_l61);
-            m0[(16, 2)] = Self::__lane::<3>(v4_l68);
-            m0[(16, 3)] = Self::__lane::<3>(v4_l170);
-            m0[(16, 4)] = Self::__lane::<3>(v4_l219);
-            m0[(16, 5)] = Self::__lane::<3>(v4_l251);
-            m0[(16, 15)] = Self::__lane::<3>(v4_l167);
-            m0[(16, 16)] = Self::__lane::<3>(v4_l257);
-            m0[(16, 17)] = Self::__lane::<3>(v4_l258);
-            m0[(17, 0)] = Self::__lane::<3>(v4_l50);
-            m0[(17, 1)] = Self::__lane::<3>(v4_l62);
-            m0[(17, 2)] = Self::__lane::<3>(v4_l71);
-            m0[(17, 3)] = Self::__lane::<3>(v4_l188);
-            m0[(17, 4)] = Self::__lane::<3>(v4_l225);
-            m0[(17, 5)] = Self::__lane::<3>(v4_l256);
-            m0[(17, 15)] = Self::__lane::<3>(v4_l186);
-            m0[(17, 16)] = Self::__lane::<3>(v4_l258);
+            m0[(15, 0)] = Self::__lane::<3>(v4_l38);
+            m0[(15, 1)] = Self::__lane::<3>(v4_l63);
+            m0[(15, 2)] = Self::__lane::<3>(v4_l68);
+            m0[(15, 3)] = Self::__lane::<3>(v4_l172);
+            m0[(15, 4)] = Self::__lane::<3>(v4_l217);
+            m0[(15, 5)] = Self::__lane::<3>(v4_l242);
+            m0[(15, 15)] = Self::__lane::<3>(v4_l116);
+            m0[(15, 16)] = Self::__lane::<3>(v4_l173);
+            m0[(15, 17)] = Self::__lane::<3>(v4_l197);
+            m0[(16, 0)] = Self::__lane::<3>(v4_l47);
+            m0[(16, 1)] = Self::__lane::<3>(v4_l64);
+            m0[(16, 2)] = Self::__lane::<3>(v4_l71);
+            m0[(16, 3)] = Self::__lane::<3>(v4_l182);
+            m0[(16, 4)] = Self::__lane::<3>(v4_l223);
+            m0[(16, 5)] = Self::__lane::<3>(v4_l247);
+            m0[(16, 15)] = Self::__lane::<3>(v4_l173);
+            m0[(16, 16)] = Self::__lane::<3>(v4_l253);
+            m0[(16, 17)] = Self::__lane::<3>(v4_l254);
+            m0[(17, 0)] = Self::__lane::<3>(v4_l55);
+            m0[(17, 1)] = Self::__lane::<3>(v4_l65);
+            m0[(17, 2)] = Self::__lane::<3>(v4_l74);
+            m0[(17, 3)] = Self::__lane::<3>(v4_l199);
+            m0[(17, 4)] = Self::__lane::<3>(v4_l229);
+            m0[(17, 5)] = Self::__lane::<3>(v4_l252);
+            m0[(17, 15)] = Self::__lane::<3>(v4_l197);
+            m0[(17, 16)] = Self::__lane::<3>(v4_l254);
             m0[(17, 17)] = 0.0168663;
-            m1[(0, 0)] = v4_25 + Self::__lane::<0>(v4_l423) + Self::__lane::<1>(v4_l423)
+            m1[(0, 0)] = v4_25 + Self::__lane::<0>(v4_l419) + Self::__lane::<1>(v4_l419)
+                + Self::__lane::<2>(v4_l419) + Self::__lane::<3>(v4_l419);
+            m1[(1, 0)] = v4_40 + Self::__lane::<0>(v4_l423) + Self::__lane::<1>(v4_l423)
                 + Self::__lane::<2>(v4_l423) + Self::__lane::<3>(v4_l423);
-            m1[(1, 0)] = v4_40 + Self::__lane::<0>(v4_l427) + Self::__lane::<1>(v4_l427)
-                + Self::__lane::<2>(v4_l427) + Self::__lane::<3>(v4_l427);
-            m1[(2, 0)] = v4_53 + Self::__lane::<0>(v4_l430) + Self::__lane::<1>(v4_l430)
-                + Self::__lane::<2>(v4_l430) + Self::__lane::<3>(v4_l430);
-            m1[(3, 0)] = v4_61 + Self::__lane::<0>(v4_l518) + Self::__lane::<1>(v4_l518)
-                + Self::__lane::<2>(v4_l518) + Self::__lane::<3>(v4_l518);
-            m1[(4, 0)] = v4_67 + Self::__lane::<0>(v4_l524) + Self::__lane::<1>(v4_l524)
-                + Self::__lane::<2>(v4_l524) + Self::__lane::<3>(v4_l524);
-            m1[(5, 0)] = v4_71 + Self::__lane::<0>(v4_l529) + Self::__lane::<1>(v4_l529)
-                + Self::__lane::<2>(v4_l529) + Self::__lane::<3>(v4_l529);
-            m1[(6, 0)] = Self::__lane::<0>(v4_l515);
-            m1[(7, 0)] = Self::__lane::<0>(v4_l530);
-            m1[(8, 0)] = Self::__lane::<0>(v4_l531);
-            m1[(9, 0)] = Self::__lane::<1>(v4_l515);
-            m1[(10, 0)] = Self::__lane::<1>(v4_l530);
-            m1[(11, 0)] = Self::__lane::<1>(v4_l531);
-            m1[(12, 0)] = Self::__lane::<2>(v4_l515);
-            m1[(13, 0)] = Self::__lane::<2>(v4_l530);
-            m1[(14, 0)] = Self::__lane::<2>(v4_l531);
-            m1[(15, 0)] = Self::__lane::<3>(v4_l515);
-            m1[(16, 0)] = Self::__lane::<3>(v4_l530);
-            m1[(17, 0)] = Self::__lane::<3>(v4_l531);
+            m1[(2, 0)] = v4_53 + Self::__lane::<0>(v4_l426) + Self::__lane::<1>(v4_l426)
+                + Self::__lane::<2>(v4_l426) + Self::__lane::<3>(v4_l426);
+            m1[(3, 0)] = v4_61 + Self::__lane::<0>(v4_l514) + Self::__lane::<1>(v4_l514)
+                + Self::__lane::<2>(v4_l514) + Self::__lane::<3>(v4_l514);
+            m1[(4, 0)] = v4_67 + Self::__lane::<0>(v4_l520) + Self::__lane::<1>(v4_l520)
+                + Self::__lane::<2>(v4_l520) + Self::__lane::<3>(v4_l520);
+            m1[(5, 0)] = v4_71 + Self::__lane::<0>(v4_l525) + Self::__lane::<1>(v4_l525)
+                + Self::__lane::<2>(v4_l525) + Self::__lane::<3>(v4_l525);
+            m1[(6, 0)] = Self::__lane::<0>(v4_l511);
+            m1[(7, 0)] = Self::__lane::<0>(v4_l526);
+            m1[(8, 0)] = Self::__lane::<0>(v4_l527);
+            m1[(9, 0)] = Self::__lane::<1>(v4_l511);
+            m1[(10, 0)] = Self::__lane::<1>(v4_l526);
+            m1[(11, 0)] = Self::__lane::<1>(v4_l527);
+            m1[(12, 0)] = Self::__lane::<2>(v4_l511);
+            m1[(13, 0)] = Self::__lane::<2>(v4_l526);
+            m1[(14, 0)] = Self::__lane::<2>(v4_l527);
+            m1[(15, 0)] = Self::__lane::<3>(v4_l511);
+            m1[(16, 0)] = Self::__lane::<3>(v4_l526);
+            m1[(17, 0)] = Self::__lane::<3>(v4_l527);
             (m0, m1)
         }
     }
@@ -26664,7 +26613,7 @@ impl Quadruped18 {
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
     /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 353 4-lane vector operations.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 302 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -26758,7 +26707,7 @@ impl Quadruped18 {
             q[15],
             q[18],
         ]);
-        let ([v5_s53, v5_s55, v5_s57, v5_s59], [v5_c53, v5_c55, v5_c57, v5_c59]) = Self::__sin_cos4([
+        let ([v5_s54, v5_s56, v5_s58, v5_s60], [v5_c54, v5_c56, v5_c58, v5_c60]) = Self::__sin_cos4([
             q[7],
             q[10],
             q[13],
@@ -26770,117 +26719,108 @@ impl Quadruped18 {
         let v5_l3 = Self::__lanes(v5_s25, v5_s27, v5_s29, v5_s31);
         let v5_l4 = Self::__lfma(v5_l3, (-0.08088), Self::__lmul(v5_l2, 0.02174));
         let v5_l5 = Self::__lvmul(v5_l1, v5_l4);
-        let v5_l6 = Self::__lanes(v5_s17, v5_s19, v5_s21, v5_s23);
-        let v5_l7 = Self::__ladd(
-            Self::__lfma(v5_l3, (-0.02174), Self::__lmul(v5_l2, (-0.08088))),
-            Self::__lsplat((-0.37733)),
-        );
-        let v5_l8 = Self::__lvmul(v5_l6, v5_l7);
-        let v5_l9 = Self::__ladd(
-            Self::__lfma(v5_l0, 2.78, Self::__ladd(v5_l5, v5_l8)),
+        let v5_l6 = Self::__lfma(v5_l3, 0.02174, Self::__lmul(v5_l2, 0.08088));
+        let v5_l7 = Self::__ladd(Self::__lneg(v5_l6), Self::__lsplat((-0.37733)));
+        let v5_l8 = Self::__lanes(v5_s17, v5_s19, v5_s21, v5_s23);
+        let v5_l9 = Self::__lvmul(v5_l7, v5_l8);
+        let v5_l10 = Self::__ladd(
+            Self::__lfma(v5_l0, 2.78, Self::__ladd(v5_l5, v5_l9)),
             Self::__lsplat(0.14097),
         );
-        let v5_l10 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
-        let v5_l11 = Self::__lvmul(v5_l9, v5_l10);
-        let v5_l12 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
-        let v5_l13 = Self::__ladd(
-            Self::__lmul(v5_l12, (-2.78)),
+        let v5_l11 = Self::__lanes(0.0, 0.04997916927067833, 0.0, 0.04997916927067833);
+        let v5_l12 = Self::__lvmul(v5_l10, v5_l11);
+        let v5_l13 = Self::__lanes(0.016, 0.016, (-0.016), (-0.016));
+        let v5_l14 = Self::__ladd(
+            Self::__lmul(v5_l13, (-2.78)),
             Self::__lsplat(0.18151),
         );
-        let v5_l14 = Self::__lanes(v5_s53, v5_s55, v5_s57, v5_s59);
-        let v5_l15 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
-        let v5_l16 = Self::__lvmul(Self::__lvmul(v5_l13, v5_l14), v5_l15);
-        let v5_l17 = Self::__lvmul(v5_l4, v5_l6);
-        let v5_l18 = Self::__lvmul(v5_l1, v5_l7);
-        let v5_l19 = Self::__ladd(
-            Self::__lsub(v5_l18, v5_l17),
-            Self::__lsplat(0.001112),
-        );
-        let v5_l20 = Self::__lanes(v5_c53, v5_c55, v5_c57, v5_c59);
-        let v5_l21 = Self::__lvmul(Self::__lvmul(v5_l19, v5_l20), v5_l15);
-        let v5_l22 = Self::__lsub(Self::__ladd(v5_l16, v5_l21), v5_l11);
+        let v5_l15 = Self::__lanes(v5_s54, v5_s56, v5_s58, v5_s60);
+        let v5_l16 = Self::__lvmul(v5_l14, v5_l15);
+        let v5_l17 = Self::__lanes(v5_c54, v5_c56, v5_c58, v5_c60);
+        let v5_l18 = Self::__lvmul(v5_l7, v5_l1);
+        let v5_l19 = Self::__lvmul(v5_l4, v5_l8);
+        let v5_l20 = Self::__lsub(v5_l19, v5_l18);
+        let v5_l21 = Self::__ladd(Self::__lneg(v5_l20), Self::__lsplat(0.001112));
+        let v5_l23 = Self::__lvfnma(v5_l17, v5_l21, Self::__lneg(v5_l16));
+        let v5_l24 = Self::__lanes(1.0, 0.9987502603949663, 1.0, 0.9987502603949663);
+        let v5_l25 = Self::__lvmul(v5_l23, v5_l24);
+        let v5_l26 = Self::__lsub(Self::__lneg(v5_l12), v5_l25);
         unsafe {
             __store2(
                 m_entries,
                 72,
-                0.8064 + Self::__lane::<0>(v5_l22) + Self::__lane::<1>(v5_l22)
-                    + Self::__lane::<2>(v5_l22) + Self::__lane::<3>(v5_l22),
+                0.8064 + Self::__lane::<0>(v5_l26) + Self::__lane::<1>(v5_l26)
+                    + Self::__lane::<2>(v5_l26) + Self::__lane::<3>(v5_l26),
                 0.0,
             )
         };
-        let v5_l23 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
-        let v5_l24 = Self::__lvmul(Self::__lvmul(v5_l13, v5_l23), v5_l20);
-        let v5_l25 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
-        let v5_l26 = Self::__lvmul(Self::__lvmul(v5_l19, v5_l23), v5_l14);
-        let v5_l27 = Self::__lfma(v5_l25, (-5.0), Self::__lsub(v5_l26, v5_l24));
+        let v5_l27 = Self::__lanes(0.116, 0.116, (-0.116), (-0.116));
+        let v5_l29 = Self::__lvmul(v5_l14, v5_l17);
+        let v5_l30 = Self::__lvfnma(v5_l15, v5_l21, v5_l29);
+        let v5_l31 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
+        let v5_l32 = Self::__lvmul(v5_l30, v5_l31);
+        let v5_l33 = Self::__lfma(v5_l27, (-5.0), Self::__lneg(v5_l32));
         unsafe {
             __store2(
                 m_entries,
                 4,
-                0.8064 + Self::__lane::<0>(v5_l22) + Self::__lane::<1>(v5_l22)
-                    + Self::__lane::<2>(v5_l22) + Self::__lane::<3>(v5_l22),
-                (-0.0336) + Self::__lane::<0>(v5_l27) + Self::__lane::<1>(v5_l27)
-                    + Self::__lane::<2>(v5_l27) + Self::__lane::<3>(v5_l27),
+                0.8064 + Self::__lane::<0>(v5_l26) + Self::__lane::<1>(v5_l26)
+                    + Self::__lane::<2>(v5_l26) + Self::__lane::<3>(v5_l26),
+                (-0.0336) + Self::__lane::<0>(v5_l33) + Self::__lane::<1>(v5_l33)
+                    + Self::__lane::<2>(v5_l33) + Self::__lane::<3>(v5_l33),
             )
         };
-        let v5_l28 = Self::__ladd(
-            Self::__lsub(v5_l17, v5_l18),
-            Self::__lsplat((-0.001112)),
-        );
-        let v5_l31 = Self::__lvfnma(
-            v5_l13,
-            v5_l20,
-            Self::__lneg(Self::__lvmul(v5_l28, v5_l14)),
-        );
-        let v5_l32 = Self::__lanes(
+        let v5_l34 = Self::__lanes(
             0.0,
             0.04997916927067833,
             0.0,
             (-0.04997916927067833),
         );
-        let v5_l33 = Self::__lneg(Self::__lvmul(v5_l31, v5_l32));
-        let v5_l34 = Self::__lfma(v5_l3, 0.08088, Self::__lmul(v5_l2, (-0.02174)));
-        let v5_l36 = Self::__lvfnma(v5_l34, v5_l1, v5_l8);
-        let v5_l37 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l36);
-        let v5_l39 = Self::__lvfma(v5_l34, v5_l6, v5_l18);
-        let v5_l40 = Self::__lanes(
+        let v5_l35 = Self::__ladd(v5_l20, Self::__lsplat((-0.001112)));
+        let v5_l37 = Self::__lvfnma(v5_l15, v5_l35, Self::__lneg(v5_l29));
+        let v5_l38 = Self::__lneg(Self::__lvmul(v5_l34, v5_l37));
+        let v5_l39 = Self::__lfma(v5_l3, 0.08088, Self::__lmul(v5_l2, (-0.02174)));
+        let v5_l41 = Self::__lvfnma(v5_l39, v5_l1, v5_l9);
+        let v5_l42 = Self::__lvmul(Self::__lvmul(v5_l34, v5_l17), v5_l41);
+        let v5_l44 = Self::__lvfma(v5_l39, v5_l8, v5_l18);
+        let v5_l45 = Self::__lanes(
             1.0,
             0.9987502603949663,
             (-1.0),
             (-0.9987502603949663),
         );
-        let v5_l42 = Self::__lvfma(v5_l39, v5_l40, Self::__lneg(v5_l37));
+        let v5_l47 = Self::__lvfma(v5_l44, v5_l45, Self::__lneg(v5_l42));
         unsafe {
-            __store2(m_entries, 6, Self::__lane::<0>(v5_l33), Self::__lane::<0>(v5_l42))
+            __store2(m_entries, 6, Self::__lane::<0>(v5_l38), Self::__lane::<0>(v5_l47))
         };
         unsafe {
-            __store2(m_entries, 12, Self::__lane::<2>(v5_l33), Self::__lane::<2>(v5_l42))
+            __store2(m_entries, 12, Self::__lane::<2>(v5_l38), Self::__lane::<2>(v5_l47))
         };
-        let v5_l43 = Self::__lfma(v5_l3, (-0.02174), Self::__lmul(v5_l2, (-0.08088)));
-        let v5_l45 = Self::__lvfma(v5_l1, v5_l43, Self::__lneg(v5_l17));
-        let v5_l48 = Self::__lvfma(v5_l6, v5_l43, v5_l5);
-        let v5_l49 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l48);
-        let v5_l50 = Self::__lvfma(v5_l45, v5_l40, Self::__lneg(v5_l49));
+        let v5_l48 = Self::__lfma(v5_l3, (-0.02174), Self::__lmul(v5_l2, (-0.08088)));
+        let v5_l50 = Self::__lvfma(v5_l1, v5_l48, Self::__lneg(v5_l19));
+        let v5_l53 = Self::__lvfma(v5_l8, v5_l48, v5_l5);
+        let v5_l54 = Self::__lvmul(Self::__lvmul(v5_l34, v5_l17), v5_l53);
+        let v5_l55 = Self::__lvfma(v5_l50, v5_l45, Self::__lneg(v5_l54));
         unsafe {
-            __store2(m_entries, 8, Self::__lane::<0>(v5_l50), Self::__lane::<1>(v5_l33))
-        };
-        unsafe {
-            __store2(m_entries, 10, Self::__lane::<1>(v5_l42), Self::__lane::<1>(v5_l50))
+            __store2(m_entries, 8, Self::__lane::<0>(v5_l55), Self::__lane::<1>(v5_l38))
         };
         unsafe {
-            __store2(m_entries, 14, Self::__lane::<2>(v5_l50), Self::__lane::<3>(v5_l33))
+            __store2(m_entries, 10, Self::__lane::<1>(v5_l47), Self::__lane::<1>(v5_l55))
         };
         unsafe {
-            __store2(m_entries, 16, Self::__lane::<3>(v5_l42), Self::__lane::<3>(v5_l50))
+            __store2(m_entries, 14, Self::__lane::<2>(v5_l55), Self::__lane::<3>(v5_l38))
         };
-        let v5_l51 = Self::__lsub(Self::__lsub(v5_l11, v5_l16), v5_l21);
+        unsafe {
+            __store2(m_entries, 16, Self::__lane::<3>(v5_l47), Self::__lane::<3>(v5_l55))
+        };
+        let v5_l56 = Self::__ladd(v5_l12, v5_l25);
         unsafe {
             __store2(
                 m_entries,
                 20,
                 0.0,
-                (-0.8064) + Self::__lane::<0>(v5_l51) + Self::__lane::<1>(v5_l51)
-                    + Self::__lane::<2>(v5_l51) + Self::__lane::<3>(v5_l51),
+                (-0.8064) + Self::__lane::<0>(v5_l56) + Self::__lane::<1>(v5_l56)
+                    + Self::__lane::<2>(v5_l56) + Self::__lane::<3>(v5_l56),
             )
         };
         unsafe {
@@ -26888,282 +26828,242 @@ impl Quadruped18 {
                 m_entries,
                 54,
                 0.0,
-                (-0.8064) + Self::__lane::<0>(v5_l51) + Self::__lane::<1>(v5_l51)
-                    + Self::__lane::<2>(v5_l51) + Self::__lane::<3>(v5_l51),
+                (-0.8064) + Self::__lane::<0>(v5_l56) + Self::__lane::<1>(v5_l56)
+                    + Self::__lane::<2>(v5_l56) + Self::__lane::<3>(v5_l56),
             )
         };
-        let v5_l52 = Self::__lvmul(v5_l9, v5_l40);
-        let v5_l53 = Self::__lvmul(Self::__lvmul(v5_l13, v5_l32), v5_l14);
-        let v5_l54 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
-        let v5_l55 = Self::__lvmul(Self::__lvmul(v5_l19, v5_l32), v5_l20);
-        let v5_l56 = Self::__lfma(
-            v5_l54,
-            5.0,
-            Self::__ladd(Self::__ladd(v5_l52, v5_l53), v5_l55),
-        );
+        let v5_l57 = Self::__lvmul(v5_l10, v5_l45);
+        let v5_l58 = Self::__lvmul(v5_l34, v5_l23);
+        let v5_l59 = Self::__lanes(0.277, (-0.277), 0.277, (-0.277));
+        let v5_l60 = Self::__lfma(v5_l59, 5.0, Self::__lsub(v5_l57, v5_l58));
         unsafe {
             __store2(
                 m_entries,
                 22,
                 0.0,
-                (-0.3024) + Self::__lane::<0>(v5_l56) + Self::__lane::<1>(v5_l56)
-                    + Self::__lane::<2>(v5_l56) + Self::__lane::<3>(v5_l56),
+                (-0.3024) + Self::__lane::<0>(v5_l60) + Self::__lane::<1>(v5_l60)
+                    + Self::__lane::<2>(v5_l60) + Self::__lane::<3>(v5_l60),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 90,
-                (-0.0336) + Self::__lane::<0>(v5_l27) + Self::__lane::<1>(v5_l27)
-                    + Self::__lane::<2>(v5_l27) + Self::__lane::<3>(v5_l27),
-                (-0.3024) + Self::__lane::<0>(v5_l56) + Self::__lane::<1>(v5_l56)
-                    + Self::__lane::<2>(v5_l56) + Self::__lane::<3>(v5_l56),
+                (-0.0336) + Self::__lane::<0>(v5_l33) + Self::__lane::<1>(v5_l33)
+                    + Self::__lane::<2>(v5_l33) + Self::__lane::<3>(v5_l33),
+                (-0.3024) + Self::__lane::<0>(v5_l60) + Self::__lane::<1>(v5_l60)
+                    + Self::__lane::<2>(v5_l60) + Self::__lane::<3>(v5_l60),
             )
         };
-        let v5_l59 = Self::__lvfma(
-            v5_l28,
-            v5_l20,
-            Self::__lneg(Self::__lvmul(v5_l13, v5_l14)),
-        );
-        let v5_l60 = Self::__lvmul(v5_l23, v5_l59);
+        let v5_l62 = Self::__lvfma(v5_l17, v5_l35, Self::__lneg(v5_l16));
+        let v5_l63 = Self::__lvmul(v5_l62, v5_l31);
         unsafe {
             __store2(
                 m_entries,
                 108,
-                Self::__lane::<0>(v5_l33),
-                Self::__lane::<0>(v5_l60),
+                Self::__lane::<0>(v5_l38),
+                Self::__lane::<0>(v5_l63),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 162,
-                Self::__lane::<1>(v5_l33),
-                Self::__lane::<1>(v5_l60),
+                Self::__lane::<1>(v5_l38),
+                Self::__lane::<1>(v5_l63),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 216,
-                Self::__lane::<2>(v5_l33),
-                Self::__lane::<2>(v5_l60),
+                Self::__lane::<2>(v5_l38),
+                Self::__lane::<2>(v5_l63),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 270,
-                Self::__lane::<3>(v5_l33),
-                Self::__lane::<3>(v5_l60),
+                Self::__lane::<3>(v5_l38),
+                Self::__lane::<3>(v5_l63),
             )
         };
-        let v5_l61 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l36);
+        let v5_l64 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l15), v5_l41);
         unsafe {
-            __store2(m_entries, 24, Self::__lane::<0>(v5_l60), Self::__lane::<0>(v5_l61))
+            __store2(m_entries, 24, Self::__lane::<0>(v5_l63), Self::__lane::<0>(v5_l64))
         };
         unsafe {
-            __store2(m_entries, 30, Self::__lane::<2>(v5_l60), Self::__lane::<2>(v5_l61))
+            __store2(m_entries, 30, Self::__lane::<2>(v5_l63), Self::__lane::<2>(v5_l64))
         };
         unsafe {
             __store2(
                 m_entries,
                 126,
-                Self::__lane::<0>(v5_l42),
-                Self::__lane::<0>(v5_l61),
+                Self::__lane::<0>(v5_l47),
+                Self::__lane::<0>(v5_l64),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 180,
-                Self::__lane::<1>(v5_l42),
-                Self::__lane::<1>(v5_l61),
+                Self::__lane::<1>(v5_l47),
+                Self::__lane::<1>(v5_l64),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 234,
-                Self::__lane::<2>(v5_l42),
-                Self::__lane::<2>(v5_l61),
+                Self::__lane::<2>(v5_l47),
+                Self::__lane::<2>(v5_l64),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 288,
-                Self::__lane::<3>(v5_l42),
-                Self::__lane::<3>(v5_l61),
+                Self::__lane::<3>(v5_l47),
+                Self::__lane::<3>(v5_l64),
             )
         };
-        let v5_l62 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l48);
+        let v5_l65 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l15), v5_l53);
         unsafe {
-            __store2(m_entries, 26, Self::__lane::<0>(v5_l62), Self::__lane::<1>(v5_l60))
+            __store2(m_entries, 26, Self::__lane::<0>(v5_l65), Self::__lane::<1>(v5_l63))
         };
         unsafe {
-            __store2(m_entries, 28, Self::__lane::<1>(v5_l61), Self::__lane::<1>(v5_l62))
+            __store2(m_entries, 28, Self::__lane::<1>(v5_l64), Self::__lane::<1>(v5_l65))
         };
         unsafe {
-            __store2(m_entries, 32, Self::__lane::<2>(v5_l62), Self::__lane::<3>(v5_l60))
+            __store2(m_entries, 32, Self::__lane::<2>(v5_l65), Self::__lane::<3>(v5_l63))
         };
         unsafe {
-            __store2(m_entries, 34, Self::__lane::<3>(v5_l61), Self::__lane::<3>(v5_l62))
+            __store2(m_entries, 34, Self::__lane::<3>(v5_l64), Self::__lane::<3>(v5_l65))
         };
         unsafe {
             __store2(
                 m_entries,
                 144,
-                Self::__lane::<0>(v5_l50),
-                Self::__lane::<0>(v5_l62),
+                Self::__lane::<0>(v5_l55),
+                Self::__lane::<0>(v5_l65),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 198,
-                Self::__lane::<1>(v5_l50),
-                Self::__lane::<1>(v5_l62),
+                Self::__lane::<1>(v5_l55),
+                Self::__lane::<1>(v5_l65),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 252,
-                Self::__lane::<2>(v5_l50),
-                Self::__lane::<2>(v5_l62),
+                Self::__lane::<2>(v5_l55),
+                Self::__lane::<2>(v5_l65),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 306,
-                Self::__lane::<3>(v5_l50),
-                Self::__lane::<3>(v5_l62),
+                Self::__lane::<3>(v5_l55),
+                Self::__lane::<3>(v5_l65),
             )
         };
-        let v5_l63 = Self::__lfma(v5_l25, 5.0, Self::__lsub(v5_l24, v5_l26));
+        let v5_l66 = Self::__lfma(v5_l27, 5.0, v5_l32);
         unsafe {
             __store2(
                 m_entries,
                 38,
                 36.8,
-                0.0336 + Self::__lane::<0>(v5_l63) + Self::__lane::<1>(v5_l63)
-                    + Self::__lane::<2>(v5_l63) + Self::__lane::<3>(v5_l63),
+                0.0336 + Self::__lane::<0>(v5_l66) + Self::__lane::<1>(v5_l66)
+                    + Self::__lane::<2>(v5_l66) + Self::__lane::<3>(v5_l66),
             )
         };
-        let v5_l64 = Self::__lfma(
-            v5_l54,
-            (-5.0),
-            Self::__lsub(Self::__lsub(Self::__lneg(v5_l52), v5_l53), v5_l55),
-        );
+        let v5_l67 = Self::__lfma(v5_l59, (-5.0), Self::__lsub(v5_l58, v5_l57));
         unsafe {
             __store2(
                 m_entries,
                 40,
-                0.3024 + Self::__lane::<0>(v5_l64) + Self::__lane::<1>(v5_l64)
-                    + Self::__lane::<2>(v5_l64) + Self::__lane::<3>(v5_l64),
+                0.3024 + Self::__lane::<0>(v5_l67) + Self::__lane::<1>(v5_l67)
+                    + Self::__lane::<2>(v5_l67) + Self::__lane::<3>(v5_l67),
                 0.0,
             )
         };
-        let v5_l65 = Self::__lneg(Self::__lvmul(v5_l31, v5_l15));
-        let v5_l66 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l15), v5_l36);
-        let v5_l68 = Self::__lvfnma(v5_l39, v5_l10, Self::__lneg(v5_l66));
+        let v5_l68 = Self::__lneg(Self::__lvmul(v5_l24, v5_l37));
+        let v5_l69 = Self::__lvmul(Self::__lvmul(v5_l17, v5_l24), v5_l41);
+        let v5_l71 = Self::__lvfnma(v5_l44, v5_l11, Self::__lneg(v5_l69));
         unsafe {
-            __store2(m_entries, 42, Self::__lane::<0>(v5_l65), Self::__lane::<0>(v5_l68))
+            __store2(m_entries, 42, Self::__lane::<0>(v5_l68), Self::__lane::<0>(v5_l71))
         };
         unsafe {
-            __store2(m_entries, 48, Self::__lane::<2>(v5_l65), Self::__lane::<2>(v5_l68))
+            __store2(m_entries, 48, Self::__lane::<2>(v5_l68), Self::__lane::<2>(v5_l71))
         };
-        let v5_l70 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l48), v5_l15);
-        let v5_l71 = Self::__lvfnma(v5_l10, v5_l45, Self::__lneg(v5_l70));
+        let v5_l73 = Self::__lvmul(Self::__lvmul(v5_l17, v5_l53), v5_l24);
+        let v5_l74 = Self::__lvfnma(v5_l11, v5_l50, Self::__lneg(v5_l73));
         unsafe {
-            __store2(m_entries, 44, Self::__lane::<0>(v5_l71), Self::__lane::<1>(v5_l65))
-        };
-        unsafe {
-            __store2(m_entries, 46, Self::__lane::<1>(v5_l68), Self::__lane::<1>(v5_l71))
+            __store2(m_entries, 44, Self::__lane::<0>(v5_l74), Self::__lane::<1>(v5_l68))
         };
         unsafe {
-            __store2(m_entries, 50, Self::__lane::<2>(v5_l71), Self::__lane::<3>(v5_l65))
+            __store2(m_entries, 46, Self::__lane::<1>(v5_l71), Self::__lane::<1>(v5_l74))
         };
         unsafe {
-            __store2(m_entries, 52, Self::__lane::<3>(v5_l68), Self::__lane::<3>(v5_l71))
+            __store2(m_entries, 50, Self::__lane::<2>(v5_l74), Self::__lane::<3>(v5_l68))
         };
-        let v5_l72 = Self::__lfma(v5_l3, 0.00135758, Self::__lmul(v5_l2, 0.00332228));
-        let v5_l74 = Self::__lfma(v5_l3, 0.00332228, Self::__lmul(v5_l2, 0.015776));
-        let v5_l76 = Self::__ladd(
+        unsafe {
+            __store2(m_entries, 52, Self::__lane::<3>(v5_l71), Self::__lane::<3>(v5_l74))
+        };
+        let v5_l75 = Self::__lfma(v5_l3, (-0.00332228), Self::__lmul(v5_l2, 0.00135758));
+        let v5_l77 = Self::__lfma(v5_l3, 0.015776, Self::__lmul(v5_l2, (-0.00332228)));
+        let v5_l79 = Self::__ladd(
+            Self::__lvfma(v5_l3, v5_l77, Self::__lvmul(v5_l2, v5_l75)),
+            Self::__lsplat(0.00874903),
+        );
+        let v5_l81 = Self::__lfma(
+            v5_l3,
+            (-0.00135758),
+            Self::__lmul(v5_l2, (-0.00332228)),
+        );
+        let v5_l83 = Self::__lfma(v5_l3, 0.00332228, Self::__lmul(v5_l2, 0.015776));
+        let v5_l85 = Self::__lvfma(v5_l3, v5_l83, Self::__lvmul(v5_l2, v5_l81));
+        let v5_l86 = Self::__ladd(
+            Self::__lfma(v5_l4, 0.25, Self::__lneg(v5_l85)),
+            Self::__lsplat(0.00011),
+        );
+        let v5_l87 = Self::__lvmul(v5_l86, v5_l1);
+        let v5_l88 = Self::__lvfnma(v5_l79, v5_l8, Self::__lneg(v5_l87));
+        let v5_l90 = Self::__lvmul(v5_l86, v5_l8);
+        let v5_l93 = Self::__ladd(
             Self::__lfma(
-                v5_l43,
-                (-0.5),
-                Self::__lvfma(v5_l2, v5_l74, Self::__lvmul(v5_l3, v5_l72)),
+                v5_l6,
+                0.5,
+                Self::__lvfnma(v5_l81, v5_l3, Self::__lvmul(v5_l2, v5_l83)),
             ),
             Self::__lsplat(0.08813006),
         );
-        let v5_l80 = Self::__ladd(
+        let v5_l95 = Self::__lvfma(v5_l93, v5_l1, v5_l90);
+        let v5_l97 = Self::__lvfma(v5_l95, v5_l8, Self::__lvmul(v5_l88, v5_l1));
+        let v5_l98 = Self::__ladd(
             Self::__lfma(
-                v5_l4,
-                0.25,
-                Self::__lvfnma(v5_l3, v5_l74, Self::__lvmul(v5_l2, v5_l72)),
-            ),
-            Self::__lsplat(0.00011),
-        );
-        let v5_l81 = Self::__lvmul(v5_l1, v5_l80);
-        let v5_l82 = Self::__lvfnma(v5_l76, v5_l6, v5_l81);
-        let v5_l84 = Self::__lvmul(v5_l12, v5_l12);
-        let v5_l85 = Self::__lvmul(v5_l0, v5_l0);
-        let v5_l86 = Self::__ladd(v5_l84, v5_l85);
-        let v5_l87 = Self::__lfma(v5_l3, (-0.015776), Self::__lmul(v5_l2, 0.00332228));
-        let v5_l89 = Self::__lfma(v5_l3, (-0.00332228), Self::__lmul(v5_l2, 0.00135758));
-        let v5_l91 = Self::__ladd(
-            Self::__lvfma(v5_l2, v5_l89, Self::__lneg(Self::__lvmul(v5_l3, v5_l87))),
-            Self::__lsplat(0.00874903),
-        );
-        let v5_l93 = Self::__lvmul(v5_l80, v5_l6);
-        let v5_l94 = Self::__lvfma(v5_l91, v5_l1, Self::__lneg(v5_l93));
-        let v5_l96 = Self::__ladd(v5_l5, v5_l8);
-        let v5_l97 = Self::__ladd(
-            Self::__lfma(
-                v5_l96,
-                0.127,
-                Self::__lfma(
-                    v5_l86,
-                    2.78,
-                    Self::__lvfma(
-                        v5_l94,
-                        v5_l1,
-                        Self::__lneg(Self::__lvmul(v5_l6, v5_l82)),
-                    ),
-                ),
-            ),
-            Self::__lsplat(0.022603595),
-        );
-        let v5_l98 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l97), v5_l20);
-        let v5_l100 = Self::__lvfma(v5_l91, v5_l6, v5_l81);
-        let v5_l103 = Self::__lvfma(v5_l76, v5_l1, v5_l93);
-        let v5_l105 = Self::__lsub(v5_l18, v5_l17);
-        let v5_l106 = Self::__ladd(
-            Self::__lfma(
-                v5_l105,
-                (-0.0635),
-                Self::__lfma(
-                    v5_l0,
-                    (-0.001112),
-                    Self::__lvfnma(v5_l6, v5_l103, Self::__lvmul(v5_l100, v5_l1)),
-                ),
+                v5_l20,
+                0.0635,
+                Self::__lfma(v5_l0, (-0.001112), Self::__lneg(v5_l97)),
             ),
             Self::__lsplat((-0.00003)),
         );
-        let v5_l108 = Self::__ladd(
-            Self::__lfma(
-                v5_l43,
-                (-0.109),
-                Self::__lfma(v5_l3, (-0.00016696), Self::__lmul(v5_l2, (-0.00055352))),
-            ),
+        let v5_l100 = Self::__lvmul(v5_l0, v5_l13);
+        let v5_l101 = Self::__ladd(v5_l5, v5_l9);
+        let v5_l102 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
+        let v5_l103 = Self::__lfma(v5_l3, 0.00016696, Self::__lmul(v5_l2, 0.00055352));
+        let v5_l104 = Self::__ladd(
+            Self::__lfma(v5_l6, 0.109, Self::__lneg(v5_l103)),
             Self::__lsplat(0.02010444),
         );
-        let v5_l109 = Self::__lvmul(v5_l108, v5_l1);
-        let v5_l110 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
-        let v5_l111 = Self::__ladd(
+        let v5_l105 = Self::__lvmul(v5_l104, v5_l8);
+        let v5_l106 = Self::__ladd(
             Self::__lfma(
                 v5_l4,
                 (-0.109),
@@ -27171,123 +27071,148 @@ impl Quadruped18 {
             ),
             Self::__lsplat((-0.00002)),
         );
-        let v5_l112 = Self::__lvmul(v5_l111, v5_l6);
-        let v5_l113 = Self::__lfma(
-            v5_l105,
-            (-0.041),
+        let v5_l107 = Self::__lvmul(v5_l1, v5_l106);
+        let v5_l108 = Self::__ladd(
             Self::__lfma(
-                v5_l12,
-                0.001112,
-                Self::__lsub(Self::__ladd(v5_l109, v5_l110), v5_l112),
-            ),
-        );
-        let v5_l114 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l14), v5_l113);
-        let v5_l115 = Self::__lvfma(v5_l106, v5_l40, Self::__ladd(v5_l98, v5_l114));
-        let v5_l116 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l115), v5_l20);
-        let v5_l117 = Self::__lsub(v5_l24, v5_l26);
-        let v5_l118 = Self::__lvmul(v5_l117, v5_l25);
-        let v5_l119 = Self::__lvmul(v5_l25, v5_l25);
-        let v5_l120 = Self::__lvmul(v5_l108, v5_l6);
-        let v5_l121 = Self::__lvmul(v5_l0, v5_l12);
-        let v5_l122 = Self::__lanes(0.00001, 0.00001, (-0.00001), (-0.00001));
-        let v5_l123 = Self::__lvmul(v5_l1, v5_l111);
-        let v5_l124 = Self::__ladd(
-            Self::__lfma(
-                v5_l96,
+                v5_l101,
                 (-0.041),
                 Self::__lfma(
-                    v5_l121,
+                    v5_l100,
                     2.78,
-                    Self::__ladd(Self::__ladd(v5_l120, v5_l122), v5_l123),
+                    Self::__ladd(Self::__ladd(v5_l102, v5_l105), v5_l107),
                 ),
             ),
             Self::__lsplat((-0.011525885)),
         );
-        let v5_l126 = Self::__ladd(v5_l85, Self::__lsplat(0.00000016));
-        let v5_l127 = Self::__ladd(
-            Self::__lfma(
-                v5_l43,
-                (-0.5),
-                Self::__lfma(v5_l126, 2.78, Self::__lmul(v5_l96, 0.127)),
-            ),
-            Self::__lsplat(0.109798925),
+        let v5_l110 = Self::__lvfnma(
+            v5_l108,
+            v5_l15,
+            Self::__lneg(Self::__lvmul(v5_l17, v5_l98)),
         );
-        let v5_l128 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l14), v5_l127);
-        let v5_l129 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l113);
-        let v5_l130 = Self::__lvfma(v5_l124, v5_l40, Self::__ladd(v5_l128, v5_l129));
-        let v5_l131 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l14), v5_l130);
-        let v5_l133 = Self::__ladd(v5_l84, Self::__lsplat(0.00000016));
-        let v5_l135 = Self::__ladd(
+        let v5_l111 = Self::__lvmul(v5_l34, v5_l110);
+        let v5_l113 = Self::__lvmul(v5_l13, v5_l13);
+        let v5_l114 = Self::__ladd(v5_l113, Self::__lsplat(0.00000016));
+        let v5_l116 = Self::__ladd(
             Self::__lfma(
-                v5_l133,
+                v5_l114,
                 2.78,
-                Self::__lvfma(v5_l100, v5_l6, Self::__lvmul(v5_l1, v5_l103)),
+                Self::__lvfnma(v5_l88, v5_l8, Self::__lvmul(v5_l95, v5_l1)),
             ),
             Self::__lsplat(0.013852),
         );
-        unsafe { __store2(m_entries, 170, 0.0, Self::__lane::<1>(v5_l135)) };
-        unsafe { __store2(m_entries, 284, 0.0, Self::__lane::<3>(v5_l135)) };
-        let v5_l136 = Self::__lvmul(v5_l135, v5_l40);
-        let v5_l137 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l20), v5_l106);
-        let v5_l138 = Self::__lvmul(Self::__lvmul(v5_l124, v5_l32), v5_l14);
-        let v5_l139 = Self::__ladd(Self::__ladd(v5_l136, v5_l137), v5_l138);
-        let v5_l141 = Self::__lfma(
-            v5_l119,
-            5.0,
+        unsafe { __store2(m_entries, 170, 0.0, Self::__lane::<1>(v5_l116)) };
+        unsafe { __store2(m_entries, 284, 0.0, Self::__lane::<3>(v5_l116)) };
+        let v5_l117 = Self::__lvmul(v5_l45, v5_l116);
+        let v5_l118 = Self::__lsub(v5_l117, v5_l111);
+        let v5_l120 = Self::__lvmul(v5_l27, v5_l27);
+        let v5_l121 = Self::__lvmul(v5_l0, v5_l0);
+        let v5_l122 = Self::__ladd(v5_l113, v5_l121);
+        let v5_l124 = Self::__lvfma(v5_l79, v5_l1, Self::__lneg(v5_l90));
+        let v5_l127 = Self::__lvfma(v5_l93, v5_l8, Self::__lneg(v5_l87));
+        let v5_l129 = Self::__ladd(
             Self::__lfma(
-                v5_l118,
-                2.0,
-                Self::__lvfma(v5_l40, v5_l139, Self::__ladd(v5_l116, v5_l131)),
+                v5_l101,
+                0.127,
+                Self::__lfma(
+                    v5_l122,
+                    2.78,
+                    Self::__lvfma(v5_l8, v5_l127, Self::__lvmul(v5_l124, v5_l1)),
+                ),
+            ),
+            Self::__lsplat(0.022603595),
+        );
+        let v5_l131 = Self::__lanes(0.00002, 0.00002, (-0.00002), (-0.00002));
+        let v5_l134 = Self::__lvfma(
+            v5_l106,
+            v5_l8,
+            Self::__lneg(Self::__lvmul(v5_l104, v5_l1)),
+        );
+        let v5_l135 = Self::__lfma(
+            v5_l20,
+            0.041,
+            Self::__lfma(v5_l13, 0.001112, Self::__lsub(v5_l131, v5_l134)),
+        );
+        let v5_l136 = Self::__lvmul(v5_l135, v5_l15);
+        let v5_l137 = Self::__lvfma(v5_l129, v5_l17, v5_l136);
+        let v5_l139 = Self::__lvmul(v5_l135, v5_l17);
+        let v5_l140 = Self::__ladd(v5_l121, Self::__lsplat(0.00000016));
+        let v5_l141 = Self::__ladd(
+            Self::__lfma(
+                v5_l140,
+                2.78,
+                Self::__lfma(v5_l101, 0.127, Self::__lmul(v5_l6, 0.5)),
+            ),
+            Self::__lsplat(0.109798925),
+        );
+        let v5_l143 = Self::__lvfnma(v5_l15, v5_l141, Self::__lneg(v5_l139));
+        let v5_l145 = Self::__lvfnma(v5_l15, v5_l143, Self::__lvmul(v5_l137, v5_l17));
+        let v5_l148 = Self::__lvfma(
+            v5_l110,
+            v5_l45,
+            Self::__lneg(Self::__lvmul(v5_l34, v5_l145)),
+        );
+        let v5_l150 = Self::__lvmul(Self::__lvmul(v5_l30, v5_l31), v5_l27);
+        let v5_l151 = Self::__lfma(
+            v5_l150,
+            2.0,
+            Self::__lfma(
+                v5_l120,
+                5.0,
+                Self::__lvfnma(v5_l34, v5_l148, Self::__lvmul(v5_l118, v5_l45)),
             ),
         );
         unsafe {
             __store2(
                 m_entries,
                 56,
-                0.0336 + Self::__lane::<0>(v5_l63) + Self::__lane::<1>(v5_l63)
-                    + Self::__lane::<2>(v5_l63) + Self::__lane::<3>(v5_l63),
-                0.3067744 + Self::__lane::<0>(v5_l141) + Self::__lane::<1>(v5_l141)
-                    + Self::__lane::<2>(v5_l141) + Self::__lane::<3>(v5_l141),
+                0.0336 + Self::__lane::<0>(v5_l66) + Self::__lane::<1>(v5_l66)
+                    + Self::__lane::<2>(v5_l66) + Self::__lane::<3>(v5_l66),
+                0.3067744 + Self::__lane::<0>(v5_l151) + Self::__lane::<1>(v5_l151)
+                    + Self::__lane::<2>(v5_l151) + Self::__lane::<3>(v5_l151),
             )
         };
-        let v5_l142 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l130), v5_l20);
-        let v5_l143 = Self::__ladd(Self::__ladd(v5_l52, v5_l53), v5_l55);
-        let v5_l146 = Self::__lvmul(Self::__lvmul(v5_l115, v5_l23), v5_l14);
-        let v5_l147 = Self::__lvmul(v5_l54, v5_l25);
-        let v5_l148 = Self::__lfma(
-            v5_l147,
+        let v5_l154 = Self::__lvfma(v5_l137, v5_l15, Self::__lvmul(v5_l17, v5_l143));
+        let v5_l158 = Self::__lvfnma(v5_l15, v5_l98, Self::__lvmul(v5_l108, v5_l17));
+        let v5_l160 = Self::__lvfma(
+            v5_l158,
+            v5_l45,
+            Self::__lneg(Self::__lvmul(v5_l34, v5_l154)),
+        );
+        let v5_l162 = Self::__lvmul(Self::__lvmul(v5_l30, v5_l31), v5_l59);
+        let v5_l163 = Self::__lsub(v5_l57, v5_l58);
+        let v5_l165 = Self::__lvmul(v5_l59, v5_l27);
+        let v5_l166 = Self::__lfma(
+            v5_l165,
             (-5.0),
             Self::__lvfnma(
-                v5_l117,
-                v5_l54,
-                Self::__lvfnma(v5_l143, v5_l25, Self::__lsub(v5_l142, v5_l146)),
+                v5_l27,
+                v5_l163,
+                Self::__lvfma(v5_l31, v5_l160, Self::__lneg(v5_l162)),
             ),
         );
         unsafe {
             __store2(
                 m_entries,
                 74,
-                0.3024 + Self::__lane::<0>(v5_l64) + Self::__lane::<1>(v5_l64)
-                    + Self::__lane::<2>(v5_l64) + Self::__lane::<3>(v5_l64),
-                0.0018048 + Self::__lane::<0>(v5_l148) + Self::__lane::<1>(v5_l148)
-                    + Self::__lane::<2>(v5_l148) + Self::__lane::<3>(v5_l148),
+                0.3024 + Self::__lane::<0>(v5_l67) + Self::__lane::<1>(v5_l67)
+                    + Self::__lane::<2>(v5_l67) + Self::__lane::<3>(v5_l67),
+                0.0018048 + Self::__lane::<0>(v5_l166) + Self::__lane::<1>(v5_l166)
+                    + Self::__lane::<2>(v5_l166) + Self::__lane::<3>(v5_l166),
             )
         };
-        let v5_l150 = Self::__lvmul(Self::__lvmul(v5_l14, v5_l130), v5_l15);
-        let v5_l151 = Self::__lvmul(Self::__lvmul(v5_l115, v5_l20), v5_l15);
-        let v5_l153 = Self::__lvfnma(
-            v5_l54,
-            v5_l22,
-            Self::__lvfnma(v5_l10, v5_l139, Self::__ladd(v5_l150, v5_l151)),
+        let v5_l170 = Self::__lvfnma(
+            v5_l148,
+            v5_l24,
+            Self::__lvfnma(v5_l118, v5_l11, Self::__lneg(Self::__lvmul(v5_l26, v5_l59))),
         );
         unsafe {
             __store2(
                 m_entries,
                 58,
-                0.0018048 + Self::__lane::<0>(v5_l148) + Self::__lane::<1>(v5_l148)
-                    + Self::__lane::<2>(v5_l148) + Self::__lane::<3>(v5_l148),
-                0.0074152 + Self::__lane::<0>(v5_l153) + Self::__lane::<1>(v5_l153)
-                    + Self::__lane::<2>(v5_l153) + Self::__lane::<3>(v5_l153),
+                0.0018048 + Self::__lane::<0>(v5_l166) + Self::__lane::<1>(v5_l166)
+                    + Self::__lane::<2>(v5_l166) + Self::__lane::<3>(v5_l166),
+                0.0074152 + Self::__lane::<0>(v5_l170) + Self::__lane::<1>(v5_l170)
+                    + Self::__lane::<2>(v5_l170) + Self::__lane::<3>(v5_l170),
             )
         };
         unsafe {
@@ -27295,365 +27220,342 @@ impl Quadruped18 {
                 m_entries,
                 92,
                 0.0,
-                0.0074152 + Self::__lane::<0>(v5_l153) + Self::__lane::<1>(v5_l153)
-                    + Self::__lane::<2>(v5_l153) + Self::__lane::<3>(v5_l153),
+                0.0074152 + Self::__lane::<0>(v5_l170) + Self::__lane::<1>(v5_l170)
+                    + Self::__lane::<2>(v5_l170) + Self::__lane::<3>(v5_l170),
             )
         };
-        let v5_l156 = Self::__lvfnma(
-            v5_l20,
-            v5_l106,
-            Self::__lneg(Self::__lvmul(v5_l124, v5_l14)),
-        );
-        let v5_l158 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l25), v5_l15);
-        let v5_l159 = Self::__lvfnma(v5_l32, v5_l156, Self::__lsub(v5_l136, v5_l158));
+        let v5_l171 = Self::__lvmul(Self::__lvmul(v5_l27, v5_l24), v5_l37);
+        let v5_l172 = Self::__lsub(Self::__lsub(v5_l117, v5_l111), v5_l171);
         unsafe {
             __store2(
                 m_entries,
                 110,
-                Self::__lane::<0>(v5_l65),
-                Self::__lane::<0>(v5_l159),
+                Self::__lane::<0>(v5_l68),
+                Self::__lane::<0>(v5_l172),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 164,
-                Self::__lane::<1>(v5_l65),
-                Self::__lane::<1>(v5_l159),
+                Self::__lane::<1>(v5_l68),
+                Self::__lane::<1>(v5_l172),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 218,
-                Self::__lane::<2>(v5_l65),
-                Self::__lane::<2>(v5_l159),
+                Self::__lane::<2>(v5_l68),
+                Self::__lane::<2>(v5_l172),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 272,
-                Self::__lane::<3>(v5_l65),
-                Self::__lane::<3>(v5_l159),
+                Self::__lane::<3>(v5_l68),
+                Self::__lane::<3>(v5_l172),
             )
         };
-        let v5_l160 = Self::__lsub(v5_l112, v5_l109);
-        let v5_l161 = Self::__lfma(v5_l39, (-0.041), Self::__lneg(v5_l160));
-        let v5_l163 = Self::__ladd(
-            Self::__lfma(v5_l43, (-0.5), Self::__lmul(v5_l36, 0.0635)),
-            Self::__lsplat(0.09774733),
-        );
-        let v5_l165 = Self::__lvfnma(
-            v5_l163,
-            v5_l14,
-            Self::__lneg(Self::__lvmul(v5_l20, v5_l161)),
-        );
-        let v5_l167 = Self::__lfma(v5_l36, (-0.041), Self::__ladd(v5_l120, v5_l123));
+        let v5_l173 = Self::__lfma(v5_l41, (-0.041), Self::__ladd(v5_l105, v5_l107));
         unsafe {
             __store2(
                 m_entries,
                 114,
-                Self::__lane::<0>(v5_l135),
-                Self::__lane::<0>(v5_l167),
+                Self::__lane::<0>(v5_l116),
+                Self::__lane::<0>(v5_l173),
             )
         };
-        unsafe { __store2(m_entries, 188, 0.0, Self::__lane::<1>(v5_l167)) };
+        unsafe { __store2(m_entries, 188, 0.0, Self::__lane::<1>(v5_l173)) };
         unsafe {
             __store2(
                 m_entries,
                 228,
-                Self::__lane::<2>(v5_l135),
-                Self::__lane::<2>(v5_l167),
+                Self::__lane::<2>(v5_l116),
+                Self::__lane::<2>(v5_l173),
             )
         };
-        unsafe { __store2(m_entries, 302, 0.0, Self::__lane::<3>(v5_l167)) };
-        let v5_l170 = Self::__lvfma(
-            v5_l68,
-            v5_l25,
-            Self::__lvfma(v5_l167, v5_l40, Self::__lneg(Self::__lvmul(v5_l165, v5_l32))),
+        unsafe { __store2(m_entries, 302, 0.0, Self::__lane::<3>(v5_l173)) };
+        let v5_l175 = Self::__lfma(v5_l44, (-0.041), Self::__lneg(v5_l134));
+        let v5_l177 = Self::__ladd(
+            Self::__lfma(v5_l41, 0.0635, Self::__lmul(v5_l6, 0.5)),
+            Self::__lsplat(0.09774733),
+        );
+        let v5_l179 = Self::__lvfnma(
+            v5_l15,
+            v5_l177,
+            Self::__lneg(Self::__lvmul(v5_l175, v5_l17)),
+        );
+        let v5_l182 = Self::__lvfma(
+            v5_l27,
+            v5_l71,
+            Self::__lvfnma(v5_l34, v5_l179, Self::__lvmul(v5_l45, v5_l173)),
         );
         unsafe {
             __store2(
                 m_entries,
                 60,
-                Self::__lane::<0>(v5_l159),
-                Self::__lane::<0>(v5_l170),
+                Self::__lane::<0>(v5_l172),
+                Self::__lane::<0>(v5_l182),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 66,
-                Self::__lane::<2>(v5_l159),
-                Self::__lane::<2>(v5_l170),
+                Self::__lane::<2>(v5_l172),
+                Self::__lane::<2>(v5_l182),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 128,
-                Self::__lane::<0>(v5_l68),
-                Self::__lane::<0>(v5_l170),
+                Self::__lane::<0>(v5_l71),
+                Self::__lane::<0>(v5_l182),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 182,
-                Self::__lane::<1>(v5_l68),
-                Self::__lane::<1>(v5_l170),
+                Self::__lane::<1>(v5_l71),
+                Self::__lane::<1>(v5_l182),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 236,
-                Self::__lane::<2>(v5_l68),
-                Self::__lane::<2>(v5_l170),
+                Self::__lane::<2>(v5_l71),
+                Self::__lane::<2>(v5_l182),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 290,
-                Self::__lane::<3>(v5_l68),
-                Self::__lane::<3>(v5_l170),
+                Self::__lane::<3>(v5_l71),
+                Self::__lane::<3>(v5_l182),
             )
         };
-        let v5_l172 = Self::__ladd(
-            Self::__lfma(v5_l43, (-0.25), Self::__lmul(v5_l48, 0.0635)),
+        let v5_l184 = Self::__ladd(
+            Self::__lfma(v5_l48, (-0.25), Self::__lmul(v5_l53, 0.0635)),
             Self::__lsplat(0.0168663),
         );
-        let v5_l174 = Self::__lfma(
+        let v5_l186 = Self::__lfma(
             v5_l4,
             (-0.109),
             Self::__lfma(v5_l3, (-0.00055352), Self::__lmul(v5_l2, 0.00016696)),
         );
-        let v5_l176 = Self::__lfma(v5_l3, 0.00016696, Self::__lmul(v5_l2, 0.00055352));
-        let v5_l177 = Self::__lfma(v5_l43, (-0.109), Self::__lneg(v5_l176));
-        let v5_l179 = Self::__lvfnma(v5_l1, v5_l177, Self::__lvmul(v5_l174, v5_l6));
-        let v5_l180 = Self::__lfma(v5_l45, (-0.041), Self::__lneg(v5_l179));
-        let v5_l182 = Self::__lvfnma(
-            v5_l180,
-            v5_l20,
-            Self::__lneg(Self::__lvmul(v5_l14, v5_l172)),
+        let v5_l188 = Self::__lfma(v5_l48, (-0.109), Self::__lneg(v5_l103));
+        let v5_l190 = Self::__lvfnma(v5_l1, v5_l188, Self::__lvmul(v5_l186, v5_l8));
+        let v5_l191 = Self::__lfma(v5_l50, (-0.041), Self::__lneg(v5_l190));
+        let v5_l193 = Self::__lvfnma(
+            v5_l191,
+            v5_l17,
+            Self::__lneg(Self::__lvmul(v5_l15, v5_l184)),
         );
-        let v5_l186 = Self::__lfma(
-            v5_l48,
+        let v5_l197 = Self::__lfma(
+            v5_l53,
             (-0.041),
-            Self::__lvfma(v5_l174, v5_l1, Self::__lvmul(v5_l177, v5_l6)),
+            Self::__lvfma(v5_l186, v5_l1, Self::__lvmul(v5_l188, v5_l8)),
         );
-        unsafe { __store2(m_entries, 116, Self::__lane::<0>(v5_l186), 0.0) };
+        unsafe { __store2(m_entries, 116, Self::__lane::<0>(v5_l197), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 172,
-                Self::__lane::<1>(v5_l167),
-                Self::__lane::<1>(v5_l186),
+                Self::__lane::<1>(v5_l173),
+                Self::__lane::<1>(v5_l197),
             )
         };
-        unsafe { __store2(m_entries, 206, 0.0, Self::__lane::<1>(v5_l186)) };
-        unsafe { __store2(m_entries, 230, Self::__lane::<2>(v5_l186), 0.0) };
+        unsafe { __store2(m_entries, 206, 0.0, Self::__lane::<1>(v5_l197)) };
+        unsafe { __store2(m_entries, 230, Self::__lane::<2>(v5_l197), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 286,
-                Self::__lane::<3>(v5_l167),
-                Self::__lane::<3>(v5_l186),
+                Self::__lane::<3>(v5_l173),
+                Self::__lane::<3>(v5_l197),
             )
         };
-        unsafe { __store2(m_entries, 320, 0.0, Self::__lane::<3>(v5_l186)) };
-        let v5_l188 = Self::__lvfma(
-            v5_l40,
-            v5_l186,
-            Self::__lvfnma(v5_l32, v5_l182, Self::__lvmul(v5_l71, v5_l25)),
+        unsafe { __store2(m_entries, 320, 0.0, Self::__lane::<3>(v5_l197)) };
+        let v5_l199 = Self::__lvfma(
+            v5_l45,
+            v5_l197,
+            Self::__lvfnma(v5_l34, v5_l193, Self::__lvmul(v5_l74, v5_l27)),
         );
         unsafe {
             __store2(
                 m_entries,
                 62,
-                Self::__lane::<0>(v5_l188),
-                Self::__lane::<1>(v5_l159),
+                Self::__lane::<0>(v5_l199),
+                Self::__lane::<1>(v5_l172),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 64,
-                Self::__lane::<1>(v5_l170),
-                Self::__lane::<1>(v5_l188),
+                Self::__lane::<1>(v5_l182),
+                Self::__lane::<1>(v5_l199),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 68,
-                Self::__lane::<2>(v5_l188),
-                Self::__lane::<3>(v5_l159),
+                Self::__lane::<2>(v5_l199),
+                Self::__lane::<3>(v5_l172),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 70,
-                Self::__lane::<3>(v5_l170),
-                Self::__lane::<3>(v5_l188),
+                Self::__lane::<3>(v5_l182),
+                Self::__lane::<3>(v5_l199),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 146,
-                Self::__lane::<0>(v5_l71),
-                Self::__lane::<0>(v5_l188),
+                Self::__lane::<0>(v5_l74),
+                Self::__lane::<0>(v5_l199),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 200,
-                Self::__lane::<1>(v5_l71),
-                Self::__lane::<1>(v5_l188),
+                Self::__lane::<1>(v5_l74),
+                Self::__lane::<1>(v5_l199),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 254,
-                Self::__lane::<2>(v5_l71),
-                Self::__lane::<2>(v5_l188),
+                Self::__lane::<2>(v5_l74),
+                Self::__lane::<2>(v5_l199),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 308,
-                Self::__lane::<3>(v5_l71),
-                Self::__lane::<3>(v5_l188),
+                Self::__lane::<3>(v5_l74),
+                Self::__lane::<3>(v5_l199),
             )
         };
-        let v5_l189 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l20), v5_l127);
-        let v5_l190 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l113);
-        let v5_l191 = Self::__lsub(v5_l189, v5_l190);
-        let v5_l192 = Self::__lvmul(Self::__lvmul(v5_l191, v5_l23), v5_l20);
-        let v5_l193 = Self::__lvmul(v5_l54, v5_l54);
-        let v5_l194 = Self::__lvmul(v5_l143, v5_l54);
-        let v5_l195 = Self::__lvmul(Self::__lvmul(v5_l97, v5_l23), v5_l14);
-        let v5_l196 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l20), v5_l113);
-        let v5_l197 = Self::__lsub(v5_l196, v5_l195);
-        let v5_l198 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l197);
-        let v5_l199 = Self::__lfma(
-            v5_l194,
-            2.0,
-            Self::__lfma(v5_l193, 5.0, Self::__lsub(v5_l192, v5_l198)),
-        );
-        let v5_l200 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l197), v5_l15);
-        let v5_l201 = Self::__lvmul(Self::__lvmul(v5_l124, v5_l23), v5_l20);
-        let v5_l202 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l106);
-        let v5_l203 = Self::__lsub(v5_l201, v5_l202);
-        let v5_l206 = Self::__lvmul(Self::__lvmul(v5_l191, v5_l14), v5_l15);
-        let v5_l207 = Self::__lvfnma(
-            v5_l25,
-            v5_l22,
-            Self::__lvfnma(v5_l10, v5_l203, Self::__ladd(v5_l200, v5_l206)),
+        let v5_l200 = Self::__lvmul(v5_l59, v5_l59);
+        let v5_l201 = Self::__lvmul(v5_l59, v5_l163);
+        let v5_l203 = Self::__lvfma(v5_l141, v5_l17, Self::__lneg(v5_l136));
+        let v5_l206 = Self::__lvfma(v5_l15, v5_l129, Self::__lneg(v5_l139));
+        let v5_l208 = Self::__lvfma(v5_l15, v5_l206, Self::__lvmul(v5_l203, v5_l17));
+        let v5_l209 = Self::__lvmul(Self::__lvmul(v5_l208, v5_l31), v5_l31);
+        let v5_l210 = Self::__lfma(v5_l201, 2.0, Self::__lfma(v5_l200, 5.0, v5_l209));
+        let v5_l211 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l158), v5_l11);
+        let v5_l212 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l154), v5_l24);
+        let v5_l214 = Self::__lvfnma(
+            v5_l26,
+            v5_l27,
+            Self::__lsub(Self::__lneg(v5_l211), v5_l212),
         );
         unsafe {
             __store2(
                 m_entries,
                 76,
-                0.4961504 + Self::__lane::<0>(v5_l199) + Self::__lane::<1>(v5_l199)
-                    + Self::__lane::<2>(v5_l199) + Self::__lane::<3>(v5_l199),
-                (-0.0007128) + Self::__lane::<0>(v5_l207) + Self::__lane::<1>(v5_l207)
-                    + Self::__lane::<2>(v5_l207) + Self::__lane::<3>(v5_l207),
+                0.4961504 + Self::__lane::<0>(v5_l210) + Self::__lane::<1>(v5_l210)
+                    + Self::__lane::<2>(v5_l210) + Self::__lane::<3>(v5_l210),
+                (-0.0007128) + Self::__lane::<0>(v5_l214) + Self::__lane::<1>(v5_l214)
+                    + Self::__lane::<2>(v5_l214) + Self::__lane::<3>(v5_l214),
             )
         };
-        let v5_l210 = Self::__lvfnma(v5_l14, v5_l106, Self::__lvmul(v5_l124, v5_l20));
-        let v5_l212 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l54), v5_l15);
-        let v5_l213 = Self::__lvfma(v5_l210, v5_l23, v5_l212);
-        let v5_l217 = Self::__lvfnma(v5_l14, v5_l161, Self::__lvmul(v5_l163, v5_l20));
-        let v5_l219 = Self::__lvfma(
-            v5_l217,
-            v5_l23,
-            Self::__lneg(Self::__lvmul(v5_l68, v5_l54)),
-        );
+        let v5_l215 = Self::__lvmul(Self::__lvmul(v5_l59, v5_l24), v5_l37);
+        let v5_l217 = Self::__lvfma(v5_l31, v5_l158, v5_l215);
+        let v5_l220 = Self::__lvfnma(v5_l175, v5_l15, Self::__lvmul(v5_l177, v5_l17));
+        let v5_l223 = Self::__lvfnma(v5_l59, v5_l71, Self::__lvmul(v5_l220, v5_l31));
         unsafe {
             __store2(
                 m_entries,
                 78,
-                Self::__lane::<0>(v5_l213),
-                Self::__lane::<0>(v5_l219),
+                Self::__lane::<0>(v5_l217),
+                Self::__lane::<0>(v5_l223),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 84,
-                Self::__lane::<2>(v5_l213),
-                Self::__lane::<2>(v5_l219),
+                Self::__lane::<2>(v5_l217),
+                Self::__lane::<2>(v5_l223),
             )
         };
-        let v5_l222 = Self::__lvfma(
-            v5_l20,
-            v5_l172,
-            Self::__lneg(Self::__lvmul(v5_l14, v5_l180)),
+        let v5_l226 = Self::__lvfma(
+            v5_l17,
+            v5_l184,
+            Self::__lneg(Self::__lvmul(v5_l15, v5_l191)),
         );
-        let v5_l225 = Self::__lvfnma(v5_l71, v5_l54, Self::__lvmul(v5_l222, v5_l23));
+        let v5_l229 = Self::__lvfnma(v5_l74, v5_l59, Self::__lvmul(v5_l226, v5_l31));
         unsafe {
             __store2(
                 m_entries,
                 80,
-                Self::__lane::<0>(v5_l225),
-                Self::__lane::<1>(v5_l213),
+                Self::__lane::<0>(v5_l229),
+                Self::__lane::<1>(v5_l217),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 82,
-                Self::__lane::<1>(v5_l219),
-                Self::__lane::<1>(v5_l225),
+                Self::__lane::<1>(v5_l223),
+                Self::__lane::<1>(v5_l229),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 86,
-                Self::__lane::<2>(v5_l225),
-                Self::__lane::<3>(v5_l213),
+                Self::__lane::<2>(v5_l229),
+                Self::__lane::<3>(v5_l217),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 88,
-                Self::__lane::<3>(v5_l219),
-                Self::__lane::<3>(v5_l225),
+                Self::__lane::<3>(v5_l223),
+                Self::__lane::<3>(v5_l229),
             )
         };
-        let v5_l226 = Self::__ladd(v5_l119, v5_l193);
-        let v5_l227 = Self::__lvmul(Self::__lvmul(v5_l14, v5_l127), v5_l15);
-        let v5_l228 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l113), v5_l15);
-        let v5_l230 = Self::__lvfnma(v5_l124, v5_l10, Self::__ladd(v5_l227, v5_l228));
-        let v5_l231 = Self::__lvmul(Self::__lvmul(v5_l230, v5_l14), v5_l15);
-        let v5_l232 = Self::__lvmul(Self::__lvmul(v5_l124, v5_l14), v5_l15);
-        let v5_l233 = Self::__lvmul(v5_l135, v5_l10);
-        let v5_l234 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l106), v5_l15);
-        let v5_l235 = Self::__lsub(Self::__ladd(v5_l232, v5_l234), v5_l233);
-        let v5_l237 = Self::__lvmul(Self::__lvmul(v5_l14, v5_l113), v5_l15);
-        let v5_l239 = Self::__lvmul(Self::__lvmul(v5_l97, v5_l20), v5_l15);
-        let v5_l240 = Self::__lvfnma(v5_l10, v5_l106, Self::__ladd(v5_l237, v5_l239));
-        let v5_l241 = Self::__lvmul(Self::__lvmul(v5_l20, v5_l15), v5_l240);
-        let v5_l242 = Self::__lfma(
-            v5_l194,
+        let v5_l230 = Self::__ladd(v5_l120, v5_l200);
+        let v5_l231 = Self::__lvmul(v5_l11, v5_l116);
+        let v5_l232 = Self::__lvmul(v5_l110, v5_l24);
+        let v5_l233 = Self::__lsub(Self::__lneg(v5_l231), v5_l232);
+        let v5_l237 = Self::__lvfnma(
+            v5_l145,
+            v5_l24,
+            Self::__lneg(Self::__lvmul(v5_l110, v5_l11)),
+        );
+        let v5_l239 = Self::__lfma(
+            v5_l150,
             2.0,
             Self::__lfma(
-                v5_l118,
+                v5_l201,
                 2.0,
                 Self::__lfma(
-                    v5_l226,
+                    v5_l230,
                     5.0,
-                    Self::__lvfnma(v5_l10, v5_l235, Self::__ladd(v5_l231, v5_l241)),
+                    Self::__lvfnma(
+                        v5_l237,
+                        v5_l24,
+                        Self::__lneg(Self::__lvmul(v5_l233, v5_l11)),
+                    ),
                 ),
             ),
         );
@@ -27661,241 +27563,237 @@ impl Quadruped18 {
             __store2(
                 m_entries,
                 94,
-                (-0.0007128) + Self::__lane::<0>(v5_l207) + Self::__lane::<1>(v5_l207)
-                    + Self::__lane::<2>(v5_l207) + Self::__lane::<3>(v5_l207),
-                0.5175104 + Self::__lane::<0>(v5_l242) + Self::__lane::<1>(v5_l242)
-                    + Self::__lane::<2>(v5_l242) + Self::__lane::<3>(v5_l242),
+                (-0.0007128) + Self::__lane::<0>(v5_l214) + Self::__lane::<1>(v5_l214)
+                    + Self::__lane::<2>(v5_l214) + Self::__lane::<3>(v5_l214),
+                0.5175104 + Self::__lane::<0>(v5_l239) + Self::__lane::<1>(v5_l239)
+                    + Self::__lane::<2>(v5_l239) + Self::__lane::<3>(v5_l239),
             )
         };
-        let v5_l243 = Self::__lvmul(Self::__lvmul(v5_l23, v5_l54), v5_l59);
-        let v5_l245 = Self::__lvmul(Self::__lvmul(v5_l31, v5_l32), v5_l25);
-        let v5_l246 = Self::__lvfnma(
-            v5_l156,
-            v5_l15,
-            Self::__lsub(Self::__ladd(v5_l243, v5_l245), v5_l233),
+        let v5_l240 = Self::__lvmul(Self::__lvmul(v5_l34, v5_l27), v5_l37);
+        let v5_l241 = Self::__lvmul(Self::__lvmul(v5_l62, v5_l31), v5_l59);
+        let v5_l242 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v5_l240, v5_l241), v5_l231),
+            v5_l232,
         );
         unsafe {
             __store2(
                 m_entries,
                 112,
-                Self::__lane::<0>(v5_l213),
-                Self::__lane::<0>(v5_l246),
+                Self::__lane::<0>(v5_l217),
+                Self::__lane::<0>(v5_l242),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 166,
-                Self::__lane::<1>(v5_l213),
-                Self::__lane::<1>(v5_l246),
+                Self::__lane::<1>(v5_l217),
+                Self::__lane::<1>(v5_l242),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 220,
-                Self::__lane::<2>(v5_l213),
-                Self::__lane::<2>(v5_l246),
+                Self::__lane::<2>(v5_l217),
+                Self::__lane::<2>(v5_l242),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 274,
-                Self::__lane::<3>(v5_l213),
-                Self::__lane::<3>(v5_l246),
+                Self::__lane::<3>(v5_l217),
+                Self::__lane::<3>(v5_l242),
             )
         };
-        let v5_l248 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l54),
-            v5_l36,
+        let v5_l246 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v5_l31, v5_l15), v5_l59),
+            v5_l41,
         );
-        let v5_l251 = Self::__lvfnma(
-            v5_l165,
-            v5_l15,
-            Self::__lvfnma(v5_l167, v5_l10, Self::__lvfnma(v5_l25, v5_l42, v5_l248)),
+        let v5_l247 = Self::__lvfnma(
+            v5_l11,
+            v5_l173,
+            Self::__lvfnma(v5_l179, v5_l24, Self::__lvfnma(v5_l27, v5_l47, v5_l246)),
         );
         unsafe {
             __store2(
                 m_entries,
                 96,
-                Self::__lane::<0>(v5_l246),
-                Self::__lane::<0>(v5_l251),
+                Self::__lane::<0>(v5_l242),
+                Self::__lane::<0>(v5_l247),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 102,
-                Self::__lane::<2>(v5_l246),
-                Self::__lane::<2>(v5_l251),
+                Self::__lane::<2>(v5_l242),
+                Self::__lane::<2>(v5_l247),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 130,
-                Self::__lane::<0>(v5_l219),
-                Self::__lane::<0>(v5_l251),
+                Self::__lane::<0>(v5_l223),
+                Self::__lane::<0>(v5_l247),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 184,
-                Self::__lane::<1>(v5_l219),
-                Self::__lane::<1>(v5_l251),
+                Self::__lane::<1>(v5_l223),
+                Self::__lane::<1>(v5_l247),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 238,
-                Self::__lane::<2>(v5_l219),
-                Self::__lane::<2>(v5_l251),
+                Self::__lane::<2>(v5_l223),
+                Self::__lane::<2>(v5_l247),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 292,
-                Self::__lane::<3>(v5_l219),
-                Self::__lane::<3>(v5_l251),
+                Self::__lane::<3>(v5_l223),
+                Self::__lane::<3>(v5_l247),
             )
         };
-        let v5_l254 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v5_l23, v5_l14), v5_l54),
-            v5_l48,
+        let v5_l250 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v5_l31, v5_l15), v5_l59),
+            v5_l53,
         );
-        let v5_l256 = Self::__lvfnma(
-            v5_l15,
-            v5_l182,
-            Self::__lvfnma(v5_l10, v5_l186, Self::__lvfnma(v5_l25, v5_l50, v5_l254)),
+        let v5_l252 = Self::__lvfnma(
+            v5_l24,
+            v5_l193,
+            Self::__lvfnma(v5_l11, v5_l197, Self::__lvfnma(v5_l27, v5_l55, v5_l250)),
         );
         unsafe {
             __store2(
                 m_entries,
                 98,
-                Self::__lane::<0>(v5_l256),
-                Self::__lane::<1>(v5_l246),
+                Self::__lane::<0>(v5_l252),
+                Self::__lane::<1>(v5_l242),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 100,
-                Self::__lane::<1>(v5_l251),
-                Self::__lane::<1>(v5_l256),
+                Self::__lane::<1>(v5_l247),
+                Self::__lane::<1>(v5_l252),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 104,
-                Self::__lane::<2>(v5_l256),
-                Self::__lane::<3>(v5_l246),
+                Self::__lane::<2>(v5_l252),
+                Self::__lane::<3>(v5_l242),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 106,
-                Self::__lane::<3>(v5_l251),
-                Self::__lane::<3>(v5_l256),
+                Self::__lane::<3>(v5_l247),
+                Self::__lane::<3>(v5_l252),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 148,
-                Self::__lane::<0>(v5_l225),
-                Self::__lane::<0>(v5_l256),
+                Self::__lane::<0>(v5_l229),
+                Self::__lane::<0>(v5_l252),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 202,
-                Self::__lane::<1>(v5_l225),
-                Self::__lane::<1>(v5_l256),
+                Self::__lane::<1>(v5_l229),
+                Self::__lane::<1>(v5_l252),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 256,
-                Self::__lane::<2>(v5_l225),
-                Self::__lane::<2>(v5_l256),
+                Self::__lane::<2>(v5_l229),
+                Self::__lane::<2>(v5_l252),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 310,
-                Self::__lane::<3>(v5_l225),
-                Self::__lane::<3>(v5_l256),
+                Self::__lane::<3>(v5_l229),
+                Self::__lane::<3>(v5_l252),
             )
         };
-        let v5_l257 = Self::__ladd(
-            Self::__lmul(v5_l43, (-0.5)),
-            Self::__lsplat(0.09774733),
-        );
+        let v5_l253 = Self::__ladd(Self::__lmul(v5_l6, 0.5), Self::__lsplat(0.09774733));
         unsafe {
             __store2(
                 m_entries,
                 132,
-                Self::__lane::<0>(v5_l167),
-                Self::__lane::<0>(v5_l257),
+                Self::__lane::<0>(v5_l173),
+                Self::__lane::<0>(v5_l253),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 246,
-                Self::__lane::<2>(v5_l167),
-                Self::__lane::<2>(v5_l257),
+                Self::__lane::<2>(v5_l173),
+                Self::__lane::<2>(v5_l253),
             )
         };
-        let v5_l258 = Self::__ladd(
-            Self::__lmul(v5_l43, (-0.25)),
+        let v5_l254 = Self::__ladd(
+            Self::__lmul(v5_l48, (-0.25)),
             Self::__lsplat(0.0168663),
         );
-        unsafe { __store2(m_entries, 134, Self::__lane::<0>(v5_l258), 0.0) };
+        unsafe { __store2(m_entries, 134, Self::__lane::<0>(v5_l254), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 150,
-                Self::__lane::<0>(v5_l186),
-                Self::__lane::<0>(v5_l258),
+                Self::__lane::<0>(v5_l197),
+                Self::__lane::<0>(v5_l254),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 190,
-                Self::__lane::<1>(v5_l257),
-                Self::__lane::<1>(v5_l258),
+                Self::__lane::<1>(v5_l253),
+                Self::__lane::<1>(v5_l254),
             )
         };
-        unsafe { __store2(m_entries, 208, Self::__lane::<1>(v5_l258), 0.0168663) };
-        unsafe { __store2(m_entries, 248, Self::__lane::<2>(v5_l258), 0.0) };
+        unsafe { __store2(m_entries, 208, Self::__lane::<1>(v5_l254), 0.0168663) };
+        unsafe { __store2(m_entries, 248, Self::__lane::<2>(v5_l254), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 264,
-                Self::__lane::<2>(v5_l186),
-                Self::__lane::<2>(v5_l258),
+                Self::__lane::<2>(v5_l197),
+                Self::__lane::<2>(v5_l254),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 304,
-                Self::__lane::<3>(v5_l257),
-                Self::__lane::<3>(v5_l258),
+                Self::__lane::<3>(v5_l253),
+                Self::__lane::<3>(v5_l254),
             )
         };
-        unsafe { __store2(m_entries, 322, Self::__lane::<3>(v5_l258), 0.0168663) };
+        unsafe { __store2(m_entries, 322, Self::__lane::<3>(v5_l254), 0.0168663) };
         <::nalgebra::SMatrix<
             f64,
             18,
@@ -39959,55 +39857,55 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v11_16797 = Self::__fma((-2.0), v11_5, Self::__fma((-2.0), v11_3103, 1.0));
-        let v11_16798 = v11_16797 * v11_9786;
-        let v11_16799 = q[5] * q[6];
-        let v11_16800 = q[4] * q[3];
-        let v11_16801 = Self::__fma(2.0, v11_16800, (-2.0) * v11_16799);
-        let v11_16802 = v11_16801 * v11_9815;
-        let v11_16803 = Self::__fma(2.0, v11_21, 2.0 * v11_20);
-        let v11_16804 = v11_16803 * v11_9716;
-        let v11_16805 = Self::__fma(
+        let v11_17532 = Self::__fma((-2.0), v11_5, Self::__fma((-2.0), v11_3103, 1.0));
+        let v11_17533 = v11_17532 * v11_9786;
+        let v11_17534 = q[5] * q[6];
+        let v11_17535 = q[4] * q[3];
+        let v11_17536 = Self::__fma(2.0, v11_17535, (-2.0) * v11_17534);
+        let v11_17537 = v11_17536 * v11_9815;
+        let v11_17538 = Self::__fma(2.0, v11_21, 2.0 * v11_20);
+        let v11_17539 = v11_17538 * v11_9716;
+        let v11_17540 = Self::__fma(
             0.02717391304347826,
-            v11_16804,
+            v11_17539,
             Self::__fma(
                 0.02717391304347826,
-                v11_16798,
-                Self::__fma(0.02717391304347826, v11_16802, q[0]),
+                v11_17533,
+                Self::__fma(0.02717391304347826, v11_17537, q[0]),
             ),
         );
-        let v11_16806 = Self::__fma((-2.0), v11_13, 2.0 * v11_11);
-        let v11_16807 = v11_16806 * v11_9716;
-        let v11_16809 = Self::__fma(2.0, v11_16800, 2.0 * v11_16799);
-        let v11_16810 = v11_16809 * v11_9786;
-        let v11_16811 = Self::__fma((-2.0), v11_7, Self::__fma((-2.0), v11_3103, 1.0));
-        let v11_16812 = v11_16811 * v11_9815;
-        let v11_16813 = Self::__fma(
+        let v11_17541 = Self::__fma((-2.0), v11_13, 2.0 * v11_11);
+        let v11_17542 = v11_17541 * v11_9716;
+        let v11_17544 = Self::__fma(2.0, v11_17535, 2.0 * v11_17534);
+        let v11_17545 = v11_17544 * v11_9786;
+        let v11_17546 = Self::__fma((-2.0), v11_7, Self::__fma((-2.0), v11_3103, 1.0));
+        let v11_17547 = v11_17546 * v11_9815;
+        let v11_17548 = Self::__fma(
             0.02717391304347826,
-            v11_16807,
+            v11_17542,
             Self::__fma(
                 0.02717391304347826,
-                v11_16810,
-                Self::__fma(0.02717391304347826, v11_16812, q[1]),
+                v11_17545,
+                Self::__fma(0.02717391304347826, v11_17547, q[1]),
             ),
         );
-        let v11_16814 = v11_8 * v11_9716;
-        let v11_16815 = v11_14 * v11_9815;
-        let v11_16816 = v11_22 * v11_9786;
-        let v11_16817 = Self::__fma(
+        let v11_17549 = v11_8 * v11_9716;
+        let v11_17550 = v11_14 * v11_9815;
+        let v11_17551 = v11_22 * v11_9786;
+        let v11_17552 = Self::__fma(
             0.02717391304347826,
-            v11_16814,
+            v11_17549,
             Self::__fma(
                 0.02717391304347826,
-                v11_16816,
-                Self::__fma(0.02717391304347826, v11_16815, q[2]),
+                v11_17551,
+                Self::__fma(0.02717391304347826, v11_17550, q[2]),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 3, 1>>::zeros();
-            m[(0, 0)] = v11_16805;
-            m[(1, 0)] = v11_16813;
-            m[(2, 0)] = v11_16817;
+            m[(0, 0)] = v11_17540;
+            m[(1, 0)] = v11_17548;
+            m[(2, 0)] = v11_17552;
             m
         }
     }
@@ -44143,15 +44041,15 @@ impl Quadruped18 {
                 ),
             ),
         );
-        let v15_17461 = Self::__fma(
+        let v15_18196 = Self::__fma(
             v15_8,
             v15_9716,
             Self::__fma(v15_22, v15_9786, Self::__fma(v15_14, v15_9815, 36.8 * q[2])),
         );
-        let v15_17462 = 9.81 * v15_17461;
+        let v15_18197 = 9.81 * v15_18196;
         {
             let mut m = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-            m[(0, 0)] = v15_17462;
+            m[(0, 0)] = v15_18197;
             m
         }
     }
@@ -44294,111 +44192,111 @@ impl Quadruped18 {
         let v17_3103 = q[5] * q[5];
         let v17_6331 = v17_s2 * v17_c0;
         let v17_6709 = v17_c2 * v17_c0;
-        let v17_16696 = Self::__fma(v17_8, v17_s2, v17_14 * v17_c2);
-        let v17_16700 = v17_14 * v17_s2 * v17_s0;
-        let v17_16701 = v17_8 * v17_c2 * v17_s0;
-        let v17_16797 = Self::__fma((-2.0), v17_5, Self::__fma((-2.0), v17_3103, 1.0));
-        let v17_16799 = q[5] * q[6];
-        let v17_16800 = q[4] * q[3];
-        let v17_16801 = Self::__fma(2.0, v17_16800, (-2.0) * v17_16799);
-        let v17_16803 = Self::__fma(2.0, v17_21, 2.0 * v17_20);
-        let v17_16806 = Self::__fma((-2.0), v17_13, 2.0 * v17_11);
-        let v17_16809 = Self::__fma(2.0, v17_16800, 2.0 * v17_16799);
-        let v17_16811 = Self::__fma((-2.0), v17_7, Self::__fma((-2.0), v17_3103, 1.0));
-        let v17_17469 = Self::__fma(v17_16803, v17_s2, v17_16801 * v17_c2);
-        let v17_17474 = Self::__fma((-0.25), v17_s0, 0.3405);
-        let v17_17476 = Self::__fma((-0.25), v17_6709, 0.15 * v17_s2);
-        let v17_17478 = Self::__fma(0.25, v17_6331, Self::__fma(0.15, v17_c2, 0.116));
-        let v17_17487 = Self::__fma(v17_16806, v17_s2, v17_16811 * v17_c2);
-        let v17_17500 = Self::__fma(0.25, v17_6709, (-0.15) * v17_s2);
-        let v17_17501 = v17_16801 * v17_17500;
-        let v17_17503 = Self::__fma(v17_16803, v17_17478, v17_17501);
-        let v17_17505 = Self::__fma(0.25, v17_s0, (-0.3405));
-        let v17_17507 = Self::__fma(v17_16797, v17_17476, v17_16803 * v17_17505);
-        let v17_17508 = Self::__fma(
+        let v17_17431 = Self::__fma(v17_8, v17_s2, v17_14 * v17_c2);
+        let v17_17435 = v17_14 * v17_s2 * v17_s0;
+        let v17_17436 = v17_8 * v17_c2 * v17_s0;
+        let v17_17532 = Self::__fma((-2.0), v17_5, Self::__fma((-2.0), v17_3103, 1.0));
+        let v17_17534 = q[5] * q[6];
+        let v17_17535 = q[4] * q[3];
+        let v17_17536 = Self::__fma(2.0, v17_17535, (-2.0) * v17_17534);
+        let v17_17538 = Self::__fma(2.0, v17_21, 2.0 * v17_20);
+        let v17_17541 = Self::__fma((-2.0), v17_13, 2.0 * v17_11);
+        let v17_17544 = Self::__fma(2.0, v17_17535, 2.0 * v17_17534);
+        let v17_17546 = Self::__fma((-2.0), v17_7, Self::__fma((-2.0), v17_3103, 1.0));
+        let v17_18204 = Self::__fma(v17_17538, v17_s2, v17_17536 * v17_c2);
+        let v17_18209 = Self::__fma((-0.25), v17_s0, 0.3405);
+        let v17_18211 = Self::__fma((-0.25), v17_6709, 0.15 * v17_s2);
+        let v17_18213 = Self::__fma(0.25, v17_6331, Self::__fma(0.15, v17_c2, 0.116));
+        let v17_18222 = Self::__fma(v17_17541, v17_s2, v17_17546 * v17_c2);
+        let v17_18235 = Self::__fma(0.25, v17_6709, (-0.15) * v17_s2);
+        let v17_18236 = v17_17536 * v17_18235;
+        let v17_18238 = Self::__fma(v17_17538, v17_18213, v17_18236);
+        let v17_18240 = Self::__fma(0.25, v17_s0, (-0.3405));
+        let v17_18242 = Self::__fma(v17_17532, v17_18211, v17_17538 * v17_18240);
+        let v17_18243 = Self::__fma(
             (-0.25),
             v17_6331,
             Self::__fma((-0.15), v17_c2, (-0.116)),
         );
-        let v17_17511 = Self::__fma(v17_16797, v17_17508, v17_16801 * v17_17474);
-        let v17_17512 = Self::__fma(0.25, v17_6331, 0.15 * v17_c2);
-        let v17_17514 = Self::__fma(v17_16803, v17_17512, v17_17501);
-        let v17_17515 = v17_16801 * v17_s2 * v17_s0;
-        let v17_17516 = Self::__fma(0.25, v17_6331, 0.109 * v17_c2);
-        let v17_17518 = Self::__fma((-0.25), v17_6709, 0.109 * v17_s2);
-        let v17_17520 = Self::__fma(v17_c2, v17_17518, -(v17_s2) * v17_17516);
-        let v17_17522 = v17_16803 * v17_c2 * v17_s0;
-        let v17_17523 = Self::__fma(
-            v17_16797,
-            v17_17520,
-            Self::__fma(0.25, v17_17522, (-0.25) * v17_17515),
+        let v17_18246 = Self::__fma(v17_17532, v17_18243, v17_17536 * v17_18209);
+        let v17_18247 = Self::__fma(0.25, v17_6331, 0.15 * v17_c2);
+        let v17_18249 = Self::__fma(v17_17538, v17_18247, v17_18236);
+        let v17_18250 = v17_17536 * v17_s2 * v17_s0;
+        let v17_18251 = Self::__fma(0.25, v17_6331, 0.109 * v17_c2);
+        let v17_18253 = Self::__fma((-0.25), v17_6709, 0.109 * v17_s2);
+        let v17_18255 = Self::__fma(v17_c2, v17_18253, -(v17_s2) * v17_18251);
+        let v17_18257 = v17_17538 * v17_c2 * v17_s0;
+        let v17_18258 = Self::__fma(
+            v17_17532,
+            v17_18255,
+            Self::__fma(0.25, v17_18257, (-0.25) * v17_18250),
         );
-        let v17_17525 = v17_16811 * v17_17500;
-        let v17_17526 = Self::__fma(v17_16806, v17_17478, v17_17525);
-        let v17_17529 = Self::__fma(v17_16809, v17_17476, v17_16806 * v17_17505);
-        let v17_17532 = Self::__fma(v17_16809, v17_17508, v17_16811 * v17_17474);
-        let v17_17534 = Self::__fma(v17_16806, v17_17512, v17_17525);
-        let v17_17535 = v17_16811 * v17_s2 * v17_s0;
-        let v17_17537 = v17_16806 * v17_c2 * v17_s0;
-        let v17_17538 = Self::__fma(
-            v17_16809,
-            v17_17520,
-            Self::__fma(0.25, v17_17537, (-0.25) * v17_17535),
+        let v17_18260 = v17_17546 * v17_18235;
+        let v17_18261 = Self::__fma(v17_17541, v17_18213, v17_18260);
+        let v17_18264 = Self::__fma(v17_17544, v17_18211, v17_17541 * v17_18240);
+        let v17_18267 = Self::__fma(v17_17544, v17_18243, v17_17546 * v17_18209);
+        let v17_18269 = Self::__fma(v17_17541, v17_18247, v17_18260);
+        let v17_18270 = v17_17546 * v17_s2 * v17_s0;
+        let v17_18272 = v17_17541 * v17_c2 * v17_s0;
+        let v17_18273 = Self::__fma(
+            v17_17544,
+            v17_18255,
+            Self::__fma(0.25, v17_18272, (-0.25) * v17_18270),
         );
-        let v17_17540 = v17_14 * v17_17500;
-        let v17_17541 = Self::__fma(v17_8, v17_17478, v17_17540);
-        let v17_17544 = Self::__fma(v17_22, v17_17476, v17_8 * v17_17505);
-        let v17_17547 = Self::__fma(v17_22, v17_17508, v17_14 * v17_17474);
-        let v17_17549 = Self::__fma(v17_8, v17_17512, v17_17540);
-        let v17_17551 = Self::__fma(
+        let v17_18275 = v17_14 * v17_18235;
+        let v17_18276 = Self::__fma(v17_8, v17_18213, v17_18275);
+        let v17_18279 = Self::__fma(v17_22, v17_18211, v17_8 * v17_18240);
+        let v17_18282 = Self::__fma(v17_22, v17_18243, v17_14 * v17_18209);
+        let v17_18284 = Self::__fma(v17_8, v17_18247, v17_18275);
+        let v17_18286 = Self::__fma(
             v17_22,
-            v17_17520,
-            Self::__fma(0.25, v17_16701, (-0.25) * v17_16700),
+            v17_18255,
+            Self::__fma(0.25, v17_17436, (-0.25) * v17_17435),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v17_16797;
-            m[(0, 1)] = v17_16801;
-            m[(0, 2)] = v17_16803;
-            m[(0, 3)] = v17_17503;
-            m[(0, 4)] = v17_17507;
-            m[(0, 5)] = v17_17511;
-            m[(0, 6)] = v17_17514;
-            m[(0, 7)] = v17_17523;
-            m[(1, 0)] = v17_16809;
-            m[(1, 1)] = v17_16811;
-            m[(1, 2)] = v17_16806;
-            m[(1, 3)] = v17_17526;
-            m[(1, 4)] = v17_17529;
-            m[(1, 5)] = v17_17532;
-            m[(1, 6)] = v17_17534;
-            m[(1, 7)] = v17_17538;
+            m[(0, 0)] = v17_17532;
+            m[(0, 1)] = v17_17536;
+            m[(0, 2)] = v17_17538;
+            m[(0, 3)] = v17_18238;
+            m[(0, 4)] = v17_18242;
+            m[(0, 5)] = v17_18246;
+            m[(0, 6)] = v17_18249;
+            m[(0, 7)] = v17_18258;
+            m[(1, 0)] = v17_17544;
+            m[(1, 1)] = v17_17546;
+            m[(1, 2)] = v17_17541;
+            m[(1, 3)] = v17_18261;
+            m[(1, 4)] = v17_18264;
+            m[(1, 5)] = v17_18267;
+            m[(1, 6)] = v17_18269;
+            m[(1, 7)] = v17_18273;
             m[(2, 0)] = v17_22;
             m[(2, 1)] = v17_14;
             m[(2, 2)] = v17_8;
-            m[(2, 3)] = v17_17541;
-            m[(2, 4)] = v17_17544;
-            m[(2, 5)] = v17_17547;
-            m[(2, 6)] = v17_17549;
-            m[(2, 7)] = v17_17551;
-            m[(3, 3)] = v17_16797;
-            m[(3, 4)] = v17_16801;
-            m[(3, 5)] = v17_16803;
-            m[(3, 6)] = v17_16797;
-            m[(3, 7)] = v17_17469;
-            m[(3, 8)] = v17_17469;
-            m[(4, 3)] = v17_16809;
-            m[(4, 4)] = v17_16811;
-            m[(4, 5)] = v17_16806;
-            m[(4, 6)] = v17_16809;
-            m[(4, 7)] = v17_17487;
-            m[(4, 8)] = v17_17487;
+            m[(2, 3)] = v17_18276;
+            m[(2, 4)] = v17_18279;
+            m[(2, 5)] = v17_18282;
+            m[(2, 6)] = v17_18284;
+            m[(2, 7)] = v17_18286;
+            m[(3, 3)] = v17_17532;
+            m[(3, 4)] = v17_17536;
+            m[(3, 5)] = v17_17538;
+            m[(3, 6)] = v17_17532;
+            m[(3, 7)] = v17_18204;
+            m[(3, 8)] = v17_18204;
+            m[(4, 3)] = v17_17544;
+            m[(4, 4)] = v17_17546;
+            m[(4, 5)] = v17_17541;
+            m[(4, 6)] = v17_17544;
+            m[(4, 7)] = v17_18222;
+            m[(4, 8)] = v17_18222;
             m[(5, 3)] = v17_22;
             m[(5, 4)] = v17_14;
             m[(5, 5)] = v17_8;
             m[(5, 6)] = v17_22;
-            m[(5, 7)] = v17_16696;
-            m[(5, 8)] = v17_16696;
+            m[(5, 7)] = v17_17431;
+            m[(5, 8)] = v17_17431;
             m
         }
     }
@@ -45711,111 +45609,111 @@ impl Quadruped18 {
         let v25_3103 = q[5] * q[5];
         let v25_6415 = v25_s95 * v25_c101;
         let v25_6745 = v25_c95 * v25_c101;
-        let v25_16746 = Self::__fma(v25_8, v25_s95, -(v25_14) * v25_c95);
-        let v25_16750 = v25_14 * v25_s95 * v25_s101;
-        let v25_16751 = v25_8 * v25_s101 * v25_c95;
-        let v25_16797 = Self::__fma((-2.0), v25_5, Self::__fma((-2.0), v25_3103, 1.0));
-        let v25_16799 = q[5] * q[6];
-        let v25_16800 = q[4] * q[3];
-        let v25_16801 = Self::__fma(2.0, v25_16800, (-2.0) * v25_16799);
-        let v25_16803 = Self::__fma(2.0, v25_21, 2.0 * v25_20);
-        let v25_16806 = Self::__fma((-2.0), v25_13, 2.0 * v25_11);
-        let v25_16809 = Self::__fma(2.0, v25_16800, 2.0 * v25_16799);
-        let v25_16811 = Self::__fma((-2.0), v25_7, Self::__fma((-2.0), v25_3103, 1.0));
-        let v25_17873 = Self::__fma(v25_16803, v25_s95, -(v25_16801) * v25_c95);
-        let v25_17878 = Self::__fma(0.25, v25_s101, 0.2135);
-        let v25_17880 = Self::__fma(
+        let v25_17481 = Self::__fma(v25_8, v25_s95, -(v25_14) * v25_c95);
+        let v25_17485 = v25_14 * v25_s95 * v25_s101;
+        let v25_17486 = v25_8 * v25_s101 * v25_c95;
+        let v25_17532 = Self::__fma((-2.0), v25_5, Self::__fma((-2.0), v25_3103, 1.0));
+        let v25_17534 = q[5] * q[6];
+        let v25_17535 = q[4] * q[3];
+        let v25_17536 = Self::__fma(2.0, v25_17535, (-2.0) * v25_17534);
+        let v25_17538 = Self::__fma(2.0, v25_21, 2.0 * v25_20);
+        let v25_17541 = Self::__fma((-2.0), v25_13, 2.0 * v25_11);
+        let v25_17544 = Self::__fma(2.0, v25_17535, 2.0 * v25_17534);
+        let v25_17546 = Self::__fma((-2.0), v25_7, Self::__fma((-2.0), v25_3103, 1.0));
+        let v25_18608 = Self::__fma(v25_17538, v25_s95, -(v25_17536) * v25_c95);
+        let v25_18613 = Self::__fma(0.25, v25_s101, 0.2135);
+        let v25_18615 = Self::__fma(
             (-0.25),
             v25_6415,
             Self::__fma((-0.15), v25_c95, (-0.116)),
         );
-        let v25_17882 = Self::__fma((-0.25), v25_6745, 0.15 * v25_s95);
-        let v25_17891 = Self::__fma(-(v25_16811), v25_c95, v25_16806 * v25_s95);
-        let v25_17905 = Self::__fma(0.25, v25_6745, (-0.15) * v25_s95);
-        let v25_17907 = Self::__fma(v25_16803, v25_17880, v25_16801 * v25_17905);
-        let v25_17909 = Self::__fma((-0.25), v25_s101, (-0.2135));
-        let v25_17911 = Self::__fma(v25_16797, v25_17882, v25_16803 * v25_17909);
-        let v25_17912 = Self::__fma(0.25, v25_6415, Self::__fma(0.15, v25_c95, 0.116));
-        let v25_17915 = Self::__fma(v25_16797, v25_17912, v25_16801 * v25_17878);
-        let v25_17916 = Self::__fma((-0.25), v25_6415, (-0.15) * v25_c95);
-        let v25_17919 = Self::__fma(v25_16801, v25_17882, -(v25_16803) * v25_17916);
-        let v25_17920 = v25_16801 * v25_s95 * v25_s101;
-        let v25_17921 = Self::__fma((-0.25), v25_6745, 0.109 * v25_s95);
-        let v25_17923 = Self::__fma((-0.25), v25_6415, (-0.109) * v25_c95);
-        let v25_17925 = Self::__fma(-(v25_s95), v25_17923, -(v25_c95) * v25_17921);
-        let v25_17927 = v25_16803 * v25_s101 * v25_c95;
-        let v25_17928 = Self::__fma(
-            v25_16797,
-            v25_17925,
-            Self::__fma(0.25, v25_17927, 0.25 * v25_17920),
+        let v25_18617 = Self::__fma((-0.25), v25_6745, 0.15 * v25_s95);
+        let v25_18626 = Self::__fma(-(v25_17546), v25_c95, v25_17541 * v25_s95);
+        let v25_18640 = Self::__fma(0.25, v25_6745, (-0.15) * v25_s95);
+        let v25_18642 = Self::__fma(v25_17538, v25_18615, v25_17536 * v25_18640);
+        let v25_18644 = Self::__fma((-0.25), v25_s101, (-0.2135));
+        let v25_18646 = Self::__fma(v25_17532, v25_18617, v25_17538 * v25_18644);
+        let v25_18647 = Self::__fma(0.25, v25_6415, Self::__fma(0.15, v25_c95, 0.116));
+        let v25_18650 = Self::__fma(v25_17532, v25_18647, v25_17536 * v25_18613);
+        let v25_18651 = Self::__fma((-0.25), v25_6415, (-0.15) * v25_c95);
+        let v25_18654 = Self::__fma(v25_17536, v25_18617, -(v25_17538) * v25_18651);
+        let v25_18655 = v25_17536 * v25_s95 * v25_s101;
+        let v25_18656 = Self::__fma((-0.25), v25_6745, 0.109 * v25_s95);
+        let v25_18658 = Self::__fma((-0.25), v25_6415, (-0.109) * v25_c95);
+        let v25_18660 = Self::__fma(-(v25_s95), v25_18658, -(v25_c95) * v25_18656);
+        let v25_18662 = v25_17538 * v25_s101 * v25_c95;
+        let v25_18663 = Self::__fma(
+            v25_17532,
+            v25_18660,
+            Self::__fma(0.25, v25_18662, 0.25 * v25_18655),
         );
-        let v25_17931 = Self::__fma(v25_16806, v25_17880, v25_16811 * v25_17905);
-        let v25_17934 = Self::__fma(v25_16809, v25_17882, v25_16806 * v25_17909);
-        let v25_17937 = Self::__fma(v25_16809, v25_17912, v25_16811 * v25_17878);
-        let v25_17940 = Self::__fma(v25_16811, v25_17882, -(v25_16806) * v25_17916);
-        let v25_17941 = v25_16811 * v25_s95 * v25_s101;
-        let v25_17942 = v25_16806 * v25_s101 * v25_c95;
-        let v25_17944 = Self::__fma(
-            v25_16809,
-            v25_17925,
-            Self::__fma(0.25, v25_17942, 0.25 * v25_17941),
+        let v25_18666 = Self::__fma(v25_17541, v25_18615, v25_17546 * v25_18640);
+        let v25_18669 = Self::__fma(v25_17544, v25_18617, v25_17541 * v25_18644);
+        let v25_18672 = Self::__fma(v25_17544, v25_18647, v25_17546 * v25_18613);
+        let v25_18675 = Self::__fma(v25_17546, v25_18617, -(v25_17541) * v25_18651);
+        let v25_18676 = v25_17546 * v25_s95 * v25_s101;
+        let v25_18677 = v25_17541 * v25_s101 * v25_c95;
+        let v25_18679 = Self::__fma(
+            v25_17544,
+            v25_18660,
+            Self::__fma(0.25, v25_18677, 0.25 * v25_18676),
         );
-        let v25_17947 = Self::__fma(v25_8, v25_17880, v25_14 * v25_17905);
-        let v25_17950 = Self::__fma(v25_22, v25_17882, v25_8 * v25_17909);
-        let v25_17953 = Self::__fma(v25_22, v25_17912, v25_14 * v25_17878);
-        let v25_17956 = Self::__fma(-(v25_8), v25_17916, v25_14 * v25_17882);
-        let v25_17958 = Self::__fma(
+        let v25_18682 = Self::__fma(v25_8, v25_18615, v25_14 * v25_18640);
+        let v25_18685 = Self::__fma(v25_22, v25_18617, v25_8 * v25_18644);
+        let v25_18688 = Self::__fma(v25_22, v25_18647, v25_14 * v25_18613);
+        let v25_18691 = Self::__fma(-(v25_8), v25_18651, v25_14 * v25_18617);
+        let v25_18693 = Self::__fma(
             v25_22,
-            v25_17925,
-            Self::__fma(0.25, v25_16751, 0.25 * v25_16750),
+            v25_18660,
+            Self::__fma(0.25, v25_17486, 0.25 * v25_17485),
         );
-        let v25_17959 = -(v25_16797);
-        let v25_17960 = -(v25_16809);
-        let v25_17961 = -(v25_22);
+        let v25_18694 = -(v25_17532);
+        let v25_18695 = -(v25_17544);
+        let v25_18696 = -(v25_22);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v25_16797;
-            m[(0, 1)] = v25_16801;
-            m[(0, 2)] = v25_16803;
-            m[(0, 3)] = v25_17907;
-            m[(0, 4)] = v25_17911;
-            m[(0, 5)] = v25_17915;
-            m[(0, 12)] = v25_17919;
-            m[(0, 13)] = v25_17928;
-            m[(1, 0)] = v25_16809;
-            m[(1, 1)] = v25_16811;
-            m[(1, 2)] = v25_16806;
-            m[(1, 3)] = v25_17931;
-            m[(1, 4)] = v25_17934;
-            m[(1, 5)] = v25_17937;
-            m[(1, 12)] = v25_17940;
-            m[(1, 13)] = v25_17944;
+            m[(0, 0)] = v25_17532;
+            m[(0, 1)] = v25_17536;
+            m[(0, 2)] = v25_17538;
+            m[(0, 3)] = v25_18642;
+            m[(0, 4)] = v25_18646;
+            m[(0, 5)] = v25_18650;
+            m[(0, 12)] = v25_18654;
+            m[(0, 13)] = v25_18663;
+            m[(1, 0)] = v25_17544;
+            m[(1, 1)] = v25_17546;
+            m[(1, 2)] = v25_17541;
+            m[(1, 3)] = v25_18666;
+            m[(1, 4)] = v25_18669;
+            m[(1, 5)] = v25_18672;
+            m[(1, 12)] = v25_18675;
+            m[(1, 13)] = v25_18679;
             m[(2, 0)] = v25_22;
             m[(2, 1)] = v25_14;
             m[(2, 2)] = v25_8;
-            m[(2, 3)] = v25_17947;
-            m[(2, 4)] = v25_17950;
-            m[(2, 5)] = v25_17953;
-            m[(2, 12)] = v25_17956;
-            m[(2, 13)] = v25_17958;
-            m[(3, 3)] = v25_16797;
-            m[(3, 4)] = v25_16801;
-            m[(3, 5)] = v25_16803;
-            m[(3, 12)] = v25_17959;
-            m[(3, 13)] = v25_17873;
-            m[(3, 14)] = v25_17873;
-            m[(4, 3)] = v25_16809;
-            m[(4, 4)] = v25_16811;
-            m[(4, 5)] = v25_16806;
-            m[(4, 12)] = v25_17960;
-            m[(4, 13)] = v25_17891;
-            m[(4, 14)] = v25_17891;
+            m[(2, 3)] = v25_18682;
+            m[(2, 4)] = v25_18685;
+            m[(2, 5)] = v25_18688;
+            m[(2, 12)] = v25_18691;
+            m[(2, 13)] = v25_18693;
+            m[(3, 3)] = v25_17532;
+            m[(3, 4)] = v25_17536;
+            m[(3, 5)] = v25_17538;
+            m[(3, 12)] = v25_18694;
+            m[(3, 13)] = v25_18608;
+            m[(3, 14)] = v25_18608;
+            m[(4, 3)] = v25_17544;
+            m[(4, 4)] = v25_17546;
+            m[(4, 5)] = v25_17541;
+            m[(4, 12)] = v25_18695;
+            m[(4, 13)] = v25_18626;
+            m[(4, 14)] = v25_18626;
             m[(5, 3)] = v25_22;
             m[(5, 4)] = v25_14;
             m[(5, 5)] = v25_8;
-            m[(5, 12)] = v25_17961;
-            m[(5, 13)] = v25_16746;
-            m[(5, 14)] = v25_16746;
+            m[(5, 12)] = v25_18696;
+            m[(5, 13)] = v25_17481;
+            m[(5, 14)] = v25_17481;
             m
         }
     }

@@ -20051,7 +20051,7 @@ impl Solo {
     /// Newton–Euler with v̇ = 0, in one pass.
     /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 31 multiplications, 14 additions, 12 trigonometric calls, 685 4-lane vector operations.
+    /// Operations: 31 multiplications, 14 additions, 12 trigonometric calls, 683 4-lane vector operations.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -20109,7 +20109,6 @@ impl Solo {
             0.14853845,
             Self::__lmul(v4_l2, (-0.0038482516772413)),
         );
-        let v4_l5 = Self::__lvmul(v4_l1, v4_l4);
         let v4_l6 = Self::__lanes(v4_c56, v4_c58, v4_c60, v4_c62);
         let v4_l7 = Self::__lanes(v4_c64, v4_c66, v4_c68, v4_c70);
         let v4_l8 = Self::__ladd(
@@ -20117,7 +20116,7 @@ impl Solo {
             Self::__lsplat((-0.01771278698415)),
         );
         let v4_l9 = Self::__lvmul(v4_l6, v4_l8);
-        let v4_l10 = Self::__lsub(v4_l9, v4_l5);
+        let v4_l10 = Self::__lvfma(v4_l1, v4_l4, Self::__lneg(v4_l9));
         let v4_l11 = Self::__lvmul(v4_l0, v4_l10);
         let v4_l12 = Self::__lanes(v4_s48, v4_s50, v4_s52, v4_s54);
         let v4_l13 = Self::__lanes(0.01935853, (-0.01935853), 0.01935853, (-0.01935853));
@@ -20144,11 +20143,15 @@ impl Solo {
             ),
         );
         let v4_l19 = Self::__lvmul(v4_l12, v4_l18);
-        let v4_l20 = Self::__ladd(v4_l11, v4_l19);
-        let v4_l21 = Self::__lvmul(v4_l10, v4_l12);
+        let v4_l20 = Self::__lsub(v4_l19, v4_l11);
+        let v4_l21 = Self::__lvmul(v4_l12, v4_l10);
         let v4_l22 = Self::__lanes(0.0875, (-0.0875), 0.0875, (-0.0875));
         let v4_l23 = Self::__lvmul(v4_l0, v4_l18);
-        let v4_l24 = Self::__lfma(v4_l22, (-0.33471297), Self::__lsub(v4_l21, v4_l23));
+        let v4_l24 = Self::__lfma(
+            v4_l22,
+            (-0.33471297),
+            Self::__lsub(Self::__lneg(v4_l21), v4_l23),
+        );
         let v4_l25 = Self::__lfma(
             v4_l3,
             (-0.14853845),
@@ -20162,7 +20165,7 @@ impl Solo {
             (-0.0038482516772413),
             Self::__lmul(v4_l28, 0.0038482516772413),
         );
-        let v4_l31 = Self::__lsub(Self::__lneg(v4_l11), v4_l19);
+        let v4_l31 = Self::__lsub(v4_l11, v4_l19);
         let v4_l32 = Self::__lanes(0.1946, 0.1946, (-0.1946), (-0.1946));
         let v4_l33 = Self::__lvmul(v4_l1, v4_l8);
         let v4_l34 = Self::__lanes(0.078707, 0.078707, (-0.078707), (-0.078707));
@@ -20172,20 +20175,18 @@ impl Solo {
             (-0.14853845),
             Self::__lfma(v4_l32, 0.33471297, Self::__ladd(v4_l33, v4_l35)),
         );
-        let v4_l37 = Self::__lsub(v4_l5, v4_l9);
-        let v4_l39 = Self::__lvfma(v4_l0, v4_l37, Self::__lneg(v4_l19));
-        let v4_l41 = Self::__lvfnma(v4_l6, v4_l25, v4_l33);
-        let v4_l42 = Self::__lvmul(v4_l12, v4_l41);
-        let v4_l43 = Self::__lvmul(v4_l1, v4_l7);
-        let v4_l44 = Self::__lvmul(v4_l6, v4_l2);
-        let v4_l45 = Self::__lfma(
-            v4_l44,
+        let v4_l38 = Self::__lvfnma(v4_l6, v4_l25, v4_l33);
+        let v4_l39 = Self::__lvmul(v4_l12, v4_l38);
+        let v4_l40 = Self::__lvmul(v4_l1, v4_l7);
+        let v4_l41 = Self::__lvmul(v4_l6, v4_l2);
+        let v4_l42 = Self::__lfma(
+            v4_l41,
             (-0.0038482516772413),
-            Self::__lmul(v4_l43, (-0.0038482516772413)),
+            Self::__lmul(v4_l40, (-0.0038482516772413)),
         );
-        let v4_l46 = Self::__lvmul(v4_l12, v4_l45);
-        let v4_l47 = Self::__lfma(v4_l22, 0.33471297, Self::__lsub(v4_l23, v4_l21));
-        let v4_l48 = Self::__lfma(
+        let v4_l43 = Self::__lvmul(v4_l12, v4_l42);
+        let v4_l44 = Self::__lfma(v4_l22, 0.33471297, Self::__ladd(v4_l21, v4_l23));
+        let v4_l45 = Self::__lfma(
             v4_l34,
             0.14853845,
             Self::__lfma(
@@ -20194,100 +20195,101 @@ impl Solo {
                 Self::__lsub(Self::__lneg(v4_l33), v4_l35),
             ),
         );
-        let v4_l50 = Self::__lvfnma(v4_l12, v4_l37, Self::__lneg(v4_l23));
-        let v4_l51 = Self::__lneg(v4_l50);
-        let v4_l52 = Self::__lneg(Self::__lvmul(v4_l0, v4_l41));
-        let v4_l53 = Self::__lneg(Self::__lvmul(v4_l0, v4_l45));
-        let v4_l54 = Self::__lvmul(v4_l22, v4_l22);
-        let v4_l55 = Self::__lvmul(v4_l14, v4_l14);
-        let v4_l56 = Self::__ladd(v4_l55, Self::__lsplat(0.010454864281175766));
-        let v4_l57 = Self::__ladd(
-            Self::__lmul(v4_l56, 0.03763607),
+        let v4_l46 = Self::__lsub(Self::__lneg(v4_l21), v4_l23);
+        let v4_l47 = Self::__lneg(v4_l46);
+        let v4_l48 = Self::__lneg(Self::__lvmul(v4_l0, v4_l38));
+        let v4_l49 = Self::__lneg(Self::__lvmul(v4_l0, v4_l42));
+        let v4_l50 = Self::__lvmul(v4_l22, v4_l22);
+        let v4_l51 = Self::__lvmul(v4_l16, v4_l16);
+        let v4_l52 = Self::__lvmul(v4_l13, v4_l13);
+        let v4_l53 = Self::__lvmul(v4_l3, v4_l3);
+        let v4_l54 = Self::__ladd(v4_l52, v4_l53);
+        let v4_l55 = Self::__lvmul(v4_l14, v4_l16);
+        let v4_l56 = Self::__lvmul(v4_l14, v4_l14);
+        let v4_l57 = Self::__ladd(v4_l56, Self::__lsplat(0.010454864281175766));
+        let v4_l58 = Self::__ladd(
+            Self::__lmul(v4_l57, 0.03763607),
             Self::__lsplat(0.0001488193037682854),
         );
-        let v4_l58 = Self::__lvmul(Self::__lvmul(v4_l57, v4_l2), v4_l7);
-        let v4_l59 = Self::__ladd(
-            Self::__lmul(v4_l55, 0.03763607),
+        let v4_l59 = Self::__lvmul(Self::__lvmul(v4_l58, v4_l2), v4_l2);
+        let v4_l60 = Self::__ladd(
+            Self::__lmul(v4_l56, 0.03763607),
             Self::__lsplat(0.000002690086377949433),
         );
-        let v4_l60 = Self::__lvmul(Self::__lvmul(v4_l2, v4_l7), v4_l59);
-        let v4_l61 = Self::__lfma(
+        let v4_l61 = Self::__lvmul(Self::__lvmul(v4_l7, v4_l7), v4_l60);
+        let v4_l62 = Self::__ladd(
+            Self::__lfma(
+                v4_l55,
+                0.07527214,
+                Self::__lfma(
+                    v4_l54,
+                    0.14853845,
+                    Self::__lfma(v4_l51, 0.03763607, Self::__ladd(v4_l59, v4_l61)),
+                ),
+            ),
+            Self::__lsplat(0.00003024),
+        );
+        let v4_l64 = Self::__lvmul(Self::__lvmul(v4_l58, v4_l2), v4_l7);
+        let v4_l65 = Self::__lvmul(Self::__lvmul(v4_l2, v4_l7), v4_l60);
+        let v4_l66 = Self::__lsub(v4_l64, v4_l65);
+        let v4_l67 = Self::__lfma(
             v4_l3,
             0.01169101578415,
-            Self::__lfma(v4_l2, (-0.000615720268358608), Self::__lsub(v4_l60, v4_l58)),
+            Self::__lfma(v4_l2, (-0.000615720268358608), Self::__lneg(v4_l66)),
         );
-        let v4_l62 = Self::__lvmul(v4_l1, v4_l61);
-        let v4_l63 = Self::__lvmul(v4_l13, v4_l13);
-        let v4_l64 = Self::__ladd(v4_l63, Self::__lsplat(0.006194791849));
-        let v4_l65 = Self::__lvmul(v4_l14, v4_l16);
-        let v4_l66 = Self::__lvmul(Self::__lvmul(v4_l2, v4_l2), v4_l59);
-        let v4_l67 = Self::__lvmul(Self::__lvmul(v4_l57, v4_l7), v4_l7);
-        let v4_l68 = Self::__lvmul(v4_l16, v4_l16);
-        let v4_l69 = Self::__ladd(v4_l68, Self::__lsplat(0.0256));
-        let v4_l70 = Self::__ladd(
+        let v4_l68 = Self::__lvmul(v4_l6, v4_l67);
+        let v4_l69 = Self::__lvfnma(v4_l1, v4_l62, Self::__lneg(v4_l68));
+        let v4_l70 = Self::__lvmul(v4_l1, v4_l69);
+        let v4_l71 = Self::__ladd(v4_l21, v4_l23);
+        let v4_l72 = Self::__lvmul(v4_l71, v4_l22);
+        let v4_l73 = Self::__lvmul(v4_l15, v4_l15);
+        let v4_l74 = Self::__lvmul(v4_l17, v4_l17);
+        let v4_l75 = Self::__lfma(
+            v4_l16,
+            0.03763607,
+            Self::__lfma(v4_l14, 0.03763607, Self::__lmul(v4_l13, 0.14853845)),
+        );
+        let v4_l76 = Self::__lvmul(v4_l75, v4_l17);
+        let v4_l77 = Self::__lvmul(v4_l1, v4_l67);
+        let v4_l78 = Self::__ladd(v4_l52, Self::__lsplat(0.006194791849));
+        let v4_l79 = Self::__lvmul(Self::__lvmul(v4_l2, v4_l2), v4_l60);
+        let v4_l80 = Self::__lvmul(Self::__lvmul(v4_l58, v4_l7), v4_l7);
+        let v4_l81 = Self::__ladd(v4_l51, Self::__lsplat(0.0256));
+        let v4_l82 = Self::__ladd(
             Self::__lfma(
-                v4_l69,
+                v4_l81,
                 0.03763607,
                 Self::__lfma(
                     v4_l7,
                     0.001231440536717216,
                     Self::__lfma(
-                        v4_l65,
+                        v4_l55,
                         0.07527214,
-                        Self::__lfma(v4_l64, 0.14853845, Self::__ladd(v4_l66, v4_l67)),
+                        Self::__lfma(v4_l78, 0.14853845, Self::__ladd(v4_l79, v4_l80)),
                     ),
                 ),
             ),
             Self::__lsplat(0.00041107),
         );
-        let v4_l72 = Self::__lvfma(v4_l6, v4_l70, v4_l62);
-        let v4_l73 = Self::__lvmul(v4_l6, v4_l72);
-        let v4_l74 = Self::__lsub(v4_l23, v4_l21);
-        let v4_l75 = Self::__lvmul(v4_l22, v4_l74);
-        let v4_l76 = Self::__lvmul(v4_l15, v4_l15);
-        let v4_l77 = Self::__lvmul(v4_l17, v4_l17);
-        let v4_l78 = Self::__lvmul(v4_l6, v4_l61);
-        let v4_l79 = Self::__lvmul(v4_l3, v4_l3);
-        let v4_l80 = Self::__ladd(v4_l63, v4_l79);
-        let v4_l81 = Self::__lvmul(Self::__lvmul(v4_l57, v4_l2), v4_l2);
-        let v4_l82 = Self::__lvmul(Self::__lvmul(v4_l7, v4_l7), v4_l59);
-        let v4_l83 = Self::__ladd(
+        let v4_l84 = Self::__lvfma(v4_l6, v4_l82, v4_l77);
+        let v4_l85 = Self::__lvmul(v4_l84, v4_l6);
+        let v4_l86 = Self::__ladd(
             Self::__lfma(
-                v4_l65,
-                0.07527214,
-                Self::__lfma(
-                    v4_l80,
-                    0.14853845,
-                    Self::__lfma(v4_l68, 0.03763607, Self::__ladd(v4_l81, v4_l82)),
-                ),
-            ),
-            Self::__lsplat(0.00003024),
-        );
-        let v4_l85 = Self::__lvfma(v4_l1, v4_l83, v4_l78);
-        let v4_l86 = Self::__lvmul(v4_l85, v4_l1);
-        let v4_l87 = Self::__lfma(
-            v4_l16,
-            0.03763607,
-            Self::__lfma(v4_l14, 0.03763607, Self::__lmul(v4_l13, 0.14853845)),
-        );
-        let v4_l88 = Self::__lvmul(v4_l87, v4_l17);
-        let v4_l89 = Self::__ladd(
-            Self::__lfma(
-                v4_l88,
+                v4_l76,
                 2.0,
                 Self::__lfma(
-                    v4_l77,
+                    v4_l74,
                     0.18617452,
                     Self::__lfma(
-                        v4_l76,
+                        v4_l73,
                         0.14853845,
                         Self::__lfma(
-                            v4_l75,
+                            v4_l72,
                             2.0,
                             Self::__lfma(
-                                v4_l54,
+                                v4_l50,
                                 0.33471297,
-                                Self::__ladd(v4_l73, v4_l86),
+                                Self::__lsub(v4_l85, v4_l70),
                             ),
                         ),
                     ),
@@ -20295,27 +20297,27 @@ impl Solo {
             ),
             Self::__lsplat(0.00003024),
         );
-        let v4_l90 = Self::__lvmul(v4_l13, v4_l3);
-        let v4_l91 = Self::__lanes(
+        let v4_l87 = Self::__lvmul(v4_l13, v4_l3);
+        let v4_l88 = Self::__lanes(
             0.0000030991871808848407,
             (-0.0000030991871808848407),
             0.0000030991871808848407,
             (-0.0000030991871808848407),
         );
-        let v4_l92 = Self::__lfma(v4_l14, 0.0038482516772413, v4_l91);
-        let v4_l93 = Self::__lvmul(v4_l92, v4_l2);
-        let v4_l94 = Self::__lvmul(v4_l2, v4_l16);
-        let v4_l95 = Self::__lfma(
-            v4_l94,
+        let v4_l89 = Self::__lfma(v4_l14, 0.0038482516772413, v4_l88);
+        let v4_l90 = Self::__lvmul(v4_l89, v4_l2);
+        let v4_l91 = Self::__lvmul(v4_l2, v4_l16);
+        let v4_l92 = Self::__lfma(
+            v4_l91,
             0.0038482516772413,
-            Self::__lfma(v4_l90, (-0.14853845), v4_l93),
+            Self::__lfma(v4_l87, (-0.14853845), v4_l90),
         );
-        let v4_l96 = Self::__lvmul(v4_l95, v4_l6);
-        let v4_l97 = Self::__lanes(0.00004671, (-0.00004671), 0.00004671, (-0.00004671));
-        let v4_l98 = Self::__ladd(v4_l33, v4_l35);
-        let v4_l100 = Self::__lvmul(v4_l7, v4_l16);
-        let v4_l101 = Self::__lvmul(v4_l92, v4_l7);
-        let v4_l102 = Self::__lfma(
+        let v4_l93 = Self::__lvmul(v4_l92, v4_l6);
+        let v4_l94 = Self::__lanes(0.00004671, (-0.00004671), 0.00004671, (-0.00004671));
+        let v4_l95 = Self::__ladd(v4_l33, v4_l35);
+        let v4_l97 = Self::__lvmul(v4_l7, v4_l16);
+        let v4_l98 = Self::__lvmul(v4_l89, v4_l7);
+        let v4_l99 = Self::__lfma(
             v4_l16,
             0.0060217712,
             Self::__lfma(
@@ -20325,534 +20327,526 @@ impl Solo {
                     v4_l13,
                     0.01169101578415,
                     Self::__lfma(
-                        v4_l100,
+                        v4_l97,
                         0.0038482516772413,
-                        Self::__ladd(v4_l101, v4_l97),
+                        Self::__ladd(v4_l98, v4_l94),
                     ),
                 ),
             ),
         );
-        let v4_l103 = Self::__lvmul(v4_l1, v4_l102);
-        let v4_l104 = Self::__lvmul(v4_l34, v4_l15);
-        let v4_l105 = Self::__lfma(
-            v4_l104,
+        let v4_l100 = Self::__lvmul(v4_l1, v4_l99);
+        let v4_l101 = Self::__lvmul(v4_l34, v4_l15);
+        let v4_l102 = Self::__lfma(
+            v4_l101,
             0.14853845,
             Self::__lvfnma(
                 v4_l17,
-                v4_l98,
-                Self::__ladd(Self::__ladd(v4_l96, v4_l97), v4_l103),
+                v4_l95,
+                Self::__ladd(Self::__ladd(v4_l93, v4_l94), v4_l100),
             ),
         );
-        let v4_l106 = Self::__lvmul(v4_l0, v4_l105);
-        let v4_l109 = Self::__lvfnma(v4_l1, v4_l72, Self::__lvmul(v4_l85, v4_l6));
-        let v4_l110 = Self::__lvmul(v4_l12, v4_l109);
-        let v4_l111 = Self::__lvmul(v4_l32, v4_l22);
-        let v4_l113 = Self::__lfma(v4_l34, (-0.14853845), Self::__ladd(v4_l33, v4_l35));
-        let v4_l115 = Self::__lfma(
-            v4_l111,
+        let v4_l103 = Self::__lvmul(v4_l0, v4_l102);
+        let v4_l105 = Self::__lvmul(v4_l32, v4_l22);
+        let v4_l108 = Self::__lvfma(v4_l1, v4_l84, Self::__lvmul(v4_l6, v4_l69));
+        let v4_l109 = Self::__lvmul(v4_l12, v4_l108);
+        let v4_l110 = Self::__lfma(v4_l34, (-0.14853845), Self::__ladd(v4_l33, v4_l35));
+        let v4_l112 = Self::__lfma(
+            v4_l105,
             (-0.33471297),
             Self::__lvfnma(
-                v4_l113,
+                v4_l110,
                 v4_l22,
-                Self::__lvfnma(v4_l32, v4_l74, Self::__lsub(v4_l106, v4_l110)),
+                Self::__lvfnma(v4_l32, v4_l71, Self::__ladd(v4_l103, v4_l109)),
             ),
         );
-        let v4_l116 = Self::__lvmul(v4_l12, v4_l105);
-        let v4_l118 = Self::__lvmul(v4_l0, v4_l109);
-        let v4_l119 = Self::__lvfnma(v4_l32, v4_l20, Self::__ladd(v4_l116, v4_l118));
-        let v4_l121 = Self::__ladd(
+        let v4_l116 = Self::__lvfma(
+            v4_l0,
+            v4_l108,
+            Self::__lneg(Self::__lvmul(v4_l12, v4_l102)),
+        );
+        let v4_l117 = Self::__lvfma(v4_l32, v4_l31, Self::__lneg(v4_l116));
+        let v4_l119 = Self::__ladd(
             Self::__lfma(
-                v4_l88,
+                v4_l76,
                 2.0,
                 Self::__lfma(
-                    v4_l77,
+                    v4_l74,
                     0.18617452,
                     Self::__lfma(
-                        v4_l76,
+                        v4_l73,
                         0.14853845,
-                        Self::__lvfnma(v4_l22, v4_l50, Self::__ladd(v4_l73, v4_l86)),
+                        Self::__lvfnma(v4_l22, v4_l46, Self::__lsub(v4_l85, v4_l70)),
                     ),
                 ),
             ),
             Self::__lsplat(0.00003024),
         );
-        let v4_l122 = Self::__lvmul(v4_l17, v4_l41);
-        let v4_l123 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l22), v4_l41);
-        let v4_l124 = Self::__lsub(
-            Self::__lsub(Self::__ladd(v4_l96, v4_l103), v4_l122),
-            v4_l123,
+        let v4_l120 = Self::__lvmul(v4_l17, v4_l38);
+        let v4_l121 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l22), v4_l38);
+        let v4_l122 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v4_l93, v4_l100), v4_l120),
+            v4_l121,
         );
-        let v4_l125 = Self::__lfma(v4_l100, 0.0038482516772413, v4_l101);
-        let v4_l126 = Self::__lvmul(v4_l1, v4_l125);
-        let v4_l127 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l45), v4_l22);
-        let v4_l128 = Self::__lvmul(v4_l45, v4_l17);
-        let v4_l129 = Self::__lfma(v4_l94, 0.0038482516772413, v4_l93);
-        let v4_l130 = Self::__lvmul(v4_l129, v4_l6);
-        let v4_l131 = Self::__lsub(
-            Self::__lsub(Self::__ladd(v4_l126, v4_l130), v4_l127),
-            v4_l128,
+        let v4_l123 = Self::__lfma(v4_l97, 0.0038482516772413, v4_l98);
+        let v4_l124 = Self::__lvmul(v4_l1, v4_l123);
+        let v4_l125 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l42), v4_l22);
+        let v4_l126 = Self::__lvmul(v4_l42, v4_l17);
+        let v4_l127 = Self::__lfma(v4_l91, 0.0038482516772413, v4_l90);
+        let v4_l128 = Self::__lvmul(v4_l127, v4_l6);
+        let v4_l129 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v4_l124, v4_l128), v4_l125),
+            v4_l126,
         );
-        let v4_l132 = Self::__lvmul(v4_l32, v4_l32);
-        let v4_l133 = Self::__lvmul(v4_l34, v4_l34);
-        let v4_l134 = Self::__ladd(v4_l76, v4_l133);
-        let v4_l136 = Self::__lvfma(v4_l6, v4_l83, Self::__lneg(v4_l62));
-        let v4_l139 = Self::__lvfnma(v4_l1, v4_l70, v4_l78);
-        let v4_l141 = Self::__ladd(
+        let v4_l130 = Self::__lvmul(v4_l32, v4_l32);
+        let v4_l131 = Self::__lvmul(v4_l34, v4_l34);
+        let v4_l132 = Self::__ladd(v4_l53, Self::__lsplat(0.006194791849));
+        let v4_l133 = Self::__ladd(
             Self::__lfma(
-                v4_l88,
+                v4_l132,
+                0.14853845,
+                Self::__lfma(
+                    v4_l7,
+                    0.001231440536717216,
+                    Self::__lmul(v4_l131, 0.14853845),
+                ),
+            ),
+            Self::__lsplat(0.0023299626133171667),
+        );
+        let v4_l138 = Self::__lvfnma(v4_l6, v4_l99, Self::__lvmul(v4_l1, v4_l92));
+        let v4_l139 = Self::__lvfma(v4_l17, v4_l10, Self::__lneg(v4_l138));
+        let v4_l140 = Self::__lvmul(v4_l12, v4_l139);
+        let v4_l141 = Self::__lvfma(v4_l0, v4_l133, Self::__lneg(v4_l140));
+        let v4_l143 = Self::__lvmul(v4_l0, v4_l139);
+        let v4_l145 = Self::__lvfma(v4_l1, v4_l82, Self::__lneg(v4_l68));
+        let v4_l148 = Self::__lvfma(v4_l6, v4_l62, Self::__lneg(v4_l77));
+        let v4_l150 = Self::__ladd(v4_l73, v4_l131);
+        let v4_l151 = Self::__ladd(
+            Self::__lfma(
+                v4_l76,
                 2.0,
                 Self::__lfma(
-                    v4_l77,
+                    v4_l74,
                     0.18617452,
                     Self::__lfma(
-                        v4_l134,
+                        v4_l150,
                         0.14853845,
-                        Self::__lvfnma(v4_l1, v4_l139, Self::__lvmul(v4_l6, v4_l136)),
+                        Self::__lvfma(v4_l6, v4_l148, Self::__lvmul(v4_l1, v4_l145)),
                     ),
                 ),
             ),
             Self::__lsplat(0.00041107),
         );
-        let v4_l143 = Self::__lvmul(v4_l1, v4_l95);
-        let v4_l145 = Self::__lvmul(v4_l6, v4_l102);
-        let v4_l146 = Self::__lvfnma(v4_l10, v4_l17, Self::__lsub(v4_l145, v4_l143));
-        let v4_l147 = Self::__lvmul(v4_l0, v4_l146);
-        let v4_l148 = Self::__lvfnma(v4_l141, v4_l12, v4_l147);
-        let v4_l150 = Self::__lvmul(v4_l12, v4_l146);
-        let v4_l151 = Self::__ladd(v4_l79, Self::__lsplat(0.006194791849));
-        let v4_l152 = Self::__ladd(
-            Self::__lfma(
-                v4_l151,
-                0.14853845,
-                Self::__lfma(
-                    v4_l7,
-                    0.001231440536717216,
-                    Self::__lmul(v4_l133, 0.14853845),
-                ),
-            ),
-            Self::__lsplat(0.0023299626133171667),
-        );
-        let v4_l154 = Self::__lvfma(v4_l0, v4_l152, Self::__lneg(v4_l150));
-        let v4_l156 = Self::__lvmul(v4_l113, v4_l32);
-        let v4_l157 = Self::__lfma(
-            v4_l156,
+        let v4_l153 = Self::__lvfma(v4_l12, v4_l151, Self::__lneg(v4_l143));
+        let v4_l155 = Self::__lvmul(v4_l110, v4_l32);
+        let v4_l156 = Self::__lfma(
+            v4_l155,
             2.0,
             Self::__lfma(
-                v4_l132,
+                v4_l130,
                 0.33471297,
-                Self::__lvfma(
-                    v4_l0,
-                    v4_l154,
-                    Self::__lneg(Self::__lvmul(v4_l148, v4_l12)),
-                ),
+                Self::__lvfma(v4_l153, v4_l12, Self::__lvmul(v4_l0, v4_l141)),
             ),
         );
-        let v4_l161 = Self::__lvfnma(
-            v4_l20,
-            v4_l22,
-            Self::__lvfma(v4_l0, v4_l148, Self::__lvmul(v4_l12, v4_l154)),
-        );
-        let v4_l163 = Self::__lvfma(v4_l32, v4_l50, Self::__lsub(v4_l106, v4_l110));
-        let v4_l164 = Self::__ladd(
-            Self::__lfma(v4_l151, 0.14853845, Self::__lmul(v4_l7, 0.001231440536717216)),
+        let v4_l158 = Self::__lvfnma(v4_l12, v4_l133, Self::__lneg(v4_l143));
+        let v4_l161 = Self::__lvfma(v4_l0, v4_l151, v4_l140);
+        let v4_l163 = Self::__lvfma(v4_l161, v4_l12, Self::__lvmul(v4_l0, v4_l158));
+        let v4_l165 = Self::__lvfma(v4_l31, v4_l22, Self::__lneg(v4_l163));
+        let v4_l167 = Self::__lvfma(v4_l32, v4_l46, Self::__ladd(v4_l103, v4_l109));
+        let v4_l168 = Self::__ladd(
+            Self::__lfma(v4_l132, 0.14853845, Self::__lmul(v4_l7, 0.001231440536717216)),
             Self::__lsplat(0.0019180326133171669),
         );
-        let v4_l166 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l32), v4_l41);
-        let v4_l167 = Self::__lsub(v4_l143, v4_l145);
-        let v4_l169 = Self::__lvfnma(v4_l17, v4_l27, Self::__lneg(v4_l167));
-        let v4_l171 = Self::__lvfnma(
+        let v4_l170 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l32), v4_l38);
+        let v4_l172 = Self::__lvfnma(v4_l17, v4_l27, Self::__lneg(v4_l138));
+        let v4_l174 = Self::__lvfnma(
             v4_l12,
-            v4_l169,
-            Self::__lvfma(v4_l0, v4_l164, v4_l166),
+            v4_l172,
+            Self::__lvfma(v4_l0, v4_l168, v4_l170),
         );
-        let v4_l172 = Self::__ladd(
+        let v4_l175 = Self::__ladd(
             Self::__lmul(v4_l7, 0.000615720268358608),
             Self::__lsplat(0.0005426192213171668),
         );
-        let v4_l176 = Self::__lvfnma(v4_l6, v4_l125, Self::__lvmul(v4_l129, v4_l1));
-        let v4_l178 = Self::__lvfnma(v4_l30, v4_l17, Self::__lneg(v4_l176));
-        let v4_l180 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l32), v4_l45);
-        let v4_l181 = Self::__lvfnma(
-            v4_l178,
+        let v4_l179 = Self::__lvfnma(v4_l6, v4_l123, Self::__lvmul(v4_l127, v4_l1));
+        let v4_l181 = Self::__lvfnma(v4_l30, v4_l17, Self::__lneg(v4_l179));
+        let v4_l183 = Self::__lvmul(Self::__lvmul(v4_l0, v4_l32), v4_l42);
+        let v4_l184 = Self::__lvfnma(
+            v4_l181,
             v4_l12,
-            Self::__lvfma(v4_l0, v4_l172, v4_l180),
+            Self::__lvfma(v4_l0, v4_l175, v4_l183),
         );
-        let v4_l183 = Self::__lvfma(v4_l0, v4_l141, v4_l150);
-        let v4_l186 = Self::__lvfma(v4_l12, v4_l152, v4_l147);
-        let v4_l188 = Self::__ladd(v4_l132, v4_l54);
-        let v4_l189 = Self::__lfma(
-            v4_l156,
+        let v4_l187 = Self::__ladd(v4_l130, v4_l50);
+        let v4_l188 = Self::__lfma(
+            v4_l155,
             2.0,
             Self::__lfma(
-                v4_l188,
+                v4_l187,
                 0.33471297,
                 Self::__lfma(
-                    v4_l75,
+                    v4_l72,
                     2.0,
-                    Self::__lvfma(v4_l12, v4_l186, Self::__lvmul(v4_l0, v4_l183)),
+                    Self::__lvfnma(v4_l158, v4_l12, Self::__lvmul(v4_l0, v4_l161)),
                 ),
             ),
         );
-        let v4_l190 = Self::__lsub(Self::__lneg(v4_l116), v4_l118);
-        let v4_l192 = Self::__lvfma(v4_l32, v4_l39, Self::__lneg(v4_l190));
-        let v4_l193 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l12), v4_l41);
-        let v4_l196 = Self::__lvfnma(
-            v4_l164,
+        let v4_l189 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l12), v4_l38);
+        let v4_l192 = Self::__lvfnma(
+            v4_l168,
             v4_l12,
-            Self::__lneg(Self::__lvmul(v4_l0, v4_l169)),
+            Self::__lneg(Self::__lvmul(v4_l0, v4_l172)),
         );
-        let v4_l198 = Self::__lvfnma(v4_l22, v4_l27, Self::__lsub(v4_l193, v4_l196));
-        let v4_l199 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l12), v4_l45);
-        let v4_l202 = Self::__lvfnma(
-            v4_l172,
+        let v4_l194 = Self::__lvfnma(v4_l22, v4_l27, Self::__lsub(v4_l189, v4_l192));
+        let v4_l195 = Self::__lvmul(Self::__lvmul(v4_l32, v4_l12), v4_l42);
+        let v4_l198 = Self::__lvfnma(
+            v4_l175,
             v4_l12,
-            Self::__lneg(Self::__lvmul(v4_l178, v4_l0)),
+            Self::__lneg(Self::__lvmul(v4_l181, v4_l0)),
         );
-        let v4_l204 = Self::__lvfnma(v4_l30, v4_l22, Self::__lsub(v4_l199, v4_l202));
-        let v4_l205 = Self::__ladd(
+        let v4_l200 = Self::__lvfnma(v4_l30, v4_l22, Self::__lsub(v4_l195, v4_l198));
+        let v4_l201 = Self::__ladd(
             Self::__lfma(
-                v4_l88,
+                v4_l76,
                 2.0,
                 Self::__lfma(
-                    v4_l77,
+                    v4_l74,
                     0.18617452,
-                    Self::__lfma(v4_l76, 0.14853845, Self::__ladd(v4_l73, v4_l86)),
+                    Self::__lfma(v4_l73, 0.14853845, Self::__lsub(v4_l85, v4_l70)),
                 ),
             ),
             Self::__lsplat(0.00003024),
         );
-        let v4_l206 = Self::__lsub(Self::__ladd(v4_l96, v4_l103), v4_l122);
-        let v4_l207 = Self::__lsub(Self::__ladd(v4_l126, v4_l130), v4_l128);
-        let v4_l208 = Self::__lanes(0.01, (-0.01), 0.01, (-0.01));
-        let v4_l209 = Self::__lanes(v4_s48, v4_s50, v4_s52, v4_s54);
-        let v4_l210 = Self::__lmul(v4_l209, qd[5]);
-        let v4_l211 = Self::__lanes(v4_c48, v4_c50, v4_c52, v4_c54);
-        let v4_l212 = Self::__lmul(v4_l211, qd[4]);
-        let v4_l213 = Self::__ladd(v4_l210, v4_l212);
-        let v4_l214 = Self::__lanes(qd[6], qd[9], qd[12], qd[15]);
-        let v4_l215 = Self::__lvmul(Self::__lvmul(v4_l208, v4_l213), v4_l214);
-        let v4_l216 = Self::__lanes(0.078707, 0.078707, (-0.078707), (-0.078707));
-        let v4_l217 = Self::__lvmul(v4_l216, v4_l213);
-        let v4_l218 = Self::__ladd(v4_l214, Self::__lsplat(qd[3]));
-        let v4_l219 = Self::__lvmul(v4_l218, v4_l208);
-        let v4_l220 = Self::__lfma(
-            v4_l219,
+        let v4_l202 = Self::__lsub(Self::__ladd(v4_l93, v4_l100), v4_l120);
+        let v4_l203 = Self::__lsub(Self::__ladd(v4_l124, v4_l128), v4_l126);
+        let v4_l204 = Self::__lanes(0.01, (-0.01), 0.01, (-0.01));
+        let v4_l205 = Self::__lanes(v4_s48, v4_s50, v4_s52, v4_s54);
+        let v4_l206 = Self::__lmul(v4_l205, qd[5]);
+        let v4_l207 = Self::__lanes(v4_c48, v4_c50, v4_c52, v4_c54);
+        let v4_l208 = Self::__lmul(v4_l207, qd[4]);
+        let v4_l209 = Self::__ladd(v4_l206, v4_l208);
+        let v4_l210 = Self::__lanes(qd[6], qd[9], qd[12], qd[15]);
+        let v4_l211 = Self::__lvmul(Self::__lvmul(v4_l204, v4_l209), v4_l210);
+        let v4_l212 = Self::__lanes(0.078707, 0.078707, (-0.078707), (-0.078707));
+        let v4_l213 = Self::__lvmul(v4_l212, v4_l209);
+        let v4_l214 = Self::__ladd(v4_l210, Self::__lsplat(qd[3]));
+        let v4_l215 = Self::__lvmul(v4_l214, v4_l204);
+        let v4_l216 = Self::__lfma(
+            v4_l215,
             0.14853845,
-            Self::__lmul(v4_l217, 0.14853845),
+            Self::__lmul(v4_l213, 0.14853845),
         );
-        let v4_l222 = Self::__lmul(v4_l209, qd[4]);
-        let v4_l223 = Self::__lmul(v4_l211, qd[5]);
-        let v4_l224 = Self::__lsub(v4_l222, v4_l223);
-        let v4_l225 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l224), v4_l216);
-        let v4_l226 = Self::__lanes(v4_s56, v4_s58, v4_s60, v4_s62);
-        let v4_l227 = Self::__lanes(0.1946, 0.1946, (-0.1946), (-0.1946));
-        let v4_l228 = Self::__lmul(v4_l227, v4_137);
-        let v4_l229 = Self::__lanes(0.014, (-0.014), 0.014, (-0.014));
-        let v4_l230 = Self::__lvmul(Self::__lvmul(v4_l218, v4_l213), v4_l229);
-        let v4_l231 = Self::__lvmul(Self::__lvmul(v4_l213, v4_l214), v4_l229);
-        let v4_l232 = Self::__lmul(v4_l227, qd[4]);
-        let v4_l233 = Self::__lanes(0.0875, (-0.0875), 0.0875, (-0.0875));
-        let v4_l234 = Self::__lmul(v4_l233, qd[3]);
-        let v4_l235 = Self::__lsub(v4_l234, v4_l232);
-        let v4_l236 = Self::__lmul(v4_l235, qd[4]);
-        let v4_l237 = Self::__ladd(
-            Self::__lsub(Self::__ladd(Self::__ladd(v4_l230, v4_l231), v4_l236), v4_l228),
+        let v4_l218 = Self::__lmul(v4_l205, qd[4]);
+        let v4_l219 = Self::__lmul(v4_l207, qd[5]);
+        let v4_l220 = Self::__lsub(v4_l218, v4_l219);
+        let v4_l221 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l220), v4_l212);
+        let v4_l222 = Self::__lanes(v4_s56, v4_s58, v4_s60, v4_s62);
+        let v4_l223 = Self::__lanes(0.1946, 0.1946, (-0.1946), (-0.1946));
+        let v4_l224 = Self::__lmul(v4_l223, v4_137);
+        let v4_l225 = Self::__lanes(0.014, (-0.014), 0.014, (-0.014));
+        let v4_l226 = Self::__lvmul(Self::__lvmul(v4_l214, v4_l209), v4_l225);
+        let v4_l227 = Self::__lvmul(Self::__lvmul(v4_l209, v4_l210), v4_l225);
+        let v4_l228 = Self::__lmul(v4_l223, qd[4]);
+        let v4_l229 = Self::__lanes(0.0875, (-0.0875), 0.0875, (-0.0875));
+        let v4_l230 = Self::__lmul(v4_l229, qd[3]);
+        let v4_l231 = Self::__lsub(v4_l230, v4_l228);
+        let v4_l232 = Self::__lmul(v4_l231, qd[4]);
+        let v4_l233 = Self::__ladd(
+            Self::__lsub(Self::__ladd(Self::__ladd(v4_l226, v4_l227), v4_l232), v4_l224),
             Self::__lsplat(v4_138),
         );
-        let v4_l239 = Self::__lanes(v4_c56, v4_c58, v4_c60, v4_c62);
-        let v4_l240 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l213), v4_l229);
-        let v4_l241 = Self::__lmul(v4_l235, qd[3]);
-        let v4_l242 = Self::__lmul(v4_l233, v4_137);
-        let v4_l243 = Self::__ladd(
-            Self::__lsub(Self::__lneg(v4_l241), v4_l242),
+        let v4_l235 = Self::__lanes(v4_c56, v4_c58, v4_c60, v4_c62);
+        let v4_l236 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l209), v4_l225);
+        let v4_l237 = Self::__lmul(v4_l231, qd[3]);
+        let v4_l238 = Self::__lmul(v4_l229, v4_137);
+        let v4_l239 = Self::__ladd(
+            Self::__lsub(Self::__lneg(v4_l237), v4_l238),
             Self::__lsplat(v4_139),
         );
-        let v4_l245 = Self::__lmul(v4_l227, v4_43);
-        let v4_l246 = Self::__lmul(v4_l233, v4_40);
-        let v4_l247 = Self::__ladd(
-            Self::__ladd(v4_l245, v4_l246),
+        let v4_l241 = Self::__lmul(v4_l223, v4_43);
+        let v4_l242 = Self::__lmul(v4_l229, v4_40);
+        let v4_l243 = Self::__ladd(
+            Self::__ladd(v4_l241, v4_l242),
             Self::__lsplat(v4_142),
         );
-        let v4_l249 = Self::__lvfnma(v4_l211, v4_l247, Self::__lvmul(v4_l243, v4_l209));
-        let v4_l250 = Self::__lsub(Self::__lneg(v4_l240), v4_l249);
-        let v4_l252 = Self::__lvfnma(
-            v4_l239,
-            v4_l250,
-            Self::__lneg(Self::__lvmul(v4_l237, v4_l226)),
+        let v4_l245 = Self::__lvfnma(v4_l207, v4_l243, Self::__lvmul(v4_l239, v4_l205));
+        let v4_l246 = Self::__lsub(Self::__lneg(v4_l236), v4_l245);
+        let v4_l248 = Self::__lvfnma(
+            v4_l235,
+            v4_l246,
+            Self::__lneg(Self::__lvmul(v4_l233, v4_l222)),
         );
-        let v4_l253 = Self::__lanes(
+        let v4_l249 = Self::__lanes(
             0.01935853,
             (-0.01935853),
             0.01935853,
             (-0.01935853),
         );
-        let v4_l254 = Self::__lanes(qd[7], qd[10], qd[13], qd[16]);
-        let v4_l257 = Self::__lvfnma(v4_l226, v4_l218, Self::__lvmul(v4_l224, v4_l239));
-        let v4_l259 = Self::__lvmul(Self::__lvmul(v4_l226, v4_l213), v4_l214);
-        let v4_l260 = Self::__lvfma(v4_l254, v4_l257, v4_l259);
-        let v4_l261 = Self::__lvmul(v4_l253, v4_l260);
-        let v4_l262 = Self::__lanes(v4_s64, v4_s66, v4_s68, v4_s70);
-        let v4_l263 = Self::__lvmul(v4_l224, v4_l214);
-        let v4_l264 = Self::__lanes(v4_c64, v4_c66, v4_c68, v4_c70);
-        let v4_l267 = Self::__lvfma(v4_l239, v4_l218, Self::__lvmul(v4_l226, v4_l224));
-        let v4_l268 = Self::__lvmul(v4_l267, v4_l257);
-        let v4_l269 = Self::__lvmul(v4_l226, v4_l250);
-        let v4_l270 = Self::__ladd(Self::__ladd(v4_l254, v4_l210), v4_l212);
-        let v4_l271 = Self::__lanes(0.03745, (-0.03745), 0.03745, (-0.03745));
-        let v4_l272 = Self::__lvmul(Self::__lvmul(v4_l270, v4_l267), v4_l271);
-        let v4_l273 = Self::__lvmul(v4_l237, v4_l239);
-        let v4_l275 = Self::__lvmul(Self::__lvmul(v4_l239, v4_l213), v4_l214);
-        let v4_l276 = Self::__lvfnma(v4_l254, v4_l267, v4_l275);
-        let v4_l278 = Self::__lfma(
-            v4_l263,
+        let v4_l250 = Self::__lanes(qd[7], qd[10], qd[13], qd[16]);
+        let v4_l253 = Self::__lvfnma(v4_l222, v4_l214, Self::__lvmul(v4_l220, v4_l235));
+        let v4_l255 = Self::__lvmul(Self::__lvmul(v4_l222, v4_l209), v4_l210);
+        let v4_l256 = Self::__lvfma(v4_l250, v4_l253, v4_l255);
+        let v4_l257 = Self::__lvmul(v4_l249, v4_l256);
+        let v4_l258 = Self::__lanes(v4_s64, v4_s66, v4_s68, v4_s70);
+        let v4_l259 = Self::__lvmul(v4_l220, v4_l210);
+        let v4_l260 = Self::__lanes(v4_c64, v4_c66, v4_c68, v4_c70);
+        let v4_l263 = Self::__lvfma(v4_l235, v4_l214, Self::__lvmul(v4_l222, v4_l220));
+        let v4_l264 = Self::__lvmul(v4_l263, v4_l253);
+        let v4_l265 = Self::__lvmul(v4_l222, v4_l246);
+        let v4_l266 = Self::__ladd(Self::__ladd(v4_l250, v4_l206), v4_l208);
+        let v4_l267 = Self::__lanes(0.03745, (-0.03745), 0.03745, (-0.03745));
+        let v4_l268 = Self::__lvmul(Self::__lvmul(v4_l266, v4_l263), v4_l267);
+        let v4_l269 = Self::__lvmul(v4_l233, v4_l235);
+        let v4_l271 = Self::__lvmul(Self::__lvmul(v4_l235, v4_l209), v4_l210);
+        let v4_l272 = Self::__lvfnma(v4_l250, v4_l263, v4_l271);
+        let v4_l274 = Self::__lfma(
+            v4_l259,
             0.16,
             Self::__lfma(
-                v4_l268,
+                v4_l264,
                 0.16,
                 Self::__lvfma(
-                    v4_l276,
-                    v4_l271,
-                    Self::__lsub(Self::__ladd(v4_l272, v4_l273), v4_l269),
+                    v4_l272,
+                    v4_l267,
+                    Self::__lsub(Self::__ladd(v4_l268, v4_l269), v4_l265),
                 ),
             ),
         );
-        let v4_l281 = Self::__lfma(v4_l270, (-0.16), Self::__lvmul(v4_l271, v4_l257));
-        let v4_l283 = Self::__lvmul(v4_l267, v4_l267);
-        let v4_l285 = Self::__lfma(
-            v4_l283,
+        let v4_l277 = Self::__lfma(v4_l266, (-0.16), Self::__lvmul(v4_l267, v4_l253));
+        let v4_l279 = Self::__lvmul(v4_l263, v4_l263);
+        let v4_l281 = Self::__lfma(
+            v4_l279,
             0.16,
             Self::__lvfma(
-                v4_l260,
-                v4_l271,
-                Self::__lvfnma(v4_l270, v4_l281, Self::__lneg(v4_l252)),
+                v4_l256,
+                v4_l267,
+                Self::__lvfnma(v4_l266, v4_l277, Self::__lneg(v4_l248)),
             ),
         );
-        let v4_l287 = Self::__lvfnma(v4_l262, v4_l285, Self::__lvmul(v4_l264, v4_l278));
-        let v4_l288 = Self::__lanes(qd[8], qd[11], qd[14], qd[17]);
-        let v4_l289 = Self::__ladd(
-            Self::__ladd(Self::__ladd(v4_l254, v4_l210), v4_l212),
-            v4_l288,
+        let v4_l283 = Self::__lvfnma(v4_l258, v4_l281, Self::__lvmul(v4_l260, v4_l274));
+        let v4_l284 = Self::__lanes(qd[8], qd[11], qd[14], qd[17]);
+        let v4_l285 = Self::__ladd(
+            Self::__ladd(Self::__ladd(v4_l250, v4_l206), v4_l208),
+            v4_l284,
         );
-        let v4_l290 = Self::__lanes(
+        let v4_l286 = Self::__lanes(
             0.007899211229132053,
             (-0.007899211229132053),
             0.007899211229132053,
             (-0.007899211229132053),
         );
-        let v4_l293 = Self::__lvfma(v4_l267, v4_l264, Self::__lvmul(v4_l262, v4_l257));
-        let v4_l294 = Self::__lvmul(Self::__lvmul(v4_l289, v4_l290), v4_l293);
-        let v4_l298 = Self::__lvfma(
-            v4_l276,
-            v4_l264,
+        let v4_l289 = Self::__lvfma(v4_l263, v4_l260, Self::__lvmul(v4_l258, v4_l253));
+        let v4_l290 = Self::__lvmul(Self::__lvmul(v4_l285, v4_l286), v4_l289);
+        let v4_l294 = Self::__lvfma(
+            v4_l272,
+            v4_l260,
             Self::__lvfnma(
-                v4_l288,
-                v4_l293,
-                Self::__lneg(Self::__lvmul(v4_l262, v4_l260)),
+                v4_l284,
+                v4_l289,
+                Self::__lneg(Self::__lvmul(v4_l258, v4_l256)),
             ),
         );
-        let v4_l299 = Self::__lvmul(v4_l298, v4_l290);
-        let v4_l302 = Self::__lvfma(
-            v4_l264,
-            v4_l257,
-            Self::__lneg(Self::__lvmul(v4_l267, v4_l262)),
+        let v4_l295 = Self::__lvmul(v4_l294, v4_l286);
+        let v4_l298 = Self::__lvfma(
+            v4_l260,
+            v4_l253,
+            Self::__lneg(Self::__lvmul(v4_l263, v4_l258)),
         );
-        let v4_l303 = Self::__lvmul(v4_l302, v4_l293);
-        let v4_l304 = Self::__lfma(
-            v4_l303,
+        let v4_l299 = Self::__lvmul(v4_l298, v4_l289);
+        let v4_l300 = Self::__lfma(
+            v4_l299,
             0.0038482516772413,
             Self::__lfma(
-                v4_l299,
+                v4_l295,
                 0.03763607,
                 Self::__lfma(
-                    v4_l294,
+                    v4_l290,
                     0.03763607,
                     Self::__lfma(
-                        v4_l287,
+                        v4_l283,
                         0.03763607,
-                        Self::__lmul(v4_l263, 0.0038482516772413),
+                        Self::__lmul(v4_l259, 0.0038482516772413),
                     ),
                 ),
             ),
         );
-        let v4_l308 = Self::__lvfnma(
-            v4_l264,
-            v4_l285,
-            Self::__lneg(Self::__lvmul(v4_l262, v4_l278)),
+        let v4_l304 = Self::__lvfnma(
+            v4_l260,
+            v4_l281,
+            Self::__lneg(Self::__lvmul(v4_l258, v4_l274)),
         );
-        let v4_l309 = Self::__lvmul(v4_l293, v4_l293);
-        let v4_l310 = Self::__lvmul(v4_l302, v4_l290);
-        let v4_l311 = Self::__lfma(
-            v4_l310,
+        let v4_l305 = Self::__lvmul(v4_l289, v4_l289);
+        let v4_l306 = Self::__lvmul(v4_l298, v4_l286);
+        let v4_l307 = Self::__lfma(
+            v4_l306,
             0.03763607,
-            Self::__lmul(v4_l289, (-0.0038482516772413)),
+            Self::__lmul(v4_l285, (-0.0038482516772413)),
         );
-        let v4_l316 = Self::__lvfma(
-            v4_l302,
-            v4_l288,
-            Self::__lvfma(v4_l260, v4_l264, Self::__lvmul(v4_l276, v4_l262)),
+        let v4_l312 = Self::__lvfma(
+            v4_l298,
+            v4_l284,
+            Self::__lvfma(v4_l256, v4_l260, Self::__lvmul(v4_l272, v4_l258)),
         );
-        let v4_l317 = Self::__lvmul(v4_l316, v4_l290);
-        let v4_l318 = Self::__lfma(
-            v4_l317,
+        let v4_l313 = Self::__lvmul(v4_l312, v4_l286);
+        let v4_l314 = Self::__lfma(
+            v4_l313,
             0.03763607,
             Self::__lfma(
-                v4_l309,
+                v4_l305,
                 0.0038482516772413,
                 Self::__lfma(
-                    v4_l308,
+                    v4_l304,
                     (-0.03763607),
-                    Self::__lneg(Self::__lvmul(v4_l289, v4_l311)),
+                    Self::__lneg(Self::__lvmul(v4_l285, v4_l307)),
                 ),
             ),
         );
-        let v4_l320 = Self::__lvfnma(v4_l264, v4_l318, Self::__lvmul(v4_l262, v4_l304));
-        let v4_l321 = Self::__lanes(
+        let v4_l316 = Self::__lvfnma(v4_l260, v4_l314, Self::__lvmul(v4_l258, v4_l300));
+        let v4_l317 = Self::__lanes(
             0.00001377,
             (-0.00001377),
             0.00001377,
             (-0.00001377),
         );
-        let v4_l322 = Self::__lvmul(v4_l321, v4_l257);
-        let v4_l323 = Self::__lfma(
-            v4_l267,
+        let v4_l318 = Self::__lvmul(v4_l317, v4_l253);
+        let v4_l319 = Self::__lfma(
+            v4_l263,
             0.01169101578415,
-            Self::__lmul(v4_l322, (-0.14853845)),
+            Self::__lmul(v4_l318, (-0.14853845)),
         );
-        let v4_l325 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l321), v4_l214);
-        let v4_l326 = Self::__lvmul(v4_l253, v4_l257);
-        let v4_l327 = Self::__lfma(
-            v4_l326,
+        let v4_l321 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l317), v4_l210);
+        let v4_l322 = Self::__lvmul(v4_l249, v4_l253);
+        let v4_l323 = Self::__lfma(
+            v4_l322,
             0.14853845,
-            Self::__lmul(v4_l270, (-0.01169101578415)),
+            Self::__lmul(v4_l266, (-0.01169101578415)),
         );
-        let v4_l329 = Self::__lfma(
-            v4_l325,
+        let v4_l325 = Self::__lfma(
+            v4_l321,
             0.14853845,
             Self::__lfma(
-                v4_l261,
+                v4_l257,
                 0.14853845,
                 Self::__lfma(
-                    v4_l252,
+                    v4_l248,
                     (-0.14853845),
                     Self::__lvfnma(
-                        v4_l270,
-                        v4_l327,
-                        Self::__lvfma(v4_l267, v4_l323, Self::__lneg(v4_l320)),
+                        v4_l266,
+                        v4_l323,
+                        Self::__lvfma(v4_l263, v4_l319, Self::__lneg(v4_l316)),
                     ),
                 ),
             ),
         );
-        let v4_l330 = Self::__lvmul(v4_l226, v4_l329);
-        let v4_l331 = Self::__lvmul(v4_l270, v4_l321);
-        let v4_l332 = Self::__lvmul(v4_l267, v4_l253);
-        let v4_l333 = Self::__lfma(
-            v4_l332,
+        let v4_l326 = Self::__lvmul(v4_l222, v4_l325);
+        let v4_l327 = Self::__lvmul(v4_l266, v4_l317);
+        let v4_l328 = Self::__lvmul(v4_l263, v4_l249);
+        let v4_l329 = Self::__lfma(
+            v4_l328,
             0.14853845,
-            Self::__lmul(v4_l331, (-0.14853845)),
+            Self::__lmul(v4_l327, (-0.14853845)),
         );
-        let v4_l335 = Self::__lvmul(v4_l276, v4_l253);
-        let v4_l337 = Self::__lsub(v4_l273, v4_l269);
-        let v4_l338 = Self::__lvmul(v4_l262, v4_l318);
-        let v4_l339 = Self::__lvmul(v4_l264, v4_l304);
-        let v4_l340 = Self::__lfma(
-            v4_l337,
+        let v4_l331 = Self::__lvmul(v4_l272, v4_l249);
+        let v4_l333 = Self::__lsub(v4_l269, v4_l265);
+        let v4_l334 = Self::__lvmul(v4_l258, v4_l314);
+        let v4_l335 = Self::__lvmul(v4_l260, v4_l300);
+        let v4_l336 = Self::__lfma(
+            v4_l333,
             0.14853845,
             Self::__lfma(
-                v4_l335,
+                v4_l331,
                 0.14853845,
                 Self::__lfma(
-                    v4_l263,
+                    v4_l259,
                     0.01169101578415,
                     Self::__lvfma(
-                        v4_l323,
-                        v4_l257,
-                        Self::__lvfma(v4_l270, v4_l333, Self::__ladd(v4_l338, v4_l339)),
+                        v4_l319,
+                        v4_l253,
+                        Self::__lvfma(v4_l266, v4_l329, Self::__ladd(v4_l334, v4_l335)),
                     ),
                 ),
             ),
         );
-        let v4_l341 = Self::__lvmul(v4_l340, v4_l239);
-        let v4_l342 = Self::__ladd(
-            Self::__lsub(v4_l236, v4_l228),
+        let v4_l337 = Self::__lvmul(v4_l336, v4_l235);
+        let v4_l338 = Self::__ladd(
+            Self::__lsub(v4_l232, v4_l224),
             Self::__lsplat(v4_138),
         );
-        let v4_l343 = Self::__lfma(
-            v4_l342,
+        let v4_l339 = Self::__lfma(
+            v4_l338,
             0.14853845,
             Self::__lfma(
-                v4_l225,
+                v4_l221,
                 0.14853845,
                 Self::__lfma(
-                    v4_l215,
+                    v4_l211,
                     0.14853845,
-                    Self::__lvfma(v4_l220, v4_l213, Self::__ladd(v4_l330, v4_l341)),
+                    Self::__lvfma(v4_l216, v4_l209, Self::__ladd(v4_l326, v4_l337)),
                 ),
             ),
         );
-        let v4_l345 = Self::__lvmul(v4_l211, v4_l243);
-        let v4_l346 = Self::__lvmul(v4_l209, v4_l247);
-        let v4_l347 = Self::__ladd(v4_l345, v4_l346);
-        let v4_l348 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l224), v4_l208);
-        let v4_l349 = Self::__lvmul(Self::__lvmul(v4_l218, v4_l218), v4_l229);
-        let v4_l350 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l224), v4_l229);
-        let v4_l351 = Self::__lsub(
-            Self::__lsub(Self::__ladd(v4_l345, v4_l346), v4_l349),
-            v4_l350,
+        let v4_l341 = Self::__lvmul(v4_l207, v4_l239);
+        let v4_l342 = Self::__lvmul(v4_l205, v4_l243);
+        let v4_l343 = Self::__ladd(v4_l341, v4_l342);
+        let v4_l344 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l220), v4_l204);
+        let v4_l345 = Self::__lvmul(Self::__lvmul(v4_l214, v4_l214), v4_l225);
+        let v4_l346 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l220), v4_l225);
+        let v4_l347 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v4_l341, v4_l342), v4_l345),
+            v4_l346,
         );
-        let v4_l352 = Self::__lvmul(Self::__lvmul(v4_l290, v4_l293), v4_l293);
-        let v4_l354 = Self::__lvmul(Self::__lvmul(v4_l267, v4_l267), v4_l271);
-        let v4_l355 = Self::__lfma(
-            v4_l260,
+        let v4_l348 = Self::__lvmul(Self::__lvmul(v4_l286, v4_l289), v4_l289);
+        let v4_l350 = Self::__lvmul(Self::__lvmul(v4_l263, v4_l263), v4_l267);
+        let v4_l351 = Self::__lfma(
+            v4_l256,
             0.16,
             Self::__lvfnma(
-                v4_l281,
-                v4_l257,
+                v4_l277,
+                v4_l253,
                 Self::__lsub(
                     Self::__lsub(
-                        Self::__lsub(Self::__ladd(v4_l345, v4_l346), v4_l349),
-                        v4_l350,
+                        Self::__lsub(Self::__ladd(v4_l341, v4_l342), v4_l345),
+                        v4_l346,
                     ),
-                    v4_l354,
+                    v4_l350,
                 ),
             ),
         );
-        let v4_l356 = Self::__lvmul(v4_l302, v4_l311);
-        let v4_l358 = Self::__lvmul(Self::__lvmul(v4_l216, v4_l213), v4_l214);
-        let v4_l359 = Self::__lvmul(v4_l276, v4_l321);
-        let v4_l361 = Self::__lfma(
-            v4_l359,
+        let v4_l352 = Self::__lvmul(v4_l298, v4_l307);
+        let v4_l354 = Self::__lvmul(Self::__lvmul(v4_l212, v4_l209), v4_l210);
+        let v4_l355 = Self::__lvmul(v4_l272, v4_l317);
+        let v4_l357 = Self::__lfma(
+            v4_l355,
             (-0.14853845),
             Self::__lfma(
-                v4_l358,
+                v4_l354,
                 0.14853845,
                 Self::__lfma(
-                    v4_l355,
+                    v4_l351,
                     0.03763607,
                     Self::__lfma(
-                        v4_l352,
+                        v4_l348,
                         (-0.03763607),
                         Self::__lfma(
-                            v4_l351,
+                            v4_l347,
                             0.14853845,
                             Self::__lfma(
-                                v4_l260,
+                                v4_l256,
                                 0.01169101578415,
                                 Self::__lfma(
-                                    v4_l348,
+                                    v4_l344,
                                     (-0.14853845),
                                     Self::__lfma(
-                                        v4_l347,
+                                        v4_l343,
                                         0.14853845,
                                         Self::__lfma(
-                                            v4_l316,
+                                            v4_l312,
                                             0.0038482516772413,
                                             Self::__lvfnma(
-                                                v4_l327,
-                                                v4_l257,
+                                                v4_l323,
+                                                v4_l253,
                                                 Self::__lvfnma(
-                                                    v4_l220,
-                                                    v4_l218,
-                                                    Self::__lvfnma(v4_l333, v4_l267, Self::__lneg(v4_l356)),
+                                                    v4_l216,
+                                                    v4_l214,
+                                                    Self::__lvfnma(v4_l329, v4_l263, Self::__lneg(v4_l352)),
                                                 ),
                                             ),
                                         ),
@@ -20864,160 +20858,160 @@ impl Solo {
                 ),
             ),
         );
-        let v4_l363 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l208), v4_l213);
-        let v4_l364 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l218), v4_l216);
-        let v4_l367 = Self::__lvfma(
-            v4_l226,
-            v4_l340,
-            Self::__lneg(Self::__lvmul(v4_l239, v4_l329)),
+        let v4_l359 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l204), v4_l209);
+        let v4_l360 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l214), v4_l212);
+        let v4_l363 = Self::__lvfma(
+            v4_l222,
+            v4_l336,
+            Self::__lneg(Self::__lvmul(v4_l235, v4_l325)),
         );
-        let v4_l368 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l216), v4_l214);
-        let v4_l369 = Self::__lfma(
-            v4_l368,
+        let v4_l364 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l212), v4_l210);
+        let v4_l365 = Self::__lfma(
+            v4_l364,
             (-0.14853845),
             Self::__lfma(
-                v4_l249,
+                v4_l245,
                 (-0.14853845),
                 Self::__lfma(
-                    v4_l364,
+                    v4_l360,
                     0.14853845,
-                    Self::__lfma(v4_l363, (-0.14853845), Self::__lneg(v4_l367)),
+                    Self::__lfma(v4_l359, (-0.14853845), Self::__lneg(v4_l363)),
                 ),
             ),
         );
-        let v4_l371 = Self::__lvfnma(v4_l209, v4_l369, Self::__lvmul(v4_l211, v4_l361));
-        let v4_l374 = Self::__lvfnma(
-            v4_l211,
-            v4_l369,
-            Self::__lneg(Self::__lvmul(v4_l209, v4_l361)),
+        let v4_l367 = Self::__lvfnma(v4_l205, v4_l365, Self::__lvmul(v4_l207, v4_l357));
+        let v4_l370 = Self::__lvfnma(
+            v4_l207,
+            v4_l365,
+            Self::__lneg(Self::__lvmul(v4_l205, v4_l357)),
         );
-        let v4_l375 = Self::__lneg(v4_l374);
-        let v4_l376 = Self::__lvmul(v4_l367, v4_l229);
-        let v4_l377 = Self::__lanes(
+        let v4_l371 = Self::__lneg(v4_l370);
+        let v4_l372 = Self::__lvmul(v4_l363, v4_l225);
+        let v4_l373 = Self::__lanes(
             0.00004671,
             (-0.00004671),
             0.00004671,
             (-0.00004671),
         );
-        let v4_l378 = Self::__lfma(v4_l253, 0.01169101578415, v4_l377);
-        let v4_l379 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l378), v4_l214);
-        let v4_l380 = Self::__lvmul(v4_l253, v4_l253);
-        let v4_l381 = Self::__lvmul(v4_l321, v4_l321);
-        let v4_l382 = Self::__ladd(v4_l380, v4_l381);
-        let v4_l383 = Self::__ladd(
-            Self::__lmul(v4_l382, 0.14853845),
+        let v4_l374 = Self::__lfma(v4_l249, 0.01169101578415, v4_l373);
+        let v4_l375 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l374), v4_l210);
+        let v4_l376 = Self::__lvmul(v4_l249, v4_l249);
+        let v4_l377 = Self::__lvmul(v4_l317, v4_l317);
+        let v4_l378 = Self::__ladd(v4_l376, v4_l377);
+        let v4_l379 = Self::__ladd(
+            Self::__lmul(v4_l378, 0.14853845),
             Self::__lsplat(0.00003024),
         );
-        let v4_l385 = Self::__lvmul(v4_l287, v4_l290);
-        let v4_l386 = Self::__lanes(
+        let v4_l381 = Self::__lvmul(v4_l283, v4_l286);
+        let v4_l382 = Self::__lanes(
             0.0000030991871808848407,
             (-0.0000030991871808848407),
             0.0000030991871808848407,
             (-0.0000030991871808848407),
         );
-        let v4_l387 = Self::__lfma(v4_l290, 0.0038482516772413, v4_l386);
-        let v4_l388 = Self::__lvmul(Self::__lvmul(v4_l387, v4_l224), v4_l214);
-        let v4_l390 = Self::__lfma(
-            v4_l289,
+        let v4_l383 = Self::__lfma(v4_l286, 0.0038482516772413, v4_l382);
+        let v4_l384 = Self::__lvmul(Self::__lvmul(v4_l383, v4_l220), v4_l210);
+        let v4_l386 = Self::__lfma(
+            v4_l285,
             0.0005426192213171668,
-            Self::__lneg(Self::__lvmul(v4_l387, v4_l302)),
+            Self::__lneg(Self::__lvmul(v4_l383, v4_l298)),
         );
-        let v4_l392 = Self::__lvmul(v4_l290, v4_l290);
-        let v4_l393 = Self::__ladd(v4_l392, Self::__lsplat(0.010454864281175766));
-        let v4_l394 = Self::__ladd(
-            Self::__lmul(v4_l393, 0.03763607),
+        let v4_l388 = Self::__lvmul(v4_l286, v4_l286);
+        let v4_l389 = Self::__ladd(v4_l388, Self::__lsplat(0.010454864281175766));
+        let v4_l390 = Self::__ladd(
+            Self::__lmul(v4_l389, 0.03763607),
             Self::__lsplat(0.0001488193037682854),
         );
-        let v4_l395 = Self::__lvmul(Self::__lvmul(v4_l289, v4_l394), v4_l293);
-        let v4_l396 = Self::__ladd(
-            Self::__lmul(v4_l392, 0.03763607),
+        let v4_l391 = Self::__lvmul(Self::__lvmul(v4_l285, v4_l390), v4_l289);
+        let v4_l392 = Self::__ladd(
+            Self::__lmul(v4_l388, 0.03763607),
             Self::__lsplat(0.000002690086377949433),
         );
-        let v4_l398 = Self::__lfma(
-            v4_l385,
+        let v4_l394 = Self::__lfma(
+            v4_l381,
             (-0.03763607),
             Self::__lvfnma(
-                v4_l298,
-                v4_l396,
+                v4_l294,
+                v4_l392,
                 Self::__lvfma(
-                    v4_l390,
-                    v4_l293,
-                    Self::__lsub(Self::__lneg(v4_l388), v4_l395),
+                    v4_l386,
+                    v4_l289,
+                    Self::__lsub(Self::__lneg(v4_l384), v4_l391),
                 ),
             ),
         );
-        let v4_l403 = Self::__lvfma(
-            v4_l387,
-            v4_l289,
-            Self::__lneg(Self::__lvmul(v4_l302, v4_l396)),
+        let v4_l399 = Self::__lvfma(
+            v4_l383,
+            v4_l285,
+            Self::__lneg(Self::__lvmul(v4_l298, v4_l392)),
         );
-        let v4_l405 = Self::__lvmul(v4_l308, v4_l290);
-        let v4_l407 = Self::__lfma(
-            v4_l355,
+        let v4_l401 = Self::__lvmul(v4_l304, v4_l286);
+        let v4_l403 = Self::__lfma(
+            v4_l351,
             0.0038482516772413,
             Self::__lfma(
-                v4_l405,
+                v4_l401,
                 (-0.03763607),
                 Self::__lvfma(
-                    v4_l302,
-                    v4_l390,
-                    Self::__lvfma(v4_l289, v4_l403, Self::__lvmul(v4_l316, v4_l394)),
+                    v4_l298,
+                    v4_l386,
+                    Self::__lvfma(v4_l285, v4_l399, Self::__lvmul(v4_l312, v4_l390)),
                 ),
             ),
         );
-        let v4_l409 = Self::__lvfma(
-            v4_l407,
-            v4_l262,
-            Self::__lneg(Self::__lvmul(v4_l398, v4_l264)),
+        let v4_l405 = Self::__lvfma(
+            v4_l403,
+            v4_l258,
+            Self::__lneg(Self::__lvmul(v4_l394, v4_l260)),
         );
-        let v4_l410 = Self::__lvmul(v4_l253, v4_l337);
-        let v4_l411 = Self::__lvmul(v4_l321, v4_l351);
-        let v4_l412 = Self::__ladd(v4_l380, Self::__lsplat(0.006194791849));
-        let v4_l413 = Self::__ladd(
-            Self::__lmul(v4_l412, 0.14853845),
+        let v4_l406 = Self::__lvmul(v4_l249, v4_l333);
+        let v4_l407 = Self::__lvmul(v4_l317, v4_l347);
+        let v4_l408 = Self::__ladd(v4_l376, Self::__lsplat(0.006194791849));
+        let v4_l409 = Self::__ladd(
+            Self::__lmul(v4_l408, 0.14853845),
             Self::__lsplat(0.00041107),
         );
-        let v4_l415 = Self::__lvmul(Self::__lvmul(v4_l270, v4_l253), v4_l321);
-        let v4_l416 = Self::__lfma(
-            v4_l415,
+        let v4_l411 = Self::__lvmul(Self::__lvmul(v4_l266, v4_l249), v4_l317);
+        let v4_l412 = Self::__lfma(
+            v4_l411,
             (-0.14853845),
-            Self::__lfma(v4_l322, (-0.01169101578415), Self::__lvmul(v4_l267, v4_l413)),
+            Self::__lfma(v4_l318, (-0.01169101578415), Self::__lvmul(v4_l263, v4_l409)),
         );
-        let v4_l418 = Self::__ladd(v4_l338, v4_l339);
-        let v4_l420 = Self::__lvmul(v4_l260, v4_l321);
-        let v4_l421 = Self::__ladd(v4_l381, Self::__lsplat(0.006194791849));
-        let v4_l422 = Self::__ladd(
-            Self::__lmul(v4_l421, 0.14853845),
+        let v4_l414 = Self::__ladd(v4_l334, v4_l335);
+        let v4_l416 = Self::__lvmul(v4_l256, v4_l317);
+        let v4_l417 = Self::__ladd(v4_l377, Self::__lsplat(0.006194791849));
+        let v4_l418 = Self::__ladd(
+            Self::__lmul(v4_l417, 0.14853845),
             Self::__lsplat(0.00041193),
         );
-        let v4_l425 = Self::__lvmul(Self::__lvmul(v4_l267, v4_l253), v4_l321);
-        let v4_l426 = Self::__lfma(
-            v4_l425,
+        let v4_l421 = Self::__lvmul(Self::__lvmul(v4_l263, v4_l249), v4_l317);
+        let v4_l422 = Self::__lfma(
+            v4_l421,
             (-0.14853845),
-            Self::__lvfnma(v4_l378, v4_l257, Self::__lvmul(v4_l270, v4_l422)),
+            Self::__lvfnma(v4_l374, v4_l253, Self::__lvmul(v4_l266, v4_l418)),
         );
-        let v4_l428 = Self::__lfma(
-            v4_l420,
+        let v4_l424 = Self::__lfma(
+            v4_l416,
             0.01169101578415,
             Self::__lfma(
-                v4_l411,
+                v4_l407,
                 0.14853845,
                 Self::__lfma(
-                    v4_l410,
+                    v4_l406,
                     (-0.14853845),
                     Self::__lvfma(
-                        v4_l267,
-                        v4_l426,
+                        v4_l263,
+                        v4_l422,
                         Self::__lvfnma(
-                            v4_l271,
-                            v4_l418,
+                            v4_l267,
+                            v4_l414,
                             Self::__lvfnma(
-                                v4_l270,
-                                v4_l416,
+                                v4_l266,
+                                v4_l412,
                                 Self::__lvfnma(
-                                    v4_l276,
-                                    v4_l383,
-                                    Self::__lsub(Self::__lneg(v4_l379), v4_l409),
+                                    v4_l272,
+                                    v4_l379,
+                                    Self::__lsub(Self::__lneg(v4_l375), v4_l405),
                                 ),
                             ),
                         ),
@@ -21025,76 +21019,76 @@ impl Solo {
                 ),
             ),
         );
-        let v4_l429 = Self::__lvmul(v4_l226, v4_l428);
-        let v4_l430 = Self::__lvmul(v4_l208, v4_l249);
-        let v4_l431 = Self::__lvmul(v4_l216, v4_l208);
-        let v4_l432 = Self::__lfma(v4_l431, 0.14853845, v4_l377);
-        let v4_l433 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l432), v4_l214);
-        let v4_l435 = Self::__lvmul(v4_l216, v4_l216);
-        let v4_l436 = Self::__ladd(
-            Self::__lmul(v4_l435, 0.14853845),
+        let v4_l425 = Self::__lvmul(v4_l222, v4_l424);
+        let v4_l426 = Self::__lvmul(v4_l204, v4_l245);
+        let v4_l427 = Self::__lvmul(v4_l212, v4_l204);
+        let v4_l428 = Self::__lfma(v4_l427, 0.14853845, v4_l373);
+        let v4_l429 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l428), v4_l210);
+        let v4_l431 = Self::__lvmul(v4_l212, v4_l212);
+        let v4_l432 = Self::__ladd(
+            Self::__lmul(v4_l431, 0.14853845),
             Self::__lsplat(0.00041193),
         );
-        let v4_l438 = Self::__lvfma(v4_l436, v4_l213, Self::__lvmul(v4_l218, v4_l432));
-        let v4_l439 = Self::__lvmul(v4_l224, v4_l438);
-        let v4_l440 = Self::__lvmul(v4_l208, v4_l208);
-        let v4_l441 = Self::__ladd(v4_l440, v4_l435);
-        let v4_l442 = Self::__ladd(
-            Self::__lmul(v4_l441, 0.14853845),
+        let v4_l434 = Self::__lvfma(v4_l432, v4_l209, Self::__lvmul(v4_l214, v4_l428));
+        let v4_l435 = Self::__lvmul(v4_l220, v4_l434);
+        let v4_l436 = Self::__lvmul(v4_l204, v4_l204);
+        let v4_l437 = Self::__ladd(v4_l436, v4_l431);
+        let v4_l438 = Self::__ladd(
+            Self::__lmul(v4_l437, 0.14853845),
             Self::__lsplat(0.00041107),
         );
-        let v4_l443 = Self::__lvmul(Self::__lvmul(v4_l442, v4_l224), v4_l213);
-        let v4_l448 = Self::__lvmul(v4_l267, v4_l321);
-        let v4_l449 = Self::__lfma(
-            v4_l448,
+        let v4_l439 = Self::__lvmul(Self::__lvmul(v4_l438, v4_l220), v4_l209);
+        let v4_l444 = Self::__lvmul(v4_l263, v4_l317);
+        let v4_l445 = Self::__lfma(
+            v4_l444,
             0.01169101578415,
-            Self::__lvfnma(v4_l383, v4_l257, Self::__lvmul(v4_l270, v4_l378)),
+            Self::__lvfnma(v4_l379, v4_l253, Self::__lvmul(v4_l266, v4_l374)),
         );
-        let v4_l451 = Self::__lvmul(v4_l253, v4_l252);
-        let v4_l452 = Self::__lfma(
-            v4_l355,
+        let v4_l447 = Self::__lvmul(v4_l249, v4_l248);
+        let v4_l448 = Self::__lfma(
+            v4_l351,
             0.03763607,
             Self::__lfma(
-                v4_l352,
+                v4_l348,
                 (-0.03763607),
-                Self::__lfma(v4_l316, 0.0038482516772413, Self::__lneg(v4_l356)),
+                Self::__lfma(v4_l312, 0.0038482516772413, Self::__lneg(v4_l352)),
             ),
         );
-        let v4_l456 = Self::__lvmul(
-            Self::__lvmul(Self::__lvmul(v4_l253, v4_l224), v4_l321),
-            v4_l214,
+        let v4_l452 = Self::__lvmul(
+            Self::__lvmul(Self::__lvmul(v4_l249, v4_l220), v4_l317),
+            v4_l210,
         );
-        let v4_l457 = Self::__lfma(
-            v4_l456,
+        let v4_l453 = Self::__lfma(
+            v4_l452,
             0.14853845,
             Self::__lfma(
-                v4_l359,
+                v4_l355,
                 (-0.01169101578415),
                 Self::__lfma(
-                    v4_l351,
+                    v4_l347,
                     0.01169101578415,
                     Self::__lfma(
-                        v4_l452,
+                        v4_l448,
                         0.16,
                         Self::__lfma(
-                            v4_l451,
+                            v4_l447,
                             (-0.14853845),
                             Self::__lvfma(
-                                v4_l413,
-                                v4_l260,
+                                v4_l409,
+                                v4_l256,
                                 Self::__lvfma(
-                                    v4_l426,
-                                    v4_l257,
+                                    v4_l422,
+                                    v4_l253,
                                     Self::__lvfnma(
-                                        v4_l320,
-                                        v4_l271,
+                                        v4_l316,
+                                        v4_l267,
                                         Self::__lvfma(
-                                            v4_l270,
-                                            v4_l449,
+                                            v4_l266,
+                                            v4_l445,
                                             Self::__lvfma(
-                                                v4_l398,
-                                                v4_l262,
-                                                Self::__lvmul(v4_l407, v4_l264),
+                                                v4_l394,
+                                                v4_l258,
+                                                Self::__lvmul(v4_l403, v4_l260),
                                             ),
                                         ),
                                     ),
@@ -21105,110 +21099,110 @@ impl Solo {
                 ),
             ),
         );
-        let v4_l458 = Self::__lvmul(v4_l457, v4_l239);
-        let v4_l460 = Self::__lfma(
-            v4_l430,
+        let v4_l454 = Self::__lvmul(v4_l453, v4_l235);
+        let v4_l456 = Self::__lfma(
+            v4_l426,
             (-0.14853845),
             Self::__lvfnma(
-                v4_l374,
-                v4_l233,
+                v4_l370,
+                v4_l229,
                 Self::__lsub(
                     Self::__lsub(
                         Self::__lsub(
-                            Self::__ladd(Self::__ladd(v4_l429, v4_l439), v4_l458),
-                            v4_l376,
+                            Self::__ladd(Self::__ladd(v4_l425, v4_l435), v4_l454),
+                            v4_l372,
                         ),
-                        v4_l433,
+                        v4_l429,
                     ),
-                    v4_l443,
+                    v4_l439,
                 ),
             ),
         );
-        let v4_l461 = Self::__ladd(
-            Self::__lmul(v4_l440, 0.14853845),
+        let v4_l457 = Self::__ladd(
+            Self::__lmul(v4_l436, 0.14853845),
             Self::__lsplat(0.00003024),
         );
-        let v4_l464 = Self::__lvfma(v4_l213, v4_l432, Self::__lvmul(v4_l218, v4_l461));
-        let v4_l466 = Self::__lvmul(Self::__lvmul(v4_l442, v4_l213), v4_l214);
-        let v4_l467 = Self::__ladd(v4_l330, v4_l341);
-        let v4_l469 = Self::__lvmul(v4_l208, v4_l342);
-        let v4_l472 = Self::__lvfnma(v4_l428, v4_l239, Self::__lvmul(v4_l457, v4_l226));
-        let v4_l473 = Self::__lvmul(v4_l347, v4_l216);
-        let v4_l475 = Self::__lfma(
-            v4_l473,
+        let v4_l460 = Self::__lvfma(v4_l209, v4_l428, Self::__lvmul(v4_l214, v4_l457));
+        let v4_l462 = Self::__lvmul(Self::__lvmul(v4_l438, v4_l209), v4_l210);
+        let v4_l463 = Self::__ladd(v4_l326, v4_l337);
+        let v4_l465 = Self::__lvmul(v4_l204, v4_l338);
+        let v4_l468 = Self::__lvfnma(v4_l424, v4_l235, Self::__lvmul(v4_l453, v4_l222));
+        let v4_l469 = Self::__lvmul(v4_l343, v4_l212);
+        let v4_l471 = Self::__lfma(
+            v4_l469,
             (-0.14853845),
             Self::__lfma(
-                v4_l469,
+                v4_l465,
                 (-0.14853845),
                 Self::__lvfma(
-                    v4_l218,
-                    v4_l438,
+                    v4_l214,
+                    v4_l434,
                     Self::__lvfnma(
-                        v4_l467,
-                        v4_l229,
+                        v4_l463,
+                        v4_l225,
                         Self::__lvfnma(
-                            v4_l213,
-                            v4_l464,
-                            Self::__lsub(Self::__lneg(v4_l466), v4_l472),
+                            v4_l209,
+                            v4_l460,
+                            Self::__lsub(Self::__lneg(v4_l462), v4_l468),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_l477 = Self::__lvmul(v4_l416, v4_l257);
-        let v4_l478 = Self::__lvmul(Self::__lvmul(v4_l302, v4_l394), v4_l293);
-        let v4_l479 = Self::__lvmul(v4_l216, v4_l249);
-        let v4_l480 = Self::__lvmul(v4_l276, v4_l378);
-        let v4_l481 = Self::__lvmul(v4_l252, v4_l321);
-        let v4_l482 = Self::__lvmul(v4_l387, v4_l298);
-        let v4_l483 = Self::__lvmul(Self::__lvmul(v4_l422, v4_l224), v4_l214);
-        let v4_l484 = Self::__lvmul(Self::__lvmul(v4_l253, v4_l260), v4_l321);
-        let v4_l485 = Self::__lvmul(v4_l267, v4_l449);
-        let v4_l486 = Self::__lvmul(v4_l403, v4_l293);
-        let v4_l487 = Self::__lvmul(Self::__lvmul(v4_l442, v4_l224), v4_l218);
-        let v4_l489 = Self::__lvmul(Self::__lvmul(v4_l224, v4_l436), v4_l214);
-        let v4_l490 = Self::__lfma(
-            v4_l418,
+        let v4_l473 = Self::__lvmul(v4_l412, v4_l253);
+        let v4_l474 = Self::__lvmul(Self::__lvmul(v4_l298, v4_l390), v4_l289);
+        let v4_l475 = Self::__lvmul(v4_l212, v4_l245);
+        let v4_l476 = Self::__lvmul(v4_l272, v4_l374);
+        let v4_l477 = Self::__lvmul(v4_l248, v4_l317);
+        let v4_l478 = Self::__lvmul(v4_l383, v4_l294);
+        let v4_l479 = Self::__lvmul(Self::__lvmul(v4_l418, v4_l220), v4_l210);
+        let v4_l480 = Self::__lvmul(Self::__lvmul(v4_l249, v4_l256), v4_l317);
+        let v4_l481 = Self::__lvmul(v4_l263, v4_l445);
+        let v4_l482 = Self::__lvmul(v4_l399, v4_l289);
+        let v4_l483 = Self::__lvmul(Self::__lvmul(v4_l438, v4_l220), v4_l214);
+        let v4_l485 = Self::__lvmul(Self::__lvmul(v4_l220, v4_l432), v4_l210);
+        let v4_l486 = Self::__lfma(
+            v4_l414,
             (-0.16),
             Self::__lfma(
-                v4_l484,
+                v4_l480,
                 (-0.14853845),
                 Self::__lfma(
-                    v4_l337,
+                    v4_l333,
                     (-0.01169101578415),
                     Self::__lfma(
-                        v4_l287,
+                        v4_l283,
                         (-0.0038482516772413),
                         Self::__lfma(
-                            v4_l481,
+                            v4_l477,
                             0.14853845,
                             Self::__lfma(
-                                v4_l479,
+                                v4_l475,
                                 (-0.14853845),
                                 Self::__lfma(
-                                    v4_l263,
+                                    v4_l259,
                                     (-0.0005426192213171668),
                                     Self::__lvfnma(
-                                        v4_l224,
-                                        v4_l464,
+                                        v4_l220,
+                                        v4_l460,
                                         Self::__lsub(
                                             Self::__lsub(
                                                 Self::__lsub(
                                                     Self::__lsub(
                                                         Self::__lsub(
                                                             Self::__lsub(
-                                                                Self::__lsub(Self::__lsub(v4_l487, v4_l477), v4_l478),
-                                                                v4_l480,
+                                                                Self::__lsub(Self::__lsub(v4_l483, v4_l473), v4_l474),
+                                                                v4_l476,
                                                             ),
-                                                            v4_l482,
+                                                            v4_l478,
                                                         ),
-                                                        v4_l483,
+                                                        v4_l479,
                                                     ),
-                                                    v4_l485,
+                                                    v4_l481,
                                                 ),
-                                                v4_l486,
+                                                v4_l482,
                                             ),
-                                            v4_l489,
+                                            v4_l485,
                                         ),
                                     ),
                                 ),
@@ -21218,72 +21212,72 @@ impl Solo {
                 ),
             ),
         );
-        let v4_l493 = Self::__lvfma(
-            v4_l227,
-            v4_l374,
+        let v4_l489 = Self::__lvfma(
+            v4_l223,
+            v4_l370,
             Self::__lvfma(
-                v4_l211,
-                v4_l490,
-                Self::__lneg(Self::__lvmul(v4_l209, v4_l475)),
+                v4_l207,
+                v4_l486,
+                Self::__lneg(Self::__lvmul(v4_l205, v4_l471)),
             ),
         );
-        let v4_l496 = Self::__lvfnma(
-            v4_l490,
-            v4_l209,
-            Self::__lneg(Self::__lvmul(v4_l211, v4_l475)),
+        let v4_l492 = Self::__lvfnma(
+            v4_l486,
+            v4_l205,
+            Self::__lneg(Self::__lvmul(v4_l207, v4_l471)),
         );
-        let v4_l499 = Self::__lvfma(
-            v4_l227,
-            v4_l371,
-            Self::__lvfnma(v4_l343, v4_l233, Self::__lneg(v4_l496)),
+        let v4_l495 = Self::__lvfma(
+            v4_l223,
+            v4_l367,
+            Self::__lvfnma(v4_l339, v4_l229, Self::__lneg(v4_l492)),
         );
-        let v4_l500 = Self::__lfma(
-            v4_l430,
+        let v4_l496 = Self::__lfma(
+            v4_l426,
             (-0.14853845),
             Self::__lsub(
                 Self::__lsub(
                     Self::__lsub(
-                        Self::__ladd(Self::__ladd(v4_l429, v4_l439), v4_l458),
-                        v4_l376,
+                        Self::__ladd(Self::__ladd(v4_l425, v4_l435), v4_l454),
+                        v4_l372,
                     ),
-                    v4_l433,
+                    v4_l429,
                 ),
-                v4_l443,
+                v4_l439,
             ),
         );
-        let v4_l501 = Self::__lfma(
-            v4_l418,
+        let v4_l497 = Self::__lfma(
+            v4_l414,
             (-0.16),
             Self::__lfma(
-                v4_l484,
+                v4_l480,
                 (-0.14853845),
                 Self::__lfma(
-                    v4_l337,
+                    v4_l333,
                     (-0.01169101578415),
                     Self::__lfma(
-                        v4_l287,
+                        v4_l283,
                         (-0.0038482516772413),
                         Self::__lfma(
-                            v4_l481,
+                            v4_l477,
                             0.14853845,
                             Self::__lfma(
-                                v4_l263,
+                                v4_l259,
                                 (-0.0005426192213171668),
                                 Self::__lsub(
                                     Self::__lsub(
                                         Self::__lsub(
                                             Self::__lsub(
                                                 Self::__lsub(
-                                                    Self::__lsub(Self::__lneg(v4_l477), v4_l478),
-                                                    v4_l480,
+                                                    Self::__lsub(Self::__lneg(v4_l473), v4_l474),
+                                                    v4_l476,
                                                 ),
-                                                v4_l482,
+                                                v4_l478,
                                             ),
-                                            v4_l483,
+                                            v4_l479,
                                         ),
-                                        v4_l485,
+                                        v4_l481,
                                     ),
-                                    v4_l486,
+                                    v4_l482,
                                 ),
                             ),
                         ),
@@ -21291,13 +21285,13 @@ impl Solo {
                 ),
             ),
         );
-        let v4_l502 = Self::__lfma(
-            v4_l287,
+        let v4_l498 = Self::__lfma(
+            v4_l283,
             (-0.0038482516772413),
             Self::__lfma(
-                v4_l263,
+                v4_l259,
                 (-0.0005426192213171668),
-                Self::__lsub(Self::__lsub(Self::__lneg(v4_l478), v4_l482), v4_l486),
+                Self::__lsub(Self::__lsub(Self::__lneg(v4_l474), v4_l478), v4_l482),
             ),
         );
         {
@@ -21321,232 +21315,232 @@ impl Solo {
                 + Self::__lane::<2>(v4_l31) + Self::__lane::<3>(v4_l31);
             m0[(1, 5)] = Self::__lane::<0>(v4_l36) + Self::__lane::<1>(v4_l36)
                 + Self::__lane::<2>(v4_l36) + Self::__lane::<3>(v4_l36);
-            m0[(1, 6)] = Self::__lane::<0>(v4_l39);
-            m0[(1, 7)] = Self::__lane::<0>(v4_l42);
-            m0[(1, 8)] = Self::__lane::<0>(v4_l46);
-            m0[(1, 9)] = Self::__lane::<1>(v4_l39);
-            m0[(1, 10)] = Self::__lane::<1>(v4_l42);
-            m0[(1, 11)] = Self::__lane::<1>(v4_l46);
-            m0[(1, 12)] = Self::__lane::<2>(v4_l39);
-            m0[(1, 13)] = Self::__lane::<2>(v4_l42);
-            m0[(1, 14)] = Self::__lane::<2>(v4_l46);
-            m0[(1, 15)] = Self::__lane::<3>(v4_l39);
-            m0[(1, 16)] = Self::__lane::<3>(v4_l42);
-            m0[(1, 17)] = Self::__lane::<3>(v4_l46);
+            m0[(1, 6)] = Self::__lane::<0>(v4_l31);
+            m0[(1, 7)] = Self::__lane::<0>(v4_l39);
+            m0[(1, 8)] = Self::__lane::<0>(v4_l43);
+            m0[(1, 9)] = Self::__lane::<1>(v4_l31);
+            m0[(1, 10)] = Self::__lane::<1>(v4_l39);
+            m0[(1, 11)] = Self::__lane::<1>(v4_l43);
+            m0[(1, 12)] = Self::__lane::<2>(v4_l31);
+            m0[(1, 13)] = Self::__lane::<2>(v4_l39);
+            m0[(1, 14)] = Self::__lane::<2>(v4_l43);
+            m0[(1, 15)] = Self::__lane::<3>(v4_l31);
+            m0[(1, 16)] = Self::__lane::<3>(v4_l39);
+            m0[(1, 17)] = Self::__lane::<3>(v4_l43);
             m0[(2, 2)] = 2.50000279;
-            m0[(2, 3)] = Self::__lane::<0>(v4_l47) + Self::__lane::<1>(v4_l47)
-                + Self::__lane::<2>(v4_l47) + Self::__lane::<3>(v4_l47);
-            m0[(2, 4)] = Self::__lane::<0>(v4_l48) + Self::__lane::<1>(v4_l48)
-                + Self::__lane::<2>(v4_l48) + Self::__lane::<3>(v4_l48);
-            m0[(2, 6)] = Self::__lane::<0>(v4_l51);
-            m0[(2, 7)] = Self::__lane::<0>(v4_l52);
-            m0[(2, 8)] = Self::__lane::<0>(v4_l53);
-            m0[(2, 9)] = Self::__lane::<1>(v4_l51);
-            m0[(2, 10)] = Self::__lane::<1>(v4_l52);
-            m0[(2, 11)] = Self::__lane::<1>(v4_l53);
-            m0[(2, 12)] = Self::__lane::<2>(v4_l51);
-            m0[(2, 13)] = Self::__lane::<2>(v4_l52);
-            m0[(2, 14)] = Self::__lane::<2>(v4_l53);
-            m0[(2, 15)] = Self::__lane::<3>(v4_l51);
-            m0[(2, 16)] = Self::__lane::<3>(v4_l52);
-            m0[(2, 17)] = Self::__lane::<3>(v4_l53);
+            m0[(2, 3)] = Self::__lane::<0>(v4_l44) + Self::__lane::<1>(v4_l44)
+                + Self::__lane::<2>(v4_l44) + Self::__lane::<3>(v4_l44);
+            m0[(2, 4)] = Self::__lane::<0>(v4_l45) + Self::__lane::<1>(v4_l45)
+                + Self::__lane::<2>(v4_l45) + Self::__lane::<3>(v4_l45);
+            m0[(2, 6)] = Self::__lane::<0>(v4_l47);
+            m0[(2, 7)] = Self::__lane::<0>(v4_l48);
+            m0[(2, 8)] = Self::__lane::<0>(v4_l49);
+            m0[(2, 9)] = Self::__lane::<1>(v4_l47);
+            m0[(2, 10)] = Self::__lane::<1>(v4_l48);
+            m0[(2, 11)] = Self::__lane::<1>(v4_l49);
+            m0[(2, 12)] = Self::__lane::<2>(v4_l47);
+            m0[(2, 13)] = Self::__lane::<2>(v4_l48);
+            m0[(2, 14)] = Self::__lane::<2>(v4_l49);
+            m0[(2, 15)] = Self::__lane::<3>(v4_l47);
+            m0[(2, 16)] = Self::__lane::<3>(v4_l48);
+            m0[(2, 17)] = Self::__lane::<3>(v4_l49);
             m0[(3, 1)] = Self::__lane::<0>(v4_l31) + Self::__lane::<1>(v4_l31)
                 + Self::__lane::<2>(v4_l31) + Self::__lane::<3>(v4_l31);
-            m0[(3, 2)] = Self::__lane::<0>(v4_l47) + Self::__lane::<1>(v4_l47)
-                + Self::__lane::<2>(v4_l47) + Self::__lane::<3>(v4_l47);
-            m0[(3, 3)] = 0.00578574 + Self::__lane::<0>(v4_l89)
-                + Self::__lane::<1>(v4_l89) + Self::__lane::<2>(v4_l89)
-                + Self::__lane::<3>(v4_l89);
-            m0[(3, 4)] = Self::__lane::<0>(v4_l115) + Self::__lane::<1>(v4_l115)
-                + Self::__lane::<2>(v4_l115) + Self::__lane::<3>(v4_l115);
-            m0[(3, 5)] = Self::__lane::<0>(v4_l119) + Self::__lane::<1>(v4_l119)
-                + Self::__lane::<2>(v4_l119) + Self::__lane::<3>(v4_l119);
-            m0[(3, 6)] = Self::__lane::<0>(v4_l121);
-            m0[(3, 7)] = Self::__lane::<0>(v4_l124);
-            m0[(3, 8)] = Self::__lane::<0>(v4_l131);
-            m0[(3, 9)] = Self::__lane::<1>(v4_l121);
-            m0[(3, 10)] = Self::__lane::<1>(v4_l124);
-            m0[(3, 11)] = Self::__lane::<1>(v4_l131);
-            m0[(3, 12)] = Self::__lane::<2>(v4_l121);
-            m0[(3, 13)] = Self::__lane::<2>(v4_l124);
-            m0[(3, 14)] = Self::__lane::<2>(v4_l131);
-            m0[(3, 15)] = Self::__lane::<3>(v4_l121);
-            m0[(3, 16)] = Self::__lane::<3>(v4_l124);
-            m0[(3, 17)] = Self::__lane::<3>(v4_l131);
+            m0[(3, 2)] = Self::__lane::<0>(v4_l44) + Self::__lane::<1>(v4_l44)
+                + Self::__lane::<2>(v4_l44) + Self::__lane::<3>(v4_l44);
+            m0[(3, 3)] = 0.00578574 + Self::__lane::<0>(v4_l86)
+                + Self::__lane::<1>(v4_l86) + Self::__lane::<2>(v4_l86)
+                + Self::__lane::<3>(v4_l86);
+            m0[(3, 4)] = Self::__lane::<0>(v4_l112) + Self::__lane::<1>(v4_l112)
+                + Self::__lane::<2>(v4_l112) + Self::__lane::<3>(v4_l112);
+            m0[(3, 5)] = Self::__lane::<0>(v4_l117) + Self::__lane::<1>(v4_l117)
+                + Self::__lane::<2>(v4_l117) + Self::__lane::<3>(v4_l117);
+            m0[(3, 6)] = Self::__lane::<0>(v4_l119);
+            m0[(3, 7)] = Self::__lane::<0>(v4_l122);
+            m0[(3, 8)] = Self::__lane::<0>(v4_l129);
+            m0[(3, 9)] = Self::__lane::<1>(v4_l119);
+            m0[(3, 10)] = Self::__lane::<1>(v4_l122);
+            m0[(3, 11)] = Self::__lane::<1>(v4_l129);
+            m0[(3, 12)] = Self::__lane::<2>(v4_l119);
+            m0[(3, 13)] = Self::__lane::<2>(v4_l122);
+            m0[(3, 14)] = Self::__lane::<2>(v4_l129);
+            m0[(3, 15)] = Self::__lane::<3>(v4_l119);
+            m0[(3, 16)] = Self::__lane::<3>(v4_l122);
+            m0[(3, 17)] = Self::__lane::<3>(v4_l129);
             m0[(4, 0)] = Self::__lane::<0>(v4_l20) + Self::__lane::<1>(v4_l20)
                 + Self::__lane::<2>(v4_l20) + Self::__lane::<3>(v4_l20);
-            m0[(4, 2)] = Self::__lane::<0>(v4_l48) + Self::__lane::<1>(v4_l48)
-                + Self::__lane::<2>(v4_l48) + Self::__lane::<3>(v4_l48);
-            m0[(4, 3)] = Self::__lane::<0>(v4_l115) + Self::__lane::<1>(v4_l115)
-                + Self::__lane::<2>(v4_l115) + Self::__lane::<3>(v4_l115);
-            m0[(4, 4)] = 0.01938108 + Self::__lane::<0>(v4_l157)
-                + Self::__lane::<1>(v4_l157) + Self::__lane::<2>(v4_l157)
-                + Self::__lane::<3>(v4_l157);
-            m0[(4, 5)] = Self::__lane::<0>(v4_l161) + Self::__lane::<1>(v4_l161)
-                + Self::__lane::<2>(v4_l161) + Self::__lane::<3>(v4_l161);
-            m0[(4, 6)] = Self::__lane::<0>(v4_l163);
-            m0[(4, 7)] = Self::__lane::<0>(v4_l171);
-            m0[(4, 8)] = Self::__lane::<0>(v4_l181);
-            m0[(4, 9)] = Self::__lane::<1>(v4_l163);
-            m0[(4, 10)] = Self::__lane::<1>(v4_l171);
-            m0[(4, 11)] = Self::__lane::<1>(v4_l181);
-            m0[(4, 12)] = Self::__lane::<2>(v4_l163);
-            m0[(4, 13)] = Self::__lane::<2>(v4_l171);
-            m0[(4, 14)] = Self::__lane::<2>(v4_l181);
-            m0[(4, 15)] = Self::__lane::<3>(v4_l163);
-            m0[(4, 16)] = Self::__lane::<3>(v4_l171);
-            m0[(4, 17)] = Self::__lane::<3>(v4_l181);
+            m0[(4, 2)] = Self::__lane::<0>(v4_l45) + Self::__lane::<1>(v4_l45)
+                + Self::__lane::<2>(v4_l45) + Self::__lane::<3>(v4_l45);
+            m0[(4, 3)] = Self::__lane::<0>(v4_l112) + Self::__lane::<1>(v4_l112)
+                + Self::__lane::<2>(v4_l112) + Self::__lane::<3>(v4_l112);
+            m0[(4, 4)] = 0.01938108 + Self::__lane::<0>(v4_l156)
+                + Self::__lane::<1>(v4_l156) + Self::__lane::<2>(v4_l156)
+                + Self::__lane::<3>(v4_l156);
+            m0[(4, 5)] = Self::__lane::<0>(v4_l165) + Self::__lane::<1>(v4_l165)
+                + Self::__lane::<2>(v4_l165) + Self::__lane::<3>(v4_l165);
+            m0[(4, 6)] = Self::__lane::<0>(v4_l167);
+            m0[(4, 7)] = Self::__lane::<0>(v4_l174);
+            m0[(4, 8)] = Self::__lane::<0>(v4_l184);
+            m0[(4, 9)] = Self::__lane::<1>(v4_l167);
+            m0[(4, 10)] = Self::__lane::<1>(v4_l174);
+            m0[(4, 11)] = Self::__lane::<1>(v4_l184);
+            m0[(4, 12)] = Self::__lane::<2>(v4_l167);
+            m0[(4, 13)] = Self::__lane::<2>(v4_l174);
+            m0[(4, 14)] = Self::__lane::<2>(v4_l184);
+            m0[(4, 15)] = Self::__lane::<3>(v4_l167);
+            m0[(4, 16)] = Self::__lane::<3>(v4_l174);
+            m0[(4, 17)] = Self::__lane::<3>(v4_l184);
             m0[(5, 0)] = Self::__lane::<0>(v4_l24) + Self::__lane::<1>(v4_l24)
                 + Self::__lane::<2>(v4_l24) + Self::__lane::<3>(v4_l24);
             m0[(5, 1)] = Self::__lane::<0>(v4_l36) + Self::__lane::<1>(v4_l36)
                 + Self::__lane::<2>(v4_l36) + Self::__lane::<3>(v4_l36);
-            m0[(5, 3)] = Self::__lane::<0>(v4_l119) + Self::__lane::<1>(v4_l119)
-                + Self::__lane::<2>(v4_l119) + Self::__lane::<3>(v4_l119);
-            m0[(5, 4)] = Self::__lane::<0>(v4_l161) + Self::__lane::<1>(v4_l161)
-                + Self::__lane::<2>(v4_l161) + Self::__lane::<3>(v4_l161);
-            m0[(5, 5)] = 0.02476124 + Self::__lane::<0>(v4_l189)
-                + Self::__lane::<1>(v4_l189) + Self::__lane::<2>(v4_l189)
-                + Self::__lane::<3>(v4_l189);
-            m0[(5, 6)] = Self::__lane::<0>(v4_l192);
-            m0[(5, 7)] = Self::__lane::<0>(v4_l198);
-            m0[(5, 8)] = Self::__lane::<0>(v4_l204);
-            m0[(5, 9)] = Self::__lane::<1>(v4_l192);
-            m0[(5, 10)] = Self::__lane::<1>(v4_l198);
-            m0[(5, 11)] = Self::__lane::<1>(v4_l204);
-            m0[(5, 12)] = Self::__lane::<2>(v4_l192);
-            m0[(5, 13)] = Self::__lane::<2>(v4_l198);
-            m0[(5, 14)] = Self::__lane::<2>(v4_l204);
-            m0[(5, 15)] = Self::__lane::<3>(v4_l192);
-            m0[(5, 16)] = Self::__lane::<3>(v4_l198);
-            m0[(5, 17)] = Self::__lane::<3>(v4_l204);
-            m0[(6, 1)] = Self::__lane::<0>(v4_l39);
-            m0[(6, 2)] = Self::__lane::<0>(v4_l51);
-            m0[(6, 3)] = Self::__lane::<0>(v4_l121);
-            m0[(6, 4)] = Self::__lane::<0>(v4_l163);
-            m0[(6, 5)] = Self::__lane::<0>(v4_l192);
-            m0[(6, 6)] = Self::__lane::<0>(v4_l205);
-            m0[(6, 7)] = Self::__lane::<0>(v4_l206);
-            m0[(6, 8)] = Self::__lane::<0>(v4_l207);
+            m0[(5, 3)] = Self::__lane::<0>(v4_l117) + Self::__lane::<1>(v4_l117)
+                + Self::__lane::<2>(v4_l117) + Self::__lane::<3>(v4_l117);
+            m0[(5, 4)] = Self::__lane::<0>(v4_l165) + Self::__lane::<1>(v4_l165)
+                + Self::__lane::<2>(v4_l165) + Self::__lane::<3>(v4_l165);
+            m0[(5, 5)] = 0.02476124 + Self::__lane::<0>(v4_l188)
+                + Self::__lane::<1>(v4_l188) + Self::__lane::<2>(v4_l188)
+                + Self::__lane::<3>(v4_l188);
+            m0[(5, 6)] = Self::__lane::<0>(v4_l117);
+            m0[(5, 7)] = Self::__lane::<0>(v4_l194);
+            m0[(5, 8)] = Self::__lane::<0>(v4_l200);
+            m0[(5, 9)] = Self::__lane::<1>(v4_l117);
+            m0[(5, 10)] = Self::__lane::<1>(v4_l194);
+            m0[(5, 11)] = Self::__lane::<1>(v4_l200);
+            m0[(5, 12)] = Self::__lane::<2>(v4_l117);
+            m0[(5, 13)] = Self::__lane::<2>(v4_l194);
+            m0[(5, 14)] = Self::__lane::<2>(v4_l200);
+            m0[(5, 15)] = Self::__lane::<3>(v4_l117);
+            m0[(5, 16)] = Self::__lane::<3>(v4_l194);
+            m0[(5, 17)] = Self::__lane::<3>(v4_l200);
+            m0[(6, 1)] = Self::__lane::<0>(v4_l31);
+            m0[(6, 2)] = Self::__lane::<0>(v4_l47);
+            m0[(6, 3)] = Self::__lane::<0>(v4_l119);
+            m0[(6, 4)] = Self::__lane::<0>(v4_l167);
+            m0[(6, 5)] = Self::__lane::<0>(v4_l117);
+            m0[(6, 6)] = Self::__lane::<0>(v4_l201);
+            m0[(6, 7)] = Self::__lane::<0>(v4_l202);
+            m0[(6, 8)] = Self::__lane::<0>(v4_l203);
             m0[(7, 0)] = Self::__lane::<0>(v4_l27);
-            m0[(7, 1)] = Self::__lane::<0>(v4_l42);
-            m0[(7, 2)] = Self::__lane::<0>(v4_l52);
-            m0[(7, 3)] = Self::__lane::<0>(v4_l124);
-            m0[(7, 4)] = Self::__lane::<0>(v4_l171);
-            m0[(7, 5)] = Self::__lane::<0>(v4_l198);
-            m0[(7, 6)] = Self::__lane::<0>(v4_l206);
-            m0[(7, 7)] = Self::__lane::<0>(v4_l164);
-            m0[(7, 8)] = Self::__lane::<0>(v4_l172);
+            m0[(7, 1)] = Self::__lane::<0>(v4_l39);
+            m0[(7, 2)] = Self::__lane::<0>(v4_l48);
+            m0[(7, 3)] = Self::__lane::<0>(v4_l122);
+            m0[(7, 4)] = Self::__lane::<0>(v4_l174);
+            m0[(7, 5)] = Self::__lane::<0>(v4_l194);
+            m0[(7, 6)] = Self::__lane::<0>(v4_l202);
+            m0[(7, 7)] = Self::__lane::<0>(v4_l168);
+            m0[(7, 8)] = Self::__lane::<0>(v4_l175);
             m0[(8, 0)] = Self::__lane::<0>(v4_l30);
-            m0[(8, 1)] = Self::__lane::<0>(v4_l46);
-            m0[(8, 2)] = Self::__lane::<0>(v4_l53);
-            m0[(8, 3)] = Self::__lane::<0>(v4_l131);
-            m0[(8, 4)] = Self::__lane::<0>(v4_l181);
-            m0[(8, 5)] = Self::__lane::<0>(v4_l204);
-            m0[(8, 6)] = Self::__lane::<0>(v4_l207);
-            m0[(8, 7)] = Self::__lane::<0>(v4_l172);
+            m0[(8, 1)] = Self::__lane::<0>(v4_l43);
+            m0[(8, 2)] = Self::__lane::<0>(v4_l49);
+            m0[(8, 3)] = Self::__lane::<0>(v4_l129);
+            m0[(8, 4)] = Self::__lane::<0>(v4_l184);
+            m0[(8, 5)] = Self::__lane::<0>(v4_l200);
+            m0[(8, 6)] = Self::__lane::<0>(v4_l203);
+            m0[(8, 7)] = Self::__lane::<0>(v4_l175);
             m0[(8, 8)] = 0.0005426192213171668;
-            m0[(9, 1)] = Self::__lane::<1>(v4_l39);
-            m0[(9, 2)] = Self::__lane::<1>(v4_l51);
-            m0[(9, 3)] = Self::__lane::<1>(v4_l121);
-            m0[(9, 4)] = Self::__lane::<1>(v4_l163);
-            m0[(9, 5)] = Self::__lane::<1>(v4_l192);
-            m0[(9, 9)] = Self::__lane::<1>(v4_l205);
-            m0[(9, 10)] = Self::__lane::<1>(v4_l206);
-            m0[(9, 11)] = Self::__lane::<1>(v4_l207);
+            m0[(9, 1)] = Self::__lane::<1>(v4_l31);
+            m0[(9, 2)] = Self::__lane::<1>(v4_l47);
+            m0[(9, 3)] = Self::__lane::<1>(v4_l119);
+            m0[(9, 4)] = Self::__lane::<1>(v4_l167);
+            m0[(9, 5)] = Self::__lane::<1>(v4_l117);
+            m0[(9, 9)] = Self::__lane::<1>(v4_l201);
+            m0[(9, 10)] = Self::__lane::<1>(v4_l202);
+            m0[(9, 11)] = Self::__lane::<1>(v4_l203);
             m0[(10, 0)] = Self::__lane::<1>(v4_l27);
-            m0[(10, 1)] = Self::__lane::<1>(v4_l42);
-            m0[(10, 2)] = Self::__lane::<1>(v4_l52);
-            m0[(10, 3)] = Self::__lane::<1>(v4_l124);
-            m0[(10, 4)] = Self::__lane::<1>(v4_l171);
-            m0[(10, 5)] = Self::__lane::<1>(v4_l198);
-            m0[(10, 9)] = Self::__lane::<1>(v4_l206);
-            m0[(10, 10)] = Self::__lane::<1>(v4_l164);
-            m0[(10, 11)] = Self::__lane::<1>(v4_l172);
+            m0[(10, 1)] = Self::__lane::<1>(v4_l39);
+            m0[(10, 2)] = Self::__lane::<1>(v4_l48);
+            m0[(10, 3)] = Self::__lane::<1>(v4_l122);
+            m0[(10, 4)] = Self::__lane::<1>(v4_l174);
+            m0[(10, 5)] = Self::__lane::<1>(v4_l194);
+            m0[(10, 9)] = Self::__lane::<1>(v4_l202);
+            m0[(10, 10)] = Self::__lane::<1>(v4_l168);
+            m0[(10, 11)] = Self::__lane::<1>(v4_l175);
             m0[(11, 0)] = Self::__lane::<1>(v4_l30);
-            m0[(11, 1)] = Self::__lane::<1>(v4_l46);
-            m0[(11, 2)] = Self::__lane::<1>(v4_l53);
-            m0[(11, 3)] = Self::__lane::<1>(v4_l131);
-            m0[(11, 4)] = Self::__lane::<1>(v4_l181);
-            m0[(11, 5)] = Self::__lane::<1>(v4_l204);
-            m0[(11, 9)] = Self::__lane::<1>(v4_l207);
-            m0[(11, 10)] = Self::__lane::<1>(v4_l172);
+            m0[(11, 1)] = Self::__lane::<1>(v4_l43);
+            m0[(11, 2)] = Self::__lane::<1>(v4_l49);
+            m0[(11, 3)] = Self::__lane::<1>(v4_l129);
+            m0[(11, 4)] = Self::__lane::<1>(v4_l184);
+            m0[(11, 5)] = Self::__lane::<1>(v4_l200);
+            m0[(11, 9)] = Self::__lane::<1>(v4_l203);
+            m0[(11, 10)] = Self::__lane::<1>(v4_l175);
             m0[(11, 11)] = 0.0005426192213171668;
-            m0[(12, 1)] = Self::__lane::<2>(v4_l39);
-            m0[(12, 2)] = Self::__lane::<2>(v4_l51);
-            m0[(12, 3)] = Self::__lane::<2>(v4_l121);
-            m0[(12, 4)] = Self::__lane::<2>(v4_l163);
-            m0[(12, 5)] = Self::__lane::<2>(v4_l192);
-            m0[(12, 12)] = Self::__lane::<2>(v4_l205);
-            m0[(12, 13)] = Self::__lane::<2>(v4_l206);
-            m0[(12, 14)] = Self::__lane::<2>(v4_l207);
+            m0[(12, 1)] = Self::__lane::<2>(v4_l31);
+            m0[(12, 2)] = Self::__lane::<2>(v4_l47);
+            m0[(12, 3)] = Self::__lane::<2>(v4_l119);
+            m0[(12, 4)] = Self::__lane::<2>(v4_l167);
+            m0[(12, 5)] = Self::__lane::<2>(v4_l117);
+            m0[(12, 12)] = Self::__lane::<2>(v4_l201);
+            m0[(12, 13)] = Self::__lane::<2>(v4_l202);
+            m0[(12, 14)] = Self::__lane::<2>(v4_l203);
             m0[(13, 0)] = Self::__lane::<2>(v4_l27);
-            m0[(13, 1)] = Self::__lane::<2>(v4_l42);
-            m0[(13, 2)] = Self::__lane::<2>(v4_l52);
-            m0[(13, 3)] = Self::__lane::<2>(v4_l124);
-            m0[(13, 4)] = Self::__lane::<2>(v4_l171);
-            m0[(13, 5)] = Self::__lane::<2>(v4_l198);
-            m0[(13, 12)] = Self::__lane::<2>(v4_l206);
-            m0[(13, 13)] = Self::__lane::<2>(v4_l164);
-            m0[(13, 14)] = Self::__lane::<2>(v4_l172);
+            m0[(13, 1)] = Self::__lane::<2>(v4_l39);
+            m0[(13, 2)] = Self::__lane::<2>(v4_l48);
+            m0[(13, 3)] = Self::__lane::<2>(v4_l122);
+            m0[(13, 4)] = Self::__lane::<2>(v4_l174);
+            m0[(13, 5)] = Self::__lane::<2>(v4_l194);
+            m0[(13, 12)] = Self::__lane::<2>(v4_l202);
+            m0[(13, 13)] = Self::__lane::<2>(v4_l168);
+            m0[(13, 14)] = Self::__lane::<2>(v4_l175);
             m0[(14, 0)] = Self::__lane::<2>(v4_l30);
-            m0[(14, 1)] = Self::__lane::<2>(v4_l46);
-            m0[(14, 2)] = Self::__lane::<2>(v4_l53);
-            m0[(14, 3)] = Self::__lane::<2>(v4_l131);
-            m0[(14, 4)] = Self::__lane::<2>(v4_l181);
-            m0[(14, 5)] = Self::__lane::<2>(v4_l204);
-            m0[(14, 12)] = Self::__lane::<2>(v4_l207);
-            m0[(14, 13)] = Self::__lane::<2>(v4_l172);
+            m0[(14, 1)] = Self::__lane::<2>(v4_l43);
+            m0[(14, 2)] = Self::__lane::<2>(v4_l49);
+            m0[(14, 3)] = Self::__lane::<2>(v4_l129);
+            m0[(14, 4)] = Self::__lane::<2>(v4_l184);
+            m0[(14, 5)] = Self::__lane::<2>(v4_l200);
+            m0[(14, 12)] = Self::__lane::<2>(v4_l203);
+            m0[(14, 13)] = Self::__lane::<2>(v4_l175);
             m0[(14, 14)] = 0.0005426192213171668;
-            m0[(15, 1)] = Self::__lane::<3>(v4_l39);
-            m0[(15, 2)] = Self::__lane::<3>(v4_l51);
-            m0[(15, 3)] = Self::__lane::<3>(v4_l121);
-            m0[(15, 4)] = Self::__lane::<3>(v4_l163);
-            m0[(15, 5)] = Self::__lane::<3>(v4_l192);
-            m0[(15, 15)] = Self::__lane::<3>(v4_l205);
-            m0[(15, 16)] = Self::__lane::<3>(v4_l206);
-            m0[(15, 17)] = Self::__lane::<3>(v4_l207);
+            m0[(15, 1)] = Self::__lane::<3>(v4_l31);
+            m0[(15, 2)] = Self::__lane::<3>(v4_l47);
+            m0[(15, 3)] = Self::__lane::<3>(v4_l119);
+            m0[(15, 4)] = Self::__lane::<3>(v4_l167);
+            m0[(15, 5)] = Self::__lane::<3>(v4_l117);
+            m0[(15, 15)] = Self::__lane::<3>(v4_l201);
+            m0[(15, 16)] = Self::__lane::<3>(v4_l202);
+            m0[(15, 17)] = Self::__lane::<3>(v4_l203);
             m0[(16, 0)] = Self::__lane::<3>(v4_l27);
-            m0[(16, 1)] = Self::__lane::<3>(v4_l42);
-            m0[(16, 2)] = Self::__lane::<3>(v4_l52);
-            m0[(16, 3)] = Self::__lane::<3>(v4_l124);
-            m0[(16, 4)] = Self::__lane::<3>(v4_l171);
-            m0[(16, 5)] = Self::__lane::<3>(v4_l198);
-            m0[(16, 15)] = Self::__lane::<3>(v4_l206);
-            m0[(16, 16)] = Self::__lane::<3>(v4_l164);
-            m0[(16, 17)] = Self::__lane::<3>(v4_l172);
+            m0[(16, 1)] = Self::__lane::<3>(v4_l39);
+            m0[(16, 2)] = Self::__lane::<3>(v4_l48);
+            m0[(16, 3)] = Self::__lane::<3>(v4_l122);
+            m0[(16, 4)] = Self::__lane::<3>(v4_l174);
+            m0[(16, 5)] = Self::__lane::<3>(v4_l194);
+            m0[(16, 15)] = Self::__lane::<3>(v4_l202);
+            m0[(16, 16)] = Self::__lane::<3>(v4_l168);
+            m0[(16, 17)] = Self::__lane::<3>(v4_l175);
             m0[(17, 0)] = Self::__lane::<3>(v4_l30);
-            m0[(17, 1)] = Self::__lane::<3>(v4_l46);
-            m0[(17, 2)] = Self::__lane::<3>(v4_l53);
-            m0[(17, 3)] = Self::__lane::<3>(v4_l131);
-            m0[(17, 4)] = Self::__lane::<3>(v4_l181);
-            m0[(17, 5)] = Self::__lane::<3>(v4_l204);
-            m0[(17, 15)] = Self::__lane::<3>(v4_l207);
-            m0[(17, 16)] = Self::__lane::<3>(v4_l172);
+            m0[(17, 1)] = Self::__lane::<3>(v4_l43);
+            m0[(17, 2)] = Self::__lane::<3>(v4_l49);
+            m0[(17, 3)] = Self::__lane::<3>(v4_l129);
+            m0[(17, 4)] = Self::__lane::<3>(v4_l184);
+            m0[(17, 5)] = Self::__lane::<3>(v4_l200);
+            m0[(17, 15)] = Self::__lane::<3>(v4_l203);
+            m0[(17, 16)] = Self::__lane::<3>(v4_l175);
             m0[(17, 17)] = 0.0005426192213171668;
-            m1[(0, 0)] = v4_18 + Self::__lane::<0>(v4_l343) + Self::__lane::<1>(v4_l343)
-                + Self::__lane::<2>(v4_l343) + Self::__lane::<3>(v4_l343);
-            m1[(1, 0)] = v4_29 + Self::__lane::<0>(v4_l371) + Self::__lane::<1>(v4_l371)
+            m1[(0, 0)] = v4_18 + Self::__lane::<0>(v4_l339) + Self::__lane::<1>(v4_l339)
+                + Self::__lane::<2>(v4_l339) + Self::__lane::<3>(v4_l339);
+            m1[(1, 0)] = v4_29 + Self::__lane::<0>(v4_l367) + Self::__lane::<1>(v4_l367)
+                + Self::__lane::<2>(v4_l367) + Self::__lane::<3>(v4_l367);
+            m1[(2, 0)] = v4_38 + Self::__lane::<0>(v4_l371) + Self::__lane::<1>(v4_l371)
                 + Self::__lane::<2>(v4_l371) + Self::__lane::<3>(v4_l371);
-            m1[(2, 0)] = v4_38 + Self::__lane::<0>(v4_l375) + Self::__lane::<1>(v4_l375)
-                + Self::__lane::<2>(v4_l375) + Self::__lane::<3>(v4_l375);
-            m1[(3, 0)] = v4_41 + Self::__lane::<0>(v4_l460) + Self::__lane::<1>(v4_l460)
-                + Self::__lane::<2>(v4_l460) + Self::__lane::<3>(v4_l460);
-            m1[(4, 0)] = v4_44 + Self::__lane::<0>(v4_l493) + Self::__lane::<1>(v4_l493)
-                + Self::__lane::<2>(v4_l493) + Self::__lane::<3>(v4_l493);
-            m1[(5, 0)] = v4_46 + Self::__lane::<0>(v4_l499) + Self::__lane::<1>(v4_l499)
-                + Self::__lane::<2>(v4_l499) + Self::__lane::<3>(v4_l499);
-            m1[(6, 0)] = Self::__lane::<0>(v4_l500);
-            m1[(7, 0)] = Self::__lane::<0>(v4_l501);
-            m1[(8, 0)] = Self::__lane::<0>(v4_l502);
-            m1[(9, 0)] = Self::__lane::<1>(v4_l500);
-            m1[(10, 0)] = Self::__lane::<1>(v4_l501);
-            m1[(11, 0)] = Self::__lane::<1>(v4_l502);
-            m1[(12, 0)] = Self::__lane::<2>(v4_l500);
-            m1[(13, 0)] = Self::__lane::<2>(v4_l501);
-            m1[(14, 0)] = Self::__lane::<2>(v4_l502);
-            m1[(15, 0)] = Self::__lane::<3>(v4_l500);
-            m1[(16, 0)] = Self::__lane::<3>(v4_l501);
-            m1[(17, 0)] = Self::__lane::<3>(v4_l502);
+            m1[(3, 0)] = v4_41 + Self::__lane::<0>(v4_l456) + Self::__lane::<1>(v4_l456)
+                + Self::__lane::<2>(v4_l456) + Self::__lane::<3>(v4_l456);
+            m1[(4, 0)] = v4_44 + Self::__lane::<0>(v4_l489) + Self::__lane::<1>(v4_l489)
+                + Self::__lane::<2>(v4_l489) + Self::__lane::<3>(v4_l489);
+            m1[(5, 0)] = v4_46 + Self::__lane::<0>(v4_l495) + Self::__lane::<1>(v4_l495)
+                + Self::__lane::<2>(v4_l495) + Self::__lane::<3>(v4_l495);
+            m1[(6, 0)] = Self::__lane::<0>(v4_l496);
+            m1[(7, 0)] = Self::__lane::<0>(v4_l497);
+            m1[(8, 0)] = Self::__lane::<0>(v4_l498);
+            m1[(9, 0)] = Self::__lane::<1>(v4_l496);
+            m1[(10, 0)] = Self::__lane::<1>(v4_l497);
+            m1[(11, 0)] = Self::__lane::<1>(v4_l498);
+            m1[(12, 0)] = Self::__lane::<2>(v4_l496);
+            m1[(13, 0)] = Self::__lane::<2>(v4_l497);
+            m1[(14, 0)] = Self::__lane::<2>(v4_l498);
+            m1[(15, 0)] = Self::__lane::<3>(v4_l496);
+            m1[(16, 0)] = Self::__lane::<3>(v4_l497);
+            m1[(17, 0)] = Self::__lane::<3>(v4_l498);
             (m0, m1)
         }
     }
@@ -21554,7 +21548,7 @@ impl Solo {
     /// composite rigid body algorithm, Featherstone ch. 6). It does not depend on the base's pose.
     /// Here with the alike subtrees of the root (a robot's legs, say) four at a time in 4-lane vectors, one subtree a lane.
     ///
-    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 267 4-lane vector operations.
+    /// Operations: 0 multiplications, 0 additions, 12 trigonometric calls, 265 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -21663,7 +21657,6 @@ impl Solo {
             0.14853845,
             Self::__lmul(v5_l2, (-0.0038482516772413)),
         );
-        let v5_l5 = Self::__lvmul(v5_l1, v5_l4);
         let v5_l6 = Self::__lanes(v5_c14, v5_c16, v5_c18, v5_c20);
         let v5_l7 = Self::__lanes(v5_c22, v5_c24, v5_c26, v5_c28);
         let v5_l8 = Self::__ladd(
@@ -21671,7 +21664,7 @@ impl Solo {
             Self::__lsplat((-0.01771278698415)),
         );
         let v5_l9 = Self::__lvmul(v5_l6, v5_l8);
-        let v5_l10 = Self::__lsub(v5_l9, v5_l5);
+        let v5_l10 = Self::__lvfma(v5_l1, v5_l4, Self::__lneg(v5_l9));
         let v5_l11 = Self::__lvmul(v5_l0, v5_l10);
         let v5_l12 = Self::__lanes(v5_s6, v5_s8, v5_s10, v5_s12);
         let v5_l13 = Self::__lanes(0.01935853, (-0.01935853), 0.01935853, (-0.01935853));
@@ -21698,7 +21691,7 @@ impl Solo {
             ),
         );
         let v5_l19 = Self::__lvmul(v5_l12, v5_l18);
-        let v5_l20 = Self::__ladd(v5_l11, v5_l19);
+        let v5_l20 = Self::__lsub(v5_l19, v5_l11);
         unsafe {
             __store2(
                 m_entries,
@@ -21708,10 +21701,14 @@ impl Solo {
                 0.0,
             )
         };
-        let v5_l21 = Self::__lvmul(v5_l10, v5_l12);
+        let v5_l21 = Self::__lvmul(v5_l12, v5_l10);
         let v5_l22 = Self::__lanes(0.0875, (-0.0875), 0.0875, (-0.0875));
         let v5_l23 = Self::__lvmul(v5_l0, v5_l18);
-        let v5_l24 = Self::__lfma(v5_l22, (-0.33471297), Self::__lsub(v5_l21, v5_l23));
+        let v5_l24 = Self::__lfma(
+            v5_l22,
+            (-0.33471297),
+            Self::__lsub(Self::__lneg(v5_l21), v5_l23),
+        );
         unsafe {
             __store2(
                 m_entries,
@@ -21745,7 +21742,7 @@ impl Solo {
         unsafe {
             __store2(m_entries, 16, Self::__lane::<3>(v5_l27), Self::__lane::<3>(v5_l30))
         };
-        let v5_l31 = Self::__lsub(Self::__lneg(v5_l11), v5_l19);
+        let v5_l31 = Self::__lsub(v5_l11, v5_l19);
         unsafe {
             __store2(
                 m_entries,
@@ -21764,6 +21761,10 @@ impl Solo {
                     + Self::__lane::<2>(v5_l31) + Self::__lane::<3>(v5_l31),
             )
         };
+        unsafe { __store2(m_entries, 108, 0.0, Self::__lane::<0>(v5_l31)) };
+        unsafe { __store2(m_entries, 162, 0.0, Self::__lane::<1>(v5_l31)) };
+        unsafe { __store2(m_entries, 216, 0.0, Self::__lane::<2>(v5_l31)) };
+        unsafe { __store2(m_entries, 270, 0.0, Self::__lane::<3>(v5_l31)) };
         let v5_l32 = Self::__lanes(0.1946, 0.1946, (-0.1946), (-0.1946));
         let v5_l33 = Self::__lvmul(v5_l1, v5_l8);
         let v5_l34 = Self::__lanes(0.078707, 0.078707, (-0.078707), (-0.078707));
@@ -21792,26 +21793,20 @@ impl Solo {
                     + Self::__lane::<2>(v5_l36) + Self::__lane::<3>(v5_l36),
             )
         };
-        let v5_l37 = Self::__lsub(v5_l5, v5_l9);
-        let v5_l39 = Self::__lvfma(v5_l0, v5_l37, Self::__lneg(v5_l19));
-        unsafe { __store2(m_entries, 108, 0.0, Self::__lane::<0>(v5_l39)) };
-        unsafe { __store2(m_entries, 162, 0.0, Self::__lane::<1>(v5_l39)) };
-        unsafe { __store2(m_entries, 216, 0.0, Self::__lane::<2>(v5_l39)) };
-        unsafe { __store2(m_entries, 270, 0.0, Self::__lane::<3>(v5_l39)) };
-        let v5_l41 = Self::__lvfnma(v5_l6, v5_l25, v5_l33);
-        let v5_l42 = Self::__lvmul(v5_l12, v5_l41);
+        let v5_l38 = Self::__lvfnma(v5_l6, v5_l25, v5_l33);
+        let v5_l39 = Self::__lvmul(v5_l12, v5_l38);
         unsafe {
-            __store2(m_entries, 24, Self::__lane::<0>(v5_l39), Self::__lane::<0>(v5_l42))
+            __store2(m_entries, 24, Self::__lane::<0>(v5_l31), Self::__lane::<0>(v5_l39))
         };
         unsafe {
-            __store2(m_entries, 30, Self::__lane::<2>(v5_l39), Self::__lane::<2>(v5_l42))
+            __store2(m_entries, 30, Self::__lane::<2>(v5_l31), Self::__lane::<2>(v5_l39))
         };
         unsafe {
             __store2(
                 m_entries,
                 126,
                 Self::__lane::<0>(v5_l27),
-                Self::__lane::<0>(v5_l42),
+                Self::__lane::<0>(v5_l39),
             )
         };
         unsafe {
@@ -21819,7 +21814,7 @@ impl Solo {
                 m_entries,
                 180,
                 Self::__lane::<1>(v5_l27),
-                Self::__lane::<1>(v5_l42),
+                Self::__lane::<1>(v5_l39),
             )
         };
         unsafe {
@@ -21827,7 +21822,7 @@ impl Solo {
                 m_entries,
                 234,
                 Self::__lane::<2>(v5_l27),
-                Self::__lane::<2>(v5_l42),
+                Self::__lane::<2>(v5_l39),
             )
         };
         unsafe {
@@ -21835,35 +21830,35 @@ impl Solo {
                 m_entries,
                 288,
                 Self::__lane::<3>(v5_l27),
-                Self::__lane::<3>(v5_l42),
+                Self::__lane::<3>(v5_l39),
             )
         };
-        let v5_l43 = Self::__lvmul(v5_l1, v5_l7);
-        let v5_l44 = Self::__lvmul(v5_l6, v5_l2);
-        let v5_l45 = Self::__lfma(
-            v5_l44,
+        let v5_l40 = Self::__lvmul(v5_l1, v5_l7);
+        let v5_l41 = Self::__lvmul(v5_l6, v5_l2);
+        let v5_l42 = Self::__lfma(
+            v5_l41,
             (-0.0038482516772413),
-            Self::__lmul(v5_l43, (-0.0038482516772413)),
+            Self::__lmul(v5_l40, (-0.0038482516772413)),
         );
-        let v5_l46 = Self::__lvmul(v5_l12, v5_l45);
+        let v5_l43 = Self::__lvmul(v5_l12, v5_l42);
         unsafe {
-            __store2(m_entries, 26, Self::__lane::<0>(v5_l46), Self::__lane::<1>(v5_l39))
+            __store2(m_entries, 26, Self::__lane::<0>(v5_l43), Self::__lane::<1>(v5_l31))
         };
         unsafe {
-            __store2(m_entries, 28, Self::__lane::<1>(v5_l42), Self::__lane::<1>(v5_l46))
+            __store2(m_entries, 28, Self::__lane::<1>(v5_l39), Self::__lane::<1>(v5_l43))
         };
         unsafe {
-            __store2(m_entries, 32, Self::__lane::<2>(v5_l46), Self::__lane::<3>(v5_l39))
+            __store2(m_entries, 32, Self::__lane::<2>(v5_l43), Self::__lane::<3>(v5_l31))
         };
         unsafe {
-            __store2(m_entries, 34, Self::__lane::<3>(v5_l42), Self::__lane::<3>(v5_l46))
+            __store2(m_entries, 34, Self::__lane::<3>(v5_l39), Self::__lane::<3>(v5_l43))
         };
         unsafe {
             __store2(
                 m_entries,
                 144,
                 Self::__lane::<0>(v5_l30),
-                Self::__lane::<0>(v5_l46),
+                Self::__lane::<0>(v5_l43),
             )
         };
         unsafe {
@@ -21871,7 +21866,7 @@ impl Solo {
                 m_entries,
                 198,
                 Self::__lane::<1>(v5_l30),
-                Self::__lane::<1>(v5_l46),
+                Self::__lane::<1>(v5_l43),
             )
         };
         unsafe {
@@ -21879,7 +21874,7 @@ impl Solo {
                 m_entries,
                 252,
                 Self::__lane::<2>(v5_l30),
-                Self::__lane::<2>(v5_l46),
+                Self::__lane::<2>(v5_l43),
             )
         };
         unsafe {
@@ -21887,20 +21882,20 @@ impl Solo {
                 m_entries,
                 306,
                 Self::__lane::<3>(v5_l30),
-                Self::__lane::<3>(v5_l46),
+                Self::__lane::<3>(v5_l43),
             )
         };
-        let v5_l47 = Self::__lfma(v5_l22, 0.33471297, Self::__lsub(v5_l23, v5_l21));
+        let v5_l44 = Self::__lfma(v5_l22, 0.33471297, Self::__ladd(v5_l21, v5_l23));
         unsafe {
             __store2(
                 m_entries,
                 38,
                 2.50000279,
-                Self::__lane::<0>(v5_l47) + Self::__lane::<1>(v5_l47)
-                    + Self::__lane::<2>(v5_l47) + Self::__lane::<3>(v5_l47),
+                Self::__lane::<0>(v5_l44) + Self::__lane::<1>(v5_l44)
+                    + Self::__lane::<2>(v5_l44) + Self::__lane::<3>(v5_l44),
             )
         };
-        let v5_l48 = Self::__lfma(
+        let v5_l45 = Self::__lfma(
             v5_l34,
             0.14853845,
             Self::__lfma(
@@ -21913,123 +21908,124 @@ impl Solo {
             __store2(
                 m_entries,
                 40,
-                Self::__lane::<0>(v5_l48) + Self::__lane::<1>(v5_l48)
-                    + Self::__lane::<2>(v5_l48) + Self::__lane::<3>(v5_l48),
+                Self::__lane::<0>(v5_l45) + Self::__lane::<1>(v5_l45)
+                    + Self::__lane::<2>(v5_l45) + Self::__lane::<3>(v5_l45),
                 0.0,
             )
         };
-        let v5_l50 = Self::__lvfnma(v5_l12, v5_l37, Self::__lneg(v5_l23));
-        let v5_l51 = Self::__lneg(v5_l50);
-        let v5_l52 = Self::__lneg(Self::__lvmul(v5_l0, v5_l41));
+        let v5_l46 = Self::__lsub(Self::__lneg(v5_l21), v5_l23);
+        let v5_l47 = Self::__lneg(v5_l46);
+        let v5_l48 = Self::__lneg(Self::__lvmul(v5_l0, v5_l38));
         unsafe {
-            __store2(m_entries, 42, Self::__lane::<0>(v5_l51), Self::__lane::<0>(v5_l52))
+            __store2(m_entries, 42, Self::__lane::<0>(v5_l47), Self::__lane::<0>(v5_l48))
         };
         unsafe {
-            __store2(m_entries, 48, Self::__lane::<2>(v5_l51), Self::__lane::<2>(v5_l52))
+            __store2(m_entries, 48, Self::__lane::<2>(v5_l47), Self::__lane::<2>(v5_l48))
         };
-        let v5_l53 = Self::__lneg(Self::__lvmul(v5_l0, v5_l45));
+        let v5_l49 = Self::__lneg(Self::__lvmul(v5_l0, v5_l42));
         unsafe {
-            __store2(m_entries, 44, Self::__lane::<0>(v5_l53), Self::__lane::<1>(v5_l51))
-        };
-        unsafe {
-            __store2(m_entries, 46, Self::__lane::<1>(v5_l52), Self::__lane::<1>(v5_l53))
+            __store2(m_entries, 44, Self::__lane::<0>(v5_l49), Self::__lane::<1>(v5_l47))
         };
         unsafe {
-            __store2(m_entries, 50, Self::__lane::<2>(v5_l53), Self::__lane::<3>(v5_l51))
+            __store2(m_entries, 46, Self::__lane::<1>(v5_l48), Self::__lane::<1>(v5_l49))
         };
         unsafe {
-            __store2(m_entries, 52, Self::__lane::<3>(v5_l52), Self::__lane::<3>(v5_l53))
+            __store2(m_entries, 50, Self::__lane::<2>(v5_l49), Self::__lane::<3>(v5_l47))
         };
-        let v5_l54 = Self::__lvmul(v5_l22, v5_l22);
-        let v5_l55 = Self::__lvmul(v5_l14, v5_l14);
-        let v5_l56 = Self::__ladd(v5_l55, Self::__lsplat(0.010454864281175766));
-        let v5_l57 = Self::__ladd(
-            Self::__lmul(v5_l56, 0.03763607),
+        unsafe {
+            __store2(m_entries, 52, Self::__lane::<3>(v5_l48), Self::__lane::<3>(v5_l49))
+        };
+        let v5_l50 = Self::__lvmul(v5_l22, v5_l22);
+        let v5_l51 = Self::__lvmul(v5_l16, v5_l16);
+        let v5_l52 = Self::__lvmul(v5_l13, v5_l13);
+        let v5_l53 = Self::__lvmul(v5_l3, v5_l3);
+        let v5_l54 = Self::__ladd(v5_l52, v5_l53);
+        let v5_l55 = Self::__lvmul(v5_l14, v5_l16);
+        let v5_l56 = Self::__lvmul(v5_l14, v5_l14);
+        let v5_l57 = Self::__ladd(v5_l56, Self::__lsplat(0.010454864281175766));
+        let v5_l58 = Self::__ladd(
+            Self::__lmul(v5_l57, 0.03763607),
             Self::__lsplat(0.0001488193037682854),
         );
-        let v5_l58 = Self::__lvmul(Self::__lvmul(v5_l57, v5_l2), v5_l7);
-        let v5_l59 = Self::__ladd(
-            Self::__lmul(v5_l55, 0.03763607),
+        let v5_l59 = Self::__lvmul(Self::__lvmul(v5_l58, v5_l2), v5_l2);
+        let v5_l60 = Self::__ladd(
+            Self::__lmul(v5_l56, 0.03763607),
             Self::__lsplat(0.000002690086377949433),
         );
-        let v5_l60 = Self::__lvmul(Self::__lvmul(v5_l2, v5_l7), v5_l59);
-        let v5_l61 = Self::__lfma(
+        let v5_l61 = Self::__lvmul(Self::__lvmul(v5_l7, v5_l7), v5_l60);
+        let v5_l62 = Self::__ladd(
+            Self::__lfma(
+                v5_l55,
+                0.07527214,
+                Self::__lfma(
+                    v5_l54,
+                    0.14853845,
+                    Self::__lfma(v5_l51, 0.03763607, Self::__ladd(v5_l59, v5_l61)),
+                ),
+            ),
+            Self::__lsplat(0.00003024),
+        );
+        let v5_l64 = Self::__lvmul(Self::__lvmul(v5_l58, v5_l2), v5_l7);
+        let v5_l65 = Self::__lvmul(Self::__lvmul(v5_l2, v5_l7), v5_l60);
+        let v5_l66 = Self::__lsub(v5_l64, v5_l65);
+        let v5_l67 = Self::__lfma(
             v5_l3,
             0.01169101578415,
-            Self::__lfma(v5_l2, (-0.000615720268358608), Self::__lsub(v5_l60, v5_l58)),
+            Self::__lfma(v5_l2, (-0.000615720268358608), Self::__lneg(v5_l66)),
         );
-        let v5_l62 = Self::__lvmul(v5_l1, v5_l61);
-        let v5_l63 = Self::__lvmul(v5_l13, v5_l13);
-        let v5_l64 = Self::__ladd(v5_l63, Self::__lsplat(0.006194791849));
-        let v5_l65 = Self::__lvmul(v5_l14, v5_l16);
-        let v5_l66 = Self::__lvmul(Self::__lvmul(v5_l2, v5_l2), v5_l59);
-        let v5_l67 = Self::__lvmul(Self::__lvmul(v5_l57, v5_l7), v5_l7);
-        let v5_l68 = Self::__lvmul(v5_l16, v5_l16);
-        let v5_l69 = Self::__ladd(v5_l68, Self::__lsplat(0.0256));
-        let v5_l70 = Self::__ladd(
+        let v5_l68 = Self::__lvmul(v5_l6, v5_l67);
+        let v5_l69 = Self::__lvfnma(v5_l1, v5_l62, Self::__lneg(v5_l68));
+        let v5_l70 = Self::__lvmul(v5_l1, v5_l69);
+        let v5_l71 = Self::__ladd(v5_l21, v5_l23);
+        let v5_l72 = Self::__lvmul(v5_l71, v5_l22);
+        let v5_l73 = Self::__lvmul(v5_l15, v5_l15);
+        let v5_l74 = Self::__lvmul(v5_l17, v5_l17);
+        let v5_l75 = Self::__lfma(
+            v5_l16,
+            0.03763607,
+            Self::__lfma(v5_l14, 0.03763607, Self::__lmul(v5_l13, 0.14853845)),
+        );
+        let v5_l76 = Self::__lvmul(v5_l75, v5_l17);
+        let v5_l77 = Self::__lvmul(v5_l1, v5_l67);
+        let v5_l78 = Self::__ladd(v5_l52, Self::__lsplat(0.006194791849));
+        let v5_l79 = Self::__lvmul(Self::__lvmul(v5_l2, v5_l2), v5_l60);
+        let v5_l80 = Self::__lvmul(Self::__lvmul(v5_l58, v5_l7), v5_l7);
+        let v5_l81 = Self::__ladd(v5_l51, Self::__lsplat(0.0256));
+        let v5_l82 = Self::__ladd(
             Self::__lfma(
-                v5_l69,
+                v5_l81,
                 0.03763607,
                 Self::__lfma(
                     v5_l7,
                     0.001231440536717216,
                     Self::__lfma(
-                        v5_l65,
+                        v5_l55,
                         0.07527214,
-                        Self::__lfma(v5_l64, 0.14853845, Self::__ladd(v5_l66, v5_l67)),
+                        Self::__lfma(v5_l78, 0.14853845, Self::__ladd(v5_l79, v5_l80)),
                     ),
                 ),
             ),
             Self::__lsplat(0.00041107),
         );
-        let v5_l72 = Self::__lvfma(v5_l6, v5_l70, v5_l62);
-        let v5_l73 = Self::__lvmul(v5_l6, v5_l72);
-        let v5_l74 = Self::__lsub(v5_l23, v5_l21);
-        let v5_l75 = Self::__lvmul(v5_l22, v5_l74);
-        let v5_l76 = Self::__lvmul(v5_l15, v5_l15);
-        let v5_l77 = Self::__lvmul(v5_l17, v5_l17);
-        let v5_l78 = Self::__lvmul(v5_l6, v5_l61);
-        let v5_l79 = Self::__lvmul(v5_l3, v5_l3);
-        let v5_l80 = Self::__ladd(v5_l63, v5_l79);
-        let v5_l81 = Self::__lvmul(Self::__lvmul(v5_l57, v5_l2), v5_l2);
-        let v5_l82 = Self::__lvmul(Self::__lvmul(v5_l7, v5_l7), v5_l59);
-        let v5_l83 = Self::__ladd(
+        let v5_l84 = Self::__lvfma(v5_l6, v5_l82, v5_l77);
+        let v5_l85 = Self::__lvmul(v5_l84, v5_l6);
+        let v5_l86 = Self::__ladd(
             Self::__lfma(
-                v5_l65,
-                0.07527214,
-                Self::__lfma(
-                    v5_l80,
-                    0.14853845,
-                    Self::__lfma(v5_l68, 0.03763607, Self::__ladd(v5_l81, v5_l82)),
-                ),
-            ),
-            Self::__lsplat(0.00003024),
-        );
-        let v5_l85 = Self::__lvfma(v5_l1, v5_l83, v5_l78);
-        let v5_l86 = Self::__lvmul(v5_l85, v5_l1);
-        let v5_l87 = Self::__lfma(
-            v5_l16,
-            0.03763607,
-            Self::__lfma(v5_l14, 0.03763607, Self::__lmul(v5_l13, 0.14853845)),
-        );
-        let v5_l88 = Self::__lvmul(v5_l87, v5_l17);
-        let v5_l89 = Self::__ladd(
-            Self::__lfma(
-                v5_l88,
+                v5_l76,
                 2.0,
                 Self::__lfma(
-                    v5_l77,
+                    v5_l74,
                     0.18617452,
                     Self::__lfma(
-                        v5_l76,
+                        v5_l73,
                         0.14853845,
                         Self::__lfma(
-                            v5_l75,
+                            v5_l72,
                             2.0,
                             Self::__lfma(
-                                v5_l54,
+                                v5_l50,
                                 0.33471297,
-                                Self::__ladd(v5_l73, v5_l86),
+                                Self::__lsub(v5_l85, v5_l70),
                             ),
                         ),
                     ),
@@ -22041,33 +22037,33 @@ impl Solo {
             __store2(
                 m_entries,
                 56,
-                Self::__lane::<0>(v5_l47) + Self::__lane::<1>(v5_l47)
-                    + Self::__lane::<2>(v5_l47) + Self::__lane::<3>(v5_l47),
-                0.00578574 + Self::__lane::<0>(v5_l89) + Self::__lane::<1>(v5_l89)
-                    + Self::__lane::<2>(v5_l89) + Self::__lane::<3>(v5_l89),
+                Self::__lane::<0>(v5_l44) + Self::__lane::<1>(v5_l44)
+                    + Self::__lane::<2>(v5_l44) + Self::__lane::<3>(v5_l44),
+                0.00578574 + Self::__lane::<0>(v5_l86) + Self::__lane::<1>(v5_l86)
+                    + Self::__lane::<2>(v5_l86) + Self::__lane::<3>(v5_l86),
             )
         };
-        let v5_l90 = Self::__lvmul(v5_l13, v5_l3);
-        let v5_l91 = Self::__lanes(
+        let v5_l87 = Self::__lvmul(v5_l13, v5_l3);
+        let v5_l88 = Self::__lanes(
             0.0000030991871808848407,
             (-0.0000030991871808848407),
             0.0000030991871808848407,
             (-0.0000030991871808848407),
         );
-        let v5_l92 = Self::__lfma(v5_l14, 0.0038482516772413, v5_l91);
-        let v5_l93 = Self::__lvmul(v5_l92, v5_l2);
-        let v5_l94 = Self::__lvmul(v5_l2, v5_l16);
-        let v5_l95 = Self::__lfma(
-            v5_l94,
+        let v5_l89 = Self::__lfma(v5_l14, 0.0038482516772413, v5_l88);
+        let v5_l90 = Self::__lvmul(v5_l89, v5_l2);
+        let v5_l91 = Self::__lvmul(v5_l2, v5_l16);
+        let v5_l92 = Self::__lfma(
+            v5_l91,
             0.0038482516772413,
-            Self::__lfma(v5_l90, (-0.14853845), v5_l93),
+            Self::__lfma(v5_l87, (-0.14853845), v5_l90),
         );
-        let v5_l96 = Self::__lvmul(v5_l95, v5_l6);
-        let v5_l97 = Self::__lanes(0.00004671, (-0.00004671), 0.00004671, (-0.00004671));
-        let v5_l98 = Self::__ladd(v5_l33, v5_l35);
-        let v5_l100 = Self::__lvmul(v5_l7, v5_l16);
-        let v5_l101 = Self::__lvmul(v5_l92, v5_l7);
-        let v5_l102 = Self::__lfma(
+        let v5_l93 = Self::__lvmul(v5_l92, v5_l6);
+        let v5_l94 = Self::__lanes(0.00004671, (-0.00004671), 0.00004671, (-0.00004671));
+        let v5_l95 = Self::__ladd(v5_l33, v5_l35);
+        let v5_l97 = Self::__lvmul(v5_l7, v5_l16);
+        let v5_l98 = Self::__lvmul(v5_l89, v5_l7);
+        let v5_l99 = Self::__lfma(
             v5_l16,
             0.0060217712,
             Self::__lfma(
@@ -22077,59 +22073,62 @@ impl Solo {
                     v5_l13,
                     0.01169101578415,
                     Self::__lfma(
-                        v5_l100,
+                        v5_l97,
                         0.0038482516772413,
-                        Self::__ladd(v5_l101, v5_l97),
+                        Self::__ladd(v5_l98, v5_l94),
                     ),
                 ),
             ),
         );
-        let v5_l103 = Self::__lvmul(v5_l1, v5_l102);
-        let v5_l104 = Self::__lvmul(v5_l34, v5_l15);
-        let v5_l105 = Self::__lfma(
-            v5_l104,
+        let v5_l100 = Self::__lvmul(v5_l1, v5_l99);
+        let v5_l101 = Self::__lvmul(v5_l34, v5_l15);
+        let v5_l102 = Self::__lfma(
+            v5_l101,
             0.14853845,
             Self::__lvfnma(
                 v5_l17,
-                v5_l98,
-                Self::__ladd(Self::__ladd(v5_l96, v5_l97), v5_l103),
+                v5_l95,
+                Self::__ladd(Self::__ladd(v5_l93, v5_l94), v5_l100),
             ),
         );
-        let v5_l106 = Self::__lvmul(v5_l0, v5_l105);
-        let v5_l109 = Self::__lvfnma(v5_l1, v5_l72, Self::__lvmul(v5_l85, v5_l6));
-        let v5_l110 = Self::__lvmul(v5_l12, v5_l109);
-        let v5_l111 = Self::__lvmul(v5_l32, v5_l22);
-        let v5_l113 = Self::__lfma(v5_l34, (-0.14853845), Self::__ladd(v5_l33, v5_l35));
-        let v5_l115 = Self::__lfma(
-            v5_l111,
+        let v5_l103 = Self::__lvmul(v5_l0, v5_l102);
+        let v5_l105 = Self::__lvmul(v5_l32, v5_l22);
+        let v5_l108 = Self::__lvfma(v5_l1, v5_l84, Self::__lvmul(v5_l6, v5_l69));
+        let v5_l109 = Self::__lvmul(v5_l12, v5_l108);
+        let v5_l110 = Self::__lfma(v5_l34, (-0.14853845), Self::__ladd(v5_l33, v5_l35));
+        let v5_l112 = Self::__lfma(
+            v5_l105,
             (-0.33471297),
             Self::__lvfnma(
-                v5_l113,
+                v5_l110,
                 v5_l22,
-                Self::__lvfnma(v5_l32, v5_l74, Self::__lsub(v5_l106, v5_l110)),
+                Self::__lvfnma(v5_l32, v5_l71, Self::__ladd(v5_l103, v5_l109)),
             ),
         );
         unsafe {
             __store2(
                 m_entries,
                 74,
-                Self::__lane::<0>(v5_l48) + Self::__lane::<1>(v5_l48)
-                    + Self::__lane::<2>(v5_l48) + Self::__lane::<3>(v5_l48),
-                Self::__lane::<0>(v5_l115) + Self::__lane::<1>(v5_l115)
-                    + Self::__lane::<2>(v5_l115) + Self::__lane::<3>(v5_l115),
+                Self::__lane::<0>(v5_l45) + Self::__lane::<1>(v5_l45)
+                    + Self::__lane::<2>(v5_l45) + Self::__lane::<3>(v5_l45),
+                Self::__lane::<0>(v5_l112) + Self::__lane::<1>(v5_l112)
+                    + Self::__lane::<2>(v5_l112) + Self::__lane::<3>(v5_l112),
             )
         };
-        let v5_l116 = Self::__lvmul(v5_l12, v5_l105);
-        let v5_l118 = Self::__lvmul(v5_l0, v5_l109);
-        let v5_l119 = Self::__lvfnma(v5_l32, v5_l20, Self::__ladd(v5_l116, v5_l118));
+        let v5_l116 = Self::__lvfma(
+            v5_l0,
+            v5_l108,
+            Self::__lneg(Self::__lvmul(v5_l12, v5_l102)),
+        );
+        let v5_l117 = Self::__lvfma(v5_l32, v5_l31, Self::__lneg(v5_l116));
         unsafe {
             __store2(
                 m_entries,
                 58,
-                Self::__lane::<0>(v5_l115) + Self::__lane::<1>(v5_l115)
-                    + Self::__lane::<2>(v5_l115) + Self::__lane::<3>(v5_l115),
-                Self::__lane::<0>(v5_l119) + Self::__lane::<1>(v5_l119)
-                    + Self::__lane::<2>(v5_l119) + Self::__lane::<3>(v5_l119),
+                Self::__lane::<0>(v5_l112) + Self::__lane::<1>(v5_l112)
+                    + Self::__lane::<2>(v5_l112) + Self::__lane::<3>(v5_l112),
+                Self::__lane::<0>(v5_l117) + Self::__lane::<1>(v5_l117)
+                    + Self::__lane::<2>(v5_l117) + Self::__lane::<3>(v5_l117),
             )
         };
         unsafe {
@@ -22137,21 +22136,21 @@ impl Solo {
                 m_entries,
                 92,
                 0.0,
-                Self::__lane::<0>(v5_l119) + Self::__lane::<1>(v5_l119)
-                    + Self::__lane::<2>(v5_l119) + Self::__lane::<3>(v5_l119),
+                Self::__lane::<0>(v5_l117) + Self::__lane::<1>(v5_l117)
+                    + Self::__lane::<2>(v5_l117) + Self::__lane::<3>(v5_l117),
             )
         };
-        let v5_l121 = Self::__ladd(
+        let v5_l119 = Self::__ladd(
             Self::__lfma(
-                v5_l88,
+                v5_l76,
                 2.0,
                 Self::__lfma(
-                    v5_l77,
+                    v5_l74,
                     0.18617452,
                     Self::__lfma(
-                        v5_l76,
+                        v5_l73,
                         0.14853845,
-                        Self::__lvfnma(v5_l22, v5_l50, Self::__ladd(v5_l73, v5_l86)),
+                        Self::__lvfnma(v5_l22, v5_l46, Self::__lsub(v5_l85, v5_l70)),
                     ),
                 ),
             ),
@@ -22161,342 +22160,365 @@ impl Solo {
             __store2(
                 m_entries,
                 110,
-                Self::__lane::<0>(v5_l51),
-                Self::__lane::<0>(v5_l121),
+                Self::__lane::<0>(v5_l47),
+                Self::__lane::<0>(v5_l119),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 164,
-                Self::__lane::<1>(v5_l51),
-                Self::__lane::<1>(v5_l121),
+                Self::__lane::<1>(v5_l47),
+                Self::__lane::<1>(v5_l119),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 218,
-                Self::__lane::<2>(v5_l51),
-                Self::__lane::<2>(v5_l121),
+                Self::__lane::<2>(v5_l47),
+                Self::__lane::<2>(v5_l119),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 272,
-                Self::__lane::<3>(v5_l51),
-                Self::__lane::<3>(v5_l121),
+                Self::__lane::<3>(v5_l47),
+                Self::__lane::<3>(v5_l119),
             )
         };
-        let v5_l122 = Self::__lvmul(v5_l17, v5_l41);
-        let v5_l123 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l22), v5_l41);
-        let v5_l124 = Self::__lsub(
-            Self::__lsub(Self::__ladd(v5_l96, v5_l103), v5_l122),
-            v5_l123,
+        let v5_l120 = Self::__lvmul(v5_l17, v5_l38);
+        let v5_l121 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l22), v5_l38);
+        let v5_l122 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v5_l93, v5_l100), v5_l120),
+            v5_l121,
         );
         unsafe {
             __store2(
                 m_entries,
                 60,
-                Self::__lane::<0>(v5_l121),
-                Self::__lane::<0>(v5_l124),
+                Self::__lane::<0>(v5_l119),
+                Self::__lane::<0>(v5_l122),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 66,
-                Self::__lane::<2>(v5_l121),
-                Self::__lane::<2>(v5_l124),
+                Self::__lane::<2>(v5_l119),
+                Self::__lane::<2>(v5_l122),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 128,
-                Self::__lane::<0>(v5_l52),
-                Self::__lane::<0>(v5_l124),
+                Self::__lane::<0>(v5_l48),
+                Self::__lane::<0>(v5_l122),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 182,
-                Self::__lane::<1>(v5_l52),
-                Self::__lane::<1>(v5_l124),
+                Self::__lane::<1>(v5_l48),
+                Self::__lane::<1>(v5_l122),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 236,
-                Self::__lane::<2>(v5_l52),
-                Self::__lane::<2>(v5_l124),
+                Self::__lane::<2>(v5_l48),
+                Self::__lane::<2>(v5_l122),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 290,
-                Self::__lane::<3>(v5_l52),
-                Self::__lane::<3>(v5_l124),
+                Self::__lane::<3>(v5_l48),
+                Self::__lane::<3>(v5_l122),
             )
         };
-        let v5_l125 = Self::__lfma(v5_l100, 0.0038482516772413, v5_l101);
-        let v5_l126 = Self::__lvmul(v5_l1, v5_l125);
-        let v5_l127 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l45), v5_l22);
-        let v5_l128 = Self::__lvmul(v5_l45, v5_l17);
-        let v5_l129 = Self::__lfma(v5_l94, 0.0038482516772413, v5_l93);
-        let v5_l130 = Self::__lvmul(v5_l129, v5_l6);
-        let v5_l131 = Self::__lsub(
-            Self::__lsub(Self::__ladd(v5_l126, v5_l130), v5_l127),
-            v5_l128,
+        let v5_l123 = Self::__lfma(v5_l97, 0.0038482516772413, v5_l98);
+        let v5_l124 = Self::__lvmul(v5_l1, v5_l123);
+        let v5_l125 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l42), v5_l22);
+        let v5_l126 = Self::__lvmul(v5_l42, v5_l17);
+        let v5_l127 = Self::__lfma(v5_l91, 0.0038482516772413, v5_l90);
+        let v5_l128 = Self::__lvmul(v5_l127, v5_l6);
+        let v5_l129 = Self::__lsub(
+            Self::__lsub(Self::__ladd(v5_l124, v5_l128), v5_l125),
+            v5_l126,
         );
         unsafe {
             __store2(
                 m_entries,
                 62,
-                Self::__lane::<0>(v5_l131),
-                Self::__lane::<1>(v5_l121),
+                Self::__lane::<0>(v5_l129),
+                Self::__lane::<1>(v5_l119),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 64,
-                Self::__lane::<1>(v5_l124),
-                Self::__lane::<1>(v5_l131),
+                Self::__lane::<1>(v5_l122),
+                Self::__lane::<1>(v5_l129),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 68,
-                Self::__lane::<2>(v5_l131),
-                Self::__lane::<3>(v5_l121),
+                Self::__lane::<2>(v5_l129),
+                Self::__lane::<3>(v5_l119),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 70,
-                Self::__lane::<3>(v5_l124),
-                Self::__lane::<3>(v5_l131),
+                Self::__lane::<3>(v5_l122),
+                Self::__lane::<3>(v5_l129),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 146,
-                Self::__lane::<0>(v5_l53),
-                Self::__lane::<0>(v5_l131),
+                Self::__lane::<0>(v5_l49),
+                Self::__lane::<0>(v5_l129),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 200,
-                Self::__lane::<1>(v5_l53),
-                Self::__lane::<1>(v5_l131),
+                Self::__lane::<1>(v5_l49),
+                Self::__lane::<1>(v5_l129),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 254,
-                Self::__lane::<2>(v5_l53),
-                Self::__lane::<2>(v5_l131),
+                Self::__lane::<2>(v5_l49),
+                Self::__lane::<2>(v5_l129),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 308,
-                Self::__lane::<3>(v5_l53),
-                Self::__lane::<3>(v5_l131),
+                Self::__lane::<3>(v5_l49),
+                Self::__lane::<3>(v5_l129),
             )
         };
-        let v5_l132 = Self::__lvmul(v5_l32, v5_l32);
-        let v5_l133 = Self::__lvmul(v5_l34, v5_l34);
-        let v5_l134 = Self::__ladd(v5_l76, v5_l133);
-        let v5_l136 = Self::__lvfma(v5_l6, v5_l83, Self::__lneg(v5_l62));
-        let v5_l139 = Self::__lvfnma(v5_l1, v5_l70, v5_l78);
-        let v5_l141 = Self::__ladd(
+        let v5_l130 = Self::__lvmul(v5_l32, v5_l32);
+        let v5_l131 = Self::__lvmul(v5_l34, v5_l34);
+        let v5_l132 = Self::__ladd(v5_l53, Self::__lsplat(0.006194791849));
+        let v5_l133 = Self::__ladd(
             Self::__lfma(
-                v5_l88,
+                v5_l132,
+                0.14853845,
+                Self::__lfma(
+                    v5_l7,
+                    0.001231440536717216,
+                    Self::__lmul(v5_l131, 0.14853845),
+                ),
+            ),
+            Self::__lsplat(0.0023299626133171667),
+        );
+        let v5_l138 = Self::__lvfnma(v5_l6, v5_l99, Self::__lvmul(v5_l1, v5_l92));
+        let v5_l139 = Self::__lvfma(v5_l17, v5_l10, Self::__lneg(v5_l138));
+        let v5_l140 = Self::__lvmul(v5_l12, v5_l139);
+        let v5_l141 = Self::__lvfma(v5_l0, v5_l133, Self::__lneg(v5_l140));
+        let v5_l143 = Self::__lvmul(v5_l0, v5_l139);
+        let v5_l145 = Self::__lvfma(v5_l1, v5_l82, Self::__lneg(v5_l68));
+        let v5_l148 = Self::__lvfma(v5_l6, v5_l62, Self::__lneg(v5_l77));
+        let v5_l150 = Self::__ladd(v5_l73, v5_l131);
+        let v5_l151 = Self::__ladd(
+            Self::__lfma(
+                v5_l76,
                 2.0,
                 Self::__lfma(
-                    v5_l77,
+                    v5_l74,
                     0.18617452,
                     Self::__lfma(
-                        v5_l134,
+                        v5_l150,
                         0.14853845,
-                        Self::__lvfnma(v5_l1, v5_l139, Self::__lvmul(v5_l6, v5_l136)),
+                        Self::__lvfma(v5_l6, v5_l148, Self::__lvmul(v5_l1, v5_l145)),
                     ),
                 ),
             ),
             Self::__lsplat(0.00041107),
         );
-        let v5_l143 = Self::__lvmul(v5_l1, v5_l95);
-        let v5_l145 = Self::__lvmul(v5_l6, v5_l102);
-        let v5_l146 = Self::__lvfnma(v5_l10, v5_l17, Self::__lsub(v5_l145, v5_l143));
-        let v5_l147 = Self::__lvmul(v5_l0, v5_l146);
-        let v5_l148 = Self::__lvfnma(v5_l141, v5_l12, v5_l147);
-        let v5_l150 = Self::__lvmul(v5_l12, v5_l146);
-        let v5_l151 = Self::__ladd(v5_l79, Self::__lsplat(0.006194791849));
-        let v5_l152 = Self::__ladd(
-            Self::__lfma(
-                v5_l151,
-                0.14853845,
-                Self::__lfma(
-                    v5_l7,
-                    0.001231440536717216,
-                    Self::__lmul(v5_l133, 0.14853845),
-                ),
-            ),
-            Self::__lsplat(0.0023299626133171667),
-        );
-        let v5_l154 = Self::__lvfma(v5_l0, v5_l152, Self::__lneg(v5_l150));
-        let v5_l156 = Self::__lvmul(v5_l113, v5_l32);
-        let v5_l157 = Self::__lfma(
-            v5_l156,
+        let v5_l153 = Self::__lvfma(v5_l12, v5_l151, Self::__lneg(v5_l143));
+        let v5_l155 = Self::__lvmul(v5_l110, v5_l32);
+        let v5_l156 = Self::__lfma(
+            v5_l155,
             2.0,
             Self::__lfma(
-                v5_l132,
+                v5_l130,
                 0.33471297,
-                Self::__lvfma(
-                    v5_l0,
-                    v5_l154,
-                    Self::__lneg(Self::__lvmul(v5_l148, v5_l12)),
-                ),
+                Self::__lvfma(v5_l153, v5_l12, Self::__lvmul(v5_l0, v5_l141)),
             ),
         );
-        let v5_l161 = Self::__lvfnma(
-            v5_l20,
-            v5_l22,
-            Self::__lvfma(v5_l0, v5_l148, Self::__lvmul(v5_l12, v5_l154)),
-        );
+        let v5_l158 = Self::__lvfnma(v5_l12, v5_l133, Self::__lneg(v5_l143));
+        let v5_l161 = Self::__lvfma(v5_l0, v5_l151, v5_l140);
+        let v5_l163 = Self::__lvfma(v5_l161, v5_l12, Self::__lvmul(v5_l0, v5_l158));
+        let v5_l165 = Self::__lvfma(v5_l31, v5_l22, Self::__lneg(v5_l163));
         unsafe {
             __store2(
                 m_entries,
                 76,
-                0.01938108 + Self::__lane::<0>(v5_l157) + Self::__lane::<1>(v5_l157)
-                    + Self::__lane::<2>(v5_l157) + Self::__lane::<3>(v5_l157),
-                Self::__lane::<0>(v5_l161) + Self::__lane::<1>(v5_l161)
-                    + Self::__lane::<2>(v5_l161) + Self::__lane::<3>(v5_l161),
+                0.01938108 + Self::__lane::<0>(v5_l156) + Self::__lane::<1>(v5_l156)
+                    + Self::__lane::<2>(v5_l156) + Self::__lane::<3>(v5_l156),
+                Self::__lane::<0>(v5_l165) + Self::__lane::<1>(v5_l165)
+                    + Self::__lane::<2>(v5_l165) + Self::__lane::<3>(v5_l165),
             )
         };
-        let v5_l163 = Self::__lvfma(v5_l32, v5_l50, Self::__lsub(v5_l106, v5_l110));
-        let v5_l164 = Self::__ladd(
-            Self::__lfma(v5_l151, 0.14853845, Self::__lmul(v5_l7, 0.001231440536717216)),
+        let v5_l167 = Self::__lvfma(v5_l32, v5_l46, Self::__ladd(v5_l103, v5_l109));
+        unsafe {
+            __store2(
+                m_entries,
+                112,
+                Self::__lane::<0>(v5_l167),
+                Self::__lane::<0>(v5_l117),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                166,
+                Self::__lane::<1>(v5_l167),
+                Self::__lane::<1>(v5_l117),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                220,
+                Self::__lane::<2>(v5_l167),
+                Self::__lane::<2>(v5_l117),
+            )
+        };
+        unsafe {
+            __store2(
+                m_entries,
+                274,
+                Self::__lane::<3>(v5_l167),
+                Self::__lane::<3>(v5_l117),
+            )
+        };
+        let v5_l168 = Self::__ladd(
+            Self::__lfma(v5_l132, 0.14853845, Self::__lmul(v5_l7, 0.001231440536717216)),
             Self::__lsplat(0.0019180326133171669),
         );
-        let v5_l166 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l32), v5_l41);
-        let v5_l167 = Self::__lsub(v5_l143, v5_l145);
-        let v5_l169 = Self::__lvfnma(v5_l17, v5_l27, Self::__lneg(v5_l167));
-        let v5_l171 = Self::__lvfnma(
+        let v5_l170 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l32), v5_l38);
+        let v5_l172 = Self::__lvfnma(v5_l17, v5_l27, Self::__lneg(v5_l138));
+        let v5_l174 = Self::__lvfnma(
             v5_l12,
-            v5_l169,
-            Self::__lvfma(v5_l0, v5_l164, v5_l166),
+            v5_l172,
+            Self::__lvfma(v5_l0, v5_l168, v5_l170),
         );
         unsafe {
             __store2(
                 m_entries,
                 78,
-                Self::__lane::<0>(v5_l163),
-                Self::__lane::<0>(v5_l171),
+                Self::__lane::<0>(v5_l167),
+                Self::__lane::<0>(v5_l174),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 84,
-                Self::__lane::<2>(v5_l163),
-                Self::__lane::<2>(v5_l171),
+                Self::__lane::<2>(v5_l167),
+                Self::__lane::<2>(v5_l174),
             )
         };
-        let v5_l172 = Self::__ladd(
+        let v5_l175 = Self::__ladd(
             Self::__lmul(v5_l7, 0.000615720268358608),
             Self::__lsplat(0.0005426192213171668),
         );
-        unsafe { __store2(m_entries, 134, Self::__lane::<0>(v5_l172), 0.0) };
+        unsafe { __store2(m_entries, 134, Self::__lane::<0>(v5_l175), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 190,
-                Self::__lane::<1>(v5_l164),
-                Self::__lane::<1>(v5_l172),
+                Self::__lane::<1>(v5_l168),
+                Self::__lane::<1>(v5_l175),
             )
         };
         unsafe {
-            __store2(m_entries, 208, Self::__lane::<1>(v5_l172), 0.0005426192213171668)
+            __store2(m_entries, 208, Self::__lane::<1>(v5_l175), 0.0005426192213171668)
         };
-        unsafe { __store2(m_entries, 248, Self::__lane::<2>(v5_l172), 0.0) };
+        unsafe { __store2(m_entries, 248, Self::__lane::<2>(v5_l175), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 304,
-                Self::__lane::<3>(v5_l164),
-                Self::__lane::<3>(v5_l172),
+                Self::__lane::<3>(v5_l168),
+                Self::__lane::<3>(v5_l175),
             )
         };
         unsafe {
-            __store2(m_entries, 322, Self::__lane::<3>(v5_l172), 0.0005426192213171668)
+            __store2(m_entries, 322, Self::__lane::<3>(v5_l175), 0.0005426192213171668)
         };
-        let v5_l176 = Self::__lvfnma(v5_l6, v5_l125, Self::__lvmul(v5_l129, v5_l1));
-        let v5_l178 = Self::__lvfnma(v5_l30, v5_l17, Self::__lneg(v5_l176));
-        let v5_l180 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l32), v5_l45);
-        let v5_l181 = Self::__lvfnma(
-            v5_l178,
+        let v5_l179 = Self::__lvfnma(v5_l6, v5_l123, Self::__lvmul(v5_l127, v5_l1));
+        let v5_l181 = Self::__lvfnma(v5_l30, v5_l17, Self::__lneg(v5_l179));
+        let v5_l183 = Self::__lvmul(Self::__lvmul(v5_l0, v5_l32), v5_l42);
+        let v5_l184 = Self::__lvfnma(
+            v5_l181,
             v5_l12,
-            Self::__lvfma(v5_l0, v5_l172, v5_l180),
+            Self::__lvfma(v5_l0, v5_l175, v5_l183),
         );
         unsafe {
             __store2(
                 m_entries,
                 80,
-                Self::__lane::<0>(v5_l181),
-                Self::__lane::<1>(v5_l163),
+                Self::__lane::<0>(v5_l184),
+                Self::__lane::<1>(v5_l167),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 82,
-                Self::__lane::<1>(v5_l171),
-                Self::__lane::<1>(v5_l181),
+                Self::__lane::<1>(v5_l174),
+                Self::__lane::<1>(v5_l184),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 86,
-                Self::__lane::<2>(v5_l181),
-                Self::__lane::<3>(v5_l163),
+                Self::__lane::<2>(v5_l184),
+                Self::__lane::<3>(v5_l167),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 88,
-                Self::__lane::<3>(v5_l171),
-                Self::__lane::<3>(v5_l181),
+                Self::__lane::<3>(v5_l174),
+                Self::__lane::<3>(v5_l184),
             )
         };
-        let v5_l183 = Self::__lvfma(v5_l0, v5_l141, v5_l150);
-        let v5_l186 = Self::__lvfma(v5_l12, v5_l152, v5_l147);
-        let v5_l188 = Self::__ladd(v5_l132, v5_l54);
-        let v5_l189 = Self::__lfma(
-            v5_l156,
+        let v5_l187 = Self::__ladd(v5_l130, v5_l50);
+        let v5_l188 = Self::__lfma(
+            v5_l155,
             2.0,
             Self::__lfma(
-                v5_l188,
+                v5_l187,
                 0.33471297,
                 Self::__lfma(
-                    v5_l75,
+                    v5_l72,
                     2.0,
-                    Self::__lvfma(v5_l12, v5_l186, Self::__lvmul(v5_l0, v5_l183)),
+                    Self::__lvfnma(v5_l158, v5_l12, Self::__lvmul(v5_l0, v5_l161)),
                 ),
             ),
         );
@@ -22504,258 +22526,224 @@ impl Solo {
             __store2(
                 m_entries,
                 94,
-                Self::__lane::<0>(v5_l161) + Self::__lane::<1>(v5_l161)
-                    + Self::__lane::<2>(v5_l161) + Self::__lane::<3>(v5_l161),
-                0.02476124 + Self::__lane::<0>(v5_l189) + Self::__lane::<1>(v5_l189)
-                    + Self::__lane::<2>(v5_l189) + Self::__lane::<3>(v5_l189),
+                Self::__lane::<0>(v5_l165) + Self::__lane::<1>(v5_l165)
+                    + Self::__lane::<2>(v5_l165) + Self::__lane::<3>(v5_l165),
+                0.02476124 + Self::__lane::<0>(v5_l188) + Self::__lane::<1>(v5_l188)
+                    + Self::__lane::<2>(v5_l188) + Self::__lane::<3>(v5_l188),
             )
         };
-        let v5_l190 = Self::__lsub(Self::__lneg(v5_l116), v5_l118);
-        let v5_l192 = Self::__lvfma(v5_l32, v5_l39, Self::__lneg(v5_l190));
-        unsafe {
-            __store2(
-                m_entries,
-                112,
-                Self::__lane::<0>(v5_l163),
-                Self::__lane::<0>(v5_l192),
-            )
-        };
-        unsafe {
-            __store2(
-                m_entries,
-                166,
-                Self::__lane::<1>(v5_l163),
-                Self::__lane::<1>(v5_l192),
-            )
-        };
-        unsafe {
-            __store2(
-                m_entries,
-                220,
-                Self::__lane::<2>(v5_l163),
-                Self::__lane::<2>(v5_l192),
-            )
-        };
-        unsafe {
-            __store2(
-                m_entries,
-                274,
-                Self::__lane::<3>(v5_l163),
-                Self::__lane::<3>(v5_l192),
-            )
-        };
-        let v5_l193 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l12), v5_l41);
-        let v5_l196 = Self::__lvfnma(
-            v5_l164,
+        let v5_l189 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l12), v5_l38);
+        let v5_l192 = Self::__lvfnma(
+            v5_l168,
             v5_l12,
-            Self::__lneg(Self::__lvmul(v5_l0, v5_l169)),
+            Self::__lneg(Self::__lvmul(v5_l0, v5_l172)),
         );
-        let v5_l198 = Self::__lvfnma(v5_l22, v5_l27, Self::__lsub(v5_l193, v5_l196));
+        let v5_l194 = Self::__lvfnma(v5_l22, v5_l27, Self::__lsub(v5_l189, v5_l192));
         unsafe {
             __store2(
                 m_entries,
                 96,
-                Self::__lane::<0>(v5_l192),
-                Self::__lane::<0>(v5_l198),
+                Self::__lane::<0>(v5_l117),
+                Self::__lane::<0>(v5_l194),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 102,
-                Self::__lane::<2>(v5_l192),
-                Self::__lane::<2>(v5_l198),
+                Self::__lane::<2>(v5_l117),
+                Self::__lane::<2>(v5_l194),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 130,
-                Self::__lane::<0>(v5_l171),
-                Self::__lane::<0>(v5_l198),
+                Self::__lane::<0>(v5_l174),
+                Self::__lane::<0>(v5_l194),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 184,
-                Self::__lane::<1>(v5_l171),
-                Self::__lane::<1>(v5_l198),
+                Self::__lane::<1>(v5_l174),
+                Self::__lane::<1>(v5_l194),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 238,
-                Self::__lane::<2>(v5_l171),
-                Self::__lane::<2>(v5_l198),
+                Self::__lane::<2>(v5_l174),
+                Self::__lane::<2>(v5_l194),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 292,
-                Self::__lane::<3>(v5_l171),
-                Self::__lane::<3>(v5_l198),
+                Self::__lane::<3>(v5_l174),
+                Self::__lane::<3>(v5_l194),
             )
         };
-        let v5_l199 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l12), v5_l45);
-        let v5_l202 = Self::__lvfnma(
-            v5_l172,
+        let v5_l195 = Self::__lvmul(Self::__lvmul(v5_l32, v5_l12), v5_l42);
+        let v5_l198 = Self::__lvfnma(
+            v5_l175,
             v5_l12,
-            Self::__lneg(Self::__lvmul(v5_l178, v5_l0)),
+            Self::__lneg(Self::__lvmul(v5_l181, v5_l0)),
         );
-        let v5_l204 = Self::__lvfnma(v5_l30, v5_l22, Self::__lsub(v5_l199, v5_l202));
+        let v5_l200 = Self::__lvfnma(v5_l30, v5_l22, Self::__lsub(v5_l195, v5_l198));
         unsafe {
             __store2(
                 m_entries,
                 98,
-                Self::__lane::<0>(v5_l204),
-                Self::__lane::<1>(v5_l192),
+                Self::__lane::<0>(v5_l200),
+                Self::__lane::<1>(v5_l117),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 100,
-                Self::__lane::<1>(v5_l198),
-                Self::__lane::<1>(v5_l204),
+                Self::__lane::<1>(v5_l194),
+                Self::__lane::<1>(v5_l200),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 104,
-                Self::__lane::<2>(v5_l204),
-                Self::__lane::<3>(v5_l192),
+                Self::__lane::<2>(v5_l200),
+                Self::__lane::<3>(v5_l117),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 106,
-                Self::__lane::<3>(v5_l198),
-                Self::__lane::<3>(v5_l204),
+                Self::__lane::<3>(v5_l194),
+                Self::__lane::<3>(v5_l200),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 148,
-                Self::__lane::<0>(v5_l181),
-                Self::__lane::<0>(v5_l204),
+                Self::__lane::<0>(v5_l184),
+                Self::__lane::<0>(v5_l200),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 202,
-                Self::__lane::<1>(v5_l181),
-                Self::__lane::<1>(v5_l204),
+                Self::__lane::<1>(v5_l184),
+                Self::__lane::<1>(v5_l200),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 256,
-                Self::__lane::<2>(v5_l181),
-                Self::__lane::<2>(v5_l204),
+                Self::__lane::<2>(v5_l184),
+                Self::__lane::<2>(v5_l200),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 310,
-                Self::__lane::<3>(v5_l181),
-                Self::__lane::<3>(v5_l204),
+                Self::__lane::<3>(v5_l184),
+                Self::__lane::<3>(v5_l200),
             )
         };
-        let v5_l205 = Self::__ladd(
+        let v5_l201 = Self::__ladd(
             Self::__lfma(
-                v5_l88,
+                v5_l76,
                 2.0,
                 Self::__lfma(
-                    v5_l77,
+                    v5_l74,
                     0.18617452,
-                    Self::__lfma(v5_l76, 0.14853845, Self::__ladd(v5_l73, v5_l86)),
+                    Self::__lfma(v5_l73, 0.14853845, Self::__lsub(v5_l85, v5_l70)),
                 ),
             ),
             Self::__lsplat(0.00003024),
         );
-        unsafe { __store2(m_entries, 170, 0.0, Self::__lane::<1>(v5_l205)) };
-        unsafe { __store2(m_entries, 284, 0.0, Self::__lane::<3>(v5_l205)) };
-        let v5_l206 = Self::__lsub(Self::__ladd(v5_l96, v5_l103), v5_l122);
+        unsafe { __store2(m_entries, 170, 0.0, Self::__lane::<1>(v5_l201)) };
+        unsafe { __store2(m_entries, 284, 0.0, Self::__lane::<3>(v5_l201)) };
+        let v5_l202 = Self::__lsub(Self::__ladd(v5_l93, v5_l100), v5_l120);
         unsafe {
             __store2(
                 m_entries,
                 114,
-                Self::__lane::<0>(v5_l205),
-                Self::__lane::<0>(v5_l206),
+                Self::__lane::<0>(v5_l201),
+                Self::__lane::<0>(v5_l202),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 132,
-                Self::__lane::<0>(v5_l206),
-                Self::__lane::<0>(v5_l164),
+                Self::__lane::<0>(v5_l202),
+                Self::__lane::<0>(v5_l168),
             )
         };
-        unsafe { __store2(m_entries, 188, 0.0, Self::__lane::<1>(v5_l206)) };
+        unsafe { __store2(m_entries, 188, 0.0, Self::__lane::<1>(v5_l202)) };
         unsafe {
             __store2(
                 m_entries,
                 228,
-                Self::__lane::<2>(v5_l205),
-                Self::__lane::<2>(v5_l206),
+                Self::__lane::<2>(v5_l201),
+                Self::__lane::<2>(v5_l202),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 246,
-                Self::__lane::<2>(v5_l206),
-                Self::__lane::<2>(v5_l164),
+                Self::__lane::<2>(v5_l202),
+                Self::__lane::<2>(v5_l168),
             )
         };
-        unsafe { __store2(m_entries, 302, 0.0, Self::__lane::<3>(v5_l206)) };
-        let v5_l207 = Self::__lsub(Self::__ladd(v5_l126, v5_l130), v5_l128);
-        unsafe { __store2(m_entries, 116, Self::__lane::<0>(v5_l207), 0.0) };
+        unsafe { __store2(m_entries, 302, 0.0, Self::__lane::<3>(v5_l202)) };
+        let v5_l203 = Self::__lsub(Self::__ladd(v5_l124, v5_l128), v5_l126);
+        unsafe { __store2(m_entries, 116, Self::__lane::<0>(v5_l203), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 150,
-                Self::__lane::<0>(v5_l207),
-                Self::__lane::<0>(v5_l172),
+                Self::__lane::<0>(v5_l203),
+                Self::__lane::<0>(v5_l175),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 172,
-                Self::__lane::<1>(v5_l206),
-                Self::__lane::<1>(v5_l207),
+                Self::__lane::<1>(v5_l202),
+                Self::__lane::<1>(v5_l203),
             )
         };
-        unsafe { __store2(m_entries, 206, 0.0, Self::__lane::<1>(v5_l207)) };
-        unsafe { __store2(m_entries, 230, Self::__lane::<2>(v5_l207), 0.0) };
+        unsafe { __store2(m_entries, 206, 0.0, Self::__lane::<1>(v5_l203)) };
+        unsafe { __store2(m_entries, 230, Self::__lane::<2>(v5_l203), 0.0) };
         unsafe {
             __store2(
                 m_entries,
                 264,
-                Self::__lane::<2>(v5_l207),
-                Self::__lane::<2>(v5_l172),
+                Self::__lane::<2>(v5_l203),
+                Self::__lane::<2>(v5_l175),
             )
         };
         unsafe {
             __store2(
                 m_entries,
                 286,
-                Self::__lane::<3>(v5_l206),
-                Self::__lane::<3>(v5_l207),
+                Self::__lane::<3>(v5_l202),
+                Self::__lane::<3>(v5_l203),
             )
         };
-        unsafe { __store2(m_entries, 320, 0.0, Self::__lane::<3>(v5_l207)) };
+        unsafe { __store2(m_entries, 320, 0.0, Self::__lane::<3>(v5_l203)) };
         <::nalgebra::SMatrix<
             f64,
             18,
@@ -32628,55 +32616,55 @@ impl Solo {
                 ),
             ),
         );
-        let v11_13354 = Self::__fma((-2.0), v11_14, Self::__fma((-2.0), v11_2578, 1.0));
-        let v11_13355 = v11_13354 * v11_7696;
-        let v11_13356 = Self::__fma(2.0, v11_23, 2.0 * v11_22);
-        let v11_13357 = v11_13356 * v11_7665;
-        let v11_13358 = q[5] * q[6];
-        let v11_13359 = q[4] * q[3];
-        let v11_13360 = Self::__fma(2.0, v11_13359, (-2.0) * v11_13358);
-        let v11_13361 = v11_13360 * v11_7729;
-        let v11_13362 = Self::__fma(
+        let v11_13602 = Self::__fma((-2.0), v11_14, Self::__fma((-2.0), v11_2578, 1.0));
+        let v11_13603 = v11_13602 * v11_7696;
+        let v11_13604 = Self::__fma(2.0, v11_23, 2.0 * v11_22);
+        let v11_13605 = v11_13604 * v11_7665;
+        let v11_13606 = q[5] * q[6];
+        let v11_13607 = q[4] * q[3];
+        let v11_13608 = Self::__fma(2.0, v11_13607, (-2.0) * v11_13606);
+        let v11_13609 = v11_13608 * v11_7729;
+        let v11_13610 = Self::__fma(
             0.39999955360049816,
-            v11_13355,
+            v11_13603,
             Self::__fma(
                 0.39999955360049816,
-                v11_13361,
-                Self::__fma(0.39999955360049816, v11_13357, q[0]),
+                v11_13609,
+                Self::__fma(0.39999955360049816, v11_13605, q[0]),
             ),
         );
-        let v11_13363 = Self::__fma((-2.0), v11_15, Self::__fma((-2.0), v11_2578, 1.0));
-        let v11_13364 = v11_13363 * v11_7729;
-        let v11_13365 = Self::__fma((-2.0), v11_9, 2.0 * v11_6);
-        let v11_13366 = v11_13365 * v11_7665;
-        let v11_13367 = Self::__fma(2.0, v11_13359, 2.0 * v11_13358);
-        let v11_13368 = v11_13367 * v11_7696;
-        let v11_13370 = Self::__fma(
+        let v11_13611 = Self::__fma((-2.0), v11_15, Self::__fma((-2.0), v11_2578, 1.0));
+        let v11_13612 = v11_13611 * v11_7729;
+        let v11_13613 = Self::__fma((-2.0), v11_9, 2.0 * v11_6);
+        let v11_13614 = v11_13613 * v11_7665;
+        let v11_13615 = Self::__fma(2.0, v11_13607, 2.0 * v11_13606);
+        let v11_13616 = v11_13615 * v11_7696;
+        let v11_13618 = Self::__fma(
             0.39999955360049816,
-            v11_13368,
+            v11_13616,
             Self::__fma(
                 0.39999955360049816,
-                v11_13366,
-                Self::__fma(0.39999955360049816, v11_13364, q[1]),
+                v11_13614,
+                Self::__fma(0.39999955360049816, v11_13612, q[1]),
             ),
         );
-        let v11_13371 = v11_24 * v11_7696;
-        let v11_13372 = v11_16 * v11_7665;
-        let v11_13373 = v11_10 * v11_7729;
-        let v11_13374 = Self::__fma(
+        let v11_13619 = v11_24 * v11_7696;
+        let v11_13620 = v11_16 * v11_7665;
+        let v11_13621 = v11_10 * v11_7729;
+        let v11_13622 = Self::__fma(
             0.39999955360049816,
-            v11_13371,
+            v11_13619,
             Self::__fma(
                 0.39999955360049816,
-                v11_13373,
-                Self::__fma(0.39999955360049816, v11_13372, q[2]),
+                v11_13621,
+                Self::__fma(0.39999955360049816, v11_13620, q[2]),
             ),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 3, 1>>::zeros();
-            m[(0, 0)] = v11_13362;
-            m[(1, 0)] = v11_13370;
-            m[(2, 0)] = v11_13374;
+            m[(0, 0)] = v11_13610;
+            m[(1, 0)] = v11_13618;
+            m[(2, 0)] = v11_13622;
             m
         }
     }
@@ -35936,7 +35924,7 @@ impl Solo {
                 ),
             ),
         );
-        let v15_14006 = Self::__fma(
+        let v15_14254 = Self::__fma(
             v15_24,
             v15_7696,
             Self::__fma(
@@ -35945,10 +35933,10 @@ impl Solo {
                 Self::__fma(v15_16, v15_7665, 2.50000279 * q[2]),
             ),
         );
-        let v15_14007 = 9.81 * v15_14006;
+        let v15_14255 = 9.81 * v15_14254;
         {
             let mut m = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-            m[(0, 0)] = v15_14007;
+            m[(0, 0)] = v15_14255;
             m
         }
     }
@@ -36091,115 +36079,115 @@ impl Solo {
         let v17_2578 = q[5] * q[5];
         let v17_2975 = v17_s74 * v17_c70;
         let v17_3085 = v17_c74 * v17_c70;
-        let v17_13265 = Self::__fma(v17_16, v17_s74, v17_10 * v17_c74);
-        let v17_13269 = v17_10 * v17_s70 * v17_s74;
-        let v17_13270 = v17_16 * v17_c74 * v17_s70;
-        let v17_13354 = Self::__fma((-2.0), v17_14, Self::__fma((-2.0), v17_2578, 1.0));
-        let v17_13356 = Self::__fma(2.0, v17_23, 2.0 * v17_22);
-        let v17_13358 = q[5] * q[6];
-        let v17_13359 = q[4] * q[3];
-        let v17_13360 = Self::__fma(2.0, v17_13359, (-2.0) * v17_13358);
-        let v17_13363 = Self::__fma((-2.0), v17_15, Self::__fma((-2.0), v17_2578, 1.0));
-        let v17_13365 = Self::__fma((-2.0), v17_9, 2.0 * v17_6);
-        let v17_13367 = Self::__fma(2.0, v17_13359, 2.0 * v17_13358);
-        let v17_14014 = Self::__fma(v17_13360, v17_c74, v17_13356 * v17_s74);
-        let v17_14019 = Self::__fma((-0.16), v17_3085, 0.05145 * v17_s74);
-        let v17_14021 = Self::__fma(
+        let v17_13513 = Self::__fma(v17_16, v17_s74, v17_10 * v17_c74);
+        let v17_13517 = v17_10 * v17_s70 * v17_s74;
+        let v17_13518 = v17_16 * v17_c74 * v17_s70;
+        let v17_13602 = Self::__fma((-2.0), v17_14, Self::__fma((-2.0), v17_2578, 1.0));
+        let v17_13604 = Self::__fma(2.0, v17_23, 2.0 * v17_22);
+        let v17_13606 = q[5] * q[6];
+        let v17_13607 = q[4] * q[3];
+        let v17_13608 = Self::__fma(2.0, v17_13607, (-2.0) * v17_13606);
+        let v17_13611 = Self::__fma((-2.0), v17_15, Self::__fma((-2.0), v17_2578, 1.0));
+        let v17_13613 = Self::__fma((-2.0), v17_9, 2.0 * v17_6);
+        let v17_13615 = Self::__fma(2.0, v17_13607, 2.0 * v17_13606);
+        let v17_14262 = Self::__fma(v17_13608, v17_c74, v17_13604 * v17_s74);
+        let v17_14267 = Self::__fma((-0.16), v17_3085, 0.05145 * v17_s74);
+        let v17_14269 = Self::__fma(
             0.16,
             v17_2975,
             Self::__fma(0.05145, v17_c74, 0.0875),
         );
-        let v17_14023 = Self::__fma((-0.16), v17_s70, 0.1946);
-        let v17_14032 = Self::__fma(v17_13365, v17_s74, v17_13363 * v17_c74);
-        let v17_14045 = Self::__fma(0.16, v17_3085, (-0.05145) * v17_s74);
-        let v17_14046 = v17_13360 * v17_14045;
-        let v17_14048 = Self::__fma(v17_13356, v17_14021, v17_14046);
-        let v17_14050 = Self::__fma(0.16, v17_s70, (-0.1946));
-        let v17_14052 = Self::__fma(v17_13354, v17_14019, v17_13356 * v17_14050);
-        let v17_14054 = Self::__fma(
+        let v17_14271 = Self::__fma((-0.16), v17_s70, 0.1946);
+        let v17_14280 = Self::__fma(v17_13613, v17_s74, v17_13611 * v17_c74);
+        let v17_14293 = Self::__fma(0.16, v17_3085, (-0.05145) * v17_s74);
+        let v17_14294 = v17_13608 * v17_14293;
+        let v17_14296 = Self::__fma(v17_13604, v17_14269, v17_14294);
+        let v17_14298 = Self::__fma(0.16, v17_s70, (-0.1946));
+        let v17_14300 = Self::__fma(v17_13602, v17_14267, v17_13604 * v17_14298);
+        let v17_14302 = Self::__fma(
             (-0.16),
             v17_2975,
             Self::__fma((-0.05145), v17_c74, (-0.0875)),
         );
-        let v17_14056 = Self::__fma(v17_13354, v17_14054, v17_13360 * v17_14023);
-        let v17_14057 = Self::__fma(0.16, v17_2975, 0.05145 * v17_c74);
-        let v17_14059 = Self::__fma(v17_13356, v17_14057, v17_14046);
-        let v17_14060 = v17_13356 * v17_c74 * v17_s70;
-        let v17_14061 = v17_13360 * v17_s70 * v17_s74;
-        let v17_14062 = Self::__fma(0.16, v17_2975, 0.03745 * v17_c74);
-        let v17_14064 = Self::__fma((-0.16), v17_3085, 0.03745 * v17_s74);
-        let v17_14066 = Self::__fma(v17_c74, v17_14064, -(v17_s74) * v17_14062);
-        let v17_14068 = Self::__fma(
-            v17_13354,
-            v17_14066,
-            Self::__fma((-0.16), v17_14061, 0.16 * v17_14060),
+        let v17_14304 = Self::__fma(v17_13602, v17_14302, v17_13608 * v17_14271);
+        let v17_14305 = Self::__fma(0.16, v17_2975, 0.05145 * v17_c74);
+        let v17_14307 = Self::__fma(v17_13604, v17_14305, v17_14294);
+        let v17_14308 = v17_13604 * v17_c74 * v17_s70;
+        let v17_14309 = v17_13608 * v17_s70 * v17_s74;
+        let v17_14310 = Self::__fma(0.16, v17_2975, 0.03745 * v17_c74);
+        let v17_14312 = Self::__fma((-0.16), v17_3085, 0.03745 * v17_s74);
+        let v17_14314 = Self::__fma(v17_c74, v17_14312, -(v17_s74) * v17_14310);
+        let v17_14316 = Self::__fma(
+            v17_13602,
+            v17_14314,
+            Self::__fma((-0.16), v17_14309, 0.16 * v17_14308),
         );
-        let v17_14069 = v17_13363 * v17_14045;
-        let v17_14071 = Self::__fma(v17_13365, v17_14021, v17_14069);
-        let v17_14074 = Self::__fma(v17_13367, v17_14019, v17_13365 * v17_14050);
-        let v17_14077 = Self::__fma(v17_13367, v17_14054, v17_13363 * v17_14023);
-        let v17_14079 = Self::__fma(v17_13365, v17_14057, v17_14069);
-        let v17_14081 = v17_13363 * v17_s70 * v17_s74;
-        let v17_14082 = v17_13365 * v17_c74 * v17_s70;
-        let v17_14083 = Self::__fma(
-            v17_13367,
-            v17_14066,
-            Self::__fma(0.16, v17_14082, (-0.16) * v17_14081),
+        let v17_14317 = v17_13611 * v17_14293;
+        let v17_14319 = Self::__fma(v17_13613, v17_14269, v17_14317);
+        let v17_14322 = Self::__fma(v17_13615, v17_14267, v17_13613 * v17_14298);
+        let v17_14325 = Self::__fma(v17_13615, v17_14302, v17_13611 * v17_14271);
+        let v17_14327 = Self::__fma(v17_13613, v17_14305, v17_14317);
+        let v17_14329 = v17_13611 * v17_s70 * v17_s74;
+        let v17_14330 = v17_13613 * v17_c74 * v17_s70;
+        let v17_14331 = Self::__fma(
+            v17_13615,
+            v17_14314,
+            Self::__fma(0.16, v17_14330, (-0.16) * v17_14329),
         );
-        let v17_14085 = v17_10 * v17_14045;
-        let v17_14086 = Self::__fma(v17_16, v17_14021, v17_14085);
-        let v17_14089 = Self::__fma(v17_24, v17_14019, v17_16 * v17_14050);
-        let v17_14092 = Self::__fma(v17_24, v17_14054, v17_10 * v17_14023);
-        let v17_14094 = Self::__fma(v17_16, v17_14057, v17_14085);
-        let v17_14096 = Self::__fma(
+        let v17_14333 = v17_10 * v17_14293;
+        let v17_14334 = Self::__fma(v17_16, v17_14269, v17_14333);
+        let v17_14337 = Self::__fma(v17_24, v17_14267, v17_16 * v17_14298);
+        let v17_14340 = Self::__fma(v17_24, v17_14302, v17_10 * v17_14271);
+        let v17_14342 = Self::__fma(v17_16, v17_14305, v17_14333);
+        let v17_14344 = Self::__fma(
             v17_24,
-            v17_14066,
-            Self::__fma(0.16, v17_13270, (-0.16) * v17_13269),
+            v17_14314,
+            Self::__fma(0.16, v17_13518, (-0.16) * v17_13517),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v17_13354;
-            m[(0, 1)] = v17_13360;
-            m[(0, 2)] = v17_13356;
-            m[(0, 3)] = v17_14048;
-            m[(0, 4)] = v17_14052;
-            m[(0, 5)] = v17_14056;
-            m[(0, 6)] = v17_14059;
-            m[(0, 7)] = v17_14068;
-            m[(1, 0)] = v17_13367;
-            m[(1, 1)] = v17_13363;
-            m[(1, 2)] = v17_13365;
-            m[(1, 3)] = v17_14071;
-            m[(1, 4)] = v17_14074;
-            m[(1, 5)] = v17_14077;
-            m[(1, 6)] = v17_14079;
-            m[(1, 7)] = v17_14083;
+            m[(0, 0)] = v17_13602;
+            m[(0, 1)] = v17_13608;
+            m[(0, 2)] = v17_13604;
+            m[(0, 3)] = v17_14296;
+            m[(0, 4)] = v17_14300;
+            m[(0, 5)] = v17_14304;
+            m[(0, 6)] = v17_14307;
+            m[(0, 7)] = v17_14316;
+            m[(1, 0)] = v17_13615;
+            m[(1, 1)] = v17_13611;
+            m[(1, 2)] = v17_13613;
+            m[(1, 3)] = v17_14319;
+            m[(1, 4)] = v17_14322;
+            m[(1, 5)] = v17_14325;
+            m[(1, 6)] = v17_14327;
+            m[(1, 7)] = v17_14331;
             m[(2, 0)] = v17_24;
             m[(2, 1)] = v17_10;
             m[(2, 2)] = v17_16;
-            m[(2, 3)] = v17_14086;
-            m[(2, 4)] = v17_14089;
-            m[(2, 5)] = v17_14092;
-            m[(2, 6)] = v17_14094;
-            m[(2, 7)] = v17_14096;
-            m[(3, 3)] = v17_13354;
-            m[(3, 4)] = v17_13360;
-            m[(3, 5)] = v17_13356;
-            m[(3, 6)] = v17_13354;
-            m[(3, 7)] = v17_14014;
-            m[(3, 8)] = v17_14014;
-            m[(4, 3)] = v17_13367;
-            m[(4, 4)] = v17_13363;
-            m[(4, 5)] = v17_13365;
-            m[(4, 6)] = v17_13367;
-            m[(4, 7)] = v17_14032;
-            m[(4, 8)] = v17_14032;
+            m[(2, 3)] = v17_14334;
+            m[(2, 4)] = v17_14337;
+            m[(2, 5)] = v17_14340;
+            m[(2, 6)] = v17_14342;
+            m[(2, 7)] = v17_14344;
+            m[(3, 3)] = v17_13602;
+            m[(3, 4)] = v17_13608;
+            m[(3, 5)] = v17_13604;
+            m[(3, 6)] = v17_13602;
+            m[(3, 7)] = v17_14262;
+            m[(3, 8)] = v17_14262;
+            m[(4, 3)] = v17_13615;
+            m[(4, 4)] = v17_13611;
+            m[(4, 5)] = v17_13613;
+            m[(4, 6)] = v17_13615;
+            m[(4, 7)] = v17_14280;
+            m[(4, 8)] = v17_14280;
             m[(5, 3)] = v17_24;
             m[(5, 4)] = v17_10;
             m[(5, 5)] = v17_16;
             m[(5, 6)] = v17_24;
-            m[(5, 7)] = v17_13265;
-            m[(5, 8)] = v17_13265;
+            m[(5, 7)] = v17_13513;
+            m[(5, 8)] = v17_13513;
             m
         }
     }
@@ -36634,115 +36622,115 @@ impl Solo {
         let v21_2578 = q[5] * q[5];
         let v21_2985 = v21_s11 * v21_c0;
         let v21_3062 = v21_c0 * v21_c11;
-        let v21_13287 = Self::__fma(v21_16, v21_s11, v21_10 * v21_c11);
-        let v21_13291 = v21_16 * v21_s0 * v21_c11;
-        let v21_13292 = v21_10 * v21_s0 * v21_s11;
-        let v21_13354 = Self::__fma((-2.0), v21_14, Self::__fma((-2.0), v21_2578, 1.0));
-        let v21_13356 = Self::__fma(2.0, v21_23, 2.0 * v21_22);
-        let v21_13358 = q[5] * q[6];
-        let v21_13359 = q[4] * q[3];
-        let v21_13360 = Self::__fma(2.0, v21_13359, (-2.0) * v21_13358);
-        let v21_13363 = Self::__fma((-2.0), v21_15, Self::__fma((-2.0), v21_2578, 1.0));
-        let v21_13365 = Self::__fma((-2.0), v21_9, 2.0 * v21_6);
-        let v21_13367 = Self::__fma(2.0, v21_13359, 2.0 * v21_13358);
-        let v21_14190 = Self::__fma(v21_13356, v21_s11, v21_13360 * v21_c11);
-        let v21_14195 = Self::__fma((-0.16), v21_s0, 0.1946);
-        let v21_14197 = Self::__fma(
+        let v21_13535 = Self::__fma(v21_16, v21_s11, v21_10 * v21_c11);
+        let v21_13539 = v21_16 * v21_s0 * v21_c11;
+        let v21_13540 = v21_10 * v21_s0 * v21_s11;
+        let v21_13602 = Self::__fma((-2.0), v21_14, Self::__fma((-2.0), v21_2578, 1.0));
+        let v21_13604 = Self::__fma(2.0, v21_23, 2.0 * v21_22);
+        let v21_13606 = q[5] * q[6];
+        let v21_13607 = q[4] * q[3];
+        let v21_13608 = Self::__fma(2.0, v21_13607, (-2.0) * v21_13606);
+        let v21_13611 = Self::__fma((-2.0), v21_15, Self::__fma((-2.0), v21_2578, 1.0));
+        let v21_13613 = Self::__fma((-2.0), v21_9, 2.0 * v21_6);
+        let v21_13615 = Self::__fma(2.0, v21_13607, 2.0 * v21_13606);
+        let v21_14438 = Self::__fma(v21_13604, v21_s11, v21_13608 * v21_c11);
+        let v21_14443 = Self::__fma((-0.16), v21_s0, 0.1946);
+        let v21_14445 = Self::__fma(
             0.16,
             v21_2985,
             Self::__fma((-0.05145), v21_c11, (-0.0875)),
         );
-        let v21_14199 = Self::__fma((-0.16), v21_3062, (-0.05145) * v21_s11);
-        let v21_14208 = Self::__fma(v21_13365, v21_s11, v21_13363 * v21_c11);
-        let v21_14222 = Self::__fma(0.16, v21_3062, 0.05145 * v21_s11);
-        let v21_14223 = v21_13360 * v21_14222;
-        let v21_14224 = Self::__fma(v21_13356, v21_14197, v21_14223);
-        let v21_14225 = Self::__fma(0.16, v21_s0, (-0.1946));
-        let v21_14228 = Self::__fma(v21_13354, v21_14199, v21_13356 * v21_14225);
-        let v21_14229 = Self::__fma(
+        let v21_14447 = Self::__fma((-0.16), v21_3062, (-0.05145) * v21_s11);
+        let v21_14456 = Self::__fma(v21_13613, v21_s11, v21_13611 * v21_c11);
+        let v21_14470 = Self::__fma(0.16, v21_3062, 0.05145 * v21_s11);
+        let v21_14471 = v21_13608 * v21_14470;
+        let v21_14472 = Self::__fma(v21_13604, v21_14445, v21_14471);
+        let v21_14473 = Self::__fma(0.16, v21_s0, (-0.1946));
+        let v21_14476 = Self::__fma(v21_13602, v21_14447, v21_13604 * v21_14473);
+        let v21_14477 = Self::__fma(
             (-0.16),
             v21_2985,
             Self::__fma(0.05145, v21_c11, 0.0875),
         );
-        let v21_14232 = Self::__fma(v21_13354, v21_14229, v21_13360 * v21_14195);
-        let v21_14233 = Self::__fma(0.16, v21_2985, (-0.05145) * v21_c11);
-        let v21_14235 = Self::__fma(v21_13356, v21_14233, v21_14223);
-        let v21_14236 = v21_13360 * v21_s0 * v21_s11;
-        let v21_14237 = Self::__fma((-0.16), v21_3062, (-0.03745) * v21_s11);
-        let v21_14239 = Self::__fma(0.16, v21_2985, (-0.03745) * v21_c11);
-        let v21_14241 = Self::__fma(-(v21_s11), v21_14239, v21_c11 * v21_14237);
-        let v21_14243 = v21_13356 * v21_s0 * v21_c11;
-        let v21_14244 = Self::__fma(
-            v21_13354,
-            v21_14241,
-            Self::__fma(0.16, v21_14243, (-0.16) * v21_14236),
+        let v21_14480 = Self::__fma(v21_13602, v21_14477, v21_13608 * v21_14443);
+        let v21_14481 = Self::__fma(0.16, v21_2985, (-0.05145) * v21_c11);
+        let v21_14483 = Self::__fma(v21_13604, v21_14481, v21_14471);
+        let v21_14484 = v21_13608 * v21_s0 * v21_s11;
+        let v21_14485 = Self::__fma((-0.16), v21_3062, (-0.03745) * v21_s11);
+        let v21_14487 = Self::__fma(0.16, v21_2985, (-0.03745) * v21_c11);
+        let v21_14489 = Self::__fma(-(v21_s11), v21_14487, v21_c11 * v21_14485);
+        let v21_14491 = v21_13604 * v21_s0 * v21_c11;
+        let v21_14492 = Self::__fma(
+            v21_13602,
+            v21_14489,
+            Self::__fma(0.16, v21_14491, (-0.16) * v21_14484),
         );
-        let v21_14246 = v21_13363 * v21_14222;
-        let v21_14247 = Self::__fma(v21_13365, v21_14197, v21_14246);
-        let v21_14250 = Self::__fma(v21_13367, v21_14199, v21_13365 * v21_14225);
-        let v21_14253 = Self::__fma(v21_13367, v21_14229, v21_13363 * v21_14195);
-        let v21_14255 = Self::__fma(v21_13365, v21_14233, v21_14246);
-        let v21_14256 = v21_13365 * v21_s0 * v21_c11;
-        let v21_14258 = v21_13363 * v21_s0 * v21_s11;
-        let v21_14259 = Self::__fma(
-            v21_13367,
-            v21_14241,
-            Self::__fma((-0.16), v21_14258, 0.16 * v21_14256),
+        let v21_14494 = v21_13611 * v21_14470;
+        let v21_14495 = Self::__fma(v21_13613, v21_14445, v21_14494);
+        let v21_14498 = Self::__fma(v21_13615, v21_14447, v21_13613 * v21_14473);
+        let v21_14501 = Self::__fma(v21_13615, v21_14477, v21_13611 * v21_14443);
+        let v21_14503 = Self::__fma(v21_13613, v21_14481, v21_14494);
+        let v21_14504 = v21_13613 * v21_s0 * v21_c11;
+        let v21_14506 = v21_13611 * v21_s0 * v21_s11;
+        let v21_14507 = Self::__fma(
+            v21_13615,
+            v21_14489,
+            Self::__fma((-0.16), v21_14506, 0.16 * v21_14504),
         );
-        let v21_14260 = v21_10 * v21_14222;
-        let v21_14262 = Self::__fma(v21_16, v21_14197, v21_14260);
-        let v21_14265 = Self::__fma(v21_24, v21_14199, v21_16 * v21_14225);
-        let v21_14268 = Self::__fma(v21_24, v21_14229, v21_10 * v21_14195);
-        let v21_14270 = Self::__fma(v21_16, v21_14233, v21_14260);
-        let v21_14272 = Self::__fma(
+        let v21_14508 = v21_10 * v21_14470;
+        let v21_14510 = Self::__fma(v21_16, v21_14445, v21_14508);
+        let v21_14513 = Self::__fma(v21_24, v21_14447, v21_16 * v21_14473);
+        let v21_14516 = Self::__fma(v21_24, v21_14477, v21_10 * v21_14443);
+        let v21_14518 = Self::__fma(v21_16, v21_14481, v21_14508);
+        let v21_14520 = Self::__fma(
             v21_24,
-            v21_14241,
-            Self::__fma((-0.16), v21_13292, 0.16 * v21_13291),
+            v21_14489,
+            Self::__fma((-0.16), v21_13540, 0.16 * v21_13539),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v21_13354;
-            m[(0, 1)] = v21_13360;
-            m[(0, 2)] = v21_13356;
-            m[(0, 3)] = v21_14224;
-            m[(0, 4)] = v21_14228;
-            m[(0, 5)] = v21_14232;
-            m[(0, 9)] = v21_14235;
-            m[(0, 10)] = v21_14244;
-            m[(1, 0)] = v21_13367;
-            m[(1, 1)] = v21_13363;
-            m[(1, 2)] = v21_13365;
-            m[(1, 3)] = v21_14247;
-            m[(1, 4)] = v21_14250;
-            m[(1, 5)] = v21_14253;
-            m[(1, 9)] = v21_14255;
-            m[(1, 10)] = v21_14259;
+            m[(0, 0)] = v21_13602;
+            m[(0, 1)] = v21_13608;
+            m[(0, 2)] = v21_13604;
+            m[(0, 3)] = v21_14472;
+            m[(0, 4)] = v21_14476;
+            m[(0, 5)] = v21_14480;
+            m[(0, 9)] = v21_14483;
+            m[(0, 10)] = v21_14492;
+            m[(1, 0)] = v21_13615;
+            m[(1, 1)] = v21_13611;
+            m[(1, 2)] = v21_13613;
+            m[(1, 3)] = v21_14495;
+            m[(1, 4)] = v21_14498;
+            m[(1, 5)] = v21_14501;
+            m[(1, 9)] = v21_14503;
+            m[(1, 10)] = v21_14507;
             m[(2, 0)] = v21_24;
             m[(2, 1)] = v21_10;
             m[(2, 2)] = v21_16;
-            m[(2, 3)] = v21_14262;
-            m[(2, 4)] = v21_14265;
-            m[(2, 5)] = v21_14268;
-            m[(2, 9)] = v21_14270;
-            m[(2, 10)] = v21_14272;
-            m[(3, 3)] = v21_13354;
-            m[(3, 4)] = v21_13360;
-            m[(3, 5)] = v21_13356;
-            m[(3, 9)] = v21_13354;
-            m[(3, 10)] = v21_14190;
-            m[(3, 11)] = v21_14190;
-            m[(4, 3)] = v21_13367;
-            m[(4, 4)] = v21_13363;
-            m[(4, 5)] = v21_13365;
-            m[(4, 9)] = v21_13367;
-            m[(4, 10)] = v21_14208;
-            m[(4, 11)] = v21_14208;
+            m[(2, 3)] = v21_14510;
+            m[(2, 4)] = v21_14513;
+            m[(2, 5)] = v21_14516;
+            m[(2, 9)] = v21_14518;
+            m[(2, 10)] = v21_14520;
+            m[(3, 3)] = v21_13602;
+            m[(3, 4)] = v21_13608;
+            m[(3, 5)] = v21_13604;
+            m[(3, 9)] = v21_13602;
+            m[(3, 10)] = v21_14438;
+            m[(3, 11)] = v21_14438;
+            m[(4, 3)] = v21_13615;
+            m[(4, 4)] = v21_13611;
+            m[(4, 5)] = v21_13613;
+            m[(4, 9)] = v21_13615;
+            m[(4, 10)] = v21_14456;
+            m[(4, 11)] = v21_14456;
             m[(5, 3)] = v21_24;
             m[(5, 4)] = v21_10;
             m[(5, 5)] = v21_16;
             m[(5, 9)] = v21_24;
-            m[(5, 10)] = v21_13287;
-            m[(5, 11)] = v21_13287;
+            m[(5, 10)] = v21_13535;
+            m[(5, 11)] = v21_13535;
             m
         }
     }
@@ -37173,115 +37161,115 @@ impl Solo {
         let v25_2578 = q[5] * q[5];
         let v25_3008 = v25_c112 * v25_s117;
         let v25_3119 = v25_c117 * v25_c112;
-        let v25_13309 = Self::__fma(v25_10, v25_c117, v25_16 * v25_s117);
-        let v25_13313 = v25_16 * v25_c117 * v25_s112;
-        let v25_13314 = v25_10 * v25_s112 * v25_s117;
-        let v25_13354 = Self::__fma((-2.0), v25_14, Self::__fma((-2.0), v25_2578, 1.0));
-        let v25_13356 = Self::__fma(2.0, v25_23, 2.0 * v25_22);
-        let v25_13358 = q[5] * q[6];
-        let v25_13359 = q[4] * q[3];
-        let v25_13360 = Self::__fma(2.0, v25_13359, (-2.0) * v25_13358);
-        let v25_13363 = Self::__fma((-2.0), v25_15, Self::__fma((-2.0), v25_2578, 1.0));
-        let v25_13365 = Self::__fma((-2.0), v25_9, 2.0 * v25_6);
-        let v25_13367 = Self::__fma(2.0, v25_13359, 2.0 * v25_13358);
-        let v25_14366 = Self::__fma(v25_13356, v25_s117, v25_13360 * v25_c117);
-        let v25_14371 = Self::__fma((-0.16), v25_s112, (-0.1946));
-        let v25_14373 = Self::__fma(
+        let v25_13557 = Self::__fma(v25_10, v25_c117, v25_16 * v25_s117);
+        let v25_13561 = v25_16 * v25_c117 * v25_s112;
+        let v25_13562 = v25_10 * v25_s112 * v25_s117;
+        let v25_13602 = Self::__fma((-2.0), v25_14, Self::__fma((-2.0), v25_2578, 1.0));
+        let v25_13604 = Self::__fma(2.0, v25_23, 2.0 * v25_22);
+        let v25_13606 = q[5] * q[6];
+        let v25_13607 = q[4] * q[3];
+        let v25_13608 = Self::__fma(2.0, v25_13607, (-2.0) * v25_13606);
+        let v25_13611 = Self::__fma((-2.0), v25_15, Self::__fma((-2.0), v25_2578, 1.0));
+        let v25_13613 = Self::__fma((-2.0), v25_9, 2.0 * v25_6);
+        let v25_13615 = Self::__fma(2.0, v25_13607, 2.0 * v25_13606);
+        let v25_14614 = Self::__fma(v25_13604, v25_s117, v25_13608 * v25_c117);
+        let v25_14619 = Self::__fma((-0.16), v25_s112, (-0.1946));
+        let v25_14621 = Self::__fma(
             0.16,
             v25_3008,
             Self::__fma(0.05145, v25_c117, 0.0875),
         );
-        let v25_14375 = Self::__fma((-0.16), v25_3119, 0.05145 * v25_s117);
-        let v25_14384 = Self::__fma(v25_13363, v25_c117, v25_13365 * v25_s117);
-        let v25_14397 = Self::__fma(0.16, v25_3119, (-0.05145) * v25_s117);
-        let v25_14398 = v25_13360 * v25_14397;
-        let v25_14400 = Self::__fma(v25_13356, v25_14373, v25_14398);
-        let v25_14402 = Self::__fma(0.16, v25_s112, 0.1946);
-        let v25_14404 = Self::__fma(v25_13354, v25_14375, v25_13356 * v25_14402);
-        let v25_14405 = Self::__fma(
+        let v25_14623 = Self::__fma((-0.16), v25_3119, 0.05145 * v25_s117);
+        let v25_14632 = Self::__fma(v25_13611, v25_c117, v25_13613 * v25_s117);
+        let v25_14645 = Self::__fma(0.16, v25_3119, (-0.05145) * v25_s117);
+        let v25_14646 = v25_13608 * v25_14645;
+        let v25_14648 = Self::__fma(v25_13604, v25_14621, v25_14646);
+        let v25_14650 = Self::__fma(0.16, v25_s112, 0.1946);
+        let v25_14652 = Self::__fma(v25_13602, v25_14623, v25_13604 * v25_14650);
+        let v25_14653 = Self::__fma(
             (-0.16),
             v25_3008,
             Self::__fma((-0.05145), v25_c117, (-0.0875)),
         );
-        let v25_14408 = Self::__fma(v25_13354, v25_14405, v25_13360 * v25_14371);
-        let v25_14409 = Self::__fma(0.16, v25_3008, 0.05145 * v25_c117);
-        let v25_14411 = Self::__fma(v25_13356, v25_14409, v25_14398);
-        let v25_14412 = Self::__fma((-0.16), v25_3119, 0.03745 * v25_s117);
-        let v25_14414 = Self::__fma(0.16, v25_3008, 0.03745 * v25_c117);
-        let v25_14416 = Self::__fma(-(v25_s117), v25_14414, v25_c117 * v25_14412);
-        let v25_14418 = v25_13360 * v25_s112 * v25_s117;
-        let v25_14419 = v25_13356 * v25_c117 * v25_s112;
-        let v25_14420 = Self::__fma(
-            v25_13354,
-            v25_14416,
-            Self::__fma(0.16, v25_14419, (-0.16) * v25_14418),
+        let v25_14656 = Self::__fma(v25_13602, v25_14653, v25_13608 * v25_14619);
+        let v25_14657 = Self::__fma(0.16, v25_3008, 0.05145 * v25_c117);
+        let v25_14659 = Self::__fma(v25_13604, v25_14657, v25_14646);
+        let v25_14660 = Self::__fma((-0.16), v25_3119, 0.03745 * v25_s117);
+        let v25_14662 = Self::__fma(0.16, v25_3008, 0.03745 * v25_c117);
+        let v25_14664 = Self::__fma(-(v25_s117), v25_14662, v25_c117 * v25_14660);
+        let v25_14666 = v25_13608 * v25_s112 * v25_s117;
+        let v25_14667 = v25_13604 * v25_c117 * v25_s112;
+        let v25_14668 = Self::__fma(
+            v25_13602,
+            v25_14664,
+            Self::__fma(0.16, v25_14667, (-0.16) * v25_14666),
         );
-        let v25_14422 = v25_13363 * v25_14397;
-        let v25_14423 = Self::__fma(v25_13365, v25_14373, v25_14422);
-        let v25_14426 = Self::__fma(v25_13367, v25_14375, v25_13365 * v25_14402);
-        let v25_14429 = Self::__fma(v25_13367, v25_14405, v25_13363 * v25_14371);
-        let v25_14431 = Self::__fma(v25_13365, v25_14409, v25_14422);
-        let v25_14432 = v25_13365 * v25_c117 * v25_s112;
-        let v25_14434 = v25_13363 * v25_s112 * v25_s117;
-        let v25_14435 = Self::__fma(
-            v25_13367,
-            v25_14416,
-            Self::__fma((-0.16), v25_14434, 0.16 * v25_14432),
+        let v25_14670 = v25_13611 * v25_14645;
+        let v25_14671 = Self::__fma(v25_13613, v25_14621, v25_14670);
+        let v25_14674 = Self::__fma(v25_13615, v25_14623, v25_13613 * v25_14650);
+        let v25_14677 = Self::__fma(v25_13615, v25_14653, v25_13611 * v25_14619);
+        let v25_14679 = Self::__fma(v25_13613, v25_14657, v25_14670);
+        let v25_14680 = v25_13613 * v25_c117 * v25_s112;
+        let v25_14682 = v25_13611 * v25_s112 * v25_s117;
+        let v25_14683 = Self::__fma(
+            v25_13615,
+            v25_14664,
+            Self::__fma((-0.16), v25_14682, 0.16 * v25_14680),
         );
-        let v25_14436 = v25_10 * v25_14397;
-        let v25_14438 = Self::__fma(v25_16, v25_14373, v25_14436);
-        let v25_14441 = Self::__fma(v25_24, v25_14375, v25_16 * v25_14402);
-        let v25_14444 = Self::__fma(v25_24, v25_14405, v25_10 * v25_14371);
-        let v25_14446 = Self::__fma(v25_16, v25_14409, v25_14436);
-        let v25_14448 = Self::__fma(
+        let v25_14684 = v25_10 * v25_14645;
+        let v25_14686 = Self::__fma(v25_16, v25_14621, v25_14684);
+        let v25_14689 = Self::__fma(v25_24, v25_14623, v25_16 * v25_14650);
+        let v25_14692 = Self::__fma(v25_24, v25_14653, v25_10 * v25_14619);
+        let v25_14694 = Self::__fma(v25_16, v25_14657, v25_14684);
+        let v25_14696 = Self::__fma(
             v25_24,
-            v25_14416,
-            Self::__fma((-0.16), v25_13314, 0.16 * v25_13313),
+            v25_14664,
+            Self::__fma((-0.16), v25_13562, 0.16 * v25_13561),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v25_13354;
-            m[(0, 1)] = v25_13360;
-            m[(0, 2)] = v25_13356;
-            m[(0, 3)] = v25_14400;
-            m[(0, 4)] = v25_14404;
-            m[(0, 5)] = v25_14408;
-            m[(0, 12)] = v25_14411;
-            m[(0, 13)] = v25_14420;
-            m[(1, 0)] = v25_13367;
-            m[(1, 1)] = v25_13363;
-            m[(1, 2)] = v25_13365;
-            m[(1, 3)] = v25_14423;
-            m[(1, 4)] = v25_14426;
-            m[(1, 5)] = v25_14429;
-            m[(1, 12)] = v25_14431;
-            m[(1, 13)] = v25_14435;
+            m[(0, 0)] = v25_13602;
+            m[(0, 1)] = v25_13608;
+            m[(0, 2)] = v25_13604;
+            m[(0, 3)] = v25_14648;
+            m[(0, 4)] = v25_14652;
+            m[(0, 5)] = v25_14656;
+            m[(0, 12)] = v25_14659;
+            m[(0, 13)] = v25_14668;
+            m[(1, 0)] = v25_13615;
+            m[(1, 1)] = v25_13611;
+            m[(1, 2)] = v25_13613;
+            m[(1, 3)] = v25_14671;
+            m[(1, 4)] = v25_14674;
+            m[(1, 5)] = v25_14677;
+            m[(1, 12)] = v25_14679;
+            m[(1, 13)] = v25_14683;
             m[(2, 0)] = v25_24;
             m[(2, 1)] = v25_10;
             m[(2, 2)] = v25_16;
-            m[(2, 3)] = v25_14438;
-            m[(2, 4)] = v25_14441;
-            m[(2, 5)] = v25_14444;
-            m[(2, 12)] = v25_14446;
-            m[(2, 13)] = v25_14448;
-            m[(3, 3)] = v25_13354;
-            m[(3, 4)] = v25_13360;
-            m[(3, 5)] = v25_13356;
-            m[(3, 12)] = v25_13354;
-            m[(3, 13)] = v25_14366;
-            m[(3, 14)] = v25_14366;
-            m[(4, 3)] = v25_13367;
-            m[(4, 4)] = v25_13363;
-            m[(4, 5)] = v25_13365;
-            m[(4, 12)] = v25_13367;
-            m[(4, 13)] = v25_14384;
-            m[(4, 14)] = v25_14384;
+            m[(2, 3)] = v25_14686;
+            m[(2, 4)] = v25_14689;
+            m[(2, 5)] = v25_14692;
+            m[(2, 12)] = v25_14694;
+            m[(2, 13)] = v25_14696;
+            m[(3, 3)] = v25_13602;
+            m[(3, 4)] = v25_13608;
+            m[(3, 5)] = v25_13604;
+            m[(3, 12)] = v25_13602;
+            m[(3, 13)] = v25_14614;
+            m[(3, 14)] = v25_14614;
+            m[(4, 3)] = v25_13615;
+            m[(4, 4)] = v25_13611;
+            m[(4, 5)] = v25_13613;
+            m[(4, 12)] = v25_13615;
+            m[(4, 13)] = v25_14632;
+            m[(4, 14)] = v25_14632;
             m[(5, 3)] = v25_24;
             m[(5, 4)] = v25_10;
             m[(5, 5)] = v25_16;
             m[(5, 12)] = v25_24;
-            m[(5, 13)] = v25_13309;
-            m[(5, 14)] = v25_13309;
+            m[(5, 13)] = v25_13557;
+            m[(5, 14)] = v25_13557;
             m
         }
     }
@@ -37716,115 +37704,115 @@ impl Solo {
         let v29_2578 = q[5] * q[5];
         let v29_2945 = v29_s46 * v29_c44;
         let v29_3155 = v29_c46 * v29_c44;
-        let v29_13331 = Self::__fma(v29_16, v29_s46, v29_10 * v29_c46);
-        let v29_13335 = v29_10 * v29_s44 * v29_s46;
-        let v29_13336 = v29_16 * v29_s44 * v29_c46;
-        let v29_13354 = Self::__fma((-2.0), v29_14, Self::__fma((-2.0), v29_2578, 1.0));
-        let v29_13356 = Self::__fma(2.0, v29_23, 2.0 * v29_22);
-        let v29_13358 = q[5] * q[6];
-        let v29_13359 = q[4] * q[3];
-        let v29_13360 = Self::__fma(2.0, v29_13359, (-2.0) * v29_13358);
-        let v29_13363 = Self::__fma((-2.0), v29_15, Self::__fma((-2.0), v29_2578, 1.0));
-        let v29_13365 = Self::__fma((-2.0), v29_9, 2.0 * v29_6);
-        let v29_13367 = Self::__fma(2.0, v29_13359, 2.0 * v29_13358);
-        let v29_14542 = Self::__fma(v29_13360, v29_c46, v29_13356 * v29_s46);
-        let v29_14547 = Self::__fma((-0.16), v29_s44, (-0.1946));
-        let v29_14549 = Self::__fma(
+        let v29_13579 = Self::__fma(v29_16, v29_s46, v29_10 * v29_c46);
+        let v29_13583 = v29_10 * v29_s44 * v29_s46;
+        let v29_13584 = v29_16 * v29_s44 * v29_c46;
+        let v29_13602 = Self::__fma((-2.0), v29_14, Self::__fma((-2.0), v29_2578, 1.0));
+        let v29_13604 = Self::__fma(2.0, v29_23, 2.0 * v29_22);
+        let v29_13606 = q[5] * q[6];
+        let v29_13607 = q[4] * q[3];
+        let v29_13608 = Self::__fma(2.0, v29_13607, (-2.0) * v29_13606);
+        let v29_13611 = Self::__fma((-2.0), v29_15, Self::__fma((-2.0), v29_2578, 1.0));
+        let v29_13613 = Self::__fma((-2.0), v29_9, 2.0 * v29_6);
+        let v29_13615 = Self::__fma(2.0, v29_13607, 2.0 * v29_13606);
+        let v29_14790 = Self::__fma(v29_13608, v29_c46, v29_13604 * v29_s46);
+        let v29_14795 = Self::__fma((-0.16), v29_s44, (-0.1946));
+        let v29_14797 = Self::__fma(
             0.16,
             v29_2945,
             Self::__fma((-0.05145), v29_c46, (-0.0875)),
         );
-        let v29_14551 = Self::__fma((-0.16), v29_3155, (-0.05145) * v29_s46);
-        let v29_14560 = Self::__fma(v29_13365, v29_s46, v29_13363 * v29_c46);
-        let v29_14573 = Self::__fma(0.16, v29_3155, 0.05145 * v29_s46);
-        let v29_14574 = v29_13360 * v29_14573;
-        let v29_14576 = Self::__fma(v29_13356, v29_14549, v29_14574);
-        let v29_14577 = Self::__fma(0.16, v29_s44, 0.1946);
-        let v29_14580 = Self::__fma(v29_13354, v29_14551, v29_13356 * v29_14577);
-        let v29_14582 = Self::__fma(
+        let v29_14799 = Self::__fma((-0.16), v29_3155, (-0.05145) * v29_s46);
+        let v29_14808 = Self::__fma(v29_13613, v29_s46, v29_13611 * v29_c46);
+        let v29_14821 = Self::__fma(0.16, v29_3155, 0.05145 * v29_s46);
+        let v29_14822 = v29_13608 * v29_14821;
+        let v29_14824 = Self::__fma(v29_13604, v29_14797, v29_14822);
+        let v29_14825 = Self::__fma(0.16, v29_s44, 0.1946);
+        let v29_14828 = Self::__fma(v29_13602, v29_14799, v29_13604 * v29_14825);
+        let v29_14830 = Self::__fma(
             (-0.16),
             v29_2945,
             Self::__fma(0.05145, v29_c46, 0.0875),
         );
-        let v29_14584 = Self::__fma(v29_13354, v29_14582, v29_13360 * v29_14547);
-        let v29_14585 = Self::__fma(0.16, v29_2945, (-0.05145) * v29_c46);
-        let v29_14587 = Self::__fma(v29_13356, v29_14585, v29_14574);
-        let v29_14588 = v29_13360 * v29_s44 * v29_s46;
-        let v29_14589 = Self::__fma((-0.16), v29_3155, (-0.03745) * v29_s46);
-        let v29_14591 = Self::__fma(0.16, v29_2945, (-0.03745) * v29_c46);
-        let v29_14593 = Self::__fma(-(v29_s46), v29_14591, v29_c46 * v29_14589);
-        let v29_14595 = v29_13356 * v29_s44 * v29_c46;
-        let v29_14596 = Self::__fma(
-            v29_13354,
-            v29_14593,
-            Self::__fma(0.16, v29_14595, (-0.16) * v29_14588),
+        let v29_14832 = Self::__fma(v29_13602, v29_14830, v29_13608 * v29_14795);
+        let v29_14833 = Self::__fma(0.16, v29_2945, (-0.05145) * v29_c46);
+        let v29_14835 = Self::__fma(v29_13604, v29_14833, v29_14822);
+        let v29_14836 = v29_13608 * v29_s44 * v29_s46;
+        let v29_14837 = Self::__fma((-0.16), v29_3155, (-0.03745) * v29_s46);
+        let v29_14839 = Self::__fma(0.16, v29_2945, (-0.03745) * v29_c46);
+        let v29_14841 = Self::__fma(-(v29_s46), v29_14839, v29_c46 * v29_14837);
+        let v29_14843 = v29_13604 * v29_s44 * v29_c46;
+        let v29_14844 = Self::__fma(
+            v29_13602,
+            v29_14841,
+            Self::__fma(0.16, v29_14843, (-0.16) * v29_14836),
         );
-        let v29_14597 = v29_13363 * v29_14573;
-        let v29_14599 = Self::__fma(v29_13365, v29_14549, v29_14597);
-        let v29_14602 = Self::__fma(v29_13367, v29_14551, v29_13365 * v29_14577);
-        let v29_14605 = Self::__fma(v29_13367, v29_14582, v29_13363 * v29_14547);
-        let v29_14607 = Self::__fma(v29_13365, v29_14585, v29_14597);
-        let v29_14609 = v29_13363 * v29_s44 * v29_s46;
-        let v29_14610 = v29_13365 * v29_s44 * v29_c46;
-        let v29_14611 = Self::__fma(
-            v29_13367,
-            v29_14593,
-            Self::__fma(0.16, v29_14610, (-0.16) * v29_14609),
+        let v29_14845 = v29_13611 * v29_14821;
+        let v29_14847 = Self::__fma(v29_13613, v29_14797, v29_14845);
+        let v29_14850 = Self::__fma(v29_13615, v29_14799, v29_13613 * v29_14825);
+        let v29_14853 = Self::__fma(v29_13615, v29_14830, v29_13611 * v29_14795);
+        let v29_14855 = Self::__fma(v29_13613, v29_14833, v29_14845);
+        let v29_14857 = v29_13611 * v29_s44 * v29_s46;
+        let v29_14858 = v29_13613 * v29_s44 * v29_c46;
+        let v29_14859 = Self::__fma(
+            v29_13615,
+            v29_14841,
+            Self::__fma(0.16, v29_14858, (-0.16) * v29_14857),
         );
-        let v29_14612 = v29_10 * v29_14573;
-        let v29_14614 = Self::__fma(v29_16, v29_14549, v29_14612);
-        let v29_14617 = Self::__fma(v29_24, v29_14551, v29_16 * v29_14577);
-        let v29_14620 = Self::__fma(v29_24, v29_14582, v29_10 * v29_14547);
-        let v29_14622 = Self::__fma(v29_16, v29_14585, v29_14612);
-        let v29_14624 = Self::__fma(
+        let v29_14860 = v29_10 * v29_14821;
+        let v29_14862 = Self::__fma(v29_16, v29_14797, v29_14860);
+        let v29_14865 = Self::__fma(v29_24, v29_14799, v29_16 * v29_14825);
+        let v29_14868 = Self::__fma(v29_24, v29_14830, v29_10 * v29_14795);
+        let v29_14870 = Self::__fma(v29_16, v29_14833, v29_14860);
+        let v29_14872 = Self::__fma(
             v29_24,
-            v29_14593,
-            Self::__fma(0.16, v29_13336, (-0.16) * v29_13335),
+            v29_14841,
+            Self::__fma(0.16, v29_13584, (-0.16) * v29_13583),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 18>>::zeros();
-            m[(0, 0)] = v29_13354;
-            m[(0, 1)] = v29_13360;
-            m[(0, 2)] = v29_13356;
-            m[(0, 3)] = v29_14576;
-            m[(0, 4)] = v29_14580;
-            m[(0, 5)] = v29_14584;
-            m[(0, 15)] = v29_14587;
-            m[(0, 16)] = v29_14596;
-            m[(1, 0)] = v29_13367;
-            m[(1, 1)] = v29_13363;
-            m[(1, 2)] = v29_13365;
-            m[(1, 3)] = v29_14599;
-            m[(1, 4)] = v29_14602;
-            m[(1, 5)] = v29_14605;
-            m[(1, 15)] = v29_14607;
-            m[(1, 16)] = v29_14611;
+            m[(0, 0)] = v29_13602;
+            m[(0, 1)] = v29_13608;
+            m[(0, 2)] = v29_13604;
+            m[(0, 3)] = v29_14824;
+            m[(0, 4)] = v29_14828;
+            m[(0, 5)] = v29_14832;
+            m[(0, 15)] = v29_14835;
+            m[(0, 16)] = v29_14844;
+            m[(1, 0)] = v29_13615;
+            m[(1, 1)] = v29_13611;
+            m[(1, 2)] = v29_13613;
+            m[(1, 3)] = v29_14847;
+            m[(1, 4)] = v29_14850;
+            m[(1, 5)] = v29_14853;
+            m[(1, 15)] = v29_14855;
+            m[(1, 16)] = v29_14859;
             m[(2, 0)] = v29_24;
             m[(2, 1)] = v29_10;
             m[(2, 2)] = v29_16;
-            m[(2, 3)] = v29_14614;
-            m[(2, 4)] = v29_14617;
-            m[(2, 5)] = v29_14620;
-            m[(2, 15)] = v29_14622;
-            m[(2, 16)] = v29_14624;
-            m[(3, 3)] = v29_13354;
-            m[(3, 4)] = v29_13360;
-            m[(3, 5)] = v29_13356;
-            m[(3, 15)] = v29_13354;
-            m[(3, 16)] = v29_14542;
-            m[(3, 17)] = v29_14542;
-            m[(4, 3)] = v29_13367;
-            m[(4, 4)] = v29_13363;
-            m[(4, 5)] = v29_13365;
-            m[(4, 15)] = v29_13367;
-            m[(4, 16)] = v29_14560;
-            m[(4, 17)] = v29_14560;
+            m[(2, 3)] = v29_14862;
+            m[(2, 4)] = v29_14865;
+            m[(2, 5)] = v29_14868;
+            m[(2, 15)] = v29_14870;
+            m[(2, 16)] = v29_14872;
+            m[(3, 3)] = v29_13602;
+            m[(3, 4)] = v29_13608;
+            m[(3, 5)] = v29_13604;
+            m[(3, 15)] = v29_13602;
+            m[(3, 16)] = v29_14790;
+            m[(3, 17)] = v29_14790;
+            m[(4, 3)] = v29_13615;
+            m[(4, 4)] = v29_13611;
+            m[(4, 5)] = v29_13613;
+            m[(4, 15)] = v29_13615;
+            m[(4, 16)] = v29_14808;
+            m[(4, 17)] = v29_14808;
             m[(5, 3)] = v29_24;
             m[(5, 4)] = v29_10;
             m[(5, 5)] = v29_16;
             m[(5, 15)] = v29_24;
-            m[(5, 16)] = v29_13331;
-            m[(5, 17)] = v29_13331;
+            m[(5, 16)] = v29_13579;
+            m[(5, 17)] = v29_13579;
             m
         }
     }

@@ -189,7 +189,7 @@ impl Tree5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 77 multiplications, 46 additions, 3 trigonometric calls.
+    /// Operations: 66 multiplications, 40 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -208,12 +208,8 @@ impl Tree5 {
         let v0_1 = Self::__fma(0.7, q[4], (-0.044));
         let v0_18 = self.m3 * v0_c16 * v0_c16;
         let v0_28 = self.m3 * v0_s16 * v0_c16;
-        let v0_36 = v0_s2 * v0_s2;
-        let v0_37 = Self::__fma(0.09, v0_36, 0.0225);
         let v0_39 = self.m3 * v0_s16 * v0_s16;
         let v0_46 = q[4] * q[4];
-        let v0_47 = 0.0025 + v0_46;
-        let v0_52 = self.m3 * v0_s10 * v0_s16;
         let v0_53 = self.m3 * v0_c16;
         let v0_62 = self.m3 * v0_c10 * v0_s16;
         let v0_64 = self.m3 * v0_s10 * v0_c16;
@@ -230,79 +226,69 @@ impl Tree5 {
         m[(4, 0)] = v0_70;
         let v0_81 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.3688));
         m[(3, 3)] = v0_81;
-        let v0_84 = Self::__fma((-0.208), v0_s2, v0_1 * v0_c2);
-        let v0_85 = v0_s2 * v0_84;
-        let v0_86 = Self::__fma(0.7, v0_47, Self::__fma((-0.14), q[4], 0.09404));
-        let v0_88 = Self::__fma(0.00364, v0_s2, v0_86 * v0_c2);
-        let v0_90 = Self::__fma(0.15, v0_53, Self::__fma(0.3, self.m3, 0.21));
-        let v0_92 = Self::__fma(v0_c10, v0_90, (-0.15) * v0_52);
-        let v0_93 = v0_c10 * v0_92;
-        let v0_94 = Self::__fma(0.0525, self.m3, (-0.006));
-        let v0_96 = Self::__fma((-0.075), v0_28, v0_94 * v0_s16 * v0_c16);
-        let v0_99 = Self::__fma(0.075, v0_18, v0_94 * v0_s16 * v0_s16);
-        let v0_101 = Self::__fma(v0_c10, v0_99, v0_s10 * v0_96);
-        let v0_105 = Self::__fma(
+        let v0_86 = self.m3 * v0_s16;
+        let v0_96 = Self::__fma(0.3, v0_1, (-0.00364));
+        let v0_117 = Self::__fma(0.15, v0_53, Self::__fma(0.3, self.m3, 0.21));
+        let v0_121 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v0_132 = Self::__fma(
             0.075,
             v0_39,
-            Self::__fma(v0_94 * v0_c16, v0_c16, Self::__fma(0.09, self.m3, 0.0855)),
+            Self::__fma(v0_121 * v0_c16, v0_c16, Self::__fma(0.09, self.m3, 0.0855)),
         );
-        let v0_107 = Self::__fma(v0_s10, v0_105, v0_c10 * v0_96);
-        let v0_109 = Self::__fma(0.00364, v0_c2, 0.00175 * v0_s2);
-        let v0_111 = Self::__fma(
-            v0_s10,
-            v0_107,
+        let v0_139 = Self::__fma(
+            (-0.15),
+            v0_117,
+            Self::__fma(0.0015, v0_53, Self::__fma(0.003, self.m3, (-0.0016))),
+        );
+        let v0_141 = Self::__fma(v0_s10, v0_139, (-0.021) * v0_62);
+        m[(0, 1)] = v0_141;
+        m[(1, 0)] = v0_141;
+        let v0_143 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v0_144 = Self::__fma((-0.0375), self.m3, -v0_143);
+        let v0_145 = Self::__fma(0.045, v0_53, Self::__fma(0.0375, self.m3, -v0_144));
+        m[(1, 2)] = v0_145;
+        m[(2, 1)] = v0_145;
+        let v0_146 = Self::__fma(0.0375, self.m3, -v0_144);
+        m[(2, 2)] = v0_146;
+        let v0_147 = Self::__fma((-0.1948), v0_s2, v0_96 * v0_c2);
+        let v0_149 = Self::__fma(
+            (-0.075),
+            v0_28,
+            Self::__fma((-0.045), v0_86, v0_121 * v0_s16 * v0_c16),
+        );
+        let v0_151 = Self::__fma(
+            0.6,
+            v0_117,
+            Self::__fma(0.075, v0_18, v0_121 * v0_s16 * v0_s16),
+        );
+        let v0_153 = Self::__fma(v0_c10, v0_151, v0_s10 * v0_149);
+        let v0_155 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.10104));
+        let v0_157 = Self::__fma(-(v0_96), v0_s2, v0_155 * v0_c2);
+        let v0_160 = Self::__fma(v0_c10, v0_149, v0_s10 * v0_132);
+        let v0_162 = Self::__fma(
+            v0_c10,
+            v0_153,
             Self::__fma(
-                v0_c10,
-                v0_101,
+                v0_s10,
+                v0_160,
                 Self::__fma(
-                    0.6,
-                    v0_93,
+                    v0_c2,
+                    v0_157,
                     Self::__fma(
-                        (-0.6),
-                        v0_85,
-                        Self::__fma(
-                            v0_s2,
-                            v0_109,
-                            Self::__fma(
-                                0.7,
-                                v0_37,
-                                Self::__fma(
-                                    v0_c2,
-                                    v0_88,
-                                    Self::__fma((-0.1229), self.m3, (-0.05943)),
-                                ),
-                            ),
-                        ),
+                        -(v0_s2),
+                        v0_147,
+                        Self::__fma((-0.1229), self.m3, (-0.04893)),
                     ),
                 ),
             ),
         );
-        m[(0, 0)] = v0_111;
-        let v0_112 = Self::__fma(
-            (-0.15),
-            v0_90,
-            Self::__fma(0.0015, v0_53, Self::__fma(0.003, self.m3, (-0.0016))),
-        );
-        let v0_114 = Self::__fma(v0_s10, v0_112, (-0.021) * v0_62);
-        m[(0, 1)] = v0_114;
-        m[(1, 0)] = v0_114;
-        let v0_115 = Self::__fma(
+        m[(0, 0)] = v0_162;
+        let v0_163 = Self::__fma(
             0.6,
-            v0_90,
-            Self::__fma(
-                0.075,
-                v0_39,
-                Self::__fma(0.075, v0_18, Self::__fma((-0.1425), self.m3, (-0.0745))),
-            ),
+            v0_117,
+            Self::__fma((-0.0675), self.m3, (-0.0745)),
         );
-        m[(1, 1)] = v0_115;
-        let v0_116 = Self::__fma((-0.0525), self.m3, 0.008);
-        let v0_117 = Self::__fma((-0.0375), self.m3, -v0_116);
-        let v0_118 = Self::__fma(0.045, v0_53, Self::__fma(0.0375, self.m3, -v0_117));
-        m[(1, 2)] = v0_118;
-        m[(2, 1)] = v0_118;
-        let v0_119 = Self::__fma(0.0375, self.m3, -v0_117);
-        m[(2, 2)] = v0_119;
+        m[(1, 1)] = v0_163;
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
@@ -3730,20 +3716,20 @@ impl Tree5 {
             q[2],
             0.0,
         ]);
-        let v13_144 = self.g * v13_s2;
-        let v13_158 = self.g * v13_c2;
-        let v13_221 = self.g * v13_s10;
-        let v13_1295 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
-        let v13_2839 = Self::__fma(0.3, v13_c2, Self::__fma(q[4], v13_s2, 0.4));
-        let v13_3114 = self.g * v13_2839;
-        let v13_3115 = Self::__fma(
+        let v13_188 = self.g * v13_s2;
+        let v13_202 = self.g * v13_c2;
+        let v13_265 = self.g * v13_s10;
+        let v13_1337 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
+        let v13_2881 = Self::__fma(0.3, v13_c2, Self::__fma(q[4], v13_s2, 0.4));
+        let v13_3156 = self.g * v13_2881;
+        let v13_3157 = Self::__fma(
             0.7,
-            v13_3114,
-            Self::__fma(0.208, v13_158, Self::__fma(0.21, v13_221, (-0.044) * v13_144)),
+            v13_3156,
+            Self::__fma(0.208, v13_202, Self::__fma(0.21, v13_265, (-0.044) * v13_188)),
         );
-        let v13_3116 = self.g * v13_1295;
-        let v13_3117 = Self::__fma(0.15, v13_3116, 0.3 * v13_221);
-        <::nalgebra::SVector<f64, 2>>::from([v13_3115, v13_3117])
+        let v13_3158 = self.g * v13_1337;
+        let v13_3159 = Self::__fma(0.15, v13_3158, 0.3 * v13_265);
+        <::nalgebra::SVector<f64, 2>>::from([v13_3157, v13_3159])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3876,19 +3862,19 @@ impl Tree5 {
         let v14_78 = Self::__fma(0.045, v14_53, Self::__fma(0.0375, self.m3, -v14_77));
         let v14_80 = Self::__fma(0.0375, self.m3, -v14_77);
         let v14_81 = Self::__fma(0.7, v14_46, Self::__fma((-0.14), q[4], 0.3688));
-        let v14_131 = qd[0] * qd[4] * v14_c2;
-        let v14_160 = qd[4] * qd[3];
-        let v14_3119 = qd[1] * qd[1] * v14_75;
-        let v14_3121 = qd[2] * qd[2] * v14_80;
-        let v14_3124 = qd[4] * qd[4];
-        let v14_3125 = qd[0] * qd[0] * v14_58;
-        let v14_3126 = qd[3] * qd[3] * v14_81;
-        let v14_3127 = Self::__fma(
+        let v14_175 = qd[0] * qd[4] * v14_c2;
+        let v14_204 = qd[4] * qd[3];
+        let v14_3161 = qd[1] * qd[1] * v14_75;
+        let v14_3163 = qd[2] * qd[2] * v14_80;
+        let v14_3166 = qd[4] * qd[4];
+        let v14_3167 = qd[0] * qd[0] * v14_58;
+        let v14_3168 = qd[3] * qd[3] * v14_81;
+        let v14_3169 = Self::__fma(
             0.5,
-            v14_3125,
+            v14_3167,
             Self::__fma(
                 0.5,
-                v14_3119,
+                v14_3161,
                 Self::__fma(
                     qd[0] * qd[1],
                     v14_63,
@@ -3903,14 +3889,14 @@ impl Tree5 {
                                 v14_78,
                                 Self::__fma(
                                     (-0.07),
-                                    v14_131,
+                                    v14_175,
                                     Self::__fma(
                                         0.5,
-                                        v14_3121,
+                                        v14_3163,
                                         Self::__fma(
                                             0.5,
-                                            v14_3126,
-                                            Self::__fma((-0.21), v14_160, 0.35 * v14_3124),
+                                            v14_3168,
+                                            Self::__fma((-0.21), v14_204, 0.35 * v14_3166),
                                         ),
                                     ),
                                 ),
@@ -3920,7 +3906,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_3127])
+        <::nalgebra::SVector<f64, 1>>::from([v14_3169])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3936,172 +3922,161 @@ impl Tree5 {
             q[2],
             0.0,
         ]);
-        let v15_1295 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
-        let v15_3128 = Self::__fma(0.15, v15_1295, Self::__fma(0.3, v15_s10, 0.4));
-        let v15_3130 = Self::__fma(
+        let v15_1337 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
+        let v15_3170 = Self::__fma(0.15, v15_1337, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_3172 = Self::__fma(
             0.3,
             v15_c2,
             Self::__fma((-0.1), v15_s2, Self::__fma(q[4], v15_s2, 0.4)),
         );
-        let v15_3131 = self.g * v15_3130;
-        let v15_3132 = Self::__fma(0.15, v15_s10, 0.4);
-        let v15_3133 = self.g * v15_3132;
-        let v15_3134 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
-        let v15_3135 = self.g * v15_3134;
-        let v15_3136 = Self::__fma(
+        let v15_3173 = self.g * v15_3172;
+        let v15_3174 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_3175 = self.g * v15_3174;
+        let v15_3176 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_3177 = self.g * v15_3176;
+        let v15_3178 = Self::__fma(
             0.7,
-            v15_3131,
+            v15_3173,
             Self::__fma(
                 1.3,
-                v15_3135,
+                v15_3177,
                 Self::__fma(
                     self.m3 * self.g,
-                    v15_3128,
-                    Self::__fma(1.4, v15_3133, 0.9 * self.g),
+                    v15_3170,
+                    Self::__fma(1.4, v15_3175, 0.9 * self.g),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_3136])
+        <::nalgebra::SVector<f64, 1>>::from([v15_3178])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 282 multiplications, 169 additions, 3 trigonometric calls.
+    /// Operations: 271 multiplications, 163 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 1>) {
-        let ([v16_s3, v16_s15, v16_s17, _], [v16_c3, v16_c15, v16_c17, _]) = Self::__sin_cos4([
+        let ([v16_s3, v16_s10, v16_s13, _], [v16_c3, v16_c10, v16_c13, _]) = Self::__sin_cos4([
             q[3],
             q[1],
             q[2],
             0.0,
         ]);
-        let v16_2 = Self::__fma(0.7, q[4], (-0.044));
-        let v16_7 = Self::__fma((-0.208), v16_s3, v16_2 * v16_c3);
-        let v16_8 = v16_s3 * v16_7;
-        let v16_9 = q[4] * q[4];
-        let v16_10 = 0.0025 + v16_9;
-        let v16_11 = Self::__fma(0.7, v16_10, Self::__fma((-0.14), q[4], 0.09404));
-        let v16_13 = Self::__fma(0.00364, v16_s3, v16_11 * v16_c3);
-        let v16_19 = self.m3 * v16_c17;
-        let v16_21 = Self::__fma(0.15, v16_19, Self::__fma(0.3, self.m3, 0.21));
-        let v16_25 = self.m3 * v16_s17;
-        let v16_26 = v16_s15 * v16_25;
-        let v16_27 = Self::__fma(v16_c15, v16_21, (-0.15) * v16_26);
-        let v16_28 = v16_c15 * v16_27;
-        let v16_29 = v16_s3 * v16_s3;
-        let v16_30 = Self::__fma(0.09, v16_29, 0.0225);
-        let v16_31 = Self::__fma(0.0525, self.m3, (-0.006));
-        let v16_33 = v16_c17 * v16_25;
-        let v16_34 = Self::__fma((-0.075), v16_33, v16_31 * v16_s17 * v16_c17);
-        let v16_37 = self.m3 * v16_c17 * v16_c17;
-        let v16_38 = Self::__fma(0.075, v16_37, v16_31 * v16_s17 * v16_s17);
-        let v16_40 = Self::__fma(v16_c15, v16_38, v16_s15 * v16_34);
-        let v16_43 = self.m3 * v16_s17 * v16_s17;
-        let v16_45 = Self::__fma(
-            0.075,
-            v16_43,
-            Self::__fma(v16_31 * v16_c17, v16_c17, Self::__fma(0.09, self.m3, 0.0855)),
+        let v16_1 = Self::__fma(0.7, q[4], (-0.044));
+        let v16_2 = Self::__fma(0.3, v16_1, (-0.00364));
+        let v16_7 = Self::__fma((-0.1948), v16_s3, v16_2 * v16_c3);
+        let v16_12 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v16_17 = self.m3 * v16_s13;
+        let v16_19 = v16_c13 * v16_17;
+        let v16_20 = Self::__fma(
+            (-0.075),
+            v16_19,
+            Self::__fma((-0.045), v16_17, v16_12 * v16_s13 * v16_c13),
         );
-        let v16_47 = Self::__fma(v16_s15, v16_45, v16_c15 * v16_34);
-        let v16_49 = Self::__fma(0.00364, v16_c3, 0.00175 * v16_s3);
-        let v16_51 = Self::__fma(
-            v16_s15,
-            v16_47,
+        let v16_23 = self.m3 * v16_c13 * v16_c13;
+        let v16_24 = self.m3 * v16_c13;
+        let v16_26 = Self::__fma(0.15, v16_24, Self::__fma(0.3, self.m3, 0.21));
+        let v16_27 = Self::__fma(
+            0.6,
+            v16_26,
+            Self::__fma(0.075, v16_23, v16_12 * v16_s13 * v16_s13),
+        );
+        let v16_30 = Self::__fma(v16_c10, v16_27, v16_s10 * v16_20);
+        let v16_32 = q[4] * q[4];
+        let v16_33 = Self::__fma(0.7, v16_32, Self::__fma((-0.14), q[4], 0.10104));
+        let v16_36 = Self::__fma(-(v16_2), v16_s3, v16_33 * v16_c3);
+        let v16_38 = self.m3 * v16_s13 * v16_s13;
+        let v16_40 = Self::__fma(
+            0.075,
+            v16_38,
+            Self::__fma(v16_12 * v16_c13, v16_c13, Self::__fma(0.09, self.m3, 0.0855)),
+        );
+        let v16_43 = Self::__fma(v16_c10, v16_20, v16_s10 * v16_40);
+        let v16_45 = Self::__fma(
+            v16_c10,
+            v16_30,
             Self::__fma(
-                v16_c15,
-                v16_40,
+                v16_s10,
+                v16_43,
                 Self::__fma(
-                    0.6,
-                    v16_28,
+                    v16_c3,
+                    v16_36,
                     Self::__fma(
-                        (-0.6),
-                        v16_8,
-                        Self::__fma(
-                            v16_s3,
-                            v16_49,
-                            Self::__fma(
-                                0.7,
-                                v16_30,
-                                Self::__fma(
-                                    v16_c3,
-                                    v16_13,
-                                    Self::__fma((-0.1229), self.m3, (-0.05943)),
-                                ),
-                            ),
-                        ),
+                        -(v16_s3),
+                        v16_7,
+                        Self::__fma((-0.1229), self.m3, (-0.04893)),
                     ),
                 ),
             ),
         );
-        let v16_52 = v16_c15 * v16_25;
-        let v16_53 = Self::__fma(
+        let v16_46 = v16_c10 * v16_17;
+        let v16_47 = Self::__fma(
             (-0.15),
-            v16_21,
-            Self::__fma(0.0015, v16_19, Self::__fma(0.003, self.m3, (-0.0016))),
+            v16_26,
+            Self::__fma(0.0015, v16_24, Self::__fma(0.003, self.m3, (-0.0016))),
         );
-        let v16_55 = Self::__fma(v16_s15, v16_53, (-0.021) * v16_52);
-        let v16_56 = v16_s15 * v16_19;
-        let v16_57 = Self::__fma((-0.021), v16_52, (-0.021) * v16_56);
-        let v16_58 = Self::__fma((-0.035), q[4], 0.0039);
-        let v16_59 = Self::__fma((-0.15), v16_2, -v16_58);
-        let v16_61 = Self::__fma(0.0522, v16_c3, -(v16_59) * v16_s3);
-        let v16_62 = -(0.07 * v16_c3);
-        let v16_65 = qd[0] * v16_s3;
-        let v16_66 = qd[3] * v16_65;
-        let v16_68 = qd[0] * v16_c3;
-        let v16_71 = Self::__fma(0.00364, v16_65, 0.09404 * v16_68);
-        let v16_73 = Self::__fma(0.0004, v16_65, 0.181 * qd[3]);
-        let v16_75 = qd[0] * qd[0] * v16_s3;
-        let v16_76 = v16_c3 * v16_75;
-        let v16_78 = Self::__fma(0.208, v16_65, (-0.026) * v16_68);
-        let v16_79 = v16_65 * v16_78;
-        let v16_80 = Self::__fma(0.15, v16_68, 0.3 * qd[3]);
-        let v16_81 = v16_68 * v16_80;
-        let v16_82 = qd[0] * qd[0] * v16_c3 * v16_c3;
-        let v16_84 = qd[3] * v16_68;
-        let v16_86 = qd[4] * qd[3];
-        let v16_89 = Self::__fma(-(q[4]), v16_66, qd[4] * v16_68);
-        let v16_90 = qd[0] * qd[0] * v16_s3 * v16_s3;
-        let v16_91 = qd[3] * qd[3];
-        let v16_92 = -v16_91 + v16_90;
-        let v16_93 = q[4] * v16_76;
-        let v16_97 = Self::__fma(qd[3], v16_80, -(self.g) * v16_c3);
-        let v16_98 = v16_93 - v16_97;
-        let v16_99 = Self::__fma(
+        let v16_49 = Self::__fma(v16_s10, v16_47, (-0.021) * v16_46);
+        let v16_50 = v16_s10 * v16_24;
+        let v16_51 = Self::__fma((-0.021), v16_46, (-0.021) * v16_50);
+        let v16_52 = Self::__fma((-0.035), q[4], 0.0039);
+        let v16_53 = Self::__fma((-0.15), v16_1, -v16_52);
+        let v16_55 = Self::__fma(0.0522, v16_c3, -(v16_53) * v16_s3);
+        let v16_56 = -(0.07 * v16_c3);
+        let v16_59 = qd[0] * v16_s3;
+        let v16_60 = qd[3] * v16_59;
+        let v16_62 = qd[0] * v16_c3;
+        let v16_65 = Self::__fma(0.00364, v16_59, 0.09404 * v16_62);
+        let v16_67 = Self::__fma(0.0004, v16_59, 0.181 * qd[3]);
+        let v16_69 = qd[0] * qd[0] * v16_s3;
+        let v16_70 = v16_c3 * v16_69;
+        let v16_72 = Self::__fma(0.208, v16_59, (-0.026) * v16_62);
+        let v16_73 = v16_59 * v16_72;
+        let v16_74 = Self::__fma(0.15, v16_62, 0.3 * qd[3]);
+        let v16_75 = v16_62 * v16_74;
+        let v16_76 = qd[0] * qd[0] * v16_c3 * v16_c3;
+        let v16_78 = qd[3] * v16_62;
+        let v16_80 = qd[4] * qd[3];
+        let v16_83 = Self::__fma(-(q[4]), v16_60, qd[4] * v16_62);
+        let v16_84 = qd[0] * qd[0] * v16_s3 * v16_s3;
+        let v16_85 = qd[3] * qd[3];
+        let v16_86 = -v16_85 + v16_84;
+        let v16_87 = q[4] * v16_70;
+        let v16_91 = Self::__fma(qd[3], v16_74, -(self.g) * v16_c3);
+        let v16_92 = v16_87 - v16_91;
+        let v16_93 = Self::__fma(
             (-0.07),
-            v16_98,
+            v16_92,
             Self::__fma(
                 0.15,
-                v16_79,
+                v16_73,
                 Self::__fma(
                     0.42,
-                    v16_89,
+                    v16_83,
                     Self::__fma(
                         (-0.418),
-                        v16_81,
+                        v16_75,
                         Self::__fma(
                             qd[3],
-                            v16_71,
+                            v16_65,
                             Self::__fma(
                                 (-0.0312),
-                                v16_92,
+                                v16_86,
                                 Self::__fma(
-                                    -(v16_68),
-                                    v16_73,
+                                    -(v16_62),
+                                    v16_67,
                                     Self::__fma(
                                         (-0.2607),
-                                        v16_84,
+                                        v16_78,
                                         Self::__fma(
                                             0.0105,
-                                            v16_82,
+                                            v16_76,
                                             Self::__fma(
                                                 0.007,
-                                                v16_76,
-                                                Self::__fma(0.03004, v16_66, (-0.14) * v16_86),
+                                                v16_70,
+                                                Self::__fma(0.03004, v16_60, (-0.14) * v16_80),
                                             ),
                                         ),
                                     ),
@@ -4112,96 +4087,96 @@ impl Tree5 {
                 ),
             ),
         );
-        let v16_101 = Self::__fma(0.3, self.m3, 0.21);
-        let v16_102 = qd[0] * qd[0] * v16_101;
-        let v16_103 = v16_102 * v16_c15 * v16_c15;
-        let v16_105 = qd[1] * qd[1] * v16_101;
-        let v16_106 = qd[0] * v16_s15;
-        let v16_107 = qd[1] * v16_106;
-        let v16_110 = Self::__fma((-0.15), v16_106, 0.3 * qd[1]);
-        let v16_111 = v16_106 * v16_110;
-        let v16_112 = qd[0] * qd[0] * v16_c15 * v16_c15;
-        let v16_113 = Self::__fma((-0.15), v16_112, Self::__fma(0.3, v16_107, v16_111));
-        let v16_116 = qd[0] * v16_c15;
-        let v16_118 = Self::__fma(v16_s17, v16_116, v16_c17 * v16_106);
-        let v16_119 = self.m3 * v16_118;
-        let v16_121 = Self::__fma((-0.0525), self.m3, 0.008);
-        let v16_123 = qd[2] + qd[1];
-        let v16_125 = Self::__fma((-0.0015), v16_119, -(v16_123) * v16_121);
-        let v16_127 = self.m3 * v16_123;
-        let v16_129 = Self::__fma(v16_31, v16_118, 0.0015 * v16_127);
-        let v16_131 = v16_123 * v16_118;
-        let v16_132 = qd[1] * v16_116;
-        let v16_136 = Self::__fma(qd[2], v16_118, v16_c17 * v16_107);
-        let v16_137 = Self::__fma(v16_s17, v16_132, v16_136);
-        let v16_138 = Self::__fma(
+        let v16_95 = Self::__fma(0.3, self.m3, 0.21);
+        let v16_96 = qd[0] * qd[0] * v16_95;
+        let v16_97 = v16_96 * v16_c10 * v16_c10;
+        let v16_99 = qd[1] * qd[1] * v16_95;
+        let v16_100 = qd[0] * v16_s10;
+        let v16_101 = qd[1] * v16_100;
+        let v16_104 = Self::__fma((-0.15), v16_100, 0.3 * qd[1]);
+        let v16_105 = v16_100 * v16_104;
+        let v16_106 = qd[0] * qd[0] * v16_c10 * v16_c10;
+        let v16_107 = Self::__fma((-0.15), v16_106, Self::__fma(0.3, v16_101, v16_105));
+        let v16_110 = qd[0] * v16_c10;
+        let v16_112 = Self::__fma(v16_s13, v16_110, v16_c13 * v16_100);
+        let v16_113 = self.m3 * v16_112;
+        let v16_115 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v16_117 = qd[2] + qd[1];
+        let v16_119 = Self::__fma((-0.0015), v16_113, -(v16_117) * v16_115);
+        let v16_121 = self.m3 * v16_117;
+        let v16_123 = Self::__fma(v16_12, v16_112, 0.0015 * v16_121);
+        let v16_125 = v16_117 * v16_112;
+        let v16_126 = qd[1] * v16_110;
+        let v16_130 = Self::__fma(qd[2], v16_112, v16_c13 * v16_101);
+        let v16_131 = Self::__fma(v16_s13, v16_126, v16_130);
+        let v16_132 = Self::__fma(
             0.25,
-            v16_137,
+            v16_131,
             Self::__fma(
                 0.25,
-                v16_131,
-                Self::__fma((-0.15), v16_112, Self::__fma(0.3, v16_107, v16_111)),
+                v16_125,
+                Self::__fma((-0.15), v16_106, Self::__fma(0.3, v16_101, v16_105)),
             ),
         );
-        let v16_139 = self.m3 * v16_138;
-        let v16_140 = -v16_137;
-        let v16_143 = Self::__fma(self.m3, v16_140, -(v16_123) * v16_119);
-        let v16_144 = Self::__fma(
+        let v16_133 = self.m3 * v16_132;
+        let v16_134 = -v16_131;
+        let v16_137 = Self::__fma(self.m3, v16_134, -(v16_117) * v16_113);
+        let v16_138 = Self::__fma(
             (-0.15),
-            v16_139,
+            v16_133,
             Self::__fma(
                 0.0375,
-                v16_143,
-                Self::__fma(v16_118, v16_125, v16_123 * v16_129),
+                v16_137,
+                Self::__fma(v16_112, v16_119, v16_117 * v16_123),
             ),
         );
-        let v16_148 = Self::__fma(v16_c17, v16_116, -(v16_s17) * v16_106);
-        let v16_149 = v16_148 * v16_119;
-        let v16_150 = v16_s17 * v16_149;
-        let v16_151 = Self::__fma(0.003, self.m3, (-0.0016));
-        let v16_153 = Self::__fma(0.09, self.m3, 0.0855);
-        let v16_155 = Self::__fma(v16_153, v16_106, qd[1] * v16_151);
-        let v16_157 = v16_101 * v16_107;
-        let v16_159 = Self::__fma((-0.09), self.m3, (-0.0825));
-        let v16_161 = Self::__fma(v16_151, v16_106, qd[1] * v16_159);
-        let v16_167 = Self::__fma(
+        let v16_142 = Self::__fma(v16_c13, v16_110, -(v16_s13) * v16_100);
+        let v16_143 = v16_142 * v16_113;
+        let v16_144 = v16_s13 * v16_143;
+        let v16_145 = Self::__fma(0.003, self.m3, (-0.0016));
+        let v16_147 = Self::__fma(0.09, self.m3, 0.0855);
+        let v16_149 = Self::__fma(v16_147, v16_100, qd[1] * v16_145);
+        let v16_151 = v16_95 * v16_101;
+        let v16_153 = Self::__fma((-0.09), self.m3, (-0.0825));
+        let v16_155 = Self::__fma(v16_145, v16_100, qd[1] * v16_153);
+        let v16_161 = Self::__fma(
             qd[2],
-            v16_148,
-            Self::__fma(v16_c17, v16_132, -(v16_s17) * v16_107),
+            v16_142,
+            Self::__fma(v16_c13, v16_126, -(v16_s13) * v16_101),
         );
-        let v16_169 = Self::__fma(v16_31, v16_167, -(v16_148) * v16_125);
-        let v16_171 = self.m3 * v16_148 * v16_148;
-        let v16_172 = self.m3 * v16_123 * v16_123;
-        let v16_173 = Self::__fma((-0.15), v16_171, (-0.15) * v16_172);
-        let v16_174 = v16_c17 * v16_173;
-        let v16_175 = Self::__fma(
-            v16_c17,
-            v16_144,
+        let v16_163 = Self::__fma(v16_12, v16_161, -(v16_142) * v16_119);
+        let v16_165 = self.m3 * v16_142 * v16_142;
+        let v16_166 = self.m3 * v16_117 * v16_117;
+        let v16_167 = Self::__fma((-0.15), v16_165, (-0.15) * v16_166);
+        let v16_168 = v16_c13 * v16_167;
+        let v16_169 = Self::__fma(
+            v16_c13,
+            v16_138,
             Self::__fma(
-                v16_s17,
-                v16_169,
+                v16_s13,
+                v16_163,
                 Self::__fma(
                     0.045,
-                    v16_143,
+                    v16_137,
                     Self::__fma(
                         0.15,
-                        v16_174,
+                        v16_168,
                         Self::__fma(
                             (-0.0225),
-                            v16_150,
+                            v16_144,
                             Self::__fma(
-                                -(v16_101),
-                                v16_113,
+                                -(v16_95),
+                                v16_107,
                                 Self::__fma(
                                     (-0.6),
-                                    v16_157,
+                                    v16_151,
                                     Self::__fma(
-                                        -(v16_106),
-                                        v16_161,
+                                        -(v16_100),
+                                        v16_155,
                                         Self::__fma(
                                             qd[1],
-                                            v16_155,
-                                            Self::__fma((-0.15), v16_103, (-0.15) * v16_105),
+                                            v16_149,
+                                            Self::__fma((-0.15), v16_97, (-0.15) * v16_99),
                                         ),
                                     ),
                                 ),
@@ -4211,59 +4186,59 @@ impl Tree5 {
                 ),
             ),
         );
-        let v16_178 = Self::__fma(
+        let v16_172 = Self::__fma(
             (-1.4),
-            v16_89,
+            v16_83,
             Self::__fma(
                 0.7,
-                v16_81,
+                v16_75,
                 Self::__fma(
                     0.21,
-                    v16_84,
+                    v16_78,
                     Self::__fma(
                         (-0.035),
-                        v16_82,
-                        Self::__fma(0.07, v16_90, (-0.14) * v16_66),
+                        v16_76,
+                        Self::__fma(0.07, v16_84, (-0.14) * v16_60),
                     ),
                 ),
             ),
         );
-        let v16_180 = v16_68 * v16_78;
-        let v16_181 = Self::__fma(0.00364, v16_68, 0.0004 * qd[3]);
-        let v16_183 = self.g * v16_s3;
-        let v16_186 = Self::__fma(q[4], v16_82, q[4] * qd[3] * qd[3]);
-        let v16_187 = v16_183 - v16_186;
-        let v16_188 = Self::__fma(
+        let v16_174 = v16_62 * v16_72;
+        let v16_175 = Self::__fma(0.00364, v16_62, 0.0004 * qd[3]);
+        let v16_177 = self.g * v16_s3;
+        let v16_180 = Self::__fma(q[4], v16_76, q[4] * qd[3] * qd[3]);
+        let v16_181 = v16_177 - v16_180;
+        let v16_182 = Self::__fma(
             -(q[4]),
-            v16_178,
+            v16_172,
             Self::__fma(
                 (-0.07),
-                v16_187,
+                v16_181,
                 Self::__fma(
                     (-0.15),
-                    v16_180,
+                    v16_174,
                     Self::__fma(
                         (-0.14),
-                        v16_89,
+                        v16_83,
                         Self::__fma(
                             0.044,
-                            v16_81,
+                            v16_75,
                             Self::__fma(
                                 0.0031,
-                                v16_92,
+                                v16_86,
                                 Self::__fma(
                                     qd[3],
-                                    v16_181,
+                                    v16_175,
                                     Self::__fma(
-                                        -(v16_65),
-                                        v16_73,
+                                        -(v16_59),
+                                        v16_67,
                                         Self::__fma(
                                             0.01684,
-                                            v16_84,
+                                            v16_78,
                                             Self::__fma(
                                                 (-0.0105),
-                                                v16_82,
-                                                Self::__fma((-0.021), v16_76, (-0.09404) * v16_66),
+                                                v16_76,
+                                                Self::__fma((-0.021), v16_70, (-0.09404) * v16_60),
                                             ),
                                         ),
                                     ),
@@ -4274,84 +4249,80 @@ impl Tree5 {
                 ),
             ),
         );
-        let v16_190 = v16_c17 * v16_149;
-        let v16_195 = v16_c15 * v16_s15;
-        let v16_198 = Self::__fma(v16_s17, v16_173, v16_102 * v16_195);
-        let v16_199 = Self::__fma(
-            -(v16_s17),
-            v16_144,
+        let v16_184 = v16_c13 * v16_143;
+        let v16_189 = v16_c10 * v16_s10;
+        let v16_192 = Self::__fma(v16_s13, v16_167, v16_96 * v16_189);
+        let v16_193 = Self::__fma(
+            -(v16_s13),
+            v16_138,
             Self::__fma(
                 (-0.15),
-                v16_198,
+                v16_192,
                 Self::__fma(
-                    v16_c17,
-                    v16_169,
+                    v16_c13,
+                    v16_163,
                     Self::__fma(
                         (-0.0225),
-                        v16_190,
-                        Self::__fma(v16_116, v16_161, v16_153 * v16_132),
+                        v16_184,
+                        Self::__fma(v16_110, v16_155, v16_147 * v16_126),
                     ),
                 ),
             ),
         );
-        let v16_201 = Self::__fma(
+        let v16_195 = Self::__fma(
             v16_c3,
-            v16_188,
+            v16_182,
             Self::__fma(
                 -(v16_s3),
-                v16_99,
-                Self::__fma(v16_c15, v16_175, v16_s15 * v16_199),
+                v16_93,
+                Self::__fma(v16_c10, v16_169, v16_s10 * v16_193),
             ),
         );
-        let v16_202 = Self::__fma(
+        let v16_196 = Self::__fma(
             0.6,
-            v16_21,
-            Self::__fma(
-                0.075,
-                v16_43,
-                Self::__fma(0.075, v16_37, Self::__fma((-0.1425), self.m3, (-0.0745))),
-            ),
+            v16_26,
+            Self::__fma((-0.0675), self.m3, (-0.0745)),
         );
-        let v16_203 = Self::__fma((-0.0375), self.m3, -v16_121);
-        let v16_204 = Self::__fma(0.045, v16_19, Self::__fma(0.0375, self.m3, -v16_203));
-        let v16_207 = self.m3 * v16_167;
-        let v16_208 = qd[0] * qd[0] * v16_195;
-        let v16_210 = Self::__fma(0.3, v16_208, self.g * v16_c15);
-        let v16_213 = v16_118 * v16_148;
-        let v16_216 = Self::__fma(
+        let v16_197 = Self::__fma((-0.0375), self.m3, -v16_115);
+        let v16_198 = Self::__fma(0.045, v16_24, Self::__fma(0.0375, self.m3, -v16_197));
+        let v16_201 = self.m3 * v16_161;
+        let v16_202 = qd[0] * qd[0] * v16_189;
+        let v16_204 = Self::__fma(0.3, v16_202, self.g * v16_c10);
+        let v16_207 = v16_112 * v16_142;
+        let v16_210 = Self::__fma(
             -(qd[1]),
-            v16_110,
-            Self::__fma((-0.3), v16_112, Self::__fma((-0.15), v16_107, self.g * v16_s15)),
+            v16_104,
+            Self::__fma((-0.3), v16_106, Self::__fma((-0.15), v16_101, self.g * v16_s10)),
         );
-        let v16_218 = Self::__fma(
-            -(v16_s17),
-            v16_216,
-            Self::__fma(0.25, v16_213, v16_c17 * v16_210),
+        let v16_212 = Self::__fma(
+            -(v16_s13),
+            v16_210,
+            Self::__fma(0.25, v16_207, v16_c13 * v16_204),
         );
-        let v16_219 = self.m3 * v16_218;
-        let v16_221 = v16_148 * v16_129;
-        let v16_223 = Self::__fma(
+        let v16_213 = self.m3 * v16_212;
+        let v16_215 = v16_142 * v16_123;
+        let v16_217 = Self::__fma(
             0.15,
-            v16_219,
+            v16_213,
             Self::__fma(
                 0.3,
-                v16_198,
+                v16_192,
                 Self::__fma(
                     0.0015,
-                    v16_207,
+                    v16_201,
                     Self::__fma(
                         0.045,
-                        v16_190,
+                        v16_184,
                         Self::__fma(
                             0.0375,
-                            v16_149,
+                            v16_143,
                             Self::__fma(
-                                v16_101,
-                                v16_210,
+                                v16_95,
+                                v16_204,
                                 Self::__fma(
-                                    -(v16_116),
-                                    v16_155,
-                                    Self::__fma(v16_151, v16_132, -v16_221),
+                                    -(v16_110),
+                                    v16_149,
+                                    Self::__fma(v16_145, v16_126, -v16_215),
                                 ),
                             ),
                         ),
@@ -4359,65 +4330,65 @@ impl Tree5 {
                 ),
             ),
         );
-        let v16_224 = Self::__fma(0.0375, self.m3, -v16_203);
-        let v16_225 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v16_226 = Self::__fma(
+        let v16_218 = Self::__fma(0.0375, self.m3, -v16_197);
+        let v16_219 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v16_220 = Self::__fma(
             0.15,
-            v16_219,
+            v16_213,
             Self::__fma(
                 0.0015,
-                v16_207,
+                v16_201,
                 Self::__fma(
                     0.0375,
-                    v16_149,
-                    Self::__fma(0.05, v16_225, Self::__fma(0.1, qd[2], -v16_221)),
+                    v16_143,
+                    Self::__fma(0.05, v16_219, Self::__fma(0.1, qd[2], -v16_215)),
                 ),
             ),
         );
-        let v16_227 = Self::__fma(0.7, v16_9, Self::__fma((-0.14), q[4], 0.3688));
-        let v16_230 = Self::__fma(
+        let v16_221 = Self::__fma(0.7, v16_32, Self::__fma((-0.14), q[4], 0.3688));
+        let v16_224 = Self::__fma(
             (-0.7),
-            v16_98,
+            v16_92,
             Self::__fma(
                 (-0.105),
-                v16_84,
-                Self::__fma(0.07, v16_76, Self::__fma(0.21, v16_90, (-1.4) * v16_86)),
+                v16_78,
+                Self::__fma(0.07, v16_70, Self::__fma(0.21, v16_84, (-1.4) * v16_80)),
             ),
         );
-        let v16_233 = Self::__fma(
+        let v16_227 = Self::__fma(
             -(q[4]),
-            v16_230,
+            v16_224,
             Self::__fma(
                 (-0.3),
-                v16_180,
+                v16_174,
                 Self::__fma(
                     0.044,
-                    v16_97,
+                    v16_91,
                     Self::__fma(
                         0.21,
-                        v16_186,
+                        v16_180,
                         Self::__fma(
+                            v16_59,
                             v16_65,
-                            v16_71,
                             Self::__fma(
                                 0.0132,
-                                v16_92,
+                                v16_86,
                                 Self::__fma(
                                     (-0.07),
-                                    v16_93,
+                                    v16_87,
                                     Self::__fma(
-                                        -(v16_68),
-                                        v16_181,
+                                        -(v16_62),
+                                        v16_175,
                                         Self::__fma(
                                             (-0.0062),
-                                            v16_84,
+                                            v16_78,
                                             Self::__fma(
                                                 (-0.021),
-                                                v16_82,
+                                                v16_76,
                                                 Self::__fma(
                                                     (-0.1254),
-                                                    v16_76,
-                                                    Self::__fma((-0.418), v16_183, (-0.14) * v16_86),
+                                                    v16_70,
+                                                    Self::__fma((-0.418), v16_177, (-0.14) * v16_80),
                                                 ),
                                             ),
                                         ),
@@ -4429,36 +4400,36 @@ impl Tree5 {
                 ),
             ),
         );
-        let v16_235 = Self::__fma(
+        let v16_229 = Self::__fma(
             0.7,
-            v16_187,
-            Self::__fma(0.07, v16_82, Self::__fma(0.21, v16_76, 0.07 * v16_91)),
+            v16_181,
+            Self::__fma(0.07, v16_76, Self::__fma(0.21, v16_70, 0.07 * v16_85)),
         );
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 5, 1>>::zeros();
-            m0[(0, 0)] = v16_51;
-            m0[(0, 1)] = v16_55;
-            m0[(0, 2)] = v16_57;
-            m0[(0, 3)] = v16_61;
-            m0[(0, 4)] = v16_62;
-            m0[(1, 0)] = v16_55;
-            m0[(1, 1)] = v16_202;
-            m0[(1, 2)] = v16_204;
-            m0[(2, 0)] = v16_57;
-            m0[(2, 1)] = v16_204;
-            m0[(2, 2)] = v16_224;
-            m0[(3, 0)] = v16_61;
-            m0[(3, 3)] = v16_227;
+            m0[(0, 0)] = v16_45;
+            m0[(0, 1)] = v16_49;
+            m0[(0, 2)] = v16_51;
+            m0[(0, 3)] = v16_55;
+            m0[(0, 4)] = v16_56;
+            m0[(1, 0)] = v16_49;
+            m0[(1, 1)] = v16_196;
+            m0[(1, 2)] = v16_198;
+            m0[(2, 0)] = v16_51;
+            m0[(2, 1)] = v16_198;
+            m0[(2, 2)] = v16_218;
+            m0[(3, 0)] = v16_55;
+            m0[(3, 3)] = v16_221;
             m0[(3, 4)] = (-0.21);
-            m0[(4, 0)] = v16_62;
+            m0[(4, 0)] = v16_56;
             m0[(4, 3)] = (-0.21);
             m0[(4, 4)] = 0.7;
-            m1[(0, 0)] = v16_201;
-            m1[(1, 0)] = v16_223;
-            m1[(2, 0)] = v16_226;
-            m1[(3, 0)] = v16_233;
-            m1[(4, 0)] = v16_235;
+            m1[(0, 0)] = v16_195;
+            m1[(1, 0)] = v16_217;
+            m1[(2, 0)] = v16_220;
+            m1[(3, 0)] = v16_227;
+            m1[(4, 0)] = v16_229;
             (m0, m1)
         }
     }

@@ -3,7 +3,7 @@
 //! named ones, ∂τ several ways (also in vector lanes), named sums put back where used once.
 
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
-use crate::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_with};
+use crate::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_with, Transport};
 use crate::dynamics::lanes::LaneForm;
 use crate::dynamics::newton_euler::State;
 use crate::dynamics::rnea_derivatives::{tau_derivatives_in_lanes, tau_position_derivatives_with};
@@ -21,9 +21,11 @@ use rustc_hash::FxHashMap;
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 pub(super) struct DynamicsForms {
-    /// B by the composite rigid body algorithm, on the links and on the base parameters' bodies.
+    /// B by the composite rigid body algorithm on the links (what the kinematics and the
+    /// energies take), and B's candidate forms: on the links and on the base parameters' bodies,
+    /// each with the composite inertias moved whole and stepwise.
     pub(super) mass_matrix: Vec<Vec<Expr>>,
-    pub(super) mass_matrix_on_base: Vec<Vec<Expr>>,
+    pub(super) mass_matrices: Vec<MassMatrixForm>,
     /// C row-major: from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm.
     pub(super) coriolis: [Vec<Expr>; 2],
     /// The recursion with its pairs carried four wrenches at a time in vector lanes.
@@ -47,12 +49,19 @@ pub(super) struct DynamicsForms {
     pub(super) names: FxHashMap<Symbol, Expr>,
 }
 
+/// A candidate form of B.
+pub(super) struct MassMatrixForm {
+    pub(super) entries: Vec<Vec<Expr>>,
+    /// On the base parameters' bodies (their values folded in).
+    pub(super) on_base: bool,
+}
+
 impl DynamicsForms {
     /// Every expression of every candidate but the lane forms'.
     pub(super) fn candidates(&self) -> impl Iterator<Item = &Expr> {
         self.mass_matrix
             .iter()
-            .chain(&self.mass_matrix_on_base)
+            .chain(self.mass_matrices.iter().flat_map(|m| &m.entries))
             .flatten()
             .chain(self.coriolis.iter().flatten())
             .chain(self.dtau.iter().flat_map(|(_, d)| d))
@@ -82,9 +91,28 @@ pub(super) fn dynamics_forms(
         base: None,
     };
     let mass_matrix = mass_matrix_crba(chain, &at_rest);
+    let links: Vec<LinkInertia<Expr>> = chain.joints.iter().map(|j| j.link_inertia()).collect();
+    let link_rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
     let rotors: Vec<Expr> = on_base_drives.iter().map(|d| d.rotor).collect();
-    let mass_matrix_on_base =
-        mass_matrix_crba_with(chain, on_base.to_vec(), None, &rotors, &at_rest);
+    let form = |base_bodies: bool, transport: Transport| {
+        let (bodies, rotors) = match base_bodies {
+            true => (on_base.to_vec(), &rotors),
+            false => (links.clone(), &link_rotors),
+        };
+        MassMatrixForm {
+            entries: mass_matrix_crba_with(chain, bodies, None, rotors, transport, &at_rest),
+            on_base: base_bodies,
+        }
+    };
+    let mass_matrices = vec![
+        MassMatrixForm {
+            entries: mass_matrix.clone(),
+            on_base: false,
+        },
+        form(false, Transport::Stepwise),
+        form(true, Transport::Whole),
+        form(true, Transport::Stepwise),
+    ];
     let derivatives = mass_matrix_derivatives(robot, &mass_matrix);
     let qd = symbols(robot.qd());
     let joint_qd = chain.joint_rates(&qd);
@@ -116,7 +144,7 @@ pub(super) fn dynamics_forms(
         [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
     DynamicsForms {
         mass_matrix,
-        mass_matrix_on_base,
+        mass_matrices,
         coriolis,
         coriolis_lanes,
         gravity,

@@ -2,7 +2,7 @@
 //! cheapest chosen, and the table of every function with its arguments, shape and rustdoc, in
 //! the file's order.
 
-use super::{DynamicsForms, Kinematics};
+use super::{DynamicsForms, Kinematics, MassMatrixForm};
 use crate::dynamics::base::LinearModel;
 use crate::dynamics::Options;
 use crate::expr::Expr;
@@ -36,10 +36,10 @@ pub(super) fn choose(
     [gravity, tau, coriolis_times_qd]: [&[Vec<Expr>]; 3],
     n: usize,
 ) -> Chosen {
-    let (mass_matrix_on_base, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
-    let mass_matrix = match mass_matrix_in_lanes(b, forms, mass_matrix_on_base, n) {
+    let (form, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
+    let mass_matrix = match mass_matrix_in_lanes(b, forms, form) {
         Some(f) => f.into(),
-        None => scalar_mass_matrix(forms, mass_matrix_on_base, n),
+        None => scalar_mass_matrix(form, n),
     };
     let coriolis = coriolis(b, forms, n);
     let [gravity, tau, coriolis_vector] = [
@@ -65,22 +65,23 @@ pub(super) fn choose(
     }
 }
 
-/// Whether B is cheaper on the base parameters' bodies, and forward dynamics' B and bias
-/// τ(q, q̇, 0) in one function: one pass of the trigonometry and of what the two share, beside
-/// the B chosen the bias in its cheapest form (costed alone: costing each form with B took a
-/// sixth of the Panda's generation), or both with the alike subtrees in lanes within the lane
-/// allowance.
-fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bool, Function) {
+/// B's cheapest form, and forward dynamics' B and bias τ(q, q̇, 0) in one function: one pass of
+/// the trigonometry and of what the two share, beside the B chosen the bias in its cheapest form
+/// (costed alone: costing each form with B took a sixth of the Panda's generation), or both with
+/// the alike subtrees in lanes within the lane allowance.
+fn mass_matrix_and_bias<'f>(
+    b: &mut Builder,
+    forms: &'f DynamicsForms,
+    n: usize,
+) -> (&'f MassMatrixForm, Function) {
     // B's upper triangle is what is computed.
-    let candidates = [&forms.mass_matrix, &forms.mass_matrix_on_base]
-        .map(|m| Candidate::scalar(b, &upper(m)))
-        .into();
-    let mass_matrix_on_base = cheapest(b, candidates).0 == 1;
-    let m = if mass_matrix_on_base {
-        &forms.mass_matrix_on_base
-    } else {
-        &forms.mass_matrix
-    };
+    let candidates = forms
+        .mass_matrices
+        .iter()
+        .map(|m| Candidate::scalar(b, &upper(&m.entries)))
+        .collect();
+    let form = &forms.mass_matrices[cheapest(b, candidates).0];
+    let m = &form.entries;
     let candidates = forms
         .bias
         .iter()
@@ -118,40 +119,29 @@ fn mass_matrix_and_bias(b: &mut Builder, forms: &DynamicsForms, n: usize) -> (bo
         private: true,
         lanes: chosen.lanes,
     };
-    (mass_matrix_on_base, function)
+    (form, function)
 }
 
 /// B with the alike subtrees in lanes, when the tree has them and that form's instructions are
-/// `within_lane_allowance` of the scalar B chosen (`on_base`: the form on the base parameters'
-/// bodies).
+/// `within_lane_allowance` of the scalar B chosen (`scalar`).
 fn mass_matrix_in_lanes(
     b: &mut Builder,
     forms: &DynamicsForms,
-    on_base: bool,
-    n: usize,
+    scalar: &MassMatrixForm,
 ) -> Option<Function> {
     let in_lanes = &forms.alike.as_ref()?.mass_matrix;
-    let scalar = if on_base {
-        &forms.mass_matrix_on_base
-    } else {
-        &forms.mass_matrix
-    };
+    let n = scalar.entries.len();
     let doc = format!("{}{ALIKE_DOC}", mass_matrix_doc(n));
-    crate::generate::mass_matrix_in_lanes(b, in_lanes, scalar, doc)
+    crate::generate::mass_matrix_in_lanes(b, in_lanes, &scalar.entries, doc)
 }
 
-/// The scalar B, on the links or (`on_base`) on the base parameters' bodies.
-fn scalar_mass_matrix(forms: &DynamicsForms, on_base: bool, n: usize) -> Planned {
-    let (m, how) = if on_base {
-        (&forms.mass_matrix_on_base, on_base_bodies(true))
-    } else {
-        (&forms.mass_matrix, "")
-    };
+/// The scalar B in the form chosen.
+fn scalar_mass_matrix(form: &MassMatrixForm, n: usize) -> Planned {
     Spec::rows(
         "mass_matrix",
-        format!("{}{how}", mass_matrix_doc(n)),
+        format!("{}{}", mass_matrix_doc(n), on_base_bodies(form.on_base)),
         args("mass_matrix"),
-        m,
+        &form.entries,
     )
     .symmetric()
     .into()
