@@ -6,7 +6,7 @@
 //! entries of B depend on its joints only, and the base's block of a floating base is a sum over
 //! the bodies.
 
-use super::crba::{mass_matrix_crba_with, Transport};
+use super::crba::{mass_matrix_crba_by, Transport};
 use super::newton_euler::State;
 use crate::expr::{free_symbols, Expr, Substitution, Symbol};
 use crate::model::instance::{Instance, InstanceJoint};
@@ -93,16 +93,7 @@ pub fn mass_matrix_at(chain: &Instance<Expr>, q: &[Expr]) -> Vec<Vec<Expr>> {
         qdd: &still,
         base: None,
     };
-    let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
-    let rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
-    mass_matrix_crba_with(
-        chain,
-        links,
-        chain.base.clone(),
-        &rotors,
-        Transport::Stepwise,
-        &state,
-    )
+    mass_matrix_crba_by(chain, Transport::Stepwise, &state)
 }
 
 /// The joints of the chain that no [`Alike`] group holds, as a chain of their own (the base's

@@ -14,16 +14,18 @@ use crate::spatial::{cross, mat_vec, zero3, LinkInertia};
 /// carried back to the base, gives column j on the path to the base (rotor inertia on the
 /// diagonal; entries of joints on other branches are zero).
 pub fn mass_matrix_crba<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<S>> {
+    mass_matrix_crba_by(chain, Transport::Whole, x)
+}
+
+/// [`mass_matrix_crba`] with the composite inertias moved by `transport`.
+pub fn mass_matrix_crba_by<S: Scalar>(
+    chain: &Instance<S>,
+    transport: Transport,
+    x: &State<S>,
+) -> Vec<Vec<S>> {
     let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
     let rotors: Vec<S> = chain.joints.iter().map(|j| j.rotor.clone()).collect();
-    mass_matrix_crba_with(
-        chain,
-        links,
-        chain.base.clone(),
-        &rotors,
-        Transport::Whole,
-        x,
-    )
+    mass_matrix_crba_with(chain, links, chain.base.clone(), &rotors, transport, x)
 }
 
 /// How a composite inertia is moved into its parent's frame. The same value either way; as

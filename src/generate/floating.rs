@@ -25,7 +25,7 @@ use crate::dynamics::base::{LinearModel, Parameterisation};
 use crate::dynamics::base_newton_euler::base_parameter_bodies;
 use crate::dynamics::energy::{kinetic_energy_regressor, potential_energy_regressor};
 use crate::dynamics::{
-    crba::{mass_matrix_crba, mass_matrix_crba_with, Transport},
+    crba::{mass_matrix_crba, mass_matrix_crba_by, mass_matrix_crba_with, Transport},
     newton_euler::State,
 };
 use crate::dynamics::{inverse_dynamics, Options, Terms};
@@ -219,17 +219,7 @@ fn with_base_parameter_forms(
     let rest = at_rest(&joint_q, &trig, &still_joints);
     // B on the links moved stepwise, and on the base parameters' bodies both ways
     // (`crba::Transport`).
-    let link_bodies = chain.joints.iter().map(|j| j.link_inertia()).collect();
-    let link_rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
-    let on_links = chain.base.clone();
-    mass_matrix.push(mass_matrix_crba_with(
-        chain,
-        link_bodies,
-        on_links,
-        &link_rotors,
-        Transport::Stepwise,
-        &rest,
-    ));
+    mass_matrix.push(mass_matrix_crba_by(chain, Transport::Stepwise, &rest));
     for transport in [Transport::Whole, Transport::Stepwise] {
         mass_matrix.push(mass_matrix_crba_with(
             chain,

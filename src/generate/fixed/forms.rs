@@ -3,7 +3,9 @@
 //! named ones, ∂τ several ways (also in vector lanes), named sums put back where used once.
 
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
-use crate::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_with, Transport};
+use crate::dynamics::crba::{
+    mass_matrix_crba, mass_matrix_crba_by, mass_matrix_crba_with, Transport,
+};
 use crate::dynamics::lanes::LaneForm;
 use crate::dynamics::newton_euler::State;
 use crate::dynamics::rnea_derivatives::{tau_derivatives_in_lanes, tau_position_derivatives_with};
@@ -91,27 +93,22 @@ pub(super) fn dynamics_forms(
         base: None,
     };
     let mass_matrix = mass_matrix_crba(chain, &at_rest);
-    let links: Vec<LinkInertia<Expr>> = chain.joints.iter().map(|j| j.link_inertia()).collect();
-    let link_rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
     let rotors: Vec<Expr> = on_base_drives.iter().map(|d| d.rotor).collect();
-    let form = |base_bodies: bool, transport: Transport| {
-        let (bodies, rotors) = match base_bodies {
-            true => (on_base.to_vec(), &rotors),
-            false => (links.clone(), &link_rotors),
-        };
-        MassMatrixForm {
-            entries: mass_matrix_crba_with(chain, bodies, None, rotors, transport, &at_rest),
-            on_base: base_bodies,
-        }
+    let on_base_form = |transport: Transport| MassMatrixForm {
+        entries: mass_matrix_crba_with(chain, on_base.to_vec(), None, &rotors, transport, &at_rest),
+        on_base: true,
     };
     let mass_matrices = vec![
         MassMatrixForm {
             entries: mass_matrix.clone(),
             on_base: false,
         },
-        form(false, Transport::Stepwise),
-        form(true, Transport::Whole),
-        form(true, Transport::Stepwise),
+        MassMatrixForm {
+            entries: mass_matrix_crba_by(chain, Transport::Stepwise, &at_rest),
+            on_base: false,
+        },
+        on_base_form(Transport::Whole),
+        on_base_form(Transport::Stepwise),
     ];
     let derivatives = mass_matrix_derivatives(robot, &mass_matrix);
     let qd = symbols(robot.qd());
