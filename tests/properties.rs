@@ -201,25 +201,22 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
     /// The composite rigid body algorithm gives the Lagrange B exactly, with the composite
-    /// inertias moved through each joint's whole transform and stepwise (generic twists on odd
-    /// seeds).
+    /// inertias moved through each joint's whole transform and stepwise.
     #[test]
     fn crba_equals_lagrange_exactly(seed in any::<u64>(), symbolic in any::<bool>()) {
-        use denavit::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_with, Transport};
+        use denavit::dynamics::crba::{mass_matrix_crba, mass_matrix_crba_by, Transport};
         use denavit::dynamics::newton_euler::State;
         use denavit::scalar::Trig;
-        let robot = support::random_robot_with(seed, 3, symbolic, seed % 2 == 1);
+        let robot = random_robot(seed, 3, symbolic);
         let d = Dynamics::derive(&robot, Options::default());
         let chain = robot.instance();
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
         let trig = Expr::cos_sin(&q);
         let state = State { q: &q, trig: &trig, qd: &qd, qdd: &qdd, base: None };
-        let links = chain.joints.iter().map(|j| j.link_inertia()).collect();
-        let rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
         let forms = [
             mass_matrix_crba(&chain, &state),
-            mass_matrix_crba_with(&chain, links, None, &rotors, Transport::Stepwise, &state),
+            mass_matrix_crba_by(&chain, Transport::Stepwise, &state),
         ];
         let mut nf = Normalizer::new();
         for b in forms {

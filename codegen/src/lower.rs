@@ -12,8 +12,9 @@ use std::collections::HashMap;
 /// The longest sum emitted as one expression.
 const CHUNK: usize = 24;
 
-/// Latencies in cycles (a Zen 3 or 4 core, as `benches/scripts/roofline.py` counts them), to
-/// estimate when each value is ready and order a sum's terms and a product's factors by it.
+/// Latencies in cycles (a Zen 3 core's, those of `benches/scripts/roofline.py`, with a sine and
+/// cosine rounded up to the 4-lane helper's and a division and library call added), to estimate
+/// when each value is ready and order a sum's terms and a product's factors by it.
 mod latency {
     pub(super) const FMA: u32 = 4;
     pub(super) const MUL: u32 = 3;
@@ -202,27 +203,25 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     let mut stmts = Vec::new();
     let mut stats = Stats::default();
     batch_trig(graph, &trig, prefix, (&mut tok, &mut stmts, &mut stats));
-    // The cycle each node's value is ready (inputs and constants at 0).
-    let mut ready = vec![0u32; graph.nodes.len()];
-    for (i, t) in tok.iter().enumerate() {
-        if t.is_some() {
-            ready[i] = latency::SIN_COS; // the inputs' sines and cosines
-        }
-    }
+    // The cycle each node's value is ready (inputs and constants at 0, the inputs' sines and
+    // cosines at SIN_COS), and the value of each node that is a literal or folds to one.
+    let mut ready: Vec<u32> = tok
+        .iter()
+        .map(|t| latency::SIN_COS * u32::from(t.is_some()))
+        .collect();
+    let mut literals: Vec<Option<f64>> = vec![None; graph.nodes.len()];
     let cf = quote!(<f64 as ::nalgebra::ComplexField>);
     for (i, op) in graph.nodes.iter().enumerate() {
         if !need[i] || tok[i].is_some() {
             continue;
         }
-        let get = |tok: &Vec<Option<TokenStream>>, j: NodeId| {
-            tok[j].clone().expect("children come first")
-        };
         let name = format_ident!("{}{}", prefix, i);
-        let folded = fold_literals(graph, op);
+        let folded = fold_literals(&literals, op);
         let op = folded.as_ref().unwrap_or(op);
-        let value = match op {
+        let (value, r) = match op {
             Op::Const(x) => {
                 tok[i] = Some(literal(*x));
+                literals[i] = Some(*x);
                 continue;
             }
             Op::Input(inp) => {
@@ -237,31 +236,8 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                 stats.trig += 1;
                 continue;
             }
-            Op::Tan(a) => {
-                stats.trig += 1;
-                let r = ready[*a] + latency::CALL;
-                let a = get(&tok, *a);
-                (quote!(#cf::tan(#a)), r)
-            }
-            Op::Atan(a) => {
-                stats.trig += 1;
-                let r = ready[*a] + latency::CALL;
-                let a = get(&tok, *a);
-                (quote!(#cf::atan(#a)), r)
-            }
-            Op::Atan2(y, x) => {
-                stats.trig += 1;
-                let r = ready[*y].max(ready[*x]) + latency::CALL;
-                let (y, x) = (get(&tok, *y), get(&tok, *x));
-                (quote!(<f64 as ::nalgebra::RealField>::atan2(#y, #x)), r)
-            }
-            Op::Sign(a) => {
-                let r = ready[*a] + latency::ADD;
-                let a = get(&tok, *a);
-                (
-                    quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { 0.0 }),
-                    r,
-                )
+            Op::Tan(_) | Op::Atan(_) | Op::Atan2(..) | Op::Sign(_) => {
+                call(op, (&tok, &ready), &mut stats, &cf)
             }
             Op::Add(c, terms) if terms.len() > CHUNK => {
                 let part = |k: usize| format_ident!("{}{}_{}", prefix, i, k);
@@ -281,15 +257,8 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
             }
             Op::Mul(c, factors) => product(*c, factors, (&tok, &ready), &mut stats, &cf),
         };
-        let (value, r) = value;
         ready[i] = r;
-        if is_plain_name(&value) {
-            // A copy (`let v0_7 = v0_6;`): the node is the same value, not a new `let`.
-            tok[i] = Some(value);
-            continue;
-        }
-        stmts.push(quote!(let #name = #value;));
-        tok[i] = Some(quote!(#name));
+        tok[i] = Some(named(value, name, &mut stmts));
     }
     let values = outputs
         .iter()
@@ -302,16 +271,50 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     }
 }
 
+/// A library call (tan, atan, atan2) or the sign, and the cycle its value is ready.
+fn call(
+    op: &Op,
+    (tok, ready): (&[Option<TokenStream>], &[u32]),
+    stats: &mut Stats,
+    cf: &TokenStream,
+) -> (TokenStream, u32) {
+    let get = |j: NodeId| tok[j].clone().expect("children come first");
+    match op {
+        Op::Tan(a) | Op::Atan(a) => {
+            stats.trig += 1;
+            let f = if matches!(op, Op::Tan(_)) {
+                quote!(tan)
+            } else {
+                quote!(atan)
+            };
+            let v = get(*a);
+            (quote!(#cf::#f(#v)), ready[*a] + latency::CALL)
+        }
+        Op::Atan2(y, x) => {
+            stats.trig += 1;
+            let r = ready[*y].max(ready[*x]) + latency::CALL;
+            let (y, x) = (get(*y), get(*x));
+            (quote!(<f64 as ::nalgebra::RealField>::atan2(#y, #x)), r)
+        }
+        Op::Sign(a) => {
+            let v = get(*a);
+            (
+                quote!(if #v > 0.0 { 1.0 } else if #v < 0.0 { -1.0 } else { 0.0 }),
+                ready[*a] + latency::ADD,
+            )
+        }
+        _ => unreachable!("a call or the sign"),
+    }
+}
+
 /// A product with literal factors (cos α² of a generic twist α) or a sum with literal terms, the
 /// literals multiplied into its coefficient or added to its constant: computed once here, not on
-/// every call (a pair of literals the sharing pass made is one literal). After the sharing pass, so
-/// that a sub-product with a literal that several nodes use is still shared. `None` for any other
-/// operation, or where the number would not be finite.
-fn fold_literals(graph: &Graph, op: &Op) -> Option<Op> {
-    let value = |id: NodeId| match graph.nodes[id] {
-        Op::Const(x) => Some(x),
-        _ => None,
-    };
+/// every call (`literals`: the nodes lowered so far that are literals or folded to one, so that a
+/// pair of literals the sharing pass made folds on into the nodes that use it). After the sharing
+/// pass, so that a sub-product with a literal that several nodes use is still shared. `None` for
+/// any other operation, or where the number would not be finite.
+fn fold_literals(literals: &[Option<f64>], op: &Op) -> Option<Op> {
+    let value = |id: NodeId| literals[id];
     match op {
         Op::Mul(c, factors) if factors.iter().any(|(f, _)| value(*f).is_some()) => {
             let mut coefficient = *c;
@@ -453,6 +456,20 @@ fn kept_product(
     Product { c, factors: fs }
 }
 
+/// `let name = value;` and the name, or the value itself where it is one identifier (a copy,
+/// `let v0_7 = v0_6;`, would be the same value, not a new `let`).
+fn named(
+    value: TokenStream,
+    name: proc_macro2::Ident,
+    stmts: &mut Vec<TokenStream>,
+) -> TokenStream {
+    if is_plain_name(&value) {
+        return value;
+    }
+    stmts.push(quote!(let #name = #value;));
+    quote!(#name)
+}
+
 /// Whether `value` is one identifier.
 fn is_plain_name(value: &TokenStream) -> bool {
     let mut it = value.clone().into_iter();
@@ -518,13 +535,17 @@ fn sum(
     chain.sort_by_key(|(r, _)| *r);
     // A chain that starts with a product pays for it with a multiplication of its own; one that
     // starts with a plain term or the constant fuses every product. The earliest such term goes
-    // first even when it is late: one instruction more costs more than the wait (measured: a
+    // first (a positive one where there is one: no negation) even when it is late: one instruction more costs more than the wait (measured: a
     // chain started early where that saves 6 cycles or more ran the Puma's τ 8 % and the Panda's
     // C q̇ 4 % slower).
-    if let Some(k) = chain
-        .iter()
-        .position(|(_, t)| !matches!(t, Term::Product(..)))
-    {
+    let first = |t: &Term| matches!(t, Term::Constant(_) | Term::Plain(_, false));
+    let positive = chain.iter().position(|(_, t)| first(t));
+    let any = || {
+        chain
+            .iter()
+            .position(|(_, t)| !matches!(t, Term::Product(..)))
+    };
+    if let Some(k) = positive.or_else(any) {
         let first = chain.remove(k);
         chain.insert(0, first);
     }

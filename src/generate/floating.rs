@@ -111,7 +111,9 @@ pub fn floating_robot_code(
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 struct DynamicsForms {
-    /// B by the composite rigid body algorithm on the bodies, then on the base parameters' ones.
+    /// B by the composite rigid body algorithm: first on the bodies with the composite inertias
+    /// moved whole (what the whole-body quantities and the energies take), then moved stepwise,
+    /// then on the base parameters' bodies moved whole and stepwise (`crba::Transport`).
     mass_matrix: Vec<Vec<Vec<Expr>>>,
     /// g, τ and C q̇ by Newton–Euler on the expressions, on named ones, then from the base
     /// parameters.
@@ -187,7 +189,8 @@ fn at_rest<'a>(q: &'a [Expr], trig: &'a [(Expr, Expr)], still: &'a [Expr]) -> St
 }
 
 /// τ, g and C q̇ also from the base parameters with their values folded in, and B by the
-/// composite rigid body algorithm on the base parameters' bodies.
+/// composite rigid body algorithm with the composite inertias moved stepwise, and on the base
+/// parameters' bodies both ways.
 fn with_base_parameter_forms(
     robot: &Robot,
     chain: &Instance<Expr>,

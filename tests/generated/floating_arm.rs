@@ -975,7 +975,7 @@ impl FloatingArm {
         let v2_173 = 0.955336489125606 * v2_172;
         let v2_176 = Self::__fma(v2_c9, v2_164, -(v2_169) * v2_s9);
         let v2_178 = 0.29552020666133955 * v2_176;
-        let v2_179 = -v2_178 + v2_173;
+        let v2_179 = v2_173 - v2_178;
         let v2_181 = v2_179 * v2_179;
         let v2_184 = Self::__fma(-(qd[4]), v2_c3, qd[3] * v2_s3);
         let v2_185 = -v2_184;
@@ -1193,7 +1193,7 @@ impl FloatingArm {
             0.29552020666133955 * v2_234,
         );
         let v2_322 = v2_248 * v2_179;
-        let v2_323 = -v2_322 + v2_321;
+        let v2_323 = v2_321 - v2_322;
         let v2_324 = Self::__fma(
             (-0.4),
             v2_318,
@@ -2030,10 +2030,10 @@ impl FloatingArm {
             qd[1],
             Self::__fma(0.2, qd[3], Self::__fma((-0.16), qd[5], v2_930)),
         );
-        let v2_932 = -v2_916 + v2_341;
+        let v2_932 = v2_341 - v2_916;
         let v2_933 = -v2_932;
         let v2_935 = qd[7] * v2_c9;
-        let v2_936 = -v2_935 + v2_339;
+        let v2_936 = v2_339 - v2_935;
         let v2_939 = Self::__fma(
             0.955336489125606,
             v2_933,
@@ -2607,8 +2607,8 @@ impl FloatingArm {
             ),
         );
         let v2_1297 = Self::__fma((-0.0002), v2_247, 0.002 * v2_248);
-        let v2_1301 = -v2_265 + v2_347;
-        let v2_1302 = -v2_1301 + v2_377;
+        let v2_1301 = v2_347 - v2_265;
+        let v2_1302 = v2_377 - v2_1301;
         let v2_1303 = Self::__fma(
             (-0.4),
             v2_1302,
@@ -6561,7 +6561,7 @@ impl FloatingArm {
         let v6_4 = qd[5] * qd[5];
         let v6_5 = -v6_2 - v6_4;
         let v6_7 = qd[3] * qd[4];
-        let v6_10 = -qdd[5] + v6_7;
+        let v6_10 = v6_7 - qdd[5];
         let v6_12 = qd[5] * qd[3];
         let v6_15 = qdd[4] + v6_12;
         let v6_18 = q[5] * q[3];
@@ -6580,7 +6580,7 @@ impl FloatingArm {
         let v6_52 = Self::__fma(-(v6_48), v6_40, v6_51);
         let v6_54 = Self::__fma(v6_c31, v6_44, -(v6_s31) * v6_52);
         let v6_55 = v6_48 * v6_41;
-        let v6_57 = -v6_51 + v6_55;
+        let v6_57 = v6_55 - v6_51;
         let v6_60 = -v6_34;
         let v6_62 = v6_48 * v6_48;
         let v6_63 = Self::__fma(v6_34, v6_60, -v6_62);
@@ -6605,7 +6605,7 @@ impl FloatingArm {
         let v6_104 = -v6_103;
         let v6_106 = v6_93 * v6_93;
         let v6_108 = v6_86 * v6_87;
-        let v6_109 = -v6_106 + v6_108;
+        let v6_109 = v6_108 - v6_106;
         let v6_111 = Self::__fma(v6_s66, v6_104, v6_c66 * v6_109);
         let v6_113 = Self::__fma(v6_c31, v6_111, -(v6_s31) * v6_89);
         let v6_114 = v6_86 * v6_93;
@@ -6651,7 +6651,7 @@ impl FloatingArm {
         let v6_169 = Self::__fma(-(v6_139), v6_139, -v6_152);
         let v6_171 = v6_86 * v6_151;
         let v6_174 = Self::__fma(0.955336489125606, v6_143, 0.29552020666133955 * v6_85);
-        let v6_175 = -v6_171 + v6_174;
+        let v6_175 = v6_174 - v6_171;
         let v6_177 = v6_86 * v6_139;
         let v6_179 = v6_177 + v6_145;
         let v6_181 = Self::__fma(
@@ -6762,7 +6762,7 @@ impl FloatingArm {
         let v6_284 = Self::__fma(v6_s66, v6_282, v6_c66 * v6_278);
         let v6_286 = qd[8] * v6_151;
         let v6_287 = v6_86 * v6_71;
-        let v6_289 = -v6_287 + v6_85;
+        let v6_289 = v6_85 - v6_287;
         let v6_295 = Self::__fma(-(v6_214), v6_s31, v6_229 * v6_c31);
         let v6_296 = Self::__fma(v6_34, v6_234, v6_295);
         let v6_297 = Self::__fma(q[9], v6_177, v6_296);
@@ -6821,7 +6821,7 @@ impl FloatingArm {
         let v6_380 = v6_36 - v6_62;
         let v6_382 = Self::__fma(v6_c31, v6_378, -(v6_s31) * v6_380);
         let v6_383 = v6_41 * v6_41;
-        let v6_384 = -v6_36 + v6_383;
+        let v6_384 = v6_383 - v6_36;
         let v6_386 = -v6_57;
         let v6_388 = Self::__fma(-(v6_s31), v6_386, v6_c31 * v6_384);
         let v6_390 = Self::__fma(v6_c31, v6_371, v6_369);
@@ -6841,15 +6841,15 @@ impl FloatingArm {
         let v6_399 = Self::__fma(v6_c66, v6_143, -v6_397);
         let v6_402 = Self::__fma(v6_c31, v6_399, v6_s31 * v6_94);
         let v6_405 = v6_71 * v6_71;
-        let v6_406 = -v6_128 + v6_405;
+        let v6_406 = v6_405 - v6_128;
         let v6_408 = Self::__fma(v6_c66, v6_103, v6_s66 * v6_406);
         let v6_410 = -v6_114 - v6_120;
         let v6_412 = Self::__fma(-(v6_s31), v6_410, v6_c31 * v6_408);
-        let v6_413 = -v6_405 + v6_106;
+        let v6_413 = v6_106 - v6_405;
         let v6_417 = -v6_289;
         let v6_419 = Self::__fma(v6_s66, v6_121, v6_c66 * v6_417);
         let v6_421 = Self::__fma(v6_c31, v6_419, -(v6_s31) * v6_413);
-        let v6_422 = -v6_94 + v6_102;
+        let v6_422 = v6_102 - v6_94;
         let v6_424 = v6_128 - v6_106;
         let v6_426 = Self::__fma(v6_s66, v6_422, v6_c66 * v6_424);
         let v6_428 = -v6_287 - v6_85;
@@ -7022,11 +7022,11 @@ impl FloatingArm {
             Self::__fma(0.2, v6_301, Self::__fma(v6_c31, v6_497, 0.1 * v6_362)),
         );
         let v6_563 = -(v6_7);
-        let v6_564 = -v6_2 + v6_303;
+        let v6_564 = v6_303 - v6_2;
         let v6_566 = Self::__fma((-9.81), v6_22, -v6_29);
         let v6_567 = -(v6_55);
         let v6_568 = v6_62 - v6_383;
-        let v6_569 = -v6_371 + v6_82;
+        let v6_569 = v6_82 - v6_371;
         let v6_570 = v6_209 - v6_101;
         let v6_571 = Self::__fma(0.1, v6_309, v6_295);
         let v6_572 = Self::__fma(0.1, v6_312, -v6_231);
@@ -7470,7 +7470,7 @@ impl FloatingArm {
             v8_259,
             0.955336489125606 * v8_208,
         );
-        let v8_300 = -v8_296 + v8_299;
+        let v8_300 = v8_299 - v8_296;
         let v8_302 = v8_146 * v8_239;
         let v8_304 = v8_149 * v8_233;
         let v8_306 = v8_304 - v8_261;
@@ -7537,14 +7537,13 @@ impl FloatingArm {
         let v8_388 = Self::__fma(
             -(qd_r[5]),
             v8_381,
-            Self::__fma(-(qd[5]), v8_379, Self::__fma((-0.2), v8_3, -v8_28)),
-        ) + v8_387;
+            Self::__fma(-(qd[5]), v8_379, Self::__fma((-0.2), v8_3, v8_387)),
+        ) - v8_28;
         let v8_393 = Self::__fma(-(qd_r[0]), qd[5], qd_r[2] * qd[3]);
         let v8_394 = v8_94 + v8_95;
         let v8_395 = v8_10 + v8_32;
         let v8_399 = Self::__fma(-(qd[2]), qd_r[3], qd_r[5] * qd[0]);
-        let v8_400 = Self::__fma(0.1, v8_395, Self::__fma(0.2, v8_394, -v8_393))
-            + v8_399;
+        let v8_400 = Self::__fma(0.1, v8_395, Self::__fma(0.2, v8_394, v8_399)) - v8_393;
         let v8_402 = Self::__fma(-(v8_400), v8_c37, v8_388 * v8_s37);
         let v8_403 = Self::__fma(v8_62, v8_377, -v8_402);
         let v8_404 = Self::__fma(v8_65, v8_375, v8_403);
@@ -7679,7 +7678,7 @@ impl FloatingArm {
         let v8_543 = qdd_r[5] + v8_32;
         let v8_544 = qd[3] * qd_r[3];
         let v8_545 = -v8_6 - v8_544;
-        let v8_546 = -qdd_r[3] + v8_94;
+        let v8_546 = v8_94 - qdd_r[3];
         let v8_548 = qdd_r[1] - v8_393;
         let v8_549 = Self::__fma(9.81, v8_490, v8_548);
         let v8_550 = v8_36 * v8_c37;
@@ -7816,7 +7815,7 @@ impl FloatingArm {
             v8_705,
             Self::__fma(0.5, v8_706, Self::__fma(0.5, v8_699, v8_c37 * v8_707)),
         );
-        let v8_710 = -v8_213 + v8_208;
+        let v8_710 = v8_208 - v8_213;
         let v8_712 = v8_s37 * v8_710;
         let v8_713 = v8_133 * v8_127;
         let v8_714 = Self::__fma(2.0, v8_713, (-2.0) * v8_193);
@@ -7844,7 +7843,7 @@ impl FloatingArm {
         let v8_738 = Self::__fma((-2.0), v8_144, 2.0 * v8_193);
         let v8_740 = Self::__fma(v8_c101, v8_738, v8_s101 * v8_736);
         let v8_741 = v8_c37 * v8_740;
-        let v8_742 = -v8_368 + v8_171;
+        let v8_742 = v8_171 - v8_368;
         let v8_744 = v8_s37 * v8_742;
         let v8_746 = Self::__fma(
             (-0.5),
@@ -8415,7 +8414,7 @@ impl FloatingArm {
             ),
         );
         let v8_981 = (-0.5) * v8_395;
-        let v8_982 = -v8_3 + v8_544;
+        let v8_982 = v8_544 - v8_3;
         let v8_983 = -v8_546;
         let v8_984 = Self::__fma((-9.81), v8_22, -v8_29);
         let v8_985 = 0.5 * v8_395;
@@ -8591,7 +8590,7 @@ impl FloatingArm {
             v8_314,
             Self::__fma((-0.5), v8_816, Self::__fma((-0.3), v8_290, -v8_813)),
         );
-        let v8_1063 = -v8_455 + v8_523;
+        let v8_1063 = v8_523 - v8_455;
         let v8_1064 = Self::__fma(
             (-0.5),
             v8_840,

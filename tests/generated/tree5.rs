@@ -1119,7 +1119,7 @@ impl Tree5 {
         let v4_43 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_42));
         let v4_44 = Self::__fma(0.1, v4_43, (-0.3) * v4_28);
         let v4_47 = self.g * v4_s1;
-        let v4_49 = -qdd[3] + v4_32;
+        let v4_49 = v4_32 - qdd[3];
         let v4_50 = v4_20 + v4_24;
         let v4_51 = Self::__fma(0.15, v4_50, Self::__fma((-0.3), v4_49, -v4_47));
         let v4_54 = Self::__fma(
@@ -1356,7 +1356,7 @@ impl Tree5 {
             Self::__fma(-(v4_c74), v4_219, (-0.25) * v4_204),
         );
         let v4_226 = Self::__fma(0.3, v4_179, Self::__fma(0.25, v4_173, -v4_225));
-        let v4_228 = -v4_113 + v4_97;
+        let v4_228 = v4_97 - v4_113;
         let v4_229 = Self::__fma(
             0.15,
             v4_226,
@@ -1873,7 +1873,7 @@ impl Tree5 {
         let v9_132 = Self::__fma(v9_56, v9_129, Self::__fma(0.0015, v9_120, -v9_55));
         let v9_135 = v9_39 * v9_16;
         let v9_137 = v9_s1 * v9_25;
-        let v9_138 = Self::__fma(-(qd[2]), v9_16, -v9_137) + v9_68;
+        let v9_138 = Self::__fma(-(qd[2]), v9_16, v9_68) - v9_137;
         let v9_139 = v9_6 * v9_47;
         let v9_141 = Self::__fma(
             (-0.25),
@@ -1903,7 +1903,7 @@ impl Tree5 {
         ) + v9_152;
         let v9_157 = Self::__fma(-(v9_63), v9_33, Self::__fma(v9_63, v9_30, -v9_145));
         let v9_161 = Self::__fma(-(v9_s1), v9_121, v9_c1 * v9_116);
-        let v9_162 = Self::__fma(-(qd[1] * qd[1]), v9_63, -v9_105) + v9_161;
+        let v9_162 = Self::__fma(-(qd[1] * qd[1]), v9_63, v9_161) - v9_105;
         let v9_165 = Self::__fma(v9_84, v9_6, qd[1] * v9_61);
         let v9_167 = Self::__fma((-0.3), v9_33, Self::__fma((-0.15), v9_102, v9_139));
         let v9_171 = Self::__fma(v9_c1, v9_150, v9_s1 * v9_132);
@@ -1913,15 +1913,19 @@ impl Tree5 {
             Self::__fma(
                 0.15,
                 v9_162,
-                Self::__fma(-(v9_63), v9_167, Self::__fma(qd[1], v9_165, -v9_104)),
+                Self::__fma(
+                    -(v9_63),
+                    v9_167,
+                    Self::__fma(qd[1], v9_165, v9_171) - v9_104,
+                ),
             ),
-        ) + v9_171;
-        let v9_174 = Self::__fma(
-            v9_c3,
-            v9_95,
-            Self::__fma(v9_s3, v9_111, Self::__fma(-(v9_s3), v9_172, v9_c3 * v9_153)),
         );
-        let v9_175 = -v9_137 + v9_71;
+        let v9_174 = Self::__fma(
+            -(v9_s3),
+            v9_172,
+            Self::__fma(v9_c3, v9_95, Self::__fma(v9_s3, v9_111, v9_c3 * v9_153)),
+        );
+        let v9_175 = v9_71 - v9_137;
         let v9_177 = Self::__fma(v9_56, v9_175, Self::__fma(0.0015, v9_74, -v9_75));
         let v9_179 = -v9_129;
         let v9_180 = self.m3 * v9_179;
@@ -2005,7 +2009,7 @@ impl Tree5 {
         let v9_232 = Self::__fma((-0.3), v9_201, Self::__fma(0.15, v9_210, v9_231));
         let v9_233 = qd[3] * v9_221;
         let v9_235 = qdd[0] * v9_c193;
-        let v9_236 = -v9_235 + v9_233;
+        let v9_236 = v9_233 - v9_235;
         let v9_237 = -v9_236;
         let v9_238 = Self::__fma(
             0.05,
@@ -3058,7 +3062,7 @@ impl Tree5 {
         let v11_58 = qdd_r[0] * v11_c1;
         let v11_61 = self.g * v11_s1;
         let v11_62 = Self::__fma(0.15, v11_58, Self::__fma(0.3, qdd_r[3], -v11_61));
-        let v11_64 = -qdd_r[4] + v11_62;
+        let v11_64 = v11_62 - qdd_r[4];
         let v11_65 = Self::__fma(0.05, v11_58, -v11_64);
         let v11_66 = qdd_r[0] * v11_s1;
         let v11_67 = q[4] * v11_58;
@@ -4042,7 +4046,7 @@ impl Tree5 {
         let v16_83 = Self::__fma(-(q[4]), v16_60, qd[4] * v16_62);
         let v16_84 = qd[0] * qd[0] * v16_s3 * v16_s3;
         let v16_85 = qd[3] * qd[3];
-        let v16_86 = -v16_85 + v16_84;
+        let v16_86 = v16_84 - v16_85;
         let v16_87 = q[4] * v16_70;
         let v16_91 = Self::__fma(qd[3], v16_74, -(self.g) * v16_c3);
         let v16_92 = v16_87 - v16_91;

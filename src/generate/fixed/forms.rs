@@ -23,9 +23,9 @@ use rustc_hash::FxHashMap;
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 pub(super) struct DynamicsForms {
-    /// B by the composite rigid body algorithm on the links (what the kinematics and the
-    /// energies take), and B's candidate forms: on the links and on the base parameters' bodies,
-    /// each with the composite inertias moved whole and stepwise.
+    /// B by the composite rigid body algorithm on the links (what the kinematics, the energies
+    /// and C's closed form from ∂B/∂q take), and B's candidate forms: on the links and on the base
+    /// parameters' bodies, each with the composite inertias moved whole and stepwise.
     pub(super) mass_matrix: Vec<Vec<Expr>>,
     pub(super) mass_matrices: Vec<MassMatrixForm>,
     /// C row-major: from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm.

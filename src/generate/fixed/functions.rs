@@ -16,7 +16,8 @@ use denavit_codegen::{Function, Lanes, Output};
 
 /// The costed outputs, each in its cheapest form with the rustdoc of that form.
 pub(super) struct Chosen {
-    /// B: on the links, on the base parameters' bodies or with the alike subtrees in lanes.
+    /// B: on the links or on the base parameters' bodies (the composite inertias moved whole or
+    /// stepwise), or with the alike subtrees in lanes.
     mass_matrix: Planned,
     coriolis: Function,
     gravity: Function,
@@ -26,7 +27,8 @@ pub(super) struct Chosen {
     mass_matrix_and_bias: Function,
 }
 
-/// The forms of B (on the links, on the base parameters' bodies, with the alike subtrees in lanes),
+/// The forms of B (on the links, on the base parameters' bodies, each moved whole or stepwise, with
+/// the alike subtrees in lanes),
 /// C (closed, recursive, recursive in lanes), g, τ and C q̇ (Newton–Euler on expressions, on named
 /// ones, on the base parameters' bodies, with the alike subtrees in lanes), ∂τ and forward
 /// dynamics' B with the bias costed, the cheapest chosen.
