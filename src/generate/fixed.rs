@@ -39,7 +39,7 @@ pub(super) fn robot_code(
     let pi: Vec<Expr> = linear.parameters_in_file_values();
     let (mut forms, [gravity, tau, coriolis_times_qd]) =
         forms_with_base_parameters(robot, &chain, &q, &linear, &pi);
-    let kinematics = kinematics(robot, &chain, &q, &forms.mass_matrix);
+    let kinematics = kinematics(robot, &chain, &q, forms.mass_matrix());
     let (inputs, base_symbols) = inputs(robot, &linear);
     // τ from the base parameters, an argument: the customised Newton–Euler algorithm.
     let tau_base = tau_from_base_parameters(robot, &linear, &base_symbols, options);

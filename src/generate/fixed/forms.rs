@@ -23,10 +23,9 @@ use rustc_hash::FxHashMap;
 
 /// The candidate forms of the dynamics, named sums put back where they are used once.
 pub(super) struct DynamicsForms {
-    /// B by the composite rigid body algorithm on the links (what the kinematics, the energies
-    /// and C's closed form from ∂B/∂q take), and B's candidate forms: on the links and on the base
-    /// parameters' bodies, each with the composite inertias moved whole and stepwise.
-    pub(super) mass_matrix: Vec<Vec<Expr>>,
+    /// B's candidate forms by the composite rigid body algorithm: on the links and on the base
+    /// parameters' bodies, each with the composite inertias moved whole and stepwise; the first
+    /// (on the links, moved whole) is `mass_matrix`.
     pub(super) mass_matrices: Vec<MassMatrixForm>,
     /// C row-major: from ∂B/∂q_k with q̇ folded in, and by the recursive algorithm.
     pub(super) coriolis: [Vec<Expr>; 2],
@@ -59,11 +58,17 @@ pub(super) struct MassMatrixForm {
 }
 
 impl DynamicsForms {
+    /// B on the links with the composite inertias moved whole: what the kinematics, the energies
+    /// and C's closed form from ∂B/∂q take.
+    pub(super) fn mass_matrix(&self) -> &[Vec<Expr>] {
+        &self.mass_matrices[0].entries
+    }
+
     /// Every expression of every candidate but the lane forms'.
     pub(super) fn candidates(&self) -> impl Iterator<Item = &Expr> {
-        self.mass_matrix
+        self.mass_matrices
             .iter()
-            .chain(self.mass_matrices.iter().flat_map(|m| &m.entries))
+            .flat_map(|m| &m.entries)
             .flatten()
             .chain(self.coriolis.iter().flatten())
             .chain(self.dtau.iter().flat_map(|(_, d)| d))
@@ -93,6 +98,7 @@ pub(super) fn dynamics_forms(
         base: None,
     };
     let mass_matrix = mass_matrix_crba(chain, &at_rest);
+    let derivatives = mass_matrix_derivatives(robot, &mass_matrix);
     let rotors: Vec<Expr> = on_base_drives.iter().map(|d| d.rotor).collect();
     let on_base_form = |transport: Transport| MassMatrixForm {
         entries: mass_matrix_crba_with(chain, on_base.to_vec(), None, &rotors, transport, &at_rest),
@@ -100,7 +106,7 @@ pub(super) fn dynamics_forms(
     };
     let mass_matrices = vec![
         MassMatrixForm {
-            entries: mass_matrix.clone(),
+            entries: mass_matrix,
             on_base: false,
         },
         MassMatrixForm {
@@ -110,7 +116,6 @@ pub(super) fn dynamics_forms(
         on_base_form(Transport::Whole),
         on_base_form(Transport::Stepwise),
     ];
-    let derivatives = mass_matrix_derivatives(robot, &mass_matrix);
     let qd = symbols(robot.qd());
     let joint_qd = chain.joint_rates(&qd);
     let moving = State {
@@ -140,7 +145,6 @@ pub(super) fn dynamics_forms(
     let [gravity, tau, coriolis_times_qd, bias] =
         [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
     DynamicsForms {
-        mass_matrix,
         mass_matrices,
         coriolis,
         coriolis_lanes,
